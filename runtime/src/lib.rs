@@ -1,0 +1,34 @@
+//! What eomgen-generated code and its users depend on.
+//!
+//! Without features this crate is `#![no_std]` and holds only the small types and traits the
+//! generated modules use ([`Pose2`], [`Dynamics`]) and the scalar shim ([`Real`]). The `std`
+//! feature (on by default) adds the numeric chain model ([`chain`]) and the generic reference
+//! algorithms ([`reference`]) that every generated function is checked against.
+#![cfg_attr(not(feature = "std"), no_std)]
+
+mod pose;
+mod real;
+mod traits;
+
+#[cfg(feature = "std")]
+pub mod chain;
+#[cfg(feature = "std")]
+pub mod reference;
+
+pub use pose::Pose2;
+pub use real::Real;
+pub use traits::Dynamics;
+
+/// Includes the module that `eomgen_codegen::Config` generated for robot `name` into `OUT_DIR`.
+///
+/// ```ignore
+/// pub mod arm {
+///     eomgen_runtime::include_robot!("arm");
+/// }
+/// ```
+#[macro_export]
+macro_rules! include_robot {
+    ($name:literal) => {
+        include!(concat!(env!("OUT_DIR"), "/", $name, ".rs"));
+    };
+}

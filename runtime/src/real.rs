@@ -1,0 +1,55 @@
+//! The scalar shim: the few math functions generated code calls, for `f64` and `f32`, through
+//! `libm` so that they are the same with and without `std`.
+
+/// A floating-point scalar that generated code can compute with.
+pub trait Real: Copy {
+    /// Sine and cosine of `self` (radians), as `(sin, cos)`.
+    fn sin_cos(self) -> (Self, Self);
+    /// `atan2(self, x)`, radians in (−π, π].
+    fn atan2(self, x: Self) -> Self;
+    /// −1, 0 or 1 with the sign of `self`; 0 for ±0 and NaN for NaN (Coulomb friction).
+    fn signum0(self) -> Self;
+}
+
+impl Real for f64 {
+    #[inline]
+    fn sin_cos(self) -> (f64, f64) {
+        libm::sincos(self)
+    }
+    #[inline]
+    fn atan2(self, x: f64) -> f64 {
+        libm::atan2(self, x)
+    }
+    #[inline]
+    fn signum0(self) -> f64 {
+        if self > 0.0 {
+            1.0
+        } else if self < 0.0 {
+            -1.0
+        } else {
+            // 0 for ±0, NaN for NaN.
+            self * 0.0
+        }
+    }
+}
+
+impl Real for f32 {
+    #[inline]
+    fn sin_cos(self) -> (f32, f32) {
+        libm::sincosf(self)
+    }
+    #[inline]
+    fn atan2(self, x: f32) -> f32 {
+        libm::atan2f(self, x)
+    }
+    #[inline]
+    fn signum0(self) -> f32 {
+        if self > 0.0 {
+            1.0
+        } else if self < 0.0 {
+            -1.0
+        } else {
+            self * 0.0
+        }
+    }
+}

@@ -1,0 +1,1 @@
+//! The bundled robots of `robots/`, generated at build time by `eomgen-codegen`.
