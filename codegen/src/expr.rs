@@ -1,0 +1,486 @@
+//! The expression graph a generated function is built from: hash-consed (an expression that
+//! occurs twice is one node), constant-folded, in creation order (a node's operands always come
+//! before it, so index order is an evaluation order).
+//!
+//! [`Graph::poly`] turns a canonical [`TrigPoly`] into nodes: every harmonic `cos(k·θ)`,
+//! `sin(k·θ)` is built once from the joint sines and cosines by the angle-addition formulas,
+//! and sums of terms are factored greedily (the atom shared by most terms first, Horner-like).
+//! Common subexpressions across all outputs of one function are shared by construction.
+
+use std::collections::{BTreeMap, HashMap};
+
+use crate::poly::{Harmonic, TrigPoly, Var, Wave};
+
+/// A node's index in its [`Graph`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct Id(u32);
+
+impl Id {
+    pub fn index(self) -> usize {
+        self.0 as usize
+    }
+}
+
+/// The argument arrays of generated functions.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum Arg {
+    Q,
+    Qd,
+    Qdd,
+    Tau,
+}
+
+impl Arg {
+    pub fn name(self) -> &'static str {
+        match self {
+            Arg::Q => "q",
+            Arg::Qd => "qd",
+            Arg::Qdd => "qdd",
+            Arg::Tau => "tau",
+        }
+    }
+}
+
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub enum Node {
+    /// The bits of an `f64`.
+    Const(u64),
+    /// `arg[index]`.
+    Input(Arg, usize),
+    /// `cos q[j]` / `sin q[j]`.
+    Cos(usize),
+    Sin(usize),
+    /// Operands sorted, at most one constant (not 0).
+    Add(Vec<Id>),
+    /// Operands sorted, at most one constant (not ±1, not 0).
+    Mul(Vec<Id>),
+    Neg(Id),
+    Div(Id, Id),
+    /// −1, 0 or 1 by the sign of the operand (Coulomb friction).
+    Sign(Id),
+    /// `atan2(y, x)`.
+    Atan2(Id, Id),
+}
+
+/// Operation counts of a set of outputs, as a generated function computes them.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct OpCount {
+    pub mul: usize,
+    pub add: usize,
+    pub div: usize,
+    /// `sin_cos`, `sin`, `cos` and `atan2` calls.
+    pub trig: usize,
+}
+
+impl std::fmt::Display for OpCount {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{} mul, {} add, {} div, {} trig", self.mul, self.add, self.div, self.trig)
+    }
+}
+
+#[derive(Default)]
+pub struct Graph {
+    nodes: Vec<Node>,
+    index: HashMap<Node, Id>,
+    /// `(cos, sin)` of each harmonic frequency built so far.
+    harmonics: BTreeMap<Vec<i32>, (Id, Id)>,
+    /// Display names of the composite harmonics, e.g. `c12`, `s2m3`.
+    names: BTreeMap<Id, String>,
+}
+
+/// Names a frequency vector by its joints, 1-based: `(1, 1, 0)` → `12`, `(0, 1, -1)` → `2m3`,
+/// `(2, 0)` → `2x1`; with 10 joints or more the parts are separated by `_`.
+fn frequency_name(freq: &[i32]) -> String {
+    let separator = if freq.len() >= 10 { "_" } else { "" };
+    let parts: Vec<String> = freq
+        .iter()
+        .enumerate()
+        .filter(|&(_, &k)| k != 0)
+        .map(|(j, &k)| {
+            let sign = if k < 0 { "m" } else { "" };
+            let times = if k.abs() > 1 { format!("{}x", k.abs()) } else { String::new() };
+            format!("{sign}{times}{}", j + 1)
+        })
+        .collect();
+    parts.join(separator)
+}
+
+impl Graph {
+    pub fn new() -> Graph {
+        Graph::default()
+    }
+
+    pub fn node(&self, id: Id) -> &Node {
+        &self.nodes[id.index()]
+    }
+
+    /// The display name of a composite harmonic node, if `id` is one.
+    pub fn harmonic_name(&self, id: Id) -> Option<&str> {
+        self.names.get(&id).map(String::as_str)
+    }
+
+    fn intern(&mut self, node: Node) -> Id {
+        if let Some(&id) = self.index.get(&node) {
+            return id;
+        }
+        let id = Id(u32::try_from(self.nodes.len()).expect("expression size is bounded by validation"));
+        self.nodes.push(node.clone());
+        self.index.insert(node, id);
+        id
+    }
+
+    pub fn constant(&mut self, value: f64) -> Id {
+        // One zero: −0 and +0 are the same node.
+        let value = if value == 0.0 { 0.0 } else { value };
+        self.intern(Node::Const(value.to_bits()))
+    }
+
+    pub fn as_constant(&self, id: Id) -> Option<f64> {
+        match self.node(id) {
+            Node::Const(bits) => Some(f64::from_bits(*bits)),
+            _ => None,
+        }
+    }
+
+    pub fn input(&mut self, arg: Arg, index: usize) -> Id {
+        self.intern(Node::Input(arg, index))
+    }
+
+    pub fn add(&mut self, terms: &[Id]) -> Id {
+        let mut operands = Vec::new();
+        let mut constant = 0.0;
+        for &t in terms {
+            match self.as_constant(t) {
+                Some(c) => constant += c,
+                None => operands.push(t),
+            }
+        }
+        if constant != 0.0 {
+            operands.push(self.constant(constant));
+        }
+        operands.sort();
+        match operands.len() {
+            0 => self.constant(0.0),
+            1 => operands[0],
+            _ => self.intern(Node::Add(operands)),
+        }
+    }
+
+    pub fn sub(&mut self, a: Id, b: Id) -> Id {
+        let minus_b = self.neg(b);
+        self.add(&[a, minus_b])
+    }
+
+    pub fn neg(&mut self, a: Id) -> Id {
+        match self.node(a).clone() {
+            Node::Const(bits) => self.constant(-f64::from_bits(bits)),
+            Node::Neg(inner) => inner,
+            Node::Mul(factors) if self.as_constant(factors[0]).is_some() => {
+                let c = self.as_constant(factors[0]).unwrap_or(1.0);
+                let minus_c = self.constant(-c);
+                let mut rest = factors[1..].to_vec();
+                rest.push(minus_c);
+                self.mul(&rest)
+            }
+            _ => self.intern(Node::Neg(a)),
+        }
+    }
+
+    pub fn mul(&mut self, factors: &[Id]) -> Id {
+        let mut operands = Vec::new();
+        let mut constant = 1.0;
+        for &f in factors {
+            match self.node(f).clone() {
+                Node::Const(bits) => constant *= f64::from_bits(bits),
+                Node::Neg(inner) => {
+                    constant = -constant;
+                    operands.push(inner);
+                }
+                _ => operands.push(f),
+            }
+        }
+        if constant == 0.0 {
+            return self.constant(0.0);
+        }
+        operands.sort();
+        let product = match operands.len() {
+            0 => return self.constant(constant),
+            1 => operands[0],
+            _ => {
+                if constant.abs() != 1.0 {
+                    let c = self.constant(constant.abs());
+                    operands.insert(0, c);
+                }
+                let product = self.intern(Node::Mul(operands));
+                return if constant < 0.0 { self.intern(Node::Neg(product)) } else { product };
+            }
+        };
+        match constant {
+            1.0 => product,
+            -1.0 => self.intern(Node::Neg(product)),
+            c => {
+                let c = self.constant(c.abs());
+                let scaled = self.intern(Node::Mul(vec![c, product]));
+                if constant < 0.0 { self.intern(Node::Neg(scaled)) } else { scaled }
+            }
+        }
+    }
+
+    pub fn div(&mut self, a: Id, b: Id) -> Id {
+        match (self.as_constant(a), self.as_constant(b)) {
+            (Some(x), Some(y)) => self.constant(x / y),
+            (Some(x), None) if x == 0.0 => a,
+            (_, Some(1.0)) => a,
+            _ => self.intern(Node::Div(a, b)),
+        }
+    }
+
+    pub fn sign(&mut self, a: Id) -> Id {
+        self.intern(Node::Sign(a))
+    }
+
+    pub fn atan2(&mut self, y: Id, x: Id) -> Id {
+        self.intern(Node::Atan2(y, x))
+    }
+
+    /// `(cos(k·q), sin(k·q))` for a normalised frequency vector, built from shorter ones.
+    pub fn harmonic(&mut self, freq: &[i32]) -> (Id, Id) {
+        if let Some(&pair) = self.harmonics.get(freq) {
+            return pair;
+        }
+        let pair = match freq.iter().rposition(|&k| k != 0) {
+            None => (self.constant(1.0), self.constant(0.0)),
+            Some(j) if freq.iter().filter(|&&k| k != 0).count() == 1 && freq[j] == 1 => {
+                (self.intern(Node::Cos(j)), self.intern(Node::Sin(j)))
+            }
+            Some(j) => {
+                // k = k' ± e_j:  cos(a ± b) = ca cb ∓ sa sb,  sin(a ± b) = sa cb ± ca sb.
+                let step = freq[j].signum();
+                let mut rest = freq.to_vec();
+                rest[j] -= step;
+                let (ca, sa) = self.harmonic(&rest);
+                let mut unit = vec![0; freq.len()];
+                unit[j] = 1;
+                let (cb, sb) = self.harmonic(&unit);
+                let (cacb, sasb, sacb, casb) =
+                    (self.mul(&[ca, cb]), self.mul(&[sa, sb]), self.mul(&[sa, cb]), self.mul(&[ca, sb]));
+                let (cos, sin) = if step > 0 {
+                    (self.sub(cacb, sasb), self.add(&[sacb, casb]))
+                } else {
+                    (self.add(&[cacb, sasb]), self.sub(sacb, casb))
+                };
+                let name = frequency_name(freq);
+                self.names.insert(cos, format!("c{name}"));
+                self.names.insert(sin, format!("s{name}"));
+                (cos, sin)
+            }
+        };
+        self.harmonics.insert(freq.to_vec(), pair);
+        pair
+    }
+
+    /// The nodes of a canonical polynomial; `var` maps each polynomial variable to its node.
+    pub fn poly(&mut self, poly: &TrigPoly, var: &impl Fn(&mut Graph, Var) -> Id) -> Id {
+        let terms: Vec<(f64, Vec<Atom>)> = poly
+            .terms()
+            .map(|(basis, c)| {
+                let mut atoms = Vec::new();
+                if !basis.harmonic.is_one() {
+                    atoms.push(Atom::Harmonic(basis.harmonic.clone()));
+                }
+                for &(v, exp) in basis.monomial.factors() {
+                    atoms.extend((0..exp).map(|_| Atom::Var(v)));
+                }
+                (c, atoms)
+            })
+            .collect();
+        self.factor(terms, var)
+    }
+
+    /// Greedy factoring: `Σ c t = a · (Σ over terms with a) + (Σ over the rest)` for the atom
+    /// `a` shared by the most terms, recursively; a plain sum of products once none is shared.
+    fn factor(&mut self, terms: Vec<(f64, Vec<Atom>)>, var: &impl Fn(&mut Graph, Var) -> Id) -> Id {
+        let mut counts: BTreeMap<&Atom, usize> = BTreeMap::new();
+        for (_, atoms) in &terms {
+            let mut distinct: Vec<&Atom> = atoms.iter().collect();
+            distinct.dedup();
+            for atom in distinct {
+                *counts.entry(atom).or_default() += 1;
+            }
+        }
+        let best = counts.iter().max_by_key(|&(atom, &count)| (count, std::cmp::Reverse(*atom)));
+        if let Some((&atom, _)) = best.filter(|&(_, &count)| count >= 2) {
+            let atom = atom.clone();
+            let (mut with, mut without) = (Vec::new(), Vec::new());
+            for (c, mut atoms) in terms {
+                match atoms.iter().position(|a| *a == atom) {
+                    Some(at) => {
+                        atoms.remove(at);
+                        with.push((c, atoms));
+                    }
+                    None => without.push((c, atoms)),
+                }
+            }
+            let factor = self.atom(&atom, var);
+            let inner = self.factor(with, var);
+            let product = self.mul(&[factor, inner]);
+            let rest = self.factor(without, var);
+            return self.add(&[product, rest]);
+        }
+        let products: Vec<Id> = terms
+            .iter()
+            .map(|(c, atoms)| {
+                let mut factors: Vec<Id> = atoms.iter().map(|a| self.atom(a, var)).collect();
+                factors.push(self.constant(*c));
+                self.mul(&factors)
+            })
+            .collect();
+        self.add(&products)
+    }
+
+    fn atom(&mut self, atom: &Atom, var: &impl Fn(&mut Graph, Var) -> Id) -> Id {
+        match atom {
+            Atom::Harmonic(Harmonic { wave, freq }) => {
+                let (cos, sin) = self.harmonic(freq);
+                if *wave == Wave::Cos { cos } else { sin }
+            }
+            Atom::Var(v) => var(self, *v),
+        }
+    }
+
+    /// Every node the outputs need, in evaluation order.
+    pub fn reachable(&self, outputs: &[Id]) -> Vec<Id> {
+        let mut needed = vec![false; self.nodes.len()];
+        let mut stack: Vec<Id> = outputs.to_vec();
+        while let Some(id) = stack.pop() {
+            if std::mem::replace(&mut needed[id.index()], true) {
+                continue;
+            }
+            stack.extend(self.operands(id));
+        }
+        (0..self.nodes.len()).filter(|&i| needed[i]).map(|i| Id(i as u32)).collect()
+    }
+
+    pub fn operands(&self, id: Id) -> Vec<Id> {
+        match self.node(id) {
+            Node::Const(_) | Node::Input(..) | Node::Cos(_) | Node::Sin(_) => Vec::new(),
+            Node::Add(ops) | Node::Mul(ops) => ops.clone(),
+            Node::Neg(a) | Node::Sign(a) => vec![*a],
+            Node::Div(a, b) | Node::Atan2(a, b) => vec![*a, *b],
+        }
+    }
+
+    /// What computing `outputs` costs: `a + b + c` is two additions, `−a` and `a − b` count as
+    /// one addition only where they subtract, a joint's `sin_cos` is one trig call.
+    pub fn op_count(&self, outputs: &[Id]) -> OpCount {
+        let mut count = OpCount::default();
+        let reachable = self.reachable(outputs);
+        let mut joints = std::collections::BTreeSet::new();
+        for &id in &reachable {
+            match self.node(id) {
+                Node::Add(ops) => count.add += ops.len() - 1,
+                Node::Mul(ops) => count.mul += ops.len() - 1,
+                Node::Div(..) => count.div += 1,
+                Node::Atan2(..) => count.trig += 1,
+                Node::Cos(j) | Node::Sin(j) => {
+                    joints.insert(*j);
+                }
+                Node::Const(_) | Node::Input(..) | Node::Neg(_) | Node::Sign(_) => {}
+            }
+        }
+        count.trig += joints.len();
+        count
+    }
+
+    /// Evaluates every node up to the last output; `input` gives the arguments' values.
+    pub fn eval(&self, outputs: &[Id], input: impl Fn(Arg, usize) -> f64) -> Vec<f64> {
+        let mut value = vec![0.0; self.nodes.len()];
+        for id in self.reachable(outputs) {
+            let v = |i: &Id| value[i.index()];
+            value[id.index()] = match self.node(id) {
+                Node::Const(bits) => f64::from_bits(*bits),
+                Node::Input(arg, i) => input(*arg, *i),
+                Node::Cos(j) => input(Arg::Q, *j).cos(),
+                Node::Sin(j) => input(Arg::Q, *j).sin(),
+                Node::Add(ops) => ops.iter().map(v).sum(),
+                Node::Mul(ops) => ops.iter().map(v).product(),
+                Node::Neg(a) => -v(a),
+                Node::Div(a, b) => v(a) / v(b),
+                Node::Sign(a) => eomgen_runtime::Real::signum0(v(a)),
+                Node::Atan2(y, x) => v(y).atan2(v(x)),
+            };
+        }
+        outputs.iter().map(|id| value[id.index()]).collect()
+    }
+}
+
+/// A factor of a term: a harmonic, or one power of a polynomial variable.
+#[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord)]
+enum Atom {
+    Harmonic(Harmonic),
+    Var(Var),
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn identical_subexpressions_are_one_node() {
+        let mut g = Graph::new();
+        let (x, y) = (g.input(Arg::Q, 0), g.input(Arg::Qd, 1));
+        let a = g.mul(&[x, y]);
+        let b = g.mul(&[y, x]);
+        assert_eq!(a, b);
+        let two = g.constant(2.0);
+        let s1 = g.add(&[a, two]);
+        let s2 = g.add(&[two, b]);
+        assert_eq!(s1, s2);
+    }
+
+    #[test]
+    fn constants_fold() {
+        let mut g = Graph::new();
+        let x = g.input(Arg::Q, 0);
+        let (zero, one, three) = (g.constant(0.0), g.constant(1.0), g.constant(3.0));
+        assert_eq!(g.mul(&[x, one]), x);
+        assert_eq!(g.mul(&[x, zero]), zero);
+        assert_eq!(g.add(&[x, zero]), x);
+        let minus_x = g.neg(x);
+        assert_eq!(g.neg(minus_x), x);
+        let two = g.constant(2.0);
+        let six = g.mul(&[three, two]);
+        assert_eq!(g.as_constant(six), Some(6.0));
+    }
+
+    #[test]
+    fn harmonics_come_from_the_addition_formulas() {
+        let mut g = Graph::new();
+        let (c, s) = g.harmonic(&[1, -1, 2]);
+        let q = [0.3, -0.7, 1.9];
+        let got = g.eval(&[c, s], |_, i| q[i]);
+        let phase = q[0] - q[1] + 2.0 * q[2];
+        approx::assert_relative_eq!(got[0], phase.cos(), max_relative = 1e-14);
+        approx::assert_relative_eq!(got[1], phase.sin(), max_relative = 1e-14);
+        assert_eq!(g.harmonic_name(c), Some("c1m22x3"));
+        // sin_cos of three joints, then 6 products and 2 sums per step, three steps.
+        assert_eq!(g.op_count(&[c, s]).trig, 3);
+    }
+
+    #[test]
+    fn factoring_shares_the_common_atom() {
+        // x·s + y·s + x  →  s·(x + y) + x: one multiplication, two additions.
+        let mut p = TrigPoly::var(1, 0).mul(&TrigPoly::angle(1, Wave::Sin, 0));
+        p = p.add(&TrigPoly::var(1, 1).mul(&TrigPoly::angle(1, Wave::Sin, 0)));
+        p = p.add(&TrigPoly::var(1, 0));
+        let mut g = Graph::new();
+        let out = g.poly(&p, &|g, v| g.input(Arg::Qd, usize::from(v)));
+        let count = g.op_count(&[out]);
+        assert_eq!((count.mul, count.add), (1, 2), "{count}");
+        let got = g.eval(&[out], |arg, i| match arg {
+            Arg::Q => 0.4,
+            _ => [2.0, 3.0][i],
+        });
+        approx::assert_relative_eq!(got[0], 0.4f64.sin() * 5.0 + 2.0, max_relative = 1e-15);
+    }
+}
