@@ -5,6 +5,10 @@
 pub trait Real: Copy {
     /// Sine and cosine of `self` (radians), as `(sin, cos)`.
     fn sin_cos(self) -> (Self, Self);
+    /// Sine of `self` (radians).
+    fn sin(self) -> Self;
+    /// Cosine of `self` (radians).
+    fn cos(self) -> Self;
     /// `atan2(self, x)`, radians in (−π, π].
     fn atan2(self, x: Self) -> Self;
     /// −1, 0 or 1 with the sign of `self`; 0 for ±0 and NaN for NaN (Coulomb friction).
@@ -15,6 +19,14 @@ impl Real for f64 {
     #[inline]
     fn sin_cos(self) -> (f64, f64) {
         libm::sincos(self)
+    }
+    #[inline]
+    fn sin(self) -> f64 {
+        libm::sin(self)
+    }
+    #[inline]
+    fn cos(self) -> f64 {
+        libm::cos(self)
     }
     #[inline]
     fn atan2(self, x: f64) -> f64 {
@@ -37,6 +49,14 @@ impl Real for f32 {
     #[inline]
     fn sin_cos(self) -> (f32, f32) {
         libm::sincosf(self)
+    }
+    #[inline]
+    fn sin(self) -> f32 {
+        libm::sinf(self)
+    }
+    #[inline]
+    fn cos(self) -> f32 {
+        libm::cosf(self)
     }
     #[inline]
     fn atan2(self, x: f32) -> f32 {

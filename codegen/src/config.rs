@@ -1,0 +1,120 @@
+//! The `build.rs` API, in the style of `prost-build`:
+//!
+//! ```no_run
+//! fn main() {
+//!     eomgen_codegen::Config::new().robot("robots/arm.toml").generate_or_exit();
+//! }
+//! ```
+//!
+//! Each description becomes `$OUT_DIR/<name>.rs` (its `name` field), written only when its bytes
+//! change and atomically (a temporary file in the same folder, then a rename), so an error never
+//! leaves a half-written file and an unchanged robot does not make cargo rebuild.
+
+use std::path::{Path, PathBuf};
+
+use crate::emit::Scalar;
+use crate::error::Error;
+
+/// What to generate and where.
+#[derive(Clone, Debug, Default)]
+pub struct Config {
+    robots: Vec<PathBuf>,
+    out_dir: Option<PathBuf>,
+    scalar: Scalar,
+    rerun_if_changed: bool,
+}
+
+impl Config {
+    /// Nothing to generate yet, output to `OUT_DIR`, `f64`, `cargo:rerun-if-changed` lines on.
+    pub fn new() -> Config {
+        Config { rerun_if_changed: true, ..Config::default() }
+    }
+
+    /// Adds a robot description; may be called several times.
+    pub fn robot(&mut self, path: impl AsRef<Path>) -> &mut Config {
+        self.robots.push(path.as_ref().to_path_buf());
+        self
+    }
+
+    /// Adds every `*.toml` description in `dir`, in file-name order.
+    pub fn robots_in(&mut self, dir: impl AsRef<Path>) -> Result<&mut Config, Error> {
+        let dir = dir.as_ref();
+        let entries = std::fs::read_dir(dir).map_err(|source| Error::Io { file: dir.to_path_buf(), source })?;
+        let mut found = Vec::new();
+        for entry in entries {
+            let path = entry.map_err(|source| Error::Io { file: dir.to_path_buf(), source })?.path();
+            if path.extension().is_some_and(|ext| ext == "toml") {
+                found.push(path);
+            }
+        }
+        found.sort();
+        self.robots.extend(found);
+        if self.rerun_if_changed {
+            // A robot added to the folder regenerates too.
+            println!("cargo:rerun-if-changed={}", dir.display());
+        }
+        Ok(self)
+    }
+
+    /// Writes into `dir` instead of `OUT_DIR`.
+    pub fn out_dir(&mut self, dir: impl AsRef<Path>) -> &mut Config {
+        self.out_dir = Some(dir.as_ref().to_path_buf());
+        self
+    }
+
+    /// Emits code in `f32` (or `f64`, the default).
+    pub fn scalar(&mut self, scalar: Scalar) -> &mut Config {
+        self.scalar = scalar;
+        self
+    }
+
+    /// Whether to print `cargo:rerun-if-changed` for each description (on by default).
+    pub fn rerun_if_changed(&mut self, on: bool) -> &mut Config {
+        self.rerun_if_changed = on;
+        self
+    }
+
+    /// [`Config::generate`] for a build script: on error, prints it (file, line, caret, help)
+    /// and exits with status 1 instead of panicking with a backtrace.
+    pub fn generate_or_exit(&self) -> Vec<PathBuf> {
+        self.generate().unwrap_or_else(|error| {
+            eprintln!("{error}");
+            std::process::exit(1)
+        })
+    }
+
+    /// Generates every robot; returns the files, in the order the robots were added.
+    pub fn generate(&self) -> Result<Vec<PathBuf>, Error> {
+        let out_dir = match &self.out_dir {
+            Some(dir) => dir.clone(),
+            None => std::env::var_os("OUT_DIR").map(PathBuf::from).ok_or(Error::NoOutDir)?,
+        };
+        let mut written = Vec::new();
+        for robot in &self.robots {
+            if self.rerun_if_changed {
+                println!("cargo:rerun-if-changed={}", robot.display());
+            }
+            let chain = crate::load(robot)?;
+            let source = crate::generate(&chain, robot, self.scalar);
+            let path = out_dir.join(format!("{}.rs", chain.name));
+            write_if_changed(&path, &source)?;
+            written.push(path);
+        }
+        Ok(written)
+    }
+}
+
+/// Writes `contents` to `path` unless it already holds exactly them; atomically.
+pub fn write_if_changed(path: &Path, contents: &str) -> Result<(), Error> {
+    if std::fs::read(path).is_ok_and(|old| old == contents.as_bytes()) {
+        return Ok(());
+    }
+    let error = |source| Error::Write { file: path.to_path_buf(), source };
+    let file_name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    let temporary = path.with_file_name(format!(".{file_name}.{}.tmp", std::process::id()));
+    std::fs::write(&temporary, contents).map_err(error)?;
+    std::fs::rename(&temporary, path).map_err(|source| {
+        let _ = std::fs::remove_file(&temporary);
+        error(source)
+    })
+}

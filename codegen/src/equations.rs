@@ -1,0 +1,180 @@
+//! The derived equations as a person reads them: plain text (`q1`, `qd1` for q̇₁) or LaTeX.
+//! Coefficients are shown to six significant digits; the emitted code keeps every bit.
+
+use std::fmt::Write;
+
+use crate::derive::{Model, Phase, Quantity, Symbols};
+use crate::poly::{Harmonic, TrigPoly, Wave};
+
+/// Plain text or LaTeX.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Notation {
+    Text,
+    Latex,
+}
+
+struct Writer<'s> {
+    symbols: &'s Symbols,
+    notation: Notation,
+}
+
+fn six_digits(x: f64) -> String {
+    let rounded: f64 = format!("{x:.5e}").parse().unwrap_or(x);
+    format!("{rounded}")
+}
+
+impl Writer<'_> {
+    fn joint(&self, quantity: Quantity, joint: usize) -> String {
+        let j = joint + 1;
+        match (self.notation, quantity) {
+            (Notation::Text, Quantity::Position) => format!("q{j}"),
+            (Notation::Text, Quantity::Velocity) => format!("qd{j}"),
+            (Notation::Text, Quantity::Acceleration) => format!("qdd{j}"),
+            (Notation::Latex, Quantity::Position) => format!("q_{{{j}}}"),
+            (Notation::Latex, Quantity::Velocity) => format!("\\dot{{q}}_{{{j}}}"),
+            (Notation::Latex, Quantity::Acceleration) => format!("\\ddot{{q}}_{{{j}}}"),
+        }
+    }
+
+    /// `q1 + q2 - 2 q3`.
+    fn phase(&self, freq: &[i32]) -> String {
+        let mut text = String::new();
+        for (j, &k) in freq.iter().enumerate().filter(|&(_, &k)| k != 0) {
+            let name = self.joint(Quantity::Position, j);
+            let term = if k.abs() == 1 { name } else { format!("{} {name}", k.abs()) };
+            if text.is_empty() {
+                text = if k < 0 { format!("-{term}") } else { term };
+            } else {
+                let _ = write!(text, " {} {term}", if k < 0 { "-" } else { "+" });
+            }
+        }
+        text
+    }
+
+    fn harmonic(&self, h: &Harmonic) -> String {
+        let phase = self.phase(&h.freq);
+        match (self.notation, h.wave) {
+            (Notation::Text, Wave::Cos) => format!("cos({phase})"),
+            (Notation::Text, Wave::Sin) => format!("sin({phase})"),
+            (Notation::Latex, Wave::Cos) => format!("\\cos({phase})"),
+            (Notation::Latex, Wave::Sin) => format!("\\sin({phase})"),
+        }
+    }
+
+    fn poly(&self, p: &TrigPoly) -> String {
+        let mut text = String::new();
+        for (basis, c) in p.terms() {
+            let mut factors = Vec::new();
+            for &(var, exp) in basis.monomial.factors() {
+                let (quantity, joint) = self.symbols.quantity_of(var);
+                let name = self.joint(quantity, joint);
+                factors.push(match (exp, self.notation) {
+                    (1, _) => name,
+                    (_, Notation::Text) => format!("{name}^{exp}"),
+                    (_, Notation::Latex) => format!("{name}^{{{exp}}}"),
+                });
+            }
+            if !basis.harmonic.is_one() {
+                factors.push(self.harmonic(&basis.harmonic));
+            }
+            let magnitude = six_digits(c.abs());
+            let body = match (factors.is_empty(), magnitude.as_str()) {
+                (true, _) => magnitude,
+                (false, "1") => factors.join(" "),
+                (false, _) => format!("{magnitude} {}", factors.join(" ")),
+            };
+            if text.is_empty() {
+                text = if c < 0.0 { format!("-{body}") } else { body };
+            } else {
+                let _ = write!(text, " {} {body}", if c < 0.0 { "-" } else { "+" });
+            }
+        }
+        if text.is_empty() { "0".into() } else { text }
+    }
+
+    fn phi(&self, phase: &Option<Phase>) -> String {
+        match phase {
+            Some(Phase { freq, offset }) => {
+                let linear = self.phase(freq);
+                match (linear.is_empty(), *offset == 0.0) {
+                    (true, _) => six_digits(*offset),
+                    (false, true) => linear,
+                    (false, false) => format!("{linear} {} {}", if *offset < 0.0 { "-" } else { "+" }, six_digits(offset.abs())),
+                }
+            }
+            None => "atan2(r21, r11)".into(),
+        }
+    }
+
+    fn line(&self, out: &mut String, name: &str, value: String) {
+        match self.notation {
+            Notation::Text => {
+                let _ = writeln!(out, "  {name} = {value}");
+            }
+            Notation::Latex => {
+                let _ = writeln!(out, "{name} &= {value} \\\\");
+            }
+        }
+    }
+}
+
+/// Forward kinematics of the tool, `M`, `C`, `g` and the energies, one line each.
+pub fn equations(model: &Model, notation: Notation) -> String {
+    let w = Writer { symbols: &model.symbols, notation };
+    let n = model.dof();
+    let mut out = String::new();
+    let name = |text: &str, latex: &str| if notation == Notation::Text { text.to_string() } else { latex.to_string() };
+    let index = |symbol: &str, i: usize, j: Option<usize>| match (notation, j) {
+        (Notation::Text, None) => format!("{symbol}{}", i + 1),
+        (Notation::Text, Some(j)) => format!("{symbol}{}{}{}", i + 1, if n > 9 { "," } else { "" }, j + 1),
+        (Notation::Latex, None) => format!("{symbol}_{{{}}}", i + 1),
+        (Notation::Latex, Some(j)) => format!("{symbol}_{{{},{}}}", i + 1, j + 1),
+    };
+    let section = |out: &mut String, title: &str| {
+        let _ = match notation {
+            Notation::Text => writeln!(out, "{title}"),
+            Notation::Latex => writeln!(out, "% {title}"),
+        };
+    };
+    if notation == Notation::Latex {
+        out.push_str("\\begin{align*}\n");
+    }
+    let tool = model.tool();
+    section(&mut out, "Tool frame (base frame; m, rad):");
+    w.line(&mut out, "x", w.poly(&tool.origin[0]));
+    w.line(&mut out, "y", w.poly(&tool.origin[1]));
+    w.line(&mut out, &name("phi", "\\varphi"), w.phi(&tool.phase));
+    section(&mut out, "Mass matrix M(q) (symmetric; upper triangle):");
+    for i in 0..n {
+        for j in i..n {
+            w.line(&mut out, &index("M", i, Some(j)), w.poly(&model.mass_matrix[i][j]));
+        }
+    }
+    section(&mut out, "Coriolis matrix C(q, qd) (Christoffel symbols):");
+    for i in 0..n {
+        for j in 0..n {
+            w.line(&mut out, &index("C", i, Some(j)), w.poly(&model.coriolis_matrix[i][j]));
+        }
+    }
+    section(&mut out, "Gravity g(q) = dV/dq:");
+    for i in 0..n {
+        w.line(&mut out, &index("g", i, None), w.poly(&model.gravity[i]));
+    }
+    section(&mut out, "Energies (J):");
+    w.line(&mut out, "T", w.poly(&model.kinetic_energy));
+    w.line(&mut out, "V", w.poly(&model.potential_energy));
+    let friction: Vec<String> = model
+        .friction
+        .iter()
+        .enumerate()
+        .filter(|(_, f)| f.viscous != 0.0 || f.coulomb != 0.0)
+        .map(|(i, f)| format!("joint {}: {} qd + {} sign(qd)", i + 1, six_digits(f.viscous), six_digits(f.coulomb)))
+        .collect();
+    if notation == Notation::Latex {
+        out.push_str("\\end{align*}\n");
+    }
+    if !friction.is_empty() {
+        let _ = writeln!(out, "Friction: {}", friction.join("; "));
+    }
+    out
+}
