@@ -1,0 +1,234 @@
+//! Inverse dynamics (RNEA), the mass matrix (CRBA), forward dynamics and energies.
+//!
+//! Each body's quantities are in its own frame's coordinates (frame `i`); `ⁱX_λ` is the Plücker
+//! transform from the parent body's coordinates (the base for row 0) to body `i`'s.
+
+use nalgebra::{DMatrix, DVector, Matrix6, Point3, Vector3, Vector6};
+
+use super::kinematics::{RowParts, joint_twist, row_poses};
+use super::spatial::{
+    cross_force, cross_motion, motion_transform, spatial_inertia, spatial_vector,
+};
+use super::{assert_dof, joint_rows, rows_with_joints};
+use crate::chain::Chain;
+
+/// A row's joint as the dynamics sees it.
+struct Joint {
+    /// The joint variable's index in `q`.
+    index: usize,
+    /// The motion subspace `Sᵢ`: body `i`'s twist per unit joint velocity, body coordinates.
+    axis: Vector6<f64>,
+    /// Reflected rotor inertia, kg·m² (kg for prismatic).
+    armature: f64,
+}
+
+/// One row as a rigid body at a configuration.
+struct Body {
+    /// `None` for a fixed row.
+    joint: Option<Joint>,
+    /// `ⁱX_λ`, from the parent's coordinates to this body's.
+    from_parent: Matrix6<f64>,
+    /// Spatial inertia about the frame origin, body coordinates; zero for a massless row.
+    inertia: Matrix6<f64>,
+}
+
+impl Body {
+    /// `Sᵢ · rate` for a joint-space vector `rates` (velocities or accelerations); zero for a
+    /// fixed row.
+    fn joint_motion(&self, rates: &[f64]) -> Vector6<f64> {
+        self.joint.as_ref().map_or_else(Vector6::zeros, |joint| joint.axis * rates[joint.index])
+    }
+}
+
+/// The bodies of `chain` at joint positions `q`, base to tool.
+fn bodies(chain: &Chain, q: &[f64]) -> Vec<Body> {
+    rows_with_joints(chain)
+        .zip(RowParts::of_chain(chain, q))
+        .map(|((row, index), parts)| {
+            // The joint frame sits `post` before the body frame, hence ᴮX_J = X(post).
+            let joint = index.zip(joint_twist(row.kind)).map(|(index, twist)| Joint {
+                index,
+                axis: motion_transform(&parts.post) * twist,
+                armature: row.armature,
+            });
+            let inertia = row.link.as_ref().map_or_else(Matrix6::zeros, spatial_inertia);
+            Body { joint, from_parent: motion_transform(&parts.transform()), inertia }
+        })
+        .collect()
+}
+
+/// A body's spatial velocity and acceleration, body coordinates.
+struct BodyMotion {
+    velocity: Vector6<f64>,
+    acceleration: Vector6<f64>,
+}
+
+/// The forward pass: each body's velocity and acceleration for joint velocities `qd` and
+/// accelerations `qdd`, with the base at rest but accelerating by `base_acceleration`
+/// (base coordinates).
+fn body_motions(
+    bodies: &[Body],
+    qd: &[f64],
+    qdd: &[f64],
+    base_acceleration: Vector6<f64>,
+) -> Vec<BodyMotion> {
+    let mut velocity = Vector6::zeros();
+    let mut acceleration = base_acceleration;
+    bodies
+        .iter()
+        .map(|body| {
+            let joint_velocity = body.joint_motion(qd);
+            velocity = body.from_parent * velocity + joint_velocity;
+            acceleration = body.from_parent * acceleration
+                + body.joint_motion(qdd)
+                + cross_motion(&velocity) * joint_velocity;
+            BodyMotion { velocity, acceleration }
+        })
+        .collect()
+}
+
+/// RNEA for the rigid bodies alone (no armature, no friction) under gravitational acceleration
+/// `gravity` (m/s², base frame): `M_rb(q) q̈ + C(q, q̇) q̇ + g(q)`.
+fn rigid_body_torques(
+    chain: &Chain,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+    gravity: Vector3<f64>,
+) -> DVector<f64> {
+    let bodies = bodies(chain, q);
+    // Gravity acts on every body as if the base accelerated upwards at −gravity.
+    let motions = body_motions(&bodies, qd, qdd, spatial_vector(&Vector3::zeros(), &-gravity));
+    // Newton–Euler: the net force on each body, then (tool to base) what its joint transmits.
+    let mut forces: Vec<Vector6<f64>> = bodies
+        .iter()
+        .zip(&motions)
+        .map(|(body, motion)| {
+            let momentum = body.inertia * motion.velocity;
+            body.inertia * motion.acceleration + cross_force(&motion.velocity) * momentum
+        })
+        .collect();
+    let mut torques = DVector::zeros(chain.dof());
+    for i in (0..bodies.len()).rev() {
+        let force = forces[i];
+        if let Some(joint) = &bodies[i].joint {
+            torques[joint.index] = joint.axis.dot(&force);
+        }
+        if i > 0 {
+            forces[i - 1] += bodies[i].from_parent.transpose() * force;
+        }
+    }
+    torques
+}
+
+/// Joint torques (N·m, N for prismatic) for the motion `q`, `qd`, `qdd`:
+/// `τ = M(q) q̈ + C(q, q̇) q̇ + g(q) + friction(q̇)`, armature included in `M`.
+pub fn inverse_dynamics(chain: &Chain, q: &[f64], qd: &[f64], qdd: &[f64]) -> DVector<f64> {
+    assert_dof(chain, "q", q);
+    assert_dof(chain, "qd", qd);
+    assert_dof(chain, "qdd", qdd);
+    let rotor_torques = DVector::from_iterator(
+        chain.dof(),
+        joint_rows(chain).map(|(k, row)| row.armature * qdd[k]),
+    );
+    rigid_body_torques(chain, q, qd, qdd, Vector3::from(chain.gravity))
+        + rotor_torques
+        + friction(chain, qd)
+}
+
+/// The gravity torques `g(q) = ∂V/∂q` (N·m, N for prismatic) at joint positions `q`.
+pub fn gravity(chain: &Chain, q: &[f64]) -> DVector<f64> {
+    assert_dof(chain, "q", q);
+    let rest = vec![0.0; chain.dof()];
+    rigid_body_torques(chain, q, &rest, &rest, Vector3::from(chain.gravity))
+}
+
+/// The Coriolis and centrifugal torques `C(q, q̇) q̇` (N·m, N for prismatic), without friction.
+pub fn coriolis(chain: &Chain, q: &[f64], qd: &[f64]) -> DVector<f64> {
+    assert_dof(chain, "q", q);
+    assert_dof(chain, "qd", qd);
+    rigid_body_torques(chain, q, qd, &vec![0.0; chain.dof()], Vector3::zeros())
+}
+
+/// The joint friction torques (N·m, N for prismatic) at joint velocities `qd`.
+pub fn friction(chain: &Chain, qd: &[f64]) -> DVector<f64> {
+    assert_dof(chain, "qd", qd);
+    DVector::from_iterator(
+        chain.dof(),
+        joint_rows(chain).map(|(k, row)| row.friction.torque(qd[k])),
+    )
+}
+
+/// The joint-space mass matrix `M(q)` (kg·m², kg, kg·m mixed) by the composite-rigid-body
+/// algorithm, armature on the diagonal.
+pub fn mass_matrix(chain: &Chain, q: &[f64]) -> DMatrix<f64> {
+    assert_dof(chain, "q", q);
+    let bodies = bodies(chain, q);
+    // The composite inertia of each body and everything after it, body coordinates.
+    let mut composite: Vec<Matrix6<f64>> = bodies.iter().map(|body| body.inertia).collect();
+    for i in (1..bodies.len()).rev() {
+        let to_child = &bodies[i].from_parent;
+        let carried = to_child.transpose() * composite[i] * to_child;
+        composite[i - 1] += carried;
+    }
+    let mut mass_matrix = DMatrix::zeros(chain.dof(), chain.dof());
+    for (i, body) in bodies.iter().enumerate() {
+        let Some(joint) = &body.joint else { continue };
+        // The force that accelerates the composite body i at unit joint acceleration, carried
+        // down to each earlier joint.
+        let mut force = composite[i] * joint.axis;
+        mass_matrix[(joint.index, joint.index)] = joint.axis.dot(&force) + joint.armature;
+        for j in (0..i).rev() {
+            force = bodies[j + 1].from_parent.transpose() * force;
+            if let Some(earlier) = &bodies[j].joint {
+                let entry = earlier.axis.dot(&force);
+                mass_matrix[(joint.index, earlier.index)] = entry;
+                mass_matrix[(earlier.index, joint.index)] = entry;
+            }
+        }
+    }
+    mass_matrix
+}
+
+/// Joint accelerations `q̈ = M⁻¹ (τ − C q̇ − g − friction)` under joint torques `tau`, by a
+/// Cholesky solve; `None` if `M(q)` is not positive definite.
+pub fn forward_dynamics(chain: &Chain, q: &[f64], qd: &[f64], tau: &[f64]) -> Option<DVector<f64>> {
+    assert_dof(chain, "tau", tau);
+    let bias = inverse_dynamics(chain, q, qd, &vec![0.0; chain.dof()]);
+    let cholesky = mass_matrix(chain, q).cholesky()?;
+    Some(cholesky.solve(&(DVector::from_column_slice(tau) - bias)))
+}
+
+/// The kinetic energy (J) at joint positions `q` and velocities `qd`: `½ Σ vᵢᵀ Iᵢ vᵢ` over the
+/// bodies plus `½ Σ armature · q̇²` over the joints.
+pub fn kinetic_energy(chain: &Chain, q: &[f64], qd: &[f64]) -> f64 {
+    assert_dof(chain, "q", q);
+    assert_dof(chain, "qd", qd);
+    let bodies = bodies(chain, q);
+    let rest = vec![0.0; chain.dof()];
+    let motions = body_motions(&bodies, qd, &rest, Vector6::zeros());
+    let of_bodies: f64 = bodies
+        .iter()
+        .zip(&motions)
+        .map(|(body, motion)| 0.5 * motion.velocity.dot(&(body.inertia * motion.velocity)))
+        .sum();
+    let of_rotors: f64 = joint_rows(chain).map(|(k, row)| 0.5 * row.armature * qd[k] * qd[k]).sum();
+    of_bodies + of_rotors
+}
+
+/// The potential energy (J) in the gravity field at joint positions `q`:
+/// `V = −Σ mᵢ gravityᵀ p_com,i`, zero with every body at the base origin.
+pub fn potential_energy(chain: &Chain, q: &[f64]) -> f64 {
+    assert_dof(chain, "q", q);
+    let gravity = Vector3::from(chain.gravity);
+    chain
+        .rows
+        .iter()
+        .zip(row_poses(chain, q))
+        .filter_map(|(row, pose)| {
+            let link = row.link.as_ref()?;
+            let com_in_base = pose.frame * Point3::from(link.com);
+            Some(-link.mass * gravity.dot(&com_in_base.coords))
+        })
+        .sum()
+}

@@ -1,0 +1,88 @@
+//! Whether a chain moves in the base frame's x–y plane.
+
+use std::f64::consts::PI;
+use std::fmt;
+
+use nalgebra::Vector3;
+
+use super::kinematics::row_poses;
+use crate::chain::{Chain, JointKind};
+
+/// How far (as a component of the unit axis) a joint axis may leave its planar direction.
+const TOLERANCE: f64 = 1e-9;
+
+/// The number of generic configurations tried besides `q = 0`.
+const GENERIC_CONFIGURATIONS: usize = 8;
+
+/// A row whose joint would move the chain out of the base x–y plane.
+#[derive(Clone, Debug, PartialEq)]
+pub struct NotPlanar {
+    /// The row's 0-based index in [`Chain::rows`].
+    pub row: usize,
+    /// Revolute or prismatic (a fixed row never breaks planarity).
+    pub kind: JointKind,
+    /// What is wrong and what to check.
+    pub reason: &'static str,
+    /// The offending joint axis, a unit vector in the base frame, at the first test
+    /// configuration where it is out of place.
+    pub axis: [f64; 3],
+}
+
+impl fmt::Display for NotPlanar {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let kind = match self.kind {
+            JointKind::Revolute => "revolute",
+            JointKind::Prismatic => "prismatic",
+            JointKind::Fixed => "fixed",
+        };
+        let [x, y, z] = self.axis;
+        write!(
+            f,
+            "row {} ({kind}): {} (its axis is [{x:.3}, {y:.3}, {z:.3}] in the base frame)",
+            self.row, self.reason
+        )
+    }
+}
+
+impl std::error::Error for NotPlanar {}
+
+/// `Ok` if `chain` moves in the base x–y plane: every revolute axis stays parallel to base z
+/// and every prismatic axis perpendicular to it, in every configuration. Otherwise the first
+/// row that breaks this.
+///
+/// Checked numerically, to 1e-9, at `q = 0` and at eight fixed generic configurations.
+pub fn check_planar(chain: &Chain) -> Result<(), NotPlanar> {
+    let poses: Vec<_> = test_configurations(chain.dof()).map(|q| row_poses(chain, &q)).collect();
+    for (index, row) in chain.rows.iter().enumerate() {
+        let (reason, out_of_place): (_, fn(&Vector3<f64>) -> bool) = match row.kind {
+            JointKind::Revolute => (
+                "its axis tilts out of the base z direction, but a revolute axis must stay \
+                 parallel to base z; check the alphas up to this row (0 and π keep z, ±π/2 turn \
+                 it into the plane)",
+                |axis| axis.x.hypot(axis.y) > TOLERANCE,
+            ),
+            JointKind::Prismatic => (
+                "its axis leaves the base x–y plane, but a prismatic axis must stay perpendicular \
+                 to base z; check the alphas up to this row (a ±π/2 alpha turns z into the plane)",
+                |axis| axis.z.abs() > TOLERANCE,
+            ),
+            JointKind::Fixed => continue,
+        };
+        let mut axes = poses.iter().map(|at_q| at_q[index].joint_frame.rotation * Vector3::z());
+        if let Some(axis) = axes.find(out_of_place) {
+            return Err(NotPlanar { row: index, kind: row.kind, reason, axis: axis.into() });
+        }
+    }
+    Ok(())
+}
+
+/// `q = 0`, then generic configurations from a Weyl sequence in (−π, π): deterministic and
+/// free of the special angles (0, ±π/2, π) at which a tilted axis could line up by chance.
+fn test_configurations(dof: usize) -> impl Iterator<Item = Vec<f64>> {
+    const GOLDEN: f64 = 0.618_033_988_749_894_9;
+    let zero = std::iter::once(vec![0.0; dof]);
+    let generic = (1..=GENERIC_CONFIGURATIONS).map(move |c| {
+        (0..dof).map(|k| PI * (2.0 * ((c * dof + k) as f64 * GOLDEN).fract() - 1.0)).collect()
+    });
+    zero.chain(generic)
+}

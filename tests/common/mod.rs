@@ -1,0 +1,265 @@
+//! Support for the integration tests: random valid planar chains and states, their description
+//! text, and the worst-error bookkeeping every cross-check reports.
+// Each test crate that includes this module uses only part of it.
+#![allow(dead_code)]
+
+use std::f64::consts::{FRAC_PI_2, PI};
+use std::fmt::Write;
+
+use eomgen_runtime::chain::{Chain, Convention, Dh, Friction, Inertial, JointKind, Row};
+use eomgen_runtime::reference::check_planar;
+use rand::Rng;
+
+/// Which way the current frame's axes point, which decides what a joint in it may do and
+/// stays known through every configuration (joints only turn frames about base z).
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Heading {
+    /// z along ±base z, x and y in the plane: a revolute joint may turn here.
+    Upright,
+    /// z and x in the plane, y along ±base z: a prismatic joint may slide here.
+    LyingXFlat,
+    /// z and y in the plane, x along ±base z: a prismatic joint may slide here.
+    LyingXUp,
+}
+
+impl Heading {
+    /// After `Rz(theta)`; in a lying frame `theta` must be a multiple of π/2.
+    fn after_rz(self, theta: f64) -> Heading {
+        let quarter_turn = (theta.abs() - FRAC_PI_2).abs() < 1e-12;
+        match self {
+            Heading::Upright => Heading::Upright,
+            Heading::LyingXFlat if quarter_turn => Heading::LyingXUp,
+            Heading::LyingXUp if quarter_turn => Heading::LyingXFlat,
+            lying => lying,
+        }
+    }
+
+    /// After `Rx(alpha)`, `alpha` one of 0, ±π/2, π.
+    fn after_rx(self, alpha: f64) -> Heading {
+        let quarter_turn = (alpha.abs() - FRAC_PI_2).abs() < 1e-12;
+        match self {
+            Heading::Upright if quarter_turn => Heading::LyingXFlat,
+            Heading::LyingXFlat if quarter_turn => Heading::Upright,
+            // Rx about a vertical x keeps z in the plane for any alpha.
+            heading => heading,
+        }
+    }
+}
+
+/// A nonzero length in ±[0.05, 0.8] m.
+fn offset(rng: &mut impl Rng) -> f64 {
+    let length = rng.gen_range(0.05..0.8);
+    if rng.gen_bool(0.5) { length } else { -length }
+}
+
+/// A random row that keeps the chain planar, given the heading of the frame before it
+/// (updated to the heading after it).
+fn random_row(rng: &mut impl Rng, convention: Convention, heading: &mut Heading) -> Row {
+    let alpha = [0.0, FRAC_PI_2, -FRAC_PI_2, PI][rng.gen_range(0..4)];
+    // Standard rows turn by θ then α, modified rows by α then θ; the joint acts at θ.
+    if convention == Convention::Modified {
+        *heading = heading.after_rx(alpha);
+    }
+    let moving = rng.gen_bool(0.75);
+    let (kind, theta) = match *heading {
+        Heading::Upright => {
+            let kind = if moving { JointKind::Revolute } else { JointKind::Fixed };
+            (kind, rng.gen_range(-PI..PI))
+        }
+        // Lying frames allow only turns that keep x and y along the plane or base z.
+        Heading::LyingXFlat | Heading::LyingXUp => {
+            let kind = if moving { JointKind::Prismatic } else { JointKind::Fixed };
+            (kind, [FRAC_PI_2, -FRAC_PI_2, PI][rng.gen_range(0..3)])
+        }
+    };
+    *heading = heading.after_rz(theta);
+    if convention == Convention::Standard {
+        *heading = heading.after_rx(alpha);
+    }
+
+    let mut row = Row::new(kind, Dh { a: offset(rng), alpha, d: offset(rng), theta });
+    if kind != JointKind::Fixed {
+        if rng.gen_bool(0.3) {
+            row.limits = Some([-rng.gen_range(0.5..3.0), rng.gen_range(0.5..3.0)]);
+        }
+        row.friction =
+            Friction { viscous: rng.gen_range(0.0..0.5), coulomb: rng.gen_range(0.0..0.3) };
+        if rng.gen_bool(0.5) {
+            row.armature = rng.gen_range(0.05..0.3);
+        }
+    }
+    // A joint moves either a body of its own or a rotor, so M(q) is positive definite.
+    let may_be_massless = kind == JointKind::Fixed || row.armature > 0.0;
+    if !may_be_massless || rng.gen_bool(0.7) {
+        row.link = Some(random_inertial(rng));
+    }
+    row
+}
+
+/// A physically valid body: mass, centre of mass, and an inertia `R · diag · Rᵀ` whose
+/// principal moments come from positive second moments (so they obey the triangle inequality).
+fn random_inertial(rng: &mut impl Rng) -> Inertial {
+    let mass = rng.gen_range(0.1..3.0);
+    let com = [(); 3].map(|()| rng.gen_range(-0.4..0.4));
+    let [sx, sy, sz] = [(); 3].map(|()| mass * rng.gen_range(0.001..0.05));
+    let principal = [sy + sz, sx + sz, sx + sy];
+    let rotation = random_rotation(rng);
+    let tensor =
+        |i: usize, j: usize| (0..3).map(|k| rotation[i][k] * principal[k] * rotation[j][k]).sum();
+    Inertial {
+        mass,
+        com,
+        inertia: [
+            tensor(0, 0),
+            tensor(1, 1),
+            tensor(2, 2),
+            tensor(0, 1),
+            tensor(0, 2),
+            tensor(1, 2),
+        ],
+    }
+}
+
+/// `Rz(yaw) · Ry(pitch) · Rx(roll)` for random angles, row-major.
+fn random_rotation(rng: &mut impl Rng) -> [[f64; 3]; 3] {
+    let [(sz, cz), (sy, cy), (sx, cx)] = [(); 3].map(|()| rng.gen_range(-PI..PI).sin_cos());
+    [
+        [cz * cy, cz * sy * sx - sz * cx, cz * sy * cx + sz * sx],
+        [sz * cy, sz * sy * sx + cz * cx, sz * sy * cx - cz * sx],
+        [-sy, cy * sx, cy * cx],
+    ]
+}
+
+/// A random valid planar chain: 1–8 rows mixing revolute, prismatic and fixed rows in either
+/// convention, nonzero a, d and θ in every row, α ∈ {0, ±π/2, π}, random bodies (some rows
+/// massless), friction, armature, limits and in-plane gravity, at least one joint variable,
+/// and a tool frame whose x axis lies in the plane (so that the tool pose's φ is defined).
+///
+/// Panics if the chain fails [`check_planar`], which would be a bug here or there.
+pub fn random_chain(rng: &mut impl Rng) -> Chain {
+    let convention = if rng.gen_bool(0.5) { Convention::Standard } else { Convention::Modified };
+    let row_count = rng.gen_range(1..=8);
+    let rows = loop {
+        let mut heading = Heading::Upright;
+        let rows: Vec<Row> =
+            (0..row_count).map(|_| random_row(rng, convention, &mut heading)).collect();
+        // With the tool's x axis along base z, φ = atan2(R₁₀, R₀₀) would be atan2(0, 0).
+        let tool_phi_defined = heading != Heading::LyingXUp;
+        if tool_phi_defined && rows.iter().any(|row| row.kind != JointKind::Fixed) {
+            break rows;
+        }
+    };
+    let (sin, cos) = rng.gen_range(-PI..PI).sin_cos();
+    let g = rng.gen_range(5.0..12.0);
+    let chain = Chain { name: "random".into(), convention, gravity: [g * cos, g * sin, 0.0], rows };
+    if let Err(error) = check_planar(&chain) {
+        panic!("random chain is not planar: {error}\n{}", to_toml(&chain));
+    }
+    chain
+}
+
+/// A random state for `dof` joints: positions in [−π, π) (rad or m), velocities in [−2, 2)
+/// and accelerations in [−3, 3) per second (squared). Limits are not respected.
+pub fn random_state(rng: &mut impl Rng, dof: usize) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+    let mut uniform = |bound: f64| (0..dof).map(|_| rng.gen_range(-bound..bound)).collect();
+    (uniform(PI), uniform(2.0), uniform(3.0))
+}
+
+/// `chain` as a robot description (TOML); every number round-trips exactly.
+pub fn to_toml(chain: &Chain) -> String {
+    let mut text = String::new();
+    let convention = match chain.convention {
+        Convention::Standard => "standard",
+        Convention::Modified => "modified",
+    };
+    let [gx, gy, gz] = chain.gravity;
+    // Writing to a String cannot fail.
+    let _ = writeln!(text, "name = {:?}\nconvention = \"{convention}\"", chain.name);
+    let _ = writeln!(text, "gravity = [{gx:?}, {gy:?}, {gz:?}]");
+    for row in &chain.rows {
+        let kind = match row.kind {
+            JointKind::Revolute => "revolute",
+            JointKind::Prismatic => "prismatic",
+            JointKind::Fixed => "fixed",
+        };
+        let Dh { a, alpha, d, theta } = row.dh;
+        let _ = writeln!(text, "\n[[joints]]\ntype = \"{kind}\"");
+        let _ = writeln!(text, "a = {a:?}\nalpha = {alpha:?}\nd = {d:?}\ntheta = {theta:?}");
+        if let Some([lower, upper]) = row.limits {
+            let _ = writeln!(text, "limits = [{lower:?}, {upper:?}]");
+        }
+        // The description format gives fixed rows neither friction nor armature.
+        if row.kind != JointKind::Fixed {
+            let Friction { viscous, coulomb } = row.friction;
+            let _ = writeln!(text, "friction = {{ viscous = {viscous:?}, coulomb = {coulomb:?} }}");
+            let _ = writeln!(text, "armature = {:?}", row.armature);
+        }
+        if let Some(link) = &row.link {
+            let [cx, cy, cz] = link.com;
+            let [ixx, iyy, izz, ixy, ixz, iyz] = link.inertia;
+            let _ = writeln!(text, "\n[joints.link]\nmass = {:?}", link.mass);
+            let _ = writeln!(text, "com = [{cx:?}, {cy:?}, {cz:?}]");
+            let _ =
+                writeln!(text, "inertia = [{ixx:?}, {iyy:?}, {izz:?}, {ixy:?}, {ixz:?}, {iyz:?}]");
+        }
+    }
+    text
+}
+
+/// The worst disagreement one cross-check sees over many cases.
+///
+/// Errors are `|a − e| / max(1, |a|, |e|)`: absolute for values below 1, relative above, the
+/// measure `approx::relative_eq!` applies with `epsilon = max_relative = tolerance`.
+pub struct Worst {
+    check: &'static str,
+    tolerance: f64,
+    error: f64,
+    values: usize,
+    /// What produced the worst error: the case (chain description, state) and the values.
+    worst_case: String,
+}
+
+impl Worst {
+    pub fn new(check: &'static str, tolerance: f64) -> Worst {
+        Worst { check, tolerance, error: 0.0, values: 0, worst_case: String::new() }
+    }
+
+    /// Compares `actual` with `expected` element by element; `case` describes the inputs and
+    /// is called only when this is the worst error so far.
+    pub fn record(&mut self, actual: &[f64], expected: &[f64], case: impl FnOnce() -> String) {
+        assert_eq!(actual.len(), expected.len(), "{}: lengths differ", self.check);
+        self.values += actual.len();
+        let error = actual
+            .iter()
+            .zip(expected)
+            .map(|(a, e)| (a - e).abs() / 1f64.max(a.abs()).max(e.abs()))
+            // A NaN anywhere is the worst error there is.
+            .map(|error| if error.is_nan() { f64::INFINITY } else { error })
+            .fold(0.0, f64::max);
+        if error > self.error {
+            self.error = error;
+            self.worst_case = format!(
+                "{}
+actual   {actual:?}
+expected {expected:?}",
+                case()
+            );
+        }
+    }
+
+    /// Prints the worst error and panics, with its case, if it exceeds the tolerance.
+    pub fn finish(self) {
+        println!(
+            "{}: worst error {:.2e} over {} values (tolerance {:.0e})",
+            self.check, self.error, self.values, self.tolerance
+        );
+        assert!(
+            self.error <= self.tolerance,
+            "{}: error {:.3e} exceeds {:.0e} for\n{}",
+            self.check,
+            self.error,
+            self.tolerance,
+            self.worst_case
+        );
+    }
+}
