@@ -1,0 +1,556 @@
+//! What can be wrong with a robot description, and how it is shown to a person.
+//!
+//! Every [`Error`] names the file; those found in the text also carry a [`Location`] (byte span,
+//! line, column and the line itself), and those about one `[[joints]]` row carry the row index
+//! (0-based here, "joint 1" for the first row when shown) and the field. [`Error`]'s `Display`
+//! renders the error like rustc does, and this module is the only place that knows how:
+//!
+//! ```text
+//! error: unknown field `aplha` in joint 1
+//!  --> robots/arm.toml:7:1
+//!   |
+//! 7 | aplha = 0.5
+//!   | ^^^^^ unknown field
+//!   |
+//!   = help: did you mean `alpha`? known fields: type, a, alpha, d, theta, limits, friction, armature, link
+//! ```
+
+use std::fmt;
+use std::io;
+use std::ops::Range;
+use std::path::{Path, PathBuf};
+
+use eomgen_runtime::chain::JointKind;
+
+use crate::description::suggest::closest;
+
+/// A place in a description's text.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Location {
+    /// Byte range in the source.
+    pub span: Range<usize>,
+    /// 1-based line of the span's start.
+    pub line: usize,
+    /// 1-based column of the span's start, counted in characters.
+    pub column: usize,
+    /// The line holding the span's start, without its line break.
+    pub line_text: String,
+    /// How many characters of `line_text` the span covers (at least 1).
+    pub width: usize,
+}
+
+impl Location {
+    /// The location of `span` in `source`; the span is clamped to the source and widened to
+    /// character boundaries.
+    pub fn new(source: &str, span: Range<usize>) -> Location {
+        let floor = |mut i: usize| {
+            i = i.min(source.len());
+            while !source.is_char_boundary(i) {
+                i -= 1;
+            }
+            i
+        };
+        let start = floor(span.start);
+        let end = floor(span.end.max(span.start)).max(start);
+        let line_start = source[..start].rfind('\n').map_or(0, |i| i + 1);
+        let line_end = source[start..].find('\n').map_or(source.len(), |i| start + i);
+        let line_text = source[line_start..line_end].trim_end_matches('\r').to_owned();
+        let line = source[..start].matches('\n').count() + 1;
+        let column = source[line_start..start].chars().count() + 1;
+        let width = source[start..end.min(line_end)].chars().count().max(1);
+        Location { span: start..end, line, column, line_text, width }
+    }
+}
+
+/// A problem with the file itself, before any TOML is read.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum FileProblem {
+    /// The path names a directory.
+    Directory,
+    /// The file has no content (0 bytes or only whitespace).
+    Empty,
+    /// The file is not text: `byte` at `offset` is not valid UTF-8, or is a NUL.
+    Binary { offset: usize, byte: u8 },
+}
+
+/// A problem with a field's presence or type, found while deserializing the TOML.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum FieldProblem {
+    /// The table has no field of this name; `known` are the fields it has.
+    Unknown { known: &'static [&'static str] },
+    /// A required field is absent.
+    Missing,
+    /// The value has the wrong TOML type.
+    WrongType { expected: &'static str, found: String },
+    /// An entry of an array has the wrong TOML type.
+    WrongElementType { expected: &'static str, found: String },
+    /// A string field holds none of the accepted words, `known`.
+    UnknownVariant { found: Box<str>, known: &'static [&'static str] },
+    /// Any other complaint of the TOML deserializer, verbatim.
+    Other(String),
+}
+
+/// A problem with a well-typed value.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ValueProblem {
+    /// NaN or ±infinity.
+    NotFinite(f64),
+    /// Larger in magnitude than `bound` (in `unit`), which no real robot needs.
+    TooLarge { value: f64, bound: f64, unit: &'static str },
+    /// An array with the wrong number of entries.
+    WrongLength { expected: usize, found: usize },
+    /// A quantity that cannot be negative (friction coefficients, armature) is.
+    Negative(f64),
+    /// A body's mass is negative.
+    NegativeMass(f64),
+    /// A body has zero mass but a non-zero inertia.
+    ZeroMassWithInertia,
+    /// The inertia tensor has a negative eigenvalue.
+    InertiaNotPositive { moments: [f64; 3] },
+    /// The principal moments violate `I1 + I2 ≥ I3`.
+    InertiaTriangle { moments: [f64; 3] },
+    /// `limits = [lower, upper]` with `lower ≥ upper`.
+    LimitsReversed { lower: f64, upper: f64 },
+    /// `limits`, `friction` or `armature` on a `fixed` row, which has no joint variable.
+    NotOnFixedRow,
+    /// `name` cannot become a Rust module name.
+    BadName { reason: &'static str, suggestion: Option<String> },
+}
+
+/// A problem with the chain as a whole.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum ChainProblem {
+    /// No `[[joints]]` rows.
+    NoRows,
+    /// Only `fixed` rows: nothing moves.
+    NoJointVariable,
+    /// More rows than the generator accepts.
+    TooLong { rows: usize, max: usize },
+}
+
+/// Why a robot description could not be loaded.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// The file could not be read (missing, unreadable).
+    Io {
+        file: PathBuf,
+        #[source]
+        source: io::Error,
+    },
+    /// The file is a directory, empty, or not text.
+    File { file: PathBuf, problem: FileProblem },
+    /// The text is not valid TOML.
+    Syntax { file: PathBuf, location: Option<Box<Location>>, message: String },
+    /// A field is unknown, missing or of the wrong type. `field` is the dotted path inside the
+    /// row (or the top level), e.g. `alpha`, `link.mass`.
+    Field {
+        file: PathBuf,
+        location: Option<Box<Location>>,
+        row: Option<usize>,
+        field: String,
+        problem: FieldProblem,
+    },
+    /// A value is well-typed but not acceptable.
+    Value {
+        file: PathBuf,
+        location: Option<Box<Location>>,
+        row: Option<usize>,
+        field: String,
+        problem: ValueProblem,
+    },
+    /// The chain as a whole is not acceptable.
+    Chain { file: PathBuf, location: Option<Box<Location>>, problem: ChainProblem },
+    /// A generated file could not be written.
+    Write {
+        file: PathBuf,
+        #[source]
+        source: io::Error,
+    },
+    /// The build-script API was asked to write to `OUT_DIR`, but it is not set (not running
+    /// inside a build script).
+    NoOutDir,
+    /// Row `row`'s joint would move the chain out of the base x–y plane.
+    NotPlanar {
+        file: PathBuf,
+        location: Option<Box<Location>>,
+        row: usize,
+        kind: JointKind,
+        /// The joint axis, a unit vector in the base frame, where it is out of place.
+        axis: [f64; 3],
+        /// What is wrong, from [`eomgen_runtime::reference::check_planar`].
+        reason: String,
+    },
+}
+
+impl Error {
+    /// The file the error is about, if any.
+    pub fn file(&self) -> Option<&Path> {
+        match self {
+            Error::NoOutDir => None,
+            Error::Io { file, .. }
+            | Error::Write { file, .. }
+            | Error::File { file, .. }
+            | Error::Syntax { file, .. }
+            | Error::Field { file, .. }
+            | Error::Value { file, .. }
+            | Error::Chain { file, .. }
+            | Error::NotPlanar { file, .. } => Some(file),
+        }
+    }
+
+    /// Where in the text, when known.
+    pub fn location(&self) -> Option<&Location> {
+        match self {
+            Error::Io { .. } | Error::Write { .. } | Error::File { .. } | Error::NoOutDir => None,
+            Error::Syntax { location, .. }
+            | Error::Field { location, .. }
+            | Error::Value { location, .. }
+            | Error::Chain { location, .. }
+            | Error::NotPlanar { location, .. } => location.as_deref(),
+        }
+    }
+
+    /// The 0-based `[[joints]]` row, when the error is about one.
+    pub fn row(&self) -> Option<usize> {
+        match self {
+            Error::Field { row, .. } | Error::Value { row, .. } => *row,
+            Error::NotPlanar { row, .. } => Some(*row),
+            _ => None,
+        }
+    }
+
+    /// The dotted field path, when the error is about one field.
+    pub fn field(&self) -> Option<&str> {
+        match self {
+            Error::Field { field, .. } | Error::Value { field, .. } => Some(field),
+            _ => None,
+        }
+    }
+
+    /// The message, the caret label and the help line of this error.
+    fn parts(&self) -> Parts {
+        match self {
+            Error::Io { file, source } => {
+                Parts::new(format!("cannot read `{}`: {}", file.display(), io_reason(source)))
+            }
+            Error::Write { file, source } => {
+                Parts::new(format!("cannot write `{}`: {}", file.display(), io_reason(source)))
+            }
+            Error::NoOutDir => Parts::new("OUT_DIR is not set".to_owned()).help(
+                "call this from a build script, or give the output directory explicitly".to_owned(),
+            ),
+            Error::File { file, problem } => file_parts(file, problem),
+            Error::Syntax { message, .. } => {
+                Parts::new("the file is not valid TOML".to_owned()).label(message.clone())
+            }
+            Error::Field { row, field, problem, .. } => field_parts(*row, field, problem),
+            Error::Value { row, field, problem, .. } => value_parts(*row, field, problem),
+            Error::Chain { problem, .. } => chain_parts(problem),
+            Error::NotPlanar { row, kind, axis, reason, .. } => {
+                let kind = match kind {
+                    JointKind::Revolute => "revolute",
+                    JointKind::Prismatic => "prismatic",
+                    JointKind::Fixed => "fixed",
+                };
+                let [x, y, z] = axis.map(|c| c + 0.0);
+                Parts::new(format!("joint {} ({kind}) does not keep the chain planar", row + 1))
+                    .label(format!("its axis is [{x:.3}, {y:.3}, {z:.3}] in the base frame"))
+                    .help(reason.clone())
+            }
+        }
+    }
+}
+
+impl fmt::Display for Error {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let Parts { message, label, help } = self.parts();
+        write!(f, "error: {message}")?;
+        let Some(file) = self.file() else {
+            if let Some(help) = help {
+                write!(f, "\n  = help: {help}")?;
+            }
+            return Ok(());
+        };
+        writeln!(f)?;
+        let Some(location) = self.location() else {
+            write!(f, " --> {}", file.display())?;
+            if let Some(help) = help {
+                write!(f, "\n  = help: {help}")?;
+            }
+            return Ok(());
+        };
+        let number = location.line.to_string();
+        let pad = " ".repeat(number.len());
+        writeln!(f, "{pad}--> {}:{}:{}", file.display(), location.line, location.column)?;
+        writeln!(f, "{pad} |")?;
+        // Tabs are shown as four spaces, so the carets stay under the span.
+        let shown = location.line_text.replace('\t', "    ");
+        let before: usize = location
+            .line_text
+            .chars()
+            .take(location.column - 1)
+            .map(|c| if c == '\t' { 4 } else { 1 })
+            .sum();
+        writeln!(f, "{number} |{}{shown}", if shown.is_empty() { "" } else { " " })?;
+        write!(f, "{pad} | {}{}", " ".repeat(before), "^".repeat(location.width))?;
+        if let Some(label) = label {
+            write!(f, " {label}")?;
+        }
+        if let Some(help) = help {
+            write!(f, "\n{pad} |\n{pad} = help: {help}")?;
+        }
+        Ok(())
+    }
+}
+
+/// The words of a rendered error.
+struct Parts {
+    message: String,
+    label: Option<String>,
+    help: Option<String>,
+}
+
+impl Parts {
+    fn new(message: String) -> Parts {
+        Parts { message, label: None, help: None }
+    }
+
+    fn label(self, label: String) -> Parts {
+        Parts { label: Some(label), ..self }
+    }
+
+    fn help(self, help: String) -> Parts {
+        Parts { help: Some(help), ..self }
+    }
+}
+
+/// The OS error without Rust's "(os error N)" suffix.
+fn io_reason(error: &io::Error) -> String {
+    let text = error.to_string();
+    match text.find(" (os error") {
+        Some(i) => text[..i].to_owned(),
+        None => text,
+    }
+}
+
+fn file_parts(file: &Path, problem: &FileProblem) -> Parts {
+    let file = file.display();
+    match problem {
+        FileProblem::Directory => Parts::new(format!("`{file}` is a directory"))
+            .help("give the path of a robot description file, e.g. robots/arm.toml".to_owned()),
+        FileProblem::Empty => Parts::new(format!("`{file}` is empty")).help(
+            "a description needs at least `name`, `convention` and one [[joints]] row".to_owned(),
+        ),
+        FileProblem::Binary { offset, byte } => Parts::new(format!(
+            "`{file}` is not a UTF-8 text file (byte 0x{byte:02x} at offset {offset})"
+        ))
+        .help("a robot description is a TOML text file; is this a binary file?".to_owned()),
+    }
+}
+
+/// "joint 3", "joint 3's `link`" or "the description" for the table holding `field`.
+fn scope(row: Option<usize>, field: &str) -> String {
+    let parent = field.rsplit_once('.').map(|(parent, _)| parent);
+    match (row, parent) {
+        (Some(row), None) => format!("joint {}", row + 1),
+        (Some(row), Some(parent)) => format!("joint {}'s `{parent}`", row + 1),
+        (None, None) => "the description".to_owned(),
+        (None, Some(parent)) => format!("`{parent}`"),
+    }
+}
+
+/// "`alpha` of joint 3" or "`gravity`".
+fn subject(row: Option<usize>, field: &str) -> String {
+    match (row, field) {
+        (Some(row), "") => format!("joint {}", row + 1),
+        (Some(row), field) => format!("`{field}` of joint {}", row + 1),
+        (None, "") => "the description".to_owned(),
+        (None, field) => format!("`{field}`"),
+    }
+}
+
+fn leaf(field: &str) -> &str {
+    field.rsplit_once('.').map_or(field, |(_, leaf)| leaf)
+}
+
+/// The list of `known` words, led by the one `typo` was probably meant to be.
+fn did_you_mean(typo: &str, what: &str, known: &[&'static str]) -> String {
+    let suggestion = closest(typo, known);
+    let known = known.join(", ");
+    match suggestion {
+        Some(s) => format!("did you mean `{s}`? {what}: {known}"),
+        None => format!("{what}: {known}"),
+    }
+}
+
+fn field_parts(row: Option<usize>, field: &str, problem: &FieldProblem) -> Parts {
+    match problem {
+        FieldProblem::Unknown { known } => {
+            Parts::new(format!("unknown field `{}` in {}", leaf(field), scope(row, field)))
+                .label("unknown field".to_owned())
+                .help(did_you_mean(leaf(field), "known fields", known))
+        }
+        FieldProblem::Missing => {
+            let parts =
+                Parts::new(format!("missing field `{}` in {}", leaf(field), scope(row, field)))
+                    .label(format!("`{}` is required here", leaf(field)));
+            match missing_help(row.is_some(), field) {
+                Some(help) => parts.help(help.to_owned()),
+                None => parts,
+            }
+        }
+        FieldProblem::WrongType { expected, found } => {
+            Parts::new(format!("{} must be {expected}, found {found}", subject(row, field)))
+                .label(format!("expected {expected}"))
+        }
+        FieldProblem::WrongElementType { expected, found } => Parts::new(format!(
+            "every entry of {} must be {expected}, found {found}",
+            subject(row, field)
+        ))
+        .label(format!("expected {expected}")),
+        FieldProblem::UnknownVariant { found, known } => {
+            Parts::new(format!("unknown value \"{found}\" for {}", subject(row, field)))
+                .label("not an accepted value".to_owned())
+                .help(did_you_mean(found, "accepted values", known))
+        }
+        FieldProblem::Other(message) => {
+            Parts::new(format!("{} is not valid", subject(row, field))).label(message.clone())
+        }
+    }
+}
+
+/// How to add a required field.
+fn missing_help(in_row: bool, field: &str) -> Option<&'static str> {
+    Some(match (in_row, field) {
+        (false, "name") => {
+            "add `name = \"my_arm\"` (snake_case; it names the generated module) at the top"
+        }
+        (false, "convention") => {
+            "add `convention = \"standard\"` (distal: Spong, Corke) or `\"modified\"` (proximal: Craig)"
+        }
+        (true, "type") => "add `type = \"revolute\"`, `\"prismatic\"` or `\"fixed\"`",
+        (true, "link.mass" | "link.com" | "link.inertia") => {
+            "a link needs `mass` (kg), `com` ([x, y, z], m, in the row's frame) and `inertia` \
+             ([ixx, iyy, izz, ixy, ixz, iyz], kg·m², about the centre of mass)"
+        }
+        _ => return None,
+    })
+}
+
+fn value_parts(row: Option<usize>, field: &str, problem: &ValueProblem) -> Parts {
+    let subject = subject(row, field);
+    match problem {
+        ValueProblem::NotFinite(value) => {
+            Parts::new(format!("{subject} must be finite, found {}", number(*value)))
+                .label("not a finite number".to_owned())
+        }
+        ValueProblem::TooLarge { value, bound, unit } => Parts::new(format!(
+            "{subject} must be within ±{bound:e} {unit}, found {}",
+            number(*value)
+        ))
+        .label("too large".to_owned())
+        .help(
+            "values this large are taken for mistakes; the units are m, kg, s and rad \
+             (degrees with `angles = \"degrees\"`)"
+                .to_owned(),
+        ),
+        ValueProblem::WrongLength { expected, found } => {
+            Parts::new(format!("{subject} must have {expected} entries, found {found}"))
+                .label(format!("expected {expected} numbers"))
+        }
+        ValueProblem::Negative(value) => {
+            Parts::new(format!("{subject} must not be negative, found {}", number(*value)))
+                .label("negative".to_owned())
+        }
+        ValueProblem::NegativeMass(value) => {
+            Parts::new(format!("{subject} must be positive, found {} kg", number(*value)))
+                .label("negative mass".to_owned())
+        }
+        ValueProblem::ZeroMassWithInertia => {
+            Parts::new(format!("{subject} is zero but the inertia is not"))
+                .label("a body without mass has no inertia".to_owned())
+                .help(
+                    "give the body's mass, or remove the `link` table for a massless row"
+                        .to_owned(),
+                )
+        }
+        ValueProblem::InertiaNotPositive { moments } => Parts::new(format!(
+            "{subject} is not positive semi-definite: principal moments {}",
+            moments_text(moments)
+        ))
+        .label("a negative principal moment".to_owned())
+        .help(
+            "the order is [ixx, iyy, izz, ixy, ixz, iyz], about the centre of mass; check the \
+             signs and the products of inertia"
+                .to_owned(),
+        ),
+        ValueProblem::InertiaTriangle { moments } => Parts::new(format!(
+            "{subject} is not physically possible: principal moments {}",
+            moments_text(moments)
+        ))
+        .label("violates I1 + I2 ≥ I3".to_owned())
+        .help(
+            "no principal moment of a rigid body exceeds the sum of the other two; the order \
+             is [ixx, iyy, izz, ixy, ixz, iyz], about the centre of mass"
+                .to_owned(),
+        ),
+        ValueProblem::LimitsReversed { lower, upper } => Parts::new(format!(
+            "{subject} must be [lower, upper] with lower < upper, found [{}, {}]",
+            number(*lower),
+            number(*upper)
+        ))
+        .label("out of order".to_owned())
+        .help("a joint that cannot move is a `fixed` row".to_owned()),
+        ValueProblem::NotOnFixedRow => {
+            Parts::new(format!("{subject} is not allowed on a fixed row"))
+                .label("a fixed row has no joint variable".to_owned())
+                .help(format!(
+                    "remove `{}`, or make the row \"revolute\" or \"prismatic\"",
+                    field.split('.').next().unwrap_or(field)
+                ))
+        }
+        ValueProblem::BadName { reason, suggestion } => {
+            let parts = Parts::new(format!("{subject} cannot be a Rust module name"))
+                .label((*reason).to_owned());
+            match suggestion {
+                Some(s) => parts.help(format!("use snake_case starting with a letter, e.g. `{s}`")),
+                None => parts.help("use snake_case starting with a letter".to_owned()),
+            }
+        }
+    }
+}
+
+/// A number as TOML writes it (`nan`, `inf`), otherwise as Rust does.
+fn number(value: f64) -> String {
+    if value.is_nan() {
+        "nan".to_owned()
+    } else if value.is_infinite() {
+        if value > 0.0 { "inf".to_owned() } else { "-inf".to_owned() }
+    } else if value != 0.0 && (value.abs() >= 1e6 || value.abs() < 1e-4) {
+        format!("{value:e}")
+    } else {
+        value.to_string()
+    }
+}
+
+fn moments_text(moments: &[f64; 3]) -> String {
+    // Rounded to 5 significant digits, so that rounding noise does not show.
+    let moments: Vec<String> =
+        moments.iter().map(|m| number(format!("{m:.4e}").parse().unwrap_or(*m))).collect();
+    moments.join(", ")
+}
+
+fn chain_parts(problem: &ChainProblem) -> Parts {
+    match problem {
+        ChainProblem::NoRows => Parts::new("the chain has no rows".to_owned())
+            .help("add a [[joints]] table for each row, from the base to the tool".to_owned()),
+        ChainProblem::NoJointVariable => {
+            Parts::new("the chain has no joint variable: every row is `fixed`".to_owned())
+                .help("make at least one row `revolute` or `prismatic`".to_owned())
+        }
+        ChainProblem::TooLong { rows, max } => {
+            Parts::new(format!("the chain has {rows} rows; at most {max} are supported"))
+                .label(format!("row {}", max + 1))
+        }
+    }
+}

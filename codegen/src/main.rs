@@ -1,1 +1,200 @@
-fn main() {}
+//! `eomgen`, the command line: a thin shell over `eomgen_codegen`, which does all the work.
+//!
+//! Each subcommand is one variant of [`Command`] and one function; a subcommand returns
+//! `Result<(), Failure>`, and `main` prints a failure to stderr and exits with status 1.
+
+use std::fmt;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use eomgen_codegen::evaluate::{self, Method};
+use eomgen_runtime::chain::{Chain, Convention, JointKind};
+
+/// Closed-form kinematics and dynamics of planar serial chains described by DH tables.
+#[derive(Parser)]
+#[command(name = "eomgen", version)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Validate a robot description and print a short summary of it.
+    Check {
+        /// The robot description (TOML), e.g. robots/paper_2dof.toml.
+        robot: PathBuf,
+    },
+    /// Evaluate the kinematics and dynamics at one state; print them as one JSON object.
+    Eval(EvalArgs),
+}
+
+#[derive(Args)]
+struct EvalArgs {
+    /// The robot description (TOML).
+    robot: PathBuf,
+    /// Joint positions, comma-separated: rad for revolute joints, m for prismatic ones.
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true, required = true)]
+    q: Vec<f64>,
+    /// Joint velocities (rad/s, m/s); zero when omitted.
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
+    qd: Vec<f64>,
+    /// Joint accelerations (rad/s², m/s²); zero when omitted.
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
+    qdd: Vec<f64>,
+    /// Which engine computes the numbers.
+    #[arg(long, value_enum, default_value_t = Engine::Reference)]
+    method: Engine,
+}
+
+/// `--method`: [`Method`] for the command line.
+#[derive(Clone, Copy, ValueEnum)]
+enum Engine {
+    /// The runtime's generic algorithms (FK, RNEA, CRBA).
+    Reference,
+    /// The closed-form equations eomgen derives.
+    Symbolic,
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match &cli.command {
+        Command::Check { robot } => check(robot),
+        Command::Eval(args) => eval(args),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(failure) => {
+            eprintln!("{failure}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+/// Why a subcommand failed.
+enum Failure {
+    /// The robot description is wrong; rendered against its text.
+    Description(eomgen_codegen::Error),
+    /// The command line is wrong in a way clap cannot see.
+    Usage { message: String, help: Option<String> },
+}
+
+impl From<eomgen_codegen::Error> for Failure {
+    fn from(error: eomgen_codegen::Error) -> Failure {
+        Failure::Description(error)
+    }
+}
+
+impl fmt::Display for Failure {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Failure::Description(error) => write!(f, "{error}"),
+            Failure::Usage { message, help } => {
+                write!(f, "error: {message}")?;
+                if let Some(help) = help {
+                    write!(f, "\n  = help: {help}")?;
+                }
+                Ok(())
+            }
+        }
+    }
+}
+
+/// `eomgen check ROBOT`: validate and summarise.
+fn check(robot: &Path) -> Result<(), Failure> {
+    let chain = eomgen_codegen::load(robot)?;
+    print!("{}", summary(&chain));
+    Ok(())
+}
+
+/// `eomgen eval ROBOT --q … [--qd …] [--qdd …]`: one JSON object.
+fn eval(args: &EvalArgs) -> Result<(), Failure> {
+    let chain = eomgen_codegen::load(&args.robot)?;
+    let q = joint_vector(&chain, "--q", &args.q)?;
+    let qd = joint_vector(&chain, "--qd", &args.qd)?;
+    let qdd = joint_vector(&chain, "--qdd", &args.qdd)?;
+    let method = match args.method {
+        Engine::Reference => Method::Reference,
+        Engine::Symbolic => Method::Symbolic,
+    };
+    let evaluation = evaluate::evaluate(&chain, method, &q, &qd, &qdd);
+    let json = serde_json::to_string_pretty(&evaluation).map_err(|error| Failure::Usage {
+        message: format!("cannot write JSON: {error}"),
+        help: None,
+    })?;
+    println!("{json}");
+    Ok(())
+}
+
+/// `values` checked against the chain's joint variables; zeros when none were given.
+fn joint_vector(chain: &Chain, flag: &str, values: &[f64]) -> Result<Vec<f64>, Failure> {
+    let dof = chain.dof();
+    if values.is_empty() {
+        return Ok(vec![0.0; dof]);
+    }
+    if values.len() != dof {
+        return Err(Failure::Usage {
+            message: format!(
+                "{flag} has {} value{}, but `{}` has {dof} joint variable{} ({})",
+                values.len(),
+                if values.len() == 1 { "" } else { "s" },
+                chain.name,
+                if dof == 1 { "" } else { "s" },
+                joint_letters(chain, false)
+            ),
+            help: Some(format!(
+                "give {dof} comma-separated numbers, e.g. {flag} {}",
+                vec!["0"; dof].join(",")
+            )),
+        });
+    }
+    if let Some(bad) = values.iter().find(|value| !value.is_finite()) {
+        return Err(Failure::Usage {
+            message: format!("{flag} holds {bad}; every value must be finite"),
+            help: None,
+        });
+    }
+    Ok(values.to_vec())
+}
+
+/// "R R" for the joint variables, or "R R F" for all rows.
+fn joint_letters(chain: &Chain, with_fixed: bool) -> String {
+    let letters: Vec<&str> = chain
+        .rows
+        .iter()
+        .filter_map(|row| match row.kind {
+            JointKind::Revolute => Some("R"),
+            JointKind::Prismatic => Some("P"),
+            JointKind::Fixed => with_fixed.then_some("F"),
+        })
+        .collect();
+    letters.join(" ")
+}
+
+/// What `check` prints.
+fn summary(chain: &Chain) -> String {
+    let convention = match chain.convention {
+        Convention::Standard => "standard (distal): Rz(theta) Tz(d) Tx(a) Rx(alpha)",
+        Convention::Modified => "modified (proximal): Rx(alpha) Tx(a) Rz(theta) Tz(d)",
+    };
+    let total_mass: f64 = chain.rows.iter().filter_map(|row| row.link).map(|link| link.mass).sum();
+    let [gx, gy, gz] = chain.gravity;
+    format!(
+        "robot       {}\nconvention  {convention}\ndof         {} ({})\nrows        {} ({})\n\
+         total mass  {} kg\ngravity     [{gx}, {gy}, {gz}] m/s²\nplane       x–y\n",
+        chain.name,
+        chain.dof(),
+        joint_letters(chain, false),
+        chain.rows.len(),
+        joint_letters(chain, true),
+        short(total_mass),
+    )
+}
+
+/// A number with at most 6 significant digits, without trailing zeros.
+fn short(value: f64) -> String {
+    let text = format!("{value:.5e}");
+    let value: f64 = text.parse().unwrap_or(value);
+    value.to_string()
+}

@@ -1,0 +1,240 @@
+//! Every bad description in `tests/bad/` (at the workspace root) is rejected with exactly the
+//! rendered error in the `.expected` file beside it.
+//!
+//! The file name in the rendered error is relative to the workspace root, as a user running
+//! `eomgen check tests/bad/x.toml` there would see it. To add a case, add `x.toml` and run
+//! with `EOMGEN_BLESS=1` to write `x.expected`; then read it.
+
+use std::fs;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use eomgen_codegen::Error;
+use eomgen_codegen::error::{ChainProblem, FieldProblem, FileProblem, ValueProblem};
+
+fn workspace() -> &'static Path {
+    Path::new(env!("CARGO_MANIFEST_DIR")).parent().expect("codegen sits in the workspace")
+}
+
+fn bad_dir() -> PathBuf {
+    workspace().join("tests/bad")
+}
+
+/// The rendered error for `tests/bad/{name}.toml`, with the workspace prefix removed.
+fn render(name: &str) -> String {
+    let path = bad_dir().join(format!("{name}.toml"));
+    let error = match eomgen_codegen::load(&path) {
+        Ok(chain) => panic!("tests/bad/{name}.toml was accepted: {chain:?}"),
+        Err(error) => error,
+    };
+    let prefix = format!("{}/", workspace().display());
+    error.to_string().replace(&prefix, "")
+}
+
+/// Checks one case; returns a description of the mismatch, if any.
+fn check(name: &str) -> Result<(), String> {
+    let actual = render(name);
+    let expected_path = bad_dir().join(format!("{name}.expected"));
+    if std::env::var_os("EOMGEN_BLESS").is_some() {
+        fs::write(&expected_path, format!("{actual}\n")).unwrap();
+        return Ok(());
+    }
+    let expected = fs::read_to_string(&expected_path)
+        .map_err(|e| format!("{name}: cannot read {}: {e}", expected_path.display()))?;
+    if actual == expected.strip_suffix('\n').unwrap_or(&expected) {
+        Ok(())
+    } else {
+        Err(format!("{name}:\n--- expected\n{expected}\n--- actual\n{actual}\n"))
+    }
+}
+
+/// The names of the cases: every `tests/bad/*.toml`.
+fn cases() -> Vec<String> {
+    let mut names: Vec<String> = fs::read_dir(bad_dir())
+        .unwrap()
+        .map(|entry| entry.unwrap().path())
+        .filter(|path| path.extension().is_some_and(|e| e == "toml"))
+        .map(|path| path.file_stem().unwrap().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    names
+}
+
+#[test]
+fn every_bad_description_renders_its_expected_error() {
+    let cases = cases();
+    let failures: Vec<String> = cases.iter().filter_map(|name| check(name).err()).collect();
+    assert!(
+        failures.is_empty(),
+        "{} of {} cases differ:\n{}",
+        failures.len(),
+        cases.len(),
+        failures.join("\n")
+    );
+}
+
+#[test]
+fn every_expected_file_has_its_description() {
+    for entry in fs::read_dir(bad_dir()).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_some_and(|e| e == "expected") {
+            assert!(
+                path.with_extension("toml").exists(),
+                "{} has no .toml beside it",
+                path.display()
+            );
+        }
+    }
+}
+
+#[test]
+fn the_cases_cover_every_kind_of_mistake() {
+    let cases = cases();
+    let required = [
+        "syntax_error",
+        "wrong_type",
+        "unknown_field",
+        "misspelt_field",
+        "missing_type",
+        "missing_mass",
+        "nan",
+        "inf",
+        "huge_length",
+        "huge_mass",
+        "inertia_not_psd",
+        "inertia_triangle",
+        "zero_mass_with_inertia",
+        "negative_mass",
+        "not_planar_revolute",
+        "not_planar_prismatic",
+        "limits_reversed",
+        "limits_on_fixed_row",
+        "bad_name_uppercase",
+        "bad_name_keyword",
+        "bad_name_digit",
+        "empty_chain",
+        "only_fixed_rows",
+        "empty_file",
+        "binary_file",
+        "too_many_rows",
+    ];
+    for name in required {
+        assert!(cases.iter().any(|case| case == name), "tests/bad/{name}.toml is missing");
+    }
+}
+
+/// Loads `tests/bad/{name}.toml` and returns its error.
+fn error_of(name: &str) -> Error {
+    eomgen_codegen::load(&bad_dir().join(format!("{name}.toml"))).unwrap_err()
+}
+
+#[test]
+fn errors_are_typed_with_row_and_field() {
+    let error = error_of("misspelt_field");
+    assert_eq!((error.row(), error.field()), (Some(1), Some("aplha")));
+    assert!(matches!(error, Error::Field { problem: FieldProblem::Unknown { .. }, .. }));
+    let location = error.location().unwrap();
+    assert_eq!((location.line, location.column, location.width), (11, 1, 5));
+
+    let error = error_of("missing_mass");
+    assert_eq!((error.row(), error.field()), (Some(0), Some("link.mass")));
+    assert!(matches!(error, Error::Field { problem: FieldProblem::Missing, .. }));
+
+    let error = error_of("nan_in_array");
+    assert_eq!((error.row(), error.field()), (Some(1), Some("link.com")));
+    assert!(
+        matches!(error, Error::Value { problem: ValueProblem::NotFinite(v), .. } if v.is_nan())
+    );
+
+    let error = error_of("inertia_triangle");
+    assert!(matches!(error, Error::Value { problem: ValueProblem::InertiaTriangle { .. }, .. }));
+
+    let error = error_of("not_planar_revolute");
+    assert!(matches!(error, Error::NotPlanar { row: 1, .. }));
+
+    let error = error_of("only_fixed_rows");
+    assert!(matches!(error, Error::Chain { problem: ChainProblem::NoJointVariable, .. }));
+
+    let error = error_of("binary_file");
+    assert!(matches!(
+        error,
+        Error::File { problem: FileProblem::Binary { offset: 0, byte: 0x89 }, .. }
+    ));
+}
+
+/// A fresh directory under the system's temporary directory, removed on drop.
+struct TempDir(PathBuf);
+
+impl TempDir {
+    fn new(name: &str) -> TempDir {
+        let dir = std::env::temp_dir().join(format!("eomgen-{name}-{}", std::process::id()));
+        let _ = fs::remove_dir_all(&dir);
+        fs::create_dir_all(&dir).unwrap();
+        TempDir(dir)
+    }
+}
+
+impl Drop for TempDir {
+    fn drop(&mut self) {
+        let _ = fs::remove_dir_all(&self.0);
+    }
+}
+
+#[test]
+fn a_directory_is_not_a_description() {
+    let temp = TempDir::new("directory");
+    let dir = temp.0.join("arm.toml");
+    fs::create_dir(&dir).unwrap();
+    let error = eomgen_codegen::load(&dir).unwrap_err();
+    assert!(matches!(error, Error::File { problem: FileProblem::Directory, .. }), "{error:?}");
+    let expected = format!(
+        "error: `{0}` is a directory\n --> {0}\n  = help: give the path of a robot description \
+         file, e.g. robots/arm.toml",
+        dir.display()
+    );
+    assert_eq!(error.to_string(), expected);
+}
+
+#[test]
+fn a_missing_file_is_an_io_error() {
+    let temp = TempDir::new("missing");
+    let missing = temp.0.join("no_such_robot.toml");
+    let error = eomgen_codegen::load(&missing).unwrap_err();
+    assert!(
+        matches!(&error, Error::Io { source, .. } if source.kind() == std::io::ErrorKind::NotFound)
+    );
+    assert_eq!(
+        error.to_string(),
+        format!("error: cannot read `{0}`: No such file or directory\n --> {0}", missing.display())
+    );
+}
+
+/// Runs `eomgen` in the workspace root.
+fn eomgen(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_eomgen")).args(args).current_dir(workspace()).output().unwrap()
+}
+
+#[test]
+fn the_cli_prints_the_rendered_error_and_exits_1() {
+    for name in ["misspelt_field", "not_planar_prismatic", "binary_file", "inertia_not_psd"] {
+        let output = eomgen(&["check", &format!("tests/bad/{name}.toml")]);
+        assert_eq!(output.status.code(), Some(1), "{name}: {output:?}");
+        assert!(output.stdout.is_empty(), "{name}: printed to stdout: {output:?}");
+        let expected = fs::read_to_string(bad_dir().join(format!("{name}.expected"))).unwrap();
+        assert_eq!(String::from_utf8_lossy(&output.stderr), expected, "{name}");
+    }
+}
+
+#[test]
+fn the_cli_reports_a_missing_file_and_exits_1() {
+    let output = eomgen(&["check", "tests/bad/no_such_robot.toml"]);
+    assert_eq!(output.status.code(), Some(1), "{output:?}");
+    assert_eq!(
+        String::from_utf8_lossy(&output.stderr),
+        "error: cannot read `tests/bad/no_such_robot.toml`: No such file or directory\n --> \
+         tests/bad/no_such_robot.toml\n"
+    );
+    let output = eomgen(&["eval", "tests/bad/nan.toml", "--q", "0,0,0"]);
+    assert_eq!(output.status.code(), Some(1), "{output:?}");
+    assert!(String::from_utf8_lossy(&output.stderr).starts_with("error: `alpha` of joint 2"));
+}
