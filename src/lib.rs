@@ -1,1 +1,36 @@
-//! The bundled robots of `robots/`, generated at build time by `eomgen-codegen`.
+//! The bundled robots of `robots/`, generated at build time by `eomgen-codegen` (see `build.rs`);
+//! `generated/` holds the same files for reading.
+//!
+//! ```
+//! use eomgen::robots::paper_2dof;
+//! let tau = paper_2dof::inverse_dynamics(&[0.1, -0.1], &[0.3, -0.3], &[0.2, -0.2]);
+//! assert!(tau.iter().all(|t| t.is_finite()));
+//! ```
+
+/// One module per description in `robots/`, named after its `name` field.
+pub mod robots {
+    /// Two-link arm of the lab report (forward kinematics seed).
+    pub mod lab_2dof {
+        eomgen_runtime::include_robot!("lab_2dof");
+    }
+    /// Two-link arm of the paper (joint torque seed).
+    pub mod paper_2dof {
+        eomgen_runtime::include_robot!("paper_2dof");
+    }
+    /// Three-link planar revolute arm.
+    pub mod planar_3r {
+        eomgen_runtime::include_robot!("planar_3r");
+    }
+    /// Revolute–prismatic polar arm.
+    pub mod polar_rp {
+        eomgen_runtime::include_robot!("polar_rp");
+    }
+    /// Prismatic gantry carrying a two-link arm.
+    pub mod gantry_prr {
+        eomgen_runtime::include_robot!("gantry_prr");
+    }
+    /// Six-link chain with offsets and a fixed tool row.
+    pub mod chain_6r {
+        eomgen_runtime::include_robot!("chain_6r");
+    }
+}

@@ -10,8 +10,8 @@ use std::path::Path;
 use common::{Worst, random_chain, random_state, to_toml};
 use eomgen_runtime::chain::{Chain, Convention, JointKind};
 use eomgen_runtime::reference::{
-    coriolis, forward_dynamics, friction, gravity, inverse_dynamics, jacobian, kinetic_energy,
-    mass_matrix, potential_energy, tool_pose,
+    coriolis, forward_dynamics, friction, gravity, inverse_dynamics, jacobian, kinetic_energy, mass_matrix,
+    potential_energy, tool_pose,
 };
 use rand::SeedableRng;
 use rand::rngs::StdRng;
@@ -90,9 +90,7 @@ fn bias(chain: &Chain, q: &[f64], qd: &[f64]) -> Vec<f64> {
 /// `df/dt` at 0 by the five-point central stencil with step `h`.
 fn derivative(f: impl Fn(f64) -> Vec<f64>, h: f64) -> Vec<f64> {
     let [minus_2, minus_1, plus_1, plus_2] = [-2.0, -1.0, 1.0, 2.0].map(|k| f(k * h));
-    (0..minus_1.len())
-        .map(|i| (minus_2[i] - 8.0 * minus_1[i] + 8.0 * plus_1[i] - plus_2[i]) / (12.0 * h))
-        .collect()
+    (0..minus_1.len()).map(|i| (minus_2[i] - 8.0 * minus_1[i] + 8.0 * plus_1[i] - plus_2[i]) / (12.0 * h)).collect()
 }
 
 /// `M(q) v`.
@@ -115,8 +113,7 @@ fn rnea_with_unit_accelerations_gives_the_crba_mass_matrix() {
         let (n, mass_matrix, bias) = (chain.dof(), mass_matrix(chain, q), bias(chain, q, qd));
         let unit = |i| moved(&vec![0.0; n], i, 1.0);
         // Column by column, as the mass matrix is stored.
-        let torques =
-            (0..n).flat_map(|i| inverse_dynamics(chain, q, qd, &unit(i)).as_slice().to_vec());
+        let torques = (0..n).flat_map(|i| inverse_dynamics(chain, q, qd, &unit(i)).as_slice().to_vec());
         let expected = (0..n * n).map(|k| mass_matrix[k] + bias[k % n]);
         (torques.collect(), expected.collect())
     });
@@ -141,11 +138,7 @@ fn mass_matrix_is_symmetric_positive_definite() {
     });
     for case in cases() {
         let mass_matrix = mass_matrix(&case.chain, &case.q);
-        assert!(
-            mass_matrix.cholesky().is_some(),
-            "M is not positive definite for\n{}",
-            case.describe()
-        );
+        assert!(mass_matrix.cholesky().is_some(), "M is not positive definite for\n{}", case.describe());
     }
 }
 
@@ -181,8 +174,7 @@ fn jacobian_matches_finite_differences_of_the_tool_pose() {
             let dphi = (pose.phi - at_q.phi + PI).rem_euclid(2.0 * PI) - PI;
             vec![pose.x, pose.y, dphi]
         };
-        let differences =
-            (0..chain.dof()).flat_map(|i| derivative(|t| pose_change(i, t), JOINT_STEP));
+        let differences = (0..chain.dof()).flat_map(|i| derivative(|t| pose_change(i, t), JOINT_STEP));
         (jacobian(chain, q).as_slice().to_vec(), differences.collect())
     });
 }
@@ -191,9 +183,8 @@ fn jacobian_matches_finite_differences_of_the_tool_pose() {
 fn gravity_torques_are_the_gradient_of_the_potential_energy() {
     check("g = ∂V/∂q (finite differences)", FINITE_DIFFERENCE, |case| {
         let Case { chain, q, .. } = case;
-        let gradient = (0..chain.dof()).flat_map(|i| {
-            derivative(|t| vec![potential_energy(chain, &moved(q, i, t))], JOINT_STEP)
-        });
+        let gradient =
+            (0..chain.dof()).flat_map(|i| derivative(|t| vec![potential_energy(chain, &moved(q, i, t))], JOINT_STEP));
         (gravity(chain, q).as_slice().to_vec(), gradient.collect())
     });
 }
@@ -202,25 +193,17 @@ fn gravity_torques_are_the_gradient_of_the_potential_energy() {
 fn power_balances_the_rate_of_change_of_energy() {
     // Along q(t) = q + t q̇ + ½ t² q̈, driven by τ = ID(q, q̇, q̈):
     // d(T + V)/dt = q̇ᵀ (τ − friction) at t = 0.
-    check(
-        "d(T + V)/dt = q̇ᵀ (τ − friction) (finite differences)",
-        FINITE_DIFFERENCE,
-        |case| {
-            let Case { chain, q, qd, qdd } = case;
-            let energy = |t: f64| {
-                let position: Vec<f64> =
-                    (0..q.len()).map(|i| q[i] + t * qd[i] + 0.5 * t * t * qdd[i]).collect();
-                let velocity: Vec<f64> = (0..q.len()).map(|i| qd[i] + t * qdd[i]).collect();
-                vec![
-                    kinetic_energy(chain, &position, &velocity)
-                        + potential_energy(chain, &position),
-                ]
-            };
-            let driving = inverse_dynamics(chain, q, qd, qdd) - friction(chain, qd);
-            let power: f64 = qd.iter().zip(driving.iter()).map(|(v, tau)| v * tau).sum();
-            (vec![power], derivative(energy, TIME_STEP))
-        },
-    );
+    check("d(T + V)/dt = q̇ᵀ (τ − friction) (finite differences)", FINITE_DIFFERENCE, |case| {
+        let Case { chain, q, qd, qdd } = case;
+        let energy = |t: f64| {
+            let position: Vec<f64> = (0..q.len()).map(|i| q[i] + t * qd[i] + 0.5 * t * t * qdd[i]).collect();
+            let velocity: Vec<f64> = (0..q.len()).map(|i| qd[i] + t * qdd[i]).collect();
+            vec![kinetic_energy(chain, &position, &velocity) + potential_energy(chain, &position)]
+        };
+        let driving = inverse_dynamics(chain, q, qd, qdd) - friction(chain, qd);
+        let power: f64 = qd.iter().zip(driving.iter()).map(|(v, tau)| v * tau).sum();
+        (vec![power], derivative(energy, TIME_STEP))
+    });
 }
 
 #[test]
@@ -231,30 +214,20 @@ fn random_chains_cover_the_model() {
         println!("{what}: {n}");
         assert!(n > 0, "no random chain has {what}");
     };
-    count(
-        "standard chains",
-        chains.iter().filter(|c| c.convention == Convention::Standard).count(),
-    );
-    count(
-        "modified chains",
-        chains.iter().filter(|c| c.convention == Convention::Modified).count(),
-    );
+    count("standard chains", chains.iter().filter(|c| c.convention == Convention::Standard).count());
+    count("modified chains", chains.iter().filter(|c| c.convention == Convention::Modified).count());
     count("one-row chains", chains.iter().filter(|c| c.rows.len() == 1).count());
     count("eight-row chains", chains.iter().filter(|c| c.rows.len() == 8).count());
     for kind in [JointKind::Revolute, JointKind::Prismatic, JointKind::Fixed] {
         count(&format!("{kind:?} rows"), rows().filter(|row| row.kind == kind).count());
     }
     count("massless rows", rows().filter(|row| row.link.is_none()).count());
-    count(
-        "massless joint rows",
-        rows().filter(|row| row.link.is_none() && row.kind != JointKind::Fixed).count(),
-    );
+    count("massless joint rows", rows().filter(|row| row.link.is_none() && row.kind != JointKind::Fixed).count());
     count("rows with ±π/2 alpha", rows().filter(|row| row.dh.alpha.abs() == FRAC_PI_2).count());
     count("rows with π alpha", rows().filter(|row| row.dh.alpha == PI).count());
     count("rows with limits", rows().filter(|row| row.limits.is_some()).count());
     count("rows with armature", rows().filter(|row| row.armature > 0.0).count());
-    let zero_offsets =
-        rows().filter(|row| row.dh.a == 0.0 || row.dh.d == 0.0 || row.dh.theta == 0.0).count();
+    let zero_offsets = rows().filter(|row| row.dh.a == 0.0 || row.dh.d == 0.0 || row.dh.theta == 0.0).count();
     assert_eq!(zero_offsets, 0, "rows with a zero a, d or θ");
     assert!(chains.iter().all(|chain| chain.dof() >= 1), "a chain without joint variables");
 }
@@ -263,8 +236,8 @@ fn random_chains_cover_the_model() {
 fn random_chains_round_trip_through_their_description() {
     for chain in chains() {
         let text = to_toml(&chain);
-        let parsed = eomgen_codegen::parse(&text, Path::new("random.toml"))
-            .unwrap_or_else(|error| panic!("{error}\n{text}"));
+        let parsed =
+            eomgen_codegen::parse(&text, Path::new("random.toml")).unwrap_or_else(|error| panic!("{error}\n{text}"));
         assert_eq!(parsed, chain, "the description does not read back as the chain:\n{text}");
     }
 }

@@ -1,9 +1,8 @@
 //! The `build.rs` API, in the style of `prost-build`:
 //!
 //! ```no_run
-//! fn main() {
-//!     eomgen_codegen::Config::new().robot("robots/arm.toml").generate_or_exit();
-//! }
+//! // build.rs
+//! eomgen_codegen::Config::new().robot("robots/arm.toml").generate_or_exit();
 //! ```
 //!
 //! Each description becomes `$OUT_DIR/<name>.rs` (its `name` field), written only when its bytes
@@ -89,6 +88,7 @@ impl Config {
             Some(dir) => dir.clone(),
             None => std::env::var_os("OUT_DIR").map(PathBuf::from).ok_or(Error::NoOutDir)?,
         };
+        std::fs::create_dir_all(&out_dir).map_err(|source| Error::Write { file: out_dir.clone(), source })?;
         let mut written = Vec::new();
         for robot in &self.robots {
             if self.rerun_if_changed {

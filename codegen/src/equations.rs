@@ -99,7 +99,9 @@ impl Writer<'_> {
                 match (linear.is_empty(), *offset == 0.0) {
                     (true, _) => six_digits(*offset),
                     (false, true) => linear,
-                    (false, false) => format!("{linear} {} {}", if *offset < 0.0 { "-" } else { "+" }, six_digits(offset.abs())),
+                    (false, false) => {
+                        format!("{linear} {} {}", if *offset < 0.0 { "-" } else { "+" }, six_digits(offset.abs()))
+                    }
                 }
             }
             None => "atan2(r21, r11)".into(),

@@ -126,6 +126,8 @@ pub enum ChainProblem {
     NoJointVariable,
     /// More rows than the generator accepts.
     TooLong { rows: usize, max: usize },
+    /// The joint of row `row` (0-based) moves no inertia of its own: `M(q)` is singular.
+    MovesNoInertia { row: usize },
 }
 
 /// Why a robot description could not be loaded.
@@ -143,21 +145,9 @@ pub enum Error {
     Syntax { file: PathBuf, location: Option<Box<Location>>, message: String },
     /// A field is unknown, missing or of the wrong type. `field` is the dotted path inside the
     /// row (or the top level), e.g. `alpha`, `link.mass`.
-    Field {
-        file: PathBuf,
-        location: Option<Box<Location>>,
-        row: Option<usize>,
-        field: String,
-        problem: FieldProblem,
-    },
+    Field { file: PathBuf, location: Option<Box<Location>>, row: Option<usize>, field: String, problem: FieldProblem },
     /// A value is well-typed but not acceptable.
-    Value {
-        file: PathBuf,
-        location: Option<Box<Location>>,
-        row: Option<usize>,
-        field: String,
-        problem: ValueProblem,
-    },
+    Value { file: PathBuf, location: Option<Box<Location>>, row: Option<usize>, field: String, problem: ValueProblem },
     /// The chain as a whole is not acceptable.
     Chain { file: PathBuf, location: Option<Box<Location>>, problem: ChainProblem },
     /// A generated file could not be written.
@@ -236,13 +226,10 @@ impl Error {
             Error::Write { file, source } => {
                 Parts::new(format!("cannot write `{}`: {}", file.display(), io_reason(source)))
             }
-            Error::NoOutDir => Parts::new("OUT_DIR is not set".to_owned()).help(
-                "call this from a build script, or give the output directory explicitly".to_owned(),
-            ),
+            Error::NoOutDir => Parts::new("OUT_DIR is not set".to_owned())
+                .help("call this from a build script, or give the output directory explicitly".to_owned()),
             Error::File { file, problem } => file_parts(file, problem),
-            Error::Syntax { message, .. } => {
-                Parts::new("the file is not valid TOML".to_owned()).label(message.clone())
-            }
+            Error::Syntax { message, .. } => Parts::new("the file is not valid TOML".to_owned()).label(message.clone()),
             Error::Field { row, field, problem, .. } => field_parts(*row, field, problem),
             Error::Value { row, field, problem, .. } => value_parts(*row, field, problem),
             Error::Chain { problem, .. } => chain_parts(problem),
@@ -285,12 +272,8 @@ impl fmt::Display for Error {
         writeln!(f, "{pad} |")?;
         // Tabs are shown as four spaces, so the carets stay under the span.
         let shown = location.line_text.replace('\t', "    ");
-        let before: usize = location
-            .line_text
-            .chars()
-            .take(location.column - 1)
-            .map(|c| if c == '\t' { 4 } else { 1 })
-            .sum();
+        let before: usize =
+            location.line_text.chars().take(location.column - 1).map(|c| if c == '\t' { 4 } else { 1 }).sum();
         writeln!(f, "{number} |{}{shown}", if shown.is_empty() { "" } else { " " })?;
         write!(f, "{pad} | {}{}", " ".repeat(before), "^".repeat(location.width))?;
         if let Some(label) = label {
@@ -338,13 +321,12 @@ fn file_parts(file: &Path, problem: &FileProblem) -> Parts {
     match problem {
         FileProblem::Directory => Parts::new(format!("`{file}` is a directory"))
             .help("give the path of a robot description file, e.g. robots/arm.toml".to_owned()),
-        FileProblem::Empty => Parts::new(format!("`{file}` is empty")).help(
-            "a description needs at least `name`, `convention` and one [[joints]] row".to_owned(),
-        ),
-        FileProblem::Binary { offset, byte } => Parts::new(format!(
-            "`{file}` is not a UTF-8 text file (byte 0x{byte:02x} at offset {offset})"
-        ))
-        .help("a robot description is a TOML text file; is this a binary file?".to_owned()),
+        FileProblem::Empty => Parts::new(format!("`{file}` is empty"))
+            .help("a description needs at least `name`, `convention` and one [[joints]] row".to_owned()),
+        FileProblem::Binary { offset, byte } => {
+            Parts::new(format!("`{file}` is not a UTF-8 text file (byte 0x{byte:02x} at offset {offset})"))
+                .help("a robot description is a TOML text file; is this a binary file?".to_owned())
+        }
     }
 }
 
@@ -391,9 +373,8 @@ fn field_parts(row: Option<usize>, field: &str, problem: &FieldProblem) -> Parts
                 .help(did_you_mean(leaf(field), "known fields", known))
         }
         FieldProblem::Missing => {
-            let parts =
-                Parts::new(format!("missing field `{}` in {}", leaf(field), scope(row, field)))
-                    .label(format!("`{}` is required here", leaf(field)));
+            let parts = Parts::new(format!("missing field `{}` in {}", leaf(field), scope(row, field)))
+                .label(format!("`{}` is required here", leaf(field)));
             match missing_help(row.is_some(), field) {
                 Some(help) => parts.help(help.to_owned()),
                 None => parts,
@@ -403,11 +384,10 @@ fn field_parts(row: Option<usize>, field: &str, problem: &FieldProblem) -> Parts
             Parts::new(format!("{} must be {expected}, found {found}", subject(row, field)))
                 .label(format!("expected {expected}"))
         }
-        FieldProblem::WrongElementType { expected, found } => Parts::new(format!(
-            "every entry of {} must be {expected}, found {found}",
-            subject(row, field)
-        ))
-        .label(format!("expected {expected}")),
+        FieldProblem::WrongElementType { expected, found } => {
+            Parts::new(format!("every entry of {} must be {expected}, found {found}", subject(row, field)))
+                .label(format!("expected {expected}"))
+        }
         FieldProblem::UnknownVariant { found, known } => {
             Parts::new(format!("unknown value \"{found}\" for {}", subject(row, field)))
                 .label("not an accepted value".to_owned())
@@ -422,9 +402,7 @@ fn field_parts(row: Option<usize>, field: &str, problem: &FieldProblem) -> Parts
 /// How to add a required field.
 fn missing_help(in_row: bool, field: &str) -> Option<&'static str> {
     Some(match (in_row, field) {
-        (false, "name") => {
-            "add `name = \"my_arm\"` (snake_case; it names the generated module) at the top"
-        }
+        (false, "name") => "add `name = \"my_arm\"` (snake_case; it names the generated module) at the top",
         (false, "convention") => {
             "add `convention = \"standard\"` (distal: Spong, Corke) or `\"modified\"` (proximal: Craig)"
         }
@@ -440,60 +418,49 @@ fn missing_help(in_row: bool, field: &str) -> Option<&'static str> {
 fn value_parts(row: Option<usize>, field: &str, problem: &ValueProblem) -> Parts {
     let subject = subject(row, field);
     match problem {
-        ValueProblem::NotFinite(value) => {
-            Parts::new(format!("{subject} must be finite, found {}", number(*value)))
-                .label("not a finite number".to_owned())
-        }
-        ValueProblem::TooLarge { value, bound, unit } => Parts::new(format!(
-            "{subject} must be within ±{bound:e} {unit}, found {}",
-            number(*value)
-        ))
-        .label("too large".to_owned())
-        .help(
-            "values this large are taken for mistakes; the units are m, kg, s and rad \
+        ValueProblem::NotFinite(value) => Parts::new(format!("{subject} must be finite, found {}", number(*value)))
+            .label("not a finite number".to_owned()),
+        ValueProblem::TooLarge { value, bound, unit } => {
+            Parts::new(format!("{subject} must be within ±{bound:e} {unit}, found {}", number(*value)))
+                .label("too large".to_owned())
+                .help(
+                    "values this large are taken for mistakes; the units are m, kg, s and rad \
              (degrees with `angles = \"degrees\"`)"
-                .to_owned(),
-        ),
+                        .to_owned(),
+                )
+        }
         ValueProblem::WrongLength { expected, found } => {
             Parts::new(format!("{subject} must have {expected} entries, found {found}"))
                 .label(format!("expected {expected} numbers"))
         }
         ValueProblem::Negative(value) => {
-            Parts::new(format!("{subject} must not be negative, found {}", number(*value)))
-                .label("negative".to_owned())
+            Parts::new(format!("{subject} must not be negative, found {}", number(*value))).label("negative".to_owned())
         }
         ValueProblem::NegativeMass(value) => {
             Parts::new(format!("{subject} must be positive, found {} kg", number(*value)))
                 .label("negative mass".to_owned())
         }
-        ValueProblem::ZeroMassWithInertia => {
-            Parts::new(format!("{subject} is zero but the inertia is not"))
-                .label("a body without mass has no inertia".to_owned())
+        ValueProblem::ZeroMassWithInertia => Parts::new(format!("{subject} is zero but the inertia is not"))
+            .label("a body without mass has no inertia".to_owned())
+            .help("give the body's mass, or remove the `link` table for a massless row".to_owned()),
+        ValueProblem::InertiaNotPositive { moments } => {
+            Parts::new(format!("{subject} is not positive semi-definite: principal moments {}", moments_text(moments)))
+                .label("a negative principal moment".to_owned())
                 .help(
-                    "give the body's mass, or remove the `link` table for a massless row"
+                    "the order is [ixx, iyy, izz, ixy, ixz, iyz], about the centre of mass; check the \
+             signs and the products of inertia"
                         .to_owned(),
                 )
         }
-        ValueProblem::InertiaNotPositive { moments } => Parts::new(format!(
-            "{subject} is not positive semi-definite: principal moments {}",
-            moments_text(moments)
-        ))
-        .label("a negative principal moment".to_owned())
-        .help(
-            "the order is [ixx, iyy, izz, ixy, ixz, iyz], about the centre of mass; check the \
-             signs and the products of inertia"
-                .to_owned(),
-        ),
-        ValueProblem::InertiaTriangle { moments } => Parts::new(format!(
-            "{subject} is not physically possible: principal moments {}",
-            moments_text(moments)
-        ))
-        .label("violates I1 + I2 ≥ I3".to_owned())
-        .help(
-            "no principal moment of a rigid body exceeds the sum of the other two; the order \
+        ValueProblem::InertiaTriangle { moments } => {
+            Parts::new(format!("{subject} is not physically possible: principal moments {}", moments_text(moments)))
+                .label("violates I1 + I2 ≥ I3".to_owned())
+                .help(
+                    "no principal moment of a rigid body exceeds the sum of the other two; the order \
              is [ixx, iyy, izz, ixy, ixz, iyz], about the centre of mass"
-                .to_owned(),
-        ),
+                        .to_owned(),
+                )
+        }
         ValueProblem::LimitsReversed { lower, upper } => Parts::new(format!(
             "{subject} must be [lower, upper] with lower < upper, found [{}, {}]",
             number(*lower),
@@ -501,17 +468,14 @@ fn value_parts(row: Option<usize>, field: &str, problem: &ValueProblem) -> Parts
         ))
         .label("out of order".to_owned())
         .help("a joint that cannot move is a `fixed` row".to_owned()),
-        ValueProblem::NotOnFixedRow => {
-            Parts::new(format!("{subject} is not allowed on a fixed row"))
-                .label("a fixed row has no joint variable".to_owned())
-                .help(format!(
-                    "remove `{}`, or make the row \"revolute\" or \"prismatic\"",
-                    field.split('.').next().unwrap_or(field)
-                ))
-        }
+        ValueProblem::NotOnFixedRow => Parts::new(format!("{subject} is not allowed on a fixed row"))
+            .label("a fixed row has no joint variable".to_owned())
+            .help(format!(
+                "remove `{}`, or make the row \"revolute\" or \"prismatic\"",
+                field.split('.').next().unwrap_or(field)
+            )),
         ValueProblem::BadName { reason, suggestion } => {
-            let parts = Parts::new(format!("{subject} cannot be a Rust module name"))
-                .label((*reason).to_owned());
+            let parts = Parts::new(format!("{subject} cannot be a Rust module name")).label((*reason).to_owned());
             match suggestion {
                 Some(s) => parts.help(format!("use snake_case starting with a letter, e.g. `{s}`")),
                 None => parts.help("use snake_case starting with a letter".to_owned()),
@@ -535,8 +499,7 @@ fn number(value: f64) -> String {
 
 fn moments_text(moments: &[f64; 3]) -> String {
     // Rounded to 5 significant digits, so that rounding noise does not show.
-    let moments: Vec<String> =
-        moments.iter().map(|m| number(format!("{m:.4e}").parse().unwrap_or(*m))).collect();
+    let moments: Vec<String> = moments.iter().map(|m| number(format!("{m:.4e}").parse().unwrap_or(*m))).collect();
     moments.join(", ")
 }
 
@@ -544,13 +507,17 @@ fn chain_parts(problem: &ChainProblem) -> Parts {
     match problem {
         ChainProblem::NoRows => Parts::new("the chain has no rows".to_owned())
             .help("add a [[joints]] table for each row, from the base to the tool".to_owned()),
-        ChainProblem::NoJointVariable => {
-            Parts::new("the chain has no joint variable: every row is `fixed`".to_owned())
-                .help("make at least one row `revolute` or `prismatic`".to_owned())
-        }
+        ChainProblem::NoJointVariable => Parts::new("the chain has no joint variable: every row is `fixed`".to_owned())
+            .help("make at least one row `revolute` or `prismatic`".to_owned()),
         ChainProblem::TooLong { rows, max } => {
             Parts::new(format!("the chain has {rows} rows; at most {max} are supported"))
                 .label(format!("row {}", max + 1))
         }
+        ChainProblem::MovesNoInertia { row } => Parts::new(format!(
+            "joint {} moves no mass or inertia that the joints before it do not already move, so the mass matrix is singular",
+            row + 1
+        ))
+        .label("this joint".to_owned())
+        .help("give a body after it some mass or inertia, or set this joint's `armature`".to_owned()),
     }
 }

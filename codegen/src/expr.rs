@@ -229,7 +229,7 @@ impl Graph {
     pub fn div(&mut self, a: Id, b: Id) -> Id {
         match (self.as_constant(a), self.as_constant(b)) {
             (Some(x), Some(y)) => self.constant(x / y),
-            (Some(x), None) if x == 0.0 => a,
+            (Some(0.0), None) => a,
             (_, Some(1.0)) => a,
             _ => self.intern(Node::Div(a, b)),
         }

@@ -8,7 +8,10 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
+use eomgen_codegen::config::write_if_changed;
+use eomgen_codegen::equations::{self, Notation};
 use eomgen_codegen::evaluate::{self, Method};
+use eomgen_codegen::{Error, Model, Scalar, functions};
 use eomgen_runtime::chain::{Chain, Convention, JointKind};
 
 /// Closed-form kinematics and dynamics of planar serial chains described by DH tables.
@@ -28,6 +31,37 @@ enum Command {
     },
     /// Evaluate the kinematics and dynamics at one state; print them as one JSON object.
     Eval(EvalArgs),
+    /// Generate the Rust module of one or more robots: to stdout, to a file, or into a folder.
+    Generate(GenerateArgs),
+    /// Print the derived equations in closed form: tool FK, M, C, g, energies.
+    Equations {
+        /// The robot description (TOML).
+        robot: PathBuf,
+        /// LaTeX (an align* block) instead of plain text.
+        #[arg(long)]
+        latex: bool,
+    },
+    /// Print the operation count of every generated function.
+    Ops {
+        /// The robot description (TOML).
+        robot: PathBuf,
+    },
+}
+
+#[derive(Args)]
+struct GenerateArgs {
+    /// Robot descriptions (TOML).
+    #[arg(required = true)]
+    robots: Vec<PathBuf>,
+    /// Write the one robot's module to this file instead of stdout.
+    #[arg(short, long, conflicts_with = "out_dir")]
+    output: Option<PathBuf>,
+    /// Write each robot's module to DIR/<name>.rs.
+    #[arg(long, value_name = "DIR")]
+    out_dir: Option<PathBuf>,
+    /// Emit f32 code instead of f64.
+    #[arg(long)]
+    f32: bool,
 }
 
 #[derive(Args)]
@@ -62,6 +96,9 @@ fn main() -> ExitCode {
     let result = match &cli.command {
         Command::Check { robot } => check(robot),
         Command::Eval(args) => eval(args),
+        Command::Generate(args) => generate(args),
+        Command::Equations { robot, latex } => equations(robot, *latex),
+        Command::Ops { robot } => ops(robot),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -119,11 +156,59 @@ fn eval(args: &EvalArgs) -> Result<(), Failure> {
         Engine::Symbolic => Method::Symbolic,
     };
     let evaluation = evaluate::evaluate(&chain, method, &q, &qd, &qdd);
-    let json = serde_json::to_string_pretty(&evaluation).map_err(|error| Failure::Usage {
-        message: format!("cannot write JSON: {error}"),
-        help: None,
-    })?;
+    let json = serde_json::to_string_pretty(&evaluation)
+        .map_err(|error| Failure::Usage { message: format!("cannot write JSON: {error}"), help: None })?;
     println!("{json}");
+    Ok(())
+}
+
+/// `eomgen generate ROBOT… [-o FILE | --out-dir DIR] [--f32]`.
+fn generate(args: &GenerateArgs) -> Result<(), Failure> {
+    let scalar = if args.f32 { Scalar::F32 } else { Scalar::F64 };
+    if args.output.is_some() && args.robots.len() > 1 {
+        return Err(Failure::Usage {
+            message: format!("-o names one file, but {} robots were given", args.robots.len()),
+            help: Some("use --out-dir DIR to write one file per robot".to_owned()),
+        });
+    }
+    // Everything is derived before anything is written: one bad description writes nothing.
+    let mut modules = Vec::new();
+    for robot in &args.robots {
+        let chain = eomgen_codegen::load(robot)?;
+        modules.push((chain.name.clone(), eomgen_codegen::generate(&chain, robot, scalar)));
+    }
+    match (&args.output, &args.out_dir) {
+        (Some(file), _) => write_if_changed(file, &modules[0].1)?,
+        (None, Some(dir)) => {
+            std::fs::create_dir_all(dir).map_err(|source| Error::Write { file: dir.clone(), source })?;
+            for (name, code) in &modules {
+                let file = dir.join(format!("{name}.rs"));
+                write_if_changed(&file, code)?;
+                println!("{}", file.display());
+            }
+        }
+        (None, None) => modules.iter().for_each(|(_, code)| print!("{code}")),
+    }
+    Ok(())
+}
+
+/// `eomgen equations ROBOT [--latex]`.
+fn equations(robot: &Path, latex: bool) -> Result<(), Failure> {
+    let chain = eomgen_codegen::load(robot)?;
+    let notation = if latex { Notation::Latex } else { Notation::Text };
+    print!("{}\n{}", eomgen_codegen::summary(&chain), equations::equations(&Model::derive(&chain), notation));
+    Ok(())
+}
+
+/// `eomgen ops ROBOT`: multiplications, additions, divisions and trig calls per function.
+fn ops(robot: &Path) -> Result<(), Failure> {
+    let chain = eomgen_codegen::load(robot)?;
+    let model = Model::derive(&chain);
+    println!("{:<18} {:>6} {:>6} {:>6} {:>6}", "function", "mul", "add", "div", "trig");
+    for function in functions::functions(&model) {
+        let count = function.op_count();
+        println!("{:<18} {:>6} {:>6} {:>6} {:>6}", function.name, count.mul, count.add, count.div, count.trig);
+    }
     Ok(())
 }
 
@@ -143,17 +228,11 @@ fn joint_vector(chain: &Chain, flag: &str, values: &[f64]) -> Result<Vec<f64>, F
                 if dof == 1 { "" } else { "s" },
                 joint_letters(chain, false)
             ),
-            help: Some(format!(
-                "give {dof} comma-separated numbers, e.g. {flag} {}",
-                vec!["0"; dof].join(",")
-            )),
+            help: Some(format!("give {dof} comma-separated numbers, e.g. {flag} {}", vec!["0"; dof].join(","))),
         });
     }
     if let Some(bad) = values.iter().find(|value| !value.is_finite()) {
-        return Err(Failure::Usage {
-            message: format!("{flag} holds {bad}; every value must be finite"),
-            help: None,
-        });
+        return Err(Failure::Usage { message: format!("{flag} holds {bad}; every value must be finite"), help: None });
     }
     Ok(values.to_vec())
 }

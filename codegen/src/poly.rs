@@ -317,10 +317,7 @@ impl TrigPoly {
 
     /// The value at `angles` (rad) and `vars`.
     pub fn eval(&self, angles: &[f64], vars: &[f64]) -> f64 {
-        self.terms
-            .iter()
-            .map(|(basis, &c)| c * basis.harmonic.eval(angles) * basis.monomial.eval(vars))
-            .sum()
+        self.terms.iter().map(|(basis, &c)| c * basis.harmonic.eval(angles) * basis.monomial.eval(vars)).sum()
     }
 }
 

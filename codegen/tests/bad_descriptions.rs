@@ -64,13 +64,7 @@ fn cases() -> Vec<String> {
 fn every_bad_description_renders_its_expected_error() {
     let cases = cases();
     let failures: Vec<String> = cases.iter().filter_map(|name| check(name).err()).collect();
-    assert!(
-        failures.is_empty(),
-        "{} of {} cases differ:\n{}",
-        failures.len(),
-        cases.len(),
-        failures.join("\n")
-    );
+    assert!(failures.is_empty(), "{} of {} cases differ:\n{}", failures.len(), cases.len(), failures.join("\n"));
 }
 
 #[test]
@@ -78,11 +72,7 @@ fn every_expected_file_has_its_description() {
     for entry in fs::read_dir(bad_dir()).unwrap() {
         let path = entry.unwrap().path();
         if path.extension().is_some_and(|e| e == "expected") {
-            assert!(
-                path.with_extension("toml").exists(),
-                "{} has no .toml beside it",
-                path.display()
-            );
+            assert!(path.with_extension("toml").exists(), "{} has no .toml beside it", path.display());
         }
     }
 }
@@ -142,9 +132,7 @@ fn errors_are_typed_with_row_and_field() {
 
     let error = error_of("nan_in_array");
     assert_eq!((error.row(), error.field()), (Some(1), Some("link.com")));
-    assert!(
-        matches!(error, Error::Value { problem: ValueProblem::NotFinite(v), .. } if v.is_nan())
-    );
+    assert!(matches!(error, Error::Value { problem: ValueProblem::NotFinite(v), .. } if v.is_nan()));
 
     let error = error_of("inertia_triangle");
     assert!(matches!(error, Error::Value { problem: ValueProblem::InertiaTriangle { .. }, .. }));
@@ -156,10 +144,7 @@ fn errors_are_typed_with_row_and_field() {
     assert!(matches!(error, Error::Chain { problem: ChainProblem::NoJointVariable, .. }));
 
     let error = error_of("binary_file");
-    assert!(matches!(
-        error,
-        Error::File { problem: FileProblem::Binary { offset: 0, byte: 0x89 }, .. }
-    ));
+    assert!(matches!(error, Error::File { problem: FileProblem::Binary { offset: 0, byte: 0x89 }, .. }));
 }
 
 /// A fresh directory under the system's temporary directory, removed on drop.
@@ -200,9 +185,7 @@ fn a_missing_file_is_an_io_error() {
     let temp = TempDir::new("missing");
     let missing = temp.0.join("no_such_robot.toml");
     let error = eomgen_codegen::load(&missing).unwrap_err();
-    assert!(
-        matches!(&error, Error::Io { source, .. } if source.kind() == std::io::ErrorKind::NotFound)
-    );
+    assert!(matches!(&error, Error::Io { source, .. } if source.kind() == std::io::ErrorKind::NotFound));
     assert_eq!(
         error.to_string(),
         format!("error: cannot read `{0}`: No such file or directory\n --> {0}", missing.display())

@@ -41,11 +41,7 @@ fn a_full_description_becomes_its_chain() {
         limits: Some([-0.5, 0.5]),
         friction: Friction { viscous: 1.5, coulomb: 0.5 },
         armature: 0.25,
-        link: Some(Inertial {
-            mass: 2.0,
-            com: [0.1, 0.0, 0.0],
-            inertia: [1.0, 2.0, 2.0, 0.0, 0.0, 0.0],
-        }),
+        link: Some(Inertial { mass: 2.0, com: [0.1, 0.0, 0.0], inertia: [1.0, 2.0, 2.0, 0.0, 0.0, 0.0] }),
     };
     let expected = Chain {
         name: "arm".to_owned(),
@@ -59,23 +55,33 @@ fn a_full_description_becomes_its_chain() {
 
 const HEADER: &str = "name = \"arm\"\nconvention = \"standard\"\n";
 
+/// A fixed row carrying a body off every axis, so that each joint before it moves inertia
+/// (a valid description's mass matrix is positive definite) while the rows under test stay bare.
+const LOAD: &str = "[[joints]]\ntype = \"fixed\"\na = 0.1\n\
+                    [joints.link]\nmass = 1\ncom = [0.1, 0.1, 0]\ninertia = [0.01, 0.01, 0.01, 0, 0, 0]\n";
+
+/// `parse` of `source` with [`LOAD`] appended.
+fn parse_loaded(source: &str) -> Chain {
+    parse(&format!("{source}{LOAD}"))
+}
+
 #[test]
 fn optional_fields_take_their_defaults() {
-    let chain = parse(&format!("{HEADER}[[joints]]\ntype = \"revolute\"\n"));
+    let chain = parse_loaded(&format!("{HEADER}[[joints]]\ntype = \"revolute\"\n"));
     assert_eq!(chain.gravity, [0.0, -9.81, 0.0]);
     assert_eq!(chain.convention, Convention::Standard);
-    assert_eq!(chain.rows, vec![Row::new(JointKind::Revolute, Dh::default())]);
+    assert_eq!(chain.rows[0], Row::new(JointKind::Revolute, Dh::default()));
 }
 
 #[test]
 fn degrees_convert_exactly_and_right_angles_snap() {
-    let chain = parse(&format!(
+    let chain = parse_loaded(&format!(
         "{HEADER}angles = \"degrees\"\n\
          [[joints]]\ntype = \"fixed\"\nalpha = 90\ntheta = 90\n\
          [[joints]]\ntype = \"prismatic\"\nalpha = -90\nlimits = [-0.5, 0.5]\n\
          [[joints]]\ntype = \"revolute\"\ntheta = 30\nlimits = [-180, 135]\n"
     ));
-    let [base, slide, turn] = &chain.rows[..] else { panic!("{chain:?}") };
+    let [base, slide, turn, _] = &chain.rows[..] else { panic!("{chain:?}") };
     assert_eq!(base.dh.alpha.to_bits(), FRAC_PI_2.to_bits());
     assert_eq!(base.dh.theta.to_bits(), FRAC_PI_2.to_bits());
     assert_eq!(slide.dh.alpha.to_bits(), (-FRAC_PI_2).to_bits());
@@ -87,8 +93,8 @@ fn degrees_convert_exactly_and_right_angles_snap() {
 
 #[test]
 fn radians_near_a_right_angle_snap_too() {
-    let chain = parse(&format!(
-        "{HEADER}[[joints]]\ntype = \"revolute\"\nalpha = 3.141592653589793\ntheta = 1.5707963267949\n\
+    let chain = parse_loaded(&format!(
+        "{HEADER}[[joints]]\ntype = \"revolute\"\na = 0.2\nalpha = 3.141592653589793\ntheta = 1.5707963267949\n\
          [[joints]]\ntype = \"revolute\"\ntheta = 0.3\nalpha = 1e-13\n"
     ));
     assert_eq!(chain.rows[0].dh.alpha.to_bits(), PI.to_bits());
@@ -118,7 +124,7 @@ fn tables_may_be_written_inline_dotted_or_with_headers() {
 
 #[test]
 fn a_body_without_mass_or_inertia_is_no_body() {
-    let chain = parse(&format!(
+    let chain = parse_loaded(&format!(
         "{HEADER}[[joints]]\ntype = \"revolute\"\n\
          [joints.link]\nmass = 0\ncom = [0.1, 0, 0]\ninertia = [0, 0, 0, 0, 0, 0]\n"
     ));
@@ -127,7 +133,7 @@ fn a_body_without_mass_or_inertia_is_no_body() {
 
 #[test]
 fn a_point_mass_and_the_largest_accepted_values_are_fine() {
-    let chain = parse(&format!(
+    let chain = parse_loaded(&format!(
         "{HEADER}[[joints]]\ntype = \"revolute\"\na = 1e6\n\
          [joints.link]\nmass = 1e9\ncom = [-1e6, 0, 0]\ninertia = [0, 0, 0, 0, 0, 0]\n"
     ));

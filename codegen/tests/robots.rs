@@ -32,10 +32,7 @@ fn robot(name: &str) -> Chain {
 fn every_robot_loads_and_is_named_after_its_file() {
     let robots = robots();
     for name in ["lab_2dof", "paper_2dof", "planar_3r", "polar_rp", "gantry_prr", "chain_6r"] {
-        assert!(
-            robots.iter().any(|path| path.ends_with(format!("{name}.toml"))),
-            "robots/{name}.toml is missing"
-        );
+        assert!(robots.iter().any(|path| path.ends_with(format!("{name}.toml"))), "robots/{name}.toml is missing");
     }
     for path in &robots {
         let chain = eomgen_codegen::load(path).unwrap_or_else(|error| panic!("{error}"));
@@ -121,20 +118,10 @@ const PAPER_THETA1: [f64; 5] = [9.36, 31.68, 58.32, 80.64, 90.0];
 const PAPER_OMEGA1: [f64; 5] = [17.28, 25.9151, 25.9265, 17.3284, 0.107];
 const PAPER_ALPHA1: [f64; 5] =
     [12.95999999967, 4.33954069600863, -4.29372185015424, -12.8952639685857, -21.5136000001924];
-const PAPER_TAU1: [f64; 5] = [
-    0.04375811019487343,
-    0.03916918471885295,
-    0.02829493822630976,
-    0.01624222136562336,
-    0.01081582197028376,
-];
-const PAPER_TAU2: [f64; 5] = [
-    0.01099176839281649,
-    0.01095525369919325,
-    0.01093046967247887,
-    0.01094307097562824,
-    0.01096149729339843,
-];
+const PAPER_TAU1: [f64; 5] =
+    [0.04375811019487343, 0.03916918471885295, 0.02829493822630976, 0.01624222136562336, 0.01081582197028376];
+const PAPER_TAU2: [f64; 5] =
+    [0.01099176839281649, 0.01095525369919325, 0.01093046967247887, 0.01094307097562824, 0.01096149729339843];
 
 #[test]
 fn paper_2dof_reproduces_the_independent_torques() {

@@ -32,8 +32,7 @@ mod planarity;
 mod spatial;
 
 pub use dynamics::{
-    coriolis, forward_dynamics, friction, gravity, inverse_dynamics, kinetic_energy, mass_matrix,
-    potential_energy,
+    coriolis, forward_dynamics, friction, gravity, inverse_dynamics, kinetic_energy, mass_matrix, potential_energy,
 };
 pub use kinematics::{frames, jacobian, pose2, row_transforms, tool_pose, tool_transform};
 pub use planarity::{NotPlanar, check_planar};

@@ -5,9 +5,8 @@ use std::f64::consts::{FRAC_PI_2, PI};
 use approx::relative_eq;
 use eomgen_runtime::chain::{Chain, Convention, Dh, Friction, Inertial, JointKind, Row};
 use eomgen_runtime::reference::{
-    self, NotPlanar, check_planar, coriolis, forward_dynamics, frames, gravity, inverse_dynamics,
-    jacobian, kinetic_energy, mass_matrix, potential_energy, row_transforms, tool_pose,
-    tool_transform,
+    self, NotPlanar, check_planar, coriolis, forward_dynamics, frames, gravity, inverse_dynamics, jacobian,
+    kinetic_energy, mass_matrix, potential_energy, row_transforms, tool_pose, tool_transform,
 };
 
 /// Tolerance (relative and absolute) for values that should agree to rounding.
@@ -58,11 +57,7 @@ fn revolute(a: f64, alpha: f64, link: Option<Inertial>) -> Row {
 /// A body with centre of mass `com` (m), inertia `izz` about it (kg·m²) and some out-of-plane
 /// inertia, which must not matter for a planar arm.
 fn body(mass: f64, com: [f64; 3], izz: f64) -> Inertial {
-    Inertial {
-        mass,
-        com,
-        inertia: [0.9 * izz, 0.4 * izz, izz, 0.01 * izz, -0.02 * izz, 0.03 * izz],
-    }
+    Inertial { mass, com, inertia: [0.9 * izz, 0.4 * izz, izz, 0.01 * izz, -0.02 * izz, 0.03 * izz] }
 }
 
 /// The textbook two-link arm (Spong, Hutchinson & Vidyasagar, §7.4): link lengths `l`, centre
@@ -74,8 +69,7 @@ struct TwoLink {
     inertia: [f64; 2],
 }
 
-const ARM: TwoLink =
-    TwoLink { m: [1.3, 0.8], l: [0.7, 0.45], lc: [0.3, 0.25], inertia: [0.05, 0.03] };
+const ARM: TwoLink = TwoLink { m: [1.3, 0.8], l: [0.7, 0.45], lc: [0.3, 0.25], inertia: [0.05, 0.03] };
 
 impl TwoLink {
     /// Standard DH: body frame i sits at the distal end of link i.
@@ -86,12 +80,7 @@ impl TwoLink {
                 revolute(self.l[i], 0.0, Some(body(self.m[i], com, self.inertia[i])))
             })
             .collect();
-        Chain {
-            name: "two_link".into(),
-            convention: Convention::Standard,
-            gravity: [0.0, -G, 0.0],
-            rows,
-        }
+        Chain { name: "two_link".into(), convention: Convention::Standard, gravity: [0.0, -G, 0.0], rows }
     }
 
     /// Modified DH: body frame i sits at joint i; a fixed row carries the tool to the tip.
@@ -103,12 +92,7 @@ impl TwoLink {
             })
             .collect();
         rows.push(Row::new(JointKind::Fixed, Dh { a: self.l[1], ..Dh::default() }));
-        Chain {
-            name: "two_link".into(),
-            convention: Convention::Modified,
-            gravity: [0.0, -G, 0.0],
-            rows,
-        }
+        Chain { name: "two_link".into(), convention: Convention::Modified, gravity: [0.0, -G, 0.0], rows }
     }
 
     fn mass_matrix(&self, q: &[f64]) -> [f64; 4] {
@@ -145,8 +129,7 @@ impl TwoLink {
         let l = self.l;
         let (s1, c1, s12, c12) = (q[0].sin(), q[0].cos(), (q[0] + q[1]).sin(), (q[0] + q[1]).cos());
         let pose = [l[0] * c1 + l[1] * c12, l[0] * s1 + l[1] * s12, q[0] + q[1]];
-        let jacobian =
-            [-l[0] * s1 - l[1] * s12, l[0] * c1 + l[1] * c12, 1.0, -l[1] * s12, l[1] * c12, 1.0];
+        let jacobian = [-l[0] * s1 - l[1] * s12, l[0] * c1 + l[1] * c12, 1.0, -l[1] * s12, l[1] * c12, 1.0];
         (pose, jacobian)
     }
 }
@@ -175,11 +158,9 @@ fn two_link_standard_matches_the_textbook() {
         worst.check("M", mass_matrix(&chain, &q).as_slice(), &m, EXACT);
         worst.check("C q̇", coriolis(&chain, &q, &qd).as_slice(), &c, EXACT);
         worst.check("g", gravity(&chain, &q).as_slice(), &g, EXACT);
-        let tau: Vec<f64> =
-            (0..2).map(|i| m[i] * qdd[0] + m[2 + i] * qdd[1] + c[i] + g[i]).collect();
+        let tau: Vec<f64> = (0..2).map(|i| m[i] * qdd[0] + m[2 + i] * qdd[1] + c[i] + g[i]).collect();
         worst.check("τ", inverse_dynamics(&chain, &q, &qd, &qdd).as_slice(), &tau, EXACT);
-        let kinetic =
-            0.5 * (m[0] * qd[0] * qd[0] + 2.0 * m[1] * qd[0] * qd[1] + m[3] * qd[1] * qd[1]);
+        let kinetic = 0.5 * (m[0] * qd[0] * qd[0] + 2.0 * m[1] * qd[0] * qd[1] + m[3] * qd[1] * qd[1]);
         worst.check("T", &[kinetic_energy(&chain, &q, &qd)], &[kinetic], EXACT);
         worst.check("V", &[potential_energy(&chain, &q)], &[ARM.potential_energy(&q)], EXACT);
         let (pose, jac) = ARM.kinematics(&q);
@@ -193,9 +174,7 @@ fn two_link_modified_has_the_same_kinematics_and_dynamics() {
     let mut worst = Worst::default();
     let (standard, modified) = (ARM.standard(), ARM.modified());
     for (q, qd, qdd) in STATES {
-        let mut same = |what, of: &dyn Fn(&Chain) -> Vec<f64>| {
-            worst.check(what, &of(&modified), &of(&standard), EXACT)
-        };
+        let mut same = |what, of: &dyn Fn(&Chain) -> Vec<f64>| worst.check(what, &of(&modified), &of(&standard), EXACT);
         same("M", &|chain| mass_matrix(chain, &q).as_slice().to_vec());
         same("C q̇", &|chain| coriolis(chain, &q, &qd).as_slice().to_vec());
         same("g", &|chain| gravity(chain, &q).as_slice().to_vec());
@@ -220,21 +199,12 @@ fn payload_on_a_fixed_tool_row_adds_to_link_two() {
     let (m2, lc2, l2) = (ARM.m[1], ARM.lc[1], ARM.l[1]);
     let mass = m2 + payload_mass;
     let lc = (m2 * lc2 + payload_mass * (l2 + reach)) / mass;
-    let izz = ARM.inertia[1]
-        + m2 * (lc2 - lc).powi(2)
-        + payload_izz
-        + payload_mass * (l2 + reach - lc).powi(2);
-    let combined =
-        TwoLink { m: [ARM.m[0], mass], lc: [ARM.lc[0], lc], inertia: [ARM.inertia[0], izz], ..ARM };
+    let izz = ARM.inertia[1] + m2 * (lc2 - lc).powi(2) + payload_izz + payload_mass * (l2 + reach - lc).powi(2);
+    let combined = TwoLink { m: [ARM.m[0], mass], lc: [ARM.lc[0], lc], inertia: [ARM.inertia[0], izz], ..ARM };
     let tool_arm = TwoLink { l: [ARM.l[0], l2 + reach], ..ARM };
     for (q, qd, _) in STATES {
         worst.check("M", mass_matrix(&chain, &q).as_slice(), &combined.mass_matrix(&q), EXACT);
-        worst.check(
-            "C q̇",
-            coriolis(&chain, &q, &qd).as_slice(),
-            &combined.coriolis(&q, &qd),
-            EXACT,
-        );
+        worst.check("C q̇", coriolis(&chain, &q, &qd).as_slice(), &combined.coriolis(&q, &qd), EXACT);
         worst.check("g", gravity(&chain, &q).as_slice(), &combined.gravity(&q), EXACT);
         worst.check("V", &[potential_energy(&chain, &q)], &[combined.potential_energy(&q)], EXACT);
         let (pose, jac) = tool_arm.kinematics(&q);
@@ -251,12 +221,7 @@ fn sliders(mass: f64) -> [Chain; 2] {
         link: Some(body(mass, [0.0; 3], 0.01)),
         ..Row::new(JointKind::Prismatic, Dh { a, alpha, d: 0.1, theta: 0.0 })
     };
-    let chain = |convention, rows| Chain {
-        name: "slider".into(),
-        convention,
-        gravity: [0.0, -G, 0.0],
-        rows,
-    };
+    let chain = |convention, rows| Chain { name: "slider".into(), convention, gravity: [0.0, -G, 0.0], rows };
     // Rx(−π/2) turns z into base +y: in the modified convention inside the row, in the
     // standard one in a fixed row before it.
     let turn = Row::new(JointKind::Fixed, Dh { a: 0.2, alpha: -FRAC_PI_2, ..Dh::default() });
@@ -277,12 +242,7 @@ fn prismatic_slider_lifts_its_mass() {
             let coulomb = if qd == 0.0 { 0.0 } else { 1.5 * qd.signum() };
             let friction = 0.7 * qd + coulomb;
             let tau = (mass + 0.25) * qdd + mass * G + friction;
-            worst.check(
-                "τ",
-                inverse_dynamics(&chain, &[q], &[qd], &[qdd]).as_slice(),
-                &[tau],
-                EXACT,
-            );
+            worst.check("τ", inverse_dynamics(&chain, &[q], &[qd], &[qdd]).as_slice(), &[tau], EXACT);
             worst.check("M", mass_matrix(&chain, &[q]).as_slice(), &[mass + 0.25], EXACT);
             worst.check("g", gravity(&chain, &[q]).as_slice(), &[mass * G], EXACT);
             worst.check("C q̇", coriolis(&chain, &[q], &[qd]).as_slice(), &[0.0], EXACT);
@@ -330,8 +290,7 @@ fn lab_arm_forward_kinematics_matches_the_report() {
 
         let (s1, c1) = q[0].sin_cos();
         let transforms = row_transforms(&chain, &q);
-        let t01 =
-            [c1, s1, 0.0, 0.0, -s1, c1, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.4 * c1, 0.4 * s1, 0.0, 1.0];
+        let t01 = [c1, s1, 0.0, 0.0, -s1, c1, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.4 * c1, 0.4 * s1, 0.0, 1.0];
         worst.check("0T1", transforms[0].as_slice(), &t01, EXACT);
         worst.check(
             "0T_tool",
@@ -354,11 +313,7 @@ fn paper_two_link_torques_match_independent_engines() {
     let (l, m) = ([0.13, 0.132], [0.01808, 0.01693]);
     let rod = |i: usize| {
         let inertia = m[i] * l[i] * l[i] / 12.0;
-        Inertial {
-            mass: m[i],
-            com: [-l[i] / 2.0, 0.0, 0.0],
-            inertia: [0.0, inertia, inertia, 0.0, 0.0, 0.0],
-        }
+        Inertial { mass: m[i], com: [-l[i] / 2.0, 0.0, 0.0], inertia: [0.0, inertia, inertia, 0.0, 0.0, 0.0] }
     };
     let chain = Chain {
         name: "paper_arm".into(),
@@ -368,26 +323,14 @@ fn paper_two_link_torques_match_independent_engines() {
     };
     let theta1 = [9.36, 31.68, 58.32, 80.64, 90.0];
     let omega1 = [17.28, 25.9151, 25.9265, 17.3284, 0.107];
-    let alpha1 =
-        [12.95999999967, 4.33954069600863, -4.29372185015424, -12.8952639685857, -21.5136000001924];
-    let tau1 = [
-        0.04375811019487343,
-        0.03916918471885295,
-        0.02829493822630976,
-        0.01624222136562336,
-        0.01081582197028376,
-    ];
-    let tau2 = [
-        0.01099176839281649,
-        0.01095525369919325,
-        0.01093046967247887,
-        0.01094307097562824,
-        0.01096149729339843,
-    ];
+    let alpha1 = [12.95999999967, 4.33954069600863, -4.29372185015424, -12.8952639685857, -21.5136000001924];
+    let tau1 =
+        [0.04375811019487343, 0.03916918471885295, 0.02829493822630976, 0.01624222136562336, 0.01081582197028376];
+    let tau2 =
+        [0.01099176839281649, 0.01095525369919325, 0.01093046967247887, 0.01094307097562824, 0.01096149729339843];
     for k in 0..5 {
         // θ₂ = −θ₁ along the whole trajectory.
-        let [q, qd, qdd] =
-            [theta1[k], omega1[k], alpha1[k]].map(|v: f64| [v.to_radians(), -v.to_radians()]);
+        let [q, qd, qdd] = [theta1[k], omega1[k], alpha1[k]].map(|v: f64| [v.to_radians(), -v.to_radians()]);
         let tau = inverse_dynamics(&chain, &q, &qd, &qdd);
         // Torques of ~0.01 N·m: compare relative to their size, not to 1.
         let relative: Vec<f64> = tau.iter().zip([tau1[k], tau2[k]]).map(|(t, e)| t / e).collect();
@@ -401,8 +344,7 @@ fn forward_dynamics_inverts_inverse_dynamics() {
     let chain = ARM.standard();
     for (q, qd, qdd) in STATES {
         let tau = inverse_dynamics(&chain, &q, &qd, &qdd);
-        let solved =
-            forward_dynamics(&chain, &q, &qd, tau.as_slice()).expect("M is positive definite");
+        let solved = forward_dynamics(&chain, &q, &qd, tau.as_slice()).expect("M is positive definite");
         worst.check("q̈", solved.as_slice(), &qdd, EXACT);
     }
 }
@@ -430,12 +372,8 @@ fn planarity_accepts_planar_chains() {
     let mut tilted_and_back = ARM.standard();
     // A ±π/2 twist, a prismatic joint in the plane, a twist back and a revolute joint about z.
     tilted_and_back.rows[1].dh.alpha = FRAC_PI_2;
-    tilted_and_back
-        .rows
-        .push(Row::new(JointKind::Prismatic, Dh { a: 0.1, alpha: -FRAC_PI_2, d: 0.2, theta: PI }));
-    tilted_and_back
-        .rows
-        .push(Row::new(JointKind::Revolute, Dh { a: 0.3, alpha: PI, d: -0.1, theta: 0.4 }));
+    tilted_and_back.rows.push(Row::new(JointKind::Prismatic, Dh { a: 0.1, alpha: -FRAC_PI_2, d: 0.2, theta: PI }));
+    tilted_and_back.rows.push(Row::new(JointKind::Revolute, Dh { a: 0.3, alpha: PI, d: -0.1, theta: 0.4 }));
     for chain in [ARM.standard(), ARM.modified(), lab_arm(), tilted_and_back] {
         assert_eq!(check_planar(&chain), Ok(()), "{}", chain.name);
     }
@@ -450,12 +388,7 @@ fn planarity_reports_the_first_row_out_of_the_plane() {
     let mut tipped = ARM.standard();
     tipped.rows[0].dh.alpha = FRAC_PI_2;
     tipped.rows.push(revolute(0.1, 0.0, None));
-    check_not_planar(
-        &tipped,
-        1,
-        JointKind::Revolute,
-        "row 1 (revolute): its axis tilts out of the base z direction",
-    );
+    check_not_planar(&tipped, 1, JointKind::Revolute, "row 1 (revolute): its axis tilts out of the base z direction");
 
     // In the modified convention a row's own twist moves its axis.
     let mut own_twist = ARM.modified();
@@ -465,12 +398,7 @@ fn planarity_reports_the_first_row_out_of_the_plane() {
     // A standard prismatic first row slides along base z.
     let mut vertical = ARM.standard();
     vertical.rows.insert(0, Row::new(JointKind::Prismatic, Dh { a: 0.1, ..Dh::default() }));
-    check_not_planar(
-        &vertical,
-        0,
-        JointKind::Prismatic,
-        "row 0 (prismatic): its axis leaves the base x–y plane",
-    );
+    check_not_planar(&vertical, 0, JointKind::Prismatic, "row 0 (prismatic): its axis leaves the base x–y plane");
 
     // A fixed row (not reported itself) turned by θ = π/4 about a horizontal z, then twisted:
     // the following axis points neither along z nor into the plane.

@@ -82,8 +82,7 @@ fn random_row(rng: &mut impl Rng, convention: Convention, heading: &mut Heading)
         if rng.gen_bool(0.3) {
             row.limits = Some([-rng.gen_range(0.5..3.0), rng.gen_range(0.5..3.0)]);
         }
-        row.friction =
-            Friction { viscous: rng.gen_range(0.0..0.5), coulomb: rng.gen_range(0.0..0.3) };
+        row.friction = Friction { viscous: rng.gen_range(0.0..0.5), coulomb: rng.gen_range(0.0..0.3) };
         if rng.gen_bool(0.5) {
             row.armature = rng.gen_range(0.05..0.3);
         }
@@ -104,19 +103,11 @@ fn random_inertial(rng: &mut impl Rng) -> Inertial {
     let [sx, sy, sz] = [(); 3].map(|()| mass * rng.gen_range(0.001..0.05));
     let principal = [sy + sz, sx + sz, sx + sy];
     let rotation = random_rotation(rng);
-    let tensor =
-        |i: usize, j: usize| (0..3).map(|k| rotation[i][k] * principal[k] * rotation[j][k]).sum();
+    let tensor = |i: usize, j: usize| (0..3).map(|k| rotation[i][k] * principal[k] * rotation[j][k]).sum();
     Inertial {
         mass,
         com,
-        inertia: [
-            tensor(0, 0),
-            tensor(1, 1),
-            tensor(2, 2),
-            tensor(0, 1),
-            tensor(0, 2),
-            tensor(1, 2),
-        ],
+        inertia: [tensor(0, 0), tensor(1, 1), tensor(2, 2), tensor(0, 1), tensor(0, 2), tensor(1, 2)],
     }
 }
 
@@ -141,8 +132,7 @@ pub fn random_chain(rng: &mut impl Rng) -> Chain {
     let row_count = rng.gen_range(1..=8);
     let rows = loop {
         let mut heading = Heading::Upright;
-        let rows: Vec<Row> =
-            (0..row_count).map(|_| random_row(rng, convention, &mut heading)).collect();
+        let rows: Vec<Row> = (0..row_count).map(|_| random_row(rng, convention, &mut heading)).collect();
         // With the tool's x axis along base z, φ = atan2(R₁₀, R₀₀) would be atan2(0, 0).
         let tool_phi_defined = heading != Heading::LyingXUp;
         if tool_phi_defined && rows.iter().any(|row| row.kind != JointKind::Fixed) {
@@ -199,8 +189,7 @@ pub fn to_toml(chain: &Chain) -> String {
             let [ixx, iyy, izz, ixy, ixz, iyz] = link.inertia;
             let _ = writeln!(text, "\n[joints.link]\nmass = {:?}", link.mass);
             let _ = writeln!(text, "com = [{cx:?}, {cy:?}, {cz:?}]");
-            let _ =
-                writeln!(text, "inertia = [{ixx:?}, {iyy:?}, {izz:?}, {ixy:?}, {ixz:?}, {iyz:?}]");
+            let _ = writeln!(text, "inertia = [{ixx:?}, {iyy:?}, {izz:?}, {ixy:?}, {ixz:?}, {iyz:?}]");
         }
     }
     text

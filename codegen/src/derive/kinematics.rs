@@ -48,23 +48,16 @@ type Transform = ([[TrigPoly; 3]; 3], [TrigPoly; 3]);
 
 fn identity(n: usize) -> Transform {
     let entry = |i: usize, j: usize| TrigPoly::constant(n, if i == j { 1.0 } else { 0.0 });
-    (
-        std::array::from_fn(|i| std::array::from_fn(|j| entry(i, j))),
-        std::array::from_fn(|_| TrigPoly::zero(n)),
-    )
+    (std::array::from_fn(|i| std::array::from_fn(|j| entry(i, j))), std::array::from_fn(|_| TrigPoly::zero(n)))
 }
 
 /// `a · b` for rigid transforms.
 fn compose(a: &Transform, b: &Transform) -> Transform {
     let n = a.1[0].angles();
     let rotation = std::array::from_fn(|i| {
-        std::array::from_fn(|j| {
-            (0..3).fold(TrigPoly::zero(n), |sum, k| sum.add(&a.0[i][k].mul(&b.0[k][j])))
-        })
+        std::array::from_fn(|j| (0..3).fold(TrigPoly::zero(n), |sum, k| sum.add(&a.0[i][k].mul(&b.0[k][j]))))
     });
-    let origin = std::array::from_fn(|i| {
-        (0..3).fold(a.1[i].clone(), |sum, k| sum.add(&a.0[i][k].mul(&b.1[k])))
-    });
+    let origin = std::array::from_fn(|i| (0..3).fold(a.1[i].clone(), |sum, k| sum.add(&a.0[i][k].mul(&b.1[k]))));
     (rotation, origin)
 }
 
@@ -82,10 +75,7 @@ fn screw_z(c: TrigPoly, s: TrigPoly, d: TrigPoly) -> Transform {
 fn screw_x(n: usize, a: f64, alpha: f64) -> Transform {
     let (ca, sa) = constant_cos_sin(alpha);
     let k = |v: f64| TrigPoly::constant(n, v);
-    (
-        [[k(1.0), k(0.0), k(0.0)], [k(0.0), k(ca), k(-sa)], [k(0.0), k(sa), k(ca)]],
-        [k(a), k(0.0), k(0.0)],
-    )
+    ([[k(1.0), k(0.0), k(0.0)], [k(0.0), k(ca), k(-sa)], [k(0.0), k(sa), k(ca)]], [k(a), k(0.0), k(0.0)])
 }
 
 /// The row's transform from the previous frame, with joint variable `joint` where it moves.
@@ -159,10 +149,8 @@ fn phase(r00: &TrigPoly, r10: &TrigPoly) -> Option<Phase> {
     let has_constant = [r00, r10].iter().any(|p| p.terms().any(|(basis, _)| basis.harmonic.is_one()));
     let sign = d * a - b * c;
     let consistent = (sign.abs() - 1.0).abs() < 1e-9 && (d - sign * a).abs() < 1e-9 && (b + sign * c).abs() < 1e-9;
-    (consistent && !has_constant).then(|| Phase {
-        freq: freq.iter().map(|&k| k * sign.round() as i32).collect(),
-        offset: c.atan2(a),
-    })
+    (consistent && !has_constant)
+        .then(|| Phase { freq: freq.iter().map(|&k| k * sign.round() as i32).collect(), offset: c.atan2(a) })
 }
 
 /// The joint axis of each joint (base frame), zero for prismatic joints: the angular-velocity
@@ -198,9 +186,7 @@ pub fn joint_rows(chain: &Chain) -> Vec<usize> {
 
 /// `∂p/∂qⱼ` for each joint, as `[x, y, z]`.
 pub fn linear_jacobian(point: &[TrigPoly; 3], symbols: &Symbols) -> Vec<[TrigPoly; 3]> {
-    (0..symbols.dof())
-        .map(|j| std::array::from_fn(|k| symbols.d_position(&point[k], j)))
-        .collect()
+    (0..symbols.dof()).map(|j| std::array::from_fn(|k| symbols.d_position(&point[k], j))).collect()
 }
 
 /// The tool frame's planar Jacobian: rows `vx`, `vy`, `ωz`.

@@ -62,10 +62,7 @@ impl Dynamics {
             let jw: Vec<[TrigPoly; 3]> = (0..dof)
                 .map(|j| if moves(j) { axes[j].clone() } else { std::array::from_fn(|_| zero.clone()) })
                 .collect();
-            let iw: Vec<[TrigPoly; 3]> = jw
-                .iter()
-                .map(|w| std::array::from_fn(|a| dot(&inertia[a], w)))
-                .collect();
+            let iw: Vec<[TrigPoly; 3]> = jw.iter().map(|w| std::array::from_fn(|a| dot(&inertia[a], w))).collect();
             for i in 0..dof {
                 for j in i..dof {
                     let translation = dot(&jv[i], &jv[j]).scale(link.mass);
@@ -80,11 +77,10 @@ impl Dynamics {
         for (j, row) in armature.enumerate() {
             mass_matrix[j][j] = mass_matrix[j][j].add(&TrigPoly::constant(dof, row.armature));
         }
-        for i in 0..dof {
-            for j in 0..i {
-                mass_matrix[i][j] = mass_matrix[j][i].clone();
-            }
-        }
+        // The lower triangle mirrors the upper one.
+        let upper = mass_matrix;
+        let mass_matrix: Vec<Vec<TrigPoly>> =
+            (0..dof).map(|i| (0..dof).map(|j| upper[i.min(j)][i.max(j)].clone()).collect()).collect();
 
         let qd: Vec<TrigPoly> = (0..dof).map(|j| symbols.rate(Quantity::Velocity, j)).collect();
         // ∂M/∂q_k, once per k.
@@ -162,7 +158,10 @@ mod tests {
             let (chain, [l1, _, lc1, lc2, m1, m2, i1, i2]) = two_link(convention);
             let m = Model::derive(&chain).mass_matrix;
             let expected = [
-                [(i1 + i2 + m1 * lc1 * lc1 + m2 * (l1 * l1 + lc2 * lc2), 2.0 * m2 * l1 * lc2), (i2 + m2 * lc2 * lc2, m2 * l1 * lc2)],
+                [
+                    (i1 + i2 + m1 * lc1 * lc1 + m2 * (l1 * l1 + lc2 * lc2), 2.0 * m2 * l1 * lc2),
+                    (i2 + m2 * lc2 * lc2, m2 * l1 * lc2),
+                ],
                 [(i2 + m2 * lc2 * lc2, m2 * l1 * lc2), (i2 + m2 * lc2 * lc2, 0.0)],
             ];
             for i in 0..2 {
@@ -196,7 +195,9 @@ mod tests {
                 // Ṁ_ij = Σ_k ∂M_ij/∂q_k q̇_k, symbolically.
                 let mdot = |i: usize, j: usize| {
                     (0..2).fold(TrigPoly::zero(2), |sum, k| {
-                        sum.add(&symbols.d_position(&model.mass_matrix[i][j], k).mul(&symbols.rate(Quantity::Velocity, k)))
+                        sum.add(
+                            &symbols.d_position(&model.mass_matrix[i][j], k).mul(&symbols.rate(Quantity::Velocity, k)),
+                        )
                     })
                 };
                 let n_ij = mdot(i, j).sub(&model.coriolis_matrix[i][j].scale(2.0));

@@ -94,8 +94,7 @@ pub(super) struct Link {
 /// The fields of the top level, in documentation order.
 pub const TOP_FIELDS: &[&str] = &["name", "convention", "gravity", "angles", "joints"];
 /// The fields of a `[[joints]]` row.
-pub const JOINT_FIELDS: &[&str] =
-    &["type", "a", "alpha", "d", "theta", "limits", "friction", "armature", "link"];
+pub const JOINT_FIELDS: &[&str] = &["type", "a", "alpha", "d", "theta", "limits", "friction", "armature", "link"];
 /// The fields of `friction`.
 pub const FRICTION_FIELDS: &[&str] = &["viscous", "coulomb"];
 /// The fields of `link`.
@@ -131,11 +130,9 @@ fn expected(in_row: bool, field: &str) -> Option<&'static str> {
         (true, "limits") => "an array of 2 numbers",
         (true, "link.inertia") => "an array of 6 numbers",
         (true, "" | "friction" | "link") => "a table",
-        (
-            true,
-            "a" | "alpha" | "d" | "theta" | "armature" | "friction.viscous" | "friction.coulomb"
-            | "link.mass",
-        ) => "a number",
+        (true, "a" | "alpha" | "d" | "theta" | "armature" | "friction.viscous" | "friction.coulomb" | "link.mass") => {
+            "a number"
+        }
         _ => return None,
     })
 }
@@ -158,9 +155,7 @@ impl Place {
     /// Reads a path of keys and indices such as `joints[2].link.mass`.
     fn new(path: &[Segment], found: Option<&'static str>) -> Place {
         let (row, rest) = match path {
-            [Segment::Key(joints), Segment::Index(row), rest @ ..] if joints == "joints" => {
-                (Some(*row), rest)
-            }
+            [Segment::Key(joints), Segment::Index(row), rest @ ..] if joints == "joints" => (Some(*row), rest),
             _ => (None, path),
         };
         let mut keys = Vec::new();
@@ -201,13 +196,7 @@ fn translate(error: &toml::de::Error, source: &str, file: &Path) -> Error {
         let field = place.field.clone();
         let table = field.rsplit_once('.').map_or("", |(table, _)| table);
         let known = fields(in_row, table);
-        return Error::Field {
-            file,
-            location,
-            row,
-            field,
-            problem: FieldProblem::Unknown { known },
-        };
+        return Error::Field { file, location, row, field, problem: FieldProblem::Unknown { known } };
     }
     if let Some(name) = quoted_after(&message, "missing field `") {
         // The span is the table that lacks the field: the innermost table there that should
@@ -229,8 +218,7 @@ fn translate(error: &toml::de::Error, source: &str, file: &Path) -> Error {
         };
     }
     if let Some(found) = quoted_after(&message, "unknown variant `") {
-        let problem =
-            FieldProblem::UnknownVariant { found: found.into(), known: variants(&place.field) };
+        let problem = FieldProblem::UnknownVariant { found: found.into(), known: variants(&place.field) };
         return Error::Field { file, location, row, field: place.field, problem };
     }
     // "wanted string or table" is what a non-string gets where a word is expected.

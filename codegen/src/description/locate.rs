@@ -80,19 +80,13 @@ fn node_at<'a>(root: &'a Table, path: &[Segment]) -> Option<Node<'a>> {
     let mut node = Node::Table(root);
     for segment in path {
         node = match (node, segment) {
-            (Node::Table(table) | Node::Item(Item::Table(table)), Segment::Key(key)) => {
-                Node::Item(table.get(key)?)
-            }
-            (Node::Item(Item::ArrayOfTables(tables)), Segment::Index(index)) => {
-                Node::Table(tables.get(*index)?)
-            }
-            (Node::Item(Item::Value(value)) | Node::Value(value), segment) => {
-                match (value, segment) {
-                    (Value::InlineTable(table), Segment::Key(key)) => Node::Value(table.get(key)?),
-                    (Value::Array(array), Segment::Index(index)) => Node::Value(array.get(*index)?),
-                    _ => return None,
-                }
-            }
+            (Node::Table(table) | Node::Item(Item::Table(table)), Segment::Key(key)) => Node::Item(table.get(key)?),
+            (Node::Item(Item::ArrayOfTables(tables)), Segment::Index(index)) => Node::Table(tables.get(*index)?),
+            (Node::Item(Item::Value(value)) | Node::Value(value), segment) => match (value, segment) {
+                (Value::InlineTable(table), Segment::Key(key)) => Node::Value(table.get(key)?),
+                (Value::Array(array), Segment::Index(index)) => Node::Value(array.get(*index)?),
+                _ => return None,
+            },
             _ => return None,
         };
     }

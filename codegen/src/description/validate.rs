@@ -103,8 +103,7 @@ pub(super) fn chain(description: &Description, source: &str, file: &Path) -> Res
     }
     if joints.len() > MAX_ROWS {
         let location = check.at(joints[MAX_ROWS].span());
-        return Err(check
-            .chain_error(location, ChainProblem::TooLong { rows: joints.len(), max: MAX_ROWS }));
+        return Err(check.chain_error(location, ChainProblem::TooLong { rows: joints.len(), max: MAX_ROWS }));
     }
     let rows = joints
         .iter()
@@ -130,7 +129,36 @@ pub(super) fn chain(description: &Description, source: &str, file: &Path) -> Res
             reason: not_planar.reason.to_owned(),
         });
     }
+    if let Some(joint) = first_joint_without_inertia(&chain) {
+        let row = chain.joint_indices().iter().position(|&j| j == Some(joint)).unwrap_or(0);
+        let location = joints.get(row).and_then(|joint| check.at(joint.span()));
+        return Err(Error::Chain { file: file.to_owned(), location, problem: ChainProblem::MovesNoInertia { row } });
+    }
     Ok(chain)
+}
+
+/// The first joint whose LDLᵀ pivot of `M(q)` vanishes at q = 0 or at a generic configuration:
+/// it moves no mass or inertia that the joints before it do not already move, so `M` is
+/// singular and forward dynamics undefined.
+fn first_joint_without_inertia(chain: &Chain) -> Option<usize> {
+    let n = chain.dof();
+    let generic: Vec<f64> = (0..n).map(|j| 0.3 + 0.71 * j as f64).collect();
+    [vec![0.0; n], generic].iter().find_map(|q| {
+        let m = eomgen_runtime::reference::mass_matrix(chain, q);
+        let scale = (0..n).map(|j| m[(j, j)].abs()).fold(f64::MIN_POSITIVE, f64::max);
+        let mut l = vec![vec![0.0; n]; n];
+        let mut d = vec![0.0; n];
+        for j in 0..n {
+            d[j] = m[(j, j)] - (0..j).map(|k| l[j][k] * l[j][k] * d[k]).sum::<f64>();
+            if d[j] <= 1e-12 * scale {
+                return Some(j);
+            }
+            for i in j + 1..n {
+                l[i][j] = (m[(i, j)] - (0..j).map(|k| l[i][k] * l[j][k] * d[k]).sum::<f64>()) / d[j];
+            }
+        }
+        None
+    })
 }
 
 /// The context of the checks: the text, the file and the row being checked.
@@ -175,12 +203,7 @@ impl Check<'_> {
     }
 
     /// An optional number, zero when absent.
-    fn optional(
-        &self,
-        number: &Option<Number>,
-        field: &str,
-        quantity: Quantity,
-    ) -> Result<f64, Error> {
+    fn optional(&self, number: &Option<Number>, field: &str, quantity: Quantity) -> Result<f64, Error> {
         number.as_ref().map_or(Ok(0.0), |number| self.number(number, field, quantity))
     }
 
@@ -188,9 +211,7 @@ impl Check<'_> {
     fn non_negative(&self, number: &Option<Number>, field: &str) -> Result<f64, Error> {
         let value = self.optional(number, field, Quantity::Coefficient)?;
         match number {
-            Some(number) if value < 0.0 => {
-                Err(self.value_error(number.span(), field, ValueProblem::Negative(value)))
-            }
+            Some(number) if value < 0.0 => Err(self.value_error(number.span(), field, ValueProblem::Negative(value))),
             _ => Ok(value),
         }
     }
@@ -270,19 +291,15 @@ impl Check<'_> {
 
     /// A fixed row has no joint variable, so nothing may describe its motion.
     fn nothing_moves(&self, joint: &Joint) -> Result<(), Error> {
-        let on_fixed = |span: Range<usize>, field: &str| {
-            Err(self.value_error(span, field, ValueProblem::NotOnFixedRow))
-        };
+        let on_fixed =
+            |span: Range<usize>, field: &str| Err(self.value_error(span, field, ValueProblem::NotOnFixedRow));
         if let Some(limits) = &joint.limits {
             return on_fixed(limits.span(), "limits");
         }
         if let Some(friction) = &joint.friction {
-            let coefficient =
-                [(&friction.viscous, "friction.viscous"), (&friction.coulomb, "friction.coulomb")]
-                    .into_iter()
-                    .find_map(|(number, field)| {
-                        number.as_ref().map(|number| (number.span(), field))
-                    });
+            let coefficient = [(&friction.viscous, "friction.viscous"), (&friction.coulomb, "friction.coulomb")]
+                .into_iter()
+                .find_map(|(number, field)| number.as_ref().map(|number| (number.span(), field)));
             let (span, field) = coefficient.unwrap_or((joint.kind.span(), "friction"));
             return on_fixed(span, field);
         }
@@ -298,21 +315,13 @@ impl Check<'_> {
         let com = self.array::<3>(&link.com, "link.com", Quantity::Length)?;
         let inertia = self.array::<6>(&link.inertia, "link.inertia", Quantity::Inertia)?;
         if mass < 0.0 {
-            return Err(self.value_error(
-                link.mass.span(),
-                "link.mass",
-                ValueProblem::NegativeMass(mass),
-            ));
+            return Err(self.value_error(link.mass.span(), "link.mass", ValueProblem::NegativeMass(mass)));
         }
         if mass == 0.0 {
             if inertia.iter().all(|&entry| entry == 0.0) {
                 return Ok(None);
             }
-            return Err(self.value_error(
-                link.mass.span(),
-                "link.mass",
-                ValueProblem::ZeroMassWithInertia,
-            ));
+            return Err(self.value_error(link.mass.span(), "link.mass", ValueProblem::ZeroMassWithInertia));
         }
         if let Some(problem) = inertia_problem(&inertia) {
             return Err(self.value_error(link.inertia.span(), "link.inertia", problem));
@@ -342,11 +351,11 @@ fn inertia_problem(inertia: &[f64; 6]) -> Option<ValueProblem> {
 /// Rust keywords (strict, reserved and edition-dependent, up to 2024) and the standard crates a
 /// module of that name would shadow.
 const RESERVED: &[&str] = &[
-    "as", "async", "await", "break", "const", "continue", "crate", "dyn", "else", "enum", "extern",
-    "false", "fn", "for", "gen", "if", "impl", "in", "let", "loop", "match", "mod", "move", "mut",
-    "pub", "ref", "return", "self", "static", "struct", "super", "trait", "true", "try", "type",
-    "unsafe", "use", "where", "while", "abstract", "become", "box", "do", "final", "macro",
-    "override", "priv", "typeof", "unsized", "virtual", "yield", "std", "core", "alloc",
+    "as", "async", "await", "break", "const", "continue", "crate", "dyn", "else", "enum", "extern", "false", "fn",
+    "for", "gen", "if", "impl", "in", "let", "loop", "match", "mod", "move", "mut", "pub", "ref", "return", "self",
+    "static", "struct", "super", "trait", "true", "try", "type", "unsafe", "use", "where", "while", "abstract",
+    "become", "box", "do", "final", "macro", "override", "priv", "typeof", "unsized", "virtual", "yield", "std",
+    "core", "alloc",
 ];
 
 /// Why `name` cannot be the generated module's name, if it cannot.
@@ -421,10 +430,7 @@ mod tests {
         assert_eq!(inertia_problem(&[0.0, 2.5e-5, 2.5e-5, 0.0, 0.0, 0.0]), None);
         assert_eq!(inertia_problem(&[1.0, 1.0, 1.0, 0.0, 0.0, 0.0]), None);
         assert_eq!(inertia_problem(&[0.0; 6]), None);
-        assert!(matches!(
-            inertia_problem(&[1.0, 1.0, 3.0, 0.0, 0.0, 0.0]),
-            Some(ValueProblem::InertiaTriangle { .. })
-        ));
+        assert!(matches!(inertia_problem(&[1.0, 1.0, 3.0, 0.0, 0.0, 0.0]), Some(ValueProblem::InertiaTriangle { .. })));
         assert!(matches!(
             inertia_problem(&[1.0, 1.0, 1.0, 2.0, 0.0, 0.0]),
             Some(ValueProblem::InertiaNotPositive { .. })

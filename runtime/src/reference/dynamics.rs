@@ -6,9 +6,7 @@
 use nalgebra::{DMatrix, DVector, Matrix6, Point3, Vector3, Vector6};
 
 use super::kinematics::{RowParts, joint_twist, row_poses};
-use super::spatial::{
-    cross_force, cross_motion, motion_transform, spatial_inertia, spatial_vector,
-};
+use super::spatial::{cross_force, cross_motion, motion_transform, spatial_inertia, spatial_vector};
 use super::{assert_dof, joint_rows, rows_with_joints};
 use crate::chain::Chain;
 
@@ -66,12 +64,7 @@ struct BodyMotion {
 /// The forward pass: each body's velocity and acceleration for joint velocities `qd` and
 /// accelerations `qdd`, with the base at rest but accelerating by `base_acceleration`
 /// (base coordinates).
-fn body_motions(
-    bodies: &[Body],
-    qd: &[f64],
-    qdd: &[f64],
-    base_acceleration: Vector6<f64>,
-) -> Vec<BodyMotion> {
+fn body_motions(bodies: &[Body], qd: &[f64], qdd: &[f64], base_acceleration: Vector6<f64>) -> Vec<BodyMotion> {
     let mut velocity = Vector6::zeros();
     let mut acceleration = base_acceleration;
     bodies
@@ -79,9 +72,8 @@ fn body_motions(
         .map(|body| {
             let joint_velocity = body.joint_motion(qd);
             velocity = body.from_parent * velocity + joint_velocity;
-            acceleration = body.from_parent * acceleration
-                + body.joint_motion(qdd)
-                + cross_motion(&velocity) * joint_velocity;
+            acceleration =
+                body.from_parent * acceleration + body.joint_motion(qdd) + cross_motion(&velocity) * joint_velocity;
             BodyMotion { velocity, acceleration }
         })
         .collect()
@@ -89,13 +81,7 @@ fn body_motions(
 
 /// RNEA for the rigid bodies alone (no armature, no friction) under gravitational acceleration
 /// `gravity` (m/s², base frame): `M_rb(q) q̈ + C(q, q̇) q̇ + g(q)`.
-fn rigid_body_torques(
-    chain: &Chain,
-    q: &[f64],
-    qd: &[f64],
-    qdd: &[f64],
-    gravity: Vector3<f64>,
-) -> DVector<f64> {
+fn rigid_body_torques(chain: &Chain, q: &[f64], qd: &[f64], qdd: &[f64], gravity: Vector3<f64>) -> DVector<f64> {
     let bodies = bodies(chain, q);
     // Gravity acts on every body as if the base accelerated upwards at −gravity.
     let motions = body_motions(&bodies, qd, qdd, spatial_vector(&Vector3::zeros(), &-gravity));
@@ -127,13 +113,8 @@ pub fn inverse_dynamics(chain: &Chain, q: &[f64], qd: &[f64], qdd: &[f64]) -> DV
     assert_dof(chain, "q", q);
     assert_dof(chain, "qd", qd);
     assert_dof(chain, "qdd", qdd);
-    let rotor_torques = DVector::from_iterator(
-        chain.dof(),
-        joint_rows(chain).map(|(k, row)| row.armature * qdd[k]),
-    );
-    rigid_body_torques(chain, q, qd, qdd, Vector3::from(chain.gravity))
-        + rotor_torques
-        + friction(chain, qd)
+    let rotor_torques = DVector::from_iterator(chain.dof(), joint_rows(chain).map(|(k, row)| row.armature * qdd[k]));
+    rigid_body_torques(chain, q, qd, qdd, Vector3::from(chain.gravity)) + rotor_torques + friction(chain, qd)
 }
 
 /// The gravity torques `g(q) = ∂V/∂q` (N·m, N for prismatic) at joint positions `q`.
@@ -153,10 +134,7 @@ pub fn coriolis(chain: &Chain, q: &[f64], qd: &[f64]) -> DVector<f64> {
 /// The joint friction torques (N·m, N for prismatic) at joint velocities `qd`.
 pub fn friction(chain: &Chain, qd: &[f64]) -> DVector<f64> {
     assert_dof(chain, "qd", qd);
-    DVector::from_iterator(
-        chain.dof(),
-        joint_rows(chain).map(|(k, row)| row.friction.torque(qd[k])),
-    )
+    DVector::from_iterator(chain.dof(), joint_rows(chain).map(|(k, row)| row.friction.torque(qd[k])))
 }
 
 /// The joint-space mass matrix `M(q)` (kg·m², kg, kg·m mixed) by the composite-rigid-body

@@ -36,11 +36,7 @@ impl fmt::Display for NotPlanar {
             JointKind::Fixed => "fixed",
         };
         let [x, y, z] = self.axis;
-        write!(
-            f,
-            "row {} ({kind}): {} (its axis is [{x:.3}, {y:.3}, {z:.3}] in the base frame)",
-            self.row, self.reason
-        )
+        write!(f, "row {} ({kind}): {} (its axis is [{x:.3}, {y:.3}, {z:.3}] in the base frame)", self.row, self.reason)
     }
 }
 
@@ -81,8 +77,7 @@ pub fn check_planar(chain: &Chain) -> Result<(), NotPlanar> {
 fn test_configurations(dof: usize) -> impl Iterator<Item = Vec<f64>> {
     const GOLDEN: f64 = 0.618_033_988_749_894_9;
     let zero = std::iter::once(vec![0.0; dof]);
-    let generic = (1..=GENERIC_CONFIGURATIONS).map(move |c| {
-        (0..dof).map(|k| PI * (2.0 * ((c * dof + k) as f64 * GOLDEN).fract() - 1.0)).collect()
-    });
+    let generic = (1..=GENERIC_CONFIGURATIONS)
+        .map(move |c| (0..dof).map(|k| PI * (2.0 * ((c * dof + k) as f64 * GOLDEN).fract() - 1.0)).collect());
     zero.chain(generic)
 }

@@ -74,10 +74,7 @@ mod tests {
     use nalgebra::{Translation3, UnitQuaternion};
 
     fn some_pose() -> Isometry3<f64> {
-        Isometry3::from_parts(
-            Translation3::new(0.3, -0.7, 1.1),
-            UnitQuaternion::from_euler_angles(0.4, -1.2, 2.3),
-        )
+        Isometry3::from_parts(Translation3::new(0.3, -0.7, 1.1), UnitQuaternion::from_euler_angles(0.4, -1.2, 2.3))
     }
 
     #[test]
@@ -96,10 +93,7 @@ mod tests {
         let in_a = spatial_vector(&omega, &Vector3::zeros());
         let in_b = motion_transform(&pose) * in_a;
         let rotation_ba = pose.rotation.inverse();
-        let expected = spatial_vector(
-            &(rotation_ba * omega),
-            &(rotation_ba * omega.cross(&pose.translation.vector)),
-        );
+        let expected = spatial_vector(&(rotation_ba * omega), &(rotation_ba * omega.cross(&pose.translation.vector)));
         assert!((in_b - expected).amax() < 1e-14);
     }
 

@@ -1,0 +1,11 @@
+#!/usr/bin/env bash
+# Every test of the project: CasADi set up in a virtual environment inside the build folder
+# (for the independent cross-check), formatting, clippy on everything (generated code
+# included, warnings denied), then the whole workspace's tests.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+EOMGEN_PYTHON="$(bash scripts/casadi-env.sh | tail -n 1)"
+export EOMGEN_PYTHON
+cargo fmt --all --check
+cargo clippy --workspace --all-targets --locked -- -D warnings
+cargo test --workspace --locked

@@ -1,0 +1,297 @@
+#!/usr/bin/env python3
+"""An independent model of eomgen's robot descriptions in CasADi, for cross-checking.
+
+It shares nothing with eomgen but the description file: it reads the TOML itself, builds the
+chain's frames from the DH rows as CasADi SX expressions, forms the Lagrangian from each body's
+centre-of-mass position and rotation (angular velocities come from automatic differentiation
+of the rotation matrices, not from joint axes) and differentiates it.
+
+Input (stdin, JSON):
+    {"cases": [{"description": "robots/arm.toml",
+                "states": [{"q": [...], "qd": [...], "qdd": [...]}, ...]}, ...]}
+Output (stdout, JSON), one list per case, one entry per state:
+    {"results": [[{"tool_pose": [x, y, phi], "jacobian": [[...], [...], [...]],
+                   "mass_matrix": [[...], ...], "coriolis": [...], "gravity": [...],
+                   "tau": [...]}, ...], ...]}
+where "coriolis" is C(q, qd) qd and "tau" = M qdd + C qd + g + friction.
+
+With `--export-c DIR`, also writes CasADi-generated C of each case's inverse dynamics to DIR.
+"""
+
+import argparse
+import json
+import math
+import re
+import sys
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import casadi as ca
+
+
+# --------------------------------------------------------------------------------------------
+# Reading a description
+
+
+@dataclass
+class Body:
+    """Mass properties in the frame of the row that carries the body."""
+
+    mass: float
+    com: list  # [x, y, z]
+    inertia: list  # 3x3 about the centre of mass
+
+
+@dataclass
+class Row:
+    """One DH row, angles in radians."""
+
+    kind: str  # "revolute" | "prismatic" | "fixed"
+    a: float
+    alpha: float
+    d: float
+    theta: float
+    viscous: float = 0.0
+    coulomb: float = 0.0
+    armature: float = 0.0
+    body: Body | None = None
+
+
+@dataclass
+class Description:
+    name: str
+    convention: str  # "standard" | "modified"
+    gravity: list
+    rows: list = field(default_factory=list)
+
+    @property
+    def dof(self):
+        return sum(row.kind != "fixed" for row in self.rows)
+
+
+def inertia_tensor(six):
+    """[ixx, iyy, izz, ixy, ixz, iyz] as a symmetric 3x3 tensor."""
+    ixx, iyy, izz, ixy, ixz, iyz = six
+    return [[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]]
+
+
+def read_description(path):
+    """Parses a robot description file (the subset of fields the dynamics depend on)."""
+    with open(path, "rb") as file:
+        doc = tomllib.load(file)
+    convention = doc["convention"]
+    if convention not in ("standard", "modified"):
+        raise ValueError(f"{path}: unknown convention {convention!r}")
+    angles = doc.get("angles", "radians")
+    if angles not in ("radians", "degrees"):
+        raise ValueError(f"{path}: unknown angles {angles!r}")
+    to_rad = math.radians if angles == "degrees" else float
+
+    rows = []
+    for joint in doc.get("joints", []):
+        kind = joint["type"]
+        if kind not in ("revolute", "prismatic", "fixed"):
+            raise ValueError(f"{path}: unknown joint type {kind!r}")
+        friction = joint.get("friction", {})
+        link = joint.get("link")
+        body = None
+        if link is not None:
+            body = Body(float(link["mass"]), [float(c) for c in link["com"]],
+                        inertia_tensor([float(i) for i in link["inertia"]]))
+        rows.append(Row(
+            kind=kind,
+            a=float(joint.get("a", 0.0)),
+            alpha=to_rad(joint.get("alpha", 0.0)),
+            d=float(joint.get("d", 0.0)),
+            theta=to_rad(joint.get("theta", 0.0)),
+            viscous=float(friction.get("viscous", 0.0)),
+            coulomb=float(friction.get("coulomb", 0.0)),
+            armature=float(joint.get("armature", 0.0)),
+            body=body,
+        ))
+    gravity = [float(g) for g in doc.get("gravity", [0.0, -9.81, 0.0])]
+    return Description(doc["name"], convention, gravity, rows)
+
+
+# --------------------------------------------------------------------------------------------
+# Kinematics
+
+
+def rot_z(angle):
+    c, s = ca.cos(angle), ca.sin(angle)
+    return ca.vertcat(ca.horzcat(c, -s, 0, 0), ca.horzcat(s, c, 0, 0),
+                      ca.horzcat(0, 0, 1, 0), ca.horzcat(0, 0, 0, 1))
+
+
+def rot_x(angle):
+    c, s = ca.cos(angle), ca.sin(angle)
+    return ca.vertcat(ca.horzcat(1, 0, 0, 0), ca.horzcat(0, c, -s, 0),
+                      ca.horzcat(0, s, c, 0), ca.horzcat(0, 0, 0, 1))
+
+
+def trans(x, y, z):
+    return ca.vertcat(ca.horzcat(1, 0, 0, x), ca.horzcat(0, 1, 0, y),
+                      ca.horzcat(0, 0, 1, z), ca.horzcat(0, 0, 0, 1))
+
+
+def row_transform(convention, a, alpha, d, theta):
+    """The transform from the frame before a row to the frame after it."""
+    if convention == "standard":
+        return rot_z(theta) @ trans(0, 0, d) @ trans(a, 0, 0) @ rot_x(alpha)
+    return rot_x(alpha) @ trans(a, 0, 0) @ rot_z(theta) @ trans(0, 0, d)
+
+
+def frames(description, q):
+    """The base-frame transform of the frame after each row, as SX in the joint variables q."""
+    transform = ca.SX.eye(4)
+    result = []
+    j = 0
+    for row in description.rows:
+        theta, d = row.theta, row.d
+        if row.kind == "revolute":
+            theta = theta + q[j]
+        elif row.kind == "prismatic":
+            d = d + q[j]
+        if row.kind != "fixed":
+            j += 1
+        transform = transform @ row_transform(description.convention, row.a, row.alpha, d, theta)
+        result.append(transform)
+    return result
+
+
+def time_derivative(expr, q, qd):
+    """d/dt of an expression in q along the joint velocities qd (same shape as expr)."""
+    flat = ca.vec(expr)
+    return ca.reshape(ca.jacobian(flat, q) @ qd, expr.shape[0], expr.shape[1])
+
+
+def angular_velocity(rotation, q, qd):
+    """ω in base coordinates, from the skew-symmetric part of Ṙ Rᵀ."""
+    omega = time_derivative(rotation, q, qd) @ rotation.T
+    skew = 0.5 * (omega - omega.T)
+    return ca.vertcat(skew[2, 1], skew[0, 2], skew[1, 0])
+
+
+# --------------------------------------------------------------------------------------------
+# Dynamics
+
+
+def energies(description, q, qd):
+    """Kinetic and potential energy of the chain as SX in q, qd."""
+    kinetic = ca.SX(0)
+    potential = ca.SX(0)
+    gravity = ca.DM(description.gravity)
+    joint_rows = [row for row in description.rows if row.kind != "fixed"]
+    for row, transform in zip(description.rows, frames(description, q)):
+        if row.body is None:
+            continue
+        rotation = transform[0:3, 0:3]
+        position = transform[0:3, 3] + rotation @ ca.DM(row.body.com)
+        velocity = ca.jacobian(position, q) @ qd
+        omega = angular_velocity(rotation, q, qd)
+        inertia = rotation @ ca.DM(row.body.inertia) @ rotation.T
+        kinetic += 0.5 * row.body.mass * ca.dot(velocity, velocity)
+        kinetic += 0.5 * ca.dot(omega, inertia @ omega)
+        potential -= row.body.mass * ca.dot(gravity, position)
+    for j, row in enumerate(joint_rows):
+        kinetic += 0.5 * row.armature * qd[j] ** 2
+    return kinetic, potential
+
+
+def build_function(description):
+    """One casadi.Function (q, qd, qdd) -> (pose, J, M, C qd, g, tau) for a description."""
+    n = description.dof
+    q, qd, qdd = ca.SX.sym("q", n), ca.SX.sym("qd", n), ca.SX.sym("qdd", n)
+    kinetic, potential = energies(description, q, qd)
+
+    # Lagrange: d/dt(∂T/∂q̇) − ∂T/∂q + ∂V/∂q = τ − friction.
+    dT_dqd = ca.gradient(kinetic, qd)
+    mass_matrix = ca.jacobian(dT_dqd, qd)
+    coriolis = ca.jacobian(dT_dqd, q) @ qd - ca.gradient(kinetic, q)
+    gravity = ca.gradient(potential, q)
+    joint_rows = [row for row in description.rows if row.kind != "fixed"]
+    viscous = ca.DM([row.viscous for row in joint_rows])
+    coulomb = ca.DM([row.coulomb for row in joint_rows])
+    friction = viscous * qd + coulomb * ca.sign(qd)
+    tau = mass_matrix @ qdd + coriolis + gravity + friction
+
+    tool = frames(description, q)[-1] if description.rows else ca.SX.eye(4)
+    x, y = tool[0, 3], tool[1, 3]
+    pose = ca.vertcat(x, y, ca.atan2(tool[1, 0], tool[0, 0]))
+    omega_z = angular_velocity(tool[0:3, 0:3], q, qd)[2]
+    jacobian = ca.vertcat(ca.jacobian(ca.vertcat(x, y), q), ca.jacobian(omega_z, qd))
+
+    return ca.Function("eom", [q, qd, qdd],
+                       [pose, jacobian, mass_matrix, coriolis, gravity, tau],
+                       ["q", "qd", "qdd"],
+                       ["tool_pose", "jacobian", "mass_matrix", "coriolis", "gravity", "tau"])
+
+
+def inverse_dynamics_function(eom, name):
+    """The τ output of `eom` alone, as a Function named `name`."""
+    q, qd, qdd = ca.SX.sym("q", eom.size1_in(0)), ca.SX.sym("qd", eom.size1_in(1)), \
+        ca.SX.sym("qdd", eom.size1_in(2))
+    tau = eom(q=q, qd=qd, qdd=qdd)["tau"]
+    return ca.Function(name, [q, qd, qdd], [tau], ["q", "qd", "qdd"], ["tau"])
+
+
+# --------------------------------------------------------------------------------------------
+# Batch evaluation
+
+
+def matrix(dm):
+    """A DM as a list of rows."""
+    return dm.full().tolist()
+
+
+def column(dm):
+    """A column DM as a flat list."""
+    return dm.full().ravel().tolist()
+
+
+def evaluate_case(eom, states):
+    results = []
+    for state in states:
+        out = eom(q=state["q"], qd=state["qd"], qdd=state["qdd"])
+        results.append({
+            "tool_pose": column(out["tool_pose"]),
+            "jacobian": matrix(out["jacobian"]),
+            "mass_matrix": matrix(out["mass_matrix"]),
+            "coriolis": column(out["coriolis"]),
+            "gravity": column(out["gravity"]),
+            "tau": column(out["tau"]),
+        })
+    return results
+
+
+def export_c(eom, description_path, index, directory):
+    """Writes `<stem>_inverse_dynamics.c/.h` (C identifiers from the file name) to directory."""
+    stem = re.sub(r"\W", "_", Path(description_path).stem)
+    name = f"{stem}_{index}_inverse_dynamics" if stem[:1].isalpha() else f"c{index}_inverse_dynamics"
+    generator = ca.CodeGenerator(f"{name}.c", {"with_header": True})
+    generator.add(inverse_dynamics_function(eom, name))
+    generator.generate(str(directory) + "/")
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--export-c", metavar="DIR", type=Path,
+                        help="also write CasADi-generated C of each case's inverse dynamics")
+    args = parser.parse_args()
+    request = json.load(sys.stdin)
+    if args.export_c:
+        args.export_c.mkdir(parents=True, exist_ok=True)
+    results = []
+    for index, case in enumerate(request["cases"]):
+        description = read_description(case["description"])
+        eom = build_function(description)
+        results.append(evaluate_case(eom, case["states"]))
+        if args.export_c:
+            export_c(eom, case["description"], index, args.export_c)
+    json.dump({"results": results}, sys.stdout)
+    sys.stdout.write("\n")
+
+
+if __name__ == "__main__":
+    main()
