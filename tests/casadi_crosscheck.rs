@@ -18,7 +18,7 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 
-use common::{Worst, random_chain, random_state, to_toml};
+use common::{Worst, angle_difference, random_chain, random_state, to_toml};
 use eomgen_codegen::evaluate::Symbolic;
 use rand::SeedableRng;
 use rand::rngs::SmallRng;
@@ -69,11 +69,6 @@ fn casadi_python() -> Option<String> {
         "CASADI CROSS-CHECK NOT RUN: {problem}; run scripts/casadi-env.sh and set EOMGEN_PYTHON ({setup})"
     );
     None
-}
-
-fn angle_difference(a: f64, b: f64) -> f64 {
-    let d = (a - b).rem_euclid(std::f64::consts::TAU);
-    if d > std::f64::consts::PI { d - std::f64::consts::TAU } else { d }
 }
 
 /// A bundled robot's case: its description in `robots/` and its generated module.

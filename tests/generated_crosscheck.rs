@@ -6,7 +6,7 @@ mod common;
 
 use std::path::Path;
 
-use common::{Worst, random_state};
+use common::{Worst, angle_difference, random_state, row_major};
 use eomgen_runtime::Dynamics;
 use eomgen_runtime::chain::Chain;
 use eomgen_runtime::reference;
@@ -15,15 +15,6 @@ use rand::rngs::SmallRng;
 
 const STATES: usize = 1000;
 const TOLERANCE: f64 = 1e-10;
-
-fn angle_difference(a: f64, b: f64) -> f64 {
-    let d = (a - b).rem_euclid(std::f64::consts::TAU);
-    if d > std::f64::consts::PI { d - std::f64::consts::TAU } else { d }
-}
-
-fn flat(m: &nalgebra::DMatrix<f64>) -> Vec<f64> {
-    m.row_iter().flat_map(|r| r.iter().copied().collect::<Vec<_>>()).collect()
-}
 
 fn load(name: &str) -> Chain {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("robots").join(format!("{name}.toml"));
@@ -75,9 +66,9 @@ fn check<const N: usize, R: Dynamics<N>>(
         let transform = reference::tool_transform(&chain, &q);
         let expected: Vec<f64> = (0..4).flat_map(|i| (0..4).map(move |j| transform[(i, j)])).collect();
         worst[2].record(&tool_transform(&qa).concat(), &expected, case);
-        worst[3].record(&R::jacobian(&qa).concat(), &flat(&reference::jacobian(&chain, &q)), case);
+        worst[3].record(&R::jacobian(&qa).concat(), &row_major(&reference::jacobian(&chain, &q)), case);
         let m = R::mass_matrix(&qa);
-        worst[4].record(&m.concat(), &flat(&reference::mass_matrix(&chain, &q)), case);
+        worst[4].record(&m.concat(), &row_major(&reference::mass_matrix(&chain, &q)), case);
         worst[5].record(&R::coriolis(&qa, &qda), reference::coriolis(&chain, &q, &qd).as_slice(), case);
         worst[6].record(&R::gravity(&qa), reference::gravity(&chain, &q).as_slice(), case);
         let tau = R::inverse_dynamics(&qa, &qda, &qdda);

@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::{Worst, random_chain, random_state, to_toml};
+use common::{Worst, angle_difference, random_chain, random_state, row_major, to_toml};
 use eomgen_codegen::evaluate::Symbolic;
 use eomgen_runtime::reference;
 use rand::SeedableRng;
@@ -13,12 +13,6 @@ use rand::rngs::SmallRng;
 const CHAINS: usize = 250;
 const STATES: usize = 8;
 const TOLERANCE: f64 = 1e-10;
-
-/// `a − b` wrapped to (−π, π], so angles that differ by turns compare equal.
-fn angle_difference(a: f64, b: f64) -> f64 {
-    let d = (a - b).rem_euclid(std::f64::consts::TAU);
-    if d > std::f64::consts::PI { d - std::f64::consts::TAU } else { d }
-}
 
 #[test]
 fn derived_equations_match_the_reference_on_random_chains() {
@@ -65,12 +59,10 @@ fn derived_equations_match_the_reference_on_random_chains() {
             worst[2].record(&call("tool_transform", &qdd), &expected, case);
 
             let jacobian = reference::jacobian(&chain, &q);
-            let expected: Vec<f64> = jacobian.row_iter().flat_map(|r| r.iter().copied().collect::<Vec<_>>()).collect();
-            worst[3].record(&call("jacobian", &qdd), &expected, case);
+            worst[3].record(&call("jacobian", &qdd), &row_major(&jacobian), case);
 
             let mass = reference::mass_matrix(&chain, &q);
-            let expected: Vec<f64> = mass.row_iter().flat_map(|r| r.iter().copied().collect::<Vec<_>>()).collect();
-            worst[4].record(&call("mass_matrix", &qdd), &expected, case);
+            worst[4].record(&call("mass_matrix", &qdd), &row_major(&mass), case);
 
             worst[5].record(&call("coriolis", &qdd), reference::coriolis(&chain, &q, &qd).as_slice(), case);
             worst[6].record(&call("gravity", &qdd), reference::gravity(&chain, &q).as_slice(), case);

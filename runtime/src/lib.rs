@@ -21,7 +21,7 @@ pub use traits::Dynamics;
 
 /// Includes the module that `eomgen_codegen::Config` generated for robot `name` into `OUT_DIR`.
 ///
-/// ```ignore
+/// ```text
 /// pub mod arm {
 ///     eomgen_runtime::include_robot!("arm");
 /// }

@@ -252,3 +252,14 @@ expected {expected:?}",
         );
     }
 }
+
+/// `a − b` wrapped to (−π, π], so angles that differ by whole turns compare equal.
+pub fn angle_difference(a: f64, b: f64) -> f64 {
+    let d = (a - b).rem_euclid(std::f64::consts::TAU);
+    if d > std::f64::consts::PI { d - std::f64::consts::TAU } else { d }
+}
+
+/// A matrix's entries, row after row.
+pub fn row_major(m: &nalgebra::DMatrix<f64>) -> Vec<f64> {
+    m.row_iter().flat_map(|row| row.iter().copied().collect::<Vec<_>>()).collect()
+}
