@@ -3,9 +3,9 @@
 // Gravity [0, -9.81, 0] m/s² in the base frame.
 //
 // row  type       a (m)      alpha (rad)  d (m)      theta (rad)  mass (kg)
-// 1    fixed      0          1.5707963267948966 0          1.5707963267948966 -
-// 2    prismatic  0          -1.5707963267948966 0          0            3
-// 3    revolute   0.35       0            0          -1.5707963267948966 1.2
+// 1    fixed      0          1.5708       0          1.5708       -
+// 2    prismatic  0          -1.5708      0          0            3
+// 3    revolute   0.35       0            0          -1.5708      1.2
 // 4    revolute   0.25       0            0          0            0.6
 
 use eomgen_runtime::{Dynamics, Pose2};
@@ -98,10 +98,11 @@ pub fn jacobian(q: &[f64; DOF]) -> [[f64; DOF]; 3] {
     let (s3, c3) = Real::sin_cos(q[2]);
     let c23: f64 = c2 * c3 - s2 * s3;
     let s23: f64 = s2 * c3 + c2 * s3;
-    let j12: f64 = -0.35 * s2 - 0.25 * s23;
+    let j13: f64 = -0.25 * s23;
+    let j12: f64 = j13 - 0.35 * s2;
     let j23: f64 = 0.25 * c23;
     let j22: f64 = 0.35 * c2 + j23;
-    [[1.0, j12, -0.25 * s23], [0.0, j22, j23], [0.0, 1.0, 1.0]]
+    [[1.0, j12, j13], [0.0, j22, j23], [0.0, 1.0, 1.0]]
 }
 
 /// The joint-space mass matrix `M(q)`, symmetric positive definite, armature included: kg·m², kg for prismatic rows and columns.
@@ -112,10 +113,11 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let (s2, c2) = Real::sin_cos(q[1]);
     let (s3, c3) = Real::sin_cos(q[2]);
     let s23: f64 = s2 * c3 + c2 * s3;
-    let m12: f64 = -0.42 * s2 - 0.075 * s23;
+    let m13: f64 = -0.075 * s23;
+    let m12: f64 = m13 - 0.42 * s2;
     let m22: f64 = 0.0525 * c3 + 0.135205;
     let m23: f64 = 0.02625 * c3 + 0.012545;
-    [[5.3, m12, -0.075 * s23], [m12, m22, m23], [-0.075 * s23, m23, 0.012545]]
+    [[5.3, m12, m13], [m12, m22, m23], [m13, m23, 0.012545]]
 }
 
 /// The Coriolis matrix `C(q, q̇)` from the Christoffel symbols of `M`, so that `Ṁ − 2C` is skew-symmetric.
@@ -128,9 +130,10 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let c23: f64 = c2 * c3 - s2 * s3;
     let cm13: f64 = c23 * (-0.075 * qd[1] - 0.075 * qd[2]);
     let cm12: f64 = cm13 - 0.42 * c2 * qd[1];
+    let cm22: f64 = -0.02625 * s3 * qd[2];
     let cm23: f64 = s3 * (-0.02625 * qd[1] - 0.02625 * qd[2]);
     let cm32: f64 = 0.02625 * s3 * qd[1];
-    [[0.0, cm12, cm13], [0.0, -0.02625 * s3 * qd[2], cm23], [0.0, cm32, 0.0]]
+    [[0.0, cm12, cm13], [0.0, cm22, cm23], [0.0, cm32, 0.0]]
 }
 
 /// The Coriolis and centrifugal torques `C(q, q̇) q̇`: N·m (N for prismatic joints).

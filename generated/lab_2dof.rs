@@ -87,10 +87,11 @@ pub fn jacobian(q: &[f64; DOF]) -> [[f64; DOF]; 3] {
     let (s2, c2) = Real::sin_cos(q[1]);
     let c12: f64 = c1 * c2 - s1 * s2;
     let s12: f64 = s1 * c2 + c1 * s2;
-    let j11: f64 = -0.4 * s1 - 0.2 * s12;
+    let j12: f64 = -0.2 * s12;
+    let j11: f64 = j12 - 0.4 * s1;
     let j22: f64 = 0.2 * c12;
     let j21: f64 = 0.4 * c1 + j22;
-    [[j11, -0.2 * s12], [j21, j22], [1.0, 1.0]]
+    [[j11, j12], [j21, j22], [1.0, 1.0]]
 }
 
 /// The joint-space mass matrix `M(q)`, symmetric positive definite, armature included: kg·m², kg for prismatic rows and columns.
@@ -110,9 +111,10 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
 #[must_use]
 pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let s2 = Real::sin(q[1]);
+    let cm11: f64 = -0.010368000000000002 * s2 * qd[1];
     let cm12: f64 = s2 * (-0.010368000000000002 * qd[0] - 0.010368000000000002 * qd[1]);
     let cm21: f64 = 0.010368000000000002 * s2 * qd[0];
-    [[-0.010368000000000002 * s2 * qd[1], cm12], [cm21, 0.0]]
+    [[cm11, cm12], [cm21, 0.0]]
 }
 
 /// The Coriolis and centrifugal torques `C(q, q̇) q̇`: N·m (N for prismatic joints).

@@ -3,9 +3,9 @@
 // Gravity [0, -9.81, 0] m/s² in the base frame.
 //
 // row  type       a (m)      alpha (rad)  d (m)      theta (rad)  mass (kg)
-// 1    revolute   0          -1.5707963267948966 0          -1.5707963267948966 2
-// 2    prismatic  0          1.5707963267948966 0          0            1.14511
-// 3    fixed      0          0            0          1.5707963267948966 0.25
+// 1    revolute   0          -1.5708      0          -1.5708      2
+// 2    prismatic  0          1.5708       0          0            1.14511
+// 3    fixed      0          0            0          1.5708       0.25
 
 use eomgen_runtime::{Dynamics, Pose2};
 use eomgen_runtime::Real;
@@ -68,8 +68,9 @@ pub fn tool_transform(q: &[f64; DOF]) -> [[f64; 4]; 4] {
 #[must_use]
 pub fn jacobian(q: &[f64; DOF]) -> [[f64; DOF]; 3] {
     let (s1, c1) = Real::sin_cos(q[0]);
+    let j11: f64 = -s1 * q[1];
     let j21: f64 = c1 * q[1];
-    [[-s1 * q[1], c1], [j21, s1], [1.0, 0.0]]
+    [[j11, c1], [j21, s1], [1.0, 0.0]]
 }
 
 /// The joint-space mass matrix `M(q)`, symmetric positive definite, armature included: kg·m², kg for prismatic rows and columns.

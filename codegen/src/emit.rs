@@ -100,11 +100,9 @@ impl Renderer<'_> {
                 let i = Literal::usize_unsuffixed(*i);
                 (quote!(#arg[#i]), Precedence::Atom)
             }
-            Node::Cos(j) | Node::Sin(j) => {
-                // Always bound; written here only for completeness of the match.
-                let i = Literal::usize_unsuffixed(*j);
-                let f = if matches!(self.graph.node(id), Node::Cos(_)) { quote!(cos) } else { quote!(sin) };
-                (quote!(Real::#f(q[#i])), Precedence::Atom)
+            Node::Cos(_) | Node::Sin(_) => {
+                let name = format_ident!("{}", joint_trig_name(self.graph.node(id)).unwrap_or_default());
+                (quote!(#name), Precedence::Atom)
             }
             Node::Add(ops) => self.sum(ops),
             Node::Mul(ops) => {
@@ -177,6 +175,15 @@ impl Renderer<'_> {
     }
 }
 
+/// `c3` for `cos q[2]`, `s3` for `sin q[2]`.
+fn joint_trig_name(node: &Node) -> Option<String> {
+    match node {
+        Node::Cos(j) => Some(format!("c{}", j + 1)),
+        Node::Sin(j) => Some(format!("s{}", j + 1)),
+        _ => None,
+    }
+}
+
 /// Which nodes get a `let`, and their names.
 fn bindings(f: &Function, reachable: &[Id]) -> BTreeMap<Id, String> {
     let graph = &f.graph;
@@ -193,11 +200,10 @@ fn bindings(f: &Function, reachable: &[Id]) -> BTreeMap<Id, String> {
     let mut temporaries = 0;
     for &id in reachable {
         let name = match graph.node(id) {
-            Node::Cos(j) => Some(format!("c{}", j + 1)),
-            Node::Sin(j) => Some(format!("s{}", j + 1)),
+            Node::Cos(_) | Node::Sin(_) => joint_trig_name(graph.node(id)),
             Node::Const(_) | Node::Input(..) => None,
-            // Negation is free inline: `-t1`.
-            Node::Neg(_) => None,
+            // Negating a name is free inline (`-t1`); a negated expression used twice is named.
+            Node::Neg(a) if bound.contains_key(a) || matches!(graph.node(*a), Node::Input(..)) => None,
             _ => graph.harmonic_name(id).map(str::to_string).or_else(|| f.names.get(&id).cloned()).or_else(|| {
                 (uses.get(&id).copied().unwrap_or(0) >= 2).then(|| {
                     temporaries += 1;
@@ -226,7 +232,8 @@ fn statements(renderer: &Renderer, reachable: &[Id]) -> Vec<TokenStream> {
                     continue;
                 }
                 let i = Literal::usize_unsuffixed(*j);
-                let (c, s) = (format_ident!("c{}", j + 1), format_ident!("s{}", j + 1));
+                let name = |node: Node| format_ident!("{}", joint_trig_name(&node).unwrap_or_default());
+                let (c, s) = (name(Node::Cos(*j)), name(Node::Sin(*j)));
                 let has = |want: Node| reachable.iter().any(|&r| *graph.node(r) == want);
                 let statement = match (has(Node::Sin(*j)), has(Node::Cos(*j))) {
                     (true, true) => quote!(let (#s, #c) = Real::sin_cos(q[#i]);),

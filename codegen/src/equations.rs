@@ -5,6 +5,7 @@ use std::fmt::Write;
 
 use crate::derive::{Model, Phase, Quantity, Symbols};
 use crate::poly::{Harmonic, TrigPoly, Wave};
+use crate::short_number;
 
 /// Plain text or LaTeX.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -16,11 +17,6 @@ pub enum Notation {
 struct Writer<'s> {
     symbols: &'s Symbols,
     notation: Notation,
-}
-
-fn six_digits(x: f64) -> String {
-    let rounded: f64 = format!("{x:.5e}").parse().unwrap_or(x);
-    format!("{rounded}")
 }
 
 impl Writer<'_> {
@@ -77,7 +73,7 @@ impl Writer<'_> {
             if !basis.harmonic.is_one() {
                 factors.push(self.harmonic(&basis.harmonic));
             }
-            let magnitude = six_digits(c.abs());
+            let magnitude = short_number(c.abs());
             let body = match (factors.is_empty(), magnitude.as_str()) {
                 (true, _) => magnitude,
                 (false, "1") => factors.join(" "),
@@ -97,10 +93,10 @@ impl Writer<'_> {
             Some(Phase { freq, offset }) => {
                 let linear = self.phase(freq);
                 match (linear.is_empty(), *offset == 0.0) {
-                    (true, _) => six_digits(*offset),
+                    (true, _) => short_number(*offset),
                     (false, true) => linear,
                     (false, false) => {
-                        format!("{linear} {} {}", if *offset < 0.0 { "-" } else { "+" }, six_digits(offset.abs()))
+                        format!("{linear} {} {}", if *offset < 0.0 { "-" } else { "+" }, short_number(offset.abs()))
                     }
                 }
             }
@@ -170,7 +166,7 @@ pub fn equations(model: &Model, notation: Notation) -> String {
         .iter()
         .enumerate()
         .filter(|(_, f)| f.viscous != 0.0 || f.coulomb != 0.0)
-        .map(|(i, f)| format!("joint {}: {} qd + {} sign(qd)", i + 1, six_digits(f.viscous), six_digits(f.coulomb)))
+        .map(|(i, f)| format!("joint {}: {} qd + {} sign(qd)", i + 1, short_number(f.viscous), short_number(f.coulomb)))
         .collect();
     if notation == Notation::Latex {
         out.push_str("\\end{align*}\n");

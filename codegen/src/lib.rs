@@ -41,21 +41,12 @@ pub fn summary(chain: &Chain) -> String {
         Convention::Standard => "standard (distal) DH: T = Rz(theta) Tz(d) Tx(a) Rx(alpha)",
         Convention::Modified => "modified (proximal) DH: T = Rx(alpha) Tx(a) Rz(theta) Tz(d)",
     };
-    let letters: Vec<&str> = chain
-        .rows
-        .iter()
-        .map(|row| match row.kind {
-            JointKind::Revolute => "R",
-            JointKind::Prismatic => "P",
-            JointKind::Fixed => "F",
-        })
-        .collect();
     let [gx, gy, gz] = chain.gravity;
     let mut text = format!(
         "Robot `{}`: {} joint variables ({}), {}.\nGravity [{gx}, {gy}, {gz}] m/s² in the base frame.\n\n",
         chain.name,
         chain.dof(),
-        letters.join(" "),
+        joint_letters(chain, true),
         convention
     );
     text.push_str("row  type       a (m)      alpha (rad)  d (m)      theta (rad)  mass (kg)\n");
@@ -65,18 +56,30 @@ pub fn summary(chain: &Chain) -> String {
             JointKind::Prismatic => "prismatic",
             JointKind::Fixed => "fixed",
         };
-        let mass = row.link.map_or("-".to_string(), |link| format!("{}", link.mass));
+        let mass = row.link.map_or("-".to_string(), |link| short_number(link.mass));
         let dh = row.dh;
-        text.push_str(&format!(
-            "{:<4} {:<10} {:<10} {:<12} {:<10} {:<12} {}\n",
-            i + 1,
-            kind,
-            dh.a,
-            dh.alpha,
-            dh.d,
-            dh.theta,
-            mass
-        ));
+        let [a, alpha, d, theta] = [dh.a, dh.alpha, dh.d, dh.theta].map(short_number);
+        text.push_str(&format!("{:<4} {kind:<10} {a:<10} {alpha:<12} {d:<10} {theta:<12} {mass}\n", i + 1));
     }
     text
+}
+
+/// The rows' joint types as letters, `"R R"`; with `with_fixed`, fixed rows too (`"F P R R"`).
+pub fn joint_letters(chain: &Chain, with_fixed: bool) -> String {
+    let letters: Vec<&str> = chain
+        .rows
+        .iter()
+        .filter_map(|row| match row.kind {
+            JointKind::Revolute => Some("R"),
+            JointKind::Prismatic => Some("P"),
+            JointKind::Fixed => with_fixed.then_some("F"),
+        })
+        .collect();
+    letters.join(" ")
+}
+
+/// A number for people: six significant digits, no trailing zeros (`1.5708`, `0.0000983294`).
+pub fn short_number(value: f64) -> String {
+    let rounded: f64 = format!("{value:.5e}").parse().unwrap_or(value);
+    rounded.to_string()
 }

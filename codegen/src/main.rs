@@ -11,8 +11,8 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 use eomgen_codegen::config::write_if_changed;
 use eomgen_codegen::equations::{self, Notation};
 use eomgen_codegen::evaluate::{self, Method};
-use eomgen_codegen::{Error, Model, Scalar, functions};
-use eomgen_runtime::chain::{Chain, Convention, JointKind};
+use eomgen_codegen::{Error, Model, Scalar, functions, joint_letters, short_number};
+use eomgen_runtime::chain::{Chain, Convention};
 
 /// Closed-form kinematics and dynamics of planar serial chains described by DH tables.
 #[derive(Parser)]
@@ -237,20 +237,6 @@ fn joint_vector(chain: &Chain, flag: &str, values: &[f64]) -> Result<Vec<f64>, F
     Ok(values.to_vec())
 }
 
-/// "R R" for the joint variables, or "R R F" for all rows.
-fn joint_letters(chain: &Chain, with_fixed: bool) -> String {
-    let letters: Vec<&str> = chain
-        .rows
-        .iter()
-        .filter_map(|row| match row.kind {
-            JointKind::Revolute => Some("R"),
-            JointKind::Prismatic => Some("P"),
-            JointKind::Fixed => with_fixed.then_some("F"),
-        })
-        .collect();
-    letters.join(" ")
-}
-
 /// What `check` prints.
 fn summary(chain: &Chain) -> String {
     let convention = match chain.convention {
@@ -267,13 +253,6 @@ fn summary(chain: &Chain) -> String {
         joint_letters(chain, false),
         chain.rows.len(),
         joint_letters(chain, true),
-        short(total_mass),
+        short_number(total_mass),
     )
-}
-
-/// A number with at most 6 significant digits, without trailing zeros.
-fn short(value: f64) -> String {
-    let text = format!("{value:.5e}");
-    let value: f64 = text.parse().unwrap_or(value);
-    value.to_string()
 }
