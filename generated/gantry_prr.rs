@@ -169,6 +169,8 @@ pub fn gravity(q: &[f64; DOF]) -> [f64; DOF] {
 ///
 /// Friction is `viscous · q̇ + coulomb · sign(q̇)` per joint, with `sign(0) = 0`.
 ///
+/// Computed in the Lagrange closed form (37 mul, 23 add, 0 div, 2 trig; the unrolled Newton–Euler would take 40 mul, 28 add, 0 div, 2 trig).
+///
 /// Joint positions are rad (revolute) or m (prismatic), velocities per s, accelerations per s², torques N·m (forces N).
 #[must_use]
 pub fn inverse_dynamics(
@@ -180,28 +182,30 @@ pub fn inverse_dynamics(
     let (s3, c3) = Real::sin_cos(q[2]);
     let c23: f64 = c2 * c3 - s2 * s3;
     let s23: f64 = s2 * c3 + c2 * s3;
+    let cqd1: f64 = c23
+        * (qd[1] * (-0.15 * qd[2] - 0.075 * qd[1]) - 0.075 * qd[2] * qd[2])
+        - 0.42 * qd[1] * qd[1] * c2;
+    let cqd2: f64 = s3 * qd[2] * (-0.0525 * qd[1] - 0.02625 * qd[2]);
+    let cqd3: f64 = 0.02625 * qd[1] * qd[1] * s3;
+    let g3: f64 = 0.73575 * c23;
+    let g2: f64 = 4.1202 * c2 + g3;
     let t1: f64 = 0.075 * s23;
     let m12: f64 = -0.42 * s2 - t1;
     let m22: f64 = 0.0525 * c3 + 0.135205;
     let m23: f64 = 0.02625 * c3 + 0.012545;
-    let cqd1: f64 = c23
-        * (qd[1] * (-0.15 * qd[2] - 0.075 * qd[1]) - 0.075 * qd[2] * qd[2])
-        - 0.42 * c2 * qd[1] * qd[1];
-    let cqd2: f64 = s3 * qd[2] * (-0.0525 * qd[1] - 0.02625 * qd[2]);
-    let cqd3: f64 = 0.02625 * s3 * qd[1] * qd[1];
-    let g3: f64 = 0.73575 * c23;
-    let g2: f64 = 4.1202 * c2 + g3;
     [
-        cqd1 + 20.0 * qd[0] + 5.0 * Real::signum0(qd[0]) + 5.3 * qdd[0] + m12 * qdd[1]
-            - t1 * qdd[2],
-        cqd2 + g2 + m12 * qdd[0] + m22 * qdd[1] + m23 * qdd[2],
-        cqd3 + g3 - t1 * qdd[0] + m23 * qdd[1] + 0.012545 * qdd[2],
+        20.0 * qd[0] + 5.0 * Real::signum0(qd[0]) + cqd1 + 5.3 * qdd[0] + qdd[1] * m12
+            - qdd[2] * t1,
+        cqd2 + g2 + qdd[0] * m12 + qdd[1] * m22 + qdd[2] * m23,
+        cqd3 + g3 - qdd[0] * t1 + qdd[1] * m23 + 0.012545 * qdd[2],
     ]
 }
 
 /// Joint accelerations under torques: solves `M(q) q̈ = τ − C(q, q̇) q̇ − g(q) − friction(q̇)` by an unrolled
 /// LDLᵀ factorisation of `M`. `M` is positive definite for every valid description (each joint moves a body
 /// with mass or inertia, or has armature), so the pivots `d` are positive and the divisions safe.
+///
+/// Computed in the Lagrange closed form (48 mul, 27 add, 2 div, 2 trig; the unrolled Newton–Euler would take 55 mul, 33 add, 2 div, 2 trig).
 ///
 /// Joint positions are rad (revolute) or m (prismatic), velocities per s, accelerations per s², torques N·m (forces N).
 #[must_use]
@@ -214,8 +218,8 @@ pub fn forward_dynamics(
     let (s3, c3) = Real::sin_cos(q[2]);
     let c23: f64 = c2 * c3 - s2 * s3;
     let s23: f64 = s2 * c3 + c2 * s3;
-    let t1: f64 = 0.075 * s23;
-    let m12: f64 = -0.42 * s2 - t1;
+    let m13: f64 = -0.075 * s23;
+    let m12: f64 = m13 - 0.42 * s2;
     let m22: f64 = 0.0525 * c3 + 0.135205;
     let m23: f64 = 0.02625 * c3 + 0.012545;
     let cqd1: f64 = c23
@@ -226,18 +230,18 @@ pub fn forward_dynamics(
     let g3: f64 = 0.73575 * c23;
     let g2: f64 = 4.1202 * c2 + g3;
     let l21: f64 = 0.18867924528301888 * m12;
-    let t2: f64 = 0.18867924528301888 * t1;
+    let t1: f64 = 0.014150943396226415 * s23;
     let d2: f64 = m22 - 5.3 * l21 * l21;
     let inv_d2: f64 = 1.0 / d2;
-    let l32: f64 = inv_d2 * (m23 + 5.3 * l21 * t2);
-    let d3: f64 = 0.012545 - 5.3 * t2 * t2 - d2 * l32 * l32;
+    let l32: f64 = inv_d2 * (m23 + 5.3 * l21 * t1);
+    let d3: f64 = 0.012545 - 5.3 * t1 * t1 - d2 * l32 * l32;
     let inv_d3: f64 = 1.0 / d3;
-    let z1: f64 = tau[0] - (cqd1 + 20.0 * qd[0] + 5.0 * Real::signum0(qd[0]));
+    let z1: f64 = tau[0] - (20.0 * qd[0] + 5.0 * Real::signum0(qd[0]) + cqd1);
     let z2: f64 = tau[1] - (cqd2 + g2) - l21 * z1;
-    let z3: f64 = tau[2] - (cqd3 + g3) + t2 * z1 - l32 * z2;
+    let z3: f64 = tau[2] - (cqd3 + g3) + t1 * z1 - l32 * z2;
     let qdd3: f64 = inv_d3 * z3;
     let qdd2: f64 = inv_d2 * z2 - l32 * qdd3;
-    let qdd1: f64 = 0.18867924528301888 * z1 - l21 * qdd2 + t2 * qdd3;
+    let qdd1: f64 = 0.18867924528301888 * z1 - l21 * qdd2 + t1 * qdd3;
     [qdd1, qdd2, qdd3]
 }
 

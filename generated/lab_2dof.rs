@@ -146,6 +146,8 @@ pub fn gravity(q: &[f64; DOF]) -> [f64; DOF] {
 ///
 /// Friction is `viscous · q̇ + coulomb · sign(q̇)` per joint, with `sign(0) = 0`.
 ///
+/// Computed in the Lagrange closed form (17 mul, 11 add, 0 div, 2 trig; the unrolled Newton–Euler would take 34 mul, 24 add, 0 div, 2 trig).
+///
 /// Joint positions are rad (revolute) or m (prismatic), velocities per s, accelerations per s², torques N·m (forces N).
 #[must_use]
 pub fn inverse_dynamics(
@@ -154,24 +156,26 @@ pub fn inverse_dynamics(
     qdd: &[f64; DOF],
 ) -> [f64; DOF] {
     let (s2, c2) = Real::sin_cos(q[1]);
-    let m11: f64 = 0.020736000000000004 * c2 + 0.05795040000000001;
-    let m12: f64 = 0.010368000000000002 * c2 + 0.0041634;
     let cqd1: f64 = s2 * qd[1]
         * (-0.020736000000000004 * qd[0] - 0.010368000000000002 * qd[1]);
-    let cqd2: f64 = 0.010368000000000002 * s2 * qd[0] * qd[0];
+    let cqd2: f64 = 0.010368000000000002 * qd[0] * qd[0] * s2;
     let (s1, c1) = Real::sin_cos(q[0]);
     let c12: f64 = c2 * c1 - s2 * s1;
     let g2: f64 = 0.25427520000000003 * c12;
     let g1: f64 = 1.5539040000000002 * c1 + g2;
+    let m11: f64 = 0.020736000000000004 * c2 + 0.05795040000000001;
+    let m12: f64 = 0.010368000000000002 * c2 + 0.0041634;
     [
-        cqd1 + g1 + m11 * qdd[0] + m12 * qdd[1],
-        cqd2 + g2 + m12 * qdd[0] + 0.0041634 * qdd[1],
+        cqd1 + g1 + qdd[0] * m11 + qdd[1] * m12,
+        cqd2 + g2 + qdd[0] * m12 + 0.0041634 * qdd[1],
     ]
 }
 
 /// Joint accelerations under torques: solves `M(q) q̈ = τ − C(q, q̇) q̇ − g(q) − friction(q̇)` by an unrolled
 /// LDLᵀ factorisation of `M`. `M` is positive definite for every valid description (each joint moves a body
 /// with mass or inertia, or has armature), so the pivots `d` are positive and the divisions safe.
+///
+/// Computed in the Lagrange closed form (20 mul, 12 add, 2 div, 2 trig; the unrolled Newton–Euler would take 32 mul, 19 add, 2 div, 2 trig).
 ///
 /// Joint positions are rad (revolute) or m (prismatic), velocities per s, accelerations per s², torques N·m (forces N).
 #[must_use]

@@ -207,6 +207,8 @@ pub fn gravity(q: &[f64; DOF]) -> [f64; DOF] {
 ///
 /// Friction is `viscous · q̇ + coulomb · sign(q̇)` per joint, with `sign(0) = 0`.
 ///
+/// Computed in the unrolled Newton–Euler (59 mul, 47 add, 0 div, 3 trig; the Lagrange closed form would take 65 mul, 52 add, 0 div, 3 trig).
+///
 /// Joint positions are rad (revolute) or m (prismatic), velocities per s, accelerations per s², torques N·m (forces N).
 #[must_use]
 pub fn inverse_dynamics(
@@ -214,52 +216,47 @@ pub fn inverse_dynamics(
     qd: &[f64; DOF],
     qdd: &[f64; DOF],
 ) -> [f64; DOF] {
-    let (s3, c3) = Real::sin_cos(q[2]);
-    let t1: f64 = 0.1992 * c3;
-    let (s2, c2) = Real::sin_cos(q[1]);
-    let c23: f64 = c3 * c2 - s3 * s2;
-    let s23: f64 = c3 * s2 + s3 * c2;
-    let m11: f64 = t1 + 0.8200000000000001 * c2 + 0.249 * c23 + 1.2284041300000001;
-    let t2: f64 = 0.1245 * c23;
-    let m12: f64 = t1 + 0.41000000000000003 * c2 + t2 + 0.35132083000000003;
-    let t3: f64 = 0.0996 * c3;
-    let m13: f64 = t2 + t3 + 0.06300832999999999;
-    let m22: f64 = t1 + 0.35932083000000004;
-    let m23: f64 = t3 + 0.06300832999999999;
-    let t4: f64 = -0.249 * qd[0];
-    let t5: f64 = -0.1992 * qd[0];
-    let t6: f64 = -0.0996 * qd[2];
-    let cqd1: f64 = qd[1]
-        * (s23 * (t4 - 0.249 * qd[2] - 0.1245 * qd[1])
-            + s2 * (-0.8200000000000001 * qd[0] - 0.41000000000000003 * qd[1])
-            - 0.1992 * s3 * qd[2])
-        + qd[2] * (s3 * (t5 + t6) + s23 * (t4 - 0.1245 * qd[2]));
-    let t7: f64 = 0.1992 * qd[1];
-    let cqd2: f64 = s3 * qd[2] * (t5 + t6 - t7)
-        + qd[0] * qd[0] * (0.41000000000000003 * s2 + 0.1245 * s23);
-    let cqd3: f64 = s3 * (qd[0] * (t7 + 0.0996 * qd[0]) + 0.0996 * qd[1] * qd[1])
-        + 0.1245 * s23 * qd[0] * qd[0];
     let (s1, c1) = Real::sin_cos(q[0]);
-    let c12: f64 = c2 * c1 - s2 * s1;
-    let s12: f64 = c2 * s1 + s2 * c1;
-    let t8: f64 = 8.0442 * c12;
-    let c123: f64 = c3 * c12 - s3 * s12;
-    let g3: f64 = 2.44269 * c123;
-    let g1: f64 = 18.639 * c1 + t8 + g3;
-    let g2: f64 = t8 + g3;
-    [
-        cqd1 + g1 + 0.05 * qd[0] + 0.1 * Real::signum0(qd[0]) + m11 * qdd[0]
-            + m12 * qdd[1] + m13 * qdd[2],
-        cqd2 + g2 + 0.04 * qd[1] + 0.08 * Real::signum0(qd[1]) + m12 * qdd[0]
-            + m22 * qdd[1] + m23 * qdd[2],
-        cqd3 + g3 + 0.03 * qd[2] + 0.05 * Real::signum0(qd[2]) + m13 * qdd[0]
-            + m23 * qdd[1] + 0.06800832999999999 * qdd[2],
-    ]
+    let t1: f64 = 9.81 * c1;
+    let t2: f64 = t1 + 0.5 * qdd[0];
+    let t3: f64 = 9.81 * s1 - qd[0] * 0.5 * qd[0];
+    let (s2, c2) = Real::sin_cos(q[1]);
+    let t4: f64 = qd[0] + qd[1];
+    let t5: f64 = qdd[0] + qdd[1];
+    let t6: f64 = t3 * c2 + t2 * s2;
+    let t7: f64 = t2 * c2 - t3 * s2;
+    let t8: f64 = t7 + 0.4 * t5;
+    let t9: f64 = t6 - t4 * 0.4 * t4;
+    let (s3, c3) = Real::sin_cos(q[2]);
+    let t10: f64 = qd[2] + t4;
+    let t11: f64 = qdd[2] + t5;
+    let t12: f64 = t9 * c3 + t8 * s3;
+    let t13: f64 = t8 * c3 - t9 * s3;
+    let t14: f64 = t13 + 0.3 * t11 + 0.03 * t11;
+    let t15: f64 = t13 + 0.15 * t11;
+    let t16: f64 = 0.3 * (t12 - t10 * 0.3 * t10 - t10 * 0.03 * t10) + t12
+        - t10 * 0.15 * t10;
+    let t17: f64 = 0.3 * t14 + t15;
+    let t18: f64 = 0.00013 * t11 + 0.009 * t14 + 0.09 * t14 + 0.00770833 * t11
+        + 0.15 * t15;
+    let t19: f64 = s3 * t16 + c3 * t17;
+    let t20: f64 = t7 + 0.2 * t5;
+    let t21: f64 = t18 + 0.4 * t19 + 0.0203125 * t5 + 0.30000000000000004 * t20;
+    let tau1: f64 = 0.05 * qd[0] + 0.1 * Real::signum0(qd[0]) + t21
+        + 0.5
+            * (s2 * (c3 * t16 - s3 * t17 + 1.5 * (t6 - t4 * 0.2 * t4))
+                + c2 * (t19 + 1.5 * t20)) + 0.0420833 * qdd[0]
+        + 0.5 * (t1 + 0.25 * qdd[0]) + 0.01 * qdd[0];
+    let tau2: f64 = 0.04 * qd[1] + 0.08 * Real::signum0(qd[1]) + t21 + 0.008 * qdd[1];
+    let tau3: f64 = 0.03 * qd[2] + 0.05 * Real::signum0(qd[2]) + t18 + 0.005 * qdd[2];
+    [tau1, tau2, tau3]
 }
 
 /// Joint accelerations under torques: solves `M(q) q̈ = τ − C(q, q̇) q̇ − g(q) − friction(q̇)` by an unrolled
 /// LDLᵀ factorisation of `M`. `M` is positive definite for every valid description (each joint moves a body
 /// with mass or inertia, or has armature), so the pivots `d` are positive and the divisions safe.
+///
+/// Computed in the unrolled Newton–Euler (71 mul, 52 add, 3 div, 3 trig; the Lagrange closed form would take 76 mul, 56 add, 3 div, 3 trig).
 ///
 /// Joint positions are rad (revolute) or m (prismatic), velocities per s, accelerations per s², torques N·m (forces N).
 #[must_use]
@@ -272,7 +269,6 @@ pub fn forward_dynamics(
     let t1: f64 = 0.1992 * c3;
     let (s2, c2) = Real::sin_cos(q[1]);
     let c23: f64 = c3 * c2 - s3 * s2;
-    let s23: f64 = c3 * s2 + s3 * c2;
     let m11: f64 = t1 + 0.8200000000000001 * c2 + 0.249 * c23 + 1.2284041300000001;
     let t2: f64 = 0.1245 * c23;
     let m12: f64 = t1 + 0.41000000000000003 * c2 + t2 + 0.35132083000000003;
@@ -280,27 +276,28 @@ pub fn forward_dynamics(
     let m13: f64 = t2 + t3 + 0.06300832999999999;
     let m22: f64 = t1 + 0.35932083000000004;
     let m23: f64 = t3 + 0.06300832999999999;
-    let t4: f64 = -0.249 * qd[0];
-    let t5: f64 = -0.1992 * qd[0];
-    let t6: f64 = -0.0996 * qd[2];
-    let cqd1: f64 = qd[1]
-        * (s23 * (t4 - 0.249 * qd[2] - 0.1245 * qd[1])
-            + s2 * (-0.8200000000000001 * qd[0] - 0.41000000000000003 * qd[1])
-            - 0.1992 * s3 * qd[2])
-        + qd[2] * (s3 * (t5 + t6) + s23 * (t4 - 0.1245 * qd[2]));
-    let t7: f64 = 0.1992 * qd[1];
-    let cqd2: f64 = s3 * qd[2] * (t5 + t6 - t7)
-        + qd[0] * qd[0] * (0.41000000000000003 * s2 + 0.1245 * s23);
-    let cqd3: f64 = s3 * (qd[0] * (t7 + 0.0996 * qd[0]) + 0.0996 * qd[1] * qd[1])
-        + 0.1245 * s23 * qd[0] * qd[0];
     let (s1, c1) = Real::sin_cos(q[0]);
-    let c12: f64 = c2 * c1 - s2 * s1;
-    let s12: f64 = c2 * s1 + s2 * c1;
-    let t8: f64 = 8.0442 * c12;
-    let c123: f64 = c3 * c12 - s3 * s12;
-    let g3: f64 = 2.44269 * c123;
-    let g1: f64 = 18.639 * c1 + t8 + g3;
-    let g2: f64 = t8 + g3;
+    let t4: f64 = 9.81 * c1;
+    let t5: f64 = 9.81 * s1 - qd[0] * 0.5 * qd[0];
+    let t6: f64 = qd[0] + qd[1];
+    let t7: f64 = c2 * t5 + s2 * t4;
+    let t8: f64 = c2 * t4 - s2 * t5;
+    let t9: f64 = t7 - t6 * 0.4 * t6;
+    let t10: f64 = qd[2] + t6;
+    let t11: f64 = c3 * t9 + s3 * t8;
+    let t12: f64 = c3 * t8 - s3 * t9;
+    let t13: f64 = 0.3 * (t11 - t10 * 0.3 * t10 - t10 * 0.03 * t10) + t11
+        - t10 * 0.15 * t10;
+    let t14: f64 = 1.3 * t12;
+    let t15: f64 = 0.249 * t12;
+    let t16: f64 = s3 * t13 + c3 * t14;
+    let t17: f64 = t15 + 0.4 * t16 + 0.30000000000000004 * t8;
+    let tau1: f64 = 0.05 * qd[0] + 0.1 * Real::signum0(qd[0]) + t17
+        + 0.5
+            * (s2 * (c3 * t13 - s3 * t14 + 1.5 * (t7 - t6 * 0.2 * t6))
+                + c2 * (t16 + 1.5 * t8)) + 4.905 * c1;
+    let tau2: f64 = 0.04 * qd[1] + 0.08 * Real::signum0(qd[1]) + t17;
+    let tau3: f64 = 0.03 * qd[2] + 0.05 * Real::signum0(qd[2]) + t15;
     let inv_d1: f64 = 1.0 / m11;
     let l21: f64 = m12 * inv_d1;
     let l31: f64 = m13 * inv_d1;
@@ -309,11 +306,9 @@ pub fn forward_dynamics(
     let l32: f64 = inv_d2 * (m23 - m11 * l21 * l31);
     let d3: f64 = 0.06800832999999999 - m11 * l31 * l31 - d2 * l32 * l32;
     let inv_d3: f64 = 1.0 / d3;
-    let z1: f64 = tau[0] - (cqd1 + g1 + 0.05 * qd[0] + 0.1 * Real::signum0(qd[0]));
-    let z2: f64 = tau[1] - (cqd2 + g2 + 0.04 * qd[1] + 0.08 * Real::signum0(qd[1]))
-        - l21 * z1;
-    let z3: f64 = tau[2] - (cqd3 + g3 + 0.03 * qd[2] + 0.05 * Real::signum0(qd[2]))
-        - l31 * z1 - l32 * z2;
+    let z1: f64 = tau[0] - tau1;
+    let z2: f64 = tau[1] - tau2 - l21 * z1;
+    let z3: f64 = tau[2] - tau3 - l31 * z1 - l32 * z2;
     let qdd3: f64 = inv_d3 * z3;
     let qdd2: f64 = inv_d2 * z2 - l32 * qdd3;
     let qdd1: f64 = inv_d1 * z1 - l21 * qdd2 - l31 * qdd3;

@@ -120,6 +120,8 @@ pub fn gravity(q: &[f64; DOF]) -> [f64; DOF] {
 ///
 /// Friction is `viscous · q̇ + coulomb · sign(q̇)` per joint, with `sign(0) = 0`.
 ///
+/// Computed in the Lagrange closed form (16 mul, 13 add, 0 div, 1 trig; the unrolled Newton–Euler would take 27 mul, 19 add, 0 div, 1 trig).
+///
 /// Joint positions are rad (revolute) or m (prismatic), velocities per s, accelerations per s², torques N·m (forces N).
 #[must_use]
 pub fn inverse_dynamics(
@@ -127,22 +129,24 @@ pub fn inverse_dynamics(
     qd: &[f64; DOF],
     qdd: &[f64; DOF],
 ) -> [f64; DOF] {
-    let t1: f64 = 1.39511 * q[1];
-    let m11: f64 = q[1] * (t1 - 0.672066) + 0.140310933;
     let cqd1: f64 = qd[0] * qd[1] * (2.79022 * q[1] - 0.672066);
+    let t1: f64 = 1.39511 * q[1];
     let cqd2: f64 = qd[0] * qd[0] * (0.336033 - t1);
     let (s1, c1) = Real::sin_cos(q[0]);
     let g1: f64 = c1 * (13.686029100000003 * q[1] - 3.2964837300000003);
     let g2: f64 = 13.686029100000003 * s1;
+    let m11: f64 = q[1] * (t1 - 0.672066) + 0.140310933;
     [
-        cqd1 + g1 + 0.2 * qd[0] + 0.3 * Real::signum0(qd[0]) + m11 * qdd[0],
-        cqd2 + g2 + 5.0 * qd[1] + 2.0 * Real::signum0(qd[1]) + 1.39511 * qdd[1],
+        0.2 * qd[0] + 0.3 * Real::signum0(qd[0]) + cqd1 + g1 + qdd[0] * m11,
+        5.0 * qd[1] + 2.0 * Real::signum0(qd[1]) + cqd2 + g2 + 1.39511 * qdd[1],
     ]
 }
 
 /// Joint accelerations under torques: solves `M(q) q̈ = τ − C(q, q̇) q̇ − g(q) − friction(q̇)` by an unrolled
 /// LDLᵀ factorisation of `M`. `M` is positive definite for every valid description (each joint moves a body
 /// with mass or inertia, or has armature), so the pivots `d` are positive and the divisions safe.
+///
+/// Computed in the Lagrange closed form (16 mul, 13 add, 1 div, 1 trig; the unrolled Newton–Euler would take 23 mul, 14 add, 1 div, 1 trig).
 ///
 /// Joint positions are rad (revolute) or m (prismatic), velocities per s, accelerations per s², torques N·m (forces N).
 #[must_use]
@@ -159,8 +163,8 @@ pub fn forward_dynamics(
     let g1: f64 = c1 * (13.686029100000003 * q[1] - 3.2964837300000003);
     let g2: f64 = 13.686029100000003 * s1;
     let inv_d1: f64 = 1.0 / m11;
-    let z1: f64 = tau[0] - (cqd1 + g1 + 0.2 * qd[0] + 0.3 * Real::signum0(qd[0]));
-    let z2: f64 = tau[1] - (cqd2 + g2 + 5.0 * qd[1] + 2.0 * Real::signum0(qd[1]));
+    let z1: f64 = tau[0] - (0.2 * qd[0] + 0.3 * Real::signum0(qd[0]) + cqd1 + g1);
+    let z2: f64 = tau[1] - (5.0 * qd[1] + 2.0 * Real::signum0(qd[1]) + cqd2 + g2);
     let qdd2: f64 = 0.7167893571116256 * z2;
     let qdd1: f64 = inv_d1 * z1;
     [qdd1, qdd2]

@@ -80,3 +80,35 @@ fn derived_equations_match_the_reference_on_random_chains() {
         w.finish();
     }
 }
+
+#[test]
+fn both_torque_formulations_match_the_reference_on_random_chains() {
+    use eomgen_codegen::Model;
+    use eomgen_codegen::functions::{self, Form};
+    let mut rng = SmallRng::seed_from_u64(0x5eed_0006);
+    let mut worst = [
+        Worst::new("inverse_dynamics, Lagrange closed form", TOLERANCE),
+        Worst::new("inverse_dynamics, unrolled Newton–Euler", TOLERANCE),
+        Worst::new("forward_dynamics, Lagrange bias", 1e-8),
+        Worst::new("forward_dynamics, Newton–Euler bias", 1e-8),
+    ];
+    for _ in 0..CHAINS {
+        let chain = random_chain(&mut rng);
+        let model = Model::derive(&chain);
+        let forms = [Form::Lagrange, Form::NewtonEuler];
+        let inverse = forms.map(|form| functions::inverse_dynamics(&model, form));
+        let forward = forms.map(|form| functions::forward_dynamics(&model, form));
+        for _ in 0..STATES {
+            let (q, qd, qdd) = random_state(&mut rng, chain.dof());
+            let case = || format!("{}\nq = {q:?}\nqd = {qd:?}\nqdd = {qdd:?}", to_toml(&chain));
+            let tau = reference::inverse_dynamics(&chain, &q, &qd, &qdd);
+            for k in 0..2 {
+                worst[k].record(&inverse[k].eval(&q, &qd, &qdd, &[]), tau.as_slice(), case);
+                worst[2 + k].record(&forward[k].eval(&q, &qd, &[], tau.as_slice()), &qdd, case);
+            }
+        }
+    }
+    for w in worst {
+        w.finish();
+    }
+}

@@ -72,6 +72,14 @@ pub struct OpCount {
     pub trig: usize,
 }
 
+impl OpCount {
+    /// One number to compare formulations by: a division counts as 4 operations and a trig call
+    /// as 20, roughly their cost relative to a multiplication or an addition.
+    pub fn cost(&self) -> usize {
+        self.mul + self.add + 4 * self.div + 20 * self.trig
+    }
+}
+
 impl std::fmt::Display for OpCount {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         write!(f, "{} mul, {} add, {} div, {} trig", self.mul, self.add, self.div, self.trig)
@@ -146,13 +154,41 @@ impl Graph {
         self.intern(Node::Input(arg, index))
     }
 
+    /// `x` as `(c, base)` with `x = c · base`: `c · y` and `−(c · y)` are scaled `y`s.
+    fn scaled(&self, x: Id) -> (f64, Id) {
+        match self.node(x) {
+            Node::Mul(ops) if ops.len() == 2 => match self.as_constant(ops[0]) {
+                Some(c) => (c, ops[1]),
+                None => (1.0, x),
+            },
+            Node::Neg(inner) => {
+                let (c, base) = self.scaled(*inner);
+                (-c, base)
+            }
+            _ => (1.0, x),
+        }
+    }
+
     pub fn add(&mut self, terms: &[Id]) -> Id {
-        let mut operands = Vec::new();
+        // Like terms combine: `0.3 t + 0.03 t` is `0.33 t`.
+        let mut like: BTreeMap<Id, (f64, f64)> = BTreeMap::new(); // base → (sum, largest part)
         let mut constant = 0.0;
         for &t in terms {
             match self.as_constant(t) {
                 Some(c) => constant += c,
-                None => operands.push(t),
+                None => {
+                    let (c, base) = self.scaled(t);
+                    let entry = like.entry(base).or_insert((0.0, 0.0));
+                    *entry = (entry.0 + c, entry.1.max(c.abs()));
+                }
+            }
+        }
+        let mut operands = Vec::new();
+        for (base, (c, largest)) in like {
+            // A sum that cancels to within rounding of its parts is zero.
+            if c.abs() > 8.0 * f64::EPSILON * largest {
+                let k = self.constant(c);
+                operands.push(self.mul(&[k, base]));
             }
         }
         if constant != 0.0 {
@@ -203,6 +239,16 @@ impl Graph {
             return self.constant(0.0);
         }
         operands.sort();
+        // A constant times a scaled node folds the constants: `c · (k · x)` is `(c k) · x`.
+        if let [single] = operands[..]
+            && let Node::Mul(inner) = self.node(single)
+            && inner.len() == 2
+            && let Some(k) = self.as_constant(inner[0])
+        {
+            let x = inner[1];
+            let k = self.constant(constant * k);
+            return self.mul(&[k, x]);
+        }
         let product = match operands.len() {
             0 => return self.constant(constant),
             1 => operands[0],

@@ -7,7 +7,9 @@ use std::collections::BTreeMap;
 
 use crate::derive::{Model, Quantity};
 use crate::expr::{Arg, Graph, Id, OpCount};
+use crate::newton_euler;
 use crate::poly::{TrigPoly, Var};
+use eomgen_runtime::chain::JointKind;
 
 /// A dimension of a returned array: the number of joints, or fixed.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -39,6 +41,24 @@ pub enum Shape {
     Poses,
 }
 
+/// How a function that needs joint torques computes them.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Form {
+    /// The closed form `M(q) q̈ + C(q, q̇) q̇ + g(q)`: cheapest for very short chains.
+    Lagrange,
+    /// The recursive Newton–Euler algorithm unrolled into the graph: O(N) operations.
+    NewtonEuler,
+}
+
+impl Form {
+    pub fn name(self) -> &'static str {
+        match self {
+            Form::Lagrange => "Lagrange closed form",
+            Form::NewtonEuler => "unrolled Newton–Euler",
+        }
+    }
+}
+
 /// One generated function.
 pub struct Function {
     pub name: &'static str,
@@ -52,6 +72,8 @@ pub struct Function {
     /// Names of intermediates worth naming (outputs and steps of a solve), besides the
     /// harmonics the graph names itself.
     pub names: BTreeMap<Id, String>,
+    /// For functions with a choice of formulation, the one taken (the cheaper by [`OpCount::cost`]).
+    pub form: Option<Form>,
 }
 
 impl Function {
@@ -176,13 +198,45 @@ impl<'m> Builder<'m> {
             .collect()
     }
 
-    /// `C q̇ + g + friction`: everything but inertia.
-    fn bias(&mut self) -> Vec<Id> {
+    /// `M q̈ + C q̇ + g + friction` per joint, or with `with_acceleration` false only the bias
+    /// `C q̇ + g + friction`, computed in `form`.
+    fn torques(&mut self, form: Form, with_acceleration: bool) -> Vec<Id> {
         let model = self.model;
-        let coriolis = self.vector("cqd", &model.coriolis);
-        let gravity = self.vector("g", &model.gravity);
+        let n = model.dof();
         let friction = self.friction();
-        (0..model.dof()).map(|i| self.graph.add(&[coriolis[i], gravity[i], friction[i]])).collect()
+        let qdd: Vec<Id> = (0..n)
+            .map(|j| if with_acceleration { self.graph.input(Arg::Qdd, j) } else { self.graph.constant(0.0) })
+            .collect();
+        match form {
+            Form::Lagrange => {
+                let coriolis = self.vector("cqd", &model.coriolis);
+                let gravity = self.vector("g", &model.gravity);
+                let m = if with_acceleration { self.matrix("m", &model.mass_matrix) } else { Vec::new() };
+                (0..n)
+                    .map(|i| {
+                        let mut terms = vec![coriolis[i], gravity[i], friction[i]];
+                        for (j, &qdd_j) in qdd.iter().enumerate().filter(|_| with_acceleration) {
+                            terms.push(self.graph.mul(&[m[i][j], qdd_j]));
+                        }
+                        self.graph.add(&terms)
+                    })
+                    .collect()
+            }
+            Form::NewtonEuler => {
+                let rigid = newton_euler::inverse_dynamics(&mut self.graph, &model.chain, &qdd);
+                let armature =
+                    model.chain.rows.iter().filter(|row| row.kind != JointKind::Fixed).map(|row| row.armature);
+                let armature: Vec<f64> = armature.collect();
+                (0..n)
+                    .map(|i| {
+                        let k = self.graph.constant(armature[i]);
+                        let reflected = self.graph.mul(&[k, qdd[i]]);
+                        let tau = self.graph.add(&[rigid[i], reflected, friction[i]]);
+                        self.named(tau, indexed("tau", &[i]))
+                    })
+                    .collect()
+            }
+        }
     }
 
     fn finish(self, name: &'static str, doc: &[&str], args: &[Arg], shape: Shape, outputs: Vec<Id>) -> Function {
@@ -194,13 +248,13 @@ impl<'m> Builder<'m> {
             graph: self.graph,
             outputs,
             names: self.names,
+            form: None,
         }
     }
 }
 
 /// Every generated function of `model`, in the order they are emitted.
 pub fn functions(model: &Model) -> Vec<Function> {
-    let n = model.dof();
     let mut all = Vec::new();
 
     let mut b = Builder::new(model);
@@ -316,46 +370,8 @@ pub fn functions(model: &Model) -> Vec<Function> {
         outputs,
     ));
 
-    let mut b = Builder::new(model);
-    let m = b.matrix("m", &model.mass_matrix);
-    let bias = b.bias();
-    let outputs = (0..n)
-        .map(|i| {
-            let mut terms: Vec<Id> = (0..n)
-                .map(|j| {
-                    let qdd = b.graph.input(Arg::Qdd, j);
-                    b.graph.mul(&[m[i][j], qdd])
-                })
-                .collect();
-            terms.push(bias[i]);
-            b.graph.add(&terms)
-        })
-        .collect();
-    all.push(b.finish(
-        "inverse_dynamics",
-        &[
-            "Joint torques for a motion: `τ = M(q) q̈ + C(q, q̇) q̇ + g(q) + friction(q̇)`, N·m (N for prismatic joints).",
-            "",
-            "Friction is `viscous · q̇ + coulomb · sign(q̇)` per joint, with `sign(0) = 0`.",
-        ],
-        &[Arg::Q, Arg::Qd, Arg::Qdd],
-        Shape::Vector,
-        outputs,
-    ));
-
-    let mut b = Builder::new(model);
-    let outputs = forward_dynamics(&mut b);
-    all.push(b.finish(
-        "forward_dynamics",
-        &[
-            "Joint accelerations under torques: solves `M(q) q̈ = τ − C(q, q̇) q̇ − g(q) − friction(q̇)` by an unrolled",
-            "LDLᵀ factorisation of `M`. `M` is positive definite for every valid description (each joint moves a body",
-            "with mass or inertia, or has armature), so the pivots `d` are positive and the divisions safe.",
-        ],
-        &[Arg::Q, Arg::Qd, Arg::Tau],
-        Shape::Vector,
-        outputs,
-    ));
+    all.push(cheaper(model, inverse_dynamics));
+    all.push(cheaper(model, forward_dynamics));
 
     let mut b = Builder::new(model);
     let t = b.poly(&model.kinetic_energy);
@@ -380,12 +396,67 @@ pub fn functions(model: &Model) -> Vec<Function> {
     all
 }
 
+/// `inverse_dynamics` computed in `form`.
+pub fn inverse_dynamics(model: &Model, form: Form) -> Function {
+    let mut b = Builder::new(model);
+    let outputs = b.torques(form, true);
+    b.finish(
+        "inverse_dynamics",
+        &[
+            "Joint torques for a motion: `τ = M(q) q̈ + C(q, q̇) q̇ + g(q) + friction(q̇)`, N·m (N for prismatic joints).",
+            "",
+            "Friction is `viscous · q̇ + coulomb · sign(q̇)` per joint, with `sign(0) = 0`.",
+        ],
+        &[Arg::Q, Arg::Qd, Arg::Qdd],
+        Shape::Vector,
+        outputs,
+    )
+}
+
+/// `forward_dynamics` with its bias terms `C q̇ + g + friction` computed in `form`.
+pub fn forward_dynamics(model: &Model, form: Form) -> Function {
+    let mut b = Builder::new(model);
+    let outputs = solve_forward_dynamics(&mut b, form);
+    b.finish(
+        "forward_dynamics",
+        &[
+            "Joint accelerations under torques: solves `M(q) q̈ = τ − C(q, q̇) q̇ − g(q) − friction(q̇)` by an unrolled",
+            "LDLᵀ factorisation of `M`. `M` is positive definite for every valid description (each joint moves a body",
+            "with mass or inertia, or has armature), so the pivots `d` are positive and the divisions safe.",
+        ],
+        &[Arg::Q, Arg::Qd, Arg::Tau],
+        Shape::Vector,
+        outputs,
+    )
+}
+
+/// The function built both ways, keeping the one with the lower [`OpCount::cost`] (the closed
+/// form on a tie, as it reads better); its doc comment says which and what the other costs.
+fn cheaper(model: &Model, build: fn(&Model, Form) -> Function) -> Function {
+    let mut candidates = [Form::Lagrange, Form::NewtonEuler].map(|form| {
+        let mut function = build(model, form);
+        function.form = Some(form);
+        function
+    });
+    candidates.sort_by_key(|f| f.op_count().cost());
+    let [mut best, other] = candidates;
+    best.doc.push(String::new());
+    best.doc.push(format!(
+        "Computed in the {} ({}; the {} would take {}).",
+        best.form.map_or("", Form::name),
+        best.op_count(),
+        other.form.map_or("", Form::name),
+        other.op_count()
+    ));
+    best
+}
+
 /// `M q̈ = τ − bias` by `M = L D Lᵀ`, unrolled: no loops, no allocation, one division per joint.
-fn forward_dynamics(b: &mut Builder) -> Vec<Id> {
+fn solve_forward_dynamics(b: &mut Builder, form: Form) -> Vec<Id> {
     let model = b.model;
     let n = model.dof();
     let m = b.matrix("m", &model.mass_matrix);
-    let bias = b.bias();
+    let bias = b.torques(form, false);
     let mut l = vec![vec![None::<Id>; n]; n];
     let mut d = Vec::with_capacity(n);
     let mut inv_d = Vec::with_capacity(n);

@@ -13,6 +13,7 @@ pub mod error;
 pub mod evaluate;
 pub mod expr;
 pub mod functions;
+pub mod newton_euler;
 pub mod poly;
 
 use std::path::Path;

@@ -11,6 +11,7 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 use eomgen_codegen::config::write_if_changed;
 use eomgen_codegen::equations::{self, Notation};
 use eomgen_codegen::evaluate::{self, Method};
+use eomgen_codegen::functions::Form;
 use eomgen_codegen::{Error, Model, Scalar, functions, joint_letters, short_number};
 use eomgen_runtime::chain::{Chain, Convention};
 
@@ -204,10 +205,11 @@ fn equations(robot: &Path, latex: bool) -> Result<(), Failure> {
 fn ops(robot: &Path) -> Result<(), Failure> {
     let chain = eomgen_codegen::load(robot)?;
     let model = Model::derive(&chain);
-    println!("{:<18} {:>6} {:>6} {:>6} {:>6}", "function", "mul", "add", "div", "trig");
+    println!("{:<18} {:>6} {:>6} {:>6} {:>6}  form", "function", "mul", "add", "div", "trig");
     for function in functions::functions(&model) {
         let count = function.op_count();
-        println!("{:<18} {:>6} {:>6} {:>6} {:>6}", function.name, count.mul, count.add, count.div, count.trig);
+        let form = function.form.map_or("closed form", Form::name);
+        println!("{:<18} {:>6} {:>6} {:>6} {:>6}  {form}", function.name, count.mul, count.add, count.div, count.trig);
     }
     Ok(())
 }

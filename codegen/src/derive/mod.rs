@@ -12,7 +12,7 @@ use eomgen_runtime::chain::{Chain, Friction, JointKind};
 
 use crate::poly::{TrigPoly, Var};
 
-pub use kinematics::{Frame, Phase};
+pub use kinematics::{Frame, Phase, constant_cos_sin};
 
 /// Where each joint's position, velocity and acceleration live in a [`TrigPoly`].
 ///
