@@ -80,12 +80,14 @@ struct Renderer<'f> {
     graph: &'f Graph,
     scalar: Scalar,
     /// Nodes bound to a `let`, by name.
-    bound: BTreeMap<Id, String>,
+    bound: &'f BTreeMap<Id, String>,
+    /// The node whose `let` is being written: rendered by its definition, not its name.
+    defining: Option<Id>,
 }
 
 impl Renderer<'_> {
     fn expr(&self, id: Id) -> (TokenStream, Precedence) {
-        if let Some(name) = self.bound.get(&id) {
+        if let Some(name) = self.bound.get(&id).filter(|_| self.defining != Some(id)) {
             let name = format_ident!("{}", name);
             return (quote!(#name), Precedence::Atom);
         }
@@ -106,9 +108,14 @@ impl Renderer<'_> {
             }
             Node::Add(ops) => self.sum(ops),
             Node::Mul(ops) => {
-                let mut factors = ops.iter().map(|&f| self.operand(f, Precedence::Product));
-                let first = factors.next().unwrap_or_default();
-                (factors.fold(first, |product, f| quote!(#product * #f)), Precedence::Product)
+                let mut product = TokenStream::new();
+                for (k, &f) in ops.iter().enumerate() {
+                    if k > 0 {
+                        product.extend(quote!(*));
+                    }
+                    product.extend(self.operand(f, Precedence::Product));
+                }
+                (product, Precedence::Product)
             }
             Node::Neg(a) => {
                 let inner = self.operand(*a, Precedence::Product);
@@ -157,14 +164,14 @@ impl Renderer<'_> {
         let mut tokens = self.operand(terms[0], Precedence::Sum);
         for &t in &terms[1..] {
             if let Some(inner) = negated(t) {
-                let inner = self.operand(inner, Precedence::Product);
-                tokens = quote!(#tokens - #inner);
+                tokens.extend(quote!(-));
+                tokens.extend(self.operand(inner, Precedence::Product));
             } else if self.is_negative_constant(t) {
-                let value = self.scalar.literal(-self.graph.as_constant(t).unwrap_or(0.0));
-                tokens = quote!(#tokens - #value);
+                tokens.extend(quote!(-));
+                tokens.extend(self.scalar.literal(-self.graph.as_constant(t).unwrap_or(0.0)));
             } else {
-                let term = self.operand(t, Precedence::Sum);
-                tokens = quote!(#tokens + #term);
+                tokens.extend(quote!(+));
+                tokens.extend(self.operand(t, Precedence::Sum));
             }
         }
         (tokens, Precedence::Sum)
@@ -244,20 +251,12 @@ fn statements(renderer: &Renderer, reachable: &[Id]) -> Vec<TokenStream> {
             }
             _ => {
                 let name = format_ident!("{}", name);
-                // Render the definition itself, not the name it is bound to.
-                let definition = Renderer { bound: without(&renderer.bound, id), ..*renderer };
-                let (value, _) = definition.expr(id);
+                let (value, _) = Renderer { defining: Some(id), ..*renderer }.expr(id);
                 statements.push(quote!(let #name: #ty = #value;));
             }
         }
     }
     statements
-}
-
-fn without(bound: &BTreeMap<Id, String>, id: Id) -> BTreeMap<Id, String> {
-    let mut rest = bound.clone();
-    rest.remove(&id);
-    rest
 }
 
 /// The arguments a function's outputs actually read.
@@ -277,7 +276,8 @@ torques N·m (forces N).";
 
 fn function(f: &Function, scalar: Scalar, dof: usize) -> (TokenStream, bool) {
     let reachable = f.graph.reachable(&f.outputs);
-    let renderer = Renderer { graph: &f.graph, scalar, bound: bindings(f, &reachable) };
+    let bound = bindings(f, &reachable);
+    let renderer = Renderer { graph: &f.graph, scalar, bound: &bound, defining: None };
     let statements = statements(&renderer, &reachable);
     let ty = scalar.ty();
     let used = used_args(&f.graph, &reachable);

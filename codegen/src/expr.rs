@@ -327,39 +327,53 @@ impl Graph {
 
     /// The nodes of a canonical polynomial; `var` maps each polynomial variable to its node.
     pub fn poly(&mut self, poly: &TrigPoly, var: &impl Fn(&mut Graph, Var) -> Id) -> Id {
-        let terms: Vec<(f64, Vec<Atom>)> = poly
+        let atoms_of = |basis: &crate::poly::Basis| {
+            let harmonic = (!basis.harmonic.is_one()).then(|| Atom::Harmonic(basis.harmonic.clone()));
+            let powers = basis.monomial.factors().iter().flat_map(|&(v, exp)| (0..exp).map(move |_| Atom::Var(v)));
+            harmonic.into_iter().chain(powers).collect::<Vec<Atom>>()
+        };
+        // Atoms by index, in their order (so ties break the same way every time).
+        let table: Vec<Atom> = poly
             .terms()
-            .map(|(basis, c)| {
-                let mut atoms = Vec::new();
-                if !basis.harmonic.is_one() {
-                    atoms.push(Atom::Harmonic(basis.harmonic.clone()));
-                }
-                for &(v, exp) in basis.monomial.factors() {
-                    atoms.extend((0..exp).map(|_| Atom::Var(v)));
-                }
-                (c, atoms)
-            })
+            .flat_map(|(basis, _)| atoms_of(basis))
+            .collect::<std::collections::BTreeSet<Atom>>()
+            .into_iter()
             .collect();
-        self.factor(terms, var)
+        let index = |atom: &Atom| table.binary_search(atom).expect("every atom is in the table") as u32;
+        let terms: Vec<(f64, Vec<u32>)> =
+            poly.terms().map(|(basis, c)| (c, atoms_of(basis).iter().map(index).collect())).collect();
+        let mut counts = vec![0; table.len()];
+        self.factor(terms, &table, &mut counts, var)
     }
 
     /// Greedy factoring: `Σ c t = a · (Σ over terms with a) + (Σ over the rest)` for the atom
-    /// `a` shared by the most terms, recursively; a plain sum of products once none is shared.
-    fn factor(&mut self, terms: Vec<(f64, Vec<Atom>)>, var: &impl Fn(&mut Graph, Var) -> Id) -> Id {
-        let mut counts: BTreeMap<&Atom, usize> = BTreeMap::new();
+    /// `a` shared by the most terms (the first in `table` on a tie), recursively; a plain sum of
+    /// products once none is shared. Terms hold indices into `table`, equal ones adjacent.
+    fn factor(
+        &mut self,
+        terms: Vec<(f64, Vec<u32>)>,
+        table: &[Atom],
+        counts: &mut [usize],
+        var: &impl Fn(&mut Graph, Var) -> Id,
+    ) -> Id {
+        counts.iter_mut().for_each(|c| *c = 0);
         for (_, atoms) in &terms {
-            let mut distinct: Vec<&Atom> = atoms.iter().collect();
-            distinct.dedup();
-            for atom in distinct {
-                *counts.entry(atom).or_default() += 1;
+            for (k, &atom) in atoms.iter().enumerate() {
+                if k == 0 || atoms[k - 1] != atom {
+                    counts[atom as usize] += 1;
+                }
             }
         }
-        let best = counts.iter().max_by_key(|&(atom, &count)| (count, std::cmp::Reverse(*atom)));
-        if let Some((&atom, _)) = best.filter(|&(_, &count)| count >= 2) {
-            let atom = atom.clone();
+        let mut best: Option<(u32, usize)> = None;
+        for (atom, &count) in counts.iter().enumerate() {
+            if count >= 2 && best.is_none_or(|(_, most)| count > most) {
+                best = Some((atom as u32, count));
+            }
+        }
+        if let Some((atom, _)) = best {
             let (mut with, mut without) = (Vec::new(), Vec::new());
             for (c, mut atoms) in terms {
-                match atoms.iter().position(|a| *a == atom) {
+                match atoms.iter().position(|&a| a == atom) {
                     Some(at) => {
                         atoms.remove(at);
                         with.push((c, atoms));
@@ -367,16 +381,16 @@ impl Graph {
                     None => without.push((c, atoms)),
                 }
             }
-            let factor = self.atom(&atom, var);
-            let inner = self.factor(with, var);
+            let factor = self.atom(&table[atom as usize], var);
+            let inner = self.factor(with, table, counts, var);
             let product = self.mul(&[factor, inner]);
-            let rest = self.factor(without, var);
+            let rest = self.factor(without, table, counts, var);
             return self.add(&[product, rest]);
         }
         let products: Vec<Id> = terms
             .iter()
             .map(|(c, atoms)| {
-                let mut factors: Vec<Id> = atoms.iter().map(|a| self.atom(a, var)).collect();
+                let mut factors: Vec<Id> = atoms.iter().map(|&a| self.atom(&table[a as usize], var)).collect();
                 factors.push(self.constant(*c));
                 self.mul(&factors)
             })
