@@ -126,6 +126,8 @@ pub enum ChainProblem {
     NoJointVariable,
     /// More rows than the generator accepts.
     TooLong { rows: usize, max: usize },
+    /// More joint variables than the generator derives closed forms for.
+    TooManyJoints { joints: usize, max: usize },
     /// The joint of row `row` (0-based) moves no inertia of its own: `M(q)` is singular.
     MovesNoInertia { row: usize },
 }
@@ -512,6 +514,15 @@ fn chain_parts(problem: &ChainProblem) -> Parts {
         ChainProblem::TooLong { rows, max } => {
             Parts::new(format!("the chain has {rows} rows; at most {max} are supported"))
                 .label(format!("row {}", max + 1))
+        }
+        ChainProblem::TooManyJoints { joints, max } => {
+            Parts::new(format!("the chain has {joints} joint variables; eomgen derives closed forms for at most {max}"))
+                .label(format!("joint variable {}", max + 1))
+                .help(
+                    "the equations grow as the fourth power of the joint count; split the chain, or make rows \
+                     that never move `fixed`"
+                        .to_owned(),
+                )
         }
         ChainProblem::MovesNoInertia { row } => Parts::new(format!(
             "joint {} moves no mass or inertia that the joints before it do not already move, so the mass matrix is singular",

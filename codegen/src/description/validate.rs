@@ -14,7 +14,7 @@
 //! | `inertia` entries                              | 1e12 kg·m²       |
 //! | `friction` coefficients, `armature`            | 1e9              |
 //!
-//! and a chain has at most [`MAX_ROWS`] rows.
+//! and a chain has at most [`MAX_ROWS`] rows and [`MAX_JOINTS`] joint variables.
 
 use std::f64::consts::{FRAC_PI_2, PI};
 use std::ops::Range;
@@ -30,6 +30,10 @@ use crate::error::{ChainProblem, Error, Location, ValueProblem};
 
 /// The most rows a chain may have.
 pub const MAX_ROWS: usize = 64;
+
+/// The most joint variables a chain may have. The closed forms grow as N⁴ (the Coriolis terms):
+/// 24 joints take about 6 s and 37 000 lines to generate, 32 joints 36 s and 1.7 GB.
+pub const MAX_JOINTS: usize = 24;
 
 /// The longest accepted `name`.
 pub const MAX_NAME_LEN: usize = 64;
@@ -117,6 +121,11 @@ pub(super) fn chain(description: &Description, source: &str, file: &Path) -> Res
     let chain = Chain { name, convention, gravity, rows };
     if chain.dof() == 0 {
         return Err(check.chain_error(None, ChainProblem::NoJointVariable));
+    }
+    if chain.dof() > MAX_JOINTS {
+        let row = chain.joint_indices().iter().position(|&j| j == Some(MAX_JOINTS)).unwrap_or(0);
+        let location = check.at(joints[row].span());
+        return Err(check.chain_error(location, ChainProblem::TooManyJoints { joints: chain.dof(), max: MAX_JOINTS }));
     }
     if let Err(not_planar) = check_planar(&chain) {
         let row = not_planar.row;
