@@ -217,38 +217,42 @@ pub fn inverse_dynamics(
     qdd: &[f64; DOF],
 ) -> [f64; DOF] {
     let (s1, c1) = Real::sin_cos(q[0]);
-    let t1: f64 = 9.81 * c1;
-    let t2: f64 = t1 + 0.5 * qdd[0];
-    let t3: f64 = 9.81 * s1 - qd[0] * 0.5 * qd[0];
+    let a1x: f64 = 9.81 * s1;
+    let a1y: f64 = 9.81 * c1;
+    let t1: f64 = a1y + 0.5 * qdd[0];
+    let t2: f64 = a1x - qd[0] * 0.5 * qd[0];
     let (s2, c2) = Real::sin_cos(q[1]);
-    let t4: f64 = qd[0] + qd[1];
-    let t5: f64 = qdd[0] + qdd[1];
-    let t6: f64 = t3 * c2 + t2 * s2;
-    let t7: f64 = t2 * c2 - t3 * s2;
-    let t8: f64 = t7 + 0.4 * t5;
-    let t9: f64 = t6 - t4 * 0.4 * t4;
+    let w2z: f64 = qd[0] + qd[1];
+    let dw2z: f64 = qdd[0] + qdd[1];
+    let a2x: f64 = t2 * c2 + t1 * s2;
+    let a2y: f64 = t1 * c2 - t2 * s2;
+    let t3: f64 = a2y + 0.4 * dw2z;
+    let t4: f64 = a2x - w2z * 0.4 * w2z;
     let (s3, c3) = Real::sin_cos(q[2]);
-    let t10: f64 = qd[2] + t4;
-    let t11: f64 = qdd[2] + t5;
-    let t12: f64 = t9 * c3 + t8 * s3;
-    let t13: f64 = t8 * c3 - t9 * s3;
-    let t14: f64 = t13 + 0.3 * t11 + 0.03 * t11;
-    let t15: f64 = t13 + 0.15 * t11;
-    let t16: f64 = 0.3 * (t12 - t10 * 0.3 * t10 - t10 * 0.03 * t10) + t12
-        - t10 * 0.15 * t10;
-    let t17: f64 = 0.3 * t14 + t15;
-    let t18: f64 = 0.00013 * t11 + 0.009 * t14 + 0.09 * t14 + 0.00770833 * t11
-        + 0.15 * t15;
-    let t19: f64 = s3 * t16 + c3 * t17;
-    let t20: f64 = t7 + 0.2 * t5;
-    let t21: f64 = t18 + 0.4 * t19 + 0.0203125 * t5 + 0.30000000000000004 * t20;
-    let tau1: f64 = 0.05 * qd[0] + 0.1 * Real::signum0(qd[0]) + t21
-        + 0.5
-            * (s2 * (c3 * t16 - s3 * t17 + 1.5 * (t6 - t4 * 0.2 * t4))
-                + c2 * (t19 + 1.5 * t20)) + 0.0420833 * qdd[0]
-        + 0.5 * (t1 + 0.25 * qdd[0]) + 0.01 * qdd[0];
-    let tau2: f64 = 0.04 * qd[1] + 0.08 * Real::signum0(qd[1]) + t21 + 0.008 * qdd[1];
-    let tau3: f64 = 0.03 * qd[2] + 0.05 * Real::signum0(qd[2]) + t18 + 0.005 * qdd[2];
+    let w3z: f64 = qd[2] + w2z;
+    let dw3z: f64 = qdd[2] + dw2z;
+    let a3x: f64 = t4 * c3 + t3 * s3;
+    let a3y: f64 = t3 * c3 - t4 * s3;
+    let a4y: f64 = a3y + 0.3 * dw3z;
+    let a4x: f64 = a3x - w3z * 0.3 * w3z;
+    let t5: f64 = a4y + 0.03 * dw3z;
+    let f4x: f64 = 0.3 * (a4x - w3z * 0.03 * w3z);
+    let f4y: f64 = 0.3 * t5;
+    let n4z: f64 = 0.00013 * dw3z + 0.009 * t5;
+    let t6: f64 = a3y + 0.15 * dw3z;
+    let f3x: f64 = f4x + a3x - w3z * 0.15 * w3z;
+    let f3y: f64 = f4y + t6;
+    let n3z: f64 = n4z + 0.09 * t5 + 0.00770833 * dw3z + 0.15 * t6;
+    let t7: f64 = s3 * f3x + c3 * f3y;
+    let t8: f64 = a2y + 0.2 * dw2z;
+    let f2x: f64 = c3 * f3x - s3 * f3y + 1.5 * (a2x - w2z * 0.2 * w2z);
+    let f2y: f64 = t7 + 1.5 * t8;
+    let n2z: f64 = n3z + 0.4 * t7 + 0.0203125 * dw2z + 0.30000000000000004 * t8;
+    let n1z: f64 = n2z + 0.5 * (s2 * f2x + c2 * f2y) + 0.0420833 * qdd[0]
+        + 0.5 * (a1y + 0.25 * qdd[0]);
+    let tau1: f64 = 0.05 * qd[0] + 0.1 * Real::signum0(qd[0]) + n1z + 0.01 * qdd[0];
+    let tau2: f64 = 0.04 * qd[1] + 0.08 * Real::signum0(qd[1]) + n2z + 0.008 * qdd[1];
+    let tau3: f64 = 0.03 * qd[2] + 0.05 * Real::signum0(qd[2]) + n3z + 0.005 * qdd[2];
     [tau1, tau2, tau3]
 }
 
@@ -277,27 +281,29 @@ pub fn forward_dynamics(
     let m22: f64 = t1 + 0.35932083000000004;
     let m23: f64 = t3 + 0.06300832999999999;
     let (s1, c1) = Real::sin_cos(q[0]);
-    let t4: f64 = 9.81 * c1;
-    let t5: f64 = 9.81 * s1 - qd[0] * 0.5 * qd[0];
-    let t6: f64 = qd[0] + qd[1];
-    let t7: f64 = c2 * t5 + s2 * t4;
-    let t8: f64 = c2 * t4 - s2 * t5;
-    let t9: f64 = t7 - t6 * 0.4 * t6;
-    let t10: f64 = qd[2] + t6;
-    let t11: f64 = c3 * t9 + s3 * t8;
-    let t12: f64 = c3 * t8 - s3 * t9;
-    let t13: f64 = 0.3 * (t11 - t10 * 0.3 * t10 - t10 * 0.03 * t10) + t11
-        - t10 * 0.15 * t10;
-    let t14: f64 = 1.3 * t12;
-    let t15: f64 = 0.249 * t12;
-    let t16: f64 = s3 * t13 + c3 * t14;
-    let t17: f64 = t15 + 0.4 * t16 + 0.30000000000000004 * t8;
-    let tau1: f64 = 0.05 * qd[0] + 0.1 * Real::signum0(qd[0]) + t17
-        + 0.5
-            * (s2 * (c3 * t13 - s3 * t14 + 1.5 * (t7 - t6 * 0.2 * t6))
-                + c2 * (t16 + 1.5 * t8)) + 4.905 * c1;
-    let tau2: f64 = 0.04 * qd[1] + 0.08 * Real::signum0(qd[1]) + t17;
-    let tau3: f64 = 0.03 * qd[2] + 0.05 * Real::signum0(qd[2]) + t15;
+    let a1x: f64 = 9.81 * s1;
+    let a1y: f64 = 9.81 * c1;
+    let t4: f64 = a1x - qd[0] * 0.5 * qd[0];
+    let w2z: f64 = qd[0] + qd[1];
+    let a2x: f64 = c2 * t4 + s2 * a1y;
+    let a2y: f64 = c2 * a1y - s2 * t4;
+    let t5: f64 = a2x - w2z * 0.4 * w2z;
+    let w3z: f64 = qd[2] + w2z;
+    let a3x: f64 = c3 * t5 + s3 * a2y;
+    let a3y: f64 = c3 * a2y - s3 * t5;
+    let a4x: f64 = a3x - w3z * 0.3 * w3z;
+    let f4x: f64 = 0.3 * (a4x - w3z * 0.03 * w3z);
+    let f3x: f64 = f4x + a3x - w3z * 0.15 * w3z;
+    let f3y: f64 = 1.3 * a3y;
+    let n3z: f64 = 0.249 * a3y;
+    let t6: f64 = s3 * f3x + c3 * f3y;
+    let f2x: f64 = c3 * f3x - s3 * f3y + 1.5 * (a2x - w2z * 0.2 * w2z);
+    let f2y: f64 = t6 + 1.5 * a2y;
+    let n2z: f64 = n3z + 0.4 * t6 + 0.30000000000000004 * a2y;
+    let n1z: f64 = n2z + 0.5 * (s2 * f2x + c2 * f2y) + 4.905 * c1;
+    let tau1: f64 = 0.05 * qd[0] + 0.1 * Real::signum0(qd[0]) + n1z;
+    let tau2: f64 = 0.04 * qd[1] + 0.08 * Real::signum0(qd[1]) + n2z;
+    let tau3: f64 = 0.03 * qd[2] + 0.05 * Real::signum0(qd[2]) + n3z;
     let inv_d1: f64 = 1.0 / m11;
     let l21: f64 = m12 * inv_d1;
     let l31: f64 = m13 * inv_d1;

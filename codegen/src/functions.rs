@@ -223,7 +223,13 @@ impl<'m> Builder<'m> {
                     .collect()
             }
             Form::NewtonEuler => {
-                let rigid = newton_euler::inverse_dynamics(&mut self.graph, &model.chain, &qdd);
+                let mut names = Vec::new();
+                let rigid = newton_euler::inverse_dynamics(&mut self.graph, &model.chain, &qdd, &mut |id, name| {
+                    names.push((id, name));
+                });
+                for (id, name) in names {
+                    self.named(id, name);
+                }
                 let armature =
                     model.chain.rows.iter().filter(|row| row.kind != JointKind::Fixed).map(|row| row.armature);
                 let armature: Vec<f64> = armature.collect();

@@ -154,6 +154,15 @@ struct Motion {
     a: Vector,
 }
 
+/// Names the non-constant components of a frame's vector: `w3z` for row 3's ω_z.
+fn name_vector(g: &Graph, name: &mut impl FnMut(Id, String), symbol: &str, row: usize, vector: Vector) {
+    for (axis, &id) in ["x", "y", "z"].iter().zip(&vector) {
+        if g.as_constant(id).is_none() {
+            name(id, format!("{symbol}{}{axis}", row + 1));
+        }
+    }
+}
+
 /// `(cos, sin)` of `q[joint] + offset` as nodes.
 fn joint_angle(g: &mut Graph, dof: usize, joint: usize, offset: f64) -> (Id, Id) {
     let mut freq = vec![0; dof];
@@ -172,7 +181,11 @@ fn joint_angle(g: &mut Graph, dof: usize, joint: usize, offset: f64) -> (Id, Id)
 /// Joint torques (forces) `τ = M q̈ + C q̇ + g` without friction or armature, as graph nodes,
 /// by one outward and one inward pass. `qdd` supplies the acceleration nodes (inputs, or zeros
 /// for the bias terms alone).
-pub fn inverse_dynamics(g: &mut Graph, chain: &Chain, qdd: &[Id]) -> Vec<Id> {
+///
+/// `name` is told the quantities of each row's frame `k` (1-based) worth a name in emitted code:
+/// `w3z` (ω), `dw3z` (ω̇), `a3x` (origin acceleration), `f3x`, `n3z` (force and moment the
+/// frame's body and those beyond it take), each in frame `k`'s axes.
+pub fn inverse_dynamics(g: &mut Graph, chain: &Chain, qdd: &[Id], name: &mut impl FnMut(Id, String)) -> Vec<Id> {
     let dof = chain.dof();
     let rows: Vec<Vec<Step>> =
         chain.rows.iter().zip(chain.joint_indices()).map(|(row, joint)| steps(row, chain.convention, joint)).collect();
@@ -240,6 +253,9 @@ pub fn inverse_dynamics(g: &mut Graph, chain: &Chain, qdd: &[Id]) -> Vec<Id> {
                 }
             };
         }
+        for (symbol, vector) in [("w", motion.w), ("dw", motion.dw), ("a", motion.a)] {
+            name_vector(v.g, name, symbol, i, vector);
+        }
         motions.push(motion);
     }
 
@@ -269,6 +285,8 @@ pub fn inverse_dynamics(g: &mut Graph, chain: &Chain, qdd: &[Id]) -> Vec<Id> {
             f = v.add(f, force);
             n = v.add(n, moment);
         }
+        name_vector(v.g, name, "f", i, f);
+        name_vector(v.g, name, "n", i, n);
         for step in row_steps.iter().rev() {
             (f, n) = match *step {
                 Step::Fixed { ref rotation, translation } => {
