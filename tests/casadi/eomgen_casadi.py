@@ -16,6 +16,18 @@ Output (stdout, JSON), one list per case, one entry per state:
 where "coriolis" is C(q, qd) qd and "tau" = M qdd + C qd + g + friction.
 
 With `--export-c DIR`, also writes CasADi-generated C of each case's inverse dynamics to DIR.
+
+With `--export-bench DIR DESCRIPTION...` (no stdin, no stdout JSON), writes for each description
+the C of the benchmarks in `bench/`, one file `DIR/<name>_<function>_<form>.c` (and header) per
+function of the same name, with dense outputs (matrices column-major):
+    form "ad" (the Lagrangian differentiated, as above): tool_pose, jacobian, mass_matrix,
+        gravity, inverse_dynamics (its C q̇ and forward dynamics are as large as its inverse
+        dynamics and slower than the "ne" form's, so they are left out);
+    form "ne" (a recursive Newton–Euler in SX, spatial vectors in each row's frame, friction and
+        armature included): inverse_dynamics, coriolis, gravity, mass_matrix as the derivative
+        of its torques with respect to qdd, and forward_dynamics as M \\ (tau - bias) by
+        CasADi's symbolic solve of those two.
+Every exported Function is built with CasADi's common-subexpression elimination (`cse`).
 """
 
 import argparse
@@ -274,11 +286,164 @@ def export_c(eom, description_path, index, directory):
     generator.generate(str(directory) + "/")
 
 
+# --------------------------------------------------------------------------------------------
+# Newton–Euler in SX (the benchmarks' faster CasADi form)
+
+
+def _vec(values):
+    return ca.vertcat(*values)
+
+
+def _joint_axis(description, row):
+    """The row's unit joint twist (angular; linear at the origin) in the coordinates of the frame
+    after the row. Standard DH: about/along z of the frame before the row, through its origin;
+    modified DH: z of the row's own frame, through its origin. Constant in both."""
+    if description.convention == "standard":
+        # Frame i = frame i-1 · Rz(θ) Tz(d) Tx(a) Rx(α): z_{i-1} and O_{i-1} seen from frame i.
+        inverse_tail = ca.DM(rot_x(row.alpha))[0:3, 0:3].T  # Rz(θ)ᵀ z = z, so only Rx(α) turns the axis
+        axis = inverse_tail @ ca.DM([0.0, 0.0, 1.0])
+        origin_before = inverse_tail @ ca.DM([-row.a, 0.0, -row.d])
+    else:
+        axis = ca.DM([0.0, 0.0, 1.0])
+        origin_before = ca.DM([0.0, 0.0, 0.0])
+    if row.kind == "revolute":
+        # The velocity at this frame's origin of a unit rotation about the axis through the point.
+        return axis, ca.cross(origin_before, axis)
+    return ca.DM([0.0, 0.0, 0.0]), axis
+
+
+def newton_euler(description, q, qd, qdd, with_gravity=True, with_friction=True):
+    """Joint torques by the recursive Newton–Euler algorithm (spatial vectors, Featherstone's
+    convention, each body in the frame after its row) as SX in q, qd, qdd."""
+    n = description.dof
+    zero = ca.SX.zeros(3, 1)
+    omega, velocity = zero, zero
+    gravity = ca.DM(description.gravity) if with_gravity else ca.DM.zeros(3, 1)
+    # The base accelerates upwards: gravity enters as the base's spatial acceleration.
+    alpha, accel = zero, -gravity
+    bodies = []
+    j = 0
+    for row in description.rows:
+        theta, d = row.theta, row.d
+        if row.kind == "revolute":
+            theta = theta + q[j]
+        elif row.kind == "prismatic":
+            d = d + q[j]
+        transform = row_transform(description.convention, row.a, row.alpha, d, theta)
+        rotation_t = transform[0:3, 0:3].T  # frame i-1 coordinates → frame i coordinates
+        offset = transform[0:3, 3]  # origin of frame i in frame i-1
+        # Spatial motion transform: (ω, v) → (Eω, E(v − p × ω)).
+        omega, velocity = rotation_t @ omega, rotation_t @ (velocity - ca.cross(offset, omega))
+        alpha, accel = rotation_t @ alpha, rotation_t @ (accel - ca.cross(offset, alpha))
+        joint = None
+        if row.kind != "fixed":
+            s_ang, s_lin = _joint_axis(description, row)
+            v_ang, v_lin = s_ang * qd[j], s_lin * qd[j]
+            omega, velocity = omega + v_ang, velocity + v_lin
+            # a += S q̈ + v ×ₘ (S q̇)
+            alpha = alpha + s_ang * qdd[j] + ca.cross(omega, v_ang)
+            accel = accel + s_lin * qdd[j] + ca.cross(omega, v_lin) + ca.cross(velocity, v_ang)
+            joint = (j, s_ang, s_lin)
+            j += 1
+        force = (zero, zero)
+        if row.body is not None:
+            m = row.body.mass
+            c = ca.DM(row.body.com)
+            h = m * c
+            # Rotational inertia about the frame's origin.
+            inertia = ca.DM(row.body.inertia) + m * (float(ca.dot(c, c)) * ca.DM.eye(3) - c @ c.T)
+
+            def apply(w, v):
+                return inertia @ w + ca.cross(h, v), m * v - ca.cross(h, w)
+
+            ia_n, ia_f = apply(alpha, accel)
+            iv_n, iv_f = apply(omega, velocity)
+            # f = I a + v ×* I v
+            force = (ia_n + ca.cross(omega, iv_n) + ca.cross(velocity, iv_f),
+                     ia_f + ca.cross(omega, iv_f))
+        bodies.append((transform, joint, force))
+
+    tau = [ca.SX(0)] * n
+    carried = (zero, zero)
+    for transform, joint, force in reversed(bodies):
+        n_i, f_i = force[0] + carried[0], force[1] + carried[1]
+        if joint is not None:
+            k, s_ang, s_lin = joint
+            tau[k] = ca.dot(s_ang, n_i) + ca.dot(s_lin, f_i)
+        # Into the frame before the row: Xᵀ f = (R n + p × R f, R f).
+        rotation = transform[0:3, 0:3]
+        offset = transform[0:3, 3]
+        f_before = rotation @ f_i
+        carried = (rotation @ n_i + ca.cross(offset, f_before), f_before)
+    tau = _vec(tau)
+    joint_rows = [row for row in description.rows if row.kind != "fixed"]
+    tau = tau + ca.DM([row.armature for row in joint_rows]) * qdd
+    if with_friction:
+        tau = tau + ca.DM([row.viscous for row in joint_rows]) * qd \
+            + ca.DM([row.coulomb for row in joint_rows]) * ca.sign(qd)
+    return tau
+
+
+def bench_functions(description):
+    """The benchmarks' CasADi functions of a description: (function, form, Function)."""
+    n = description.dof
+    name = description.name
+    q, qd, qdd, tau_in = (ca.SX.sym(s, n) for s in ("q", "qd", "qdd", "tau"))
+    eom = build_function(description)
+    ad = eom(q=q, qd=qd, qdd=qdd)
+    ne_tau = newton_euler(description, q, qd, qdd)
+    zeros = ca.SX.zeros(n, 1)
+    ne_coriolis = newton_euler(description, q, qd, zeros, with_gravity=False, with_friction=False)
+    ne_gravity = newton_euler(description, q, zeros, zeros, with_friction=False)
+    ne_mass = ca.jacobian(newton_euler(description, q, zeros, qdd, with_gravity=False,
+                                       with_friction=False), qdd)
+    table = [
+        ("tool_pose", "ad", [q], ad["tool_pose"]),
+        ("jacobian", "ad", [q], ad["jacobian"]),
+        ("mass_matrix", "ad", [q], ad["mass_matrix"]),
+        ("gravity", "ad", [q], ad["gravity"]),
+        ("inverse_dynamics", "ad", [q, qd, qdd], ad["tau"]),
+        ("mass_matrix", "ne", [q], ne_mass),
+        ("coriolis", "ne", [q, qd], ne_coriolis),
+        ("gravity", "ne", [q], ne_gravity),
+        ("inverse_dynamics", "ne", [q, qd, qdd], ne_tau),
+        ("forward_dynamics", "ne", [q, qd, tau_in],
+         ca.solve(ne_mass, tau_in - newton_euler(description, q, qd, zeros))),
+    ]
+    result = []
+    for function, form, inputs, output in table:
+        # Inputs the expression does not use are still inputs: the calling convention is fixed.
+        result.append((function, form, ca.Function(f"{name}_{function}_{form}", inputs,
+                                                   [ca.densify(output)], {"cse": True})))
+    return result
+
+
+def export_bench(paths, directory):
+    """Writes `<C identifier>.c/.h` of each function of each description for the benchmarks,
+    and prints one line per function: `<name> <function> <form> <C identifier> <inputs>
+    <output length>`."""
+    directory.mkdir(parents=True, exist_ok=True)
+    for path in paths:
+        description = read_description(path)
+        for function, form, f in bench_functions(description):
+            generator = ca.CodeGenerator(f"{f.name()}.c", {"with_header": True})
+            generator.add(f)
+            generator.generate(str(directory) + "/")
+            print(description.name, function, form, f.name(), f.n_in(), f.nnz_out(0))
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--export-c", metavar="DIR", type=Path,
                         help="also write CasADi-generated C of each case's inverse dynamics")
+    parser.add_argument("--export-bench", metavar="DIR", type=Path,
+                        help="write the benchmarks' C of the DESCRIPTIONs given (no stdin/stdout JSON)")
+    parser.add_argument("descriptions", nargs="*", type=Path,
+                        help="with --export-bench: the description files")
     args = parser.parse_args()
+    if args.export_bench:
+        export_bench(args.descriptions, args.export_bench)
+        return
     request = json.load(sys.stdin)
     if args.export_c:
         args.export_c.mkdir(parents=True, exist_ok=True)

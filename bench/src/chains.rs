@@ -1,0 +1,102 @@
+//! The benchmarks' planar revolute chains, built from a formula rather than written by hand.
+//!
+//! Shared by `build.rs` (which writes each as a description file and generates it) and the
+//! library (the textbook formula uses the same constants). Chain `n` has `n` standard-DH
+//! revolute rows in the x–y plane: link `i` (from 0) is a thin rod of length [`length`]`(i)` and
+//! mass [`mass`]`(i)` with its centre of mass mid-link (`com = [-a/2, 0, 0]`) and inertia
+//! `m a² / 12` about its centre; every joint has the same friction and armature; gravity is
+//! `[0, -9.81, 0]`.
+
+use std::fmt::Write;
+
+use eomgen_runtime::chain::{Chain, Convention, Dh, Friction, Inertial, JointKind, Row};
+
+/// The chain lengths the benchmarks compare at.
+pub const LENGTHS: [usize; 7] = [1, 2, 3, 4, 6, 8, 12];
+
+/// Gravitational acceleration, m/s², along −y of the base frame.
+pub const GRAVITY: f64 = 9.81;
+/// Viscous friction of every joint, N·m·s/rad.
+pub const VISCOUS: f64 = 0.05;
+/// Coulomb friction of every joint, N·m.
+pub const COULOMB: f64 = 0.02;
+/// Reflected rotor inertia of every joint, kg·m².
+pub const ARMATURE: f64 = 0.001;
+
+/// Link `i`'s length (DH `a`), m: 0.30, 0.32, … 0.38, repeating.
+pub const fn length(i: usize) -> f64 {
+    0.3 + 0.02 * (i % 5) as f64
+}
+
+/// Link `i`'s mass, kg: 1.50, 1.46, … 1.14, repeating.
+pub const fn mass(i: usize) -> f64 {
+    1.5 - 0.04 * (i % 10) as f64
+}
+
+/// Link `i`'s moment of inertia about its centre of mass, kg·m², a thin rod: `m a² / 12`.
+pub const fn rod_inertia(i: usize) -> f64 {
+    mass(i) * length(i) * length(i) / 12.0
+}
+
+/// The module (and description) name of chain `n`: `chain_n3`.
+pub fn name(n: usize) -> String {
+    format!("chain_n{n}")
+}
+
+/// The planar revolute chain of `n` links.
+pub fn planar_chain(n: usize) -> Chain {
+    let rows = (0..n)
+        .map(|i| {
+            let a = length(i);
+            let rod = rod_inertia(i);
+            Row {
+                friction: Friction { viscous: VISCOUS, coulomb: COULOMB },
+                armature: ARMATURE,
+                link: Some(Inertial {
+                    mass: mass(i),
+                    com: [-a / 2.0, 0.0, 0.0],
+                    inertia: [0.0, rod, rod, 0.0, 0.0, 0.0],
+                }),
+                ..Row::new(JointKind::Revolute, Dh { a, ..Dh::default() })
+            }
+        })
+        .collect();
+    Chain { name: name(n), convention: Convention::Standard, gravity: [0.0, -GRAVITY, 0.0], rows }
+}
+
+/// A chain as a robot description file (the format of `README.md`), numbers written so that
+/// they read back to the same bits.
+pub fn to_toml(chain: &Chain) -> String {
+    let mut text = String::new();
+    let convention = match chain.convention {
+        Convention::Standard => "standard",
+        Convention::Modified => "modified",
+    };
+    let [gx, gy, gz] = chain.gravity;
+    // Writing to a String cannot fail.
+    let _ = writeln!(text, "name = {:?}\nconvention = \"{convention}\"", chain.name);
+    let _ = writeln!(text, "gravity = [{gx:?}, {gy:?}, {gz:?}]");
+    for row in &chain.rows {
+        let kind = match row.kind {
+            JointKind::Revolute => "revolute",
+            JointKind::Prismatic => "prismatic",
+            JointKind::Fixed => "fixed",
+        };
+        let Dh { a, alpha, d, theta } = row.dh;
+        let _ = writeln!(text, "\n[[joints]]\ntype = \"{kind}\"");
+        let _ = writeln!(text, "a = {a:?}\nalpha = {alpha:?}\nd = {d:?}\ntheta = {theta:?}");
+        if row.kind != JointKind::Fixed {
+            let Friction { viscous, coulomb } = row.friction;
+            let _ = writeln!(text, "friction = {{ viscous = {viscous:?}, coulomb = {coulomb:?} }}");
+            let _ = writeln!(text, "armature = {:?}", row.armature);
+        }
+        if let Some(link) = &row.link {
+            let [cx, cy, cz] = link.com;
+            let [ixx, iyy, izz, ixy, ixz, iyz] = link.inertia;
+            let _ = writeln!(text, "\n[joints.link]\nmass = {:?}", link.mass);
+            let _ = writeln!(text, "com = [{cx:?}, {cy:?}, {cz:?}]");
+            let _ = writeln!(text, "inertia = [{ixx:?}, {iyy:?}, {izz:?}, {ixy:?}, {ixz:?}, {iyz:?}]");
+        }
+    }
+    text
+}

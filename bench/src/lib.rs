@@ -1,0 +1,193 @@
+//! Benchmarks of eomgen's generated code against the runtime's generic reference (RNEA, CRBA,
+//! FK), CasADi's generated C (two forms) and, for the two-link arm, the textbook formula.
+//!
+//! Every comparison is one *cell*: a function (`inverse_dynamics`, …), a case (a chain: the
+//! planar chains `chain_n1` … `chain_n12` of [`chains`], then the bundled robots) and an
+//! implementation. [`visit`] hands each implementation of one function of one case to a
+//! [`Driver`] as a monomorphic closure over the case's precomputed random [`State`]s; the
+//! criterion bench (`benches/dynamics.rs`) and the instruction counter (`src/bin/instructions.rs`)
+//! are two drivers. See `BENCHMARKS.md` at the repository root.
+
+pub mod casadi;
+pub mod chains;
+pub mod textbook;
+
+use std::path::Path;
+
+use eomgen_runtime::chain::Chain;
+use eomgen_runtime::reference;
+use rand::rngs::SmallRng;
+use rand::{Rng, SeedableRng};
+
+/// The generated module of every case (`cases::chain_n3`, `cases::paper_2dof`, …) and the
+/// `for_each_case!` macro, written by `build.rs`.
+pub mod cases {
+    include!(concat!(env!("OUT_DIR"), "/cases.rs"));
+}
+
+/// The functions compared, in table order.
+pub const FUNCTIONS: [&str; 7] =
+    ["tool_pose", "jacobian", "mass_matrix", "coriolis", "gravity", "inverse_dynamics", "forward_dynamics"];
+
+/// The implementations, in table order.
+pub const IMPLEMENTATIONS: [&str; 5] = ["eomgen", "textbook", "casadi_ne", "casadi_ad", "reference"];
+
+/// How many states each benchmark cycles through (a power of two).
+pub const STATES: usize = 64;
+
+/// One input of every function: joint positions (rad), velocities, accelerations and torques.
+#[derive(Clone, Copy, Debug)]
+pub struct State<const N: usize> {
+    pub q: [f64; N],
+    pub qd: [f64; N],
+    pub qdd: [f64; N],
+    pub tau: [f64; N],
+}
+
+/// [`STATES`] random states, the same on every run: `q` in [−π, π], `qd` in [−2, 2] rad/s,
+/// `qdd` in [−5, 5] rad/s², `tau` in [−5, 5] N·m.
+pub fn states<const N: usize>() -> Vec<State<N>> {
+    let mut rng = SmallRng::seed_from_u64(0x5eed_0000 + N as u64);
+    let mut vector = |range: f64| -> [f64; N] { std::array::from_fn(|_| rng.gen_range(-range..=range)) };
+    (0..STATES)
+        .map(|_| State { q: vector(std::f64::consts::PI), qd: vector(2.0), qdd: vector(5.0), tau: vector(5.0) })
+        .collect()
+}
+
+/// Runs implementations. `f` computes one function at one state; a driver calls it on
+/// `states` in turn (the inputs vary between calls) and keeps its result from the optimiser.
+pub trait Driver {
+    fn run<const N: usize, R>(
+        &mut self,
+        implementation: &'static str,
+        states: &[State<N>],
+        f: impl FnMut(&State<N>) -> R,
+    );
+}
+
+/// The cases' names, planar chains first.
+pub fn cases() -> Vec<&'static str> {
+    let mut names = Vec::new();
+    macro_rules! push_name {
+        ($module:ident, $name:literal, $description:literal, $names:expr) => {
+            $names.push($name)
+        };
+    }
+    for_each_case!(push_name, names);
+    names
+}
+
+/// The description file of a case, the one all three engines read.
+pub fn description(case: &str) -> Option<&'static str> {
+    macro_rules! find_description {
+        ($module:ident, $name:literal, $description:literal, $case:expr) => {
+            if $case == $name {
+                return Some($description);
+            }
+        };
+    }
+    for_each_case!(find_description, case);
+    None
+}
+
+/// The numeric chain of a case, for the reference algorithms.
+pub fn chain(case: &str) -> Option<Chain> {
+    let description = description(case)?;
+    match eomgen_codegen::load(Path::new(description)) {
+        Ok(chain) => Some(chain),
+        Err(error) => panic!("{error}"),
+    }
+}
+
+/// Hands every implementation of `function` for `case` to `driver`; `false` if there is no
+/// such case.
+pub fn visit<D: Driver>(case: &str, function: &str, driver: &mut D) -> bool {
+    macro_rules! visit_case {
+        ($module:ident, $name:literal, $description:literal, $case:expr, $function:expr, $driver:expr) => {
+            if $case == $name {
+                use cases::$module as m;
+                let driver = $driver;
+                let function: &str = $function;
+                let chain = chain($name).unwrap_or_else(|| unreachable!());
+                let states = states::<{ m::DOF }>();
+                let chain = &chain;
+                match function {
+                    "tool_pose" => driver.run("eomgen", &states, |s| m::tool_pose(&s.q)),
+                    "jacobian" => driver.run("eomgen", &states, |s| m::jacobian(&s.q)),
+                    "mass_matrix" => driver.run("eomgen", &states, |s| m::mass_matrix(&s.q)),
+                    "coriolis" => driver.run("eomgen", &states, |s| m::coriolis(&s.q, &s.qd)),
+                    "gravity" => driver.run("eomgen", &states, |s| m::gravity(&s.q)),
+                    "inverse_dynamics" => driver.run("eomgen", &states, |s| m::inverse_dynamics(&s.q, &s.qd, &s.qdd)),
+                    "forward_dynamics" => driver.run("eomgen", &states, |s| m::forward_dynamics(&s.q, &s.qd, &s.tau)),
+                    _ => {}
+                }
+                if $name == "chain_n2" {
+                    visit_textbook(function, driver);
+                }
+                match function {
+                    "tool_pose" | "jacobian" | "mass_matrix" | "gravity" => {
+                        run_casadi(driver, $name, function, &states, |s| [&s.q[..]])
+                    }
+                    "coriolis" => run_casadi(driver, $name, function, &states, |s| [&s.q[..], &s.qd[..]]),
+                    "inverse_dynamics" => {
+                        run_casadi(driver, $name, function, &states, |s| [&s.q[..], &s.qd[..], &s.qdd[..]])
+                    }
+                    "forward_dynamics" => {
+                        run_casadi(driver, $name, function, &states, |s| [&s.q[..], &s.qd[..], &s.tau[..]])
+                    }
+                    _ => {}
+                }
+                match function {
+                    "tool_pose" => driver.run("reference", &states, |s| reference::tool_pose(chain, &s.q)),
+                    "jacobian" => driver.run("reference", &states, |s| reference::jacobian(chain, &s.q)),
+                    "mass_matrix" => driver.run("reference", &states, |s| reference::mass_matrix(chain, &s.q)),
+                    "coriolis" => driver.run("reference", &states, |s| reference::coriolis(chain, &s.q, &s.qd)),
+                    "gravity" => driver.run("reference", &states, |s| reference::gravity(chain, &s.q)),
+                    "inverse_dynamics" => {
+                        driver.run("reference", &states, |s| reference::inverse_dynamics(chain, &s.q, &s.qd, &s.qdd))
+                    }
+                    "forward_dynamics" => {
+                        driver.run("reference", &states, |s| reference::forward_dynamics(chain, &s.q, &s.qd, &s.tau))
+                    }
+                    _ => {}
+                }
+                return true;
+            }
+        };
+    }
+    for_each_case!(visit_case, case, function, driver);
+    false
+}
+
+/// The textbook two-link formula, for the functions it has.
+fn visit_textbook<D: Driver>(function: &str, driver: &mut D) {
+    let states = states::<2>();
+    match function {
+        "mass_matrix" => driver.run("textbook", &states, |s| textbook::mass_matrix(&s.q)),
+        "coriolis" => driver.run("textbook", &states, |s| textbook::coriolis(&s.q, &s.qd)),
+        "gravity" => driver.run("textbook", &states, |s| textbook::gravity(&s.q)),
+        "inverse_dynamics" => driver.run("textbook", &states, |s| textbook::inverse_dynamics(&s.q, &s.qd, &s.qdd)),
+        _ => {}
+    }
+}
+
+/// Both CasADi forms of `function`, if exported: the Newton–Euler one first.
+fn run_casadi<D: Driver, const N: usize, const K: usize>(
+    driver: &mut D,
+    case: &str,
+    function: &str,
+    states: &[State<N>],
+    inputs: fn(&State<N>) -> [&[f64]; K],
+) {
+    for (form, implementation) in [("ne", "casadi_ne"), ("ad", "casadi_ad")] {
+        if let Some(exported) = casadi::find(case, function, form) {
+            let mut evaluator = casadi::Evaluator::new(exported, N);
+            driver.run(implementation, states, |s| {
+                std::hint::black_box(evaluator.call(&inputs(s)));
+            });
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests;

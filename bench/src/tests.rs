@@ -1,0 +1,104 @@
+//! The compared implementations agree before anyone times them: CasADi's C against the
+//! reference on every case, the textbook formula against the generated `chain_n2`.
+
+use super::*;
+
+/// `|a − e| / max(1, |a|, |e|)`, the measure of the workspace's cross-checks.
+fn error(actual: f64, expected: f64) -> f64 {
+    (actual - expected).abs() / 1f64.max(actual.abs()).max(expected.abs())
+}
+
+fn assert_close(what: &str, actual: &[f64], expected: &[f64]) {
+    assert_eq!(actual.len(), expected.len(), "{what}: lengths differ");
+    let worst = actual.iter().zip(expected).map(|(&a, &e)| error(a, e)).fold(0.0, f64::max);
+    assert!(worst < 1e-9, "{what}: worst error {worst:e}\n  actual   {actual:?}\n  expected {expected:?}");
+}
+
+#[test]
+fn casadi_agrees_with_the_reference() {
+    let mut checked = 0;
+    for exported in casadi::FUNCTIONS {
+        let chain = chain(exported.case).expect("every exported case has a description");
+        let n = chain.dof();
+        let mut evaluator = casadi::Evaluator::new(exported, n);
+        let mut rng = SmallRng::seed_from_u64(7);
+        for _ in 0..5 {
+            let mut vector = || -> Vec<f64> { (0..n).map(|_| rng.gen_range(-2.0..=2.0)).collect() };
+            let (q, qd, qdd, tau) = (vector(), vector(), vector(), vector());
+            let (inputs, expected): (Vec<&[f64]>, Vec<f64>) = match exported.function {
+                "tool_pose" => {
+                    let pose = reference::tool_pose(&chain, &q);
+                    (vec![&q], vec![pose.x, pose.y, pose.phi])
+                }
+                "jacobian" => (vec![&q], reference::jacobian(&chain, &q).as_slice().to_vec()),
+                "mass_matrix" => (vec![&q], reference::mass_matrix(&chain, &q).as_slice().to_vec()),
+                "coriolis" => (vec![&q, &qd], reference::coriolis(&chain, &q, &qd).as_slice().to_vec()),
+                "gravity" => (vec![&q], reference::gravity(&chain, &q).as_slice().to_vec()),
+                "inverse_dynamics" => {
+                    (vec![&q, &qd, &qdd], reference::inverse_dynamics(&chain, &q, &qd, &qdd).as_slice().to_vec())
+                }
+                "forward_dynamics" => {
+                    let qdd = reference::forward_dynamics(&chain, &q, &qd, &tau).expect("M is positive definite");
+                    (vec![&q, &qd, &tau], qdd.as_slice().to_vec())
+                }
+                other => panic!("unknown exported function {other}"),
+            };
+            let mut actual = evaluator.call(&inputs).to_vec();
+            if exported.function == "tool_pose" {
+                // φ: CasADi's atan2 is wrapped, the reference's too, but compare the angle.
+                let wrapped = (actual[2] - expected[2] + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU)
+                    - std::f64::consts::PI;
+                actual[2] = expected[2] + wrapped;
+            }
+            let what = format!("{}_{}_{} vs reference", exported.case, exported.function, exported.form);
+            assert_close(&what, &actual, &expected);
+        }
+        checked += 1;
+    }
+    assert!(checked >= cases().len() * 7, "only {checked} CasADi functions checked");
+}
+
+#[test]
+fn textbook_agrees_with_the_generated_two_link_arm() {
+    use cases::chain_n2 as m;
+    for s in states::<2>() {
+        assert_close("mass_matrix", m::mass_matrix(&s.q).as_flattened(), textbook::mass_matrix(&s.q).as_flattened());
+        assert_close("coriolis", &m::coriolis(&s.q, &s.qd), &textbook::coriolis(&s.q, &s.qd));
+        assert_close("gravity", &m::gravity(&s.q), &textbook::gravity(&s.q));
+        let (generated, by_hand) =
+            (m::inverse_dynamics(&s.q, &s.qd, &s.qdd), textbook::inverse_dynamics(&s.q, &s.qd, &s.qdd));
+        assert_close("inverse_dynamics", &generated, &by_hand);
+    }
+}
+
+/// Records which implementations a visit offers.
+struct Names(Vec<&'static str>);
+
+impl Driver for Names {
+    fn run<const N: usize, R>(
+        &mut self,
+        implementation: &'static str,
+        states: &[State<N>],
+        mut f: impl FnMut(&State<N>) -> R,
+    ) {
+        f(&states[0]);
+        self.0.push(implementation);
+    }
+}
+
+#[test]
+fn every_cell_has_eomgen_casadi_and_the_reference() {
+    for case in cases() {
+        for function in FUNCTIONS {
+            let mut names = Names(Vec::new());
+            assert!(visit(case, function, &mut names), "{case} not visited");
+            let has = |wanted: &str| names.0.iter().any(|name| name.starts_with(wanted));
+            for wanted in ["eomgen", "casadi_", "reference"] {
+                assert!(has(wanted), "{function} of {case}: no {wanted} in {:?}", names.0);
+            }
+        }
+        let mut names = Names(Vec::new());
+        visit(case, "inverse_dynamics", &mut names);
+        assert!(names.0.contains(&"casadi_ad") && names.0.contains(&"casadi_ne"), "{case}: {:?}", names.0);
+    }
+}
