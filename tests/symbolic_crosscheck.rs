@@ -91,6 +91,8 @@ fn both_torque_formulations_match_the_reference_on_random_chains() {
         Worst::new("inverse_dynamics, unrolled Newton–Euler", TOLERANCE),
         Worst::new("forward_dynamics, Lagrange bias", 1e-8),
         Worst::new("forward_dynamics, Newton–Euler bias", 1e-8),
+        Worst::new("coriolis, Lagrange closed form", TOLERANCE),
+        Worst::new("coriolis, unrolled Newton–Euler", TOLERANCE),
     ];
     for _ in 0..CHAINS {
         let chain = random_chain(&mut rng);
@@ -98,6 +100,7 @@ fn both_torque_formulations_match_the_reference_on_random_chains() {
         let forms = [Form::Lagrange, Form::NewtonEuler];
         let inverse = forms.map(|form| functions::inverse_dynamics(&model, form));
         let forward = forms.map(|form| functions::forward_dynamics(&model, form));
+        let coriolis = forms.map(|form| functions::coriolis(&model, form));
         for _ in 0..STATES {
             let (q, qd, qdd) = random_state(&mut rng, chain.dof());
             let case = || format!("{}\nq = {q:?}\nqd = {qd:?}\nqdd = {qdd:?}", to_toml(&chain));
@@ -105,6 +108,8 @@ fn both_torque_formulations_match_the_reference_on_random_chains() {
             for k in 0..2 {
                 worst[k].record(&inverse[k].eval(&q, &qd, &qdd, &[]), tau.as_slice(), case);
                 worst[2 + k].record(&forward[k].eval(&q, &qd, &[], tau.as_slice()), &qdd, case);
+                let expected = reference::coriolis(&chain, &q, &qd);
+                worst[4 + k].record(&coriolis[k].eval(&q, &qd, &[], &[]), expected.as_slice(), case);
             }
         }
     }

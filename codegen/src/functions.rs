@@ -223,13 +223,7 @@ impl<'m> Builder<'m> {
                     .collect()
             }
             Form::NewtonEuler => {
-                let mut names = Vec::new();
-                let rigid = newton_euler::inverse_dynamics(&mut self.graph, &model.chain, &qdd, &mut |id, name| {
-                    names.push((id, name));
-                });
-                for (id, name) in names {
-                    self.named(id, name);
-                }
+                let rigid = self.newton_euler(&qdd, model.chain.gravity);
                 let armature =
                     model.chain.rows.iter().filter(|row| row.kind != JointKind::Fixed).map(|row| row.armature);
                 let armature: Vec<f64> = armature.collect();
@@ -243,6 +237,19 @@ impl<'m> Builder<'m> {
                     .collect()
             }
         }
+    }
+
+    /// The rigid-body torques by the unrolled recursion, its frame quantities named.
+    fn newton_euler(&mut self, qdd: &[Id], gravity: [f64; 3]) -> Vec<Id> {
+        let mut names = Vec::new();
+        let torques =
+            newton_euler::inverse_dynamics(&mut self.graph, &self.model.chain, qdd, gravity, &mut |id, name| {
+                names.push((id, name));
+            });
+        for (id, name) in names {
+            self.named(id, name);
+        }
+        torques
     }
 
     fn finish(self, name: &'static str, doc: &[&str], args: &[Arg], shape: Shape, outputs: Vec<Id>) -> Function {
@@ -356,15 +363,7 @@ pub fn functions(model: &Model) -> Vec<Function> {
         outputs,
     ));
 
-    let mut b = Builder::new(model);
-    let outputs = b.vector("cqd", &model.coriolis);
-    all.push(b.finish(
-        "coriolis",
-        &["The Coriolis and centrifugal torques `C(q, q̇) q̇`: N·m (N for prismatic joints)."],
-        &[Arg::Q, Arg::Qd],
-        Shape::Vector,
-        outputs,
-    ));
+    all.push(cheaper(model, coriolis));
 
     let mut b = Builder::new(model);
     let outputs = b.vector("g", &model.gravity);
@@ -400,6 +399,27 @@ pub fn functions(model: &Model) -> Vec<Function> {
     ));
 
     all
+}
+
+/// `coriolis`, `C(q, q̇) q̇`, computed in `form`: the closed form, or the recursion with no
+/// acceleration and no gravity.
+pub fn coriolis(model: &Model, form: Form) -> Function {
+    let mut b = Builder::new(model);
+    let outputs = match form {
+        Form::Lagrange => b.vector("cqd", &model.coriolis),
+        Form::NewtonEuler => {
+            let zero = b.graph.constant(0.0);
+            let torques = b.newton_euler(&vec![zero; model.dof()], [0.0; 3]);
+            torques.into_iter().enumerate().map(|(i, t)| b.named(t, indexed("cqd", &[i]))).collect()
+        }
+    };
+    b.finish(
+        "coriolis",
+        &["The Coriolis and centrifugal torques `C(q, q̇) q̇`: N·m (N for prismatic joints)."],
+        &[Arg::Q, Arg::Qd],
+        Shape::Vector,
+        outputs,
+    )
 }
 
 /// `inverse_dynamics` computed in `form`.

@@ -185,12 +185,19 @@ fn joint_angle(g: &mut Graph, dof: usize, joint: usize, offset: f64) -> (Id, Id)
 /// `name` is told the quantities of each row's frame `k` (1-based) worth a name in emitted code:
 /// `w3z` (ω), `dw3z` (ω̇), `a3x` (origin acceleration), `f3x`, `n3z` (force and moment the
 /// frame's body and those beyond it take), each in frame `k`'s axes.
-pub fn inverse_dynamics(g: &mut Graph, chain: &Chain, qdd: &[Id], name: &mut impl FnMut(Id, String)) -> Vec<Id> {
+/// `gravity` is the field to include (the chain's, or zero for the Coriolis terms alone).
+pub fn inverse_dynamics(
+    g: &mut Graph,
+    chain: &Chain,
+    qdd: &[Id],
+    gravity: [f64; 3],
+    name: &mut impl FnMut(Id, String),
+) -> Vec<Id> {
     let dof = chain.dof();
     let rows: Vec<Vec<Step>> =
         chain.rows.iter().zip(chain.joint_indices()).map(|(row, joint)| steps(row, chain.convention, joint)).collect();
     let mut v = Algebra { g };
-    let base = Motion { w: v.zero(), dw: v.zero(), a: v.constant(chain.gravity.map(|x| -x)) };
+    let base = Motion { w: v.zero(), dw: v.zero(), a: v.constant(gravity.map(|x| -x)) };
 
     // Outwards: the motion of each row's frame.
     let mut motions: Vec<Motion> = Vec::with_capacity(rows.len());
