@@ -115,6 +115,18 @@ pub enum ValueProblem {
     NotOnFixedRow,
     /// `name` cannot become a Rust module name.
     BadName { reason: &'static str, suggestion: Option<String> },
+    /// A shape's dimension or a density is zero or negative.
+    NotPositive(f64),
+    /// A tube's walls (m) meet: no hole is left in its `width` × `height` section.
+    WallTooThick { wall: f64, width: f64, height: f64 },
+    /// `inertia` given beside a `shape`, which determines it.
+    InertiaWithShape,
+    /// `density` given beside `mass` on a shaped link.
+    MassAndDensity,
+    /// `density` on a link without a `shape`.
+    DensityWithoutShape,
+    /// `density` on a thin rod, which has no volume.
+    RodHasNoVolume,
 }
 
 /// A problem with the chain as a whole.
@@ -411,7 +423,11 @@ fn missing_help(in_row: bool, field: &str) -> Option<&'static str> {
         (true, "type") => "add `type = \"revolute\"`, `\"prismatic\"` or `\"fixed\"`",
         (true, "link.mass" | "link.com" | "link.inertia") => {
             "a link needs `mass` (kg), `com` ([x, y, z], m, in the row's frame) and `inertia` \
-             ([ixx, iyy, izz, ixy, ixz, iyz], kg·m², about the centre of mass)"
+             ([ixx, iyy, izz, ixy, ixz, iyz], kg·m², about the centre of mass), or a `shape` \
+             such as `{ box = [length, width, height] }` with its `density` or `mass`"
+        }
+        (true, "link.density") => {
+            "a link with a `shape` needs its `density` (kg/m³) or its `mass` (kg), e.g. `density = 2700.0`"
         }
         _ => return None,
     })
@@ -476,6 +492,41 @@ fn value_parts(row: Option<usize>, field: &str, problem: &ValueProblem) -> Parts
                 "remove `{}`, or make the row \"revolute\" or \"prismatic\"",
                 field.split('.').next().unwrap_or(field)
             )),
+        ValueProblem::NotPositive(value) => {
+            Parts::new(format!("{subject} must be positive, found {}", number(*value))).label("not positive".to_owned())
+        }
+        ValueProblem::WallTooThick { wall, width, height } => Parts::new(format!(
+            "{subject} has walls {} m thick, which fill its {} × {} m section",
+            number(*wall),
+            number(*width),
+            number(*height)
+        ))
+        .label("no hole is left".to_owned())
+        .help(
+            "the order is [length, width, height, wall]; a wall is thinner than half the smaller side, \
+             and a solid bar is a `box`"
+                .to_owned(),
+        ),
+        ValueProblem::InertiaWithShape => Parts::new(format!("{subject} cannot be given with a `shape`"))
+            .label("the shape gives the inertia".to_owned())
+            .help(
+                "remove `inertia` to compute it from the shape, or remove `shape` to give `mass`, `com` and \
+                 `inertia`"
+                    .to_owned(),
+            ),
+        ValueProblem::MassAndDensity => Parts::new(format!("{subject} cannot be given with `mass`"))
+            .label("the mass is given too".to_owned())
+            .help("give the body's density (kg/m³) or its mass (kg), not both".to_owned()),
+        ValueProblem::DensityWithoutShape => {
+            Parts::new(format!("{subject} needs a `shape` to fill")).label("no shape".to_owned()).help(
+                "describe the body with `shape = { box = [length, width, height] }` (or `tube`, `cylinder`, \
+                 `rod`), or remove `density`"
+                    .to_owned(),
+            )
+        }
+        ValueProblem::RodHasNoVolume => Parts::new(format!("{subject} cannot fill a thin rod"))
+            .label("a rod has no volume".to_owned())
+            .help("give the rod's `mass` (kg) instead".to_owned()),
         ValueProblem::BadName { reason, suggestion } => {
             let parts = Parts::new(format!("{subject} cannot be a Rust module name")).label((*reason).to_owned());
             match suggestion {

@@ -9,6 +9,12 @@
 mod pose;
 mod real;
 mod traits;
+mod trig;
+
+pub mod control;
+pub mod geometry;
+pub mod integrate;
+pub mod trajectory;
 
 #[cfg(feature = "std")]
 pub mod chain;

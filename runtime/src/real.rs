@@ -1,10 +1,17 @@
-//! The scalar shim: the few math functions generated code calls, for `f64` and `f32`, through
-//! `libm` so that they are the same with and without `std`.
+//! The scalar shim: the few math functions generated code calls, for `f64` and `f32`, the same
+//! with and without `std`: `f64` sine and cosine by the fused kernel of `trig`, the rest through
+//! `libm`.
 
 /// A floating-point scalar that generated code can compute with.
 pub trait Real: Copy {
     /// Sine and cosine of `self` (radians), as `(sin, cos)`.
     fn sin_cos(self) -> (Self, Self);
+    /// [`Real::sin_cos`] of every entry, as `(sines, cosines)`; at least as fast as one by one.
+    #[inline]
+    fn sin_cos_array<const N: usize>(x: [Self; N]) -> ([Self; N], [Self; N]) {
+        let pairs = x.map(Real::sin_cos);
+        (pairs.map(|(s, _)| s), pairs.map(|(_, c)| c))
+    }
     /// Sine of `self` (radians).
     fn sin(self) -> Self;
     /// Cosine of `self` (radians).
@@ -13,20 +20,26 @@ pub trait Real: Copy {
     fn atan2(self, x: Self) -> Self;
     /// −1, 0 or 1 with the sign of `self`; 0 for ±0 and NaN for NaN (Coulomb friction).
     fn signum0(self) -> Self;
+    /// `value` in this type, rounded to the nearest for `f32` (constants in generic code).
+    fn from_f64(value: f64) -> Self;
 }
 
 impl Real for f64 {
     #[inline]
     fn sin_cos(self) -> (f64, f64) {
-        libm::sincos(self)
+        crate::trig::sin_cos(self)
+    }
+    #[inline]
+    fn sin_cos_array<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
+        crate::trig::sin_cos_array(x)
     }
     #[inline]
     fn sin(self) -> f64 {
-        libm::sin(self)
+        crate::trig::sin_cos(self).0
     }
     #[inline]
     fn cos(self) -> f64 {
-        libm::cos(self)
+        crate::trig::sin_cos(self).1
     }
     #[inline]
     fn atan2(self, x: f64) -> f64 {
@@ -42,6 +55,10 @@ impl Real for f64 {
             // 0 for ±0, NaN for NaN.
             self * 0.0
         }
+    }
+    #[inline]
+    fn from_f64(value: f64) -> f64 {
+        value
     }
 }
 
@@ -71,5 +88,9 @@ impl Real for f32 {
         } else {
             self * 0.0
         }
+    }
+    #[inline]
+    fn from_f64(value: f64) -> f32 {
+        value as f32
     }
 }

@@ -9,7 +9,11 @@
 
 use std::path::Path;
 
-use serde::Deserialize;
+use std::fmt;
+
+use serde::de::value::MapAccessDeserializer;
+use serde::de::{Error as _, MapAccess, Visitor};
+use serde::{Deserialize, Deserializer};
 use toml::Spanned;
 
 use super::locate::{self, Segment};
@@ -82,13 +86,100 @@ pub(super) struct Friction {
     pub coulomb: Option<Number>,
 }
 
-/// `[joints.link]`: the body a row carries.
+/// `[joints.link]`: the body a row carries, written in one of two ways.
+#[derive(Debug)]
+pub(super) enum Link {
+    /// Its mass properties: `mass`, `com` and `inertia`, all required. A `density` here is
+    /// read only to be rejected.
+    Given { mass: Number, com: Spanned<Vec<Number>>, inertia: Spanned<Vec<Number>>, density: Option<Number> },
+    /// A `shape` of some `density` or `mass`, centred on `com` or in the default place. An
+    /// `inertia` here is read only to be rejected.
+    Shaped { shape: Shape, amount: Amount, com: Option<Spanned<Vec<Number>>>, inertia: Option<Spanned<Vec<Number>>> },
+}
+
+/// How much matter a shaped link holds.
+#[derive(Debug)]
+pub(super) enum Amount {
+    /// `mass`, kg.
+    Mass(Number),
+    /// `density`, kg/m³.
+    Density(Number),
+    /// Both were written: the `density`, to be rejected.
+    Both { density: Number },
+}
+
+/// `shape = { box = [length, width, height] }` and the others: a solid along the row's x axis.
+/// Dimensions in m; the array lengths are checked in [`super::validate`].
+#[derive(Debug, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub(super) enum Shape {
+    /// `[length, width, height]`.
+    Box(Spanned<Vec<Number>>),
+    /// `[length, width, height, wall]`: a hollow rectangular tube.
+    Tube(Spanned<Vec<Number>>),
+    /// `[length, radius]`.
+    Cylinder(Spanned<Vec<Number>>),
+    /// `length`: a thin rod.
+    Rod(Number),
+}
+
+/// The fields of a `link` table as written, before the choice between its two forms.
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub(super) struct Link {
-    pub mass: Number,
-    pub com: Spanned<Vec<Number>>,
-    pub inertia: Spanned<Vec<Number>>,
+struct LinkFields {
+    mass: Option<Number>,
+    com: Option<Spanned<Vec<Number>>>,
+    inertia: Option<Spanned<Vec<Number>>>,
+    shape: Option<Shape>,
+    density: Option<Number>,
+}
+
+impl LinkFields {
+    /// The link, or the name of the first required field that is missing: without a `shape`,
+    /// `mass`, `com` and `inertia` (in that order, as before shapes existed); with one, its
+    /// `density` or its `mass`.
+    fn into_link(self) -> Result<Link, &'static str> {
+        let LinkFields { mass, com, inertia, shape, density } = self;
+        match (shape, mass, com, inertia) {
+            (None, Some(mass), Some(com), Some(inertia)) => Ok(Link::Given { mass, com, inertia, density }),
+            (None, None, ..) => Err("mass"),
+            (None, _, None, _) => Err("com"),
+            (None, ..) => Err("inertia"),
+            (Some(shape), mass, com, inertia) => {
+                let amount = match (mass, density) {
+                    (Some(mass), None) => Amount::Mass(mass),
+                    (None, Some(density)) => Amount::Density(density),
+                    (Some(_), Some(density)) => Amount::Both { density },
+                    (None, None) => return Err("density"),
+                };
+                Ok(Link::Shaped { shape, amount, com, inertia })
+            }
+        }
+    }
+}
+
+impl<'de> Deserialize<'de> for Link {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Link, D::Error> {
+        deserializer.deserialize_struct("Link", LINK_FIELDS, LinkVisitor)
+    }
+}
+
+/// Reads a `link` table through [`LinkFields`] and reports a missing field from inside the
+/// table's visit, so that the TOML deserializer gives the error the table's span, as it does
+/// for a derived struct's missing field.
+struct LinkVisitor;
+
+impl<'de> Visitor<'de> for LinkVisitor {
+    type Value = Link;
+
+    fn expecting(&self, formatter: &mut fmt::Formatter) -> fmt::Result {
+        formatter.write_str("struct Link")
+    }
+
+    fn visit_map<A: MapAccess<'de>>(self, map: A) -> Result<Link, A::Error> {
+        let fields = LinkFields::deserialize(MapAccessDeserializer::new(map))?;
+        fields.into_link().map_err(A::Error::missing_field)
+    }
 }
 
 /// The fields of the top level, in documentation order.
@@ -98,7 +189,9 @@ pub const JOINT_FIELDS: &[&str] = &["type", "a", "alpha", "d", "theta", "limits"
 /// The fields of `friction`.
 pub const FRICTION_FIELDS: &[&str] = &["viscous", "coulomb"];
 /// The fields of `link`.
-pub const LINK_FIELDS: &[&str] = &["mass", "com", "inertia"];
+pub const LINK_FIELDS: &[&str] = &["mass", "com", "inertia", "shape", "density"];
+/// The solids a `link.shape` can be.
+const SHAPES: &[&str] = &["box", "tube", "cylinder", "rod"];
 
 /// The words accepted by a string-valued field, by field name.
 fn variants(field: &str) -> &'static [&'static str] {
@@ -106,6 +199,7 @@ fn variants(field: &str) -> &'static [&'static str] {
         "convention" => &["standard", "modified"],
         "angles" => &["radians", "degrees"],
         "type" => &["revolute", "prismatic", "fixed"],
+        "link.shape" => SHAPES,
         _ => &[],
     }
 }
@@ -129,10 +223,16 @@ fn expected(in_row: bool, field: &str) -> Option<&'static str> {
         (false, "joints") => "an array of tables ([[joints]])",
         (true, "limits") => "an array of 2 numbers",
         (true, "link.inertia") => "an array of 6 numbers",
+        (true, "link.shape") => "one solid such as `{ box = [length, width, height] }`",
+        (true, "link.shape.box") => "an array of 3 numbers",
+        (true, "link.shape.tube") => "an array of 4 numbers",
+        (true, "link.shape.cylinder") => "an array of 2 numbers",
         (true, "" | "friction" | "link") => "a table",
-        (true, "a" | "alpha" | "d" | "theta" | "armature" | "friction.viscous" | "friction.coulomb" | "link.mass") => {
-            "a number"
-        }
+        (
+            true,
+            "a" | "alpha" | "d" | "theta" | "armature" | "friction.viscous" | "friction.coulomb" | "link.mass"
+            | "link.density" | "link.shape.rod",
+        ) => "a number",
         _ => return None,
     })
 }
@@ -218,8 +318,21 @@ fn translate(error: &toml::de::Error, source: &str, file: &Path) -> Error {
         };
     }
     if let Some(found) = quoted_after(&message, "unknown variant `") {
-        let problem = FieldProblem::UnknownVariant { found: found.into(), known: variants(&place.field) };
-        return Error::Field { file, location, row, field: place.field, problem };
+        // A table-valued choice (`shape = { sphere = 1 }`) points at its key: the field is the table.
+        let field = match place.field.rsplit_once('.') {
+            Some((parent, _)) if variants(&place.field).is_empty() && !variants(parent).is_empty() => parent.to_owned(),
+            _ => place.field,
+        };
+        let problem = FieldProblem::UnknownVariant { found: found.into(), known: variants(&field) };
+        return Error::Field { file, location, row, field, problem };
+    }
+    // A table-valued choice must hold exactly one key.
+    if message.starts_with("wanted exactly 1 element") {
+        if let Some(expected) = expected(in_row, &place.field) {
+            let found = if message.contains("found 0") { "an empty table" } else { "a table with several keys" };
+            let problem = FieldProblem::WrongType { expected, found: found.to_owned() };
+            return Error::Field { file, location, row, field: place.field, problem };
+        }
     }
     // "wanted string or table" is what a non-string gets where a word is expected.
     if message.starts_with("invalid type: ") || message.starts_with("wanted string or table") {

@@ -21,6 +21,7 @@ use std::ops::Range;
 use std::path::Path;
 
 use eomgen_runtime::chain::{self, Chain, Dh, Friction, Inertial, JointKind, Row};
+use eomgen_runtime::geometry::{self, Shape};
 use eomgen_runtime::reference::check_planar;
 use nalgebra::Matrix3;
 use toml::Spanned;
@@ -58,6 +59,7 @@ enum Quantity {
     Inertia,
     /// Friction coefficients and armature.
     Coefficient,
+    Density,
 }
 
 impl Quantity {
@@ -71,6 +73,7 @@ impl Quantity {
             Quantity::Mass => (1e9, "kg"),
             Quantity::Inertia => (1e12, "kg·m²"),
             Quantity::Coefficient => (1e9, "(SI units)"),
+            Quantity::Density => (1e5, "kg/m³"),
         }
     }
 
@@ -109,15 +112,15 @@ pub(super) fn chain(description: &Description, source: &str, file: &Path) -> Res
         let location = check.at(joints[MAX_ROWS].span());
         return Err(check.chain_error(location, ChainProblem::TooLong { rows: joints.len(), max: MAX_ROWS }));
     }
-    let rows = joints
-        .iter()
-        .enumerate()
-        .map(|(index, joint)| Check { row: Some(index), ..check }.row(joint.get_ref(), angles))
-        .collect::<Result<Vec<_>, _>>()?;
     let convention = match description.convention.get_ref() {
         format::Convention::Standard => chain::Convention::Standard,
         format::Convention::Modified => chain::Convention::Modified,
     };
+    let rows = joints
+        .iter()
+        .enumerate()
+        .map(|(index, joint)| Check { row: Some(index), ..check }.row(joint.get_ref(), angles, convention))
+        .collect::<Result<Vec<_>, _>>()?;
     let chain = Chain { name, convention, gravity, rows };
     if chain.dof() == 0 {
         return Err(check.chain_error(None, ChainProblem::NoJointVariable));
@@ -255,7 +258,7 @@ impl Check<'_> {
         }
     }
 
-    fn row(&self, joint: &Joint, angles: Angles) -> Result<Row, Error> {
+    fn row(&self, joint: &Joint, angles: Angles, convention: chain::Convention) -> Result<Row, Error> {
         let kind = match joint.kind.get_ref() {
             Kind::Revolute => JointKind::Revolute,
             Kind::Prismatic => JointKind::Prismatic,
@@ -293,7 +296,7 @@ impl Check<'_> {
         let armature = self.non_negative(&joint.armature, "armature")?;
         let link = match &joint.link {
             None => None,
-            Some(link) => self.link(link)?,
+            Some(link) => self.link(link, convention)?,
         };
         Ok(Row { kind, dh, limits, friction, armature, link })
     }
@@ -319,23 +322,127 @@ impl Check<'_> {
     }
 
     /// The body of a row; `None` for a zero mass with zero inertia.
-    fn link(&self, link: &format::Link) -> Result<Option<Inertial>, Error> {
-        let mass = self.number(&link.mass, "link.mass", Quantity::Mass)?;
-        let com = self.array::<3>(&link.com, "link.com", Quantity::Length)?;
-        let inertia = self.array::<6>(&link.inertia, "link.inertia", Quantity::Inertia)?;
-        if mass < 0.0 {
-            return Err(self.value_error(link.mass.span(), "link.mass", ValueProblem::NegativeMass(mass)));
+    fn link(&self, link: &format::Link, convention: chain::Convention) -> Result<Option<Inertial>, Error> {
+        match link {
+            format::Link::Given { mass, com, inertia, density } => {
+                if let Some(density) = density {
+                    return Err(self.value_error(density.span(), "link.density", ValueProblem::DensityWithoutShape));
+                }
+                self.given_link(mass, com, inertia)
+            }
+            format::Link::Shaped { shape, amount, com, inertia } => {
+                if let Some(inertia) = inertia {
+                    return Err(self.value_error(inertia.span(), "link.inertia", ValueProblem::InertiaWithShape));
+                }
+                let shape = self.shape(shape)?;
+                let mass = match amount {
+                    format::Amount::Both { density } => {
+                        return Err(self.value_error(density.span(), "link.density", ValueProblem::MassAndDensity));
+                    }
+                    format::Amount::Mass(mass) => self.mass(mass)?,
+                    format::Amount::Density(density) => {
+                        if let Shape::Rod { .. } = shape {
+                            return Err(self.value_error(density.span(), "link.density", ValueProblem::RodHasNoVolume));
+                        }
+                        let value = self.number(density, "link.density", Quantity::Density)?;
+                        self.positive(density, value, "link.density")?;
+                        shape.mass_for_density(value)
+                    }
+                };
+                let com = match com {
+                    Some(com) => self.array::<3>(com, "link.com", Quantity::Length)?,
+                    None => default_com(&shape, convention),
+                };
+                Ok((mass != 0.0).then(|| shape.body(mass, com).into()))
+            }
         }
-        if mass == 0.0 {
-            if inertia.iter().all(|&entry| entry == 0.0) {
+    }
+
+    /// A body given by its mass properties; `None` for a zero mass with zero inertia.
+    fn given_link(
+        &self,
+        mass: &Number,
+        com: &Spanned<Vec<Number>>,
+        inertia: &Spanned<Vec<Number>>,
+    ) -> Result<Option<Inertial>, Error> {
+        let mass_value = self.number(mass, "link.mass", Quantity::Mass)?;
+        let com = self.array::<3>(com, "link.com", Quantity::Length)?;
+        let inertia_values = self.array::<6>(inertia, "link.inertia", Quantity::Inertia)?;
+        if mass_value < 0.0 {
+            return Err(self.value_error(mass.span(), "link.mass", ValueProblem::NegativeMass(mass_value)));
+        }
+        if mass_value == 0.0 {
+            if inertia_values.iter().all(|&entry| entry == 0.0) {
                 return Ok(None);
             }
-            return Err(self.value_error(link.mass.span(), "link.mass", ValueProblem::ZeroMassWithInertia));
+            return Err(self.value_error(mass.span(), "link.mass", ValueProblem::ZeroMassWithInertia));
         }
-        if let Some(problem) = inertia_problem(&inertia) {
-            return Err(self.value_error(link.inertia.span(), "link.inertia", problem));
+        if let Some(problem) = inertia_problem(&inertia_values) {
+            return Err(self.value_error(inertia.span(), "link.inertia", problem));
         }
-        Ok(Some(Inertial { mass, com, inertia }))
+        Ok(Some(Inertial { mass: mass_value, com, inertia: inertia_values }))
+    }
+
+    /// A mass that is finite, within bounds and not negative.
+    fn mass(&self, mass: &Number) -> Result<f64, Error> {
+        let value = self.number(mass, "link.mass", Quantity::Mass)?;
+        if value < 0.0 {
+            return Err(self.value_error(mass.span(), "link.mass", ValueProblem::NegativeMass(value)));
+        }
+        Ok(value)
+    }
+
+    /// `value` (read from `number`) must be positive.
+    fn positive(&self, number: &Number, value: f64, field: &str) -> Result<(), Error> {
+        if value > 0.0 { Ok(()) } else { Err(self.value_error(number.span(), field, ValueProblem::NotPositive(value))) }
+    }
+
+    /// `N` positive lengths.
+    fn dimensions<const N: usize>(&self, array: &Spanned<Vec<Number>>, field: &str) -> Result<[f64; N], Error> {
+        let values = self.array::<N>(array, field, Quantity::Length)?;
+        for (value, number) in values.iter().zip(array.get_ref()) {
+            self.positive(number, *value, field)?;
+        }
+        Ok(values)
+    }
+
+    /// A solid with positive dimensions, and a tube with a hole.
+    fn shape(&self, shape: &format::Shape) -> Result<Shape, Error> {
+        Ok(match shape {
+            format::Shape::Box(dimensions) => {
+                let [length, width, height] = self.dimensions(dimensions, "link.shape.box")?;
+                Shape::Box { length, width, height }
+            }
+            format::Shape::Tube(dimensions) => {
+                let field = "link.shape.tube";
+                let [length, width, height, wall] = self.dimensions(dimensions, field)?;
+                if 2.0 * wall >= width.min(height) {
+                    let problem = ValueProblem::WallTooThick { wall, width, height };
+                    return Err(self.value_error(dimensions.get_ref()[3].span(), field, problem));
+                }
+                Shape::Tube { length, width, height, wall }
+            }
+            format::Shape::Cylinder(dimensions) => {
+                let [length, radius] = self.dimensions(dimensions, "link.shape.cylinder")?;
+                Shape::Cylinder { length, radius }
+            }
+            format::Shape::Rod(length) => {
+                let value = self.number(length, "link.shape.rod", Quantity::Length)?;
+                self.positive(length, value, "link.shape.rod")?;
+                Shape::Rod { length: value }
+            }
+        })
+    }
+}
+
+/// Where a shape's centroid is when `com` is not given: the middle of a link that reaches from
+/// the row's joint along x, `[−length/2, 0, 0]` in the standard convention (the row's frame is
+/// at the link's far end), `[+length/2, 0, 0]` in the modified one (the frame is on the joint).
+fn default_com(shape: &geometry::Shape, convention: chain::Convention) -> [f64; 3] {
+    let half = shape.length() / 2.0;
+    match convention {
+        chain::Convention::Standard => [-half, 0.0, 0.0],
+        chain::Convention::Modified => [half, 0.0, 0.0],
     }
 }
 

@@ -1,0 +1,238 @@
+//! The `lab_fk` experiment (see `examples/lab_fk.rs`): `run` writes its files and returns what it
+//! found, for the example's `main` and for `tests/experiments.rs`.
+
+use std::f64::consts::PI;
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+use crate::figures::{BLUE, Chart, GREY, Legend, Mark, ORANGE, RED, RGBColor, Result, SKY, Series};
+use eomgen::robots::lab_2dof::{self, Lab2dof};
+use eomgen_runtime::control::PdGravity;
+use eomgen_runtime::integrate::{self, State};
+use eomgen_runtime::reference;
+use eomgen_runtime::trajectory::{Trajectory, ViaPath};
+
+/// The via points, degrees, and when the arm passes them, s.
+const VIA_TIMES: [f64; 6] = [0.0, 2.0, 4.0, 6.0, 8.0, 10.0];
+const VIA_DEGREES: [[f64; 2]; 6] =
+    [[10.0, 20.0], [30.0, 45.0], [45.0, 90.0], [120.0, 60.0], [60.0, 120.0], [10.0, 170.0]];
+
+/// The link lengths of the lab's formula, m.
+const L1: f64 = 0.40;
+const L2: f64 = 0.20;
+
+/// The colour of the arm drawn at the via points.
+const ARM: RGBColor = RGBColor(200, 200, 200);
+
+/// The simulation and control period, s: the lab's 1 ms.
+const PERIOD: f64 = 1e-3;
+
+/// What the experiment found; `Display` reports it.
+#[derive(Debug)]
+pub struct Summary {
+    /// The simulated time, s.
+    pub horizon: f64,
+    /// The commanded joint angles' range over the run, degrees: `[min, max]` per joint.
+    pub commanded_range: [[f64; 2]; 2],
+    /// The largest joint tracking error, degrees.
+    pub worst_joint_error: f64,
+    /// The largest distance between the commanded and the measured tool positions, mm.
+    pub worst_tool_error: f64,
+    /// The largest disagreement of the generated FK with the reference FK, and with the lab's
+    /// formula, over the measured angles, mm.
+    pub worst_fk_vs_reference: f64,
+    pub worst_fk_vs_formula: f64,
+    pub files: Vec<PathBuf>,
+}
+
+impl fmt::Display for Summary {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        writeln!(
+            f,
+            "lab_2dof along {} via points, {} s at {} ms, PD + gravity compensation, RK4:",
+            VIA_TIMES.len(),
+            self.horizon,
+            PERIOD * 1e3
+        )?;
+        for (j, [low, high]) in self.commanded_range.iter().enumerate() {
+            writeln!(f, "  joint {} commanded from {low:.1}° to {high:.1}° (limits 0–180°)", j + 1)?;
+        }
+        writeln!(f, "  largest joint tracking error      {:.3}°", self.worst_joint_error)?;
+        writeln!(f, "  largest tool position deviation   {:.2} mm (commanded vs measured)", self.worst_tool_error)?;
+        writeln!(
+            f,
+            "  forward kinematics of the measured angles, generated vs reference: {:.1e} mm",
+            self.worst_fk_vs_reference
+        )?;
+        writeln!(
+            f,
+            "  generated vs the lab's formula L1 cos θ1 + L2 cos(θ1 + θ2), …:   {:.1e} mm",
+            self.worst_fk_vs_formula
+        )?;
+        crate::figures::list_files(f, &self.files)
+    }
+}
+
+pub fn run(out_dir: &Path, short: bool) -> Result<Summary> {
+    let degrees = PI / 180.0;
+    let points = VIA_DEGREES.map(|point| point.map(|angle| angle * degrees));
+    let path: ViaPath<2, 6> = ViaPath::spline(VIA_TIMES, points).ok_or("the via points' times must increase")?;
+    let horizon = if short { 2.0 } else { path.end() };
+    let chain = eomgen_codegen::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("robots/lab_2dof.toml"))?;
+
+    // Stiff enough for millimetre tracking: about 40 rad/s on each joint's own inertia.
+    let controller = PdGravity { kp: [80.0, 8.0], kd: [4.0, 0.4] };
+    let mut state = State::at_rest(path.sample(0.0).q);
+    let mut rows = Vec::new();
+    let (mut commanded, mut measured) = ([Vec::new(), Vec::new()], [Vec::new(), Vec::new()]);
+    let (mut joint_error, mut tool_error) = ([Vec::new(), Vec::new()], Vec::new());
+    let (mut commanded_path, mut measured_path) = (Vec::new(), Vec::new());
+    let mut commanded_range = [[f64::INFINITY, f64::NEG_INFINITY]; 2];
+    let (mut worst_joint_error, mut worst_tool_error) = (0.0f64, 0.0f64);
+    let (mut worst_fk_vs_reference, mut worst_fk_vs_formula) = (0.0f64, 0.0f64);
+    for (t, setpoint) in path.samples(PERIOD) {
+        if t > horizon + PERIOD / 2.0 {
+            break;
+        }
+        // Measure, then command: the joint sensors read the state now.
+        let q = state.q;
+        let tool = lab_2dof::tool_pose(&q);
+        let second_model = reference::tool_pose(&chain, &q);
+        let formula = (L1 * q[0].cos() + L2 * (q[0] + q[1]).cos(), L1 * q[0].sin() + L2 * (q[0] + q[1]).sin());
+        let target = lab_2dof::tool_pose(&setpoint.q);
+        let millimetres = |dx: f64, dy: f64| 1e3 * dx.hypot(dy);
+        let fk_vs_reference = millimetres(tool.x - second_model.x, tool.y - second_model.y);
+        let fk_vs_formula = millimetres(tool.x - formula.0, tool.y - formula.1);
+        let deviation = millimetres(tool.x - target.x, tool.y - target.y);
+        worst_fk_vs_reference = worst_fk_vs_reference.max(fk_vs_reference);
+        worst_fk_vs_formula = worst_fk_vs_formula.max(fk_vs_formula);
+        worst_tool_error = worst_tool_error.max(deviation);
+        for j in 0..2 {
+            let error = (setpoint.q[j] - q[j]) / degrees;
+            worst_joint_error = worst_joint_error.max(error.abs());
+            commanded_range[j] = [
+                commanded_range[j][0].min(setpoint.q[j] / degrees),
+                commanded_range[j][1].max(setpoint.q[j] / degrees),
+            ];
+            commanded[j].push((t, setpoint.q[j] / degrees));
+            measured[j].push((t, q[j] / degrees));
+            joint_error[j].push((t, error));
+        }
+        tool_error.push((t, deviation));
+        commanded_path.push((target.x, target.y));
+        measured_path.push((tool.x, tool.y));
+
+        let tau = controller.torque(Lab2dof, &state, &setpoint);
+        rows.push(vec![
+            t,
+            setpoint.q[0],
+            setpoint.q[1],
+            q[0],
+            q[1],
+            tau[0],
+            tau[1],
+            target.x,
+            target.y,
+            tool.x,
+            tool.y,
+            second_model.x,
+            second_model.y,
+            fk_vs_reference,
+        ]);
+        state = integrate::rk4(Lab2dof, &state, &tau, PERIOD);
+    }
+
+    let via_angles = |j: usize| -> Vec<(f64, f64)> {
+        VIA_TIMES.iter().zip(VIA_DEGREES).filter(|(t, _)| **t <= horizon).map(|(t, point)| (*t, point[j])).collect()
+    };
+    let angles_svg = out_dir.join("lab_joint_angles.svg");
+    let angle_chart = |j: usize| {
+        Chart::new(&format!("Joint {} angle", j + 1), "t (s)", &format!("θ{} (°)", j + 1))
+            .note("cubic spline through the via points; PD with gravity compensation at 1 kHz")
+            .with(Series::new("commanded", commanded[j].clone(), SKY, Mark::Line { width: 4 }))
+            .with(Series::new("measured", measured[j].clone(), BLUE, Mark::Dashed { width: 2 }))
+            .with(Series::new("via points", via_angles(j), RED, Mark::Dots { radius: 4 }))
+            .legend(Legend::UpperLeft)
+    };
+    crate::figures::save_svg(&angles_svg, &[angle_chart(0), angle_chart(1)], 1)?;
+
+    let error_svg = out_dir.join("lab_tracking_error.svg");
+    crate::figures::save_svg(
+        &error_svg,
+        &[
+            Chart::new("Joint tracking error", "t (s)", "commanded − measured (°)")
+                .with(Series::line("joint 1", joint_error[0].clone(), BLUE))
+                .with(Series::line("joint 2", joint_error[1].clone(), ORANGE))
+                .legend(Legend::UpperRight),
+            Chart::new("Tool position: commanded vs measured", "t (s)", "distance (mm)")
+                .note(&format!(
+                    "FK of the measured angles, generated vs reference: {worst_fk_vs_reference:.1e} mm at most"
+                ))
+                .note(&format!(
+                    "generated vs the lab's formula L1 cos θ1 + L2 cos(θ1 + θ2), …: {worst_fk_vs_formula:.1e} mm"
+                ))
+                .with(Series::line("", tool_error.clone(), RED))
+                .without_legend(),
+        ],
+        1,
+    )?;
+
+    let path_svg = out_dir.join("lab_tool_path.svg");
+    let mut plane = Chart::new("Tool path in the plane", "x (m)", "y (m)")
+        .note(&format!("{horizon} s; the arm drawn at the via points; base at the origin"))
+        .equal_aspect()
+        .legend(Legend::LowerLeft);
+    for (t, point) in VIA_TIMES.iter().zip(points) {
+        if *t <= horizon {
+            let frames = lab_2dof::link_poses(&point);
+            let arm = vec![(0.0, 0.0), (frames[0].x, frames[0].y), (frames[1].x, frames[1].y)];
+            plane = plane.with(Series::new("", arm, ARM, Mark::Line { width: 5 }));
+        }
+    }
+    let via_tools: Vec<(f64, f64)> = VIA_TIMES
+        .iter()
+        .zip(points)
+        .filter(|(t, _)| **t <= horizon)
+        .map(|(_, point)| {
+            let tool = lab_2dof::tool_pose(&point);
+            (tool.x, tool.y)
+        })
+        .collect();
+    plane = plane
+        .with(Series::new("commanded", commanded_path, SKY, Mark::Line { width: 4 }))
+        .with(Series::new("measured", measured_path, BLUE, Mark::Dashed { width: 2 }))
+        .with(Series::new("via points", via_tools, RED, Mark::Dots { radius: 4 }))
+        .with(Series::new("", vec![(0.0, 0.0)], GREY, Mark::Dots { radius: 6 }));
+    crate::figures::save_svg(&path_svg, &[plane], 1)?;
+
+    let csv = out_dir.join("lab_fk.csv");
+    crate::figures::save_csv(
+        &csv,
+        &[
+            "t_s",
+            "q1_commanded_rad",
+            "q2_commanded_rad",
+            "q1_measured_rad",
+            "q2_measured_rad",
+            "tau1_Nm",
+            "tau2_Nm",
+            "x_commanded_m",
+            "y_commanded_m",
+            "x_generated_m",
+            "y_generated_m",
+            "x_reference_m",
+            "y_reference_m",
+            "fk_generated_vs_reference_mm",
+        ],
+        &rows,
+    )?;
+    Ok(Summary {
+        horizon,
+        commanded_range,
+        worst_joint_error,
+        worst_tool_error,
+        worst_fk_vs_reference,
+        worst_fk_vs_formula,
+        files: vec![angles_svg, error_svg, path_svg, csv],
+    })
+}

@@ -1,0 +1,79 @@
+//! Joint-space control laws on a robot's generated dynamics, and the joint torques of a force
+//! at the tool.
+//!
+//! - [`PdGravity`]: `τ = g(q) + Kp (q_ref − q) + Kd (q̇_ref − q̇)`, a PD law with gravity
+//!   compensation. Simple and robust; it tracks a moving setpoint with a lag that shrinks as the
+//!   gains grow.
+//! - [`ComputedTorque`]: `τ = M(q) (q̈_ref + Kp e + Kd ė) + C(q, q̇) q̇ + g(q) + friction(q̇)`
+//!   with `e = q_ref − q`, through the generated `inverse_dynamics`. On an exact model the error
+//!   obeys `ë + Kd ė + Kp e = 0` for every joint, whatever the configuration.
+//! - [`tool_force_torques`]: `Jᵀ f`, the joint torques that a planar force `f` at the tool
+//!   frame is equivalent to (the seed paper's 1 N load).
+//!
+//! Gains are per joint: `Kp` in s⁻², `Kd` in s⁻¹ for [`ComputedTorque`] (they shape the error
+//! dynamics), N·m/rad and N·m·s/rad (N/m, N·s/m for prismatic joints) for [`PdGravity`]. The
+//! robot is passed as a value of its unit struct, which only selects the equations. Nothing
+//! allocates or panics.
+
+use crate::Dynamics;
+use crate::integrate::{Scalar, State};
+use crate::trajectory::Setpoint;
+
+/// Joint PD control with gravity compensation: `τ = g(q) + Kp (q_ref − q) + Kd (q̇_ref − q̇)`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PdGravity<const N: usize, T = f64> {
+    /// Stiffness per joint, N·m/rad (N/m for prismatic joints).
+    pub kp: [T; N],
+    /// Damping per joint, N·m·s/rad (N·s/m for prismatic joints).
+    pub kd: [T; N],
+}
+
+impl<const N: usize, T: Scalar> PdGravity<N, T> {
+    /// The torques that drive `robot` from `state` towards `setpoint` (its acceleration is not
+    /// used).
+    pub fn torque<R: Dynamics<N, T>>(&self, _robot: R, state: &State<N, T>, setpoint: &Setpoint<N, T>) -> [T; N] {
+        let gravity = R::gravity(&state.q);
+        core::array::from_fn(|j| {
+            gravity[j] + self.kp[j] * (setpoint.q[j] - state.q[j]) + self.kd[j] * (setpoint.qd[j] - state.qd[j])
+        })
+    }
+}
+
+/// Computed-torque control (feedback linearisation): `τ = ID(q, q̇, q̈_ref + Kp e + Kd ė)` with
+/// `e = q_ref − q`, `ID` the generated inverse dynamics (friction included).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ComputedTorque<const N: usize, T = f64> {
+    /// Per joint, s⁻²: the square of the error dynamics' natural frequency.
+    pub kp: [T; N],
+    /// Per joint, s⁻¹: twice the damping ratio times the natural frequency.
+    pub kd: [T; N],
+}
+
+impl<const N: usize, T: Scalar> ComputedTorque<N, T> {
+    /// Critically damped error dynamics with natural frequency `omega` (rad/s) at every joint:
+    /// `Kp = ω²`, `Kd = 2ω`. An error decays as `(1 + ω t) e^(−ω t)`.
+    pub fn critically_damped(omega: T) -> ComputedTorque<N, T> {
+        ComputedTorque { kp: [omega * omega; N], kd: [T::from_f64(2.0) * omega; N] }
+    }
+
+    /// The torques that make `robot`, in `state`, follow `setpoint`.
+    pub fn torque<R: Dynamics<N, T>>(&self, _robot: R, state: &State<N, T>, setpoint: &Setpoint<N, T>) -> [T; N] {
+        let qdd: [T; N] = core::array::from_fn(|j| {
+            setpoint.qdd[j] + self.kp[j] * (setpoint.q[j] - state.q[j]) + self.kd[j] * (setpoint.qd[j] - state.qd[j])
+        });
+        R::inverse_dynamics(&state.q, &state.qd, &qdd)
+    }
+}
+
+/// The joint torques `Jᵀ f` equivalent to the planar force `f = [fx, fy, mz]` (N, N, N·m, in the
+/// base frame) acting on the tool frame's origin, through the generated Jacobian.
+///
+/// Under an external force `f` the equations of motion become
+/// `M q̈ + C q̇ + g + friction = τ + Jᵀ f`: to simulate it, pass `τ + Jᵀ f` to
+/// `forward_dynamics`; to move along a trajectory while carrying it, the motors must supply
+/// `inverse_dynamics(q, q̇, q̈) − Jᵀ f`. A 1 N weight hanging at the tool is `f = [0, −1, 0]`
+/// when gravity is −y.
+pub fn tool_force_torques<R: Dynamics<N, T>, const N: usize, T: Scalar>(_robot: R, q: &[T; N], f: &[T; 3]) -> [T; N] {
+    let jacobian = R::jacobian(q);
+    core::array::from_fn(|j| jacobian[0][j] * f[0] + jacobian[1][j] * f[1] + jacobian[2][j] * f[2])
+}

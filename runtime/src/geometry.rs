@@ -1,0 +1,164 @@
+//! Mass properties of simple solids: a box, a hollow rectangular tube, a cylinder and a thin rod,
+//! each lying along the x axis (as a link lies along its DH frame's x axis), from a mass or a
+//! density; and the parallel-axis theorem to move and combine them.
+//!
+//! Lengths in m, masses in kg, densities in kg/m³, inertias in kg·m² as
+//! `[ixx, iyy, izz, ixy, ixz, iyz]` (the tensor `[[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz,
+//! izz]]`), the layout of a description's `inertia` and of
+//! [`Inertial`](crate::chain::Inertial). A shape's own inertia is about its centroid, along its
+//! axes: x along the length, y across the width, z across the height.
+//!
+//! ```
+//! use eomgen_runtime::geometry::Shape;
+//!
+//! // The lab's first link: a 0.40 × 0.03 × 0.03 m box of density 1000 kg/m³.
+//! let link = Shape::Box { length: 0.40, width: 0.03, height: 0.03 };
+//! let mass = link.mass_for_density(1000.0);
+//! assert!((mass - 0.36).abs() < 1e-15);
+//! let [ixx, iyy, izz, ..] = link.inertia(mass);
+//! assert!((iyy - mass * (0.40 * 0.40 + 0.03 * 0.03) / 12.0).abs() < 1e-18);
+//! # let _ = (ixx, izz);
+//! ```
+
+/// A solid lying along the x axis, centred on the origin.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Shape {
+    /// A solid rectangular block: `length` along x, `width` along y, `height` along z.
+    Box { length: f64, width: f64, height: f64 },
+    /// A hollow rectangular tube, open at both ends: outer `width` × `height`, walls `wall`
+    /// thick (so the hole is `(width − 2 wall) × (height − 2 wall)`), `length` along x. A wall
+    /// of half the smaller side or more leaves no hole: the tube is then a [`Shape::Box`].
+    Tube { length: f64, width: f64, height: f64, wall: f64 },
+    /// A solid circular cylinder of `radius`, its axis along x.
+    Cylinder { length: f64, radius: f64 },
+    /// A thin rod along x: no cross-section, so no volume and no inertia about its own axis.
+    Rod { length: f64 },
+}
+
+impl Shape {
+    /// Its extent along x, m.
+    pub fn length(&self) -> f64 {
+        match *self {
+            Shape::Box { length, .. }
+            | Shape::Tube { length, .. }
+            | Shape::Cylinder { length, .. }
+            | Shape::Rod { length } => length,
+        }
+    }
+
+    /// Its volume, m³; zero for a [`Shape::Rod`].
+    pub fn volume(&self) -> f64 {
+        match *self {
+            Shape::Box { length, width, height } => length * width * height,
+            Shape::Tube { length, width, height, wall } => {
+                let (inner_width, inner_height) = hole(width, height, wall);
+                length * (width * height - inner_width * inner_height)
+            }
+            Shape::Cylinder { length, radius } => core::f64::consts::PI * radius * radius * length,
+            Shape::Rod { .. } => 0.0,
+        }
+    }
+
+    /// Its mass when made of a material of `density`, kg/m³: `density · volume`.
+    pub fn mass_for_density(&self, density: f64) -> f64 {
+        density * self.volume()
+    }
+
+    /// Its inertia about its centroid when its `mass` (kg) is spread uniformly through it,
+    /// `[ixx, iyy, izz, 0, 0, 0]` kg·m²:
+    ///
+    /// | shape    | ixx                       | iyy                            | izz          |
+    /// |----------|---------------------------|--------------------------------|--------------|
+    /// | box      | m (w² + h²)/12            | m (l² + h²)/12                 | m (l² + w²)/12 |
+    /// | tube     | outer box − the hole, each at the tube's density | as for ixx        | as for ixx   |
+    /// | cylinder | m r²/2                    | m (3 r² + l²)/12               | = iyy        |
+    /// | rod      | 0                         | m l²/12                        | = iyy        |
+    pub fn inertia(&self, mass: f64) -> [f64; 6] {
+        let box_moments = |m: f64, l: f64, w: f64, h: f64| {
+            [m * (w * w + h * h) / 12.0, m * (l * l + h * h) / 12.0, m * (l * l + w * w) / 12.0]
+        };
+        let [ixx, iyy, izz] = match *self {
+            Shape::Box { length, width, height } => box_moments(mass, length, width, height),
+            Shape::Tube { length, width, height, wall } => {
+                // Mass per unit of cross-section area: the outer box's mass and the hole's.
+                let (inner_width, inner_height) = hole(width, height, wall);
+                let (outer_area, inner_area) = (width * height, inner_width * inner_height);
+                let per_area = mass / (outer_area - inner_area);
+                let outer = box_moments(per_area * outer_area, length, width, height);
+                let inner = box_moments(per_area * inner_area, length, inner_width, inner_height);
+                [outer[0] - inner[0], outer[1] - inner[1], outer[2] - inner[2]]
+            }
+            Shape::Cylinder { length, radius } => {
+                let across = mass * (3.0 * radius * radius + length * length) / 12.0;
+                [mass * radius * radius / 2.0, across, across]
+            }
+            Shape::Rod { length } => {
+                let across = mass * length * length / 12.0;
+                [0.0, across, across]
+            }
+        };
+        [ixx, iyy, izz, 0.0, 0.0, 0.0]
+    }
+
+    /// The body this shape makes with `mass` (kg) and its centroid at `com` (m): the axes stay
+    /// those of the frame it is placed in.
+    pub fn body(&self, mass: f64, com: [f64; 3]) -> MassProperties {
+        MassProperties { mass, com, inertia: self.inertia(mass) }
+    }
+}
+
+/// The inner width and height of a tube's hole, zero when the walls meet.
+fn hole(width: f64, height: f64, wall: f64) -> (f64, f64) {
+    let inner = |side: f64| (side - 2.0 * wall).max(0.0);
+    let (inner_width, inner_height) = (inner(width), inner(height));
+    if inner_width == 0.0 || inner_height == 0.0 { (0.0, 0.0) } else { (inner_width, inner_height) }
+}
+
+/// A rigid body's mass, centre of mass and inertia about its centre of mass, in some frame.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct MassProperties {
+    /// kg
+    pub mass: f64,
+    /// The centre of mass, m.
+    pub com: [f64; 3],
+    /// `[ixx, iyy, izz, ixy, ixz, iyz]` about the centre of mass, kg·m².
+    pub inertia: [f64; 6],
+}
+
+impl MassProperties {
+    /// The inertia about `point` (m, same frame and axes), by the parallel-axis theorem:
+    /// `I_p = I_c + m (|d|² 1 − d dᵀ)` with `d = com − point`.
+    pub fn inertia_about(&self, point: [f64; 3]) -> [f64; 6] {
+        let d = [self.com[0] - point[0], self.com[1] - point[1], self.com[2] - point[2]];
+        let m = self.mass;
+        let [ixx, iyy, izz, ixy, ixz, iyz] = self.inertia;
+        [
+            ixx + m * (d[1] * d[1] + d[2] * d[2]),
+            iyy + m * (d[0] * d[0] + d[2] * d[2]),
+            izz + m * (d[0] * d[0] + d[1] * d[1]),
+            ixy - m * d[0] * d[1],
+            ixz - m * d[0] * d[2],
+            iyz - m * d[1] * d[2],
+        ]
+    }
+
+    /// The single body that `self` and `other` (in the same frame) make when joined: masses
+    /// added, the centre of mass their weighted mean, the inertia about it by the parallel-axis
+    /// theorem. Two massless bodies make a massless one at the origin.
+    pub fn combine(&self, other: &MassProperties) -> MassProperties {
+        let mass = self.mass + other.mass;
+        if mass == 0.0 {
+            return MassProperties::default();
+        }
+        let com: [f64; 3] = core::array::from_fn(|i| (self.mass * self.com[i] + other.mass * other.com[i]) / mass);
+        let (a, b) = (self.inertia_about(com), other.inertia_about(com));
+        MassProperties { mass, com, inertia: core::array::from_fn(|i| a[i] + b[i]) }
+    }
+}
+
+#[cfg(feature = "std")]
+impl From<MassProperties> for crate::chain::Inertial {
+    fn from(body: MassProperties) -> crate::chain::Inertial {
+        crate::chain::Inertial { mass: body.mass, com: body.com, inertia: body.inertia }
+    }
+}
