@@ -28,20 +28,22 @@ pub const ROWS: usize = 7;
 /// Joint positions are rad (revolute) or m (prismatic), velocities per s, accelerations per s², torques N·m (forces N).
 #[must_use]
 pub fn tool_pose(q: &[f64; DOF]) -> Pose2<f64> {
-    let (s1, c1) = Real::sin_cos(q[0]);
-    let (s2, c2) = Real::sin_cos(q[1]);
+    let ([s1, s2, s3, s4, s5, s6], [c1, c2, c3, c4, c5, c6]) = Real::sin_cos_array([
+        q[0],
+        q[1],
+        q[2],
+        q[3],
+        q[4],
+        q[5],
+    ]);
     let c12: f64 = c1 * c2 - s1 * s2;
     let s12: f64 = s1 * c2 + c1 * s2;
-    let (s3, c3) = Real::sin_cos(q[2]);
     let c123: f64 = c12 * c3 - s12 * s3;
     let s123: f64 = s12 * c3 + c12 * s3;
-    let (s4, c4) = Real::sin_cos(q[3]);
     let c123m4: f64 = c123 * c4 + s123 * s4;
     let s123m4: f64 = s123 * c4 - c123 * s4;
-    let (s5, c5) = Real::sin_cos(q[4]);
     let c123m4m5: f64 = c123m4 * c5 + s123m4 * s5;
     let s123m4m5: f64 = s123m4 * c5 - c123m4 * s5;
-    let (s6, c6) = Real::sin_cos(q[5]);
     let c123m4m56: f64 = c123m4m5 * c6 - s123m4m5 * s6;
     let s123m4m56: f64 = s123m4m5 * c6 + c123m4m5 * s6;
     Pose2 {
@@ -68,7 +70,14 @@ pub fn tool_pose(q: &[f64; DOF]) -> Pose2<f64> {
 /// Joint positions are rad (revolute) or m (prismatic), velocities per s, accelerations per s², torques N·m (forces N).
 #[must_use]
 pub fn link_poses(q: &[f64; DOF]) -> [Pose2<f64>; ROWS] {
-    let (s1, c1) = Real::sin_cos(q[0]);
+    let ([s1, s2, s3, s4, s5, s6], [c1, c2, c3, c4, c5, c6]) = Real::sin_cos_array([
+        q[0],
+        q[1],
+        q[2],
+        q[3],
+        q[4],
+        q[5],
+    ]);
     let t1: f64 = 0.2954423259036624 * c1;
     let t2: f64 = -0.0520944533000791 * s1;
     let x1: f64 = t1 + t2;
@@ -76,7 +85,6 @@ pub fn link_poses(q: &[f64; DOF]) -> [Pose2<f64>; ROWS] {
     let t4: f64 = 0.2954423259036624 * s1;
     let y1: f64 = t3 + t4;
     let phi1: f64 = q[0] + 0.17453292519943295;
-    let (s2, c2) = Real::sin_cos(q[1]);
     let c12: f64 = c1 * c2 - s1 * s2;
     let s12: f64 = s1 * c2 + c1 * s2;
     let t5: f64 = 0.246201938253052 * c12;
@@ -86,7 +94,6 @@ pub fn link_poses(q: &[f64; DOF]) -> [Pose2<f64>; ROWS] {
     let t8: f64 = 0.246201938253052 * s12;
     let y2: f64 = t3 + t4 + t7 + t8;
     let phi2: f64 = q[0] + q[1] - 0.17453292519943295;
-    let (s3, c3) = Real::sin_cos(q[2]);
     let c123: f64 = c12 * c3 - s12 * s3;
     let s123: f64 = s12 * c3 + c12 * s3;
     let t9: f64 = 0.1969615506024416 * c123;
@@ -96,7 +103,6 @@ pub fn link_poses(q: &[f64; DOF]) -> [Pose2<f64>; ROWS] {
     let t12: f64 = 0.1969615506024416 * s123;
     let y3: f64 = t3 + t4 + t7 + t8 + t11 + t12;
     let phi3: f64 = q[0] + q[1] + q[2] - 0.17453292519943295;
-    let (s4, c4) = Real::sin_cos(q[3]);
     let c123m4: f64 = c123 * c4 + s123 * s4;
     let s123m4: f64 = s123 * c4 - c123 * s4;
     let t13: f64 = 0.11490666646784672 * c123m4;
@@ -106,7 +112,6 @@ pub fn link_poses(q: &[f64; DOF]) -> [Pose2<f64>; ROWS] {
     let t16: f64 = 0.11490666646784672 * s123m4;
     let y4: f64 = t3 + t4 + t7 + t8 + t11 + t12 + t15 + t16;
     let phi4: f64 = q[0] + q[1] + q[2] - q[3] - 0.6981317007977317;
-    let (s5, c5) = Real::sin_cos(q[4]);
     let c123m4m5: f64 = c123m4 * c5 + s123m4 * s5;
     let s123m4m5: f64 = s123m4 * c5 - c123m4 * s5;
     let t17: f64 = 0.10875693444439802 * c123m4m5;
@@ -116,7 +121,6 @@ pub fn link_poses(q: &[f64; DOF]) -> [Pose2<f64>; ROWS] {
     let t20: f64 = 0.10875693444439802 * s123m4m5;
     let y5: f64 = t3 + t4 + t7 + t8 + t11 + t12 + t15 + t16 + t19 + t20;
     let phi5: f64 = q[0] + q[1] + q[2] - q[3] - q[4] - 0.43633231299858233;
-    let (s6, c6) = Real::sin_cos(q[5]);
     let c123m4m56: f64 = c123m4m5 * c6 - s123m4m5 * s6;
     let s123m4m56: f64 = s123m4m5 * c6 + c123m4m5 * s6;
     let x6: f64 = t1 + t2 + t5 + t6 + t9 + t10 + t13 + t14 + t17 + t18
@@ -144,20 +148,22 @@ pub fn link_poses(q: &[f64; DOF]) -> [Pose2<f64>; ROWS] {
 /// Joint positions are rad (revolute) or m (prismatic), velocities per s, accelerations per s², torques N·m (forces N).
 #[must_use]
 pub fn tool_transform(q: &[f64; DOF]) -> [[f64; 4]; 4] {
-    let (s1, c1) = Real::sin_cos(q[0]);
-    let (s2, c2) = Real::sin_cos(q[1]);
+    let ([s1, s2, s3, s4, s5, s6], [c1, c2, c3, c4, c5, c6]) = Real::sin_cos_array([
+        q[0],
+        q[1],
+        q[2],
+        q[3],
+        q[4],
+        q[5],
+    ]);
     let c12: f64 = c1 * c2 - s1 * s2;
     let s12: f64 = s1 * c2 + c1 * s2;
-    let (s3, c3) = Real::sin_cos(q[2]);
     let c123: f64 = c12 * c3 - s12 * s3;
     let s123: f64 = s12 * c3 + c12 * s3;
-    let (s4, c4) = Real::sin_cos(q[3]);
     let c123m4: f64 = c123 * c4 + s123 * s4;
     let s123m4: f64 = s123 * c4 - c123 * s4;
-    let (s5, c5) = Real::sin_cos(q[4]);
     let c123m4m5: f64 = c123m4 * c5 + s123m4 * s5;
     let s123m4m5: f64 = s123m4 * c5 - c123m4 * s5;
-    let (s6, c6) = Real::sin_cos(q[5]);
     let c123m4m56: f64 = c123m4m5 * c6 - s123m4m5 * s6;
     let s123m4m56: f64 = s123m4m5 * c6 + c123m4m5 * s6;
     let h11: f64 = 0.9396926207859084 * c123m4m56 + 0.3420201433256687 * s123m4m56;
@@ -191,22 +197,24 @@ pub fn tool_transform(q: &[f64; DOF]) -> [[f64; 4]; 4] {
 /// Joint positions are rad (revolute) or m (prismatic), velocities per s, accelerations per s², torques N·m (forces N).
 #[must_use]
 pub fn jacobian(q: &[f64; DOF]) -> [[f64; DOF]; 3] {
-    let (s1, c1) = Real::sin_cos(q[0]);
-    let (s2, c2) = Real::sin_cos(q[1]);
+    let ([s1, s2, s3, s4, s5, s6], [c1, c2, c3, c4, c5, c6]) = Real::sin_cos_array([
+        q[0],
+        q[1],
+        q[2],
+        q[3],
+        q[4],
+        q[5],
+    ]);
     let c12: f64 = c1 * c2 - s1 * s2;
     let s12: f64 = s1 * c2 + c1 * s2;
     let t1: f64 = 0.04341204441673258 * c12;
-    let (s3, c3) = Real::sin_cos(q[2]);
     let c123: f64 = c12 * c3 - s12 * s3;
     let s123: f64 = s12 * c3 + c12 * s3;
-    let (s4, c4) = Real::sin_cos(q[3]);
     let c123m4: f64 = c123 * c4 + s123 * s4;
     let s123m4: f64 = s123 * c4 - c123 * s4;
-    let (s5, c5) = Real::sin_cos(q[4]);
     let c123m4m5: f64 = c123m4 * c5 + s123m4 * s5;
     let s123m4m5: f64 = s123m4 * c5 - c123m4 * s5;
     let t2: f64 = 0.05071419140888392 * c123m4m5;
-    let (s6, c6) = Real::sin_cos(q[5]);
     let c123m4m56: f64 = c123m4m5 * c6 - s123m4m5 * s6;
     let s123m4m56: f64 = s123m4m5 * c6 + c123m4m5 * s6;
     let t3: f64 = 0.04446261863233693 * c123m4m56;
@@ -253,14 +261,18 @@ pub fn jacobian(q: &[f64; DOF]) -> [[f64; DOF]; 3] {
 /// Joint positions are rad (revolute) or m (prismatic), velocities per s, accelerations per s², torques N·m (forces N).
 #[must_use]
 pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
-    let (s6, c6) = Real::sin_cos(q[5]);
+    let ([s2, s3, s4, s5, s6], [c2, c3, c4, c5, c6]) = Real::sin_cos_array([
+        q[1],
+        q[2],
+        q[3],
+        q[4],
+        q[5],
+    ]);
     let t1: f64 = 0.008325956199923271 * c6;
-    let (s5, c5) = Real::sin_cos(q[4]);
     let c5m6: f64 = c6 * c5 + s6 * s5;
     let s5m6: f64 = c6 * s5 - s6 * c5;
     let t2: f64 = 0.009817156747874546 * c5m6;
     let t3: f64 = 0.02798557577990792 * c5;
-    let (s4, c4) = Real::sin_cos(q[3]);
     let t4: f64 = 0.07212259562716805 * c4;
     let c45: f64 = c5 * c4 - s5 * s4;
     let s45: f64 = c5 * s4 + s5 * c4;
@@ -268,7 +280,6 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let s45m6: f64 = c6 * s45 - s6 * c45;
     let t5: f64 = 0.013717978076358855 * c45m6;
     let t6: f64 = 0.03731410103987723 * c45;
-    let (s3, c3) = Real::sin_cos(q[2]);
     let c3m4: f64 = c4 * c3 + s4 * s3;
     let s3m4: f64 = c4 * s3 - s4 * c3;
     let c3m4m5: f64 = c5 * c3m4 + s5 * s3m4;
@@ -279,7 +290,6 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let t8: f64 = 0.01714747259544857 * c3m4m56;
     let t9: f64 = 0.09015324453396008 * c3m4;
     let t10: f64 = 0.21440000000000003 * c3;
-    let (s2, c2) = Real::sin_cos(q[1]);
     let c23: f64 = c3 * c2 - s3 * s2;
     let s23: f64 = c3 * s2 + s3 * c2;
     let c23m4: f64 = c4 * c23 + s4 * s23;
@@ -379,17 +389,20 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
 /// Joint positions are rad (revolute) or m (prismatic), velocities per s, accelerations per s², torques N·m (forces N).
 #[must_use]
 pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
-    let (s4, c4) = Real::sin_cos(q[3]);
+    let ([s2, s3, s4, s5, s6], [c2, c3, c4, c5, c6]) = Real::sin_cos_array([
+        q[1],
+        q[2],
+        q[3],
+        q[4],
+        q[5],
+    ]);
     let t1: f64 = 0.02081999999999999 * c4;
-    let (s5, c5) = Real::sin_cos(q[4]);
     let c45: f64 = c4 * c5 - s4 * s5;
     let s45: f64 = s4 * c5 + c4 * s5;
-    let (s6, c6) = Real::sin_cos(q[5]);
     let c45m6: f64 = c45 * c6 + s45 * s6;
     let s45m6: f64 = s45 * c6 - c45 * s6;
     let t2: f64 = 0.0012094248278146358 * c45m6;
     let t3: f64 = 0.004999141619964206 * c45;
-    let (s3, c3) = Real::sin_cos(q[2]);
     let c3m4: f64 = c4 * c3 + s4 * s3;
     let s3m4: f64 = c4 * s3 - s4 * c3;
     let c3m4m5: f64 = c5 * c3m4 + s5 * s3m4;
@@ -399,7 +412,6 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let s3m4m56: f64 = c6 * s3m4m5 + s6 * c3m4m5;
     let t5: f64 = 0.0015117810347682944 * c3m4m56;
     let t6: f64 = 0.026024999999999993 * c3m4;
-    let (s2, c2) = Real::sin_cos(q[1]);
     let c23: f64 = c3 * c2 - s3 * s2;
     let s23: f64 = c3 * s2 + s3 * c2;
     let c23m4: f64 = c4 * c23 + s4 * s23;
@@ -639,30 +651,32 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
 /// Joint positions are rad (revolute) or m (prismatic), velocities per s, accelerations per s², torques N·m (forces N).
 #[must_use]
 pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
+    let ([s2, s3, s4, s5, s6], [c2, c3, c4, c5, c6]) = Real::sin_cos_array([
+        q[1],
+        q[2],
+        q[3],
+        q[4],
+        q[5],
+    ]);
     let t1: f64 = qd[0] * 0.3 * qd[0];
-    let (s2, c2) = Real::sin_cos(q[1]);
     let t2: f64 = 0.9396926207859084 * c2 + 0.3420201433256687 * s2;
     let t3: f64 = 0.9396926207859084 * s2 - 0.3420201433256687 * c2;
     let w2z: f64 = qd[0] + qd[1];
     let a2y: f64 = t1 * t3;
     let a2x: f64 = -t1 * t2 - w2z * 0.25 * w2z;
-    let (s3, c3) = Real::sin_cos(q[2]);
     let t4: f64 = w2z + qd[2];
     let t5: f64 = a2y * c3 - a2x * s3;
     let a3x: f64 = a2x * c3 + a2y * s3 - t4 * 0.2 * t4;
-    let (s4, c4) = Real::sin_cos(q[3]);
     let t6: f64 = 0.8660254037844387 * c4 - 0.49999999999999994 * s4;
     let t7: f64 = 0.8660254037844387 * s4 + 0.49999999999999994 * c4;
     let w4z: f64 = qd[3] - t4;
     let a4y: f64 = -a3x * t7 - t5 * t6;
     let a4x: f64 = a3x * t6 - t5 * t7 - w4z * 0.15 * w4z;
-    let (s5, c5) = Real::sin_cos(q[4]);
     let t8: f64 = 0.9659258262890683 * c5 + 0.25881904510252074 * s5;
     let t9: f64 = 0.9659258262890683 * s5 - 0.25881904510252074 * c5;
     let t10: f64 = w4z + qd[4];
     let t11: f64 = a4y * t8 - a4x * t9;
     let a5x: f64 = a4x * t8 + a4y * t9 - t10 * 0.12 * t10;
-    let (s6, c6) = Real::sin_cos(q[5]);
     let t12: f64 = 0.9961946980917455 * c6 - 0.08715574274765817 * s6;
     let t13: f64 = 0.9961946980917455 * s6 + 0.08715574274765817 * c6;
     let w6z: f64 = qd[5] - t10;
@@ -699,22 +713,24 @@ pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
 /// Joint positions are rad (revolute) or m (prismatic), velocities per s, accelerations per s², torques N·m (forces N).
 #[must_use]
 pub fn gravity(q: &[f64; DOF]) -> [f64; DOF] {
-    let (s1, c1) = Real::sin_cos(q[0]);
-    let (s2, c2) = Real::sin_cos(q[1]);
+    let ([s1, s2, s3, s4, s5, s6], [c1, c2, c3, c4, c5, c6]) = Real::sin_cos_array([
+        q[0],
+        q[1],
+        q[2],
+        q[3],
+        q[4],
+        q[5],
+    ]);
     let c12: f64 = c1 * c2 - s1 * s2;
     let s12: f64 = s1 * c2 + c1 * s2;
     let t1: f64 = 7.525891000441764 * c12;
-    let (s3, c3) = Real::sin_cos(q[2]);
     let c123: f64 = c12 * c3 - s12 * s3;
     let s123: f64 = s12 * c3 + c12 * s3;
-    let (s4, c4) = Real::sin_cos(q[3]);
     let c123m4: f64 = c123 * c4 + s123 * s4;
     let s123m4: f64 = s123 * c4 - c123 * s4;
-    let (s5, c5) = Real::sin_cos(q[4]);
     let c123m4m5: f64 = c123m4 * c5 + s123m4 * s5;
     let s123m4m5: f64 = s123m4 * c5 - c123m4 * s5;
     let t2: f64 = 0.8586455680487536 * c123m4m5;
-    let (s6, c6) = Real::sin_cos(q[5]);
     let c123m4m56: f64 = c123m4m5 * c6 - s123m4m5 * s6;
     let s123m4m56: f64 = s123m4m5 * c6 + c123m4m5 * s6;
     let t3: f64 = 0.3210210256554976 * c123m4m56;
@@ -748,38 +764,40 @@ pub fn inverse_dynamics(
     qd: &[f64; DOF],
     qdd: &[f64; DOF],
 ) -> [f64; DOF] {
-    let (s1, c1) = Real::sin_cos(q[0]);
+    let ([s1, s2, s3, s4, s5, s6], [c1, c2, c3, c4, c5, c6]) = Real::sin_cos_array([
+        q[0],
+        q[1],
+        q[2],
+        q[3],
+        q[4],
+        q[5],
+    ]);
     let a1y: f64 = 9.81 * (0.984807753012208 * c1 - 0.17364817766693033 * s1)
         + 0.3 * qdd[0];
     let a1x: f64 = 9.81 * (0.984807753012208 * s1 + 0.17364817766693033 * c1)
         - qd[0] * 0.3 * qd[0];
-    let (s2, c2) = Real::sin_cos(q[1]);
     let t1: f64 = 0.9396926207859084 * c2 + 0.3420201433256687 * s2;
     let t2: f64 = 0.9396926207859084 * s2 - 0.3420201433256687 * c2;
     let w2z: f64 = qd[0] + qd[1];
     let dw2z: f64 = qdd[0] + qdd[1];
     let a2y: f64 = a1y * t1 - a1x * t2 + 0.25 * dw2z;
     let a2x: f64 = a1x * t1 + a1y * t2 - w2z * 0.25 * w2z;
-    let (s3, c3) = Real::sin_cos(q[2]);
     let t3: f64 = qd[2] + w2z;
     let t4: f64 = qdd[2] + dw2z;
     let t5: f64 = a2y * c3 - a2x * s3 + 0.2 * t4;
     let a3x: f64 = a2x * c3 + a2y * s3 - t3 * 0.2 * t3;
-    let (s4, c4) = Real::sin_cos(q[3]);
     let t6: f64 = 0.8660254037844387 * c4 - 0.49999999999999994 * s4;
     let t7: f64 = 0.8660254037844387 * s4 + 0.49999999999999994 * c4;
     let w4z: f64 = qd[3] - t3;
     let dw4z: f64 = qdd[3] - t4;
     let a4y: f64 = -a3x * t7 - t5 * t6 + 0.15 * dw4z;
     let a4x: f64 = a3x * t6 - t5 * t7 - w4z * 0.15 * w4z;
-    let (s5, c5) = Real::sin_cos(q[4]);
     let t8: f64 = 0.9659258262890683 * c5 + 0.25881904510252074 * s5;
     let t9: f64 = 0.9659258262890683 * s5 - 0.25881904510252074 * c5;
     let t10: f64 = qd[4] + w4z;
     let t11: f64 = qdd[4] + dw4z;
     let t12: f64 = a4y * t8 - a4x * t9 + 0.12 * t11;
     let a5x: f64 = a4x * t8 + a4y * t9 - t10 * 0.12 * t10;
-    let (s6, c6) = Real::sin_cos(q[5]);
     let t13: f64 = 0.9961946980917455 * c6 - 0.08715574274765817 * s6;
     let t14: f64 = 0.9961946980917455 * s6 + 0.08715574274765817 * c6;
     let w6z: f64 = qd[5] - t10;
@@ -838,14 +856,19 @@ pub fn forward_dynamics(
     qd: &[f64; DOF],
     tau: &[f64; DOF],
 ) -> [f64; DOF] {
-    let (s6, c6) = Real::sin_cos(q[5]);
+    let ([s1, s2, s3, s4, s5, s6], [c1, c2, c3, c4, c5, c6]) = Real::sin_cos_array([
+        q[0],
+        q[1],
+        q[2],
+        q[3],
+        q[4],
+        q[5],
+    ]);
     let t1: f64 = 0.008325956199923271 * c6;
-    let (s5, c5) = Real::sin_cos(q[4]);
     let c5m6: f64 = c6 * c5 + s6 * s5;
     let s5m6: f64 = c6 * s5 - s6 * c5;
     let t2: f64 = 0.009817156747874546 * c5m6;
     let t3: f64 = 0.02798557577990792 * c5;
-    let (s4, c4) = Real::sin_cos(q[3]);
     let t4: f64 = 0.07212259562716805 * c4;
     let c45: f64 = c5 * c4 - s5 * s4;
     let s45: f64 = c5 * s4 + s5 * c4;
@@ -853,7 +876,6 @@ pub fn forward_dynamics(
     let s45m6: f64 = c6 * s45 - s6 * c45;
     let t5: f64 = 0.013717978076358855 * c45m6;
     let t6: f64 = 0.03731410103987723 * c45;
-    let (s3, c3) = Real::sin_cos(q[2]);
     let c3m4: f64 = c4 * c3 + s4 * s3;
     let s3m4: f64 = c4 * s3 - s4 * c3;
     let c3m4m5: f64 = c5 * c3m4 + s5 * s3m4;
@@ -864,7 +886,6 @@ pub fn forward_dynamics(
     let t8: f64 = 0.01714747259544857 * c3m4m56;
     let t9: f64 = 0.09015324453396008 * c3m4;
     let t10: f64 = 0.21440000000000003 * c3;
-    let (s2, c2) = Real::sin_cos(q[1]);
     let c23: f64 = c3 * c2 - s3 * s2;
     let s23: f64 = c3 * s2 + s3 * c2;
     let c23m4: f64 = c4 * c23 + s4 * s23;
@@ -949,7 +970,6 @@ pub fn forward_dynamics(
     let m46: f64 = t46 - t41 - t43 - t45 - 0.0030450267000000013;
     let m55: f64 = t1 - t11 + 0.013459106700000003;
     let m56: f64 = t46 - t45 - 0.0030450267000000013;
-    let (s1, c1) = Real::sin_cos(q[0]);
     let t47: f64 = 0.984807753012208 * c1 - 0.17364817766693033 * s1;
     let a1y: f64 = 9.81 * t47;
     let a1x: f64 = 9.81 * (0.984807753012208 * s1 + 0.17364817766693033 * c1)
@@ -1051,14 +1071,18 @@ pub fn forward_dynamics(
 /// Joint positions are rad (revolute) or m (prismatic), velocities per s, accelerations per s², torques N·m (forces N).
 #[must_use]
 pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
-    let (s6, c6) = Real::sin_cos(q[5]);
+    let ([s2, s3, s4, s5, s6], [c2, c3, c4, c5, c6]) = Real::sin_cos_array([
+        q[1],
+        q[2],
+        q[3],
+        q[4],
+        q[5],
+    ]);
     let t1: f64 = 0.004162978099961636 * c6;
-    let (s5, c5) = Real::sin_cos(q[4]);
     let c5m6: f64 = c6 * c5 + s6 * s5;
     let s5m6: f64 = c6 * s5 - s6 * c5;
     let t2: f64 = 0.004908578373937273 * c5m6;
     let t3: f64 = 0.01399278788995396 * c5;
-    let (s4, c4) = Real::sin_cos(q[3]);
     let t4: f64 = 0.036061297813584026 * c4;
     let c45: f64 = c5 * c4 - s5 * s4;
     let s45: f64 = c5 * s4 + s5 * c4;
@@ -1066,7 +1090,6 @@ pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
     let s45m6: f64 = c6 * s45 - s6 * c45;
     let t5: f64 = 0.006858989038179428 * c45m6;
     let t6: f64 = 0.018657050519938614 * c45;
-    let (s3, c3) = Real::sin_cos(q[2]);
     let c3m4: f64 = c4 * c3 + s4 * s3;
     let s3m4: f64 = c4 * s3 - s4 * c3;
     let c3m4m5: f64 = c5 * c3m4 + s5 * s3m4;
@@ -1077,7 +1100,6 @@ pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
     let t8: f64 = 0.008573736297724285 * c3m4m56;
     let t9: f64 = 0.04507662226698004 * c3m4;
     let t10: f64 = 0.10720000000000002 * c3;
-    let (s2, c2) = Real::sin_cos(q[1]);
     let t11: f64 = 0.21960616547766681 * c2;
     let c23: f64 = c3 * c2 - s3 * s2;
     let s23: f64 = c3 * s2 + s3 * c2;
@@ -1195,20 +1217,22 @@ pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
 /// Joint positions are rad (revolute) or m (prismatic), velocities per s, accelerations per s², torques N·m (forces N).
 #[must_use]
 pub fn potential_energy(q: &[f64; DOF]) -> f64 {
-    let (s1, c1) = Real::sin_cos(q[0]);
-    let (s2, c2) = Real::sin_cos(q[1]);
+    let ([s1, s2, s3, s4, s5, s6], [c1, c2, c3, c4, c5, c6]) = Real::sin_cos_array([
+        q[0],
+        q[1],
+        q[2],
+        q[3],
+        q[4],
+        q[5],
+    ]);
     let c12: f64 = c1 * c2 - s1 * s2;
     let s12: f64 = s1 * c2 + c1 * s2;
-    let (s3, c3) = Real::sin_cos(q[2]);
     let c123: f64 = c12 * c3 - s12 * s3;
     let s123: f64 = s12 * c3 + c12 * s3;
-    let (s4, c4) = Real::sin_cos(q[3]);
     let c123m4: f64 = c123 * c4 + s123 * s4;
     let s123m4: f64 = s123 * c4 - c123 * s4;
-    let (s5, c5) = Real::sin_cos(q[4]);
     let c123m4m5: f64 = c123m4 * c5 + s123m4 * s5;
     let s123m4m5: f64 = s123m4 * c5 - c123m4 * s5;
-    let (s6, c6) = Real::sin_cos(q[5]);
     let c123m4m56: f64 = c123m4m5 * c6 - s123m4m5 * s6;
     let s123m4m56: f64 = s123m4m5 * c6 + c123m4m5 * s6;
     2.1995445099047317 * c1 - 1.327017637248905 * c12 - 0.4003930040219825 * c123m4m5

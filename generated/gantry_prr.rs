@@ -25,8 +25,7 @@ pub const ROWS: usize = 4;
 /// Joint positions are rad (revolute) or m (prismatic), velocities per s, accelerations per s², torques N·m (forces N).
 #[must_use]
 pub fn tool_pose(q: &[f64; DOF]) -> Pose2<f64> {
-    let (s2, c2) = Real::sin_cos(q[1]);
-    let (s3, c3) = Real::sin_cos(q[2]);
+    let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
     let c23: f64 = c2 * c3 - s2 * s3;
     let s23: f64 = s2 * c3 + c2 * s3;
     Pose2 {
@@ -43,11 +42,10 @@ pub fn tool_pose(q: &[f64; DOF]) -> Pose2<f64> {
 /// Joint positions are rad (revolute) or m (prismatic), velocities per s, accelerations per s², torques N·m (forces N).
 #[must_use]
 pub fn link_poses(q: &[f64; DOF]) -> [Pose2<f64>; ROWS] {
-    let (s2, c2) = Real::sin_cos(q[1]);
+    let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
     let t1: f64 = 0.35 * c2;
     let x3: f64 = q[0] + t1;
     let y3: f64 = 0.35 * s2;
-    let (s3, c3) = Real::sin_cos(q[2]);
     let c23: f64 = c2 * c3 - s2 * s3;
     let s23: f64 = s2 * c3 + c2 * s3;
     let x4: f64 = q[0] + t1 + 0.25 * c23;
@@ -74,8 +72,7 @@ pub fn link_poses(q: &[f64; DOF]) -> [Pose2<f64>; ROWS] {
 /// Joint positions are rad (revolute) or m (prismatic), velocities per s, accelerations per s², torques N·m (forces N).
 #[must_use]
 pub fn tool_transform(q: &[f64; DOF]) -> [[f64; 4]; 4] {
-    let (s2, c2) = Real::sin_cos(q[1]);
-    let (s3, c3) = Real::sin_cos(q[2]);
+    let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
     let c23: f64 = c2 * c3 - s2 * s3;
     let s23: f64 = s2 * c3 + c2 * s3;
     let h14: f64 = q[0] + 0.35 * c2 + 0.25 * c23;
@@ -94,8 +91,7 @@ pub fn tool_transform(q: &[f64; DOF]) -> [[f64; 4]; 4] {
 /// Joint positions are rad (revolute) or m (prismatic), velocities per s, accelerations per s², torques N·m (forces N).
 #[must_use]
 pub fn jacobian(q: &[f64; DOF]) -> [[f64; DOF]; 3] {
-    let (s2, c2) = Real::sin_cos(q[1]);
-    let (s3, c3) = Real::sin_cos(q[2]);
+    let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
     let c23: f64 = c2 * c3 - s2 * s3;
     let s23: f64 = s2 * c3 + c2 * s3;
     let j13: f64 = -0.25 * s23;
@@ -110,8 +106,7 @@ pub fn jacobian(q: &[f64; DOF]) -> [[f64; DOF]; 3] {
 /// Joint positions are rad (revolute) or m (prismatic), velocities per s, accelerations per s², torques N·m (forces N).
 #[must_use]
 pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
-    let (s2, c2) = Real::sin_cos(q[1]);
-    let (s3, c3) = Real::sin_cos(q[2]);
+    let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
     let s23: f64 = s2 * c3 + c2 * s3;
     let m13: f64 = -0.075 * s23;
     let m12: f64 = m13 - 0.42 * s2;
@@ -125,8 +120,7 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
 /// Joint positions are rad (revolute) or m (prismatic), velocities per s, accelerations per s², torques N·m (forces N).
 #[must_use]
 pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
-    let (s2, c2) = Real::sin_cos(q[1]);
-    let (s3, c3) = Real::sin_cos(q[2]);
+    let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
     let c23: f64 = c2 * c3 - s2 * s3;
     let cm13: f64 = c23 * (-0.075 * qd[1] - 0.075 * qd[2]);
     let cm12: f64 = cm13 - 0.42 * c2 * qd[1];
@@ -143,8 +137,7 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
 /// Joint positions are rad (revolute) or m (prismatic), velocities per s, accelerations per s², torques N·m (forces N).
 #[must_use]
 pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
-    let (s2, c2) = Real::sin_cos(q[1]);
-    let (s3, c3) = Real::sin_cos(q[2]);
+    let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
     let c23: f64 = c2 * c3 - s2 * s3;
     let cqd1: f64 = c23
         * (qd[1] * (-0.15 * qd[2] - 0.075 * qd[1]) - 0.075 * qd[2] * qd[2])
@@ -159,8 +152,7 @@ pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
 /// Joint positions are rad (revolute) or m (prismatic), velocities per s, accelerations per s², torques N·m (forces N).
 #[must_use]
 pub fn gravity(q: &[f64; DOF]) -> [f64; DOF] {
-    let (s2, c2) = Real::sin_cos(q[1]);
-    let (s3, c3) = Real::sin_cos(q[2]);
+    let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
     let c23: f64 = c2 * c3 - s2 * s3;
     let g3: f64 = 0.73575 * c23;
     let g2: f64 = 4.1202 * c2 + g3;
@@ -180,8 +172,7 @@ pub fn inverse_dynamics(
     qd: &[f64; DOF],
     qdd: &[f64; DOF],
 ) -> [f64; DOF] {
-    let (s2, c2) = Real::sin_cos(q[1]);
-    let (s3, c3) = Real::sin_cos(q[2]);
+    let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
     let c23: f64 = c2 * c3 - s2 * s3;
     let s23: f64 = s2 * c3 + c2 * s3;
     let cqd1: f64 = c23
@@ -216,8 +207,7 @@ pub fn forward_dynamics(
     qd: &[f64; DOF],
     tau: &[f64; DOF],
 ) -> [f64; DOF] {
-    let (s2, c2) = Real::sin_cos(q[1]);
-    let (s3, c3) = Real::sin_cos(q[2]);
+    let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
     let c23: f64 = c2 * c3 - s2 * s3;
     let s23: f64 = s2 * c3 + c2 * s3;
     let m13: f64 = -0.075 * s23;
@@ -252,8 +242,7 @@ pub fn forward_dynamics(
 /// Joint positions are rad (revolute) or m (prismatic), velocities per s, accelerations per s², torques N·m (forces N).
 #[must_use]
 pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
-    let (s3, c3) = Real::sin_cos(q[2]);
-    let (s2, c2) = Real::sin_cos(q[1]);
+    let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
     let s23: f64 = c3 * s2 + s3 * c2;
     qd[1]
         * (c3 * (0.02625 * qd[2] + 0.02625 * qd[1]) + qd[0] * (-0.42 * s2 - 0.075 * s23)
@@ -266,8 +255,7 @@ pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
 /// Joint positions are rad (revolute) or m (prismatic), velocities per s, accelerations per s², torques N·m (forces N).
 #[must_use]
 pub fn potential_energy(q: &[f64; DOF]) -> f64 {
-    let (s2, c2) = Real::sin_cos(q[1]);
-    let (s3, c3) = Real::sin_cos(q[2]);
+    let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
     let s23: f64 = s2 * c3 + c2 * s3;
     4.1202 * s2 + 0.73575 * s23
 }

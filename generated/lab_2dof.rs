@@ -24,8 +24,7 @@ pub const ROWS: usize = 3;
 /// Joint positions are rad (revolute) or m (prismatic), velocities per s, accelerations per s², torques N·m (forces N).
 #[must_use]
 pub fn tool_pose(q: &[f64; DOF]) -> Pose2<f64> {
-    let (s1, c1) = Real::sin_cos(q[0]);
-    let (s2, c2) = Real::sin_cos(q[1]);
+    let ([s1, s2], [c1, c2]) = Real::sin_cos_array([q[0], q[1]]);
     let c12: f64 = c1 * c2 - s1 * s2;
     let s12: f64 = s1 * c2 + c1 * s2;
     Pose2 {
@@ -42,10 +41,9 @@ pub fn tool_pose(q: &[f64; DOF]) -> Pose2<f64> {
 /// Joint positions are rad (revolute) or m (prismatic), velocities per s, accelerations per s², torques N·m (forces N).
 #[must_use]
 pub fn link_poses(q: &[f64; DOF]) -> [Pose2<f64>; ROWS] {
-    let (s1, c1) = Real::sin_cos(q[0]);
+    let ([s1, s2], [c1, c2]) = Real::sin_cos_array([q[0], q[1]]);
     let x1: f64 = 0.4 * c1;
     let y1: f64 = 0.4 * s1;
-    let (s2, c2) = Real::sin_cos(q[1]);
     let c12: f64 = c1 * c2 - s1 * s2;
     let s12: f64 = s1 * c2 + c1 * s2;
     let x2: f64 = x1 + 0.2 * c12;
@@ -63,8 +61,7 @@ pub fn link_poses(q: &[f64; DOF]) -> [Pose2<f64>; ROWS] {
 /// Joint positions are rad (revolute) or m (prismatic), velocities per s, accelerations per s², torques N·m (forces N).
 #[must_use]
 pub fn tool_transform(q: &[f64; DOF]) -> [[f64; 4]; 4] {
-    let (s1, c1) = Real::sin_cos(q[0]);
-    let (s2, c2) = Real::sin_cos(q[1]);
+    let ([s1, s2], [c1, c2]) = Real::sin_cos_array([q[0], q[1]]);
     let c12: f64 = c1 * c2 - s1 * s2;
     let s12: f64 = s1 * c2 + c1 * s2;
     let h14: f64 = 0.4 * c1 + 0.2 * c12;
@@ -83,8 +80,7 @@ pub fn tool_transform(q: &[f64; DOF]) -> [[f64; 4]; 4] {
 /// Joint positions are rad (revolute) or m (prismatic), velocities per s, accelerations per s², torques N·m (forces N).
 #[must_use]
 pub fn jacobian(q: &[f64; DOF]) -> [[f64; DOF]; 3] {
-    let (s1, c1) = Real::sin_cos(q[0]);
-    let (s2, c2) = Real::sin_cos(q[1]);
+    let ([s1, s2], [c1, c2]) = Real::sin_cos_array([q[0], q[1]]);
     let c12: f64 = c1 * c2 - s1 * s2;
     let s12: f64 = s1 * c2 + c1 * s2;
     let j12: f64 = -0.2 * s12;
@@ -136,8 +132,7 @@ pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
 /// Joint positions are rad (revolute) or m (prismatic), velocities per s, accelerations per s², torques N·m (forces N).
 #[must_use]
 pub fn gravity(q: &[f64; DOF]) -> [f64; DOF] {
-    let (s1, c1) = Real::sin_cos(q[0]);
-    let (s2, c2) = Real::sin_cos(q[1]);
+    let ([s1, s2], [c1, c2]) = Real::sin_cos_array([q[0], q[1]]);
     let c12: f64 = c1 * c2 - s1 * s2;
     let g2: f64 = 0.25427520000000003 * c12;
     let g1: f64 = 1.5539040000000002 * c1 + g2;
@@ -157,11 +152,10 @@ pub fn inverse_dynamics(
     qd: &[f64; DOF],
     qdd: &[f64; DOF],
 ) -> [f64; DOF] {
-    let (s2, c2) = Real::sin_cos(q[1]);
+    let ([s1, s2], [c1, c2]) = Real::sin_cos_array([q[0], q[1]]);
     let cqd1: f64 = s2 * qd[1]
         * (-0.020736000000000004 * qd[0] - 0.010368000000000002 * qd[1]);
     let cqd2: f64 = 0.010368000000000002 * qd[0] * qd[0] * s2;
-    let (s1, c1) = Real::sin_cos(q[0]);
     let c12: f64 = c2 * c1 - s2 * s1;
     let g2: f64 = 0.25427520000000003 * c12;
     let g1: f64 = 1.5539040000000002 * c1 + g2;
@@ -186,13 +180,12 @@ pub fn forward_dynamics(
     qd: &[f64; DOF],
     tau: &[f64; DOF],
 ) -> [f64; DOF] {
-    let (s2, c2) = Real::sin_cos(q[1]);
+    let ([s1, s2], [c1, c2]) = Real::sin_cos_array([q[0], q[1]]);
     let m11: f64 = 0.020736000000000004 * c2 + 0.05795040000000001;
     let m12: f64 = 0.010368000000000002 * c2 + 0.0041634;
     let cqd1: f64 = s2 * qd[1]
         * (-0.020736000000000004 * qd[0] - 0.010368000000000002 * qd[1]);
     let cqd2: f64 = 0.010368000000000002 * s2 * qd[0] * qd[0];
-    let (s1, c1) = Real::sin_cos(q[0]);
     let c12: f64 = c2 * c1 - s2 * s1;
     let g2: f64 = 0.25427520000000003 * c12;
     let g1: f64 = 1.5539040000000002 * c1 + g2;
@@ -224,8 +217,7 @@ pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
 /// Joint positions are rad (revolute) or m (prismatic), velocities per s, accelerations per s², torques N·m (forces N).
 #[must_use]
 pub fn potential_energy(q: &[f64; DOF]) -> f64 {
-    let (s1, c1) = Real::sin_cos(q[0]);
-    let (s2, c2) = Real::sin_cos(q[1]);
+    let ([s1, s2], [c1, c2]) = Real::sin_cos_array([q[0], q[1]]);
     let s12: f64 = s1 * c2 + c1 * s2;
     1.5539040000000002 * s1 + 0.25427520000000003 * s12
 }

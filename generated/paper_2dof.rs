@@ -23,8 +23,7 @@ pub const ROWS: usize = 2;
 /// Joint positions are rad (revolute) or m (prismatic), velocities per s, accelerations per s², torques N·m (forces N).
 #[must_use]
 pub fn tool_pose(q: &[f64; DOF]) -> Pose2<f64> {
-    let (s1, c1) = Real::sin_cos(q[0]);
-    let (s2, c2) = Real::sin_cos(q[1]);
+    let ([s1, s2], [c1, c2]) = Real::sin_cos_array([q[0], q[1]]);
     let c12: f64 = c1 * c2 - s1 * s2;
     let s12: f64 = s1 * c2 + c1 * s2;
     Pose2 {
@@ -41,10 +40,9 @@ pub fn tool_pose(q: &[f64; DOF]) -> Pose2<f64> {
 /// Joint positions are rad (revolute) or m (prismatic), velocities per s, accelerations per s², torques N·m (forces N).
 #[must_use]
 pub fn link_poses(q: &[f64; DOF]) -> [Pose2<f64>; ROWS] {
-    let (s1, c1) = Real::sin_cos(q[0]);
+    let ([s1, s2], [c1, c2]) = Real::sin_cos_array([q[0], q[1]]);
     let x1: f64 = 0.13 * c1;
     let y1: f64 = 0.13 * s1;
-    let (s2, c2) = Real::sin_cos(q[1]);
     let c12: f64 = c1 * c2 - s1 * s2;
     let s12: f64 = s1 * c2 + c1 * s2;
     let x2: f64 = x1 + 0.132 * c12;
@@ -58,8 +56,7 @@ pub fn link_poses(q: &[f64; DOF]) -> [Pose2<f64>; ROWS] {
 /// Joint positions are rad (revolute) or m (prismatic), velocities per s, accelerations per s², torques N·m (forces N).
 #[must_use]
 pub fn tool_transform(q: &[f64; DOF]) -> [[f64; 4]; 4] {
-    let (s1, c1) = Real::sin_cos(q[0]);
-    let (s2, c2) = Real::sin_cos(q[1]);
+    let ([s1, s2], [c1, c2]) = Real::sin_cos_array([q[0], q[1]]);
     let c12: f64 = c1 * c2 - s1 * s2;
     let s12: f64 = s1 * c2 + c1 * s2;
     let h14: f64 = 0.13 * c1 + 0.132 * c12;
@@ -78,8 +75,7 @@ pub fn tool_transform(q: &[f64; DOF]) -> [[f64; 4]; 4] {
 /// Joint positions are rad (revolute) or m (prismatic), velocities per s, accelerations per s², torques N·m (forces N).
 #[must_use]
 pub fn jacobian(q: &[f64; DOF]) -> [[f64; DOF]; 3] {
-    let (s1, c1) = Real::sin_cos(q[0]);
-    let (s2, c2) = Real::sin_cos(q[1]);
+    let ([s1, s2], [c1, c2]) = Real::sin_cos_array([q[0], q[1]]);
     let c12: f64 = c1 * c2 - s1 * s2;
     let s12: f64 = s1 * c2 + c1 * s2;
     let j12: f64 = -0.132 * s12;
@@ -132,8 +128,7 @@ pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
 /// Joint positions are rad (revolute) or m (prismatic), velocities per s, accelerations per s², torques N·m (forces N).
 #[must_use]
 pub fn gravity(q: &[f64; DOF]) -> [f64; DOF] {
-    let (s1, c1) = Real::sin_cos(q[0]);
-    let (s2, c2) = Real::sin_cos(q[1]);
+    let ([s1, s2], [c1, c2]) = Real::sin_cos_array([q[0], q[1]]);
     let c12: f64 = c1 * c2 - s1 * s2;
     let g2: f64 = 0.010961497800000001 * c12;
     let g1: f64 = 0.033119541 * c1 + g2;
@@ -153,11 +148,10 @@ pub fn inverse_dynamics(
     qd: &[f64; DOF],
     qdd: &[f64; DOF],
 ) -> [f64; DOF] {
-    let (s2, c2) = Real::sin_cos(q[1]);
+    let ([s1, s2], [c1, c2]) = Real::sin_cos_array([q[0], q[1]]);
     let cqd1: f64 = s2 * qd[1]
         * (-0.00029051880000000003 * qd[0] - 0.00014525940000000001 * qd[1]);
     let cqd2: f64 = 0.00014525940000000001 * qd[0] * qd[0] * s2;
-    let (s1, c1) = Real::sin_cos(q[0]);
     let c12: f64 = c2 * c1 - s2 * s1;
     let g2: f64 = 0.010961497800000001 * c12;
     let g1: f64 = 0.033119541 * c1 + g2;
@@ -182,13 +176,12 @@ pub fn forward_dynamics(
     qd: &[f64; DOF],
     tau: &[f64; DOF],
 ) -> [f64; DOF] {
-    let (s2, c2) = Real::sin_cos(q[1]);
+    let ([s1, s2], [c1, c2]) = Real::sin_cos_array([q[0], q[1]]);
     let m11: f64 = 0.00029051880000000003 * c2 + 0.0004862971066666667;
     let m12: f64 = 0.00014525940000000001 * c2 + 0.00009832944000000002;
     let cqd1: f64 = s2 * qd[1]
         * (-0.00029051880000000003 * qd[0] - 0.00014525940000000001 * qd[1]);
     let cqd2: f64 = 0.00014525940000000001 * s2 * qd[0] * qd[0];
-    let (s1, c1) = Real::sin_cos(q[0]);
     let c12: f64 = c2 * c1 - s2 * s1;
     let g2: f64 = 0.010961497800000001 * c12;
     let g1: f64 = 0.033119541 * c1 + g2;
@@ -220,8 +213,7 @@ pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
 /// Joint positions are rad (revolute) or m (prismatic), velocities per s, accelerations per s², torques N·m (forces N).
 #[must_use]
 pub fn potential_energy(q: &[f64; DOF]) -> f64 {
-    let (s1, c1) = Real::sin_cos(q[0]);
-    let (s2, c2) = Real::sin_cos(q[1]);
+    let ([s1, s2], [c1, c2]) = Real::sin_cos_array([q[0], q[1]]);
     let s12: f64 = s1 * c2 + c1 * s2;
     0.033119541 * s1 + 0.010961497800000001 * s12
 }

@@ -25,11 +25,9 @@ pub const ROWS: usize = 4;
 /// Joint positions are rad (revolute) or m (prismatic), velocities per s, accelerations per s², torques N·m (forces N).
 #[must_use]
 pub fn tool_pose(q: &[f64; DOF]) -> Pose2<f64> {
-    let (s1, c1) = Real::sin_cos(q[0]);
-    let (s2, c2) = Real::sin_cos(q[1]);
+    let ([s1, s2, s3], [c1, c2, c3]) = Real::sin_cos_array([q[0], q[1], q[2]]);
     let c12: f64 = c1 * c2 - s1 * s2;
     let s12: f64 = s1 * c2 + c1 * s2;
-    let (s3, c3) = Real::sin_cos(q[2]);
     let c123: f64 = c12 * c3 - s12 * s3;
     let s123: f64 = s12 * c3 + c12 * s3;
     Pose2 {
@@ -46,11 +44,10 @@ pub fn tool_pose(q: &[f64; DOF]) -> Pose2<f64> {
 /// Joint positions are rad (revolute) or m (prismatic), velocities per s, accelerations per s², torques N·m (forces N).
 #[must_use]
 pub fn link_poses(q: &[f64; DOF]) -> [Pose2<f64>; ROWS] {
-    let (s1, c1) = Real::sin_cos(q[0]);
+    let ([s1, s2, s3], [c1, c2, c3]) = Real::sin_cos_array([q[0], q[1], q[2]]);
     let x2: f64 = 0.5 * c1;
     let y2: f64 = 0.5 * s1;
     let phi2: f64 = q[0] + q[1];
-    let (s2, c2) = Real::sin_cos(q[1]);
     let c12: f64 = c1 * c2 - s1 * s2;
     let s12: f64 = s1 * c2 + c1 * s2;
     let t1: f64 = 0.4 * c12;
@@ -58,7 +55,6 @@ pub fn link_poses(q: &[f64; DOF]) -> [Pose2<f64>; ROWS] {
     let t2: f64 = 0.4 * s12;
     let y3: f64 = y2 + t2;
     let phi3: f64 = q[0] + q[1] + q[2];
-    let (s3, c3) = Real::sin_cos(q[2]);
     let c123: f64 = c12 * c3 - s12 * s3;
     let s123: f64 = s12 * c3 + c12 * s3;
     let x4: f64 = x2 + t1 + 0.3 * c123;
@@ -76,11 +72,9 @@ pub fn link_poses(q: &[f64; DOF]) -> [Pose2<f64>; ROWS] {
 /// Joint positions are rad (revolute) or m (prismatic), velocities per s, accelerations per s², torques N·m (forces N).
 #[must_use]
 pub fn tool_transform(q: &[f64; DOF]) -> [[f64; 4]; 4] {
-    let (s1, c1) = Real::sin_cos(q[0]);
-    let (s2, c2) = Real::sin_cos(q[1]);
+    let ([s1, s2, s3], [c1, c2, c3]) = Real::sin_cos_array([q[0], q[1], q[2]]);
     let c12: f64 = c1 * c2 - s1 * s2;
     let s12: f64 = s1 * c2 + c1 * s2;
-    let (s3, c3) = Real::sin_cos(q[2]);
     let c123: f64 = c12 * c3 - s12 * s3;
     let s123: f64 = s12 * c3 + c12 * s3;
     let h14: f64 = 0.5 * c1 + 0.4 * c12 + 0.3 * c123;
@@ -99,12 +93,10 @@ pub fn tool_transform(q: &[f64; DOF]) -> [[f64; 4]; 4] {
 /// Joint positions are rad (revolute) or m (prismatic), velocities per s, accelerations per s², torques N·m (forces N).
 #[must_use]
 pub fn jacobian(q: &[f64; DOF]) -> [[f64; DOF]; 3] {
-    let (s1, c1) = Real::sin_cos(q[0]);
-    let (s2, c2) = Real::sin_cos(q[1]);
+    let ([s1, s2, s3], [c1, c2, c3]) = Real::sin_cos_array([q[0], q[1], q[2]]);
     let c12: f64 = c1 * c2 - s1 * s2;
     let s12: f64 = s1 * c2 + c1 * s2;
     let t1: f64 = -0.4 * s12;
-    let (s3, c3) = Real::sin_cos(q[2]);
     let c123: f64 = c12 * c3 - s12 * s3;
     let s123: f64 = s12 * c3 + c12 * s3;
     let j13: f64 = -0.3 * s123;
@@ -122,9 +114,8 @@ pub fn jacobian(q: &[f64; DOF]) -> [[f64; DOF]; 3] {
 /// Joint positions are rad (revolute) or m (prismatic), velocities per s, accelerations per s², torques N·m (forces N).
 #[must_use]
 pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
-    let (s3, c3) = Real::sin_cos(q[2]);
+    let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
     let t1: f64 = 0.1992 * c3;
-    let (s2, c2) = Real::sin_cos(q[1]);
     let c23: f64 = c3 * c2 - s3 * s2;
     let m11: f64 = t1 + 0.8200000000000001 * c2 + 0.249 * c23 + 1.2284041300000001;
     let t2: f64 = 0.1245 * c23;
@@ -141,8 +132,7 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
 /// Joint positions are rad (revolute) or m (prismatic), velocities per s, accelerations per s², torques N·m (forces N).
 #[must_use]
 pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
-    let (s2, c2) = Real::sin_cos(q[1]);
-    let (s3, c3) = Real::sin_cos(q[2]);
+    let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
     let s23: f64 = s2 * c3 + c2 * s3;
     let t1: f64 = -0.1245 * qd[1];
     let t2: f64 = -0.1245 * qd[2];
@@ -168,8 +158,7 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
 /// Joint positions are rad (revolute) or m (prismatic), velocities per s, accelerations per s², torques N·m (forces N).
 #[must_use]
 pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
-    let (s2, c2) = Real::sin_cos(q[1]);
-    let (s3, c3) = Real::sin_cos(q[2]);
+    let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
     let s23: f64 = s2 * c3 + c2 * s3;
     let t1: f64 = -0.249 * qd[0];
     let t2: f64 = -0.1992 * qd[0];
@@ -192,12 +181,10 @@ pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
 /// Joint positions are rad (revolute) or m (prismatic), velocities per s, accelerations per s², torques N·m (forces N).
 #[must_use]
 pub fn gravity(q: &[f64; DOF]) -> [f64; DOF] {
-    let (s1, c1) = Real::sin_cos(q[0]);
-    let (s2, c2) = Real::sin_cos(q[1]);
+    let ([s1, s2, s3], [c1, c2, c3]) = Real::sin_cos_array([q[0], q[1], q[2]]);
     let c12: f64 = c1 * c2 - s1 * s2;
     let s12: f64 = s1 * c2 + c1 * s2;
     let t1: f64 = 8.0442 * c12;
-    let (s3, c3) = Real::sin_cos(q[2]);
     let c123: f64 = c12 * c3 - s12 * s3;
     let g3: f64 = 2.44269 * c123;
     let g1: f64 = 18.639 * c1 + t1 + g3;
@@ -218,19 +205,17 @@ pub fn inverse_dynamics(
     qd: &[f64; DOF],
     qdd: &[f64; DOF],
 ) -> [f64; DOF] {
-    let (s1, c1) = Real::sin_cos(q[0]);
+    let ([s1, s2, s3], [c1, c2, c3]) = Real::sin_cos_array([q[0], q[1], q[2]]);
     let a1x: f64 = 9.81 * s1;
     let a1y: f64 = 9.81 * c1;
     let t1: f64 = a1y + 0.5 * qdd[0];
     let t2: f64 = a1x - qd[0] * 0.5 * qd[0];
-    let (s2, c2) = Real::sin_cos(q[1]);
     let w2z: f64 = qd[0] + qd[1];
     let dw2z: f64 = qdd[0] + qdd[1];
     let a2x: f64 = t2 * c2 + t1 * s2;
     let a2y: f64 = t1 * c2 - t2 * s2;
     let t3: f64 = a2y + 0.4 * dw2z;
     let t4: f64 = a2x - w2z * 0.4 * w2z;
-    let (s3, c3) = Real::sin_cos(q[2]);
     let w3z: f64 = qd[2] + w2z;
     let dw3z: f64 = qdd[2] + dw2z;
     let a3x: f64 = t4 * c3 + t3 * s3;
@@ -271,9 +256,8 @@ pub fn forward_dynamics(
     qd: &[f64; DOF],
     tau: &[f64; DOF],
 ) -> [f64; DOF] {
-    let (s3, c3) = Real::sin_cos(q[2]);
+    let ([s1, s2, s3], [c1, c2, c3]) = Real::sin_cos_array([q[0], q[1], q[2]]);
     let t1: f64 = 0.1992 * c3;
-    let (s2, c2) = Real::sin_cos(q[1]);
     let c23: f64 = c3 * c2 - s3 * s2;
     let m11: f64 = t1 + 0.8200000000000001 * c2 + 0.249 * c23 + 1.2284041300000001;
     let t2: f64 = 0.1245 * c23;
@@ -282,7 +266,6 @@ pub fn forward_dynamics(
     let m13: f64 = t2 + t3 + 0.06300832999999999;
     let m22: f64 = t1 + 0.35932083000000004;
     let m23: f64 = t3 + 0.06300832999999999;
-    let (s1, c1) = Real::sin_cos(q[0]);
     let a1x: f64 = 9.81 * s1;
     let a1y: f64 = 9.81 * c1;
     let t4: f64 = a1x - qd[0] * 0.5 * qd[0];
@@ -328,9 +311,8 @@ pub fn forward_dynamics(
 /// Joint positions are rad (revolute) or m (prismatic), velocities per s, accelerations per s², torques N·m (forces N).
 #[must_use]
 pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
-    let (s3, c3) = Real::sin_cos(q[2]);
+    let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
     let t1: f64 = 0.0996 * c3;
-    let (s2, c2) = Real::sin_cos(q[1]);
     let t2: f64 = 0.41000000000000003 * c2;
     let c23: f64 = c3 * c2 - s3 * s2;
     let t3: f64 = 0.1245 * c23;
@@ -348,11 +330,9 @@ pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
 /// Joint positions are rad (revolute) or m (prismatic), velocities per s, accelerations per s², torques N·m (forces N).
 #[must_use]
 pub fn potential_energy(q: &[f64; DOF]) -> f64 {
-    let (s1, c1) = Real::sin_cos(q[0]);
-    let (s2, c2) = Real::sin_cos(q[1]);
+    let ([s1, s2, s3], [c1, c2, c3]) = Real::sin_cos_array([q[0], q[1], q[2]]);
     let c12: f64 = c1 * c2 - s1 * s2;
     let s12: f64 = s1 * c2 + c1 * s2;
-    let (s3, c3) = Real::sin_cos(q[2]);
     let s123: f64 = s12 * c3 + c12 * s3;
     18.639 * s1 + 8.0442 * s12 + 2.44269 * s123
 }

@@ -39,8 +39,8 @@ pub fn tool_pose(q: &[f64; DOF]) -> Pose2<f64> {
 /// Joint positions are rad (revolute) or m (prismatic), velocities per s, accelerations per s², torques N·m (forces N).
 #[must_use]
 pub fn link_poses(q: &[f64; DOF]) -> [Pose2<f64>; ROWS] {
-    let phi1: f64 = q[0] - core::f64::consts::FRAC_PI_2;
     let (s1, c1) = Real::sin_cos(q[0]);
+    let phi1: f64 = q[0] - core::f64::consts::FRAC_PI_2;
     let x2: f64 = c1 * q[1];
     let y2: f64 = s1 * q[1];
     [
@@ -131,10 +131,10 @@ pub fn inverse_dynamics(
     qd: &[f64; DOF],
     qdd: &[f64; DOF],
 ) -> [f64; DOF] {
+    let (s1, c1) = Real::sin_cos(q[0]);
     let cqd1: f64 = qd[0] * qd[1] * (2.79022 * q[1] - 0.672066);
     let t1: f64 = 1.39511 * q[1];
     let cqd2: f64 = qd[0] * qd[0] * (0.336033 - t1);
-    let (s1, c1) = Real::sin_cos(q[0]);
     let g1: f64 = c1 * (13.686029100000003 * q[1] - 3.2964837300000003);
     let g2: f64 = 13.686029100000003 * s1;
     let m11: f64 = q[1] * (t1 - 0.672066) + 0.140310933;
@@ -157,11 +157,11 @@ pub fn forward_dynamics(
     qd: &[f64; DOF],
     tau: &[f64; DOF],
 ) -> [f64; DOF] {
+    let (s1, c1) = Real::sin_cos(q[0]);
     let t1: f64 = 1.39511 * q[1];
     let m11: f64 = q[1] * (t1 - 0.672066) + 0.140310933;
     let cqd1: f64 = qd[0] * qd[1] * (2.79022 * q[1] - 0.672066);
     let cqd2: f64 = qd[0] * qd[0] * (0.336033 - t1);
-    let (s1, c1) = Real::sin_cos(q[0]);
     let g1: f64 = c1 * (13.686029100000003 * q[1] - 3.2964837300000003);
     let g2: f64 = 13.686029100000003 * s1;
     let inv_d1: f64 = 1.0 / m11;

@@ -228,35 +228,54 @@ fn bindings(f: &Function, reachable: &[Id]) -> BTreeMap<Id, String> {
 /// The `let` statements of a function, in evaluation order.
 fn statements(renderer: &Renderer, reachable: &[Id]) -> Vec<TokenStream> {
     let graph = renderer.graph;
-    let mut statements = Vec::new();
-    let mut joints_done = BTreeSet::new();
     let ty = renderer.scalar.ty();
+    let mut statements: Vec<TokenStream> = joint_sines_and_cosines(graph, reachable).into_iter().collect();
     for &id in reachable {
         let Some(name) = renderer.bound.get(&id) else { continue };
-        match graph.node(id) {
-            Node::Cos(j) | Node::Sin(j) => {
-                if !joints_done.insert(*j) {
-                    continue;
-                }
-                let i = Literal::usize_unsuffixed(*j);
-                let name = |node: Node| format_ident!("{}", joint_trig_name(&node).unwrap_or_default());
-                let (c, s) = (name(Node::Cos(*j)), name(Node::Sin(*j)));
-                let has = |want: Node| reachable.iter().any(|&r| *graph.node(r) == want);
-                let statement = match (has(Node::Sin(*j)), has(Node::Cos(*j))) {
-                    (true, true) => quote!(let (#s, #c) = Real::sin_cos(q[#i]);),
-                    (true, false) => quote!(let #s = Real::sin(q[#i]);),
-                    _ => quote!(let #c = Real::cos(q[#i]);),
-                };
-                statements.push(statement);
-            }
-            _ => {
-                let name = format_ident!("{}", name);
-                let (value, _) = Renderer { defining: Some(id), ..*renderer }.expr(id);
-                statements.push(quote!(let #name: #ty = #value;));
-            }
+        if !matches!(graph.node(id), Node::Cos(_) | Node::Sin(_)) {
+            let name = format_ident!("{}", name);
+            let (value, _) = Renderer { defining: Some(id), ..*renderer }.expr(id);
+            statements.push(quote!(let #name: #ty = #value;));
         }
     }
     statements
+}
+
+/// The sines and cosines of the joint angles the function needs, first: one `sin_cos` for a
+/// single joint, else one `sin_cos_array` for all of them (computed side by side), with `_`
+/// where only one of the pair is used.
+fn joint_sines_and_cosines(graph: &Graph, reachable: &[Id]) -> Option<TokenStream> {
+    let has = |want: Node| reachable.iter().any(|&r| *graph.node(r) == want);
+    let joints: Vec<usize> = reachable
+        .iter()
+        .filter_map(|&id| match graph.node(id) {
+            Node::Cos(j) | Node::Sin(j) => Some(*j),
+            _ => None,
+        })
+        .collect::<BTreeSet<usize>>()
+        .into_iter()
+        .collect();
+    let name = |node: Node| {
+        let used = has(node.clone());
+        let name = joint_trig_name(&node).unwrap_or_default();
+        if used { format_ident!("{}", name) } else { format_ident!("_") }
+    };
+    let sines: Vec<_> = joints.iter().map(|&j| name(Node::Sin(j))).collect();
+    let cosines: Vec<_> = joints.iter().map(|&j| name(Node::Cos(j))).collect();
+    let angles: Vec<_> = joints.iter().map(|&j| Literal::usize_unsuffixed(j)).collect();
+    match joints.len() {
+        0 => None,
+        1 => {
+            let (s, c, i) = (&sines[0], &cosines[0], &angles[0]);
+            let (has_sin, has_cos) = (has(Node::Sin(joints[0])), has(Node::Cos(joints[0])));
+            Some(match (has_sin, has_cos) {
+                (true, true) => quote!(let (#s, #c) = Real::sin_cos(q[#i]);),
+                (true, false) => quote!(let #s = Real::sin(q[#i]);),
+                _ => quote!(let #c = Real::cos(q[#i]);),
+            })
+        }
+        _ => Some(quote!(let ([#(#sines),*], [#(#cosines),*]) = Real::sin_cos_array([#(q[#angles]),*]);)),
+    }
 }
 
 /// The arguments a function's outputs actually read.
