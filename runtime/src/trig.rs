@@ -70,7 +70,12 @@ pub fn sin_cos_array<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
     let mut cos = [0.0; N];
     // `<` is false for NaN.
     if x.iter().all(|v| v.abs() < MEDIUM) {
-        for i in 0..N {
+        // An even trip count keeps every SIMD pair full (an odd one defeats the vectoriser).
+        let even = N - N % 2;
+        for i in 0..even {
+            (sin[i], cos[i]) = kernel(x[i]);
+        }
+        for i in even..N {
             (sin[i], cos[i]) = kernel(x[i]);
         }
     } else {
