@@ -89,13 +89,16 @@ impl Config {
             None => std::env::var_os("OUT_DIR").map(PathBuf::from).ok_or(Error::NoOutDir)?,
         };
         std::fs::create_dir_all(&out_dir).map_err(|source| Error::Write { file: out_dir.clone(), source })?;
-        let mut written = Vec::new();
-        for robot in &self.robots {
-            if self.rerun_if_changed {
+        if self.rerun_if_changed {
+            for robot in &self.robots {
                 println!("cargo:rerun-if-changed={}", robot.display());
             }
-            let chain = crate::load(robot)?;
-            let source = crate::generate(&chain, robot, self.scalar);
+        }
+        // Every description is read and checked before anything is written.
+        let chains = crate::load_all(&self.robots)?;
+        let mut written = Vec::new();
+        for (chain, robot) in chains.iter().zip(&self.robots) {
+            let source = crate::generate(chain, robot, self.scalar);
             let path = out_dir.join(format!("{}.rs", chain.name));
             write_if_changed(&path, &source)?;
             written.push(path);
@@ -109,11 +112,22 @@ pub fn write_if_changed(path: &Path, contents: &str) -> Result<(), Error> {
     if std::fs::read(path).is_ok_and(|old| old == contents.as_bytes()) {
         return Ok(());
     }
+    use std::io::Write;
+    use std::sync::atomic::{AtomicU64, Ordering};
+    // Unique per call, across processes (pid) and threads (counter); `create_new` turns any
+    // collision into an error instead of a shared, truncated file.
+    static NEXT: AtomicU64 = AtomicU64::new(0);
     let error = |source| Error::Write { file: path.to_path_buf(), source };
     let file_name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-    let temporary = path.with_file_name(format!(".{file_name}.{}.tmp", std::process::id()));
-    std::fs::write(&temporary, contents).map_err(error)?;
-    std::fs::rename(&temporary, path).map_err(|source| {
+    let unique = NEXT.fetch_add(1, Ordering::Relaxed);
+    let temporary = path.with_file_name(format!(".{file_name}.{}.{unique}.tmp", std::process::id()));
+    let written = std::fs::OpenOptions::new()
+        .write(true)
+        .create_new(true)
+        .open(&temporary)
+        .and_then(|mut file| file.write_all(contents.as_bytes()))
+        .and_then(|()| std::fs::rename(&temporary, path));
+    written.map_err(|source| {
         let _ = std::fs::remove_file(&temporary);
         error(source)
     })

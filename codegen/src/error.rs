@@ -173,6 +173,8 @@ pub enum Error {
     /// The build-script API was asked to write to `OUT_DIR`, but it is not set (not running
     /// inside a build script).
     NoOutDir,
+    /// Two descriptions given together share a `name`, so both would become `<name>.rs`.
+    DuplicateName { name: String, first: PathBuf, second: PathBuf },
     /// Row `row`'s joint would move the chain out of the base x–y plane.
     NotPlanar {
         file: PathBuf,
@@ -191,6 +193,7 @@ impl Error {
     pub fn file(&self) -> Option<&Path> {
         match self {
             Error::NoOutDir => None,
+            Error::DuplicateName { second, .. } => Some(second),
             Error::Io { file, .. }
             | Error::Write { file, .. }
             | Error::File { file, .. }
@@ -205,7 +208,11 @@ impl Error {
     /// Where in the text, when known.
     pub fn location(&self) -> Option<&Location> {
         match self {
-            Error::Io { .. } | Error::Write { .. } | Error::File { .. } | Error::NoOutDir => None,
+            Error::Io { .. }
+            | Error::Write { .. }
+            | Error::File { .. }
+            | Error::NoOutDir
+            | Error::DuplicateName { .. } => None,
             Error::Syntax { location, .. }
             | Error::Field { location, .. }
             | Error::Value { location, .. }
@@ -242,6 +249,11 @@ impl Error {
             }
             Error::NoOutDir => Parts::new("OUT_DIR is not set".to_owned())
                 .help("call this from a build script, or give the output directory explicitly".to_owned()),
+            Error::DuplicateName { name, first, second } => {
+                Parts::new(format!("`{}` and `{}` are both named `{name}`", first.display(), second.display())).help(
+                    format!("each robot becomes the module and the file `{name}.rs`; give one of them another `name`"),
+                )
+            }
             Error::File { file, problem } => file_parts(file, problem),
             Error::Syntax { message, .. } => Parts::new("the file is not valid TOML".to_owned()).label(message.clone()),
             Error::Field { row, field, problem, .. } => field_parts(*row, field, problem),

@@ -26,6 +26,25 @@ pub use description::{load, parse};
 pub use emit::Scalar;
 pub use error::Error;
 
+/// Loads and validates every description, and checks that no two share a `name` (each becomes
+/// the module and file `<name>.rs`). Nothing is generated until all of them are good.
+pub fn load_all(paths: &[impl AsRef<Path>]) -> Result<Vec<Chain>, Error> {
+    let mut chains: Vec<(Chain, &Path)> = Vec::with_capacity(paths.len());
+    for path in paths {
+        let path = path.as_ref();
+        let chain = load(path)?;
+        if let Some((_, first)) = chains.iter().find(|(other, _)| other.name == chain.name) {
+            return Err(Error::DuplicateName {
+                name: chain.name,
+                first: first.to_path_buf(),
+                second: path.to_path_buf(),
+            });
+        }
+        chains.push((chain, path));
+    }
+    Ok(chains.into_iter().map(|(chain, _)| chain).collect())
+}
+
 /// The generated Rust module of `chain`, formatted, as the bytes to write. `description` is the
 /// file it came from; only its file name goes into the header, so the output does not depend on
 /// where the checkout lives.

@@ -173,11 +173,12 @@ fn generate(args: &GenerateArgs) -> Result<(), Failure> {
         });
     }
     // Everything is derived before anything is written: one bad description writes nothing.
-    let mut modules = Vec::new();
-    for robot in &args.robots {
-        let chain = eomgen_codegen::load(robot)?;
-        modules.push((chain.name.clone(), eomgen_codegen::generate(&chain, robot, scalar)));
-    }
+    let chains = eomgen_codegen::load_all(&args.robots)?;
+    let modules: Vec<(String, String)> = chains
+        .iter()
+        .zip(&args.robots)
+        .map(|(chain, robot)| (chain.name.clone(), eomgen_codegen::generate(chain, robot, scalar)))
+        .collect();
     match (&args.output, &args.out_dir) {
         (Some(file), _) => write_if_changed(file, &modules[0].1)?,
         (None, Some(dir)) => {
