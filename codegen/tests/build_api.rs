@@ -1,0 +1,264 @@
+//! The `build.rs` API on bad input: every description in `tests/bad/` fails `Config::generate`
+//! (and `eomgen check`) with exactly the error in its `.expected` file and writes nothing; a
+//! directory, an unreadable file and two descriptions of one module name fail too; and, end to
+//! end, a crate whose build script calls `generate_or_exit` on a bad description fails to build
+//! with the error rendered against the file (line, caret, help), not a panic with a backtrace.
+
+use std::fs;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use eomgen_codegen::{Config, Error};
+
+fn workspace() -> &'static Path {
+    Path::new(env!("CARGO_MANIFEST_DIR")).parent().expect("codegen sits in the workspace")
+}
+
+fn bad_dir() -> PathBuf {
+    workspace().join("tests/bad")
+}
+
+/// A fresh folder under the target's temporary directory, removed on drop.
+struct TempDir(PathBuf);
+
+impl TempDir {
+    fn new(name: &str) -> TempDir {
+        let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("build-api-{name}-{}", std::process::id()));
+        let _ = fs::remove_dir_all(&dir);
+        fs::create_dir_all(&dir).expect("temporary folder");
+        TempDir(dir)
+    }
+
+    fn path(&self) -> &Path {
+        &self.0
+    }
+
+    fn is_empty(&self) -> bool {
+        fs::read_dir(&self.0).expect("temporary folder readable").next().is_none()
+    }
+}
+
+impl Drop for TempDir {
+    fn drop(&mut self) {
+        let _ = fs::remove_dir_all(&self.0);
+    }
+}
+
+/// What a build script's `Config` does with `robot`, writing into `out_dir`.
+fn generate(robot: &Path, out_dir: &Path) -> Result<Vec<PathBuf>, Error> {
+    Config::new().robot(robot).out_dir(out_dir).rerun_if_changed(false).generate()
+}
+
+/// The names of the cases: every `tests/bad/*.toml`, sorted.
+fn cases() -> Vec<String> {
+    let mut names: Vec<String> = fs::read_dir(bad_dir())
+        .expect("tests/bad exists")
+        .map(|entry| entry.expect("readable entry").path())
+        .filter(|path| path.extension().is_some_and(|e| e == "toml"))
+        .map(|path| path.file_stem().expect("a file name").to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    names
+}
+
+#[test]
+fn every_bad_description_fails_the_build_api_with_its_expected_error() {
+    let out = TempDir::new("bad");
+    let prefix = format!("{}/", workspace().display());
+    let cases = cases();
+    let mut failures = Vec::new();
+    for name in &cases {
+        let expected_path = bad_dir().join(format!("{name}.expected"));
+        let expected = fs::read_to_string(&expected_path)
+            .unwrap_or_else(|e| panic!("cannot read {}: {e}", expected_path.display()));
+        let expected = expected.strip_suffix('\n').unwrap_or(&expected);
+        match generate(&bad_dir().join(format!("{name}.toml")), out.path()) {
+            Ok(files) => failures.push(format!("{name}: accepted, wrote {files:?}")),
+            Err(error) => {
+                let actual = error.to_string().replace(&prefix, "");
+                if actual != expected {
+                    failures.push(format!("{name}:\n--- expected\n{expected}\n--- actual\n{actual}\n"));
+                }
+            }
+        }
+    }
+    assert!(failures.is_empty(), "{} of {} cases differ:\n{}", failures.len(), cases.len(), failures.join("\n"));
+    assert!(out.is_empty(), "a failed generation wrote into the output folder");
+    println!("{} bad descriptions rejected by Config::generate with their expected errors", cases.len());
+}
+
+/// The command line, run in the workspace root as a user would, prints the same errors:
+/// `eomgen check tests/bad/x.toml` exits 1 with exactly `x.expected` on stderr and nothing on
+/// stdout. (`bad_descriptions.rs` runs a few of the cases so; this runs them all.)
+#[test]
+fn every_bad_description_fails_the_command_line_with_its_expected_error() {
+    let cases = cases();
+    let mut failures = Vec::new();
+    for name in &cases {
+        let output = Command::new(env!("CARGO_BIN_EXE_eomgen"))
+            .args(["check", &format!("tests/bad/{name}.toml")])
+            .current_dir(workspace())
+            .output()
+            .expect("eomgen runs");
+        let expected = fs::read_to_string(bad_dir().join(format!("{name}.expected"))).expect("expected error");
+        if output.status.code() != Some(1) || !output.stdout.is_empty() || stderr_of(&output) != expected {
+            failures.push(format!("{name}: {output:?}\n--- expected\n{expected}"));
+        }
+    }
+    assert!(failures.is_empty(), "{} of {} cases differ:\n{}", failures.len(), cases.len(), failures.join("\n"));
+}
+
+#[test]
+fn a_directory_fails_the_build_api() {
+    let temp = TempDir::new("directory");
+    let dir = temp.path().join("arm.toml");
+    fs::create_dir(&dir).unwrap();
+    let out = temp.path().join("out");
+    let error = generate(&dir, &out).expect_err("a directory is not a description");
+    let expected = format!(
+        "error: `{0}` is a directory\n --> {0}\n  = help: give the path of a robot description file, e.g. \
+         robots/arm.toml",
+        dir.display()
+    );
+    assert_eq!(error.to_string(), expected);
+}
+
+/// The rendered error of a file that cannot be read for `reason`.
+fn cannot_read(path: &Path, reason: &str) -> String {
+    format!("error: cannot read `{0}`: {reason}\n --> {0}", path.display())
+}
+
+#[test]
+fn an_unreadable_file_fails_the_build_api() {
+    let temp = TempDir::new("unreadable");
+    let out = temp.path().join("out");
+    let robot = temp.path().join("arm.toml");
+    fs::copy(workspace().join("robots/paper_2dof.toml"), &robot).unwrap();
+
+    // A path that no one can read, root included: one that goes through a regular file.
+    let through_a_file = robot.join("arm.toml");
+    let error = generate(&through_a_file, &out).expect_err("a path through a file cannot be read");
+    assert!(matches!(error, Error::Io { .. }), "{error:?}");
+    assert_eq!(error.to_string(), cannot_read(&through_a_file, "Not a directory"));
+
+    // A file without read permission; root reads it anyway, so there the case cannot be made.
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        fs::set_permissions(&robot, fs::Permissions::from_mode(0o000)).unwrap();
+        if fs::read(&robot).is_ok() {
+            println!(
+                "note: chmod 000 does not stop this user (root?) from reading a file, so the permission case is \
+                 not tested here; the path through a regular file above is the unreadable case"
+            );
+        } else {
+            let error = generate(&robot, &out).expect_err("an unreadable file");
+            assert_eq!(error.to_string(), cannot_read(&robot, "Permission denied"));
+        }
+        fs::set_permissions(&robot, fs::Permissions::from_mode(0o644)).unwrap();
+    }
+    assert!(!out.exists() || fs::read_dir(&out).unwrap().next().is_none(), "something was written");
+}
+
+fn stderr_of(output: &std::process::Output) -> String {
+    String::from_utf8_lossy(&output.stderr).into_owned()
+}
+
+/// The README's build script, on a bad description, in a temporary crate: `cargo build` fails
+/// and shows the rendered error, with no panic and no backtrace.
+#[test]
+fn a_build_script_on_a_bad_description_prints_the_error_without_a_panic() {
+    let case = "misspelt_field";
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("build_api_user");
+    let _ = fs::remove_dir_all(&dir);
+    fs::create_dir_all(dir.join("src")).expect("temporary crate folder");
+    fs::copy(bad_dir().join(format!("{case}.toml")), dir.join("robot.toml")).expect("description copied");
+    fs::copy(workspace().join("Cargo.lock"), dir.join("Cargo.lock")).expect("lock file copied");
+    fs::write(
+        dir.join("Cargo.toml"),
+        format!(
+            "[package]\nname = \"bad_user\"\nversion = \"0.0.0\"\nedition = \"2024\"\n\n\
+             [build-dependencies]\neomgen-codegen = {{ path = {:?} }}\n\n[workspace]\n",
+            env!("CARGO_MANIFEST_DIR")
+        ),
+    )
+    .expect("manifest written");
+    fs::write(
+        dir.join("build.rs"),
+        "fn main() {\n    eomgen_codegen::Config::new().robot(\"robot.toml\").generate_or_exit();\n}\n",
+    )
+    .expect("build script written");
+    fs::write(dir.join("src/lib.rs"), "").expect("library written");
+
+    // tests/build_script.rs builds a user crate with the same build dependency and lock file:
+    // sharing its target folder means one of the two compiles eomgen-codegen, not both.
+    let target = Path::new(env!("CARGO_TARGET_TMPDIR")).join("build_script_user/target");
+    let output = Command::new(env!("CARGO"))
+        .args(["build", "--quiet"])
+        .current_dir(&dir)
+        .env("CARGO_TARGET_DIR", &target)
+        // A user with backtraces on must still see the message, not a trace.
+        .env("RUST_BACKTRACE", "1")
+        .output()
+        .expect("cargo runs");
+    let stderr = stderr_of(&output);
+    assert!(!output.status.success(), "the build succeeded on a bad description:\n{stderr}");
+    assert!(
+        !stderr.contains("panicked") && !stderr.contains("stack backtrace"),
+        "the build script panicked:\n{stderr}"
+    );
+    assert!(stderr.contains("exit status: 1"), "the build script did not exit with status 1:\n{stderr}");
+    // Cargo shows a failed build script's stderr indented; each line of the error must be there
+    // as rendered, the file named as the build script named it.
+    let expected = fs::read_to_string(bad_dir().join(format!("{case}.expected"))).expect("expected error");
+    let expected = expected.replace(&format!("tests/bad/{case}.toml"), "robot.toml");
+    for line in expected.lines() {
+        assert!(stderr.lines().any(|l| l.strip_prefix("  ") == Some(line)), "missing line {line:?} in:\n{stderr}");
+    }
+    assert!(stderr.contains("  --> robot.toml:11:1") && stderr.contains("^^^^^ unknown field"), "{stderr}");
+    // The rerun line came before the failure, so fixing the file re-runs the build script.
+    assert!(stderr.contains("cargo:rerun-if-changed=robot.toml"), "{stderr}");
+}
+
+/// Two descriptions with the same `name` would both become `<name>.rs` (and `pub mod <name>`):
+/// the second would silently replace the first. Both the build API and the command line must
+/// refuse, name the module and both files, and write nothing.
+#[test]
+fn two_descriptions_with_the_same_name_are_an_error() {
+    let temp = TempDir::new("same-name");
+    let first = workspace().join("robots/paper_2dof.toml");
+    let second = temp.path().join("paper_2dof_copy.toml");
+    let text = fs::read_to_string(&first).unwrap();
+    fs::write(&second, text.replacen("a = 0.13", "a = 0.25", 1)).unwrap();
+    let out = temp.path().join("out");
+
+    let result = Config::new().robot(&first).robot(&second).out_dir(&out).rerun_if_changed(false).generate();
+    let written: Vec<String> = fs::read_dir(&out)
+        .map(|entries| entries.map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect())
+        .unwrap_or_default();
+    match result {
+        Ok(files) => panic!(
+            "Config::generate accepted two robots named `paper_2dof`; {} written {files:?}, the second replacing the \
+             first",
+            files.len()
+        ),
+        Err(error) => {
+            let message = error.to_string();
+            for needle in ["paper_2dof", &first.display().to_string(), &second.display().to_string()] {
+                assert!(message.contains(needle), "the error does not name {needle}:\n{message}");
+            }
+        }
+    }
+    assert!(written.is_empty(), "written before the error: {written:?}");
+
+    let output = Command::new(env!("CARGO_BIN_EXE_eomgen"))
+        .arg("generate")
+        .args([&first, &second])
+        .arg("--out-dir")
+        .arg(&out)
+        .output()
+        .expect("eomgen runs");
+    assert_eq!(output.status.code(), Some(1), "`eomgen generate` accepted two robots named `paper_2dof`: {output:?}");
+    assert!(stderr_of(&output).contains("paper_2dof"), "{}", stderr_of(&output));
+    assert!(!out.join("paper_2dof.rs").exists(), "`eomgen generate` wrote before the error");
+}
