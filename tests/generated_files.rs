@@ -1,6 +1,8 @@
 //! `generated/` holds the emitted code of every bundled robot, checked in for reading; this
 //! test fails when a file there differs from a fresh generation, or is missing, or is extra.
 
+mod common;
+
 use std::path::Path;
 
 const REFRESH: &str = "cargo run -p eomgen-codegen -- generate robots/*.toml --out-dir generated";
@@ -8,13 +10,7 @@ const REFRESH: &str = "cargo run -p eomgen-codegen -- generate robots/*.toml --o
 #[test]
 fn generated_files_are_fresh() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let mut robots: Vec<_> = std::fs::read_dir(root.join("robots"))
-        .expect("robots/ exists")
-        .map(|entry| entry.expect("readable entry").path())
-        .filter(|path| path.extension().is_some_and(|ext| ext == "toml"))
-        .collect();
-    robots.sort();
-    assert!(!robots.is_empty(), "no descriptions in robots/");
+    let robots = common::bundled_robots();
     let mut stale = Vec::new();
     let mut expected_files = Vec::new();
     for robot in &robots {

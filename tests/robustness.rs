@@ -23,18 +23,6 @@ fn root() -> &'static Path {
     Path::new(env!("CARGO_MANIFEST_DIR"))
 }
 
-/// Every `robots/*.toml`, sorted.
-fn robots() -> Vec<PathBuf> {
-    let mut robots: Vec<PathBuf> = fs::read_dir(root().join("robots"))
-        .expect("robots/ exists")
-        .map(|entry| entry.expect("readable entry").path())
-        .filter(|path| path.extension().is_some_and(|ext| ext == "toml"))
-        .collect();
-    robots.sort();
-    assert!(!robots.is_empty(), "no descriptions in robots/");
-    robots
-}
-
 /// The checked-in `generated/` file of `robot`.
 fn checked_in(robot: &Path) -> Vec<u8> {
     let chain = eomgen_codegen::load(robot).unwrap_or_else(|e| panic!("{e}"));
@@ -126,7 +114,7 @@ fn first_difference(a: &[u8], b: &[u8]) -> String {
 
 #[test]
 fn two_processes_print_the_checked_in_bytes() {
-    for robot in robots() {
+    for robot in common::bundled_robots() {
         let relative = robot.strip_prefix(root()).expect("robots/ is in the checkout");
         let generate = Path::new("generate");
         let first = eomgen(&[generate, relative], root());
@@ -150,7 +138,7 @@ fn two_processes_print_the_checked_in_bytes() {
 fn out_dir_generation_writes_the_checked_in_bytes() {
     let out = TempDir::new("out-dir");
     let mut args: Vec<&Path> = vec![Path::new("generate")];
-    let robots = robots();
+    let robots = common::bundled_robots();
     args.extend(robots.iter().map(PathBuf::as_path));
     args.extend([Path::new("--out-dir"), out.path()]);
     eomgen(&args, root());
@@ -169,7 +157,7 @@ fn out_dir_generation_writes_the_checked_in_bytes() {
 fn the_bytes_do_not_depend_on_where_the_checkout_lives() {
     let near = TempDir::new("checkout-a");
     let far = TempDir::new("checkout-b");
-    for robot in robots() {
+    for robot in common::bundled_robots() {
         let file_name = robot.file_name().expect("a file name");
         let a_dir = near.path().join("robots");
         let b_dir = far.path().join("a much/deeper checkout/with spaces/robots");
@@ -735,7 +723,8 @@ fn clean_description() -> impl Strategy<Value = String> {
 /// A bundled robot with a few random edits: a byte range deleted, a fragment inserted, a byte
 /// replaced.
 fn mutated_robot() -> impl Strategy<Value = String> {
-    let texts: Vec<String> = robots().iter().map(|robot| fs::read_to_string(robot).expect("readable")).collect();
+    let texts: Vec<String> =
+        common::bundled_robots().iter().map(|robot| fs::read_to_string(robot).expect("readable")).collect();
     let edit = (any::<prop::sample::Index>(), 0usize..3, 0usize..24, joint_line(), any::<u8>());
     (prop::sample::select(texts), prop::collection::vec(edit, 1..4)).prop_map(|(text, edits)| {
         let mut bytes = text.into_bytes();

@@ -7,8 +7,6 @@
 //! `m a² / 12` about its centre; every joint has the same friction and armature; gravity is
 //! `[0, -9.81, 0]`.
 
-use std::fmt::Write;
-
 use eomgen_runtime::chain::{Chain, Convention, Dh, Friction, Inertial, JointKind, Row};
 
 /// The chain lengths the benchmarks compare at.
@@ -62,41 +60,4 @@ pub fn planar_chain(n: usize) -> Chain {
         })
         .collect();
     Chain { name: name(n), convention: Convention::Standard, gravity: [0.0, -GRAVITY, 0.0], rows }
-}
-
-/// A chain as a robot description file (the format of `README.md`), numbers written so that
-/// they read back to the same bits.
-pub fn to_toml(chain: &Chain) -> String {
-    let mut text = String::new();
-    let convention = match chain.convention {
-        Convention::Standard => "standard",
-        Convention::Modified => "modified",
-    };
-    let [gx, gy, gz] = chain.gravity;
-    // Writing to a String cannot fail.
-    let _ = writeln!(text, "name = {:?}\nconvention = \"{convention}\"", chain.name);
-    let _ = writeln!(text, "gravity = [{gx:?}, {gy:?}, {gz:?}]");
-    for row in &chain.rows {
-        let kind = match row.kind {
-            JointKind::Revolute => "revolute",
-            JointKind::Prismatic => "prismatic",
-            JointKind::Fixed => "fixed",
-        };
-        let Dh { a, alpha, d, theta } = row.dh;
-        let _ = writeln!(text, "\n[[joints]]\ntype = \"{kind}\"");
-        let _ = writeln!(text, "a = {a:?}\nalpha = {alpha:?}\nd = {d:?}\ntheta = {theta:?}");
-        if row.kind != JointKind::Fixed {
-            let Friction { viscous, coulomb } = row.friction;
-            let _ = writeln!(text, "friction = {{ viscous = {viscous:?}, coulomb = {coulomb:?} }}");
-            let _ = writeln!(text, "armature = {:?}", row.armature);
-        }
-        if let Some(link) = &row.link {
-            let [cx, cy, cz] = link.com;
-            let [ixx, iyy, izz, ixy, ixz, iyz] = link.inertia;
-            let _ = writeln!(text, "\n[joints.link]\nmass = {:?}", link.mass);
-            let _ = writeln!(text, "com = [{cx:?}, {cy:?}, {cz:?}]");
-            let _ = writeln!(text, "inertia = [{ixx:?}, {iyy:?}, {izz:?}, {ixy:?}, {ixz:?}, {iyz:?}]");
-        }
-    }
-    text
 }

@@ -16,6 +16,7 @@ mod format;
 mod locate;
 pub(crate) mod suggest;
 mod validate;
+mod write;
 
 use std::fs;
 use std::path::Path;
@@ -26,6 +27,7 @@ use crate::error::{Error, FileProblem};
 
 pub use format::{FRICTION_FIELDS, JOINT_FIELDS, LINK_FIELDS, TOP_FIELDS};
 pub use validate::{DEFAULT_GRAVITY, MAX_NAME_LEN, MAX_ROWS, SNAP_TOLERANCE, snap};
+pub use write::to_toml;
 
 /// Parses and validates the description `source`; `file` names it in errors.
 pub fn parse(source: &str, file: &Path) -> Result<Chain, Error> {

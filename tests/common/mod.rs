@@ -4,7 +4,6 @@
 #![allow(dead_code)]
 
 use std::f64::consts::{FRAC_PI_2, PI};
-use std::fmt::Write;
 
 use eomgen_runtime::chain::{Chain, Convention, Dh, Friction, Inertial, JointKind, Row};
 use eomgen_runtime::reference::check_planar;
@@ -155,45 +154,7 @@ pub fn random_state(rng: &mut impl Rng, dof: usize) -> (Vec<f64>, Vec<f64>, Vec<
     (uniform(PI), uniform(2.0), uniform(3.0))
 }
 
-/// `chain` as a robot description (TOML); every number round-trips exactly.
-pub fn to_toml(chain: &Chain) -> String {
-    let mut text = String::new();
-    let convention = match chain.convention {
-        Convention::Standard => "standard",
-        Convention::Modified => "modified",
-    };
-    let [gx, gy, gz] = chain.gravity;
-    // Writing to a String cannot fail.
-    let _ = writeln!(text, "name = {:?}\nconvention = \"{convention}\"", chain.name);
-    let _ = writeln!(text, "gravity = [{gx:?}, {gy:?}, {gz:?}]");
-    for row in &chain.rows {
-        let kind = match row.kind {
-            JointKind::Revolute => "revolute",
-            JointKind::Prismatic => "prismatic",
-            JointKind::Fixed => "fixed",
-        };
-        let Dh { a, alpha, d, theta } = row.dh;
-        let _ = writeln!(text, "\n[[joints]]\ntype = \"{kind}\"");
-        let _ = writeln!(text, "a = {a:?}\nalpha = {alpha:?}\nd = {d:?}\ntheta = {theta:?}");
-        if let Some([lower, upper]) = row.limits {
-            let _ = writeln!(text, "limits = [{lower:?}, {upper:?}]");
-        }
-        // The description format gives fixed rows neither friction nor armature.
-        if row.kind != JointKind::Fixed {
-            let Friction { viscous, coulomb } = row.friction;
-            let _ = writeln!(text, "friction = {{ viscous = {viscous:?}, coulomb = {coulomb:?} }}");
-            let _ = writeln!(text, "armature = {:?}", row.armature);
-        }
-        if let Some(link) = &row.link {
-            let [cx, cy, cz] = link.com;
-            let [ixx, iyy, izz, ixy, ixz, iyz] = link.inertia;
-            let _ = writeln!(text, "\n[joints.link]\nmass = {:?}", link.mass);
-            let _ = writeln!(text, "com = [{cx:?}, {cy:?}, {cz:?}]");
-            let _ = writeln!(text, "inertia = [{ixx:?}, {iyy:?}, {izz:?}, {ixy:?}, {ixz:?}, {iyz:?}]");
-        }
-    }
-    text
-}
+pub use eomgen_codegen::description::to_toml;
 
 /// The worst disagreement one cross-check sees over many cases.
 ///
@@ -262,4 +223,17 @@ pub fn angle_difference(a: f64, b: f64) -> f64 {
 /// A matrix's entries, row after row.
 pub fn row_major(m: &nalgebra::DMatrix<f64>) -> Vec<f64> {
     m.row_iter().flat_map(|row| row.iter().copied().collect::<Vec<_>>()).collect()
+}
+
+/// Every bundled description, `robots/*.toml`, sorted.
+pub fn bundled_robots() -> Vec<std::path::PathBuf> {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("robots");
+    let mut robots: Vec<std::path::PathBuf> = std::fs::read_dir(dir)
+        .expect("robots/ exists")
+        .map(|entry| entry.expect("readable entry").path())
+        .filter(|path| path.extension().is_some_and(|ext| ext == "toml"))
+        .collect();
+    robots.sort();
+    assert!(!robots.is_empty(), "no descriptions in robots/");
+    robots
 }

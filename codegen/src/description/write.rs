@@ -1,0 +1,47 @@
+//! The other direction: a [`Chain`] written as a robot description, for tools that make chains
+//! (random chains in tests, chain families in benchmarks) and hand them to readers of the format.
+
+use std::fmt::Write;
+
+use eomgen_runtime::chain::{Chain, Convention, Dh, Friction, JointKind};
+
+/// `chain` as a robot description (the format `parse` reads), every number written so that it
+/// reads back to the same bits: `parse(&to_toml(&chain), ..)` gives `chain` again.
+pub fn to_toml(chain: &Chain) -> String {
+    let mut text = String::new();
+    let convention = match chain.convention {
+        Convention::Standard => "standard",
+        Convention::Modified => "modified",
+    };
+    let [gx, gy, gz] = chain.gravity;
+    // Writing to a String cannot fail.
+    let _ = writeln!(text, "name = {:?}\nconvention = \"{convention}\"", chain.name);
+    let _ = writeln!(text, "gravity = [{gx:?}, {gy:?}, {gz:?}]");
+    for row in &chain.rows {
+        let kind = match row.kind {
+            JointKind::Revolute => "revolute",
+            JointKind::Prismatic => "prismatic",
+            JointKind::Fixed => "fixed",
+        };
+        let Dh { a, alpha, d, theta } = row.dh;
+        let _ = writeln!(text, "\n[[joints]]\ntype = \"{kind}\"");
+        let _ = writeln!(text, "a = {a:?}\nalpha = {alpha:?}\nd = {d:?}\ntheta = {theta:?}");
+        if let Some([lower, upper]) = row.limits {
+            let _ = writeln!(text, "limits = [{lower:?}, {upper:?}]");
+        }
+        // The description format gives fixed rows neither friction nor armature.
+        if row.kind != JointKind::Fixed {
+            let Friction { viscous, coulomb } = row.friction;
+            let _ = writeln!(text, "friction = {{ viscous = {viscous:?}, coulomb = {coulomb:?} }}");
+            let _ = writeln!(text, "armature = {:?}", row.armature);
+        }
+        if let Some(link) = &row.link {
+            let [cx, cy, cz] = link.com;
+            let [ixx, iyy, izz, ixy, ixz, iyz] = link.inertia;
+            let _ = writeln!(text, "\n[joints.link]\nmass = {:?}", link.mass);
+            let _ = writeln!(text, "com = [{cx:?}, {cy:?}, {cz:?}]");
+            let _ = writeln!(text, "inertia = [{ixx:?}, {iyy:?}, {izz:?}, {ixy:?}, {ixz:?}, {iyz:?}]");
+        }
+    }
+    text
+}
