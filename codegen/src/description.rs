@@ -46,16 +46,24 @@ pub fn load(path: &Path) -> Result<Chain, Error> {
         return Err(file_error(FileProblem::Directory));
     }
     let bytes = fs::read(path).map_err(io)?;
+    // Where a bad byte sits, as line and column of the valid text before it.
+    let binary = |text: &str, offset: usize, byte: u8| {
+        let before = &text[..offset];
+        let line = before.matches('\n').count() + 1;
+        let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+        file_error(FileProblem::Binary { offset, byte, line, column })
+    };
     let source = match String::from_utf8(bytes) {
         Ok(source) => source,
         Err(error) => {
             let offset = error.utf8_error().valid_up_to();
             let byte = error.as_bytes()[offset];
-            return Err(file_error(FileProblem::Binary { offset, byte }));
+            let valid = std::str::from_utf8(&error.as_bytes()[..offset]).unwrap_or_default();
+            return Err(binary(valid, offset, byte));
         }
     };
     if let Some(offset) = source.find('\0') {
-        return Err(file_error(FileProblem::Binary { offset, byte: 0 }));
+        return Err(binary(&source, offset, 0));
     }
     parse(&source, path)
 }

@@ -69,8 +69,9 @@ pub enum FileProblem {
     Directory,
     /// The file has no content (0 bytes or only whitespace).
     Empty,
-    /// The file is not text: `byte` at `offset` is not valid UTF-8, or is a NUL.
-    Binary { offset: usize, byte: u8 },
+    /// The file is not text: `byte` at `offset` (1-based `line` and `column`) is not valid
+    /// UTF-8, or is a NUL.
+    Binary { offset: usize, byte: u8, line: usize, column: usize },
 }
 
 /// A problem with a field's presence or type, found while deserializing the TOML.
@@ -349,10 +350,14 @@ fn file_parts(file: &Path, problem: &FileProblem) -> Parts {
             .help("give the path of a robot description file, e.g. robots/arm.toml".to_owned()),
         FileProblem::Empty => Parts::new(format!("`{file}` is empty"))
             .help("a description needs at least `name`, `convention` and one [[joints]] row".to_owned()),
-        FileProblem::Binary { offset, byte } => {
-            Parts::new(format!("`{file}` is not a UTF-8 text file (byte 0x{byte:02x} at offset {offset})"))
+        FileProblem::Binary { offset, byte: 0, line, column } => {
+            Parts::new(format!("`{file}` contains a NUL byte at line {line}, column {column} (byte offset {offset})"))
                 .help("a robot description is a TOML text file; is this a binary file?".to_owned())
         }
+        FileProblem::Binary { offset, byte, line, column } => Parts::new(format!(
+            "`{file}` is not UTF-8: byte 0x{byte:02x} at line {line}, column {column} (byte offset {offset})"
+        ))
+        .help("a robot description is a TOML text file in UTF-8; save it as UTF-8 (or remove the byte)".to_owned()),
     }
 }
 

@@ -144,7 +144,10 @@ fn errors_are_typed_with_row_and_field() {
     assert!(matches!(error, Error::Chain { problem: ChainProblem::NoJointVariable, .. }));
 
     let error = error_of("binary_file");
-    assert!(matches!(error, Error::File { problem: FileProblem::Binary { offset: 0, byte: 0x89 }, .. }));
+    assert!(matches!(
+        error,
+        Error::File { problem: FileProblem::Binary { offset: 0, byte: 0x89, line: 1, column: 1 }, .. }
+    ));
 }
 
 /// A fresh directory under the system's temporary directory, removed on drop.
