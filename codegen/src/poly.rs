@@ -190,18 +190,6 @@ impl TrigPoly {
         self.terms.is_empty()
     }
 
-    /// The value if the polynomial is a constant.
-    pub fn as_constant(&self) -> Option<f64> {
-        match self.terms.len() {
-            0 => Some(0.0),
-            1 => {
-                let (basis, &c) = self.terms.iter().next()?;
-                (basis.harmonic.is_one() && basis.monomial.is_one()).then_some(c)
-            }
-            _ => None,
-        }
-    }
-
     /// The terms, `(basis, coefficient)`, in canonical order.
     pub fn terms(&self) -> impl Iterator<Item = (&Basis, f64)> {
         self.terms.iter().map(|(basis, &c)| (basis, c))
@@ -310,11 +298,6 @@ impl TrigPoly {
         self.terms.keys().any(|basis| basis.harmonic.freq[angle] != 0)
     }
 
-    /// Whether any term depends on variable `var`.
-    pub fn depends_on_var(&self, var: Var) -> bool {
-        self.terms.keys().any(|basis| basis.monomial.0.iter().any(|&(v, _)| v == var))
-    }
-
     /// The value at `angles` (rad) and `vars`.
     pub fn eval(&self, angles: &[f64], vars: &[f64]) -> f64 {
         self.terms.iter().map(|(basis, &c)| c * basis.harmonic.eval(angles) * basis.monomial.eval(vars)).sum()
@@ -361,9 +344,10 @@ mod tests {
 
     #[test]
     fn constants_are_recognised() {
-        assert_eq!(TrigPoly::constant(2, 2.5).as_constant(), Some(2.5));
-        assert_eq!(TrigPoly::zero(2).as_constant(), Some(0.0));
-        assert_eq!(cos(0).as_constant(), None);
+        let constant = TrigPoly::constant(2, 2.5);
+        assert_eq!(constant.terms().count(), 1);
+        assert_eq!(constant.eval(&[0.3, -0.4], &[]), 2.5);
+        assert!(TrigPoly::constant(2, 0.0).is_zero());
         assert!(cos(0).sub(&cos(0)).is_zero());
     }
 }

@@ -80,12 +80,6 @@ impl Symbols {
             _ => f.d_var(self.var(Quantity::Position, joint)),
         }
     }
-
-    /// Evaluates `f` at a state: `q` (rad or m), `qd`, `qdd`.
-    pub fn eval(&self, f: &TrigPoly, q: &[f64], qd: &[f64], qdd: &[f64]) -> f64 {
-        let vars: Vec<f64> = q.iter().chain(qd).chain(qdd).copied().collect();
-        f.eval(q, &vars)
-    }
 }
 
 /// Everything derived for one chain, in canonical form.

@@ -327,12 +327,12 @@ fn translate(error: &toml::de::Error, source: &str, file: &Path) -> Error {
         return Error::Field { file, location, row, field, problem };
     }
     // A table-valued choice must hold exactly one key.
-    if message.starts_with("wanted exactly 1 element") {
-        if let Some(expected) = expected(in_row, &place.field) {
-            let found = if message.contains("found 0") { "an empty table" } else { "a table with several keys" };
-            let problem = FieldProblem::WrongType { expected, found: found.to_owned() };
-            return Error::Field { file, location, row, field: place.field, problem };
-        }
+    if message.starts_with("wanted exactly 1 element")
+        && let Some(expected) = expected(in_row, &place.field)
+    {
+        let found = if message.contains("found 0") { "an empty table" } else { "a table with several keys" };
+        let problem = FieldProblem::WrongType { expected, found: found.to_owned() };
+        return Error::Field { file, location, row, field: place.field, problem };
     }
     // "wanted string or table" is what a non-string gets where a word is expected.
     if message.starts_with("invalid type: ") || message.starts_with("wanted string or table") {
