@@ -154,20 +154,28 @@ def row_transform(convention, a, alpha, d, theta):
     return rot_x(alpha) @ trans(a, 0, 0) @ rot_z(theta) @ trans(0, 0, d)
 
 
-def frames(description, q):
-    """The base-frame transform of the frame after each row, as SX in the joint variables q."""
-    transform = ca.SX.eye(4)
-    result = []
+def row_transforms(description, q):
+    """Each row with the index of its joint variable (None for a fixed row) and its transform
+    from the frame before it, as SX in the joint variables q."""
     j = 0
     for row in description.rows:
         theta, d = row.theta, row.d
+        joint = None if row.kind == "fixed" else j
         if row.kind == "revolute":
             theta = theta + q[j]
         elif row.kind == "prismatic":
             d = d + q[j]
-        if row.kind != "fixed":
+        if joint is not None:
             j += 1
-        transform = transform @ row_transform(description.convention, row.a, row.alpha, d, theta)
+        yield row, joint, row_transform(description.convention, row.a, row.alpha, d, theta)
+
+
+def frames(description, q):
+    """The base-frame transform of the frame after each row, as SX in the joint variables q."""
+    transform = ca.SX.eye(4)
+    result = []
+    for _, _, step in row_transforms(description, q):
+        transform = transform @ step
         result.append(transform)
     return result
 
@@ -322,21 +330,14 @@ def newton_euler(description, q, qd, qdd, with_gravity=True, with_friction=True)
     # The base accelerates upwards: gravity enters as the base's spatial acceleration.
     alpha, accel = zero, -gravity
     bodies = []
-    j = 0
-    for row in description.rows:
-        theta, d = row.theta, row.d
-        if row.kind == "revolute":
-            theta = theta + q[j]
-        elif row.kind == "prismatic":
-            d = d + q[j]
-        transform = row_transform(description.convention, row.a, row.alpha, d, theta)
+    for row, j, transform in row_transforms(description, q):
         rotation_t = transform[0:3, 0:3].T  # frame i-1 coordinates → frame i coordinates
         offset = transform[0:3, 3]  # origin of frame i in frame i-1
         # Spatial motion transform: (ω, v) → (Eω, E(v − p × ω)).
         omega, velocity = rotation_t @ omega, rotation_t @ (velocity - ca.cross(offset, omega))
         alpha, accel = rotation_t @ alpha, rotation_t @ (accel - ca.cross(offset, alpha))
         joint = None
-        if row.kind != "fixed":
+        if j is not None:
             s_ang, s_lin = _joint_axis(description, row)
             v_ang, v_lin = s_ang * qd[j], s_lin * qd[j]
             omega, velocity = omega + v_ang, velocity + v_lin
@@ -344,7 +345,6 @@ def newton_euler(description, q, qd, qdd, with_gravity=True, with_friction=True)
             alpha = alpha + s_ang * qdd[j] + ca.cross(omega, v_ang)
             accel = accel + s_lin * qdd[j] + ca.cross(omega, v_lin) + ca.cross(velocity, v_ang)
             joint = (j, s_ang, s_lin)
-            j += 1
         force = (zero, zero)
         if row.body is not None:
             m = row.body.mass
