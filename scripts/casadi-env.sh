@@ -5,9 +5,9 @@
 #   cargo test --test casadi_crosscheck
 #
 # The venv lives at "${CARGO_TARGET_DIR:-target}/casadi-venv" (a relative CARGO_TARGET_DIR is
-# taken from the repository root). Idempotent: pip runs only when casadi is missing or its
-# version differs from the pin in tests/casadi/requirements.txt. Progress goes to stderr; the
-# last line on stdout is the venv's python.
+# taken from the repository root). Idempotent: pip runs only when a package pinned in
+# tests/casadi/requirements.txt (CasADi, Pinocchio's wheel, Eigen's headers) is missing or at
+# another version. Progress goes to stderr; the last line on stdout is the venv's python.
 set -euo pipefail
 
 fail() {
@@ -24,8 +24,9 @@ target="${CARGO_TARGET_DIR:-target}"
 venv="$target/casadi-venv"
 python="$venv/bin/python"
 
-pinned="$(sed -n 's/^casadi==\([^[:space:]#]*\).*/\1/p' "$requirements" | head -n1)"
-[[ -n "$pinned" ]] || fail "no 'casadi==VERSION' line in $requirements"
+# Every `name==version` line of the requirements, as "name==version" words.
+pinned="$(sed -n 's/^\([A-Za-z0-9_.-]*==[^[:space:]#]*\).*/\1/p' "$requirements" | tr '\n' ' ')"
+[[ "$pinned" == *casadi==* ]] || fail "no 'casadi==VERSION' line in $requirements"
 
 if [[ ! -x "$python" ]]; then
     command -v python3 >/dev/null || fail "python3 not found on PATH"
@@ -34,13 +35,26 @@ if [[ ! -x "$python" ]]; then
     python3 -m venv "$venv" >&2 || fail "python3 -m venv $venv failed (is the venv module installed? e.g. apt-get install python3-venv)"
 fi
 
-installed="$("$python" -c 'import casadi; print(casadi.__version__)' 2>/dev/null || true)"
-if [[ "$installed" != "$pinned" ]]; then
-    echo "casadi-env.sh: installing casadi $pinned (found: ${installed:-none})" >&2
+# The installed versions of the pinned packages, read from their metadata (nothing imported).
+installed() {
+    "$python" - $pinned <<'PY' 2>/dev/null || true
+import sys
+from importlib import metadata
+found = []
+for requirement in sys.argv[1:]:
+    name = requirement.split("==")[0]
+    try:
+        found.append(f"{name}=={metadata.version(name)}")
+    except metadata.PackageNotFoundError:
+        pass
+print(" ".join(found))
+PY
+}
+if [[ "$(installed) " != "$pinned" ]]; then
+    echo "casadi-env.sh: installing $pinned(found: $(installed))" >&2
     "$python" -m pip install --disable-pip-version-check -q -r "$requirements" >&2 \
         || fail "pip install -r $requirements failed (network access to PyPI needed)"
-    installed="$("$python" -c 'import casadi; print(casadi.__version__)' 2>/dev/null || true)"
-    [[ "$installed" == "$pinned" ]] || fail "casadi $pinned still not importable from $python (found: ${installed:-none})"
+    [[ "$(installed) " == "$pinned" ]] || fail "$pinned still not installed in $venv (found: $(installed))"
 fi
-echo "casadi-env.sh: casadi $installed ready" >&2
+echo "casadi-env.sh: ${pinned% } ready" >&2
 echo "$python"

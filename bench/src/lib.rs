@@ -1,5 +1,6 @@
 //! Benchmarks of eomgen's generated code against the runtime's generic reference (RNEA, CRBA,
-//! FK), CasADi's generated C (two forms) and, for the two-link arm, the textbook formula.
+//! FK), CasADi's generated C (two forms), Pinocchio's C++ RNEA, CRBA and ABA (`bench/pinocchio`)
+//! and, for the two-link arm, the textbook formula.
 //!
 //! Every comparison is one *cell*: a function (`inverse_dynamics`, …), a case (a chain: the
 //! planar chains `chain_n1` … `chain_n12` of [`chains`], then the bundled robots) and an
@@ -49,7 +50,7 @@ macro_rules! not_compared {
 }
 
 /// The implementations, in table order.
-pub const IMPLEMENTATIONS: [&str; 5] = ["eomgen", "textbook", "casadi_ne", "casadi_ad", "reference"];
+pub const IMPLEMENTATIONS: [&str; 6] = ["eomgen", "textbook", "casadi_ne", "casadi_ad", "pinocchio", "reference"];
 
 /// How many states each benchmark cycles through (a power of two).
 pub const STATES: usize = 64;
@@ -160,6 +161,7 @@ pub fn visit<D: Driver>(case: &str, function: Generated, driver: &mut D) -> bool
                     }
                     not_compared!() => {}
                 }
+                run_pinocchio(driver, chain, function, &states);
                 match function {
                     Generated::ToolPose => driver.run("reference", &states, |s| reference::tool_pose(chain, &s.q)),
                     Generated::Jacobian => driver.run("reference", &states, |s| reference::jacobian(chain, &s.q)),
@@ -213,6 +215,37 @@ fn run_casadi<D: Driver, const N: usize, const K: usize>(
                 std::hint::black_box(evaluator.call(&inputs(s)));
             });
         }
+    }
+}
+
+/// Pinocchio's algorithm for `function`, if it has one: RNEA, CRBA or ABA (without friction,
+/// which Pinocchio does not model).
+fn run_pinocchio<D: Driver, const N: usize>(driver: &mut D, chain: &Chain, function: Generated, states: &[State<N>]) {
+    let mut output = [0.0; N];
+    match function {
+        Generated::InverseDynamics => {
+            let mut model = eomgen_pinocchio::Model::new(chain);
+            driver.run("pinocchio", states, |s| {
+                model.rnea(&s.q, &s.qd, &s.qdd, &mut output);
+                output
+            });
+        }
+        Generated::MassMatrix => {
+            let mut model = eomgen_pinocchio::Model::new(chain);
+            let mut m = vec![0.0; N * N];
+            driver.run("pinocchio", states, |s| {
+                model.crba(&s.q, &mut m);
+                std::hint::black_box(&m);
+            });
+        }
+        Generated::ForwardDynamics => {
+            let mut model = eomgen_pinocchio::Model::new(chain);
+            driver.run("pinocchio", states, |s| {
+                model.aba(&s.q, &s.qd, &s.tau, &mut output);
+                output
+            });
+        }
+        Generated::ToolPose | Generated::Jacobian | Generated::Coriolis | Generated::Gravity | not_compared!() => {}
     }
 }
 

@@ -188,14 +188,14 @@ fn measure(
 fn print_table(cells: &[Cell], counts: &[Option<f64>], baseline: f64, calls: usize) {
     println!("Instructions per call (callgrind, {calls} calls per cell, less {baseline:.1} of loop overhead).");
     println!("casadi best = the fewer of casadi_ne and casadi_ad; ✗ marks a miss of the targets");
-    println!("(eomgen ≤ 0.5 × casadi best, eomgen ≤ 0.1 × reference).\n");
+    println!("(eomgen ≤ 0.5 × casadi best, ≤ 0.15 × pinocchio, ≤ 0.1 × reference).\n");
     let mut header = String::from("| function | case |");
     for implementation in IMPLEMENTATIONS {
         header.push_str(&format!(" {implementation} |"));
     }
-    header.push_str(" eomgen / casadi best | eomgen / reference |");
+    header.push_str(" eomgen / casadi best | eomgen / pinocchio | eomgen / reference |");
     println!("{header}");
-    println!("|{}", "---|".repeat(IMPLEMENTATIONS.len() + 4));
+    println!("|{}", "---|".repeat(IMPLEMENTATIONS.len() + 5));
     let mut rows: Vec<(&str, &str)> = Vec::new();
     for &(function, case, _) in &cells[1..] {
         if !rows.contains(&(function, case)) {
@@ -227,6 +227,7 @@ fn print_table(cells: &[Cell], counts: &[Option<f64>], baseline: f64, calls: usi
             _ => " – |".to_owned(),
         };
         line.push_str(&ratio(casadi, 0.5));
+        line.push_str(&ratio(value("pinocchio"), 0.15));
         line.push_str(&ratio(value("reference"), 0.1));
         println!("{line}");
     }

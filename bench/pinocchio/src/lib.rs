@@ -1,0 +1,174 @@
+//! Pinocchio's C++ RNEA, CRBA and ABA on an eomgen [`Chain`], for the benchmarks (a peer) and
+//! for the cross-check in `tests/` (a fourth engine, beside the generated code, the reference and
+//! CasADi).
+//!
+//! [`Model::new`] turns the chain into Pinocchio's model: each joint variable is a joint
+//! (`JointModelRZ` for a revolute row, `JointModelPZ` for a prismatic one) placed in its parent
+//! joint's moving frame, and each row's body is appended to the last joint before it, placed
+//! where the reference puts it. With the reference's split of a row, `pre · joint(q) · post`, a
+//! joint's placement is the product of everything constant since the previous joint (that
+//! joint's `post`, the fixed rows between, then this row's `pre` and the constant θ or d of its
+//! joint factor), and a body's placement is the product since its joint. Bodies before the first
+//! joint do not move and are left out.
+//!
+//! Pinocchio's algorithms know no friction: [`Model::rnea`] and [`Model::aba`] are the
+//! rigid-body dynamics with armature, and the cross-check adds the reference's friction.
+
+use std::ffi::c_void;
+
+use eomgen_runtime::chain::{Chain, Factor, Variable};
+use nalgebra::{Isometry3, Vector3};
+
+/// A joint as `harness.cpp` reads it.
+#[repr(C)]
+struct Joint {
+    prismatic: i32,
+    rotation: [f64; 9],
+    translation: [f64; 3],
+    armature: f64,
+}
+
+/// A body as `harness.cpp` reads it.
+#[repr(C)]
+struct Body {
+    /// Pinocchio's joint index: 1 for the first joint.
+    joint: usize,
+    rotation: [f64; 9],
+    translation: [f64; 3],
+    mass: f64,
+    com: [f64; 3],
+    inertia: [f64; 6],
+}
+
+unsafe extern "C" {
+    fn eomgen_pin_new(
+        n_joints: usize,
+        joints: *const Joint,
+        n_bodies: usize,
+        bodies: *const Body,
+        gravity: *const f64,
+    ) -> *mut c_void;
+    fn eomgen_pin_free(chain: *mut c_void);
+    fn eomgen_pin_rnea(chain: *mut c_void, q: *const f64, v: *const f64, a: *const f64, tau: *mut f64);
+    fn eomgen_pin_crba(chain: *mut c_void, q: *const f64, m: *mut f64);
+    fn eomgen_pin_aba(chain: *mut c_void, q: *const f64, v: *const f64, tau: *const f64, a: *mut f64);
+}
+
+/// Pinocchio's model and data of one chain.
+pub struct Model {
+    raw: *mut c_void,
+    dof: usize,
+}
+
+/// A DH factor as a rigid transform.
+fn factor(factor: Factor) -> Isometry3<f64> {
+    match factor {
+        Factor::RotX(alpha) => Isometry3::rotation(Vector3::x() * alpha),
+        Factor::TransX(a) => Isometry3::translation(a, 0.0, 0.0),
+        Factor::RotZ(theta) => Isometry3::rotation(Vector3::z() * theta),
+        Factor::TransZ(d) => Isometry3::translation(0.0, 0.0, d),
+    }
+}
+
+/// The rotation (row-major) and translation of `pose`.
+fn parts(pose: &Isometry3<f64>) -> ([f64; 9], [f64; 3]) {
+    let r = pose.rotation.to_rotation_matrix();
+    let m = r.matrix();
+    let rotation = [m[(0, 0)], m[(0, 1)], m[(0, 2)], m[(1, 0)], m[(1, 1)], m[(1, 2)], m[(2, 0)], m[(2, 1)], m[(2, 2)]];
+    (rotation, pose.translation.vector.into())
+}
+
+impl Model {
+    /// Pinocchio's model of `chain` (see the module's documentation).
+    ///
+    /// # Panics
+    /// If Pinocchio rejects the model (it throws for an inconsistent inertia).
+    pub fn new(chain: &Chain) -> Model {
+        let mut joints = Vec::new();
+        let mut bodies = Vec::new();
+        // Everything constant since the last joint's motion (since the base before the first).
+        let mut since = Isometry3::identity();
+        for row in &chain.rows {
+            let (factors, moving) = row.factors(chain.convention);
+            match moving {
+                Some(k) => {
+                    let pre = factors[..=k].iter().fold(since, |pose, &f| pose * factor(f));
+                    let (rotation, translation) = parts(&pre);
+                    let prismatic = i32::from(row.kind.variable() == Some(Variable::Displacement));
+                    joints.push(Joint { prismatic, rotation, translation, armature: row.armature });
+                    since = factors[k + 1..].iter().fold(Isometry3::identity(), |pose, &f| pose * factor(f));
+                }
+                None => since = factors.iter().fold(since, |pose, &f| pose * factor(f)),
+            }
+            if let (Some(link), false) = (&row.link, joints.is_empty()) {
+                let (rotation, translation) = parts(&since);
+                bodies.push(Body {
+                    joint: joints.len(),
+                    rotation,
+                    translation,
+                    mass: link.mass,
+                    com: link.com,
+                    inertia: link.inertia,
+                });
+            }
+        }
+        // SAFETY: the pointers are valid for the given counts of `repr(C)` records laid out as
+        // `harness.cpp` declares them, and for three gravity components; the harness copies them.
+        let raw = unsafe {
+            eomgen_pin_new(joints.len(), joints.as_ptr(), bodies.len(), bodies.as_ptr(), chain.gravity.as_ptr())
+        };
+        assert!(!raw.is_null(), "{}: Pinocchio rejects the model", chain.name);
+        Model { raw, dof: joints.len() }
+    }
+
+    /// Joint torques `τ = M q̈ + C q̇ + g` (N·m or N), without friction.
+    ///
+    /// # Panics
+    /// If a slice's length is not the chain's DOF.
+    #[inline]
+    pub fn rnea(&mut self, q: &[f64], qd: &[f64], qdd: &[f64], tau: &mut [f64]) {
+        self.check(&[q, qd, qdd, &*tau]);
+        // SAFETY: every slice has `dof` entries (checked), as the harness reads and writes.
+        unsafe { eomgen_pin_rnea(self.raw, q.as_ptr(), qd.as_ptr(), qdd.as_ptr(), tau.as_mut_ptr()) }
+    }
+
+    /// The mass matrix, row-major (`dof × dof` entries).
+    ///
+    /// # Panics
+    /// If `q` has not `dof` entries or `m` not `dof²`.
+    #[inline]
+    pub fn crba(&mut self, q: &[f64], m: &mut [f64]) {
+        self.check(&[q]);
+        assert_eq!(m.len(), self.dof * self.dof);
+        // SAFETY: `q` has `dof` entries and `m` `dof²` (checked), as the harness reads and writes.
+        unsafe { eomgen_pin_crba(self.raw, q.as_ptr(), m.as_mut_ptr()) }
+    }
+
+    /// Joint accelerations for torques `tau`, without friction.
+    ///
+    /// # Panics
+    /// If a slice's length is not the chain's DOF.
+    #[inline]
+    pub fn aba(&mut self, q: &[f64], qd: &[f64], tau: &[f64], qdd: &mut [f64]) {
+        self.check(&[q, qd, tau, &*qdd]);
+        // SAFETY: every slice has `dof` entries (checked), as the harness reads and writes.
+        unsafe { eomgen_pin_aba(self.raw, q.as_ptr(), qd.as_ptr(), tau.as_ptr(), qdd.as_mut_ptr()) }
+    }
+
+    /// The number of joint variables.
+    pub fn dof(&self) -> usize {
+        self.dof
+    }
+
+    #[inline]
+    fn check(&self, slices: &[&[f64]]) {
+        assert!(slices.iter().all(|s| s.len() == self.dof), "every slice needs {} entries", self.dof);
+    }
+}
+
+impl Drop for Model {
+    fn drop(&mut self) {
+        // SAFETY: `raw` came from `eomgen_pin_new` and is freed once.
+        unsafe { eomgen_pin_free(self.raw) }
+    }
+}
