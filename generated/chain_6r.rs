@@ -664,7 +664,7 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
 
 /// The Coriolis and centrifugal torques `C(q, q̇) q̇`: N·m (N for prismatic joints).
 ///
-/// Computed in the unrolled Newton–Euler (99 mul, 60 add, 0 div, 5 trig; the Lagrange closed form would take 259 mul, 748 add, 0 div, 5 trig).
+/// Computed in the unrolled Newton–Euler (92 mul, 60 add, 0 div, 5 trig; the Lagrange closed form would take 259 mul, 748 add, 0 div, 5 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -676,48 +676,53 @@ pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
         q[4],
         q[5],
     ]);
-    let t1: f64 = qd[0] * 0.3 * qd[0];
+    let t1: f64 = 0.3 * qd[0] * qd[0];
     let t2: f64 = 0.939_692_620_785_908_4 * c2 + 0.342_020_143_325_668_7 * s2;
     let t3: f64 = 0.939_692_620_785_908_4 * s2 - 0.342_020_143_325_668_7 * c2;
     let w2z: f64 = qd[0] + qd[1];
     let a2y: f64 = t1 * t3;
-    let a2x: f64 = -t1 * t2 - w2z * 0.25 * w2z;
+    let t4: f64 = w2z * w2z;
+    let a2x: f64 = -t1 * t2 - 0.25 * t4;
     let w3z: f64 = -(qd[2] + w2z);
-    let t4: f64 = c3 * a2y - s3 * a2x;
-    let a3x: f64 = c3 * a2x + s3 * a2y - w3z * 0.2 * w3z;
-    let t5: f64 = 0.866_025_403_784_438_7 * c4 - 0.499_999_999_999_999_94 * s4;
-    let t6: f64 = 0.866_025_403_784_438_7 * s4 + 0.499_999_999_999_999_94 * c4;
+    let t5: f64 = c3 * a2y - s3 * a2x;
+    let t6: f64 = w3z * w3z;
+    let a3x: f64 = c3 * a2x + s3 * a2y - 0.2 * t6;
+    let t7: f64 = 0.866_025_403_784_438_7 * c4 - 0.499_999_999_999_999_94 * s4;
+    let t8: f64 = 0.866_025_403_784_438_7 * s4 + 0.499_999_999_999_999_94 * c4;
     let w4z: f64 = qd[3] + w3z;
-    let a4y: f64 = -a3x * t6 - t4 * t5;
-    let a4x: f64 = a3x * t5 - t4 * t6 - w4z * 0.15 * w4z;
-    let t7: f64 = 0.965_925_826_289_068_3 * c5 + 0.258_819_045_102_520_74 * s5;
-    let t8: f64 = 0.965_925_826_289_068_3 * s5 - 0.258_819_045_102_520_74 * c5;
+    let a4y: f64 = -a3x * t8 - t5 * t7;
+    let t9: f64 = w4z * w4z;
+    let a4x: f64 = a3x * t7 - t5 * t8 - 0.15 * t9;
+    let t10: f64 = 0.965_925_826_289_068_3 * c5 + 0.258_819_045_102_520_74 * s5;
+    let t11: f64 = 0.965_925_826_289_068_3 * s5 - 0.258_819_045_102_520_74 * c5;
     let w5z: f64 = -(qd[4] + w4z);
-    let t9: f64 = a4y * t7 - a4x * t8;
-    let a5x: f64 = a4x * t7 + a4y * t8 - w5z * 0.12 * w5z;
-    let t10: f64 = 0.996_194_698_091_745_5 * c6 - 0.087_155_742_747_658_17 * s6;
-    let t11: f64 = 0.996_194_698_091_745_5 * s6 + 0.087_155_742_747_658_17 * c6;
+    let t12: f64 = a4y * t10 - a4x * t11;
+    let t13: f64 = w5z * w5z;
+    let a5x: f64 = a4x * t10 + a4y * t11 - 0.12 * t13;
+    let t14: f64 = 0.996_194_698_091_745_5 * c6 - 0.087_155_742_747_658_17 * s6;
+    let t15: f64 = 0.996_194_698_091_745_5 * s6 + 0.087_155_742_747_658_17 * c6;
     let w6z: f64 = qd[5] + w5z;
-    let a6y: f64 = -a5x * t11 - t9 * t10;
-    let a6x: f64 = a5x * t10 - t9 * t11 - w6z * 0.08 * w6z;
-    let a7x: f64 = a6x - w6z * 0.05 * w6z;
-    let f7x: f64 = 0.2 * (a7x + w6z * 0.025 * w6z);
-    let f6x: f64 = f7x + 0.3456 * (a6x + w6z * 0.04 * w6z);
+    let a6y: f64 = -a5x * t15 - t12 * t14;
+    let t16: f64 = w6z * w6z;
+    let a6x: f64 = a5x * t14 - t12 * t15 - 0.08 * t16;
+    let a7x: f64 = a6x - 0.05 * t16;
+    let f7x: f64 = 0.2 * (a7x + 0.025 * t16);
+    let f6x: f64 = f7x + 0.3456 * (a6x + 0.04 * t16);
     let f6y: f64 = 0.545_600_000_000_000_1 * a6y;
     let cqd6: f64 = 0.034_824_000_000_000_01 * a6y;
-    let f5x: f64 = t10 * f6x - t11 * f6y + 0.5184 * (a5x + w5z * 0.06 * w5z);
-    let f5y: f64 = t11 * f6x + t10 * f6y - 0.5184 * t9;
-    let n5z: f64 = cqd6 + 0.031_103_999_999_999_996 * t9;
+    let f5x: f64 = t14 * f6x - t15 * f6y + 0.5184 * (a5x + 0.06 * t13);
+    let f5y: f64 = t15 * f6x + t14 * f6y - 0.5184 * t12;
+    let n5z: f64 = cqd6 + 0.031_103_999_999_999_996 * t12;
     let cqd5: f64 = -n5z - 0.12 * f5y;
-    let f4x: f64 = t7 * f5x + t8 * f5y + 0.648 * (a4x + w4z * 0.075 * w4z);
-    let f4y: f64 = t8 * f5x - t7 * f5y + 0.648 * a4y;
+    let f4x: f64 = t10 * f5x + t11 * f5y + 0.648 * (a4x + 0.075 * t9);
+    let f4y: f64 = t11 * f5x - t10 * f5y + 0.648 * a4y;
     let n4z: f64 = cqd5 - 0.0486 * a4y;
     let cqd4: f64 = n4z + 0.15 * f4y;
-    let f3x: f64 = t5 * f4x - t6 * f4y + 0.864 * (a3x + w3z * 0.1 * w3z);
-    let f3y: f64 = t6 * f4x + t5 * f4y - 0.864 * t4;
-    let n3z: f64 = cqd4 + 0.0864 * t4;
+    let f3x: f64 = t7 * f4x - t8 * f4y + 0.864 * (a3x + 0.1 * t6);
+    let f3y: f64 = t8 * f4x + t7 * f4y - 0.864 * t5;
+    let n3z: f64 = cqd4 + 0.0864 * t5;
     let cqd3: f64 = -n3z - 0.2 * f3y;
-    let f2x: f64 = c3 * f3x + s3 * f3y + 1.08 * (a2x + w2z * 0.125 * w2z);
+    let f2x: f64 = c3 * f3x + s3 * f3y + 1.08 * (a2x + 0.125 * t4);
     let f2y: f64 = s3 * f3x - c3 * f3y + 1.08 * a2y;
     let n2z: f64 = cqd3 - 0.135 * a2y;
     let n1z: f64 = n2z + 0.25 * f2y;
@@ -773,7 +778,7 @@ pub fn gravity(q: &[f64; DOF]) -> [f64; DOF] {
 ///
 /// Friction is `viscous · q̇ + coulomb · sign(q̇)` per joint, with `sign(0) = 0`.
 ///
-/// Computed in the unrolled Newton–Euler (134 mul, 97 add, 0 div, 6 trig; the Lagrange closed form would take 385 mul, 1111 add, 0 div, 6 trig).
+/// Computed in the unrolled Newton–Euler (127 mul, 97 add, 0 div, 6 trig; the Lagrange closed form would take 385 mul, 1111 add, 0 div, 6 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -790,73 +795,78 @@ pub fn inverse_dynamics(
         q[4],
         q[5],
     ]);
+    let a1x: f64 = 9.81 * (0.984_807_753_012_208 * s1 + 0.173_648_177_666_930_33 * c1)
+        - 0.3 * qd[0] * qd[0];
     let a1y: f64 = 9.81 * (0.984_807_753_012_208 * c1 - 0.173_648_177_666_930_33 * s1)
         + 0.3 * qdd[0];
-    let a1x: f64 = 9.81 * (0.984_807_753_012_208 * s1 + 0.173_648_177_666_930_33 * c1)
-        - qd[0] * 0.3 * qd[0];
     let t1: f64 = 0.939_692_620_785_908_4 * c2 + 0.342_020_143_325_668_7 * s2;
     let t2: f64 = 0.939_692_620_785_908_4 * s2 - 0.342_020_143_325_668_7 * c2;
     let w2z: f64 = qd[0] + qd[1];
     let dw2z: f64 = qdd[0] + qdd[1];
+    let t3: f64 = w2z * w2z;
+    let a2x: f64 = a1x * t1 + a1y * t2 - 0.25 * t3;
     let a2y: f64 = a1y * t1 - a1x * t2 + 0.25 * dw2z;
-    let a2x: f64 = a1x * t1 + a1y * t2 - w2z * 0.25 * w2z;
     let w3z: f64 = -(qd[2] + w2z);
     let dw3z: f64 = -(qdd[2] + dw2z);
+    let t4: f64 = w3z * w3z;
+    let a3x: f64 = c3 * a2x + s3 * a2y - 0.2 * t4;
     let a3y: f64 = -(c3 * a2y - s3 * a2x - 0.2 * dw3z);
-    let a3x: f64 = c3 * a2x + s3 * a2y - w3z * 0.2 * w3z;
-    let t3: f64 = 0.866_025_403_784_438_7 * c4 - 0.499_999_999_999_999_94 * s4;
-    let t4: f64 = 0.866_025_403_784_438_7 * s4 + 0.499_999_999_999_999_94 * c4;
+    let t5: f64 = 0.866_025_403_784_438_7 * c4 - 0.499_999_999_999_999_94 * s4;
+    let t6: f64 = 0.866_025_403_784_438_7 * s4 + 0.499_999_999_999_999_94 * c4;
     let w4z: f64 = qd[3] + w3z;
     let dw4z: f64 = qdd[3] + dw3z;
-    let a4y: f64 = a3y * t3 - a3x * t4 + 0.15 * dw4z;
-    let a4x: f64 = a3x * t3 + a3y * t4 - w4z * 0.15 * w4z;
-    let t5: f64 = 0.965_925_826_289_068_3 * c5 + 0.258_819_045_102_520_74 * s5;
-    let t6: f64 = 0.965_925_826_289_068_3 * s5 - 0.258_819_045_102_520_74 * c5;
+    let t7: f64 = w4z * w4z;
+    let a4x: f64 = a3x * t5 + a3y * t6 - 0.15 * t7;
+    let a4y: f64 = a3y * t5 - a3x * t6 + 0.15 * dw4z;
+    let t8: f64 = 0.965_925_826_289_068_3 * c5 + 0.258_819_045_102_520_74 * s5;
+    let t9: f64 = 0.965_925_826_289_068_3 * s5 - 0.258_819_045_102_520_74 * c5;
     let w5z: f64 = -(qd[4] + w4z);
     let dw5z: f64 = -(qdd[4] + dw4z);
-    let a5y: f64 = -(a4y * t5 - a4x * t6 - 0.12 * dw5z);
-    let a5x: f64 = a4x * t5 + a4y * t6 - w5z * 0.12 * w5z;
-    let t7: f64 = 0.996_194_698_091_745_5 * c6 - 0.087_155_742_747_658_17 * s6;
-    let t8: f64 = 0.996_194_698_091_745_5 * s6 + 0.087_155_742_747_658_17 * c6;
+    let t10: f64 = w5z * w5z;
+    let a5x: f64 = a4x * t8 + a4y * t9 - 0.12 * t10;
+    let a5y: f64 = -(a4y * t8 - a4x * t9 - 0.12 * dw5z);
+    let t11: f64 = 0.996_194_698_091_745_5 * c6 - 0.087_155_742_747_658_17 * s6;
+    let t12: f64 = 0.996_194_698_091_745_5 * s6 + 0.087_155_742_747_658_17 * c6;
     let w6z: f64 = qd[5] + w5z;
     let dw6z: f64 = qdd[5] + dw5z;
-    let a6y: f64 = a5y * t7 - a5x * t8 + 0.08 * dw6z;
-    let a6x: f64 = a5x * t7 + a5y * t8 - w6z * 0.08 * w6z;
+    let t13: f64 = w6z * w6z;
+    let a6x: f64 = a5x * t11 + a5y * t12 - 0.08 * t13;
+    let a6y: f64 = a5y * t11 - a5x * t12 + 0.08 * dw6z;
+    let a7x: f64 = a6x - 0.05 * t13;
     let a7y: f64 = a6y + 0.05 * dw6z;
-    let a7x: f64 = a6x - w6z * 0.05 * w6z;
-    let t9: f64 = a7y - 0.025 * dw6z;
-    let f7x: f64 = 0.2 * (a7x + w6z * 0.025 * w6z);
-    let f7y: f64 = 0.2 * t9;
-    let n7z: f64 = 0.000_056_666_7 * dw6z - 0.005_000_000_000_000_001 * t9;
-    let t10: f64 = a6y - 0.04 * dw6z;
-    let f6x: f64 = f7x + 0.3456 * (a6x + w6z * 0.04 * w6z);
-    let f6y: f64 = f7y + 0.3456 * t10;
-    let n6z: f64 = n7z + 0.010_000_000_000_000_002 * t9 + 0.000_230_4 * dw6z
-        - 0.013_824_000_000_000_001 * t10;
+    let t14: f64 = a7y - 0.025 * dw6z;
+    let f7x: f64 = 0.2 * (a7x + 0.025 * t13);
+    let f7y: f64 = 0.2 * t14;
+    let n7z: f64 = 0.000_056_666_7 * dw6z - 0.005_000_000_000_000_001 * t14;
+    let t15: f64 = a6y - 0.04 * dw6z;
+    let f6x: f64 = f7x + 0.3456 * (a6x + 0.04 * t13);
+    let f6y: f64 = f7y + 0.3456 * t15;
+    let n6z: f64 = n7z + 0.010_000_000_000_000_002 * t14 + 0.000_230_4 * dw6z
+        - 0.013_824_000_000_000_001 * t15;
     let tau6: f64 = n6z + 0.08 * f6y;
-    let t11: f64 = a5y - 0.06 * dw5z;
-    let f5x: f64 = t7 * f6x - t8 * f6y + 0.5184 * (a5x + w5z * 0.06 * w5z);
-    let f5y: f64 = t8 * f6x + t7 * f6y + 0.5184 * t11;
-    let n5z: f64 = tau6 + 0.000_691_2 * dw5z - 0.031_103_999_999_999_996 * t11;
+    let t16: f64 = a5y - 0.06 * dw5z;
+    let f5x: f64 = t11 * f6x - t12 * f6y + 0.5184 * (a5x + 0.06 * t10);
+    let f5y: f64 = t12 * f6x + t11 * f6y + 0.5184 * t16;
+    let n5z: f64 = tau6 + 0.000_691_2 * dw5z - 0.031_103_999_999_999_996 * t16;
     let tau5: f64 = -n5z - 0.12 * f5y;
-    let t12: f64 = a4y - 0.075 * dw4z;
-    let f4x: f64 = t5 * f5x + t6 * f5y + 0.648 * (a4x + w4z * 0.075 * w4z);
-    let f4y: f64 = t6 * f5x - t5 * f5y + 0.648 * t12;
-    let n4z: f64 = tau5 + 0.001_301_4 * dw4z - 0.0486 * t12;
+    let t17: f64 = a4y - 0.075 * dw4z;
+    let f4x: f64 = t8 * f5x + t9 * f5y + 0.648 * (a4x + 0.075 * t7);
+    let f4y: f64 = t9 * f5x - t8 * f5y + 0.648 * t17;
+    let n4z: f64 = tau5 + 0.001_301_4 * dw4z - 0.0486 * t17;
     let tau4: f64 = n4z + 0.15 * f4y;
-    let t13: f64 = a3y - 0.1 * dw3z;
-    let f3x: f64 = t3 * f4x - t4 * f4y + 0.864 * (a3x + w3z * 0.1 * w3z);
-    let f3y: f64 = t4 * f4x + t3 * f4y + 0.864 * t13;
-    let n3z: f64 = tau4 + 0.002_995_2 * dw3z - 0.0864 * t13;
+    let t18: f64 = a3y - 0.1 * dw3z;
+    let f3x: f64 = t5 * f4x - t6 * f4y + 0.864 * (a3x + 0.1 * t4);
+    let f3y: f64 = t6 * f4x + t5 * f4y + 0.864 * t18;
+    let n3z: f64 = tau4 + 0.002_995_2 * dw3z - 0.0864 * t18;
     let tau3: f64 = -n3z - 0.2 * f3y;
-    let t14: f64 = a2y - 0.125 * dw2z;
-    let f2x: f64 = c3 * f3x + s3 * f3y + 1.08 * (a2x + w2z * 0.125 * w2z);
-    let f2y: f64 = s3 * f3x - c3 * f3y + 1.08 * t14;
-    let n2z: f64 = tau3 + 0.005_769 * dw2z - 0.135 * t14;
+    let t19: f64 = a2y - 0.125 * dw2z;
+    let f2x: f64 = c3 * f3x + s3 * f3y + 1.08 * (a2x + 0.125 * t3);
+    let f2y: f64 = s3 * f3x - c3 * f3y + 1.08 * t19;
+    let n2z: f64 = tau3 + 0.005_769 * dw2z - 0.135 * t19;
     let tau2: f64 = n2z + 0.25 * f2y;
-    let t15: f64 = a1y - 0.15 * qdd[0];
-    let f1y: f64 = t2 * f2x + t1 * f2y + 1.296 * t15;
-    let n1z: f64 = tau2 + 0.009_892_8 * qdd[0] - 0.1944 * t15;
+    let t20: f64 = a1y - 0.15 * qdd[0];
+    let f1y: f64 = t2 * f2x + t1 * f2y + 1.296 * t20;
+    let n1z: f64 = tau2 + 0.009_892_8 * qdd[0] - 0.1944 * t20;
     let tau1: f64 = n1z + 0.3 * f1y;
     [tau1, tau2, tau3, tau4, tau5, tau6]
 }
@@ -865,7 +875,7 @@ pub fn inverse_dynamics(
 /// `LDLᵀ` factorisation of `M`. `M` is positive definite for every valid description (each joint moves a body
 /// with mass or inertia, or has armature), so the pivots `d` are positive and the divisions safe.
 ///
-/// Computed in the unrolled Newton–Euler (328 mul, 433 add, 6 div, 6 trig; the Lagrange closed form would take 470 mul, 1146 add, 6 div, 6 trig).
+/// Computed in the unrolled Newton–Euler (321 mul, 433 add, 6 div, 6 trig; the Lagrange closed form would take 470 mul, 1146 add, 6 div, 6 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -999,48 +1009,53 @@ pub fn forward_dynamics(
     let t47: f64 = 0.984_807_753_012_208 * c1 - 0.173_648_177_666_930_33 * s1;
     let a1y: f64 = 9.81 * t47;
     let a1x: f64 = 9.81 * (0.984_807_753_012_208 * s1 + 0.173_648_177_666_930_33 * c1)
-        - qd[0] * 0.3 * qd[0];
+        - 0.3 * qd[0] * qd[0];
     let t48: f64 = 0.939_692_620_785_908_4 * c2 + 0.342_020_143_325_668_7 * s2;
     let t49: f64 = 0.939_692_620_785_908_4 * s2 - 0.342_020_143_325_668_7 * c2;
     let w2z: f64 = qd[0] + qd[1];
     let a2y: f64 = a1y * t48 - a1x * t49;
-    let a2x: f64 = a1x * t48 + a1y * t49 - w2z * 0.25 * w2z;
+    let t50: f64 = w2z * w2z;
+    let a2x: f64 = a1x * t48 + a1y * t49 - 0.25 * t50;
     let w3z: f64 = -(qd[2] + w2z);
-    let t50: f64 = c3 * a2y - s3 * a2x;
-    let a3x: f64 = c3 * a2x + s3 * a2y - w3z * 0.2 * w3z;
-    let t51: f64 = 0.866_025_403_784_438_7 * c4 - 0.499_999_999_999_999_94 * s4;
-    let t52: f64 = 0.866_025_403_784_438_7 * s4 + 0.499_999_999_999_999_94 * c4;
+    let t51: f64 = c3 * a2y - s3 * a2x;
+    let t52: f64 = w3z * w3z;
+    let a3x: f64 = c3 * a2x + s3 * a2y - 0.2 * t52;
+    let t53: f64 = 0.866_025_403_784_438_7 * c4 - 0.499_999_999_999_999_94 * s4;
+    let t54: f64 = 0.866_025_403_784_438_7 * s4 + 0.499_999_999_999_999_94 * c4;
     let w4z: f64 = qd[3] + w3z;
-    let a4y: f64 = -a3x * t52 - t50 * t51;
-    let a4x: f64 = a3x * t51 - t50 * t52 - w4z * 0.15 * w4z;
-    let t53: f64 = 0.965_925_826_289_068_3 * c5 + 0.258_819_045_102_520_74 * s5;
-    let t54: f64 = 0.965_925_826_289_068_3 * s5 - 0.258_819_045_102_520_74 * c5;
+    let a4y: f64 = -a3x * t54 - t51 * t53;
+    let t55: f64 = w4z * w4z;
+    let a4x: f64 = a3x * t53 - t51 * t54 - 0.15 * t55;
+    let t56: f64 = 0.965_925_826_289_068_3 * c5 + 0.258_819_045_102_520_74 * s5;
+    let t57: f64 = 0.965_925_826_289_068_3 * s5 - 0.258_819_045_102_520_74 * c5;
     let w5z: f64 = -(qd[4] + w4z);
-    let t55: f64 = a4y * t53 - a4x * t54;
-    let a5x: f64 = a4x * t53 + a4y * t54 - w5z * 0.12 * w5z;
-    let t56: f64 = 0.996_194_698_091_745_5 * c6 - 0.087_155_742_747_658_17 * s6;
-    let t57: f64 = 0.996_194_698_091_745_5 * s6 + 0.087_155_742_747_658_17 * c6;
+    let t58: f64 = a4y * t56 - a4x * t57;
+    let t59: f64 = w5z * w5z;
+    let a5x: f64 = a4x * t56 + a4y * t57 - 0.12 * t59;
+    let t60: f64 = 0.996_194_698_091_745_5 * c6 - 0.087_155_742_747_658_17 * s6;
+    let t61: f64 = 0.996_194_698_091_745_5 * s6 + 0.087_155_742_747_658_17 * c6;
     let w6z: f64 = qd[5] + w5z;
-    let a6y: f64 = -a5x * t57 - t55 * t56;
-    let a6x: f64 = a5x * t56 - t55 * t57 - w6z * 0.08 * w6z;
-    let a7x: f64 = a6x - w6z * 0.05 * w6z;
-    let f7x: f64 = 0.2 * (a7x + w6z * 0.025 * w6z);
-    let f6x: f64 = f7x + 0.3456 * (a6x + w6z * 0.04 * w6z);
+    let a6y: f64 = -a5x * t61 - t58 * t60;
+    let t62: f64 = w6z * w6z;
+    let a6x: f64 = a5x * t60 - t58 * t61 - 0.08 * t62;
+    let a7x: f64 = a6x - 0.05 * t62;
+    let f7x: f64 = 0.2 * (a7x + 0.025 * t62);
+    let f6x: f64 = f7x + 0.3456 * (a6x + 0.04 * t62);
     let f6y: f64 = 0.545_600_000_000_000_1 * a6y;
     let tau6: f64 = 0.034_824_000_000_000_01 * a6y;
-    let f5x: f64 = t56 * f6x - t57 * f6y + 0.5184 * (a5x + w5z * 0.06 * w5z);
-    let f5y: f64 = t57 * f6x + t56 * f6y - 0.5184 * t55;
-    let n5z: f64 = tau6 + 0.031_103_999_999_999_996 * t55;
+    let f5x: f64 = t60 * f6x - t61 * f6y + 0.5184 * (a5x + 0.06 * t59);
+    let f5y: f64 = t61 * f6x + t60 * f6y - 0.5184 * t58;
+    let n5z: f64 = tau6 + 0.031_103_999_999_999_996 * t58;
     let tau5: f64 = -n5z - 0.12 * f5y;
-    let f4x: f64 = t53 * f5x + t54 * f5y + 0.648 * (a4x + w4z * 0.075 * w4z);
-    let f4y: f64 = t54 * f5x - t53 * f5y + 0.648 * a4y;
+    let f4x: f64 = t56 * f5x + t57 * f5y + 0.648 * (a4x + 0.075 * t55);
+    let f4y: f64 = t57 * f5x - t56 * f5y + 0.648 * a4y;
     let n4z: f64 = tau5 - 0.0486 * a4y;
     let tau4: f64 = n4z + 0.15 * f4y;
-    let f3x: f64 = t51 * f4x - t52 * f4y + 0.864 * (a3x + w3z * 0.1 * w3z);
-    let f3y: f64 = t52 * f4x + t51 * f4y - 0.864 * t50;
-    let n3z: f64 = tau4 + 0.0864 * t50;
+    let f3x: f64 = t53 * f4x - t54 * f4y + 0.864 * (a3x + 0.1 * t52);
+    let f3y: f64 = t54 * f4x + t53 * f4y - 0.864 * t51;
+    let n3z: f64 = tau4 + 0.0864 * t51;
     let tau3: f64 = -n3z - 0.2 * f3y;
-    let f2x: f64 = c3 * f3x + s3 * f3y + 1.08 * (a2x + w2z * 0.125 * w2z);
+    let f2x: f64 = c3 * f3x + s3 * f3y + 1.08 * (a2x + 0.125 * t50);
     let f2y: f64 = s3 * f3x - c3 * f3y + 1.08 * a2y;
     let n2z: f64 = tau3 - 0.135 * a2y;
     let tau2: f64 = n2z + 0.25 * f2y;

@@ -119,7 +119,7 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
 
 /// The Coriolis and centrifugal torques `C(q, q̇) q̇`: N·m (N for prismatic joints).
 ///
-/// Computed in the Lagrange closed form (7 mul, 1 add, 0 div, 1 trig; the unrolled Newton–Euler would take 17 mul, 7 add, 0 div, 1 trig).
+/// Computed in the Lagrange closed form (7 mul, 1 add, 0 div, 1 trig; the unrolled Newton–Euler would take 15 mul, 7 add, 0 div, 1 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -147,7 +147,7 @@ pub fn gravity(q: &[f64; DOF]) -> [f64; DOF] {
 ///
 /// Friction is `viscous · q̇ + coulomb · sign(q̇)` per joint, with `sign(0) = 0`.
 ///
-/// Computed in the Lagrange closed form (17 mul, 11 add, 0 div, 2 trig; the unrolled Newton–Euler would take 34 mul, 24 add, 0 div, 2 trig).
+/// Computed in the Lagrange closed form (17 mul, 11 add, 0 div, 2 trig; the unrolled Newton–Euler would take 32 mul, 24 add, 0 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -175,7 +175,7 @@ pub fn inverse_dynamics(
 /// `LDLᵀ` factorisation of `M`. `M` is positive definite for every valid description (each joint moves a body
 /// with mass or inertia, or has armature), so the pivots `d` are positive and the divisions safe.
 ///
-/// Computed in the Lagrange closed form (20 mul, 12 add, 2 div, 2 trig; the unrolled Newton–Euler would take 32 mul, 19 add, 2 div, 2 trig).
+/// Computed in the Lagrange closed form (20 mul, 12 add, 2 div, 2 trig; the unrolled Newton–Euler would take 30 mul, 19 add, 2 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]

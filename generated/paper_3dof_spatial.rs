@@ -226,7 +226,7 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
 
 /// The Coriolis and centrifugal torques `C(q, q̇) q̇`: N·m (N for prismatic joints).
 ///
-/// Computed in the unrolled Newton–Euler (87 mul, 51 add, 0 div, 2 trig).
+/// Computed in the unrolled Newton–Euler (77 mul, 45 add, 0 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -240,49 +240,45 @@ pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
     let w2y: f64 = c2 * qd[0];
     let dw2x: f64 = qd[1] * w2y;
     let t1: f64 = qd[1] * w2x;
-    let t2: f64 = 0.13 * qd[1];
-    let t3: f64 = 0.13 * w2y;
-    let a2x: f64 = -w2y * t3 - qd[1] * t2;
-    let a2y: f64 = w2x * t3;
-    let a2z: f64 = 0.13 * t1 + w2x * t2;
+    let t2: f64 = w2x * w2y;
+    let t3: f64 = 0.13 * (w2y * w2y + qd[1] * qd[1]);
+    let a2y: f64 = 0.13 * t2;
+    let a2z: f64 = 0.26 * t1;
     let w3x: f64 = c3 * w2x + s3 * w2y;
     let w3y: f64 = c3 * w2y - s3 * w2x;
     let w3z: f64 = qd[1] + qd[2];
     let dw3x: f64 = c3 * dw2x - s3 * t1 + qd[2] * w3y;
     let dw3y: f64 = -s3 * dw2x - c3 * t1 - qd[2] * w3x;
-    let t4: f64 = 0.132 * w3z;
-    let t5: f64 = 0.132 * w3y;
-    let a3x: f64 = c3 * a2x + s3 * a2y - w3y * t5 - w3z * t4;
-    let a3y: f64 = c3 * a2y - s3 * a2x + w3x * t5;
-    let a3z: f64 = w3x * t4 + a2z - 0.132 * dw3y;
-    let t6: f64 = 0.066 * w3z;
-    let t7: f64 = 0.066 * w3y;
-    let t8: f64 = a3y - w3x * t7;
-    let t9: f64 = a3z + 0.066 * dw3y - w3x * t6;
-    let f3x: f64 = 0.01693 * (a3x + w3y * t7 + w3z * t6);
-    let f3y: f64 = 0.01693 * t8;
-    let f3z: f64 = 0.01693 * t9;
-    let t10: f64 = 0.000_000_818_283_333_333_333_3 * w3x;
-    let t11: f64 = 0.000_024_991_501_666_666_682 * w3y;
-    let t12: f64 = 0.000_024_991_501_666_666_682 * w3z;
-    let n3x: f64 = 0.000_000_818_283_333_333_333_3 * dw3x + w3y * t12 - w3z * t11;
-    let n3y: f64 = 0.000_024_991_501_666_666_682 * dw3y + w3z * t10 - w3x * t12
-        + 0.001_117_38 * t9;
-    let n3z: f64 = w3x * t11 - w3y * t10 - 0.001_117_38 * t8;
-    let t13: f64 = n3y - 0.002_234_76 * t9;
-    let cqd3: f64 = n3z + 0.002_234_76 * t8;
-    let t14: f64 = a2y - w2x * 0.065 * w2y;
-    let t15: f64 = a2z - 0.065 * t1 - w2x * 0.065 * qd[1];
-    let t16: f64 = 0.000_001_187_253_333_333_333_4 * w2x;
-    let t17: f64 = 0.000_026_056_293_333_333_34 * w2y;
-    let t18: f64 = 0.000_026_056_293_333_333_34 * qd[1];
-    let f2y: f64 = s3 * f3x + c3 * f3y + 0.01808 * t14;
-    let f2z: f64 = f3z + 0.01808 * t15;
-    let n2x: f64 = c3 * n3x - s3 * t13 + 0.000_001_187_253_333_333_333_4 * dw2x
-        + w2y * t18 - qd[1] * t17;
-    let n2y: f64 = s3 * n3x + c3 * t13 + qd[1] * t16 - w2x * t18
-        - 0.000_026_056_293_333_333_34 * t1 + 0.001_175_2 * t15;
-    let n2z: f64 = cqd3 + w2x * t17 - w2y * t16 - 0.001_175_2 * t14;
+    let t4: f64 = w3y * w3y + w3z * w3z;
+    let t5: f64 = w3x * w3y;
+    let t6: f64 = w3x * w3z - dw3y;
+    let a3x: f64 = s3 * a2y - c3 * t3 - 0.132 * t4;
+    let a3y: f64 = s3 * t3 + c3 * a2y + 0.132 * t5;
+    let a3z: f64 = a2z + 0.132 * t6;
+    let t7: f64 = a3y - 0.066 * t5;
+    let t8: f64 = a3z - 0.066 * t6;
+    let f3x: f64 = 0.01693 * (a3x + 0.066 * t4);
+    let f3y: f64 = 0.01693 * t7;
+    let f3z: f64 = 0.01693 * t8;
+    let t9: f64 = 0.000_000_818_283_333_333_333_3 * w3x;
+    let t10: f64 = 0.000_024_991_501_666_666_682 * w3y;
+    let t11: f64 = 0.000_024_991_501_666_666_682 * w3z;
+    let n3x: f64 = 0.000_000_818_283_333_333_333_3 * dw3x + w3y * t11 - w3z * t10;
+    let n3y: f64 = 0.000_024_991_501_666_666_682 * dw3y + w3z * t9 - w3x * t11
+        + 0.001_117_38 * t8;
+    let n3z: f64 = w3x * t10 - w3y * t9 - 0.001_117_38 * t7;
+    let t12: f64 = n3y - 0.002_234_76 * t8;
+    let cqd3: f64 = n3z + 0.002_234_76 * t7;
+    let t13: f64 = 0.000_001_187_253_333_333_333_4 * w2x;
+    let t14: f64 = 0.000_026_056_293_333_333_34 * w2y;
+    let t15: f64 = 0.000_026_056_293_333_333_34 * qd[1];
+    let f2y: f64 = s3 * f3x + c3 * f3y + 0.001_175_2 * t2;
+    let f2z: f64 = f3z + 0.002_350_4 * t1;
+    let n2x: f64 = c3 * n3x - s3 * t12 + 0.000_001_187_253_333_333_333_4 * dw2x
+        + w2y * t15 - qd[1] * t14;
+    let n2y: f64 = s3 * n3x + c3 * t12 + qd[1] * t13 - w2x * t15
+        - 0.000_026_056_293_333_333_34 * t1 + 0.000_152_776 * t1;
+    let n2z: f64 = cqd3 + w2x * t14 - w2y * t13 - 0.000_076_388 * t2;
     let n1z: f64 = n2z + 0.13 * f2y;
     let n1y: f64 = s2 * n2x + c2 * (n2y - 0.13 * f2z);
     [n1y, n1z, cqd3]
@@ -313,7 +309,7 @@ pub fn gravity(q: &[f64; DOF]) -> [f64; DOF] {
 ///
 /// Friction is `viscous · q̇ + coulomb · sign(q̇)` per joint, with `sign(0) = 0`.
 ///
-/// Computed in the unrolled Newton–Euler (97 mul, 62 add, 0 div, 2 trig).
+/// Computed in the unrolled Newton–Euler (84 mul, 56 add, 0 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -329,29 +325,29 @@ pub fn inverse_dynamics(
     let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
     let w2x: f64 = s2 * qd[0];
     let w2y: f64 = c2 * qd[0];
+    let t1: f64 = qd[1] * w2x;
     let dw2x: f64 = s2 * qdd[0] + qd[1] * w2y;
-    let dw2y: f64 = c2 * qdd[0] - qd[1] * w2x;
-    let t1: f64 = 0.13 * qd[1];
-    let t2: f64 = 0.13 * w2y;
-    let a2x: f64 = 9.81 * s2 - w2y * t2 - qd[1] * t1;
-    let a2y: f64 = w2x * t2 + 9.81 * c2 + 0.13 * qdd[1];
-    let a2z: f64 = w2x * t1 - 0.13 * dw2y;
+    let dw2y: f64 = c2 * qdd[0] - t1;
+    let t2: f64 = qdd[1] + w2x * w2y;
+    let t3: f64 = t1 - dw2y;
+    let a2x: f64 = 9.81 * s2 - 0.13 * (w2y * w2y + qd[1] * qd[1]);
+    let a2y: f64 = 9.81 * c2 + 0.13 * t2;
+    let a2z: f64 = 0.13 * t3;
     let w3x: f64 = c3 * w2x + s3 * w2y;
     let w3y: f64 = c3 * w2y - s3 * w2x;
     let w3z: f64 = qd[1] + qd[2];
     let dw3x: f64 = c3 * dw2x + s3 * dw2y + qd[2] * w3y;
     let dw3y: f64 = c3 * dw2y - s3 * dw2x - qd[2] * w3x;
     let dw3z: f64 = qdd[1] + qdd[2];
-    let t3: f64 = 0.132 * w3z;
-    let t4: f64 = 0.132 * w3y;
-    let a3x: f64 = c3 * a2x + s3 * a2y - w3y * t4 - w3z * t3;
-    let a3y: f64 = w3x * t4 + c3 * a2y - s3 * a2x + 0.132 * dw3z;
-    let a3z: f64 = w3x * t3 + a2z - 0.132 * dw3y;
-    let t5: f64 = 0.066 * w3z;
-    let t6: f64 = 0.066 * w3y;
-    let t7: f64 = a3y - 0.066 * dw3z - w3x * t6;
-    let t8: f64 = a3z + 0.066 * dw3y - w3x * t5;
-    let f3x: f64 = 0.01693 * (a3x + w3y * t6 + w3z * t5);
+    let t4: f64 = w3y * w3y + w3z * w3z;
+    let t5: f64 = dw3z + w3x * w3y;
+    let t6: f64 = w3x * w3z - dw3y;
+    let a3x: f64 = c3 * a2x + s3 * a2y - 0.132 * t4;
+    let a3y: f64 = c3 * a2y - s3 * a2x + 0.132 * t5;
+    let a3z: f64 = a2z + 0.132 * t6;
+    let t7: f64 = a3y - 0.066 * t5;
+    let t8: f64 = a3z - 0.066 * t6;
+    let f3x: f64 = 0.01693 * (a3x + 0.066 * t4);
     let f3y: f64 = 0.01693 * t7;
     let f3z: f64 = 0.01693 * t8;
     let t9: f64 = 0.000_000_818_283_333_333_333_3 * w3x;
@@ -364,18 +360,17 @@ pub fn inverse_dynamics(
         - 0.001_117_38 * t7;
     let t12: f64 = n3y - 0.002_234_76 * t8;
     let tau3: f64 = n3z + 0.002_234_76 * t7;
-    let t13: f64 = a2y - 0.065 * qdd[1] - w2x * 0.065 * w2y;
-    let t14: f64 = a2z + 0.065 * dw2y - w2x * 0.065 * qd[1];
-    let t15: f64 = 0.000_001_187_253_333_333_333_4 * w2x;
-    let t16: f64 = 0.000_026_056_293_333_333_34 * w2y;
-    let t17: f64 = 0.000_026_056_293_333_333_34 * qd[1];
+    let t13: f64 = a2y - 0.065 * t2;
+    let t14: f64 = 0.000_001_187_253_333_333_333_4 * w2x;
+    let t15: f64 = 0.000_026_056_293_333_333_34 * w2y;
+    let t16: f64 = 0.000_026_056_293_333_333_34 * qd[1];
     let f2y: f64 = s3 * f3x + c3 * f3y + 0.01808 * t13;
-    let f2z: f64 = f3z + 0.01808 * t14;
+    let f2z: f64 = f3z + 0.001_175_2 * t3;
     let n2x: f64 = c3 * n3x - s3 * t12 + 0.000_001_187_253_333_333_333_4 * dw2x
-        + w2y * t17 - qd[1] * t16;
+        + w2y * t16 - qd[1] * t15;
     let n2y: f64 = s3 * n3x + c3 * t12 + 0.000_026_056_293_333_333_34 * dw2y
-        + qd[1] * t15 - w2x * t17 + 0.001_175_2 * t14;
-    let n2z: f64 = tau3 + 0.000_026_056_293_333_333_34 * qdd[1] + w2x * t16 - w2y * t15
+        + qd[1] * t14 - w2x * t16 + 0.000_076_388 * t3;
+    let n2z: f64 = tau3 + 0.000_026_056_293_333_333_34 * qdd[1] + w2x * t15 - w2y * t14
         - 0.001_175_2 * t13;
     let n1z: f64 = n2z + 0.13 * f2y;
     let n1y: f64 = s2 * n2x + c2 * (n2y - 0.13 * f2z);
@@ -386,9 +381,9 @@ pub fn inverse_dynamics(
 /// `LDLᵀ` factorisation of `M`. `M` is positive definite for every valid description (each joint moves a body
 /// with mass or inertia, or has armature), so the pivots `d` are positive and the divisions safe.
 ///
-/// Computed by an unrolled recursion (118 mul, 78 add, 3 div, 2 trig).
+/// Computed by an unrolled recursion (109 mul, 73 add, 3 div, 2 trig).
 ///
-/// Computed in the unrolled Newton–Euler (118 mul, 78 add, 3 div, 2 trig).
+/// Computed in the unrolled Newton–Euler (109 mul, 73 add, 3 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -422,49 +417,46 @@ pub fn forward_dynamics(
     let w2y: f64 = c2 * qd[0];
     let dw2x: f64 = qd[1] * w2y;
     let t8: f64 = qd[1] * w2x;
-    let t9: f64 = 0.13 * qd[1];
-    let t10: f64 = 0.13 * w2y;
-    let a2x: f64 = 9.81 * s2 - w2y * t10 - qd[1] * t9;
-    let a2y: f64 = 9.81 * c2 + w2x * t10;
-    let a2z: f64 = 0.13 * t8 + w2x * t9;
+    let t9: f64 = w2x * w2y;
+    let a2x: f64 = 9.81 * s2 - 0.13 * (w2y * w2y + qd[1] * qd[1]);
+    let a2y: f64 = 9.81 * c2 + 0.13 * t9;
+    let a2z: f64 = 0.26 * t8;
     let w3x: f64 = c3 * w2x + s3 * w2y;
     let w3y: f64 = c3 * w2y - s3 * w2x;
     let w3z: f64 = qd[1] + qd[2];
     let dw3x: f64 = c3 * dw2x - s3 * t8 + qd[2] * w3y;
     let dw3y: f64 = -s3 * dw2x - c3 * t8 - qd[2] * w3x;
-    let t11: f64 = 0.132 * w3z;
-    let t12: f64 = 0.132 * w3y;
-    let a3x: f64 = c3 * a2x + s3 * a2y - w3y * t12 - w3z * t11;
-    let a3y: f64 = c3 * a2y - s3 * a2x + w3x * t12;
-    let a3z: f64 = w3x * t11 + a2z - 0.132 * dw3y;
-    let t13: f64 = 0.066 * w3z;
-    let t14: f64 = 0.066 * w3y;
-    let t15: f64 = a3y - w3x * t14;
-    let t16: f64 = a3z + 0.066 * dw3y - w3x * t13;
-    let f3x: f64 = 0.01693 * (a3x + w3y * t14 + w3z * t13);
-    let f3y: f64 = 0.01693 * t15;
-    let f3z: f64 = 0.01693 * t16;
-    let t17: f64 = 0.000_000_818_283_333_333_333_3 * w3x;
-    let t18: f64 = 0.000_024_991_501_666_666_682 * w3y;
-    let t19: f64 = 0.000_024_991_501_666_666_682 * w3z;
-    let n3x: f64 = 0.000_000_818_283_333_333_333_3 * dw3x + w3y * t19 - w3z * t18;
-    let n3y: f64 = 0.000_024_991_501_666_666_682 * dw3y + w3z * t17 - w3x * t19
-        + 0.001_117_38 * t16;
-    let n3z: f64 = w3x * t18 - w3y * t17 - 0.001_117_38 * t15;
-    let t20: f64 = n3y - 0.002_234_76 * t16;
-    let tau3: f64 = n3z + 0.002_234_76 * t15;
-    let t21: f64 = a2y - w2x * 0.065 * w2y;
-    let t22: f64 = a2z - 0.065 * t8 - w2x * 0.065 * qd[1];
-    let t23: f64 = 0.000_001_187_253_333_333_333_4 * w2x;
-    let t24: f64 = 0.000_026_056_293_333_333_34 * w2y;
-    let t25: f64 = 0.000_026_056_293_333_333_34 * qd[1];
-    let f2y: f64 = s3 * f3x + c3 * f3y + 0.01808 * t21;
-    let f2z: f64 = f3z + 0.01808 * t22;
-    let n2x: f64 = c3 * n3x - s3 * t20 + 0.000_001_187_253_333_333_333_4 * dw2x
-        + w2y * t25 - qd[1] * t24;
-    let n2y: f64 = s3 * n3x + c3 * t20 + qd[1] * t23 - w2x * t25
-        - 0.000_026_056_293_333_333_34 * t8 + 0.001_175_2 * t22;
-    let n2z: f64 = tau3 + w2x * t24 - w2y * t23 - 0.001_175_2 * t21;
+    let t10: f64 = w3y * w3y + w3z * w3z;
+    let t11: f64 = w3x * w3y;
+    let t12: f64 = w3x * w3z - dw3y;
+    let a3x: f64 = c3 * a2x + s3 * a2y - 0.132 * t10;
+    let a3y: f64 = c3 * a2y - s3 * a2x + 0.132 * t11;
+    let a3z: f64 = a2z + 0.132 * t12;
+    let t13: f64 = a3y - 0.066 * t11;
+    let t14: f64 = a3z - 0.066 * t12;
+    let f3x: f64 = 0.01693 * (a3x + 0.066 * t10);
+    let f3y: f64 = 0.01693 * t13;
+    let f3z: f64 = 0.01693 * t14;
+    let t15: f64 = 0.000_000_818_283_333_333_333_3 * w3x;
+    let t16: f64 = 0.000_024_991_501_666_666_682 * w3y;
+    let t17: f64 = 0.000_024_991_501_666_666_682 * w3z;
+    let n3x: f64 = 0.000_000_818_283_333_333_333_3 * dw3x + w3y * t17 - w3z * t16;
+    let n3y: f64 = 0.000_024_991_501_666_666_682 * dw3y + w3z * t15 - w3x * t17
+        + 0.001_117_38 * t14;
+    let n3z: f64 = w3x * t16 - w3y * t15 - 0.001_117_38 * t13;
+    let t18: f64 = n3y - 0.002_234_76 * t14;
+    let tau3: f64 = n3z + 0.002_234_76 * t13;
+    let t19: f64 = a2y - 0.065 * t9;
+    let t20: f64 = 0.000_001_187_253_333_333_333_4 * w2x;
+    let t21: f64 = 0.000_026_056_293_333_333_34 * w2y;
+    let t22: f64 = 0.000_026_056_293_333_333_34 * qd[1];
+    let f2y: f64 = s3 * f3x + c3 * f3y + 0.01808 * t19;
+    let f2z: f64 = f3z + 0.002_350_4 * t8;
+    let n2x: f64 = c3 * n3x - s3 * t18 + 0.000_001_187_253_333_333_333_4 * dw2x
+        + w2y * t22 - qd[1] * t21;
+    let n2y: f64 = s3 * n3x + c3 * t18 + qd[1] * t20 - w2x * t22
+        - 0.000_026_056_293_333_333_34 * t8 + 0.000_152_776 * t8;
+    let n2z: f64 = tau3 + w2x * t21 - w2y * t20 - 0.001_175_2 * t19;
     let n1z: f64 = n2z + 0.13 * f2y;
     let n1y: f64 = s2 * n2x + c2 * (n2y - 0.13 * f2z);
     let inv_d1: f64 = 1.0 / m11;

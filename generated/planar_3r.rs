@@ -157,27 +157,34 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
 
 /// The Coriolis and centrifugal torques `C(q, q̇) q̇`: N·m (N for prismatic joints).
 ///
-/// Computed in the Lagrange closed form (33 mul, 17 add, 0 div, 2 trig; the unrolled Newton–Euler would take 32 mul, 18 add, 0 div, 2 trig).
+/// Computed in the unrolled Newton–Euler (29 mul, 18 add, 0 div, 2 trig; the Lagrange closed form would take 33 mul, 17 add, 0 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
 pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
     let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
-    let s23: f64 = s2 * c3 + c2 * s3;
-    let t1: f64 = -0.249 * qd[0];
-    let t2: f64 = -0.1992 * qd[0];
-    let t3: f64 = -0.0996 * qd[2];
-    let cqd1: f64 = qd[1]
-        * (s23 * (t1 - 0.249 * qd[2] - 0.1245 * qd[1])
-            + s2 * (-0.820_000_000_000_000_1 * qd[0] - 0.410_000_000_000_000_03 * qd[1])
-            - 0.1992 * s3 * qd[2])
-        + qd[2] * (s3 * (t2 + t3) + s23 * (t1 - 0.1245 * qd[2]));
-    let t4: f64 = 0.1992 * qd[1];
-    let cqd2: f64 = s3 * qd[2] * (t2 + t3 - t4)
-        + qd[0] * qd[0] * (0.410_000_000_000_000_03 * s2 + 0.1245 * s23);
-    let cqd3: f64 = s3 * (qd[0] * (t4 + 0.0996 * qd[0]) + 0.0996 * qd[1] * qd[1])
-        + 0.1245 * s23 * qd[0] * qd[0];
-    [cqd1, cqd2, cqd3]
+    let t1: f64 = 0.5 * qd[0] * qd[0];
+    let w2z: f64 = qd[0] + qd[1];
+    let a2x: f64 = -c2 * t1;
+    let a2y: f64 = s2 * t1;
+    let t2: f64 = w2z * w2z;
+    let t3: f64 = a2x - 0.4 * t2;
+    let w3z: f64 = qd[2] + w2z;
+    let a3x: f64 = c3 * t3 + s3 * a2y;
+    let a3y: f64 = c3 * a2y - s3 * t3;
+    let t4: f64 = w3z * w3z;
+    let a4x: f64 = a3x - 0.3 * t4;
+    let f4x: f64 = 0.3 * (a4x - 0.03 * t4);
+    let f3x: f64 = f4x + a3x - 0.15 * t4;
+    let f3y: f64 = 1.3 * a3y;
+    let n3z: f64 = 0.249 * a3y;
+    let t5: f64 = s3 * f3x + c3 * f3y;
+    let f2x: f64 = c3 * f3x - s3 * f3y + 1.5 * (a2x - 0.2 * t2);
+    let f2y: f64 = t5 + 1.5 * a2y;
+    let n2z: f64 = n3z + 0.4 * t5 + 0.300_000_000_000_000_04 * a2y;
+    let f1y: f64 = s2 * f2x + c2 * f2y;
+    let n1z: f64 = n2z + 0.5 * f1y;
+    [n1z, n2z, n3z]
 }
 
 /// The gravity torques `g(q) = ∂V/∂q`: N·m (N for prismatic joints).
@@ -200,7 +207,7 @@ pub fn gravity(q: &[f64; DOF]) -> [f64; DOF] {
 ///
 /// Friction is `viscous · q̇ + coulomb · sign(q̇)` per joint, with `sign(0) = 0`.
 ///
-/// Computed in the unrolled Newton–Euler (59 mul, 47 add, 0 div, 3 trig; the Lagrange closed form would take 65 mul, 52 add, 0 div, 3 trig).
+/// Computed in the unrolled Newton–Euler (56 mul, 47 add, 0 div, 3 trig; the Lagrange closed form would take 65 mul, 52 add, 0 div, 3 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -212,33 +219,35 @@ pub fn inverse_dynamics(
     let ([s1, s2, s3], [c1, c2, c3]) = Real::sin_cos_array([q[0], q[1], q[2]]);
     let a1x: f64 = 9.81 * s1;
     let a1y: f64 = 9.81 * c1;
-    let t1: f64 = a1y + 0.5 * qdd[0];
-    let t2: f64 = a1x - qd[0] * 0.5 * qd[0];
+    let t1: f64 = a1x - 0.5 * qd[0] * qd[0];
+    let t2: f64 = a1y + 0.5 * qdd[0];
     let w2z: f64 = qd[0] + qd[1];
     let dw2z: f64 = qdd[0] + qdd[1];
-    let a2x: f64 = c2 * t2 + s2 * t1;
-    let a2y: f64 = c2 * t1 - s2 * t2;
-    let t3: f64 = a2y + 0.4 * dw2z;
-    let t4: f64 = a2x - w2z * 0.4 * w2z;
+    let a2x: f64 = c2 * t1 + s2 * t2;
+    let a2y: f64 = c2 * t2 - s2 * t1;
+    let t3: f64 = w2z * w2z;
+    let t4: f64 = a2x - 0.4 * t3;
+    let t5: f64 = a2y + 0.4 * dw2z;
     let w3z: f64 = qd[2] + w2z;
     let dw3z: f64 = qdd[2] + dw2z;
-    let a3x: f64 = c3 * t4 + s3 * t3;
-    let a3y: f64 = c3 * t3 - s3 * t4;
+    let a3x: f64 = c3 * t4 + s3 * t5;
+    let a3y: f64 = c3 * t5 - s3 * t4;
+    let t6: f64 = w3z * w3z;
+    let a4x: f64 = a3x - 0.3 * t6;
     let a4y: f64 = a3y + 0.3 * dw3z;
-    let a4x: f64 = a3x - w3z * 0.3 * w3z;
-    let t5: f64 = a4y + 0.03 * dw3z;
-    let f4x: f64 = 0.3 * (a4x - w3z * 0.03 * w3z);
-    let f4y: f64 = 0.3 * t5;
-    let n4z: f64 = 0.00013 * dw3z + 0.009 * t5;
-    let t6: f64 = a3y + 0.15 * dw3z;
-    let f3x: f64 = f4x + a3x - w3z * 0.15 * w3z;
-    let f3y: f64 = f4y + t6;
-    let n3z: f64 = n4z + 0.09 * t5 + 0.007_708_33 * dw3z + 0.15 * t6;
-    let t7: f64 = s3 * f3x + c3 * f3y;
-    let t8: f64 = a2y + 0.2 * dw2z;
-    let f2x: f64 = c3 * f3x - s3 * f3y + 1.5 * (a2x - w2z * 0.2 * w2z);
-    let f2y: f64 = t7 + 1.5 * t8;
-    let n2z: f64 = n3z + 0.4 * t7 + 0.020_312_5 * dw2z + 0.300_000_000_000_000_04 * t8;
+    let t7: f64 = a4y + 0.03 * dw3z;
+    let f4x: f64 = 0.3 * (a4x - 0.03 * t6);
+    let f4y: f64 = 0.3 * t7;
+    let n4z: f64 = 0.00013 * dw3z + 0.009 * t7;
+    let t8: f64 = a3y + 0.15 * dw3z;
+    let f3x: f64 = f4x + a3x - 0.15 * t6;
+    let f3y: f64 = f4y + t8;
+    let n3z: f64 = n4z + 0.09 * t7 + 0.007_708_33 * dw3z + 0.15 * t8;
+    let t9: f64 = s3 * f3x + c3 * f3y;
+    let t10: f64 = a2y + 0.2 * dw2z;
+    let f2x: f64 = c3 * f3x - s3 * f3y + 1.5 * (a2x - 0.2 * t3);
+    let f2y: f64 = t9 + 1.5 * t10;
+    let n2z: f64 = n3z + 0.4 * t9 + 0.020_312_5 * dw2z + 0.300_000_000_000_000_04 * t10;
     let n1z: f64 = n2z + 0.5 * (s2 * f2x + c2 * f2y) + 0.042_083_3 * qdd[0]
         + 0.5 * (a1y + 0.25 * qdd[0]);
     let tau1: f64 = 0.05 * qd[0] + 0.1 * Real::signum0(qd[0]) + n1z + 0.01 * qdd[0];
@@ -251,7 +260,7 @@ pub fn inverse_dynamics(
 /// `LDLᵀ` factorisation of `M`. `M` is positive definite for every valid description (each joint moves a body
 /// with mass or inertia, or has armature), so the pivots `d` are positive and the divisions safe.
 ///
-/// Computed in the unrolled Newton–Euler (71 mul, 52 add, 3 div, 3 trig; the Lagrange closed form would take 76 mul, 56 add, 3 div, 3 trig).
+/// Computed in the unrolled Newton–Euler (68 mul, 52 add, 3 div, 3 trig; the Lagrange closed form would take 76 mul, 56 add, 3 div, 3 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -273,23 +282,25 @@ pub fn forward_dynamics(
     let m23: f64 = t3 + 0.063_008_329_999_999_99;
     let a1x: f64 = 9.81 * s1;
     let a1y: f64 = 9.81 * c1;
-    let t4: f64 = a1x - qd[0] * 0.5 * qd[0];
+    let t4: f64 = a1x - 0.5 * qd[0] * qd[0];
     let w2z: f64 = qd[0] + qd[1];
     let a2x: f64 = c2 * t4 + s2 * a1y;
     let a2y: f64 = c2 * a1y - s2 * t4;
-    let t5: f64 = a2x - w2z * 0.4 * w2z;
+    let t5: f64 = w2z * w2z;
+    let t6: f64 = a2x - 0.4 * t5;
     let w3z: f64 = qd[2] + w2z;
-    let a3x: f64 = c3 * t5 + s3 * a2y;
-    let a3y: f64 = c3 * a2y - s3 * t5;
-    let a4x: f64 = a3x - w3z * 0.3 * w3z;
-    let f4x: f64 = 0.3 * (a4x - w3z * 0.03 * w3z);
-    let f3x: f64 = f4x + a3x - w3z * 0.15 * w3z;
+    let a3x: f64 = c3 * t6 + s3 * a2y;
+    let a3y: f64 = c3 * a2y - s3 * t6;
+    let t7: f64 = w3z * w3z;
+    let a4x: f64 = a3x - 0.3 * t7;
+    let f4x: f64 = 0.3 * (a4x - 0.03 * t7);
+    let f3x: f64 = f4x + a3x - 0.15 * t7;
     let f3y: f64 = 1.3 * a3y;
     let n3z: f64 = 0.249 * a3y;
-    let t6: f64 = s3 * f3x + c3 * f3y;
-    let f2x: f64 = c3 * f3x - s3 * f3y + 1.5 * (a2x - w2z * 0.2 * w2z);
-    let f2y: f64 = t6 + 1.5 * a2y;
-    let n2z: f64 = n3z + 0.4 * t6 + 0.300_000_000_000_000_04 * a2y;
+    let t8: f64 = s3 * f3x + c3 * f3y;
+    let f2x: f64 = c3 * f3x - s3 * f3y + 1.5 * (a2x - 0.2 * t5);
+    let f2y: f64 = t8 + 1.5 * a2y;
+    let n2z: f64 = n3z + 0.4 * t8 + 0.300_000_000_000_000_04 * a2y;
     let n1z: f64 = n2z + 0.5 * (s2 * f2x + c2 * f2y) + 4.905 * c1;
     let tau1: f64 = 0.05 * qd[0] + 0.1 * Real::signum0(qd[0]) + n1z;
     let tau2: f64 = 0.04 * qd[1] + 0.08 * Real::signum0(qd[1]) + n2z;

@@ -100,7 +100,7 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
 
 /// The Coriolis and centrifugal torques `C(q, q̇) q̇`: N·m (N for prismatic joints).
 ///
-/// Computed in the Lagrange closed form (6 mul, 2 add, 0 div, 0 trig; the unrolled Newton–Euler would take 13 mul, 4 add, 0 div, 0 trig).
+/// Computed in the Lagrange closed form (6 mul, 2 add, 0 div, 0 trig; the unrolled Newton–Euler would take 11 mul, 4 add, 0 div, 0 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -125,7 +125,7 @@ pub fn gravity(q: &[f64; DOF]) -> [f64; DOF] {
 ///
 /// Friction is `viscous · q̇ + coulomb · sign(q̇)` per joint, with `sign(0) = 0`.
 ///
-/// Computed in the Lagrange closed form (16 mul, 13 add, 0 div, 1 trig; the unrolled Newton–Euler would take 27 mul, 19 add, 0 div, 1 trig).
+/// Computed in the Lagrange closed form (16 mul, 13 add, 0 div, 1 trig; the unrolled Newton–Euler would take 25 mul, 19 add, 0 div, 1 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -151,7 +151,7 @@ pub fn inverse_dynamics(
 /// `LDLᵀ` factorisation of `M`. `M` is positive definite for every valid description (each joint moves a body
 /// with mass or inertia, or has armature), so the pivots `d` are positive and the divisions safe.
 ///
-/// Computed in the Lagrange closed form (16 mul, 13 add, 1 div, 1 trig; the unrolled Newton–Euler would take 23 mul, 14 add, 1 div, 1 trig).
+/// Computed in the Lagrange closed form (16 mul, 13 add, 1 div, 1 trig; the unrolled Newton–Euler would take 21 mul, 14 add, 1 div, 1 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]

@@ -851,7 +851,7 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
 
 /// The Coriolis and centrifugal torques `C(q, q̇) q̇`: N·m (N for prismatic joints).
 ///
-/// Computed in the unrolled Newton–Euler (259 mul, 181 add, 0 div, 5 trig).
+/// Computed in the unrolled Newton–Euler (236 mul, 173 add, 0 div, 5 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -872,127 +872,125 @@ pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
     let w2y: f64 = c2 * qd[0];
     let dw2x: f64 = qd[1] * w2y;
     let t1: f64 = qd[1] * w2x;
-    let t2: f64 = 0.4318 * qd[1];
-    let t3: f64 = 0.4318 * w2y;
-    let a2x: f64 = -w2y * t3 - qd[1] * t2;
-    let a2y: f64 = w2x * t3;
-    let a2z: f64 = 0.4318 * t1 + w2x * t2;
+    let t2: f64 = w2x * w2x;
+    let t3: f64 = w2y * w2y;
+    let t4: f64 = qd[1] * qd[1];
+    let t5: f64 = t3 + t4;
+    let t6: f64 = w2x * w2y;
+    let t7: f64 = 0.4318 * t5;
+    let a2y: f64 = 0.4318 * t6;
+    let a2z: f64 = 0.8636 * t1;
     let w3x: f64 = c3 * w2x + s3 * w2y;
     let w3z: f64 = c3 * w2y - s3 * w2x;
-    let t4: f64 = qd[1] + qd[2];
+    let t8: f64 = qd[1] + qd[2];
     let dw3x: f64 = c3 * dw2x - s3 * t1 + qd[2] * w3z;
     let dw3z: f64 = -s3 * dw2x - c3 * t1 - qd[2] * w3x;
-    let t5: f64 = -0.0203 * dw3z;
-    let t6: f64 = 0.15005 * w3z;
-    let t7: f64 = 0.0203 * t4;
-    let t8: f64 = t7 - 0.15005 * w3x;
-    let t9: f64 = 0.0203 * w3z;
-    let a3x: f64 = -w3z * t9 - t4 * t8 + c3 * a2x + s3 * a2y + 0.15005 * dw3z;
-    let a3z: f64 = t4 * t6 + w3x * t9 + c3 * a2y - s3 * a2x - 0.15005 * dw3x;
-    let a3y: f64 = -(w3x * t8 - w3z * t6 + a2z + t5);
-    let w4x: f64 = c4 * w3x - s4 * t4;
-    let w4z: f64 = s4 * w3x + c4 * t4;
+    let t9: f64 = w3x * w3x;
+    let t10: f64 = w3z * w3z;
+    let t11: f64 = t8 * t8;
+    let t12: f64 = w3x * w3z;
+    let t13: f64 = w3x * t8;
+    let t14: f64 = w3z * t8;
+    let t15: f64 = t9 + t10;
+    let t16: f64 = 0.0203 * (t10 + t11);
+    let a3x: f64 = s3 * a2y - c3 * t7 - t16 + 0.15005 * (dw3z + t13);
+    let t17: f64 = 0.0203 * t12;
+    let a3z: f64 = s3 * t7 + c3 * a2y + t17 + 0.15005 * (t14 - dw3x);
+    let a3y: f64 = -(a2z + 0.0203 * (t13 - dw3z) - 0.15005 * t15);
+    let w4x: f64 = c4 * w3x - s4 * t8;
+    let w4z: f64 = s4 * w3x + c4 * t8;
     let w4y: f64 = qd[3] + w3z;
     let dw4x: f64 = c4 * dw3x - qd[3] * w4z;
     let dw5y: f64 = -s4 * dw3x - qd[3] * w4x;
-    let t10: f64 = -0.4318 * w4z;
-    let t11: f64 = 0.4318 * w4x;
-    let a4x: f64 = w4y * t11 + c4 * a3x + s4 * a3y + 0.4318 * dw5y;
-    let a5y: f64 = w4y * t10 + c4 * a3y - s4 * a3x - 0.4318 * dw4x;
-    let a4y: f64 = a3z + w4z * t10 - w4x * t11;
+    let t18: f64 = dw5y + w4x * w4y;
+    let t19: f64 = -w4z * w4y;
+    let t20: f64 = w4x * w4x + w4z * w4z;
+    let a4x: f64 = c4 * a3x + s4 * a3y + 0.4318 * t18;
+    let a5y: f64 = c4 * a3y - s4 * a3x + 0.4318 * (t19 - dw4x);
+    let a4y: f64 = a3z - 0.4318 * t20;
     let w5x: f64 = c5 * w4x + s5 * w4y;
     let w5z: f64 = c5 * w4y - s5 * w4x;
-    let t12: f64 = qd[4] + w4z;
+    let t21: f64 = qd[4] + w4z;
     let dw5x: f64 = c5 * dw4x + s5 * dw3z + qd[4] * w5z;
     let dw5z: f64 = c5 * dw3z - s5 * dw4x - qd[4] * w5x;
     let a5x: f64 = c5 * a4x + s5 * a4y;
     let a5z: f64 = c5 * a4y - s5 * a4x;
-    let w6x: f64 = c6 * w5x - s6 * t12;
-    let w6y: f64 = -s6 * w5x - c6 * t12;
+    let w6x: f64 = c6 * w5x - s6 * t21;
+    let w6y: f64 = -s6 * w5x - c6 * t21;
     let w6z: f64 = qd[5] + w5z;
     let dw6x: f64 = c6 * dw5x + s6 * dw5y + qd[5] * w6y;
     let dw6y: f64 = c6 * dw5y - s6 * dw5x - qd[5] * w6x;
     let a6x: f64 = c6 * a5x + s6 * a5y;
     let a6y: f64 = c6 * a5y - s6 * a5x;
-    let t13: f64 = 0.032 * w6y;
-    let t14: f64 = 0.032 * w6x;
-    let t15: f64 = w6z * t14 + a6x + 0.032 * dw6y;
-    let t16: f64 = w6z * t13 + a6y - 0.032 * dw6x;
-    let f6x: f64 = 0.09 * t15;
-    let f6y: f64 = 0.09 * t16;
-    let f6z: f64 = 0.09 * (a5z - w6x * t14 - w6y * t13);
-    let t17: f64 = 0.00015 * w6x;
-    let t18: f64 = 0.00015 * w6y;
-    let t19: f64 = 0.00004 * w6z;
-    let n6z: f64 = 0.00004 * dw5z + w6x * t18 - w6y * t17;
-    let n6x: f64 = 0.00015 * dw6x + w6y * t19 - w6z * t18
-        - 0.002_879_999_999_999_999_7 * t16;
-    let n6y: f64 = 0.00015 * dw6y + w6z * t17 - w6x * t19
-        + 0.002_879_999_999_999_999_7 * t15;
-    let t20: f64 = 0.0003 * w5x;
-    let t21: f64 = 0.0004 * t12;
-    let t22: f64 = 0.0003 * w5z;
+    let t22: f64 = a6x + 0.032 * (dw6y + w6x * w6z);
+    let t23: f64 = a6y + 0.032 * (w6y * w6z - dw6x);
+    let f6x: f64 = 0.09 * t22;
+    let f6y: f64 = 0.09 * t23;
+    let f6z: f64 = 0.09 * (a5z - 0.032 * (w6x * w6x + w6y * w6y));
+    let t24: f64 = 0.00015 * w6x;
+    let t25: f64 = 0.00015 * w6y;
+    let t26: f64 = 0.00004 * w6z;
+    let n6z: f64 = 0.00004 * dw5z + w6x * t25 - w6y * t24;
+    let n6x: f64 = 0.00015 * dw6x + w6y * t26 - w6z * t25
+        - 0.002_879_999_999_999_999_7 * t23;
+    let n6y: f64 = 0.00015 * dw6y + w6z * t24 - w6x * t26
+        + 0.002_879_999_999_999_999_7 * t22;
+    let t27: f64 = 0.0003 * w5x;
+    let t28: f64 = 0.0004 * t21;
+    let t29: f64 = 0.0003 * w5z;
     let f5x: f64 = c6 * f6x - s6 * f6y + 0.34 * a5x;
     let f5y: f64 = s6 * f6x + c6 * f6y + 0.34 * a5y;
     let f5z: f64 = f6z + 0.34 * a5z;
-    let n5x: f64 = c6 * n6x - s6 * n6y + 0.0003 * dw5x + w5z * t21 - t12 * t22;
-    let n5y: f64 = s6 * n6x + c6 * n6y + 0.0004 * dw5y + w5z * t20 - w5x * t22;
-    let n5z: f64 = n6z + 0.0003 * dw5z + t12 * t20 - w5x * t21;
-    let t23: f64 = -0.019 * w4z;
-    let t24: f64 = 0.019 * w4x;
-    let t25: f64 = w4y * t24 + a4x + 0.019 * dw5y;
-    let t26: f64 = 0.019 * dw4x - a5y - w4y * t23;
-    let t27: f64 = 0.0018 * w4x;
-    let t28: f64 = 0.0013 * w4y;
-    let t29: f64 = -0.0018 * w4z;
-    let f4x: f64 = c5 * f5x - s5 * f5z + 0.82 * t25;
-    let f4y: f64 = s5 * f5x + c5 * f5z + 0.82 * (a4y + w4z * t23 - w4x * t24);
-    let f4z: f64 = 0.82 * t26 - f5y;
-    let n4x: f64 = c5 * n5x - s5 * n5z + 0.0018 * dw4x - w4y * t29 - w4z * t28
-        + 0.015_579_999_999_999_998 * t26;
-    let n4y: f64 = s5 * n5x + c5 * n5z + 0.0013 * dw3z + w4z * t27 + w4x * t29;
-    let n4z: f64 = w4x * t28 - w4y * t27 - 0.0018 * dw5y
-        - 0.015_579_999_999_999_998 * t25 - n5y;
-    let t30: f64 = n4x + 0.4318 * f4z;
-    let t31: f64 = 0.4318 * f4x - n4z;
-    let t32: f64 = 0.0141 * w3z - 0.07 * t4;
-    let t33: f64 = -t9 - 0.07 * w3x;
-    let t34: f64 = -t7 - 0.0141 * w3x;
-    let t35: f64 = -t4 * t34 - w3z * t33 + a3x + 0.0141 * dw3z;
-    let t36: f64 = w3z * t32 - w3x * t34 + t5 - 0.07 * dw3x + a3y;
-    let t37: f64 = w3x * t33 + t4 * t32 + a3z - 0.0141 * dw3x;
-    let t38: f64 = 0.066 * w3x;
-    let t39: f64 = 0.086 * t4;
-    let t40: f64 = 0.0125 * w3z;
-    let f3x: f64 = c4 * f4x + s4 * f4z + 4.8 * t35;
-    let f3y: f64 = s4 * f4x - c4 * f4z + 4.8 * t36;
-    let f3z: f64 = f4y + 4.8 * t37;
-    let n3x: f64 = c4 * t30 - s4 * t31 + 0.066 * dw3x + w3z * t39 - t4 * t40
-        - 0.067_679_999_999_999_99 * t37 - 0.336 * t36;
-    let n3y: f64 = s4 * t30 + c4 * t31 + w3z * t38 - w3x * t40 + 0.336 * t35
-        + 0.097_439_999_999_999_98 * t37;
-    let n3z: f64 = n4y + 0.0125 * dw3z + t4 * t38 - w3x * t39
-        + 0.067_679_999_999_999_99 * t35 - 0.097_439_999_999_999_98 * t36;
-    let t41: f64 = n3x - 0.15005 * f3z;
-    let t42: f64 = n3z + 0.15005 * f3x + 0.0203 * f3y;
+    let n5x: f64 = c6 * n6x - s6 * n6y + 0.0003 * dw5x + w5z * t28 - t21 * t29;
+    let n5y: f64 = s6 * n6x + c6 * n6y + 0.0004 * dw5y + w5z * t27 - w5x * t29;
+    let n5z: f64 = n6z + 0.0003 * dw5z + t21 * t27 - w5x * t28;
+    let t30: f64 = a4x + 0.019 * t18;
+    let t31: f64 = 0.019 * (dw4x - t19) - a5y;
+    let t32: f64 = 0.0018 * w4x;
+    let t33: f64 = 0.0013 * w4y;
+    let t34: f64 = -0.0018 * w4z;
+    let f4x: f64 = c5 * f5x - s5 * f5z + 0.82 * t30;
+    let f4y: f64 = s5 * f5x + c5 * f5z + 0.82 * (a4y - 0.019 * t20);
+    let f4z: f64 = 0.82 * t31 - f5y;
+    let n4x: f64 = c5 * n5x - s5 * n5z + 0.0018 * dw4x - w4y * t34 - w4z * t33
+        + 0.015_579_999_999_999_998 * t31;
+    let n4y: f64 = s5 * n5x + c5 * n5z + 0.0013 * dw3z + w4z * t32 + w4x * t34;
+    let n4z: f64 = w4x * t33 - w4y * t32 - 0.0018 * dw5y
+        - 0.015_579_999_999_999_998 * t30 - n5y;
+    let t35: f64 = n4x + 0.4318 * f4z;
+    let t36: f64 = 0.4318 * f4x - n4z;
+    let t37: f64 = t16 + a3x - 0.0141 * (-dw3z - t13) + 0.07 * t12;
+    let t38: f64 = a3y + 0.0141 * t15 - 0.0203 * (dw3z - t13) + 0.07 * (-dw3x - t14);
+    let t39: f64 = a3z - t17 - 0.0141 * (dw3x - t14) - 0.07 * (t9 + t11);
+    let t40: f64 = 0.066 * w3x;
+    let t41: f64 = 0.086 * t8;
+    let t42: f64 = 0.0125 * w3z;
+    let f3x: f64 = c4 * f4x + s4 * f4z + 4.8 * t37;
+    let f3y: f64 = s4 * f4x - c4 * f4z + 4.8 * t38;
+    let f3z: f64 = f4y + 4.8 * t39;
+    let n3x: f64 = c4 * t35 - s4 * t36 + 0.066 * dw3x + w3z * t41 - t8 * t42
+        - 0.067_679_999_999_999_99 * t39 - 0.336 * t38;
+    let n3y: f64 = s4 * t35 + c4 * t36 + w3z * t40 - w3x * t42 + 0.336 * t37
+        + 0.097_439_999_999_999_98 * t39;
+    let n3z: f64 = n4y + 0.0125 * dw3z + t8 * t40 - w3x * t41
+        + 0.067_679_999_999_999_99 * t37 - 0.097_439_999_999_999_98 * t38;
+    let t43: f64 = n3x - 0.15005 * f3z;
+    let t44: f64 = n3z + 0.15005 * f3x + 0.0203 * f3y;
     let cqd3: f64 = 0.0203 * f3z - n3y;
-    let t43: f64 = 0.2275 * w2y - 0.006 * qd[1];
-    let t44: f64 = -0.3638 * qd[1] - 0.2275 * w2x;
-    let t45: f64 = 0.006 * w2x + 0.3638 * w2y;
-    let t46: f64 = w2y * t45 - qd[1] * t44 + a2x - 0.2275 * t1;
-    let t47: f64 = qd[1] * t43 - w2x * t45 + a2y - 0.2275 * dw2x;
-    let t48: f64 = w2x * t44 - w2y * t43 + a2z + 0.006 * dw2x - 0.3638 * t1;
-    let t49: f64 = 0.13 * w2x;
-    let t50: f64 = 0.524 * w2y;
-    let t51: f64 = 0.539 * qd[1];
-    let f2y: f64 = s3 * f3x + c3 * f3z + 17.4 * t47;
-    let f2z: f64 = 17.4 * t48 - f3y;
-    let n2x: f64 = c3 * t41 - s3 * t42 + 0.13 * dw2x + w2y * t51 - qd[1] * t50
-        + 0.104_399_999_999_999_99 * t48 - 3.9585 * t47;
-    let n2y: f64 = s3 * t41 + c3 * t42 + qd[1] * t49 - w2x * t51 - 0.524 * t1
-        + 3.9585 * t46 + 6.33012 * t48;
-    let n2z: f64 = cqd3 + w2x * t50 - w2y * t49 - 6.33012 * t47
-        - 0.104_399_999_999_999_99 * t46;
+    let t45: f64 = 0.006 * t6 - 0.068 * t5;
+    let t46: f64 = 0.068 * t6 - 0.006 * (t2 + t4);
+    let t47: f64 = 0.012 * dw2x - 0.2275 * (t2 + t3) + 0.136 * t1;
+    let t48: f64 = 0.13 * w2x;
+    let t49: f64 = 0.524 * w2y;
+    let t50: f64 = 0.539 * qd[1];
+    let f2y: f64 = s3 * f3x + c3 * f3z + 17.4 * t46;
+    let f2z: f64 = 17.4 * t47 - f3y;
+    let n2x: f64 = c3 * t43 - s3 * t44 + 0.13 * dw2x + w2y * t50 - qd[1] * t49
+        + 0.104_399_999_999_999_99 * t47 - 3.9585 * t46;
+    let n2y: f64 = s3 * t43 + c3 * t44 + qd[1] * t48 - w2x * t50 - 0.524 * t1
+        + 3.9585 * t45 + 6.33012 * t47;
+    let n2z: f64 = cqd3 + w2x * t49 - w2y * t48 - 6.33012 * t46
+        - 0.104_399_999_999_999_99 * t45;
     let n1z: f64 = n2z + 0.4318 * f2y;
     let n1y: f64 = s2 * n2x + c2 * (n2y - 0.4318 * f2z);
     [n1y, n1z, cqd3, n4y, -n5y, n6z]
@@ -1061,7 +1059,7 @@ pub fn gravity(q: &[f64; DOF]) -> [f64; DOF] {
 ///
 /// Friction is `viscous · q̇ + coulomb · sign(q̇)` per joint, with `sign(0) = 0`.
 ///
-/// Computed in the unrolled Newton–Euler (291 mul, 218 add, 0 div, 5 trig).
+/// Computed in the unrolled Newton–Euler (265 mul, 216 add, 0 div, 5 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -1084,133 +1082,134 @@ pub fn inverse_dynamics(
     ]);
     let w2x: f64 = s2 * qd[0];
     let w2y: f64 = c2 * qd[0];
-    let dw2x: f64 = s2 * qdd[0] + qd[1] * w2y;
-    let dw2y: f64 = c2 * qdd[0] - qd[1] * w2x;
-    let t1: f64 = 0.4318 * qd[1];
-    let t2: f64 = 0.4318 * w2y;
-    let a2x: f64 = 9.81 * s2 - w2y * t2 - qd[1] * t1;
-    let a2y: f64 = w2x * t2 + 9.81 * c2 + 0.4318 * qdd[1];
-    let a2z: f64 = w2x * t1 - 0.4318 * dw2y;
+    let t1: f64 = qd[1] * w2y;
+    let t2: f64 = qd[1] * w2x;
+    let dw2x: f64 = s2 * qdd[0] + t1;
+    let dw2y: f64 = c2 * qdd[0] - t2;
+    let t3: f64 = w2x * w2x;
+    let t4: f64 = w2y * w2y;
+    let t5: f64 = qd[1] * qd[1];
+    let t6: f64 = t4 + t5;
+    let t7: f64 = w2x * w2y;
+    let t8: f64 = qdd[1] + t7;
+    let t9: f64 = t2 - dw2y;
+    let a2x: f64 = 9.81 * s2 - 0.4318 * t6;
+    let a2y: f64 = 9.81 * c2 + 0.4318 * t8;
+    let a2z: f64 = 0.4318 * t9;
     let w3x: f64 = c3 * w2x + s3 * w2y;
     let w3z: f64 = c3 * w2y - s3 * w2x;
-    let t3: f64 = qd[1] + qd[2];
+    let t10: f64 = qd[1] + qd[2];
     let dw3x: f64 = c3 * dw2x + s3 * dw2y + qd[2] * w3z;
     let dw3z: f64 = c3 * dw2y - s3 * dw2x - qd[2] * w3x;
-    let t4: f64 = qdd[1] + qdd[2];
-    let t5: f64 = 0.0203 * t4;
-    let t6: f64 = -0.0203 * dw3z;
-    let t7: f64 = 0.15005 * w3z;
-    let t8: f64 = 0.0203 * t3;
-    let t9: f64 = t8 - 0.15005 * w3x;
-    let t10: f64 = 0.0203 * w3z;
-    let a3x: f64 = -w3z * t10 - t3 * t9 + c3 * a2x + s3 * a2y + 0.15005 * dw3z;
-    let a3z: f64 = t3 * t7 + w3x * t10 + c3 * a2y - s3 * a2x + t5 - 0.15005 * dw3x;
-    let a3y: f64 = -(w3x * t9 - w3z * t7 + a2z + t6);
-    let w4x: f64 = c4 * w3x - s4 * t3;
-    let w4z: f64 = s4 * w3x + c4 * t3;
+    let dw3y: f64 = -(qdd[1] + qdd[2]);
+    let t11: f64 = w3x * w3x;
+    let t12: f64 = w3z * w3z;
+    let t13: f64 = t10 * t10;
+    let t14: f64 = w3x * w3z;
+    let t15: f64 = w3x * t10;
+    let t16: f64 = w3z * t10;
+    let t17: f64 = t11 + t12;
+    let t18: f64 = 0.0203 * (t12 + t13);
+    let a3x: f64 = c3 * a2x + s3 * a2y - t18 + 0.15005 * (dw3z + t15);
+    let t19: f64 = 0.0203 * (t14 - dw3y);
+    let a3z: f64 = c3 * a2y - s3 * a2x + t19 + 0.15005 * (t16 - dw3x);
+    let a3y: f64 = -(a2z + 0.0203 * (t15 - dw3z) - 0.15005 * t17);
+    let w4x: f64 = c4 * w3x - s4 * t10;
+    let w4z: f64 = s4 * w3x + c4 * t10;
     let w4y: f64 = qd[3] + w3z;
-    let dw4x: f64 = c4 * dw3x - s4 * t4 - qd[3] * w4z;
-    let dw4z: f64 = -(-s4 * dw3x - c4 * t4 - qd[3] * w4x);
+    let dw4x: f64 = c4 * dw3x + s4 * dw3y - qd[3] * w4z;
+    let dw4z: f64 = -(c4 * dw3y - s4 * dw3x - qd[3] * w4x);
     let dw4y: f64 = qdd[3] + dw3z;
-    let t11: f64 = -0.4318 * w4z;
-    let t12: f64 = 0.4318 * w4x;
-    let a4x: f64 = w4y * t12 + c4 * a3x + s4 * a3y - 0.4318 * dw4z;
-    let a5y: f64 = w4y * t11 + c4 * a3y - s4 * a3x - 0.4318 * dw4x;
-    let a4y: f64 = a3z + w4z * t11 - w4x * t12;
+    let t20: f64 = w4x * w4y - dw4z;
+    let t21: f64 = -w4z * w4y;
+    let t22: f64 = w4x * w4x + w4z * w4z;
+    let a4x: f64 = c4 * a3x + s4 * a3y + 0.4318 * t20;
+    let a5y: f64 = c4 * a3y - s4 * a3x + 0.4318 * (t21 - dw4x);
+    let a4y: f64 = a3z - 0.4318 * t22;
     let w5x: f64 = c5 * w4x + s5 * w4y;
     let w5z: f64 = c5 * w4y - s5 * w4x;
-    let t13: f64 = qd[4] + w4z;
+    let t23: f64 = qd[4] + w4z;
     let dw5x: f64 = c5 * dw4x + s5 * dw4y + qd[4] * w5z;
     let dw5z: f64 = c5 * dw4y - s5 * dw4x - qd[4] * w5x;
-    let t14: f64 = qdd[4] + dw4z;
+    let t24: f64 = qdd[4] + dw4z;
     let a5x: f64 = c5 * a4x + s5 * a4y;
     let a5z: f64 = c5 * a4y - s5 * a4x;
-    let w6x: f64 = c6 * w5x - s6 * t13;
-    let w6y: f64 = -s6 * w5x - c6 * t13;
+    let w6x: f64 = c6 * w5x - s6 * t23;
+    let w6y: f64 = -s6 * w5x - c6 * t23;
     let w6z: f64 = qd[5] + w5z;
-    let dw6x: f64 = c6 * dw5x - s6 * t14 + qd[5] * w6y;
-    let dw6y: f64 = -s6 * dw5x - c6 * t14 - qd[5] * w6x;
+    let dw6x: f64 = c6 * dw5x - s6 * t24 + qd[5] * w6y;
+    let dw6y: f64 = -s6 * dw5x - c6 * t24 - qd[5] * w6x;
     let dw6z: f64 = qdd[5] + dw5z;
     let a6x: f64 = c6 * a5x + s6 * a5y;
     let a6y: f64 = c6 * a5y - s6 * a5x;
-    let t15: f64 = 0.032 * w6y;
-    let t16: f64 = 0.032 * w6x;
-    let t17: f64 = w6z * t16 + a6x + 0.032 * dw6y;
-    let t18: f64 = w6z * t15 + a6y - 0.032 * dw6x;
-    let f6x: f64 = 0.09 * t17;
-    let f6y: f64 = 0.09 * t18;
-    let f6z: f64 = 0.09 * (a5z - w6x * t16 - w6y * t15);
-    let t19: f64 = 0.00015 * w6x;
-    let t20: f64 = 0.00015 * w6y;
-    let t21: f64 = 0.00004 * w6z;
-    let n6z: f64 = 0.00004 * dw6z + w6x * t20 - w6y * t19;
-    let n6x: f64 = 0.00015 * dw6x + w6y * t21 - w6z * t20
-        - 0.002_879_999_999_999_999_7 * t18;
-    let n6y: f64 = 0.00015 * dw6y + w6z * t19 - w6x * t21
-        + 0.002_879_999_999_999_999_7 * t17;
-    let t22: f64 = 0.0003 * w5x;
-    let t23: f64 = 0.0004 * t13;
-    let t24: f64 = 0.0003 * w5z;
+    let t25: f64 = a6x + 0.032 * (dw6y + w6x * w6z);
+    let t26: f64 = a6y + 0.032 * (w6y * w6z - dw6x);
+    let f6x: f64 = 0.09 * t25;
+    let f6y: f64 = 0.09 * t26;
+    let f6z: f64 = 0.09 * (a5z - 0.032 * (w6x * w6x + w6y * w6y));
+    let t27: f64 = 0.00015 * w6x;
+    let t28: f64 = 0.00015 * w6y;
+    let t29: f64 = 0.00004 * w6z;
+    let n6z: f64 = 0.00004 * dw6z + w6x * t28 - w6y * t27;
+    let n6x: f64 = 0.00015 * dw6x + w6y * t29 - w6z * t28
+        - 0.002_879_999_999_999_999_7 * t26;
+    let n6y: f64 = 0.00015 * dw6y + w6z * t27 - w6x * t29
+        + 0.002_879_999_999_999_999_7 * t25;
+    let t30: f64 = 0.0003 * w5x;
+    let t31: f64 = 0.0004 * t23;
+    let t32: f64 = 0.0003 * w5z;
     let f5x: f64 = c6 * f6x - s6 * f6y + 0.34 * a5x;
     let f5y: f64 = s6 * f6x + c6 * f6y + 0.34 * a5y;
     let f5z: f64 = f6z + 0.34 * a5z;
-    let n5x: f64 = c6 * n6x - s6 * n6y + 0.0003 * dw5x + w5z * t23 - t13 * t24;
-    let n5y: f64 = s6 * n6x + c6 * n6y + w5z * t22 - w5x * t24 - 0.0004 * t14;
-    let n5z: f64 = n6z + 0.0003 * dw5z + t13 * t22 - w5x * t23;
-    let t25: f64 = -0.019 * w4z;
-    let t26: f64 = 0.019 * w4x;
-    let t27: f64 = w4y * t26 + a4x - 0.019 * dw4z;
-    let t28: f64 = 0.019 * dw4x - a5y - w4y * t25;
-    let t29: f64 = 0.0018 * w4x;
-    let t30: f64 = 0.0013 * w4y;
-    let t31: f64 = -0.0018 * w4z;
-    let f4x: f64 = c5 * f5x - s5 * f5z + 0.82 * t27;
-    let f4y: f64 = s5 * f5x + c5 * f5z + 0.82 * (a4y + w4z * t25 - w4x * t26);
-    let f4z: f64 = 0.82 * t28 - f5y;
-    let n4x: f64 = c5 * n5x - s5 * n5z + 0.0018 * dw4x - w4y * t31 - w4z * t30
-        + 0.015_579_999_999_999_998 * t28;
-    let n4y: f64 = s5 * n5x + c5 * n5z + 0.0013 * dw4y + w4z * t29 + w4x * t31;
-    let n4z: f64 = w4x * t30 - w4y * t29 + 0.0018 * dw4z
-        - 0.015_579_999_999_999_998 * t27 - n5y;
-    let t32: f64 = n4x + 0.4318 * f4z;
-    let t33: f64 = 0.4318 * f4x - n4z;
-    let t34: f64 = 0.0141 * w3z - 0.07 * t3;
-    let t35: f64 = -t10 - 0.07 * w3x;
-    let t36: f64 = -t8 - 0.0141 * w3x;
-    let t37: f64 = -t3 * t36 - w3z * t35 + a3x + 0.0141 * dw3z - 0.07 * t4;
-    let t38: f64 = w3z * t34 - w3x * t36 + t6 - 0.07 * dw3x + a3y;
-    let t39: f64 = w3x * t35 + t3 * t34 + a3z - t5 - 0.0141 * dw3x;
-    let t40: f64 = 0.066 * w3x;
-    let t41: f64 = 0.086 * t3;
-    let t42: f64 = 0.0125 * w3z;
-    let f3x: f64 = c4 * f4x + s4 * f4z + 4.8 * t37;
-    let f3y: f64 = s4 * f4x - c4 * f4z + 4.8 * t38;
-    let f3z: f64 = f4y + 4.8 * t39;
-    let n3x: f64 = c4 * t32 - s4 * t33 + 0.066 * dw3x + w3z * t41 - t3 * t42
-        - 0.067_679_999_999_999_99 * t39 - 0.336 * t38;
-    let n3y: f64 = s4 * t32 + c4 * t33 + w3z * t40 - w3x * t42 - 0.086 * t4 + 0.336 * t37
-        + 0.097_439_999_999_999_98 * t39;
-    let n3z: f64 = n4y + 0.0125 * dw3z + t3 * t40 - w3x * t41
-        + 0.067_679_999_999_999_99 * t37 - 0.097_439_999_999_999_98 * t38;
-    let t43: f64 = n3x - 0.15005 * f3z;
-    let t44: f64 = n3z + 0.15005 * f3x + 0.0203 * f3y;
-    let t45: f64 = 0.0203 * f3z - n3y;
-    let t46: f64 = 0.2275 * w2y - 0.006 * qd[1];
-    let t47: f64 = -0.3638 * qd[1] - 0.2275 * w2x;
-    let t48: f64 = 0.006 * w2x + 0.3638 * w2y;
-    let t49: f64 = w2y * t48 - qd[1] * t47 + a2x + 0.2275 * dw2y - 0.006 * qdd[1];
-    let t50: f64 = qd[1] * t46 - w2x * t48 + a2y - 0.3638 * qdd[1] - 0.2275 * dw2x;
-    let t51: f64 = w2x * t47 - w2y * t46 + a2z + 0.006 * dw2x + 0.3638 * dw2y;
+    let n5x: f64 = c6 * n6x - s6 * n6y + 0.0003 * dw5x + w5z * t31 - t23 * t32;
+    let n5y: f64 = s6 * n6x + c6 * n6y + w5z * t30 - w5x * t32 - 0.0004 * t24;
+    let n5z: f64 = n6z + 0.0003 * dw5z + t23 * t30 - w5x * t31;
+    let t33: f64 = a4x + 0.019 * t20;
+    let t34: f64 = 0.019 * (dw4x - t21) - a5y;
+    let t35: f64 = 0.0018 * w4x;
+    let t36: f64 = 0.0013 * w4y;
+    let t37: f64 = -0.0018 * w4z;
+    let f4x: f64 = c5 * f5x - s5 * f5z + 0.82 * t33;
+    let f4y: f64 = s5 * f5x + c5 * f5z + 0.82 * (a4y - 0.019 * t22);
+    let f4z: f64 = 0.82 * t34 - f5y;
+    let n4x: f64 = c5 * n5x - s5 * n5z + 0.0018 * dw4x - w4y * t37 - w4z * t36
+        + 0.015_579_999_999_999_998 * t34;
+    let n4y: f64 = s5 * n5x + c5 * n5z + 0.0013 * dw4y + w4z * t35 + w4x * t37;
+    let n4z: f64 = w4x * t36 - w4y * t35 + 0.0018 * dw4z
+        - 0.015_579_999_999_999_998 * t33 - n5y;
+    let t38: f64 = n4x + 0.4318 * f4z;
+    let t39: f64 = 0.4318 * f4x - n4z;
+    let t40: f64 = t18 + a3x - 0.0141 * (-dw3z - t15) + 0.07 * (dw3y + t14);
+    let t41: f64 = a3y + 0.0141 * t17 - 0.0203 * (dw3z - t15) + 0.07 * (-dw3x - t16);
+    let t42: f64 = a3z - t19 - 0.0141 * (dw3x - t16) - 0.07 * (t11 + t13);
+    let t43: f64 = 0.066 * w3x;
+    let t44: f64 = 0.086 * t10;
+    let t45: f64 = 0.0125 * w3z;
+    let f3x: f64 = c4 * f4x + s4 * f4z + 4.8 * t40;
+    let f3y: f64 = s4 * f4x - c4 * f4z + 4.8 * t41;
+    let f3z: f64 = f4y + 4.8 * t42;
+    let n3x: f64 = c4 * t38 - s4 * t39 + 0.066 * dw3x + w3z * t44 - t10 * t45
+        - 0.067_679_999_999_999_99 * t42 - 0.336 * t41;
+    let n3y: f64 = s4 * t38 + c4 * t39 + w3z * t43 - w3x * t45 + 0.086 * dw3y
+        + 0.336 * t40 + 0.097_439_999_999_999_98 * t42;
+    let n3z: f64 = n4y + 0.0125 * dw3z + t10 * t43 - w3x * t44
+        + 0.067_679_999_999_999_99 * t40 - 0.097_439_999_999_999_98 * t41;
+    let t46: f64 = n3x - 0.15005 * f3z;
+    let t47: f64 = n3z + 0.15005 * f3x + 0.0203 * f3y;
+    let t48: f64 = 0.0203 * f3z - n3y;
+    let t49: f64 = a2x + 0.3638 * t6 + 0.006 * (t7 - qdd[1]) + 0.2275 * (t2 + dw2y);
+    let t50: f64 = a2y - 0.3638 * t8 - 0.006 * (t3 + t5) + 0.2275 * (t1 - dw2x);
+    let t51: f64 = 0.006 * (t1 + dw2x) - 0.2275 * (t3 + t4) + 0.068 * t9;
     let t52: f64 = 0.13 * w2x;
     let t53: f64 = 0.524 * w2y;
     let t54: f64 = 0.539 * qd[1];
     let f2y: f64 = s3 * f3x + c3 * f3z + 17.4 * t50;
     let f2z: f64 = 17.4 * t51 - f3y;
-    let n2x: f64 = c3 * t43 - s3 * t44 + 0.13 * dw2x + w2y * t54 - qd[1] * t53
+    let n2x: f64 = c3 * t46 - s3 * t47 + 0.13 * dw2x + w2y * t54 - qd[1] * t53
         + 0.104_399_999_999_999_99 * t51 - 3.9585 * t50;
-    let n2y: f64 = s3 * t43 + c3 * t44 + 0.524 * dw2y + qd[1] * t52 - w2x * t54
+    let n2y: f64 = s3 * t46 + c3 * t47 + 0.524 * dw2y + qd[1] * t52 - w2x * t54
         + 3.9585 * t49 + 6.33012 * t51;
-    let n2z: f64 = t45 + 0.539 * qdd[1] + w2x * t53 - w2y * t52 - 6.33012 * t50
+    let n2z: f64 = t48 + 0.539 * qdd[1] + w2x * t53 - w2y * t52 - 6.33012 * t50
         - 0.104_399_999_999_999_99 * t49;
     let n1z: f64 = n2z + 0.4318 * f2y;
     let n1y: f64 = s2 * n2x + c2 * (n2y - 0.4318 * f2z) + 0.35 * qdd[0];
@@ -1220,7 +1219,7 @@ pub fn inverse_dynamics(
     let tau2: f64 = 9.496_868_641_825 * qd[1] + 10.619_777_5 * Real::signum0(qd[1]) + n1z
         + 2.324_814_845 * qdd[1];
     let tau3: f64 = 3.980_425_990_372_199_7 * qd[2] + 6.364_196_55 * Real::signum0(qd[2])
-        + t45 + 0.576_873_331_938_000_1 * qdd[2];
+        + t48 + 0.576_873_331_938_000_1 * qdd[2];
     let tau4: f64 = 0.411_645_229_697_152 * qd[3] + 1.068_311_42 * Real::signum0(qd[3])
         + n4y + 0.190_790_626_123_68 * qdd[3];
     let tau5: f64 = 0.427_283_020_935_4 * qd[4] + 0.854_445_24 * Real::signum0(qd[4])
@@ -1234,9 +1233,9 @@ pub fn inverse_dynamics(
 /// `LDLᵀ` factorisation of `M`. `M` is positive definite for every valid description (each joint moves a body
 /// with mass or inertia, or has armature), so the pivots `d` are positive and the divisions safe.
 ///
-/// Computed by an unrolled recursion (532 mul, 391 add, 6 div, 5 trig).
+/// Computed by an unrolled recursion (509 mul, 385 add, 6 div, 5 trig).
 ///
-/// Computed in the unrolled Newton–Euler (532 mul, 391 add, 6 div, 5 trig).
+/// Computed in the unrolled Newton–Euler (509 mul, 385 add, 6 div, 5 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -1359,127 +1358,125 @@ pub fn forward_dynamics(
     let w2y: f64 = c2 * qd[0];
     let dw2x: f64 = qd[1] * w2y;
     let t67: f64 = qd[1] * w2x;
-    let t68: f64 = 0.4318 * qd[1];
-    let t69: f64 = 0.4318 * w2y;
-    let a2x: f64 = 9.81 * s2 - w2y * t69 - qd[1] * t68;
-    let a2y: f64 = 9.81 * c2 + w2x * t69;
-    let a2z: f64 = 0.4318 * t67 + w2x * t68;
+    let t68: f64 = w2x * w2x;
+    let t69: f64 = w2y * w2y;
+    let t70: f64 = qd[1] * qd[1];
+    let t71: f64 = t69 + t70;
+    let t72: f64 = w2x * w2y;
+    let a2x: f64 = 9.81 * s2 - 0.4318 * t71;
+    let a2y: f64 = 9.81 * c2 + 0.4318 * t72;
+    let a2z: f64 = 0.8636 * t67;
     let w3x: f64 = c3 * w2x + s3 * w2y;
     let w3z: f64 = c3 * w2y - s3 * w2x;
-    let t70: f64 = qd[1] + qd[2];
+    let t73: f64 = qd[1] + qd[2];
     let dw3x: f64 = c3 * dw2x - s3 * t67 + qd[2] * w3z;
     let dw3z: f64 = -s3 * dw2x - c3 * t67 - qd[2] * w3x;
-    let t71: f64 = -0.0203 * dw3z;
-    let t72: f64 = 0.15005 * w3z;
-    let t73: f64 = 0.0203 * t70;
-    let t74: f64 = t73 - 0.15005 * w3x;
-    let t75: f64 = 0.0203 * w3z;
-    let a3x: f64 = -w3z * t75 - t70 * t74 + c3 * a2x + s3 * a2y + 0.15005 * dw3z;
-    let a3z: f64 = t70 * t72 + w3x * t75 + c3 * a2y - s3 * a2x - 0.15005 * dw3x;
-    let a3y: f64 = -(w3x * t74 - w3z * t72 + a2z + t71);
-    let w4x: f64 = c4 * w3x - s4 * t70;
-    let w4z: f64 = s4 * w3x + c4 * t70;
+    let t74: f64 = w3x * w3x;
+    let t75: f64 = w3z * w3z;
+    let t76: f64 = t73 * t73;
+    let t77: f64 = w3x * w3z;
+    let t78: f64 = w3x * t73;
+    let t79: f64 = w3z * t73;
+    let t80: f64 = t74 + t75;
+    let t81: f64 = 0.0203 * (t75 + t76);
+    let a3x: f64 = c3 * a2x + s3 * a2y - t81 + 0.15005 * (dw3z + t78);
+    let t82: f64 = 0.0203 * t77;
+    let a3z: f64 = c3 * a2y - s3 * a2x + t82 + 0.15005 * (t79 - dw3x);
+    let a3y: f64 = -(a2z + 0.0203 * (t78 - dw3z) - 0.15005 * t80);
+    let w4x: f64 = c4 * w3x - s4 * t73;
+    let w4z: f64 = s4 * w3x + c4 * t73;
     let w4y: f64 = qd[3] + w3z;
     let dw4x: f64 = c4 * dw3x - qd[3] * w4z;
     let dw5y: f64 = -s4 * dw3x - qd[3] * w4x;
-    let t76: f64 = -0.4318 * w4z;
-    let t77: f64 = 0.4318 * w4x;
-    let a4x: f64 = w4y * t77 + c4 * a3x + s4 * a3y + 0.4318 * dw5y;
-    let a5y: f64 = w4y * t76 + c4 * a3y - s4 * a3x - 0.4318 * dw4x;
-    let a4y: f64 = a3z + w4z * t76 - w4x * t77;
+    let t83: f64 = dw5y + w4x * w4y;
+    let t84: f64 = -w4z * w4y;
+    let t85: f64 = w4x * w4x + w4z * w4z;
+    let a4x: f64 = c4 * a3x + s4 * a3y + 0.4318 * t83;
+    let a5y: f64 = c4 * a3y - s4 * a3x + 0.4318 * (t84 - dw4x);
+    let a4y: f64 = a3z - 0.4318 * t85;
     let w5x: f64 = c5 * w4x + s5 * w4y;
     let w5z: f64 = c5 * w4y - s5 * w4x;
-    let t78: f64 = qd[4] + w4z;
+    let t86: f64 = qd[4] + w4z;
     let dw5x: f64 = c5 * dw4x + s5 * dw3z + qd[4] * w5z;
     let dw5z: f64 = c5 * dw3z - s5 * dw4x - qd[4] * w5x;
     let a5x: f64 = c5 * a4x + s5 * a4y;
     let a5z: f64 = c5 * a4y - s5 * a4x;
-    let w6x: f64 = c6 * w5x - s6 * t78;
-    let w6y: f64 = -s6 * w5x - c6 * t78;
+    let w6x: f64 = c6 * w5x - s6 * t86;
+    let w6y: f64 = -s6 * w5x - c6 * t86;
     let w6z: f64 = qd[5] + w5z;
     let dw6x: f64 = c6 * dw5x + s6 * dw5y + qd[5] * w6y;
     let dw6y: f64 = c6 * dw5y - s6 * dw5x - qd[5] * w6x;
     let a6x: f64 = c6 * a5x + s6 * a5y;
     let a6y: f64 = c6 * a5y - s6 * a5x;
-    let t79: f64 = 0.032 * w6y;
-    let t80: f64 = 0.032 * w6x;
-    let t81: f64 = w6z * t80 + a6x + 0.032 * dw6y;
-    let t82: f64 = w6z * t79 + a6y - 0.032 * dw6x;
-    let f6x: f64 = 0.09 * t81;
-    let f6y: f64 = 0.09 * t82;
-    let f6z: f64 = 0.09 * (a5z - w6x * t80 - w6y * t79);
-    let t83: f64 = 0.00015 * w6x;
-    let t84: f64 = 0.00015 * w6y;
-    let t85: f64 = 0.00004 * w6z;
-    let n6z: f64 = 0.00004 * dw5z + w6x * t84 - w6y * t83;
-    let n6x: f64 = 0.00015 * dw6x + w6y * t85 - w6z * t84
-        - 0.002_879_999_999_999_999_7 * t82;
-    let n6y: f64 = 0.00015 * dw6y + w6z * t83 - w6x * t85
-        + 0.002_879_999_999_999_999_7 * t81;
-    let t86: f64 = 0.0003 * w5x;
-    let t87: f64 = 0.0004 * t78;
-    let t88: f64 = 0.0003 * w5z;
+    let t87: f64 = a6x + 0.032 * (dw6y + w6x * w6z);
+    let t88: f64 = a6y + 0.032 * (w6y * w6z - dw6x);
+    let f6x: f64 = 0.09 * t87;
+    let f6y: f64 = 0.09 * t88;
+    let f6z: f64 = 0.09 * (a5z - 0.032 * (w6x * w6x + w6y * w6y));
+    let t89: f64 = 0.00015 * w6x;
+    let t90: f64 = 0.00015 * w6y;
+    let t91: f64 = 0.00004 * w6z;
+    let n6z: f64 = 0.00004 * dw5z + w6x * t90 - w6y * t89;
+    let n6x: f64 = 0.00015 * dw6x + w6y * t91 - w6z * t90
+        - 0.002_879_999_999_999_999_7 * t88;
+    let n6y: f64 = 0.00015 * dw6y + w6z * t89 - w6x * t91
+        + 0.002_879_999_999_999_999_7 * t87;
+    let t92: f64 = 0.0003 * w5x;
+    let t93: f64 = 0.0004 * t86;
+    let t94: f64 = 0.0003 * w5z;
     let f5x: f64 = c6 * f6x - s6 * f6y + 0.34 * a5x;
     let f5y: f64 = s6 * f6x + c6 * f6y + 0.34 * a5y;
     let f5z: f64 = f6z + 0.34 * a5z;
-    let n5x: f64 = c6 * n6x - s6 * n6y + 0.0003 * dw5x + w5z * t87 - t78 * t88;
-    let n5y: f64 = s6 * n6x + c6 * n6y + 0.0004 * dw5y + w5z * t86 - w5x * t88;
-    let n5z: f64 = n6z + 0.0003 * dw5z + t78 * t86 - w5x * t87;
-    let t89: f64 = -0.019 * w4z;
-    let t90: f64 = 0.019 * w4x;
-    let t91: f64 = w4y * t90 + a4x + 0.019 * dw5y;
-    let t92: f64 = 0.019 * dw4x - a5y - w4y * t89;
-    let t93: f64 = 0.0018 * w4x;
-    let t94: f64 = 0.0013 * w4y;
-    let t95: f64 = -0.0018 * w4z;
-    let f4x: f64 = c5 * f5x - s5 * f5z + 0.82 * t91;
-    let f4y: f64 = s5 * f5x + c5 * f5z + 0.82 * (a4y + w4z * t89 - w4x * t90);
-    let f4z: f64 = 0.82 * t92 - f5y;
-    let n4x: f64 = c5 * n5x - s5 * n5z + 0.0018 * dw4x - w4y * t95 - w4z * t94
-        + 0.015_579_999_999_999_998 * t92;
-    let n4y: f64 = s5 * n5x + c5 * n5z + 0.0013 * dw3z + w4z * t93 + w4x * t95;
-    let n4z: f64 = w4x * t94 - w4y * t93 - 0.0018 * dw5y
-        - 0.015_579_999_999_999_998 * t91 - n5y;
-    let t96: f64 = n4x + 0.4318 * f4z;
-    let t97: f64 = 0.4318 * f4x - n4z;
-    let t98: f64 = 0.0141 * w3z - 0.07 * t70;
-    let t99: f64 = -t75 - 0.07 * w3x;
-    let t100: f64 = -t73 - 0.0141 * w3x;
-    let t101: f64 = -t70 * t100 - w3z * t99 + a3x + 0.0141 * dw3z;
-    let t102: f64 = w3z * t98 - w3x * t100 + t71 - 0.07 * dw3x + a3y;
-    let t103: f64 = w3x * t99 + t70 * t98 + a3z - 0.0141 * dw3x;
-    let t104: f64 = 0.066 * w3x;
-    let t105: f64 = 0.086 * t70;
-    let t106: f64 = 0.0125 * w3z;
-    let f3x: f64 = c4 * f4x + s4 * f4z + 4.8 * t101;
-    let f3y: f64 = s4 * f4x - c4 * f4z + 4.8 * t102;
-    let f3z: f64 = f4y + 4.8 * t103;
-    let n3x: f64 = c4 * t96 - s4 * t97 + 0.066 * dw3x + w3z * t105 - t70 * t106
-        - 0.067_679_999_999_999_99 * t103 - 0.336 * t102;
-    let n3y: f64 = s4 * t96 + c4 * t97 + w3z * t104 - w3x * t106 + 0.336 * t101
-        + 0.097_439_999_999_999_98 * t103;
-    let n3z: f64 = n4y + 0.0125 * dw3z + t70 * t104 - w3x * t105
-        + 0.067_679_999_999_999_99 * t101 - 0.097_439_999_999_999_98 * t102;
-    let t107: f64 = n3x - 0.15005 * f3z;
-    let t108: f64 = n3z + 0.15005 * f3x + 0.0203 * f3y;
-    let t109: f64 = 0.0203 * f3z - n3y;
-    let t110: f64 = 0.2275 * w2y - 0.006 * qd[1];
-    let t111: f64 = -0.3638 * qd[1] - 0.2275 * w2x;
-    let t112: f64 = 0.006 * w2x + 0.3638 * w2y;
-    let t113: f64 = w2y * t112 - qd[1] * t111 + a2x - 0.2275 * t67;
-    let t114: f64 = qd[1] * t110 - w2x * t112 + a2y - 0.2275 * dw2x;
-    let t115: f64 = w2x * t111 - w2y * t110 + a2z + 0.006 * dw2x - 0.3638 * t67;
-    let t116: f64 = 0.13 * w2x;
-    let t117: f64 = 0.524 * w2y;
-    let t118: f64 = 0.539 * qd[1];
-    let f2y: f64 = s3 * f3x + c3 * f3z + 17.4 * t114;
-    let f2z: f64 = 17.4 * t115 - f3y;
-    let n2x: f64 = c3 * t107 - s3 * t108 + 0.13 * dw2x + w2y * t118 - qd[1] * t117
-        + 0.104_399_999_999_999_99 * t115 - 3.9585 * t114;
-    let n2y: f64 = s3 * t107 + c3 * t108 + qd[1] * t116 - w2x * t118 - 0.524 * t67
-        + 3.9585 * t113 + 6.33012 * t115;
-    let n2z: f64 = t109 + w2x * t117 - w2y * t116 - 6.33012 * t114
-        - 0.104_399_999_999_999_99 * t113;
+    let n5x: f64 = c6 * n6x - s6 * n6y + 0.0003 * dw5x + w5z * t93 - t86 * t94;
+    let n5y: f64 = s6 * n6x + c6 * n6y + 0.0004 * dw5y + w5z * t92 - w5x * t94;
+    let n5z: f64 = n6z + 0.0003 * dw5z + t86 * t92 - w5x * t93;
+    let t95: f64 = a4x + 0.019 * t83;
+    let t96: f64 = 0.019 * (dw4x - t84) - a5y;
+    let t97: f64 = 0.0018 * w4x;
+    let t98: f64 = 0.0013 * w4y;
+    let t99: f64 = -0.0018 * w4z;
+    let f4x: f64 = c5 * f5x - s5 * f5z + 0.82 * t95;
+    let f4y: f64 = s5 * f5x + c5 * f5z + 0.82 * (a4y - 0.019 * t85);
+    let f4z: f64 = 0.82 * t96 - f5y;
+    let n4x: f64 = c5 * n5x - s5 * n5z + 0.0018 * dw4x - w4y * t99 - w4z * t98
+        + 0.015_579_999_999_999_998 * t96;
+    let n4y: f64 = s5 * n5x + c5 * n5z + 0.0013 * dw3z + w4z * t97 + w4x * t99;
+    let n4z: f64 = w4x * t98 - w4y * t97 - 0.0018 * dw5y
+        - 0.015_579_999_999_999_998 * t95 - n5y;
+    let t100: f64 = n4x + 0.4318 * f4z;
+    let t101: f64 = 0.4318 * f4x - n4z;
+    let t102: f64 = t81 + a3x - 0.0141 * (-dw3z - t78) + 0.07 * t77;
+    let t103: f64 = a3y + 0.0141 * t80 - 0.0203 * (dw3z - t78) + 0.07 * (-dw3x - t79);
+    let t104: f64 = a3z - t82 - 0.0141 * (dw3x - t79) - 0.07 * (t74 + t76);
+    let t105: f64 = 0.066 * w3x;
+    let t106: f64 = 0.086 * t73;
+    let t107: f64 = 0.0125 * w3z;
+    let f3x: f64 = c4 * f4x + s4 * f4z + 4.8 * t102;
+    let f3y: f64 = s4 * f4x - c4 * f4z + 4.8 * t103;
+    let f3z: f64 = f4y + 4.8 * t104;
+    let n3x: f64 = c4 * t100 - s4 * t101 + 0.066 * dw3x + w3z * t106 - t73 * t107
+        - 0.067_679_999_999_999_99 * t104 - 0.336 * t103;
+    let n3y: f64 = s4 * t100 + c4 * t101 + w3z * t105 - w3x * t107 + 0.336 * t102
+        + 0.097_439_999_999_999_98 * t104;
+    let n3z: f64 = n4y + 0.0125 * dw3z + t73 * t105 - w3x * t106
+        + 0.067_679_999_999_999_99 * t102 - 0.097_439_999_999_999_98 * t103;
+    let t108: f64 = n3x - 0.15005 * f3z;
+    let t109: f64 = n3z + 0.15005 * f3x + 0.0203 * f3y;
+    let t110: f64 = 0.0203 * f3z - n3y;
+    let t111: f64 = a2x + 0.3638 * t71 + 0.006 * t72;
+    let t112: f64 = a2y - 0.3638 * t72 - 0.006 * (t68 + t70);
+    let t113: f64 = 0.012 * dw2x - 0.2275 * (t68 + t69) + 0.136 * t67;
+    let t114: f64 = 0.13 * w2x;
+    let t115: f64 = 0.524 * w2y;
+    let t116: f64 = 0.539 * qd[1];
+    let f2y: f64 = s3 * f3x + c3 * f3z + 17.4 * t112;
+    let f2z: f64 = 17.4 * t113 - f3y;
+    let n2x: f64 = c3 * t108 - s3 * t109 + 0.13 * dw2x + w2y * t116 - qd[1] * t115
+        + 0.104_399_999_999_999_99 * t113 - 3.9585 * t112;
+    let n2y: f64 = s3 * t108 + c3 * t109 + qd[1] * t114 - w2x * t116 - 0.524 * t67
+        + 3.9585 * t111 + 6.33012 * t113;
+    let n2z: f64 = t110 + w2x * t115 - w2y * t114 - 6.33012 * t112
+        - 0.104_399_999_999_999_99 * t111;
     let n1z: f64 = n2z + 0.4318 * f2y;
     let n1y: f64 = s2 * n2x + c2 * (n2y - 0.4318 * f2z);
     let tau1: f64 = 5.801_821_767_950_799 * qd[0]
@@ -1487,7 +1484,7 @@ pub fn forward_dynamics(
     let tau2: f64 = 9.496_868_641_825 * qd[1] + 10.619_777_5 * Real::signum0(qd[1])
         + n1z;
     let tau3: f64 = 3.980_425_990_372_199_7 * qd[2] + 6.364_196_55 * Real::signum0(qd[2])
-        + t109;
+        + t110;
     let tau4: f64 = 0.411_645_229_697_152 * qd[3] + 1.068_311_42 * Real::signum0(qd[3])
         + n4y;
     let tau5: f64 = 0.427_283_020_935_4 * qd[4] + 0.854_445_24 * Real::signum0(qd[4])

@@ -852,7 +852,7 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
 
 /// The Coriolis and centrifugal torques `C(q, q̇) q̇`: N·m (N for prismatic joints).
 ///
-/// Computed in the unrolled Newton–Euler (257 mul, 172 add, 0 div, 5 trig).
+/// Computed in the unrolled Newton–Euler (231 mul, 162 add, 0 div, 5 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -873,34 +873,43 @@ pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
     let w2y: f64 = c2 * qd[0];
     let dw2x: f64 = qd[1] * w2y;
     let t1: f64 = qd[1] * w2x;
-    let t2: f64 = 0.4318 * qd[1];
-    let t3: f64 = 0.4318 * w2y;
-    let t4: f64 = -w2y * t3 - qd[1] * t2;
-    let t5: f64 = w2x * t3;
+    let t2: f64 = w2x * w2x;
+    let t3: f64 = w2y * w2y;
+    let t4: f64 = qd[1] * qd[1];
+    let t5: f64 = t3 + t4;
+    let t6: f64 = w2x * w2y;
+    let t7: f64 = 0.4318 * t5;
+    let t8: f64 = 0.4318 * t6;
     let w3x: f64 = c3 * w2x + s3 * w2y;
     let w3y: f64 = c3 * w2y - s3 * w2x;
     let w3z: f64 = qd[1] + qd[2];
     let dw3x: f64 = c3 * dw2x - s3 * t1 + qd[2] * w3y;
     let dw3y: f64 = -s3 * dw2x - c3 * t1 - qd[2] * w3x;
-    let t6: f64 = 0.15005 * w3y;
-    let t7: f64 = 0.15005 * w3x;
-    let a3x: f64 = w3z * t7 + c3 * t4 + s3 * t5 + 0.15005 * dw3y;
-    let a3y: f64 = w3z * t6 + c3 * t5 - s3 * t4 - 0.15005 * dw3x;
-    let a3z: f64 = 0.4318 * t1 + w2x * t2 - w3x * t7 - w3y * t6;
-    let t8: f64 = 0.0203 * w3z;
-    let t9: f64 = 0.0203 * w3y;
-    let t10: f64 = a3x - w3y * t9 - w3z * t8;
-    let t11: f64 = w3x * t8 + a3z - 0.0203 * dw3y;
+    let t9: f64 = w3x * w3x;
+    let t10: f64 = w3y * w3y;
+    let t11: f64 = w3z * w3z;
+    let t12: f64 = w3x * w3y;
+    let t13: f64 = w3x * w3z;
+    let t14: f64 = dw3y + t13;
+    let t15: f64 = w3y * w3z;
+    let t16: f64 = t15 - dw3x;
+    let t17: f64 = t9 + t10;
+    let a3x: f64 = s3 * t8 - c3 * t7 + 0.15005 * t14;
+    let a3y: f64 = s3 * t7 + c3 * t8 + 0.15005 * t16;
+    let a3z: f64 = 0.8636 * t1 - 0.15005 * t17;
+    let t18: f64 = a3x - 0.0203 * (t10 + t11);
+    let t19: f64 = a3z + 0.0203 * (t13 - dw3y);
     let w4x: f64 = c4 * w3x - s4 * w3z;
     let w4y: f64 = -s4 * w3x - c4 * w3z;
     let w4z: f64 = qd[3] + w3y;
     let dw4x: f64 = c4 * dw3x + qd[3] * w4y;
     let dw4y: f64 = -s4 * dw3x - qd[3] * w4x;
-    let t12: f64 = 0.4318 * w4y;
-    let t13: f64 = 0.4318 * w4x;
-    let a4x: f64 = w4z * t13 + c4 * t10 - s4 * t11 + 0.4318 * dw4y;
-    let a4y: f64 = w4z * t12 - s4 * t10 - c4 * t11 - 0.4318 * dw4x;
-    let a4z: f64 = a3y + w3x * t9 - w4x * t13 - w4y * t12;
+    let t20: f64 = dw4y + w4x * w4z;
+    let t21: f64 = w4y * w4z - dw4x;
+    let t22: f64 = w4x * w4x + w4y * w4y;
+    let a4x: f64 = c4 * t18 - s4 * t19 + 0.4318 * t20;
+    let a4y: f64 = -s4 * t18 - c4 * t19 + 0.4318 * t21;
+    let a4z: f64 = a3y + 0.0203 * t12 - 0.4318 * t22;
     let w5x: f64 = c5 * w4x + s5 * w4z;
     let w5y: f64 = c5 * w4z - s5 * w4x;
     let w5z: f64 = qd[4] - w4y;
@@ -915,83 +924,73 @@ pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
     let dw6y: f64 = c6 * dw4y - s6 * dw5x - qd[5] * w6x;
     let a6x: f64 = c6 * a5x + s6 * a4y;
     let a6y: f64 = c6 * a4y - s6 * a5x;
-    let t14: f64 = 0.032 * w6y;
-    let t15: f64 = 0.032 * w6x;
-    let t16: f64 = w6z * t15 + a6x + 0.032 * dw6y;
-    let t17: f64 = w6z * t14 + a6y - 0.032 * dw6x;
-    let f6x: f64 = 0.09 * t16;
-    let f6y: f64 = 0.09 * t17;
-    let f6z: f64 = 0.09 * (a5y - w6x * t15 - w6y * t14);
-    let t18: f64 = 0.00015 * w6x;
-    let t19: f64 = 0.00015 * w6y;
-    let t20: f64 = 0.00004 * w6z;
-    let n6z: f64 = 0.00004 * dw5y + w6x * t19 - w6y * t18;
-    let n6x: f64 = 0.00015 * dw6x + w6y * t20 - w6z * t19
-        - 0.002_879_999_999_999_999_7 * t17;
-    let n6y: f64 = 0.00015 * dw6y + w6z * t18 - w6x * t20
-        + 0.002_879_999_999_999_999_7 * t16;
-    let t21: f64 = 0.0003 * w5x;
-    let t22: f64 = 0.0003 * w5y;
-    let t23: f64 = 0.0004 * w5z;
+    let t23: f64 = a6x + 0.032 * (dw6y + w6x * w6z);
+    let t24: f64 = a6y + 0.032 * (w6y * w6z - dw6x);
+    let f6x: f64 = 0.09 * t23;
+    let f6y: f64 = 0.09 * t24;
+    let f6z: f64 = 0.09 * (a5y - 0.032 * (w6x * w6x + w6y * w6y));
+    let t25: f64 = 0.00015 * w6x;
+    let t26: f64 = 0.00015 * w6y;
+    let t27: f64 = 0.00004 * w6z;
+    let n6z: f64 = 0.00004 * dw5y + w6x * t26 - w6y * t25;
+    let n6x: f64 = 0.00015 * dw6x + w6y * t27 - w6z * t26
+        - 0.002_879_999_999_999_999_7 * t24;
+    let n6y: f64 = 0.00015 * dw6y + w6z * t25 - w6x * t27
+        + 0.002_879_999_999_999_999_7 * t23;
+    let t28: f64 = 0.0003 * w5x;
+    let t29: f64 = 0.0003 * w5y;
+    let t30: f64 = 0.0004 * w5z;
     let f5x: f64 = c6 * f6x - s6 * f6y + 0.34 * a5x;
     let f5y: f64 = f6z + 0.34 * a5y;
     let f5z: f64 = -(s6 * f6x + c6 * f6y) - 0.34 * a4y;
-    let n5x: f64 = c6 * n6x - s6 * n6y + 0.0003 * dw5x + w5y * t23 - w5z * t22;
-    let n5y: f64 = n6z + 0.0003 * dw5y + w5z * t21 - w5x * t23;
-    let n5z: f64 = w5x * t22 - w5y * t21 - 0.0004 * dw4y - (s6 * n6x + c6 * n6y);
-    let t24: f64 = 0.019 * w4y;
-    let t25: f64 = 0.019 * w4x;
-    let t26: f64 = w4z * t25 + a4x + 0.019 * dw4y;
-    let t27: f64 = w4z * t24 + a4y - 0.019 * dw4x;
-    let t28: f64 = 0.0018 * w4x;
-    let t29: f64 = 0.0018 * w4y;
-    let t30: f64 = 0.0013 * w4z;
-    let f4x: f64 = c5 * f5x - s5 * f5y + 0.82 * t26;
-    let f4y: f64 = 0.82 * t27 - f5z;
-    let f4z: f64 = s5 * f5x + c5 * f5y + 0.82 * (a4z - w4x * t25 - w4y * t24);
-    let n4x: f64 = c5 * n5x - s5 * n5y + 0.0018 * dw4x + w4y * t30 - w4z * t29
-        - 0.015_579_999_999_999_998 * t27;
-    let n4y: f64 = 0.0018 * dw4y + w4z * t28 - w4x * t30
-        + 0.015_579_999_999_999_998 * t26 - n5z;
-    let n4z: f64 = s5 * n5x + c5 * n5y + 0.0013 * dw3y + w4x * t29 - w4y * t28;
-    let t31: f64 = n4x - 0.4318 * f4y;
-    let t32: f64 = n4y + 0.4318 * f4x;
-    let t33: f64 = s4 * f4x + c4 * f4y;
-    let t34: f64 = 0.0141 * w3y - 0.07 * w3z;
-    let t35: f64 = 0.0141 * w3x;
-    let t36: f64 = 0.07 * w3x;
-    let t37: f64 = w3y * t36 + w3z * t35 + a3x + 0.0141 * dw3y;
-    let t38: f64 = w3z * t34 - w3x * t36 + a3y - 0.0141 * dw3x;
-    let t39: f64 = -w3x * t35 - w3y * t34 + a3z + 0.07 * dw3x;
-    let t40: f64 = 0.066 * w3x;
-    let t41: f64 = 0.0125 * w3y;
-    let t42: f64 = 0.086 * w3z;
-    let f3x: f64 = c4 * f4x - s4 * f4y + 4.8 * t37;
-    let f3y: f64 = f4z + 4.8 * t38;
-    let f3z: f64 = 4.8 * t39 - t33;
-    let n3x: f64 = c4 * t31 - s4 * t32 + 0.066 * dw3x + w3y * t42 - w3z * t41
-        + 0.336 * t39 - 0.067_679_999_999_999_99 * t38;
-    let n3y: f64 = n4z + 0.0203 * t33 + 0.0125 * dw3y + w3z * t40 - w3x * t42
-        + 0.067_679_999_999_999_99 * t37;
-    let n3z: f64 = 0.0203 * f4z - (s4 * t31 + c4 * t32) + w3x * t41 - w3y * t40
-        - 0.336 * t37;
-    let t43: f64 = n3x - 0.15005 * f3y;
-    let t44: f64 = n3y + 0.15005 * f3x;
-    let t45: f64 = 0.2275 * w2y - 0.006 * qd[1];
-    let t46: f64 = 0.068 * qd[1] - 0.2275 * w2x;
-    let t47: f64 = 0.006 * w2x - 0.068 * w2y;
-    let t48: f64 = w2y * t47 - qd[1] * t46 - 0.2275 * t1;
-    let t49: f64 = qd[1] * t45 - w2x * t47 - 0.2275 * dw2x;
-    let t50: f64 = 0.006 * dw2x + 0.068 * t1 + w2x * t46 - w2y * t45;
-    let t51: f64 = 0.13 * w2x;
-    let t52: f64 = 0.524 * w2y;
-    let t53: f64 = 0.539 * qd[1];
-    let n2x: f64 = c3 * t43 - s3 * t44 + 0.13 * dw2x + w2y * t53 - qd[1] * t52
-        + 0.104_399_999_999_999_99 * t50 - 3.9585 * t49;
-    let n2y: f64 = s3 * t43 + c3 * t44 - 0.4318 * f3z + qd[1] * t51 - w2x * t53
-        - 0.524 * t1 + 3.9585 * t48 - 1.1832 * t50;
-    let n2z: f64 = n3z + 0.4318 * (s3 * f3x + c3 * f3y) + w2x * t52 - w2y * t51
-        + 1.1832 * t49 - 0.104_399_999_999_999_99 * t48;
+    let n5x: f64 = c6 * n6x - s6 * n6y + 0.0003 * dw5x + w5y * t30 - w5z * t29;
+    let n5y: f64 = n6z + 0.0003 * dw5y + w5z * t28 - w5x * t30;
+    let n5z: f64 = w5x * t29 - w5y * t28 - 0.0004 * dw4y - (s6 * n6x + c6 * n6y);
+    let t31: f64 = a4x + 0.019 * t20;
+    let t32: f64 = a4y + 0.019 * t21;
+    let t33: f64 = 0.0018 * w4x;
+    let t34: f64 = 0.0018 * w4y;
+    let t35: f64 = 0.0013 * w4z;
+    let f4x: f64 = c5 * f5x - s5 * f5y + 0.82 * t31;
+    let f4y: f64 = 0.82 * t32 - f5z;
+    let f4z: f64 = s5 * f5x + c5 * f5y + 0.82 * (a4z - 0.019 * t22);
+    let n4x: f64 = c5 * n5x - s5 * n5y + 0.0018 * dw4x + w4y * t35 - w4z * t34
+        - 0.015_579_999_999_999_998 * t32;
+    let n4y: f64 = 0.0018 * dw4y + w4z * t33 - w4x * t35
+        + 0.015_579_999_999_999_998 * t31 - n5z;
+    let n4z: f64 = s5 * n5x + c5 * n5y + 0.0013 * dw3y + w4x * t34 - w4y * t33;
+    let t36: f64 = n4x - 0.4318 * f4y;
+    let t37: f64 = n4y + 0.4318 * f4x;
+    let t38: f64 = s4 * f4x + c4 * f4y;
+    let t39: f64 = a3x + 0.07 * t12 + 0.0141 * t14;
+    let t40: f64 = a3y - 0.07 * (t9 + t11) + 0.0141 * t16;
+    let t41: f64 = a3z + 0.07 * (dw3x + t15) - 0.0141 * t17;
+    let t42: f64 = 0.066 * w3x;
+    let t43: f64 = 0.0125 * w3y;
+    let t44: f64 = 0.086 * w3z;
+    let f3x: f64 = c4 * f4x - s4 * f4y + 4.8 * t39;
+    let f3y: f64 = f4z + 4.8 * t40;
+    let f3z: f64 = 4.8 * t41 - t38;
+    let n3x: f64 = c4 * t36 - s4 * t37 + 0.066 * dw3x + w3y * t44 - w3z * t43
+        + 0.336 * t41 - 0.067_679_999_999_999_99 * t40;
+    let n3y: f64 = n4z + 0.0203 * t38 + 0.0125 * dw3y + w3z * t42 - w3x * t44
+        + 0.067_679_999_999_999_99 * t39;
+    let n3z: f64 = 0.0203 * f4z - (s4 * t36 + c4 * t37) + w3x * t43 - w3y * t42
+        - 0.336 * t39;
+    let t45: f64 = n3x - 0.15005 * f3y;
+    let t46: f64 = n3y + 0.15005 * f3x;
+    let t47: f64 = 0.006 * t6 - 0.068 * t5;
+    let t48: f64 = 0.068 * t6 - 0.006 * (t2 + t4);
+    let t49: f64 = 0.136 * t1 + 0.012 * dw2x - 0.2275 * (t2 + t3);
+    let t50: f64 = 0.13 * w2x;
+    let t51: f64 = 0.524 * w2y;
+    let t52: f64 = 0.539 * qd[1];
+    let n2x: f64 = c3 * t45 - s3 * t46 + 0.13 * dw2x + w2y * t52 - qd[1] * t51
+        + 0.104_399_999_999_999_99 * t49 - 3.9585 * t48;
+    let n2y: f64 = s3 * t45 + c3 * t46 - 0.4318 * f3z + qd[1] * t50 - w2x * t52
+        - 0.524 * t1 + 3.9585 * t47 - 1.1832 * t49;
+    let n2z: f64 = n3z + 0.4318 * (s3 * f3x + c3 * f3y) + w2x * t51 - w2y * t50
+        + 1.1832 * t48 - 0.104_399_999_999_999_99 * t47;
     let n1z: f64 = s2 * n2x + c2 * n2y;
     [n1z, n2z, n3z, n4z, n5z, n6z]
 }
@@ -1057,7 +1056,7 @@ pub fn gravity(q: &[f64; DOF]) -> [f64; DOF] {
 ///
 /// Friction is `viscous · q̇ + coulomb · sign(q̇)` per joint, with `sign(0) = 0`.
 ///
-/// Computed in the unrolled Newton–Euler (289 mul, 210 add, 0 div, 5 trig).
+/// Computed in the unrolled Newton–Euler (260 mul, 205 add, 0 div, 5 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -1080,40 +1079,53 @@ pub fn inverse_dynamics(
     ]);
     let w2x: f64 = s2 * qd[0];
     let w2y: f64 = c2 * qd[0];
-    let dw2x: f64 = s2 * qdd[0] + qd[1] * w2y;
-    let dw2y: f64 = c2 * qdd[0] - qd[1] * w2x;
+    let t1: f64 = qd[1] * w2y;
+    let t2: f64 = qd[1] * w2x;
+    let dw2x: f64 = s2 * qdd[0] + t1;
+    let dw2y: f64 = c2 * qdd[0] - t2;
     let a2x: f64 = 9.81 * s2;
     let a2y: f64 = 9.81 * c2;
-    let t1: f64 = 0.4318 * qd[1];
-    let t2: f64 = 0.4318 * w2y;
-    let t3: f64 = a2x - w2y * t2 - qd[1] * t1;
-    let t4: f64 = w2x * t2 + a2y + 0.4318 * qdd[1];
+    let t3: f64 = w2x * w2x;
+    let t4: f64 = w2y * w2y;
+    let t5: f64 = qd[1] * qd[1];
+    let t6: f64 = t4 + t5;
+    let t7: f64 = w2x * w2y;
+    let t8: f64 = qdd[1] + t7;
+    let t9: f64 = t2 - dw2y;
+    let t10: f64 = a2x - 0.4318 * t6;
+    let t11: f64 = a2y + 0.4318 * t8;
     let w3x: f64 = c3 * w2x + s3 * w2y;
     let w3y: f64 = c3 * w2y - s3 * w2x;
     let w3z: f64 = qd[1] + qd[2];
     let dw3x: f64 = c3 * dw2x + s3 * dw2y + qd[2] * w3y;
     let dw3y: f64 = c3 * dw2y - s3 * dw2x - qd[2] * w3x;
     let dw3z: f64 = qdd[1] + qdd[2];
-    let t5: f64 = 0.15005 * w3y;
-    let t6: f64 = 0.15005 * w3x;
-    let a3x: f64 = w3z * t6 + c3 * t3 + s3 * t4 + 0.15005 * dw3y;
-    let a3y: f64 = w3z * t5 + c3 * t4 - s3 * t3 - 0.15005 * dw3x;
-    let a3z: f64 = w2x * t1 - 0.4318 * dw2y - w3x * t6 - w3y * t5;
-    let t7: f64 = 0.0203 * w3z;
-    let t8: f64 = 0.0203 * w3y;
-    let t9: f64 = a3x - w3y * t8 - w3z * t7;
-    let t10: f64 = w3x * t7 + a3z - 0.0203 * dw3y;
+    let t12: f64 = w3x * w3x;
+    let t13: f64 = w3y * w3y;
+    let t14: f64 = w3z * w3z;
+    let t15: f64 = w3x * w3y;
+    let t16: f64 = w3x * w3z;
+    let t17: f64 = dw3y + t16;
+    let t18: f64 = w3y * w3z;
+    let t19: f64 = t18 - dw3x;
+    let t20: f64 = t12 + t13;
+    let a3x: f64 = c3 * t10 + s3 * t11 + 0.15005 * t17;
+    let a3y: f64 = c3 * t11 - s3 * t10 + 0.15005 * t19;
+    let a3z: f64 = 0.4318 * t9 - 0.15005 * t20;
+    let t21: f64 = a3x - 0.0203 * (t13 + t14);
+    let t22: f64 = a3z + 0.0203 * (t16 - dw3y);
     let w4x: f64 = c4 * w3x - s4 * w3z;
     let w4y: f64 = -s4 * w3x - c4 * w3z;
     let w4z: f64 = qd[3] + w3y;
     let dw4x: f64 = c4 * dw3x - s4 * dw3z + qd[3] * w4y;
     let dw4y: f64 = -s4 * dw3x - c4 * dw3z - qd[3] * w4x;
     let dw4z: f64 = qdd[3] + dw3y;
-    let t11: f64 = 0.4318 * w4y;
-    let t12: f64 = 0.4318 * w4x;
-    let a4x: f64 = w4z * t12 + c4 * t9 - s4 * t10 + 0.4318 * dw4y;
-    let a4y: f64 = w4z * t11 - s4 * t9 - c4 * t10 - 0.4318 * dw4x;
-    let a4z: f64 = w3x * t8 + a3y + 0.0203 * dw3z - w4x * t12 - w4y * t11;
+    let t23: f64 = dw4y + w4x * w4z;
+    let t24: f64 = w4y * w4z - dw4x;
+    let t25: f64 = w4x * w4x + w4y * w4y;
+    let a4x: f64 = c4 * t21 - s4 * t22 + 0.4318 * t23;
+    let a4y: f64 = -s4 * t21 - c4 * t22 + 0.4318 * t24;
+    let a4z: f64 = a3y + 0.0203 * (dw3z + t15) - 0.4318 * t25;
     let w5x: f64 = c5 * w4x + s5 * w4z;
     let w5y: f64 = c5 * w4z - s5 * w4x;
     let w5z: f64 = qd[4] - w4y;
@@ -1130,83 +1142,73 @@ pub fn inverse_dynamics(
     let dw6z: f64 = qdd[5] + dw5y;
     let a6x: f64 = c6 * a5x + s6 * a4y;
     let a6y: f64 = c6 * a4y - s6 * a5x;
-    let t13: f64 = 0.032 * w6y;
-    let t14: f64 = 0.032 * w6x;
-    let t15: f64 = w6z * t14 + a6x + 0.032 * dw6y;
-    let t16: f64 = w6z * t13 + a6y - 0.032 * dw6x;
-    let f6x: f64 = 0.09 * t15;
-    let f6y: f64 = 0.09 * t16;
-    let f6z: f64 = 0.09 * (a5y - w6x * t14 - w6y * t13);
-    let t17: f64 = 0.00015 * w6x;
-    let t18: f64 = 0.00015 * w6y;
-    let t19: f64 = 0.00004 * w6z;
-    let n6z: f64 = 0.00004 * dw6z + w6x * t18 - w6y * t17;
-    let n6x: f64 = 0.00015 * dw6x + w6y * t19 - w6z * t18
-        - 0.002_879_999_999_999_999_7 * t16;
-    let n6y: f64 = 0.00015 * dw6y + w6z * t17 - w6x * t19
-        + 0.002_879_999_999_999_999_7 * t15;
-    let t20: f64 = 0.0003 * w5x;
-    let t21: f64 = 0.0003 * w5y;
-    let t22: f64 = 0.0004 * w5z;
+    let t26: f64 = a6x + 0.032 * (dw6y + w6x * w6z);
+    let t27: f64 = a6y + 0.032 * (w6y * w6z - dw6x);
+    let f6x: f64 = 0.09 * t26;
+    let f6y: f64 = 0.09 * t27;
+    let f6z: f64 = 0.09 * (a5y - 0.032 * (w6x * w6x + w6y * w6y));
+    let t28: f64 = 0.00015 * w6x;
+    let t29: f64 = 0.00015 * w6y;
+    let t30: f64 = 0.00004 * w6z;
+    let n6z: f64 = 0.00004 * dw6z + w6x * t29 - w6y * t28;
+    let n6x: f64 = 0.00015 * dw6x + w6y * t30 - w6z * t29
+        - 0.002_879_999_999_999_999_7 * t27;
+    let n6y: f64 = 0.00015 * dw6y + w6z * t28 - w6x * t30
+        + 0.002_879_999_999_999_999_7 * t26;
+    let t31: f64 = 0.0003 * w5x;
+    let t32: f64 = 0.0003 * w5y;
+    let t33: f64 = 0.0004 * w5z;
     let f5x: f64 = c6 * f6x - s6 * f6y + 0.34 * a5x;
     let f5y: f64 = f6z + 0.34 * a5y;
     let f5z: f64 = -(s6 * f6x + c6 * f6y) - 0.34 * a4y;
-    let n5x: f64 = c6 * n6x - s6 * n6y + 0.0003 * dw5x + w5y * t22 - w5z * t21;
-    let n5y: f64 = n6z + 0.0003 * dw5y + w5z * t20 - w5x * t22;
-    let n5z: f64 = 0.0004 * dw5z + w5x * t21 - w5y * t20 - (s6 * n6x + c6 * n6y);
-    let t23: f64 = 0.019 * w4y;
-    let t24: f64 = 0.019 * w4x;
-    let t25: f64 = w4z * t24 + a4x + 0.019 * dw4y;
-    let t26: f64 = w4z * t23 + a4y - 0.019 * dw4x;
-    let t27: f64 = 0.0018 * w4x;
-    let t28: f64 = 0.0018 * w4y;
-    let t29: f64 = 0.0013 * w4z;
-    let f4x: f64 = c5 * f5x - s5 * f5y + 0.82 * t25;
-    let f4y: f64 = 0.82 * t26 - f5z;
-    let f4z: f64 = s5 * f5x + c5 * f5y + 0.82 * (a4z - w4x * t24 - w4y * t23);
-    let n4x: f64 = c5 * n5x - s5 * n5y + 0.0018 * dw4x + w4y * t29 - w4z * t28
-        - 0.015_579_999_999_999_998 * t26;
-    let n4y: f64 = 0.0018 * dw4y + w4z * t27 - w4x * t29
-        + 0.015_579_999_999_999_998 * t25 - n5z;
-    let n4z: f64 = s5 * n5x + c5 * n5y + 0.0013 * dw4z + w4x * t28 - w4y * t27;
-    let t30: f64 = n4x - 0.4318 * f4y;
-    let t31: f64 = n4y + 0.4318 * f4x;
-    let t32: f64 = s4 * f4x + c4 * f4y;
-    let t33: f64 = 0.0141 * w3y - 0.07 * w3z;
-    let t34: f64 = 0.0141 * w3x;
-    let t35: f64 = 0.07 * w3x;
-    let t36: f64 = w3y * t35 + w3z * t34 + a3x + 0.0141 * dw3y - 0.07 * dw3z;
-    let t37: f64 = w3z * t33 - w3x * t35 + a3y - 0.0141 * dw3x;
-    let t38: f64 = -w3x * t34 - w3y * t33 + a3z + 0.07 * dw3x;
-    let t39: f64 = 0.066 * w3x;
-    let t40: f64 = 0.0125 * w3y;
-    let t41: f64 = 0.086 * w3z;
-    let f3x: f64 = c4 * f4x - s4 * f4y + 4.8 * t36;
-    let f3y: f64 = f4z + 4.8 * t37;
-    let f3z: f64 = 4.8 * t38 - t32;
-    let n3x: f64 = c4 * t30 - s4 * t31 + 0.066 * dw3x + w3y * t41 - w3z * t40
-        + 0.336 * t38 - 0.067_679_999_999_999_99 * t37;
-    let n3y: f64 = n4z + 0.0203 * t32 + 0.0125 * dw3y + w3z * t39 - w3x * t41
-        + 0.067_679_999_999_999_99 * t36;
-    let n3z: f64 = 0.0203 * f4z - (s4 * t30 + c4 * t31) + 0.086 * dw3z + w3x * t40
-        - w3y * t39 - 0.336 * t36;
-    let t42: f64 = n3x - 0.15005 * f3y;
-    let t43: f64 = n3y + 0.15005 * f3x;
-    let t44: f64 = 0.2275 * w2y - 0.006 * qd[1];
-    let t45: f64 = 0.068 * qd[1] - 0.2275 * w2x;
-    let t46: f64 = 0.006 * w2x - 0.068 * w2y;
-    let t47: f64 = w2y * t46 - qd[1] * t45 + a2x + 0.2275 * dw2y - 0.006 * qdd[1];
-    let t48: f64 = qd[1] * t44 - w2x * t46 + a2y + 0.068 * qdd[1] - 0.2275 * dw2x;
-    let t49: f64 = 0.006 * dw2x - 0.068 * dw2y + w2x * t45 - w2y * t44;
-    let t50: f64 = 0.13 * w2x;
-    let t51: f64 = 0.524 * w2y;
-    let t52: f64 = 0.539 * qd[1];
-    let n2x: f64 = c3 * t42 - s3 * t43 + 0.13 * dw2x + w2y * t52 - qd[1] * t51
-        + 0.104_399_999_999_999_99 * t49 - 3.9585 * t48;
-    let n2y: f64 = s3 * t42 + c3 * t43 - 0.4318 * f3z + 0.524 * dw2y + qd[1] * t50
-        - w2x * t52 + 3.9585 * t47 - 1.1832 * t49;
-    let n2z: f64 = n3z + 0.4318 * (s3 * f3x + c3 * f3y) + 0.539 * qdd[1] + w2x * t51
-        - w2y * t50 + 1.1832 * t48 - 0.104_399_999_999_999_99 * t47;
+    let n5x: f64 = c6 * n6x - s6 * n6y + 0.0003 * dw5x + w5y * t33 - w5z * t32;
+    let n5y: f64 = n6z + 0.0003 * dw5y + w5z * t31 - w5x * t33;
+    let n5z: f64 = 0.0004 * dw5z + w5x * t32 - w5y * t31 - (s6 * n6x + c6 * n6y);
+    let t34: f64 = a4x + 0.019 * t23;
+    let t35: f64 = a4y + 0.019 * t24;
+    let t36: f64 = 0.0018 * w4x;
+    let t37: f64 = 0.0018 * w4y;
+    let t38: f64 = 0.0013 * w4z;
+    let f4x: f64 = c5 * f5x - s5 * f5y + 0.82 * t34;
+    let f4y: f64 = 0.82 * t35 - f5z;
+    let f4z: f64 = s5 * f5x + c5 * f5y + 0.82 * (a4z - 0.019 * t25);
+    let n4x: f64 = c5 * n5x - s5 * n5y + 0.0018 * dw4x + w4y * t38 - w4z * t37
+        - 0.015_579_999_999_999_998 * t35;
+    let n4y: f64 = 0.0018 * dw4y + w4z * t36 - w4x * t38
+        + 0.015_579_999_999_999_998 * t34 - n5z;
+    let n4z: f64 = s5 * n5x + c5 * n5y + 0.0013 * dw4z + w4x * t37 - w4y * t36;
+    let t39: f64 = n4x - 0.4318 * f4y;
+    let t40: f64 = n4y + 0.4318 * f4x;
+    let t41: f64 = s4 * f4x + c4 * f4y;
+    let t42: f64 = a3x + 0.07 * (t15 - dw3z) + 0.0141 * t17;
+    let t43: f64 = a3y - 0.07 * (t12 + t14) + 0.0141 * t19;
+    let t44: f64 = a3z + 0.07 * (dw3x + t18) - 0.0141 * t20;
+    let t45: f64 = 0.066 * w3x;
+    let t46: f64 = 0.0125 * w3y;
+    let t47: f64 = 0.086 * w3z;
+    let f3x: f64 = c4 * f4x - s4 * f4y + 4.8 * t42;
+    let f3y: f64 = f4z + 4.8 * t43;
+    let f3z: f64 = 4.8 * t44 - t41;
+    let n3x: f64 = c4 * t39 - s4 * t40 + 0.066 * dw3x + w3y * t47 - w3z * t46
+        + 0.336 * t44 - 0.067_679_999_999_999_99 * t43;
+    let n3y: f64 = n4z + 0.0203 * t41 + 0.0125 * dw3y + w3z * t45 - w3x * t47
+        + 0.067_679_999_999_999_99 * t42;
+    let n3z: f64 = 0.0203 * f4z - (s4 * t39 + c4 * t40) + 0.086 * dw3z + w3x * t46
+        - w3y * t45 - 0.336 * t42;
+    let t48: f64 = n3x - 0.15005 * f3y;
+    let t49: f64 = n3y + 0.15005 * f3x;
+    let t50: f64 = a2x - 0.068 * t6 + 0.006 * (t7 - qdd[1]) + 0.2275 * (t2 + dw2y);
+    let t51: f64 = a2y + 0.068 * t8 - 0.006 * (t3 + t5) + 0.2275 * (t1 - dw2x);
+    let t52: f64 = 0.068 * t9 + 0.006 * (t1 + dw2x) - 0.2275 * (t3 + t4);
+    let t53: f64 = 0.13 * w2x;
+    let t54: f64 = 0.524 * w2y;
+    let t55: f64 = 0.539 * qd[1];
+    let n2x: f64 = c3 * t48 - s3 * t49 + 0.13 * dw2x + w2y * t55 - qd[1] * t54
+        + 0.104_399_999_999_999_99 * t52 - 3.9585 * t51;
+    let n2y: f64 = s3 * t48 + c3 * t49 - 0.4318 * f3z + 0.524 * dw2y + qd[1] * t53
+        - w2x * t55 + 3.9585 * t50 - 1.1832 * t52;
+    let n2z: f64 = n3z + 0.4318 * (s3 * f3x + c3 * f3y) + 0.539 * qdd[1] + w2x * t54
+        - w2y * t53 + 1.1832 * t51 - 0.104_399_999_999_999_99 * t50;
     let n1z: f64 = s2 * n2x + c2 * n2y + 0.35 * qdd[0];
     let tau1: f64 = 5.801_821_767_950_799 * qd[0]
         + 25.983_606_500_000_004 * Real::signum0(qd[0]) + n1z
@@ -1228,9 +1230,9 @@ pub fn inverse_dynamics(
 /// `LDLᵀ` factorisation of `M`. `M` is positive definite for every valid description (each joint moves a body
 /// with mass or inertia, or has armature), so the pivots `d` are positive and the divisions safe.
 ///
-/// Computed by an unrolled recursion (530 mul, 384 add, 6 div, 5 trig).
+/// Computed by an unrolled recursion (504 mul, 374 add, 6 div, 5 trig).
 ///
-/// Computed in the unrolled Newton–Euler (530 mul, 384 add, 6 div, 5 trig).
+/// Computed in the unrolled Newton–Euler (504 mul, 374 add, 6 div, 5 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -1355,34 +1357,43 @@ pub fn forward_dynamics(
     let t67: f64 = qd[1] * w2x;
     let a2x: f64 = 9.81 * s2;
     let a2y: f64 = 9.81 * c2;
-    let t68: f64 = 0.4318 * qd[1];
-    let t69: f64 = 0.4318 * w2y;
-    let t70: f64 = a2x - w2y * t69 - qd[1] * t68;
-    let t71: f64 = a2y + w2x * t69;
+    let t68: f64 = w2x * w2x;
+    let t69: f64 = w2y * w2y;
+    let t70: f64 = qd[1] * qd[1];
+    let t71: f64 = t69 + t70;
+    let t72: f64 = w2x * w2y;
+    let t73: f64 = a2x - 0.4318 * t71;
+    let t74: f64 = a2y + 0.4318 * t72;
     let w3x: f64 = c3 * w2x + s3 * w2y;
     let w3y: f64 = c3 * w2y - s3 * w2x;
     let w3z: f64 = qd[1] + qd[2];
     let dw3x: f64 = c3 * dw2x - s3 * t67 + qd[2] * w3y;
     let dw3y: f64 = -s3 * dw2x - c3 * t67 - qd[2] * w3x;
-    let t72: f64 = 0.15005 * w3y;
-    let t73: f64 = 0.15005 * w3x;
-    let a3x: f64 = w3z * t73 + c3 * t70 + s3 * t71 + 0.15005 * dw3y;
-    let a3y: f64 = w3z * t72 + c3 * t71 - s3 * t70 - 0.15005 * dw3x;
-    let a3z: f64 = 0.4318 * t67 + w2x * t68 - w3x * t73 - w3y * t72;
-    let t74: f64 = 0.0203 * w3z;
-    let t75: f64 = 0.0203 * w3y;
-    let t76: f64 = a3x - w3y * t75 - w3z * t74;
-    let t77: f64 = w3x * t74 + a3z - 0.0203 * dw3y;
+    let t75: f64 = w3x * w3x;
+    let t76: f64 = w3y * w3y;
+    let t77: f64 = w3z * w3z;
+    let t78: f64 = w3x * w3y;
+    let t79: f64 = w3x * w3z;
+    let t80: f64 = dw3y + t79;
+    let t81: f64 = w3y * w3z;
+    let t82: f64 = t81 - dw3x;
+    let t83: f64 = t75 + t76;
+    let a3x: f64 = c3 * t73 + s3 * t74 + 0.15005 * t80;
+    let a3y: f64 = c3 * t74 - s3 * t73 + 0.15005 * t82;
+    let a3z: f64 = 0.8636 * t67 - 0.15005 * t83;
+    let t84: f64 = a3x - 0.0203 * (t76 + t77);
+    let t85: f64 = a3z + 0.0203 * (t79 - dw3y);
     let w4x: f64 = c4 * w3x - s4 * w3z;
     let w4y: f64 = -s4 * w3x - c4 * w3z;
     let w4z: f64 = qd[3] + w3y;
     let dw4x: f64 = c4 * dw3x + qd[3] * w4y;
     let dw4y: f64 = -s4 * dw3x - qd[3] * w4x;
-    let t78: f64 = 0.4318 * w4y;
-    let t79: f64 = 0.4318 * w4x;
-    let a4x: f64 = w4z * t79 + c4 * t76 - s4 * t77 + 0.4318 * dw4y;
-    let a4y: f64 = w4z * t78 - s4 * t76 - c4 * t77 - 0.4318 * dw4x;
-    let a4z: f64 = a3y + w3x * t75 - w4x * t79 - w4y * t78;
+    let t86: f64 = dw4y + w4x * w4z;
+    let t87: f64 = w4y * w4z - dw4x;
+    let t88: f64 = w4x * w4x + w4y * w4y;
+    let a4x: f64 = c4 * t84 - s4 * t85 + 0.4318 * t86;
+    let a4y: f64 = -s4 * t84 - c4 * t85 + 0.4318 * t87;
+    let a4z: f64 = a3y + 0.0203 * t78 - 0.4318 * t88;
     let w5x: f64 = c5 * w4x + s5 * w4z;
     let w5y: f64 = c5 * w4z - s5 * w4x;
     let w5z: f64 = qd[4] - w4y;
@@ -1397,83 +1408,73 @@ pub fn forward_dynamics(
     let dw6y: f64 = c6 * dw4y - s6 * dw5x - qd[5] * w6x;
     let a6x: f64 = c6 * a5x + s6 * a4y;
     let a6y: f64 = c6 * a4y - s6 * a5x;
-    let t80: f64 = 0.032 * w6y;
-    let t81: f64 = 0.032 * w6x;
-    let t82: f64 = w6z * t81 + a6x + 0.032 * dw6y;
-    let t83: f64 = w6z * t80 + a6y - 0.032 * dw6x;
-    let f6x: f64 = 0.09 * t82;
-    let f6y: f64 = 0.09 * t83;
-    let f6z: f64 = 0.09 * (a5y - w6x * t81 - w6y * t80);
-    let t84: f64 = 0.00015 * w6x;
-    let t85: f64 = 0.00015 * w6y;
-    let t86: f64 = 0.00004 * w6z;
-    let n6z: f64 = 0.00004 * dw5y + w6x * t85 - w6y * t84;
-    let n6x: f64 = 0.00015 * dw6x + w6y * t86 - w6z * t85
-        - 0.002_879_999_999_999_999_7 * t83;
-    let n6y: f64 = 0.00015 * dw6y + w6z * t84 - w6x * t86
-        + 0.002_879_999_999_999_999_7 * t82;
-    let t87: f64 = 0.0003 * w5x;
-    let t88: f64 = 0.0003 * w5y;
-    let t89: f64 = 0.0004 * w5z;
+    let t89: f64 = a6x + 0.032 * (dw6y + w6x * w6z);
+    let t90: f64 = a6y + 0.032 * (w6y * w6z - dw6x);
+    let f6x: f64 = 0.09 * t89;
+    let f6y: f64 = 0.09 * t90;
+    let f6z: f64 = 0.09 * (a5y - 0.032 * (w6x * w6x + w6y * w6y));
+    let t91: f64 = 0.00015 * w6x;
+    let t92: f64 = 0.00015 * w6y;
+    let t93: f64 = 0.00004 * w6z;
+    let n6z: f64 = 0.00004 * dw5y + w6x * t92 - w6y * t91;
+    let n6x: f64 = 0.00015 * dw6x + w6y * t93 - w6z * t92
+        - 0.002_879_999_999_999_999_7 * t90;
+    let n6y: f64 = 0.00015 * dw6y + w6z * t91 - w6x * t93
+        + 0.002_879_999_999_999_999_7 * t89;
+    let t94: f64 = 0.0003 * w5x;
+    let t95: f64 = 0.0003 * w5y;
+    let t96: f64 = 0.0004 * w5z;
     let f5x: f64 = c6 * f6x - s6 * f6y + 0.34 * a5x;
     let f5y: f64 = f6z + 0.34 * a5y;
     let f5z: f64 = -(s6 * f6x + c6 * f6y) - 0.34 * a4y;
-    let n5x: f64 = c6 * n6x - s6 * n6y + 0.0003 * dw5x + w5y * t89 - w5z * t88;
-    let n5y: f64 = n6z + 0.0003 * dw5y + w5z * t87 - w5x * t89;
-    let n5z: f64 = w5x * t88 - w5y * t87 - 0.0004 * dw4y - (s6 * n6x + c6 * n6y);
-    let t90: f64 = 0.019 * w4y;
-    let t91: f64 = 0.019 * w4x;
-    let t92: f64 = w4z * t91 + a4x + 0.019 * dw4y;
-    let t93: f64 = w4z * t90 + a4y - 0.019 * dw4x;
-    let t94: f64 = 0.0018 * w4x;
-    let t95: f64 = 0.0018 * w4y;
-    let t96: f64 = 0.0013 * w4z;
-    let f4x: f64 = c5 * f5x - s5 * f5y + 0.82 * t92;
-    let f4y: f64 = 0.82 * t93 - f5z;
-    let f4z: f64 = s5 * f5x + c5 * f5y + 0.82 * (a4z - w4x * t91 - w4y * t90);
-    let n4x: f64 = c5 * n5x - s5 * n5y + 0.0018 * dw4x + w4y * t96 - w4z * t95
-        - 0.015_579_999_999_999_998 * t93;
-    let n4y: f64 = 0.0018 * dw4y + w4z * t94 - w4x * t96
-        + 0.015_579_999_999_999_998 * t92 - n5z;
-    let n4z: f64 = s5 * n5x + c5 * n5y + 0.0013 * dw3y + w4x * t95 - w4y * t94;
-    let t97: f64 = n4x - 0.4318 * f4y;
-    let t98: f64 = n4y + 0.4318 * f4x;
-    let t99: f64 = s4 * f4x + c4 * f4y;
-    let t100: f64 = 0.0141 * w3y - 0.07 * w3z;
-    let t101: f64 = 0.0141 * w3x;
-    let t102: f64 = 0.07 * w3x;
-    let t103: f64 = w3y * t102 + w3z * t101 + a3x + 0.0141 * dw3y;
-    let t104: f64 = w3z * t100 - w3x * t102 + a3y - 0.0141 * dw3x;
-    let t105: f64 = -w3x * t101 - w3y * t100 + a3z + 0.07 * dw3x;
-    let t106: f64 = 0.066 * w3x;
-    let t107: f64 = 0.0125 * w3y;
-    let t108: f64 = 0.086 * w3z;
-    let f3x: f64 = c4 * f4x - s4 * f4y + 4.8 * t103;
-    let f3y: f64 = f4z + 4.8 * t104;
-    let f3z: f64 = 4.8 * t105 - t99;
-    let n3x: f64 = c4 * t97 - s4 * t98 + 0.066 * dw3x + w3y * t108 - w3z * t107
-        + 0.336 * t105 - 0.067_679_999_999_999_99 * t104;
-    let n3y: f64 = n4z + 0.0203 * t99 + 0.0125 * dw3y + w3z * t106 - w3x * t108
-        + 0.067_679_999_999_999_99 * t103;
-    let n3z: f64 = 0.0203 * f4z - (s4 * t97 + c4 * t98) + w3x * t107 - w3y * t106
-        - 0.336 * t103;
-    let t109: f64 = n3x - 0.15005 * f3y;
-    let t110: f64 = n3y + 0.15005 * f3x;
-    let t111: f64 = 0.2275 * w2y - 0.006 * qd[1];
-    let t112: f64 = 0.068 * qd[1] - 0.2275 * w2x;
-    let t113: f64 = 0.006 * w2x - 0.068 * w2y;
-    let t114: f64 = w2y * t113 - qd[1] * t112 + a2x - 0.2275 * t67;
-    let t115: f64 = qd[1] * t111 - w2x * t113 + a2y - 0.2275 * dw2x;
-    let t116: f64 = 0.006 * dw2x + 0.068 * t67 + w2x * t112 - w2y * t111;
-    let t117: f64 = 0.13 * w2x;
-    let t118: f64 = 0.524 * w2y;
-    let t119: f64 = 0.539 * qd[1];
-    let n2x: f64 = c3 * t109 - s3 * t110 + 0.13 * dw2x + w2y * t119 - qd[1] * t118
-        + 0.104_399_999_999_999_99 * t116 - 3.9585 * t115;
-    let n2y: f64 = s3 * t109 + c3 * t110 - 0.4318 * f3z + qd[1] * t117 - w2x * t119
-        - 0.524 * t67 + 3.9585 * t114 - 1.1832 * t116;
-    let n2z: f64 = n3z + 0.4318 * (s3 * f3x + c3 * f3y) + w2x * t118 - w2y * t117
-        + 1.1832 * t115 - 0.104_399_999_999_999_99 * t114;
+    let n5x: f64 = c6 * n6x - s6 * n6y + 0.0003 * dw5x + w5y * t96 - w5z * t95;
+    let n5y: f64 = n6z + 0.0003 * dw5y + w5z * t94 - w5x * t96;
+    let n5z: f64 = w5x * t95 - w5y * t94 - 0.0004 * dw4y - (s6 * n6x + c6 * n6y);
+    let t97: f64 = a4x + 0.019 * t86;
+    let t98: f64 = a4y + 0.019 * t87;
+    let t99: f64 = 0.0018 * w4x;
+    let t100: f64 = 0.0018 * w4y;
+    let t101: f64 = 0.0013 * w4z;
+    let f4x: f64 = c5 * f5x - s5 * f5y + 0.82 * t97;
+    let f4y: f64 = 0.82 * t98 - f5z;
+    let f4z: f64 = s5 * f5x + c5 * f5y + 0.82 * (a4z - 0.019 * t88);
+    let n4x: f64 = c5 * n5x - s5 * n5y + 0.0018 * dw4x + w4y * t101 - w4z * t100
+        - 0.015_579_999_999_999_998 * t98;
+    let n4y: f64 = 0.0018 * dw4y + w4z * t99 - w4x * t101
+        + 0.015_579_999_999_999_998 * t97 - n5z;
+    let n4z: f64 = s5 * n5x + c5 * n5y + 0.0013 * dw3y + w4x * t100 - w4y * t99;
+    let t102: f64 = n4x - 0.4318 * f4y;
+    let t103: f64 = n4y + 0.4318 * f4x;
+    let t104: f64 = s4 * f4x + c4 * f4y;
+    let t105: f64 = a3x + 0.07 * t78 + 0.0141 * t80;
+    let t106: f64 = a3y - 0.07 * (t75 + t77) + 0.0141 * t82;
+    let t107: f64 = a3z + 0.07 * (dw3x + t81) - 0.0141 * t83;
+    let t108: f64 = 0.066 * w3x;
+    let t109: f64 = 0.0125 * w3y;
+    let t110: f64 = 0.086 * w3z;
+    let f3x: f64 = c4 * f4x - s4 * f4y + 4.8 * t105;
+    let f3y: f64 = f4z + 4.8 * t106;
+    let f3z: f64 = 4.8 * t107 - t104;
+    let n3x: f64 = c4 * t102 - s4 * t103 + 0.066 * dw3x + w3y * t110 - w3z * t109
+        + 0.336 * t107 - 0.067_679_999_999_999_99 * t106;
+    let n3y: f64 = n4z + 0.0203 * t104 + 0.0125 * dw3y + w3z * t108 - w3x * t110
+        + 0.067_679_999_999_999_99 * t105;
+    let n3z: f64 = 0.0203 * f4z - (s4 * t102 + c4 * t103) + w3x * t109 - w3y * t108
+        - 0.336 * t105;
+    let t111: f64 = n3x - 0.15005 * f3y;
+    let t112: f64 = n3y + 0.15005 * f3x;
+    let t113: f64 = a2x - 0.068 * t71 + 0.006 * t72;
+    let t114: f64 = a2y + 0.068 * t72 - 0.006 * (t68 + t70);
+    let t115: f64 = 0.136 * t67 + 0.012 * dw2x - 0.2275 * (t68 + t69);
+    let t116: f64 = 0.13 * w2x;
+    let t117: f64 = 0.524 * w2y;
+    let t118: f64 = 0.539 * qd[1];
+    let n2x: f64 = c3 * t111 - s3 * t112 + 0.13 * dw2x + w2y * t118 - qd[1] * t117
+        + 0.104_399_999_999_999_99 * t115 - 3.9585 * t114;
+    let n2y: f64 = s3 * t111 + c3 * t112 - 0.4318 * f3z + qd[1] * t116 - w2x * t118
+        - 0.524 * t67 + 3.9585 * t113 - 1.1832 * t115;
+    let n2z: f64 = n3z + 0.4318 * (s3 * f3x + c3 * f3y) + w2x * t117 - w2y * t116
+        + 1.1832 * t114 - 0.104_399_999_999_999_99 * t113;
     let n1z: f64 = s2 * n2x + c2 * n2y;
     let tau1: f64 = 5.801_821_767_950_799 * qd[0]
         + 25.983_606_500_000_004 * Real::signum0(qd[0]) + n1z;

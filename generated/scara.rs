@@ -204,16 +204,17 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
 
 /// The Coriolis and centrifugal torques `C(q, q̇) q̇`: N·m (N for prismatic joints).
 ///
-/// Computed in the unrolled Newton–Euler (25 mul, 14 add, 0 div, 2 trig).
+/// Computed in the unrolled Newton–Euler (24 mul, 14 add, 0 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
 pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
     let ([s2, s4], [c2, c4]) = Real::sin_cos_array([q[1], q[3]]);
-    let t1: f64 = qd[0] * 0.325 * qd[0];
+    let t1: f64 = 0.325 * qd[0] * qd[0];
     let t2: f64 = qd[0] + qd[1];
     let a2y: f64 = -s2 * t1;
-    let a2x: f64 = -c2 * t1 - t2 * 0.275 * t2;
+    let t3: f64 = t2 * t2;
+    let a2x: f64 = -c2 * t1 - 0.275 * t3;
     let a4x: f64 = c4 * a2x + s4 * a2y;
     let a4y: f64 = c4 * a2y - s4 * a2x;
     let f4x: f64 = 0.3 * a4x;
@@ -221,7 +222,7 @@ pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
     let f3x: f64 = a2x + c4 * f4x - s4 * f4y;
     let f3y: f64 = s4 * f4x + c4 * f4y + a2y;
     let n2z: f64 = -0.6875 * a2y;
-    let f2x: f64 = f3x + 5.0 * (a2x + t2 * 0.1375 * t2);
+    let f2x: f64 = f3x + 5.0 * (a2x + 0.1375 * t3);
     let f2y: f64 = f3y + 5.0 * a2y;
     let n1z: f64 = -n2z - 0.275 * f2y;
     let f1y: f64 = s2 * f2x - c2 * f2y;
@@ -243,7 +244,7 @@ pub fn gravity(_q: &[f64; DOF]) -> [f64; DOF] {
 ///
 /// Friction is `viscous · q̇ + coulomb · sign(q̇)` per joint, with `sign(0) = 0`.
 ///
-/// Computed in the unrolled Newton–Euler (47 mul, 38 add, 0 div, 2 trig).
+/// Computed in the unrolled Newton–Euler (46 mul, 38 add, 0 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -253,12 +254,13 @@ pub fn inverse_dynamics(
     qdd: &[f64; DOF],
 ) -> [f64; DOF] {
     let ([s2, s4], [c2, c4]) = Real::sin_cos_array([q[1], q[3]]);
+    let t1: f64 = 0.325 * qd[0] * qd[0];
     let a1y: f64 = 0.325 * qdd[0];
-    let t1: f64 = qd[0] * 0.325 * qd[0];
     let t2: f64 = qd[0] + qd[1];
     let dw2z: f64 = -(qdd[0] + qdd[1]);
+    let t3: f64 = t2 * t2;
+    let a2x: f64 = s2 * a1y - c2 * t1 - 0.275 * t3;
     let a2y: f64 = -(s2 * t1 + c2 * a1y - 0.275 * dw2z);
-    let a2x: f64 = s2 * a1y - c2 * t1 - t2 * 0.275 * t2;
     let a3z: f64 = qdd[2] - 9.81;
     let dw4z: f64 = qdd[3] + dw2z;
     let a4x: f64 = c4 * a2x + s4 * a2y;
@@ -270,16 +272,16 @@ pub fn inverse_dynamics(
     let f3y: f64 = s4 * f4x + c4 * f4y + a2y;
     let f3z: f64 = 1.3 * a3z;
     let n3z: f64 = n4z + 0.00005 * dw2z;
-    let t3: f64 = a2y - 0.1375 * dw2z;
-    let f2x: f64 = f3x + 5.0 * (a2x + t2 * 0.1375 * t2);
-    let f2y: f64 = f3y + 5.0 * t3;
-    let n2z: f64 = n3z + 0.035_677_083_333_333_34 * dw2z - 0.6875 * t3;
-    let t4: f64 = -n2z - 0.275 * f2y;
+    let t4: f64 = a2y - 0.1375 * dw2z;
+    let f2x: f64 = f3x + 5.0 * (a2x + 0.1375 * t3);
+    let f2y: f64 = f3y + 5.0 * t4;
+    let n2z: f64 = n3z + 0.035_677_083_333_333_34 * dw2z - 0.6875 * t4;
+    let t5: f64 = -n2z - 0.275 * f2y;
     let f1y: f64 = s2 * f2x - c2 * f2y + 1.1375 * qdd[0];
-    let n1z: f64 = t4 - 0.114_829_166_666_666_66 * qdd[0];
+    let n1z: f64 = t5 - 0.114_829_166_666_666_66 * qdd[0];
     let tau1: f64 = 0.5 * qd[0] + Real::signum0(qd[0]) + n1z + 0.325 * f1y
         + 0.05 * qdd[0];
-    let tau2: f64 = 0.3 * qd[1] + 0.5 * Real::signum0(qd[1]) + t4 + 0.02 * qdd[1];
+    let tau2: f64 = 0.3 * qd[1] + 0.5 * Real::signum0(qd[1]) + t5 + 0.02 * qdd[1];
     let tau3: f64 = 20.0 * qd[2] + 5.0 * Real::signum0(qd[2]) + f3z + 0.5 * qdd[2];
     let tau4: f64 = 0.02 * qd[3] + 0.05 * Real::signum0(qd[3]) + n4z + 0.001 * qdd[3];
     [tau1, tau2, tau3, tau4]
@@ -289,9 +291,9 @@ pub fn inverse_dynamics(
 /// `LDLᵀ` factorisation of `M`. `M` is positive definite for every valid description (each joint moves a body
 /// with mass or inertia, or has armature), so the pivots `d` are positive and the divisions safe.
 ///
-/// Computed by an unrolled recursion (63 mul, 51 add, 3 div, 2 trig).
+/// Computed by an unrolled recursion (62 mul, 51 add, 3 div, 2 trig).
 ///
-/// Computed in the unrolled Newton–Euler (63 mul, 51 add, 3 div, 2 trig).
+/// Computed in the unrolled Newton–Euler (62 mul, 51 add, 3 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -311,10 +313,11 @@ pub fn forward_dynamics(
         + 0.254_858_333_333_333_3 + 0.05;
     let m22: f64 = t3 + 0.02;
     let tau4: f64 = 0.02 * qd[3] + 0.05 * Real::signum0(qd[3]);
-    let t5: f64 = qd[0] * 0.325 * qd[0];
+    let t5: f64 = 0.325 * qd[0] * qd[0];
     let t6: f64 = qd[0] + qd[1];
     let a2y: f64 = -s2 * t5;
-    let a2x: f64 = -c2 * t5 - t6 * 0.275 * t6;
+    let t7: f64 = t6 * t6;
+    let a2x: f64 = -c2 * t5 - 0.275 * t7;
     let a4x: f64 = c4 * a2x + s4 * a2y;
     let a4y: f64 = c4 * a2y - s4 * a2x;
     let f4x: f64 = 0.3 * a4x;
@@ -322,7 +325,7 @@ pub fn forward_dynamics(
     let f3x: f64 = a2x + c4 * f4x - s4 * f4y;
     let f3y: f64 = s4 * f4x + c4 * f4y + a2y;
     let n2z: f64 = -0.6875 * a2y;
-    let f2x: f64 = f3x + 5.0 * (a2x + t6 * 0.1375 * t6);
+    let f2x: f64 = f3x + 5.0 * (a2x + 0.1375 * t7);
     let f2y: f64 = f3y + 5.0 * a2y;
     let n1z: f64 = -n2z - 0.275 * f2y;
     let f1y: f64 = s2 * f2x - c2 * f2y;
@@ -331,20 +334,20 @@ pub fn forward_dynamics(
     let tau3: f64 = 20.0 * qd[2] + 5.0 * Real::signum0(qd[2]) - 12.753;
     let inv_d1: f64 = 1.0 / m11;
     let l21: f64 = m12 * inv_d1;
-    let t7: f64 = 0.000_134_999_999_999_999_97 * inv_d1;
+    let t8: f64 = 0.000_134_999_999_999_999_97 * inv_d1;
     let d2: f64 = m22 - m11 * l21 * l21;
     let inv_d2: f64 = 1.0 / d2;
-    let l42: f64 = inv_d2 * (m11 * l21 * t7 - 0.000_134_999_999_999_999_97);
-    let d4: f64 = 0.001_135 - m11 * t7 * t7 - d2 * l42 * l42;
+    let l42: f64 = inv_d2 * (m11 * l21 * t8 - 0.000_134_999_999_999_999_97);
+    let d4: f64 = 0.001_135 - m11 * t8 * t8 - d2 * l42 * l42;
     let inv_d4: f64 = 1.0 / d4;
     let z1: f64 = tau[0] - tau1;
     let z2: f64 = tau[1] - tau2 - l21 * z1;
     let z3: f64 = tau[2] - tau3;
-    let z4: f64 = tau[3] - tau4 + t7 * z1 - l42 * z2;
+    let z4: f64 = tau[3] - tau4 + t8 * z1 - l42 * z2;
     let qdd4: f64 = inv_d4 * z4;
     let qdd3: f64 = 0.555_555_555_555_555_6 * z3;
     let qdd2: f64 = inv_d2 * z2 - l42 * qdd4;
-    let qdd1: f64 = inv_d1 * z1 - l21 * qdd2 + t7 * qdd4;
+    let qdd1: f64 = inv_d1 * z1 - l21 * qdd2 + t8 * qdd4;
     [qdd1, qdd2, qdd3, qdd4]
 }
 

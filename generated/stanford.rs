@@ -631,7 +631,7 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
 
 /// The Coriolis and centrifugal torques `C(q, q̇) q̇`: N·m (N for prismatic joints).
 ///
-/// Computed in the unrolled Newton–Euler (230 mul, 159 add, 0 div, 4 trig).
+/// Computed in the unrolled Newton–Euler (201 mul, 141 add, 0 div, 4 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -651,33 +651,30 @@ pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
     let w2z: f64 = c2 * qd[0];
     let t2: f64 = qd[1] * w2z;
     let dw4y: f64 = qd[1] * t1;
-    let t3: f64 = 0.154 * w2z;
-    let t4: f64 = 0.154 * t1;
-    let a2y: f64 = -t1 * t4 - w2z * t3;
-    let a2x: f64 = 0.154 * dw4y - qd[1] * t4;
-    let a2z: f64 = -(0.154 * t2 - qd[1] * t3);
-    let t5: f64 = q[2] * t1;
-    let t6: f64 = q[2] * qd[1];
+    let t3: f64 = t1 * t1;
+    let t4: f64 = t1 * w2z;
+    let t5: f64 = t3 + qd[1] * qd[1];
+    let t6: f64 = t3 + w2z * w2z;
+    let a4y: f64 = q[2] * t5;
     let t7: f64 = 2.0 * qd[2];
-    let t8: f64 = 0.0203 * w2z;
-    let t9: f64 = 0.0203 * t1;
-    let a3x: f64 = -a2y - q[2] * t2 - w2z * t6 - t1 * t7 - t1 * t9 - w2z * t8;
-    let a3y: f64 = qd[1] * t9 + a2x - w2z * t5 + qd[1] * t7 - 0.0203 * dw4y;
-    let a3z: f64 = -qd[1] * t6 - t1 * t5 + a2z + 0.0203 * t2 - qd[1] * t8;
+    let a3y: f64 = qd[1] * t7 - q[2] * t4;
+    let a3x: f64 = 0.154 * t6 - q[2] * 2.0 * t2 - t1 * t7 - 0.0203 * t6;
     let w4x: f64 = -c4 * qd[1] - s4 * t1;
     let w4z: f64 = s4 * qd[1] - c4 * t1;
-    let t10: f64 = qd[3] + w2z;
+    let t8: f64 = qd[3] + w2z;
     let dw4x: f64 = qd[3] * w4z - s4 * t2;
     let dw4z: f64 = -c4 * t2 - qd[3] * w4x;
     let a4x: f64 = c4 * a3x + s4 * a3y;
     let a4z: f64 = c4 * a3y - s4 * a3x;
-    let w5x: f64 = c5 * w4x - s5 * t10;
-    let w5z: f64 = s5 * w4x + c5 * t10;
+    let t9: f64 = w4x * w4x;
+    let w5x: f64 = c5 * w4x - s5 * t8;
+    let w5z: f64 = s5 * w4x + c5 * t8;
     let w5y: f64 = qd[4] + w4z;
     let dw5x: f64 = c5 * dw4x + s5 * dw4y - qd[4] * w5z;
-    let t11: f64 = c5 * dw4y - s5 * dw4x - qd[4] * w5x;
-    let a5x: f64 = c5 * a4x - s5 * a3z;
-    let a5z: f64 = s5 * a4x + c5 * a3z;
+    let t10: f64 = c5 * dw4y - s5 * dw4x - qd[4] * w5x;
+    let a5x: f64 = c5 * a4x + s5 * a4y;
+    let a5z: f64 = -(c5 * a4y - s5 * a4x);
+    let t11: f64 = w5x * w5x;
     let w6x: f64 = c6 * w5x + s6 * w5y;
     let w6y: f64 = c6 * w5y - s6 * w5x;
     let w6z: f64 = qd[5] + w5z;
@@ -685,79 +682,65 @@ pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
     let dw6y: f64 = c6 * dw4z - s6 * dw5x - qd[5] * w6x;
     let a6x: f64 = c6 * a5x + s6 * a4z;
     let a6y: f64 = c6 * a4z - s6 * a5x;
-    let t12: f64 = 1.554 * w6y;
-    let t13: f64 = 1.554 * w6x;
-    let t14: f64 = w6z * t13 + a6x + 1.554 * dw6y;
-    let t15: f64 = w6z * t12 + a6y - 1.554 * dw6x;
-    let f6x: f64 = 0.51 * t14;
-    let f6y: f64 = 0.51 * t15;
-    let f6z: f64 = 0.51 * (-w6x * t13 - w6y * t12 + a5z);
-    let t16: f64 = 0.013 * w6x;
-    let t17: f64 = 0.013 * w6y;
-    let t18: f64 = 0.0003 * w6z;
-    let n6z: f64 = w6x * t17 - w6y * t16 - 0.0003 * t11;
-    let n6x: f64 = 0.013 * dw6x + w6y * t18 - w6z * t17 - 0.79254 * t15;
-    let n6y: f64 = 0.013 * dw6y + w6z * t16 - w6x * t18 + 0.79254 * t14;
-    let t19: f64 = 0.003 * dw5x;
-    let t20: f64 = 0.003 * w5y - 0.566 * w5z;
+    let t12: f64 = a6x + 1.554 * (dw6y + w6x * w6z);
+    let t13: f64 = a6y + 1.554 * (w6y * w6z - dw6x);
+    let f6x: f64 = 0.51 * t12;
+    let f6y: f64 = 0.51 * t13;
+    let f6z: f64 = 0.51 * (a5z - 1.554 * (w6x * w6x + w6y * w6y));
+    let t14: f64 = 0.013 * w6x;
+    let t15: f64 = 0.013 * w6y;
+    let t16: f64 = 0.0003 * w6z;
+    let n6z: f64 = w6x * t15 - w6y * t14 - 0.0003 * t10;
+    let n6x: f64 = 0.013 * dw6x + w6y * t16 - w6z * t15 - 0.79254 * t13;
+    let n6y: f64 = 0.013 * dw6y + w6z * t14 - w6x * t16 + 0.79254 * t12;
+    let t17: f64 = w5z * w5y;
+    let t18: f64 = a5x + 0.566 * (t10 + w5x * w5y) + 0.003 * (dw4z + w5x * w5z);
+    let t19: f64 = a4z - 0.566 * (t11 + w5z * w5z) + 0.003 * (t17 - dw5x);
+    let t20: f64 = a5z + 0.566 * (dw5x + t17) - 0.003 * (t11 + w5y * w5y);
     let t21: f64 = 0.003 * w5x;
-    let t22: f64 = 0.566 * w5x;
-    let t23: f64 = w5z * t21;
-    let t24: f64 = w5y * t22 + t23 + a5x + 0.003 * dw4z + 0.566 * t11;
-    let t25: f64 = w5z * t20 - w5x * t22 + a4z - t19;
-    let t26: f64 = -w5x * t21 - w5y * t20 + a5z + 0.566 * dw5x;
-    let t27: f64 = 0.0004 * w5y;
-    let f5x: f64 = c6 * f6x - s6 * f6y + 0.63 * t24;
-    let f5y: f64 = s6 * f6x + c6 * f6y + 0.63 * t25;
-    let f5z: f64 = f6z + 0.63 * t26;
-    let n5x: f64 = c6 * n6x - s6 * n6y + t19 - w5z * t27 + 0.356_579_999_999_999_95 * t26
-        - 0.00189 * t25;
-    let n5y: f64 = s6 * n6x + c6 * n6y + t23 + 0.0004 * dw4z + 0.00189 * t24;
-    let n5z: f64 = n6z + w5x * t27 - w5y * t21 - 0.356_579_999_999_999_95 * t24;
-    let t28: f64 = 0.054 * t10 - 0.092 * w4z;
-    let t29: f64 = 0.054 * w4x;
-    let t30: f64 = 0.092 * w4x;
-    let t31: f64 = -t10 * t30 - w4z * t29 + a4x - 0.054 * dw4y - 0.092 * dw4z;
-    let t32: f64 = w4z * t28 - w4x * t30 + 0.054 * dw4x - a3z;
-    let t33: f64 = w4x * t29 + t10 * t28 + a4z + 0.092 * dw4x;
-    let t34: f64 = 0.002 * w4x;
-    let t35: f64 = 0.001 * t10;
-    let t36: f64 = 0.001 * w4z;
-    let f4x: f64 = c5 * f5x + s5 * f5z + 1.08 * t31;
-    let f4y: f64 = s5 * f5x - c5 * f5z + 1.08 * t32;
-    let f4z: f64 = f5y + 1.08 * t33;
-    let n4x: f64 = c5 * n5x + s5 * n5z + 0.002 * dw4x + w4z * t35 - t10 * t36
-        + 0.09936 * t33 + 0.058_320_000_000_000_004 * t32;
-    let n4y: f64 = s5 * n5x - c5 * n5z + 0.001 * dw4y + w4z * t34 - w4x * t36
-        - 0.058_320_000_000_000_004 * t31;
-    let n4z: f64 = n5y + 0.001 * dw4z + t10 * t34 - w4x * t35 - 0.09936 * t31;
-    let t37: f64 = 6.447 * t1;
-    let t38: f64 = 6.447 * qd[1];
-    let t39: f64 = w2z * t38 + a3x + 6.447 * t2;
-    let t40: f64 = a3y + w2z * t37;
-    let t41: f64 = 2.51 * qd[1];
-    let t42: f64 = 2.51 * t1;
-    let t43: f64 = 0.006 * w2z;
-    let f3x: f64 = c4 * f4x - s4 * f4z + 4.25 * t39;
-    let f3y: f64 = s4 * f4x + c4 * f4z + 4.25 * t40;
-    let f3z: f64 = 4.25 * (a3z + qd[1] * t38 + t1 * t37) - f4y;
-    let n3x: f64 = c4 * n4x - s4 * n4z + w2z * t42 - t1 * t43 + 27.39975 * t40;
-    let n3y: f64 = s4 * n4x + c4 * n4z + qd[1] * t43 - w2z * t41 - 2.51 * t2
-        - 27.39975 * t39;
-    let n3z: f64 = qd[1] * t42 - t1 * t41 - 0.006 * dw4y - n4y;
-    let t44: f64 = qd[1] * 1.054 * t1 + a2x - 1.054 * dw4y;
-    let t45: f64 = a2z + 1.054 * t2 - qd[1] * 1.054 * w2z;
-    let t46: f64 = 0.108 * t1;
-    let t47: f64 = 0.018 * qd[1];
-    let t48: f64 = 0.1 * w2z;
-    let f2x: f64 = f3y + 5.01 * t44;
-    let f2z: f64 = f3z + 5.01 * t45;
-    let n2x: f64 = n3y - 0.0203 * f3z + q[2] * f3x + qd[1] * t48 - w2z * t47 - 0.108 * t2
-        - 5.28054 * t45;
-    let n2y: f64 = t1 * t48 - w2z * t46 - (n3x - q[2] * f3y);
-    let n2z: f64 = n3z + 0.0203 * f3y + qd[1] * t46 - t1 * t47 - 0.1 * dw4y
-        + 5.28054 * t44;
-    let n1y: f64 = s2 * (n2x + 0.154 * f2z) + c2 * (0.154 * f2x - n2z);
+    let t22: f64 = 0.0004 * w5y;
+    let f5x: f64 = c6 * f6x - s6 * f6y + 0.63 * t18;
+    let f5y: f64 = s6 * f6x + c6 * f6y + 0.63 * t19;
+    let f5z: f64 = f6z + 0.63 * t20;
+    let n5x: f64 = c6 * n6x - s6 * n6y + 0.003 * dw5x - w5z * t22
+        + 0.356_579_999_999_999_95 * t20 - 0.00189 * t19;
+    let n5y: f64 = s6 * n6x + c6 * n6y + 0.0004 * dw4z + w5z * t21 + 0.00189 * t18;
+    let n5z: f64 = n6z + w5x * t22 - w5y * t21 - 0.356_579_999_999_999_95 * t18;
+    let t23: f64 = -w4z * t8;
+    let t24: f64 = a4x + 0.092 * (-dw4z - w4x * t8) - 0.054 * (dw4y + w4x * w4z);
+    let t25: f64 = a4y - 0.092 * (t9 + w4z * w4z) - 0.054 * (t23 - dw4x);
+    let t26: f64 = a4z + 0.092 * (dw4x + t23) + 0.054 * (t9 + t8 * t8);
+    let t27: f64 = 0.002 * w4x;
+    let t28: f64 = 0.001 * t8;
+    let t29: f64 = 0.001 * w4z;
+    let f4x: f64 = c5 * f5x + s5 * f5z + 1.08 * t24;
+    let f4y: f64 = s5 * f5x - c5 * f5z + 1.08 * t25;
+    let f4z: f64 = f5y + 1.08 * t26;
+    let n4x: f64 = c5 * n5x + s5 * n5z + 0.002 * dw4x + w4z * t28 - t8 * t29
+        + 0.09936 * t26 + 0.058_320_000_000_000_004 * t25;
+    let n4y: f64 = s5 * n5x - c5 * n5z + 0.001 * dw4y + w4z * t27 - w4x * t29
+        - 0.058_320_000_000_000_004 * t24;
+    let n4z: f64 = n5y + 0.001 * dw4z + t8 * t27 - w4x * t28 - 0.09936 * t24;
+    let t30: f64 = a3x + 12.894 * t2;
+    let t31: f64 = a3y + 6.447 * t4;
+    let t32: f64 = 2.51 * qd[1];
+    let t33: f64 = 2.51 * t1;
+    let t34: f64 = 0.006 * w2z;
+    let f3x: f64 = c4 * f4x - s4 * f4z + 4.25 * t30;
+    let f3y: f64 = s4 * f4x + c4 * f4z + 4.25 * t31;
+    let f3z: f64 = 4.25 * (6.447 * t5 - a4y) - f4y;
+    let n3x: f64 = c4 * n4x - s4 * n4z + w2z * t33 - t1 * t34 + 27.39975 * t31;
+    let n3y: f64 = s4 * n4x + c4 * n4z + qd[1] * t34 - w2z * t32 - 2.51 * t2
+        - 27.39975 * t30;
+    let n3z: f64 = qd[1] * t33 - t1 * t32 - 0.006 * dw4y - n4y;
+    let t35: f64 = 0.108 * t1;
+    let t36: f64 = 0.018 * qd[1];
+    let t37: f64 = 0.1 * w2z;
+    let n2x: f64 = n3y - 0.0203 * f3z + q[2] * f3x + qd[1] * t37 - w2z * t36
+        - 0.108 * t2;
+    let n2y: f64 = t1 * t37 - w2z * t35 - (n3x - q[2] * f3y);
+    let n2z: f64 = n3z + 0.0203 * f3y + qd[1] * t35 - t1 * t36 - 0.1 * dw4y;
+    let n1y: f64 = s2 * (n2x + 0.154 * f3z) + c2 * (0.154 * f3y - n2z);
     [-n1y, n2y, f3z, -n4y, n5y, n6z]
 }
 
@@ -816,7 +799,7 @@ pub fn gravity(q: &[f64; DOF]) -> [f64; DOF] {
 ///
 /// Friction is `viscous · q̇ + coulomb · sign(q̇)` per joint, with `sign(0) = 0`.
 ///
-/// Computed in the unrolled Newton–Euler (247 mul, 180 add, 0 div, 4 trig).
+/// Computed in the unrolled Newton–Euler (225 mul, 176 add, 0 div, 4 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -838,38 +821,41 @@ pub fn inverse_dynamics(
     ]);
     let t1: f64 = s2 * qd[0];
     let w2z: f64 = c2 * qd[0];
-    let dw2x: f64 = -s2 * qdd[0] - qd[1] * w2z;
-    let dw2z: f64 = -(qd[1] * t1 - c2 * qdd[0]);
-    let t2: f64 = 0.154 * w2z;
-    let t3: f64 = 0.154 * t1;
-    let a2y: f64 = -t1 * t3 - w2z * t2;
-    let a2x: f64 = -9.81 * s2 - 0.154 * dw2z - qd[1] * t3;
-    let a2z: f64 = -(-9.81 * c2 - 0.154 * dw2x - qd[1] * t2);
-    let t4: f64 = q[2] * t1;
-    let t5: f64 = q[2] * qd[1];
-    let t6: f64 = 2.0 * qd[2];
-    let t7: f64 = 0.0203 * w2z;
-    let t8: f64 = 0.0203 * t1;
-    let a3x: f64 = q[2] * dw2x - a2y - w2z * t5 - t1 * t6 - t1 * t8 - w2z * t7;
-    let a3y: f64 = qd[1] * t8 + a2x + q[2] * qdd[1] - w2z * t4 + qd[1] * t6
-        + 0.0203 * dw2z;
-    let a3z: f64 = qdd[2] - qd[1] * t5 - t1 * t4 + a2z - 0.0203 * dw2x - qd[1] * t7;
+    let t2: f64 = qd[1] * w2z;
+    let t3: f64 = qd[1] * t1;
+    let dw2x: f64 = -s2 * qdd[0] - t2;
+    let dw2z: f64 = -(t3 - c2 * qdd[0]);
+    let t4: f64 = t1 * t1;
+    let t5: f64 = -t3 - dw2z;
+    let t6: f64 = t4 + qd[1] * qd[1];
+    let t7: f64 = -t2 - dw2x;
+    let t8: f64 = dw2x - t2;
+    let t9: f64 = t4 + w2z * w2z;
+    let a2x: f64 = 0.154 * t5 - 9.81 * s2;
+    let a2z: f64 = -(0.154 * t7 - 9.81 * c2);
+    let t10: f64 = qdd[1] - t1 * w2z;
+    let t11: f64 = 2.0 * qd[2];
+    let a3x: f64 = 0.154 * t9 + q[2] * t8 - t1 * t11 - 0.0203 * t9;
+    let a3y: f64 = a2x + q[2] * t10 + qd[1] * t11 + 0.0203 * (t3 + dw2z);
+    let a3z: f64 = qdd[2] + a2z - q[2] * t6 + 0.0203 * t7;
     let w4x: f64 = -c4 * qd[1] - s4 * t1;
     let w4z: f64 = s4 * qd[1] - c4 * t1;
-    let t9: f64 = qd[3] + w2z;
+    let t12: f64 = qd[3] + w2z;
     let dw4x: f64 = s4 * dw2x - c4 * qdd[1] + qd[3] * w4z;
     let dw4z: f64 = s4 * qdd[1] + c4 * dw2x - qd[3] * w4x;
-    let t10: f64 = qdd[3] + dw2z;
+    let dw4y: f64 = -(qdd[3] + dw2z);
     let a4x: f64 = c4 * a3x + s4 * a3y;
     let a4z: f64 = c4 * a3y - s4 * a3x;
-    let w5x: f64 = c5 * w4x - s5 * t9;
-    let w5z: f64 = s5 * w4x + c5 * t9;
+    let t13: f64 = w4x * w4x;
+    let w5x: f64 = c5 * w4x - s5 * t12;
+    let w5z: f64 = s5 * w4x + c5 * t12;
     let w5y: f64 = qd[4] + w4z;
-    let dw5x: f64 = c5 * dw4x - s5 * t10 - qd[4] * w5z;
-    let dw5z: f64 = -(-s5 * dw4x - c5 * t10 - qd[4] * w5x);
+    let dw5x: f64 = c5 * dw4x + s5 * dw4y - qd[4] * w5z;
+    let dw5z: f64 = -(c5 * dw4y - s5 * dw4x - qd[4] * w5x);
     let dw5y: f64 = qdd[4] + dw4z;
     let a5x: f64 = c5 * a4x - s5 * a3z;
     let a5z: f64 = s5 * a4x + c5 * a3z;
+    let t14: f64 = w5x * w5x;
     let w6x: f64 = c6 * w5x + s6 * w5y;
     let w6y: f64 = c6 * w5y - s6 * w5x;
     let w6z: f64 = qd[5] + w5z;
@@ -878,79 +864,70 @@ pub fn inverse_dynamics(
     let dw6z: f64 = qdd[5] + dw5z;
     let a6x: f64 = c6 * a5x + s6 * a4z;
     let a6y: f64 = c6 * a4z - s6 * a5x;
-    let t11: f64 = 1.554 * w6y;
-    let t12: f64 = 1.554 * w6x;
-    let t13: f64 = w6z * t12 + a6x + 1.554 * dw6y;
-    let t14: f64 = w6z * t11 + a6y - 1.554 * dw6x;
-    let f6x: f64 = 0.51 * t13;
-    let f6y: f64 = 0.51 * t14;
-    let f6z: f64 = 0.51 * (-w6x * t12 - w6y * t11 + a5z);
-    let t15: f64 = 0.013 * w6x;
-    let t16: f64 = 0.013 * w6y;
-    let t17: f64 = 0.0003 * w6z;
-    let n6z: f64 = 0.0003 * dw6z + w6x * t16 - w6y * t15;
-    let n6x: f64 = 0.013 * dw6x + w6y * t17 - w6z * t16 - 0.79254 * t14;
-    let n6y: f64 = 0.013 * dw6y + w6z * t15 - w6x * t17 + 0.79254 * t13;
-    let t18: f64 = 0.003 * dw5x;
-    let t19: f64 = 0.003 * w5y - 0.566 * w5z;
-    let t20: f64 = 0.003 * w5x;
-    let t21: f64 = 0.566 * w5x;
-    let t22: f64 = w5z * t20;
-    let t23: f64 = w5y * t21 + t22 + a5x + 0.003 * dw5y - 0.566 * dw5z;
-    let t24: f64 = w5z * t19 - w5x * t21 + a4z - t18;
-    let t25: f64 = -w5x * t20 - w5y * t19 + a5z + 0.566 * dw5x;
-    let t26: f64 = 0.0004 * w5y;
-    let f5x: f64 = c6 * f6x - s6 * f6y + 0.63 * t23;
-    let f5y: f64 = s6 * f6x + c6 * f6y + 0.63 * t24;
-    let f5z: f64 = f6z + 0.63 * t25;
-    let n5x: f64 = c6 * n6x - s6 * n6y + t18 - w5z * t26 + 0.356_579_999_999_999_95 * t25
-        - 0.00189 * t24;
-    let n5y: f64 = s6 * n6x + c6 * n6y + t22 + 0.0004 * dw5y + 0.00189 * t23;
-    let n5z: f64 = n6z + w5x * t26 - w5y * t20 - 0.356_579_999_999_999_95 * t23;
-    let t27: f64 = 0.054 * t9 - 0.092 * w4z;
-    let t28: f64 = 0.054 * w4x;
-    let t29: f64 = 0.092 * w4x;
-    let t30: f64 = -t9 * t29 - w4z * t28 + a4x + 0.054 * t10 - 0.092 * dw4z;
-    let t31: f64 = w4z * t27 - w4x * t29 + 0.054 * dw4x - a3z;
-    let t32: f64 = w4x * t28 + t9 * t27 + a4z + 0.092 * dw4x;
-    let t33: f64 = 0.002 * w4x;
-    let t34: f64 = 0.001 * t9;
-    let t35: f64 = 0.001 * w4z;
-    let f4x: f64 = c5 * f5x + s5 * f5z + 1.08 * t30;
-    let f4y: f64 = s5 * f5x - c5 * f5z + 1.08 * t31;
-    let f4z: f64 = f5y + 1.08 * t32;
-    let n4x: f64 = c5 * n5x + s5 * n5z + 0.002 * dw4x + w4z * t34 - t9 * t35
-        + 0.09936 * t32 + 0.058_320_000_000_000_004 * t31;
-    let n4y: f64 = s5 * n5x - c5 * n5z + w4z * t33 - w4x * t35 - 0.001 * t10
-        - 0.058_320_000_000_000_004 * t30;
-    let n4z: f64 = n5y + 0.001 * dw4z + t9 * t33 - w4x * t34 - 0.09936 * t30;
-    let t36: f64 = 6.447 * t1;
-    let t37: f64 = 6.447 * qd[1];
-    let t38: f64 = w2z * t37 + a3x - 6.447 * dw2x;
-    let t39: f64 = w2z * t36 + a3y - 6.447 * qdd[1];
-    let t40: f64 = 2.51 * qd[1];
-    let t41: f64 = 2.51 * t1;
-    let t42: f64 = 0.006 * w2z;
-    let f3x: f64 = c4 * f4x - s4 * f4z + 4.25 * t38;
-    let f3y: f64 = s4 * f4x + c4 * f4z + 4.25 * t39;
-    let f3z: f64 = 4.25 * (a3z + qd[1] * t37 + t1 * t36) - f4y;
-    let n3x: f64 = c4 * n4x - s4 * n4z + w2z * t41 - t1 * t42 - 2.51 * qdd[1]
-        + 27.39975 * t39;
-    let n3y: f64 = s4 * n4x + c4 * n4z + 2.51 * dw2x + qd[1] * t42 - w2z * t40
-        - 27.39975 * t38;
-    let n3z: f64 = qd[1] * t41 - t1 * t40 + 0.006 * dw2z - n4y;
-    let t43: f64 = qd[1] * 1.054 * t1 + a2x + 1.054 * dw2z;
-    let t44: f64 = a2z - 1.054 * dw2x - qd[1] * 1.054 * w2z;
-    let t45: f64 = 0.108 * t1;
-    let t46: f64 = 0.018 * qd[1];
-    let t47: f64 = 0.1 * w2z;
-    let f2x: f64 = f3y + 5.01 * t43;
-    let f2z: f64 = f3z + 5.01 * t44;
-    let n2x: f64 = n3y - 0.0203 * f3z + q[2] * f3x + 0.108 * dw2x + qd[1] * t47
-        - w2z * t46 - 5.28054 * t44;
-    let n2y: f64 = 0.018 * qdd[1] + t1 * t47 - w2z * t45 - (n3x - q[2] * f3y);
-    let n2z: f64 = n3z + 0.0203 * f3y + qd[1] * t45 - t1 * t46 + 0.1 * dw2z
-        + 5.28054 * t43;
+    let t15: f64 = a6x + 1.554 * (dw6y + w6x * w6z);
+    let t16: f64 = a6y + 1.554 * (w6y * w6z - dw6x);
+    let f6x: f64 = 0.51 * t15;
+    let f6y: f64 = 0.51 * t16;
+    let f6z: f64 = 0.51 * (a5z - 1.554 * (w6x * w6x + w6y * w6y));
+    let t17: f64 = 0.013 * w6x;
+    let t18: f64 = 0.013 * w6y;
+    let t19: f64 = 0.0003 * w6z;
+    let n6z: f64 = 0.0003 * dw6z + w6x * t18 - w6y * t17;
+    let n6x: f64 = 0.013 * dw6x + w6y * t19 - w6z * t18 - 0.79254 * t16;
+    let n6y: f64 = 0.013 * dw6y + w6z * t17 - w6x * t19 + 0.79254 * t15;
+    let t20: f64 = w5z * w5y;
+    let t21: f64 = a5x + 0.566 * (w5x * w5y - dw5z) + 0.003 * (dw5y + w5x * w5z);
+    let t22: f64 = a4z - 0.566 * (t14 + w5z * w5z) + 0.003 * (t20 - dw5x);
+    let t23: f64 = a5z + 0.566 * (dw5x + t20) - 0.003 * (t14 + w5y * w5y);
+    let t24: f64 = 0.003 * w5x;
+    let t25: f64 = 0.0004 * w5y;
+    let f5x: f64 = c6 * f6x - s6 * f6y + 0.63 * t21;
+    let f5y: f64 = s6 * f6x + c6 * f6y + 0.63 * t22;
+    let f5z: f64 = f6z + 0.63 * t23;
+    let n5x: f64 = c6 * n6x - s6 * n6y + 0.003 * dw5x - w5z * t25
+        + 0.356_579_999_999_999_95 * t23 - 0.00189 * t22;
+    let n5y: f64 = s6 * n6x + c6 * n6y + 0.0004 * dw5y + w5z * t24 + 0.00189 * t21;
+    let n5z: f64 = n6z + w5x * t25 - w5y * t24 - 0.356_579_999_999_999_95 * t21;
+    let t26: f64 = -w4z * t12;
+    let t27: f64 = a4x + 0.092 * (-dw4z - w4x * t12) - 0.054 * (dw4y + w4x * w4z);
+    let t28: f64 = -a3z - 0.092 * (t13 + w4z * w4z) - 0.054 * (t26 - dw4x);
+    let t29: f64 = a4z + 0.092 * (dw4x + t26) + 0.054 * (t13 + t12 * t12);
+    let t30: f64 = 0.002 * w4x;
+    let t31: f64 = 0.001 * t12;
+    let t32: f64 = 0.001 * w4z;
+    let f4x: f64 = c5 * f5x + s5 * f5z + 1.08 * t27;
+    let f4y: f64 = s5 * f5x - c5 * f5z + 1.08 * t28;
+    let f4z: f64 = f5y + 1.08 * t29;
+    let n4x: f64 = c5 * n5x + s5 * n5z + 0.002 * dw4x + w4z * t31 - t12 * t32
+        + 0.09936 * t29 + 0.058_320_000_000_000_004 * t28;
+    let n4y: f64 = s5 * n5x - c5 * n5z + w4z * t30 - w4x * t32 + 0.001 * dw4y
+        - 0.058_320_000_000_000_004 * t27;
+    let n4z: f64 = n5y + 0.001 * dw4z + t12 * t30 - w4x * t31 - 0.09936 * t27;
+    let t33: f64 = a3x - 6.447 * t8;
+    let t34: f64 = a3y - 6.447 * t10;
+    let t35: f64 = 2.51 * qd[1];
+    let t36: f64 = 2.51 * t1;
+    let t37: f64 = 0.006 * w2z;
+    let f3x: f64 = c4 * f4x - s4 * f4z + 4.25 * t33;
+    let f3y: f64 = s4 * f4x + c4 * f4z + 4.25 * t34;
+    let f3z: f64 = 4.25 * (a3z + 6.447 * t6) - f4y;
+    let n3x: f64 = c4 * n4x - s4 * n4z + w2z * t36 - t1 * t37 - 2.51 * qdd[1]
+        + 27.39975 * t34;
+    let n3y: f64 = s4 * n4x + c4 * n4z + 2.51 * dw2x + qd[1] * t37 - w2z * t35
+        - 27.39975 * t33;
+    let n3z: f64 = qd[1] * t36 - t1 * t35 + 0.006 * dw2z - n4y;
+    let t38: f64 = a2x - 1.054 * t5;
+    let t39: f64 = a2z - 1.054 * (t2 + dw2x);
+    let t40: f64 = 0.108 * t1;
+    let t41: f64 = 0.018 * qd[1];
+    let t42: f64 = 0.1 * w2z;
+    let f2x: f64 = f3y + 5.01 * t38;
+    let f2z: f64 = f3z + 5.01 * t39;
+    let n2x: f64 = n3y - 0.0203 * f3z + q[2] * f3x + 0.108 * dw2x + qd[1] * t42
+        - w2z * t41 - 5.28054 * t39;
+    let n2y: f64 = 0.018 * qdd[1] + t1 * t42 - w2z * t40 - (n3x - q[2] * f3y);
+    let n2z: f64 = n3z + 0.0203 * f3y + qd[1] * t40 - t1 * t41 + 0.1 * dw2z
+        + 5.28054 * t38;
     let n1y: f64 = s2 * (n2x + 0.154 * f2z) + c2 * (0.154 * f2x - n2z)
         - 0.368_433_222_5 * qdd[0];
     let tau1: f64 = 0.953 * qdd[0] - n1y;
@@ -966,9 +943,9 @@ pub fn inverse_dynamics(
 /// `LDLᵀ` factorisation of `M`. `M` is positive definite for every valid description (each joint moves a body
 /// with mass or inertia, or has armature), so the pivots `d` are positive and the divisions safe.
 ///
-/// Computed by an unrolled recursion (459 mul, 327 add, 6 div, 4 trig).
+/// Computed by an unrolled recursion (434 mul, 313 add, 6 div, 4 trig).
 ///
-/// Computed in the unrolled Newton–Euler (459 mul, 327 add, 6 div, 4 trig).
+/// Computed in the unrolled Newton–Euler (434 mul, 313 add, 6 div, 4 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -1069,33 +1046,32 @@ pub fn forward_dynamics(
     let w2z: f64 = c2 * qd[0];
     let t46: f64 = qd[1] * w2z;
     let dw4y: f64 = qd[1] * t45;
-    let t47: f64 = 0.154 * w2z;
-    let t48: f64 = 0.154 * t45;
-    let a2y: f64 = -t45 * t48 - w2z * t47;
-    let a2x: f64 = 0.154 * dw4y - 9.81 * s2 - qd[1] * t48;
-    let a2z: f64 = -(0.154 * t46 - 9.81 * c2 - qd[1] * t47);
-    let t49: f64 = q[2] * t45;
-    let t50: f64 = q[2] * qd[1];
+    let a2x: f64 = -9.81 * s2;
+    let a2z: f64 = 9.81 * c2;
+    let t47: f64 = t45 * t45;
+    let t48: f64 = t45 * w2z;
+    let t49: f64 = t47 + qd[1] * qd[1];
+    let t50: f64 = t47 + w2z * w2z;
+    let a3z: f64 = a2z - q[2] * t49;
     let t51: f64 = 2.0 * qd[2];
-    let t52: f64 = 0.0203 * w2z;
-    let t53: f64 = 0.0203 * t45;
-    let a3x: f64 = -a2y - q[2] * t46 - w2z * t50 - t45 * t51 - t45 * t53 - w2z * t52;
-    let a3y: f64 = qd[1] * t53 + a2x - w2z * t49 + qd[1] * t51 - 0.0203 * dw4y;
-    let a3z: f64 = -qd[1] * t50 - t45 * t49 + a2z + 0.0203 * t46 - qd[1] * t52;
+    let a3y: f64 = a2x - q[2] * t48 + qd[1] * t51;
+    let a3x: f64 = 0.154 * t50 - q[2] * 2.0 * t46 - t45 * t51 - 0.0203 * t50;
     let w4x: f64 = -c4 * qd[1] - s4 * t45;
     let w4z: f64 = s4 * qd[1] - c4 * t45;
-    let t54: f64 = qd[3] + w2z;
+    let t52: f64 = qd[3] + w2z;
     let dw4x: f64 = qd[3] * w4z - s4 * t46;
     let dw4z: f64 = -c4 * t46 - qd[3] * w4x;
     let a4x: f64 = c4 * a3x + s4 * a3y;
     let a4z: f64 = c4 * a3y - s4 * a3x;
-    let w5x: f64 = c5 * w4x - s5 * t54;
-    let w5z: f64 = s5 * w4x + c5 * t54;
+    let t53: f64 = w4x * w4x;
+    let w5x: f64 = c5 * w4x - s5 * t52;
+    let w5z: f64 = s5 * w4x + c5 * t52;
     let w5y: f64 = qd[4] + w4z;
     let dw5x: f64 = c5 * dw4x + s5 * dw4y - qd[4] * w5z;
-    let t55: f64 = c5 * dw4y - s5 * dw4x - qd[4] * w5x;
+    let t54: f64 = c5 * dw4y - s5 * dw4x - qd[4] * w5x;
     let a5x: f64 = c5 * a4x - s5 * a3z;
     let a5z: f64 = s5 * a4x + c5 * a3z;
+    let t55: f64 = w5x * w5x;
     let w6x: f64 = c6 * w5x + s6 * w5y;
     let w6y: f64 = c6 * w5y - s6 * w5x;
     let w6z: f64 = qd[5] + w5z;
@@ -1103,96 +1079,85 @@ pub fn forward_dynamics(
     let dw6y: f64 = c6 * dw4z - s6 * dw5x - qd[5] * w6x;
     let a6x: f64 = c6 * a5x + s6 * a4z;
     let a6y: f64 = c6 * a4z - s6 * a5x;
-    let t56: f64 = 1.554 * w6y;
-    let t57: f64 = 1.554 * w6x;
-    let t58: f64 = w6z * t57 + a6x + 1.554 * dw6y;
-    let t59: f64 = w6z * t56 + a6y - 1.554 * dw6x;
-    let f6x: f64 = 0.51 * t58;
-    let f6y: f64 = 0.51 * t59;
-    let f6z: f64 = 0.51 * (-w6x * t57 - w6y * t56 + a5z);
-    let t60: f64 = 0.013 * w6x;
-    let t61: f64 = 0.013 * w6y;
-    let t62: f64 = 0.0003 * w6z;
-    let n6z: f64 = w6x * t61 - w6y * t60 - 0.0003 * t55;
-    let n6x: f64 = 0.013 * dw6x + w6y * t62 - w6z * t61 - 0.79254 * t59;
-    let n6y: f64 = 0.013 * dw6y + w6z * t60 - w6x * t62 + 0.79254 * t58;
-    let t63: f64 = 0.003 * dw5x;
-    let t64: f64 = 0.003 * w5y - 0.566 * w5z;
+    let t56: f64 = a6x + 1.554 * (dw6y + w6x * w6z);
+    let t57: f64 = a6y + 1.554 * (w6y * w6z - dw6x);
+    let f6x: f64 = 0.51 * t56;
+    let f6y: f64 = 0.51 * t57;
+    let f6z: f64 = 0.51 * (a5z - 1.554 * (w6x * w6x + w6y * w6y));
+    let t58: f64 = 0.013 * w6x;
+    let t59: f64 = 0.013 * w6y;
+    let t60: f64 = 0.0003 * w6z;
+    let n6z: f64 = w6x * t59 - w6y * t58 - 0.0003 * t54;
+    let n6x: f64 = 0.013 * dw6x + w6y * t60 - w6z * t59 - 0.79254 * t57;
+    let n6y: f64 = 0.013 * dw6y + w6z * t58 - w6x * t60 + 0.79254 * t56;
+    let t61: f64 = w5z * w5y;
+    let t62: f64 = a5x + 0.566 * (t54 + w5x * w5y) + 0.003 * (dw4z + w5x * w5z);
+    let t63: f64 = a4z - 0.566 * (t55 + w5z * w5z) + 0.003 * (t61 - dw5x);
+    let t64: f64 = a5z + 0.566 * (dw5x + t61) - 0.003 * (t55 + w5y * w5y);
     let t65: f64 = 0.003 * w5x;
-    let t66: f64 = 0.566 * w5x;
-    let t67: f64 = w5z * t65;
-    let t68: f64 = w5y * t66 + t67 + a5x + 0.003 * dw4z + 0.566 * t55;
-    let t69: f64 = w5z * t64 - w5x * t66 + a4z - t63;
-    let t70: f64 = -w5x * t65 - w5y * t64 + a5z + 0.566 * dw5x;
-    let t71: f64 = 0.0004 * w5y;
-    let f5x: f64 = c6 * f6x - s6 * f6y + 0.63 * t68;
-    let f5y: f64 = s6 * f6x + c6 * f6y + 0.63 * t69;
-    let f5z: f64 = f6z + 0.63 * t70;
-    let n5x: f64 = c6 * n6x - s6 * n6y + t63 - w5z * t71 + 0.356_579_999_999_999_95 * t70
-        - 0.00189 * t69;
-    let n5y: f64 = s6 * n6x + c6 * n6y + t67 + 0.0004 * dw4z + 0.00189 * t68;
-    let n5z: f64 = n6z + w5x * t71 - w5y * t65 - 0.356_579_999_999_999_95 * t68;
-    let t72: f64 = 0.054 * t54 - 0.092 * w4z;
-    let t73: f64 = 0.054 * w4x;
-    let t74: f64 = 0.092 * w4x;
-    let t75: f64 = -t54 * t74 - w4z * t73 + a4x - 0.054 * dw4y - 0.092 * dw4z;
-    let t76: f64 = w4z * t72 - w4x * t74 + 0.054 * dw4x - a3z;
-    let t77: f64 = w4x * t73 + t54 * t72 + a4z + 0.092 * dw4x;
-    let t78: f64 = 0.002 * w4x;
-    let t79: f64 = 0.001 * t54;
-    let t80: f64 = 0.001 * w4z;
-    let f4x: f64 = c5 * f5x + s5 * f5z + 1.08 * t75;
-    let f4y: f64 = s5 * f5x - c5 * f5z + 1.08 * t76;
-    let f4z: f64 = f5y + 1.08 * t77;
-    let n4x: f64 = c5 * n5x + s5 * n5z + 0.002 * dw4x + w4z * t79 - t54 * t80
-        + 0.09936 * t77 + 0.058_320_000_000_000_004 * t76;
-    let n4y: f64 = s5 * n5x - c5 * n5z + 0.001 * dw4y + w4z * t78 - w4x * t80
-        - 0.058_320_000_000_000_004 * t75;
-    let n4z: f64 = n5y + 0.001 * dw4z + t54 * t78 - w4x * t79 - 0.09936 * t75;
-    let t81: f64 = 6.447 * t45;
-    let t82: f64 = 6.447 * qd[1];
-    let t83: f64 = w2z * t82 + a3x + 6.447 * t46;
-    let t84: f64 = a3y + w2z * t81;
-    let t85: f64 = 2.51 * qd[1];
-    let t86: f64 = 2.51 * t45;
-    let t87: f64 = 0.006 * w2z;
-    let f3x: f64 = c4 * f4x - s4 * f4z + 4.25 * t83;
-    let f3y: f64 = s4 * f4x + c4 * f4z + 4.25 * t84;
-    let f3z: f64 = 4.25 * (a3z + qd[1] * t82 + t45 * t81) - f4y;
-    let n3x: f64 = c4 * n4x - s4 * n4z + w2z * t86 - t45 * t87 + 27.39975 * t84;
-    let n3y: f64 = s4 * n4x + c4 * n4z + qd[1] * t87 - w2z * t85 - 2.51 * t46
-        - 27.39975 * t83;
-    let n3z: f64 = qd[1] * t86 - t45 * t85 - 0.006 * dw4y - n4y;
-    let t88: f64 = qd[1] * 1.054 * t45 + a2x - 1.054 * dw4y;
-    let t89: f64 = a2z + 1.054 * t46 - qd[1] * 1.054 * w2z;
-    let t90: f64 = 0.108 * t45;
-    let t91: f64 = 0.018 * qd[1];
-    let t92: f64 = 0.1 * w2z;
-    let f2x: f64 = f3y + 5.01 * t88;
-    let f2z: f64 = f3z + 5.01 * t89;
-    let n2x: f64 = n3y - 0.0203 * f3z + q[2] * f3x + qd[1] * t92 - w2z * t91
-        - 0.108 * t46 - 5.28054 * t89;
-    let n2y: f64 = t45 * t92 - w2z * t90 - (n3x - q[2] * f3y);
-    let n2z: f64 = n3z + 0.0203 * f3y + qd[1] * t90 - t45 * t91 - 0.1 * dw4y
-        + 5.28054 * t88;
+    let t66: f64 = 0.0004 * w5y;
+    let f5x: f64 = c6 * f6x - s6 * f6y + 0.63 * t62;
+    let f5y: f64 = s6 * f6x + c6 * f6y + 0.63 * t63;
+    let f5z: f64 = f6z + 0.63 * t64;
+    let n5x: f64 = c6 * n6x - s6 * n6y + 0.003 * dw5x - w5z * t66
+        + 0.356_579_999_999_999_95 * t64 - 0.00189 * t63;
+    let n5y: f64 = s6 * n6x + c6 * n6y + 0.0004 * dw4z + w5z * t65 + 0.00189 * t62;
+    let n5z: f64 = n6z + w5x * t66 - w5y * t65 - 0.356_579_999_999_999_95 * t62;
+    let t67: f64 = -w4z * t52;
+    let t68: f64 = a4x + 0.092 * (-dw4z - w4x * t52) - 0.054 * (dw4y + w4x * w4z);
+    let t69: f64 = -a3z - 0.092 * (t53 + w4z * w4z) - 0.054 * (t67 - dw4x);
+    let t70: f64 = a4z + 0.092 * (dw4x + t67) + 0.054 * (t53 + t52 * t52);
+    let t71: f64 = 0.002 * w4x;
+    let t72: f64 = 0.001 * t52;
+    let t73: f64 = 0.001 * w4z;
+    let f4x: f64 = c5 * f5x + s5 * f5z + 1.08 * t68;
+    let f4y: f64 = s5 * f5x - c5 * f5z + 1.08 * t69;
+    let f4z: f64 = f5y + 1.08 * t70;
+    let n4x: f64 = c5 * n5x + s5 * n5z + 0.002 * dw4x + w4z * t72 - t52 * t73
+        + 0.09936 * t70 + 0.058_320_000_000_000_004 * t69;
+    let n4y: f64 = s5 * n5x - c5 * n5z + 0.001 * dw4y + w4z * t71 - w4x * t73
+        - 0.058_320_000_000_000_004 * t68;
+    let n4z: f64 = n5y + 0.001 * dw4z + t52 * t71 - w4x * t72 - 0.09936 * t68;
+    let t74: f64 = a3x + 12.894 * t46;
+    let t75: f64 = a3y + 6.447 * t48;
+    let t76: f64 = 2.51 * qd[1];
+    let t77: f64 = 2.51 * t45;
+    let t78: f64 = 0.006 * w2z;
+    let f3x: f64 = c4 * f4x - s4 * f4z + 4.25 * t74;
+    let f3y: f64 = s4 * f4x + c4 * f4z + 4.25 * t75;
+    let f3z: f64 = 4.25 * (a3z + 6.447 * t49) - f4y;
+    let n3x: f64 = c4 * n4x - s4 * n4z + w2z * t77 - t45 * t78 + 27.39975 * t75;
+    let n3y: f64 = s4 * n4x + c4 * n4z + qd[1] * t78 - w2z * t76 - 2.51 * t46
+        - 27.39975 * t74;
+    let n3z: f64 = qd[1] * t77 - t45 * t76 - 0.006 * dw4y - n4y;
+    let t79: f64 = 0.108 * t45;
+    let t80: f64 = 0.018 * qd[1];
+    let t81: f64 = 0.1 * w2z;
+    let f2x: f64 = f3y - 49.1481 * s2;
+    let f2z: f64 = f3z + 49.1481 * c2;
+    let n2x: f64 = n3y - 0.0203 * f3z + q[2] * f3x + qd[1] * t81 - w2z * t80
+        - 0.108 * t46 - 51.802_097_4 * c2;
+    let n2y: f64 = t45 * t81 - w2z * t79 - (n3x - q[2] * f3y);
+    let n2z: f64 = n3z + 0.0203 * f3y + qd[1] * t79 - t45 * t80 - 0.1 * dw4y
+        - 51.802_097_4 * s2;
     let n1y: f64 = s2 * (n2x + 0.154 * f2z) + c2 * (0.154 * f2x - n2z);
     let inv_d1: f64 = 1.0 / m11;
     let l21: f64 = m12 * inv_d1;
-    let t93: f64 = s2 * (0.99638 - t37) * inv_d1;
+    let t82: f64 = s2 * (0.99638 - t37) * inv_d1;
     let l41: f64 = m14 * inv_d1;
     let l51: f64 = m15 * inv_d1;
     let l61: f64 = m16 * inv_d1;
     let d2: f64 = m22 - m11 * l21 * l21;
     let inv_d2: f64 = 1.0 / d2;
-    let l32: f64 = inv_d2 * (m23 + m11 * l21 * t93);
+    let l32: f64 = inv_d2 * (m23 + m11 * l21 * t82);
     let l42: f64 = inv_d2 * (m24 - m11 * l21 * l41);
     let l52: f64 = inv_d2 * (m25 - m11 * l21 * l51);
     let l62: f64 = inv_d2 * (m26 - m11 * l21 * l61);
-    let d3: f64 = 7.252_000_000_000_001 - m11 * t93 * t93 - d2 * l32 * l32;
+    let d3: f64 = 7.252_000_000_000_001 - m11 * t82 * t82 - d2 * l32 * l32;
     let inv_d3: f64 = 1.0 / d3;
-    let l43: f64 = inv_d3 * (m11 * t93 * l41 - d2 * l32 * l42);
-    let l53: f64 = inv_d3 * (m35 + m11 * t93 * l51 - d2 * l32 * l52);
-    let l63: f64 = inv_d3 * (m11 * t93 * l61 - d2 * l32 * l62);
+    let l43: f64 = inv_d3 * (m11 * t82 * l41 - d2 * l32 * l42);
+    let l53: f64 = inv_d3 * (m35 + m11 * t82 * l51 - d2 * l32 * l52);
+    let l63: f64 = inv_d3 * (m11 * t82 * l61 - d2 * l32 * l62);
     let d4: f64 = m44 - m11 * l41 * l41 - d2 * l42 * l42 - d3 * l43 * l43;
     let inv_d4: f64 = 1.0 / d4;
     let l54: f64 = inv_d4 * (m45 - m11 * l41 * l51 - d2 * l42 * l52 - d3 * l43 * l53);
@@ -1207,7 +1172,7 @@ pub fn forward_dynamics(
     let inv_d6: f64 = 1.0 / d6;
     let z1: f64 = tau[0] + n1y;
     let z2: f64 = tau[1] - n2y - l21 * z1;
-    let z3: f64 = tau[2] - f3z + t93 * z1 - l32 * z2;
+    let z3: f64 = tau[2] - f3z + t82 * z1 - l32 * z2;
     let z4: f64 = tau[3] + n4y - l41 * z1 - l42 * z2 - l43 * z3;
     let z5: f64 = tau[4] - n5y - l51 * z1 - l52 * z2 - l53 * z3 - l54 * z4;
     let z6: f64 = tau[5] - n6z - l61 * z1 - l62 * z2 - l63 * z3 - l64 * z4 - l65 * z5;
@@ -1216,7 +1181,7 @@ pub fn forward_dynamics(
     let qdd4: f64 = inv_d4 * z4 - l54 * qdd5 - l64 * qdd6;
     let qdd3: f64 = inv_d3 * z3 - l43 * qdd4 - l53 * qdd5 - l63 * qdd6;
     let qdd2: f64 = inv_d2 * z2 - l32 * qdd3 - l42 * qdd4 - l52 * qdd5 - l62 * qdd6;
-    let qdd1: f64 = inv_d1 * z1 - l21 * qdd2 + t93 * qdd3 - l41 * qdd4 - l51 * qdd5
+    let qdd1: f64 = inv_d1 * z1 - l21 * qdd2 + t82 * qdd3 - l41 * qdd4 - l51 * qdd5
         - l61 * qdd6;
     [qdd1, qdd2, qdd3, qdd4, qdd5, qdd6]
 }

@@ -86,13 +86,36 @@ impl Algebra<'_> {
     }
 
     /// `a + ω̇ × r + ω × (ω × r)`: the acceleration of the point `r` of a frame moving with
-    /// `motion` (axes of that frame).
+    /// `motion` (axes of that frame), as `a + U r` with `U = [ω̇]× + [ω]×²` (Khalil's form:
+    /// `U` is built once per motion, the graph sharing it between the points of one frame).
     fn point_acceleration(&mut self, motion: &Motion, r: Vector) -> Vector {
-        let dw_r = self.cross(motion.dw, r);
-        let w_r = self.cross(motion.w, r);
-        let w_w_r = self.cross(motion.w, w_r);
-        let a = self.add(motion.a, dw_r);
-        self.add(a, w_w_r)
+        let u = self.tangential(motion);
+        std::array::from_fn(|i| {
+            let mut terms: Vec<Id> = (0..3).map(|j| self.g.mul(&[u[i][j], r[j]])).collect();
+            terms.insert(0, motion.a[i]);
+            self.g.add(&terms)
+        })
+    }
+
+    /// `U = [ω̇]× + [ω]×²`, where `[ω]×² = ω ωᵀ − |ω|² I`.
+    fn tangential(&mut self, motion: &Motion) -> [[Id; 3]; 3] {
+        let (w, dw) = (motion.w, motion.dw);
+        let square = |v: &mut Self, i: usize| v.g.mul(&[w[i], w[i]]);
+        let squares: [Id; 3] = std::array::from_fn(|i| square(self, i));
+        std::array::from_fn(|i| {
+            std::array::from_fn(|j| {
+                if i == j {
+                    let (k, l) = ((i + 1) % 3, (i + 2) % 3);
+                    let sum = self.g.add(&[squares[k], squares[l]]);
+                    self.g.neg(sum)
+                } else {
+                    // ([ω̇]×)ᵢⱼ = ±ω̇ₖ for the third index k: + when (i, j, k) is cyclic.
+                    let k = 3 - i - j;
+                    let product = self.g.mul(&[w[i], w[j]]);
+                    if (i + 1) % 3 == j { self.g.sub(product, dw[k]) } else { self.g.add(&[product, dw[k]]) }
+                }
+            })
+        })
     }
 }
 
