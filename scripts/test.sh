@@ -9,6 +9,11 @@ export EOMGEN_PYTHON
 cargo fmt --all --check
 cargo clippy --workspace --all-targets --locked -- -D warnings
 cargo test --workspace --locked
+# The trig kernel's FMA and AVX path (runtime/src/trig.rs), where this machine can run it.
+if grep -qw fma /proc/cpuinfo && grep -qw avx2 /proc/cpuinfo; then
+    RUSTFLAGS="-C target-cpu=x86-64-v3" CARGO_TARGET_DIR=target/x86-64-v3 \
+        cargo test --locked -q -p eomgen-runtime --lib trig
+fi
 # The libraries' docs, broken links and missing docs denied.
 RUSTDOCFLAGS="-D warnings" cargo doc --no-deps --locked -p eomgen-codegen -p eomgen-runtime
 # The seed-experiment examples, as a user runs them (short horizons), writing their plots.

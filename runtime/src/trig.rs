@@ -9,9 +9,15 @@
 //! Kernels: polynomials of degree 13 (sin) and 12 (cos) in `r`, fitted to within a tenth of an
 //! ulp on `|r| ≤ π/4`. The sign of a zero is not kept: `sin(−0)` is `+0`.
 //!
-//! Cost (callgrind, x86-64 baseline, through an `#[inline(never)]` wrapper): about 95
-//! instructions for a pair of angles, against 191 for two calls of `libm::sincos`;
-//! BENCHMARKS.md has the table.
+//! Width: the kernel runs on as many angles at once as the target's vector registers hold (two
+//! with SSE2, four with AVX), and its multiply–adds are fused where the target has FMA and `std`
+//! is on (`-C target-cpu=x86-64-v3`, say); the portable build computes the same formulas with
+//! separate products and sums. Both are tested (`scripts/test.sh` runs these tests a second time
+//! with `x86-64-v3` where the machine has it).
+//!
+//! Cost (callgrind, through an `#[inline(never)]` wrapper): on the x86-64 baseline about 95
+//! instructions for 2 angles and 288 for 6, against 191 for two calls of `libm::sincos`; with
+//! `x86-64-v3` 70 for 2 and 175 for 6. BENCHMARKS.md has the table.
 
 /// `π/2 = PIO2_1 + PIO2_2 + PIO2_3`, the first two with 33 significant bits.
 const PIO2_1: f64 = 1.5707963267341256;
@@ -47,10 +53,25 @@ const COS: [f64; 6] = [
     -1.1382623647474604e-11,
 ];
 
+/// `a · b + c`: one fused multiply–add where the target has FMA (through `std`'s `mul_add`,
+/// which `core` lacks), else a product and a sum. Every use below is exact or within the
+/// kernel's error budget either way.
+#[inline(always)]
+fn mul_add(a: f64, b: f64, c: f64) -> f64 {
+    #[cfg(all(feature = "std", target_feature = "fma"))]
+    {
+        a.mul_add(b, c)
+    }
+    #[cfg(not(all(feature = "std", target_feature = "fma")))]
+    {
+        a * b + c
+    }
+}
+
 /// `Σ cᵢ zⁱ` by Horner's rule.
 #[inline(always)]
 fn horner(z: f64, c: &[f64; 6]) -> f64 {
-    c[..5].iter().rev().fold(c[5], |sum, &ci| sum * z + ci)
+    c[..5].iter().rev().fold(c[5], |sum, &ci| mul_add(sum, z, ci))
 }
 
 /// `(sin x, cos x)`, x in radians.
@@ -62,23 +83,27 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
     kernel(x)
 }
 
-/// `sin_cos` of every entry, two at a time: the kernel has no branches, so each pair runs in
-/// the two lanes of one SSE2 register, and an odd last entry fills both lanes of its own pair.
+/// `sin_cos` of every entry, [`LANES`] at a time: the kernel has no branches, so each group runs
+/// in the lanes of one vector register, and a short last group is filled up with its last entry.
 #[inline]
 pub fn sin_cos_array<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
     let mut sin = [0.0; N];
     let mut cos = [0.0; N];
     // `&` rather than `all`, so that there is no branch per entry; `<` is false for NaN.
     if x.iter().fold(true, |fast, v| fast & (v.abs() < MEDIUM)) {
-        let mut i = 0;
-        while i + 1 < N {
-            let ([s0, s1], [c0, c1]) = pair([x[i], x[i + 1]]);
-            (sin[i], sin[i + 1], cos[i], cos[i + 1]) = (s0, s1, c0, c1);
-            i += 2;
+        let full = N - N % LANES;
+        for start in (0..full).step_by(LANES) {
+            let (s, c) = lanes(core::array::from_fn(|lane| x[start + lane]));
+            sin[start..start + LANES].copy_from_slice(&s);
+            cos[start..start + LANES].copy_from_slice(&c);
         }
-        if i < N {
-            let ([s, _], [c, _]) = pair([x[i], x[i]]);
-            (sin[i], cos[i]) = (s, c);
+        if full < N {
+            // The last entries, the group filled up with the last one.
+            let mut group = [x[N - 1]; LANES];
+            group[..N - full].copy_from_slice(&x[full..]);
+            let (s, c) = lanes(group);
+            sin[full..].copy_from_slice(&s[..N - full]);
+            cos[full..].copy_from_slice(&c[..N - full]);
         }
     } else {
         for i in 0..N {
@@ -88,33 +113,39 @@ pub fn sin_cos_array<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
     (sin, cos)
 }
 
-/// The kernel on two arguments side by side.
+/// The kernel's width: the `f64` lanes of the widest vector register the target has (AVX's
+/// four, else SSE2's two).
+const LANES: usize = if cfg!(target_feature = "avx") { 4 } else { 2 };
+
+/// The kernel on [`LANES`] arguments side by side.
 #[inline(always)]
-fn pair(x: [f64; 2]) -> ([f64; 2], [f64; 2]) {
-    let (s0, c0) = kernel(x[0]);
-    let (s1, c1) = kernel(x[1]);
-    ([s0, s1], [c0, c1])
+fn lanes(x: [f64; LANES]) -> ([f64; LANES], [f64; LANES]) {
+    let (mut sin, mut cos) = ([0.0; LANES], [0.0; LANES]);
+    for lane in 0..LANES {
+        (sin[lane], cos[lane]) = kernel(x[lane]);
+    }
+    (sin, cos)
 }
 
 /// The reduction and the polynomials for `|x| < MEDIUM`, branch-free.
 #[inline(always)]
 fn kernel(x: f64) -> (f64, f64) {
-    let shifted = x * core::f64::consts::FRAC_2_PI + TO_INTEGER;
+    let shifted = mul_add(x, core::f64::consts::FRAC_2_PI, TO_INTEGER);
     let quadrant = shifted.to_bits();
     let n = shifted - TO_INTEGER;
     // r + tail = x − n π/2: the first difference and both products of 33-bit parts are exact,
     // the rounding of the second difference is recovered exactly (|a| ≥ |b|), the third part is
     // far below it.
-    let (a, b) = (x - n * PIO2_1, n * PIO2_2);
+    let (a, b) = (mul_add(-n, PIO2_1, x), n * PIO2_2);
     let head = a - b;
-    let tail = ((a - head) - b) - n * PIO2_3;
+    let tail = mul_add(-n, PIO2_3, (a - head) - b);
     let r = head + tail;
     let tail = (head - r) + tail;
 
     let z = r * r;
     // sin(r + t) ≈ sin r + t; the tail's effect on the cosine, −r t, is below its last bit.
-    let sin = r + (r * z * horner(z, &SIN) + tail);
-    let cos = (1.0 - 0.5 * z) + z * z * horner(z, &COS);
+    let sin = r + mul_add(r * z, horner(z, &SIN), tail);
+    let cos = mul_add(z * z, horner(z, &COS), mul_add(-0.5, z, 1.0));
 
     // Quadrant n mod 4: (sin, cos) of x is (s, c), (c, −s), (−s, −c), (−c, s). An odd n swaps
     // the two (through their difference in bits, masked), then bit 1 of n and of n + 1 give the
