@@ -195,6 +195,21 @@ impl Symbolic {
         function.eval(q, qd, qdd_or_tau, qdd_or_tau)
     }
 
+    /// [`Symbolic::call`] with, per output, a first-order bound on the error of the generated
+    /// code in a floating-point type of unit roundoff `u` (`f32::EPSILON / 2` for `f32` code)
+    /// at these exact inputs.
+    pub fn call_with_error_bound(
+        &self,
+        generated: Generated,
+        q: &[f64],
+        qd: &[f64],
+        qdd_or_tau: &[f64],
+        u: f64,
+    ) -> (Vec<f64>, Vec<f64>) {
+        let function = self.functions.iter().find(|f| f.generated == generated).expect("every entry is lowered");
+        function.eval_with_error_bound([q, qd, qdd_or_tau, qdd_or_tau], u)
+    }
+
     /// Evaluates the chain at `(q, q̇, q̈)` (each of length DOF).
     pub fn evaluate(&self, q: &[f64], qd: &[f64], qdd: &[f64]) -> Evaluation {
         let n = self.dof;

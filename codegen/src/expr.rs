@@ -553,6 +553,73 @@ impl Graph {
         }
         outputs.iter().map(|id| value[id.index()]).collect()
     }
+
+    /// The outputs at exact inputs, each with a first-order bound on the error of the same
+    /// operations done in a floating-point type of unit roundoff `u` (`f32::EPSILON / 2`): a
+    /// running error analysis (Higham, *Accuracy and Stability of Numerical Algorithms*, 2002,
+    /// §3.3), carried node by node beside the values. Constants are rounded once (`u |c|`), a sum
+    /// of `k` terms rounds `k − 1` times with partial sums below `Σ|tᵢ|`, a product of `k` factors
+    /// `k − 1` times, a quotient once after its operands' errors; `cos`, `sin` and `atan2` add two
+    /// units in the last place of their argument's result (libm's `f32` functions are within
+    /// one); a sign is taken as exact (it flips only within its operand's error of zero).
+    pub fn eval_with_error_bound(
+        &self,
+        outputs: &[Id],
+        input: impl Fn(Arg, usize) -> f64,
+        u: f64,
+    ) -> (Vec<f64>, Vec<f64>) {
+        let mut value = vec![0.0; self.nodes.len()];
+        let mut bound = vec![0.0; self.nodes.len()];
+        for id in self.reachable(outputs) {
+            let (v, e) = (|i: &Id| value[i.index()], |i: &Id| bound[i.index()]);
+            let (x, error) = match self.node(id) {
+                Node::Const(bits) => {
+                    let c = f64::from_bits(*bits);
+                    (c, u * c.abs())
+                }
+                Node::Input(arg, i) => (input(*arg, *i), 0.0),
+                Node::Cos(j) => {
+                    let q = input(Arg::Q, *j);
+                    (q.cos(), 2.0 * u * q.cos().abs().max(f64::MIN_POSITIVE))
+                }
+                Node::Sin(j) => {
+                    let q = input(Arg::Q, *j);
+                    (q.sin(), 2.0 * u * q.sin().abs().max(f64::MIN_POSITIVE))
+                }
+                Node::Add(ops) => {
+                    let sum: f64 = ops.iter().map(v).sum();
+                    let magnitude: f64 = ops.iter().map(|i| v(i).abs()).sum();
+                    (sum, ops.iter().map(e).sum::<f64>() + (ops.len() - 1) as f64 * u * magnitude)
+                }
+                Node::Mul(ops) => {
+                    let product: f64 = ops.iter().map(v).product();
+                    // |Π(xᵢ + δᵢ) − Π xᵢ| to first order: Σ δᵢ Π_{j≠i} |xⱼ|.
+                    let propagated: f64 = (0..ops.len())
+                        .map(|i| {
+                            e(&ops[i]) * (0..ops.len()).filter(|&j| j != i).map(|j| v(&ops[j]).abs()).product::<f64>()
+                        })
+                        .sum();
+                    (product, propagated + (ops.len() - 1) as f64 * u * product.abs())
+                }
+                Node::Neg(a) => (-v(a), e(a)),
+                Node::Div(a, b) => {
+                    let quotient = v(a) / v(b);
+                    (quotient, (e(a) + quotient.abs() * e(b)) / v(b).abs() + u * quotient.abs())
+                }
+                Node::Sign(a) => (eomgen_runtime::Real::signum0(v(a)), 0.0),
+                Node::Atan2(y, x) => {
+                    let (y, x, (ey, ex)) = (v(y), v(x), (e(y), e(x)));
+                    let angle = y.atan2(x);
+                    // |∂atan2/∂y| = |x| / r², |∂atan2/∂x| = |y| / r².
+                    let r2 = x * x + y * y;
+                    (angle, (x.abs() * ey + y.abs() * ex) / r2 + 2.0 * u * angle.abs())
+                }
+            };
+            value[id.index()] = x;
+            bound[id.index()] = error;
+        }
+        (outputs.iter().map(|id| value[id.index()]).collect(), outputs.iter().map(|id| bound[id.index()]).collect())
+    }
 }
 
 /// A factor of a term: a harmonic, or one power of a polynomial variable.

@@ -284,12 +284,24 @@ impl Function {
 
     /// Evaluates the function's outputs at a state (slices of length DOF; unused ones ignored).
     pub fn eval(&self, q: &[f64], qd: &[f64], qdd: &[f64], tau: &[f64]) -> Vec<f64> {
-        self.graph.eval(&self.outputs, |arg, i| match arg {
-            Arg::Q => q[i],
-            Arg::Qd => qd[i],
-            Arg::Qdd => qdd[i],
-            Arg::Tau => tau[i],
-        })
+        self.graph.eval(&self.outputs, input(q, qd, qdd, tau))
+    }
+
+    /// [`Function::eval`] with a first-order bound on each output's error in a floating-point
+    /// type of unit roundoff `u` ([`Graph::eval_with_error_bound`]).
+    pub fn eval_with_error_bound(&self, state: [&[f64]; 4], u: f64) -> (Vec<f64>, Vec<f64>) {
+        let [q, qd, qdd, tau] = state;
+        self.graph.eval_with_error_bound(&self.outputs, input(q, qd, qdd, tau), u)
+    }
+}
+
+/// The graph input of each argument, from slices of length DOF.
+fn input<'s>(q: &'s [f64], qd: &'s [f64], qdd: &'s [f64], tau: &'s [f64]) -> impl Fn(Arg, usize) -> f64 + 's {
+    move |arg, i| match arg {
+        Arg::Q => q[i],
+        Arg::Qd => qd[i],
+        Arg::Qdd => qdd[i],
+        Arg::Tau => tau[i],
     }
 }
 
