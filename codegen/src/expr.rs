@@ -559,9 +559,10 @@ impl Graph {
     /// running error analysis (Higham, *Accuracy and Stability of Numerical Algorithms*, 2002,
     /// §3.3), carried node by node beside the values. Constants are rounded once (`u |c|`), a sum
     /// of `k` terms rounds `k − 1` times with partial sums below `Σ|tᵢ|`, a product of `k` factors
-    /// `k − 1` times, a quotient once after its operands' errors; `cos`, `sin` and `atan2` add two
-    /// units in the last place of their argument's result (libm's `f32` functions are within
-    /// one); a sign is taken as exact (it flips only within its operand's error of zero).
+    /// `k − 1` times, a quotient once after its operands' errors; `cos` and `sin` add two units in
+    /// the last place of their result, `4u |v|` (the runtime's kernels are within one of libm's,
+    /// which are within one), `atan2` two units (`2u |v|`, libm's); a sign is taken as exact (it
+    /// flips only within its operand's error of zero).
     pub fn eval_with_error_bound(
         &self,
         outputs: &[Id],
@@ -580,11 +581,11 @@ impl Graph {
                 Node::Input(arg, i) => (input(*arg, *i), 0.0),
                 Node::Cos(j) => {
                     let q = input(Arg::Q, *j);
-                    (q.cos(), 2.0 * u * q.cos().abs().max(f64::MIN_POSITIVE))
+                    (q.cos(), 4.0 * u * q.cos().abs().max(f64::MIN_POSITIVE))
                 }
                 Node::Sin(j) => {
                     let q = input(Arg::Q, *j);
-                    (q.sin(), 2.0 * u * q.sin().abs().max(f64::MIN_POSITIVE))
+                    (q.sin(), 4.0 * u * q.sin().abs().max(f64::MIN_POSITIVE))
                 }
                 Node::Add(ops) => {
                     let sum: f64 = ops.iter().map(v).sum();

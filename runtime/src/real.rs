@@ -1,5 +1,5 @@
 //! The scalar shim: the few math functions generated code calls, for `f64` and `f32`, the same
-//! with and without `std`: `f64` sine and cosine by the fused kernel of `trig`, the rest through
+//! with and without `std`: sines and cosines by the fused kernels of `trig`, the rest through
 //! `libm`.
 
 /// A floating-point scalar that generated code can compute with.
@@ -96,15 +96,19 @@ impl Real for f64 {
 impl Real for f32 {
     #[inline]
     fn sin_cos(self) -> (f32, f32) {
-        libm::sincosf(self)
+        crate::trig::single::sin_cos(self)
+    }
+    #[inline]
+    fn sin_cos_array<const N: usize>(x: [f32; N]) -> ([f32; N], [f32; N]) {
+        crate::trig::single::sin_cos_array(x)
     }
     #[inline]
     fn sin(self) -> f32 {
-        libm::sinf(self)
+        crate::trig::single::sin_cos(self).0
     }
     #[inline]
     fn cos(self) -> f32 {
-        libm::cosf(self)
+        crate::trig::single::sin_cos(self).1
     }
     #[inline]
     fn atan2(self, x: f32) -> f32 {
