@@ -286,23 +286,18 @@ pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
 
 /// The gravity torques `g(q) = ∂V/∂q`: N·m (N for prismatic joints).
 ///
-/// Computed by an unrolled recursion (14 mul, 6 add, 0 div, 2 trig).
+/// Computed by an unrolled recursion (9 mul, 4 add, 0 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
 pub fn gravity(q: &[f64; DOF]) -> [f64; DOF] {
     let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
-    let a2x: f64 = 9.81 * s2;
-    let a2y: f64 = 9.81 * c2;
-    let a3x: f64 = c3 * a2x + s3 * a2y;
-    let a3y: f64 = c3 * a2y - s3 * a2x;
-    let f3x: f64 = 0.01693 * a3x;
-    let f3y: f64 = 0.01693 * a3y;
-    let g3: f64 = 0.001_117_38 * a3y;
-    let f2y: f64 = s3 * f3x + c3 * f3y + 0.177_364_8 * c2;
-    let n2z: f64 = g3 - 0.011_528_712 * c2;
-    let n1z: f64 = n2z + 0.13 * f2y;
-    [0.0, n1z, g3]
+    let t1: f64 = 9.81 * s2;
+    let t2: f64 = 9.81 * c2;
+    let g2: f64 = (0.001_117_38 * c3 + 0.002_200_9 + 0.001_175_2) * t2
+        - 0.001_117_38 * s3 * t1;
+    let g3: f64 = -0.001_117_38 * (s3 * t1 - c3 * t2);
+    [0.0, g2, g3]
 }
 
 /// Joint torques for a motion: `τ = M(q) q̈ + C(q, q̇) q̇ + g(q) + friction(q̇)`, N·m (N for prismatic joints).

@@ -998,61 +998,31 @@ pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
 
 /// The gravity torques `g(q) = ∂V/∂q`: N·m (N for prismatic joints).
 ///
-/// Computed by an unrolled recursion (77 mul, 46 add, 0 div, 5 trig).
+/// Computed by an unrolled recursion (23 mul, 14 add, 0 div, 4 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
 pub fn gravity(q: &[f64; DOF]) -> [f64; DOF] {
-    let ([s2, s3, s4, s5, s6], [c2, c3, c4, c5, c6]) = Real::sin_cos_array([
+    let ([s2, s3, s4, s5], [c2, c3, c4, c5]) = Real::sin_cos_array([
         q[1],
         q[2],
         q[3],
         q[4],
-        q[5],
     ]);
-    let a2x: f64 = 9.81 * s2;
-    let a2y: f64 = 9.81 * c2;
-    let a3x: f64 = c3 * a2x + s3 * a2y;
-    let a3z: f64 = c3 * a2y - s3 * a2x;
-    let a4x: f64 = c4 * a3x;
-    let a4z: f64 = s4 * a3x;
-    let a5x: f64 = c5 * a4x + s5 * a3z;
-    let a5z: f64 = c5 * a3z - s5 * a4x;
-    let a6x: f64 = c6 * a5x - s6 * a4z;
-    let a6y: f64 = -s6 * a5x - c6 * a4z;
-    let f6x: f64 = 0.09 * a6x;
-    let f6y: f64 = 0.09 * a6y;
-    let t1: f64 = 0.002_879_999_999_999_999_7 * a6y;
-    let n6y: f64 = 0.002_879_999_999_999_999_7 * a6x;
-    let n5x: f64 = -c6 * t1 - s6 * n6y;
-    let n5y: f64 = c6 * n6y - s6 * t1;
-    let f5x: f64 = c6 * f6x - s6 * f6y + 0.34 * a5x;
-    let f5y: f64 = s6 * f6x + c6 * f6y - 0.34 * a4z;
-    let f5z: f64 = 0.430_000_000_000_000_05 * a5z;
-    let n4y: f64 = s5 * n5x;
-    let f4x: f64 = c5 * f5x - s5 * f5z + 0.82 * a4x;
-    let f4y: f64 = s5 * f5x + c5 * f5z + 0.82 * a3z;
-    let f4z: f64 = 0.82 * a4z - f5y;
-    let n4x: f64 = c5 * n5x + 0.015_579_999_999_999_998 * a4z;
-    let n4z: f64 = -n5y - 0.015_579_999_999_999_998 * a4x;
-    let t2: f64 = n4x + 0.4318 * f4z;
-    let t3: f64 = 0.4318 * f4x - n4z;
-    let f3y: f64 = s4 * f4x - c4 * f4z;
-    let f3x: f64 = c4 * f4x + s4 * f4z + 4.8 * a3x;
-    let f3z: f64 = f4y + 4.8 * a3z;
-    let n3x: f64 = c4 * t2 - s4 * t3 - 0.067_679_999_999_999_99 * a3z;
-    let n3y: f64 = s4 * t2 + c4 * t3 + 0.336 * a3x + 0.097_439_999_999_999_98 * a3z;
-    let n3z: f64 = n4y + 0.067_679_999_999_999_99 * a3x;
-    let t4: f64 = n3x - 0.15005 * f3z;
-    let t5: f64 = n3z + 0.15005 * f3x + 0.0203 * f3y;
-    let g3: f64 = 0.0203 * f3z - n3y;
-    let f2y: f64 = s3 * f3x + c3 * f3z + 170.694 * c2;
-    let n2x: f64 = c3 * t4 - s3 * t5 - 38.832_885 * c2;
-    let n2y: f64 = s3 * t4 + c3 * t5 + 38.832_885 * s2;
-    let n2z: f64 = g3 - 62.098_477_2 * c2 - 1.024_163_999_999_999_9 * s2;
-    let n1z: f64 = n2z + 0.4318 * f2y;
-    let n1y: f64 = s2 * n2x + c2 * (n2y + 0.4318 * f3y);
-    [n1y, n1z, g3, n4y, -n5y, 0.0]
+    let t1: f64 = 0.002_879_999_999_999_999_7 * s5;
+    let t2: f64 = 0.025_374_999_999_999_998 - c4 * t1;
+    let t3: f64 = 0.002_879_999_999_999_999_7 * c5 + 0.185_674_000_000_000_03 + 0.369_656
+        + 0.336;
+    let t4: f64 = 9.81 * s2;
+    let t5: f64 = 9.81 * c2;
+    let g2: f64 = (c3 * t2 - s3 * t3 + 2.61239 + 1.1832) * t5
+        - (s3 * t2 + c3 * t3 + 0.104_399_999_999_999_99) * t4;
+    let t6: f64 = -c3 * t4 - s3 * t5;
+    let t7: f64 = s3 * t4 - c3 * t5;
+    let g3: f64 = t3 * t6 - t2 * t7;
+    let g4: f64 = -t1 * s4 * t6;
+    let g5: f64 = 0.002_879_999_999_999_999_7 * (c5 * c4 * t6 + s5 * t7);
+    [0.0, g2, g3, g4, g5, 0.0]
 }
 
 /// Joint torques for a motion: `τ = M(q) q̈ + C(q, q̇) q̇ + g(q) + friction(q̇)`, N·m (N for prismatic joints).

@@ -237,7 +237,7 @@ pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
 pub fn gravity(_q: &[f64; DOF]) -> [f64; DOF] {
-    [0.0, 0.0, -12.753, 0.0]
+    [0.0, 0.0, -12.753_000_000_000_002, 0.0]
 }
 
 /// Joint torques for a motion: `τ = M(q) q̈ + C(q, q̇) q̇ + g(q) + friction(q̇)`, N·m (N for prismatic joints).

@@ -746,53 +746,22 @@ pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
 
 /// The gravity torques `g(q) = ∂V/∂q`: N·m (N for prismatic joints).
 ///
-/// Computed by an unrolled recursion (69 mul, 42 add, 0 div, 4 trig).
+/// Computed by an unrolled recursion (17 mul, 7 add, 0 div, 3 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
 pub fn gravity(q: &[f64; DOF]) -> [f64; DOF] {
-    let ([s2, s4, s5, s6], [c2, c4, c5, c6]) = Real::sin_cos_array([
-        q[1],
-        q[3],
-        q[4],
-        q[5],
-    ]);
-    let t1: f64 = 9.81 * s2;
-    let a2z: f64 = 9.81 * c2;
-    let t2: f64 = s4 * t1;
-    let t3: f64 = c4 * t1;
-    let a5x: f64 = -c5 * t2 - s5 * a2z;
-    let t4: f64 = s5 * t2 - c5 * a2z;
-    let a6x: f64 = c6 * a5x - s6 * t3;
-    let a6y: f64 = -s6 * a5x - c6 * t3;
-    let f6x: f64 = 0.51 * a6x;
-    let f6y: f64 = 0.51 * a6y;
-    let t5: f64 = 0.79254 * a6y;
-    let n6y: f64 = 0.79254 * a6x;
-    let t6: f64 = 0.356_579_999_999_999_95 * a5x;
-    let f5x: f64 = c6 * f6x - s6 * f6y + 0.63 * a5x;
-    let f5y: f64 = s6 * f6x + c6 * f6y - 0.63 * t3;
-    let t7: f64 = 1.140_000_000_000_000_1 * t4;
-    let n5x: f64 = -c6 * t5 - s6 * n6y + 0.00189 * t3 - 0.356_579_999_999_999_95 * t4;
-    let n5y: f64 = c6 * n6y - s6 * t5 + 0.00189 * a5x;
-    let f4x: f64 = c5 * f5x - s5 * t7 - 1.08 * t2;
-    let f4y: f64 = s5 * f5x + c5 * t7 - 10.594_800_000_000_001 * c2;
-    let f4z: f64 = f5y - 1.08 * t3;
-    let n4x: f64 = c5 * n5x - s5 * t6 - 0.09936 * t3 - 0.572_119_2 * c2;
-    let n4y: f64 = s5 * n5x + c5 * t6 + 0.058_320_000_000_000_004 * t2;
-    let n4z: f64 = n5y + 0.09936 * t2;
-    let f3x: f64 = c4 * f4x - s4 * f4z;
-    let n3y: f64 = s4 * n4x + c4 * n4z;
-    let f3y: f64 = s4 * f4x + c4 * f4z - 41.6925 * s2;
-    let f3z: f64 = 41.6925 * c2 - f4y;
-    let n3x: f64 = c4 * n4x - s4 * n4z - 268.791_547_500_000_04 * s2;
-    let n2y: f64 = -(n3x - q[2] * f3y);
-    let f2x: f64 = f3y - 49.1481 * s2;
-    let f2z: f64 = f3z + 49.1481 * c2;
-    let n2x: f64 = n3y - 0.0203 * f3z + q[2] * f3x - 51.802_097_4 * c2;
-    let n2z: f64 = 0.0203 * f3y - n4y - 51.802_097_4 * s2;
-    let n1y: f64 = s2 * (n2x + 0.154 * f2z) + c2 * (0.154 * f2x - n2z);
-    [-n1y, n2y, f3z, -n4y, n5y, 0.0]
+    let ([s2, s4, s5], [c2, c4, c5]) = Real::sin_cos_array([q[1], q[3], q[4]]);
+    let t1: f64 = 0.79443 * s5;
+    let t2: f64 = 9.81 * s2;
+    let t3: f64 = 9.81 * c2;
+    let g2: f64 = (-(0.79443 * c5 - 0.09936 - 27.39975) - 6.470_000_000_000_001 * q[2])
+        * t2 - (s4 * t1 + 0.298_259_999_999_999_97 * c4) * t3;
+    let g3: f64 = 63.470_700_000_000_01 * c2;
+    let t4: f64 = s4 * t2;
+    let g4: f64 = 0.298_259_999_999_999_97 * t4 - t1 * c4 * t2;
+    let g5: f64 = -0.79443 * (c5 * t4 + s5 * t3);
+    [0.0, g2, g3, g4, g5, 0.0]
 }
 
 /// Joint torques for a motion: `τ = M(q) q̈ + C(q, q̇) q̇ + g(q) + friction(q̇)`, N·m (N for prismatic joints).

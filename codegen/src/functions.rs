@@ -781,11 +781,9 @@ fn gravity(b: &mut Builder) -> Vec<Id> {
     if let Some(canonical) = &b.model.canonical {
         return b.vector("g", &canonical.closed_form.gravity);
     }
-    // The recursion at rest: no velocity, no acceleration, only the field.
-    let zero = b.graph.constant(0.0);
-    let at_rest = vec![zero; b.model.dof()];
-    b.form = Some(Form::Recursive);
-    let torques = b.newton_euler(&at_rest, &at_rest, b.model.chain.gravity);
+    // The field outwards, the composite bodies' first moments inwards.
+    let model = b.model;
+    let torques = recursive::gravity(&mut b.algebra(), &model.joint_frames, model.chain.gravity);
     torques.into_iter().enumerate().map(|(i, t)| b.named(t, indexed("g", &[i]))).collect()
 }
 

@@ -384,16 +384,16 @@ fn relative(v: &mut Algebra, frame: &JointFrame, dof: usize) -> (Matrix, Vector)
     (v.product(&rb, &rm), v.add(pb, moved))
 }
 
-/// The joint-space mass matrix by the composite-rigid-body algorithm (armature not included),
-/// row-major, both triangles.
-pub fn mass_matrix(v: &mut Algebra, frames: &JointFrames) -> Vec<Vec<Id>> {
+/// Each joint frame relative to the one before ([`relative`]), and the composite body of each
+/// joint (its own body and everything beyond it) about its frame's origin, in its axes, from
+/// the tip in.
+fn composites(v: &mut Algebra, frames: &JointFrames) -> (Vec<(Matrix, Vector)>, Vec<SpatialInertia>) {
     let dof = frames.joints.len();
     let zero_body = {
         let zero = v.k(0.0);
         SpatialInertia { mass: zero, h: [zero; 3], ibar: [[zero; 3]; 3] }
     };
     let relatives: Vec<(Matrix, Vector)> = frames.joints.iter().map(|frame| relative(v, frame, dof)).collect();
-    // Composite inertias, from the tip in.
     let mut composite = vec![zero_body; dof];
     for k in (0..dof).rev() {
         let own = frames.joints[k].body.as_ref().map_or(zero_body, |body| SpatialInertia::of(v, body));
@@ -406,6 +406,40 @@ pub fn mass_matrix(v: &mut Algebra, frames: &JointFrames) -> Vec<Vec<Id>> {
             false => own,
         };
     }
+    (relatives, composite)
+}
+
+/// The gravity torques by composite first moments (friction and armature do not enter): joint
+/// `k` holds the weight of everything beyond it, which acts at that composite body's centre of
+/// mass, so `τₖ = (gₖ × hₖ)_z` for a revolute joint and `−Mₖ (gₖ)_z` for a prismatic one, with
+/// `Mₖ`, `hₖ` the composite body's mass and first moment about joint frame `k`'s origin and
+/// `gₖ` the field in its axes. Only the field goes outwards and only first moments come in, so
+/// the last joint's angle drops out where the last body's centre of mass is on its axis.
+pub fn gravity(v: &mut Algebra, frames: &JointFrames, field: [f64; 3]) -> Vec<Id> {
+    let (relatives, composite) = composites(v, frames);
+    let mut g = v.vector(field);
+    frames
+        .joints
+        .iter()
+        .zip(relatives.iter().zip(&composite))
+        .map(|(frame, ((rotation, _), body))| {
+            g = v.apply(&Algebra::transpose(rotation), g);
+            match frame.variable {
+                Variable::Angle => v.cross(g, body.h)[2],
+                Variable::Displacement => {
+                    let weight = v.g.mul(&[body.mass, g[2]]);
+                    v.g.neg(weight)
+                }
+            }
+        })
+        .collect()
+}
+
+/// The joint-space mass matrix by the composite-rigid-body algorithm (armature not included),
+/// row-major, both triangles.
+pub fn mass_matrix(v: &mut Algebra, frames: &JointFrames) -> Vec<Vec<Id>> {
+    let dof = frames.joints.len();
+    let (relatives, composite) = composites(v, frames);
     let zero = v.k(0.0);
     let mut m = vec![vec![zero; dof]; dof];
     for k in 0..dof {
