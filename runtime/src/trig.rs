@@ -18,9 +18,9 @@
 //! the same formulas with separate products and sums. Both are tested (`scripts/test.sh` runs
 //! these tests a second time with `x86-64-v3` where the machine has it).
 //!
-//! Cost (callgrind, through an `#[inline(never)]` wrapper): on the x86-64 baseline about 95
-//! instructions for 2 `f64` angles and 288 for 6, against 191 for two calls of `libm::sincos`;
-//! with `x86-64-v3` 70 for 2 and 175 for 6. BENCHMARKS.md has the table.
+//! Cost (callgrind, through an `#[inline(never)]` wrapper): on the x86-64 baseline 91
+//! instructions for 2 `f64` angles and 276 for 6, against 191 for two calls of `libm::sincos`;
+//! with `x86-64-v3` 67 for 2 and 172 for 6. BENCHMARKS.md has the table.
 
 /// One kernel per float type: `$float` with the unsigned integer `$bits` of its width.
 macro_rules! kernel {
@@ -144,8 +144,9 @@ macro_rules! kernel {
                 (next, tail + ((head - next) - product))
             });
             let tail = PIO2_REST.iter().fold(tail, |tail, &part| mul_add(-n, part, tail));
-            let r = head + tail;
-            let tail = (head - r) + tail;
+            // The polynomials take the head alone: the tail's effect on them is below their
+            // last bit, and on the results it is carried below.
+            let r = head;
 
             let z = r * r;
             // sin(r + t) ≈ sin r + t, cos(r + t) ≈ cos r − r t.
