@@ -14,6 +14,7 @@
 // Names: `s1`, `c1` are sin q1, cos q1; `c12` is cos(q1 + q2), `s2m3` sin(q2 − q3), `c2x1` cos(2 q1),
 // `c12m3p4` cos(q1 + q2 − q3 + q4) (`m` minus, `p` plus); `t1`, `t2`, … are subexpressions used twice or more.
 
+use eomgen_runtime::lanes::{self, LengthMismatch};
 use eomgen_runtime::{Dynamics, Kinematics, Pose2};
 use eomgen_runtime::Real;
 
@@ -22,6 +23,13 @@ pub const DOF: usize = 6;
 
 /// Number of DH rows, fixed rows included.
 pub const ROWS: usize = 7;
+
+/// States per step of the batch functions (`*_batch`): the lanes of [`Lanes`], as
+/// many as a 256-bit vector register holds.
+pub const LANES: usize = 4;
+
+/// [`LANES`] values side by side, what the batch functions compute in.
+type Lanes = lanes::Lanes<f64, LANES>;
 
 /// The tool frame's planar pose in the base frame: `x`, `y` in m, `phi` in rad.
 ///
@@ -394,6 +402,166 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
         [m15, m25, m35, m45, m55, m56],
         [m16, m26, m36, m46, m56, 0.003_045_026_700_000_001_3],
     ]
+}
+
+/// [`mass_matrix`] on [`LANES`] states at once, lane by lane.
+///
+/// Arguments are per joint, in the units given at [`DOF`].
+#[must_use]
+#[allow(
+    clippy::similar_names,
+    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
+)]
+#[allow(clippy::too_many_lines, reason = "the formula, unrolled")]
+fn mass_matrix_lanes(q: &[Lanes; DOF]) -> [[Lanes; DOF]; DOF] {
+    let ([s2, s3, s4, s5, s6], [c2, c3, c4, c5, c6]) = Real::sin_cos_array([
+        q[1],
+        q[2],
+        q[3],
+        q[4],
+        q[5],
+    ]);
+    let t1: Lanes = Lanes::splat(0.008_325_956_199_923_271) * c6;
+    let c5m6: Lanes = c5 * c6 + s5 * s6;
+    let s5m6: Lanes = s5 * c6 - c5 * s6;
+    let t2: Lanes = Lanes::splat(0.009_817_156_747_874_546) * c5m6;
+    let t3: Lanes = Lanes::splat(0.027_985_575_779_907_92) * c5;
+    let t4: Lanes = Lanes::splat(0.072_122_595_627_168_05) * c4;
+    let c45: Lanes = c4 * c5 - s4 * s5;
+    let s45: Lanes = s4 * c5 + c4 * s5;
+    let c45m6: Lanes = c45 * c6 + s45 * s6;
+    let s45m6: Lanes = s45 * c6 - c45 * s6;
+    let t5: Lanes = Lanes::splat(0.013_717_978_076_358_855) * c45m6;
+    let t6: Lanes = Lanes::splat(0.037_314_101_039_877_23) * c45;
+    let c3m4: Lanes = c3 * c4 + s3 * s4;
+    let s3m4: Lanes = s3 * c4 - c3 * s4;
+    let c3m4m5: Lanes = c3m4 * c5 + s3m4 * s5;
+    let s3m4m5: Lanes = s3m4 * c5 - c3m4 * s5;
+    let t7: Lanes = Lanes::splat(0.046_642_626_299_846_536) * c3m4m5;
+    let c3m4m5p6: Lanes = c3m4m5 * c6 - s3m4m5 * s6;
+    let s3m4m5p6: Lanes = s3m4m5 * c6 + c3m4m5 * s6;
+    let t8: Lanes = Lanes::splat(0.017_147_472_595_448_57) * c3m4m5p6;
+    let t9: Lanes = Lanes::splat(0.090_153_244_533_960_08) * c3m4;
+    let t10: Lanes = Lanes::splat(0.214_400_000_000_000_03) * c3;
+    let c23: Lanes = c2 * c3 - s2 * s3;
+    let s23: Lanes = s2 * c3 + c2 * s3;
+    let c23m4: Lanes = c23 * c4 + s23 * s4;
+    let s23m4: Lanes = s23 * c4 - c23 * s4;
+    let c23m4m5: Lanes = c23m4 * c5 + s23m4 * s5;
+    let s23m4m5: Lanes = s23m4 * c5 - c23m4 * s5;
+    let c23m4m5p6: Lanes = c23m4m5 * c6 - s23m4m5 * s6;
+    let s23m4m5p6: Lanes = s23m4m5 * c6 + c23m4m5 * s6;
+    let t11: Lanes = Lanes::splat(0.000_728_426_780_506_667_7) * s6;
+    let t12: Lanes = Lanes::splat(0.003_573_152_841_351_927_4) * s5m6;
+    let t13: Lanes = Lanes::splat(0.007_498_712_429_946_312) * s5;
+    let t14: Lanes = -Lanes::splat(0.041_639_999_999_999_98) * s4;
+    let t15: Lanes = -Lanes::splat(0.002_418_849_655_629_271_6) * s45m6;
+    let t16: Lanes = -Lanes::splat(0.009_998_283_239_928_412) * s45;
+    let t17: Lanes = Lanes::splat(0.012_497_854_049_910_514) * s3m4m5;
+    let t18: Lanes = Lanes::splat(0.003_023_562_069_536_588_8) * s3m4m5p6;
+    let t19: Lanes = Lanes::splat(0.052_049_999_999_999_985) * s3m4;
+    let m11: Lanes = t1 + t2 + t3 + t4 + t5 + t6 + t7 + t8 + t9 + t10
+        + Lanes::splat(0.439_212_330_955_333_63) * c2
+        + Lanes::splat(0.047_466_256_697_552_21) * c23m4m5
+        + Lanes::splat(0.018_095_081_196_833_576) * c23m4m5p6
+        + Lanes::splat(0.080_297_028_202_042_49) * c23m4
+        + Lanes::splat(0.241_764_117_475_798_46) * c23 - t11 + t12 + t13 + t14 + t15
+        + t16 + t17 + t18 + t19 + Lanes::splat(0.159_860_214_990_417_53) * s2
+        + Lanes::splat(0.033_236_230_750_223_17) * s23m4m5
+        + Lanes::splat(0.010_447_2) * s23m4m5p6
+        + Lanes::splat(0.095_694_271_834_422_7) * s23m4
+        + Lanes::splat(0.087_994_942_474_828_02) * s23
+        + Lanes::splat(0.674_197_506_699_999_9);
+    let t20: Lanes = Lanes::splat(0.023_733_128_348_776_104) * c23m4m5;
+    let t21: Lanes = Lanes::splat(0.009_047_540_598_416_79) * c23m4m5p6;
+    let t22: Lanes = Lanes::splat(0.040_148_514_101_021_25) * c23m4;
+    let t23: Lanes = Lanes::splat(0.120_882_058_737_899_26) * c23;
+    let t24: Lanes = Lanes::splat(0.016_618_115_375_111_583) * s23m4m5;
+    let t25: Lanes = Lanes::splat(0.005_223_599_999_999_999) * s23m4m5p6;
+    let t26: Lanes = Lanes::splat(0.047_847_135_917_211_35) * s23m4;
+    let t27: Lanes = Lanes::splat(0.043_997_471_237_414_01) * s23;
+    let m12: Lanes = t1 + t2 + t3 + t4 + t5 + t6 + t7 + t8 + t9 + t10 - t11 + t12 + t13
+        + t14 + t15 + t16 + t17 + t18 + t19 + Lanes::splat(0.219_606_165_477_666_81) * c2
+        + t20 + t21 + t22 + t23 + Lanes::splat(0.079_930_107_495_208_76) * s2 + t24 + t25
+        + t26 + t27 + Lanes::splat(0.306_104_706_7);
+    let t28: Lanes = Lanes::splat(0.023_321_313_149_923_268) * c3m4m5;
+    let t29: Lanes = Lanes::splat(0.008_573_736_297_724_285) * c3m4m5p6;
+    let t30: Lanes = Lanes::splat(0.045_076_622_266_980_04) * c3m4;
+    let t31: Lanes = Lanes::splat(0.107_199_999_999_999_99) * c3;
+    let t32: Lanes = Lanes::splat(0.006_248_927_024_955_257) * s3m4m5;
+    let t33: Lanes = Lanes::splat(0.001_511_781_034_768_294_8) * s3m4m5p6;
+    let t34: Lanes = Lanes::splat(0.026_024_999_999_999_99) * s3m4;
+    let m13: Lanes = t1 + t2 + t3 + t4 + t5 + t6 - t11 + t12 + t13 + t14 + t15 + t16
+        + t20 + t21 + t22 + t23 + t24 + t25 + t26 + t27 + t28 + t29 + t30 + t31 + t32
+        + t33 + t34 + Lanes::splat(0.122_460_706_700_000_02);
+    let t35: Lanes = -Lanes::splat(0.036_061_297_813_584_026) * c4;
+    let t36: Lanes = Lanes::splat(0.006_858_989_038_179_429_5) * c45m6;
+    let t37: Lanes = -Lanes::splat(0.018_657_050_519_938_614) * c45;
+    let t38: Lanes = Lanes::splat(0.020_819_999_999_999_99) * s4;
+    let t39: Lanes = Lanes::splat(0.001_209_424_827_814_636) * s45m6;
+    let t40: Lanes = Lanes::splat(0.004_999_141_619_964_207) * s45;
+    let m14: Lanes = t11 - t1 - t2 - t3 + t35 - t36 + t37 - t28 - t29 - t30 - t20 - t21
+        - t22 - t12 - t13 + t38 + t39 + t40 - t32 - t33 - t34 - t24 - t25 - t26
+        - Lanes::splat(0.042_345_506_7);
+    let t41: Lanes = Lanes::splat(0.004_908_578_373_937_273) * c5m6;
+    let t42: Lanes = Lanes::splat(0.013_992_787_889_953_96) * c5;
+    let t43: Lanes = Lanes::splat(0.001_786_576_420_675_963_5) * s5m6;
+    let t44: Lanes = Lanes::splat(0.003_749_356_214_973_156_6) * s5;
+    let m15: Lanes = t11 - t1 - t36 + t37 - t28 - t29 - t20 - t21 + t39 + t40 - t32 - t33
+        - t24 - t25 - t41 - t42 - t43 - t44 - Lanes::splat(0.013_459_106_700_000_003);
+    let t45: Lanes = Lanes::splat(0.004_162_978_099_961_636) * c6;
+    let t46: Lanes = Lanes::splat(0.000_364_213_390_253_333_83) * s6;
+    let m16: Lanes = t21 + t25 + t29 + t33 + t36 + t41 + t43 + t45 - t46 - t39
+        + Lanes::splat(0.003_045_026_700_000_001_3);
+    let m22: Lanes = t1 + t2 + t3 + t4 + t5 + t6 + t7 + t8 + t9 + t10 - t11 + t12 + t13
+        + t14 + t15 + t16 + t17 + t18 + t19 + Lanes::splat(0.306_104_706_7);
+    let m23: Lanes = t1 + t2 + t3 + t4 + t5 + t6 - t11 + t12 + t13 + t14 + t15 + t16
+        + t28 + t29 + t30 + t31 + t32 + t33 + t34
+        + Lanes::splat(0.122_460_706_700_000_02);
+    let m24: Lanes = t11 - t1 - t2 - t3 + t35 - t36 + t37 - t28 - t29 - t30 - t12 - t13
+        + t38 + t39 + t40 - t32 - t33 - t34 - Lanes::splat(0.042_345_506_7);
+    let m25: Lanes = t11 - t1 - t36 + t37 - t28 - t29 + t39 + t40 - t32 - t33 - t41 - t42
+        - t43 - t44 - Lanes::splat(0.013_459_106_700_000_003);
+    let m26: Lanes = t29 + t33 + t36 + t41 + t43 + t45 - t46 - t39
+        + Lanes::splat(0.003_045_026_700_000_001_3);
+    let m33: Lanes = t1 + t2 + t3 + t4 + t5 + t6 - t11 + t12 + t13 + t14 + t15 + t16
+        + Lanes::splat(0.122_460_706_700_000_02);
+    let m34: Lanes = t11 - t1 - t2 - t3 + t35 - t36 + t37 - t12 - t13 + t38 + t39 + t40
+        - Lanes::splat(0.042_345_506_7);
+    let m35: Lanes = t11 - t1 - t36 + t37 + t39 + t40 - t41 - t42 - t43 - t44
+        - Lanes::splat(0.013_459_106_700_000_003);
+    let m36: Lanes = t36 + t41 + t43 + t45 - t46 - t39
+        + Lanes::splat(0.003_045_026_700_000_001_3);
+    let m44: Lanes = t1 + t2 + t3 - t11 + t12 + t13 + Lanes::splat(0.042_345_506_7);
+    let m45: Lanes = t1 - t11 + t41 + t42 + t43 + t44
+        + Lanes::splat(0.013_459_106_700_000_003);
+    let m46: Lanes = t46 - t41 - t43 - t45 - Lanes::splat(0.003_045_026_700_000_001_3);
+    let m55: Lanes = t1 - t11 + Lanes::splat(0.013_459_106_700_000_003);
+    let m56: Lanes = t46 - t45 - Lanes::splat(0.003_045_026_700_000_001_3);
+    [
+        [m11, m12, m13, m14, m15, m16],
+        [m12, m22, m23, m24, m25, m26],
+        [m13, m23, m33, m34, m35, m36],
+        [m14, m24, m34, m44, m45, m46],
+        [m15, m25, m35, m45, m55, m56],
+        [m16, m26, m36, m46, m56, Lanes::splat(0.003_045_026_700_000_001_3)],
+    ]
+}
+
+/// [`mass_matrix`] at many states: `m[k] = mass_matrix(&q[k])` for every `k`, the same to the last bit, [`LANES`] states at a time.
+///
+/// # Errors
+/// [`LengthMismatch`] if a slice has not as many states as `q`; nothing is written then.
+pub fn mass_matrix_batch(
+    q: &[[f64; DOF]],
+    m: &mut [[[f64; DOF]; DOF]],
+) -> Result<(), LengthMismatch> {
+    LengthMismatch::check(q.len(), &[("m", m.len())])?;
+    for start in (0..q.len()).step_by(LANES) {
+        let values = mass_matrix_lanes(&lanes::gather(q, start));
+        lanes::scatter(&values, m, start);
+    }
+    Ok(())
 }
 
 /// The Coriolis matrix `C(q, q̇)` from the Christoffel symbols of `M`, so that `Ṁ − 2C` is skew-symmetric.
@@ -871,6 +1039,146 @@ pub fn inverse_dynamics(
     [tau1, tau2, tau3, tau4, tau5, tau6]
 }
 
+/// [`inverse_dynamics`] on [`LANES`] states at once, lane by lane.
+///
+/// Arguments are per joint, in the units given at [`DOF`].
+#[must_use]
+#[allow(clippy::too_many_lines, reason = "the formula, unrolled")]
+fn inverse_dynamics_lanes(
+    q: &[Lanes; DOF],
+    qd: &[Lanes; DOF],
+    qdd: &[Lanes; DOF],
+) -> [Lanes; DOF] {
+    let ([s1, s2, s3, s4, s5, s6], [c1, c2, c3, c4, c5, c6]) = Real::sin_cos_array([
+        q[0],
+        q[1],
+        q[2],
+        q[3],
+        q[4],
+        q[5],
+    ]);
+    let a1x: Lanes = Lanes::splat(9.81)
+        * (Lanes::splat(0.984_807_753_012_208) * s1
+            + Lanes::splat(0.173_648_177_666_930_33) * c1)
+        - Lanes::splat(0.3) * qd[0] * qd[0];
+    let a1y: Lanes = Lanes::splat(9.81)
+        * (Lanes::splat(0.984_807_753_012_208) * c1
+            - Lanes::splat(0.173_648_177_666_930_33) * s1) + Lanes::splat(0.3) * qdd[0];
+    let t1: Lanes = Lanes::splat(0.939_692_620_785_908_4) * c2
+        + Lanes::splat(0.342_020_143_325_668_7) * s2;
+    let t2: Lanes = Lanes::splat(0.939_692_620_785_908_4) * s2
+        - Lanes::splat(0.342_020_143_325_668_7) * c2;
+    let w2z: Lanes = qd[0] + qd[1];
+    let dw2z: Lanes = qdd[0] + qdd[1];
+    let t3: Lanes = w2z * w2z;
+    let a2x: Lanes = a1x * t1 + a1y * t2 - Lanes::splat(0.25) * t3;
+    let a2y: Lanes = a1y * t1 - a1x * t2 + Lanes::splat(0.25) * dw2z;
+    let w3z: Lanes = -(qd[2] + w2z);
+    let dw3z: Lanes = -(qdd[2] + dw2z);
+    let t4: Lanes = w3z * w3z;
+    let a3x: Lanes = c3 * a2x + s3 * a2y - Lanes::splat(0.2) * t4;
+    let a3y: Lanes = -(c3 * a2y - s3 * a2x - Lanes::splat(0.2) * dw3z);
+    let t5: Lanes = Lanes::splat(0.866_025_403_784_438_7) * c4
+        - Lanes::splat(0.499_999_999_999_999_94) * s4;
+    let t6: Lanes = Lanes::splat(0.866_025_403_784_438_7) * s4
+        + Lanes::splat(0.499_999_999_999_999_94) * c4;
+    let w4z: Lanes = qd[3] + w3z;
+    let dw4z: Lanes = qdd[3] + dw3z;
+    let t7: Lanes = w4z * w4z;
+    let a4x: Lanes = a3x * t5 + a3y * t6 - Lanes::splat(0.15) * t7;
+    let a4y: Lanes = a3y * t5 - a3x * t6 + Lanes::splat(0.15) * dw4z;
+    let t8: Lanes = Lanes::splat(0.965_925_826_289_068_3) * c5
+        + Lanes::splat(0.258_819_045_102_520_74) * s5;
+    let t9: Lanes = Lanes::splat(0.965_925_826_289_068_3) * s5
+        - Lanes::splat(0.258_819_045_102_520_74) * c5;
+    let w5z: Lanes = -(qd[4] + w4z);
+    let dw5z: Lanes = -(qdd[4] + dw4z);
+    let t10: Lanes = w5z * w5z;
+    let a5x: Lanes = a4x * t8 + a4y * t9 - Lanes::splat(0.12) * t10;
+    let a5y: Lanes = -(a4y * t8 - a4x * t9 - Lanes::splat(0.12) * dw5z);
+    let t11: Lanes = Lanes::splat(0.996_194_698_091_745_5) * c6
+        - Lanes::splat(0.087_155_742_747_658_17) * s6;
+    let t12: Lanes = Lanes::splat(0.996_194_698_091_745_5) * s6
+        + Lanes::splat(0.087_155_742_747_658_17) * c6;
+    let w6z: Lanes = qd[5] + w5z;
+    let dw6z: Lanes = qdd[5] + dw5z;
+    let t13: Lanes = w6z * w6z;
+    let a6x: Lanes = a5x * t11 + a5y * t12 - Lanes::splat(0.08) * t13;
+    let a6y: Lanes = a5y * t11 - a5x * t12 + Lanes::splat(0.08) * dw6z;
+    let a7x: Lanes = a6x - Lanes::splat(0.05) * t13;
+    let a7y: Lanes = a6y + Lanes::splat(0.05) * dw6z;
+    let t14: Lanes = a7y - Lanes::splat(0.025) * dw6z;
+    let f7x: Lanes = Lanes::splat(0.2) * (a7x + Lanes::splat(0.025) * t13);
+    let f7y: Lanes = Lanes::splat(0.2) * t14;
+    let n7z: Lanes = Lanes::splat(0.000_056_666_7) * dw6z
+        - Lanes::splat(0.005_000_000_000_000_001) * t14;
+    let t15: Lanes = a6y - Lanes::splat(0.04) * dw6z;
+    let f6x: Lanes = f7x + Lanes::splat(0.3456) * (a6x + Lanes::splat(0.04) * t13);
+    let f6y: Lanes = f7y + Lanes::splat(0.3456) * t15;
+    let n6z: Lanes = n7z + Lanes::splat(0.010_000_000_000_000_002) * t14
+        + Lanes::splat(0.000_230_4) * dw6z
+        - Lanes::splat(0.013_824_000_000_000_001) * t15;
+    let tau6: Lanes = n6z + Lanes::splat(0.08) * f6y;
+    let t16: Lanes = a5y - Lanes::splat(0.06) * dw5z;
+    let f5x: Lanes = t11 * f6x - t12 * f6y
+        + Lanes::splat(0.5184) * (a5x + Lanes::splat(0.06) * t10);
+    let f5y: Lanes = t12 * f6x + t11 * f6y + Lanes::splat(0.5184) * t16;
+    let n5z: Lanes = tau6 + Lanes::splat(0.000_691_2) * dw5z
+        - Lanes::splat(0.031_103_999_999_999_996) * t16;
+    let tau5: Lanes = -n5z - Lanes::splat(0.12) * f5y;
+    let t17: Lanes = a4y - Lanes::splat(0.075) * dw4z;
+    let f4x: Lanes = t8 * f5x + t9 * f5y
+        + Lanes::splat(0.648) * (a4x + Lanes::splat(0.075) * t7);
+    let f4y: Lanes = t9 * f5x - t8 * f5y + Lanes::splat(0.648) * t17;
+    let n4z: Lanes = tau5 + Lanes::splat(0.001_301_4) * dw4z
+        - Lanes::splat(0.0486) * t17;
+    let tau4: Lanes = n4z + Lanes::splat(0.15) * f4y;
+    let t18: Lanes = a3y - Lanes::splat(0.1) * dw3z;
+    let f3x: Lanes = t5 * f4x - t6 * f4y
+        + Lanes::splat(0.864) * (a3x + Lanes::splat(0.1) * t4);
+    let f3y: Lanes = t6 * f4x + t5 * f4y + Lanes::splat(0.864) * t18;
+    let n3z: Lanes = tau4 + Lanes::splat(0.002_995_2) * dw3z
+        - Lanes::splat(0.0864) * t18;
+    let tau3: Lanes = -n3z - Lanes::splat(0.2) * f3y;
+    let t19: Lanes = a2y - Lanes::splat(0.125) * dw2z;
+    let f2x: Lanes = c3 * f3x + s3 * f3y
+        + Lanes::splat(1.08) * (a2x + Lanes::splat(0.125) * t3);
+    let f2y: Lanes = s3 * f3x - c3 * f3y + Lanes::splat(1.08) * t19;
+    let n2z: Lanes = tau3 + Lanes::splat(0.005_769) * dw2z - Lanes::splat(0.135) * t19;
+    let tau2: Lanes = n2z + Lanes::splat(0.25) * f2y;
+    let t20: Lanes = a1y - Lanes::splat(0.15) * qdd[0];
+    let f1y: Lanes = t2 * f2x + t1 * f2y + Lanes::splat(1.296) * t20;
+    let n1z: Lanes = tau2 + Lanes::splat(0.009_892_8) * qdd[0]
+        - Lanes::splat(0.1944) * t20;
+    let tau1: Lanes = n1z + Lanes::splat(0.3) * f1y;
+    [tau1, tau2, tau3, tau4, tau5, tau6]
+}
+
+/// [`inverse_dynamics`] at many states: `tau[k] = inverse_dynamics(&q[k], &qd[k], &qdd[k])` for every `k`, the same to the last bit, [`LANES`] states at a time.
+///
+/// # Errors
+/// [`LengthMismatch`] if a slice has not as many states as `q`; nothing is written then.
+pub fn inverse_dynamics_batch(
+    q: &[[f64; DOF]],
+    qd: &[[f64; DOF]],
+    qdd: &[[f64; DOF]],
+    tau: &mut [[f64; DOF]],
+) -> Result<(), LengthMismatch> {
+    LengthMismatch::check(
+        q.len(),
+        &[("qd", qd.len()), ("qdd", qdd.len()), ("tau", tau.len())],
+    )?;
+    for start in (0..q.len()).step_by(LANES) {
+        let values = inverse_dynamics_lanes(
+            &lanes::gather(q, start),
+            &lanes::gather(qd, start),
+            &lanes::gather(qdd, start),
+        );
+        lanes::scatter(&values, tau, start);
+    }
+    Ok(())
+}
+
 /// Joint accelerations under torques: solves `M(q) q̈ = τ − C(q, q̇) q̇ − g(q) − friction(q̇)` by an unrolled
 /// `LDLᵀ` factorisation of `M`. `M` is positive definite for every valid description (each joint moves a body
 /// with mass or inertia, or has armature), so the pivots `d` are positive and the divisions safe.
@@ -1105,6 +1413,286 @@ pub fn forward_dynamics(
     let qdd1: f64 = inv_d1 * z1 - l21 * qdd2 - l31 * qdd3 - l41 * qdd4 - l51 * qdd5
         - l61 * qdd6;
     [qdd1, qdd2, qdd3, qdd4, qdd5, qdd6]
+}
+
+/// [`forward_dynamics`] on [`LANES`] states at once, lane by lane.
+///
+/// Arguments are per joint, in the units given at [`DOF`].
+#[must_use]
+#[allow(
+    clippy::similar_names,
+    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
+)]
+#[allow(clippy::too_many_lines, reason = "the formula, unrolled")]
+fn forward_dynamics_lanes(
+    q: &[Lanes; DOF],
+    qd: &[Lanes; DOF],
+    tau: &[Lanes; DOF],
+) -> [Lanes; DOF] {
+    let ([s1, s2, s3, s4, s5, s6], [c1, c2, c3, c4, c5, c6]) = Real::sin_cos_array([
+        q[0],
+        q[1],
+        q[2],
+        q[3],
+        q[4],
+        q[5],
+    ]);
+    let t1: Lanes = Lanes::splat(0.008_325_956_199_923_271) * c6;
+    let c5m6: Lanes = c5 * c6 + s5 * s6;
+    let s5m6: Lanes = s5 * c6 - c5 * s6;
+    let t2: Lanes = Lanes::splat(0.009_817_156_747_874_546) * c5m6;
+    let t3: Lanes = Lanes::splat(0.027_985_575_779_907_92) * c5;
+    let t4: Lanes = Lanes::splat(0.072_122_595_627_168_05) * c4;
+    let c45: Lanes = c4 * c5 - s4 * s5;
+    let s45: Lanes = s4 * c5 + c4 * s5;
+    let c45m6: Lanes = c45 * c6 + s45 * s6;
+    let s45m6: Lanes = s45 * c6 - c45 * s6;
+    let t5: Lanes = Lanes::splat(0.013_717_978_076_358_855) * c45m6;
+    let t6: Lanes = Lanes::splat(0.037_314_101_039_877_23) * c45;
+    let c3m4: Lanes = c3 * c4 + s3 * s4;
+    let s3m4: Lanes = s3 * c4 - c3 * s4;
+    let c3m4m5: Lanes = c3m4 * c5 + s3m4 * s5;
+    let s3m4m5: Lanes = s3m4 * c5 - c3m4 * s5;
+    let t7: Lanes = Lanes::splat(0.046_642_626_299_846_536) * c3m4m5;
+    let c3m4m5p6: Lanes = c3m4m5 * c6 - s3m4m5 * s6;
+    let s3m4m5p6: Lanes = s3m4m5 * c6 + c3m4m5 * s6;
+    let t8: Lanes = Lanes::splat(0.017_147_472_595_448_57) * c3m4m5p6;
+    let t9: Lanes = Lanes::splat(0.090_153_244_533_960_08) * c3m4;
+    let t10: Lanes = Lanes::splat(0.214_400_000_000_000_03) * c3;
+    let c23: Lanes = c2 * c3 - s2 * s3;
+    let s23: Lanes = s2 * c3 + c2 * s3;
+    let c23m4: Lanes = c23 * c4 + s23 * s4;
+    let s23m4: Lanes = s23 * c4 - c23 * s4;
+    let c23m4m5: Lanes = c23m4 * c5 + s23m4 * s5;
+    let s23m4m5: Lanes = s23m4 * c5 - c23m4 * s5;
+    let c23m4m5p6: Lanes = c23m4m5 * c6 - s23m4m5 * s6;
+    let s23m4m5p6: Lanes = s23m4m5 * c6 + c23m4m5 * s6;
+    let t11: Lanes = Lanes::splat(0.000_728_426_780_506_667_7) * s6;
+    let t12: Lanes = Lanes::splat(0.003_573_152_841_351_927_4) * s5m6;
+    let t13: Lanes = Lanes::splat(0.007_498_712_429_946_312) * s5;
+    let t14: Lanes = -Lanes::splat(0.041_639_999_999_999_98) * s4;
+    let t15: Lanes = -Lanes::splat(0.002_418_849_655_629_271_6) * s45m6;
+    let t16: Lanes = -Lanes::splat(0.009_998_283_239_928_412) * s45;
+    let t17: Lanes = Lanes::splat(0.012_497_854_049_910_514) * s3m4m5;
+    let t18: Lanes = Lanes::splat(0.003_023_562_069_536_588_8) * s3m4m5p6;
+    let t19: Lanes = Lanes::splat(0.052_049_999_999_999_985) * s3m4;
+    let m11: Lanes = t1 + t2 + t3 + t4 + t5 + t6 + t7 + t8 + t9 + t10
+        + Lanes::splat(0.439_212_330_955_333_63) * c2
+        + Lanes::splat(0.047_466_256_697_552_21) * c23m4m5
+        + Lanes::splat(0.018_095_081_196_833_576) * c23m4m5p6
+        + Lanes::splat(0.080_297_028_202_042_49) * c23m4
+        + Lanes::splat(0.241_764_117_475_798_46) * c23 - t11 + t12 + t13 + t14 + t15
+        + t16 + t17 + t18 + t19 + Lanes::splat(0.159_860_214_990_417_53) * s2
+        + Lanes::splat(0.033_236_230_750_223_17) * s23m4m5
+        + Lanes::splat(0.010_447_2) * s23m4m5p6
+        + Lanes::splat(0.095_694_271_834_422_7) * s23m4
+        + Lanes::splat(0.087_994_942_474_828_02) * s23
+        + Lanes::splat(0.674_197_506_699_999_9);
+    let t20: Lanes = Lanes::splat(0.023_733_128_348_776_104) * c23m4m5;
+    let t21: Lanes = Lanes::splat(0.009_047_540_598_416_79) * c23m4m5p6;
+    let t22: Lanes = Lanes::splat(0.040_148_514_101_021_25) * c23m4;
+    let t23: Lanes = Lanes::splat(0.120_882_058_737_899_26) * c23;
+    let t24: Lanes = Lanes::splat(0.016_618_115_375_111_583) * s23m4m5;
+    let t25: Lanes = Lanes::splat(0.005_223_599_999_999_999) * s23m4m5p6;
+    let t26: Lanes = Lanes::splat(0.047_847_135_917_211_35) * s23m4;
+    let t27: Lanes = Lanes::splat(0.043_997_471_237_414_01) * s23;
+    let m12: Lanes = t1 + t2 + t3 + t4 + t5 + t6 + t7 + t8 + t9 + t10 - t11 + t12 + t13
+        + t14 + t15 + t16 + t17 + t18 + t19 + Lanes::splat(0.219_606_165_477_666_81) * c2
+        + t20 + t21 + t22 + t23 + Lanes::splat(0.079_930_107_495_208_76) * s2 + t24 + t25
+        + t26 + t27 + Lanes::splat(0.306_104_706_7);
+    let t28: Lanes = Lanes::splat(0.023_321_313_149_923_268) * c3m4m5;
+    let t29: Lanes = Lanes::splat(0.008_573_736_297_724_285) * c3m4m5p6;
+    let t30: Lanes = Lanes::splat(0.045_076_622_266_980_04) * c3m4;
+    let t31: Lanes = Lanes::splat(0.107_199_999_999_999_99) * c3;
+    let t32: Lanes = Lanes::splat(0.006_248_927_024_955_257) * s3m4m5;
+    let t33: Lanes = Lanes::splat(0.001_511_781_034_768_294_8) * s3m4m5p6;
+    let t34: Lanes = Lanes::splat(0.026_024_999_999_999_99) * s3m4;
+    let m13: Lanes = t1 + t2 + t3 + t4 + t5 + t6 - t11 + t12 + t13 + t14 + t15 + t16
+        + t20 + t21 + t22 + t23 + t24 + t25 + t26 + t27 + t28 + t29 + t30 + t31 + t32
+        + t33 + t34 + Lanes::splat(0.122_460_706_700_000_02);
+    let t35: Lanes = -Lanes::splat(0.036_061_297_813_584_026) * c4;
+    let t36: Lanes = Lanes::splat(0.006_858_989_038_179_429_5) * c45m6;
+    let t37: Lanes = -Lanes::splat(0.018_657_050_519_938_614) * c45;
+    let t38: Lanes = Lanes::splat(0.020_819_999_999_999_99) * s4;
+    let t39: Lanes = Lanes::splat(0.001_209_424_827_814_636) * s45m6;
+    let t40: Lanes = Lanes::splat(0.004_999_141_619_964_207) * s45;
+    let m14: Lanes = t11 - t1 - t2 - t3 + t35 - t36 + t37 - t28 - t29 - t30 - t20 - t21
+        - t22 - t12 - t13 + t38 + t39 + t40 - t32 - t33 - t34 - t24 - t25 - t26
+        - Lanes::splat(0.042_345_506_7);
+    let t41: Lanes = Lanes::splat(0.004_908_578_373_937_273) * c5m6;
+    let t42: Lanes = Lanes::splat(0.013_992_787_889_953_96) * c5;
+    let t43: Lanes = Lanes::splat(0.001_786_576_420_675_963_5) * s5m6;
+    let t44: Lanes = Lanes::splat(0.003_749_356_214_973_156_6) * s5;
+    let m15: Lanes = t11 - t1 - t36 + t37 - t28 - t29 - t20 - t21 + t39 + t40 - t32 - t33
+        - t24 - t25 - t41 - t42 - t43 - t44 - Lanes::splat(0.013_459_106_700_000_003);
+    let t45: Lanes = Lanes::splat(0.004_162_978_099_961_636) * c6;
+    let t46: Lanes = Lanes::splat(0.000_364_213_390_253_333_83) * s6;
+    let m16: Lanes = t21 + t25 + t29 + t33 + t36 + t41 + t43 + t45 - t46 - t39
+        + Lanes::splat(0.003_045_026_700_000_001_3);
+    let m22: Lanes = t1 + t2 + t3 + t4 + t5 + t6 + t7 + t8 + t9 + t10 - t11 + t12 + t13
+        + t14 + t15 + t16 + t17 + t18 + t19 + Lanes::splat(0.306_104_706_7);
+    let m23: Lanes = t1 + t2 + t3 + t4 + t5 + t6 - t11 + t12 + t13 + t14 + t15 + t16
+        + t28 + t29 + t30 + t31 + t32 + t33 + t34
+        + Lanes::splat(0.122_460_706_700_000_02);
+    let m24: Lanes = t11 - t1 - t2 - t3 + t35 - t36 + t37 - t28 - t29 - t30 - t12 - t13
+        + t38 + t39 + t40 - t32 - t33 - t34 - Lanes::splat(0.042_345_506_7);
+    let m25: Lanes = t11 - t1 - t36 + t37 - t28 - t29 + t39 + t40 - t32 - t33 - t41 - t42
+        - t43 - t44 - Lanes::splat(0.013_459_106_700_000_003);
+    let m26: Lanes = t29 + t33 + t36 + t41 + t43 + t45 - t46 - t39
+        + Lanes::splat(0.003_045_026_700_000_001_3);
+    let m33: Lanes = t1 + t2 + t3 + t4 + t5 + t6 - t11 + t12 + t13 + t14 + t15 + t16
+        + Lanes::splat(0.122_460_706_700_000_02);
+    let m34: Lanes = t11 - t1 - t2 - t3 + t35 - t36 + t37 - t12 - t13 + t38 + t39 + t40
+        - Lanes::splat(0.042_345_506_7);
+    let m35: Lanes = t11 - t1 - t36 + t37 + t39 + t40 - t41 - t42 - t43 - t44
+        - Lanes::splat(0.013_459_106_700_000_003);
+    let m36: Lanes = t36 + t41 + t43 + t45 - t46 - t39
+        + Lanes::splat(0.003_045_026_700_000_001_3);
+    let m44: Lanes = t1 + t2 + t3 - t11 + t12 + t13 + Lanes::splat(0.042_345_506_7);
+    let m45: Lanes = t1 - t11 + t41 + t42 + t43 + t44
+        + Lanes::splat(0.013_459_106_700_000_003);
+    let m46: Lanes = t46 - t41 - t43 - t45 - Lanes::splat(0.003_045_026_700_000_001_3);
+    let m55: Lanes = t1 - t11 + Lanes::splat(0.013_459_106_700_000_003);
+    let m56: Lanes = t46 - t45 - Lanes::splat(0.003_045_026_700_000_001_3);
+    let t47: Lanes = Lanes::splat(0.984_807_753_012_208) * c1
+        - Lanes::splat(0.173_648_177_666_930_33) * s1;
+    let a1y: Lanes = Lanes::splat(9.81) * t47;
+    let a1x: Lanes = Lanes::splat(9.81)
+        * (Lanes::splat(0.984_807_753_012_208) * s1
+            + Lanes::splat(0.173_648_177_666_930_33) * c1)
+        - Lanes::splat(0.3) * qd[0] * qd[0];
+    let t48: Lanes = Lanes::splat(0.939_692_620_785_908_4) * c2
+        + Lanes::splat(0.342_020_143_325_668_7) * s2;
+    let t49: Lanes = Lanes::splat(0.939_692_620_785_908_4) * s2
+        - Lanes::splat(0.342_020_143_325_668_7) * c2;
+    let w2z: Lanes = qd[0] + qd[1];
+    let a2y: Lanes = a1y * t48 - a1x * t49;
+    let t50: Lanes = w2z * w2z;
+    let a2x: Lanes = a1x * t48 + a1y * t49 - Lanes::splat(0.25) * t50;
+    let w3z: Lanes = -(qd[2] + w2z);
+    let t51: Lanes = c3 * a2y - s3 * a2x;
+    let t52: Lanes = w3z * w3z;
+    let a3x: Lanes = c3 * a2x + s3 * a2y - Lanes::splat(0.2) * t52;
+    let t53: Lanes = Lanes::splat(0.866_025_403_784_438_7) * c4
+        - Lanes::splat(0.499_999_999_999_999_94) * s4;
+    let t54: Lanes = Lanes::splat(0.866_025_403_784_438_7) * s4
+        + Lanes::splat(0.499_999_999_999_999_94) * c4;
+    let w4z: Lanes = qd[3] + w3z;
+    let a4y: Lanes = -a3x * t54 - t51 * t53;
+    let t55: Lanes = w4z * w4z;
+    let a4x: Lanes = a3x * t53 - t51 * t54 - Lanes::splat(0.15) * t55;
+    let t56: Lanes = Lanes::splat(0.965_925_826_289_068_3) * c5
+        + Lanes::splat(0.258_819_045_102_520_74) * s5;
+    let t57: Lanes = Lanes::splat(0.965_925_826_289_068_3) * s5
+        - Lanes::splat(0.258_819_045_102_520_74) * c5;
+    let w5z: Lanes = -(qd[4] + w4z);
+    let t58: Lanes = a4y * t56 - a4x * t57;
+    let t59: Lanes = w5z * w5z;
+    let a5x: Lanes = a4x * t56 + a4y * t57 - Lanes::splat(0.12) * t59;
+    let t60: Lanes = Lanes::splat(0.996_194_698_091_745_5) * c6
+        - Lanes::splat(0.087_155_742_747_658_17) * s6;
+    let t61: Lanes = Lanes::splat(0.996_194_698_091_745_5) * s6
+        + Lanes::splat(0.087_155_742_747_658_17) * c6;
+    let w6z: Lanes = qd[5] + w5z;
+    let a6y: Lanes = -a5x * t61 - t58 * t60;
+    let t62: Lanes = w6z * w6z;
+    let a6x: Lanes = a5x * t60 - t58 * t61 - Lanes::splat(0.08) * t62;
+    let a7x: Lanes = a6x - Lanes::splat(0.05) * t62;
+    let f7x: Lanes = Lanes::splat(0.2) * (a7x + Lanes::splat(0.025) * t62);
+    let f6x: Lanes = f7x + Lanes::splat(0.3456) * (a6x + Lanes::splat(0.04) * t62);
+    let f6y: Lanes = Lanes::splat(0.545_600_000_000_000_1) * a6y;
+    let tau6: Lanes = Lanes::splat(0.034_824_000_000_000_01) * a6y;
+    let f5x: Lanes = t60 * f6x - t61 * f6y
+        + Lanes::splat(0.5184) * (a5x + Lanes::splat(0.06) * t59);
+    let f5y: Lanes = t61 * f6x + t60 * f6y - Lanes::splat(0.5184) * t58;
+    let n5z: Lanes = tau6 + Lanes::splat(0.031_103_999_999_999_996) * t58;
+    let tau5: Lanes = -n5z - Lanes::splat(0.12) * f5y;
+    let f4x: Lanes = t56 * f5x + t57 * f5y
+        + Lanes::splat(0.648) * (a4x + Lanes::splat(0.075) * t55);
+    let f4y: Lanes = t57 * f5x - t56 * f5y + Lanes::splat(0.648) * a4y;
+    let n4z: Lanes = tau5 - Lanes::splat(0.0486) * a4y;
+    let tau4: Lanes = n4z + Lanes::splat(0.15) * f4y;
+    let f3x: Lanes = t53 * f4x - t54 * f4y
+        + Lanes::splat(0.864) * (a3x + Lanes::splat(0.1) * t52);
+    let f3y: Lanes = t54 * f4x + t53 * f4y - Lanes::splat(0.864) * t51;
+    let n3z: Lanes = tau4 + Lanes::splat(0.0864) * t51;
+    let tau3: Lanes = -n3z - Lanes::splat(0.2) * f3y;
+    let f2x: Lanes = c3 * f3x + s3 * f3y
+        + Lanes::splat(1.08) * (a2x + Lanes::splat(0.125) * t50);
+    let f2y: Lanes = s3 * f3x - c3 * f3y + Lanes::splat(1.08) * a2y;
+    let n2z: Lanes = tau3 - Lanes::splat(0.135) * a2y;
+    let tau2: Lanes = n2z + Lanes::splat(0.25) * f2y;
+    let f1y: Lanes = t49 * f2x + t48 * f2y + Lanes::splat(12.71376) * t47;
+    let n1z: Lanes = tau2 - Lanes::splat(1.907_064) * t47;
+    let tau1: Lanes = n1z + Lanes::splat(0.3) * f1y;
+    let inv_d1: Lanes = Lanes::splat(1.0) / m11;
+    let l21: Lanes = m12 * inv_d1;
+    let l31: Lanes = m13 * inv_d1;
+    let l41: Lanes = m14 * inv_d1;
+    let l51: Lanes = m15 * inv_d1;
+    let l61: Lanes = m16 * inv_d1;
+    let d2: Lanes = m22 - m11 * l21 * l21;
+    let inv_d2: Lanes = Lanes::splat(1.0) / d2;
+    let l32: Lanes = inv_d2 * (m23 - m11 * l21 * l31);
+    let l42: Lanes = inv_d2 * (m24 - m11 * l21 * l41);
+    let l52: Lanes = inv_d2 * (m25 - m11 * l21 * l51);
+    let l62: Lanes = inv_d2 * (m26 - m11 * l21 * l61);
+    let d3: Lanes = m33 - m11 * l31 * l31 - d2 * l32 * l32;
+    let inv_d3: Lanes = Lanes::splat(1.0) / d3;
+    let l43: Lanes = inv_d3 * (m34 - m11 * l31 * l41 - d2 * l32 * l42);
+    let l53: Lanes = inv_d3 * (m35 - m11 * l31 * l51 - d2 * l32 * l52);
+    let l63: Lanes = inv_d3 * (m36 - m11 * l31 * l61 - d2 * l32 * l62);
+    let d4: Lanes = m44 - m11 * l41 * l41 - d2 * l42 * l42 - d3 * l43 * l43;
+    let inv_d4: Lanes = Lanes::splat(1.0) / d4;
+    let l54: Lanes = inv_d4 * (m45 - m11 * l41 * l51 - d2 * l42 * l52 - d3 * l43 * l53);
+    let l64: Lanes = inv_d4 * (m46 - m11 * l41 * l61 - d2 * l42 * l62 - d3 * l43 * l63);
+    let d5: Lanes = m55 - m11 * l51 * l51 - d2 * l52 * l52 - d3 * l53 * l53
+        - d4 * l54 * l54;
+    let inv_d5: Lanes = Lanes::splat(1.0) / d5;
+    let l65: Lanes = inv_d5
+        * (m56 - m11 * l51 * l61 - d2 * l52 * l62 - d3 * l53 * l63 - d4 * l54 * l64);
+    let d6: Lanes = Lanes::splat(0.003_045_026_700_000_001_3) - m11 * l61 * l61
+        - d2 * l62 * l62 - d3 * l63 * l63 - d4 * l64 * l64 - d5 * l65 * l65;
+    let inv_d6: Lanes = Lanes::splat(1.0) / d6;
+    let z1: Lanes = tau[0] - tau1;
+    let z2: Lanes = tau[1] - tau2 - l21 * z1;
+    let z3: Lanes = tau[2] - tau3 - l31 * z1 - l32 * z2;
+    let z4: Lanes = tau[3] - tau4 - l41 * z1 - l42 * z2 - l43 * z3;
+    let z5: Lanes = tau[4] - tau5 - l51 * z1 - l52 * z2 - l53 * z3 - l54 * z4;
+    let z6: Lanes = tau[5] - tau6 - l61 * z1 - l62 * z2 - l63 * z3 - l64 * z4 - l65 * z5;
+    let qdd6: Lanes = inv_d6 * z6;
+    let qdd5: Lanes = inv_d5 * z5 - l65 * qdd6;
+    let qdd4: Lanes = inv_d4 * z4 - l54 * qdd5 - l64 * qdd6;
+    let qdd3: Lanes = inv_d3 * z3 - l43 * qdd4 - l53 * qdd5 - l63 * qdd6;
+    let qdd2: Lanes = inv_d2 * z2 - l32 * qdd3 - l42 * qdd4 - l52 * qdd5 - l62 * qdd6;
+    let qdd1: Lanes = inv_d1 * z1 - l21 * qdd2 - l31 * qdd3 - l41 * qdd4 - l51 * qdd5
+        - l61 * qdd6;
+    [qdd1, qdd2, qdd3, qdd4, qdd5, qdd6]
+}
+
+/// [`forward_dynamics`] at many states: `qdd[k] = forward_dynamics(&q[k], &qd[k], &tau[k])` for every `k`, the same to the last bit, [`LANES`] states at a time.
+///
+/// # Errors
+/// [`LengthMismatch`] if a slice has not as many states as `q`; nothing is written then.
+pub fn forward_dynamics_batch(
+    q: &[[f64; DOF]],
+    qd: &[[f64; DOF]],
+    tau: &[[f64; DOF]],
+    qdd: &mut [[f64; DOF]],
+) -> Result<(), LengthMismatch> {
+    LengthMismatch::check(
+        q.len(),
+        &[("qd", qd.len()), ("tau", tau.len()), ("qdd", qdd.len())],
+    )?;
+    for start in (0..q.len()).step_by(LANES) {
+        let values = forward_dynamics_lanes(
+            &lanes::gather(q, start),
+            &lanes::gather(qd, start),
+            &lanes::gather(tau, start),
+        );
+        lanes::scatter(&values, qdd, start);
+    }
+    Ok(())
 }
 
 /// Kinetic energy `½ q̇ᵀ M(q) q̇`, J, armature included.

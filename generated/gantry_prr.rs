@@ -11,6 +11,7 @@
 // Names: `s1`, `c1` are sin q1, cos q1; `c12` is cos(q1 + q2), `s2m3` sin(q2 − q3), `c2x1` cos(2 q1),
 // `c12m3p4` cos(q1 + q2 − q3 + q4) (`m` minus, `p` plus); `t1`, `t2`, … are subexpressions used twice or more.
 
+use eomgen_runtime::lanes::{self, LengthMismatch};
 use eomgen_runtime::{Dynamics, Kinematics, Pose2};
 use eomgen_runtime::Real;
 
@@ -19,6 +20,13 @@ pub const DOF: usize = 3;
 
 /// Number of DH rows, fixed rows included.
 pub const ROWS: usize = 4;
+
+/// States per step of the batch functions (`*_batch`): the lanes of [`Lanes`], as
+/// many as a 256-bit vector register holds.
+pub const LANES: usize = 4;
+
+/// [`LANES`] values side by side, what the batch functions compute in.
+type Lanes = lanes::Lanes<f64, LANES>;
 
 /// The tool frame's planar pose in the base frame: `x`, `y` in m, `phi` in rad.
 ///
@@ -118,6 +126,36 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     [[5.3, m12, m13], [m12, m22, m23], [m13, m23, 0.012_545]]
 }
 
+/// [`mass_matrix`] on [`LANES`] states at once, lane by lane.
+///
+/// Arguments are per joint, in the units given at [`DOF`].
+#[must_use]
+fn mass_matrix_lanes(q: &[Lanes; DOF]) -> [[Lanes; DOF]; DOF] {
+    let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
+    let s23: Lanes = s2 * c3 + c2 * s3;
+    let m13: Lanes = -Lanes::splat(0.075) * s23;
+    let m12: Lanes = m13 - Lanes::splat(0.42) * s2;
+    let m22: Lanes = Lanes::splat(0.0525) * c3 + Lanes::splat(0.135_205);
+    let m23: Lanes = Lanes::splat(0.02625) * c3 + Lanes::splat(0.012_545);
+    [[Lanes::splat(5.3), m12, m13], [m12, m22, m23], [m13, m23, Lanes::splat(0.012_545)]]
+}
+
+/// [`mass_matrix`] at many states: `m[k] = mass_matrix(&q[k])` for every `k`, the same to the last bit, [`LANES`] states at a time.
+///
+/// # Errors
+/// [`LengthMismatch`] if a slice has not as many states as `q`; nothing is written then.
+pub fn mass_matrix_batch(
+    q: &[[f64; DOF]],
+    m: &mut [[[f64; DOF]; DOF]],
+) -> Result<(), LengthMismatch> {
+    LengthMismatch::check(q.len(), &[("m", m.len())])?;
+    for start in (0..q.len()).step_by(LANES) {
+        let values = mass_matrix_lanes(&lanes::gather(q, start));
+        lanes::scatter(&values, m, start);
+    }
+    Ok(())
+}
+
 /// The Coriolis matrix `C(q, q̇)` from the Christoffel symbols of `M`, so that `Ṁ − 2C` is skew-symmetric.
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
@@ -201,6 +239,64 @@ pub fn inverse_dynamics(
     ]
 }
 
+/// [`inverse_dynamics`] on [`LANES`] states at once, lane by lane.
+///
+/// Arguments are per joint, in the units given at [`DOF`].
+#[must_use]
+fn inverse_dynamics_lanes(
+    q: &[Lanes; DOF],
+    qd: &[Lanes; DOF],
+    qdd: &[Lanes; DOF],
+) -> [Lanes; DOF] {
+    let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
+    let c23: Lanes = c2 * c3 - s2 * s3;
+    let s23: Lanes = s2 * c3 + c2 * s3;
+    let cqd1: Lanes = c23
+        * (qd[1] * (-Lanes::splat(0.15) * qd[2] - Lanes::splat(0.075) * qd[1])
+            - Lanes::splat(0.075) * qd[2] * qd[2])
+        - Lanes::splat(0.42) * c2 * qd[1] * qd[1];
+    let cqd2: Lanes = s3 * qd[2]
+        * (-Lanes::splat(0.0525) * qd[1] - Lanes::splat(0.02625) * qd[2]);
+    let cqd3: Lanes = Lanes::splat(0.02625) * s3 * qd[1] * qd[1];
+    let g3: Lanes = Lanes::splat(0.73575) * c23;
+    let g2: Lanes = Lanes::splat(4.1202) * c2 + g3;
+    let m13: Lanes = -Lanes::splat(0.075) * s23;
+    let m12: Lanes = m13 - Lanes::splat(0.42) * s2;
+    let m22: Lanes = Lanes::splat(0.0525) * c3 + Lanes::splat(0.135_205);
+    let m23: Lanes = Lanes::splat(0.02625) * c3 + Lanes::splat(0.012_545);
+    [
+        Lanes::splat(20.0) * qd[0] + Lanes::splat(5.0) * Real::signum0(qd[0]) + cqd1
+            + Lanes::splat(5.3) * qdd[0] + qdd[1] * m12 + qdd[2] * m13,
+        cqd2 + g2 + qdd[0] * m12 + qdd[1] * m22 + qdd[2] * m23,
+        cqd3 + g3 + qdd[0] * m13 + qdd[1] * m23 + Lanes::splat(0.012_545) * qdd[2],
+    ]
+}
+
+/// [`inverse_dynamics`] at many states: `tau[k] = inverse_dynamics(&q[k], &qd[k], &qdd[k])` for every `k`, the same to the last bit, [`LANES`] states at a time.
+///
+/// # Errors
+/// [`LengthMismatch`] if a slice has not as many states as `q`; nothing is written then.
+pub fn inverse_dynamics_batch(
+    q: &[[f64; DOF]],
+    qd: &[[f64; DOF]],
+    qdd: &[[f64; DOF]],
+    tau: &mut [[f64; DOF]],
+) -> Result<(), LengthMismatch> {
+    LengthMismatch::check(
+        q.len(),
+        &[("qd", qd.len()), ("qdd", qdd.len()), ("tau", tau.len())],
+    )?;
+    for start in (0..q.len()).step_by(LANES) {
+        let values = inverse_dynamics_lanes(
+            &lanes::gather(q, start),
+            &lanes::gather(qd, start),
+            &lanes::gather(qdd, start),
+        );
+        lanes::scatter(&values, tau, start);
+    }
+    Ok(())
+}
+
 /// Joint accelerations under torques: solves `M(q) q̈ = τ − C(q, q̇) q̇ − g(q) − friction(q̇)` by an unrolled
 /// `LDLᵀ` factorisation of `M`. `M` is positive definite for every valid description (each joint moves a body
 /// with mass or inertia, or has armature), so the pivots `d` are positive and the divisions safe.
@@ -242,6 +338,75 @@ pub fn forward_dynamics(
     let qdd2: f64 = inv_d2 * z2 - l32 * qdd3;
     let qdd1: f64 = 0.188_679_245_283_018_88 * z1 - l21 * qdd2 + t1 * qdd3;
     [qdd1, qdd2, qdd3]
+}
+
+/// [`forward_dynamics`] on [`LANES`] states at once, lane by lane.
+///
+/// Arguments are per joint, in the units given at [`DOF`].
+#[must_use]
+fn forward_dynamics_lanes(
+    q: &[Lanes; DOF],
+    qd: &[Lanes; DOF],
+    tau: &[Lanes; DOF],
+) -> [Lanes; DOF] {
+    let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
+    let c23: Lanes = c2 * c3 - s2 * s3;
+    let s23: Lanes = s2 * c3 + c2 * s3;
+    let m13: Lanes = -Lanes::splat(0.075) * s23;
+    let m12: Lanes = m13 - Lanes::splat(0.42) * s2;
+    let m22: Lanes = Lanes::splat(0.0525) * c3 + Lanes::splat(0.135_205);
+    let m23: Lanes = Lanes::splat(0.02625) * c3 + Lanes::splat(0.012_545);
+    let cqd1: Lanes = c23
+        * (qd[1] * (-Lanes::splat(0.15) * qd[2] - Lanes::splat(0.075) * qd[1])
+            - Lanes::splat(0.075) * qd[2] * qd[2])
+        - Lanes::splat(0.42) * c2 * qd[1] * qd[1];
+    let cqd2: Lanes = s3 * qd[2]
+        * (-Lanes::splat(0.0525) * qd[1] - Lanes::splat(0.02625) * qd[2]);
+    let cqd3: Lanes = Lanes::splat(0.02625) * s3 * qd[1] * qd[1];
+    let g3: Lanes = Lanes::splat(0.73575) * c23;
+    let g2: Lanes = Lanes::splat(4.1202) * c2 + g3;
+    let l21: Lanes = Lanes::splat(0.188_679_245_283_018_88) * m12;
+    let t1: Lanes = Lanes::splat(0.014_150_943_396_226_415) * s23;
+    let d2: Lanes = m22 - Lanes::splat(5.3) * l21 * l21;
+    let inv_d2: Lanes = Lanes::splat(1.0) / d2;
+    let l32: Lanes = inv_d2 * (m23 + Lanes::splat(5.3) * l21 * t1);
+    let d3: Lanes = Lanes::splat(0.012_545) - Lanes::splat(5.3) * t1 * t1
+        - d2 * l32 * l32;
+    let inv_d3: Lanes = Lanes::splat(1.0) / d3;
+    let z1: Lanes = tau[0]
+        - (Lanes::splat(20.0) * qd[0] + Lanes::splat(5.0) * Real::signum0(qd[0]) + cqd1);
+    let z2: Lanes = tau[1] - (cqd2 + g2) - l21 * z1;
+    let z3: Lanes = tau[2] - (cqd3 + g3) + t1 * z1 - l32 * z2;
+    let qdd3: Lanes = inv_d3 * z3;
+    let qdd2: Lanes = inv_d2 * z2 - l32 * qdd3;
+    let qdd1: Lanes = Lanes::splat(0.188_679_245_283_018_88) * z1 - l21 * qdd2
+        + t1 * qdd3;
+    [qdd1, qdd2, qdd3]
+}
+
+/// [`forward_dynamics`] at many states: `qdd[k] = forward_dynamics(&q[k], &qd[k], &tau[k])` for every `k`, the same to the last bit, [`LANES`] states at a time.
+///
+/// # Errors
+/// [`LengthMismatch`] if a slice has not as many states as `q`; nothing is written then.
+pub fn forward_dynamics_batch(
+    q: &[[f64; DOF]],
+    qd: &[[f64; DOF]],
+    tau: &[[f64; DOF]],
+    qdd: &mut [[f64; DOF]],
+) -> Result<(), LengthMismatch> {
+    LengthMismatch::check(
+        q.len(),
+        &[("qd", qd.len()), ("tau", tau.len()), ("qdd", qdd.len())],
+    )?;
+    for start in (0..q.len()).step_by(LANES) {
+        let values = forward_dynamics_lanes(
+            &lanes::gather(q, start),
+            &lanes::gather(qd, start),
+            &lanes::gather(tau, start),
+        );
+        lanes::scatter(&values, qdd, start);
+    }
+    Ok(())
 }
 
 /// Kinetic energy `½ q̇ᵀ M(q) q̇`, J, armature included.

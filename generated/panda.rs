@@ -15,6 +15,7 @@
 // Names: `s1`, `c1` are sin q1, cos q1; `c12` is cos(q1 + q2), `s2m3` sin(q2 − q3), `c2x1` cos(2 q1),
 // `c12m3p4` cos(q1 + q2 − q3 + q4) (`m` minus, `p` plus); `t1`, `t2`, … are subexpressions used twice or more.
 
+use eomgen_runtime::lanes::{self, LengthMismatch};
 use eomgen_runtime::{Dynamics, Kinematics, Pose3};
 use eomgen_runtime::Real;
 
@@ -23,6 +24,13 @@ pub const DOF: usize = 7;
 
 /// Number of DH rows, fixed rows included.
 pub const ROWS: usize = 8;
+
+/// States per step of the batch functions (`*_batch`): the lanes of [`Lanes`], as
+/// many as a 256-bit vector register holds.
+pub const LANES: usize = 4;
+
+/// [`LANES`] values side by side, what the batch functions compute in.
+type Lanes = lanes::Lanes<f64, LANES>;
 
 /// The tool frame's pose in the base frame: `position` in m, `rotation` row-major (its columns are the
 /// tool frame's axes in the base frame).
@@ -584,6 +592,254 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
         [m16, m26, m36, m46, m56, m66, m67],
         [m17, m27, m37, m47, m57, m67, 0.004_909_651_967_360_946],
     ]
+}
+
+/// [`mass_matrix`] on [`LANES`] states at once, lane by lane.
+///
+/// Arguments are per joint, in the units given at [`DOF`].
+#[must_use]
+#[allow(
+    clippy::similar_names,
+    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
+)]
+#[allow(clippy::too_many_lines, reason = "the formula, unrolled")]
+fn mass_matrix_lanes(q: &[Lanes; DOF]) -> [[Lanes; DOF]; DOF] {
+    let ([s2, s3, s4, s5, s6, s7], [c2, c3, c4, c5, c6, c7]) = Real::sin_cos_array([
+        q[1],
+        q[2],
+        q[3],
+        q[4],
+        q[5],
+        q[6],
+    ]);
+    let t1: Lanes = Lanes::splat(0.007_735_484_874) * c7
+        + Lanes::splat(0.003_127_439_543_999_999_6) * s7;
+    let t2: Lanes = Lanes::splat(0.007_735_484_874) * s7;
+    let t3: Lanes = Lanes::splat(0.003_127_439_543_999_999_6) * c7;
+    let t4: Lanes = t2 - t3;
+    let t5: Lanes = Lanes::splat(0.000_395_108_718_315_752) * s7;
+    let t6: Lanes = Lanes::splat(0.015_320_008_390_949_585) * c7 + t5;
+    let t7: Lanes = -Lanes::splat(0.000_395_108_718_315_752) * c7;
+    let t8: Lanes = t7 - Lanes::splat(0.012_899_064_612_428_356) * s7;
+    let t9: Lanes = Lanes::splat(0.001_672_482_661_783_778) * c7;
+    let t10: Lanes = Lanes::splat(0.000_548_359_106_408_232) * s7;
+    let t11: Lanes = t10 - t9;
+    let t12: Lanes = t7 + Lanes::splat(0.015_320_008_390_949_585) * s7;
+    let t13: Lanes = Lanes::splat(0.012_899_064_612_428_356) * c7 - t5;
+    let t14: Lanes = Lanes::splat(0.001_672_482_661_783_778) * s7;
+    let t15: Lanes = Lanes::splat(0.000_548_359_106_408_232) * c7;
+    let m67: Lanes = -t14 - t15;
+    let t16: Lanes = Lanes::splat(0.176) * t1;
+    let t17: Lanes = t16 + Lanes::splat(0.005_695_882_368);
+    let t18: Lanes = -Lanes::splat(0.088) * t4;
+    let t19: Lanes = t1 + Lanes::splat(0.064_725_936)
+        + Lanes::splat(0.100_241_616_695_000_01);
+    let t20: Lanes = t4 - Lanes::splat(0.017_527_158_935_000_002);
+    let t21: Lanes = c7 * t6 - s7 * t8 + t17 - t16 - Lanes::splat(0.005_695_882_368)
+        + Lanes::splat(0.002_480_460_358_170_789_3);
+    let t22: Lanes = Lanes::splat(0.003_986_923_479_791_999) - t11
+        + Lanes::splat(0.001_524_110_902_883_315);
+    let t23: Lanes = s7 * t6 + c7 * t8 + t18
+        - Lanes::splat(0.000_103_758_917_218_684_92);
+    let t24: Lanes = t9 - t10 + Lanes::splat(0.003_986_923_479_791_999)
+        + Lanes::splat(0.001_524_110_902_883_315);
+    let t25: Lanes = t17 + Lanes::splat(0.004_909_651_967_360_946)
+        + Lanes::splat(0.010_567_766_133_106_95);
+    let t26: Lanes = t14 + t15 + Lanes::splat(0.000_093_569_097_314_605);
+    let t27: Lanes = c7 * t12 - s7 * t13 + t18
+        - Lanes::splat(0.000_103_758_917_218_684_92);
+    let t28: Lanes = Lanes::splat(0.000_093_569_097_314_605) - m67;
+    let m66: Lanes = s7 * t12 + c7 * t13 + t17 + Lanes::splat(0.011_794_560_230_238_949);
+    let t29: Lanes = c6 * t19 + Lanes::splat(0.068_832_705_569) * s6;
+    let t30: Lanes = s6 * t19;
+    let t31: Lanes = Lanes::splat(0.068_832_705_569) * c6;
+    let t32: Lanes = t30 - t31;
+    let t33: Lanes = c6 * t21 - s6 * t24;
+    let t34: Lanes = c6 * t22 - s6 * t25;
+    let t35: Lanes = c6 * t23 - s6 * t26;
+    let t36: Lanes = s6 * t21 + c6 * t24;
+    let t37: Lanes = s6 * t22 + c6 * t25;
+    let m56: Lanes = s6 * t23 + c6 * t26;
+    let t38: Lanes = Lanes::splat(0.768) * t32;
+    let t39: Lanes = t38 + Lanes::splat(0.354_200_666_112);
+    let t40: Lanes = -Lanes::splat(0.384) * t29;
+    let t41: Lanes = Lanes::splat(0.384) * t20;
+    let t42: Lanes = t29 - Lanes::splat(0.014_653_732_538);
+    let t43: Lanes = Lanes::splat(0.050_343_472_49) - t20;
+    let t44: Lanes = t32 + Lanes::splat(0.922_397_568_000_000_1)
+        + Lanes::splat(0.423_641_577_598_000_03);
+    let t45: Lanes = c6 * t33 - s6 * t34 + t39 + Lanes::splat(0.184_011_209_177_299_55);
+    let t46: Lanes = -t35 - Lanes::splat(0.001_515_244_473_327_030_1);
+    let t47: Lanes = s6 * t33 + c6 * t34 + t40
+        + Lanes::splat(0.001_026_787_777_028_893_8);
+    let t48: Lanes = s6 * t28 - c6 * t27 - Lanes::splat(0.001_515_244_473_327_030_1);
+    let t49: Lanes = m66 + t39 + Lanes::splat(0.176_044_010_544_524_4);
+    let t50: Lanes = -s6 * t27 - c6 * t28 + t41 - Lanes::splat(0.017_167_841_384_061_87);
+    let t51: Lanes = c6 * t36 - s6 * t37 + t40
+        + Lanes::splat(0.001_026_787_777_028_893_8);
+    let t52: Lanes = t41 - m56 - Lanes::splat(0.017_167_841_384_061_87);
+    let m55: Lanes = s6 * t36 + c6 * t37 + t39 - t38 - Lanes::splat(0.354_200_666_112)
+        + Lanes::splat(0.010_869_510_762_828_565);
+    let t53: Lanes = c5 * t42;
+    let t54: Lanes = s5 * t43;
+    let t55: Lanes = t53 - t54;
+    let t56: Lanes = -s5 * t42 - c5 * t43;
+    let t57: Lanes = c5 * t45 - s5 * t48;
+    let t58: Lanes = c5 * t46 - s5 * t49;
+    let t59: Lanes = c5 * t47 - s5 * t50;
+    let t60: Lanes = -s5 * t45 - c5 * t48;
+    let t61: Lanes = -s5 * t46 - c5 * t49;
+    let m45: Lanes = -s5 * t47 - c5 * t50;
+    let t62: Lanes = Lanes::splat(0.165) * t55;
+    let t63: Lanes = Lanes::splat(0.024_693_231_543_750_003) - t62;
+    let t64: Lanes = Lanes::splat(0.0825) * t44;
+    let t65: Lanes = Lanes::splat(0.0825) * t56;
+    let t66: Lanes = t55 - Lanes::splat(0.299_311_897_500_000_03)
+        - Lanes::splat(0.190_768_377_15);
+    let t67: Lanes = t44 + Lanes::splat(0.374_644_408_005);
+    let t68: Lanes = t56 + Lanes::splat(0.098_502_069_33);
+    let t69: Lanes = c5 * t57 - s5 * t58 + t62 + t63
+        - Lanes::splat(0.024_693_231_543_750_003)
+        + Lanes::splat(0.067_677_270_250_859_91);
+    let t70: Lanes = t59 + t64 + Lanes::splat(0.027_715_843_173_625_85);
+    let t71: Lanes = -s5 * t57 - c5 * t58 + t65
+        + Lanes::splat(0.003_905_355_026_276_100_3);
+    let t72: Lanes = c5 * t51 - s5 * t52 + t64 + Lanes::splat(0.027_715_843_173_625_85);
+    let t73: Lanes = m55 + t63 + Lanes::splat(0.032_399_430_424_451_32);
+    let t74: Lanes = -s5 * t51 - c5 * t52 - Lanes::splat(0.001_644_487_577_369_270_5);
+    let t75: Lanes = c5 * t60 - s5 * t61 + t65
+        + Lanes::splat(0.003_905_355_026_276_100_3);
+    let t76: Lanes = m45 - Lanes::splat(0.001_644_487_577_369_270_5);
+    let m44: Lanes = -s5 * t60 - c5 * t61 + t63 + Lanes::splat(0.077_586_149_052_539_6);
+    let t77: Lanes = c4 * t66 - s4 * t67;
+    let t78: Lanes = s4 * t66;
+    let t79: Lanes = c4 * t67;
+    let t80: Lanes = t78 + t79;
+    let t81: Lanes = c4 * t69 - s4 * t72;
+    let t82: Lanes = c4 * t70 - s4 * t73;
+    let t83: Lanes = c4 * t71 - s4 * t74;
+    let t84: Lanes = s4 * t69 + c4 * t72;
+    let t85: Lanes = s4 * t70 + c4 * t73;
+    let m34: Lanes = s4 * t71 + c4 * t74;
+    let t86: Lanes = Lanes::splat(0.0825) * t77;
+    let t87: Lanes = Lanes::splat(2.0) * (t86 + Lanes::splat(0.316) * t80)
+        + Lanes::splat(0.769_666_049_695_5);
+    let t88: Lanes = Lanes::splat(0.0825) * t68;
+    let t89: Lanes = -Lanes::splat(0.316) * t77;
+    let t90: Lanes = -Lanes::splat(0.0825) * t80;
+    let t91: Lanes = Lanes::splat(0.316) * t68;
+    let t92: Lanes = c4 * t81 - s4 * t82 + t87 - Lanes::splat(0.165) * t77
+        - Lanes::splat(0.049_113_341_887_5) + Lanes::splat(0.243_194_557_170_614_83);
+    let t93: Lanes = t88 - t83 - Lanes::splat(0.008_248_333_140_675_744);
+    let t94: Lanes = s4 * t81 + c4 * t82 + t89 + t90 - Lanes::splat(0.188_118_982_26)
+        - Lanes::splat(0.033_562_581_166_114_255);
+    let t95: Lanes = s4 * t76 - c4 * t75 + t88 - Lanes::splat(0.008_248_333_140_675_744);
+    let t96: Lanes = m44 + t87 + Lanes::splat(0.239_578_013_156_150_1);
+    let t97: Lanes = -s4 * t75 - c4 * t76 + t91 - Lanes::splat(0.044_423_673_011_567_58);
+    let t98: Lanes = c4 * t84 - s4 * t85 + t89 + t90 - Lanes::splat(0.188_118_982_26)
+        - Lanes::splat(0.033_562_581_166_114_255);
+    let t99: Lanes = t91 - m34 - Lanes::splat(0.044_423_673_011_567_58);
+    let m33: Lanes = s4 * t84 + c4 * t85 + t87 - Lanes::splat(0.632) * t80
+        - Lanes::splat(0.720_552_707_808_000_1)
+        + Lanes::splat(0.018_249_202_292_520_125);
+    let t100: Lanes = c3 * t92 - s3 * t95;
+    let t101: Lanes = c3 * t93 - s3 * t96;
+    let t102: Lanes = c3 * t94 - s3 * t97;
+    let m23: Lanes = s3 * t94 + c3 * t97;
+    let m22: Lanes = s3 * (s3 * t92 + c3 * t95) + c3 * (s3 * t93 + c3 * t96)
+        + Lanes::splat(0.026_534_991_901_690_206);
+    let m12: Lanes = -s2
+        * (s3 * t100 + c3 * t101 + Lanes::splat(0.010_261_101_821_008_17))
+        - c2 * (-s3 * t98 - c3 * t99 + Lanes::splat(0.000_768_936_102_946_4));
+    let t103: Lanes = Lanes::splat(0.666)
+        * (-s2
+            * (c3 * (t77 + Lanes::splat(0.595_313_235) + Lanes::splat(0.088_844_724_872))
+                - s3 * (Lanes::splat(0.126_729_164_208) - t68)
+                - Lanes::splat(0.002_031_994_566))
+            - c2
+                * (-(t80 + Lanes::splat(2.280_230_088) + Lanes::splat(0.805_530_240_792))
+                    - Lanes::splat(0.018_579_714_719_999_998)));
+    let m11: Lanes = -s2
+        * (-s2 * (c3 * t100 - s3 * t101 + Lanes::splat(0.008_503_511_624_021_55))
+            - c2 * (s3 * t99 - c3 * t98 - Lanes::splat(0.003_983_358_883_935_52)))
+        - c2
+            * (-s2 * (-t102 - Lanes::splat(0.003_983_358_883_935_52))
+                - c2 * (m33 + Lanes::splat(0.028_124_284_712_194_955))) + t103
+        + Lanes::splat(1.229_919_577_272_000_2) - t103
+        - Lanes::splat(1.229_919_577_272_000_2)
+        + Lanes::splat(0.009_213_163_777_211_207);
+    let m13: Lanes = c2 * m33 - s2 * t102;
+    let t104: Lanes = Lanes::splat(0.316) * (-t78 - t79) - t86 - m44;
+    let m24: Lanes = s3 * t83 + c3 * t104;
+    let m14: Lanes = c2 * m34 - s2 * (c3 * t83 - s3 * t104);
+    let t105: Lanes = t54 - t53;
+    let t106: Lanes = Lanes::splat(0.0825) * t105;
+    let t107: Lanes = m55 + t106;
+    let t108: Lanes = c4 * t59 - s4 * t107 + Lanes::splat(0.316) * t105;
+    let t109: Lanes = Lanes::splat(0.316) * c4 * t56 - Lanes::splat(0.0825) * s4 * t56
+        - m45;
+    let m35: Lanes = s4 * t59 + c4 * t107 - t106;
+    let m25: Lanes = s3 * t108 + c3 * t109;
+    let m15: Lanes = c2 * m35 - s2 * (c3 * t108 - s3 * t109);
+    let t110: Lanes = t31 - t30;
+    let t111: Lanes = Lanes::splat(0.384) * t110 - m66;
+    let t112: Lanes = c5 * t110;
+    let t113: Lanes = s5 * t110;
+    let t114: Lanes = c5 * t35 - s5 * t111;
+    let t115: Lanes = Lanes::splat(0.0825) * t113;
+    let t116: Lanes = m56 - t115;
+    let m46: Lanes = -s5 * t35 - c5 * t111 - Lanes::splat(0.0825) * t29;
+    let t117: Lanes = c4 * t114 - s4 * t116 - Lanes::splat(0.316) * t113;
+    let t118: Lanes = Lanes::splat(0.316) * (c4 * t112 - s4 * t29)
+        - Lanes::splat(0.0825) * (s4 * t112 + c4 * t29) - m46;
+    let m36: Lanes = t115 + s4 * t114 + c4 * t116;
+    let m26: Lanes = s3 * t117 + c3 * t118;
+    let m16: Lanes = c2 * m36 - s2 * (c3 * t117 - s3 * t118);
+    let t119: Lanes = t3 - t2;
+    let t120: Lanes = -Lanes::splat(0.088) * t1
+        - Lanes::splat(0.004_909_651_967_360_946);
+    let t121: Lanes = c6 * t119;
+    let t122: Lanes = s6 * t119;
+    let m57: Lanes = s6 * t11 + c6 * t120;
+    let t123: Lanes = c6 * t11 - s6 * t120 + Lanes::splat(0.384) * t1;
+    let t124: Lanes = Lanes::splat(0.384) * t121 - m67;
+    let t125: Lanes = c5 * t121 + s5 * t1;
+    let t126: Lanes = c5 * t1 - s5 * t121;
+    let t127: Lanes = c5 * t123 - s5 * t124;
+    let t128: Lanes = Lanes::splat(0.0825) * t126;
+    let t129: Lanes = m57 + t128;
+    let m47: Lanes = -s5 * t123 - c5 * t124 - Lanes::splat(0.0825) * t122;
+    let t130: Lanes = c4 * t127 - s4 * t129 + Lanes::splat(0.316) * t126;
+    let t131: Lanes = Lanes::splat(0.316) * (c4 * t125 - s4 * t122)
+        - Lanes::splat(0.0825) * (s4 * t125 + c4 * t122) - m47;
+    let m37: Lanes = s4 * t127 + c4 * t129 - t128;
+    let m27: Lanes = s3 * t130 + c3 * t131;
+    let m17: Lanes = c2 * m37 - s2 * (c3 * t130 - s3 * t131);
+    [
+        [m11, m12, m13, m14, m15, m16, m17],
+        [m12, m22, m23, m24, m25, m26, m27],
+        [m13, m23, m33, m34, m35, m36, m37],
+        [m14, m24, m34, m44, m45, m46, m47],
+        [m15, m25, m35, m45, m55, m56, m57],
+        [m16, m26, m36, m46, m56, m66, m67],
+        [m17, m27, m37, m47, m57, m67, Lanes::splat(0.004_909_651_967_360_946)],
+    ]
+}
+
+/// [`mass_matrix`] at many states: `m[k] = mass_matrix(&q[k])` for every `k`, the same to the last bit, [`LANES`] states at a time.
+///
+/// # Errors
+/// [`LengthMismatch`] if a slice has not as many states as `q`; nothing is written then.
+pub fn mass_matrix_batch(
+    q: &[[f64; DOF]],
+    m: &mut [[[f64; DOF]; DOF]],
+) -> Result<(), LengthMismatch> {
+    LengthMismatch::check(q.len(), &[("m", m.len())])?;
+    for start in (0..q.len()).step_by(LANES) {
+        let values = mass_matrix_lanes(&lanes::gather(q, start));
+        lanes::scatter(&values, m, start);
+    }
+    Ok(())
 }
 
 /// The Coriolis matrix `C(q, q̇)` from the Christoffel symbols of `M`, so that `Ṁ − 2C` is skew-symmetric.
@@ -2001,6 +2257,338 @@ pub fn inverse_dynamics(
     [n1z, n2z, n3z, n4z, n5z, n6z, n7z]
 }
 
+/// [`inverse_dynamics`] on [`LANES`] states at once, lane by lane.
+///
+/// Arguments are per joint, in the units given at [`DOF`].
+#[must_use]
+#[allow(
+    clippy::similar_names,
+    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
+)]
+#[allow(clippy::too_many_lines, reason = "the formula, unrolled")]
+fn inverse_dynamics_lanes(
+    q: &[Lanes; DOF],
+    qd: &[Lanes; DOF],
+    qdd: &[Lanes; DOF],
+) -> [Lanes; DOF] {
+    let ([s2, s3, s4, s5, s6, s7], [c2, c3, c4, c5, c6, c7]) = Real::sin_cos_array([
+        q[1],
+        q[2],
+        q[3],
+        q[4],
+        q[5],
+        q[6],
+    ]);
+    let t1: Lanes = qd[0] * qd[0];
+    let t2: Lanes = s2 * qd[0];
+    let t3: Lanes = c2 * qd[0];
+    let t4: Lanes = -qd[1] * t3;
+    let t5: Lanes = qd[1] * t2;
+    let dw2x: Lanes = t4 - s2 * qdd[0];
+    let dw2y: Lanes = t5 - c2 * qdd[0];
+    let a2x: Lanes = -Lanes::splat(9.81) * s2;
+    let a2y: Lanes = -Lanes::splat(9.81) * c2;
+    let t6: Lanes = t2 * t2;
+    let t7: Lanes = t3 * t3;
+    let t8: Lanes = qd[1] * qd[1];
+    let t9: Lanes = t2 * t3;
+    let w3x: Lanes = s3 * qd[1] - c3 * t2;
+    let w3y: Lanes = s3 * t2 + c3 * qd[1];
+    let w3z: Lanes = qd[2] + t3;
+    let dw3x: Lanes = c3 * dw2x + s3 * qdd[1] + qd[2] * w3y;
+    let dw3y: Lanes = c3 * qdd[1] - s3 * dw2x - qd[2] * w3x;
+    let dw3z: Lanes = qdd[2] - dw2y;
+    let t10: Lanes = w3x * w3x;
+    let t11: Lanes = w3y * w3y;
+    let t12: Lanes = w3z * w3z;
+    let t13: Lanes = t11 + t12;
+    let t14: Lanes = w3x * w3y;
+    let t15: Lanes = w3x * w3z;
+    let t16: Lanes = dw3y + t15;
+    let t17: Lanes = dw3z + t14;
+    let t18: Lanes = w3y * w3z;
+    let t19: Lanes = t18 - dw3x;
+    let t20: Lanes = t15 - dw3y;
+    let t21: Lanes = t10 + t11;
+    let a3x: Lanes = c3 * a2x + Lanes::splat(0.316) * t16;
+    let a3y: Lanes = Lanes::splat(0.316) * t19 - s3 * a2x;
+    let a3z: Lanes = -a2y - Lanes::splat(0.316) * t21;
+    let t22: Lanes = a3x - Lanes::splat(0.0825) * t13;
+    let a4z: Lanes = -(a3y + Lanes::splat(0.0825) * t17);
+    let t23: Lanes = a3z + Lanes::splat(0.0825) * t20;
+    let w4x: Lanes = c4 * w3x + s4 * w3z;
+    let w4y: Lanes = c4 * w3z - s4 * w3x;
+    let w4z: Lanes = qd[3] - w3y;
+    let dw4x: Lanes = c4 * dw3x + s4 * dw3z + qd[3] * w4y;
+    let dw4y: Lanes = c4 * dw3z - s4 * dw3x - qd[3] * w4x;
+    let dw4z: Lanes = qdd[3] - dw3y;
+    let a4x: Lanes = c4 * t22 + s4 * t23;
+    let a4y: Lanes = c4 * t23 - s4 * t22;
+    let t24: Lanes = w4x * w4x;
+    let t25: Lanes = w4y * w4y;
+    let t26: Lanes = w4z * w4z;
+    let t27: Lanes = t25 + t26;
+    let t28: Lanes = w4x * w4y;
+    let t29: Lanes = w4x * w4z;
+    let t30: Lanes = dw4z + t28;
+    let t31: Lanes = w4y * w4z;
+    let t32: Lanes = t29 - dw4y;
+    let t33: Lanes = a4x + Lanes::splat(0.0825) * t27;
+    let t34: Lanes = a4z - Lanes::splat(0.0825) * t32;
+    let w5x: Lanes = c5 * w4x - s5 * w4z;
+    let w5y: Lanes = -s5 * w4x - c5 * w4z;
+    let w5z: Lanes = qd[4] + w4y;
+    let dw5x: Lanes = c5 * dw4x - s5 * dw4z + qd[4] * w5y;
+    let dw5y: Lanes = -s5 * dw4x - c5 * dw4z - qd[4] * w5x;
+    let dw5z: Lanes = qdd[4] + dw4y;
+    let t35: Lanes = w5x * w5x;
+    let t36: Lanes = w5y * w5y;
+    let t37: Lanes = w5z * w5z;
+    let t38: Lanes = w5x * w5y;
+    let t39: Lanes = w5x * w5z;
+    let t40: Lanes = dw5y + t39;
+    let t41: Lanes = w5y * w5z;
+    let t42: Lanes = t41 - dw5x;
+    let t43: Lanes = t35 + t36;
+    let a5x: Lanes = c5 * t33 - s5 * t34 + Lanes::splat(0.384) * t40;
+    let a5y: Lanes = -s5 * t33 - c5 * t34 + Lanes::splat(0.384) * t42;
+    let a5z: Lanes = a4y - Lanes::splat(0.0825) * t30 - Lanes::splat(0.384) * t43;
+    let w6x: Lanes = c6 * w5x + s6 * w5z;
+    let w6y: Lanes = c6 * w5z - s6 * w5x;
+    let w6z: Lanes = qd[5] - w5y;
+    let dw6x: Lanes = c6 * dw5x + s6 * dw5z + qd[5] * w6y;
+    let dw6y: Lanes = c6 * dw5z - s6 * dw5x - qd[5] * w6x;
+    let dw6z: Lanes = qdd[5] - dw5y;
+    let a6x: Lanes = c6 * a5x + s6 * a5z;
+    let a6y: Lanes = c6 * a5z - s6 * a5x;
+    let t44: Lanes = w6x * w6x;
+    let t45: Lanes = w6y * w6y;
+    let t46: Lanes = w6z * w6z;
+    let t47: Lanes = t45 + t46;
+    let t48: Lanes = w6x * w6y;
+    let t49: Lanes = w6x * w6z;
+    let t50: Lanes = dw6z + t48;
+    let t51: Lanes = w6y * w6z;
+    let t52: Lanes = t49 - dw6y;
+    let t53: Lanes = a6x - Lanes::splat(0.088) * t47;
+    let a7z: Lanes = -(a6y + Lanes::splat(0.088) * t50);
+    let t54: Lanes = Lanes::splat(0.088) * t52 - a5y;
+    let w7x: Lanes = c7 * w6x + s7 * w6z;
+    let w7y: Lanes = c7 * w6z - s7 * w6x;
+    let w7z: Lanes = qd[6] - w6y;
+    let dw7x: Lanes = c7 * dw6x + s7 * dw6z + qd[6] * w7y;
+    let dw7y: Lanes = c7 * dw6z - s7 * dw6x - qd[6] * w7x;
+    let dw7z: Lanes = qdd[6] - dw6y;
+    let a7x: Lanes = c7 * t53 + s7 * t54;
+    let a7y: Lanes = c7 * t54 - s7 * t53;
+    let t55: Lanes = w7x * w7x;
+    let t56: Lanes = w7y * w7y;
+    let t57: Lanes = w7z * w7z;
+    let t58: Lanes = w7x * w7y;
+    let t59: Lanes = w7x * w7z;
+    let t60: Lanes = w7y * w7z;
+    let t61: Lanes = a7x - Lanes::splat(0.010_517) * (t56 + t57)
+        - Lanes::splat(0.004_252) * (t58 - dw7z)
+        + Lanes::splat(0.061_597) * (dw7y + t59);
+    let t62: Lanes = a7y + Lanes::splat(0.010_517) * (dw7z + t58)
+        + Lanes::splat(0.004_252) * (t55 + t57) + Lanes::splat(0.061_597) * (t60 - dw7x);
+    let t63: Lanes = a7z + Lanes::splat(0.010_517) * (t59 - dw7y)
+        - Lanes::splat(0.004_252) * (dw7x + t60) - Lanes::splat(0.061_597) * (t55 + t56);
+    let f7x: Lanes = Lanes::splat(0.735_522) * t61;
+    let f7y: Lanes = Lanes::splat(0.735_522) * t62;
+    let f7z: Lanes = Lanes::splat(0.735_522) * t63;
+    let t64: Lanes = Lanes::splat(0.012_516) * w7x - Lanes::splat(0.000_428) * w7y
+        - Lanes::splat(0.001_196) * w7z;
+    let t65: Lanes = Lanes::splat(0.010_027) * w7y - Lanes::splat(0.000_428) * w7x
+        - Lanes::splat(0.000_741) * w7z;
+    let t66: Lanes = Lanes::splat(0.004_815) * w7z - Lanes::splat(0.001_196) * w7x
+        - Lanes::splat(0.000_741) * w7y;
+    let n7x: Lanes = Lanes::splat(0.012_516) * dw7x - Lanes::splat(0.000_428) * dw7y
+        - Lanes::splat(0.001_196) * dw7z + w7y * t66 - w7z * t65
+        - Lanes::splat(0.003_127_439_543_999_999_6) * t63
+        - Lanes::splat(0.045_305_948_634) * t62;
+    let n7y: Lanes = Lanes::splat(0.010_027) * dw7y - Lanes::splat(0.000_428) * dw7x
+        - Lanes::splat(0.000_741) * dw7z + w7z * t64 - w7x * t66
+        + Lanes::splat(0.045_305_948_634) * t61 - Lanes::splat(0.007_735_484_874) * t63;
+    let n7z: Lanes = Lanes::splat(0.004_815) * dw7z - Lanes::splat(0.001_196) * dw7x
+        - Lanes::splat(0.000_741) * dw7y + w7x * t65 - w7y * t64
+        + Lanes::splat(0.007_735_484_874) * t62
+        + Lanes::splat(0.003_127_439_543_999_999_6) * t61;
+    let t67: Lanes = s7 * f7x + c7 * f7y;
+    let t68: Lanes = a6x - Lanes::splat(0.060_149) * t47
+        - Lanes::splat(0.014_117) * (t48 - dw6z)
+        - Lanes::splat(0.010_517) * (dw6y + t49);
+    let t69: Lanes = a6y + Lanes::splat(0.060_149) * t50
+        + Lanes::splat(0.014_117) * (t44 + t46) - Lanes::splat(0.010_517) * (t51 - dw6x);
+    let t70: Lanes = Lanes::splat(0.060_149) * t52 - a5y
+        - Lanes::splat(0.014_117) * (dw6x + t51) + Lanes::splat(0.010_517) * (t44 + t45);
+    let t71: Lanes = Lanes::splat(0.001_964) * w6x + Lanes::splat(0.000_109) * w6y
+        - Lanes::splat(0.001_158) * w6z;
+    let t72: Lanes = Lanes::splat(0.000_109) * w6x + Lanes::splat(0.004_354) * w6y
+        + Lanes::splat(0.000_341) * w6z;
+    let t73: Lanes = Lanes::splat(0.000_341) * w6y - Lanes::splat(0.001_158) * w6x
+        + Lanes::splat(0.005_433) * w6z;
+    let f6x: Lanes = c7 * f7x - s7 * f7y + Lanes::splat(1.666_555) * t68;
+    let f6y: Lanes = Lanes::splat(1.666_555) * t69 - f7z;
+    let f6z: Lanes = t67 + Lanes::splat(1.666_555) * t70;
+    let n6x: Lanes = c7 * n7x - s7 * n7y + Lanes::splat(0.001_964) * dw6x
+        + Lanes::splat(0.000_109) * dw6y - Lanes::splat(0.001_158) * dw6z + w6y * t73
+        - w6z * t72 + Lanes::splat(0.017_527_158_935_000_002) * t69
+        - Lanes::splat(0.023_526_756_935) * t70;
+    let n6y: Lanes = -n7z - Lanes::splat(0.088) * t67 + Lanes::splat(0.000_109) * dw6x
+        + Lanes::splat(0.004_354) * dw6y + Lanes::splat(0.000_341) * dw6z + w6z * t71
+        - w6x * t73 - Lanes::splat(0.017_527_158_935_000_002) * t68
+        - Lanes::splat(0.100_241_616_695_000_01) * t70;
+    let n6z: Lanes = s7 * n7x + c7 * n7y - Lanes::splat(0.064_725_936) * t63
+        + Lanes::splat(0.000_341) * dw6y - Lanes::splat(0.001_158) * dw6x
+        + Lanes::splat(0.005_433) * dw6z + w6x * t72 - w6y * t71
+        + Lanes::splat(0.100_241_616_695_000_01) * t69
+        + Lanes::splat(0.023_526_756_935) * t68;
+    let t74: Lanes = a5x + Lanes::splat(0.011_953) * (t36 + t37)
+        + Lanes::splat(0.041_065) * (t38 - dw5z) - Lanes::splat(0.038_437) * t40;
+    let t75: Lanes = a5y - Lanes::splat(0.011_953) * (dw5z + t38)
+        - Lanes::splat(0.041_065) * (t35 + t37) - Lanes::splat(0.038_437) * t42;
+    let t76: Lanes = a5z - Lanes::splat(0.011_953) * (t39 - dw5y)
+        + Lanes::splat(0.041_065) * (dw5x + t41) + Lanes::splat(0.038_437) * t43;
+    let t77: Lanes = Lanes::splat(0.035_549) * w5x - Lanes::splat(0.002_117) * w5y
+        - Lanes::splat(0.004_037) * w5z;
+    let t78: Lanes = Lanes::splat(0.029_474) * w5y - Lanes::splat(0.002_117) * w5x
+        + Lanes::splat(0.000_229) * w5z;
+    let t79: Lanes = Lanes::splat(0.000_229) * w5y - Lanes::splat(0.004_037) * w5x
+        + Lanes::splat(0.008_627) * w5z;
+    let f5x: Lanes = c6 * f6x - s6 * f6y + Lanes::splat(1.225_946) * t74;
+    let f5y: Lanes = Lanes::splat(1.225_946) * t75 - f6z;
+    let f5z: Lanes = s6 * f6x + c6 * f6y + Lanes::splat(1.225_946) * t76;
+    let n5x: Lanes = c6 * n6x - s6 * n6y + Lanes::splat(0.035_549) * dw5x
+        - Lanes::splat(0.002_117) * dw5y - Lanes::splat(0.004_037) * dw5z + w5y * t79
+        - w5z * t78 + Lanes::splat(0.050_343_472_49) * t76
+        + Lanes::splat(0.047_121_686_402) * t75;
+    let n5y: Lanes = Lanes::splat(0.029_474) * dw5y - Lanes::splat(0.002_117) * dw5x
+        + Lanes::splat(0.000_229) * dw5z + w5z * t77 - w5x * t79
+        + Lanes::splat(0.014_653_732_538) * t76 - Lanes::splat(0.047_121_686_402) * t74
+        - n6z;
+    let n5z: Lanes = s6 * n6x + c6 * n6y + Lanes::splat(0.000_229) * dw5y
+        - Lanes::splat(0.004_037) * dw5x + Lanes::splat(0.008_627) * dw5z + w5x * t78
+        - w5y * t77 - Lanes::splat(0.014_653_732_538) * t75
+        - Lanes::splat(0.050_343_472_49) * t74;
+    let t80: Lanes = n5x - Lanes::splat(0.384) * f5y;
+    let t81: Lanes = n5y + Lanes::splat(0.384) * f5x;
+    let t82: Lanes = s5 * f5x + c5 * f5y;
+    let t83: Lanes = a4x + Lanes::splat(0.05317) * t27
+        + Lanes::splat(0.104_419) * (t28 - dw4z)
+        + Lanes::splat(0.027_454) * (dw4y + t29);
+    let t84: Lanes = a4y - Lanes::splat(0.05317) * t30
+        - Lanes::splat(0.104_419) * (t24 + t26) + Lanes::splat(0.027_454) * (t31 - dw4x);
+    let t85: Lanes = a4z + Lanes::splat(0.104_419) * (dw4x + t31)
+        - Lanes::splat(0.05317) * t32 - Lanes::splat(0.027_454) * (t24 + t25);
+    let t86: Lanes = Lanes::splat(0.025_853) * w4x + Lanes::splat(0.007_796) * w4y
+        - Lanes::splat(0.001_332) * w4z;
+    let t87: Lanes = Lanes::splat(0.007_796) * w4x + Lanes::splat(0.019_552) * w4y
+        + Lanes::splat(0.008_641) * w4z;
+    let t88: Lanes = Lanes::splat(0.008_641) * w4y - Lanes::splat(0.001_332) * w4x
+        + Lanes::splat(0.028_323) * w4z;
+    let f4x: Lanes = c5 * f5x - s5 * f5y + Lanes::splat(3.587_895) * t83;
+    let f4y: Lanes = f5z + Lanes::splat(3.587_895) * t84;
+    let f4z: Lanes = Lanes::splat(3.587_895) * t85 - t82;
+    let n4x: Lanes = c5 * t80 - s5 * t81 + Lanes::splat(0.025_853) * dw4x
+        + Lanes::splat(0.007_796) * dw4y - Lanes::splat(0.001_332) * dw4z + w4y * t88
+        - w4z * t87 + Lanes::splat(0.374_644_408_005) * t85
+        - Lanes::splat(0.098_502_069_33) * t84;
+    let n4y: Lanes = n5z - Lanes::splat(0.0825) * t82 + Lanes::splat(0.007_796) * dw4x
+        + Lanes::splat(0.019_552) * dw4y + Lanes::splat(0.008_641) * dw4z + w4z * t86
+        - w4x * t88 + Lanes::splat(0.098_502_069_33) * t83
+        + Lanes::splat(0.190_768_377_15) * t85;
+    let n4z: Lanes = -(s5 * t80 + c5 * t81) - Lanes::splat(0.0825) * f5z
+        + Lanes::splat(0.008_641) * dw4y - Lanes::splat(0.001_332) * dw4x
+        + Lanes::splat(0.028_323) * dw4z + w4x * t87 - w4y * t86
+        - Lanes::splat(0.190_768_377_15) * t84 - Lanes::splat(0.374_644_408_005) * t83;
+    let t89: Lanes = a3x - Lanes::splat(0.027_518) * t13
+        + Lanes::splat(0.039_252) * (t14 - dw3z) - Lanes::splat(0.066_502) * t16;
+    let t90: Lanes = a3y + Lanes::splat(0.027_518) * t17
+        - Lanes::splat(0.039_252) * (t10 + t12) - Lanes::splat(0.066_502) * t19;
+    let t91: Lanes = a3z + Lanes::splat(0.027_518) * t20
+        + Lanes::splat(0.039_252) * (dw3x + t18) + Lanes::splat(0.066_502) * t21;
+    let t92: Lanes = Lanes::splat(0.037_242) * w3x - Lanes::splat(0.004_761) * w3y
+        - Lanes::splat(0.011_396) * w3z;
+    let t93: Lanes = Lanes::splat(0.036_155) * w3y - Lanes::splat(0.004_761) * w3x
+        - Lanes::splat(0.012_805) * w3z;
+    let t94: Lanes = Lanes::splat(0.01083) * w3z - Lanes::splat(0.011_396) * w3x
+        - Lanes::splat(0.012_805) * w3y;
+    let f3x: Lanes = c4 * f4x - s4 * f4y + Lanes::splat(3.228_604) * t89;
+    let f3y: Lanes = Lanes::splat(3.228_604) * t90 - f4z;
+    let n3x: Lanes = c4 * n4x - s4 * n4y + Lanes::splat(0.037_242) * dw3x
+        - Lanes::splat(0.004_761) * dw3y - Lanes::splat(0.011_396) * dw3z + w3y * t94
+        - w3z * t93 + Lanes::splat(0.126_729_164_208) * t91
+        + Lanes::splat(0.214_708_623_208) * t90;
+    let n3y: Lanes = -n4z - Lanes::splat(0.0825) * (s4 * f4x + c4 * f4y)
+        + Lanes::splat(0.036_155) * dw3y - Lanes::splat(0.004_761) * dw3x
+        - Lanes::splat(0.012_805) * dw3z + w3z * t92 - w3x * t94
+        - Lanes::splat(0.214_708_623_208) * t89 - Lanes::splat(0.088_844_724_872) * t91;
+    let n3z: Lanes = s4 * n4x + c4 * n4y - Lanes::splat(0.0825) * f4z
+        + Lanes::splat(0.01083) * dw3z - Lanes::splat(0.011_396) * dw3x
+        - Lanes::splat(0.012_805) * dw3y + w3x * t93 - w3y * t92
+        + Lanes::splat(0.088_844_724_872) * t90 - Lanes::splat(0.126_729_164_208) * t89;
+    let t95: Lanes = n3x - Lanes::splat(0.316) * f3y;
+    let t96: Lanes = n3y + Lanes::splat(0.316) * f3x;
+    let t97: Lanes = a2x + Lanes::splat(0.003_141) * (t7 + t8)
+        - Lanes::splat(0.02872) * (t9 - qdd[1]) + Lanes::splat(0.003_495) * (dw2y - t5);
+    let t98: Lanes = a2y + Lanes::splat(0.02872) * (t6 + t8)
+        - Lanes::splat(0.003_141) * (qdd[1] + t9)
+        + Lanes::splat(0.003_495) * (t4 - dw2x);
+    let t99: Lanes = -Lanes::splat(0.003_141) * (-t5 - dw2y)
+        - Lanes::splat(0.02872) * (t4 + dw2x) - Lanes::splat(0.003_495) * (t6 + t7);
+    let t100: Lanes = Lanes::splat(0.003_925) * t3 - Lanes::splat(0.007_962) * t2
+        + Lanes::splat(0.010_254) * qd[1];
+    let t101: Lanes = Lanes::splat(0.003_925) * t2 - Lanes::splat(0.02811) * t3
+        + Lanes::splat(0.000_704) * qd[1];
+    let t102: Lanes = Lanes::splat(0.025_995) * qd[1] - Lanes::splat(0.010_254) * t2
+        - Lanes::splat(0.000_704) * t3;
+    let n2x: Lanes = c3 * t95 - s3 * t96 + Lanes::splat(0.007_962) * dw2x
+        - Lanes::splat(0.003_925) * dw2y + Lanes::splat(0.010_254) * qdd[1] - t3 * t102
+        - qd[1] * t101 - Lanes::splat(0.018_579_714_719_999_998) * t99
+        - Lanes::splat(0.002_261_006_369_999_999_7) * t98;
+    let n2y: Lanes = Lanes::splat(0.02811) * dw2y - Lanes::splat(0.003_925) * dw2x
+        + Lanes::splat(0.000_704) * qdd[1] + qd[1] * t100 + t2 * t102
+        + Lanes::splat(0.002_261_006_369_999_999_7) * t97
+        + Lanes::splat(0.002_031_994_566) * t99 - n3z;
+    let n2z: Lanes = s3 * t95 + c3 * t96 + Lanes::splat(0.010_254) * dw2x
+        + Lanes::splat(0.000_704) * dw2y + Lanes::splat(0.025_995) * qdd[1] + t3 * t100
+        - t2 * t101 + Lanes::splat(0.018_579_714_719_999_998) * t97
+        - Lanes::splat(0.002_031_994_566) * t98;
+    let n1z: Lanes = Lanes::splat(0.009_117) * qdd[0]
+        + Lanes::splat(0.019_261_400_5)
+            * (Lanes::splat(0.003_875) * qdd[0] - Lanes::splat(0.002_081) * t1)
+        - Lanes::splat(0.010_343_993_404_000_001)
+            * (-Lanes::splat(0.003_875) * t1 - Lanes::splat(0.002_081) * qdd[0])
+        - (s2 * n2x + c2 * n2y);
+    [n1z, n2z, n3z, n4z, n5z, n6z, n7z]
+}
+
+/// [`inverse_dynamics`] at many states: `tau[k] = inverse_dynamics(&q[k], &qd[k], &qdd[k])` for every `k`, the same to the last bit, [`LANES`] states at a time.
+///
+/// # Errors
+/// [`LengthMismatch`] if a slice has not as many states as `q`; nothing is written then.
+pub fn inverse_dynamics_batch(
+    q: &[[f64; DOF]],
+    qd: &[[f64; DOF]],
+    qdd: &[[f64; DOF]],
+    tau: &mut [[f64; DOF]],
+) -> Result<(), LengthMismatch> {
+    LengthMismatch::check(
+        q.len(),
+        &[("qd", qd.len()), ("qdd", qdd.len()), ("tau", tau.len())],
+    )?;
+    for start in (0..q.len()).step_by(LANES) {
+        let values = inverse_dynamics_lanes(
+            &lanes::gather(q, start),
+            &lanes::gather(qd, start),
+            &lanes::gather(qdd, start),
+        );
+        lanes::scatter(&values, tau, start);
+    }
+    Ok(())
+}
+
 /// Joint accelerations under torques: solves `M(q) q̈ = τ − C(q, q̇) q̇ − g(q) − friction(q̇)` by an unrolled
 /// `LDLᵀ` factorisation of `M`. `M` is positive definite for every valid description (each joint moves a body
 /// with mass or inertia, or has armature), so the pivots `d` are positive and the divisions safe.
@@ -2490,6 +3078,592 @@ pub fn forward_dynamics(
     let qdd1: f64 = inv_d1 * z1 - l21 * qdd2 - l31 * qdd3 - l41 * qdd4 - l51 * qdd5
         - l61 * qdd6 - l71 * qdd7;
     [qdd1, qdd2, qdd3, qdd4, qdd5, qdd6, qdd7]
+}
+
+/// [`forward_dynamics`] on [`LANES`] states at once, lane by lane.
+///
+/// Arguments are per joint, in the units given at [`DOF`].
+#[must_use]
+#[allow(
+    clippy::similar_names,
+    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
+)]
+#[allow(clippy::too_many_lines, reason = "the formula, unrolled")]
+fn forward_dynamics_lanes(
+    q: &[Lanes; DOF],
+    qd: &[Lanes; DOF],
+    tau: &[Lanes; DOF],
+) -> [Lanes; DOF] {
+    let ([s2, s3, s4, s5, s6, s7], [c2, c3, c4, c5, c6, c7]) = Real::sin_cos_array([
+        q[1],
+        q[2],
+        q[3],
+        q[4],
+        q[5],
+        q[6],
+    ]);
+    let t1: Lanes = Lanes::splat(0.007_735_484_874) * c7
+        + Lanes::splat(0.003_127_439_543_999_999_6) * s7;
+    let t2: Lanes = Lanes::splat(0.007_735_484_874) * s7;
+    let t3: Lanes = Lanes::splat(0.003_127_439_543_999_999_6) * c7;
+    let t4: Lanes = t2 - t3;
+    let t5: Lanes = Lanes::splat(0.000_395_108_718_315_752) * s7;
+    let t6: Lanes = Lanes::splat(0.015_320_008_390_949_585) * c7 + t5;
+    let t7: Lanes = -Lanes::splat(0.000_395_108_718_315_752) * c7;
+    let t8: Lanes = t7 - Lanes::splat(0.012_899_064_612_428_356) * s7;
+    let t9: Lanes = Lanes::splat(0.001_672_482_661_783_778) * c7;
+    let t10: Lanes = Lanes::splat(0.000_548_359_106_408_232) * s7;
+    let t11: Lanes = t10 - t9;
+    let t12: Lanes = t7 + Lanes::splat(0.015_320_008_390_949_585) * s7;
+    let t13: Lanes = Lanes::splat(0.012_899_064_612_428_356) * c7 - t5;
+    let t14: Lanes = Lanes::splat(0.001_672_482_661_783_778) * s7;
+    let t15: Lanes = Lanes::splat(0.000_548_359_106_408_232) * c7;
+    let m67: Lanes = -t14 - t15;
+    let t16: Lanes = Lanes::splat(0.176) * t1;
+    let t17: Lanes = t16 + Lanes::splat(0.005_695_882_368);
+    let t18: Lanes = -Lanes::splat(0.088) * t4;
+    let t19: Lanes = t1 + Lanes::splat(0.064_725_936)
+        + Lanes::splat(0.100_241_616_695_000_01);
+    let t20: Lanes = t4 - Lanes::splat(0.017_527_158_935_000_002);
+    let t21: Lanes = c7 * t6 - s7 * t8 + t17 - t16 - Lanes::splat(0.005_695_882_368)
+        + Lanes::splat(0.002_480_460_358_170_789_3);
+    let t22: Lanes = Lanes::splat(0.003_986_923_479_791_999) - t11
+        + Lanes::splat(0.001_524_110_902_883_315);
+    let t23: Lanes = s7 * t6 + c7 * t8 + t18
+        - Lanes::splat(0.000_103_758_917_218_684_92);
+    let t24: Lanes = t9 - t10 + Lanes::splat(0.003_986_923_479_791_999)
+        + Lanes::splat(0.001_524_110_902_883_315);
+    let t25: Lanes = t17 + Lanes::splat(0.004_909_651_967_360_946)
+        + Lanes::splat(0.010_567_766_133_106_95);
+    let t26: Lanes = t14 + t15 + Lanes::splat(0.000_093_569_097_314_605);
+    let t27: Lanes = c7 * t12 - s7 * t13 + t18
+        - Lanes::splat(0.000_103_758_917_218_684_92);
+    let t28: Lanes = Lanes::splat(0.000_093_569_097_314_605) - m67;
+    let m66: Lanes = s7 * t12 + c7 * t13 + t17 + Lanes::splat(0.011_794_560_230_238_949);
+    let t29: Lanes = c6 * t19 + Lanes::splat(0.068_832_705_569) * s6;
+    let t30: Lanes = s6 * t19;
+    let t31: Lanes = Lanes::splat(0.068_832_705_569) * c6;
+    let t32: Lanes = t30 - t31;
+    let t33: Lanes = c6 * t21 - s6 * t24;
+    let t34: Lanes = c6 * t22 - s6 * t25;
+    let t35: Lanes = c6 * t23 - s6 * t26;
+    let t36: Lanes = s6 * t21 + c6 * t24;
+    let t37: Lanes = s6 * t22 + c6 * t25;
+    let m56: Lanes = s6 * t23 + c6 * t26;
+    let t38: Lanes = Lanes::splat(0.768) * t32;
+    let t39: Lanes = t38 + Lanes::splat(0.354_200_666_112);
+    let t40: Lanes = -Lanes::splat(0.384) * t29;
+    let t41: Lanes = Lanes::splat(0.384) * t20;
+    let t42: Lanes = t29 - Lanes::splat(0.014_653_732_538);
+    let t43: Lanes = Lanes::splat(0.050_343_472_49) - t20;
+    let t44: Lanes = t32 + Lanes::splat(0.922_397_568_000_000_1)
+        + Lanes::splat(0.423_641_577_598_000_03);
+    let t45: Lanes = c6 * t33 - s6 * t34 + t39 + Lanes::splat(0.184_011_209_177_299_55);
+    let t46: Lanes = -t35 - Lanes::splat(0.001_515_244_473_327_030_1);
+    let t47: Lanes = s6 * t33 + c6 * t34 + t40
+        + Lanes::splat(0.001_026_787_777_028_893_8);
+    let t48: Lanes = s6 * t28 - c6 * t27 - Lanes::splat(0.001_515_244_473_327_030_1);
+    let t49: Lanes = m66 + t39 + Lanes::splat(0.176_044_010_544_524_4);
+    let t50: Lanes = -s6 * t27 - c6 * t28 + t41 - Lanes::splat(0.017_167_841_384_061_87);
+    let t51: Lanes = c6 * t36 - s6 * t37 + t40
+        + Lanes::splat(0.001_026_787_777_028_893_8);
+    let t52: Lanes = t41 - m56 - Lanes::splat(0.017_167_841_384_061_87);
+    let m55: Lanes = s6 * t36 + c6 * t37 + t39 - t38 - Lanes::splat(0.354_200_666_112)
+        + Lanes::splat(0.010_869_510_762_828_565);
+    let t53: Lanes = c5 * t42;
+    let t54: Lanes = s5 * t43;
+    let t55: Lanes = t53 - t54;
+    let t56: Lanes = -s5 * t42 - c5 * t43;
+    let t57: Lanes = c5 * t45 - s5 * t48;
+    let t58: Lanes = c5 * t46 - s5 * t49;
+    let t59: Lanes = c5 * t47 - s5 * t50;
+    let t60: Lanes = -s5 * t45 - c5 * t48;
+    let t61: Lanes = -s5 * t46 - c5 * t49;
+    let m45: Lanes = -s5 * t47 - c5 * t50;
+    let t62: Lanes = Lanes::splat(0.165) * t55;
+    let t63: Lanes = Lanes::splat(0.024_693_231_543_750_003) - t62;
+    let t64: Lanes = Lanes::splat(0.0825) * t44;
+    let t65: Lanes = Lanes::splat(0.0825) * t56;
+    let t66: Lanes = t55 - Lanes::splat(0.299_311_897_500_000_03)
+        - Lanes::splat(0.190_768_377_15);
+    let t67: Lanes = t44 + Lanes::splat(0.374_644_408_005);
+    let t68: Lanes = t56 + Lanes::splat(0.098_502_069_33);
+    let t69: Lanes = c5 * t57 - s5 * t58 + t62 + t63
+        - Lanes::splat(0.024_693_231_543_750_003)
+        + Lanes::splat(0.067_677_270_250_859_91);
+    let t70: Lanes = t59 + t64 + Lanes::splat(0.027_715_843_173_625_85);
+    let t71: Lanes = -s5 * t57 - c5 * t58 + t65
+        + Lanes::splat(0.003_905_355_026_276_100_3);
+    let t72: Lanes = c5 * t51 - s5 * t52 + t64 + Lanes::splat(0.027_715_843_173_625_85);
+    let t73: Lanes = m55 + t63 + Lanes::splat(0.032_399_430_424_451_32);
+    let t74: Lanes = -s5 * t51 - c5 * t52 - Lanes::splat(0.001_644_487_577_369_270_5);
+    let t75: Lanes = c5 * t60 - s5 * t61 + t65
+        + Lanes::splat(0.003_905_355_026_276_100_3);
+    let t76: Lanes = m45 - Lanes::splat(0.001_644_487_577_369_270_5);
+    let m44: Lanes = -s5 * t60 - c5 * t61 + t63 + Lanes::splat(0.077_586_149_052_539_6);
+    let t77: Lanes = c4 * t66 - s4 * t67;
+    let t78: Lanes = s4 * t66;
+    let t79: Lanes = c4 * t67;
+    let t80: Lanes = t78 + t79;
+    let t81: Lanes = c4 * t69 - s4 * t72;
+    let t82: Lanes = c4 * t70 - s4 * t73;
+    let t83: Lanes = c4 * t71 - s4 * t74;
+    let t84: Lanes = s4 * t69 + c4 * t72;
+    let t85: Lanes = s4 * t70 + c4 * t73;
+    let m34: Lanes = s4 * t71 + c4 * t74;
+    let t86: Lanes = Lanes::splat(0.0825) * t77;
+    let t87: Lanes = Lanes::splat(2.0) * (t86 + Lanes::splat(0.316) * t80)
+        + Lanes::splat(0.769_666_049_695_5);
+    let t88: Lanes = Lanes::splat(0.0825) * t68;
+    let t89: Lanes = -Lanes::splat(0.316) * t77;
+    let t90: Lanes = -Lanes::splat(0.0825) * t80;
+    let t91: Lanes = Lanes::splat(0.316) * t68;
+    let t92: Lanes = c4 * t81 - s4 * t82 + t87 - Lanes::splat(0.165) * t77
+        - Lanes::splat(0.049_113_341_887_5) + Lanes::splat(0.243_194_557_170_614_83);
+    let t93: Lanes = t88 - t83 - Lanes::splat(0.008_248_333_140_675_744);
+    let t94: Lanes = s4 * t81 + c4 * t82 + t89 + t90 - Lanes::splat(0.188_118_982_26)
+        - Lanes::splat(0.033_562_581_166_114_255);
+    let t95: Lanes = s4 * t76 - c4 * t75 + t88 - Lanes::splat(0.008_248_333_140_675_744);
+    let t96: Lanes = m44 + t87 + Lanes::splat(0.239_578_013_156_150_1);
+    let t97: Lanes = -s4 * t75 - c4 * t76 + t91 - Lanes::splat(0.044_423_673_011_567_58);
+    let t98: Lanes = c4 * t84 - s4 * t85 + t89 + t90 - Lanes::splat(0.188_118_982_26)
+        - Lanes::splat(0.033_562_581_166_114_255);
+    let t99: Lanes = t91 - m34 - Lanes::splat(0.044_423_673_011_567_58);
+    let m33: Lanes = s4 * t84 + c4 * t85 + t87 - Lanes::splat(0.632) * t80
+        - Lanes::splat(0.720_552_707_808_000_1)
+        + Lanes::splat(0.018_249_202_292_520_125);
+    let t100: Lanes = c3 * t92 - s3 * t95;
+    let t101: Lanes = c3 * t93 - s3 * t96;
+    let t102: Lanes = c3 * t94 - s3 * t97;
+    let m23: Lanes = s3 * t94 + c3 * t97;
+    let m22: Lanes = s3 * (s3 * t92 + c3 * t95) + c3 * (s3 * t93 + c3 * t96)
+        + Lanes::splat(0.026_534_991_901_690_206);
+    let m12: Lanes = -s2
+        * (s3 * t100 + c3 * t101 + Lanes::splat(0.010_261_101_821_008_17))
+        - c2 * (-s3 * t98 - c3 * t99 + Lanes::splat(0.000_768_936_102_946_4));
+    let t103: Lanes = Lanes::splat(0.666)
+        * (-s2
+            * (c3 * (t77 + Lanes::splat(0.595_313_235) + Lanes::splat(0.088_844_724_872))
+                - s3 * (Lanes::splat(0.126_729_164_208) - t68)
+                - Lanes::splat(0.002_031_994_566))
+            - c2
+                * (-(t80 + Lanes::splat(2.280_230_088) + Lanes::splat(0.805_530_240_792))
+                    - Lanes::splat(0.018_579_714_719_999_998)));
+    let m11: Lanes = -s2
+        * (-s2 * (c3 * t100 - s3 * t101 + Lanes::splat(0.008_503_511_624_021_55))
+            - c2 * (s3 * t99 - c3 * t98 - Lanes::splat(0.003_983_358_883_935_52)))
+        - c2
+            * (-s2 * (-t102 - Lanes::splat(0.003_983_358_883_935_52))
+                - c2 * (m33 + Lanes::splat(0.028_124_284_712_194_955))) + t103
+        + Lanes::splat(1.229_919_577_272_000_2) - t103
+        - Lanes::splat(1.229_919_577_272_000_2)
+        + Lanes::splat(0.009_213_163_777_211_207);
+    let m13: Lanes = c2 * m33 - s2 * t102;
+    let t104: Lanes = Lanes::splat(0.316) * (-t78 - t79) - t86 - m44;
+    let m24: Lanes = s3 * t83 + c3 * t104;
+    let m14: Lanes = c2 * m34 - s2 * (c3 * t83 - s3 * t104);
+    let t105: Lanes = t54 - t53;
+    let t106: Lanes = Lanes::splat(0.0825) * t105;
+    let t107: Lanes = m55 + t106;
+    let t108: Lanes = c4 * t59 - s4 * t107 + Lanes::splat(0.316) * t105;
+    let t109: Lanes = Lanes::splat(0.316) * c4 * t56 - Lanes::splat(0.0825) * s4 * t56
+        - m45;
+    let m35: Lanes = s4 * t59 + c4 * t107 - t106;
+    let m25: Lanes = s3 * t108 + c3 * t109;
+    let m15: Lanes = c2 * m35 - s2 * (c3 * t108 - s3 * t109);
+    let t110: Lanes = t31 - t30;
+    let t111: Lanes = Lanes::splat(0.384) * t110 - m66;
+    let t112: Lanes = c5 * t110;
+    let t113: Lanes = s5 * t110;
+    let t114: Lanes = c5 * t35 - s5 * t111;
+    let t115: Lanes = Lanes::splat(0.0825) * t113;
+    let t116: Lanes = m56 - t115;
+    let m46: Lanes = -s5 * t35 - c5 * t111 - Lanes::splat(0.0825) * t29;
+    let t117: Lanes = c4 * t114 - s4 * t116 - Lanes::splat(0.316) * t113;
+    let t118: Lanes = Lanes::splat(0.316) * (c4 * t112 - s4 * t29)
+        - Lanes::splat(0.0825) * (s4 * t112 + c4 * t29) - m46;
+    let m36: Lanes = t115 + s4 * t114 + c4 * t116;
+    let m26: Lanes = s3 * t117 + c3 * t118;
+    let m16: Lanes = c2 * m36 - s2 * (c3 * t117 - s3 * t118);
+    let t119: Lanes = t3 - t2;
+    let t120: Lanes = -Lanes::splat(0.088) * t1
+        - Lanes::splat(0.004_909_651_967_360_946);
+    let t121: Lanes = c6 * t119;
+    let t122: Lanes = s6 * t119;
+    let m57: Lanes = s6 * t11 + c6 * t120;
+    let t123: Lanes = c6 * t11 - s6 * t120 + Lanes::splat(0.384) * t1;
+    let t124: Lanes = Lanes::splat(0.384) * t121 - m67;
+    let t125: Lanes = c5 * t121 + s5 * t1;
+    let t126: Lanes = c5 * t1 - s5 * t121;
+    let t127: Lanes = c5 * t123 - s5 * t124;
+    let t128: Lanes = Lanes::splat(0.0825) * t126;
+    let t129: Lanes = m57 + t128;
+    let m47: Lanes = -s5 * t123 - c5 * t124 - Lanes::splat(0.0825) * t122;
+    let t130: Lanes = c4 * t127 - s4 * t129 + Lanes::splat(0.316) * t126;
+    let t131: Lanes = Lanes::splat(0.316) * (c4 * t125 - s4 * t122)
+        - Lanes::splat(0.0825) * (s4 * t125 + c4 * t122) - m47;
+    let m37: Lanes = s4 * t127 + c4 * t129 - t128;
+    let m27: Lanes = s3 * t130 + c3 * t131;
+    let m17: Lanes = c2 * m37 - s2 * (c3 * t130 - s3 * t131);
+    let t132: Lanes = s2 * qd[0];
+    let t133: Lanes = c2 * qd[0];
+    let t134: Lanes = qd[1] * t133;
+    let dw2y: Lanes = qd[1] * t132;
+    let a2x: Lanes = -Lanes::splat(9.81) * s2;
+    let a2y: Lanes = -Lanes::splat(9.81) * c2;
+    let t135: Lanes = t132 * t132;
+    let t136: Lanes = t133 * t133;
+    let t137: Lanes = qd[1] * qd[1];
+    let t138: Lanes = t132 * t133;
+    let w3x: Lanes = s3 * qd[1] - c3 * t132;
+    let w3y: Lanes = s3 * t132 + c3 * qd[1];
+    let w3z: Lanes = qd[2] + t133;
+    let dw3x: Lanes = qd[2] * w3y - c3 * t134;
+    let dw3y: Lanes = s3 * t134 - qd[2] * w3x;
+    let t139: Lanes = w3x * w3x;
+    let t140: Lanes = w3y * w3y;
+    let t141: Lanes = w3z * w3z;
+    let t142: Lanes = t140 + t141;
+    let t143: Lanes = w3x * w3y;
+    let t144: Lanes = w3x * w3z;
+    let t145: Lanes = dw3y + t144;
+    let t146: Lanes = t143 - dw2y;
+    let t147: Lanes = w3y * w3z;
+    let t148: Lanes = t147 - dw3x;
+    let t149: Lanes = t144 - dw3y;
+    let t150: Lanes = t139 + t140;
+    let a3x: Lanes = c3 * a2x + Lanes::splat(0.316) * t145;
+    let a3y: Lanes = Lanes::splat(0.316) * t148 - s3 * a2x;
+    let a3z: Lanes = -a2y - Lanes::splat(0.316) * t150;
+    let t151: Lanes = a3x - Lanes::splat(0.0825) * t142;
+    let a4z: Lanes = -(a3y + Lanes::splat(0.0825) * t146);
+    let t152: Lanes = a3z + Lanes::splat(0.0825) * t149;
+    let w4x: Lanes = c4 * w3x + s4 * w3z;
+    let w4y: Lanes = c4 * w3z - s4 * w3x;
+    let w4z: Lanes = qd[3] - w3y;
+    let dw4x: Lanes = c4 * dw3x - s4 * dw2y + qd[3] * w4y;
+    let dw4y: Lanes = -s4 * dw3x - c4 * dw2y - qd[3] * w4x;
+    let a4x: Lanes = c4 * t151 + s4 * t152;
+    let a4y: Lanes = c4 * t152 - s4 * t151;
+    let t153: Lanes = w4x * w4x;
+    let t154: Lanes = w4y * w4y;
+    let t155: Lanes = w4z * w4z;
+    let t156: Lanes = t154 + t155;
+    let t157: Lanes = w4x * w4y;
+    let t158: Lanes = w4x * w4z;
+    let t159: Lanes = t157 - dw3y;
+    let t160: Lanes = w4y * w4z;
+    let t161: Lanes = t158 - dw4y;
+    let t162: Lanes = a4x + Lanes::splat(0.0825) * t156;
+    let t163: Lanes = a4z - Lanes::splat(0.0825) * t161;
+    let w5x: Lanes = c5 * w4x - s5 * w4z;
+    let w5y: Lanes = -s5 * w4x - c5 * w4z;
+    let w5z: Lanes = qd[4] + w4y;
+    let dw5x: Lanes = c5 * dw4x + s5 * dw3y + qd[4] * w5y;
+    let dw5y: Lanes = c5 * dw3y - s5 * dw4x - qd[4] * w5x;
+    let t164: Lanes = w5x * w5x;
+    let t165: Lanes = w5y * w5y;
+    let t166: Lanes = w5z * w5z;
+    let t167: Lanes = w5x * w5y;
+    let t168: Lanes = w5x * w5z;
+    let t169: Lanes = dw5y + t168;
+    let t170: Lanes = w5y * w5z;
+    let t171: Lanes = t170 - dw5x;
+    let t172: Lanes = t164 + t165;
+    let a5x: Lanes = c5 * t162 - s5 * t163 + Lanes::splat(0.384) * t169;
+    let a5y: Lanes = -s5 * t162 - c5 * t163 + Lanes::splat(0.384) * t171;
+    let a5z: Lanes = a4y - Lanes::splat(0.0825) * t159 - Lanes::splat(0.384) * t172;
+    let w6x: Lanes = c6 * w5x + s6 * w5z;
+    let w6y: Lanes = c6 * w5z - s6 * w5x;
+    let w6z: Lanes = qd[5] - w5y;
+    let dw6x: Lanes = c6 * dw5x + s6 * dw4y + qd[5] * w6y;
+    let dw6y: Lanes = c6 * dw4y - s6 * dw5x - qd[5] * w6x;
+    let a6x: Lanes = c6 * a5x + s6 * a5z;
+    let a6y: Lanes = c6 * a5z - s6 * a5x;
+    let t173: Lanes = w6x * w6x;
+    let t174: Lanes = w6y * w6y;
+    let t175: Lanes = w6z * w6z;
+    let t176: Lanes = t174 + t175;
+    let t177: Lanes = w6x * w6y;
+    let t178: Lanes = w6x * w6z;
+    let t179: Lanes = t177 - dw5y;
+    let t180: Lanes = w6y * w6z;
+    let t181: Lanes = t178 - dw6y;
+    let t182: Lanes = a6x - Lanes::splat(0.088) * t176;
+    let a7z: Lanes = -(a6y + Lanes::splat(0.088) * t179);
+    let t183: Lanes = Lanes::splat(0.088) * t181 - a5y;
+    let w7x: Lanes = c7 * w6x + s7 * w6z;
+    let w7y: Lanes = c7 * w6z - s7 * w6x;
+    let w7z: Lanes = qd[6] - w6y;
+    let dw7x: Lanes = c7 * dw6x - s7 * dw5y + qd[6] * w7y;
+    let dw7y: Lanes = -s7 * dw6x - c7 * dw5y - qd[6] * w7x;
+    let a7x: Lanes = c7 * t182 + s7 * t183;
+    let a7y: Lanes = c7 * t183 - s7 * t182;
+    let t184: Lanes = w7x * w7x;
+    let t185: Lanes = w7y * w7y;
+    let t186: Lanes = w7z * w7z;
+    let t187: Lanes = w7x * w7y;
+    let t188: Lanes = w7x * w7z;
+    let t189: Lanes = w7y * w7z;
+    let t190: Lanes = a7x - Lanes::splat(0.010_517) * (t185 + t186)
+        - Lanes::splat(0.004_252) * (dw6y + t187)
+        + Lanes::splat(0.061_597) * (dw7y + t188);
+    let t191: Lanes = a7y + Lanes::splat(0.010_517) * (t187 - dw6y)
+        + Lanes::splat(0.004_252) * (t184 + t186)
+        + Lanes::splat(0.061_597) * (t189 - dw7x);
+    let t192: Lanes = a7z + Lanes::splat(0.010_517) * (t188 - dw7y)
+        - Lanes::splat(0.004_252) * (dw7x + t189)
+        - Lanes::splat(0.061_597) * (t184 + t185);
+    let f7x: Lanes = Lanes::splat(0.735_522) * t190;
+    let f7y: Lanes = Lanes::splat(0.735_522) * t191;
+    let f7z: Lanes = Lanes::splat(0.735_522) * t192;
+    let t193: Lanes = Lanes::splat(0.012_516) * w7x - Lanes::splat(0.000_428) * w7y
+        - Lanes::splat(0.001_196) * w7z;
+    let t194: Lanes = Lanes::splat(0.010_027) * w7y - Lanes::splat(0.000_428) * w7x
+        - Lanes::splat(0.000_741) * w7z;
+    let t195: Lanes = Lanes::splat(0.004_815) * w7z - Lanes::splat(0.001_196) * w7x
+        - Lanes::splat(0.000_741) * w7y;
+    let n7x: Lanes = Lanes::splat(0.012_516) * dw7x - Lanes::splat(0.000_428) * dw7y
+        + Lanes::splat(0.001_196) * dw6y + w7y * t195 - w7z * t194
+        - Lanes::splat(0.003_127_439_543_999_999_6) * t192
+        - Lanes::splat(0.045_305_948_634) * t191;
+    let n7y: Lanes = Lanes::splat(0.010_027) * dw7y - Lanes::splat(0.000_428) * dw7x
+        + Lanes::splat(0.000_741) * dw6y + w7z * t193 - w7x * t195
+        + Lanes::splat(0.045_305_948_634) * t190
+        - Lanes::splat(0.007_735_484_874) * t192;
+    let n7z: Lanes = -Lanes::splat(0.001_196) * dw7x - Lanes::splat(0.000_741) * dw7y
+        - Lanes::splat(0.004_815) * dw6y + w7x * t194 - w7y * t193
+        + Lanes::splat(0.007_735_484_874) * t191
+        + Lanes::splat(0.003_127_439_543_999_999_6) * t190;
+    let t196: Lanes = s7 * f7x + c7 * f7y;
+    let t197: Lanes = a6x - Lanes::splat(0.060_149) * t176
+        - Lanes::splat(0.014_117) * (dw5y + t177)
+        - Lanes::splat(0.010_517) * (dw6y + t178);
+    let t198: Lanes = a6y + Lanes::splat(0.060_149) * t179
+        + Lanes::splat(0.014_117) * (t173 + t175)
+        - Lanes::splat(0.010_517) * (t180 - dw6x);
+    let t199: Lanes = Lanes::splat(0.060_149) * t181 - a5y
+        - Lanes::splat(0.014_117) * (dw6x + t180)
+        + Lanes::splat(0.010_517) * (t173 + t174);
+    let t200: Lanes = Lanes::splat(0.001_964) * w6x + Lanes::splat(0.000_109) * w6y
+        - Lanes::splat(0.001_158) * w6z;
+    let t201: Lanes = Lanes::splat(0.000_109) * w6x + Lanes::splat(0.004_354) * w6y
+        + Lanes::splat(0.000_341) * w6z;
+    let t202: Lanes = Lanes::splat(0.000_341) * w6y - Lanes::splat(0.001_158) * w6x
+        + Lanes::splat(0.005_433) * w6z;
+    let f6x: Lanes = c7 * f7x - s7 * f7y + Lanes::splat(1.666_555) * t197;
+    let f6y: Lanes = Lanes::splat(1.666_555) * t198 - f7z;
+    let f6z: Lanes = t196 + Lanes::splat(1.666_555) * t199;
+    let n6x: Lanes = c7 * n7x - s7 * n7y + Lanes::splat(0.001_964) * dw6x
+        + Lanes::splat(0.000_109) * dw6y + Lanes::splat(0.001_158) * dw5y + w6y * t202
+        - w6z * t201 + Lanes::splat(0.017_527_158_935_000_002) * t198
+        - Lanes::splat(0.023_526_756_935) * t199;
+    let n6y: Lanes = -n7z - Lanes::splat(0.088) * t196 + Lanes::splat(0.000_109) * dw6x
+        + Lanes::splat(0.004_354) * dw6y - Lanes::splat(0.000_341) * dw5y + w6z * t200
+        - w6x * t202 - Lanes::splat(0.017_527_158_935_000_002) * t197
+        - Lanes::splat(0.100_241_616_695_000_01) * t199;
+    let n6z: Lanes = s7 * n7x + c7 * n7y - Lanes::splat(0.064_725_936) * t192
+        + Lanes::splat(0.000_341) * dw6y - Lanes::splat(0.001_158) * dw6x
+        - Lanes::splat(0.005_433) * dw5y + w6x * t201 - w6y * t200
+        + Lanes::splat(0.100_241_616_695_000_01) * t198
+        + Lanes::splat(0.023_526_756_935) * t197;
+    let t203: Lanes = a5x + Lanes::splat(0.011_953) * (t165 + t166)
+        + Lanes::splat(0.041_065) * (t167 - dw4y) - Lanes::splat(0.038_437) * t169;
+    let t204: Lanes = a5y - Lanes::splat(0.011_953) * (dw4y + t167)
+        - Lanes::splat(0.041_065) * (t164 + t166) - Lanes::splat(0.038_437) * t171;
+    let t205: Lanes = a5z - Lanes::splat(0.011_953) * (t168 - dw5y)
+        + Lanes::splat(0.041_065) * (dw5x + t170) + Lanes::splat(0.038_437) * t172;
+    let t206: Lanes = Lanes::splat(0.035_549) * w5x - Lanes::splat(0.002_117) * w5y
+        - Lanes::splat(0.004_037) * w5z;
+    let t207: Lanes = Lanes::splat(0.029_474) * w5y - Lanes::splat(0.002_117) * w5x
+        + Lanes::splat(0.000_229) * w5z;
+    let t208: Lanes = Lanes::splat(0.000_229) * w5y - Lanes::splat(0.004_037) * w5x
+        + Lanes::splat(0.008_627) * w5z;
+    let f5x: Lanes = c6 * f6x - s6 * f6y + Lanes::splat(1.225_946) * t203;
+    let f5y: Lanes = Lanes::splat(1.225_946) * t204 - f6z;
+    let f5z: Lanes = s6 * f6x + c6 * f6y + Lanes::splat(1.225_946) * t205;
+    let n5x: Lanes = c6 * n6x - s6 * n6y + Lanes::splat(0.035_549) * dw5x
+        - Lanes::splat(0.002_117) * dw5y - Lanes::splat(0.004_037) * dw4y + w5y * t208
+        - w5z * t207 + Lanes::splat(0.050_343_472_49) * t205
+        + Lanes::splat(0.047_121_686_402) * t204;
+    let n5y: Lanes = Lanes::splat(0.029_474) * dw5y - Lanes::splat(0.002_117) * dw5x
+        + Lanes::splat(0.000_229) * dw4y + w5z * t206 - w5x * t208
+        + Lanes::splat(0.014_653_732_538) * t205 - Lanes::splat(0.047_121_686_402) * t203
+        - n6z;
+    let n5z: Lanes = s6 * n6x + c6 * n6y + Lanes::splat(0.000_229) * dw5y
+        - Lanes::splat(0.004_037) * dw5x + Lanes::splat(0.008_627) * dw4y + w5x * t207
+        - w5y * t206 - Lanes::splat(0.014_653_732_538) * t204
+        - Lanes::splat(0.050_343_472_49) * t203;
+    let t209: Lanes = n5x - Lanes::splat(0.384) * f5y;
+    let t210: Lanes = n5y + Lanes::splat(0.384) * f5x;
+    let t211: Lanes = s5 * f5x + c5 * f5y;
+    let t212: Lanes = a4x + Lanes::splat(0.05317) * t156
+        + Lanes::splat(0.104_419) * (dw3y + t157)
+        + Lanes::splat(0.027_454) * (dw4y + t158);
+    let t213: Lanes = a4y - Lanes::splat(0.05317) * t159
+        - Lanes::splat(0.104_419) * (t153 + t155)
+        + Lanes::splat(0.027_454) * (t160 - dw4x);
+    let t214: Lanes = a4z + Lanes::splat(0.104_419) * (dw4x + t160)
+        - Lanes::splat(0.05317) * t161 - Lanes::splat(0.027_454) * (t153 + t154);
+    let t215: Lanes = Lanes::splat(0.025_853) * w4x + Lanes::splat(0.007_796) * w4y
+        - Lanes::splat(0.001_332) * w4z;
+    let t216: Lanes = Lanes::splat(0.007_796) * w4x + Lanes::splat(0.019_552) * w4y
+        + Lanes::splat(0.008_641) * w4z;
+    let t217: Lanes = Lanes::splat(0.008_641) * w4y - Lanes::splat(0.001_332) * w4x
+        + Lanes::splat(0.028_323) * w4z;
+    let f4x: Lanes = c5 * f5x - s5 * f5y + Lanes::splat(3.587_895) * t212;
+    let f4y: Lanes = f5z + Lanes::splat(3.587_895) * t213;
+    let f4z: Lanes = Lanes::splat(3.587_895) * t214 - t211;
+    let n4x: Lanes = c5 * t209 - s5 * t210 + Lanes::splat(0.025_853) * dw4x
+        + Lanes::splat(0.007_796) * dw4y + Lanes::splat(0.001_332) * dw3y + w4y * t217
+        - w4z * t216 + Lanes::splat(0.374_644_408_005) * t214
+        - Lanes::splat(0.098_502_069_33) * t213;
+    let n4y: Lanes = n5z - Lanes::splat(0.0825) * t211 + Lanes::splat(0.007_796) * dw4x
+        + Lanes::splat(0.019_552) * dw4y - Lanes::splat(0.008_641) * dw3y + w4z * t215
+        - w4x * t217 + Lanes::splat(0.098_502_069_33) * t212
+        + Lanes::splat(0.190_768_377_15) * t214;
+    let n4z: Lanes = -(s5 * t209 + c5 * t210) - Lanes::splat(0.0825) * f5z
+        + Lanes::splat(0.008_641) * dw4y - Lanes::splat(0.001_332) * dw4x
+        - Lanes::splat(0.028_323) * dw3y + w4x * t216 - w4y * t215
+        - Lanes::splat(0.190_768_377_15) * t213 - Lanes::splat(0.374_644_408_005) * t212;
+    let t218: Lanes = a3x - Lanes::splat(0.027_518) * t142
+        + Lanes::splat(0.039_252) * (dw2y + t143) - Lanes::splat(0.066_502) * t145;
+    let t219: Lanes = a3y + Lanes::splat(0.027_518) * t146
+        - Lanes::splat(0.039_252) * (t139 + t141) - Lanes::splat(0.066_502) * t148;
+    let t220: Lanes = a3z + Lanes::splat(0.027_518) * t149
+        + Lanes::splat(0.039_252) * (dw3x + t147) + Lanes::splat(0.066_502) * t150;
+    let t221: Lanes = Lanes::splat(0.037_242) * w3x - Lanes::splat(0.004_761) * w3y
+        - Lanes::splat(0.011_396) * w3z;
+    let t222: Lanes = Lanes::splat(0.036_155) * w3y - Lanes::splat(0.004_761) * w3x
+        - Lanes::splat(0.012_805) * w3z;
+    let t223: Lanes = Lanes::splat(0.01083) * w3z - Lanes::splat(0.011_396) * w3x
+        - Lanes::splat(0.012_805) * w3y;
+    let f3x: Lanes = c4 * f4x - s4 * f4y + Lanes::splat(3.228_604) * t218;
+    let f3y: Lanes = Lanes::splat(3.228_604) * t219 - f4z;
+    let n3x: Lanes = c4 * n4x - s4 * n4y + Lanes::splat(0.037_242) * dw3x
+        - Lanes::splat(0.004_761) * dw3y + Lanes::splat(0.011_396) * dw2y + w3y * t223
+        - w3z * t222 + Lanes::splat(0.126_729_164_208) * t220
+        + Lanes::splat(0.214_708_623_208) * t219;
+    let n3y: Lanes = -n4z - Lanes::splat(0.0825) * (s4 * f4x + c4 * f4y)
+        + Lanes::splat(0.036_155) * dw3y - Lanes::splat(0.004_761) * dw3x
+        + Lanes::splat(0.012_805) * dw2y + w3z * t221 - w3x * t223
+        - Lanes::splat(0.214_708_623_208) * t218
+        - Lanes::splat(0.088_844_724_872) * t220;
+    let n3z: Lanes = s4 * n4x + c4 * n4y - Lanes::splat(0.0825) * f4z
+        - Lanes::splat(0.011_396) * dw3x - Lanes::splat(0.012_805) * dw3y
+        - Lanes::splat(0.01083) * dw2y + w3x * t222 - w3y * t221
+        + Lanes::splat(0.088_844_724_872) * t219
+        - Lanes::splat(0.126_729_164_208) * t218;
+    let t224: Lanes = n3x - Lanes::splat(0.316) * f3y;
+    let t225: Lanes = n3y + Lanes::splat(0.316) * f3x;
+    let t226: Lanes = a2x + Lanes::splat(0.003_141) * (t136 + t137)
+        - Lanes::splat(0.02872) * t138;
+    let t227: Lanes = a2y + Lanes::splat(0.02872) * (t135 + t137)
+        - Lanes::splat(0.003_141) * t138;
+    let t228: Lanes = Lanes::splat(0.006_282) * dw2y + Lanes::splat(0.05744) * t134
+        - Lanes::splat(0.003_495) * (t135 + t136);
+    let t229: Lanes = Lanes::splat(0.003_925) * t133 - Lanes::splat(0.007_962) * t132
+        + Lanes::splat(0.010_254) * qd[1];
+    let t230: Lanes = Lanes::splat(0.003_925) * t132 - Lanes::splat(0.02811) * t133
+        + Lanes::splat(0.000_704) * qd[1];
+    let t231: Lanes = Lanes::splat(0.025_995) * qd[1] - Lanes::splat(0.010_254) * t132
+        - Lanes::splat(0.000_704) * t133;
+    let n2x: Lanes = c3 * t224 - s3 * t225 - Lanes::splat(0.007_962) * t134
+        - Lanes::splat(0.003_925) * dw2y - t133 * t231 - qd[1] * t230
+        - Lanes::splat(0.018_579_714_719_999_998) * t228
+        - Lanes::splat(0.002_261_006_369_999_999_7) * t227;
+    let n2y: Lanes = Lanes::splat(0.003_925) * t134 + Lanes::splat(0.02811) * dw2y
+        + qd[1] * t229 + t132 * t231 + Lanes::splat(0.002_261_006_369_999_999_7) * t226
+        + Lanes::splat(0.002_031_994_566) * t228 - n3z;
+    let n2z: Lanes = s3 * t224 + c3 * t225 + Lanes::splat(0.000_704) * dw2y
+        - Lanes::splat(0.010_254) * t134 + t133 * t229 - t132 * t230
+        + Lanes::splat(0.018_579_714_719_999_998) * t226
+        - Lanes::splat(0.002_031_994_566) * t227;
+    let inv_d1: Lanes = Lanes::splat(1.0) / m11;
+    let l21: Lanes = m12 * inv_d1;
+    let l31: Lanes = m13 * inv_d1;
+    let l41: Lanes = m14 * inv_d1;
+    let l51: Lanes = m15 * inv_d1;
+    let l61: Lanes = m16 * inv_d1;
+    let l71: Lanes = m17 * inv_d1;
+    let d2: Lanes = m22 - m11 * l21 * l21;
+    let inv_d2: Lanes = Lanes::splat(1.0) / d2;
+    let l32: Lanes = inv_d2 * (m23 - m11 * l21 * l31);
+    let l42: Lanes = inv_d2 * (m24 - m11 * l21 * l41);
+    let l52: Lanes = inv_d2 * (m25 - m11 * l21 * l51);
+    let l62: Lanes = inv_d2 * (m26 - m11 * l21 * l61);
+    let l72: Lanes = inv_d2 * (m27 - m11 * l21 * l71);
+    let d3: Lanes = m33 - m11 * l31 * l31 - d2 * l32 * l32;
+    let inv_d3: Lanes = Lanes::splat(1.0) / d3;
+    let l43: Lanes = inv_d3 * (m34 - m11 * l31 * l41 - d2 * l32 * l42);
+    let l53: Lanes = inv_d3 * (m35 - m11 * l31 * l51 - d2 * l32 * l52);
+    let l63: Lanes = inv_d3 * (m36 - m11 * l31 * l61 - d2 * l32 * l62);
+    let l73: Lanes = inv_d3 * (m37 - m11 * l31 * l71 - d2 * l32 * l72);
+    let d4: Lanes = m44 - m11 * l41 * l41 - d2 * l42 * l42 - d3 * l43 * l43;
+    let inv_d4: Lanes = Lanes::splat(1.0) / d4;
+    let l54: Lanes = inv_d4 * (m45 - m11 * l41 * l51 - d2 * l42 * l52 - d3 * l43 * l53);
+    let l64: Lanes = inv_d4 * (m46 - m11 * l41 * l61 - d2 * l42 * l62 - d3 * l43 * l63);
+    let l74: Lanes = inv_d4 * (m47 - m11 * l41 * l71 - d2 * l42 * l72 - d3 * l43 * l73);
+    let d5: Lanes = m55 - m11 * l51 * l51 - d2 * l52 * l52 - d3 * l53 * l53
+        - d4 * l54 * l54;
+    let inv_d5: Lanes = Lanes::splat(1.0) / d5;
+    let l65: Lanes = inv_d5
+        * (m56 - m11 * l51 * l61 - d2 * l52 * l62 - d3 * l53 * l63 - d4 * l54 * l64);
+    let l75: Lanes = inv_d5
+        * (m57 - m11 * l51 * l71 - d2 * l52 * l72 - d3 * l53 * l73 - d4 * l54 * l74);
+    let d6: Lanes = m66 - m11 * l61 * l61 - d2 * l62 * l62 - d3 * l63 * l63
+        - d4 * l64 * l64 - d5 * l65 * l65;
+    let inv_d6: Lanes = Lanes::splat(1.0) / d6;
+    let l76: Lanes = inv_d6
+        * (m67 - m11 * l61 * l71 - d2 * l62 * l72 - d3 * l63 * l73 - d4 * l64 * l74
+            - d5 * l65 * l75);
+    let d7: Lanes = Lanes::splat(0.004_909_651_967_360_946) - m11 * l71 * l71
+        - d2 * l72 * l72 - d3 * l73 * l73 - d4 * l74 * l74 - d5 * l75 * l75
+        - d6 * l76 * l76;
+    let inv_d7: Lanes = Lanes::splat(1.0) / d7;
+    let z1: Lanes = s2 * n2x + c2 * n2y + tau[0];
+    let z2: Lanes = tau[1] - n2z - l21 * z1;
+    let z3: Lanes = tau[2] - n3z - l31 * z1 - l32 * z2;
+    let z4: Lanes = tau[3] - n4z - l41 * z1 - l42 * z2 - l43 * z3;
+    let z5: Lanes = tau[4] - n5z - l51 * z1 - l52 * z2 - l53 * z3 - l54 * z4;
+    let z6: Lanes = tau[5] - n6z - l61 * z1 - l62 * z2 - l63 * z3 - l64 * z4 - l65 * z5;
+    let z7: Lanes = tau[6] - n7z - l71 * z1 - l72 * z2 - l73 * z3 - l74 * z4 - l75 * z5
+        - l76 * z6;
+    let qdd7: Lanes = inv_d7 * z7;
+    let qdd6: Lanes = inv_d6 * z6 - l76 * qdd7;
+    let qdd5: Lanes = inv_d5 * z5 - l65 * qdd6 - l75 * qdd7;
+    let qdd4: Lanes = inv_d4 * z4 - l54 * qdd5 - l64 * qdd6 - l74 * qdd7;
+    let qdd3: Lanes = inv_d3 * z3 - l43 * qdd4 - l53 * qdd5 - l63 * qdd6 - l73 * qdd7;
+    let qdd2: Lanes = inv_d2 * z2 - l32 * qdd3 - l42 * qdd4 - l52 * qdd5 - l62 * qdd6
+        - l72 * qdd7;
+    let qdd1: Lanes = inv_d1 * z1 - l21 * qdd2 - l31 * qdd3 - l41 * qdd4 - l51 * qdd5
+        - l61 * qdd6 - l71 * qdd7;
+    [qdd1, qdd2, qdd3, qdd4, qdd5, qdd6, qdd7]
+}
+
+/// [`forward_dynamics`] at many states: `qdd[k] = forward_dynamics(&q[k], &qd[k], &tau[k])` for every `k`, the same to the last bit, [`LANES`] states at a time.
+///
+/// # Errors
+/// [`LengthMismatch`] if a slice has not as many states as `q`; nothing is written then.
+pub fn forward_dynamics_batch(
+    q: &[[f64; DOF]],
+    qd: &[[f64; DOF]],
+    tau: &[[f64; DOF]],
+    qdd: &mut [[f64; DOF]],
+) -> Result<(), LengthMismatch> {
+    LengthMismatch::check(
+        q.len(),
+        &[("qd", qd.len()), ("tau", tau.len()), ("qdd", qdd.len())],
+    )?;
+    for start in (0..q.len()).step_by(LANES) {
+        let values = forward_dynamics_lanes(
+            &lanes::gather(q, start),
+            &lanes::gather(qd, start),
+            &lanes::gather(tau, start),
+        );
+        lanes::scatter(&values, qdd, start);
+    }
+    Ok(())
 }
 
 /// Kinetic energy `½ q̇ᵀ M(q) q̇`, J, armature included.

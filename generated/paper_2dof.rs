@@ -9,6 +9,7 @@
 // Names: `s1`, `c1` are sin q1, cos q1; `c12` is cos(q1 + q2), `s2m3` sin(q2 − q3), `c2x1` cos(2 q1),
 // `c12m3p4` cos(q1 + q2 − q3 + q4) (`m` minus, `p` plus); `t1`, `t2`, … are subexpressions used twice or more.
 
+use eomgen_runtime::lanes::{self, LengthMismatch};
 use eomgen_runtime::{Dynamics, Kinematics, Pose2};
 use eomgen_runtime::Real;
 
@@ -17,6 +18,13 @@ pub const DOF: usize = 2;
 
 /// Number of DH rows, fixed rows included.
 pub const ROWS: usize = 2;
+
+/// States per step of the batch functions (`*_batch`): the lanes of [`Lanes`], as
+/// many as a 256-bit vector register holds.
+pub const LANES: usize = 4;
+
+/// [`LANES`] values side by side, what the batch functions compute in.
+type Lanes = lanes::Lanes<f64, LANES>;
 
 /// The tool frame's planar pose in the base frame: `x`, `y` in m, `phi` in rad.
 ///
@@ -99,6 +107,35 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     [[m11, m12], [m12, 0.000_098_329_440_000_000_02]]
 }
 
+/// [`mass_matrix`] on [`LANES`] states at once, lane by lane.
+///
+/// Arguments are per joint, in the units given at [`DOF`].
+#[must_use]
+fn mass_matrix_lanes(q: &[Lanes; DOF]) -> [[Lanes; DOF]; DOF] {
+    let c2 = Real::cos(q[1]);
+    let m11: Lanes = Lanes::splat(0.000_290_518_800_000_000_03) * c2
+        + Lanes::splat(0.000_486_297_106_666_666_7);
+    let m12: Lanes = Lanes::splat(0.000_145_259_400_000_000_01) * c2
+        + Lanes::splat(0.000_098_329_440_000_000_02);
+    [[m11, m12], [m12, Lanes::splat(0.000_098_329_440_000_000_02)]]
+}
+
+/// [`mass_matrix`] at many states: `m[k] = mass_matrix(&q[k])` for every `k`, the same to the last bit, [`LANES`] states at a time.
+///
+/// # Errors
+/// [`LengthMismatch`] if a slice has not as many states as `q`; nothing is written then.
+pub fn mass_matrix_batch(
+    q: &[[f64; DOF]],
+    m: &mut [[[f64; DOF]; DOF]],
+) -> Result<(), LengthMismatch> {
+    LengthMismatch::check(q.len(), &[("m", m.len())])?;
+    for start in (0..q.len()).step_by(LANES) {
+        let values = mass_matrix_lanes(&lanes::gather(q, start));
+        lanes::scatter(&values, m, start);
+    }
+    Ok(())
+}
+
 /// The Coriolis matrix `C(q, q̇)` from the Christoffel symbols of `M`, so that `Ṁ − 2C` is skew-symmetric.
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
@@ -166,6 +203,58 @@ pub fn inverse_dynamics(
     ]
 }
 
+/// [`inverse_dynamics`] on [`LANES`] states at once, lane by lane.
+///
+/// Arguments are per joint, in the units given at [`DOF`].
+#[must_use]
+fn inverse_dynamics_lanes(
+    q: &[Lanes; DOF],
+    qd: &[Lanes; DOF],
+    qdd: &[Lanes; DOF],
+) -> [Lanes; DOF] {
+    let ([s1, s2], [c1, c2]) = Real::sin_cos_array([q[0], q[1]]);
+    let cqd1: Lanes = s2 * qd[1]
+        * (-Lanes::splat(0.000_290_518_800_000_000_03) * qd[0]
+            - Lanes::splat(0.000_145_259_400_000_000_01) * qd[1]);
+    let cqd2: Lanes = Lanes::splat(0.000_145_259_400_000_000_01) * s2 * qd[0] * qd[0];
+    let c12: Lanes = c1 * c2 - s1 * s2;
+    let g2: Lanes = Lanes::splat(0.010_961_497_800_000_001) * c12;
+    let g1: Lanes = Lanes::splat(0.033_119_541) * c1 + g2;
+    let m11: Lanes = Lanes::splat(0.000_290_518_800_000_000_03) * c2
+        + Lanes::splat(0.000_486_297_106_666_666_7);
+    let m12: Lanes = Lanes::splat(0.000_145_259_400_000_000_01) * c2
+        + Lanes::splat(0.000_098_329_440_000_000_02);
+    [
+        cqd1 + g1 + qdd[0] * m11 + qdd[1] * m12,
+        cqd2 + g2 + qdd[0] * m12 + Lanes::splat(0.000_098_329_440_000_000_02) * qdd[1],
+    ]
+}
+
+/// [`inverse_dynamics`] at many states: `tau[k] = inverse_dynamics(&q[k], &qd[k], &qdd[k])` for every `k`, the same to the last bit, [`LANES`] states at a time.
+///
+/// # Errors
+/// [`LengthMismatch`] if a slice has not as many states as `q`; nothing is written then.
+pub fn inverse_dynamics_batch(
+    q: &[[f64; DOF]],
+    qd: &[[f64; DOF]],
+    qdd: &[[f64; DOF]],
+    tau: &mut [[f64; DOF]],
+) -> Result<(), LengthMismatch> {
+    LengthMismatch::check(
+        q.len(),
+        &[("qd", qd.len()), ("qdd", qdd.len()), ("tau", tau.len())],
+    )?;
+    for start in (0..q.len()).step_by(LANES) {
+        let values = inverse_dynamics_lanes(
+            &lanes::gather(q, start),
+            &lanes::gather(qd, start),
+            &lanes::gather(qdd, start),
+        );
+        lanes::scatter(&values, tau, start);
+    }
+    Ok(())
+}
+
 /// Joint accelerations under torques: solves `M(q) q̈ = τ − C(q, q̇) q̇ − g(q) − friction(q̇)` by an unrolled
 /// `LDLᵀ` factorisation of `M`. `M` is positive definite for every valid description (each joint moves a body
 /// with mass or inertia, or has armature), so the pivots `d` are positive and the divisions safe.
@@ -197,6 +286,63 @@ pub fn forward_dynamics(
     let qdd2: f64 = inv_d2 * z2;
     let qdd1: f64 = inv_d1 * z1 - l21 * qdd2;
     [qdd1, qdd2]
+}
+
+/// [`forward_dynamics`] on [`LANES`] states at once, lane by lane.
+///
+/// Arguments are per joint, in the units given at [`DOF`].
+#[must_use]
+fn forward_dynamics_lanes(
+    q: &[Lanes; DOF],
+    qd: &[Lanes; DOF],
+    tau: &[Lanes; DOF],
+) -> [Lanes; DOF] {
+    let ([s1, s2], [c1, c2]) = Real::sin_cos_array([q[0], q[1]]);
+    let m11: Lanes = Lanes::splat(0.000_290_518_800_000_000_03) * c2
+        + Lanes::splat(0.000_486_297_106_666_666_7);
+    let m12: Lanes = Lanes::splat(0.000_145_259_400_000_000_01) * c2
+        + Lanes::splat(0.000_098_329_440_000_000_02);
+    let cqd1: Lanes = s2 * qd[1]
+        * (-Lanes::splat(0.000_290_518_800_000_000_03) * qd[0]
+            - Lanes::splat(0.000_145_259_400_000_000_01) * qd[1]);
+    let cqd2: Lanes = Lanes::splat(0.000_145_259_400_000_000_01) * s2 * qd[0] * qd[0];
+    let c12: Lanes = c1 * c2 - s1 * s2;
+    let g2: Lanes = Lanes::splat(0.010_961_497_800_000_001) * c12;
+    let g1: Lanes = Lanes::splat(0.033_119_541) * c1 + g2;
+    let inv_d1: Lanes = Lanes::splat(1.0) / m11;
+    let l21: Lanes = m12 * inv_d1;
+    let d2: Lanes = Lanes::splat(0.000_098_329_440_000_000_02) - m11 * l21 * l21;
+    let inv_d2: Lanes = Lanes::splat(1.0) / d2;
+    let z1: Lanes = tau[0] - (cqd1 + g1);
+    let z2: Lanes = tau[1] - (cqd2 + g2) - l21 * z1;
+    let qdd2: Lanes = inv_d2 * z2;
+    let qdd1: Lanes = inv_d1 * z1 - l21 * qdd2;
+    [qdd1, qdd2]
+}
+
+/// [`forward_dynamics`] at many states: `qdd[k] = forward_dynamics(&q[k], &qd[k], &tau[k])` for every `k`, the same to the last bit, [`LANES`] states at a time.
+///
+/// # Errors
+/// [`LengthMismatch`] if a slice has not as many states as `q`; nothing is written then.
+pub fn forward_dynamics_batch(
+    q: &[[f64; DOF]],
+    qd: &[[f64; DOF]],
+    tau: &[[f64; DOF]],
+    qdd: &mut [[f64; DOF]],
+) -> Result<(), LengthMismatch> {
+    LengthMismatch::check(
+        q.len(),
+        &[("qd", qd.len()), ("tau", tau.len()), ("qdd", qdd.len())],
+    )?;
+    for start in (0..q.len()).step_by(LANES) {
+        let values = forward_dynamics_lanes(
+            &lanes::gather(q, start),
+            &lanes::gather(qd, start),
+            &lanes::gather(tau, start),
+        );
+        lanes::scatter(&values, qdd, start);
+    }
+    Ok(())
 }
 
 /// Kinetic energy `½ q̇ᵀ M(q) q̇`, J, armature included.

@@ -10,6 +10,7 @@
 // Names: `s1`, `c1` are sin q1, cos q1; `c12` is cos(q1 + q2), `s2m3` sin(q2 − q3), `c2x1` cos(2 q1),
 // `c12m3p4` cos(q1 + q2 − q3 + q4) (`m` minus, `p` plus); `t1`, `t2`, … are subexpressions used twice or more.
 
+use eomgen_runtime::lanes::{self, LengthMismatch};
 use eomgen_runtime::{Dynamics, Kinematics, Pose3};
 use eomgen_runtime::Real;
 
@@ -18,6 +19,13 @@ pub const DOF: usize = 3;
 
 /// Number of DH rows, fixed rows included.
 pub const ROWS: usize = 3;
+
+/// States per step of the batch functions (`*_batch`): the lanes of [`Lanes`], as
+/// many as a 256-bit vector register holds.
+pub const LANES: usize = 4;
+
+/// [`LANES`] values side by side, what the batch functions compute in.
+type Lanes = lanes::Lanes<f64, LANES>;
 
 /// The tool frame's pose in the base frame: `position` in m, `rotation` row-major (its columns are the
 /// tool frame's axes in the base frame).
@@ -180,6 +188,56 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
                 + c2 * (s3 * t3 + c3 * t4 + t6 + 0.000_102_444_293_333_333_34));
     let m23: f64 = 0.000_145_259_400_000_000_01 * c3 + 0.000_098_738_581_666_666_7;
     [[m11, 0.0, 0.0], [0.0, m22, m23], [0.0, m23, 0.000_098_738_581_666_666_7]]
+}
+
+/// [`mass_matrix`] on [`LANES`] states at once, lane by lane.
+///
+/// Arguments are per joint, in the units given at [`DOF`].
+#[must_use]
+fn mass_matrix_lanes(q: &[Lanes; DOF]) -> [[Lanes; DOF]; DOF] {
+    let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
+    let t1: Lanes = Lanes::splat(0.000_000_818_283_333_333_333_3) * c3;
+    let t2: Lanes = Lanes::splat(0.000_098_738_581_666_666_7) * s3;
+    let t3: Lanes = Lanes::splat(0.000_000_818_283_333_333_333_3) * s3;
+    let t4: Lanes = Lanes::splat(0.000_098_738_581_666_666_7) * c3;
+    let t5: Lanes = Lanes::splat(0.000_290_518_800_000_000_03) * c3;
+    let t6: Lanes = t5 + Lanes::splat(0.000_286_117_000_000_000_07);
+    let t7: Lanes = -Lanes::splat(0.000_145_259_400_000_000_01) * s3;
+    let m22: Lanes = t6 + Lanes::splat(0.000_098_738_581_666_666_7)
+        + Lanes::splat(0.000_102_444_293_333_333_34);
+    let m11: Lanes = s2
+        * (s2
+            * (c3 * t1 + s3 * t2 + t6 - t5 - Lanes::splat(0.000_286_117)
+                + Lanes::splat(0.000_001_187_253_333_333_333_4))
+            + c2 * (c3 * t3 - s3 * t4 + t7))
+        + c2
+            * (s2 * (s3 * t1 - c3 * t2 + t7)
+                + c2
+                    * (s3 * t3 + c3 * t4 + t6
+                        + Lanes::splat(0.000_102_444_293_333_333_34)));
+    let m23: Lanes = Lanes::splat(0.000_145_259_400_000_000_01) * c3
+        + Lanes::splat(0.000_098_738_581_666_666_7);
+    [
+        [m11, Lanes::splat(0.0), Lanes::splat(0.0)],
+        [Lanes::splat(0.0), m22, m23],
+        [Lanes::splat(0.0), m23, Lanes::splat(0.000_098_738_581_666_666_7)],
+    ]
+}
+
+/// [`mass_matrix`] at many states: `m[k] = mass_matrix(&q[k])` for every `k`, the same to the last bit, [`LANES`] states at a time.
+///
+/// # Errors
+/// [`LengthMismatch`] if a slice has not as many states as `q`; nothing is written then.
+pub fn mass_matrix_batch(
+    q: &[[f64; DOF]],
+    m: &mut [[[f64; DOF]; DOF]],
+) -> Result<(), LengthMismatch> {
+    LengthMismatch::check(q.len(), &[("m", m.len())])?;
+    for start in (0..q.len()).step_by(LANES) {
+        let values = mass_matrix_lanes(&lanes::gather(q, start));
+        lanes::scatter(&values, m, start);
+    }
+    Ok(())
 }
 
 /// The Coriolis matrix `C(q, q̇)` from the Christoffel symbols of `M`, so that `Ṁ − 2C` is skew-symmetric.
@@ -372,6 +430,102 @@ pub fn inverse_dynamics(
     [n1y, n1z, tau3]
 }
 
+/// [`inverse_dynamics`] on [`LANES`] states at once, lane by lane.
+///
+/// Arguments are per joint, in the units given at [`DOF`].
+#[must_use]
+#[allow(
+    clippy::similar_names,
+    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
+)]
+fn inverse_dynamics_lanes(
+    q: &[Lanes; DOF],
+    qd: &[Lanes; DOF],
+    qdd: &[Lanes; DOF],
+) -> [Lanes; DOF] {
+    let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
+    let w2x: Lanes = s2 * qd[0];
+    let w2y: Lanes = c2 * qd[0];
+    let t1: Lanes = qd[1] * w2x;
+    let dw2x: Lanes = s2 * qdd[0] + qd[1] * w2y;
+    let dw2y: Lanes = c2 * qdd[0] - t1;
+    let t2: Lanes = qdd[1] + w2x * w2y;
+    let t3: Lanes = t1 - dw2y;
+    let a2x: Lanes = Lanes::splat(9.81) * s2
+        - Lanes::splat(0.13) * (w2y * w2y + qd[1] * qd[1]);
+    let a2y: Lanes = Lanes::splat(9.81) * c2 + Lanes::splat(0.13) * t2;
+    let a2z: Lanes = Lanes::splat(0.13) * t3;
+    let w3x: Lanes = c3 * w2x + s3 * w2y;
+    let w3y: Lanes = c3 * w2y - s3 * w2x;
+    let w3z: Lanes = qd[1] + qd[2];
+    let dw3x: Lanes = c3 * dw2x + s3 * dw2y + qd[2] * w3y;
+    let dw3y: Lanes = c3 * dw2y - s3 * dw2x - qd[2] * w3x;
+    let dw3z: Lanes = qdd[1] + qdd[2];
+    let t4: Lanes = w3y * w3y + w3z * w3z;
+    let t5: Lanes = dw3z + w3x * w3y;
+    let t6: Lanes = w3x * w3z - dw3y;
+    let a3x: Lanes = c3 * a2x + s3 * a2y - Lanes::splat(0.132) * t4;
+    let a3y: Lanes = c3 * a2y - s3 * a2x + Lanes::splat(0.132) * t5;
+    let a3z: Lanes = a2z + Lanes::splat(0.132) * t6;
+    let t7: Lanes = a3y - Lanes::splat(0.066) * t5;
+    let t8: Lanes = a3z - Lanes::splat(0.066) * t6;
+    let f3x: Lanes = Lanes::splat(0.01693) * (a3x + Lanes::splat(0.066) * t4);
+    let f3y: Lanes = Lanes::splat(0.01693) * t7;
+    let f3z: Lanes = Lanes::splat(0.01693) * t8;
+    let t9: Lanes = Lanes::splat(0.000_000_818_283_333_333_333_3) * w3x;
+    let t10: Lanes = Lanes::splat(0.000_024_991_501_666_666_682) * w3y;
+    let t11: Lanes = Lanes::splat(0.000_024_991_501_666_666_682) * w3z;
+    let n3x: Lanes = Lanes::splat(0.000_000_818_283_333_333_333_3) * dw3x + w3y * t11
+        - w3z * t10;
+    let n3y: Lanes = Lanes::splat(0.000_024_991_501_666_666_682) * dw3y + w3z * t9
+        - w3x * t11 + Lanes::splat(0.001_117_38) * t8;
+    let n3z: Lanes = Lanes::splat(0.000_024_991_501_666_666_682) * dw3z + w3x * t10
+        - w3y * t9 - Lanes::splat(0.001_117_38) * t7;
+    let t12: Lanes = n3y - Lanes::splat(0.002_234_76) * t8;
+    let tau3: Lanes = n3z + Lanes::splat(0.002_234_76) * t7;
+    let t13: Lanes = a2y - Lanes::splat(0.065) * t2;
+    let t14: Lanes = Lanes::splat(0.000_001_187_253_333_333_333_4) * w2x;
+    let t15: Lanes = Lanes::splat(0.000_026_056_293_333_333_34) * w2y;
+    let t16: Lanes = Lanes::splat(0.000_026_056_293_333_333_34) * qd[1];
+    let f2y: Lanes = s3 * f3x + c3 * f3y + Lanes::splat(0.01808) * t13;
+    let f2z: Lanes = f3z + Lanes::splat(0.001_175_2) * t3;
+    let n2x: Lanes = c3 * n3x - s3 * t12
+        + Lanes::splat(0.000_001_187_253_333_333_333_4) * dw2x + w2y * t16 - qd[1] * t15;
+    let n2y: Lanes = s3 * n3x + c3 * t12
+        + Lanes::splat(0.000_026_056_293_333_333_34) * dw2y + qd[1] * t14 - w2x * t16
+        + Lanes::splat(0.000_076_388) * t3;
+    let n2z: Lanes = tau3 + Lanes::splat(0.000_026_056_293_333_333_34) * qdd[1]
+        + w2x * t15 - w2y * t14 - Lanes::splat(0.001_175_2) * t13;
+    let n1z: Lanes = n2z + Lanes::splat(0.13) * f2y;
+    let n1y: Lanes = s2 * n2x + c2 * (n2y - Lanes::splat(0.13) * f2z);
+    [n1y, n1z, tau3]
+}
+
+/// [`inverse_dynamics`] at many states: `tau[k] = inverse_dynamics(&q[k], &qd[k], &qdd[k])` for every `k`, the same to the last bit, [`LANES`] states at a time.
+///
+/// # Errors
+/// [`LengthMismatch`] if a slice has not as many states as `q`; nothing is written then.
+pub fn inverse_dynamics_batch(
+    q: &[[f64; DOF]],
+    qd: &[[f64; DOF]],
+    qdd: &[[f64; DOF]],
+    tau: &mut [[f64; DOF]],
+) -> Result<(), LengthMismatch> {
+    LengthMismatch::check(
+        q.len(),
+        &[("qd", qd.len()), ("qdd", qdd.len()), ("tau", tau.len())],
+    )?;
+    for start in (0..q.len()).step_by(LANES) {
+        let values = inverse_dynamics_lanes(
+            &lanes::gather(q, start),
+            &lanes::gather(qd, start),
+            &lanes::gather(qdd, start),
+        );
+        lanes::scatter(&values, tau, start);
+    }
+    Ok(())
+}
+
 /// Joint accelerations under torques: solves `M(q) q̈ = τ − C(q, q̇) q̇ − g(q) − friction(q̇)` by an unrolled
 /// `LDLᵀ` factorisation of `M`. `M` is positive definite for every valid description (each joint moves a body
 /// with mass or inertia, or has armature), so the pivots `d` are positive and the divisions safe.
@@ -466,6 +620,129 @@ pub fn forward_dynamics(
     let qdd2: f64 = inv_d2 * z2 - l32 * qdd3;
     let qdd1: f64 = inv_d1 * z1;
     [qdd1, qdd2, qdd3]
+}
+
+/// [`forward_dynamics`] on [`LANES`] states at once, lane by lane.
+///
+/// Arguments are per joint, in the units given at [`DOF`].
+#[must_use]
+#[allow(
+    clippy::similar_names,
+    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
+)]
+fn forward_dynamics_lanes(
+    q: &[Lanes; DOF],
+    qd: &[Lanes; DOF],
+    tau: &[Lanes; DOF],
+) -> [Lanes; DOF] {
+    let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
+    let t1: Lanes = Lanes::splat(0.000_000_818_283_333_333_333_3) * c3;
+    let t2: Lanes = Lanes::splat(0.000_098_738_581_666_666_7) * s3;
+    let t3: Lanes = Lanes::splat(0.000_000_818_283_333_333_333_3) * s3;
+    let t4: Lanes = Lanes::splat(0.000_098_738_581_666_666_7) * c3;
+    let t5: Lanes = Lanes::splat(0.000_290_518_800_000_000_03) * c3;
+    let t6: Lanes = t5 + Lanes::splat(0.000_286_117_000_000_000_07);
+    let t7: Lanes = -Lanes::splat(0.000_145_259_400_000_000_01) * s3;
+    let m22: Lanes = t6 + Lanes::splat(0.000_098_738_581_666_666_7)
+        + Lanes::splat(0.000_102_444_293_333_333_34);
+    let m11: Lanes = s2
+        * (s2
+            * (c3 * t1 + s3 * t2 + t6 - t5 - Lanes::splat(0.000_286_117)
+                + Lanes::splat(0.000_001_187_253_333_333_333_4))
+            + c2 * (c3 * t3 - s3 * t4 + t7))
+        + c2
+            * (s2 * (s3 * t1 - c3 * t2 + t7)
+                + c2
+                    * (s3 * t3 + c3 * t4 + t6
+                        + Lanes::splat(0.000_102_444_293_333_333_34)));
+    let m23: Lanes = Lanes::splat(0.000_145_259_400_000_000_01) * c3
+        + Lanes::splat(0.000_098_738_581_666_666_7);
+    let w2x: Lanes = s2 * qd[0];
+    let w2y: Lanes = c2 * qd[0];
+    let dw2x: Lanes = qd[1] * w2y;
+    let t8: Lanes = qd[1] * w2x;
+    let t9: Lanes = w2x * w2y;
+    let a2x: Lanes = Lanes::splat(9.81) * s2
+        - Lanes::splat(0.13) * (w2y * w2y + qd[1] * qd[1]);
+    let a2y: Lanes = Lanes::splat(9.81) * c2 + Lanes::splat(0.13) * t9;
+    let a2z: Lanes = Lanes::splat(0.26) * t8;
+    let w3x: Lanes = c3 * w2x + s3 * w2y;
+    let w3y: Lanes = c3 * w2y - s3 * w2x;
+    let w3z: Lanes = qd[1] + qd[2];
+    let dw3x: Lanes = c3 * dw2x - s3 * t8 + qd[2] * w3y;
+    let dw3y: Lanes = -s3 * dw2x - c3 * t8 - qd[2] * w3x;
+    let t10: Lanes = w3y * w3y + w3z * w3z;
+    let t11: Lanes = w3x * w3y;
+    let t12: Lanes = w3x * w3z - dw3y;
+    let a3x: Lanes = c3 * a2x + s3 * a2y - Lanes::splat(0.132) * t10;
+    let a3y: Lanes = c3 * a2y - s3 * a2x + Lanes::splat(0.132) * t11;
+    let a3z: Lanes = a2z + Lanes::splat(0.132) * t12;
+    let t13: Lanes = a3y - Lanes::splat(0.066) * t11;
+    let t14: Lanes = a3z - Lanes::splat(0.066) * t12;
+    let f3x: Lanes = Lanes::splat(0.01693) * (a3x + Lanes::splat(0.066) * t10);
+    let f3y: Lanes = Lanes::splat(0.01693) * t13;
+    let f3z: Lanes = Lanes::splat(0.01693) * t14;
+    let t15: Lanes = Lanes::splat(0.000_000_818_283_333_333_333_3) * w3x;
+    let t16: Lanes = Lanes::splat(0.000_024_991_501_666_666_682) * w3y;
+    let t17: Lanes = Lanes::splat(0.000_024_991_501_666_666_682) * w3z;
+    let n3x: Lanes = Lanes::splat(0.000_000_818_283_333_333_333_3) * dw3x + w3y * t17
+        - w3z * t16;
+    let n3y: Lanes = Lanes::splat(0.000_024_991_501_666_666_682) * dw3y + w3z * t15
+        - w3x * t17 + Lanes::splat(0.001_117_38) * t14;
+    let n3z: Lanes = w3x * t16 - w3y * t15 - Lanes::splat(0.001_117_38) * t13;
+    let t18: Lanes = n3y - Lanes::splat(0.002_234_76) * t14;
+    let tau3: Lanes = n3z + Lanes::splat(0.002_234_76) * t13;
+    let t19: Lanes = a2y - Lanes::splat(0.065) * t9;
+    let t20: Lanes = Lanes::splat(0.000_001_187_253_333_333_333_4) * w2x;
+    let t21: Lanes = Lanes::splat(0.000_026_056_293_333_333_34) * w2y;
+    let t22: Lanes = Lanes::splat(0.000_026_056_293_333_333_34) * qd[1];
+    let f2y: Lanes = s3 * f3x + c3 * f3y + Lanes::splat(0.01808) * t19;
+    let f2z: Lanes = f3z + Lanes::splat(0.002_350_4) * t8;
+    let n2x: Lanes = c3 * n3x - s3 * t18
+        + Lanes::splat(0.000_001_187_253_333_333_333_4) * dw2x + w2y * t22 - qd[1] * t21;
+    let n2y: Lanes = s3 * n3x + c3 * t18 + qd[1] * t20 - w2x * t22
+        - Lanes::splat(0.000_026_056_293_333_333_34) * t8
+        + Lanes::splat(0.000_152_776) * t8;
+    let n2z: Lanes = tau3 + w2x * t21 - w2y * t20 - Lanes::splat(0.001_175_2) * t19;
+    let n1z: Lanes = n2z + Lanes::splat(0.13) * f2y;
+    let n1y: Lanes = s2 * n2x + c2 * (n2y - Lanes::splat(0.13) * f2z);
+    let inv_d1: Lanes = Lanes::splat(1.0) / m11;
+    let inv_d2: Lanes = Lanes::splat(1.0) / m22;
+    let l32: Lanes = m23 * inv_d2;
+    let d3: Lanes = Lanes::splat(0.000_098_738_581_666_666_7) - m22 * l32 * l32;
+    let inv_d3: Lanes = Lanes::splat(1.0) / d3;
+    let z1: Lanes = tau[0] - n1y;
+    let z2: Lanes = tau[1] - n1z;
+    let z3: Lanes = tau[2] - tau3 - l32 * z2;
+    let qdd3: Lanes = inv_d3 * z3;
+    let qdd2: Lanes = inv_d2 * z2 - l32 * qdd3;
+    let qdd1: Lanes = inv_d1 * z1;
+    [qdd1, qdd2, qdd3]
+}
+
+/// [`forward_dynamics`] at many states: `qdd[k] = forward_dynamics(&q[k], &qd[k], &tau[k])` for every `k`, the same to the last bit, [`LANES`] states at a time.
+///
+/// # Errors
+/// [`LengthMismatch`] if a slice has not as many states as `q`; nothing is written then.
+pub fn forward_dynamics_batch(
+    q: &[[f64; DOF]],
+    qd: &[[f64; DOF]],
+    tau: &[[f64; DOF]],
+    qdd: &mut [[f64; DOF]],
+) -> Result<(), LengthMismatch> {
+    LengthMismatch::check(
+        q.len(),
+        &[("qd", qd.len()), ("tau", tau.len()), ("qdd", qdd.len())],
+    )?;
+    for start in (0..q.len()).step_by(LANES) {
+        let values = forward_dynamics_lanes(
+            &lanes::gather(q, start),
+            &lanes::gather(qd, start),
+            &lanes::gather(tau, start),
+        );
+        lanes::scatter(&values, qdd, start);
+    }
+    Ok(())
 }
 
 /// Kinetic energy `½ q̇ᵀ M(q) q̇`, J, armature included.

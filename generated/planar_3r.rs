@@ -11,6 +11,7 @@
 // Names: `s1`, `c1` are sin q1, cos q1; `c12` is cos(q1 + q2), `s2m3` sin(q2 − q3), `c2x1` cos(2 q1),
 // `c12m3p4` cos(q1 + q2 − q3 + q4) (`m` minus, `p` plus); `t1`, `t2`, … are subexpressions used twice or more.
 
+use eomgen_runtime::lanes::{self, LengthMismatch};
 use eomgen_runtime::{Dynamics, Kinematics, Pose2};
 use eomgen_runtime::Real;
 
@@ -19,6 +20,13 @@ pub const DOF: usize = 3;
 
 /// Number of DH rows, fixed rows included.
 pub const ROWS: usize = 4;
+
+/// States per step of the batch functions (`*_batch`): the lanes of [`Lanes`], as
+/// many as a 256-bit vector register holds.
+pub const LANES: usize = 4;
+
+/// [`LANES`] values side by side, what the batch functions compute in.
+type Lanes = lanes::Lanes<f64, LANES>;
 
 /// The tool frame's planar pose in the base frame: `x`, `y` in m, `phi` in rad.
 ///
@@ -129,6 +137,46 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let m22: f64 = t1 + 0.359_320_830_000_000_04;
     let m23: f64 = t3 + 0.063_008_329_999_999_99;
     [[m11, m12, m13], [m12, m22, m23], [m13, m23, 0.068_008_329_999_999_99]]
+}
+
+/// [`mass_matrix`] on [`LANES`] states at once, lane by lane.
+///
+/// Arguments are per joint, in the units given at [`DOF`].
+#[must_use]
+fn mass_matrix_lanes(q: &[Lanes; DOF]) -> [[Lanes; DOF]; DOF] {
+    let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
+    let t1: Lanes = Lanes::splat(0.1992) * c3;
+    let c23: Lanes = c2 * c3 - s2 * s3;
+    let m11: Lanes = t1 + Lanes::splat(0.820_000_000_000_000_1) * c2
+        + Lanes::splat(0.249) * c23 + Lanes::splat(1.228_404_130_000_000_1);
+    let t2: Lanes = Lanes::splat(0.1245) * c23;
+    let m12: Lanes = t1 + Lanes::splat(0.410_000_000_000_000_03) * c2 + t2
+        + Lanes::splat(0.351_320_830_000_000_03);
+    let t3: Lanes = Lanes::splat(0.0996) * c3;
+    let m13: Lanes = t2 + t3 + Lanes::splat(0.063_008_329_999_999_99);
+    let m22: Lanes = t1 + Lanes::splat(0.359_320_830_000_000_04);
+    let m23: Lanes = t3 + Lanes::splat(0.063_008_329_999_999_99);
+    [
+        [m11, m12, m13],
+        [m12, m22, m23],
+        [m13, m23, Lanes::splat(0.068_008_329_999_999_99)],
+    ]
+}
+
+/// [`mass_matrix`] at many states: `m[k] = mass_matrix(&q[k])` for every `k`, the same to the last bit, [`LANES`] states at a time.
+///
+/// # Errors
+/// [`LengthMismatch`] if a slice has not as many states as `q`; nothing is written then.
+pub fn mass_matrix_batch(
+    q: &[[f64; DOF]],
+    m: &mut [[[f64; DOF]; DOF]],
+) -> Result<(), LengthMismatch> {
+    LengthMismatch::check(q.len(), &[("m", m.len())])?;
+    for start in (0..q.len()).step_by(LANES) {
+        let values = mass_matrix_lanes(&lanes::gather(q, start));
+        lanes::scatter(&values, m, start);
+    }
+    Ok(())
 }
 
 /// The Coriolis matrix `C(q, q̇)` from the Christoffel symbols of `M`, so that `Ṁ − 2C` is skew-symmetric.
@@ -256,6 +304,87 @@ pub fn inverse_dynamics(
     [tau1, tau2, tau3]
 }
 
+/// [`inverse_dynamics`] on [`LANES`] states at once, lane by lane.
+///
+/// Arguments are per joint, in the units given at [`DOF`].
+#[must_use]
+fn inverse_dynamics_lanes(
+    q: &[Lanes; DOF],
+    qd: &[Lanes; DOF],
+    qdd: &[Lanes; DOF],
+) -> [Lanes; DOF] {
+    let ([s1, s2, s3], [c1, c2, c3]) = Real::sin_cos_array([q[0], q[1], q[2]]);
+    let a1x: Lanes = Lanes::splat(9.81) * s1;
+    let a1y: Lanes = Lanes::splat(9.81) * c1;
+    let t1: Lanes = a1x - Lanes::splat(0.5) * qd[0] * qd[0];
+    let t2: Lanes = a1y + Lanes::splat(0.5) * qdd[0];
+    let w2z: Lanes = qd[0] + qd[1];
+    let dw2z: Lanes = qdd[0] + qdd[1];
+    let a2x: Lanes = c2 * t1 + s2 * t2;
+    let a2y: Lanes = c2 * t2 - s2 * t1;
+    let t3: Lanes = w2z * w2z;
+    let t4: Lanes = a2x - Lanes::splat(0.4) * t3;
+    let t5: Lanes = a2y + Lanes::splat(0.4) * dw2z;
+    let w3z: Lanes = qd[2] + w2z;
+    let dw3z: Lanes = qdd[2] + dw2z;
+    let a3x: Lanes = c3 * t4 + s3 * t5;
+    let a3y: Lanes = c3 * t5 - s3 * t4;
+    let t6: Lanes = w3z * w3z;
+    let a4x: Lanes = a3x - Lanes::splat(0.3) * t6;
+    let a4y: Lanes = a3y + Lanes::splat(0.3) * dw3z;
+    let t7: Lanes = a4y + Lanes::splat(0.03) * dw3z;
+    let f4x: Lanes = Lanes::splat(0.3) * (a4x - Lanes::splat(0.03) * t6);
+    let f4y: Lanes = Lanes::splat(0.3) * t7;
+    let n4z: Lanes = Lanes::splat(0.00013) * dw3z + Lanes::splat(0.009) * t7;
+    let t8: Lanes = a3y + Lanes::splat(0.15) * dw3z;
+    let f3x: Lanes = f4x + a3x - Lanes::splat(0.15) * t6;
+    let f3y: Lanes = f4y + t8;
+    let n3z: Lanes = n4z + Lanes::splat(0.09) * t7 + Lanes::splat(0.007_708_33) * dw3z
+        + Lanes::splat(0.15) * t8;
+    let t9: Lanes = s3 * f3x + c3 * f3y;
+    let t10: Lanes = a2y + Lanes::splat(0.2) * dw2z;
+    let f2x: Lanes = c3 * f3x - s3 * f3y
+        + Lanes::splat(1.5) * (a2x - Lanes::splat(0.2) * t3);
+    let f2y: Lanes = t9 + Lanes::splat(1.5) * t10;
+    let n2z: Lanes = n3z + Lanes::splat(0.4) * t9 + Lanes::splat(0.020_312_5) * dw2z
+        + Lanes::splat(0.300_000_000_000_000_04) * t10;
+    let n1z: Lanes = n2z + Lanes::splat(0.5) * (s2 * f2x + c2 * f2y)
+        + Lanes::splat(0.042_083_3) * qdd[0]
+        + Lanes::splat(0.5) * (a1y + Lanes::splat(0.25) * qdd[0]);
+    let tau1: Lanes = Lanes::splat(0.05) * qd[0]
+        + Lanes::splat(0.1) * Real::signum0(qd[0]) + n1z + Lanes::splat(0.01) * qdd[0];
+    let tau2: Lanes = Lanes::splat(0.04) * qd[1]
+        + Lanes::splat(0.08) * Real::signum0(qd[1]) + n2z + Lanes::splat(0.008) * qdd[1];
+    let tau3: Lanes = Lanes::splat(0.03) * qd[2]
+        + Lanes::splat(0.05) * Real::signum0(qd[2]) + n3z + Lanes::splat(0.005) * qdd[2];
+    [tau1, tau2, tau3]
+}
+
+/// [`inverse_dynamics`] at many states: `tau[k] = inverse_dynamics(&q[k], &qd[k], &qdd[k])` for every `k`, the same to the last bit, [`LANES`] states at a time.
+///
+/// # Errors
+/// [`LengthMismatch`] if a slice has not as many states as `q`; nothing is written then.
+pub fn inverse_dynamics_batch(
+    q: &[[f64; DOF]],
+    qd: &[[f64; DOF]],
+    qdd: &[[f64; DOF]],
+    tau: &mut [[f64; DOF]],
+) -> Result<(), LengthMismatch> {
+    LengthMismatch::check(
+        q.len(),
+        &[("qd", qd.len()), ("qdd", qdd.len()), ("tau", tau.len())],
+    )?;
+    for start in (0..q.len()).step_by(LANES) {
+        let values = inverse_dynamics_lanes(
+            &lanes::gather(q, start),
+            &lanes::gather(qd, start),
+            &lanes::gather(qdd, start),
+        );
+        lanes::scatter(&values, tau, start);
+    }
+    Ok(())
+}
+
 /// Joint accelerations under torques: solves `M(q) q̈ = τ − C(q, q̇) q̇ − g(q) − friction(q̇)` by an unrolled
 /// `LDLᵀ` factorisation of `M`. `M` is positive definite for every valid description (each joint moves a body
 /// with mass or inertia, or has armature), so the pivots `d` are positive and the divisions safe.
@@ -320,6 +449,101 @@ pub fn forward_dynamics(
     let qdd2: f64 = inv_d2 * z2 - l32 * qdd3;
     let qdd1: f64 = inv_d1 * z1 - l21 * qdd2 - l31 * qdd3;
     [qdd1, qdd2, qdd3]
+}
+
+/// [`forward_dynamics`] on [`LANES`] states at once, lane by lane.
+///
+/// Arguments are per joint, in the units given at [`DOF`].
+#[must_use]
+fn forward_dynamics_lanes(
+    q: &[Lanes; DOF],
+    qd: &[Lanes; DOF],
+    tau: &[Lanes; DOF],
+) -> [Lanes; DOF] {
+    let ([s1, s2, s3], [c1, c2, c3]) = Real::sin_cos_array([q[0], q[1], q[2]]);
+    let t1: Lanes = Lanes::splat(0.1992) * c3;
+    let c23: Lanes = c2 * c3 - s2 * s3;
+    let m11: Lanes = t1 + Lanes::splat(0.820_000_000_000_000_1) * c2
+        + Lanes::splat(0.249) * c23 + Lanes::splat(1.228_404_130_000_000_1);
+    let t2: Lanes = Lanes::splat(0.1245) * c23;
+    let m12: Lanes = t1 + Lanes::splat(0.410_000_000_000_000_03) * c2 + t2
+        + Lanes::splat(0.351_320_830_000_000_03);
+    let t3: Lanes = Lanes::splat(0.0996) * c3;
+    let m13: Lanes = t2 + t3 + Lanes::splat(0.063_008_329_999_999_99);
+    let m22: Lanes = t1 + Lanes::splat(0.359_320_830_000_000_04);
+    let m23: Lanes = t3 + Lanes::splat(0.063_008_329_999_999_99);
+    let a1x: Lanes = Lanes::splat(9.81) * s1;
+    let a1y: Lanes = Lanes::splat(9.81) * c1;
+    let t4: Lanes = a1x - Lanes::splat(0.5) * qd[0] * qd[0];
+    let w2z: Lanes = qd[0] + qd[1];
+    let a2x: Lanes = c2 * t4 + s2 * a1y;
+    let a2y: Lanes = c2 * a1y - s2 * t4;
+    let t5: Lanes = w2z * w2z;
+    let t6: Lanes = a2x - Lanes::splat(0.4) * t5;
+    let w3z: Lanes = qd[2] + w2z;
+    let a3x: Lanes = c3 * t6 + s3 * a2y;
+    let a3y: Lanes = c3 * a2y - s3 * t6;
+    let t7: Lanes = w3z * w3z;
+    let a4x: Lanes = a3x - Lanes::splat(0.3) * t7;
+    let f4x: Lanes = Lanes::splat(0.3) * (a4x - Lanes::splat(0.03) * t7);
+    let f3x: Lanes = f4x + a3x - Lanes::splat(0.15) * t7;
+    let f3y: Lanes = Lanes::splat(1.3) * a3y;
+    let n3z: Lanes = Lanes::splat(0.249) * a3y;
+    let t8: Lanes = s3 * f3x + c3 * f3y;
+    let f2x: Lanes = c3 * f3x - s3 * f3y
+        + Lanes::splat(1.5) * (a2x - Lanes::splat(0.2) * t5);
+    let f2y: Lanes = t8 + Lanes::splat(1.5) * a2y;
+    let n2z: Lanes = n3z + Lanes::splat(0.4) * t8
+        + Lanes::splat(0.300_000_000_000_000_04) * a2y;
+    let n1z: Lanes = n2z + Lanes::splat(0.5) * (s2 * f2x + c2 * f2y)
+        + Lanes::splat(4.905) * c1;
+    let tau1: Lanes = Lanes::splat(0.05) * qd[0]
+        + Lanes::splat(0.1) * Real::signum0(qd[0]) + n1z;
+    let tau2: Lanes = Lanes::splat(0.04) * qd[1]
+        + Lanes::splat(0.08) * Real::signum0(qd[1]) + n2z;
+    let tau3: Lanes = Lanes::splat(0.03) * qd[2]
+        + Lanes::splat(0.05) * Real::signum0(qd[2]) + n3z;
+    let inv_d1: Lanes = Lanes::splat(1.0) / m11;
+    let l21: Lanes = m12 * inv_d1;
+    let l31: Lanes = m13 * inv_d1;
+    let d2: Lanes = m22 - m11 * l21 * l21;
+    let inv_d2: Lanes = Lanes::splat(1.0) / d2;
+    let l32: Lanes = inv_d2 * (m23 - m11 * l21 * l31);
+    let d3: Lanes = Lanes::splat(0.068_008_329_999_999_99) - m11 * l31 * l31
+        - d2 * l32 * l32;
+    let inv_d3: Lanes = Lanes::splat(1.0) / d3;
+    let z1: Lanes = tau[0] - tau1;
+    let z2: Lanes = tau[1] - tau2 - l21 * z1;
+    let z3: Lanes = tau[2] - tau3 - l31 * z1 - l32 * z2;
+    let qdd3: Lanes = inv_d3 * z3;
+    let qdd2: Lanes = inv_d2 * z2 - l32 * qdd3;
+    let qdd1: Lanes = inv_d1 * z1 - l21 * qdd2 - l31 * qdd3;
+    [qdd1, qdd2, qdd3]
+}
+
+/// [`forward_dynamics`] at many states: `qdd[k] = forward_dynamics(&q[k], &qd[k], &tau[k])` for every `k`, the same to the last bit, [`LANES`] states at a time.
+///
+/// # Errors
+/// [`LengthMismatch`] if a slice has not as many states as `q`; nothing is written then.
+pub fn forward_dynamics_batch(
+    q: &[[f64; DOF]],
+    qd: &[[f64; DOF]],
+    tau: &[[f64; DOF]],
+    qdd: &mut [[f64; DOF]],
+) -> Result<(), LengthMismatch> {
+    LengthMismatch::check(
+        q.len(),
+        &[("qd", qd.len()), ("tau", tau.len()), ("qdd", qdd.len())],
+    )?;
+    for start in (0..q.len()).step_by(LANES) {
+        let values = forward_dynamics_lanes(
+            &lanes::gather(q, start),
+            &lanes::gather(qd, start),
+            &lanes::gather(tau, start),
+        );
+        lanes::scatter(&values, qdd, start);
+    }
+    Ok(())
 }
 
 /// Kinetic energy `½ q̇ᵀ M(q) q̇`, J, armature included.

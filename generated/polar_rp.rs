@@ -10,6 +10,7 @@
 // Names: `s1`, `c1` are sin q1, cos q1; `c12` is cos(q1 + q2), `s2m3` sin(q2 − q3), `c2x1` cos(2 q1),
 // `c12m3p4` cos(q1 + q2 − q3 + q4) (`m` minus, `p` plus); `t1`, `t2`, … are subexpressions used twice or more.
 
+use eomgen_runtime::lanes::{self, LengthMismatch};
 use eomgen_runtime::{Dynamics, Kinematics, Pose2};
 use eomgen_runtime::Real;
 
@@ -18,6 +19,13 @@ pub const DOF: usize = 2;
 
 /// Number of DH rows, fixed rows included.
 pub const ROWS: usize = 3;
+
+/// States per step of the batch functions (`*_batch`): the lanes of [`Lanes`], as
+/// many as a 256-bit vector register holds.
+pub const LANES: usize = 4;
+
+/// [`LANES`] values side by side, what the batch functions compute in.
+type Lanes = lanes::Lanes<f64, LANES>;
 
 /// The tool frame's planar pose in the base frame: `x`, `y` in m, `phi` in rad.
 ///
@@ -85,6 +93,32 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     [[m11, 0.0], [0.0, 1.39511]]
 }
 
+/// [`mass_matrix`] on [`LANES`] states at once, lane by lane.
+///
+/// Arguments are per joint, in the units given at [`DOF`].
+#[must_use]
+fn mass_matrix_lanes(q: &[Lanes; DOF]) -> [[Lanes; DOF]; DOF] {
+    let m11: Lanes = q[1] * (Lanes::splat(1.39511) * q[1] - Lanes::splat(0.672_066))
+        + Lanes::splat(0.140_310_933);
+    [[m11, Lanes::splat(0.0)], [Lanes::splat(0.0), Lanes::splat(1.39511)]]
+}
+
+/// [`mass_matrix`] at many states: `m[k] = mass_matrix(&q[k])` for every `k`, the same to the last bit, [`LANES`] states at a time.
+///
+/// # Errors
+/// [`LengthMismatch`] if a slice has not as many states as `q`; nothing is written then.
+pub fn mass_matrix_batch(
+    q: &[[f64; DOF]],
+    m: &mut [[[f64; DOF]; DOF]],
+) -> Result<(), LengthMismatch> {
+    LengthMismatch::check(q.len(), &[("m", m.len())])?;
+    for start in (0..q.len()).step_by(LANES) {
+        let values = mass_matrix_lanes(&lanes::gather(q, start));
+        lanes::scatter(&values, m, start);
+    }
+    Ok(())
+}
+
 /// The Coriolis matrix `C(q, q̇)` from the Christoffel symbols of `M`, so that `Ṁ − 2C` is skew-symmetric.
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
@@ -147,6 +181,58 @@ pub fn inverse_dynamics(
     ]
 }
 
+/// [`inverse_dynamics`] on [`LANES`] states at once, lane by lane.
+///
+/// Arguments are per joint, in the units given at [`DOF`].
+#[must_use]
+fn inverse_dynamics_lanes(
+    q: &[Lanes; DOF],
+    qd: &[Lanes; DOF],
+    qdd: &[Lanes; DOF],
+) -> [Lanes; DOF] {
+    let (s1, c1) = Real::sin_cos(q[0]);
+    let cqd1: Lanes = qd[0] * qd[1]
+        * (Lanes::splat(2.79022) * q[1] - Lanes::splat(0.672_066));
+    let t1: Lanes = Lanes::splat(1.39511) * q[1];
+    let cqd2: Lanes = qd[0] * qd[0] * (Lanes::splat(0.336_033) - t1);
+    let g1: Lanes = c1
+        * (Lanes::splat(13.686_029_100_000_003) * q[1]
+            - Lanes::splat(3.296_483_730_000_000_3));
+    let g2: Lanes = Lanes::splat(13.686_029_100_000_003) * s1;
+    let m11: Lanes = q[1] * (t1 - Lanes::splat(0.672_066)) + Lanes::splat(0.140_310_933);
+    [
+        Lanes::splat(0.2) * qd[0] + Lanes::splat(0.3) * Real::signum0(qd[0]) + cqd1 + g1
+            + qdd[0] * m11,
+        Lanes::splat(5.0) * qd[1] + Lanes::splat(2.0) * Real::signum0(qd[1]) + cqd2 + g2
+            + Lanes::splat(1.39511) * qdd[1],
+    ]
+}
+
+/// [`inverse_dynamics`] at many states: `tau[k] = inverse_dynamics(&q[k], &qd[k], &qdd[k])` for every `k`, the same to the last bit, [`LANES`] states at a time.
+///
+/// # Errors
+/// [`LengthMismatch`] if a slice has not as many states as `q`; nothing is written then.
+pub fn inverse_dynamics_batch(
+    q: &[[f64; DOF]],
+    qd: &[[f64; DOF]],
+    qdd: &[[f64; DOF]],
+    tau: &mut [[f64; DOF]],
+) -> Result<(), LengthMismatch> {
+    LengthMismatch::check(
+        q.len(),
+        &[("qd", qd.len()), ("qdd", qdd.len()), ("tau", tau.len())],
+    )?;
+    for start in (0..q.len()).step_by(LANES) {
+        let values = inverse_dynamics_lanes(
+            &lanes::gather(q, start),
+            &lanes::gather(qd, start),
+            &lanes::gather(qdd, start),
+        );
+        lanes::scatter(&values, tau, start);
+    }
+    Ok(())
+}
+
 /// Joint accelerations under torques: solves `M(q) q̈ = τ − C(q, q̇) q̇ − g(q) − friction(q̇)` by an unrolled
 /// `LDLᵀ` factorisation of `M`. `M` is positive definite for every valid description (each joint moves a body
 /// with mass or inertia, or has armature), so the pivots `d` are positive and the divisions safe.
@@ -173,6 +259,62 @@ pub fn forward_dynamics(
     let qdd2: f64 = 0.716_789_357_111_625_6 * z2;
     let qdd1: f64 = inv_d1 * z1;
     [qdd1, qdd2]
+}
+
+/// [`forward_dynamics`] on [`LANES`] states at once, lane by lane.
+///
+/// Arguments are per joint, in the units given at [`DOF`].
+#[must_use]
+fn forward_dynamics_lanes(
+    q: &[Lanes; DOF],
+    qd: &[Lanes; DOF],
+    tau: &[Lanes; DOF],
+) -> [Lanes; DOF] {
+    let (s1, c1) = Real::sin_cos(q[0]);
+    let t1: Lanes = Lanes::splat(1.39511) * q[1];
+    let m11: Lanes = q[1] * (t1 - Lanes::splat(0.672_066)) + Lanes::splat(0.140_310_933);
+    let cqd1: Lanes = qd[0] * qd[1]
+        * (Lanes::splat(2.79022) * q[1] - Lanes::splat(0.672_066));
+    let cqd2: Lanes = qd[0] * qd[0] * (Lanes::splat(0.336_033) - t1);
+    let g1: Lanes = c1
+        * (Lanes::splat(13.686_029_100_000_003) * q[1]
+            - Lanes::splat(3.296_483_730_000_000_3));
+    let g2: Lanes = Lanes::splat(13.686_029_100_000_003) * s1;
+    let inv_d1: Lanes = Lanes::splat(1.0) / m11;
+    let z1: Lanes = tau[0]
+        - (Lanes::splat(0.2) * qd[0] + Lanes::splat(0.3) * Real::signum0(qd[0]) + cqd1
+            + g1);
+    let z2: Lanes = tau[1]
+        - (Lanes::splat(5.0) * qd[1] + Lanes::splat(2.0) * Real::signum0(qd[1]) + cqd2
+            + g2);
+    let qdd2: Lanes = Lanes::splat(0.716_789_357_111_625_6) * z2;
+    let qdd1: Lanes = inv_d1 * z1;
+    [qdd1, qdd2]
+}
+
+/// [`forward_dynamics`] at many states: `qdd[k] = forward_dynamics(&q[k], &qd[k], &tau[k])` for every `k`, the same to the last bit, [`LANES`] states at a time.
+///
+/// # Errors
+/// [`LengthMismatch`] if a slice has not as many states as `q`; nothing is written then.
+pub fn forward_dynamics_batch(
+    q: &[[f64; DOF]],
+    qd: &[[f64; DOF]],
+    tau: &[[f64; DOF]],
+    qdd: &mut [[f64; DOF]],
+) -> Result<(), LengthMismatch> {
+    LengthMismatch::check(
+        q.len(),
+        &[("qd", qd.len()), ("tau", tau.len()), ("qdd", qdd.len())],
+    )?;
+    for start in (0..q.len()).step_by(LANES) {
+        let values = forward_dynamics_lanes(
+            &lanes::gather(q, start),
+            &lanes::gather(qd, start),
+            &lanes::gather(tau, start),
+        );
+        lanes::scatter(&values, qdd, start);
+    }
+    Ok(())
 }
 
 /// Kinetic energy `½ q̇ᵀ M(q) q̇`, J, armature included.

@@ -13,6 +13,7 @@
 // Names: `s1`, `c1` are sin q1, cos q1; `c12` is cos(q1 + q2), `s2m3` sin(q2 − q3), `c2x1` cos(2 q1),
 // `c12m3p4` cos(q1 + q2 − q3 + q4) (`m` minus, `p` plus); `t1`, `t2`, … are subexpressions used twice or more.
 
+use eomgen_runtime::lanes::{self, LengthMismatch};
 use eomgen_runtime::{Dynamics, Kinematics, Pose3};
 use eomgen_runtime::Real;
 
@@ -21,6 +22,13 @@ pub const DOF: usize = 6;
 
 /// Number of DH rows, fixed rows included.
 pub const ROWS: usize = 6;
+
+/// States per step of the batch functions (`*_batch`): the lanes of [`Lanes`], as
+/// many as a 256-bit vector register holds.
+pub const LANES: usize = 4;
+
+/// [`LANES`] values side by side, what the batch functions compute in.
+type Lanes = lanes::Lanes<f64, LANES>;
 
 /// The tool frame's pose in the base frame: `position` in m, `rotation` row-major (its columns are the
 /// tool frame's axes in the base frame).
@@ -405,6 +413,153 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
         [m15, m25, m35, m45, m55, 0.0],
         [m16, m26, m26, m46, 0.0, 0.194_104_505_668_000_05],
     ]
+}
+
+/// [`mass_matrix`] on [`LANES`] states at once, lane by lane.
+///
+/// Arguments are per joint, in the units given at [`DOF`].
+#[must_use]
+#[allow(clippy::too_many_lines, reason = "the formula, unrolled")]
+fn mass_matrix_lanes(q: &[Lanes; DOF]) -> [[Lanes; DOF]; DOF] {
+    let ([s2, s3, s4, s5, s6], [c2, c3, c4, c5, c6]) = Real::sin_cos_array([
+        q[1],
+        q[2],
+        q[3],
+        q[4],
+        q[5],
+    ]);
+    let t1: Lanes = Lanes::splat(0.000_242_16) * c6;
+    let t2: Lanes = Lanes::splat(0.000_242_16) * s6;
+    let t3: Lanes = c6 * t1 + s6 * t2;
+    let t4: Lanes = s6 * t1;
+    let t5: Lanes = c6 * t2;
+    let t6: Lanes = t5 - t4;
+    let t7: Lanes = t4 - t5;
+    let t8: Lanes = t3 + Lanes::splat(0.0003);
+    let t9: Lanes = t3 + Lanes::splat(0.0004);
+    let t10: Lanes = Lanes::splat(0.002_879_999_999_999_999_7) * s5;
+    let t11: Lanes = Lanes::splat(0.002_879_999_999_999_999_7) * c5;
+    let t12: Lanes = c5 * t8;
+    let t13: Lanes = Lanes::splat(0.000_339_999_999_999_999_97) * s5;
+    let t14: Lanes = c5 * t6;
+    let t15: Lanes = s5 * t8;
+    let t16: Lanes = Lanes::splat(0.000_339_999_999_999_999_97) * c5;
+    let m45: Lanes = s5 * t6;
+    let t17: Lanes = c5 * t7;
+    let t18: Lanes = s5 * t7;
+    let t19: Lanes = Lanes::splat(0.002_487_167_999_999_999_7) * c5;
+    let t20: Lanes = t19 + Lanes::splat(0.080_174_033_200_000_02);
+    let t21: Lanes = Lanes::splat(0.001_243_583_999_999_999_8) * s5;
+    let t22: Lanes = s5 * t12 - c5 * t13 + t21;
+    let t23: Lanes = c5 * t15 - s5 * t16 + t21;
+    let t24: Lanes = t11 + Lanes::splat(0.185_674_000_000_000_03)
+        + Lanes::splat(0.369_656);
+    let t25: Lanes = c5 * t12 + s5 * t13 + t20 + Lanes::splat(0.168_440_924_8);
+    let t26: Lanes = t9 + t20 + Lanes::splat(0.168_440_924_8);
+    let t27: Lanes = s5 * t15 + c5 * t16 + t20 - t19
+        - Lanes::splat(0.080_174_033_200_000_02) + Lanes::splat(0.0013);
+    let t28: Lanes = c4 * t10;
+    let t29: Lanes = s4 * t10;
+    let t30: Lanes = Lanes::splat(0.025_374_999_999_999_998) - t28;
+    let t31: Lanes = c4 * t25 + s4 * t17;
+    let t32: Lanes = c4 * t14;
+    let t33: Lanes = -t32 - s4 * t26;
+    let t34: Lanes = c4 * t22 + s4 * t18;
+    let t35: Lanes = s4 * t14;
+    let m34: Lanes = c4 * t18 - s4 * t22;
+    let t36: Lanes = Lanes::splat(0.15005) * t29 - Lanes::splat(0.0203) * t28;
+    let t37: Lanes = Lanes::splat(2.0) * t36 + Lanes::splat(0.028_658_865_624_999_995);
+    let t38: Lanes = -Lanes::splat(0.0203) * t24;
+    let t39: Lanes = t34 + t38;
+    let t40: Lanes = -s4 * t31 - c4 * t33 + Lanes::splat(0.15005) * t28
+        - Lanes::splat(0.0203) * t29 - Lanes::splat(0.003_807_518_749_999_999_4);
+    let t41: Lanes = c4 * t23 + s4 * m45 + t38;
+    let t42: Lanes = t24 + Lanes::splat(0.336);
+    let t43: Lanes = c4 * t31 - s4 * t33 + t37 + Lanes::splat(0.0406) * t28
+        - Lanes::splat(0.000_515_112_499_999_999_9) + Lanes::splat(0.218_857_068);
+    let t44: Lanes = t27 + t37 + Lanes::splat(0.141_837_067_999_999_98);
+    let t45: Lanes = c4 * m45 - s4 * t23 - Lanes::splat(0.15005) * t24
+        - Lanes::splat(0.055_154_4);
+    let t46: Lanes = -s4 * (c4 * t17 - s4 * t25) - c4 * (t35 - c4 * t26) + t37
+        - Lanes::splat(0.3001) * t29 - Lanes::splat(0.028_143_753_124_999_997)
+        + Lanes::splat(0.10952);
+    let t47: Lanes = c3 * t30 - s3 * t42;
+    let t48: Lanes = s3 * t30 + c3 * t42;
+    let t49: Lanes = c3 * t43 - s3 * t41;
+    let t50: Lanes = c3 * t39 - s3 * t44;
+    let t51: Lanes = c3 * t40 - s3 * t45;
+    let t52: Lanes = s3 * t43 + c3 * t41;
+    let t53: Lanes = s3 * t39 + c3 * t44;
+    let t54: Lanes = s3 * t40 + c3 * t45;
+    let t55: Lanes = Lanes::splat(0.8636) * t47;
+    let t56: Lanes = t55 + Lanes::splat(1.128_030_002);
+    let t57: Lanes = -Lanes::splat(0.4318) * t48;
+    let m12: Lanes = s2
+        * (t51
+            - Lanes::splat(0.4318)
+                * (t29 + Lanes::splat(0.187_562_5) + Lanes::splat(0.78792))
+            - Lanes::splat(0.269_178)) + c2 * (t54 - Lanes::splat(0.023_751));
+    let t58: Lanes = Lanes::splat(1.34366)
+        * (s2 * (t47 + Lanes::splat(2.61239) + Lanes::splat(1.1832))
+            + c2 * (t48 + Lanes::splat(0.104_399_999_999_999_99)));
+    let m23: Lanes = t46 + Lanes::splat(0.4318) * t47;
+    let m13: Lanes = s2 * t51 + c2 * t54;
+    let t59: Lanes = t27 + t36;
+    let m24: Lanes = m34 + Lanes::splat(0.4318) * s3 * t29;
+    let m14: Lanes = s2 * (c3 * t34 - s3 * t59)
+        + c2 * (s3 * t34 + c3 * t59 - Lanes::splat(0.4318) * t28);
+    let t60: Lanes = -t9 - Lanes::splat(0.001_243_583_999_999_999_8) * c5;
+    let t61: Lanes = c4 * t11;
+    let t62: Lanes = s4 * t11;
+    let t63: Lanes = t32 - s4 * t60 + Lanes::splat(0.000_432_143_999_999_999_9) * s5;
+    let t64: Lanes = m45 - Lanes::splat(0.15005) * t61 - Lanes::splat(0.0203) * t62;
+    let m35: Lanes = -t35 - c4 * t60 - Lanes::splat(0.000_058_463_999_999_999_99) * s5;
+    let m25: Lanes = m35 + Lanes::splat(0.4318) * (-s3 * t61 - c3 * t10);
+    let m15: Lanes = s2 * (c3 * t63 - s3 * t64)
+        + c2 * (s3 * t63 + c3 * t64 - Lanes::splat(0.4318) * t62);
+    let t65: Lanes = Lanes::splat(0.00004) * s5;
+    let m46: Lanes = Lanes::splat(0.00004) * c5;
+    let t66: Lanes = c4 * t65;
+    let m26: Lanes = s4 * t65;
+    let m16: Lanes = s2 * (-c3 * t66 - s3 * m46) + c2 * (c3 * m46 - s3 * t66);
+    let m11: Lanes = s2
+        * (s2
+            * (c3 * t49 - s3 * t50 + t56 - t55 - Lanes::splat(1.128_030_002)
+                + Lanes::splat(1.031_185_149_999_999_8))
+            + c2 * (c3 * t52 - s3 * t53 + t57 - Lanes::splat(0.007_099_2)))
+        + c2
+            * (s2 * (s3 * t49 + c3 * t50 + t57 - Lanes::splat(0.007_099_2))
+                + c2 * (s3 * t52 + c3 * t53 + t56 + Lanes::splat(1.505_016_35))) + t58
+        + Lanes::splat(10.584_287_621_705_002) - t58 - Lanes::splat(10.584_287_621_705)
+        + Lanes::splat(0.35) + Lanes::splat(0.784_029_968_642);
+    let m22: Lanes = t46 + t56 + Lanes::splat(0.620_084) + Lanes::splat(2.324_814_845);
+    let m33: Lanes = t46 + Lanes::splat(0.576_873_331_938_000_1);
+    let m44: Lanes = t27 + Lanes::splat(0.190_790_626_123_68);
+    let m55: Lanes = t9 + Lanes::splat(0.170_706_291_657_000_02);
+    [
+        [m11, m12, m13, m14, m15, m16],
+        [m12, m22, m23, m24, m25, m26],
+        [m13, m23, m33, m34, m35, m26],
+        [m14, m24, m34, m44, m45, m46],
+        [m15, m25, m35, m45, m55, Lanes::splat(0.0)],
+        [m16, m26, m26, m46, Lanes::splat(0.0), Lanes::splat(0.194_104_505_668_000_05)],
+    ]
+}
+
+/// [`mass_matrix`] at many states: `m[k] = mass_matrix(&q[k])` for every `k`, the same to the last bit, [`LANES`] states at a time.
+///
+/// # Errors
+/// [`LengthMismatch`] if a slice has not as many states as `q`; nothing is written then.
+pub fn mass_matrix_batch(
+    q: &[[f64; DOF]],
+    m: &mut [[[f64; DOF]; DOF]],
+) -> Result<(), LengthMismatch> {
+    LengthMismatch::check(q.len(), &[("m", m.len())])?;
+    for start in (0..q.len()).step_by(LANES) {
+        let values = mass_matrix_lanes(&lanes::gather(q, start));
+        lanes::scatter(&values, m, start);
+    }
+    Ok(())
 }
 
 /// The Coriolis matrix `C(q, q̇)` from the Christoffel symbols of `M`, so that `Ṁ − 2C` is skew-symmetric.
@@ -1199,6 +1354,223 @@ pub fn inverse_dynamics(
     [tau1, tau2, tau3, tau4, tau5, tau6]
 }
 
+/// [`inverse_dynamics`] on [`LANES`] states at once, lane by lane.
+///
+/// Arguments are per joint, in the units given at [`DOF`].
+#[must_use]
+#[allow(
+    clippy::similar_names,
+    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
+)]
+#[allow(clippy::too_many_lines, reason = "the formula, unrolled")]
+fn inverse_dynamics_lanes(
+    q: &[Lanes; DOF],
+    qd: &[Lanes; DOF],
+    qdd: &[Lanes; DOF],
+) -> [Lanes; DOF] {
+    let ([s2, s3, s4, s5, s6], [c2, c3, c4, c5, c6]) = Real::sin_cos_array([
+        q[1],
+        q[2],
+        q[3],
+        q[4],
+        q[5],
+    ]);
+    let w2x: Lanes = s2 * qd[0];
+    let w2y: Lanes = c2 * qd[0];
+    let t1: Lanes = qd[1] * w2y;
+    let t2: Lanes = qd[1] * w2x;
+    let dw2x: Lanes = s2 * qdd[0] + t1;
+    let dw2y: Lanes = c2 * qdd[0] - t2;
+    let t3: Lanes = w2x * w2x;
+    let t4: Lanes = w2y * w2y;
+    let t5: Lanes = qd[1] * qd[1];
+    let t6: Lanes = t4 + t5;
+    let t7: Lanes = w2x * w2y;
+    let t8: Lanes = qdd[1] + t7;
+    let t9: Lanes = t2 - dw2y;
+    let a2x: Lanes = Lanes::splat(9.81) * s2 - Lanes::splat(0.4318) * t6;
+    let a2y: Lanes = Lanes::splat(9.81) * c2 + Lanes::splat(0.4318) * t8;
+    let a2z: Lanes = Lanes::splat(0.4318) * t9;
+    let w3x: Lanes = c3 * w2x + s3 * w2y;
+    let w3z: Lanes = c3 * w2y - s3 * w2x;
+    let t10: Lanes = qd[1] + qd[2];
+    let dw3x: Lanes = c3 * dw2x + s3 * dw2y + qd[2] * w3z;
+    let dw3z: Lanes = c3 * dw2y - s3 * dw2x - qd[2] * w3x;
+    let dw3y: Lanes = -(qdd[1] + qdd[2]);
+    let t11: Lanes = w3x * w3x;
+    let t12: Lanes = w3z * w3z;
+    let t13: Lanes = t10 * t10;
+    let t14: Lanes = w3x * w3z;
+    let t15: Lanes = w3x * t10;
+    let t16: Lanes = w3z * t10;
+    let t17: Lanes = t11 + t12;
+    let t18: Lanes = Lanes::splat(0.0203) * (t12 + t13);
+    let a3x: Lanes = c3 * a2x + s3 * a2y - t18 + Lanes::splat(0.15005) * (dw3z + t15);
+    let t19: Lanes = Lanes::splat(0.0203) * (t14 - dw3y);
+    let a3z: Lanes = c3 * a2y - s3 * a2x + t19 + Lanes::splat(0.15005) * (t16 - dw3x);
+    let a3y: Lanes = -(a2z + Lanes::splat(0.0203) * (t15 - dw3z)
+        - Lanes::splat(0.15005) * t17);
+    let w4x: Lanes = c4 * w3x - s4 * t10;
+    let w4z: Lanes = s4 * w3x + c4 * t10;
+    let w4y: Lanes = qd[3] + w3z;
+    let dw4x: Lanes = c4 * dw3x + s4 * dw3y - qd[3] * w4z;
+    let dw4z: Lanes = -(c4 * dw3y - s4 * dw3x - qd[3] * w4x);
+    let dw4y: Lanes = qdd[3] + dw3z;
+    let t20: Lanes = w4x * w4y - dw4z;
+    let t21: Lanes = -w4z * w4y;
+    let t22: Lanes = w4x * w4x + w4z * w4z;
+    let a4x: Lanes = c4 * a3x + s4 * a3y + Lanes::splat(0.4318) * t20;
+    let a5y: Lanes = c4 * a3y - s4 * a3x + Lanes::splat(0.4318) * (t21 - dw4x);
+    let a4y: Lanes = a3z - Lanes::splat(0.4318) * t22;
+    let w5x: Lanes = c5 * w4x + s5 * w4y;
+    let w5z: Lanes = c5 * w4y - s5 * w4x;
+    let t23: Lanes = qd[4] + w4z;
+    let dw5x: Lanes = c5 * dw4x + s5 * dw4y + qd[4] * w5z;
+    let dw5z: Lanes = c5 * dw4y - s5 * dw4x - qd[4] * w5x;
+    let t24: Lanes = qdd[4] + dw4z;
+    let a5x: Lanes = c5 * a4x + s5 * a4y;
+    let a5z: Lanes = c5 * a4y - s5 * a4x;
+    let w6x: Lanes = c6 * w5x - s6 * t23;
+    let w6y: Lanes = -s6 * w5x - c6 * t23;
+    let w6z: Lanes = qd[5] + w5z;
+    let dw6x: Lanes = c6 * dw5x - s6 * t24 + qd[5] * w6y;
+    let dw6y: Lanes = -s6 * dw5x - c6 * t24 - qd[5] * w6x;
+    let dw6z: Lanes = qdd[5] + dw5z;
+    let a6x: Lanes = c6 * a5x + s6 * a5y;
+    let a6y: Lanes = c6 * a5y - s6 * a5x;
+    let t25: Lanes = a6x + Lanes::splat(0.032) * (dw6y + w6x * w6z);
+    let t26: Lanes = a6y + Lanes::splat(0.032) * (w6y * w6z - dw6x);
+    let f6x: Lanes = Lanes::splat(0.09) * t25;
+    let f6y: Lanes = Lanes::splat(0.09) * t26;
+    let f6z: Lanes = Lanes::splat(0.09)
+        * (a5z - Lanes::splat(0.032) * (w6x * w6x + w6y * w6y));
+    let t27: Lanes = Lanes::splat(0.00015) * w6x;
+    let t28: Lanes = Lanes::splat(0.00015) * w6y;
+    let t29: Lanes = Lanes::splat(0.00004) * w6z;
+    let n6z: Lanes = Lanes::splat(0.00004) * dw6z + w6x * t28 - w6y * t27;
+    let n6x: Lanes = Lanes::splat(0.00015) * dw6x + w6y * t29 - w6z * t28
+        - Lanes::splat(0.002_879_999_999_999_999_7) * t26;
+    let n6y: Lanes = Lanes::splat(0.00015) * dw6y + w6z * t27 - w6x * t29
+        + Lanes::splat(0.002_879_999_999_999_999_7) * t25;
+    let t30: Lanes = Lanes::splat(0.0003) * w5x;
+    let t31: Lanes = Lanes::splat(0.0004) * t23;
+    let t32: Lanes = Lanes::splat(0.0003) * w5z;
+    let f5x: Lanes = c6 * f6x - s6 * f6y + Lanes::splat(0.34) * a5x;
+    let f5y: Lanes = s6 * f6x + c6 * f6y + Lanes::splat(0.34) * a5y;
+    let f5z: Lanes = f6z + Lanes::splat(0.34) * a5z;
+    let n5x: Lanes = c6 * n6x - s6 * n6y + Lanes::splat(0.0003) * dw5x + w5z * t31
+        - t23 * t32;
+    let n5y: Lanes = s6 * n6x + c6 * n6y + w5z * t30 - w5x * t32
+        - Lanes::splat(0.0004) * t24;
+    let n5z: Lanes = n6z + Lanes::splat(0.0003) * dw5z + t23 * t30 - w5x * t31;
+    let t33: Lanes = a4x + Lanes::splat(0.019) * t20;
+    let t34: Lanes = Lanes::splat(0.019) * (dw4x - t21) - a5y;
+    let t35: Lanes = Lanes::splat(0.0018) * w4x;
+    let t36: Lanes = Lanes::splat(0.0013) * w4y;
+    let t37: Lanes = -Lanes::splat(0.0018) * w4z;
+    let f4x: Lanes = c5 * f5x - s5 * f5z + Lanes::splat(0.82) * t33;
+    let f4y: Lanes = s5 * f5x + c5 * f5z
+        + Lanes::splat(0.82) * (a4y - Lanes::splat(0.019) * t22);
+    let f4z: Lanes = Lanes::splat(0.82) * t34 - f5y;
+    let n4x: Lanes = c5 * n5x - s5 * n5z + Lanes::splat(0.0018) * dw4x - w4y * t37
+        - w4z * t36 + Lanes::splat(0.015_579_999_999_999_998) * t34;
+    let n4y: Lanes = s5 * n5x + c5 * n5z + Lanes::splat(0.0013) * dw4y + w4z * t35
+        + w4x * t37;
+    let n4z: Lanes = w4x * t36 - w4y * t35 + Lanes::splat(0.0018) * dw4z
+        - Lanes::splat(0.015_579_999_999_999_998) * t33 - n5y;
+    let t38: Lanes = n4x + Lanes::splat(0.4318) * f4z;
+    let t39: Lanes = Lanes::splat(0.4318) * f4x - n4z;
+    let t40: Lanes = t18 + a3x - Lanes::splat(0.0141) * (-dw3z - t15)
+        + Lanes::splat(0.07) * (dw3y + t14);
+    let t41: Lanes = a3y + Lanes::splat(0.0141) * t17
+        - Lanes::splat(0.0203) * (dw3z - t15) + Lanes::splat(0.07) * (-dw3x - t16);
+    let t42: Lanes = a3z - t19 - Lanes::splat(0.0141) * (dw3x - t16)
+        - Lanes::splat(0.07) * (t11 + t13);
+    let t43: Lanes = Lanes::splat(0.066) * w3x;
+    let t44: Lanes = Lanes::splat(0.086) * t10;
+    let t45: Lanes = Lanes::splat(0.0125) * w3z;
+    let f3x: Lanes = c4 * f4x + s4 * f4z + Lanes::splat(4.8) * t40;
+    let f3y: Lanes = s4 * f4x - c4 * f4z + Lanes::splat(4.8) * t41;
+    let f3z: Lanes = f4y + Lanes::splat(4.8) * t42;
+    let n3x: Lanes = c4 * t38 - s4 * t39 + Lanes::splat(0.066) * dw3x + w3z * t44
+        - t10 * t45 - Lanes::splat(0.067_679_999_999_999_99) * t42
+        - Lanes::splat(0.336) * t41;
+    let n3y: Lanes = s4 * t38 + c4 * t39 + w3z * t43 - w3x * t45
+        + Lanes::splat(0.086) * dw3y + Lanes::splat(0.336) * t40
+        + Lanes::splat(0.097_439_999_999_999_98) * t42;
+    let n3z: Lanes = n4y + Lanes::splat(0.0125) * dw3z + t10 * t43 - w3x * t44
+        + Lanes::splat(0.067_679_999_999_999_99) * t40
+        - Lanes::splat(0.097_439_999_999_999_98) * t41;
+    let t46: Lanes = n3x - Lanes::splat(0.15005) * f3z;
+    let t47: Lanes = n3z + Lanes::splat(0.15005) * f3x + Lanes::splat(0.0203) * f3y;
+    let t48: Lanes = Lanes::splat(0.0203) * f3z - n3y;
+    let t49: Lanes = a2x + Lanes::splat(0.3638) * t6
+        + Lanes::splat(0.006) * (t7 - qdd[1]) + Lanes::splat(0.2275) * (t2 + dw2y);
+    let t50: Lanes = a2y - Lanes::splat(0.3638) * t8 - Lanes::splat(0.006) * (t3 + t5)
+        + Lanes::splat(0.2275) * (t1 - dw2x);
+    let t51: Lanes = Lanes::splat(0.006) * (t1 + dw2x) - Lanes::splat(0.2275) * (t3 + t4)
+        + Lanes::splat(0.068) * t9;
+    let t52: Lanes = Lanes::splat(0.13) * w2x;
+    let t53: Lanes = Lanes::splat(0.524) * w2y;
+    let t54: Lanes = Lanes::splat(0.539) * qd[1];
+    let f2y: Lanes = s3 * f3x + c3 * f3z + Lanes::splat(17.4) * t50;
+    let f2z: Lanes = Lanes::splat(17.4) * t51 - f3y;
+    let n2x: Lanes = c3 * t46 - s3 * t47 + Lanes::splat(0.13) * dw2x + w2y * t54
+        - qd[1] * t53 + Lanes::splat(0.104_399_999_999_999_99) * t51
+        - Lanes::splat(3.9585) * t50;
+    let n2y: Lanes = s3 * t46 + c3 * t47 + Lanes::splat(0.524) * dw2y + qd[1] * t52
+        - w2x * t54 + Lanes::splat(3.9585) * t49 + Lanes::splat(6.33012) * t51;
+    let n2z: Lanes = t48 + Lanes::splat(0.539) * qdd[1] + w2x * t53 - w2y * t52
+        - Lanes::splat(6.33012) * t50 - Lanes::splat(0.104_399_999_999_999_99) * t49;
+    let n1z: Lanes = n2z + Lanes::splat(0.4318) * f2y;
+    let n1y: Lanes = s2 * n2x + c2 * (n2y - Lanes::splat(0.4318) * f2z)
+        + Lanes::splat(0.35) * qdd[0];
+    let tau1: Lanes = Lanes::splat(5.801_821_767_950_799) * qd[0]
+        + Lanes::splat(25.983_606_500_000_004) * Real::signum0(qd[0]) + n1y
+        + Lanes::splat(0.784_029_968_642) * qdd[0];
+    let tau2: Lanes = Lanes::splat(9.496_868_641_825) * qd[1]
+        + Lanes::splat(10.619_777_5) * Real::signum0(qd[1]) + n1z
+        + Lanes::splat(2.324_814_845) * qdd[1];
+    let tau3: Lanes = Lanes::splat(3.980_425_990_372_199_7) * qd[2]
+        + Lanes::splat(6.364_196_55) * Real::signum0(qd[2]) + t48
+        + Lanes::splat(0.576_873_331_938_000_1) * qdd[2];
+    let tau4: Lanes = Lanes::splat(0.411_645_229_697_152) * qd[3]
+        + Lanes::splat(1.068_311_42) * Real::signum0(qd[3]) + n4y
+        + Lanes::splat(0.190_790_626_123_68) * qdd[3];
+    let tau5: Lanes = Lanes::splat(0.427_283_020_935_4) * qd[4]
+        + Lanes::splat(0.854_445_24) * Real::signum0(qd[4]) - n5y
+        + Lanes::splat(0.170_706_291_657_000_02) * qdd[4];
+    let tau6: Lanes = Lanes::splat(0.215_823_253_273_2) * qd[5]
+        + Lanes::splat(0.554_439_78) * Real::signum0(qd[5]) + n6z
+        + Lanes::splat(0.194_064_505_668_000_04) * qdd[5];
+    [tau1, tau2, tau3, tau4, tau5, tau6]
+}
+
+/// [`inverse_dynamics`] at many states: `tau[k] = inverse_dynamics(&q[k], &qd[k], &qdd[k])` for every `k`, the same to the last bit, [`LANES`] states at a time.
+///
+/// # Errors
+/// [`LengthMismatch`] if a slice has not as many states as `q`; nothing is written then.
+pub fn inverse_dynamics_batch(
+    q: &[[f64; DOF]],
+    qd: &[[f64; DOF]],
+    qdd: &[[f64; DOF]],
+    tau: &mut [[f64; DOF]],
+) -> Result<(), LengthMismatch> {
+    LengthMismatch::check(
+        q.len(),
+        &[("qd", qd.len()), ("qdd", qdd.len()), ("tau", tau.len())],
+    )?;
+    for start in (0..q.len()).step_by(LANES) {
+        let values = inverse_dynamics_lanes(
+            &lanes::gather(q, start),
+            &lanes::gather(qd, start),
+            &lanes::gather(qdd, start),
+        );
+        lanes::scatter(&values, tau, start);
+    }
+    Ok(())
+}
+
 /// Joint accelerations under torques: solves `M(q) q̈ = τ − C(q, q̇) q̇ − g(q) − friction(q̇)` by an unrolled
 /// `LDLᵀ` factorisation of `M`. `M` is positive definite for every valid description (each joint moves a body
 /// with mass or inertia, or has armature), so the pivots `d` are positive and the divisions safe.
@@ -1504,6 +1876,357 @@ pub fn forward_dynamics(
     let qdd1: f64 = inv_d1 * z1 - l21 * qdd2 - l31 * qdd3 - l41 * qdd4 - l51 * qdd5
         - l61 * qdd6;
     [qdd1, qdd2, qdd3, qdd4, qdd5, qdd6]
+}
+
+/// [`forward_dynamics`] on [`LANES`] states at once, lane by lane.
+///
+/// Arguments are per joint, in the units given at [`DOF`].
+#[must_use]
+#[allow(
+    clippy::similar_names,
+    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
+)]
+#[allow(clippy::too_many_lines, reason = "the formula, unrolled")]
+fn forward_dynamics_lanes(
+    q: &[Lanes; DOF],
+    qd: &[Lanes; DOF],
+    tau: &[Lanes; DOF],
+) -> [Lanes; DOF] {
+    let ([s2, s3, s4, s5, s6], [c2, c3, c4, c5, c6]) = Real::sin_cos_array([
+        q[1],
+        q[2],
+        q[3],
+        q[4],
+        q[5],
+    ]);
+    let t1: Lanes = Lanes::splat(0.000_242_16) * c6;
+    let t2: Lanes = Lanes::splat(0.000_242_16) * s6;
+    let t3: Lanes = c6 * t1 + s6 * t2;
+    let t4: Lanes = s6 * t1;
+    let t5: Lanes = c6 * t2;
+    let t6: Lanes = t5 - t4;
+    let t7: Lanes = t4 - t5;
+    let t8: Lanes = t3 + Lanes::splat(0.0003);
+    let t9: Lanes = t3 + Lanes::splat(0.0004);
+    let t10: Lanes = Lanes::splat(0.002_879_999_999_999_999_7) * s5;
+    let t11: Lanes = Lanes::splat(0.002_879_999_999_999_999_7) * c5;
+    let t12: Lanes = c5 * t8;
+    let t13: Lanes = Lanes::splat(0.000_339_999_999_999_999_97) * s5;
+    let t14: Lanes = c5 * t6;
+    let t15: Lanes = s5 * t8;
+    let t16: Lanes = Lanes::splat(0.000_339_999_999_999_999_97) * c5;
+    let m45: Lanes = s5 * t6;
+    let t17: Lanes = c5 * t7;
+    let t18: Lanes = s5 * t7;
+    let t19: Lanes = Lanes::splat(0.002_487_167_999_999_999_7) * c5;
+    let t20: Lanes = t19 + Lanes::splat(0.080_174_033_200_000_02);
+    let t21: Lanes = Lanes::splat(0.001_243_583_999_999_999_8) * s5;
+    let t22: Lanes = s5 * t12 - c5 * t13 + t21;
+    let t23: Lanes = c5 * t15 - s5 * t16 + t21;
+    let t24: Lanes = t11 + Lanes::splat(0.185_674_000_000_000_03)
+        + Lanes::splat(0.369_656);
+    let t25: Lanes = c5 * t12 + s5 * t13 + t20 + Lanes::splat(0.168_440_924_8);
+    let t26: Lanes = t9 + t20 + Lanes::splat(0.168_440_924_8);
+    let t27: Lanes = s5 * t15 + c5 * t16 + t20 - t19
+        - Lanes::splat(0.080_174_033_200_000_02) + Lanes::splat(0.0013);
+    let t28: Lanes = c4 * t10;
+    let t29: Lanes = s4 * t10;
+    let t30: Lanes = Lanes::splat(0.025_374_999_999_999_998) - t28;
+    let t31: Lanes = c4 * t25 + s4 * t17;
+    let t32: Lanes = c4 * t14;
+    let t33: Lanes = -t32 - s4 * t26;
+    let t34: Lanes = c4 * t22 + s4 * t18;
+    let t35: Lanes = s4 * t14;
+    let m34: Lanes = c4 * t18 - s4 * t22;
+    let t36: Lanes = Lanes::splat(0.15005) * t29 - Lanes::splat(0.0203) * t28;
+    let t37: Lanes = Lanes::splat(2.0) * t36 + Lanes::splat(0.028_658_865_624_999_995);
+    let t38: Lanes = -Lanes::splat(0.0203) * t24;
+    let t39: Lanes = t34 + t38;
+    let t40: Lanes = -s4 * t31 - c4 * t33 + Lanes::splat(0.15005) * t28
+        - Lanes::splat(0.0203) * t29 - Lanes::splat(0.003_807_518_749_999_999_4);
+    let t41: Lanes = c4 * t23 + s4 * m45 + t38;
+    let t42: Lanes = t24 + Lanes::splat(0.336);
+    let t43: Lanes = c4 * t31 - s4 * t33 + t37 + Lanes::splat(0.0406) * t28
+        - Lanes::splat(0.000_515_112_499_999_999_9) + Lanes::splat(0.218_857_068);
+    let t44: Lanes = t27 + t37 + Lanes::splat(0.141_837_067_999_999_98);
+    let t45: Lanes = c4 * m45 - s4 * t23 - Lanes::splat(0.15005) * t24
+        - Lanes::splat(0.055_154_4);
+    let t46: Lanes = -s4 * (c4 * t17 - s4 * t25) - c4 * (t35 - c4 * t26) + t37
+        - Lanes::splat(0.3001) * t29 - Lanes::splat(0.028_143_753_124_999_997)
+        + Lanes::splat(0.10952);
+    let t47: Lanes = c3 * t30 - s3 * t42;
+    let t48: Lanes = s3 * t30 + c3 * t42;
+    let t49: Lanes = c3 * t43 - s3 * t41;
+    let t50: Lanes = c3 * t39 - s3 * t44;
+    let t51: Lanes = c3 * t40 - s3 * t45;
+    let t52: Lanes = s3 * t43 + c3 * t41;
+    let t53: Lanes = s3 * t39 + c3 * t44;
+    let t54: Lanes = s3 * t40 + c3 * t45;
+    let t55: Lanes = Lanes::splat(0.8636) * t47;
+    let t56: Lanes = t55 + Lanes::splat(1.128_030_002);
+    let t57: Lanes = -Lanes::splat(0.4318) * t48;
+    let m12: Lanes = s2
+        * (t51
+            - Lanes::splat(0.4318)
+                * (t29 + Lanes::splat(0.187_562_5) + Lanes::splat(0.78792))
+            - Lanes::splat(0.269_178)) + c2 * (t54 - Lanes::splat(0.023_751));
+    let t58: Lanes = Lanes::splat(1.34366)
+        * (s2 * (t47 + Lanes::splat(2.61239) + Lanes::splat(1.1832))
+            + c2 * (t48 + Lanes::splat(0.104_399_999_999_999_99)));
+    let m23: Lanes = t46 + Lanes::splat(0.4318) * t47;
+    let m13: Lanes = s2 * t51 + c2 * t54;
+    let t59: Lanes = t27 + t36;
+    let m24: Lanes = m34 + Lanes::splat(0.4318) * s3 * t29;
+    let m14: Lanes = s2 * (c3 * t34 - s3 * t59)
+        + c2 * (s3 * t34 + c3 * t59 - Lanes::splat(0.4318) * t28);
+    let t60: Lanes = -t9 - Lanes::splat(0.001_243_583_999_999_999_8) * c5;
+    let t61: Lanes = c4 * t11;
+    let t62: Lanes = s4 * t11;
+    let t63: Lanes = t32 - s4 * t60 + Lanes::splat(0.000_432_143_999_999_999_9) * s5;
+    let t64: Lanes = m45 - Lanes::splat(0.15005) * t61 - Lanes::splat(0.0203) * t62;
+    let m35: Lanes = -t35 - c4 * t60 - Lanes::splat(0.000_058_463_999_999_999_99) * s5;
+    let m25: Lanes = m35 + Lanes::splat(0.4318) * (-s3 * t61 - c3 * t10);
+    let m15: Lanes = s2 * (c3 * t63 - s3 * t64)
+        + c2 * (s3 * t63 + c3 * t64 - Lanes::splat(0.4318) * t62);
+    let t65: Lanes = Lanes::splat(0.00004) * s5;
+    let m46: Lanes = Lanes::splat(0.00004) * c5;
+    let t66: Lanes = c4 * t65;
+    let m26: Lanes = s4 * t65;
+    let m16: Lanes = s2 * (-c3 * t66 - s3 * m46) + c2 * (c3 * m46 - s3 * t66);
+    let m11: Lanes = s2
+        * (s2
+            * (c3 * t49 - s3 * t50 + t56 - t55 - Lanes::splat(1.128_030_002)
+                + Lanes::splat(1.031_185_149_999_999_8))
+            + c2 * (c3 * t52 - s3 * t53 + t57 - Lanes::splat(0.007_099_2)))
+        + c2
+            * (s2 * (s3 * t49 + c3 * t50 + t57 - Lanes::splat(0.007_099_2))
+                + c2 * (s3 * t52 + c3 * t53 + t56 + Lanes::splat(1.505_016_35))) + t58
+        + Lanes::splat(10.584_287_621_705_002) - t58 - Lanes::splat(10.584_287_621_705)
+        + Lanes::splat(0.35) + Lanes::splat(0.784_029_968_642);
+    let m22: Lanes = t46 + t56 + Lanes::splat(0.620_084) + Lanes::splat(2.324_814_845);
+    let m33: Lanes = t46 + Lanes::splat(0.576_873_331_938_000_1);
+    let m44: Lanes = t27 + Lanes::splat(0.190_790_626_123_68);
+    let m55: Lanes = t9 + Lanes::splat(0.170_706_291_657_000_02);
+    let w2x: Lanes = s2 * qd[0];
+    let w2y: Lanes = c2 * qd[0];
+    let dw2x: Lanes = qd[1] * w2y;
+    let t67: Lanes = qd[1] * w2x;
+    let t68: Lanes = w2x * w2x;
+    let t69: Lanes = w2y * w2y;
+    let t70: Lanes = qd[1] * qd[1];
+    let t71: Lanes = t69 + t70;
+    let t72: Lanes = w2x * w2y;
+    let a2x: Lanes = Lanes::splat(9.81) * s2 - Lanes::splat(0.4318) * t71;
+    let a2y: Lanes = Lanes::splat(9.81) * c2 + Lanes::splat(0.4318) * t72;
+    let a2z: Lanes = Lanes::splat(0.8636) * t67;
+    let w3x: Lanes = c3 * w2x + s3 * w2y;
+    let w3z: Lanes = c3 * w2y - s3 * w2x;
+    let t73: Lanes = qd[1] + qd[2];
+    let dw3x: Lanes = c3 * dw2x - s3 * t67 + qd[2] * w3z;
+    let dw3z: Lanes = -s3 * dw2x - c3 * t67 - qd[2] * w3x;
+    let t74: Lanes = w3x * w3x;
+    let t75: Lanes = w3z * w3z;
+    let t76: Lanes = t73 * t73;
+    let t77: Lanes = w3x * w3z;
+    let t78: Lanes = w3x * t73;
+    let t79: Lanes = w3z * t73;
+    let t80: Lanes = t74 + t75;
+    let t81: Lanes = Lanes::splat(0.0203) * (t75 + t76);
+    let a3x: Lanes = c3 * a2x + s3 * a2y - t81 + Lanes::splat(0.15005) * (dw3z + t78);
+    let t82: Lanes = Lanes::splat(0.0203) * t77;
+    let a3z: Lanes = c3 * a2y - s3 * a2x + t82 + Lanes::splat(0.15005) * (t79 - dw3x);
+    let a3y: Lanes = -(a2z + Lanes::splat(0.0203) * (t78 - dw3z)
+        - Lanes::splat(0.15005) * t80);
+    let w4x: Lanes = c4 * w3x - s4 * t73;
+    let w4z: Lanes = s4 * w3x + c4 * t73;
+    let w4y: Lanes = qd[3] + w3z;
+    let dw4x: Lanes = c4 * dw3x - qd[3] * w4z;
+    let dw5y: Lanes = -s4 * dw3x - qd[3] * w4x;
+    let t83: Lanes = dw5y + w4x * w4y;
+    let t84: Lanes = -w4z * w4y;
+    let t85: Lanes = w4x * w4x + w4z * w4z;
+    let a4x: Lanes = c4 * a3x + s4 * a3y + Lanes::splat(0.4318) * t83;
+    let a5y: Lanes = c4 * a3y - s4 * a3x + Lanes::splat(0.4318) * (t84 - dw4x);
+    let a4y: Lanes = a3z - Lanes::splat(0.4318) * t85;
+    let w5x: Lanes = c5 * w4x + s5 * w4y;
+    let w5z: Lanes = c5 * w4y - s5 * w4x;
+    let t86: Lanes = qd[4] + w4z;
+    let dw5x: Lanes = c5 * dw4x + s5 * dw3z + qd[4] * w5z;
+    let dw5z: Lanes = c5 * dw3z - s5 * dw4x - qd[4] * w5x;
+    let a5x: Lanes = c5 * a4x + s5 * a4y;
+    let a5z: Lanes = c5 * a4y - s5 * a4x;
+    let w6x: Lanes = c6 * w5x - s6 * t86;
+    let w6y: Lanes = -s6 * w5x - c6 * t86;
+    let w6z: Lanes = qd[5] + w5z;
+    let dw6x: Lanes = c6 * dw5x + s6 * dw5y + qd[5] * w6y;
+    let dw6y: Lanes = c6 * dw5y - s6 * dw5x - qd[5] * w6x;
+    let a6x: Lanes = c6 * a5x + s6 * a5y;
+    let a6y: Lanes = c6 * a5y - s6 * a5x;
+    let t87: Lanes = a6x + Lanes::splat(0.032) * (dw6y + w6x * w6z);
+    let t88: Lanes = a6y + Lanes::splat(0.032) * (w6y * w6z - dw6x);
+    let f6x: Lanes = Lanes::splat(0.09) * t87;
+    let f6y: Lanes = Lanes::splat(0.09) * t88;
+    let f6z: Lanes = Lanes::splat(0.09)
+        * (a5z - Lanes::splat(0.032) * (w6x * w6x + w6y * w6y));
+    let t89: Lanes = Lanes::splat(0.00015) * w6x;
+    let t90: Lanes = Lanes::splat(0.00015) * w6y;
+    let t91: Lanes = Lanes::splat(0.00004) * w6z;
+    let n6z: Lanes = Lanes::splat(0.00004) * dw5z + w6x * t90 - w6y * t89;
+    let n6x: Lanes = Lanes::splat(0.00015) * dw6x + w6y * t91 - w6z * t90
+        - Lanes::splat(0.002_879_999_999_999_999_7) * t88;
+    let n6y: Lanes = Lanes::splat(0.00015) * dw6y + w6z * t89 - w6x * t91
+        + Lanes::splat(0.002_879_999_999_999_999_7) * t87;
+    let t92: Lanes = Lanes::splat(0.0003) * w5x;
+    let t93: Lanes = Lanes::splat(0.0004) * t86;
+    let t94: Lanes = Lanes::splat(0.0003) * w5z;
+    let f5x: Lanes = c6 * f6x - s6 * f6y + Lanes::splat(0.34) * a5x;
+    let f5y: Lanes = s6 * f6x + c6 * f6y + Lanes::splat(0.34) * a5y;
+    let f5z: Lanes = f6z + Lanes::splat(0.34) * a5z;
+    let n5x: Lanes = c6 * n6x - s6 * n6y + Lanes::splat(0.0003) * dw5x + w5z * t93
+        - t86 * t94;
+    let n5y: Lanes = s6 * n6x + c6 * n6y + Lanes::splat(0.0004) * dw5y + w5z * t92
+        - w5x * t94;
+    let n5z: Lanes = n6z + Lanes::splat(0.0003) * dw5z + t86 * t92 - w5x * t93;
+    let t95: Lanes = a4x + Lanes::splat(0.019) * t83;
+    let t96: Lanes = Lanes::splat(0.019) * (dw4x - t84) - a5y;
+    let t97: Lanes = Lanes::splat(0.0018) * w4x;
+    let t98: Lanes = Lanes::splat(0.0013) * w4y;
+    let t99: Lanes = -Lanes::splat(0.0018) * w4z;
+    let f4x: Lanes = c5 * f5x - s5 * f5z + Lanes::splat(0.82) * t95;
+    let f4y: Lanes = s5 * f5x + c5 * f5z
+        + Lanes::splat(0.82) * (a4y - Lanes::splat(0.019) * t85);
+    let f4z: Lanes = Lanes::splat(0.82) * t96 - f5y;
+    let n4x: Lanes = c5 * n5x - s5 * n5z + Lanes::splat(0.0018) * dw4x - w4y * t99
+        - w4z * t98 + Lanes::splat(0.015_579_999_999_999_998) * t96;
+    let n4y: Lanes = s5 * n5x + c5 * n5z + Lanes::splat(0.0013) * dw3z + w4z * t97
+        + w4x * t99;
+    let n4z: Lanes = w4x * t98 - w4y * t97 - Lanes::splat(0.0018) * dw5y
+        - Lanes::splat(0.015_579_999_999_999_998) * t95 - n5y;
+    let t100: Lanes = n4x + Lanes::splat(0.4318) * f4z;
+    let t101: Lanes = Lanes::splat(0.4318) * f4x - n4z;
+    let t102: Lanes = t81 + a3x - Lanes::splat(0.0141) * (-dw3z - t78)
+        + Lanes::splat(0.07) * t77;
+    let t103: Lanes = a3y + Lanes::splat(0.0141) * t80
+        - Lanes::splat(0.0203) * (dw3z - t78) + Lanes::splat(0.07) * (-dw3x - t79);
+    let t104: Lanes = a3z - t82 - Lanes::splat(0.0141) * (dw3x - t79)
+        - Lanes::splat(0.07) * (t74 + t76);
+    let t105: Lanes = Lanes::splat(0.066) * w3x;
+    let t106: Lanes = Lanes::splat(0.086) * t73;
+    let t107: Lanes = Lanes::splat(0.0125) * w3z;
+    let f3x: Lanes = c4 * f4x + s4 * f4z + Lanes::splat(4.8) * t102;
+    let f3y: Lanes = s4 * f4x - c4 * f4z + Lanes::splat(4.8) * t103;
+    let f3z: Lanes = f4y + Lanes::splat(4.8) * t104;
+    let n3x: Lanes = c4 * t100 - s4 * t101 + Lanes::splat(0.066) * dw3x + w3z * t106
+        - t73 * t107 - Lanes::splat(0.067_679_999_999_999_99) * t104
+        - Lanes::splat(0.336) * t103;
+    let n3y: Lanes = s4 * t100 + c4 * t101 + w3z * t105 - w3x * t107
+        + Lanes::splat(0.336) * t102 + Lanes::splat(0.097_439_999_999_999_98) * t104;
+    let n3z: Lanes = n4y + Lanes::splat(0.0125) * dw3z + t73 * t105 - w3x * t106
+        + Lanes::splat(0.067_679_999_999_999_99) * t102
+        - Lanes::splat(0.097_439_999_999_999_98) * t103;
+    let t108: Lanes = n3x - Lanes::splat(0.15005) * f3z;
+    let t109: Lanes = n3z + Lanes::splat(0.15005) * f3x + Lanes::splat(0.0203) * f3y;
+    let t110: Lanes = Lanes::splat(0.0203) * f3z - n3y;
+    let t111: Lanes = a2x + Lanes::splat(0.3638) * t71 + Lanes::splat(0.006) * t72;
+    let t112: Lanes = a2y - Lanes::splat(0.3638) * t72
+        - Lanes::splat(0.006) * (t68 + t70);
+    let t113: Lanes = Lanes::splat(0.012) * dw2x - Lanes::splat(0.2275) * (t68 + t69)
+        + Lanes::splat(0.136) * t67;
+    let t114: Lanes = Lanes::splat(0.13) * w2x;
+    let t115: Lanes = Lanes::splat(0.524) * w2y;
+    let t116: Lanes = Lanes::splat(0.539) * qd[1];
+    let f2y: Lanes = s3 * f3x + c3 * f3z + Lanes::splat(17.4) * t112;
+    let f2z: Lanes = Lanes::splat(17.4) * t113 - f3y;
+    let n2x: Lanes = c3 * t108 - s3 * t109 + Lanes::splat(0.13) * dw2x + w2y * t116
+        - qd[1] * t115 + Lanes::splat(0.104_399_999_999_999_99) * t113
+        - Lanes::splat(3.9585) * t112;
+    let n2y: Lanes = s3 * t108 + c3 * t109 + qd[1] * t114 - w2x * t116
+        - Lanes::splat(0.524) * t67 + Lanes::splat(3.9585) * t111
+        + Lanes::splat(6.33012) * t113;
+    let n2z: Lanes = t110 + w2x * t115 - w2y * t114 - Lanes::splat(6.33012) * t112
+        - Lanes::splat(0.104_399_999_999_999_99) * t111;
+    let n1z: Lanes = n2z + Lanes::splat(0.4318) * f2y;
+    let n1y: Lanes = s2 * n2x + c2 * (n2y - Lanes::splat(0.4318) * f2z);
+    let tau1: Lanes = Lanes::splat(5.801_821_767_950_799) * qd[0]
+        + Lanes::splat(25.983_606_500_000_004) * Real::signum0(qd[0]) + n1y;
+    let tau2: Lanes = Lanes::splat(9.496_868_641_825) * qd[1]
+        + Lanes::splat(10.619_777_5) * Real::signum0(qd[1]) + n1z;
+    let tau3: Lanes = Lanes::splat(3.980_425_990_372_199_7) * qd[2]
+        + Lanes::splat(6.364_196_55) * Real::signum0(qd[2]) + t110;
+    let tau4: Lanes = Lanes::splat(0.411_645_229_697_152) * qd[3]
+        + Lanes::splat(1.068_311_42) * Real::signum0(qd[3]) + n4y;
+    let tau5: Lanes = Lanes::splat(0.427_283_020_935_4) * qd[4]
+        + Lanes::splat(0.854_445_24) * Real::signum0(qd[4]) - n5y;
+    let tau6: Lanes = Lanes::splat(0.215_823_253_273_2) * qd[5]
+        + Lanes::splat(0.554_439_78) * Real::signum0(qd[5]) + n6z;
+    let inv_d1: Lanes = Lanes::splat(1.0) / m11;
+    let l21: Lanes = m12 * inv_d1;
+    let l31: Lanes = m13 * inv_d1;
+    let l41: Lanes = m14 * inv_d1;
+    let l51: Lanes = m15 * inv_d1;
+    let l61: Lanes = m16 * inv_d1;
+    let d2: Lanes = m22 - m11 * l21 * l21;
+    let inv_d2: Lanes = Lanes::splat(1.0) / d2;
+    let l32: Lanes = inv_d2 * (m23 - m11 * l21 * l31);
+    let l42: Lanes = inv_d2 * (m24 - m11 * l21 * l41);
+    let l52: Lanes = inv_d2 * (m25 - m11 * l21 * l51);
+    let l62: Lanes = inv_d2 * (m26 - m11 * l21 * l61);
+    let d3: Lanes = m33 - m11 * l31 * l31 - d2 * l32 * l32;
+    let inv_d3: Lanes = Lanes::splat(1.0) / d3;
+    let l43: Lanes = inv_d3 * (m34 - m11 * l31 * l41 - d2 * l32 * l42);
+    let l53: Lanes = inv_d3 * (m35 - m11 * l31 * l51 - d2 * l32 * l52);
+    let l63: Lanes = inv_d3 * (m26 - m11 * l31 * l61 - d2 * l32 * l62);
+    let d4: Lanes = m44 - m11 * l41 * l41 - d2 * l42 * l42 - d3 * l43 * l43;
+    let inv_d4: Lanes = Lanes::splat(1.0) / d4;
+    let l54: Lanes = inv_d4 * (m45 - m11 * l41 * l51 - d2 * l42 * l52 - d3 * l43 * l53);
+    let l64: Lanes = inv_d4 * (m46 - m11 * l41 * l61 - d2 * l42 * l62 - d3 * l43 * l63);
+    let d5: Lanes = m55 - m11 * l51 * l51 - d2 * l52 * l52 - d3 * l53 * l53
+        - d4 * l54 * l54;
+    let inv_d5: Lanes = Lanes::splat(1.0) / d5;
+    let l65: Lanes = inv_d5
+        * (-m11 * l51 * l61 - d2 * l52 * l62 - d3 * l53 * l63 - d4 * l54 * l64);
+    let d6: Lanes = Lanes::splat(0.194_104_505_668_000_05) - m11 * l61 * l61
+        - d2 * l62 * l62 - d3 * l63 * l63 - d4 * l64 * l64 - d5 * l65 * l65;
+    let inv_d6: Lanes = Lanes::splat(1.0) / d6;
+    let z1: Lanes = tau[0] - tau1;
+    let z2: Lanes = tau[1] - tau2 - l21 * z1;
+    let z3: Lanes = tau[2] - tau3 - l31 * z1 - l32 * z2;
+    let z4: Lanes = tau[3] - tau4 - l41 * z1 - l42 * z2 - l43 * z3;
+    let z5: Lanes = tau[4] - tau5 - l51 * z1 - l52 * z2 - l53 * z3 - l54 * z4;
+    let z6: Lanes = tau[5] - tau6 - l61 * z1 - l62 * z2 - l63 * z3 - l64 * z4 - l65 * z5;
+    let qdd6: Lanes = inv_d6 * z6;
+    let qdd5: Lanes = inv_d5 * z5 - l65 * qdd6;
+    let qdd4: Lanes = inv_d4 * z4 - l54 * qdd5 - l64 * qdd6;
+    let qdd3: Lanes = inv_d3 * z3 - l43 * qdd4 - l53 * qdd5 - l63 * qdd6;
+    let qdd2: Lanes = inv_d2 * z2 - l32 * qdd3 - l42 * qdd4 - l52 * qdd5 - l62 * qdd6;
+    let qdd1: Lanes = inv_d1 * z1 - l21 * qdd2 - l31 * qdd3 - l41 * qdd4 - l51 * qdd5
+        - l61 * qdd6;
+    [qdd1, qdd2, qdd3, qdd4, qdd5, qdd6]
+}
+
+/// [`forward_dynamics`] at many states: `qdd[k] = forward_dynamics(&q[k], &qd[k], &tau[k])` for every `k`, the same to the last bit, [`LANES`] states at a time.
+///
+/// # Errors
+/// [`LengthMismatch`] if a slice has not as many states as `q`; nothing is written then.
+pub fn forward_dynamics_batch(
+    q: &[[f64; DOF]],
+    qd: &[[f64; DOF]],
+    tau: &[[f64; DOF]],
+    qdd: &mut [[f64; DOF]],
+) -> Result<(), LengthMismatch> {
+    LengthMismatch::check(
+        q.len(),
+        &[("qd", qd.len()), ("tau", tau.len()), ("qdd", qdd.len())],
+    )?;
+    for start in (0..q.len()).step_by(LANES) {
+        let values = forward_dynamics_lanes(
+            &lanes::gather(q, start),
+            &lanes::gather(qd, start),
+            &lanes::gather(tau, start),
+        );
+        lanes::scatter(&values, qdd, start);
+    }
+    Ok(())
 }
 
 /// Kinetic energy `½ q̇ᵀ M(q) q̇`, J, armature included.

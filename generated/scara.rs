@@ -11,6 +11,7 @@
 // Names: `s1`, `c1` are sin q1, cos q1; `c12` is cos(q1 + q2), `s2m3` sin(q2 − q3), `c2x1` cos(2 q1),
 // `c12m3p4` cos(q1 + q2 − q3 + q4) (`m` minus, `p` plus); `t1`, `t2`, … are subexpressions used twice or more.
 
+use eomgen_runtime::lanes::{self, LengthMismatch};
 use eomgen_runtime::{Dynamics, Kinematics, Pose3};
 use eomgen_runtime::Real;
 
@@ -19,6 +20,13 @@ pub const DOF: usize = 4;
 
 /// Number of DH rows, fixed rows included.
 pub const ROWS: usize = 4;
+
+/// States per step of the batch functions (`*_batch`): the lanes of [`Lanes`], as
+/// many as a 256-bit vector register holds.
+pub const LANES: usize = 4;
+
+/// [`LANES`] values side by side, what the batch functions compute in.
+type Lanes = lanes::Lanes<f64, LANES>;
 
 /// The tool frame's pose in the base frame: `position` in m, `rotation` row-major (its columns are the
 /// tool frame's axes in the base frame).
@@ -173,6 +181,54 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     ]
 }
 
+/// [`mass_matrix`] on [`LANES`] states at once, lane by lane.
+///
+/// Arguments are per joint, in the units given at [`DOF`].
+#[must_use]
+fn mass_matrix_lanes(q: &[Lanes; DOF]) -> [[Lanes; DOF]; DOF] {
+    let c2 = Real::cos(q[1]);
+    let t1: Lanes = Lanes::splat(0.197) - Lanes::splat(1.3) * q[2];
+    let t2: Lanes = Lanes::splat(0.394) * q[2];
+    let t3: Lanes = t2
+        + Lanes::splat(1.3) * (q[2] * q[2] + Lanes::splat(0.075_625_000_000_000_01)) - t2
+        - Lanes::splat(1.3) * q[2] * q[2] + Lanes::splat(0.000_184_999_999_999_999_97)
+        + Lanes::splat(0.130_208_333_333_333_34);
+    let t4: Lanes = Lanes::splat(0.339_625) * c2;
+    let m12: Lanes = t3 + t4;
+    let m11: Lanes = t3 + Lanes::splat(2.0) * (t4 + Lanes::splat(0.387) * t1)
+        + Lanes::splat(1.608_982_2) - Lanes::splat(0.774) * t1
+        - Lanes::splat(0.943_544_7) + Lanes::splat(0.254_858_333_333_333_3)
+        + Lanes::splat(0.05);
+    let m22: Lanes = t3 + Lanes::splat(0.02);
+    [
+        [m11, m12, Lanes::splat(0.0), -Lanes::splat(0.000_134_999_999_999_999_97)],
+        [m12, m22, Lanes::splat(0.0), -Lanes::splat(0.000_134_999_999_999_999_97)],
+        [Lanes::splat(0.0), Lanes::splat(0.0), Lanes::splat(1.8), Lanes::splat(0.0)],
+        [
+            -Lanes::splat(0.000_134_999_999_999_999_97),
+            -Lanes::splat(0.000_134_999_999_999_999_97),
+            Lanes::splat(0.0),
+            Lanes::splat(0.001_135),
+        ],
+    ]
+}
+
+/// [`mass_matrix`] at many states: `m[k] = mass_matrix(&q[k])` for every `k`, the same to the last bit, [`LANES`] states at a time.
+///
+/// # Errors
+/// [`LengthMismatch`] if a slice has not as many states as `q`; nothing is written then.
+pub fn mass_matrix_batch(
+    q: &[[f64; DOF]],
+    m: &mut [[[f64; DOF]; DOF]],
+) -> Result<(), LengthMismatch> {
+    LengthMismatch::check(q.len(), &[("m", m.len())])?;
+    for start in (0..q.len()).step_by(LANES) {
+        let values = mass_matrix_lanes(&lanes::gather(q, start));
+        lanes::scatter(&values, m, start);
+    }
+    Ok(())
+}
+
 /// The Coriolis matrix `C(q, q̇)` from the Christoffel symbols of `M`, so that `Ṁ − 2C` is skew-symmetric.
 ///
 /// Computed by an unrolled recursion (12 mul, 9 add, 0 div, 1 trig).
@@ -287,6 +343,78 @@ pub fn inverse_dynamics(
     [tau1, tau2, tau3, tau4]
 }
 
+/// [`inverse_dynamics`] on [`LANES`] states at once, lane by lane.
+///
+/// Arguments are per joint, in the units given at [`DOF`].
+#[must_use]
+fn inverse_dynamics_lanes(
+    q: &[Lanes; DOF],
+    qd: &[Lanes; DOF],
+    qdd: &[Lanes; DOF],
+) -> [Lanes; DOF] {
+    let ([s2, s4], [c2, c4]) = Real::sin_cos_array([q[1], q[3]]);
+    let t1: Lanes = Lanes::splat(0.325) * qd[0] * qd[0];
+    let a1y: Lanes = Lanes::splat(0.325) * qdd[0];
+    let t2: Lanes = qd[0] + qd[1];
+    let dw2z: Lanes = -(qdd[0] + qdd[1]);
+    let t3: Lanes = t2 * t2;
+    let a2x: Lanes = s2 * a1y - c2 * t1 - Lanes::splat(0.275) * t3;
+    let a2y: Lanes = -(s2 * t1 + c2 * a1y - Lanes::splat(0.275) * dw2z);
+    let a3z: Lanes = qdd[2] - Lanes::splat(9.81);
+    let dw4z: Lanes = qdd[3] + dw2z;
+    let a4x: Lanes = c4 * a2x + s4 * a2y;
+    let a4y: Lanes = c4 * a2y - s4 * a2x;
+    let f4x: Lanes = Lanes::splat(0.3) * a4x;
+    let f4y: Lanes = Lanes::splat(0.3) * a4y;
+    let n4z: Lanes = Lanes::splat(0.000_134_999_999_999_999_97) * dw4z;
+    let f3x: Lanes = a2x + c4 * f4x - s4 * f4y;
+    let f3y: Lanes = s4 * f4x + c4 * f4y + a2y;
+    let f3z: Lanes = Lanes::splat(1.3) * a3z;
+    let n3z: Lanes = n4z + Lanes::splat(0.00005) * dw2z;
+    let t4: Lanes = a2y - Lanes::splat(0.1375) * dw2z;
+    let f2x: Lanes = f3x + Lanes::splat(5.0) * (a2x + Lanes::splat(0.1375) * t3);
+    let f2y: Lanes = f3y + Lanes::splat(5.0) * t4;
+    let n2z: Lanes = n3z + Lanes::splat(0.035_677_083_333_333_34) * dw2z
+        - Lanes::splat(0.6875) * t4;
+    let t5: Lanes = -n2z - Lanes::splat(0.275) * f2y;
+    let f1y: Lanes = s2 * f2x - c2 * f2y + Lanes::splat(1.1375) * qdd[0];
+    let n1z: Lanes = t5 - Lanes::splat(0.114_829_166_666_666_66) * qdd[0];
+    let tau1: Lanes = Lanes::splat(0.5) * qd[0] + Real::signum0(qd[0]) + n1z
+        + Lanes::splat(0.325) * f1y + Lanes::splat(0.05) * qdd[0];
+    let tau2: Lanes = Lanes::splat(0.3) * qd[1]
+        + Lanes::splat(0.5) * Real::signum0(qd[1]) + t5 + Lanes::splat(0.02) * qdd[1];
+    let tau3: Lanes = Lanes::splat(20.0) * qd[2]
+        + Lanes::splat(5.0) * Real::signum0(qd[2]) + f3z + Lanes::splat(0.5) * qdd[2];
+    let tau4: Lanes = Lanes::splat(0.02) * qd[3]
+        + Lanes::splat(0.05) * Real::signum0(qd[3]) + n4z + Lanes::splat(0.001) * qdd[3];
+    [tau1, tau2, tau3, tau4]
+}
+
+/// [`inverse_dynamics`] at many states: `tau[k] = inverse_dynamics(&q[k], &qd[k], &qdd[k])` for every `k`, the same to the last bit, [`LANES`] states at a time.
+///
+/// # Errors
+/// [`LengthMismatch`] if a slice has not as many states as `q`; nothing is written then.
+pub fn inverse_dynamics_batch(
+    q: &[[f64; DOF]],
+    qd: &[[f64; DOF]],
+    qdd: &[[f64; DOF]],
+    tau: &mut [[f64; DOF]],
+) -> Result<(), LengthMismatch> {
+    LengthMismatch::check(
+        q.len(),
+        &[("qd", qd.len()), ("qdd", qdd.len()), ("tau", tau.len())],
+    )?;
+    for start in (0..q.len()).step_by(LANES) {
+        let values = inverse_dynamics_lanes(
+            &lanes::gather(q, start),
+            &lanes::gather(qd, start),
+            &lanes::gather(qdd, start),
+        );
+        lanes::scatter(&values, tau, start);
+    }
+    Ok(())
+}
+
 /// Joint accelerations under torques: solves `M(q) q̈ = τ − C(q, q̇) q̇ − g(q) − friction(q̇)` by an unrolled
 /// `LDLᵀ` factorisation of `M`. `M` is positive definite for every valid description (each joint moves a body
 /// with mass or inertia, or has armature), so the pivots `d` are positive and the divisions safe.
@@ -349,6 +477,98 @@ pub fn forward_dynamics(
     let qdd2: f64 = inv_d2 * z2 - l42 * qdd4;
     let qdd1: f64 = inv_d1 * z1 - l21 * qdd2 + t8 * qdd4;
     [qdd1, qdd2, qdd3, qdd4]
+}
+
+/// [`forward_dynamics`] on [`LANES`] states at once, lane by lane.
+///
+/// Arguments are per joint, in the units given at [`DOF`].
+#[must_use]
+fn forward_dynamics_lanes(
+    q: &[Lanes; DOF],
+    qd: &[Lanes; DOF],
+    tau: &[Lanes; DOF],
+) -> [Lanes; DOF] {
+    let ([s2, s4], [c2, c4]) = Real::sin_cos_array([q[1], q[3]]);
+    let t1: Lanes = Lanes::splat(0.197) - Lanes::splat(1.3) * q[2];
+    let t2: Lanes = Lanes::splat(0.394) * q[2];
+    let t3: Lanes = t2
+        + Lanes::splat(1.3) * (q[2] * q[2] + Lanes::splat(0.075_625_000_000_000_01)) - t2
+        - Lanes::splat(1.3) * q[2] * q[2] + Lanes::splat(0.000_184_999_999_999_999_97)
+        + Lanes::splat(0.130_208_333_333_333_34);
+    let t4: Lanes = Lanes::splat(0.339_625) * c2;
+    let m12: Lanes = t3 + t4;
+    let m11: Lanes = t3 + Lanes::splat(2.0) * (t4 + Lanes::splat(0.387) * t1)
+        + Lanes::splat(1.608_982_2) - Lanes::splat(0.774) * t1
+        - Lanes::splat(0.943_544_7) + Lanes::splat(0.254_858_333_333_333_3)
+        + Lanes::splat(0.05);
+    let m22: Lanes = t3 + Lanes::splat(0.02);
+    let tau4: Lanes = Lanes::splat(0.02) * qd[3]
+        + Lanes::splat(0.05) * Real::signum0(qd[3]);
+    let t5: Lanes = Lanes::splat(0.325) * qd[0] * qd[0];
+    let t6: Lanes = qd[0] + qd[1];
+    let a2y: Lanes = -s2 * t5;
+    let t7: Lanes = t6 * t6;
+    let a2x: Lanes = -c2 * t5 - Lanes::splat(0.275) * t7;
+    let a4x: Lanes = c4 * a2x + s4 * a2y;
+    let a4y: Lanes = c4 * a2y - s4 * a2x;
+    let f4x: Lanes = Lanes::splat(0.3) * a4x;
+    let f4y: Lanes = Lanes::splat(0.3) * a4y;
+    let f3x: Lanes = a2x + c4 * f4x - s4 * f4y;
+    let f3y: Lanes = s4 * f4x + c4 * f4y + a2y;
+    let n2z: Lanes = -Lanes::splat(0.6875) * a2y;
+    let f2x: Lanes = f3x + Lanes::splat(5.0) * (a2x + Lanes::splat(0.1375) * t7);
+    let f2y: Lanes = f3y + Lanes::splat(5.0) * a2y;
+    let n1z: Lanes = -n2z - Lanes::splat(0.275) * f2y;
+    let f1y: Lanes = s2 * f2x - c2 * f2y;
+    let tau1: Lanes = Lanes::splat(0.5) * qd[0] + Real::signum0(qd[0]) + n1z
+        + Lanes::splat(0.325) * f1y;
+    let tau2: Lanes = Lanes::splat(0.3) * qd[1]
+        + Lanes::splat(0.5) * Real::signum0(qd[1]) + n1z;
+    let tau3: Lanes = Lanes::splat(20.0) * qd[2]
+        + Lanes::splat(5.0) * Real::signum0(qd[2]) - Lanes::splat(12.753);
+    let inv_d1: Lanes = Lanes::splat(1.0) / m11;
+    let l21: Lanes = m12 * inv_d1;
+    let t8: Lanes = Lanes::splat(0.000_134_999_999_999_999_97) * inv_d1;
+    let d2: Lanes = m22 - m11 * l21 * l21;
+    let inv_d2: Lanes = Lanes::splat(1.0) / d2;
+    let l42: Lanes = inv_d2
+        * (m11 * l21 * t8 - Lanes::splat(0.000_134_999_999_999_999_97));
+    let d4: Lanes = Lanes::splat(0.001_135) - m11 * t8 * t8 - d2 * l42 * l42;
+    let inv_d4: Lanes = Lanes::splat(1.0) / d4;
+    let z1: Lanes = tau[0] - tau1;
+    let z2: Lanes = tau[1] - tau2 - l21 * z1;
+    let z3: Lanes = tau[2] - tau3;
+    let z4: Lanes = tau[3] - tau4 + t8 * z1 - l42 * z2;
+    let qdd4: Lanes = inv_d4 * z4;
+    let qdd3: Lanes = Lanes::splat(0.555_555_555_555_555_6) * z3;
+    let qdd2: Lanes = inv_d2 * z2 - l42 * qdd4;
+    let qdd1: Lanes = inv_d1 * z1 - l21 * qdd2 + t8 * qdd4;
+    [qdd1, qdd2, qdd3, qdd4]
+}
+
+/// [`forward_dynamics`] at many states: `qdd[k] = forward_dynamics(&q[k], &qd[k], &tau[k])` for every `k`, the same to the last bit, [`LANES`] states at a time.
+///
+/// # Errors
+/// [`LengthMismatch`] if a slice has not as many states as `q`; nothing is written then.
+pub fn forward_dynamics_batch(
+    q: &[[f64; DOF]],
+    qd: &[[f64; DOF]],
+    tau: &[[f64; DOF]],
+    qdd: &mut [[f64; DOF]],
+) -> Result<(), LengthMismatch> {
+    LengthMismatch::check(
+        q.len(),
+        &[("qd", qd.len()), ("tau", tau.len()), ("qdd", qdd.len())],
+    )?;
+    for start in (0..q.len()).step_by(LANES) {
+        let values = forward_dynamics_lanes(
+            &lanes::gather(q, start),
+            &lanes::gather(qd, start),
+            &lanes::gather(tau, start),
+        );
+        lanes::scatter(&values, qdd, start);
+    }
+    Ok(())
 }
 
 /// Kinetic energy `½ q̇ᵀ M(q) q̇`, J, armature included.

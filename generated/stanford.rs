@@ -13,6 +13,7 @@
 // Names: `s1`, `c1` are sin q1, cos q1; `c12` is cos(q1 + q2), `s2m3` sin(q2 − q3), `c2x1` cos(2 q1),
 // `c12m3p4` cos(q1 + q2 − q3 + q4) (`m` minus, `p` plus); `t1`, `t2`, … are subexpressions used twice or more.
 
+use eomgen_runtime::lanes::{self, LengthMismatch};
 use eomgen_runtime::{Dynamics, Kinematics, Pose3};
 use eomgen_runtime::Real;
 
@@ -21,6 +22,13 @@ pub const DOF: usize = 6;
 
 /// Number of DH rows, fixed rows included.
 pub const ROWS: usize = 6;
+
+/// States per step of the batch functions (`*_batch`): the lanes of [`Lanes`], as
+/// many as a 256-bit vector register holds.
+pub const LANES: usize = 4;
+
+/// [`LANES`] values side by side, what the batch functions compute in.
+type Lanes = lanes::Lanes<f64, LANES>;
 
 /// The tool frame's pose in the base frame: `position` in m, `rotation` row-major (its columns are the
 /// tool frame's axes in the base frame).
@@ -334,6 +342,146 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
         [m15, m25, m35, m45, m55, 0.0],
         [m16, m26, 0.0, m46, 0.0, 0.020_300_000_000_000_002],
     ]
+}
+
+/// [`mass_matrix`] on [`LANES`] states at once, lane by lane.
+///
+/// Arguments are per joint, in the units given at [`DOF`].
+#[must_use]
+#[allow(clippy::too_many_lines, reason = "the formula, unrolled")]
+fn mass_matrix_lanes(q: &[Lanes; DOF]) -> [[Lanes; DOF]; DOF] {
+    let ([s2, s4, s5, s6], [c2, c4, c5, c6]) = Real::sin_cos_array([
+        q[1],
+        q[3],
+        q[4],
+        q[5],
+    ]);
+    let t1: Lanes = Lanes::splat(1.244_607_160_000_000_2) * c6;
+    let t2: Lanes = Lanes::splat(1.244_607_160_000_000_2) * s6;
+    let t3: Lanes = c6 * t1 + s6 * t2;
+    let t4: Lanes = s6 * t1;
+    let t5: Lanes = c6 * t2;
+    let t6: Lanes = t4 - t5;
+    let t7: Lanes = t5 - t4;
+    let t8: Lanes = t3 + Lanes::splat(0.204_829_949_999_999_93);
+    let t9: Lanes = t3 + Lanes::splat(0.000_405_669_999_999_988_2);
+    let m35: Lanes = -Lanes::splat(0.79443) * s5;
+    let t10: Lanes = Lanes::splat(0.79443) * c5;
+    let t11: Lanes = c5 * t8;
+    let t12: Lanes = Lanes::splat(0.202_124_279_999_999_93) * s5;
+    let t13: Lanes = -Lanes::splat(0.001_069_74) * s5;
+    let t14: Lanes = c5 * t6 + t13;
+    let t15: Lanes = s5 * t8;
+    let t16: Lanes = Lanes::splat(0.202_124_279_999_999_93) * c5;
+    let t17: Lanes = -Lanes::splat(0.001_069_74) * c5;
+    let m45: Lanes = t17 - s5 * t6;
+    let t18: Lanes = c5 * t12 - s5 * t11;
+    let t19: Lanes = t13 + c5 * t7;
+    let t20: Lanes = s5 * t16 - c5 * t15;
+    let t21: Lanes = t10 - Lanes::splat(0.09936);
+    let t22: Lanes = c5 * t11 + s5 * t12 + Lanes::splat(0.014_290_4);
+    let t23: Lanes = t9 + Lanes::splat(0.010_141_12);
+    let t24: Lanes = t17 - s5 * t7 - Lanes::splat(0.005_365_440_000_000_001);
+    let t25: Lanes = m45 - Lanes::splat(0.005_365_440_000_000_001);
+    let t26: Lanes = s5 * t15 + c5 * t16 + Lanes::splat(0.004_149_28);
+    let t27: Lanes = -c4 * m35 - Lanes::splat(0.298_259_999_999_999_97) * s4;
+    let t28: Lanes = -s4 * m35;
+    let t29: Lanes = Lanes::splat(0.298_259_999_999_999_97) * c4;
+    let m23: Lanes = -(t28 + t29);
+    let t30: Lanes = c4 * t14;
+    let t31: Lanes = s4 * t22 + c4 * t19;
+    let t32: Lanes = s4 * t14;
+    let t33: Lanes = t32 + c4 * t23;
+    let t34: Lanes = s4 * t18 + c4 * t24;
+    let t35: Lanes = Lanes::splat(0.0406) * t27;
+    let t36: Lanes = t35 + Lanes::splat(0.000_914_839_799_999_999_9);
+    let t37: Lanes = t27 + Lanes::splat(0.045_066)
+        + Lanes::splat(0.086_274_999_999_999_99);
+    let t38: Lanes = t21 - Lanes::splat(27.39975);
+    let t39: Lanes = q[2] * t38;
+    let t40: Lanes = Lanes::splat(6.470_000_000_000_001)
+        * (q[2] * q[2] + Lanes::splat(0.023_716))
+        + Lanes::splat(2.0) * (t39 - Lanes::splat(0.154) * t37);
+    let t41: Lanes = -q[2] * m23;
+    let m12: Lanes = -s2
+        * (Lanes::splat(0.154) * m23
+            - (c4 * t31 - s4 * t33 + Lanes::splat(0.0203) * m23))
+        - c2
+            * (c4 * t20 - s4 * t25 - Lanes::splat(0.0203) * t21
+                + Lanes::splat(0.556_214_924_999_999_9) + Lanes::splat(0.99638) * q[2]
+                + Lanes::splat(0.154) * t38 - q[2] * t37);
+    let t42: Lanes = Lanes::splat(0.824)
+        * (s2 * m23 - c2 * (-t38 - Lanes::splat(6.470_000_000_000_001) * q[2]));
+    let m13: Lanes = -s2 * (Lanes::splat(0.99638) - t37);
+    let m24: Lanes = q[2] * t27 - (c4 * t18 - s4 * t24);
+    let m14: Lanes = -s2 * (t34 + q[2] * (-t28 - t29))
+        - c2 * (Lanes::splat(0.154) * t27 - (t26 + Lanes::splat(0.0203) * t27));
+    let t43: Lanes = s4 * t10;
+    let m25: Lanes = q[2] * t43 - (t30 - s4 * t9);
+    let m15: Lanes = -s2
+        * (t32 + c4 * t9 + Lanes::splat(0.016_126_928_999_999_998) * s5 + q[2] * c4 * t10
+            - Lanes::splat(0.122_342_219_999_999_99) * s5)
+        - c2 * (Lanes::splat(0.154) * t43 - (m45 + Lanes::splat(0.0203) * t43));
+    let t44: Lanes = Lanes::splat(0.0003) * s5;
+    let m46: Lanes = Lanes::splat(0.0003) * c5;
+    let m26: Lanes = -c4 * t44;
+    let m16: Lanes = c2 * m46 - s2 * s4 * t44;
+    let m11: Lanes = -s2
+        * (-s2
+            * (s4 * t31 + c4 * t33 + t36 + Lanes::splat(179.157_939_632_5) + t40
+                + Lanes::splat(4.1661)) - c2 * (t41 - (s4 * t20 + c4 * t25)))
+        - c2
+            * (-s2 * (t41 - t34)
+                - c2
+                    * (t26 + t36 + Lanes::splat(0.007_751_382_499_989_518) + t40
+                        - Lanes::splat(6.470_000_000_000_001) * q[2] * q[2]
+                        - Lanes::splat(2.0) * t39 + Lanes::splat(4.1581))) + t42
+        + Lanes::splat(1.948_661_12) - t42 - Lanes::splat(1.948_661_119_999_999_7)
+        + Lanes::splat(0.368_433_222_500_000_05) + Lanes::splat(0.953);
+    let m22: Lanes = c4 * (c4 * t22 - s4 * t19) - s4 * (t30 - s4 * t23) + t36 - t35
+        - Lanes::splat(0.000_914_839_8) + Lanes::splat(179.156_188_249_999_99) + t40
+        + Lanes::splat(0.308) * t37 - Lanes::splat(0.153_442_52) + Lanes::splat(0.018)
+        + Lanes::splat(2.193);
+    let m44: Lanes = t26 + Lanes::splat(0.106);
+    let m55: Lanes = t9 + Lanes::splat(0.097);
+    [
+        [m11, m12, m13, m14, m15, m16],
+        [m12, m22, m23, m24, m25, m26],
+        [
+            m13,
+            m23,
+            Lanes::splat(7.252_000_000_000_001),
+            Lanes::splat(0.0),
+            m35,
+            Lanes::splat(0.0),
+        ],
+        [m14, m24, Lanes::splat(0.0), m44, m45, m46],
+        [m15, m25, m35, m45, m55, Lanes::splat(0.0)],
+        [
+            m16,
+            m26,
+            Lanes::splat(0.0),
+            m46,
+            Lanes::splat(0.0),
+            Lanes::splat(0.020_300_000_000_000_002),
+        ],
+    ]
+}
+
+/// [`mass_matrix`] at many states: `m[k] = mass_matrix(&q[k])` for every `k`, the same to the last bit, [`LANES`] states at a time.
+///
+/// # Errors
+/// [`LengthMismatch`] if a slice has not as many states as `q`; nothing is written then.
+pub fn mass_matrix_batch(
+    q: &[[f64; DOF]],
+    m: &mut [[[f64; DOF]; DOF]],
+) -> Result<(), LengthMismatch> {
+    LengthMismatch::check(q.len(), &[("m", m.len())])?;
+    for start in (0..q.len()).step_by(LANES) {
+        let values = mass_matrix_lanes(&lanes::gather(q, start));
+        lanes::scatter(&values, m, start);
+    }
+    Ok(())
 }
 
 /// The Coriolis matrix `C(q, q̇)` from the Christoffel symbols of `M`, so that `Ṁ − 2C` is skew-symmetric.
@@ -908,6 +1056,188 @@ pub fn inverse_dynamics(
     [tau1, tau2, tau3, tau4, tau5, tau6]
 }
 
+/// [`inverse_dynamics`] on [`LANES`] states at once, lane by lane.
+///
+/// Arguments are per joint, in the units given at [`DOF`].
+#[must_use]
+#[allow(
+    clippy::similar_names,
+    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
+)]
+#[allow(clippy::too_many_lines, reason = "the formula, unrolled")]
+fn inverse_dynamics_lanes(
+    q: &[Lanes; DOF],
+    qd: &[Lanes; DOF],
+    qdd: &[Lanes; DOF],
+) -> [Lanes; DOF] {
+    let ([s2, s4, s5, s6], [c2, c4, c5, c6]) = Real::sin_cos_array([
+        q[1],
+        q[3],
+        q[4],
+        q[5],
+    ]);
+    let t1: Lanes = s2 * qd[0];
+    let w2z: Lanes = c2 * qd[0];
+    let t2: Lanes = qd[1] * w2z;
+    let t3: Lanes = qd[1] * t1;
+    let dw2x: Lanes = -s2 * qdd[0] - t2;
+    let dw2z: Lanes = -(t3 - c2 * qdd[0]);
+    let t4: Lanes = t1 * t1;
+    let t5: Lanes = -t3 - dw2z;
+    let t6: Lanes = t4 + qd[1] * qd[1];
+    let t7: Lanes = -t2 - dw2x;
+    let t8: Lanes = dw2x - t2;
+    let t9: Lanes = t4 + w2z * w2z;
+    let a2x: Lanes = Lanes::splat(0.154) * t5 - Lanes::splat(9.81) * s2;
+    let a2z: Lanes = -(Lanes::splat(0.154) * t7 - Lanes::splat(9.81) * c2);
+    let t10: Lanes = qdd[1] - t1 * w2z;
+    let t11: Lanes = Lanes::splat(2.0) * qd[2];
+    let a3x: Lanes = Lanes::splat(0.154) * t9 + q[2] * t8 - t1 * t11
+        - Lanes::splat(0.0203) * t9;
+    let a3y: Lanes = a2x + q[2] * t10 + qd[1] * t11 + Lanes::splat(0.0203) * (t3 + dw2z);
+    let a3z: Lanes = qdd[2] + a2z - q[2] * t6 + Lanes::splat(0.0203) * t7;
+    let w4x: Lanes = -c4 * qd[1] - s4 * t1;
+    let w4z: Lanes = s4 * qd[1] - c4 * t1;
+    let t12: Lanes = qd[3] + w2z;
+    let dw4x: Lanes = s4 * dw2x - c4 * qdd[1] + qd[3] * w4z;
+    let dw4z: Lanes = s4 * qdd[1] + c4 * dw2x - qd[3] * w4x;
+    let dw4y: Lanes = -(qdd[3] + dw2z);
+    let a4x: Lanes = c4 * a3x + s4 * a3y;
+    let a4z: Lanes = c4 * a3y - s4 * a3x;
+    let t13: Lanes = w4x * w4x;
+    let w5x: Lanes = c5 * w4x - s5 * t12;
+    let w5z: Lanes = s5 * w4x + c5 * t12;
+    let w5y: Lanes = qd[4] + w4z;
+    let dw5x: Lanes = c5 * dw4x + s5 * dw4y - qd[4] * w5z;
+    let dw5z: Lanes = -(c5 * dw4y - s5 * dw4x - qd[4] * w5x);
+    let dw5y: Lanes = qdd[4] + dw4z;
+    let a5x: Lanes = c5 * a4x - s5 * a3z;
+    let a5z: Lanes = s5 * a4x + c5 * a3z;
+    let t14: Lanes = w5x * w5x;
+    let w6x: Lanes = c6 * w5x + s6 * w5y;
+    let w6y: Lanes = c6 * w5y - s6 * w5x;
+    let w6z: Lanes = qd[5] + w5z;
+    let dw6x: Lanes = c6 * dw5x + s6 * dw5y + qd[5] * w6y;
+    let dw6y: Lanes = c6 * dw5y - s6 * dw5x - qd[5] * w6x;
+    let dw6z: Lanes = qdd[5] + dw5z;
+    let a6x: Lanes = c6 * a5x + s6 * a4z;
+    let a6y: Lanes = c6 * a4z - s6 * a5x;
+    let t15: Lanes = a6x + Lanes::splat(1.554) * (dw6y + w6x * w6z);
+    let t16: Lanes = a6y + Lanes::splat(1.554) * (w6y * w6z - dw6x);
+    let f6x: Lanes = Lanes::splat(0.51) * t15;
+    let f6y: Lanes = Lanes::splat(0.51) * t16;
+    let f6z: Lanes = Lanes::splat(0.51)
+        * (a5z - Lanes::splat(1.554) * (w6x * w6x + w6y * w6y));
+    let t17: Lanes = Lanes::splat(0.013) * w6x;
+    let t18: Lanes = Lanes::splat(0.013) * w6y;
+    let t19: Lanes = Lanes::splat(0.0003) * w6z;
+    let n6z: Lanes = Lanes::splat(0.0003) * dw6z + w6x * t18 - w6y * t17;
+    let n6x: Lanes = Lanes::splat(0.013) * dw6x + w6y * t19 - w6z * t18
+        - Lanes::splat(0.79254) * t16;
+    let n6y: Lanes = Lanes::splat(0.013) * dw6y + w6z * t17 - w6x * t19
+        + Lanes::splat(0.79254) * t15;
+    let t20: Lanes = w5z * w5y;
+    let t21: Lanes = a5x + Lanes::splat(0.566) * (w5x * w5y - dw5z)
+        + Lanes::splat(0.003) * (dw5y + w5x * w5z);
+    let t22: Lanes = a4z - Lanes::splat(0.566) * (t14 + w5z * w5z)
+        + Lanes::splat(0.003) * (t20 - dw5x);
+    let t23: Lanes = a5z + Lanes::splat(0.566) * (dw5x + t20)
+        - Lanes::splat(0.003) * (t14 + w5y * w5y);
+    let t24: Lanes = Lanes::splat(0.003) * w5x;
+    let t25: Lanes = Lanes::splat(0.0004) * w5y;
+    let f5x: Lanes = c6 * f6x - s6 * f6y + Lanes::splat(0.63) * t21;
+    let f5y: Lanes = s6 * f6x + c6 * f6y + Lanes::splat(0.63) * t22;
+    let f5z: Lanes = f6z + Lanes::splat(0.63) * t23;
+    let n5x: Lanes = c6 * n6x - s6 * n6y + Lanes::splat(0.003) * dw5x - w5z * t25
+        + Lanes::splat(0.356_579_999_999_999_95) * t23 - Lanes::splat(0.00189) * t22;
+    let n5y: Lanes = s6 * n6x + c6 * n6y + Lanes::splat(0.0004) * dw5y + w5z * t24
+        + Lanes::splat(0.00189) * t21;
+    let n5z: Lanes = n6z + w5x * t25 - w5y * t24
+        - Lanes::splat(0.356_579_999_999_999_95) * t21;
+    let t26: Lanes = -w4z * t12;
+    let t27: Lanes = a4x + Lanes::splat(0.092) * (-dw4z - w4x * t12)
+        - Lanes::splat(0.054) * (dw4y + w4x * w4z);
+    let t28: Lanes = -a3z - Lanes::splat(0.092) * (t13 + w4z * w4z)
+        - Lanes::splat(0.054) * (t26 - dw4x);
+    let t29: Lanes = a4z + Lanes::splat(0.092) * (dw4x + t26)
+        + Lanes::splat(0.054) * (t13 + t12 * t12);
+    let t30: Lanes = Lanes::splat(0.002) * w4x;
+    let t31: Lanes = Lanes::splat(0.001) * t12;
+    let t32: Lanes = Lanes::splat(0.001) * w4z;
+    let f4x: Lanes = c5 * f5x + s5 * f5z + Lanes::splat(1.08) * t27;
+    let f4y: Lanes = s5 * f5x - c5 * f5z + Lanes::splat(1.08) * t28;
+    let f4z: Lanes = f5y + Lanes::splat(1.08) * t29;
+    let n4x: Lanes = c5 * n5x + s5 * n5z + Lanes::splat(0.002) * dw4x + w4z * t31
+        - t12 * t32 + Lanes::splat(0.09936) * t29
+        + Lanes::splat(0.058_320_000_000_000_004) * t28;
+    let n4y: Lanes = s5 * n5x - c5 * n5z + w4z * t30 - w4x * t32
+        + Lanes::splat(0.001) * dw4y - Lanes::splat(0.058_320_000_000_000_004) * t27;
+    let n4z: Lanes = n5y + Lanes::splat(0.001) * dw4z + t12 * t30 - w4x * t31
+        - Lanes::splat(0.09936) * t27;
+    let t33: Lanes = a3x - Lanes::splat(6.447) * t8;
+    let t34: Lanes = a3y - Lanes::splat(6.447) * t10;
+    let t35: Lanes = Lanes::splat(2.51) * qd[1];
+    let t36: Lanes = Lanes::splat(2.51) * t1;
+    let t37: Lanes = Lanes::splat(0.006) * w2z;
+    let f3x: Lanes = c4 * f4x - s4 * f4z + Lanes::splat(4.25) * t33;
+    let f3y: Lanes = s4 * f4x + c4 * f4z + Lanes::splat(4.25) * t34;
+    let f3z: Lanes = Lanes::splat(4.25) * (a3z + Lanes::splat(6.447) * t6) - f4y;
+    let n3x: Lanes = c4 * n4x - s4 * n4z + w2z * t36 - t1 * t37
+        - Lanes::splat(2.51) * qdd[1] + Lanes::splat(27.39975) * t34;
+    let n3y: Lanes = s4 * n4x + c4 * n4z + Lanes::splat(2.51) * dw2x + qd[1] * t37
+        - w2z * t35 - Lanes::splat(27.39975) * t33;
+    let n3z: Lanes = qd[1] * t36 - t1 * t35 + Lanes::splat(0.006) * dw2z - n4y;
+    let t38: Lanes = a2x - Lanes::splat(1.054) * t5;
+    let t39: Lanes = a2z - Lanes::splat(1.054) * (t2 + dw2x);
+    let t40: Lanes = Lanes::splat(0.108) * t1;
+    let t41: Lanes = Lanes::splat(0.018) * qd[1];
+    let t42: Lanes = Lanes::splat(0.1) * w2z;
+    let f2x: Lanes = f3y + Lanes::splat(5.01) * t38;
+    let f2z: Lanes = f3z + Lanes::splat(5.01) * t39;
+    let n2x: Lanes = n3y - Lanes::splat(0.0203) * f3z + q[2] * f3x
+        + Lanes::splat(0.108) * dw2x + qd[1] * t42 - w2z * t41
+        - Lanes::splat(5.28054) * t39;
+    let n2y: Lanes = Lanes::splat(0.018) * qdd[1] + t1 * t42 - w2z * t40
+        - (n3x - q[2] * f3y);
+    let n2z: Lanes = n3z + Lanes::splat(0.0203) * f3y + qd[1] * t40 - t1 * t41
+        + Lanes::splat(0.1) * dw2z + Lanes::splat(5.28054) * t38;
+    let n1y: Lanes = s2 * (n2x + Lanes::splat(0.154) * f2z)
+        + c2 * (Lanes::splat(0.154) * f2x - n2z)
+        - Lanes::splat(0.368_433_222_5) * qdd[0];
+    let tau1: Lanes = Lanes::splat(0.953) * qdd[0] - n1y;
+    let tau2: Lanes = n2y + Lanes::splat(2.193) * qdd[1];
+    let tau3: Lanes = f3z + Lanes::splat(0.782) * qdd[2];
+    let tau4: Lanes = Lanes::splat(0.106) * qdd[3] - n4y;
+    let tau5: Lanes = n5y + Lanes::splat(0.097) * qdd[4];
+    let tau6: Lanes = n6z + Lanes::splat(0.02) * qdd[5];
+    [tau1, tau2, tau3, tau4, tau5, tau6]
+}
+
+/// [`inverse_dynamics`] at many states: `tau[k] = inverse_dynamics(&q[k], &qd[k], &qdd[k])` for every `k`, the same to the last bit, [`LANES`] states at a time.
+///
+/// # Errors
+/// [`LengthMismatch`] if a slice has not as many states as `q`; nothing is written then.
+pub fn inverse_dynamics_batch(
+    q: &[[f64; DOF]],
+    qd: &[[f64; DOF]],
+    qdd: &[[f64; DOF]],
+    tau: &mut [[f64; DOF]],
+) -> Result<(), LengthMismatch> {
+    LengthMismatch::check(
+        q.len(),
+        &[("qd", qd.len()), ("qdd", qdd.len()), ("tau", tau.len())],
+    )?;
+    for start in (0..q.len()).step_by(LANES) {
+        let values = inverse_dynamics_lanes(
+            &lanes::gather(q, start),
+            &lanes::gather(qd, start),
+            &lanes::gather(qdd, start),
+        );
+        lanes::scatter(&values, tau, start);
+    }
+    Ok(())
+}
+
 /// Joint accelerations under torques: solves `M(q) q̈ = τ − C(q, q̇) q̇ − g(q) − friction(q̇)` by an unrolled
 /// `LDLᵀ` factorisation of `M`. `M` is positive definite for every valid description (each joint moves a body
 /// with mass or inertia, or has armature), so the pivots `d` are positive and the divisions safe.
@@ -1153,6 +1483,299 @@ pub fn forward_dynamics(
     let qdd1: f64 = inv_d1 * z1 - l21 * qdd2 + t82 * qdd3 - l41 * qdd4 - l51 * qdd5
         - l61 * qdd6;
     [qdd1, qdd2, qdd3, qdd4, qdd5, qdd6]
+}
+
+/// [`forward_dynamics`] on [`LANES`] states at once, lane by lane.
+///
+/// Arguments are per joint, in the units given at [`DOF`].
+#[must_use]
+#[allow(
+    clippy::similar_names,
+    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
+)]
+#[allow(clippy::too_many_lines, reason = "the formula, unrolled")]
+fn forward_dynamics_lanes(
+    q: &[Lanes; DOF],
+    qd: &[Lanes; DOF],
+    tau: &[Lanes; DOF],
+) -> [Lanes; DOF] {
+    let ([s2, s4, s5, s6], [c2, c4, c5, c6]) = Real::sin_cos_array([
+        q[1],
+        q[3],
+        q[4],
+        q[5],
+    ]);
+    let t1: Lanes = Lanes::splat(1.244_607_160_000_000_2) * c6;
+    let t2: Lanes = Lanes::splat(1.244_607_160_000_000_2) * s6;
+    let t3: Lanes = c6 * t1 + s6 * t2;
+    let t4: Lanes = s6 * t1;
+    let t5: Lanes = c6 * t2;
+    let t6: Lanes = t4 - t5;
+    let t7: Lanes = t5 - t4;
+    let t8: Lanes = t3 + Lanes::splat(0.204_829_949_999_999_93);
+    let t9: Lanes = t3 + Lanes::splat(0.000_405_669_999_999_988_2);
+    let m35: Lanes = -Lanes::splat(0.79443) * s5;
+    let t10: Lanes = Lanes::splat(0.79443) * c5;
+    let t11: Lanes = c5 * t8;
+    let t12: Lanes = Lanes::splat(0.202_124_279_999_999_93) * s5;
+    let t13: Lanes = -Lanes::splat(0.001_069_74) * s5;
+    let t14: Lanes = c5 * t6 + t13;
+    let t15: Lanes = s5 * t8;
+    let t16: Lanes = Lanes::splat(0.202_124_279_999_999_93) * c5;
+    let t17: Lanes = -Lanes::splat(0.001_069_74) * c5;
+    let m45: Lanes = t17 - s5 * t6;
+    let t18: Lanes = c5 * t12 - s5 * t11;
+    let t19: Lanes = t13 + c5 * t7;
+    let t20: Lanes = s5 * t16 - c5 * t15;
+    let t21: Lanes = t10 - Lanes::splat(0.09936);
+    let t22: Lanes = c5 * t11 + s5 * t12 + Lanes::splat(0.014_290_4);
+    let t23: Lanes = t9 + Lanes::splat(0.010_141_12);
+    let t24: Lanes = t17 - s5 * t7 - Lanes::splat(0.005_365_440_000_000_001);
+    let t25: Lanes = m45 - Lanes::splat(0.005_365_440_000_000_001);
+    let t26: Lanes = s5 * t15 + c5 * t16 + Lanes::splat(0.004_149_28);
+    let t27: Lanes = -c4 * m35 - Lanes::splat(0.298_259_999_999_999_97) * s4;
+    let t28: Lanes = -s4 * m35;
+    let t29: Lanes = Lanes::splat(0.298_259_999_999_999_97) * c4;
+    let m23: Lanes = -(t28 + t29);
+    let t30: Lanes = c4 * t14;
+    let t31: Lanes = s4 * t22 + c4 * t19;
+    let t32: Lanes = s4 * t14;
+    let t33: Lanes = t32 + c4 * t23;
+    let t34: Lanes = s4 * t18 + c4 * t24;
+    let t35: Lanes = Lanes::splat(0.0406) * t27;
+    let t36: Lanes = t35 + Lanes::splat(0.000_914_839_799_999_999_9);
+    let t37: Lanes = t27 + Lanes::splat(0.045_066)
+        + Lanes::splat(0.086_274_999_999_999_99);
+    let t38: Lanes = t21 - Lanes::splat(27.39975);
+    let t39: Lanes = q[2] * t38;
+    let t40: Lanes = Lanes::splat(6.470_000_000_000_001)
+        * (q[2] * q[2] + Lanes::splat(0.023_716))
+        + Lanes::splat(2.0) * (t39 - Lanes::splat(0.154) * t37);
+    let t41: Lanes = -q[2] * m23;
+    let m12: Lanes = -s2
+        * (Lanes::splat(0.154) * m23
+            - (c4 * t31 - s4 * t33 + Lanes::splat(0.0203) * m23))
+        - c2
+            * (c4 * t20 - s4 * t25 - Lanes::splat(0.0203) * t21
+                + Lanes::splat(0.556_214_924_999_999_9) + Lanes::splat(0.99638) * q[2]
+                + Lanes::splat(0.154) * t38 - q[2] * t37);
+    let t42: Lanes = Lanes::splat(0.824)
+        * (s2 * m23 - c2 * (-t38 - Lanes::splat(6.470_000_000_000_001) * q[2]));
+    let m24: Lanes = q[2] * t27 - (c4 * t18 - s4 * t24);
+    let m14: Lanes = -s2 * (t34 + q[2] * (-t28 - t29))
+        - c2 * (Lanes::splat(0.154) * t27 - (t26 + Lanes::splat(0.0203) * t27));
+    let t43: Lanes = s4 * t10;
+    let m25: Lanes = q[2] * t43 - (t30 - s4 * t9);
+    let m15: Lanes = -s2
+        * (t32 + c4 * t9 + Lanes::splat(0.016_126_928_999_999_998) * s5 + q[2] * c4 * t10
+            - Lanes::splat(0.122_342_219_999_999_99) * s5)
+        - c2 * (Lanes::splat(0.154) * t43 - (m45 + Lanes::splat(0.0203) * t43));
+    let t44: Lanes = Lanes::splat(0.0003) * s5;
+    let m46: Lanes = Lanes::splat(0.0003) * c5;
+    let m26: Lanes = -c4 * t44;
+    let m16: Lanes = c2 * m46 - s2 * s4 * t44;
+    let m11: Lanes = -s2
+        * (-s2
+            * (s4 * t31 + c4 * t33 + t36 + Lanes::splat(179.157_939_632_5) + t40
+                + Lanes::splat(4.1661)) - c2 * (t41 - (s4 * t20 + c4 * t25)))
+        - c2
+            * (-s2 * (t41 - t34)
+                - c2
+                    * (t26 + t36 + Lanes::splat(0.007_751_382_499_989_518) + t40
+                        - Lanes::splat(6.470_000_000_000_001) * q[2] * q[2]
+                        - Lanes::splat(2.0) * t39 + Lanes::splat(4.1581))) + t42
+        + Lanes::splat(1.948_661_12) - t42 - Lanes::splat(1.948_661_119_999_999_7)
+        + Lanes::splat(0.368_433_222_500_000_05) + Lanes::splat(0.953);
+    let m22: Lanes = c4 * (c4 * t22 - s4 * t19) - s4 * (t30 - s4 * t23) + t36 - t35
+        - Lanes::splat(0.000_914_839_8) + Lanes::splat(179.156_188_249_999_99) + t40
+        + Lanes::splat(0.308) * t37 - Lanes::splat(0.153_442_52) + Lanes::splat(0.018)
+        + Lanes::splat(2.193);
+    let m44: Lanes = t26 + Lanes::splat(0.106);
+    let m55: Lanes = t9 + Lanes::splat(0.097);
+    let t45: Lanes = s2 * qd[0];
+    let w2z: Lanes = c2 * qd[0];
+    let t46: Lanes = qd[1] * w2z;
+    let dw4y: Lanes = qd[1] * t45;
+    let a2x: Lanes = -Lanes::splat(9.81) * s2;
+    let a2z: Lanes = Lanes::splat(9.81) * c2;
+    let t47: Lanes = t45 * t45;
+    let t48: Lanes = t45 * w2z;
+    let t49: Lanes = t47 + qd[1] * qd[1];
+    let t50: Lanes = t47 + w2z * w2z;
+    let a3z: Lanes = a2z - q[2] * t49;
+    let t51: Lanes = Lanes::splat(2.0) * qd[2];
+    let a3y: Lanes = a2x - q[2] * t48 + qd[1] * t51;
+    let a3x: Lanes = Lanes::splat(0.154) * t50 - q[2] * Lanes::splat(2.0) * t46
+        - t45 * t51 - Lanes::splat(0.0203) * t50;
+    let w4x: Lanes = -c4 * qd[1] - s4 * t45;
+    let w4z: Lanes = s4 * qd[1] - c4 * t45;
+    let t52: Lanes = qd[3] + w2z;
+    let dw4x: Lanes = qd[3] * w4z - s4 * t46;
+    let dw4z: Lanes = -c4 * t46 - qd[3] * w4x;
+    let a4x: Lanes = c4 * a3x + s4 * a3y;
+    let a4z: Lanes = c4 * a3y - s4 * a3x;
+    let t53: Lanes = w4x * w4x;
+    let w5x: Lanes = c5 * w4x - s5 * t52;
+    let w5z: Lanes = s5 * w4x + c5 * t52;
+    let w5y: Lanes = qd[4] + w4z;
+    let dw5x: Lanes = c5 * dw4x + s5 * dw4y - qd[4] * w5z;
+    let t54: Lanes = c5 * dw4y - s5 * dw4x - qd[4] * w5x;
+    let a5x: Lanes = c5 * a4x - s5 * a3z;
+    let a5z: Lanes = s5 * a4x + c5 * a3z;
+    let t55: Lanes = w5x * w5x;
+    let w6x: Lanes = c6 * w5x + s6 * w5y;
+    let w6y: Lanes = c6 * w5y - s6 * w5x;
+    let w6z: Lanes = qd[5] + w5z;
+    let dw6x: Lanes = c6 * dw5x + s6 * dw4z + qd[5] * w6y;
+    let dw6y: Lanes = c6 * dw4z - s6 * dw5x - qd[5] * w6x;
+    let a6x: Lanes = c6 * a5x + s6 * a4z;
+    let a6y: Lanes = c6 * a4z - s6 * a5x;
+    let t56: Lanes = a6x + Lanes::splat(1.554) * (dw6y + w6x * w6z);
+    let t57: Lanes = a6y + Lanes::splat(1.554) * (w6y * w6z - dw6x);
+    let f6x: Lanes = Lanes::splat(0.51) * t56;
+    let f6y: Lanes = Lanes::splat(0.51) * t57;
+    let f6z: Lanes = Lanes::splat(0.51)
+        * (a5z - Lanes::splat(1.554) * (w6x * w6x + w6y * w6y));
+    let t58: Lanes = Lanes::splat(0.013) * w6x;
+    let t59: Lanes = Lanes::splat(0.013) * w6y;
+    let t60: Lanes = Lanes::splat(0.0003) * w6z;
+    let n6z: Lanes = w6x * t59 - w6y * t58 - Lanes::splat(0.0003) * t54;
+    let n6x: Lanes = Lanes::splat(0.013) * dw6x + w6y * t60 - w6z * t59
+        - Lanes::splat(0.79254) * t57;
+    let n6y: Lanes = Lanes::splat(0.013) * dw6y + w6z * t58 - w6x * t60
+        + Lanes::splat(0.79254) * t56;
+    let t61: Lanes = w5z * w5y;
+    let t62: Lanes = a5x + Lanes::splat(0.566) * (t54 + w5x * w5y)
+        + Lanes::splat(0.003) * (dw4z + w5x * w5z);
+    let t63: Lanes = a4z - Lanes::splat(0.566) * (t55 + w5z * w5z)
+        + Lanes::splat(0.003) * (t61 - dw5x);
+    let t64: Lanes = a5z + Lanes::splat(0.566) * (dw5x + t61)
+        - Lanes::splat(0.003) * (t55 + w5y * w5y);
+    let t65: Lanes = Lanes::splat(0.003) * w5x;
+    let t66: Lanes = Lanes::splat(0.0004) * w5y;
+    let f5x: Lanes = c6 * f6x - s6 * f6y + Lanes::splat(0.63) * t62;
+    let f5y: Lanes = s6 * f6x + c6 * f6y + Lanes::splat(0.63) * t63;
+    let f5z: Lanes = f6z + Lanes::splat(0.63) * t64;
+    let n5x: Lanes = c6 * n6x - s6 * n6y + Lanes::splat(0.003) * dw5x - w5z * t66
+        + Lanes::splat(0.356_579_999_999_999_95) * t64 - Lanes::splat(0.00189) * t63;
+    let n5y: Lanes = s6 * n6x + c6 * n6y + Lanes::splat(0.0004) * dw4z + w5z * t65
+        + Lanes::splat(0.00189) * t62;
+    let n5z: Lanes = n6z + w5x * t66 - w5y * t65
+        - Lanes::splat(0.356_579_999_999_999_95) * t62;
+    let t67: Lanes = -w4z * t52;
+    let t68: Lanes = a4x + Lanes::splat(0.092) * (-dw4z - w4x * t52)
+        - Lanes::splat(0.054) * (dw4y + w4x * w4z);
+    let t69: Lanes = -a3z - Lanes::splat(0.092) * (t53 + w4z * w4z)
+        - Lanes::splat(0.054) * (t67 - dw4x);
+    let t70: Lanes = a4z + Lanes::splat(0.092) * (dw4x + t67)
+        + Lanes::splat(0.054) * (t53 + t52 * t52);
+    let t71: Lanes = Lanes::splat(0.002) * w4x;
+    let t72: Lanes = Lanes::splat(0.001) * t52;
+    let t73: Lanes = Lanes::splat(0.001) * w4z;
+    let f4x: Lanes = c5 * f5x + s5 * f5z + Lanes::splat(1.08) * t68;
+    let f4y: Lanes = s5 * f5x - c5 * f5z + Lanes::splat(1.08) * t69;
+    let f4z: Lanes = f5y + Lanes::splat(1.08) * t70;
+    let n4x: Lanes = c5 * n5x + s5 * n5z + Lanes::splat(0.002) * dw4x + w4z * t72
+        - t52 * t73 + Lanes::splat(0.09936) * t70
+        + Lanes::splat(0.058_320_000_000_000_004) * t69;
+    let n4y: Lanes = s5 * n5x - c5 * n5z + Lanes::splat(0.001) * dw4y + w4z * t71
+        - w4x * t73 - Lanes::splat(0.058_320_000_000_000_004) * t68;
+    let n4z: Lanes = n5y + Lanes::splat(0.001) * dw4z + t52 * t71 - w4x * t72
+        - Lanes::splat(0.09936) * t68;
+    let t74: Lanes = a3x + Lanes::splat(12.894) * t46;
+    let t75: Lanes = a3y + Lanes::splat(6.447) * t48;
+    let t76: Lanes = Lanes::splat(2.51) * qd[1];
+    let t77: Lanes = Lanes::splat(2.51) * t45;
+    let t78: Lanes = Lanes::splat(0.006) * w2z;
+    let f3x: Lanes = c4 * f4x - s4 * f4z + Lanes::splat(4.25) * t74;
+    let f3y: Lanes = s4 * f4x + c4 * f4z + Lanes::splat(4.25) * t75;
+    let f3z: Lanes = Lanes::splat(4.25) * (a3z + Lanes::splat(6.447) * t49) - f4y;
+    let n3x: Lanes = c4 * n4x - s4 * n4z + w2z * t77 - t45 * t78
+        + Lanes::splat(27.39975) * t75;
+    let n3y: Lanes = s4 * n4x + c4 * n4z + qd[1] * t78 - w2z * t76
+        - Lanes::splat(2.51) * t46 - Lanes::splat(27.39975) * t74;
+    let n3z: Lanes = qd[1] * t77 - t45 * t76 - Lanes::splat(0.006) * dw4y - n4y;
+    let t79: Lanes = Lanes::splat(0.108) * t45;
+    let t80: Lanes = Lanes::splat(0.018) * qd[1];
+    let t81: Lanes = Lanes::splat(0.1) * w2z;
+    let f2x: Lanes = f3y - Lanes::splat(49.1481) * s2;
+    let f2z: Lanes = f3z + Lanes::splat(49.1481) * c2;
+    let n2x: Lanes = n3y - Lanes::splat(0.0203) * f3z + q[2] * f3x + qd[1] * t81
+        - w2z * t80 - Lanes::splat(0.108) * t46 - Lanes::splat(51.802_097_4) * c2;
+    let n2y: Lanes = t45 * t81 - w2z * t79 - (n3x - q[2] * f3y);
+    let n2z: Lanes = n3z + Lanes::splat(0.0203) * f3y + qd[1] * t79 - t45 * t80
+        - Lanes::splat(0.1) * dw4y - Lanes::splat(51.802_097_4) * s2;
+    let n1y: Lanes = s2 * (n2x + Lanes::splat(0.154) * f2z)
+        + c2 * (Lanes::splat(0.154) * f2x - n2z);
+    let inv_d1: Lanes = Lanes::splat(1.0) / m11;
+    let l21: Lanes = m12 * inv_d1;
+    let t82: Lanes = s2 * (Lanes::splat(0.99638) - t37) * inv_d1;
+    let l41: Lanes = m14 * inv_d1;
+    let l51: Lanes = m15 * inv_d1;
+    let l61: Lanes = m16 * inv_d1;
+    let d2: Lanes = m22 - m11 * l21 * l21;
+    let inv_d2: Lanes = Lanes::splat(1.0) / d2;
+    let l32: Lanes = inv_d2 * (m23 + m11 * l21 * t82);
+    let l42: Lanes = inv_d2 * (m24 - m11 * l21 * l41);
+    let l52: Lanes = inv_d2 * (m25 - m11 * l21 * l51);
+    let l62: Lanes = inv_d2 * (m26 - m11 * l21 * l61);
+    let d3: Lanes = Lanes::splat(7.252_000_000_000_001) - m11 * t82 * t82
+        - d2 * l32 * l32;
+    let inv_d3: Lanes = Lanes::splat(1.0) / d3;
+    let l43: Lanes = inv_d3 * (m11 * t82 * l41 - d2 * l32 * l42);
+    let l53: Lanes = inv_d3 * (m35 + m11 * t82 * l51 - d2 * l32 * l52);
+    let l63: Lanes = inv_d3 * (m11 * t82 * l61 - d2 * l32 * l62);
+    let d4: Lanes = m44 - m11 * l41 * l41 - d2 * l42 * l42 - d3 * l43 * l43;
+    let inv_d4: Lanes = Lanes::splat(1.0) / d4;
+    let l54: Lanes = inv_d4 * (m45 - m11 * l41 * l51 - d2 * l42 * l52 - d3 * l43 * l53);
+    let l64: Lanes = inv_d4 * (m46 - m11 * l41 * l61 - d2 * l42 * l62 - d3 * l43 * l63);
+    let d5: Lanes = m55 - m11 * l51 * l51 - d2 * l52 * l52 - d3 * l53 * l53
+        - d4 * l54 * l54;
+    let inv_d5: Lanes = Lanes::splat(1.0) / d5;
+    let l65: Lanes = inv_d5
+        * (-m11 * l51 * l61 - d2 * l52 * l62 - d3 * l53 * l63 - d4 * l54 * l64);
+    let d6: Lanes = Lanes::splat(0.020_300_000_000_000_002) - m11 * l61 * l61
+        - d2 * l62 * l62 - d3 * l63 * l63 - d4 * l64 * l64 - d5 * l65 * l65;
+    let inv_d6: Lanes = Lanes::splat(1.0) / d6;
+    let z1: Lanes = tau[0] + n1y;
+    let z2: Lanes = tau[1] - n2y - l21 * z1;
+    let z3: Lanes = tau[2] - f3z + t82 * z1 - l32 * z2;
+    let z4: Lanes = tau[3] + n4y - l41 * z1 - l42 * z2 - l43 * z3;
+    let z5: Lanes = tau[4] - n5y - l51 * z1 - l52 * z2 - l53 * z3 - l54 * z4;
+    let z6: Lanes = tau[5] - n6z - l61 * z1 - l62 * z2 - l63 * z3 - l64 * z4 - l65 * z5;
+    let qdd6: Lanes = inv_d6 * z6;
+    let qdd5: Lanes = inv_d5 * z5 - l65 * qdd6;
+    let qdd4: Lanes = inv_d4 * z4 - l54 * qdd5 - l64 * qdd6;
+    let qdd3: Lanes = inv_d3 * z3 - l43 * qdd4 - l53 * qdd5 - l63 * qdd6;
+    let qdd2: Lanes = inv_d2 * z2 - l32 * qdd3 - l42 * qdd4 - l52 * qdd5 - l62 * qdd6;
+    let qdd1: Lanes = inv_d1 * z1 - l21 * qdd2 + t82 * qdd3 - l41 * qdd4 - l51 * qdd5
+        - l61 * qdd6;
+    [qdd1, qdd2, qdd3, qdd4, qdd5, qdd6]
+}
+
+/// [`forward_dynamics`] at many states: `qdd[k] = forward_dynamics(&q[k], &qd[k], &tau[k])` for every `k`, the same to the last bit, [`LANES`] states at a time.
+///
+/// # Errors
+/// [`LengthMismatch`] if a slice has not as many states as `q`; nothing is written then.
+pub fn forward_dynamics_batch(
+    q: &[[f64; DOF]],
+    qd: &[[f64; DOF]],
+    tau: &[[f64; DOF]],
+    qdd: &mut [[f64; DOF]],
+) -> Result<(), LengthMismatch> {
+    LengthMismatch::check(
+        q.len(),
+        &[("qd", qd.len()), ("tau", tau.len()), ("qdd", qdd.len())],
+    )?;
+    for start in (0..q.len()).step_by(LANES) {
+        let values = forward_dynamics_lanes(
+            &lanes::gather(q, start),
+            &lanes::gather(qd, start),
+            &lanes::gather(tau, start),
+        );
+        lanes::scatter(&values, qdd, start);
+    }
+    Ok(())
 }
 
 /// Kinetic energy `½ q̇ᵀ M(q) q̇`, J, armature included.

@@ -1,5 +1,5 @@
-//! Generated functions never allocate: every function of every bundled robot runs under a
-//! global allocator that counts.
+//! Generated functions never allocate: every function of every bundled robot, and its batch
+//! forms, run under a global allocator that counts.
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::hint::black_box;
@@ -42,6 +42,14 @@ macro_rules! exercise {
                     call(entry, &q, &qd, &qdd, &mut $out);
                     black_box(&$out);
                 }
+                // The batch forms, on five states (a part-filled last group of lanes).
+                use eomgen::robots::$robot as robot;
+                let (qs, qds, qdds) = ([q; 5], [qd; 5], [qdd; 5]);
+                let (mut vectors, mut matrices) = ([[0.0; N]; 5], [[[0.0; N]; N]; 5]);
+                black_box(robot::inverse_dynamics_batch(&qs, &qds, &qdds, &mut vectors)).expect("lengths agree");
+                black_box(robot::forward_dynamics_batch(&qs, &qds, &qdds, &mut vectors)).expect("lengths agree");
+                black_box(robot::mass_matrix_batch(&qs, &mut matrices)).expect("lengths agree");
+                black_box((&vectors, &matrices));
             }
         )*
     }};

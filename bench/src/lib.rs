@@ -50,7 +50,12 @@ macro_rules! not_compared {
 }
 
 /// The implementations, in table order.
-pub const IMPLEMENTATIONS: [&str; 6] = ["eomgen", "textbook", "casadi_ne", "casadi_ad", "pinocchio", "reference"];
+pub const IMPLEMENTATIONS: [&str; 7] =
+    ["eomgen", "eomgen_batch", "textbook", "casadi_ne", "casadi_ad", "pinocchio", "reference"];
+
+/// The states one call of `eomgen_batch` computes (the generated modules' `LANES`, `f64`): its
+/// counts and times are per call, so per state they are this many times smaller.
+pub const BATCH_LANES: usize = 4;
 
 /// How many states each benchmark cycles through (a power of two).
 pub const STATES: usize = 64;
@@ -119,6 +124,46 @@ pub fn chain(case: &str) -> Option<Chain> {
     }
 }
 
+/// The batch forms of module `$m` for `function`, if it has one: each call computes the next
+/// [`BATCH_LANES`] states of `states` (a multiple of it) in one `*_batch` call.
+macro_rules! run_batch {
+    ($m:ident, $driver:expr, $function:expr, $states:expr) => {{
+        let states = $states;
+        let column = |pick: fn(&State<{ $m::DOF }>) -> [f64; $m::DOF]| states.iter().map(pick).collect::<Vec<_>>();
+        let (q, qd, qdd, tau) = (column(|s| s.q), column(|s| s.qd), column(|s| s.qdd), column(|s| s.tau));
+        let mut next = 0;
+        let mut step = move || {
+            let start = next;
+            next = (next + BATCH_LANES) % states.len();
+            start..start + BATCH_LANES
+        };
+        match $function {
+            Generated::InverseDynamics => {
+                let mut out = [[0.0; $m::DOF]; BATCH_LANES];
+                $driver.run("eomgen_batch", states, |_| {
+                    let k = step();
+                    $m::inverse_dynamics_batch(&q[k.clone()], &qd[k.clone()], &qdd[k], &mut out).map(|()| out[0])
+                })
+            }
+            Generated::ForwardDynamics => {
+                let mut out = [[0.0; $m::DOF]; BATCH_LANES];
+                $driver.run("eomgen_batch", states, |_| {
+                    let k = step();
+                    $m::forward_dynamics_batch(&q[k.clone()], &qd[k.clone()], &tau[k], &mut out).map(|()| out[0])
+                })
+            }
+            Generated::MassMatrix => {
+                let mut out = [[[0.0; $m::DOF]; $m::DOF]; BATCH_LANES];
+                $driver.run("eomgen_batch", states, |_| {
+                    let k = step();
+                    $m::mass_matrix_batch(&q[k], &mut out).map(|()| out[0])
+                })
+            }
+            Generated::ToolPose | Generated::Jacobian | Generated::Coriolis | Generated::Gravity | not_compared!() => {}
+        }
+    }};
+}
+
 /// Hands every implementation of `function` for `case` to `driver`; `false` if there is no
 /// such case.
 pub fn visit<D: Driver>(case: &str, function: Generated, driver: &mut D) -> bool {
@@ -145,6 +190,8 @@ pub fn visit<D: Driver>(case: &str, function: Generated, driver: &mut D) -> bool
                     }
                     not_compared!() => {}
                 }
+                const { assert!(m::LANES == BATCH_LANES) };
+                run_batch!(m, driver, function, &states);
                 if $name == "chain_n2" {
                     visit_textbook(function, driver);
                 }

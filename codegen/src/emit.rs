@@ -70,6 +70,11 @@ impl Scalar {
         }
     }
 
+    /// The lanes of the batch functions: a 256-bit register's worth.
+    fn lanes(self) -> usize {
+        32 / self.bytes()
+    }
+
     fn ty(self) -> TokenStream {
         match self {
             Scalar::F64 => quote!(f64),
@@ -178,6 +183,9 @@ pub(crate) struct Binding {
 struct Renderer<'f> {
     graph: &'f Graph,
     scalar: Scalar,
+    /// Rendering for [`Lanes`](eomgen_runtime::lanes::Lanes): literals splatted, `let`s typed
+    /// `Lanes`.
+    lanes: bool,
     /// Nodes bound to a `let`.
     bound: &'f BTreeMap<Id, Binding>,
     /// The node whose `let` is being written: rendered by its definition, not its name.
@@ -206,7 +214,8 @@ impl Renderer<'_> {
         match self.graph.node(id) {
             Node::Const(bits) => {
                 let value = f64::from_bits(*bits);
-                atom(value < 0.0, self.scalar.literal(value.abs()))
+                let literal = self.scalar.literal(value.abs());
+                atom(value < 0.0, if self.lanes { quote!(Lanes::splat(#literal)) } else { literal })
             }
             Node::Input(arg, i) => {
                 let arg = format_ident!("{}", arg.name());
@@ -380,7 +389,7 @@ pub(crate) fn bindings(f: &Function, reachable: &[Id]) -> BTreeMap<Id, Binding> 
 /// The `let` statements of a function, in evaluation order.
 fn statements(renderer: &Renderer, reachable: &[Id]) -> Vec<TokenStream> {
     let graph = renderer.graph;
-    let ty = renderer.scalar.ty();
+    let ty = if renderer.lanes { quote!(Lanes) } else { renderer.scalar.ty() };
     let mut statements: Vec<TokenStream> = joint_sines_and_cosines(graph, reachable).into_iter().collect();
     for &id in reachable {
         let Some(binding) = renderer.bound.get(&id) else { continue };
@@ -454,13 +463,15 @@ const ARGUMENTS_DOC: &str = " Arguments are per joint, in the units given at [`D
 /// The longest function clippy's `too_many_lines` lets by, in lines.
 const CLIPPY_MAX_LINES: usize = 100;
 
-/// The function's item, formatted; `true` when it uses [`Real`](eomgen_runtime::Real).
-fn function(f: &Function, scalar: Scalar, dof: usize, rows: usize) -> (String, bool) {
+/// The function's item, formatted; `true` when it uses [`Real`](eomgen_runtime::Real). With
+/// `lanes`, the same formula on [`Lanes`](eomgen_runtime::lanes::Lanes) of states, private,
+/// named `<name>_lanes`, for the batch form ([`batch`]).
+fn function(f: &Function, scalar: Scalar, dof: usize, rows: usize, lanes: bool) -> (String, bool) {
     let reachable = f.graph.reachable(&f.outputs);
     let bound = bindings(f, &reachable);
-    let renderer = Renderer { graph: &f.graph, scalar, bound: &bound, defining: None };
+    let renderer = Renderer { graph: &f.graph, scalar, lanes, bound: &bound, defining: None };
     let statements = statements(&renderer, &reachable);
-    let ty = scalar.ty();
+    let ty = if lanes { quote!(Lanes) } else { scalar.ty() };
     let used = used_args(&f.graph, &reachable);
     let params = f.args().iter().map(|&arg| {
         let name = if used.contains(&arg) { format_ident!("{}", arg.name()) } else { format_ident!("_{}", arg.name()) };
@@ -471,7 +482,7 @@ fn function(f: &Function, scalar: Scalar, dof: usize, rows: usize) -> (String, b
         let (x, y, phi) = (&xs[0], &xs[1], &xs[2]);
         quote!(Pose2 { x: #x, y: #y, phi: #phi })
     };
-    let ret = return_type(f.output(), scalar);
+    let ret = return_type(f.output(), &ty);
     let value = match f.output() {
         Output::Scalar => outputs[0].clone(),
         Output::Vector(_) => quote!([#(#outputs),*]),
@@ -490,8 +501,9 @@ fn function(f: &Function, scalar: Scalar, dof: usize, rows: usize) -> (String, b
             quote!([#(#poses),*])
         }
     };
-    let name = format_ident!("{}", f.name());
-    let docs = f.doc.iter().map(|line| {
+    let name = if lanes { format_ident!("{}_lanes", f.name()) } else { format_ident!("{}", f.name()) };
+    let lanes_doc = [format!("[`{}`] on [`LANES`] states at once, lane by lane.", f.name())];
+    let docs = if lanes { &lanes_doc[..] } else { &f.doc[..] }.iter().map(|line| {
         let line = format!(" {line}");
         quote!(#[doc = #line])
     });
@@ -504,9 +516,10 @@ fn function(f: &Function, scalar: Scalar, dof: usize, rows: usize) -> (String, b
         quote!(#[allow(clippy::similar_names, reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`")])
     });
     // Clippy would pass an array of at most 8 bytes by value; robots keep one signature for all.
-    let by_value = (dof * scalar.bytes() <= 8).then(|| {
+    let by_value = (dof * scalar.bytes() <= 8 && !lanes).then(|| {
         quote!(#[allow(clippy::trivially_copy_pass_by_ref, reason = "every robot takes `&[T; DOF]`, as `Dynamics` does")])
     });
+    let visibility = if lanes { quote!() } else { quote!(pub) };
     let tokens = quote! {
         #(#docs)*
         #[doc = ""]
@@ -514,7 +527,7 @@ fn function(f: &Function, scalar: Scalar, dof: usize, rows: usize) -> (String, b
         #[must_use]
         #similar
         #by_value
-        pub fn #name(#(#params),*) -> #ret {
+        #visibility fn #name(#(#params),*) -> #ret {
             #(#statements)*
             #value
         }
@@ -527,6 +540,46 @@ fn function(f: &Function, scalar: Scalar, dof: usize, rows: usize) -> (String, b
         text = unparse(item);
     }
     (text, uses_trig)
+}
+
+/// The batch form of `f`, `<name>_batch`: slices of states in, the lengths checked, `f`'s lanes
+/// form ([`function`] with `lanes`) on [`LANES`] states at a time, the results written into the
+/// slice `output`.
+fn batch(f: &Function, scalar: Scalar, output: &str) -> String {
+    let ty = scalar.ty();
+    let name = f.name();
+    let (batch_name, lanes_name) = (format_ident!("{name}_batch"), format_ident!("{name}_lanes"));
+    let args: Vec<_> = f.args().iter().map(|arg| format_ident!("{}", arg.name())).collect();
+    let first = &args[0];
+    let out = format_ident!("{output}");
+    let out_ty = return_type(f.output(), &ty);
+    let checks = args[1..].iter().chain([&out]).map(|arg| {
+        let label = arg.to_string();
+        quote!((#label, #arg.len()))
+    });
+    let gathered = args.iter().map(|arg| quote!(&lanes::gather(#arg, start)));
+    let call = args.iter().map(|arg| format!("&{arg}[k]")).collect::<Vec<_>>().join(", ");
+    let summary = format!(
+        " [`{name}`] at many states: `{output}[k] = {name}({call})` for every `k`, the same to the last bit, \
+         [`LANES`] states at a time."
+    );
+    let first_label = first.to_string();
+    let errors =
+        format!(" [`LengthMismatch`] if a slice has not as many states as `{first_label}`; nothing is written then.");
+    format(quote! {
+        #[doc = #summary]
+        #[doc = ""]
+        #[doc = " # Errors"]
+        #[doc = #errors]
+        pub fn #batch_name(#(#args: &[[#ty; DOF]],)* #out: &mut [#out_ty]) -> Result<(), LengthMismatch> {
+            LengthMismatch::check(#first.len(), &[#(#checks),*])?;
+            for start in (0..#first.len()).step_by(LANES) {
+                let values = #lanes_name(#(#gathered),*);
+                lanes::scatter(&values, #out, start);
+            }
+            Ok(())
+        }
+    })
 }
 
 /// Whether clippy's `similar_names` could fire on these names: two of three characters or more
@@ -577,8 +630,7 @@ fn pose_3(xs: &[TokenStream]) -> TokenStream {
     quote!(Pose3 { position: [#(#position),*], rotation: [#(#rows),*] })
 }
 
-fn return_type(output: Output, scalar: Scalar) -> TokenStream {
-    let ty = scalar.ty();
+fn return_type(output: Output, ty: &TokenStream) -> TokenStream {
     let dim = |d: Dim| match d {
         Dim::Dof => quote!(DOF),
         Dim::Rows => quote!(ROWS),
@@ -633,15 +685,20 @@ pub fn module(
     summary: &str,
 ) -> String {
     let mut uses_real = false;
-    let items: Vec<String> = functions
-        .iter()
-        .map(|f| {
-            let (text, trig) = function(f, scalar, dof, rows);
+    let mut items: Vec<String> = Vec::new();
+    for f in functions {
+        let (text, trig) = function(f, scalar, dof, rows, false);
+        uses_real |= trig;
+        items.push(text);
+        if let Some(output) = f.generated.spec(f.api).batch {
+            let (text, trig) = function(f, scalar, dof, rows, true);
             uses_real |= trig;
-            text
-        })
-        .collect();
+            items.push(text);
+            items.push(batch(f, scalar, output));
+        }
+    }
     let ty = scalar.ty();
+    let lanes = Literal::usize_unsuffixed(scalar.lanes());
     let type_ident = format_ident!("{}", type_name(name));
     let dof_literal = Literal::usize_unsuffixed(dof);
     let rows_literal = Literal::usize_unsuffixed(rows);
@@ -651,7 +708,7 @@ pub fn module(
         in_trait.map(|f| {
             let name = format_ident!("{}", f.name());
             let args: Vec<_> = f.args().iter().map(|arg| format_ident!("{}", arg.name())).collect();
-            let ret = return_type(f.output(), scalar);
+            let ret = return_type(f.output(), &ty);
             quote! {
                 fn #name(#(#args: &[#ty; DOF]),*) -> #ret {
                     #name(#(#args),*)
@@ -676,6 +733,7 @@ pub fn module(
         format!(" The `{name}` robot as a [`Dynamics`] implementation; every method calls this module's function.");
     let sections = [
         format(quote! {
+            use eomgen_runtime::lanes::{self, LengthMismatch};
             use eomgen_runtime::{Dynamics, Kinematics, #pose};
             #real
         }),
@@ -686,6 +744,15 @@ pub fn module(
         format(quote! {
             /// Number of DH rows, fixed rows included.
             pub const ROWS: usize = #rows_literal;
+        }),
+        format(quote! {
+            /// States per step of the batch functions (`*_batch`): the lanes of [`Lanes`], as
+            /// many as a 256-bit vector register holds.
+            pub const LANES: usize = #lanes;
+        }),
+        format(quote! {
+            /// [`LANES`] values side by side, what the batch functions compute in.
+            type Lanes = lanes::Lanes<#ty, LANES>;
         }),
     ]
     .into_iter()
@@ -785,7 +852,12 @@ mod tests {
     #[test]
     fn a_subexpression_reads_the_same_in_every_function() {
         let code = bundled("paper_2dof");
-        let c12: BTreeSet<&str> = code.lines().filter(|line| line.trim_start().starts_with("let c12:")).collect();
-        assert_eq!(c12.into_iter().collect::<Vec<_>>(), ["    let c12: f64 = c1 * c2 - s1 * s2;"]);
+        // The batch forms' lanes functions write it too, typed `Lanes`.
+        let c12: BTreeSet<&str> = code
+            .lines()
+            .filter(|line| line.trim_start().starts_with("let c12:"))
+            .filter_map(|line| line.split_once(" = ").map(|(_, value)| value))
+            .collect();
+        assert_eq!(c12.into_iter().collect::<Vec<_>>(), ["c1 * c2 - s1 * s2;"]);
     }
 }

@@ -154,6 +154,9 @@ pub struct Spec {
     /// The runtime trait that has it as a method, if one does (the module's unit struct
     /// implements it by calling the function).
     pub in_trait: Option<Trait>,
+    /// For an entry with a batch form (`<name>_batch`, many states per call), the name of its
+    /// output slice.
+    pub batch: Option<&'static str>,
     build: Build,
 }
 
@@ -561,6 +564,7 @@ const TOOL_POSE: Spec = Spec {
         "offsets (not wrapped to (−π, π]).",
     ],
     in_trait: Some(Trait::Kinematics),
+    batch: None,
     build: Build::Once(tool_pose),
 };
 
@@ -581,6 +585,7 @@ const LINK_POSES: Spec = Spec {
         "Entry `k` is frame `k + 1`; the last one is the tool frame.",
     ],
     in_trait: None,
+    batch: None,
     build: Build::Once(link_poses),
 };
 
@@ -604,6 +609,7 @@ const TOOL_TRANSFORM: Spec = Spec {
     output: Output::Matrix(Dim::Fixed(4), Dim::Fixed(4)),
     doc: &["The homogeneous transform from the base frame to the tool frame, `0T_tool`, row-major; translation in m."],
     in_trait: Some(Trait::Kinematics),
+    batch: None,
     build: Build::Once(tool_transform),
 };
 
@@ -641,6 +647,7 @@ const JACOBIAN: Spec = Spec {
         "one column per joint, so that `[vx, vy, ωz] = J(q) q̇`.",
     ],
     in_trait: Some(Trait::Kinematics),
+    batch: None,
     build: Build::Once(jacobian),
 };
 
@@ -658,6 +665,7 @@ const TOOL_POSE_3: Spec = Spec {
         "tool frame's axes in the base frame).",
     ],
     in_trait: Some(Trait::Kinematics),
+    batch: None,
     build: Build::Once(tool_pose_3),
 };
 
@@ -699,6 +707,7 @@ const LINK_POSES_3: Spec = Spec {
         "Entry `k` is frame `k + 1`; the last one is the tool frame.",
     ],
     in_trait: None,
+    batch: None,
     build: Build::Once(link_poses_3),
 };
 
@@ -717,6 +726,7 @@ const JACOBIAN_6: Spec = Spec {
         "`ωx`, `ωy`, `ωz` (rad/s), one column per joint, so that `[v, ω] = J(q) q̇`.",
     ],
     in_trait: Some(Trait::Kinematics),
+    batch: None,
     build: Build::Once(jacobian_6),
 };
 
@@ -742,6 +752,7 @@ const MASS_MATRIX: Spec = Spec {
         "The joint-space mass matrix `M(q)`, symmetric positive definite, armature included: kg·m², kg for prismatic rows and columns.",
     ],
     in_trait: Some(Trait::Dynamics),
+    batch: Some("m"),
     build: Build::Once(mass_matrix),
 };
 
@@ -755,6 +766,7 @@ const CORIOLIS_MATRIX: Spec = Spec {
     output: Output::Matrix(Dim::Dof, Dim::Dof),
     doc: &["The Coriolis matrix `C(q, q̇)` from the Christoffel symbols of `M`, so that `Ṁ − 2C` is skew-symmetric."],
     in_trait: Some(Trait::Dynamics),
+    batch: None,
     build: Build::Once(coriolis_matrix),
 };
 
@@ -774,6 +786,7 @@ const GRAVITY: Spec = Spec {
     output: Output::Vector(Dim::Dof),
     doc: &["The gravity torques `g(q) = ∂V/∂q`: N·m (N for prismatic joints)."],
     in_trait: Some(Trait::Dynamics),
+    batch: None,
     build: Build::Once(gravity),
 };
 
@@ -793,6 +806,7 @@ const KINETIC_ENERGY: Spec = Spec {
     output: Output::Scalar,
     doc: &["Kinetic energy `½ q̇ᵀ M(q) q̇`, J, armature included."],
     in_trait: Some(Trait::Dynamics),
+    batch: None,
     build: Build::Once(kinetic_energy),
 };
 
@@ -812,6 +826,7 @@ const POTENTIAL_ENERGY: Spec = Spec {
         "Potential energy in the gravity field `V = −Σ mᵢ gᵀ pᵢ`, J: zero with every centre of mass at the base origin.",
     ],
     in_trait: Some(Trait::Dynamics),
+    batch: None,
     build: Build::Once(potential_energy),
 };
 
@@ -830,6 +845,7 @@ const CORIOLIS: Spec = Spec {
     output: Output::Vector(Dim::Dof),
     doc: &["The Coriolis and centrifugal torques `C(q, q̇) q̇`: N·m (N for prismatic joints)."],
     in_trait: Some(Trait::Dynamics),
+    batch: None,
     build: Build::Cheaper(coriolis),
 };
 
@@ -858,6 +874,7 @@ const INVERSE_DYNAMICS: Spec = Spec {
         "Friction is `viscous · q̇ + coulomb · sign(q̇)` per joint, with `sign(0) = 0`.",
     ],
     in_trait: Some(Trait::Dynamics),
+    batch: Some("tau"),
     build: Build::Cheaper(inverse_dynamics),
 };
 
@@ -875,6 +892,7 @@ const FORWARD_DYNAMICS: Spec = Spec {
         "with mass or inertia, or has armature), so the pivots `d` are positive and the divisions safe.",
     ],
     in_trait: Some(Trait::Dynamics),
+    batch: Some("qdd"),
     build: Build::Cheaper(forward_dynamics),
 };
 

@@ -1,8 +1,9 @@
 //! What eomgen-generated code and its users depend on.
 //!
 //! Without features this crate is `#![no_std]` and holds only the small types and traits the
-//! generated modules use ([`Pose2`], [`Pose3`], [`Kinematics`], [`Dynamics`]) and the scalar
-//! shim ([`Real`]), with the simulation, trajectory and control code built on them. The
+//! generated modules use ([`Pose2`], [`Pose3`], [`Kinematics`], [`Dynamics`]), the scalar
+//! shim ([`Real`]) and the lanes of their batch forms ([`lanes`]), with the simulation,
+//! trajectory and control code built on them. The
 //! `nalgebra` feature (`no_std` too) converts [`Pose3`] to and from nalgebra's `Isometry3`. The
 //! `std` feature (on by default, with `nalgebra`) adds the numeric chain model ([`chain`]) and
 //! the generic reference algorithms ([`reference`](mod@reference)) that every generated function
@@ -22,6 +23,7 @@ mod trig;
 pub mod control;
 pub mod geometry;
 pub mod integrate;
+pub mod lanes;
 pub mod trajectory;
 
 #[cfg(feature = "std")]

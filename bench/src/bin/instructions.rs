@@ -17,7 +17,7 @@ use std::process::{Command, exit};
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use eomgen_bench::{Driver, FUNCTIONS, IMPLEMENTATIONS, State, cases, visit};
+use eomgen_bench::{BATCH_LANES, Driver, FUNCTIONS, IMPLEMENTATIONS, State, cases, visit};
 use eomgen_codegen::internal::Generated;
 
 /// Runs the one wanted implementation K times.
@@ -188,14 +188,15 @@ fn measure(
 fn print_table(cells: &[Cell], counts: &[Option<f64>], baseline: f64, calls: usize) {
     println!("Instructions per call (callgrind, {calls} calls per cell, less {baseline:.1} of loop overhead).");
     println!("casadi best = the fewer of casadi_ne and casadi_ad; ✗ marks a miss of the targets");
-    println!("(eomgen ≤ 0.5 × casadi best, ≤ 0.15 × pinocchio, ≤ 0.1 × reference).\n");
+    println!("(eomgen ≤ 0.5 × casadi best, ≤ 0.15 × pinocchio, ≤ 0.1 × reference); eomgen_batch is per state");
+    println!("(one call computes {BATCH_LANES}), and batch / eomgen its ratio to the single-state call.\n");
     let mut header = String::from("| function | case |");
     for implementation in IMPLEMENTATIONS {
         header.push_str(&format!(" {implementation} |"));
     }
-    header.push_str(" eomgen / casadi best | eomgen / pinocchio | eomgen / reference |");
+    header.push_str(" eomgen / casadi best | eomgen / pinocchio | eomgen / reference | batch / eomgen |");
     println!("{header}");
-    println!("|{}", "---|".repeat(IMPLEMENTATIONS.len() + 5));
+    println!("|{}", "---|".repeat(IMPLEMENTATIONS.len() + 6));
     let mut rows: Vec<(&str, &str)> = Vec::new();
     for &(function, case, _) in &cells[1..] {
         if !rows.contains(&(function, case)) {
@@ -203,9 +204,11 @@ fn print_table(cells: &[Cell], counts: &[Option<f64>], baseline: f64, calls: usi
         }
     }
     for (function, case) in rows {
+        // Per state: a batch call computes `BATCH_LANES` of them.
         let value = |implementation: &str| -> Option<f64> {
             let index = cells.iter().position(|&cell| cell == (function, case, implementation))?;
-            counts[index].map(|count| (count - baseline).max(0.0))
+            let states = if implementation == "eomgen_batch" { BATCH_LANES as f64 } else { 1.0 };
+            counts[index].map(|count| (count - baseline).max(0.0) / states)
         };
         let mut line = format!("| {function} | {case} |");
         for implementation in IMPLEMENTATIONS {
@@ -229,6 +232,11 @@ fn print_table(cells: &[Cell], counts: &[Option<f64>], baseline: f64, calls: usi
         line.push_str(&ratio(casadi, 0.5));
         line.push_str(&ratio(value("pinocchio"), 0.15));
         line.push_str(&ratio(value("reference"), 0.1));
+        let per_state = match (value("eomgen_batch"), eomgen) {
+            (Some(b), Some(e)) if e > 0.0 => format!(" {:.3} |", b / e),
+            _ => " – |".to_owned(),
+        };
+        line.push_str(&per_state);
         println!("{line}");
     }
 }
