@@ -85,6 +85,16 @@ macro_rules! real_lanes {
                 let (sin, cos) = <$float as Real>::sin_cos_array(self.0);
                 (Lanes(sin), Lanes(cos))
             }
+            /// One kernel call per entry, its lanes side by side (the trait's default would go
+            /// through `array::map`, which the compiler does not always inline).
+            #[inline(always)]
+            fn sin_cos_array<const N: usize>(x: [Self; N]) -> ([Self; N], [Self; N]) {
+                let (mut sin, mut cos) = ([Lanes::splat(0.0); N], [Lanes::splat(0.0); N]);
+                for i in 0..N {
+                    (sin[i], cos[i]) = x[i].sin_cos();
+                }
+                (sin, cos)
+            }
             #[inline(always)]
             fn sin(self) -> Self {
                 self.sin_cos().0
@@ -123,7 +133,14 @@ real_lanes!(f64, f32);
 #[inline(always)]
 pub fn gather<T: Copy, const N: usize, const L: usize>(states: &[[T; N]], start: usize) -> [Lanes<T, L>; N] {
     let last = states.len() - 1;
-    core::array::from_fn(|i| Lanes(core::array::from_fn(|lane| states[(start + lane).min(last)][i])))
+    let mut lanes = [Lanes([states[last][0]; L]); N];
+    for lane in 0..L {
+        let state = &states[(start + lane).min(last)];
+        for i in 0..N {
+            lanes[i].0[lane] = state[i];
+        }
+    }
+    lanes
 }
 
 /// What a batch function returns per state, written back from lanes into a slice of states.
@@ -135,8 +152,11 @@ pub trait Scatter<Out> {
 impl<T: Copy, const N: usize, const L: usize> Scatter<[T; N]> for [Lanes<T, L>; N] {
     #[inline(always)]
     fn scatter_into(&self, out: &mut [[T; N]], start: usize) {
-        for (lane, state) in out.iter_mut().skip(start).take(L).enumerate() {
-            *state = core::array::from_fn(|i| self[i].0[lane]);
+        for lane in 0..L.min(out.len().saturating_sub(start)) {
+            let state = &mut out[start + lane];
+            for i in 0..N {
+                state[i] = self[i].0[lane];
+            }
         }
     }
 }
@@ -144,8 +164,13 @@ impl<T: Copy, const N: usize, const L: usize> Scatter<[T; N]> for [Lanes<T, L>; 
 impl<T: Copy, const N: usize, const M: usize, const L: usize> Scatter<[[T; M]; N]> for [[Lanes<T, L>; M]; N] {
     #[inline(always)]
     fn scatter_into(&self, out: &mut [[[T; M]; N]], start: usize) {
-        for (lane, state) in out.iter_mut().skip(start).take(L).enumerate() {
-            *state = core::array::from_fn(|i| core::array::from_fn(|j| self[i][j].0[lane]));
+        for lane in 0..L.min(out.len().saturating_sub(start)) {
+            let state = &mut out[start + lane];
+            for i in 0..N {
+                for j in 0..M {
+                    state[i][j] = self[i][j].0[lane];
+                }
+            }
         }
     }
 }
