@@ -90,16 +90,12 @@ macro_rules! kernel {
         /// `sin_cos` of every entry, [`LANES`] at a time: the kernel has no branches, so each
         /// group runs in the lanes of one vector register, and a short last group is filled up
         /// with its last entry.
-        #[inline(always)]
+        #[inline]
         pub fn sin_cos_array<const N: usize>(x: [$float; N]) -> ([$float; N], [$float; N]) {
             let mut sin = [0.0; N];
             let mut cos = [0.0; N];
             // `&` rather than `all`, so that there is no branch per entry; `<` is false for NaN.
-            let mut fast = true;
-            for v in x {
-                fast &= v.abs() < MEDIUM;
-            }
-            if fast {
+            if x.iter().fold(true, |fast, v| fast & (v.abs() < MEDIUM)) {
                 let full = N - N % LANES;
                 for start in (0..full).step_by(LANES) {
                     let (s, c) = lanes(core::array::from_fn(|lane| x[start + lane]));
