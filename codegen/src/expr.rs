@@ -537,21 +537,25 @@ impl Graph {
     pub fn eval(&self, outputs: &[Id], input: impl Fn(Arg, usize) -> f64) -> Vec<f64> {
         let mut value = vec![0.0; self.nodes.len()];
         for id in self.reachable(outputs) {
-            let v = |i: &Id| value[i.index()];
-            value[id.index()] = match self.node(id) {
-                Node::Const(bits) => f64::from_bits(*bits),
-                Node::Input(arg, i) => input(*arg, *i),
-                Node::Cos(j) => input(Arg::Q, *j).cos(),
-                Node::Sin(j) => input(Arg::Q, *j).sin(),
-                Node::Add(ops) => ops.iter().map(v).sum(),
-                Node::Mul(ops) => ops.iter().map(v).product(),
-                Node::Neg(a) => -v(a),
-                Node::Div(a, b) => v(a) / v(b),
-                Node::Sign(a) => eomgen_runtime::Real::signum0(v(a)),
-                Node::Atan2(y, x) => v(y).atan2(v(x)),
-            };
+            value[id.index()] = self.value_of(id, |i| value[i.index()], &input);
         }
         outputs.iter().map(|id| value[id.index()]).collect()
+    }
+
+    /// Node `id`'s value from its operands' values `v` and the arguments' `input`.
+    fn value_of(&self, id: Id, v: impl Fn(&Id) -> f64, input: impl Fn(Arg, usize) -> f64) -> f64 {
+        match self.node(id) {
+            Node::Const(bits) => f64::from_bits(*bits),
+            Node::Input(arg, i) => input(*arg, *i),
+            Node::Cos(j) => input(Arg::Q, *j).cos(),
+            Node::Sin(j) => input(Arg::Q, *j).sin(),
+            Node::Add(ops) => ops.iter().map(v).sum(),
+            Node::Mul(ops) => ops.iter().map(v).product(),
+            Node::Neg(a) => -v(a),
+            Node::Div(a, b) => v(a) / v(b),
+            Node::Sign(a) => eomgen_runtime::Real::signum0(v(a)),
+            Node::Atan2(y, x) => v(y).atan2(v(x)),
+        }
     }
 
     /// The outputs at exact inputs, each with a first-order bound on the error of the same
@@ -573,50 +577,34 @@ impl Graph {
         let mut bound = vec![0.0; self.nodes.len()];
         for id in self.reachable(outputs) {
             let (v, e) = (|i: &Id| value[i.index()], |i: &Id| bound[i.index()]);
-            let (x, error) = match self.node(id) {
-                Node::Const(bits) => {
-                    let c = f64::from_bits(*bits);
-                    (c, u * c.abs())
-                }
-                Node::Input(arg, i) => (input(*arg, *i), 0.0),
-                Node::Cos(j) => {
-                    let q = input(Arg::Q, *j);
-                    (q.cos(), 4.0 * u * q.cos().abs().max(f64::MIN_POSITIVE))
-                }
-                Node::Sin(j) => {
-                    let q = input(Arg::Q, *j);
-                    (q.sin(), 4.0 * u * q.sin().abs().max(f64::MIN_POSITIVE))
-                }
+            let result = self.value_of(id, v, &input);
+            let error = match self.node(id) {
+                Node::Const(_) => u * result.abs(),
+                Node::Input(..) => 0.0,
+                Node::Cos(_) | Node::Sin(_) => 4.0 * u * result.abs().max(f64::MIN_POSITIVE),
                 Node::Add(ops) => {
-                    let sum: f64 = ops.iter().map(v).sum();
                     let magnitude: f64 = ops.iter().map(|i| v(i).abs()).sum();
-                    (sum, ops.iter().map(e).sum::<f64>() + (ops.len() - 1) as f64 * u * magnitude)
+                    ops.iter().map(e).sum::<f64>() + (ops.len() - 1) as f64 * u * magnitude
                 }
                 Node::Mul(ops) => {
-                    let product: f64 = ops.iter().map(v).product();
                     // |Π(xᵢ + δᵢ) − Π xᵢ| to first order: Σ δᵢ Π_{j≠i} |xⱼ|.
                     let propagated: f64 = (0..ops.len())
                         .map(|i| {
                             e(&ops[i]) * (0..ops.len()).filter(|&j| j != i).map(|j| v(&ops[j]).abs()).product::<f64>()
                         })
                         .sum();
-                    (product, propagated + (ops.len() - 1) as f64 * u * product.abs())
+                    propagated + (ops.len() - 1) as f64 * u * result.abs()
                 }
-                Node::Neg(a) => (-v(a), e(a)),
-                Node::Div(a, b) => {
-                    let quotient = v(a) / v(b);
-                    (quotient, (e(a) + quotient.abs() * e(b)) / v(b).abs() + u * quotient.abs())
-                }
-                Node::Sign(a) => (eomgen_runtime::Real::signum0(v(a)), 0.0),
+                Node::Neg(a) => e(a),
+                Node::Div(a, b) => (e(a) + result.abs() * e(b)) / v(b).abs() + u * result.abs(),
+                Node::Sign(_) => 0.0,
                 Node::Atan2(y, x) => {
-                    let (y, x, (ey, ex)) = (v(y), v(x), (e(y), e(x)));
-                    let angle = y.atan2(x);
                     // |∂atan2/∂y| = |x| / r², |∂atan2/∂x| = |y| / r².
-                    let r2 = x * x + y * y;
-                    (angle, (x.abs() * ey + y.abs() * ex) / r2 + 2.0 * u * angle.abs())
+                    let (y, x, (ey, ex)) = (v(y), v(x), (e(y), e(x)));
+                    (x.abs() * ey + y.abs() * ex) / (x * x + y * y) + 2.0 * u * result.abs()
                 }
             };
-            value[id.index()] = x;
+            value[id.index()] = result;
             bound[id.index()] = error;
         }
         (outputs.iter().map(|id| value[id.index()]).collect(), outputs.iter().map(|id| bound[id.index()]).collect())
