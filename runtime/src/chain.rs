@@ -77,6 +77,22 @@ pub enum Factor {
     TransZ(f64),
 }
 
+impl Factor {
+    /// The rigid motion of the factor.
+    pub fn isometry(self) -> nalgebra::Isometry3<f64> {
+        use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+        let rotation = |axis, angle| {
+            Isometry3::from_parts(Translation3::identity(), UnitQuaternion::from_axis_angle(&axis, angle))
+        };
+        match self {
+            Factor::RotX(alpha) => rotation(Vector3::x_axis(), alpha),
+            Factor::TransX(a) => Isometry3::translation(a, 0.0, 0.0),
+            Factor::RotZ(theta) => rotation(Vector3::z_axis(), theta),
+            Factor::TransZ(d) => Isometry3::translation(0.0, 0.0, d),
+        }
+    }
+}
+
 /// What moves in a row.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum JointKind {

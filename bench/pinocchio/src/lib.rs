@@ -16,8 +16,8 @@
 
 use std::ffi::c_void;
 
-use eomgen_runtime::chain::{Chain, Factor, Variable};
-use nalgebra::{Isometry3, Vector3};
+use eomgen_runtime::chain::{Chain, Variable};
+use nalgebra::Isometry3;
 
 /// A joint as `harness.cpp` reads it.
 #[repr(C)]
@@ -60,16 +60,6 @@ pub struct Model {
     dof: usize,
 }
 
-/// A DH factor as a rigid transform.
-fn factor(factor: Factor) -> Isometry3<f64> {
-    match factor {
-        Factor::RotX(alpha) => Isometry3::rotation(Vector3::x() * alpha),
-        Factor::TransX(a) => Isometry3::translation(a, 0.0, 0.0),
-        Factor::RotZ(theta) => Isometry3::rotation(Vector3::z() * theta),
-        Factor::TransZ(d) => Isometry3::translation(0.0, 0.0, d),
-    }
-}
-
 /// The rotation (row-major) and translation of `pose`.
 fn parts(pose: &Isometry3<f64>) -> ([f64; 9], [f64; 3]) {
     let r = pose.rotation.to_rotation_matrix();
@@ -92,13 +82,13 @@ impl Model {
             let (factors, moving) = row.factors(chain.convention);
             match moving {
                 Some(k) => {
-                    let pre = factors[..=k].iter().fold(since, |pose, &f| pose * factor(f));
+                    let pre = factors[..=k].iter().fold(since, |pose, &f| pose * f.isometry());
                     let (rotation, translation) = parts(&pre);
                     let prismatic = i32::from(row.kind.variable() == Some(Variable::Displacement));
                     joints.push(Joint { prismatic, rotation, translation, armature: row.armature });
-                    since = factors[k + 1..].iter().fold(Isometry3::identity(), |pose, &f| pose * factor(f));
+                    since = factors[k + 1..].iter().fold(Isometry3::identity(), |pose, &f| pose * f.isometry());
                 }
-                None => since = factors.iter().fold(since, |pose, &f| pose * factor(f)),
+                None => since = factors.iter().fold(since, |pose, &f| pose * f.isometry()),
             }
             if let (Some(link), false) = (&row.link, joints.is_empty()) {
                 let (rotation, translation) = parts(&since);

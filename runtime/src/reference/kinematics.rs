@@ -1,6 +1,6 @@
 //! Forward kinematics and the geometric Jacobian, spatial and planar.
 
-use nalgebra::{DMatrix, Isometry3, Matrix4, Translation3, UnitQuaternion, Vector3, Vector6};
+use nalgebra::{DMatrix, Isometry3, Matrix4, Vector3, Vector6};
 
 use super::assert_dof;
 use super::spatial::{motion_transform, spatial_vector};
@@ -24,11 +24,11 @@ impl RowParts {
     pub fn new(convention: Convention, row: &Row, q: f64) -> RowParts {
         let (factors, moving) = row.factors(convention);
         let product =
-            |factors: &[Factor]| factors.iter().fold(Isometry3::identity(), |product, &f| product * isometry(f));
+            |factors: &[Factor]| factors.iter().fold(Isometry3::identity(), |product, &f| product * f.isometry());
         match moving {
             Some(k) => RowParts {
                 pre: product(&factors[..k]),
-                joint: isometry(advanced(factors[k], q)),
+                joint: advanced(factors[k], q).isometry(),
                 post: product(&factors[k + 1..]),
             },
             None => RowParts { pre: product(&factors), joint: Isometry3::identity(), post: Isometry3::identity() },
@@ -56,18 +56,6 @@ fn advanced(factor: Factor, q: f64) -> Factor {
         Factor::TransX(a) => Factor::TransX(a + q),
         Factor::RotZ(theta) => Factor::RotZ(theta + q),
         Factor::TransZ(d) => Factor::TransZ(d + q),
-    }
-}
-
-/// The rigid motion of one factor.
-fn isometry(factor: Factor) -> Isometry3<f64> {
-    let rotation =
-        |axis, angle| Isometry3::from_parts(Translation3::identity(), UnitQuaternion::from_axis_angle(&axis, angle));
-    match factor {
-        Factor::RotX(alpha) => rotation(Vector3::x_axis(), alpha),
-        Factor::TransX(a) => Isometry3::translation(a, 0.0, 0.0),
-        Factor::RotZ(theta) => rotation(Vector3::z_axis(), theta),
-        Factor::TransZ(d) => Isometry3::translation(0.0, 0.0, d),
     }
 }
 
