@@ -13,6 +13,7 @@
 //! The f64 values are the graph's, which `tests/generated_crosscheck.rs` ties to the runtime's
 //! reference to 1e-10, far below `f32`'s 6e-8.
 
+#[macro_use]
 mod common;
 
 use std::collections::BTreeMap;
@@ -24,38 +25,6 @@ use rand::rngs::SmallRng;
 
 const STATES: usize = 200;
 const U: f64 = f32::EPSILON as f64 / 2.0;
-
-/// Flattens an `f32` output into `f64`s.
-trait Flatten32 {
-    fn flatten_into(&self, out: &mut Vec<f64>);
-}
-
-impl Flatten32 for f32 {
-    fn flatten_into(&self, out: &mut Vec<f64>) {
-        out.push(f64::from(*self));
-    }
-}
-
-impl Flatten32 for eomgen_runtime::Pose3<f32> {
-    fn flatten_into(&self, out: &mut Vec<f64>) {
-        out.extend(self.position.map(f64::from));
-        out.extend(self.rotation.into_iter().flatten().map(f64::from));
-    }
-}
-
-impl Flatten32 for eomgen_runtime::Pose2<f32> {
-    fn flatten_into(&self, out: &mut Vec<f64>) {
-        out.extend([self.x, self.y, self.phi].map(f64::from));
-    }
-}
-
-impl<T: Flatten32, const N: usize> Flatten32 for [T; N] {
-    fn flatten_into(&self, out: &mut Vec<f64>) {
-        for item in self {
-            item.flatten_into(out);
-        }
-    }
-}
 
 /// Per function: the worst relative error and the worst error / bound.
 #[derive(Default)]
@@ -74,34 +43,14 @@ macro_rules! f32_test {
             mod robot {
                 include!(concat!(env!("OUT_DIR"), "/f32/", stringify!($robot), ".rs"));
             }
-            fn call(
-                entry: Generated,
-                q: &[f32; robot::DOF],
-                qd: &[f32; robot::DOF],
-                third: &[f32; robot::DOF],
-            ) -> Vec<f64> {
-                let mut out = Vec::new();
-                match entry {
-                    Generated::ToolPose => robot::tool_pose(q).flatten_into(&mut out),
-                    Generated::LinkPoses => robot::link_poses(q).flatten_into(&mut out),
-                    Generated::ToolTransform => robot::tool_transform(q).flatten_into(&mut out),
-                    Generated::Jacobian => robot::jacobian(q).flatten_into(&mut out),
-                    Generated::MassMatrix => robot::mass_matrix(q).flatten_into(&mut out),
-                    Generated::CoriolisMatrix => robot::coriolis_matrix(q, qd).flatten_into(&mut out),
-                    Generated::Coriolis => robot::coriolis(q, qd).flatten_into(&mut out),
-                    Generated::Gravity => robot::gravity(q).flatten_into(&mut out),
-                    Generated::InverseDynamics => robot::inverse_dynamics(q, qd, third).flatten_into(&mut out),
-                    Generated::ForwardDynamics => robot::forward_dynamics(q, qd, third).flatten_into(&mut out),
-                    Generated::KineticEnergy => robot::kinetic_energy(q, qd).flatten_into(&mut out),
-                    Generated::PotentialEnergy => robot::potential_energy(q).flatten_into(&mut out),
-                }
-                out
-            }
+            let call = call_generated!(robot, f32);
             let path = concat!(env!("CARGO_MANIFEST_DIR"), "/robots/", stringify!($robot), ".toml");
             let chain = eomgen_codegen::load(std::path::Path::new(path)).unwrap_or_else(|e| panic!("{e}"));
             check(stringify!($robot), &chain, |entry, q, qd, third| {
                 let f32s = |v: &[f64]| -> [f32; robot::DOF] { std::array::from_fn(|i| v[i] as f32) };
-                call(entry, &f32s(q), &f32s(qd), &f32s(third))
+                let mut out = Vec::new();
+                call(entry, &f32s(q), &f32s(qd), &f32s(third), &mut out);
+                out
             });
         }
     };

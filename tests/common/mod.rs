@@ -239,31 +239,37 @@ pub fn bundled_robots() -> Vec<std::path::PathBuf> {
     robots
 }
 
-/// A generated function's return value written out flat: matrices row-major, poses as
-/// `x, y, φ`.
+/// A generated function's return value written out flat, in `f64` (an `f32` value exactly):
+/// matrices row-major, poses as `x, y, φ` or position then rotation.
 pub trait Flatten {
     /// Appends the values to `out` (which allocates nothing if its capacity suffices).
     fn flatten_into(&self, out: &mut Vec<f64>);
 }
 
-impl Flatten for f64 {
-    fn flatten_into(&self, out: &mut Vec<f64>) {
-        out.push(*self);
-    }
+macro_rules! flatten_scalar {
+    ($($float:ident),*) => {$(
+        impl Flatten for $float {
+            fn flatten_into(&self, out: &mut Vec<f64>) {
+                out.push(f64::from(*self));
+            }
+        }
+
+        impl Flatten for eomgen_runtime::Pose3<$float> {
+            fn flatten_into(&self, out: &mut Vec<f64>) {
+                out.extend(self.position.map(f64::from));
+                out.extend(self.rotation.into_iter().flatten().map(f64::from));
+            }
+        }
+
+        impl Flatten for eomgen_runtime::Pose2<$float> {
+            fn flatten_into(&self, out: &mut Vec<f64>) {
+                out.extend([self.x, self.y, self.phi].map(f64::from));
+            }
+        }
+    )*};
 }
 
-impl Flatten for eomgen_runtime::Pose3 {
-    fn flatten_into(&self, out: &mut Vec<f64>) {
-        out.extend(self.position);
-        out.extend(self.rotation.into_iter().flatten());
-    }
-}
-
-impl Flatten for eomgen_runtime::Pose2 {
-    fn flatten_into(&self, out: &mut Vec<f64>) {
-        out.extend([self.x, self.y, self.phi]);
-    }
-}
+flatten_scalar!(f64, f32);
 
 impl<T: Flatten, const N: usize> Flatten for [T; N] {
     fn flatten_into(&self, out: &mut Vec<f64>) {
@@ -279,16 +285,22 @@ pub type CallGenerated<const N: usize> =
     fn(eomgen_codegen::internal::Generated, &[f64; N], &[f64; N], &[f64; N], &mut Vec<f64>);
 
 /// The [`CallGenerated`] of bundled robot module `$robot`: an exhaustive match over the
-/// catalogue, so a new entry does not compile until it is called here.
+/// catalogue, so a new entry does not compile until it is called here. `call_generated!(module
+/// path, scalar)` is the same call of any generated module in `f64` or `f32` (its outputs
+/// flattened to `f64`), as a function item.
 macro_rules! call_generated {
     ($robot:ident) => {{
         use eomgen::robots::$robot as robot;
+        call_generated!(robot, f64) as $crate::common::CallGenerated<{ robot::DOF }>
+    }};
+    ($module:path, $float:ident) => {{
         use eomgen_codegen::internal::Generated;
+        use $module as robot;
         fn call(
             entry: Generated,
-            q: &[f64; robot::DOF],
-            qd: &[f64; robot::DOF],
-            third: &[f64; robot::DOF],
+            q: &[$float; robot::DOF],
+            qd: &[$float; robot::DOF],
+            third: &[$float; robot::DOF],
             out: &mut Vec<f64>,
         ) {
             use $crate::common::Flatten;
@@ -308,7 +320,7 @@ macro_rules! call_generated {
                 Generated::PotentialEnergy => robot::potential_energy(q).flatten_into(out),
             }
         }
-        call as $crate::common::CallGenerated<{ robot::DOF }>
+        call
     }};
 }
 
