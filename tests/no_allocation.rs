@@ -1,9 +1,11 @@
 //! Generated functions never allocate: every function of every bundled robot, and its batch
-//! forms, run under a global allocator that counts.
+//! forms, run under a global allocator that counts the allocations of the thread running them.
+//! (Counting every thread's made the test flaky: the test harness's own thread allocates now and
+//! then while the test runs, seen as 4 allocations in about one run of three from a fresh build.)
 
 use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
 use std::hint::black_box;
-use std::sync::atomic::{AtomicUsize, Ordering};
 
 use eomgen_codegen::internal::Generated;
 
@@ -12,11 +14,21 @@ mod common;
 
 struct Counting;
 
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+std::thread_local! {
+    /// This thread's allocations (const-initialised and without a destructor, so reading it
+    /// from the allocator allocates nothing).
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+/// How many allocations this thread has made.
+fn allocations() -> usize {
+    ALLOCATIONS.with(Cell::get)
+}
 
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        // A thread being torn down has no counter left; its allocations are not the test's.
+        let _ = ALLOCATIONS.try_with(|count| count.set(count.get() + 1));
         // SAFETY: forwarded unchanged to the system allocator.
         unsafe { System.alloc(layout) }
     }
@@ -58,7 +70,7 @@ macro_rules! exercise {
 #[test]
 fn generated_functions_do_not_allocate() {
     let mut out = Vec::with_capacity(4096);
-    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    let before = allocations();
     exercise!(
         out,
         lab_2dof,
@@ -74,9 +86,9 @@ fn generated_functions_do_not_allocate() {
         puma560_modified,
         stanford
     );
-    let after = ALLOCATIONS.load(Ordering::SeqCst);
+    let after = allocations();
     assert_eq!(after - before, 0, "generated code allocated {} times", after - before);
     // The counter works: a Vec allocates.
     black_box(vec![1u8; 16]);
-    assert!(ALLOCATIONS.load(Ordering::SeqCst) > after, "the counting allocator saw nothing");
+    assert!(allocations() > after, "the counting allocator saw nothing");
 }
