@@ -177,7 +177,7 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
 
 /// The Coriolis and centrifugal torques `C(q, q̇) q̇`: N·m (N for prismatic joints).
 ///
-/// Computed in the Lagrange closed form (18 mul, 5 add, 0 div, 2 trig; the unrolled Newton–Euler would take 18 mul, 8 add, 0 div, 2 trig).
+/// Computed in the Lagrange closed form (18 mul, 5 add, 0 div, 2 trig; the unrolled Newton–Euler would take 17 mul, 7 add, 0 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -208,7 +208,7 @@ pub fn gravity(q: &[f64; DOF]) -> [f64; DOF] {
 ///
 /// Friction is `viscous · q̇ + coulomb · sign(q̇)` per joint, with `sign(0) = 0`.
 ///
-/// Computed in the Lagrange closed form (37 mul, 23 add, 0 div, 2 trig; the unrolled Newton–Euler would take 38 mul, 28 add, 0 div, 2 trig).
+/// Computed in the Lagrange closed form (37 mul, 23 add, 0 div, 2 trig; the unrolled Newton–Euler would take 35 mul, 25 add, 0 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -301,7 +301,7 @@ pub fn inverse_dynamics_batch(
 /// `LDLᵀ` factorisation of `M`. `M` is positive definite for every valid description (each joint moves a body
 /// with mass or inertia, or has armature), so the pivots `d` are positive and the divisions safe.
 ///
-/// Computed in the Lagrange closed form (48 mul, 27 add, 2 div, 2 trig; the unrolled Newton–Euler would take 53 mul, 33 add, 2 div, 2 trig).
+/// Computed in the Lagrange closed form (48 mul, 27 add, 2 div, 2 trig; the unrolled Newton–Euler would take 52 mul, 32 add, 2 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]

@@ -107,9 +107,9 @@ pub fn jacobian(q: &[f64; DOF]) -> [[f64; DOF]; 3] {
 #[must_use]
 pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let c2 = Real::cos(q[1]);
-    let m11: f64 = 0.020_736_000_000_000_004 * c2 + 0.057_950_400_000_000_01;
-    let m12: f64 = 0.010_368_000_000_000_002 * c2 + 0.004_163_4;
-    [[m11, m12], [m12, 0.004_163_4]]
+    let m11: f64 = 0.020_736 * c2 + 0.057_950_400_000_000_006;
+    let m12: f64 = 0.010_368 * c2 + 0.004_163_399_999_999_999;
+    [[m11, m12], [m12, 0.004_163_399_999_999_999]]
 }
 
 /// [`mass_matrix`] on [`LANES`] states at once, lane by lane.
@@ -118,11 +118,11 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
 #[must_use]
 fn mass_matrix_lanes(q: &[Lanes; DOF]) -> [[Lanes; DOF]; DOF] {
     let c2 = Real::cos(q[1]);
-    let m11: Lanes = Lanes::splat(0.020_736_000_000_000_004) * c2
-        + Lanes::splat(0.057_950_400_000_000_01);
-    let m12: Lanes = Lanes::splat(0.010_368_000_000_000_002) * c2
-        + Lanes::splat(0.004_163_4);
-    [[m11, m12], [m12, Lanes::splat(0.004_163_4)]]
+    let m11: Lanes = Lanes::splat(0.020_736) * c2
+        + Lanes::splat(0.057_950_400_000_000_006);
+    let m12: Lanes = Lanes::splat(0.010_368) * c2
+        + Lanes::splat(0.004_163_399_999_999_999);
+    [[m11, m12], [m12, Lanes::splat(0.004_163_399_999_999_999)]]
 }
 
 /// [`mass_matrix`] at many states: `m[k] = mass_matrix(&q[k])` for every `k`, the same to the last bit, [`LANES`] states at a time.
@@ -147,24 +147,22 @@ pub fn mass_matrix_batch(
 #[must_use]
 pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let s2 = Real::sin(q[1]);
-    let cm11: f64 = -0.010_368_000_000_000_002 * s2 * qd[1];
-    let cm12: f64 = s2
-        * (-0.010_368_000_000_000_002 * qd[0] - 0.010_368_000_000_000_002 * qd[1]);
-    let cm21: f64 = 0.010_368_000_000_000_002 * s2 * qd[0];
+    let cm11: f64 = -0.010_368 * s2 * qd[1];
+    let cm12: f64 = s2 * (-0.010_368 * qd[0] - 0.010_368 * qd[1]);
+    let cm21: f64 = 0.010_368 * s2 * qd[0];
     [[cm11, cm12], [cm21, 0.0]]
 }
 
 /// The Coriolis and centrifugal torques `C(q, q̇) q̇`: N·m (N for prismatic joints).
 ///
-/// Computed in the Lagrange closed form (7 mul, 1 add, 0 div, 1 trig; the unrolled Newton–Euler would take 15 mul, 7 add, 0 div, 1 trig).
+/// Computed in the Lagrange closed form (7 mul, 1 add, 0 div, 1 trig; the unrolled Newton–Euler would take 12 mul, 4 add, 0 div, 1 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
 pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
     let s2 = Real::sin(q[1]);
-    let cqd1: f64 = s2 * qd[1]
-        * (-0.020_736_000_000_000_004 * qd[0] - 0.010_368_000_000_000_002 * qd[1]);
-    let cqd2: f64 = 0.010_368_000_000_000_002 * s2 * qd[0] * qd[0];
+    let cqd1: f64 = s2 * qd[1] * (-0.020_736 * qd[0] - 0.010_368 * qd[1]);
+    let cqd2: f64 = 0.010_368 * s2 * qd[0] * qd[0];
     [cqd1, cqd2]
 }
 
@@ -175,7 +173,7 @@ pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
 pub fn gravity(q: &[f64; DOF]) -> [f64; DOF] {
     let ([s1, s2], [c1, c2]) = Real::sin_cos_array([q[0], q[1]]);
     let c12: f64 = c1 * c2 - s1 * s2;
-    let g2: f64 = 0.254_275_200_000_000_03 * c12;
+    let g2: f64 = 0.254_275_2 * c12;
     let g1: f64 = 1.553_904_000_000_000_2 * c1 + g2;
     [g1, g2]
 }
@@ -184,7 +182,7 @@ pub fn gravity(q: &[f64; DOF]) -> [f64; DOF] {
 ///
 /// Friction is `viscous · q̇ + coulomb · sign(q̇)` per joint, with `sign(0) = 0`.
 ///
-/// Computed in the Lagrange closed form (17 mul, 11 add, 0 div, 2 trig; the unrolled Newton–Euler would take 32 mul, 24 add, 0 div, 2 trig).
+/// Computed in the Lagrange closed form (17 mul, 11 add, 0 div, 2 trig; the unrolled Newton–Euler would take 22 mul, 14 add, 0 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -194,17 +192,16 @@ pub fn inverse_dynamics(
     qdd: &[f64; DOF],
 ) -> [f64; DOF] {
     let ([s1, s2], [c1, c2]) = Real::sin_cos_array([q[0], q[1]]);
-    let cqd1: f64 = s2 * qd[1]
-        * (-0.020_736_000_000_000_004 * qd[0] - 0.010_368_000_000_000_002 * qd[1]);
-    let cqd2: f64 = 0.010_368_000_000_000_002 * s2 * qd[0] * qd[0];
+    let cqd1: f64 = s2 * qd[1] * (-0.020_736 * qd[0] - 0.010_368 * qd[1]);
+    let cqd2: f64 = 0.010_368 * s2 * qd[0] * qd[0];
     let c12: f64 = c1 * c2 - s1 * s2;
-    let g2: f64 = 0.254_275_200_000_000_03 * c12;
+    let g2: f64 = 0.254_275_2 * c12;
     let g1: f64 = 1.553_904_000_000_000_2 * c1 + g2;
-    let m11: f64 = 0.020_736_000_000_000_004 * c2 + 0.057_950_400_000_000_01;
-    let m12: f64 = 0.010_368_000_000_000_002 * c2 + 0.004_163_4;
+    let m11: f64 = 0.020_736 * c2 + 0.057_950_400_000_000_006;
+    let m12: f64 = 0.010_368 * c2 + 0.004_163_399_999_999_999;
     [
         cqd1 + g1 + qdd[0] * m11 + qdd[1] * m12,
-        cqd2 + g2 + qdd[0] * m12 + 0.004_163_4 * qdd[1],
+        cqd2 + g2 + qdd[0] * m12 + 0.004_163_399_999_999_999 * qdd[1],
     ]
 }
 
@@ -219,19 +216,18 @@ fn inverse_dynamics_lanes(
 ) -> [Lanes; DOF] {
     let ([s1, s2], [c1, c2]) = Real::sin_cos_array([q[0], q[1]]);
     let cqd1: Lanes = s2 * qd[1]
-        * (-Lanes::splat(0.020_736_000_000_000_004) * qd[0]
-            - Lanes::splat(0.010_368_000_000_000_002) * qd[1]);
-    let cqd2: Lanes = Lanes::splat(0.010_368_000_000_000_002) * s2 * qd[0] * qd[0];
+        * (-Lanes::splat(0.020_736) * qd[0] - Lanes::splat(0.010_368) * qd[1]);
+    let cqd2: Lanes = Lanes::splat(0.010_368) * s2 * qd[0] * qd[0];
     let c12: Lanes = c1 * c2 - s1 * s2;
-    let g2: Lanes = Lanes::splat(0.254_275_200_000_000_03) * c12;
+    let g2: Lanes = Lanes::splat(0.254_275_2) * c12;
     let g1: Lanes = Lanes::splat(1.553_904_000_000_000_2) * c1 + g2;
-    let m11: Lanes = Lanes::splat(0.020_736_000_000_000_004) * c2
-        + Lanes::splat(0.057_950_400_000_000_01);
-    let m12: Lanes = Lanes::splat(0.010_368_000_000_000_002) * c2
-        + Lanes::splat(0.004_163_4);
+    let m11: Lanes = Lanes::splat(0.020_736) * c2
+        + Lanes::splat(0.057_950_400_000_000_006);
+    let m12: Lanes = Lanes::splat(0.010_368) * c2
+        + Lanes::splat(0.004_163_399_999_999_999);
     [
         cqd1 + g1 + qdd[0] * m11 + qdd[1] * m12,
-        cqd2 + g2 + qdd[0] * m12 + Lanes::splat(0.004_163_4) * qdd[1],
+        cqd2 + g2 + qdd[0] * m12 + Lanes::splat(0.004_163_399_999_999_999) * qdd[1],
     ]
 }
 
@@ -264,7 +260,7 @@ pub fn inverse_dynamics_batch(
 /// `LDLᵀ` factorisation of `M`. `M` is positive definite for every valid description (each joint moves a body
 /// with mass or inertia, or has armature), so the pivots `d` are positive and the divisions safe.
 ///
-/// Computed in the Lagrange closed form (20 mul, 12 add, 2 div, 2 trig; the unrolled Newton–Euler would take 30 mul, 19 add, 2 div, 2 trig).
+/// Computed in the Lagrange closed form (20 mul, 12 add, 2 div, 2 trig; the unrolled Newton–Euler would take 26 mul, 15 add, 2 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -274,17 +270,16 @@ pub fn forward_dynamics(
     tau: &[f64; DOF],
 ) -> [f64; DOF] {
     let ([s1, s2], [c1, c2]) = Real::sin_cos_array([q[0], q[1]]);
-    let m11: f64 = 0.020_736_000_000_000_004 * c2 + 0.057_950_400_000_000_01;
-    let m12: f64 = 0.010_368_000_000_000_002 * c2 + 0.004_163_4;
-    let cqd1: f64 = s2 * qd[1]
-        * (-0.020_736_000_000_000_004 * qd[0] - 0.010_368_000_000_000_002 * qd[1]);
-    let cqd2: f64 = 0.010_368_000_000_000_002 * s2 * qd[0] * qd[0];
+    let m11: f64 = 0.020_736 * c2 + 0.057_950_400_000_000_006;
+    let m12: f64 = 0.010_368 * c2 + 0.004_163_399_999_999_999;
+    let cqd1: f64 = s2 * qd[1] * (-0.020_736 * qd[0] - 0.010_368 * qd[1]);
+    let cqd2: f64 = 0.010_368 * s2 * qd[0] * qd[0];
     let c12: f64 = c1 * c2 - s1 * s2;
-    let g2: f64 = 0.254_275_200_000_000_03 * c12;
+    let g2: f64 = 0.254_275_2 * c12;
     let g1: f64 = 1.553_904_000_000_000_2 * c1 + g2;
     let inv_d1: f64 = 1.0 / m11;
     let l21: f64 = m12 * inv_d1;
-    let d2: f64 = 0.004_163_4 - m11 * l21 * l21;
+    let d2: f64 = 0.004_163_399_999_999_999 - m11 * l21 * l21;
     let inv_d2: f64 = 1.0 / d2;
     let z1: f64 = tau[0] - (cqd1 + g1);
     let z2: f64 = tau[1] - (cqd2 + g2) - l21 * z1;
@@ -303,20 +298,19 @@ fn forward_dynamics_lanes(
     tau: &[Lanes; DOF],
 ) -> [Lanes; DOF] {
     let ([s1, s2], [c1, c2]) = Real::sin_cos_array([q[0], q[1]]);
-    let m11: Lanes = Lanes::splat(0.020_736_000_000_000_004) * c2
-        + Lanes::splat(0.057_950_400_000_000_01);
-    let m12: Lanes = Lanes::splat(0.010_368_000_000_000_002) * c2
-        + Lanes::splat(0.004_163_4);
+    let m11: Lanes = Lanes::splat(0.020_736) * c2
+        + Lanes::splat(0.057_950_400_000_000_006);
+    let m12: Lanes = Lanes::splat(0.010_368) * c2
+        + Lanes::splat(0.004_163_399_999_999_999);
     let cqd1: Lanes = s2 * qd[1]
-        * (-Lanes::splat(0.020_736_000_000_000_004) * qd[0]
-            - Lanes::splat(0.010_368_000_000_000_002) * qd[1]);
-    let cqd2: Lanes = Lanes::splat(0.010_368_000_000_000_002) * s2 * qd[0] * qd[0];
+        * (-Lanes::splat(0.020_736) * qd[0] - Lanes::splat(0.010_368) * qd[1]);
+    let cqd2: Lanes = Lanes::splat(0.010_368) * s2 * qd[0] * qd[0];
     let c12: Lanes = c1 * c2 - s1 * s2;
-    let g2: Lanes = Lanes::splat(0.254_275_200_000_000_03) * c12;
+    let g2: Lanes = Lanes::splat(0.254_275_2) * c12;
     let g1: Lanes = Lanes::splat(1.553_904_000_000_000_2) * c1 + g2;
     let inv_d1: Lanes = Lanes::splat(1.0) / m11;
     let l21: Lanes = m12 * inv_d1;
-    let d2: Lanes = Lanes::splat(0.004_163_4) - m11 * l21 * l21;
+    let d2: Lanes = Lanes::splat(0.004_163_399_999_999_999) - m11 * l21 * l21;
     let inv_d2: Lanes = Lanes::splat(1.0) / d2;
     let z1: Lanes = tau[0] - (cqd1 + g1);
     let z2: Lanes = tau[1] - (cqd2 + g2) - l21 * z1;
@@ -357,9 +351,9 @@ pub fn forward_dynamics_batch(
 pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
     let c2 = Real::cos(q[1]);
     qd[0]
-        * (c2 * (0.010_368_000_000_000_002 * qd[1] + 0.010_368_000_000_000_002 * qd[0])
-            + 0.004_163_4 * qd[1] + 0.028_975_200_000_000_007 * qd[0])
-        + 0.002_081_7 * qd[1] * qd[1]
+        * (c2 * (0.010_368 * qd[1] + 0.010_368 * qd[0])
+            + 0.004_163_399_999_999_999 * qd[1] + 0.028_975_200_000_000_003 * qd[0])
+        + 0.002_081_699_999_999_999_7 * qd[1] * qd[1]
 }
 
 /// Potential energy in the gravity field `V = −Σ mᵢ gᵀ pᵢ`, J: zero with every centre of mass at the base origin.
@@ -369,7 +363,7 @@ pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
 pub fn potential_energy(q: &[f64; DOF]) -> f64 {
     let ([s1, s2], [c1, c2]) = Real::sin_cos_array([q[0], q[1]]);
     let s12: f64 = s1 * c2 + c1 * s2;
-    1.553_904_000_000_000_2 * s1 + 0.254_275_200_000_000_03 * s12
+    1.553_904_000_000_000_2 * s1 + 0.254_275_2 * s12
 }
 
 /// The `lab_2dof` robot as a [`Dynamics`] implementation; every method calls this module's function.

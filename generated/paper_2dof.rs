@@ -151,7 +151,7 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
 
 /// The Coriolis and centrifugal torques `C(q, q̇) q̇`: N·m (N for prismatic joints).
 ///
-/// Computed in the Lagrange closed form (7 mul, 1 add, 0 div, 1 trig; the unrolled Newton–Euler would take 13 mul, 5 add, 0 div, 1 trig).
+/// Computed in the Lagrange closed form (7 mul, 1 add, 0 div, 1 trig; the unrolled Newton–Euler would take 12 mul, 4 add, 0 div, 1 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -179,7 +179,7 @@ pub fn gravity(q: &[f64; DOF]) -> [f64; DOF] {
 ///
 /// Friction is `viscous · q̇ + coulomb · sign(q̇)` per joint, with `sign(0) = 0`.
 ///
-/// Computed in the Lagrange closed form (17 mul, 11 add, 0 div, 2 trig; the unrolled Newton–Euler would take 26 mul, 18 add, 0 div, 2 trig).
+/// Computed in the Lagrange closed form (17 mul, 11 add, 0 div, 2 trig; the unrolled Newton–Euler would take 22 mul, 14 add, 0 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -259,7 +259,7 @@ pub fn inverse_dynamics_batch(
 /// `LDLᵀ` factorisation of `M`. `M` is positive definite for every valid description (each joint moves a body
 /// with mass or inertia, or has armature), so the pivots `d` are positive and the divisions safe.
 ///
-/// Computed in the Lagrange closed form (20 mul, 12 add, 2 div, 2 trig; the unrolled Newton–Euler would take 28 mul, 17 add, 2 div, 2 trig).
+/// Computed in the Lagrange closed form (20 mul, 12 add, 2 div, 2 trig; the unrolled Newton–Euler would take 26 mul, 15 add, 2 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]

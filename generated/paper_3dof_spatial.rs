@@ -36,23 +36,25 @@ type Lanes = lanes::Lanes<f64, LANES>;
 #[must_use]
 pub fn tool_pose(q: &[f64; DOF]) -> Pose3<f64> {
     let ([s1, s2, s3], [c1, c2, c3]) = Real::sin_cos_array([q[0], q[1], q[2]]);
-    let t1: f64 = c1 * c2;
-    let t2: f64 = c1 * s2;
-    let t3: f64 = s1 * c2;
-    let t4: f64 = s1 * s2;
-    let t5: f64 = c3 * t1 - s3 * t2;
-    let t6: f64 = c3 * t3 - s3 * t4;
-    let t7: f64 = s2 * c3 + c2 * s3;
+    let rot2_11: f64 = c1 * c2;
+    let t1: f64 = c1 * s2;
+    let rot2_21: f64 = s1 * c2;
+    let t2: f64 = s1 * s2;
+    let o3x: f64 = 0.13 * rot2_11;
+    let o3y: f64 = 0.13 * rot2_21;
+    let o3z: f64 = 0.13 * s2;
+    let rot3_11: f64 = c3 * rot2_11 - s3 * t1;
+    let rot3_12: f64 = -s3 * rot2_11 - c3 * t1;
+    let rot3_21: f64 = c3 * rot2_21 - s3 * t2;
+    let rot3_22: f64 = -s3 * rot2_21 - c3 * t2;
+    let rot3_31: f64 = s2 * c3 + c2 * s3;
+    let rot3_32: f64 = c2 * c3 - s2 * s3;
     Pose3 {
-        position: [
-            0.13 * t1 + 0.132 * t5,
-            0.13 * t3 + 0.132 * t6,
-            0.13 * s2 + 0.132 * t7,
-        ],
+        position: [o3x + 0.132 * rot3_11, o3y + 0.132 * rot3_21, o3z + 0.132 * rot3_31],
         rotation: [
-            [t5, -s3 * t1 - c3 * t2, s1],
-            [t6, -s3 * t3 - c3 * t4, -c1],
-            [t7, c2 * c3 - s2 * s3, 0.0],
+            [rot3_11, rot3_12, s1],
+            [rot3_21, rot3_22, -c1],
+            [rot3_31, rot3_32, 0.0],
         ],
     }
 }
@@ -68,34 +70,38 @@ pub fn tool_pose(q: &[f64; DOF]) -> Pose3<f64> {
 #[must_use]
 pub fn link_poses(q: &[f64; DOF]) -> [Pose3<f64>; ROWS] {
     let ([s1, s2, s3], [c1, c2, c3]) = Real::sin_cos_array([q[0], q[1], q[2]]);
-    let r2_11: f64 = c1 * c2;
-    let r2_12: f64 = -c1 * s2;
-    let r2_21: f64 = s1 * c2;
-    let r2_22: f64 = -s1 * s2;
-    let x2: f64 = 0.13 * r2_11;
-    let y2: f64 = 0.13 * r2_21;
-    let z2: f64 = 0.13 * s2;
-    let r3_11: f64 = c3 * r2_11 + s3 * r2_12;
-    let r3_12: f64 = c3 * r2_12 - s3 * r2_11;
-    let r3_21: f64 = c3 * r2_21 + s3 * r2_22;
-    let r3_22: f64 = c3 * r2_22 - s3 * r2_21;
-    let r3_31: f64 = s2 * c3 + c2 * s3;
-    let r3_32: f64 = c2 * c3 - s2 * s3;
-    let x3: f64 = x2 + 0.132 * r3_11;
-    let y3: f64 = y2 + 0.132 * r3_21;
-    let z3: f64 = z2 + 0.132 * r3_31;
+    let rot2_11: f64 = c1 * c2;
+    let rot2_12: f64 = -c1 * s2;
+    let rot2_21: f64 = s1 * c2;
+    let rot2_22: f64 = -s1 * s2;
+    let o3x: f64 = 0.13 * rot2_11;
+    let o3y: f64 = 0.13 * rot2_21;
+    let o3z: f64 = 0.13 * s2;
+    let rot3_11: f64 = c3 * rot2_11 + s3 * rot2_12;
+    let rot3_12: f64 = c3 * rot2_12 - s3 * rot2_11;
+    let rot3_21: f64 = c3 * rot2_21 + s3 * rot2_22;
+    let rot3_22: f64 = c3 * rot2_22 - s3 * rot2_21;
+    let rot3_31: f64 = s2 * c3 + c2 * s3;
+    let rot3_32: f64 = c2 * c3 - s2 * s3;
+    let x3: f64 = o3x + 0.132 * rot3_11;
+    let y3: f64 = o3y + 0.132 * rot3_21;
+    let z3: f64 = o3z + 0.132 * rot3_31;
     [
         Pose3 {
             position: [0.0, 0.0, 0.0],
             rotation: [[c1, 0.0, s1], [s1, 0.0, -c1], [0.0, 1.0, 0.0]],
         },
         Pose3 {
-            position: [x2, y2, z2],
-            rotation: [[r2_11, r2_12, s1], [r2_21, r2_22, -c1], [s2, c2, 0.0]],
+            position: [o3x, o3y, o3z],
+            rotation: [[rot2_11, rot2_12, s1], [rot2_21, rot2_22, -c1], [s2, c2, 0.0]],
         },
         Pose3 {
             position: [x3, y3, z3],
-            rotation: [[r3_11, r3_12, s1], [r3_21, r3_22, -c1], [r3_31, r3_32, 0.0]],
+            rotation: [
+                [rot3_11, rot3_12, s1],
+                [rot3_21, rot3_22, -c1],
+                [rot3_31, rot3_32, 0.0],
+            ],
         },
     ]
 }
@@ -108,23 +114,26 @@ pub fn link_poses(q: &[f64; DOF]) -> [Pose3<f64>; ROWS] {
 #[must_use]
 pub fn tool_transform(q: &[f64; DOF]) -> [[f64; 4]; 4] {
     let ([s1, s2, s3], [c1, c2, c3]) = Real::sin_cos_array([q[0], q[1], q[2]]);
-    let t1: f64 = c1 * c2;
-    let t2: f64 = c1 * s2;
-    let t3: f64 = s1 * c2;
-    let t4: f64 = s1 * s2;
-    let h11: f64 = c3 * t1 - s3 * t2;
-    let h12: f64 = -s3 * t1 - c3 * t2;
-    let h21: f64 = c3 * t3 - s3 * t4;
-    let h22: f64 = -s3 * t3 - c3 * t4;
-    let h31: f64 = s2 * c3 + c2 * s3;
-    let h32: f64 = c2 * c3 - s2 * s3;
-    let h14: f64 = 0.13 * t1 + 0.132 * h11;
-    let h24: f64 = 0.13 * t3 + 0.132 * h21;
-    let h34: f64 = 0.13 * s2 + 0.132 * h31;
+    let rot2_11: f64 = c1 * c2;
+    let t1: f64 = c1 * s2;
+    let rot2_21: f64 = s1 * c2;
+    let t2: f64 = s1 * s2;
+    let o3x: f64 = 0.13 * rot2_11;
+    let o3y: f64 = 0.13 * rot2_21;
+    let o3z: f64 = 0.13 * s2;
+    let rot3_11: f64 = c3 * rot2_11 - s3 * t1;
+    let rot3_12: f64 = -s3 * rot2_11 - c3 * t1;
+    let rot3_21: f64 = c3 * rot2_21 - s3 * t2;
+    let rot3_22: f64 = -s3 * rot2_21 - c3 * t2;
+    let rot3_31: f64 = s2 * c3 + c2 * s3;
+    let rot3_32: f64 = c2 * c3 - s2 * s3;
+    let h14: f64 = o3x + 0.132 * rot3_11;
+    let h24: f64 = o3y + 0.132 * rot3_21;
+    let h34: f64 = o3z + 0.132 * rot3_31;
     [
-        [h11, h12, s1, h14],
-        [h21, h22, -c1, h24],
-        [h31, h32, 0.0, h34],
+        [rot3_11, rot3_12, s1, h14],
+        [rot3_21, rot3_22, -c1, h24],
+        [rot3_31, rot3_32, 0.0, h34],
         [0.0, 0.0, 0.0, 1.0],
     ]
 }
@@ -138,21 +147,24 @@ pub fn tool_transform(q: &[f64; DOF]) -> [[f64; 4]; 4] {
 #[must_use]
 pub fn jacobian(q: &[f64; DOF]) -> [[f64; DOF]; 6] {
     let ([s1, s2, s3], [c1, c2, c3]) = Real::sin_cos_array([q[0], q[1], q[2]]);
-    let t1: f64 = c1 * c2;
-    let t2: f64 = s1 * c2;
-    let t3: f64 = 0.13 * t1;
-    let t4: f64 = 0.13 * t2;
-    let t5: f64 = 0.13 * s2;
-    let j21: f64 = t3 + 0.132 * (c3 * t1 - s3 * c1 * s2);
-    let j11: f64 = -(t4 + 0.132 * (c3 * t2 - s3 * s1 * s2));
-    let t6: f64 = t5 + 0.132 * (s2 * c3 + c2 * s3);
-    let j12: f64 = -c1 * t6;
-    let j22: f64 = -s1 * t6;
+    let rot2_11: f64 = c1 * c2;
+    let rot2_21: f64 = s1 * c2;
+    let o3x: f64 = 0.13 * rot2_11;
+    let o3y: f64 = 0.13 * rot2_21;
+    let o3z: f64 = 0.13 * s2;
+    let rot3_11: f64 = c3 * rot2_11 - s3 * c1 * s2;
+    let rot3_21: f64 = c3 * rot2_21 - s3 * s1 * s2;
+    let rot3_31: f64 = s2 * c3 + c2 * s3;
+    let j21: f64 = o3x + 0.132 * rot3_11;
+    let j11: f64 = -(o3y + 0.132 * rot3_21);
+    let t1: f64 = o3z + 0.132 * rot3_31;
+    let j12: f64 = -c1 * t1;
+    let j22: f64 = -s1 * t1;
     let j32: f64 = c1 * j21 - s1 * j11;
-    let t7: f64 = t6 - t5;
-    let j13: f64 = -c1 * t7;
-    let j23: f64 = -s1 * t7;
-    let j33: f64 = s1 * (-t4 - j11) + c1 * (j21 - t3);
+    let t2: f64 = t1 - o3z;
+    let j13: f64 = -c1 * t2;
+    let j23: f64 = -s1 * t2;
+    let j33: f64 = s1 * (-o3y - j11) + c1 * (j21 - o3x);
     [
         [j11, j12, j13],
         [j21, j22, j23],
@@ -169,58 +181,70 @@ pub fn jacobian(q: &[f64; DOF]) -> [[f64; DOF]; 6] {
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
+#[allow(
+    clippy::similar_names,
+    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
+)]
 pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
     let t1: f64 = 0.000_000_818_283_333_333_333_3 * c3;
     let t2: f64 = 0.000_098_738_581_666_666_7 * s3;
     let t3: f64 = 0.000_000_818_283_333_333_333_3 * s3;
     let t4: f64 = 0.000_098_738_581_666_666_7 * c3;
+    let ir3_11: f64 = c3 * t1 + s3 * t2;
+    let ir3_12: f64 = s3 * t1 - c3 * t2;
+    let ir3_22: f64 = s3 * t3 + c3 * t4;
     let t5: f64 = 0.000_290_518_800_000_000_03 * c3;
     let t6: f64 = t5 + 0.000_286_117_000_000_000_07;
     let t7: f64 = -0.000_145_259_400_000_000_01 * s3;
-    let m22: f64 = t6 + 0.000_098_738_581_666_666_7 + 0.000_102_444_293_333_333_34;
-    let m11: f64 = s2
-        * (s2
-            * (c3 * t1 + s3 * t2 + t6 - t5 - 0.000_286_117
-                + 0.000_001_187_253_333_333_333_4) + c2 * (c3 * t3 - s3 * t4 + t7))
-        + c2
-            * (s2 * (s3 * t1 - c3 * t2 + t7)
-                + c2 * (s3 * t3 + c3 * t4 + t6 + 0.000_102_444_293_333_333_34));
-    let m23: f64 = 0.000_145_259_400_000_000_01 * c3 + 0.000_098_738_581_666_666_7;
-    [[m11, 0.0, 0.0], [0.0, m22, m23], [0.0, m23, 0.000_098_738_581_666_666_7]]
+    let ic2_12: f64 = ir3_12 + t7;
+    let ic2_11: f64 = ir3_11 + t6 - t5 - 0.000_286_117 + 0.000_001_187_253_333_333_333_4;
+    let ic2_22: f64 = ir3_22 + t6 + 0.000_102_444_293_333_333_34;
+    let ic2_33: f64 = t6 + 0.000_098_738_581_666_666_7 + 0.000_102_444_293_333_333_34;
+    let ir2_33: f64 = s2 * (s2 * ic2_11 + c2 * (c3 * t3 - s3 * t4 + t7))
+        + c2 * (s2 * ic2_12 + c2 * ic2_22);
+    let n3at2z: f64 = 0.000_145_259_400_000_000_01 * c3 + 0.000_098_738_581_666_666_7;
+    [
+        [ir2_33, 0.0, 0.0],
+        [0.0, ic2_33, n3at2z],
+        [0.0, n3at2z, 0.000_098_738_581_666_666_7],
+    ]
 }
 
 /// [`mass_matrix`] on [`LANES`] states at once, lane by lane.
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
+#[allow(
+    clippy::similar_names,
+    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
+)]
 fn mass_matrix_lanes(q: &[Lanes; DOF]) -> [[Lanes; DOF]; DOF] {
     let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
     let t1: Lanes = Lanes::splat(0.000_000_818_283_333_333_333_3) * c3;
     let t2: Lanes = Lanes::splat(0.000_098_738_581_666_666_7) * s3;
     let t3: Lanes = Lanes::splat(0.000_000_818_283_333_333_333_3) * s3;
     let t4: Lanes = Lanes::splat(0.000_098_738_581_666_666_7) * c3;
+    let ir3_11: Lanes = c3 * t1 + s3 * t2;
+    let ir3_12: Lanes = s3 * t1 - c3 * t2;
+    let ir3_22: Lanes = s3 * t3 + c3 * t4;
     let t5: Lanes = Lanes::splat(0.000_290_518_800_000_000_03) * c3;
     let t6: Lanes = t5 + Lanes::splat(0.000_286_117_000_000_000_07);
     let t7: Lanes = -Lanes::splat(0.000_145_259_400_000_000_01) * s3;
-    let m22: Lanes = t6 + Lanes::splat(0.000_098_738_581_666_666_7)
+    let ic2_12: Lanes = ir3_12 + t7;
+    let ic2_11: Lanes = ir3_11 + t6 - t5 - Lanes::splat(0.000_286_117)
+        + Lanes::splat(0.000_001_187_253_333_333_333_4);
+    let ic2_22: Lanes = ir3_22 + t6 + Lanes::splat(0.000_102_444_293_333_333_34);
+    let ic2_33: Lanes = t6 + Lanes::splat(0.000_098_738_581_666_666_7)
         + Lanes::splat(0.000_102_444_293_333_333_34);
-    let m11: Lanes = s2
-        * (s2
-            * (c3 * t1 + s3 * t2 + t6 - t5 - Lanes::splat(0.000_286_117)
-                + Lanes::splat(0.000_001_187_253_333_333_333_4))
-            + c2 * (c3 * t3 - s3 * t4 + t7))
-        + c2
-            * (s2 * (s3 * t1 - c3 * t2 + t7)
-                + c2
-                    * (s3 * t3 + c3 * t4 + t6
-                        + Lanes::splat(0.000_102_444_293_333_333_34)));
-    let m23: Lanes = Lanes::splat(0.000_145_259_400_000_000_01) * c3
+    let ir2_33: Lanes = s2 * (s2 * ic2_11 + c2 * (c3 * t3 - s3 * t4 + t7))
+        + c2 * (s2 * ic2_12 + c2 * ic2_22);
+    let n3at2z: Lanes = Lanes::splat(0.000_145_259_400_000_000_01) * c3
         + Lanes::splat(0.000_098_738_581_666_666_7);
     [
-        [m11, Lanes::splat(0.0), Lanes::splat(0.0)],
-        [Lanes::splat(0.0), m22, m23],
-        [Lanes::splat(0.0), m23, Lanes::splat(0.000_098_738_581_666_666_7)],
+        [ir2_33, Lanes::splat(0.0), Lanes::splat(0.0)],
+        [Lanes::splat(0.0), ic2_33, n3at2z],
+        [Lanes::splat(0.0), n3at2z, Lanes::splat(0.000_098_738_581_666_666_7)],
     ]
 }
 
@@ -246,6 +270,10 @@ pub fn mass_matrix_batch(
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
+#[allow(
+    clippy::similar_names,
+    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
+)]
 pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
     let t1: f64 = 0.000_000_818_283_333_333_333_3 * c3;
@@ -254,37 +282,45 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let t4: f64 = 0.000_098_738_581_666_666_7 * c3;
     let t5: f64 = c3 * t1;
     let t6: f64 = s3 * t2;
+    let ir3_11: f64 = t5 + t6;
     let t7: f64 = s3 * t1;
     let t8: f64 = c3 * t2;
+    let ir3_12: f64 = t7 - t8;
     let t9: f64 = c3 * t3;
     let t10: f64 = s3 * t4;
     let t11: f64 = s3 * t3;
     let t12: f64 = c3 * t4;
+    let ir3_22: f64 = t11 + t12;
     let t13: f64 = 0.000_290_518_800_000_000_03 * c3;
     let t14: f64 = t13 + 0.000_286_117_000_000_000_07;
-    let t15: f64 = -0.000_145_259_400_000_000_01 * s3;
-    let t16: f64 = t7 - t8 + t15;
-    let t17: f64 = t9 - t10 + t15;
-    let t18: f64 = t5 + t6 + t14 - t13 - 0.000_286_117 + 0.000_001_187_253_333_333_333_4;
-    let t19: f64 = t11 + t12 + t14 + 0.000_102_444_293_333_333_34;
-    let t20: f64 = s2 * (c2 * t18 - s2 * t17) + c2 * (s2 * t18 + c2 * t17)
-        + c2 * (c2 * t16 - s2 * t19) - s2 * (s2 * t16 + c2 * t19);
-    let t21: f64 = 0.000_290_518_800_000_000_03 * s3;
-    let t22: f64 = t5 - t11 - (t12 - t6) - 0.000_145_259_400_000_000_01 * c3;
-    let t23: f64 = s2 * (s2 * (-t7 - t9 + t8 + t10) + c2 * t22)
-        + c2 * (s2 * t22 + c2 * (t7 + t9 - t8 - t10 - t21));
-    let cm11: f64 = 0.5 * qd[1] * t20 + 0.5 * qd[2] * t23;
-    let cm12: f64 = 0.5 * qd[0] * t20;
-    let cm13: f64 = 0.5 * qd[0] * t23;
-    let cm22: f64 = -0.5 * qd[2] * t21;
-    let cm32: f64 = 0.5 * qd[1] * t21;
+    let dn3at2z_dq3: f64 = -0.000_145_259_400_000_000_01 * s3;
+    let ic2_12: f64 = ir3_12 + dn3at2z_dq3;
+    let t15: f64 = t9 - t10 + dn3at2z_dq3;
+    let ic2_11: f64 = ir3_11 + t14 - t13 - 0.000_286_117
+        + 0.000_001_187_253_333_333_333_4;
+    let ic2_22: f64 = ir3_22 + t14 + 0.000_102_444_293_333_333_34;
+    let dir2_33_dq2: f64 = s2 * (c2 * ic2_11 - s2 * t15) + c2 * (s2 * ic2_11 + c2 * t15)
+        + c2 * (c2 * ic2_12 - s2 * ic2_22) - s2 * (s2 * ic2_12 + c2 * ic2_22);
+    let dir3_11_dq3: f64 = -t7 - t9 + t8 + t10;
+    let dir3_12_dq3: f64 = t5 - t11 - (t12 - t6);
+    let dir3_22_dq3: f64 = t7 + t9 - t8 - t10;
+    let dic2_33_dq3: f64 = -0.000_290_518_800_000_000_03 * s3;
+    let dic2_12_dq3: f64 = dir3_12_dq3 - 0.000_145_259_400_000_000_01 * c3;
+    let dic2_22_dq3: f64 = dir3_22_dq3 + dic2_33_dq3;
+    let dir2_33_dq3: f64 = s2 * (s2 * dir3_11_dq3 + c2 * dic2_12_dq3)
+        + c2 * (s2 * dic2_12_dq3 + c2 * dic2_22_dq3);
+    let cm11: f64 = 0.5 * qd[1] * dir2_33_dq2 + 0.5 * qd[2] * dir2_33_dq3;
+    let cm12: f64 = 0.5 * qd[0] * dir2_33_dq2;
+    let cm13: f64 = 0.5 * qd[0] * dir2_33_dq3;
+    let cm22: f64 = 0.5 * qd[2] * dic2_33_dq3;
+    let cm32: f64 = -0.5 * qd[1] * dic2_33_dq3;
     let cm23: f64 = cm22 - cm32;
     [[cm11, cm12, cm13], [-cm12, cm22, cm23], [-cm13, cm32, 0.0]]
 }
 
 /// The Coriolis and centrifugal torques `C(q, q̇) q̇`: N·m (N for prismatic joints).
 ///
-/// Computed in the unrolled Newton–Euler (77 mul, 45 add, 0 div, 2 trig).
+/// Computed in the unrolled Newton–Euler (69 mul, 38 add, 0 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -298,48 +334,44 @@ pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
     let w2y: f64 = c2 * qd[0];
     let dw2x: f64 = qd[1] * w2y;
     let t1: f64 = qd[1] * w2x;
-    let t2: f64 = w2x * w2y;
-    let t3: f64 = 0.13 * (w2y * w2y + qd[1] * qd[1]);
-    let a2y: f64 = 0.13 * t2;
-    let a2z: f64 = 0.26 * t1;
+    let u2_12: f64 = w2x * w2y;
+    let t2: f64 = 0.13 * (w2y * w2y + qd[1] * qd[1]);
+    let t3: f64 = 0.13 * u2_12;
+    let a3z: f64 = 0.26 * t1;
     let w3x: f64 = c3 * w2x + s3 * w2y;
     let w3y: f64 = c3 * w2y - s3 * w2x;
+    let a3x: f64 = s3 * t3 - c3 * t2;
+    let a3y: f64 = s3 * t2 + c3 * t3;
     let w3z: f64 = qd[1] + qd[2];
     let dw3x: f64 = c3 * dw2x - s3 * t1 + qd[2] * w3y;
     let dw3y: f64 = -s3 * dw2x - c3 * t1 - qd[2] * w3x;
-    let t4: f64 = w3y * w3y + w3z * w3z;
-    let t5: f64 = w3x * w3y;
-    let t6: f64 = w3x * w3z - dw3y;
-    let a3x: f64 = s3 * a2y - c3 * t3 - 0.132 * t4;
-    let a3y: f64 = s3 * t3 + c3 * a2y + 0.132 * t5;
-    let a3z: f64 = a2z + 0.132 * t6;
-    let t7: f64 = a3y - 0.066 * t5;
-    let t8: f64 = a3z - 0.066 * t6;
-    let f3x: f64 = 0.01693 * (a3x + 0.066 * t4);
-    let f3y: f64 = 0.01693 * t7;
-    let f3z: f64 = 0.01693 * t8;
-    let t9: f64 = 0.000_000_818_283_333_333_333_3 * w3x;
-    let t10: f64 = 0.000_024_991_501_666_666_682 * w3y;
-    let t11: f64 = 0.000_024_991_501_666_666_682 * w3z;
-    let n3x: f64 = 0.000_000_818_283_333_333_333_3 * dw3x + w3y * t11 - w3z * t10;
-    let n3y: f64 = 0.000_024_991_501_666_666_682 * dw3y + w3z * t9 - w3x * t11
-        + 0.001_117_38 * t8;
-    let n3z: f64 = w3x * t10 - w3y * t9 - 0.001_117_38 * t7;
-    let t12: f64 = n3y - 0.002_234_76 * t8;
-    let cqd3: f64 = n3z + 0.002_234_76 * t7;
-    let t13: f64 = 0.000_001_187_253_333_333_333_4 * w2x;
-    let t14: f64 = 0.000_026_056_293_333_333_34 * w2y;
-    let t15: f64 = 0.000_026_056_293_333_333_34 * qd[1];
-    let f2y: f64 = s3 * f3x + c3 * f3y + 0.001_175_2 * t2;
-    let f2z: f64 = f3z + 0.002_350_4 * t1;
-    let n2x: f64 = c3 * n3x - s3 * t12 + 0.000_001_187_253_333_333_333_4 * dw2x
-        + w2y * t15 - qd[1] * t14;
-    let n2y: f64 = s3 * n3x + c3 * t12 + qd[1] * t13 - w2x * t15
-        - 0.000_026_056_293_333_333_34 * t1 + 0.000_152_776 * t1;
-    let n2z: f64 = cqd3 + w2x * t14 - w2y * t13 - 0.000_076_388 * t2;
-    let n1z: f64 = n2z + 0.13 * f2y;
-    let n1y: f64 = s2 * n2x + c2 * (n2y - 0.13 * f2z);
-    [n1y, n1z, cqd3]
+    let u3_12: f64 = w3x * w3y;
+    let u3_31: f64 = w3x * w3z - dw3y;
+    let ac3x: f64 = a3x - 0.066 * (w3y * w3y + w3z * w3z);
+    let ac3y: f64 = a3y + 0.066 * u3_12;
+    let ac3z: f64 = a3z + 0.066 * u3_31;
+    let f3x: f64 = 0.01693 * ac3x;
+    let f3y: f64 = 0.01693 * ac3y;
+    let idw3x: f64 = 0.000_000_818_283_333_333_333_3 * dw3x;
+    let idw3y: f64 = 0.000_024_991_501_666_666_682 * dw3y;
+    let iw3x: f64 = 0.000_000_818_283_333_333_333_3 * w3x;
+    let iw3y: f64 = 0.000_024_991_501_666_666_682 * w3y;
+    let iw3z: f64 = 0.000_024_991_501_666_666_682 * w3z;
+    let n3x: f64 = idw3x + w3y * iw3z - w3z * iw3y;
+    let n3y: f64 = idw3y + w3z * iw3x - w3x * iw3z - 0.001_117_38 * ac3z;
+    let n3z: f64 = w3x * iw3y - w3y * iw3x + 0.001_117_38 * ac3y;
+    let idw2x: f64 = 0.000_001_187_253_333_333_333_4 * dw2x;
+    let idw2y: f64 = -0.000_026_056_293_333_333_34 * t1;
+    let iw2x: f64 = 0.000_001_187_253_333_333_333_4 * w2x;
+    let iw2y: f64 = 0.000_026_056_293_333_333_34 * w2y;
+    let iw2z: f64 = 0.000_026_056_293_333_333_34 * qd[1];
+    let n2x: f64 = c3 * n3x - s3 * n3y + idw2x + w2y * iw2z - qd[1] * iw2y;
+    let n2y: f64 = s3 * n3x + c3 * n3y - 0.002_200_9 * ac3z + qd[1] * iw2x - w2x * iw2z
+        + idw2y - 0.000_152_776 * t1;
+    let n2z: f64 = n3z + 0.13 * (s3 * f3x + c3 * f3y) + w2x * iw2y - w2y * iw2x
+        + 0.000_076_388 * u2_12;
+    let n1z: f64 = s2 * n2x + c2 * n2y;
+    [n1z, n2z, n3z]
 }
 
 /// The gravity torques `g(q) = ∂V/∂q`: N·m (N for prismatic joints).
@@ -348,13 +380,20 @@ pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
+#[allow(
+    clippy::similar_names,
+    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
+)]
 pub fn gravity(q: &[f64; DOF]) -> [f64; DOF] {
     let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
+    let hr3x: f64 = 0.001_117_38 * c3;
+    let hr3y: f64 = 0.001_117_38 * s3;
+    let hc2x: f64 = hr3x + 0.002_200_9 + 0.001_175_2;
     let t1: f64 = 9.81 * s2;
     let t2: f64 = 9.81 * c2;
-    let g2: f64 = (0.001_117_38 * c3 + 0.002_200_9 + 0.001_175_2) * t2
-        - 0.001_117_38 * s3 * t1;
-    let g3: f64 = -0.001_117_38 * (s3 * t1 - c3 * t2);
+    let g2: f64 = hc2x * t2 - hr3y * t1;
+    let g3y: f64 = s3 * t1 - c3 * t2;
+    let g3: f64 = -0.001_117_38 * g3y;
     [0.0, g2, g3]
 }
 
@@ -362,7 +401,7 @@ pub fn gravity(q: &[f64; DOF]) -> [f64; DOF] {
 ///
 /// Friction is `viscous · q̇ + coulomb · sign(q̇)` per joint, with `sign(0) = 0`.
 ///
-/// Computed in the unrolled Newton–Euler (84 mul, 56 add, 0 div, 2 trig).
+/// Computed in the unrolled Newton–Euler (76 mul, 49 add, 0 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -378,56 +417,54 @@ pub fn inverse_dynamics(
     let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
     let w2x: f64 = s2 * qd[0];
     let w2y: f64 = c2 * qd[0];
+    let a2x: f64 = 9.81 * s2;
+    let a2y: f64 = 9.81 * c2;
     let t1: f64 = qd[1] * w2x;
     let dw2x: f64 = s2 * qdd[0] + qd[1] * w2y;
     let dw2y: f64 = c2 * qdd[0] - t1;
-    let t2: f64 = qdd[1] + w2x * w2y;
-    let t3: f64 = t1 - dw2y;
-    let a2x: f64 = 9.81 * s2 - 0.13 * (w2y * w2y + qd[1] * qd[1]);
-    let a2y: f64 = 9.81 * c2 + 0.13 * t2;
-    let a2z: f64 = 0.13 * t3;
+    let u2_21: f64 = qdd[1] + w2x * w2y;
+    let u2_31: f64 = t1 - dw2y;
+    let t2: f64 = a2x - 0.13 * (w2y * w2y + qd[1] * qd[1]);
+    let t3: f64 = a2y + 0.13 * u2_21;
+    let a3z: f64 = 0.13 * u2_31;
     let w3x: f64 = c3 * w2x + s3 * w2y;
     let w3y: f64 = c3 * w2y - s3 * w2x;
+    let a3x: f64 = c3 * t2 + s3 * t3;
+    let a3y: f64 = c3 * t3 - s3 * t2;
     let w3z: f64 = qd[1] + qd[2];
     let dw3x: f64 = c3 * dw2x + s3 * dw2y + qd[2] * w3y;
     let dw3y: f64 = c3 * dw2y - s3 * dw2x - qd[2] * w3x;
     let dw3z: f64 = qdd[1] + qdd[2];
-    let t4: f64 = w3y * w3y + w3z * w3z;
-    let t5: f64 = dw3z + w3x * w3y;
-    let t6: f64 = w3x * w3z - dw3y;
-    let a3x: f64 = c3 * a2x + s3 * a2y - 0.132 * t4;
-    let a3y: f64 = c3 * a2y - s3 * a2x + 0.132 * t5;
-    let a3z: f64 = a2z + 0.132 * t6;
-    let t7: f64 = a3y - 0.066 * t5;
-    let t8: f64 = a3z - 0.066 * t6;
-    let f3x: f64 = 0.01693 * (a3x + 0.066 * t4);
-    let f3y: f64 = 0.01693 * t7;
-    let f3z: f64 = 0.01693 * t8;
-    let t9: f64 = 0.000_000_818_283_333_333_333_3 * w3x;
-    let t10: f64 = 0.000_024_991_501_666_666_682 * w3y;
-    let t11: f64 = 0.000_024_991_501_666_666_682 * w3z;
-    let n3x: f64 = 0.000_000_818_283_333_333_333_3 * dw3x + w3y * t11 - w3z * t10;
-    let n3y: f64 = 0.000_024_991_501_666_666_682 * dw3y + w3z * t9 - w3x * t11
-        + 0.001_117_38 * t8;
-    let n3z: f64 = 0.000_024_991_501_666_666_682 * dw3z + w3x * t10 - w3y * t9
-        - 0.001_117_38 * t7;
-    let t12: f64 = n3y - 0.002_234_76 * t8;
-    let tau3: f64 = n3z + 0.002_234_76 * t7;
-    let t13: f64 = a2y - 0.065 * t2;
-    let t14: f64 = 0.000_001_187_253_333_333_333_4 * w2x;
-    let t15: f64 = 0.000_026_056_293_333_333_34 * w2y;
-    let t16: f64 = 0.000_026_056_293_333_333_34 * qd[1];
-    let f2y: f64 = s3 * f3x + c3 * f3y + 0.01808 * t13;
-    let f2z: f64 = f3z + 0.001_175_2 * t3;
-    let n2x: f64 = c3 * n3x - s3 * t12 + 0.000_001_187_253_333_333_333_4 * dw2x
-        + w2y * t16 - qd[1] * t15;
-    let n2y: f64 = s3 * n3x + c3 * t12 + 0.000_026_056_293_333_333_34 * dw2y
-        + qd[1] * t14 - w2x * t16 + 0.000_076_388 * t3;
-    let n2z: f64 = tau3 + 0.000_026_056_293_333_333_34 * qdd[1] + w2x * t15 - w2y * t14
-        - 0.001_175_2 * t13;
-    let n1z: f64 = n2z + 0.13 * f2y;
-    let n1y: f64 = s2 * n2x + c2 * (n2y - 0.13 * f2z);
-    [n1y, n1z, tau3]
+    let u3_21: f64 = dw3z + w3x * w3y;
+    let u3_31: f64 = w3x * w3z - dw3y;
+    let ac3x: f64 = a3x - 0.066 * (w3y * w3y + w3z * w3z);
+    let ac3y: f64 = a3y + 0.066 * u3_21;
+    let ac3z: f64 = a3z + 0.066 * u3_31;
+    let f3x: f64 = 0.01693 * ac3x;
+    let f3y: f64 = 0.01693 * ac3y;
+    let idw3x: f64 = 0.000_000_818_283_333_333_333_3 * dw3x;
+    let idw3y: f64 = 0.000_024_991_501_666_666_682 * dw3y;
+    let idw3z: f64 = 0.000_024_991_501_666_666_682 * dw3z;
+    let iw3x: f64 = 0.000_000_818_283_333_333_333_3 * w3x;
+    let iw3y: f64 = 0.000_024_991_501_666_666_682 * w3y;
+    let iw3z: f64 = 0.000_024_991_501_666_666_682 * w3z;
+    let n3x: f64 = idw3x + w3y * iw3z - w3z * iw3y;
+    let n3y: f64 = idw3y + w3z * iw3x - w3x * iw3z - 0.001_117_38 * ac3z;
+    let n3z: f64 = idw3z + w3x * iw3y - w3y * iw3x + 0.001_117_38 * ac3y;
+    let ac2y: f64 = a2y + 0.065 * u2_21;
+    let idw2x: f64 = 0.000_001_187_253_333_333_333_4 * dw2x;
+    let idw2y: f64 = 0.000_026_056_293_333_333_34 * dw2y;
+    let idw2z: f64 = 0.000_026_056_293_333_333_34 * qdd[1];
+    let iw2x: f64 = 0.000_001_187_253_333_333_333_4 * w2x;
+    let iw2y: f64 = 0.000_026_056_293_333_333_34 * w2y;
+    let iw2z: f64 = 0.000_026_056_293_333_333_34 * qd[1];
+    let n2x: f64 = c3 * n3x - s3 * n3y + idw2x + w2y * iw2z - qd[1] * iw2y;
+    let n2y: f64 = s3 * n3x + c3 * n3y - 0.002_200_9 * ac3z + idw2y + qd[1] * iw2x
+        - w2x * iw2z - 0.000_076_388 * u2_31;
+    let n2z: f64 = n3z + 0.13 * (s3 * f3x + c3 * f3y) + idw2z + w2x * iw2y - w2y * iw2x
+        + 0.001_175_2 * ac2y;
+    let n1z: f64 = s2 * n2x + c2 * n2y;
+    [n1z, n2z, n3z]
 }
 
 /// [`inverse_dynamics`] on [`LANES`] states at once, lane by lane.
@@ -446,59 +483,54 @@ fn inverse_dynamics_lanes(
     let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
     let w2x: Lanes = s2 * qd[0];
     let w2y: Lanes = c2 * qd[0];
+    let a2x: Lanes = Lanes::splat(9.81) * s2;
+    let a2y: Lanes = Lanes::splat(9.81) * c2;
     let t1: Lanes = qd[1] * w2x;
     let dw2x: Lanes = s2 * qdd[0] + qd[1] * w2y;
     let dw2y: Lanes = c2 * qdd[0] - t1;
-    let t2: Lanes = qdd[1] + w2x * w2y;
-    let t3: Lanes = t1 - dw2y;
-    let a2x: Lanes = Lanes::splat(9.81) * s2
-        - Lanes::splat(0.13) * (w2y * w2y + qd[1] * qd[1]);
-    let a2y: Lanes = Lanes::splat(9.81) * c2 + Lanes::splat(0.13) * t2;
-    let a2z: Lanes = Lanes::splat(0.13) * t3;
+    let u2_21: Lanes = qdd[1] + w2x * w2y;
+    let u2_31: Lanes = t1 - dw2y;
+    let t2: Lanes = a2x - Lanes::splat(0.13) * (w2y * w2y + qd[1] * qd[1]);
+    let t3: Lanes = a2y + Lanes::splat(0.13) * u2_21;
+    let a3z: Lanes = Lanes::splat(0.13) * u2_31;
     let w3x: Lanes = c3 * w2x + s3 * w2y;
     let w3y: Lanes = c3 * w2y - s3 * w2x;
+    let a3x: Lanes = c3 * t2 + s3 * t3;
+    let a3y: Lanes = c3 * t3 - s3 * t2;
     let w3z: Lanes = qd[1] + qd[2];
     let dw3x: Lanes = c3 * dw2x + s3 * dw2y + qd[2] * w3y;
     let dw3y: Lanes = c3 * dw2y - s3 * dw2x - qd[2] * w3x;
     let dw3z: Lanes = qdd[1] + qdd[2];
-    let t4: Lanes = w3y * w3y + w3z * w3z;
-    let t5: Lanes = dw3z + w3x * w3y;
-    let t6: Lanes = w3x * w3z - dw3y;
-    let a3x: Lanes = c3 * a2x + s3 * a2y - Lanes::splat(0.132) * t4;
-    let a3y: Lanes = c3 * a2y - s3 * a2x + Lanes::splat(0.132) * t5;
-    let a3z: Lanes = a2z + Lanes::splat(0.132) * t6;
-    let t7: Lanes = a3y - Lanes::splat(0.066) * t5;
-    let t8: Lanes = a3z - Lanes::splat(0.066) * t6;
-    let f3x: Lanes = Lanes::splat(0.01693) * (a3x + Lanes::splat(0.066) * t4);
-    let f3y: Lanes = Lanes::splat(0.01693) * t7;
-    let f3z: Lanes = Lanes::splat(0.01693) * t8;
-    let t9: Lanes = Lanes::splat(0.000_000_818_283_333_333_333_3) * w3x;
-    let t10: Lanes = Lanes::splat(0.000_024_991_501_666_666_682) * w3y;
-    let t11: Lanes = Lanes::splat(0.000_024_991_501_666_666_682) * w3z;
-    let n3x: Lanes = Lanes::splat(0.000_000_818_283_333_333_333_3) * dw3x + w3y * t11
-        - w3z * t10;
-    let n3y: Lanes = Lanes::splat(0.000_024_991_501_666_666_682) * dw3y + w3z * t9
-        - w3x * t11 + Lanes::splat(0.001_117_38) * t8;
-    let n3z: Lanes = Lanes::splat(0.000_024_991_501_666_666_682) * dw3z + w3x * t10
-        - w3y * t9 - Lanes::splat(0.001_117_38) * t7;
-    let t12: Lanes = n3y - Lanes::splat(0.002_234_76) * t8;
-    let tau3: Lanes = n3z + Lanes::splat(0.002_234_76) * t7;
-    let t13: Lanes = a2y - Lanes::splat(0.065) * t2;
-    let t14: Lanes = Lanes::splat(0.000_001_187_253_333_333_333_4) * w2x;
-    let t15: Lanes = Lanes::splat(0.000_026_056_293_333_333_34) * w2y;
-    let t16: Lanes = Lanes::splat(0.000_026_056_293_333_333_34) * qd[1];
-    let f2y: Lanes = s3 * f3x + c3 * f3y + Lanes::splat(0.01808) * t13;
-    let f2z: Lanes = f3z + Lanes::splat(0.001_175_2) * t3;
-    let n2x: Lanes = c3 * n3x - s3 * t12
-        + Lanes::splat(0.000_001_187_253_333_333_333_4) * dw2x + w2y * t16 - qd[1] * t15;
-    let n2y: Lanes = s3 * n3x + c3 * t12
-        + Lanes::splat(0.000_026_056_293_333_333_34) * dw2y + qd[1] * t14 - w2x * t16
-        + Lanes::splat(0.000_076_388) * t3;
-    let n2z: Lanes = tau3 + Lanes::splat(0.000_026_056_293_333_333_34) * qdd[1]
-        + w2x * t15 - w2y * t14 - Lanes::splat(0.001_175_2) * t13;
-    let n1z: Lanes = n2z + Lanes::splat(0.13) * f2y;
-    let n1y: Lanes = s2 * n2x + c2 * (n2y - Lanes::splat(0.13) * f2z);
-    [n1y, n1z, tau3]
+    let u3_21: Lanes = dw3z + w3x * w3y;
+    let u3_31: Lanes = w3x * w3z - dw3y;
+    let ac3x: Lanes = a3x - Lanes::splat(0.066) * (w3y * w3y + w3z * w3z);
+    let ac3y: Lanes = a3y + Lanes::splat(0.066) * u3_21;
+    let ac3z: Lanes = a3z + Lanes::splat(0.066) * u3_31;
+    let f3x: Lanes = Lanes::splat(0.01693) * ac3x;
+    let f3y: Lanes = Lanes::splat(0.01693) * ac3y;
+    let idw3x: Lanes = Lanes::splat(0.000_000_818_283_333_333_333_3) * dw3x;
+    let idw3y: Lanes = Lanes::splat(0.000_024_991_501_666_666_682) * dw3y;
+    let idw3z: Lanes = Lanes::splat(0.000_024_991_501_666_666_682) * dw3z;
+    let iw3x: Lanes = Lanes::splat(0.000_000_818_283_333_333_333_3) * w3x;
+    let iw3y: Lanes = Lanes::splat(0.000_024_991_501_666_666_682) * w3y;
+    let iw3z: Lanes = Lanes::splat(0.000_024_991_501_666_666_682) * w3z;
+    let n3x: Lanes = idw3x + w3y * iw3z - w3z * iw3y;
+    let n3y: Lanes = idw3y + w3z * iw3x - w3x * iw3z - Lanes::splat(0.001_117_38) * ac3z;
+    let n3z: Lanes = idw3z + w3x * iw3y - w3y * iw3x + Lanes::splat(0.001_117_38) * ac3y;
+    let ac2y: Lanes = a2y + Lanes::splat(0.065) * u2_21;
+    let idw2x: Lanes = Lanes::splat(0.000_001_187_253_333_333_333_4) * dw2x;
+    let idw2y: Lanes = Lanes::splat(0.000_026_056_293_333_333_34) * dw2y;
+    let idw2z: Lanes = Lanes::splat(0.000_026_056_293_333_333_34) * qdd[1];
+    let iw2x: Lanes = Lanes::splat(0.000_001_187_253_333_333_333_4) * w2x;
+    let iw2y: Lanes = Lanes::splat(0.000_026_056_293_333_333_34) * w2y;
+    let iw2z: Lanes = Lanes::splat(0.000_026_056_293_333_333_34) * qd[1];
+    let n2x: Lanes = c3 * n3x - s3 * n3y + idw2x + w2y * iw2z - qd[1] * iw2y;
+    let n2y: Lanes = s3 * n3x + c3 * n3y - Lanes::splat(0.002_200_9) * ac3z + idw2y
+        + qd[1] * iw2x - w2x * iw2z - Lanes::splat(0.000_076_388) * u2_31;
+    let n2z: Lanes = n3z + Lanes::splat(0.13) * (s3 * f3x + c3 * f3y) + idw2z
+        + w2x * iw2y - w2y * iw2x + Lanes::splat(0.001_175_2) * ac2y;
+    let n1z: Lanes = s2 * n2x + c2 * n2y;
+    [n1z, n2z, n3z]
 }
 
 /// [`inverse_dynamics`] at many states: `tau[k] = inverse_dynamics(&q[k], &qd[k], &qdd[k])` for every `k`, the same to the last bit, [`LANES`] states at a time.
@@ -530,9 +562,9 @@ pub fn inverse_dynamics_batch(
 /// `LDLᵀ` factorisation of `M`. `M` is positive definite for every valid description (each joint moves a body
 /// with mass or inertia, or has armature), so the pivots `d` are positive and the divisions safe.
 ///
-/// Computed by an unrolled recursion (109 mul, 73 add, 3 div, 2 trig).
+/// Computed by an unrolled recursion (101 mul, 66 add, 3 div, 2 trig).
 ///
-/// Computed in the unrolled Newton–Euler (109 mul, 73 add, 3 div, 2 trig).
+/// Computed in the unrolled Newton–Euler (101 mul, 66 add, 3 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -550,72 +582,71 @@ pub fn forward_dynamics(
     let t2: f64 = 0.000_098_738_581_666_666_7 * s3;
     let t3: f64 = 0.000_000_818_283_333_333_333_3 * s3;
     let t4: f64 = 0.000_098_738_581_666_666_7 * c3;
+    let ir3_11: f64 = c3 * t1 + s3 * t2;
+    let ir3_12: f64 = s3 * t1 - c3 * t2;
+    let ir3_22: f64 = s3 * t3 + c3 * t4;
     let t5: f64 = 0.000_290_518_800_000_000_03 * c3;
     let t6: f64 = t5 + 0.000_286_117_000_000_000_07;
     let t7: f64 = -0.000_145_259_400_000_000_01 * s3;
-    let m22: f64 = t6 + 0.000_098_738_581_666_666_7 + 0.000_102_444_293_333_333_34;
-    let m11: f64 = s2
-        * (s2
-            * (c3 * t1 + s3 * t2 + t6 - t5 - 0.000_286_117
-                + 0.000_001_187_253_333_333_333_4) + c2 * (c3 * t3 - s3 * t4 + t7))
-        + c2
-            * (s2 * (s3 * t1 - c3 * t2 + t7)
-                + c2 * (s3 * t3 + c3 * t4 + t6 + 0.000_102_444_293_333_333_34));
-    let m23: f64 = 0.000_145_259_400_000_000_01 * c3 + 0.000_098_738_581_666_666_7;
+    let ic2_12: f64 = ir3_12 + t7;
+    let ic2_11: f64 = ir3_11 + t6 - t5 - 0.000_286_117 + 0.000_001_187_253_333_333_333_4;
+    let ic2_22: f64 = ir3_22 + t6 + 0.000_102_444_293_333_333_34;
+    let ic2_33: f64 = t6 + 0.000_098_738_581_666_666_7 + 0.000_102_444_293_333_333_34;
+    let ir2_33: f64 = s2 * (s2 * ic2_11 + c2 * (c3 * t3 - s3 * t4 + t7))
+        + c2 * (s2 * ic2_12 + c2 * ic2_22);
+    let n3at2z: f64 = 0.000_145_259_400_000_000_01 * c3 + 0.000_098_738_581_666_666_7;
     let w2x: f64 = s2 * qd[0];
     let w2y: f64 = c2 * qd[0];
+    let a2x: f64 = 9.81 * s2;
+    let a2y: f64 = 9.81 * c2;
     let dw2x: f64 = qd[1] * w2y;
     let t8: f64 = qd[1] * w2x;
-    let t9: f64 = w2x * w2y;
-    let a2x: f64 = 9.81 * s2 - 0.13 * (w2y * w2y + qd[1] * qd[1]);
-    let a2y: f64 = 9.81 * c2 + 0.13 * t9;
-    let a2z: f64 = 0.26 * t8;
+    let u2_12: f64 = w2x * w2y;
+    let t9: f64 = a2x - 0.13 * (w2y * w2y + qd[1] * qd[1]);
+    let t10: f64 = a2y + 0.13 * u2_12;
+    let a3z: f64 = 0.26 * t8;
     let w3x: f64 = c3 * w2x + s3 * w2y;
     let w3y: f64 = c3 * w2y - s3 * w2x;
+    let a3x: f64 = c3 * t9 + s3 * t10;
+    let a3y: f64 = c3 * t10 - s3 * t9;
     let w3z: f64 = qd[1] + qd[2];
     let dw3x: f64 = c3 * dw2x - s3 * t8 + qd[2] * w3y;
     let dw3y: f64 = -s3 * dw2x - c3 * t8 - qd[2] * w3x;
-    let t10: f64 = w3y * w3y + w3z * w3z;
-    let t11: f64 = w3x * w3y;
-    let t12: f64 = w3x * w3z - dw3y;
-    let a3x: f64 = c3 * a2x + s3 * a2y - 0.132 * t10;
-    let a3y: f64 = c3 * a2y - s3 * a2x + 0.132 * t11;
-    let a3z: f64 = a2z + 0.132 * t12;
-    let t13: f64 = a3y - 0.066 * t11;
-    let t14: f64 = a3z - 0.066 * t12;
-    let f3x: f64 = 0.01693 * (a3x + 0.066 * t10);
-    let f3y: f64 = 0.01693 * t13;
-    let f3z: f64 = 0.01693 * t14;
-    let t15: f64 = 0.000_000_818_283_333_333_333_3 * w3x;
-    let t16: f64 = 0.000_024_991_501_666_666_682 * w3y;
-    let t17: f64 = 0.000_024_991_501_666_666_682 * w3z;
-    let n3x: f64 = 0.000_000_818_283_333_333_333_3 * dw3x + w3y * t17 - w3z * t16;
-    let n3y: f64 = 0.000_024_991_501_666_666_682 * dw3y + w3z * t15 - w3x * t17
-        + 0.001_117_38 * t14;
-    let n3z: f64 = w3x * t16 - w3y * t15 - 0.001_117_38 * t13;
-    let t18: f64 = n3y - 0.002_234_76 * t14;
-    let tau3: f64 = n3z + 0.002_234_76 * t13;
-    let t19: f64 = a2y - 0.065 * t9;
-    let t20: f64 = 0.000_001_187_253_333_333_333_4 * w2x;
-    let t21: f64 = 0.000_026_056_293_333_333_34 * w2y;
-    let t22: f64 = 0.000_026_056_293_333_333_34 * qd[1];
-    let f2y: f64 = s3 * f3x + c3 * f3y + 0.01808 * t19;
-    let f2z: f64 = f3z + 0.002_350_4 * t8;
-    let n2x: f64 = c3 * n3x - s3 * t18 + 0.000_001_187_253_333_333_333_4 * dw2x
-        + w2y * t22 - qd[1] * t21;
-    let n2y: f64 = s3 * n3x + c3 * t18 + qd[1] * t20 - w2x * t22
-        - 0.000_026_056_293_333_333_34 * t8 + 0.000_152_776 * t8;
-    let n2z: f64 = tau3 + w2x * t21 - w2y * t20 - 0.001_175_2 * t19;
-    let n1z: f64 = n2z + 0.13 * f2y;
-    let n1y: f64 = s2 * n2x + c2 * (n2y - 0.13 * f2z);
-    let inv_d1: f64 = 1.0 / m11;
-    let inv_d2: f64 = 1.0 / m22;
-    let l32: f64 = m23 * inv_d2;
-    let d3: f64 = 0.000_098_738_581_666_666_7 - m22 * l32 * l32;
+    let u3_12: f64 = w3x * w3y;
+    let u3_31: f64 = w3x * w3z - dw3y;
+    let ac3x: f64 = a3x - 0.066 * (w3y * w3y + w3z * w3z);
+    let ac3y: f64 = a3y + 0.066 * u3_12;
+    let ac3z: f64 = a3z + 0.066 * u3_31;
+    let f3x: f64 = 0.01693 * ac3x;
+    let f3y: f64 = 0.01693 * ac3y;
+    let idw3x: f64 = 0.000_000_818_283_333_333_333_3 * dw3x;
+    let idw3y: f64 = 0.000_024_991_501_666_666_682 * dw3y;
+    let iw3x: f64 = 0.000_000_818_283_333_333_333_3 * w3x;
+    let iw3y: f64 = 0.000_024_991_501_666_666_682 * w3y;
+    let iw3z: f64 = 0.000_024_991_501_666_666_682 * w3z;
+    let n3x: f64 = idw3x + w3y * iw3z - w3z * iw3y;
+    let n3y: f64 = idw3y + w3z * iw3x - w3x * iw3z - 0.001_117_38 * ac3z;
+    let n3z: f64 = w3x * iw3y - w3y * iw3x + 0.001_117_38 * ac3y;
+    let ac2y: f64 = a2y + 0.065 * u2_12;
+    let idw2x: f64 = 0.000_001_187_253_333_333_333_4 * dw2x;
+    let idw2y: f64 = -0.000_026_056_293_333_333_34 * t8;
+    let iw2x: f64 = 0.000_001_187_253_333_333_333_4 * w2x;
+    let iw2y: f64 = 0.000_026_056_293_333_333_34 * w2y;
+    let iw2z: f64 = 0.000_026_056_293_333_333_34 * qd[1];
+    let n2x: f64 = c3 * n3x - s3 * n3y + idw2x + w2y * iw2z - qd[1] * iw2y;
+    let n2y: f64 = s3 * n3x + c3 * n3y - 0.002_200_9 * ac3z + qd[1] * iw2x - w2x * iw2z
+        + idw2y - 0.000_152_776 * t8;
+    let n2z: f64 = n3z + 0.13 * (s3 * f3x + c3 * f3y) + w2x * iw2y - w2y * iw2x
+        + 0.001_175_2 * ac2y;
+    let n1z: f64 = s2 * n2x + c2 * n2y;
+    let inv_d1: f64 = 1.0 / ir2_33;
+    let inv_d2: f64 = 1.0 / ic2_33;
+    let l32: f64 = n3at2z * inv_d2;
+    let d3: f64 = 0.000_098_738_581_666_666_7 - ic2_33 * l32 * l32;
     let inv_d3: f64 = 1.0 / d3;
-    let z1: f64 = tau[0] - n1y;
-    let z2: f64 = tau[1] - n1z;
-    let z3: f64 = tau[2] - tau3 - l32 * z2;
+    let z1: f64 = tau[0] - n1z;
+    let z2: f64 = tau[1] - n2z;
+    let z3: f64 = tau[2] - n3z - l32 * z2;
     let qdd3: f64 = inv_d3 * z3;
     let qdd2: f64 = inv_d2 * z2 - l32 * qdd3;
     let qdd1: f64 = inv_d1 * z1;
@@ -640,80 +671,74 @@ fn forward_dynamics_lanes(
     let t2: Lanes = Lanes::splat(0.000_098_738_581_666_666_7) * s3;
     let t3: Lanes = Lanes::splat(0.000_000_818_283_333_333_333_3) * s3;
     let t4: Lanes = Lanes::splat(0.000_098_738_581_666_666_7) * c3;
+    let ir3_11: Lanes = c3 * t1 + s3 * t2;
+    let ir3_12: Lanes = s3 * t1 - c3 * t2;
+    let ir3_22: Lanes = s3 * t3 + c3 * t4;
     let t5: Lanes = Lanes::splat(0.000_290_518_800_000_000_03) * c3;
     let t6: Lanes = t5 + Lanes::splat(0.000_286_117_000_000_000_07);
     let t7: Lanes = -Lanes::splat(0.000_145_259_400_000_000_01) * s3;
-    let m22: Lanes = t6 + Lanes::splat(0.000_098_738_581_666_666_7)
+    let ic2_12: Lanes = ir3_12 + t7;
+    let ic2_11: Lanes = ir3_11 + t6 - t5 - Lanes::splat(0.000_286_117)
+        + Lanes::splat(0.000_001_187_253_333_333_333_4);
+    let ic2_22: Lanes = ir3_22 + t6 + Lanes::splat(0.000_102_444_293_333_333_34);
+    let ic2_33: Lanes = t6 + Lanes::splat(0.000_098_738_581_666_666_7)
         + Lanes::splat(0.000_102_444_293_333_333_34);
-    let m11: Lanes = s2
-        * (s2
-            * (c3 * t1 + s3 * t2 + t6 - t5 - Lanes::splat(0.000_286_117)
-                + Lanes::splat(0.000_001_187_253_333_333_333_4))
-            + c2 * (c3 * t3 - s3 * t4 + t7))
-        + c2
-            * (s2 * (s3 * t1 - c3 * t2 + t7)
-                + c2
-                    * (s3 * t3 + c3 * t4 + t6
-                        + Lanes::splat(0.000_102_444_293_333_333_34)));
-    let m23: Lanes = Lanes::splat(0.000_145_259_400_000_000_01) * c3
+    let ir2_33: Lanes = s2 * (s2 * ic2_11 + c2 * (c3 * t3 - s3 * t4 + t7))
+        + c2 * (s2 * ic2_12 + c2 * ic2_22);
+    let n3at2z: Lanes = Lanes::splat(0.000_145_259_400_000_000_01) * c3
         + Lanes::splat(0.000_098_738_581_666_666_7);
     let w2x: Lanes = s2 * qd[0];
     let w2y: Lanes = c2 * qd[0];
+    let a2x: Lanes = Lanes::splat(9.81) * s2;
+    let a2y: Lanes = Lanes::splat(9.81) * c2;
     let dw2x: Lanes = qd[1] * w2y;
     let t8: Lanes = qd[1] * w2x;
-    let t9: Lanes = w2x * w2y;
-    let a2x: Lanes = Lanes::splat(9.81) * s2
-        - Lanes::splat(0.13) * (w2y * w2y + qd[1] * qd[1]);
-    let a2y: Lanes = Lanes::splat(9.81) * c2 + Lanes::splat(0.13) * t9;
-    let a2z: Lanes = Lanes::splat(0.26) * t8;
+    let u2_12: Lanes = w2x * w2y;
+    let t9: Lanes = a2x - Lanes::splat(0.13) * (w2y * w2y + qd[1] * qd[1]);
+    let t10: Lanes = a2y + Lanes::splat(0.13) * u2_12;
+    let a3z: Lanes = Lanes::splat(0.26) * t8;
     let w3x: Lanes = c3 * w2x + s3 * w2y;
     let w3y: Lanes = c3 * w2y - s3 * w2x;
+    let a3x: Lanes = c3 * t9 + s3 * t10;
+    let a3y: Lanes = c3 * t10 - s3 * t9;
     let w3z: Lanes = qd[1] + qd[2];
     let dw3x: Lanes = c3 * dw2x - s3 * t8 + qd[2] * w3y;
     let dw3y: Lanes = -s3 * dw2x - c3 * t8 - qd[2] * w3x;
-    let t10: Lanes = w3y * w3y + w3z * w3z;
-    let t11: Lanes = w3x * w3y;
-    let t12: Lanes = w3x * w3z - dw3y;
-    let a3x: Lanes = c3 * a2x + s3 * a2y - Lanes::splat(0.132) * t10;
-    let a3y: Lanes = c3 * a2y - s3 * a2x + Lanes::splat(0.132) * t11;
-    let a3z: Lanes = a2z + Lanes::splat(0.132) * t12;
-    let t13: Lanes = a3y - Lanes::splat(0.066) * t11;
-    let t14: Lanes = a3z - Lanes::splat(0.066) * t12;
-    let f3x: Lanes = Lanes::splat(0.01693) * (a3x + Lanes::splat(0.066) * t10);
-    let f3y: Lanes = Lanes::splat(0.01693) * t13;
-    let f3z: Lanes = Lanes::splat(0.01693) * t14;
-    let t15: Lanes = Lanes::splat(0.000_000_818_283_333_333_333_3) * w3x;
-    let t16: Lanes = Lanes::splat(0.000_024_991_501_666_666_682) * w3y;
-    let t17: Lanes = Lanes::splat(0.000_024_991_501_666_666_682) * w3z;
-    let n3x: Lanes = Lanes::splat(0.000_000_818_283_333_333_333_3) * dw3x + w3y * t17
-        - w3z * t16;
-    let n3y: Lanes = Lanes::splat(0.000_024_991_501_666_666_682) * dw3y + w3z * t15
-        - w3x * t17 + Lanes::splat(0.001_117_38) * t14;
-    let n3z: Lanes = w3x * t16 - w3y * t15 - Lanes::splat(0.001_117_38) * t13;
-    let t18: Lanes = n3y - Lanes::splat(0.002_234_76) * t14;
-    let tau3: Lanes = n3z + Lanes::splat(0.002_234_76) * t13;
-    let t19: Lanes = a2y - Lanes::splat(0.065) * t9;
-    let t20: Lanes = Lanes::splat(0.000_001_187_253_333_333_333_4) * w2x;
-    let t21: Lanes = Lanes::splat(0.000_026_056_293_333_333_34) * w2y;
-    let t22: Lanes = Lanes::splat(0.000_026_056_293_333_333_34) * qd[1];
-    let f2y: Lanes = s3 * f3x + c3 * f3y + Lanes::splat(0.01808) * t19;
-    let f2z: Lanes = f3z + Lanes::splat(0.002_350_4) * t8;
-    let n2x: Lanes = c3 * n3x - s3 * t18
-        + Lanes::splat(0.000_001_187_253_333_333_333_4) * dw2x + w2y * t22 - qd[1] * t21;
-    let n2y: Lanes = s3 * n3x + c3 * t18 + qd[1] * t20 - w2x * t22
-        - Lanes::splat(0.000_026_056_293_333_333_34) * t8
-        + Lanes::splat(0.000_152_776) * t8;
-    let n2z: Lanes = tau3 + w2x * t21 - w2y * t20 - Lanes::splat(0.001_175_2) * t19;
-    let n1z: Lanes = n2z + Lanes::splat(0.13) * f2y;
-    let n1y: Lanes = s2 * n2x + c2 * (n2y - Lanes::splat(0.13) * f2z);
-    let inv_d1: Lanes = Lanes::splat(1.0) / m11;
-    let inv_d2: Lanes = Lanes::splat(1.0) / m22;
-    let l32: Lanes = m23 * inv_d2;
-    let d3: Lanes = Lanes::splat(0.000_098_738_581_666_666_7) - m22 * l32 * l32;
+    let u3_12: Lanes = w3x * w3y;
+    let u3_31: Lanes = w3x * w3z - dw3y;
+    let ac3x: Lanes = a3x - Lanes::splat(0.066) * (w3y * w3y + w3z * w3z);
+    let ac3y: Lanes = a3y + Lanes::splat(0.066) * u3_12;
+    let ac3z: Lanes = a3z + Lanes::splat(0.066) * u3_31;
+    let f3x: Lanes = Lanes::splat(0.01693) * ac3x;
+    let f3y: Lanes = Lanes::splat(0.01693) * ac3y;
+    let idw3x: Lanes = Lanes::splat(0.000_000_818_283_333_333_333_3) * dw3x;
+    let idw3y: Lanes = Lanes::splat(0.000_024_991_501_666_666_682) * dw3y;
+    let iw3x: Lanes = Lanes::splat(0.000_000_818_283_333_333_333_3) * w3x;
+    let iw3y: Lanes = Lanes::splat(0.000_024_991_501_666_666_682) * w3y;
+    let iw3z: Lanes = Lanes::splat(0.000_024_991_501_666_666_682) * w3z;
+    let n3x: Lanes = idw3x + w3y * iw3z - w3z * iw3y;
+    let n3y: Lanes = idw3y + w3z * iw3x - w3x * iw3z - Lanes::splat(0.001_117_38) * ac3z;
+    let n3z: Lanes = w3x * iw3y - w3y * iw3x + Lanes::splat(0.001_117_38) * ac3y;
+    let ac2y: Lanes = a2y + Lanes::splat(0.065) * u2_12;
+    let idw2x: Lanes = Lanes::splat(0.000_001_187_253_333_333_333_4) * dw2x;
+    let idw2y: Lanes = -Lanes::splat(0.000_026_056_293_333_333_34) * t8;
+    let iw2x: Lanes = Lanes::splat(0.000_001_187_253_333_333_333_4) * w2x;
+    let iw2y: Lanes = Lanes::splat(0.000_026_056_293_333_333_34) * w2y;
+    let iw2z: Lanes = Lanes::splat(0.000_026_056_293_333_333_34) * qd[1];
+    let n2x: Lanes = c3 * n3x - s3 * n3y + idw2x + w2y * iw2z - qd[1] * iw2y;
+    let n2y: Lanes = s3 * n3x + c3 * n3y - Lanes::splat(0.002_200_9) * ac3z
+        + qd[1] * iw2x - w2x * iw2z + idw2y - Lanes::splat(0.000_152_776) * t8;
+    let n2z: Lanes = n3z + Lanes::splat(0.13) * (s3 * f3x + c3 * f3y) + w2x * iw2y
+        - w2y * iw2x + Lanes::splat(0.001_175_2) * ac2y;
+    let n1z: Lanes = s2 * n2x + c2 * n2y;
+    let inv_d1: Lanes = Lanes::splat(1.0) / ir2_33;
+    let inv_d2: Lanes = Lanes::splat(1.0) / ic2_33;
+    let l32: Lanes = n3at2z * inv_d2;
+    let d3: Lanes = Lanes::splat(0.000_098_738_581_666_666_7) - ic2_33 * l32 * l32;
     let inv_d3: Lanes = Lanes::splat(1.0) / d3;
-    let z1: Lanes = tau[0] - n1y;
-    let z2: Lanes = tau[1] - n1z;
-    let z3: Lanes = tau[2] - tau3 - l32 * z2;
+    let z1: Lanes = tau[0] - n1z;
+    let z2: Lanes = tau[1] - n2z;
+    let z3: Lanes = tau[2] - n3z - l32 * z2;
     let qdd3: Lanes = inv_d3 * z3;
     let qdd2: Lanes = inv_d2 * z2 - l32 * qdd3;
     let qdd1: Lanes = inv_d1 * z1;
@@ -751,25 +776,30 @@ pub fn forward_dynamics_batch(
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
+#[allow(
+    clippy::similar_names,
+    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
+)]
 pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
     let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
     let t1: f64 = 0.000_000_818_283_333_333_333_3 * c3;
     let t2: f64 = 0.000_098_738_581_666_666_7 * s3;
     let t3: f64 = 0.000_000_818_283_333_333_333_3 * s3;
     let t4: f64 = 0.000_098_738_581_666_666_7 * c3;
+    let ir3_11: f64 = c3 * t1 + s3 * t2;
+    let ir3_12: f64 = s3 * t1 - c3 * t2;
+    let ir3_22: f64 = s3 * t3 + c3 * t4;
     let t5: f64 = 0.000_290_518_800_000_000_03 * c3;
     let t6: f64 = t5 + 0.000_286_117_000_000_000_07;
     let t7: f64 = -0.000_145_259_400_000_000_01 * s3;
-    let m22: f64 = t6 + 0.000_098_738_581_666_666_7 + 0.000_102_444_293_333_333_34;
-    let m11: f64 = s2
-        * (s2
-            * (c3 * t1 + s3 * t2 + t6 - t5 - 0.000_286_117
-                + 0.000_001_187_253_333_333_333_4) + c2 * (c3 * t3 - s3 * t4 + t7))
-        + c2
-            * (s2 * (s3 * t1 - c3 * t2 + t7)
-                + c2 * (s3 * t3 + c3 * t4 + t6 + 0.000_102_444_293_333_333_34));
-    let m23: f64 = 0.000_145_259_400_000_000_01 * c3 + 0.000_098_738_581_666_666_7;
-    0.5 * qd[0] * qd[0] * m11 + 0.5 * qd[1] * qd[1] * m22 + qd[1] * qd[2] * m23
+    let ic2_12: f64 = ir3_12 + t7;
+    let ic2_11: f64 = ir3_11 + t6 - t5 - 0.000_286_117 + 0.000_001_187_253_333_333_333_4;
+    let ic2_22: f64 = ir3_22 + t6 + 0.000_102_444_293_333_333_34;
+    let ic2_33: f64 = t6 + 0.000_098_738_581_666_666_7 + 0.000_102_444_293_333_333_34;
+    let ir2_33: f64 = s2 * (s2 * ic2_11 + c2 * (c3 * t3 - s3 * t4 + t7))
+        + c2 * (s2 * ic2_12 + c2 * ic2_22);
+    let n3at2z: f64 = 0.000_145_259_400_000_000_01 * c3 + 0.000_098_738_581_666_666_7;
+    0.5 * qd[0] * qd[0] * ir2_33 + 0.5 * qd[1] * qd[1] * ic2_33 + qd[1] * qd[2] * n3at2z
         + 0.000_049_369_290_833_333_35 * qd[2] * qd[2]
 }
 
@@ -781,8 +811,9 @@ pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
 #[must_use]
 pub fn potential_energy(q: &[f64; DOF]) -> f64 {
     let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
-    0.011_528_712 * s2
-        + 0.166_083_300_000_000_02 * (0.13 * s2 + 0.066 * (s2 * c3 + c2 * s3))
+    let o3z: f64 = 0.13 * s2;
+    let rot3_31: f64 = s2 * c3 + c2 * s3;
+    0.011_528_712 * s2 + 0.166_083_300_000_000_02 * (o3z + 0.066 * rot3_31)
 }
 
 /// The `paper_3dof_spatial` robot as a [`Dynamics`] implementation; every method calls this module's function.

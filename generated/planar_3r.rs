@@ -128,9 +128,9 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
     let t1: f64 = 0.1992 * c3;
     let c23: f64 = c2 * c3 - s2 * s3;
-    let m11: f64 = t1 + 0.820_000_000_000_000_1 * c2 + 0.249 * c23
+    let m11: f64 = t1 + 0.820_000_000_000_000_1 * c2 + 0.248_999_999_999_999_97 * c23
         + 1.228_404_130_000_000_1;
-    let t2: f64 = 0.1245 * c23;
+    let t2: f64 = 0.124_499_999_999_999_99 * c23;
     let m12: f64 = t1 + 0.410_000_000_000_000_03 * c2 + t2 + 0.351_320_830_000_000_03;
     let t3: f64 = 0.0996 * c3;
     let m13: f64 = t2 + t3 + 0.063_008_329_999_999_99;
@@ -148,8 +148,9 @@ fn mass_matrix_lanes(q: &[Lanes; DOF]) -> [[Lanes; DOF]; DOF] {
     let t1: Lanes = Lanes::splat(0.1992) * c3;
     let c23: Lanes = c2 * c3 - s2 * s3;
     let m11: Lanes = t1 + Lanes::splat(0.820_000_000_000_000_1) * c2
-        + Lanes::splat(0.249) * c23 + Lanes::splat(1.228_404_130_000_000_1);
-    let t2: Lanes = Lanes::splat(0.1245) * c23;
+        + Lanes::splat(0.248_999_999_999_999_97) * c23
+        + Lanes::splat(1.228_404_130_000_000_1);
+    let t2: Lanes = Lanes::splat(0.124_499_999_999_999_99) * c23;
     let m12: Lanes = t1 + Lanes::splat(0.410_000_000_000_000_03) * c2 + t2
         + Lanes::splat(0.351_320_830_000_000_03);
     let t3: Lanes = Lanes::splat(0.0996) * c3;
@@ -186,50 +187,54 @@ pub fn mass_matrix_batch(
 pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
     let s23: f64 = s2 * c3 + c2 * s3;
-    let t1: f64 = -0.1245 * qd[1];
-    let t2: f64 = -0.1245 * qd[2];
+    let t1: f64 = -0.124_499_999_999_999_99 * qd[1];
+    let t2: f64 = -0.124_499_999_999_999_99 * qd[2];
     let cm22: f64 = -0.0996 * s3 * qd[2];
     let cm11: f64 = s23 * (t1 + t2) + cm22 - 0.410_000_000_000_000_03 * s2 * qd[1];
-    let t3: f64 = s23 * (t1 + t2 - 0.1245 * qd[0]);
+    let t3: f64 = s23 * (t1 + t2 - 0.124_499_999_999_999_99 * qd[0]);
     let cm12: f64 = t3 + cm22
         + s2 * (-0.410_000_000_000_000_03 * qd[0] - 0.410_000_000_000_000_03 * qd[1]);
     let t4: f64 = 0.0996 * qd[0];
     let t5: f64 = 0.0996 * qd[1];
     let cm23: f64 = s3 * (-t4 - t5 - 0.0996 * qd[2]);
     let cm13: f64 = t3 + cm23;
-    let cm21: f64 = cm22 + qd[0] * (0.410_000_000_000_000_03 * s2 + 0.1245 * s23);
+    let cm21: f64 = cm22
+        + qd[0] * (0.410_000_000_000_000_03 * s2 + 0.124_499_999_999_999_99 * s23);
     let cm32: f64 = s3 * (t4 + t5);
-    let cm31: f64 = cm32 + 0.1245 * s23 * qd[0];
+    let cm31: f64 = cm32 + 0.124_499_999_999_999_99 * s23 * qd[0];
     [[cm11, cm12, cm13], [cm21, cm22, cm23], [cm31, cm32, 0.0]]
 }
 
 /// The Coriolis and centrifugal torques `C(q, q̇) q̇`: N·m (N for prismatic joints).
 ///
-/// Computed in the unrolled Newton–Euler (29 mul, 18 add, 0 div, 2 trig; the Lagrange closed form would take 33 mul, 17 add, 0 div, 2 trig).
+/// Computed in the unrolled Newton–Euler (27 mul, 15 add, 0 div, 2 trig; the Lagrange closed form would take 33 mul, 17 add, 0 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
+#[allow(
+    clippy::similar_names,
+    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
+)]
 pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
     let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
     let t1: f64 = 0.5 * qd[0] * qd[0];
-    let w2z: f64 = qd[0] + qd[1];
     let a2x: f64 = -c2 * t1;
     let a2y: f64 = s2 * t1;
+    let w2z: f64 = qd[0] + qd[1];
     let t2: f64 = w2z * w2z;
     let t3: f64 = a2x - 0.4 * t2;
-    let w3z: f64 = qd[2] + w2z;
     let a3x: f64 = c3 * t3 + s3 * a2y;
     let a3y: f64 = c3 * a2y - s3 * t3;
-    let t4: f64 = w3z * w3z;
-    let a4x: f64 = a3x - 0.3 * t4;
-    let f4x: f64 = 0.3 * (a4x - 0.03 * t4);
-    let f3x: f64 = f4x + a3x - 0.15 * t4;
+    let w3z: f64 = qd[2] + w2z;
+    let ac3x: f64 = a3x - 0.191_538_461_538_461_52 * w3z * w3z;
+    let f3x: f64 = 1.3 * ac3x;
     let f3y: f64 = 1.3 * a3y;
-    let n3z: f64 = 0.249 * a3y;
-    let t5: f64 = s3 * f3x + c3 * f3y;
-    let f2x: f64 = c3 * f3x - s3 * f3y + 1.5 * (a2x - 0.2 * t2);
-    let f2y: f64 = t5 + 1.5 * a2y;
-    let n2z: f64 = n3z + 0.4 * t5 + 0.300_000_000_000_000_04 * a2y;
+    let n3z: f64 = 0.248_999_999_999_999_97 * a3y;
+    let t4: f64 = s3 * f3x + c3 * f3y;
+    let ac2x: f64 = a2x - 0.2 * t2;
+    let f2x: f64 = c3 * f3x - s3 * f3y + 1.5 * ac2x;
+    let f2y: f64 = t4 + 1.5 * a2y;
+    let n2z: f64 = n3z + 0.4 * t4 + 0.300_000_000_000_000_04 * a2y;
     let f1y: f64 = s2 * f2x + c2 * f2y;
     let n1z: f64 = n2z + 0.5 * f1y;
     [n1z, n2z, n3z]
@@ -255,10 +260,14 @@ pub fn gravity(q: &[f64; DOF]) -> [f64; DOF] {
 ///
 /// Friction is `viscous · q̇ + coulomb · sign(q̇)` per joint, with `sign(0) = 0`.
 ///
-/// Computed in the unrolled Newton–Euler (56 mul, 47 add, 0 div, 3 trig; the Lagrange closed form would take 65 mul, 52 add, 0 div, 3 trig).
+/// Computed in the unrolled Newton–Euler (49 mul, 38 add, 0 div, 3 trig; the Lagrange closed form would take 65 mul, 52 add, 0 div, 3 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
+#[allow(
+    clippy::similar_names,
+    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
+)]
 pub fn inverse_dynamics(
     q: &[f64; DOF],
     qd: &[f64; DOF],
@@ -269,35 +278,33 @@ pub fn inverse_dynamics(
     let a1y: f64 = 9.81 * c1;
     let t1: f64 = a1x - 0.5 * qd[0] * qd[0];
     let t2: f64 = a1y + 0.5 * qdd[0];
-    let w2z: f64 = qd[0] + qd[1];
-    let dw2z: f64 = qdd[0] + qdd[1];
     let a2x: f64 = c2 * t1 + s2 * t2;
     let a2y: f64 = c2 * t2 - s2 * t1;
+    let w2z: f64 = qd[0] + qd[1];
+    let dw2z: f64 = qdd[0] + qdd[1];
     let t3: f64 = w2z * w2z;
     let t4: f64 = a2x - 0.4 * t3;
     let t5: f64 = a2y + 0.4 * dw2z;
-    let w3z: f64 = qd[2] + w2z;
-    let dw3z: f64 = qdd[2] + dw2z;
     let a3x: f64 = c3 * t4 + s3 * t5;
     let a3y: f64 = c3 * t5 - s3 * t4;
-    let t6: f64 = w3z * w3z;
-    let a4x: f64 = a3x - 0.3 * t6;
-    let a4y: f64 = a3y + 0.3 * dw3z;
-    let t7: f64 = a4y + 0.03 * dw3z;
-    let f4x: f64 = 0.3 * (a4x - 0.03 * t6);
-    let f4y: f64 = 0.3 * t7;
-    let n4z: f64 = 0.00013 * dw3z + 0.009 * t7;
-    let t8: f64 = a3y + 0.15 * dw3z;
-    let f3x: f64 = f4x + a3x - 0.15 * t6;
-    let f3y: f64 = f4y + t8;
-    let n3z: f64 = n4z + 0.09 * t7 + 0.007_708_33 * dw3z + 0.15 * t8;
-    let t9: f64 = s3 * f3x + c3 * f3y;
-    let t10: f64 = a2y + 0.2 * dw2z;
-    let f2x: f64 = c3 * f3x - s3 * f3y + 1.5 * (a2x - 0.2 * t3);
-    let f2y: f64 = t9 + 1.5 * t10;
-    let n2z: f64 = n3z + 0.4 * t9 + 0.020_312_5 * dw2z + 0.300_000_000_000_000_04 * t10;
-    let n1z: f64 = n2z + 0.5 * (s2 * f2x + c2 * f2y) + 0.042_083_3 * qdd[0]
-        + 0.5 * (a1y + 0.25 * qdd[0]);
+    let w3z: f64 = qd[2] + w2z;
+    let dw3z: f64 = qdd[2] + dw2z;
+    let ac3x: f64 = a3x - 0.191_538_461_538_461_52 * w3z * w3z;
+    let ac3y: f64 = a3y + 0.191_538_461_538_461_52 * dw3z;
+    let f3x: f64 = 1.3 * ac3x;
+    let f3y: f64 = 1.3 * ac3y;
+    let idw3z: f64 = 0.015_315_253_076_923_075 * dw3z;
+    let n3z: f64 = idw3z + 0.248_999_999_999_999_97 * ac3y;
+    let t6: f64 = s3 * f3x + c3 * f3y;
+    let ac2x: f64 = a2x - 0.2 * t3;
+    let ac2y: f64 = a2y + 0.2 * dw2z;
+    let idw2z: f64 = 0.020_312_5 * dw2z;
+    let f2x: f64 = c3 * f3x - s3 * f3y + 1.5 * ac2x;
+    let f2y: f64 = t6 + 1.5 * ac2y;
+    let n2z: f64 = n3z + 0.4 * t6 + idw2z + 0.300_000_000_000_000_04 * ac2y;
+    let ac1y: f64 = a1y + 0.25 * qdd[0];
+    let idw1z: f64 = 0.042_083_3 * qdd[0];
+    let n1z: f64 = n2z + 0.5 * (s2 * f2x + c2 * f2y) + idw1z + 0.5 * ac1y;
     let tau1: f64 = 0.05 * qd[0] + 0.1 * Real::signum0(qd[0]) + n1z + 0.01 * qdd[0];
     let tau2: f64 = 0.04 * qd[1] + 0.08 * Real::signum0(qd[1]) + n2z + 0.008 * qdd[1];
     let tau3: f64 = 0.03 * qd[2] + 0.05 * Real::signum0(qd[2]) + n3z + 0.005 * qdd[2];
@@ -308,6 +315,10 @@ pub fn inverse_dynamics(
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
+#[allow(
+    clippy::similar_names,
+    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
+)]
 fn inverse_dynamics_lanes(
     q: &[Lanes; DOF],
     qd: &[Lanes; DOF],
@@ -318,39 +329,35 @@ fn inverse_dynamics_lanes(
     let a1y: Lanes = Lanes::splat(9.81) * c1;
     let t1: Lanes = a1x - Lanes::splat(0.5) * qd[0] * qd[0];
     let t2: Lanes = a1y + Lanes::splat(0.5) * qdd[0];
-    let w2z: Lanes = qd[0] + qd[1];
-    let dw2z: Lanes = qdd[0] + qdd[1];
     let a2x: Lanes = c2 * t1 + s2 * t2;
     let a2y: Lanes = c2 * t2 - s2 * t1;
+    let w2z: Lanes = qd[0] + qd[1];
+    let dw2z: Lanes = qdd[0] + qdd[1];
     let t3: Lanes = w2z * w2z;
     let t4: Lanes = a2x - Lanes::splat(0.4) * t3;
     let t5: Lanes = a2y + Lanes::splat(0.4) * dw2z;
-    let w3z: Lanes = qd[2] + w2z;
-    let dw3z: Lanes = qdd[2] + dw2z;
     let a3x: Lanes = c3 * t4 + s3 * t5;
     let a3y: Lanes = c3 * t5 - s3 * t4;
-    let t6: Lanes = w3z * w3z;
-    let a4x: Lanes = a3x - Lanes::splat(0.3) * t6;
-    let a4y: Lanes = a3y + Lanes::splat(0.3) * dw3z;
-    let t7: Lanes = a4y + Lanes::splat(0.03) * dw3z;
-    let f4x: Lanes = Lanes::splat(0.3) * (a4x - Lanes::splat(0.03) * t6);
-    let f4y: Lanes = Lanes::splat(0.3) * t7;
-    let n4z: Lanes = Lanes::splat(0.00013) * dw3z + Lanes::splat(0.009) * t7;
-    let t8: Lanes = a3y + Lanes::splat(0.15) * dw3z;
-    let f3x: Lanes = f4x + a3x - Lanes::splat(0.15) * t6;
-    let f3y: Lanes = f4y + t8;
-    let n3z: Lanes = n4z + Lanes::splat(0.09) * t7 + Lanes::splat(0.007_708_33) * dw3z
-        + Lanes::splat(0.15) * t8;
-    let t9: Lanes = s3 * f3x + c3 * f3y;
-    let t10: Lanes = a2y + Lanes::splat(0.2) * dw2z;
-    let f2x: Lanes = c3 * f3x - s3 * f3y
-        + Lanes::splat(1.5) * (a2x - Lanes::splat(0.2) * t3);
-    let f2y: Lanes = t9 + Lanes::splat(1.5) * t10;
-    let n2z: Lanes = n3z + Lanes::splat(0.4) * t9 + Lanes::splat(0.020_312_5) * dw2z
-        + Lanes::splat(0.300_000_000_000_000_04) * t10;
-    let n1z: Lanes = n2z + Lanes::splat(0.5) * (s2 * f2x + c2 * f2y)
-        + Lanes::splat(0.042_083_3) * qdd[0]
-        + Lanes::splat(0.5) * (a1y + Lanes::splat(0.25) * qdd[0]);
+    let w3z: Lanes = qd[2] + w2z;
+    let dw3z: Lanes = qdd[2] + dw2z;
+    let ac3x: Lanes = a3x - Lanes::splat(0.191_538_461_538_461_52) * w3z * w3z;
+    let ac3y: Lanes = a3y + Lanes::splat(0.191_538_461_538_461_52) * dw3z;
+    let f3x: Lanes = Lanes::splat(1.3) * ac3x;
+    let f3y: Lanes = Lanes::splat(1.3) * ac3y;
+    let idw3z: Lanes = Lanes::splat(0.015_315_253_076_923_075) * dw3z;
+    let n3z: Lanes = idw3z + Lanes::splat(0.248_999_999_999_999_97) * ac3y;
+    let t6: Lanes = s3 * f3x + c3 * f3y;
+    let ac2x: Lanes = a2x - Lanes::splat(0.2) * t3;
+    let ac2y: Lanes = a2y + Lanes::splat(0.2) * dw2z;
+    let idw2z: Lanes = Lanes::splat(0.020_312_5) * dw2z;
+    let f2x: Lanes = c3 * f3x - s3 * f3y + Lanes::splat(1.5) * ac2x;
+    let f2y: Lanes = t6 + Lanes::splat(1.5) * ac2y;
+    let n2z: Lanes = n3z + Lanes::splat(0.4) * t6 + idw2z
+        + Lanes::splat(0.300_000_000_000_000_04) * ac2y;
+    let ac1y: Lanes = a1y + Lanes::splat(0.25) * qdd[0];
+    let idw1z: Lanes = Lanes::splat(0.042_083_3) * qdd[0];
+    let n1z: Lanes = n2z + Lanes::splat(0.5) * (s2 * f2x + c2 * f2y) + idw1z
+        + Lanes::splat(0.5) * ac1y;
     let tau1: Lanes = Lanes::splat(0.05) * qd[0]
         + Lanes::splat(0.1) * Real::signum0(qd[0]) + n1z + Lanes::splat(0.01) * qdd[0];
     let tau2: Lanes = Lanes::splat(0.04) * qd[1]
@@ -389,10 +396,14 @@ pub fn inverse_dynamics_batch(
 /// `LDLᵀ` factorisation of `M`. `M` is positive definite for every valid description (each joint moves a body
 /// with mass or inertia, or has armature), so the pivots `d` are positive and the divisions safe.
 ///
-/// Computed in the unrolled Newton–Euler (68 mul, 52 add, 3 div, 3 trig; the Lagrange closed form would take 76 mul, 56 add, 3 div, 3 trig).
+/// Computed in the unrolled Newton–Euler (66 mul, 49 add, 3 div, 3 trig; the Lagrange closed form would take 76 mul, 56 add, 3 div, 3 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
+#[allow(
+    clippy::similar_names,
+    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
+)]
 pub fn forward_dynamics(
     q: &[f64; DOF],
     qd: &[f64; DOF],
@@ -401,9 +412,9 @@ pub fn forward_dynamics(
     let ([s1, s2, s3], [c1, c2, c3]) = Real::sin_cos_array([q[0], q[1], q[2]]);
     let t1: f64 = 0.1992 * c3;
     let c23: f64 = c2 * c3 - s2 * s3;
-    let m11: f64 = t1 + 0.820_000_000_000_000_1 * c2 + 0.249 * c23
+    let m11: f64 = t1 + 0.820_000_000_000_000_1 * c2 + 0.248_999_999_999_999_97 * c23
         + 1.228_404_130_000_000_1;
-    let t2: f64 = 0.1245 * c23;
+    let t2: f64 = 0.124_499_999_999_999_99 * c23;
     let m12: f64 = t1 + 0.410_000_000_000_000_03 * c2 + t2 + 0.351_320_830_000_000_03;
     let t3: f64 = 0.0996 * c3;
     let m13: f64 = t2 + t3 + 0.063_008_329_999_999_99;
@@ -412,24 +423,23 @@ pub fn forward_dynamics(
     let a1x: f64 = 9.81 * s1;
     let a1y: f64 = 9.81 * c1;
     let t4: f64 = a1x - 0.5 * qd[0] * qd[0];
-    let w2z: f64 = qd[0] + qd[1];
     let a2x: f64 = c2 * t4 + s2 * a1y;
     let a2y: f64 = c2 * a1y - s2 * t4;
+    let w2z: f64 = qd[0] + qd[1];
     let t5: f64 = w2z * w2z;
     let t6: f64 = a2x - 0.4 * t5;
-    let w3z: f64 = qd[2] + w2z;
     let a3x: f64 = c3 * t6 + s3 * a2y;
     let a3y: f64 = c3 * a2y - s3 * t6;
-    let t7: f64 = w3z * w3z;
-    let a4x: f64 = a3x - 0.3 * t7;
-    let f4x: f64 = 0.3 * (a4x - 0.03 * t7);
-    let f3x: f64 = f4x + a3x - 0.15 * t7;
+    let w3z: f64 = qd[2] + w2z;
+    let ac3x: f64 = a3x - 0.191_538_461_538_461_52 * w3z * w3z;
+    let f3x: f64 = 1.3 * ac3x;
     let f3y: f64 = 1.3 * a3y;
-    let n3z: f64 = 0.249 * a3y;
-    let t8: f64 = s3 * f3x + c3 * f3y;
-    let f2x: f64 = c3 * f3x - s3 * f3y + 1.5 * (a2x - 0.2 * t5);
-    let f2y: f64 = t8 + 1.5 * a2y;
-    let n2z: f64 = n3z + 0.4 * t8 + 0.300_000_000_000_000_04 * a2y;
+    let n3z: f64 = 0.248_999_999_999_999_97 * a3y;
+    let t7: f64 = s3 * f3x + c3 * f3y;
+    let ac2x: f64 = a2x - 0.2 * t5;
+    let f2x: f64 = c3 * f3x - s3 * f3y + 1.5 * ac2x;
+    let f2y: f64 = t7 + 1.5 * a2y;
+    let n2z: f64 = n3z + 0.4 * t7 + 0.300_000_000_000_000_04 * a2y;
     let n1z: f64 = n2z + 0.5 * (s2 * f2x + c2 * f2y) + 4.905 * c1;
     let tau1: f64 = 0.05 * qd[0] + 0.1 * Real::signum0(qd[0]) + n1z;
     let tau2: f64 = 0.04 * qd[1] + 0.08 * Real::signum0(qd[1]) + n2z;
@@ -455,6 +465,10 @@ pub fn forward_dynamics(
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
+#[allow(
+    clippy::similar_names,
+    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
+)]
 fn forward_dynamics_lanes(
     q: &[Lanes; DOF],
     qd: &[Lanes; DOF],
@@ -464,8 +478,9 @@ fn forward_dynamics_lanes(
     let t1: Lanes = Lanes::splat(0.1992) * c3;
     let c23: Lanes = c2 * c3 - s2 * s3;
     let m11: Lanes = t1 + Lanes::splat(0.820_000_000_000_000_1) * c2
-        + Lanes::splat(0.249) * c23 + Lanes::splat(1.228_404_130_000_000_1);
-    let t2: Lanes = Lanes::splat(0.1245) * c23;
+        + Lanes::splat(0.248_999_999_999_999_97) * c23
+        + Lanes::splat(1.228_404_130_000_000_1);
+    let t2: Lanes = Lanes::splat(0.124_499_999_999_999_99) * c23;
     let m12: Lanes = t1 + Lanes::splat(0.410_000_000_000_000_03) * c2 + t2
         + Lanes::splat(0.351_320_830_000_000_03);
     let t3: Lanes = Lanes::splat(0.0996) * c3;
@@ -475,25 +490,23 @@ fn forward_dynamics_lanes(
     let a1x: Lanes = Lanes::splat(9.81) * s1;
     let a1y: Lanes = Lanes::splat(9.81) * c1;
     let t4: Lanes = a1x - Lanes::splat(0.5) * qd[0] * qd[0];
-    let w2z: Lanes = qd[0] + qd[1];
     let a2x: Lanes = c2 * t4 + s2 * a1y;
     let a2y: Lanes = c2 * a1y - s2 * t4;
+    let w2z: Lanes = qd[0] + qd[1];
     let t5: Lanes = w2z * w2z;
     let t6: Lanes = a2x - Lanes::splat(0.4) * t5;
-    let w3z: Lanes = qd[2] + w2z;
     let a3x: Lanes = c3 * t6 + s3 * a2y;
     let a3y: Lanes = c3 * a2y - s3 * t6;
-    let t7: Lanes = w3z * w3z;
-    let a4x: Lanes = a3x - Lanes::splat(0.3) * t7;
-    let f4x: Lanes = Lanes::splat(0.3) * (a4x - Lanes::splat(0.03) * t7);
-    let f3x: Lanes = f4x + a3x - Lanes::splat(0.15) * t7;
+    let w3z: Lanes = qd[2] + w2z;
+    let ac3x: Lanes = a3x - Lanes::splat(0.191_538_461_538_461_52) * w3z * w3z;
+    let f3x: Lanes = Lanes::splat(1.3) * ac3x;
     let f3y: Lanes = Lanes::splat(1.3) * a3y;
-    let n3z: Lanes = Lanes::splat(0.249) * a3y;
-    let t8: Lanes = s3 * f3x + c3 * f3y;
-    let f2x: Lanes = c3 * f3x - s3 * f3y
-        + Lanes::splat(1.5) * (a2x - Lanes::splat(0.2) * t5);
-    let f2y: Lanes = t8 + Lanes::splat(1.5) * a2y;
-    let n2z: Lanes = n3z + Lanes::splat(0.4) * t8
+    let n3z: Lanes = Lanes::splat(0.248_999_999_999_999_97) * a3y;
+    let t7: Lanes = s3 * f3x + c3 * f3y;
+    let ac2x: Lanes = a2x - Lanes::splat(0.2) * t5;
+    let f2x: Lanes = c3 * f3x - s3 * f3y + Lanes::splat(1.5) * ac2x;
+    let f2y: Lanes = t7 + Lanes::splat(1.5) * a2y;
+    let n2z: Lanes = n3z + Lanes::splat(0.4) * t7
         + Lanes::splat(0.300_000_000_000_000_04) * a2y;
     let n1z: Lanes = n2z + Lanes::splat(0.5) * (s2 * f2x + c2 * f2y)
         + Lanes::splat(4.905) * c1;
@@ -555,7 +568,7 @@ pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
     let t1: f64 = 0.0996 * c3;
     let t2: f64 = 0.410_000_000_000_000_03 * c2;
     let c23: f64 = c2 * c3 - s2 * s3;
-    let t3: f64 = 0.1245 * c23;
+    let t3: f64 = 0.124_499_999_999_999_99 * c23;
     qd[0]
         * (qd[0] * (t1 + t2 + t3 + 0.614_202_065_000_000_1)
             + qd[1] * (t2 + t3 + 0.1992 * c3 + 0.351_320_830_000_000_03)

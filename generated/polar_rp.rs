@@ -89,7 +89,7 @@ pub fn jacobian(q: &[f64; DOF]) -> [[f64; DOF]; 3] {
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
 pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
-    let m11: f64 = q[1] * (1.39511 * q[1] - 0.672_066) + 0.140_310_933;
+    let m11: f64 = q[1] * (1.39511 * q[1] - 0.672_066) + 0.140_310_933_000_000_03;
     [[m11, 0.0], [0.0, 1.39511]]
 }
 
@@ -99,7 +99,7 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
 #[must_use]
 fn mass_matrix_lanes(q: &[Lanes; DOF]) -> [[Lanes; DOF]; DOF] {
     let m11: Lanes = q[1] * (Lanes::splat(1.39511) * q[1] - Lanes::splat(0.672_066))
-        + Lanes::splat(0.140_310_933);
+        + Lanes::splat(0.140_310_933_000_000_03);
     [[m11, Lanes::splat(0.0)], [Lanes::splat(0.0), Lanes::splat(1.39511)]]
 }
 
@@ -134,7 +134,7 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
 
 /// The Coriolis and centrifugal torques `C(q, q̇) q̇`: N·m (N for prismatic joints).
 ///
-/// Computed in the Lagrange closed form (6 mul, 2 add, 0 div, 0 trig; the unrolled Newton–Euler would take 11 mul, 4 add, 0 div, 0 trig).
+/// Computed in the Lagrange closed form (6 mul, 2 add, 0 div, 0 trig; the unrolled Newton–Euler would take 9 mul, 2 add, 0 div, 0 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -150,8 +150,8 @@ pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
 #[must_use]
 pub fn gravity(q: &[f64; DOF]) -> [f64; DOF] {
     let (s1, c1) = Real::sin_cos(q[0]);
-    let g1: f64 = c1 * (13.686_029_100_000_003 * q[1] - 3.296_483_730_000_000_3);
-    let g2: f64 = 13.686_029_100_000_003 * s1;
+    let g1: f64 = c1 * (13.686_029_1 * q[1] - 3.296_483_730_000_000_3);
+    let g2: f64 = 13.686_029_1 * s1;
     [g1, g2]
 }
 
@@ -159,7 +159,7 @@ pub fn gravity(q: &[f64; DOF]) -> [f64; DOF] {
 ///
 /// Friction is `viscous · q̇ + coulomb · sign(q̇)` per joint, with `sign(0) = 0`.
 ///
-/// Computed in the Lagrange closed form (16 mul, 13 add, 0 div, 1 trig; the unrolled Newton–Euler would take 25 mul, 19 add, 0 div, 1 trig).
+/// Computed in the Lagrange closed form (16 mul, 13 add, 0 div, 1 trig; the unrolled Newton–Euler would take 19 mul, 13 add, 0 div, 1 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -172,9 +172,9 @@ pub fn inverse_dynamics(
     let cqd1: f64 = qd[0] * qd[1] * (2.79022 * q[1] - 0.672_066);
     let t1: f64 = 1.39511 * q[1];
     let cqd2: f64 = qd[0] * qd[0] * (0.336_033 - t1);
-    let g1: f64 = c1 * (13.686_029_100_000_003 * q[1] - 3.296_483_730_000_000_3);
-    let g2: f64 = 13.686_029_100_000_003 * s1;
-    let m11: f64 = q[1] * (t1 - 0.672_066) + 0.140_310_933;
+    let g1: f64 = c1 * (13.686_029_1 * q[1] - 3.296_483_730_000_000_3);
+    let g2: f64 = 13.686_029_1 * s1;
+    let m11: f64 = q[1] * (t1 - 0.672_066) + 0.140_310_933_000_000_03;
     [
         0.2 * qd[0] + 0.3 * Real::signum0(qd[0]) + cqd1 + g1 + qdd[0] * m11,
         5.0 * qd[1] + 2.0 * Real::signum0(qd[1]) + cqd2 + g2 + 1.39511 * qdd[1],
@@ -196,10 +196,10 @@ fn inverse_dynamics_lanes(
     let t1: Lanes = Lanes::splat(1.39511) * q[1];
     let cqd2: Lanes = qd[0] * qd[0] * (Lanes::splat(0.336_033) - t1);
     let g1: Lanes = c1
-        * (Lanes::splat(13.686_029_100_000_003) * q[1]
-            - Lanes::splat(3.296_483_730_000_000_3));
-    let g2: Lanes = Lanes::splat(13.686_029_100_000_003) * s1;
-    let m11: Lanes = q[1] * (t1 - Lanes::splat(0.672_066)) + Lanes::splat(0.140_310_933);
+        * (Lanes::splat(13.686_029_1) * q[1] - Lanes::splat(3.296_483_730_000_000_3));
+    let g2: Lanes = Lanes::splat(13.686_029_1) * s1;
+    let m11: Lanes = q[1] * (t1 - Lanes::splat(0.672_066))
+        + Lanes::splat(0.140_310_933_000_000_03);
     [
         Lanes::splat(0.2) * qd[0] + Lanes::splat(0.3) * Real::signum0(qd[0]) + cqd1 + g1
             + qdd[0] * m11,
@@ -237,7 +237,7 @@ pub fn inverse_dynamics_batch(
 /// `LDLᵀ` factorisation of `M`. `M` is positive definite for every valid description (each joint moves a body
 /// with mass or inertia, or has armature), so the pivots `d` are positive and the divisions safe.
 ///
-/// Computed in the Lagrange closed form (16 mul, 13 add, 1 div, 1 trig; the unrolled Newton–Euler would take 21 mul, 14 add, 1 div, 1 trig).
+/// Computed in the Lagrange closed form (16 mul, 13 add, 1 div, 1 trig; the unrolled Newton–Euler would take 19 mul, 12 add, 1 div, 1 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -248,11 +248,11 @@ pub fn forward_dynamics(
 ) -> [f64; DOF] {
     let (s1, c1) = Real::sin_cos(q[0]);
     let t1: f64 = 1.39511 * q[1];
-    let m11: f64 = q[1] * (t1 - 0.672_066) + 0.140_310_933;
+    let m11: f64 = q[1] * (t1 - 0.672_066) + 0.140_310_933_000_000_03;
     let cqd1: f64 = qd[0] * qd[1] * (2.79022 * q[1] - 0.672_066);
     let cqd2: f64 = qd[0] * qd[0] * (0.336_033 - t1);
-    let g1: f64 = c1 * (13.686_029_100_000_003 * q[1] - 3.296_483_730_000_000_3);
-    let g2: f64 = 13.686_029_100_000_003 * s1;
+    let g1: f64 = c1 * (13.686_029_1 * q[1] - 3.296_483_730_000_000_3);
+    let g2: f64 = 13.686_029_1 * s1;
     let inv_d1: f64 = 1.0 / m11;
     let z1: f64 = tau[0] - (0.2 * qd[0] + 0.3 * Real::signum0(qd[0]) + cqd1 + g1);
     let z2: f64 = tau[1] - (5.0 * qd[1] + 2.0 * Real::signum0(qd[1]) + cqd2 + g2);
@@ -272,14 +272,14 @@ fn forward_dynamics_lanes(
 ) -> [Lanes; DOF] {
     let (s1, c1) = Real::sin_cos(q[0]);
     let t1: Lanes = Lanes::splat(1.39511) * q[1];
-    let m11: Lanes = q[1] * (t1 - Lanes::splat(0.672_066)) + Lanes::splat(0.140_310_933);
+    let m11: Lanes = q[1] * (t1 - Lanes::splat(0.672_066))
+        + Lanes::splat(0.140_310_933_000_000_03);
     let cqd1: Lanes = qd[0] * qd[1]
         * (Lanes::splat(2.79022) * q[1] - Lanes::splat(0.672_066));
     let cqd2: Lanes = qd[0] * qd[0] * (Lanes::splat(0.336_033) - t1);
     let g1: Lanes = c1
-        * (Lanes::splat(13.686_029_100_000_003) * q[1]
-            - Lanes::splat(3.296_483_730_000_000_3));
-    let g2: Lanes = Lanes::splat(13.686_029_100_000_003) * s1;
+        * (Lanes::splat(13.686_029_1) * q[1] - Lanes::splat(3.296_483_730_000_000_3));
+    let g2: Lanes = Lanes::splat(13.686_029_1) * s1;
     let inv_d1: Lanes = Lanes::splat(1.0) / m11;
     let z1: Lanes = tau[0]
         - (Lanes::splat(0.2) * qd[0] + Lanes::splat(0.3) * Real::signum0(qd[0]) + cqd1
@@ -322,7 +322,7 @@ pub fn forward_dynamics_batch(
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
 pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
-    qd[0] * qd[0] * (q[1] * (0.697_555 * q[1] - 0.336_033) + 0.070_155_466_5)
+    qd[0] * qd[0] * (q[1] * (0.697_555 * q[1] - 0.336_033) + 0.070_155_466_500_000_01)
         + 0.697_555 * qd[1] * qd[1]
 }
 
@@ -332,7 +332,7 @@ pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
 #[must_use]
 pub fn potential_energy(q: &[f64; DOF]) -> f64 {
     let s1 = Real::sin(q[0]);
-    s1 * (13.686_029_100_000_003 * q[1] - 3.296_483_730_000_000_3)
+    s1 * (13.686_029_1 * q[1] - 3.296_483_730_000_000_3)
 }
 
 /// The `polar_rp` robot as a [`Dynamics`] implementation; every method calls this module's function.

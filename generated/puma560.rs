@@ -46,35 +46,49 @@ pub fn tool_pose(q: &[f64; DOF]) -> Pose3<f64> {
         q[4],
         q[5],
     ]);
-    let t1: f64 = c1 * c2;
-    let t2: f64 = c1 * s2;
-    let t3: f64 = s1 * c2;
-    let t4: f64 = s1 * s2;
-    let t5: f64 = c3 * t1 - s3 * t2;
-    let t6: f64 = -s3 * t1 - c3 * t2;
-    let t7: f64 = c3 * t3 - s3 * t4;
-    let t8: f64 = -s3 * t3 - c3 * t4;
-    let t9: f64 = s2 * c3 + c2 * s3;
-    let t10: f64 = c2 * c3 - s2 * s3;
-    let t11: f64 = c4 * t5 - s1 * s4;
-    let t12: f64 = -s4 * t5 - s1 * c4;
-    let t13: f64 = c4 * t7 + c1 * s4;
-    let t14: f64 = c1 * c4 - s4 * t7;
-    let t15: f64 = c4 * t9;
-    let t16: f64 = s4 * t9;
-    let t17: f64 = c5 * t11 + s5 * t6;
-    let t18: f64 = c5 * t13 + s5 * t8;
-    let t19: f64 = c5 * t15 + s5 * t10;
+    let rot2_11: f64 = c1 * c2;
+    let t1: f64 = c1 * s2;
+    let rot2_21: f64 = s1 * c2;
+    let t2: f64 = s1 * s2;
+    let o3x: f64 = 0.4318 * rot2_11;
+    let o3y: f64 = 0.4318 * rot2_21;
+    let o3z: f64 = 0.4318 * s2 + 0.67183;
+    let rot3_11: f64 = c3 * rot2_11 - s3 * t1;
+    let rot3_12: f64 = -s3 * rot2_11 - c3 * t1;
+    let rot3_21: f64 = c3 * rot2_21 - s3 * t2;
+    let rot3_22: f64 = -s3 * rot2_21 - c3 * t2;
+    let rot3_31: f64 = s2 * c3 + c2 * s3;
+    let rot3_32: f64 = c2 * c3 - s2 * s3;
+    let o4x: f64 = o3x + 0.0203 * rot3_11 + 0.15005 * s1;
+    let o4y: f64 = o3y + 0.0203 * rot3_21 - 0.15005 * c1;
+    let o4z: f64 = o3z + 0.0203 * rot3_31;
+    let rot4_11: f64 = c4 * rot3_11 - s1 * s4;
+    let rot4_12: f64 = -s4 * rot3_11 - s1 * c4;
+    let rot4_21: f64 = c4 * rot3_21 + c1 * s4;
+    let rot4_22: f64 = c1 * c4 - s4 * rot3_21;
+    let rot4_31: f64 = c4 * rot3_31;
+    let rot5_33: f64 = s4 * rot3_31;
+    let o5x: f64 = o4x + 0.4318 * rot3_12;
+    let o5y: f64 = o4y + 0.4318 * rot3_22;
+    let o5z: f64 = o4z + 0.4318 * rot3_32;
+    let rot5_11: f64 = c5 * rot4_11 + s5 * rot3_12;
+    let rot5_12: f64 = c5 * rot3_12 - s5 * rot4_11;
+    let rot5_21: f64 = c5 * rot4_21 + s5 * rot3_22;
+    let rot5_22: f64 = c5 * rot3_22 - s5 * rot4_21;
+    let rot5_31: f64 = c5 * rot4_31 + s5 * rot3_32;
+    let rot5_32: f64 = c5 * rot3_32 - s5 * rot4_31;
+    let rot6_11: f64 = c6 * rot5_11 + s6 * rot4_12;
+    let rot6_12: f64 = c6 * rot4_12 - s6 * rot5_11;
+    let rot6_21: f64 = c6 * rot5_21 + s6 * rot4_22;
+    let rot6_22: f64 = c6 * rot4_22 - s6 * rot5_21;
+    let rot6_31: f64 = c6 * rot5_31 - s6 * rot5_33;
+    let rot6_32: f64 = -s6 * rot5_31 - c6 * rot5_33;
     Pose3 {
-        position: [
-            0.4318 * t1 + 0.0203 * t5 + 0.15005 * s1 + 0.4318 * t6,
-            0.4318 * t3 + 0.0203 * t7 - 0.15005 * c1 + 0.4318 * t8,
-            0.4318 * s2 + 0.67183 + 0.0203 * t9 + 0.4318 * t10,
-        ],
+        position: [o5x, o5y, o5z],
         rotation: [
-            [c6 * t17 + s6 * t12, c6 * t12 - s6 * t17, c5 * t6 - s5 * t11],
-            [c6 * t18 + s6 * t14, c6 * t14 - s6 * t18, c5 * t8 - s5 * t13],
-            [c6 * t19 - s6 * t16, -s6 * t19 - c6 * t16, c5 * t10 - s5 * t15],
+            [rot6_11, rot6_12, rot5_12],
+            [rot6_21, rot6_22, rot5_22],
+            [rot6_31, rot6_32, rot5_32],
         ],
     }
 }
@@ -97,78 +111,82 @@ pub fn link_poses(q: &[f64; DOF]) -> [Pose3<f64>; ROWS] {
         q[4],
         q[5],
     ]);
-    let r2_11: f64 = c1 * c2;
-    let r2_12: f64 = -c1 * s2;
-    let r2_21: f64 = s1 * c2;
-    let r2_22: f64 = -s1 * s2;
-    let x2: f64 = 0.4318 * r2_11;
-    let y2: f64 = 0.4318 * r2_21;
-    let z2: f64 = 0.4318 * s2 + 0.67183;
-    let r3_11: f64 = c3 * r2_11 + s3 * r2_12;
-    let r3_13: f64 = c3 * r2_12 - s3 * r2_11;
-    let r3_21: f64 = c3 * r2_21 + s3 * r2_22;
-    let r3_23: f64 = c3 * r2_22 - s3 * r2_21;
-    let r3_31: f64 = s2 * c3 + c2 * s3;
-    let r3_33: f64 = c2 * c3 - s2 * s3;
-    let x3: f64 = x2 + 0.0203 * r3_11 + 0.15005 * s1;
-    let y3: f64 = y2 + 0.0203 * r3_21 - 0.15005 * c1;
-    let z3: f64 = z2 + 0.0203 * r3_31;
-    let r4_11: f64 = c4 * r3_11 - s1 * s4;
-    let r5_12: f64 = -s4 * r3_11 - s1 * c4;
-    let r4_21: f64 = c4 * r3_21 + c1 * s4;
-    let r5_22: f64 = c1 * c4 - s4 * r3_21;
-    let r4_31: f64 = c4 * r3_31;
-    let r4_33: f64 = s4 * r3_31;
-    let x4: f64 = x3 + 0.4318 * r3_13;
-    let y4: f64 = y3 + 0.4318 * r3_23;
-    let z4: f64 = z3 + 0.4318 * r3_33;
-    let r5_11: f64 = c5 * r4_11 + s5 * r3_13;
-    let r5_13: f64 = c5 * r3_13 - s5 * r4_11;
-    let r5_21: f64 = c5 * r4_21 + s5 * r3_23;
-    let r5_23: f64 = c5 * r3_23 - s5 * r4_21;
-    let r5_31: f64 = c5 * r4_31 + s5 * r3_33;
-    let r5_33: f64 = c5 * r3_33 - s5 * r4_31;
-    let r6_11: f64 = c6 * r5_11 + s6 * r5_12;
-    let r6_12: f64 = c6 * r5_12 - s6 * r5_11;
-    let r6_21: f64 = c6 * r5_21 + s6 * r5_22;
-    let r6_22: f64 = c6 * r5_22 - s6 * r5_21;
-    let r6_31: f64 = c6 * r5_31 - s6 * r4_33;
-    let r6_32: f64 = -s6 * r5_31 - c6 * r4_33;
+    let rot2_11: f64 = c1 * c2;
+    let rot2_12: f64 = -c1 * s2;
+    let rot2_21: f64 = s1 * c2;
+    let rot2_22: f64 = -s1 * s2;
+    let o3x: f64 = 0.4318 * rot2_11;
+    let o3y: f64 = 0.4318 * rot2_21;
+    let o3z: f64 = 0.4318 * s2 + 0.67183;
+    let rot3_11: f64 = c3 * rot2_11 + s3 * rot2_12;
+    let rot3_12: f64 = c3 * rot2_12 - s3 * rot2_11;
+    let rot3_21: f64 = c3 * rot2_21 + s3 * rot2_22;
+    let rot3_22: f64 = c3 * rot2_22 - s3 * rot2_21;
+    let rot3_31: f64 = s2 * c3 + c2 * s3;
+    let rot3_32: f64 = c2 * c3 - s2 * s3;
+    let o4x: f64 = o3x + 0.0203 * rot3_11 + 0.15005 * s1;
+    let o4y: f64 = o3y + 0.0203 * rot3_21 - 0.15005 * c1;
+    let o4z: f64 = o3z + 0.0203 * rot3_31;
+    let rot4_11: f64 = c4 * rot3_11 - s1 * s4;
+    let rot4_12: f64 = -s4 * rot3_11 - s1 * c4;
+    let rot4_21: f64 = c4 * rot3_21 + c1 * s4;
+    let rot4_22: f64 = c1 * c4 - s4 * rot3_21;
+    let rot4_31: f64 = c4 * rot3_31;
+    let rot5_33: f64 = s4 * rot3_31;
+    let o5x: f64 = o4x + 0.4318 * rot3_12;
+    let o5y: f64 = o4y + 0.4318 * rot3_22;
+    let o5z: f64 = o4z + 0.4318 * rot3_32;
+    let rot5_11: f64 = c5 * rot4_11 + s5 * rot3_12;
+    let rot5_12: f64 = c5 * rot3_12 - s5 * rot4_11;
+    let rot5_21: f64 = c5 * rot4_21 + s5 * rot3_22;
+    let rot5_22: f64 = c5 * rot3_22 - s5 * rot4_21;
+    let rot5_31: f64 = c5 * rot4_31 + s5 * rot3_32;
+    let rot5_32: f64 = c5 * rot3_32 - s5 * rot4_31;
+    let rot6_11: f64 = c6 * rot5_11 + s6 * rot4_12;
+    let rot6_12: f64 = c6 * rot4_12 - s6 * rot5_11;
+    let rot6_21: f64 = c6 * rot5_21 + s6 * rot4_22;
+    let rot6_22: f64 = c6 * rot4_22 - s6 * rot5_21;
+    let rot6_31: f64 = c6 * rot5_31 - s6 * rot5_33;
+    let rot6_32: f64 = -s6 * rot5_31 - c6 * rot5_33;
     [
         Pose3 {
             position: [0.0, 0.0, 0.67183],
             rotation: [[c1, 0.0, s1], [s1, 0.0, -c1], [0.0, 1.0, 0.0]],
         },
         Pose3 {
-            position: [x2, y2, z2],
-            rotation: [[r2_11, r2_12, s1], [r2_21, r2_22, -c1], [s2, c2, 0.0]],
+            position: [o3x, o3y, o3z],
+            rotation: [[rot2_11, rot2_12, s1], [rot2_21, rot2_22, -c1], [s2, c2, 0.0]],
         },
         Pose3 {
-            position: [x3, y3, z3],
-            rotation: [[r3_11, -s1, r3_13], [r3_21, c1, r3_23], [r3_31, 0.0, r3_33]],
-        },
-        Pose3 {
-            position: [x4, y4, z4],
+            position: [o4x, o4y, o4z],
             rotation: [
-                [r4_11, r3_13, -r5_12],
-                [r4_21, r3_23, -r5_22],
-                [r4_31, r3_33, r4_33],
+                [rot3_11, -s1, rot3_12],
+                [rot3_21, c1, rot3_22],
+                [rot3_31, 0.0, rot3_32],
             ],
         },
         Pose3 {
-            position: [x4, y4, z4],
+            position: [o5x, o5y, o5z],
             rotation: [
-                [r5_11, r5_12, r5_13],
-                [r5_21, r5_22, r5_23],
-                [r5_31, -r4_33, r5_33],
+                [rot4_11, rot3_12, -rot4_12],
+                [rot4_21, rot3_22, -rot4_22],
+                [rot4_31, rot3_32, rot5_33],
             ],
         },
         Pose3 {
-            position: [x4, y4, z4],
+            position: [o5x, o5y, o5z],
             rotation: [
-                [r6_11, r6_12, r5_13],
-                [r6_21, r6_22, r5_23],
-                [r6_31, r6_32, r5_33],
+                [rot5_11, rot4_12, rot5_12],
+                [rot5_21, rot4_22, rot5_22],
+                [rot5_31, -rot5_33, rot5_32],
+            ],
+        },
+        Pose3 {
+            position: [o5x, o5y, o5z],
+            rotation: [
+                [rot6_11, rot6_12, rot5_12],
+                [rot6_21, rot6_22, rot5_22],
+                [rot6_31, rot6_32, rot5_32],
             ],
         },
     ]
@@ -189,41 +207,47 @@ pub fn tool_transform(q: &[f64; DOF]) -> [[f64; 4]; 4] {
         q[4],
         q[5],
     ]);
-    let t1: f64 = c1 * c2;
-    let t2: f64 = c1 * s2;
-    let t3: f64 = s1 * c2;
-    let t4: f64 = s1 * s2;
-    let t5: f64 = c3 * t1 - s3 * t2;
-    let t6: f64 = -s3 * t1 - c3 * t2;
-    let t7: f64 = c3 * t3 - s3 * t4;
-    let t8: f64 = -s3 * t3 - c3 * t4;
-    let t9: f64 = s2 * c3 + c2 * s3;
-    let t10: f64 = c2 * c3 - s2 * s3;
-    let t11: f64 = c4 * t5 - s1 * s4;
-    let t12: f64 = -s4 * t5 - s1 * c4;
-    let t13: f64 = c4 * t7 + c1 * s4;
-    let t14: f64 = c1 * c4 - s4 * t7;
-    let t15: f64 = c4 * t9;
-    let t16: f64 = s4 * t9;
-    let h14: f64 = 0.4318 * t1 + 0.0203 * t5 + 0.15005 * s1 + 0.4318 * t6;
-    let h24: f64 = 0.4318 * t3 + 0.0203 * t7 - 0.15005 * c1 + 0.4318 * t8;
-    let h34: f64 = 0.4318 * s2 + 0.67183 + 0.0203 * t9 + 0.4318 * t10;
-    let t17: f64 = c5 * t11 + s5 * t6;
-    let h13: f64 = c5 * t6 - s5 * t11;
-    let t18: f64 = c5 * t13 + s5 * t8;
-    let h23: f64 = c5 * t8 - s5 * t13;
-    let t19: f64 = c5 * t15 + s5 * t10;
-    let h33: f64 = c5 * t10 - s5 * t15;
-    let h11: f64 = c6 * t17 + s6 * t12;
-    let h12: f64 = c6 * t12 - s6 * t17;
-    let h21: f64 = c6 * t18 + s6 * t14;
-    let h22: f64 = c6 * t14 - s6 * t18;
-    let h31: f64 = c6 * t19 - s6 * t16;
-    let h32: f64 = -s6 * t19 - c6 * t16;
+    let rot2_11: f64 = c1 * c2;
+    let t1: f64 = c1 * s2;
+    let rot2_21: f64 = s1 * c2;
+    let t2: f64 = s1 * s2;
+    let o3x: f64 = 0.4318 * rot2_11;
+    let o3y: f64 = 0.4318 * rot2_21;
+    let o3z: f64 = 0.4318 * s2 + 0.67183;
+    let rot3_11: f64 = c3 * rot2_11 - s3 * t1;
+    let rot3_12: f64 = -s3 * rot2_11 - c3 * t1;
+    let rot3_21: f64 = c3 * rot2_21 - s3 * t2;
+    let rot3_22: f64 = -s3 * rot2_21 - c3 * t2;
+    let rot3_31: f64 = s2 * c3 + c2 * s3;
+    let rot3_32: f64 = c2 * c3 - s2 * s3;
+    let o4x: f64 = o3x + 0.0203 * rot3_11 + 0.15005 * s1;
+    let o4y: f64 = o3y + 0.0203 * rot3_21 - 0.15005 * c1;
+    let o4z: f64 = o3z + 0.0203 * rot3_31;
+    let rot4_11: f64 = c4 * rot3_11 - s1 * s4;
+    let rot4_12: f64 = -s4 * rot3_11 - s1 * c4;
+    let rot4_21: f64 = c4 * rot3_21 + c1 * s4;
+    let rot4_22: f64 = c1 * c4 - s4 * rot3_21;
+    let rot4_31: f64 = c4 * rot3_31;
+    let rot5_33: f64 = s4 * rot3_31;
+    let o5x: f64 = o4x + 0.4318 * rot3_12;
+    let o5y: f64 = o4y + 0.4318 * rot3_22;
+    let o5z: f64 = o4z + 0.4318 * rot3_32;
+    let rot5_11: f64 = c5 * rot4_11 + s5 * rot3_12;
+    let rot5_12: f64 = c5 * rot3_12 - s5 * rot4_11;
+    let rot5_21: f64 = c5 * rot4_21 + s5 * rot3_22;
+    let rot5_22: f64 = c5 * rot3_22 - s5 * rot4_21;
+    let rot5_31: f64 = c5 * rot4_31 + s5 * rot3_32;
+    let rot5_32: f64 = c5 * rot3_32 - s5 * rot4_31;
+    let rot6_11: f64 = c6 * rot5_11 + s6 * rot4_12;
+    let rot6_12: f64 = c6 * rot4_12 - s6 * rot5_11;
+    let rot6_21: f64 = c6 * rot5_21 + s6 * rot4_22;
+    let rot6_22: f64 = c6 * rot4_22 - s6 * rot5_21;
+    let rot6_31: f64 = c6 * rot5_31 - s6 * rot5_33;
+    let rot6_32: f64 = -s6 * rot5_31 - c6 * rot5_33;
     [
-        [h11, h12, h13, h14],
-        [h21, h22, h23, h24],
-        [h31, h32, h33, h34],
+        [rot6_11, rot6_12, rot5_12, o5x],
+        [rot6_21, rot6_22, rot5_22, o5y],
+        [rot6_31, rot6_32, rot5_32, o5z],
         [0.0, 0.0, 0.0, 1.0],
     ]
 }
@@ -243,52 +267,55 @@ pub fn jacobian(q: &[f64; DOF]) -> [[f64; DOF]; 6] {
         q[3],
         q[4],
     ]);
-    let t1: f64 = c1 * c2;
-    let t2: f64 = c1 * s2;
-    let t3: f64 = s1 * c2;
-    let t4: f64 = s1 * s2;
-    let t5: f64 = 0.4318 * t1;
-    let t6: f64 = 0.4318 * t3;
-    let t7: f64 = 0.4318 * s2 + 0.67183;
-    let t8: f64 = c3 * t1 - s3 * t2;
-    let j44: f64 = -s3 * t1 - c3 * t2;
-    let t9: f64 = c3 * t3 - s3 * t4;
-    let j54: f64 = -s3 * t3 - c3 * t4;
-    let t10: f64 = s2 * c3 + c2 * s3;
-    let j64: f64 = c2 * c3 - s2 * s3;
-    let t11: f64 = t5 + 0.0203 * t8 + 0.15005 * s1;
-    let t12: f64 = t6 + 0.0203 * t9 - 0.15005 * c1;
-    let t13: f64 = t7 + 0.0203 * t10;
-    let j45: f64 = s4 * t8 + s1 * c4;
-    let j55: f64 = -(c1 * c4 - s4 * t9);
-    let j65: f64 = s4 * t10;
-    let j21: f64 = t11 + 0.4318 * j44;
-    let j11: f64 = -(t12 + 0.4318 * j54);
-    let t14: f64 = t13 + 0.4318 * j64;
-    let j46: f64 = c5 * j44 - s5 * (c4 * t8 - s1 * s4);
-    let j56: f64 = c5 * j54 - s5 * (c4 * t9 + c1 * s4);
-    let j66: f64 = c5 * j64 - s5 * c4 * t10;
-    let t15: f64 = t14 - 0.67183;
-    let j12: f64 = -c1 * t15;
-    let j22: f64 = -s1 * t15;
-    let j32: f64 = c1 * j21 - s1 * j11;
-    let t16: f64 = t14 - t7;
-    let j13: f64 = -c1 * t16;
-    let j23: f64 = -s1 * t16;
-    let j33: f64 = s1 * (-t6 - j11) + c1 * (j21 - t5);
-    let t17: f64 = j21 - t11;
-    let t18: f64 = -t12 - j11;
-    let t19: f64 = t14 - t13;
-    let j14: f64 = j54 * t19 - j64 * t18;
-    let j24: f64 = j64 * t17 - j44 * t19;
-    let j34: f64 = j44 * t18 - j54 * t17;
+    let rot2_11: f64 = c1 * c2;
+    let t1: f64 = c1 * s2;
+    let rot2_21: f64 = s1 * c2;
+    let t2: f64 = s1 * s2;
+    let o3x: f64 = 0.4318 * rot2_11;
+    let o3y: f64 = 0.4318 * rot2_21;
+    let o3z: f64 = 0.4318 * s2 + 0.67183;
+    let rot3_11: f64 = c3 * rot2_11 - s3 * t1;
+    let rot3_12: f64 = -s3 * rot2_11 - c3 * t1;
+    let rot3_21: f64 = c3 * rot2_21 - s3 * t2;
+    let rot3_22: f64 = -s3 * rot2_21 - c3 * t2;
+    let rot3_31: f64 = s2 * c3 + c2 * s3;
+    let rot3_32: f64 = c2 * c3 - s2 * s3;
+    let o4x: f64 = o3x + 0.0203 * rot3_11 + 0.15005 * s1;
+    let o4y: f64 = o3y + 0.0203 * rot3_21 - 0.15005 * c1;
+    let o4z: f64 = o3z + 0.0203 * rot3_31;
+    let rot4_11: f64 = c4 * rot3_11 - s1 * s4;
+    let rot4_12: f64 = -s4 * rot3_11 - s1 * c4;
+    let rot4_21: f64 = c4 * rot3_21 + c1 * s4;
+    let rot4_22: f64 = c1 * c4 - s4 * rot3_21;
+    let rot4_31: f64 = c4 * rot3_31;
+    let rot5_33: f64 = s4 * rot3_31;
+    let o5x: f64 = o4x + 0.4318 * rot3_12;
+    let o5y: f64 = o4y + 0.4318 * rot3_22;
+    let o5z: f64 = o4z + 0.4318 * rot3_32;
+    let rot5_12: f64 = c5 * rot3_12 - s5 * rot4_11;
+    let rot5_22: f64 = c5 * rot3_22 - s5 * rot4_21;
+    let rot5_32: f64 = c5 * rot3_32 - s5 * rot4_31;
+    let t3: f64 = o5z - 0.67183;
+    let j12: f64 = -c1 * t3;
+    let j22: f64 = -s1 * t3;
+    let j32: f64 = s1 * o5y + c1 * o5x;
+    let t4: f64 = o5z - o3z;
+    let j13: f64 = -c1 * t4;
+    let j23: f64 = -s1 * t4;
+    let j33: f64 = s1 * (o5y - o3y) + c1 * (o5x - o3x);
+    let t5: f64 = o5x - o4x;
+    let t6: f64 = o5y - o4y;
+    let t7: f64 = o5z - o4z;
+    let j14: f64 = rot3_22 * t7 - rot3_32 * t6;
+    let j24: f64 = rot3_32 * t5 - rot3_12 * t7;
+    let j34: f64 = rot3_12 * t6 - rot3_22 * t5;
     [
-        [j11, j12, j13, j14, 0.0, 0.0],
-        [j21, j22, j23, j24, 0.0, 0.0],
+        [-o5y, j12, j13, j14, 0.0, 0.0],
+        [o5x, j22, j23, j24, 0.0, 0.0],
         [0.0, j32, j33, j34, 0.0, 0.0],
-        [0.0, s1, s1, j44, j45, j46],
-        [0.0, -c1, -c1, j54, j55, j56],
-        [1.0, 0.0, 0.0, j64, j65, j66],
+        [0.0, s1, s1, rot3_12, -rot4_12, rot5_12],
+        [0.0, -c1, -c1, rot3_22, -rot4_22, rot5_22],
+        [1.0, 0.0, 0.0, rot3_32, rot5_33, rot5_32],
     ]
 }
 
@@ -298,6 +325,10 @@ pub fn jacobian(q: &[f64; DOF]) -> [[f64; DOF]; 6] {
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
+#[allow(
+    clippy::similar_names,
+    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
+)]
 #[allow(clippy::too_many_lines, reason = "the formula, unrolled")]
 pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let ([s2, s3, s4, s5, s6], [c2, c3, c4, c5, c6]) = Real::sin_cos_array([
@@ -309,109 +340,129 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     ]);
     let t1: f64 = 0.000_242_16 * c6;
     let t2: f64 = 0.000_242_16 * s6;
-    let t3: f64 = c6 * t1 + s6 * t2;
-    let t4: f64 = s6 * t1;
-    let t5: f64 = c6 * t2;
-    let t6: f64 = t5 - t4;
-    let t7: f64 = t4 - t5;
-    let t8: f64 = t3 + 0.0003;
-    let t9: f64 = t3 + 0.0004;
-    let t10: f64 = 0.002_879_999_999_999_999_7 * s5;
-    let t11: f64 = 0.002_879_999_999_999_999_7 * c5;
-    let t12: f64 = c5 * t8;
-    let t13: f64 = 0.000_339_999_999_999_999_97 * s5;
-    let t14: f64 = c5 * t6;
-    let t15: f64 = s5 * t8;
-    let t16: f64 = 0.000_339_999_999_999_999_97 * c5;
-    let m45: f64 = s5 * t6;
-    let t17: f64 = c5 * t7;
-    let t18: f64 = s5 * t7;
-    let t19: f64 = 0.002_487_167_999_999_999_7 * c5;
-    let t20: f64 = t19 + 0.080_174_033_200_000_02;
-    let t21: f64 = 0.001_243_583_999_999_999_8 * s5;
-    let t22: f64 = s5 * t12 - c5 * t13 + t21;
-    let t23: f64 = c5 * t15 - s5 * t16 + t21;
-    let t24: f64 = t11 + 0.185_674_000_000_000_03 + 0.369_656;
-    let t25: f64 = c5 * t12 + s5 * t13 + t20 + 0.168_440_924_8;
-    let t26: f64 = t9 + t20 + 0.168_440_924_8;
-    let t27: f64 = s5 * t15 + c5 * t16 + t20 - t19 - 0.080_174_033_200_000_02 + 0.0013;
-    let t28: f64 = c4 * t10;
-    let t29: f64 = s4 * t10;
-    let t30: f64 = 0.025_374_999_999_999_998 - t28;
-    let t31: f64 = c4 * t25 + s4 * t17;
-    let t32: f64 = c4 * t14;
-    let t33: f64 = -t32 - s4 * t26;
-    let t34: f64 = c4 * t22 + s4 * t18;
-    let t35: f64 = s4 * t14;
-    let m34: f64 = c4 * t18 - s4 * t22;
-    let t36: f64 = 0.15005 * t29 - 0.0203 * t28;
-    let t37: f64 = 2.0 * t36 + 0.028_658_865_624_999_995;
-    let t38: f64 = -0.0203 * t24;
-    let t39: f64 = t34 + t38;
-    let t40: f64 = -s4 * t31 - c4 * t33 + 0.15005 * t28 - 0.0203 * t29
+    let ir6_11: f64 = c6 * t1 + s6 * t2;
+    let t3: f64 = s6 * t1;
+    let t4: f64 = c6 * t2;
+    let ir6_13: f64 = t4 - t3;
+    let t5: f64 = t3 - t4;
+    let ic5_11: f64 = ir6_11 + 0.0003;
+    let ic5_33: f64 = ir6_11 + 0.0004;
+    let t6: f64 = 0.002_879_999_999_999_999_7 * s5;
+    let hr5z: f64 = 0.002_879_999_999_999_999_7 * c5;
+    let t7: f64 = c5 * ic5_11;
+    let t8: f64 = 0.000_339_999_999_999_999_97 * s5;
+    let n5at4x: f64 = c5 * ir6_13;
+    let t9: f64 = s5 * ic5_11;
+    let t10: f64 = 0.000_339_999_999_999_999_97 * c5;
+    let n5at4z: f64 = s5 * ir6_13;
+    let ir5_11: f64 = c5 * t7 + s5 * t8;
+    let ir5_13: f64 = s5 * t7 - c5 * t8;
+    let t11: f64 = c5 * t5;
+    let t12: f64 = s5 * t5;
+    let ir5_33: f64 = s5 * t9 + c5 * t10;
+    let t13: f64 = 0.002_487_167_999_999_999_7 * c5;
+    let t14: f64 = t13 + 0.080_174_033_200_000_02;
+    let t15: f64 = 0.001_243_583_999_999_999_8 * s5;
+    let ic4_13: f64 = ir5_13 + t15;
+    let t16: f64 = c5 * t9 - s5 * t10 + t15;
+    let hc4z: f64 = hr5z + 0.185_674_000_000_000_03 + 0.369_656;
+    let ic4_11: f64 = ir5_11 + t14 + 0.168_440_924_8;
+    let ic4_22: f64 = ic5_33 + t14 + 0.168_440_924_8;
+    let ic4_33: f64 = ir5_33 + t14 - t13 - 0.080_174_033_200_000_02 + 0.0013;
+    let f4at3z: f64 = c4 * t6;
+    let hr4z: f64 = s4 * t6;
+    let hc3x: f64 = 0.025_374_999_999_999_998 - f4at3z;
+    let t17: f64 = c4 * ic4_11 + s4 * t11;
+    let t18: f64 = c4 * n5at4x;
+    let t19: f64 = -t18 - s4 * ic4_22;
+    let ir4_12: f64 = c4 * ic4_13 + s4 * t12;
+    let t20: f64 = s4 * n5at4x;
+    let n4at3z: f64 = c4 * t12 - s4 * ic4_13;
+    let ir4_11: f64 = c4 * t17 - s4 * t19;
+    let ir4_13: f64 = -s4 * t17 - c4 * t19;
+    let ir4_23: f64 = c4 * n5at4z - s4 * t16;
+    let ir4_33: f64 = -s4 * (c4 * t11 - s4 * ic4_11) - c4 * (t20 - c4 * ic4_22);
+    let t21: f64 = 0.15005 * hr4z - 0.0203 * f4at3z;
+    let t22: f64 = 2.0 * t21 + 0.028_658_865_624_999_995;
+    let t23: f64 = -0.0203 * hc4z;
+    let ic3_12: f64 = ir4_12 + t23;
+    let ic3_13: f64 = ir4_13 + 0.15005 * f4at3z - 0.0203 * hr4z
         - 0.003_807_518_749_999_999_4;
-    let t41: f64 = c4 * t23 + s4 * m45 + t38;
-    let t42: f64 = t24 + 0.336;
-    let t43: f64 = c4 * t31 - s4 * t33 + t37 + 0.0406 * t28 - 0.000_515_112_499_999_999_9
+    let t24: f64 = c4 * t16 + s4 * n5at4z + t23;
+    let hc3y: f64 = hc4z + 0.336;
+    let hc3z: f64 = hr4z + 0.187_562_5 + 0.78792;
+    let ic3_11: f64 = ir4_11 + t22 + 0.0406 * f4at3z - 0.000_515_112_499_999_999_9
         + 0.218_857_068;
-    let t44: f64 = t27 + t37 + 0.141_837_067_999_999_98;
-    let t45: f64 = c4 * m45 - s4 * t23 - 0.15005 * t24 - 0.055_154_4;
-    let t46: f64 = -s4 * (c4 * t17 - s4 * t25) - c4 * (t35 - c4 * t26) + t37
-        - 0.3001 * t29 - 0.028_143_753_124_999_997 + 0.10952;
-    let t47: f64 = c3 * t30 - s3 * t42;
-    let t48: f64 = s3 * t30 + c3 * t42;
-    let t49: f64 = c3 * t43 - s3 * t41;
-    let t50: f64 = c3 * t39 - s3 * t44;
-    let t51: f64 = c3 * t40 - s3 * t45;
-    let t52: f64 = s3 * t43 + c3 * t41;
-    let t53: f64 = s3 * t39 + c3 * t44;
-    let t54: f64 = s3 * t40 + c3 * t45;
-    let t55: f64 = 0.8636 * t47;
-    let t56: f64 = t55 + 1.128_030_002;
-    let t57: f64 = -0.4318 * t48;
-    let m12: f64 = s2 * (t51 - 0.4318 * (t29 + 0.187_562_5 + 0.78792) - 0.269_178)
-        + c2 * (t54 - 0.023_751);
-    let t58: f64 = 1.34366
-        * (s2 * (t47 + 2.61239 + 1.1832) + c2 * (t48 + 0.104_399_999_999_999_99));
-    let m23: f64 = t46 + 0.4318 * t47;
-    let m13: f64 = s2 * t51 + c2 * t54;
-    let t59: f64 = t27 + t36;
-    let m24: f64 = m34 + 0.4318 * s3 * t29;
-    let m14: f64 = s2 * (c3 * t34 - s3 * t59)
-        + c2 * (s3 * t34 + c3 * t59 - 0.4318 * t28);
-    let t60: f64 = -t9 - 0.001_243_583_999_999_999_8 * c5;
-    let t61: f64 = c4 * t11;
-    let t62: f64 = s4 * t11;
-    let t63: f64 = t32 - s4 * t60 + 0.000_432_143_999_999_999_9 * s5;
-    let t64: f64 = m45 - 0.15005 * t61 - 0.0203 * t62;
-    let m35: f64 = -t35 - c4 * t60 - 0.000_058_463_999_999_999_99 * s5;
-    let m25: f64 = m35 + 0.4318 * (-s3 * t61 - c3 * t10);
-    let m15: f64 = s2 * (c3 * t63 - s3 * t64)
-        + c2 * (s3 * t63 + c3 * t64 - 0.4318 * t62);
-    let t65: f64 = 0.00004 * s5;
-    let m46: f64 = 0.00004 * c5;
-    let t66: f64 = c4 * t65;
-    let m26: f64 = s4 * t65;
-    let m16: f64 = s2 * (-c3 * t66 - s3 * m46) + c2 * (c3 * m46 - s3 * t66);
-    let m11: f64 = s2
-        * (s2
-            * (c3 * t49 - s3 * t50 + t56 - t55 - 1.128_030_002 + 1.031_185_149_999_999_8)
-            + c2 * (c3 * t52 - s3 * t53 + t57 - 0.007_099_2))
-        + c2
-            * (s2 * (s3 * t49 + c3 * t50 + t57 - 0.007_099_2)
-                + c2 * (s3 * t52 + c3 * t53 + t56 + 1.505_016_35)) + t58
-        + 10.584_287_621_705_002 - t58 - 10.584_287_621_705 + 0.35 + 0.784_029_968_642;
-    let m22: f64 = t46 + t56 + 0.620_084 + 2.324_814_845;
-    let m33: f64 = t46 + 0.576_873_331_938_000_1;
-    let m44: f64 = t27 + 0.190_790_626_123_68;
-    let m55: f64 = t9 + 0.170_706_291_657_000_02;
+    let ic3_22: f64 = ic4_33 + t22 + 0.141_837_067_999_999_98;
+    let ic3_23: f64 = ir4_23 - 0.15005 * hc4z - 0.055_154_4;
+    let ic3_33: f64 = ir4_33 + t22 - 0.3001 * hr4z - 0.028_143_753_124_999_997 + 0.10952;
+    let hr3x: f64 = c3 * hc3x - s3 * hc3y;
+    let hr3y: f64 = s3 * hc3x + c3 * hc3y;
+    let t25: f64 = c3 * ic3_11 - s3 * t24;
+    let t26: f64 = c3 * ic3_12 - s3 * ic3_22;
+    let ir3_13: f64 = c3 * ic3_13 - s3 * ic3_23;
+    let t27: f64 = s3 * ic3_11 + c3 * t24;
+    let t28: f64 = s3 * ic3_12 + c3 * ic3_22;
+    let ir3_23: f64 = s3 * ic3_13 + c3 * ic3_23;
+    let ir3_11: f64 = c3 * t25 - s3 * t26;
+    let ir3_12: f64 = s3 * t25 + c3 * t26;
+    let ir3_22: f64 = s3 * t27 + c3 * t28;
+    let t29: f64 = 0.8636 * hr3x;
+    let t30: f64 = t29 + 1.128_030_002;
+    let t31: f64 = -0.4318 * hr3y;
+    let hc2x: f64 = hr3x + 2.61239 + 1.1832;
+    let hc2y: f64 = hr3y + 0.104_399_999_999_999_99;
+    let ic2_11: f64 = ir3_11 + t30 - t29 - 1.128_030_002 + 1.031_185_149_999_999_8;
+    let ic2_12: f64 = ir3_12 + t31 - 0.007_099_2;
+    let ic2_13: f64 = ir3_13 - 0.4318 * hc3z - 0.269_178;
+    let ic2_22: f64 = ir3_22 + t30 + 1.505_016_35;
+    let ic2_23: f64 = ir3_23 - 0.023_751;
+    let ic2_33: f64 = ic3_33 + t30 + 0.620_084;
+    let hr2z: f64 = s2 * hc2x + c2 * hc2y;
+    let n2at1z: f64 = s2 * ic2_13 + c2 * ic2_23;
+    let ir2_33: f64 = s2 * (s2 * ic2_11 + c2 * (c3 * t27 - s3 * t28 + t31 - 0.007_099_2))
+        + c2 * (s2 * ic2_12 + c2 * ic2_22);
+    let t32: f64 = 1.34366 * hr2z;
+    let ic1_33: f64 = ir2_33 + t32 + 10.584_287_621_705_002 - t32 - 10.584_287_621_705
+        + 0.35;
+    let n3at2z: f64 = ic3_33 + 0.4318 * hr3x;
+    let n3at1z: f64 = s2 * ir3_13 + c2 * ir3_23;
+    let n4at3y: f64 = ic4_33 + t21;
+    let f4at2y: f64 = s3 * hr4z;
+    let n4at2x: f64 = c3 * ir4_12 - s3 * n4at3y;
+    let n4at2y: f64 = s3 * ir4_12 + c3 * n4at3y - 0.4318 * f4at3z;
+    let n4at2z: f64 = n4at3z + 0.4318 * f4at2y;
+    let n4at1z: f64 = s2 * n4at2x + c2 * n4at2y;
+    let n5at4y: f64 = -ic5_33 - 0.001_243_583_999_999_999_8 * c5;
+    let t33: f64 = c4 * hr5z;
+    let f5at3z: f64 = s4 * hr5z;
+    let n5at3x: f64 = t18 - s4 * n5at4y + 0.000_432_143_999_999_999_9 * s5;
+    let n5at3y: f64 = n5at4z - 0.15005 * t33 - 0.0203 * f5at3z;
+    let n5at3z: f64 = -t20 - c4 * n5at4y - 0.000_058_463_999_999_999_99 * s5;
+    let f5at2y: f64 = -s3 * t33 - c3 * t6;
+    let n5at2x: f64 = c3 * n5at3x - s3 * n5at3y;
+    let n5at2y: f64 = s3 * n5at3x + c3 * n5at3y - 0.4318 * f5at3z;
+    let n5at2z: f64 = n5at3z + 0.4318 * f5at2y;
+    let n5at1z: f64 = s2 * n5at2x + c2 * n5at2y;
+    let t34: f64 = 0.00004 * s5;
+    let n6at4z: f64 = 0.00004 * c5;
+    let t35: f64 = c4 * t34;
+    let n6at3z: f64 = s4 * t34;
+    let n6at2x: f64 = -c3 * t35 - s3 * n6at4z;
+    let n6at2y: f64 = c3 * n6at4z - s3 * t35;
+    let n6at1z: f64 = s2 * n6at2x + c2 * n6at2y;
+    let m11: f64 = ic1_33 + 0.784_029_968_642;
+    let m22: f64 = ic2_33 + 2.324_814_845;
+    let m33: f64 = ic3_33 + 0.576_873_331_938_000_1;
+    let m44: f64 = ic4_33 + 0.190_790_626_123_68;
+    let m55: f64 = ic5_33 + 0.170_706_291_657_000_02;
     [
-        [m11, m12, m13, m14, m15, m16],
-        [m12, m22, m23, m24, m25, m26],
-        [m13, m23, m33, m34, m35, m26],
-        [m14, m24, m34, m44, m45, m46],
-        [m15, m25, m35, m45, m55, 0.0],
-        [m16, m26, m26, m46, 0.0, 0.194_104_505_668_000_05],
+        [m11, n2at1z, n3at1z, n4at1z, n5at1z, n6at1z],
+        [n2at1z, m22, n3at2z, n4at2z, n5at2z, n6at3z],
+        [n3at1z, n3at2z, m33, n4at3z, n5at3z, n6at3z],
+        [n4at1z, n4at2z, n4at3z, m44, n5at4z, n6at4z],
+        [n5at1z, n5at2z, n5at3z, n5at4z, m55, 0.0],
+        [n6at1z, n6at3z, n6at3z, n6at4z, 0.0, 0.194_104_505_668_000_05],
     ]
 }
 
@@ -419,6 +470,10 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
+#[allow(
+    clippy::similar_names,
+    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
+)]
 #[allow(clippy::too_many_lines, reason = "the formula, unrolled")]
 fn mass_matrix_lanes(q: &[Lanes; DOF]) -> [[Lanes; DOF]; DOF] {
     let ([s2, s3, s4, s5, s6], [c2, c3, c4, c5, c6]) = Real::sin_cos_array([
@@ -430,119 +485,145 @@ fn mass_matrix_lanes(q: &[Lanes; DOF]) -> [[Lanes; DOF]; DOF] {
     ]);
     let t1: Lanes = Lanes::splat(0.000_242_16) * c6;
     let t2: Lanes = Lanes::splat(0.000_242_16) * s6;
-    let t3: Lanes = c6 * t1 + s6 * t2;
-    let t4: Lanes = s6 * t1;
-    let t5: Lanes = c6 * t2;
-    let t6: Lanes = t5 - t4;
-    let t7: Lanes = t4 - t5;
-    let t8: Lanes = t3 + Lanes::splat(0.0003);
-    let t9: Lanes = t3 + Lanes::splat(0.0004);
-    let t10: Lanes = Lanes::splat(0.002_879_999_999_999_999_7) * s5;
-    let t11: Lanes = Lanes::splat(0.002_879_999_999_999_999_7) * c5;
-    let t12: Lanes = c5 * t8;
-    let t13: Lanes = Lanes::splat(0.000_339_999_999_999_999_97) * s5;
-    let t14: Lanes = c5 * t6;
-    let t15: Lanes = s5 * t8;
-    let t16: Lanes = Lanes::splat(0.000_339_999_999_999_999_97) * c5;
-    let m45: Lanes = s5 * t6;
-    let t17: Lanes = c5 * t7;
-    let t18: Lanes = s5 * t7;
-    let t19: Lanes = Lanes::splat(0.002_487_167_999_999_999_7) * c5;
-    let t20: Lanes = t19 + Lanes::splat(0.080_174_033_200_000_02);
-    let t21: Lanes = Lanes::splat(0.001_243_583_999_999_999_8) * s5;
-    let t22: Lanes = s5 * t12 - c5 * t13 + t21;
-    let t23: Lanes = c5 * t15 - s5 * t16 + t21;
-    let t24: Lanes = t11 + Lanes::splat(0.185_674_000_000_000_03)
+    let ir6_11: Lanes = c6 * t1 + s6 * t2;
+    let t3: Lanes = s6 * t1;
+    let t4: Lanes = c6 * t2;
+    let ir6_13: Lanes = t4 - t3;
+    let t5: Lanes = t3 - t4;
+    let ic5_11: Lanes = ir6_11 + Lanes::splat(0.0003);
+    let ic5_33: Lanes = ir6_11 + Lanes::splat(0.0004);
+    let t6: Lanes = Lanes::splat(0.002_879_999_999_999_999_7) * s5;
+    let hr5z: Lanes = Lanes::splat(0.002_879_999_999_999_999_7) * c5;
+    let t7: Lanes = c5 * ic5_11;
+    let t8: Lanes = Lanes::splat(0.000_339_999_999_999_999_97) * s5;
+    let n5at4x: Lanes = c5 * ir6_13;
+    let t9: Lanes = s5 * ic5_11;
+    let t10: Lanes = Lanes::splat(0.000_339_999_999_999_999_97) * c5;
+    let n5at4z: Lanes = s5 * ir6_13;
+    let ir5_11: Lanes = c5 * t7 + s5 * t8;
+    let ir5_13: Lanes = s5 * t7 - c5 * t8;
+    let t11: Lanes = c5 * t5;
+    let t12: Lanes = s5 * t5;
+    let ir5_33: Lanes = s5 * t9 + c5 * t10;
+    let t13: Lanes = Lanes::splat(0.002_487_167_999_999_999_7) * c5;
+    let t14: Lanes = t13 + Lanes::splat(0.080_174_033_200_000_02);
+    let t15: Lanes = Lanes::splat(0.001_243_583_999_999_999_8) * s5;
+    let ic4_13: Lanes = ir5_13 + t15;
+    let t16: Lanes = c5 * t9 - s5 * t10 + t15;
+    let hc4z: Lanes = hr5z + Lanes::splat(0.185_674_000_000_000_03)
         + Lanes::splat(0.369_656);
-    let t25: Lanes = c5 * t12 + s5 * t13 + t20 + Lanes::splat(0.168_440_924_8);
-    let t26: Lanes = t9 + t20 + Lanes::splat(0.168_440_924_8);
-    let t27: Lanes = s5 * t15 + c5 * t16 + t20 - t19
-        - Lanes::splat(0.080_174_033_200_000_02) + Lanes::splat(0.0013);
-    let t28: Lanes = c4 * t10;
-    let t29: Lanes = s4 * t10;
-    let t30: Lanes = Lanes::splat(0.025_374_999_999_999_998) - t28;
-    let t31: Lanes = c4 * t25 + s4 * t17;
-    let t32: Lanes = c4 * t14;
-    let t33: Lanes = -t32 - s4 * t26;
-    let t34: Lanes = c4 * t22 + s4 * t18;
-    let t35: Lanes = s4 * t14;
-    let m34: Lanes = c4 * t18 - s4 * t22;
-    let t36: Lanes = Lanes::splat(0.15005) * t29 - Lanes::splat(0.0203) * t28;
-    let t37: Lanes = Lanes::splat(2.0) * t36 + Lanes::splat(0.028_658_865_624_999_995);
-    let t38: Lanes = -Lanes::splat(0.0203) * t24;
-    let t39: Lanes = t34 + t38;
-    let t40: Lanes = -s4 * t31 - c4 * t33 + Lanes::splat(0.15005) * t28
-        - Lanes::splat(0.0203) * t29 - Lanes::splat(0.003_807_518_749_999_999_4);
-    let t41: Lanes = c4 * t23 + s4 * m45 + t38;
-    let t42: Lanes = t24 + Lanes::splat(0.336);
-    let t43: Lanes = c4 * t31 - s4 * t33 + t37 + Lanes::splat(0.0406) * t28
+    let ic4_11: Lanes = ir5_11 + t14 + Lanes::splat(0.168_440_924_8);
+    let ic4_22: Lanes = ic5_33 + t14 + Lanes::splat(0.168_440_924_8);
+    let ic4_33: Lanes = ir5_33 + t14 - t13 - Lanes::splat(0.080_174_033_200_000_02)
+        + Lanes::splat(0.0013);
+    let f4at3z: Lanes = c4 * t6;
+    let hr4z: Lanes = s4 * t6;
+    let hc3x: Lanes = Lanes::splat(0.025_374_999_999_999_998) - f4at3z;
+    let t17: Lanes = c4 * ic4_11 + s4 * t11;
+    let t18: Lanes = c4 * n5at4x;
+    let t19: Lanes = -t18 - s4 * ic4_22;
+    let ir4_12: Lanes = c4 * ic4_13 + s4 * t12;
+    let t20: Lanes = s4 * n5at4x;
+    let n4at3z: Lanes = c4 * t12 - s4 * ic4_13;
+    let ir4_11: Lanes = c4 * t17 - s4 * t19;
+    let ir4_13: Lanes = -s4 * t17 - c4 * t19;
+    let ir4_23: Lanes = c4 * n5at4z - s4 * t16;
+    let ir4_33: Lanes = -s4 * (c4 * t11 - s4 * ic4_11) - c4 * (t20 - c4 * ic4_22);
+    let t21: Lanes = Lanes::splat(0.15005) * hr4z - Lanes::splat(0.0203) * f4at3z;
+    let t22: Lanes = Lanes::splat(2.0) * t21 + Lanes::splat(0.028_658_865_624_999_995);
+    let t23: Lanes = -Lanes::splat(0.0203) * hc4z;
+    let ic3_12: Lanes = ir4_12 + t23;
+    let ic3_13: Lanes = ir4_13 + Lanes::splat(0.15005) * f4at3z
+        - Lanes::splat(0.0203) * hr4z - Lanes::splat(0.003_807_518_749_999_999_4);
+    let t24: Lanes = c4 * t16 + s4 * n5at4z + t23;
+    let hc3y: Lanes = hc4z + Lanes::splat(0.336);
+    let hc3z: Lanes = hr4z + Lanes::splat(0.187_562_5) + Lanes::splat(0.78792);
+    let ic3_11: Lanes = ir4_11 + t22 + Lanes::splat(0.0406) * f4at3z
         - Lanes::splat(0.000_515_112_499_999_999_9) + Lanes::splat(0.218_857_068);
-    let t44: Lanes = t27 + t37 + Lanes::splat(0.141_837_067_999_999_98);
-    let t45: Lanes = c4 * m45 - s4 * t23 - Lanes::splat(0.15005) * t24
+    let ic3_22: Lanes = ic4_33 + t22 + Lanes::splat(0.141_837_067_999_999_98);
+    let ic3_23: Lanes = ir4_23 - Lanes::splat(0.15005) * hc4z
         - Lanes::splat(0.055_154_4);
-    let t46: Lanes = -s4 * (c4 * t17 - s4 * t25) - c4 * (t35 - c4 * t26) + t37
-        - Lanes::splat(0.3001) * t29 - Lanes::splat(0.028_143_753_124_999_997)
-        + Lanes::splat(0.10952);
-    let t47: Lanes = c3 * t30 - s3 * t42;
-    let t48: Lanes = s3 * t30 + c3 * t42;
-    let t49: Lanes = c3 * t43 - s3 * t41;
-    let t50: Lanes = c3 * t39 - s3 * t44;
-    let t51: Lanes = c3 * t40 - s3 * t45;
-    let t52: Lanes = s3 * t43 + c3 * t41;
-    let t53: Lanes = s3 * t39 + c3 * t44;
-    let t54: Lanes = s3 * t40 + c3 * t45;
-    let t55: Lanes = Lanes::splat(0.8636) * t47;
-    let t56: Lanes = t55 + Lanes::splat(1.128_030_002);
-    let t57: Lanes = -Lanes::splat(0.4318) * t48;
-    let m12: Lanes = s2
-        * (t51
-            - Lanes::splat(0.4318)
-                * (t29 + Lanes::splat(0.187_562_5) + Lanes::splat(0.78792))
-            - Lanes::splat(0.269_178)) + c2 * (t54 - Lanes::splat(0.023_751));
-    let t58: Lanes = Lanes::splat(1.34366)
-        * (s2 * (t47 + Lanes::splat(2.61239) + Lanes::splat(1.1832))
-            + c2 * (t48 + Lanes::splat(0.104_399_999_999_999_99)));
-    let m23: Lanes = t46 + Lanes::splat(0.4318) * t47;
-    let m13: Lanes = s2 * t51 + c2 * t54;
-    let t59: Lanes = t27 + t36;
-    let m24: Lanes = m34 + Lanes::splat(0.4318) * s3 * t29;
-    let m14: Lanes = s2 * (c3 * t34 - s3 * t59)
-        + c2 * (s3 * t34 + c3 * t59 - Lanes::splat(0.4318) * t28);
-    let t60: Lanes = -t9 - Lanes::splat(0.001_243_583_999_999_999_8) * c5;
-    let t61: Lanes = c4 * t11;
-    let t62: Lanes = s4 * t11;
-    let t63: Lanes = t32 - s4 * t60 + Lanes::splat(0.000_432_143_999_999_999_9) * s5;
-    let t64: Lanes = m45 - Lanes::splat(0.15005) * t61 - Lanes::splat(0.0203) * t62;
-    let m35: Lanes = -t35 - c4 * t60 - Lanes::splat(0.000_058_463_999_999_999_99) * s5;
-    let m25: Lanes = m35 + Lanes::splat(0.4318) * (-s3 * t61 - c3 * t10);
-    let m15: Lanes = s2 * (c3 * t63 - s3 * t64)
-        + c2 * (s3 * t63 + c3 * t64 - Lanes::splat(0.4318) * t62);
-    let t65: Lanes = Lanes::splat(0.00004) * s5;
-    let m46: Lanes = Lanes::splat(0.00004) * c5;
-    let t66: Lanes = c4 * t65;
-    let m26: Lanes = s4 * t65;
-    let m16: Lanes = s2 * (-c3 * t66 - s3 * m46) + c2 * (c3 * m46 - s3 * t66);
-    let m11: Lanes = s2
-        * (s2
-            * (c3 * t49 - s3 * t50 + t56 - t55 - Lanes::splat(1.128_030_002)
-                + Lanes::splat(1.031_185_149_999_999_8))
-            + c2 * (c3 * t52 - s3 * t53 + t57 - Lanes::splat(0.007_099_2)))
-        + c2
-            * (s2 * (s3 * t49 + c3 * t50 + t57 - Lanes::splat(0.007_099_2))
-                + c2 * (s3 * t52 + c3 * t53 + t56 + Lanes::splat(1.505_016_35))) + t58
-        + Lanes::splat(10.584_287_621_705_002) - t58 - Lanes::splat(10.584_287_621_705)
-        + Lanes::splat(0.35) + Lanes::splat(0.784_029_968_642);
-    let m22: Lanes = t46 + t56 + Lanes::splat(0.620_084) + Lanes::splat(2.324_814_845);
-    let m33: Lanes = t46 + Lanes::splat(0.576_873_331_938_000_1);
-    let m44: Lanes = t27 + Lanes::splat(0.190_790_626_123_68);
-    let m55: Lanes = t9 + Lanes::splat(0.170_706_291_657_000_02);
+    let ic3_33: Lanes = ir4_33 + t22 - Lanes::splat(0.3001) * hr4z
+        - Lanes::splat(0.028_143_753_124_999_997) + Lanes::splat(0.10952);
+    let hr3x: Lanes = c3 * hc3x - s3 * hc3y;
+    let hr3y: Lanes = s3 * hc3x + c3 * hc3y;
+    let t25: Lanes = c3 * ic3_11 - s3 * t24;
+    let t26: Lanes = c3 * ic3_12 - s3 * ic3_22;
+    let ir3_13: Lanes = c3 * ic3_13 - s3 * ic3_23;
+    let t27: Lanes = s3 * ic3_11 + c3 * t24;
+    let t28: Lanes = s3 * ic3_12 + c3 * ic3_22;
+    let ir3_23: Lanes = s3 * ic3_13 + c3 * ic3_23;
+    let ir3_11: Lanes = c3 * t25 - s3 * t26;
+    let ir3_12: Lanes = s3 * t25 + c3 * t26;
+    let ir3_22: Lanes = s3 * t27 + c3 * t28;
+    let t29: Lanes = Lanes::splat(0.8636) * hr3x;
+    let t30: Lanes = t29 + Lanes::splat(1.128_030_002);
+    let t31: Lanes = -Lanes::splat(0.4318) * hr3y;
+    let hc2x: Lanes = hr3x + Lanes::splat(2.61239) + Lanes::splat(1.1832);
+    let hc2y: Lanes = hr3y + Lanes::splat(0.104_399_999_999_999_99);
+    let ic2_11: Lanes = ir3_11 + t30 - t29 - Lanes::splat(1.128_030_002)
+        + Lanes::splat(1.031_185_149_999_999_8);
+    let ic2_12: Lanes = ir3_12 + t31 - Lanes::splat(0.007_099_2);
+    let ic2_13: Lanes = ir3_13 - Lanes::splat(0.4318) * hc3z - Lanes::splat(0.269_178);
+    let ic2_22: Lanes = ir3_22 + t30 + Lanes::splat(1.505_016_35);
+    let ic2_23: Lanes = ir3_23 - Lanes::splat(0.023_751);
+    let ic2_33: Lanes = ic3_33 + t30 + Lanes::splat(0.620_084);
+    let hr2z: Lanes = s2 * hc2x + c2 * hc2y;
+    let n2at1z: Lanes = s2 * ic2_13 + c2 * ic2_23;
+    let ir2_33: Lanes = s2
+        * (s2 * ic2_11 + c2 * (c3 * t27 - s3 * t28 + t31 - Lanes::splat(0.007_099_2)))
+        + c2 * (s2 * ic2_12 + c2 * ic2_22);
+    let t32: Lanes = Lanes::splat(1.34366) * hr2z;
+    let ic1_33: Lanes = ir2_33 + t32 + Lanes::splat(10.584_287_621_705_002) - t32
+        - Lanes::splat(10.584_287_621_705) + Lanes::splat(0.35);
+    let n3at2z: Lanes = ic3_33 + Lanes::splat(0.4318) * hr3x;
+    let n3at1z: Lanes = s2 * ir3_13 + c2 * ir3_23;
+    let n4at3y: Lanes = ic4_33 + t21;
+    let f4at2y: Lanes = s3 * hr4z;
+    let n4at2x: Lanes = c3 * ir4_12 - s3 * n4at3y;
+    let n4at2y: Lanes = s3 * ir4_12 + c3 * n4at3y - Lanes::splat(0.4318) * f4at3z;
+    let n4at2z: Lanes = n4at3z + Lanes::splat(0.4318) * f4at2y;
+    let n4at1z: Lanes = s2 * n4at2x + c2 * n4at2y;
+    let n5at4y: Lanes = -ic5_33 - Lanes::splat(0.001_243_583_999_999_999_8) * c5;
+    let t33: Lanes = c4 * hr5z;
+    let f5at3z: Lanes = s4 * hr5z;
+    let n5at3x: Lanes = t18 - s4 * n5at4y
+        + Lanes::splat(0.000_432_143_999_999_999_9) * s5;
+    let n5at3y: Lanes = n5at4z - Lanes::splat(0.15005) * t33
+        - Lanes::splat(0.0203) * f5at3z;
+    let n5at3z: Lanes = -t20 - c4 * n5at4y
+        - Lanes::splat(0.000_058_463_999_999_999_99) * s5;
+    let f5at2y: Lanes = -s3 * t33 - c3 * t6;
+    let n5at2x: Lanes = c3 * n5at3x - s3 * n5at3y;
+    let n5at2y: Lanes = s3 * n5at3x + c3 * n5at3y - Lanes::splat(0.4318) * f5at3z;
+    let n5at2z: Lanes = n5at3z + Lanes::splat(0.4318) * f5at2y;
+    let n5at1z: Lanes = s2 * n5at2x + c2 * n5at2y;
+    let t34: Lanes = Lanes::splat(0.00004) * s5;
+    let n6at4z: Lanes = Lanes::splat(0.00004) * c5;
+    let t35: Lanes = c4 * t34;
+    let n6at3z: Lanes = s4 * t34;
+    let n6at2x: Lanes = -c3 * t35 - s3 * n6at4z;
+    let n6at2y: Lanes = c3 * n6at4z - s3 * t35;
+    let n6at1z: Lanes = s2 * n6at2x + c2 * n6at2y;
+    let m11: Lanes = ic1_33 + Lanes::splat(0.784_029_968_642);
+    let m22: Lanes = ic2_33 + Lanes::splat(2.324_814_845);
+    let m33: Lanes = ic3_33 + Lanes::splat(0.576_873_331_938_000_1);
+    let m44: Lanes = ic4_33 + Lanes::splat(0.190_790_626_123_68);
+    let m55: Lanes = ic5_33 + Lanes::splat(0.170_706_291_657_000_02);
     [
-        [m11, m12, m13, m14, m15, m16],
-        [m12, m22, m23, m24, m25, m26],
-        [m13, m23, m33, m34, m35, m26],
-        [m14, m24, m34, m44, m45, m46],
-        [m15, m25, m35, m45, m55, Lanes::splat(0.0)],
-        [m16, m26, m26, m46, Lanes::splat(0.0), Lanes::splat(0.194_104_505_668_000_05)],
+        [m11, n2at1z, n3at1z, n4at1z, n5at1z, n6at1z],
+        [n2at1z, m22, n3at2z, n4at2z, n5at2z, n6at3z],
+        [n3at1z, n3at2z, m33, n4at3z, n5at3z, n6at3z],
+        [n4at1z, n4at2z, n4at3z, m44, n5at4z, n6at4z],
+        [n5at1z, n5at2z, n5at3z, n5at4z, m55, Lanes::splat(0.0)],
+        [
+            n6at1z,
+            n6at3z,
+            n6at3z,
+            n6at4z,
+            Lanes::splat(0.0),
+            Lanes::splat(0.194_104_505_668_000_05),
+        ],
     ]
 }
 
@@ -583,417 +664,481 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     ]);
     let t1: f64 = 0.000_242_16 * c6;
     let t2: f64 = 0.000_242_16 * s6;
-    let t3: f64 = c6 * t1 + s6 * t2;
-    let t4: f64 = s6 * t1;
-    let t5: f64 = c6 * t2;
-    let t6: f64 = t5 - t4;
-    let t7: f64 = t4 - t5;
-    let t8: f64 = t3 + 0.0003;
-    let t9: f64 = t3 + 0.0004;
-    let t10: f64 = 0.002_879_999_999_999_999_7 * s5;
-    let t11: f64 = 0.002_879_999_999_999_999_7 * c5;
-    let t12: f64 = c5 * t8;
-    let t13: f64 = 0.000_339_999_999_999_999_97 * s5;
-    let t14: f64 = c5 * t6;
-    let t15: f64 = s5 * t8;
-    let t16: f64 = 0.000_339_999_999_999_999_97 * c5;
-    let m45: f64 = s5 * t6;
-    let t17: f64 = c5 * t12;
-    let t18: f64 = s5 * t13;
-    let t19: f64 = s5 * t12;
-    let t20: f64 = c5 * t13;
-    let t21: f64 = c5 * t7;
-    let t22: f64 = s5 * t7;
-    let t23: f64 = c5 * t15;
-    let t24: f64 = s5 * t16;
-    let t25: f64 = s5 * t15;
-    let t26: f64 = c5 * t16;
-    let t27: f64 = 0.001_243_583_999_999_999_8 * c5;
-    let t28: f64 = 0.002_487_167_999_999_999_7 * c5;
-    let t29: f64 = t28 + 0.080_174_033_200_000_02;
-    let t30: f64 = 0.001_243_583_999_999_999_8 * s5;
-    let t31: f64 = t19 - t20 + t30;
-    let t32: f64 = t23 - t24 + t30;
-    let t33: f64 = t11 + 0.185_674_000_000_000_03 + 0.369_656;
-    let t34: f64 = t17 + t18 + t29 + 0.168_440_924_8;
-    let t35: f64 = t9 + t29 + 0.168_440_924_8;
-    let t36: f64 = t25 + t26 + t29 - t28 - 0.080_174_033_200_000_02 + 0.0013;
-    let t37: f64 = c4 * t10;
-    let t38: f64 = s4 * t10;
-    let t39: f64 = 0.025_374_999_999_999_998 - t37;
-    let t40: f64 = c4 * t34;
-    let t41: f64 = s4 * t21;
-    let t42: f64 = t40 + t41;
-    let t43: f64 = c4 * t14;
-    let t44: f64 = s4 * t35;
-    let t45: f64 = -t43 - t44;
-    let t46: f64 = c4 * t31;
-    let t47: f64 = s4 * t22;
-    let t48: f64 = t46 + t47;
-    let t49: f64 = c4 * t21;
-    let t50: f64 = t49 - s4 * t34;
-    let t51: f64 = s4 * t14;
-    let t52: f64 = t51 - c4 * t35;
-    let t53: f64 = c4 * t22;
-    let m34: f64 = t53 - s4 * t31;
-    let t54: f64 = c4 * t42;
-    let t55: f64 = -s4 * t45;
-    let t56: f64 = -s4 * t42;
-    let t57: f64 = c4 * t45;
-    let t58: f64 = c4 * t32;
-    let t59: f64 = s4 * m45;
-    let t60: f64 = c4 * m45;
-    let t61: f64 = t60 - s4 * t32;
-    let t62: f64 = c4 * t50;
-    let t63: f64 = s4 * t52;
-    let t64: f64 = -0.0203 * t37;
-    let t65: f64 = 0.15005 * t38;
-    let t66: f64 = t64 + t65;
-    let t67: f64 = 2.0 * t66 + 0.028_658_865_624_999_995;
-    let t68: f64 = -0.0203 * t33;
-    let t69: f64 = t48 + t68;
-    let t70: f64 = 0.15005 * t37;
-    let t71: f64 = 0.0203 * t38;
-    let t72: f64 = t56 - t57 + t70 - t71 - 0.003_807_518_749_999_999_4;
-    let t73: f64 = t58 + t59 + t68;
-    let t74: f64 = t33 + 0.336;
-    let t75: f64 = t54 + t55 + t67 + 0.0406 * t37 - 0.000_515_112_499_999_999_9
+    let ir6_11: f64 = c6 * t1 + s6 * t2;
+    let t3: f64 = s6 * t1;
+    let t4: f64 = c6 * t2;
+    let ir6_13: f64 = t4 - t3;
+    let t5: f64 = t3 - t4;
+    let ic5_11: f64 = ir6_11 + 0.0003;
+    let ic5_33: f64 = ir6_11 + 0.0004;
+    let t6: f64 = 0.002_879_999_999_999_999_7 * s5;
+    let hr5z: f64 = 0.002_879_999_999_999_999_7 * c5;
+    let t7: f64 = c5 * ic5_11;
+    let t8: f64 = 0.000_339_999_999_999_999_97 * s5;
+    let n5at4x: f64 = c5 * ir6_13;
+    let t9: f64 = s5 * ic5_11;
+    let t10: f64 = 0.000_339_999_999_999_999_97 * c5;
+    let n5at4z: f64 = s5 * ir6_13;
+    let t11: f64 = c5 * t7;
+    let t12: f64 = s5 * t8;
+    let ir5_11: f64 = t11 + t12;
+    let t13: f64 = s5 * t7;
+    let t14: f64 = c5 * t8;
+    let ir5_13: f64 = t13 - t14;
+    let t15: f64 = c5 * t5;
+    let t16: f64 = s5 * t5;
+    let t17: f64 = c5 * t9;
+    let t18: f64 = s5 * t10;
+    let t19: f64 = s5 * t9;
+    let t20: f64 = c5 * t10;
+    let ir5_33: f64 = t19 + t20;
+    let t21: f64 = 0.001_243_583_999_999_999_8 * c5;
+    let t22: f64 = 0.002_487_167_999_999_999_7 * c5;
+    let t23: f64 = t22 + 0.080_174_033_200_000_02;
+    let dn5at4y_dq5: f64 = 0.001_243_583_999_999_999_8 * s5;
+    let ic4_13: f64 = ir5_13 + dn5at4y_dq5;
+    let t24: f64 = t17 - t18 + dn5at4y_dq5;
+    let hc4z: f64 = hr5z + 0.185_674_000_000_000_03 + 0.369_656;
+    let ic4_11: f64 = ir5_11 + t23 + 0.168_440_924_8;
+    let ic4_22: f64 = ic5_33 + t23 + 0.168_440_924_8;
+    let ic4_33: f64 = ir5_33 + t23 - t22 - 0.080_174_033_200_000_02 + 0.0013;
+    let f4at3z: f64 = c4 * t6;
+    let hr4z: f64 = s4 * t6;
+    let hc3x: f64 = 0.025_374_999_999_999_998 - f4at3z;
+    let t25: f64 = c4 * ic4_11;
+    let t26: f64 = s4 * t15;
+    let t27: f64 = t25 + t26;
+    let t28: f64 = c4 * n5at4x;
+    let t29: f64 = s4 * ic4_22;
+    let t30: f64 = -t28 - t29;
+    let t31: f64 = c4 * ic4_13;
+    let t32: f64 = s4 * t16;
+    let ir4_12: f64 = t31 + t32;
+    let t33: f64 = c4 * t15;
+    let t34: f64 = t33 - s4 * ic4_11;
+    let t35: f64 = s4 * n5at4x;
+    let t36: f64 = t35 - c4 * ic4_22;
+    let t37: f64 = c4 * t16;
+    let n4at3z: f64 = t37 - s4 * ic4_13;
+    let t38: f64 = c4 * t27;
+    let t39: f64 = -s4 * t30;
+    let ir4_11: f64 = t38 + t39;
+    let t40: f64 = -s4 * t27;
+    let t41: f64 = c4 * t30;
+    let ir4_13: f64 = t40 - t41;
+    let t42: f64 = c4 * t24;
+    let t43: f64 = s4 * n5at4z;
+    let t44: f64 = c4 * n5at4z;
+    let ir4_23: f64 = t44 - s4 * t24;
+    let t45: f64 = c4 * t34;
+    let t46: f64 = s4 * t36;
+    let t47: f64 = -0.0203 * f4at3z;
+    let t48: f64 = 0.15005 * hr4z;
+    let t49: f64 = t47 + t48;
+    let t50: f64 = 2.0 * t49 + 0.028_658_865_624_999_995;
+    let t51: f64 = -0.0203 * hc4z;
+    let ic3_12: f64 = ir4_12 + t51;
+    let t52: f64 = 0.15005 * f4at3z;
+    let t53: f64 = 0.0203 * hr4z;
+    let ic3_13: f64 = ir4_13 + t52 - t53 - 0.003_807_518_749_999_999_4;
+    let t54: f64 = t42 + t43 + t51;
+    let hc3y: f64 = hc4z + 0.336;
+    let hc3z: f64 = hr4z + 0.187_562_5 + 0.78792;
+    let ic3_11: f64 = ir4_11 + t50 + 0.0406 * f4at3z - 0.000_515_112_499_999_999_9
         + 0.218_857_068;
-    let t76: f64 = t36 + t67 + 0.141_837_067_999_999_98;
-    let t77: f64 = t61 - 0.15005 * t33 - 0.055_154_4;
-    let t78: f64 = c3 * t39 - s3 * t74;
-    let t79: f64 = s3 * t39;
-    let t80: f64 = c3 * t74;
-    let t81: f64 = c3 * t75 - s3 * t73;
-    let t82: f64 = c3 * t69 - s3 * t76;
-    let t83: f64 = c3 * t72 - s3 * t77;
-    let t84: f64 = s3 * t75;
-    let t85: f64 = c3 * t73;
-    let t86: f64 = t84 + t85;
-    let t87: f64 = s3 * t69;
-    let t88: f64 = c3 * t76;
-    let t89: f64 = t87 + t88;
-    let t90: f64 = s3 * t72;
-    let t91: f64 = c3 * t77;
-    let t92: f64 = t90 + t91;
-    let t93: f64 = c3 * t81;
-    let t94: f64 = s3 * t82;
-    let t95: f64 = s3 * t81;
-    let t96: f64 = c3 * t82;
-    let t97: f64 = c3 * t86;
-    let t98: f64 = -s3 * t89;
-    let t99: f64 = s3 * t86;
-    let t100: f64 = c3 * t89;
-    let t101: f64 = 0.8636 * t78;
-    let t102: f64 = t101 + 1.128_030_002;
-    let t103: f64 = -0.4318 * t78;
-    let t104: f64 = -0.4318 * (t79 + t80);
-    let t105: f64 = t93 - t94 + t102 - t101 - 1.128_030_002 + 1.031_185_149_999_999_8;
-    let t106: f64 = t95 + t96 + t104 - 0.007_099_2;
-    let t107: f64 = t97 + t98 + t104 - 0.007_099_2;
-    let t108: f64 = t99 + t100 + t102 + 1.505_016_35;
-    let t109: f64 = c2 * t83;
-    let t110: f64 = t109 - s2 * t92;
-    let t111: f64 = t36 + t66;
-    let t112: f64 = c3 * t38;
-    let t113: f64 = s3 * t48;
-    let t114: f64 = c3 * t111;
-    let t115: f64 = -0.4318 * t37;
-    let t116: f64 = c2 * (c3 * t48 - s3 * t111);
-    let t117: f64 = t116 - s2 * (t113 + t114 + t115);
-    let t118: f64 = -t9 - t27;
-    let t119: f64 = c4 * t11;
-    let t120: f64 = s4 * t11;
-    let t121: f64 = s4 * t118;
-    let t122: f64 = -t51 - c4 * t118;
-    let t123: f64 = 0.000_432_143_999_999_999_9 * s5;
-    let t124: f64 = 0.15005 * t119;
-    let t125: f64 = -0.0203 * t120;
-    let t126: f64 = 0.000_058_463_999_999_999_99 * s5;
-    let t127: f64 = t43 - t121 + t123;
-    let t128: f64 = m45 + t125 - t124;
-    let t129: f64 = s3 * t10 - c3 * t119;
-    let t130: f64 = s3 * t127;
-    let t131: f64 = c3 * t128;
-    let t132: f64 = -0.4318 * t120;
-    let t133: f64 = c2 * (c3 * t127 - s3 * t128);
-    let t134: f64 = t133 - s2 * (t130 + t131 + t132);
-    let t135: f64 = 0.00004 * s5;
-    let m46: f64 = 0.00004 * c5;
-    let t136: f64 = c4 * t135;
-    let m26: f64 = s4 * t135;
-    let t137: f64 = s3 * t136;
-    let t138: f64 = c3 * m46;
-    let t139: f64 = c2 * (-c3 * t136 - s3 * m46);
-    let t140: f64 = t139 - s2 * (t138 - t137);
-    let t141: f64 = s2 * (c2 * t105 - s2 * t107) + c2 * (s2 * t105 + c2 * t107)
-        + c2 * (c2 * t106 - s2 * t108) - s2 * (s2 * t106 + c2 * t108);
-    let t142: f64 = -t84 - t85;
-    let t143: f64 = -t87 - t88;
-    let t144: f64 = 0.8636 * (-t79 - t80);
-    let t145: f64 = t109 + s2 * (-t90 - t91);
-    let t146: f64 = s2
-        * (s2 * (c3 * t142 - t95 - (t96 + s3 * t143))
-            + c2 * (t103 + t93 - t99 - (t94 + t100)))
-        + c2
-            * (s2 * (t103 + t93 + s3 * t142 + c3 * t143 - t94)
-                + c2 * (t95 + t97 + t96 + t98 + t144));
-    let t147: f64 = 0.4318 * t112;
-    let t148: f64 = t116 + s2 * (-t113 - t114);
-    let t149: f64 = 0.4318 * t129;
-    let t150: f64 = t133 + s2 * (-t130 - t131);
-    let t151: f64 = t139 + s2 * (t137 - t138);
-    let t152: f64 = -t46 - t47;
-    let t153: f64 = -t58 - t59;
-    let t154: f64 = t70 + t71;
-    let t155: f64 = 2.0 * t154;
-    let t156: f64 = t56 + t62 - (t57 + t63) + t155 - 0.0406 * t38;
-    let t157: f64 = t64 - t65 - (t54 + s4 * t50) - (t55 + c4 * t52);
-    let t158: f64 = -(t62 + s4 * (-t40 - t41)) - (c4 * (t43 + t44) - t63) + t155
-        - 0.3001 * t37;
-    let t159: f64 = c3 * t156 - s3 * t61;
-    let t160: f64 = c3 * m34;
-    let t161: f64 = t160 - s3 * t155;
-    let t162: f64 = c3 * t157 - s3 * t153;
-    let t163: f64 = s3 * t156 + c3 * t61;
-    let t164: f64 = s3 * m34;
-    let t165: f64 = t164 + c3 * t155;
-    let t166: f64 = 0.8636 * t112;
-    let t167: f64 = -0.4318 * s3 * t38;
-    let t168: f64 = t158 + t166;
-    let t169: f64 = c2 * (s3 * t157 + c3 * t153);
-    let t170: f64 = s2 * (t115 + t162) + t169;
-    let t171: f64 = s2
-        * (s2 * (c3 * t159 - s3 * t161) + c2 * (c3 * t163 - s3 * t165 + t167))
-        + c2
-            * (s2 * (s3 * t159 + c3 * t161 + t167)
-                + c2 * (s3 * t163 + c3 * t165 + t166));
-    let t172: f64 = t147 + t158;
-    let t173: f64 = t169 + s2 * t162;
-    let t174: f64 = s3 * t37;
-    let t175: f64 = 0.4318 * t38;
-    let t176: f64 = t121 - t43;
-    let t177: f64 = 0.15005 * t120 - 0.0203 * t119;
-    let t178: f64 = -0.4318 * t119;
-    let t179: f64 = 0.4318 * s3 * t120;
-    let t180: f64 = t176 + t179;
-    let t181: f64 = s2 * (c3 * t122 - s3 * t177) + c2 * (s3 * t122 + c3 * t177 + t178);
-    let t182: f64 = s2 * c3 * m26 + c2 * s3 * m26;
-    let t183: f64 = t19 + t23 - t20 - t24;
-    let t184: f64 = 0.002_487_167_999_999_999_7 * s5;
-    let t185: f64 = -t19 - t23 + t20 + t24 - t184;
-    let t186: f64 = t27 + t17 - t25 - (t26 - t18);
-    let t187: f64 = c4 * t185 - t47;
-    let t188: f64 = t60 + s4 * t184;
-    let t189: f64 = c4 * t186;
-    let t190: f64 = t41 + t189;
-    let t191: f64 = -s4 * t186;
-    let t192: f64 = t49 + t191;
-    let t193: f64 = 2.0 * t177;
-    let t194: f64 = c4 * t187 - s4 * t188 + t193 + 0.0406 * t119;
-    let t195: f64 = t126 + t190;
-    let t196: f64 = t124 + t125 - s4 * t187 - c4 * t188;
-    let t197: f64 = t126 + t51 + t189;
-    let t198: f64 = t183 + t193;
-    let t199: f64 = t123 + t43 + t191;
-    let t200: f64 = -s4 * (-t53 - s4 * t185) - c4 * (c4 * t184 - t59) + t193
-        - 0.3001 * t120;
-    let t201: f64 = c3 * t194 - s3 * t197;
-    let t202: f64 = c3 * t195 - s3 * t198;
-    let t203: f64 = c3 * t196 - s3 * t199;
-    let t204: f64 = s3 * t194 + c3 * t197;
-    let t205: f64 = s3 * t195 + c3 * t198;
-    let t206: f64 = 0.8636 * t129;
-    let t207: f64 = -0.4318 * (-s3 * t119 - c3 * t10);
-    let t208: f64 = t200 + t206;
-    let t209: f64 = c2 * (s3 * t196 + c3 * t199);
-    let t210: f64 = s2 * (t132 + t203) + t209;
-    let t211: f64 = s2
-        * (s2 * (c3 * t201 - s3 * t202) + c2 * (c3 * t204 - s3 * t205 + t207))
-        + c2
-            * (s2 * (s3 * t201 + c3 * t202 + t207)
-                + c2 * (s3 * t204 + c3 * t205 + t206));
-    let t212: f64 = t149 + t200;
-    let t213: f64 = t209 + s2 * t203;
-    let t214: f64 = t177 + t183;
-    let t215: f64 = t179 + t192;
-    let t216: f64 = s2 * (c3 * t190 - s3 * t214) + c2 * (t178 + s3 * t190 + c3 * t214);
-    let t217: f64 = -t60 - s4 * t30 + 0.000_432_143_999_999_999_9 * c5;
-    let t218: f64 = t14 + t154;
-    let t219: f64 = t59 - c4 * t30 - 0.000_058_463_999_999_999_99 * c5;
-    let t220: f64 = c4 * m46;
-    let t221: f64 = s4 * m46;
-    let t222: f64 = s2 * (s3 * t135 - c3 * t220) + c2 * (-s3 * t220 - c3 * t135);
-    let t223: f64 = -t4 - t5 + t4 + t5;
-    let t224: f64 = c5 * t223;
-    let t225: f64 = s5 * t223;
-    let t226: f64 = c5 * t224;
-    let t227: f64 = s5 * t224;
-    let t228: f64 = c5 * t225;
-    let t229: f64 = s5 * t225;
-    let t230: f64 = c4 * t226;
-    let t231: f64 = s4 * t223;
-    let t232: f64 = c4 * t227;
-    let t233: f64 = c4 * t223;
-    let t234: f64 = s4 * t227;
-    let t235: f64 = c4 * t230 + s4 * t231;
-    let t236: f64 = c4 * t231 - s4 * t230;
-    let t237: f64 = c4 * t228;
-    let t238: f64 = s4 * t228;
-    let t239: f64 = s4 * s4 * t226 + c4 * t233;
-    let t240: f64 = c3 * t235 - s3 * t237;
-    let t241: f64 = c3 * t232 - s3 * t229;
-    let t242: f64 = s3 * t235 + c3 * t237;
-    let t243: f64 = s3 * t232 + c3 * t229;
-    let t244: f64 = s2 * (c3 * t236 + s3 * t238) + c2 * (s3 * t236 - c3 * t238);
-    let t245: f64 = s2 * (s2 * (c3 * t240 - s3 * t241) + c2 * (c3 * t242 - s3 * t243))
-        + c2 * (s2 * (s3 * t240 + c3 * t241) + c2 * (s3 * t242 + c3 * t243));
-    let t246: f64 = s2 * t241 + c2 * t243;
-    let t247: f64 = s2 * c3 * t231 + c2 * s3 * t231;
-    let cm11: f64 = 0.5 * qd[1] * t141 + 0.5 * qd[2] * t146 + 0.5 * qd[3] * t171
-        + 0.5 * qd[4] * t211 + 0.5 * qd[5] * t245;
-    let t248: f64 = 0.5 * qd[0] * t141;
-    let t249: f64 = t110 + t145;
-    let t250: f64 = t117 + t170;
-    let t251: f64 = t134 + t210;
-    let t252: f64 = t140 + t244;
-    let cm12: f64 = t248
-        + 0.5 * qd[1] * 2.0
-            * (c2 * (t83 - 0.4318 * (t38 + 0.187_562_5 + 0.78792) - 0.269_178)
-                - s2 * (t92 - 0.023_751)) + 0.5 * qd[2] * t249 + 0.5 * qd[3] * t250
-        + 0.5 * qd[4] * t251 + 0.5 * qd[5] * t252;
-    let t253: f64 = 0.5 * qd[0] * t146;
-    let t254: f64 = t148 + t173;
-    let t255: f64 = t150 + t213;
-    let t256: f64 = t151 + t244;
-    let cm13: f64 = t253 + 0.5 * qd[1] * t249 + 0.5 * qd[2] * 2.0 * t145
-        + 0.5 * qd[3] * t254 + 0.5 * qd[4] * t255 + 0.5 * qd[5] * t256;
-    let t257: f64 = 0.5 * qd[0] * t171;
-    let t258: f64 = t181 + t216;
-    let t259: f64 = t182 + t246;
-    let cm14: f64 = t257 + 0.5 * qd[1] * t250 + 0.5 * qd[2] * t254
-        + 0.5 * qd[3] * 2.0 * (s2 * (t160 - s3 * t154) + c2 * (t164 + c3 * t154 + t175))
-        + 0.5 * qd[4] * t258 + 0.5 * qd[5] * t259;
-    let t260: f64 = 0.5 * qd[0] * t211;
-    let t261: f64 = t222 + t247;
-    let cm15: f64 = t260 + 0.5 * qd[1] * t251 + 0.5 * qd[2] * t255 + 0.5 * qd[3] * t258
-        + 0.5 * qd[4] * 2.0
-            * (s2 * (c3 * t217 - s3 * t218) + c2 * (t175 + s3 * t217 + c3 * t218))
-        + 0.5 * qd[5] * t261;
-    let t262: f64 = 0.5 * qd[0] * t245;
-    let cm16: f64 = t262 + 0.5 * qd[1] * t252 + 0.5 * qd[2] * t256 + 0.5 * qd[3] * t259
-        + 0.5 * qd[4] * t261;
-    let t263: f64 = t145 - t110;
-    let t264: f64 = t170 - t117;
-    let t265: f64 = t210 - t134;
-    let t266: f64 = t244 - t140;
-    let cm21: f64 = 0.5 * qd[2] * t263 - t248 + 0.5 * qd[3] * t264 + 0.5 * qd[4] * t265
-        + 0.5 * qd[5] * t266;
-    let t267: f64 = 0.5 * qd[2] * t144;
-    let t268: f64 = 0.5 * qd[5] * t239;
-    let cm22: f64 = t267 + 0.5 * qd[3] * t168 + 0.5 * qd[4] * t208 + t268;
-    let t269: f64 = 0.5 * qd[1] * t144;
-    let t270: f64 = t147 + t172;
-    let t271: f64 = t149 + t212;
-    let cm23: f64 = t267 + t268 + 0.5 * qd[0] * t263 + t269 + 0.5 * qd[3] * t270
-        + 0.5 * qd[4] * t271;
-    let t272: f64 = 0.5 * qd[1] * t168;
-    let t273: f64 = t180 + t215;
-    let t274: f64 = t136 - t234;
-    let t275: f64 = 0.5 * qd[5] * t274;
-    let cm24: f64 = 0.5 * qd[0] * t264 + t272 + 0.5 * qd[2] * t270
-        + 0.5 * qd[3] * 2.0 * (t152 + 0.4318 * t174) + 0.5 * qd[4] * t273 + t275;
-    let t276: f64 = 0.5 * qd[1] * t208;
-    let t277: f64 = t221 + t233;
-    let t278: f64 = 0.5 * qd[5] * t277;
-    let cm25: f64 = 0.5 * qd[0] * t265 + t276 + 0.5 * qd[2] * t271 + 0.5 * qd[3] * t273
-        + 0.5 * qd[4] * 2.0 * (t219 + 0.4318 * (t174 - c3 * t11)) + t278;
-    let t279: f64 = 0.5 * qd[1] * t239;
-    let t280: f64 = 0.5 * qd[2] * t239;
-    let t281: f64 = 0.5 * qd[3] * t274;
-    let t282: f64 = 0.5 * qd[4] * t277;
-    let cm26: f64 = 0.5 * qd[0] * t266 + t279 + t280 + t281 + t282;
-    let t283: f64 = t110 - t145;
-    let t284: f64 = t173 - t148;
-    let t285: f64 = t213 - t150;
-    let t286: f64 = t244 - t151;
-    let cm31: f64 = 0.5 * qd[1] * t283 - t253 + 0.5 * qd[3] * t284 + 0.5 * qd[4] * t285
-        + 0.5 * qd[5] * t286;
-    let t287: f64 = t172 - t147;
-    let t288: f64 = t212 - t149;
-    let cm32: f64 = t268 + 0.5 * qd[0] * t283 - t269 + 0.5 * qd[3] * t287
-        + 0.5 * qd[4] * t288;
-    let cm33: f64 = t268 + 0.5 * qd[3] * t158 + 0.5 * qd[4] * t200;
-    let t289: f64 = 0.5 * qd[2] * t158;
-    let t290: f64 = t176 + t192;
-    let cm34: f64 = t275 + 0.5 * qd[0] * t284 + 0.5 * qd[1] * t287 + t289
-        + 0.5 * qd[3] * 2.0 * t152 + 0.5 * qd[4] * t290;
-    let t291: f64 = 0.5 * qd[2] * t200;
-    let cm35: f64 = t278 + 0.5 * qd[0] * t285 + 0.5 * qd[1] * t288 + t291
-        + 0.5 * qd[3] * t290 + 0.5 * qd[4] * 2.0 * t219;
-    let cm36: f64 = t279 + t280 + t281 + t282 + 0.5 * qd[0] * t286;
-    let t292: f64 = t117 - t170;
-    let t293: f64 = t148 - t173;
-    let t294: f64 = t216 - t181;
-    let t295: f64 = t246 - t182;
-    let cm41: f64 = 0.5 * qd[1] * t292 - t257 + 0.5 * qd[2] * t293 + 0.5 * qd[4] * t294
-        + 0.5 * qd[5] * t295;
-    let t296: f64 = t147 - t172;
-    let t297: f64 = t215 - t180;
-    let t298: f64 = -t136 - t234;
-    let t299: f64 = 0.5 * qd[5] * t298;
-    let cm42: f64 = 0.5 * qd[0] * t292 - t272 + 0.5 * qd[2] * t296 + 0.5 * qd[4] * t297
-        + t299;
-    let t300: f64 = t192 - t176;
-    let cm43: f64 = t299 + 0.5 * qd[0] * t293 + 0.5 * qd[1] * t296 - t289
-        + 0.5 * qd[4] * t300;
-    let cm44: f64 = 0.5 * qd[4] * t183 + 0.5 * qd[5] * t229;
-    let t301: f64 = 0.5 * qd[3] * t183;
-    let t302: f64 = 0.5 * qd[5] * t135;
-    let cm45: f64 = 0.5 * qd[0] * t294 + 0.5 * qd[1] * t297 + 0.5 * qd[2] * t300 + t301
-        + 0.5 * qd[4] * 2.0 * t14 - t302;
-    let t303: f64 = 0.5 * qd[3] * t229;
-    let t304: f64 = -0.5 * qd[4] * t135;
-    let cm46: f64 = 0.5 * qd[0] * t295 + 0.5 * qd[1] * t298 + 0.5 * qd[2] * t298 + t303
-        + t304;
-    let t305: f64 = t134 - t210;
-    let t306: f64 = t150 - t213;
-    let t307: f64 = t181 - t216;
-    let t308: f64 = t247 - t222;
-    let cm51: f64 = 0.5 * qd[1] * t305 - t260 + 0.5 * qd[2] * t306 + 0.5 * qd[3] * t307
-        + 0.5 * qd[5] * t308;
-    let t309: f64 = t149 - t212;
-    let t310: f64 = t180 - t215;
-    let t311: f64 = t233 - t221;
-    let t312: f64 = 0.5 * qd[5] * t311;
-    let cm52: f64 = 0.5 * qd[0] * t305 - t276 + 0.5 * qd[2] * t309 + 0.5 * qd[3] * t310
-        + t312;
-    let t313: f64 = t176 - t192;
-    let cm53: f64 = t312 + 0.5 * qd[0] * t306 + 0.5 * qd[1] * t309 - t291
-        + 0.5 * qd[3] * t313;
-    let cm54: f64 = t302 + 0.5 * qd[0] * t307 + 0.5 * qd[1] * t310 + 0.5 * qd[2] * t313
-        - t301;
-    let cm55: f64 = 0.5 * qd[5] * t223;
-    let t314: f64 = 0.5 * qd[3] * t135;
-    let t315: f64 = 0.5 * qd[4] * t223;
-    let cm56: f64 = 0.5 * qd[0] * t308 + 0.5 * qd[1] * t311 + 0.5 * qd[2] * t311 + t314
-        + t315;
-    let t316: f64 = t140 - t244;
-    let t317: f64 = t151 - t244;
-    let t318: f64 = t182 - t246;
-    let t319: f64 = t222 - t247;
-    let cm61: f64 = 0.5 * qd[1] * t316 - t262 + 0.5 * qd[2] * t317 + 0.5 * qd[3] * t318
-        + 0.5 * qd[4] * t319;
-    let t320: f64 = t136 + t234;
-    let t321: f64 = 0.5 * qd[3] * t320;
-    let t322: f64 = t221 - t233;
-    let t323: f64 = 0.5 * qd[4] * t322;
-    let cm62: f64 = 0.5 * qd[0] * t316 - t279 - t280 + t321 + t323;
-    let cm63: f64 = t321 - t279 - t280 + t323 + 0.5 * qd[0] * t317;
-    let cm64: f64 = t304 + 0.5 * qd[0] * t318 + 0.5 * qd[1] * t320 + 0.5 * qd[2] * t320
-        - t303;
-    let cm65: f64 = 0.5 * qd[0] * t319 + 0.5 * qd[1] * t322 + 0.5 * qd[2] * t322 - t314
-        - t315;
+    let ic3_22: f64 = ic4_33 + t50 + 0.141_837_067_999_999_98;
+    let ic3_23: f64 = ir4_23 - 0.15005 * hc4z - 0.055_154_4;
+    let hr3x: f64 = c3 * hc3x - s3 * hc3y;
+    let t55: f64 = s3 * hc3x;
+    let t56: f64 = c3 * hc3y;
+    let hr3y: f64 = t55 + t56;
+    let t57: f64 = c3 * ic3_11 - s3 * t54;
+    let t58: f64 = c3 * ic3_12 - s3 * ic3_22;
+    let ir3_13: f64 = c3 * ic3_13 - s3 * ic3_23;
+    let t59: f64 = s3 * ic3_11;
+    let t60: f64 = c3 * t54;
+    let t61: f64 = t59 + t60;
+    let t62: f64 = s3 * ic3_12;
+    let t63: f64 = c3 * ic3_22;
+    let t64: f64 = t62 + t63;
+    let t65: f64 = s3 * ic3_13;
+    let t66: f64 = c3 * ic3_23;
+    let ir3_23: f64 = t65 + t66;
+    let t67: f64 = c3 * t57;
+    let t68: f64 = s3 * t58;
+    let ir3_11: f64 = t67 - t68;
+    let t69: f64 = s3 * t57;
+    let t70: f64 = c3 * t58;
+    let ir3_12: f64 = t69 + t70;
+    let t71: f64 = c3 * t61;
+    let t72: f64 = -s3 * t64;
+    let t73: f64 = s3 * t61;
+    let t74: f64 = c3 * t64;
+    let ir3_22: f64 = t73 + t74;
+    let t75: f64 = 0.8636 * hr3x;
+    let t76: f64 = t75 + 1.128_030_002;
+    let t77: f64 = -0.4318 * hr3x;
+    let t78: f64 = -0.4318 * hr3y;
+    let ic2_11: f64 = ir3_11 + t76 - t75 - 1.128_030_002 + 1.031_185_149_999_999_8;
+    let ic2_12: f64 = ir3_12 + t78 - 0.007_099_2;
+    let ic2_13: f64 = ir3_13 - 0.4318 * hc3z - 0.269_178;
+    let t79: f64 = t71 + t72 + t78 - 0.007_099_2;
+    let ic2_22: f64 = ir3_22 + t76 + 1.505_016_35;
+    let ic2_23: f64 = ir3_23 - 0.023_751;
+    let n2at1x: f64 = c2 * ic2_13 - s2 * ic2_23;
+    let f3at2x: f64 = -t55 - t56;
+    let t80: f64 = c2 * ir3_13;
+    let n3at1x: f64 = t80 - s2 * ir3_23;
+    let n4at3y: f64 = ic4_33 + t49;
+    let f4at2x: f64 = c3 * hr4z;
+    let f4at2y: f64 = s3 * hr4z;
+    let n4at2x: f64 = c3 * ir4_12 - s3 * n4at3y;
+    let t81: f64 = s3 * ir4_12;
+    let t82: f64 = c3 * n4at3y;
+    let t83: f64 = -0.4318 * f4at3z;
+    let n4at2y: f64 = t81 + t82 + t83;
+    let t84: f64 = c2 * n4at2x;
+    let dn4at1z_dq2: f64 = t84 - s2 * n4at2y;
+    let n5at4y: f64 = -ic5_33 - t21;
+    let df5at3z_dq4: f64 = c4 * hr5z;
+    let f5at3z: f64 = s4 * hr5z;
+    let t85: f64 = s4 * n5at4y;
+    let dn5at3x_dq4: f64 = -t35 - c4 * n5at4y;
+    let t86: f64 = 0.000_432_143_999_999_999_9 * s5;
+    let t87: f64 = 0.15005 * df5at3z_dq4;
+    let t88: f64 = -0.0203 * f5at3z;
+    let t89: f64 = 0.000_058_463_999_999_999_99 * s5;
+    let n5at3x: f64 = t28 - t85 + t86;
+    let n5at3y: f64 = n5at4z + t88 - t87;
+    let f5at2x: f64 = s3 * t6 - c3 * df5at3z_dq4;
+    let f5at2y: f64 = -s3 * df5at3z_dq4 - c3 * t6;
+    let n5at2x: f64 = c3 * n5at3x - s3 * n5at3y;
+    let t90: f64 = s3 * n5at3x;
+    let t91: f64 = c3 * n5at3y;
+    let t92: f64 = -0.4318 * f5at3z;
+    let n5at2y: f64 = t90 + t91 + t92;
+    let t93: f64 = c2 * n5at2x;
+    let dn5at1z_dq2: f64 = t93 - s2 * n5at2y;
+    let t94: f64 = 0.00004 * s5;
+    let n6at4z: f64 = 0.00004 * c5;
+    let dn6at3z_dq4: f64 = c4 * t94;
+    let n6at3z: f64 = s4 * t94;
+    let n6at2x: f64 = -c3 * dn6at3z_dq4 - s3 * n6at4z;
+    let t95: f64 = s3 * dn6at3z_dq4;
+    let t96: f64 = c3 * n6at4z;
+    let n6at2y: f64 = t96 - t95;
+    let t97: f64 = c2 * n6at2x;
+    let n6at1x: f64 = t97 - s2 * n6at2y;
+    let dir2_33_dq2: f64 = s2 * (c2 * ic2_11 - s2 * t79) + c2 * (s2 * ic2_11 + c2 * t79)
+        + c2 * (c2 * ic2_12 - s2 * ic2_22) - s2 * (s2 * ic2_12 + c2 * ic2_22);
+    let t98: f64 = -t59 - t60;
+    let t99: f64 = -t62 - t63;
+    let dir3_13_dq3: f64 = -t65 - t66;
+    let dir3_11_dq3: f64 = c3 * t98 - t69 - (t70 + s3 * t99);
+    let dir3_12_dq3: f64 = t67 + s3 * t98 + c3 * t99 - t68;
+    let dir3_22_dq3: f64 = t69 + t71 + t70 + t72;
+    let dic2_33_dq3: f64 = 0.8636 * f3at2x;
+    let dic2_12_dq3: f64 = t77 + dir3_12_dq3;
+    let dic2_22_dq3: f64 = dir3_22_dq3 + dic2_33_dq3;
+    let dn2at1z_dq3: f64 = t80 + s2 * dir3_13_dq3;
+    let dir2_33_dq3: f64 = s2 * (s2 * dir3_11_dq3 + c2 * (t77 + t67 - t73 - (t68 + t74)))
+        + c2 * (s2 * dic2_12_dq3 + c2 * dic2_22_dq3);
+    let dn4at2x_dq3: f64 = -t81 - t82;
+    let dn4at2z_dq3: f64 = 0.4318 * f4at2x;
+    let dn4at1z_dq3: f64 = t84 + s2 * dn4at2x_dq3;
+    let dn5at2x_dq3: f64 = -t90 - t91;
+    let dn5at2z_dq3: f64 = 0.4318 * f5at2x;
+    let dn5at1z_dq3: f64 = t93 + s2 * dn5at2x_dq3;
+    let dn6at2x_dq3: f64 = t95 - t96;
+    let dn6at1z_dq3: f64 = t97 + s2 * dn6at2x_dq3;
+    let dn4at3z_dq4: f64 = -t31 - t32;
+    let dir4_11_dq4: f64 = t40 + t45 - (t41 + t46);
+    let dir4_13_dq4: f64 = -(t38 + s4 * t34) - (t39 + c4 * t36);
+    let dir4_23_dq4: f64 = -t42 - t43;
+    let dir4_33_dq4: f64 = -(t45 + s4 * (-t25 - t26)) - (c4 * (t28 + t29) - t46);
+    let dn4at3y_dq4: f64 = t52 + t53;
+    let dic3_22_dq4: f64 = 2.0 * dn4at3y_dq4;
+    let dic3_11_dq4: f64 = dir4_11_dq4 + dic3_22_dq4 - 0.0406 * hr4z;
+    let dic3_13_dq4: f64 = t47 - t48 + dir4_13_dq4;
+    let dic3_33_dq4: f64 = dir4_33_dq4 + dic3_22_dq4 - 0.3001 * f4at3z;
+    let t100: f64 = c3 * dic3_11_dq4 - s3 * ir4_23;
+    let t101: f64 = c3 * n4at3z;
+    let t102: f64 = t101 - s3 * dic3_22_dq4;
+    let dir3_13_dq4: f64 = c3 * dic3_13_dq4 - s3 * dir4_23_dq4;
+    let t103: f64 = s3 * dic3_11_dq4 + c3 * ir4_23;
+    let t104: f64 = s3 * n4at3z;
+    let t105: f64 = t104 + c3 * dic3_22_dq4;
+    let dir3_23_dq4: f64 = s3 * dic3_13_dq4 + c3 * dir4_23_dq4;
+    let dir3_11_dq4: f64 = c3 * t100 - s3 * t102;
+    let dir3_12_dq4: f64 = s3 * t100 + c3 * t102;
+    let dir3_22_dq4: f64 = s3 * t103 + c3 * t105;
+    let t106: f64 = 0.8636 * f4at2x;
+    let t107: f64 = -0.4318 * f4at2y;
+    let dic2_12_dq4: f64 = t107 + dir3_12_dq4;
+    let dic2_13_dq4: f64 = t83 + dir3_13_dq4;
+    let dic2_22_dq4: f64 = dir3_22_dq4 + t106;
+    let dic2_33_dq4: f64 = dic3_33_dq4 + t106;
+    let t108: f64 = c2 * dir3_23_dq4;
+    let dn2at1z_dq4: f64 = s2 * dic2_13_dq4 + t108;
+    let dir2_33_dq4: f64 = s2 * (s2 * dir3_11_dq4 + c2 * (c3 * t103 - s3 * t105 + t107))
+        + c2 * (s2 * dic2_12_dq4 + c2 * dic2_22_dq4);
+    let dn3at2z_dq4: f64 = dn4at2z_dq3 + dic3_33_dq4;
+    let dn3at1z_dq4: f64 = t108 + s2 * dir3_13_dq4;
+    let df4at2y_dq4: f64 = s3 * f4at3z;
+    let dn4at2x_dq4: f64 = t101 - s3 * dn4at3y_dq4;
+    let t109: f64 = 0.4318 * hr4z;
+    let dn4at2y_dq4: f64 = t104 + c3 * dn4at3y_dq4 + t109;
+    let dn4at2z_dq4: f64 = dn4at3z_dq4 + 0.4318 * df4at2y_dq4;
+    let dn4at1z_dq4: f64 = s2 * dn4at2x_dq4 + c2 * dn4at2y_dq4;
+    let dn5at3z_dq4: f64 = t85 - t28;
+    let dn5at3y_dq4: f64 = 0.15005 * f5at3z - 0.0203 * df5at3z_dq4;
+    let df5at2y_dq4: f64 = s3 * f5at3z;
+    let dn5at2x_dq4: f64 = c3 * dn5at3x_dq4 - s3 * dn5at3y_dq4;
+    let t110: f64 = -0.4318 * df5at3z_dq4;
+    let t111: f64 = 0.4318 * df5at2y_dq4;
+    let dn5at2y_dq4: f64 = s3 * dn5at3x_dq4 + c3 * dn5at3y_dq4 + t110;
+    let dn5at2z_dq4: f64 = dn5at3z_dq4 + t111;
+    let dn5at1z_dq4: f64 = s2 * dn5at2x_dq4 + c2 * dn5at2y_dq4;
+    let dn6at2x_dq4: f64 = c3 * n6at3z;
+    let dn6at2y_dq4: f64 = s3 * n6at3z;
+    let dn6at1z_dq4: f64 = s2 * dn6at2x_dq4 + c2 * dn6at2y_dq4;
+    let dir5_11_dq5: f64 = -t13 - t17 + t14 + t18;
+    let dir5_13_dq5: f64 = t11 - t19 - (t20 - t12);
+    let dir5_33_dq5: f64 = t13 + t17 - t14 - t18;
+    let dic4_22_dq5: f64 = -0.002_487_167_999_999_999_7 * s5;
+    let dic4_11_dq5: f64 = dir5_11_dq5 + dic4_22_dq5;
+    let dic4_13_dq5: f64 = t21 + dir5_13_dq5;
+    let t112: f64 = c4 * dic4_11_dq5 - t32;
+    let t113: f64 = t44 - s4 * dic4_22_dq5;
+    let t114: f64 = c4 * dic4_13_dq5;
+    let dir4_12_dq5: f64 = t26 + t114;
+    let t115: f64 = -s4 * dic4_13_dq5;
+    let dn4at3z_dq5: f64 = t33 + t115;
+    let dir4_11_dq5: f64 = c4 * t112 - s4 * t113;
+    let dir4_13_dq5: f64 = -s4 * t112 - c4 * t113;
+    let dir4_23_dq5: f64 = t28 + t115;
+    let dir4_33_dq5: f64 = -s4 * (-t37 - s4 * dic4_11_dq5)
+        - c4 * (-t43 - c4 * dic4_22_dq5);
+    let t116: f64 = 2.0 * dn5at3y_dq4;
+    let dic3_11_dq5: f64 = dir4_11_dq5 + t116 + 0.0406 * df5at3z_dq4;
+    let dic3_12_dq5: f64 = t89 + dir4_12_dq5;
+    let dic3_13_dq5: f64 = t87 + t88 + dir4_13_dq5;
+    let t117: f64 = t89 + t35 + t114;
+    let dic3_22_dq5: f64 = dir5_33_dq5 + t116;
+    let dic3_23_dq5: f64 = t86 + dir4_23_dq5;
+    let dic3_33_dq5: f64 = dir4_33_dq5 + t116 - 0.3001 * f5at3z;
+    let t118: f64 = c3 * dic3_11_dq5 - s3 * t117;
+    let t119: f64 = c3 * dic3_12_dq5 - s3 * dic3_22_dq5;
+    let dir3_13_dq5: f64 = c3 * dic3_13_dq5 - s3 * dic3_23_dq5;
+    let t120: f64 = s3 * dic3_11_dq5 + c3 * t117;
+    let t121: f64 = s3 * dic3_12_dq5 + c3 * dic3_22_dq5;
+    let dir3_23_dq5: f64 = s3 * dic3_13_dq5 + c3 * dic3_23_dq5;
+    let dir3_11_dq5: f64 = c3 * t118 - s3 * t119;
+    let dir3_12_dq5: f64 = s3 * t118 + c3 * t119;
+    let dir3_22_dq5: f64 = s3 * t120 + c3 * t121;
+    let t122: f64 = 0.8636 * f5at2x;
+    let t123: f64 = -0.4318 * f5at2y;
+    let dic2_12_dq5: f64 = t123 + dir3_12_dq5;
+    let dic2_13_dq5: f64 = t92 + dir3_13_dq5;
+    let dic2_22_dq5: f64 = dir3_22_dq5 + t122;
+    let dic2_33_dq5: f64 = dic3_33_dq5 + t122;
+    let t124: f64 = c2 * dir3_23_dq5;
+    let dn2at1z_dq5: f64 = s2 * dic2_13_dq5 + t124;
+    let dir2_33_dq5: f64 = s2 * (s2 * dir3_11_dq5 + c2 * (c3 * t120 - s3 * t121 + t123))
+        + c2 * (s2 * dic2_12_dq5 + c2 * dic2_22_dq5);
+    let dn3at2z_dq5: f64 = dn5at2z_dq3 + dic3_33_dq5;
+    let dn3at1z_dq5: f64 = t124 + s2 * dir3_13_dq5;
+    let dn4at3y_dq5: f64 = dn5at3y_dq4 + dir5_33_dq5;
+    let dn4at2x_dq5: f64 = c3 * dir4_12_dq5 - s3 * dn4at3y_dq5;
+    let dn4at2y_dq5: f64 = t110 + s3 * dir4_12_dq5 + c3 * dn4at3y_dq5;
+    let dn4at2z_dq5: f64 = t111 + dn4at3z_dq5;
+    let dn4at1z_dq5: f64 = s2 * dn4at2x_dq5 + c2 * dn4at2y_dq5;
+    let ddn5at3x_dq4_dq5: f64 = t43 - c4 * dn5at4y_dq5;
+    let dn5at3x_dq5: f64 = -t44 - s4 * dn5at4y_dq5 + 0.000_432_143_999_999_999_9 * c5;
+    let dn5at3y_dq5: f64 = n5at4x + dn4at3y_dq4;
+    let dn5at3z_dq5: f64 = ddn5at3x_dq4_dq5 - 0.000_058_463_999_999_999_99 * c5;
+    let df5at2y_dq5: f64 = df4at2y_dq4 - c3 * hr5z;
+    let dn5at2x_dq5: f64 = c3 * dn5at3x_dq5 - s3 * dn5at3y_dq5;
+    let dn5at2y_dq5: f64 = t109 + s3 * dn5at3x_dq5 + c3 * dn5at3y_dq5;
+    let dn5at2z_dq5: f64 = dn5at3z_dq5 + 0.4318 * df5at2y_dq5;
+    let dn5at1z_dq5: f64 = s2 * dn5at2x_dq5 + c2 * dn5at2y_dq5;
+    let ddn6at3z_dq4_dq5: f64 = c4 * n6at4z;
+    let dn6at3z_dq5: f64 = s4 * n6at4z;
+    let dn6at2x_dq5: f64 = s3 * t94 - c3 * ddn6at3z_dq4_dq5;
+    let dn6at2y_dq5: f64 = -s3 * ddn6at3z_dq4_dq5 - c3 * t94;
+    let dn6at1z_dq5: f64 = s2 * dn6at2x_dq5 + c2 * dn6at2y_dq5;
+    let dir6_11_dq6: f64 = -t3 - t4 + t3 + t4;
+    let t125: f64 = c5 * dir6_11_dq6;
+    let t126: f64 = s5 * dir6_11_dq6;
+    let dir5_11_dq6: f64 = c5 * t125;
+    let dir5_13_dq6: f64 = s5 * t125;
+    let t127: f64 = c5 * t126;
+    let dir5_33_dq6: f64 = s5 * t126;
+    let t128: f64 = c4 * dir5_11_dq6;
+    let dn5at3x_dq6: f64 = s4 * dir6_11_dq6;
+    let dir4_12_dq6: f64 = c4 * dir5_13_dq6;
+    let ddn5at3x_dq4_dq6: f64 = c4 * dir6_11_dq6;
+    let dn4at3z_dq6: f64 = -s4 * dir5_13_dq6;
+    let dir4_11_dq6: f64 = c4 * t128 + s4 * dn5at3x_dq6;
+    let dir4_13_dq6: f64 = c4 * dn5at3x_dq6 - s4 * t128;
+    let t129: f64 = c4 * t127;
+    let t130: f64 = s4 * t127;
+    let dir4_33_dq6: f64 = s4 * s4 * dir5_11_dq6 + c4 * ddn5at3x_dq4_dq6;
+    let t131: f64 = c3 * dir4_11_dq6 - s3 * t129;
+    let dn4at2x_dq6: f64 = c3 * dir4_12_dq6 - s3 * dir5_33_dq6;
+    let dir3_13_dq6: f64 = c3 * dir4_13_dq6 + s3 * t130;
+    let t132: f64 = s3 * dir4_11_dq6 + c3 * t129;
+    let dn4at2y_dq6: f64 = s3 * dir4_12_dq6 + c3 * dir5_33_dq6;
+    let dir3_23_dq6: f64 = s3 * dir4_13_dq6 - c3 * t130;
+    let dir3_11_dq6: f64 = c3 * t131 - s3 * dn4at2x_dq6;
+    let dir3_12_dq6: f64 = s3 * t131 + c3 * dn4at2x_dq6;
+    let dir3_22_dq6: f64 = s3 * t132 + c3 * dn4at2y_dq6;
+    let dn2at1z_dq6: f64 = s2 * dir3_13_dq6 + c2 * dir3_23_dq6;
+    let dir2_33_dq6: f64 = s2 * (s2 * dir3_11_dq6 + c2 * (c3 * t132 - s3 * dn4at2y_dq6))
+        + c2 * (s2 * dir3_12_dq6 + c2 * dir3_22_dq6);
+    let dn4at1z_dq6: f64 = s2 * dn4at2x_dq6 + c2 * dn4at2y_dq6;
+    let dn5at2x_dq6: f64 = c3 * dn5at3x_dq6;
+    let dn5at2y_dq6: f64 = s3 * dn5at3x_dq6;
+    let dn5at1z_dq6: f64 = s2 * dn5at2x_dq6 + c2 * dn5at2y_dq6;
+    let cm11: f64 = 0.5 * qd[1] * dir2_33_dq2 + 0.5 * qd[2] * dir2_33_dq3
+        + 0.5 * qd[3] * dir2_33_dq4 + 0.5 * qd[4] * dir2_33_dq5
+        + 0.5 * qd[5] * dir2_33_dq6;
+    let t133: f64 = 0.5 * qd[0] * dir2_33_dq2;
+    let t134: f64 = n3at1x + dn2at1z_dq3;
+    let t135: f64 = dn4at1z_dq2 + dn2at1z_dq4;
+    let t136: f64 = dn5at1z_dq2 + dn2at1z_dq5;
+    let t137: f64 = n6at1x + dn2at1z_dq6;
+    let cm12: f64 = t133 + 0.5 * qd[1] * 2.0 * n2at1x + 0.5 * qd[2] * t134
+        + 0.5 * qd[3] * t135 + 0.5 * qd[4] * t136 + 0.5 * qd[5] * t137;
+    let t138: f64 = 0.5 * qd[0] * dir2_33_dq3;
+    let t139: f64 = dn4at1z_dq3 + dn3at1z_dq4;
+    let t140: f64 = dn5at1z_dq3 + dn3at1z_dq5;
+    let t141: f64 = dn6at1z_dq3 + dn2at1z_dq6;
+    let cm13: f64 = t138 + 0.5 * qd[1] * t134 + 0.5 * qd[2] * 2.0 * dn2at1z_dq3
+        + 0.5 * qd[3] * t139 + 0.5 * qd[4] * t140 + 0.5 * qd[5] * t141;
+    let t142: f64 = 0.5 * qd[0] * dir2_33_dq4;
+    let t143: f64 = dn5at1z_dq4 + dn4at1z_dq5;
+    let t144: f64 = dn6at1z_dq4 + dn4at1z_dq6;
+    let cm14: f64 = t142 + 0.5 * qd[1] * t135 + 0.5 * qd[2] * t139
+        + 0.5 * qd[3] * 2.0 * dn4at1z_dq4 + 0.5 * qd[4] * t143 + 0.5 * qd[5] * t144;
+    let t145: f64 = 0.5 * qd[0] * dir2_33_dq5;
+    let t146: f64 = dn6at1z_dq5 + dn5at1z_dq6;
+    let cm15: f64 = t145 + 0.5 * qd[1] * t136 + 0.5 * qd[2] * t140 + 0.5 * qd[3] * t143
+        + 0.5 * qd[4] * 2.0 * dn5at1z_dq5 + 0.5 * qd[5] * t146;
+    let t147: f64 = 0.5 * qd[0] * dir2_33_dq6;
+    let cm16: f64 = t147 + 0.5 * qd[1] * t137 + 0.5 * qd[2] * t141 + 0.5 * qd[3] * t144
+        + 0.5 * qd[4] * t146;
+    let t148: f64 = dn2at1z_dq3 - n3at1x;
+    let t149: f64 = dn2at1z_dq4 - dn4at1z_dq2;
+    let t150: f64 = dn2at1z_dq5 - dn5at1z_dq2;
+    let t151: f64 = dn2at1z_dq6 - n6at1x;
+    let cm21: f64 = 0.5 * qd[2] * t148 - t133 + 0.5 * qd[3] * t149 + 0.5 * qd[4] * t150
+        + 0.5 * qd[5] * t151;
+    let t152: f64 = 0.5 * qd[2] * dic2_33_dq3;
+    let t153: f64 = 0.5 * qd[5] * dir4_33_dq6;
+    let cm22: f64 = t152 + 0.5 * qd[3] * dic2_33_dq4 + 0.5 * qd[4] * dic2_33_dq5 + t153;
+    let t154: f64 = 0.5 * qd[1] * dic2_33_dq3;
+    let t155: f64 = dn4at2z_dq3 + dn3at2z_dq4;
+    let t156: f64 = dn5at2z_dq3 + dn3at2z_dq5;
+    let cm23: f64 = t152 + t153 + 0.5 * qd[0] * t148 + t154 + 0.5 * qd[3] * t155
+        + 0.5 * qd[4] * t156;
+    let t157: f64 = 0.5 * qd[1] * dic2_33_dq4;
+    let t158: f64 = dn5at2z_dq4 + dn4at2z_dq5;
+    let t159: f64 = dn6at3z_dq4 + dn4at3z_dq6;
+    let t160: f64 = 0.5 * qd[5] * t159;
+    let cm24: f64 = 0.5 * qd[0] * t149 + t157 + 0.5 * qd[2] * t155
+        + 0.5 * qd[3] * 2.0 * dn4at2z_dq4 + 0.5 * qd[4] * t158 + t160;
+    let t161: f64 = 0.5 * qd[1] * dic2_33_dq5;
+    let t162: f64 = dn6at3z_dq5 + ddn5at3x_dq4_dq6;
+    let t163: f64 = 0.5 * qd[5] * t162;
+    let cm25: f64 = 0.5 * qd[0] * t150 + t161 + 0.5 * qd[2] * t156 + 0.5 * qd[3] * t158
+        + 0.5 * qd[4] * 2.0 * dn5at2z_dq5 + t163;
+    let t164: f64 = 0.5 * qd[1] * dir4_33_dq6;
+    let t165: f64 = 0.5 * qd[2] * dir4_33_dq6;
+    let t166: f64 = 0.5 * qd[3] * t159;
+    let t167: f64 = 0.5 * qd[4] * t162;
+    let cm26: f64 = 0.5 * qd[0] * t151 + t164 + t165 + t166 + t167;
+    let t168: f64 = n3at1x - dn2at1z_dq3;
+    let t169: f64 = dn3at1z_dq4 - dn4at1z_dq3;
+    let t170: f64 = dn3at1z_dq5 - dn5at1z_dq3;
+    let t171: f64 = dn2at1z_dq6 - dn6at1z_dq3;
+    let cm31: f64 = 0.5 * qd[1] * t168 - t138 + 0.5 * qd[3] * t169 + 0.5 * qd[4] * t170
+        + 0.5 * qd[5] * t171;
+    let t172: f64 = dn3at2z_dq4 - dn4at2z_dq3;
+    let t173: f64 = dn3at2z_dq5 - dn5at2z_dq3;
+    let cm32: f64 = t153 + 0.5 * qd[0] * t168 - t154 + 0.5 * qd[3] * t172
+        + 0.5 * qd[4] * t173;
+    let cm33: f64 = t153 + 0.5 * qd[3] * dic3_33_dq4 + 0.5 * qd[4] * dic3_33_dq5;
+    let t174: f64 = 0.5 * qd[2] * dic3_33_dq4;
+    let t175: f64 = dn5at3z_dq4 + dn4at3z_dq5;
+    let cm34: f64 = t160 + 0.5 * qd[0] * t169 + 0.5 * qd[1] * t172 + t174
+        + 0.5 * qd[3] * 2.0 * dn4at3z_dq4 + 0.5 * qd[4] * t175;
+    let t176: f64 = 0.5 * qd[2] * dic3_33_dq5;
+    let cm35: f64 = t163 + 0.5 * qd[0] * t170 + 0.5 * qd[1] * t173 + t176
+        + 0.5 * qd[3] * t175 + 0.5 * qd[4] * 2.0 * dn5at3z_dq5;
+    let cm36: f64 = t164 + t165 + t166 + t167 + 0.5 * qd[0] * t171;
+    let t177: f64 = dn4at1z_dq2 - dn2at1z_dq4;
+    let t178: f64 = dn4at1z_dq3 - dn3at1z_dq4;
+    let t179: f64 = dn4at1z_dq5 - dn5at1z_dq4;
+    let t180: f64 = dn4at1z_dq6 - dn6at1z_dq4;
+    let cm41: f64 = 0.5 * qd[1] * t177 - t142 + 0.5 * qd[2] * t178 + 0.5 * qd[4] * t179
+        + 0.5 * qd[5] * t180;
+    let t181: f64 = dn4at2z_dq3 - dn3at2z_dq4;
+    let t182: f64 = dn4at2z_dq5 - dn5at2z_dq4;
+    let t183: f64 = dn4at3z_dq6 - dn6at3z_dq4;
+    let t184: f64 = 0.5 * qd[5] * t183;
+    let cm42: f64 = 0.5 * qd[0] * t177 - t157 + 0.5 * qd[2] * t181 + 0.5 * qd[4] * t182
+        + t184;
+    let t185: f64 = dn4at3z_dq5 - dn5at3z_dq4;
+    let cm43: f64 = t184 + 0.5 * qd[0] * t178 + 0.5 * qd[1] * t181 - t174
+        + 0.5 * qd[4] * t185;
+    let cm44: f64 = 0.5 * qd[4] * dir5_33_dq5 + 0.5 * qd[5] * dir5_33_dq6;
+    let t186: f64 = 0.5 * qd[3] * dir5_33_dq5;
+    let t187: f64 = 0.5 * qd[5] * t94;
+    let cm45: f64 = 0.5 * qd[0] * t179 + 0.5 * qd[1] * t182 + 0.5 * qd[2] * t185 + t186
+        + 0.5 * qd[4] * 2.0 * n5at4x - t187;
+    let t188: f64 = 0.5 * qd[3] * dir5_33_dq6;
+    let t189: f64 = -0.5 * qd[4] * t94;
+    let cm46: f64 = 0.5 * qd[0] * t180 + 0.5 * qd[1] * t183 + 0.5 * qd[2] * t183 + t188
+        + t189;
+    let t190: f64 = dn5at1z_dq2 - dn2at1z_dq5;
+    let t191: f64 = dn5at1z_dq3 - dn3at1z_dq5;
+    let t192: f64 = dn5at1z_dq4 - dn4at1z_dq5;
+    let t193: f64 = dn5at1z_dq6 - dn6at1z_dq5;
+    let cm51: f64 = 0.5 * qd[1] * t190 - t145 + 0.5 * qd[2] * t191 + 0.5 * qd[3] * t192
+        + 0.5 * qd[5] * t193;
+    let t194: f64 = dn5at2z_dq3 - dn3at2z_dq5;
+    let t195: f64 = dn5at2z_dq4 - dn4at2z_dq5;
+    let t196: f64 = ddn5at3x_dq4_dq6 - dn6at3z_dq5;
+    let t197: f64 = 0.5 * qd[5] * t196;
+    let cm52: f64 = 0.5 * qd[0] * t190 - t161 + 0.5 * qd[2] * t194 + 0.5 * qd[3] * t195
+        + t197;
+    let t198: f64 = dn5at3z_dq4 - dn4at3z_dq5;
+    let cm53: f64 = t197 + 0.5 * qd[0] * t191 + 0.5 * qd[1] * t194 - t176
+        + 0.5 * qd[3] * t198;
+    let cm54: f64 = t187 + 0.5 * qd[0] * t192 + 0.5 * qd[1] * t195 + 0.5 * qd[2] * t198
+        - t186;
+    let cm55: f64 = 0.5 * qd[5] * dir6_11_dq6;
+    let t199: f64 = 0.5 * qd[3] * t94;
+    let t200: f64 = 0.5 * qd[4] * dir6_11_dq6;
+    let cm56: f64 = 0.5 * qd[0] * t193 + 0.5 * qd[1] * t196 + 0.5 * qd[2] * t196 + t199
+        + t200;
+    let t201: f64 = n6at1x - dn2at1z_dq6;
+    let t202: f64 = dn6at1z_dq3 - dn2at1z_dq6;
+    let t203: f64 = dn6at1z_dq4 - dn4at1z_dq6;
+    let t204: f64 = dn6at1z_dq5 - dn5at1z_dq6;
+    let cm61: f64 = 0.5 * qd[1] * t201 - t147 + 0.5 * qd[2] * t202 + 0.5 * qd[3] * t203
+        + 0.5 * qd[4] * t204;
+    let t205: f64 = dn6at3z_dq4 - dn4at3z_dq6;
+    let t206: f64 = 0.5 * qd[3] * t205;
+    let t207: f64 = dn6at3z_dq5 - ddn5at3x_dq4_dq6;
+    let t208: f64 = 0.5 * qd[4] * t207;
+    let cm62: f64 = 0.5 * qd[0] * t201 - t164 - t165 + t206 + t208;
+    let cm63: f64 = t206 - t164 - t165 + t208 + 0.5 * qd[0] * t202;
+    let cm64: f64 = t189 + 0.5 * qd[0] * t203 + 0.5 * qd[1] * t205 + 0.5 * qd[2] * t205
+        - t188;
+    let cm65: f64 = 0.5 * qd[0] * t204 + 0.5 * qd[1] * t207 + 0.5 * qd[2] * t207 - t199
+        - t200;
     [
         [cm11, cm12, cm13, cm14, cm15, cm16],
         [cm21, cm22, cm23, cm24, cm25, cm26],
@@ -1006,7 +1151,7 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
 
 /// The Coriolis and centrifugal torques `C(q, q̇) q̇`: N·m (N for prismatic joints).
 ///
-/// Computed in the unrolled Newton–Euler (236 mul, 173 add, 0 div, 5 trig).
+/// Computed in the unrolled Newton–Euler (231 mul, 162 add, 0 div, 5 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -1031,124 +1176,140 @@ pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
     let t3: f64 = w2y * w2y;
     let t4: f64 = qd[1] * qd[1];
     let t5: f64 = t3 + t4;
-    let t6: f64 = w2x * w2y;
-    let t7: f64 = 0.4318 * t5;
-    let a2y: f64 = 0.4318 * t6;
-    let a2z: f64 = 0.8636 * t1;
+    let u2_12: f64 = w2x * w2y;
+    let t6: f64 = 0.4318 * t5;
+    let t7: f64 = 0.4318 * u2_12;
+    let a3z: f64 = 0.8636 * t1;
     let w3x: f64 = c3 * w2x + s3 * w2y;
-    let w3z: f64 = c3 * w2y - s3 * w2x;
-    let t8: f64 = qd[1] + qd[2];
-    let dw3x: f64 = c3 * dw2x - s3 * t1 + qd[2] * w3z;
-    let dw3z: f64 = -s3 * dw2x - c3 * t1 - qd[2] * w3x;
-    let t9: f64 = w3x * w3x;
+    let w3y: f64 = c3 * w2y - s3 * w2x;
+    let a3x: f64 = s3 * t7 - c3 * t6;
+    let a3y: f64 = s3 * t6 + c3 * t7;
+    let w3z: f64 = qd[1] + qd[2];
+    let dw3x: f64 = c3 * dw2x - s3 * t1 + qd[2] * w3y;
+    let dw3y: f64 = -s3 * dw2x - c3 * t1 - qd[2] * w3x;
+    let t8: f64 = w3x * w3x;
+    let t9: f64 = w3y * w3y;
     let t10: f64 = w3z * w3z;
-    let t11: f64 = t8 * t8;
-    let t12: f64 = w3x * w3z;
-    let t13: f64 = w3x * t8;
-    let t14: f64 = w3z * t8;
-    let t15: f64 = t9 + t10;
-    let t16: f64 = 0.0203 * (t10 + t11);
-    let a3x: f64 = s3 * a2y - c3 * t7 - t16 + 0.15005 * (dw3z + t13);
-    let t17: f64 = 0.0203 * t12;
-    let a3z: f64 = s3 * t7 + c3 * a2y + t17 + 0.15005 * (t14 - dw3x);
-    let a3y: f64 = -(a2z + 0.0203 * (t13 - dw3z) - 0.15005 * t15);
-    let w4x: f64 = c4 * w3x - s4 * t8;
-    let w4z: f64 = s4 * w3x + c4 * t8;
-    let w4y: f64 = qd[3] + w3z;
-    let dw4x: f64 = c4 * dw3x - qd[3] * w4z;
-    let dw5y: f64 = -s4 * dw3x - qd[3] * w4x;
-    let t18: f64 = dw5y + w4x * w4y;
-    let t19: f64 = -w4z * w4y;
-    let t20: f64 = w4x * w4x + w4z * w4z;
-    let a4x: f64 = c4 * a3x + s4 * a3y + 0.4318 * t18;
-    let a5y: f64 = c4 * a3y - s4 * a3x + 0.4318 * (t19 - dw4x);
-    let a4y: f64 = a3z - 0.4318 * t20;
-    let w5x: f64 = c5 * w4x + s5 * w4y;
-    let w5z: f64 = c5 * w4y - s5 * w4x;
-    let t21: f64 = qd[4] + w4z;
-    let dw5x: f64 = c5 * dw4x + s5 * dw3z + qd[4] * w5z;
-    let dw5z: f64 = c5 * dw3z - s5 * dw4x - qd[4] * w5x;
-    let a5x: f64 = c5 * a4x + s5 * a4y;
-    let a5z: f64 = c5 * a4y - s5 * a4x;
-    let w6x: f64 = c6 * w5x - s6 * t21;
-    let w6y: f64 = -s6 * w5x - c6 * t21;
-    let w6z: f64 = qd[5] + w5z;
-    let dw6x: f64 = c6 * dw5x + s6 * dw5y + qd[5] * w6y;
-    let dw6y: f64 = c6 * dw5y - s6 * dw5x - qd[5] * w6x;
-    let a6x: f64 = c6 * a5x + s6 * a5y;
-    let a6y: f64 = c6 * a5y - s6 * a5x;
-    let t22: f64 = a6x + 0.032 * (dw6y + w6x * w6z);
-    let t23: f64 = a6y + 0.032 * (w6y * w6z - dw6x);
-    let f6x: f64 = 0.09 * t22;
-    let f6y: f64 = 0.09 * t23;
-    let f6z: f64 = 0.09 * (a5z - 0.032 * (w6x * w6x + w6y * w6y));
-    let t24: f64 = 0.00015 * w6x;
-    let t25: f64 = 0.00015 * w6y;
-    let t26: f64 = 0.00004 * w6z;
-    let n6z: f64 = 0.00004 * dw5z + w6x * t25 - w6y * t24;
-    let n6x: f64 = 0.00015 * dw6x + w6y * t26 - w6z * t25
-        - 0.002_879_999_999_999_999_7 * t23;
-    let n6y: f64 = 0.00015 * dw6y + w6z * t24 - w6x * t26
-        + 0.002_879_999_999_999_999_7 * t22;
-    let t27: f64 = 0.0003 * w5x;
-    let t28: f64 = 0.0004 * t21;
-    let t29: f64 = 0.0003 * w5z;
+    let u3_12: f64 = w3x * w3y;
+    let t11: f64 = w3x * w3z;
+    let u3_13: f64 = dw3y + t11;
+    let t12: f64 = w3y * w3z;
+    let u3_23: f64 = t12 - dw3x;
+    let u3_31: f64 = t11 - dw3y;
+    let u3_32: f64 = dw3x + t12;
+    let t13: f64 = t8 + t9;
+    let t14: f64 = a3x - 0.0203 * (t9 + t10) + 0.15005 * u3_13;
+    let a4z: f64 = a3y + 0.0203 * u3_12 + 0.15005 * u3_23;
+    let t15: f64 = a3z + 0.0203 * u3_31 - 0.15005 * t13;
+    let w4x: f64 = c4 * w3x - s4 * w3z;
+    let w4y: f64 = -s4 * w3x - c4 * w3z;
+    let a4x: f64 = c4 * t14 - s4 * t15;
+    let a4y: f64 = -s4 * t14 - c4 * t15;
+    let w4z: f64 = qd[3] + w3y;
+    let dw4x: f64 = c4 * dw3x + qd[3] * w4y;
+    let dw4y: f64 = -s4 * dw3x - qd[3] * w4x;
+    let u4_13: f64 = dw4y + w4x * w4z;
+    let u4_23: f64 = w4y * w4z - dw4x;
+    let t16: f64 = w4x * w4x + w4y * w4y;
+    let t17: f64 = a4x + 0.4318 * u4_13;
+    let t18: f64 = a4y + 0.4318 * u4_23;
+    let t19: f64 = a4z - 0.4318 * t16;
+    let w5x: f64 = c5 * w4x + s5 * w4z;
+    let w5y: f64 = c5 * w4z - s5 * w4x;
+    let a5x: f64 = c5 * t17 + s5 * t19;
+    let a5y: f64 = c5 * t19 - s5 * t17;
+    let w5z: f64 = qd[4] - w4y;
+    let dw5x: f64 = c5 * dw4x + s5 * dw3y + qd[4] * w5y;
+    let dw5y: f64 = c5 * dw3y - s5 * dw4x - qd[4] * w5x;
+    let w6x: f64 = c6 * w5x - s6 * w5z;
+    let w6y: f64 = -s6 * w5x - c6 * w5z;
+    let a6x: f64 = c6 * a5x + s6 * t18;
+    let a6y: f64 = c6 * t18 - s6 * a5x;
+    let w6z: f64 = qd[5] + w5y;
+    let dw6x: f64 = c6 * dw5x + s6 * dw4y + qd[5] * w6y;
+    let dw6y: f64 = c6 * dw4y - s6 * dw5x - qd[5] * w6x;
+    let u6_13: f64 = dw6y + w6x * w6z;
+    let u6_23: f64 = w6y * w6z - dw6x;
+    let ac6x: f64 = a6x + 0.032 * u6_13;
+    let ac6y: f64 = a6y + 0.032 * u6_23;
+    let ac6z: f64 = a5y - 0.032 * (w6x * w6x + w6y * w6y);
+    let f6x: f64 = 0.09 * ac6x;
+    let f6y: f64 = 0.09 * ac6y;
+    let f6z: f64 = 0.09 * ac6z;
+    let idw6x: f64 = 0.00015 * dw6x;
+    let idw6y: f64 = 0.00015 * dw6y;
+    let idw6z: f64 = 0.00004 * dw5y;
+    let iw6x: f64 = 0.00015 * w6x;
+    let iw6y: f64 = 0.00015 * w6y;
+    let iw6z: f64 = 0.00004 * w6z;
+    let n6z: f64 = idw6z + w6x * iw6y - w6y * iw6x;
+    let n6x: f64 = idw6x + w6y * iw6z - w6z * iw6y - 0.002_879_999_999_999_999_7 * ac6y;
+    let n6y: f64 = idw6y + w6z * iw6x - w6x * iw6z + 0.002_879_999_999_999_999_7 * ac6x;
+    let idw5x: f64 = 0.0003 * dw5x;
+    let idw5y: f64 = 0.0003 * dw5y;
+    let idw5z: f64 = -0.0004 * dw4y;
+    let iw5x: f64 = 0.0003 * w5x;
+    let iw5y: f64 = 0.0003 * w5y;
+    let iw5z: f64 = 0.0004 * w5z;
     let f5x: f64 = c6 * f6x - s6 * f6y + 0.34 * a5x;
-    let f5y: f64 = s6 * f6x + c6 * f6y + 0.34 * a5y;
-    let f5z: f64 = f6z + 0.34 * a5z;
-    let n5x: f64 = c6 * n6x - s6 * n6y + 0.0003 * dw5x + w5z * t28 - t21 * t29;
-    let n5y: f64 = s6 * n6x + c6 * n6y + 0.0004 * dw5y + w5z * t27 - w5x * t29;
-    let n5z: f64 = n6z + 0.0003 * dw5z + t21 * t27 - w5x * t28;
-    let t30: f64 = a4x + 0.019 * t18;
-    let t31: f64 = 0.019 * (dw4x - t19) - a5y;
-    let t32: f64 = 0.0018 * w4x;
-    let t33: f64 = 0.0013 * w4y;
-    let t34: f64 = -0.0018 * w4z;
-    let f4x: f64 = c5 * f5x - s5 * f5z + 0.82 * t30;
-    let f4y: f64 = s5 * f5x + c5 * f5z + 0.82 * (a4y - 0.019 * t20);
-    let f4z: f64 = 0.82 * t31 - f5y;
-    let n4x: f64 = c5 * n5x - s5 * n5z + 0.0018 * dw4x - w4y * t34 - w4z * t33
-        + 0.015_579_999_999_999_998 * t31;
-    let n4y: f64 = s5 * n5x + c5 * n5z + 0.0013 * dw3z + w4z * t32 + w4x * t34;
-    let n4z: f64 = w4x * t33 - w4y * t32 - 0.0018 * dw5y
-        - 0.015_579_999_999_999_998 * t30 - n5y;
-    let t35: f64 = n4x + 0.4318 * f4z;
-    let t36: f64 = 0.4318 * f4x - n4z;
-    let t37: f64 = t16 + a3x - 0.0141 * (-dw3z - t13) + 0.07 * t12;
-    let t38: f64 = a3y + 0.0141 * t15 - 0.0203 * (dw3z - t13) + 0.07 * (-dw3x - t14);
-    let t39: f64 = a3z - t17 - 0.0141 * (dw3x - t14) - 0.07 * (t9 + t11);
-    let t40: f64 = 0.066 * w3x;
-    let t41: f64 = 0.086 * t8;
-    let t42: f64 = 0.0125 * w3z;
-    let f3x: f64 = c4 * f4x + s4 * f4z + 4.8 * t37;
-    let f3y: f64 = s4 * f4x - c4 * f4z + 4.8 * t38;
-    let f3z: f64 = f4y + 4.8 * t39;
-    let n3x: f64 = c4 * t35 - s4 * t36 + 0.066 * dw3x + w3z * t41 - t8 * t42
-        - 0.067_679_999_999_999_99 * t39 - 0.336 * t38;
-    let n3y: f64 = s4 * t35 + c4 * t36 + w3z * t40 - w3x * t42 + 0.336 * t37
-        + 0.097_439_999_999_999_98 * t39;
-    let n3z: f64 = n4y + 0.0125 * dw3z + t8 * t40 - w3x * t41
-        + 0.067_679_999_999_999_99 * t37 - 0.097_439_999_999_999_98 * t38;
-    let t43: f64 = n3x - 0.15005 * f3z;
-    let t44: f64 = n3z + 0.15005 * f3x + 0.0203 * f3y;
-    let cqd3: f64 = 0.0203 * f3z - n3y;
-    let t45: f64 = 0.006 * t6 - 0.068 * t5;
-    let t46: f64 = 0.068 * t6 - 0.006 * (t2 + t4);
-    let t47: f64 = 0.012 * dw2x - 0.2275 * (t2 + t3) + 0.136 * t1;
-    let t48: f64 = 0.13 * w2x;
-    let t49: f64 = 0.524 * w2y;
-    let t50: f64 = 0.539 * qd[1];
-    let f2y: f64 = s3 * f3x + c3 * f3z + 17.4 * t46;
-    let f2z: f64 = 17.4 * t47 - f3y;
-    let n2x: f64 = c3 * t43 - s3 * t44 + 0.13 * dw2x + w2y * t50 - qd[1] * t49
-        + 0.104_399_999_999_999_99 * t47 - 3.9585 * t46;
-    let n2y: f64 = s3 * t43 + c3 * t44 + qd[1] * t48 - w2x * t50 - 0.524 * t1
-        + 3.9585 * t45 + 6.33012 * t47;
-    let n2z: f64 = cqd3 + w2x * t49 - w2y * t48 - 6.33012 * t46
-        - 0.104_399_999_999_999_99 * t45;
-    let n1z: f64 = n2z + 0.4318 * f2y;
-    let n1y: f64 = s2 * n2x + c2 * (n2y - 0.4318 * f2z);
-    [n1y, n1z, cqd3, n4y, -n5y, n6z]
+    let f5y: f64 = f6z + 0.34 * a5y;
+    let f5z: f64 = -(s6 * f6x + c6 * f6y) - 0.34 * t18;
+    let n5x: f64 = c6 * n6x - s6 * n6y + idw5x + w5y * iw5z - w5z * iw5y;
+    let n5y: f64 = n6z + idw5y + w5z * iw5x - w5x * iw5z;
+    let n5z: f64 = w5x * iw5y - w5y * iw5x + idw5z - (s6 * n6x + c6 * n6y);
+    let t20: f64 = c5 * f5x - s5 * f5y;
+    let ac4x: f64 = a4x + 0.450_800_000_000_000_03 * u4_13;
+    let ac4y: f64 = a4y + 0.450_800_000_000_000_03 * u4_23;
+    let ac4z: f64 = a4z - 0.450_800_000_000_000_03 * t16;
+    let idw4x: f64 = 0.0018 * dw4x;
+    let idw4y: f64 = 0.0018 * dw4y;
+    let idw4z: f64 = 0.0013 * dw3y;
+    let iw4x: f64 = 0.0018 * w4x;
+    let iw4y: f64 = 0.0018 * w4y;
+    let iw4z: f64 = 0.0013 * w4z;
+    let f4x: f64 = t20 + 0.82 * ac4x;
+    let f4y: f64 = 0.82 * ac4y - f5z;
+    let f4z: f64 = s5 * f5x + c5 * f5y + 0.82 * ac4z;
+    let n4x: f64 = c5 * n5x - s5 * n5y + 0.4318 * f5z + idw4x + w4y * iw4z - w4z * iw4y
+        - 0.369_656 * ac4y;
+    let n4y: f64 = 0.4318 * t20 - n5z + idw4y + w4z * iw4x - w4x * iw4z
+        + 0.369_656 * ac4x;
+    let n4z: f64 = s5 * n5x + c5 * n5y + idw4z + w4x * iw4y - w4y * iw4x;
+    let t21: f64 = c4 * f4x - s4 * f4y;
+    let t22: f64 = s4 * f4x + c4 * f4y;
+    let ac3x: f64 = a3x + 0.07 * u3_12 + 0.16415 * u3_13;
+    let ac3y: f64 = a3y - 0.07 * (t8 + t10) + 0.16415 * u3_23;
+    let ac3z: f64 = a3z + 0.07 * u3_32 - 0.16415 * t13;
+    let idw3x: f64 = 0.066 * dw3x;
+    let idw3y: f64 = 0.0125 * dw3y;
+    let iw3x: f64 = 0.066 * w3x;
+    let iw3y: f64 = 0.0125 * w3y;
+    let iw3z: f64 = 0.086 * w3z;
+    let f3x: f64 = t21 + 4.8 * ac3x;
+    let f3y: f64 = f4z + 4.8 * ac3y;
+    let f3z: f64 = 4.8 * ac3z - t22;
+    let n3x: f64 = c4 * n4x - s4 * n4y - 0.15005 * f4z + idw3x + w3y * iw3z - w3z * iw3y
+        + 0.336 * ac3z - 0.78792 * ac3y;
+    let n3y: f64 = n4z + 0.15005 * t21 + 0.0203 * t22 + idw3y + w3z * iw3x - w3x * iw3z
+        + 0.78792 * ac3x;
+    let n3z: f64 = 0.0203 * f4z - (s4 * n4x + c4 * n4y) + w3x * iw3y - w3y * iw3x
+        - 0.336 * ac3x;
+    let ac2x: f64 = 0.006 * u2_12 - 0.068 * t5;
+    let ac2y: f64 = 0.068 * u2_12 - 0.006 * (t2 + t4);
+    let ac2z: f64 = 0.136 * t1 + 0.012 * dw2x - 0.2275 * (t2 + t3);
+    let idw2x: f64 = 0.13 * dw2x;
+    let idw2y: f64 = -0.524 * t1;
+    let iw2x: f64 = 0.13 * w2x;
+    let iw2y: f64 = 0.524 * w2y;
+    let iw2z: f64 = 0.539 * qd[1];
+    let n2x: f64 = c3 * n3x - s3 * n3y + idw2x + w2y * iw2z - qd[1] * iw2y
+        + 0.104_399_999_999_999_99 * ac2z - 3.9585 * ac2y;
+    let n2y: f64 = s3 * n3x + c3 * n3y - 0.4318 * f3z + qd[1] * iw2x - w2x * iw2z + idw2y
+        + 3.9585 * ac2x - 1.1832 * ac2z;
+    let n2z: f64 = n3z + 0.4318 * (s3 * f3x + c3 * f3y) + w2x * iw2y - w2y * iw2x
+        + 1.1832 * ac2y - 0.104_399_999_999_999_99 * ac2x;
+    let n1z: f64 = s2 * n2x + c2 * n2y;
+    [n1z, n2z, n3z, n4z, n5z, n6z]
 }
 
 /// The gravity torques `g(q) = ∂V/∂q`: N·m (N for prismatic joints).
@@ -1157,6 +1318,10 @@ pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
+#[allow(
+    clippy::similar_names,
+    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
+)]
 pub fn gravity(q: &[f64; DOF]) -> [f64; DOF] {
     let ([s2, s3, s4, s5], [c2, c3, c4, c5]) = Real::sin_cos_array([
         q[1],
@@ -1165,18 +1330,26 @@ pub fn gravity(q: &[f64; DOF]) -> [f64; DOF] {
         q[4],
     ]);
     let t1: f64 = 0.002_879_999_999_999_999_7 * s5;
-    let t2: f64 = 0.025_374_999_999_999_998 - c4 * t1;
-    let t3: f64 = 0.002_879_999_999_999_999_7 * c5 + 0.185_674_000_000_000_03 + 0.369_656
-        + 0.336;
-    let t4: f64 = 9.81 * s2;
-    let t5: f64 = 9.81 * c2;
-    let g2: f64 = (c3 * t2 - s3 * t3 + 2.61239 + 1.1832) * t5
-        - (s3 * t2 + c3 * t3 + 0.104_399_999_999_999_99) * t4;
-    let t6: f64 = -c3 * t4 - s3 * t5;
-    let t7: f64 = s3 * t4 - c3 * t5;
-    let g3: f64 = t3 * t6 - t2 * t7;
-    let g4: f64 = -t1 * s4 * t6;
-    let g5: f64 = 0.002_879_999_999_999_999_7 * (c5 * c4 * t6 + s5 * t7);
+    let hr5z: f64 = 0.002_879_999_999_999_999_7 * c5;
+    let hc4z: f64 = hr5z + 0.185_674_000_000_000_03 + 0.369_656;
+    let hr4x: f64 = -c4 * t1;
+    let hc3x: f64 = 0.025_374_999_999_999_998 + hr4x;
+    let hc3y: f64 = hc4z + 0.336;
+    let hr3x: f64 = c3 * hc3x - s3 * hc3y;
+    let hr3y: f64 = s3 * hc3x + c3 * hc3y;
+    let hc2x: f64 = hr3x + 2.61239 + 1.1832;
+    let hc2y: f64 = hr3y + 0.104_399_999_999_999_99;
+    let t2: f64 = 9.81 * s2;
+    let t3: f64 = 9.81 * c2;
+    let g2: f64 = hc2x * t3 - hc2y * t2;
+    let g3x: f64 = -c3 * t2 - s3 * t3;
+    let g3y: f64 = s3 * t2 - c3 * t3;
+    let g3: f64 = hc3y * g3x - hc3x * g3y;
+    let g4x: f64 = c4 * g3x;
+    let g5z: f64 = s4 * g3x;
+    let g4: f64 = -t1 * g5z;
+    let g5x: f64 = c5 * g4x + s5 * g3y;
+    let g5: f64 = 0.002_879_999_999_999_999_7 * g5x;
     [0.0, g2, g3, g4, g5, 0.0]
 }
 
@@ -1184,7 +1357,7 @@ pub fn gravity(q: &[f64; DOF]) -> [f64; DOF] {
 ///
 /// Friction is `viscous · q̇ + coulomb · sign(q̇)` per joint, with `sign(0) = 0`.
 ///
-/// Computed in the unrolled Newton–Euler (265 mul, 216 add, 0 div, 5 trig).
+/// Computed in the unrolled Newton–Euler (260 mul, 205 add, 0 div, 5 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -1207,6 +1380,8 @@ pub fn inverse_dynamics(
     ]);
     let w2x: f64 = s2 * qd[0];
     let w2y: f64 = c2 * qd[0];
+    let a2x: f64 = 9.81 * s2;
+    let a2y: f64 = 9.81 * c2;
     let t1: f64 = qd[1] * w2y;
     let t2: f64 = qd[1] * w2x;
     let dw2x: f64 = s2 * qdd[0] + t1;
@@ -1216,139 +1391,164 @@ pub fn inverse_dynamics(
     let t5: f64 = qd[1] * qd[1];
     let t6: f64 = t4 + t5;
     let t7: f64 = w2x * w2y;
-    let t8: f64 = qdd[1] + t7;
-    let t9: f64 = t2 - dw2y;
-    let a2x: f64 = 9.81 * s2 - 0.4318 * t6;
-    let a2y: f64 = 9.81 * c2 + 0.4318 * t8;
-    let a2z: f64 = 0.4318 * t9;
+    let u2_12: f64 = t7 - qdd[1];
+    let u2_13: f64 = t2 + dw2y;
+    let u2_21: f64 = qdd[1] + t7;
+    let u2_23: f64 = t1 - dw2x;
+    let u2_31: f64 = t2 - dw2y;
+    let u2_32: f64 = t1 + dw2x;
+    let t8: f64 = a2x - 0.4318 * t6;
+    let t9: f64 = a2y + 0.4318 * u2_21;
+    let a3z: f64 = 0.4318 * u2_31;
     let w3x: f64 = c3 * w2x + s3 * w2y;
-    let w3z: f64 = c3 * w2y - s3 * w2x;
-    let t10: f64 = qd[1] + qd[2];
-    let dw3x: f64 = c3 * dw2x + s3 * dw2y + qd[2] * w3z;
-    let dw3z: f64 = c3 * dw2y - s3 * dw2x - qd[2] * w3x;
-    let dw3y: f64 = -(qdd[1] + qdd[2]);
-    let t11: f64 = w3x * w3x;
+    let w3y: f64 = c3 * w2y - s3 * w2x;
+    let a3x: f64 = c3 * t8 + s3 * t9;
+    let a3y: f64 = c3 * t9 - s3 * t8;
+    let w3z: f64 = qd[1] + qd[2];
+    let dw3x: f64 = c3 * dw2x + s3 * dw2y + qd[2] * w3y;
+    let dw3y: f64 = c3 * dw2y - s3 * dw2x - qd[2] * w3x;
+    let dw3z: f64 = qdd[1] + qdd[2];
+    let t10: f64 = w3x * w3x;
+    let t11: f64 = w3y * w3y;
     let t12: f64 = w3z * w3z;
-    let t13: f64 = t10 * t10;
+    let t13: f64 = w3x * w3y;
+    let u3_12: f64 = t13 - dw3z;
     let t14: f64 = w3x * w3z;
-    let t15: f64 = w3x * t10;
-    let t16: f64 = w3z * t10;
-    let t17: f64 = t11 + t12;
-    let t18: f64 = 0.0203 * (t12 + t13);
-    let a3x: f64 = c3 * a2x + s3 * a2y - t18 + 0.15005 * (dw3z + t15);
-    let t19: f64 = 0.0203 * (t14 - dw3y);
-    let a3z: f64 = c3 * a2y - s3 * a2x + t19 + 0.15005 * (t16 - dw3x);
-    let a3y: f64 = -(a2z + 0.0203 * (t15 - dw3z) - 0.15005 * t17);
-    let w4x: f64 = c4 * w3x - s4 * t10;
-    let w4z: f64 = s4 * w3x + c4 * t10;
-    let w4y: f64 = qd[3] + w3z;
-    let dw4x: f64 = c4 * dw3x + s4 * dw3y - qd[3] * w4z;
-    let dw4z: f64 = -(c4 * dw3y - s4 * dw3x - qd[3] * w4x);
-    let dw4y: f64 = qdd[3] + dw3z;
-    let t20: f64 = w4x * w4y - dw4z;
-    let t21: f64 = -w4z * w4y;
-    let t22: f64 = w4x * w4x + w4z * w4z;
-    let a4x: f64 = c4 * a3x + s4 * a3y + 0.4318 * t20;
-    let a5y: f64 = c4 * a3y - s4 * a3x + 0.4318 * (t21 - dw4x);
-    let a4y: f64 = a3z - 0.4318 * t22;
-    let w5x: f64 = c5 * w4x + s5 * w4y;
-    let w5z: f64 = c5 * w4y - s5 * w4x;
-    let t23: f64 = qd[4] + w4z;
-    let dw5x: f64 = c5 * dw4x + s5 * dw4y + qd[4] * w5z;
-    let dw5z: f64 = c5 * dw4y - s5 * dw4x - qd[4] * w5x;
-    let t24: f64 = qdd[4] + dw4z;
-    let a5x: f64 = c5 * a4x + s5 * a4y;
-    let a5z: f64 = c5 * a4y - s5 * a4x;
-    let w6x: f64 = c6 * w5x - s6 * t23;
-    let w6y: f64 = -s6 * w5x - c6 * t23;
-    let w6z: f64 = qd[5] + w5z;
-    let dw6x: f64 = c6 * dw5x - s6 * t24 + qd[5] * w6y;
-    let dw6y: f64 = -s6 * dw5x - c6 * t24 - qd[5] * w6x;
-    let dw6z: f64 = qdd[5] + dw5z;
-    let a6x: f64 = c6 * a5x + s6 * a5y;
-    let a6y: f64 = c6 * a5y - s6 * a5x;
-    let t25: f64 = a6x + 0.032 * (dw6y + w6x * w6z);
-    let t26: f64 = a6y + 0.032 * (w6y * w6z - dw6x);
-    let f6x: f64 = 0.09 * t25;
-    let f6y: f64 = 0.09 * t26;
-    let f6z: f64 = 0.09 * (a5z - 0.032 * (w6x * w6x + w6y * w6y));
-    let t27: f64 = 0.00015 * w6x;
-    let t28: f64 = 0.00015 * w6y;
-    let t29: f64 = 0.00004 * w6z;
-    let n6z: f64 = 0.00004 * dw6z + w6x * t28 - w6y * t27;
-    let n6x: f64 = 0.00015 * dw6x + w6y * t29 - w6z * t28
-        - 0.002_879_999_999_999_999_7 * t26;
-    let n6y: f64 = 0.00015 * dw6y + w6z * t27 - w6x * t29
-        + 0.002_879_999_999_999_999_7 * t25;
-    let t30: f64 = 0.0003 * w5x;
-    let t31: f64 = 0.0004 * t23;
-    let t32: f64 = 0.0003 * w5z;
+    let u3_13: f64 = dw3y + t14;
+    let u3_21: f64 = dw3z + t13;
+    let t15: f64 = w3y * w3z;
+    let u3_23: f64 = t15 - dw3x;
+    let u3_31: f64 = t14 - dw3y;
+    let u3_32: f64 = dw3x + t15;
+    let t16: f64 = t10 + t11;
+    let t17: f64 = a3x - 0.0203 * (t11 + t12) + 0.15005 * u3_13;
+    let a4z: f64 = a3y + 0.0203 * u3_21 + 0.15005 * u3_23;
+    let t18: f64 = a3z + 0.0203 * u3_31 - 0.15005 * t16;
+    let w4x: f64 = c4 * w3x - s4 * w3z;
+    let w4y: f64 = -s4 * w3x - c4 * w3z;
+    let a4x: f64 = c4 * t17 - s4 * t18;
+    let a4y: f64 = -s4 * t17 - c4 * t18;
+    let w4z: f64 = qd[3] + w3y;
+    let dw4x: f64 = c4 * dw3x - s4 * dw3z + qd[3] * w4y;
+    let dw4y: f64 = -s4 * dw3x - c4 * dw3z - qd[3] * w4x;
+    let dw4z: f64 = qdd[3] + dw3y;
+    let u4_13: f64 = dw4y + w4x * w4z;
+    let u4_23: f64 = w4y * w4z - dw4x;
+    let t19: f64 = w4x * w4x + w4y * w4y;
+    let t20: f64 = a4x + 0.4318 * u4_13;
+    let t21: f64 = a4y + 0.4318 * u4_23;
+    let t22: f64 = a4z - 0.4318 * t19;
+    let w5x: f64 = c5 * w4x + s5 * w4z;
+    let w5y: f64 = c5 * w4z - s5 * w4x;
+    let a5x: f64 = c5 * t20 + s5 * t22;
+    let a5y: f64 = c5 * t22 - s5 * t20;
+    let w5z: f64 = qd[4] - w4y;
+    let dw5x: f64 = c5 * dw4x + s5 * dw4z + qd[4] * w5y;
+    let dw5y: f64 = c5 * dw4z - s5 * dw4x - qd[4] * w5x;
+    let dw5z: f64 = qdd[4] - dw4y;
+    let w6x: f64 = c6 * w5x - s6 * w5z;
+    let w6y: f64 = -s6 * w5x - c6 * w5z;
+    let a6x: f64 = c6 * a5x + s6 * t21;
+    let a6y: f64 = c6 * t21 - s6 * a5x;
+    let w6z: f64 = qd[5] + w5y;
+    let dw6x: f64 = c6 * dw5x - s6 * dw5z + qd[5] * w6y;
+    let dw6y: f64 = -s6 * dw5x - c6 * dw5z - qd[5] * w6x;
+    let dw6z: f64 = qdd[5] + dw5y;
+    let u6_13: f64 = dw6y + w6x * w6z;
+    let u6_23: f64 = w6y * w6z - dw6x;
+    let ac6x: f64 = a6x + 0.032 * u6_13;
+    let ac6y: f64 = a6y + 0.032 * u6_23;
+    let ac6z: f64 = a5y - 0.032 * (w6x * w6x + w6y * w6y);
+    let f6x: f64 = 0.09 * ac6x;
+    let f6y: f64 = 0.09 * ac6y;
+    let f6z: f64 = 0.09 * ac6z;
+    let idw6x: f64 = 0.00015 * dw6x;
+    let idw6y: f64 = 0.00015 * dw6y;
+    let idw6z: f64 = 0.00004 * dw6z;
+    let iw6x: f64 = 0.00015 * w6x;
+    let iw6y: f64 = 0.00015 * w6y;
+    let iw6z: f64 = 0.00004 * w6z;
+    let n6z: f64 = idw6z + w6x * iw6y - w6y * iw6x;
+    let n6x: f64 = idw6x + w6y * iw6z - w6z * iw6y - 0.002_879_999_999_999_999_7 * ac6y;
+    let n6y: f64 = idw6y + w6z * iw6x - w6x * iw6z + 0.002_879_999_999_999_999_7 * ac6x;
+    let idw5x: f64 = 0.0003 * dw5x;
+    let idw5y: f64 = 0.0003 * dw5y;
+    let idw5z: f64 = 0.0004 * dw5z;
+    let iw5x: f64 = 0.0003 * w5x;
+    let iw5y: f64 = 0.0003 * w5y;
+    let iw5z: f64 = 0.0004 * w5z;
     let f5x: f64 = c6 * f6x - s6 * f6y + 0.34 * a5x;
-    let f5y: f64 = s6 * f6x + c6 * f6y + 0.34 * a5y;
-    let f5z: f64 = f6z + 0.34 * a5z;
-    let n5x: f64 = c6 * n6x - s6 * n6y + 0.0003 * dw5x + w5z * t31 - t23 * t32;
-    let n5y: f64 = s6 * n6x + c6 * n6y + w5z * t30 - w5x * t32 - 0.0004 * t24;
-    let n5z: f64 = n6z + 0.0003 * dw5z + t23 * t30 - w5x * t31;
-    let t33: f64 = a4x + 0.019 * t20;
-    let t34: f64 = 0.019 * (dw4x - t21) - a5y;
-    let t35: f64 = 0.0018 * w4x;
-    let t36: f64 = 0.0013 * w4y;
-    let t37: f64 = -0.0018 * w4z;
-    let f4x: f64 = c5 * f5x - s5 * f5z + 0.82 * t33;
-    let f4y: f64 = s5 * f5x + c5 * f5z + 0.82 * (a4y - 0.019 * t22);
-    let f4z: f64 = 0.82 * t34 - f5y;
-    let n4x: f64 = c5 * n5x - s5 * n5z + 0.0018 * dw4x - w4y * t37 - w4z * t36
-        + 0.015_579_999_999_999_998 * t34;
-    let n4y: f64 = s5 * n5x + c5 * n5z + 0.0013 * dw4y + w4z * t35 + w4x * t37;
-    let n4z: f64 = w4x * t36 - w4y * t35 + 0.0018 * dw4z
-        - 0.015_579_999_999_999_998 * t33 - n5y;
-    let t38: f64 = n4x + 0.4318 * f4z;
-    let t39: f64 = 0.4318 * f4x - n4z;
-    let t40: f64 = t18 + a3x - 0.0141 * (-dw3z - t15) + 0.07 * (dw3y + t14);
-    let t41: f64 = a3y + 0.0141 * t17 - 0.0203 * (dw3z - t15) + 0.07 * (-dw3x - t16);
-    let t42: f64 = a3z - t19 - 0.0141 * (dw3x - t16) - 0.07 * (t11 + t13);
-    let t43: f64 = 0.066 * w3x;
-    let t44: f64 = 0.086 * t10;
-    let t45: f64 = 0.0125 * w3z;
-    let f3x: f64 = c4 * f4x + s4 * f4z + 4.8 * t40;
-    let f3y: f64 = s4 * f4x - c4 * f4z + 4.8 * t41;
-    let f3z: f64 = f4y + 4.8 * t42;
-    let n3x: f64 = c4 * t38 - s4 * t39 + 0.066 * dw3x + w3z * t44 - t10 * t45
-        - 0.067_679_999_999_999_99 * t42 - 0.336 * t41;
-    let n3y: f64 = s4 * t38 + c4 * t39 + w3z * t43 - w3x * t45 + 0.086 * dw3y
-        + 0.336 * t40 + 0.097_439_999_999_999_98 * t42;
-    let n3z: f64 = n4y + 0.0125 * dw3z + t10 * t43 - w3x * t44
-        + 0.067_679_999_999_999_99 * t40 - 0.097_439_999_999_999_98 * t41;
-    let t46: f64 = n3x - 0.15005 * f3z;
-    let t47: f64 = n3z + 0.15005 * f3x + 0.0203 * f3y;
-    let t48: f64 = 0.0203 * f3z - n3y;
-    let t49: f64 = a2x + 0.3638 * t6 + 0.006 * (t7 - qdd[1]) + 0.2275 * (t2 + dw2y);
-    let t50: f64 = a2y - 0.3638 * t8 - 0.006 * (t3 + t5) + 0.2275 * (t1 - dw2x);
-    let t51: f64 = 0.006 * (t1 + dw2x) - 0.2275 * (t3 + t4) + 0.068 * t9;
-    let t52: f64 = 0.13 * w2x;
-    let t53: f64 = 0.524 * w2y;
-    let t54: f64 = 0.539 * qd[1];
-    let f2y: f64 = s3 * f3x + c3 * f3z + 17.4 * t50;
-    let f2z: f64 = 17.4 * t51 - f3y;
-    let n2x: f64 = c3 * t46 - s3 * t47 + 0.13 * dw2x + w2y * t54 - qd[1] * t53
-        + 0.104_399_999_999_999_99 * t51 - 3.9585 * t50;
-    let n2y: f64 = s3 * t46 + c3 * t47 + 0.524 * dw2y + qd[1] * t52 - w2x * t54
-        + 3.9585 * t49 + 6.33012 * t51;
-    let n2z: f64 = t48 + 0.539 * qdd[1] + w2x * t53 - w2y * t52 - 6.33012 * t50
-        - 0.104_399_999_999_999_99 * t49;
-    let n1z: f64 = n2z + 0.4318 * f2y;
-    let n1y: f64 = s2 * n2x + c2 * (n2y - 0.4318 * f2z) + 0.35 * qdd[0];
+    let f5y: f64 = f6z + 0.34 * a5y;
+    let f5z: f64 = -(s6 * f6x + c6 * f6y) - 0.34 * t21;
+    let n5x: f64 = c6 * n6x - s6 * n6y + idw5x + w5y * iw5z - w5z * iw5y;
+    let n5y: f64 = n6z + idw5y + w5z * iw5x - w5x * iw5z;
+    let n5z: f64 = idw5z + w5x * iw5y - w5y * iw5x - (s6 * n6x + c6 * n6y);
+    let t23: f64 = c5 * f5x - s5 * f5y;
+    let ac4x: f64 = a4x + 0.450_800_000_000_000_03 * u4_13;
+    let ac4y: f64 = a4y + 0.450_800_000_000_000_03 * u4_23;
+    let ac4z: f64 = a4z - 0.450_800_000_000_000_03 * t19;
+    let idw4x: f64 = 0.0018 * dw4x;
+    let idw4y: f64 = 0.0018 * dw4y;
+    let idw4z: f64 = 0.0013 * dw4z;
+    let iw4x: f64 = 0.0018 * w4x;
+    let iw4y: f64 = 0.0018 * w4y;
+    let iw4z: f64 = 0.0013 * w4z;
+    let f4x: f64 = t23 + 0.82 * ac4x;
+    let f4y: f64 = 0.82 * ac4y - f5z;
+    let f4z: f64 = s5 * f5x + c5 * f5y + 0.82 * ac4z;
+    let n4x: f64 = c5 * n5x - s5 * n5y + 0.4318 * f5z + idw4x + w4y * iw4z - w4z * iw4y
+        - 0.369_656 * ac4y;
+    let n4y: f64 = 0.4318 * t23 - n5z + idw4y + w4z * iw4x - w4x * iw4z
+        + 0.369_656 * ac4x;
+    let n4z: f64 = s5 * n5x + c5 * n5y + idw4z + w4x * iw4y - w4y * iw4x;
+    let t24: f64 = c4 * f4x - s4 * f4y;
+    let t25: f64 = s4 * f4x + c4 * f4y;
+    let ac3x: f64 = a3x + 0.07 * u3_12 + 0.16415 * u3_13;
+    let ac3y: f64 = a3y - 0.07 * (t10 + t12) + 0.16415 * u3_23;
+    let ac3z: f64 = a3z + 0.07 * u3_32 - 0.16415 * t16;
+    let idw3x: f64 = 0.066 * dw3x;
+    let idw3y: f64 = 0.0125 * dw3y;
+    let idw3z: f64 = 0.086 * dw3z;
+    let iw3x: f64 = 0.066 * w3x;
+    let iw3y: f64 = 0.0125 * w3y;
+    let iw3z: f64 = 0.086 * w3z;
+    let f3x: f64 = t24 + 4.8 * ac3x;
+    let f3y: f64 = f4z + 4.8 * ac3y;
+    let f3z: f64 = 4.8 * ac3z - t25;
+    let n3x: f64 = c4 * n4x - s4 * n4y - 0.15005 * f4z + idw3x + w3y * iw3z - w3z * iw3y
+        + 0.336 * ac3z - 0.78792 * ac3y;
+    let n3y: f64 = n4z + 0.15005 * t24 + 0.0203 * t25 + idw3y + w3z * iw3x - w3x * iw3z
+        + 0.78792 * ac3x;
+    let n3z: f64 = 0.0203 * f4z - (s4 * n4x + c4 * n4y) + idw3z + w3x * iw3y - w3y * iw3x
+        - 0.336 * ac3x;
+    let ac2x: f64 = a2x - 0.068 * t6 + 0.006 * u2_12 + 0.2275 * u2_13;
+    let ac2y: f64 = a2y + 0.068 * u2_21 - 0.006 * (t3 + t5) + 0.2275 * u2_23;
+    let ac2z: f64 = 0.068 * u2_31 + 0.006 * u2_32 - 0.2275 * (t3 + t4);
+    let idw2x: f64 = 0.13 * dw2x;
+    let idw2y: f64 = 0.524 * dw2y;
+    let idw2z: f64 = 0.539 * qdd[1];
+    let iw2x: f64 = 0.13 * w2x;
+    let iw2y: f64 = 0.524 * w2y;
+    let iw2z: f64 = 0.539 * qd[1];
+    let n2x: f64 = c3 * n3x - s3 * n3y + idw2x + w2y * iw2z - qd[1] * iw2y
+        + 0.104_399_999_999_999_99 * ac2z - 3.9585 * ac2y;
+    let n2y: f64 = s3 * n3x + c3 * n3y - 0.4318 * f3z + idw2y + qd[1] * iw2x - w2x * iw2z
+        + 3.9585 * ac2x - 1.1832 * ac2z;
+    let n2z: f64 = n3z + 0.4318 * (s3 * f3x + c3 * f3y) + idw2z + w2x * iw2y - w2y * iw2x
+        + 1.1832 * ac2y - 0.104_399_999_999_999_99 * ac2x;
+    let idw1z: f64 = 0.35 * qdd[0];
+    let n1z: f64 = s2 * n2x + c2 * n2y + idw1z;
     let tau1: f64 = 5.801_821_767_950_799 * qd[0]
-        + 25.983_606_500_000_004 * Real::signum0(qd[0]) + n1y
+        + 25.983_606_500_000_004 * Real::signum0(qd[0]) + n1z
         + 0.784_029_968_642 * qdd[0];
-    let tau2: f64 = 9.496_868_641_825 * qd[1] + 10.619_777_5 * Real::signum0(qd[1]) + n1z
+    let tau2: f64 = 9.496_868_641_825 * qd[1] + 10.619_777_5 * Real::signum0(qd[1]) + n2z
         + 2.324_814_845 * qdd[1];
     let tau3: f64 = 3.980_425_990_372_199_7 * qd[2] + 6.364_196_55 * Real::signum0(qd[2])
-        + t48 + 0.576_873_331_938_000_1 * qdd[2];
+        + n3z + 0.576_873_331_938_000_1 * qdd[2];
     let tau4: f64 = 0.411_645_229_697_152 * qd[3] + 1.068_311_42 * Real::signum0(qd[3])
-        + n4y + 0.190_790_626_123_68 * qdd[3];
+        + n4z + 0.190_790_626_123_68 * qdd[3];
     let tau5: f64 = 0.427_283_020_935_4 * qd[4] + 0.854_445_24 * Real::signum0(qd[4])
-        - n5y + 0.170_706_291_657_000_02 * qdd[4];
+        + n5z + 0.170_706_291_657_000_02 * qdd[4];
     let tau6: f64 = 0.215_823_253_273_2 * qd[5] + 0.554_439_78 * Real::signum0(qd[5])
         + n6z + 0.194_064_505_668_000_04 * qdd[5];
     [tau1, tau2, tau3, tau4, tau5, tau6]
@@ -1377,6 +1577,8 @@ fn inverse_dynamics_lanes(
     ]);
     let w2x: Lanes = s2 * qd[0];
     let w2y: Lanes = c2 * qd[0];
+    let a2x: Lanes = Lanes::splat(9.81) * s2;
+    let a2y: Lanes = Lanes::splat(9.81) * c2;
     let t1: Lanes = qd[1] * w2y;
     let t2: Lanes = qd[1] * w2x;
     let dw2x: Lanes = s2 * qdd[0] + t1;
@@ -1386,159 +1588,177 @@ fn inverse_dynamics_lanes(
     let t5: Lanes = qd[1] * qd[1];
     let t6: Lanes = t4 + t5;
     let t7: Lanes = w2x * w2y;
-    let t8: Lanes = qdd[1] + t7;
-    let t9: Lanes = t2 - dw2y;
-    let a2x: Lanes = Lanes::splat(9.81) * s2 - Lanes::splat(0.4318) * t6;
-    let a2y: Lanes = Lanes::splat(9.81) * c2 + Lanes::splat(0.4318) * t8;
-    let a2z: Lanes = Lanes::splat(0.4318) * t9;
+    let u2_12: Lanes = t7 - qdd[1];
+    let u2_13: Lanes = t2 + dw2y;
+    let u2_21: Lanes = qdd[1] + t7;
+    let u2_23: Lanes = t1 - dw2x;
+    let u2_31: Lanes = t2 - dw2y;
+    let u2_32: Lanes = t1 + dw2x;
+    let t8: Lanes = a2x - Lanes::splat(0.4318) * t6;
+    let t9: Lanes = a2y + Lanes::splat(0.4318) * u2_21;
+    let a3z: Lanes = Lanes::splat(0.4318) * u2_31;
     let w3x: Lanes = c3 * w2x + s3 * w2y;
-    let w3z: Lanes = c3 * w2y - s3 * w2x;
-    let t10: Lanes = qd[1] + qd[2];
-    let dw3x: Lanes = c3 * dw2x + s3 * dw2y + qd[2] * w3z;
-    let dw3z: Lanes = c3 * dw2y - s3 * dw2x - qd[2] * w3x;
-    let dw3y: Lanes = -(qdd[1] + qdd[2]);
-    let t11: Lanes = w3x * w3x;
+    let w3y: Lanes = c3 * w2y - s3 * w2x;
+    let a3x: Lanes = c3 * t8 + s3 * t9;
+    let a3y: Lanes = c3 * t9 - s3 * t8;
+    let w3z: Lanes = qd[1] + qd[2];
+    let dw3x: Lanes = c3 * dw2x + s3 * dw2y + qd[2] * w3y;
+    let dw3y: Lanes = c3 * dw2y - s3 * dw2x - qd[2] * w3x;
+    let dw3z: Lanes = qdd[1] + qdd[2];
+    let t10: Lanes = w3x * w3x;
+    let t11: Lanes = w3y * w3y;
     let t12: Lanes = w3z * w3z;
-    let t13: Lanes = t10 * t10;
+    let t13: Lanes = w3x * w3y;
+    let u3_12: Lanes = t13 - dw3z;
     let t14: Lanes = w3x * w3z;
-    let t15: Lanes = w3x * t10;
-    let t16: Lanes = w3z * t10;
-    let t17: Lanes = t11 + t12;
-    let t18: Lanes = Lanes::splat(0.0203) * (t12 + t13);
-    let a3x: Lanes = c3 * a2x + s3 * a2y - t18 + Lanes::splat(0.15005) * (dw3z + t15);
-    let t19: Lanes = Lanes::splat(0.0203) * (t14 - dw3y);
-    let a3z: Lanes = c3 * a2y - s3 * a2x + t19 + Lanes::splat(0.15005) * (t16 - dw3x);
-    let a3y: Lanes = -(a2z + Lanes::splat(0.0203) * (t15 - dw3z)
-        - Lanes::splat(0.15005) * t17);
-    let w4x: Lanes = c4 * w3x - s4 * t10;
-    let w4z: Lanes = s4 * w3x + c4 * t10;
-    let w4y: Lanes = qd[3] + w3z;
-    let dw4x: Lanes = c4 * dw3x + s4 * dw3y - qd[3] * w4z;
-    let dw4z: Lanes = -(c4 * dw3y - s4 * dw3x - qd[3] * w4x);
-    let dw4y: Lanes = qdd[3] + dw3z;
-    let t20: Lanes = w4x * w4y - dw4z;
-    let t21: Lanes = -w4z * w4y;
-    let t22: Lanes = w4x * w4x + w4z * w4z;
-    let a4x: Lanes = c4 * a3x + s4 * a3y + Lanes::splat(0.4318) * t20;
-    let a5y: Lanes = c4 * a3y - s4 * a3x + Lanes::splat(0.4318) * (t21 - dw4x);
-    let a4y: Lanes = a3z - Lanes::splat(0.4318) * t22;
-    let w5x: Lanes = c5 * w4x + s5 * w4y;
-    let w5z: Lanes = c5 * w4y - s5 * w4x;
-    let t23: Lanes = qd[4] + w4z;
-    let dw5x: Lanes = c5 * dw4x + s5 * dw4y + qd[4] * w5z;
-    let dw5z: Lanes = c5 * dw4y - s5 * dw4x - qd[4] * w5x;
-    let t24: Lanes = qdd[4] + dw4z;
-    let a5x: Lanes = c5 * a4x + s5 * a4y;
-    let a5z: Lanes = c5 * a4y - s5 * a4x;
-    let w6x: Lanes = c6 * w5x - s6 * t23;
-    let w6y: Lanes = -s6 * w5x - c6 * t23;
-    let w6z: Lanes = qd[5] + w5z;
-    let dw6x: Lanes = c6 * dw5x - s6 * t24 + qd[5] * w6y;
-    let dw6y: Lanes = -s6 * dw5x - c6 * t24 - qd[5] * w6x;
-    let dw6z: Lanes = qdd[5] + dw5z;
-    let a6x: Lanes = c6 * a5x + s6 * a5y;
-    let a6y: Lanes = c6 * a5y - s6 * a5x;
-    let t25: Lanes = a6x + Lanes::splat(0.032) * (dw6y + w6x * w6z);
-    let t26: Lanes = a6y + Lanes::splat(0.032) * (w6y * w6z - dw6x);
-    let f6x: Lanes = Lanes::splat(0.09) * t25;
-    let f6y: Lanes = Lanes::splat(0.09) * t26;
-    let f6z: Lanes = Lanes::splat(0.09)
-        * (a5z - Lanes::splat(0.032) * (w6x * w6x + w6y * w6y));
-    let t27: Lanes = Lanes::splat(0.00015) * w6x;
-    let t28: Lanes = Lanes::splat(0.00015) * w6y;
-    let t29: Lanes = Lanes::splat(0.00004) * w6z;
-    let n6z: Lanes = Lanes::splat(0.00004) * dw6z + w6x * t28 - w6y * t27;
-    let n6x: Lanes = Lanes::splat(0.00015) * dw6x + w6y * t29 - w6z * t28
-        - Lanes::splat(0.002_879_999_999_999_999_7) * t26;
-    let n6y: Lanes = Lanes::splat(0.00015) * dw6y + w6z * t27 - w6x * t29
-        + Lanes::splat(0.002_879_999_999_999_999_7) * t25;
-    let t30: Lanes = Lanes::splat(0.0003) * w5x;
-    let t31: Lanes = Lanes::splat(0.0004) * t23;
-    let t32: Lanes = Lanes::splat(0.0003) * w5z;
+    let u3_13: Lanes = dw3y + t14;
+    let u3_21: Lanes = dw3z + t13;
+    let t15: Lanes = w3y * w3z;
+    let u3_23: Lanes = t15 - dw3x;
+    let u3_31: Lanes = t14 - dw3y;
+    let u3_32: Lanes = dw3x + t15;
+    let t16: Lanes = t10 + t11;
+    let t17: Lanes = a3x - Lanes::splat(0.0203) * (t11 + t12)
+        + Lanes::splat(0.15005) * u3_13;
+    let a4z: Lanes = a3y + Lanes::splat(0.0203) * u3_21 + Lanes::splat(0.15005) * u3_23;
+    let t18: Lanes = a3z + Lanes::splat(0.0203) * u3_31 - Lanes::splat(0.15005) * t16;
+    let w4x: Lanes = c4 * w3x - s4 * w3z;
+    let w4y: Lanes = -s4 * w3x - c4 * w3z;
+    let a4x: Lanes = c4 * t17 - s4 * t18;
+    let a4y: Lanes = -s4 * t17 - c4 * t18;
+    let w4z: Lanes = qd[3] + w3y;
+    let dw4x: Lanes = c4 * dw3x - s4 * dw3z + qd[3] * w4y;
+    let dw4y: Lanes = -s4 * dw3x - c4 * dw3z - qd[3] * w4x;
+    let dw4z: Lanes = qdd[3] + dw3y;
+    let u4_13: Lanes = dw4y + w4x * w4z;
+    let u4_23: Lanes = w4y * w4z - dw4x;
+    let t19: Lanes = w4x * w4x + w4y * w4y;
+    let t20: Lanes = a4x + Lanes::splat(0.4318) * u4_13;
+    let t21: Lanes = a4y + Lanes::splat(0.4318) * u4_23;
+    let t22: Lanes = a4z - Lanes::splat(0.4318) * t19;
+    let w5x: Lanes = c5 * w4x + s5 * w4z;
+    let w5y: Lanes = c5 * w4z - s5 * w4x;
+    let a5x: Lanes = c5 * t20 + s5 * t22;
+    let a5y: Lanes = c5 * t22 - s5 * t20;
+    let w5z: Lanes = qd[4] - w4y;
+    let dw5x: Lanes = c5 * dw4x + s5 * dw4z + qd[4] * w5y;
+    let dw5y: Lanes = c5 * dw4z - s5 * dw4x - qd[4] * w5x;
+    let dw5z: Lanes = qdd[4] - dw4y;
+    let w6x: Lanes = c6 * w5x - s6 * w5z;
+    let w6y: Lanes = -s6 * w5x - c6 * w5z;
+    let a6x: Lanes = c6 * a5x + s6 * t21;
+    let a6y: Lanes = c6 * t21 - s6 * a5x;
+    let w6z: Lanes = qd[5] + w5y;
+    let dw6x: Lanes = c6 * dw5x - s6 * dw5z + qd[5] * w6y;
+    let dw6y: Lanes = -s6 * dw5x - c6 * dw5z - qd[5] * w6x;
+    let dw6z: Lanes = qdd[5] + dw5y;
+    let u6_13: Lanes = dw6y + w6x * w6z;
+    let u6_23: Lanes = w6y * w6z - dw6x;
+    let ac6x: Lanes = a6x + Lanes::splat(0.032) * u6_13;
+    let ac6y: Lanes = a6y + Lanes::splat(0.032) * u6_23;
+    let ac6z: Lanes = a5y - Lanes::splat(0.032) * (w6x * w6x + w6y * w6y);
+    let f6x: Lanes = Lanes::splat(0.09) * ac6x;
+    let f6y: Lanes = Lanes::splat(0.09) * ac6y;
+    let f6z: Lanes = Lanes::splat(0.09) * ac6z;
+    let idw6x: Lanes = Lanes::splat(0.00015) * dw6x;
+    let idw6y: Lanes = Lanes::splat(0.00015) * dw6y;
+    let idw6z: Lanes = Lanes::splat(0.00004) * dw6z;
+    let iw6x: Lanes = Lanes::splat(0.00015) * w6x;
+    let iw6y: Lanes = Lanes::splat(0.00015) * w6y;
+    let iw6z: Lanes = Lanes::splat(0.00004) * w6z;
+    let n6z: Lanes = idw6z + w6x * iw6y - w6y * iw6x;
+    let n6x: Lanes = idw6x + w6y * iw6z - w6z * iw6y
+        - Lanes::splat(0.002_879_999_999_999_999_7) * ac6y;
+    let n6y: Lanes = idw6y + w6z * iw6x - w6x * iw6z
+        + Lanes::splat(0.002_879_999_999_999_999_7) * ac6x;
+    let idw5x: Lanes = Lanes::splat(0.0003) * dw5x;
+    let idw5y: Lanes = Lanes::splat(0.0003) * dw5y;
+    let idw5z: Lanes = Lanes::splat(0.0004) * dw5z;
+    let iw5x: Lanes = Lanes::splat(0.0003) * w5x;
+    let iw5y: Lanes = Lanes::splat(0.0003) * w5y;
+    let iw5z: Lanes = Lanes::splat(0.0004) * w5z;
     let f5x: Lanes = c6 * f6x - s6 * f6y + Lanes::splat(0.34) * a5x;
-    let f5y: Lanes = s6 * f6x + c6 * f6y + Lanes::splat(0.34) * a5y;
-    let f5z: Lanes = f6z + Lanes::splat(0.34) * a5z;
-    let n5x: Lanes = c6 * n6x - s6 * n6y + Lanes::splat(0.0003) * dw5x + w5z * t31
-        - t23 * t32;
-    let n5y: Lanes = s6 * n6x + c6 * n6y + w5z * t30 - w5x * t32
-        - Lanes::splat(0.0004) * t24;
-    let n5z: Lanes = n6z + Lanes::splat(0.0003) * dw5z + t23 * t30 - w5x * t31;
-    let t33: Lanes = a4x + Lanes::splat(0.019) * t20;
-    let t34: Lanes = Lanes::splat(0.019) * (dw4x - t21) - a5y;
-    let t35: Lanes = Lanes::splat(0.0018) * w4x;
-    let t36: Lanes = Lanes::splat(0.0013) * w4y;
-    let t37: Lanes = -Lanes::splat(0.0018) * w4z;
-    let f4x: Lanes = c5 * f5x - s5 * f5z + Lanes::splat(0.82) * t33;
-    let f4y: Lanes = s5 * f5x + c5 * f5z
-        + Lanes::splat(0.82) * (a4y - Lanes::splat(0.019) * t22);
-    let f4z: Lanes = Lanes::splat(0.82) * t34 - f5y;
-    let n4x: Lanes = c5 * n5x - s5 * n5z + Lanes::splat(0.0018) * dw4x - w4y * t37
-        - w4z * t36 + Lanes::splat(0.015_579_999_999_999_998) * t34;
-    let n4y: Lanes = s5 * n5x + c5 * n5z + Lanes::splat(0.0013) * dw4y + w4z * t35
-        + w4x * t37;
-    let n4z: Lanes = w4x * t36 - w4y * t35 + Lanes::splat(0.0018) * dw4z
-        - Lanes::splat(0.015_579_999_999_999_998) * t33 - n5y;
-    let t38: Lanes = n4x + Lanes::splat(0.4318) * f4z;
-    let t39: Lanes = Lanes::splat(0.4318) * f4x - n4z;
-    let t40: Lanes = t18 + a3x - Lanes::splat(0.0141) * (-dw3z - t15)
-        + Lanes::splat(0.07) * (dw3y + t14);
-    let t41: Lanes = a3y + Lanes::splat(0.0141) * t17
-        - Lanes::splat(0.0203) * (dw3z - t15) + Lanes::splat(0.07) * (-dw3x - t16);
-    let t42: Lanes = a3z - t19 - Lanes::splat(0.0141) * (dw3x - t16)
-        - Lanes::splat(0.07) * (t11 + t13);
-    let t43: Lanes = Lanes::splat(0.066) * w3x;
-    let t44: Lanes = Lanes::splat(0.086) * t10;
-    let t45: Lanes = Lanes::splat(0.0125) * w3z;
-    let f3x: Lanes = c4 * f4x + s4 * f4z + Lanes::splat(4.8) * t40;
-    let f3y: Lanes = s4 * f4x - c4 * f4z + Lanes::splat(4.8) * t41;
-    let f3z: Lanes = f4y + Lanes::splat(4.8) * t42;
-    let n3x: Lanes = c4 * t38 - s4 * t39 + Lanes::splat(0.066) * dw3x + w3z * t44
-        - t10 * t45 - Lanes::splat(0.067_679_999_999_999_99) * t42
-        - Lanes::splat(0.336) * t41;
-    let n3y: Lanes = s4 * t38 + c4 * t39 + w3z * t43 - w3x * t45
-        + Lanes::splat(0.086) * dw3y + Lanes::splat(0.336) * t40
-        + Lanes::splat(0.097_439_999_999_999_98) * t42;
-    let n3z: Lanes = n4y + Lanes::splat(0.0125) * dw3z + t10 * t43 - w3x * t44
-        + Lanes::splat(0.067_679_999_999_999_99) * t40
-        - Lanes::splat(0.097_439_999_999_999_98) * t41;
-    let t46: Lanes = n3x - Lanes::splat(0.15005) * f3z;
-    let t47: Lanes = n3z + Lanes::splat(0.15005) * f3x + Lanes::splat(0.0203) * f3y;
-    let t48: Lanes = Lanes::splat(0.0203) * f3z - n3y;
-    let t49: Lanes = a2x + Lanes::splat(0.3638) * t6
-        + Lanes::splat(0.006) * (t7 - qdd[1]) + Lanes::splat(0.2275) * (t2 + dw2y);
-    let t50: Lanes = a2y - Lanes::splat(0.3638) * t8 - Lanes::splat(0.006) * (t3 + t5)
-        + Lanes::splat(0.2275) * (t1 - dw2x);
-    let t51: Lanes = Lanes::splat(0.006) * (t1 + dw2x) - Lanes::splat(0.2275) * (t3 + t4)
-        + Lanes::splat(0.068) * t9;
-    let t52: Lanes = Lanes::splat(0.13) * w2x;
-    let t53: Lanes = Lanes::splat(0.524) * w2y;
-    let t54: Lanes = Lanes::splat(0.539) * qd[1];
-    let f2y: Lanes = s3 * f3x + c3 * f3z + Lanes::splat(17.4) * t50;
-    let f2z: Lanes = Lanes::splat(17.4) * t51 - f3y;
-    let n2x: Lanes = c3 * t46 - s3 * t47 + Lanes::splat(0.13) * dw2x + w2y * t54
-        - qd[1] * t53 + Lanes::splat(0.104_399_999_999_999_99) * t51
-        - Lanes::splat(3.9585) * t50;
-    let n2y: Lanes = s3 * t46 + c3 * t47 + Lanes::splat(0.524) * dw2y + qd[1] * t52
-        - w2x * t54 + Lanes::splat(3.9585) * t49 + Lanes::splat(6.33012) * t51;
-    let n2z: Lanes = t48 + Lanes::splat(0.539) * qdd[1] + w2x * t53 - w2y * t52
-        - Lanes::splat(6.33012) * t50 - Lanes::splat(0.104_399_999_999_999_99) * t49;
-    let n1z: Lanes = n2z + Lanes::splat(0.4318) * f2y;
-    let n1y: Lanes = s2 * n2x + c2 * (n2y - Lanes::splat(0.4318) * f2z)
-        + Lanes::splat(0.35) * qdd[0];
+    let f5y: Lanes = f6z + Lanes::splat(0.34) * a5y;
+    let f5z: Lanes = -(s6 * f6x + c6 * f6y) - Lanes::splat(0.34) * t21;
+    let n5x: Lanes = c6 * n6x - s6 * n6y + idw5x + w5y * iw5z - w5z * iw5y;
+    let n5y: Lanes = n6z + idw5y + w5z * iw5x - w5x * iw5z;
+    let n5z: Lanes = idw5z + w5x * iw5y - w5y * iw5x - (s6 * n6x + c6 * n6y);
+    let t23: Lanes = c5 * f5x - s5 * f5y;
+    let ac4x: Lanes = a4x + Lanes::splat(0.450_800_000_000_000_03) * u4_13;
+    let ac4y: Lanes = a4y + Lanes::splat(0.450_800_000_000_000_03) * u4_23;
+    let ac4z: Lanes = a4z - Lanes::splat(0.450_800_000_000_000_03) * t19;
+    let idw4x: Lanes = Lanes::splat(0.0018) * dw4x;
+    let idw4y: Lanes = Lanes::splat(0.0018) * dw4y;
+    let idw4z: Lanes = Lanes::splat(0.0013) * dw4z;
+    let iw4x: Lanes = Lanes::splat(0.0018) * w4x;
+    let iw4y: Lanes = Lanes::splat(0.0018) * w4y;
+    let iw4z: Lanes = Lanes::splat(0.0013) * w4z;
+    let f4x: Lanes = t23 + Lanes::splat(0.82) * ac4x;
+    let f4y: Lanes = Lanes::splat(0.82) * ac4y - f5z;
+    let f4z: Lanes = s5 * f5x + c5 * f5y + Lanes::splat(0.82) * ac4z;
+    let n4x: Lanes = c5 * n5x - s5 * n5y + Lanes::splat(0.4318) * f5z + idw4x
+        + w4y * iw4z - w4z * iw4y - Lanes::splat(0.369_656) * ac4y;
+    let n4y: Lanes = Lanes::splat(0.4318) * t23 - n5z + idw4y + w4z * iw4x - w4x * iw4z
+        + Lanes::splat(0.369_656) * ac4x;
+    let n4z: Lanes = s5 * n5x + c5 * n5y + idw4z + w4x * iw4y - w4y * iw4x;
+    let t24: Lanes = c4 * f4x - s4 * f4y;
+    let t25: Lanes = s4 * f4x + c4 * f4y;
+    let ac3x: Lanes = a3x + Lanes::splat(0.07) * u3_12 + Lanes::splat(0.16415) * u3_13;
+    let ac3y: Lanes = a3y - Lanes::splat(0.07) * (t10 + t12)
+        + Lanes::splat(0.16415) * u3_23;
+    let ac3z: Lanes = a3z + Lanes::splat(0.07) * u3_32 - Lanes::splat(0.16415) * t16;
+    let idw3x: Lanes = Lanes::splat(0.066) * dw3x;
+    let idw3y: Lanes = Lanes::splat(0.0125) * dw3y;
+    let idw3z: Lanes = Lanes::splat(0.086) * dw3z;
+    let iw3x: Lanes = Lanes::splat(0.066) * w3x;
+    let iw3y: Lanes = Lanes::splat(0.0125) * w3y;
+    let iw3z: Lanes = Lanes::splat(0.086) * w3z;
+    let f3x: Lanes = t24 + Lanes::splat(4.8) * ac3x;
+    let f3y: Lanes = f4z + Lanes::splat(4.8) * ac3y;
+    let f3z: Lanes = Lanes::splat(4.8) * ac3z - t25;
+    let n3x: Lanes = c4 * n4x - s4 * n4y - Lanes::splat(0.15005) * f4z + idw3x
+        + w3y * iw3z - w3z * iw3y + Lanes::splat(0.336) * ac3z
+        - Lanes::splat(0.78792) * ac3y;
+    let n3y: Lanes = n4z + Lanes::splat(0.15005) * t24 + Lanes::splat(0.0203) * t25
+        + idw3y + w3z * iw3x - w3x * iw3z + Lanes::splat(0.78792) * ac3x;
+    let n3z: Lanes = Lanes::splat(0.0203) * f4z - (s4 * n4x + c4 * n4y) + idw3z
+        + w3x * iw3y - w3y * iw3x - Lanes::splat(0.336) * ac3x;
+    let ac2x: Lanes = a2x - Lanes::splat(0.068) * t6 + Lanes::splat(0.006) * u2_12
+        + Lanes::splat(0.2275) * u2_13;
+    let ac2y: Lanes = a2y + Lanes::splat(0.068) * u2_21 - Lanes::splat(0.006) * (t3 + t5)
+        + Lanes::splat(0.2275) * u2_23;
+    let ac2z: Lanes = Lanes::splat(0.068) * u2_31 + Lanes::splat(0.006) * u2_32
+        - Lanes::splat(0.2275) * (t3 + t4);
+    let idw2x: Lanes = Lanes::splat(0.13) * dw2x;
+    let idw2y: Lanes = Lanes::splat(0.524) * dw2y;
+    let idw2z: Lanes = Lanes::splat(0.539) * qdd[1];
+    let iw2x: Lanes = Lanes::splat(0.13) * w2x;
+    let iw2y: Lanes = Lanes::splat(0.524) * w2y;
+    let iw2z: Lanes = Lanes::splat(0.539) * qd[1];
+    let n2x: Lanes = c3 * n3x - s3 * n3y + idw2x + w2y * iw2z - qd[1] * iw2y
+        + Lanes::splat(0.104_399_999_999_999_99) * ac2z - Lanes::splat(3.9585) * ac2y;
+    let n2y: Lanes = s3 * n3x + c3 * n3y - Lanes::splat(0.4318) * f3z + idw2y
+        + qd[1] * iw2x - w2x * iw2z + Lanes::splat(3.9585) * ac2x
+        - Lanes::splat(1.1832) * ac2z;
+    let n2z: Lanes = n3z + Lanes::splat(0.4318) * (s3 * f3x + c3 * f3y) + idw2z
+        + w2x * iw2y - w2y * iw2x + Lanes::splat(1.1832) * ac2y
+        - Lanes::splat(0.104_399_999_999_999_99) * ac2x;
+    let idw1z: Lanes = Lanes::splat(0.35) * qdd[0];
+    let n1z: Lanes = s2 * n2x + c2 * n2y + idw1z;
     let tau1: Lanes = Lanes::splat(5.801_821_767_950_799) * qd[0]
-        + Lanes::splat(25.983_606_500_000_004) * Real::signum0(qd[0]) + n1y
+        + Lanes::splat(25.983_606_500_000_004) * Real::signum0(qd[0]) + n1z
         + Lanes::splat(0.784_029_968_642) * qdd[0];
     let tau2: Lanes = Lanes::splat(9.496_868_641_825) * qd[1]
-        + Lanes::splat(10.619_777_5) * Real::signum0(qd[1]) + n1z
+        + Lanes::splat(10.619_777_5) * Real::signum0(qd[1]) + n2z
         + Lanes::splat(2.324_814_845) * qdd[1];
     let tau3: Lanes = Lanes::splat(3.980_425_990_372_199_7) * qd[2]
-        + Lanes::splat(6.364_196_55) * Real::signum0(qd[2]) + t48
+        + Lanes::splat(6.364_196_55) * Real::signum0(qd[2]) + n3z
         + Lanes::splat(0.576_873_331_938_000_1) * qdd[2];
     let tau4: Lanes = Lanes::splat(0.411_645_229_697_152) * qd[3]
-        + Lanes::splat(1.068_311_42) * Real::signum0(qd[3]) + n4y
+        + Lanes::splat(1.068_311_42) * Real::signum0(qd[3]) + n4z
         + Lanes::splat(0.190_790_626_123_68) * qdd[3];
     let tau5: Lanes = Lanes::splat(0.427_283_020_935_4) * qd[4]
-        + Lanes::splat(0.854_445_24) * Real::signum0(qd[4]) - n5y
+        + Lanes::splat(0.854_445_24) * Real::signum0(qd[4]) + n5z
         + Lanes::splat(0.170_706_291_657_000_02) * qdd[4];
     let tau6: Lanes = Lanes::splat(0.215_823_253_273_2) * qd[5]
         + Lanes::splat(0.554_439_78) * Real::signum0(qd[5]) + n6z
@@ -1575,9 +1795,9 @@ pub fn inverse_dynamics_batch(
 /// `LDLᵀ` factorisation of `M`. `M` is positive definite for every valid description (each joint moves a body
 /// with mass or inertia, or has armature), so the pivots `d` are positive and the divisions safe.
 ///
-/// Computed by an unrolled recursion (509 mul, 385 add, 6 div, 5 trig).
+/// Computed by an unrolled recursion (504 mul, 374 add, 6 div, 5 trig).
 ///
-/// Computed in the unrolled Newton–Euler (509 mul, 385 add, 6 div, 5 trig).
+/// Computed in the unrolled Newton–Euler (504 mul, 374 add, 6 div, 5 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -1600,260 +1820,298 @@ pub fn forward_dynamics(
     ]);
     let t1: f64 = 0.000_242_16 * c6;
     let t2: f64 = 0.000_242_16 * s6;
-    let t3: f64 = c6 * t1 + s6 * t2;
-    let t4: f64 = s6 * t1;
-    let t5: f64 = c6 * t2;
-    let t6: f64 = t5 - t4;
-    let t7: f64 = t4 - t5;
-    let t8: f64 = t3 + 0.0003;
-    let t9: f64 = t3 + 0.0004;
-    let t10: f64 = 0.002_879_999_999_999_999_7 * s5;
-    let t11: f64 = 0.002_879_999_999_999_999_7 * c5;
-    let t12: f64 = c5 * t8;
-    let t13: f64 = 0.000_339_999_999_999_999_97 * s5;
-    let t14: f64 = c5 * t6;
-    let t15: f64 = s5 * t8;
-    let t16: f64 = 0.000_339_999_999_999_999_97 * c5;
-    let m45: f64 = s5 * t6;
-    let t17: f64 = c5 * t7;
-    let t18: f64 = s5 * t7;
-    let t19: f64 = 0.002_487_167_999_999_999_7 * c5;
-    let t20: f64 = t19 + 0.080_174_033_200_000_02;
-    let t21: f64 = 0.001_243_583_999_999_999_8 * s5;
-    let t22: f64 = s5 * t12 - c5 * t13 + t21;
-    let t23: f64 = c5 * t15 - s5 * t16 + t21;
-    let t24: f64 = t11 + 0.185_674_000_000_000_03 + 0.369_656;
-    let t25: f64 = c5 * t12 + s5 * t13 + t20 + 0.168_440_924_8;
-    let t26: f64 = t9 + t20 + 0.168_440_924_8;
-    let t27: f64 = s5 * t15 + c5 * t16 + t20 - t19 - 0.080_174_033_200_000_02 + 0.0013;
-    let t28: f64 = c4 * t10;
-    let t29: f64 = s4 * t10;
-    let t30: f64 = 0.025_374_999_999_999_998 - t28;
-    let t31: f64 = c4 * t25 + s4 * t17;
-    let t32: f64 = c4 * t14;
-    let t33: f64 = -t32 - s4 * t26;
-    let t34: f64 = c4 * t22 + s4 * t18;
-    let t35: f64 = s4 * t14;
-    let m34: f64 = c4 * t18 - s4 * t22;
-    let t36: f64 = 0.15005 * t29 - 0.0203 * t28;
-    let t37: f64 = 2.0 * t36 + 0.028_658_865_624_999_995;
-    let t38: f64 = -0.0203 * t24;
-    let t39: f64 = t34 + t38;
-    let t40: f64 = -s4 * t31 - c4 * t33 + 0.15005 * t28 - 0.0203 * t29
+    let ir6_11: f64 = c6 * t1 + s6 * t2;
+    let t3: f64 = s6 * t1;
+    let t4: f64 = c6 * t2;
+    let ir6_13: f64 = t4 - t3;
+    let t5: f64 = t3 - t4;
+    let ic5_11: f64 = ir6_11 + 0.0003;
+    let ic5_33: f64 = ir6_11 + 0.0004;
+    let t6: f64 = 0.002_879_999_999_999_999_7 * s5;
+    let hr5z: f64 = 0.002_879_999_999_999_999_7 * c5;
+    let t7: f64 = c5 * ic5_11;
+    let t8: f64 = 0.000_339_999_999_999_999_97 * s5;
+    let n5at4x: f64 = c5 * ir6_13;
+    let t9: f64 = s5 * ic5_11;
+    let t10: f64 = 0.000_339_999_999_999_999_97 * c5;
+    let n5at4z: f64 = s5 * ir6_13;
+    let ir5_11: f64 = c5 * t7 + s5 * t8;
+    let ir5_13: f64 = s5 * t7 - c5 * t8;
+    let t11: f64 = c5 * t5;
+    let t12: f64 = s5 * t5;
+    let ir5_33: f64 = s5 * t9 + c5 * t10;
+    let t13: f64 = 0.002_487_167_999_999_999_7 * c5;
+    let t14: f64 = t13 + 0.080_174_033_200_000_02;
+    let t15: f64 = 0.001_243_583_999_999_999_8 * s5;
+    let ic4_13: f64 = ir5_13 + t15;
+    let t16: f64 = c5 * t9 - s5 * t10 + t15;
+    let hc4z: f64 = hr5z + 0.185_674_000_000_000_03 + 0.369_656;
+    let ic4_11: f64 = ir5_11 + t14 + 0.168_440_924_8;
+    let ic4_22: f64 = ic5_33 + t14 + 0.168_440_924_8;
+    let ic4_33: f64 = ir5_33 + t14 - t13 - 0.080_174_033_200_000_02 + 0.0013;
+    let f4at3z: f64 = c4 * t6;
+    let hr4z: f64 = s4 * t6;
+    let hc3x: f64 = 0.025_374_999_999_999_998 - f4at3z;
+    let t17: f64 = c4 * ic4_11 + s4 * t11;
+    let t18: f64 = c4 * n5at4x;
+    let t19: f64 = -t18 - s4 * ic4_22;
+    let ir4_12: f64 = c4 * ic4_13 + s4 * t12;
+    let t20: f64 = s4 * n5at4x;
+    let n4at3z: f64 = c4 * t12 - s4 * ic4_13;
+    let ir4_11: f64 = c4 * t17 - s4 * t19;
+    let ir4_13: f64 = -s4 * t17 - c4 * t19;
+    let ir4_23: f64 = c4 * n5at4z - s4 * t16;
+    let ir4_33: f64 = -s4 * (c4 * t11 - s4 * ic4_11) - c4 * (t20 - c4 * ic4_22);
+    let t21: f64 = 0.15005 * hr4z - 0.0203 * f4at3z;
+    let t22: f64 = 2.0 * t21 + 0.028_658_865_624_999_995;
+    let t23: f64 = -0.0203 * hc4z;
+    let ic3_12: f64 = ir4_12 + t23;
+    let ic3_13: f64 = ir4_13 + 0.15005 * f4at3z - 0.0203 * hr4z
         - 0.003_807_518_749_999_999_4;
-    let t41: f64 = c4 * t23 + s4 * m45 + t38;
-    let t42: f64 = t24 + 0.336;
-    let t43: f64 = c4 * t31 - s4 * t33 + t37 + 0.0406 * t28 - 0.000_515_112_499_999_999_9
+    let t24: f64 = c4 * t16 + s4 * n5at4z + t23;
+    let hc3y: f64 = hc4z + 0.336;
+    let hc3z: f64 = hr4z + 0.187_562_5 + 0.78792;
+    let ic3_11: f64 = ir4_11 + t22 + 0.0406 * f4at3z - 0.000_515_112_499_999_999_9
         + 0.218_857_068;
-    let t44: f64 = t27 + t37 + 0.141_837_067_999_999_98;
-    let t45: f64 = c4 * m45 - s4 * t23 - 0.15005 * t24 - 0.055_154_4;
-    let t46: f64 = -s4 * (c4 * t17 - s4 * t25) - c4 * (t35 - c4 * t26) + t37
-        - 0.3001 * t29 - 0.028_143_753_124_999_997 + 0.10952;
-    let t47: f64 = c3 * t30 - s3 * t42;
-    let t48: f64 = s3 * t30 + c3 * t42;
-    let t49: f64 = c3 * t43 - s3 * t41;
-    let t50: f64 = c3 * t39 - s3 * t44;
-    let t51: f64 = c3 * t40 - s3 * t45;
-    let t52: f64 = s3 * t43 + c3 * t41;
-    let t53: f64 = s3 * t39 + c3 * t44;
-    let t54: f64 = s3 * t40 + c3 * t45;
-    let t55: f64 = 0.8636 * t47;
-    let t56: f64 = t55 + 1.128_030_002;
-    let t57: f64 = -0.4318 * t48;
-    let m12: f64 = s2 * (t51 - 0.4318 * (t29 + 0.187_562_5 + 0.78792) - 0.269_178)
-        + c2 * (t54 - 0.023_751);
-    let t58: f64 = 1.34366
-        * (s2 * (t47 + 2.61239 + 1.1832) + c2 * (t48 + 0.104_399_999_999_999_99));
-    let m23: f64 = t46 + 0.4318 * t47;
-    let m13: f64 = s2 * t51 + c2 * t54;
-    let t59: f64 = t27 + t36;
-    let m24: f64 = m34 + 0.4318 * s3 * t29;
-    let m14: f64 = s2 * (c3 * t34 - s3 * t59)
-        + c2 * (s3 * t34 + c3 * t59 - 0.4318 * t28);
-    let t60: f64 = -t9 - 0.001_243_583_999_999_999_8 * c5;
-    let t61: f64 = c4 * t11;
-    let t62: f64 = s4 * t11;
-    let t63: f64 = t32 - s4 * t60 + 0.000_432_143_999_999_999_9 * s5;
-    let t64: f64 = m45 - 0.15005 * t61 - 0.0203 * t62;
-    let m35: f64 = -t35 - c4 * t60 - 0.000_058_463_999_999_999_99 * s5;
-    let m25: f64 = m35 + 0.4318 * (-s3 * t61 - c3 * t10);
-    let m15: f64 = s2 * (c3 * t63 - s3 * t64)
-        + c2 * (s3 * t63 + c3 * t64 - 0.4318 * t62);
-    let t65: f64 = 0.00004 * s5;
-    let m46: f64 = 0.00004 * c5;
-    let t66: f64 = c4 * t65;
-    let m26: f64 = s4 * t65;
-    let m16: f64 = s2 * (-c3 * t66 - s3 * m46) + c2 * (c3 * m46 - s3 * t66);
-    let m11: f64 = s2
-        * (s2
-            * (c3 * t49 - s3 * t50 + t56 - t55 - 1.128_030_002 + 1.031_185_149_999_999_8)
-            + c2 * (c3 * t52 - s3 * t53 + t57 - 0.007_099_2))
-        + c2
-            * (s2 * (s3 * t49 + c3 * t50 + t57 - 0.007_099_2)
-                + c2 * (s3 * t52 + c3 * t53 + t56 + 1.505_016_35)) + t58
-        + 10.584_287_621_705_002 - t58 - 10.584_287_621_705 + 0.35 + 0.784_029_968_642;
-    let m22: f64 = t46 + t56 + 0.620_084 + 2.324_814_845;
-    let m33: f64 = t46 + 0.576_873_331_938_000_1;
-    let m44: f64 = t27 + 0.190_790_626_123_68;
-    let m55: f64 = t9 + 0.170_706_291_657_000_02;
+    let ic3_22: f64 = ic4_33 + t22 + 0.141_837_067_999_999_98;
+    let ic3_23: f64 = ir4_23 - 0.15005 * hc4z - 0.055_154_4;
+    let ic3_33: f64 = ir4_33 + t22 - 0.3001 * hr4z - 0.028_143_753_124_999_997 + 0.10952;
+    let hr3x: f64 = c3 * hc3x - s3 * hc3y;
+    let hr3y: f64 = s3 * hc3x + c3 * hc3y;
+    let t25: f64 = c3 * ic3_11 - s3 * t24;
+    let t26: f64 = c3 * ic3_12 - s3 * ic3_22;
+    let ir3_13: f64 = c3 * ic3_13 - s3 * ic3_23;
+    let t27: f64 = s3 * ic3_11 + c3 * t24;
+    let t28: f64 = s3 * ic3_12 + c3 * ic3_22;
+    let ir3_23: f64 = s3 * ic3_13 + c3 * ic3_23;
+    let ir3_11: f64 = c3 * t25 - s3 * t26;
+    let ir3_12: f64 = s3 * t25 + c3 * t26;
+    let ir3_22: f64 = s3 * t27 + c3 * t28;
+    let t29: f64 = 0.8636 * hr3x;
+    let t30: f64 = t29 + 1.128_030_002;
+    let t31: f64 = -0.4318 * hr3y;
+    let hc2x: f64 = hr3x + 2.61239 + 1.1832;
+    let hc2y: f64 = hr3y + 0.104_399_999_999_999_99;
+    let ic2_11: f64 = ir3_11 + t30 - t29 - 1.128_030_002 + 1.031_185_149_999_999_8;
+    let ic2_12: f64 = ir3_12 + t31 - 0.007_099_2;
+    let ic2_13: f64 = ir3_13 - 0.4318 * hc3z - 0.269_178;
+    let ic2_22: f64 = ir3_22 + t30 + 1.505_016_35;
+    let ic2_23: f64 = ir3_23 - 0.023_751;
+    let ic2_33: f64 = ic3_33 + t30 + 0.620_084;
+    let hr2z: f64 = s2 * hc2x + c2 * hc2y;
+    let n2at1z: f64 = s2 * ic2_13 + c2 * ic2_23;
+    let ir2_33: f64 = s2 * (s2 * ic2_11 + c2 * (c3 * t27 - s3 * t28 + t31 - 0.007_099_2))
+        + c2 * (s2 * ic2_12 + c2 * ic2_22);
+    let t32: f64 = 1.34366 * hr2z;
+    let ic1_33: f64 = ir2_33 + t32 + 10.584_287_621_705_002 - t32 - 10.584_287_621_705
+        + 0.35;
+    let n3at2z: f64 = ic3_33 + 0.4318 * hr3x;
+    let n3at1z: f64 = s2 * ir3_13 + c2 * ir3_23;
+    let n4at3y: f64 = ic4_33 + t21;
+    let f4at2y: f64 = s3 * hr4z;
+    let n4at2x: f64 = c3 * ir4_12 - s3 * n4at3y;
+    let n4at2y: f64 = s3 * ir4_12 + c3 * n4at3y - 0.4318 * f4at3z;
+    let n4at2z: f64 = n4at3z + 0.4318 * f4at2y;
+    let n4at1z: f64 = s2 * n4at2x + c2 * n4at2y;
+    let n5at4y: f64 = -ic5_33 - 0.001_243_583_999_999_999_8 * c5;
+    let t33: f64 = c4 * hr5z;
+    let f5at3z: f64 = s4 * hr5z;
+    let n5at3x: f64 = t18 - s4 * n5at4y + 0.000_432_143_999_999_999_9 * s5;
+    let n5at3y: f64 = n5at4z - 0.15005 * t33 - 0.0203 * f5at3z;
+    let n5at3z: f64 = -t20 - c4 * n5at4y - 0.000_058_463_999_999_999_99 * s5;
+    let f5at2y: f64 = -s3 * t33 - c3 * t6;
+    let n5at2x: f64 = c3 * n5at3x - s3 * n5at3y;
+    let n5at2y: f64 = s3 * n5at3x + c3 * n5at3y - 0.4318 * f5at3z;
+    let n5at2z: f64 = n5at3z + 0.4318 * f5at2y;
+    let n5at1z: f64 = s2 * n5at2x + c2 * n5at2y;
+    let t34: f64 = 0.00004 * s5;
+    let n6at4z: f64 = 0.00004 * c5;
+    let t35: f64 = c4 * t34;
+    let n6at3z: f64 = s4 * t34;
+    let n6at2x: f64 = -c3 * t35 - s3 * n6at4z;
+    let n6at2y: f64 = c3 * n6at4z - s3 * t35;
+    let n6at1z: f64 = s2 * n6at2x + c2 * n6at2y;
+    let m11: f64 = ic1_33 + 0.784_029_968_642;
+    let m22: f64 = ic2_33 + 2.324_814_845;
+    let m33: f64 = ic3_33 + 0.576_873_331_938_000_1;
+    let m44: f64 = ic4_33 + 0.190_790_626_123_68;
+    let m55: f64 = ic5_33 + 0.170_706_291_657_000_02;
     let w2x: f64 = s2 * qd[0];
     let w2y: f64 = c2 * qd[0];
+    let a2x: f64 = 9.81 * s2;
+    let a2y: f64 = 9.81 * c2;
     let dw2x: f64 = qd[1] * w2y;
-    let t67: f64 = qd[1] * w2x;
-    let t68: f64 = w2x * w2x;
-    let t69: f64 = w2y * w2y;
-    let t70: f64 = qd[1] * qd[1];
-    let t71: f64 = t69 + t70;
-    let t72: f64 = w2x * w2y;
-    let a2x: f64 = 9.81 * s2 - 0.4318 * t71;
-    let a2y: f64 = 9.81 * c2 + 0.4318 * t72;
-    let a2z: f64 = 0.8636 * t67;
+    let t36: f64 = qd[1] * w2x;
+    let t37: f64 = w2x * w2x;
+    let t38: f64 = w2y * w2y;
+    let t39: f64 = qd[1] * qd[1];
+    let t40: f64 = t38 + t39;
+    let u2_12: f64 = w2x * w2y;
+    let t41: f64 = a2x - 0.4318 * t40;
+    let t42: f64 = a2y + 0.4318 * u2_12;
+    let a3z: f64 = 0.8636 * t36;
     let w3x: f64 = c3 * w2x + s3 * w2y;
-    let w3z: f64 = c3 * w2y - s3 * w2x;
-    let t73: f64 = qd[1] + qd[2];
-    let dw3x: f64 = c3 * dw2x - s3 * t67 + qd[2] * w3z;
-    let dw3z: f64 = -s3 * dw2x - c3 * t67 - qd[2] * w3x;
-    let t74: f64 = w3x * w3x;
-    let t75: f64 = w3z * w3z;
-    let t76: f64 = t73 * t73;
-    let t77: f64 = w3x * w3z;
-    let t78: f64 = w3x * t73;
-    let t79: f64 = w3z * t73;
-    let t80: f64 = t74 + t75;
-    let t81: f64 = 0.0203 * (t75 + t76);
-    let a3x: f64 = c3 * a2x + s3 * a2y - t81 + 0.15005 * (dw3z + t78);
-    let t82: f64 = 0.0203 * t77;
-    let a3z: f64 = c3 * a2y - s3 * a2x + t82 + 0.15005 * (t79 - dw3x);
-    let a3y: f64 = -(a2z + 0.0203 * (t78 - dw3z) - 0.15005 * t80);
-    let w4x: f64 = c4 * w3x - s4 * t73;
-    let w4z: f64 = s4 * w3x + c4 * t73;
-    let w4y: f64 = qd[3] + w3z;
-    let dw4x: f64 = c4 * dw3x - qd[3] * w4z;
-    let dw5y: f64 = -s4 * dw3x - qd[3] * w4x;
-    let t83: f64 = dw5y + w4x * w4y;
-    let t84: f64 = -w4z * w4y;
-    let t85: f64 = w4x * w4x + w4z * w4z;
-    let a4x: f64 = c4 * a3x + s4 * a3y + 0.4318 * t83;
-    let a5y: f64 = c4 * a3y - s4 * a3x + 0.4318 * (t84 - dw4x);
-    let a4y: f64 = a3z - 0.4318 * t85;
-    let w5x: f64 = c5 * w4x + s5 * w4y;
-    let w5z: f64 = c5 * w4y - s5 * w4x;
-    let t86: f64 = qd[4] + w4z;
-    let dw5x: f64 = c5 * dw4x + s5 * dw3z + qd[4] * w5z;
-    let dw5z: f64 = c5 * dw3z - s5 * dw4x - qd[4] * w5x;
-    let a5x: f64 = c5 * a4x + s5 * a4y;
-    let a5z: f64 = c5 * a4y - s5 * a4x;
-    let w6x: f64 = c6 * w5x - s6 * t86;
-    let w6y: f64 = -s6 * w5x - c6 * t86;
-    let w6z: f64 = qd[5] + w5z;
-    let dw6x: f64 = c6 * dw5x + s6 * dw5y + qd[5] * w6y;
-    let dw6y: f64 = c6 * dw5y - s6 * dw5x - qd[5] * w6x;
-    let a6x: f64 = c6 * a5x + s6 * a5y;
-    let a6y: f64 = c6 * a5y - s6 * a5x;
-    let t87: f64 = a6x + 0.032 * (dw6y + w6x * w6z);
-    let t88: f64 = a6y + 0.032 * (w6y * w6z - dw6x);
-    let f6x: f64 = 0.09 * t87;
-    let f6y: f64 = 0.09 * t88;
-    let f6z: f64 = 0.09 * (a5z - 0.032 * (w6x * w6x + w6y * w6y));
-    let t89: f64 = 0.00015 * w6x;
-    let t90: f64 = 0.00015 * w6y;
-    let t91: f64 = 0.00004 * w6z;
-    let n6z: f64 = 0.00004 * dw5z + w6x * t90 - w6y * t89;
-    let n6x: f64 = 0.00015 * dw6x + w6y * t91 - w6z * t90
-        - 0.002_879_999_999_999_999_7 * t88;
-    let n6y: f64 = 0.00015 * dw6y + w6z * t89 - w6x * t91
-        + 0.002_879_999_999_999_999_7 * t87;
-    let t92: f64 = 0.0003 * w5x;
-    let t93: f64 = 0.0004 * t86;
-    let t94: f64 = 0.0003 * w5z;
+    let w3y: f64 = c3 * w2y - s3 * w2x;
+    let a3x: f64 = c3 * t41 + s3 * t42;
+    let a3y: f64 = c3 * t42 - s3 * t41;
+    let w3z: f64 = qd[1] + qd[2];
+    let dw3x: f64 = c3 * dw2x - s3 * t36 + qd[2] * w3y;
+    let dw3y: f64 = -s3 * dw2x - c3 * t36 - qd[2] * w3x;
+    let t43: f64 = w3x * w3x;
+    let t44: f64 = w3y * w3y;
+    let t45: f64 = w3z * w3z;
+    let u3_12: f64 = w3x * w3y;
+    let t46: f64 = w3x * w3z;
+    let u3_13: f64 = dw3y + t46;
+    let t47: f64 = w3y * w3z;
+    let u3_23: f64 = t47 - dw3x;
+    let u3_31: f64 = t46 - dw3y;
+    let u3_32: f64 = dw3x + t47;
+    let t48: f64 = t43 + t44;
+    let t49: f64 = a3x - 0.0203 * (t44 + t45) + 0.15005 * u3_13;
+    let a4z: f64 = a3y + 0.0203 * u3_12 + 0.15005 * u3_23;
+    let t50: f64 = a3z + 0.0203 * u3_31 - 0.15005 * t48;
+    let w4x: f64 = c4 * w3x - s4 * w3z;
+    let w4y: f64 = -s4 * w3x - c4 * w3z;
+    let a4x: f64 = c4 * t49 - s4 * t50;
+    let a4y: f64 = -s4 * t49 - c4 * t50;
+    let w4z: f64 = qd[3] + w3y;
+    let dw4x: f64 = c4 * dw3x + qd[3] * w4y;
+    let dw4y: f64 = -s4 * dw3x - qd[3] * w4x;
+    let u4_13: f64 = dw4y + w4x * w4z;
+    let u4_23: f64 = w4y * w4z - dw4x;
+    let t51: f64 = w4x * w4x + w4y * w4y;
+    let t52: f64 = a4x + 0.4318 * u4_13;
+    let t53: f64 = a4y + 0.4318 * u4_23;
+    let t54: f64 = a4z - 0.4318 * t51;
+    let w5x: f64 = c5 * w4x + s5 * w4z;
+    let w5y: f64 = c5 * w4z - s5 * w4x;
+    let a5x: f64 = c5 * t52 + s5 * t54;
+    let a5y: f64 = c5 * t54 - s5 * t52;
+    let w5z: f64 = qd[4] - w4y;
+    let dw5x: f64 = c5 * dw4x + s5 * dw3y + qd[4] * w5y;
+    let dw5y: f64 = c5 * dw3y - s5 * dw4x - qd[4] * w5x;
+    let w6x: f64 = c6 * w5x - s6 * w5z;
+    let w6y: f64 = -s6 * w5x - c6 * w5z;
+    let a6x: f64 = c6 * a5x + s6 * t53;
+    let a6y: f64 = c6 * t53 - s6 * a5x;
+    let w6z: f64 = qd[5] + w5y;
+    let dw6x: f64 = c6 * dw5x + s6 * dw4y + qd[5] * w6y;
+    let dw6y: f64 = c6 * dw4y - s6 * dw5x - qd[5] * w6x;
+    let u6_13: f64 = dw6y + w6x * w6z;
+    let u6_23: f64 = w6y * w6z - dw6x;
+    let ac6x: f64 = a6x + 0.032 * u6_13;
+    let ac6y: f64 = a6y + 0.032 * u6_23;
+    let ac6z: f64 = a5y - 0.032 * (w6x * w6x + w6y * w6y);
+    let f6x: f64 = 0.09 * ac6x;
+    let f6y: f64 = 0.09 * ac6y;
+    let f6z: f64 = 0.09 * ac6z;
+    let idw6x: f64 = 0.00015 * dw6x;
+    let idw6y: f64 = 0.00015 * dw6y;
+    let idw6z: f64 = 0.00004 * dw5y;
+    let iw6x: f64 = 0.00015 * w6x;
+    let iw6y: f64 = 0.00015 * w6y;
+    let iw6z: f64 = 0.00004 * w6z;
+    let n6z: f64 = idw6z + w6x * iw6y - w6y * iw6x;
+    let n6x: f64 = idw6x + w6y * iw6z - w6z * iw6y - 0.002_879_999_999_999_999_7 * ac6y;
+    let n6y: f64 = idw6y + w6z * iw6x - w6x * iw6z + 0.002_879_999_999_999_999_7 * ac6x;
+    let idw5x: f64 = 0.0003 * dw5x;
+    let idw5y: f64 = 0.0003 * dw5y;
+    let idw5z: f64 = -0.0004 * dw4y;
+    let iw5x: f64 = 0.0003 * w5x;
+    let iw5y: f64 = 0.0003 * w5y;
+    let iw5z: f64 = 0.0004 * w5z;
     let f5x: f64 = c6 * f6x - s6 * f6y + 0.34 * a5x;
-    let f5y: f64 = s6 * f6x + c6 * f6y + 0.34 * a5y;
-    let f5z: f64 = f6z + 0.34 * a5z;
-    let n5x: f64 = c6 * n6x - s6 * n6y + 0.0003 * dw5x + w5z * t93 - t86 * t94;
-    let n5y: f64 = s6 * n6x + c6 * n6y + 0.0004 * dw5y + w5z * t92 - w5x * t94;
-    let n5z: f64 = n6z + 0.0003 * dw5z + t86 * t92 - w5x * t93;
-    let t95: f64 = a4x + 0.019 * t83;
-    let t96: f64 = 0.019 * (dw4x - t84) - a5y;
-    let t97: f64 = 0.0018 * w4x;
-    let t98: f64 = 0.0013 * w4y;
-    let t99: f64 = -0.0018 * w4z;
-    let f4x: f64 = c5 * f5x - s5 * f5z + 0.82 * t95;
-    let f4y: f64 = s5 * f5x + c5 * f5z + 0.82 * (a4y - 0.019 * t85);
-    let f4z: f64 = 0.82 * t96 - f5y;
-    let n4x: f64 = c5 * n5x - s5 * n5z + 0.0018 * dw4x - w4y * t99 - w4z * t98
-        + 0.015_579_999_999_999_998 * t96;
-    let n4y: f64 = s5 * n5x + c5 * n5z + 0.0013 * dw3z + w4z * t97 + w4x * t99;
-    let n4z: f64 = w4x * t98 - w4y * t97 - 0.0018 * dw5y
-        - 0.015_579_999_999_999_998 * t95 - n5y;
-    let t100: f64 = n4x + 0.4318 * f4z;
-    let t101: f64 = 0.4318 * f4x - n4z;
-    let t102: f64 = t81 + a3x - 0.0141 * (-dw3z - t78) + 0.07 * t77;
-    let t103: f64 = a3y + 0.0141 * t80 - 0.0203 * (dw3z - t78) + 0.07 * (-dw3x - t79);
-    let t104: f64 = a3z - t82 - 0.0141 * (dw3x - t79) - 0.07 * (t74 + t76);
-    let t105: f64 = 0.066 * w3x;
-    let t106: f64 = 0.086 * t73;
-    let t107: f64 = 0.0125 * w3z;
-    let f3x: f64 = c4 * f4x + s4 * f4z + 4.8 * t102;
-    let f3y: f64 = s4 * f4x - c4 * f4z + 4.8 * t103;
-    let f3z: f64 = f4y + 4.8 * t104;
-    let n3x: f64 = c4 * t100 - s4 * t101 + 0.066 * dw3x + w3z * t106 - t73 * t107
-        - 0.067_679_999_999_999_99 * t104 - 0.336 * t103;
-    let n3y: f64 = s4 * t100 + c4 * t101 + w3z * t105 - w3x * t107 + 0.336 * t102
-        + 0.097_439_999_999_999_98 * t104;
-    let n3z: f64 = n4y + 0.0125 * dw3z + t73 * t105 - w3x * t106
-        + 0.067_679_999_999_999_99 * t102 - 0.097_439_999_999_999_98 * t103;
-    let t108: f64 = n3x - 0.15005 * f3z;
-    let t109: f64 = n3z + 0.15005 * f3x + 0.0203 * f3y;
-    let t110: f64 = 0.0203 * f3z - n3y;
-    let t111: f64 = a2x + 0.3638 * t71 + 0.006 * t72;
-    let t112: f64 = a2y - 0.3638 * t72 - 0.006 * (t68 + t70);
-    let t113: f64 = 0.012 * dw2x - 0.2275 * (t68 + t69) + 0.136 * t67;
-    let t114: f64 = 0.13 * w2x;
-    let t115: f64 = 0.524 * w2y;
-    let t116: f64 = 0.539 * qd[1];
-    let f2y: f64 = s3 * f3x + c3 * f3z + 17.4 * t112;
-    let f2z: f64 = 17.4 * t113 - f3y;
-    let n2x: f64 = c3 * t108 - s3 * t109 + 0.13 * dw2x + w2y * t116 - qd[1] * t115
-        + 0.104_399_999_999_999_99 * t113 - 3.9585 * t112;
-    let n2y: f64 = s3 * t108 + c3 * t109 + qd[1] * t114 - w2x * t116 - 0.524 * t67
-        + 3.9585 * t111 + 6.33012 * t113;
-    let n2z: f64 = t110 + w2x * t115 - w2y * t114 - 6.33012 * t112
-        - 0.104_399_999_999_999_99 * t111;
-    let n1z: f64 = n2z + 0.4318 * f2y;
-    let n1y: f64 = s2 * n2x + c2 * (n2y - 0.4318 * f2z);
+    let f5y: f64 = f6z + 0.34 * a5y;
+    let f5z: f64 = -(s6 * f6x + c6 * f6y) - 0.34 * t53;
+    let n5x: f64 = c6 * n6x - s6 * n6y + idw5x + w5y * iw5z - w5z * iw5y;
+    let n5y: f64 = n6z + idw5y + w5z * iw5x - w5x * iw5z;
+    let n5z: f64 = w5x * iw5y - w5y * iw5x + idw5z - (s6 * n6x + c6 * n6y);
+    let t55: f64 = c5 * f5x - s5 * f5y;
+    let ac4x: f64 = a4x + 0.450_800_000_000_000_03 * u4_13;
+    let ac4y: f64 = a4y + 0.450_800_000_000_000_03 * u4_23;
+    let ac4z: f64 = a4z - 0.450_800_000_000_000_03 * t51;
+    let idw4x: f64 = 0.0018 * dw4x;
+    let idw4y: f64 = 0.0018 * dw4y;
+    let idw4z: f64 = 0.0013 * dw3y;
+    let iw4x: f64 = 0.0018 * w4x;
+    let iw4y: f64 = 0.0018 * w4y;
+    let iw4z: f64 = 0.0013 * w4z;
+    let f4x: f64 = t55 + 0.82 * ac4x;
+    let f4y: f64 = 0.82 * ac4y - f5z;
+    let f4z: f64 = s5 * f5x + c5 * f5y + 0.82 * ac4z;
+    let n4x: f64 = c5 * n5x - s5 * n5y + 0.4318 * f5z + idw4x + w4y * iw4z - w4z * iw4y
+        - 0.369_656 * ac4y;
+    let n4y: f64 = 0.4318 * t55 - n5z + idw4y + w4z * iw4x - w4x * iw4z
+        + 0.369_656 * ac4x;
+    let n4z: f64 = s5 * n5x + c5 * n5y + idw4z + w4x * iw4y - w4y * iw4x;
+    let t56: f64 = c4 * f4x - s4 * f4y;
+    let t57: f64 = s4 * f4x + c4 * f4y;
+    let ac3x: f64 = a3x + 0.07 * u3_12 + 0.16415 * u3_13;
+    let ac3y: f64 = a3y - 0.07 * (t43 + t45) + 0.16415 * u3_23;
+    let ac3z: f64 = a3z + 0.07 * u3_32 - 0.16415 * t48;
+    let idw3x: f64 = 0.066 * dw3x;
+    let idw3y: f64 = 0.0125 * dw3y;
+    let iw3x: f64 = 0.066 * w3x;
+    let iw3y: f64 = 0.0125 * w3y;
+    let iw3z: f64 = 0.086 * w3z;
+    let f3x: f64 = t56 + 4.8 * ac3x;
+    let f3y: f64 = f4z + 4.8 * ac3y;
+    let f3z: f64 = 4.8 * ac3z - t57;
+    let n3x: f64 = c4 * n4x - s4 * n4y - 0.15005 * f4z + idw3x + w3y * iw3z - w3z * iw3y
+        + 0.336 * ac3z - 0.78792 * ac3y;
+    let n3y: f64 = n4z + 0.15005 * t56 + 0.0203 * t57 + idw3y + w3z * iw3x - w3x * iw3z
+        + 0.78792 * ac3x;
+    let n3z: f64 = 0.0203 * f4z - (s4 * n4x + c4 * n4y) + w3x * iw3y - w3y * iw3x
+        - 0.336 * ac3x;
+    let ac2x: f64 = a2x - 0.068 * t40 + 0.006 * u2_12;
+    let ac2y: f64 = a2y + 0.068 * u2_12 - 0.006 * (t37 + t39);
+    let ac2z: f64 = 0.136 * t36 + 0.012 * dw2x - 0.2275 * (t37 + t38);
+    let idw2x: f64 = 0.13 * dw2x;
+    let idw2y: f64 = -0.524 * t36;
+    let iw2x: f64 = 0.13 * w2x;
+    let iw2y: f64 = 0.524 * w2y;
+    let iw2z: f64 = 0.539 * qd[1];
+    let n2x: f64 = c3 * n3x - s3 * n3y + idw2x + w2y * iw2z - qd[1] * iw2y
+        + 0.104_399_999_999_999_99 * ac2z - 3.9585 * ac2y;
+    let n2y: f64 = s3 * n3x + c3 * n3y - 0.4318 * f3z + qd[1] * iw2x - w2x * iw2z + idw2y
+        + 3.9585 * ac2x - 1.1832 * ac2z;
+    let n2z: f64 = n3z + 0.4318 * (s3 * f3x + c3 * f3y) + w2x * iw2y - w2y * iw2x
+        + 1.1832 * ac2y - 0.104_399_999_999_999_99 * ac2x;
+    let n1z: f64 = s2 * n2x + c2 * n2y;
     let tau1: f64 = 5.801_821_767_950_799 * qd[0]
-        + 25.983_606_500_000_004 * Real::signum0(qd[0]) + n1y;
+        + 25.983_606_500_000_004 * Real::signum0(qd[0]) + n1z;
     let tau2: f64 = 9.496_868_641_825 * qd[1] + 10.619_777_5 * Real::signum0(qd[1])
-        + n1z;
+        + n2z;
     let tau3: f64 = 3.980_425_990_372_199_7 * qd[2] + 6.364_196_55 * Real::signum0(qd[2])
-        + t110;
+        + n3z;
     let tau4: f64 = 0.411_645_229_697_152 * qd[3] + 1.068_311_42 * Real::signum0(qd[3])
-        + n4y;
+        + n4z;
     let tau5: f64 = 0.427_283_020_935_4 * qd[4] + 0.854_445_24 * Real::signum0(qd[4])
-        - n5y;
+        + n5z;
     let tau6: f64 = 0.215_823_253_273_2 * qd[5] + 0.554_439_78 * Real::signum0(qd[5])
         + n6z;
     let inv_d1: f64 = 1.0 / m11;
-    let l21: f64 = m12 * inv_d1;
-    let l31: f64 = m13 * inv_d1;
-    let l41: f64 = m14 * inv_d1;
-    let l51: f64 = m15 * inv_d1;
-    let l61: f64 = m16 * inv_d1;
+    let l21: f64 = n2at1z * inv_d1;
+    let l31: f64 = n3at1z * inv_d1;
+    let l41: f64 = n4at1z * inv_d1;
+    let l51: f64 = n5at1z * inv_d1;
+    let l61: f64 = n6at1z * inv_d1;
     let d2: f64 = m22 - m11 * l21 * l21;
     let inv_d2: f64 = 1.0 / d2;
-    let l32: f64 = inv_d2 * (m23 - m11 * l21 * l31);
-    let l42: f64 = inv_d2 * (m24 - m11 * l21 * l41);
-    let l52: f64 = inv_d2 * (m25 - m11 * l21 * l51);
-    let l62: f64 = inv_d2 * (m26 - m11 * l21 * l61);
+    let l32: f64 = inv_d2 * (n3at2z - m11 * l21 * l31);
+    let l42: f64 = inv_d2 * (n4at2z - m11 * l21 * l41);
+    let l52: f64 = inv_d2 * (n5at2z - m11 * l21 * l51);
+    let l62: f64 = inv_d2 * (n6at3z - m11 * l21 * l61);
     let d3: f64 = m33 - m11 * l31 * l31 - d2 * l32 * l32;
     let inv_d3: f64 = 1.0 / d3;
-    let l43: f64 = inv_d3 * (m34 - m11 * l31 * l41 - d2 * l32 * l42);
-    let l53: f64 = inv_d3 * (m35 - m11 * l31 * l51 - d2 * l32 * l52);
-    let l63: f64 = inv_d3 * (m26 - m11 * l31 * l61 - d2 * l32 * l62);
+    let l43: f64 = inv_d3 * (n4at3z - m11 * l31 * l41 - d2 * l32 * l42);
+    let l53: f64 = inv_d3 * (n5at3z - m11 * l31 * l51 - d2 * l32 * l52);
+    let l63: f64 = inv_d3 * (n6at3z - m11 * l31 * l61 - d2 * l32 * l62);
     let d4: f64 = m44 - m11 * l41 * l41 - d2 * l42 * l42 - d3 * l43 * l43;
     let inv_d4: f64 = 1.0 / d4;
-    let l54: f64 = inv_d4 * (m45 - m11 * l41 * l51 - d2 * l42 * l52 - d3 * l43 * l53);
-    let l64: f64 = inv_d4 * (m46 - m11 * l41 * l61 - d2 * l42 * l62 - d3 * l43 * l63);
+    let l54: f64 = inv_d4 * (n5at4z - m11 * l41 * l51 - d2 * l42 * l52 - d3 * l43 * l53);
+    let l64: f64 = inv_d4 * (n6at4z - m11 * l41 * l61 - d2 * l42 * l62 - d3 * l43 * l63);
     let d5: f64 = m55 - m11 * l51 * l51 - d2 * l52 * l52 - d3 * l53 * l53
         - d4 * l54 * l54;
     let inv_d5: f64 = 1.0 / d5;
@@ -1901,285 +2159,317 @@ fn forward_dynamics_lanes(
     ]);
     let t1: Lanes = Lanes::splat(0.000_242_16) * c6;
     let t2: Lanes = Lanes::splat(0.000_242_16) * s6;
-    let t3: Lanes = c6 * t1 + s6 * t2;
-    let t4: Lanes = s6 * t1;
-    let t5: Lanes = c6 * t2;
-    let t6: Lanes = t5 - t4;
-    let t7: Lanes = t4 - t5;
-    let t8: Lanes = t3 + Lanes::splat(0.0003);
-    let t9: Lanes = t3 + Lanes::splat(0.0004);
-    let t10: Lanes = Lanes::splat(0.002_879_999_999_999_999_7) * s5;
-    let t11: Lanes = Lanes::splat(0.002_879_999_999_999_999_7) * c5;
-    let t12: Lanes = c5 * t8;
-    let t13: Lanes = Lanes::splat(0.000_339_999_999_999_999_97) * s5;
-    let t14: Lanes = c5 * t6;
-    let t15: Lanes = s5 * t8;
-    let t16: Lanes = Lanes::splat(0.000_339_999_999_999_999_97) * c5;
-    let m45: Lanes = s5 * t6;
-    let t17: Lanes = c5 * t7;
-    let t18: Lanes = s5 * t7;
-    let t19: Lanes = Lanes::splat(0.002_487_167_999_999_999_7) * c5;
-    let t20: Lanes = t19 + Lanes::splat(0.080_174_033_200_000_02);
-    let t21: Lanes = Lanes::splat(0.001_243_583_999_999_999_8) * s5;
-    let t22: Lanes = s5 * t12 - c5 * t13 + t21;
-    let t23: Lanes = c5 * t15 - s5 * t16 + t21;
-    let t24: Lanes = t11 + Lanes::splat(0.185_674_000_000_000_03)
+    let ir6_11: Lanes = c6 * t1 + s6 * t2;
+    let t3: Lanes = s6 * t1;
+    let t4: Lanes = c6 * t2;
+    let ir6_13: Lanes = t4 - t3;
+    let t5: Lanes = t3 - t4;
+    let ic5_11: Lanes = ir6_11 + Lanes::splat(0.0003);
+    let ic5_33: Lanes = ir6_11 + Lanes::splat(0.0004);
+    let t6: Lanes = Lanes::splat(0.002_879_999_999_999_999_7) * s5;
+    let hr5z: Lanes = Lanes::splat(0.002_879_999_999_999_999_7) * c5;
+    let t7: Lanes = c5 * ic5_11;
+    let t8: Lanes = Lanes::splat(0.000_339_999_999_999_999_97) * s5;
+    let n5at4x: Lanes = c5 * ir6_13;
+    let t9: Lanes = s5 * ic5_11;
+    let t10: Lanes = Lanes::splat(0.000_339_999_999_999_999_97) * c5;
+    let n5at4z: Lanes = s5 * ir6_13;
+    let ir5_11: Lanes = c5 * t7 + s5 * t8;
+    let ir5_13: Lanes = s5 * t7 - c5 * t8;
+    let t11: Lanes = c5 * t5;
+    let t12: Lanes = s5 * t5;
+    let ir5_33: Lanes = s5 * t9 + c5 * t10;
+    let t13: Lanes = Lanes::splat(0.002_487_167_999_999_999_7) * c5;
+    let t14: Lanes = t13 + Lanes::splat(0.080_174_033_200_000_02);
+    let t15: Lanes = Lanes::splat(0.001_243_583_999_999_999_8) * s5;
+    let ic4_13: Lanes = ir5_13 + t15;
+    let t16: Lanes = c5 * t9 - s5 * t10 + t15;
+    let hc4z: Lanes = hr5z + Lanes::splat(0.185_674_000_000_000_03)
         + Lanes::splat(0.369_656);
-    let t25: Lanes = c5 * t12 + s5 * t13 + t20 + Lanes::splat(0.168_440_924_8);
-    let t26: Lanes = t9 + t20 + Lanes::splat(0.168_440_924_8);
-    let t27: Lanes = s5 * t15 + c5 * t16 + t20 - t19
-        - Lanes::splat(0.080_174_033_200_000_02) + Lanes::splat(0.0013);
-    let t28: Lanes = c4 * t10;
-    let t29: Lanes = s4 * t10;
-    let t30: Lanes = Lanes::splat(0.025_374_999_999_999_998) - t28;
-    let t31: Lanes = c4 * t25 + s4 * t17;
-    let t32: Lanes = c4 * t14;
-    let t33: Lanes = -t32 - s4 * t26;
-    let t34: Lanes = c4 * t22 + s4 * t18;
-    let t35: Lanes = s4 * t14;
-    let m34: Lanes = c4 * t18 - s4 * t22;
-    let t36: Lanes = Lanes::splat(0.15005) * t29 - Lanes::splat(0.0203) * t28;
-    let t37: Lanes = Lanes::splat(2.0) * t36 + Lanes::splat(0.028_658_865_624_999_995);
-    let t38: Lanes = -Lanes::splat(0.0203) * t24;
-    let t39: Lanes = t34 + t38;
-    let t40: Lanes = -s4 * t31 - c4 * t33 + Lanes::splat(0.15005) * t28
-        - Lanes::splat(0.0203) * t29 - Lanes::splat(0.003_807_518_749_999_999_4);
-    let t41: Lanes = c4 * t23 + s4 * m45 + t38;
-    let t42: Lanes = t24 + Lanes::splat(0.336);
-    let t43: Lanes = c4 * t31 - s4 * t33 + t37 + Lanes::splat(0.0406) * t28
+    let ic4_11: Lanes = ir5_11 + t14 + Lanes::splat(0.168_440_924_8);
+    let ic4_22: Lanes = ic5_33 + t14 + Lanes::splat(0.168_440_924_8);
+    let ic4_33: Lanes = ir5_33 + t14 - t13 - Lanes::splat(0.080_174_033_200_000_02)
+        + Lanes::splat(0.0013);
+    let f4at3z: Lanes = c4 * t6;
+    let hr4z: Lanes = s4 * t6;
+    let hc3x: Lanes = Lanes::splat(0.025_374_999_999_999_998) - f4at3z;
+    let t17: Lanes = c4 * ic4_11 + s4 * t11;
+    let t18: Lanes = c4 * n5at4x;
+    let t19: Lanes = -t18 - s4 * ic4_22;
+    let ir4_12: Lanes = c4 * ic4_13 + s4 * t12;
+    let t20: Lanes = s4 * n5at4x;
+    let n4at3z: Lanes = c4 * t12 - s4 * ic4_13;
+    let ir4_11: Lanes = c4 * t17 - s4 * t19;
+    let ir4_13: Lanes = -s4 * t17 - c4 * t19;
+    let ir4_23: Lanes = c4 * n5at4z - s4 * t16;
+    let ir4_33: Lanes = -s4 * (c4 * t11 - s4 * ic4_11) - c4 * (t20 - c4 * ic4_22);
+    let t21: Lanes = Lanes::splat(0.15005) * hr4z - Lanes::splat(0.0203) * f4at3z;
+    let t22: Lanes = Lanes::splat(2.0) * t21 + Lanes::splat(0.028_658_865_624_999_995);
+    let t23: Lanes = -Lanes::splat(0.0203) * hc4z;
+    let ic3_12: Lanes = ir4_12 + t23;
+    let ic3_13: Lanes = ir4_13 + Lanes::splat(0.15005) * f4at3z
+        - Lanes::splat(0.0203) * hr4z - Lanes::splat(0.003_807_518_749_999_999_4);
+    let t24: Lanes = c4 * t16 + s4 * n5at4z + t23;
+    let hc3y: Lanes = hc4z + Lanes::splat(0.336);
+    let hc3z: Lanes = hr4z + Lanes::splat(0.187_562_5) + Lanes::splat(0.78792);
+    let ic3_11: Lanes = ir4_11 + t22 + Lanes::splat(0.0406) * f4at3z
         - Lanes::splat(0.000_515_112_499_999_999_9) + Lanes::splat(0.218_857_068);
-    let t44: Lanes = t27 + t37 + Lanes::splat(0.141_837_067_999_999_98);
-    let t45: Lanes = c4 * m45 - s4 * t23 - Lanes::splat(0.15005) * t24
+    let ic3_22: Lanes = ic4_33 + t22 + Lanes::splat(0.141_837_067_999_999_98);
+    let ic3_23: Lanes = ir4_23 - Lanes::splat(0.15005) * hc4z
         - Lanes::splat(0.055_154_4);
-    let t46: Lanes = -s4 * (c4 * t17 - s4 * t25) - c4 * (t35 - c4 * t26) + t37
-        - Lanes::splat(0.3001) * t29 - Lanes::splat(0.028_143_753_124_999_997)
-        + Lanes::splat(0.10952);
-    let t47: Lanes = c3 * t30 - s3 * t42;
-    let t48: Lanes = s3 * t30 + c3 * t42;
-    let t49: Lanes = c3 * t43 - s3 * t41;
-    let t50: Lanes = c3 * t39 - s3 * t44;
-    let t51: Lanes = c3 * t40 - s3 * t45;
-    let t52: Lanes = s3 * t43 + c3 * t41;
-    let t53: Lanes = s3 * t39 + c3 * t44;
-    let t54: Lanes = s3 * t40 + c3 * t45;
-    let t55: Lanes = Lanes::splat(0.8636) * t47;
-    let t56: Lanes = t55 + Lanes::splat(1.128_030_002);
-    let t57: Lanes = -Lanes::splat(0.4318) * t48;
-    let m12: Lanes = s2
-        * (t51
-            - Lanes::splat(0.4318)
-                * (t29 + Lanes::splat(0.187_562_5) + Lanes::splat(0.78792))
-            - Lanes::splat(0.269_178)) + c2 * (t54 - Lanes::splat(0.023_751));
-    let t58: Lanes = Lanes::splat(1.34366)
-        * (s2 * (t47 + Lanes::splat(2.61239) + Lanes::splat(1.1832))
-            + c2 * (t48 + Lanes::splat(0.104_399_999_999_999_99)));
-    let m23: Lanes = t46 + Lanes::splat(0.4318) * t47;
-    let m13: Lanes = s2 * t51 + c2 * t54;
-    let t59: Lanes = t27 + t36;
-    let m24: Lanes = m34 + Lanes::splat(0.4318) * s3 * t29;
-    let m14: Lanes = s2 * (c3 * t34 - s3 * t59)
-        + c2 * (s3 * t34 + c3 * t59 - Lanes::splat(0.4318) * t28);
-    let t60: Lanes = -t9 - Lanes::splat(0.001_243_583_999_999_999_8) * c5;
-    let t61: Lanes = c4 * t11;
-    let t62: Lanes = s4 * t11;
-    let t63: Lanes = t32 - s4 * t60 + Lanes::splat(0.000_432_143_999_999_999_9) * s5;
-    let t64: Lanes = m45 - Lanes::splat(0.15005) * t61 - Lanes::splat(0.0203) * t62;
-    let m35: Lanes = -t35 - c4 * t60 - Lanes::splat(0.000_058_463_999_999_999_99) * s5;
-    let m25: Lanes = m35 + Lanes::splat(0.4318) * (-s3 * t61 - c3 * t10);
-    let m15: Lanes = s2 * (c3 * t63 - s3 * t64)
-        + c2 * (s3 * t63 + c3 * t64 - Lanes::splat(0.4318) * t62);
-    let t65: Lanes = Lanes::splat(0.00004) * s5;
-    let m46: Lanes = Lanes::splat(0.00004) * c5;
-    let t66: Lanes = c4 * t65;
-    let m26: Lanes = s4 * t65;
-    let m16: Lanes = s2 * (-c3 * t66 - s3 * m46) + c2 * (c3 * m46 - s3 * t66);
-    let m11: Lanes = s2
-        * (s2
-            * (c3 * t49 - s3 * t50 + t56 - t55 - Lanes::splat(1.128_030_002)
-                + Lanes::splat(1.031_185_149_999_999_8))
-            + c2 * (c3 * t52 - s3 * t53 + t57 - Lanes::splat(0.007_099_2)))
-        + c2
-            * (s2 * (s3 * t49 + c3 * t50 + t57 - Lanes::splat(0.007_099_2))
-                + c2 * (s3 * t52 + c3 * t53 + t56 + Lanes::splat(1.505_016_35))) + t58
-        + Lanes::splat(10.584_287_621_705_002) - t58 - Lanes::splat(10.584_287_621_705)
-        + Lanes::splat(0.35) + Lanes::splat(0.784_029_968_642);
-    let m22: Lanes = t46 + t56 + Lanes::splat(0.620_084) + Lanes::splat(2.324_814_845);
-    let m33: Lanes = t46 + Lanes::splat(0.576_873_331_938_000_1);
-    let m44: Lanes = t27 + Lanes::splat(0.190_790_626_123_68);
-    let m55: Lanes = t9 + Lanes::splat(0.170_706_291_657_000_02);
+    let ic3_33: Lanes = ir4_33 + t22 - Lanes::splat(0.3001) * hr4z
+        - Lanes::splat(0.028_143_753_124_999_997) + Lanes::splat(0.10952);
+    let hr3x: Lanes = c3 * hc3x - s3 * hc3y;
+    let hr3y: Lanes = s3 * hc3x + c3 * hc3y;
+    let t25: Lanes = c3 * ic3_11 - s3 * t24;
+    let t26: Lanes = c3 * ic3_12 - s3 * ic3_22;
+    let ir3_13: Lanes = c3 * ic3_13 - s3 * ic3_23;
+    let t27: Lanes = s3 * ic3_11 + c3 * t24;
+    let t28: Lanes = s3 * ic3_12 + c3 * ic3_22;
+    let ir3_23: Lanes = s3 * ic3_13 + c3 * ic3_23;
+    let ir3_11: Lanes = c3 * t25 - s3 * t26;
+    let ir3_12: Lanes = s3 * t25 + c3 * t26;
+    let ir3_22: Lanes = s3 * t27 + c3 * t28;
+    let t29: Lanes = Lanes::splat(0.8636) * hr3x;
+    let t30: Lanes = t29 + Lanes::splat(1.128_030_002);
+    let t31: Lanes = -Lanes::splat(0.4318) * hr3y;
+    let hc2x: Lanes = hr3x + Lanes::splat(2.61239) + Lanes::splat(1.1832);
+    let hc2y: Lanes = hr3y + Lanes::splat(0.104_399_999_999_999_99);
+    let ic2_11: Lanes = ir3_11 + t30 - t29 - Lanes::splat(1.128_030_002)
+        + Lanes::splat(1.031_185_149_999_999_8);
+    let ic2_12: Lanes = ir3_12 + t31 - Lanes::splat(0.007_099_2);
+    let ic2_13: Lanes = ir3_13 - Lanes::splat(0.4318) * hc3z - Lanes::splat(0.269_178);
+    let ic2_22: Lanes = ir3_22 + t30 + Lanes::splat(1.505_016_35);
+    let ic2_23: Lanes = ir3_23 - Lanes::splat(0.023_751);
+    let ic2_33: Lanes = ic3_33 + t30 + Lanes::splat(0.620_084);
+    let hr2z: Lanes = s2 * hc2x + c2 * hc2y;
+    let n2at1z: Lanes = s2 * ic2_13 + c2 * ic2_23;
+    let ir2_33: Lanes = s2
+        * (s2 * ic2_11 + c2 * (c3 * t27 - s3 * t28 + t31 - Lanes::splat(0.007_099_2)))
+        + c2 * (s2 * ic2_12 + c2 * ic2_22);
+    let t32: Lanes = Lanes::splat(1.34366) * hr2z;
+    let ic1_33: Lanes = ir2_33 + t32 + Lanes::splat(10.584_287_621_705_002) - t32
+        - Lanes::splat(10.584_287_621_705) + Lanes::splat(0.35);
+    let n3at2z: Lanes = ic3_33 + Lanes::splat(0.4318) * hr3x;
+    let n3at1z: Lanes = s2 * ir3_13 + c2 * ir3_23;
+    let n4at3y: Lanes = ic4_33 + t21;
+    let f4at2y: Lanes = s3 * hr4z;
+    let n4at2x: Lanes = c3 * ir4_12 - s3 * n4at3y;
+    let n4at2y: Lanes = s3 * ir4_12 + c3 * n4at3y - Lanes::splat(0.4318) * f4at3z;
+    let n4at2z: Lanes = n4at3z + Lanes::splat(0.4318) * f4at2y;
+    let n4at1z: Lanes = s2 * n4at2x + c2 * n4at2y;
+    let n5at4y: Lanes = -ic5_33 - Lanes::splat(0.001_243_583_999_999_999_8) * c5;
+    let t33: Lanes = c4 * hr5z;
+    let f5at3z: Lanes = s4 * hr5z;
+    let n5at3x: Lanes = t18 - s4 * n5at4y
+        + Lanes::splat(0.000_432_143_999_999_999_9) * s5;
+    let n5at3y: Lanes = n5at4z - Lanes::splat(0.15005) * t33
+        - Lanes::splat(0.0203) * f5at3z;
+    let n5at3z: Lanes = -t20 - c4 * n5at4y
+        - Lanes::splat(0.000_058_463_999_999_999_99) * s5;
+    let f5at2y: Lanes = -s3 * t33 - c3 * t6;
+    let n5at2x: Lanes = c3 * n5at3x - s3 * n5at3y;
+    let n5at2y: Lanes = s3 * n5at3x + c3 * n5at3y - Lanes::splat(0.4318) * f5at3z;
+    let n5at2z: Lanes = n5at3z + Lanes::splat(0.4318) * f5at2y;
+    let n5at1z: Lanes = s2 * n5at2x + c2 * n5at2y;
+    let t34: Lanes = Lanes::splat(0.00004) * s5;
+    let n6at4z: Lanes = Lanes::splat(0.00004) * c5;
+    let t35: Lanes = c4 * t34;
+    let n6at3z: Lanes = s4 * t34;
+    let n6at2x: Lanes = -c3 * t35 - s3 * n6at4z;
+    let n6at2y: Lanes = c3 * n6at4z - s3 * t35;
+    let n6at1z: Lanes = s2 * n6at2x + c2 * n6at2y;
+    let m11: Lanes = ic1_33 + Lanes::splat(0.784_029_968_642);
+    let m22: Lanes = ic2_33 + Lanes::splat(2.324_814_845);
+    let m33: Lanes = ic3_33 + Lanes::splat(0.576_873_331_938_000_1);
+    let m44: Lanes = ic4_33 + Lanes::splat(0.190_790_626_123_68);
+    let m55: Lanes = ic5_33 + Lanes::splat(0.170_706_291_657_000_02);
     let w2x: Lanes = s2 * qd[0];
     let w2y: Lanes = c2 * qd[0];
+    let a2x: Lanes = Lanes::splat(9.81) * s2;
+    let a2y: Lanes = Lanes::splat(9.81) * c2;
     let dw2x: Lanes = qd[1] * w2y;
-    let t67: Lanes = qd[1] * w2x;
-    let t68: Lanes = w2x * w2x;
-    let t69: Lanes = w2y * w2y;
-    let t70: Lanes = qd[1] * qd[1];
-    let t71: Lanes = t69 + t70;
-    let t72: Lanes = w2x * w2y;
-    let a2x: Lanes = Lanes::splat(9.81) * s2 - Lanes::splat(0.4318) * t71;
-    let a2y: Lanes = Lanes::splat(9.81) * c2 + Lanes::splat(0.4318) * t72;
-    let a2z: Lanes = Lanes::splat(0.8636) * t67;
+    let t36: Lanes = qd[1] * w2x;
+    let t37: Lanes = w2x * w2x;
+    let t38: Lanes = w2y * w2y;
+    let t39: Lanes = qd[1] * qd[1];
+    let t40: Lanes = t38 + t39;
+    let u2_12: Lanes = w2x * w2y;
+    let t41: Lanes = a2x - Lanes::splat(0.4318) * t40;
+    let t42: Lanes = a2y + Lanes::splat(0.4318) * u2_12;
+    let a3z: Lanes = Lanes::splat(0.8636) * t36;
     let w3x: Lanes = c3 * w2x + s3 * w2y;
-    let w3z: Lanes = c3 * w2y - s3 * w2x;
-    let t73: Lanes = qd[1] + qd[2];
-    let dw3x: Lanes = c3 * dw2x - s3 * t67 + qd[2] * w3z;
-    let dw3z: Lanes = -s3 * dw2x - c3 * t67 - qd[2] * w3x;
-    let t74: Lanes = w3x * w3x;
-    let t75: Lanes = w3z * w3z;
-    let t76: Lanes = t73 * t73;
-    let t77: Lanes = w3x * w3z;
-    let t78: Lanes = w3x * t73;
-    let t79: Lanes = w3z * t73;
-    let t80: Lanes = t74 + t75;
-    let t81: Lanes = Lanes::splat(0.0203) * (t75 + t76);
-    let a3x: Lanes = c3 * a2x + s3 * a2y - t81 + Lanes::splat(0.15005) * (dw3z + t78);
-    let t82: Lanes = Lanes::splat(0.0203) * t77;
-    let a3z: Lanes = c3 * a2y - s3 * a2x + t82 + Lanes::splat(0.15005) * (t79 - dw3x);
-    let a3y: Lanes = -(a2z + Lanes::splat(0.0203) * (t78 - dw3z)
-        - Lanes::splat(0.15005) * t80);
-    let w4x: Lanes = c4 * w3x - s4 * t73;
-    let w4z: Lanes = s4 * w3x + c4 * t73;
-    let w4y: Lanes = qd[3] + w3z;
-    let dw4x: Lanes = c4 * dw3x - qd[3] * w4z;
-    let dw5y: Lanes = -s4 * dw3x - qd[3] * w4x;
-    let t83: Lanes = dw5y + w4x * w4y;
-    let t84: Lanes = -w4z * w4y;
-    let t85: Lanes = w4x * w4x + w4z * w4z;
-    let a4x: Lanes = c4 * a3x + s4 * a3y + Lanes::splat(0.4318) * t83;
-    let a5y: Lanes = c4 * a3y - s4 * a3x + Lanes::splat(0.4318) * (t84 - dw4x);
-    let a4y: Lanes = a3z - Lanes::splat(0.4318) * t85;
-    let w5x: Lanes = c5 * w4x + s5 * w4y;
-    let w5z: Lanes = c5 * w4y - s5 * w4x;
-    let t86: Lanes = qd[4] + w4z;
-    let dw5x: Lanes = c5 * dw4x + s5 * dw3z + qd[4] * w5z;
-    let dw5z: Lanes = c5 * dw3z - s5 * dw4x - qd[4] * w5x;
-    let a5x: Lanes = c5 * a4x + s5 * a4y;
-    let a5z: Lanes = c5 * a4y - s5 * a4x;
-    let w6x: Lanes = c6 * w5x - s6 * t86;
-    let w6y: Lanes = -s6 * w5x - c6 * t86;
-    let w6z: Lanes = qd[5] + w5z;
-    let dw6x: Lanes = c6 * dw5x + s6 * dw5y + qd[5] * w6y;
-    let dw6y: Lanes = c6 * dw5y - s6 * dw5x - qd[5] * w6x;
-    let a6x: Lanes = c6 * a5x + s6 * a5y;
-    let a6y: Lanes = c6 * a5y - s6 * a5x;
-    let t87: Lanes = a6x + Lanes::splat(0.032) * (dw6y + w6x * w6z);
-    let t88: Lanes = a6y + Lanes::splat(0.032) * (w6y * w6z - dw6x);
-    let f6x: Lanes = Lanes::splat(0.09) * t87;
-    let f6y: Lanes = Lanes::splat(0.09) * t88;
-    let f6z: Lanes = Lanes::splat(0.09)
-        * (a5z - Lanes::splat(0.032) * (w6x * w6x + w6y * w6y));
-    let t89: Lanes = Lanes::splat(0.00015) * w6x;
-    let t90: Lanes = Lanes::splat(0.00015) * w6y;
-    let t91: Lanes = Lanes::splat(0.00004) * w6z;
-    let n6z: Lanes = Lanes::splat(0.00004) * dw5z + w6x * t90 - w6y * t89;
-    let n6x: Lanes = Lanes::splat(0.00015) * dw6x + w6y * t91 - w6z * t90
-        - Lanes::splat(0.002_879_999_999_999_999_7) * t88;
-    let n6y: Lanes = Lanes::splat(0.00015) * dw6y + w6z * t89 - w6x * t91
-        + Lanes::splat(0.002_879_999_999_999_999_7) * t87;
-    let t92: Lanes = Lanes::splat(0.0003) * w5x;
-    let t93: Lanes = Lanes::splat(0.0004) * t86;
-    let t94: Lanes = Lanes::splat(0.0003) * w5z;
+    let w3y: Lanes = c3 * w2y - s3 * w2x;
+    let a3x: Lanes = c3 * t41 + s3 * t42;
+    let a3y: Lanes = c3 * t42 - s3 * t41;
+    let w3z: Lanes = qd[1] + qd[2];
+    let dw3x: Lanes = c3 * dw2x - s3 * t36 + qd[2] * w3y;
+    let dw3y: Lanes = -s3 * dw2x - c3 * t36 - qd[2] * w3x;
+    let t43: Lanes = w3x * w3x;
+    let t44: Lanes = w3y * w3y;
+    let t45: Lanes = w3z * w3z;
+    let u3_12: Lanes = w3x * w3y;
+    let t46: Lanes = w3x * w3z;
+    let u3_13: Lanes = dw3y + t46;
+    let t47: Lanes = w3y * w3z;
+    let u3_23: Lanes = t47 - dw3x;
+    let u3_31: Lanes = t46 - dw3y;
+    let u3_32: Lanes = dw3x + t47;
+    let t48: Lanes = t43 + t44;
+    let t49: Lanes = a3x - Lanes::splat(0.0203) * (t44 + t45)
+        + Lanes::splat(0.15005) * u3_13;
+    let a4z: Lanes = a3y + Lanes::splat(0.0203) * u3_12 + Lanes::splat(0.15005) * u3_23;
+    let t50: Lanes = a3z + Lanes::splat(0.0203) * u3_31 - Lanes::splat(0.15005) * t48;
+    let w4x: Lanes = c4 * w3x - s4 * w3z;
+    let w4y: Lanes = -s4 * w3x - c4 * w3z;
+    let a4x: Lanes = c4 * t49 - s4 * t50;
+    let a4y: Lanes = -s4 * t49 - c4 * t50;
+    let w4z: Lanes = qd[3] + w3y;
+    let dw4x: Lanes = c4 * dw3x + qd[3] * w4y;
+    let dw4y: Lanes = -s4 * dw3x - qd[3] * w4x;
+    let u4_13: Lanes = dw4y + w4x * w4z;
+    let u4_23: Lanes = w4y * w4z - dw4x;
+    let t51: Lanes = w4x * w4x + w4y * w4y;
+    let t52: Lanes = a4x + Lanes::splat(0.4318) * u4_13;
+    let t53: Lanes = a4y + Lanes::splat(0.4318) * u4_23;
+    let t54: Lanes = a4z - Lanes::splat(0.4318) * t51;
+    let w5x: Lanes = c5 * w4x + s5 * w4z;
+    let w5y: Lanes = c5 * w4z - s5 * w4x;
+    let a5x: Lanes = c5 * t52 + s5 * t54;
+    let a5y: Lanes = c5 * t54 - s5 * t52;
+    let w5z: Lanes = qd[4] - w4y;
+    let dw5x: Lanes = c5 * dw4x + s5 * dw3y + qd[4] * w5y;
+    let dw5y: Lanes = c5 * dw3y - s5 * dw4x - qd[4] * w5x;
+    let w6x: Lanes = c6 * w5x - s6 * w5z;
+    let w6y: Lanes = -s6 * w5x - c6 * w5z;
+    let a6x: Lanes = c6 * a5x + s6 * t53;
+    let a6y: Lanes = c6 * t53 - s6 * a5x;
+    let w6z: Lanes = qd[5] + w5y;
+    let dw6x: Lanes = c6 * dw5x + s6 * dw4y + qd[5] * w6y;
+    let dw6y: Lanes = c6 * dw4y - s6 * dw5x - qd[5] * w6x;
+    let u6_13: Lanes = dw6y + w6x * w6z;
+    let u6_23: Lanes = w6y * w6z - dw6x;
+    let ac6x: Lanes = a6x + Lanes::splat(0.032) * u6_13;
+    let ac6y: Lanes = a6y + Lanes::splat(0.032) * u6_23;
+    let ac6z: Lanes = a5y - Lanes::splat(0.032) * (w6x * w6x + w6y * w6y);
+    let f6x: Lanes = Lanes::splat(0.09) * ac6x;
+    let f6y: Lanes = Lanes::splat(0.09) * ac6y;
+    let f6z: Lanes = Lanes::splat(0.09) * ac6z;
+    let idw6x: Lanes = Lanes::splat(0.00015) * dw6x;
+    let idw6y: Lanes = Lanes::splat(0.00015) * dw6y;
+    let idw6z: Lanes = Lanes::splat(0.00004) * dw5y;
+    let iw6x: Lanes = Lanes::splat(0.00015) * w6x;
+    let iw6y: Lanes = Lanes::splat(0.00015) * w6y;
+    let iw6z: Lanes = Lanes::splat(0.00004) * w6z;
+    let n6z: Lanes = idw6z + w6x * iw6y - w6y * iw6x;
+    let n6x: Lanes = idw6x + w6y * iw6z - w6z * iw6y
+        - Lanes::splat(0.002_879_999_999_999_999_7) * ac6y;
+    let n6y: Lanes = idw6y + w6z * iw6x - w6x * iw6z
+        + Lanes::splat(0.002_879_999_999_999_999_7) * ac6x;
+    let idw5x: Lanes = Lanes::splat(0.0003) * dw5x;
+    let idw5y: Lanes = Lanes::splat(0.0003) * dw5y;
+    let idw5z: Lanes = -Lanes::splat(0.0004) * dw4y;
+    let iw5x: Lanes = Lanes::splat(0.0003) * w5x;
+    let iw5y: Lanes = Lanes::splat(0.0003) * w5y;
+    let iw5z: Lanes = Lanes::splat(0.0004) * w5z;
     let f5x: Lanes = c6 * f6x - s6 * f6y + Lanes::splat(0.34) * a5x;
-    let f5y: Lanes = s6 * f6x + c6 * f6y + Lanes::splat(0.34) * a5y;
-    let f5z: Lanes = f6z + Lanes::splat(0.34) * a5z;
-    let n5x: Lanes = c6 * n6x - s6 * n6y + Lanes::splat(0.0003) * dw5x + w5z * t93
-        - t86 * t94;
-    let n5y: Lanes = s6 * n6x + c6 * n6y + Lanes::splat(0.0004) * dw5y + w5z * t92
-        - w5x * t94;
-    let n5z: Lanes = n6z + Lanes::splat(0.0003) * dw5z + t86 * t92 - w5x * t93;
-    let t95: Lanes = a4x + Lanes::splat(0.019) * t83;
-    let t96: Lanes = Lanes::splat(0.019) * (dw4x - t84) - a5y;
-    let t97: Lanes = Lanes::splat(0.0018) * w4x;
-    let t98: Lanes = Lanes::splat(0.0013) * w4y;
-    let t99: Lanes = -Lanes::splat(0.0018) * w4z;
-    let f4x: Lanes = c5 * f5x - s5 * f5z + Lanes::splat(0.82) * t95;
-    let f4y: Lanes = s5 * f5x + c5 * f5z
-        + Lanes::splat(0.82) * (a4y - Lanes::splat(0.019) * t85);
-    let f4z: Lanes = Lanes::splat(0.82) * t96 - f5y;
-    let n4x: Lanes = c5 * n5x - s5 * n5z + Lanes::splat(0.0018) * dw4x - w4y * t99
-        - w4z * t98 + Lanes::splat(0.015_579_999_999_999_998) * t96;
-    let n4y: Lanes = s5 * n5x + c5 * n5z + Lanes::splat(0.0013) * dw3z + w4z * t97
-        + w4x * t99;
-    let n4z: Lanes = w4x * t98 - w4y * t97 - Lanes::splat(0.0018) * dw5y
-        - Lanes::splat(0.015_579_999_999_999_998) * t95 - n5y;
-    let t100: Lanes = n4x + Lanes::splat(0.4318) * f4z;
-    let t101: Lanes = Lanes::splat(0.4318) * f4x - n4z;
-    let t102: Lanes = t81 + a3x - Lanes::splat(0.0141) * (-dw3z - t78)
-        + Lanes::splat(0.07) * t77;
-    let t103: Lanes = a3y + Lanes::splat(0.0141) * t80
-        - Lanes::splat(0.0203) * (dw3z - t78) + Lanes::splat(0.07) * (-dw3x - t79);
-    let t104: Lanes = a3z - t82 - Lanes::splat(0.0141) * (dw3x - t79)
-        - Lanes::splat(0.07) * (t74 + t76);
-    let t105: Lanes = Lanes::splat(0.066) * w3x;
-    let t106: Lanes = Lanes::splat(0.086) * t73;
-    let t107: Lanes = Lanes::splat(0.0125) * w3z;
-    let f3x: Lanes = c4 * f4x + s4 * f4z + Lanes::splat(4.8) * t102;
-    let f3y: Lanes = s4 * f4x - c4 * f4z + Lanes::splat(4.8) * t103;
-    let f3z: Lanes = f4y + Lanes::splat(4.8) * t104;
-    let n3x: Lanes = c4 * t100 - s4 * t101 + Lanes::splat(0.066) * dw3x + w3z * t106
-        - t73 * t107 - Lanes::splat(0.067_679_999_999_999_99) * t104
-        - Lanes::splat(0.336) * t103;
-    let n3y: Lanes = s4 * t100 + c4 * t101 + w3z * t105 - w3x * t107
-        + Lanes::splat(0.336) * t102 + Lanes::splat(0.097_439_999_999_999_98) * t104;
-    let n3z: Lanes = n4y + Lanes::splat(0.0125) * dw3z + t73 * t105 - w3x * t106
-        + Lanes::splat(0.067_679_999_999_999_99) * t102
-        - Lanes::splat(0.097_439_999_999_999_98) * t103;
-    let t108: Lanes = n3x - Lanes::splat(0.15005) * f3z;
-    let t109: Lanes = n3z + Lanes::splat(0.15005) * f3x + Lanes::splat(0.0203) * f3y;
-    let t110: Lanes = Lanes::splat(0.0203) * f3z - n3y;
-    let t111: Lanes = a2x + Lanes::splat(0.3638) * t71 + Lanes::splat(0.006) * t72;
-    let t112: Lanes = a2y - Lanes::splat(0.3638) * t72
-        - Lanes::splat(0.006) * (t68 + t70);
-    let t113: Lanes = Lanes::splat(0.012) * dw2x - Lanes::splat(0.2275) * (t68 + t69)
-        + Lanes::splat(0.136) * t67;
-    let t114: Lanes = Lanes::splat(0.13) * w2x;
-    let t115: Lanes = Lanes::splat(0.524) * w2y;
-    let t116: Lanes = Lanes::splat(0.539) * qd[1];
-    let f2y: Lanes = s3 * f3x + c3 * f3z + Lanes::splat(17.4) * t112;
-    let f2z: Lanes = Lanes::splat(17.4) * t113 - f3y;
-    let n2x: Lanes = c3 * t108 - s3 * t109 + Lanes::splat(0.13) * dw2x + w2y * t116
-        - qd[1] * t115 + Lanes::splat(0.104_399_999_999_999_99) * t113
-        - Lanes::splat(3.9585) * t112;
-    let n2y: Lanes = s3 * t108 + c3 * t109 + qd[1] * t114 - w2x * t116
-        - Lanes::splat(0.524) * t67 + Lanes::splat(3.9585) * t111
-        + Lanes::splat(6.33012) * t113;
-    let n2z: Lanes = t110 + w2x * t115 - w2y * t114 - Lanes::splat(6.33012) * t112
-        - Lanes::splat(0.104_399_999_999_999_99) * t111;
-    let n1z: Lanes = n2z + Lanes::splat(0.4318) * f2y;
-    let n1y: Lanes = s2 * n2x + c2 * (n2y - Lanes::splat(0.4318) * f2z);
+    let f5y: Lanes = f6z + Lanes::splat(0.34) * a5y;
+    let f5z: Lanes = -(s6 * f6x + c6 * f6y) - Lanes::splat(0.34) * t53;
+    let n5x: Lanes = c6 * n6x - s6 * n6y + idw5x + w5y * iw5z - w5z * iw5y;
+    let n5y: Lanes = n6z + idw5y + w5z * iw5x - w5x * iw5z;
+    let n5z: Lanes = w5x * iw5y - w5y * iw5x + idw5z - (s6 * n6x + c6 * n6y);
+    let t55: Lanes = c5 * f5x - s5 * f5y;
+    let ac4x: Lanes = a4x + Lanes::splat(0.450_800_000_000_000_03) * u4_13;
+    let ac4y: Lanes = a4y + Lanes::splat(0.450_800_000_000_000_03) * u4_23;
+    let ac4z: Lanes = a4z - Lanes::splat(0.450_800_000_000_000_03) * t51;
+    let idw4x: Lanes = Lanes::splat(0.0018) * dw4x;
+    let idw4y: Lanes = Lanes::splat(0.0018) * dw4y;
+    let idw4z: Lanes = Lanes::splat(0.0013) * dw3y;
+    let iw4x: Lanes = Lanes::splat(0.0018) * w4x;
+    let iw4y: Lanes = Lanes::splat(0.0018) * w4y;
+    let iw4z: Lanes = Lanes::splat(0.0013) * w4z;
+    let f4x: Lanes = t55 + Lanes::splat(0.82) * ac4x;
+    let f4y: Lanes = Lanes::splat(0.82) * ac4y - f5z;
+    let f4z: Lanes = s5 * f5x + c5 * f5y + Lanes::splat(0.82) * ac4z;
+    let n4x: Lanes = c5 * n5x - s5 * n5y + Lanes::splat(0.4318) * f5z + idw4x
+        + w4y * iw4z - w4z * iw4y - Lanes::splat(0.369_656) * ac4y;
+    let n4y: Lanes = Lanes::splat(0.4318) * t55 - n5z + idw4y + w4z * iw4x - w4x * iw4z
+        + Lanes::splat(0.369_656) * ac4x;
+    let n4z: Lanes = s5 * n5x + c5 * n5y + idw4z + w4x * iw4y - w4y * iw4x;
+    let t56: Lanes = c4 * f4x - s4 * f4y;
+    let t57: Lanes = s4 * f4x + c4 * f4y;
+    let ac3x: Lanes = a3x + Lanes::splat(0.07) * u3_12 + Lanes::splat(0.16415) * u3_13;
+    let ac3y: Lanes = a3y - Lanes::splat(0.07) * (t43 + t45)
+        + Lanes::splat(0.16415) * u3_23;
+    let ac3z: Lanes = a3z + Lanes::splat(0.07) * u3_32 - Lanes::splat(0.16415) * t48;
+    let idw3x: Lanes = Lanes::splat(0.066) * dw3x;
+    let idw3y: Lanes = Lanes::splat(0.0125) * dw3y;
+    let iw3x: Lanes = Lanes::splat(0.066) * w3x;
+    let iw3y: Lanes = Lanes::splat(0.0125) * w3y;
+    let iw3z: Lanes = Lanes::splat(0.086) * w3z;
+    let f3x: Lanes = t56 + Lanes::splat(4.8) * ac3x;
+    let f3y: Lanes = f4z + Lanes::splat(4.8) * ac3y;
+    let f3z: Lanes = Lanes::splat(4.8) * ac3z - t57;
+    let n3x: Lanes = c4 * n4x - s4 * n4y - Lanes::splat(0.15005) * f4z + idw3x
+        + w3y * iw3z - w3z * iw3y + Lanes::splat(0.336) * ac3z
+        - Lanes::splat(0.78792) * ac3y;
+    let n3y: Lanes = n4z + Lanes::splat(0.15005) * t56 + Lanes::splat(0.0203) * t57
+        + idw3y + w3z * iw3x - w3x * iw3z + Lanes::splat(0.78792) * ac3x;
+    let n3z: Lanes = Lanes::splat(0.0203) * f4z - (s4 * n4x + c4 * n4y) + w3x * iw3y
+        - w3y * iw3x - Lanes::splat(0.336) * ac3x;
+    let ac2x: Lanes = a2x - Lanes::splat(0.068) * t40 + Lanes::splat(0.006) * u2_12;
+    let ac2y: Lanes = a2y + Lanes::splat(0.068) * u2_12
+        - Lanes::splat(0.006) * (t37 + t39);
+    let ac2z: Lanes = Lanes::splat(0.136) * t36 + Lanes::splat(0.012) * dw2x
+        - Lanes::splat(0.2275) * (t37 + t38);
+    let idw2x: Lanes = Lanes::splat(0.13) * dw2x;
+    let idw2y: Lanes = -Lanes::splat(0.524) * t36;
+    let iw2x: Lanes = Lanes::splat(0.13) * w2x;
+    let iw2y: Lanes = Lanes::splat(0.524) * w2y;
+    let iw2z: Lanes = Lanes::splat(0.539) * qd[1];
+    let n2x: Lanes = c3 * n3x - s3 * n3y + idw2x + w2y * iw2z - qd[1] * iw2y
+        + Lanes::splat(0.104_399_999_999_999_99) * ac2z - Lanes::splat(3.9585) * ac2y;
+    let n2y: Lanes = s3 * n3x + c3 * n3y - Lanes::splat(0.4318) * f3z + qd[1] * iw2x
+        - w2x * iw2z + idw2y + Lanes::splat(3.9585) * ac2x - Lanes::splat(1.1832) * ac2z;
+    let n2z: Lanes = n3z + Lanes::splat(0.4318) * (s3 * f3x + c3 * f3y) + w2x * iw2y
+        - w2y * iw2x + Lanes::splat(1.1832) * ac2y
+        - Lanes::splat(0.104_399_999_999_999_99) * ac2x;
+    let n1z: Lanes = s2 * n2x + c2 * n2y;
     let tau1: Lanes = Lanes::splat(5.801_821_767_950_799) * qd[0]
-        + Lanes::splat(25.983_606_500_000_004) * Real::signum0(qd[0]) + n1y;
+        + Lanes::splat(25.983_606_500_000_004) * Real::signum0(qd[0]) + n1z;
     let tau2: Lanes = Lanes::splat(9.496_868_641_825) * qd[1]
-        + Lanes::splat(10.619_777_5) * Real::signum0(qd[1]) + n1z;
+        + Lanes::splat(10.619_777_5) * Real::signum0(qd[1]) + n2z;
     let tau3: Lanes = Lanes::splat(3.980_425_990_372_199_7) * qd[2]
-        + Lanes::splat(6.364_196_55) * Real::signum0(qd[2]) + t110;
+        + Lanes::splat(6.364_196_55) * Real::signum0(qd[2]) + n3z;
     let tau4: Lanes = Lanes::splat(0.411_645_229_697_152) * qd[3]
-        + Lanes::splat(1.068_311_42) * Real::signum0(qd[3]) + n4y;
+        + Lanes::splat(1.068_311_42) * Real::signum0(qd[3]) + n4z;
     let tau5: Lanes = Lanes::splat(0.427_283_020_935_4) * qd[4]
-        + Lanes::splat(0.854_445_24) * Real::signum0(qd[4]) - n5y;
+        + Lanes::splat(0.854_445_24) * Real::signum0(qd[4]) + n5z;
     let tau6: Lanes = Lanes::splat(0.215_823_253_273_2) * qd[5]
         + Lanes::splat(0.554_439_78) * Real::signum0(qd[5]) + n6z;
     let inv_d1: Lanes = Lanes::splat(1.0) / m11;
-    let l21: Lanes = m12 * inv_d1;
-    let l31: Lanes = m13 * inv_d1;
-    let l41: Lanes = m14 * inv_d1;
-    let l51: Lanes = m15 * inv_d1;
-    let l61: Lanes = m16 * inv_d1;
+    let l21: Lanes = n2at1z * inv_d1;
+    let l31: Lanes = n3at1z * inv_d1;
+    let l41: Lanes = n4at1z * inv_d1;
+    let l51: Lanes = n5at1z * inv_d1;
+    let l61: Lanes = n6at1z * inv_d1;
     let d2: Lanes = m22 - m11 * l21 * l21;
     let inv_d2: Lanes = Lanes::splat(1.0) / d2;
-    let l32: Lanes = inv_d2 * (m23 - m11 * l21 * l31);
-    let l42: Lanes = inv_d2 * (m24 - m11 * l21 * l41);
-    let l52: Lanes = inv_d2 * (m25 - m11 * l21 * l51);
-    let l62: Lanes = inv_d2 * (m26 - m11 * l21 * l61);
+    let l32: Lanes = inv_d2 * (n3at2z - m11 * l21 * l31);
+    let l42: Lanes = inv_d2 * (n4at2z - m11 * l21 * l41);
+    let l52: Lanes = inv_d2 * (n5at2z - m11 * l21 * l51);
+    let l62: Lanes = inv_d2 * (n6at3z - m11 * l21 * l61);
     let d3: Lanes = m33 - m11 * l31 * l31 - d2 * l32 * l32;
     let inv_d3: Lanes = Lanes::splat(1.0) / d3;
-    let l43: Lanes = inv_d3 * (m34 - m11 * l31 * l41 - d2 * l32 * l42);
-    let l53: Lanes = inv_d3 * (m35 - m11 * l31 * l51 - d2 * l32 * l52);
-    let l63: Lanes = inv_d3 * (m26 - m11 * l31 * l61 - d2 * l32 * l62);
+    let l43: Lanes = inv_d3 * (n4at3z - m11 * l31 * l41 - d2 * l32 * l42);
+    let l53: Lanes = inv_d3 * (n5at3z - m11 * l31 * l51 - d2 * l32 * l52);
+    let l63: Lanes = inv_d3 * (n6at3z - m11 * l31 * l61 - d2 * l32 * l62);
     let d4: Lanes = m44 - m11 * l41 * l41 - d2 * l42 * l42 - d3 * l43 * l43;
     let inv_d4: Lanes = Lanes::splat(1.0) / d4;
-    let l54: Lanes = inv_d4 * (m45 - m11 * l41 * l51 - d2 * l42 * l52 - d3 * l43 * l53);
-    let l64: Lanes = inv_d4 * (m46 - m11 * l41 * l61 - d2 * l42 * l62 - d3 * l43 * l63);
+    let l54: Lanes = inv_d4
+        * (n5at4z - m11 * l41 * l51 - d2 * l42 * l52 - d3 * l43 * l53);
+    let l64: Lanes = inv_d4
+        * (n6at4z - m11 * l41 * l61 - d2 * l42 * l62 - d3 * l43 * l63);
     let d5: Lanes = m55 - m11 * l51 * l51 - d2 * l52 * l52 - d3 * l53 * l53
         - d4 * l54 * l54;
     let inv_d5: Lanes = Lanes::splat(1.0) / d5;
@@ -2235,6 +2525,10 @@ pub fn forward_dynamics_batch(
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
+#[allow(
+    clippy::similar_names,
+    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
+)]
 #[allow(clippy::too_many_lines, reason = "the formula, unrolled")]
 pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
     let ([s2, s3, s4, s5, s6], [c2, c3, c4, c5, c6]) = Real::sin_cos_array([
@@ -2246,108 +2540,128 @@ pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
     ]);
     let t1: f64 = 0.000_242_16 * c6;
     let t2: f64 = 0.000_242_16 * s6;
-    let t3: f64 = c6 * t1 + s6 * t2;
-    let t4: f64 = s6 * t1;
-    let t5: f64 = c6 * t2;
-    let t6: f64 = t5 - t4;
-    let t7: f64 = t4 - t5;
-    let t8: f64 = t3 + 0.0003;
-    let t9: f64 = t3 + 0.0004;
-    let t10: f64 = 0.002_879_999_999_999_999_7 * s5;
-    let t11: f64 = 0.002_879_999_999_999_999_7 * c5;
-    let t12: f64 = c5 * t8;
-    let t13: f64 = 0.000_339_999_999_999_999_97 * s5;
-    let t14: f64 = c5 * t6;
-    let t15: f64 = s5 * t8;
-    let t16: f64 = 0.000_339_999_999_999_999_97 * c5;
-    let m45: f64 = s5 * t6;
-    let t17: f64 = c5 * t7;
-    let t18: f64 = s5 * t7;
-    let t19: f64 = 0.002_487_167_999_999_999_7 * c5;
-    let t20: f64 = t19 + 0.080_174_033_200_000_02;
-    let t21: f64 = 0.001_243_583_999_999_999_8 * s5;
-    let t22: f64 = s5 * t12 - c5 * t13 + t21;
-    let t23: f64 = c5 * t15 - s5 * t16 + t21;
-    let t24: f64 = t11 + 0.185_674_000_000_000_03 + 0.369_656;
-    let t25: f64 = c5 * t12 + s5 * t13 + t20 + 0.168_440_924_8;
-    let t26: f64 = t9 + t20 + 0.168_440_924_8;
-    let t27: f64 = s5 * t15 + c5 * t16 + t20 - t19 - 0.080_174_033_200_000_02 + 0.0013;
-    let t28: f64 = c4 * t10;
-    let t29: f64 = s4 * t10;
-    let t30: f64 = 0.025_374_999_999_999_998 - t28;
-    let t31: f64 = c4 * t25 + s4 * t17;
-    let t32: f64 = c4 * t14;
-    let t33: f64 = -t32 - s4 * t26;
-    let t34: f64 = c4 * t22 + s4 * t18;
-    let t35: f64 = s4 * t14;
-    let m34: f64 = c4 * t18 - s4 * t22;
-    let t36: f64 = 0.15005 * t29 - 0.0203 * t28;
-    let t37: f64 = 2.0 * t36 + 0.028_658_865_624_999_995;
-    let t38: f64 = -0.0203 * t24;
-    let t39: f64 = t34 + t38;
-    let t40: f64 = -s4 * t31 - c4 * t33 + 0.15005 * t28 - 0.0203 * t29
+    let ir6_11: f64 = c6 * t1 + s6 * t2;
+    let t3: f64 = s6 * t1;
+    let t4: f64 = c6 * t2;
+    let ir6_13: f64 = t4 - t3;
+    let t5: f64 = t3 - t4;
+    let ic5_11: f64 = ir6_11 + 0.0003;
+    let ic5_33: f64 = ir6_11 + 0.0004;
+    let t6: f64 = 0.002_879_999_999_999_999_7 * s5;
+    let hr5z: f64 = 0.002_879_999_999_999_999_7 * c5;
+    let t7: f64 = c5 * ic5_11;
+    let t8: f64 = 0.000_339_999_999_999_999_97 * s5;
+    let n5at4x: f64 = c5 * ir6_13;
+    let t9: f64 = s5 * ic5_11;
+    let t10: f64 = 0.000_339_999_999_999_999_97 * c5;
+    let n5at4z: f64 = s5 * ir6_13;
+    let ir5_11: f64 = c5 * t7 + s5 * t8;
+    let ir5_13: f64 = s5 * t7 - c5 * t8;
+    let t11: f64 = c5 * t5;
+    let t12: f64 = s5 * t5;
+    let ir5_33: f64 = s5 * t9 + c5 * t10;
+    let t13: f64 = 0.002_487_167_999_999_999_7 * c5;
+    let t14: f64 = t13 + 0.080_174_033_200_000_02;
+    let t15: f64 = 0.001_243_583_999_999_999_8 * s5;
+    let ic4_13: f64 = ir5_13 + t15;
+    let t16: f64 = c5 * t9 - s5 * t10 + t15;
+    let hc4z: f64 = hr5z + 0.185_674_000_000_000_03 + 0.369_656;
+    let ic4_11: f64 = ir5_11 + t14 + 0.168_440_924_8;
+    let ic4_22: f64 = ic5_33 + t14 + 0.168_440_924_8;
+    let ic4_33: f64 = ir5_33 + t14 - t13 - 0.080_174_033_200_000_02 + 0.0013;
+    let f4at3z: f64 = c4 * t6;
+    let hr4z: f64 = s4 * t6;
+    let hc3x: f64 = 0.025_374_999_999_999_998 - f4at3z;
+    let t17: f64 = c4 * ic4_11 + s4 * t11;
+    let t18: f64 = c4 * n5at4x;
+    let t19: f64 = -t18 - s4 * ic4_22;
+    let ir4_12: f64 = c4 * ic4_13 + s4 * t12;
+    let t20: f64 = s4 * n5at4x;
+    let n4at3z: f64 = c4 * t12 - s4 * ic4_13;
+    let ir4_11: f64 = c4 * t17 - s4 * t19;
+    let ir4_13: f64 = -s4 * t17 - c4 * t19;
+    let ir4_23: f64 = c4 * n5at4z - s4 * t16;
+    let ir4_33: f64 = -s4 * (c4 * t11 - s4 * ic4_11) - c4 * (t20 - c4 * ic4_22);
+    let t21: f64 = 0.15005 * hr4z - 0.0203 * f4at3z;
+    let t22: f64 = 2.0 * t21 + 0.028_658_865_624_999_995;
+    let t23: f64 = -0.0203 * hc4z;
+    let ic3_12: f64 = ir4_12 + t23;
+    let ic3_13: f64 = ir4_13 + 0.15005 * f4at3z - 0.0203 * hr4z
         - 0.003_807_518_749_999_999_4;
-    let t41: f64 = c4 * t23 + s4 * m45 + t38;
-    let t42: f64 = t24 + 0.336;
-    let t43: f64 = c4 * t31 - s4 * t33 + t37 + 0.0406 * t28 - 0.000_515_112_499_999_999_9
+    let t24: f64 = c4 * t16 + s4 * n5at4z + t23;
+    let hc3y: f64 = hc4z + 0.336;
+    let hc3z: f64 = hr4z + 0.187_562_5 + 0.78792;
+    let ic3_11: f64 = ir4_11 + t22 + 0.0406 * f4at3z - 0.000_515_112_499_999_999_9
         + 0.218_857_068;
-    let t44: f64 = t27 + t37 + 0.141_837_067_999_999_98;
-    let t45: f64 = c4 * m45 - s4 * t23 - 0.15005 * t24 - 0.055_154_4;
-    let t46: f64 = -s4 * (c4 * t17 - s4 * t25) - c4 * (t35 - c4 * t26) + t37
-        - 0.3001 * t29 - 0.028_143_753_124_999_997 + 0.10952;
-    let t47: f64 = c3 * t30 - s3 * t42;
-    let t48: f64 = s3 * t30 + c3 * t42;
-    let t49: f64 = c3 * t43 - s3 * t41;
-    let t50: f64 = c3 * t39 - s3 * t44;
-    let t51: f64 = c3 * t40 - s3 * t45;
-    let t52: f64 = s3 * t43 + c3 * t41;
-    let t53: f64 = s3 * t39 + c3 * t44;
-    let t54: f64 = s3 * t40 + c3 * t45;
-    let t55: f64 = 0.8636 * t47;
-    let t56: f64 = t55 + 1.128_030_002;
-    let t57: f64 = -0.4318 * t48;
-    let m12: f64 = s2 * (t51 - 0.4318 * (t29 + 0.187_562_5 + 0.78792) - 0.269_178)
-        + c2 * (t54 - 0.023_751);
-    let t58: f64 = 1.34366
-        * (s2 * (t47 + 2.61239 + 1.1832) + c2 * (t48 + 0.104_399_999_999_999_99));
-    let m23: f64 = t46 + 0.4318 * t47;
-    let m13: f64 = s2 * t51 + c2 * t54;
-    let t59: f64 = t27 + t36;
-    let m24: f64 = m34 + 0.4318 * s3 * t29;
-    let m14: f64 = s2 * (c3 * t34 - s3 * t59)
-        + c2 * (s3 * t34 + c3 * t59 - 0.4318 * t28);
-    let t60: f64 = -t9 - 0.001_243_583_999_999_999_8 * c5;
-    let t61: f64 = c4 * t11;
-    let t62: f64 = s4 * t11;
-    let t63: f64 = t32 - s4 * t60 + 0.000_432_143_999_999_999_9 * s5;
-    let t64: f64 = m45 - 0.15005 * t61 - 0.0203 * t62;
-    let m35: f64 = -t35 - c4 * t60 - 0.000_058_463_999_999_999_99 * s5;
-    let m25: f64 = m35 + 0.4318 * (-s3 * t61 - c3 * t10);
-    let m15: f64 = s2 * (c3 * t63 - s3 * t64)
-        + c2 * (s3 * t63 + c3 * t64 - 0.4318 * t62);
-    let t65: f64 = 0.00004 * s5;
-    let m46: f64 = 0.00004 * c5;
-    let t66: f64 = c4 * t65;
-    let m26: f64 = s4 * t65;
-    let m16: f64 = s2 * (-c3 * t66 - s3 * m46) + c2 * (c3 * m46 - s3 * t66);
-    let m11: f64 = s2
-        * (s2
-            * (c3 * t49 - s3 * t50 + t56 - t55 - 1.128_030_002 + 1.031_185_149_999_999_8)
-            + c2 * (c3 * t52 - s3 * t53 + t57 - 0.007_099_2))
-        + c2
-            * (s2 * (s3 * t49 + c3 * t50 + t57 - 0.007_099_2)
-                + c2 * (s3 * t52 + c3 * t53 + t56 + 1.505_016_35)) + t58
-        + 10.584_287_621_705_002 - t58 - 10.584_287_621_705 + 0.35 + 0.784_029_968_642;
-    let m22: f64 = t46 + t56 + 0.620_084 + 2.324_814_845;
-    let m33: f64 = t46 + 0.576_873_331_938_000_1;
-    let m44: f64 = t27 + 0.190_790_626_123_68;
-    let m55: f64 = t9 + 0.170_706_291_657_000_02;
-    0.5 * qd[0] * qd[0] * m11 + qd[0] * qd[1] * m12 + qd[0] * qd[2] * m13
-        + qd[0] * qd[3] * m14 + qd[0] * qd[4] * m15 + qd[0] * qd[5] * m16
-        + 0.5 * qd[1] * qd[1] * m22 + qd[1] * qd[2] * m23 + qd[1] * qd[3] * m24
-        + qd[1] * qd[4] * m25 + qd[1] * qd[5] * m26 + 0.5 * qd[2] * qd[2] * m33
-        + qd[2] * qd[3] * m34 + qd[2] * qd[4] * m35 + qd[2] * qd[5] * m26
-        + 0.5 * qd[3] * qd[3] * m44 + qd[3] * qd[4] * m45 + qd[3] * qd[5] * m46
+    let ic3_22: f64 = ic4_33 + t22 + 0.141_837_067_999_999_98;
+    let ic3_23: f64 = ir4_23 - 0.15005 * hc4z - 0.055_154_4;
+    let ic3_33: f64 = ir4_33 + t22 - 0.3001 * hr4z - 0.028_143_753_124_999_997 + 0.10952;
+    let hr3x: f64 = c3 * hc3x - s3 * hc3y;
+    let hr3y: f64 = s3 * hc3x + c3 * hc3y;
+    let t25: f64 = c3 * ic3_11 - s3 * t24;
+    let t26: f64 = c3 * ic3_12 - s3 * ic3_22;
+    let ir3_13: f64 = c3 * ic3_13 - s3 * ic3_23;
+    let t27: f64 = s3 * ic3_11 + c3 * t24;
+    let t28: f64 = s3 * ic3_12 + c3 * ic3_22;
+    let ir3_23: f64 = s3 * ic3_13 + c3 * ic3_23;
+    let ir3_11: f64 = c3 * t25 - s3 * t26;
+    let ir3_12: f64 = s3 * t25 + c3 * t26;
+    let ir3_22: f64 = s3 * t27 + c3 * t28;
+    let t29: f64 = 0.8636 * hr3x;
+    let t30: f64 = t29 + 1.128_030_002;
+    let t31: f64 = -0.4318 * hr3y;
+    let hc2x: f64 = hr3x + 2.61239 + 1.1832;
+    let hc2y: f64 = hr3y + 0.104_399_999_999_999_99;
+    let ic2_11: f64 = ir3_11 + t30 - t29 - 1.128_030_002 + 1.031_185_149_999_999_8;
+    let ic2_12: f64 = ir3_12 + t31 - 0.007_099_2;
+    let ic2_13: f64 = ir3_13 - 0.4318 * hc3z - 0.269_178;
+    let ic2_22: f64 = ir3_22 + t30 + 1.505_016_35;
+    let ic2_23: f64 = ir3_23 - 0.023_751;
+    let ic2_33: f64 = ic3_33 + t30 + 0.620_084;
+    let hr2z: f64 = s2 * hc2x + c2 * hc2y;
+    let n2at1z: f64 = s2 * ic2_13 + c2 * ic2_23;
+    let ir2_33: f64 = s2 * (s2 * ic2_11 + c2 * (c3 * t27 - s3 * t28 + t31 - 0.007_099_2))
+        + c2 * (s2 * ic2_12 + c2 * ic2_22);
+    let t32: f64 = 1.34366 * hr2z;
+    let ic1_33: f64 = ir2_33 + t32 + 10.584_287_621_705_002 - t32 - 10.584_287_621_705
+        + 0.35;
+    let n3at2z: f64 = ic3_33 + 0.4318 * hr3x;
+    let n3at1z: f64 = s2 * ir3_13 + c2 * ir3_23;
+    let n4at3y: f64 = ic4_33 + t21;
+    let f4at2y: f64 = s3 * hr4z;
+    let n4at2x: f64 = c3 * ir4_12 - s3 * n4at3y;
+    let n4at2y: f64 = s3 * ir4_12 + c3 * n4at3y - 0.4318 * f4at3z;
+    let n4at2z: f64 = n4at3z + 0.4318 * f4at2y;
+    let n4at1z: f64 = s2 * n4at2x + c2 * n4at2y;
+    let n5at4y: f64 = -ic5_33 - 0.001_243_583_999_999_999_8 * c5;
+    let t33: f64 = c4 * hr5z;
+    let f5at3z: f64 = s4 * hr5z;
+    let n5at3x: f64 = t18 - s4 * n5at4y + 0.000_432_143_999_999_999_9 * s5;
+    let n5at3y: f64 = n5at4z - 0.15005 * t33 - 0.0203 * f5at3z;
+    let n5at3z: f64 = -t20 - c4 * n5at4y - 0.000_058_463_999_999_999_99 * s5;
+    let f5at2y: f64 = -s3 * t33 - c3 * t6;
+    let n5at2x: f64 = c3 * n5at3x - s3 * n5at3y;
+    let n5at2y: f64 = s3 * n5at3x + c3 * n5at3y - 0.4318 * f5at3z;
+    let n5at2z: f64 = n5at3z + 0.4318 * f5at2y;
+    let n5at1z: f64 = s2 * n5at2x + c2 * n5at2y;
+    let t34: f64 = 0.00004 * s5;
+    let n6at4z: f64 = 0.00004 * c5;
+    let t35: f64 = c4 * t34;
+    let n6at3z: f64 = s4 * t34;
+    let n6at2x: f64 = -c3 * t35 - s3 * n6at4z;
+    let n6at2y: f64 = c3 * n6at4z - s3 * t35;
+    let n6at1z: f64 = s2 * n6at2x + c2 * n6at2y;
+    let m11: f64 = ic1_33 + 0.784_029_968_642;
+    let m22: f64 = ic2_33 + 2.324_814_845;
+    let m33: f64 = ic3_33 + 0.576_873_331_938_000_1;
+    let m44: f64 = ic4_33 + 0.190_790_626_123_68;
+    let m55: f64 = ic5_33 + 0.170_706_291_657_000_02;
+    0.5 * qd[0] * qd[0] * m11 + qd[0] * qd[1] * n2at1z + qd[0] * qd[2] * n3at1z
+        + qd[0] * qd[3] * n4at1z + qd[0] * qd[4] * n5at1z + qd[0] * qd[5] * n6at1z
+        + 0.5 * qd[1] * qd[1] * m22 + qd[1] * qd[2] * n3at2z + qd[1] * qd[3] * n4at2z
+        + qd[1] * qd[4] * n5at2z + qd[1] * qd[5] * n6at3z + 0.5 * qd[2] * qd[2] * m33
+        + qd[2] * qd[3] * n4at3z + qd[2] * qd[4] * n5at3z + qd[2] * qd[5] * n6at3z
+        + 0.5 * qd[3] * qd[3] * m44 + qd[3] * qd[4] * n5at4z + qd[3] * qd[5] * n6at4z
         + 0.5 * qd[4] * qd[4] * m55 + 0.097_052_252_834_000_03 * qd[5] * qd[5]
 }
 
@@ -2364,14 +2678,16 @@ pub fn potential_energy(q: &[f64; DOF]) -> f64 {
         q[3],
         q[4],
     ]);
-    let t1: f64 = 0.4318 * s2 + 0.67183;
-    let t2: f64 = s2 * c3 + c2 * s3;
-    let t3: f64 = c2 * c3 - s2 * s3;
-    let t4: f64 = t1 + 0.0203 * t2;
-    let t5: f64 = t4 + 0.4318 * t3;
-    170.694 * (0.068 * s2 + 0.006 * c2 + 0.67183) + 47.088 * (t1 + 0.07 * t3)
-        + 8.0442 * (t4 + 0.450_800_000_000_000_03 * t3) + 3.335_400_000_000_000_4 * t5
-        + 0.8829 * (t5 + 0.032 * (c5 * t3 - s5 * c4 * t2))
+    let o3z: f64 = 0.4318 * s2 + 0.67183;
+    let rot3_31: f64 = s2 * c3 + c2 * s3;
+    let rot3_32: f64 = c2 * c3 - s2 * s3;
+    let o4z: f64 = o3z + 0.0203 * rot3_31;
+    let rot4_31: f64 = c4 * rot3_31;
+    let o5z: f64 = o4z + 0.4318 * rot3_32;
+    let rot5_32: f64 = c5 * rot3_32 - s5 * rot4_31;
+    170.694 * (0.068 * s2 + 0.006 * c2 + 0.67183) + 47.088 * (o3z + 0.07 * rot3_32)
+        + 8.0442 * (o4z + 0.450_800_000_000_000_03 * rot3_32)
+        + 3.335_400_000_000_000_4 * o5z + 0.8829 * (o5z + 0.032 * rot5_32)
 }
 
 /// The `puma560` robot as a [`Dynamics`] implementation; every method calls this module's function.

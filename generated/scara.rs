@@ -37,20 +37,25 @@ type Lanes = lanes::Lanes<f64, LANES>;
 #[must_use]
 pub fn tool_pose(q: &[f64; DOF]) -> Pose3<f64> {
     let ([s1, s2, s4], [c1, c2, c4]) = Real::sin_cos_array([q[0], q[1], q[3]]);
-    let t1: f64 = c1 * c2 - s1 * s2;
-    let t2: f64 = c1 * s2;
-    let t3: f64 = s1 * c2;
-    let t4: f64 = -t2 - t3;
-    let t5: f64 = t2 + t3;
-    let t6: f64 = c4 * t1;
-    let t7: f64 = -s4 * t1;
+    let o2x: f64 = 0.325 * c1;
+    let o2y: f64 = 0.325 * s1;
+    let rot2_11: f64 = c1 * c2 - s1 * s2;
+    let t1: f64 = c1 * s2;
+    let t2: f64 = s1 * c2;
+    let rot2_12: f64 = -t1 - t2;
+    let rot2_21: f64 = t1 + t2;
+    let o3x: f64 = o2x + 0.275 * rot2_11;
+    let o3y: f64 = o2y + 0.275 * rot2_21;
+    let o3z: f64 = 0.387 - q[2];
+    let t3: f64 = c4 * rot2_11;
+    let rot4_11: f64 = t3 - s4 * rot2_12;
+    let t4: f64 = -s4 * rot2_11;
+    let rot4_12: f64 = t4 - c4 * rot2_12;
+    let rot4_21: f64 = t4 + c4 * rot2_21;
+    let rot4_22: f64 = -t3 - s4 * rot2_21;
     Pose3 {
-        position: [0.325 * c1 + 0.275 * t1, 0.325 * s1 + 0.275 * t5, 0.387 - q[2]],
-        rotation: [
-            [t6 - s4 * t4, t7 - c4 * t4, 0.0],
-            [t7 + c4 * t5, -t6 - s4 * t5, 0.0],
-            [0.0, 0.0, -1.0],
-        ],
+        position: [o3x, o3y, o3z],
+        rotation: [[rot4_11, rot4_12, 0.0], [rot4_21, rot4_22, 0.0], [0.0, 0.0, -1.0]],
     }
 }
 
@@ -65,38 +70,50 @@ pub fn tool_pose(q: &[f64; DOF]) -> Pose3<f64> {
 #[must_use]
 pub fn link_poses(q: &[f64; DOF]) -> [Pose3<f64>; ROWS] {
     let ([s1, s2, s4], [c1, c2, c4]) = Real::sin_cos_array([q[0], q[1], q[3]]);
-    let x1: f64 = 0.325 * c1;
-    let y1: f64 = 0.325 * s1;
-    let r2_11: f64 = c1 * c2 - s1 * s2;
+    let o2x: f64 = 0.325 * c1;
+    let o2y: f64 = 0.325 * s1;
+    let rot2_11: f64 = c1 * c2 - s1 * s2;
     let t1: f64 = c1 * s2;
     let t2: f64 = s1 * c2;
-    let r2_12: f64 = t1 + t2;
-    let r2_21: f64 = t1 + t2;
-    let x2: f64 = x1 + 0.275 * r2_11;
-    let y2: f64 = y1 + 0.275 * r2_21;
-    let z3: f64 = 0.387 - q[2];
-    let t3: f64 = c4 * r2_11;
-    let r4_11: f64 = t3 + s4 * r2_12;
-    let t4: f64 = -s4 * r2_11;
-    let r4_12: f64 = t4 + c4 * r2_12;
-    let r4_21: f64 = t4 + c4 * r2_21;
-    let r4_22: f64 = -t3 - s4 * r2_21;
+    let rot2_12: f64 = -t1 - t2;
+    let rot2_21: f64 = t1 + t2;
+    let o3x: f64 = o2x + 0.275 * rot2_11;
+    let o3y: f64 = o2y + 0.275 * rot2_21;
+    let o3z: f64 = 0.387 - q[2];
+    let t3: f64 = c4 * rot2_11;
+    let rot4_11: f64 = t3 - s4 * rot2_12;
+    let t4: f64 = -s4 * rot2_11;
+    let rot4_12: f64 = t4 - c4 * rot2_12;
+    let rot4_21: f64 = t4 + c4 * rot2_21;
+    let rot4_22: f64 = -t3 - s4 * rot2_21;
     [
         Pose3 {
-            position: [x1, y1, 0.387],
+            position: [o2x, o2y, 0.387],
             rotation: [[c1, -s1, 0.0], [s1, c1, 0.0], [0.0, 0.0, 1.0]],
         },
         Pose3 {
-            position: [x2, y2, 0.387],
-            rotation: [[r2_11, r2_12, 0.0], [r2_21, -r2_11, 0.0], [0.0, 0.0, -1.0]],
+            position: [o3x, o3y, 0.387],
+            rotation: [
+                [rot2_11, -rot2_12, 0.0],
+                [rot2_21, -rot2_11, 0.0],
+                [0.0, 0.0, -1.0],
+            ],
         },
         Pose3 {
-            position: [x2, y2, z3],
-            rotation: [[r2_11, r2_12, 0.0], [r2_21, -r2_11, 0.0], [0.0, 0.0, -1.0]],
+            position: [o3x, o3y, o3z],
+            rotation: [
+                [rot2_11, -rot2_12, 0.0],
+                [rot2_21, -rot2_11, 0.0],
+                [0.0, 0.0, -1.0],
+            ],
         },
         Pose3 {
-            position: [x2, y2, z3],
-            rotation: [[r4_11, r4_12, 0.0], [r4_21, r4_22, 0.0], [0.0, 0.0, -1.0]],
+            position: [o3x, o3y, o3z],
+            rotation: [
+                [rot4_11, rot4_12, 0.0],
+                [rot4_21, rot4_22, 0.0],
+                [0.0, 0.0, -1.0],
+            ],
         },
     ]
 }
@@ -109,24 +126,26 @@ pub fn link_poses(q: &[f64; DOF]) -> [Pose3<f64>; ROWS] {
 #[must_use]
 pub fn tool_transform(q: &[f64; DOF]) -> [[f64; 4]; 4] {
     let ([s1, s2, s4], [c1, c2, c4]) = Real::sin_cos_array([q[0], q[1], q[3]]);
-    let t1: f64 = c1 * c2 - s1 * s2;
-    let t2: f64 = c1 * s2;
-    let t3: f64 = s1 * c2;
-    let t4: f64 = -t2 - t3;
-    let t5: f64 = t2 + t3;
-    let h14: f64 = 0.325 * c1 + 0.275 * t1;
-    let h24: f64 = 0.325 * s1 + 0.275 * t5;
-    let h34: f64 = 0.387 - q[2];
-    let t6: f64 = c4 * t1;
-    let h11: f64 = t6 - s4 * t4;
-    let t7: f64 = -s4 * t1;
-    let h12: f64 = t7 - c4 * t4;
-    let h21: f64 = t7 + c4 * t5;
-    let h22: f64 = -t6 - s4 * t5;
+    let o2x: f64 = 0.325 * c1;
+    let o2y: f64 = 0.325 * s1;
+    let rot2_11: f64 = c1 * c2 - s1 * s2;
+    let t1: f64 = c1 * s2;
+    let t2: f64 = s1 * c2;
+    let rot2_12: f64 = -t1 - t2;
+    let rot2_21: f64 = t1 + t2;
+    let o3x: f64 = o2x + 0.275 * rot2_11;
+    let o3y: f64 = o2y + 0.275 * rot2_21;
+    let o3z: f64 = 0.387 - q[2];
+    let t3: f64 = c4 * rot2_11;
+    let rot4_11: f64 = t3 - s4 * rot2_12;
+    let t4: f64 = -s4 * rot2_11;
+    let rot4_12: f64 = t4 - c4 * rot2_12;
+    let rot4_21: f64 = t4 + c4 * rot2_21;
+    let rot4_22: f64 = -t3 - s4 * rot2_21;
     [
-        [h11, h12, 0.0, h14],
-        [h21, h22, 0.0, h24],
-        [0.0, 0.0, -1.0, h34],
+        [rot4_11, rot4_12, 0.0, o3x],
+        [rot4_21, rot4_22, 0.0, o3y],
+        [0.0, 0.0, -1.0, o3z],
         [0.0, 0.0, 0.0, 1.0],
     ]
 }
@@ -140,15 +159,17 @@ pub fn tool_transform(q: &[f64; DOF]) -> [[f64; 4]; 4] {
 #[must_use]
 pub fn jacobian(q: &[f64; DOF]) -> [[f64; DOF]; 6] {
     let ([s1, s2], [c1, c2]) = Real::sin_cos_array([q[0], q[1]]);
-    let t1: f64 = 0.325 * c1;
-    let t2: f64 = 0.325 * s1;
-    let j21: f64 = t1 + 0.275 * (c1 * c2 - s1 * s2);
-    let j11: f64 = -(t2 + 0.275 * (c1 * s2 + s1 * c2));
-    let j22: f64 = j21 - t1;
-    let j12: f64 = t2 + j11;
+    let o2x: f64 = 0.325 * c1;
+    let o2y: f64 = 0.325 * s1;
+    let rot2_11: f64 = c1 * c2 - s1 * s2;
+    let rot2_21: f64 = c1 * s2 + s1 * c2;
+    let o3x: f64 = o2x + 0.275 * rot2_11;
+    let o3y: f64 = o2y + 0.275 * rot2_21;
+    let j22: f64 = o3x - o2x;
+    let j12: f64 = -(o3y - o2y);
     [
-        [j11, j12, 0.0, 0.0],
-        [j21, j22, 0.0, 0.0],
+        [-o3y, j12, 0.0, 0.0],
+        [o3x, j22, 0.0, 0.0],
         [0.0, 0.0, -1.0, 0.0],
         [0.0, 0.0, 0.0, 0.0],
         [0.0, 0.0, 0.0, 0.0],
@@ -164,18 +185,19 @@ pub fn jacobian(q: &[f64; DOF]) -> [[f64; DOF]; 6] {
 #[must_use]
 pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let c2 = Real::cos(q[1]);
-    let t1: f64 = 0.197 - 1.3 * q[2];
-    let t2: f64 = 0.394 * q[2];
-    let t3: f64 = t2 + 1.3 * (q[2] * q[2] + 0.075_625_000_000_000_01) - t2
+    let hc2z: f64 = 0.197 - 1.3 * q[2];
+    let t1: f64 = 0.394 * q[2];
+    let ic2_33: f64 = t1 + 1.3 * (q[2] * q[2] + 0.075_625_000_000_000_01) - t1
         - 1.3 * q[2] * q[2] + 0.000_184_999_999_999_999_97 + 0.130_208_333_333_333_34;
-    let t4: f64 = 0.339_625 * c2;
-    let m12: f64 = t3 + t4;
-    let m11: f64 = t3 + 2.0 * (t4 + 0.387 * t1) + 1.608_982_2 - 0.774 * t1 - 0.943_544_7
-        + 0.254_858_333_333_333_3 + 0.05;
-    let m22: f64 = t3 + 0.02;
+    let t2: f64 = 0.339_625 * c2;
+    let ic1_33: f64 = ic2_33 + 2.0 * (t2 + 0.387 * hc2z) + 1.608_982_2 - 0.774 * hc2z
+        - 0.943_544_7 + 0.254_858_333_333_333_3;
+    let n2at1z: f64 = ic2_33 + t2;
+    let m11: f64 = ic1_33 + 0.05;
+    let m22: f64 = ic2_33 + 0.02;
     [
-        [m11, m12, 0.0, -0.000_134_999_999_999_999_97],
-        [m12, m22, 0.0, -0.000_134_999_999_999_999_97],
+        [m11, n2at1z, 0.0, -0.000_134_999_999_999_999_97],
+        [n2at1z, m22, 0.0, -0.000_134_999_999_999_999_97],
         [0.0, 0.0, 1.8, 0.0],
         [-0.000_134_999_999_999_999_97, -0.000_134_999_999_999_999_97, 0.0, 0.001_135],
     ]
@@ -187,22 +209,22 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
 #[must_use]
 fn mass_matrix_lanes(q: &[Lanes; DOF]) -> [[Lanes; DOF]; DOF] {
     let c2 = Real::cos(q[1]);
-    let t1: Lanes = Lanes::splat(0.197) - Lanes::splat(1.3) * q[2];
-    let t2: Lanes = Lanes::splat(0.394) * q[2];
-    let t3: Lanes = t2
-        + Lanes::splat(1.3) * (q[2] * q[2] + Lanes::splat(0.075_625_000_000_000_01)) - t2
+    let hc2z: Lanes = Lanes::splat(0.197) - Lanes::splat(1.3) * q[2];
+    let t1: Lanes = Lanes::splat(0.394) * q[2];
+    let ic2_33: Lanes = t1
+        + Lanes::splat(1.3) * (q[2] * q[2] + Lanes::splat(0.075_625_000_000_000_01)) - t1
         - Lanes::splat(1.3) * q[2] * q[2] + Lanes::splat(0.000_184_999_999_999_999_97)
         + Lanes::splat(0.130_208_333_333_333_34);
-    let t4: Lanes = Lanes::splat(0.339_625) * c2;
-    let m12: Lanes = t3 + t4;
-    let m11: Lanes = t3 + Lanes::splat(2.0) * (t4 + Lanes::splat(0.387) * t1)
-        + Lanes::splat(1.608_982_2) - Lanes::splat(0.774) * t1
-        - Lanes::splat(0.943_544_7) + Lanes::splat(0.254_858_333_333_333_3)
-        + Lanes::splat(0.05);
-    let m22: Lanes = t3 + Lanes::splat(0.02);
+    let t2: Lanes = Lanes::splat(0.339_625) * c2;
+    let ic1_33: Lanes = ic2_33 + Lanes::splat(2.0) * (t2 + Lanes::splat(0.387) * hc2z)
+        + Lanes::splat(1.608_982_2) - Lanes::splat(0.774) * hc2z
+        - Lanes::splat(0.943_544_7) + Lanes::splat(0.254_858_333_333_333_3);
+    let n2at1z: Lanes = ic2_33 + t2;
+    let m11: Lanes = ic1_33 + Lanes::splat(0.05);
+    let m22: Lanes = ic2_33 + Lanes::splat(0.02);
     [
-        [m11, m12, Lanes::splat(0.0), -Lanes::splat(0.000_134_999_999_999_999_97)],
-        [m12, m22, Lanes::splat(0.0), -Lanes::splat(0.000_134_999_999_999_999_97)],
+        [m11, n2at1z, Lanes::splat(0.0), -Lanes::splat(0.000_134_999_999_999_999_97)],
+        [n2at1z, m22, Lanes::splat(0.0), -Lanes::splat(0.000_134_999_999_999_999_97)],
         [Lanes::splat(0.0), Lanes::splat(0.0), Lanes::splat(1.8), Lanes::splat(0.0)],
         [
             -Lanes::splat(0.000_134_999_999_999_999_97),
@@ -239,17 +261,17 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let s2 = Real::sin(q[1]);
     let t1: f64 = 0.67925 * s2;
     let t2: f64 = 2.6 * q[2];
-    let t3: f64 = t2 - 0.394 - t2 + 0.394;
-    let t4: f64 = -0.5 * qd[1] * t1;
-    let cm22: f64 = 0.5 * qd[2] * t3;
-    let cm11: f64 = t4 + cm22;
-    let t5: f64 = 0.5 * qd[0] * t1;
-    let cm12: f64 = t4 + cm22 - t5;
-    let t6: f64 = 0.5 * qd[0] * t3;
-    let t7: f64 = 0.5 * qd[1] * t3;
-    let cm13: f64 = t6 + t7;
-    let cm21: f64 = cm22 + t5;
-    let cm31: f64 = -t6 - t7;
+    let dic2_33_dq3: f64 = t2 - 0.394 - t2 + 0.394;
+    let t3: f64 = -0.5 * qd[1] * t1;
+    let cm22: f64 = 0.5 * qd[2] * dic2_33_dq3;
+    let cm11: f64 = t3 + cm22;
+    let t4: f64 = 0.5 * qd[0] * t1;
+    let cm12: f64 = t3 + cm22 - t4;
+    let t5: f64 = 0.5 * qd[0] * dic2_33_dq3;
+    let t6: f64 = 0.5 * qd[1] * dic2_33_dq3;
+    let cm13: f64 = t5 + t6;
+    let cm21: f64 = cm22 + t4;
+    let cm31: f64 = -t5 - t6;
     [
         [cm11, cm12, cm13, 0.0],
         [cm21, cm22, cm13, 0.0],
@@ -264,26 +286,31 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
+#[allow(
+    clippy::similar_names,
+    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
+)]
 pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
     let ([s2, s4], [c2, c4]) = Real::sin_cos_array([q[1], q[3]]);
     let t1: f64 = 0.325 * qd[0] * qd[0];
-    let t2: f64 = qd[0] + qd[1];
-    let a2y: f64 = -s2 * t1;
-    let t3: f64 = t2 * t2;
-    let a2x: f64 = -c2 * t1 - 0.275 * t3;
-    let a4x: f64 = c4 * a2x + s4 * a2y;
-    let a4y: f64 = c4 * a2y - s4 * a2x;
+    let a2x: f64 = -c2 * t1;
+    let a2y: f64 = s2 * t1;
+    let w2z: f64 = qd[0] + qd[1];
+    let t2: f64 = w2z * w2z;
+    let a3x: f64 = a2x - 0.275 * t2;
+    let a4x: f64 = c4 * a3x - s4 * a2y;
+    let a4y: f64 = -s4 * a3x - c4 * a2y;
     let f4x: f64 = 0.3 * a4x;
     let f4y: f64 = 0.3 * a4y;
-    let f3x: f64 = a2x + c4 * f4x - s4 * f4y;
-    let f3y: f64 = s4 * f4x + c4 * f4y + a2y;
-    let n2z: f64 = -0.6875 * a2y;
-    let f2x: f64 = f3x + 5.0 * (a2x + 0.1375 * t3);
-    let f2y: f64 = f3y + 5.0 * a2y;
-    let n1z: f64 = -n2z - 0.275 * f2y;
-    let f1y: f64 = s2 * f2x - c2 * f2y;
-    let cqd1: f64 = n1z + 0.325 * f1y;
-    [cqd1, n1z, 0.0, 0.0]
+    let f3x: f64 = a3x + c4 * f4x - s4 * f4y;
+    let f3y: f64 = s4 * f4x + c4 * f4y - a2y;
+    let ac2x: f64 = a2x - 0.1375 * t2;
+    let f2x: f64 = f3x + 5.0 * ac2x;
+    let f2y: f64 = 5.0 * a2y - f3y;
+    let n2z: f64 = 0.6875 * a2y - 0.275 * f3y;
+    let f1y: f64 = s2 * f2x + c2 * f2y;
+    let n1z: f64 = n2z + 0.325 * f1y;
+    [n1z, n2z, 0.0, 0.0]
 }
 
 /// The gravity torques `g(q) = ∂V/∂q`: N·m (N for prismatic joints).
@@ -300,10 +327,14 @@ pub fn gravity(_q: &[f64; DOF]) -> [f64; DOF] {
 ///
 /// Friction is `viscous · q̇ + coulomb · sign(q̇)` per joint, with `sign(0) = 0`.
 ///
-/// Computed in the unrolled Newton–Euler (46 mul, 38 add, 0 div, 2 trig).
+/// Computed in the unrolled Newton–Euler (45 mul, 37 add, 0 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
+#[allow(
+    clippy::similar_names,
+    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
+)]
 pub fn inverse_dynamics(
     q: &[f64; DOF],
     qd: &[f64; DOF],
@@ -311,35 +342,38 @@ pub fn inverse_dynamics(
 ) -> [f64; DOF] {
     let ([s2, s4], [c2, c4]) = Real::sin_cos_array([q[1], q[3]]);
     let t1: f64 = 0.325 * qd[0] * qd[0];
-    let a1y: f64 = 0.325 * qdd[0];
-    let t2: f64 = qd[0] + qd[1];
-    let dw2z: f64 = -(qdd[0] + qdd[1]);
-    let t3: f64 = t2 * t2;
-    let a2x: f64 = s2 * a1y - c2 * t1 - 0.275 * t3;
-    let a2y: f64 = -(s2 * t1 + c2 * a1y - 0.275 * dw2z);
+    let t2: f64 = 0.325 * qdd[0];
+    let a2x: f64 = s2 * t2 - c2 * t1;
+    let a2y: f64 = s2 * t1 + c2 * t2;
+    let w2z: f64 = qd[0] + qd[1];
+    let dw2z: f64 = qdd[0] + qdd[1];
+    let t3: f64 = w2z * w2z;
+    let a3x: f64 = a2x - 0.275 * t3;
+    let a3y: f64 = -(a2y + 0.275 * dw2z);
     let a3z: f64 = qdd[2] - 9.81;
-    let dw4z: f64 = qdd[3] + dw2z;
-    let a4x: f64 = c4 * a2x + s4 * a2y;
-    let a4y: f64 = c4 * a2y - s4 * a2x;
+    let a4x: f64 = c4 * a3x + s4 * a3y;
+    let a4y: f64 = c4 * a3y - s4 * a3x;
+    let dw4z: f64 = qdd[3] - dw2z;
     let f4x: f64 = 0.3 * a4x;
     let f4y: f64 = 0.3 * a4y;
-    let n4z: f64 = 0.000_134_999_999_999_999_97 * dw4z;
-    let f3x: f64 = a2x + c4 * f4x - s4 * f4y;
-    let f3y: f64 = s4 * f4x + c4 * f4y + a2y;
+    let idw4z: f64 = 0.000_134_999_999_999_999_97 * dw4z;
+    let idw3z: f64 = -0.00005 * dw2z;
+    let f3x: f64 = a3x + c4 * f4x - s4 * f4y;
+    let f3y: f64 = s4 * f4x + c4 * f4y + a3y;
     let f3z: f64 = 1.3 * a3z;
-    let n3z: f64 = n4z + 0.00005 * dw2z;
-    let t4: f64 = a2y - 0.1375 * dw2z;
-    let f2x: f64 = f3x + 5.0 * (a2x + 0.1375 * t3);
-    let f2y: f64 = f3y + 5.0 * t4;
-    let n2z: f64 = n3z + 0.035_677_083_333_333_34 * dw2z - 0.6875 * t4;
-    let t5: f64 = -n2z - 0.275 * f2y;
-    let f1y: f64 = s2 * f2x - c2 * f2y + 1.1375 * qdd[0];
-    let n1z: f64 = t5 - 0.114_829_166_666_666_66 * qdd[0];
-    let tau1: f64 = 0.5 * qd[0] + Real::signum0(qd[0]) + n1z + 0.325 * f1y
-        + 0.05 * qdd[0];
-    let tau2: f64 = 0.3 * qd[1] + 0.5 * Real::signum0(qd[1]) + t5 + 0.02 * qdd[1];
+    let n3z: f64 = idw4z + idw3z;
+    let ac2x: f64 = a2x - 0.1375 * t3;
+    let ac2y: f64 = a2y + 0.1375 * dw2z;
+    let idw2z: f64 = 0.035_677_083_333_333_34 * dw2z;
+    let f2x: f64 = f3x + 5.0 * ac2x;
+    let f2y: f64 = 5.0 * ac2y - f3y;
+    let n2z: f64 = -n3z - 0.275 * f3y + idw2z + 0.6875 * ac2y;
+    let n1z: f64 = n2z + 0.325 * (s2 * f2x + c2 * f2y)
+        + 0.254_858_333_333_333_35 * qdd[0];
+    let tau1: f64 = 0.5 * qd[0] + Real::signum0(qd[0]) + n1z + 0.05 * qdd[0];
+    let tau2: f64 = 0.3 * qd[1] + 0.5 * Real::signum0(qd[1]) + n2z + 0.02 * qdd[1];
     let tau3: f64 = 20.0 * qd[2] + 5.0 * Real::signum0(qd[2]) + f3z + 0.5 * qdd[2];
-    let tau4: f64 = 0.02 * qd[3] + 0.05 * Real::signum0(qd[3]) + n4z + 0.001 * qdd[3];
+    let tau4: f64 = 0.02 * qd[3] + 0.05 * Real::signum0(qd[3]) + idw4z + 0.001 * qdd[3];
     [tau1, tau2, tau3, tau4]
 }
 
@@ -347,6 +381,10 @@ pub fn inverse_dynamics(
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
+#[allow(
+    clippy::similar_names,
+    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
+)]
 fn inverse_dynamics_lanes(
     q: &[Lanes; DOF],
     qd: &[Lanes; DOF],
@@ -354,39 +392,44 @@ fn inverse_dynamics_lanes(
 ) -> [Lanes; DOF] {
     let ([s2, s4], [c2, c4]) = Real::sin_cos_array([q[1], q[3]]);
     let t1: Lanes = Lanes::splat(0.325) * qd[0] * qd[0];
-    let a1y: Lanes = Lanes::splat(0.325) * qdd[0];
-    let t2: Lanes = qd[0] + qd[1];
-    let dw2z: Lanes = -(qdd[0] + qdd[1]);
-    let t3: Lanes = t2 * t2;
-    let a2x: Lanes = s2 * a1y - c2 * t1 - Lanes::splat(0.275) * t3;
-    let a2y: Lanes = -(s2 * t1 + c2 * a1y - Lanes::splat(0.275) * dw2z);
+    let t2: Lanes = Lanes::splat(0.325) * qdd[0];
+    let a2x: Lanes = s2 * t2 - c2 * t1;
+    let a2y: Lanes = s2 * t1 + c2 * t2;
+    let w2z: Lanes = qd[0] + qd[1];
+    let dw2z: Lanes = qdd[0] + qdd[1];
+    let t3: Lanes = w2z * w2z;
+    let a3x: Lanes = a2x - Lanes::splat(0.275) * t3;
+    let a3y: Lanes = -(a2y + Lanes::splat(0.275) * dw2z);
     let a3z: Lanes = qdd[2] - Lanes::splat(9.81);
-    let dw4z: Lanes = qdd[3] + dw2z;
-    let a4x: Lanes = c4 * a2x + s4 * a2y;
-    let a4y: Lanes = c4 * a2y - s4 * a2x;
+    let a4x: Lanes = c4 * a3x + s4 * a3y;
+    let a4y: Lanes = c4 * a3y - s4 * a3x;
+    let dw4z: Lanes = qdd[3] - dw2z;
     let f4x: Lanes = Lanes::splat(0.3) * a4x;
     let f4y: Lanes = Lanes::splat(0.3) * a4y;
-    let n4z: Lanes = Lanes::splat(0.000_134_999_999_999_999_97) * dw4z;
-    let f3x: Lanes = a2x + c4 * f4x - s4 * f4y;
-    let f3y: Lanes = s4 * f4x + c4 * f4y + a2y;
+    let idw4z: Lanes = Lanes::splat(0.000_134_999_999_999_999_97) * dw4z;
+    let idw3z: Lanes = -Lanes::splat(0.00005) * dw2z;
+    let f3x: Lanes = a3x + c4 * f4x - s4 * f4y;
+    let f3y: Lanes = s4 * f4x + c4 * f4y + a3y;
     let f3z: Lanes = Lanes::splat(1.3) * a3z;
-    let n3z: Lanes = n4z + Lanes::splat(0.00005) * dw2z;
-    let t4: Lanes = a2y - Lanes::splat(0.1375) * dw2z;
-    let f2x: Lanes = f3x + Lanes::splat(5.0) * (a2x + Lanes::splat(0.1375) * t3);
-    let f2y: Lanes = f3y + Lanes::splat(5.0) * t4;
-    let n2z: Lanes = n3z + Lanes::splat(0.035_677_083_333_333_34) * dw2z
-        - Lanes::splat(0.6875) * t4;
-    let t5: Lanes = -n2z - Lanes::splat(0.275) * f2y;
-    let f1y: Lanes = s2 * f2x - c2 * f2y + Lanes::splat(1.1375) * qdd[0];
-    let n1z: Lanes = t5 - Lanes::splat(0.114_829_166_666_666_66) * qdd[0];
+    let n3z: Lanes = idw4z + idw3z;
+    let ac2x: Lanes = a2x - Lanes::splat(0.1375) * t3;
+    let ac2y: Lanes = a2y + Lanes::splat(0.1375) * dw2z;
+    let idw2z: Lanes = Lanes::splat(0.035_677_083_333_333_34) * dw2z;
+    let f2x: Lanes = f3x + Lanes::splat(5.0) * ac2x;
+    let f2y: Lanes = Lanes::splat(5.0) * ac2y - f3y;
+    let n2z: Lanes = -n3z - Lanes::splat(0.275) * f3y + idw2z
+        + Lanes::splat(0.6875) * ac2y;
+    let n1z: Lanes = n2z + Lanes::splat(0.325) * (s2 * f2x + c2 * f2y)
+        + Lanes::splat(0.254_858_333_333_333_35) * qdd[0];
     let tau1: Lanes = Lanes::splat(0.5) * qd[0] + Real::signum0(qd[0]) + n1z
-        + Lanes::splat(0.325) * f1y + Lanes::splat(0.05) * qdd[0];
+        + Lanes::splat(0.05) * qdd[0];
     let tau2: Lanes = Lanes::splat(0.3) * qd[1]
-        + Lanes::splat(0.5) * Real::signum0(qd[1]) + t5 + Lanes::splat(0.02) * qdd[1];
+        + Lanes::splat(0.5) * Real::signum0(qd[1]) + n2z + Lanes::splat(0.02) * qdd[1];
     let tau3: Lanes = Lanes::splat(20.0) * qd[2]
         + Lanes::splat(5.0) * Real::signum0(qd[2]) + f3z + Lanes::splat(0.5) * qdd[2];
     let tau4: Lanes = Lanes::splat(0.02) * qd[3]
-        + Lanes::splat(0.05) * Real::signum0(qd[3]) + n4z + Lanes::splat(0.001) * qdd[3];
+        + Lanes::splat(0.05) * Real::signum0(qd[3]) + idw4z
+        + Lanes::splat(0.001) * qdd[3];
     [tau1, tau2, tau3, tau4]
 }
 
@@ -425,57 +468,64 @@ pub fn inverse_dynamics_batch(
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
+#[allow(
+    clippy::similar_names,
+    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
+)]
 pub fn forward_dynamics(
     q: &[f64; DOF],
     qd: &[f64; DOF],
     tau: &[f64; DOF],
 ) -> [f64; DOF] {
     let ([s2, s4], [c2, c4]) = Real::sin_cos_array([q[1], q[3]]);
-    let t1: f64 = 0.197 - 1.3 * q[2];
-    let t2: f64 = 0.394 * q[2];
-    let t3: f64 = t2 + 1.3 * (q[2] * q[2] + 0.075_625_000_000_000_01) - t2
+    let hc2z: f64 = 0.197 - 1.3 * q[2];
+    let t1: f64 = 0.394 * q[2];
+    let ic2_33: f64 = t1 + 1.3 * (q[2] * q[2] + 0.075_625_000_000_000_01) - t1
         - 1.3 * q[2] * q[2] + 0.000_184_999_999_999_999_97 + 0.130_208_333_333_333_34;
-    let t4: f64 = 0.339_625 * c2;
-    let m12: f64 = t3 + t4;
-    let m11: f64 = t3 + 2.0 * (t4 + 0.387 * t1) + 1.608_982_2 - 0.774 * t1 - 0.943_544_7
-        + 0.254_858_333_333_333_3 + 0.05;
-    let m22: f64 = t3 + 0.02;
+    let t2: f64 = 0.339_625 * c2;
+    let ic1_33: f64 = ic2_33 + 2.0 * (t2 + 0.387 * hc2z) + 1.608_982_2 - 0.774 * hc2z
+        - 0.943_544_7 + 0.254_858_333_333_333_3;
+    let n2at1z: f64 = ic2_33 + t2;
+    let m11: f64 = ic1_33 + 0.05;
+    let m22: f64 = ic2_33 + 0.02;
     let tau4: f64 = 0.02 * qd[3] + 0.05 * Real::signum0(qd[3]);
-    let t5: f64 = 0.325 * qd[0] * qd[0];
-    let t6: f64 = qd[0] + qd[1];
-    let a2y: f64 = -s2 * t5;
-    let t7: f64 = t6 * t6;
-    let a2x: f64 = -c2 * t5 - 0.275 * t7;
-    let a4x: f64 = c4 * a2x + s4 * a2y;
-    let a4y: f64 = c4 * a2y - s4 * a2x;
+    let t3: f64 = 0.325 * qd[0] * qd[0];
+    let a2x: f64 = -c2 * t3;
+    let a2y: f64 = s2 * t3;
+    let w2z: f64 = qd[0] + qd[1];
+    let t4: f64 = w2z * w2z;
+    let a3x: f64 = a2x - 0.275 * t4;
+    let a4x: f64 = c4 * a3x - s4 * a2y;
+    let a4y: f64 = -s4 * a3x - c4 * a2y;
     let f4x: f64 = 0.3 * a4x;
     let f4y: f64 = 0.3 * a4y;
-    let f3x: f64 = a2x + c4 * f4x - s4 * f4y;
-    let f3y: f64 = s4 * f4x + c4 * f4y + a2y;
-    let n2z: f64 = -0.6875 * a2y;
-    let f2x: f64 = f3x + 5.0 * (a2x + 0.1375 * t7);
-    let f2y: f64 = f3y + 5.0 * a2y;
-    let n1z: f64 = -n2z - 0.275 * f2y;
-    let f1y: f64 = s2 * f2x - c2 * f2y;
-    let tau1: f64 = 0.5 * qd[0] + Real::signum0(qd[0]) + n1z + 0.325 * f1y;
-    let tau2: f64 = 0.3 * qd[1] + 0.5 * Real::signum0(qd[1]) + n1z;
+    let f3x: f64 = a3x + c4 * f4x - s4 * f4y;
+    let f3y: f64 = s4 * f4x + c4 * f4y - a2y;
+    let ac2x: f64 = a2x - 0.1375 * t4;
+    let f2x: f64 = f3x + 5.0 * ac2x;
+    let f2y: f64 = 5.0 * a2y - f3y;
+    let n2z: f64 = 0.6875 * a2y - 0.275 * f3y;
+    let f1y: f64 = s2 * f2x + c2 * f2y;
+    let n1z: f64 = n2z + 0.325 * f1y;
+    let tau1: f64 = 0.5 * qd[0] + Real::signum0(qd[0]) + n1z;
+    let tau2: f64 = 0.3 * qd[1] + 0.5 * Real::signum0(qd[1]) + n2z;
     let tau3: f64 = 20.0 * qd[2] + 5.0 * Real::signum0(qd[2]) - 12.753;
     let inv_d1: f64 = 1.0 / m11;
-    let l21: f64 = m12 * inv_d1;
-    let t8: f64 = 0.000_134_999_999_999_999_97 * inv_d1;
+    let l21: f64 = n2at1z * inv_d1;
+    let t5: f64 = 0.000_134_999_999_999_999_97 * inv_d1;
     let d2: f64 = m22 - m11 * l21 * l21;
     let inv_d2: f64 = 1.0 / d2;
-    let l42: f64 = inv_d2 * (m11 * l21 * t8 - 0.000_134_999_999_999_999_97);
-    let d4: f64 = 0.001_135 - m11 * t8 * t8 - d2 * l42 * l42;
+    let l42: f64 = inv_d2 * (m11 * l21 * t5 - 0.000_134_999_999_999_999_97);
+    let d4: f64 = 0.001_135 - m11 * t5 * t5 - d2 * l42 * l42;
     let inv_d4: f64 = 1.0 / d4;
     let z1: f64 = tau[0] - tau1;
     let z2: f64 = tau[1] - tau2 - l21 * z1;
     let z3: f64 = tau[2] - tau3;
-    let z4: f64 = tau[3] - tau4 + t8 * z1 - l42 * z2;
+    let z4: f64 = tau[3] - tau4 + t5 * z1 - l42 * z2;
     let qdd4: f64 = inv_d4 * z4;
     let qdd3: f64 = 0.555_555_555_555_555_6 * z3;
     let qdd2: f64 = inv_d2 * z2 - l42 * qdd4;
-    let qdd1: f64 = inv_d1 * z1 - l21 * qdd2 + t8 * qdd4;
+    let qdd1: f64 = inv_d1 * z1 - l21 * qdd2 + t5 * qdd4;
     [qdd1, qdd2, qdd3, qdd4]
 }
 
@@ -483,66 +533,71 @@ pub fn forward_dynamics(
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
+#[allow(
+    clippy::similar_names,
+    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
+)]
 fn forward_dynamics_lanes(
     q: &[Lanes; DOF],
     qd: &[Lanes; DOF],
     tau: &[Lanes; DOF],
 ) -> [Lanes; DOF] {
     let ([s2, s4], [c2, c4]) = Real::sin_cos_array([q[1], q[3]]);
-    let t1: Lanes = Lanes::splat(0.197) - Lanes::splat(1.3) * q[2];
-    let t2: Lanes = Lanes::splat(0.394) * q[2];
-    let t3: Lanes = t2
-        + Lanes::splat(1.3) * (q[2] * q[2] + Lanes::splat(0.075_625_000_000_000_01)) - t2
+    let hc2z: Lanes = Lanes::splat(0.197) - Lanes::splat(1.3) * q[2];
+    let t1: Lanes = Lanes::splat(0.394) * q[2];
+    let ic2_33: Lanes = t1
+        + Lanes::splat(1.3) * (q[2] * q[2] + Lanes::splat(0.075_625_000_000_000_01)) - t1
         - Lanes::splat(1.3) * q[2] * q[2] + Lanes::splat(0.000_184_999_999_999_999_97)
         + Lanes::splat(0.130_208_333_333_333_34);
-    let t4: Lanes = Lanes::splat(0.339_625) * c2;
-    let m12: Lanes = t3 + t4;
-    let m11: Lanes = t3 + Lanes::splat(2.0) * (t4 + Lanes::splat(0.387) * t1)
-        + Lanes::splat(1.608_982_2) - Lanes::splat(0.774) * t1
-        - Lanes::splat(0.943_544_7) + Lanes::splat(0.254_858_333_333_333_3)
-        + Lanes::splat(0.05);
-    let m22: Lanes = t3 + Lanes::splat(0.02);
+    let t2: Lanes = Lanes::splat(0.339_625) * c2;
+    let ic1_33: Lanes = ic2_33 + Lanes::splat(2.0) * (t2 + Lanes::splat(0.387) * hc2z)
+        + Lanes::splat(1.608_982_2) - Lanes::splat(0.774) * hc2z
+        - Lanes::splat(0.943_544_7) + Lanes::splat(0.254_858_333_333_333_3);
+    let n2at1z: Lanes = ic2_33 + t2;
+    let m11: Lanes = ic1_33 + Lanes::splat(0.05);
+    let m22: Lanes = ic2_33 + Lanes::splat(0.02);
     let tau4: Lanes = Lanes::splat(0.02) * qd[3]
         + Lanes::splat(0.05) * Real::signum0(qd[3]);
-    let t5: Lanes = Lanes::splat(0.325) * qd[0] * qd[0];
-    let t6: Lanes = qd[0] + qd[1];
-    let a2y: Lanes = -s2 * t5;
-    let t7: Lanes = t6 * t6;
-    let a2x: Lanes = -c2 * t5 - Lanes::splat(0.275) * t7;
-    let a4x: Lanes = c4 * a2x + s4 * a2y;
-    let a4y: Lanes = c4 * a2y - s4 * a2x;
+    let t3: Lanes = Lanes::splat(0.325) * qd[0] * qd[0];
+    let a2x: Lanes = -c2 * t3;
+    let a2y: Lanes = s2 * t3;
+    let w2z: Lanes = qd[0] + qd[1];
+    let t4: Lanes = w2z * w2z;
+    let a3x: Lanes = a2x - Lanes::splat(0.275) * t4;
+    let a4x: Lanes = c4 * a3x - s4 * a2y;
+    let a4y: Lanes = -s4 * a3x - c4 * a2y;
     let f4x: Lanes = Lanes::splat(0.3) * a4x;
     let f4y: Lanes = Lanes::splat(0.3) * a4y;
-    let f3x: Lanes = a2x + c4 * f4x - s4 * f4y;
-    let f3y: Lanes = s4 * f4x + c4 * f4y + a2y;
-    let n2z: Lanes = -Lanes::splat(0.6875) * a2y;
-    let f2x: Lanes = f3x + Lanes::splat(5.0) * (a2x + Lanes::splat(0.1375) * t7);
-    let f2y: Lanes = f3y + Lanes::splat(5.0) * a2y;
-    let n1z: Lanes = -n2z - Lanes::splat(0.275) * f2y;
-    let f1y: Lanes = s2 * f2x - c2 * f2y;
-    let tau1: Lanes = Lanes::splat(0.5) * qd[0] + Real::signum0(qd[0]) + n1z
-        + Lanes::splat(0.325) * f1y;
+    let f3x: Lanes = a3x + c4 * f4x - s4 * f4y;
+    let f3y: Lanes = s4 * f4x + c4 * f4y - a2y;
+    let ac2x: Lanes = a2x - Lanes::splat(0.1375) * t4;
+    let f2x: Lanes = f3x + Lanes::splat(5.0) * ac2x;
+    let f2y: Lanes = Lanes::splat(5.0) * a2y - f3y;
+    let n2z: Lanes = Lanes::splat(0.6875) * a2y - Lanes::splat(0.275) * f3y;
+    let f1y: Lanes = s2 * f2x + c2 * f2y;
+    let n1z: Lanes = n2z + Lanes::splat(0.325) * f1y;
+    let tau1: Lanes = Lanes::splat(0.5) * qd[0] + Real::signum0(qd[0]) + n1z;
     let tau2: Lanes = Lanes::splat(0.3) * qd[1]
-        + Lanes::splat(0.5) * Real::signum0(qd[1]) + n1z;
+        + Lanes::splat(0.5) * Real::signum0(qd[1]) + n2z;
     let tau3: Lanes = Lanes::splat(20.0) * qd[2]
         + Lanes::splat(5.0) * Real::signum0(qd[2]) - Lanes::splat(12.753);
     let inv_d1: Lanes = Lanes::splat(1.0) / m11;
-    let l21: Lanes = m12 * inv_d1;
-    let t8: Lanes = Lanes::splat(0.000_134_999_999_999_999_97) * inv_d1;
+    let l21: Lanes = n2at1z * inv_d1;
+    let t5: Lanes = Lanes::splat(0.000_134_999_999_999_999_97) * inv_d1;
     let d2: Lanes = m22 - m11 * l21 * l21;
     let inv_d2: Lanes = Lanes::splat(1.0) / d2;
     let l42: Lanes = inv_d2
-        * (m11 * l21 * t8 - Lanes::splat(0.000_134_999_999_999_999_97));
-    let d4: Lanes = Lanes::splat(0.001_135) - m11 * t8 * t8 - d2 * l42 * l42;
+        * (m11 * l21 * t5 - Lanes::splat(0.000_134_999_999_999_999_97));
+    let d4: Lanes = Lanes::splat(0.001_135) - m11 * t5 * t5 - d2 * l42 * l42;
     let inv_d4: Lanes = Lanes::splat(1.0) / d4;
     let z1: Lanes = tau[0] - tau1;
     let z2: Lanes = tau[1] - tau2 - l21 * z1;
     let z3: Lanes = tau[2] - tau3;
-    let z4: Lanes = tau[3] - tau4 + t8 * z1 - l42 * z2;
+    let z4: Lanes = tau[3] - tau4 + t5 * z1 - l42 * z2;
     let qdd4: Lanes = inv_d4 * z4;
     let qdd3: Lanes = Lanes::splat(0.555_555_555_555_555_6) * z3;
     let qdd2: Lanes = inv_d2 * z2 - l42 * qdd4;
-    let qdd1: Lanes = inv_d1 * z1 - l21 * qdd2 + t8 * qdd4;
+    let qdd1: Lanes = inv_d1 * z1 - l21 * qdd2 + t5 * qdd4;
     [qdd1, qdd2, qdd3, qdd4]
 }
 
@@ -579,16 +634,17 @@ pub fn forward_dynamics_batch(
 #[must_use]
 pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
     let c2 = Real::cos(q[1]);
-    let t1: f64 = 0.197 - 1.3 * q[2];
-    let t2: f64 = 0.394 * q[2];
-    let t3: f64 = t2 + 1.3 * (q[2] * q[2] + 0.075_625_000_000_000_01) - t2
+    let hc2z: f64 = 0.197 - 1.3 * q[2];
+    let t1: f64 = 0.394 * q[2];
+    let ic2_33: f64 = t1 + 1.3 * (q[2] * q[2] + 0.075_625_000_000_000_01) - t1
         - 1.3 * q[2] * q[2] + 0.000_184_999_999_999_999_97 + 0.130_208_333_333_333_34;
-    let t4: f64 = 0.339_625 * c2;
-    let m12: f64 = t3 + t4;
-    let m11: f64 = t3 + 2.0 * (t4 + 0.387 * t1) + 1.608_982_2 - 0.774 * t1 - 0.943_544_7
-        + 0.254_858_333_333_333_3 + 0.05;
-    let m22: f64 = t3 + 0.02;
-    0.5 * qd[0] * qd[0] * m11 + qd[0] * qd[1] * m12
+    let t2: f64 = 0.339_625 * c2;
+    let ic1_33: f64 = ic2_33 + 2.0 * (t2 + 0.387 * hc2z) + 1.608_982_2 - 0.774 * hc2z
+        - 0.943_544_7 + 0.254_858_333_333_333_3;
+    let n2at1z: f64 = ic2_33 + t2;
+    let m11: f64 = ic1_33 + 0.05;
+    let m22: f64 = ic2_33 + 0.02;
+    0.5 * qd[0] * qd[0] * m11 + qd[0] * qd[1] * n2at1z
         - 0.000_134_999_999_999_999_97 * qd[0] * qd[3] + 0.5 * qd[1] * qd[1] * m22
         - 0.000_134_999_999_999_999_97 * qd[1] * qd[3] + 0.9 * qd[2] * qd[2]
         + 0.000_567_5 * qd[3] * qd[3]
@@ -601,8 +657,8 @@ pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
 pub fn potential_energy(q: &[f64; DOF]) -> f64 {
-    let t1: f64 = 0.387 - q[2];
-    9.81 * (t1 + 0.2) + 2.943 * (t1 - 0.01) + 45.557_640_000_000_006
+    let o3z: f64 = 0.387 - q[2];
+    9.81 * (o3z + 0.2) + 2.943 * (o3z - 0.01) + 45.557_640_000_000_006
 }
 
 /// The `scara` robot as a [`Dynamics`] implementation; every method calls this module's function.

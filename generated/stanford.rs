@@ -45,29 +45,39 @@ pub fn tool_pose(q: &[f64; DOF]) -> Pose3<f64> {
         q[4],
         q[5],
     ]);
-    let t1: f64 = c1 * c2;
-    let t2: f64 = c1 * s2;
-    let t3: f64 = s1 * c2;
-    let t4: f64 = s1 * s2;
-    let t5: f64 = s1 * c4 + s4 * t1;
-    let t6: f64 = c4 * t1 - s1 * s4;
-    let t7: f64 = s4 * t3 - c1 * c4;
-    let t8: f64 = c1 * s4 + c4 * t3;
-    let t9: f64 = s2 * s4;
-    let t10: f64 = s2 * c4;
-    let t11: f64 = c5 * t5 - s5 * t2;
-    let t12: f64 = c5 * t7 - s5 * t4;
-    let t13: f64 = -c5 * t9 - c2 * s5;
+    let rot2_11: f64 = c1 * c2;
+    let rot3_13: f64 = c1 * s2;
+    let rot2_21: f64 = s1 * c2;
+    let rot3_23: f64 = s1 * s2;
+    let o3x: f64 = q[2] * rot3_13 - 0.154 * s1;
+    let o3y: f64 = 0.154 * c1 + q[2] * rot3_23;
+    let o3z: f64 = c2 * q[2] + 0.412;
+    let o4x: f64 = o3x + 0.0203 * s1;
+    let o4y: f64 = o3y - 0.0203 * c1;
+    let rot4_11: f64 = s1 * c4 + s4 * rot2_11;
+    let rot4_12: f64 = c4 * rot2_11 - s1 * s4;
+    let rot4_21: f64 = s4 * rot2_21 - c1 * c4;
+    let rot4_22: f64 = c1 * s4 + c4 * rot2_21;
+    let t1: f64 = s2 * s4;
+    let t2: f64 = s2 * c4;
+    let rot5_11: f64 = c5 * rot4_11 - s5 * rot3_13;
+    let rot5_12: f64 = -s5 * rot4_11 - c5 * rot3_13;
+    let rot5_21: f64 = c5 * rot4_21 - s5 * rot3_23;
+    let rot5_22: f64 = -s5 * rot4_21 - c5 * rot3_23;
+    let rot5_31: f64 = -c5 * t1 - c2 * s5;
+    let rot5_32: f64 = s5 * t1 - c2 * c5;
+    let rot6_11: f64 = c6 * rot5_11 + s6 * rot4_12;
+    let rot6_12: f64 = c6 * rot4_12 - s6 * rot5_11;
+    let rot6_21: f64 = c6 * rot5_21 + s6 * rot4_22;
+    let rot6_22: f64 = c6 * rot4_22 - s6 * rot5_21;
+    let rot6_31: f64 = c6 * rot5_31 - s6 * t2;
+    let rot6_32: f64 = -s6 * rot5_31 - c6 * t2;
     Pose3 {
-        position: [
-            q[2] * t2 - 0.154 * s1 + 0.0203 * s1,
-            0.154 * c1 + q[2] * t4 - 0.0203 * c1,
-            c2 * q[2] + 0.412,
-        ],
+        position: [o4x, o4y, o3z],
         rotation: [
-            [c6 * t11 + s6 * t6, c6 * t6 - s6 * t11, s5 * t5 + c5 * t2],
-            [c6 * t12 + s6 * t8, c6 * t8 - s6 * t12, s5 * t7 + c5 * t4],
-            [c6 * t13 - s6 * t10, -s6 * t13 - c6 * t10, -(s5 * t9 - c2 * c5)],
+            [rot6_11, rot6_12, -rot5_12],
+            [rot6_21, rot6_22, -rot5_22],
+            [rot6_31, rot6_32, -rot5_32],
         ],
     }
 }
@@ -89,33 +99,35 @@ pub fn link_poses(q: &[f64; DOF]) -> [Pose3<f64>; ROWS] {
         q[4],
         q[5],
     ]);
-    let r2_11: f64 = c1 * c2;
-    let r2_13: f64 = c1 * s2;
-    let r2_21: f64 = s1 * c2;
-    let r2_23: f64 = s1 * s2;
+    let rot2_11: f64 = c1 * c2;
+    let rot3_13: f64 = c1 * s2;
+    let rot2_21: f64 = s1 * c2;
+    let rot3_23: f64 = s1 * s2;
     let x2: f64 = -0.154 * s1;
     let y2: f64 = 0.154 * c1;
-    let z3: f64 = c2 * q[2] + 0.412;
-    let x3: f64 = x2 + q[2] * r2_13 + 0.0203 * s1;
-    let y3: f64 = y2 + q[2] * r2_23 - 0.0203 * c1;
-    let r4_11: f64 = s1 * c4 + s4 * r2_11;
-    let r4_13: f64 = c4 * r2_11 - s1 * s4;
-    let r4_21: f64 = s4 * r2_21 - c1 * c4;
-    let r4_23: f64 = c1 * s4 + c4 * r2_21;
-    let r4_31: f64 = -s2 * s4;
-    let r4_33: f64 = -s2 * c4;
-    let r5_11: f64 = c5 * r4_11 - s5 * r2_13;
-    let r5_13: f64 = s5 * r4_11 + c5 * r2_13;
-    let r5_21: f64 = c5 * r4_21 - s5 * r2_23;
-    let r5_23: f64 = s5 * r4_21 + c5 * r2_23;
-    let r5_31: f64 = c5 * r4_31 - c2 * s5;
-    let r5_33: f64 = s5 * r4_31 + c2 * c5;
-    let r6_11: f64 = c6 * r5_11 + s6 * r4_13;
-    let r6_12: f64 = c6 * r4_13 - s6 * r5_11;
-    let r6_21: f64 = c6 * r5_21 + s6 * r4_23;
-    let r6_22: f64 = c6 * r4_23 - s6 * r5_21;
-    let r6_31: f64 = c6 * r5_31 + s6 * r4_33;
-    let r6_32: f64 = c6 * r4_33 - s6 * r5_31;
+    let o3x: f64 = x2 + q[2] * rot3_13;
+    let o3y: f64 = y2 + q[2] * rot3_23;
+    let o3z: f64 = c2 * q[2] + 0.412;
+    let o4x: f64 = o3x + 0.0203 * s1;
+    let o4y: f64 = o3y - 0.0203 * c1;
+    let rot4_11: f64 = s1 * c4 + s4 * rot2_11;
+    let rot4_12: f64 = c4 * rot2_11 - s1 * s4;
+    let rot4_21: f64 = s4 * rot2_21 - c1 * c4;
+    let rot4_22: f64 = c1 * s4 + c4 * rot2_21;
+    let rot4_31: f64 = -s2 * s4;
+    let rot4_32: f64 = -s2 * c4;
+    let rot5_11: f64 = c5 * rot4_11 - s5 * rot3_13;
+    let rot5_12: f64 = -s5 * rot4_11 - c5 * rot3_13;
+    let rot5_21: f64 = c5 * rot4_21 - s5 * rot3_23;
+    let rot5_22: f64 = -s5 * rot4_21 - c5 * rot3_23;
+    let rot5_31: f64 = c5 * rot4_31 - c2 * s5;
+    let rot5_32: f64 = -s5 * rot4_31 - c2 * c5;
+    let rot6_11: f64 = c6 * rot5_11 + s6 * rot4_12;
+    let rot6_12: f64 = c6 * rot4_12 - s6 * rot5_11;
+    let rot6_21: f64 = c6 * rot5_21 + s6 * rot4_22;
+    let rot6_22: f64 = c6 * rot4_22 - s6 * rot5_21;
+    let rot6_31: f64 = c6 * rot5_31 + s6 * rot4_32;
+    let rot6_32: f64 = c6 * rot4_32 - s6 * rot5_31;
     [
         Pose3 {
             position: [0.0, 0.0, 0.412],
@@ -123,34 +135,34 @@ pub fn link_poses(q: &[f64; DOF]) -> [Pose3<f64>; ROWS] {
         },
         Pose3 {
             position: [x2, y2, 0.412],
-            rotation: [[r2_11, -s1, r2_13], [r2_21, c1, r2_23], [-s2, 0.0, c2]],
+            rotation: [[rot2_11, -s1, rot3_13], [rot2_21, c1, rot3_23], [-s2, 0.0, c2]],
         },
         Pose3 {
-            position: [x3, y3, z3],
-            rotation: [[s1, r2_11, r2_13], [-c1, r2_21, r2_23], [0.0, -s2, c2]],
+            position: [o4x, o4y, o3z],
+            rotation: [[s1, rot2_11, rot3_13], [-c1, rot2_21, rot3_23], [0.0, -s2, c2]],
         },
         Pose3 {
-            position: [x3, y3, z3],
+            position: [o4x, o4y, o3z],
             rotation: [
-                [r4_11, -r2_13, r4_13],
-                [r4_21, -r2_23, r4_23],
-                [r4_31, -c2, r4_33],
+                [rot4_11, -rot3_13, rot4_12],
+                [rot4_21, -rot3_23, rot4_22],
+                [rot4_31, -c2, rot4_32],
             ],
         },
         Pose3 {
-            position: [x3, y3, z3],
+            position: [o4x, o4y, o3z],
             rotation: [
-                [r5_11, r4_13, r5_13],
-                [r5_21, r4_23, r5_23],
-                [r5_31, r4_33, r5_33],
+                [rot5_11, rot4_12, -rot5_12],
+                [rot5_21, rot4_22, -rot5_22],
+                [rot5_31, rot4_32, -rot5_32],
             ],
         },
         Pose3 {
-            position: [x3, y3, z3],
+            position: [o4x, o4y, o3z],
             rotation: [
-                [r6_11, r6_12, r5_13],
-                [r6_21, r6_22, r5_23],
-                [r6_31, r6_32, r5_33],
+                [rot6_11, rot6_12, -rot5_12],
+                [rot6_21, rot6_22, -rot5_22],
+                [rot6_31, rot6_32, -rot5_32],
             ],
         },
     ]
@@ -170,35 +182,37 @@ pub fn tool_transform(q: &[f64; DOF]) -> [[f64; 4]; 4] {
         q[4],
         q[5],
     ]);
-    let t1: f64 = c1 * c2;
-    let t2: f64 = c1 * s2;
-    let t3: f64 = s1 * c2;
-    let t4: f64 = s1 * s2;
-    let h34: f64 = c2 * q[2] + 0.412;
-    let h14: f64 = q[2] * t2 - 0.154 * s1 + 0.0203 * s1;
-    let h24: f64 = 0.154 * c1 + q[2] * t4 - 0.0203 * c1;
-    let t5: f64 = s1 * c4 + s4 * t1;
-    let t6: f64 = c4 * t1 - s1 * s4;
-    let t7: f64 = s4 * t3 - c1 * c4;
-    let t8: f64 = c1 * s4 + c4 * t3;
-    let t9: f64 = s2 * s4;
-    let t10: f64 = s2 * c4;
-    let t11: f64 = c5 * t5 - s5 * t2;
-    let h13: f64 = s5 * t5 + c5 * t2;
-    let t12: f64 = c5 * t7 - s5 * t4;
-    let h23: f64 = s5 * t7 + c5 * t4;
-    let t13: f64 = -c5 * t9 - c2 * s5;
-    let h33: f64 = -(s5 * t9 - c2 * c5);
-    let h11: f64 = c6 * t11 + s6 * t6;
-    let h12: f64 = c6 * t6 - s6 * t11;
-    let h21: f64 = c6 * t12 + s6 * t8;
-    let h22: f64 = c6 * t8 - s6 * t12;
-    let h31: f64 = c6 * t13 - s6 * t10;
-    let h32: f64 = -s6 * t13 - c6 * t10;
+    let rot2_11: f64 = c1 * c2;
+    let rot3_13: f64 = c1 * s2;
+    let rot2_21: f64 = s1 * c2;
+    let rot3_23: f64 = s1 * s2;
+    let o3x: f64 = q[2] * rot3_13 - 0.154 * s1;
+    let o3y: f64 = 0.154 * c1 + q[2] * rot3_23;
+    let o3z: f64 = c2 * q[2] + 0.412;
+    let o4x: f64 = o3x + 0.0203 * s1;
+    let o4y: f64 = o3y - 0.0203 * c1;
+    let rot4_11: f64 = s1 * c4 + s4 * rot2_11;
+    let rot4_12: f64 = c4 * rot2_11 - s1 * s4;
+    let rot4_21: f64 = s4 * rot2_21 - c1 * c4;
+    let rot4_22: f64 = c1 * s4 + c4 * rot2_21;
+    let t1: f64 = s2 * s4;
+    let t2: f64 = s2 * c4;
+    let rot5_11: f64 = c5 * rot4_11 - s5 * rot3_13;
+    let rot5_12: f64 = -s5 * rot4_11 - c5 * rot3_13;
+    let rot5_21: f64 = c5 * rot4_21 - s5 * rot3_23;
+    let rot5_22: f64 = -s5 * rot4_21 - c5 * rot3_23;
+    let rot5_31: f64 = -c5 * t1 - c2 * s5;
+    let rot5_32: f64 = s5 * t1 - c2 * c5;
+    let rot6_11: f64 = c6 * rot5_11 + s6 * rot4_12;
+    let rot6_12: f64 = c6 * rot4_12 - s6 * rot5_11;
+    let rot6_21: f64 = c6 * rot5_21 + s6 * rot4_22;
+    let rot6_22: f64 = c6 * rot4_22 - s6 * rot5_21;
+    let rot6_31: f64 = c6 * rot5_31 - s6 * t2;
+    let rot6_32: f64 = -s6 * rot5_31 - c6 * t2;
     [
-        [h11, h12, h13, h14],
-        [h21, h22, h23, h24],
-        [h31, h32, h33, h34],
+        [rot6_11, rot6_12, -rot5_12, o4x],
+        [rot6_21, rot6_22, -rot5_22, o4y],
+        [rot6_31, rot6_32, -rot5_32, o3z],
         [0.0, 0.0, 0.0, 1.0],
     ]
 }
@@ -217,29 +231,34 @@ pub fn jacobian(q: &[f64; DOF]) -> [[f64; DOF]; 6] {
         q[3],
         q[4],
     ]);
-    let t1: f64 = c1 * c2;
-    let j13: f64 = c1 * s2;
-    let t2: f64 = s1 * c2;
-    let j23: f64 = s1 * s2;
-    let j21: f64 = q[2] * j13 - 0.154 * s1 + 0.0203 * s1;
-    let j11: f64 = -(0.154 * c1 + q[2] * j23 - 0.0203 * c1);
-    let j45: f64 = c4 * t1 - s1 * s4;
-    let j55: f64 = c1 * s4 + c4 * t2;
-    let j65: f64 = -s2 * c4;
-    let j46: f64 = s5 * (s1 * c4 + s4 * t1) + c5 * j13;
-    let j56: f64 = s5 * (s4 * t2 - c1 * c4) + c5 * j23;
-    let j66: f64 = -(s5 * s2 * s4 - c2 * c5);
-    let t3: f64 = c2 * q[2] + 0.412 - 0.412;
-    let j12: f64 = c1 * t3;
-    let j22: f64 = s1 * t3;
-    let j32: f64 = s1 * j11 - c1 * j21;
+    let rot2_11: f64 = c1 * c2;
+    let rot3_13: f64 = c1 * s2;
+    let rot2_21: f64 = s1 * c2;
+    let rot3_23: f64 = s1 * s2;
+    let o3x: f64 = q[2] * rot3_13 - 0.154 * s1;
+    let o3y: f64 = 0.154 * c1 + q[2] * rot3_23;
+    let o3z: f64 = c2 * q[2] + 0.412;
+    let o4x: f64 = o3x + 0.0203 * s1;
+    let o4y: f64 = o3y - 0.0203 * c1;
+    let rot4_11: f64 = s1 * c4 + s4 * rot2_11;
+    let rot4_12: f64 = c4 * rot2_11 - s1 * s4;
+    let rot4_21: f64 = s4 * rot2_21 - c1 * c4;
+    let rot4_22: f64 = c1 * s4 + c4 * rot2_21;
+    let rot4_32: f64 = -s2 * c4;
+    let rot5_12: f64 = -s5 * rot4_11 - c5 * rot3_13;
+    let rot5_22: f64 = -s5 * rot4_21 - c5 * rot3_23;
+    let rot5_32: f64 = s5 * s2 * s4 - c2 * c5;
+    let t1: f64 = o3z - 0.412;
+    let j12: f64 = c1 * t1;
+    let j22: f64 = s1 * t1;
+    let j32: f64 = -s1 * o4y - c1 * o4x;
     [
-        [j11, j12, j13, 0.0, 0.0, 0.0],
-        [j21, j22, j23, 0.0, 0.0, 0.0],
+        [-o4y, j12, rot3_13, 0.0, 0.0, 0.0],
+        [o4x, j22, rot3_23, 0.0, 0.0, 0.0],
         [0.0, j32, c2, 0.0, 0.0, 0.0],
-        [0.0, -s1, 0.0, j13, j45, j46],
-        [0.0, c1, 0.0, j23, j55, j56],
-        [1.0, 0.0, 0.0, c2, j65, j66],
+        [0.0, -s1, 0.0, rot3_13, rot4_12, -rot5_12],
+        [0.0, c1, 0.0, rot3_23, rot4_22, -rot5_22],
+        [1.0, 0.0, 0.0, c2, rot4_32, -rot5_32],
     ]
 }
 
@@ -249,6 +268,11 @@ pub fn jacobian(q: &[f64; DOF]) -> [[f64; DOF]; 6] {
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
+#[allow(
+    clippy::similar_names,
+    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
+)]
+#[allow(clippy::too_many_lines, reason = "the formula, unrolled")]
 pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let ([s2, s4, s5, s6], [c2, c4, c5, c6]) = Real::sin_cos_array([
         q[1],
@@ -258,89 +282,108 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     ]);
     let t1: f64 = 1.244_607_160_000_000_2 * c6;
     let t2: f64 = 1.244_607_160_000_000_2 * s6;
-    let t3: f64 = c6 * t1 + s6 * t2;
-    let t4: f64 = s6 * t1;
-    let t5: f64 = c6 * t2;
-    let t6: f64 = t4 - t5;
-    let t7: f64 = t5 - t4;
-    let t8: f64 = t3 + 0.204_829_949_999_999_93;
-    let t9: f64 = t3 + 0.000_405_669_999_999_988_2;
-    let m35: f64 = -0.79443 * s5;
-    let t10: f64 = 0.79443 * c5;
-    let t11: f64 = c5 * t8;
-    let t12: f64 = 0.202_124_279_999_999_93 * s5;
-    let t13: f64 = -0.001_069_74 * s5;
-    let t14: f64 = c5 * t6 + t13;
-    let t15: f64 = s5 * t8;
-    let t16: f64 = 0.202_124_279_999_999_93 * c5;
-    let t17: f64 = -0.001_069_74 * c5;
-    let m45: f64 = t17 - s5 * t6;
-    let t18: f64 = c5 * t12 - s5 * t11;
-    let t19: f64 = t13 + c5 * t7;
-    let t20: f64 = s5 * t16 - c5 * t15;
-    let t21: f64 = t10 - 0.09936;
-    let t22: f64 = c5 * t11 + s5 * t12 + 0.014_290_4;
-    let t23: f64 = t9 + 0.010_141_12;
-    let t24: f64 = t17 - s5 * t7 - 0.005_365_440_000_000_001;
-    let t25: f64 = m45 - 0.005_365_440_000_000_001;
-    let t26: f64 = s5 * t15 + c5 * t16 + 0.004_149_28;
-    let t27: f64 = -c4 * m35 - 0.298_259_999_999_999_97 * s4;
-    let t28: f64 = -s4 * m35;
-    let t29: f64 = 0.298_259_999_999_999_97 * c4;
-    let m23: f64 = -(t28 + t29);
-    let t30: f64 = c4 * t14;
-    let t31: f64 = s4 * t22 + c4 * t19;
-    let t32: f64 = s4 * t14;
-    let t33: f64 = t32 + c4 * t23;
-    let t34: f64 = s4 * t18 + c4 * t24;
-    let t35: f64 = 0.0406 * t27;
-    let t36: f64 = t35 + 0.000_914_839_799_999_999_9;
-    let t37: f64 = t27 + 0.045_066 + 0.086_274_999_999_999_99;
-    let t38: f64 = t21 - 27.39975;
-    let t39: f64 = q[2] * t38;
-    let t40: f64 = 6.470_000_000_000_001 * (q[2] * q[2] + 0.023_716)
-        + 2.0 * (t39 - 0.154 * t37);
-    let t41: f64 = -q[2] * m23;
-    let m12: f64 = -s2 * (0.154 * m23 - (c4 * t31 - s4 * t33 + 0.0203 * m23))
-        - c2
-            * (c4 * t20 - s4 * t25 - 0.0203 * t21 + 0.556_214_924_999_999_9
-                + 0.99638 * q[2] + 0.154 * t38 - q[2] * t37);
-    let t42: f64 = 0.824 * (s2 * m23 - c2 * (-t38 - 6.470_000_000_000_001 * q[2]));
-    let m13: f64 = -s2 * (0.99638 - t37);
-    let m24: f64 = q[2] * t27 - (c4 * t18 - s4 * t24);
-    let m14: f64 = -s2 * (t34 + q[2] * (-t28 - t29))
-        - c2 * (0.154 * t27 - (t26 + 0.0203 * t27));
-    let t43: f64 = s4 * t10;
-    let m25: f64 = q[2] * t43 - (t30 - s4 * t9);
-    let m15: f64 = -s2
-        * (t32 + c4 * t9 + 0.016_126_928_999_999_998 * s5 + q[2] * c4 * t10
-            - 0.122_342_219_999_999_99 * s5) - c2 * (0.154 * t43 - (m45 + 0.0203 * t43));
-    let t44: f64 = 0.0003 * s5;
-    let m46: f64 = 0.0003 * c5;
-    let m26: f64 = -c4 * t44;
-    let m16: f64 = c2 * m46 - s2 * s4 * t44;
-    let m11: f64 = -s2
-        * (-s2 * (s4 * t31 + c4 * t33 + t36 + 179.157_939_632_5 + t40 + 4.1661)
-            - c2 * (t41 - (s4 * t20 + c4 * t25)))
-        - c2
-            * (-s2 * (t41 - t34)
-                - c2
-                    * (t26 + t36 + 0.007_751_382_499_989_518 + t40
-                        - 6.470_000_000_000_001 * q[2] * q[2] - 2.0 * t39 + 4.1581))
-        + t42 + 1.948_661_12 - t42 - 1.948_661_119_999_999_7 + 0.368_433_222_500_000_05
-        + 0.953;
-    let m22: f64 = c4 * (c4 * t22 - s4 * t19) - s4 * (t30 - s4 * t23) + t36 - t35
-        - 0.000_914_839_8 + 179.156_188_249_999_99 + t40 + 0.308 * t37 - 0.153_442_52
-        + 0.018 + 2.193;
-    let m44: f64 = t26 + 0.106;
-    let m55: f64 = t9 + 0.097;
+    let ir6_11: f64 = c6 * t1 + s6 * t2;
+    let t3: f64 = s6 * t1;
+    let t4: f64 = c6 * t2;
+    let ir6_13: f64 = t3 - t4;
+    let t5: f64 = t4 - t3;
+    let ic5_11: f64 = ir6_11 + 0.204_829_949_999_999_93;
+    let ic5_33: f64 = ir6_11 + 0.000_405_669_999_999_988_2;
+    let hr5x: f64 = 0.79443 * s5;
+    let hr5z: f64 = 0.79443 * c5;
+    let t6: f64 = c5 * ic5_11;
+    let t7: f64 = 0.202_124_279_999_999_93 * s5;
+    let t8: f64 = -0.001_069_74 * s5;
+    let ir5_12: f64 = c5 * ir6_13 + t8;
+    let t9: f64 = s5 * ic5_11;
+    let t10: f64 = 0.202_124_279_999_999_93 * c5;
+    let t11: f64 = -0.001_069_74 * c5;
+    let n5at4z: f64 = t11 - s5 * ir6_13;
+    let ir5_11: f64 = c5 * t6 + s5 * t7;
+    let ir5_13: f64 = c5 * t7 - s5 * t6;
+    let t12: f64 = t8 + c5 * t5;
+    let ir5_23: f64 = t11 - s5 * t5;
+    let t13: f64 = s5 * t10 - c5 * t9;
+    let ir5_33: f64 = s5 * t9 + c5 * t10;
+    let hc4z: f64 = hr5z - 0.09936;
+    let ic4_11: f64 = ir5_11 + 0.014_290_4;
+    let ic4_22: f64 = ic5_33 + 0.010_141_12;
+    let ic4_23: f64 = ir5_23 - 0.005_365_440_000_000_001;
+    let t14: f64 = n5at4z - 0.005_365_440_000_000_001;
+    let ic4_33: f64 = ir5_33 + 0.004_149_28;
+    let hr4x: f64 = c4 * hr5x - 0.298_259_999_999_999_97 * s4;
+    let t15: f64 = s4 * hr5x;
+    let t16: f64 = 0.298_259_999_999_999_97 * c4;
+    let hr4y: f64 = t15 + t16;
+    let t17: f64 = c4 * ir5_12;
+    let ir4_13: f64 = c4 * ir5_13 - s4 * ic4_23;
+    let t18: f64 = s4 * ic4_11 + c4 * t12;
+    let t19: f64 = s4 * ir5_12;
+    let t20: f64 = t19 + c4 * ic4_22;
+    let ir4_23: f64 = s4 * ir5_13 + c4 * ic4_23;
+    let ir4_11: f64 = c4 * (c4 * ic4_11 - s4 * t12) - s4 * (t17 - s4 * ic4_22);
+    let ir4_22: f64 = s4 * t18 + c4 * t20;
+    let t21: f64 = 0.0406 * hr4x;
+    let t22: f64 = t21 + 0.000_914_839_799_999_999_9;
+    let ir3_13: f64 = -(c4 * t18 - s4 * t20 - 0.0203 * hr4y);
+    let hc3x: f64 = hr4x + 0.045_066 + 0.086_274_999_999_999_99;
+    let hc3z: f64 = hc4z - 27.39975;
+    let ic3_11: f64 = ir4_11 + t22 - t21 - 0.000_914_839_8 + 179.156_188_249_999_99;
+    let ic3_22: f64 = ir4_22 + t22 + 179.157_939_632_5;
+    let ir3_23: f64 = c4 * t13 - s4 * t14 - 0.0203 * hc4z + 0.556_214_924_999_999_9;
+    let ic3_33: f64 = ic4_33 + t22 + 0.007_751_382_499_989_518;
+    let hc2y: f64 = -hc3z - 6.470_000_000_000_001 * q[2];
+    let n3at2x: f64 = 0.99638 - hc3x;
+    let t23: f64 = q[2] * hc3z;
+    let t24: f64 = 6.470_000_000_000_001 * (q[2] * q[2] + 0.023_716)
+        + 2.0 * (t23 - 0.154 * hc3x);
+    let t25: f64 = q[2] * hr4y;
+    let ic2_12: f64 = t25 - ir4_23;
+    let ic2_13: f64 = ir3_13 - 0.154 * hr4y;
+    let ic2_23: f64 = ir3_23 + 0.99638 * q[2] + 0.154 * hc3z - q[2] * hc3x;
+    let ic2_11: f64 = ic3_22 + t24 + 4.1661;
+    let ic2_22: f64 = ic3_33 + t24 - 6.470_000_000_000_001 * q[2] * q[2] - 2.0 * t23
+        + 4.1581;
+    let ic2_33: f64 = ic3_11 + t24 + 0.308 * hc3x - 0.153_442_52 + 0.018;
+    let hr2z: f64 = -s2 * hr4y - c2 * hc2y;
+    let n2at1z: f64 = -s2 * ic2_13 - c2 * ic2_23;
+    let ir2_33: f64 = -s2 * (-s2 * ic2_11 - c2 * (t25 - (s4 * t13 + c4 * t14)))
+        - c2 * (-s2 * ic2_12 - c2 * ic2_22);
+    let t26: f64 = 0.824 * hr2z;
+    let ic1_33: f64 = ir2_33 + t26 + 1.948_661_12 - t26 - 1.948_661_119_999_999_7
+        + 0.368_433_222_500_000_05;
+    let n3at1z: f64 = -s2 * n3at2x;
+    let f4at3x: f64 = -t15 - t16;
+    let n4at3z: f64 = ic4_33 + 0.0203 * hr4x;
+    let n4at2x: f64 = ir4_23 + q[2] * f4at3x;
+    let n4at2y: f64 = 0.154 * hr4x - n4at3z;
+    let n4at2z: f64 = q[2] * hr4x - ir4_13;
+    let n4at1z: f64 = -s2 * n4at2x - c2 * n4at2y;
+    let f5at3x: f64 = c4 * hr5z;
+    let f5at3y: f64 = s4 * hr5z;
+    let n5at3x: f64 = t17 - s4 * ic5_33;
+    let n5at3y: f64 = t19 + c4 * ic5_33 + 0.016_126_928_999_999_998 * s5;
+    let n5at3z: f64 = n5at4z + 0.0203 * f5at3y;
+    let n5at2x: f64 = n5at3y + q[2] * f5at3x - 0.122_342_219_999_999_99 * s5;
+    let n5at2y: f64 = 0.154 * f5at3y - n5at3z;
+    let n5at2z: f64 = q[2] * f5at3y - n5at3x;
+    let n5at1z: f64 = -s2 * n5at2x - c2 * n5at2y;
+    let n6at4x: f64 = 0.0003 * s5;
+    let n6at4z: f64 = 0.0003 * c5;
+    let n6at3x: f64 = c4 * n6at4x;
+    let n6at3y: f64 = s4 * n6at4x;
+    let n6at1z: f64 = c2 * n6at4z - s2 * n6at3y;
+    let m11: f64 = ic1_33 + 0.953;
+    let m22: f64 = ic2_33 + 2.193;
+    let m44: f64 = ic4_33 + 0.106;
+    let m55: f64 = ic5_33 + 0.097;
     [
-        [m11, m12, m13, m14, m15, m16],
-        [m12, m22, m23, m24, m25, m26],
-        [m13, m23, 7.252_000_000_000_001, 0.0, m35, 0.0],
-        [m14, m24, 0.0, m44, m45, m46],
-        [m15, m25, m35, m45, m55, 0.0],
-        [m16, m26, 0.0, m46, 0.0, 0.020_300_000_000_000_002],
+        [m11, n2at1z, n3at1z, n4at1z, n5at1z, n6at1z],
+        [n2at1z, m22, -hr4y, n4at2z, n5at2z, -n6at3x],
+        [n3at1z, -hr4y, 7.252_000_000_000_001, 0.0, -hr5x, 0.0],
+        [n4at1z, n4at2z, 0.0, m44, n5at4z, n6at4z],
+        [n5at1z, n5at2z, -hr5x, n5at4z, m55, 0.0],
+        [n6at1z, -n6at3x, 0.0, n6at4z, 0.0, 0.020_300_000_000_000_002],
     ]
 }
 
@@ -348,6 +391,10 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
+#[allow(
+    clippy::similar_names,
+    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
+)]
 #[allow(clippy::too_many_lines, reason = "the formula, unrolled")]
 fn mass_matrix_lanes(q: &[Lanes; DOF]) -> [[Lanes; DOF]; DOF] {
     let ([s2, s4, s5, s6], [c2, c4, c5, c6]) = Real::sin_cos_array([
@@ -358,110 +405,126 @@ fn mass_matrix_lanes(q: &[Lanes; DOF]) -> [[Lanes; DOF]; DOF] {
     ]);
     let t1: Lanes = Lanes::splat(1.244_607_160_000_000_2) * c6;
     let t2: Lanes = Lanes::splat(1.244_607_160_000_000_2) * s6;
-    let t3: Lanes = c6 * t1 + s6 * t2;
-    let t4: Lanes = s6 * t1;
-    let t5: Lanes = c6 * t2;
-    let t6: Lanes = t4 - t5;
-    let t7: Lanes = t5 - t4;
-    let t8: Lanes = t3 + Lanes::splat(0.204_829_949_999_999_93);
-    let t9: Lanes = t3 + Lanes::splat(0.000_405_669_999_999_988_2);
-    let m35: Lanes = -Lanes::splat(0.79443) * s5;
-    let t10: Lanes = Lanes::splat(0.79443) * c5;
-    let t11: Lanes = c5 * t8;
-    let t12: Lanes = Lanes::splat(0.202_124_279_999_999_93) * s5;
-    let t13: Lanes = -Lanes::splat(0.001_069_74) * s5;
-    let t14: Lanes = c5 * t6 + t13;
-    let t15: Lanes = s5 * t8;
-    let t16: Lanes = Lanes::splat(0.202_124_279_999_999_93) * c5;
-    let t17: Lanes = -Lanes::splat(0.001_069_74) * c5;
-    let m45: Lanes = t17 - s5 * t6;
-    let t18: Lanes = c5 * t12 - s5 * t11;
-    let t19: Lanes = t13 + c5 * t7;
-    let t20: Lanes = s5 * t16 - c5 * t15;
-    let t21: Lanes = t10 - Lanes::splat(0.09936);
-    let t22: Lanes = c5 * t11 + s5 * t12 + Lanes::splat(0.014_290_4);
-    let t23: Lanes = t9 + Lanes::splat(0.010_141_12);
-    let t24: Lanes = t17 - s5 * t7 - Lanes::splat(0.005_365_440_000_000_001);
-    let t25: Lanes = m45 - Lanes::splat(0.005_365_440_000_000_001);
-    let t26: Lanes = s5 * t15 + c5 * t16 + Lanes::splat(0.004_149_28);
-    let t27: Lanes = -c4 * m35 - Lanes::splat(0.298_259_999_999_999_97) * s4;
-    let t28: Lanes = -s4 * m35;
-    let t29: Lanes = Lanes::splat(0.298_259_999_999_999_97) * c4;
-    let m23: Lanes = -(t28 + t29);
-    let t30: Lanes = c4 * t14;
-    let t31: Lanes = s4 * t22 + c4 * t19;
-    let t32: Lanes = s4 * t14;
-    let t33: Lanes = t32 + c4 * t23;
-    let t34: Lanes = s4 * t18 + c4 * t24;
-    let t35: Lanes = Lanes::splat(0.0406) * t27;
-    let t36: Lanes = t35 + Lanes::splat(0.000_914_839_799_999_999_9);
-    let t37: Lanes = t27 + Lanes::splat(0.045_066)
+    let ir6_11: Lanes = c6 * t1 + s6 * t2;
+    let t3: Lanes = s6 * t1;
+    let t4: Lanes = c6 * t2;
+    let ir6_13: Lanes = t3 - t4;
+    let t5: Lanes = t4 - t3;
+    let ic5_11: Lanes = ir6_11 + Lanes::splat(0.204_829_949_999_999_93);
+    let ic5_33: Lanes = ir6_11 + Lanes::splat(0.000_405_669_999_999_988_2);
+    let hr5x: Lanes = Lanes::splat(0.79443) * s5;
+    let hr5z: Lanes = Lanes::splat(0.79443) * c5;
+    let t6: Lanes = c5 * ic5_11;
+    let t7: Lanes = Lanes::splat(0.202_124_279_999_999_93) * s5;
+    let t8: Lanes = -Lanes::splat(0.001_069_74) * s5;
+    let ir5_12: Lanes = c5 * ir6_13 + t8;
+    let t9: Lanes = s5 * ic5_11;
+    let t10: Lanes = Lanes::splat(0.202_124_279_999_999_93) * c5;
+    let t11: Lanes = -Lanes::splat(0.001_069_74) * c5;
+    let n5at4z: Lanes = t11 - s5 * ir6_13;
+    let ir5_11: Lanes = c5 * t6 + s5 * t7;
+    let ir5_13: Lanes = c5 * t7 - s5 * t6;
+    let t12: Lanes = t8 + c5 * t5;
+    let ir5_23: Lanes = t11 - s5 * t5;
+    let t13: Lanes = s5 * t10 - c5 * t9;
+    let ir5_33: Lanes = s5 * t9 + c5 * t10;
+    let hc4z: Lanes = hr5z - Lanes::splat(0.09936);
+    let ic4_11: Lanes = ir5_11 + Lanes::splat(0.014_290_4);
+    let ic4_22: Lanes = ic5_33 + Lanes::splat(0.010_141_12);
+    let ic4_23: Lanes = ir5_23 - Lanes::splat(0.005_365_440_000_000_001);
+    let t14: Lanes = n5at4z - Lanes::splat(0.005_365_440_000_000_001);
+    let ic4_33: Lanes = ir5_33 + Lanes::splat(0.004_149_28);
+    let hr4x: Lanes = c4 * hr5x - Lanes::splat(0.298_259_999_999_999_97) * s4;
+    let t15: Lanes = s4 * hr5x;
+    let t16: Lanes = Lanes::splat(0.298_259_999_999_999_97) * c4;
+    let hr4y: Lanes = t15 + t16;
+    let t17: Lanes = c4 * ir5_12;
+    let ir4_13: Lanes = c4 * ir5_13 - s4 * ic4_23;
+    let t18: Lanes = s4 * ic4_11 + c4 * t12;
+    let t19: Lanes = s4 * ir5_12;
+    let t20: Lanes = t19 + c4 * ic4_22;
+    let ir4_23: Lanes = s4 * ir5_13 + c4 * ic4_23;
+    let ir4_11: Lanes = c4 * (c4 * ic4_11 - s4 * t12) - s4 * (t17 - s4 * ic4_22);
+    let ir4_22: Lanes = s4 * t18 + c4 * t20;
+    let t21: Lanes = Lanes::splat(0.0406) * hr4x;
+    let t22: Lanes = t21 + Lanes::splat(0.000_914_839_799_999_999_9);
+    let ir3_13: Lanes = -(c4 * t18 - s4 * t20 - Lanes::splat(0.0203) * hr4y);
+    let hc3x: Lanes = hr4x + Lanes::splat(0.045_066)
         + Lanes::splat(0.086_274_999_999_999_99);
-    let t38: Lanes = t21 - Lanes::splat(27.39975);
-    let t39: Lanes = q[2] * t38;
-    let t40: Lanes = Lanes::splat(6.470_000_000_000_001)
+    let hc3z: Lanes = hc4z - Lanes::splat(27.39975);
+    let ic3_11: Lanes = ir4_11 + t22 - t21 - Lanes::splat(0.000_914_839_8)
+        + Lanes::splat(179.156_188_249_999_99);
+    let ic3_22: Lanes = ir4_22 + t22 + Lanes::splat(179.157_939_632_5);
+    let ir3_23: Lanes = c4 * t13 - s4 * t14 - Lanes::splat(0.0203) * hc4z
+        + Lanes::splat(0.556_214_924_999_999_9);
+    let ic3_33: Lanes = ic4_33 + t22 + Lanes::splat(0.007_751_382_499_989_518);
+    let hc2y: Lanes = -hc3z - Lanes::splat(6.470_000_000_000_001) * q[2];
+    let n3at2x: Lanes = Lanes::splat(0.99638) - hc3x;
+    let t23: Lanes = q[2] * hc3z;
+    let t24: Lanes = Lanes::splat(6.470_000_000_000_001)
         * (q[2] * q[2] + Lanes::splat(0.023_716))
-        + Lanes::splat(2.0) * (t39 - Lanes::splat(0.154) * t37);
-    let t41: Lanes = -q[2] * m23;
-    let m12: Lanes = -s2
-        * (Lanes::splat(0.154) * m23
-            - (c4 * t31 - s4 * t33 + Lanes::splat(0.0203) * m23))
-        - c2
-            * (c4 * t20 - s4 * t25 - Lanes::splat(0.0203) * t21
-                + Lanes::splat(0.556_214_924_999_999_9) + Lanes::splat(0.99638) * q[2]
-                + Lanes::splat(0.154) * t38 - q[2] * t37);
-    let t42: Lanes = Lanes::splat(0.824)
-        * (s2 * m23 - c2 * (-t38 - Lanes::splat(6.470_000_000_000_001) * q[2]));
-    let m13: Lanes = -s2 * (Lanes::splat(0.99638) - t37);
-    let m24: Lanes = q[2] * t27 - (c4 * t18 - s4 * t24);
-    let m14: Lanes = -s2 * (t34 + q[2] * (-t28 - t29))
-        - c2 * (Lanes::splat(0.154) * t27 - (t26 + Lanes::splat(0.0203) * t27));
-    let t43: Lanes = s4 * t10;
-    let m25: Lanes = q[2] * t43 - (t30 - s4 * t9);
-    let m15: Lanes = -s2
-        * (t32 + c4 * t9 + Lanes::splat(0.016_126_928_999_999_998) * s5 + q[2] * c4 * t10
-            - Lanes::splat(0.122_342_219_999_999_99) * s5)
-        - c2 * (Lanes::splat(0.154) * t43 - (m45 + Lanes::splat(0.0203) * t43));
-    let t44: Lanes = Lanes::splat(0.0003) * s5;
-    let m46: Lanes = Lanes::splat(0.0003) * c5;
-    let m26: Lanes = -c4 * t44;
-    let m16: Lanes = c2 * m46 - s2 * s4 * t44;
-    let m11: Lanes = -s2
-        * (-s2
-            * (s4 * t31 + c4 * t33 + t36 + Lanes::splat(179.157_939_632_5) + t40
-                + Lanes::splat(4.1661)) - c2 * (t41 - (s4 * t20 + c4 * t25)))
-        - c2
-            * (-s2 * (t41 - t34)
-                - c2
-                    * (t26 + t36 + Lanes::splat(0.007_751_382_499_989_518) + t40
-                        - Lanes::splat(6.470_000_000_000_001) * q[2] * q[2]
-                        - Lanes::splat(2.0) * t39 + Lanes::splat(4.1581))) + t42
-        + Lanes::splat(1.948_661_12) - t42 - Lanes::splat(1.948_661_119_999_999_7)
-        + Lanes::splat(0.368_433_222_500_000_05) + Lanes::splat(0.953);
-    let m22: Lanes = c4 * (c4 * t22 - s4 * t19) - s4 * (t30 - s4 * t23) + t36 - t35
-        - Lanes::splat(0.000_914_839_8) + Lanes::splat(179.156_188_249_999_99) + t40
-        + Lanes::splat(0.308) * t37 - Lanes::splat(0.153_442_52) + Lanes::splat(0.018)
-        + Lanes::splat(2.193);
-    let m44: Lanes = t26 + Lanes::splat(0.106);
-    let m55: Lanes = t9 + Lanes::splat(0.097);
+        + Lanes::splat(2.0) * (t23 - Lanes::splat(0.154) * hc3x);
+    let t25: Lanes = q[2] * hr4y;
+    let ic2_12: Lanes = t25 - ir4_23;
+    let ic2_13: Lanes = ir3_13 - Lanes::splat(0.154) * hr4y;
+    let ic2_23: Lanes = ir3_23 + Lanes::splat(0.99638) * q[2]
+        + Lanes::splat(0.154) * hc3z - q[2] * hc3x;
+    let ic2_11: Lanes = ic3_22 + t24 + Lanes::splat(4.1661);
+    let ic2_22: Lanes = ic3_33 + t24 - Lanes::splat(6.470_000_000_000_001) * q[2] * q[2]
+        - Lanes::splat(2.0) * t23 + Lanes::splat(4.1581);
+    let ic2_33: Lanes = ic3_11 + t24 + Lanes::splat(0.308) * hc3x
+        - Lanes::splat(0.153_442_52) + Lanes::splat(0.018);
+    let hr2z: Lanes = -s2 * hr4y - c2 * hc2y;
+    let n2at1z: Lanes = -s2 * ic2_13 - c2 * ic2_23;
+    let ir2_33: Lanes = -s2 * (-s2 * ic2_11 - c2 * (t25 - (s4 * t13 + c4 * t14)))
+        - c2 * (-s2 * ic2_12 - c2 * ic2_22);
+    let t26: Lanes = Lanes::splat(0.824) * hr2z;
+    let ic1_33: Lanes = ir2_33 + t26 + Lanes::splat(1.948_661_12) - t26
+        - Lanes::splat(1.948_661_119_999_999_7) + Lanes::splat(0.368_433_222_500_000_05);
+    let n3at1z: Lanes = -s2 * n3at2x;
+    let f4at3x: Lanes = -t15 - t16;
+    let n4at3z: Lanes = ic4_33 + Lanes::splat(0.0203) * hr4x;
+    let n4at2x: Lanes = ir4_23 + q[2] * f4at3x;
+    let n4at2y: Lanes = Lanes::splat(0.154) * hr4x - n4at3z;
+    let n4at2z: Lanes = q[2] * hr4x - ir4_13;
+    let n4at1z: Lanes = -s2 * n4at2x - c2 * n4at2y;
+    let f5at3x: Lanes = c4 * hr5z;
+    let f5at3y: Lanes = s4 * hr5z;
+    let n5at3x: Lanes = t17 - s4 * ic5_33;
+    let n5at3y: Lanes = t19 + c4 * ic5_33 + Lanes::splat(0.016_126_928_999_999_998) * s5;
+    let n5at3z: Lanes = n5at4z + Lanes::splat(0.0203) * f5at3y;
+    let n5at2x: Lanes = n5at3y + q[2] * f5at3x
+        - Lanes::splat(0.122_342_219_999_999_99) * s5;
+    let n5at2y: Lanes = Lanes::splat(0.154) * f5at3y - n5at3z;
+    let n5at2z: Lanes = q[2] * f5at3y - n5at3x;
+    let n5at1z: Lanes = -s2 * n5at2x - c2 * n5at2y;
+    let n6at4x: Lanes = Lanes::splat(0.0003) * s5;
+    let n6at4z: Lanes = Lanes::splat(0.0003) * c5;
+    let n6at3x: Lanes = c4 * n6at4x;
+    let n6at3y: Lanes = s4 * n6at4x;
+    let n6at1z: Lanes = c2 * n6at4z - s2 * n6at3y;
+    let m11: Lanes = ic1_33 + Lanes::splat(0.953);
+    let m22: Lanes = ic2_33 + Lanes::splat(2.193);
+    let m44: Lanes = ic4_33 + Lanes::splat(0.106);
+    let m55: Lanes = ic5_33 + Lanes::splat(0.097);
     [
-        [m11, m12, m13, m14, m15, m16],
-        [m12, m22, m23, m24, m25, m26],
+        [m11, n2at1z, n3at1z, n4at1z, n5at1z, n6at1z],
+        [n2at1z, m22, -hr4y, n4at2z, n5at2z, -n6at3x],
         [
-            m13,
-            m23,
+            n3at1z,
+            -hr4y,
             Lanes::splat(7.252_000_000_000_001),
             Lanes::splat(0.0),
-            m35,
+            -hr5x,
             Lanes::splat(0.0),
         ],
-        [m14, m24, Lanes::splat(0.0), m44, m45, m46],
-        [m15, m25, m35, m45, m55, Lanes::splat(0.0)],
+        [n4at1z, n4at2z, Lanes::splat(0.0), m44, n5at4z, n6at4z],
+        [n5at1z, n5at2z, -hr5x, n5at4z, m55, Lanes::splat(0.0)],
         [
-            m16,
-            m26,
+            n6at1z,
+            -n6at3x,
             Lanes::splat(0.0),
-            m46,
+            n6at4z,
             Lanes::splat(0.0),
             Lanes::splat(0.020_300_000_000_000_002),
         ],
@@ -504,269 +567,323 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     ]);
     let t1: f64 = 1.244_607_160_000_000_2 * c6;
     let t2: f64 = 1.244_607_160_000_000_2 * s6;
-    let t3: f64 = c6 * t1 + s6 * t2;
-    let t4: f64 = s6 * t1;
-    let t5: f64 = c6 * t2;
-    let t6: f64 = t4 - t5;
-    let t7: f64 = t5 - t4;
-    let t8: f64 = t3 + 0.204_829_949_999_999_93;
-    let t9: f64 = t3 + 0.000_405_669_999_999_988_2;
-    let t10: f64 = 0.79443 * s5;
-    let t11: f64 = 0.79443 * c5;
-    let t12: f64 = c5 * t8;
-    let t13: f64 = 0.202_124_279_999_999_93 * s5;
-    let t14: f64 = c5 * t6;
-    let t15: f64 = 0.001_069_74 * s5;
-    let t16: f64 = t14 - t15;
-    let t17: f64 = s5 * t8;
-    let t18: f64 = 0.202_124_279_999_999_93 * c5;
-    let t19: f64 = -0.001_069_74 * c5;
-    let m45: f64 = t19 - s5 * t6;
-    let t20: f64 = c5 * t12;
-    let t21: f64 = s5 * t13;
-    let t22: f64 = s5 * t12;
-    let t23: f64 = c5 * t13;
-    let t24: f64 = t23 - t22;
-    let t25: f64 = c5 * t7;
-    let t26: f64 = t25 - t15;
-    let t27: f64 = t19 - s5 * t7;
-    let t28: f64 = c5 * t17;
-    let t29: f64 = s5 * t18;
-    let t30: f64 = t29 - t28;
-    let t31: f64 = s5 * t17;
-    let t32: f64 = c5 * t18;
-    let t33: f64 = t11 - 0.09936;
-    let t34: f64 = t20 + t21 + 0.014_290_4;
-    let t35: f64 = t9 + 0.010_141_12;
-    let t36: f64 = t27 - 0.005_365_440_000_000_001;
-    let t37: f64 = m45 - 0.005_365_440_000_000_001;
-    let t38: f64 = t31 + t32 + 0.004_149_28;
-    let t39: f64 = c4 * t10;
-    let t40: f64 = 0.298_259_999_999_999_97 * s4;
-    let t41: f64 = t39 - t40;
-    let t42: f64 = s4 * t10;
-    let t43: f64 = 0.298_259_999_999_999_97 * c4;
-    let t44: f64 = t42 + t43;
-    let t45: f64 = c4 * t34 - s4 * t26;
-    let t46: f64 = c4 * t16;
-    let t47: f64 = t46 - s4 * t35;
-    let t48: f64 = c4 * t24 - s4 * t36;
-    let t49: f64 = s4 * t34;
-    let t50: f64 = c4 * t26;
-    let t51: f64 = t49 + t50;
-    let t52: f64 = s4 * t16;
-    let t53: f64 = c4 * t35;
-    let t54: f64 = t52 + t53;
-    let t55: f64 = s4 * t24;
-    let t56: f64 = c4 * t36;
-    let t57: f64 = t55 + t56;
-    let t58: f64 = s4 * t45;
-    let t59: f64 = c4 * t47;
-    let t60: f64 = c4 * t51;
-    let t61: f64 = -s4 * t54;
-    let t62: f64 = s4 * t51;
-    let t63: f64 = c4 * t54;
-    let t64: f64 = c4 * t30 - s4 * t37;
-    let t65: f64 = s4 * t30;
-    let t66: f64 = c4 * t37;
-    let t67: f64 = 0.0203 * t41;
-    let t68: f64 = 0.0406 * t41 + 0.000_914_839_799_999_999_9;
-    let t69: f64 = t41 + 0.045_066 + 0.086_274_999_999_999_99;
-    let t70: f64 = t33 - 27.39975;
-    let t71: f64 = q[2] * t70;
-    let t72: f64 = 6.470_000_000_000_001 * (q[2] * q[2] + 0.023_716)
-        + 2.0 * (t71 - 0.154 * t69);
-    let t73: f64 = q[2] * t44;
-    let t74: f64 = t73 - t57;
-    let t75: f64 = t73 - (t65 + t66);
-    let t76: f64 = t62 + t63 + t68 + 179.157_939_632_5 + t72 + 4.1661;
-    let t77: f64 = t38 + t68 + 0.007_751_382_499_989_518 + t72
-        - 6.470_000_000_000_001 * q[2] * q[2] - 2.0 * t71 + 4.1581;
-    let t78: f64 = -t42 - t43;
-    let t79: f64 = q[2] * t78;
-    let t80: f64 = 0.154 * t41;
-    let t81: f64 = q[2] * t41;
-    let m24: f64 = t81 - t48;
-    let t82: f64 = c4 * t11;
-    let t83: f64 = s4 * t11;
-    let t84: f64 = c4 * t9;
-    let t85: f64 = 0.016_126_928_999_999_998 * s5;
-    let t86: f64 = 0.0203 * t83;
-    let t87: f64 = q[2] * t82;
-    let t88: f64 = -0.122_342_219_999_999_99 * s5;
-    let t89: f64 = 0.154 * t83;
-    let t90: f64 = q[2] * t83;
-    let t91: f64 = 0.0003 * s5;
-    let m46: f64 = 0.0003 * c5;
-    let t92: f64 = s4 * t91;
-    let t93: f64 = -(c2 * (-s2 * t76 - c2 * t75) + s2 * (s2 * t75 - c2 * t76))
-        - (c2 * (s2 * t77 - c2 * t74) - s2 * (-s2 * t74 - c2 * t77));
-    let t94: f64 = s2 * (t80 - (t38 + t67)) - c2 * (t57 + t79);
-    let t95: f64 = s2 * (t89 - (m45 + t86)) - c2 * (t52 + t84 + t85 + t87 + t88);
-    let t96: f64 = -c2 * t92 - s2 * m46;
-    let t97: f64 = 12.940_000_000_000_001 * q[2];
-    let t98: f64 = 2.0 * t70;
-    let t99: f64 = t97 + t98;
-    let t100: f64 = -s2 * (-c2 * t44 - s2 * t99)
-        - c2 * (-s2 * t44 - c2 * (t99 - t97 - t98));
-    let t101: f64 = c4 * (-t49 - t50) - t58 - (t59 + s4 * (-t52 - t53));
-    let t102: f64 = -s2 * (-t80 - (c4 * t45 - t62 - (s4 * t47 + t63) - t67))
-        - c2 * (-t65 - t66 - t79);
-    let t103: f64 = -s2
-        * (-s2 * (t58 + t60 + t59 + t61 + 0.0406 * t78 - 0.308 * t78) - c2 * (t81 - t64))
-        - c2 * (c2 * 0.267_399_999_999_999_97 * t78 - s2 * m24);
-    let t104: f64 = 0.154 * t82;
-    let t105: f64 = t87 + (t52 + t84);
-    let t106: f64 = -s2 * (t46 - s4 * t9 - t90) - c2 * 0.133_699_999_999_999_99 * t82;
-    let t107: f64 = s2 * c4 * t91;
-    let t108: f64 = t15 - t14;
-    let t109: f64 = -t22 - t28 + t23 + t29;
-    let t110: f64 = t32 - t21 - (t20 - t31);
-    let t111: f64 = t15 - t25;
-    let t112: f64 = t22 + t28 - t23 - t29;
-    let t113: f64 = c4 * m45;
-    let t114: f64 = c4 * t110;
-    let t115: f64 = s4 * t109 + c4 * t27;
-    let t116: f64 = s4 * m45;
-    let t117: f64 = s4 * t110;
-    let t118: f64 = t117 + c4 * t111;
-    let t119: f64 = 0.0406 * t82;
-    let t120: f64 = q[2] * t10;
-    let t121: f64 = 2.0 * (-t104 - t120);
-    let t122: f64 = c4 * (c4 * t109 - s4 * t27) - s4 * t113 + t121 + 0.308 * t82;
-    let t123: f64 = -s2 * (-t89 - (c4 * t115 - s4 * t116 - t86))
-        - c2 * (t88 + t85 + t114 - s4 * t108 - t87);
-    let t124: f64 = -s2
-        * (-s2 * (s4 * t115 + c4 * t116 + t119 + t121) - c2 * (t90 - (t117 + c4 * t108)))
-        - c2 * (-s2 * (t90 - t118) - c2 * (t112 + t119 + t121 + 2.0 * t120));
-    let t125: f64 = t87 - (t114 - s4 * t111);
-    let t126: f64 = -s2 * (t118 - t90) - c2 * (t104 - (0.0203 * t82 + t112));
-    let t127: f64 = c4 * m46;
-    let t128: f64 = -s2 * s4 * m46 - c2 * t91;
-    let t129: f64 = -t4 - t5 + t4 + t5;
-    let t130: f64 = c5 * t129;
-    let t131: f64 = s5 * t129;
-    let t132: f64 = c5 * t130;
-    let t133: f64 = s5 * t130;
-    let t134: f64 = c5 * t131;
-    let t135: f64 = s5 * t131;
-    let t136: f64 = s4 * t129;
-    let t137: f64 = c4 * t133;
-    let t138: f64 = s4 * t132;
-    let t139: f64 = c4 * t129;
-    let t140: f64 = c4 * c4 * t132 + s4 * t136;
-    let t141: f64 = s2 * s4 * t133;
-    let t142: f64 = c2 * t135;
-    let t143: f64 = s2 * (c4 * t138 - s4 * t139) + c2 * c4 * t134;
-    let t144: f64 = -s2 * (-s2 * (s4 * t138 + c4 * t139) - c2 * s4 * t134)
-        - c2 * (-t141 - t142);
-    let t145: f64 = t141 + t142;
-    let t146: f64 = s2 * t139;
-    let cm11: f64 = 0.5 * qd[1] * t93 + 0.5 * qd[2] * t100 + 0.5 * qd[3] * t103
-        + 0.5 * qd[4] * t124 + 0.5 * qd[5] * t144;
-    let t147: f64 = 0.5 * qd[0] * t93;
-    let t148: f64 = 2.0 * c2 * (0.99638 - t69);
-    let t149: f64 = t94 + t102;
-    let t150: f64 = t95 + t123;
-    let t151: f64 = t96 + t143;
-    let cm12: f64 = t147
-        + 0.5 * qd[1] * 2.0
-            * (s2
-                * (t64 - 0.0203 * t33 + 0.556_214_924_999_999_9 + 0.99638 * q[2]
-                    + 0.154 * t70 - q[2] * t69)
-                - c2 * (-(t60 + t61 - 0.0203 * t44) - 0.154 * t44)) - 0.5 * qd[2] * t148
-        + 0.5 * qd[3] * t149 + 0.5 * qd[4] * t150 + 0.5 * qd[5] * t151;
-    let t152: f64 = 0.5 * qd[0] * t100;
-    let cm13: f64 = t152 - 0.5 * qd[1] * t148;
-    let t153: f64 = 0.5 * qd[0] * t103;
-    let t154: f64 = t106 + t126;
-    let t155: f64 = t145 - t107;
-    let cm14: f64 = t153 + 0.5 * qd[1] * t149
-        + 0.5 * qd[3] * 2.0
-            * (-s2 * (t48 + q[2] * (t40 - t39)) - c2 * 0.133_699_999_999_999_99 * t78)
-        + 0.5 * qd[4] * t154 + 0.5 * qd[5] * t155;
-    let t156: f64 = 0.5 * qd[0] * t124;
-    let t157: f64 = t128 - t146;
-    let cm15: f64 = t156 + 0.5 * qd[1] * t150 + 0.5 * qd[3] * t154
-        + 0.5 * qd[4] * 2.0
-            * (-s2
-                * (t116 + 0.016_126_928_999_999_998 * c5 - q[2] * t39
-                    - 0.122_342_219_999_999_99 * c5)
-                - c2 * (-(t108 - 0.0203 * t42) - 0.154 * t42)) + 0.5 * qd[5] * t157;
-    let t158: f64 = 0.5 * qd[0] * t144;
-    let cm16: f64 = t158 + 0.5 * qd[1] * t151 + 0.5 * qd[3] * t155 + 0.5 * qd[4] * t157;
-    let t159: f64 = t102 - t94;
-    let t160: f64 = t123 - t95;
-    let t161: f64 = t143 - t96;
-    let cm21: f64 = 0.5 * qd[3] * t159 - t147 + 0.5 * qd[4] * t160 + 0.5 * qd[5] * t161;
-    let cm22: f64 = 0.5 * qd[2] * t99 + 0.5 * qd[3] * t101 + 0.5 * qd[4] * t122
-        + 0.5 * qd[5] * t140;
-    let cm23: f64 = 0.5 * qd[1] * t99;
-    let t162: f64 = 0.5 * qd[1] * t101;
-    let t163: f64 = t105 + t125;
-    let t164: f64 = t92 + t137;
-    let cm24: f64 = 0.5 * qd[0] * t159 + t162 + 0.5 * qd[3] * 2.0 * (t79 + (t55 + t56))
-        + 0.5 * qd[4] * t163 + 0.5 * qd[5] * t164;
-    let t165: f64 = 0.5 * qd[1] * t122;
-    let t166: f64 = t136 - t127;
-    let cm25: f64 = 0.5 * qd[0] * t160 + t165 + 0.5 * qd[3] * t163
-        + 0.5 * qd[4] * 2.0 * (-t113 - q[2] * t42) + 0.5 * qd[5] * t166;
-    let t167: f64 = 0.5 * qd[1] * t140;
-    let cm26: f64 = 0.5 * qd[0] * t161 + t167 + 0.5 * qd[3] * t164 + 0.5 * qd[4] * t166;
-    let t168: f64 = 2.0 * s2 * t78;
-    let t169: f64 = 2.0 * s2 * t82;
-    let cm31: f64 = 0.5 * qd[3] * t168 - t152 + 0.5 * qd[4] * t169;
-    let t170: f64 = 2.0 * t41;
-    let t171: f64 = 2.0 * t83;
-    let cm32: f64 = -cm23 - 0.5 * qd[3] * t170 - 0.5 * qd[4] * t171;
-    let t172: f64 = 0.5 * qd[0] * t168;
-    let t173: f64 = 0.5 * qd[1] * t170;
-    let cm34: f64 = t172 - t173;
-    let t174: f64 = 0.5 * qd[0] * t169;
-    let t175: f64 = 0.5 * qd[1] * t171;
-    let cm35: f64 = t174 - t175 - 0.5 * qd[4] * 1.58886 * c5;
-    let t176: f64 = t94 - t102;
-    let t177: f64 = t126 - t106;
-    let t178: f64 = t107 + t145;
-    let cm41: f64 = 0.5 * qd[1] * t176 - t153 - 0.5 * qd[2] * t168 + 0.5 * qd[4] * t177
-        + 0.5 * qd[5] * t178;
-    let t179: f64 = t125 - t105;
-    let t180: f64 = t137 - t92;
-    let cm42: f64 = 0.5 * qd[0] * t176 - t162 + 0.5 * qd[2] * t170 + 0.5 * qd[4] * t179
-        + 0.5 * qd[5] * t180;
-    let cm43: f64 = t173 - t172;
-    let cm44: f64 = 0.5 * qd[4] * t112 + 0.5 * qd[5] * t135;
-    let t181: f64 = 0.5 * qd[3] * t112;
-    let t182: f64 = 0.5 * qd[5] * t91;
-    let cm45: f64 = 0.5 * qd[0] * t177 + 0.5 * qd[1] * t179 + t181
-        + 0.5 * qd[4] * 2.0 * t108 - t182;
-    let t183: f64 = 0.5 * qd[3] * t135;
-    let t184: f64 = -0.5 * qd[4] * t91;
-    let cm46: f64 = 0.5 * qd[0] * t178 + 0.5 * qd[1] * t180 + t183 + t184;
-    let t185: f64 = t95 - t123;
-    let t186: f64 = t106 - t126;
-    let t187: f64 = -t128 - t146;
-    let cm51: f64 = 0.5 * qd[1] * t185 - t156 - 0.5 * qd[2] * t169 + 0.5 * qd[3] * t186
-        + 0.5 * qd[5] * t187;
-    let t188: f64 = t105 - t125;
-    let t189: f64 = t127 + t136;
-    let cm52: f64 = 0.5 * qd[0] * t185 - t165 + 0.5 * qd[2] * t171 + 0.5 * qd[3] * t188
-        + 0.5 * qd[5] * t189;
-    let cm53: f64 = t175 - t174;
-    let cm54: f64 = t182 + 0.5 * qd[0] * t186 + 0.5 * qd[1] * t188 - t181;
-    let cm55: f64 = 0.5 * qd[5] * t129;
-    let t190: f64 = 0.5 * qd[3] * t91;
-    let t191: f64 = 0.5 * qd[4] * t129;
-    let cm56: f64 = 0.5 * qd[0] * t187 + 0.5 * qd[1] * t189 + t190 + t191;
-    let t192: f64 = t96 - t143;
-    let t193: f64 = -t107 - t145;
-    let t194: f64 = t128 + t146;
-    let cm61: f64 = 0.5 * qd[1] * t192 - t158 + 0.5 * qd[3] * t193 + 0.5 * qd[4] * t194;
-    let t195: f64 = t92 - t137;
-    let t196: f64 = -t127 - t136;
-    let cm62: f64 = 0.5 * qd[0] * t192 - t167 + 0.5 * qd[3] * t195 + 0.5 * qd[4] * t196;
-    let cm64: f64 = t184 + 0.5 * qd[0] * t193 + 0.5 * qd[1] * t195 - t183;
-    let cm65: f64 = 0.5 * qd[0] * t194 + 0.5 * qd[1] * t196 - t190 - t191;
+    let ir6_11: f64 = c6 * t1 + s6 * t2;
+    let t3: f64 = s6 * t1;
+    let t4: f64 = c6 * t2;
+    let ir6_13: f64 = t3 - t4;
+    let t5: f64 = t4 - t3;
+    let ic5_11: f64 = ir6_11 + 0.204_829_949_999_999_93;
+    let ic5_33: f64 = ir6_11 + 0.000_405_669_999_999_988_2;
+    let hr5x: f64 = 0.79443 * s5;
+    let hr5z: f64 = 0.79443 * c5;
+    let t6: f64 = c5 * ic5_11;
+    let t7: f64 = 0.202_124_279_999_999_93 * s5;
+    let t8: f64 = c5 * ir6_13;
+    let t9: f64 = 0.001_069_74 * s5;
+    let ir5_12: f64 = t8 - t9;
+    let t10: f64 = s5 * ic5_11;
+    let t11: f64 = 0.202_124_279_999_999_93 * c5;
+    let t12: f64 = -0.001_069_74 * c5;
+    let n5at4z: f64 = t12 - s5 * ir6_13;
+    let t13: f64 = c5 * t6;
+    let t14: f64 = s5 * t7;
+    let ir5_11: f64 = t13 + t14;
+    let t15: f64 = s5 * t6;
+    let t16: f64 = c5 * t7;
+    let ir5_13: f64 = t16 - t15;
+    let t17: f64 = c5 * t5;
+    let t18: f64 = t17 - t9;
+    let ir5_23: f64 = t12 - s5 * t5;
+    let t19: f64 = c5 * t10;
+    let t20: f64 = s5 * t11;
+    let t21: f64 = t20 - t19;
+    let t22: f64 = s5 * t10;
+    let t23: f64 = c5 * t11;
+    let ir5_33: f64 = t22 + t23;
+    let hc4z: f64 = hr5z - 0.09936;
+    let ic4_11: f64 = ir5_11 + 0.014_290_4;
+    let ic4_22: f64 = ic5_33 + 0.010_141_12;
+    let ic4_23: f64 = ir5_23 - 0.005_365_440_000_000_001;
+    let t24: f64 = n5at4z - 0.005_365_440_000_000_001;
+    let ic4_33: f64 = ir5_33 + 0.004_149_28;
+    let df5at3x_dq5: f64 = -c4 * hr5x;
+    let t25: f64 = 0.298_259_999_999_999_97 * s4;
+    let hr4x: f64 = -df5at3x_dq5 - t25;
+    let df5at3y_dq5: f64 = -s4 * hr5x;
+    let t26: f64 = 0.298_259_999_999_999_97 * c4;
+    let hr4y: f64 = t26 - df5at3y_dq5;
+    let t27: f64 = c4 * ic4_11 - s4 * t18;
+    let t28: f64 = c4 * ir5_12;
+    let t29: f64 = t28 - s4 * ic4_22;
+    let ir4_13: f64 = c4 * ir5_13 - s4 * ic4_23;
+    let t30: f64 = s4 * ic4_11;
+    let t31: f64 = c4 * t18;
+    let t32: f64 = t30 + t31;
+    let t33: f64 = s4 * ir5_12;
+    let t34: f64 = c4 * ic4_22;
+    let t35: f64 = t33 + t34;
+    let t36: f64 = s4 * ir5_13;
+    let t37: f64 = c4 * ic4_23;
+    let ir4_23: f64 = t36 + t37;
+    let t38: f64 = s4 * t27;
+    let t39: f64 = c4 * t29;
+    let t40: f64 = c4 * t32;
+    let t41: f64 = -s4 * t35;
+    let t42: f64 = s4 * t32;
+    let t43: f64 = c4 * t35;
+    let ir4_22: f64 = t42 + t43;
+    let t44: f64 = c4 * t21 - s4 * t24;
+    let t45: f64 = s4 * t21;
+    let t46: f64 = c4 * t24;
+    let t47: f64 = 0.0203 * hr4x;
+    let t48: f64 = 0.0406 * hr4x + 0.000_914_839_799_999_999_9;
+    let ir3_13: f64 = -(t40 + t41 - 0.0203 * hr4y);
+    let hc3x: f64 = hr4x + 0.045_066 + 0.086_274_999_999_999_99;
+    let hc3z: f64 = hc4z - 27.39975;
+    let ic3_22: f64 = ir4_22 + t48 + 179.157_939_632_5;
+    let ir3_23: f64 = t44 - 0.0203 * hc4z + 0.556_214_924_999_999_9;
+    let ic3_33: f64 = ic4_33 + t48 + 0.007_751_382_499_989_518;
+    let n3at2x: f64 = 0.99638 - hc3x;
+    let t49: f64 = q[2] * hc3z;
+    let t50: f64 = 6.470_000_000_000_001 * (q[2] * q[2] + 0.023_716)
+        + 2.0 * (t49 - 0.154 * hc3x);
+    let t51: f64 = q[2] * hr4y;
+    let ic2_12: f64 = t51 - ir4_23;
+    let ic2_13: f64 = ir3_13 - 0.154 * hr4y;
+    let t52: f64 = t51 - (t45 + t46);
+    let ic2_23: f64 = ir3_23 + 0.99638 * q[2] + 0.154 * hc3z - q[2] * hc3x;
+    let ic2_11: f64 = ic3_22 + t50 + 4.1661;
+    let ic2_22: f64 = ic3_33 + t50 - 6.470_000_000_000_001 * q[2] * q[2] - 2.0 * t49
+        + 4.1581;
+    let n3at1x: f64 = c2 * n3at2x;
+    let f4at3x: f64 = df5at3y_dq5 - t26;
+    let n4at3z: f64 = ic4_33 + t47;
+    let t53: f64 = q[2] * f4at3x;
+    let t54: f64 = 0.154 * hr4x;
+    let t55: f64 = q[2] * hr4x;
+    let n4at2x: f64 = ir4_23 + t53;
+    let n4at2y: f64 = t54 - n4at3z;
+    let n4at2z: f64 = t55 - ir4_13;
+    let f5at3x: f64 = c4 * hr5z;
+    let f5at3y: f64 = s4 * hr5z;
+    let n5at3x: f64 = t28 - s4 * ic5_33;
+    let t56: f64 = c4 * ic5_33;
+    let t57: f64 = 0.016_126_928_999_999_998 * s5;
+    let t58: f64 = 0.0203 * f5at3y;
+    let n5at3y: f64 = t33 + t56 + t57;
+    let n5at3z: f64 = n5at4z + t58;
+    let t59: f64 = q[2] * f5at3x;
+    let t60: f64 = -0.122_342_219_999_999_99 * s5;
+    let t61: f64 = 0.154 * f5at3y;
+    let t62: f64 = q[2] * f5at3y;
+    let n5at2x: f64 = n5at3y + t59 + t60;
+    let n5at2y: f64 = t61 - n5at3z;
+    let n6at4x: f64 = 0.0003 * s5;
+    let n6at4z: f64 = 0.0003 * c5;
+    let n6at3x: f64 = c4 * n6at4x;
+    let n6at3y: f64 = s4 * n6at4x;
+    let dn2at1z_dq2: f64 = s2 * ic2_23 - c2 * ic2_13;
+    let dir2_33_dq2: f64 = -(c2 * (-s2 * ic2_11 - c2 * t52)
+        + s2 * (s2 * t52 - c2 * ic2_11))
+        - (c2 * (s2 * ic2_22 - c2 * ic2_12) - s2 * (-s2 * ic2_12 - c2 * ic2_22));
+    let dn4at1z_dq2: f64 = s2 * n4at2y - c2 * n4at2x;
+    let dn5at1z_dq2: f64 = s2 * n5at2y - c2 * n5at2x;
+    let dn6at1z_dq2: f64 = -c2 * n6at3y - s2 * n6at4z;
+    let t63: f64 = 12.940_000_000_000_001 * q[2];
+    let t64: f64 = 2.0 * hc3z;
+    let dic2_11_dq3: f64 = t63 + t64;
+    let dic2_22_dq3: f64 = dic2_11_dq3 - t63 - t64;
+    let dir2_33_dq3: f64 = -s2 * (-c2 * hr4y - s2 * dic2_11_dq3)
+        - c2 * (-s2 * hr4y - c2 * dic2_22_dq3);
+    let dn3at1z_dq4: f64 = s2 * f4at3x;
+    let dn3at1z_dq5: f64 = s2 * f5at3x;
+    let dir4_13_dq4: f64 = -t36 - t37;
+    let dir4_11_dq4: f64 = c4 * (-t30 - t31) - t38 - (t39 + s4 * (-t33 - t34));
+    let dir4_22_dq4: f64 = t38 + t40 + t39 + t41;
+    let dir3_23_dq4: f64 = -t45 - t46;
+    let dic3_33_dq4: f64 = 0.0406 * f4at3x;
+    let dir3_13_dq4: f64 = -(c4 * t27 - t42 - (s4 * t29 + t43) - t47);
+    let dic3_22_dq4: f64 = dir4_22_dq4 + dic3_33_dq4;
+    let dic2_11_dq4: f64 = dic3_22_dq4 - 0.308 * f4at3x;
+    let dic2_13_dq4: f64 = dir3_13_dq4 - t54;
+    let dic2_23_dq4: f64 = dir3_23_dq4 - t53;
+    let dn2at1z_dq4: f64 = -s2 * dic2_13_dq4 - c2 * dic2_23_dq4;
+    let dir2_33_dq4: f64 = -s2 * (-s2 * dic2_11_dq4 - c2 * (t55 - t44))
+        - c2 * (c2 * 0.267_399_999_999_999_97 * f4at3x - s2 * n4at2z);
+    let df4at3x_dq4: f64 = df5at3x_dq5 + t25;
+    let dn4at2x_dq4: f64 = ir4_13 + q[2] * df4at3x_dq4;
+    let dn4at2y_dq4: f64 = 0.133_699_999_999_999_99 * f4at3x;
+    let dn4at2z_dq4: f64 = t53 - dir4_13_dq4;
+    let dn4at1z_dq4: f64 = -s2 * dn4at2x_dq4 - c2 * dn4at2y_dq4;
+    let dn5at3x_dq4: f64 = -t33 - t56;
+    let dn5at3z_dq4: f64 = 0.0203 * f5at3x;
+    let t65: f64 = 0.154 * f5at3x;
+    let dn5at2x_dq4: f64 = n5at3x - t62;
+    let dn5at2y_dq4: f64 = 0.133_699_999_999_999_99 * f5at3x;
+    let dn5at2z_dq4: f64 = t59 - dn5at3x_dq4;
+    let dn5at1z_dq4: f64 = -s2 * dn5at2x_dq4 - c2 * dn5at2y_dq4;
+    let dn6at1z_dq4: f64 = -s2 * n6at3x;
+    let dn5at4z_dq5: f64 = t9 - t8;
+    let dir5_11_dq5: f64 = -t15 - t19 + t16 + t20;
+    let dir5_13_dq5: f64 = t23 - t14 - (t13 - t22);
+    let dir5_23_dq5: f64 = t9 - t17;
+    let dir5_33_dq5: f64 = t15 + t19 - t16 - t20;
+    let dn5at3x_dq5: f64 = c4 * n5at4z;
+    let t66: f64 = c4 * dir5_13_dq5;
+    let dir4_13_dq5: f64 = t66 - s4 * dir5_23_dq5;
+    let t67: f64 = s4 * dir5_11_dq5 + c4 * ir5_23;
+    let t68: f64 = s4 * n5at4z;
+    let t69: f64 = s4 * dir5_13_dq5;
+    let dir4_23_dq5: f64 = t69 + c4 * dir5_23_dq5;
+    let dir4_11_dq5: f64 = c4 * (c4 * dir5_11_dq5 - s4 * ir5_23) - s4 * dn5at3x_dq5;
+    let dir4_22_dq5: f64 = s4 * t67 + c4 * t68;
+    let t70: f64 = 0.0406 * f5at3x;
+    let dir3_13_dq5: f64 = -(c4 * t67 - s4 * t68 - t58);
+    let dic3_22_dq5: f64 = dir4_22_dq5 + t70;
+    let dir3_23_dq5: f64 = t57 + t66 - s4 * dn5at4z_dq5;
+    let dic3_33_dq5: f64 = dir5_33_dq5 + t70;
+    let t71: f64 = q[2] * hr5x;
+    let t72: f64 = 2.0 * (-t65 - t71);
+    let dic2_11_dq5: f64 = dic3_22_dq5 + t72;
+    let dic2_12_dq5: f64 = t62 - dir4_23_dq5;
+    let dic2_13_dq5: f64 = dir3_13_dq5 - t61;
+    let dic2_22_dq5: f64 = dic3_33_dq5 + t72 + 2.0 * t71;
+    let dic2_23_dq5: f64 = t60 + dir3_23_dq5 - t59;
+    let dic2_33_dq5: f64 = dir4_11_dq5 + t72 + 0.308 * f5at3x;
+    let dn2at1z_dq5: f64 = -s2 * dic2_13_dq5 - c2 * dic2_23_dq5;
+    let dir2_33_dq5: f64 = -s2
+        * (-s2 * dic2_11_dq5 - c2 * (t62 - (t69 + c4 * dn5at4z_dq5)))
+        - c2 * (-s2 * dic2_12_dq5 - c2 * dic2_22_dq5);
+    let dn4at3z_dq5: f64 = dn5at3z_dq4 + dir5_33_dq5;
+    let dn4at2x_dq5: f64 = dir4_23_dq5 - t62;
+    let dn4at2y_dq5: f64 = t65 - dn4at3z_dq5;
+    let dn4at2z_dq5: f64 = t59 - dir4_13_dq5;
+    let dn4at1z_dq5: f64 = -s2 * dn4at2x_dq5 - c2 * dn4at2y_dq5;
+    let dn5at3y_dq5: f64 = t68 + 0.016_126_928_999_999_998 * c5;
+    let dn5at3z_dq5: f64 = dn5at4z_dq5 + 0.0203 * df5at3y_dq5;
+    let dn5at2x_dq5: f64 = dn5at3y_dq5 + q[2] * df5at3x_dq5
+        - 0.122_342_219_999_999_99 * c5;
+    let dn5at2y_dq5: f64 = 0.154 * df5at3y_dq5 - dn5at3z_dq5;
+    let dn5at2z_dq5: f64 = q[2] * df5at3y_dq5 - dn5at3x_dq5;
+    let dn5at1z_dq5: f64 = -s2 * dn5at2x_dq5 - c2 * dn5at2y_dq5;
+    let dn6at3x_dq5: f64 = c4 * n6at4z;
+    let dn6at3y_dq5: f64 = s4 * n6at4z;
+    let dn6at1z_dq5: f64 = -s2 * dn6at3y_dq5 - c2 * n6at4x;
+    let dir6_11_dq6: f64 = -t3 - t4 + t3 + t4;
+    let t73: f64 = c5 * dir6_11_dq6;
+    let t74: f64 = s5 * dir6_11_dq6;
+    let dir5_11_dq6: f64 = c5 * t73;
+    let t75: f64 = s5 * t73;
+    let t76: f64 = c5 * t74;
+    let dir5_33_dq6: f64 = s5 * t74;
+    let dn5at2z_dq6: f64 = s4 * dir6_11_dq6;
+    let ddir3_12_dq4_dq6: f64 = c4 * t75;
+    let t77: f64 = s4 * dir5_11_dq6;
+    let dn5at3y_dq6: f64 = c4 * dir6_11_dq6;
+    let dir3_12_dq6: f64 = s4 * t75;
+    let dir4_11_dq6: f64 = c4 * c4 * dir5_11_dq6 + s4 * dn5at2z_dq6;
+    let dir4_22_dq6: f64 = s4 * t77 + c4 * dn5at3y_dq6;
+    let t78: f64 = s2 * dir3_12_dq6;
+    let t79: f64 = c2 * dir5_33_dq6;
+    let dn2at1z_dq6: f64 = s2 * (c4 * t77 - s4 * dn5at3y_dq6) + c2 * c4 * t76;
+    let dir2_33_dq6: f64 = -s2 * (-s2 * dir4_22_dq6 - c2 * s4 * t76) - c2 * (-t78 - t79);
+    let dn4at1z_dq6: f64 = t78 + t79;
+    let dn5at1z_dq6: f64 = -s2 * dn5at3y_dq6;
+    let cm11: f64 = 0.5 * qd[1] * dir2_33_dq2 + 0.5 * qd[2] * dir2_33_dq3
+        + 0.5 * qd[3] * dir2_33_dq4 + 0.5 * qd[4] * dir2_33_dq5
+        + 0.5 * qd[5] * dir2_33_dq6;
+    let t80: f64 = 0.5 * qd[0] * dir2_33_dq2;
+    let t81: f64 = 2.0 * n3at1x;
+    let t82: f64 = dn4at1z_dq2 + dn2at1z_dq4;
+    let t83: f64 = dn5at1z_dq2 + dn2at1z_dq5;
+    let t84: f64 = dn6at1z_dq2 + dn2at1z_dq6;
+    let cm12: f64 = t80 + 0.5 * qd[1] * 2.0 * dn2at1z_dq2 - 0.5 * qd[2] * t81
+        + 0.5 * qd[3] * t82 + 0.5 * qd[4] * t83 + 0.5 * qd[5] * t84;
+    let t85: f64 = 0.5 * qd[0] * dir2_33_dq3;
+    let cm13: f64 = t85 - 0.5 * qd[1] * t81;
+    let t86: f64 = 0.5 * qd[0] * dir2_33_dq4;
+    let t87: f64 = dn5at1z_dq4 + dn4at1z_dq5;
+    let t88: f64 = dn6at1z_dq4 + dn4at1z_dq6;
+    let cm14: f64 = t86 + 0.5 * qd[1] * t82 + 0.5 * qd[3] * 2.0 * dn4at1z_dq4
+        + 0.5 * qd[4] * t87 + 0.5 * qd[5] * t88;
+    let t89: f64 = 0.5 * qd[0] * dir2_33_dq5;
+    let t90: f64 = dn6at1z_dq5 + dn5at1z_dq6;
+    let cm15: f64 = t89 + 0.5 * qd[1] * t83 + 0.5 * qd[3] * t87
+        + 0.5 * qd[4] * 2.0 * dn5at1z_dq5 + 0.5 * qd[5] * t90;
+    let t91: f64 = 0.5 * qd[0] * dir2_33_dq6;
+    let cm16: f64 = t91 + 0.5 * qd[1] * t84 + 0.5 * qd[3] * t88 + 0.5 * qd[4] * t90;
+    let t92: f64 = dn2at1z_dq4 - dn4at1z_dq2;
+    let t93: f64 = dn2at1z_dq5 - dn5at1z_dq2;
+    let t94: f64 = dn2at1z_dq6 - dn6at1z_dq2;
+    let cm21: f64 = 0.5 * qd[3] * t92 - t80 + 0.5 * qd[4] * t93 + 0.5 * qd[5] * t94;
+    let cm22: f64 = 0.5 * qd[2] * dic2_11_dq3 + 0.5 * qd[3] * dir4_11_dq4
+        + 0.5 * qd[4] * dic2_33_dq5 + 0.5 * qd[5] * dir4_11_dq6;
+    let cm23: f64 = 0.5 * qd[1] * dic2_11_dq3;
+    let t95: f64 = 0.5 * qd[1] * dir4_11_dq4;
+    let t96: f64 = dn5at2z_dq4 + dn4at2z_dq5;
+    let t97: f64 = n6at3y + ddir3_12_dq4_dq6;
+    let cm24: f64 = 0.5 * qd[0] * t92 + t95 + 0.5 * qd[3] * 2.0 * dn4at2z_dq4
+        + 0.5 * qd[4] * t96 + 0.5 * qd[5] * t97;
+    let t98: f64 = 0.5 * qd[1] * dic2_33_dq5;
+    let t99: f64 = dn5at2z_dq6 - dn6at3x_dq5;
+    let cm25: f64 = 0.5 * qd[0] * t93 + t98 + 0.5 * qd[3] * t96
+        + 0.5 * qd[4] * 2.0 * dn5at2z_dq5 + 0.5 * qd[5] * t99;
+    let t100: f64 = 0.5 * qd[1] * dir4_11_dq6;
+    let cm26: f64 = 0.5 * qd[0] * t94 + t100 + 0.5 * qd[3] * t97 + 0.5 * qd[4] * t99;
+    let t101: f64 = 2.0 * dn3at1z_dq4;
+    let t102: f64 = 2.0 * dn3at1z_dq5;
+    let cm31: f64 = 0.5 * qd[3] * t101 - t85 + 0.5 * qd[4] * t102;
+    let t103: f64 = 2.0 * hr4x;
+    let t104: f64 = 2.0 * f5at3y;
+    let cm32: f64 = -cm23 - 0.5 * qd[3] * t103 - 0.5 * qd[4] * t104;
+    let t105: f64 = 0.5 * qd[0] * t101;
+    let t106: f64 = 0.5 * qd[1] * t103;
+    let cm34: f64 = t105 - t106;
+    let t107: f64 = 0.5 * qd[0] * t102;
+    let t108: f64 = 0.5 * qd[1] * t104;
+    let cm35: f64 = t107 - t108 - 0.5 * qd[4] * 1.58886 * c5;
+    let t109: f64 = dn4at1z_dq2 - dn2at1z_dq4;
+    let t110: f64 = dn4at1z_dq5 - dn5at1z_dq4;
+    let t111: f64 = dn4at1z_dq6 - dn6at1z_dq4;
+    let cm41: f64 = 0.5 * qd[1] * t109 - t86 - 0.5 * qd[2] * t101 + 0.5 * qd[4] * t110
+        + 0.5 * qd[5] * t111;
+    let t112: f64 = dn4at2z_dq5 - dn5at2z_dq4;
+    let t113: f64 = ddir3_12_dq4_dq6 - n6at3y;
+    let cm42: f64 = 0.5 * qd[0] * t109 - t95 + 0.5 * qd[2] * t103 + 0.5 * qd[4] * t112
+        + 0.5 * qd[5] * t113;
+    let cm43: f64 = t106 - t105;
+    let cm44: f64 = 0.5 * qd[4] * dir5_33_dq5 + 0.5 * qd[5] * dir5_33_dq6;
+    let t114: f64 = 0.5 * qd[3] * dir5_33_dq5;
+    let t115: f64 = 0.5 * qd[5] * n6at4x;
+    let cm45: f64 = 0.5 * qd[0] * t110 + 0.5 * qd[1] * t112 + t114
+        + 0.5 * qd[4] * 2.0 * dn5at4z_dq5 - t115;
+    let t116: f64 = 0.5 * qd[3] * dir5_33_dq6;
+    let t117: f64 = -0.5 * qd[4] * n6at4x;
+    let cm46: f64 = 0.5 * qd[0] * t111 + 0.5 * qd[1] * t113 + t116 + t117;
+    let t118: f64 = dn5at1z_dq2 - dn2at1z_dq5;
+    let t119: f64 = dn5at1z_dq4 - dn4at1z_dq5;
+    let t120: f64 = dn5at1z_dq6 - dn6at1z_dq5;
+    let cm51: f64 = 0.5 * qd[1] * t118 - t89 - 0.5 * qd[2] * t102 + 0.5 * qd[3] * t119
+        + 0.5 * qd[5] * t120;
+    let t121: f64 = dn5at2z_dq4 - dn4at2z_dq5;
+    let t122: f64 = dn6at3x_dq5 + dn5at2z_dq6;
+    let cm52: f64 = 0.5 * qd[0] * t118 - t98 + 0.5 * qd[2] * t104 + 0.5 * qd[3] * t121
+        + 0.5 * qd[5] * t122;
+    let cm53: f64 = t108 - t107;
+    let cm54: f64 = t115 + 0.5 * qd[0] * t119 + 0.5 * qd[1] * t121 - t114;
+    let cm55: f64 = 0.5 * qd[5] * dir6_11_dq6;
+    let t123: f64 = 0.5 * qd[3] * n6at4x;
+    let t124: f64 = 0.5 * qd[4] * dir6_11_dq6;
+    let cm56: f64 = 0.5 * qd[0] * t120 + 0.5 * qd[1] * t122 + t123 + t124;
+    let t125: f64 = dn6at1z_dq2 - dn2at1z_dq6;
+    let t126: f64 = dn6at1z_dq4 - dn4at1z_dq6;
+    let t127: f64 = dn6at1z_dq5 - dn5at1z_dq6;
+    let cm61: f64 = 0.5 * qd[1] * t125 - t91 + 0.5 * qd[3] * t126 + 0.5 * qd[4] * t127;
+    let t128: f64 = n6at3y - ddir3_12_dq4_dq6;
+    let t129: f64 = -dn6at3x_dq5 - dn5at2z_dq6;
+    let cm62: f64 = 0.5 * qd[0] * t125 - t100 + 0.5 * qd[3] * t128 + 0.5 * qd[4] * t129;
+    let cm64: f64 = t117 + 0.5 * qd[0] * t126 + 0.5 * qd[1] * t128 - t116;
+    let cm65: f64 = 0.5 * qd[0] * t127 + 0.5 * qd[1] * t129 - t123 - t124;
     [
         [cm11, cm12, cm13, cm14, cm15, cm16],
         [cm21, cm22, cm23, cm24, cm25, cm26],
@@ -779,7 +896,7 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
 
 /// The Coriolis and centrifugal torques `C(q, q̇) q̇`: N·m (N for prismatic joints).
 ///
-/// Computed in the unrolled Newton–Euler (201 mul, 141 add, 0 div, 4 trig).
+/// Computed in the unrolled Newton–Euler (203 mul, 144 add, 0 div, 4 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -796,100 +913,127 @@ pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
         q[5],
     ]);
     let t1: f64 = s2 * qd[0];
-    let w2z: f64 = c2 * qd[0];
-    let t2: f64 = qd[1] * w2z;
-    let dw4y: f64 = qd[1] * t1;
+    let w3z: f64 = c2 * qd[0];
+    let t2: f64 = qd[1] * w3z;
+    let dw2y: f64 = qd[1] * t1;
     let t3: f64 = t1 * t1;
-    let t4: f64 = t1 * w2z;
-    let t5: f64 = t3 + qd[1] * qd[1];
-    let t6: f64 = t3 + w2z * w2z;
-    let a4y: f64 = q[2] * t5;
-    let t7: f64 = 2.0 * qd[2];
-    let a3y: f64 = qd[1] * t7 - q[2] * t4;
-    let a3x: f64 = 0.154 * t6 - q[2] * 2.0 * t2 - t1 * t7 - 0.0203 * t6;
+    let u2_12: f64 = t1 * w3z;
+    let t4: f64 = t3 + qd[1] * qd[1];
+    let t5: f64 = t3 + w3z * w3z;
+    let a3z: f64 = -q[2] * t4;
+    let t6: f64 = 2.0 * qd[2];
+    let a3x: f64 = 0.154 * t5 - q[2] * 2.0 * t2 - t1 * t6;
+    let a3y: f64 = qd[1] * t6 - q[2] * u2_12;
+    let t7: f64 = -0.0203 * t5;
+    let t8: f64 = a3x + t7;
     let w4x: f64 = -c4 * qd[1] - s4 * t1;
-    let w4z: f64 = s4 * qd[1] - c4 * t1;
-    let t8: f64 = qd[3] + w2z;
-    let dw4x: f64 = qd[3] * w4z - s4 * t2;
-    let dw4z: f64 = -c4 * t2 - qd[3] * w4x;
-    let a4x: f64 = c4 * a3x + s4 * a3y;
-    let a4z: f64 = c4 * a3y - s4 * a3x;
-    let t9: f64 = w4x * w4x;
-    let w5x: f64 = c5 * w4x - s5 * t8;
-    let w5z: f64 = s5 * w4x + c5 * t8;
-    let w5y: f64 = qd[4] + w4z;
-    let dw5x: f64 = c5 * dw4x + s5 * dw4y - qd[4] * w5z;
-    let t10: f64 = c5 * dw4y - s5 * dw4x - qd[4] * w5x;
-    let a5x: f64 = c5 * a4x + s5 * a4y;
-    let a5z: f64 = -(c5 * a4y - s5 * a4x);
-    let t11: f64 = w5x * w5x;
-    let w6x: f64 = c6 * w5x + s6 * w5y;
-    let w6y: f64 = c6 * w5y - s6 * w5x;
-    let w6z: f64 = qd[5] + w5z;
-    let dw6x: f64 = c6 * dw5x + s6 * dw4z + qd[5] * w6y;
-    let dw6y: f64 = c6 * dw4z - s6 * dw5x - qd[5] * w6x;
-    let a6x: f64 = c6 * a5x + s6 * a4z;
-    let a6y: f64 = c6 * a4z - s6 * a5x;
-    let t12: f64 = a6x + 1.554 * (dw6y + w6x * w6z);
-    let t13: f64 = a6y + 1.554 * (w6y * w6z - dw6x);
-    let f6x: f64 = 0.51 * t12;
-    let f6y: f64 = 0.51 * t13;
-    let f6z: f64 = 0.51 * (a5z - 1.554 * (w6x * w6x + w6y * w6y));
-    let t14: f64 = 0.013 * w6x;
-    let t15: f64 = 0.013 * w6y;
-    let t16: f64 = 0.0003 * w6z;
-    let n6z: f64 = w6x * t15 - w6y * t14 - 0.0003 * t10;
-    let n6x: f64 = 0.013 * dw6x + w6y * t16 - w6z * t15 - 0.79254 * t13;
-    let n6y: f64 = 0.013 * dw6y + w6z * t14 - w6x * t16 + 0.79254 * t12;
-    let t17: f64 = w5z * w5y;
-    let t18: f64 = a5x + 0.566 * (t10 + w5x * w5y) + 0.003 * (dw4z + w5x * w5z);
-    let t19: f64 = a4z - 0.566 * (t11 + w5z * w5z) + 0.003 * (t17 - dw5x);
-    let t20: f64 = a5z + 0.566 * (dw5x + t17) - 0.003 * (t11 + w5y * w5y);
-    let t21: f64 = 0.003 * w5x;
-    let t22: f64 = 0.0004 * w5y;
-    let f5x: f64 = c6 * f6x - s6 * f6y + 0.63 * t18;
-    let f5y: f64 = s6 * f6x + c6 * f6y + 0.63 * t19;
-    let f5z: f64 = f6z + 0.63 * t20;
-    let n5x: f64 = c6 * n6x - s6 * n6y + 0.003 * dw5x - w5z * t22
-        + 0.356_579_999_999_999_95 * t20 - 0.00189 * t19;
-    let n5y: f64 = s6 * n6x + c6 * n6y + 0.0004 * dw4z + w5z * t21 + 0.00189 * t18;
-    let n5z: f64 = n6z + w5x * t22 - w5y * t21 - 0.356_579_999_999_999_95 * t18;
-    let t23: f64 = -w4z * t8;
-    let t24: f64 = a4x + 0.092 * (-dw4z - w4x * t8) - 0.054 * (dw4y + w4x * w4z);
-    let t25: f64 = a4y - 0.092 * (t9 + w4z * w4z) - 0.054 * (t23 - dw4x);
-    let t26: f64 = a4z + 0.092 * (dw4x + t23) + 0.054 * (t9 + t8 * t8);
-    let t27: f64 = 0.002 * w4x;
-    let t28: f64 = 0.001 * t8;
-    let t29: f64 = 0.001 * w4z;
-    let f4x: f64 = c5 * f5x + s5 * f5z + 1.08 * t24;
-    let f4y: f64 = s5 * f5x - c5 * f5z + 1.08 * t25;
-    let f4z: f64 = f5y + 1.08 * t26;
-    let n4x: f64 = c5 * n5x + s5 * n5z + 0.002 * dw4x + w4z * t28 - t8 * t29
-        + 0.09936 * t26 + 0.058_320_000_000_000_004 * t25;
-    let n4y: f64 = s5 * n5x - c5 * n5z + 0.001 * dw4y + w4z * t27 - w4x * t29
-        - 0.058_320_000_000_000_004 * t24;
-    let n4z: f64 = n5y + 0.001 * dw4z + t8 * t27 - w4x * t28 - 0.09936 * t24;
-    let t30: f64 = a3x + 12.894 * t2;
-    let t31: f64 = a3y + 6.447 * t4;
-    let t32: f64 = 2.51 * qd[1];
-    let t33: f64 = 2.51 * t1;
-    let t34: f64 = 0.006 * w2z;
-    let f3x: f64 = c4 * f4x - s4 * f4z + 4.25 * t30;
-    let f3y: f64 = s4 * f4x + c4 * f4z + 4.25 * t31;
-    let f3z: f64 = 4.25 * (6.447 * t5 - a4y) - f4y;
-    let n3x: f64 = c4 * n4x - s4 * n4z + w2z * t33 - t1 * t34 + 27.39975 * t31;
-    let n3y: f64 = s4 * n4x + c4 * n4z + qd[1] * t34 - w2z * t32 - 2.51 * t2
-        - 27.39975 * t30;
-    let n3z: f64 = qd[1] * t33 - t1 * t32 - 0.006 * dw4y - n4y;
-    let t35: f64 = 0.108 * t1;
-    let t36: f64 = 0.018 * qd[1];
-    let t37: f64 = 0.1 * w2z;
-    let n2x: f64 = n3y - 0.0203 * f3z + q[2] * f3x + qd[1] * t37 - w2z * t36
-        - 0.108 * t2;
-    let n2y: f64 = t1 * t37 - w2z * t35 - (n3x - q[2] * f3y);
-    let n2z: f64 = n3z + 0.0203 * f3y + qd[1] * t35 - t1 * t36 - 0.1 * dw4y;
-    let n1y: f64 = s2 * (n2x + 0.154 * f3z) + c2 * (0.154 * f3y - n2z);
-    [-n1y, n2y, f3z, -n4y, n5y, n6z]
+    let w4y: f64 = s4 * qd[1] - c4 * t1;
+    let a4x: f64 = c4 * t8 + s4 * a3y;
+    let a4y: f64 = c4 * a3y - s4 * t8;
+    let w4z: f64 = qd[3] + w3z;
+    let dw4x: f64 = qd[3] * w4y - s4 * t2;
+    let dw4y: f64 = -c4 * t2 - qd[3] * w4x;
+    let w5x: f64 = c5 * w4x - s5 * w4z;
+    let w5y: f64 = -s5 * w4x - c5 * w4z;
+    let a5x: f64 = c5 * a4x - s5 * a3z;
+    let a5y: f64 = -s5 * a4x - c5 * a3z;
+    let w5z: f64 = qd[4] + w4y;
+    let dw5x: f64 = c5 * dw4x + s5 * dw2y + qd[4] * w5y;
+    let dw5y: f64 = c5 * dw2y - s5 * dw4x - qd[4] * w5x;
+    let w6x: f64 = c6 * w5x + s6 * w5z;
+    let w6y: f64 = c6 * w5z - s6 * w5x;
+    let a6x: f64 = c6 * a5x + s6 * a4y;
+    let a6y: f64 = c6 * a4y - s6 * a5x;
+    let w6z: f64 = qd[5] - w5y;
+    let dw6x: f64 = c6 * dw5x + s6 * dw4y + qd[5] * w6y;
+    let dw6y: f64 = c6 * dw4y - s6 * dw5x - qd[5] * w6x;
+    let u6_13: f64 = dw6y + w6x * w6z;
+    let u6_23: f64 = w6y * w6z - dw6x;
+    let ac6x: f64 = a6x + 1.554 * u6_13;
+    let ac6y: f64 = a6y + 1.554 * u6_23;
+    let ac6z: f64 = -a5y - 1.554 * (w6x * w6x + w6y * w6y);
+    let f6x: f64 = 0.51 * ac6x;
+    let f6y: f64 = 0.51 * ac6y;
+    let f6z: f64 = 0.51 * ac6z;
+    let idw6x: f64 = 0.013 * dw6x;
+    let idw6y: f64 = 0.013 * dw6y;
+    let idw6z: f64 = -0.0003 * dw5y;
+    let iw6x: f64 = 0.013 * w6x;
+    let iw6y: f64 = 0.013 * w6y;
+    let iw6z: f64 = 0.0003 * w6z;
+    let n6z: f64 = w6x * iw6y - w6y * iw6x + idw6z;
+    let n6x: f64 = idw6x + w6y * iw6z - w6z * iw6y - 0.79254 * ac6y;
+    let n6y: f64 = idw6y + w6z * iw6x - w6x * iw6z + 0.79254 * ac6x;
+    let t9: f64 = w5x * w5x;
+    let u5_12: f64 = w5x * w5y - dw4y;
+    let u5_13: f64 = dw5y + w5x * w5z;
+    let t10: f64 = w5y * w5z;
+    let u5_23: f64 = t10 - dw5x;
+    let u5_32: f64 = dw5x + t10;
+    let ac5x: f64 = a5x - 0.003 * u5_12 + 0.566 * u5_13;
+    let ac5y: f64 = a5y + 0.003 * (t9 + w5z * w5z) + 0.566 * u5_23;
+    let ac5z: f64 = a4y - 0.003 * u5_32 - 0.566 * (t9 + w5y * w5y);
+    let idw5x: f64 = 0.003 * dw5x;
+    let idw5z: f64 = 0.0004 * dw4y;
+    let iw5x: f64 = 0.003 * w5x;
+    let iw5z: f64 = 0.0004 * w5z;
+    let f5x: f64 = c6 * f6x - s6 * f6y + 0.63 * ac5x;
+    let f5y: f64 = 0.63 * ac5y - f6z;
+    let f5z: f64 = s6 * f6x + c6 * f6y + 0.63 * ac5z;
+    let n5x: f64 = c6 * n6x - s6 * n6y + idw5x + w5y * iw5z - 0.00189 * ac5z
+        - 0.356_579_999_999_999_95 * ac5y;
+    let n5y: f64 = w5z * iw5x - w5x * iw5z + 0.356_579_999_999_999_95 * ac5x - n6z;
+    let n5z: f64 = s6 * n6x + c6 * n6y + idw5z - w5y * iw5x + 0.00189 * ac5x;
+    let t11: f64 = w4x * w4x;
+    let u4_12: f64 = dw2y + w4x * w4y;
+    let u4_13: f64 = dw4y + w4x * w4z;
+    let t12: f64 = w4y * w4z;
+    let u4_23: f64 = t12 - dw4x;
+    let u4_32: f64 = dw4x + t12;
+    let ac4x: f64 = a4x - 0.054 * u4_12 - 0.092 * u4_13;
+    let ac4y: f64 = a4y + 0.054 * (t11 + w4z * w4z) - 0.092 * u4_23;
+    let ac4z: f64 = a3z + 0.092 * (t11 + w4y * w4y) - 0.054 * u4_32;
+    let idw4x: f64 = 0.002 * dw4x;
+    let idw4y: f64 = 0.001 * dw4y;
+    let idw4z: f64 = -0.001 * dw2y;
+    let iw4x: f64 = 0.002 * w4x;
+    let iw4y: f64 = 0.001 * w4y;
+    let iw4z: f64 = 0.001 * w4z;
+    let f4x: f64 = c5 * f5x - s5 * f5y + 1.08 * ac4x;
+    let f4y: f64 = f5z + 1.08 * ac4y;
+    let f4z: f64 = 1.08 * ac4z - (s5 * f5x + c5 * f5y);
+    let n4x: f64 = c5 * n5x - s5 * n5y + idw4x + w4y * iw4z - w4z * iw4y + 0.09936 * ac4y
+        - 0.058_320_000_000_000_004 * ac4z;
+    let n4y: f64 = n5z + idw4y + w4z * iw4x - w4x * iw4z - 0.09936 * ac4x;
+    let n4z: f64 = w4x * iw4y - w4y * iw4x + idw4z + 0.058_320_000_000_000_004 * ac4x
+        - (s5 * n5x + c5 * n5y);
+    let t13: f64 = s4 * f4x + c4 * f4y;
+    let ac3x: f64 = a3x + t7 + 12.894 * t2;
+    let ac3y: f64 = a3y + 6.447 * u2_12;
+    let ac3z: f64 = a3z + 6.447 * t4;
+    let idw3y: f64 = -2.51 * t2;
+    let idw3z: f64 = -0.006 * dw2y;
+    let t14: f64 = 2.51 * qd[1];
+    let t15: f64 = 2.51 * t1;
+    let iw3z: f64 = 0.006 * w3z;
+    let f3x: f64 = c4 * f4x - s4 * f4y + 4.25 * ac3x;
+    let f3y: f64 = t13 + 4.25 * ac3y;
+    let f3z: f64 = f4z + 4.25 * ac3z;
+    let n3x: f64 = c4 * n4x - s4 * n4y + w3z * t15 - t1 * iw3z + 27.39975 * ac3y;
+    let n3y: f64 = s4 * n4x + c4 * n4y - 0.0203 * f4z + qd[1] * iw3z - w3z * t14 + idw3y
+        - 27.39975 * ac3x - 0.086_274_999_999_999_99 * ac3z;
+    let n3z: f64 = n4z + 0.0203 * t13 + qd[1] * t15 - t1 * t14 + idw3z
+        + 0.086_274_999_999_999_99 * ac3y;
+    let idw2x: f64 = -0.108 * t2;
+    let idw2y: f64 = 0.1 * dw2y;
+    let t16: f64 = 0.108 * t1;
+    let t17: f64 = 0.1 * w3z;
+    let iw2z: f64 = 0.018 * qd[1];
+    let n2x: f64 = n3y + q[2] * f3x + 0.154 * f3z + qd[1] * t17 - w3z * iw2z + idw2x;
+    let n2y: f64 = 0.154 * f3y - n3z + idw2y + t1 * iw2z - qd[1] * t16;
+    let n2z: f64 = t1 * t17 - w3z * t16 - (n3x - q[2] * f3y);
+    let n1z: f64 = -(s2 * n2x + c2 * n2y);
+    [n1z, n2z, f3z, n4z, n5z, n6z]
 }
 
 /// The gravity torques `g(q) = ∂V/∂q`: N·m (N for prismatic joints).
@@ -898,17 +1042,27 @@ pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
+#[allow(
+    clippy::similar_names,
+    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
+)]
 pub fn gravity(q: &[f64; DOF]) -> [f64; DOF] {
     let ([s2, s4, s5], [c2, c4, c5]) = Real::sin_cos_array([q[1], q[3], q[4]]);
-    let t1: f64 = 0.79443 * s5;
-    let t2: f64 = 9.81 * s2;
-    let t3: f64 = 9.81 * c2;
-    let g2: f64 = (-(0.79443 * c5 - 0.09936 - 27.39975) - 6.470_000_000_000_001 * q[2])
-        * t2 - (s4 * t1 + 0.298_259_999_999_999_97 * c4) * t3;
+    let hr5x: f64 = 0.79443 * s5;
+    let hr5z: f64 = 0.79443 * c5;
+    let hc4z: f64 = hr5z - 0.09936;
+    let hr4y: f64 = s4 * hr5x + 0.298_259_999_999_999_97 * c4;
+    let hc3z: f64 = hc4z - 27.39975;
+    let hc2y: f64 = -hc3z - 6.470_000_000_000_001 * q[2];
+    let g2x: f64 = 9.81 * s2;
+    let g2y: f64 = 9.81 * c2;
+    let g2: f64 = hc2y * g2x - hr4y * g2y;
     let g3: f64 = 63.470_700_000_000_01 * c2;
-    let t4: f64 = s4 * t2;
-    let g4: f64 = 0.298_259_999_999_999_97 * t4 - t1 * c4 * t2;
-    let g5: f64 = -0.79443 * (c5 * t4 + s5 * t3);
+    let g4x: f64 = s4 * g2x;
+    let g4y: f64 = c4 * g2x;
+    let g4: f64 = 0.298_259_999_999_999_97 * g4x - hr5x * g4y;
+    let g5x: f64 = c5 * g4x + s5 * g2y;
+    let g5: f64 = -0.79443 * g5x;
     [0.0, g2, g3, g4, g5, 0.0]
 }
 
@@ -916,7 +1070,7 @@ pub fn gravity(q: &[f64; DOF]) -> [f64; DOF] {
 ///
 /// Friction is `viscous · q̇ + coulomb · sign(q̇)` per joint, with `sign(0) = 0`.
 ///
-/// Computed in the unrolled Newton–Euler (225 mul, 176 add, 0 div, 4 trig).
+/// Computed in the unrolled Newton–Euler (225 mul, 178 add, 0 div, 4 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -937,121 +1091,151 @@ pub fn inverse_dynamics(
         q[5],
     ]);
     let t1: f64 = s2 * qd[0];
-    let w2z: f64 = c2 * qd[0];
-    let t2: f64 = qd[1] * w2z;
+    let w3z: f64 = c2 * qd[0];
+    let a2x: f64 = -9.81 * s2;
+    let a2y: f64 = -9.81 * c2;
+    let t2: f64 = -qd[1] * w3z;
     let t3: f64 = qd[1] * t1;
-    let dw2x: f64 = -s2 * qdd[0] - t2;
-    let dw2z: f64 = -(t3 - c2 * qdd[0]);
+    let dw2x: f64 = t2 - s2 * qdd[0];
+    let dw2y: f64 = t3 - c2 * qdd[0];
     let t4: f64 = t1 * t1;
-    let t5: f64 = -t3 - dw2z;
-    let t6: f64 = t4 + qd[1] * qd[1];
-    let t7: f64 = -t2 - dw2x;
-    let t8: f64 = dw2x - t2;
-    let t9: f64 = t4 + w2z * w2z;
-    let a2x: f64 = 0.154 * t5 - 9.81 * s2;
-    let a2z: f64 = -(0.154 * t7 - 9.81 * c2);
-    let t10: f64 = qdd[1] - t1 * w2z;
-    let t11: f64 = 2.0 * qd[2];
-    let a3x: f64 = 0.154 * t9 + q[2] * t8 - t1 * t11 - 0.0203 * t9;
-    let a3y: f64 = a2x + q[2] * t10 + qd[1] * t11 + 0.0203 * (t3 + dw2z);
-    let a3z: f64 = qdd[2] + a2z - q[2] * t6 + 0.0203 * t7;
+    let u2_13: f64 = dw2y - t3;
+    let t5: f64 = t4 + qd[1] * qd[1];
+    let u2_23: f64 = t2 - dw2x;
+    let u2_32: f64 = t2 + dw2x;
+    let t6: f64 = t4 + w3z * w3z;
+    let u3_21: f64 = t3 - dw2y;
+    let u3_23: f64 = qdd[1] - t1 * w3z;
+    let t7: f64 = 2.0 * qd[2];
+    let a3x: f64 = 0.154 * t6 + q[2] * u2_32 - t1 * t7;
+    let a3y: f64 = a2x + 0.154 * u2_13 + q[2] * u3_23 + qd[1] * t7;
+    let a3z: f64 = qdd[2] - (a2y + 0.154 * u2_23) - q[2] * t5;
+    let t8: f64 = -0.0203 * t6;
+    let t9: f64 = a3x + t8;
+    let t10: f64 = 0.0203 * u3_21;
+    let t11: f64 = a3y + t10;
+    let t12: f64 = 0.0203 * u2_23;
+    let a4z: f64 = a3z + t12;
     let w4x: f64 = -c4 * qd[1] - s4 * t1;
-    let w4z: f64 = s4 * qd[1] - c4 * t1;
-    let t12: f64 = qd[3] + w2z;
-    let dw4x: f64 = s4 * dw2x - c4 * qdd[1] + qd[3] * w4z;
-    let dw4z: f64 = s4 * qdd[1] + c4 * dw2x - qd[3] * w4x;
-    let dw4y: f64 = -(qdd[3] + dw2z);
-    let a4x: f64 = c4 * a3x + s4 * a3y;
-    let a4z: f64 = c4 * a3y - s4 * a3x;
-    let t13: f64 = w4x * w4x;
-    let w5x: f64 = c5 * w4x - s5 * t12;
-    let w5z: f64 = s5 * w4x + c5 * t12;
-    let w5y: f64 = qd[4] + w4z;
-    let dw5x: f64 = c5 * dw4x + s5 * dw4y - qd[4] * w5z;
-    let dw5z: f64 = -(c5 * dw4y - s5 * dw4x - qd[4] * w5x);
-    let dw5y: f64 = qdd[4] + dw4z;
-    let a5x: f64 = c5 * a4x - s5 * a3z;
-    let a5z: f64 = s5 * a4x + c5 * a3z;
-    let t14: f64 = w5x * w5x;
-    let w6x: f64 = c6 * w5x + s6 * w5y;
-    let w6y: f64 = c6 * w5y - s6 * w5x;
-    let w6z: f64 = qd[5] + w5z;
-    let dw6x: f64 = c6 * dw5x + s6 * dw5y + qd[5] * w6y;
-    let dw6y: f64 = c6 * dw5y - s6 * dw5x - qd[5] * w6x;
-    let dw6z: f64 = qdd[5] + dw5z;
-    let a6x: f64 = c6 * a5x + s6 * a4z;
-    let a6y: f64 = c6 * a4z - s6 * a5x;
-    let t15: f64 = a6x + 1.554 * (dw6y + w6x * w6z);
-    let t16: f64 = a6y + 1.554 * (w6y * w6z - dw6x);
-    let f6x: f64 = 0.51 * t15;
-    let f6y: f64 = 0.51 * t16;
-    let f6z: f64 = 0.51 * (a5z - 1.554 * (w6x * w6x + w6y * w6y));
-    let t17: f64 = 0.013 * w6x;
-    let t18: f64 = 0.013 * w6y;
-    let t19: f64 = 0.0003 * w6z;
-    let n6z: f64 = 0.0003 * dw6z + w6x * t18 - w6y * t17;
-    let n6x: f64 = 0.013 * dw6x + w6y * t19 - w6z * t18 - 0.79254 * t16;
-    let n6y: f64 = 0.013 * dw6y + w6z * t17 - w6x * t19 + 0.79254 * t15;
-    let t20: f64 = w5z * w5y;
-    let t21: f64 = a5x + 0.566 * (w5x * w5y - dw5z) + 0.003 * (dw5y + w5x * w5z);
-    let t22: f64 = a4z - 0.566 * (t14 + w5z * w5z) + 0.003 * (t20 - dw5x);
-    let t23: f64 = a5z + 0.566 * (dw5x + t20) - 0.003 * (t14 + w5y * w5y);
-    let t24: f64 = 0.003 * w5x;
-    let t25: f64 = 0.0004 * w5y;
-    let f5x: f64 = c6 * f6x - s6 * f6y + 0.63 * t21;
-    let f5y: f64 = s6 * f6x + c6 * f6y + 0.63 * t22;
-    let f5z: f64 = f6z + 0.63 * t23;
-    let n5x: f64 = c6 * n6x - s6 * n6y + 0.003 * dw5x - w5z * t25
-        + 0.356_579_999_999_999_95 * t23 - 0.00189 * t22;
-    let n5y: f64 = s6 * n6x + c6 * n6y + 0.0004 * dw5y + w5z * t24 + 0.00189 * t21;
-    let n5z: f64 = n6z + w5x * t25 - w5y * t24 - 0.356_579_999_999_999_95 * t21;
-    let t26: f64 = -w4z * t12;
-    let t27: f64 = a4x + 0.092 * (-dw4z - w4x * t12) - 0.054 * (dw4y + w4x * w4z);
-    let t28: f64 = -a3z - 0.092 * (t13 + w4z * w4z) - 0.054 * (t26 - dw4x);
-    let t29: f64 = a4z + 0.092 * (dw4x + t26) + 0.054 * (t13 + t12 * t12);
-    let t30: f64 = 0.002 * w4x;
-    let t31: f64 = 0.001 * t12;
-    let t32: f64 = 0.001 * w4z;
-    let f4x: f64 = c5 * f5x + s5 * f5z + 1.08 * t27;
-    let f4y: f64 = s5 * f5x - c5 * f5z + 1.08 * t28;
-    let f4z: f64 = f5y + 1.08 * t29;
-    let n4x: f64 = c5 * n5x + s5 * n5z + 0.002 * dw4x + w4z * t31 - t12 * t32
-        + 0.09936 * t29 + 0.058_320_000_000_000_004 * t28;
-    let n4y: f64 = s5 * n5x - c5 * n5z + w4z * t30 - w4x * t32 + 0.001 * dw4y
-        - 0.058_320_000_000_000_004 * t27;
-    let n4z: f64 = n5y + 0.001 * dw4z + t12 * t30 - w4x * t31 - 0.09936 * t27;
-    let t33: f64 = a3x - 6.447 * t8;
-    let t34: f64 = a3y - 6.447 * t10;
-    let t35: f64 = 2.51 * qd[1];
-    let t36: f64 = 2.51 * t1;
-    let t37: f64 = 0.006 * w2z;
-    let f3x: f64 = c4 * f4x - s4 * f4z + 4.25 * t33;
-    let f3y: f64 = s4 * f4x + c4 * f4z + 4.25 * t34;
-    let f3z: f64 = 4.25 * (a3z + 6.447 * t6) - f4y;
-    let n3x: f64 = c4 * n4x - s4 * n4z + w2z * t36 - t1 * t37 - 2.51 * qdd[1]
-        + 27.39975 * t34;
-    let n3y: f64 = s4 * n4x + c4 * n4z + 2.51 * dw2x + qd[1] * t37 - w2z * t35
-        - 27.39975 * t33;
-    let n3z: f64 = qd[1] * t36 - t1 * t35 + 0.006 * dw2z - n4y;
-    let t38: f64 = a2x - 1.054 * t5;
-    let t39: f64 = a2z - 1.054 * (t2 + dw2x);
-    let t40: f64 = 0.108 * t1;
-    let t41: f64 = 0.018 * qd[1];
-    let t42: f64 = 0.1 * w2z;
-    let f2x: f64 = f3y + 5.01 * t38;
-    let f2z: f64 = f3z + 5.01 * t39;
-    let n2x: f64 = n3y - 0.0203 * f3z + q[2] * f3x + 0.108 * dw2x + qd[1] * t42
-        - w2z * t41 - 5.28054 * t39;
-    let n2y: f64 = 0.018 * qdd[1] + t1 * t42 - w2z * t40 - (n3x - q[2] * f3y);
-    let n2z: f64 = n3z + 0.0203 * f3y + qd[1] * t40 - t1 * t41 + 0.1 * dw2z
-        + 5.28054 * t38;
-    let n1y: f64 = s2 * (n2x + 0.154 * f2z) + c2 * (0.154 * f2x - n2z)
-        - 0.368_433_222_5 * qdd[0];
-    let tau1: f64 = 0.953 * qdd[0] - n1y;
-    let tau2: f64 = n2y + 2.193 * qdd[1];
+    let w4y: f64 = s4 * qd[1] - c4 * t1;
+    let a4x: f64 = c4 * t9 + s4 * t11;
+    let a4y: f64 = c4 * t11 - s4 * t9;
+    let w4z: f64 = qd[3] + w3z;
+    let dw4x: f64 = s4 * dw2x - c4 * qdd[1] + qd[3] * w4y;
+    let dw4y: f64 = s4 * qdd[1] + c4 * dw2x - qd[3] * w4x;
+    let dw4z: f64 = qdd[3] - dw2y;
+    let w5x: f64 = c5 * w4x - s5 * w4z;
+    let w5y: f64 = -s5 * w4x - c5 * w4z;
+    let a5x: f64 = c5 * a4x - s5 * a4z;
+    let a5y: f64 = -s5 * a4x - c5 * a4z;
+    let w5z: f64 = qd[4] + w4y;
+    let dw5x: f64 = c5 * dw4x - s5 * dw4z + qd[4] * w5y;
+    let dw5y: f64 = -s5 * dw4x - c5 * dw4z - qd[4] * w5x;
+    let dw5z: f64 = qdd[4] + dw4y;
+    let w6x: f64 = c6 * w5x + s6 * w5z;
+    let w6y: f64 = c6 * w5z - s6 * w5x;
+    let a6x: f64 = c6 * a5x + s6 * a4y;
+    let a6y: f64 = c6 * a4y - s6 * a5x;
+    let w6z: f64 = qd[5] - w5y;
+    let dw6x: f64 = c6 * dw5x + s6 * dw5z + qd[5] * w6y;
+    let dw6y: f64 = c6 * dw5z - s6 * dw5x - qd[5] * w6x;
+    let dw6z: f64 = qdd[5] - dw5y;
+    let u6_13: f64 = dw6y + w6x * w6z;
+    let u6_23: f64 = w6y * w6z - dw6x;
+    let ac6x: f64 = a6x + 1.554 * u6_13;
+    let ac6y: f64 = a6y + 1.554 * u6_23;
+    let ac6z: f64 = -a5y - 1.554 * (w6x * w6x + w6y * w6y);
+    let f6x: f64 = 0.51 * ac6x;
+    let f6y: f64 = 0.51 * ac6y;
+    let f6z: f64 = 0.51 * ac6z;
+    let idw6x: f64 = 0.013 * dw6x;
+    let idw6y: f64 = 0.013 * dw6y;
+    let idw6z: f64 = 0.0003 * dw6z;
+    let iw6x: f64 = 0.013 * w6x;
+    let iw6y: f64 = 0.013 * w6y;
+    let iw6z: f64 = 0.0003 * w6z;
+    let n6z: f64 = idw6z + w6x * iw6y - w6y * iw6x;
+    let n6x: f64 = idw6x + w6y * iw6z - w6z * iw6y - 0.79254 * ac6y;
+    let n6y: f64 = idw6y + w6z * iw6x - w6x * iw6z + 0.79254 * ac6x;
+    let t13: f64 = w5x * w5x;
+    let u5_12: f64 = w5x * w5y - dw5z;
+    let u5_13: f64 = dw5y + w5x * w5z;
+    let t14: f64 = w5y * w5z;
+    let u5_23: f64 = t14 - dw5x;
+    let u5_32: f64 = dw5x + t14;
+    let ac5x: f64 = a5x - 0.003 * u5_12 + 0.566 * u5_13;
+    let ac5y: f64 = a5y + 0.003 * (t13 + w5z * w5z) + 0.566 * u5_23;
+    let ac5z: f64 = a4y - 0.003 * u5_32 - 0.566 * (t13 + w5y * w5y);
+    let idw5x: f64 = 0.003 * dw5x;
+    let idw5z: f64 = 0.0004 * dw5z;
+    let iw5x: f64 = 0.003 * w5x;
+    let iw5z: f64 = 0.0004 * w5z;
+    let f5x: f64 = c6 * f6x - s6 * f6y + 0.63 * ac5x;
+    let f5y: f64 = 0.63 * ac5y - f6z;
+    let f5z: f64 = s6 * f6x + c6 * f6y + 0.63 * ac5z;
+    let n5x: f64 = c6 * n6x - s6 * n6y + idw5x + w5y * iw5z - 0.00189 * ac5z
+        - 0.356_579_999_999_999_95 * ac5y;
+    let n5y: f64 = w5z * iw5x - w5x * iw5z + 0.356_579_999_999_999_95 * ac5x - n6z;
+    let n5z: f64 = s6 * n6x + c6 * n6y + idw5z - w5y * iw5x + 0.00189 * ac5x;
+    let t15: f64 = w4x * w4x;
+    let u4_12: f64 = w4x * w4y - dw4z;
+    let u4_13: f64 = dw4y + w4x * w4z;
+    let t16: f64 = w4y * w4z;
+    let u4_23: f64 = t16 - dw4x;
+    let u4_32: f64 = dw4x + t16;
+    let ac4x: f64 = a4x - 0.054 * u4_12 - 0.092 * u4_13;
+    let ac4y: f64 = a4y + 0.054 * (t15 + w4z * w4z) - 0.092 * u4_23;
+    let ac4z: f64 = a4z - 0.054 * u4_32 + 0.092 * (t15 + w4y * w4y);
+    let idw4x: f64 = 0.002 * dw4x;
+    let idw4y: f64 = 0.001 * dw4y;
+    let idw4z: f64 = 0.001 * dw4z;
+    let iw4x: f64 = 0.002 * w4x;
+    let iw4y: f64 = 0.001 * w4y;
+    let iw4z: f64 = 0.001 * w4z;
+    let f4x: f64 = c5 * f5x - s5 * f5y + 1.08 * ac4x;
+    let f4y: f64 = f5z + 1.08 * ac4y;
+    let f4z: f64 = 1.08 * ac4z - (s5 * f5x + c5 * f5y);
+    let n4x: f64 = c5 * n5x - s5 * n5y + idw4x + w4y * iw4z - w4z * iw4y + 0.09936 * ac4y
+        - 0.058_320_000_000_000_004 * ac4z;
+    let n4y: f64 = n5z + idw4y + w4z * iw4x - w4x * iw4z - 0.09936 * ac4x;
+    let n4z: f64 = idw4z + w4x * iw4y - w4y * iw4x + 0.058_320_000_000_000_004 * ac4x
+        - (s5 * n5x + c5 * n5y);
+    let t17: f64 = s4 * f4x + c4 * f4y;
+    let ac3x: f64 = a3x + t8 - 6.447 * u2_32;
+    let ac3y: f64 = a3y + t10 - 6.447 * u3_23;
+    let ac3z: f64 = a3z + t12 + 6.447 * t5;
+    let idw3x: f64 = -2.51 * qdd[1];
+    let idw3y: f64 = 2.51 * dw2x;
+    let idw3z: f64 = -0.006 * dw2y;
+    let t18: f64 = 2.51 * qd[1];
+    let t19: f64 = 2.51 * t1;
+    let iw3z: f64 = 0.006 * w3z;
+    let f3x: f64 = c4 * f4x - s4 * f4y + 4.25 * ac3x;
+    let f3y: f64 = t17 + 4.25 * ac3y;
+    let f3z: f64 = f4z + 4.25 * ac3z;
+    let n3x: f64 = c4 * n4x - s4 * n4y + w3z * t19 - t1 * iw3z + idw3x + 27.39975 * ac3y;
+    let n3y: f64 = s4 * n4x + c4 * n4y - 0.0203 * f4z + idw3y + qd[1] * iw3z - w3z * t18
+        - 27.39975 * ac3x - 0.086_274_999_999_999_99 * ac3z;
+    let n3z: f64 = n4z + 0.0203 * t17 + qd[1] * t19 - t1 * t18 + idw3z
+        + 0.086_274_999_999_999_99 * ac3y;
+    let ac2x: f64 = a2x - 0.9 * u2_13;
+    let ac2y: f64 = a2y - 0.9 * u2_23;
+    let idw2x: f64 = 0.108 * dw2x;
+    let idw2y: f64 = 0.1 * dw2y;
+    let idw2z: f64 = 0.018 * qdd[1];
+    let t20: f64 = 0.108 * t1;
+    let t21: f64 = 0.1 * w3z;
+    let iw2z: f64 = 0.018 * qd[1];
+    let n2x: f64 = n3y + q[2] * f3x + 0.154 * f3z + idw2x + qd[1] * t21 - w3z * iw2z
+        + 4.509 * ac2y;
+    let n2y: f64 = 0.154 * f3y - n3z + idw2y + t1 * iw2z - qd[1] * t20 - 4.509 * ac2x;
+    let n2z: f64 = idw2z + t1 * t21 - w3z * t20 - (n3x - q[2] * f3y);
+    let n1z: f64 = 0.368_433_222_5 * qdd[0] - (s2 * n2x + c2 * n2y);
+    let tau1: f64 = n1z + 0.953 * qdd[0];
+    let tau2: f64 = n2z + 2.193 * qdd[1];
     let tau3: f64 = f3z + 0.782 * qdd[2];
-    let tau4: f64 = 0.106 * qdd[3] - n4y;
-    let tau5: f64 = n5y + 0.097 * qdd[4];
+    let tau4: f64 = n4z + 0.106 * qdd[3];
+    let tau5: f64 = n5z + 0.097 * qdd[4];
     let tau6: f64 = n6z + 0.02 * qdd[5];
     [tau1, tau2, tau3, tau4, tau5, tau6]
 }
@@ -1077,138 +1261,161 @@ fn inverse_dynamics_lanes(
         q[5],
     ]);
     let t1: Lanes = s2 * qd[0];
-    let w2z: Lanes = c2 * qd[0];
-    let t2: Lanes = qd[1] * w2z;
+    let w3z: Lanes = c2 * qd[0];
+    let a2x: Lanes = -Lanes::splat(9.81) * s2;
+    let a2y: Lanes = -Lanes::splat(9.81) * c2;
+    let t2: Lanes = -qd[1] * w3z;
     let t3: Lanes = qd[1] * t1;
-    let dw2x: Lanes = -s2 * qdd[0] - t2;
-    let dw2z: Lanes = -(t3 - c2 * qdd[0]);
+    let dw2x: Lanes = t2 - s2 * qdd[0];
+    let dw2y: Lanes = t3 - c2 * qdd[0];
     let t4: Lanes = t1 * t1;
-    let t5: Lanes = -t3 - dw2z;
-    let t6: Lanes = t4 + qd[1] * qd[1];
-    let t7: Lanes = -t2 - dw2x;
-    let t8: Lanes = dw2x - t2;
-    let t9: Lanes = t4 + w2z * w2z;
-    let a2x: Lanes = Lanes::splat(0.154) * t5 - Lanes::splat(9.81) * s2;
-    let a2z: Lanes = -(Lanes::splat(0.154) * t7 - Lanes::splat(9.81) * c2);
-    let t10: Lanes = qdd[1] - t1 * w2z;
-    let t11: Lanes = Lanes::splat(2.0) * qd[2];
-    let a3x: Lanes = Lanes::splat(0.154) * t9 + q[2] * t8 - t1 * t11
-        - Lanes::splat(0.0203) * t9;
-    let a3y: Lanes = a2x + q[2] * t10 + qd[1] * t11 + Lanes::splat(0.0203) * (t3 + dw2z);
-    let a3z: Lanes = qdd[2] + a2z - q[2] * t6 + Lanes::splat(0.0203) * t7;
+    let u2_13: Lanes = dw2y - t3;
+    let t5: Lanes = t4 + qd[1] * qd[1];
+    let u2_23: Lanes = t2 - dw2x;
+    let u2_32: Lanes = t2 + dw2x;
+    let t6: Lanes = t4 + w3z * w3z;
+    let u3_21: Lanes = t3 - dw2y;
+    let u3_23: Lanes = qdd[1] - t1 * w3z;
+    let t7: Lanes = Lanes::splat(2.0) * qd[2];
+    let a3x: Lanes = Lanes::splat(0.154) * t6 + q[2] * u2_32 - t1 * t7;
+    let a3y: Lanes = a2x + Lanes::splat(0.154) * u2_13 + q[2] * u3_23 + qd[1] * t7;
+    let a3z: Lanes = qdd[2] - (a2y + Lanes::splat(0.154) * u2_23) - q[2] * t5;
+    let t8: Lanes = -Lanes::splat(0.0203) * t6;
+    let t9: Lanes = a3x + t8;
+    let t10: Lanes = Lanes::splat(0.0203) * u3_21;
+    let t11: Lanes = a3y + t10;
+    let t12: Lanes = Lanes::splat(0.0203) * u2_23;
+    let a4z: Lanes = a3z + t12;
     let w4x: Lanes = -c4 * qd[1] - s4 * t1;
-    let w4z: Lanes = s4 * qd[1] - c4 * t1;
-    let t12: Lanes = qd[3] + w2z;
-    let dw4x: Lanes = s4 * dw2x - c4 * qdd[1] + qd[3] * w4z;
-    let dw4z: Lanes = s4 * qdd[1] + c4 * dw2x - qd[3] * w4x;
-    let dw4y: Lanes = -(qdd[3] + dw2z);
-    let a4x: Lanes = c4 * a3x + s4 * a3y;
-    let a4z: Lanes = c4 * a3y - s4 * a3x;
-    let t13: Lanes = w4x * w4x;
-    let w5x: Lanes = c5 * w4x - s5 * t12;
-    let w5z: Lanes = s5 * w4x + c5 * t12;
-    let w5y: Lanes = qd[4] + w4z;
-    let dw5x: Lanes = c5 * dw4x + s5 * dw4y - qd[4] * w5z;
-    let dw5z: Lanes = -(c5 * dw4y - s5 * dw4x - qd[4] * w5x);
-    let dw5y: Lanes = qdd[4] + dw4z;
-    let a5x: Lanes = c5 * a4x - s5 * a3z;
-    let a5z: Lanes = s5 * a4x + c5 * a3z;
-    let t14: Lanes = w5x * w5x;
-    let w6x: Lanes = c6 * w5x + s6 * w5y;
-    let w6y: Lanes = c6 * w5y - s6 * w5x;
-    let w6z: Lanes = qd[5] + w5z;
-    let dw6x: Lanes = c6 * dw5x + s6 * dw5y + qd[5] * w6y;
-    let dw6y: Lanes = c6 * dw5y - s6 * dw5x - qd[5] * w6x;
-    let dw6z: Lanes = qdd[5] + dw5z;
-    let a6x: Lanes = c6 * a5x + s6 * a4z;
-    let a6y: Lanes = c6 * a4z - s6 * a5x;
-    let t15: Lanes = a6x + Lanes::splat(1.554) * (dw6y + w6x * w6z);
-    let t16: Lanes = a6y + Lanes::splat(1.554) * (w6y * w6z - dw6x);
-    let f6x: Lanes = Lanes::splat(0.51) * t15;
-    let f6y: Lanes = Lanes::splat(0.51) * t16;
-    let f6z: Lanes = Lanes::splat(0.51)
-        * (a5z - Lanes::splat(1.554) * (w6x * w6x + w6y * w6y));
-    let t17: Lanes = Lanes::splat(0.013) * w6x;
-    let t18: Lanes = Lanes::splat(0.013) * w6y;
-    let t19: Lanes = Lanes::splat(0.0003) * w6z;
-    let n6z: Lanes = Lanes::splat(0.0003) * dw6z + w6x * t18 - w6y * t17;
-    let n6x: Lanes = Lanes::splat(0.013) * dw6x + w6y * t19 - w6z * t18
-        - Lanes::splat(0.79254) * t16;
-    let n6y: Lanes = Lanes::splat(0.013) * dw6y + w6z * t17 - w6x * t19
-        + Lanes::splat(0.79254) * t15;
-    let t20: Lanes = w5z * w5y;
-    let t21: Lanes = a5x + Lanes::splat(0.566) * (w5x * w5y - dw5z)
-        + Lanes::splat(0.003) * (dw5y + w5x * w5z);
-    let t22: Lanes = a4z - Lanes::splat(0.566) * (t14 + w5z * w5z)
-        + Lanes::splat(0.003) * (t20 - dw5x);
-    let t23: Lanes = a5z + Lanes::splat(0.566) * (dw5x + t20)
-        - Lanes::splat(0.003) * (t14 + w5y * w5y);
-    let t24: Lanes = Lanes::splat(0.003) * w5x;
-    let t25: Lanes = Lanes::splat(0.0004) * w5y;
-    let f5x: Lanes = c6 * f6x - s6 * f6y + Lanes::splat(0.63) * t21;
-    let f5y: Lanes = s6 * f6x + c6 * f6y + Lanes::splat(0.63) * t22;
-    let f5z: Lanes = f6z + Lanes::splat(0.63) * t23;
-    let n5x: Lanes = c6 * n6x - s6 * n6y + Lanes::splat(0.003) * dw5x - w5z * t25
-        + Lanes::splat(0.356_579_999_999_999_95) * t23 - Lanes::splat(0.00189) * t22;
-    let n5y: Lanes = s6 * n6x + c6 * n6y + Lanes::splat(0.0004) * dw5y + w5z * t24
-        + Lanes::splat(0.00189) * t21;
-    let n5z: Lanes = n6z + w5x * t25 - w5y * t24
-        - Lanes::splat(0.356_579_999_999_999_95) * t21;
-    let t26: Lanes = -w4z * t12;
-    let t27: Lanes = a4x + Lanes::splat(0.092) * (-dw4z - w4x * t12)
-        - Lanes::splat(0.054) * (dw4y + w4x * w4z);
-    let t28: Lanes = -a3z - Lanes::splat(0.092) * (t13 + w4z * w4z)
-        - Lanes::splat(0.054) * (t26 - dw4x);
-    let t29: Lanes = a4z + Lanes::splat(0.092) * (dw4x + t26)
-        + Lanes::splat(0.054) * (t13 + t12 * t12);
-    let t30: Lanes = Lanes::splat(0.002) * w4x;
-    let t31: Lanes = Lanes::splat(0.001) * t12;
-    let t32: Lanes = Lanes::splat(0.001) * w4z;
-    let f4x: Lanes = c5 * f5x + s5 * f5z + Lanes::splat(1.08) * t27;
-    let f4y: Lanes = s5 * f5x - c5 * f5z + Lanes::splat(1.08) * t28;
-    let f4z: Lanes = f5y + Lanes::splat(1.08) * t29;
-    let n4x: Lanes = c5 * n5x + s5 * n5z + Lanes::splat(0.002) * dw4x + w4z * t31
-        - t12 * t32 + Lanes::splat(0.09936) * t29
-        + Lanes::splat(0.058_320_000_000_000_004) * t28;
-    let n4y: Lanes = s5 * n5x - c5 * n5z + w4z * t30 - w4x * t32
-        + Lanes::splat(0.001) * dw4y - Lanes::splat(0.058_320_000_000_000_004) * t27;
-    let n4z: Lanes = n5y + Lanes::splat(0.001) * dw4z + t12 * t30 - w4x * t31
-        - Lanes::splat(0.09936) * t27;
-    let t33: Lanes = a3x - Lanes::splat(6.447) * t8;
-    let t34: Lanes = a3y - Lanes::splat(6.447) * t10;
-    let t35: Lanes = Lanes::splat(2.51) * qd[1];
-    let t36: Lanes = Lanes::splat(2.51) * t1;
-    let t37: Lanes = Lanes::splat(0.006) * w2z;
-    let f3x: Lanes = c4 * f4x - s4 * f4z + Lanes::splat(4.25) * t33;
-    let f3y: Lanes = s4 * f4x + c4 * f4z + Lanes::splat(4.25) * t34;
-    let f3z: Lanes = Lanes::splat(4.25) * (a3z + Lanes::splat(6.447) * t6) - f4y;
-    let n3x: Lanes = c4 * n4x - s4 * n4z + w2z * t36 - t1 * t37
-        - Lanes::splat(2.51) * qdd[1] + Lanes::splat(27.39975) * t34;
-    let n3y: Lanes = s4 * n4x + c4 * n4z + Lanes::splat(2.51) * dw2x + qd[1] * t37
-        - w2z * t35 - Lanes::splat(27.39975) * t33;
-    let n3z: Lanes = qd[1] * t36 - t1 * t35 + Lanes::splat(0.006) * dw2z - n4y;
-    let t38: Lanes = a2x - Lanes::splat(1.054) * t5;
-    let t39: Lanes = a2z - Lanes::splat(1.054) * (t2 + dw2x);
-    let t40: Lanes = Lanes::splat(0.108) * t1;
-    let t41: Lanes = Lanes::splat(0.018) * qd[1];
-    let t42: Lanes = Lanes::splat(0.1) * w2z;
-    let f2x: Lanes = f3y + Lanes::splat(5.01) * t38;
-    let f2z: Lanes = f3z + Lanes::splat(5.01) * t39;
-    let n2x: Lanes = n3y - Lanes::splat(0.0203) * f3z + q[2] * f3x
-        + Lanes::splat(0.108) * dw2x + qd[1] * t42 - w2z * t41
-        - Lanes::splat(5.28054) * t39;
-    let n2y: Lanes = Lanes::splat(0.018) * qdd[1] + t1 * t42 - w2z * t40
-        - (n3x - q[2] * f3y);
-    let n2z: Lanes = n3z + Lanes::splat(0.0203) * f3y + qd[1] * t40 - t1 * t41
-        + Lanes::splat(0.1) * dw2z + Lanes::splat(5.28054) * t38;
-    let n1y: Lanes = s2 * (n2x + Lanes::splat(0.154) * f2z)
-        + c2 * (Lanes::splat(0.154) * f2x - n2z)
-        - Lanes::splat(0.368_433_222_5) * qdd[0];
-    let tau1: Lanes = Lanes::splat(0.953) * qdd[0] - n1y;
-    let tau2: Lanes = n2y + Lanes::splat(2.193) * qdd[1];
+    let w4y: Lanes = s4 * qd[1] - c4 * t1;
+    let a4x: Lanes = c4 * t9 + s4 * t11;
+    let a4y: Lanes = c4 * t11 - s4 * t9;
+    let w4z: Lanes = qd[3] + w3z;
+    let dw4x: Lanes = s4 * dw2x - c4 * qdd[1] + qd[3] * w4y;
+    let dw4y: Lanes = s4 * qdd[1] + c4 * dw2x - qd[3] * w4x;
+    let dw4z: Lanes = qdd[3] - dw2y;
+    let w5x: Lanes = c5 * w4x - s5 * w4z;
+    let w5y: Lanes = -s5 * w4x - c5 * w4z;
+    let a5x: Lanes = c5 * a4x - s5 * a4z;
+    let a5y: Lanes = -s5 * a4x - c5 * a4z;
+    let w5z: Lanes = qd[4] + w4y;
+    let dw5x: Lanes = c5 * dw4x - s5 * dw4z + qd[4] * w5y;
+    let dw5y: Lanes = -s5 * dw4x - c5 * dw4z - qd[4] * w5x;
+    let dw5z: Lanes = qdd[4] + dw4y;
+    let w6x: Lanes = c6 * w5x + s6 * w5z;
+    let w6y: Lanes = c6 * w5z - s6 * w5x;
+    let a6x: Lanes = c6 * a5x + s6 * a4y;
+    let a6y: Lanes = c6 * a4y - s6 * a5x;
+    let w6z: Lanes = qd[5] - w5y;
+    let dw6x: Lanes = c6 * dw5x + s6 * dw5z + qd[5] * w6y;
+    let dw6y: Lanes = c6 * dw5z - s6 * dw5x - qd[5] * w6x;
+    let dw6z: Lanes = qdd[5] - dw5y;
+    let u6_13: Lanes = dw6y + w6x * w6z;
+    let u6_23: Lanes = w6y * w6z - dw6x;
+    let ac6x: Lanes = a6x + Lanes::splat(1.554) * u6_13;
+    let ac6y: Lanes = a6y + Lanes::splat(1.554) * u6_23;
+    let ac6z: Lanes = -a5y - Lanes::splat(1.554) * (w6x * w6x + w6y * w6y);
+    let f6x: Lanes = Lanes::splat(0.51) * ac6x;
+    let f6y: Lanes = Lanes::splat(0.51) * ac6y;
+    let f6z: Lanes = Lanes::splat(0.51) * ac6z;
+    let idw6x: Lanes = Lanes::splat(0.013) * dw6x;
+    let idw6y: Lanes = Lanes::splat(0.013) * dw6y;
+    let idw6z: Lanes = Lanes::splat(0.0003) * dw6z;
+    let iw6x: Lanes = Lanes::splat(0.013) * w6x;
+    let iw6y: Lanes = Lanes::splat(0.013) * w6y;
+    let iw6z: Lanes = Lanes::splat(0.0003) * w6z;
+    let n6z: Lanes = idw6z + w6x * iw6y - w6y * iw6x;
+    let n6x: Lanes = idw6x + w6y * iw6z - w6z * iw6y - Lanes::splat(0.79254) * ac6y;
+    let n6y: Lanes = idw6y + w6z * iw6x - w6x * iw6z + Lanes::splat(0.79254) * ac6x;
+    let t13: Lanes = w5x * w5x;
+    let u5_12: Lanes = w5x * w5y - dw5z;
+    let u5_13: Lanes = dw5y + w5x * w5z;
+    let t14: Lanes = w5y * w5z;
+    let u5_23: Lanes = t14 - dw5x;
+    let u5_32: Lanes = dw5x + t14;
+    let ac5x: Lanes = a5x - Lanes::splat(0.003) * u5_12 + Lanes::splat(0.566) * u5_13;
+    let ac5y: Lanes = a5y + Lanes::splat(0.003) * (t13 + w5z * w5z)
+        + Lanes::splat(0.566) * u5_23;
+    let ac5z: Lanes = a4y - Lanes::splat(0.003) * u5_32
+        - Lanes::splat(0.566) * (t13 + w5y * w5y);
+    let idw5x: Lanes = Lanes::splat(0.003) * dw5x;
+    let idw5z: Lanes = Lanes::splat(0.0004) * dw5z;
+    let iw5x: Lanes = Lanes::splat(0.003) * w5x;
+    let iw5z: Lanes = Lanes::splat(0.0004) * w5z;
+    let f5x: Lanes = c6 * f6x - s6 * f6y + Lanes::splat(0.63) * ac5x;
+    let f5y: Lanes = Lanes::splat(0.63) * ac5y - f6z;
+    let f5z: Lanes = s6 * f6x + c6 * f6y + Lanes::splat(0.63) * ac5z;
+    let n5x: Lanes = c6 * n6x - s6 * n6y + idw5x + w5y * iw5z
+        - Lanes::splat(0.00189) * ac5z - Lanes::splat(0.356_579_999_999_999_95) * ac5y;
+    let n5y: Lanes = w5z * iw5x - w5x * iw5z
+        + Lanes::splat(0.356_579_999_999_999_95) * ac5x - n6z;
+    let n5z: Lanes = s6 * n6x + c6 * n6y + idw5z - w5y * iw5x
+        + Lanes::splat(0.00189) * ac5x;
+    let t15: Lanes = w4x * w4x;
+    let u4_12: Lanes = w4x * w4y - dw4z;
+    let u4_13: Lanes = dw4y + w4x * w4z;
+    let t16: Lanes = w4y * w4z;
+    let u4_23: Lanes = t16 - dw4x;
+    let u4_32: Lanes = dw4x + t16;
+    let ac4x: Lanes = a4x - Lanes::splat(0.054) * u4_12 - Lanes::splat(0.092) * u4_13;
+    let ac4y: Lanes = a4y + Lanes::splat(0.054) * (t15 + w4z * w4z)
+        - Lanes::splat(0.092) * u4_23;
+    let ac4z: Lanes = a4z - Lanes::splat(0.054) * u4_32
+        + Lanes::splat(0.092) * (t15 + w4y * w4y);
+    let idw4x: Lanes = Lanes::splat(0.002) * dw4x;
+    let idw4y: Lanes = Lanes::splat(0.001) * dw4y;
+    let idw4z: Lanes = Lanes::splat(0.001) * dw4z;
+    let iw4x: Lanes = Lanes::splat(0.002) * w4x;
+    let iw4y: Lanes = Lanes::splat(0.001) * w4y;
+    let iw4z: Lanes = Lanes::splat(0.001) * w4z;
+    let f4x: Lanes = c5 * f5x - s5 * f5y + Lanes::splat(1.08) * ac4x;
+    let f4y: Lanes = f5z + Lanes::splat(1.08) * ac4y;
+    let f4z: Lanes = Lanes::splat(1.08) * ac4z - (s5 * f5x + c5 * f5y);
+    let n4x: Lanes = c5 * n5x - s5 * n5y + idw4x + w4y * iw4z - w4z * iw4y
+        + Lanes::splat(0.09936) * ac4y - Lanes::splat(0.058_320_000_000_000_004) * ac4z;
+    let n4y: Lanes = n5z + idw4y + w4z * iw4x - w4x * iw4z
+        - Lanes::splat(0.09936) * ac4x;
+    let n4z: Lanes = idw4z + w4x * iw4y - w4y * iw4x
+        + Lanes::splat(0.058_320_000_000_000_004) * ac4x - (s5 * n5x + c5 * n5y);
+    let t17: Lanes = s4 * f4x + c4 * f4y;
+    let ac3x: Lanes = a3x + t8 - Lanes::splat(6.447) * u2_32;
+    let ac3y: Lanes = a3y + t10 - Lanes::splat(6.447) * u3_23;
+    let ac3z: Lanes = a3z + t12 + Lanes::splat(6.447) * t5;
+    let idw3x: Lanes = -Lanes::splat(2.51) * qdd[1];
+    let idw3y: Lanes = Lanes::splat(2.51) * dw2x;
+    let idw3z: Lanes = -Lanes::splat(0.006) * dw2y;
+    let t18: Lanes = Lanes::splat(2.51) * qd[1];
+    let t19: Lanes = Lanes::splat(2.51) * t1;
+    let iw3z: Lanes = Lanes::splat(0.006) * w3z;
+    let f3x: Lanes = c4 * f4x - s4 * f4y + Lanes::splat(4.25) * ac3x;
+    let f3y: Lanes = t17 + Lanes::splat(4.25) * ac3y;
+    let f3z: Lanes = f4z + Lanes::splat(4.25) * ac3z;
+    let n3x: Lanes = c4 * n4x - s4 * n4y + w3z * t19 - t1 * iw3z + idw3x
+        + Lanes::splat(27.39975) * ac3y;
+    let n3y: Lanes = s4 * n4x + c4 * n4y - Lanes::splat(0.0203) * f4z + idw3y
+        + qd[1] * iw3z - w3z * t18 - Lanes::splat(27.39975) * ac3x
+        - Lanes::splat(0.086_274_999_999_999_99) * ac3z;
+    let n3z: Lanes = n4z + Lanes::splat(0.0203) * t17 + qd[1] * t19 - t1 * t18 + idw3z
+        + Lanes::splat(0.086_274_999_999_999_99) * ac3y;
+    let ac2x: Lanes = a2x - Lanes::splat(0.9) * u2_13;
+    let ac2y: Lanes = a2y - Lanes::splat(0.9) * u2_23;
+    let idw2x: Lanes = Lanes::splat(0.108) * dw2x;
+    let idw2y: Lanes = Lanes::splat(0.1) * dw2y;
+    let idw2z: Lanes = Lanes::splat(0.018) * qdd[1];
+    let t20: Lanes = Lanes::splat(0.108) * t1;
+    let t21: Lanes = Lanes::splat(0.1) * w3z;
+    let iw2z: Lanes = Lanes::splat(0.018) * qd[1];
+    let n2x: Lanes = n3y + q[2] * f3x + Lanes::splat(0.154) * f3z + idw2x + qd[1] * t21
+        - w3z * iw2z + Lanes::splat(4.509) * ac2y;
+    let n2y: Lanes = Lanes::splat(0.154) * f3y - n3z + idw2y + t1 * iw2z - qd[1] * t20
+        - Lanes::splat(4.509) * ac2x;
+    let n2z: Lanes = idw2z + t1 * t21 - w3z * t20 - (n3x - q[2] * f3y);
+    let n1z: Lanes = Lanes::splat(0.368_433_222_5) * qdd[0] - (s2 * n2x + c2 * n2y);
+    let tau1: Lanes = n1z + Lanes::splat(0.953) * qdd[0];
+    let tau2: Lanes = n2z + Lanes::splat(2.193) * qdd[1];
     let tau3: Lanes = f3z + Lanes::splat(0.782) * qdd[2];
-    let tau4: Lanes = Lanes::splat(0.106) * qdd[3] - n4y;
-    let tau5: Lanes = n5y + Lanes::splat(0.097) * qdd[4];
+    let tau4: Lanes = n4z + Lanes::splat(0.106) * qdd[3];
+    let tau5: Lanes = n5z + Lanes::splat(0.097) * qdd[4];
     let tau6: Lanes = n6z + Lanes::splat(0.02) * qdd[5];
     [tau1, tau2, tau3, tau4, tau5, tau6]
 }
@@ -1242,9 +1449,9 @@ pub fn inverse_dynamics_batch(
 /// `LDLᵀ` factorisation of `M`. `M` is positive definite for every valid description (each joint moves a body
 /// with mass or inertia, or has armature), so the pivots `d` are positive and the divisions safe.
 ///
-/// Computed by an unrolled recursion (434 mul, 313 add, 6 div, 4 trig).
+/// Computed by an unrolled recursion (434 mul, 314 add, 6 div, 4 trig).
 ///
-/// Computed in the unrolled Newton–Euler (434 mul, 313 add, 6 div, 4 trig).
+/// Computed in the unrolled Newton–Euler (434 mul, 314 add, 6 div, 4 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -1266,201 +1473,244 @@ pub fn forward_dynamics(
     ]);
     let t1: f64 = 1.244_607_160_000_000_2 * c6;
     let t2: f64 = 1.244_607_160_000_000_2 * s6;
-    let t3: f64 = c6 * t1 + s6 * t2;
-    let t4: f64 = s6 * t1;
-    let t5: f64 = c6 * t2;
-    let t6: f64 = t4 - t5;
-    let t7: f64 = t5 - t4;
-    let t8: f64 = t3 + 0.204_829_949_999_999_93;
-    let t9: f64 = t3 + 0.000_405_669_999_999_988_2;
-    let m35: f64 = -0.79443 * s5;
-    let t10: f64 = 0.79443 * c5;
-    let t11: f64 = c5 * t8;
-    let t12: f64 = 0.202_124_279_999_999_93 * s5;
-    let t13: f64 = -0.001_069_74 * s5;
-    let t14: f64 = c5 * t6 + t13;
-    let t15: f64 = s5 * t8;
-    let t16: f64 = 0.202_124_279_999_999_93 * c5;
-    let t17: f64 = -0.001_069_74 * c5;
-    let m45: f64 = t17 - s5 * t6;
-    let t18: f64 = c5 * t12 - s5 * t11;
-    let t19: f64 = t13 + c5 * t7;
-    let t20: f64 = s5 * t16 - c5 * t15;
-    let t21: f64 = t10 - 0.09936;
-    let t22: f64 = c5 * t11 + s5 * t12 + 0.014_290_4;
-    let t23: f64 = t9 + 0.010_141_12;
-    let t24: f64 = t17 - s5 * t7 - 0.005_365_440_000_000_001;
-    let t25: f64 = m45 - 0.005_365_440_000_000_001;
-    let t26: f64 = s5 * t15 + c5 * t16 + 0.004_149_28;
-    let t27: f64 = -c4 * m35 - 0.298_259_999_999_999_97 * s4;
-    let t28: f64 = -s4 * m35;
-    let t29: f64 = 0.298_259_999_999_999_97 * c4;
-    let m23: f64 = -(t28 + t29);
-    let t30: f64 = c4 * t14;
-    let t31: f64 = s4 * t22 + c4 * t19;
-    let t32: f64 = s4 * t14;
-    let t33: f64 = t32 + c4 * t23;
-    let t34: f64 = s4 * t18 + c4 * t24;
-    let t35: f64 = 0.0406 * t27;
-    let t36: f64 = t35 + 0.000_914_839_799_999_999_9;
-    let t37: f64 = t27 + 0.045_066 + 0.086_274_999_999_999_99;
-    let t38: f64 = t21 - 27.39975;
-    let t39: f64 = q[2] * t38;
-    let t40: f64 = 6.470_000_000_000_001 * (q[2] * q[2] + 0.023_716)
-        + 2.0 * (t39 - 0.154 * t37);
-    let t41: f64 = -q[2] * m23;
-    let m12: f64 = -s2 * (0.154 * m23 - (c4 * t31 - s4 * t33 + 0.0203 * m23))
-        - c2
-            * (c4 * t20 - s4 * t25 - 0.0203 * t21 + 0.556_214_924_999_999_9
-                + 0.99638 * q[2] + 0.154 * t38 - q[2] * t37);
-    let t42: f64 = 0.824 * (s2 * m23 - c2 * (-t38 - 6.470_000_000_000_001 * q[2]));
-    let m24: f64 = q[2] * t27 - (c4 * t18 - s4 * t24);
-    let m14: f64 = -s2 * (t34 + q[2] * (-t28 - t29))
-        - c2 * (0.154 * t27 - (t26 + 0.0203 * t27));
-    let t43: f64 = s4 * t10;
-    let m25: f64 = q[2] * t43 - (t30 - s4 * t9);
-    let m15: f64 = -s2
-        * (t32 + c4 * t9 + 0.016_126_928_999_999_998 * s5 + q[2] * c4 * t10
-            - 0.122_342_219_999_999_99 * s5) - c2 * (0.154 * t43 - (m45 + 0.0203 * t43));
-    let t44: f64 = 0.0003 * s5;
-    let m46: f64 = 0.0003 * c5;
-    let m26: f64 = -c4 * t44;
-    let m16: f64 = c2 * m46 - s2 * s4 * t44;
-    let m11: f64 = -s2
-        * (-s2 * (s4 * t31 + c4 * t33 + t36 + 179.157_939_632_5 + t40 + 4.1661)
-            - c2 * (t41 - (s4 * t20 + c4 * t25)))
-        - c2
-            * (-s2 * (t41 - t34)
-                - c2
-                    * (t26 + t36 + 0.007_751_382_499_989_518 + t40
-                        - 6.470_000_000_000_001 * q[2] * q[2] - 2.0 * t39 + 4.1581))
-        + t42 + 1.948_661_12 - t42 - 1.948_661_119_999_999_7 + 0.368_433_222_500_000_05
-        + 0.953;
-    let m22: f64 = c4 * (c4 * t22 - s4 * t19) - s4 * (t30 - s4 * t23) + t36 - t35
-        - 0.000_914_839_8 + 179.156_188_249_999_99 + t40 + 0.308 * t37 - 0.153_442_52
-        + 0.018 + 2.193;
-    let m44: f64 = t26 + 0.106;
-    let m55: f64 = t9 + 0.097;
-    let t45: f64 = s2 * qd[0];
-    let w2z: f64 = c2 * qd[0];
-    let t46: f64 = qd[1] * w2z;
-    let dw4y: f64 = qd[1] * t45;
+    let ir6_11: f64 = c6 * t1 + s6 * t2;
+    let t3: f64 = s6 * t1;
+    let t4: f64 = c6 * t2;
+    let ir6_13: f64 = t3 - t4;
+    let t5: f64 = t4 - t3;
+    let ic5_11: f64 = ir6_11 + 0.204_829_949_999_999_93;
+    let ic5_33: f64 = ir6_11 + 0.000_405_669_999_999_988_2;
+    let hr5x: f64 = 0.79443 * s5;
+    let hr5z: f64 = 0.79443 * c5;
+    let t6: f64 = c5 * ic5_11;
+    let t7: f64 = 0.202_124_279_999_999_93 * s5;
+    let t8: f64 = -0.001_069_74 * s5;
+    let ir5_12: f64 = c5 * ir6_13 + t8;
+    let t9: f64 = s5 * ic5_11;
+    let t10: f64 = 0.202_124_279_999_999_93 * c5;
+    let t11: f64 = -0.001_069_74 * c5;
+    let n5at4z: f64 = t11 - s5 * ir6_13;
+    let ir5_11: f64 = c5 * t6 + s5 * t7;
+    let ir5_13: f64 = c5 * t7 - s5 * t6;
+    let t12: f64 = t8 + c5 * t5;
+    let ir5_23: f64 = t11 - s5 * t5;
+    let t13: f64 = s5 * t10 - c5 * t9;
+    let ir5_33: f64 = s5 * t9 + c5 * t10;
+    let hc4z: f64 = hr5z - 0.09936;
+    let ic4_11: f64 = ir5_11 + 0.014_290_4;
+    let ic4_22: f64 = ic5_33 + 0.010_141_12;
+    let ic4_23: f64 = ir5_23 - 0.005_365_440_000_000_001;
+    let t14: f64 = n5at4z - 0.005_365_440_000_000_001;
+    let ic4_33: f64 = ir5_33 + 0.004_149_28;
+    let hr4x: f64 = c4 * hr5x - 0.298_259_999_999_999_97 * s4;
+    let t15: f64 = s4 * hr5x;
+    let t16: f64 = 0.298_259_999_999_999_97 * c4;
+    let hr4y: f64 = t15 + t16;
+    let t17: f64 = c4 * ir5_12;
+    let ir4_13: f64 = c4 * ir5_13 - s4 * ic4_23;
+    let t18: f64 = s4 * ic4_11 + c4 * t12;
+    let t19: f64 = s4 * ir5_12;
+    let t20: f64 = t19 + c4 * ic4_22;
+    let ir4_23: f64 = s4 * ir5_13 + c4 * ic4_23;
+    let ir4_11: f64 = c4 * (c4 * ic4_11 - s4 * t12) - s4 * (t17 - s4 * ic4_22);
+    let ir4_22: f64 = s4 * t18 + c4 * t20;
+    let t21: f64 = 0.0406 * hr4x;
+    let t22: f64 = t21 + 0.000_914_839_799_999_999_9;
+    let ir3_13: f64 = -(c4 * t18 - s4 * t20 - 0.0203 * hr4y);
+    let hc3x: f64 = hr4x + 0.045_066 + 0.086_274_999_999_999_99;
+    let hc3z: f64 = hc4z - 27.39975;
+    let ic3_11: f64 = ir4_11 + t22 - t21 - 0.000_914_839_8 + 179.156_188_249_999_99;
+    let ic3_22: f64 = ir4_22 + t22 + 179.157_939_632_5;
+    let ir3_23: f64 = c4 * t13 - s4 * t14 - 0.0203 * hc4z + 0.556_214_924_999_999_9;
+    let ic3_33: f64 = ic4_33 + t22 + 0.007_751_382_499_989_518;
+    let hc2y: f64 = -hc3z - 6.470_000_000_000_001 * q[2];
+    let n3at2x: f64 = 0.99638 - hc3x;
+    let t23: f64 = q[2] * hc3z;
+    let t24: f64 = 6.470_000_000_000_001 * (q[2] * q[2] + 0.023_716)
+        + 2.0 * (t23 - 0.154 * hc3x);
+    let t25: f64 = q[2] * hr4y;
+    let ic2_12: f64 = t25 - ir4_23;
+    let ic2_13: f64 = ir3_13 - 0.154 * hr4y;
+    let ic2_23: f64 = ir3_23 + 0.99638 * q[2] + 0.154 * hc3z - q[2] * hc3x;
+    let ic2_11: f64 = ic3_22 + t24 + 4.1661;
+    let ic2_22: f64 = ic3_33 + t24 - 6.470_000_000_000_001 * q[2] * q[2] - 2.0 * t23
+        + 4.1581;
+    let ic2_33: f64 = ic3_11 + t24 + 0.308 * hc3x - 0.153_442_52 + 0.018;
+    let hr2z: f64 = -s2 * hr4y - c2 * hc2y;
+    let n2at1z: f64 = -s2 * ic2_13 - c2 * ic2_23;
+    let ir2_33: f64 = -s2 * (-s2 * ic2_11 - c2 * (t25 - (s4 * t13 + c4 * t14)))
+        - c2 * (-s2 * ic2_12 - c2 * ic2_22);
+    let t26: f64 = 0.824 * hr2z;
+    let ic1_33: f64 = ir2_33 + t26 + 1.948_661_12 - t26 - 1.948_661_119_999_999_7
+        + 0.368_433_222_500_000_05;
+    let f4at3x: f64 = -t15 - t16;
+    let n4at3z: f64 = ic4_33 + 0.0203 * hr4x;
+    let n4at2x: f64 = ir4_23 + q[2] * f4at3x;
+    let n4at2y: f64 = 0.154 * hr4x - n4at3z;
+    let n4at2z: f64 = q[2] * hr4x - ir4_13;
+    let n4at1z: f64 = -s2 * n4at2x - c2 * n4at2y;
+    let f5at3x: f64 = c4 * hr5z;
+    let f5at3y: f64 = s4 * hr5z;
+    let n5at3x: f64 = t17 - s4 * ic5_33;
+    let n5at3y: f64 = t19 + c4 * ic5_33 + 0.016_126_928_999_999_998 * s5;
+    let n5at3z: f64 = n5at4z + 0.0203 * f5at3y;
+    let n5at2x: f64 = n5at3y + q[2] * f5at3x - 0.122_342_219_999_999_99 * s5;
+    let n5at2y: f64 = 0.154 * f5at3y - n5at3z;
+    let n5at2z: f64 = q[2] * f5at3y - n5at3x;
+    let n5at1z: f64 = -s2 * n5at2x - c2 * n5at2y;
+    let n6at4x: f64 = 0.0003 * s5;
+    let n6at4z: f64 = 0.0003 * c5;
+    let n6at3x: f64 = c4 * n6at4x;
+    let n6at3y: f64 = s4 * n6at4x;
+    let n6at1z: f64 = c2 * n6at4z - s2 * n6at3y;
+    let m11: f64 = ic1_33 + 0.953;
+    let m22: f64 = ic2_33 + 2.193;
+    let m44: f64 = ic4_33 + 0.106;
+    let m55: f64 = ic5_33 + 0.097;
+    let t27: f64 = s2 * qd[0];
+    let w3z: f64 = c2 * qd[0];
     let a2x: f64 = -9.81 * s2;
-    let a2z: f64 = 9.81 * c2;
-    let t47: f64 = t45 * t45;
-    let t48: f64 = t45 * w2z;
-    let t49: f64 = t47 + qd[1] * qd[1];
-    let t50: f64 = t47 + w2z * w2z;
-    let a3z: f64 = a2z - q[2] * t49;
-    let t51: f64 = 2.0 * qd[2];
-    let a3y: f64 = a2x - q[2] * t48 + qd[1] * t51;
-    let a3x: f64 = 0.154 * t50 - q[2] * 2.0 * t46 - t45 * t51 - 0.0203 * t50;
-    let w4x: f64 = -c4 * qd[1] - s4 * t45;
-    let w4z: f64 = s4 * qd[1] - c4 * t45;
-    let t52: f64 = qd[3] + w2z;
-    let dw4x: f64 = qd[3] * w4z - s4 * t46;
-    let dw4z: f64 = -c4 * t46 - qd[3] * w4x;
-    let a4x: f64 = c4 * a3x + s4 * a3y;
-    let a4z: f64 = c4 * a3y - s4 * a3x;
-    let t53: f64 = w4x * w4x;
-    let w5x: f64 = c5 * w4x - s5 * t52;
-    let w5z: f64 = s5 * w4x + c5 * t52;
-    let w5y: f64 = qd[4] + w4z;
-    let dw5x: f64 = c5 * dw4x + s5 * dw4y - qd[4] * w5z;
-    let t54: f64 = c5 * dw4y - s5 * dw4x - qd[4] * w5x;
+    let t28: f64 = qd[1] * w3z;
+    let dw2y: f64 = qd[1] * t27;
+    let t29: f64 = t27 * t27;
+    let u2_12: f64 = t27 * w3z;
+    let t30: f64 = t29 + qd[1] * qd[1];
+    let t31: f64 = t29 + w3z * w3z;
+    let a3z: f64 = 9.81 * c2 - q[2] * t30;
+    let t32: f64 = 2.0 * qd[2];
+    let a3x: f64 = 0.154 * t31 - q[2] * 2.0 * t28 - t27 * t32;
+    let a3y: f64 = a2x - q[2] * u2_12 + qd[1] * t32;
+    let t33: f64 = -0.0203 * t31;
+    let t34: f64 = a3x + t33;
+    let w4x: f64 = -c4 * qd[1] - s4 * t27;
+    let w4y: f64 = s4 * qd[1] - c4 * t27;
+    let a4x: f64 = c4 * t34 + s4 * a3y;
+    let a4y: f64 = c4 * a3y - s4 * t34;
+    let w4z: f64 = qd[3] + w3z;
+    let dw4x: f64 = qd[3] * w4y - s4 * t28;
+    let dw4y: f64 = -c4 * t28 - qd[3] * w4x;
+    let w5x: f64 = c5 * w4x - s5 * w4z;
+    let w5y: f64 = -s5 * w4x - c5 * w4z;
     let a5x: f64 = c5 * a4x - s5 * a3z;
-    let a5z: f64 = s5 * a4x + c5 * a3z;
-    let t55: f64 = w5x * w5x;
-    let w6x: f64 = c6 * w5x + s6 * w5y;
-    let w6y: f64 = c6 * w5y - s6 * w5x;
-    let w6z: f64 = qd[5] + w5z;
-    let dw6x: f64 = c6 * dw5x + s6 * dw4z + qd[5] * w6y;
-    let dw6y: f64 = c6 * dw4z - s6 * dw5x - qd[5] * w6x;
-    let a6x: f64 = c6 * a5x + s6 * a4z;
-    let a6y: f64 = c6 * a4z - s6 * a5x;
-    let t56: f64 = a6x + 1.554 * (dw6y + w6x * w6z);
-    let t57: f64 = a6y + 1.554 * (w6y * w6z - dw6x);
-    let f6x: f64 = 0.51 * t56;
-    let f6y: f64 = 0.51 * t57;
-    let f6z: f64 = 0.51 * (a5z - 1.554 * (w6x * w6x + w6y * w6y));
-    let t58: f64 = 0.013 * w6x;
-    let t59: f64 = 0.013 * w6y;
-    let t60: f64 = 0.0003 * w6z;
-    let n6z: f64 = w6x * t59 - w6y * t58 - 0.0003 * t54;
-    let n6x: f64 = 0.013 * dw6x + w6y * t60 - w6z * t59 - 0.79254 * t57;
-    let n6y: f64 = 0.013 * dw6y + w6z * t58 - w6x * t60 + 0.79254 * t56;
-    let t61: f64 = w5z * w5y;
-    let t62: f64 = a5x + 0.566 * (t54 + w5x * w5y) + 0.003 * (dw4z + w5x * w5z);
-    let t63: f64 = a4z - 0.566 * (t55 + w5z * w5z) + 0.003 * (t61 - dw5x);
-    let t64: f64 = a5z + 0.566 * (dw5x + t61) - 0.003 * (t55 + w5y * w5y);
-    let t65: f64 = 0.003 * w5x;
-    let t66: f64 = 0.0004 * w5y;
-    let f5x: f64 = c6 * f6x - s6 * f6y + 0.63 * t62;
-    let f5y: f64 = s6 * f6x + c6 * f6y + 0.63 * t63;
-    let f5z: f64 = f6z + 0.63 * t64;
-    let n5x: f64 = c6 * n6x - s6 * n6y + 0.003 * dw5x - w5z * t66
-        + 0.356_579_999_999_999_95 * t64 - 0.00189 * t63;
-    let n5y: f64 = s6 * n6x + c6 * n6y + 0.0004 * dw4z + w5z * t65 + 0.00189 * t62;
-    let n5z: f64 = n6z + w5x * t66 - w5y * t65 - 0.356_579_999_999_999_95 * t62;
-    let t67: f64 = -w4z * t52;
-    let t68: f64 = a4x + 0.092 * (-dw4z - w4x * t52) - 0.054 * (dw4y + w4x * w4z);
-    let t69: f64 = -a3z - 0.092 * (t53 + w4z * w4z) - 0.054 * (t67 - dw4x);
-    let t70: f64 = a4z + 0.092 * (dw4x + t67) + 0.054 * (t53 + t52 * t52);
-    let t71: f64 = 0.002 * w4x;
-    let t72: f64 = 0.001 * t52;
-    let t73: f64 = 0.001 * w4z;
-    let f4x: f64 = c5 * f5x + s5 * f5z + 1.08 * t68;
-    let f4y: f64 = s5 * f5x - c5 * f5z + 1.08 * t69;
-    let f4z: f64 = f5y + 1.08 * t70;
-    let n4x: f64 = c5 * n5x + s5 * n5z + 0.002 * dw4x + w4z * t72 - t52 * t73
-        + 0.09936 * t70 + 0.058_320_000_000_000_004 * t69;
-    let n4y: f64 = s5 * n5x - c5 * n5z + 0.001 * dw4y + w4z * t71 - w4x * t73
-        - 0.058_320_000_000_000_004 * t68;
-    let n4z: f64 = n5y + 0.001 * dw4z + t52 * t71 - w4x * t72 - 0.09936 * t68;
-    let t74: f64 = a3x + 12.894 * t46;
-    let t75: f64 = a3y + 6.447 * t48;
-    let t76: f64 = 2.51 * qd[1];
-    let t77: f64 = 2.51 * t45;
-    let t78: f64 = 0.006 * w2z;
-    let f3x: f64 = c4 * f4x - s4 * f4z + 4.25 * t74;
-    let f3y: f64 = s4 * f4x + c4 * f4z + 4.25 * t75;
-    let f3z: f64 = 4.25 * (a3z + 6.447 * t49) - f4y;
-    let n3x: f64 = c4 * n4x - s4 * n4z + w2z * t77 - t45 * t78 + 27.39975 * t75;
-    let n3y: f64 = s4 * n4x + c4 * n4z + qd[1] * t78 - w2z * t76 - 2.51 * t46
-        - 27.39975 * t74;
-    let n3z: f64 = qd[1] * t77 - t45 * t76 - 0.006 * dw4y - n4y;
-    let t79: f64 = 0.108 * t45;
-    let t80: f64 = 0.018 * qd[1];
-    let t81: f64 = 0.1 * w2z;
-    let f2x: f64 = f3y - 49.1481 * s2;
-    let f2z: f64 = f3z + 49.1481 * c2;
-    let n2x: f64 = n3y - 0.0203 * f3z + q[2] * f3x + qd[1] * t81 - w2z * t80
-        - 0.108 * t46 - 51.802_097_4 * c2;
-    let n2y: f64 = t45 * t81 - w2z * t79 - (n3x - q[2] * f3y);
-    let n2z: f64 = n3z + 0.0203 * f3y + qd[1] * t79 - t45 * t80 - 0.1 * dw4y
-        - 51.802_097_4 * s2;
-    let n1y: f64 = s2 * (n2x + 0.154 * f2z) + c2 * (0.154 * f2x - n2z);
+    let a5y: f64 = -s5 * a4x - c5 * a3z;
+    let w5z: f64 = qd[4] + w4y;
+    let dw5x: f64 = c5 * dw4x + s5 * dw2y + qd[4] * w5y;
+    let dw5y: f64 = c5 * dw2y - s5 * dw4x - qd[4] * w5x;
+    let w6x: f64 = c6 * w5x + s6 * w5z;
+    let w6y: f64 = c6 * w5z - s6 * w5x;
+    let a6x: f64 = c6 * a5x + s6 * a4y;
+    let a6y: f64 = c6 * a4y - s6 * a5x;
+    let w6z: f64 = qd[5] - w5y;
+    let dw6x: f64 = c6 * dw5x + s6 * dw4y + qd[5] * w6y;
+    let dw6y: f64 = c6 * dw4y - s6 * dw5x - qd[5] * w6x;
+    let u6_13: f64 = dw6y + w6x * w6z;
+    let u6_23: f64 = w6y * w6z - dw6x;
+    let ac6x: f64 = a6x + 1.554 * u6_13;
+    let ac6y: f64 = a6y + 1.554 * u6_23;
+    let ac6z: f64 = -a5y - 1.554 * (w6x * w6x + w6y * w6y);
+    let f6x: f64 = 0.51 * ac6x;
+    let f6y: f64 = 0.51 * ac6y;
+    let f6z: f64 = 0.51 * ac6z;
+    let idw6x: f64 = 0.013 * dw6x;
+    let idw6y: f64 = 0.013 * dw6y;
+    let idw6z: f64 = -0.0003 * dw5y;
+    let iw6x: f64 = 0.013 * w6x;
+    let iw6y: f64 = 0.013 * w6y;
+    let iw6z: f64 = 0.0003 * w6z;
+    let n6z: f64 = w6x * iw6y - w6y * iw6x + idw6z;
+    let n6x: f64 = idw6x + w6y * iw6z - w6z * iw6y - 0.79254 * ac6y;
+    let n6y: f64 = idw6y + w6z * iw6x - w6x * iw6z + 0.79254 * ac6x;
+    let t35: f64 = w5x * w5x;
+    let u5_12: f64 = w5x * w5y - dw4y;
+    let u5_13: f64 = dw5y + w5x * w5z;
+    let t36: f64 = w5y * w5z;
+    let u5_23: f64 = t36 - dw5x;
+    let u5_32: f64 = dw5x + t36;
+    let ac5x: f64 = a5x - 0.003 * u5_12 + 0.566 * u5_13;
+    let ac5y: f64 = a5y + 0.003 * (t35 + w5z * w5z) + 0.566 * u5_23;
+    let ac5z: f64 = a4y - 0.003 * u5_32 - 0.566 * (t35 + w5y * w5y);
+    let idw5x: f64 = 0.003 * dw5x;
+    let idw5z: f64 = 0.0004 * dw4y;
+    let iw5x: f64 = 0.003 * w5x;
+    let iw5z: f64 = 0.0004 * w5z;
+    let f5x: f64 = c6 * f6x - s6 * f6y + 0.63 * ac5x;
+    let f5y: f64 = 0.63 * ac5y - f6z;
+    let f5z: f64 = s6 * f6x + c6 * f6y + 0.63 * ac5z;
+    let n5x: f64 = c6 * n6x - s6 * n6y + idw5x + w5y * iw5z - 0.00189 * ac5z
+        - 0.356_579_999_999_999_95 * ac5y;
+    let n5y: f64 = w5z * iw5x - w5x * iw5z + 0.356_579_999_999_999_95 * ac5x - n6z;
+    let n5z: f64 = s6 * n6x + c6 * n6y + idw5z - w5y * iw5x + 0.00189 * ac5x;
+    let t37: f64 = w4x * w4x;
+    let u4_12: f64 = dw2y + w4x * w4y;
+    let u4_13: f64 = dw4y + w4x * w4z;
+    let t38: f64 = w4y * w4z;
+    let u4_23: f64 = t38 - dw4x;
+    let u4_32: f64 = dw4x + t38;
+    let ac4x: f64 = a4x - 0.054 * u4_12 - 0.092 * u4_13;
+    let ac4y: f64 = a4y + 0.054 * (t37 + w4z * w4z) - 0.092 * u4_23;
+    let ac4z: f64 = a3z - 0.054 * u4_32 + 0.092 * (t37 + w4y * w4y);
+    let idw4x: f64 = 0.002 * dw4x;
+    let idw4y: f64 = 0.001 * dw4y;
+    let idw4z: f64 = -0.001 * dw2y;
+    let iw4x: f64 = 0.002 * w4x;
+    let iw4y: f64 = 0.001 * w4y;
+    let iw4z: f64 = 0.001 * w4z;
+    let f4x: f64 = c5 * f5x - s5 * f5y + 1.08 * ac4x;
+    let f4y: f64 = f5z + 1.08 * ac4y;
+    let f4z: f64 = 1.08 * ac4z - (s5 * f5x + c5 * f5y);
+    let n4x: f64 = c5 * n5x - s5 * n5y + idw4x + w4y * iw4z - w4z * iw4y + 0.09936 * ac4y
+        - 0.058_320_000_000_000_004 * ac4z;
+    let n4y: f64 = n5z + idw4y + w4z * iw4x - w4x * iw4z - 0.09936 * ac4x;
+    let n4z: f64 = w4x * iw4y - w4y * iw4x + idw4z + 0.058_320_000_000_000_004 * ac4x
+        - (s5 * n5x + c5 * n5y);
+    let t39: f64 = s4 * f4x + c4 * f4y;
+    let ac3x: f64 = a3x + t33 + 12.894 * t28;
+    let ac3y: f64 = a3y + 6.447 * u2_12;
+    let ac3z: f64 = a3z + 6.447 * t30;
+    let idw3y: f64 = -2.51 * t28;
+    let idw3z: f64 = -0.006 * dw2y;
+    let t40: f64 = 2.51 * qd[1];
+    let t41: f64 = 2.51 * t27;
+    let iw3z: f64 = 0.006 * w3z;
+    let f3x: f64 = c4 * f4x - s4 * f4y + 4.25 * ac3x;
+    let f3y: f64 = t39 + 4.25 * ac3y;
+    let f3z: f64 = f4z + 4.25 * ac3z;
+    let n3x: f64 = c4 * n4x - s4 * n4y + w3z * t41 - t27 * iw3z + 27.39975 * ac3y;
+    let n3y: f64 = s4 * n4x + c4 * n4y - 0.0203 * f4z + qd[1] * iw3z - w3z * t40 + idw3y
+        - 27.39975 * ac3x - 0.086_274_999_999_999_99 * ac3z;
+    let n3z: f64 = n4z + 0.0203 * t39 + qd[1] * t41 - t27 * t40 + idw3z
+        + 0.086_274_999_999_999_99 * ac3y;
+    let idw2x: f64 = -0.108 * t28;
+    let idw2y: f64 = 0.1 * dw2y;
+    let t42: f64 = 0.108 * t27;
+    let t43: f64 = 0.1 * w3z;
+    let iw2z: f64 = 0.018 * qd[1];
+    let n2x: f64 = n3y + q[2] * f3x + 0.154 * f3z + qd[1] * t43 - w3z * iw2z + idw2x
+        - 44.233_290_000_000_004 * c2;
+    let n2y: f64 = 0.154 * f3y - n3z + idw2y + t27 * iw2z - qd[1] * t42
+        + 44.233_290_000_000_004 * s2;
+    let n2z: f64 = t27 * t43 - w3z * t42 - (n3x - q[2] * f3y);
     let inv_d1: f64 = 1.0 / m11;
-    let l21: f64 = m12 * inv_d1;
-    let t82: f64 = s2 * (0.99638 - t37) * inv_d1;
-    let l41: f64 = m14 * inv_d1;
-    let l51: f64 = m15 * inv_d1;
-    let l61: f64 = m16 * inv_d1;
+    let l21: f64 = n2at1z * inv_d1;
+    let t44: f64 = s2 * n3at2x * inv_d1;
+    let l41: f64 = n4at1z * inv_d1;
+    let l51: f64 = n5at1z * inv_d1;
+    let l61: f64 = n6at1z * inv_d1;
     let d2: f64 = m22 - m11 * l21 * l21;
     let inv_d2: f64 = 1.0 / d2;
-    let l32: f64 = inv_d2 * (m23 + m11 * l21 * t82);
-    let l42: f64 = inv_d2 * (m24 - m11 * l21 * l41);
-    let l52: f64 = inv_d2 * (m25 - m11 * l21 * l51);
-    let l62: f64 = inv_d2 * (m26 - m11 * l21 * l61);
-    let d3: f64 = 7.252_000_000_000_001 - m11 * t82 * t82 - d2 * l32 * l32;
+    let l32: f64 = inv_d2 * (m11 * l21 * t44 - hr4y);
+    let l42: f64 = inv_d2 * (n4at2z - m11 * l21 * l41);
+    let l52: f64 = inv_d2 * (n5at2z - m11 * l21 * l51);
+    let l62: f64 = inv_d2 * (-n6at3x - m11 * l21 * l61);
+    let d3: f64 = 7.252_000_000_000_001 - m11 * t44 * t44 - d2 * l32 * l32;
     let inv_d3: f64 = 1.0 / d3;
-    let l43: f64 = inv_d3 * (m11 * t82 * l41 - d2 * l32 * l42);
-    let l53: f64 = inv_d3 * (m35 + m11 * t82 * l51 - d2 * l32 * l52);
-    let l63: f64 = inv_d3 * (m11 * t82 * l61 - d2 * l32 * l62);
+    let l43: f64 = inv_d3 * (m11 * t44 * l41 - d2 * l32 * l42);
+    let l53: f64 = inv_d3 * (m11 * t44 * l51 - hr5x - d2 * l32 * l52);
+    let l63: f64 = inv_d3 * (m11 * t44 * l61 - d2 * l32 * l62);
     let d4: f64 = m44 - m11 * l41 * l41 - d2 * l42 * l42 - d3 * l43 * l43;
     let inv_d4: f64 = 1.0 / d4;
-    let l54: f64 = inv_d4 * (m45 - m11 * l41 * l51 - d2 * l42 * l52 - d3 * l43 * l53);
-    let l64: f64 = inv_d4 * (m46 - m11 * l41 * l61 - d2 * l42 * l62 - d3 * l43 * l63);
+    let l54: f64 = inv_d4 * (n5at4z - m11 * l41 * l51 - d2 * l42 * l52 - d3 * l43 * l53);
+    let l64: f64 = inv_d4 * (n6at4z - m11 * l41 * l61 - d2 * l42 * l62 - d3 * l43 * l63);
     let d5: f64 = m55 - m11 * l51 * l51 - d2 * l52 * l52 - d3 * l53 * l53
         - d4 * l54 * l54;
     let inv_d5: f64 = 1.0 / d5;
@@ -1469,18 +1719,18 @@ pub fn forward_dynamics(
     let d6: f64 = 0.020_300_000_000_000_002 - m11 * l61 * l61 - d2 * l62 * l62
         - d3 * l63 * l63 - d4 * l64 * l64 - d5 * l65 * l65;
     let inv_d6: f64 = 1.0 / d6;
-    let z1: f64 = tau[0] + n1y;
-    let z2: f64 = tau[1] - n2y - l21 * z1;
-    let z3: f64 = tau[2] - f3z + t82 * z1 - l32 * z2;
-    let z4: f64 = tau[3] + n4y - l41 * z1 - l42 * z2 - l43 * z3;
-    let z5: f64 = tau[4] - n5y - l51 * z1 - l52 * z2 - l53 * z3 - l54 * z4;
+    let z1: f64 = s2 * n2x + c2 * n2y + tau[0];
+    let z2: f64 = tau[1] - n2z - l21 * z1;
+    let z3: f64 = tau[2] - f3z + t44 * z1 - l32 * z2;
+    let z4: f64 = tau[3] - n4z - l41 * z1 - l42 * z2 - l43 * z3;
+    let z5: f64 = tau[4] - n5z - l51 * z1 - l52 * z2 - l53 * z3 - l54 * z4;
     let z6: f64 = tau[5] - n6z - l61 * z1 - l62 * z2 - l63 * z3 - l64 * z4 - l65 * z5;
     let qdd6: f64 = inv_d6 * z6;
     let qdd5: f64 = inv_d5 * z5 - l65 * qdd6;
     let qdd4: f64 = inv_d4 * z4 - l54 * qdd5 - l64 * qdd6;
     let qdd3: f64 = inv_d3 * z3 - l43 * qdd4 - l53 * qdd5 - l63 * qdd6;
     let qdd2: f64 = inv_d2 * z2 - l32 * qdd3 - l42 * qdd4 - l52 * qdd5 - l62 * qdd6;
-    let qdd1: f64 = inv_d1 * z1 - l21 * qdd2 + t82 * qdd3 - l41 * qdd4 - l51 * qdd5
+    let qdd1: f64 = inv_d1 * z1 - l21 * qdd2 + t44 * qdd3 - l41 * qdd4 - l51 * qdd5
         - l61 * qdd6;
     [qdd1, qdd2, qdd3, qdd4, qdd5, qdd6]
 }
@@ -1507,228 +1757,264 @@ fn forward_dynamics_lanes(
     ]);
     let t1: Lanes = Lanes::splat(1.244_607_160_000_000_2) * c6;
     let t2: Lanes = Lanes::splat(1.244_607_160_000_000_2) * s6;
-    let t3: Lanes = c6 * t1 + s6 * t2;
-    let t4: Lanes = s6 * t1;
-    let t5: Lanes = c6 * t2;
-    let t6: Lanes = t4 - t5;
-    let t7: Lanes = t5 - t4;
-    let t8: Lanes = t3 + Lanes::splat(0.204_829_949_999_999_93);
-    let t9: Lanes = t3 + Lanes::splat(0.000_405_669_999_999_988_2);
-    let m35: Lanes = -Lanes::splat(0.79443) * s5;
-    let t10: Lanes = Lanes::splat(0.79443) * c5;
-    let t11: Lanes = c5 * t8;
-    let t12: Lanes = Lanes::splat(0.202_124_279_999_999_93) * s5;
-    let t13: Lanes = -Lanes::splat(0.001_069_74) * s5;
-    let t14: Lanes = c5 * t6 + t13;
-    let t15: Lanes = s5 * t8;
-    let t16: Lanes = Lanes::splat(0.202_124_279_999_999_93) * c5;
-    let t17: Lanes = -Lanes::splat(0.001_069_74) * c5;
-    let m45: Lanes = t17 - s5 * t6;
-    let t18: Lanes = c5 * t12 - s5 * t11;
-    let t19: Lanes = t13 + c5 * t7;
-    let t20: Lanes = s5 * t16 - c5 * t15;
-    let t21: Lanes = t10 - Lanes::splat(0.09936);
-    let t22: Lanes = c5 * t11 + s5 * t12 + Lanes::splat(0.014_290_4);
-    let t23: Lanes = t9 + Lanes::splat(0.010_141_12);
-    let t24: Lanes = t17 - s5 * t7 - Lanes::splat(0.005_365_440_000_000_001);
-    let t25: Lanes = m45 - Lanes::splat(0.005_365_440_000_000_001);
-    let t26: Lanes = s5 * t15 + c5 * t16 + Lanes::splat(0.004_149_28);
-    let t27: Lanes = -c4 * m35 - Lanes::splat(0.298_259_999_999_999_97) * s4;
-    let t28: Lanes = -s4 * m35;
-    let t29: Lanes = Lanes::splat(0.298_259_999_999_999_97) * c4;
-    let m23: Lanes = -(t28 + t29);
-    let t30: Lanes = c4 * t14;
-    let t31: Lanes = s4 * t22 + c4 * t19;
-    let t32: Lanes = s4 * t14;
-    let t33: Lanes = t32 + c4 * t23;
-    let t34: Lanes = s4 * t18 + c4 * t24;
-    let t35: Lanes = Lanes::splat(0.0406) * t27;
-    let t36: Lanes = t35 + Lanes::splat(0.000_914_839_799_999_999_9);
-    let t37: Lanes = t27 + Lanes::splat(0.045_066)
+    let ir6_11: Lanes = c6 * t1 + s6 * t2;
+    let t3: Lanes = s6 * t1;
+    let t4: Lanes = c6 * t2;
+    let ir6_13: Lanes = t3 - t4;
+    let t5: Lanes = t4 - t3;
+    let ic5_11: Lanes = ir6_11 + Lanes::splat(0.204_829_949_999_999_93);
+    let ic5_33: Lanes = ir6_11 + Lanes::splat(0.000_405_669_999_999_988_2);
+    let hr5x: Lanes = Lanes::splat(0.79443) * s5;
+    let hr5z: Lanes = Lanes::splat(0.79443) * c5;
+    let t6: Lanes = c5 * ic5_11;
+    let t7: Lanes = Lanes::splat(0.202_124_279_999_999_93) * s5;
+    let t8: Lanes = -Lanes::splat(0.001_069_74) * s5;
+    let ir5_12: Lanes = c5 * ir6_13 + t8;
+    let t9: Lanes = s5 * ic5_11;
+    let t10: Lanes = Lanes::splat(0.202_124_279_999_999_93) * c5;
+    let t11: Lanes = -Lanes::splat(0.001_069_74) * c5;
+    let n5at4z: Lanes = t11 - s5 * ir6_13;
+    let ir5_11: Lanes = c5 * t6 + s5 * t7;
+    let ir5_13: Lanes = c5 * t7 - s5 * t6;
+    let t12: Lanes = t8 + c5 * t5;
+    let ir5_23: Lanes = t11 - s5 * t5;
+    let t13: Lanes = s5 * t10 - c5 * t9;
+    let ir5_33: Lanes = s5 * t9 + c5 * t10;
+    let hc4z: Lanes = hr5z - Lanes::splat(0.09936);
+    let ic4_11: Lanes = ir5_11 + Lanes::splat(0.014_290_4);
+    let ic4_22: Lanes = ic5_33 + Lanes::splat(0.010_141_12);
+    let ic4_23: Lanes = ir5_23 - Lanes::splat(0.005_365_440_000_000_001);
+    let t14: Lanes = n5at4z - Lanes::splat(0.005_365_440_000_000_001);
+    let ic4_33: Lanes = ir5_33 + Lanes::splat(0.004_149_28);
+    let hr4x: Lanes = c4 * hr5x - Lanes::splat(0.298_259_999_999_999_97) * s4;
+    let t15: Lanes = s4 * hr5x;
+    let t16: Lanes = Lanes::splat(0.298_259_999_999_999_97) * c4;
+    let hr4y: Lanes = t15 + t16;
+    let t17: Lanes = c4 * ir5_12;
+    let ir4_13: Lanes = c4 * ir5_13 - s4 * ic4_23;
+    let t18: Lanes = s4 * ic4_11 + c4 * t12;
+    let t19: Lanes = s4 * ir5_12;
+    let t20: Lanes = t19 + c4 * ic4_22;
+    let ir4_23: Lanes = s4 * ir5_13 + c4 * ic4_23;
+    let ir4_11: Lanes = c4 * (c4 * ic4_11 - s4 * t12) - s4 * (t17 - s4 * ic4_22);
+    let ir4_22: Lanes = s4 * t18 + c4 * t20;
+    let t21: Lanes = Lanes::splat(0.0406) * hr4x;
+    let t22: Lanes = t21 + Lanes::splat(0.000_914_839_799_999_999_9);
+    let ir3_13: Lanes = -(c4 * t18 - s4 * t20 - Lanes::splat(0.0203) * hr4y);
+    let hc3x: Lanes = hr4x + Lanes::splat(0.045_066)
         + Lanes::splat(0.086_274_999_999_999_99);
-    let t38: Lanes = t21 - Lanes::splat(27.39975);
-    let t39: Lanes = q[2] * t38;
-    let t40: Lanes = Lanes::splat(6.470_000_000_000_001)
+    let hc3z: Lanes = hc4z - Lanes::splat(27.39975);
+    let ic3_11: Lanes = ir4_11 + t22 - t21 - Lanes::splat(0.000_914_839_8)
+        + Lanes::splat(179.156_188_249_999_99);
+    let ic3_22: Lanes = ir4_22 + t22 + Lanes::splat(179.157_939_632_5);
+    let ir3_23: Lanes = c4 * t13 - s4 * t14 - Lanes::splat(0.0203) * hc4z
+        + Lanes::splat(0.556_214_924_999_999_9);
+    let ic3_33: Lanes = ic4_33 + t22 + Lanes::splat(0.007_751_382_499_989_518);
+    let hc2y: Lanes = -hc3z - Lanes::splat(6.470_000_000_000_001) * q[2];
+    let n3at2x: Lanes = Lanes::splat(0.99638) - hc3x;
+    let t23: Lanes = q[2] * hc3z;
+    let t24: Lanes = Lanes::splat(6.470_000_000_000_001)
         * (q[2] * q[2] + Lanes::splat(0.023_716))
-        + Lanes::splat(2.0) * (t39 - Lanes::splat(0.154) * t37);
-    let t41: Lanes = -q[2] * m23;
-    let m12: Lanes = -s2
-        * (Lanes::splat(0.154) * m23
-            - (c4 * t31 - s4 * t33 + Lanes::splat(0.0203) * m23))
-        - c2
-            * (c4 * t20 - s4 * t25 - Lanes::splat(0.0203) * t21
-                + Lanes::splat(0.556_214_924_999_999_9) + Lanes::splat(0.99638) * q[2]
-                + Lanes::splat(0.154) * t38 - q[2] * t37);
-    let t42: Lanes = Lanes::splat(0.824)
-        * (s2 * m23 - c2 * (-t38 - Lanes::splat(6.470_000_000_000_001) * q[2]));
-    let m24: Lanes = q[2] * t27 - (c4 * t18 - s4 * t24);
-    let m14: Lanes = -s2 * (t34 + q[2] * (-t28 - t29))
-        - c2 * (Lanes::splat(0.154) * t27 - (t26 + Lanes::splat(0.0203) * t27));
-    let t43: Lanes = s4 * t10;
-    let m25: Lanes = q[2] * t43 - (t30 - s4 * t9);
-    let m15: Lanes = -s2
-        * (t32 + c4 * t9 + Lanes::splat(0.016_126_928_999_999_998) * s5 + q[2] * c4 * t10
-            - Lanes::splat(0.122_342_219_999_999_99) * s5)
-        - c2 * (Lanes::splat(0.154) * t43 - (m45 + Lanes::splat(0.0203) * t43));
-    let t44: Lanes = Lanes::splat(0.0003) * s5;
-    let m46: Lanes = Lanes::splat(0.0003) * c5;
-    let m26: Lanes = -c4 * t44;
-    let m16: Lanes = c2 * m46 - s2 * s4 * t44;
-    let m11: Lanes = -s2
-        * (-s2
-            * (s4 * t31 + c4 * t33 + t36 + Lanes::splat(179.157_939_632_5) + t40
-                + Lanes::splat(4.1661)) - c2 * (t41 - (s4 * t20 + c4 * t25)))
-        - c2
-            * (-s2 * (t41 - t34)
-                - c2
-                    * (t26 + t36 + Lanes::splat(0.007_751_382_499_989_518) + t40
-                        - Lanes::splat(6.470_000_000_000_001) * q[2] * q[2]
-                        - Lanes::splat(2.0) * t39 + Lanes::splat(4.1581))) + t42
-        + Lanes::splat(1.948_661_12) - t42 - Lanes::splat(1.948_661_119_999_999_7)
-        + Lanes::splat(0.368_433_222_500_000_05) + Lanes::splat(0.953);
-    let m22: Lanes = c4 * (c4 * t22 - s4 * t19) - s4 * (t30 - s4 * t23) + t36 - t35
-        - Lanes::splat(0.000_914_839_8) + Lanes::splat(179.156_188_249_999_99) + t40
-        + Lanes::splat(0.308) * t37 - Lanes::splat(0.153_442_52) + Lanes::splat(0.018)
-        + Lanes::splat(2.193);
-    let m44: Lanes = t26 + Lanes::splat(0.106);
-    let m55: Lanes = t9 + Lanes::splat(0.097);
-    let t45: Lanes = s2 * qd[0];
-    let w2z: Lanes = c2 * qd[0];
-    let t46: Lanes = qd[1] * w2z;
-    let dw4y: Lanes = qd[1] * t45;
+        + Lanes::splat(2.0) * (t23 - Lanes::splat(0.154) * hc3x);
+    let t25: Lanes = q[2] * hr4y;
+    let ic2_12: Lanes = t25 - ir4_23;
+    let ic2_13: Lanes = ir3_13 - Lanes::splat(0.154) * hr4y;
+    let ic2_23: Lanes = ir3_23 + Lanes::splat(0.99638) * q[2]
+        + Lanes::splat(0.154) * hc3z - q[2] * hc3x;
+    let ic2_11: Lanes = ic3_22 + t24 + Lanes::splat(4.1661);
+    let ic2_22: Lanes = ic3_33 + t24 - Lanes::splat(6.470_000_000_000_001) * q[2] * q[2]
+        - Lanes::splat(2.0) * t23 + Lanes::splat(4.1581);
+    let ic2_33: Lanes = ic3_11 + t24 + Lanes::splat(0.308) * hc3x
+        - Lanes::splat(0.153_442_52) + Lanes::splat(0.018);
+    let hr2z: Lanes = -s2 * hr4y - c2 * hc2y;
+    let n2at1z: Lanes = -s2 * ic2_13 - c2 * ic2_23;
+    let ir2_33: Lanes = -s2 * (-s2 * ic2_11 - c2 * (t25 - (s4 * t13 + c4 * t14)))
+        - c2 * (-s2 * ic2_12 - c2 * ic2_22);
+    let t26: Lanes = Lanes::splat(0.824) * hr2z;
+    let ic1_33: Lanes = ir2_33 + t26 + Lanes::splat(1.948_661_12) - t26
+        - Lanes::splat(1.948_661_119_999_999_7) + Lanes::splat(0.368_433_222_500_000_05);
+    let f4at3x: Lanes = -t15 - t16;
+    let n4at3z: Lanes = ic4_33 + Lanes::splat(0.0203) * hr4x;
+    let n4at2x: Lanes = ir4_23 + q[2] * f4at3x;
+    let n4at2y: Lanes = Lanes::splat(0.154) * hr4x - n4at3z;
+    let n4at2z: Lanes = q[2] * hr4x - ir4_13;
+    let n4at1z: Lanes = -s2 * n4at2x - c2 * n4at2y;
+    let f5at3x: Lanes = c4 * hr5z;
+    let f5at3y: Lanes = s4 * hr5z;
+    let n5at3x: Lanes = t17 - s4 * ic5_33;
+    let n5at3y: Lanes = t19 + c4 * ic5_33 + Lanes::splat(0.016_126_928_999_999_998) * s5;
+    let n5at3z: Lanes = n5at4z + Lanes::splat(0.0203) * f5at3y;
+    let n5at2x: Lanes = n5at3y + q[2] * f5at3x
+        - Lanes::splat(0.122_342_219_999_999_99) * s5;
+    let n5at2y: Lanes = Lanes::splat(0.154) * f5at3y - n5at3z;
+    let n5at2z: Lanes = q[2] * f5at3y - n5at3x;
+    let n5at1z: Lanes = -s2 * n5at2x - c2 * n5at2y;
+    let n6at4x: Lanes = Lanes::splat(0.0003) * s5;
+    let n6at4z: Lanes = Lanes::splat(0.0003) * c5;
+    let n6at3x: Lanes = c4 * n6at4x;
+    let n6at3y: Lanes = s4 * n6at4x;
+    let n6at1z: Lanes = c2 * n6at4z - s2 * n6at3y;
+    let m11: Lanes = ic1_33 + Lanes::splat(0.953);
+    let m22: Lanes = ic2_33 + Lanes::splat(2.193);
+    let m44: Lanes = ic4_33 + Lanes::splat(0.106);
+    let m55: Lanes = ic5_33 + Lanes::splat(0.097);
+    let t27: Lanes = s2 * qd[0];
+    let w3z: Lanes = c2 * qd[0];
     let a2x: Lanes = -Lanes::splat(9.81) * s2;
-    let a2z: Lanes = Lanes::splat(9.81) * c2;
-    let t47: Lanes = t45 * t45;
-    let t48: Lanes = t45 * w2z;
-    let t49: Lanes = t47 + qd[1] * qd[1];
-    let t50: Lanes = t47 + w2z * w2z;
-    let a3z: Lanes = a2z - q[2] * t49;
-    let t51: Lanes = Lanes::splat(2.0) * qd[2];
-    let a3y: Lanes = a2x - q[2] * t48 + qd[1] * t51;
-    let a3x: Lanes = Lanes::splat(0.154) * t50 - q[2] * Lanes::splat(2.0) * t46
-        - t45 * t51 - Lanes::splat(0.0203) * t50;
-    let w4x: Lanes = -c4 * qd[1] - s4 * t45;
-    let w4z: Lanes = s4 * qd[1] - c4 * t45;
-    let t52: Lanes = qd[3] + w2z;
-    let dw4x: Lanes = qd[3] * w4z - s4 * t46;
-    let dw4z: Lanes = -c4 * t46 - qd[3] * w4x;
-    let a4x: Lanes = c4 * a3x + s4 * a3y;
-    let a4z: Lanes = c4 * a3y - s4 * a3x;
-    let t53: Lanes = w4x * w4x;
-    let w5x: Lanes = c5 * w4x - s5 * t52;
-    let w5z: Lanes = s5 * w4x + c5 * t52;
-    let w5y: Lanes = qd[4] + w4z;
-    let dw5x: Lanes = c5 * dw4x + s5 * dw4y - qd[4] * w5z;
-    let t54: Lanes = c5 * dw4y - s5 * dw4x - qd[4] * w5x;
+    let t28: Lanes = qd[1] * w3z;
+    let dw2y: Lanes = qd[1] * t27;
+    let t29: Lanes = t27 * t27;
+    let u2_12: Lanes = t27 * w3z;
+    let t30: Lanes = t29 + qd[1] * qd[1];
+    let t31: Lanes = t29 + w3z * w3z;
+    let a3z: Lanes = Lanes::splat(9.81) * c2 - q[2] * t30;
+    let t32: Lanes = Lanes::splat(2.0) * qd[2];
+    let a3x: Lanes = Lanes::splat(0.154) * t31 - q[2] * Lanes::splat(2.0) * t28
+        - t27 * t32;
+    let a3y: Lanes = a2x - q[2] * u2_12 + qd[1] * t32;
+    let t33: Lanes = -Lanes::splat(0.0203) * t31;
+    let t34: Lanes = a3x + t33;
+    let w4x: Lanes = -c4 * qd[1] - s4 * t27;
+    let w4y: Lanes = s4 * qd[1] - c4 * t27;
+    let a4x: Lanes = c4 * t34 + s4 * a3y;
+    let a4y: Lanes = c4 * a3y - s4 * t34;
+    let w4z: Lanes = qd[3] + w3z;
+    let dw4x: Lanes = qd[3] * w4y - s4 * t28;
+    let dw4y: Lanes = -c4 * t28 - qd[3] * w4x;
+    let w5x: Lanes = c5 * w4x - s5 * w4z;
+    let w5y: Lanes = -s5 * w4x - c5 * w4z;
     let a5x: Lanes = c5 * a4x - s5 * a3z;
-    let a5z: Lanes = s5 * a4x + c5 * a3z;
-    let t55: Lanes = w5x * w5x;
-    let w6x: Lanes = c6 * w5x + s6 * w5y;
-    let w6y: Lanes = c6 * w5y - s6 * w5x;
-    let w6z: Lanes = qd[5] + w5z;
-    let dw6x: Lanes = c6 * dw5x + s6 * dw4z + qd[5] * w6y;
-    let dw6y: Lanes = c6 * dw4z - s6 * dw5x - qd[5] * w6x;
-    let a6x: Lanes = c6 * a5x + s6 * a4z;
-    let a6y: Lanes = c6 * a4z - s6 * a5x;
-    let t56: Lanes = a6x + Lanes::splat(1.554) * (dw6y + w6x * w6z);
-    let t57: Lanes = a6y + Lanes::splat(1.554) * (w6y * w6z - dw6x);
-    let f6x: Lanes = Lanes::splat(0.51) * t56;
-    let f6y: Lanes = Lanes::splat(0.51) * t57;
-    let f6z: Lanes = Lanes::splat(0.51)
-        * (a5z - Lanes::splat(1.554) * (w6x * w6x + w6y * w6y));
-    let t58: Lanes = Lanes::splat(0.013) * w6x;
-    let t59: Lanes = Lanes::splat(0.013) * w6y;
-    let t60: Lanes = Lanes::splat(0.0003) * w6z;
-    let n6z: Lanes = w6x * t59 - w6y * t58 - Lanes::splat(0.0003) * t54;
-    let n6x: Lanes = Lanes::splat(0.013) * dw6x + w6y * t60 - w6z * t59
-        - Lanes::splat(0.79254) * t57;
-    let n6y: Lanes = Lanes::splat(0.013) * dw6y + w6z * t58 - w6x * t60
-        + Lanes::splat(0.79254) * t56;
-    let t61: Lanes = w5z * w5y;
-    let t62: Lanes = a5x + Lanes::splat(0.566) * (t54 + w5x * w5y)
-        + Lanes::splat(0.003) * (dw4z + w5x * w5z);
-    let t63: Lanes = a4z - Lanes::splat(0.566) * (t55 + w5z * w5z)
-        + Lanes::splat(0.003) * (t61 - dw5x);
-    let t64: Lanes = a5z + Lanes::splat(0.566) * (dw5x + t61)
-        - Lanes::splat(0.003) * (t55 + w5y * w5y);
-    let t65: Lanes = Lanes::splat(0.003) * w5x;
-    let t66: Lanes = Lanes::splat(0.0004) * w5y;
-    let f5x: Lanes = c6 * f6x - s6 * f6y + Lanes::splat(0.63) * t62;
-    let f5y: Lanes = s6 * f6x + c6 * f6y + Lanes::splat(0.63) * t63;
-    let f5z: Lanes = f6z + Lanes::splat(0.63) * t64;
-    let n5x: Lanes = c6 * n6x - s6 * n6y + Lanes::splat(0.003) * dw5x - w5z * t66
-        + Lanes::splat(0.356_579_999_999_999_95) * t64 - Lanes::splat(0.00189) * t63;
-    let n5y: Lanes = s6 * n6x + c6 * n6y + Lanes::splat(0.0004) * dw4z + w5z * t65
-        + Lanes::splat(0.00189) * t62;
-    let n5z: Lanes = n6z + w5x * t66 - w5y * t65
-        - Lanes::splat(0.356_579_999_999_999_95) * t62;
-    let t67: Lanes = -w4z * t52;
-    let t68: Lanes = a4x + Lanes::splat(0.092) * (-dw4z - w4x * t52)
-        - Lanes::splat(0.054) * (dw4y + w4x * w4z);
-    let t69: Lanes = -a3z - Lanes::splat(0.092) * (t53 + w4z * w4z)
-        - Lanes::splat(0.054) * (t67 - dw4x);
-    let t70: Lanes = a4z + Lanes::splat(0.092) * (dw4x + t67)
-        + Lanes::splat(0.054) * (t53 + t52 * t52);
-    let t71: Lanes = Lanes::splat(0.002) * w4x;
-    let t72: Lanes = Lanes::splat(0.001) * t52;
-    let t73: Lanes = Lanes::splat(0.001) * w4z;
-    let f4x: Lanes = c5 * f5x + s5 * f5z + Lanes::splat(1.08) * t68;
-    let f4y: Lanes = s5 * f5x - c5 * f5z + Lanes::splat(1.08) * t69;
-    let f4z: Lanes = f5y + Lanes::splat(1.08) * t70;
-    let n4x: Lanes = c5 * n5x + s5 * n5z + Lanes::splat(0.002) * dw4x + w4z * t72
-        - t52 * t73 + Lanes::splat(0.09936) * t70
-        + Lanes::splat(0.058_320_000_000_000_004) * t69;
-    let n4y: Lanes = s5 * n5x - c5 * n5z + Lanes::splat(0.001) * dw4y + w4z * t71
-        - w4x * t73 - Lanes::splat(0.058_320_000_000_000_004) * t68;
-    let n4z: Lanes = n5y + Lanes::splat(0.001) * dw4z + t52 * t71 - w4x * t72
-        - Lanes::splat(0.09936) * t68;
-    let t74: Lanes = a3x + Lanes::splat(12.894) * t46;
-    let t75: Lanes = a3y + Lanes::splat(6.447) * t48;
-    let t76: Lanes = Lanes::splat(2.51) * qd[1];
-    let t77: Lanes = Lanes::splat(2.51) * t45;
-    let t78: Lanes = Lanes::splat(0.006) * w2z;
-    let f3x: Lanes = c4 * f4x - s4 * f4z + Lanes::splat(4.25) * t74;
-    let f3y: Lanes = s4 * f4x + c4 * f4z + Lanes::splat(4.25) * t75;
-    let f3z: Lanes = Lanes::splat(4.25) * (a3z + Lanes::splat(6.447) * t49) - f4y;
-    let n3x: Lanes = c4 * n4x - s4 * n4z + w2z * t77 - t45 * t78
-        + Lanes::splat(27.39975) * t75;
-    let n3y: Lanes = s4 * n4x + c4 * n4z + qd[1] * t78 - w2z * t76
-        - Lanes::splat(2.51) * t46 - Lanes::splat(27.39975) * t74;
-    let n3z: Lanes = qd[1] * t77 - t45 * t76 - Lanes::splat(0.006) * dw4y - n4y;
-    let t79: Lanes = Lanes::splat(0.108) * t45;
-    let t80: Lanes = Lanes::splat(0.018) * qd[1];
-    let t81: Lanes = Lanes::splat(0.1) * w2z;
-    let f2x: Lanes = f3y - Lanes::splat(49.1481) * s2;
-    let f2z: Lanes = f3z + Lanes::splat(49.1481) * c2;
-    let n2x: Lanes = n3y - Lanes::splat(0.0203) * f3z + q[2] * f3x + qd[1] * t81
-        - w2z * t80 - Lanes::splat(0.108) * t46 - Lanes::splat(51.802_097_4) * c2;
-    let n2y: Lanes = t45 * t81 - w2z * t79 - (n3x - q[2] * f3y);
-    let n2z: Lanes = n3z + Lanes::splat(0.0203) * f3y + qd[1] * t79 - t45 * t80
-        - Lanes::splat(0.1) * dw4y - Lanes::splat(51.802_097_4) * s2;
-    let n1y: Lanes = s2 * (n2x + Lanes::splat(0.154) * f2z)
-        + c2 * (Lanes::splat(0.154) * f2x - n2z);
+    let a5y: Lanes = -s5 * a4x - c5 * a3z;
+    let w5z: Lanes = qd[4] + w4y;
+    let dw5x: Lanes = c5 * dw4x + s5 * dw2y + qd[4] * w5y;
+    let dw5y: Lanes = c5 * dw2y - s5 * dw4x - qd[4] * w5x;
+    let w6x: Lanes = c6 * w5x + s6 * w5z;
+    let w6y: Lanes = c6 * w5z - s6 * w5x;
+    let a6x: Lanes = c6 * a5x + s6 * a4y;
+    let a6y: Lanes = c6 * a4y - s6 * a5x;
+    let w6z: Lanes = qd[5] - w5y;
+    let dw6x: Lanes = c6 * dw5x + s6 * dw4y + qd[5] * w6y;
+    let dw6y: Lanes = c6 * dw4y - s6 * dw5x - qd[5] * w6x;
+    let u6_13: Lanes = dw6y + w6x * w6z;
+    let u6_23: Lanes = w6y * w6z - dw6x;
+    let ac6x: Lanes = a6x + Lanes::splat(1.554) * u6_13;
+    let ac6y: Lanes = a6y + Lanes::splat(1.554) * u6_23;
+    let ac6z: Lanes = -a5y - Lanes::splat(1.554) * (w6x * w6x + w6y * w6y);
+    let f6x: Lanes = Lanes::splat(0.51) * ac6x;
+    let f6y: Lanes = Lanes::splat(0.51) * ac6y;
+    let f6z: Lanes = Lanes::splat(0.51) * ac6z;
+    let idw6x: Lanes = Lanes::splat(0.013) * dw6x;
+    let idw6y: Lanes = Lanes::splat(0.013) * dw6y;
+    let idw6z: Lanes = -Lanes::splat(0.0003) * dw5y;
+    let iw6x: Lanes = Lanes::splat(0.013) * w6x;
+    let iw6y: Lanes = Lanes::splat(0.013) * w6y;
+    let iw6z: Lanes = Lanes::splat(0.0003) * w6z;
+    let n6z: Lanes = w6x * iw6y - w6y * iw6x + idw6z;
+    let n6x: Lanes = idw6x + w6y * iw6z - w6z * iw6y - Lanes::splat(0.79254) * ac6y;
+    let n6y: Lanes = idw6y + w6z * iw6x - w6x * iw6z + Lanes::splat(0.79254) * ac6x;
+    let t35: Lanes = w5x * w5x;
+    let u5_12: Lanes = w5x * w5y - dw4y;
+    let u5_13: Lanes = dw5y + w5x * w5z;
+    let t36: Lanes = w5y * w5z;
+    let u5_23: Lanes = t36 - dw5x;
+    let u5_32: Lanes = dw5x + t36;
+    let ac5x: Lanes = a5x - Lanes::splat(0.003) * u5_12 + Lanes::splat(0.566) * u5_13;
+    let ac5y: Lanes = a5y + Lanes::splat(0.003) * (t35 + w5z * w5z)
+        + Lanes::splat(0.566) * u5_23;
+    let ac5z: Lanes = a4y - Lanes::splat(0.003) * u5_32
+        - Lanes::splat(0.566) * (t35 + w5y * w5y);
+    let idw5x: Lanes = Lanes::splat(0.003) * dw5x;
+    let idw5z: Lanes = Lanes::splat(0.0004) * dw4y;
+    let iw5x: Lanes = Lanes::splat(0.003) * w5x;
+    let iw5z: Lanes = Lanes::splat(0.0004) * w5z;
+    let f5x: Lanes = c6 * f6x - s6 * f6y + Lanes::splat(0.63) * ac5x;
+    let f5y: Lanes = Lanes::splat(0.63) * ac5y - f6z;
+    let f5z: Lanes = s6 * f6x + c6 * f6y + Lanes::splat(0.63) * ac5z;
+    let n5x: Lanes = c6 * n6x - s6 * n6y + idw5x + w5y * iw5z
+        - Lanes::splat(0.00189) * ac5z - Lanes::splat(0.356_579_999_999_999_95) * ac5y;
+    let n5y: Lanes = w5z * iw5x - w5x * iw5z
+        + Lanes::splat(0.356_579_999_999_999_95) * ac5x - n6z;
+    let n5z: Lanes = s6 * n6x + c6 * n6y + idw5z - w5y * iw5x
+        + Lanes::splat(0.00189) * ac5x;
+    let t37: Lanes = w4x * w4x;
+    let u4_12: Lanes = dw2y + w4x * w4y;
+    let u4_13: Lanes = dw4y + w4x * w4z;
+    let t38: Lanes = w4y * w4z;
+    let u4_23: Lanes = t38 - dw4x;
+    let u4_32: Lanes = dw4x + t38;
+    let ac4x: Lanes = a4x - Lanes::splat(0.054) * u4_12 - Lanes::splat(0.092) * u4_13;
+    let ac4y: Lanes = a4y + Lanes::splat(0.054) * (t37 + w4z * w4z)
+        - Lanes::splat(0.092) * u4_23;
+    let ac4z: Lanes = a3z - Lanes::splat(0.054) * u4_32
+        + Lanes::splat(0.092) * (t37 + w4y * w4y);
+    let idw4x: Lanes = Lanes::splat(0.002) * dw4x;
+    let idw4y: Lanes = Lanes::splat(0.001) * dw4y;
+    let idw4z: Lanes = -Lanes::splat(0.001) * dw2y;
+    let iw4x: Lanes = Lanes::splat(0.002) * w4x;
+    let iw4y: Lanes = Lanes::splat(0.001) * w4y;
+    let iw4z: Lanes = Lanes::splat(0.001) * w4z;
+    let f4x: Lanes = c5 * f5x - s5 * f5y + Lanes::splat(1.08) * ac4x;
+    let f4y: Lanes = f5z + Lanes::splat(1.08) * ac4y;
+    let f4z: Lanes = Lanes::splat(1.08) * ac4z - (s5 * f5x + c5 * f5y);
+    let n4x: Lanes = c5 * n5x - s5 * n5y + idw4x + w4y * iw4z - w4z * iw4y
+        + Lanes::splat(0.09936) * ac4y - Lanes::splat(0.058_320_000_000_000_004) * ac4z;
+    let n4y: Lanes = n5z + idw4y + w4z * iw4x - w4x * iw4z
+        - Lanes::splat(0.09936) * ac4x;
+    let n4z: Lanes = w4x * iw4y - w4y * iw4x + idw4z
+        + Lanes::splat(0.058_320_000_000_000_004) * ac4x - (s5 * n5x + c5 * n5y);
+    let t39: Lanes = s4 * f4x + c4 * f4y;
+    let ac3x: Lanes = a3x + t33 + Lanes::splat(12.894) * t28;
+    let ac3y: Lanes = a3y + Lanes::splat(6.447) * u2_12;
+    let ac3z: Lanes = a3z + Lanes::splat(6.447) * t30;
+    let idw3y: Lanes = -Lanes::splat(2.51) * t28;
+    let idw3z: Lanes = -Lanes::splat(0.006) * dw2y;
+    let t40: Lanes = Lanes::splat(2.51) * qd[1];
+    let t41: Lanes = Lanes::splat(2.51) * t27;
+    let iw3z: Lanes = Lanes::splat(0.006) * w3z;
+    let f3x: Lanes = c4 * f4x - s4 * f4y + Lanes::splat(4.25) * ac3x;
+    let f3y: Lanes = t39 + Lanes::splat(4.25) * ac3y;
+    let f3z: Lanes = f4z + Lanes::splat(4.25) * ac3z;
+    let n3x: Lanes = c4 * n4x - s4 * n4y + w3z * t41 - t27 * iw3z
+        + Lanes::splat(27.39975) * ac3y;
+    let n3y: Lanes = s4 * n4x + c4 * n4y - Lanes::splat(0.0203) * f4z + qd[1] * iw3z
+        - w3z * t40 + idw3y - Lanes::splat(27.39975) * ac3x
+        - Lanes::splat(0.086_274_999_999_999_99) * ac3z;
+    let n3z: Lanes = n4z + Lanes::splat(0.0203) * t39 + qd[1] * t41 - t27 * t40 + idw3z
+        + Lanes::splat(0.086_274_999_999_999_99) * ac3y;
+    let idw2x: Lanes = -Lanes::splat(0.108) * t28;
+    let idw2y: Lanes = Lanes::splat(0.1) * dw2y;
+    let t42: Lanes = Lanes::splat(0.108) * t27;
+    let t43: Lanes = Lanes::splat(0.1) * w3z;
+    let iw2z: Lanes = Lanes::splat(0.018) * qd[1];
+    let n2x: Lanes = n3y + q[2] * f3x + Lanes::splat(0.154) * f3z + qd[1] * t43
+        - w3z * iw2z + idw2x - Lanes::splat(44.233_290_000_000_004) * c2;
+    let n2y: Lanes = Lanes::splat(0.154) * f3y - n3z + idw2y + t27 * iw2z - qd[1] * t42
+        + Lanes::splat(44.233_290_000_000_004) * s2;
+    let n2z: Lanes = t27 * t43 - w3z * t42 - (n3x - q[2] * f3y);
     let inv_d1: Lanes = Lanes::splat(1.0) / m11;
-    let l21: Lanes = m12 * inv_d1;
-    let t82: Lanes = s2 * (Lanes::splat(0.99638) - t37) * inv_d1;
-    let l41: Lanes = m14 * inv_d1;
-    let l51: Lanes = m15 * inv_d1;
-    let l61: Lanes = m16 * inv_d1;
+    let l21: Lanes = n2at1z * inv_d1;
+    let t44: Lanes = s2 * n3at2x * inv_d1;
+    let l41: Lanes = n4at1z * inv_d1;
+    let l51: Lanes = n5at1z * inv_d1;
+    let l61: Lanes = n6at1z * inv_d1;
     let d2: Lanes = m22 - m11 * l21 * l21;
     let inv_d2: Lanes = Lanes::splat(1.0) / d2;
-    let l32: Lanes = inv_d2 * (m23 + m11 * l21 * t82);
-    let l42: Lanes = inv_d2 * (m24 - m11 * l21 * l41);
-    let l52: Lanes = inv_d2 * (m25 - m11 * l21 * l51);
-    let l62: Lanes = inv_d2 * (m26 - m11 * l21 * l61);
-    let d3: Lanes = Lanes::splat(7.252_000_000_000_001) - m11 * t82 * t82
+    let l32: Lanes = inv_d2 * (m11 * l21 * t44 - hr4y);
+    let l42: Lanes = inv_d2 * (n4at2z - m11 * l21 * l41);
+    let l52: Lanes = inv_d2 * (n5at2z - m11 * l21 * l51);
+    let l62: Lanes = inv_d2 * (-n6at3x - m11 * l21 * l61);
+    let d3: Lanes = Lanes::splat(7.252_000_000_000_001) - m11 * t44 * t44
         - d2 * l32 * l32;
     let inv_d3: Lanes = Lanes::splat(1.0) / d3;
-    let l43: Lanes = inv_d3 * (m11 * t82 * l41 - d2 * l32 * l42);
-    let l53: Lanes = inv_d3 * (m35 + m11 * t82 * l51 - d2 * l32 * l52);
-    let l63: Lanes = inv_d3 * (m11 * t82 * l61 - d2 * l32 * l62);
+    let l43: Lanes = inv_d3 * (m11 * t44 * l41 - d2 * l32 * l42);
+    let l53: Lanes = inv_d3 * (m11 * t44 * l51 - hr5x - d2 * l32 * l52);
+    let l63: Lanes = inv_d3 * (m11 * t44 * l61 - d2 * l32 * l62);
     let d4: Lanes = m44 - m11 * l41 * l41 - d2 * l42 * l42 - d3 * l43 * l43;
     let inv_d4: Lanes = Lanes::splat(1.0) / d4;
-    let l54: Lanes = inv_d4 * (m45 - m11 * l41 * l51 - d2 * l42 * l52 - d3 * l43 * l53);
-    let l64: Lanes = inv_d4 * (m46 - m11 * l41 * l61 - d2 * l42 * l62 - d3 * l43 * l63);
+    let l54: Lanes = inv_d4
+        * (n5at4z - m11 * l41 * l51 - d2 * l42 * l52 - d3 * l43 * l53);
+    let l64: Lanes = inv_d4
+        * (n6at4z - m11 * l41 * l61 - d2 * l42 * l62 - d3 * l43 * l63);
     let d5: Lanes = m55 - m11 * l51 * l51 - d2 * l52 * l52 - d3 * l53 * l53
         - d4 * l54 * l54;
     let inv_d5: Lanes = Lanes::splat(1.0) / d5;
@@ -1737,18 +2023,18 @@ fn forward_dynamics_lanes(
     let d6: Lanes = Lanes::splat(0.020_300_000_000_000_002) - m11 * l61 * l61
         - d2 * l62 * l62 - d3 * l63 * l63 - d4 * l64 * l64 - d5 * l65 * l65;
     let inv_d6: Lanes = Lanes::splat(1.0) / d6;
-    let z1: Lanes = tau[0] + n1y;
-    let z2: Lanes = tau[1] - n2y - l21 * z1;
-    let z3: Lanes = tau[2] - f3z + t82 * z1 - l32 * z2;
-    let z4: Lanes = tau[3] + n4y - l41 * z1 - l42 * z2 - l43 * z3;
-    let z5: Lanes = tau[4] - n5y - l51 * z1 - l52 * z2 - l53 * z3 - l54 * z4;
+    let z1: Lanes = s2 * n2x + c2 * n2y + tau[0];
+    let z2: Lanes = tau[1] - n2z - l21 * z1;
+    let z3: Lanes = tau[2] - f3z + t44 * z1 - l32 * z2;
+    let z4: Lanes = tau[3] - n4z - l41 * z1 - l42 * z2 - l43 * z3;
+    let z5: Lanes = tau[4] - n5z - l51 * z1 - l52 * z2 - l53 * z3 - l54 * z4;
     let z6: Lanes = tau[5] - n6z - l61 * z1 - l62 * z2 - l63 * z3 - l64 * z4 - l65 * z5;
     let qdd6: Lanes = inv_d6 * z6;
     let qdd5: Lanes = inv_d5 * z5 - l65 * qdd6;
     let qdd4: Lanes = inv_d4 * z4 - l54 * qdd5 - l64 * qdd6;
     let qdd3: Lanes = inv_d3 * z3 - l43 * qdd4 - l53 * qdd5 - l63 * qdd6;
     let qdd2: Lanes = inv_d2 * z2 - l32 * qdd3 - l42 * qdd4 - l52 * qdd5 - l62 * qdd6;
-    let qdd1: Lanes = inv_d1 * z1 - l21 * qdd2 + t82 * qdd3 - l41 * qdd4 - l51 * qdd5
+    let qdd1: Lanes = inv_d1 * z1 - l21 * qdd2 + t44 * qdd3 - l41 * qdd4 - l51 * qdd5
         - l61 * qdd6;
     [qdd1, qdd2, qdd3, qdd4, qdd5, qdd6]
 }
@@ -1784,6 +2070,11 @@ pub fn forward_dynamics_batch(
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
+#[allow(
+    clippy::similar_names,
+    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
+)]
+#[allow(clippy::too_many_lines, reason = "the formula, unrolled")]
 pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
     let ([s2, s4, s5, s6], [c2, c4, c5, c6]) = Real::sin_cos_array([
         q[1],
@@ -1793,88 +2084,107 @@ pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
     ]);
     let t1: f64 = 1.244_607_160_000_000_2 * c6;
     let t2: f64 = 1.244_607_160_000_000_2 * s6;
-    let t3: f64 = c6 * t1 + s6 * t2;
-    let t4: f64 = s6 * t1;
-    let t5: f64 = c6 * t2;
-    let t6: f64 = t4 - t5;
-    let t7: f64 = t5 - t4;
-    let t8: f64 = t3 + 0.204_829_949_999_999_93;
-    let t9: f64 = t3 + 0.000_405_669_999_999_988_2;
-    let t10: f64 = 0.79443 * s5;
-    let t11: f64 = 0.79443 * c5;
-    let t12: f64 = c5 * t8;
-    let t13: f64 = 0.202_124_279_999_999_93 * s5;
-    let t14: f64 = -0.001_069_74 * s5;
-    let t15: f64 = c5 * t6 + t14;
-    let t16: f64 = s5 * t8;
-    let t17: f64 = 0.202_124_279_999_999_93 * c5;
-    let t18: f64 = -0.001_069_74 * c5;
-    let m45: f64 = t18 - s5 * t6;
-    let t19: f64 = c5 * t13 - s5 * t12;
-    let t20: f64 = t14 + c5 * t7;
-    let t21: f64 = s5 * t17 - c5 * t16;
-    let t22: f64 = t11 - 0.09936;
-    let t23: f64 = c5 * t12 + s5 * t13 + 0.014_290_4;
-    let t24: f64 = t9 + 0.010_141_12;
-    let t25: f64 = t18 - s5 * t7 - 0.005_365_440_000_000_001;
-    let t26: f64 = m45 - 0.005_365_440_000_000_001;
-    let t27: f64 = s5 * t16 + c5 * t17 + 0.004_149_28;
-    let t28: f64 = c4 * t10 - 0.298_259_999_999_999_97 * s4;
-    let t29: f64 = s4 * t10;
-    let t30: f64 = 0.298_259_999_999_999_97 * c4;
-    let t31: f64 = t29 + t30;
-    let t32: f64 = c4 * t15;
-    let t33: f64 = s4 * t23 + c4 * t20;
-    let t34: f64 = s4 * t15;
-    let t35: f64 = t34 + c4 * t24;
-    let t36: f64 = s4 * t19 + c4 * t25;
-    let t37: f64 = 0.0406 * t28;
-    let t38: f64 = t37 + 0.000_914_839_799_999_999_9;
-    let t39: f64 = t28 + 0.045_066 + 0.086_274_999_999_999_99;
-    let t40: f64 = t22 - 27.39975;
-    let t41: f64 = q[2] * t40;
-    let t42: f64 = 6.470_000_000_000_001 * (q[2] * q[2] + 0.023_716)
-        + 2.0 * (t41 - 0.154 * t39);
-    let t43: f64 = q[2] * t31;
-    let m12: f64 = -s2 * (-(c4 * t33 - s4 * t35 - 0.0203 * t31) - 0.154 * t31)
-        - c2
-            * (c4 * t21 - s4 * t26 - 0.0203 * t22 + 0.556_214_924_999_999_9
-                + 0.99638 * q[2] + 0.154 * t40 - q[2] * t39);
-    let t44: f64 = 0.824 * (-s2 * t31 - c2 * (-t40 - 6.470_000_000_000_001 * q[2]));
-    let m24: f64 = q[2] * t28 - (c4 * t19 - s4 * t25);
-    let m14: f64 = -s2 * (t36 + q[2] * (-t29 - t30))
-        - c2 * (0.154 * t28 - (t27 + 0.0203 * t28));
-    let t45: f64 = s4 * t11;
-    let m25: f64 = q[2] * t45 - (t32 - s4 * t9);
-    let m15: f64 = -s2
-        * (t34 + c4 * t9 + 0.016_126_928_999_999_998 * s5 + q[2] * c4 * t11
-            - 0.122_342_219_999_999_99 * s5) - c2 * (0.154 * t45 - (m45 + 0.0203 * t45));
-    let t46: f64 = 0.0003 * s5;
-    let m46: f64 = 0.0003 * c5;
-    let m16: f64 = c2 * m46 - s2 * s4 * t46;
-    let m11: f64 = -s2
-        * (-s2 * (s4 * t33 + c4 * t35 + t38 + 179.157_939_632_5 + t42 + 4.1661)
-            - c2 * (t43 - (s4 * t21 + c4 * t26)))
-        - c2
-            * (-s2 * (t43 - t36)
-                - c2
-                    * (t27 + t38 + 0.007_751_382_499_989_518 + t42
-                        - 6.470_000_000_000_001 * q[2] * q[2] - 2.0 * t41 + 4.1581))
-        + t44 + 1.948_661_12 - t44 - 1.948_661_119_999_999_7 + 0.368_433_222_500_000_05
-        + 0.953;
-    let m22: f64 = c4 * (c4 * t23 - s4 * t20) - s4 * (t32 - s4 * t24) + t38 - t37
-        - 0.000_914_839_8 + 179.156_188_249_999_99 + t42 + 0.308 * t39 - 0.153_442_52
-        + 0.018 + 2.193;
-    let m44: f64 = t27 + 0.106;
-    let m55: f64 = t9 + 0.097;
-    0.5 * qd[0] * qd[0] * m11 + qd[0] * qd[1] * m12
-        - qd[0] * qd[2] * s2 * (0.99638 - t39) + qd[0] * qd[3] * m14
-        + qd[0] * qd[4] * m15 + qd[0] * qd[5] * m16 + 0.5 * qd[1] * qd[1] * m22
-        - qd[1] * qd[2] * t31 + qd[1] * qd[3] * m24 + qd[1] * qd[4] * m25
-        - qd[1] * qd[5] * c4 * t46 + 3.626_000_000_000_000_3 * qd[2] * qd[2]
-        - qd[2] * qd[4] * t10 + 0.5 * qd[3] * qd[3] * m44 + qd[3] * qd[4] * m45
-        + qd[3] * qd[5] * m46 + 0.5 * qd[4] * qd[4] * m55
-        + 0.010_150_000_000_000_001 * qd[5] * qd[5]
+    let ir6_11: f64 = c6 * t1 + s6 * t2;
+    let t3: f64 = s6 * t1;
+    let t4: f64 = c6 * t2;
+    let ir6_13: f64 = t3 - t4;
+    let t5: f64 = t4 - t3;
+    let ic5_11: f64 = ir6_11 + 0.204_829_949_999_999_93;
+    let ic5_33: f64 = ir6_11 + 0.000_405_669_999_999_988_2;
+    let hr5x: f64 = 0.79443 * s5;
+    let hr5z: f64 = 0.79443 * c5;
+    let t6: f64 = c5 * ic5_11;
+    let t7: f64 = 0.202_124_279_999_999_93 * s5;
+    let t8: f64 = -0.001_069_74 * s5;
+    let ir5_12: f64 = c5 * ir6_13 + t8;
+    let t9: f64 = s5 * ic5_11;
+    let t10: f64 = 0.202_124_279_999_999_93 * c5;
+    let t11: f64 = -0.001_069_74 * c5;
+    let n5at4z: f64 = t11 - s5 * ir6_13;
+    let ir5_11: f64 = c5 * t6 + s5 * t7;
+    let ir5_13: f64 = c5 * t7 - s5 * t6;
+    let t12: f64 = t8 + c5 * t5;
+    let ir5_23: f64 = t11 - s5 * t5;
+    let t13: f64 = s5 * t10 - c5 * t9;
+    let ir5_33: f64 = s5 * t9 + c5 * t10;
+    let hc4z: f64 = hr5z - 0.09936;
+    let ic4_11: f64 = ir5_11 + 0.014_290_4;
+    let ic4_22: f64 = ic5_33 + 0.010_141_12;
+    let ic4_23: f64 = ir5_23 - 0.005_365_440_000_000_001;
+    let t14: f64 = n5at4z - 0.005_365_440_000_000_001;
+    let ic4_33: f64 = ir5_33 + 0.004_149_28;
+    let hr4x: f64 = c4 * hr5x - 0.298_259_999_999_999_97 * s4;
+    let t15: f64 = s4 * hr5x;
+    let t16: f64 = 0.298_259_999_999_999_97 * c4;
+    let hr4y: f64 = t15 + t16;
+    let t17: f64 = c4 * ir5_12;
+    let ir4_13: f64 = c4 * ir5_13 - s4 * ic4_23;
+    let t18: f64 = s4 * ic4_11 + c4 * t12;
+    let t19: f64 = s4 * ir5_12;
+    let t20: f64 = t19 + c4 * ic4_22;
+    let ir4_23: f64 = s4 * ir5_13 + c4 * ic4_23;
+    let ir4_11: f64 = c4 * (c4 * ic4_11 - s4 * t12) - s4 * (t17 - s4 * ic4_22);
+    let ir4_22: f64 = s4 * t18 + c4 * t20;
+    let t21: f64 = 0.0406 * hr4x;
+    let t22: f64 = t21 + 0.000_914_839_799_999_999_9;
+    let ir3_13: f64 = -(c4 * t18 - s4 * t20 - 0.0203 * hr4y);
+    let hc3x: f64 = hr4x + 0.045_066 + 0.086_274_999_999_999_99;
+    let hc3z: f64 = hc4z - 27.39975;
+    let ic3_11: f64 = ir4_11 + t22 - t21 - 0.000_914_839_8 + 179.156_188_249_999_99;
+    let ic3_22: f64 = ir4_22 + t22 + 179.157_939_632_5;
+    let ir3_23: f64 = c4 * t13 - s4 * t14 - 0.0203 * hc4z + 0.556_214_924_999_999_9;
+    let ic3_33: f64 = ic4_33 + t22 + 0.007_751_382_499_989_518;
+    let hc2y: f64 = -hc3z - 6.470_000_000_000_001 * q[2];
+    let n3at2x: f64 = 0.99638 - hc3x;
+    let t23: f64 = q[2] * hc3z;
+    let t24: f64 = 6.470_000_000_000_001 * (q[2] * q[2] + 0.023_716)
+        + 2.0 * (t23 - 0.154 * hc3x);
+    let t25: f64 = q[2] * hr4y;
+    let ic2_12: f64 = t25 - ir4_23;
+    let ic2_13: f64 = ir3_13 - 0.154 * hr4y;
+    let ic2_23: f64 = ir3_23 + 0.99638 * q[2] + 0.154 * hc3z - q[2] * hc3x;
+    let ic2_11: f64 = ic3_22 + t24 + 4.1661;
+    let ic2_22: f64 = ic3_33 + t24 - 6.470_000_000_000_001 * q[2] * q[2] - 2.0 * t23
+        + 4.1581;
+    let ic2_33: f64 = ic3_11 + t24 + 0.308 * hc3x - 0.153_442_52 + 0.018;
+    let hr2z: f64 = -s2 * hr4y - c2 * hc2y;
+    let n2at1z: f64 = -s2 * ic2_13 - c2 * ic2_23;
+    let ir2_33: f64 = -s2 * (-s2 * ic2_11 - c2 * (t25 - (s4 * t13 + c4 * t14)))
+        - c2 * (-s2 * ic2_12 - c2 * ic2_22);
+    let t26: f64 = 0.824 * hr2z;
+    let ic1_33: f64 = ir2_33 + t26 + 1.948_661_12 - t26 - 1.948_661_119_999_999_7
+        + 0.368_433_222_500_000_05;
+    let f4at3x: f64 = -t15 - t16;
+    let n4at3z: f64 = ic4_33 + 0.0203 * hr4x;
+    let n4at2x: f64 = ir4_23 + q[2] * f4at3x;
+    let n4at2y: f64 = 0.154 * hr4x - n4at3z;
+    let n4at2z: f64 = q[2] * hr4x - ir4_13;
+    let n4at1z: f64 = -s2 * n4at2x - c2 * n4at2y;
+    let f5at3x: f64 = c4 * hr5z;
+    let f5at3y: f64 = s4 * hr5z;
+    let n5at3x: f64 = t17 - s4 * ic5_33;
+    let n5at3y: f64 = t19 + c4 * ic5_33 + 0.016_126_928_999_999_998 * s5;
+    let n5at3z: f64 = n5at4z + 0.0203 * f5at3y;
+    let n5at2x: f64 = n5at3y + q[2] * f5at3x - 0.122_342_219_999_999_99 * s5;
+    let n5at2y: f64 = 0.154 * f5at3y - n5at3z;
+    let n5at2z: f64 = q[2] * f5at3y - n5at3x;
+    let n5at1z: f64 = -s2 * n5at2x - c2 * n5at2y;
+    let n6at4x: f64 = 0.0003 * s5;
+    let n6at4z: f64 = 0.0003 * c5;
+    let n6at3x: f64 = c4 * n6at4x;
+    let n6at3y: f64 = s4 * n6at4x;
+    let n6at1z: f64 = c2 * n6at4z - s2 * n6at3y;
+    let m11: f64 = ic1_33 + 0.953;
+    let m22: f64 = ic2_33 + 2.193;
+    let m44: f64 = ic4_33 + 0.106;
+    let m55: f64 = ic5_33 + 0.097;
+    0.5 * qd[0] * qd[0] * m11 + qd[0] * qd[1] * n2at1z - qd[0] * qd[2] * s2 * n3at2x
+        + qd[0] * qd[3] * n4at1z + qd[0] * qd[4] * n5at1z + qd[0] * qd[5] * n6at1z
+        + 0.5 * qd[1] * qd[1] * m22 - qd[1] * qd[2] * hr4y + qd[1] * qd[3] * n4at2z
+        + qd[1] * qd[4] * n5at2z - qd[1] * qd[5] * n6at3x
+        + 3.626_000_000_000_000_3 * qd[2] * qd[2] - qd[2] * qd[4] * hr5x
+        + 0.5 * qd[3] * qd[3] * m44 + qd[3] * qd[4] * n5at4z + qd[3] * qd[5] * n6at4z
+        + 0.5 * qd[4] * qd[4] * m55 + 0.010_150_000_000_000_001 * qd[5] * qd[5]
 }
 
 /// Potential energy in the gravity field `V = −Σ mᵢ gᵀ pᵢ`, J: zero with every centre of mass at the base origin.
@@ -1885,12 +2195,13 @@ pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
 #[must_use]
 pub fn potential_energy(q: &[f64; DOF]) -> f64 {
     let ([s2, s4, s5], [c2, c4, c5]) = Real::sin_cos_array([q[1], q[3], q[4]]);
-    let t1: f64 = c2 * q[2] + 0.412;
-    let t2: f64 = s2 * c4;
-    let t3: f64 = s5 * s2 * s4 - c2 * c5;
-    41.6925 * (t1 - 6.447 * c2) + 10.594_800_000_000_001 * (t1 + 0.054 * t2 - 0.092 * c2)
-        + 6.180_300_000_000_001 * (t1 - 0.003 * t3 - 0.566 * t2)
-        + 5.003_100_000_000_001 * (t1 - 1.554 * t3) + 56.201_735_249_999_99
+    let o3z: f64 = c2 * q[2] + 0.412;
+    let t1: f64 = s2 * c4;
+    let rot5_32: f64 = s5 * s2 * s4 - c2 * c5;
+    41.6925 * (o3z - 6.447 * c2)
+        + 10.594_800_000_000_001 * (o3z + 0.054 * t1 - 0.092 * c2)
+        + 6.180_300_000_000_001 * (o3z - 0.003 * rot5_32 - 0.566 * t1)
+        + 5.003_100_000_000_001 * (o3z - 1.554 * rot5_32) + 56.201_735_249_999_99
 }
 
 /// The `stanford` robot as a [`Dynamics`] implementation; every method calls this module's function.

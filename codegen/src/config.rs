@@ -136,7 +136,7 @@ impl Config {
     /// [`Config::generate`] without printing the warnings: they are returned beside the files,
     /// for a caller that shows them its own way (the command line, on standard error).
     ///
-    /// Every description is read, checked and generated ([`crate::generate_all`]) before
+    /// Every description is read, checked and generated ([`crate::pipeline::generate_all`]) before
     /// anything is written; then each module is written to `<out_dir>/<name>.rs`, atomically
     /// and only when its bytes change ([`write_if_changed`]).
     pub fn write(&self) -> Result<Written, Error> {
@@ -145,7 +145,7 @@ impl Config {
             None => std::env::var_os("OUT_DIR").map(PathBuf::from).ok_or(Error::NoOutDir)?,
         };
         let robots = self.descriptions()?;
-        let generated = crate::generate_all(&robots, self.scalar)?;
+        let generated = crate::pipeline::generate_all(&robots, self.scalar)?;
         std::fs::create_dir_all(&out_dir).map_err(|source| Error::Write { file: out_dir.clone(), source })?;
         let mut files = Vec::with_capacity(generated.modules.len());
         for module in generated.modules {

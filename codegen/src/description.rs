@@ -22,7 +22,6 @@
 //! source text.
 
 mod format;
-pub(crate) mod suggest;
 mod validate;
 mod write;
 

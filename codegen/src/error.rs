@@ -25,7 +25,7 @@ use std::path::{Path, PathBuf};
 
 use eomgen_runtime::chain::JointKind;
 
-use crate::description::suggest::closest;
+use crate::suggest::closest;
 
 /// A place in a description's text.
 #[derive(Clone, Debug, PartialEq, Eq)]

@@ -10,8 +10,8 @@ use eomgen_runtime::chain::{Api, Chain};
 use eomgen_runtime::reference;
 use nalgebra::{Dim, Matrix, RawStorage};
 
-use crate::derive::Model;
-use crate::functions::{Function, Generated, functions};
+use crate::catalogue::{Function, Generated, functions};
+use crate::model::Model;
 
 /// Which engine computes an [`Evaluation`]; in JSON `"reference"` or `"symbolic"`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]

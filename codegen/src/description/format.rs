@@ -17,8 +17,8 @@ use eomgen_runtime::chain::{Api, Convention, JointKind};
 use toml_edit::{Item, Table, TableLike, Value};
 
 use super::Findings;
-use super::suggest::closest;
 use crate::error::{FieldProblem, ProblemKind};
+use crate::suggest::closest;
 
 /// A value as written, with its byte span in the text (which every value parsed from a document
 /// has; `None` stands in for one that had not).

@@ -17,7 +17,7 @@
 use std::cmp::Ordering;
 use std::collections::{BTreeMap, HashMap};
 
-use crate::poly::{Harmonic, TrigPoly, Var, Wave};
+use crate::algebra::poly::{Harmonic, TrigPoly, Var, Wave};
 
 /// A node's index in its [`Graph`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
@@ -103,6 +103,12 @@ pub struct Graph {
     /// The harmonic each of those nodes is, the joints' sines and cosines included, unless the
     /// node existed before it was built as one.
     harmonic_of: HashMap<Id, Harmonic>,
+    /// Names of intermediates worth naming in emitted code (`m11`, `w3z`), besides the
+    /// harmonics the graph names itself; the first name given to a node stays, and no two
+    /// nodes share one.
+    names: BTreeMap<Id, String>,
+    /// The names given so far.
+    taken: std::collections::HashSet<String>,
 }
 
 /// Names a frequency vector by its joints, 1-based and in joint order: each joint after the
@@ -135,6 +141,25 @@ impl Graph {
 
     pub fn node(&self, id: Id) -> &Node {
         &self.nodes[id.index()]
+    }
+
+    /// Names `id` and returns it; nothing changes if it is a constant, an input or a harmonic
+    /// (which have their own spelling), if it has a name already, or if another node has this
+    /// one (so a name always means one value).
+    pub fn name(&mut self, id: Id, name: impl FnOnce() -> String) -> Id {
+        let spelled = matches!(self.node(id), Node::Const(_) | Node::Input(..)) || self.harmonic_of.contains_key(&id);
+        if !spelled && !self.names.contains_key(&id) {
+            let name = name();
+            if self.taken.insert(name.clone()) {
+                self.names.insert(id, name);
+            }
+        }
+        id
+    }
+
+    /// The name given to `id` with [`Graph::name`], if any.
+    pub fn name_of(&self, id: Id) -> Option<&str> {
+        self.names.get(&id).map(String::as_str)
     }
 
     /// The display name of a harmonic node built from the joint angles (`c12`, `s2m3`; see
@@ -364,6 +389,15 @@ impl Graph {
         self.intern(Node::Atan2(y, x))
     }
 
+    /// `cos q[j]` and `sin q[j]`: the nodes [`Graph::harmonic`] builds for joint `j`.
+    pub(super) fn cos_of(&mut self, j: usize) -> Id {
+        self.intern(Node::Cos(j))
+    }
+
+    pub(super) fn sin_of(&mut self, j: usize) -> Id {
+        self.intern(Node::Sin(j))
+    }
+
     /// `(cos(k·q), sin(k·q))` for a normalised frequency vector, built from shorter ones.
     pub fn harmonic(&mut self, freq: &[i32]) -> (Id, Id) {
         if let Some(&pair) = self.harmonics.get(freq) {
@@ -408,7 +442,7 @@ impl Graph {
 
     /// The nodes of a canonical polynomial; `var` maps each polynomial variable to its node.
     pub fn poly(&mut self, poly: &TrigPoly, var: &impl Fn(&mut Graph, Var) -> Id) -> Id {
-        let atoms_of = |basis: &crate::poly::Basis| {
+        let atoms_of = |basis: &crate::algebra::poly::Basis| {
             let harmonic = (!basis.harmonic.is_one()).then(|| Atom::Harmonic(basis.harmonic.clone()));
             let powers = basis.monomial.factors().iter().flat_map(|&(v, exp)| (0..exp).map(move |_| Atom::Var(v)));
             harmonic.into_iter().chain(powers).collect::<Vec<Atom>>()

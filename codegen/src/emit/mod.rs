@@ -46,10 +46,13 @@ use std::collections::{BTreeMap, BTreeSet};
 use proc_macro2::{Literal, TokenStream};
 use quote::{format_ident, quote};
 
-use crate::expr::{Arg, Graph, Id, Node};
 use eomgen_runtime::chain::Api;
 
-use crate::functions::{Dim, Function, Output, Trait};
+use crate::algebra::graph::{Arg, Graph, Id, Node};
+use crate::catalogue::{Dim, Function, Output, Trait};
+
+pub mod equations;
+pub mod report;
 
 /// The floating-point type the generated code computes in.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -343,7 +346,7 @@ fn joint_trig_name(node: &Node) -> Option<String> {
 /// `x` is written `-w3z`), so the name survives and nothing extra is computed.
 pub(crate) fn bindings(f: &Function, reachable: &[Id]) -> BTreeMap<Id, Binding> {
     let graph = &f.graph;
-    let own_name = |id: Id| graph.harmonic_name(id).or_else(|| f.names.get(&id).cloned());
+    let own_name = |id: Id| graph.harmonic_name(id).or_else(|| graph.name_of(id).map(str::to_owned));
     let mut uses: BTreeMap<Id, usize> = BTreeMap::new();
     for &id in reachable {
         for operand in graph.operands(id) {
@@ -839,11 +842,14 @@ mod tests {
 
     #[test]
     fn a_named_negation_keeps_its_name() {
-        // Rows 3 and 5 of chain_6r flip z (alpha = π): ω₃ = −(q̇₃ + ω₂).
+        // The Panda's joint frame 2 is turned by alpha = −π/2, so the moment it passes to joint
+        // frame 1 has n1z = −(s2 n2x + c2 n2y): the sum is bound under the negation's name.
+        let code = bundled("panda");
+        assert!(code.contains("let n1z: f64 = -(s2 * n2x + c2 * n2y);"), "n1z lost its name");
+        // Row 3 of chain_6r flips z (alpha = π), which joint frame 4's placement carries: its ω
+        // subtracts, it does not add a negative.
         let code = bundled("chain_6r");
-        for line in
-            ["let w3z: f64 = -(qd[2] + w2z);", "let dw3z: f64 = -(qdd[2] + dw2z);", "let w4z: f64 = qd[3] + w3z;"]
-        {
+        for line in ["let w3z: f64 = qd[2] + w2z;", "let w4z: f64 = qd[3] - w3z;"] {
             assert!(code.contains(line), "missing `{line}`");
         }
         assert!(!code.contains("+ -"), "a subtraction written as adding a negative");

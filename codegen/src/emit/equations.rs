@@ -4,12 +4,13 @@
 use std::collections::BTreeMap;
 use std::fmt::Write;
 
-use crate::derive::{Model, Phase, Quantity, Symbols};
+use crate::algebra::canonical::{Phase, Quantity, Symbols};
+use crate::algebra::graph::{Arg, Graph, Id, Node};
+use crate::algebra::poly::{Harmonic, TrigPoly, Wave};
+use crate::catalogue::Generated;
 use crate::emit::Binding;
-use crate::expr::{Arg, Graph, Id, Node};
-use crate::functions::Generated;
-use crate::poly::{Harmonic, TrigPoly, Wave};
-use crate::report::short_number;
+use crate::emit::report::short_number;
+use crate::model::Model;
 
 /// Plain text or LaTeX.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -132,7 +133,7 @@ pub fn equations(model: &Model, notation: Notation) -> String {
     let Some(canonical) = &model.canonical else {
         return recursion(model, notation);
     };
-    let w = Writer { symbols: &model.symbols, notation };
+    let w = Writer { symbols: &canonical.symbols, notation };
     let n = model.dof();
     let mut out = String::new();
     let name = |text: &str, latex: &str| if notation == Notation::Text { text.to_string() } else { latex.to_string() };
@@ -159,22 +160,22 @@ pub fn equations(model: &Model, notation: Notation) -> String {
     section(&mut out, "Mass matrix M(q) (symmetric; upper triangle):");
     for i in 0..n {
         for j in i..n {
-            w.line(&mut out, &index("M", i, Some(j)), w.poly(&canonical.closed_form.mass_matrix[i][j]));
+            w.line(&mut out, &index("M", i, Some(j)), w.poly(&canonical.mass_matrix[i][j]));
         }
     }
     section(&mut out, "Coriolis matrix C(q, qd) (Christoffel symbols):");
     for i in 0..n {
         for j in 0..n {
-            w.line(&mut out, &index("C", i, Some(j)), w.poly(&canonical.closed_form.coriolis_matrix[i][j]));
+            w.line(&mut out, &index("C", i, Some(j)), w.poly(&canonical.coriolis_matrix[i][j]));
         }
     }
     section(&mut out, "Gravity g(q) = dV/dq:");
     for i in 0..n {
-        w.line(&mut out, &index("g", i, None), w.poly(&canonical.closed_form.gravity[i]));
+        w.line(&mut out, &index("g", i, None), w.poly(&canonical.gravity[i]));
     }
     section(&mut out, "Energies (J):");
-    w.line(&mut out, "T", w.poly(&canonical.closed_form.kinetic_energy));
-    w.line(&mut out, "V", w.poly(&canonical.closed_form.potential_energy));
+    w.line(&mut out, "T", w.poly(&canonical.kinetic_energy));
+    w.line(&mut out, "V", w.poly(&canonical.potential_energy));
     let friction: Vec<String> = model
         .friction
         .iter()

@@ -3,15 +3,15 @@
 //! symbolic evaluator ([`Function::eval`]) interprets the very same graphs, so the numbers the
 //! cross-checks see are the numbers the emitted code computes.
 
-use std::collections::BTreeMap;
-
 use eomgen_runtime::chain::Api;
 
-use crate::derive::{Canonical, Model, Quantity};
-use crate::expr::{Arg, Graph, Id, OpCount};
-use crate::newton_euler;
-use crate::poly::{TrigPoly, Var};
-use crate::recursive::{self, Algebra, Pose};
+use crate::algebra::GraphRing;
+use crate::algebra::canonical::Quantity;
+use crate::algebra::graph::{Arg, Graph, Id, OpCount};
+use crate::algebra::poly::{TrigPoly, Var};
+use crate::algebra::vector::Pose;
+use crate::algorithms::{crba, energy, gravity, kinematics, lagrange, ldlt, newton_euler};
+use crate::model::{Canonical, Frame, Model};
 
 /// A dimension of a returned array: the number of joints, the number of DH rows, or fixed.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -256,11 +256,8 @@ pub struct Function {
     /// Doc comment lines: the entry's, and for a choice of formulation which one was kept.
     pub doc: Vec<String>,
     pub graph: Graph,
-    /// Flattened in the order of [`Output`].
+    /// Flattened in the order of [`Output`]; the graph names the intermediates worth naming.
     pub outputs: Vec<Id>,
-    /// Names of intermediates worth naming (outputs and steps of a solve), besides the
-    /// harmonics the graph names itself.
-    pub names: BTreeMap<Id, String>,
     /// For functions with a choice of formulation, the one taken (the cheaper by [`OpCount::cost`]).
     pub form: Option<Form>,
 }
@@ -319,14 +316,13 @@ pub fn indexed(prefix: &str, indices: &[usize]) -> String {
 struct Builder<'m> {
     model: &'m Model,
     graph: Graph,
-    names: BTreeMap<Id, String>,
     /// Set by a builder that used the recursive algorithms.
     form: Option<Form>,
 }
 
 impl<'m> Builder<'m> {
     fn new(model: &'m Model) -> Builder<'m> {
-        Builder { model, graph: Graph::new(), names: BTreeMap::new(), form: None }
+        Builder { model, graph: Graph::new(), form: None }
     }
 
     /// The canonical forms, which every planar-API builder has.
@@ -335,7 +331,7 @@ impl<'m> Builder<'m> {
     }
 
     fn poly(&mut self, poly: &TrigPoly) -> Id {
-        let symbols = &self.model.symbols;
+        let symbols = &self.canonical().symbols;
         let var = |g: &mut Graph, v: Var| {
             let (quantity, joint) = symbols.quantity_of(v);
             let arg = match quantity {
@@ -349,10 +345,7 @@ impl<'m> Builder<'m> {
     }
 
     fn named(&mut self, id: Id, name: String) -> Id {
-        if self.graph.as_constant(id).is_none() && self.graph.harmonic_name(id).is_none() {
-            self.names.entry(id).or_insert(name);
-        }
-        id
+        self.graph.name(id, || name)
     }
 
     fn matrix(&mut self, prefix: &str, m: &[Vec<TrigPoly>]) -> Vec<Vec<Id>> {
@@ -381,7 +374,7 @@ impl<'m> Builder<'m> {
     }
 
     /// `φ` of a frame: the linear phase when there is one, else `atan2(r10, r00)`.
-    fn phi(&mut self, frame: &crate::derive::Frame) -> Id {
+    fn phi(&mut self, frame: &Frame) -> Id {
         match &frame.phase {
             Some(phase) => {
                 let mut terms: Vec<Id> = Vec::new();
@@ -432,10 +425,10 @@ impl<'m> Builder<'m> {
             .collect();
         match form {
             Form::Lagrange => {
-                let closed_form = &self.canonical().closed_form;
-                let coriolis = self.vector("cqd", &closed_form.coriolis);
-                let gravity = self.vector("g", &closed_form.gravity);
-                let m = if with_acceleration { self.matrix("m", &closed_form.mass_matrix) } else { Vec::new() };
+                let canonical = self.canonical();
+                let coriolis = self.vector("cqd", &canonical.coriolis);
+                let gravity = self.vector("g", &canonical.gravity);
+                let m = if with_acceleration { self.matrix("m", &canonical.mass_matrix) } else { Vec::new() };
                 (0..n)
                     .map(|i| {
                         let mut terms = vec![coriolis[i], gravity[i], friction[i]];
@@ -449,10 +442,9 @@ impl<'m> Builder<'m> {
             Form::NewtonEuler | Form::Recursive => {
                 let qd: Vec<Id> = (0..n).map(|j| self.graph.input(Arg::Qd, j)).collect();
                 let rigid = self.newton_euler(&qd, &qdd, model.chain.gravity);
-                let armature: Vec<f64> = model.chain.joints().map(|joint| joint.row.armature).collect();
                 (0..n)
                     .map(|i| {
-                        let k = self.graph.constant(armature[i]);
+                        let k = self.graph.constant(model.armature[i]);
                         let reflected = self.graph.mul(&[k, qdd[i]]);
                         let tau = self.graph.add(&[rigid[i], reflected, friction[i]]);
                         self.named(tau, indexed("tau", &[i]))
@@ -464,15 +456,9 @@ impl<'m> Builder<'m> {
 
     /// The rigid-body torques by the unrolled recursion, its frame quantities named.
     fn newton_euler(&mut self, qd: &[Id], qdd: &[Id], gravity: [f64; 3]) -> Vec<Id> {
-        let mut names = Vec::new();
-        let torques =
-            newton_euler::inverse_dynamics(&mut self.graph, &self.model.chain, qd, qdd, gravity, &mut |id, name| {
-                names.push((id, name));
-            });
-        for (id, name) in names {
-            self.named(id, name);
-        }
-        torques
+        let frames = &self.model.frames;
+        let mut ring = GraphRing { g: &mut self.graph, dof: frames.dof() };
+        newton_euler::inverse_dynamics(&mut ring, frames, (qd, qdd), gravity)
     }
 
     fn finish(self, generated: Generated, outputs: Vec<Id>) -> Function {
@@ -483,46 +469,44 @@ impl<'m> Builder<'m> {
             doc.push(String::new());
             doc.push(format!("Computed by an {} ({count}).", Form::Recursive.name()));
         }
-        Function { generated, api, doc, graph: self.graph, outputs, names: self.names, form: self.form }
+        Function { generated, api, doc, graph: self.graph, outputs, form: self.form }
     }
 
-    /// The recursive algorithms' vector algebra on this function's graph.
-    fn algebra(&mut self) -> Algebra<'_> {
+    /// The graph as a ring, for the recursive algorithms.
+    fn ring(&mut self) -> GraphRing<'_> {
         self.form = Some(Form::Recursive);
-        Algebra { g: &mut self.graph }
+        GraphRing { g: &mut self.graph, dof: self.model.dof() }
     }
 
     /// Each joint frame's pose in the base frame, by composition.
-    fn joint_poses(&mut self) -> Vec<Pose> {
-        let frames = &self.model.joint_frames;
-        recursive::joint_poses(&mut self.algebra(), frames)
+    fn joint_poses(&mut self) -> Vec<Pose<Id>> {
+        let frames = &self.model.frames;
+        kinematics::joint_poses(&mut self.ring(), frames)
     }
 
     /// Each row's frame in the base frame, from the joint frames' poses; the last is the tool
     /// frame.
-    fn row_poses(&mut self, joints: &[Pose]) -> Vec<Pose> {
-        let frames = &self.model.joint_frames;
-        recursive::row_poses(&mut self.algebra(), frames, joints)
+    fn row_poses(&mut self, joints: &[Pose<Id>]) -> Vec<Pose<Id>> {
+        let frames = &self.model.frames;
+        kinematics::row_poses(&mut self.ring(), frames, joints)
     }
 
     /// The tool frame (the frame after the last row) in the base frame.
-    fn tool_frame(&mut self, joints: &[Pose]) -> Pose {
-        *self.row_poses(joints).last().expect("a valid chain has at least one row")
+    fn tool_frame(&mut self, joints: &[Pose<Id>]) -> Pose<Id> {
+        let tool = self.model.frames.tool();
+        kinematics::attached_pose(&mut self.ring(), joints, tool)
     }
 
     /// `M(q)`, armature included: the closed form (planar API) or the composite-rigid-body
     /// algorithm; entries named `m11`, ….
     fn mass_matrix(&mut self) -> Vec<Vec<Id>> {
         if let Some(canonical) = &self.model.canonical {
-            return self.matrix("m", &canonical.closed_form.mass_matrix);
+            return self.matrix("m", &canonical.mass_matrix);
         }
-        let frames = &self.model.joint_frames;
-        let mut m = recursive::mass_matrix(&mut self.algebra(), frames);
-        for joint in self.model.chain.joints() {
-            let k = joint.index;
-            let armature = self.graph.constant(joint.row.armature);
-            m[k][k] = self.graph.add(&[m[k][k], armature]);
-        }
+        let model = self.model;
+        let mut ring = self.ring();
+        let mut m = crba::mass_matrix(&mut ring, &model.frames);
+        model.add_armature(&mut ring, &mut m);
         for (i, row) in m.iter_mut().enumerate() {
             for (j, entry) in row.iter_mut().enumerate() {
                 *entry = self.named(*entry, indexed("m", &[i, j]));
@@ -670,7 +654,7 @@ const TOOL_POSE_3: Spec = Spec {
 };
 
 /// A pose's nodes in the order of [`Output::Pose3`], named `{x,y,z}{k}` and `r{k}_{ij}`.
-fn pose_3(b: &mut Builder, pose: &Pose, k: Option<usize>) -> Vec<Id> {
+fn pose_3(b: &mut Builder, pose: &Pose<Id>, k: Option<usize>) -> Vec<Id> {
     let mut outputs = Vec::with_capacity(12);
     for (axis, &p) in ["x", "y", "z"].iter().zip(&pose.origin) {
         outputs.push(match k {
@@ -731,10 +715,10 @@ const JACOBIAN_6: Spec = Spec {
 };
 
 fn jacobian_6(b: &mut Builder) -> Vec<Id> {
-    let frames = &b.model.joint_frames;
+    let frames = &b.model.frames;
     let joints = b.joint_poses();
     let tool = b.tool_frame(&joints);
-    let columns = recursive::jacobian(&mut b.algebra(), frames, &joints, tool.origin);
+    let columns = kinematics::jacobian(&mut b.ring(), frames, &joints, tool.origin);
     let mut outputs = Vec::with_capacity(6 * columns.len());
     for row in 0..6 {
         for (j, column) in columns.iter().enumerate() {
@@ -772,10 +756,10 @@ const CORIOLIS_MATRIX: Spec = Spec {
 
 fn coriolis_matrix(b: &mut Builder) -> Vec<Id> {
     if let Some(canonical) = &b.model.canonical {
-        return b.matrix("cm", &canonical.closed_form.coriolis_matrix).concat();
+        return b.matrix("cm", &canonical.coriolis_matrix).concat();
     }
     let m = b.mass_matrix();
-    let c = recursive::coriolis_matrix(b.algebra().g, &m);
+    let c = lagrange::coriolis_matrix(&mut b.ring(), &m);
     let dof = c.len();
     (0..dof * dof).map(|k| b.named(c[k / dof][k % dof], indexed("cm", &[k / dof, k % dof]))).collect()
 }
@@ -792,11 +776,11 @@ const GRAVITY: Spec = Spec {
 
 fn gravity(b: &mut Builder) -> Vec<Id> {
     if let Some(canonical) = &b.model.canonical {
-        return b.vector("g", &canonical.closed_form.gravity);
+        return b.vector("g", &canonical.gravity);
     }
     // The field outwards, the composite bodies' first moments inwards.
     let model = b.model;
-    let torques = recursive::gravity(&mut b.algebra(), &model.joint_frames, model.chain.gravity);
+    let torques = gravity::by_composites(&mut b.ring(), &model.frames, model.chain.gravity);
     torques.into_iter().enumerate().map(|(i, t)| b.named(t, indexed("g", &[i]))).collect()
 }
 
@@ -812,10 +796,10 @@ const KINETIC_ENERGY: Spec = Spec {
 
 fn kinetic_energy(b: &mut Builder) -> Vec<Id> {
     if let Some(canonical) = &b.model.canonical {
-        return vec![b.poly(&canonical.closed_form.kinetic_energy)];
+        return vec![b.poly(&canonical.kinetic_energy)];
     }
     let m = b.mass_matrix();
-    vec![recursive::kinetic_energy(b.algebra().g, &m)]
+    vec![energy::kinetic(&mut b.ring(), &m)]
 }
 
 const POTENTIAL_ENERGY: Spec = Spec {
@@ -832,11 +816,11 @@ const POTENTIAL_ENERGY: Spec = Spec {
 
 fn potential_energy(b: &mut Builder) -> Vec<Id> {
     if let Some(canonical) = &b.model.canonical {
-        return vec![b.poly(&canonical.closed_form.potential_energy)];
+        return vec![b.poly(&canonical.potential_energy)];
     }
     let model = b.model;
     let joints = b.joint_poses();
-    vec![recursive::potential_energy(&mut b.algebra(), &model.joint_frames, &joints, model.chain.gravity)]
+    vec![energy::potential(&mut b.ring(), &model.frames, &joints, model.chain.gravity)]
 }
 
 const CORIOLIS: Spec = Spec {
@@ -854,7 +838,7 @@ const CORIOLIS: Spec = Spec {
 fn coriolis(b: &mut Builder, form: Form) -> Vec<Id> {
     let model = b.model;
     match form {
-        Form::Lagrange => b.vector("cqd", &b.canonical().closed_form.coriolis),
+        Form::Lagrange => b.vector("cqd", &b.canonical().coriolis),
         Form::NewtonEuler | Form::Recursive => {
             let zero = b.graph.constant(0.0);
             let qd: Vec<Id> = (0..model.dof()).map(|j| b.graph.input(Arg::Qd, j)).collect();
@@ -896,69 +880,20 @@ const FORWARD_DYNAMICS: Spec = Spec {
     build: Build::Cheaper(forward_dynamics),
 };
 
-/// `M q̈ = τ − bias` by `M = L D Lᵀ`, unrolled: no loops, no allocation, one division per joint;
-/// the bias terms `C q̇ + g + friction` computed in `form`.
+/// `M q̈ = τ − bias` by `M = L D Lᵀ` ([`ldlt::solve`]), the bias terms `C q̇ + g + friction`
+/// computed in `form`.
 fn forward_dynamics(b: &mut Builder, form: Form) -> Vec<Id> {
-    let model = b.model;
-    let n = model.dof();
     let m = b.mass_matrix();
     let bias = b.torques(form, false);
-    let mut l = vec![vec![None::<Id>; n]; n];
-    let mut d = Vec::with_capacity(n);
-    let mut inv_d = Vec::with_capacity(n);
-    for j in 0..n {
-        // d_j = M_jj − Σ_k L_jk² d_k
-        let mut terms = vec![m[j][j]];
-        for k in 0..j {
-            let ljk = l[j][k].expect("filled in an earlier column");
-            let product = b.graph.mul(&[ljk, ljk, d[k]]);
-            terms.push(b.graph.neg(product));
-        }
-        let dj = b.graph.add(&terms);
-        let dj = b.named(dj, indexed("d", &[j]));
-        let one = b.graph.constant(1.0);
-        let inv = b.graph.div(one, dj);
-        let inv = b.named(inv, indexed("inv_d", &[j]));
-        d.push(dj);
-        inv_d.push(inv);
-        for i in j + 1..n {
-            // L_ij = (M_ij − Σ_k L_ik L_jk d_k) / d_j
-            let mut terms = vec![m[i][j]];
-            for k in 0..j {
-                let (lik, ljk) = (l[i][k].expect("earlier column"), l[j][k].expect("earlier column"));
-                let product = b.graph.mul(&[lik, ljk, d[k]]);
-                terms.push(b.graph.neg(product));
-            }
-            let numerator = b.graph.add(&terms);
-            let lij = b.graph.mul(&[numerator, inv]);
-            l[i][j] = Some(b.named(lij, indexed("l", &[i, j])));
-        }
-    }
-    // L z = τ − bias, then qdd = L⁻ᵀ D⁻¹ z.
-    let mut z = Vec::with_capacity(n);
-    for i in 0..n {
-        let tau = b.graph.input(Arg::Tau, i);
-        let minus_bias = b.graph.neg(bias[i]);
-        let mut terms = vec![tau, minus_bias];
-        for (k, &zk) in z.iter().enumerate().take(i) {
-            let product = b.graph.mul(&[l[i][k].expect("below the diagonal"), zk]);
-            terms.push(b.graph.neg(product));
-        }
-        let zi = b.graph.add(&terms);
-        z.push(b.named(zi, indexed("z", &[i])));
-    }
-    let mut qdd = vec![None::<Id>; n];
-    for i in (0..n).rev() {
-        let scaled = b.graph.mul(&[z[i], inv_d[i]]);
-        let mut terms = vec![scaled];
-        for k in i + 1..n {
-            let product = b.graph.mul(&[l[k][i].expect("below the diagonal"), qdd[k].expect("solved already")]);
-            terms.push(b.graph.neg(product));
-        }
-        let x = b.graph.add(&terms);
-        qdd[i] = Some(b.named(x, indexed("qdd", &[i])));
-    }
-    qdd.into_iter().map(|x| x.expect("every row solved")).collect()
+    let rhs: Vec<Vec<Id>> = bias
+        .iter()
+        .enumerate()
+        .map(|(i, &bias)| {
+            let tau = b.graph.input(Arg::Tau, i);
+            vec![tau, b.graph.neg(bias)]
+        })
+        .collect();
+    ldlt::solve(&mut b.graph, &m, &rhs)
 }
 
 #[cfg(test)]
@@ -967,7 +902,7 @@ mod tests {
 
     /// `(name, parameters)` of each method of the hand-written `Dynamics` trait, in order.
     fn trait_methods() -> Vec<(String, Vec<String>)> {
-        let source = include_str!("../../runtime/src/traits.rs");
+        let source = include_str!("../../../runtime/src/traits.rs");
         source
             .lines()
             .filter_map(|line| line.trim().strip_prefix("fn "))
@@ -999,7 +934,7 @@ mod tests {
 
     #[test]
     fn the_readme_names_every_entry() {
-        let readme = include_str!("../../README.md");
+        let readme = include_str!("../../../README.md");
         for entry in Generated::ALL {
             assert!(readme.contains(&format!("`{entry}`")), "README.md does not mention `{entry}`");
         }

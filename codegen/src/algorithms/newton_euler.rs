@@ -1,0 +1,260 @@
+//! The recursive Newton–Euler algorithm: inverse dynamics in O(N) operations, where the closed
+//! form `M q̈ + C q̇ + g` grows as N³ (Craig's formulation, every vector in the frame it belongs
+//! to; Khalil's `U` for the point accelerations).
+//!
+//! The outward pass carries each joint frame's velocities and accelerations through its
+//! constant placement and its joint's motion; the inward pass carries the wrench each body and
+//! those beyond it take back to the base, and projects it on each joint's motion subspace. Over
+//! the graph every multiplication by a constant 0 or ±1 folds, so the planar structure (ω along
+//! z, accelerations in the plane) costs nothing: what remains is what a person would write by
+//! hand for this chain.
+
+use crate::algebra::Ring;
+use crate::algebra::vector::{Linear, Matrix, Pose, Vector};
+use crate::model::frames::JointFrames;
+
+/// Velocities and accelerations of a frame, in its own axes.
+#[derive(Clone, Copy)]
+struct Motion<E> {
+    w: Vector<E>,
+    dw: Vector<E>,
+    /// Linear acceleration of the frame's origin, gravity included as a base acceleration.
+    a: Vector<E>,
+    /// The joint frame it is the motion of, for names (`None`: the base, or a frame between a
+    /// placement and a joint's motion).
+    joint: Option<usize>,
+}
+
+/// `a + ω̇ × r + ω × (ω × r)`: the acceleration of the point `r` of a frame moving with `motion`
+/// (axes of that frame), as `a + U r` with `U = [ω̇]× + [ω]×²` (Khalil's form: `U` is built once
+/// per motion, shared between the points of one frame); `a` itself when `r` is zero.
+fn point_acceleration<R: Ring>(r: &mut R, motion: &Motion<R::E>, p: Vector<R::E>) -> Vector<R::E> {
+    if p.iter().all(|&x| r.as_constant(x) == Some(0.0)) {
+        return motion.a;
+    }
+    let u = tangential(r, motion);
+    if let Some(k) = motion.joint {
+        for (i, row) in u.iter().enumerate() {
+            for (j, &entry) in row.iter().enumerate() {
+                r.name(entry, || format!("u{}_{}{}", k + 1, i + 1, j + 1));
+            }
+        }
+    }
+    std::array::from_fn(|i| {
+        let mut terms: Vec<R::E> = (0..3).map(|j| r.mul(&[u[i][j], p[j]])).collect();
+        terms.insert(0, motion.a[i]);
+        r.add(&terms)
+    })
+}
+
+/// `U = [ω̇]× + [ω]×²`, where `[ω]×² = ω ωᵀ − |ω|² I`.
+fn tangential<R: Ring>(r: &mut R, motion: &Motion<R::E>) -> Matrix<R::E> {
+    let (w, dw) = (motion.w, motion.dw);
+    let squares: [R::E; 3] = std::array::from_fn(|i| r.mul(&[w[i], w[i]]));
+    std::array::from_fn(|i| {
+        std::array::from_fn(|j| {
+            if i == j {
+                let (k, l) = ((i + 1) % 3, (i + 2) % 3);
+                let sum = r.add(&[squares[k], squares[l]]);
+                r.neg(sum)
+            } else {
+                // ([ω̇]×)ᵢⱼ = ±ω̇ₖ for the third index k: + when (i, j, k) is cyclic.
+                let k = 3 - i - j;
+                let product = r.mul(&[w[i], w[j]]);
+                if (i + 1) % 3 == j { r.sub(product, dw[k]) } else { r.add(&[product, dw[k]]) }
+            }
+        })
+    })
+}
+
+/// The motion of a frame at `child` in a frame moving with `motion`, the child fixed in it:
+/// every vector in the child's axes.
+fn carried<R: Ring>(r: &mut R, motion: &Motion<R::E>, child: &Pose<R::E>) -> Motion<R::E> {
+    let a = point_acceleration(r, motion, child.origin);
+    Motion {
+        w: r.apply_transpose(&child.rotation, motion.w),
+        dw: r.apply_transpose(&child.rotation, motion.dw),
+        a: r.apply_transpose(&child.rotation, a),
+        joint: None,
+    }
+}
+
+/// Names the non-constant components of a joint frame's vector: `w3z` for joint 3's ω_z.
+fn name_vector<R: Ring>(r: &mut R, symbol: &str, joint: usize, vector: Vector<R::E>) {
+    for (axis, &id) in ["x", "y", "z"].iter().zip(&vector) {
+        r.name(id, || format!("{symbol}{}{axis}", joint + 1));
+    }
+}
+
+/// Joint torques (forces) `τ = M q̈ + C q̇ + g` without friction or armature, by one outward and
+/// one inward pass. `qd` and `qdd` supply the velocities and accelerations (inputs, or zeros for
+/// the bias or the gravity terms alone); `gravity` is the field to include (the chain's, or zero
+/// for the Coriolis terms alone).
+///
+/// Each joint frame `k`'s quantities are named in emitted code: `w3z` (ω), `dw3z` (ω̇), `a3x`
+/// (origin acceleration), `f3x`, `n3z` (force and moment its body and those beyond it take),
+/// each in joint frame `k`'s axes.
+pub fn inverse_dynamics<R: Ring>(
+    r: &mut R,
+    frames: &JointFrames,
+    (qd, qdd): (&[R::E], &[R::E]),
+    gravity: [f64; 3],
+) -> Vec<R::E> {
+    // Outwards: gravity enters as an upward acceleration of the base.
+    let mut motion = Motion { w: r.zero_vector(), dw: r.zero_vector(), a: r.vector(gravity.map(|x| -x)), joint: None };
+    let mut motions = Vec::with_capacity(frames.dof());
+    let mut moves = Vec::with_capacity(frames.dof());
+    for (k, frame) in frames.joints.iter().enumerate() {
+        let placement = frame.placement.pose(r);
+        if frame.placement != crate::model::frames::Rigid::IDENTITY {
+            motion = carried(r, &motion, &placement);
+        }
+        let movement = frame.joint.motion(r, frame.index, frame.offset);
+        let subspace = frame.joint.subspace();
+        let (angular, linear) = (r.vector(subspace.angular), r.vector(subspace.linear));
+        let (rate, acceleration) = (qd[frame.index], qdd[frame.index]);
+        // ω = Rᵀω⁻ + s_ω q̇;  ω̇ = Rᵀω̇⁻ + (Rᵀω⁻) × s_ω q̇ + s_ω q̈;
+        // a = Rᵀ(a⁻ + U p) + 2 ω × s_v q̇ + s_v q̈.
+        let mut next = carried(r, &motion, &movement);
+        if subspace.turns() {
+            let spin = r.scale(rate, angular);
+            let swept = r.cross(next.w, spin);
+            let spun_up = r.scale(acceleration, angular);
+            next.w = r.vadd(next.w, spin);
+            next.dw = r.vadd(next.dw, swept);
+            next.dw = r.vadd(next.dw, spun_up);
+        }
+        if subspace.slides() {
+            let two_rate = {
+                let two = r.constant(2.0);
+                r.mul(&[two, rate])
+            };
+            let twice = r.scale(two_rate, linear);
+            let coriolis = r.cross(next.w, twice);
+            let pushed = r.scale(acceleration, linear);
+            next.a = r.vadd(next.a, coriolis);
+            next.a = r.vadd(next.a, pushed);
+        }
+        motion = Motion { joint: Some(k), ..next };
+        for (symbol, vector) in [("w", motion.w), ("dw", motion.dw), ("a", motion.a)] {
+            name_vector(r, symbol, k, vector);
+        }
+        motions.push(motion);
+        moves.push((placement, movement));
+    }
+    // Inwards: each frame's wrench (force f, moment n about its origin), projected on its
+    // joint's subspace, then carried to the parent through the motion and the placement.
+    let mut tau = vec![r.constant(0.0); frames.dof()];
+    let (mut f, mut n) = (r.zero_vector(), r.zero_vector());
+    for (k, frame) in frames.joints.iter().enumerate().rev() {
+        if let Some(body) = &frame.body {
+            let (force, moment) = body_wrench(r, &motions[k], k, body.mass, body.com, &body.tensor());
+            f = r.vadd(f, force);
+            n = r.vadd(n, moment);
+        }
+        name_vector(r, "f", k, f);
+        name_vector(r, "n", k, n);
+        let subspace = frame.joint.subspace();
+        let (angular, linear) = (r.vector(subspace.angular), r.vector(subspace.linear));
+        let (about, along) = (r.dot(angular, n), r.dot(linear, f));
+        tau[frame.index] = r.add(&[about, along]);
+        let (placement, movement) = &moves[k];
+        (f, n) = to_parent(r, movement, (f, n));
+        if frame.placement != crate::model::frames::Rigid::IDENTITY {
+            (f, n) = to_parent(r, placement, (f, n));
+        }
+    }
+    tau
+}
+
+/// A wrench in a child frame at `child` in its parent, in the parent's axes about its origin:
+/// `f' = R f`, `n' = R n + p × f'`.
+fn to_parent<R: Ring>(
+    r: &mut R,
+    child: &Pose<R::E>,
+    (f, n): (Vector<R::E>, Vector<R::E>),
+) -> (Vector<R::E>, Vector<R::E>) {
+    let f_parent = r.apply(&child.rotation, f);
+    let n_rotated = r.apply(&child.rotation, n);
+    if child.origin.iter().all(|&x| r.as_constant(x) == Some(0.0)) {
+        return (f_parent, n_rotated);
+    }
+    let p_f = r.cross(child.origin, f_parent);
+    (f_parent, r.vadd(n_rotated, p_f))
+}
+
+/// The force and moment (about the frame's origin) a body of `mass` with centre of mass `com`
+/// and inertia `tensor` (about the centre of mass) takes to move with `motion`, all in the
+/// frame's axes: `m a_c` and `I ω̇ + ω × I ω + c × m a_c`; `a_c`, `I ω` and `I ω̇` are named
+/// `ac{k}x`, `iw{k}x` and `idw{k}x` for joint frame `k`.
+fn body_wrench<R: Ring>(
+    r: &mut R,
+    motion: &Motion<R::E>,
+    k: usize,
+    mass: f64,
+    com: [f64; 3],
+    tensor: &[[f64; 3]; 3],
+) -> (Vector<R::E>, Vector<R::E>) {
+    let c = r.vector(com);
+    let a_com = point_acceleration(r, motion, c);
+    let mass = r.constant(mass);
+    let force = r.scale(mass, a_com);
+    let inertia = r.matrix(*tensor);
+    let i_dw = r.apply(&inertia, motion.dw);
+    let i_w = r.apply(&inertia, motion.w);
+    for (symbol, vector) in [("ac", a_com), ("iw", i_w), ("idw", i_dw)] {
+        name_vector(r, symbol, k, vector);
+    }
+    let gyroscopic = r.cross(motion.w, i_w);
+    let moment = r.vadd(i_dw, gyroscopic);
+    let c_f = r.cross(c, force);
+    (force, r.vadd(moment, c_f))
+}
+
+#[cfg(test)]
+mod tests {
+    use eomgen_runtime::chain::Convention;
+
+    use super::*;
+    use crate::algebra::canonical::Quantity;
+    use crate::algorithms::fixtures::{assert_same, ring, spatial_rpr, two_link};
+    use crate::algorithms::{energy, gravity, kinematics, lagrange};
+
+    /// Newton–Euler against `M q̈ + C q̇ + g` of the Lagrange derivation, as polynomials.
+    fn check(chain: &eomgen_runtime::chain::Chain) {
+        let frames = JointFrames::from_dh(chain);
+        let n = frames.dof();
+        let mut r = ring(&frames);
+        let qd: Vec<_> = (0..n).map(|j| r.input(Quantity::Velocity, j)).collect();
+        let qdd: Vec<_> = (0..n).map(|j| r.input(Quantity::Acceleration, j)).collect();
+        let tau = inverse_dynamics(&mut r, &frames, (&qd, &qdd), chain.gravity);
+        let joints = kinematics::joint_poses(&mut r, &frames);
+        let m = lagrange::mass_matrix(&mut r, &frames, &joints);
+        let c = lagrange::coriolis_matrix(&mut r, &m);
+        let cqd = lagrange::coriolis(&mut r, &c);
+        let v = energy::potential(&mut r, &frames, &joints, chain.gravity);
+        let g = gravity::from_potential(&mut r, v, n);
+        let lagrange: Vec<_> = (0..n)
+            .map(|i| {
+                let mut terms = vec![cqd[i], g[i]];
+                terms.extend((0..n).map(|j| r.mul(&[m[i][j], qdd[j]])));
+                r.add(&terms)
+            })
+            .collect();
+        assert_same(&r, &tau, &lagrange, 1e-12, &format!("{}: Newton–Euler vs Lagrange", chain.name));
+    }
+
+    #[test]
+    fn newton_euler_is_the_lagrange_equations_of_the_two_link_arm() {
+        for convention in [Convention::Standard, Convention::Modified] {
+            check(&two_link(convention).0);
+        }
+    }
+
+    #[test]
+    fn newton_euler_is_the_lagrange_equations_of_a_spatial_chain_with_a_slider() {
+        for convention in [Convention::Standard, Convention::Modified] {
+            check(&spatial_rpr(convention));
+        }
+    }
+}

@@ -1,0 +1,62 @@
+//! The DH front-end: a validated [`Chain`] (standard or modified DH rows) reduced to its
+//! [`JointFrames`]. The only place in the generator that reads DH rows.
+
+use eomgen_runtime::chain::{Chain, Factor, Variable, cos_sin_snapped};
+
+use super::frames::{Attached, JointFrame, JointFrames, Rigid};
+use super::joint::JointModel;
+
+/// One factor of a DH row as a transform.
+fn factor(factor: Factor) -> Rigid {
+    let rotation = |axis_x: bool, angle: f64| {
+        let (c, s) = cos_sin_snapped(angle);
+        if axis_x { [[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]] } else { [[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]] }
+    };
+    match factor {
+        Factor::RotX(angle) => Rigid { rotation: rotation(true, angle), ..Rigid::IDENTITY },
+        Factor::RotZ(angle) => Rigid { rotation: rotation(false, angle), ..Rigid::IDENTITY },
+        Factor::TransX(a) => Rigid { translation: [a, 0.0, 0.0], ..Rigid::IDENTITY },
+        Factor::TransZ(d) => Rigid { translation: [0.0, 0.0, d], ..Rigid::IDENTITY },
+    }
+}
+
+impl JointFrames {
+    /// Reduces a valid chain: each row's factors ([`eomgen_runtime::chain::Row::factors`]) in
+    /// order, the moving one starting a joint frame, the constant ones composed into the
+    /// placements; each row's body carried into the joint frame it rides on.
+    pub fn from_dh(chain: &Chain) -> JointFrames {
+        let mut joints: Vec<JointFrame> = Vec::new();
+        let mut rows = Vec::with_capacity(chain.rows.len());
+        let mut base_body = None;
+        let mut since_joint = Rigid::IDENTITY;
+        for (row, index) in chain.rows.iter().zip(chain.joint_indices()) {
+            let (factors, moving) = row.factors(chain.convention);
+            for (k, &f) in factors.iter().enumerate() {
+                if Some(k) == moving
+                    && let (Some(index), Some(variable)) = (index, row.kind.variable())
+                {
+                    let offset = match variable {
+                        Variable::Angle => row.dh.theta,
+                        Variable::Displacement => row.dh.d,
+                    };
+                    let joint = JointModel::new(variable);
+                    joints.push(JointFrame { index, joint, offset, placement: since_joint, body: None });
+                    since_joint = Rigid::IDENTITY;
+                } else {
+                    since_joint = since_joint.then(&factor(f));
+                }
+            }
+            let on = joints.len().checked_sub(1);
+            rows.push(Attached { on, placement: since_joint });
+            if let Some(link) = &row.link {
+                let body = since_joint.carry(link);
+                let slot = match on {
+                    Some(j) => &mut joints[j].body,
+                    None => &mut base_body,
+                };
+                *slot = Some(slot.as_ref().map_or(body, |other| other.combine(&body)));
+            }
+        }
+        JointFrames { joints, rows, base_body }
+    }
+}

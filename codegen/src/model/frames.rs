@@ -1,0 +1,116 @@
+//! The model every algorithm reads: the chain as joint frames, the shape every rigid-body
+//! library gives a serial chain. Joint frame `k` sits just after joint `k`'s motion, its z axis
+//! the joint axis; between two joint frames there is one constant placement (fixed rows and
+//! the constant parts of the rows fold into it), and every body is lumped, numerically, into the
+//! joint frame it rides on. A front-end ([`super::dh`] for DH tables) builds it; nothing after
+//! it reads the rows.
+
+use eomgen_runtime::geometry::MassProperties;
+
+use super::joint::JointModel;
+use crate::algebra::Ring;
+use crate::algebra::vector::{Linear, Pose};
+
+/// A constant rigid transform: the child frame's axes (columns of `rotation`, row-major) and
+/// origin in the parent frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Rigid {
+    /// Row-major rotation.
+    pub rotation: [[f64; 3]; 3],
+    /// Translation, m.
+    pub translation: [f64; 3],
+}
+
+impl Rigid {
+    /// No rotation, no translation.
+    pub const IDENTITY: Rigid =
+        Rigid { rotation: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]], translation: [0.0; 3] };
+
+    /// `self · other`.
+    pub fn then(&self, other: &Rigid) -> Rigid {
+        let (ra, rb) = (&self.rotation, &other.rotation);
+        let rotation = std::array::from_fn(|i| std::array::from_fn(|j| (0..3).map(|k| ra[i][k] * rb[k][j]).sum()));
+        Rigid { rotation, translation: self.apply(other.translation) }
+    }
+
+    /// A point of the child frame in the parent frame.
+    fn apply(&self, p: [f64; 3]) -> [f64; 3] {
+        std::array::from_fn(|i| self.translation[i] + (0..3).map(|k| self.rotation[i][k] * p[k]).sum::<f64>())
+    }
+
+    /// A body given in the child frame, in the parent frame's coordinates.
+    pub fn carry(&self, body: &MassProperties) -> MassProperties {
+        let r = &self.rotation;
+        let tensor = body.tensor();
+        let rotated: [[f64; 3]; 3] = std::array::from_fn(|i| {
+            std::array::from_fn(|j| (0..3).map(|k| (0..3).map(|l| r[i][k] * tensor[k][l] * r[j][l]).sum::<f64>()).sum())
+        });
+        MassProperties {
+            mass: body.mass,
+            com: self.apply(body.com),
+            inertia: [rotated[0][0], rotated[1][1], rotated[2][2], rotated[0][1], rotated[0][2], rotated[1][2]],
+        }
+    }
+
+    /// The transform as a constant pose of ring elements.
+    pub fn pose<R: Ring>(&self, r: &mut R) -> Pose<R::E> {
+        Pose { rotation: r.matrix(self.rotation), origin: r.vector(self.translation) }
+    }
+}
+
+/// One joint variable's frame, just after the joint's motion.
+#[derive(Clone, Debug, PartialEq)]
+pub struct JointFrame {
+    /// The variable's index in `q`.
+    pub index: usize,
+    /// How the variable moves this frame.
+    pub joint: JointModel,
+    /// The constant the variable adds to (`θ` or `d` of its DH row).
+    pub offset: f64,
+    /// From the previous joint frame (or the base) to this frame before its motion.
+    pub placement: Rigid,
+    /// Every body riding on this frame (up to the next joint), lumped, in its coordinates.
+    pub body: Option<MassProperties>,
+}
+
+impl JointFrame {
+    /// This frame in the previous joint frame (or the base): placement, then motion.
+    pub fn relative<R: Ring>(&self, r: &mut R) -> Pose<R::E> {
+        let placement = self.placement.pose(r);
+        let motion = self.joint.motion(r, self.index, self.offset);
+        r.compose(&placement, &motion)
+    }
+}
+
+/// Where a frame of the description (a DH row's, the tool's) sits: on a joint frame, or on the
+/// base, at a constant placement.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Attached {
+    /// The joint frame it rides on (`None`: the base).
+    pub on: Option<usize>,
+    /// Its placement there.
+    pub placement: Rigid,
+}
+
+/// The chain as its joint frames, with each described frame located on one of them.
+#[derive(Clone, Debug, PartialEq)]
+pub struct JointFrames {
+    /// In `q` order.
+    pub joints: Vec<JointFrame>,
+    /// Each DH row's frame, in row order; the last one is the tool frame.
+    pub rows: Vec<Attached>,
+    /// The bodies on rows before the first joint, in the base frame (they never move).
+    pub base_body: Option<MassProperties>,
+}
+
+impl JointFrames {
+    /// The number of joint variables.
+    pub fn dof(&self) -> usize {
+        self.joints.len()
+    }
+
+    /// The tool frame (the frame after the last row).
+    pub fn tool(&self) -> Attached {
+        *self.rows.last().expect("a valid chain has at least one row")
+    }
+}

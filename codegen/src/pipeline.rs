@@ -1,0 +1,86 @@
+//! The pipeline the build-script API and the command line share: every description loaded and
+//! checked, then each one's model built, its catalogue lowered and its module emitted.
+
+use std::path::Path;
+
+use eomgen_runtime::chain::Chain;
+
+use crate::catalogue;
+use crate::description::{Loaded, load_with_warnings};
+use crate::emit::{self, Scalar};
+use crate::error::{Error, Warning};
+use crate::model::Model;
+
+/// Loads and validates every description, with its warnings, and checks that no two share a
+/// `name` (each becomes the module and file `<name>.rs`). Nothing is generated until all of them
+/// are good.
+///
+/// Every file is read even after a bad one, so that one run names every bad file: the error
+/// is that file's own when only one is wrong, and [`Error::Several`] holding each one's error,
+/// in the order the files were given, when more are.
+pub fn load_all(paths: &[impl AsRef<Path>]) -> Result<Vec<Loaded>, Error> {
+    let mut loaded: Vec<(Loaded, &Path)> = Vec::with_capacity(paths.len());
+    let mut errors = Vec::new();
+    for path in paths {
+        let path = path.as_ref();
+        match load_with_warnings(path) {
+            Err(error) => errors.push(error),
+            Ok(one) => match loaded.iter().find(|(other, _)| other.chain.name == one.chain.name) {
+                Some((_, first)) => errors.push(Error::DuplicateName {
+                    name: one.chain.name,
+                    first: first.to_path_buf(),
+                    second: path.to_path_buf(),
+                }),
+                None => loaded.push((one, path)),
+            },
+        }
+    }
+    if errors.len() > 1 {
+        return Err(Error::Several(errors));
+    }
+    match errors.pop() {
+        Some(error) => Err(error),
+        None => Ok(loaded.into_iter().map(|(one, _)| one).collect()),
+    }
+}
+
+/// The generated Rust module of `chain`, formatted, as the bytes to write. `description` is the
+/// file it came from; only its file name goes into the header, so the output does not depend on
+/// where the checkout lives.
+pub fn generate(chain: &Chain, description: &Path, scalar: Scalar) -> String {
+    let model = Model::derive(chain);
+    let functions = catalogue::functions(&model);
+    let source = description.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    emit::module(&functions, &chain.name, model.dof(), chain.rows.len(), scalar, &source, &emit::report::table(chain))
+}
+
+/// One robot's generated module: what [`generate_all`] gives back.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Module {
+    /// The description's `name`: the module's name, and its file is `<name>.rs`.
+    pub name: String,
+    /// The formatted Rust source.
+    pub code: String,
+}
+
+/// What [`generate_all`] gives back: the modules, in the order of the descriptions, and the
+/// warnings of every description, in the same order.
+#[derive(Clone, Debug)]
+pub struct Generation {
+    /// One per description, in the order given.
+    pub modules: Vec<Module>,
+    /// Every description's warnings, in the same order.
+    pub warnings: Vec<Warning>,
+}
+
+/// Loads and checks every description ([`load_all`]), then generates each: the step that
+/// [`Config::generate`] and `eomgen generate` share. One bad description generates nothing.
+pub fn generate_all(paths: &[impl AsRef<Path>], scalar: Scalar) -> Result<Generation, Error> {
+    let mut generated = Generation { modules: Vec::with_capacity(paths.len()), warnings: Vec::new() };
+    for (Loaded { chain, warnings }, path) in load_all(paths)?.into_iter().zip(paths) {
+        let code = generate(&chain, path.as_ref(), scalar);
+        generated.modules.push(Module { name: chain.name, code });
+        generated.warnings.extend(warnings);
+    }
+    Ok(generated)
+}
