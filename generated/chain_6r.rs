@@ -158,6 +158,8 @@ pub fn link_poses(q: &[f64; DOF]) -> [Pose2<f64>; ROWS] {
 
 /// The homogeneous transform from the base frame to the tool frame, `0T_tool`, row-major; translation in m.
 ///
+/// Computed in the Lagrange closed form (48 mul, 35 add, 0 div, 6 trig; the unrolled recursion would take 66 mul, 39 add, 0 div, 6 trig).
+///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
 pub fn tool_transform(q: &[f64; DOF]) -> [[f64; 4]; 4] {
@@ -272,13 +274,14 @@ pub fn jacobian(q: &[f64; DOF]) -> [[f64; DOF]; 3] {
 
 /// The joint-space mass matrix `M(q)`, symmetric positive definite, armature included: kg·m², kg for prismatic rows and columns.
 ///
+/// Computed in the unrolled recursion (81 mul, 80 add, 0 div, 5 trig; the Lagrange closed form would take 98 mul, 295 add, 0 div, 5 trig).
+///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
 #[allow(
     clippy::similar_names,
     reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
 )]
-#[allow(clippy::too_many_lines, reason = "the formula, unrolled")]
 pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let ([s2, s3, s4, s5, s6], [c2, c3, c4, c5, c6]) = Real::sin_cos_array([
         q[1],
@@ -287,122 +290,89 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
         q[4],
         q[5],
     ]);
-    let t1: f64 = 0.008_325_956_199_923_27 * c6;
-    let c5m6: f64 = c5 * c6 + s5 * s6;
-    let s5m6: f64 = s5 * c6 - c5 * s6;
-    let t2: f64 = 0.009_817_156_747_874_542 * c5m6;
-    let t3: f64 = 0.027_985_575_779_907_918 * c5;
-    let t4: f64 = 0.072_122_595_627_168_05 * c4;
-    let c45: f64 = c4 * c5 - s4 * s5;
-    let s45: f64 = s4 * c5 + c4 * s5;
-    let c45m6: f64 = c45 * c6 + s45 * s6;
-    let s45m6: f64 = s45 * c6 - c45 * s6;
-    let t5: f64 = 0.013_717_978_076_358_857 * c45m6;
-    let t6: f64 = 0.037_314_101_039_877_23 * c45;
-    let c3m4: f64 = c3 * c4 + s3 * s4;
-    let s3m4: f64 = s3 * c4 - c3 * s4;
-    let c3m4m5: f64 = c3m4 * c5 + s3m4 * s5;
-    let s3m4m5: f64 = s3m4 * c5 - c3m4 * s5;
-    let t7: f64 = 0.046_642_626_299_846_536 * c3m4m5;
-    let c3m4m5p6: f64 = c3m4m5 * c6 - s3m4m5 * s6;
-    let s3m4m5p6: f64 = s3m4m5 * c6 + c3m4m5 * s6;
-    let t8: f64 = 0.017_147_472_595_448_57 * c3m4m5p6;
-    let t9: f64 = 0.090_153_244_533_960_08 * c3m4;
-    let t10: f64 = 0.214_400_000_000_000_03 * c3;
-    let c23: f64 = c2 * c3 - s2 * s3;
-    let s23: f64 = s2 * c3 + c2 * s3;
-    let c23m4: f64 = c23 * c4 + s23 * s4;
-    let s23m4: f64 = s23 * c4 - c23 * s4;
-    let c23m4m5: f64 = c23m4 * c5 + s23m4 * s5;
-    let s23m4m5: f64 = s23m4 * c5 - c23m4 * s5;
-    let c23m4m5p6: f64 = c23m4m5 * c6 - s23m4m5 * s6;
-    let s23m4m5p6: f64 = s23m4m5 * c6 + c23m4m5 * s6;
-    let t11: f64 = 0.000_728_426_780_506_666_8 * s6;
-    let t12: f64 = 0.003_573_152_841_351_926 * s5m6;
-    let t13: f64 = 0.007_498_712_429_946_316 * s5;
-    let t14: f64 = -0.041_639_999_999_999_99 * s4;
-    let t15: f64 = -0.002_418_849_655_629_273_4 * s45m6;
-    let t16: f64 = -0.009_998_283_239_928_418 * s45;
-    let t17: f64 = 0.012_497_854_049_910_523 * s3m4m5;
-    let t18: f64 = 0.003_023_562_069_536_592 * s3m4m5p6;
-    let t19: f64 = 0.052_049_999_999_999_99 * s3m4;
-    let m11: f64 = t1 + t2 + t3 + t4 + t5 + t6 + t7 + t8 + t9 + t10
-        + 0.439_212_330_955_333_63 * c2 + 0.047_466_256_697_552_2 * c23m4m5
-        + 0.018_095_081_196_833_576 * c23m4m5p6 + 0.080_297_028_202_042_49 * c23m4
-        + 0.241_764_117_475_798_46 * c23 - t11 + t12 + t13 + t14 + t15 + t16 + t17 + t18
-        + t19 + 0.159_860_214_990_417_53 * s2 + 0.033_236_230_750_223_174 * s23m4m5
-        + 0.010_447_2 * s23m4m5p6 + 0.095_694_271_834_422_72 * s23m4
-        + 0.087_994_942_474_828_03 * s23 + 0.674_197_506_7;
-    let t20: f64 = 0.023_733_128_348_776_097 * c23m4m5;
-    let t21: f64 = 0.009_047_540_598_416_788 * c23m4m5p6;
-    let t22: f64 = 0.040_148_514_101_021_25 * c23m4;
-    let t23: f64 = 0.120_882_058_737_899_26 * c23;
-    let t24: f64 = 0.016_618_115_375_111_587 * s23m4m5;
-    let t25: f64 = 0.005_223_6 * s23m4m5p6;
-    let t26: f64 = 0.047_847_135_917_211_36 * s23m4;
-    let t27: f64 = 0.043_997_471_237_414_015 * s23;
-    let m12: f64 = t1 + t2 + t3 + t4 + t5 + t6 + t7 + t8 + t9 + t10 - t11 + t12 + t13
-        + t14 + t15 + t16 + t17 + t18 + t19 + 0.219_606_165_477_666_81 * c2 + t20 + t21
-        + t22 + t23 + 0.079_930_107_495_208_76 * s2 + t24 + t25 + t26 + t27
-        + 0.306_104_706_7;
-    let t28: f64 = 0.023_321_313_149_923_268 * c3m4m5;
-    let t29: f64 = 0.008_573_736_297_724_285 * c3m4m5p6;
-    let t30: f64 = 0.045_076_622_266_980_03 * c3m4;
-    let t31: f64 = 0.107_199_999_999_999_99 * c3;
-    let t32: f64 = 0.006_248_927_024_955_260_6 * s3m4m5;
-    let t33: f64 = 0.001_511_781_034_768_296 * s3m4m5p6;
-    let t34: f64 = 0.026_024_999_999_999_996 * s3m4;
-    let m13: f64 = t1 + t2 + t3 + t4 + t5 + t6 - t11 + t12 + t13 + t14 + t15 + t16 + t20
-        + t21 + t22 + t23 + t24 + t25 + t26 + t27 + t28 + t29 + t30 + t31 + t32 + t33
-        + t34 + 0.122_460_706_7;
-    let t35: f64 = -0.036_061_297_813_584_026 * c4;
-    let t36: f64 = 0.006_858_989_038_179_429 * c45m6;
-    let t37: f64 = -0.018_657_050_519_938_614 * c45;
-    let t38: f64 = 0.020_819_999_999_999_995 * s4;
-    let t39: f64 = 0.001_209_424_827_814_636_7 * s45m6;
-    let t40: f64 = 0.004_999_141_619_964_209 * s45;
-    let m14: f64 = t11 - t1 - t2 - t3 + t35 - t36 + t37 - t28 - t29 - t30 - t20 - t21
-        - t22 - t12 - t13 + t38 + t39 + t40 - t32 - t33 - t34 - t24 - t25 - t26
-        - 0.042_345_506_7;
-    let t41: f64 = 0.004_908_578_373_937_271 * c5m6;
-    let t42: f64 = 0.013_992_787_889_953_959 * c5;
-    let t43: f64 = 0.001_786_576_420_675_963 * s5m6;
-    let t44: f64 = 0.003_749_356_214_973_158 * s5;
-    let m15: f64 = t11 - t1 - t36 + t37 - t28 - t29 - t20 - t21 + t39 + t40 - t32 - t33
-        - t24 - t25 - t41 - t42 - t43 - t44 - 0.013_459_106_700_000_004;
-    let t45: f64 = 0.004_162_978_099_961_634 * c6;
-    let t46: f64 = 0.000_364_213_390_253_333_4 * s6;
-    let m16: f64 = t21 + t25 + t29 + t33 + t36 + t41 + t43 + t45 - t46 - t39
-        + 0.003_045_026_700_000_000_4;
-    let m22: f64 = t1 + t2 + t3 + t4 + t5 + t6 + t7 + t8 + t9 + t10 - t11 + t12 + t13
-        + t14 + t15 + t16 + t17 + t18 + t19 + 0.306_104_706_7;
-    let m23: f64 = t1 + t2 + t3 + t4 + t5 + t6 - t11 + t12 + t13 + t14 + t15 + t16 + t28
-        + t29 + t30 + t31 + t32 + t33 + t34 + 0.122_460_706_7;
-    let m24: f64 = t11 - t1 - t2 - t3 + t35 - t36 + t37 - t28 - t29 - t30 - t12 - t13
-        + t38 + t39 + t40 - t32 - t33 - t34 - 0.042_345_506_7;
-    let m25: f64 = t11 - t1 - t36 + t37 - t28 - t29 + t39 + t40 - t32 - t33 - t41 - t42
-        - t43 - t44 - 0.013_459_106_700_000_004;
-    let m26: f64 = t29 + t33 + t36 + t41 + t43 + t45 - t46 - t39
-        + 0.003_045_026_700_000_000_4;
-    let m33: f64 = t1 + t2 + t3 + t4 + t5 + t6 - t11 + t12 + t13 + t14 + t15 + t16
-        + 0.122_460_706_7;
-    let m34: f64 = t11 - t1 - t2 - t3 + t35 - t36 + t37 - t12 - t13 + t38 + t39 + t40
-        - 0.042_345_506_7;
-    let m35: f64 = t11 - t1 - t36 + t37 + t39 + t40 - t41 - t42 - t43 - t44
-        - 0.013_459_106_700_000_004;
-    let m36: f64 = t36 + t41 + t43 + t45 - t46 - t39 + 0.003_045_026_700_000_000_4;
-    let m44: f64 = t1 + t2 + t3 - t11 + t12 + t13 + 0.042_345_506_7;
-    let m45: f64 = t1 - t11 + t41 + t42 + t43 + t44 + 0.013_459_106_700_000_004;
-    let m46: f64 = t46 - t41 - t43 - t45 - 0.003_045_026_700_000_000_4;
-    let m55: f64 = t1 - t11 + 0.013_459_106_700_000_004;
-    let m56: f64 = t46 - t45 - 0.003_045_026_700_000_000_4;
+    let t1: f64 = 0.939_692_620_785_908_4 * c2 + 0.342_020_143_325_668_7 * s2;
+    let t2: f64 = 0.939_692_620_785_908_4 * s2 - 0.342_020_143_325_668_7 * c2;
+    let t3: f64 = 0.866_025_403_784_438_7 * c4 - 0.499_999_999_999_999_94 * s4;
+    let t4: f64 = 0.866_025_403_784_438_7 * s4 + 0.499_999_999_999_999_94 * c4;
+    let t5: f64 = 0.965_925_826_289_068_3 * c5 + 0.258_819_045_102_520_74 * s5;
+    let t6: f64 = 0.965_925_826_289_068_3 * s5 - 0.258_819_045_102_520_74 * c5;
+    let t7: f64 = 0.996_194_698_091_745_5 * c6 - 0.087_155_742_747_658_17 * s6;
+    let hr6x: f64 = 0.034_824_000_000_000_01 * t7;
+    let t8: f64 = 0.034_824_000_000_000_01
+        * (0.996_194_698_091_745_5 * s6 + 0.087_155_742_747_658_17 * c6);
+    let hc5x: f64 = hr6x + 0.065_472 + 0.031_103_999_999_999_996;
+    let ic5_33: f64 = 0.008_357_760_000_000_002 * t7 + 0.007_856_640_000_000_002
+        + 0.003_045_026_700_000_000_4 + 0.002_557_44;
+    let t9: f64 = t6 * t8;
+    let hr5x: f64 = t5 * hc5x + t9;
+    let t10: f64 = t6 * hc5x;
+    let t11: f64 = t5 * t8;
+    let hr5y: f64 = t10 - t11;
+    let t12: f64 = 0.15 * hr5x;
+    let hc4x: f64 = hr5x + 0.1596 + 0.0486;
+    let ic4_33: f64 = ic5_33 + 2.0 * (t12 - 0.000_163_68) + 0.024_365_6
+        - 0.000_098_240_000_000_000_01 + 0.004_946_4;
+    let t13: f64 = t3 * hc4x;
+    let t14: f64 = t4 * hr5y;
+    let hr4x: f64 = t13 - t14;
+    let hr4y: f64 = -t4 * hc4x - t3 * hr5y;
+    let hc3x: f64 = hr4x + 0.342_400_000_000_000_04 + 0.0864;
+    let ic3_33: f64 = ic4_33 + 2.0 * (0.2 * hr4x + 0.000_781_680_000_000_000_1)
+        + 0.070_020_800_000_000_02 - 0.003_104_16 + 0.011_635_200_000_000_002;
+    let t15: f64 = s3 * hr4y;
+    let hr3x: f64 = c3 * hc3x - t15;
+    let t16: f64 = s3 * hc3x;
+    let t17: f64 = c3 * hr4y;
+    let hr3y: f64 = t16 + t17;
+    let t18: f64 = 0.25 * hr3x;
+    let hc2x: f64 = hr3x + 0.644 + 0.135;
+    let ic2_33: f64 = ic3_33 + 2.0 * (t18 - 0.002_066_72) + 0.162_030_4
+        + 0.003_103_040_000_000_000_5 + 0.022_644;
+    let hr2x: f64 = t1 * hc2x - t2 * hr3y;
+    let t19: f64 = 0.3 * hr2x;
+    let ic1_33: f64 = ic2_33 + 2.0 * (t19 - 0.003_021_600_000_000_001)
+        + 0.365_600_000_000_000_04 - 0.030_516_800_000_000_004 + 0.039_052_8;
+    let n2at1z: f64 = ic2_33 + t19;
+    let f3at2x: f64 = -t16 - t17;
+    let n3at2z: f64 = ic3_33 + t18;
+    let f3at1y: f64 = t2 * f3at2x + t1 * hr3x;
+    let n3at1z: f64 = n3at2z + 0.3 * f3at1y;
+    let f4at3y: f64 = t14 - t13;
+    let n4at3z: f64 = 0.2 * f4at3y - ic4_33;
+    let f4at2x: f64 = t17 - s3 * f4at3y;
+    let f4at2y: f64 = t15 + c3 * f4at3y;
+    let n4at2z: f64 = n4at3z + 0.25 * f4at2y;
+    let f4at1y: f64 = t2 * f4at2x + t1 * f4at2y;
+    let n4at1z: f64 = n4at2z + 0.3 * f4at1y;
+    let f5at4x: f64 = t11 - t10;
+    let n5at4z: f64 = ic5_33 + t12;
+    let f5at3x: f64 = t3 * f5at4x - t4 * hr5x;
+    let f5at3y: f64 = -t4 * f5at4x - t3 * hr5x;
+    let n5at3z: f64 = 0.2 * f5at3y - n5at4z;
+    let f5at2x: f64 = c3 * f5at3x - s3 * f5at3y;
+    let f5at2y: f64 = s3 * f5at3x + c3 * f5at3y;
+    let n5at2z: f64 = n5at3z + 0.25 * f5at2y;
+    let f5at1y: f64 = t2 * f5at2x + t1 * f5at2y;
+    let n5at1z: f64 = n5at2z + 0.3 * f5at1y;
+    let n6at5z: f64 = -0.004_178_880_000_000_001 * t7 - 0.003_045_026_700_000_000_4;
+    let f6at4x: f64 = t6 * hr6x - t11;
+    let f6at4y: f64 = -t9 - t5 * hr6x;
+    let n6at4z: f64 = n6at5z + 0.15 * f6at4y;
+    let f6at3x: f64 = t3 * f6at4x - t4 * f6at4y;
+    let f6at3y: f64 = -t4 * f6at4x - t3 * f6at4y;
+    let n6at3z: f64 = 0.2 * f6at3y - n6at4z;
+    let f6at2x: f64 = c3 * f6at3x - s3 * f6at3y;
+    let f6at2y: f64 = s3 * f6at3x + c3 * f6at3y;
+    let n6at2z: f64 = n6at3z + 0.25 * f6at2y;
+    let f6at1y: f64 = t2 * f6at2x + t1 * f6at2y;
+    let n6at1z: f64 = n6at2z + 0.3 * f6at1y;
     [
-        [m11, m12, m13, m14, m15, m16],
-        [m12, m22, m23, m24, m25, m26],
-        [m13, m23, m33, m34, m35, m36],
-        [m14, m24, m34, m44, m45, m46],
-        [m15, m25, m35, m45, m55, m56],
-        [m16, m26, m36, m46, m56, 0.003_045_026_700_000_000_4],
+        [ic1_33, n2at1z, n3at1z, n4at1z, n5at1z, n6at1z],
+        [n2at1z, ic2_33, n3at2z, n4at2z, n5at2z, n6at2z],
+        [n3at1z, n3at2z, ic3_33, n4at3z, n5at3z, n6at3z],
+        [n4at1z, n4at2z, n4at3z, ic4_33, n5at4z, n6at4z],
+        [n5at1z, n5at2z, n5at3z, n5at4z, ic5_33, n6at5z],
+        [n6at1z, n6at2z, n6at3z, n6at4z, n6at5z, 0.003_045_026_700_000_000_4],
     ]
 }
 
@@ -423,128 +393,115 @@ fn mass_matrix_lanes(q: &[Lanes; DOF]) -> [[Lanes; DOF]; DOF] {
         q[4],
         q[5],
     ]);
-    let t1: Lanes = Lanes::splat(0.008_325_956_199_923_27) * c6;
-    let c5m6: Lanes = c5 * c6 + s5 * s6;
-    let s5m6: Lanes = s5 * c6 - c5 * s6;
-    let t2: Lanes = Lanes::splat(0.009_817_156_747_874_542) * c5m6;
-    let t3: Lanes = Lanes::splat(0.027_985_575_779_907_918) * c5;
-    let t4: Lanes = Lanes::splat(0.072_122_595_627_168_05) * c4;
-    let c45: Lanes = c4 * c5 - s4 * s5;
-    let s45: Lanes = s4 * c5 + c4 * s5;
-    let c45m6: Lanes = c45 * c6 + s45 * s6;
-    let s45m6: Lanes = s45 * c6 - c45 * s6;
-    let t5: Lanes = Lanes::splat(0.013_717_978_076_358_857) * c45m6;
-    let t6: Lanes = Lanes::splat(0.037_314_101_039_877_23) * c45;
-    let c3m4: Lanes = c3 * c4 + s3 * s4;
-    let s3m4: Lanes = s3 * c4 - c3 * s4;
-    let c3m4m5: Lanes = c3m4 * c5 + s3m4 * s5;
-    let s3m4m5: Lanes = s3m4 * c5 - c3m4 * s5;
-    let t7: Lanes = Lanes::splat(0.046_642_626_299_846_536) * c3m4m5;
-    let c3m4m5p6: Lanes = c3m4m5 * c6 - s3m4m5 * s6;
-    let s3m4m5p6: Lanes = s3m4m5 * c6 + c3m4m5 * s6;
-    let t8: Lanes = Lanes::splat(0.017_147_472_595_448_57) * c3m4m5p6;
-    let t9: Lanes = Lanes::splat(0.090_153_244_533_960_08) * c3m4;
-    let t10: Lanes = Lanes::splat(0.214_400_000_000_000_03) * c3;
-    let c23: Lanes = c2 * c3 - s2 * s3;
-    let s23: Lanes = s2 * c3 + c2 * s3;
-    let c23m4: Lanes = c23 * c4 + s23 * s4;
-    let s23m4: Lanes = s23 * c4 - c23 * s4;
-    let c23m4m5: Lanes = c23m4 * c5 + s23m4 * s5;
-    let s23m4m5: Lanes = s23m4 * c5 - c23m4 * s5;
-    let c23m4m5p6: Lanes = c23m4m5 * c6 - s23m4m5 * s6;
-    let s23m4m5p6: Lanes = s23m4m5 * c6 + c23m4m5 * s6;
-    let t11: Lanes = Lanes::splat(0.000_728_426_780_506_666_8) * s6;
-    let t12: Lanes = Lanes::splat(0.003_573_152_841_351_926) * s5m6;
-    let t13: Lanes = Lanes::splat(0.007_498_712_429_946_316) * s5;
-    let t14: Lanes = -Lanes::splat(0.041_639_999_999_999_99) * s4;
-    let t15: Lanes = -Lanes::splat(0.002_418_849_655_629_273_4) * s45m6;
-    let t16: Lanes = -Lanes::splat(0.009_998_283_239_928_418) * s45;
-    let t17: Lanes = Lanes::splat(0.012_497_854_049_910_523) * s3m4m5;
-    let t18: Lanes = Lanes::splat(0.003_023_562_069_536_592) * s3m4m5p6;
-    let t19: Lanes = Lanes::splat(0.052_049_999_999_999_99) * s3m4;
-    let m11: Lanes = t1 + t2 + t3 + t4 + t5 + t6 + t7 + t8 + t9 + t10
-        + Lanes::splat(0.439_212_330_955_333_63) * c2
-        + Lanes::splat(0.047_466_256_697_552_2) * c23m4m5
-        + Lanes::splat(0.018_095_081_196_833_576) * c23m4m5p6
-        + Lanes::splat(0.080_297_028_202_042_49) * c23m4
-        + Lanes::splat(0.241_764_117_475_798_46) * c23 - t11 + t12 + t13 + t14 + t15
-        + t16 + t17 + t18 + t19 + Lanes::splat(0.159_860_214_990_417_53) * s2
-        + Lanes::splat(0.033_236_230_750_223_174) * s23m4m5
-        + Lanes::splat(0.010_447_2) * s23m4m5p6
-        + Lanes::splat(0.095_694_271_834_422_72) * s23m4
-        + Lanes::splat(0.087_994_942_474_828_03) * s23 + Lanes::splat(0.674_197_506_7);
-    let t20: Lanes = Lanes::splat(0.023_733_128_348_776_097) * c23m4m5;
-    let t21: Lanes = Lanes::splat(0.009_047_540_598_416_788) * c23m4m5p6;
-    let t22: Lanes = Lanes::splat(0.040_148_514_101_021_25) * c23m4;
-    let t23: Lanes = Lanes::splat(0.120_882_058_737_899_26) * c23;
-    let t24: Lanes = Lanes::splat(0.016_618_115_375_111_587) * s23m4m5;
-    let t25: Lanes = Lanes::splat(0.005_223_6) * s23m4m5p6;
-    let t26: Lanes = Lanes::splat(0.047_847_135_917_211_36) * s23m4;
-    let t27: Lanes = Lanes::splat(0.043_997_471_237_414_015) * s23;
-    let m12: Lanes = t1 + t2 + t3 + t4 + t5 + t6 + t7 + t8 + t9 + t10 - t11 + t12 + t13
-        + t14 + t15 + t16 + t17 + t18 + t19 + Lanes::splat(0.219_606_165_477_666_81) * c2
-        + t20 + t21 + t22 + t23 + Lanes::splat(0.079_930_107_495_208_76) * s2 + t24 + t25
-        + t26 + t27 + Lanes::splat(0.306_104_706_7);
-    let t28: Lanes = Lanes::splat(0.023_321_313_149_923_268) * c3m4m5;
-    let t29: Lanes = Lanes::splat(0.008_573_736_297_724_285) * c3m4m5p6;
-    let t30: Lanes = Lanes::splat(0.045_076_622_266_980_03) * c3m4;
-    let t31: Lanes = Lanes::splat(0.107_199_999_999_999_99) * c3;
-    let t32: Lanes = Lanes::splat(0.006_248_927_024_955_260_6) * s3m4m5;
-    let t33: Lanes = Lanes::splat(0.001_511_781_034_768_296) * s3m4m5p6;
-    let t34: Lanes = Lanes::splat(0.026_024_999_999_999_996) * s3m4;
-    let m13: Lanes = t1 + t2 + t3 + t4 + t5 + t6 - t11 + t12 + t13 + t14 + t15 + t16
-        + t20 + t21 + t22 + t23 + t24 + t25 + t26 + t27 + t28 + t29 + t30 + t31 + t32
-        + t33 + t34 + Lanes::splat(0.122_460_706_7);
-    let t35: Lanes = -Lanes::splat(0.036_061_297_813_584_026) * c4;
-    let t36: Lanes = Lanes::splat(0.006_858_989_038_179_429) * c45m6;
-    let t37: Lanes = -Lanes::splat(0.018_657_050_519_938_614) * c45;
-    let t38: Lanes = Lanes::splat(0.020_819_999_999_999_995) * s4;
-    let t39: Lanes = Lanes::splat(0.001_209_424_827_814_636_7) * s45m6;
-    let t40: Lanes = Lanes::splat(0.004_999_141_619_964_209) * s45;
-    let m14: Lanes = t11 - t1 - t2 - t3 + t35 - t36 + t37 - t28 - t29 - t30 - t20 - t21
-        - t22 - t12 - t13 + t38 + t39 + t40 - t32 - t33 - t34 - t24 - t25 - t26
-        - Lanes::splat(0.042_345_506_7);
-    let t41: Lanes = Lanes::splat(0.004_908_578_373_937_271) * c5m6;
-    let t42: Lanes = Lanes::splat(0.013_992_787_889_953_959) * c5;
-    let t43: Lanes = Lanes::splat(0.001_786_576_420_675_963) * s5m6;
-    let t44: Lanes = Lanes::splat(0.003_749_356_214_973_158) * s5;
-    let m15: Lanes = t11 - t1 - t36 + t37 - t28 - t29 - t20 - t21 + t39 + t40 - t32 - t33
-        - t24 - t25 - t41 - t42 - t43 - t44 - Lanes::splat(0.013_459_106_700_000_004);
-    let t45: Lanes = Lanes::splat(0.004_162_978_099_961_634) * c6;
-    let t46: Lanes = Lanes::splat(0.000_364_213_390_253_333_4) * s6;
-    let m16: Lanes = t21 + t25 + t29 + t33 + t36 + t41 + t43 + t45 - t46 - t39
-        + Lanes::splat(0.003_045_026_700_000_000_4);
-    let m22: Lanes = t1 + t2 + t3 + t4 + t5 + t6 + t7 + t8 + t9 + t10 - t11 + t12 + t13
-        + t14 + t15 + t16 + t17 + t18 + t19 + Lanes::splat(0.306_104_706_7);
-    let m23: Lanes = t1 + t2 + t3 + t4 + t5 + t6 - t11 + t12 + t13 + t14 + t15 + t16
-        + t28 + t29 + t30 + t31 + t32 + t33 + t34 + Lanes::splat(0.122_460_706_7);
-    let m24: Lanes = t11 - t1 - t2 - t3 + t35 - t36 + t37 - t28 - t29 - t30 - t12 - t13
-        + t38 + t39 + t40 - t32 - t33 - t34 - Lanes::splat(0.042_345_506_7);
-    let m25: Lanes = t11 - t1 - t36 + t37 - t28 - t29 + t39 + t40 - t32 - t33 - t41 - t42
-        - t43 - t44 - Lanes::splat(0.013_459_106_700_000_004);
-    let m26: Lanes = t29 + t33 + t36 + t41 + t43 + t45 - t46 - t39
-        + Lanes::splat(0.003_045_026_700_000_000_4);
-    let m33: Lanes = t1 + t2 + t3 + t4 + t5 + t6 - t11 + t12 + t13 + t14 + t15 + t16
-        + Lanes::splat(0.122_460_706_7);
-    let m34: Lanes = t11 - t1 - t2 - t3 + t35 - t36 + t37 - t12 - t13 + t38 + t39 + t40
-        - Lanes::splat(0.042_345_506_7);
-    let m35: Lanes = t11 - t1 - t36 + t37 + t39 + t40 - t41 - t42 - t43 - t44
-        - Lanes::splat(0.013_459_106_700_000_004);
-    let m36: Lanes = t36 + t41 + t43 + t45 - t46 - t39
-        + Lanes::splat(0.003_045_026_700_000_000_4);
-    let m44: Lanes = t1 + t2 + t3 - t11 + t12 + t13 + Lanes::splat(0.042_345_506_7);
-    let m45: Lanes = t1 - t11 + t41 + t42 + t43 + t44
-        + Lanes::splat(0.013_459_106_700_000_004);
-    let m46: Lanes = t46 - t41 - t43 - t45 - Lanes::splat(0.003_045_026_700_000_000_4);
-    let m55: Lanes = t1 - t11 + Lanes::splat(0.013_459_106_700_000_004);
-    let m56: Lanes = t46 - t45 - Lanes::splat(0.003_045_026_700_000_000_4);
+    let t1: Lanes = Lanes::splat(0.939_692_620_785_908_4) * c2
+        + Lanes::splat(0.342_020_143_325_668_7) * s2;
+    let t2: Lanes = Lanes::splat(0.939_692_620_785_908_4) * s2
+        - Lanes::splat(0.342_020_143_325_668_7) * c2;
+    let t3: Lanes = Lanes::splat(0.866_025_403_784_438_7) * c4
+        - Lanes::splat(0.499_999_999_999_999_94) * s4;
+    let t4: Lanes = Lanes::splat(0.866_025_403_784_438_7) * s4
+        + Lanes::splat(0.499_999_999_999_999_94) * c4;
+    let t5: Lanes = Lanes::splat(0.965_925_826_289_068_3) * c5
+        + Lanes::splat(0.258_819_045_102_520_74) * s5;
+    let t6: Lanes = Lanes::splat(0.965_925_826_289_068_3) * s5
+        - Lanes::splat(0.258_819_045_102_520_74) * c5;
+    let t7: Lanes = Lanes::splat(0.996_194_698_091_745_5) * c6
+        - Lanes::splat(0.087_155_742_747_658_17) * s6;
+    let hr6x: Lanes = Lanes::splat(0.034_824_000_000_000_01) * t7;
+    let t8: Lanes = Lanes::splat(0.034_824_000_000_000_01)
+        * (Lanes::splat(0.996_194_698_091_745_5) * s6
+            + Lanes::splat(0.087_155_742_747_658_17) * c6);
+    let hc5x: Lanes = hr6x + Lanes::splat(0.065_472)
+        + Lanes::splat(0.031_103_999_999_999_996);
+    let ic5_33: Lanes = Lanes::splat(0.008_357_760_000_000_002) * t7
+        + Lanes::splat(0.007_856_640_000_000_002)
+        + Lanes::splat(0.003_045_026_700_000_000_4) + Lanes::splat(0.002_557_44);
+    let t9: Lanes = t6 * t8;
+    let hr5x: Lanes = t5 * hc5x + t9;
+    let t10: Lanes = t6 * hc5x;
+    let t11: Lanes = t5 * t8;
+    let hr5y: Lanes = t10 - t11;
+    let t12: Lanes = Lanes::splat(0.15) * hr5x;
+    let hc4x: Lanes = hr5x + Lanes::splat(0.1596) + Lanes::splat(0.0486);
+    let ic4_33: Lanes = ic5_33 + Lanes::splat(2.0) * (t12 - Lanes::splat(0.000_163_68))
+        + Lanes::splat(0.024_365_6) - Lanes::splat(0.000_098_240_000_000_000_01)
+        + Lanes::splat(0.004_946_4);
+    let t13: Lanes = t3 * hc4x;
+    let t14: Lanes = t4 * hr5y;
+    let hr4x: Lanes = t13 - t14;
+    let hr4y: Lanes = -t4 * hc4x - t3 * hr5y;
+    let hc3x: Lanes = hr4x + Lanes::splat(0.342_400_000_000_000_04)
+        + Lanes::splat(0.0864);
+    let ic3_33: Lanes = ic4_33
+        + Lanes::splat(2.0)
+            * (Lanes::splat(0.2) * hr4x + Lanes::splat(0.000_781_680_000_000_000_1))
+        + Lanes::splat(0.070_020_800_000_000_02) - Lanes::splat(0.003_104_16)
+        + Lanes::splat(0.011_635_200_000_000_002);
+    let t15: Lanes = s3 * hr4y;
+    let hr3x: Lanes = c3 * hc3x - t15;
+    let t16: Lanes = s3 * hc3x;
+    let t17: Lanes = c3 * hr4y;
+    let hr3y: Lanes = t16 + t17;
+    let t18: Lanes = Lanes::splat(0.25) * hr3x;
+    let hc2x: Lanes = hr3x + Lanes::splat(0.644) + Lanes::splat(0.135);
+    let ic2_33: Lanes = ic3_33 + Lanes::splat(2.0) * (t18 - Lanes::splat(0.002_066_72))
+        + Lanes::splat(0.162_030_4) + Lanes::splat(0.003_103_040_000_000_000_5)
+        + Lanes::splat(0.022_644);
+    let hr2x: Lanes = t1 * hc2x - t2 * hr3y;
+    let t19: Lanes = Lanes::splat(0.3) * hr2x;
+    let ic1_33: Lanes = ic2_33
+        + Lanes::splat(2.0) * (t19 - Lanes::splat(0.003_021_600_000_000_001))
+        + Lanes::splat(0.365_600_000_000_000_04)
+        - Lanes::splat(0.030_516_800_000_000_004) + Lanes::splat(0.039_052_8);
+    let n2at1z: Lanes = ic2_33 + t19;
+    let f3at2x: Lanes = -t16 - t17;
+    let n3at2z: Lanes = ic3_33 + t18;
+    let f3at1y: Lanes = t2 * f3at2x + t1 * hr3x;
+    let n3at1z: Lanes = n3at2z + Lanes::splat(0.3) * f3at1y;
+    let f4at3y: Lanes = t14 - t13;
+    let n4at3z: Lanes = Lanes::splat(0.2) * f4at3y - ic4_33;
+    let f4at2x: Lanes = t17 - s3 * f4at3y;
+    let f4at2y: Lanes = t15 + c3 * f4at3y;
+    let n4at2z: Lanes = n4at3z + Lanes::splat(0.25) * f4at2y;
+    let f4at1y: Lanes = t2 * f4at2x + t1 * f4at2y;
+    let n4at1z: Lanes = n4at2z + Lanes::splat(0.3) * f4at1y;
+    let f5at4x: Lanes = t11 - t10;
+    let n5at4z: Lanes = ic5_33 + t12;
+    let f5at3x: Lanes = t3 * f5at4x - t4 * hr5x;
+    let f5at3y: Lanes = -t4 * f5at4x - t3 * hr5x;
+    let n5at3z: Lanes = Lanes::splat(0.2) * f5at3y - n5at4z;
+    let f5at2x: Lanes = c3 * f5at3x - s3 * f5at3y;
+    let f5at2y: Lanes = s3 * f5at3x + c3 * f5at3y;
+    let n5at2z: Lanes = n5at3z + Lanes::splat(0.25) * f5at2y;
+    let f5at1y: Lanes = t2 * f5at2x + t1 * f5at2y;
+    let n5at1z: Lanes = n5at2z + Lanes::splat(0.3) * f5at1y;
+    let n6at5z: Lanes = -Lanes::splat(0.004_178_880_000_000_001) * t7
+        - Lanes::splat(0.003_045_026_700_000_000_4);
+    let f6at4x: Lanes = t6 * hr6x - t11;
+    let f6at4y: Lanes = -t9 - t5 * hr6x;
+    let n6at4z: Lanes = n6at5z + Lanes::splat(0.15) * f6at4y;
+    let f6at3x: Lanes = t3 * f6at4x - t4 * f6at4y;
+    let f6at3y: Lanes = -t4 * f6at4x - t3 * f6at4y;
+    let n6at3z: Lanes = Lanes::splat(0.2) * f6at3y - n6at4z;
+    let f6at2x: Lanes = c3 * f6at3x - s3 * f6at3y;
+    let f6at2y: Lanes = s3 * f6at3x + c3 * f6at3y;
+    let n6at2z: Lanes = n6at3z + Lanes::splat(0.25) * f6at2y;
+    let f6at1y: Lanes = t2 * f6at2x + t1 * f6at2y;
+    let n6at1z: Lanes = n6at2z + Lanes::splat(0.3) * f6at1y;
     [
-        [m11, m12, m13, m14, m15, m16],
-        [m12, m22, m23, m24, m25, m26],
-        [m13, m23, m33, m34, m35, m36],
-        [m14, m24, m34, m44, m45, m46],
-        [m15, m25, m35, m45, m55, m56],
-        [m16, m26, m36, m46, m56, Lanes::splat(0.003_045_026_700_000_000_4)],
+        [ic1_33, n2at1z, n3at1z, n4at1z, n5at1z, n6at1z],
+        [n2at1z, ic2_33, n3at2z, n4at2z, n5at2z, n6at2z],
+        [n3at1z, n3at2z, ic3_33, n4at3z, n5at3z, n6at3z],
+        [n4at1z, n4at2z, n4at3z, ic4_33, n5at4z, n6at4z],
+        [n5at1z, n5at2z, n5at3z, n5at4z, ic5_33, n6at5z],
+        [
+            n6at1z,
+            n6at2z,
+            n6at3z,
+            n6at4z,
+            n6at5z,
+            Lanes::splat(0.003_045_026_700_000_000_4),
+        ],
     ]
 }
 
@@ -565,6 +522,8 @@ pub fn mass_matrix_batch(
 }
 
 /// The Coriolis matrix `C(q, q̇)` from the Christoffel symbols of `M`, so that `Ṁ − 2C` is skew-symmetric.
+///
+/// Computed in the Lagrange closed form (242 mul, 662 add, 0 div, 5 trig; the unrolled recursion would take 566 mul, 382 add, 0 div, 5 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -895,6 +854,8 @@ pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
 
 /// The gravity torques `g(q) = ∂V/∂q`: N·m (N for prismatic joints).
 ///
+/// Computed in the Lagrange closed form (32 mul, 46 add, 0 div, 6 trig; the unrolled recursion would take 69 mul, 42 add, 0 div, 6 trig).
+///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
 pub fn gravity(q: &[f64; DOF]) -> [f64; DOF] {
@@ -1196,7 +1157,7 @@ pub fn inverse_dynamics_batch(
 /// `LDLᵀ` factorisation of `M`. `M` is positive definite for every valid description (each joint moves a body
 /// with mass or inertia, or has armature), so the pivots `d` are positive and the divisions safe.
 ///
-/// Computed in the unrolled Newton–Euler (316 mul, 428 add, 6 div, 6 trig; the Lagrange closed form would take 456 mul, 1069 add, 6 div, 6 trig).
+/// Computed in the unrolled Newton–Euler (283 mul, 205 add, 6 div, 6 trig; the Lagrange closed form would take 479 mul, 874 add, 6 div, 6 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -1218,202 +1179,164 @@ pub fn forward_dynamics(
         q[4],
         q[5],
     ]);
-    let t1: f64 = 0.008_325_956_199_923_27 * c6;
-    let c5m6: f64 = c5 * c6 + s5 * s6;
-    let s5m6: f64 = s5 * c6 - c5 * s6;
-    let t2: f64 = 0.009_817_156_747_874_542 * c5m6;
-    let t3: f64 = 0.027_985_575_779_907_918 * c5;
-    let t4: f64 = 0.072_122_595_627_168_05 * c4;
-    let c45: f64 = c4 * c5 - s4 * s5;
-    let s45: f64 = s4 * c5 + c4 * s5;
-    let c45m6: f64 = c45 * c6 + s45 * s6;
-    let s45m6: f64 = s45 * c6 - c45 * s6;
-    let t5: f64 = 0.013_717_978_076_358_857 * c45m6;
-    let t6: f64 = 0.037_314_101_039_877_23 * c45;
-    let c3m4: f64 = c3 * c4 + s3 * s4;
-    let s3m4: f64 = s3 * c4 - c3 * s4;
-    let c3m4m5: f64 = c3m4 * c5 + s3m4 * s5;
-    let s3m4m5: f64 = s3m4 * c5 - c3m4 * s5;
-    let t7: f64 = 0.046_642_626_299_846_536 * c3m4m5;
-    let c3m4m5p6: f64 = c3m4m5 * c6 - s3m4m5 * s6;
-    let s3m4m5p6: f64 = s3m4m5 * c6 + c3m4m5 * s6;
-    let t8: f64 = 0.017_147_472_595_448_57 * c3m4m5p6;
-    let t9: f64 = 0.090_153_244_533_960_08 * c3m4;
-    let t10: f64 = 0.214_400_000_000_000_03 * c3;
-    let c23: f64 = c2 * c3 - s2 * s3;
-    let s23: f64 = s2 * c3 + c2 * s3;
-    let c23m4: f64 = c23 * c4 + s23 * s4;
-    let s23m4: f64 = s23 * c4 - c23 * s4;
-    let c23m4m5: f64 = c23m4 * c5 + s23m4 * s5;
-    let s23m4m5: f64 = s23m4 * c5 - c23m4 * s5;
-    let c23m4m5p6: f64 = c23m4m5 * c6 - s23m4m5 * s6;
-    let s23m4m5p6: f64 = s23m4m5 * c6 + c23m4m5 * s6;
-    let t11: f64 = 0.000_728_426_780_506_666_8 * s6;
-    let t12: f64 = 0.003_573_152_841_351_926 * s5m6;
-    let t13: f64 = 0.007_498_712_429_946_316 * s5;
-    let t14: f64 = -0.041_639_999_999_999_99 * s4;
-    let t15: f64 = -0.002_418_849_655_629_273_4 * s45m6;
-    let t16: f64 = -0.009_998_283_239_928_418 * s45;
-    let t17: f64 = 0.012_497_854_049_910_523 * s3m4m5;
-    let t18: f64 = 0.003_023_562_069_536_592 * s3m4m5p6;
-    let t19: f64 = 0.052_049_999_999_999_99 * s3m4;
-    let m11: f64 = t1 + t2 + t3 + t4 + t5 + t6 + t7 + t8 + t9 + t10
-        + 0.439_212_330_955_333_63 * c2 + 0.047_466_256_697_552_2 * c23m4m5
-        + 0.018_095_081_196_833_576 * c23m4m5p6 + 0.080_297_028_202_042_49 * c23m4
-        + 0.241_764_117_475_798_46 * c23 - t11 + t12 + t13 + t14 + t15 + t16 + t17 + t18
-        + t19 + 0.159_860_214_990_417_53 * s2 + 0.033_236_230_750_223_174 * s23m4m5
-        + 0.010_447_2 * s23m4m5p6 + 0.095_694_271_834_422_72 * s23m4
-        + 0.087_994_942_474_828_03 * s23 + 0.674_197_506_7;
-    let t20: f64 = 0.023_733_128_348_776_097 * c23m4m5;
-    let t21: f64 = 0.009_047_540_598_416_788 * c23m4m5p6;
-    let t22: f64 = 0.040_148_514_101_021_25 * c23m4;
-    let t23: f64 = 0.120_882_058_737_899_26 * c23;
-    let t24: f64 = 0.016_618_115_375_111_587 * s23m4m5;
-    let t25: f64 = 0.005_223_6 * s23m4m5p6;
-    let t26: f64 = 0.047_847_135_917_211_36 * s23m4;
-    let t27: f64 = 0.043_997_471_237_414_015 * s23;
-    let m12: f64 = t1 + t2 + t3 + t4 + t5 + t6 + t7 + t8 + t9 + t10 - t11 + t12 + t13
-        + t14 + t15 + t16 + t17 + t18 + t19 + 0.219_606_165_477_666_81 * c2 + t20 + t21
-        + t22 + t23 + 0.079_930_107_495_208_76 * s2 + t24 + t25 + t26 + t27
-        + 0.306_104_706_7;
-    let t28: f64 = 0.023_321_313_149_923_268 * c3m4m5;
-    let t29: f64 = 0.008_573_736_297_724_285 * c3m4m5p6;
-    let t30: f64 = 0.045_076_622_266_980_03 * c3m4;
-    let t31: f64 = 0.107_199_999_999_999_99 * c3;
-    let t32: f64 = 0.006_248_927_024_955_260_6 * s3m4m5;
-    let t33: f64 = 0.001_511_781_034_768_296 * s3m4m5p6;
-    let t34: f64 = 0.026_024_999_999_999_996 * s3m4;
-    let m13: f64 = t1 + t2 + t3 + t4 + t5 + t6 - t11 + t12 + t13 + t14 + t15 + t16 + t20
-        + t21 + t22 + t23 + t24 + t25 + t26 + t27 + t28 + t29 + t30 + t31 + t32 + t33
-        + t34 + 0.122_460_706_7;
-    let t35: f64 = -0.036_061_297_813_584_026 * c4;
-    let t36: f64 = 0.006_858_989_038_179_429 * c45m6;
-    let t37: f64 = -0.018_657_050_519_938_614 * c45;
-    let t38: f64 = 0.020_819_999_999_999_995 * s4;
-    let t39: f64 = 0.001_209_424_827_814_636_7 * s45m6;
-    let t40: f64 = 0.004_999_141_619_964_209 * s45;
-    let m14: f64 = t11 - t1 - t2 - t3 + t35 - t36 + t37 - t28 - t29 - t30 - t20 - t21
-        - t22 - t12 - t13 + t38 + t39 + t40 - t32 - t33 - t34 - t24 - t25 - t26
-        - 0.042_345_506_7;
-    let t41: f64 = 0.004_908_578_373_937_271 * c5m6;
-    let t42: f64 = 0.013_992_787_889_953_959 * c5;
-    let t43: f64 = 0.001_786_576_420_675_963 * s5m6;
-    let t44: f64 = 0.003_749_356_214_973_158 * s5;
-    let m15: f64 = t11 - t1 - t36 + t37 - t28 - t29 - t20 - t21 + t39 + t40 - t32 - t33
-        - t24 - t25 - t41 - t42 - t43 - t44 - 0.013_459_106_700_000_004;
-    let t45: f64 = 0.004_162_978_099_961_634 * c6;
-    let t46: f64 = 0.000_364_213_390_253_333_4 * s6;
-    let m16: f64 = t21 + t25 + t29 + t33 + t36 + t41 + t43 + t45 - t46 - t39
-        + 0.003_045_026_700_000_000_4;
-    let m22: f64 = t1 + t2 + t3 + t4 + t5 + t6 + t7 + t8 + t9 + t10 - t11 + t12 + t13
-        + t14 + t15 + t16 + t17 + t18 + t19 + 0.306_104_706_7;
-    let m23: f64 = t1 + t2 + t3 + t4 + t5 + t6 - t11 + t12 + t13 + t14 + t15 + t16 + t28
-        + t29 + t30 + t31 + t32 + t33 + t34 + 0.122_460_706_7;
-    let m24: f64 = t11 - t1 - t2 - t3 + t35 - t36 + t37 - t28 - t29 - t30 - t12 - t13
-        + t38 + t39 + t40 - t32 - t33 - t34 - 0.042_345_506_7;
-    let m25: f64 = t11 - t1 - t36 + t37 - t28 - t29 + t39 + t40 - t32 - t33 - t41 - t42
-        - t43 - t44 - 0.013_459_106_700_000_004;
-    let m26: f64 = t29 + t33 + t36 + t41 + t43 + t45 - t46 - t39
-        + 0.003_045_026_700_000_000_4;
-    let m33: f64 = t1 + t2 + t3 + t4 + t5 + t6 - t11 + t12 + t13 + t14 + t15 + t16
-        + 0.122_460_706_7;
-    let m34: f64 = t11 - t1 - t2 - t3 + t35 - t36 + t37 - t12 - t13 + t38 + t39 + t40
-        - 0.042_345_506_7;
-    let m35: f64 = t11 - t1 - t36 + t37 + t39 + t40 - t41 - t42 - t43 - t44
-        - 0.013_459_106_700_000_004;
-    let m36: f64 = t36 + t41 + t43 + t45 - t46 - t39 + 0.003_045_026_700_000_000_4;
-    let m44: f64 = t1 + t2 + t3 - t11 + t12 + t13 + 0.042_345_506_7;
-    let m45: f64 = t1 - t11 + t41 + t42 + t43 + t44 + 0.013_459_106_700_000_004;
-    let m46: f64 = t46 - t41 - t43 - t45 - 0.003_045_026_700_000_000_4;
-    let m55: f64 = t1 - t11 + 0.013_459_106_700_000_004;
-    let m56: f64 = t46 - t45 - 0.003_045_026_700_000_000_4;
-    let t47: f64 = 0.984_807_753_012_208 * c1 - 0.173_648_177_666_930_33 * s1;
+    let t1: f64 = 0.984_807_753_012_208 * c1 - 0.173_648_177_666_930_33 * s1;
+    let t2: f64 = 0.939_692_620_785_908_4 * c2 + 0.342_020_143_325_668_7 * s2;
+    let t3: f64 = 0.939_692_620_785_908_4 * s2 - 0.342_020_143_325_668_7 * c2;
+    let t4: f64 = 0.866_025_403_784_438_7 * c4 - 0.499_999_999_999_999_94 * s4;
+    let t5: f64 = 0.866_025_403_784_438_7 * s4 + 0.499_999_999_999_999_94 * c4;
+    let t6: f64 = 0.965_925_826_289_068_3 * c5 + 0.258_819_045_102_520_74 * s5;
+    let t7: f64 = 0.965_925_826_289_068_3 * s5 - 0.258_819_045_102_520_74 * c5;
+    let t8: f64 = 0.996_194_698_091_745_5 * c6 - 0.087_155_742_747_658_17 * s6;
+    let t9: f64 = 0.996_194_698_091_745_5 * s6 + 0.087_155_742_747_658_17 * c6;
+    let hr6x: f64 = 0.034_824_000_000_000_01 * t8;
+    let t10: f64 = 0.034_824_000_000_000_01 * t9;
+    let hc5x: f64 = hr6x + 0.065_472 + 0.031_103_999_999_999_996;
+    let ic5_33: f64 = 0.008_357_760_000_000_002 * t8 + 0.007_856_640_000_000_002
+        + 0.003_045_026_700_000_000_4 + 0.002_557_44;
+    let t11: f64 = t7 * t10;
+    let hr5x: f64 = t6 * hc5x + t11;
+    let t12: f64 = t7 * hc5x;
+    let t13: f64 = t6 * t10;
+    let hr5y: f64 = t12 - t13;
+    let t14: f64 = 0.15 * hr5x;
+    let hc4x: f64 = hr5x + 0.1596 + 0.0486;
+    let ic4_33: f64 = ic5_33 + 2.0 * (t14 - 0.000_163_68) + 0.024_365_6
+        - 0.000_098_240_000_000_000_01 + 0.004_946_4;
+    let t15: f64 = t4 * hc4x;
+    let t16: f64 = t5 * hr5y;
+    let hr4x: f64 = t15 - t16;
+    let hr4y: f64 = -t5 * hc4x - t4 * hr5y;
+    let hc3x: f64 = hr4x + 0.342_400_000_000_000_04 + 0.0864;
+    let ic3_33: f64 = ic4_33 + 2.0 * (0.2 * hr4x + 0.000_781_680_000_000_000_1)
+        + 0.070_020_800_000_000_02 - 0.003_104_16 + 0.011_635_200_000_000_002;
+    let t17: f64 = s3 * hr4y;
+    let hr3x: f64 = c3 * hc3x - t17;
+    let t18: f64 = s3 * hc3x;
+    let t19: f64 = c3 * hr4y;
+    let hr3y: f64 = t18 + t19;
+    let t20: f64 = 0.25 * hr3x;
+    let hc2x: f64 = hr3x + 0.644 + 0.135;
+    let ic2_33: f64 = ic3_33 + 2.0 * (t20 - 0.002_066_72) + 0.162_030_4
+        + 0.003_103_040_000_000_000_5 + 0.022_644;
+    let hr2x: f64 = t2 * hc2x - t3 * hr3y;
+    let t21: f64 = 0.3 * hr2x;
+    let ic1_33: f64 = ic2_33 + 2.0 * (t21 - 0.003_021_600_000_000_001)
+        + 0.365_600_000_000_000_04 - 0.030_516_800_000_000_004 + 0.039_052_8;
+    let n2at1z: f64 = ic2_33 + t21;
+    let f3at2x: f64 = -t18 - t19;
+    let n3at2z: f64 = ic3_33 + t20;
+    let f3at1y: f64 = t3 * f3at2x + t2 * hr3x;
+    let n3at1z: f64 = n3at2z + 0.3 * f3at1y;
+    let f4at3y: f64 = t16 - t15;
+    let n4at3z: f64 = 0.2 * f4at3y - ic4_33;
+    let f4at2x: f64 = t19 - s3 * f4at3y;
+    let f4at2y: f64 = t17 + c3 * f4at3y;
+    let n4at2z: f64 = n4at3z + 0.25 * f4at2y;
+    let f4at1y: f64 = t3 * f4at2x + t2 * f4at2y;
+    let n4at1z: f64 = n4at2z + 0.3 * f4at1y;
+    let f5at4x: f64 = t13 - t12;
+    let n5at4z: f64 = ic5_33 + t14;
+    let f5at3x: f64 = t4 * f5at4x - t5 * hr5x;
+    let f5at3y: f64 = -t5 * f5at4x - t4 * hr5x;
+    let n5at3z: f64 = 0.2 * f5at3y - n5at4z;
+    let f5at2x: f64 = c3 * f5at3x - s3 * f5at3y;
+    let f5at2y: f64 = s3 * f5at3x + c3 * f5at3y;
+    let n5at2z: f64 = n5at3z + 0.25 * f5at2y;
+    let f5at1y: f64 = t3 * f5at2x + t2 * f5at2y;
+    let n5at1z: f64 = n5at2z + 0.3 * f5at1y;
+    let n6at5z: f64 = -0.004_178_880_000_000_001 * t8 - 0.003_045_026_700_000_000_4;
+    let f6at4x: f64 = t7 * hr6x - t13;
+    let f6at4y: f64 = -t11 - t6 * hr6x;
+    let n6at4z: f64 = n6at5z + 0.15 * f6at4y;
+    let f6at3x: f64 = t4 * f6at4x - t5 * f6at4y;
+    let f6at3y: f64 = -t5 * f6at4x - t4 * f6at4y;
+    let n6at3z: f64 = 0.2 * f6at3y - n6at4z;
+    let f6at2x: f64 = c3 * f6at3x - s3 * f6at3y;
+    let f6at2y: f64 = s3 * f6at3x + c3 * f6at3y;
+    let n6at2z: f64 = n6at3z + 0.25 * f6at2y;
+    let f6at1y: f64 = t3 * f6at2x + t2 * f6at2y;
+    let n6at1z: f64 = n6at2z + 0.3 * f6at1y;
     let a1x: f64 = 9.81 * (0.984_807_753_012_208 * s1 + 0.173_648_177_666_930_33 * c1);
-    let a1y: f64 = 9.81 * t47;
-    let t48: f64 = a1x - 0.3 * qd[0] * qd[0];
-    let t49: f64 = 0.939_692_620_785_908_4 * c2 + 0.342_020_143_325_668_7 * s2;
-    let t50: f64 = 0.939_692_620_785_908_4 * s2 - 0.342_020_143_325_668_7 * c2;
-    let a2x: f64 = t48 * t49 + a1y * t50;
-    let a2y: f64 = a1y * t49 - t48 * t50;
+    let a1y: f64 = 9.81 * t1;
+    let t22: f64 = a1x - 0.3 * qd[0] * qd[0];
+    let a2x: f64 = t2 * t22 + t3 * a1y;
+    let a2y: f64 = t2 * a1y - t3 * t22;
     let w2z: f64 = qd[0] + qd[1];
-    let t51: f64 = w2z * w2z;
-    let t52: f64 = a2x - 0.25 * t51;
-    let a3x: f64 = c3 * t52 + s3 * a2y;
-    let a3y: f64 = c3 * a2y - s3 * t52;
+    let t23: f64 = w2z * w2z;
+    let t24: f64 = a2x - 0.25 * t23;
+    let a3x: f64 = c3 * t24 + s3 * a2y;
+    let a3y: f64 = c3 * a2y - s3 * t24;
     let w3z: f64 = qd[2] + w2z;
-    let t53: f64 = w3z * w3z;
-    let t54: f64 = a3x - 0.2 * t53;
-    let t55: f64 = 0.866_025_403_784_438_7 * c4 - 0.499_999_999_999_999_94 * s4;
-    let t56: f64 = 0.866_025_403_784_438_7 * s4 + 0.499_999_999_999_999_94 * c4;
-    let a4x: f64 = t54 * t55 - a3y * t56;
-    let a4y: f64 = -t54 * t56 - a3y * t55;
+    let t25: f64 = w3z * w3z;
+    let t26: f64 = a3x - 0.2 * t25;
+    let a4x: f64 = t4 * t26 - t5 * a3y;
+    let a4y: f64 = -t5 * t26 - t4 * a3y;
     let w4z: f64 = qd[3] - w3z;
-    let t57: f64 = w4z * w4z;
-    let t58: f64 = a4x - 0.15 * t57;
-    let t59: f64 = 0.965_925_826_289_068_3 * c5 + 0.258_819_045_102_520_74 * s5;
-    let t60: f64 = 0.965_925_826_289_068_3 * s5 - 0.258_819_045_102_520_74 * c5;
-    let a5x: f64 = t58 * t59 + a4y * t60;
-    let a5y: f64 = a4y * t59 - t58 * t60;
+    let t27: f64 = w4z * w4z;
+    let t28: f64 = a4x - 0.15 * t27;
+    let a5x: f64 = t6 * t28 + t7 * a4y;
+    let a5y: f64 = t6 * a4y - t7 * t28;
     let w5z: f64 = qd[4] + w4z;
-    let t61: f64 = w5z * w5z;
-    let t62: f64 = a5x - 0.12 * t61;
-    let t63: f64 = 0.996_194_698_091_745_5 * c6 - 0.087_155_742_747_658_17 * s6;
-    let t64: f64 = 0.996_194_698_091_745_5 * s6 + 0.087_155_742_747_658_17 * c6;
-    let a6x: f64 = t62 * t63 - a5y * t64;
-    let a6y: f64 = -t62 * t64 - a5y * t63;
+    let t29: f64 = w5z * w5z;
+    let t30: f64 = a5x - 0.12 * t29;
+    let a6x: f64 = t8 * t30 - t9 * a5y;
+    let a6y: f64 = -t9 * t30 - t8 * a5y;
     let w6z: f64 = qd[5] - w5z;
     let ac6x: f64 = a6x - 0.063_826_979_472_140_76 * w6z * w6z;
     let f6x: f64 = 0.545_600_000_000_000_1 * ac6x;
     let f6y: f64 = 0.545_600_000_000_000_1 * a6y;
     let n6z: f64 = 0.034_824_000_000_000_01 * a6y;
-    let t65: f64 = t64 * f6x + t63 * f6y;
-    let ac5x: f64 = a5x - 0.06 * t61;
-    let f5x: f64 = t63 * f6x - t64 * f6y + 0.5184 * ac5x;
-    let f5y: f64 = 0.5184 * a5y - t65;
-    let n5z: f64 = -n6z - 0.12 * t65 + 0.031_103_999_999_999_996 * a5y;
-    let t66: f64 = t60 * f5x + t59 * f5y;
-    let ac4x: f64 = a4x - 0.075 * t57;
-    let f4x: f64 = t59 * f5x - t60 * f5y + 0.648 * ac4x;
-    let f4y: f64 = t66 + 0.648 * a4y;
-    let n4z: f64 = n5z + 0.15 * t66 + 0.0486 * a4y;
-    let t67: f64 = t56 * f4x + t55 * f4y;
-    let ac3x: f64 = a3x - 0.1 * t53;
-    let f3x: f64 = t55 * f4x - t56 * f4y + 0.864 * ac3x;
-    let f3y: f64 = 0.864 * a3y - t67;
-    let n3z: f64 = -n4z - 0.2 * t67 + 0.0864 * a3y;
-    let t68: f64 = s3 * f3x + c3 * f3y;
-    let ac2x: f64 = a2x - 0.125 * t51;
+    let t31: f64 = t9 * f6x + t8 * f6y;
+    let ac5x: f64 = a5x - 0.06 * t29;
+    let f5x: f64 = t8 * f6x - t9 * f6y + 0.5184 * ac5x;
+    let f5y: f64 = 0.5184 * a5y - t31;
+    let n5z: f64 = -n6z - 0.12 * t31 + 0.031_103_999_999_999_996 * a5y;
+    let t32: f64 = t7 * f5x + t6 * f5y;
+    let ac4x: f64 = a4x - 0.075 * t27;
+    let f4x: f64 = t6 * f5x - t7 * f5y + 0.648 * ac4x;
+    let f4y: f64 = t32 + 0.648 * a4y;
+    let n4z: f64 = n5z + 0.15 * t32 + 0.0486 * a4y;
+    let t33: f64 = t5 * f4x + t4 * f4y;
+    let ac3x: f64 = a3x - 0.1 * t25;
+    let f3x: f64 = t4 * f4x - t5 * f4y + 0.864 * ac3x;
+    let f3y: f64 = 0.864 * a3y - t33;
+    let n3z: f64 = -n4z - 0.2 * t33 + 0.0864 * a3y;
+    let t34: f64 = s3 * f3x + c3 * f3y;
+    let ac2x: f64 = a2x - 0.125 * t23;
     let f2x: f64 = c3 * f3x - s3 * f3y + 1.08 * ac2x;
-    let f2y: f64 = t68 + 1.08 * a2y;
-    let n2z: f64 = n3z + 0.25 * t68 + 0.135 * a2y;
-    let n1z: f64 = n2z + 0.3 * (t50 * f2x + t49 * f2y) + 1.907_064 * t47;
-    let inv_d1: f64 = 1.0 / m11;
-    let l21: f64 = m12 * inv_d1;
-    let l31: f64 = m13 * inv_d1;
-    let l41: f64 = m14 * inv_d1;
-    let l51: f64 = m15 * inv_d1;
-    let l61: f64 = m16 * inv_d1;
-    let d2: f64 = m22 - m11 * l21 * l21;
+    let f2y: f64 = t34 + 1.08 * a2y;
+    let n2z: f64 = n3z + 0.25 * t34 + 0.135 * a2y;
+    let n1z: f64 = n2z + 0.3 * (t3 * f2x + t2 * f2y) + 1.907_064 * t1;
+    let inv_d1: f64 = 1.0 / ic1_33;
+    let l21: f64 = n2at1z * inv_d1;
+    let l31: f64 = n3at1z * inv_d1;
+    let l41: f64 = n4at1z * inv_d1;
+    let l51: f64 = n5at1z * inv_d1;
+    let l61: f64 = n6at1z * inv_d1;
+    let d2: f64 = ic2_33 - ic1_33 * l21 * l21;
     let inv_d2: f64 = 1.0 / d2;
-    let l32: f64 = inv_d2 * (m23 - m11 * l21 * l31);
-    let l42: f64 = inv_d2 * (m24 - m11 * l21 * l41);
-    let l52: f64 = inv_d2 * (m25 - m11 * l21 * l51);
-    let l62: f64 = inv_d2 * (m26 - m11 * l21 * l61);
-    let d3: f64 = m33 - m11 * l31 * l31 - d2 * l32 * l32;
+    let l32: f64 = inv_d2 * (n3at2z - ic1_33 * l21 * l31);
+    let l42: f64 = inv_d2 * (n4at2z - ic1_33 * l21 * l41);
+    let l52: f64 = inv_d2 * (n5at2z - ic1_33 * l21 * l51);
+    let l62: f64 = inv_d2 * (n6at2z - ic1_33 * l21 * l61);
+    let d3: f64 = ic3_33 - ic1_33 * l31 * l31 - d2 * l32 * l32;
     let inv_d3: f64 = 1.0 / d3;
-    let l43: f64 = inv_d3 * (m34 - m11 * l31 * l41 - d2 * l32 * l42);
-    let l53: f64 = inv_d3 * (m35 - m11 * l31 * l51 - d2 * l32 * l52);
-    let l63: f64 = inv_d3 * (m36 - m11 * l31 * l61 - d2 * l32 * l62);
-    let d4: f64 = m44 - m11 * l41 * l41 - d2 * l42 * l42 - d3 * l43 * l43;
+    let l43: f64 = inv_d3 * (n4at3z - ic1_33 * l31 * l41 - d2 * l32 * l42);
+    let l53: f64 = inv_d3 * (n5at3z - ic1_33 * l31 * l51 - d2 * l32 * l52);
+    let l63: f64 = inv_d3 * (n6at3z - ic1_33 * l31 * l61 - d2 * l32 * l62);
+    let d4: f64 = ic4_33 - ic1_33 * l41 * l41 - d2 * l42 * l42 - d3 * l43 * l43;
     let inv_d4: f64 = 1.0 / d4;
-    let l54: f64 = inv_d4 * (m45 - m11 * l41 * l51 - d2 * l42 * l52 - d3 * l43 * l53);
-    let l64: f64 = inv_d4 * (m46 - m11 * l41 * l61 - d2 * l42 * l62 - d3 * l43 * l63);
-    let d5: f64 = m55 - m11 * l51 * l51 - d2 * l52 * l52 - d3 * l53 * l53
+    let l54: f64 = inv_d4
+        * (n5at4z - ic1_33 * l41 * l51 - d2 * l42 * l52 - d3 * l43 * l53);
+    let l64: f64 = inv_d4
+        * (n6at4z - ic1_33 * l41 * l61 - d2 * l42 * l62 - d3 * l43 * l63);
+    let d5: f64 = ic5_33 - ic1_33 * l51 * l51 - d2 * l52 * l52 - d3 * l53 * l53
         - d4 * l54 * l54;
     let inv_d5: f64 = 1.0 / d5;
     let l65: f64 = inv_d5
-        * (m56 - m11 * l51 * l61 - d2 * l52 * l62 - d3 * l53 * l63 - d4 * l54 * l64);
-    let d6: f64 = 0.003_045_026_700_000_000_4 - m11 * l61 * l61 - d2 * l62 * l62
+        * (n6at5z - ic1_33 * l51 * l61 - d2 * l52 * l62 - d3 * l53 * l63
+            - d4 * l54 * l64);
+    let d6: f64 = 0.003_045_026_700_000_000_4 - ic1_33 * l61 * l61 - d2 * l62 * l62
         - d3 * l63 * l63 - d4 * l64 * l64 - d5 * l65 * l65;
     let inv_d6: f64 = 1.0 / d6;
     let z1: f64 = tau[0] - n1z;
@@ -1454,221 +1377,188 @@ fn forward_dynamics_lanes(
         q[4],
         q[5],
     ]);
-    let t1: Lanes = Lanes::splat(0.008_325_956_199_923_27) * c6;
-    let c5m6: Lanes = c5 * c6 + s5 * s6;
-    let s5m6: Lanes = s5 * c6 - c5 * s6;
-    let t2: Lanes = Lanes::splat(0.009_817_156_747_874_542) * c5m6;
-    let t3: Lanes = Lanes::splat(0.027_985_575_779_907_918) * c5;
-    let t4: Lanes = Lanes::splat(0.072_122_595_627_168_05) * c4;
-    let c45: Lanes = c4 * c5 - s4 * s5;
-    let s45: Lanes = s4 * c5 + c4 * s5;
-    let c45m6: Lanes = c45 * c6 + s45 * s6;
-    let s45m6: Lanes = s45 * c6 - c45 * s6;
-    let t5: Lanes = Lanes::splat(0.013_717_978_076_358_857) * c45m6;
-    let t6: Lanes = Lanes::splat(0.037_314_101_039_877_23) * c45;
-    let c3m4: Lanes = c3 * c4 + s3 * s4;
-    let s3m4: Lanes = s3 * c4 - c3 * s4;
-    let c3m4m5: Lanes = c3m4 * c5 + s3m4 * s5;
-    let s3m4m5: Lanes = s3m4 * c5 - c3m4 * s5;
-    let t7: Lanes = Lanes::splat(0.046_642_626_299_846_536) * c3m4m5;
-    let c3m4m5p6: Lanes = c3m4m5 * c6 - s3m4m5 * s6;
-    let s3m4m5p6: Lanes = s3m4m5 * c6 + c3m4m5 * s6;
-    let t8: Lanes = Lanes::splat(0.017_147_472_595_448_57) * c3m4m5p6;
-    let t9: Lanes = Lanes::splat(0.090_153_244_533_960_08) * c3m4;
-    let t10: Lanes = Lanes::splat(0.214_400_000_000_000_03) * c3;
-    let c23: Lanes = c2 * c3 - s2 * s3;
-    let s23: Lanes = s2 * c3 + c2 * s3;
-    let c23m4: Lanes = c23 * c4 + s23 * s4;
-    let s23m4: Lanes = s23 * c4 - c23 * s4;
-    let c23m4m5: Lanes = c23m4 * c5 + s23m4 * s5;
-    let s23m4m5: Lanes = s23m4 * c5 - c23m4 * s5;
-    let c23m4m5p6: Lanes = c23m4m5 * c6 - s23m4m5 * s6;
-    let s23m4m5p6: Lanes = s23m4m5 * c6 + c23m4m5 * s6;
-    let t11: Lanes = Lanes::splat(0.000_728_426_780_506_666_8) * s6;
-    let t12: Lanes = Lanes::splat(0.003_573_152_841_351_926) * s5m6;
-    let t13: Lanes = Lanes::splat(0.007_498_712_429_946_316) * s5;
-    let t14: Lanes = -Lanes::splat(0.041_639_999_999_999_99) * s4;
-    let t15: Lanes = -Lanes::splat(0.002_418_849_655_629_273_4) * s45m6;
-    let t16: Lanes = -Lanes::splat(0.009_998_283_239_928_418) * s45;
-    let t17: Lanes = Lanes::splat(0.012_497_854_049_910_523) * s3m4m5;
-    let t18: Lanes = Lanes::splat(0.003_023_562_069_536_592) * s3m4m5p6;
-    let t19: Lanes = Lanes::splat(0.052_049_999_999_999_99) * s3m4;
-    let m11: Lanes = t1 + t2 + t3 + t4 + t5 + t6 + t7 + t8 + t9 + t10
-        + Lanes::splat(0.439_212_330_955_333_63) * c2
-        + Lanes::splat(0.047_466_256_697_552_2) * c23m4m5
-        + Lanes::splat(0.018_095_081_196_833_576) * c23m4m5p6
-        + Lanes::splat(0.080_297_028_202_042_49) * c23m4
-        + Lanes::splat(0.241_764_117_475_798_46) * c23 - t11 + t12 + t13 + t14 + t15
-        + t16 + t17 + t18 + t19 + Lanes::splat(0.159_860_214_990_417_53) * s2
-        + Lanes::splat(0.033_236_230_750_223_174) * s23m4m5
-        + Lanes::splat(0.010_447_2) * s23m4m5p6
-        + Lanes::splat(0.095_694_271_834_422_72) * s23m4
-        + Lanes::splat(0.087_994_942_474_828_03) * s23 + Lanes::splat(0.674_197_506_7);
-    let t20: Lanes = Lanes::splat(0.023_733_128_348_776_097) * c23m4m5;
-    let t21: Lanes = Lanes::splat(0.009_047_540_598_416_788) * c23m4m5p6;
-    let t22: Lanes = Lanes::splat(0.040_148_514_101_021_25) * c23m4;
-    let t23: Lanes = Lanes::splat(0.120_882_058_737_899_26) * c23;
-    let t24: Lanes = Lanes::splat(0.016_618_115_375_111_587) * s23m4m5;
-    let t25: Lanes = Lanes::splat(0.005_223_6) * s23m4m5p6;
-    let t26: Lanes = Lanes::splat(0.047_847_135_917_211_36) * s23m4;
-    let t27: Lanes = Lanes::splat(0.043_997_471_237_414_015) * s23;
-    let m12: Lanes = t1 + t2 + t3 + t4 + t5 + t6 + t7 + t8 + t9 + t10 - t11 + t12 + t13
-        + t14 + t15 + t16 + t17 + t18 + t19 + Lanes::splat(0.219_606_165_477_666_81) * c2
-        + t20 + t21 + t22 + t23 + Lanes::splat(0.079_930_107_495_208_76) * s2 + t24 + t25
-        + t26 + t27 + Lanes::splat(0.306_104_706_7);
-    let t28: Lanes = Lanes::splat(0.023_321_313_149_923_268) * c3m4m5;
-    let t29: Lanes = Lanes::splat(0.008_573_736_297_724_285) * c3m4m5p6;
-    let t30: Lanes = Lanes::splat(0.045_076_622_266_980_03) * c3m4;
-    let t31: Lanes = Lanes::splat(0.107_199_999_999_999_99) * c3;
-    let t32: Lanes = Lanes::splat(0.006_248_927_024_955_260_6) * s3m4m5;
-    let t33: Lanes = Lanes::splat(0.001_511_781_034_768_296) * s3m4m5p6;
-    let t34: Lanes = Lanes::splat(0.026_024_999_999_999_996) * s3m4;
-    let m13: Lanes = t1 + t2 + t3 + t4 + t5 + t6 - t11 + t12 + t13 + t14 + t15 + t16
-        + t20 + t21 + t22 + t23 + t24 + t25 + t26 + t27 + t28 + t29 + t30 + t31 + t32
-        + t33 + t34 + Lanes::splat(0.122_460_706_7);
-    let t35: Lanes = -Lanes::splat(0.036_061_297_813_584_026) * c4;
-    let t36: Lanes = Lanes::splat(0.006_858_989_038_179_429) * c45m6;
-    let t37: Lanes = -Lanes::splat(0.018_657_050_519_938_614) * c45;
-    let t38: Lanes = Lanes::splat(0.020_819_999_999_999_995) * s4;
-    let t39: Lanes = Lanes::splat(0.001_209_424_827_814_636_7) * s45m6;
-    let t40: Lanes = Lanes::splat(0.004_999_141_619_964_209) * s45;
-    let m14: Lanes = t11 - t1 - t2 - t3 + t35 - t36 + t37 - t28 - t29 - t30 - t20 - t21
-        - t22 - t12 - t13 + t38 + t39 + t40 - t32 - t33 - t34 - t24 - t25 - t26
-        - Lanes::splat(0.042_345_506_7);
-    let t41: Lanes = Lanes::splat(0.004_908_578_373_937_271) * c5m6;
-    let t42: Lanes = Lanes::splat(0.013_992_787_889_953_959) * c5;
-    let t43: Lanes = Lanes::splat(0.001_786_576_420_675_963) * s5m6;
-    let t44: Lanes = Lanes::splat(0.003_749_356_214_973_158) * s5;
-    let m15: Lanes = t11 - t1 - t36 + t37 - t28 - t29 - t20 - t21 + t39 + t40 - t32 - t33
-        - t24 - t25 - t41 - t42 - t43 - t44 - Lanes::splat(0.013_459_106_700_000_004);
-    let t45: Lanes = Lanes::splat(0.004_162_978_099_961_634) * c6;
-    let t46: Lanes = Lanes::splat(0.000_364_213_390_253_333_4) * s6;
-    let m16: Lanes = t21 + t25 + t29 + t33 + t36 + t41 + t43 + t45 - t46 - t39
-        + Lanes::splat(0.003_045_026_700_000_000_4);
-    let m22: Lanes = t1 + t2 + t3 + t4 + t5 + t6 + t7 + t8 + t9 + t10 - t11 + t12 + t13
-        + t14 + t15 + t16 + t17 + t18 + t19 + Lanes::splat(0.306_104_706_7);
-    let m23: Lanes = t1 + t2 + t3 + t4 + t5 + t6 - t11 + t12 + t13 + t14 + t15 + t16
-        + t28 + t29 + t30 + t31 + t32 + t33 + t34 + Lanes::splat(0.122_460_706_7);
-    let m24: Lanes = t11 - t1 - t2 - t3 + t35 - t36 + t37 - t28 - t29 - t30 - t12 - t13
-        + t38 + t39 + t40 - t32 - t33 - t34 - Lanes::splat(0.042_345_506_7);
-    let m25: Lanes = t11 - t1 - t36 + t37 - t28 - t29 + t39 + t40 - t32 - t33 - t41 - t42
-        - t43 - t44 - Lanes::splat(0.013_459_106_700_000_004);
-    let m26: Lanes = t29 + t33 + t36 + t41 + t43 + t45 - t46 - t39
-        + Lanes::splat(0.003_045_026_700_000_000_4);
-    let m33: Lanes = t1 + t2 + t3 + t4 + t5 + t6 - t11 + t12 + t13 + t14 + t15 + t16
-        + Lanes::splat(0.122_460_706_7);
-    let m34: Lanes = t11 - t1 - t2 - t3 + t35 - t36 + t37 - t12 - t13 + t38 + t39 + t40
-        - Lanes::splat(0.042_345_506_7);
-    let m35: Lanes = t11 - t1 - t36 + t37 + t39 + t40 - t41 - t42 - t43 - t44
-        - Lanes::splat(0.013_459_106_700_000_004);
-    let m36: Lanes = t36 + t41 + t43 + t45 - t46 - t39
-        + Lanes::splat(0.003_045_026_700_000_000_4);
-    let m44: Lanes = t1 + t2 + t3 - t11 + t12 + t13 + Lanes::splat(0.042_345_506_7);
-    let m45: Lanes = t1 - t11 + t41 + t42 + t43 + t44
-        + Lanes::splat(0.013_459_106_700_000_004);
-    let m46: Lanes = t46 - t41 - t43 - t45 - Lanes::splat(0.003_045_026_700_000_000_4);
-    let m55: Lanes = t1 - t11 + Lanes::splat(0.013_459_106_700_000_004);
-    let m56: Lanes = t46 - t45 - Lanes::splat(0.003_045_026_700_000_000_4);
-    let t47: Lanes = Lanes::splat(0.984_807_753_012_208) * c1
+    let t1: Lanes = Lanes::splat(0.984_807_753_012_208) * c1
         - Lanes::splat(0.173_648_177_666_930_33) * s1;
+    let t2: Lanes = Lanes::splat(0.939_692_620_785_908_4) * c2
+        + Lanes::splat(0.342_020_143_325_668_7) * s2;
+    let t3: Lanes = Lanes::splat(0.939_692_620_785_908_4) * s2
+        - Lanes::splat(0.342_020_143_325_668_7) * c2;
+    let t4: Lanes = Lanes::splat(0.866_025_403_784_438_7) * c4
+        - Lanes::splat(0.499_999_999_999_999_94) * s4;
+    let t5: Lanes = Lanes::splat(0.866_025_403_784_438_7) * s4
+        + Lanes::splat(0.499_999_999_999_999_94) * c4;
+    let t6: Lanes = Lanes::splat(0.965_925_826_289_068_3) * c5
+        + Lanes::splat(0.258_819_045_102_520_74) * s5;
+    let t7: Lanes = Lanes::splat(0.965_925_826_289_068_3) * s5
+        - Lanes::splat(0.258_819_045_102_520_74) * c5;
+    let t8: Lanes = Lanes::splat(0.996_194_698_091_745_5) * c6
+        - Lanes::splat(0.087_155_742_747_658_17) * s6;
+    let t9: Lanes = Lanes::splat(0.996_194_698_091_745_5) * s6
+        + Lanes::splat(0.087_155_742_747_658_17) * c6;
+    let hr6x: Lanes = Lanes::splat(0.034_824_000_000_000_01) * t8;
+    let t10: Lanes = Lanes::splat(0.034_824_000_000_000_01) * t9;
+    let hc5x: Lanes = hr6x + Lanes::splat(0.065_472)
+        + Lanes::splat(0.031_103_999_999_999_996);
+    let ic5_33: Lanes = Lanes::splat(0.008_357_760_000_000_002) * t8
+        + Lanes::splat(0.007_856_640_000_000_002)
+        + Lanes::splat(0.003_045_026_700_000_000_4) + Lanes::splat(0.002_557_44);
+    let t11: Lanes = t7 * t10;
+    let hr5x: Lanes = t6 * hc5x + t11;
+    let t12: Lanes = t7 * hc5x;
+    let t13: Lanes = t6 * t10;
+    let hr5y: Lanes = t12 - t13;
+    let t14: Lanes = Lanes::splat(0.15) * hr5x;
+    let hc4x: Lanes = hr5x + Lanes::splat(0.1596) + Lanes::splat(0.0486);
+    let ic4_33: Lanes = ic5_33 + Lanes::splat(2.0) * (t14 - Lanes::splat(0.000_163_68))
+        + Lanes::splat(0.024_365_6) - Lanes::splat(0.000_098_240_000_000_000_01)
+        + Lanes::splat(0.004_946_4);
+    let t15: Lanes = t4 * hc4x;
+    let t16: Lanes = t5 * hr5y;
+    let hr4x: Lanes = t15 - t16;
+    let hr4y: Lanes = -t5 * hc4x - t4 * hr5y;
+    let hc3x: Lanes = hr4x + Lanes::splat(0.342_400_000_000_000_04)
+        + Lanes::splat(0.0864);
+    let ic3_33: Lanes = ic4_33
+        + Lanes::splat(2.0)
+            * (Lanes::splat(0.2) * hr4x + Lanes::splat(0.000_781_680_000_000_000_1))
+        + Lanes::splat(0.070_020_800_000_000_02) - Lanes::splat(0.003_104_16)
+        + Lanes::splat(0.011_635_200_000_000_002);
+    let t17: Lanes = s3 * hr4y;
+    let hr3x: Lanes = c3 * hc3x - t17;
+    let t18: Lanes = s3 * hc3x;
+    let t19: Lanes = c3 * hr4y;
+    let hr3y: Lanes = t18 + t19;
+    let t20: Lanes = Lanes::splat(0.25) * hr3x;
+    let hc2x: Lanes = hr3x + Lanes::splat(0.644) + Lanes::splat(0.135);
+    let ic2_33: Lanes = ic3_33 + Lanes::splat(2.0) * (t20 - Lanes::splat(0.002_066_72))
+        + Lanes::splat(0.162_030_4) + Lanes::splat(0.003_103_040_000_000_000_5)
+        + Lanes::splat(0.022_644);
+    let hr2x: Lanes = t2 * hc2x - t3 * hr3y;
+    let t21: Lanes = Lanes::splat(0.3) * hr2x;
+    let ic1_33: Lanes = ic2_33
+        + Lanes::splat(2.0) * (t21 - Lanes::splat(0.003_021_600_000_000_001))
+        + Lanes::splat(0.365_600_000_000_000_04)
+        - Lanes::splat(0.030_516_800_000_000_004) + Lanes::splat(0.039_052_8);
+    let n2at1z: Lanes = ic2_33 + t21;
+    let f3at2x: Lanes = -t18 - t19;
+    let n3at2z: Lanes = ic3_33 + t20;
+    let f3at1y: Lanes = t3 * f3at2x + t2 * hr3x;
+    let n3at1z: Lanes = n3at2z + Lanes::splat(0.3) * f3at1y;
+    let f4at3y: Lanes = t16 - t15;
+    let n4at3z: Lanes = Lanes::splat(0.2) * f4at3y - ic4_33;
+    let f4at2x: Lanes = t19 - s3 * f4at3y;
+    let f4at2y: Lanes = t17 + c3 * f4at3y;
+    let n4at2z: Lanes = n4at3z + Lanes::splat(0.25) * f4at2y;
+    let f4at1y: Lanes = t3 * f4at2x + t2 * f4at2y;
+    let n4at1z: Lanes = n4at2z + Lanes::splat(0.3) * f4at1y;
+    let f5at4x: Lanes = t13 - t12;
+    let n5at4z: Lanes = ic5_33 + t14;
+    let f5at3x: Lanes = t4 * f5at4x - t5 * hr5x;
+    let f5at3y: Lanes = -t5 * f5at4x - t4 * hr5x;
+    let n5at3z: Lanes = Lanes::splat(0.2) * f5at3y - n5at4z;
+    let f5at2x: Lanes = c3 * f5at3x - s3 * f5at3y;
+    let f5at2y: Lanes = s3 * f5at3x + c3 * f5at3y;
+    let n5at2z: Lanes = n5at3z + Lanes::splat(0.25) * f5at2y;
+    let f5at1y: Lanes = t3 * f5at2x + t2 * f5at2y;
+    let n5at1z: Lanes = n5at2z + Lanes::splat(0.3) * f5at1y;
+    let n6at5z: Lanes = -Lanes::splat(0.004_178_880_000_000_001) * t8
+        - Lanes::splat(0.003_045_026_700_000_000_4);
+    let f6at4x: Lanes = t7 * hr6x - t13;
+    let f6at4y: Lanes = -t11 - t6 * hr6x;
+    let n6at4z: Lanes = n6at5z + Lanes::splat(0.15) * f6at4y;
+    let f6at3x: Lanes = t4 * f6at4x - t5 * f6at4y;
+    let f6at3y: Lanes = -t5 * f6at4x - t4 * f6at4y;
+    let n6at3z: Lanes = Lanes::splat(0.2) * f6at3y - n6at4z;
+    let f6at2x: Lanes = c3 * f6at3x - s3 * f6at3y;
+    let f6at2y: Lanes = s3 * f6at3x + c3 * f6at3y;
+    let n6at2z: Lanes = n6at3z + Lanes::splat(0.25) * f6at2y;
+    let f6at1y: Lanes = t3 * f6at2x + t2 * f6at2y;
+    let n6at1z: Lanes = n6at2z + Lanes::splat(0.3) * f6at1y;
     let a1x: Lanes = Lanes::splat(9.81)
         * (Lanes::splat(0.984_807_753_012_208) * s1
             + Lanes::splat(0.173_648_177_666_930_33) * c1);
-    let a1y: Lanes = Lanes::splat(9.81) * t47;
-    let t48: Lanes = a1x - Lanes::splat(0.3) * qd[0] * qd[0];
-    let t49: Lanes = Lanes::splat(0.939_692_620_785_908_4) * c2
-        + Lanes::splat(0.342_020_143_325_668_7) * s2;
-    let t50: Lanes = Lanes::splat(0.939_692_620_785_908_4) * s2
-        - Lanes::splat(0.342_020_143_325_668_7) * c2;
-    let a2x: Lanes = t48 * t49 + a1y * t50;
-    let a2y: Lanes = a1y * t49 - t48 * t50;
+    let a1y: Lanes = Lanes::splat(9.81) * t1;
+    let t22: Lanes = a1x - Lanes::splat(0.3) * qd[0] * qd[0];
+    let a2x: Lanes = t2 * t22 + t3 * a1y;
+    let a2y: Lanes = t2 * a1y - t3 * t22;
     let w2z: Lanes = qd[0] + qd[1];
-    let t51: Lanes = w2z * w2z;
-    let t52: Lanes = a2x - Lanes::splat(0.25) * t51;
-    let a3x: Lanes = c3 * t52 + s3 * a2y;
-    let a3y: Lanes = c3 * a2y - s3 * t52;
+    let t23: Lanes = w2z * w2z;
+    let t24: Lanes = a2x - Lanes::splat(0.25) * t23;
+    let a3x: Lanes = c3 * t24 + s3 * a2y;
+    let a3y: Lanes = c3 * a2y - s3 * t24;
     let w3z: Lanes = qd[2] + w2z;
-    let t53: Lanes = w3z * w3z;
-    let t54: Lanes = a3x - Lanes::splat(0.2) * t53;
-    let t55: Lanes = Lanes::splat(0.866_025_403_784_438_7) * c4
-        - Lanes::splat(0.499_999_999_999_999_94) * s4;
-    let t56: Lanes = Lanes::splat(0.866_025_403_784_438_7) * s4
-        + Lanes::splat(0.499_999_999_999_999_94) * c4;
-    let a4x: Lanes = t54 * t55 - a3y * t56;
-    let a4y: Lanes = -t54 * t56 - a3y * t55;
+    let t25: Lanes = w3z * w3z;
+    let t26: Lanes = a3x - Lanes::splat(0.2) * t25;
+    let a4x: Lanes = t4 * t26 - t5 * a3y;
+    let a4y: Lanes = -t5 * t26 - t4 * a3y;
     let w4z: Lanes = qd[3] - w3z;
-    let t57: Lanes = w4z * w4z;
-    let t58: Lanes = a4x - Lanes::splat(0.15) * t57;
-    let t59: Lanes = Lanes::splat(0.965_925_826_289_068_3) * c5
-        + Lanes::splat(0.258_819_045_102_520_74) * s5;
-    let t60: Lanes = Lanes::splat(0.965_925_826_289_068_3) * s5
-        - Lanes::splat(0.258_819_045_102_520_74) * c5;
-    let a5x: Lanes = t58 * t59 + a4y * t60;
-    let a5y: Lanes = a4y * t59 - t58 * t60;
+    let t27: Lanes = w4z * w4z;
+    let t28: Lanes = a4x - Lanes::splat(0.15) * t27;
+    let a5x: Lanes = t6 * t28 + t7 * a4y;
+    let a5y: Lanes = t6 * a4y - t7 * t28;
     let w5z: Lanes = qd[4] + w4z;
-    let t61: Lanes = w5z * w5z;
-    let t62: Lanes = a5x - Lanes::splat(0.12) * t61;
-    let t63: Lanes = Lanes::splat(0.996_194_698_091_745_5) * c6
-        - Lanes::splat(0.087_155_742_747_658_17) * s6;
-    let t64: Lanes = Lanes::splat(0.996_194_698_091_745_5) * s6
-        + Lanes::splat(0.087_155_742_747_658_17) * c6;
-    let a6x: Lanes = t62 * t63 - a5y * t64;
-    let a6y: Lanes = -t62 * t64 - a5y * t63;
+    let t29: Lanes = w5z * w5z;
+    let t30: Lanes = a5x - Lanes::splat(0.12) * t29;
+    let a6x: Lanes = t8 * t30 - t9 * a5y;
+    let a6y: Lanes = -t9 * t30 - t8 * a5y;
     let w6z: Lanes = qd[5] - w5z;
     let ac6x: Lanes = a6x - Lanes::splat(0.063_826_979_472_140_76) * w6z * w6z;
     let f6x: Lanes = Lanes::splat(0.545_600_000_000_000_1) * ac6x;
     let f6y: Lanes = Lanes::splat(0.545_600_000_000_000_1) * a6y;
     let n6z: Lanes = Lanes::splat(0.034_824_000_000_000_01) * a6y;
-    let t65: Lanes = t64 * f6x + t63 * f6y;
-    let ac5x: Lanes = a5x - Lanes::splat(0.06) * t61;
-    let f5x: Lanes = t63 * f6x - t64 * f6y + Lanes::splat(0.5184) * ac5x;
-    let f5y: Lanes = Lanes::splat(0.5184) * a5y - t65;
-    let n5z: Lanes = -n6z - Lanes::splat(0.12) * t65
+    let t31: Lanes = t9 * f6x + t8 * f6y;
+    let ac5x: Lanes = a5x - Lanes::splat(0.06) * t29;
+    let f5x: Lanes = t8 * f6x - t9 * f6y + Lanes::splat(0.5184) * ac5x;
+    let f5y: Lanes = Lanes::splat(0.5184) * a5y - t31;
+    let n5z: Lanes = -n6z - Lanes::splat(0.12) * t31
         + Lanes::splat(0.031_103_999_999_999_996) * a5y;
-    let t66: Lanes = t60 * f5x + t59 * f5y;
-    let ac4x: Lanes = a4x - Lanes::splat(0.075) * t57;
-    let f4x: Lanes = t59 * f5x - t60 * f5y + Lanes::splat(0.648) * ac4x;
-    let f4y: Lanes = t66 + Lanes::splat(0.648) * a4y;
-    let n4z: Lanes = n5z + Lanes::splat(0.15) * t66 + Lanes::splat(0.0486) * a4y;
-    let t67: Lanes = t56 * f4x + t55 * f4y;
-    let ac3x: Lanes = a3x - Lanes::splat(0.1) * t53;
-    let f3x: Lanes = t55 * f4x - t56 * f4y + Lanes::splat(0.864) * ac3x;
-    let f3y: Lanes = Lanes::splat(0.864) * a3y - t67;
-    let n3z: Lanes = -n4z - Lanes::splat(0.2) * t67 + Lanes::splat(0.0864) * a3y;
-    let t68: Lanes = s3 * f3x + c3 * f3y;
-    let ac2x: Lanes = a2x - Lanes::splat(0.125) * t51;
+    let t32: Lanes = t7 * f5x + t6 * f5y;
+    let ac4x: Lanes = a4x - Lanes::splat(0.075) * t27;
+    let f4x: Lanes = t6 * f5x - t7 * f5y + Lanes::splat(0.648) * ac4x;
+    let f4y: Lanes = t32 + Lanes::splat(0.648) * a4y;
+    let n4z: Lanes = n5z + Lanes::splat(0.15) * t32 + Lanes::splat(0.0486) * a4y;
+    let t33: Lanes = t5 * f4x + t4 * f4y;
+    let ac3x: Lanes = a3x - Lanes::splat(0.1) * t25;
+    let f3x: Lanes = t4 * f4x - t5 * f4y + Lanes::splat(0.864) * ac3x;
+    let f3y: Lanes = Lanes::splat(0.864) * a3y - t33;
+    let n3z: Lanes = -n4z - Lanes::splat(0.2) * t33 + Lanes::splat(0.0864) * a3y;
+    let t34: Lanes = s3 * f3x + c3 * f3y;
+    let ac2x: Lanes = a2x - Lanes::splat(0.125) * t23;
     let f2x: Lanes = c3 * f3x - s3 * f3y + Lanes::splat(1.08) * ac2x;
-    let f2y: Lanes = t68 + Lanes::splat(1.08) * a2y;
-    let n2z: Lanes = n3z + Lanes::splat(0.25) * t68 + Lanes::splat(0.135) * a2y;
-    let n1z: Lanes = n2z + Lanes::splat(0.3) * (t50 * f2x + t49 * f2y)
-        + Lanes::splat(1.907_064) * t47;
-    let inv_d1: Lanes = Lanes::splat(1.0) / m11;
-    let l21: Lanes = m12 * inv_d1;
-    let l31: Lanes = m13 * inv_d1;
-    let l41: Lanes = m14 * inv_d1;
-    let l51: Lanes = m15 * inv_d1;
-    let l61: Lanes = m16 * inv_d1;
-    let d2: Lanes = m22 - m11 * l21 * l21;
+    let f2y: Lanes = t34 + Lanes::splat(1.08) * a2y;
+    let n2z: Lanes = n3z + Lanes::splat(0.25) * t34 + Lanes::splat(0.135) * a2y;
+    let n1z: Lanes = n2z + Lanes::splat(0.3) * (t3 * f2x + t2 * f2y)
+        + Lanes::splat(1.907_064) * t1;
+    let inv_d1: Lanes = Lanes::splat(1.0) / ic1_33;
+    let l21: Lanes = n2at1z * inv_d1;
+    let l31: Lanes = n3at1z * inv_d1;
+    let l41: Lanes = n4at1z * inv_d1;
+    let l51: Lanes = n5at1z * inv_d1;
+    let l61: Lanes = n6at1z * inv_d1;
+    let d2: Lanes = ic2_33 - ic1_33 * l21 * l21;
     let inv_d2: Lanes = Lanes::splat(1.0) / d2;
-    let l32: Lanes = inv_d2 * (m23 - m11 * l21 * l31);
-    let l42: Lanes = inv_d2 * (m24 - m11 * l21 * l41);
-    let l52: Lanes = inv_d2 * (m25 - m11 * l21 * l51);
-    let l62: Lanes = inv_d2 * (m26 - m11 * l21 * l61);
-    let d3: Lanes = m33 - m11 * l31 * l31 - d2 * l32 * l32;
+    let l32: Lanes = inv_d2 * (n3at2z - ic1_33 * l21 * l31);
+    let l42: Lanes = inv_d2 * (n4at2z - ic1_33 * l21 * l41);
+    let l52: Lanes = inv_d2 * (n5at2z - ic1_33 * l21 * l51);
+    let l62: Lanes = inv_d2 * (n6at2z - ic1_33 * l21 * l61);
+    let d3: Lanes = ic3_33 - ic1_33 * l31 * l31 - d2 * l32 * l32;
     let inv_d3: Lanes = Lanes::splat(1.0) / d3;
-    let l43: Lanes = inv_d3 * (m34 - m11 * l31 * l41 - d2 * l32 * l42);
-    let l53: Lanes = inv_d3 * (m35 - m11 * l31 * l51 - d2 * l32 * l52);
-    let l63: Lanes = inv_d3 * (m36 - m11 * l31 * l61 - d2 * l32 * l62);
-    let d4: Lanes = m44 - m11 * l41 * l41 - d2 * l42 * l42 - d3 * l43 * l43;
+    let l43: Lanes = inv_d3 * (n4at3z - ic1_33 * l31 * l41 - d2 * l32 * l42);
+    let l53: Lanes = inv_d3 * (n5at3z - ic1_33 * l31 * l51 - d2 * l32 * l52);
+    let l63: Lanes = inv_d3 * (n6at3z - ic1_33 * l31 * l61 - d2 * l32 * l62);
+    let d4: Lanes = ic4_33 - ic1_33 * l41 * l41 - d2 * l42 * l42 - d3 * l43 * l43;
     let inv_d4: Lanes = Lanes::splat(1.0) / d4;
-    let l54: Lanes = inv_d4 * (m45 - m11 * l41 * l51 - d2 * l42 * l52 - d3 * l43 * l53);
-    let l64: Lanes = inv_d4 * (m46 - m11 * l41 * l61 - d2 * l42 * l62 - d3 * l43 * l63);
-    let d5: Lanes = m55 - m11 * l51 * l51 - d2 * l52 * l52 - d3 * l53 * l53
+    let l54: Lanes = inv_d4
+        * (n5at4z - ic1_33 * l41 * l51 - d2 * l42 * l52 - d3 * l43 * l53);
+    let l64: Lanes = inv_d4
+        * (n6at4z - ic1_33 * l41 * l61 - d2 * l42 * l62 - d3 * l43 * l63);
+    let d5: Lanes = ic5_33 - ic1_33 * l51 * l51 - d2 * l52 * l52 - d3 * l53 * l53
         - d4 * l54 * l54;
     let inv_d5: Lanes = Lanes::splat(1.0) / d5;
     let l65: Lanes = inv_d5
-        * (m56 - m11 * l51 * l61 - d2 * l52 * l62 - d3 * l53 * l63 - d4 * l54 * l64);
-    let d6: Lanes = Lanes::splat(0.003_045_026_700_000_000_4) - m11 * l61 * l61
+        * (n6at5z - ic1_33 * l51 * l61 - d2 * l52 * l62 - d3 * l53 * l63
+            - d4 * l54 * l64);
+    let d6: Lanes = Lanes::splat(0.003_045_026_700_000_000_4) - ic1_33 * l61 * l61
         - d2 * l62 * l62 - d3 * l63 * l63 - d4 * l64 * l64 - d5 * l65 * l65;
     let inv_d6: Lanes = Lanes::splat(1.0) / d6;
     let z1: Lanes = tau[0] - n1z;
@@ -1714,13 +1604,14 @@ pub fn forward_dynamics_batch(
 
 /// Kinetic energy `½ q̇ᵀ M(q) q̇`, J, armature included.
 ///
+/// Computed in the unrolled recursion (128 mul, 100 add, 0 div, 5 trig; the Lagrange closed form would take 122 mul, 315 add, 0 div, 5 trig).
+///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
 #[allow(
     clippy::similar_names,
     reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
 )]
-#[allow(clippy::too_many_lines, reason = "the formula, unrolled")]
 pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
     let ([s2, s3, s4, s5, s6], [c2, c3, c4, c5, c6]) = Real::sin_cos_array([
         q[1],
@@ -1729,141 +1620,95 @@ pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
         q[4],
         q[5],
     ]);
-    let t1: f64 = 0.004_162_978_099_961_635 * c6;
-    let c5m6: f64 = c5 * c6 + s5 * s6;
-    let s5m6: f64 = s5 * c6 - c5 * s6;
-    let t2: f64 = 0.004_908_578_373_937_271 * c5m6;
-    let t3: f64 = 0.013_992_787_889_953_959 * c5;
-    let t4: f64 = 0.036_061_297_813_584_026 * c4;
-    let c45: f64 = c4 * c5 - s4 * s5;
-    let s45: f64 = s4 * c5 + c4 * s5;
-    let c45m6: f64 = c45 * c6 + s45 * s6;
-    let s45m6: f64 = s45 * c6 - c45 * s6;
-    let t5: f64 = 0.006_858_989_038_179_429 * c45m6;
-    let t6: f64 = 0.018_657_050_519_938_614 * c45;
-    let c3m4: f64 = c3 * c4 + s3 * s4;
-    let s3m4: f64 = s3 * c4 - c3 * s4;
-    let c3m4m5: f64 = c3m4 * c5 + s3m4 * s5;
-    let s3m4m5: f64 = s3m4 * c5 - c3m4 * s5;
-    let t7: f64 = 0.023_321_313_149_923_268 * c3m4m5;
-    let c3m4m5p6: f64 = c3m4m5 * c6 - s3m4m5 * s6;
-    let s3m4m5p6: f64 = s3m4m5 * c6 + c3m4m5 * s6;
-    let t8: f64 = 0.008_573_736_297_724_285 * c3m4m5p6;
-    let t9: f64 = 0.045_076_622_266_980_04 * c3m4;
-    let t10: f64 = 0.107_200_000_000_000_02 * c3;
-    let t11: f64 = 0.219_606_165_477_666_81 * c2;
-    let c23: f64 = c2 * c3 - s2 * s3;
-    let s23: f64 = s2 * c3 + c2 * s3;
-    let c23m4: f64 = c23 * c4 + s23 * s4;
-    let s23m4: f64 = s23 * c4 - c23 * s4;
-    let c23m4m5: f64 = c23m4 * c5 + s23m4 * s5;
-    let s23m4m5: f64 = s23m4 * c5 - c23m4 * s5;
-    let c23m4m5p6: f64 = c23m4m5 * c6 - s23m4m5 * s6;
-    let s23m4m5p6: f64 = s23m4m5 * c6 + c23m4m5 * s6;
-    let t12: f64 = 0.009_047_540_598_416_788 * c23m4m5p6;
-    let t13: f64 = 0.000_364_213_390_253_333_4 * s6;
-    let t14: f64 = 0.001_786_576_420_675_963 * s5m6;
-    let t15: f64 = 0.003_749_356_214_973_158 * s5;
-    let t16: f64 = 0.020_819_999_999_999_995 * s4;
-    let t17: f64 = 0.001_209_424_827_814_636_7 * s45m6;
-    let t18: f64 = 0.004_999_141_619_964_209 * s45;
-    let t19: f64 = 0.006_248_927_024_955_261 * s3m4m5;
-    let t20: f64 = 0.001_511_781_034_768_296 * s3m4m5p6;
-    let t21: f64 = 0.026_024_999_999_999_996 * s3m4;
-    let t22: f64 = 0.079_930_107_495_208_76 * s2;
-    let t23: f64 = 0.016_618_115_375_111_587 * s23m4m5;
-    let t24: f64 = 0.005_223_6 * s23m4m5p6;
-    let t25: f64 = 0.047_847_135_917_211_36 * s23m4;
-    let t26: f64 = 0.043_997_471_237_414_015 * s23;
-    let t27: f64 = 0.008_325_956_199_923_27 * c6;
-    let t28: f64 = 0.009_817_156_747_874_542 * c5m6;
-    let t29: f64 = 0.027_985_575_779_907_918 * c5;
-    let t30: f64 = 0.072_122_595_627_168_05 * c4;
-    let t31: f64 = 0.013_717_978_076_358_857 * c45m6;
-    let t32: f64 = 0.037_314_101_039_877_23 * c45;
-    let t33: f64 = 0.023_733_128_348_776_097 * c23m4m5;
-    let t34: f64 = 0.040_148_514_101_021_25 * c23m4;
-    let t35: f64 = 0.120_882_058_737_899_26 * c23;
-    let t36: f64 = 0.000_728_426_780_506_666_8 * s6;
-    let t37: f64 = 0.003_573_152_841_351_926 * s5m6;
-    let t38: f64 = 0.007_498_712_429_946_316 * s5;
-    let t39: f64 = -0.041_639_999_999_999_99 * s4;
-    let t40: f64 = -0.002_418_849_655_629_273_4 * s45m6;
-    let t41: f64 = -0.009_998_283_239_928_418 * s45;
-    let t42: f64 = 0.045_076_622_266_980_03 * c3m4;
-    let t43: f64 = 0.107_199_999_999_999_99 * c3;
-    let t44: f64 = 0.006_248_927_024_955_260_6 * s3m4m5;
-    let t45: f64 = 0.004_162_978_099_961_634 * c6;
-    qd[0]
-        * (qd[0]
-            * (t1 + t2 + t3 + t4 + t5 + t6 + t7 + t8 + t9 + t10 + t11
-                + 0.023_733_128_348_776_1 * c23m4m5 + t12
-                + 0.040_148_514_101_021_24 * c23m4 + 0.120_882_058_737_899_23 * c23 - t13
-                + t14 + t15 - t16 - t17 - t18 + t19 + t20 + t21 + t22 + t23 + t24 + t25
-                + t26 + 0.337_098_753_35)
-            + qd[1]
-                * (t11 + t12 + t22 + t23 + t24 + t25 + t26 + t27 + t28 + t29 + t30 + t31
-                    + t32 + 0.046_642_626_299_846_536 * c3m4m5
-                    + 0.017_147_472_595_448_57 * c3m4m5p6
-                    + 0.090_153_244_533_960_08 * c3m4 + 0.214_400_000_000_000_03 * c3
-                    + t33 + t34 + t35 - t36 + t37 + t38 + t39 + t40 + t41
-                    + 0.012_497_854_049_910_523 * s3m4m5
-                    + 0.003_023_562_069_536_592 * s3m4m5p6
-                    + 0.052_049_999_999_999_99 * s3m4 + 0.306_104_706_7)
-            + qd[2]
-                * (t7 + t8 + t12 + t20 + t21 + t23 + t24 + t25 + t26 + t27 + t28 + t29
-                    + t30 + t31 + t32 + t33 + t34 + t35 - t36 + t37 + t38 + t39 + t40
-                    + t41 + t42 + t43 + t44 + 0.122_460_706_7)
-            + qd[3]
-                * (t16 + t17 + t18 + t36 - t27 - t28 - t29 - t4 - t5 - t6 - t7 - t8 - t42
-                    - t33 - t12 - t34 - t37 - t38 - t44 - t20 - t21 - t23 - t24 - t25
-                    - 0.042_345_506_7)
-            + qd[4]
-                * (t17 + t18 + t36 - t27 - t5 - t6 - t7 - t8 - t33 - t12 - t44 - t20
-                    - t23 - t24 - t2 - t3 - t14 - t15 - 0.013_459_106_700_000_004)
-            + qd[5]
-                * (t2 + t5 + t8 + t12 - t13 + t14 - t17 + t20 + t24 + t45
-                    + 0.003_045_026_700_000_000_4))
-        + qd[1]
-            * (qd[1]
-                * (t1 + t2 + t3 + t4 + t5 + t6 + t7 + t8 + t9 + t10 - t13 + t14 + t15
-                    - t16 - t17 - t18 + t19 + t20 + t21 + 0.153_052_353_35)
-                + qd[2]
-                    * (t7 + t8 + t20 + t21 + t27 + t28 + t29 + t30 + t31 + t32 - t36
-                        + t37 + t38 + t39 + t40 + t41 + t42 + t43 + t44
-                        + 0.122_460_706_7)
-                + qd[3]
-                    * (t16 + t17 + t18 + t36 - t27 - t28 - t29 - t4 - t5 - t6 - t7 - t8
-                        - t42 - t37 - t38 - t44 - t20 - t21 - 0.042_345_506_7)
-                + qd[4]
-                    * (t17 + t18 + t36 - t27 - t5 - t6 - t7 - t8 - t44 - t20 - t2 - t3
-                        - t14 - t15 - 0.013_459_106_700_000_004)
-                + qd[5]
-                    * (t2 + t5 + t8 - t13 + t14 - t17 + t20 + t45
-                        + 0.003_045_026_700_000_000_4))
-        + qd[2]
-            * (qd[2]
-                * (t1 + t2 + t3 + t4 + t5 + t6 - t13 + t14 + t15 - t16 - t17 - t18
-                    + 0.061_230_353_35)
-                + qd[3]
-                    * (t16 + t17 + t18 + t36 - t27 - t28 - t29 - t4 - t5 - t6 - t37 - t38
-                        - 0.042_345_506_7)
-                + qd[4]
-                    * (t17 + t18 + t36 - t27 - t5 - t6 - t2 - t3 - t14 - t15
-                        - 0.013_459_106_700_000_004)
-                + qd[5]
-                    * (t2 + t5 - t13 + t14 - t17 + t45 + 0.003_045_026_700_000_000_4))
-        + qd[3]
-            * (qd[3] * (t1 + t2 + t3 - t13 + t14 + t15 + 0.021_172_753_35)
-                + qd[4] * (t2 + t3 + t14 + t15 + t27 - t36 + 0.013_459_106_700_000_004)
-                + qd[5] * (t13 - t2 - t14 - t45 - 0.003_045_026_700_000_000_4))
-        + qd[4]
-            * (qd[4] * (t1 - t13 + 0.006_729_553_350_000_002)
-                + qd[5] * (t13 - t45 - 0.003_045_026_700_000_000_4))
+    let t1: f64 = 0.939_692_620_785_908_4 * c2 + 0.342_020_143_325_668_7 * s2;
+    let t2: f64 = 0.939_692_620_785_908_4 * s2 - 0.342_020_143_325_668_7 * c2;
+    let t3: f64 = 0.866_025_403_784_438_7 * c4 - 0.499_999_999_999_999_94 * s4;
+    let t4: f64 = 0.866_025_403_784_438_7 * s4 + 0.499_999_999_999_999_94 * c4;
+    let t5: f64 = 0.965_925_826_289_068_3 * c5 + 0.258_819_045_102_520_74 * s5;
+    let t6: f64 = 0.965_925_826_289_068_3 * s5 - 0.258_819_045_102_520_74 * c5;
+    let t7: f64 = 0.996_194_698_091_745_5 * c6 - 0.087_155_742_747_658_17 * s6;
+    let hr6x: f64 = 0.034_824_000_000_000_01 * t7;
+    let t8: f64 = 0.034_824_000_000_000_01
+        * (0.996_194_698_091_745_5 * s6 + 0.087_155_742_747_658_17 * c6);
+    let hc5x: f64 = hr6x + 0.065_472 + 0.031_103_999_999_999_996;
+    let ic5_33: f64 = 0.008_357_760_000_000_002 * t7 + 0.007_856_640_000_000_002
+        + 0.003_045_026_700_000_000_4 + 0.002_557_44;
+    let t9: f64 = t6 * t8;
+    let hr5x: f64 = t5 * hc5x + t9;
+    let t10: f64 = t6 * hc5x;
+    let t11: f64 = t5 * t8;
+    let hr5y: f64 = t10 - t11;
+    let t12: f64 = 0.15 * hr5x;
+    let hc4x: f64 = hr5x + 0.1596 + 0.0486;
+    let ic4_33: f64 = ic5_33 + 2.0 * (t12 - 0.000_163_68) + 0.024_365_6
+        - 0.000_098_240_000_000_000_01 + 0.004_946_4;
+    let t13: f64 = t3 * hc4x;
+    let t14: f64 = t4 * hr5y;
+    let hr4x: f64 = t13 - t14;
+    let hr4y: f64 = -t4 * hc4x - t3 * hr5y;
+    let hc3x: f64 = hr4x + 0.342_400_000_000_000_04 + 0.0864;
+    let ic3_33: f64 = ic4_33 + 2.0 * (0.2 * hr4x + 0.000_781_680_000_000_000_1)
+        + 0.070_020_800_000_000_02 - 0.003_104_16 + 0.011_635_200_000_000_002;
+    let t15: f64 = s3 * hr4y;
+    let hr3x: f64 = c3 * hc3x - t15;
+    let t16: f64 = s3 * hc3x;
+    let t17: f64 = c3 * hr4y;
+    let hr3y: f64 = t16 + t17;
+    let t18: f64 = 0.25 * hr3x;
+    let hc2x: f64 = hr3x + 0.644 + 0.135;
+    let ic2_33: f64 = ic3_33 + 2.0 * (t18 - 0.002_066_72) + 0.162_030_4
+        + 0.003_103_040_000_000_000_5 + 0.022_644;
+    let hr2x: f64 = t1 * hc2x - t2 * hr3y;
+    let t19: f64 = 0.3 * hr2x;
+    let ic1_33: f64 = ic2_33 + 2.0 * (t19 - 0.003_021_600_000_000_001)
+        + 0.365_600_000_000_000_04 - 0.030_516_800_000_000_004 + 0.039_052_8;
+    let n2at1z: f64 = ic2_33 + t19;
+    let f3at2x: f64 = -t16 - t17;
+    let n3at2z: f64 = ic3_33 + t18;
+    let f3at1y: f64 = t2 * f3at2x + t1 * hr3x;
+    let n3at1z: f64 = n3at2z + 0.3 * f3at1y;
+    let f4at3y: f64 = t14 - t13;
+    let n4at3z: f64 = 0.2 * f4at3y - ic4_33;
+    let f4at2x: f64 = t17 - s3 * f4at3y;
+    let f4at2y: f64 = t15 + c3 * f4at3y;
+    let n4at2z: f64 = n4at3z + 0.25 * f4at2y;
+    let f4at1y: f64 = t2 * f4at2x + t1 * f4at2y;
+    let n4at1z: f64 = n4at2z + 0.3 * f4at1y;
+    let f5at4x: f64 = t11 - t10;
+    let n5at4z: f64 = ic5_33 + t12;
+    let f5at3x: f64 = t3 * f5at4x - t4 * hr5x;
+    let f5at3y: f64 = -t4 * f5at4x - t3 * hr5x;
+    let n5at3z: f64 = 0.2 * f5at3y - n5at4z;
+    let f5at2x: f64 = c3 * f5at3x - s3 * f5at3y;
+    let f5at2y: f64 = s3 * f5at3x + c3 * f5at3y;
+    let n5at2z: f64 = n5at3z + 0.25 * f5at2y;
+    let f5at1y: f64 = t2 * f5at2x + t1 * f5at2y;
+    let n5at1z: f64 = n5at2z + 0.3 * f5at1y;
+    let n6at5z: f64 = -0.004_178_880_000_000_001 * t7 - 0.003_045_026_700_000_000_4;
+    let f6at4x: f64 = t6 * hr6x - t11;
+    let f6at4y: f64 = -t9 - t5 * hr6x;
+    let n6at4z: f64 = n6at5z + 0.15 * f6at4y;
+    let f6at3x: f64 = t3 * f6at4x - t4 * f6at4y;
+    let f6at3y: f64 = -t4 * f6at4x - t3 * f6at4y;
+    let n6at3z: f64 = 0.2 * f6at3y - n6at4z;
+    let f6at2x: f64 = c3 * f6at3x - s3 * f6at3y;
+    let f6at2y: f64 = s3 * f6at3x + c3 * f6at3y;
+    let n6at2z: f64 = n6at3z + 0.25 * f6at2y;
+    let f6at1y: f64 = t2 * f6at2x + t1 * f6at2y;
+    let n6at1z: f64 = n6at2z + 0.3 * f6at1y;
+    0.5 * qd[0] * qd[0] * ic1_33 + qd[0] * qd[1] * n2at1z + qd[0] * qd[2] * n3at1z
+        + qd[0] * qd[3] * n4at1z + qd[0] * qd[4] * n5at1z + qd[0] * qd[5] * n6at1z
+        + 0.5 * qd[1] * qd[1] * ic2_33 + qd[1] * qd[2] * n3at2z + qd[1] * qd[3] * n4at2z
+        + qd[1] * qd[4] * n5at2z + qd[1] * qd[5] * n6at2z + 0.5 * qd[2] * qd[2] * ic3_33
+        + qd[2] * qd[3] * n4at3z + qd[2] * qd[4] * n5at3z + qd[2] * qd[5] * n6at3z
+        + 0.5 * qd[3] * qd[3] * ic4_33 + qd[3] * qd[4] * n5at4z + qd[3] * qd[5] * n6at4z
+        + 0.5 * qd[4] * qd[4] * ic5_33 + qd[4] * qd[5] * n6at5z
         + 0.001_522_513_350_000_000_2 * qd[5] * qd[5]
 }
 
 /// Potential energy in the gravity field `V = −Σ mᵢ gᵀ pᵢ`, J: zero with every centre of mass at the base origin.
+///
+/// Computed in the Lagrange closed form (32 mul, 21 add, 0 div, 6 trig; the unrolled recursion would take 54 mul, 33 add, 0 div, 6 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]

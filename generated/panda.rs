@@ -35,7 +35,7 @@ type Lanes = lanes::Lanes<f64, LANES>;
 /// The tool frame's pose in the base frame: `position` in m, `rotation` row-major (its columns are the
 /// tool frame's axes in the base frame).
 ///
-/// Computed by an unrolled recursion (80 mul, 44 add, 0 div, 7 trig).
+/// Computed in the unrolled recursion (80 mul, 44 add, 0 div, 7 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -110,7 +110,7 @@ pub fn tool_pose(q: &[f64; DOF]) -> Pose3<f64> {
 ///
 /// Entry `k` is frame `k + 1`; the last one is the tool frame.
 ///
-/// Computed by an unrolled recursion (80 mul, 45 add, 0 div, 7 trig).
+/// Computed in the unrolled recursion (80 mul, 45 add, 0 div, 7 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -244,7 +244,7 @@ pub fn link_poses(q: &[f64; DOF]) -> [Pose3<f64>; ROWS] {
 
 /// The homogeneous transform from the base frame to the tool frame, `0T_tool`, row-major; translation in m.
 ///
-/// Computed by an unrolled recursion (80 mul, 44 add, 0 div, 7 trig).
+/// Computed in the unrolled recursion (80 mul, 44 add, 0 div, 7 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -318,7 +318,7 @@ pub fn tool_transform(q: &[f64; DOF]) -> [[f64; 4]; 4] {
 /// The geometric Jacobian of the tool frame's origin in the base frame: rows `vx`, `vy`, `vz` (m/s) and
 /// `ωx`, `ωy`, `ωz` (rad/s), one column per joint, so that `[v, ω] = J(q) q̇`.
 ///
-/// Computed by an unrolled recursion (102 mul, 67 add, 0 div, 6 trig).
+/// Computed in the unrolled recursion (102 mul, 67 add, 0 div, 6 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -417,7 +417,7 @@ pub fn jacobian(q: &[f64; DOF]) -> [[f64; DOF]; 6] {
 
 /// The joint-space mass matrix `M(q)`, symmetric positive definite, armature included: kg·m², kg for prismatic rows and columns.
 ///
-/// Computed by an unrolled recursion (245 mul, 246 add, 0 div, 6 trig).
+/// Computed in the unrolled recursion (245 mul, 246 add, 0 div, 6 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -943,7 +943,7 @@ pub fn mass_matrix_batch(
 
 /// The Coriolis matrix `C(q, q̇)` from the Christoffel symbols of `M`, so that `Ṁ − 2C` is skew-symmetric.
 ///
-/// Computed by an unrolled recursion (1332 mul, 1026 add, 0 div, 6 trig).
+/// Computed in the unrolled recursion (1332 mul, 1026 add, 0 div, 6 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -2192,7 +2192,7 @@ pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
 
 /// The gravity torques `g(q) = ∂V/∂q`: N·m (N for prismatic joints).
 ///
-/// Computed by an unrolled recursion (50 mul, 41 add, 0 div, 6 trig).
+/// Computed in the unrolled recursion (50 mul, 41 add, 0 div, 6 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -2904,8 +2904,6 @@ pub fn inverse_dynamics_batch(
 /// Joint accelerations under torques: solves `M(q) q̈ = τ − C(q, q̇) q̇ − g(q) − friction(q̇)` by an unrolled
 /// `LDLᵀ` factorisation of `M`. `M` is positive definite for every valid description (each joint moves a body
 /// with mass or inertia, or has armature), so the pivots `d` are positive and the divisions safe.
-///
-/// Computed by an unrolled recursion (837 mul, 700 add, 7 div, 6 trig).
 ///
 /// Computed in the unrolled Newton–Euler (837 mul, 700 add, 7 div, 6 trig).
 ///
@@ -4083,7 +4081,7 @@ pub fn forward_dynamics_batch(
 
 /// Kinetic energy `½ q̇ᵀ M(q) q̇`, J, armature included.
 ///
-/// Computed by an unrolled recursion (307 mul, 273 add, 0 div, 6 trig).
+/// Computed in the unrolled recursion (307 mul, 273 add, 0 div, 6 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -4325,7 +4323,7 @@ pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
 
 /// Potential energy in the gravity field `V = −Σ mᵢ gᵀ pᵢ`, J: zero with every centre of mass at the base origin.
 ///
-/// Computed by an unrolled recursion (46 mul, 36 add, 0 div, 6 trig).
+/// Computed in the unrolled recursion (46 mul, 36 add, 0 div, 6 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]

@@ -64,6 +64,8 @@ pub fn link_poses(q: &[f64; DOF]) -> [Pose2<f64>; ROWS] {
 
 /// The homogeneous transform from the base frame to the tool frame, `0T_tool`, row-major; translation in m.
 ///
+/// Computed in the Lagrange closed form (8 mul, 4 add, 0 div, 2 trig; the unrolled recursion would take 8 mul, 5 add, 0 div, 2 trig).
+///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
 pub fn tool_transform(q: &[f64; DOF]) -> [[f64; 4]; 4] {
@@ -97,6 +99,8 @@ pub fn jacobian(q: &[f64; DOF]) -> [[f64; DOF]; 3] {
 }
 
 /// The joint-space mass matrix `M(q)`, symmetric positive definite, armature included: kg·m², kg for prismatic rows and columns.
+///
+/// Computed in the Lagrange closed form (2 mul, 2 add, 0 div, 1 trig; the unrolled recursion would take 2 mul, 4 add, 0 div, 1 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -138,14 +142,16 @@ pub fn mass_matrix_batch(
 
 /// The Coriolis matrix `C(q, q̇)` from the Christoffel symbols of `M`, so that `Ṁ − 2C` is skew-symmetric.
 ///
+/// Computed in the unrolled recursion (5 mul, 1 add, 0 div, 1 trig; the Lagrange closed form would take 7 mul, 1 add, 0 div, 1 trig).
+///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
 pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let s2 = Real::sin(q[1]);
-    let cm11: f64 = -0.000_145_259_400_000_000_01 * s2 * qd[1];
-    let cm12: f64 = s2
-        * (-0.000_145_259_400_000_000_01 * qd[0] - 0.000_145_259_400_000_000_01 * qd[1]);
-    let cm21: f64 = 0.000_145_259_400_000_000_01 * s2 * qd[0];
+    let t1: f64 = 0.000_290_518_800_000_000_03 * s2;
+    let cm11: f64 = -0.5 * qd[1] * t1;
+    let cm21: f64 = 0.5 * qd[0] * t1;
+    let cm12: f64 = cm11 - cm21;
     [[cm11, cm12], [cm21, 0.0]]
 }
 
@@ -164,6 +170,8 @@ pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
 }
 
 /// The gravity torques `g(q) = ∂V/∂q`: N·m (N for prismatic joints).
+///
+/// Computed in the Lagrange closed form (4 mul, 2 add, 0 div, 2 trig; the unrolled recursion would take 9 mul, 4 add, 0 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -347,6 +355,8 @@ pub fn forward_dynamics_batch(
 
 /// Kinetic energy `½ q̇ᵀ M(q) q̇`, J, armature included.
 ///
+/// Computed in the Lagrange closed form (8 mul, 4 add, 0 div, 1 trig; the unrolled recursion would take 9 mul, 6 add, 0 div, 1 trig).
+///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
 pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
@@ -361,6 +371,8 @@ pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
 }
 
 /// Potential energy in the gravity field `V = −Σ mᵢ gᵀ pᵢ`, J: zero with every centre of mass at the base origin.
+///
+/// Computed in the Lagrange closed form (4 mul, 2 add, 0 div, 2 trig; the unrolled recursion would take 6 mul, 3 add, 0 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]

@@ -30,7 +30,7 @@ type Lanes = lanes::Lanes<f64, LANES>;
 /// The tool frame's pose in the base frame: `position` in m, `rotation` row-major (its columns are the
 /// tool frame's axes in the base frame).
 ///
-/// Computed by an unrolled recursion (22 mul, 9 add, 0 div, 3 trig).
+/// Computed in the unrolled recursion (22 mul, 9 add, 0 div, 3 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -64,7 +64,7 @@ pub fn tool_pose(q: &[f64; DOF]) -> Pose3<f64> {
 ///
 /// Entry `k` is frame `k + 1`; the last one is the tool frame.
 ///
-/// Computed by an unrolled recursion (22 mul, 9 add, 0 div, 3 trig).
+/// Computed in the unrolled recursion (22 mul, 9 add, 0 div, 3 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -108,7 +108,7 @@ pub fn link_poses(q: &[f64; DOF]) -> [Pose3<f64>; ROWS] {
 
 /// The homogeneous transform from the base frame to the tool frame, `0T_tool`, row-major; translation in m.
 ///
-/// Computed by an unrolled recursion (22 mul, 9 add, 0 div, 3 trig).
+/// Computed in the unrolled recursion (22 mul, 9 add, 0 div, 3 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -141,7 +141,7 @@ pub fn tool_transform(q: &[f64; DOF]) -> [[f64; 4]; 4] {
 /// The geometric Jacobian of the tool frame's origin in the base frame: rows `vx`, `vy`, `vz` (m/s) and
 /// `ωx`, `ωy`, `ωz` (rad/s), one column per joint, so that `[v, ω] = J(q) q̇`.
 ///
-/// Computed by an unrolled recursion (24 mul, 11 add, 0 div, 3 trig).
+/// Computed in the unrolled recursion (24 mul, 11 add, 0 div, 3 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -177,7 +177,7 @@ pub fn jacobian(q: &[f64; DOF]) -> [[f64; DOF]; 6] {
 
 /// The joint-space mass matrix `M(q)`, symmetric positive definite, armature included: kg·m², kg for prismatic rows and columns.
 ///
-/// Computed by an unrolled recursion (21 mul, 19 add, 0 div, 2 trig).
+/// Computed in the unrolled recursion (21 mul, 19 add, 0 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -266,7 +266,7 @@ pub fn mass_matrix_batch(
 
 /// The Coriolis matrix `C(q, q̇)` from the Christoffel symbols of `M`, so that `Ṁ − 2C` is skew-symmetric.
 ///
-/// Computed by an unrolled recursion (46 mul, 36 add, 0 div, 2 trig).
+/// Computed in the unrolled recursion (46 mul, 36 add, 0 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -376,7 +376,7 @@ pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
 
 /// The gravity torques `g(q) = ∂V/∂q`: N·m (N for prismatic joints).
 ///
-/// Computed by an unrolled recursion (9 mul, 4 add, 0 div, 2 trig).
+/// Computed in the unrolled recursion (9 mul, 4 add, 0 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -561,8 +561,6 @@ pub fn inverse_dynamics_batch(
 /// Joint accelerations under torques: solves `M(q) q̈ = τ − C(q, q̇) q̇ − g(q) − friction(q̇)` by an unrolled
 /// `LDLᵀ` factorisation of `M`. `M` is positive definite for every valid description (each joint moves a body
 /// with mass or inertia, or has armature), so the pivots `d` are positive and the divisions safe.
-///
-/// Computed by an unrolled recursion (101 mul, 66 add, 3 div, 2 trig).
 ///
 /// Computed in the unrolled Newton–Euler (101 mul, 66 add, 3 div, 2 trig).
 ///
@@ -772,7 +770,7 @@ pub fn forward_dynamics_batch(
 
 /// Kinetic energy `½ q̇ᵀ M(q) q̇`, J, armature included.
 ///
-/// Computed by an unrolled recursion (31 mul, 22 add, 0 div, 2 trig).
+/// Computed in the unrolled recursion (31 mul, 22 add, 0 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -805,7 +803,7 @@ pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
 
 /// Potential energy in the gravity field `V = −Σ mᵢ gᵀ pᵢ`, J: zero with every centre of mass at the base origin.
 ///
-/// Computed by an unrolled recursion (6 mul, 3 add, 0 div, 2 trig).
+/// Computed in the unrolled recursion (6 mul, 3 add, 0 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]

@@ -80,6 +80,8 @@ pub fn link_poses(q: &[f64; DOF]) -> [Pose2<f64>; ROWS] {
 
 /// The homogeneous transform from the base frame to the tool frame, `0T_tool`, row-major; translation in m.
 ///
+/// Computed in the Lagrange closed form (14 mul, 8 add, 0 div, 3 trig; the unrolled recursion would take 16 mul, 11 add, 0 div, 3 trig).
+///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
 pub fn tool_transform(q: &[f64; DOF]) -> [[f64; 4]; 4] {
@@ -121,6 +123,8 @@ pub fn jacobian(q: &[f64; DOF]) -> [[f64; DOF]; 3] {
 }
 
 /// The joint-space mass matrix `M(q)`, symmetric positive definite, armature included: kg·m², kg for prismatic rows and columns.
+///
+/// Computed in the Lagrange closed form (8 mul, 11 add, 0 div, 2 trig; the unrolled recursion would take 9 mul, 15 add, 0 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -182,6 +186,8 @@ pub fn mass_matrix_batch(
 
 /// The Coriolis matrix `C(q, q̇)` from the Christoffel symbols of `M`, so that `Ṁ − 2C` is skew-symmetric.
 ///
+/// Computed in the Lagrange closed form (24 mul, 16 add, 0 div, 2 trig; the unrolled recursion would take 35 mul, 20 add, 0 div, 2 trig).
+///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
 pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
@@ -241,6 +247,8 @@ pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
 }
 
 /// The gravity torques `g(q) = ∂V/∂q`: N·m (N for prismatic joints).
+///
+/// Computed in the Lagrange closed form (9 mul, 6 add, 0 div, 3 trig; the unrolled recursion would take 19 mul, 11 add, 0 div, 3 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -561,6 +569,8 @@ pub fn forward_dynamics_batch(
 
 /// Kinetic energy `½ q̇ᵀ M(q) q̇`, J, armature included.
 ///
+/// Computed in the Lagrange closed form (18 mul, 16 add, 0 div, 2 trig; the unrolled recursion would take 23 mul, 20 add, 0 div, 2 trig).
+///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
 pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
@@ -580,6 +590,8 @@ pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
 }
 
 /// Potential energy in the gravity field `V = −Σ mᵢ gᵀ pᵢ`, J: zero with every centre of mass at the base origin.
+///
+/// Computed in the Lagrange closed form (9 mul, 5 add, 0 div, 3 trig; the unrolled recursion would take 13 mul, 8 add, 0 div, 3 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]

@@ -63,6 +63,8 @@ pub fn link_poses(q: &[f64; DOF]) -> [Pose2<f64>; ROWS] {
 
 /// The homogeneous transform from the base frame to the tool frame, `0T_tool`, row-major; translation in m.
 ///
+/// Computed in the Lagrange closed form (2 mul, 0 add, 0 div, 1 trig; the unrolled recursion would take 2 mul, 0 add, 0 div, 1 trig).
+///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
 pub fn tool_transform(q: &[f64; DOF]) -> [[f64; 4]; 4] {
@@ -85,6 +87,8 @@ pub fn jacobian(q: &[f64; DOF]) -> [[f64; DOF]; 3] {
 }
 
 /// The joint-space mass matrix `M(q)`, symmetric positive definite, armature included: kg·m², kg for prismatic rows and columns.
+///
+/// Computed in the Lagrange closed form (2 mul, 2 add, 0 div, 0 trig; the unrolled recursion would take 3 mul, 3 add, 0 div, 0 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -121,6 +125,8 @@ pub fn mass_matrix_batch(
 
 /// The Coriolis matrix `C(q, q̇)` from the Christoffel symbols of `M`, so that `Ṁ − 2C` is skew-symmetric.
 ///
+/// Computed in the Lagrange closed form (4 mul, 2 add, 0 div, 0 trig; the unrolled recursion would take 5 mul, 1 add, 0 div, 0 trig).
+///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
 pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
@@ -145,6 +151,8 @@ pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
 }
 
 /// The gravity torques `g(q) = ∂V/∂q`: N·m (N for prismatic joints).
+///
+/// Computed in the Lagrange closed form (3 mul, 1 add, 0 div, 1 trig; the unrolled recursion would take 4 mul, 1 add, 0 div, 1 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -319,6 +327,8 @@ pub fn forward_dynamics_batch(
 
 /// Kinetic energy `½ q̇ᵀ M(q) q̇`, J, armature included.
 ///
+/// Computed in the Lagrange closed form (6 mul, 3 add, 0 div, 0 trig; the unrolled recursion would take 8 mul, 4 add, 0 div, 0 trig).
+///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
 pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
@@ -327,6 +337,8 @@ pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
 }
 
 /// Potential energy in the gravity field `V = −Σ mᵢ gᵀ pᵢ`, J: zero with every centre of mass at the base origin.
+///
+/// Computed in the Lagrange closed form (2 mul, 1 add, 0 div, 1 trig; the unrolled recursion would take 3 mul, 1 add, 0 div, 1 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]

@@ -53,7 +53,7 @@ fn derived_equations_match_the_reference_on_random_spatial_chains() {
 #[test]
 fn both_torque_formulations_match_the_reference_on_random_chains() {
     use eomgen_codegen::internal::Model;
-    use eomgen_codegen::internal::{Form, Generated};
+    use eomgen_codegen::internal::{Arg, Form, Generated, Inputs};
     let mut rng = SmallRng::seed_from_u64(0x5eed_0006);
     let mut worst = [
         Worst::new("inverse_dynamics, Lagrange closed form", TOLERANCE),
@@ -75,10 +75,13 @@ fn both_torque_formulations_match_the_reference_on_random_chains() {
             let case = || format!("{}\nq = {q:?}\nqd = {qd:?}\nqdd = {qdd:?}", to_toml(&chain));
             let tau = reference::inverse_dynamics(&chain, &q, &qd, &qdd);
             for k in 0..2 {
-                worst[k].record(&inverse[k].eval(&q, &qd, &qdd, &[]), tau.as_slice(), case);
-                worst[2 + k].record(&forward[k].eval(&q, &qd, &[], tau.as_slice()), &qdd, case);
+                let (motion, pushed) =
+                    ([(Arg::Q, &q[..]), (Arg::Qd, &qd), (Arg::Qdd, &qdd)], [(Arg::Tau, tau.as_slice())]);
+                worst[k].record(&inverse[k].eval(Inputs(&motion)), tau.as_slice(), case);
+                let state = [motion[0], motion[1], pushed[0]];
+                worst[2 + k].record(&forward[k].eval(Inputs(&state)), &qdd, case);
                 let expected = reference::coriolis(&chain, &q, &qd);
-                worst[4 + k].record(&coriolis[k].eval(&q, &qd, &[], &[]), expected.as_slice(), case);
+                worst[4 + k].record(&coriolis[k].eval(Inputs(&motion[..2])), expected.as_slice(), case);
             }
         }
     }

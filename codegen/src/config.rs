@@ -60,7 +60,9 @@ pub struct Config {
 /// of the descriptions.
 #[derive(Clone, Debug)]
 pub struct Written {
+    /// The module files, one per robot, in the order the robots were added.
     pub files: Vec<PathBuf>,
+    /// Every description's warnings, in the same order.
     pub warnings: Vec<Warning>,
 }
 

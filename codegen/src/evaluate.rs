@@ -10,8 +10,9 @@ use eomgen_runtime::chain::{Api, Chain};
 use eomgen_runtime::reference;
 use nalgebra::{Dim, Matrix, RawStorage};
 
-use crate::catalogue::{Function, Generated, functions};
-use crate::model::Model;
+use crate::algebra::graph::Arg;
+use crate::catalogue::model::Model;
+use crate::catalogue::{Function, Generated, Inputs, functions};
 
 /// Which engine computes an [`Evaluation`]; in JSON `"reference"` or `"symbolic"`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
@@ -192,7 +193,7 @@ impl Symbolic {
     /// slice is `q̈`, or `τ` for `forward_dynamics`.
     pub fn call(&self, generated: Generated, q: &[f64], qd: &[f64], qdd_or_tau: &[f64]) -> Vec<f64> {
         let function = self.functions.iter().find(|f| f.generated == generated).expect("every entry is lowered");
-        function.eval(q, qd, qdd_or_tau, qdd_or_tau)
+        function.eval(Inputs(&[(Arg::Q, q), (Arg::Qd, qd), (Arg::Qdd, qdd_or_tau), (Arg::Tau, qdd_or_tau)]))
     }
 
     /// [`Symbolic::call`] with, per output, a first-order bound on the error of the generated
@@ -207,7 +208,8 @@ impl Symbolic {
         u: f64,
     ) -> (Vec<f64>, Vec<f64>) {
         let function = self.functions.iter().find(|f| f.generated == generated).expect("every entry is lowered");
-        function.eval_with_error_bound([q, qd, qdd_or_tau, qdd_or_tau], u)
+        let inputs = Inputs(&[(Arg::Q, q), (Arg::Qd, qd), (Arg::Qdd, qdd_or_tau), (Arg::Tau, qdd_or_tau)]);
+        function.eval_with_error_bound(inputs, u)
     }
 
     /// Evaluates the chain at `(q, q̇, q̈)` (each of length DOF).

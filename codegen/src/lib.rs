@@ -24,7 +24,7 @@ mod model;
 mod pipeline;
 mod suggest;
 
-pub use config::Config;
+pub use config::{Config, Written};
 pub use description::{Loaded, load, load_with_warnings, parse, parse_with_warnings, to_toml};
 pub use emit::Scalar;
 pub use error::{
@@ -36,11 +36,12 @@ pub use pipeline::{Generation, Module, generate, generate_all, load_all};
 /// crate. **Not a stable API**: anything here may change or go in any release.
 #[doc(hidden)]
 pub mod internal {
-    pub use crate::catalogue::{Form, Generated, Trait, functions};
+    pub use crate::algebra::graph::Arg;
+    pub use crate::catalogue::model::Model;
+    pub use crate::catalogue::{Form, Generated, Inputs, Trait, functions};
     pub use crate::config::write_if_changed;
     pub use crate::emit::equations::{Notation, equations};
     pub use crate::emit::report::{joint_letters, short_number, summary, table};
     pub use crate::error::write_plain;
     pub use crate::evaluate::{Evaluation, Evaluator, Method, State, Symbolic};
-    pub use crate::model::Model;
 }

@@ -12,7 +12,7 @@ use std::process::ExitCode;
 
 use clap::{ArgAction, Args, Parser, Subcommand, ValueEnum};
 use eomgen_codegen::internal::{
-    self, Evaluator, Form, Method, Model, Notation, State, joint_letters, short_number, write_if_changed, write_plain,
+    self, Evaluator, Method, Model, Notation, State, joint_letters, short_number, write_if_changed, write_plain,
 };
 use eomgen_codegen::{Config, Loaded, Scalar, Warning};
 use eomgen_runtime::chain::{Chain, Variable};
@@ -67,14 +67,17 @@ Output: one JSON object per state, on one line, with these keys in this order
 (n = dof; revolute joints in rad, rad/s, N·m; prismatic ones in m, m/s, N):
   robot           the description's name
   method          \"reference\" or \"symbolic\" (--method)
-  planar          true: the chain moves in the base x–y plane (every chain eomgen accepts)
+  planar          true for the planar API (the chain moves in the base x–y plane), false for
+                  the spatial API
   dof             n, the number of joint variables
   q, qd, qdd      the state evaluated (n numbers each), zeros filled in
-  tool_pose       {x, y, phi}: the tool frame's origin in the base frame (m) and the angle of
-                  its x axis from the base x axis (rad), wrapped to (−π, π] by both methods
+  tool_pose       planar API only: {x, y, phi}, the tool frame's origin in the base frame (m) and
+                  the angle of its x axis from the base x axis (rad), wrapped to (−π, π] by both
+                  methods
   tool_transform  4×4, the homogeneous transform base → tool frame, as rows; translation in m
-  jacobian        3×n, rows vx, vy (m/s) and ωz (rad/s) of the tool frame in the base frame,
-                  one column per joint: [vx, vy, ωz] = J(q) qd
+  jacobian        the tool frame's geometric Jacobian in the base frame, one column per joint:
+                  planar API 3×n, rows vx, vy (m/s) and ωz (rad/s), [vx, vy, ωz] = J(q) qd;
+                  spatial API 6×n, rows vx, vy, vz (m/s) and ωx, ωy, ωz (rad/s)
   mass_matrix     n×n, M(q), armature included on the diagonal (kg·m², kg for prismatic)
   coriolis        n, C(q, qd) qd, the velocity-product torques
   gravity         n, g(q), the gravity torques
@@ -399,7 +402,7 @@ fn ops(robot: &Path, out: &mut Stdout) -> Result<(), Failure> {
     let mut text = format!("{:<18} {:>6} {:>6} {:>6} {:>6}  form\n", "function", "mul", "add", "div", "trig");
     for function in internal::functions(&model) {
         let count = function.op_count();
-        let form = function.form.map_or("closed form", Form::name);
+        let form = function.form.name();
         text += &format!(
             "{:<18} {:>6} {:>6} {:>6} {:>6}  {form}\n",
             function.name(),

@@ -6,10 +6,10 @@ use std::path::Path;
 use eomgen_runtime::chain::Chain;
 
 use crate::catalogue;
+use crate::catalogue::model::Model;
 use crate::description::{Loaded, load_with_warnings};
 use crate::emit::{self, Scalar};
 use crate::error::{Error, Warning};
-use crate::model::Model;
 
 /// Loads and validates every description, with its warnings, and checks that no two share a
 /// `name` (each becomes the module and file `<name>.rs`). Nothing is generated until all of them

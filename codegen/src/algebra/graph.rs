@@ -32,13 +32,18 @@ impl Id {
 /// The argument arrays of generated functions.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub enum Arg {
+    /// Joint positions `q`: rad, m for prismatic joints.
     Q,
+    /// Joint velocities `q̇`.
     Qd,
+    /// Joint accelerations `q̈`.
     Qdd,
+    /// Joint torques `τ`: N·m, N for prismatic joints.
     Tau,
 }
 
 impl Arg {
+    /// The parameter's name in generated code.
     pub fn name(self) -> &'static str {
         match self {
             Arg::Q => "q",
@@ -132,6 +137,13 @@ fn frequency_name(freq: &[i32]) -> String {
         name.push_str(&(j + 1).to_string());
     }
     name
+}
+
+/// 1-based indices joined into a name: `m` + (1, 2) → `m12`; `_`-separated past 9.
+pub fn indexed(prefix: &str, indices: &[usize]) -> String {
+    let separator = if indices.iter().any(|&i| i >= 9) { "_" } else { "" };
+    let parts: Vec<String> = indices.iter().map(|i| (i + 1).to_string()).collect();
+    format!("{prefix}{}", parts.join(separator))
 }
 
 impl Graph {

@@ -113,7 +113,6 @@ mod tests {
     use crate::algebra::poly::{Basis, Harmonic, Monomial, Wave};
     use crate::algorithms::fixtures::{assert_same, ring, spatial_rpr, two_link};
     use crate::algorithms::{crba, kinematics};
-    use crate::model::Model;
 
     fn cos_q2() -> Basis {
         Basis { harmonic: Harmonic { wave: Wave::Cos, freq: vec![0, 1] }, monomial: Monomial::one() }
@@ -123,7 +122,13 @@ mod tests {
     fn two_link_mass_matrix_is_the_textbook_closed_form() {
         for convention in [Convention::Standard, Convention::Modified] {
             let (chain, [l1, _, lc1, lc2, m1, m2, i1, i2]) = two_link(convention);
-            let m = Model::derive(&chain).canonical.expect("a planar chain").mass_matrix;
+            let frames = JointFrames::from_dh(&chain);
+            let mut r = ring(&frames);
+            let joints = kinematics::joint_poses(&mut r, &frames);
+            let m: Vec<Vec<_>> = mass_matrix(&mut r, &frames, &joints)
+                .iter()
+                .map(|row| row.iter().map(|&p| r.get(p).clone()).collect())
+                .collect();
             let expected = [
                 [
                     (i1 + i2 + m1 * lc1 * lc1 + m2 * (l1 * l1 + lc2 * lc2), 2.0 * m2 * l1 * lc2),

@@ -2,8 +2,7 @@
 //! per joint. Division needs the graph (the canonical form has none), so this one algorithm
 //! is written over [`Graph`] alone.
 
-use crate::algebra::graph::{Graph, Id};
-use crate::catalogue::indexed;
+use crate::algebra::graph::{Graph, Id, indexed};
 
 /// `x` with `M x = b` for a symmetric positive definite `m`, each `bᵢ` given as the terms of its
 /// sum (so the solve's first sum adds them all at once); the steps are named `d1` (pivots),

@@ -3,15 +3,20 @@
 //! symbolic evaluator ([`Function::eval`]) interprets the very same graphs, so the numbers the
 //! cross-checks see are the numbers the emitted code computes.
 
+//!
+//! Each entry is one file of [`entries`]: its [`Spec`] (name, arguments, output, docs, trait,
+//! formulations) and its builder. The catalogue here lists them ([`Generated`]) and picks each
+//! function's formulation by cost, in one place ([`cheaper`]).
+
+pub(crate) mod builder;
+mod entries;
+pub mod model;
+
 use eomgen_runtime::chain::Api;
 
-use crate::algebra::GraphRing;
-use crate::algebra::canonical::Quantity;
 use crate::algebra::graph::{Arg, Graph, Id, OpCount};
-use crate::algebra::poly::{TrigPoly, Var};
-use crate::algebra::vector::Pose;
-use crate::algorithms::{crba, energy, gravity, kinematics, lagrange, ldlt, newton_euler};
-use crate::model::{Canonical, Frame, Model};
+use builder::Builder;
+use model::Model;
 
 /// A dimension of a returned array: the number of joints, the number of DH rows, or fixed.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -52,20 +57,30 @@ pub enum Output {
     Poses3(Dim),
 }
 
-/// How a function that needs joint torques computes them.
+/// How a function's graph is derived: the algebra and the algorithm.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Form {
-    /// The closed form `M(q) q̈ + C(q, q̇) q̇ + g(q)`: cheapest for very short chains.
+    /// The canonical forms of the Lagrange derivation lowered into the graph (the closed form
+    /// `M(q) q̈ + C(q, q̇) q̇ + g(q)` for the torques): what a planar module reads as a textbook,
+    /// and cheapest for short chains.
     Lagrange,
     /// The recursive Newton–Euler algorithm unrolled into the graph: O(N) operations.
     NewtonEuler,
-    /// The other recursive algorithms of `recursive.rs` unrolled into the graph (the
-    /// spatial API): frames composed joint by joint, `M` by the composite-rigid-body algorithm,
-    /// `C` by differentiating `M`'s graph.
+    /// The other algorithms run on the graph itself: frames composed joint by joint, `M` by the
+    /// composite-rigid-body algorithm, `C` by differentiating `M`'s graph, gravity by composite
+    /// first moments.
     Recursive,
 }
 
 impl Form {
+    /// Whether `model` allows the form: the closed form needs the canonical forms.
+    pub fn available(self, model: &Model) -> bool {
+        match self {
+            Form::Lagrange => model.canonical.is_some(),
+            Form::NewtonEuler | Form::Recursive => true,
+        }
+    }
+
     /// How `eomgen ops` names the form.
     pub fn name(self) -> &'static str {
         match self {
@@ -123,15 +138,6 @@ catalogue! {
     PotentialEnergy,
 }
 
-/// How an entry's graph is built.
-#[derive(Clone, Copy)]
-enum Build {
-    /// One formulation: the builder returns the outputs, flattened in the order of [`Output`].
-    Once(fn(&mut Builder) -> Vec<Id>),
-    /// Two formulations; the one with the lower [`OpCount::cost`] is kept (see [`cheaper`]).
-    Cheaper(fn(&mut Builder, Form) -> Vec<Id>),
-}
-
 /// The runtime traits a module's unit struct implements.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Trait {
@@ -157,45 +163,38 @@ pub struct Spec {
     /// For an entry with a batch form (`<name>_batch`, many states per call), the name of its
     /// output slice.
     pub batch: Option<&'static str>,
-    build: Build,
+    /// The formulations it can be built in, the preferred first: of those the model allows
+    /// ([`Form::available`]), the one with the lowest [`OpCount::cost`] is kept, the first on a
+    /// tie ([`cheaper`]).
+    pub forms: &'static [Form],
+    /// Builds the graph in a formulation: the outputs, flattened in the order of [`Output`].
+    pub(crate) build: fn(&mut Builder, Form) -> Vec<Id>,
 }
 
 impl Generated {
-    /// The entry's name, arguments, output, docs, trait membership and builder, for a module of
-    /// `api` (the kinematic entries differ between the planar and the spatial API).
+    /// The entry's name, arguments, output, docs, trait membership, formulations and builder,
+    /// for a module of `api` (the kinematic entries' interface differs between the planar and the
+    /// spatial API).
     pub fn spec(self, api: Api) -> Spec {
-        match (self, api) {
-            (Generated::ToolPose, Api::Planar) => TOOL_POSE,
-            (Generated::ToolPose, Api::Spatial) => TOOL_POSE_3,
-            (Generated::LinkPoses, Api::Planar) => LINK_POSES,
-            (Generated::LinkPoses, Api::Spatial) => LINK_POSES_3,
-            (Generated::Jacobian, Api::Planar) => JACOBIAN,
-            (Generated::Jacobian, Api::Spatial) => JACOBIAN_6,
-            (other, _) => other.dynamics_spec(),
-        }
-    }
-
-    /// The spec of an entry that is the same in both APIs.
-    fn dynamics_spec(self) -> Spec {
         match self {
-            Generated::ToolPose => TOOL_POSE,
-            Generated::LinkPoses => LINK_POSES,
-            Generated::Jacobian => JACOBIAN,
-            Generated::ToolTransform => TOOL_TRANSFORM,
-            Generated::MassMatrix => MASS_MATRIX,
-            Generated::CoriolisMatrix => CORIOLIS_MATRIX,
-            Generated::Coriolis => CORIOLIS,
-            Generated::Gravity => GRAVITY,
-            Generated::InverseDynamics => INVERSE_DYNAMICS,
-            Generated::ForwardDynamics => FORWARD_DYNAMICS,
-            Generated::KineticEnergy => KINETIC_ENERGY,
-            Generated::PotentialEnergy => POTENTIAL_ENERGY,
+            Generated::ToolPose => entries::tool_pose::spec(api),
+            Generated::LinkPoses => entries::link_poses::spec(api),
+            Generated::ToolTransform => entries::tool_transform::SPEC,
+            Generated::Jacobian => entries::jacobian::spec(api),
+            Generated::MassMatrix => entries::mass_matrix::SPEC,
+            Generated::CoriolisMatrix => entries::coriolis_matrix::SPEC,
+            Generated::Coriolis => entries::coriolis::SPEC,
+            Generated::Gravity => entries::gravity::SPEC,
+            Generated::InverseDynamics => entries::inverse_dynamics::SPEC,
+            Generated::ForwardDynamics => entries::forward_dynamics::SPEC,
+            Generated::KineticEnergy => entries::kinetic_energy::SPEC,
+            Generated::PotentialEnergy => entries::potential_energy::SPEC,
         }
     }
 
     /// The Rust name of the function (the same in both APIs).
     pub fn name(self) -> &'static str {
-        self.dynamics_spec().name
+        self.spec(Api::Planar).name
     }
 
     /// The entry called `name`, if there is one.
@@ -203,41 +202,25 @@ impl Generated {
         Generated::ALL.into_iter().find(|entry| entry.name() == name)
     }
 
-    /// The function lowered for `model`; with two formulations, the cheaper one, its doc
-    /// comment saying which and what the other costs.
+    /// The function lowered for `model`: of its formulations the model allows, the cheapest
+    /// ([`cheaper`]), its doc comment saying which and what the others cost.
     pub fn lower(self, model: &Model) -> Function {
-        match self.spec(model.chain.api).build {
-            Build::Once(build) => {
-                let mut b = Builder::new(model);
-                let outputs = build(&mut b);
-                b.finish(self, outputs)
-            }
-            // Without the canonical forms (the spatial API) there is no closed form to weigh.
-            Build::Cheaper(build) => match model.canonical {
-                Some(_) => cheaper([Form::Lagrange, Form::NewtonEuler].map(|form| self.built_in(model, build, form))),
-                None => {
-                    let mut only = self.built_in(model, build, Form::NewtonEuler);
-                    only.doc.push(String::new());
-                    only.doc.push(format!("Computed in the {} ({}).", Form::NewtonEuler.name(), only.op_count()));
-                    only
-                }
-            },
-        }
+        let spec = self.spec(model.chain.api);
+        let candidates = spec.forms.iter().filter(|form| form.available(model)).map(|&form| self.built_in(model, form));
+        cheaper(candidates.collect())
     }
 
-    /// The function lowered for `model` in `form`, or `None` if it has one formulation only or
-    /// `form` needs the canonical forms the model does not have.
+    /// The function lowered for `model` in `form`, or `None` if the entry has no such
+    /// formulation or the model does not allow it.
     pub fn lower_in(self, model: &Model, form: Form) -> Option<Function> {
-        match (self.spec(model.chain.api).build, form, &model.canonical) {
-            (Build::Once(_), _, _) | (_, Form::Recursive, _) | (_, Form::Lagrange, None) => None,
-            (Build::Cheaper(build), Form::Lagrange | Form::NewtonEuler, _) => Some(self.built_in(model, build, form)),
-        }
+        let listed = self.spec(model.chain.api).forms.contains(&form);
+        (listed && form.available(model)).then(|| self.built_in(model, form))
     }
 
-    fn built_in(self, model: &Model, build: fn(&mut Builder, Form) -> Vec<Id>, form: Form) -> Function {
+    fn built_in(self, model: &Model, form: Form) -> Function {
         let mut b = Builder::new(model);
-        let outputs = build(&mut b, form);
-        Function { form: Some(form), ..b.finish(self, outputs) }
+        let outputs = (self.spec(model.chain.api).build)(&mut b, form);
+        b.finish(self, outputs, form)
     }
 }
 
@@ -258,8 +241,8 @@ pub struct Function {
     pub graph: Graph,
     /// Flattened in the order of [`Output`]; the graph names the intermediates worth naming.
     pub outputs: Vec<Id>,
-    /// For functions with a choice of formulation, the one taken (the cheaper by [`OpCount::cost`]).
-    pub form: Option<Form>,
+    /// The formulation it was built in.
+    pub form: Form,
 }
 
 impl Function {
@@ -282,237 +265,30 @@ impl Function {
         self.graph.op_count(&self.outputs)
     }
 
-    /// Evaluates the function's outputs at a state (slices of length DOF; unused ones ignored).
-    pub fn eval(&self, q: &[f64], qd: &[f64], qdd: &[f64], tau: &[f64]) -> Vec<f64> {
-        self.graph.eval(&self.outputs, input(q, qd, qdd, tau))
+    /// Evaluates the function's outputs at `inputs`, which give every argument it reads.
+    pub fn eval(&self, inputs: Inputs) -> Vec<f64> {
+        self.graph.eval(&self.outputs, |arg, i| inputs.value(arg, i))
     }
 
     /// [`Function::eval`] with a first-order bound on each output's error in a floating-point
     /// type of unit roundoff `u` ([`Graph::eval_with_error_bound`]).
-    pub fn eval_with_error_bound(&self, state: [&[f64]; 4], u: f64) -> (Vec<f64>, Vec<f64>) {
-        let [q, qd, qdd, tau] = state;
-        self.graph.eval_with_error_bound(&self.outputs, input(q, qd, qdd, tau), u)
+    pub fn eval_with_error_bound(&self, inputs: Inputs, u: f64) -> (Vec<f64>, Vec<f64>) {
+        self.graph.eval_with_error_bound(&self.outputs, |arg, i| inputs.value(arg, i), u)
     }
 }
 
-/// The graph input of each argument, from slices of length DOF.
-fn input<'s>(q: &'s [f64], qd: &'s [f64], qdd: &'s [f64], tau: &'s [f64]) -> impl Fn(Arg, usize) -> f64 + 's {
-    move |arg, i| match arg {
-        Arg::Q => q[i],
-        Arg::Qd => qd[i],
-        Arg::Qdd => qdd[i],
-        Arg::Tau => tau[i],
-    }
-}
+/// The values of a function's arguments, each kind with its slice (`DOF` long for the joint
+/// arrays); arguments the function does not read may be left out. A new kind of argument is a
+/// new [`Arg`], and the evaluators' signatures stay as they are.
+#[derive(Clone, Copy)]
+pub struct Inputs<'a>(pub &'a [(Arg, &'a [f64])]);
 
-/// 1-based indices joined into a name: `m` + (1, 2) → `m12`; `_`-separated past 9.
-pub fn indexed(prefix: &str, indices: &[usize]) -> String {
-    let separator = if indices.iter().any(|&i| i >= 9) { "_" } else { "" };
-    let parts: Vec<String> = indices.iter().map(|i| (i + 1).to_string()).collect();
-    format!("{prefix}{}", parts.join(separator))
-}
-
-/// Builds graphs for one function: maps polynomial variables to argument inputs.
-struct Builder<'m> {
-    model: &'m Model,
-    graph: Graph,
-    /// Set by a builder that used the recursive algorithms.
-    form: Option<Form>,
-}
-
-impl<'m> Builder<'m> {
-    fn new(model: &'m Model) -> Builder<'m> {
-        Builder { model, graph: Graph::new(), form: None }
-    }
-
-    /// The canonical forms, which every planar-API builder has.
-    fn canonical(&self) -> &'m Canonical {
-        self.model.canonical.as_ref().expect("the planar API derives the canonical forms")
-    }
-
-    fn poly(&mut self, poly: &TrigPoly) -> Id {
-        let symbols = &self.canonical().symbols;
-        let var = |g: &mut Graph, v: Var| {
-            let (quantity, joint) = symbols.quantity_of(v);
-            let arg = match quantity {
-                Quantity::Position => Arg::Q,
-                Quantity::Velocity => Arg::Qd,
-                Quantity::Acceleration => Arg::Qdd,
-            };
-            g.input(arg, joint)
-        };
-        self.graph.poly(poly, &var)
-    }
-
-    fn named(&mut self, id: Id, name: String) -> Id {
-        self.graph.name(id, || name)
-    }
-
-    fn matrix(&mut self, prefix: &str, m: &[Vec<TrigPoly>]) -> Vec<Vec<Id>> {
-        m.iter()
-            .enumerate()
-            .map(|(i, row)| {
-                row.iter()
-                    .enumerate()
-                    .map(|(j, entry)| {
-                        let id = self.poly(entry);
-                        self.named(id, indexed(prefix, &[i, j]))
-                    })
-                    .collect()
-            })
-            .collect()
-    }
-
-    fn vector(&mut self, prefix: &str, v: &[TrigPoly]) -> Vec<Id> {
-        v.iter()
-            .enumerate()
-            .map(|(i, entry)| {
-                let id = self.poly(entry);
-                self.named(id, indexed(prefix, &[i]))
-            })
-            .collect()
-    }
-
-    /// `φ` of a frame: the linear phase when there is one, else `atan2(r10, r00)`.
-    fn phi(&mut self, frame: &Frame) -> Id {
-        match &frame.phase {
-            Some(phase) => {
-                let mut terms: Vec<Id> = Vec::new();
-                for (j, &k) in phase.freq.iter().enumerate() {
-                    if k != 0 {
-                        let q = self.graph.input(Arg::Q, j);
-                        let k = self.graph.constant(f64::from(k));
-                        terms.push(self.graph.mul(&[k, q]));
-                    }
-                }
-                terms.push(self.graph.constant(phase.offset));
-                self.graph.add(&terms)
-            }
-            None => {
-                let r10 = self.poly(&frame.rotation[1][0]);
-                let r00 = self.poly(&frame.rotation[0][0]);
-                self.graph.atan2(r10, r00)
-            }
-        }
-    }
-
-    /// `friction_i = viscous q̇_i + coulomb sign(q̇_i)`.
-    fn friction(&mut self) -> Vec<Id> {
-        let friction = self.model.friction.clone();
-        friction
-            .iter()
-            .enumerate()
-            .map(|(i, f)| {
-                let qd = self.graph.input(Arg::Qd, i);
-                let viscous = self.graph.constant(f.viscous);
-                let viscous = self.graph.mul(&[viscous, qd]);
-                let sign = self.graph.sign(qd);
-                let coulomb = self.graph.constant(f.coulomb);
-                let coulomb = if f.coulomb == 0.0 { coulomb } else { self.graph.mul(&[coulomb, sign]) };
-                self.graph.add(&[viscous, coulomb])
-            })
-            .collect()
-    }
-
-    /// `M q̈ + C q̇ + g + friction` per joint, or with `with_acceleration` false only the bias
-    /// `C q̇ + g + friction`, computed in `form`.
-    fn torques(&mut self, form: Form, with_acceleration: bool) -> Vec<Id> {
-        let model = self.model;
-        let n = model.dof();
-        let friction = self.friction();
-        let qdd: Vec<Id> = (0..n)
-            .map(|j| if with_acceleration { self.graph.input(Arg::Qdd, j) } else { self.graph.constant(0.0) })
-            .collect();
-        match form {
-            Form::Lagrange => {
-                let canonical = self.canonical();
-                let coriolis = self.vector("cqd", &canonical.coriolis);
-                let gravity = self.vector("g", &canonical.gravity);
-                let m = if with_acceleration { self.matrix("m", &canonical.mass_matrix) } else { Vec::new() };
-                (0..n)
-                    .map(|i| {
-                        let mut terms = vec![coriolis[i], gravity[i], friction[i]];
-                        for (j, &qdd_j) in qdd.iter().enumerate().filter(|_| with_acceleration) {
-                            terms.push(self.graph.mul(&[m[i][j], qdd_j]));
-                        }
-                        self.graph.add(&terms)
-                    })
-                    .collect()
-            }
-            Form::NewtonEuler | Form::Recursive => {
-                let qd: Vec<Id> = (0..n).map(|j| self.graph.input(Arg::Qd, j)).collect();
-                let rigid = self.newton_euler(&qd, &qdd, model.chain.gravity);
-                (0..n)
-                    .map(|i| {
-                        let k = self.graph.constant(model.armature[i]);
-                        let reflected = self.graph.mul(&[k, qdd[i]]);
-                        let tau = self.graph.add(&[rigid[i], reflected, friction[i]]);
-                        self.named(tau, indexed("tau", &[i]))
-                    })
-                    .collect()
-            }
-        }
-    }
-
-    /// The rigid-body torques by the unrolled recursion, its frame quantities named.
-    fn newton_euler(&mut self, qd: &[Id], qdd: &[Id], gravity: [f64; 3]) -> Vec<Id> {
-        let frames = &self.model.frames;
-        let mut ring = GraphRing { g: &mut self.graph, dof: frames.dof() };
-        newton_euler::inverse_dynamics(&mut ring, frames, (qd, qdd), gravity)
-    }
-
-    fn finish(self, generated: Generated, outputs: Vec<Id>) -> Function {
-        let api = self.model.chain.api;
-        let mut doc: Vec<String> = generated.spec(api).doc.iter().map(|line| line.to_string()).collect();
-        if self.form == Some(Form::Recursive) {
-            let count = self.graph.op_count(&outputs);
-            doc.push(String::new());
-            doc.push(format!("Computed by an {} ({count}).", Form::Recursive.name()));
-        }
-        Function { generated, api, doc, graph: self.graph, outputs, form: self.form }
-    }
-
-    /// The graph as a ring, for the recursive algorithms.
-    fn ring(&mut self) -> GraphRing<'_> {
-        self.form = Some(Form::Recursive);
-        GraphRing { g: &mut self.graph, dof: self.model.dof() }
-    }
-
-    /// Each joint frame's pose in the base frame, by composition.
-    fn joint_poses(&mut self) -> Vec<Pose<Id>> {
-        let frames = &self.model.frames;
-        kinematics::joint_poses(&mut self.ring(), frames)
-    }
-
-    /// Each row's frame in the base frame, from the joint frames' poses; the last is the tool
-    /// frame.
-    fn row_poses(&mut self, joints: &[Pose<Id>]) -> Vec<Pose<Id>> {
-        let frames = &self.model.frames;
-        kinematics::row_poses(&mut self.ring(), frames, joints)
-    }
-
-    /// The tool frame (the frame after the last row) in the base frame.
-    fn tool_frame(&mut self, joints: &[Pose<Id>]) -> Pose<Id> {
-        let tool = self.model.frames.tool();
-        kinematics::attached_pose(&mut self.ring(), joints, tool)
-    }
-
-    /// `M(q)`, armature included: the closed form (planar API) or the composite-rigid-body
-    /// algorithm; entries named `m11`, ….
-    fn mass_matrix(&mut self) -> Vec<Vec<Id>> {
-        if let Some(canonical) = &self.model.canonical {
-            return self.matrix("m", &canonical.mass_matrix);
-        }
-        let model = self.model;
-        let mut ring = self.ring();
-        let mut m = crba::mass_matrix(&mut ring, &model.frames);
-        model.add_armature(&mut ring, &mut m);
-        for (i, row) in m.iter_mut().enumerate() {
-            for (j, entry) in row.iter_mut().enumerate() {
-                *entry = self.named(*entry, indexed("m", &[i, j]));
-            }
-        }
-        m
+impl Inputs<'_> {
+    /// Entry `i` of argument `arg`. A function read at inputs that lack one of its arguments is
+    /// a mistake of the caller (the cross-checks), reported by name.
+    fn value(&self, arg: Arg, i: usize) -> f64 {
+        let (_, values) = self.0.iter().find(|(a, _)| *a == arg).unwrap_or_else(|| panic!("no `{}` given", arg.name()));
+        values[i]
     }
 }
 
@@ -521,379 +297,25 @@ pub fn functions(model: &Model) -> Vec<Function> {
     Generated::ALL.into_iter().map(|entry| entry.lower(model)).collect()
 }
 
-/// Of two formulations, the one with the lower [`OpCount::cost`] (the first, the closed form, on
-/// a tie, as it reads better); its doc comment says which it is and what the other costs.
-fn cheaper(mut candidates: [Function; 2]) -> Function {
+/// Of an entry's formulations, the one with the lowest [`OpCount::cost`] (the first listed, the
+/// closed form where there is one, on a tie, as it reads better). Its doc comment says which
+/// it is, what it costs and what the others would; an entry with one formulation, the closed
+/// form, needs no such line.
+fn cheaper(mut candidates: Vec<Function>) -> Function {
     candidates.sort_by_key(|f| f.op_count().cost());
-    let [mut best, other] = candidates;
-    best.doc.push(String::new());
-    best.doc.push(format!(
-        "Computed in the {} ({}; the {} would take {}).",
-        best.form.map_or("", Form::name),
-        best.op_count(),
-        other.form.map_or("", Form::name),
-        other.op_count()
-    ));
+    let mut candidates = candidates.into_iter();
+    let mut best = candidates.next().expect("every entry has a formulation every model allows");
+    let others: Vec<String> =
+        candidates.map(|other| format!("the {} would take {}", other.form.name(), other.op_count())).collect();
+    if !others.is_empty() || best.form != Form::Lagrange {
+        let mut line = format!("Computed in the {} ({}", best.form.name(), best.op_count());
+        for other in others {
+            line.push_str(&format!("; {other}"));
+        }
+        best.doc.push(String::new());
+        best.doc.push(line + ").");
+    }
     best
-}
-
-const TOOL_POSE: Spec = Spec {
-    name: "tool_pose",
-    args: &[Arg::Q],
-    output: Output::Pose2,
-    doc: &[
-        "The tool frame's planar pose in the base frame: `x`, `y` in m, `phi` in rad.",
-        "",
-        "`phi` is the angle of the tool's x axis from the base x axis, the plain sum of the joint angles and",
-        "offsets (not wrapped to (−π, π]).",
-    ],
-    in_trait: Some(Trait::Kinematics),
-    batch: None,
-    build: Build::Once(tool_pose),
-};
-
-fn tool_pose(b: &mut Builder) -> Vec<Id> {
-    let tool = b.canonical().tool();
-    let (x, y) = (b.poly(&tool.origin[0]), b.poly(&tool.origin[1]));
-    let phi = b.phi(tool);
-    vec![x, y, phi]
-}
-
-const LINK_POSES: Spec = Spec {
-    name: "link_poses",
-    args: &[Arg::Q],
-    output: Output::Poses2(Dim::Rows),
-    doc: &[
-        "The planar pose of the frame after each DH row (fixed rows included), base frame: m and rad.",
-        "",
-        "Entry `k` is frame `k + 1`; the last one is the tool frame.",
-    ],
-    in_trait: None,
-    batch: None,
-    build: Build::Once(link_poses),
-};
-
-fn link_poses(b: &mut Builder) -> Vec<Id> {
-    let mut outputs = Vec::new();
-    for (k, frame) in b.canonical().frames.iter().enumerate() {
-        let x = b.poly(&frame.origin[0]);
-        let x = b.named(x, indexed("x", &[k]));
-        let y = b.poly(&frame.origin[1]);
-        let y = b.named(y, indexed("y", &[k]));
-        let phi = b.phi(frame);
-        let phi = b.named(phi, indexed("phi", &[k]));
-        outputs.extend([x, y, phi]);
-    }
-    outputs
-}
-
-const TOOL_TRANSFORM: Spec = Spec {
-    name: "tool_transform",
-    args: &[Arg::Q],
-    output: Output::Matrix(Dim::Fixed(4), Dim::Fixed(4)),
-    doc: &["The homogeneous transform from the base frame to the tool frame, `0T_tool`, row-major; translation in m."],
-    in_trait: Some(Trait::Kinematics),
-    batch: None,
-    build: Build::Once(tool_transform),
-};
-
-fn tool_transform(b: &mut Builder) -> Vec<Id> {
-    let (rotation, origin): (Vec<Vec<Id>>, Vec<Id>) = match b.model.canonical.as_ref() {
-        Some(canonical) => {
-            let tool = canonical.tool();
-            let rotation = tool.rotation.iter().map(|row| row.iter().map(|r| b.poly(r)).collect()).collect();
-            (rotation, tool.origin.iter().map(|p| b.poly(p)).collect())
-        }
-        None => {
-            let joints = b.joint_poses();
-            let tool = b.tool_frame(&joints);
-            (tool.rotation.iter().map(|row| row.to_vec()).collect(), tool.origin.to_vec())
-        }
-    };
-    let mut outputs = Vec::new();
-    for (i, (row, &p)) in rotation.iter().zip(&origin).enumerate() {
-        for (j, &r) in row.iter().enumerate() {
-            outputs.push(b.named(r, indexed("h", &[i, j])));
-        }
-        outputs.push(b.named(p, indexed("h", &[i, 3])));
-    }
-    let (zero, one) = (b.graph.constant(0.0), b.graph.constant(1.0));
-    outputs.extend([zero, zero, zero, one]);
-    outputs
-}
-
-const JACOBIAN: Spec = Spec {
-    name: "jacobian",
-    args: &[Arg::Q],
-    output: Output::Matrix(Dim::Fixed(3), Dim::Dof),
-    doc: &[
-        "The tool frame's planar geometric Jacobian in the base frame: rows `vx`, `vy` (m/s) and `ωz` (rad/s),",
-        "one column per joint, so that `[vx, vy, ωz] = J(q) q̇`.",
-    ],
-    in_trait: Some(Trait::Kinematics),
-    batch: None,
-    build: Build::Once(jacobian),
-};
-
-fn jacobian(b: &mut Builder) -> Vec<Id> {
-    let jacobian = &b.canonical().jacobian;
-    b.matrix("j", jacobian).concat()
-}
-
-const TOOL_POSE_3: Spec = Spec {
-    name: "tool_pose",
-    args: &[Arg::Q],
-    output: Output::Pose3,
-    doc: &[
-        "The tool frame's pose in the base frame: `position` in m, `rotation` row-major (its columns are the",
-        "tool frame's axes in the base frame).",
-    ],
-    in_trait: Some(Trait::Kinematics),
-    batch: None,
-    build: Build::Once(tool_pose_3),
-};
-
-/// A pose's nodes in the order of [`Output::Pose3`], named `{x,y,z}{k}` and `r{k}_{ij}`.
-fn pose_3(b: &mut Builder, pose: &Pose<Id>, k: Option<usize>) -> Vec<Id> {
-    let mut outputs = Vec::with_capacity(12);
-    for (axis, &p) in ["x", "y", "z"].iter().zip(&pose.origin) {
-        outputs.push(match k {
-            Some(k) => b.named(p, indexed(axis, &[k])),
-            None => p,
-        });
-    }
-    for i in 0..3 {
-        for j in 0..3 {
-            let r = pose.rotation[i][j];
-            outputs.push(match k {
-                Some(k) => b.named(r, format!("{}_{}{}", indexed("r", &[k]), i + 1, j + 1)),
-                None => r,
-            });
-        }
-    }
-    outputs
-}
-
-fn tool_pose_3(b: &mut Builder) -> Vec<Id> {
-    let joints = b.joint_poses();
-    let tool = b.tool_frame(&joints);
-    pose_3(b, &tool, None)
-}
-
-const LINK_POSES_3: Spec = Spec {
-    name: "link_poses",
-    args: &[Arg::Q],
-    output: Output::Poses3(Dim::Rows),
-    doc: &[
-        "The pose of the frame after each DH row (fixed rows included) in the base frame: position in m,",
-        "rotation row-major.",
-        "",
-        "Entry `k` is frame `k + 1`; the last one is the tool frame.",
-    ],
-    in_trait: None,
-    batch: None,
-    build: Build::Once(link_poses_3),
-};
-
-fn link_poses_3(b: &mut Builder) -> Vec<Id> {
-    let joints = b.joint_poses();
-    let poses = b.row_poses(&joints);
-    poses.iter().enumerate().flat_map(|(k, pose)| pose_3(b, pose, Some(k))).collect()
-}
-
-const JACOBIAN_6: Spec = Spec {
-    name: "jacobian",
-    args: &[Arg::Q],
-    output: Output::Matrix(Dim::Fixed(6), Dim::Dof),
-    doc: &[
-        "The geometric Jacobian of the tool frame's origin in the base frame: rows `vx`, `vy`, `vz` (m/s) and",
-        "`ωx`, `ωy`, `ωz` (rad/s), one column per joint, so that `[v, ω] = J(q) q̇`.",
-    ],
-    in_trait: Some(Trait::Kinematics),
-    batch: None,
-    build: Build::Once(jacobian_6),
-};
-
-fn jacobian_6(b: &mut Builder) -> Vec<Id> {
-    let frames = &b.model.frames;
-    let joints = b.joint_poses();
-    let tool = b.tool_frame(&joints);
-    let columns = kinematics::jacobian(&mut b.ring(), frames, &joints, tool.origin);
-    let mut outputs = Vec::with_capacity(6 * columns.len());
-    for row in 0..6 {
-        for (j, column) in columns.iter().enumerate() {
-            outputs.push(b.named(column[row], indexed("j", &[row, j])));
-        }
-    }
-    outputs
-}
-
-const MASS_MATRIX: Spec = Spec {
-    name: "mass_matrix",
-    args: &[Arg::Q],
-    output: Output::Matrix(Dim::Dof, Dim::Dof),
-    doc: &[
-        "The joint-space mass matrix `M(q)`, symmetric positive definite, armature included: kg·m², kg for prismatic rows and columns.",
-    ],
-    in_trait: Some(Trait::Dynamics),
-    batch: Some("m"),
-    build: Build::Once(mass_matrix),
-};
-
-fn mass_matrix(b: &mut Builder) -> Vec<Id> {
-    b.mass_matrix().concat()
-}
-
-const CORIOLIS_MATRIX: Spec = Spec {
-    name: "coriolis_matrix",
-    args: &[Arg::Q, Arg::Qd],
-    output: Output::Matrix(Dim::Dof, Dim::Dof),
-    doc: &["The Coriolis matrix `C(q, q̇)` from the Christoffel symbols of `M`, so that `Ṁ − 2C` is skew-symmetric."],
-    in_trait: Some(Trait::Dynamics),
-    batch: None,
-    build: Build::Once(coriolis_matrix),
-};
-
-fn coriolis_matrix(b: &mut Builder) -> Vec<Id> {
-    if let Some(canonical) = &b.model.canonical {
-        return b.matrix("cm", &canonical.coriolis_matrix).concat();
-    }
-    let m = b.mass_matrix();
-    let c = lagrange::coriolis_matrix(&mut b.ring(), &m);
-    let dof = c.len();
-    (0..dof * dof).map(|k| b.named(c[k / dof][k % dof], indexed("cm", &[k / dof, k % dof]))).collect()
-}
-
-const GRAVITY: Spec = Spec {
-    name: "gravity",
-    args: &[Arg::Q],
-    output: Output::Vector(Dim::Dof),
-    doc: &["The gravity torques `g(q) = ∂V/∂q`: N·m (N for prismatic joints)."],
-    in_trait: Some(Trait::Dynamics),
-    batch: None,
-    build: Build::Once(gravity),
-};
-
-fn gravity(b: &mut Builder) -> Vec<Id> {
-    if let Some(canonical) = &b.model.canonical {
-        return b.vector("g", &canonical.gravity);
-    }
-    // The field outwards, the composite bodies' first moments inwards.
-    let model = b.model;
-    let torques = gravity::by_composites(&mut b.ring(), &model.frames, model.chain.gravity);
-    torques.into_iter().enumerate().map(|(i, t)| b.named(t, indexed("g", &[i]))).collect()
-}
-
-const KINETIC_ENERGY: Spec = Spec {
-    name: "kinetic_energy",
-    args: &[Arg::Q, Arg::Qd],
-    output: Output::Scalar,
-    doc: &["Kinetic energy `½ q̇ᵀ M(q) q̇`, J, armature included."],
-    in_trait: Some(Trait::Dynamics),
-    batch: None,
-    build: Build::Once(kinetic_energy),
-};
-
-fn kinetic_energy(b: &mut Builder) -> Vec<Id> {
-    if let Some(canonical) = &b.model.canonical {
-        return vec![b.poly(&canonical.kinetic_energy)];
-    }
-    let m = b.mass_matrix();
-    vec![energy::kinetic(&mut b.ring(), &m)]
-}
-
-const POTENTIAL_ENERGY: Spec = Spec {
-    name: "potential_energy",
-    args: &[Arg::Q],
-    output: Output::Scalar,
-    doc: &[
-        "Potential energy in the gravity field `V = −Σ mᵢ gᵀ pᵢ`, J: zero with every centre of mass at the base origin.",
-    ],
-    in_trait: Some(Trait::Dynamics),
-    batch: None,
-    build: Build::Once(potential_energy),
-};
-
-fn potential_energy(b: &mut Builder) -> Vec<Id> {
-    if let Some(canonical) = &b.model.canonical {
-        return vec![b.poly(&canonical.potential_energy)];
-    }
-    let model = b.model;
-    let joints = b.joint_poses();
-    vec![energy::potential(&mut b.ring(), &model.frames, &joints, model.chain.gravity)]
-}
-
-const CORIOLIS: Spec = Spec {
-    name: "coriolis",
-    args: &[Arg::Q, Arg::Qd],
-    output: Output::Vector(Dim::Dof),
-    doc: &["The Coriolis and centrifugal torques `C(q, q̇) q̇`: N·m (N for prismatic joints)."],
-    in_trait: Some(Trait::Dynamics),
-    batch: None,
-    build: Build::Cheaper(coriolis),
-};
-
-/// `C(q, q̇) q̇` in `form`: the closed form, or the recursion with no acceleration and no
-/// gravity.
-fn coriolis(b: &mut Builder, form: Form) -> Vec<Id> {
-    let model = b.model;
-    match form {
-        Form::Lagrange => b.vector("cqd", &b.canonical().coriolis),
-        Form::NewtonEuler | Form::Recursive => {
-            let zero = b.graph.constant(0.0);
-            let qd: Vec<Id> = (0..model.dof()).map(|j| b.graph.input(Arg::Qd, j)).collect();
-            let torques = b.newton_euler(&qd, &vec![zero; model.dof()], [0.0; 3]);
-            torques.into_iter().enumerate().map(|(i, t)| b.named(t, indexed("cqd", &[i]))).collect()
-        }
-    }
-}
-
-const INVERSE_DYNAMICS: Spec = Spec {
-    name: "inverse_dynamics",
-    args: &[Arg::Q, Arg::Qd, Arg::Qdd],
-    output: Output::Vector(Dim::Dof),
-    doc: &[
-        "Joint torques for a motion: `τ = M(q) q̈ + C(q, q̇) q̇ + g(q) + friction(q̇)`, N·m (N for prismatic joints).",
-        "",
-        "Friction is `viscous · q̇ + coulomb · sign(q̇)` per joint, with `sign(0) = 0`.",
-    ],
-    in_trait: Some(Trait::Dynamics),
-    batch: Some("tau"),
-    build: Build::Cheaper(inverse_dynamics),
-};
-
-fn inverse_dynamics(b: &mut Builder, form: Form) -> Vec<Id> {
-    b.torques(form, true)
-}
-
-const FORWARD_DYNAMICS: Spec = Spec {
-    name: "forward_dynamics",
-    args: &[Arg::Q, Arg::Qd, Arg::Tau],
-    output: Output::Vector(Dim::Dof),
-    doc: &[
-        "Joint accelerations under torques: solves `M(q) q̈ = τ − C(q, q̇) q̇ − g(q) − friction(q̇)` by an unrolled",
-        "`LDLᵀ` factorisation of `M`. `M` is positive definite for every valid description (each joint moves a body",
-        "with mass or inertia, or has armature), so the pivots `d` are positive and the divisions safe.",
-    ],
-    in_trait: Some(Trait::Dynamics),
-    batch: Some("qdd"),
-    build: Build::Cheaper(forward_dynamics),
-};
-
-/// `M q̈ = τ − bias` by `M = L D Lᵀ` ([`ldlt::solve`]), the bias terms `C q̇ + g + friction`
-/// computed in `form`.
-fn forward_dynamics(b: &mut Builder, form: Form) -> Vec<Id> {
-    let m = b.mass_matrix();
-    let bias = b.torques(form, false);
-    let rhs: Vec<Vec<Id>> = bias
-        .iter()
-        .enumerate()
-        .map(|(i, &bias)| {
-            let tau = b.graph.input(Arg::Tau, i);
-            vec![tau, b.graph.neg(bias)]
-        })
-        .collect();
-    ldlt::solve(&mut b.graph, &m, &rhs)
 }
 
 #[cfg(test)]

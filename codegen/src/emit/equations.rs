@@ -8,9 +8,9 @@ use crate::algebra::canonical::{Phase, Quantity, Symbols};
 use crate::algebra::graph::{Arg, Graph, Id, Node};
 use crate::algebra::poly::{Harmonic, TrigPoly, Wave};
 use crate::catalogue::Generated;
+use crate::catalogue::model::Model;
 use crate::emit::Binding;
 use crate::emit::report::short_number;
-use crate::model::Model;
 
 /// Plain text or LaTeX.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

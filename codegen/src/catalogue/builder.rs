@@ -1,0 +1,209 @@
+//! Builds one function's graph: the canonical forms lowered (polynomial variables mapped to
+//! argument inputs), or the algorithms run on the graph itself, with what several entries share
+//! (friction, the torques, the poses, the mass matrix).
+
+use super::model::{Canonical, Frame, Model};
+use super::{Form, Function, Generated};
+use crate::algebra::GraphRing;
+use crate::algebra::canonical::Quantity;
+use crate::algebra::graph::{Arg, Graph, Id, indexed};
+use crate::algebra::poly::{TrigPoly, Var};
+use crate::algebra::vector::Pose;
+use crate::algorithms::{crba, kinematics, newton_euler};
+
+/// Builds the graph of one function.
+pub(crate) struct Builder<'m> {
+    pub(super) model: &'m Model,
+    pub(super) graph: Graph,
+}
+
+impl<'m> Builder<'m> {
+    pub(super) fn new(model: &'m Model) -> Builder<'m> {
+        Builder { model, graph: Graph::new() }
+    }
+
+    /// The canonical forms, which every planar-API builder has.
+    pub(super) fn canonical(&self) -> &'m Canonical {
+        self.model.canonical.as_ref().expect("the planar API derives the canonical forms")
+    }
+
+    pub(super) fn poly(&mut self, poly: &TrigPoly) -> Id {
+        let symbols = &self.canonical().symbols;
+        let var = |g: &mut Graph, v: Var| {
+            let (quantity, joint) = symbols.quantity_of(v);
+            let arg = match quantity {
+                Quantity::Position => Arg::Q,
+                Quantity::Velocity => Arg::Qd,
+                Quantity::Acceleration => Arg::Qdd,
+            };
+            g.input(arg, joint)
+        };
+        self.graph.poly(poly, &var)
+    }
+
+    pub(super) fn named(&mut self, id: Id, name: String) -> Id {
+        self.graph.name(id, || name)
+    }
+
+    pub(super) fn matrix(&mut self, prefix: &str, m: &[Vec<TrigPoly>]) -> Vec<Vec<Id>> {
+        m.iter()
+            .enumerate()
+            .map(|(i, row)| {
+                row.iter()
+                    .enumerate()
+                    .map(|(j, entry)| {
+                        let id = self.poly(entry);
+                        self.named(id, indexed(prefix, &[i, j]))
+                    })
+                    .collect()
+            })
+            .collect()
+    }
+
+    pub(super) fn vector(&mut self, prefix: &str, v: &[TrigPoly]) -> Vec<Id> {
+        v.iter()
+            .enumerate()
+            .map(|(i, entry)| {
+                let id = self.poly(entry);
+                self.named(id, indexed(prefix, &[i]))
+            })
+            .collect()
+    }
+
+    /// `φ` of a frame: the linear phase when there is one, else `atan2(r10, r00)`.
+    pub(super) fn phi(&mut self, frame: &Frame) -> Id {
+        match &frame.phase {
+            Some(phase) => {
+                let mut terms: Vec<Id> = Vec::new();
+                for (j, &k) in phase.freq.iter().enumerate() {
+                    if k != 0 {
+                        let q = self.graph.input(Arg::Q, j);
+                        let k = self.graph.constant(f64::from(k));
+                        terms.push(self.graph.mul(&[k, q]));
+                    }
+                }
+                terms.push(self.graph.constant(phase.offset));
+                self.graph.add(&terms)
+            }
+            None => {
+                let r10 = self.poly(&frame.rotation[1][0]);
+                let r00 = self.poly(&frame.rotation[0][0]);
+                self.graph.atan2(r10, r00)
+            }
+        }
+    }
+
+    /// `friction_i = viscous q̇_i + coulomb sign(q̇_i)`.
+    pub(super) fn friction(&mut self) -> Vec<Id> {
+        let friction = self.model.friction.clone();
+        friction
+            .iter()
+            .enumerate()
+            .map(|(i, f)| {
+                let qd = self.graph.input(Arg::Qd, i);
+                let viscous = self.graph.constant(f.viscous);
+                let viscous = self.graph.mul(&[viscous, qd]);
+                let sign = self.graph.sign(qd);
+                let coulomb = self.graph.constant(f.coulomb);
+                let coulomb = if f.coulomb == 0.0 { coulomb } else { self.graph.mul(&[coulomb, sign]) };
+                self.graph.add(&[viscous, coulomb])
+            })
+            .collect()
+    }
+
+    /// `M q̈ + C q̇ + g + friction` per joint, or with `with_acceleration` false only the bias
+    /// `C q̇ + g + friction`, computed in `form`.
+    pub(super) fn torques(&mut self, form: Form, with_acceleration: bool) -> Vec<Id> {
+        let model = self.model;
+        let n = model.dof();
+        let friction = self.friction();
+        let qdd: Vec<Id> = (0..n)
+            .map(|j| if with_acceleration { self.graph.input(Arg::Qdd, j) } else { self.graph.constant(0.0) })
+            .collect();
+        match form {
+            Form::Lagrange => {
+                let canonical = self.canonical();
+                let coriolis = self.vector("cqd", &canonical.coriolis);
+                let gravity = self.vector("g", &canonical.gravity);
+                let m = if with_acceleration { self.matrix("m", &canonical.mass_matrix) } else { Vec::new() };
+                (0..n)
+                    .map(|i| {
+                        let mut terms = vec![coriolis[i], gravity[i], friction[i]];
+                        for (j, &qdd_j) in qdd.iter().enumerate().filter(|_| with_acceleration) {
+                            terms.push(self.graph.mul(&[m[i][j], qdd_j]));
+                        }
+                        self.graph.add(&terms)
+                    })
+                    .collect()
+            }
+            Form::NewtonEuler | Form::Recursive => {
+                let qd: Vec<Id> = (0..n).map(|j| self.graph.input(Arg::Qd, j)).collect();
+                let rigid = self.newton_euler(&qd, &qdd, model.chain.gravity);
+                (0..n)
+                    .map(|i| {
+                        let k = self.graph.constant(model.armature[i]);
+                        let reflected = self.graph.mul(&[k, qdd[i]]);
+                        let tau = self.graph.add(&[rigid[i], reflected, friction[i]]);
+                        self.named(tau, indexed("tau", &[i]))
+                    })
+                    .collect()
+            }
+        }
+    }
+
+    /// The rigid-body torques by the unrolled recursion, its frame quantities named.
+    pub(super) fn newton_euler(&mut self, qd: &[Id], qdd: &[Id], gravity: [f64; 3]) -> Vec<Id> {
+        let frames = &self.model.frames;
+        let mut ring = GraphRing { g: &mut self.graph, dof: frames.dof() };
+        newton_euler::inverse_dynamics(&mut ring, frames, (qd, qdd), gravity)
+    }
+
+    pub(super) fn finish(self, generated: Generated, outputs: Vec<Id>, form: Form) -> Function {
+        let api = self.model.chain.api;
+        let doc: Vec<String> = generated.spec(api).doc.iter().map(|line| line.to_string()).collect();
+        Function { generated, api, doc, graph: self.graph, outputs, form }
+    }
+
+    /// The graph as a ring, for the algorithms.
+    pub(super) fn ring(&mut self) -> GraphRing<'_> {
+        GraphRing { g: &mut self.graph, dof: self.model.dof() }
+    }
+
+    /// Each joint frame's pose in the base frame, by composition.
+    pub(super) fn joint_poses(&mut self) -> Vec<Pose<Id>> {
+        let frames = &self.model.frames;
+        kinematics::joint_poses(&mut self.ring(), frames)
+    }
+
+    /// Each row's frame in the base frame, from the joint frames' poses; the last is the tool
+    /// frame.
+    pub(super) fn row_poses(&mut self, joints: &[Pose<Id>]) -> Vec<Pose<Id>> {
+        let frames = &self.model.frames;
+        kinematics::row_poses(&mut self.ring(), frames, joints)
+    }
+
+    /// The tool frame (the frame after the last row) in the base frame.
+    pub(super) fn tool_frame(&mut self, joints: &[Pose<Id>]) -> Pose<Id> {
+        let tool = self.model.frames.tool();
+        kinematics::attached_pose(&mut self.ring(), joints, tool)
+    }
+
+    /// `M(q)`, armature included: the closed form (planar API) or the composite-rigid-body
+    /// algorithm; entries named `m11`, ….
+    pub(super) fn mass_matrix(&mut self, form: Form) -> Vec<Vec<Id>> {
+        if form == Form::Lagrange {
+            let canonical = self.canonical();
+            return self.matrix("m", &canonical.mass_matrix);
+        }
+        let model = self.model;
+        let mut ring = self.ring();
+        let mut m = crba::mass_matrix(&mut ring, &model.frames);
+        model.add_armature(&mut ring, &mut m);
+        for (i, row) in m.iter_mut().enumerate() {
+            for (j, entry) in row.iter_mut().enumerate() {
+                *entry = self.named(*entry, indexed("m", &[i, j]));
+            }
+        }
+        m
+    }
+}

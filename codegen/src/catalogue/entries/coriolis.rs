@@ -1,0 +1,31 @@
+//! `coriolis`: `C(q, q̇) q̇`, the closed form or Newton–Euler with no acceleration and no gravity.
+
+use crate::algebra::graph::{Arg, Id, indexed};
+use crate::catalogue::builder::Builder;
+use crate::catalogue::{Dim, Form, Output, Spec, Trait};
+
+pub(crate) const SPEC: Spec = Spec {
+    name: "coriolis",
+    args: &[Arg::Q, Arg::Qd],
+    output: Output::Vector(Dim::Dof),
+    doc: &["The Coriolis and centrifugal torques `C(q, q̇) q̇`: N·m (N for prismatic joints)."],
+    in_trait: Some(Trait::Dynamics),
+    batch: None,
+    forms: &[Form::Lagrange, Form::NewtonEuler],
+    build: coriolis,
+};
+
+/// `C(q, q̇) q̇` in `form`: the closed form, or the recursion with no acceleration and no
+/// gravity.
+fn coriolis(b: &mut Builder, form: Form) -> Vec<Id> {
+    let model = b.model;
+    match form {
+        Form::Lagrange => b.vector("cqd", &b.canonical().coriolis),
+        Form::NewtonEuler | Form::Recursive => {
+            let zero = b.graph.constant(0.0);
+            let qd: Vec<Id> = (0..model.dof()).map(|j| b.graph.input(Arg::Qd, j)).collect();
+            let torques = b.newton_euler(&qd, &vec![zero; model.dof()], [0.0; 3]);
+            torques.into_iter().enumerate().map(|(i, t)| b.named(t, indexed("cqd", &[i]))).collect()
+        }
+    }
+}

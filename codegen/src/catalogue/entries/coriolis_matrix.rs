@@ -1,0 +1,28 @@
+//! `coriolis_matrix`: `C(q, q̇)` from the Christoffel symbols of `M`.
+
+use crate::algebra::graph::{Arg, Id, indexed};
+use crate::algorithms::lagrange;
+use crate::catalogue::builder::Builder;
+use crate::catalogue::{Dim, Form, Output, Spec, Trait};
+
+pub(crate) const SPEC: Spec = Spec {
+    name: "coriolis_matrix",
+    args: &[Arg::Q, Arg::Qd],
+    output: Output::Matrix(Dim::Dof, Dim::Dof),
+    doc: &["The Coriolis matrix `C(q, q̇)` from the Christoffel symbols of `M`, so that `Ṁ − 2C` is skew-symmetric."],
+    in_trait: Some(Trait::Dynamics),
+    batch: None,
+    forms: &[Form::Lagrange, Form::Recursive],
+    build: coriolis_matrix,
+};
+
+fn coriolis_matrix(b: &mut Builder, form: Form) -> Vec<Id> {
+    if form == Form::Lagrange {
+        let canonical = b.canonical();
+        return b.matrix("cm", &canonical.coriolis_matrix).concat();
+    }
+    let m = b.mass_matrix(form);
+    let c = lagrange::coriolis_matrix(&mut b.ring(), &m);
+    let dof = c.len();
+    (0..dof * dof).map(|k| b.named(c[k / dof][k % dof], indexed("cm", &[k / dof, k % dof]))).collect()
+}

@@ -1,0 +1,38 @@
+//! `forward_dynamics`: `q̈` from `M q̈ = τ − bias` by an unrolled `LDLᵀ` solve.
+
+use crate::algebra::graph::{Arg, Id};
+use crate::algorithms::ldlt;
+use crate::catalogue::builder::Builder;
+use crate::catalogue::{Dim, Form, Generated, Output, Spec, Trait};
+
+pub(crate) const SPEC: Spec = Spec {
+    name: "forward_dynamics",
+    args: &[Arg::Q, Arg::Qd, Arg::Tau],
+    output: Output::Vector(Dim::Dof),
+    doc: &[
+        "Joint accelerations under torques: solves `M(q) q̈ = τ − C(q, q̇) q̇ − g(q) − friction(q̇)` by an unrolled",
+        "`LDLᵀ` factorisation of `M`. `M` is positive definite for every valid description (each joint moves a body",
+        "with mass or inertia, or has armature), so the pivots `d` are positive and the divisions safe.",
+    ],
+    in_trait: Some(Trait::Dynamics),
+    batch: Some("qdd"),
+    forms: &[Form::Lagrange, Form::NewtonEuler],
+    build: forward_dynamics,
+};
+
+/// `M q̈ = τ − bias` by `M = L D Lᵀ` ([`ldlt::solve`]), the bias terms `C q̇ + g + friction`
+/// computed in `form`, `M` in the form the module's `mass_matrix` keeps.
+fn forward_dynamics(b: &mut Builder, form: Form) -> Vec<Id> {
+    let kept = Generated::MassMatrix.lower(b.model).form;
+    let m = b.mass_matrix(kept);
+    let bias = b.torques(form, false);
+    let rhs: Vec<Vec<Id>> = bias
+        .iter()
+        .enumerate()
+        .map(|(i, &bias)| {
+            let tau = b.graph.input(Arg::Tau, i);
+            vec![tau, b.graph.neg(bias)]
+        })
+        .collect();
+    ldlt::solve(&mut b.graph, &m, &rhs)
+}

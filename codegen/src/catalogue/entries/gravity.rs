@@ -1,0 +1,28 @@
+//! `gravity`: `g(q)`, the closed form `∂V/∂q` or composite first moments.
+
+use crate::algebra::graph::{Arg, Id, indexed};
+use crate::algorithms::gravity;
+use crate::catalogue::builder::Builder;
+use crate::catalogue::{Dim, Form, Output, Spec, Trait};
+
+pub(crate) const SPEC: Spec = Spec {
+    name: "gravity",
+    args: &[Arg::Q],
+    output: Output::Vector(Dim::Dof),
+    doc: &["The gravity torques `g(q) = ∂V/∂q`: N·m (N for prismatic joints)."],
+    in_trait: Some(Trait::Dynamics),
+    batch: None,
+    forms: &[Form::Lagrange, Form::Recursive],
+    build: gravity,
+};
+
+fn gravity(b: &mut Builder, form: Form) -> Vec<Id> {
+    if form == Form::Lagrange {
+        let canonical = b.canonical();
+        return b.vector("g", &canonical.gravity);
+    }
+    // The field outwards, the composite bodies' first moments inwards.
+    let model = b.model;
+    let torques = gravity::by_composites(&mut b.ring(), &model.frames, model.chain.gravity);
+    torques.into_iter().enumerate().map(|(i, t)| b.named(t, indexed("g", &[i]))).collect()
+}

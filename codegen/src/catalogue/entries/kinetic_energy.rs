@@ -1,0 +1,26 @@
+//! `kinetic_energy`: `½ q̇ᵀ M q̇`.
+
+use crate::algebra::graph::{Arg, Id};
+use crate::algorithms::energy;
+use crate::catalogue::builder::Builder;
+use crate::catalogue::{Form, Output, Spec, Trait};
+
+pub(crate) const SPEC: Spec = Spec {
+    name: "kinetic_energy",
+    args: &[Arg::Q, Arg::Qd],
+    output: Output::Scalar,
+    doc: &["Kinetic energy `½ q̇ᵀ M(q) q̇`, J, armature included."],
+    in_trait: Some(Trait::Dynamics),
+    batch: None,
+    forms: &[Form::Lagrange, Form::Recursive],
+    build: kinetic_energy,
+};
+
+fn kinetic_energy(b: &mut Builder, form: Form) -> Vec<Id> {
+    if form == Form::Lagrange {
+        let canonical = b.canonical();
+        return vec![b.poly(&canonical.kinetic_energy)];
+    }
+    let m = b.mass_matrix(form);
+    vec![energy::kinetic(&mut b.ring(), &m)]
+}

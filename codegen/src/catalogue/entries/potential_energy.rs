@@ -1,0 +1,29 @@
+//! `potential_energy`: `V = −Σ mᵢ gᵀ pᵢ`.
+
+use crate::algebra::graph::{Arg, Id};
+use crate::algorithms::energy;
+use crate::catalogue::builder::Builder;
+use crate::catalogue::{Form, Output, Spec, Trait};
+
+pub(crate) const SPEC: Spec = Spec {
+    name: "potential_energy",
+    args: &[Arg::Q],
+    output: Output::Scalar,
+    doc: &[
+        "Potential energy in the gravity field `V = −Σ mᵢ gᵀ pᵢ`, J: zero with every centre of mass at the base origin.",
+    ],
+    in_trait: Some(Trait::Dynamics),
+    batch: None,
+    forms: &[Form::Lagrange, Form::Recursive],
+    build: potential_energy,
+};
+
+fn potential_energy(b: &mut Builder, form: Form) -> Vec<Id> {
+    if form == Form::Lagrange {
+        let canonical = b.canonical();
+        return vec![b.poly(&canonical.potential_energy)];
+    }
+    let model = b.model;
+    let joints = b.joint_poses();
+    vec![energy::potential(&mut b.ring(), &model.frames, &joints, model.chain.gravity)]
+}
