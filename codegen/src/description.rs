@@ -16,7 +16,10 @@
 //! readable and valid, so they run only when no other problem was found.
 //!
 //! A link with `inertia_check = "warn"` turns its inconsistent mass properties into warnings
-//! ([`Warning`]): the chain is built, and [`load_with_warnings`] returns them beside it.
+//! ([`Warning`]): the chain is built, and [`load_with_warnings`] returns them beside it. What is
+//! valid but looks like a slip is a warning too, whatever the description says: an angle in
+//! radians that reads as degrees (`alpha = 90`), a rounded multiple of π/2 (`alpha = 1.5708`),
+//! and a spatial chain left on the default gravity (see `validate`).
 //!
 //! Nothing here prints; [`Error`]'s and [`Warning`]'s `Display` render the problems against the
 //! source text.
@@ -94,7 +97,9 @@ fn located(found: Recorded, source: &str, limit: usize) -> Vec<Problem> {
 pub struct Loaded {
     /// The validated chain.
     pub chain: Chain,
-    /// In file order; empty unless a link says `inertia_check = "warn"` and is inconsistent.
+    /// In file order: the inconsistent bodies that links accept with `inertia_check = "warn"`, and
+    /// what looks like a slip (an angle that reads as degrees or as a rounded multiple of π/2, a
+    /// spatial chain on the default gravity).
     pub warnings: Vec<Warning>,
 }
 

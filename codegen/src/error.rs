@@ -23,7 +23,7 @@ use std::io;
 use std::ops::Range;
 use std::path::{Path, PathBuf};
 
-use eomgen_runtime::chain::JointKind;
+use eomgen_runtime::chain::{JointKind, SNAP_TOLERANCE};
 
 use crate::suggest::closest;
 
@@ -197,6 +197,26 @@ pub enum ValueProblem {
     RodHasNoVolume,
     /// `inertia_check` on a link with a `shape`, whose inertia is always consistent.
     InertiaCheckWithShape,
+    /// An angle in radians that is larger than 2π and, read as degrees, a whole multiple of 15°
+    /// (`alpha = 90` without `angles = "degrees"`). Only ever a warning: the value is taken as
+    /// written.
+    LooksLikeDegrees {
+        /// The value written, taken as radians.
+        value: f64,
+        /// The same number read as degrees, in radians (snapped like any angle).
+        radians: f64,
+    },
+    /// An `alpha` or `theta` in radians within 1e-3 rad of a non-zero multiple of π/2, but not
+    /// within the snap tolerance ([`eomgen_runtime::chain::SNAP_TOLERANCE`]) that would make it
+    /// that multiple (`alpha = 1.5708`). Only ever a warning: the value is taken as written.
+    NearRightAngle {
+        /// The value written, rad.
+        value: f64,
+        /// `k` of the multiple `k · π/2` it is close to: a whole number, not zero.
+        quarter_turns: f64,
+        /// That multiple, `k · π/2`, rad: what the value would be taken as if written exactly.
+        multiple: f64,
+    },
 }
 
 impl ValueProblem {
@@ -223,7 +243,9 @@ impl ValueProblem {
             | ValueProblem::MassAndDensity
             | ValueProblem::DensityWithoutShape
             | ValueProblem::RodHasNoVolume
-            | ValueProblem::InertiaCheckWithShape => false,
+            | ValueProblem::InertiaCheckWithShape
+            | ValueProblem::LooksLikeDegrees { .. }
+            | ValueProblem::NearRightAngle { .. } => false,
         }
     }
 }
@@ -259,6 +281,16 @@ pub enum ChainProblem {
         axis: [f64; 3],
         /// What is wrong, from [`eomgen_runtime::reference::check_planar`].
         reason: String,
+    },
+    /// The chain has the spatial API and carries mass, but the description gives no `gravity`,
+    /// so the default (along −y, which suits a planar arm drawn in the x–y plane) was taken.
+    /// Only ever a warning: the default stands.
+    DefaultGravity {
+        /// The default taken, m/s², base frame.
+        gravity: [f64; 3],
+        /// Why the chain is spatial: the 0-based row that moves it out of the base x–y plane, or
+        /// `None` for a planar chain given `api = "spatial"`.
+        out_of_plane: Option<usize>,
     },
 }
 
@@ -340,9 +372,15 @@ pub enum Error {
     Several(Vec<Error>),
 }
 
-/// Something inconsistent that a description explicitly accepts (`inertia_check = "warn"`):
-/// the chain is built, and the problem is shown as `warning:` with the words and the caret of
-/// the error it would otherwise be.
+/// Something a valid description says that is probably not what its author meant: the chain is
+/// built, and the problem is shown as `warning:`, with a caret under the value.
+///
+/// Two kinds: an inconsistent body that a link explicitly accepts (`inertia_check = "warn"`),
+/// shown with the words and the caret of the error it would otherwise be
+/// ([`ValueProblem::is_accepted_by_warn`]); and what is valid but looks like a slip, which is never an
+/// error: an angle in radians that reads as degrees ([`ValueProblem::LooksLikeDegrees`]), a rounded
+/// multiple of π/2 ([`ValueProblem::NearRightAngle`]), and a spatial chain on the default gravity
+/// ([`ChainProblem::DefaultGravity`]).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Warning {
     /// The description it is about.
@@ -693,6 +731,17 @@ fn value_message(subject: &str, problem: &ValueProblem) -> String {
         ValueProblem::DensityWithoutShape => format!("{subject} needs a `shape` to fill"),
         ValueProblem::RodHasNoVolume => format!("{subject} cannot fill a thin rod"),
         ValueProblem::InertiaCheckWithShape => format!("{subject} has nothing to accept on a link with a `shape`"),
+        ValueProblem::LooksLikeDegrees { value, .. } => {
+            format!("{subject} is read as {} rad; did you mean {}°?", number(*value), number(*value))
+        }
+        ValueProblem::NearRightAngle { value, quarter_turns, multiple } => {
+            let name = right_angles(*quarter_turns);
+            format!(
+                "{subject} is {} rad, {:.1e} rad from {name}: too far to be taken as {name}",
+                number(*value),
+                (value - multiple).abs()
+            )
+        }
     }
 }
 
@@ -717,6 +766,12 @@ fn value_label(problem: &ValueProblem) -> String {
         ValueProblem::DensityWithoutShape => "no shape",
         ValueProblem::RodHasNoVolume => "a rod has no volume",
         ValueProblem::InertiaCheckWithShape => "a shape's inertia is always consistent",
+        ValueProblem::LooksLikeDegrees { value, .. } => {
+            return format!("{} rad is {:.1} turns", number(*value), value.abs() / std::f64::consts::TAU);
+        }
+        ValueProblem::NearRightAngle { quarter_turns, .. } => {
+            return format!("not exactly {}", right_angles(*quarter_turns));
+        }
     }
     .to_owned()
 }
@@ -763,7 +818,28 @@ fn value_help(field: &str, problem: &ValueProblem) -> Option<String> {
             .to_owned(),
         ValueProblem::RodHasNoVolume => "give the rod's `mass` (kg) instead".to_owned(),
         ValueProblem::InertiaCheckWithShape => "remove `inertia_check`".to_owned(),
+        ValueProblem::LooksLikeDegrees { value, radians } => format!(
+            "write `angles = \"degrees\"` at the top level (then every `alpha`, `theta` and revolute `limits` \
+             is read in degrees), or the angle in radians: {}° is `{radians:?}`",
+            number(*value)
+        ),
+        ValueProblem::NearRightAngle { quarter_turns, multiple, .. } => format!(
+            "an angle is taken as a multiple of π/2 only within {SNAP_TOLERANCE:e} rad of it (its sines and cosines \
+             are then exact in the generated code); write {} as `{multiple:?}`, or give the angles in degrees \
+             (`angles = \"degrees\"` at the top level) and write `{}`",
+            right_angles(*quarter_turns),
+            number(quarter_turns * 90.0)
+        ),
     })
+}
+
+/// `k · π/2` in words: `π/2`, `-π/2`, `π`, `3π/2`, `2π`, …; `k` is a non-zero whole number.
+fn right_angles(quarter_turns: f64) -> String {
+    let sign = if quarter_turns < 0.0 { "-" } else { "" };
+    let k = quarter_turns.abs();
+    let (whole, over) = if k % 2.0 == 0.0 { (k / 2.0, "") } else { (k, "/2") };
+    let factor = if whole > 1.0 { number(whole) } else { String::new() };
+    format!("{sign}{factor}π{over}")
 }
 
 /// A number as TOML writes it (`nan`, `inf`), otherwise as Rust does.
@@ -819,6 +895,21 @@ fn chain_parts(row: Option<usize>, problem: &ChainProblem) -> Parts {
             ))
             .label(format!("its axis is [{x:.3}, {y:.3}, {z:.3}] in the base frame"))
             .help(format!("{reason}; or remove `api = \"planar\"`, and the chain gets the spatial API"))
+        }
+        ChainProblem::DefaultGravity { gravity, out_of_plane } => {
+            let written = gravity.map(number).join(", ");
+            let label = match out_of_plane {
+                Some(row) => format!("spatial: joint {} moves out of the base x–y plane", row + 1),
+                None => "spatial: `api = \"spatial\"`".to_owned(),
+            };
+            let [x, y, z] = gravity;
+            Parts::new(format!("`gravity` is not given, so this spatial chain takes the default, [{written}]"))
+                .label(label)
+                .help(format!(
+                    "the default suits a planar arm drawn in the x–y plane; for an arm on a z-up base, write \
+                     `gravity = [0.0, 0.0, -9.81]` at the top level, or write the default, \
+                     `gravity = [{x:?}, {y:?}, {z:?}]`, to keep it without this warning"
+                ))
         }
     }
 }

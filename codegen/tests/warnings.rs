@@ -1,7 +1,12 @@
-//! Every description in `codegen/tests/warnings/` is valid but accepts an inconsistent body with
-//! `inertia_check = "warn"`: it loads and generates, its warnings are exactly the text of the
-//! `.expected` file beside it, and without the field (the line commented out) the same file is
-//! rejected with those problems as errors.
+//! Every description in `codegen/tests/warnings/` is valid but warned about: it loads and
+//! generates, and its warnings are exactly the text of the `.expected` file beside it. A case is
+//! one of two kinds:
+//! - an **inertia case** accepts an inconsistent body with `inertia_check = "warn"`; without the
+//!   field (the line commented out) the same file is rejected with those problems as errors;
+//! - a **plain case**, whose first line starts with [`PLAIN`], says something valid that looks
+//!   like a slip (an angle in radians that reads as degrees, a rounded π/2, a spatial chain on the
+//!   default gravity): no field accepts it and it is never an error, so it has no
+//!   `inertia_check`, and none of its warnings is one `inertia_check = "warn"` accepts.
 //!
 //! The file name in the rendered text is relative to the workspace root, as a user running
 //! `eomgen check codegen/tests/warnings/x.toml` there would see it. To add a case, add `x.toml`
@@ -13,8 +18,15 @@ use std::fs;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use eomgen_codegen::{Error, Loaded, Problem, ProblemKind, Scalar, ValueProblem, Warning};
+use eomgen_codegen::{ChainProblem, Error, Loaded, Problem, ProblemKind, Scalar, ValueProblem, Warning};
+use eomgen_runtime::chain::Api;
 use eomgen_runtime::geometry::MassProperties;
+
+/// How the first line of a plain case starts.
+const PLAIN: &str = "# plain warning:";
+
+/// The field an inertia case turns its errors into warnings with.
+const ACCEPT: &str = "inertia_check = \"warn\"";
 
 fn workspace() -> &'static Path {
     Path::new(env!("CARGO_MANIFEST_DIR")).parent().expect("codegen sits in the workspace")
@@ -31,6 +43,42 @@ fn cases() -> Vec<String> {
 
 fn path_of(name: &str) -> PathBuf {
     warnings_dir().join(format!("{name}.toml"))
+}
+
+fn source_of(name: &str) -> String {
+    fs::read_to_string(path_of(name)).unwrap()
+}
+
+/// Whether the case `name` is a plain case (its first line starts with [`PLAIN`]), and not an
+/// inertia case. Each case is exactly one of the two.
+fn is_plain(name: &str) -> bool {
+    let source = source_of(name);
+    let plain = source.starts_with(PLAIN);
+    assert_ne!(plain, source.contains(ACCEPT), "{name}: a case is either plain or accepts with `{ACCEPT}`");
+    plain
+}
+
+/// The cases of one kind.
+fn cases_of(plain: bool) -> Vec<String> {
+    cases().into_iter().filter(|name| is_plain(name) == plain).collect()
+}
+
+/// The warnings of the description `source` (a test's own, not a case).
+fn warnings_of(source: &str) -> Vec<ProblemKind> {
+    let loaded = eomgen_codegen::parse_with_warnings(source, Path::new("robot.toml"))
+        .unwrap_or_else(|error| panic!("{error}\n{source}"));
+    loaded.warnings.into_iter().map(|warning| warning.problem.kind).collect()
+}
+
+/// A two-joint description with `top` at the top level and `first` in the first row: spatial
+/// when `first` turns the second joint's axis out of base z, planar otherwise.
+fn two_joints(top: &str, first: &str) -> String {
+    let link = "[joints.link]\nmass = 1.0\ncom = [0.0, 0.0, 0.0]\ninertia = [0.01, 0.01, 0.01, 0.0, 0.0, 0.0]";
+    format!(
+        "name = \"arm\"\nconvention = \"standard\"\n{top}\n\n\
+         [[joints]]\ntype = \"revolute\"\na = 0.3\n{first}\n{link}\n\n\
+         [[joints]]\ntype = \"revolute\"\na = 0.2\n{link}\n"
+    )
 }
 
 /// The warnings rendered as the command line prints them (each followed by a blank line), with
@@ -76,12 +124,18 @@ fn every_case_generates_with_the_same_warnings() {
 }
 
 #[test]
-fn without_the_field_every_case_is_rejected_with_its_warnings_as_errors() {
-    for name in cases() {
+fn there_are_cases_of_both_kinds() {
+    let (plain, inertia) = (cases_of(true), cases_of(false));
+    assert!(plain.len() >= 3 && inertia.len() >= 2, "{plain:?} {inertia:?}");
+}
+
+#[test]
+fn without_the_field_every_inertia_case_is_rejected_with_its_warnings_as_errors() {
+    for name in cases_of(false) {
         let warnings: Vec<Problem> = load(&name).warnings.into_iter().map(|warning| warning.problem).collect();
         // Commented out in place, so that every span stays where it was.
-        let source = fs::read_to_string(path_of(&name)).unwrap();
-        let checked = source.replace("inertia_check = \"warn\"", "#nertia_check = \"warn\"");
+        let source = source_of(&name);
+        let checked = source.replace(ACCEPT, "#nertia_check = \"warn\"");
         let errors = match eomgen_codegen::parse(&checked, &path_of(&name)) {
             Ok(chain) => panic!("{name}: accepted without `inertia_check`: {chain:?}"),
             Err(Error::Description { problems, more: 0, .. }) => problems,
@@ -95,6 +149,124 @@ fn without_the_field_every_case_is_rejected_with_its_warnings_as_errors() {
         }
         assert!(!errors.is_empty(), "{name}");
     }
+}
+
+#[test]
+fn no_plain_case_warns_of_what_inertia_check_accepts() {
+    for name in cases_of(true) {
+        for warning in load(&name).warnings {
+            let accepted =
+                matches!(&warning.problem.kind, ProblemKind::Value(problem) if problem.is_accepted_by_warn());
+            assert!(!accepted, "{name}: {warning}");
+        }
+    }
+}
+
+#[test]
+fn alpha_90_in_radians_warns_that_it_looks_like_degrees() {
+    let Loaded { chain, warnings } = load("degrees_in_radians");
+    // Taken as written: 90 rad.
+    assert_eq!(chain.rows[0].dh.alpha.to_bits(), 90.0f64.to_bits());
+    let found: Vec<(Option<usize>, &str, &ProblemKind)> =
+        warnings.iter().map(|w| (w.problem.row, w.problem.field.as_str(), &w.problem.kind)).collect();
+    let [(Some(0), "alpha", alpha), (Some(1), "limits", limits)] = found[..] else { panic!("{found:?}") };
+    let ProblemKind::Value(ValueProblem::LooksLikeDegrees { value: 90.0, radians }) = alpha else {
+        panic!("{alpha:?}")
+    };
+    assert_eq!(radians.to_bits(), std::f64::consts::FRAC_PI_2.to_bits());
+    assert!(matches!(limits, ProblemKind::Value(ValueProblem::LooksLikeDegrees { value: -135.0, .. })), "{limits:?}");
+    // With `angles = "degrees"` the same numbers are right angles, and say nothing.
+    let degrees = source_of("degrees_in_radians").replace("gravity =", "angles = \"degrees\"\ngravity =");
+    assert_eq!(warnings_of(&degrees), []);
+}
+
+#[test]
+#[allow(clippy::approx_constant, reason = "the rounded constants are what the test is about")]
+fn alpha_1_5708_warns_how_far_it_is_from_a_right_angle() {
+    let Loaded { chain, warnings } = load("rounded_right_angle");
+    assert_eq!(chain.rows[0].dh.alpha.to_bits(), 1.5708f64.to_bits());
+    let kinds: Vec<&ProblemKind> = warnings.iter().map(|w| &w.problem.kind).collect();
+    let [ProblemKind::Value(alpha), ProblemKind::Value(theta)] = kinds[..] else { panic!("{kinds:?}") };
+    let right = std::f64::consts::FRAC_PI_2;
+    assert_eq!(*alpha, ValueProblem::NearRightAngle { value: 1.5708, quarter_turns: 1.0, multiple: right });
+    assert_eq!(*theta, ValueProblem::NearRightAngle { value: 3.1416, quarter_turns: 2.0, multiple: 2.0 * right });
+    let shown = warnings[0].to_string();
+    assert!(shown.contains("3.7e-6 rad from π/2") && shown.contains("`1.5707963267948966`"), "{shown}");
+    // The value the help names is snapped, and says nothing.
+    let exact =
+        source_of("rounded_right_angle").replace("1.5708", "1.5707963267948966").replace("3.1416", "3.141592653589793");
+    assert_eq!(warnings_of(&exact), []);
+}
+
+#[test]
+fn a_spatial_chain_without_gravity_warns_of_the_default() {
+    let Loaded { chain, warnings } = load("spatial_default_gravity");
+    assert_eq!((chain.api, chain.gravity), (Api::Spatial, [0.0, -9.81, 0.0]));
+    let [warning] = &warnings[..] else { panic!("{warnings:?}") };
+    let problem = ChainProblem::DefaultGravity { gravity: [0.0, -9.81, 0.0], out_of_plane: Some(1) };
+    assert_eq!(warning.problem.kind, ProblemKind::Chain(problem));
+    assert_eq!(
+        warning.problem.location.as_ref().map(|l| l.line_text.as_str()),
+        Some("name = \"spatial_default_gravity\"")
+    );
+    // Any `gravity`, the default's value too, says nothing.
+    for gravity in ["[0.0, 0.0, -9.81]", "[0.0, -9.81, 0.0]"] {
+        let given =
+            source_of("spatial_default_gravity").replace("convention =", &format!("gravity = {gravity}\nconvention ="));
+        assert_eq!(warnings_of(&given), [], "{gravity}");
+    }
+    // A planar chain takes the default silently, unless it asks for the spatial API.
+    assert_eq!(warnings_of(&two_joints("", "")), []);
+    let asked = ChainProblem::DefaultGravity { gravity: [0.0, -9.81, 0.0], out_of_plane: None };
+    assert_eq!(warnings_of(&two_joints("api = \"spatial\"", "")), [ProblemKind::Chain(asked)]);
+    // Nor does a spatial chain that carries no mass for gravity to act on.
+    let massless = "name = \"arm\"\nconvention = \"standard\"\n\n\
+                    [[joints]]\ntype = \"revolute\"\nalpha = 1.5707963267948966\narmature = 0.1\n\n\
+                    [[joints]]\ntype = \"revolute\"\narmature = 0.1\n";
+    assert_eq!(warnings_of(massless), []);
+}
+
+#[test]
+fn angles_that_are_not_slips_say_nothing() {
+    let gravity = "gravity = [0.0, 0.0, -9.81]";
+    for first in [
+        // Within 2π, or not a multiple of 15°, or not a whole number.
+        "alpha = 6.0",
+        "theta = -6.0",
+        "alpha = 100",
+        "theta = 22.5",
+        // Exactly a multiple of π/2, or snapped to one; far enough from one; near 0.
+        "alpha = 1.5707963267948966",
+        "alpha = -1.5707963267948966",
+        "theta = 3.141592653589793",
+        "alpha = 1.570796326794897",
+        "alpha = 1.569",
+        "theta = 3.14",
+        "theta = 0.0005",
+        // Limits are not judged by their distance to π/2, only by whether they read as degrees.
+        "limits = [-1.5708, 3.1416]",
+        "limits = [-170, 170]",
+    ] {
+        assert_eq!(warnings_of(&two_joints(gravity, first)), [], "{first}");
+    }
+    // In degrees, and for a prismatic joint's limits (metres), 90 is 90.
+    assert_eq!(warnings_of(&two_joints(&format!("{gravity}\nangles = \"degrees\""), "alpha = 90\ntheta = -180")), []);
+    let prismatic =
+        two_joints(gravity, "").replacen("type = \"revolute\"", "type = \"prismatic\"\nlimits = [0, 90]", 1);
+    assert_eq!(warnings_of(&prismatic), []);
+    // But the degrees slip is found in `theta` and in either limit, and the rounding in `theta`.
+    for (first, value) in [("theta = -180", -180.0f64), ("limits = [0, 360]", 360.0), ("limits = [-720, 3]", -720.0)] {
+        let kinds = warnings_of(&two_joints(gravity, first));
+        let [ProblemKind::Value(ValueProblem::LooksLikeDegrees { value: found, .. })] = kinds[..] else {
+            panic!("{first}: {kinds:?}")
+        };
+        assert_eq!(found.to_bits(), value.to_bits(), "{first}");
+    }
+    let kinds = warnings_of(&two_joints(gravity, "theta = -4.7124"));
+    assert!(
+        matches!(kinds[..], [ProblemKind::Value(ValueProblem::NearRightAngle { quarter_turns: -3.0, .. })]),
+        "{kinds:?}"
+    );
 }
 
 #[test]

@@ -16,6 +16,19 @@
 //! | `friction` coefficients, `armature`            | 1e9              |
 //!
 //! and a chain has at most [`MAX_ROWS`] rows and [`MAX_JOINTS`] joint variables.
+//!
+//! # Warnings
+//! Besides the inconsistent bodies a link accepts with `inertia_check = "warn"`, three things
+//! that are valid but look like slips are warned about, and taken as written:
+//! - an angle in radians (`alpha`, `theta`, revolute `limits`: what `angles` applies to) larger
+//!   than 2π that is, read as degrees, a whole multiple of 15°: `alpha = 90` without
+//!   `angles = "degrees"` ([`degrees_in_radians`]);
+//! - an `alpha` or `theta` in radians within [`NEAR_RIGHT_ANGLE`] of a non-zero multiple of π/2
+//!   but not within [`SNAP_TOLERANCE`] of it, so not snapped: `alpha = 1.5708`
+//!   ([`near_right_angle`]); a limit is not one, as nothing is computed from its sine;
+//! - a chain with the spatial API that carries mass and gives no `gravity`: the default,
+//!   [`DEFAULT_GRAVITY`], is along −y, as a planar arm drawn in x–y wants, while a spatial arm's
+//!   base is usually z-up. The warning points at `name`, as it is about the whole description.
 
 use std::f64::consts::{FRAC_PI_2, PI};
 use std::ops::Range;
@@ -44,6 +57,11 @@ pub const DEFAULT_GRAVITY: [f64; 3] = [0.0, -9.81, 0.0];
 
 /// Relative tolerance of the inertia checks, times the largest principal moment.
 const INERTIA_TOLERANCE: f64 = 1e-9;
+
+/// How close (rad) an `alpha` or `theta` in radians must be to a non-zero multiple of π/2 to be
+/// taken for a rounded one ([`near_right_angle`]), when it is not within [`SNAP_TOLERANCE`]:
+/// `1.5708` is 3.7e-6 from π/2, `1.571` 2.0e-4, `3.14` 1.6e-3 from π (not warned about).
+const NEAR_RIGHT_ANGLE: f64 = 1e-3;
 
 /// What a number measures: its bound and its conversion to SI units.
 #[derive(Clone, Copy, Debug)]
@@ -97,6 +115,26 @@ pub fn snap(angle: f64) -> f64 {
     if (angle - multiple).abs() <= SNAP_TOLERANCE { multiple + 0.0 } else { angle }
 }
 
+/// The warning about an angle `value` written in radians that reads as degrees, if it does: its
+/// magnitude is larger than 2π (no angle of a row needs more than a turn, though a limit might),
+/// and it is a whole number of degrees that is a multiple of 15°, such as 90 or -180.
+fn degrees_in_radians(value: f64) -> Option<ValueProblem> {
+    (value.abs() > 2.0 * PI && value % 15.0 == 0.0)
+        .then(|| ValueProblem::LooksLikeDegrees { value, radians: Measure::Angle(Angles::Degrees).to_si(value) })
+}
+
+/// The warning about an `alpha` or `theta` `value` written in radians that is a rounded non-zero
+/// multiple of π/2, if it is: within [`NEAR_RIGHT_ANGLE`] of it, but not within
+/// [`SNAP_TOLERANCE`] (which [`snap`] makes that multiple). A small angle near 0 is not one:
+/// nobody rounds 0.
+fn near_right_angle(value: f64) -> Option<ValueProblem> {
+    let quarter_turns = (value / FRAC_PI_2).round();
+    let multiple = quarter_turns * FRAC_PI_2;
+    let distance = (value - multiple).abs();
+    (quarter_turns != 0.0 && distance > SNAP_TOLERANCE && distance <= NEAR_RIGHT_ANGLE)
+        .then_some(ValueProblem::NearRightAngle { value, quarter_turns, multiple })
+}
+
 /// Checks a description and builds its chain; `None` when `found` holds a problem (those of
 /// reading it, and those found here).
 pub(super) fn chain(description: &Description, found: &Findings) -> Option<Chain> {
@@ -136,7 +174,12 @@ pub(super) fn chain(description: &Description, found: &Findings) -> Option<Chain
         api: Api::Planar,
     };
     match whole_chain_problem(&mut chain, description.api) {
-        None => Some(chain),
+        None => {
+            if matches!(description.gravity, Ok(None)) {
+                check.default_gravity(&chain, description.name.as_ref().and_then(Spanned::span));
+            }
+            Some(chain)
+        }
         Some((row, problem)) => {
             let span = row.and_then(|row| joints[row].as_ref()).and_then(|joint| joint.span.clone());
             Check {
@@ -240,6 +283,30 @@ impl Check<'_> {
         self.found.add(span, self.row, "", ProblemKind::Chain(problem));
     }
 
+    /// Warns, at `span` (the `name`), that `chain`, which took the default gravity, is spatial,
+    /// when it is and has a mass for gravity to act on. Says why it is spatial: the first row out
+    /// of the base x–y plane, if any (`api = "spatial"` otherwise).
+    fn default_gravity(&self, chain: &Chain, span: Option<Range<usize>>) {
+        let has_mass = chain.rows.iter().any(|row| row.link.is_some_and(|link| link.mass > 0.0));
+        if chain.api == Api::Spatial && has_mass {
+            let out_of_plane = check_planar(chain).err().map(|not_planar| not_planar.row);
+            let problem = ChainProblem::DefaultGravity { gravity: chain.gravity, out_of_plane };
+            self.found.warn(span, None, "", ProblemKind::Chain(problem));
+        }
+    }
+
+    /// An `alpha` or `theta` in `angles`, zero when absent; one in radians that looks like a slip
+    /// ([`degrees_in_radians`], [`near_right_angle`]) is warned about, and taken as written.
+    fn angle(&self, number: &Option<Number>, field: &str, angles: Angles) -> Option<f64> {
+        let value = self.optional(number, field, Measure::Angle(angles))?;
+        if let (Some(number), Angles::Radians) = (number, angles)
+            && let Some(problem) = degrees_in_radians(number.value).or_else(|| near_right_angle(number.value))
+        {
+            self.found.warn(number.span(), self.row, field, ProblemKind::Value(problem));
+        }
+        Some(value)
+    }
+
     /// A finite number within its measure's bound, in SI units.
     fn number(&self, number: &Number, field: &str, measure: Measure) -> Option<f64> {
         let value = number.value;
@@ -295,9 +362,9 @@ impl Check<'_> {
     fn row(&self, joint: &Joint, angles: Angles, convention: Option<Convention>) -> Option<Row> {
         let angle = Measure::Angle(angles);
         let a = self.optional(&joint.a, "a", Measure::Length);
-        let alpha = self.optional(&joint.alpha, "alpha", angle);
+        let alpha = self.angle(&joint.alpha, "alpha", angles);
         let d = self.optional(&joint.d, "d", Measure::Length);
-        let theta = self.optional(&joint.theta, "theta", angle);
+        let theta = self.angle(&joint.theta, "theta", angles);
         let limits_measure = match joint.kind {
             Some(JointKind::Prismatic) => Measure::Length,
             Some(JointKind::Revolute | JointKind::Fixed) | None => angle,
@@ -321,12 +388,19 @@ impl Check<'_> {
         Some(Row { kind: joint.kind?, dh, limits: limits?, friction: friction?, armature: armature?, link: link? })
     }
 
-    /// `limits = [lower, upper]`, if given.
+    /// `limits = [lower, upper]`, if given. Limits in radians (`measure`) are warned about once
+    /// when an entry reads as degrees ([`degrees_in_radians`]): the first such entry.
     fn limits(&self, limits: &Option<Numbers>, measure: Measure) -> Option<Option<[f64; 2]>> {
         let Some(limits) = limits else { return Some(None) };
         let [lower, upper] = self.array::<2>(limits, "limits", measure)?;
         if lower >= upper {
             return self.reject(limits.span(), "limits", ValueProblem::LimitsReversed { lower, upper });
+        }
+        if let Measure::Angle(Angles::Radians) = measure
+            && let Some((number, problem)) =
+                limits.value.iter().find_map(|number| Some((number, degrees_in_radians(number.value)?)))
+        {
+            self.found.warn(number.span(), self.row, "limits", ProblemKind::Value(problem));
         }
         Some(Some([lower, upper]))
     }
