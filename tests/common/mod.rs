@@ -284,8 +284,8 @@ impl<T: Flatten, const N: usize> Flatten for [T; N] {
 pub type CallGenerated<const N: usize> =
     fn(eomgen_codegen::internal::Generated, &[f64; N], &[f64; N], &[f64; N], &mut Vec<f64>);
 
-/// The [`CallGenerated`] of bundled robot module `$robot`: an exhaustive match over the
-/// catalogue, so a new entry does not compile until it is called here. `call_generated!(module
+/// The [`CallGenerated`] of bundled robot module `$robot`: a match over the catalogue, which the
+/// root build script writes from it (`OUT_DIR/call_entry.rs`). `call_generated!(module
 /// path, scalar)` is the same call of any generated module in `f64` or `f32` (its outputs
 /// flattened to `f64`), as a function item.
 macro_rules! call_generated {
@@ -296,6 +296,10 @@ macro_rules! call_generated {
     ($module:path, $float:ident) => {{
         use eomgen_codegen::internal::Generated;
         use $module as robot;
+        /// `call_entry!`: a match over every entry, written from the catalogue by build.rs.
+        mod entries {
+            include!(concat!(env!("OUT_DIR"), "/call_entry.rs"));
+        }
         fn call(
             entry: Generated,
             q: &[$float; robot::DOF],
@@ -305,20 +309,7 @@ macro_rules! call_generated {
         ) {
             use $crate::common::Flatten;
             out.clear();
-            match entry {
-                Generated::ToolPose => robot::tool_pose(q).flatten_into(out),
-                Generated::LinkPoses => robot::link_poses(q).flatten_into(out),
-                Generated::ToolTransform => robot::tool_transform(q).flatten_into(out),
-                Generated::Jacobian => robot::jacobian(q).flatten_into(out),
-                Generated::MassMatrix => robot::mass_matrix(q).flatten_into(out),
-                Generated::CoriolisMatrix => robot::coriolis_matrix(q, qd).flatten_into(out),
-                Generated::Coriolis => robot::coriolis(q, qd).flatten_into(out),
-                Generated::Gravity => robot::gravity(q).flatten_into(out),
-                Generated::InverseDynamics => robot::inverse_dynamics(q, qd, third).flatten_into(out),
-                Generated::ForwardDynamics => robot::forward_dynamics(q, qd, third).flatten_into(out),
-                Generated::KineticEnergy => robot::kinetic_energy(q, qd).flatten_into(out),
-                Generated::PotentialEnergy => robot::potential_energy(q).flatten_into(out),
-            }
+            entries::call_entry!(entry, robot, q, qd, third, out);
         }
         call
     }};

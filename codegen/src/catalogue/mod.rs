@@ -4,12 +4,11 @@
 //! cross-checks see are the numbers the emitted code computes.
 
 //!
-//! Each entry is one file of [`entries`]: its [`Spec`] (name, arguments, output, docs, trait,
+//! Each entry is one file of `entries/`: its [`Spec`] (name, arguments, output, docs, trait,
 //! formulations) and its builder. The catalogue here lists them ([`Generated`]) and picks each
 //! function's formulation by cost, in one place ([`cheaper`]).
 
 pub(crate) mod builder;
-mod entries;
 pub mod model;
 
 use eomgen_runtime::chain::Api;
@@ -91,10 +90,11 @@ impl Form {
     }
 }
 
-/// Declares [`Generated`] and its [`Generated::ALL`] from one list, so no entry can be left out
-/// of the iteration.
+/// Declares [`Generated`], its [`Generated::ALL`], [`Generated::spec`] and the entries' files
+/// from one list of `Entry => file`, so no entry can be left out of the iteration: an entry is
+/// its line here and its file `entries/<file>.rs`, whose `spec(api)` says what it is.
 macro_rules! catalogue {
-    ($($(#[$doc:meta])* $entry:ident,)*) => {
+    ($($(#[$doc:meta])* $entry:ident => $file:ident,)*) => {
         /// The catalogue of generated functions: every module eomgen writes has one function per
         /// entry, in this order. [`Generated::spec`] says what each one is and how it is built;
         /// lowering, emission, the symbolic evaluator, `eomgen ops`, the tests and the benches
@@ -107,35 +107,50 @@ macro_rules! catalogue {
         impl Generated {
             /// Every entry, in emission order.
             pub const ALL: [Generated; [$(Generated::$entry),*].len()] = [$(Generated::$entry),*];
+
+            /// The entry's name, arguments, output, docs, trait membership, formulations and
+            /// builder, for a module of `api` (the kinematic entries' interface differs between the
+            /// planar and the spatial API).
+            pub fn spec(self, api: Api) -> Spec {
+                match self {
+                    $(Generated::$entry => entries::$file::spec(api),)*
+                }
+            }
+        }
+
+        /// The catalogue's entries, one file each: the entry's [`Spec`] and its builder, for every
+        /// formulation it lists.
+        mod entries {
+            $(pub(super) mod $file;)*
         }
     };
 }
 
 catalogue! {
     /// `tool_pose(q) -> Pose2` (planar API) or `Pose3` (spatial API).
-    ToolPose,
+    ToolPose => tool_pose,
     /// `link_poses(q) -> [Pose2; ROWS]` or `[Pose3; ROWS]`.
-    LinkPoses,
+    LinkPoses => link_poses,
     /// `tool_transform(q) -> [[T; 4]; 4]`.
-    ToolTransform,
+    ToolTransform => tool_transform,
     /// `jacobian(q) -> [[T; DOF]; 3]` (planar API) or `[[T; DOF]; 6]` (spatial API).
-    Jacobian,
+    Jacobian => jacobian,
     /// `mass_matrix(q) -> [[T; DOF]; DOF]`.
-    MassMatrix,
+    MassMatrix => mass_matrix,
     /// `coriolis_matrix(q, qd) -> [[T; DOF]; DOF]`.
-    CoriolisMatrix,
+    CoriolisMatrix => coriolis_matrix,
     /// `coriolis(q, qd) -> [T; DOF]`.
-    Coriolis,
+    Coriolis => coriolis,
     /// `gravity(q) -> [T; DOF]`.
-    Gravity,
+    Gravity => gravity,
     /// `inverse_dynamics(q, qd, qdd) -> [T; DOF]`.
-    InverseDynamics,
+    InverseDynamics => inverse_dynamics,
     /// `forward_dynamics(q, qd, tau) -> [T; DOF]`.
-    ForwardDynamics,
+    ForwardDynamics => forward_dynamics,
     /// `kinetic_energy(q, qd) -> T`.
-    KineticEnergy,
+    KineticEnergy => kinetic_energy,
     /// `potential_energy(q) -> T`.
-    PotentialEnergy,
+    PotentialEnergy => potential_energy,
 }
 
 /// The runtime traits a module's unit struct implements.
@@ -172,29 +187,14 @@ pub struct Spec {
 }
 
 impl Generated {
-    /// The entry's name, arguments, output, docs, trait membership, formulations and builder,
-    /// for a module of `api` (the kinematic entries' interface differs between the planar and the
-    /// spatial API).
-    pub fn spec(self, api: Api) -> Spec {
-        match self {
-            Generated::ToolPose => entries::tool_pose::spec(api),
-            Generated::LinkPoses => entries::link_poses::spec(api),
-            Generated::ToolTransform => entries::tool_transform::SPEC,
-            Generated::Jacobian => entries::jacobian::spec(api),
-            Generated::MassMatrix => entries::mass_matrix::SPEC,
-            Generated::CoriolisMatrix => entries::coriolis_matrix::SPEC,
-            Generated::Coriolis => entries::coriolis::SPEC,
-            Generated::Gravity => entries::gravity::SPEC,
-            Generated::InverseDynamics => entries::inverse_dynamics::SPEC,
-            Generated::ForwardDynamics => entries::forward_dynamics::SPEC,
-            Generated::KineticEnergy => entries::kinetic_energy::SPEC,
-            Generated::PotentialEnergy => entries::potential_energy::SPEC,
-        }
-    }
-
     /// The Rust name of the function (the same in both APIs).
     pub fn name(self) -> &'static str {
         self.spec(Api::Planar).name
+    }
+
+    /// The function's parameters, in order (the same in both APIs).
+    pub fn args(self) -> &'static [Arg] {
+        self.spec(Api::Planar).args
     }
 
     /// The entry called `name`, if there is one.

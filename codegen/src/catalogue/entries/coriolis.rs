@@ -1,10 +1,12 @@
 //! `coriolis`: `C(q, q̇) q̇`, the closed form or Newton–Euler with no acceleration and no gravity.
 
+use eomgen_runtime::chain::Api;
+
 use crate::algebra::graph::{Arg, Id, indexed};
 use crate::catalogue::builder::Builder;
 use crate::catalogue::{Dim, Form, Output, Spec, Trait};
 
-pub(crate) const SPEC: Spec = Spec {
+const SPEC: Spec = Spec {
     name: "coriolis",
     args: &[Arg::Q, Arg::Qd],
     output: Output::Vector(Dim::Dof),
@@ -28,4 +30,9 @@ fn coriolis(b: &mut Builder, form: Form) -> Vec<Id> {
             torques.into_iter().enumerate().map(|(i, t)| b.named(t, indexed("cqd", &[i]))).collect()
         }
     }
+}
+
+/// The entry, the same for both APIs.
+pub(crate) fn spec(_: Api) -> Spec {
+    SPEC
 }

@@ -1,11 +1,13 @@
 //! `coriolis_matrix`: `C(q, q̇)` from the Christoffel symbols of `M`.
 
+use eomgen_runtime::chain::Api;
+
 use crate::algebra::graph::{Arg, Id, indexed};
 use crate::algorithms::lagrange;
 use crate::catalogue::builder::Builder;
 use crate::catalogue::{Dim, Form, Output, Spec, Trait};
 
-pub(crate) const SPEC: Spec = Spec {
+const SPEC: Spec = Spec {
     name: "coriolis_matrix",
     args: &[Arg::Q, Arg::Qd],
     output: Output::Matrix(Dim::Dof, Dim::Dof),
@@ -25,4 +27,9 @@ fn coriolis_matrix(b: &mut Builder, form: Form) -> Vec<Id> {
     let c = lagrange::coriolis_matrix(&mut b.ring(), &m);
     let dof = c.len();
     (0..dof * dof).map(|k| b.named(c[k / dof][k % dof], indexed("cm", &[k / dof, k % dof]))).collect()
+}
+
+/// The entry, the same for both APIs.
+pub(crate) fn spec(_: Api) -> Spec {
+    SPEC
 }

@@ -1,11 +1,13 @@
 //! `forward_dynamics`: `q̈` from `M q̈ = τ − bias` by an unrolled `LDLᵀ` solve.
 
+use eomgen_runtime::chain::Api;
+
 use crate::algebra::graph::{Arg, Id};
 use crate::algorithms::ldlt;
 use crate::catalogue::builder::Builder;
 use crate::catalogue::{Dim, Form, Generated, Output, Spec, Trait};
 
-pub(crate) const SPEC: Spec = Spec {
+const SPEC: Spec = Spec {
     name: "forward_dynamics",
     args: &[Arg::Q, Arg::Qd, Arg::Tau],
     output: Output::Vector(Dim::Dof),
@@ -35,4 +37,9 @@ fn forward_dynamics(b: &mut Builder, form: Form) -> Vec<Id> {
         })
         .collect();
     ldlt::solve(&mut b.graph, &m, &rhs)
+}
+
+/// The entry, the same for both APIs.
+pub(crate) fn spec(_: Api) -> Spec {
+    SPEC
 }

@@ -1,11 +1,13 @@
 //! `gravity`: `g(q)`, the closed form `∂V/∂q` or composite first moments.
 
+use eomgen_runtime::chain::Api;
+
 use crate::algebra::graph::{Arg, Id, indexed};
 use crate::algorithms::gravity;
 use crate::catalogue::builder::Builder;
 use crate::catalogue::{Dim, Form, Output, Spec, Trait};
 
-pub(crate) const SPEC: Spec = Spec {
+const SPEC: Spec = Spec {
     name: "gravity",
     args: &[Arg::Q],
     output: Output::Vector(Dim::Dof),
@@ -25,4 +27,9 @@ fn gravity(b: &mut Builder, form: Form) -> Vec<Id> {
     let model = b.model;
     let torques = gravity::by_composites(&mut b.ring(), &model.frames, model.chain.gravity);
     torques.into_iter().enumerate().map(|(i, t)| b.named(t, indexed("g", &[i]))).collect()
+}
+
+/// The entry, the same for both APIs.
+pub(crate) fn spec(_: Api) -> Spec {
+    SPEC
 }

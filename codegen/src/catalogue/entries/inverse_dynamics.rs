@@ -1,10 +1,12 @@
 //! `inverse_dynamics`: `τ = M q̈ + C q̇ + g + friction`, the closed form or Newton–Euler.
 
+use eomgen_runtime::chain::Api;
+
 use crate::algebra::graph::{Arg, Id};
 use crate::catalogue::builder::Builder;
 use crate::catalogue::{Dim, Form, Output, Spec, Trait};
 
-pub(crate) const SPEC: Spec = Spec {
+const SPEC: Spec = Spec {
     name: "inverse_dynamics",
     args: &[Arg::Q, Arg::Qd, Arg::Qdd],
     output: Output::Vector(Dim::Dof),
@@ -21,4 +23,9 @@ pub(crate) const SPEC: Spec = Spec {
 
 fn inverse_dynamics(b: &mut Builder, form: Form) -> Vec<Id> {
     b.torques(form, true)
+}
+
+/// The entry, the same for both APIs.
+pub(crate) fn spec(_: Api) -> Spec {
+    SPEC
 }

@@ -1,11 +1,13 @@
 //! `kinetic_energy`: `½ q̇ᵀ M q̇`.
 
+use eomgen_runtime::chain::Api;
+
 use crate::algebra::graph::{Arg, Id};
 use crate::algorithms::energy;
 use crate::catalogue::builder::Builder;
 use crate::catalogue::{Form, Output, Spec, Trait};
 
-pub(crate) const SPEC: Spec = Spec {
+const SPEC: Spec = Spec {
     name: "kinetic_energy",
     args: &[Arg::Q, Arg::Qd],
     output: Output::Scalar,
@@ -23,4 +25,9 @@ fn kinetic_energy(b: &mut Builder, form: Form) -> Vec<Id> {
     }
     let m = b.mass_matrix(form);
     vec![energy::kinetic(&mut b.ring(), &m)]
+}
+
+/// The entry, the same for both APIs.
+pub(crate) fn spec(_: Api) -> Spec {
+    SPEC
 }

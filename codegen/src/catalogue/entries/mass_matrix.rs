@@ -1,10 +1,12 @@
 //! `mass_matrix`: `M(q)`, the closed form or the composite-rigid-body algorithm.
 
+use eomgen_runtime::chain::Api;
+
 use crate::algebra::graph::{Arg, Id};
 use crate::catalogue::builder::Builder;
 use crate::catalogue::{Dim, Form, Output, Spec, Trait};
 
-pub(crate) const SPEC: Spec = Spec {
+const SPEC: Spec = Spec {
     name: "mass_matrix",
     args: &[Arg::Q],
     output: Output::Matrix(Dim::Dof, Dim::Dof),
@@ -19,4 +21,9 @@ pub(crate) const SPEC: Spec = Spec {
 
 fn mass_matrix(b: &mut Builder, form: Form) -> Vec<Id> {
     b.mass_matrix(form).concat()
+}
+
+/// The entry, the same for both APIs.
+pub(crate) fn spec(_: Api) -> Spec {
+    SPEC
 }

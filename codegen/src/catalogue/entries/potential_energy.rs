@@ -1,11 +1,13 @@
 //! `potential_energy`: `V = −Σ mᵢ gᵀ pᵢ`.
 
+use eomgen_runtime::chain::Api;
+
 use crate::algebra::graph::{Arg, Id};
 use crate::algorithms::energy;
 use crate::catalogue::builder::Builder;
 use crate::catalogue::{Form, Output, Spec, Trait};
 
-pub(crate) const SPEC: Spec = Spec {
+const SPEC: Spec = Spec {
     name: "potential_energy",
     args: &[Arg::Q],
     output: Output::Scalar,
@@ -26,4 +28,9 @@ fn potential_energy(b: &mut Builder, form: Form) -> Vec<Id> {
     let model = b.model;
     let joints = b.joint_poses();
     vec![energy::potential(&mut b.ring(), &model.frames, &joints, model.chain.gravity)]
+}
+
+/// The entry, the same for both APIs.
+pub(crate) fn spec(_: Api) -> Spec {
+    SPEC
 }

@@ -1,10 +1,12 @@
 //! `tool_transform`: the homogeneous transform `0T_tool`.
 
+use eomgen_runtime::chain::Api;
+
 use crate::algebra::graph::{Arg, Id, indexed};
 use crate::catalogue::builder::Builder;
 use crate::catalogue::{Dim, Form, Output, Spec, Trait};
 
-pub(crate) const SPEC: Spec = Spec {
+const SPEC: Spec = Spec {
     name: "tool_transform",
     args: &[Arg::Q],
     output: Output::Matrix(Dim::Fixed(4), Dim::Fixed(4)),
@@ -38,4 +40,9 @@ fn tool_transform(b: &mut Builder, form: Form) -> Vec<Id> {
     let (zero, one) = (b.graph.constant(0.0), b.graph.constant(1.0));
     outputs.extend([zero, zero, zero, one]);
     outputs
+}
+
+/// The entry, the same for both APIs.
+pub(crate) fn spec(_: Api) -> Spec {
+    SPEC
 }
