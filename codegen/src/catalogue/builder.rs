@@ -95,10 +95,11 @@ impl<'m> Builder<'m> {
 
     /// `friction_i = viscous q̇_i + coulomb sign(q̇_i)`.
     pub(super) fn friction(&mut self) -> Vec<Id> {
-        let friction = self.model.friction.clone();
-        friction
+        let frames = &self.model.frames;
+        frames
+            .joints
             .iter()
-            .enumerate()
+            .map(|frame| (frame.index, &frame.friction))
             .map(|(i, f)| {
                 let qd = self.graph.input(Arg::Qd, i);
                 let viscous = self.graph.constant(f.viscous);
@@ -138,10 +139,10 @@ impl<'m> Builder<'m> {
             }
             Form::NewtonEuler | Form::Recursive => {
                 let qd: Vec<Id> = (0..n).map(|j| self.graph.input(Arg::Qd, j)).collect();
-                let rigid = self.newton_euler(&qd, &qdd, model.chain.gravity);
+                let rigid = self.newton_euler(&qd, &qdd, model.frames.gravity);
                 (0..n)
                     .map(|i| {
-                        let k = self.graph.constant(model.armature[i]);
+                        let k = self.graph.constant(model.frames.joints[i].armature);
                         let reflected = self.graph.mul(&[k, qdd[i]]);
                         let tau = self.graph.add(&[rigid[i], reflected, friction[i]]);
                         self.named(tau, indexed("tau", &[i]))
@@ -159,7 +160,7 @@ impl<'m> Builder<'m> {
     }
 
     pub(super) fn finish(self, generated: Generated, outputs: Vec<Id>, form: Form) -> Function {
-        let api = self.model.chain.api;
+        let api = self.model.api;
         let doc: Vec<String> = generated.spec(api).doc.iter().map(|line| line.to_string()).collect();
         Function { generated, api, doc, graph: self.graph, outputs, form }
     }

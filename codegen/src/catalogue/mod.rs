@@ -205,7 +205,7 @@ impl Generated {
     /// The function lowered for `model`: of its formulations the model allows, the cheapest
     /// ([`cheaper`]), its doc comment saying which and what the others cost.
     pub fn lower(self, model: &Model) -> Function {
-        let spec = self.spec(model.chain.api);
+        let spec = self.spec(model.api);
         let candidates = spec.forms.iter().filter(|form| form.available(model)).map(|&form| self.built_in(model, form));
         cheaper(candidates.collect())
     }
@@ -213,13 +213,13 @@ impl Generated {
     /// The function lowered for `model` in `form`, or `None` if the entry has no such
     /// formulation or the model does not allow it.
     pub fn lower_in(self, model: &Model, form: Form) -> Option<Function> {
-        let listed = self.spec(model.chain.api).forms.contains(&form);
+        let listed = self.spec(model.api).forms.contains(&form);
         (listed && form.available(model)).then(|| self.built_in(model, form))
     }
 
     fn built_in(self, model: &Model, form: Form) -> Function {
         let mut b = Builder::new(model);
-        let outputs = (self.spec(model.chain.api).build)(&mut b, form);
+        let outputs = (self.spec(model.api).build)(&mut b, form);
         b.finish(self, outputs, form)
     }
 }

@@ -1,8 +1,8 @@
-//! What the catalogue lowers for one chain: the chain's model (its joint frames, friction and
-//! armature) and, where the closed forms stay small, its equations derived in canonical form
-//! by the algorithms run on the canonical ring.
+//! What the catalogue lowers for one chain: its model (the joint frames, from any front-end) and
+//! interface, and, where the closed forms stay small, its equations derived in canonical form by
+//! the algorithms run on the canonical ring.
 
-use eomgen_runtime::chain::{Api, Chain, Friction};
+use eomgen_runtime::chain::{Api, Chain};
 
 use crate::algebra::Ring;
 use crate::algebra::canonical::{Phase, PolyRing, Symbols};
@@ -14,14 +14,10 @@ use crate::model::frames::JointFrames;
 /// Everything the catalogue lowers for one chain.
 #[derive(Clone, Debug)]
 pub struct Model {
-    /// The chain it was built from (its name, gravity and API; the algorithms read `frames`).
-    pub chain: Chain,
-    /// The chain as joint frames.
+    /// The interface its module has.
+    pub api: Api,
+    /// The chain as joint frames: all the algorithms read.
     pub frames: JointFrames,
-    /// Per joint; Coulomb friction (a sign function) stays outside the polynomial form.
-    pub friction: Vec<Friction>,
-    /// Per joint: the rotor inertia reflected through the gearbox, on `M`'s diagonal.
-    pub armature: Vec<f64>,
     /// The kinematics and the equations of motion in canonical form, derived for the planar
     /// API: for a spatial chain the closed forms swell (a 7-joint arm's `C` would take minutes
     /// and millions of terms), and the recursions over the graph are far cheaper.
@@ -81,7 +77,7 @@ impl Canonical {
         model.add_armature(&mut r, &mut m);
         let c = lagrange::coriolis_matrix(&mut r, &m);
         let coriolis = lagrange::coriolis(&mut r, &c);
-        let potential = energy::potential(&mut r, frames, &joints, model.chain.gravity);
+        let potential = energy::potential(&mut r, frames, &joints, model.frames.gravity);
         let gravity = gravity::from_potential(&mut r, potential, dof);
         let kinetic = energy::kinetic(&mut r, &m);
         let get = |p| r.get(p).clone();
@@ -109,17 +105,17 @@ impl Canonical {
 }
 
 impl Model {
-    /// Builds the model of `chain`, which must be valid (see [`crate::description`]), and for the
-    /// planar API derives the canonical forms.
+    /// The model of a DH chain, which must be valid (see [`crate::description`]): its joint
+    /// frames by the DH front-end ([`JointFrames::from_dh`]).
     pub fn derive(chain: &Chain) -> Model {
-        let mut model = Model {
-            frames: JointFrames::from_dh(chain),
-            friction: chain.joints().map(|joint| joint.row.friction).collect(),
-            armature: chain.joints().map(|joint| joint.row.armature).collect(),
-            canonical: None,
-            chain: chain.clone(),
-        };
-        if chain.api == Api::Planar {
+        Model::new(JointFrames::from_dh(chain), chain.api)
+    }
+
+    /// The model of joint frames from any front-end, with the interface `api`; for the planar
+    /// API the canonical forms are derived.
+    pub fn new(frames: JointFrames, api: Api) -> Model {
+        let mut model = Model { api, frames, canonical: None };
+        if api == Api::Planar {
             model.canonical = Some(Canonical::derive(&model));
         }
         model
@@ -132,9 +128,71 @@ impl Model {
 
     /// `M += diag(armature)`.
     pub fn add_armature<R: Ring>(&self, r: &mut R, m: &mut [Vec<R::E>]) {
-        for (k, &armature) in self.armature.iter().enumerate() {
-            let armature = r.constant(armature);
+        for (k, frame) in self.frames.joints.iter().enumerate() {
+            let armature = r.constant(frame.armature);
             m[k][k] = r.add(&[m[k][k], armature]);
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use eomgen_runtime::chain::{Convention, Friction, Variable};
+    use eomgen_runtime::geometry::MassProperties;
+
+    use super::*;
+    use crate::model::frames::{Attached, JointFrame, Rigid};
+    use crate::model::joint::JointModel;
+
+    /// A second front-end, as a URDF reader would be: the two-link arm written as joint frames
+    /// directly (joint 2 a link length along x from joint 1, each body in its joint's frame), no
+    /// DH table. The model, and so everything the catalogue lowers, is the DH front-end's.
+    #[test]
+    fn a_front_end_gives_joint_frames_and_nothing_else() {
+        let (l1, l2, m1, m2) = (0.13, 0.132, 0.018, 0.017);
+        let body = |mass: f64, x: f64| MassProperties {
+            mass,
+            com: [x, 0.0, 0.0],
+            inertia: [0.0, 2.5e-5, 2.5e-5, 0.0, 0.0, 0.0],
+        };
+        let along_x = |x: f64| Rigid { translation: [x, 0.0, 0.0], ..Rigid::IDENTITY };
+        let joint = |index: usize, placement: Rigid, body: MassProperties| JointFrame {
+            index,
+            joint: JointModel::new(Variable::Angle),
+            offset: 0.0,
+            placement,
+            body: Some(body),
+            friction: Friction::default(),
+            armature: 0.0,
+        };
+        let frames = JointFrames {
+            joints: vec![joint(0, Rigid::IDENTITY, body(m1, 0.061)), joint(1, along_x(l1), body(m2, 0.07))],
+            rows: vec![
+                Attached { on: Some(0), placement: along_x(l1) },
+                Attached { on: Some(1), placement: along_x(l2) },
+            ],
+            base_body: None,
+            gravity: [0.0, -9.81, 0.0],
+        };
+        let by_hand = Model::new(frames, Api::Planar).canonical.expect("planar");
+        // The same arm in modified DH: frame i at joint i, the centres of mass along its x.
+        let rows = |a: f64, mass: f64, x: f64| eomgen_runtime::chain::Row {
+            link: Some(body(mass, x)),
+            ..eomgen_runtime::chain::Row::new(
+                eomgen_runtime::chain::JointKind::Revolute,
+                eomgen_runtime::chain::Dh { a, ..Default::default() },
+            )
+        };
+        let chain = Chain {
+            name: "two_link".into(),
+            convention: Convention::Modified,
+            gravity: [0.0, -9.81, 0.0],
+            rows: vec![rows(0.0, m1, 0.061), rows(l1, m2, 0.07)],
+            api: Api::Planar,
+        };
+        let by_dh = Model::derive(&chain).canonical.expect("planar");
+        assert_eq!(by_hand.mass_matrix, by_dh.mass_matrix);
+        assert_eq!(by_hand.gravity, by_dh.gravity);
+        assert_eq!(by_hand.coriolis_matrix, by_dh.coriolis_matrix);
     }
 }

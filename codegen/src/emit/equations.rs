@@ -177,9 +177,10 @@ pub fn equations(model: &Model, notation: Notation) -> String {
     w.line(&mut out, "T", w.poly(&canonical.kinetic_energy));
     w.line(&mut out, "V", w.poly(&canonical.potential_energy));
     let friction: Vec<String> = model
-        .friction
+        .frames
+        .joints
         .iter()
-        .enumerate()
+        .map(|frame| (frame.index, frame.friction))
         .filter(|(_, f)| f.viscous != 0.0 || f.coulomb != 0.0)
         .map(|(i, f)| format!("joint {}: {} qd + {} sign(qd)", i + 1, short_number(f.viscous), short_number(f.coulomb)))
         .collect();

@@ -40,7 +40,15 @@ impl JointFrames {
                         Variable::Displacement => row.dh.d,
                     };
                     let joint = JointModel::new(variable);
-                    joints.push(JointFrame { index, joint, offset, placement: since_joint, body: None });
+                    joints.push(JointFrame {
+                        index,
+                        joint,
+                        offset,
+                        placement: since_joint,
+                        body: None,
+                        friction: row.friction,
+                        armature: row.armature,
+                    });
                     since_joint = Rigid::IDENTITY;
                 } else {
                     since_joint = since_joint.then(&factor(f));
@@ -57,6 +65,6 @@ impl JointFrames {
                 *slot = Some(slot.as_ref().map_or(body, |other| other.combine(&body)));
             }
         }
-        JointFrames { joints, rows, base_body }
+        JointFrames { joints, rows, base_body, gravity: chain.gravity }
     }
 }

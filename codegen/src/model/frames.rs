@@ -5,6 +5,7 @@
 //! joint frame it rides on. A front-end ([`super::dh`] for DH tables) builds it; nothing after
 //! it reads the rows.
 
+use eomgen_runtime::chain::Friction;
 use eomgen_runtime::geometry::MassProperties;
 
 use super::joint::JointModel;
@@ -71,6 +72,10 @@ pub struct JointFrame {
     pub placement: Rigid,
     /// Every body riding on this frame (up to the next joint), lumped, in its coordinates.
     pub body: Option<MassProperties>,
+    /// The joint's friction; Coulomb friction (a sign function) stays outside the polynomials.
+    pub friction: Friction,
+    /// The rotor inertia reflected through the gearbox, on `M`'s diagonal: kg·m², kg when it slides.
+    pub armature: f64,
 }
 
 impl JointFrame {
@@ -101,6 +106,8 @@ pub struct JointFrames {
     pub rows: Vec<Attached>,
     /// The bodies on rows before the first joint, in the base frame (they never move).
     pub base_body: Option<MassProperties>,
+    /// The gravity field in the base frame, m/s².
+    pub gravity: [f64; 3],
 }
 
 impl JointFrames {

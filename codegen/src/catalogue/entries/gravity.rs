@@ -25,7 +25,7 @@ fn gravity(b: &mut Builder, form: Form) -> Vec<Id> {
     }
     // The field outwards, the composite bodies' first moments inwards.
     let model = b.model;
-    let torques = gravity::by_composites(&mut b.ring(), &model.frames, model.chain.gravity);
+    let torques = gravity::by_composites(&mut b.ring(), &model.frames, model.frames.gravity);
     torques.into_iter().enumerate().map(|(i, t)| b.named(t, indexed("g", &[i]))).collect()
 }
 

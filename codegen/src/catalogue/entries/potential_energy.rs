@@ -27,7 +27,7 @@ fn potential_energy(b: &mut Builder, form: Form) -> Vec<Id> {
     }
     let model = b.model;
     let joints = b.joint_poses();
-    vec![energy::potential(&mut b.ring(), &model.frames, &joints, model.chain.gravity)]
+    vec![energy::potential(&mut b.ring(), &model.frames, &joints, model.frames.gravity)]
 }
 
 /// The entry, the same for both APIs.
