@@ -274,6 +274,11 @@ pub fn jacobian(q: &[f64; DOF]) -> [[f64; DOF]; 3] {
 
 /// The joint-space mass matrix `M(q)`, symmetric positive definite, armature included: kg·m², kg for prismatic rows and columns.
 ///
+/// Steps:
+/// 1. Each joint frame in the one before it: its placement, then its joint's motion.
+/// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
+/// 3. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
+///
 /// Computed in the unrolled recursion (81 mul, 80 add, 0 div, 5 trig; the Lagrange closed form would take 98 mul, 295 add, 0 div, 5 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
@@ -775,6 +780,11 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
 
 /// The Coriolis and centrifugal torques `C(q, q̇) q̇`: N·m (N for prismatic joints).
 ///
+/// Steps:
+/// 1. Newton–Euler with `q̈ = 0` and no gravity, so that only the velocity products remain.
+/// 2. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
+/// 3. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+///
 /// Computed in the unrolled Newton–Euler (88 mul, 56 add, 0 div, 5 trig; the Lagrange closed form would take 245 mul, 671 add, 0 div, 5 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
@@ -900,6 +910,11 @@ pub fn gravity(q: &[f64; DOF]) -> [f64; DOF] {
 /// Joint torques for a motion: `τ = M(q) q̈ + C(q, q̇) q̇ + g(q) + friction(q̇)`, N·m (N for prismatic joints).
 ///
 /// Friction is `viscous · q̇ + coulomb · sign(q̇)` per joint, with `sign(0) = 0`.
+///
+/// Steps:
+/// 1. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
+/// 2. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 3. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
 ///
 /// Computed in the unrolled Newton–Euler (114 mul, 84 add, 0 div, 6 trig; the Lagrange closed form would take 371 mul, 1034 add, 0 div, 6 trig).
 ///
@@ -1156,6 +1171,15 @@ pub fn inverse_dynamics_batch(
 /// Joint accelerations under torques: solves `M(q) q̈ = τ − C(q, q̇) q̇ − g(q) − friction(q̇)` by an unrolled
 /// `LDLᵀ` factorisation of `M`. `M` is positive definite for every valid description (each joint moves a body
 /// with mass or inertia, or has armature), so the pivots `d` are positive and the divisions safe.
+///
+/// Steps:
+/// 1. Each joint frame in the one before it: its placement, then its joint's motion.
+/// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
+/// 3. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
+/// 4. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
+/// 5. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 6. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
+/// 7. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
 ///
 /// Computed in the unrolled Newton–Euler (283 mul, 205 add, 6 div, 6 trig; the Lagrange closed form would take 479 mul, 874 add, 6 div, 6 trig).
 ///
@@ -1603,6 +1627,12 @@ pub fn forward_dynamics_batch(
 }
 
 /// Kinetic energy `½ q̇ᵀ M(q) q̇`, J, armature included.
+///
+/// Steps:
+/// 1. Each joint frame in the one before it: its placement, then its joint's motion.
+/// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
+/// 3. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
+/// 4. `½ q̇ᵀ M q̇`, each off-diagonal pair once.
 ///
 /// Computed in the unrolled recursion (128 mul, 100 add, 0 div, 5 trig; the Lagrange closed form would take 122 mul, 315 add, 0 div, 5 trig).
 ///

@@ -309,6 +309,9 @@ pub fn inverse_dynamics_batch(
 /// `LDLᵀ` factorisation of `M`. `M` is positive definite for every valid description (each joint moves a body
 /// with mass or inertia, or has armature), so the pivots `d` are positive and the divisions safe.
 ///
+/// Steps:
+/// 1. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
+///
 /// Computed in the Lagrange closed form (48 mul, 27 add, 2 div, 2 trig; the unrolled Newton–Euler would take 52 mul, 32 add, 2 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].

@@ -147,6 +147,13 @@ pub fn mass_matrix_batch(
 
 /// The Coriolis matrix `C(q, q̇)` from the Christoffel symbols of `M`, so that `Ṁ − 2C` is skew-symmetric.
 ///
+/// Steps:
+/// 1. Each joint frame in the one before it: its placement, then its joint's motion.
+/// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
+/// 3. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
+/// 4. `∂M/∂qₖ` by differentiating the graph of `M`, each derivative named after what it differentiates (`dm12_dq3`, `dic2_11_dq3`).
+/// 5. The Christoffel symbols `½ (∂M_ij/∂q_k + ∂M_ik/∂q_j − ∂M_jk/∂q_i)` contracted with `q̇` (`cm11`, …).
+///
 /// Computed in the unrolled recursion (5 mul, 1 add, 0 div, 1 trig; the Lagrange closed form would take 7 mul, 1 add, 0 div, 1 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
@@ -268,6 +275,9 @@ pub fn inverse_dynamics_batch(
 /// Joint accelerations under torques: solves `M(q) q̈ = τ − C(q, q̇) q̇ − g(q) − friction(q̇)` by an unrolled
 /// `LDLᵀ` factorisation of `M`. `M` is positive definite for every valid description (each joint moves a body
 /// with mass or inertia, or has armature), so the pivots `d` are positive and the divisions safe.
+///
+/// Steps:
+/// 1. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
 ///
 /// Computed in the Lagrange closed form (20 mul, 12 add, 2 div, 2 trig; the unrolled Newton–Euler would take 26 mul, 15 add, 2 div, 2 trig).
 ///

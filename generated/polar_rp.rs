@@ -245,6 +245,9 @@ pub fn inverse_dynamics_batch(
 /// `LDLᵀ` factorisation of `M`. `M` is positive definite for every valid description (each joint moves a body
 /// with mass or inertia, or has armature), so the pivots `d` are positive and the divisions safe.
 ///
+/// Steps:
+/// 1. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
+///
 /// Computed in the Lagrange closed form (16 mul, 13 add, 1 div, 1 trig; the unrolled Newton–Euler would take 19 mul, 12 add, 1 div, 1 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].

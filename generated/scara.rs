@@ -31,6 +31,10 @@ type Lanes = lanes::Lanes<f64, LANES>;
 /// The tool frame's pose in the base frame: `position` in m, `rotation` row-major (its columns are the
 /// tool frame's axes in the base frame).
 ///
+/// Steps:
+/// 1. Each joint frame's pose, composed from the base out, its placement then its joint's motion (`rot3_12`, `o3x`: joint frame 3's rotation and origin).
+/// 2. The tool frame, on the last joint frame.
+///
 /// Computed in the unrolled recursion (14 mul, 10 add, 0 div, 3 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
@@ -63,6 +67,10 @@ pub fn tool_pose(q: &[f64; DOF]) -> Pose3<f64> {
 /// rotation row-major.
 ///
 /// Entry `k` is frame `k + 1`; the last one is the tool frame.
+///
+/// Steps:
+/// 1. Each joint frame's pose, composed from the base out, its placement then its joint's motion (`rot3_12`, `o3x`: joint frame 3's rotation and origin).
+/// 2. Each row's frame, on the joint frame it rides on.
 ///
 /// Computed in the unrolled recursion (14 mul, 10 add, 0 div, 3 trig).
 ///
@@ -120,6 +128,10 @@ pub fn link_poses(q: &[f64; DOF]) -> [Pose3<f64>; ROWS] {
 
 /// The homogeneous transform from the base frame to the tool frame, `0T_tool`, row-major; translation in m.
 ///
+/// Steps:
+/// 1. Each joint frame's pose, composed from the base out, its placement then its joint's motion (`rot3_12`, `o3x`: joint frame 3's rotation and origin).
+/// 2. The tool frame, on the last joint frame.
+///
 /// Computed in the unrolled recursion (14 mul, 10 add, 0 div, 3 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
@@ -153,6 +165,11 @@ pub fn tool_transform(q: &[f64; DOF]) -> [[f64; 4]; 4] {
 /// The geometric Jacobian of the tool frame's origin in the base frame: rows `vx`, `vy`, `vz` (m/s) and
 /// `ωx`, `ωy`, `ωz` (rad/s), one column per joint, so that `[v, ω] = J(q) q̇`.
 ///
+/// Steps:
+/// 1. Each joint frame's pose, composed from the base out, its placement then its joint's motion (`rot3_12`, `o3x`: joint frame 3's rotation and origin).
+/// 2. The tool frame, on the last joint frame.
+/// 3. Per joint, its axis in the base frame (`R s_ω`) and, for a joint that turns, `axis × (tool − o)`; for one that slides, its direction (`j11`, …).
+///
 /// Computed in the unrolled recursion (8 mul, 6 add, 0 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
@@ -178,6 +195,11 @@ pub fn jacobian(q: &[f64; DOF]) -> [[f64; DOF]; 6] {
 }
 
 /// The joint-space mass matrix `M(q)`, symmetric positive definite, armature included: kg·m², kg for prismatic rows and columns.
+///
+/// Steps:
+/// 1. Each joint frame in the one before it: its placement, then its joint's motion.
+/// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
+/// 3. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
 ///
 /// Computed in the unrolled recursion (10 mul, 16 add, 0 div, 1 trig).
 ///
@@ -253,6 +275,13 @@ pub fn mass_matrix_batch(
 
 /// The Coriolis matrix `C(q, q̇)` from the Christoffel symbols of `M`, so that `Ṁ − 2C` is skew-symmetric.
 ///
+/// Steps:
+/// 1. Each joint frame in the one before it: its placement, then its joint's motion.
+/// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
+/// 3. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
+/// 4. `∂M/∂qₖ` by differentiating the graph of `M`, each derivative named after what it differentiates (`dm12_dq3`, `dic2_11_dq3`).
+/// 5. The Christoffel symbols `½ (∂M_ij/∂q_k + ∂M_ik/∂q_j − ∂M_jk/∂q_i)` contracted with `q̇` (`cm11`, …).
+///
 /// Computed in the unrolled recursion (12 mul, 9 add, 0 div, 1 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
@@ -281,6 +310,11 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
 }
 
 /// The Coriolis and centrifugal torques `C(q, q̇) q̇`: N·m (N for prismatic joints).
+///
+/// Steps:
+/// 1. Newton–Euler with `q̈ = 0` and no gravity, so that only the velocity products remain.
+/// 2. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
+/// 3. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
 ///
 /// Computed in the unrolled Newton–Euler (24 mul, 14 add, 0 div, 2 trig).
 ///
@@ -315,6 +349,11 @@ pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
 
 /// The gravity torques `g(q) = ∂V/∂q`: N·m (N for prismatic joints).
 ///
+/// Steps:
+/// 1. Each joint frame in the one before it, and the field in its axes, outwards (`g3x`).
+/// 2. The composite bodies' masses and first moments from the tip in (`mc3`, `hc3x`).
+/// 3. Per joint, the moment `g × h` about its axis (a joint that turns) or the weight along it (one that slides).
+///
 /// Computed in the unrolled recursion (0 mul, 0 add, 0 div, 0 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
@@ -326,6 +365,11 @@ pub fn gravity(_q: &[f64; DOF]) -> [f64; DOF] {
 /// Joint torques for a motion: `τ = M(q) q̈ + C(q, q̇) q̇ + g(q) + friction(q̇)`, N·m (N for prismatic joints).
 ///
 /// Friction is `viscous · q̇ + coulomb · sign(q̇)` per joint, with `sign(0) = 0`.
+///
+/// Steps:
+/// 1. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
+/// 2. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 3. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
 ///
 /// Computed in the unrolled Newton–Euler (45 mul, 37 add, 0 div, 2 trig).
 ///
@@ -461,6 +505,15 @@ pub fn inverse_dynamics_batch(
 /// Joint accelerations under torques: solves `M(q) q̈ = τ − C(q, q̇) q̇ − g(q) − friction(q̇)` by an unrolled
 /// `LDLᵀ` factorisation of `M`. `M` is positive definite for every valid description (each joint moves a body
 /// with mass or inertia, or has armature), so the pivots `d` are positive and the divisions safe.
+///
+/// Steps:
+/// 1. Each joint frame in the one before it: its placement, then its joint's motion.
+/// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
+/// 3. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
+/// 4. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
+/// 5. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 6. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
+/// 7. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
 ///
 /// Computed in the unrolled Newton–Euler (62 mul, 51 add, 3 div, 2 trig).
 ///
@@ -626,6 +679,12 @@ pub fn forward_dynamics_batch(
 
 /// Kinetic energy `½ q̇ᵀ M(q) q̇`, J, armature included.
 ///
+/// Steps:
+/// 1. Each joint frame in the one before it: its placement, then its joint's motion.
+/// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
+/// 3. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
+/// 4. `½ q̇ᵀ M q̇`, each off-diagonal pair once.
+///
 /// Computed in the unrolled recursion (26 mul, 22 add, 0 div, 1 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
@@ -649,6 +708,10 @@ pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
 }
 
 /// Potential energy in the gravity field `V = −Σ mᵢ gᵀ pᵢ`, J: zero with every centre of mass at the base origin.
+///
+/// Steps:
+/// 1. Each joint frame's pose, composed from the base out, its placement then its joint's motion (`rot3_12`, `o3x`: joint frame 3's rotation and origin).
+/// 2. Each joint frame's lumped body at its centre of mass `o + R c`; `V = −Σ m gᵀ p`.
 ///
 /// Computed in the unrolled recursion (2 mul, 5 add, 0 div, 0 trig).
 ///

@@ -15,11 +15,23 @@ use crate::algorithms::{crba, kinematics, newton_euler};
 pub(crate) struct Builder<'m> {
     pub(super) model: &'m Model,
     pub(super) graph: Graph,
+    /// The steps the function takes, in order, for its doc comment ([`Builder::steps`]).
+    steps: Vec<&'static str>,
 }
 
 impl<'m> Builder<'m> {
     pub(super) fn new(model: &'m Model) -> Builder<'m> {
-        Builder { model, graph: Graph::new() }
+        Builder { model, graph: Graph::new(), steps: Vec::new() }
+    }
+
+    /// Says the steps the function takes, in order, naming the intermediates a reader meets in
+    /// its body; the doc comment lists them.
+    pub(super) fn steps(&mut self, steps: &[&'static str]) {
+        for step in steps {
+            if !self.steps.contains(step) {
+                self.steps.push(step);
+            }
+        }
     }
 
     /// The canonical forms, which every planar-API builder has.
@@ -140,6 +152,7 @@ impl<'m> Builder<'m> {
             Form::NewtonEuler | Form::Recursive => {
                 let qd: Vec<Id> = (0..n).map(|j| self.graph.input(Arg::Qd, j)).collect();
                 let rigid = self.newton_euler(&qd, &qdd, model.frames.gravity);
+                self.steps(&["Per joint, the friction and the armature's `k q̈` added (`tau1`, …)."]);
                 (0..n)
                     .map(|i| {
                         let k = self.graph.constant(model.frames.joints[i].armature);
@@ -154,6 +167,10 @@ impl<'m> Builder<'m> {
 
     /// The rigid-body torques by the unrolled recursion, its frame quantities named.
     pub(super) fn newton_euler(&mut self, qd: &[Id], qdd: &[Id], gravity: [f64; 3]) -> Vec<Id> {
+        self.steps(&[
+            "Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).",
+            "Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.",
+        ]);
         let frames = &self.model.frames;
         let mut ring = GraphRing { g: &mut self.graph, dof: frames.dof() };
         newton_euler::inverse_dynamics(&mut ring, frames, (qd, qdd), gravity)
@@ -161,7 +178,11 @@ impl<'m> Builder<'m> {
 
     pub(super) fn finish(self, generated: Generated, outputs: Vec<Id>, form: Form) -> Function {
         let api = self.model.api;
-        let doc: Vec<String> = generated.spec(api).doc.iter().map(|line| line.to_string()).collect();
+        let mut doc: Vec<String> = generated.spec(api).doc.iter().map(|line| line.to_string()).collect();
+        if !self.steps.is_empty() {
+            doc.extend([String::new(), "Steps:".to_owned()]);
+            doc.extend(self.steps.iter().enumerate().map(|(k, step)| format!("{}. {step}", k + 1)));
+        }
         Function { generated, api, doc, graph: self.graph, outputs, form }
     }
 
@@ -172,6 +193,9 @@ impl<'m> Builder<'m> {
 
     /// Each joint frame's pose in the base frame, by composition.
     pub(super) fn joint_poses(&mut self) -> Vec<Pose<Id>> {
+        self.steps(&[
+            "Each joint frame's pose, composed from the base out, its placement then its joint's motion (`rot3_12`, `o3x`: joint frame 3's rotation and origin).",
+        ]);
         let frames = &self.model.frames;
         kinematics::joint_poses(&mut self.ring(), frames)
     }
@@ -179,12 +203,14 @@ impl<'m> Builder<'m> {
     /// Each row's frame in the base frame, from the joint frames' poses; the last is the tool
     /// frame.
     pub(super) fn row_poses(&mut self, joints: &[Pose<Id>]) -> Vec<Pose<Id>> {
+        self.steps(&["Each row's frame, on the joint frame it rides on."]);
         let frames = &self.model.frames;
         kinematics::row_poses(&mut self.ring(), frames, joints)
     }
 
     /// The tool frame (the frame after the last row) in the base frame.
     pub(super) fn tool_frame(&mut self, joints: &[Pose<Id>]) -> Pose<Id> {
+        self.steps(&["The tool frame, on the last joint frame."]);
         let tool = self.model.frames.tool();
         kinematics::attached_pose(&mut self.ring(), joints, tool)
     }
@@ -196,6 +222,11 @@ impl<'m> Builder<'m> {
             let canonical = self.canonical();
             return self.matrix("m", &canonical.mass_matrix);
         }
+        self.steps(&[
+            "Each joint frame in the one before it: its placement, then its joint's motion.",
+            "The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).",
+            "Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).",
+        ]);
         let model = self.model;
         let mut ring = self.ring();
         let mut m = crba::mass_matrix(&mut ring, &model.frames);

@@ -45,8 +45,12 @@ use crate::error::{ChainProblem, ProblemKind, ValueProblem};
 /// The most rows a chain may have.
 pub const MAX_ROWS: usize = 64;
 
-/// The most joint variables a chain may have. The closed forms grow as N⁴ (the Coriolis terms):
-/// 24 joints take about 6 s and 37 000 lines to generate, 32 joints 36 s and 1.7 GB.
+/// The most joint variables a chain may have, whichever its API, for what generation costs. The
+/// planar API's closed forms grow as N⁴ (the Coriolis terms): 24 joints take about 6 s and
+/// 37 000 lines to generate, 32 joints 36 s and 1.7 GB. The spatial API's recursions grow from
+/// O(N) (Newton–Euler) to O(N³) (`C` by differentiating the composite-rigid-body `M`): a generic
+/// 24-joint spatial arm takes 15 s in a debug build, 310 MB and 67 000 lines, most of them
+/// `coriolis_matrix`.
 pub const MAX_JOINTS: usize = 24;
 
 /// The longest accepted `name`.

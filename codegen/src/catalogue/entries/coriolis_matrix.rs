@@ -24,6 +24,10 @@ fn coriolis_matrix(b: &mut Builder, form: Form) -> Vec<Id> {
         return b.matrix("cm", &canonical.coriolis_matrix).concat();
     }
     let m = b.mass_matrix(form);
+    b.steps(&[
+        "`∂M/∂qₖ` by differentiating the graph of `M`, each derivative named after what it differentiates (`dm12_dq3`, `dic2_11_dq3`).",
+        "The Christoffel symbols `½ (∂M_ij/∂q_k + ∂M_ik/∂q_j − ∂M_jk/∂q_i)` contracted with `q̇` (`cm11`, …).",
+    ]);
     let c = lagrange::coriolis_matrix(&mut b.ring(), &m);
     let dof = c.len();
     (0..dof * dof).map(|k| b.named(c[k / dof][k % dof], indexed("cm", &[k / dof, k % dof]))).collect()

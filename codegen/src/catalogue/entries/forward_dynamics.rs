@@ -36,6 +36,9 @@ fn forward_dynamics(b: &mut Builder, form: Form) -> Vec<Id> {
             vec![tau, b.graph.neg(bias)]
         })
         .collect();
+    b.steps(&[
+        "`M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).",
+    ]);
     ldlt::solve(&mut b.graph, &m, &rhs)
 }
 

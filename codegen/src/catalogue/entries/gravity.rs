@@ -25,6 +25,11 @@ fn gravity(b: &mut Builder, form: Form) -> Vec<Id> {
     }
     // The field outwards, the composite bodies' first moments inwards.
     let model = b.model;
+    b.steps(&[
+        "Each joint frame in the one before it, and the field in its axes, outwards (`g3x`).",
+        "The composite bodies' masses and first moments from the tip in (`mc3`, `hc3x`).",
+        "Per joint, the moment `g × h` about its axis (a joint that turns) or the weight along it (one that slides).",
+    ]);
     let torques = gravity::by_composites(&mut b.ring(), &model.frames, model.frames.gravity);
     torques.into_iter().enumerate().map(|(i, t)| b.named(t, indexed("g", &[i]))).collect()
 }

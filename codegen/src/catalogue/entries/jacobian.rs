@@ -44,6 +44,9 @@ fn jacobian_6(b: &mut Builder, _: Form) -> Vec<Id> {
     let frames = &b.model.frames;
     let joints = b.joint_poses();
     let tool = b.tool_frame(&joints);
+    b.steps(&[
+        "Per joint, its axis in the base frame (`R s_ω`) and, for a joint that turns, `axis × (tool − o)`; for one that slides, its direction (`j11`, …).",
+    ]);
     let columns = kinematics::jacobian(&mut b.ring(), frames, &joints, tool.origin);
     let mut outputs = Vec::with_capacity(6 * columns.len());
     for row in 0..6 {

@@ -24,6 +24,7 @@ fn kinetic_energy(b: &mut Builder, form: Form) -> Vec<Id> {
         return vec![b.poly(&canonical.kinetic_energy)];
     }
     let m = b.mass_matrix(form);
+    b.steps(&["`½ q̇ᵀ M q̇`, each off-diagonal pair once."]);
     vec![energy::kinetic(&mut b.ring(), &m)]
 }
 

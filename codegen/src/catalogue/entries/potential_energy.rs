@@ -27,6 +27,7 @@ fn potential_energy(b: &mut Builder, form: Form) -> Vec<Id> {
     }
     let model = b.model;
     let joints = b.joint_poses();
+    b.steps(&["Each joint frame's lumped body at its centre of mass `o + R c`; `V = −Σ m gᵀ p`."]);
     vec![energy::potential(&mut b.ring(), &model.frames, &joints, model.frames.gravity)]
 }
 
