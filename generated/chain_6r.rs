@@ -279,7 +279,7 @@ pub fn jacobian(q: &[f64; DOF]) -> [[f64; DOF]; 3] {
 /// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
 /// 3. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
 ///
-/// Computed in the unrolled recursion (81 mul, 80 add, 0 div, 5 trig; the Lagrange closed form would take 98 mul, 295 add, 0 div, 5 trig).
+/// Computed in the unrolled recursion (80 mul, 71 add, 0 div, 5 trig; the Lagrange closed form would take 98 mul, 295 add, 0 div, 5 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -306,51 +306,44 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let t8: f64 = 0.034_824_000_000_000_01
         * (0.996_194_698_091_745_5 * s6 + 0.087_155_742_747_658_17 * c6);
     let hc5x: f64 = hr6x + 0.065_472 + 0.031_103_999_999_999_996;
-    let ic5_33: f64 = 0.008_357_760_000_000_002 * t7 + 0.007_856_640_000_000_002
-        + 0.003_045_026_700_000_000_4 + 0.002_557_44;
+    let ic5_33: f64 = 0.008_357_760_000_000_002 * t7 + 0.010_901_666_7 + 0.002_557_44;
     let t9: f64 = t6 * t8;
     let hr5x: f64 = t5 * hc5x + t9;
     let t10: f64 = t6 * hc5x;
     let t11: f64 = t5 * t8;
     let hr5y: f64 = t10 - t11;
-    let t12: f64 = 0.15 * hr5x;
     let hc4x: f64 = hr5x + 0.1596 + 0.0486;
-    let ic4_33: f64 = ic5_33 + 2.0 * (t12 - 0.000_163_68) + 0.024_365_6
-        - 0.000_098_240_000_000_000_01 + 0.004_946_4;
-    let t13: f64 = t3 * hc4x;
-    let t14: f64 = t4 * hr5y;
-    let hr4x: f64 = t13 - t14;
+    let ic4_33: f64 = ic5_33 + 0.3 * hr5x + 0.02394 + 0.004_946_4;
+    let t12: f64 = t3 * hc4x;
+    let t13: f64 = t4 * hr5y;
+    let hr4x: f64 = t12 - t13;
     let hr4y: f64 = -t4 * hc4x - t3 * hr5y;
     let hc3x: f64 = hr4x + 0.342_400_000_000_000_04 + 0.0864;
-    let ic3_33: f64 = ic4_33 + 2.0 * (0.2 * hr4x + 0.000_781_680_000_000_000_1)
-        + 0.070_020_800_000_000_02 - 0.003_104_16 + 0.011_635_200_000_000_002;
-    let t15: f64 = s3 * hr4y;
-    let hr3x: f64 = c3 * hc3x - t15;
-    let t16: f64 = s3 * hc3x;
-    let t17: f64 = c3 * hr4y;
-    let hr3y: f64 = t16 + t17;
-    let t18: f64 = 0.25 * hr3x;
+    let ic3_33: f64 = ic4_33 + 0.4 * hr4x + 0.068_480_000_000_000_01
+        + 0.011_635_200_000_000_002;
+    let t14: f64 = s3 * hr4y;
+    let hr3x: f64 = c3 * hc3x - t14;
+    let t15: f64 = s3 * hc3x;
+    let t16: f64 = c3 * hr4y;
+    let hr3y: f64 = t15 + t16;
     let hc2x: f64 = hr3x + 0.644 + 0.135;
-    let ic2_33: f64 = ic3_33 + 2.0 * (t18 - 0.002_066_72) + 0.162_030_4
-        + 0.003_103_040_000_000_000_5 + 0.022_644;
+    let ic2_33: f64 = ic3_33 + 0.5 * hr3x + 0.161 + 0.022_644;
     let hr2x: f64 = t1 * hc2x - t2 * hr3y;
-    let t19: f64 = 0.3 * hr2x;
-    let ic1_33: f64 = ic2_33 + 2.0 * (t19 - 0.003_021_600_000_000_001)
-        + 0.365_600_000_000_000_04 - 0.030_516_800_000_000_004 + 0.039_052_8;
-    let n2at1z: f64 = ic2_33 + t19;
-    let f3at2x: f64 = -t16 - t17;
-    let n3at2z: f64 = ic3_33 + t18;
+    let ic1_33: f64 = ic2_33 + 0.6 * hr2x + 0.32904 + 0.039_052_8;
+    let n2at1z: f64 = ic2_33 + 0.3 * hr2x;
+    let f3at2x: f64 = -t15 - t16;
+    let n3at2z: f64 = ic3_33 + 0.25 * hr3x;
     let f3at1y: f64 = t2 * f3at2x + t1 * hr3x;
     let n3at1z: f64 = n3at2z + 0.3 * f3at1y;
-    let f4at3y: f64 = t14 - t13;
+    let f4at3y: f64 = t13 - t12;
     let n4at3z: f64 = 0.2 * f4at3y - ic4_33;
-    let f4at2x: f64 = t17 - s3 * f4at3y;
-    let f4at2y: f64 = t15 + c3 * f4at3y;
+    let f4at2x: f64 = t16 - s3 * f4at3y;
+    let f4at2y: f64 = t14 + c3 * f4at3y;
     let n4at2z: f64 = n4at3z + 0.25 * f4at2y;
     let f4at1y: f64 = t2 * f4at2x + t1 * f4at2y;
     let n4at1z: f64 = n4at2z + 0.3 * f4at1y;
     let f5at4x: f64 = t11 - t10;
-    let n5at4z: f64 = ic5_33 + t12;
+    let n5at4z: f64 = ic5_33 + 0.15 * hr5x;
     let f5at3x: f64 = t3 * f5at4x - t4 * hr5x;
     let f5at3y: f64 = -t4 * f5at4x - t3 * hr5x;
     let n5at3z: f64 = 0.2 * f5at3y - n5at4z;
@@ -419,59 +412,49 @@ fn mass_matrix_lanes(q: &[Lanes; DOF]) -> [[Lanes; DOF]; DOF] {
     let hc5x: Lanes = hr6x + Lanes::splat(0.065_472)
         + Lanes::splat(0.031_103_999_999_999_996);
     let ic5_33: Lanes = Lanes::splat(0.008_357_760_000_000_002) * t7
-        + Lanes::splat(0.007_856_640_000_000_002)
-        + Lanes::splat(0.003_045_026_700_000_000_4) + Lanes::splat(0.002_557_44);
+        + Lanes::splat(0.010_901_666_7) + Lanes::splat(0.002_557_44);
     let t9: Lanes = t6 * t8;
     let hr5x: Lanes = t5 * hc5x + t9;
     let t10: Lanes = t6 * hc5x;
     let t11: Lanes = t5 * t8;
     let hr5y: Lanes = t10 - t11;
-    let t12: Lanes = Lanes::splat(0.15) * hr5x;
     let hc4x: Lanes = hr5x + Lanes::splat(0.1596) + Lanes::splat(0.0486);
-    let ic4_33: Lanes = ic5_33 + Lanes::splat(2.0) * (t12 - Lanes::splat(0.000_163_68))
-        + Lanes::splat(0.024_365_6) - Lanes::splat(0.000_098_240_000_000_000_01)
+    let ic4_33: Lanes = ic5_33 + Lanes::splat(0.3) * hr5x + Lanes::splat(0.02394)
         + Lanes::splat(0.004_946_4);
-    let t13: Lanes = t3 * hc4x;
-    let t14: Lanes = t4 * hr5y;
-    let hr4x: Lanes = t13 - t14;
+    let t12: Lanes = t3 * hc4x;
+    let t13: Lanes = t4 * hr5y;
+    let hr4x: Lanes = t12 - t13;
     let hr4y: Lanes = -t4 * hc4x - t3 * hr5y;
     let hc3x: Lanes = hr4x + Lanes::splat(0.342_400_000_000_000_04)
         + Lanes::splat(0.0864);
-    let ic3_33: Lanes = ic4_33
-        + Lanes::splat(2.0)
-            * (Lanes::splat(0.2) * hr4x + Lanes::splat(0.000_781_680_000_000_000_1))
-        + Lanes::splat(0.070_020_800_000_000_02) - Lanes::splat(0.003_104_16)
+    let ic3_33: Lanes = ic4_33 + Lanes::splat(0.4) * hr4x
+        + Lanes::splat(0.068_480_000_000_000_01)
         + Lanes::splat(0.011_635_200_000_000_002);
-    let t15: Lanes = s3 * hr4y;
-    let hr3x: Lanes = c3 * hc3x - t15;
-    let t16: Lanes = s3 * hc3x;
-    let t17: Lanes = c3 * hr4y;
-    let hr3y: Lanes = t16 + t17;
-    let t18: Lanes = Lanes::splat(0.25) * hr3x;
+    let t14: Lanes = s3 * hr4y;
+    let hr3x: Lanes = c3 * hc3x - t14;
+    let t15: Lanes = s3 * hc3x;
+    let t16: Lanes = c3 * hr4y;
+    let hr3y: Lanes = t15 + t16;
     let hc2x: Lanes = hr3x + Lanes::splat(0.644) + Lanes::splat(0.135);
-    let ic2_33: Lanes = ic3_33 + Lanes::splat(2.0) * (t18 - Lanes::splat(0.002_066_72))
-        + Lanes::splat(0.162_030_4) + Lanes::splat(0.003_103_040_000_000_000_5)
+    let ic2_33: Lanes = ic3_33 + Lanes::splat(0.5) * hr3x + Lanes::splat(0.161)
         + Lanes::splat(0.022_644);
     let hr2x: Lanes = t1 * hc2x - t2 * hr3y;
-    let t19: Lanes = Lanes::splat(0.3) * hr2x;
-    let ic1_33: Lanes = ic2_33
-        + Lanes::splat(2.0) * (t19 - Lanes::splat(0.003_021_600_000_000_001))
-        + Lanes::splat(0.365_600_000_000_000_04)
-        - Lanes::splat(0.030_516_800_000_000_004) + Lanes::splat(0.039_052_8);
-    let n2at1z: Lanes = ic2_33 + t19;
-    let f3at2x: Lanes = -t16 - t17;
-    let n3at2z: Lanes = ic3_33 + t18;
+    let ic1_33: Lanes = ic2_33 + Lanes::splat(0.6) * hr2x + Lanes::splat(0.32904)
+        + Lanes::splat(0.039_052_8);
+    let n2at1z: Lanes = ic2_33 + Lanes::splat(0.3) * hr2x;
+    let f3at2x: Lanes = -t15 - t16;
+    let n3at2z: Lanes = ic3_33 + Lanes::splat(0.25) * hr3x;
     let f3at1y: Lanes = t2 * f3at2x + t1 * hr3x;
     let n3at1z: Lanes = n3at2z + Lanes::splat(0.3) * f3at1y;
-    let f4at3y: Lanes = t14 - t13;
+    let f4at3y: Lanes = t13 - t12;
     let n4at3z: Lanes = Lanes::splat(0.2) * f4at3y - ic4_33;
-    let f4at2x: Lanes = t17 - s3 * f4at3y;
-    let f4at2y: Lanes = t15 + c3 * f4at3y;
+    let f4at2x: Lanes = t16 - s3 * f4at3y;
+    let f4at2y: Lanes = t14 + c3 * f4at3y;
     let n4at2z: Lanes = n4at3z + Lanes::splat(0.25) * f4at2y;
     let f4at1y: Lanes = t2 * f4at2x + t1 * f4at2y;
     let n4at1z: Lanes = n4at2z + Lanes::splat(0.3) * f4at1y;
     let f5at4x: Lanes = t11 - t10;
-    let n5at4z: Lanes = ic5_33 + t12;
+    let n5at4z: Lanes = ic5_33 + Lanes::splat(0.15) * hr5x;
     let f5at3x: Lanes = t3 * f5at4x - t4 * hr5x;
     let f5at3y: Lanes = -t4 * f5at4x - t3 * hr5x;
     let n5at3z: Lanes = Lanes::splat(0.2) * f5at3y - n5at4z;
@@ -1181,7 +1164,7 @@ pub fn inverse_dynamics_batch(
 /// 6. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
 /// 7. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
 ///
-/// Computed in the unrolled Newton–Euler (283 mul, 205 add, 6 div, 6 trig; the Lagrange closed form would take 479 mul, 874 add, 6 div, 6 trig).
+/// Computed in the unrolled Newton–Euler (282 mul, 196 add, 6 div, 6 trig; the Lagrange closed form would take 478 mul, 865 add, 6 div, 6 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -1215,51 +1198,44 @@ pub fn forward_dynamics(
     let hr6x: f64 = 0.034_824_000_000_000_01 * t8;
     let t10: f64 = 0.034_824_000_000_000_01 * t9;
     let hc5x: f64 = hr6x + 0.065_472 + 0.031_103_999_999_999_996;
-    let ic5_33: f64 = 0.008_357_760_000_000_002 * t8 + 0.007_856_640_000_000_002
-        + 0.003_045_026_700_000_000_4 + 0.002_557_44;
+    let ic5_33: f64 = 0.008_357_760_000_000_002 * t8 + 0.010_901_666_7 + 0.002_557_44;
     let t11: f64 = t7 * t10;
     let hr5x: f64 = t6 * hc5x + t11;
     let t12: f64 = t7 * hc5x;
     let t13: f64 = t6 * t10;
     let hr5y: f64 = t12 - t13;
-    let t14: f64 = 0.15 * hr5x;
     let hc4x: f64 = hr5x + 0.1596 + 0.0486;
-    let ic4_33: f64 = ic5_33 + 2.0 * (t14 - 0.000_163_68) + 0.024_365_6
-        - 0.000_098_240_000_000_000_01 + 0.004_946_4;
-    let t15: f64 = t4 * hc4x;
-    let t16: f64 = t5 * hr5y;
-    let hr4x: f64 = t15 - t16;
+    let ic4_33: f64 = ic5_33 + 0.3 * hr5x + 0.02394 + 0.004_946_4;
+    let t14: f64 = t4 * hc4x;
+    let t15: f64 = t5 * hr5y;
+    let hr4x: f64 = t14 - t15;
     let hr4y: f64 = -t5 * hc4x - t4 * hr5y;
     let hc3x: f64 = hr4x + 0.342_400_000_000_000_04 + 0.0864;
-    let ic3_33: f64 = ic4_33 + 2.0 * (0.2 * hr4x + 0.000_781_680_000_000_000_1)
-        + 0.070_020_800_000_000_02 - 0.003_104_16 + 0.011_635_200_000_000_002;
-    let t17: f64 = s3 * hr4y;
-    let hr3x: f64 = c3 * hc3x - t17;
-    let t18: f64 = s3 * hc3x;
-    let t19: f64 = c3 * hr4y;
-    let hr3y: f64 = t18 + t19;
-    let t20: f64 = 0.25 * hr3x;
+    let ic3_33: f64 = ic4_33 + 0.4 * hr4x + 0.068_480_000_000_000_01
+        + 0.011_635_200_000_000_002;
+    let t16: f64 = s3 * hr4y;
+    let hr3x: f64 = c3 * hc3x - t16;
+    let t17: f64 = s3 * hc3x;
+    let t18: f64 = c3 * hr4y;
+    let hr3y: f64 = t17 + t18;
     let hc2x: f64 = hr3x + 0.644 + 0.135;
-    let ic2_33: f64 = ic3_33 + 2.0 * (t20 - 0.002_066_72) + 0.162_030_4
-        + 0.003_103_040_000_000_000_5 + 0.022_644;
+    let ic2_33: f64 = ic3_33 + 0.5 * hr3x + 0.161 + 0.022_644;
     let hr2x: f64 = t2 * hc2x - t3 * hr3y;
-    let t21: f64 = 0.3 * hr2x;
-    let ic1_33: f64 = ic2_33 + 2.0 * (t21 - 0.003_021_600_000_000_001)
-        + 0.365_600_000_000_000_04 - 0.030_516_800_000_000_004 + 0.039_052_8;
-    let n2at1z: f64 = ic2_33 + t21;
-    let f3at2x: f64 = -t18 - t19;
-    let n3at2z: f64 = ic3_33 + t20;
+    let ic1_33: f64 = ic2_33 + 0.6 * hr2x + 0.32904 + 0.039_052_8;
+    let n2at1z: f64 = ic2_33 + 0.3 * hr2x;
+    let f3at2x: f64 = -t17 - t18;
+    let n3at2z: f64 = ic3_33 + 0.25 * hr3x;
     let f3at1y: f64 = t3 * f3at2x + t2 * hr3x;
     let n3at1z: f64 = n3at2z + 0.3 * f3at1y;
-    let f4at3y: f64 = t16 - t15;
+    let f4at3y: f64 = t15 - t14;
     let n4at3z: f64 = 0.2 * f4at3y - ic4_33;
-    let f4at2x: f64 = t19 - s3 * f4at3y;
-    let f4at2y: f64 = t17 + c3 * f4at3y;
+    let f4at2x: f64 = t18 - s3 * f4at3y;
+    let f4at2y: f64 = t16 + c3 * f4at3y;
     let n4at2z: f64 = n4at3z + 0.25 * f4at2y;
     let f4at1y: f64 = t3 * f4at2x + t2 * f4at2y;
     let n4at1z: f64 = n4at2z + 0.3 * f4at1y;
     let f5at4x: f64 = t13 - t12;
-    let n5at4z: f64 = ic5_33 + t14;
+    let n5at4z: f64 = ic5_33 + 0.15 * hr5x;
     let f5at3x: f64 = t4 * f5at4x - t5 * hr5x;
     let f5at3y: f64 = -t5 * f5at4x - t4 * hr5x;
     let n5at3z: f64 = 0.2 * f5at3y - n5at4z;
@@ -1282,54 +1258,54 @@ pub fn forward_dynamics(
     let n6at1z: f64 = n6at2z + 0.3 * f6at1y;
     let a1x: f64 = 9.81 * (0.984_807_753_012_208 * s1 + 0.173_648_177_666_930_33 * c1);
     let a1y: f64 = 9.81 * t1;
-    let t22: f64 = a1x - 0.3 * qd[0] * qd[0];
-    let a2x: f64 = t2 * t22 + t3 * a1y;
-    let a2y: f64 = t2 * a1y - t3 * t22;
+    let t19: f64 = a1x - 0.3 * qd[0] * qd[0];
+    let a2x: f64 = t2 * t19 + t3 * a1y;
+    let a2y: f64 = t2 * a1y - t3 * t19;
     let w2z: f64 = qd[0] + qd[1];
-    let t23: f64 = w2z * w2z;
-    let t24: f64 = a2x - 0.25 * t23;
-    let a3x: f64 = c3 * t24 + s3 * a2y;
-    let a3y: f64 = c3 * a2y - s3 * t24;
+    let t20: f64 = w2z * w2z;
+    let t21: f64 = a2x - 0.25 * t20;
+    let a3x: f64 = c3 * t21 + s3 * a2y;
+    let a3y: f64 = c3 * a2y - s3 * t21;
     let w3z: f64 = qd[2] + w2z;
-    let t25: f64 = w3z * w3z;
-    let t26: f64 = a3x - 0.2 * t25;
-    let a4x: f64 = t4 * t26 - t5 * a3y;
-    let a4y: f64 = -t5 * t26 - t4 * a3y;
+    let t22: f64 = w3z * w3z;
+    let t23: f64 = a3x - 0.2 * t22;
+    let a4x: f64 = t4 * t23 - t5 * a3y;
+    let a4y: f64 = -t5 * t23 - t4 * a3y;
     let w4z: f64 = qd[3] - w3z;
-    let t27: f64 = w4z * w4z;
-    let t28: f64 = a4x - 0.15 * t27;
-    let a5x: f64 = t6 * t28 + t7 * a4y;
-    let a5y: f64 = t6 * a4y - t7 * t28;
+    let t24: f64 = w4z * w4z;
+    let t25: f64 = a4x - 0.15 * t24;
+    let a5x: f64 = t6 * t25 + t7 * a4y;
+    let a5y: f64 = t6 * a4y - t7 * t25;
     let w5z: f64 = qd[4] + w4z;
-    let t29: f64 = w5z * w5z;
-    let t30: f64 = a5x - 0.12 * t29;
-    let a6x: f64 = t8 * t30 - t9 * a5y;
-    let a6y: f64 = -t9 * t30 - t8 * a5y;
+    let t26: f64 = w5z * w5z;
+    let t27: f64 = a5x - 0.12 * t26;
+    let a6x: f64 = t8 * t27 - t9 * a5y;
+    let a6y: f64 = -t9 * t27 - t8 * a5y;
     let w6z: f64 = qd[5] - w5z;
     let ac6x: f64 = a6x - 0.063_826_979_472_140_76 * w6z * w6z;
     let f6x: f64 = 0.545_600_000_000_000_1 * ac6x;
     let f6y: f64 = 0.545_600_000_000_000_1 * a6y;
     let n6z: f64 = 0.034_824_000_000_000_01 * a6y;
-    let t31: f64 = t9 * f6x + t8 * f6y;
-    let ac5x: f64 = a5x - 0.06 * t29;
+    let t28: f64 = t9 * f6x + t8 * f6y;
+    let ac5x: f64 = a5x - 0.06 * t26;
     let f5x: f64 = t8 * f6x - t9 * f6y + 0.5184 * ac5x;
-    let f5y: f64 = 0.5184 * a5y - t31;
-    let n5z: f64 = -n6z - 0.12 * t31 + 0.031_103_999_999_999_996 * a5y;
-    let t32: f64 = t7 * f5x + t6 * f5y;
-    let ac4x: f64 = a4x - 0.075 * t27;
+    let f5y: f64 = 0.5184 * a5y - t28;
+    let n5z: f64 = -n6z - 0.12 * t28 + 0.031_103_999_999_999_996 * a5y;
+    let t29: f64 = t7 * f5x + t6 * f5y;
+    let ac4x: f64 = a4x - 0.075 * t24;
     let f4x: f64 = t6 * f5x - t7 * f5y + 0.648 * ac4x;
-    let f4y: f64 = t32 + 0.648 * a4y;
-    let n4z: f64 = n5z + 0.15 * t32 + 0.0486 * a4y;
-    let t33: f64 = t5 * f4x + t4 * f4y;
-    let ac3x: f64 = a3x - 0.1 * t25;
+    let f4y: f64 = t29 + 0.648 * a4y;
+    let n4z: f64 = n5z + 0.15 * t29 + 0.0486 * a4y;
+    let t30: f64 = t5 * f4x + t4 * f4y;
+    let ac3x: f64 = a3x - 0.1 * t22;
     let f3x: f64 = t4 * f4x - t5 * f4y + 0.864 * ac3x;
-    let f3y: f64 = 0.864 * a3y - t33;
-    let n3z: f64 = -n4z - 0.2 * t33 + 0.0864 * a3y;
-    let t34: f64 = s3 * f3x + c3 * f3y;
-    let ac2x: f64 = a2x - 0.125 * t23;
+    let f3y: f64 = 0.864 * a3y - t30;
+    let n3z: f64 = -n4z - 0.2 * t30 + 0.0864 * a3y;
+    let t31: f64 = s3 * f3x + c3 * f3y;
+    let ac2x: f64 = a2x - 0.125 * t20;
     let f2x: f64 = c3 * f3x - s3 * f3y + 1.08 * ac2x;
-    let f2y: f64 = t34 + 1.08 * a2y;
-    let n2z: f64 = n3z + 0.25 * t34 + 0.135 * a2y;
+    let f2y: f64 = t31 + 1.08 * a2y;
+    let n2z: f64 = n3z + 0.25 * t31 + 0.135 * a2y;
     let n1z: f64 = n2z + 0.3 * (t3 * f2x + t2 * f2y) + 1.907_064 * t1;
     let inv_d1: f64 = 1.0 / ic1_33;
     let l21: f64 = n2at1z * inv_d1;
@@ -1424,59 +1400,49 @@ fn forward_dynamics_lanes(
     let hc5x: Lanes = hr6x + Lanes::splat(0.065_472)
         + Lanes::splat(0.031_103_999_999_999_996);
     let ic5_33: Lanes = Lanes::splat(0.008_357_760_000_000_002) * t8
-        + Lanes::splat(0.007_856_640_000_000_002)
-        + Lanes::splat(0.003_045_026_700_000_000_4) + Lanes::splat(0.002_557_44);
+        + Lanes::splat(0.010_901_666_7) + Lanes::splat(0.002_557_44);
     let t11: Lanes = t7 * t10;
     let hr5x: Lanes = t6 * hc5x + t11;
     let t12: Lanes = t7 * hc5x;
     let t13: Lanes = t6 * t10;
     let hr5y: Lanes = t12 - t13;
-    let t14: Lanes = Lanes::splat(0.15) * hr5x;
     let hc4x: Lanes = hr5x + Lanes::splat(0.1596) + Lanes::splat(0.0486);
-    let ic4_33: Lanes = ic5_33 + Lanes::splat(2.0) * (t14 - Lanes::splat(0.000_163_68))
-        + Lanes::splat(0.024_365_6) - Lanes::splat(0.000_098_240_000_000_000_01)
+    let ic4_33: Lanes = ic5_33 + Lanes::splat(0.3) * hr5x + Lanes::splat(0.02394)
         + Lanes::splat(0.004_946_4);
-    let t15: Lanes = t4 * hc4x;
-    let t16: Lanes = t5 * hr5y;
-    let hr4x: Lanes = t15 - t16;
+    let t14: Lanes = t4 * hc4x;
+    let t15: Lanes = t5 * hr5y;
+    let hr4x: Lanes = t14 - t15;
     let hr4y: Lanes = -t5 * hc4x - t4 * hr5y;
     let hc3x: Lanes = hr4x + Lanes::splat(0.342_400_000_000_000_04)
         + Lanes::splat(0.0864);
-    let ic3_33: Lanes = ic4_33
-        + Lanes::splat(2.0)
-            * (Lanes::splat(0.2) * hr4x + Lanes::splat(0.000_781_680_000_000_000_1))
-        + Lanes::splat(0.070_020_800_000_000_02) - Lanes::splat(0.003_104_16)
+    let ic3_33: Lanes = ic4_33 + Lanes::splat(0.4) * hr4x
+        + Lanes::splat(0.068_480_000_000_000_01)
         + Lanes::splat(0.011_635_200_000_000_002);
-    let t17: Lanes = s3 * hr4y;
-    let hr3x: Lanes = c3 * hc3x - t17;
-    let t18: Lanes = s3 * hc3x;
-    let t19: Lanes = c3 * hr4y;
-    let hr3y: Lanes = t18 + t19;
-    let t20: Lanes = Lanes::splat(0.25) * hr3x;
+    let t16: Lanes = s3 * hr4y;
+    let hr3x: Lanes = c3 * hc3x - t16;
+    let t17: Lanes = s3 * hc3x;
+    let t18: Lanes = c3 * hr4y;
+    let hr3y: Lanes = t17 + t18;
     let hc2x: Lanes = hr3x + Lanes::splat(0.644) + Lanes::splat(0.135);
-    let ic2_33: Lanes = ic3_33 + Lanes::splat(2.0) * (t20 - Lanes::splat(0.002_066_72))
-        + Lanes::splat(0.162_030_4) + Lanes::splat(0.003_103_040_000_000_000_5)
+    let ic2_33: Lanes = ic3_33 + Lanes::splat(0.5) * hr3x + Lanes::splat(0.161)
         + Lanes::splat(0.022_644);
     let hr2x: Lanes = t2 * hc2x - t3 * hr3y;
-    let t21: Lanes = Lanes::splat(0.3) * hr2x;
-    let ic1_33: Lanes = ic2_33
-        + Lanes::splat(2.0) * (t21 - Lanes::splat(0.003_021_600_000_000_001))
-        + Lanes::splat(0.365_600_000_000_000_04)
-        - Lanes::splat(0.030_516_800_000_000_004) + Lanes::splat(0.039_052_8);
-    let n2at1z: Lanes = ic2_33 + t21;
-    let f3at2x: Lanes = -t18 - t19;
-    let n3at2z: Lanes = ic3_33 + t20;
+    let ic1_33: Lanes = ic2_33 + Lanes::splat(0.6) * hr2x + Lanes::splat(0.32904)
+        + Lanes::splat(0.039_052_8);
+    let n2at1z: Lanes = ic2_33 + Lanes::splat(0.3) * hr2x;
+    let f3at2x: Lanes = -t17 - t18;
+    let n3at2z: Lanes = ic3_33 + Lanes::splat(0.25) * hr3x;
     let f3at1y: Lanes = t3 * f3at2x + t2 * hr3x;
     let n3at1z: Lanes = n3at2z + Lanes::splat(0.3) * f3at1y;
-    let f4at3y: Lanes = t16 - t15;
+    let f4at3y: Lanes = t15 - t14;
     let n4at3z: Lanes = Lanes::splat(0.2) * f4at3y - ic4_33;
-    let f4at2x: Lanes = t19 - s3 * f4at3y;
-    let f4at2y: Lanes = t17 + c3 * f4at3y;
+    let f4at2x: Lanes = t18 - s3 * f4at3y;
+    let f4at2y: Lanes = t16 + c3 * f4at3y;
     let n4at2z: Lanes = n4at3z + Lanes::splat(0.25) * f4at2y;
     let f4at1y: Lanes = t3 * f4at2x + t2 * f4at2y;
     let n4at1z: Lanes = n4at2z + Lanes::splat(0.3) * f4at1y;
     let f5at4x: Lanes = t13 - t12;
-    let n5at4z: Lanes = ic5_33 + t14;
+    let n5at4z: Lanes = ic5_33 + Lanes::splat(0.15) * hr5x;
     let f5at3x: Lanes = t4 * f5at4x - t5 * hr5x;
     let f5at3y: Lanes = -t5 * f5at4x - t4 * hr5x;
     let n5at3z: Lanes = Lanes::splat(0.2) * f5at3y - n5at4z;
@@ -1502,55 +1468,55 @@ fn forward_dynamics_lanes(
         * (Lanes::splat(0.984_807_753_012_208) * s1
             + Lanes::splat(0.173_648_177_666_930_33) * c1);
     let a1y: Lanes = Lanes::splat(9.81) * t1;
-    let t22: Lanes = a1x - Lanes::splat(0.3) * qd[0] * qd[0];
-    let a2x: Lanes = t2 * t22 + t3 * a1y;
-    let a2y: Lanes = t2 * a1y - t3 * t22;
+    let t19: Lanes = a1x - Lanes::splat(0.3) * qd[0] * qd[0];
+    let a2x: Lanes = t2 * t19 + t3 * a1y;
+    let a2y: Lanes = t2 * a1y - t3 * t19;
     let w2z: Lanes = qd[0] + qd[1];
-    let t23: Lanes = w2z * w2z;
-    let t24: Lanes = a2x - Lanes::splat(0.25) * t23;
-    let a3x: Lanes = c3 * t24 + s3 * a2y;
-    let a3y: Lanes = c3 * a2y - s3 * t24;
+    let t20: Lanes = w2z * w2z;
+    let t21: Lanes = a2x - Lanes::splat(0.25) * t20;
+    let a3x: Lanes = c3 * t21 + s3 * a2y;
+    let a3y: Lanes = c3 * a2y - s3 * t21;
     let w3z: Lanes = qd[2] + w2z;
-    let t25: Lanes = w3z * w3z;
-    let t26: Lanes = a3x - Lanes::splat(0.2) * t25;
-    let a4x: Lanes = t4 * t26 - t5 * a3y;
-    let a4y: Lanes = -t5 * t26 - t4 * a3y;
+    let t22: Lanes = w3z * w3z;
+    let t23: Lanes = a3x - Lanes::splat(0.2) * t22;
+    let a4x: Lanes = t4 * t23 - t5 * a3y;
+    let a4y: Lanes = -t5 * t23 - t4 * a3y;
     let w4z: Lanes = qd[3] - w3z;
-    let t27: Lanes = w4z * w4z;
-    let t28: Lanes = a4x - Lanes::splat(0.15) * t27;
-    let a5x: Lanes = t6 * t28 + t7 * a4y;
-    let a5y: Lanes = t6 * a4y - t7 * t28;
+    let t24: Lanes = w4z * w4z;
+    let t25: Lanes = a4x - Lanes::splat(0.15) * t24;
+    let a5x: Lanes = t6 * t25 + t7 * a4y;
+    let a5y: Lanes = t6 * a4y - t7 * t25;
     let w5z: Lanes = qd[4] + w4z;
-    let t29: Lanes = w5z * w5z;
-    let t30: Lanes = a5x - Lanes::splat(0.12) * t29;
-    let a6x: Lanes = t8 * t30 - t9 * a5y;
-    let a6y: Lanes = -t9 * t30 - t8 * a5y;
+    let t26: Lanes = w5z * w5z;
+    let t27: Lanes = a5x - Lanes::splat(0.12) * t26;
+    let a6x: Lanes = t8 * t27 - t9 * a5y;
+    let a6y: Lanes = -t9 * t27 - t8 * a5y;
     let w6z: Lanes = qd[5] - w5z;
     let ac6x: Lanes = a6x - Lanes::splat(0.063_826_979_472_140_76) * w6z * w6z;
     let f6x: Lanes = Lanes::splat(0.545_600_000_000_000_1) * ac6x;
     let f6y: Lanes = Lanes::splat(0.545_600_000_000_000_1) * a6y;
     let n6z: Lanes = Lanes::splat(0.034_824_000_000_000_01) * a6y;
-    let t31: Lanes = t9 * f6x + t8 * f6y;
-    let ac5x: Lanes = a5x - Lanes::splat(0.06) * t29;
+    let t28: Lanes = t9 * f6x + t8 * f6y;
+    let ac5x: Lanes = a5x - Lanes::splat(0.06) * t26;
     let f5x: Lanes = t8 * f6x - t9 * f6y + Lanes::splat(0.5184) * ac5x;
-    let f5y: Lanes = Lanes::splat(0.5184) * a5y - t31;
-    let n5z: Lanes = -n6z - Lanes::splat(0.12) * t31
+    let f5y: Lanes = Lanes::splat(0.5184) * a5y - t28;
+    let n5z: Lanes = -n6z - Lanes::splat(0.12) * t28
         + Lanes::splat(0.031_103_999_999_999_996) * a5y;
-    let t32: Lanes = t7 * f5x + t6 * f5y;
-    let ac4x: Lanes = a4x - Lanes::splat(0.075) * t27;
+    let t29: Lanes = t7 * f5x + t6 * f5y;
+    let ac4x: Lanes = a4x - Lanes::splat(0.075) * t24;
     let f4x: Lanes = t6 * f5x - t7 * f5y + Lanes::splat(0.648) * ac4x;
-    let f4y: Lanes = t32 + Lanes::splat(0.648) * a4y;
-    let n4z: Lanes = n5z + Lanes::splat(0.15) * t32 + Lanes::splat(0.0486) * a4y;
-    let t33: Lanes = t5 * f4x + t4 * f4y;
-    let ac3x: Lanes = a3x - Lanes::splat(0.1) * t25;
+    let f4y: Lanes = t29 + Lanes::splat(0.648) * a4y;
+    let n4z: Lanes = n5z + Lanes::splat(0.15) * t29 + Lanes::splat(0.0486) * a4y;
+    let t30: Lanes = t5 * f4x + t4 * f4y;
+    let ac3x: Lanes = a3x - Lanes::splat(0.1) * t22;
     let f3x: Lanes = t4 * f4x - t5 * f4y + Lanes::splat(0.864) * ac3x;
-    let f3y: Lanes = Lanes::splat(0.864) * a3y - t33;
-    let n3z: Lanes = -n4z - Lanes::splat(0.2) * t33 + Lanes::splat(0.0864) * a3y;
-    let t34: Lanes = s3 * f3x + c3 * f3y;
-    let ac2x: Lanes = a2x - Lanes::splat(0.125) * t23;
+    let f3y: Lanes = Lanes::splat(0.864) * a3y - t30;
+    let n3z: Lanes = -n4z - Lanes::splat(0.2) * t30 + Lanes::splat(0.0864) * a3y;
+    let t31: Lanes = s3 * f3x + c3 * f3y;
+    let ac2x: Lanes = a2x - Lanes::splat(0.125) * t20;
     let f2x: Lanes = c3 * f3x - s3 * f3y + Lanes::splat(1.08) * ac2x;
-    let f2y: Lanes = t34 + Lanes::splat(1.08) * a2y;
-    let n2z: Lanes = n3z + Lanes::splat(0.25) * t34 + Lanes::splat(0.135) * a2y;
+    let f2y: Lanes = t31 + Lanes::splat(1.08) * a2y;
+    let n2z: Lanes = n3z + Lanes::splat(0.25) * t31 + Lanes::splat(0.135) * a2y;
     let n1z: Lanes = n2z + Lanes::splat(0.3) * (t3 * f2x + t2 * f2y)
         + Lanes::splat(1.907_064) * t1;
     let inv_d1: Lanes = Lanes::splat(1.0) / ic1_33;
@@ -1634,7 +1600,7 @@ pub fn forward_dynamics_batch(
 /// 3. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
 /// 4. `½ q̇ᵀ M q̇`, each off-diagonal pair once.
 ///
-/// Computed in the unrolled recursion (128 mul, 100 add, 0 div, 5 trig; the Lagrange closed form would take 122 mul, 315 add, 0 div, 5 trig).
+/// Computed in the unrolled recursion (127 mul, 91 add, 0 div, 5 trig; the Lagrange closed form would take 122 mul, 315 add, 0 div, 5 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -1661,51 +1627,44 @@ pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
     let t8: f64 = 0.034_824_000_000_000_01
         * (0.996_194_698_091_745_5 * s6 + 0.087_155_742_747_658_17 * c6);
     let hc5x: f64 = hr6x + 0.065_472 + 0.031_103_999_999_999_996;
-    let ic5_33: f64 = 0.008_357_760_000_000_002 * t7 + 0.007_856_640_000_000_002
-        + 0.003_045_026_700_000_000_4 + 0.002_557_44;
+    let ic5_33: f64 = 0.008_357_760_000_000_002 * t7 + 0.010_901_666_7 + 0.002_557_44;
     let t9: f64 = t6 * t8;
     let hr5x: f64 = t5 * hc5x + t9;
     let t10: f64 = t6 * hc5x;
     let t11: f64 = t5 * t8;
     let hr5y: f64 = t10 - t11;
-    let t12: f64 = 0.15 * hr5x;
     let hc4x: f64 = hr5x + 0.1596 + 0.0486;
-    let ic4_33: f64 = ic5_33 + 2.0 * (t12 - 0.000_163_68) + 0.024_365_6
-        - 0.000_098_240_000_000_000_01 + 0.004_946_4;
-    let t13: f64 = t3 * hc4x;
-    let t14: f64 = t4 * hr5y;
-    let hr4x: f64 = t13 - t14;
+    let ic4_33: f64 = ic5_33 + 0.3 * hr5x + 0.02394 + 0.004_946_4;
+    let t12: f64 = t3 * hc4x;
+    let t13: f64 = t4 * hr5y;
+    let hr4x: f64 = t12 - t13;
     let hr4y: f64 = -t4 * hc4x - t3 * hr5y;
     let hc3x: f64 = hr4x + 0.342_400_000_000_000_04 + 0.0864;
-    let ic3_33: f64 = ic4_33 + 2.0 * (0.2 * hr4x + 0.000_781_680_000_000_000_1)
-        + 0.070_020_800_000_000_02 - 0.003_104_16 + 0.011_635_200_000_000_002;
-    let t15: f64 = s3 * hr4y;
-    let hr3x: f64 = c3 * hc3x - t15;
-    let t16: f64 = s3 * hc3x;
-    let t17: f64 = c3 * hr4y;
-    let hr3y: f64 = t16 + t17;
-    let t18: f64 = 0.25 * hr3x;
+    let ic3_33: f64 = ic4_33 + 0.4 * hr4x + 0.068_480_000_000_000_01
+        + 0.011_635_200_000_000_002;
+    let t14: f64 = s3 * hr4y;
+    let hr3x: f64 = c3 * hc3x - t14;
+    let t15: f64 = s3 * hc3x;
+    let t16: f64 = c3 * hr4y;
+    let hr3y: f64 = t15 + t16;
     let hc2x: f64 = hr3x + 0.644 + 0.135;
-    let ic2_33: f64 = ic3_33 + 2.0 * (t18 - 0.002_066_72) + 0.162_030_4
-        + 0.003_103_040_000_000_000_5 + 0.022_644;
+    let ic2_33: f64 = ic3_33 + 0.5 * hr3x + 0.161 + 0.022_644;
     let hr2x: f64 = t1 * hc2x - t2 * hr3y;
-    let t19: f64 = 0.3 * hr2x;
-    let ic1_33: f64 = ic2_33 + 2.0 * (t19 - 0.003_021_600_000_000_001)
-        + 0.365_600_000_000_000_04 - 0.030_516_800_000_000_004 + 0.039_052_8;
-    let n2at1z: f64 = ic2_33 + t19;
-    let f3at2x: f64 = -t16 - t17;
-    let n3at2z: f64 = ic3_33 + t18;
+    let ic1_33: f64 = ic2_33 + 0.6 * hr2x + 0.32904 + 0.039_052_8;
+    let n2at1z: f64 = ic2_33 + 0.3 * hr2x;
+    let f3at2x: f64 = -t15 - t16;
+    let n3at2z: f64 = ic3_33 + 0.25 * hr3x;
     let f3at1y: f64 = t2 * f3at2x + t1 * hr3x;
     let n3at1z: f64 = n3at2z + 0.3 * f3at1y;
-    let f4at3y: f64 = t14 - t13;
+    let f4at3y: f64 = t13 - t12;
     let n4at3z: f64 = 0.2 * f4at3y - ic4_33;
-    let f4at2x: f64 = t17 - s3 * f4at3y;
-    let f4at2y: f64 = t15 + c3 * f4at3y;
+    let f4at2x: f64 = t16 - s3 * f4at3y;
+    let f4at2y: f64 = t14 + c3 * f4at3y;
     let n4at2z: f64 = n4at3z + 0.25 * f4at2y;
     let f4at1y: f64 = t2 * f4at2x + t1 * f4at2y;
     let n4at1z: f64 = n4at2z + 0.3 * f4at1y;
     let f5at4x: f64 = t11 - t10;
-    let n5at4z: f64 = ic5_33 + t12;
+    let n5at4z: f64 = ic5_33 + 0.15 * hr5x;
     let f5at3x: f64 = t3 * f5at4x - t4 * hr5x;
     let f5at3y: f64 = -t4 * f5at4x - t3 * hr5x;
     let n5at3z: f64 = 0.2 * f5at3y - n5at4z;

@@ -116,7 +116,7 @@ pub fn jacobian(q: &[f64; DOF]) -> [[f64; DOF]; 3] {
 
 /// The joint-space mass matrix `M(q)`, symmetric positive definite, armature included: kg·m², kg for prismatic rows and columns.
 ///
-/// Computed in the Lagrange closed form (6 mul, 4 add, 0 div, 2 trig; the unrolled recursion would take 7 mul, 8 add, 0 div, 2 trig).
+/// Computed in the Lagrange closed form (6 mul, 4 add, 0 div, 2 trig; the unrolled recursion would take 7 mul, 7 add, 0 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -422,7 +422,7 @@ pub fn forward_dynamics_batch(
 
 /// Kinetic energy `½ q̇ᵀ M(q) q̇`, J, armature included.
 ///
-/// Computed in the Lagrange closed form (17 mul, 9 add, 0 div, 2 trig; the unrolled recursion would take 20 mul, 13 add, 0 div, 2 trig).
+/// Computed in the Lagrange closed form (17 mul, 9 add, 0 div, 2 trig; the unrolled recursion would take 20 mul, 12 add, 0 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]

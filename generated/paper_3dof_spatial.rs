@@ -199,7 +199,7 @@ pub fn jacobian(q: &[f64; DOF]) -> [[f64; DOF]; 6] {
 /// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
 /// 3. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
 ///
-/// Computed in the unrolled recursion (21 mul, 19 add, 0 div, 2 trig).
+/// Computed in the unrolled recursion (21 mul, 16 add, 0 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -216,14 +216,13 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let ir3_11: f64 = c3 * t1 + s3 * t2;
     let ir3_12: f64 = s3 * t1 - c3 * t2;
     let ir3_22: f64 = s3 * t3 + c3 * t4;
-    let t5: f64 = 0.000_290_518_800_000_000_03 * c3;
-    let t6: f64 = t5 + 0.000_286_117_000_000_000_07;
-    let t7: f64 = -0.000_145_259_400_000_000_01 * s3;
-    let ic2_12: f64 = ir3_12 + t7;
-    let ic2_11: f64 = ir3_11 + t6 - t5 - 0.000_286_117 + 0.000_001_187_253_333_333_333_4;
-    let ic2_22: f64 = ir3_22 + t6 + 0.000_102_444_293_333_333_34;
-    let ic2_33: f64 = t6 + 0.000_098_738_581_666_666_7 + 0.000_102_444_293_333_333_34;
-    let ir2_33: f64 = s2 * (s2 * ic2_11 + c2 * (c3 * t3 - s3 * t4 + t7))
+    let t5: f64 = -0.000_145_259_400_000_000_01 * s3;
+    let ic2_12: f64 = ir3_12 + t5;
+    let t6: f64 = 0.000_290_518_800_000_000_03 * c3;
+    let ic2_11: f64 = ir3_11 + 0.000_001_187_253_333_333_333_4;
+    let ic2_22: f64 = ir3_22 + t6 + 0.000_286_117 + 0.000_102_444_293_333_333_34;
+    let ic2_33: f64 = t6 + 0.000_384_855_581_666_666_7 + 0.000_102_444_293_333_333_34;
+    let ir2_33: f64 = s2 * (s2 * ic2_11 + c2 * (c3 * t3 - s3 * t4 + t5))
         + c2 * (s2 * ic2_12 + c2 * ic2_22);
     let n3at2z: f64 = 0.000_145_259_400_000_000_01 * c3 + 0.000_098_738_581_666_666_7;
     [
@@ -250,16 +249,15 @@ fn mass_matrix_lanes(q: &[Lanes; DOF]) -> [[Lanes; DOF]; DOF] {
     let ir3_11: Lanes = c3 * t1 + s3 * t2;
     let ir3_12: Lanes = s3 * t1 - c3 * t2;
     let ir3_22: Lanes = s3 * t3 + c3 * t4;
-    let t5: Lanes = Lanes::splat(0.000_290_518_800_000_000_03) * c3;
-    let t6: Lanes = t5 + Lanes::splat(0.000_286_117_000_000_000_07);
-    let t7: Lanes = -Lanes::splat(0.000_145_259_400_000_000_01) * s3;
-    let ic2_12: Lanes = ir3_12 + t7;
-    let ic2_11: Lanes = ir3_11 + t6 - t5 - Lanes::splat(0.000_286_117)
-        + Lanes::splat(0.000_001_187_253_333_333_333_4);
-    let ic2_22: Lanes = ir3_22 + t6 + Lanes::splat(0.000_102_444_293_333_333_34);
-    let ic2_33: Lanes = t6 + Lanes::splat(0.000_098_738_581_666_666_7)
+    let t5: Lanes = -Lanes::splat(0.000_145_259_400_000_000_01) * s3;
+    let ic2_12: Lanes = ir3_12 + t5;
+    let t6: Lanes = Lanes::splat(0.000_290_518_800_000_000_03) * c3;
+    let ic2_11: Lanes = ir3_11 + Lanes::splat(0.000_001_187_253_333_333_333_4);
+    let ic2_22: Lanes = ir3_22 + t6 + Lanes::splat(0.000_286_117)
         + Lanes::splat(0.000_102_444_293_333_333_34);
-    let ir2_33: Lanes = s2 * (s2 * ic2_11 + c2 * (c3 * t3 - s3 * t4 + t7))
+    let ic2_33: Lanes = t6 + Lanes::splat(0.000_384_855_581_666_666_7)
+        + Lanes::splat(0.000_102_444_293_333_333_34);
+    let ir2_33: Lanes = s2 * (s2 * ic2_11 + c2 * (c3 * t3 - s3 * t4 + t5))
         + c2 * (s2 * ic2_12 + c2 * ic2_22);
     let n3at2z: Lanes = Lanes::splat(0.000_145_259_400_000_000_01) * c3
         + Lanes::splat(0.000_098_738_581_666_666_7);
@@ -295,7 +293,7 @@ pub fn mass_matrix_batch(
 /// 4. `∂M/∂qₖ` by differentiating the graph of `M`, each derivative named after what it differentiates (`dm12_dq3`, `dic2_11_dq3`).
 /// 5. The Christoffel symbols `½ (∂M_ij/∂q_k + ∂M_ik/∂q_j − ∂M_jk/∂q_i)` contracted with `q̇` (`cm11`, …).
 ///
-/// Computed in the unrolled recursion (46 mul, 36 add, 0 div, 2 trig).
+/// Computed in the unrolled recursion (46 mul, 33 add, 0 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -320,21 +318,19 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let t11: f64 = s3 * t3;
     let t12: f64 = c3 * t4;
     let ir3_22: f64 = t11 + t12;
-    let t13: f64 = 0.000_290_518_800_000_000_03 * c3;
-    let t14: f64 = t13 + 0.000_286_117_000_000_000_07;
     let dn3at2z_dq3: f64 = -0.000_145_259_400_000_000_01 * s3;
     let ic2_12: f64 = ir3_12 + dn3at2z_dq3;
-    let t15: f64 = t9 - t10 + dn3at2z_dq3;
-    let ic2_11: f64 = ir3_11 + t14 - t13 - 0.000_286_117
-        + 0.000_001_187_253_333_333_333_4;
-    let ic2_22: f64 = ir3_22 + t14 + 0.000_102_444_293_333_333_34;
-    let dir2_33_dq2: f64 = s2 * (c2 * ic2_11 - s2 * t15) + c2 * (s2 * ic2_11 + c2 * t15)
+    let t13: f64 = t9 - t10 + dn3at2z_dq3;
+    let ic2_11: f64 = ir3_11 + 0.000_001_187_253_333_333_333_4;
+    let ic2_22: f64 = ir3_22 + 0.000_290_518_800_000_000_03 * c3 + 0.000_286_117
+        + 0.000_102_444_293_333_333_34;
+    let dir2_33_dq2: f64 = s2 * (c2 * ic2_11 - s2 * t13) + c2 * (s2 * ic2_11 + c2 * t13)
         + c2 * (c2 * ic2_12 - s2 * ic2_22) - s2 * (s2 * ic2_12 + c2 * ic2_22);
     let dir3_11_dq3: f64 = -t7 - t9 + t8 + t10;
     let dir3_12_dq3: f64 = t5 - t11 - (t12 - t6);
     let dir3_22_dq3: f64 = t7 + t9 - t8 - t10;
-    let dic2_33_dq3: f64 = -0.000_290_518_800_000_000_03 * s3;
     let dic2_12_dq3: f64 = dir3_12_dq3 - 0.000_145_259_400_000_000_01 * c3;
+    let dic2_33_dq3: f64 = -0.000_290_518_800_000_000_03 * s3;
     let dic2_22_dq3: f64 = dir3_22_dq3 + dic2_33_dq3;
     let dir2_33_dq3: f64 = s2 * (s2 * dir3_11_dq3 + c2 * dic2_12_dq3)
         + c2 * (s2 * dic2_12_dq3 + c2 * dic2_22_dq3);
@@ -615,7 +611,7 @@ pub fn inverse_dynamics_batch(
 /// 6. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
 /// 7. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
 ///
-/// Computed in the unrolled Newton–Euler (101 mul, 66 add, 3 div, 2 trig).
+/// Computed in the unrolled Newton–Euler (101 mul, 63 add, 3 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -636,14 +632,13 @@ pub fn forward_dynamics(
     let ir3_11: f64 = c3 * t1 + s3 * t2;
     let ir3_12: f64 = s3 * t1 - c3 * t2;
     let ir3_22: f64 = s3 * t3 + c3 * t4;
-    let t5: f64 = 0.000_290_518_800_000_000_03 * c3;
-    let t6: f64 = t5 + 0.000_286_117_000_000_000_07;
-    let t7: f64 = -0.000_145_259_400_000_000_01 * s3;
-    let ic2_12: f64 = ir3_12 + t7;
-    let ic2_11: f64 = ir3_11 + t6 - t5 - 0.000_286_117 + 0.000_001_187_253_333_333_333_4;
-    let ic2_22: f64 = ir3_22 + t6 + 0.000_102_444_293_333_333_34;
-    let ic2_33: f64 = t6 + 0.000_098_738_581_666_666_7 + 0.000_102_444_293_333_333_34;
-    let ir2_33: f64 = s2 * (s2 * ic2_11 + c2 * (c3 * t3 - s3 * t4 + t7))
+    let t5: f64 = -0.000_145_259_400_000_000_01 * s3;
+    let ic2_12: f64 = ir3_12 + t5;
+    let t6: f64 = 0.000_290_518_800_000_000_03 * c3;
+    let ic2_11: f64 = ir3_11 + 0.000_001_187_253_333_333_333_4;
+    let ic2_22: f64 = ir3_22 + t6 + 0.000_286_117 + 0.000_102_444_293_333_333_34;
+    let ic2_33: f64 = t6 + 0.000_384_855_581_666_666_7 + 0.000_102_444_293_333_333_34;
+    let ir2_33: f64 = s2 * (s2 * ic2_11 + c2 * (c3 * t3 - s3 * t4 + t5))
         + c2 * (s2 * ic2_12 + c2 * ic2_22);
     let n3at2z: f64 = 0.000_145_259_400_000_000_01 * c3 + 0.000_098_738_581_666_666_7;
     let w2x: f64 = s2 * qd[0];
@@ -651,18 +646,18 @@ pub fn forward_dynamics(
     let a2x: f64 = 9.81 * s2;
     let a2y: f64 = 9.81 * c2;
     let dw2x: f64 = qd[1] * w2y;
-    let t8: f64 = qd[1] * w2x;
+    let t7: f64 = qd[1] * w2x;
     let u2_12: f64 = w2x * w2y;
-    let t9: f64 = a2x - 0.13 * (w2y * w2y + qd[1] * qd[1]);
-    let t10: f64 = a2y + 0.13 * u2_12;
-    let a3z: f64 = 0.26 * t8;
+    let t8: f64 = a2x - 0.13 * (w2y * w2y + qd[1] * qd[1]);
+    let t9: f64 = a2y + 0.13 * u2_12;
+    let a3z: f64 = 0.26 * t7;
     let w3x: f64 = c3 * w2x + s3 * w2y;
     let w3y: f64 = c3 * w2y - s3 * w2x;
-    let a3x: f64 = c3 * t9 + s3 * t10;
-    let a3y: f64 = c3 * t10 - s3 * t9;
+    let a3x: f64 = c3 * t8 + s3 * t9;
+    let a3y: f64 = c3 * t9 - s3 * t8;
     let w3z: f64 = qd[1] + qd[2];
-    let dw3x: f64 = c3 * dw2x - s3 * t8 + qd[2] * w3y;
-    let dw3y: f64 = -s3 * dw2x - c3 * t8 - qd[2] * w3x;
+    let dw3x: f64 = c3 * dw2x - s3 * t7 + qd[2] * w3y;
+    let dw3y: f64 = -s3 * dw2x - c3 * t7 - qd[2] * w3x;
     let u3_12: f64 = w3x * w3y;
     let u3_31: f64 = w3x * w3z - dw3y;
     let ac3x: f64 = a3x - 0.066 * (w3y * w3y + w3z * w3z);
@@ -680,13 +675,13 @@ pub fn forward_dynamics(
     let n3z: f64 = w3x * iw3y - w3y * iw3x + 0.001_117_38 * ac3y;
     let ac2y: f64 = a2y + 0.065 * u2_12;
     let idw2x: f64 = 0.000_001_187_253_333_333_333_4 * dw2x;
-    let idw2y: f64 = -0.000_026_056_293_333_333_34 * t8;
+    let idw2y: f64 = -0.000_026_056_293_333_333_34 * t7;
     let iw2x: f64 = 0.000_001_187_253_333_333_333_4 * w2x;
     let iw2y: f64 = 0.000_026_056_293_333_333_34 * w2y;
     let iw2z: f64 = 0.000_026_056_293_333_333_34 * qd[1];
     let n2x: f64 = c3 * n3x - s3 * n3y + idw2x + w2y * iw2z - qd[1] * iw2y;
     let n2y: f64 = s3 * n3x + c3 * n3y - 0.002_200_9 * ac3z + qd[1] * iw2x - w2x * iw2z
-        + idw2y - 0.000_152_776 * t8;
+        + idw2y - 0.000_152_776 * t7;
     let n2z: f64 = n3z + 0.13 * (s3 * f3x + c3 * f3y) + w2x * iw2y - w2y * iw2x
         + 0.001_175_2 * ac2y;
     let n1z: f64 = s2 * n2x + c2 * n2y;
@@ -725,16 +720,15 @@ fn forward_dynamics_lanes(
     let ir3_11: Lanes = c3 * t1 + s3 * t2;
     let ir3_12: Lanes = s3 * t1 - c3 * t2;
     let ir3_22: Lanes = s3 * t3 + c3 * t4;
-    let t5: Lanes = Lanes::splat(0.000_290_518_800_000_000_03) * c3;
-    let t6: Lanes = t5 + Lanes::splat(0.000_286_117_000_000_000_07);
-    let t7: Lanes = -Lanes::splat(0.000_145_259_400_000_000_01) * s3;
-    let ic2_12: Lanes = ir3_12 + t7;
-    let ic2_11: Lanes = ir3_11 + t6 - t5 - Lanes::splat(0.000_286_117)
-        + Lanes::splat(0.000_001_187_253_333_333_333_4);
-    let ic2_22: Lanes = ir3_22 + t6 + Lanes::splat(0.000_102_444_293_333_333_34);
-    let ic2_33: Lanes = t6 + Lanes::splat(0.000_098_738_581_666_666_7)
+    let t5: Lanes = -Lanes::splat(0.000_145_259_400_000_000_01) * s3;
+    let ic2_12: Lanes = ir3_12 + t5;
+    let t6: Lanes = Lanes::splat(0.000_290_518_800_000_000_03) * c3;
+    let ic2_11: Lanes = ir3_11 + Lanes::splat(0.000_001_187_253_333_333_333_4);
+    let ic2_22: Lanes = ir3_22 + t6 + Lanes::splat(0.000_286_117)
         + Lanes::splat(0.000_102_444_293_333_333_34);
-    let ir2_33: Lanes = s2 * (s2 * ic2_11 + c2 * (c3 * t3 - s3 * t4 + t7))
+    let ic2_33: Lanes = t6 + Lanes::splat(0.000_384_855_581_666_666_7)
+        + Lanes::splat(0.000_102_444_293_333_333_34);
+    let ir2_33: Lanes = s2 * (s2 * ic2_11 + c2 * (c3 * t3 - s3 * t4 + t5))
         + c2 * (s2 * ic2_12 + c2 * ic2_22);
     let n3at2z: Lanes = Lanes::splat(0.000_145_259_400_000_000_01) * c3
         + Lanes::splat(0.000_098_738_581_666_666_7);
@@ -743,18 +737,18 @@ fn forward_dynamics_lanes(
     let a2x: Lanes = Lanes::splat(9.81) * s2;
     let a2y: Lanes = Lanes::splat(9.81) * c2;
     let dw2x: Lanes = qd[1] * w2y;
-    let t8: Lanes = qd[1] * w2x;
+    let t7: Lanes = qd[1] * w2x;
     let u2_12: Lanes = w2x * w2y;
-    let t9: Lanes = a2x - Lanes::splat(0.13) * (w2y * w2y + qd[1] * qd[1]);
-    let t10: Lanes = a2y + Lanes::splat(0.13) * u2_12;
-    let a3z: Lanes = Lanes::splat(0.26) * t8;
+    let t8: Lanes = a2x - Lanes::splat(0.13) * (w2y * w2y + qd[1] * qd[1]);
+    let t9: Lanes = a2y + Lanes::splat(0.13) * u2_12;
+    let a3z: Lanes = Lanes::splat(0.26) * t7;
     let w3x: Lanes = c3 * w2x + s3 * w2y;
     let w3y: Lanes = c3 * w2y - s3 * w2x;
-    let a3x: Lanes = c3 * t9 + s3 * t10;
-    let a3y: Lanes = c3 * t10 - s3 * t9;
+    let a3x: Lanes = c3 * t8 + s3 * t9;
+    let a3y: Lanes = c3 * t9 - s3 * t8;
     let w3z: Lanes = qd[1] + qd[2];
-    let dw3x: Lanes = c3 * dw2x - s3 * t8 + qd[2] * w3y;
-    let dw3y: Lanes = -s3 * dw2x - c3 * t8 - qd[2] * w3x;
+    let dw3x: Lanes = c3 * dw2x - s3 * t7 + qd[2] * w3y;
+    let dw3y: Lanes = -s3 * dw2x - c3 * t7 - qd[2] * w3x;
     let u3_12: Lanes = w3x * w3y;
     let u3_31: Lanes = w3x * w3z - dw3y;
     let ac3x: Lanes = a3x - Lanes::splat(0.066) * (w3y * w3y + w3z * w3z);
@@ -772,13 +766,13 @@ fn forward_dynamics_lanes(
     let n3z: Lanes = w3x * iw3y - w3y * iw3x + Lanes::splat(0.001_117_38) * ac3y;
     let ac2y: Lanes = a2y + Lanes::splat(0.065) * u2_12;
     let idw2x: Lanes = Lanes::splat(0.000_001_187_253_333_333_333_4) * dw2x;
-    let idw2y: Lanes = -Lanes::splat(0.000_026_056_293_333_333_34) * t8;
+    let idw2y: Lanes = -Lanes::splat(0.000_026_056_293_333_333_34) * t7;
     let iw2x: Lanes = Lanes::splat(0.000_001_187_253_333_333_333_4) * w2x;
     let iw2y: Lanes = Lanes::splat(0.000_026_056_293_333_333_34) * w2y;
     let iw2z: Lanes = Lanes::splat(0.000_026_056_293_333_333_34) * qd[1];
     let n2x: Lanes = c3 * n3x - s3 * n3y + idw2x + w2y * iw2z - qd[1] * iw2y;
     let n2y: Lanes = s3 * n3x + c3 * n3y - Lanes::splat(0.002_200_9) * ac3z
-        + qd[1] * iw2x - w2x * iw2z + idw2y - Lanes::splat(0.000_152_776) * t8;
+        + qd[1] * iw2x - w2x * iw2z + idw2y - Lanes::splat(0.000_152_776) * t7;
     let n2z: Lanes = n3z + Lanes::splat(0.13) * (s3 * f3x + c3 * f3y) + w2x * iw2y
         - w2y * iw2x + Lanes::splat(0.001_175_2) * ac2y;
     let n1z: Lanes = s2 * n2x + c2 * n2y;
@@ -829,7 +823,7 @@ pub fn forward_dynamics_batch(
 /// 3. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
 /// 4. `½ q̇ᵀ M q̇`, each off-diagonal pair once.
 ///
-/// Computed in the unrolled recursion (31 mul, 22 add, 0 div, 2 trig).
+/// Computed in the unrolled recursion (31 mul, 19 add, 0 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -846,14 +840,13 @@ pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
     let ir3_11: f64 = c3 * t1 + s3 * t2;
     let ir3_12: f64 = s3 * t1 - c3 * t2;
     let ir3_22: f64 = s3 * t3 + c3 * t4;
-    let t5: f64 = 0.000_290_518_800_000_000_03 * c3;
-    let t6: f64 = t5 + 0.000_286_117_000_000_000_07;
-    let t7: f64 = -0.000_145_259_400_000_000_01 * s3;
-    let ic2_12: f64 = ir3_12 + t7;
-    let ic2_11: f64 = ir3_11 + t6 - t5 - 0.000_286_117 + 0.000_001_187_253_333_333_333_4;
-    let ic2_22: f64 = ir3_22 + t6 + 0.000_102_444_293_333_333_34;
-    let ic2_33: f64 = t6 + 0.000_098_738_581_666_666_7 + 0.000_102_444_293_333_333_34;
-    let ir2_33: f64 = s2 * (s2 * ic2_11 + c2 * (c3 * t3 - s3 * t4 + t7))
+    let t5: f64 = -0.000_145_259_400_000_000_01 * s3;
+    let ic2_12: f64 = ir3_12 + t5;
+    let t6: f64 = 0.000_290_518_800_000_000_03 * c3;
+    let ic2_11: f64 = ir3_11 + 0.000_001_187_253_333_333_333_4;
+    let ic2_22: f64 = ir3_22 + t6 + 0.000_286_117 + 0.000_102_444_293_333_333_34;
+    let ic2_33: f64 = t6 + 0.000_384_855_581_666_666_7 + 0.000_102_444_293_333_333_34;
+    let ir2_33: f64 = s2 * (s2 * ic2_11 + c2 * (c3 * t3 - s3 * t4 + t5))
         + c2 * (s2 * ic2_12 + c2 * ic2_22);
     let n3at2z: f64 = 0.000_145_259_400_000_000_01 * c3 + 0.000_098_738_581_666_666_7;
     0.5 * qd[0] * qd[0] * ir2_33 + 0.5 * qd[1] * qd[1] * ic2_33 + qd[1] * qd[2] * n3at2z

@@ -124,7 +124,7 @@ pub fn jacobian(q: &[f64; DOF]) -> [[f64; DOF]; 3] {
 
 /// The joint-space mass matrix `M(q)`, symmetric positive definite, armature included: kg·m², kg for prismatic rows and columns.
 ///
-/// Computed in the Lagrange closed form (8 mul, 11 add, 0 div, 2 trig; the unrolled recursion would take 9 mul, 15 add, 0 div, 2 trig).
+/// Computed in the Lagrange closed form (8 mul, 11 add, 0 div, 2 trig; the unrolled recursion would take 9 mul, 14 add, 0 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -585,7 +585,7 @@ pub fn forward_dynamics_batch(
 
 /// Kinetic energy `½ q̇ᵀ M(q) q̇`, J, armature included.
 ///
-/// Computed in the Lagrange closed form (18 mul, 16 add, 0 div, 2 trig; the unrolled recursion would take 23 mul, 20 add, 0 div, 2 trig).
+/// Computed in the Lagrange closed form (18 mul, 16 add, 0 div, 2 trig; the unrolled recursion would take 23 mul, 19 add, 0 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]

@@ -201,25 +201,18 @@ pub fn jacobian(q: &[f64; DOF]) -> [[f64; DOF]; 6] {
 /// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
 /// 3. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
 ///
-/// Computed in the unrolled recursion (10 mul, 16 add, 0 div, 1 trig).
+/// Computed in the unrolled recursion (2 mul, 4 add, 0 div, 1 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
 pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let c2 = Real::cos(q[1]);
-    let hc2z: f64 = 0.197 - 1.3 * q[2];
-    let t1: f64 = 0.394 * q[2];
-    let ic2_33: f64 = t1 + 1.3 * (q[2] * q[2] + 0.075_625_000_000_000_01) - t1
-        - 1.3 * q[2] * q[2] + 0.000_184_999_999_999_999_97 + 0.130_208_333_333_333_34;
-    let t2: f64 = 0.339_625 * c2;
-    let ic1_33: f64 = ic2_33 + 2.0 * (t2 + 0.387 * hc2z) + 1.608_982_2 - 0.774 * hc2z
-        - 0.943_544_7 + 0.254_858_333_333_333_3;
-    let n2at1z: f64 = ic2_33 + t2;
+    let ic1_33: f64 = 0.67925 * c2 + 0.894_143_333_333_333_4 + 0.254_858_333_333_333_3;
+    let n2at1z: f64 = 0.339_625 * c2 + 0.228_705_833_333_333_39;
     let m11: f64 = ic1_33 + 0.05;
-    let m22: f64 = ic2_33 + 0.02;
     [
         [m11, n2at1z, 0.0, -0.000_134_999_999_999_999_97],
-        [n2at1z, m22, 0.0, -0.000_134_999_999_999_999_97],
+        [n2at1z, 0.248_705_833_333_333_38, 0.0, -0.000_134_999_999_999_999_97],
         [0.0, 0.0, 1.8, 0.0],
         [-0.000_134_999_999_999_999_97, -0.000_134_999_999_999_999_97, 0.0, 0.001_135],
     ]
@@ -231,22 +224,19 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
 #[must_use]
 fn mass_matrix_lanes(q: &[Lanes; DOF]) -> [[Lanes; DOF]; DOF] {
     let c2 = Real::cos(q[1]);
-    let hc2z: Lanes = Lanes::splat(0.197) - Lanes::splat(1.3) * q[2];
-    let t1: Lanes = Lanes::splat(0.394) * q[2];
-    let ic2_33: Lanes = t1
-        + Lanes::splat(1.3) * (q[2] * q[2] + Lanes::splat(0.075_625_000_000_000_01)) - t1
-        - Lanes::splat(1.3) * q[2] * q[2] + Lanes::splat(0.000_184_999_999_999_999_97)
-        + Lanes::splat(0.130_208_333_333_333_34);
-    let t2: Lanes = Lanes::splat(0.339_625) * c2;
-    let ic1_33: Lanes = ic2_33 + Lanes::splat(2.0) * (t2 + Lanes::splat(0.387) * hc2z)
-        + Lanes::splat(1.608_982_2) - Lanes::splat(0.774) * hc2z
-        - Lanes::splat(0.943_544_7) + Lanes::splat(0.254_858_333_333_333_3);
-    let n2at1z: Lanes = ic2_33 + t2;
+    let ic1_33: Lanes = Lanes::splat(0.67925) * c2
+        + Lanes::splat(0.894_143_333_333_333_4) + Lanes::splat(0.254_858_333_333_333_3);
+    let n2at1z: Lanes = Lanes::splat(0.339_625) * c2
+        + Lanes::splat(0.228_705_833_333_333_39);
     let m11: Lanes = ic1_33 + Lanes::splat(0.05);
-    let m22: Lanes = ic2_33 + Lanes::splat(0.02);
     [
         [m11, n2at1z, Lanes::splat(0.0), -Lanes::splat(0.000_134_999_999_999_999_97)],
-        [n2at1z, m22, Lanes::splat(0.0), -Lanes::splat(0.000_134_999_999_999_999_97)],
+        [
+            n2at1z,
+            Lanes::splat(0.248_705_833_333_333_38),
+            Lanes::splat(0.0),
+            -Lanes::splat(0.000_134_999_999_999_999_97),
+        ],
         [Lanes::splat(0.0), Lanes::splat(0.0), Lanes::splat(1.8), Lanes::splat(0.0)],
         [
             -Lanes::splat(0.000_134_999_999_999_999_97),
@@ -282,29 +272,20 @@ pub fn mass_matrix_batch(
 /// 4. `∂M/∂qₖ` by differentiating the graph of `M`, each derivative named after what it differentiates (`dm12_dq3`, `dic2_11_dq3`).
 /// 5. The Christoffel symbols `½ (∂M_ij/∂q_k + ∂M_ik/∂q_j − ∂M_jk/∂q_i)` contracted with `q̇` (`cm11`, …).
 ///
-/// Computed in the unrolled recursion (12 mul, 9 add, 0 div, 1 trig).
+/// Computed in the unrolled recursion (5 mul, 1 add, 0 div, 1 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
 pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let s2 = Real::sin(q[1]);
     let t1: f64 = 0.67925 * s2;
-    let t2: f64 = 2.6 * q[2];
-    let dic2_33_dq3: f64 = t2 - 0.394 - t2 + 0.394;
-    let t3: f64 = -0.5 * qd[1] * t1;
-    let cm22: f64 = 0.5 * qd[2] * dic2_33_dq3;
-    let cm11: f64 = t3 + cm22;
-    let t4: f64 = 0.5 * qd[0] * t1;
-    let cm12: f64 = t3 + cm22 - t4;
-    let t5: f64 = 0.5 * qd[0] * dic2_33_dq3;
-    let t6: f64 = 0.5 * qd[1] * dic2_33_dq3;
-    let cm13: f64 = t5 + t6;
-    let cm21: f64 = cm22 + t4;
-    let cm31: f64 = -t5 - t6;
+    let cm11: f64 = -0.5 * qd[1] * t1;
+    let cm21: f64 = 0.5 * qd[0] * t1;
+    let cm12: f64 = cm11 - cm21;
     [
-        [cm11, cm12, cm13, 0.0],
-        [cm21, cm22, cm13, 0.0],
-        [cm31, cm31, 0.0, 0.0],
+        [cm11, cm12, 0.0, 0.0],
+        [cm21, 0.0, 0.0, 0.0],
+        [0.0, 0.0, 0.0, 0.0],
         [0.0, 0.0, 0.0, 0.0],
     ]
 }
@@ -515,7 +496,7 @@ pub fn inverse_dynamics_batch(
 /// 6. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
 /// 7. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
 ///
-/// Computed in the unrolled Newton–Euler (62 mul, 51 add, 3 div, 2 trig).
+/// Computed in the unrolled Newton–Euler (54 mul, 39 add, 3 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -529,30 +510,23 @@ pub fn forward_dynamics(
     tau: &[f64; DOF],
 ) -> [f64; DOF] {
     let ([s2, s4], [c2, c4]) = Real::sin_cos_array([q[1], q[3]]);
-    let hc2z: f64 = 0.197 - 1.3 * q[2];
-    let t1: f64 = 0.394 * q[2];
-    let ic2_33: f64 = t1 + 1.3 * (q[2] * q[2] + 0.075_625_000_000_000_01) - t1
-        - 1.3 * q[2] * q[2] + 0.000_184_999_999_999_999_97 + 0.130_208_333_333_333_34;
-    let t2: f64 = 0.339_625 * c2;
-    let ic1_33: f64 = ic2_33 + 2.0 * (t2 + 0.387 * hc2z) + 1.608_982_2 - 0.774 * hc2z
-        - 0.943_544_7 + 0.254_858_333_333_333_3;
-    let n2at1z: f64 = ic2_33 + t2;
+    let ic1_33: f64 = 0.67925 * c2 + 0.894_143_333_333_333_4 + 0.254_858_333_333_333_3;
+    let n2at1z: f64 = 0.339_625 * c2 + 0.228_705_833_333_333_39;
     let m11: f64 = ic1_33 + 0.05;
-    let m22: f64 = ic2_33 + 0.02;
     let tau4: f64 = 0.02 * qd[3] + 0.05 * Real::signum0(qd[3]);
-    let t3: f64 = 0.325 * qd[0] * qd[0];
-    let a2x: f64 = -c2 * t3;
-    let a2y: f64 = s2 * t3;
+    let t1: f64 = 0.325 * qd[0] * qd[0];
+    let a2x: f64 = -c2 * t1;
+    let a2y: f64 = s2 * t1;
     let w2z: f64 = qd[0] + qd[1];
-    let t4: f64 = w2z * w2z;
-    let a3x: f64 = a2x - 0.275 * t4;
+    let t2: f64 = w2z * w2z;
+    let a3x: f64 = a2x - 0.275 * t2;
     let a4x: f64 = c4 * a3x - s4 * a2y;
     let a4y: f64 = -s4 * a3x - c4 * a2y;
     let f4x: f64 = 0.3 * a4x;
     let f4y: f64 = 0.3 * a4y;
     let f3x: f64 = a3x + c4 * f4x - s4 * f4y;
     let f3y: f64 = s4 * f4x + c4 * f4y - a2y;
-    let ac2x: f64 = a2x - 0.1375 * t4;
+    let ac2x: f64 = a2x - 0.1375 * t2;
     let f2x: f64 = f3x + 5.0 * ac2x;
     let f2y: f64 = 5.0 * a2y - f3y;
     let n2z: f64 = 0.6875 * a2y - 0.275 * f3y;
@@ -563,20 +537,20 @@ pub fn forward_dynamics(
     let tau3: f64 = 20.0 * qd[2] + 5.0 * Real::signum0(qd[2]) - 12.753;
     let inv_d1: f64 = 1.0 / m11;
     let l21: f64 = n2at1z * inv_d1;
-    let t5: f64 = 0.000_134_999_999_999_999_97 * inv_d1;
-    let d2: f64 = m22 - m11 * l21 * l21;
+    let t3: f64 = 0.000_134_999_999_999_999_97 * inv_d1;
+    let d2: f64 = 0.248_705_833_333_333_38 - m11 * l21 * l21;
     let inv_d2: f64 = 1.0 / d2;
-    let l42: f64 = inv_d2 * (m11 * l21 * t5 - 0.000_134_999_999_999_999_97);
-    let d4: f64 = 0.001_135 - m11 * t5 * t5 - d2 * l42 * l42;
+    let l42: f64 = inv_d2 * (m11 * l21 * t3 - 0.000_134_999_999_999_999_97);
+    let d4: f64 = 0.001_135 - m11 * t3 * t3 - d2 * l42 * l42;
     let inv_d4: f64 = 1.0 / d4;
     let z1: f64 = tau[0] - tau1;
     let z2: f64 = tau[1] - tau2 - l21 * z1;
     let z3: f64 = tau[2] - tau3;
-    let z4: f64 = tau[3] - tau4 + t5 * z1 - l42 * z2;
+    let z4: f64 = tau[3] - tau4 + t3 * z1 - l42 * z2;
     let qdd4: f64 = inv_d4 * z4;
     let qdd3: f64 = 0.555_555_555_555_555_6 * z3;
     let qdd2: f64 = inv_d2 * z2 - l42 * qdd4;
-    let qdd1: f64 = inv_d1 * z1 - l21 * qdd2 + t5 * qdd4;
+    let qdd1: f64 = inv_d1 * z1 - l21 * qdd2 + t3 * qdd4;
     [qdd1, qdd2, qdd3, qdd4]
 }
 
@@ -594,34 +568,26 @@ fn forward_dynamics_lanes(
     tau: &[Lanes; DOF],
 ) -> [Lanes; DOF] {
     let ([s2, s4], [c2, c4]) = Real::sin_cos_array([q[1], q[3]]);
-    let hc2z: Lanes = Lanes::splat(0.197) - Lanes::splat(1.3) * q[2];
-    let t1: Lanes = Lanes::splat(0.394) * q[2];
-    let ic2_33: Lanes = t1
-        + Lanes::splat(1.3) * (q[2] * q[2] + Lanes::splat(0.075_625_000_000_000_01)) - t1
-        - Lanes::splat(1.3) * q[2] * q[2] + Lanes::splat(0.000_184_999_999_999_999_97)
-        + Lanes::splat(0.130_208_333_333_333_34);
-    let t2: Lanes = Lanes::splat(0.339_625) * c2;
-    let ic1_33: Lanes = ic2_33 + Lanes::splat(2.0) * (t2 + Lanes::splat(0.387) * hc2z)
-        + Lanes::splat(1.608_982_2) - Lanes::splat(0.774) * hc2z
-        - Lanes::splat(0.943_544_7) + Lanes::splat(0.254_858_333_333_333_3);
-    let n2at1z: Lanes = ic2_33 + t2;
+    let ic1_33: Lanes = Lanes::splat(0.67925) * c2
+        + Lanes::splat(0.894_143_333_333_333_4) + Lanes::splat(0.254_858_333_333_333_3);
+    let n2at1z: Lanes = Lanes::splat(0.339_625) * c2
+        + Lanes::splat(0.228_705_833_333_333_39);
     let m11: Lanes = ic1_33 + Lanes::splat(0.05);
-    let m22: Lanes = ic2_33 + Lanes::splat(0.02);
     let tau4: Lanes = Lanes::splat(0.02) * qd[3]
         + Lanes::splat(0.05) * Real::signum0(qd[3]);
-    let t3: Lanes = Lanes::splat(0.325) * qd[0] * qd[0];
-    let a2x: Lanes = -c2 * t3;
-    let a2y: Lanes = s2 * t3;
+    let t1: Lanes = Lanes::splat(0.325) * qd[0] * qd[0];
+    let a2x: Lanes = -c2 * t1;
+    let a2y: Lanes = s2 * t1;
     let w2z: Lanes = qd[0] + qd[1];
-    let t4: Lanes = w2z * w2z;
-    let a3x: Lanes = a2x - Lanes::splat(0.275) * t4;
+    let t2: Lanes = w2z * w2z;
+    let a3x: Lanes = a2x - Lanes::splat(0.275) * t2;
     let a4x: Lanes = c4 * a3x - s4 * a2y;
     let a4y: Lanes = -s4 * a3x - c4 * a2y;
     let f4x: Lanes = Lanes::splat(0.3) * a4x;
     let f4y: Lanes = Lanes::splat(0.3) * a4y;
     let f3x: Lanes = a3x + c4 * f4x - s4 * f4y;
     let f3y: Lanes = s4 * f4x + c4 * f4y - a2y;
-    let ac2x: Lanes = a2x - Lanes::splat(0.1375) * t4;
+    let ac2x: Lanes = a2x - Lanes::splat(0.1375) * t2;
     let f2x: Lanes = f3x + Lanes::splat(5.0) * ac2x;
     let f2y: Lanes = Lanes::splat(5.0) * a2y - f3y;
     let n2z: Lanes = Lanes::splat(0.6875) * a2y - Lanes::splat(0.275) * f3y;
@@ -634,21 +600,21 @@ fn forward_dynamics_lanes(
         + Lanes::splat(5.0) * Real::signum0(qd[2]) - Lanes::splat(12.753);
     let inv_d1: Lanes = Lanes::splat(1.0) / m11;
     let l21: Lanes = n2at1z * inv_d1;
-    let t5: Lanes = Lanes::splat(0.000_134_999_999_999_999_97) * inv_d1;
-    let d2: Lanes = m22 - m11 * l21 * l21;
+    let t3: Lanes = Lanes::splat(0.000_134_999_999_999_999_97) * inv_d1;
+    let d2: Lanes = Lanes::splat(0.248_705_833_333_333_38) - m11 * l21 * l21;
     let inv_d2: Lanes = Lanes::splat(1.0) / d2;
     let l42: Lanes = inv_d2
-        * (m11 * l21 * t5 - Lanes::splat(0.000_134_999_999_999_999_97));
-    let d4: Lanes = Lanes::splat(0.001_135) - m11 * t5 * t5 - d2 * l42 * l42;
+        * (m11 * l21 * t3 - Lanes::splat(0.000_134_999_999_999_999_97));
+    let d4: Lanes = Lanes::splat(0.001_135) - m11 * t3 * t3 - d2 * l42 * l42;
     let inv_d4: Lanes = Lanes::splat(1.0) / d4;
     let z1: Lanes = tau[0] - tau1;
     let z2: Lanes = tau[1] - tau2 - l21 * z1;
     let z3: Lanes = tau[2] - tau3;
-    let z4: Lanes = tau[3] - tau4 + t5 * z1 - l42 * z2;
+    let z4: Lanes = tau[3] - tau4 + t3 * z1 - l42 * z2;
     let qdd4: Lanes = inv_d4 * z4;
     let qdd3: Lanes = Lanes::splat(0.555_555_555_555_555_6) * z3;
     let qdd2: Lanes = inv_d2 * z2 - l42 * qdd4;
-    let qdd1: Lanes = inv_d1 * z1 - l21 * qdd2 + t5 * qdd4;
+    let qdd1: Lanes = inv_d1 * z1 - l21 * qdd2 + t3 * qdd4;
     [qdd1, qdd2, qdd3, qdd4]
 }
 
@@ -685,24 +651,18 @@ pub fn forward_dynamics_batch(
 /// 3. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
 /// 4. `½ q̇ᵀ M q̇`, each off-diagonal pair once.
 ///
-/// Computed in the unrolled recursion (26 mul, 22 add, 0 div, 1 trig).
+/// Computed in the unrolled recursion (17 mul, 10 add, 0 div, 1 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
 pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
     let c2 = Real::cos(q[1]);
-    let hc2z: f64 = 0.197 - 1.3 * q[2];
-    let t1: f64 = 0.394 * q[2];
-    let ic2_33: f64 = t1 + 1.3 * (q[2] * q[2] + 0.075_625_000_000_000_01) - t1
-        - 1.3 * q[2] * q[2] + 0.000_184_999_999_999_999_97 + 0.130_208_333_333_333_34;
-    let t2: f64 = 0.339_625 * c2;
-    let ic1_33: f64 = ic2_33 + 2.0 * (t2 + 0.387 * hc2z) + 1.608_982_2 - 0.774 * hc2z
-        - 0.943_544_7 + 0.254_858_333_333_333_3;
-    let n2at1z: f64 = ic2_33 + t2;
+    let ic1_33: f64 = 0.67925 * c2 + 0.894_143_333_333_333_4 + 0.254_858_333_333_333_3;
+    let n2at1z: f64 = 0.339_625 * c2 + 0.228_705_833_333_333_39;
     let m11: f64 = ic1_33 + 0.05;
-    let m22: f64 = ic2_33 + 0.02;
     0.5 * qd[0] * qd[0] * m11 + qd[0] * qd[1] * n2at1z
-        - 0.000_134_999_999_999_999_97 * qd[0] * qd[3] + 0.5 * qd[1] * qd[1] * m22
+        - 0.000_134_999_999_999_999_97 * qd[0] * qd[3]
+        + 0.124_352_916_666_666_69 * qd[1] * qd[1]
         - 0.000_134_999_999_999_999_97 * qd[1] * qd[3] + 0.9 * qd[2] * qd[2]
         + 0.000_567_5 * qd[3] * qd[3]
 }

@@ -286,7 +286,7 @@ pub fn jacobian(q: &[f64; DOF]) -> [[f64; DOF]; 6] {
 /// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
 /// 3. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
 ///
-/// Computed in the unrolled recursion (106 mul, 98 add, 0 div, 4 trig).
+/// Computed in the unrolled recursion (98 mul, 88 add, 0 div, 4 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -345,35 +345,29 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let ir4_23: f64 = s4 * ir5_13 + c4 * ic4_23;
     let ir4_11: f64 = c4 * (c4 * ic4_11 - s4 * t12) - s4 * (t17 - s4 * ic4_22);
     let ir4_22: f64 = s4 * t18 + c4 * t20;
-    let t21: f64 = 0.0406 * hr4x;
-    let t22: f64 = t21 + 0.000_914_839_799_999_999_9;
     let ir3_13: f64 = -(c4 * t18 - s4 * t20 - 0.0203 * hr4y);
+    let t21: f64 = 0.0406 * hr4x;
     let hc3x: f64 = hr4x + 0.045_066 + 0.086_274_999_999_999_99;
     let hc3z: f64 = hc4z - 27.39975;
-    let ic3_11: f64 = ir4_11 + t22 - t21 - 0.000_914_839_8 + 179.156_188_249_999_99;
-    let ic3_22: f64 = ir4_22 + t22 + 179.157_939_632_5;
+    let ic3_11: f64 = ir4_11 + 179.156_188_249_999_99;
+    let ic3_22: f64 = ir4_22 + t21 + 0.000_914_839_8 + 179.157_939_632_5;
     let ir3_23: f64 = c4 * t13 - s4 * t14 - 0.0203 * hc4z + 0.556_214_924_999_999_9;
-    let ic3_33: f64 = ic4_33 + t22 + 0.007_751_382_499_989_518;
-    let hc2y: f64 = -hc3z - 6.470_000_000_000_001 * q[2];
+    let ic3_33: f64 = ic4_33 + t21 + 0.000_914_839_8 + 0.007_751_382_499_989_518;
     let n3at2x: f64 = 0.99638 - hc3x;
-    let t23: f64 = q[2] * hc3z;
-    let t24: f64 = 6.470_000_000_000_001 * (q[2] * q[2] + 0.023_716)
-        + 2.0 * (t23 - 0.154 * hc3x);
+    let t22: f64 = 6.470_000_000_000_001 * q[2] * q[2];
+    let t23: f64 = 2.0 * q[2] * hc3z;
+    let t24: f64 = -0.308 * hc3x;
     let t25: f64 = q[2] * hr4y;
     let ic2_12: f64 = t25 - ir4_23;
     let ic2_13: f64 = ir3_13 - 0.154 * hr4y;
     let ic2_23: f64 = ir3_23 + 0.99638 * q[2] + 0.154 * hc3z - q[2] * hc3x;
-    let ic2_11: f64 = ic3_22 + t24 + 4.1661;
-    let ic2_22: f64 = ic3_33 + t24 - 6.470_000_000_000_001 * q[2] * q[2] - 2.0 * t23
-        + 4.1581;
-    let ic2_33: f64 = ic3_11 + t24 + 0.308 * hc3x - 0.153_442_52 + 0.018;
-    let hr2z: f64 = -s2 * hr4y - c2 * hc2y;
+    let ic2_11: f64 = ic3_22 + t22 + t23 + t24 + 0.153_442_52 + 4.1661;
+    let ic2_22: f64 = ic3_33 + t24 + 0.153_442_52 + 4.1581;
+    let ic2_33: f64 = ic3_11 + t22 + t23 + 0.018;
     let n2at1z: f64 = -s2 * ic2_13 - c2 * ic2_23;
     let ir2_33: f64 = -s2 * (-s2 * ic2_11 - c2 * (t25 - (s4 * t13 + c4 * t14)))
         - c2 * (-s2 * ic2_12 - c2 * ic2_22);
-    let t26: f64 = 0.824 * hr2z;
-    let ic1_33: f64 = ir2_33 + t26 + 1.948_661_12 - t26 - 1.948_661_119_999_999_7
-        + 0.368_433_222_500_000_05;
+    let ic1_33: f64 = ir2_33 + 0.368_433_222_500_000_05;
     let n3at1z: f64 = -s2 * n3at2x;
     let f4at3x: f64 = -t15 - t16;
     let n4at3z: f64 = ic4_33 + 0.0203 * hr4x;
@@ -468,41 +462,35 @@ fn mass_matrix_lanes(q: &[Lanes; DOF]) -> [[Lanes; DOF]; DOF] {
     let ir4_23: Lanes = s4 * ir5_13 + c4 * ic4_23;
     let ir4_11: Lanes = c4 * (c4 * ic4_11 - s4 * t12) - s4 * (t17 - s4 * ic4_22);
     let ir4_22: Lanes = s4 * t18 + c4 * t20;
-    let t21: Lanes = Lanes::splat(0.0406) * hr4x;
-    let t22: Lanes = t21 + Lanes::splat(0.000_914_839_799_999_999_9);
     let ir3_13: Lanes = -(c4 * t18 - s4 * t20 - Lanes::splat(0.0203) * hr4y);
+    let t21: Lanes = Lanes::splat(0.0406) * hr4x;
     let hc3x: Lanes = hr4x + Lanes::splat(0.045_066)
         + Lanes::splat(0.086_274_999_999_999_99);
     let hc3z: Lanes = hc4z - Lanes::splat(27.39975);
-    let ic3_11: Lanes = ir4_11 + t22 - t21 - Lanes::splat(0.000_914_839_8)
-        + Lanes::splat(179.156_188_249_999_99);
-    let ic3_22: Lanes = ir4_22 + t22 + Lanes::splat(179.157_939_632_5);
+    let ic3_11: Lanes = ir4_11 + Lanes::splat(179.156_188_249_999_99);
+    let ic3_22: Lanes = ir4_22 + t21 + Lanes::splat(0.000_914_839_8)
+        + Lanes::splat(179.157_939_632_5);
     let ir3_23: Lanes = c4 * t13 - s4 * t14 - Lanes::splat(0.0203) * hc4z
         + Lanes::splat(0.556_214_924_999_999_9);
-    let ic3_33: Lanes = ic4_33 + t22 + Lanes::splat(0.007_751_382_499_989_518);
-    let hc2y: Lanes = -hc3z - Lanes::splat(6.470_000_000_000_001) * q[2];
+    let ic3_33: Lanes = ic4_33 + t21 + Lanes::splat(0.000_914_839_8)
+        + Lanes::splat(0.007_751_382_499_989_518);
     let n3at2x: Lanes = Lanes::splat(0.99638) - hc3x;
-    let t23: Lanes = q[2] * hc3z;
-    let t24: Lanes = Lanes::splat(6.470_000_000_000_001)
-        * (q[2] * q[2] + Lanes::splat(0.023_716))
-        + Lanes::splat(2.0) * (t23 - Lanes::splat(0.154) * hc3x);
+    let t22: Lanes = Lanes::splat(6.470_000_000_000_001) * q[2] * q[2];
+    let t23: Lanes = Lanes::splat(2.0) * q[2] * hc3z;
+    let t24: Lanes = -Lanes::splat(0.308) * hc3x;
     let t25: Lanes = q[2] * hr4y;
     let ic2_12: Lanes = t25 - ir4_23;
     let ic2_13: Lanes = ir3_13 - Lanes::splat(0.154) * hr4y;
     let ic2_23: Lanes = ir3_23 + Lanes::splat(0.99638) * q[2]
         + Lanes::splat(0.154) * hc3z - q[2] * hc3x;
-    let ic2_11: Lanes = ic3_22 + t24 + Lanes::splat(4.1661);
-    let ic2_22: Lanes = ic3_33 + t24 - Lanes::splat(6.470_000_000_000_001) * q[2] * q[2]
-        - Lanes::splat(2.0) * t23 + Lanes::splat(4.1581);
-    let ic2_33: Lanes = ic3_11 + t24 + Lanes::splat(0.308) * hc3x
-        - Lanes::splat(0.153_442_52) + Lanes::splat(0.018);
-    let hr2z: Lanes = -s2 * hr4y - c2 * hc2y;
+    let ic2_11: Lanes = ic3_22 + t22 + t23 + t24 + Lanes::splat(0.153_442_52)
+        + Lanes::splat(4.1661);
+    let ic2_22: Lanes = ic3_33 + t24 + Lanes::splat(0.153_442_52) + Lanes::splat(4.1581);
+    let ic2_33: Lanes = ic3_11 + t22 + t23 + Lanes::splat(0.018);
     let n2at1z: Lanes = -s2 * ic2_13 - c2 * ic2_23;
     let ir2_33: Lanes = -s2 * (-s2 * ic2_11 - c2 * (t25 - (s4 * t13 + c4 * t14)))
         - c2 * (-s2 * ic2_12 - c2 * ic2_22);
-    let t26: Lanes = Lanes::splat(0.824) * hr2z;
-    let ic1_33: Lanes = ir2_33 + t26 + Lanes::splat(1.948_661_12) - t26
-        - Lanes::splat(1.948_661_119_999_999_7) + Lanes::splat(0.368_433_222_500_000_05);
+    let ic1_33: Lanes = ir2_33 + Lanes::splat(0.368_433_222_500_000_05);
     let n3at1z: Lanes = -s2 * n3at2x;
     let f4at3x: Lanes = -t15 - t16;
     let n4at3z: Lanes = ic4_33 + Lanes::splat(0.0203) * hr4x;
@@ -578,7 +566,7 @@ pub fn mass_matrix_batch(
 /// 4. `∂M/∂qₖ` by differentiating the graph of `M`, each derivative named after what it differentiates (`dm12_dq3`, `dic2_11_dq3`).
 /// 5. The Christoffel symbols `½ (∂M_ij/∂q_k + ∂M_ik/∂q_j − ∂M_jk/∂q_i)` contracted with `q̇` (`cm11`, …).
 ///
-/// Computed in the unrolled recursion (432 mul, 297 add, 0 div, 4 trig).
+/// Computed in the unrolled recursion (427 mul, 292 add, 0 div, 4 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -664,92 +652,85 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let t44: f64 = c4 * t21 - s4 * t24;
     let t45: f64 = s4 * t21;
     let t46: f64 = c4 * t24;
-    let t47: f64 = 0.0203 * hr4x;
-    let t48: f64 = 0.0406 * hr4x + 0.000_914_839_799_999_999_9;
     let ir3_13: f64 = -(t40 + t41 - 0.0203 * hr4y);
+    let t47: f64 = 0.0406 * hr4x;
     let hc3x: f64 = hr4x + 0.045_066 + 0.086_274_999_999_999_99;
     let hc3z: f64 = hc4z - 27.39975;
-    let ic3_22: f64 = ir4_22 + t48 + 179.157_939_632_5;
+    let ic3_22: f64 = ir4_22 + t47 + 0.000_914_839_8 + 179.157_939_632_5;
     let ir3_23: f64 = t44 - 0.0203 * hc4z + 0.556_214_924_999_999_9;
-    let ic3_33: f64 = ic4_33 + t48 + 0.007_751_382_499_989_518;
+    let ic3_33: f64 = ic4_33 + t47 + 0.000_914_839_8 + 0.007_751_382_499_989_518;
     let n3at2x: f64 = 0.99638 - hc3x;
-    let t49: f64 = q[2] * hc3z;
-    let t50: f64 = 6.470_000_000_000_001 * (q[2] * q[2] + 0.023_716)
-        + 2.0 * (t49 - 0.154 * hc3x);
-    let t51: f64 = q[2] * hr4y;
-    let ic2_12: f64 = t51 - ir4_23;
+    let t48: f64 = -0.308 * hc3x;
+    let t49: f64 = q[2] * hr4y;
+    let ic2_12: f64 = t49 - ir4_23;
     let ic2_13: f64 = ir3_13 - 0.154 * hr4y;
-    let t52: f64 = t51 - (t45 + t46);
+    let t50: f64 = t49 - (t45 + t46);
     let ic2_23: f64 = ir3_23 + 0.99638 * q[2] + 0.154 * hc3z - q[2] * hc3x;
-    let ic2_11: f64 = ic3_22 + t50 + 4.1661;
-    let ic2_22: f64 = ic3_33 + t50 - 6.470_000_000_000_001 * q[2] * q[2] - 2.0 * t49
-        + 4.1581;
+    let ic2_11: f64 = ic3_22 + 6.470_000_000_000_001 * q[2] * q[2] + 2.0 * q[2] * hc3z
+        + t48 + 0.153_442_52 + 4.1661;
+    let ic2_22: f64 = ic3_33 + t48 + 0.153_442_52 + 4.1581;
     let n3at1x: f64 = c2 * n3at2x;
     let f4at3x: f64 = df5at3y_dq5 - t26;
-    let n4at3z: f64 = ic4_33 + t47;
-    let t53: f64 = q[2] * f4at3x;
-    let t54: f64 = 0.154 * hr4x;
-    let t55: f64 = q[2] * hr4x;
-    let n4at2x: f64 = ir4_23 + t53;
-    let n4at2y: f64 = t54 - n4at3z;
-    let n4at2z: f64 = t55 - ir4_13;
+    let t51: f64 = 0.0203 * hr4x;
+    let n4at3z: f64 = ic4_33 + t51;
+    let t52: f64 = q[2] * f4at3x;
+    let t53: f64 = 0.154 * hr4x;
+    let t54: f64 = q[2] * hr4x;
+    let n4at2x: f64 = ir4_23 + t52;
+    let n4at2y: f64 = t53 - n4at3z;
+    let n4at2z: f64 = t54 - ir4_13;
     let f5at3x: f64 = c4 * hr5z;
     let f5at3y: f64 = s4 * hr5z;
     let n5at3x: f64 = t28 - s4 * ic5_33;
-    let t56: f64 = c4 * ic5_33;
-    let t57: f64 = 0.016_126_928_999_999_998 * s5;
-    let t58: f64 = 0.0203 * f5at3y;
-    let n5at3y: f64 = t33 + t56 + t57;
-    let n5at3z: f64 = n5at4z + t58;
-    let t59: f64 = q[2] * f5at3x;
-    let t60: f64 = -0.122_342_219_999_999_99 * s5;
-    let t61: f64 = 0.154 * f5at3y;
-    let t62: f64 = q[2] * f5at3y;
-    let n5at2x: f64 = n5at3y + t59 + t60;
-    let n5at2y: f64 = t61 - n5at3z;
+    let t55: f64 = c4 * ic5_33;
+    let t56: f64 = 0.016_126_928_999_999_998 * s5;
+    let t57: f64 = 0.0203 * f5at3y;
+    let n5at3y: f64 = t33 + t55 + t56;
+    let n5at3z: f64 = n5at4z + t57;
+    let t58: f64 = q[2] * f5at3x;
+    let t59: f64 = -0.122_342_219_999_999_99 * s5;
+    let t60: f64 = 0.154 * f5at3y;
+    let t61: f64 = q[2] * f5at3y;
+    let n5at2x: f64 = n5at3y + t58 + t59;
+    let n5at2y: f64 = t60 - n5at3z;
     let n6at4x: f64 = 0.0003 * s5;
     let n6at4z: f64 = 0.0003 * c5;
     let n6at3x: f64 = c4 * n6at4x;
     let n6at3y: f64 = s4 * n6at4x;
     let dn2at1z_dq2: f64 = s2 * ic2_23 - c2 * ic2_13;
-    let dir2_33_dq2: f64 = -(c2 * (-s2 * ic2_11 - c2 * t52)
-        + s2 * (s2 * t52 - c2 * ic2_11))
+    let dir2_33_dq2: f64 = -(c2 * (-s2 * ic2_11 - c2 * t50)
+        + s2 * (s2 * t50 - c2 * ic2_11))
         - (c2 * (s2 * ic2_22 - c2 * ic2_12) - s2 * (-s2 * ic2_12 - c2 * ic2_22));
     let dn4at1z_dq2: f64 = s2 * n4at2y - c2 * n4at2x;
     let dn5at1z_dq2: f64 = s2 * n5at2y - c2 * n5at2x;
     let dn6at1z_dq2: f64 = -c2 * n6at3y - s2 * n6at4z;
-    let t63: f64 = 12.940_000_000_000_001 * q[2];
-    let t64: f64 = 2.0 * hc3z;
-    let dic2_11_dq3: f64 = t63 + t64;
-    let dic2_22_dq3: f64 = dic2_11_dq3 - t63 - t64;
-    let dir2_33_dq3: f64 = -s2 * (-c2 * hr4y - s2 * dic2_11_dq3)
-        - c2 * (-s2 * hr4y - c2 * dic2_22_dq3);
+    let dic2_11_dq3: f64 = 12.940_000_000_000_001 * q[2] + 2.0 * hc3z;
+    let dir2_33_dq3: f64 = c2 * s2 * hr4y - s2 * (-c2 * hr4y - s2 * dic2_11_dq3);
     let dn3at1z_dq4: f64 = s2 * f4at3x;
     let dn3at1z_dq5: f64 = s2 * f5at3x;
     let dir4_13_dq4: f64 = -t36 - t37;
     let dir4_11_dq4: f64 = c4 * (-t30 - t31) - t38 - (t39 + s4 * (-t33 - t34));
     let dir4_22_dq4: f64 = t38 + t40 + t39 + t41;
     let dir3_23_dq4: f64 = -t45 - t46;
+    let dir3_13_dq4: f64 = -(c4 * t27 - t42 - (s4 * t29 + t43) - t51);
     let dic3_33_dq4: f64 = 0.0406 * f4at3x;
-    let dir3_13_dq4: f64 = -(c4 * t27 - t42 - (s4 * t29 + t43) - t47);
     let dic3_22_dq4: f64 = dir4_22_dq4 + dic3_33_dq4;
     let dic2_11_dq4: f64 = dic3_22_dq4 - 0.308 * f4at3x;
-    let dic2_13_dq4: f64 = dir3_13_dq4 - t54;
-    let dic2_23_dq4: f64 = dir3_23_dq4 - t53;
+    let dic2_13_dq4: f64 = dir3_13_dq4 - t53;
+    let dic2_23_dq4: f64 = dir3_23_dq4 - t52;
     let dn2at1z_dq4: f64 = -s2 * dic2_13_dq4 - c2 * dic2_23_dq4;
-    let dir2_33_dq4: f64 = -s2 * (-s2 * dic2_11_dq4 - c2 * (t55 - t44))
+    let dir2_33_dq4: f64 = -s2 * (-s2 * dic2_11_dq4 - c2 * (t54 - t44))
         - c2 * (c2 * 0.267_399_999_999_999_97 * f4at3x - s2 * n4at2z);
     let df4at3x_dq4: f64 = df5at3x_dq5 + t25;
     let dn4at2x_dq4: f64 = ir4_13 + q[2] * df4at3x_dq4;
     let dn4at2y_dq4: f64 = 0.133_699_999_999_999_99 * f4at3x;
-    let dn4at2z_dq4: f64 = t53 - dir4_13_dq4;
+    let dn4at2z_dq4: f64 = t52 - dir4_13_dq4;
     let dn4at1z_dq4: f64 = -s2 * dn4at2x_dq4 - c2 * dn4at2y_dq4;
-    let dn5at3x_dq4: f64 = -t33 - t56;
+    let dn5at3x_dq4: f64 = -t33 - t55;
     let dn5at3z_dq4: f64 = 0.0203 * f5at3x;
-    let t65: f64 = 0.154 * f5at3x;
-    let dn5at2x_dq4: f64 = n5at3x - t62;
+    let dn5at2x_dq4: f64 = n5at3x - t61;
     let dn5at2y_dq4: f64 = 0.133_699_999_999_999_99 * f5at3x;
-    let dn5at2z_dq4: f64 = t59 - dn5at3x_dq4;
+    let dn5at2z_dq4: f64 = t58 - dn5at3x_dq4;
     let dn5at1z_dq4: f64 = -s2 * dn5at2x_dq4 - c2 * dn5at2y_dq4;
     let dn6at1z_dq4: f64 = -s2 * n6at3x;
     let dn5at4z_dq5: f64 = t9 - t8;
@@ -758,37 +739,37 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let dir5_23_dq5: f64 = t9 - t17;
     let dir5_33_dq5: f64 = t15 + t19 - t16 - t20;
     let dn5at3x_dq5: f64 = c4 * n5at4z;
-    let t66: f64 = c4 * dir5_13_dq5;
-    let dir4_13_dq5: f64 = t66 - s4 * dir5_23_dq5;
-    let t67: f64 = s4 * dir5_11_dq5 + c4 * ir5_23;
-    let t68: f64 = s4 * n5at4z;
-    let t69: f64 = s4 * dir5_13_dq5;
-    let dir4_23_dq5: f64 = t69 + c4 * dir5_23_dq5;
+    let t62: f64 = c4 * dir5_13_dq5;
+    let dir4_13_dq5: f64 = t62 - s4 * dir5_23_dq5;
+    let t63: f64 = s4 * dir5_11_dq5 + c4 * ir5_23;
+    let t64: f64 = s4 * n5at4z;
+    let t65: f64 = s4 * dir5_13_dq5;
+    let dir4_23_dq5: f64 = t65 + c4 * dir5_23_dq5;
     let dir4_11_dq5: f64 = c4 * (c4 * dir5_11_dq5 - s4 * ir5_23) - s4 * dn5at3x_dq5;
-    let dir4_22_dq5: f64 = s4 * t67 + c4 * t68;
-    let t70: f64 = 0.0406 * f5at3x;
-    let dir3_13_dq5: f64 = -(c4 * t67 - s4 * t68 - t58);
-    let dic3_22_dq5: f64 = dir4_22_dq5 + t70;
-    let dir3_23_dq5: f64 = t57 + t66 - s4 * dn5at4z_dq5;
-    let dic3_33_dq5: f64 = dir5_33_dq5 + t70;
-    let t71: f64 = q[2] * hr5x;
-    let t72: f64 = 2.0 * (-t65 - t71);
-    let dic2_11_dq5: f64 = dic3_22_dq5 + t72;
-    let dic2_12_dq5: f64 = t62 - dir4_23_dq5;
-    let dic2_13_dq5: f64 = dir3_13_dq5 - t61;
-    let dic2_22_dq5: f64 = dic3_33_dq5 + t72 + 2.0 * t71;
-    let dic2_23_dq5: f64 = t60 + dir3_23_dq5 - t59;
-    let dic2_33_dq5: f64 = dir4_11_dq5 + t72 + 0.308 * f5at3x;
+    let dir4_22_dq5: f64 = s4 * t63 + c4 * t64;
+    let dir3_13_dq5: f64 = -(c4 * t63 - s4 * t64 - t57);
+    let t66: f64 = 0.0406 * f5at3x;
+    let dic3_22_dq5: f64 = dir4_22_dq5 + t66;
+    let dir3_23_dq5: f64 = t56 + t62 - s4 * dn5at4z_dq5;
+    let dic3_33_dq5: f64 = dir5_33_dq5 + t66;
+    let t67: f64 = -2.0 * q[2] * hr5x;
+    let t68: f64 = -0.308 * f5at3x;
+    let dic2_11_dq5: f64 = dic3_22_dq5 + t67 + t68;
+    let dic2_12_dq5: f64 = t61 - dir4_23_dq5;
+    let dic2_13_dq5: f64 = dir3_13_dq5 - t60;
+    let dic2_22_dq5: f64 = dic3_33_dq5 + t68;
+    let dic2_23_dq5: f64 = t59 + dir3_23_dq5 - t58;
+    let dic2_33_dq5: f64 = dir4_11_dq5 + t67;
     let dn2at1z_dq5: f64 = -s2 * dic2_13_dq5 - c2 * dic2_23_dq5;
     let dir2_33_dq5: f64 = -s2
-        * (-s2 * dic2_11_dq5 - c2 * (t62 - (t69 + c4 * dn5at4z_dq5)))
+        * (-s2 * dic2_11_dq5 - c2 * (t61 - (t65 + c4 * dn5at4z_dq5)))
         - c2 * (-s2 * dic2_12_dq5 - c2 * dic2_22_dq5);
     let dn4at3z_dq5: f64 = dn5at3z_dq4 + dir5_33_dq5;
-    let dn4at2x_dq5: f64 = dir4_23_dq5 - t62;
-    let dn4at2y_dq5: f64 = t65 - dn4at3z_dq5;
-    let dn4at2z_dq5: f64 = t59 - dir4_13_dq5;
+    let dn4at2x_dq5: f64 = dir4_23_dq5 - t61;
+    let dn4at2y_dq5: f64 = 0.154 * f5at3x - dn4at3z_dq5;
+    let dn4at2z_dq5: f64 = t58 - dir4_13_dq5;
     let dn4at1z_dq5: f64 = -s2 * dn4at2x_dq5 - c2 * dn4at2y_dq5;
-    let dn5at3y_dq5: f64 = t68 + 0.016_126_928_999_999_998 * c5;
+    let dn5at3y_dq5: f64 = t64 + 0.016_126_928_999_999_998 * c5;
     let dn5at3z_dq5: f64 = dn5at4z_dq5 + 0.0203 * df5at3y_dq5;
     let dn5at2x_dq5: f64 = dn5at3y_dq5 + q[2] * df5at3x_dq5
         - 0.122_342_219_999_999_99 * c5;
@@ -799,120 +780,120 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let dn6at3y_dq5: f64 = s4 * n6at4z;
     let dn6at1z_dq5: f64 = -s2 * dn6at3y_dq5 - c2 * n6at4x;
     let dir6_11_dq6: f64 = -t3 - t4 + t3 + t4;
-    let t73: f64 = c5 * dir6_11_dq6;
-    let t74: f64 = s5 * dir6_11_dq6;
-    let dir5_11_dq6: f64 = c5 * t73;
-    let t75: f64 = s5 * t73;
-    let t76: f64 = c5 * t74;
-    let dir5_33_dq6: f64 = s5 * t74;
+    let t69: f64 = c5 * dir6_11_dq6;
+    let t70: f64 = s5 * dir6_11_dq6;
+    let dir5_11_dq6: f64 = c5 * t69;
+    let t71: f64 = s5 * t69;
+    let t72: f64 = c5 * t70;
+    let dir5_33_dq6: f64 = s5 * t70;
     let dn5at2z_dq6: f64 = s4 * dir6_11_dq6;
-    let ddir3_12_dq4_dq6: f64 = c4 * t75;
-    let t77: f64 = s4 * dir5_11_dq6;
+    let ddir3_12_dq4_dq6: f64 = c4 * t71;
+    let t73: f64 = s4 * dir5_11_dq6;
     let dn5at3y_dq6: f64 = c4 * dir6_11_dq6;
-    let dir3_12_dq6: f64 = s4 * t75;
+    let dir3_12_dq6: f64 = s4 * t71;
     let dir4_11_dq6: f64 = c4 * c4 * dir5_11_dq6 + s4 * dn5at2z_dq6;
-    let dir4_22_dq6: f64 = s4 * t77 + c4 * dn5at3y_dq6;
-    let t78: f64 = s2 * dir3_12_dq6;
-    let t79: f64 = c2 * dir5_33_dq6;
-    let dn2at1z_dq6: f64 = s2 * (c4 * t77 - s4 * dn5at3y_dq6) + c2 * c4 * t76;
-    let dir2_33_dq6: f64 = -s2 * (-s2 * dir4_22_dq6 - c2 * s4 * t76) - c2 * (-t78 - t79);
-    let dn4at1z_dq6: f64 = t78 + t79;
+    let dir4_22_dq6: f64 = s4 * t73 + c4 * dn5at3y_dq6;
+    let t74: f64 = s2 * dir3_12_dq6;
+    let t75: f64 = c2 * dir5_33_dq6;
+    let dn2at1z_dq6: f64 = s2 * (c4 * t73 - s4 * dn5at3y_dq6) + c2 * c4 * t72;
+    let dir2_33_dq6: f64 = -s2 * (-s2 * dir4_22_dq6 - c2 * s4 * t72) - c2 * (-t74 - t75);
+    let dn4at1z_dq6: f64 = t74 + t75;
     let dn5at1z_dq6: f64 = -s2 * dn5at3y_dq6;
     let cm11: f64 = 0.5 * qd[1] * dir2_33_dq2 + 0.5 * qd[2] * dir2_33_dq3
         + 0.5 * qd[3] * dir2_33_dq4 + 0.5 * qd[4] * dir2_33_dq5
         + 0.5 * qd[5] * dir2_33_dq6;
-    let t80: f64 = 0.5 * qd[0] * dir2_33_dq2;
-    let t81: f64 = 2.0 * n3at1x;
-    let t82: f64 = dn4at1z_dq2 + dn2at1z_dq4;
-    let t83: f64 = dn5at1z_dq2 + dn2at1z_dq5;
-    let t84: f64 = dn6at1z_dq2 + dn2at1z_dq6;
-    let cm12: f64 = t80 + 0.5 * qd[1] * 2.0 * dn2at1z_dq2 - 0.5 * qd[2] * t81
-        + 0.5 * qd[3] * t82 + 0.5 * qd[4] * t83 + 0.5 * qd[5] * t84;
-    let t85: f64 = 0.5 * qd[0] * dir2_33_dq3;
-    let cm13: f64 = t85 - 0.5 * qd[1] * t81;
-    let t86: f64 = 0.5 * qd[0] * dir2_33_dq4;
-    let t87: f64 = dn5at1z_dq4 + dn4at1z_dq5;
-    let t88: f64 = dn6at1z_dq4 + dn4at1z_dq6;
-    let cm14: f64 = t86 + 0.5 * qd[1] * t82 + 0.5 * qd[3] * 2.0 * dn4at1z_dq4
-        + 0.5 * qd[4] * t87 + 0.5 * qd[5] * t88;
-    let t89: f64 = 0.5 * qd[0] * dir2_33_dq5;
-    let t90: f64 = dn6at1z_dq5 + dn5at1z_dq6;
-    let cm15: f64 = t89 + 0.5 * qd[1] * t83 + 0.5 * qd[3] * t87
-        + 0.5 * qd[4] * 2.0 * dn5at1z_dq5 + 0.5 * qd[5] * t90;
-    let t91: f64 = 0.5 * qd[0] * dir2_33_dq6;
-    let cm16: f64 = t91 + 0.5 * qd[1] * t84 + 0.5 * qd[3] * t88 + 0.5 * qd[4] * t90;
-    let t92: f64 = dn2at1z_dq4 - dn4at1z_dq2;
-    let t93: f64 = dn2at1z_dq5 - dn5at1z_dq2;
-    let t94: f64 = dn2at1z_dq6 - dn6at1z_dq2;
-    let cm21: f64 = 0.5 * qd[3] * t92 - t80 + 0.5 * qd[4] * t93 + 0.5 * qd[5] * t94;
+    let t76: f64 = 0.5 * qd[0] * dir2_33_dq2;
+    let t77: f64 = 2.0 * n3at1x;
+    let t78: f64 = dn4at1z_dq2 + dn2at1z_dq4;
+    let t79: f64 = dn5at1z_dq2 + dn2at1z_dq5;
+    let t80: f64 = dn6at1z_dq2 + dn2at1z_dq6;
+    let cm12: f64 = t76 + 0.5 * qd[1] * 2.0 * dn2at1z_dq2 - 0.5 * qd[2] * t77
+        + 0.5 * qd[3] * t78 + 0.5 * qd[4] * t79 + 0.5 * qd[5] * t80;
+    let t81: f64 = 0.5 * qd[0] * dir2_33_dq3;
+    let cm13: f64 = t81 - 0.5 * qd[1] * t77;
+    let t82: f64 = 0.5 * qd[0] * dir2_33_dq4;
+    let t83: f64 = dn5at1z_dq4 + dn4at1z_dq5;
+    let t84: f64 = dn6at1z_dq4 + dn4at1z_dq6;
+    let cm14: f64 = t82 + 0.5 * qd[1] * t78 + 0.5 * qd[3] * 2.0 * dn4at1z_dq4
+        + 0.5 * qd[4] * t83 + 0.5 * qd[5] * t84;
+    let t85: f64 = 0.5 * qd[0] * dir2_33_dq5;
+    let t86: f64 = dn6at1z_dq5 + dn5at1z_dq6;
+    let cm15: f64 = t85 + 0.5 * qd[1] * t79 + 0.5 * qd[3] * t83
+        + 0.5 * qd[4] * 2.0 * dn5at1z_dq5 + 0.5 * qd[5] * t86;
+    let t87: f64 = 0.5 * qd[0] * dir2_33_dq6;
+    let cm16: f64 = t87 + 0.5 * qd[1] * t80 + 0.5 * qd[3] * t84 + 0.5 * qd[4] * t86;
+    let t88: f64 = dn2at1z_dq4 - dn4at1z_dq2;
+    let t89: f64 = dn2at1z_dq5 - dn5at1z_dq2;
+    let t90: f64 = dn2at1z_dq6 - dn6at1z_dq2;
+    let cm21: f64 = 0.5 * qd[3] * t88 - t76 + 0.5 * qd[4] * t89 + 0.5 * qd[5] * t90;
     let cm22: f64 = 0.5 * qd[2] * dic2_11_dq3 + 0.5 * qd[3] * dir4_11_dq4
         + 0.5 * qd[4] * dic2_33_dq5 + 0.5 * qd[5] * dir4_11_dq6;
     let cm23: f64 = 0.5 * qd[1] * dic2_11_dq3;
-    let t95: f64 = 0.5 * qd[1] * dir4_11_dq4;
-    let t96: f64 = dn5at2z_dq4 + dn4at2z_dq5;
-    let t97: f64 = n6at3y + ddir3_12_dq4_dq6;
-    let cm24: f64 = 0.5 * qd[0] * t92 + t95 + 0.5 * qd[3] * 2.0 * dn4at2z_dq4
-        + 0.5 * qd[4] * t96 + 0.5 * qd[5] * t97;
-    let t98: f64 = 0.5 * qd[1] * dic2_33_dq5;
-    let t99: f64 = dn5at2z_dq6 - dn6at3x_dq5;
-    let cm25: f64 = 0.5 * qd[0] * t93 + t98 + 0.5 * qd[3] * t96
-        + 0.5 * qd[4] * 2.0 * dn5at2z_dq5 + 0.5 * qd[5] * t99;
-    let t100: f64 = 0.5 * qd[1] * dir4_11_dq6;
-    let cm26: f64 = 0.5 * qd[0] * t94 + t100 + 0.5 * qd[3] * t97 + 0.5 * qd[4] * t99;
-    let t101: f64 = 2.0 * dn3at1z_dq4;
-    let t102: f64 = 2.0 * dn3at1z_dq5;
-    let cm31: f64 = 0.5 * qd[3] * t101 - t85 + 0.5 * qd[4] * t102;
-    let t103: f64 = 2.0 * hr4x;
-    let t104: f64 = 2.0 * f5at3y;
-    let cm32: f64 = -cm23 - 0.5 * qd[3] * t103 - 0.5 * qd[4] * t104;
-    let t105: f64 = 0.5 * qd[0] * t101;
-    let t106: f64 = 0.5 * qd[1] * t103;
-    let cm34: f64 = t105 - t106;
-    let t107: f64 = 0.5 * qd[0] * t102;
-    let t108: f64 = 0.5 * qd[1] * t104;
-    let cm35: f64 = t107 - t108 - 0.5 * qd[4] * 1.58886 * c5;
-    let t109: f64 = dn4at1z_dq2 - dn2at1z_dq4;
-    let t110: f64 = dn4at1z_dq5 - dn5at1z_dq4;
-    let t111: f64 = dn4at1z_dq6 - dn6at1z_dq4;
-    let cm41: f64 = 0.5 * qd[1] * t109 - t86 - 0.5 * qd[2] * t101 + 0.5 * qd[4] * t110
-        + 0.5 * qd[5] * t111;
-    let t112: f64 = dn4at2z_dq5 - dn5at2z_dq4;
-    let t113: f64 = ddir3_12_dq4_dq6 - n6at3y;
-    let cm42: f64 = 0.5 * qd[0] * t109 - t95 + 0.5 * qd[2] * t103 + 0.5 * qd[4] * t112
-        + 0.5 * qd[5] * t113;
-    let cm43: f64 = t106 - t105;
+    let t91: f64 = 0.5 * qd[1] * dir4_11_dq4;
+    let t92: f64 = dn5at2z_dq4 + dn4at2z_dq5;
+    let t93: f64 = n6at3y + ddir3_12_dq4_dq6;
+    let cm24: f64 = 0.5 * qd[0] * t88 + t91 + 0.5 * qd[3] * 2.0 * dn4at2z_dq4
+        + 0.5 * qd[4] * t92 + 0.5 * qd[5] * t93;
+    let t94: f64 = 0.5 * qd[1] * dic2_33_dq5;
+    let t95: f64 = dn5at2z_dq6 - dn6at3x_dq5;
+    let cm25: f64 = 0.5 * qd[0] * t89 + t94 + 0.5 * qd[3] * t92
+        + 0.5 * qd[4] * 2.0 * dn5at2z_dq5 + 0.5 * qd[5] * t95;
+    let t96: f64 = 0.5 * qd[1] * dir4_11_dq6;
+    let cm26: f64 = 0.5 * qd[0] * t90 + t96 + 0.5 * qd[3] * t93 + 0.5 * qd[4] * t95;
+    let t97: f64 = 2.0 * dn3at1z_dq4;
+    let t98: f64 = 2.0 * dn3at1z_dq5;
+    let cm31: f64 = 0.5 * qd[3] * t97 - t81 + 0.5 * qd[4] * t98;
+    let t99: f64 = 2.0 * hr4x;
+    let t100: f64 = 2.0 * f5at3y;
+    let cm32: f64 = -cm23 - 0.5 * qd[3] * t99 - 0.5 * qd[4] * t100;
+    let t101: f64 = 0.5 * qd[0] * t97;
+    let t102: f64 = 0.5 * qd[1] * t99;
+    let cm34: f64 = t101 - t102;
+    let t103: f64 = 0.5 * qd[0] * t98;
+    let t104: f64 = 0.5 * qd[1] * t100;
+    let cm35: f64 = t103 - t104 - 0.5 * qd[4] * 1.58886 * c5;
+    let t105: f64 = dn4at1z_dq2 - dn2at1z_dq4;
+    let t106: f64 = dn4at1z_dq5 - dn5at1z_dq4;
+    let t107: f64 = dn4at1z_dq6 - dn6at1z_dq4;
+    let cm41: f64 = 0.5 * qd[1] * t105 - t82 - 0.5 * qd[2] * t97 + 0.5 * qd[4] * t106
+        + 0.5 * qd[5] * t107;
+    let t108: f64 = dn4at2z_dq5 - dn5at2z_dq4;
+    let t109: f64 = ddir3_12_dq4_dq6 - n6at3y;
+    let cm42: f64 = 0.5 * qd[0] * t105 - t91 + 0.5 * qd[2] * t99 + 0.5 * qd[4] * t108
+        + 0.5 * qd[5] * t109;
+    let cm43: f64 = t102 - t101;
     let cm44: f64 = 0.5 * qd[4] * dir5_33_dq5 + 0.5 * qd[5] * dir5_33_dq6;
-    let t114: f64 = 0.5 * qd[3] * dir5_33_dq5;
-    let t115: f64 = 0.5 * qd[5] * n6at4x;
-    let cm45: f64 = 0.5 * qd[0] * t110 + 0.5 * qd[1] * t112 + t114
-        + 0.5 * qd[4] * 2.0 * dn5at4z_dq5 - t115;
-    let t116: f64 = 0.5 * qd[3] * dir5_33_dq6;
-    let t117: f64 = -0.5 * qd[4] * n6at4x;
-    let cm46: f64 = 0.5 * qd[0] * t111 + 0.5 * qd[1] * t113 + t116 + t117;
-    let t118: f64 = dn5at1z_dq2 - dn2at1z_dq5;
-    let t119: f64 = dn5at1z_dq4 - dn4at1z_dq5;
-    let t120: f64 = dn5at1z_dq6 - dn6at1z_dq5;
-    let cm51: f64 = 0.5 * qd[1] * t118 - t89 - 0.5 * qd[2] * t102 + 0.5 * qd[3] * t119
-        + 0.5 * qd[5] * t120;
-    let t121: f64 = dn5at2z_dq4 - dn4at2z_dq5;
-    let t122: f64 = dn6at3x_dq5 + dn5at2z_dq6;
-    let cm52: f64 = 0.5 * qd[0] * t118 - t98 + 0.5 * qd[2] * t104 + 0.5 * qd[3] * t121
-        + 0.5 * qd[5] * t122;
-    let cm53: f64 = t108 - t107;
-    let cm54: f64 = t115 + 0.5 * qd[0] * t119 + 0.5 * qd[1] * t121 - t114;
+    let t110: f64 = 0.5 * qd[3] * dir5_33_dq5;
+    let t111: f64 = 0.5 * qd[5] * n6at4x;
+    let cm45: f64 = 0.5 * qd[0] * t106 + 0.5 * qd[1] * t108 + t110
+        + 0.5 * qd[4] * 2.0 * dn5at4z_dq5 - t111;
+    let t112: f64 = 0.5 * qd[3] * dir5_33_dq6;
+    let t113: f64 = -0.5 * qd[4] * n6at4x;
+    let cm46: f64 = 0.5 * qd[0] * t107 + 0.5 * qd[1] * t109 + t112 + t113;
+    let t114: f64 = dn5at1z_dq2 - dn2at1z_dq5;
+    let t115: f64 = dn5at1z_dq4 - dn4at1z_dq5;
+    let t116: f64 = dn5at1z_dq6 - dn6at1z_dq5;
+    let cm51: f64 = 0.5 * qd[1] * t114 - t85 - 0.5 * qd[2] * t98 + 0.5 * qd[3] * t115
+        + 0.5 * qd[5] * t116;
+    let t117: f64 = dn5at2z_dq4 - dn4at2z_dq5;
+    let t118: f64 = dn6at3x_dq5 + dn5at2z_dq6;
+    let cm52: f64 = 0.5 * qd[0] * t114 - t94 + 0.5 * qd[2] * t100 + 0.5 * qd[3] * t117
+        + 0.5 * qd[5] * t118;
+    let cm53: f64 = t104 - t103;
+    let cm54: f64 = t111 + 0.5 * qd[0] * t115 + 0.5 * qd[1] * t117 - t110;
     let cm55: f64 = 0.5 * qd[5] * dir6_11_dq6;
-    let t123: f64 = 0.5 * qd[3] * n6at4x;
-    let t124: f64 = 0.5 * qd[4] * dir6_11_dq6;
-    let cm56: f64 = 0.5 * qd[0] * t120 + 0.5 * qd[1] * t122 + t123 + t124;
-    let t125: f64 = dn6at1z_dq2 - dn2at1z_dq6;
-    let t126: f64 = dn6at1z_dq4 - dn4at1z_dq6;
-    let t127: f64 = dn6at1z_dq5 - dn5at1z_dq6;
-    let cm61: f64 = 0.5 * qd[1] * t125 - t91 + 0.5 * qd[3] * t126 + 0.5 * qd[4] * t127;
-    let t128: f64 = n6at3y - ddir3_12_dq4_dq6;
-    let t129: f64 = -dn6at3x_dq5 - dn5at2z_dq6;
-    let cm62: f64 = 0.5 * qd[0] * t125 - t100 + 0.5 * qd[3] * t128 + 0.5 * qd[4] * t129;
-    let cm64: f64 = t117 + 0.5 * qd[0] * t126 + 0.5 * qd[1] * t128 - t116;
-    let cm65: f64 = 0.5 * qd[0] * t127 + 0.5 * qd[1] * t129 - t123 - t124;
+    let t119: f64 = 0.5 * qd[3] * n6at4x;
+    let t120: f64 = 0.5 * qd[4] * dir6_11_dq6;
+    let cm56: f64 = 0.5 * qd[0] * t116 + 0.5 * qd[1] * t118 + t119 + t120;
+    let t121: f64 = dn6at1z_dq2 - dn2at1z_dq6;
+    let t122: f64 = dn6at1z_dq4 - dn4at1z_dq6;
+    let t123: f64 = dn6at1z_dq5 - dn5at1z_dq6;
+    let cm61: f64 = 0.5 * qd[1] * t121 - t87 + 0.5 * qd[3] * t122 + 0.5 * qd[4] * t123;
+    let t124: f64 = n6at3y - ddir3_12_dq4_dq6;
+    let t125: f64 = -dn6at3x_dq5 - dn5at2z_dq6;
+    let cm62: f64 = 0.5 * qd[0] * t121 - t96 + 0.5 * qd[3] * t124 + 0.5 * qd[4] * t125;
+    let cm64: f64 = t113 + 0.5 * qd[0] * t122 + 0.5 * qd[1] * t124 - t112;
+    let cm65: f64 = 0.5 * qd[0] * t123 + 0.5 * qd[1] * t125 - t119 - t120;
     [
         [cm11, cm12, cm13, cm14, cm15, cm16],
         [cm21, cm22, cm23, cm24, cm25, cm26],
@@ -1502,7 +1483,7 @@ pub fn inverse_dynamics_batch(
 /// 6. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
 /// 7. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
 ///
-/// Computed in the unrolled Newton–Euler (434 mul, 314 add, 6 div, 4 trig).
+/// Computed in the unrolled Newton–Euler (426 mul, 304 add, 6 div, 4 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -1565,35 +1546,29 @@ pub fn forward_dynamics(
     let ir4_23: f64 = s4 * ir5_13 + c4 * ic4_23;
     let ir4_11: f64 = c4 * (c4 * ic4_11 - s4 * t12) - s4 * (t17 - s4 * ic4_22);
     let ir4_22: f64 = s4 * t18 + c4 * t20;
-    let t21: f64 = 0.0406 * hr4x;
-    let t22: f64 = t21 + 0.000_914_839_799_999_999_9;
     let ir3_13: f64 = -(c4 * t18 - s4 * t20 - 0.0203 * hr4y);
+    let t21: f64 = 0.0406 * hr4x;
     let hc3x: f64 = hr4x + 0.045_066 + 0.086_274_999_999_999_99;
     let hc3z: f64 = hc4z - 27.39975;
-    let ic3_11: f64 = ir4_11 + t22 - t21 - 0.000_914_839_8 + 179.156_188_249_999_99;
-    let ic3_22: f64 = ir4_22 + t22 + 179.157_939_632_5;
+    let ic3_11: f64 = ir4_11 + 179.156_188_249_999_99;
+    let ic3_22: f64 = ir4_22 + t21 + 0.000_914_839_8 + 179.157_939_632_5;
     let ir3_23: f64 = c4 * t13 - s4 * t14 - 0.0203 * hc4z + 0.556_214_924_999_999_9;
-    let ic3_33: f64 = ic4_33 + t22 + 0.007_751_382_499_989_518;
-    let hc2y: f64 = -hc3z - 6.470_000_000_000_001 * q[2];
+    let ic3_33: f64 = ic4_33 + t21 + 0.000_914_839_8 + 0.007_751_382_499_989_518;
     let n3at2x: f64 = 0.99638 - hc3x;
-    let t23: f64 = q[2] * hc3z;
-    let t24: f64 = 6.470_000_000_000_001 * (q[2] * q[2] + 0.023_716)
-        + 2.0 * (t23 - 0.154 * hc3x);
+    let t22: f64 = 6.470_000_000_000_001 * q[2] * q[2];
+    let t23: f64 = 2.0 * q[2] * hc3z;
+    let t24: f64 = -0.308 * hc3x;
     let t25: f64 = q[2] * hr4y;
     let ic2_12: f64 = t25 - ir4_23;
     let ic2_13: f64 = ir3_13 - 0.154 * hr4y;
     let ic2_23: f64 = ir3_23 + 0.99638 * q[2] + 0.154 * hc3z - q[2] * hc3x;
-    let ic2_11: f64 = ic3_22 + t24 + 4.1661;
-    let ic2_22: f64 = ic3_33 + t24 - 6.470_000_000_000_001 * q[2] * q[2] - 2.0 * t23
-        + 4.1581;
-    let ic2_33: f64 = ic3_11 + t24 + 0.308 * hc3x - 0.153_442_52 + 0.018;
-    let hr2z: f64 = -s2 * hr4y - c2 * hc2y;
+    let ic2_11: f64 = ic3_22 + t22 + t23 + t24 + 0.153_442_52 + 4.1661;
+    let ic2_22: f64 = ic3_33 + t24 + 0.153_442_52 + 4.1581;
+    let ic2_33: f64 = ic3_11 + t22 + t23 + 0.018;
     let n2at1z: f64 = -s2 * ic2_13 - c2 * ic2_23;
     let ir2_33: f64 = -s2 * (-s2 * ic2_11 - c2 * (t25 - (s4 * t13 + c4 * t14)))
         - c2 * (-s2 * ic2_12 - c2 * ic2_22);
-    let t26: f64 = 0.824 * hr2z;
-    let ic1_33: f64 = ir2_33 + t26 + 1.948_661_12 - t26 - 1.948_661_119_999_999_7
-        + 0.368_433_222_500_000_05;
+    let ic1_33: f64 = ir2_33 + 0.368_433_222_500_000_05;
     let f4at3x: f64 = -t15 - t16;
     let n4at3z: f64 = ic4_33 + 0.0203 * hr4x;
     let n4at2x: f64 = ir4_23 + q[2] * f4at3x;
@@ -1618,28 +1593,28 @@ pub fn forward_dynamics(
     let m22: f64 = ic2_33 + 2.193;
     let m44: f64 = ic4_33 + 0.106;
     let m55: f64 = ic5_33 + 0.097;
-    let t27: f64 = s2 * qd[0];
+    let t26: f64 = s2 * qd[0];
     let w3z: f64 = c2 * qd[0];
     let a2x: f64 = -9.81 * s2;
-    let t28: f64 = qd[1] * w3z;
-    let dw2y: f64 = qd[1] * t27;
-    let t29: f64 = t27 * t27;
-    let u2_12: f64 = t27 * w3z;
-    let t30: f64 = t29 + qd[1] * qd[1];
-    let t31: f64 = t29 + w3z * w3z;
-    let a3z: f64 = 9.81 * c2 - q[2] * t30;
-    let t32: f64 = 2.0 * qd[2];
-    let a3x: f64 = 0.154 * t31 - q[2] * 2.0 * t28 - t27 * t32;
-    let a3y: f64 = a2x - q[2] * u2_12 + qd[1] * t32;
-    let t33: f64 = -0.0203 * t31;
-    let t34: f64 = a3x + t33;
-    let w4x: f64 = -c4 * qd[1] - s4 * t27;
-    let w4y: f64 = s4 * qd[1] - c4 * t27;
-    let a4x: f64 = c4 * t34 + s4 * a3y;
-    let a4y: f64 = c4 * a3y - s4 * t34;
+    let t27: f64 = qd[1] * w3z;
+    let dw2y: f64 = qd[1] * t26;
+    let t28: f64 = t26 * t26;
+    let u2_12: f64 = t26 * w3z;
+    let t29: f64 = t28 + qd[1] * qd[1];
+    let t30: f64 = t28 + w3z * w3z;
+    let a3z: f64 = 9.81 * c2 - q[2] * t29;
+    let t31: f64 = 2.0 * qd[2];
+    let a3x: f64 = 0.154 * t30 - q[2] * 2.0 * t27 - t26 * t31;
+    let a3y: f64 = a2x - q[2] * u2_12 + qd[1] * t31;
+    let t32: f64 = -0.0203 * t30;
+    let t33: f64 = a3x + t32;
+    let w4x: f64 = -c4 * qd[1] - s4 * t26;
+    let w4y: f64 = s4 * qd[1] - c4 * t26;
+    let a4x: f64 = c4 * t33 + s4 * a3y;
+    let a4y: f64 = c4 * a3y - s4 * t33;
     let w4z: f64 = qd[3] + w3z;
-    let dw4x: f64 = qd[3] * w4y - s4 * t28;
-    let dw4y: f64 = -c4 * t28 - qd[3] * w4x;
+    let dw4x: f64 = qd[3] * w4y - s4 * t27;
+    let dw4y: f64 = -c4 * t27 - qd[3] * w4x;
     let w5x: f64 = c5 * w4x - s5 * w4z;
     let w5y: f64 = -s5 * w4x - c5 * w4z;
     let a5x: f64 = c5 * a4x - s5 * a3z;
@@ -1671,15 +1646,15 @@ pub fn forward_dynamics(
     let n6z: f64 = w6x * iw6y - w6y * iw6x + idw6z;
     let n6x: f64 = idw6x + w6y * iw6z - w6z * iw6y - 0.79254 * ac6y;
     let n6y: f64 = idw6y + w6z * iw6x - w6x * iw6z + 0.79254 * ac6x;
-    let t35: f64 = w5x * w5x;
+    let t34: f64 = w5x * w5x;
     let u5_12: f64 = w5x * w5y - dw4y;
     let u5_13: f64 = dw5y + w5x * w5z;
-    let t36: f64 = w5y * w5z;
-    let u5_23: f64 = t36 - dw5x;
-    let u5_32: f64 = dw5x + t36;
+    let t35: f64 = w5y * w5z;
+    let u5_23: f64 = t35 - dw5x;
+    let u5_32: f64 = dw5x + t35;
     let ac5x: f64 = a5x - 0.003 * u5_12 + 0.566 * u5_13;
-    let ac5y: f64 = a5y + 0.003 * (t35 + w5z * w5z) + 0.566 * u5_23;
-    let ac5z: f64 = a4y - 0.003 * u5_32 - 0.566 * (t35 + w5y * w5y);
+    let ac5y: f64 = a5y + 0.003 * (t34 + w5z * w5z) + 0.566 * u5_23;
+    let ac5z: f64 = a4y - 0.003 * u5_32 - 0.566 * (t34 + w5y * w5y);
     let idw5x: f64 = 0.003 * dw5x;
     let idw5z: f64 = 0.0004 * dw4y;
     let iw5x: f64 = 0.003 * w5x;
@@ -1691,15 +1666,15 @@ pub fn forward_dynamics(
         - 0.356_579_999_999_999_95 * ac5y;
     let n5y: f64 = w5z * iw5x - w5x * iw5z + 0.356_579_999_999_999_95 * ac5x - n6z;
     let n5z: f64 = s6 * n6x + c6 * n6y + idw5z - w5y * iw5x + 0.00189 * ac5x;
-    let t37: f64 = w4x * w4x;
+    let t36: f64 = w4x * w4x;
     let u4_12: f64 = dw2y + w4x * w4y;
     let u4_13: f64 = dw4y + w4x * w4z;
-    let t38: f64 = w4y * w4z;
-    let u4_23: f64 = t38 - dw4x;
-    let u4_32: f64 = dw4x + t38;
+    let t37: f64 = w4y * w4z;
+    let u4_23: f64 = t37 - dw4x;
+    let u4_32: f64 = dw4x + t37;
     let ac4x: f64 = a4x - 0.054 * u4_12 - 0.092 * u4_13;
-    let ac4y: f64 = a4y + 0.054 * (t37 + w4z * w4z) - 0.092 * u4_23;
-    let ac4z: f64 = a3z - 0.054 * u4_32 + 0.092 * (t37 + w4y * w4y);
+    let ac4y: f64 = a4y + 0.054 * (t36 + w4z * w4z) - 0.092 * u4_23;
+    let ac4z: f64 = a3z - 0.054 * u4_32 + 0.092 * (t36 + w4y * w4y);
     let idw4x: f64 = 0.002 * dw4x;
     let idw4y: f64 = 0.001 * dw4y;
     let idw4z: f64 = -0.001 * dw2y;
@@ -1714,50 +1689,50 @@ pub fn forward_dynamics(
     let n4y: f64 = n5z + idw4y + w4z * iw4x - w4x * iw4z - 0.09936 * ac4x;
     let n4z: f64 = w4x * iw4y - w4y * iw4x + idw4z + 0.058_320_000_000_000_004 * ac4x
         - (s5 * n5x + c5 * n5y);
-    let t39: f64 = s4 * f4x + c4 * f4y;
-    let ac3x: f64 = a3x + t33 + 12.894 * t28;
+    let t38: f64 = s4 * f4x + c4 * f4y;
+    let ac3x: f64 = a3x + t32 + 12.894 * t27;
     let ac3y: f64 = a3y + 6.447 * u2_12;
-    let ac3z: f64 = a3z + 6.447 * t30;
-    let idw3y: f64 = -2.51 * t28;
+    let ac3z: f64 = a3z + 6.447 * t29;
+    let idw3y: f64 = -2.51 * t27;
     let idw3z: f64 = -0.006 * dw2y;
-    let t40: f64 = 2.51 * qd[1];
-    let t41: f64 = 2.51 * t27;
+    let t39: f64 = 2.51 * qd[1];
+    let t40: f64 = 2.51 * t26;
     let iw3z: f64 = 0.006 * w3z;
     let f3x: f64 = c4 * f4x - s4 * f4y + 4.25 * ac3x;
-    let f3y: f64 = t39 + 4.25 * ac3y;
+    let f3y: f64 = t38 + 4.25 * ac3y;
     let f3z: f64 = f4z + 4.25 * ac3z;
-    let n3x: f64 = c4 * n4x - s4 * n4y + w3z * t41 - t27 * iw3z + 27.39975 * ac3y;
-    let n3y: f64 = s4 * n4x + c4 * n4y - 0.0203 * f4z + qd[1] * iw3z - w3z * t40 + idw3y
+    let n3x: f64 = c4 * n4x - s4 * n4y + w3z * t40 - t26 * iw3z + 27.39975 * ac3y;
+    let n3y: f64 = s4 * n4x + c4 * n4y - 0.0203 * f4z + qd[1] * iw3z - w3z * t39 + idw3y
         - 27.39975 * ac3x - 0.086_274_999_999_999_99 * ac3z;
-    let n3z: f64 = n4z + 0.0203 * t39 + qd[1] * t41 - t27 * t40 + idw3z
+    let n3z: f64 = n4z + 0.0203 * t38 + qd[1] * t40 - t26 * t39 + idw3z
         + 0.086_274_999_999_999_99 * ac3y;
-    let idw2x: f64 = -0.108 * t28;
+    let idw2x: f64 = -0.108 * t27;
     let idw2y: f64 = 0.1 * dw2y;
-    let t42: f64 = 0.108 * t27;
-    let t43: f64 = 0.1 * w3z;
+    let t41: f64 = 0.108 * t26;
+    let t42: f64 = 0.1 * w3z;
     let iw2z: f64 = 0.018 * qd[1];
-    let n2x: f64 = n3y + q[2] * f3x + 0.154 * f3z + qd[1] * t43 - w3z * iw2z + idw2x
+    let n2x: f64 = n3y + q[2] * f3x + 0.154 * f3z + qd[1] * t42 - w3z * iw2z + idw2x
         - 44.233_290_000_000_004 * c2;
-    let n2y: f64 = 0.154 * f3y - n3z + idw2y + t27 * iw2z - qd[1] * t42
+    let n2y: f64 = 0.154 * f3y - n3z + idw2y + t26 * iw2z - qd[1] * t41
         + 44.233_290_000_000_004 * s2;
-    let n2z: f64 = t27 * t43 - w3z * t42 - (n3x - q[2] * f3y);
+    let n2z: f64 = t26 * t42 - w3z * t41 - (n3x - q[2] * f3y);
     let inv_d1: f64 = 1.0 / m11;
     let l21: f64 = n2at1z * inv_d1;
-    let t44: f64 = s2 * n3at2x * inv_d1;
+    let t43: f64 = s2 * n3at2x * inv_d1;
     let l41: f64 = n4at1z * inv_d1;
     let l51: f64 = n5at1z * inv_d1;
     let l61: f64 = n6at1z * inv_d1;
     let d2: f64 = m22 - m11 * l21 * l21;
     let inv_d2: f64 = 1.0 / d2;
-    let l32: f64 = inv_d2 * (m11 * l21 * t44 - hr4y);
+    let l32: f64 = inv_d2 * (m11 * l21 * t43 - hr4y);
     let l42: f64 = inv_d2 * (n4at2z - m11 * l21 * l41);
     let l52: f64 = inv_d2 * (n5at2z - m11 * l21 * l51);
     let l62: f64 = inv_d2 * (-n6at3x - m11 * l21 * l61);
-    let d3: f64 = 7.252_000_000_000_001 - m11 * t44 * t44 - d2 * l32 * l32;
+    let d3: f64 = 7.252_000_000_000_001 - m11 * t43 * t43 - d2 * l32 * l32;
     let inv_d3: f64 = 1.0 / d3;
-    let l43: f64 = inv_d3 * (m11 * t44 * l41 - d2 * l32 * l42);
-    let l53: f64 = inv_d3 * (m11 * t44 * l51 - hr5x - d2 * l32 * l52);
-    let l63: f64 = inv_d3 * (m11 * t44 * l61 - d2 * l32 * l62);
+    let l43: f64 = inv_d3 * (m11 * t43 * l41 - d2 * l32 * l42);
+    let l53: f64 = inv_d3 * (m11 * t43 * l51 - hr5x - d2 * l32 * l52);
+    let l63: f64 = inv_d3 * (m11 * t43 * l61 - d2 * l32 * l62);
     let d4: f64 = m44 - m11 * l41 * l41 - d2 * l42 * l42 - d3 * l43 * l43;
     let inv_d4: f64 = 1.0 / d4;
     let l54: f64 = inv_d4 * (n5at4z - m11 * l41 * l51 - d2 * l42 * l52 - d3 * l43 * l53);
@@ -1772,7 +1747,7 @@ pub fn forward_dynamics(
     let inv_d6: f64 = 1.0 / d6;
     let z1: f64 = s2 * n2x + c2 * n2y + tau[0];
     let z2: f64 = tau[1] - n2z - l21 * z1;
-    let z3: f64 = tau[2] - f3z + t44 * z1 - l32 * z2;
+    let z3: f64 = tau[2] - f3z + t43 * z1 - l32 * z2;
     let z4: f64 = tau[3] - n4z - l41 * z1 - l42 * z2 - l43 * z3;
     let z5: f64 = tau[4] - n5z - l51 * z1 - l52 * z2 - l53 * z3 - l54 * z4;
     let z6: f64 = tau[5] - n6z - l61 * z1 - l62 * z2 - l63 * z3 - l64 * z4 - l65 * z5;
@@ -1781,7 +1756,7 @@ pub fn forward_dynamics(
     let qdd4: f64 = inv_d4 * z4 - l54 * qdd5 - l64 * qdd6;
     let qdd3: f64 = inv_d3 * z3 - l43 * qdd4 - l53 * qdd5 - l63 * qdd6;
     let qdd2: f64 = inv_d2 * z2 - l32 * qdd3 - l42 * qdd4 - l52 * qdd5 - l62 * qdd6;
-    let qdd1: f64 = inv_d1 * z1 - l21 * qdd2 + t44 * qdd3 - l41 * qdd4 - l51 * qdd5
+    let qdd1: f64 = inv_d1 * z1 - l21 * qdd2 + t43 * qdd3 - l41 * qdd4 - l51 * qdd5
         - l61 * qdd6;
     [qdd1, qdd2, qdd3, qdd4, qdd5, qdd6]
 }
@@ -1849,41 +1824,35 @@ fn forward_dynamics_lanes(
     let ir4_23: Lanes = s4 * ir5_13 + c4 * ic4_23;
     let ir4_11: Lanes = c4 * (c4 * ic4_11 - s4 * t12) - s4 * (t17 - s4 * ic4_22);
     let ir4_22: Lanes = s4 * t18 + c4 * t20;
-    let t21: Lanes = Lanes::splat(0.0406) * hr4x;
-    let t22: Lanes = t21 + Lanes::splat(0.000_914_839_799_999_999_9);
     let ir3_13: Lanes = -(c4 * t18 - s4 * t20 - Lanes::splat(0.0203) * hr4y);
+    let t21: Lanes = Lanes::splat(0.0406) * hr4x;
     let hc3x: Lanes = hr4x + Lanes::splat(0.045_066)
         + Lanes::splat(0.086_274_999_999_999_99);
     let hc3z: Lanes = hc4z - Lanes::splat(27.39975);
-    let ic3_11: Lanes = ir4_11 + t22 - t21 - Lanes::splat(0.000_914_839_8)
-        + Lanes::splat(179.156_188_249_999_99);
-    let ic3_22: Lanes = ir4_22 + t22 + Lanes::splat(179.157_939_632_5);
+    let ic3_11: Lanes = ir4_11 + Lanes::splat(179.156_188_249_999_99);
+    let ic3_22: Lanes = ir4_22 + t21 + Lanes::splat(0.000_914_839_8)
+        + Lanes::splat(179.157_939_632_5);
     let ir3_23: Lanes = c4 * t13 - s4 * t14 - Lanes::splat(0.0203) * hc4z
         + Lanes::splat(0.556_214_924_999_999_9);
-    let ic3_33: Lanes = ic4_33 + t22 + Lanes::splat(0.007_751_382_499_989_518);
-    let hc2y: Lanes = -hc3z - Lanes::splat(6.470_000_000_000_001) * q[2];
+    let ic3_33: Lanes = ic4_33 + t21 + Lanes::splat(0.000_914_839_8)
+        + Lanes::splat(0.007_751_382_499_989_518);
     let n3at2x: Lanes = Lanes::splat(0.99638) - hc3x;
-    let t23: Lanes = q[2] * hc3z;
-    let t24: Lanes = Lanes::splat(6.470_000_000_000_001)
-        * (q[2] * q[2] + Lanes::splat(0.023_716))
-        + Lanes::splat(2.0) * (t23 - Lanes::splat(0.154) * hc3x);
+    let t22: Lanes = Lanes::splat(6.470_000_000_000_001) * q[2] * q[2];
+    let t23: Lanes = Lanes::splat(2.0) * q[2] * hc3z;
+    let t24: Lanes = -Lanes::splat(0.308) * hc3x;
     let t25: Lanes = q[2] * hr4y;
     let ic2_12: Lanes = t25 - ir4_23;
     let ic2_13: Lanes = ir3_13 - Lanes::splat(0.154) * hr4y;
     let ic2_23: Lanes = ir3_23 + Lanes::splat(0.99638) * q[2]
         + Lanes::splat(0.154) * hc3z - q[2] * hc3x;
-    let ic2_11: Lanes = ic3_22 + t24 + Lanes::splat(4.1661);
-    let ic2_22: Lanes = ic3_33 + t24 - Lanes::splat(6.470_000_000_000_001) * q[2] * q[2]
-        - Lanes::splat(2.0) * t23 + Lanes::splat(4.1581);
-    let ic2_33: Lanes = ic3_11 + t24 + Lanes::splat(0.308) * hc3x
-        - Lanes::splat(0.153_442_52) + Lanes::splat(0.018);
-    let hr2z: Lanes = -s2 * hr4y - c2 * hc2y;
+    let ic2_11: Lanes = ic3_22 + t22 + t23 + t24 + Lanes::splat(0.153_442_52)
+        + Lanes::splat(4.1661);
+    let ic2_22: Lanes = ic3_33 + t24 + Lanes::splat(0.153_442_52) + Lanes::splat(4.1581);
+    let ic2_33: Lanes = ic3_11 + t22 + t23 + Lanes::splat(0.018);
     let n2at1z: Lanes = -s2 * ic2_13 - c2 * ic2_23;
     let ir2_33: Lanes = -s2 * (-s2 * ic2_11 - c2 * (t25 - (s4 * t13 + c4 * t14)))
         - c2 * (-s2 * ic2_12 - c2 * ic2_22);
-    let t26: Lanes = Lanes::splat(0.824) * hr2z;
-    let ic1_33: Lanes = ir2_33 + t26 + Lanes::splat(1.948_661_12) - t26
-        - Lanes::splat(1.948_661_119_999_999_7) + Lanes::splat(0.368_433_222_500_000_05);
+    let ic1_33: Lanes = ir2_33 + Lanes::splat(0.368_433_222_500_000_05);
     let f4at3x: Lanes = -t15 - t16;
     let n4at3z: Lanes = ic4_33 + Lanes::splat(0.0203) * hr4x;
     let n4at2x: Lanes = ir4_23 + q[2] * f4at3x;
@@ -1909,29 +1878,29 @@ fn forward_dynamics_lanes(
     let m22: Lanes = ic2_33 + Lanes::splat(2.193);
     let m44: Lanes = ic4_33 + Lanes::splat(0.106);
     let m55: Lanes = ic5_33 + Lanes::splat(0.097);
-    let t27: Lanes = s2 * qd[0];
+    let t26: Lanes = s2 * qd[0];
     let w3z: Lanes = c2 * qd[0];
     let a2x: Lanes = -Lanes::splat(9.81) * s2;
-    let t28: Lanes = qd[1] * w3z;
-    let dw2y: Lanes = qd[1] * t27;
-    let t29: Lanes = t27 * t27;
-    let u2_12: Lanes = t27 * w3z;
-    let t30: Lanes = t29 + qd[1] * qd[1];
-    let t31: Lanes = t29 + w3z * w3z;
-    let a3z: Lanes = Lanes::splat(9.81) * c2 - q[2] * t30;
-    let t32: Lanes = Lanes::splat(2.0) * qd[2];
-    let a3x: Lanes = Lanes::splat(0.154) * t31 - q[2] * Lanes::splat(2.0) * t28
-        - t27 * t32;
-    let a3y: Lanes = a2x - q[2] * u2_12 + qd[1] * t32;
-    let t33: Lanes = -Lanes::splat(0.0203) * t31;
-    let t34: Lanes = a3x + t33;
-    let w4x: Lanes = -c4 * qd[1] - s4 * t27;
-    let w4y: Lanes = s4 * qd[1] - c4 * t27;
-    let a4x: Lanes = c4 * t34 + s4 * a3y;
-    let a4y: Lanes = c4 * a3y - s4 * t34;
+    let t27: Lanes = qd[1] * w3z;
+    let dw2y: Lanes = qd[1] * t26;
+    let t28: Lanes = t26 * t26;
+    let u2_12: Lanes = t26 * w3z;
+    let t29: Lanes = t28 + qd[1] * qd[1];
+    let t30: Lanes = t28 + w3z * w3z;
+    let a3z: Lanes = Lanes::splat(9.81) * c2 - q[2] * t29;
+    let t31: Lanes = Lanes::splat(2.0) * qd[2];
+    let a3x: Lanes = Lanes::splat(0.154) * t30 - q[2] * Lanes::splat(2.0) * t27
+        - t26 * t31;
+    let a3y: Lanes = a2x - q[2] * u2_12 + qd[1] * t31;
+    let t32: Lanes = -Lanes::splat(0.0203) * t30;
+    let t33: Lanes = a3x + t32;
+    let w4x: Lanes = -c4 * qd[1] - s4 * t26;
+    let w4y: Lanes = s4 * qd[1] - c4 * t26;
+    let a4x: Lanes = c4 * t33 + s4 * a3y;
+    let a4y: Lanes = c4 * a3y - s4 * t33;
     let w4z: Lanes = qd[3] + w3z;
-    let dw4x: Lanes = qd[3] * w4y - s4 * t28;
-    let dw4y: Lanes = -c4 * t28 - qd[3] * w4x;
+    let dw4x: Lanes = qd[3] * w4y - s4 * t27;
+    let dw4y: Lanes = -c4 * t27 - qd[3] * w4x;
     let w5x: Lanes = c5 * w4x - s5 * w4z;
     let w5y: Lanes = -s5 * w4x - c5 * w4z;
     let a5x: Lanes = c5 * a4x - s5 * a3z;
@@ -1963,17 +1932,17 @@ fn forward_dynamics_lanes(
     let n6z: Lanes = w6x * iw6y - w6y * iw6x + idw6z;
     let n6x: Lanes = idw6x + w6y * iw6z - w6z * iw6y - Lanes::splat(0.79254) * ac6y;
     let n6y: Lanes = idw6y + w6z * iw6x - w6x * iw6z + Lanes::splat(0.79254) * ac6x;
-    let t35: Lanes = w5x * w5x;
+    let t34: Lanes = w5x * w5x;
     let u5_12: Lanes = w5x * w5y - dw4y;
     let u5_13: Lanes = dw5y + w5x * w5z;
-    let t36: Lanes = w5y * w5z;
-    let u5_23: Lanes = t36 - dw5x;
-    let u5_32: Lanes = dw5x + t36;
+    let t35: Lanes = w5y * w5z;
+    let u5_23: Lanes = t35 - dw5x;
+    let u5_32: Lanes = dw5x + t35;
     let ac5x: Lanes = a5x - Lanes::splat(0.003) * u5_12 + Lanes::splat(0.566) * u5_13;
-    let ac5y: Lanes = a5y + Lanes::splat(0.003) * (t35 + w5z * w5z)
+    let ac5y: Lanes = a5y + Lanes::splat(0.003) * (t34 + w5z * w5z)
         + Lanes::splat(0.566) * u5_23;
     let ac5z: Lanes = a4y - Lanes::splat(0.003) * u5_32
-        - Lanes::splat(0.566) * (t35 + w5y * w5y);
+        - Lanes::splat(0.566) * (t34 + w5y * w5y);
     let idw5x: Lanes = Lanes::splat(0.003) * dw5x;
     let idw5z: Lanes = Lanes::splat(0.0004) * dw4y;
     let iw5x: Lanes = Lanes::splat(0.003) * w5x;
@@ -1987,17 +1956,17 @@ fn forward_dynamics_lanes(
         + Lanes::splat(0.356_579_999_999_999_95) * ac5x - n6z;
     let n5z: Lanes = s6 * n6x + c6 * n6y + idw5z - w5y * iw5x
         + Lanes::splat(0.00189) * ac5x;
-    let t37: Lanes = w4x * w4x;
+    let t36: Lanes = w4x * w4x;
     let u4_12: Lanes = dw2y + w4x * w4y;
     let u4_13: Lanes = dw4y + w4x * w4z;
-    let t38: Lanes = w4y * w4z;
-    let u4_23: Lanes = t38 - dw4x;
-    let u4_32: Lanes = dw4x + t38;
+    let t37: Lanes = w4y * w4z;
+    let u4_23: Lanes = t37 - dw4x;
+    let u4_32: Lanes = dw4x + t37;
     let ac4x: Lanes = a4x - Lanes::splat(0.054) * u4_12 - Lanes::splat(0.092) * u4_13;
-    let ac4y: Lanes = a4y + Lanes::splat(0.054) * (t37 + w4z * w4z)
+    let ac4y: Lanes = a4y + Lanes::splat(0.054) * (t36 + w4z * w4z)
         - Lanes::splat(0.092) * u4_23;
     let ac4z: Lanes = a3z - Lanes::splat(0.054) * u4_32
-        + Lanes::splat(0.092) * (t37 + w4y * w4y);
+        + Lanes::splat(0.092) * (t36 + w4y * w4y);
     let idw4x: Lanes = Lanes::splat(0.002) * dw4x;
     let idw4y: Lanes = Lanes::splat(0.001) * dw4y;
     let idw4z: Lanes = -Lanes::splat(0.001) * dw2y;
@@ -2013,53 +1982,53 @@ fn forward_dynamics_lanes(
         - Lanes::splat(0.09936) * ac4x;
     let n4z: Lanes = w4x * iw4y - w4y * iw4x + idw4z
         + Lanes::splat(0.058_320_000_000_000_004) * ac4x - (s5 * n5x + c5 * n5y);
-    let t39: Lanes = s4 * f4x + c4 * f4y;
-    let ac3x: Lanes = a3x + t33 + Lanes::splat(12.894) * t28;
+    let t38: Lanes = s4 * f4x + c4 * f4y;
+    let ac3x: Lanes = a3x + t32 + Lanes::splat(12.894) * t27;
     let ac3y: Lanes = a3y + Lanes::splat(6.447) * u2_12;
-    let ac3z: Lanes = a3z + Lanes::splat(6.447) * t30;
-    let idw3y: Lanes = -Lanes::splat(2.51) * t28;
+    let ac3z: Lanes = a3z + Lanes::splat(6.447) * t29;
+    let idw3y: Lanes = -Lanes::splat(2.51) * t27;
     let idw3z: Lanes = -Lanes::splat(0.006) * dw2y;
-    let t40: Lanes = Lanes::splat(2.51) * qd[1];
-    let t41: Lanes = Lanes::splat(2.51) * t27;
+    let t39: Lanes = Lanes::splat(2.51) * qd[1];
+    let t40: Lanes = Lanes::splat(2.51) * t26;
     let iw3z: Lanes = Lanes::splat(0.006) * w3z;
     let f3x: Lanes = c4 * f4x - s4 * f4y + Lanes::splat(4.25) * ac3x;
-    let f3y: Lanes = t39 + Lanes::splat(4.25) * ac3y;
+    let f3y: Lanes = t38 + Lanes::splat(4.25) * ac3y;
     let f3z: Lanes = f4z + Lanes::splat(4.25) * ac3z;
-    let n3x: Lanes = c4 * n4x - s4 * n4y + w3z * t41 - t27 * iw3z
+    let n3x: Lanes = c4 * n4x - s4 * n4y + w3z * t40 - t26 * iw3z
         + Lanes::splat(27.39975) * ac3y;
     let n3y: Lanes = s4 * n4x + c4 * n4y - Lanes::splat(0.0203) * f4z + qd[1] * iw3z
-        - w3z * t40 + idw3y - Lanes::splat(27.39975) * ac3x
+        - w3z * t39 + idw3y - Lanes::splat(27.39975) * ac3x
         - Lanes::splat(0.086_274_999_999_999_99) * ac3z;
-    let n3z: Lanes = n4z + Lanes::splat(0.0203) * t39 + qd[1] * t41 - t27 * t40 + idw3z
+    let n3z: Lanes = n4z + Lanes::splat(0.0203) * t38 + qd[1] * t40 - t26 * t39 + idw3z
         + Lanes::splat(0.086_274_999_999_999_99) * ac3y;
-    let idw2x: Lanes = -Lanes::splat(0.108) * t28;
+    let idw2x: Lanes = -Lanes::splat(0.108) * t27;
     let idw2y: Lanes = Lanes::splat(0.1) * dw2y;
-    let t42: Lanes = Lanes::splat(0.108) * t27;
-    let t43: Lanes = Lanes::splat(0.1) * w3z;
+    let t41: Lanes = Lanes::splat(0.108) * t26;
+    let t42: Lanes = Lanes::splat(0.1) * w3z;
     let iw2z: Lanes = Lanes::splat(0.018) * qd[1];
-    let n2x: Lanes = n3y + q[2] * f3x + Lanes::splat(0.154) * f3z + qd[1] * t43
+    let n2x: Lanes = n3y + q[2] * f3x + Lanes::splat(0.154) * f3z + qd[1] * t42
         - w3z * iw2z + idw2x - Lanes::splat(44.233_290_000_000_004) * c2;
-    let n2y: Lanes = Lanes::splat(0.154) * f3y - n3z + idw2y + t27 * iw2z - qd[1] * t42
+    let n2y: Lanes = Lanes::splat(0.154) * f3y - n3z + idw2y + t26 * iw2z - qd[1] * t41
         + Lanes::splat(44.233_290_000_000_004) * s2;
-    let n2z: Lanes = t27 * t43 - w3z * t42 - (n3x - q[2] * f3y);
+    let n2z: Lanes = t26 * t42 - w3z * t41 - (n3x - q[2] * f3y);
     let inv_d1: Lanes = Lanes::splat(1.0) / m11;
     let l21: Lanes = n2at1z * inv_d1;
-    let t44: Lanes = s2 * n3at2x * inv_d1;
+    let t43: Lanes = s2 * n3at2x * inv_d1;
     let l41: Lanes = n4at1z * inv_d1;
     let l51: Lanes = n5at1z * inv_d1;
     let l61: Lanes = n6at1z * inv_d1;
     let d2: Lanes = m22 - m11 * l21 * l21;
     let inv_d2: Lanes = Lanes::splat(1.0) / d2;
-    let l32: Lanes = inv_d2 * (m11 * l21 * t44 - hr4y);
+    let l32: Lanes = inv_d2 * (m11 * l21 * t43 - hr4y);
     let l42: Lanes = inv_d2 * (n4at2z - m11 * l21 * l41);
     let l52: Lanes = inv_d2 * (n5at2z - m11 * l21 * l51);
     let l62: Lanes = inv_d2 * (-n6at3x - m11 * l21 * l61);
-    let d3: Lanes = Lanes::splat(7.252_000_000_000_001) - m11 * t44 * t44
+    let d3: Lanes = Lanes::splat(7.252_000_000_000_001) - m11 * t43 * t43
         - d2 * l32 * l32;
     let inv_d3: Lanes = Lanes::splat(1.0) / d3;
-    let l43: Lanes = inv_d3 * (m11 * t44 * l41 - d2 * l32 * l42);
-    let l53: Lanes = inv_d3 * (m11 * t44 * l51 - hr5x - d2 * l32 * l52);
-    let l63: Lanes = inv_d3 * (m11 * t44 * l61 - d2 * l32 * l62);
+    let l43: Lanes = inv_d3 * (m11 * t43 * l41 - d2 * l32 * l42);
+    let l53: Lanes = inv_d3 * (m11 * t43 * l51 - hr5x - d2 * l32 * l52);
+    let l63: Lanes = inv_d3 * (m11 * t43 * l61 - d2 * l32 * l62);
     let d4: Lanes = m44 - m11 * l41 * l41 - d2 * l42 * l42 - d3 * l43 * l43;
     let inv_d4: Lanes = Lanes::splat(1.0) / d4;
     let l54: Lanes = inv_d4
@@ -2076,7 +2045,7 @@ fn forward_dynamics_lanes(
     let inv_d6: Lanes = Lanes::splat(1.0) / d6;
     let z1: Lanes = s2 * n2x + c2 * n2y + tau[0];
     let z2: Lanes = tau[1] - n2z - l21 * z1;
-    let z3: Lanes = tau[2] - f3z + t44 * z1 - l32 * z2;
+    let z3: Lanes = tau[2] - f3z + t43 * z1 - l32 * z2;
     let z4: Lanes = tau[3] - n4z - l41 * z1 - l42 * z2 - l43 * z3;
     let z5: Lanes = tau[4] - n5z - l51 * z1 - l52 * z2 - l53 * z3 - l54 * z4;
     let z6: Lanes = tau[5] - n6z - l61 * z1 - l62 * z2 - l63 * z3 - l64 * z4 - l65 * z5;
@@ -2085,7 +2054,7 @@ fn forward_dynamics_lanes(
     let qdd4: Lanes = inv_d4 * z4 - l54 * qdd5 - l64 * qdd6;
     let qdd3: Lanes = inv_d3 * z3 - l43 * qdd4 - l53 * qdd5 - l63 * qdd6;
     let qdd2: Lanes = inv_d2 * z2 - l32 * qdd3 - l42 * qdd4 - l52 * qdd5 - l62 * qdd6;
-    let qdd1: Lanes = inv_d1 * z1 - l21 * qdd2 + t44 * qdd3 - l41 * qdd4 - l51 * qdd5
+    let qdd1: Lanes = inv_d1 * z1 - l21 * qdd2 + t43 * qdd3 - l41 * qdd4 - l51 * qdd5
         - l61 * qdd6;
     [qdd1, qdd2, qdd3, qdd4, qdd5, qdd6]
 }
@@ -2123,7 +2092,7 @@ pub fn forward_dynamics_batch(
 /// 3. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
 /// 4. `½ q̇ᵀ M q̇`, each off-diagonal pair once.
 ///
-/// Computed in the unrolled recursion (146 mul, 115 add, 0 div, 4 trig).
+/// Computed in the unrolled recursion (138 mul, 105 add, 0 div, 4 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -2182,35 +2151,29 @@ pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
     let ir4_23: f64 = s4 * ir5_13 + c4 * ic4_23;
     let ir4_11: f64 = c4 * (c4 * ic4_11 - s4 * t12) - s4 * (t17 - s4 * ic4_22);
     let ir4_22: f64 = s4 * t18 + c4 * t20;
-    let t21: f64 = 0.0406 * hr4x;
-    let t22: f64 = t21 + 0.000_914_839_799_999_999_9;
     let ir3_13: f64 = -(c4 * t18 - s4 * t20 - 0.0203 * hr4y);
+    let t21: f64 = 0.0406 * hr4x;
     let hc3x: f64 = hr4x + 0.045_066 + 0.086_274_999_999_999_99;
     let hc3z: f64 = hc4z - 27.39975;
-    let ic3_11: f64 = ir4_11 + t22 - t21 - 0.000_914_839_8 + 179.156_188_249_999_99;
-    let ic3_22: f64 = ir4_22 + t22 + 179.157_939_632_5;
+    let ic3_11: f64 = ir4_11 + 179.156_188_249_999_99;
+    let ic3_22: f64 = ir4_22 + t21 + 0.000_914_839_8 + 179.157_939_632_5;
     let ir3_23: f64 = c4 * t13 - s4 * t14 - 0.0203 * hc4z + 0.556_214_924_999_999_9;
-    let ic3_33: f64 = ic4_33 + t22 + 0.007_751_382_499_989_518;
-    let hc2y: f64 = -hc3z - 6.470_000_000_000_001 * q[2];
+    let ic3_33: f64 = ic4_33 + t21 + 0.000_914_839_8 + 0.007_751_382_499_989_518;
     let n3at2x: f64 = 0.99638 - hc3x;
-    let t23: f64 = q[2] * hc3z;
-    let t24: f64 = 6.470_000_000_000_001 * (q[2] * q[2] + 0.023_716)
-        + 2.0 * (t23 - 0.154 * hc3x);
+    let t22: f64 = 6.470_000_000_000_001 * q[2] * q[2];
+    let t23: f64 = 2.0 * q[2] * hc3z;
+    let t24: f64 = -0.308 * hc3x;
     let t25: f64 = q[2] * hr4y;
     let ic2_12: f64 = t25 - ir4_23;
     let ic2_13: f64 = ir3_13 - 0.154 * hr4y;
     let ic2_23: f64 = ir3_23 + 0.99638 * q[2] + 0.154 * hc3z - q[2] * hc3x;
-    let ic2_11: f64 = ic3_22 + t24 + 4.1661;
-    let ic2_22: f64 = ic3_33 + t24 - 6.470_000_000_000_001 * q[2] * q[2] - 2.0 * t23
-        + 4.1581;
-    let ic2_33: f64 = ic3_11 + t24 + 0.308 * hc3x - 0.153_442_52 + 0.018;
-    let hr2z: f64 = -s2 * hr4y - c2 * hc2y;
+    let ic2_11: f64 = ic3_22 + t22 + t23 + t24 + 0.153_442_52 + 4.1661;
+    let ic2_22: f64 = ic3_33 + t24 + 0.153_442_52 + 4.1581;
+    let ic2_33: f64 = ic3_11 + t22 + t23 + 0.018;
     let n2at1z: f64 = -s2 * ic2_13 - c2 * ic2_23;
     let ir2_33: f64 = -s2 * (-s2 * ic2_11 - c2 * (t25 - (s4 * t13 + c4 * t14)))
         - c2 * (-s2 * ic2_12 - c2 * ic2_22);
-    let t26: f64 = 0.824 * hr2z;
-    let ic1_33: f64 = ir2_33 + t26 + 1.948_661_12 - t26 - 1.948_661_119_999_999_7
-        + 0.368_433_222_500_000_05;
+    let ic1_33: f64 = ir2_33 + 0.368_433_222_500_000_05;
     let f4at3x: f64 = -t15 - t16;
     let n4at3z: f64 = ic4_33 + 0.0203 * hr4x;
     let n4at2x: f64 = ir4_23 + q[2] * f4at3x;

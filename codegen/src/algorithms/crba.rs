@@ -53,7 +53,8 @@ impl<E: Copy> SpatialInertia<E> {
         }
         let mp = r.scale(self.mass, p);
         let h = r.vadd(hr, mp);
-        // Ī' = R Ī Rᵀ + m (|p|² 1 − p pᵀ) + 2 (pᵀ h_r) 1 − h_r pᵀ − p h_rᵀ
+        // Ī' = R Ī Rᵀ + m (|p|² 1 − p pᵀ) + 2 (pᵀ h_r) 1 − h_r pᵀ − p h_rᵀ, its diagonal written
+        // without the terms that cancel: Ī'ᵢᵢ = (R Ī Rᵀ)ᵢᵢ + Σ_{k≠i} (m p_k² + 2 p_k h_rk).
         let rotated = {
             let ri = r.product(rotation, &self.ibar);
             r.product(&ri, &transpose(rotation))
@@ -63,22 +64,20 @@ impl<E: Copy> SpatialInertia<E> {
                 r.name(entry, || format!("ir{k}_{}{}", i + 1, j + 1));
             }
         }
-        let p2 = r.dot(p, p);
-        let ph = r.dot(p, hr);
         let two = r.constant(2.0);
-        let diagonal = {
-            let m_p2 = r.mul(&[self.mass, p2]);
-            let two_ph = r.mul(&[two, ph]);
-            r.add(&[m_p2, two_ph])
-        };
         let ibar = std::array::from_fn(|i| {
             std::array::from_fn(|j| {
-                let m_pp = r.mul(&[self.mass, p[i], p[j]]);
-                let (hp, ph) = (r.mul(&[hr[i], p[j]]), r.mul(&[p[i], hr[j]]));
-                let mut terms = vec![rotated[i][j], r.neg(m_pp), r.neg(hp), r.neg(ph)];
-                if i == j {
-                    terms.push(diagonal);
-                }
+                let terms = if i == j {
+                    let others = [(i + 1) % 3, (i + 2) % 3];
+                    let mut terms = vec![rotated[i][i]];
+                    terms.extend(others.map(|k| r.mul(&[self.mass, p[k], p[k]])));
+                    terms.extend(others.map(|k| r.mul(&[two, p[k], hr[k]])));
+                    terms
+                } else {
+                    let m_pp = r.mul(&[self.mass, p[i], p[j]]);
+                    let (hp, ph) = (r.mul(&[hr[i], p[j]]), r.mul(&[p[i], hr[j]]));
+                    vec![rotated[i][j], r.neg(m_pp), r.neg(hp), r.neg(ph)]
+                };
                 r.add(&terms)
             })
         });
