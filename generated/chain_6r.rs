@@ -24,8 +24,8 @@ pub const DOF: usize = 6;
 /// Number of DH rows, fixed rows included.
 pub const ROWS: usize = 7;
 
-/// States per step of the batch functions (`*_batch`): the lanes of [`Lanes`], as
-/// many as a 256-bit vector register holds.
+/// States per step of the batch functions (`*_batch`): the lanes of
+/// [`Lanes`](lanes::Lanes), as many as a 256-bit vector register holds.
 pub const LANES: usize = 4;
 
 /// [`LANES`] values side by side, what the batch functions compute in.

@@ -96,8 +96,7 @@ fn check_says_which_row_makes_a_chain_spatial() {
     assert_eq!(
         tail,
         "no (row 2 (revolute) makes the chain spatial: its axis tilts out of the base z direction, to which a \
-         planar chain's revolute axes stay parallel; to keep the chain planar, check the alphas up to this row \
-         (0 and π keep z, ±π/2 turn it into the plane) (its axis is [0.000, -1.000, 0.000] in the base frame))\n\
+         planar chain's revolute axes stay parallel (its axis is [0.000, -1.000, 0.000] in the base frame))\n\
          api         spatial\n",
         "{stdout}"
     );

@@ -219,7 +219,7 @@ fn whole_chain_problem(chain: &mut Chain, requested: Option<Api>) -> Option<(Opt
             let problem = ChainProblem::NotPlanar {
                 kind: not_planar.kind,
                 axis: not_planar.axis,
-                reason: not_planar.reason.to_owned(),
+                reason: format!("{}; {}", not_planar.reason, not_planar.advice),
             };
             return Some((Some(not_planar.row), problem));
         }

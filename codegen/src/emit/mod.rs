@@ -749,8 +749,8 @@ pub fn module(
             pub const ROWS: usize = #rows_literal;
         }),
         format(quote! {
-            /// States per step of the batch functions (`*_batch`): the lanes of [`Lanes`], as
-            /// many as a 256-bit vector register holds.
+            /// States per step of the batch functions (`*_batch`): the lanes of
+            /// [`Lanes`](lanes::Lanes), as many as a 256-bit vector register holds.
             pub const LANES: usize = #lanes;
         }),
         format(quote! {

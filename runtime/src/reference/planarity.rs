@@ -26,9 +26,11 @@ pub struct NotPlanar {
     pub row: usize,
     /// Revolute or prismatic (a fixed row never breaks planarity).
     pub kind: JointKind,
-    /// Why the row's joint leaves the plane, and what to check if the chain was meant to be
-    /// planar: a clause that reads on its own.
+    /// Why the row's joint leaves the plane: a clause that reads on its own.
     pub reason: &'static str,
+    /// What to check if the chain was meant to be planar, for where planar was asked for (the
+    /// message, [`fmt::Display`], leaves it out: a spatial chain needs no advice).
+    pub advice: &'static str,
     /// The offending joint axis, a unit vector in the base frame, at the first test
     /// configuration where it is out of place.
     pub axis: [f64; 3],
@@ -59,23 +61,24 @@ impl std::error::Error for NotPlanar {}
 pub fn check_planar(chain: &Chain) -> Result<(), NotPlanar> {
     let poses: Vec<_> = test_configurations(chain.dof()).map(|q| row_poses(chain, &q)).collect();
     for joint in chain.joints() {
-        let (reason, out_of_place): (_, fn(&Vector3<f64>) -> bool) = match joint.variable {
+        let (reason, advice, out_of_place): (_, _, fn(&Vector3<f64>) -> bool) = match joint.variable {
             Variable::Angle => (
                 "its axis tilts out of the base z direction, to which a planar chain's revolute \
-                 axes stay parallel; to keep the chain planar, check the alphas up to this row (0 \
-                 and π keep z, ±π/2 turn it into the plane)",
+                 axes stay parallel",
+                "to keep the chain planar, check the alphas up to this row (0 and π keep z, ±π/2 \
+                 turn it into the plane)",
                 |axis| axis.x.hypot(axis.y) > TOLERANCE,
             ),
             Variable::Displacement => (
-                "its axis leaves the base x–y plane, in which a planar chain's prismatic axes \
-                 stay; to keep the chain planar, check the alphas up to this row (a ±π/2 alpha \
-                 turns z into the plane)",
+                "its axis leaves the base x–y plane, in which a planar chain's prismatic axes stay",
+                "to keep the chain planar, check the alphas up to this row (a ±π/2 alpha turns z \
+                 into the plane)",
                 |axis| axis.z.abs() > TOLERANCE,
             ),
         };
         let mut axes = poses.iter().map(|at_q| at_q[joint.row_index].joint_frame.rotation * Vector3::z());
         if let Some(axis) = axes.find(out_of_place) {
-            return Err(NotPlanar { row: joint.row_index, kind: joint.row.kind, reason, axis: axis.into() });
+            return Err(NotPlanar { row: joint.row_index, kind: joint.row.kind, reason, advice, axis: axis.into() });
         }
     }
     Ok(())
