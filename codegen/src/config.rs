@@ -53,6 +53,7 @@ pub struct Config {
     robots: Vec<Source>,
     out_dir: Option<PathBuf>,
     scalar: Scalar,
+    file_suffix: String,
     rerun_if_changed: bool,
 }
 
@@ -76,7 +77,8 @@ enum Source {
 }
 
 impl Config {
-    /// Nothing to generate yet, output to `OUT_DIR`, `f64`, `cargo:rerun-if-changed` lines on.
+    /// Nothing to generate yet, output to `OUT_DIR` as `<name>.rs`, `f64`, `cargo:rerun-if-changed`
+    /// lines on.
     pub fn new() -> Config {
         Config { rerun_if_changed: true, ..Config::default() }
     }
@@ -103,6 +105,16 @@ impl Config {
     /// Emits code in `f32` (or `f64`, the default).
     pub fn scalar(&mut self, scalar: Scalar) -> &mut Config {
         self.scalar = scalar;
+        self
+    }
+
+    /// Writes each robot's module to `<name><suffix>.rs` instead of `<name>.rs`, so that one
+    /// robot's `f64` and `f32` modules can sit in one folder:
+    /// `Config::new().robot("ur5.toml").scalar(Scalar::F32).file_suffix("_f32")` writes
+    /// `ur5_f32.rs`, which `eomgen_runtime::include_robot!("ur5_f32")` includes. Without it, the
+    /// second of two such `Config`s in one build is an error ([`Error::WrittenTwice`]).
+    pub fn file_suffix(&mut self, suffix: &str) -> &mut Config {
+        self.file_suffix = suffix.to_owned();
         self
     }
 
@@ -149,13 +161,16 @@ impl Config {
         let robots = self.descriptions()?;
         let generated = crate::pipeline::generate_all(&robots, self.scalar)?;
         std::fs::create_dir_all(&out_dir).map_err(|source| Error::Write { file: out_dir.clone(), source })?;
-        let mut files = Vec::with_capacity(generated.modules.len());
-        for module in generated.modules {
-            let path = out_dir.join(format!("{}.rs", module.name));
-            write_if_changed(&path, &module.code)?;
-            files.push(path);
+        let modules: Vec<(PathBuf, String)> = generated
+            .modules
+            .into_iter()
+            .map(|module| (out_dir.join(format!("{}{}.rs", module.name, self.file_suffix)), module.code))
+            .collect();
+        claim(&modules)?;
+        for (path, code) in &modules {
+            write_if_changed(path, code)?;
         }
-        Ok(Written { files, warnings: generated.warnings })
+        Ok(Written { files: modules.into_iter().map(|(path, _)| path).collect(), warnings: generated.warnings })
     }
 
     /// The description files, folders expanded in file-name order; prints the
@@ -179,6 +194,30 @@ impl Config {
         }
         Ok(robots)
     }
+}
+
+/// Records, for this process (one build script run), which contents each file gets; a file given
+/// other contents than an earlier [`Config::write`] gave it is [`Error::WrittenTwice`], before
+/// anything of this write is written. The same contents again are not (a build script may
+/// generate twice).
+fn claim(modules: &[(PathBuf, String)]) -> Result<(), Error> {
+    use std::collections::BTreeMap;
+    use std::sync::Mutex;
+    static WRITTEN: Mutex<BTreeMap<PathBuf, u64>> = Mutex::new(BTreeMap::new());
+    let digest = |code: &str| {
+        use std::hash::{Hash, Hasher};
+        let mut hasher = std::collections::hash_map::DefaultHasher::new();
+        code.hash(&mut hasher);
+        hasher.finish()
+    };
+    let mut written = WRITTEN.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+    if let Some((file, _)) = modules.iter().find(|(path, code)| written.get(path).is_some_and(|&d| d != digest(code))) {
+        return Err(Error::WrittenTwice { file: file.clone() });
+    }
+    for (path, code) in modules {
+        written.insert(path.clone(), digest(code));
+    }
+    Ok(())
 }
 
 /// The `*.toml` files of `dir`, sorted; an error names the folder.
@@ -219,4 +258,43 @@ pub fn write_if_changed(path: &Path, contents: &str) -> Result<(), Error> {
         let _ = std::fs::remove_file(&temporary);
         error(source)
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A folder of one description, for one test.
+    fn folder(test: &str) -> (PathBuf, PathBuf) {
+        let root = std::env::temp_dir().join(format!("eomgen-config-{test}-{}", std::process::id()));
+        let robots = root.join("robots");
+        std::fs::create_dir_all(&robots).expect("a temporary folder");
+        let robot = robots.join("pendulum.toml");
+        let text = "name = \"pendulum\"\nconvention = \"standard\"\n\n[[joints]]\ntype = \"revolute\"\na = 0.5\n\n\
+                    [joints.link]\nmass = 1.0\ncom = [-0.25, 0.0, 0.0]\ninertia = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]\n";
+        std::fs::write(&robot, text).expect("the description written");
+        (root, robot)
+    }
+
+    #[test]
+    fn one_robot_in_f64_and_f32_in_one_folder_needs_a_file_suffix() {
+        let (root, robot) = folder("suffix");
+        let out = root.join("out");
+        let write = |scalar: Scalar, suffix: &str| {
+            Config::new().robot(&robot).out_dir(&out).scalar(scalar).file_suffix(suffix).rerun_if_changed(false).write()
+        };
+        let f64_module = write(Scalar::F64, "").expect("the f64 module");
+        assert_eq!(f64_module.files, [out.join("pendulum.rs")]);
+        let bytes = std::fs::read(out.join("pendulum.rs")).expect("written");
+        // The f32 module into the same file: an error that says so, and the f64 module kept.
+        let error = write(Scalar::F32, "").expect_err("the same file with other contents");
+        assert!(matches!(&error, Error::WrittenTwice { file } if *file == out.join("pendulum.rs")), "{error:?}");
+        assert!(error.to_string().contains("file_suffix"), "{error}");
+        assert_eq!(std::fs::read(out.join("pendulum.rs")).expect("still there"), bytes);
+        // With a suffix, both; and the same module written again is no error.
+        assert_eq!(write(Scalar::F32, "_f32").expect("the f32 module").files, [out.join("pendulum_f32.rs")]);
+        assert!(std::fs::read_to_string(out.join("pendulum_f32.rs")).expect("written").contains("f32"));
+        write(Scalar::F64, "").expect("the same bytes again");
+        std::fs::remove_dir_all(&root).expect("cleaned up");
+    }
 }

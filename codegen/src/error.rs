@@ -367,6 +367,13 @@ pub enum Error {
         /// The one given later, which the error points at.
         second: PathBuf,
     },
+    /// A build would write one generated file twice with different contents: two [`crate::Config`]s
+    /// generate a robot of the same name into one folder (its `f64` and its `f32` module, say).
+    /// Nothing of the second is written.
+    WrittenTwice {
+        /// The file.
+        file: PathBuf,
+    },
     /// Several of the descriptions given together ([`crate::load_all`]) are wrong: each one's
     /// error, in the order the files were given; always two or more.
     Several(Vec<Error>),
@@ -405,6 +412,7 @@ impl Error {
             | Error::Write { .. }
             | Error::NoOutDir
             | Error::DuplicateName { .. }
+            | Error::WrittenTwice { .. }
             | Error::Several(_) => &[],
         }
     }
@@ -437,6 +445,18 @@ impl fmt::Display for Error {
                 let message = format!("cannot write `{}`: {}", file.display(), io_reason(source));
                 render(f, Level::Error, &message, None, None, Some((file, None)))
             }
+            Error::WrittenTwice { file } => write_plain(
+                f,
+                &format!(
+                    "`{}` is written twice in this build, with different contents: two `Config`s generate a robot \
+                     of this name into one folder (its f64 and its f32 module, say)",
+                    file.display()
+                ),
+                Some(
+                    "give one of them its own file name with `.file_suffix(\"_f32\")` (and include it as \
+                     `include_robot!(\"<name>_f32\")`), or its own `.out_dir(…)`",
+                ),
+            ),
             Error::NoOutDir => write_plain(
                 f,
                 "OUT_DIR is not set",
