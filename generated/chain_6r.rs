@@ -140,7 +140,7 @@ pub fn link_poses(q: &[f64; DOF]) -> [Pose2<f64>; ROWS] {
         + 0.075_175_409_662_872_67 * c123m4m5p6 + 0.027_361_611_466_053_5 * s123m4m5p6;
     let y6: f64 = t3 + t4 + t7 + t8 + t11 + t12 + t15 + t16 + t19 + t20
         - 0.027_361_611_466_053_5 * c123m4m5p6 + 0.075_175_409_662_872_67 * s123m4m5p6;
-    let phi6: f64 = q[0] + q[1] + q[2] - q[3] - q[4] + q[5] - 0.349_065_850_398_865_9;
+    let phi7: f64 = q[0] + q[1] + q[2] - q[3] - q[4] + q[5] - 0.349_065_850_398_865_9;
     let x7: f64 = t1 + t2 + t5 + t6 + t9 + t10 + t13 + t14 + t17 + t18
         + 0.122_160_040_702_168_1 * c123m4m5p6 + 0.044_462_618_632_336_935 * s123m4m5p6;
     let y7: f64 = t3 + t4 + t7 + t8 + t11 + t12 + t15 + t16 + t19 + t20
@@ -151,8 +151,8 @@ pub fn link_poses(q: &[f64; DOF]) -> [Pose2<f64>; ROWS] {
         Pose2 { x: x3, y: y3, phi: phi3 },
         Pose2 { x: x4, y: y4, phi: phi4 },
         Pose2 { x: x5, y: y5, phi: phi5 },
-        Pose2 { x: x6, y: y6, phi: phi6 },
-        Pose2 { x: x7, y: y7, phi: phi6 },
+        Pose2 { x: x6, y: y6, phi: phi7 },
+        Pose2 { x: x7, y: y7, phi: phi7 },
     ]
 }
 
@@ -181,7 +181,7 @@ pub fn tool_transform(q: &[f64; DOF]) -> [[f64; 4]; 4] {
     let s123m4m5: f64 = s123m4 * c5 - c123m4 * s5;
     let c123m4m5p6: f64 = c123m4m5 * c6 - s123m4m5 * s6;
     let s123m4m5p6: f64 = s123m4m5 * c6 + c123m4m5 * s6;
-    let h11: f64 = 0.939_692_620_785_908_4 * c123m4m5p6
+    let h22: f64 = 0.939_692_620_785_908_4 * c123m4m5p6
         + 0.342_020_143_325_668_7 * s123m4m5p6;
     let t1: f64 = 0.342_020_143_325_668_7 * c123m4m5p6;
     let t2: f64 = 0.939_692_620_785_908_4 * s123m4m5p6;
@@ -200,8 +200,8 @@ pub fn tool_transform(q: &[f64; DOF]) -> [[f64; 4]; 4] {
         + 0.108_756_934_444_398 * s123m4m5 + 0.122_160_040_702_168_1 * s123m4m5p6
         + 0.114_906_666_467_846_71 * s123m4 + 0.196_961_550_602_441_6 * s123;
     [
-        [h11, h12, 0.0, h14],
-        [h21, h11, 0.0, h24],
+        [h22, h12, 0.0, h14],
+        [h21, h22, 0.0, h24],
         [0.0, 0.0, 1.0, 0.085],
         [0.0, 0.0, 0.0, 1.0],
     ]
@@ -306,20 +306,20 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let t8: f64 = 0.034_824_000_000_000_01
         * (0.996_194_698_091_745_5 * s6 + 0.087_155_742_747_658_17 * c6);
     let hc5x: f64 = hr6x + 0.065_472 + 0.031_103_999_999_999_996;
-    let ic5_33: f64 = 0.008_357_760_000_000_002 * t7 + 0.010_901_666_7 + 0.002_557_44;
+    let m55: f64 = 0.008_357_760_000_000_002 * t7 + 0.010_901_666_7 + 0.002_557_44;
     let t9: f64 = t6 * t8;
     let hr5x: f64 = t5 * hc5x + t9;
     let t10: f64 = t6 * hc5x;
     let t11: f64 = t5 * t8;
     let hr5y: f64 = t10 - t11;
     let hc4x: f64 = hr5x + 0.1596 + 0.0486;
-    let ic4_33: f64 = ic5_33 + 0.3 * hr5x + 0.02394 + 0.004_946_4;
+    let m44: f64 = m55 + 0.3 * hr5x + 0.02394 + 0.004_946_4;
     let t12: f64 = t3 * hc4x;
     let t13: f64 = t4 * hr5y;
     let hr4x: f64 = t12 - t13;
     let hr4y: f64 = -t4 * hc4x - t3 * hr5y;
     let hc3x: f64 = hr4x + 0.342_400_000_000_000_04 + 0.0864;
-    let ic3_33: f64 = ic4_33 + 0.4 * hr4x + 0.068_480_000_000_000_01
+    let m33: f64 = m44 + 0.4 * hr4x + 0.068_480_000_000_000_01
         + 0.011_635_200_000_000_002;
     let t14: f64 = s3 * hr4y;
     let hr3x: f64 = c3 * hc3x - t14;
@@ -327,50 +327,50 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let t16: f64 = c3 * hr4y;
     let hr3y: f64 = t15 + t16;
     let hc2x: f64 = hr3x + 0.644 + 0.135;
-    let ic2_33: f64 = ic3_33 + 0.5 * hr3x + 0.161 + 0.022_644;
+    let m22: f64 = m33 + 0.5 * hr3x + 0.161 + 0.022_644;
     let hr2x: f64 = t1 * hc2x - t2 * hr3y;
-    let ic1_33: f64 = ic2_33 + 0.6 * hr2x + 0.32904 + 0.039_052_8;
-    let n2at1z: f64 = ic2_33 + 0.3 * hr2x;
+    let m11: f64 = m22 + 0.6 * hr2x + 0.32904 + 0.039_052_8;
+    let m12: f64 = m22 + 0.3 * hr2x;
     let f3at2x: f64 = -t15 - t16;
-    let n3at2z: f64 = ic3_33 + 0.25 * hr3x;
+    let m23: f64 = m33 + 0.25 * hr3x;
     let f3at1y: f64 = t2 * f3at2x + t1 * hr3x;
-    let n3at1z: f64 = n3at2z + 0.3 * f3at1y;
+    let m13: f64 = m23 + 0.3 * f3at1y;
     let f4at3y: f64 = t13 - t12;
-    let n4at3z: f64 = 0.2 * f4at3y - ic4_33;
+    let m34: f64 = 0.2 * f4at3y - m44;
     let f4at2x: f64 = t16 - s3 * f4at3y;
     let f4at2y: f64 = t14 + c3 * f4at3y;
-    let n4at2z: f64 = n4at3z + 0.25 * f4at2y;
+    let m24: f64 = m34 + 0.25 * f4at2y;
     let f4at1y: f64 = t2 * f4at2x + t1 * f4at2y;
-    let n4at1z: f64 = n4at2z + 0.3 * f4at1y;
+    let m14: f64 = m24 + 0.3 * f4at1y;
     let f5at4x: f64 = t11 - t10;
-    let n5at4z: f64 = ic5_33 + 0.15 * hr5x;
+    let m45: f64 = m55 + 0.15 * hr5x;
     let f5at3x: f64 = t3 * f5at4x - t4 * hr5x;
     let f5at3y: f64 = -t4 * f5at4x - t3 * hr5x;
-    let n5at3z: f64 = 0.2 * f5at3y - n5at4z;
+    let m35: f64 = 0.2 * f5at3y - m45;
     let f5at2x: f64 = c3 * f5at3x - s3 * f5at3y;
     let f5at2y: f64 = s3 * f5at3x + c3 * f5at3y;
-    let n5at2z: f64 = n5at3z + 0.25 * f5at2y;
+    let m25: f64 = m35 + 0.25 * f5at2y;
     let f5at1y: f64 = t2 * f5at2x + t1 * f5at2y;
-    let n5at1z: f64 = n5at2z + 0.3 * f5at1y;
-    let n6at5z: f64 = -0.004_178_880_000_000_001 * t7 - 0.003_045_026_700_000_000_4;
+    let m15: f64 = m25 + 0.3 * f5at1y;
+    let m56: f64 = -0.004_178_880_000_000_001 * t7 - 0.003_045_026_700_000_000_4;
     let f6at4x: f64 = t6 * hr6x - t11;
     let f6at4y: f64 = -t9 - t5 * hr6x;
-    let n6at4z: f64 = n6at5z + 0.15 * f6at4y;
+    let m46: f64 = m56 + 0.15 * f6at4y;
     let f6at3x: f64 = t3 * f6at4x - t4 * f6at4y;
     let f6at3y: f64 = -t4 * f6at4x - t3 * f6at4y;
-    let n6at3z: f64 = 0.2 * f6at3y - n6at4z;
+    let m36: f64 = 0.2 * f6at3y - m46;
     let f6at2x: f64 = c3 * f6at3x - s3 * f6at3y;
     let f6at2y: f64 = s3 * f6at3x + c3 * f6at3y;
-    let n6at2z: f64 = n6at3z + 0.25 * f6at2y;
+    let m26: f64 = m36 + 0.25 * f6at2y;
     let f6at1y: f64 = t2 * f6at2x + t1 * f6at2y;
-    let n6at1z: f64 = n6at2z + 0.3 * f6at1y;
+    let m16: f64 = m26 + 0.3 * f6at1y;
     [
-        [ic1_33, n2at1z, n3at1z, n4at1z, n5at1z, n6at1z],
-        [n2at1z, ic2_33, n3at2z, n4at2z, n5at2z, n6at2z],
-        [n3at1z, n3at2z, ic3_33, n4at3z, n5at3z, n6at3z],
-        [n4at1z, n4at2z, n4at3z, ic4_33, n5at4z, n6at4z],
-        [n5at1z, n5at2z, n5at3z, n5at4z, ic5_33, n6at5z],
-        [n6at1z, n6at2z, n6at3z, n6at4z, n6at5z, 0.003_045_026_700_000_000_4],
+        [m11, m12, m13, m14, m15, m16],
+        [m12, m22, m23, m24, m25, m26],
+        [m13, m23, m33, m34, m35, m36],
+        [m14, m24, m34, m44, m45, m46],
+        [m15, m25, m35, m45, m55, m56],
+        [m16, m26, m36, m46, m56, 0.003_045_026_700_000_000_4],
     ]
 }
 
@@ -411,7 +411,7 @@ fn mass_matrix_lanes(q: &[Lanes; DOF]) -> [[Lanes; DOF]; DOF] {
             + Lanes::splat(0.087_155_742_747_658_17) * c6);
     let hc5x: Lanes = hr6x + Lanes::splat(0.065_472)
         + Lanes::splat(0.031_103_999_999_999_996);
-    let ic5_33: Lanes = Lanes::splat(0.008_357_760_000_000_002) * t7
+    let m55: Lanes = Lanes::splat(0.008_357_760_000_000_002) * t7
         + Lanes::splat(0.010_901_666_7) + Lanes::splat(0.002_557_44);
     let t9: Lanes = t6 * t8;
     let hr5x: Lanes = t5 * hc5x + t9;
@@ -419,7 +419,7 @@ fn mass_matrix_lanes(q: &[Lanes; DOF]) -> [[Lanes; DOF]; DOF] {
     let t11: Lanes = t5 * t8;
     let hr5y: Lanes = t10 - t11;
     let hc4x: Lanes = hr5x + Lanes::splat(0.1596) + Lanes::splat(0.0486);
-    let ic4_33: Lanes = ic5_33 + Lanes::splat(0.3) * hr5x + Lanes::splat(0.02394)
+    let m44: Lanes = m55 + Lanes::splat(0.3) * hr5x + Lanes::splat(0.02394)
         + Lanes::splat(0.004_946_4);
     let t12: Lanes = t3 * hc4x;
     let t13: Lanes = t4 * hr5y;
@@ -427,7 +427,7 @@ fn mass_matrix_lanes(q: &[Lanes; DOF]) -> [[Lanes; DOF]; DOF] {
     let hr4y: Lanes = -t4 * hc4x - t3 * hr5y;
     let hc3x: Lanes = hr4x + Lanes::splat(0.342_400_000_000_000_04)
         + Lanes::splat(0.0864);
-    let ic3_33: Lanes = ic4_33 + Lanes::splat(0.4) * hr4x
+    let m33: Lanes = m44 + Lanes::splat(0.4) * hr4x
         + Lanes::splat(0.068_480_000_000_000_01)
         + Lanes::splat(0.011_635_200_000_000_002);
     let t14: Lanes = s3 * hr4y;
@@ -436,60 +436,53 @@ fn mass_matrix_lanes(q: &[Lanes; DOF]) -> [[Lanes; DOF]; DOF] {
     let t16: Lanes = c3 * hr4y;
     let hr3y: Lanes = t15 + t16;
     let hc2x: Lanes = hr3x + Lanes::splat(0.644) + Lanes::splat(0.135);
-    let ic2_33: Lanes = ic3_33 + Lanes::splat(0.5) * hr3x + Lanes::splat(0.161)
+    let m22: Lanes = m33 + Lanes::splat(0.5) * hr3x + Lanes::splat(0.161)
         + Lanes::splat(0.022_644);
     let hr2x: Lanes = t1 * hc2x - t2 * hr3y;
-    let ic1_33: Lanes = ic2_33 + Lanes::splat(0.6) * hr2x + Lanes::splat(0.32904)
+    let m11: Lanes = m22 + Lanes::splat(0.6) * hr2x + Lanes::splat(0.32904)
         + Lanes::splat(0.039_052_8);
-    let n2at1z: Lanes = ic2_33 + Lanes::splat(0.3) * hr2x;
+    let m12: Lanes = m22 + Lanes::splat(0.3) * hr2x;
     let f3at2x: Lanes = -t15 - t16;
-    let n3at2z: Lanes = ic3_33 + Lanes::splat(0.25) * hr3x;
+    let m23: Lanes = m33 + Lanes::splat(0.25) * hr3x;
     let f3at1y: Lanes = t2 * f3at2x + t1 * hr3x;
-    let n3at1z: Lanes = n3at2z + Lanes::splat(0.3) * f3at1y;
+    let m13: Lanes = m23 + Lanes::splat(0.3) * f3at1y;
     let f4at3y: Lanes = t13 - t12;
-    let n4at3z: Lanes = Lanes::splat(0.2) * f4at3y - ic4_33;
+    let m34: Lanes = Lanes::splat(0.2) * f4at3y - m44;
     let f4at2x: Lanes = t16 - s3 * f4at3y;
     let f4at2y: Lanes = t14 + c3 * f4at3y;
-    let n4at2z: Lanes = n4at3z + Lanes::splat(0.25) * f4at2y;
+    let m24: Lanes = m34 + Lanes::splat(0.25) * f4at2y;
     let f4at1y: Lanes = t2 * f4at2x + t1 * f4at2y;
-    let n4at1z: Lanes = n4at2z + Lanes::splat(0.3) * f4at1y;
+    let m14: Lanes = m24 + Lanes::splat(0.3) * f4at1y;
     let f5at4x: Lanes = t11 - t10;
-    let n5at4z: Lanes = ic5_33 + Lanes::splat(0.15) * hr5x;
+    let m45: Lanes = m55 + Lanes::splat(0.15) * hr5x;
     let f5at3x: Lanes = t3 * f5at4x - t4 * hr5x;
     let f5at3y: Lanes = -t4 * f5at4x - t3 * hr5x;
-    let n5at3z: Lanes = Lanes::splat(0.2) * f5at3y - n5at4z;
+    let m35: Lanes = Lanes::splat(0.2) * f5at3y - m45;
     let f5at2x: Lanes = c3 * f5at3x - s3 * f5at3y;
     let f5at2y: Lanes = s3 * f5at3x + c3 * f5at3y;
-    let n5at2z: Lanes = n5at3z + Lanes::splat(0.25) * f5at2y;
+    let m25: Lanes = m35 + Lanes::splat(0.25) * f5at2y;
     let f5at1y: Lanes = t2 * f5at2x + t1 * f5at2y;
-    let n5at1z: Lanes = n5at2z + Lanes::splat(0.3) * f5at1y;
-    let n6at5z: Lanes = -Lanes::splat(0.004_178_880_000_000_001) * t7
+    let m15: Lanes = m25 + Lanes::splat(0.3) * f5at1y;
+    let m56: Lanes = -Lanes::splat(0.004_178_880_000_000_001) * t7
         - Lanes::splat(0.003_045_026_700_000_000_4);
     let f6at4x: Lanes = t6 * hr6x - t11;
     let f6at4y: Lanes = -t9 - t5 * hr6x;
-    let n6at4z: Lanes = n6at5z + Lanes::splat(0.15) * f6at4y;
+    let m46: Lanes = m56 + Lanes::splat(0.15) * f6at4y;
     let f6at3x: Lanes = t3 * f6at4x - t4 * f6at4y;
     let f6at3y: Lanes = -t4 * f6at4x - t3 * f6at4y;
-    let n6at3z: Lanes = Lanes::splat(0.2) * f6at3y - n6at4z;
+    let m36: Lanes = Lanes::splat(0.2) * f6at3y - m46;
     let f6at2x: Lanes = c3 * f6at3x - s3 * f6at3y;
     let f6at2y: Lanes = s3 * f6at3x + c3 * f6at3y;
-    let n6at2z: Lanes = n6at3z + Lanes::splat(0.25) * f6at2y;
+    let m26: Lanes = m36 + Lanes::splat(0.25) * f6at2y;
     let f6at1y: Lanes = t2 * f6at2x + t1 * f6at2y;
-    let n6at1z: Lanes = n6at2z + Lanes::splat(0.3) * f6at1y;
+    let m16: Lanes = m26 + Lanes::splat(0.3) * f6at1y;
     [
-        [ic1_33, n2at1z, n3at1z, n4at1z, n5at1z, n6at1z],
-        [n2at1z, ic2_33, n3at2z, n4at2z, n5at2z, n6at2z],
-        [n3at1z, n3at2z, ic3_33, n4at3z, n5at3z, n6at3z],
-        [n4at1z, n4at2z, n4at3z, ic4_33, n5at4z, n6at4z],
-        [n5at1z, n5at2z, n5at3z, n5at4z, ic5_33, n6at5z],
-        [
-            n6at1z,
-            n6at2z,
-            n6at3z,
-            n6at4z,
-            n6at5z,
-            Lanes::splat(0.003_045_026_700_000_000_4),
-        ],
+        [m11, m12, m13, m14, m15, m16],
+        [m12, m22, m23, m24, m25, m26],
+        [m13, m23, m33, m34, m35, m36],
+        [m14, m24, m34, m44, m45, m46],
+        [m15, m25, m35, m45, m55, m56],
+        [m16, m26, m36, m46, m56, Lanes::splat(0.003_045_026_700_000_000_4)],
     ]
 }
 
@@ -819,30 +812,30 @@ pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
     let ac6x: f64 = a6x - 0.063_826_979_472_140_76 * w6z * w6z;
     let f6x: f64 = 0.545_600_000_000_000_1 * ac6x;
     let f6y: f64 = 0.545_600_000_000_000_1 * a6y;
-    let n6z: f64 = 0.034_824_000_000_000_01 * a6y;
+    let cqd6: f64 = 0.034_824_000_000_000_01 * a6y;
     let t18: f64 = t17 * f6x + t16 * f6y;
     let ac5x: f64 = a5x - 0.06 * t14;
     let f5x: f64 = t16 * f6x - t17 * f6y + 0.5184 * ac5x;
     let f5y: f64 = 0.5184 * a5y - t18;
-    let n5z: f64 = -n6z - 0.12 * t18 + 0.031_103_999_999_999_996 * a5y;
+    let cqd5: f64 = -cqd6 - 0.12 * t18 + 0.031_103_999_999_999_996 * a5y;
     let t19: f64 = t13 * f5x + t12 * f5y;
     let ac4x: f64 = a4x - 0.075 * t10;
     let f4x: f64 = t12 * f5x - t13 * f5y + 0.648 * ac4x;
     let f4y: f64 = t19 + 0.648 * a4y;
-    let n4z: f64 = n5z + 0.15 * t19 + 0.0486 * a4y;
+    let cqd4: f64 = cqd5 + 0.15 * t19 + 0.0486 * a4y;
     let t20: f64 = t9 * f4x + t8 * f4y;
     let ac3x: f64 = a3x - 0.1 * t6;
     let f3x: f64 = t8 * f4x - t9 * f4y + 0.864 * ac3x;
     let f3y: f64 = 0.864 * a3y - t20;
-    let n3z: f64 = -n4z - 0.2 * t20 + 0.0864 * a3y;
+    let cqd3: f64 = -cqd4 - 0.2 * t20 + 0.0864 * a3y;
     let t21: f64 = s3 * f3x + c3 * f3y;
     let ac2x: f64 = a2x - 0.125 * t4;
     let f2x: f64 = c3 * f3x - s3 * f3y + 1.08 * ac2x;
     let f2y: f64 = t21 + 1.08 * a2y;
-    let n2z: f64 = n3z + 0.25 * t21 + 0.135 * a2y;
+    let cqd2: f64 = cqd3 + 0.25 * t21 + 0.135 * a2y;
     let f1y: f64 = t3 * f2x + t2 * f2y;
-    let n1z: f64 = n2z + 0.3 * f1y;
-    [n1z, n2z, n3z, n4z, n5z, n6z]
+    let cqd1: f64 = cqd2 + 0.3 * f1y;
+    [cqd1, cqd2, cqd3, cqd4, cqd5, cqd6]
 }
 
 /// The gravity torques `g(q) = ∂V/∂q`: N·m (N for prismatic joints).
@@ -969,39 +962,39 @@ pub fn inverse_dynamics(
     let f6x: f64 = 0.545_600_000_000_000_1 * ac6x;
     let f6y: f64 = 0.545_600_000_000_000_1 * ac6y;
     let idw6z: f64 = 0.000_822_315_966_862_170_3 * dw6z;
-    let n6z: f64 = idw6z + 0.034_824_000_000_000_01 * ac6y;
+    let tau6: f64 = idw6z + 0.034_824_000_000_000_01 * ac6y;
     let t23: f64 = t22 * f6x + t21 * f6y;
     let ac5x: f64 = a5x - 0.06 * t18;
     let ac5y: f64 = a5y + 0.06 * dw5z;
     let idw5z: f64 = 0.000_691_2 * dw5z;
     let f5x: f64 = t21 * f6x - t22 * f6y + 0.5184 * ac5x;
     let f5y: f64 = 0.5184 * ac5y - t23;
-    let n5z: f64 = -n6z - 0.12 * t23 + idw5z + 0.031_103_999_999_999_996 * ac5y;
+    let tau5: f64 = -tau6 - 0.12 * t23 + idw5z + 0.031_103_999_999_999_996 * ac5y;
     let t24: f64 = t17 * f5x + t16 * f5y;
     let ac4x: f64 = a4x - 0.075 * t13;
     let ac4y: f64 = a4y + 0.075 * dw4z;
     let idw4z: f64 = 0.001_301_4 * dw4z;
     let f4x: f64 = t16 * f5x - t17 * f5y + 0.648 * ac4x;
     let f4y: f64 = t24 + 0.648 * ac4y;
-    let n4z: f64 = n5z + 0.15 * t24 + idw4z + 0.0486 * ac4y;
+    let tau4: f64 = tau5 + 0.15 * t24 + idw4z + 0.0486 * ac4y;
     let t25: f64 = t12 * f4x + t11 * f4y;
     let ac3x: f64 = a3x - 0.1 * t8;
     let ac3y: f64 = a3y + 0.1 * dw3z;
     let idw3z: f64 = 0.002_995_2 * dw3z;
     let f3x: f64 = t11 * f4x - t12 * f4y + 0.864 * ac3x;
     let f3y: f64 = 0.864 * ac3y - t25;
-    let n3z: f64 = -n4z - 0.2 * t25 + idw3z + 0.0864 * ac3y;
+    let tau3: f64 = -tau4 - 0.2 * t25 + idw3z + 0.0864 * ac3y;
     let t26: f64 = s3 * f3x + c3 * f3y;
     let ac2x: f64 = a2x - 0.125 * t5;
     let ac2y: f64 = a2y + 0.125 * dw2z;
     let idw2z: f64 = 0.005_769 * dw2z;
     let f2x: f64 = c3 * f3x - s3 * f3y + 1.08 * ac2x;
     let f2y: f64 = t26 + 1.08 * ac2y;
-    let n2z: f64 = n3z + 0.25 * t26 + idw2z + 0.135 * ac2y;
+    let tau2: f64 = tau3 + 0.25 * t26 + idw2z + 0.135 * ac2y;
     let ac1y: f64 = a1y + 0.15 * qdd[0];
     let idw1z: f64 = 0.009_892_8 * qdd[0];
-    let n1z: f64 = n2z + 0.3 * (t4 * f2x + t3 * f2y) + idw1z + 0.1944 * ac1y;
-    [n1z, n2z, n3z, n4z, n5z, n6z]
+    let tau1: f64 = tau2 + 0.3 * (t4 * f2x + t3 * f2y) + idw1z + 0.1944 * ac1y;
+    [tau1, tau2, tau3, tau4, tau5, tau6]
 }
 
 /// [`inverse_dynamics`] on [`LANES`] states at once, lane by lane.
@@ -1087,14 +1080,14 @@ fn inverse_dynamics_lanes(
     let f6x: Lanes = Lanes::splat(0.545_600_000_000_000_1) * ac6x;
     let f6y: Lanes = Lanes::splat(0.545_600_000_000_000_1) * ac6y;
     let idw6z: Lanes = Lanes::splat(0.000_822_315_966_862_170_3) * dw6z;
-    let n6z: Lanes = idw6z + Lanes::splat(0.034_824_000_000_000_01) * ac6y;
+    let tau6: Lanes = idw6z + Lanes::splat(0.034_824_000_000_000_01) * ac6y;
     let t23: Lanes = t22 * f6x + t21 * f6y;
     let ac5x: Lanes = a5x - Lanes::splat(0.06) * t18;
     let ac5y: Lanes = a5y + Lanes::splat(0.06) * dw5z;
     let idw5z: Lanes = Lanes::splat(0.000_691_2) * dw5z;
     let f5x: Lanes = t21 * f6x - t22 * f6y + Lanes::splat(0.5184) * ac5x;
     let f5y: Lanes = Lanes::splat(0.5184) * ac5y - t23;
-    let n5z: Lanes = -n6z - Lanes::splat(0.12) * t23 + idw5z
+    let tau5: Lanes = -tau6 - Lanes::splat(0.12) * t23 + idw5z
         + Lanes::splat(0.031_103_999_999_999_996) * ac5y;
     let t24: Lanes = t17 * f5x + t16 * f5y;
     let ac4x: Lanes = a4x - Lanes::splat(0.075) * t13;
@@ -1102,7 +1095,7 @@ fn inverse_dynamics_lanes(
     let idw4z: Lanes = Lanes::splat(0.001_301_4) * dw4z;
     let f4x: Lanes = t16 * f5x - t17 * f5y + Lanes::splat(0.648) * ac4x;
     let f4y: Lanes = t24 + Lanes::splat(0.648) * ac4y;
-    let n4z: Lanes = n5z + Lanes::splat(0.15) * t24 + idw4z
+    let tau4: Lanes = tau5 + Lanes::splat(0.15) * t24 + idw4z
         + Lanes::splat(0.0486) * ac4y;
     let t25: Lanes = t12 * f4x + t11 * f4y;
     let ac3x: Lanes = a3x - Lanes::splat(0.1) * t8;
@@ -1110,7 +1103,7 @@ fn inverse_dynamics_lanes(
     let idw3z: Lanes = Lanes::splat(0.002_995_2) * dw3z;
     let f3x: Lanes = t11 * f4x - t12 * f4y + Lanes::splat(0.864) * ac3x;
     let f3y: Lanes = Lanes::splat(0.864) * ac3y - t25;
-    let n3z: Lanes = -n4z - Lanes::splat(0.2) * t25 + idw3z
+    let tau3: Lanes = -tau4 - Lanes::splat(0.2) * t25 + idw3z
         + Lanes::splat(0.0864) * ac3y;
     let t26: Lanes = s3 * f3x + c3 * f3y;
     let ac2x: Lanes = a2x - Lanes::splat(0.125) * t5;
@@ -1118,12 +1111,13 @@ fn inverse_dynamics_lanes(
     let idw2z: Lanes = Lanes::splat(0.005_769) * dw2z;
     let f2x: Lanes = c3 * f3x - s3 * f3y + Lanes::splat(1.08) * ac2x;
     let f2y: Lanes = t26 + Lanes::splat(1.08) * ac2y;
-    let n2z: Lanes = n3z + Lanes::splat(0.25) * t26 + idw2z + Lanes::splat(0.135) * ac2y;
+    let tau2: Lanes = tau3 + Lanes::splat(0.25) * t26 + idw2z
+        + Lanes::splat(0.135) * ac2y;
     let ac1y: Lanes = a1y + Lanes::splat(0.15) * qdd[0];
     let idw1z: Lanes = Lanes::splat(0.009_892_8) * qdd[0];
-    let n1z: Lanes = n2z + Lanes::splat(0.3) * (t4 * f2x + t3 * f2y) + idw1z
+    let tau1: Lanes = tau2 + Lanes::splat(0.3) * (t4 * f2x + t3 * f2y) + idw1z
         + Lanes::splat(0.1944) * ac1y;
-    [n1z, n2z, n3z, n4z, n5z, n6z]
+    [tau1, tau2, tau3, tau4, tau5, tau6]
 }
 
 /// [`inverse_dynamics`] at many states: `tau[k] = inverse_dynamics(&q[k], &qd[k], &qdd[k])` for every `k`, the same to the last bit, [`LANES`] states at a time.
@@ -1198,20 +1192,20 @@ pub fn forward_dynamics(
     let hr6x: f64 = 0.034_824_000_000_000_01 * t8;
     let t10: f64 = 0.034_824_000_000_000_01 * t9;
     let hc5x: f64 = hr6x + 0.065_472 + 0.031_103_999_999_999_996;
-    let ic5_33: f64 = 0.008_357_760_000_000_002 * t8 + 0.010_901_666_7 + 0.002_557_44;
+    let m55: f64 = 0.008_357_760_000_000_002 * t8 + 0.010_901_666_7 + 0.002_557_44;
     let t11: f64 = t7 * t10;
     let hr5x: f64 = t6 * hc5x + t11;
     let t12: f64 = t7 * hc5x;
     let t13: f64 = t6 * t10;
     let hr5y: f64 = t12 - t13;
     let hc4x: f64 = hr5x + 0.1596 + 0.0486;
-    let ic4_33: f64 = ic5_33 + 0.3 * hr5x + 0.02394 + 0.004_946_4;
+    let m44: f64 = m55 + 0.3 * hr5x + 0.02394 + 0.004_946_4;
     let t14: f64 = t4 * hc4x;
     let t15: f64 = t5 * hr5y;
     let hr4x: f64 = t14 - t15;
     let hr4y: f64 = -t5 * hc4x - t4 * hr5y;
     let hc3x: f64 = hr4x + 0.342_400_000_000_000_04 + 0.0864;
-    let ic3_33: f64 = ic4_33 + 0.4 * hr4x + 0.068_480_000_000_000_01
+    let m33: f64 = m44 + 0.4 * hr4x + 0.068_480_000_000_000_01
         + 0.011_635_200_000_000_002;
     let t16: f64 = s3 * hr4y;
     let hr3x: f64 = c3 * hc3x - t16;
@@ -1219,43 +1213,43 @@ pub fn forward_dynamics(
     let t18: f64 = c3 * hr4y;
     let hr3y: f64 = t17 + t18;
     let hc2x: f64 = hr3x + 0.644 + 0.135;
-    let ic2_33: f64 = ic3_33 + 0.5 * hr3x + 0.161 + 0.022_644;
+    let m22: f64 = m33 + 0.5 * hr3x + 0.161 + 0.022_644;
     let hr2x: f64 = t2 * hc2x - t3 * hr3y;
-    let ic1_33: f64 = ic2_33 + 0.6 * hr2x + 0.32904 + 0.039_052_8;
-    let n2at1z: f64 = ic2_33 + 0.3 * hr2x;
+    let m11: f64 = m22 + 0.6 * hr2x + 0.32904 + 0.039_052_8;
+    let m12: f64 = m22 + 0.3 * hr2x;
     let f3at2x: f64 = -t17 - t18;
-    let n3at2z: f64 = ic3_33 + 0.25 * hr3x;
+    let m23: f64 = m33 + 0.25 * hr3x;
     let f3at1y: f64 = t3 * f3at2x + t2 * hr3x;
-    let n3at1z: f64 = n3at2z + 0.3 * f3at1y;
+    let m13: f64 = m23 + 0.3 * f3at1y;
     let f4at3y: f64 = t15 - t14;
-    let n4at3z: f64 = 0.2 * f4at3y - ic4_33;
+    let m34: f64 = 0.2 * f4at3y - m44;
     let f4at2x: f64 = t18 - s3 * f4at3y;
     let f4at2y: f64 = t16 + c3 * f4at3y;
-    let n4at2z: f64 = n4at3z + 0.25 * f4at2y;
+    let m24: f64 = m34 + 0.25 * f4at2y;
     let f4at1y: f64 = t3 * f4at2x + t2 * f4at2y;
-    let n4at1z: f64 = n4at2z + 0.3 * f4at1y;
+    let m14: f64 = m24 + 0.3 * f4at1y;
     let f5at4x: f64 = t13 - t12;
-    let n5at4z: f64 = ic5_33 + 0.15 * hr5x;
+    let m45: f64 = m55 + 0.15 * hr5x;
     let f5at3x: f64 = t4 * f5at4x - t5 * hr5x;
     let f5at3y: f64 = -t5 * f5at4x - t4 * hr5x;
-    let n5at3z: f64 = 0.2 * f5at3y - n5at4z;
+    let m35: f64 = 0.2 * f5at3y - m45;
     let f5at2x: f64 = c3 * f5at3x - s3 * f5at3y;
     let f5at2y: f64 = s3 * f5at3x + c3 * f5at3y;
-    let n5at2z: f64 = n5at3z + 0.25 * f5at2y;
+    let m25: f64 = m35 + 0.25 * f5at2y;
     let f5at1y: f64 = t3 * f5at2x + t2 * f5at2y;
-    let n5at1z: f64 = n5at2z + 0.3 * f5at1y;
-    let n6at5z: f64 = -0.004_178_880_000_000_001 * t8 - 0.003_045_026_700_000_000_4;
+    let m15: f64 = m25 + 0.3 * f5at1y;
+    let m56: f64 = -0.004_178_880_000_000_001 * t8 - 0.003_045_026_700_000_000_4;
     let f6at4x: f64 = t7 * hr6x - t13;
     let f6at4y: f64 = -t11 - t6 * hr6x;
-    let n6at4z: f64 = n6at5z + 0.15 * f6at4y;
+    let m46: f64 = m56 + 0.15 * f6at4y;
     let f6at3x: f64 = t4 * f6at4x - t5 * f6at4y;
     let f6at3y: f64 = -t5 * f6at4x - t4 * f6at4y;
-    let n6at3z: f64 = 0.2 * f6at3y - n6at4z;
+    let m36: f64 = 0.2 * f6at3y - m46;
     let f6at2x: f64 = c3 * f6at3x - s3 * f6at3y;
     let f6at2y: f64 = s3 * f6at3x + c3 * f6at3y;
-    let n6at2z: f64 = n6at3z + 0.25 * f6at2y;
+    let m26: f64 = m36 + 0.25 * f6at2y;
     let f6at1y: f64 = t3 * f6at2x + t2 * f6at2y;
-    let n6at1z: f64 = n6at2z + 0.3 * f6at1y;
+    let m16: f64 = m26 + 0.3 * f6at1y;
     let a1x: f64 = 9.81 * (0.984_807_753_012_208 * s1 + 0.173_648_177_666_930_33 * c1);
     let a1y: f64 = 9.81 * t1;
     let t19: f64 = a1x - 0.3 * qd[0] * qd[0];
@@ -1285,66 +1279,63 @@ pub fn forward_dynamics(
     let ac6x: f64 = a6x - 0.063_826_979_472_140_76 * w6z * w6z;
     let f6x: f64 = 0.545_600_000_000_000_1 * ac6x;
     let f6y: f64 = 0.545_600_000_000_000_1 * a6y;
-    let n6z: f64 = 0.034_824_000_000_000_01 * a6y;
+    let tau6: f64 = 0.034_824_000_000_000_01 * a6y;
     let t28: f64 = t9 * f6x + t8 * f6y;
     let ac5x: f64 = a5x - 0.06 * t26;
     let f5x: f64 = t8 * f6x - t9 * f6y + 0.5184 * ac5x;
     let f5y: f64 = 0.5184 * a5y - t28;
-    let n5z: f64 = -n6z - 0.12 * t28 + 0.031_103_999_999_999_996 * a5y;
+    let tau5: f64 = -tau6 - 0.12 * t28 + 0.031_103_999_999_999_996 * a5y;
     let t29: f64 = t7 * f5x + t6 * f5y;
     let ac4x: f64 = a4x - 0.075 * t24;
     let f4x: f64 = t6 * f5x - t7 * f5y + 0.648 * ac4x;
     let f4y: f64 = t29 + 0.648 * a4y;
-    let n4z: f64 = n5z + 0.15 * t29 + 0.0486 * a4y;
+    let tau4: f64 = tau5 + 0.15 * t29 + 0.0486 * a4y;
     let t30: f64 = t5 * f4x + t4 * f4y;
     let ac3x: f64 = a3x - 0.1 * t22;
     let f3x: f64 = t4 * f4x - t5 * f4y + 0.864 * ac3x;
     let f3y: f64 = 0.864 * a3y - t30;
-    let n3z: f64 = -n4z - 0.2 * t30 + 0.0864 * a3y;
+    let tau3: f64 = -tau4 - 0.2 * t30 + 0.0864 * a3y;
     let t31: f64 = s3 * f3x + c3 * f3y;
     let ac2x: f64 = a2x - 0.125 * t20;
     let f2x: f64 = c3 * f3x - s3 * f3y + 1.08 * ac2x;
     let f2y: f64 = t31 + 1.08 * a2y;
-    let n2z: f64 = n3z + 0.25 * t31 + 0.135 * a2y;
-    let n1z: f64 = n2z + 0.3 * (t3 * f2x + t2 * f2y) + 1.907_064 * t1;
-    let inv_d1: f64 = 1.0 / ic1_33;
-    let l21: f64 = n2at1z * inv_d1;
-    let l31: f64 = n3at1z * inv_d1;
-    let l41: f64 = n4at1z * inv_d1;
-    let l51: f64 = n5at1z * inv_d1;
-    let l61: f64 = n6at1z * inv_d1;
-    let d2: f64 = ic2_33 - ic1_33 * l21 * l21;
+    let tau2: f64 = tau3 + 0.25 * t31 + 0.135 * a2y;
+    let tau1: f64 = tau2 + 0.3 * (t3 * f2x + t2 * f2y) + 1.907_064 * t1;
+    let inv_d1: f64 = 1.0 / m11;
+    let l21: f64 = m12 * inv_d1;
+    let l31: f64 = m13 * inv_d1;
+    let l41: f64 = m14 * inv_d1;
+    let l51: f64 = m15 * inv_d1;
+    let l61: f64 = m16 * inv_d1;
+    let d2: f64 = m22 - m11 * l21 * l21;
     let inv_d2: f64 = 1.0 / d2;
-    let l32: f64 = inv_d2 * (n3at2z - ic1_33 * l21 * l31);
-    let l42: f64 = inv_d2 * (n4at2z - ic1_33 * l21 * l41);
-    let l52: f64 = inv_d2 * (n5at2z - ic1_33 * l21 * l51);
-    let l62: f64 = inv_d2 * (n6at2z - ic1_33 * l21 * l61);
-    let d3: f64 = ic3_33 - ic1_33 * l31 * l31 - d2 * l32 * l32;
+    let l32: f64 = inv_d2 * (m23 - m11 * l21 * l31);
+    let l42: f64 = inv_d2 * (m24 - m11 * l21 * l41);
+    let l52: f64 = inv_d2 * (m25 - m11 * l21 * l51);
+    let l62: f64 = inv_d2 * (m26 - m11 * l21 * l61);
+    let d3: f64 = m33 - m11 * l31 * l31 - d2 * l32 * l32;
     let inv_d3: f64 = 1.0 / d3;
-    let l43: f64 = inv_d3 * (n4at3z - ic1_33 * l31 * l41 - d2 * l32 * l42);
-    let l53: f64 = inv_d3 * (n5at3z - ic1_33 * l31 * l51 - d2 * l32 * l52);
-    let l63: f64 = inv_d3 * (n6at3z - ic1_33 * l31 * l61 - d2 * l32 * l62);
-    let d4: f64 = ic4_33 - ic1_33 * l41 * l41 - d2 * l42 * l42 - d3 * l43 * l43;
+    let l43: f64 = inv_d3 * (m34 - m11 * l31 * l41 - d2 * l32 * l42);
+    let l53: f64 = inv_d3 * (m35 - m11 * l31 * l51 - d2 * l32 * l52);
+    let l63: f64 = inv_d3 * (m36 - m11 * l31 * l61 - d2 * l32 * l62);
+    let d4: f64 = m44 - m11 * l41 * l41 - d2 * l42 * l42 - d3 * l43 * l43;
     let inv_d4: f64 = 1.0 / d4;
-    let l54: f64 = inv_d4
-        * (n5at4z - ic1_33 * l41 * l51 - d2 * l42 * l52 - d3 * l43 * l53);
-    let l64: f64 = inv_d4
-        * (n6at4z - ic1_33 * l41 * l61 - d2 * l42 * l62 - d3 * l43 * l63);
-    let d5: f64 = ic5_33 - ic1_33 * l51 * l51 - d2 * l52 * l52 - d3 * l53 * l53
+    let l54: f64 = inv_d4 * (m45 - m11 * l41 * l51 - d2 * l42 * l52 - d3 * l43 * l53);
+    let l64: f64 = inv_d4 * (m46 - m11 * l41 * l61 - d2 * l42 * l62 - d3 * l43 * l63);
+    let d5: f64 = m55 - m11 * l51 * l51 - d2 * l52 * l52 - d3 * l53 * l53
         - d4 * l54 * l54;
     let inv_d5: f64 = 1.0 / d5;
     let l65: f64 = inv_d5
-        * (n6at5z - ic1_33 * l51 * l61 - d2 * l52 * l62 - d3 * l53 * l63
-            - d4 * l54 * l64);
-    let d6: f64 = 0.003_045_026_700_000_000_4 - ic1_33 * l61 * l61 - d2 * l62 * l62
+        * (m56 - m11 * l51 * l61 - d2 * l52 * l62 - d3 * l53 * l63 - d4 * l54 * l64);
+    let d6: f64 = 0.003_045_026_700_000_000_4 - m11 * l61 * l61 - d2 * l62 * l62
         - d3 * l63 * l63 - d4 * l64 * l64 - d5 * l65 * l65;
     let inv_d6: f64 = 1.0 / d6;
-    let z1: f64 = tau[0] - n1z;
-    let z2: f64 = tau[1] - n2z - l21 * z1;
-    let z3: f64 = tau[2] - n3z - l31 * z1 - l32 * z2;
-    let z4: f64 = tau[3] - n4z - l41 * z1 - l42 * z2 - l43 * z3;
-    let z5: f64 = tau[4] - n5z - l51 * z1 - l52 * z2 - l53 * z3 - l54 * z4;
-    let z6: f64 = tau[5] - n6z - l61 * z1 - l62 * z2 - l63 * z3 - l64 * z4 - l65 * z5;
+    let z1: f64 = tau[0] - tau1;
+    let z2: f64 = tau[1] - tau2 - l21 * z1;
+    let z3: f64 = tau[2] - tau3 - l31 * z1 - l32 * z2;
+    let z4: f64 = tau[3] - tau4 - l41 * z1 - l42 * z2 - l43 * z3;
+    let z5: f64 = tau[4] - tau5 - l51 * z1 - l52 * z2 - l53 * z3 - l54 * z4;
+    let z6: f64 = tau[5] - tau6 - l61 * z1 - l62 * z2 - l63 * z3 - l64 * z4 - l65 * z5;
     let qdd6: f64 = inv_d6 * z6;
     let qdd5: f64 = inv_d5 * z5 - l65 * qdd6;
     let qdd4: f64 = inv_d4 * z4 - l54 * qdd5 - l64 * qdd6;
@@ -1399,7 +1390,7 @@ fn forward_dynamics_lanes(
     let t10: Lanes = Lanes::splat(0.034_824_000_000_000_01) * t9;
     let hc5x: Lanes = hr6x + Lanes::splat(0.065_472)
         + Lanes::splat(0.031_103_999_999_999_996);
-    let ic5_33: Lanes = Lanes::splat(0.008_357_760_000_000_002) * t8
+    let m55: Lanes = Lanes::splat(0.008_357_760_000_000_002) * t8
         + Lanes::splat(0.010_901_666_7) + Lanes::splat(0.002_557_44);
     let t11: Lanes = t7 * t10;
     let hr5x: Lanes = t6 * hc5x + t11;
@@ -1407,7 +1398,7 @@ fn forward_dynamics_lanes(
     let t13: Lanes = t6 * t10;
     let hr5y: Lanes = t12 - t13;
     let hc4x: Lanes = hr5x + Lanes::splat(0.1596) + Lanes::splat(0.0486);
-    let ic4_33: Lanes = ic5_33 + Lanes::splat(0.3) * hr5x + Lanes::splat(0.02394)
+    let m44: Lanes = m55 + Lanes::splat(0.3) * hr5x + Lanes::splat(0.02394)
         + Lanes::splat(0.004_946_4);
     let t14: Lanes = t4 * hc4x;
     let t15: Lanes = t5 * hr5y;
@@ -1415,7 +1406,7 @@ fn forward_dynamics_lanes(
     let hr4y: Lanes = -t5 * hc4x - t4 * hr5y;
     let hc3x: Lanes = hr4x + Lanes::splat(0.342_400_000_000_000_04)
         + Lanes::splat(0.0864);
-    let ic3_33: Lanes = ic4_33 + Lanes::splat(0.4) * hr4x
+    let m33: Lanes = m44 + Lanes::splat(0.4) * hr4x
         + Lanes::splat(0.068_480_000_000_000_01)
         + Lanes::splat(0.011_635_200_000_000_002);
     let t16: Lanes = s3 * hr4y;
@@ -1424,46 +1415,46 @@ fn forward_dynamics_lanes(
     let t18: Lanes = c3 * hr4y;
     let hr3y: Lanes = t17 + t18;
     let hc2x: Lanes = hr3x + Lanes::splat(0.644) + Lanes::splat(0.135);
-    let ic2_33: Lanes = ic3_33 + Lanes::splat(0.5) * hr3x + Lanes::splat(0.161)
+    let m22: Lanes = m33 + Lanes::splat(0.5) * hr3x + Lanes::splat(0.161)
         + Lanes::splat(0.022_644);
     let hr2x: Lanes = t2 * hc2x - t3 * hr3y;
-    let ic1_33: Lanes = ic2_33 + Lanes::splat(0.6) * hr2x + Lanes::splat(0.32904)
+    let m11: Lanes = m22 + Lanes::splat(0.6) * hr2x + Lanes::splat(0.32904)
         + Lanes::splat(0.039_052_8);
-    let n2at1z: Lanes = ic2_33 + Lanes::splat(0.3) * hr2x;
+    let m12: Lanes = m22 + Lanes::splat(0.3) * hr2x;
     let f3at2x: Lanes = -t17 - t18;
-    let n3at2z: Lanes = ic3_33 + Lanes::splat(0.25) * hr3x;
+    let m23: Lanes = m33 + Lanes::splat(0.25) * hr3x;
     let f3at1y: Lanes = t3 * f3at2x + t2 * hr3x;
-    let n3at1z: Lanes = n3at2z + Lanes::splat(0.3) * f3at1y;
+    let m13: Lanes = m23 + Lanes::splat(0.3) * f3at1y;
     let f4at3y: Lanes = t15 - t14;
-    let n4at3z: Lanes = Lanes::splat(0.2) * f4at3y - ic4_33;
+    let m34: Lanes = Lanes::splat(0.2) * f4at3y - m44;
     let f4at2x: Lanes = t18 - s3 * f4at3y;
     let f4at2y: Lanes = t16 + c3 * f4at3y;
-    let n4at2z: Lanes = n4at3z + Lanes::splat(0.25) * f4at2y;
+    let m24: Lanes = m34 + Lanes::splat(0.25) * f4at2y;
     let f4at1y: Lanes = t3 * f4at2x + t2 * f4at2y;
-    let n4at1z: Lanes = n4at2z + Lanes::splat(0.3) * f4at1y;
+    let m14: Lanes = m24 + Lanes::splat(0.3) * f4at1y;
     let f5at4x: Lanes = t13 - t12;
-    let n5at4z: Lanes = ic5_33 + Lanes::splat(0.15) * hr5x;
+    let m45: Lanes = m55 + Lanes::splat(0.15) * hr5x;
     let f5at3x: Lanes = t4 * f5at4x - t5 * hr5x;
     let f5at3y: Lanes = -t5 * f5at4x - t4 * hr5x;
-    let n5at3z: Lanes = Lanes::splat(0.2) * f5at3y - n5at4z;
+    let m35: Lanes = Lanes::splat(0.2) * f5at3y - m45;
     let f5at2x: Lanes = c3 * f5at3x - s3 * f5at3y;
     let f5at2y: Lanes = s3 * f5at3x + c3 * f5at3y;
-    let n5at2z: Lanes = n5at3z + Lanes::splat(0.25) * f5at2y;
+    let m25: Lanes = m35 + Lanes::splat(0.25) * f5at2y;
     let f5at1y: Lanes = t3 * f5at2x + t2 * f5at2y;
-    let n5at1z: Lanes = n5at2z + Lanes::splat(0.3) * f5at1y;
-    let n6at5z: Lanes = -Lanes::splat(0.004_178_880_000_000_001) * t8
+    let m15: Lanes = m25 + Lanes::splat(0.3) * f5at1y;
+    let m56: Lanes = -Lanes::splat(0.004_178_880_000_000_001) * t8
         - Lanes::splat(0.003_045_026_700_000_000_4);
     let f6at4x: Lanes = t7 * hr6x - t13;
     let f6at4y: Lanes = -t11 - t6 * hr6x;
-    let n6at4z: Lanes = n6at5z + Lanes::splat(0.15) * f6at4y;
+    let m46: Lanes = m56 + Lanes::splat(0.15) * f6at4y;
     let f6at3x: Lanes = t4 * f6at4x - t5 * f6at4y;
     let f6at3y: Lanes = -t5 * f6at4x - t4 * f6at4y;
-    let n6at3z: Lanes = Lanes::splat(0.2) * f6at3y - n6at4z;
+    let m36: Lanes = Lanes::splat(0.2) * f6at3y - m46;
     let f6at2x: Lanes = c3 * f6at3x - s3 * f6at3y;
     let f6at2y: Lanes = s3 * f6at3x + c3 * f6at3y;
-    let n6at2z: Lanes = n6at3z + Lanes::splat(0.25) * f6at2y;
+    let m26: Lanes = m36 + Lanes::splat(0.25) * f6at2y;
     let f6at1y: Lanes = t3 * f6at2x + t2 * f6at2y;
-    let n6at1z: Lanes = n6at2z + Lanes::splat(0.3) * f6at1y;
+    let m16: Lanes = m26 + Lanes::splat(0.3) * f6at1y;
     let a1x: Lanes = Lanes::splat(9.81)
         * (Lanes::splat(0.984_807_753_012_208) * s1
             + Lanes::splat(0.173_648_177_666_930_33) * c1);
@@ -1495,68 +1486,65 @@ fn forward_dynamics_lanes(
     let ac6x: Lanes = a6x - Lanes::splat(0.063_826_979_472_140_76) * w6z * w6z;
     let f6x: Lanes = Lanes::splat(0.545_600_000_000_000_1) * ac6x;
     let f6y: Lanes = Lanes::splat(0.545_600_000_000_000_1) * a6y;
-    let n6z: Lanes = Lanes::splat(0.034_824_000_000_000_01) * a6y;
+    let tau6: Lanes = Lanes::splat(0.034_824_000_000_000_01) * a6y;
     let t28: Lanes = t9 * f6x + t8 * f6y;
     let ac5x: Lanes = a5x - Lanes::splat(0.06) * t26;
     let f5x: Lanes = t8 * f6x - t9 * f6y + Lanes::splat(0.5184) * ac5x;
     let f5y: Lanes = Lanes::splat(0.5184) * a5y - t28;
-    let n5z: Lanes = -n6z - Lanes::splat(0.12) * t28
+    let tau5: Lanes = -tau6 - Lanes::splat(0.12) * t28
         + Lanes::splat(0.031_103_999_999_999_996) * a5y;
     let t29: Lanes = t7 * f5x + t6 * f5y;
     let ac4x: Lanes = a4x - Lanes::splat(0.075) * t24;
     let f4x: Lanes = t6 * f5x - t7 * f5y + Lanes::splat(0.648) * ac4x;
     let f4y: Lanes = t29 + Lanes::splat(0.648) * a4y;
-    let n4z: Lanes = n5z + Lanes::splat(0.15) * t29 + Lanes::splat(0.0486) * a4y;
+    let tau4: Lanes = tau5 + Lanes::splat(0.15) * t29 + Lanes::splat(0.0486) * a4y;
     let t30: Lanes = t5 * f4x + t4 * f4y;
     let ac3x: Lanes = a3x - Lanes::splat(0.1) * t22;
     let f3x: Lanes = t4 * f4x - t5 * f4y + Lanes::splat(0.864) * ac3x;
     let f3y: Lanes = Lanes::splat(0.864) * a3y - t30;
-    let n3z: Lanes = -n4z - Lanes::splat(0.2) * t30 + Lanes::splat(0.0864) * a3y;
+    let tau3: Lanes = -tau4 - Lanes::splat(0.2) * t30 + Lanes::splat(0.0864) * a3y;
     let t31: Lanes = s3 * f3x + c3 * f3y;
     let ac2x: Lanes = a2x - Lanes::splat(0.125) * t20;
     let f2x: Lanes = c3 * f3x - s3 * f3y + Lanes::splat(1.08) * ac2x;
     let f2y: Lanes = t31 + Lanes::splat(1.08) * a2y;
-    let n2z: Lanes = n3z + Lanes::splat(0.25) * t31 + Lanes::splat(0.135) * a2y;
-    let n1z: Lanes = n2z + Lanes::splat(0.3) * (t3 * f2x + t2 * f2y)
+    let tau2: Lanes = tau3 + Lanes::splat(0.25) * t31 + Lanes::splat(0.135) * a2y;
+    let tau1: Lanes = tau2 + Lanes::splat(0.3) * (t3 * f2x + t2 * f2y)
         + Lanes::splat(1.907_064) * t1;
-    let inv_d1: Lanes = Lanes::splat(1.0) / ic1_33;
-    let l21: Lanes = n2at1z * inv_d1;
-    let l31: Lanes = n3at1z * inv_d1;
-    let l41: Lanes = n4at1z * inv_d1;
-    let l51: Lanes = n5at1z * inv_d1;
-    let l61: Lanes = n6at1z * inv_d1;
-    let d2: Lanes = ic2_33 - ic1_33 * l21 * l21;
+    let inv_d1: Lanes = Lanes::splat(1.0) / m11;
+    let l21: Lanes = m12 * inv_d1;
+    let l31: Lanes = m13 * inv_d1;
+    let l41: Lanes = m14 * inv_d1;
+    let l51: Lanes = m15 * inv_d1;
+    let l61: Lanes = m16 * inv_d1;
+    let d2: Lanes = m22 - m11 * l21 * l21;
     let inv_d2: Lanes = Lanes::splat(1.0) / d2;
-    let l32: Lanes = inv_d2 * (n3at2z - ic1_33 * l21 * l31);
-    let l42: Lanes = inv_d2 * (n4at2z - ic1_33 * l21 * l41);
-    let l52: Lanes = inv_d2 * (n5at2z - ic1_33 * l21 * l51);
-    let l62: Lanes = inv_d2 * (n6at2z - ic1_33 * l21 * l61);
-    let d3: Lanes = ic3_33 - ic1_33 * l31 * l31 - d2 * l32 * l32;
+    let l32: Lanes = inv_d2 * (m23 - m11 * l21 * l31);
+    let l42: Lanes = inv_d2 * (m24 - m11 * l21 * l41);
+    let l52: Lanes = inv_d2 * (m25 - m11 * l21 * l51);
+    let l62: Lanes = inv_d2 * (m26 - m11 * l21 * l61);
+    let d3: Lanes = m33 - m11 * l31 * l31 - d2 * l32 * l32;
     let inv_d3: Lanes = Lanes::splat(1.0) / d3;
-    let l43: Lanes = inv_d3 * (n4at3z - ic1_33 * l31 * l41 - d2 * l32 * l42);
-    let l53: Lanes = inv_d3 * (n5at3z - ic1_33 * l31 * l51 - d2 * l32 * l52);
-    let l63: Lanes = inv_d3 * (n6at3z - ic1_33 * l31 * l61 - d2 * l32 * l62);
-    let d4: Lanes = ic4_33 - ic1_33 * l41 * l41 - d2 * l42 * l42 - d3 * l43 * l43;
+    let l43: Lanes = inv_d3 * (m34 - m11 * l31 * l41 - d2 * l32 * l42);
+    let l53: Lanes = inv_d3 * (m35 - m11 * l31 * l51 - d2 * l32 * l52);
+    let l63: Lanes = inv_d3 * (m36 - m11 * l31 * l61 - d2 * l32 * l62);
+    let d4: Lanes = m44 - m11 * l41 * l41 - d2 * l42 * l42 - d3 * l43 * l43;
     let inv_d4: Lanes = Lanes::splat(1.0) / d4;
-    let l54: Lanes = inv_d4
-        * (n5at4z - ic1_33 * l41 * l51 - d2 * l42 * l52 - d3 * l43 * l53);
-    let l64: Lanes = inv_d4
-        * (n6at4z - ic1_33 * l41 * l61 - d2 * l42 * l62 - d3 * l43 * l63);
-    let d5: Lanes = ic5_33 - ic1_33 * l51 * l51 - d2 * l52 * l52 - d3 * l53 * l53
+    let l54: Lanes = inv_d4 * (m45 - m11 * l41 * l51 - d2 * l42 * l52 - d3 * l43 * l53);
+    let l64: Lanes = inv_d4 * (m46 - m11 * l41 * l61 - d2 * l42 * l62 - d3 * l43 * l63);
+    let d5: Lanes = m55 - m11 * l51 * l51 - d2 * l52 * l52 - d3 * l53 * l53
         - d4 * l54 * l54;
     let inv_d5: Lanes = Lanes::splat(1.0) / d5;
     let l65: Lanes = inv_d5
-        * (n6at5z - ic1_33 * l51 * l61 - d2 * l52 * l62 - d3 * l53 * l63
-            - d4 * l54 * l64);
-    let d6: Lanes = Lanes::splat(0.003_045_026_700_000_000_4) - ic1_33 * l61 * l61
+        * (m56 - m11 * l51 * l61 - d2 * l52 * l62 - d3 * l53 * l63 - d4 * l54 * l64);
+    let d6: Lanes = Lanes::splat(0.003_045_026_700_000_000_4) - m11 * l61 * l61
         - d2 * l62 * l62 - d3 * l63 * l63 - d4 * l64 * l64 - d5 * l65 * l65;
     let inv_d6: Lanes = Lanes::splat(1.0) / d6;
-    let z1: Lanes = tau[0] - n1z;
-    let z2: Lanes = tau[1] - n2z - l21 * z1;
-    let z3: Lanes = tau[2] - n3z - l31 * z1 - l32 * z2;
-    let z4: Lanes = tau[3] - n4z - l41 * z1 - l42 * z2 - l43 * z3;
-    let z5: Lanes = tau[4] - n5z - l51 * z1 - l52 * z2 - l53 * z3 - l54 * z4;
-    let z6: Lanes = tau[5] - n6z - l61 * z1 - l62 * z2 - l63 * z3 - l64 * z4 - l65 * z5;
+    let z1: Lanes = tau[0] - tau1;
+    let z2: Lanes = tau[1] - tau2 - l21 * z1;
+    let z3: Lanes = tau[2] - tau3 - l31 * z1 - l32 * z2;
+    let z4: Lanes = tau[3] - tau4 - l41 * z1 - l42 * z2 - l43 * z3;
+    let z5: Lanes = tau[4] - tau5 - l51 * z1 - l52 * z2 - l53 * z3 - l54 * z4;
+    let z6: Lanes = tau[5] - tau6 - l61 * z1 - l62 * z2 - l63 * z3 - l64 * z4 - l65 * z5;
     let qdd6: Lanes = inv_d6 * z6;
     let qdd5: Lanes = inv_d5 * z5 - l65 * qdd6;
     let qdd4: Lanes = inv_d4 * z4 - l54 * qdd5 - l64 * qdd6;
@@ -1627,20 +1615,20 @@ pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
     let t8: f64 = 0.034_824_000_000_000_01
         * (0.996_194_698_091_745_5 * s6 + 0.087_155_742_747_658_17 * c6);
     let hc5x: f64 = hr6x + 0.065_472 + 0.031_103_999_999_999_996;
-    let ic5_33: f64 = 0.008_357_760_000_000_002 * t7 + 0.010_901_666_7 + 0.002_557_44;
+    let m55: f64 = 0.008_357_760_000_000_002 * t7 + 0.010_901_666_7 + 0.002_557_44;
     let t9: f64 = t6 * t8;
     let hr5x: f64 = t5 * hc5x + t9;
     let t10: f64 = t6 * hc5x;
     let t11: f64 = t5 * t8;
     let hr5y: f64 = t10 - t11;
     let hc4x: f64 = hr5x + 0.1596 + 0.0486;
-    let ic4_33: f64 = ic5_33 + 0.3 * hr5x + 0.02394 + 0.004_946_4;
+    let m44: f64 = m55 + 0.3 * hr5x + 0.02394 + 0.004_946_4;
     let t12: f64 = t3 * hc4x;
     let t13: f64 = t4 * hr5y;
     let hr4x: f64 = t12 - t13;
     let hr4y: f64 = -t4 * hc4x - t3 * hr5y;
     let hc3x: f64 = hr4x + 0.342_400_000_000_000_04 + 0.0864;
-    let ic3_33: f64 = ic4_33 + 0.4 * hr4x + 0.068_480_000_000_000_01
+    let m33: f64 = m44 + 0.4 * hr4x + 0.068_480_000_000_000_01
         + 0.011_635_200_000_000_002;
     let t14: f64 = s3 * hr4y;
     let hr3x: f64 = c3 * hc3x - t14;
@@ -1648,50 +1636,50 @@ pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
     let t16: f64 = c3 * hr4y;
     let hr3y: f64 = t15 + t16;
     let hc2x: f64 = hr3x + 0.644 + 0.135;
-    let ic2_33: f64 = ic3_33 + 0.5 * hr3x + 0.161 + 0.022_644;
+    let m22: f64 = m33 + 0.5 * hr3x + 0.161 + 0.022_644;
     let hr2x: f64 = t1 * hc2x - t2 * hr3y;
-    let ic1_33: f64 = ic2_33 + 0.6 * hr2x + 0.32904 + 0.039_052_8;
-    let n2at1z: f64 = ic2_33 + 0.3 * hr2x;
+    let m11: f64 = m22 + 0.6 * hr2x + 0.32904 + 0.039_052_8;
+    let m12: f64 = m22 + 0.3 * hr2x;
     let f3at2x: f64 = -t15 - t16;
-    let n3at2z: f64 = ic3_33 + 0.25 * hr3x;
+    let m23: f64 = m33 + 0.25 * hr3x;
     let f3at1y: f64 = t2 * f3at2x + t1 * hr3x;
-    let n3at1z: f64 = n3at2z + 0.3 * f3at1y;
+    let m13: f64 = m23 + 0.3 * f3at1y;
     let f4at3y: f64 = t13 - t12;
-    let n4at3z: f64 = 0.2 * f4at3y - ic4_33;
+    let m34: f64 = 0.2 * f4at3y - m44;
     let f4at2x: f64 = t16 - s3 * f4at3y;
     let f4at2y: f64 = t14 + c3 * f4at3y;
-    let n4at2z: f64 = n4at3z + 0.25 * f4at2y;
+    let m24: f64 = m34 + 0.25 * f4at2y;
     let f4at1y: f64 = t2 * f4at2x + t1 * f4at2y;
-    let n4at1z: f64 = n4at2z + 0.3 * f4at1y;
+    let m14: f64 = m24 + 0.3 * f4at1y;
     let f5at4x: f64 = t11 - t10;
-    let n5at4z: f64 = ic5_33 + 0.15 * hr5x;
+    let m45: f64 = m55 + 0.15 * hr5x;
     let f5at3x: f64 = t3 * f5at4x - t4 * hr5x;
     let f5at3y: f64 = -t4 * f5at4x - t3 * hr5x;
-    let n5at3z: f64 = 0.2 * f5at3y - n5at4z;
+    let m35: f64 = 0.2 * f5at3y - m45;
     let f5at2x: f64 = c3 * f5at3x - s3 * f5at3y;
     let f5at2y: f64 = s3 * f5at3x + c3 * f5at3y;
-    let n5at2z: f64 = n5at3z + 0.25 * f5at2y;
+    let m25: f64 = m35 + 0.25 * f5at2y;
     let f5at1y: f64 = t2 * f5at2x + t1 * f5at2y;
-    let n5at1z: f64 = n5at2z + 0.3 * f5at1y;
-    let n6at5z: f64 = -0.004_178_880_000_000_001 * t7 - 0.003_045_026_700_000_000_4;
+    let m15: f64 = m25 + 0.3 * f5at1y;
+    let m56: f64 = -0.004_178_880_000_000_001 * t7 - 0.003_045_026_700_000_000_4;
     let f6at4x: f64 = t6 * hr6x - t11;
     let f6at4y: f64 = -t9 - t5 * hr6x;
-    let n6at4z: f64 = n6at5z + 0.15 * f6at4y;
+    let m46: f64 = m56 + 0.15 * f6at4y;
     let f6at3x: f64 = t3 * f6at4x - t4 * f6at4y;
     let f6at3y: f64 = -t4 * f6at4x - t3 * f6at4y;
-    let n6at3z: f64 = 0.2 * f6at3y - n6at4z;
+    let m36: f64 = 0.2 * f6at3y - m46;
     let f6at2x: f64 = c3 * f6at3x - s3 * f6at3y;
     let f6at2y: f64 = s3 * f6at3x + c3 * f6at3y;
-    let n6at2z: f64 = n6at3z + 0.25 * f6at2y;
+    let m26: f64 = m36 + 0.25 * f6at2y;
     let f6at1y: f64 = t2 * f6at2x + t1 * f6at2y;
-    let n6at1z: f64 = n6at2z + 0.3 * f6at1y;
-    0.5 * qd[0] * qd[0] * ic1_33 + qd[0] * qd[1] * n2at1z + qd[0] * qd[2] * n3at1z
-        + qd[0] * qd[3] * n4at1z + qd[0] * qd[4] * n5at1z + qd[0] * qd[5] * n6at1z
-        + 0.5 * qd[1] * qd[1] * ic2_33 + qd[1] * qd[2] * n3at2z + qd[1] * qd[3] * n4at2z
-        + qd[1] * qd[4] * n5at2z + qd[1] * qd[5] * n6at2z + 0.5 * qd[2] * qd[2] * ic3_33
-        + qd[2] * qd[3] * n4at3z + qd[2] * qd[4] * n5at3z + qd[2] * qd[5] * n6at3z
-        + 0.5 * qd[3] * qd[3] * ic4_33 + qd[3] * qd[4] * n5at4z + qd[3] * qd[5] * n6at4z
-        + 0.5 * qd[4] * qd[4] * ic5_33 + qd[4] * qd[5] * n6at5z
+    let m16: f64 = m26 + 0.3 * f6at1y;
+    0.5 * qd[0] * qd[0] * m11 + qd[0] * qd[1] * m12 + qd[0] * qd[2] * m13
+        + qd[0] * qd[3] * m14 + qd[0] * qd[4] * m15 + qd[0] * qd[5] * m16
+        + 0.5 * qd[1] * qd[1] * m22 + qd[1] * qd[2] * m23 + qd[1] * qd[3] * m24
+        + qd[1] * qd[4] * m25 + qd[1] * qd[5] * m26 + 0.5 * qd[2] * qd[2] * m33
+        + qd[2] * qd[3] * m34 + qd[2] * qd[4] * m35 + qd[2] * qd[5] * m36
+        + 0.5 * qd[3] * qd[3] * m44 + qd[3] * qd[4] * m45 + qd[3] * qd[5] * m46
+        + 0.5 * qd[4] * qd[4] * m55 + qd[4] * qd[5] * m56
         + 0.001_522_513_350_000_000_2 * qd[5] * qd[5]
 }
 

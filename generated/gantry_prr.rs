@@ -123,11 +123,11 @@ pub fn jacobian(q: &[f64; DOF]) -> [[f64; DOF]; 3] {
 pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
     let s23: f64 = s2 * c3 + c2 * s3;
-    let m13: f64 = -0.075 * s23;
-    let m12: f64 = m13 - 0.42 * s2;
+    let m31: f64 = -0.075 * s23;
+    let m21: f64 = m31 - 0.42 * s2;
     let m22: f64 = 0.0525 * c3 + 0.135_205;
-    let m23: f64 = 0.02625 * c3 + 0.012_545;
-    [[5.3, m12, m13], [m12, m22, m23], [m13, m23, 0.012_545]]
+    let m32: f64 = 0.02625 * c3 + 0.012_545;
+    [[5.3, m21, m31], [m21, m22, m32], [m31, m32, 0.012_545]]
 }
 
 /// [`mass_matrix`] on [`LANES`] states at once, lane by lane.
@@ -137,11 +137,11 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
 fn mass_matrix_lanes(q: &[Lanes; DOF]) -> [[Lanes; DOF]; DOF] {
     let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
     let s23: Lanes = s2 * c3 + c2 * s3;
-    let m13: Lanes = -Lanes::splat(0.075) * s23;
-    let m12: Lanes = m13 - Lanes::splat(0.42) * s2;
+    let m31: Lanes = -Lanes::splat(0.075) * s23;
+    let m21: Lanes = m31 - Lanes::splat(0.42) * s2;
     let m22: Lanes = Lanes::splat(0.0525) * c3 + Lanes::splat(0.135_205);
-    let m23: Lanes = Lanes::splat(0.02625) * c3 + Lanes::splat(0.012_545);
-    [[Lanes::splat(5.3), m12, m13], [m12, m22, m23], [m13, m23, Lanes::splat(0.012_545)]]
+    let m32: Lanes = Lanes::splat(0.02625) * c3 + Lanes::splat(0.012_545);
+    [[Lanes::splat(5.3), m21, m31], [m21, m22, m32], [m31, m32, Lanes::splat(0.012_545)]]
 }
 
 /// [`mass_matrix`] at many states: `m[k] = mass_matrix(&q[k])` for every `k`, the same to the last bit, [`LANES`] states at a time.
@@ -235,15 +235,15 @@ pub fn inverse_dynamics(
     let cqd3: f64 = 0.02625 * s3 * qd[1] * qd[1];
     let g3: f64 = 0.73575 * c23;
     let g2: f64 = 4.1202 * c2 + g3;
-    let m13: f64 = -0.075 * s23;
-    let m12: f64 = m13 - 0.42 * s2;
+    let m31: f64 = -0.075 * s23;
+    let m21: f64 = m31 - 0.42 * s2;
     let m22: f64 = 0.0525 * c3 + 0.135_205;
-    let m23: f64 = 0.02625 * c3 + 0.012_545;
+    let m32: f64 = 0.02625 * c3 + 0.012_545;
     [
-        20.0 * qd[0] + 5.0 * Real::signum0(qd[0]) + cqd1 + 5.3 * qdd[0] + qdd[1] * m12
-            + qdd[2] * m13,
-        cqd2 + g2 + qdd[0] * m12 + qdd[1] * m22 + qdd[2] * m23,
-        cqd3 + g3 + qdd[0] * m13 + qdd[1] * m23 + 0.012_545 * qdd[2],
+        20.0 * qd[0] + 5.0 * Real::signum0(qd[0]) + cqd1 + 5.3 * qdd[0] + qdd[1] * m21
+            + qdd[2] * m31,
+        cqd2 + g2 + qdd[0] * m21 + qdd[1] * m22 + qdd[2] * m32,
+        cqd3 + g3 + qdd[0] * m31 + qdd[1] * m32 + 0.012_545 * qdd[2],
     ]
 }
 
@@ -268,15 +268,15 @@ fn inverse_dynamics_lanes(
     let cqd3: Lanes = Lanes::splat(0.02625) * s3 * qd[1] * qd[1];
     let g3: Lanes = Lanes::splat(0.73575) * c23;
     let g2: Lanes = Lanes::splat(4.1202) * c2 + g3;
-    let m13: Lanes = -Lanes::splat(0.075) * s23;
-    let m12: Lanes = m13 - Lanes::splat(0.42) * s2;
+    let m31: Lanes = -Lanes::splat(0.075) * s23;
+    let m21: Lanes = m31 - Lanes::splat(0.42) * s2;
     let m22: Lanes = Lanes::splat(0.0525) * c3 + Lanes::splat(0.135_205);
-    let m23: Lanes = Lanes::splat(0.02625) * c3 + Lanes::splat(0.012_545);
+    let m32: Lanes = Lanes::splat(0.02625) * c3 + Lanes::splat(0.012_545);
     [
         Lanes::splat(20.0) * qd[0] + Lanes::splat(5.0) * Real::signum0(qd[0]) + cqd1
-            + Lanes::splat(5.3) * qdd[0] + qdd[1] * m12 + qdd[2] * m13,
-        cqd2 + g2 + qdd[0] * m12 + qdd[1] * m22 + qdd[2] * m23,
-        cqd3 + g3 + qdd[0] * m13 + qdd[1] * m23 + Lanes::splat(0.012_545) * qdd[2],
+            + Lanes::splat(5.3) * qdd[0] + qdd[1] * m21 + qdd[2] * m31,
+        cqd2 + g2 + qdd[0] * m21 + qdd[1] * m22 + qdd[2] * m32,
+        cqd3 + g3 + qdd[0] * m31 + qdd[1] * m32 + Lanes::splat(0.012_545) * qdd[2],
     ]
 }
 
@@ -324,10 +324,10 @@ pub fn forward_dynamics(
     let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
     let c23: f64 = c2 * c3 - s2 * s3;
     let s23: f64 = s2 * c3 + c2 * s3;
-    let m13: f64 = -0.075 * s23;
-    let m12: f64 = m13 - 0.42 * s2;
+    let m31: f64 = -0.075 * s23;
+    let m21: f64 = m31 - 0.42 * s2;
     let m22: f64 = 0.0525 * c3 + 0.135_205;
-    let m23: f64 = 0.02625 * c3 + 0.012_545;
+    let m32: f64 = 0.02625 * c3 + 0.012_545;
     let cqd1: f64 = c23
         * (qd[1] * (-0.15 * qd[2] - 0.075 * qd[1]) - 0.075 * qd[2] * qd[2])
         - 0.42 * c2 * qd[1] * qd[1];
@@ -335,11 +335,11 @@ pub fn forward_dynamics(
     let cqd3: f64 = 0.02625 * s3 * qd[1] * qd[1];
     let g3: f64 = 0.73575 * c23;
     let g2: f64 = 4.1202 * c2 + g3;
-    let l21: f64 = 0.188_679_245_283_018_88 * m12;
+    let l21: f64 = 0.188_679_245_283_018_88 * m21;
     let t1: f64 = 0.014_150_943_396_226_415 * s23;
     let d2: f64 = m22 - 5.3 * l21 * l21;
     let inv_d2: f64 = 1.0 / d2;
-    let l32: f64 = inv_d2 * (m23 + 5.3 * l21 * t1);
+    let l32: f64 = inv_d2 * (m32 + 5.3 * l21 * t1);
     let d3: f64 = 0.012_545 - 5.3 * t1 * t1 - d2 * l32 * l32;
     let inv_d3: f64 = 1.0 / d3;
     let z1: f64 = tau[0] - (20.0 * qd[0] + 5.0 * Real::signum0(qd[0]) + cqd1);
@@ -363,10 +363,10 @@ fn forward_dynamics_lanes(
     let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
     let c23: Lanes = c2 * c3 - s2 * s3;
     let s23: Lanes = s2 * c3 + c2 * s3;
-    let m13: Lanes = -Lanes::splat(0.075) * s23;
-    let m12: Lanes = m13 - Lanes::splat(0.42) * s2;
+    let m31: Lanes = -Lanes::splat(0.075) * s23;
+    let m21: Lanes = m31 - Lanes::splat(0.42) * s2;
     let m22: Lanes = Lanes::splat(0.0525) * c3 + Lanes::splat(0.135_205);
-    let m23: Lanes = Lanes::splat(0.02625) * c3 + Lanes::splat(0.012_545);
+    let m32: Lanes = Lanes::splat(0.02625) * c3 + Lanes::splat(0.012_545);
     let cqd1: Lanes = c23
         * (qd[1] * (-Lanes::splat(0.15) * qd[2] - Lanes::splat(0.075) * qd[1])
             - Lanes::splat(0.075) * qd[2] * qd[2])
@@ -376,11 +376,11 @@ fn forward_dynamics_lanes(
     let cqd3: Lanes = Lanes::splat(0.02625) * s3 * qd[1] * qd[1];
     let g3: Lanes = Lanes::splat(0.73575) * c23;
     let g2: Lanes = Lanes::splat(4.1202) * c2 + g3;
-    let l21: Lanes = Lanes::splat(0.188_679_245_283_018_88) * m12;
+    let l21: Lanes = Lanes::splat(0.188_679_245_283_018_88) * m21;
     let t1: Lanes = Lanes::splat(0.014_150_943_396_226_415) * s23;
     let d2: Lanes = m22 - Lanes::splat(5.3) * l21 * l21;
     let inv_d2: Lanes = Lanes::splat(1.0) / d2;
-    let l32: Lanes = inv_d2 * (m23 + Lanes::splat(5.3) * l21 * t1);
+    let l32: Lanes = inv_d2 * (m32 + Lanes::splat(5.3) * l21 * t1);
     let d3: Lanes = Lanes::splat(0.012_545) - Lanes::splat(5.3) * t1 * t1
         - d2 * l32 * l32;
     let inv_d3: Lanes = Lanes::splat(1.0) / d3;

@@ -57,13 +57,13 @@ pub fn link_poses(q: &[f64; DOF]) -> [Pose2<f64>; ROWS] {
     let y1: f64 = 0.4 * s1;
     let c12: f64 = c1 * c2 - s1 * s2;
     let s12: f64 = s1 * c2 + c1 * s2;
-    let x2: f64 = x1 + 0.2 * c12;
-    let y2: f64 = y1 + 0.2 * s12;
-    let phi2: f64 = q[0] + q[1];
+    let x3: f64 = x1 + 0.2 * c12;
+    let y3: f64 = y1 + 0.2 * s12;
+    let phi3: f64 = q[0] + q[1];
     [
         Pose2 { x: x1, y: y1, phi: q[0] },
-        Pose2 { x: x2, y: y2, phi: phi2 },
-        Pose2 { x: x2, y: y2, phi: phi2 },
+        Pose2 { x: x3, y: y3, phi: phi3 },
+        Pose2 { x: x3, y: y3, phi: phi3 },
     ]
 }
 
@@ -112,8 +112,8 @@ pub fn jacobian(q: &[f64; DOF]) -> [[f64; DOF]; 3] {
 pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let c2 = Real::cos(q[1]);
     let m11: f64 = 0.020_736 * c2 + 0.057_950_400_000_000_006;
-    let m12: f64 = 0.010_368 * c2 + 0.004_163_399_999_999_999;
-    [[m11, m12], [m12, 0.004_163_399_999_999_999]]
+    let m21: f64 = 0.010_368 * c2 + 0.004_163_399_999_999_999;
+    [[m11, m21], [m21, 0.004_163_399_999_999_999]]
 }
 
 /// [`mass_matrix`] on [`LANES`] states at once, lane by lane.
@@ -124,9 +124,9 @@ fn mass_matrix_lanes(q: &[Lanes; DOF]) -> [[Lanes; DOF]; DOF] {
     let c2 = Real::cos(q[1]);
     let m11: Lanes = Lanes::splat(0.020_736) * c2
         + Lanes::splat(0.057_950_400_000_000_006);
-    let m12: Lanes = Lanes::splat(0.010_368) * c2
+    let m21: Lanes = Lanes::splat(0.010_368) * c2
         + Lanes::splat(0.004_163_399_999_999_999);
-    [[m11, m12], [m12, Lanes::splat(0.004_163_399_999_999_999)]]
+    [[m11, m21], [m21, Lanes::splat(0.004_163_399_999_999_999)]]
 }
 
 /// [`mass_matrix`] at many states: `m[k] = mass_matrix(&q[k])` for every `k`, the same to the last bit, [`LANES`] states at a time.
@@ -214,10 +214,10 @@ pub fn inverse_dynamics(
     let g2: f64 = 0.254_275_2 * c12;
     let g1: f64 = 1.553_904_000_000_000_2 * c1 + g2;
     let m11: f64 = 0.020_736 * c2 + 0.057_950_400_000_000_006;
-    let m12: f64 = 0.010_368 * c2 + 0.004_163_399_999_999_999;
+    let m21: f64 = 0.010_368 * c2 + 0.004_163_399_999_999_999;
     [
-        cqd1 + g1 + qdd[0] * m11 + qdd[1] * m12,
-        cqd2 + g2 + qdd[0] * m12 + 0.004_163_399_999_999_999 * qdd[1],
+        cqd1 + g1 + qdd[0] * m11 + qdd[1] * m21,
+        cqd2 + g2 + qdd[0] * m21 + 0.004_163_399_999_999_999 * qdd[1],
     ]
 }
 
@@ -239,11 +239,11 @@ fn inverse_dynamics_lanes(
     let g1: Lanes = Lanes::splat(1.553_904_000_000_000_2) * c1 + g2;
     let m11: Lanes = Lanes::splat(0.020_736) * c2
         + Lanes::splat(0.057_950_400_000_000_006);
-    let m12: Lanes = Lanes::splat(0.010_368) * c2
+    let m21: Lanes = Lanes::splat(0.010_368) * c2
         + Lanes::splat(0.004_163_399_999_999_999);
     [
-        cqd1 + g1 + qdd[0] * m11 + qdd[1] * m12,
-        cqd2 + g2 + qdd[0] * m12 + Lanes::splat(0.004_163_399_999_999_999) * qdd[1],
+        cqd1 + g1 + qdd[0] * m11 + qdd[1] * m21,
+        cqd2 + g2 + qdd[0] * m21 + Lanes::splat(0.004_163_399_999_999_999) * qdd[1],
     ]
 }
 
@@ -290,14 +290,14 @@ pub fn forward_dynamics(
 ) -> [f64; DOF] {
     let ([s1, s2], [c1, c2]) = Real::sin_cos_array([q[0], q[1]]);
     let m11: f64 = 0.020_736 * c2 + 0.057_950_400_000_000_006;
-    let m12: f64 = 0.010_368 * c2 + 0.004_163_399_999_999_999;
+    let m21: f64 = 0.010_368 * c2 + 0.004_163_399_999_999_999;
     let cqd1: f64 = s2 * qd[1] * (-0.020_736 * qd[0] - 0.010_368 * qd[1]);
     let cqd2: f64 = 0.010_368 * s2 * qd[0] * qd[0];
     let c12: f64 = c1 * c2 - s1 * s2;
     let g2: f64 = 0.254_275_2 * c12;
     let g1: f64 = 1.553_904_000_000_000_2 * c1 + g2;
     let inv_d1: f64 = 1.0 / m11;
-    let l21: f64 = m12 * inv_d1;
+    let l21: f64 = m21 * inv_d1;
     let d2: f64 = 0.004_163_399_999_999_999 - m11 * l21 * l21;
     let inv_d2: f64 = 1.0 / d2;
     let z1: f64 = tau[0] - (cqd1 + g1);
@@ -319,7 +319,7 @@ fn forward_dynamics_lanes(
     let ([s1, s2], [c1, c2]) = Real::sin_cos_array([q[0], q[1]]);
     let m11: Lanes = Lanes::splat(0.020_736) * c2
         + Lanes::splat(0.057_950_400_000_000_006);
-    let m12: Lanes = Lanes::splat(0.010_368) * c2
+    let m21: Lanes = Lanes::splat(0.010_368) * c2
         + Lanes::splat(0.004_163_399_999_999_999);
     let cqd1: Lanes = s2 * qd[1]
         * (-Lanes::splat(0.020_736) * qd[0] - Lanes::splat(0.010_368) * qd[1]);
@@ -328,7 +328,7 @@ fn forward_dynamics_lanes(
     let g2: Lanes = Lanes::splat(0.254_275_2) * c12;
     let g1: Lanes = Lanes::splat(1.553_904_000_000_000_2) * c1 + g2;
     let inv_d1: Lanes = Lanes::splat(1.0) / m11;
-    let l21: Lanes = m12 * inv_d1;
+    let l21: Lanes = m21 * inv_d1;
     let d2: Lanes = Lanes::splat(0.004_163_399_999_999_999) - m11 * l21 * l21;
     let inv_d2: Lanes = Lanes::splat(1.0) / d2;
     let z1: Lanes = tau[0] - (cqd1 + g1);

@@ -133,59 +133,59 @@ pub fn link_poses(q: &[f64; DOF]) -> [Pose3<f64>; ROWS] {
         q[5],
         q[6],
     ]);
-    let rot2_11: f64 = c1 * c2;
-    let rot3_13: f64 = c1 * s2;
-    let rot2_21: f64 = s1 * c2;
-    let rot3_23: f64 = s1 * s2;
-    let rot3_11: f64 = c3 * rot2_11 - s1 * s3;
-    let rot3_12: f64 = -s3 * rot2_11 - s1 * c3;
-    let rot3_21: f64 = c3 * rot2_21 + c1 * s3;
-    let rot3_22: f64 = c1 * c3 - s3 * rot2_21;
-    let rot3_31: f64 = -s2 * c3;
-    let rot3_32: f64 = s2 * s3;
-    let x3: f64 = 0.316 * rot3_13;
-    let o4x: f64 = 0.0825 * rot3_11 + x3;
-    let y3: f64 = 0.316 * rot3_23;
-    let o4y: f64 = 0.0825 * rot3_21 + y3;
+    let r2_11: f64 = c1 * c2;
+    let r3_13: f64 = c1 * s2;
+    let r2_21: f64 = s1 * c2;
+    let r3_23: f64 = s1 * s2;
+    let r3_11: f64 = c3 * r2_11 - s1 * s3;
+    let r3_12: f64 = -s3 * r2_11 - s1 * c3;
+    let r3_21: f64 = c3 * r2_21 + c1 * s3;
+    let r3_22: f64 = c1 * c3 - s3 * r2_21;
+    let r3_31: f64 = -s2 * c3;
+    let r3_32: f64 = s2 * s3;
+    let x3: f64 = 0.316 * r3_13;
+    let x4: f64 = 0.0825 * r3_11 + x3;
+    let y3: f64 = 0.316 * r3_23;
+    let y4: f64 = 0.0825 * r3_21 + y3;
     let t1: f64 = 0.316 * c2;
-    let o4z: f64 = 0.0825 * rot3_31 + t1 + 0.333;
-    let rot4_11: f64 = c4 * rot3_11 + s4 * rot3_13;
-    let rot4_12: f64 = c4 * rot3_13 - s4 * rot3_11;
-    let rot4_21: f64 = c4 * rot3_21 + s4 * rot3_23;
-    let rot4_22: f64 = c4 * rot3_23 - s4 * rot3_21;
-    let rot4_31: f64 = c4 * rot3_31 + c2 * s4;
-    let rot4_32: f64 = c2 * c4 - s4 * rot3_31;
-    let o5x: f64 = o4x - 0.0825 * rot4_11;
-    let o5y: f64 = o4y - 0.0825 * rot4_21;
-    let o5z: f64 = o4z - 0.0825 * rot4_31;
-    let rot5_11: f64 = c5 * rot4_11 + s5 * rot3_12;
-    let rot5_12: f64 = c5 * rot3_12 - s5 * rot4_11;
-    let rot5_21: f64 = c5 * rot4_21 + s5 * rot3_22;
-    let rot5_22: f64 = c5 * rot3_22 - s5 * rot4_21;
-    let rot5_31: f64 = c5 * rot4_31 + s5 * rot3_32;
-    let rot5_32: f64 = c5 * rot3_32 - s5 * rot4_31;
-    let o6x: f64 = o5x + 0.384 * rot4_12;
-    let o6y: f64 = o5y + 0.384 * rot4_22;
-    let o6z: f64 = o5z + 0.384 * rot4_32;
-    let rot6_11: f64 = c6 * rot5_11 + s6 * rot4_12;
-    let rot6_12: f64 = c6 * rot4_12 - s6 * rot5_11;
-    let rot6_21: f64 = c6 * rot5_21 + s6 * rot4_22;
-    let rot6_22: f64 = c6 * rot4_22 - s6 * rot5_21;
-    let rot6_31: f64 = c6 * rot5_31 + s6 * rot4_32;
-    let rot6_32: f64 = c6 * rot4_32 - s6 * rot5_31;
-    let o7x: f64 = o6x + 0.088 * rot6_11;
-    let o7y: f64 = o6y + 0.088 * rot6_21;
-    let o7z: f64 = o6z + 0.088 * rot6_31;
-    let rot7_11: f64 = c7 * rot6_11 - s7 * rot5_12;
-    let rot7_12: f64 = -s7 * rot6_11 - c7 * rot5_12;
-    let rot7_21: f64 = c7 * rot6_21 - s7 * rot5_22;
-    let rot7_22: f64 = -s7 * rot6_21 - c7 * rot5_22;
-    let rot7_31: f64 = c7 * rot6_31 - s7 * rot5_32;
-    let rot7_32: f64 = -s7 * rot6_31 - c7 * rot5_32;
+    let z4: f64 = 0.0825 * r3_31 + t1 + 0.333;
+    let r4_11: f64 = c4 * r3_11 + s4 * r3_13;
+    let r5_13: f64 = c4 * r3_13 - s4 * r3_11;
+    let r4_21: f64 = c4 * r3_21 + s4 * r3_23;
+    let r5_23: f64 = c4 * r3_23 - s4 * r3_21;
+    let r4_31: f64 = c4 * r3_31 + c2 * s4;
+    let r5_33: f64 = c2 * c4 - s4 * r3_31;
+    let o5x: f64 = x4 - 0.0825 * r4_11;
+    let o5y: f64 = y4 - 0.0825 * r4_21;
+    let o5z: f64 = z4 - 0.0825 * r4_31;
+    let r5_11: f64 = c5 * r4_11 + s5 * r3_12;
+    let r5_12: f64 = c5 * r3_12 - s5 * r4_11;
+    let r5_21: f64 = c5 * r4_21 + s5 * r3_22;
+    let r5_22: f64 = c5 * r3_22 - s5 * r4_21;
+    let r5_31: f64 = c5 * r4_31 + s5 * r3_32;
+    let r5_32: f64 = c5 * r3_32 - s5 * r4_31;
+    let x6: f64 = o5x + 0.384 * r5_13;
+    let y6: f64 = o5y + 0.384 * r5_23;
+    let z6: f64 = o5z + 0.384 * r5_33;
+    let r6_11: f64 = c6 * r5_11 + s6 * r5_13;
+    let r6_12: f64 = c6 * r5_13 - s6 * r5_11;
+    let r6_21: f64 = c6 * r5_21 + s6 * r5_23;
+    let r6_22: f64 = c6 * r5_23 - s6 * r5_21;
+    let r6_31: f64 = c6 * r5_31 + s6 * r5_33;
+    let r6_32: f64 = c6 * r5_33 - s6 * r5_31;
+    let x7: f64 = x6 + 0.088 * r6_11;
+    let y7: f64 = y6 + 0.088 * r6_21;
+    let z7: f64 = z6 + 0.088 * r6_31;
+    let r8_11: f64 = c7 * r6_11 - s7 * r5_12;
+    let r8_12: f64 = -s7 * r6_11 - c7 * r5_12;
+    let r8_21: f64 = c7 * r6_21 - s7 * r5_22;
+    let r8_22: f64 = -s7 * r6_21 - c7 * r5_22;
+    let r8_31: f64 = c7 * r6_31 - s7 * r5_32;
+    let r8_32: f64 = -s7 * r6_31 - c7 * r5_32;
     let z3: f64 = t1 + 0.333;
-    let x8: f64 = o7x - 0.107 * rot6_12;
-    let y8: f64 = o7y - 0.107 * rot6_22;
-    let z8: f64 = o7z - 0.107 * rot6_32;
+    let x8: f64 = x7 - 0.107 * r6_12;
+    let y8: f64 = y7 - 0.107 * r6_22;
+    let z8: f64 = z7 - 0.107 * r6_32;
     [
         Pose3 {
             position: [0.0, 0.0, 0.333],
@@ -193,58 +193,50 @@ pub fn link_poses(q: &[f64; DOF]) -> [Pose3<f64>; ROWS] {
         },
         Pose3 {
             position: [0.0, 0.0, 0.333],
-            rotation: [
-                [rot2_11, -rot3_13, -s1],
-                [rot2_21, -rot3_23, c1],
-                [-s2, -c2, 0.0],
-            ],
+            rotation: [[r2_11, -r3_13, -s1], [r2_21, -r3_23, c1], [-s2, -c2, 0.0]],
         },
         Pose3 {
             position: [x3, y3, z3],
+            rotation: [[r3_11, r3_12, r3_13], [r3_21, r3_22, r3_23], [r3_31, r3_32, c2]],
+        },
+        Pose3 {
+            position: [x4, y4, z4],
             rotation: [
-                [rot3_11, rot3_12, rot3_13],
-                [rot3_21, rot3_22, rot3_23],
-                [rot3_31, rot3_32, c2],
+                [r4_11, r5_13, -r3_12],
+                [r4_21, r5_23, -r3_22],
+                [r4_31, r5_33, -r3_32],
             ],
         },
         Pose3 {
-            position: [o4x, o4y, o4z],
+            position: [x6, y6, z6],
             rotation: [
-                [rot4_11, rot4_12, -rot3_12],
-                [rot4_21, rot4_22, -rot3_22],
-                [rot4_31, rot4_32, -rot3_32],
+                [r5_11, r5_12, r5_13],
+                [r5_21, r5_22, r5_23],
+                [r5_31, r5_32, r5_33],
             ],
         },
         Pose3 {
-            position: [o6x, o6y, o6z],
+            position: [x6, y6, z6],
             rotation: [
-                [rot5_11, rot5_12, rot4_12],
-                [rot5_21, rot5_22, rot4_22],
-                [rot5_31, rot5_32, rot4_32],
+                [r6_11, r6_12, -r5_12],
+                [r6_21, r6_22, -r5_22],
+                [r6_31, r6_32, -r5_32],
             ],
         },
         Pose3 {
-            position: [o6x, o6y, o6z],
+            position: [x7, y7, z7],
             rotation: [
-                [rot6_11, rot6_12, -rot5_12],
-                [rot6_21, rot6_22, -rot5_22],
-                [rot6_31, rot6_32, -rot5_32],
-            ],
-        },
-        Pose3 {
-            position: [o7x, o7y, o7z],
-            rotation: [
-                [rot7_11, rot7_12, -rot6_12],
-                [rot7_21, rot7_22, -rot6_22],
-                [rot7_31, rot7_32, -rot6_32],
+                [r8_11, r8_12, -r6_12],
+                [r8_21, r8_22, -r6_22],
+                [r8_31, r8_32, -r6_32],
             ],
         },
         Pose3 {
             position: [x8, y8, z8],
             rotation: [
-                [rot7_11, rot7_12, -rot6_12],
-                [rot7_21, rot7_22, -rot6_22],
-                [rot7_31, rot7_32, -rot6_32],
+                [r8_11, r8_12, -r6_12],
+                [r8_21, r8_22, -r6_22],
+                [r8_31, r8_32, -r6_32],
             ],
         },
     ]
@@ -310,19 +302,19 @@ pub fn tool_transform(q: &[f64; DOF]) -> [[f64; 4]; 4] {
     let o7x: f64 = o6x + 0.088 * rot6_11;
     let o7y: f64 = o6y + 0.088 * rot6_21;
     let o7z: f64 = o6z + 0.088 * rot6_31;
-    let rot7_11: f64 = c7 * rot6_11 - s7 * rot5_12;
-    let rot7_12: f64 = -s7 * rot6_11 - c7 * rot5_12;
-    let rot7_21: f64 = c7 * rot6_21 - s7 * rot5_22;
-    let rot7_22: f64 = -s7 * rot6_21 - c7 * rot5_22;
-    let rot7_31: f64 = c7 * rot6_31 - s7 * rot5_32;
-    let rot7_32: f64 = -s7 * rot6_31 - c7 * rot5_32;
+    let h11: f64 = c7 * rot6_11 - s7 * rot5_12;
+    let h12: f64 = -s7 * rot6_11 - c7 * rot5_12;
+    let h21: f64 = c7 * rot6_21 - s7 * rot5_22;
+    let h22: f64 = -s7 * rot6_21 - c7 * rot5_22;
+    let h31: f64 = c7 * rot6_31 - s7 * rot5_32;
+    let h32: f64 = -s7 * rot6_31 - c7 * rot5_32;
     let h14: f64 = o7x - 0.107 * rot6_12;
     let h24: f64 = o7y - 0.107 * rot6_22;
     let h34: f64 = o7z - 0.107 * rot6_32;
     [
-        [rot7_11, rot7_12, -rot6_12, h14],
-        [rot7_21, rot7_22, -rot6_22, h24],
-        [rot7_31, rot7_32, -rot6_32, h34],
+        [h11, h12, -rot6_12, h14],
+        [h21, h22, -rot6_22, h24],
+        [h31, h32, -rot6_32, h34],
         [0.0, 0.0, 0.0, 1.0],
     ]
 }
@@ -349,24 +341,24 @@ pub fn jacobian(q: &[f64; DOF]) -> [[f64; DOF]; 6] {
         q[5],
     ]);
     let rot2_11: f64 = c1 * c2;
-    let rot3_13: f64 = c1 * s2;
+    let j43: f64 = c1 * s2;
     let rot2_21: f64 = s1 * c2;
-    let rot3_23: f64 = s1 * s2;
+    let j53: f64 = s1 * s2;
     let rot3_11: f64 = c3 * rot2_11 - s1 * s3;
     let rot3_12: f64 = -s3 * rot2_11 - s1 * c3;
     let rot3_21: f64 = c3 * rot2_21 + c1 * s3;
     let rot3_22: f64 = c1 * c3 - s3 * rot2_21;
     let t1: f64 = s2 * c3;
     let rot3_32: f64 = s2 * s3;
-    let o4x: f64 = 0.0825 * rot3_11 + 0.316 * rot3_13;
-    let o4y: f64 = 0.0825 * rot3_21 + 0.316 * rot3_23;
+    let o4x: f64 = 0.0825 * rot3_11 + 0.316 * j43;
+    let o4y: f64 = 0.0825 * rot3_21 + 0.316 * j53;
     let o4z: f64 = 0.316 * c2 - 0.0825 * t1 + 0.333;
-    let rot4_11: f64 = c4 * rot3_11 + s4 * rot3_13;
-    let rot4_12: f64 = c4 * rot3_13 - s4 * rot3_11;
-    let rot4_21: f64 = c4 * rot3_21 + s4 * rot3_23;
-    let rot4_22: f64 = c4 * rot3_23 - s4 * rot3_21;
+    let rot4_11: f64 = c4 * rot3_11 + s4 * j43;
+    let j45: f64 = c4 * j43 - s4 * rot3_11;
+    let rot4_21: f64 = c4 * rot3_21 + s4 * j53;
+    let j55: f64 = c4 * j53 - s4 * rot3_21;
     let rot4_31: f64 = c2 * s4 - c4 * t1;
-    let rot4_32: f64 = s4 * t1 + c2 * c4;
+    let j65: f64 = s4 * t1 + c2 * c4;
     let o5x: f64 = o4x - 0.0825 * rot4_11;
     let o5y: f64 = o4y - 0.0825 * rot4_21;
     let o5z: f64 = o4z - 0.0825 * rot4_31;
@@ -376,15 +368,15 @@ pub fn jacobian(q: &[f64; DOF]) -> [[f64; DOF]; 6] {
     let rot5_22: f64 = c5 * rot3_22 - s5 * rot4_21;
     let rot5_31: f64 = c5 * rot4_31 + s5 * rot3_32;
     let rot5_32: f64 = c5 * rot3_32 - s5 * rot4_31;
-    let o6x: f64 = o5x + 0.384 * rot4_12;
-    let o6y: f64 = o5y + 0.384 * rot4_22;
-    let o6z: f64 = o5z + 0.384 * rot4_32;
-    let rot6_11: f64 = c6 * rot5_11 + s6 * rot4_12;
-    let rot6_12: f64 = c6 * rot4_12 - s6 * rot5_11;
-    let rot6_21: f64 = c6 * rot5_21 + s6 * rot4_22;
-    let rot6_22: f64 = c6 * rot4_22 - s6 * rot5_21;
-    let rot6_31: f64 = c6 * rot5_31 + s6 * rot4_32;
-    let rot6_32: f64 = c6 * rot4_32 - s6 * rot5_31;
+    let o6x: f64 = o5x + 0.384 * j45;
+    let o6y: f64 = o5y + 0.384 * j55;
+    let o6z: f64 = o5z + 0.384 * j65;
+    let rot6_11: f64 = c6 * rot5_11 + s6 * j45;
+    let rot6_12: f64 = c6 * j45 - s6 * rot5_11;
+    let rot6_21: f64 = c6 * rot5_21 + s6 * j55;
+    let rot6_22: f64 = c6 * j55 - s6 * rot5_21;
+    let rot6_31: f64 = c6 * rot5_31 + s6 * j65;
+    let rot6_32: f64 = c6 * j65 - s6 * rot5_31;
     let o7x: f64 = o6x + 0.088 * rot6_11;
     let o7y: f64 = o6y + 0.088 * rot6_21;
     let o7z: f64 = o6z + 0.088 * rot6_31;
@@ -395,9 +387,9 @@ pub fn jacobian(q: &[f64; DOF]) -> [[f64; DOF]; 6] {
     let j12: f64 = c1 * t3;
     let j22: f64 = s1 * t3;
     let j32: f64 = s1 * j11 - c1 * j21;
-    let j13: f64 = rot3_23 * t3 + c2 * j11;
-    let j23: f64 = c2 * j21 - rot3_13 * t3;
-    let j33: f64 = -rot3_13 * j11 - rot3_23 * j21;
+    let j13: f64 = j53 * t3 + c2 * j11;
+    let j23: f64 = c2 * j21 - j43 * t3;
+    let j33: f64 = -j43 * j11 - j53 * j21;
     let t4: f64 = j21 - o4x;
     let t5: f64 = -o4y - j11;
     let t6: f64 = t2 - o4z;
@@ -407,9 +399,9 @@ pub fn jacobian(q: &[f64; DOF]) -> [[f64; DOF]; 6] {
     let t7: f64 = j21 - o5x;
     let t8: f64 = -o5y - j11;
     let t9: f64 = t2 - o5z;
-    let j15: f64 = rot4_22 * t9 - rot4_32 * t8;
-    let j25: f64 = rot4_32 * t7 - rot4_12 * t9;
-    let j35: f64 = rot4_12 * t8 - rot4_22 * t7;
+    let j15: f64 = j55 * t9 - j65 * t8;
+    let j25: f64 = j65 * t7 - j45 * t9;
+    let j35: f64 = j45 * t8 - j55 * t7;
     let t10: f64 = j21 - o6x;
     let t11: f64 = -o6y - j11;
     let t12: f64 = t2 - o6z;
@@ -426,9 +418,9 @@ pub fn jacobian(q: &[f64; DOF]) -> [[f64; DOF]; 6] {
         [j11, j12, j13, j14, j15, j16, j17],
         [j21, j22, j23, j24, j25, j26, j27],
         [0.0, j32, j33, j34, j35, j36, j37],
-        [0.0, -s1, rot3_13, -rot3_12, rot4_12, -rot5_12, -rot6_12],
-        [0.0, c1, rot3_23, -rot3_22, rot4_22, -rot5_22, -rot6_22],
-        [1.0, 0.0, c2, -rot3_32, rot4_32, -rot5_32, -rot6_32],
+        [0.0, -s1, j43, -rot3_12, j45, -rot5_12, -rot6_12],
+        [0.0, c1, j53, -rot3_22, j55, -rot5_22, -rot6_22],
+        [1.0, 0.0, c2, -rot3_32, j65, -rot5_32, -rot6_32],
     ]
 }
 
@@ -472,7 +464,7 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let t10: f64 = 0.012_899_064_612_428_356 * c7 - t3;
     let t11: f64 = 0.001_672_482_661_783_778 * s7;
     let t12: f64 = 0.000_548_359_106_408_232 * c7;
-    let n7at6z: f64 = -t11 - t12;
+    let m67: f64 = -t11 - t12;
     let ir7_11: f64 = c7 * t4 - s7 * t6;
     let ir7_13: f64 = s7 * t4 + c7 * t6;
     let ir7_23: f64 = t11 + t12;
@@ -488,8 +480,8 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let ic6_22: f64 = t14 + 0.010_605_534_335_360_945 + 0.010_567_766_133_106_95;
     let ic6_23: f64 = ir7_23 + 0.000_093_569_097_314_605;
     let t16: f64 = c7 * t9 - s7 * t10 + t13 - 0.000_103_758_917_218_684_92;
-    let t17: f64 = 0.000_093_569_097_314_605 - n7at6z;
-    let ic6_33: f64 = ir7_33 + t14 + 0.005_695_882_368 + 0.011_794_560_230_238_949;
+    let t17: f64 = 0.000_093_569_097_314_605 - m67;
+    let m66: f64 = ir7_33 + t14 + 0.005_695_882_368 + 0.011_794_560_230_238_949;
     let hr6x: f64 = c6 * hc6x + 0.068_832_705_569 * s6;
     let t18: f64 = s6 * hc6x;
     let t19: f64 = 0.068_832_705_569 * c6;
@@ -499,7 +491,7 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let n6at5x: f64 = c6 * ic6_13 - s6 * ic6_23;
     let t22: f64 = s6 * ic6_11 + c6 * t15;
     let t23: f64 = s6 * ic6_12 + c6 * ic6_22;
-    let n6at5z: f64 = s6 * ic6_13 + c6 * ic6_23;
+    let m56: f64 = s6 * ic6_13 + c6 * ic6_23;
     let ir6_11: f64 = c6 * t20 - s6 * t21;
     let ir6_13: f64 = s6 * t20 + c6 * t21;
     let ir6_23: f64 = -s6 * t16 - c6 * t17;
@@ -514,11 +506,11 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let ic5_12: f64 = -n6at5x - 0.001_515_244_473_327_030_1;
     let ic5_13: f64 = ir6_13 + t25 + 0.001_026_787_777_028_893_8;
     let t27: f64 = s6 * t17 - c6 * t16 - 0.001_515_244_473_327_030_1;
-    let ic5_22: f64 = ic6_33 + t24 + 0.354_200_666_112 + 0.176_044_010_544_524_4;
+    let ic5_22: f64 = m66 + t24 + 0.354_200_666_112 + 0.176_044_010_544_524_4;
     let ic5_23: f64 = ir6_23 + t26 - 0.017_167_841_384_061_87;
     let t28: f64 = c6 * t22 - s6 * t23 + t25 + 0.001_026_787_777_028_893_8;
-    let t29: f64 = t26 - n6at5z - 0.017_167_841_384_061_87;
-    let ic5_33: f64 = ir6_33 + 0.010_869_510_762_828_565;
+    let t29: f64 = t26 - m56 - 0.017_167_841_384_061_87;
+    let m55: f64 = ir6_33 + 0.010_869_510_762_828_565;
     let t30: f64 = c5 * hc5x;
     let t31: f64 = s5 * hc5y;
     let hr5x: f64 = t30 - t31;
@@ -528,7 +520,7 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let ir5_12: f64 = c5 * ic5_13 - s5 * ic5_23;
     let t34: f64 = -s5 * ic5_11 - c5 * t27;
     let t35: f64 = -s5 * ic5_12 - c5 * ic5_22;
-    let n5at4z: f64 = -s5 * ic5_13 - c5 * ic5_23;
+    let m45: f64 = -s5 * ic5_13 - c5 * ic5_23;
     let ir5_11: f64 = c5 * t32 - s5 * t33;
     let ir5_13: f64 = -s5 * t32 - c5 * t33;
     let ir5_23: f64 = -s5 * t28 - c5 * t29;
@@ -543,12 +535,11 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let ic4_12: f64 = ir5_12 + t36 + 0.027_715_843_173_625_85;
     let ic4_13: f64 = ir5_13 + t37 + 0.003_905_355_026_276_100_3;
     let t39: f64 = c5 * t28 - s5 * t29 + t36 + 0.027_715_843_173_625_85;
-    let ic4_22: f64 = ic5_33 + t38 + 0.024_693_231_543_750_003
-        + 0.032_399_430_424_451_32;
+    let ic4_22: f64 = m55 + t38 + 0.024_693_231_543_750_003 + 0.032_399_430_424_451_32;
     let ic4_23: f64 = ir5_23 - 0.001_644_487_577_369_270_5;
     let t40: f64 = c5 * t34 - s5 * t35 + t37 + 0.003_905_355_026_276_100_3;
-    let t41: f64 = n5at4z - 0.001_644_487_577_369_270_5;
-    let ic4_33: f64 = ir5_33 + t38 + 0.024_693_231_543_750_003 + 0.077_586_149_052_539_6;
+    let t41: f64 = m45 - 0.001_644_487_577_369_270_5;
+    let m44: f64 = ir5_33 + t38 + 0.024_693_231_543_750_003 + 0.077_586_149_052_539_6;
     let hr4x: f64 = c4 * hc4x - s4 * hc4y;
     let t42: f64 = s4 * hc4x;
     let t43: f64 = c4 * hc4y;
@@ -558,7 +549,7 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let n4at3x: f64 = c4 * ic4_13 - s4 * ic4_23;
     let t46: f64 = s4 * ic4_11 + c4 * t39;
     let t47: f64 = s4 * ic4_12 + c4 * ic4_22;
-    let n4at3z: f64 = s4 * ic4_13 + c4 * ic4_23;
+    let m34: f64 = s4 * ic4_13 + c4 * ic4_23;
     let ir4_11: f64 = c4 * t44 - s4 * t45;
     let ir4_13: f64 = s4 * t44 + c4 * t45;
     let ir4_23: f64 = -s4 * t40 - c4 * t41;
@@ -573,17 +564,17 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let ic3_12: f64 = t49 - n4at3x - 0.008_248_333_140_675_744;
     let ic3_13: f64 = ir4_13 + t50 + t51 - 0.188_118_982_26 - 0.033_562_581_166_114_255;
     let t54: f64 = s4 * t41 - c4 * t40 + t49 - 0.008_248_333_140_675_744;
-    let ic3_22: f64 = ic4_33 + t48 + t52 + 0.769_666_049_695_500_1
+    let ic3_22: f64 = m44 + t48 + t52 + 0.769_666_049_695_500_1
         + 0.239_578_013_156_150_1;
     let ic3_23: f64 = ir4_23 + t53 - 0.044_423_673_011_567_58;
     let t55: f64 = c4 * t46 - s4 * t47 + t50 + t51 - 0.188_118_982_26
         - 0.033_562_581_166_114_255;
-    let t56: f64 = t53 - n4at3z - 0.044_423_673_011_567_58;
-    let ic3_33: f64 = ir4_33 + t52 + 0.049_113_341_887_5 + 0.018_249_202_292_520_125;
+    let t56: f64 = t53 - m34 - 0.044_423_673_011_567_58;
+    let m33: f64 = ir4_33 + t52 + 0.049_113_341_887_5 + 0.018_249_202_292_520_125;
     let t57: f64 = c3 * ic3_11 - s3 * t54;
     let t58: f64 = c3 * ic3_12 - s3 * ic3_22;
     let n3at2x: f64 = c3 * ic3_13 - s3 * ic3_23;
-    let n3at2z: f64 = s3 * ic3_13 + c3 * ic3_23;
+    let m23: f64 = s3 * ic3_13 + c3 * ic3_23;
     let ir3_11: f64 = c3 * t57 - s3 * t58;
     let ir3_13: f64 = s3 * t57 + c3 * t58;
     let ir3_23: f64 = -s3 * t55 - c3 * t56;
@@ -591,76 +582,76 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let ic2_11: f64 = ir3_11 + 0.008_503_511_624_021_55;
     let ic2_12: f64 = -n3at2x - 0.003_983_358_883_935_52;
     let ic2_13: f64 = ir3_13 + 0.010_261_101_821_008_17;
-    let ic2_22: f64 = ic3_33 + 0.028_124_284_712_194_955;
+    let ic2_22: f64 = m33 + 0.028_124_284_712_194_955;
     let ic2_23: f64 = ir3_23 + 0.000_768_936_102_946_4;
-    let ic2_33: f64 = ir3_33 + 0.026_534_991_901_690_206;
-    let n2at1z: f64 = -s2 * ic2_13 - c2 * ic2_23;
+    let m22: f64 = ir3_33 + 0.026_534_991_901_690_206;
+    let m12: f64 = -s2 * ic2_13 - c2 * ic2_23;
     let ir2_33: f64 = -s2
         * (-s2 * ic2_11 - c2 * (s3 * t56 - c3 * t55 - 0.003_983_358_883_935_52))
         - c2 * (-s2 * ic2_12 - c2 * ic2_22);
-    let ic1_33: f64 = ir2_33 + 0.009_213_163_777_211_207;
-    let n3at1z: f64 = c2 * ic3_33 - s2 * n3at2x;
+    let m11: f64 = ir2_33 + 0.009_213_163_777_211_207;
+    let m13: f64 = c2 * m33 - s2 * n3at2x;
     let f4at3x: f64 = -t42 - t43;
-    let n4at3y: f64 = 0.316 * f4at3x - 0.0825 * hr4x - ic4_33;
+    let n4at3y: f64 = 0.316 * f4at3x - 0.0825 * hr4x - m44;
     let n4at2x: f64 = c3 * n4at3x - s3 * n4at3y;
-    let n4at2z: f64 = s3 * n4at3x + c3 * n4at3y;
-    let n4at1z: f64 = c2 * n4at3z - s2 * n4at2x;
+    let m24: f64 = s3 * n4at3x + c3 * n4at3y;
+    let m14: f64 = c2 * m34 - s2 * n4at2x;
     let f5at4z: f64 = t31 - t30;
     let t59: f64 = 0.0825 * f5at4z;
-    let n5at4y: f64 = ic5_33 + t59;
+    let n5at4y: f64 = m55 + t59;
     let f5at3x: f64 = c4 * hr5z;
     let f5at3z: f64 = s4 * hr5z;
     let n5at3x: f64 = c4 * ir5_12 - s4 * n5at4y + 0.316 * f5at4z;
-    let n5at3y: f64 = 0.316 * f5at3x - 0.0825 * f5at3z - n5at4z;
-    let n5at3z: f64 = s4 * ir5_12 + c4 * n5at4y - t59;
+    let n5at3y: f64 = 0.316 * f5at3x - 0.0825 * f5at3z - m45;
+    let m35: f64 = s4 * ir5_12 + c4 * n5at4y - t59;
     let n5at2x: f64 = c3 * n5at3x - s3 * n5at3y;
-    let n5at2z: f64 = s3 * n5at3x + c3 * n5at3y;
-    let n5at1z: f64 = c2 * n5at3z - s2 * n5at2x;
+    let m25: f64 = s3 * n5at3x + c3 * n5at3y;
+    let m15: f64 = c2 * m35 - s2 * n5at2x;
     let f6at5x: f64 = t19 - t18;
-    let n6at5y: f64 = 0.384 * f6at5x - ic6_33;
+    let n6at5y: f64 = 0.384 * f6at5x - m66;
     let f6at4x: f64 = c5 * f6at5x;
     let f6at3y: f64 = s5 * f6at5x;
     let n6at4x: f64 = c5 * n6at5x - s5 * n6at5y;
     let t60: f64 = 0.0825 * f6at3y;
-    let n6at4y: f64 = n6at5z - t60;
-    let n6at4z: f64 = -s5 * n6at5x - c5 * n6at5y - 0.0825 * hr6x;
+    let n6at4y: f64 = m56 - t60;
+    let m46: f64 = -s5 * n6at5x - c5 * n6at5y - 0.0825 * hr6x;
     let f6at3x: f64 = c4 * f6at4x - s4 * hr6x;
     let f6at3z: f64 = s4 * f6at4x + c4 * hr6x;
     let n6at3x: f64 = c4 * n6at4x - s4 * n6at4y - 0.316 * f6at3y;
-    let n6at3y: f64 = 0.316 * f6at3x - 0.0825 * f6at3z - n6at4z;
-    let n6at3z: f64 = t60 + s4 * n6at4x + c4 * n6at4y;
+    let n6at3y: f64 = 0.316 * f6at3x - 0.0825 * f6at3z - m46;
+    let m36: f64 = t60 + s4 * n6at4x + c4 * n6at4y;
     let n6at2x: f64 = c3 * n6at3x - s3 * n6at3y;
-    let n6at2z: f64 = s3 * n6at3x + c3 * n6at3y;
-    let n6at1z: f64 = c2 * n6at3z - s2 * n6at2x;
+    let m26: f64 = s3 * n6at3x + c3 * n6at3y;
+    let m16: f64 = c2 * m36 - s2 * n6at2x;
     let f7at6x: f64 = t2 - t1;
     let n7at6y: f64 = -0.088 * hr7x - 0.004_909_651_967_360_946;
     let f7at5x: f64 = c6 * f7at6x;
     let f7at5z: f64 = s6 * f7at6x;
-    let n7at5z: f64 = s6 * n7at6x + c6 * n7at6y;
+    let m57: f64 = s6 * n7at6x + c6 * n7at6y;
     let n7at5x: f64 = c6 * n7at6x - s6 * n7at6y + 0.384 * hr7x;
-    let n7at5y: f64 = 0.384 * f7at5x - n7at6z;
+    let n7at5y: f64 = 0.384 * f7at5x - m67;
     let f7at4x: f64 = c5 * f7at5x + s5 * hr7x;
     let f7at4z: f64 = c5 * hr7x - s5 * f7at5x;
     let n7at4x: f64 = c5 * n7at5x - s5 * n7at5y;
     let t61: f64 = 0.0825 * f7at4z;
-    let n7at4y: f64 = n7at5z + t61;
-    let n7at4z: f64 = -s5 * n7at5x - c5 * n7at5y - 0.0825 * f7at5z;
+    let n7at4y: f64 = m57 + t61;
+    let m47: f64 = -s5 * n7at5x - c5 * n7at5y - 0.0825 * f7at5z;
     let f7at3x: f64 = c4 * f7at4x - s4 * f7at5z;
     let f7at3z: f64 = s4 * f7at4x + c4 * f7at5z;
     let n7at3x: f64 = c4 * n7at4x - s4 * n7at4y + 0.316 * f7at4z;
-    let n7at3y: f64 = 0.316 * f7at3x - 0.0825 * f7at3z - n7at4z;
-    let n7at3z: f64 = s4 * n7at4x + c4 * n7at4y - t61;
+    let n7at3y: f64 = 0.316 * f7at3x - 0.0825 * f7at3z - m47;
+    let m37: f64 = s4 * n7at4x + c4 * n7at4y - t61;
     let n7at2x: f64 = c3 * n7at3x - s3 * n7at3y;
-    let n7at2z: f64 = s3 * n7at3x + c3 * n7at3y;
-    let n7at1z: f64 = c2 * n7at3z - s2 * n7at2x;
+    let m27: f64 = s3 * n7at3x + c3 * n7at3y;
+    let m17: f64 = c2 * m37 - s2 * n7at2x;
     [
-        [ic1_33, n2at1z, n3at1z, n4at1z, n5at1z, n6at1z, n7at1z],
-        [n2at1z, ic2_33, n3at2z, n4at2z, n5at2z, n6at2z, n7at2z],
-        [n3at1z, n3at2z, ic3_33, n4at3z, n5at3z, n6at3z, n7at3z],
-        [n4at1z, n4at2z, n4at3z, ic4_33, n5at4z, n6at4z, n7at4z],
-        [n5at1z, n5at2z, n5at3z, n5at4z, ic5_33, n6at5z, n7at5z],
-        [n6at1z, n6at2z, n6at3z, n6at4z, n6at5z, ic6_33, n7at6z],
-        [n7at1z, n7at2z, n7at3z, n7at4z, n7at5z, n7at6z, 0.004_909_651_967_360_946],
+        [m11, m12, m13, m14, m15, m16, m17],
+        [m12, m22, m23, m24, m25, m26, m27],
+        [m13, m23, m33, m34, m35, m36, m37],
+        [m14, m24, m34, m44, m45, m46, m47],
+        [m15, m25, m35, m45, m55, m56, m57],
+        [m16, m26, m36, m46, m56, m66, m67],
+        [m17, m27, m37, m47, m57, m67, 0.004_909_651_967_360_946],
     ]
 }
 
@@ -698,7 +689,7 @@ fn mass_matrix_lanes(q: &[Lanes; DOF]) -> [[Lanes; DOF]; DOF] {
     let t10: Lanes = Lanes::splat(0.012_899_064_612_428_356) * c7 - t3;
     let t11: Lanes = Lanes::splat(0.001_672_482_661_783_778) * s7;
     let t12: Lanes = Lanes::splat(0.000_548_359_106_408_232) * c7;
-    let n7at6z: Lanes = -t11 - t12;
+    let m67: Lanes = -t11 - t12;
     let ir7_11: Lanes = c7 * t4 - s7 * t6;
     let ir7_13: Lanes = s7 * t4 + c7 * t6;
     let ir7_23: Lanes = t11 + t12;
@@ -719,8 +710,8 @@ fn mass_matrix_lanes(q: &[Lanes; DOF]) -> [[Lanes; DOF]; DOF] {
     let ic6_23: Lanes = ir7_23 + Lanes::splat(0.000_093_569_097_314_605);
     let t16: Lanes = c7 * t9 - s7 * t10 + t13
         - Lanes::splat(0.000_103_758_917_218_684_92);
-    let t17: Lanes = Lanes::splat(0.000_093_569_097_314_605) - n7at6z;
-    let ic6_33: Lanes = ir7_33 + t14 + Lanes::splat(0.005_695_882_368)
+    let t17: Lanes = Lanes::splat(0.000_093_569_097_314_605) - m67;
+    let m66: Lanes = ir7_33 + t14 + Lanes::splat(0.005_695_882_368)
         + Lanes::splat(0.011_794_560_230_238_949);
     let hr6x: Lanes = c6 * hc6x + Lanes::splat(0.068_832_705_569) * s6;
     let t18: Lanes = s6 * hc6x;
@@ -731,7 +722,7 @@ fn mass_matrix_lanes(q: &[Lanes; DOF]) -> [[Lanes; DOF]; DOF] {
     let n6at5x: Lanes = c6 * ic6_13 - s6 * ic6_23;
     let t22: Lanes = s6 * ic6_11 + c6 * t15;
     let t23: Lanes = s6 * ic6_12 + c6 * ic6_22;
-    let n6at5z: Lanes = s6 * ic6_13 + c6 * ic6_23;
+    let m56: Lanes = s6 * ic6_13 + c6 * ic6_23;
     let ir6_11: Lanes = c6 * t20 - s6 * t21;
     let ir6_13: Lanes = s6 * t20 + c6 * t21;
     let ir6_23: Lanes = -s6 * t16 - c6 * t17;
@@ -748,13 +739,13 @@ fn mass_matrix_lanes(q: &[Lanes; DOF]) -> [[Lanes; DOF]; DOF] {
     let ic5_12: Lanes = -n6at5x - Lanes::splat(0.001_515_244_473_327_030_1);
     let ic5_13: Lanes = ir6_13 + t25 + Lanes::splat(0.001_026_787_777_028_893_8);
     let t27: Lanes = s6 * t17 - c6 * t16 - Lanes::splat(0.001_515_244_473_327_030_1);
-    let ic5_22: Lanes = ic6_33 + t24 + Lanes::splat(0.354_200_666_112)
+    let ic5_22: Lanes = m66 + t24 + Lanes::splat(0.354_200_666_112)
         + Lanes::splat(0.176_044_010_544_524_4);
     let ic5_23: Lanes = ir6_23 + t26 - Lanes::splat(0.017_167_841_384_061_87);
     let t28: Lanes = c6 * t22 - s6 * t23 + t25
         + Lanes::splat(0.001_026_787_777_028_893_8);
-    let t29: Lanes = t26 - n6at5z - Lanes::splat(0.017_167_841_384_061_87);
-    let ic5_33: Lanes = ir6_33 + Lanes::splat(0.010_869_510_762_828_565);
+    let t29: Lanes = t26 - m56 - Lanes::splat(0.017_167_841_384_061_87);
+    let m55: Lanes = ir6_33 + Lanes::splat(0.010_869_510_762_828_565);
     let t30: Lanes = c5 * hc5x;
     let t31: Lanes = s5 * hc5y;
     let hr5x: Lanes = t30 - t31;
@@ -764,7 +755,7 @@ fn mass_matrix_lanes(q: &[Lanes; DOF]) -> [[Lanes; DOF]; DOF] {
     let ir5_12: Lanes = c5 * ic5_13 - s5 * ic5_23;
     let t34: Lanes = -s5 * ic5_11 - c5 * t27;
     let t35: Lanes = -s5 * ic5_12 - c5 * ic5_22;
-    let n5at4z: Lanes = -s5 * ic5_13 - c5 * ic5_23;
+    let m45: Lanes = -s5 * ic5_13 - c5 * ic5_23;
     let ir5_11: Lanes = c5 * t32 - s5 * t33;
     let ir5_13: Lanes = -s5 * t32 - c5 * t33;
     let ir5_23: Lanes = -s5 * t28 - c5 * t29;
@@ -780,13 +771,13 @@ fn mass_matrix_lanes(q: &[Lanes; DOF]) -> [[Lanes; DOF]; DOF] {
     let ic4_12: Lanes = ir5_12 + t36 + Lanes::splat(0.027_715_843_173_625_85);
     let ic4_13: Lanes = ir5_13 + t37 + Lanes::splat(0.003_905_355_026_276_100_3);
     let t39: Lanes = c5 * t28 - s5 * t29 + t36 + Lanes::splat(0.027_715_843_173_625_85);
-    let ic4_22: Lanes = ic5_33 + t38 + Lanes::splat(0.024_693_231_543_750_003)
+    let ic4_22: Lanes = m55 + t38 + Lanes::splat(0.024_693_231_543_750_003)
         + Lanes::splat(0.032_399_430_424_451_32);
     let ic4_23: Lanes = ir5_23 - Lanes::splat(0.001_644_487_577_369_270_5);
     let t40: Lanes = c5 * t34 - s5 * t35 + t37
         + Lanes::splat(0.003_905_355_026_276_100_3);
-    let t41: Lanes = n5at4z - Lanes::splat(0.001_644_487_577_369_270_5);
-    let ic4_33: Lanes = ir5_33 + t38 + Lanes::splat(0.024_693_231_543_750_003)
+    let t41: Lanes = m45 - Lanes::splat(0.001_644_487_577_369_270_5);
+    let m44: Lanes = ir5_33 + t38 + Lanes::splat(0.024_693_231_543_750_003)
         + Lanes::splat(0.077_586_149_052_539_6);
     let hr4x: Lanes = c4 * hc4x - s4 * hc4y;
     let t42: Lanes = s4 * hc4x;
@@ -797,7 +788,7 @@ fn mass_matrix_lanes(q: &[Lanes; DOF]) -> [[Lanes; DOF]; DOF] {
     let n4at3x: Lanes = c4 * ic4_13 - s4 * ic4_23;
     let t46: Lanes = s4 * ic4_11 + c4 * t39;
     let t47: Lanes = s4 * ic4_12 + c4 * ic4_22;
-    let n4at3z: Lanes = s4 * ic4_13 + c4 * ic4_23;
+    let m34: Lanes = s4 * ic4_13 + c4 * ic4_23;
     let ir4_11: Lanes = c4 * t44 - s4 * t45;
     let ir4_13: Lanes = s4 * t44 + c4 * t45;
     let ir4_23: Lanes = -s4 * t40 - c4 * t41;
@@ -814,18 +805,18 @@ fn mass_matrix_lanes(q: &[Lanes; DOF]) -> [[Lanes; DOF]; DOF] {
     let ic3_13: Lanes = ir4_13 + t50 + t51 - Lanes::splat(0.188_118_982_26)
         - Lanes::splat(0.033_562_581_166_114_255);
     let t54: Lanes = s4 * t41 - c4 * t40 + t49 - Lanes::splat(0.008_248_333_140_675_744);
-    let ic3_22: Lanes = ic4_33 + t48 + t52 + Lanes::splat(0.769_666_049_695_500_1)
+    let ic3_22: Lanes = m44 + t48 + t52 + Lanes::splat(0.769_666_049_695_500_1)
         + Lanes::splat(0.239_578_013_156_150_1);
     let ic3_23: Lanes = ir4_23 + t53 - Lanes::splat(0.044_423_673_011_567_58);
     let t55: Lanes = c4 * t46 - s4 * t47 + t50 + t51 - Lanes::splat(0.188_118_982_26)
         - Lanes::splat(0.033_562_581_166_114_255);
-    let t56: Lanes = t53 - n4at3z - Lanes::splat(0.044_423_673_011_567_58);
-    let ic3_33: Lanes = ir4_33 + t52 + Lanes::splat(0.049_113_341_887_5)
+    let t56: Lanes = t53 - m34 - Lanes::splat(0.044_423_673_011_567_58);
+    let m33: Lanes = ir4_33 + t52 + Lanes::splat(0.049_113_341_887_5)
         + Lanes::splat(0.018_249_202_292_520_125);
     let t57: Lanes = c3 * ic3_11 - s3 * t54;
     let t58: Lanes = c3 * ic3_12 - s3 * ic3_22;
     let n3at2x: Lanes = c3 * ic3_13 - s3 * ic3_23;
-    let n3at2z: Lanes = s3 * ic3_13 + c3 * ic3_23;
+    let m23: Lanes = s3 * ic3_13 + c3 * ic3_23;
     let ir3_11: Lanes = c3 * t57 - s3 * t58;
     let ir3_13: Lanes = s3 * t57 + c3 * t58;
     let ir3_23: Lanes = -s3 * t55 - c3 * t56;
@@ -833,90 +824,81 @@ fn mass_matrix_lanes(q: &[Lanes; DOF]) -> [[Lanes; DOF]; DOF] {
     let ic2_11: Lanes = ir3_11 + Lanes::splat(0.008_503_511_624_021_55);
     let ic2_12: Lanes = -n3at2x - Lanes::splat(0.003_983_358_883_935_52);
     let ic2_13: Lanes = ir3_13 + Lanes::splat(0.010_261_101_821_008_17);
-    let ic2_22: Lanes = ic3_33 + Lanes::splat(0.028_124_284_712_194_955);
+    let ic2_22: Lanes = m33 + Lanes::splat(0.028_124_284_712_194_955);
     let ic2_23: Lanes = ir3_23 + Lanes::splat(0.000_768_936_102_946_4);
-    let ic2_33: Lanes = ir3_33 + Lanes::splat(0.026_534_991_901_690_206);
-    let n2at1z: Lanes = -s2 * ic2_13 - c2 * ic2_23;
+    let m22: Lanes = ir3_33 + Lanes::splat(0.026_534_991_901_690_206);
+    let m12: Lanes = -s2 * ic2_13 - c2 * ic2_23;
     let ir2_33: Lanes = -s2
         * (-s2 * ic2_11
             - c2 * (s3 * t56 - c3 * t55 - Lanes::splat(0.003_983_358_883_935_52)))
         - c2 * (-s2 * ic2_12 - c2 * ic2_22);
-    let ic1_33: Lanes = ir2_33 + Lanes::splat(0.009_213_163_777_211_207);
-    let n3at1z: Lanes = c2 * ic3_33 - s2 * n3at2x;
+    let m11: Lanes = ir2_33 + Lanes::splat(0.009_213_163_777_211_207);
+    let m13: Lanes = c2 * m33 - s2 * n3at2x;
     let f4at3x: Lanes = -t42 - t43;
-    let n4at3y: Lanes = Lanes::splat(0.316) * f4at3x - Lanes::splat(0.0825) * hr4x
-        - ic4_33;
+    let n4at3y: Lanes = Lanes::splat(0.316) * f4at3x - Lanes::splat(0.0825) * hr4x - m44;
     let n4at2x: Lanes = c3 * n4at3x - s3 * n4at3y;
-    let n4at2z: Lanes = s3 * n4at3x + c3 * n4at3y;
-    let n4at1z: Lanes = c2 * n4at3z - s2 * n4at2x;
+    let m24: Lanes = s3 * n4at3x + c3 * n4at3y;
+    let m14: Lanes = c2 * m34 - s2 * n4at2x;
     let f5at4z: Lanes = t31 - t30;
     let t59: Lanes = Lanes::splat(0.0825) * f5at4z;
-    let n5at4y: Lanes = ic5_33 + t59;
+    let n5at4y: Lanes = m55 + t59;
     let f5at3x: Lanes = c4 * hr5z;
     let f5at3z: Lanes = s4 * hr5z;
     let n5at3x: Lanes = c4 * ir5_12 - s4 * n5at4y + Lanes::splat(0.316) * f5at4z;
     let n5at3y: Lanes = Lanes::splat(0.316) * f5at3x - Lanes::splat(0.0825) * f5at3z
-        - n5at4z;
-    let n5at3z: Lanes = s4 * ir5_12 + c4 * n5at4y - t59;
+        - m45;
+    let m35: Lanes = s4 * ir5_12 + c4 * n5at4y - t59;
     let n5at2x: Lanes = c3 * n5at3x - s3 * n5at3y;
-    let n5at2z: Lanes = s3 * n5at3x + c3 * n5at3y;
-    let n5at1z: Lanes = c2 * n5at3z - s2 * n5at2x;
+    let m25: Lanes = s3 * n5at3x + c3 * n5at3y;
+    let m15: Lanes = c2 * m35 - s2 * n5at2x;
     let f6at5x: Lanes = t19 - t18;
-    let n6at5y: Lanes = Lanes::splat(0.384) * f6at5x - ic6_33;
+    let n6at5y: Lanes = Lanes::splat(0.384) * f6at5x - m66;
     let f6at4x: Lanes = c5 * f6at5x;
     let f6at3y: Lanes = s5 * f6at5x;
     let n6at4x: Lanes = c5 * n6at5x - s5 * n6at5y;
     let t60: Lanes = Lanes::splat(0.0825) * f6at3y;
-    let n6at4y: Lanes = n6at5z - t60;
-    let n6at4z: Lanes = -s5 * n6at5x - c5 * n6at5y - Lanes::splat(0.0825) * hr6x;
+    let n6at4y: Lanes = m56 - t60;
+    let m46: Lanes = -s5 * n6at5x - c5 * n6at5y - Lanes::splat(0.0825) * hr6x;
     let f6at3x: Lanes = c4 * f6at4x - s4 * hr6x;
     let f6at3z: Lanes = s4 * f6at4x + c4 * hr6x;
     let n6at3x: Lanes = c4 * n6at4x - s4 * n6at4y - Lanes::splat(0.316) * f6at3y;
     let n6at3y: Lanes = Lanes::splat(0.316) * f6at3x - Lanes::splat(0.0825) * f6at3z
-        - n6at4z;
-    let n6at3z: Lanes = t60 + s4 * n6at4x + c4 * n6at4y;
+        - m46;
+    let m36: Lanes = t60 + s4 * n6at4x + c4 * n6at4y;
     let n6at2x: Lanes = c3 * n6at3x - s3 * n6at3y;
-    let n6at2z: Lanes = s3 * n6at3x + c3 * n6at3y;
-    let n6at1z: Lanes = c2 * n6at3z - s2 * n6at2x;
+    let m26: Lanes = s3 * n6at3x + c3 * n6at3y;
+    let m16: Lanes = c2 * m36 - s2 * n6at2x;
     let f7at6x: Lanes = t2 - t1;
     let n7at6y: Lanes = -Lanes::splat(0.088) * hr7x
         - Lanes::splat(0.004_909_651_967_360_946);
     let f7at5x: Lanes = c6 * f7at6x;
     let f7at5z: Lanes = s6 * f7at6x;
-    let n7at5z: Lanes = s6 * n7at6x + c6 * n7at6y;
+    let m57: Lanes = s6 * n7at6x + c6 * n7at6y;
     let n7at5x: Lanes = c6 * n7at6x - s6 * n7at6y + Lanes::splat(0.384) * hr7x;
-    let n7at5y: Lanes = Lanes::splat(0.384) * f7at5x - n7at6z;
+    let n7at5y: Lanes = Lanes::splat(0.384) * f7at5x - m67;
     let f7at4x: Lanes = c5 * f7at5x + s5 * hr7x;
     let f7at4z: Lanes = c5 * hr7x - s5 * f7at5x;
     let n7at4x: Lanes = c5 * n7at5x - s5 * n7at5y;
     let t61: Lanes = Lanes::splat(0.0825) * f7at4z;
-    let n7at4y: Lanes = n7at5z + t61;
-    let n7at4z: Lanes = -s5 * n7at5x - c5 * n7at5y - Lanes::splat(0.0825) * f7at5z;
+    let n7at4y: Lanes = m57 + t61;
+    let m47: Lanes = -s5 * n7at5x - c5 * n7at5y - Lanes::splat(0.0825) * f7at5z;
     let f7at3x: Lanes = c4 * f7at4x - s4 * f7at5z;
     let f7at3z: Lanes = s4 * f7at4x + c4 * f7at5z;
     let n7at3x: Lanes = c4 * n7at4x - s4 * n7at4y + Lanes::splat(0.316) * f7at4z;
     let n7at3y: Lanes = Lanes::splat(0.316) * f7at3x - Lanes::splat(0.0825) * f7at3z
-        - n7at4z;
-    let n7at3z: Lanes = s4 * n7at4x + c4 * n7at4y - t61;
+        - m47;
+    let m37: Lanes = s4 * n7at4x + c4 * n7at4y - t61;
     let n7at2x: Lanes = c3 * n7at3x - s3 * n7at3y;
-    let n7at2z: Lanes = s3 * n7at3x + c3 * n7at3y;
-    let n7at1z: Lanes = c2 * n7at3z - s2 * n7at2x;
+    let m27: Lanes = s3 * n7at3x + c3 * n7at3y;
+    let m17: Lanes = c2 * m37 - s2 * n7at2x;
     [
-        [ic1_33, n2at1z, n3at1z, n4at1z, n5at1z, n6at1z, n7at1z],
-        [n2at1z, ic2_33, n3at2z, n4at2z, n5at2z, n6at2z, n7at2z],
-        [n3at1z, n3at2z, ic3_33, n4at3z, n5at3z, n6at3z, n7at3z],
-        [n4at1z, n4at2z, n4at3z, ic4_33, n5at4z, n6at4z, n7at4z],
-        [n5at1z, n5at2z, n5at3z, n5at4z, ic5_33, n6at5z, n7at5z],
-        [n6at1z, n6at2z, n6at3z, n6at4z, n6at5z, ic6_33, n7at6z],
-        [
-            n7at1z,
-            n7at2z,
-            n7at3z,
-            n7at4z,
-            n7at5z,
-            n7at6z,
-            Lanes::splat(0.004_909_651_967_360_946),
-        ],
+        [m11, m12, m13, m14, m15, m16, m17],
+        [m12, m22, m23, m24, m25, m26, m27],
+        [m13, m23, m33, m34, m35, m36, m37],
+        [m14, m24, m34, m44, m45, m46, m47],
+        [m15, m25, m35, m45, m55, m56, m57],
+        [m16, m26, m36, m46, m56, m66, m67],
+        [m17, m27, m37, m47, m57, m67, Lanes::splat(0.004_909_651_967_360_946)],
     ]
 }
 
@@ -982,7 +964,7 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let t14: f64 = t13 - t5;
     let t15: f64 = 0.001_672_482_661_783_778 * s7;
     let t16: f64 = 0.000_548_359_106_408_232 * c7;
-    let n7at6z: f64 = -t15 - t16;
+    let m67: f64 = -t15 - t16;
     let t17: f64 = c7 * t6;
     let t18: f64 = s7 * t8;
     let ir7_11: f64 = t17 - t18;
@@ -1007,8 +989,8 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let ic6_22: f64 = t26 + 0.010_605_534_335_360_945 + 0.010_567_766_133_106_95;
     let ic6_23: f64 = ir7_23 + 0.000_093_569_097_314_605;
     let t28: f64 = t21 + t22 + t25 - 0.000_103_758_917_218_684_92;
-    let t29: f64 = 0.000_093_569_097_314_605 - n7at6z;
-    let ic6_33: f64 = ir7_33 + t26 + 0.005_695_882_368 + 0.011_794_560_230_238_949;
+    let t29: f64 = 0.000_093_569_097_314_605 - m67;
+    let m66: f64 = ir7_33 + t26 + 0.005_695_882_368 + 0.011_794_560_230_238_949;
     let t30: f64 = c6 * hc6x;
     let t31: f64 = 0.068_832_705_569 * s6;
     let hr6x: f64 = t30 + t31;
@@ -1026,7 +1008,7 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let t41: f64 = t39 + t40;
     let t42: f64 = s6 * ic6_13;
     let t43: f64 = c6 * ic6_23;
-    let n6at5z: f64 = t42 + t43;
+    let m56: f64 = t42 + t43;
     let t44: f64 = c6 * t34;
     let t45: f64 = s6 * t35;
     let ir6_11: f64 = t44 - t45;
@@ -1052,11 +1034,11 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let ic5_12: f64 = -n6at5x - 0.001_515_244_473_327_030_1;
     let ic5_13: f64 = ir6_13 + t55 + 0.001_026_787_777_028_893_8;
     let t57: f64 = dir6_23_dq6 - 0.001_515_244_473_327_030_1;
-    let ic5_22: f64 = ic6_33 + t54 + 0.354_200_666_112 + 0.176_044_010_544_524_4;
+    let ic5_22: f64 = m66 + t54 + 0.354_200_666_112 + 0.176_044_010_544_524_4;
     let ic5_23: f64 = ir6_23 + t56 - 0.017_167_841_384_061_87;
     let t58: f64 = t50 + t51 + t55 + 0.001_026_787_777_028_893_8;
-    let t59: f64 = t56 - n6at5z - 0.017_167_841_384_061_87;
-    let ic5_33: f64 = ir6_33 + 0.010_869_510_762_828_565;
+    let t59: f64 = t56 - m56 - 0.017_167_841_384_061_87;
+    let m55: f64 = ir6_33 + 0.010_869_510_762_828_565;
     let t60: f64 = c5 * hc5x;
     let t61: f64 = s5 * hc5y;
     let hr5x: f64 = t60 - t61;
@@ -1074,7 +1056,7 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let ir5_12: f64 = t70 - t71;
     let t72: f64 = -s5 * ic5_11 - c5 * t57;
     let t73: f64 = -s5 * ic5_12 - c5 * ic5_22;
-    let n5at4z: f64 = -s5 * ic5_13 - c5 * ic5_23;
+    let m45: f64 = -s5 * ic5_13 - c5 * ic5_23;
     let t74: f64 = c5 * t66;
     let t75: f64 = -s5 * t69;
     let ir5_11: f64 = t74 + t75;
@@ -1099,12 +1081,11 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let ic4_12: f64 = ir5_12 + t84 + 0.027_715_843_173_625_85;
     let ic4_13: f64 = ir5_13 + t85 + 0.003_905_355_026_276_100_3;
     let t87: f64 = t78 - t79 + t84 + 0.027_715_843_173_625_85;
-    let ic4_22: f64 = ic5_33 + t86 + 0.024_693_231_543_750_003
-        + 0.032_399_430_424_451_32;
+    let ic4_22: f64 = m55 + t86 + 0.024_693_231_543_750_003 + 0.032_399_430_424_451_32;
     let ic4_23: f64 = ir5_23 - 0.001_644_487_577_369_270_5;
     let t88: f64 = t80 - t81 + t85 + 0.003_905_355_026_276_100_3;
-    let t89: f64 = n5at4z - 0.001_644_487_577_369_270_5;
-    let ic4_33: f64 = ir5_33 + t86 + 0.024_693_231_543_750_003 + 0.077_586_149_052_539_6;
+    let t89: f64 = m45 - 0.001_644_487_577_369_270_5;
+    let m44: f64 = ir5_33 + t86 + 0.024_693_231_543_750_003 + 0.077_586_149_052_539_6;
     let t90: f64 = c4 * hc4x;
     let t91: f64 = s4 * hc4y;
     let hr4x: f64 = t90 - t91;
@@ -1122,7 +1103,7 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let t101: f64 = t99 + t100;
     let t102: f64 = s4 * ic4_13;
     let t103: f64 = c4 * ic4_23;
-    let n4at3z: f64 = t102 + t103;
+    let m34: f64 = t102 + t103;
     let t104: f64 = c4 * t94;
     let t105: f64 = s4 * t95;
     let ir4_11: f64 = t104 - t105;
@@ -1149,13 +1130,13 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let ic3_13: f64 = ir4_13 + t116 + t117 - 0.188_118_982_26
         - 0.033_562_581_166_114_255;
     let t120: f64 = dir4_23_dq4 + t115 - 0.008_248_333_140_675_744;
-    let ic3_22: f64 = ic4_33 + t114 + t118 + 0.769_666_049_695_500_1
+    let ic3_22: f64 = m44 + t114 + t118 + 0.769_666_049_695_500_1
         + 0.239_578_013_156_150_1;
     let ic3_23: f64 = ir4_23 + t119 - 0.044_423_673_011_567_58;
     let t121: f64 = t110 + t111 + t116 + t117 - 0.188_118_982_26
         - 0.033_562_581_166_114_255;
-    let t122: f64 = t119 - n4at3z - 0.044_423_673_011_567_58;
-    let ic3_33: f64 = ir4_33 + t118 + 0.049_113_341_887_5 + 0.018_249_202_292_520_125;
+    let t122: f64 = t119 - m34 - 0.044_423_673_011_567_58;
+    let m33: f64 = ir4_33 + t118 + 0.049_113_341_887_5 + 0.018_249_202_292_520_125;
     let t123: f64 = c3 * ic3_11 - s3 * t120;
     let t124: f64 = c3 * ic3_12 - s3 * ic3_22;
     let n3at2x: f64 = c3 * ic3_13 - s3 * ic3_23;
@@ -1177,32 +1158,32 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let ic2_12: f64 = -n3at2x - 0.003_983_358_883_935_52;
     let ic2_13: f64 = ir3_13 + 0.010_261_101_821_008_17;
     let t135: f64 = dir3_23_dq3 - 0.003_983_358_883_935_52;
-    let ic2_22: f64 = ic3_33 + 0.028_124_284_712_194_955;
+    let ic2_22: f64 = m33 + 0.028_124_284_712_194_955;
     let ic2_23: f64 = ir3_23 + 0.000_768_936_102_946_4;
     let f4at3x: f64 = -t92 - t93;
     let t136: f64 = 0.316 * f4at3x;
     let t137: f64 = -0.0825 * hr4x;
-    let n4at3y: f64 = t136 + t137 - ic4_33;
+    let n4at3y: f64 = t136 + t137 - m44;
     let t138: f64 = c3 * n4at3x;
     let n4at2x: f64 = t138 - s3 * n4at3y;
     let f5at4z: f64 = t61 - t60;
     let t139: f64 = 0.0825 * f5at4z;
-    let n5at4y: f64 = ic5_33 + t139;
+    let n5at4y: f64 = m55 + t139;
     let f5at3x: f64 = c4 * hr5z;
     let f5at3z: f64 = s4 * hr5z;
-    let dn5at3z_dq4: f64 = c4 * ir5_12 - s4 * n5at4y;
+    let dm35_dq4: f64 = c4 * ir5_12 - s4 * n5at4y;
     let t140: f64 = s4 * ir5_12;
     let t141: f64 = c4 * n5at4y;
     let t142: f64 = 0.316 * f5at4z;
     let t143: f64 = 0.316 * f5at3x;
     let t144: f64 = -0.0825 * f5at3z;
-    let n5at3x: f64 = dn5at3z_dq4 + t142;
-    let n5at3y: f64 = t143 + t144 - n5at4z;
-    let n5at3z: f64 = t140 + t141 - t139;
+    let n5at3x: f64 = dm35_dq4 + t142;
+    let n5at3y: f64 = t143 + t144 - m45;
+    let m35: f64 = t140 + t141 - t139;
     let n5at2x: f64 = c3 * n5at3x - s3 * n5at3y;
     let f6at5x: f64 = t33 - t32;
     let t145: f64 = 0.384 * f6at5x;
-    let n6at5y: f64 = t145 - ic6_33;
+    let n6at5y: f64 = t145 - m66;
     let f6at4x: f64 = c5 * f6at5x;
     let f6at3y: f64 = s5 * f6at5x;
     let t146: f64 = c5 * n6at5x;
@@ -1212,21 +1193,21 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let dn6at4x_dq5: f64 = -t148 - c5 * n6at5y;
     let t149: f64 = 0.0825 * f6at3y;
     let t150: f64 = 0.0825 * hr6x;
-    let n6at4y: f64 = n6at5z - t149;
-    let n6at4z: f64 = dn6at4x_dq5 - t150;
+    let n6at4y: f64 = m56 - t149;
+    let m46: f64 = dn6at4x_dq5 - t150;
     let f6at3x: f64 = c4 * f6at4x - s4 * hr6x;
     let t151: f64 = s4 * f6at4x;
     let t152: f64 = c4 * hr6x;
     let f6at3z: f64 = t151 + t152;
-    let dn6at3z_dq4: f64 = c4 * n6at4x - s4 * n6at4y;
+    let dm36_dq4: f64 = c4 * n6at4x - s4 * n6at4y;
     let t153: f64 = s4 * n6at4x;
     let t154: f64 = c4 * n6at4y;
     let t155: f64 = -0.316 * f6at3y;
     let t156: f64 = 0.316 * f6at3x;
     let t157: f64 = -0.0825 * f6at3z;
-    let n6at3x: f64 = dn6at3z_dq4 + t155;
-    let n6at3y: f64 = t156 + t157 - n6at4z;
-    let n6at3z: f64 = t149 + t153 + t154;
+    let n6at3x: f64 = dm36_dq4 + t155;
+    let n6at3y: f64 = t156 + t157 - m46;
+    let m36: f64 = t149 + t153 + t154;
     let n6at2x: f64 = c3 * n6at3x - s3 * n6at3y;
     let f7at6x: f64 = t4 - t3;
     let t158: f64 = -0.088 * hr7x;
@@ -1234,14 +1215,14 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let f7at5x: f64 = c6 * f7at6x;
     let f7at5z: f64 = s6 * f7at6x;
     let t159: f64 = c6 * n7at6x;
-    let dn7at5z_dq6: f64 = t159 - s6 * n7at6y;
+    let dm57_dq6: f64 = t159 - s6 * n7at6y;
     let t160: f64 = s6 * n7at6x;
     let t161: f64 = c6 * n7at6y;
-    let n7at5z: f64 = t160 + t161;
+    let m57: f64 = t160 + t161;
     let t162: f64 = 0.384 * hr7x;
     let t163: f64 = 0.384 * f7at5x;
-    let n7at5x: f64 = dn7at5z_dq6 + t162;
-    let n7at5y: f64 = t163 - n7at6z;
+    let n7at5x: f64 = dm57_dq6 + t162;
+    let n7at5y: f64 = t163 - m67;
     let t164: f64 = c5 * f7at5x;
     let t165: f64 = s5 * hr7x;
     let f7at4x: f64 = t164 + t165;
@@ -1252,31 +1233,31 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let dn7at4x_dq5: f64 = -s5 * n7at5x - c5 * n7at5y;
     let t168: f64 = 0.0825 * f7at4z;
     let t169: f64 = 0.0825 * f7at5z;
-    let n7at4y: f64 = n7at5z + t168;
-    let n7at4z: f64 = dn7at4x_dq5 - t169;
+    let n7at4y: f64 = m57 + t168;
+    let m47: f64 = dn7at4x_dq5 - t169;
     let f7at3x: f64 = c4 * f7at4x - s4 * f7at5z;
     let t170: f64 = s4 * f7at4x;
     let t171: f64 = c4 * f7at5z;
     let f7at3z: f64 = t170 + t171;
-    let dn7at3z_dq4: f64 = c4 * n7at4x - s4 * n7at4y;
+    let dm37_dq4: f64 = c4 * n7at4x - s4 * n7at4y;
     let t172: f64 = s4 * n7at4x;
     let t173: f64 = c4 * n7at4y;
     let t174: f64 = 0.316 * f7at4z;
     let t175: f64 = 0.316 * f7at3x;
     let t176: f64 = -0.0825 * f7at3z;
-    let n7at3x: f64 = dn7at3z_dq4 + t174;
-    let n7at3y: f64 = t175 + t176 - n7at4z;
-    let n7at3z: f64 = t172 + t173 - t168;
+    let n7at3x: f64 = dm37_dq4 + t174;
+    let n7at3y: f64 = t175 + t176 - m47;
+    let m37: f64 = t172 + t173 - t168;
     let n7at2x: f64 = c3 * n7at3x - s3 * n7at3y;
-    let dn2at1z_dq2: f64 = s2 * ic2_23 - c2 * ic2_13;
+    let dm12_dq2: f64 = s2 * ic2_23 - c2 * ic2_13;
     let dir2_33_dq2: f64 = -(c2 * (-s2 * ic2_11 - c2 * t135)
         + s2 * (s2 * t135 - c2 * ic2_11))
         - (c2 * (s2 * ic2_22 - c2 * ic2_12) - s2 * (-s2 * ic2_12 - c2 * ic2_22));
-    let dn3at1z_dq2: f64 = -c2 * n3at2x - s2 * ic3_33;
-    let dn4at1z_dq2: f64 = -c2 * n4at2x - s2 * n4at3z;
-    let dn5at1z_dq2: f64 = -c2 * n5at2x - s2 * n5at3z;
-    let dn6at1z_dq2: f64 = -c2 * n6at2x - s2 * n6at3z;
-    let dn7at1z_dq2: f64 = -c2 * n7at2x - s2 * n7at3z;
+    let dm13_dq2: f64 = -c2 * n3at2x - s2 * m33;
+    let dm14_dq2: f64 = -c2 * n4at2x - s2 * m34;
+    let dm15_dq2: f64 = -c2 * n5at2x - s2 * m35;
+    let dm16_dq2: f64 = -c2 * n6at2x - s2 * m36;
+    let dm17_dq2: f64 = -c2 * n7at2x - s2 * m37;
     let t177: f64 = -t125 - t126;
     let t178: f64 = -t127 - t128;
     let dn3at2x_dq3: f64 = -s3 * ic3_13 - c3 * ic3_23;
@@ -1284,17 +1265,17 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let dir3_13_dq3: f64 = t129 + s3 * t177 + t130 + c3 * t178;
     let dir3_33_dq3: f64 = t131 + c3 * (t125 + t126) + t132 - s3 * (t127 + t128);
     let t179: f64 = s2 * dn3at2x_dq3;
-    let dn2at1z_dq3: f64 = -s2 * dir3_13_dq3 - c2 * dir3_23_dq3;
+    let dm12_dq3: f64 = -s2 * dir3_13_dq3 - c2 * dir3_23_dq3;
     let dir2_33_dq3: f64 = -s2 * (-s2 * dir3_11_dq3 - c2 * (t133 + t134)) - c2 * t179;
     let t180: f64 = -s3 * n4at3x;
     let dn4at2x_dq3: f64 = t180 - c3 * n4at3y;
-    let dn4at1z_dq3: f64 = -s2 * dn4at2x_dq3;
+    let dm14_dq3: f64 = -s2 * dn4at2x_dq3;
     let dn5at2x_dq3: f64 = -s3 * n5at3x - c3 * n5at3y;
-    let dn5at1z_dq3: f64 = -s2 * dn5at2x_dq3;
+    let dm15_dq3: f64 = -s2 * dn5at2x_dq3;
     let dn6at2x_dq3: f64 = -s3 * n6at3x - c3 * n6at3y;
-    let dn6at1z_dq3: f64 = -s2 * dn6at2x_dq3;
+    let dm16_dq3: f64 = -s2 * dn6at2x_dq3;
     let dn7at2x_dq3: f64 = -s3 * n7at3x - c3 * n7at3y;
-    let dn7at1z_dq3: f64 = -s2 * dn7at2x_dq3;
+    let dm17_dq3: f64 = -s2 * dn7at2x_dq3;
     let t181: f64 = -t96 - t97;
     let t182: f64 = -t99 - t100;
     let dn4at3x_dq4: f64 = -t102 - t103;
@@ -1308,13 +1289,13 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let t185: f64 = 0.165 * f4at3x;
     let dic3_22_dq4: f64 = t184 + t185;
     let t186: f64 = t137 + t104 - t112 - (t105 + t113) - t136;
-    let dic3_33_dq4: f64 = dir4_33_dq4 + t185;
+    let dm33_dq4: f64 = dir4_33_dq4 + t185;
     let t187: f64 = c3 * dic3_11_dq4 - s3 * t183;
     let t188: f64 = c3 * dn4at3x_dq4;
     let t189: f64 = -t188 - s3 * dic3_22_dq4;
     let dn3at2x_dq4: f64 = c3 * dic3_13_dq4 - s3 * dir4_23_dq4;
     let t190: f64 = s3 * dn4at3x_dq4;
-    let dn3at2z_dq4: f64 = s3 * dic3_13_dq4 + c3 * dir4_23_dq4;
+    let dm23_dq4: f64 = s3 * dic3_13_dq4 + c3 * dir4_23_dq4;
     let dir3_11_dq4: f64 = c3 * t187 - s3 * t189;
     let dir3_13_dq4: f64 = s3 * t187 + c3 * t189;
     let ddir3_23_dq3_dq4: f64 = t180 - c3 * t186;
@@ -1322,36 +1303,36 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let dir3_33_dq4: f64 = s3 * (s3 * dic3_11_dq4 + c3 * t183)
         + c3 * (c3 * dic3_22_dq4 - t190);
     let t191: f64 = s2 * dn3at2x_dq4;
-    let t192: f64 = c2 * dic3_33_dq4;
-    let dn2at1z_dq4: f64 = -s2 * dir3_13_dq4 - c2 * dir3_23_dq4;
+    let t192: f64 = c2 * dm33_dq4;
+    let dm12_dq4: f64 = -s2 * dir3_13_dq4 - c2 * dir3_23_dq4;
     let dir2_33_dq4: f64 = -s2 * (-s2 * dir3_11_dq4 - c2 * ddir3_23_dq3_dq4)
         - c2 * (t191 - t192);
-    let dn3at1z_dq4: f64 = t192 - t191;
+    let dm13_dq4: f64 = t192 - t191;
     let df4at3x_dq4: f64 = t91 - t90;
     let dn4at3y_dq4: f64 = 0.316 * df4at3x_dq4 - 0.0825 * f4at3x;
     let dn4at2x_dq4: f64 = t188 - s3 * dn4at3y_dq4;
-    let dn4at2z_dq4: f64 = t190 + c3 * dn4at3y_dq4;
-    let dn4at1z_dq4: f64 = c2 * n4at3x - s2 * dn4at2x_dq4;
+    let dm24_dq4: f64 = t190 + c3 * dn4at3y_dq4;
+    let dm14_dq4: f64 = c2 * n4at3x - s2 * dn4at2x_dq4;
     let dn5at3x_dq4: f64 = -t140 - t141;
     let dn5at3y_dq4: f64 = -0.316 * f5at3z - 0.0825 * f5at3x;
     let dn5at2x_dq4: f64 = c3 * dn5at3x_dq4 - s3 * dn5at3y_dq4;
-    let dn5at2z_dq4: f64 = s3 * dn5at3x_dq4 + c3 * dn5at3y_dq4;
-    let dn5at1z_dq4: f64 = c2 * dn5at3z_dq4 - s2 * dn5at2x_dq4;
+    let dm25_dq4: f64 = s3 * dn5at3x_dq4 + c3 * dn5at3y_dq4;
+    let dm15_dq4: f64 = c2 * dm35_dq4 - s2 * dn5at2x_dq4;
     let df6at3x_dq4: f64 = -t151 - t152;
     let dn6at3x_dq4: f64 = -t153 - t154;
     let dn6at3y_dq4: f64 = 0.316 * df6at3x_dq4 - 0.0825 * f6at3x;
     let dn6at2x_dq4: f64 = c3 * dn6at3x_dq4 - s3 * dn6at3y_dq4;
-    let dn6at2z_dq4: f64 = s3 * dn6at3x_dq4 + c3 * dn6at3y_dq4;
-    let dn6at1z_dq4: f64 = c2 * dn6at3z_dq4 - s2 * dn6at2x_dq4;
+    let dm26_dq4: f64 = s3 * dn6at3x_dq4 + c3 * dn6at3y_dq4;
+    let dm16_dq4: f64 = c2 * dm36_dq4 - s2 * dn6at2x_dq4;
     let df7at3x_dq4: f64 = -t170 - t171;
     let dn7at3x_dq4: f64 = -t172 - t173;
     let dn7at3y_dq4: f64 = 0.316 * df7at3x_dq4 - 0.0825 * f7at3x;
     let dn7at2x_dq4: f64 = c3 * dn7at3x_dq4 - s3 * dn7at3y_dq4;
-    let dn7at2z_dq4: f64 = s3 * dn7at3x_dq4 + c3 * dn7at3y_dq4;
-    let dn7at1z_dq4: f64 = c2 * dn7at3z_dq4 - s2 * dn7at2x_dq4;
+    let dm27_dq4: f64 = s3 * dn7at3x_dq4 + c3 * dn7at3y_dq4;
+    let dm17_dq4: f64 = c2 * dm37_dq4 - s2 * dn7at2x_dq4;
     let t193: f64 = t65 - t64;
     let t194: f64 = t68 - t67;
-    let dn5at4z_dq5: f64 = t71 - t70;
+    let dm45_dq5: f64 = t71 - t70;
     let dir5_11_dq5: f64 = t76 + t80 - (t77 + t81);
     let dir5_13_dq5: f64 = -(t74 + t82) - (t75 + t83);
     let dir5_23_dq5: f64 = t79 - t78;
@@ -1359,19 +1340,19 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let dic4_13_dq5: f64 = t139 + dir5_13_dq5;
     let dic4_22_dq5: f64 = -0.165 * hr5z;
     let t195: f64 = t139 + c5 * t193 - t82 - (t83 + s5 * t194);
-    let dic4_33_dq5: f64 = dir5_33_dq5 + dic4_22_dq5;
+    let dm44_dq5: f64 = dir5_33_dq5 + dic4_22_dq5;
     let t196: f64 = c4 * dir5_11_dq5 - s4 * ir5_23;
-    let t197: f64 = c4 * n5at4z;
+    let t197: f64 = c4 * m45;
     let t198: f64 = t197 - s4 * dic4_22_dq5;
     let dn4at3x_dq5: f64 = c4 * dic4_13_dq5 - s4 * dir5_23_dq5;
     let t199: f64 = s4 * dir5_11_dq5 + c4 * ir5_23;
-    let t200: f64 = s4 * n5at4z;
+    let t200: f64 = s4 * m45;
     let t201: f64 = t200 + c4 * dic4_22_dq5;
-    let dn4at3z_dq5: f64 = s4 * dic4_13_dq5 + c4 * dir5_23_dq5;
+    let dm34_dq5: f64 = s4 * dic4_13_dq5 + c4 * dir5_23_dq5;
     let dir4_11_dq5: f64 = c4 * t196 - s4 * t198;
     let dir4_13_dq5: f64 = s4 * t196 + c4 * t198;
-    let ddir4_23_dq4_dq5: f64 = s4 * dn5at4z_dq5 - c4 * t195;
-    let dir4_23_dq5: f64 = -s4 * t195 - c4 * dn5at4z_dq5;
+    let ddir4_23_dq4_dq5: f64 = s4 * dm45_dq5 - c4 * t195;
+    let dir4_23_dq5: f64 = -s4 * t195 - c4 * dm45_dq5;
     let dir4_33_dq5: f64 = s4 * t199 + c4 * t201;
     let t202: f64 = 0.632 * f5at3z;
     let dic3_11_dq5: f64 = dir4_11_dq5 + t202;
@@ -1379,15 +1360,15 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let dic3_13_dq5: f64 = t144 + dir4_13_dq5 - t143;
     let t203: f64 = t139 + ddir4_23_dq4_dq5;
     let t204: f64 = 0.165 * f5at3x;
-    let dic3_22_dq5: f64 = dic4_33_dq5 + t202 + t204;
+    let dic3_22_dq5: f64 = dm44_dq5 + t202 + t204;
     let dic3_23_dq5: f64 = t142 + dir4_23_dq5;
     let t205: f64 = t144 + c4 * t199 - s4 * t201 - t143;
-    let t206: f64 = t142 - dn4at3z_dq5;
-    let dic3_33_dq5: f64 = dir4_33_dq5 + t204;
+    let t206: f64 = t142 - dm34_dq5;
+    let dm33_dq5: f64 = dir4_33_dq5 + t204;
     let t207: f64 = c3 * dic3_11_dq5 - s3 * t203;
     let t208: f64 = c3 * dic3_12_dq5 - s3 * dic3_22_dq5;
     let dn3at2x_dq5: f64 = c3 * dic3_13_dq5 - s3 * dic3_23_dq5;
-    let dn3at2z_dq5: f64 = s3 * dic3_13_dq5 + c3 * dic3_23_dq5;
+    let dm23_dq5: f64 = s3 * dic3_13_dq5 + c3 * dic3_23_dq5;
     let dir3_11_dq5: f64 = c3 * t207 - s3 * t208;
     let dir3_13_dq5: f64 = s3 * t207 + c3 * t208;
     let ddir3_23_dq3_dq5: f64 = s3 * t206 - c3 * t205;
@@ -1395,51 +1376,51 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let dir3_33_dq5: f64 = s3 * (s3 * dic3_11_dq5 + c3 * t203)
         + c3 * (s3 * dic3_12_dq5 + c3 * dic3_22_dq5);
     let t209: f64 = s2 * dn3at2x_dq5;
-    let t210: f64 = c2 * dic3_33_dq5;
-    let dn2at1z_dq5: f64 = -s2 * dir3_13_dq5 - c2 * dir3_23_dq5;
+    let t210: f64 = c2 * dm33_dq5;
+    let dm12_dq5: f64 = -s2 * dir3_13_dq5 - c2 * dir3_23_dq5;
     let dir2_33_dq5: f64 = -s2 * (-s2 * dir3_11_dq5 - c2 * ddir3_23_dq3_dq5)
         - c2 * (t209 - t210);
-    let dn3at1z_dq5: f64 = t210 - t209;
-    let dn4at3y_dq5: f64 = dn5at3y_dq4 - dic4_33_dq5;
+    let dm13_dq5: f64 = t210 - t209;
+    let dn4at3y_dq5: f64 = dn5at3y_dq4 - dm44_dq5;
     let dn4at2x_dq5: f64 = c3 * dn4at3x_dq5 - s3 * dn4at3y_dq5;
-    let dn4at2z_dq5: f64 = s3 * dn4at3x_dq5 + c3 * dn4at3y_dq5;
-    let dn4at1z_dq5: f64 = c2 * dn4at3z_dq5 - s2 * dn4at2x_dq5;
+    let dm24_dq5: f64 = s3 * dn4at3x_dq5 + c3 * dn4at3y_dq5;
+    let dm14_dq5: f64 = c2 * dm34_dq5 - s2 * dn4at2x_dq5;
     let df5at4z_dq5: f64 = t62 + t63;
     let dn5at4y_dq5: f64 = 0.0825 * df5at4z_dq5;
     let df5at3x_dq5: f64 = c4 * f5at4z;
     let df5at3z_dq5: f64 = s4 * f5at4z;
-    let ddn5at3z_dq4_dq5: f64 = t197 - s4 * dn5at4y_dq5;
-    let dn5at3x_dq5: f64 = ddn5at3z_dq4_dq5 + 0.316 * df5at4z_dq5;
-    let dn5at3y_dq5: f64 = 0.316 * df5at3x_dq5 - 0.0825 * df5at3z_dq5 - dn5at4z_dq5;
-    let dn5at3z_dq5: f64 = t200 + c4 * dn5at4y_dq5 - dn5at4y_dq5;
+    let ddm35_dq4_dq5: f64 = t197 - s4 * dn5at4y_dq5;
+    let dn5at3x_dq5: f64 = ddm35_dq4_dq5 + 0.316 * df5at4z_dq5;
+    let dn5at3y_dq5: f64 = 0.316 * df5at3x_dq5 - 0.0825 * df5at3z_dq5 - dm45_dq5;
+    let dm35_dq5: f64 = t200 + c4 * dn5at4y_dq5 - dn5at4y_dq5;
     let dn5at2x_dq5: f64 = c3 * dn5at3x_dq5 - s3 * dn5at3y_dq5;
-    let dn5at2z_dq5: f64 = s3 * dn5at3x_dq5 + c3 * dn5at3y_dq5;
-    let dn5at1z_dq5: f64 = c2 * dn5at3z_dq5 - s2 * dn5at2x_dq5;
+    let dm25_dq5: f64 = s3 * dn5at3x_dq5 + c3 * dn5at3y_dq5;
+    let dm15_dq5: f64 = c2 * dm35_dq5 - s2 * dn5at2x_dq5;
     let ddn6at4x_dq5_dq5: f64 = t147 - t146;
     let dn6at4y_dq5: f64 = -0.0825 * f6at4x;
-    let ddn6at3z_dq4_dq5: f64 = c4 * dn6at4x_dq5 - s4 * dn6at4y_dq5;
+    let ddm36_dq4_dq5: f64 = c4 * dn6at4x_dq5 - s4 * dn6at4y_dq5;
     let t211: f64 = -0.316 * f6at4x;
     let t212: f64 = 0.0825 * s4 * f6at3y - 0.316 * c4 * f6at3y;
-    let dn6at3x_dq5: f64 = ddn6at3z_dq4_dq5 + t211;
+    let dn6at3x_dq5: f64 = ddm36_dq4_dq5 + t211;
     let dn6at3y_dq5: f64 = t212 - ddn6at4x_dq5_dq5;
-    let dn6at3z_dq5: f64 = -dn6at4y_dq5 + s4 * dn6at4x_dq5 + c4 * dn6at4y_dq5;
+    let dm36_dq5: f64 = -dn6at4y_dq5 + s4 * dn6at4x_dq5 + c4 * dn6at4y_dq5;
     let dn6at2x_dq5: f64 = c3 * dn6at3x_dq5 - s3 * dn6at3y_dq5;
-    let dn6at2z_dq5: f64 = s3 * dn6at3x_dq5 + c3 * dn6at3y_dq5;
-    let dn6at1z_dq5: f64 = c2 * dn6at3z_dq5 - s2 * dn6at2x_dq5;
+    let dm26_dq5: f64 = s3 * dn6at3x_dq5 + c3 * dn6at3y_dq5;
+    let dm16_dq5: f64 = c2 * dm36_dq5 - s2 * dn6at2x_dq5;
     let df7at4z_dq5: f64 = -t164 - t165;
     let ddn7at4x_dq5_dq5: f64 = t167 - t166;
     let dn7at4y_dq5: f64 = 0.0825 * df7at4z_dq5;
     let df7at3x_dq5: f64 = c4 * f7at4z;
     let df7at3z_dq5: f64 = s4 * f7at4z;
-    let ddn7at3z_dq4_dq5: f64 = c4 * dn7at4x_dq5 - s4 * dn7at4y_dq5;
+    let ddm37_dq4_dq5: f64 = c4 * dn7at4x_dq5 - s4 * dn7at4y_dq5;
     let t213: f64 = 0.316 * df7at4z_dq5;
     let t214: f64 = 0.316 * df7at3x_dq5 - 0.0825 * df7at3z_dq5;
-    let dn7at3x_dq5: f64 = ddn7at3z_dq4_dq5 + t213;
+    let dn7at3x_dq5: f64 = ddm37_dq4_dq5 + t213;
     let dn7at3y_dq5: f64 = t214 - ddn7at4x_dq5_dq5;
-    let dn7at3z_dq5: f64 = s4 * dn7at4x_dq5 + c4 * dn7at4y_dq5 - dn7at4y_dq5;
+    let dm37_dq5: f64 = s4 * dn7at4x_dq5 + c4 * dn7at4y_dq5 - dn7at4y_dq5;
     let dn7at2x_dq5: f64 = c3 * dn7at3x_dq5 - s3 * dn7at3y_dq5;
-    let dn7at2z_dq5: f64 = s3 * dn7at3x_dq5 + c3 * dn7at3y_dq5;
-    let dn7at1z_dq5: f64 = c2 * dn7at3z_dq5 - s2 * dn7at2x_dq5;
+    let dm27_dq5: f64 = s3 * dn7at3x_dq5 + c3 * dn7at3y_dq5;
+    let dm17_dq5: f64 = c2 * dm37_dq5 - s2 * dn7at2x_dq5;
     let t215: f64 = -t36 - t37;
     let t216: f64 = -t39 - t40;
     let dn6at5x_dq6: f64 = -t42 - t43;
@@ -1458,7 +1439,7 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let t222: f64 = -s5 * dic5_11_dq6 - c5 * t217;
     let t223: f64 = s5 * dn6at5x_dq6;
     let t224: f64 = t223 - c5 * dic5_22_dq6;
-    let dn5at4z_dq6: f64 = -s5 * dic5_13_dq6 - c5 * dir6_23_dq6;
+    let dm45_dq6: f64 = -s5 * dic5_13_dq6 - c5 * dir6_23_dq6;
     let dir5_11_dq6: f64 = c5 * t219 - s5 * t221;
     let dir5_13_dq6: f64 = -s5 * t219 - c5 * t221;
     let dir5_23_dq6: f64 = t146 - s5 * t218;
@@ -1469,17 +1450,17 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let t226: f64 = -0.165 * f6at4x;
     let dic4_22_dq6: f64 = dir6_33_dq6 + t226;
     let t227: f64 = c5 * t222 - s5 * t224 - t149;
-    let dic4_33_dq6: f64 = dir5_33_dq6 + t226;
+    let dm44_dq6: f64 = dir5_33_dq6 + t226;
     let t228: f64 = c4 * dir5_11_dq6 - s4 * t225;
     let t229: f64 = c4 * dic4_12_dq6 - s4 * dic4_22_dq6;
     let dn4at3x_dq6: f64 = c4 * dic4_13_dq6 - s4 * dir5_23_dq6;
     let t230: f64 = s4 * dir5_11_dq6 + c4 * t225;
     let t231: f64 = s4 * dic4_12_dq6 + c4 * dic4_22_dq6;
-    let dn4at3z_dq6: f64 = s4 * dic4_13_dq6 + c4 * dir5_23_dq6;
+    let dm34_dq6: f64 = s4 * dic4_13_dq6 + c4 * dir5_23_dq6;
     let dir4_11_dq6: f64 = c4 * t228 - s4 * t229;
     let dir4_13_dq6: f64 = s4 * t228 + c4 * t229;
-    let ddir4_23_dq4_dq6: f64 = s4 * dn5at4z_dq6 - c4 * t227;
-    let dir4_23_dq6: f64 = -s4 * t227 - c4 * dn5at4z_dq6;
+    let ddir4_23_dq4_dq6: f64 = s4 * dm45_dq6 - c4 * t227;
+    let dir4_23_dq6: f64 = -s4 * t227 - c4 * dm45_dq6;
     let dir4_33_dq6: f64 = s4 * t230 + c4 * t231;
     let t232: f64 = 0.632 * f6at3z;
     let dic3_11_dq6: f64 = dir4_11_dq6 + t232;
@@ -1487,15 +1468,15 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let dic3_13_dq6: f64 = t157 + dir4_13_dq6 - t156;
     let t233: f64 = ddir4_23_dq4_dq6 - t149;
     let t234: f64 = 0.165 * f6at3x;
-    let dic3_22_dq6: f64 = dic4_33_dq6 + t232 + t234;
+    let dic3_22_dq6: f64 = dm44_dq6 + t232 + t234;
     let dic3_23_dq6: f64 = t155 + dir4_23_dq6;
     let t235: f64 = t157 + c4 * t230 - s4 * t231 - t156;
-    let t236: f64 = t155 - dn4at3z_dq6;
-    let dic3_33_dq6: f64 = dir4_33_dq6 + t234;
+    let t236: f64 = t155 - dm34_dq6;
+    let dm33_dq6: f64 = dir4_33_dq6 + t234;
     let t237: f64 = c3 * dic3_11_dq6 - s3 * t233;
     let t238: f64 = c3 * dic3_12_dq6 - s3 * dic3_22_dq6;
     let dn3at2x_dq6: f64 = c3 * dic3_13_dq6 - s3 * dic3_23_dq6;
-    let dn3at2z_dq6: f64 = s3 * dic3_13_dq6 + c3 * dic3_23_dq6;
+    let dm23_dq6: f64 = s3 * dic3_13_dq6 + c3 * dic3_23_dq6;
     let dir3_11_dq6: f64 = c3 * t237 - s3 * t238;
     let dir3_13_dq6: f64 = s3 * t237 + c3 * t238;
     let ddir3_23_dq3_dq6: f64 = s3 * t236 - c3 * t235;
@@ -1503,23 +1484,23 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let dir3_33_dq6: f64 = s3 * (s3 * dic3_11_dq6 + c3 * t233)
         + c3 * (s3 * dic3_12_dq6 + c3 * dic3_22_dq6);
     let t239: f64 = s2 * dn3at2x_dq6;
-    let t240: f64 = c2 * dic3_33_dq6;
-    let dn2at1z_dq6: f64 = -s2 * dir3_13_dq6 - c2 * dir3_23_dq6;
+    let t240: f64 = c2 * dm33_dq6;
+    let dm12_dq6: f64 = -s2 * dir3_13_dq6 - c2 * dir3_23_dq6;
     let dir2_33_dq6: f64 = -s2 * (-s2 * dir3_11_dq6 - c2 * ddir3_23_dq3_dq6)
         - c2 * (t239 - t240);
-    let dn3at1z_dq6: f64 = t240 - t239;
-    let dn4at3y_dq6: f64 = dn6at3y_dq4 - dic4_33_dq6;
+    let dm13_dq6: f64 = t240 - t239;
+    let dn4at3y_dq6: f64 = dn6at3y_dq4 - dm44_dq6;
     let dn4at2x_dq6: f64 = c3 * dn4at3x_dq6 - s3 * dn4at3y_dq6;
-    let dn4at2z_dq6: f64 = s3 * dn4at3x_dq6 + c3 * dn4at3y_dq6;
-    let dn4at1z_dq6: f64 = c2 * dn4at3z_dq6 - s2 * dn4at2x_dq6;
+    let dm24_dq6: f64 = s3 * dn4at3x_dq6 + c3 * dn4at3y_dq6;
+    let dm14_dq6: f64 = c2 * dm34_dq6 - s2 * dn4at2x_dq6;
     let dn5at4y_dq6: f64 = dn6at4y_dq5 + dir6_33_dq6;
-    let ddn5at3z_dq4_dq6: f64 = c4 * dir5_12_dq6 - s4 * dn5at4y_dq6;
-    let dn5at3x_dq6: f64 = t211 + ddn5at3z_dq4_dq6;
-    let dn5at3y_dq6: f64 = t212 - dn5at4z_dq6;
-    let dn5at3z_dq6: f64 = -dn6at4y_dq5 + s4 * dir5_12_dq6 + c4 * dn5at4y_dq6;
+    let ddm35_dq4_dq6: f64 = c4 * dir5_12_dq6 - s4 * dn5at4y_dq6;
+    let dn5at3x_dq6: f64 = t211 + ddm35_dq4_dq6;
+    let dn5at3y_dq6: f64 = t212 - dm45_dq6;
+    let dm35_dq6: f64 = -dn6at4y_dq5 + s4 * dir5_12_dq6 + c4 * dn5at4y_dq6;
     let dn5at2x_dq6: f64 = c3 * dn5at3x_dq6 - s3 * dn5at3y_dq6;
-    let dn5at2z_dq6: f64 = s3 * dn5at3x_dq6 + c3 * dn5at3y_dq6;
-    let dn5at1z_dq6: f64 = c2 * dn5at3z_dq6 - s2 * dn5at2x_dq6;
+    let dm25_dq6: f64 = s3 * dn5at3x_dq6 + c3 * dn5at3y_dq6;
+    let dm15_dq6: f64 = c2 * dm35_dq6 - s2 * dn5at2x_dq6;
     let df6at5x_dq6: f64 = -t30 - t31;
     let dn6at5y_dq6: f64 = 0.384 * df6at5x_dq6;
     let df6at4x_dq6: f64 = c5 * df6at5x_dq6;
@@ -1528,16 +1509,16 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let ddn6at4x_dq5_dq6: f64 = -t223 - c5 * dn6at5y_dq6;
     let t241: f64 = 0.0825 * df6at3y_dq6;
     let dn6at4y_dq6: f64 = n6at5x - t241;
-    let dn6at4z_dq6: f64 = ddn6at4x_dq5_dq6 - 0.0825 * f6at5x;
+    let dm46_dq6: f64 = ddn6at4x_dq5_dq6 - 0.0825 * f6at5x;
     let df6at3x_dq6: f64 = c4 * df6at4x_dq6 - s4 * f6at5x;
     let df6at3z_dq6: f64 = s4 * df6at4x_dq6 + c4 * f6at5x;
-    let ddn6at3z_dq4_dq6: f64 = c4 * dn6at4x_dq6 - s4 * dn6at4y_dq6;
-    let dn6at3x_dq6: f64 = ddn6at3z_dq4_dq6 - 0.316 * df6at3y_dq6;
-    let dn6at3y_dq6: f64 = 0.316 * df6at3x_dq6 - 0.0825 * df6at3z_dq6 - dn6at4z_dq6;
-    let dn6at3z_dq6: f64 = t241 + s4 * dn6at4x_dq6 + c4 * dn6at4y_dq6;
+    let ddm36_dq4_dq6: f64 = c4 * dn6at4x_dq6 - s4 * dn6at4y_dq6;
+    let dn6at3x_dq6: f64 = ddm36_dq4_dq6 - 0.316 * df6at3y_dq6;
+    let dn6at3y_dq6: f64 = 0.316 * df6at3x_dq6 - 0.0825 * df6at3z_dq6 - dm46_dq6;
+    let dm36_dq6: f64 = t241 + s4 * dn6at4x_dq6 + c4 * dn6at4y_dq6;
     let dn6at2x_dq6: f64 = c3 * dn6at3x_dq6 - s3 * dn6at3y_dq6;
-    let dn6at2z_dq6: f64 = s3 * dn6at3x_dq6 + c3 * dn6at3y_dq6;
-    let dn6at1z_dq6: f64 = c2 * dn6at3z_dq6 - s2 * dn6at2x_dq6;
+    let dm26_dq6: f64 = s3 * dn6at3x_dq6 + c3 * dn6at3y_dq6;
+    let dm16_dq6: f64 = c2 * dm36_dq6 - s2 * dn6at2x_dq6;
     let dn7at5x_dq6: f64 = -t160 - t161;
     let dn7at5y_dq6: f64 = -0.384 * f7at5z;
     let t242: f64 = c5 * f7at5z;
@@ -1546,19 +1527,19 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let ddn7at4x_dq5_dq6: f64 = -s5 * dn7at5x_dq6 - c5 * dn7at5y_dq6;
     let t243: f64 = 0.0825 * df7at4z_dq6;
     let t244: f64 = -0.0825 * f7at5x;
-    let dn7at4y_dq6: f64 = dn7at5z_dq6 + t243;
-    let dn7at4z_dq6: f64 = ddn7at4x_dq5_dq6 + t244;
+    let dn7at4y_dq6: f64 = dm57_dq6 + t243;
+    let dm47_dq6: f64 = ddn7at4x_dq5_dq6 + t244;
     let df7at3x_dq6: f64 = -c4 * t242 - s4 * f7at5x;
     let df7at3z_dq6: f64 = c4 * f7at5x - s4 * t242;
-    let ddn7at3z_dq4_dq6: f64 = c4 * dn7at4x_dq6 - s4 * dn7at4y_dq6;
+    let ddm37_dq4_dq6: f64 = c4 * dn7at4x_dq6 - s4 * dn7at4y_dq6;
     let t245: f64 = 0.316 * df7at4z_dq6;
     let t246: f64 = 0.316 * df7at3x_dq6 - 0.0825 * df7at3z_dq6;
-    let dn7at3x_dq6: f64 = ddn7at3z_dq4_dq6 + t245;
-    let dn7at3y_dq6: f64 = t246 - dn7at4z_dq6;
-    let dn7at3z_dq6: f64 = s4 * dn7at4x_dq6 + c4 * dn7at4y_dq6 - t243;
+    let dn7at3x_dq6: f64 = ddm37_dq4_dq6 + t245;
+    let dn7at3y_dq6: f64 = t246 - dm47_dq6;
+    let dm37_dq6: f64 = s4 * dn7at4x_dq6 + c4 * dn7at4y_dq6 - t243;
     let dn7at2x_dq6: f64 = c3 * dn7at3x_dq6 - s3 * dn7at3y_dq6;
-    let dn7at2z_dq6: f64 = s3 * dn7at3x_dq6 + c3 * dn7at3y_dq6;
-    let dn7at1z_dq6: f64 = c2 * dn7at3z_dq6 - s2 * dn7at2x_dq6;
+    let dm27_dq6: f64 = s3 * dn7at3x_dq6 + c3 * dn7at3y_dq6;
+    let dm17_dq6: f64 = c2 * dm37_dq6 - s2 * dn7at2x_dq6;
     let t247: f64 = t7 - t11;
     let t248: f64 = t5 - t13;
     let dir7_11_dq7: f64 = c7 * t247 - t19 - (t20 + s7 * t248);
@@ -1567,15 +1548,15 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let dic6_13_dq7: f64 = t158 + dir7_13_dq7;
     let dic6_22_dq7: f64 = 0.176 * f7at6x;
     let t249: f64 = t158 + t17 - t23 - (t18 + t24);
-    let dic6_33_dq7: f64 = dir7_33_dq7 + dic6_22_dq7;
-    let t250: f64 = c6 * dir7_11_dq7 - s6 * n7at6z;
+    let dm66_dq7: f64 = dir7_33_dq7 + dic6_22_dq7;
+    let t250: f64 = c6 * dir7_11_dq7 - s6 * m67;
     let t251: f64 = c6 * ir7_23;
     let t252: f64 = -t251 - s6 * dic6_22_dq7;
     let dn6at5x_dq7: f64 = c6 * dic6_13_dq7 - s6 * dir7_23_dq7;
-    let t253: f64 = s6 * dir7_11_dq7 + c6 * n7at6z;
+    let t253: f64 = s6 * dir7_11_dq7 + c6 * m67;
     let t254: f64 = s6 * ir7_23;
     let t255: f64 = c6 * dic6_22_dq7 - t254;
-    let dn6at5z_dq7: f64 = s6 * dic6_13_dq7 + c6 * dir7_23_dq7;
+    let dm56_dq7: f64 = s6 * dic6_13_dq7 + c6 * dir7_23_dq7;
     let dir6_11_dq7: f64 = c6 * t250 - s6 * t252;
     let dir6_13_dq7: f64 = s6 * t250 + c6 * t252;
     let ddir6_23_dq6_dq7: f64 = -t160 - c6 * t249;
@@ -1584,10 +1565,10 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let t256: f64 = 0.768 * f7at5z;
     let dic5_11_dq7: f64 = dir6_11_dq7 + t256;
     let dic5_13_dq7: f64 = dir6_13_dq7 - t163;
-    let dic5_22_dq7: f64 = dic6_33_dq7 + t256;
+    let dic5_22_dq7: f64 = dm66_dq7 + t256;
     let dic5_23_dq7: f64 = t162 + dir6_23_dq7;
     let t257: f64 = c6 * t253 - s6 * t255 - t163;
-    let t258: f64 = t162 - dn6at5z_dq7;
+    let t258: f64 = t162 - dm56_dq7;
     let t259: f64 = c5 * dic5_11_dq7 - s5 * ddir6_23_dq6_dq7;
     let t260: f64 = c5 * dn6at5x_dq7;
     let t261: f64 = -t260 - s5 * dic5_22_dq7;
@@ -1595,7 +1576,7 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let t262: f64 = -s5 * dic5_11_dq7 - c5 * ddir6_23_dq6_dq7;
     let t263: f64 = s5 * dn6at5x_dq7;
     let t264: f64 = t263 - c5 * dic5_22_dq7;
-    let dn5at4z_dq7: f64 = -s5 * dic5_13_dq7 - c5 * dic5_23_dq7;
+    let dm45_dq7: f64 = -s5 * dic5_13_dq7 - c5 * dic5_23_dq7;
     let dir5_11_dq7: f64 = c5 * t259 - s5 * t261;
     let dir5_13_dq7: f64 = -s5 * t259 - c5 * t261;
     let dir5_23_dq7: f64 = -s5 * t257 - c5 * t258;
@@ -1606,17 +1587,17 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let t266: f64 = -0.165 * f7at4x;
     let dic4_22_dq7: f64 = dir6_33_dq7 + t266;
     let t267: f64 = t168 + c5 * t262 - s5 * t264;
-    let dic4_33_dq7: f64 = dir5_33_dq7 + t266;
+    let dm44_dq7: f64 = dir5_33_dq7 + t266;
     let t268: f64 = c4 * dir5_11_dq7 - s4 * t265;
     let t269: f64 = c4 * dic4_12_dq7 - s4 * dic4_22_dq7;
     let dn4at3x_dq7: f64 = c4 * dic4_13_dq7 - s4 * dir5_23_dq7;
     let t270: f64 = s4 * dir5_11_dq7 + c4 * t265;
     let t271: f64 = s4 * dic4_12_dq7 + c4 * dic4_22_dq7;
-    let dn4at3z_dq7: f64 = s4 * dic4_13_dq7 + c4 * dir5_23_dq7;
+    let dm34_dq7: f64 = s4 * dic4_13_dq7 + c4 * dir5_23_dq7;
     let dir4_11_dq7: f64 = c4 * t268 - s4 * t269;
     let dir4_13_dq7: f64 = s4 * t268 + c4 * t269;
-    let ddir4_23_dq4_dq7: f64 = s4 * dn5at4z_dq7 - c4 * t267;
-    let dir4_23_dq7: f64 = -s4 * t267 - c4 * dn5at4z_dq7;
+    let ddir4_23_dq4_dq7: f64 = s4 * dm45_dq7 - c4 * t267;
+    let dir4_23_dq7: f64 = -s4 * t267 - c4 * dm45_dq7;
     let dir4_33_dq7: f64 = s4 * t270 + c4 * t271;
     let t272: f64 = 0.632 * f7at3z;
     let dic3_11_dq7: f64 = dir4_11_dq7 + t272;
@@ -1624,15 +1605,15 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let dic3_13_dq7: f64 = t176 + dir4_13_dq7 - t175;
     let t273: f64 = t168 + ddir4_23_dq4_dq7;
     let t274: f64 = 0.165 * f7at3x;
-    let dic3_22_dq7: f64 = dic4_33_dq7 + t272 + t274;
+    let dic3_22_dq7: f64 = dm44_dq7 + t272 + t274;
     let dic3_23_dq7: f64 = t174 + dir4_23_dq7;
     let t275: f64 = t176 + c4 * t270 - s4 * t271 - t175;
-    let t276: f64 = t174 - dn4at3z_dq7;
-    let dic3_33_dq7: f64 = dir4_33_dq7 + t274;
+    let t276: f64 = t174 - dm34_dq7;
+    let dm33_dq7: f64 = dir4_33_dq7 + t274;
     let t277: f64 = c3 * dic3_11_dq7 - s3 * t273;
     let t278: f64 = c3 * dic3_12_dq7 - s3 * dic3_22_dq7;
     let dn3at2x_dq7: f64 = c3 * dic3_13_dq7 - s3 * dic3_23_dq7;
-    let dn3at2z_dq7: f64 = s3 * dic3_13_dq7 + c3 * dic3_23_dq7;
+    let dm23_dq7: f64 = s3 * dic3_13_dq7 + c3 * dic3_23_dq7;
     let dir3_11_dq7: f64 = c3 * t277 - s3 * t278;
     let dir3_13_dq7: f64 = s3 * t277 + c3 * t278;
     let ddir3_23_dq3_dq7: f64 = s3 * t276 - c3 * t275;
@@ -1640,284 +1621,283 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let dir3_33_dq7: f64 = s3 * (s3 * dic3_11_dq7 + c3 * t273)
         + c3 * (s3 * dic3_12_dq7 + c3 * dic3_22_dq7);
     let t279: f64 = s2 * dn3at2x_dq7;
-    let t280: f64 = c2 * dic3_33_dq7;
-    let dn2at1z_dq7: f64 = -s2 * dir3_13_dq7 - c2 * dir3_23_dq7;
+    let t280: f64 = c2 * dm33_dq7;
+    let dm12_dq7: f64 = -s2 * dir3_13_dq7 - c2 * dir3_23_dq7;
     let dir2_33_dq7: f64 = -s2 * (-s2 * dir3_11_dq7 - c2 * ddir3_23_dq3_dq7)
         - c2 * (t279 - t280);
-    let dn3at1z_dq7: f64 = t280 - t279;
-    let dn4at3y_dq7: f64 = dn7at3y_dq4 - dic4_33_dq7;
+    let dm13_dq7: f64 = t280 - t279;
+    let dn4at3y_dq7: f64 = dn7at3y_dq4 - dm44_dq7;
     let dn4at2x_dq7: f64 = c3 * dn4at3x_dq7 - s3 * dn4at3y_dq7;
-    let dn4at2z_dq7: f64 = s3 * dn4at3x_dq7 + c3 * dn4at3y_dq7;
-    let dn4at1z_dq7: f64 = c2 * dn4at3z_dq7 - s2 * dn4at2x_dq7;
+    let dm24_dq7: f64 = s3 * dn4at3x_dq7 + c3 * dn4at3y_dq7;
+    let dm14_dq7: f64 = c2 * dm34_dq7 - s2 * dn4at2x_dq7;
     let dn5at4y_dq7: f64 = dn7at4y_dq5 + dir6_33_dq7;
-    let ddn5at3z_dq4_dq7: f64 = c4 * dir5_12_dq7 - s4 * dn5at4y_dq7;
-    let dn5at3x_dq7: f64 = t213 + ddn5at3z_dq4_dq7;
-    let dn5at3y_dq7: f64 = t214 - dn5at4z_dq7;
-    let dn5at3z_dq7: f64 = s4 * dir5_12_dq7 + c4 * dn5at4y_dq7 - dn7at4y_dq5;
+    let ddm35_dq4_dq7: f64 = c4 * dir5_12_dq7 - s4 * dn5at4y_dq7;
+    let dn5at3x_dq7: f64 = t213 + ddm35_dq4_dq7;
+    let dn5at3y_dq7: f64 = t214 - dm45_dq7;
+    let dm35_dq7: f64 = s4 * dir5_12_dq7 + c4 * dn5at4y_dq7 - dn7at4y_dq5;
     let dn5at2x_dq7: f64 = c3 * dn5at3x_dq7 - s3 * dn5at3y_dq7;
-    let dn5at2z_dq7: f64 = s3 * dn5at3x_dq7 + c3 * dn5at3y_dq7;
-    let dn5at1z_dq7: f64 = c2 * dn5at3z_dq7 - s2 * dn5at2x_dq7;
-    let dn6at5y_dq7: f64 = dn7at5y_dq6 - dic6_33_dq7;
+    let dm25_dq7: f64 = s3 * dn5at3x_dq7 + c3 * dn5at3y_dq7;
+    let dm15_dq7: f64 = c2 * dm35_dq7 - s2 * dn5at2x_dq7;
+    let dn6at5y_dq7: f64 = dn7at5y_dq6 - dm66_dq7;
     let dn6at4x_dq7: f64 = t260 - s5 * dn6at5y_dq7;
     let ddn6at4x_dq5_dq7: f64 = -t263 - c5 * dn6at5y_dq7;
-    let dn6at4y_dq7: f64 = t243 + dn6at5z_dq7;
-    let dn6at4z_dq7: f64 = t244 + ddn6at4x_dq5_dq7;
-    let ddn6at3z_dq4_dq7: f64 = c4 * dn6at4x_dq7 - s4 * dn6at4y_dq7;
-    let dn6at3x_dq7: f64 = t245 + ddn6at3z_dq4_dq7;
-    let dn6at3y_dq7: f64 = t246 - dn6at4z_dq7;
-    let dn6at3z_dq7: f64 = s4 * dn6at4x_dq7 + c4 * dn6at4y_dq7 - t243;
+    let dn6at4y_dq7: f64 = t243 + dm56_dq7;
+    let dm46_dq7: f64 = t244 + ddn6at4x_dq5_dq7;
+    let ddm36_dq4_dq7: f64 = c4 * dn6at4x_dq7 - s4 * dn6at4y_dq7;
+    let dn6at3x_dq7: f64 = t245 + ddm36_dq4_dq7;
+    let dn6at3y_dq7: f64 = t246 - dm46_dq7;
+    let dm36_dq7: f64 = s4 * dn6at4x_dq7 + c4 * dn6at4y_dq7 - t243;
     let dn6at2x_dq7: f64 = c3 * dn6at3x_dq7 - s3 * dn6at3y_dq7;
-    let dn6at2z_dq7: f64 = s3 * dn6at3x_dq7 + c3 * dn6at3y_dq7;
-    let dn6at1z_dq7: f64 = c2 * dn6at3z_dq7 - s2 * dn6at2x_dq7;
+    let dm26_dq7: f64 = s3 * dn6at3x_dq7 + c3 * dn6at3y_dq7;
+    let dm16_dq7: f64 = c2 * dm36_dq7 - s2 * dn6at2x_dq7;
     let df7at6x_dq7: f64 = -t1 - t2;
     let t281: f64 = 0.088 * f7at6x;
     let df7at5x_dq7: f64 = c6 * df7at6x_dq7;
     let df7at5z_dq7: f64 = s6 * df7at6x_dq7;
-    let ddn7at5z_dq6_dq7: f64 = t251 + s6 * t281;
-    let dn7at5z_dq7: f64 = t254 - c6 * t281;
-    let dn7at5x_dq7: f64 = ddn7at5z_dq6_dq7 + 0.384 * f7at6x;
+    let ddm57_dq6_dq7: f64 = t251 + s6 * t281;
+    let dm57_dq7: f64 = t254 - c6 * t281;
+    let dn7at5x_dq7: f64 = ddm57_dq6_dq7 + 0.384 * f7at6x;
     let dn7at5y_dq7: f64 = 0.384 * df7at5x_dq7 - n7at6x;
     let df7at4x_dq7: f64 = c5 * df7at5x_dq7 + s5 * f7at6x;
     let df7at4z_dq7: f64 = c5 * f7at6x - s5 * df7at5x_dq7;
     let dn7at4x_dq7: f64 = c5 * dn7at5x_dq7 - s5 * dn7at5y_dq7;
     let ddn7at4x_dq5_dq7: f64 = -s5 * dn7at5x_dq7 - c5 * dn7at5y_dq7;
     let t282: f64 = 0.0825 * df7at4z_dq7;
-    let dn7at4y_dq7: f64 = dn7at5z_dq7 + t282;
-    let dn7at4z_dq7: f64 = ddn7at4x_dq5_dq7 - 0.0825 * df7at5z_dq7;
+    let dn7at4y_dq7: f64 = dm57_dq7 + t282;
+    let dm47_dq7: f64 = ddn7at4x_dq5_dq7 - 0.0825 * df7at5z_dq7;
     let df7at3x_dq7: f64 = c4 * df7at4x_dq7 - s4 * df7at5z_dq7;
     let df7at3z_dq7: f64 = s4 * df7at4x_dq7 + c4 * df7at5z_dq7;
-    let ddn7at3z_dq4_dq7: f64 = c4 * dn7at4x_dq7 - s4 * dn7at4y_dq7;
-    let dn7at3x_dq7: f64 = ddn7at3z_dq4_dq7 + 0.316 * df7at4z_dq7;
-    let dn7at3y_dq7: f64 = 0.316 * df7at3x_dq7 - 0.0825 * df7at3z_dq7 - dn7at4z_dq7;
-    let dn7at3z_dq7: f64 = s4 * dn7at4x_dq7 + c4 * dn7at4y_dq7 - t282;
+    let ddm37_dq4_dq7: f64 = c4 * dn7at4x_dq7 - s4 * dn7at4y_dq7;
+    let dn7at3x_dq7: f64 = ddm37_dq4_dq7 + 0.316 * df7at4z_dq7;
+    let dn7at3y_dq7: f64 = 0.316 * df7at3x_dq7 - 0.0825 * df7at3z_dq7 - dm47_dq7;
+    let dm37_dq7: f64 = s4 * dn7at4x_dq7 + c4 * dn7at4y_dq7 - t282;
     let dn7at2x_dq7: f64 = c3 * dn7at3x_dq7 - s3 * dn7at3y_dq7;
-    let dn7at2z_dq7: f64 = s3 * dn7at3x_dq7 + c3 * dn7at3y_dq7;
-    let dn7at1z_dq7: f64 = c2 * dn7at3z_dq7 - s2 * dn7at2x_dq7;
+    let dm27_dq7: f64 = s3 * dn7at3x_dq7 + c3 * dn7at3y_dq7;
+    let dm17_dq7: f64 = c2 * dm37_dq7 - s2 * dn7at2x_dq7;
     let cm11: f64 = 0.5 * qd[1] * dir2_33_dq2 + 0.5 * qd[2] * dir2_33_dq3
         + 0.5 * qd[3] * dir2_33_dq4 + 0.5 * qd[4] * dir2_33_dq5
         + 0.5 * qd[5] * dir2_33_dq6 + 0.5 * qd[6] * dir2_33_dq7;
     let t283: f64 = 0.5 * qd[0] * dir2_33_dq2;
-    let t284: f64 = dn3at1z_dq2 + dn2at1z_dq3;
-    let t285: f64 = dn4at1z_dq2 + dn2at1z_dq4;
-    let t286: f64 = dn5at1z_dq2 + dn2at1z_dq5;
-    let t287: f64 = dn6at1z_dq2 + dn2at1z_dq6;
-    let t288: f64 = dn7at1z_dq2 + dn2at1z_dq7;
-    let cm12: f64 = t283 + 0.5 * qd[1] * 2.0 * dn2at1z_dq2 + 0.5 * qd[2] * t284
+    let t284: f64 = dm13_dq2 + dm12_dq3;
+    let t285: f64 = dm14_dq2 + dm12_dq4;
+    let t286: f64 = dm15_dq2 + dm12_dq5;
+    let t287: f64 = dm16_dq2 + dm12_dq6;
+    let t288: f64 = dm17_dq2 + dm12_dq7;
+    let cm12: f64 = t283 + 0.5 * qd[1] * 2.0 * dm12_dq2 + 0.5 * qd[2] * t284
         + 0.5 * qd[3] * t285 + 0.5 * qd[4] * t286 + 0.5 * qd[5] * t287
         + 0.5 * qd[6] * t288;
     let t289: f64 = 0.5 * qd[0] * dir2_33_dq3;
-    let t290: f64 = dn4at1z_dq3 + dn3at1z_dq4;
-    let t291: f64 = dn5at1z_dq3 + dn3at1z_dq5;
-    let t292: f64 = dn6at1z_dq3 + dn3at1z_dq6;
-    let t293: f64 = dn7at1z_dq3 + dn3at1z_dq7;
+    let t290: f64 = dm14_dq3 + dm13_dq4;
+    let t291: f64 = dm15_dq3 + dm13_dq5;
+    let t292: f64 = dm16_dq3 + dm13_dq6;
+    let t293: f64 = dm17_dq3 + dm13_dq7;
     let cm13: f64 = t289 + 0.5 * qd[1] * t284 - 0.5 * qd[2] * 2.0 * t179
         + 0.5 * qd[3] * t290 + 0.5 * qd[4] * t291 + 0.5 * qd[5] * t292
         + 0.5 * qd[6] * t293;
     let t294: f64 = 0.5 * qd[0] * dir2_33_dq4;
-    let t295: f64 = dn5at1z_dq4 + dn4at1z_dq5;
-    let t296: f64 = dn6at1z_dq4 + dn4at1z_dq6;
-    let t297: f64 = dn7at1z_dq4 + dn4at1z_dq7;
+    let t295: f64 = dm15_dq4 + dm14_dq5;
+    let t296: f64 = dm16_dq4 + dm14_dq6;
+    let t297: f64 = dm17_dq4 + dm14_dq7;
     let cm14: f64 = t294 + 0.5 * qd[1] * t285 + 0.5 * qd[2] * t290
-        + 0.5 * qd[3] * 2.0 * dn4at1z_dq4 + 0.5 * qd[4] * t295 + 0.5 * qd[5] * t296
+        + 0.5 * qd[3] * 2.0 * dm14_dq4 + 0.5 * qd[4] * t295 + 0.5 * qd[5] * t296
         + 0.5 * qd[6] * t297;
     let t298: f64 = 0.5 * qd[0] * dir2_33_dq5;
-    let t299: f64 = dn6at1z_dq5 + dn5at1z_dq6;
-    let t300: f64 = dn7at1z_dq5 + dn5at1z_dq7;
+    let t299: f64 = dm16_dq5 + dm15_dq6;
+    let t300: f64 = dm17_dq5 + dm15_dq7;
     let cm15: f64 = t298 + 0.5 * qd[1] * t286 + 0.5 * qd[2] * t291 + 0.5 * qd[3] * t295
-        + 0.5 * qd[4] * 2.0 * dn5at1z_dq5 + 0.5 * qd[5] * t299 + 0.5 * qd[6] * t300;
+        + 0.5 * qd[4] * 2.0 * dm15_dq5 + 0.5 * qd[5] * t299 + 0.5 * qd[6] * t300;
     let t301: f64 = 0.5 * qd[0] * dir2_33_dq6;
-    let t302: f64 = dn7at1z_dq6 + dn6at1z_dq7;
+    let t302: f64 = dm17_dq6 + dm16_dq7;
     let cm16: f64 = t301 + 0.5 * qd[1] * t287 + 0.5 * qd[2] * t292 + 0.5 * qd[3] * t296
-        + 0.5 * qd[4] * t299 + 0.5 * qd[5] * 2.0 * dn6at1z_dq6 + 0.5 * qd[6] * t302;
+        + 0.5 * qd[4] * t299 + 0.5 * qd[5] * 2.0 * dm16_dq6 + 0.5 * qd[6] * t302;
     let t303: f64 = 0.5 * qd[0] * dir2_33_dq7;
     let cm17: f64 = t303 + 0.5 * qd[1] * t288 + 0.5 * qd[2] * t293 + 0.5 * qd[3] * t297
-        + 0.5 * qd[4] * t300 + 0.5 * qd[5] * t302 + 0.5 * qd[6] * 2.0 * dn7at1z_dq7;
-    let t304: f64 = dn2at1z_dq3 - dn3at1z_dq2;
-    let t305: f64 = dn2at1z_dq4 - dn4at1z_dq2;
-    let t306: f64 = dn2at1z_dq5 - dn5at1z_dq2;
-    let t307: f64 = dn2at1z_dq6 - dn6at1z_dq2;
-    let t308: f64 = dn2at1z_dq7 - dn7at1z_dq2;
+        + 0.5 * qd[4] * t300 + 0.5 * qd[5] * t302 + 0.5 * qd[6] * 2.0 * dm17_dq7;
+    let t304: f64 = dm12_dq3 - dm13_dq2;
+    let t305: f64 = dm12_dq4 - dm14_dq2;
+    let t306: f64 = dm12_dq5 - dm15_dq2;
+    let t307: f64 = dm12_dq6 - dm16_dq2;
+    let t308: f64 = dm12_dq7 - dm17_dq2;
     let cm21: f64 = 0.5 * qd[2] * t304 - t283 + 0.5 * qd[3] * t305 + 0.5 * qd[4] * t306
         + 0.5 * qd[5] * t307 + 0.5 * qd[6] * t308;
     let cm22: f64 = 0.5 * qd[2] * dir3_33_dq3 + 0.5 * qd[3] * dir3_33_dq4
         + 0.5 * qd[4] * dir3_33_dq5 + 0.5 * qd[5] * dir3_33_dq6
         + 0.5 * qd[6] * dir3_33_dq7;
     let t309: f64 = 0.5 * qd[1] * dir3_33_dq3;
-    let t310: f64 = n4at2x + dn3at2z_dq4;
-    let t311: f64 = n5at2x + dn3at2z_dq5;
-    let t312: f64 = n6at2x + dn3at2z_dq6;
-    let t313: f64 = n7at2x + dn3at2z_dq7;
+    let t310: f64 = n4at2x + dm23_dq4;
+    let t311: f64 = n5at2x + dm23_dq5;
+    let t312: f64 = n6at2x + dm23_dq6;
+    let t313: f64 = n7at2x + dm23_dq7;
     let cm23: f64 = 0.5 * qd[0] * t304 + t309 + 0.5 * qd[2] * 2.0 * n3at2x
         + 0.5 * qd[3] * t310 + 0.5 * qd[4] * t311 + 0.5 * qd[5] * t312
         + 0.5 * qd[6] * t313;
     let t314: f64 = 0.5 * qd[1] * dir3_33_dq4;
-    let t315: f64 = dn5at2z_dq4 + dn4at2z_dq5;
-    let t316: f64 = dn6at2z_dq4 + dn4at2z_dq6;
-    let t317: f64 = dn7at2z_dq4 + dn4at2z_dq7;
+    let t315: f64 = dm25_dq4 + dm24_dq5;
+    let t316: f64 = dm26_dq4 + dm24_dq6;
+    let t317: f64 = dm27_dq4 + dm24_dq7;
     let cm24: f64 = 0.5 * qd[0] * t305 + t314 + 0.5 * qd[2] * t310
-        + 0.5 * qd[3] * 2.0 * dn4at2z_dq4 + 0.5 * qd[4] * t315 + 0.5 * qd[5] * t316
+        + 0.5 * qd[3] * 2.0 * dm24_dq4 + 0.5 * qd[4] * t315 + 0.5 * qd[5] * t316
         + 0.5 * qd[6] * t317;
     let t318: f64 = 0.5 * qd[1] * dir3_33_dq5;
-    let t319: f64 = dn6at2z_dq5 + dn5at2z_dq6;
-    let t320: f64 = dn7at2z_dq5 + dn5at2z_dq7;
+    let t319: f64 = dm26_dq5 + dm25_dq6;
+    let t320: f64 = dm27_dq5 + dm25_dq7;
     let cm25: f64 = 0.5 * qd[0] * t306 + t318 + 0.5 * qd[2] * t311 + 0.5 * qd[3] * t315
-        + 0.5 * qd[4] * 2.0 * dn5at2z_dq5 + 0.5 * qd[5] * t319 + 0.5 * qd[6] * t320;
+        + 0.5 * qd[4] * 2.0 * dm25_dq5 + 0.5 * qd[5] * t319 + 0.5 * qd[6] * t320;
     let t321: f64 = 0.5 * qd[1] * dir3_33_dq6;
-    let t322: f64 = dn7at2z_dq6 + dn6at2z_dq7;
+    let t322: f64 = dm27_dq6 + dm26_dq7;
     let cm26: f64 = 0.5 * qd[0] * t307 + t321 + 0.5 * qd[2] * t312 + 0.5 * qd[3] * t316
-        + 0.5 * qd[4] * t319 + 0.5 * qd[5] * 2.0 * dn6at2z_dq6 + 0.5 * qd[6] * t322;
+        + 0.5 * qd[4] * t319 + 0.5 * qd[5] * 2.0 * dm26_dq6 + 0.5 * qd[6] * t322;
     let t323: f64 = 0.5 * qd[1] * dir3_33_dq7;
     let cm27: f64 = 0.5 * qd[0] * t308 + t323 + 0.5 * qd[2] * t313 + 0.5 * qd[3] * t317
-        + 0.5 * qd[4] * t320 + 0.5 * qd[5] * t322 + 0.5 * qd[6] * 2.0 * dn7at2z_dq7;
-    let t324: f64 = dn3at1z_dq2 - dn2at1z_dq3;
-    let t325: f64 = dn3at1z_dq4 - dn4at1z_dq3;
-    let t326: f64 = dn3at1z_dq5 - dn5at1z_dq3;
-    let t327: f64 = dn3at1z_dq6 - dn6at1z_dq3;
-    let t328: f64 = dn3at1z_dq7 - dn7at1z_dq3;
+        + 0.5 * qd[4] * t320 + 0.5 * qd[5] * t322 + 0.5 * qd[6] * 2.0 * dm27_dq7;
+    let t324: f64 = dm13_dq2 - dm12_dq3;
+    let t325: f64 = dm13_dq4 - dm14_dq3;
+    let t326: f64 = dm13_dq5 - dm15_dq3;
+    let t327: f64 = dm13_dq6 - dm16_dq3;
+    let t328: f64 = dm13_dq7 - dm17_dq3;
     let cm31: f64 = 0.5 * qd[1] * t324 - t289 + 0.5 * qd[3] * t325 + 0.5 * qd[4] * t326
         + 0.5 * qd[5] * t327 + 0.5 * qd[6] * t328;
-    let t329: f64 = dn3at2z_dq4 - n4at2x;
-    let t330: f64 = dn3at2z_dq5 - n5at2x;
-    let t331: f64 = dn3at2z_dq6 - n6at2x;
-    let t332: f64 = dn3at2z_dq7 - n7at2x;
+    let t329: f64 = dm23_dq4 - n4at2x;
+    let t330: f64 = dm23_dq5 - n5at2x;
+    let t331: f64 = dm23_dq6 - n6at2x;
+    let t332: f64 = dm23_dq7 - n7at2x;
     let cm32: f64 = 0.5 * qd[0] * t324 - t309 + 0.5 * qd[3] * t329 + 0.5 * qd[4] * t330
         + 0.5 * qd[5] * t331 + 0.5 * qd[6] * t332;
-    let cm33: f64 = 0.5 * qd[3] * dic3_33_dq4 + 0.5 * qd[4] * dic3_33_dq5
-        + 0.5 * qd[5] * dic3_33_dq6 + 0.5 * qd[6] * dic3_33_dq7;
-    let t333: f64 = 0.5 * qd[2] * dic3_33_dq4;
-    let t334: f64 = dn5at3z_dq4 + dn4at3z_dq5;
-    let t335: f64 = dn6at3z_dq4 + dn4at3z_dq6;
-    let t336: f64 = dn7at3z_dq4 + dn4at3z_dq7;
+    let cm33: f64 = 0.5 * qd[3] * dm33_dq4 + 0.5 * qd[4] * dm33_dq5
+        + 0.5 * qd[5] * dm33_dq6 + 0.5 * qd[6] * dm33_dq7;
+    let t333: f64 = 0.5 * qd[2] * dm33_dq4;
+    let t334: f64 = dm35_dq4 + dm34_dq5;
+    let t335: f64 = dm36_dq4 + dm34_dq6;
+    let t336: f64 = dm37_dq4 + dm34_dq7;
     let cm34: f64 = 0.5 * qd[0] * t325 + 0.5 * qd[1] * t329 + t333
         + 0.5 * qd[3] * 2.0 * n4at3x + 0.5 * qd[4] * t334 + 0.5 * qd[5] * t335
         + 0.5 * qd[6] * t336;
-    let t337: f64 = 0.5 * qd[2] * dic3_33_dq5;
-    let t338: f64 = dn6at3z_dq5 + dn5at3z_dq6;
-    let t339: f64 = dn7at3z_dq5 + dn5at3z_dq7;
+    let t337: f64 = 0.5 * qd[2] * dm33_dq5;
+    let t338: f64 = dm36_dq5 + dm35_dq6;
+    let t339: f64 = dm37_dq5 + dm35_dq7;
     let cm35: f64 = 0.5 * qd[0] * t326 + 0.5 * qd[1] * t330 + t337 + 0.5 * qd[3] * t334
-        + 0.5 * qd[4] * 2.0 * dn5at3z_dq5 + 0.5 * qd[5] * t338 + 0.5 * qd[6] * t339;
-    let t340: f64 = 0.5 * qd[2] * dic3_33_dq6;
-    let t341: f64 = dn7at3z_dq6 + dn6at3z_dq7;
+        + 0.5 * qd[4] * 2.0 * dm35_dq5 + 0.5 * qd[5] * t338 + 0.5 * qd[6] * t339;
+    let t340: f64 = 0.5 * qd[2] * dm33_dq6;
+    let t341: f64 = dm37_dq6 + dm36_dq7;
     let cm36: f64 = 0.5 * qd[0] * t327 + 0.5 * qd[1] * t331 + t340 + 0.5 * qd[3] * t335
-        + 0.5 * qd[4] * t338 + 0.5 * qd[5] * 2.0 * dn6at3z_dq6 + 0.5 * qd[6] * t341;
-    let t342: f64 = 0.5 * qd[2] * dic3_33_dq7;
+        + 0.5 * qd[4] * t338 + 0.5 * qd[5] * 2.0 * dm36_dq6 + 0.5 * qd[6] * t341;
+    let t342: f64 = 0.5 * qd[2] * dm33_dq7;
     let cm37: f64 = 0.5 * qd[0] * t328 + 0.5 * qd[1] * t332 + t342 + 0.5 * qd[3] * t336
-        + 0.5 * qd[4] * t339 + 0.5 * qd[5] * t341 + 0.5 * qd[6] * 2.0 * dn7at3z_dq7;
-    let t343: f64 = dn4at1z_dq2 - dn2at1z_dq4;
-    let t344: f64 = dn4at1z_dq3 - dn3at1z_dq4;
-    let t345: f64 = dn4at1z_dq5 - dn5at1z_dq4;
-    let t346: f64 = dn4at1z_dq6 - dn6at1z_dq4;
-    let t347: f64 = dn4at1z_dq7 - dn7at1z_dq4;
+        + 0.5 * qd[4] * t339 + 0.5 * qd[5] * t341 + 0.5 * qd[6] * 2.0 * dm37_dq7;
+    let t343: f64 = dm14_dq2 - dm12_dq4;
+    let t344: f64 = dm14_dq3 - dm13_dq4;
+    let t345: f64 = dm14_dq5 - dm15_dq4;
+    let t346: f64 = dm14_dq6 - dm16_dq4;
+    let t347: f64 = dm14_dq7 - dm17_dq4;
     let cm41: f64 = 0.5 * qd[1] * t343 - t294 + 0.5 * qd[2] * t344 + 0.5 * qd[4] * t345
         + 0.5 * qd[5] * t346 + 0.5 * qd[6] * t347;
-    let t348: f64 = n4at2x - dn3at2z_dq4;
-    let t349: f64 = dn4at2z_dq5 - dn5at2z_dq4;
-    let t350: f64 = dn4at2z_dq6 - dn6at2z_dq4;
-    let t351: f64 = dn4at2z_dq7 - dn7at2z_dq4;
+    let t348: f64 = n4at2x - dm23_dq4;
+    let t349: f64 = dm24_dq5 - dm25_dq4;
+    let t350: f64 = dm24_dq6 - dm26_dq4;
+    let t351: f64 = dm24_dq7 - dm27_dq4;
     let cm42: f64 = 0.5 * qd[0] * t343 - t314 + 0.5 * qd[2] * t348 + 0.5 * qd[4] * t349
         + 0.5 * qd[5] * t350 + 0.5 * qd[6] * t351;
-    let t352: f64 = dn4at3z_dq5 - dn5at3z_dq4;
-    let t353: f64 = dn4at3z_dq6 - dn6at3z_dq4;
-    let t354: f64 = dn4at3z_dq7 - dn7at3z_dq4;
+    let t352: f64 = dm34_dq5 - dm35_dq4;
+    let t353: f64 = dm34_dq6 - dm36_dq4;
+    let t354: f64 = dm34_dq7 - dm37_dq4;
     let cm43: f64 = 0.5 * qd[0] * t344 + 0.5 * qd[1] * t348 - t333 + 0.5 * qd[4] * t352
         + 0.5 * qd[5] * t353 + 0.5 * qd[6] * t354;
-    let cm44: f64 = 0.5 * qd[4] * dic4_33_dq5 + 0.5 * qd[5] * dic4_33_dq6
-        + 0.5 * qd[6] * dic4_33_dq7;
-    let t355: f64 = 0.5 * qd[3] * dic4_33_dq5;
-    let t356: f64 = ddn6at4x_dq5_dq5 + dn5at4z_dq6;
-    let t357: f64 = ddn7at4x_dq5_dq5 + dn5at4z_dq7;
+    let cm44: f64 = 0.5 * qd[4] * dm44_dq5 + 0.5 * qd[5] * dm44_dq6
+        + 0.5 * qd[6] * dm44_dq7;
+    let t355: f64 = 0.5 * qd[3] * dm44_dq5;
+    let t356: f64 = ddn6at4x_dq5_dq5 + dm45_dq6;
+    let t357: f64 = ddn7at4x_dq5_dq5 + dm45_dq7;
     let cm45: f64 = 0.5 * qd[0] * t345 + 0.5 * qd[1] * t349 + 0.5 * qd[2] * t352 + t355
-        + 0.5 * qd[4] * 2.0 * dn5at4z_dq5 + 0.5 * qd[5] * t356 + 0.5 * qd[6] * t357;
-    let t358: f64 = 0.5 * qd[3] * dic4_33_dq6;
-    let t359: f64 = dn7at4z_dq6 + dn6at4z_dq7;
+        + 0.5 * qd[4] * 2.0 * dm45_dq5 + 0.5 * qd[5] * t356 + 0.5 * qd[6] * t357;
+    let t358: f64 = 0.5 * qd[3] * dm44_dq6;
+    let t359: f64 = dm47_dq6 + dm46_dq7;
     let cm46: f64 = 0.5 * qd[0] * t346 + 0.5 * qd[1] * t350 + 0.5 * qd[2] * t353 + t358
-        + 0.5 * qd[4] * t356 + 0.5 * qd[5] * 2.0 * dn6at4z_dq6 + 0.5 * qd[6] * t359;
-    let t360: f64 = 0.5 * qd[3] * dic4_33_dq7;
+        + 0.5 * qd[4] * t356 + 0.5 * qd[5] * 2.0 * dm46_dq6 + 0.5 * qd[6] * t359;
+    let t360: f64 = 0.5 * qd[3] * dm44_dq7;
     let cm47: f64 = 0.5 * qd[0] * t347 + 0.5 * qd[1] * t351 + 0.5 * qd[2] * t354 + t360
-        + 0.5 * qd[4] * t357 + 0.5 * qd[5] * t359 + 0.5 * qd[6] * 2.0 * dn7at4z_dq7;
-    let t361: f64 = dn5at1z_dq2 - dn2at1z_dq5;
-    let t362: f64 = dn5at1z_dq3 - dn3at1z_dq5;
-    let t363: f64 = dn5at1z_dq4 - dn4at1z_dq5;
-    let t364: f64 = dn5at1z_dq6 - dn6at1z_dq5;
-    let t365: f64 = dn5at1z_dq7 - dn7at1z_dq5;
+        + 0.5 * qd[4] * t357 + 0.5 * qd[5] * t359 + 0.5 * qd[6] * 2.0 * dm47_dq7;
+    let t361: f64 = dm15_dq2 - dm12_dq5;
+    let t362: f64 = dm15_dq3 - dm13_dq5;
+    let t363: f64 = dm15_dq4 - dm14_dq5;
+    let t364: f64 = dm15_dq6 - dm16_dq5;
+    let t365: f64 = dm15_dq7 - dm17_dq5;
     let cm51: f64 = 0.5 * qd[1] * t361 - t298 + 0.5 * qd[2] * t362 + 0.5 * qd[3] * t363
         + 0.5 * qd[5] * t364 + 0.5 * qd[6] * t365;
-    let t366: f64 = n5at2x - dn3at2z_dq5;
-    let t367: f64 = dn5at2z_dq4 - dn4at2z_dq5;
-    let t368: f64 = dn5at2z_dq6 - dn6at2z_dq5;
-    let t369: f64 = dn5at2z_dq7 - dn7at2z_dq5;
+    let t366: f64 = n5at2x - dm23_dq5;
+    let t367: f64 = dm25_dq4 - dm24_dq5;
+    let t368: f64 = dm25_dq6 - dm26_dq5;
+    let t369: f64 = dm25_dq7 - dm27_dq5;
     let cm52: f64 = 0.5 * qd[0] * t361 - t318 + 0.5 * qd[2] * t366 + 0.5 * qd[3] * t367
         + 0.5 * qd[5] * t368 + 0.5 * qd[6] * t369;
-    let t370: f64 = dn5at3z_dq4 - dn4at3z_dq5;
-    let t371: f64 = dn5at3z_dq6 - dn6at3z_dq5;
-    let t372: f64 = dn5at3z_dq7 - dn7at3z_dq5;
+    let t370: f64 = dm35_dq4 - dm34_dq5;
+    let t371: f64 = dm35_dq6 - dm36_dq5;
+    let t372: f64 = dm35_dq7 - dm37_dq5;
     let cm53: f64 = 0.5 * qd[0] * t362 + 0.5 * qd[1] * t366 - t337 + 0.5 * qd[3] * t370
         + 0.5 * qd[5] * t371 + 0.5 * qd[6] * t372;
-    let t373: f64 = dn5at4z_dq6 - ddn6at4x_dq5_dq5;
-    let t374: f64 = dn5at4z_dq7 - ddn7at4x_dq5_dq5;
+    let t373: f64 = dm45_dq6 - ddn6at4x_dq5_dq5;
+    let t374: f64 = dm45_dq7 - ddn7at4x_dq5_dq5;
     let cm54: f64 = 0.5 * qd[0] * t363 + 0.5 * qd[1] * t367 + 0.5 * qd[2] * t370 - t355
         + 0.5 * qd[5] * t373 + 0.5 * qd[6] * t374;
     let cm55: f64 = 0.5 * qd[5] * dir6_33_dq6 + 0.5 * qd[6] * dir6_33_dq7;
     let t375: f64 = 0.5 * qd[4] * dir6_33_dq6;
-    let t376: f64 = dn7at5z_dq6 + dn6at5z_dq7;
+    let t376: f64 = dm57_dq6 + dm56_dq7;
     let cm56: f64 = 0.5 * qd[0] * t364 + 0.5 * qd[1] * t368 + 0.5 * qd[2] * t371
         + 0.5 * qd[3] * t373 + t375 + 0.5 * qd[5] * 2.0 * n6at5x + 0.5 * qd[6] * t376;
     let t377: f64 = 0.5 * qd[4] * dir6_33_dq7;
     let cm57: f64 = 0.5 * qd[0] * t365 + 0.5 * qd[1] * t369 + 0.5 * qd[2] * t372
-        + 0.5 * qd[3] * t374 + t377 + 0.5 * qd[5] * t376
-        + 0.5 * qd[6] * 2.0 * dn7at5z_dq7;
-    let t378: f64 = dn6at1z_dq2 - dn2at1z_dq6;
-    let t379: f64 = dn6at1z_dq3 - dn3at1z_dq6;
-    let t380: f64 = dn6at1z_dq4 - dn4at1z_dq6;
-    let t381: f64 = dn6at1z_dq5 - dn5at1z_dq6;
-    let t382: f64 = dn6at1z_dq7 - dn7at1z_dq6;
+        + 0.5 * qd[3] * t374 + t377 + 0.5 * qd[5] * t376 + 0.5 * qd[6] * 2.0 * dm57_dq7;
+    let t378: f64 = dm16_dq2 - dm12_dq6;
+    let t379: f64 = dm16_dq3 - dm13_dq6;
+    let t380: f64 = dm16_dq4 - dm14_dq6;
+    let t381: f64 = dm16_dq5 - dm15_dq6;
+    let t382: f64 = dm16_dq7 - dm17_dq6;
     let cm61: f64 = 0.5 * qd[1] * t378 - t301 + 0.5 * qd[2] * t379 + 0.5 * qd[3] * t380
         + 0.5 * qd[4] * t381 + 0.5 * qd[6] * t382;
-    let t383: f64 = n6at2x - dn3at2z_dq6;
-    let t384: f64 = dn6at2z_dq4 - dn4at2z_dq6;
-    let t385: f64 = dn6at2z_dq5 - dn5at2z_dq6;
-    let t386: f64 = dn6at2z_dq7 - dn7at2z_dq6;
+    let t383: f64 = n6at2x - dm23_dq6;
+    let t384: f64 = dm26_dq4 - dm24_dq6;
+    let t385: f64 = dm26_dq5 - dm25_dq6;
+    let t386: f64 = dm26_dq7 - dm27_dq6;
     let cm62: f64 = 0.5 * qd[0] * t378 - t321 + 0.5 * qd[2] * t383 + 0.5 * qd[3] * t384
         + 0.5 * qd[4] * t385 + 0.5 * qd[6] * t386;
-    let t387: f64 = dn6at3z_dq4 - dn4at3z_dq6;
-    let t388: f64 = dn6at3z_dq5 - dn5at3z_dq6;
-    let t389: f64 = dn6at3z_dq7 - dn7at3z_dq6;
+    let t387: f64 = dm36_dq4 - dm34_dq6;
+    let t388: f64 = dm36_dq5 - dm35_dq6;
+    let t389: f64 = dm36_dq7 - dm37_dq6;
     let cm63: f64 = 0.5 * qd[0] * t379 + 0.5 * qd[1] * t383 - t340 + 0.5 * qd[3] * t387
         + 0.5 * qd[4] * t388 + 0.5 * qd[6] * t389;
-    let t390: f64 = ddn6at4x_dq5_dq5 - dn5at4z_dq6;
-    let t391: f64 = dn6at4z_dq7 - dn7at4z_dq6;
+    let t390: f64 = ddn6at4x_dq5_dq5 - dm45_dq6;
+    let t391: f64 = dm46_dq7 - dm47_dq6;
     let cm64: f64 = 0.5 * qd[0] * t380 + 0.5 * qd[1] * t384 + 0.5 * qd[2] * t387 - t358
         + 0.5 * qd[4] * t390 + 0.5 * qd[6] * t391;
-    let t392: f64 = dn6at5z_dq7 - dn7at5z_dq6;
+    let t392: f64 = dm56_dq7 - dm57_dq6;
     let cm65: f64 = 0.5 * qd[0] * t381 + 0.5 * qd[1] * t385 + 0.5 * qd[2] * t388
         + 0.5 * qd[3] * t390 - t375 + 0.5 * qd[6] * t392;
-    let cm66: f64 = 0.5 * qd[6] * dic6_33_dq7;
-    let t393: f64 = 0.5 * qd[5] * dic6_33_dq7;
+    let cm66: f64 = 0.5 * qd[6] * dm66_dq7;
+    let t393: f64 = 0.5 * qd[5] * dm66_dq7;
     let cm67: f64 = 0.5 * qd[0] * t382 + 0.5 * qd[1] * t386 + 0.5 * qd[2] * t389
         + 0.5 * qd[3] * t391 + 0.5 * qd[4] * t392 + t393 + 0.5 * qd[6] * 2.0 * n7at6x;
-    let t394: f64 = dn7at1z_dq2 - dn2at1z_dq7;
-    let t395: f64 = dn7at1z_dq3 - dn3at1z_dq7;
-    let t396: f64 = dn7at1z_dq4 - dn4at1z_dq7;
-    let t397: f64 = dn7at1z_dq5 - dn5at1z_dq7;
-    let t398: f64 = dn7at1z_dq6 - dn6at1z_dq7;
+    let t394: f64 = dm17_dq2 - dm12_dq7;
+    let t395: f64 = dm17_dq3 - dm13_dq7;
+    let t396: f64 = dm17_dq4 - dm14_dq7;
+    let t397: f64 = dm17_dq5 - dm15_dq7;
+    let t398: f64 = dm17_dq6 - dm16_dq7;
     let cm71: f64 = 0.5 * qd[1] * t394 - t303 + 0.5 * qd[2] * t395 + 0.5 * qd[3] * t396
         + 0.5 * qd[4] * t397 + 0.5 * qd[5] * t398;
-    let t399: f64 = n7at2x - dn3at2z_dq7;
-    let t400: f64 = dn7at2z_dq4 - dn4at2z_dq7;
-    let t401: f64 = dn7at2z_dq5 - dn5at2z_dq7;
-    let t402: f64 = dn7at2z_dq6 - dn6at2z_dq7;
+    let t399: f64 = n7at2x - dm23_dq7;
+    let t400: f64 = dm27_dq4 - dm24_dq7;
+    let t401: f64 = dm27_dq5 - dm25_dq7;
+    let t402: f64 = dm27_dq6 - dm26_dq7;
     let cm72: f64 = 0.5 * qd[0] * t394 - t323 + 0.5 * qd[2] * t399 + 0.5 * qd[3] * t400
         + 0.5 * qd[4] * t401 + 0.5 * qd[5] * t402;
-    let t403: f64 = dn7at3z_dq4 - dn4at3z_dq7;
-    let t404: f64 = dn7at3z_dq5 - dn5at3z_dq7;
-    let t405: f64 = dn7at3z_dq6 - dn6at3z_dq7;
+    let t403: f64 = dm37_dq4 - dm34_dq7;
+    let t404: f64 = dm37_dq5 - dm35_dq7;
+    let t405: f64 = dm37_dq6 - dm36_dq7;
     let cm73: f64 = 0.5 * qd[0] * t395 + 0.5 * qd[1] * t399 - t342 + 0.5 * qd[3] * t403
         + 0.5 * qd[4] * t404 + 0.5 * qd[5] * t405;
-    let t406: f64 = ddn7at4x_dq5_dq5 - dn5at4z_dq7;
-    let t407: f64 = dn7at4z_dq6 - dn6at4z_dq7;
+    let t406: f64 = ddn7at4x_dq5_dq5 - dm45_dq7;
+    let t407: f64 = dm47_dq6 - dm46_dq7;
     let cm74: f64 = 0.5 * qd[0] * t396 + 0.5 * qd[1] * t400 + 0.5 * qd[2] * t403 - t360
         + 0.5 * qd[4] * t406 + 0.5 * qd[5] * t407;
-    let t408: f64 = dn7at5z_dq6 - dn6at5z_dq7;
+    let t408: f64 = dm57_dq6 - dm56_dq7;
     let cm75: f64 = 0.5 * qd[0] * t397 + 0.5 * qd[1] * t401 + 0.5 * qd[2] * t404
         + 0.5 * qd[3] * t406 - t377 + 0.5 * qd[5] * t408;
     let cm76: f64 = 0.5 * qd[0] * t398 + 0.5 * qd[1] * t402 + 0.5 * qd[2] * t405
@@ -2091,7 +2071,7 @@ pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
         - 0.045_305_948_634 * ac7y;
     let n7y: f64 = idw7y + w7z * iw7x - w7x * iw7z + 0.045_305_948_634 * ac7x
         - 0.007_735_484_874 * ac7z;
-    let n7z: f64 = idw7z + w7x * iw7y - w7y * iw7x + 0.007_735_484_874 * ac7y
+    let cqd7: f64 = idw7z + w7x * iw7y - w7y * iw7x + 0.007_735_484_874 * ac7y
         + 0.003_127_439_543_999_999_6 * ac7x;
     let t47: f64 = s7 * f7x + c7 * f7y;
     let ac6x: f64 = a6x - 0.060_149 * t35 - 0.014_117 * u6_12 - 0.010_517 * u6_13;
@@ -2110,9 +2090,9 @@ pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
     let f6z: f64 = t47 + 1.666_555 * ac6z;
     let n6x: f64 = c7 * n7x - s7 * n7y + idw6x + w6y * iw6z - w6z * iw6y
         + 0.017_527_158_935_000_002 * ac6y - 0.023_526_756_935 * ac6z;
-    let n6y: f64 = -n7z - 0.088 * t47 + idw6y + w6z * iw6x - w6x * iw6z
+    let n6y: f64 = -cqd7 - 0.088 * t47 + idw6y + w6z * iw6x - w6x * iw6z
         - 0.017_527_158_935_000_002 * ac6x - 0.100_241_616_695_000_01 * ac6z;
-    let n6z: f64 = s7 * n7x + c7 * n7y - 0.064_725_936 * ac7z + idw6z + w6x * iw6y
+    let cqd6: f64 = s7 * n7x + c7 * n7y - 0.064_725_936 * ac7z + idw6z + w6x * iw6y
         - w6y * iw6x + 0.100_241_616_695_000_01 * ac6y + 0.023_526_756_935 * ac6x;
     let t48: f64 = c6 * f6x - s6 * f6y;
     let ac5x: f64 = a5x + 0.011_953 * (t24 + t25) + 0.041_065 * u5_12
@@ -2131,9 +2111,9 @@ pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
     let f5z: f64 = s6 * f6x + c6 * f6y + 1.225_946 * ac5z;
     let n5x: f64 = c6 * n6x - s6 * n6y + 0.384 * f6z + idw5x + w5y * iw5z - w5z * iw5y
         + 0.050_343_472_49 * ac5z - 0.423_641_577_598_000_03 * ac5y;
-    let n5y: f64 = 0.384 * t48 - n6z + idw5y + w5z * iw5x - w5x * iw5z
+    let n5y: f64 = 0.384 * t48 - cqd6 + idw5y + w5z * iw5x - w5x * iw5z
         + 0.423_641_577_598_000_03 * ac5x + 0.014_653_732_538 * ac5z;
-    let n5z: f64 = s6 * n6x + c6 * n6y + idw5z + w5x * iw5y - w5y * iw5x
+    let cqd5: f64 = s6 * n6x + c6 * n6y + idw5z + w5x * iw5y - w5y * iw5x
         - 0.014_653_732_538 * ac5y - 0.050_343_472_49 * ac5x;
     let t49: f64 = s5 * f5x + c5 * f5y;
     let ac4x: f64 = a4x + 0.05317 * t17 + 0.104_419 * u4_12 + 0.027_454 * u4_13;
@@ -2150,9 +2130,9 @@ pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
     let f4z: f64 = 3.587_895 * ac4z - t49;
     let n4x: f64 = c5 * n5x - s5 * n5y + idw4x + w4y * iw4z - w4z * iw4y
         + 0.374_644_408_005 * ac4z - 0.098_502_069_33 * ac4y;
-    let n4y: f64 = n5z - 0.0825 * t49 + idw4y + w4z * iw4x - w4x * iw4z
+    let n4y: f64 = cqd5 - 0.0825 * t49 + idw4y + w4z * iw4x - w4x * iw4z
         + 0.098_502_069_33 * ac4x + 0.190_768_377_15 * ac4z;
-    let n4z: f64 = -(s5 * n5x + c5 * n5y) - 0.0825 * f5z + idw4z + w4x * iw4y
+    let cqd4: f64 = -(s5 * n5x + c5 * n5y) - 0.0825 * f5z + idw4z + w4x * iw4y
         - w4y * iw4x - 0.190_768_377_15 * ac4y - 0.374_644_408_005 * ac4x;
     let ac3x: f64 = 0.039_252 * u3_12 - 0.027_518 * t7 + 0.249_498 * u3_13;
     let ac3y: f64 = 0.027_518 * u3_21 - 0.039_252 * (t4 + t6) + 0.249_498 * u3_23;
@@ -2165,10 +2145,10 @@ pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
     let iw3z: f64 = 0.01083 * w3z - 0.011_396 * w3x - 0.012_805 * w3y;
     let n3x: f64 = c4 * n4x - s4 * n4y + 0.316 * f4z + idw3x + w3y * iw3z - w3z * iw3y
         + 0.126_729_164_208 * ac3z - 0.805_530_240_792 * ac3y;
-    let n3y: f64 = 0.316 * (c4 * f4x - s4 * f4y) - 0.0825 * (s4 * f4x + c4 * f4y) - n4z
+    let n3y: f64 = 0.316 * (c4 * f4x - s4 * f4y) - 0.0825 * (s4 * f4x + c4 * f4y) - cqd4
         + idw3y + w3z * iw3x - w3x * iw3z + 0.805_530_240_792 * ac3x
         - 0.088_844_724_872 * ac3z;
-    let n3z: f64 = s4 * n4x + c4 * n4y - 0.0825 * f4z + idw3z + w3x * iw3y - w3y * iw3x
+    let cqd3: f64 = s4 * n4x + c4 * n4y - 0.0825 * f4z + idw3z + w3x * iw3y - w3y * iw3x
         + 0.088_844_724_872 * ac3y - 0.126_729_164_208 * ac3x;
     let t50: f64 = t1 * t1;
     let t51: f64 = t2 * t2;
@@ -2186,11 +2166,11 @@ pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
     let n2x: f64 = c3 * n3x - s3 * n3y + idw2x - t2 * iw2z - qd[1] * iw2y
         - 0.018_579_714_719_999_998 * ac2z - 0.002_261_006_369_999_999_7 * ac2y;
     let n2y: f64 = idw2y + qd[1] * iw2x + t1 * iw2z + 0.002_261_006_369_999_999_7 * ac2x
-        + 0.002_031_994_566 * ac2z - n3z;
-    let n2z: f64 = s3 * n3x + c3 * n3y + idw2z + t2 * iw2x - t1 * iw2y
+        + 0.002_031_994_566 * ac2z - cqd3;
+    let cqd2: f64 = s3 * n3x + c3 * n3y + idw2z + t2 * iw2x - t1 * iw2y
         + 0.018_579_714_719_999_998 * ac2x - 0.002_031_994_566 * ac2y;
-    let n1z: f64 = -(s2 * n2x + c2 * n2y);
-    [n1z, n2z, n3z, n4z, n5z, n6z, n7z]
+    let cqd1: f64 = -(s2 * n2x + c2 * n2y);
+    [cqd1, cqd2, cqd3, cqd4, cqd5, cqd6, cqd7]
 }
 
 /// The gravity torques `g(q) = ∂V/∂q`: N·m (N for prismatic joints).
@@ -2436,7 +2416,7 @@ pub fn inverse_dynamics(
         - 0.045_305_948_634 * ac7y;
     let n7y: f64 = idw7y + w7z * iw7x - w7x * iw7z + 0.045_305_948_634 * ac7x
         - 0.007_735_484_874 * ac7z;
-    let n7z: f64 = idw7z + w7x * iw7y - w7y * iw7x + 0.007_735_484_874 * ac7y
+    let tau7: f64 = idw7z + w7x * iw7y - w7y * iw7x + 0.007_735_484_874 * ac7y
         + 0.003_127_439_543_999_999_6 * ac7x;
     let t49: f64 = s7 * f7x + c7 * f7y;
     let ac6x: f64 = a6x - 0.060_149 * t37 - 0.014_117 * u6_12 - 0.010_517 * u6_13;
@@ -2455,9 +2435,9 @@ pub fn inverse_dynamics(
     let f6z: f64 = t49 + 1.666_555 * ac6z;
     let n6x: f64 = c7 * n7x - s7 * n7y + idw6x + w6y * iw6z - w6z * iw6y
         + 0.017_527_158_935_000_002 * ac6y - 0.023_526_756_935 * ac6z;
-    let n6y: f64 = -n7z - 0.088 * t49 + idw6y + w6z * iw6x - w6x * iw6z
+    let n6y: f64 = -tau7 - 0.088 * t49 + idw6y + w6z * iw6x - w6x * iw6z
         - 0.017_527_158_935_000_002 * ac6x - 0.100_241_616_695_000_01 * ac6z;
-    let n6z: f64 = s7 * n7x + c7 * n7y - 0.064_725_936 * ac7z + idw6z + w6x * iw6y
+    let tau6: f64 = s7 * n7x + c7 * n7y - 0.064_725_936 * ac7z + idw6z + w6x * iw6y
         - w6y * iw6x + 0.100_241_616_695_000_01 * ac6y + 0.023_526_756_935 * ac6x;
     let t50: f64 = c6 * f6x - s6 * f6y;
     let ac5x: f64 = a5x + 0.011_953 * (t26 + t27) + 0.041_065 * u5_12
@@ -2476,9 +2456,9 @@ pub fn inverse_dynamics(
     let f5z: f64 = s6 * f6x + c6 * f6y + 1.225_946 * ac5z;
     let n5x: f64 = c6 * n6x - s6 * n6y + 0.384 * f6z + idw5x + w5y * iw5z - w5z * iw5y
         + 0.050_343_472_49 * ac5z - 0.423_641_577_598_000_03 * ac5y;
-    let n5y: f64 = 0.384 * t50 - n6z + idw5y + w5z * iw5x - w5x * iw5z
+    let n5y: f64 = 0.384 * t50 - tau6 + idw5y + w5z * iw5x - w5x * iw5z
         + 0.423_641_577_598_000_03 * ac5x + 0.014_653_732_538 * ac5z;
-    let n5z: f64 = s6 * n6x + c6 * n6y + idw5z + w5x * iw5y - w5y * iw5x
+    let tau5: f64 = s6 * n6x + c6 * n6y + idw5z + w5x * iw5y - w5y * iw5x
         - 0.014_653_732_538 * ac5y - 0.050_343_472_49 * ac5x;
     let t51: f64 = s5 * f5x + c5 * f5y;
     let ac4x: f64 = a4x + 0.05317 * t19 + 0.104_419 * u4_12 + 0.027_454 * u4_13;
@@ -2495,9 +2475,9 @@ pub fn inverse_dynamics(
     let f4z: f64 = 3.587_895 * ac4z - t51;
     let n4x: f64 = c5 * n5x - s5 * n5y + idw4x + w4y * iw4z - w4z * iw4y
         + 0.374_644_408_005 * ac4z - 0.098_502_069_33 * ac4y;
-    let n4y: f64 = n5z - 0.0825 * t51 + idw4y + w4z * iw4x - w4x * iw4z
+    let n4y: f64 = tau5 - 0.0825 * t51 + idw4y + w4z * iw4x - w4x * iw4z
         + 0.098_502_069_33 * ac4x + 0.190_768_377_15 * ac4z;
-    let n4z: f64 = -(s5 * n5x + c5 * n5y) - 0.0825 * f5z + idw4z + w4x * iw4y
+    let tau4: f64 = -(s5 * n5x + c5 * n5y) - 0.0825 * f5z + idw4z + w4x * iw4y
         - w4y * iw4x - 0.190_768_377_15 * ac4y - 0.374_644_408_005 * ac4x;
     let ac3x: f64 = a3x + 0.039_252 * u3_12 - 0.027_518 * t9 + 0.249_498 * u3_13;
     let ac3y: f64 = a3y + 0.027_518 * u3_21 - 0.039_252 * (t6 + t8) + 0.249_498 * u3_23;
@@ -2510,10 +2490,10 @@ pub fn inverse_dynamics(
     let iw3z: f64 = 0.01083 * w3z - 0.011_396 * w3x - 0.012_805 * w3y;
     let n3x: f64 = c4 * n4x - s4 * n4y + 0.316 * f4z + idw3x + w3y * iw3z - w3z * iw3y
         + 0.126_729_164_208 * ac3z - 0.805_530_240_792 * ac3y;
-    let n3y: f64 = 0.316 * (c4 * f4x - s4 * f4y) - 0.0825 * (s4 * f4x + c4 * f4y) - n4z
+    let n3y: f64 = 0.316 * (c4 * f4x - s4 * f4y) - 0.0825 * (s4 * f4x + c4 * f4y) - tau4
         + idw3y + w3z * iw3x - w3x * iw3z + 0.805_530_240_792 * ac3x
         - 0.088_844_724_872 * ac3z;
-    let n3z: f64 = s4 * n4x + c4 * n4y - 0.0825 * f4z + idw3z + w3x * iw3y - w3y * iw3x
+    let tau3: f64 = s4 * n4x + c4 * n4y - 0.0825 * f4z + idw3z + w3x * iw3y - w3y * iw3x
         + 0.088_844_724_872 * ac3y - 0.126_729_164_208 * ac3x;
     let t52: f64 = t2 * t2;
     let t53: f64 = t3 * t3;
@@ -2537,15 +2517,15 @@ pub fn inverse_dynamics(
     let n2x: f64 = c3 * n3x - s3 * n3y + idw2x - t3 * iw2z - qd[1] * iw2y
         - 0.018_579_714_719_999_998 * ac2z - 0.002_261_006_369_999_999_7 * ac2y;
     let n2y: f64 = idw2y + qd[1] * iw2x + t2 * iw2z + 0.002_261_006_369_999_999_7 * ac2x
-        + 0.002_031_994_566 * ac2z - n3z;
-    let n2z: f64 = s3 * n3x + c3 * n3y + idw2z + t3 * iw2x - t2 * iw2y
+        + 0.002_031_994_566 * ac2z - tau3;
+    let tau2: f64 = s3 * n3x + c3 * n3y + idw2z + t3 * iw2x - t2 * iw2y
         + 0.018_579_714_719_999_998 * ac2x - 0.002_031_994_566 * ac2y;
     let ac1x: f64 = -0.003_875 * t1 - 0.002_081 * qdd[0];
     let ac1y: f64 = 0.003_875 * qdd[0] - 0.002_081 * t1;
     let idw1z: f64 = 0.009_117 * qdd[0];
-    let n1z: f64 = idw1z + 0.019_261_400_5 * ac1y - 0.010_343_993_404_000_001 * ac1x
+    let tau1: f64 = idw1z + 0.019_261_400_5 * ac1y - 0.010_343_993_404_000_001 * ac1x
         - (s2 * n2x + c2 * n2y);
-    [n1z, n2z, n3z, n4z, n5z, n6z, n7z]
+    [tau1, tau2, tau3, tau4, tau5, tau6, tau7]
 }
 
 /// [`inverse_dynamics`] on [`LANES`] states at once, lane by lane.
@@ -2723,7 +2703,7 @@ fn inverse_dynamics_lanes(
     let n7y: Lanes = idw7y + w7z * iw7x - w7x * iw7z
         + Lanes::splat(0.045_305_948_634) * ac7x
         - Lanes::splat(0.007_735_484_874) * ac7z;
-    let n7z: Lanes = idw7z + w7x * iw7y - w7y * iw7x
+    let tau7: Lanes = idw7z + w7x * iw7y - w7y * iw7x
         + Lanes::splat(0.007_735_484_874) * ac7y
         + Lanes::splat(0.003_127_439_543_999_999_6) * ac7x;
     let t49: Lanes = s7 * f7x + c7 * f7y;
@@ -2751,10 +2731,10 @@ fn inverse_dynamics_lanes(
     let n6x: Lanes = c7 * n7x - s7 * n7y + idw6x + w6y * iw6z - w6z * iw6y
         + Lanes::splat(0.017_527_158_935_000_002) * ac6y
         - Lanes::splat(0.023_526_756_935) * ac6z;
-    let n6y: Lanes = -n7z - Lanes::splat(0.088) * t49 + idw6y + w6z * iw6x - w6x * iw6z
+    let n6y: Lanes = -tau7 - Lanes::splat(0.088) * t49 + idw6y + w6z * iw6x - w6x * iw6z
         - Lanes::splat(0.017_527_158_935_000_002) * ac6x
         - Lanes::splat(0.100_241_616_695_000_01) * ac6z;
-    let n6z: Lanes = s7 * n7x + c7 * n7y - Lanes::splat(0.064_725_936) * ac7z + idw6z
+    let tau6: Lanes = s7 * n7x + c7 * n7y - Lanes::splat(0.064_725_936) * ac7z + idw6z
         + w6x * iw6y - w6y * iw6x + Lanes::splat(0.100_241_616_695_000_01) * ac6y
         + Lanes::splat(0.023_526_756_935) * ac6x;
     let t50: Lanes = c6 * f6x - s6 * f6y;
@@ -2782,10 +2762,10 @@ fn inverse_dynamics_lanes(
     let n5x: Lanes = c6 * n6x - s6 * n6y + Lanes::splat(0.384) * f6z + idw5x + w5y * iw5z
         - w5z * iw5y + Lanes::splat(0.050_343_472_49) * ac5z
         - Lanes::splat(0.423_641_577_598_000_03) * ac5y;
-    let n5y: Lanes = Lanes::splat(0.384) * t50 - n6z + idw5y + w5z * iw5x - w5x * iw5z
+    let n5y: Lanes = Lanes::splat(0.384) * t50 - tau6 + idw5y + w5z * iw5x - w5x * iw5z
         + Lanes::splat(0.423_641_577_598_000_03) * ac5x
         + Lanes::splat(0.014_653_732_538) * ac5z;
-    let n5z: Lanes = s6 * n6x + c6 * n6y + idw5z + w5x * iw5y - w5y * iw5x
+    let tau5: Lanes = s6 * n6x + c6 * n6y + idw5z + w5x * iw5y - w5y * iw5x
         - Lanes::splat(0.014_653_732_538) * ac5y - Lanes::splat(0.050_343_472_49) * ac5x;
     let t51: Lanes = s5 * f5x + c5 * f5y;
     let ac4x: Lanes = a4x + Lanes::splat(0.05317) * t19 + Lanes::splat(0.104_419) * u4_12
@@ -2811,9 +2791,9 @@ fn inverse_dynamics_lanes(
     let f4z: Lanes = Lanes::splat(3.587_895) * ac4z - t51;
     let n4x: Lanes = c5 * n5x - s5 * n5y + idw4x + w4y * iw4z - w4z * iw4y
         + Lanes::splat(0.374_644_408_005) * ac4z - Lanes::splat(0.098_502_069_33) * ac4y;
-    let n4y: Lanes = n5z - Lanes::splat(0.0825) * t51 + idw4y + w4z * iw4x - w4x * iw4z
+    let n4y: Lanes = tau5 - Lanes::splat(0.0825) * t51 + idw4y + w4z * iw4x - w4x * iw4z
         + Lanes::splat(0.098_502_069_33) * ac4x + Lanes::splat(0.190_768_377_15) * ac4z;
-    let n4z: Lanes = -(s5 * n5x + c5 * n5y) - Lanes::splat(0.0825) * f5z + idw4z
+    let tau4: Lanes = -(s5 * n5x + c5 * n5y) - Lanes::splat(0.0825) * f5z + idw4z
         + w4x * iw4y - w4y * iw4x - Lanes::splat(0.190_768_377_15) * ac4y
         - Lanes::splat(0.374_644_408_005) * ac4x;
     let ac3x: Lanes = a3x + Lanes::splat(0.039_252) * u3_12
@@ -2838,10 +2818,10 @@ fn inverse_dynamics_lanes(
         - w3z * iw3y + Lanes::splat(0.126_729_164_208) * ac3z
         - Lanes::splat(0.805_530_240_792) * ac3y;
     let n3y: Lanes = Lanes::splat(0.316) * (c4 * f4x - s4 * f4y)
-        - Lanes::splat(0.0825) * (s4 * f4x + c4 * f4y) - n4z + idw3y + w3z * iw3x
+        - Lanes::splat(0.0825) * (s4 * f4x + c4 * f4y) - tau4 + idw3y + w3z * iw3x
         - w3x * iw3z + Lanes::splat(0.805_530_240_792) * ac3x
         - Lanes::splat(0.088_844_724_872) * ac3z;
-    let n3z: Lanes = s4 * n4x + c4 * n4y - Lanes::splat(0.0825) * f4z + idw3z
+    let tau3: Lanes = s4 * n4x + c4 * n4y - Lanes::splat(0.0825) * f4z + idw3z
         + w3x * iw3y - w3y * iw3x + Lanes::splat(0.088_844_724_872) * ac3y
         - Lanes::splat(0.126_729_164_208) * ac3x;
     let t52: Lanes = t2 * t2;
@@ -2877,16 +2857,16 @@ fn inverse_dynamics_lanes(
         - Lanes::splat(0.002_261_006_369_999_999_7) * ac2y;
     let n2y: Lanes = idw2y + qd[1] * iw2x + t2 * iw2z
         + Lanes::splat(0.002_261_006_369_999_999_7) * ac2x
-        + Lanes::splat(0.002_031_994_566) * ac2z - n3z;
-    let n2z: Lanes = s3 * n3x + c3 * n3y + idw2z + t3 * iw2x - t2 * iw2y
+        + Lanes::splat(0.002_031_994_566) * ac2z - tau3;
+    let tau2: Lanes = s3 * n3x + c3 * n3y + idw2z + t3 * iw2x - t2 * iw2y
         + Lanes::splat(0.018_579_714_719_999_998) * ac2x
         - Lanes::splat(0.002_031_994_566) * ac2y;
     let ac1x: Lanes = -Lanes::splat(0.003_875) * t1 - Lanes::splat(0.002_081) * qdd[0];
     let ac1y: Lanes = Lanes::splat(0.003_875) * qdd[0] - Lanes::splat(0.002_081) * t1;
     let idw1z: Lanes = Lanes::splat(0.009_117) * qdd[0];
-    let n1z: Lanes = idw1z + Lanes::splat(0.019_261_400_5) * ac1y
+    let tau1: Lanes = idw1z + Lanes::splat(0.019_261_400_5) * ac1y
         - Lanes::splat(0.010_343_993_404_000_001) * ac1x - (s2 * n2x + c2 * n2y);
-    [n1z, n2z, n3z, n4z, n5z, n6z, n7z]
+    [tau1, tau2, tau3, tau4, tau5, tau6, tau7]
 }
 
 /// [`inverse_dynamics`] at many states: `tau[k] = inverse_dynamics(&q[k], &qd[k], &qdd[k])` for every `k`, the same to the last bit, [`LANES`] states at a time.
@@ -2964,7 +2944,7 @@ pub fn forward_dynamics(
     let t10: f64 = 0.012_899_064_612_428_356 * c7 - t3;
     let t11: f64 = 0.001_672_482_661_783_778 * s7;
     let t12: f64 = 0.000_548_359_106_408_232 * c7;
-    let n7at6z: f64 = -t11 - t12;
+    let m67: f64 = -t11 - t12;
     let ir7_11: f64 = c7 * t4 - s7 * t6;
     let ir7_13: f64 = s7 * t4 + c7 * t6;
     let ir7_23: f64 = t11 + t12;
@@ -2980,8 +2960,8 @@ pub fn forward_dynamics(
     let ic6_22: f64 = t14 + 0.010_605_534_335_360_945 + 0.010_567_766_133_106_95;
     let ic6_23: f64 = ir7_23 + 0.000_093_569_097_314_605;
     let t16: f64 = c7 * t9 - s7 * t10 + t13 - 0.000_103_758_917_218_684_92;
-    let t17: f64 = 0.000_093_569_097_314_605 - n7at6z;
-    let ic6_33: f64 = ir7_33 + t14 + 0.005_695_882_368 + 0.011_794_560_230_238_949;
+    let t17: f64 = 0.000_093_569_097_314_605 - m67;
+    let m66: f64 = ir7_33 + t14 + 0.005_695_882_368 + 0.011_794_560_230_238_949;
     let hr6x: f64 = c6 * hc6x + 0.068_832_705_569 * s6;
     let t18: f64 = s6 * hc6x;
     let t19: f64 = 0.068_832_705_569 * c6;
@@ -2991,7 +2971,7 @@ pub fn forward_dynamics(
     let n6at5x: f64 = c6 * ic6_13 - s6 * ic6_23;
     let t22: f64 = s6 * ic6_11 + c6 * t15;
     let t23: f64 = s6 * ic6_12 + c6 * ic6_22;
-    let n6at5z: f64 = s6 * ic6_13 + c6 * ic6_23;
+    let m56: f64 = s6 * ic6_13 + c6 * ic6_23;
     let ir6_11: f64 = c6 * t20 - s6 * t21;
     let ir6_13: f64 = s6 * t20 + c6 * t21;
     let ir6_23: f64 = -s6 * t16 - c6 * t17;
@@ -3006,11 +2986,11 @@ pub fn forward_dynamics(
     let ic5_12: f64 = -n6at5x - 0.001_515_244_473_327_030_1;
     let ic5_13: f64 = ir6_13 + t25 + 0.001_026_787_777_028_893_8;
     let t27: f64 = s6 * t17 - c6 * t16 - 0.001_515_244_473_327_030_1;
-    let ic5_22: f64 = ic6_33 + t24 + 0.354_200_666_112 + 0.176_044_010_544_524_4;
+    let ic5_22: f64 = m66 + t24 + 0.354_200_666_112 + 0.176_044_010_544_524_4;
     let ic5_23: f64 = ir6_23 + t26 - 0.017_167_841_384_061_87;
     let t28: f64 = c6 * t22 - s6 * t23 + t25 + 0.001_026_787_777_028_893_8;
-    let t29: f64 = t26 - n6at5z - 0.017_167_841_384_061_87;
-    let ic5_33: f64 = ir6_33 + 0.010_869_510_762_828_565;
+    let t29: f64 = t26 - m56 - 0.017_167_841_384_061_87;
+    let m55: f64 = ir6_33 + 0.010_869_510_762_828_565;
     let t30: f64 = c5 * hc5x;
     let t31: f64 = s5 * hc5y;
     let hr5x: f64 = t30 - t31;
@@ -3020,7 +3000,7 @@ pub fn forward_dynamics(
     let ir5_12: f64 = c5 * ic5_13 - s5 * ic5_23;
     let t34: f64 = -s5 * ic5_11 - c5 * t27;
     let t35: f64 = -s5 * ic5_12 - c5 * ic5_22;
-    let n5at4z: f64 = -s5 * ic5_13 - c5 * ic5_23;
+    let m45: f64 = -s5 * ic5_13 - c5 * ic5_23;
     let ir5_11: f64 = c5 * t32 - s5 * t33;
     let ir5_13: f64 = -s5 * t32 - c5 * t33;
     let ir5_23: f64 = -s5 * t28 - c5 * t29;
@@ -3035,12 +3015,11 @@ pub fn forward_dynamics(
     let ic4_12: f64 = ir5_12 + t36 + 0.027_715_843_173_625_85;
     let ic4_13: f64 = ir5_13 + t37 + 0.003_905_355_026_276_100_3;
     let t39: f64 = c5 * t28 - s5 * t29 + t36 + 0.027_715_843_173_625_85;
-    let ic4_22: f64 = ic5_33 + t38 + 0.024_693_231_543_750_003
-        + 0.032_399_430_424_451_32;
+    let ic4_22: f64 = m55 + t38 + 0.024_693_231_543_750_003 + 0.032_399_430_424_451_32;
     let ic4_23: f64 = ir5_23 - 0.001_644_487_577_369_270_5;
     let t40: f64 = c5 * t34 - s5 * t35 + t37 + 0.003_905_355_026_276_100_3;
-    let t41: f64 = n5at4z - 0.001_644_487_577_369_270_5;
-    let ic4_33: f64 = ir5_33 + t38 + 0.024_693_231_543_750_003 + 0.077_586_149_052_539_6;
+    let t41: f64 = m45 - 0.001_644_487_577_369_270_5;
+    let m44: f64 = ir5_33 + t38 + 0.024_693_231_543_750_003 + 0.077_586_149_052_539_6;
     let hr4x: f64 = c4 * hc4x - s4 * hc4y;
     let t42: f64 = s4 * hc4x;
     let t43: f64 = c4 * hc4y;
@@ -3050,7 +3029,7 @@ pub fn forward_dynamics(
     let n4at3x: f64 = c4 * ic4_13 - s4 * ic4_23;
     let t46: f64 = s4 * ic4_11 + c4 * t39;
     let t47: f64 = s4 * ic4_12 + c4 * ic4_22;
-    let n4at3z: f64 = s4 * ic4_13 + c4 * ic4_23;
+    let m34: f64 = s4 * ic4_13 + c4 * ic4_23;
     let ir4_11: f64 = c4 * t44 - s4 * t45;
     let ir4_13: f64 = s4 * t44 + c4 * t45;
     let ir4_23: f64 = -s4 * t40 - c4 * t41;
@@ -3065,17 +3044,17 @@ pub fn forward_dynamics(
     let ic3_12: f64 = t49 - n4at3x - 0.008_248_333_140_675_744;
     let ic3_13: f64 = ir4_13 + t50 + t51 - 0.188_118_982_26 - 0.033_562_581_166_114_255;
     let t54: f64 = s4 * t41 - c4 * t40 + t49 - 0.008_248_333_140_675_744;
-    let ic3_22: f64 = ic4_33 + t48 + t52 + 0.769_666_049_695_500_1
+    let ic3_22: f64 = m44 + t48 + t52 + 0.769_666_049_695_500_1
         + 0.239_578_013_156_150_1;
     let ic3_23: f64 = ir4_23 + t53 - 0.044_423_673_011_567_58;
     let t55: f64 = c4 * t46 - s4 * t47 + t50 + t51 - 0.188_118_982_26
         - 0.033_562_581_166_114_255;
-    let t56: f64 = t53 - n4at3z - 0.044_423_673_011_567_58;
-    let ic3_33: f64 = ir4_33 + t52 + 0.049_113_341_887_5 + 0.018_249_202_292_520_125;
+    let t56: f64 = t53 - m34 - 0.044_423_673_011_567_58;
+    let m33: f64 = ir4_33 + t52 + 0.049_113_341_887_5 + 0.018_249_202_292_520_125;
     let t57: f64 = c3 * ic3_11 - s3 * t54;
     let t58: f64 = c3 * ic3_12 - s3 * ic3_22;
     let n3at2x: f64 = c3 * ic3_13 - s3 * ic3_23;
-    let n3at2z: f64 = s3 * ic3_13 + c3 * ic3_23;
+    let m23: f64 = s3 * ic3_13 + c3 * ic3_23;
     let ir3_11: f64 = c3 * t57 - s3 * t58;
     let ir3_13: f64 = s3 * t57 + c3 * t58;
     let ir3_23: f64 = -s3 * t55 - c3 * t56;
@@ -3083,68 +3062,68 @@ pub fn forward_dynamics(
     let ic2_11: f64 = ir3_11 + 0.008_503_511_624_021_55;
     let ic2_12: f64 = -n3at2x - 0.003_983_358_883_935_52;
     let ic2_13: f64 = ir3_13 + 0.010_261_101_821_008_17;
-    let ic2_22: f64 = ic3_33 + 0.028_124_284_712_194_955;
+    let ic2_22: f64 = m33 + 0.028_124_284_712_194_955;
     let ic2_23: f64 = ir3_23 + 0.000_768_936_102_946_4;
-    let ic2_33: f64 = ir3_33 + 0.026_534_991_901_690_206;
-    let n2at1z: f64 = -s2 * ic2_13 - c2 * ic2_23;
+    let m22: f64 = ir3_33 + 0.026_534_991_901_690_206;
+    let m12: f64 = -s2 * ic2_13 - c2 * ic2_23;
     let ir2_33: f64 = -s2
         * (-s2 * ic2_11 - c2 * (s3 * t56 - c3 * t55 - 0.003_983_358_883_935_52))
         - c2 * (-s2 * ic2_12 - c2 * ic2_22);
-    let ic1_33: f64 = ir2_33 + 0.009_213_163_777_211_207;
-    let n3at1z: f64 = c2 * ic3_33 - s2 * n3at2x;
+    let m11: f64 = ir2_33 + 0.009_213_163_777_211_207;
+    let m13: f64 = c2 * m33 - s2 * n3at2x;
     let f4at3x: f64 = -t42 - t43;
-    let n4at3y: f64 = 0.316 * f4at3x - 0.0825 * hr4x - ic4_33;
+    let n4at3y: f64 = 0.316 * f4at3x - 0.0825 * hr4x - m44;
     let n4at2x: f64 = c3 * n4at3x - s3 * n4at3y;
-    let n4at2z: f64 = s3 * n4at3x + c3 * n4at3y;
-    let n4at1z: f64 = c2 * n4at3z - s2 * n4at2x;
+    let m24: f64 = s3 * n4at3x + c3 * n4at3y;
+    let m14: f64 = c2 * m34 - s2 * n4at2x;
     let f5at4z: f64 = t31 - t30;
     let t59: f64 = 0.0825 * f5at4z;
-    let n5at4y: f64 = ic5_33 + t59;
+    let n5at4y: f64 = m55 + t59;
     let f5at3x: f64 = c4 * hr5z;
     let f5at3z: f64 = s4 * hr5z;
     let n5at3x: f64 = c4 * ir5_12 - s4 * n5at4y + 0.316 * f5at4z;
-    let n5at3y: f64 = 0.316 * f5at3x - 0.0825 * f5at3z - n5at4z;
-    let n5at3z: f64 = s4 * ir5_12 + c4 * n5at4y - t59;
+    let n5at3y: f64 = 0.316 * f5at3x - 0.0825 * f5at3z - m45;
+    let m35: f64 = s4 * ir5_12 + c4 * n5at4y - t59;
     let n5at2x: f64 = c3 * n5at3x - s3 * n5at3y;
-    let n5at2z: f64 = s3 * n5at3x + c3 * n5at3y;
-    let n5at1z: f64 = c2 * n5at3z - s2 * n5at2x;
+    let m25: f64 = s3 * n5at3x + c3 * n5at3y;
+    let m15: f64 = c2 * m35 - s2 * n5at2x;
     let f6at5x: f64 = t19 - t18;
-    let n6at5y: f64 = 0.384 * f6at5x - ic6_33;
+    let n6at5y: f64 = 0.384 * f6at5x - m66;
     let f6at4x: f64 = c5 * f6at5x;
     let f6at3y: f64 = s5 * f6at5x;
     let n6at4x: f64 = c5 * n6at5x - s5 * n6at5y;
     let t60: f64 = 0.0825 * f6at3y;
-    let n6at4y: f64 = n6at5z - t60;
-    let n6at4z: f64 = -s5 * n6at5x - c5 * n6at5y - 0.0825 * hr6x;
+    let n6at4y: f64 = m56 - t60;
+    let m46: f64 = -s5 * n6at5x - c5 * n6at5y - 0.0825 * hr6x;
     let f6at3x: f64 = c4 * f6at4x - s4 * hr6x;
     let f6at3z: f64 = s4 * f6at4x + c4 * hr6x;
     let n6at3x: f64 = c4 * n6at4x - s4 * n6at4y - 0.316 * f6at3y;
-    let n6at3y: f64 = 0.316 * f6at3x - 0.0825 * f6at3z - n6at4z;
-    let n6at3z: f64 = t60 + s4 * n6at4x + c4 * n6at4y;
+    let n6at3y: f64 = 0.316 * f6at3x - 0.0825 * f6at3z - m46;
+    let m36: f64 = t60 + s4 * n6at4x + c4 * n6at4y;
     let n6at2x: f64 = c3 * n6at3x - s3 * n6at3y;
-    let n6at2z: f64 = s3 * n6at3x + c3 * n6at3y;
-    let n6at1z: f64 = c2 * n6at3z - s2 * n6at2x;
+    let m26: f64 = s3 * n6at3x + c3 * n6at3y;
+    let m16: f64 = c2 * m36 - s2 * n6at2x;
     let f7at6x: f64 = t2 - t1;
     let n7at6y: f64 = -0.088 * hr7x - 0.004_909_651_967_360_946;
     let f7at5x: f64 = c6 * f7at6x;
     let f7at5z: f64 = s6 * f7at6x;
-    let n7at5z: f64 = s6 * n7at6x + c6 * n7at6y;
+    let m57: f64 = s6 * n7at6x + c6 * n7at6y;
     let n7at5x: f64 = c6 * n7at6x - s6 * n7at6y + 0.384 * hr7x;
-    let n7at5y: f64 = 0.384 * f7at5x - n7at6z;
+    let n7at5y: f64 = 0.384 * f7at5x - m67;
     let f7at4x: f64 = c5 * f7at5x + s5 * hr7x;
     let f7at4z: f64 = c5 * hr7x - s5 * f7at5x;
     let n7at4x: f64 = c5 * n7at5x - s5 * n7at5y;
     let t61: f64 = 0.0825 * f7at4z;
-    let n7at4y: f64 = n7at5z + t61;
-    let n7at4z: f64 = -s5 * n7at5x - c5 * n7at5y - 0.0825 * f7at5z;
+    let n7at4y: f64 = m57 + t61;
+    let m47: f64 = -s5 * n7at5x - c5 * n7at5y - 0.0825 * f7at5z;
     let f7at3x: f64 = c4 * f7at4x - s4 * f7at5z;
     let f7at3z: f64 = s4 * f7at4x + c4 * f7at5z;
     let n7at3x: f64 = c4 * n7at4x - s4 * n7at4y + 0.316 * f7at4z;
-    let n7at3y: f64 = 0.316 * f7at3x - 0.0825 * f7at3z - n7at4z;
-    let n7at3z: f64 = s4 * n7at4x + c4 * n7at4y - t61;
+    let n7at3y: f64 = 0.316 * f7at3x - 0.0825 * f7at3z - m47;
+    let m37: f64 = s4 * n7at4x + c4 * n7at4y - t61;
     let n7at2x: f64 = c3 * n7at3x - s3 * n7at3y;
-    let n7at2z: f64 = s3 * n7at3x + c3 * n7at3y;
-    let n7at1z: f64 = c2 * n7at3z - s2 * n7at2x;
+    let m27: f64 = s3 * n7at3x + c3 * n7at3y;
+    let m17: f64 = c2 * m37 - s2 * n7at2x;
     let t62: f64 = s2 * qd[0];
     let t63: f64 = c2 * qd[0];
     let a2x: f64 = -9.81 * s2;
@@ -3282,7 +3261,7 @@ pub fn forward_dynamics(
         - 0.045_305_948_634 * ac7y;
     let n7y: f64 = idw7y + w7z * iw7x - w7x * iw7z + 0.045_305_948_634 * ac7x
         - 0.007_735_484_874 * ac7z;
-    let n7z: f64 = idw7z + w7x * iw7y - w7y * iw7x + 0.007_735_484_874 * ac7y
+    let tau7: f64 = idw7z + w7x * iw7y - w7y * iw7x + 0.007_735_484_874 * ac7y
         + 0.003_127_439_543_999_999_6 * ac7x;
     let t108: f64 = s7 * f7x + c7 * f7y;
     let ac6x: f64 = a6x - 0.060_149 * t96 - 0.014_117 * u6_12 - 0.010_517 * u6_13;
@@ -3301,9 +3280,9 @@ pub fn forward_dynamics(
     let f6z: f64 = t108 + 1.666_555 * ac6z;
     let n6x: f64 = c7 * n7x - s7 * n7y + idw6x + w6y * iw6z - w6z * iw6y
         + 0.017_527_158_935_000_002 * ac6y - 0.023_526_756_935 * ac6z;
-    let n6y: f64 = -n7z - 0.088 * t108 + idw6y + w6z * iw6x - w6x * iw6z
+    let n6y: f64 = -tau7 - 0.088 * t108 + idw6y + w6z * iw6x - w6x * iw6z
         - 0.017_527_158_935_000_002 * ac6x - 0.100_241_616_695_000_01 * ac6z;
-    let n6z: f64 = s7 * n7x + c7 * n7y - 0.064_725_936 * ac7z + idw6z + w6x * iw6y
+    let tau6: f64 = s7 * n7x + c7 * n7y - 0.064_725_936 * ac7z + idw6z + w6x * iw6y
         - w6y * iw6x + 0.100_241_616_695_000_01 * ac6y + 0.023_526_756_935 * ac6x;
     let t109: f64 = c6 * f6x - s6 * f6y;
     let ac5x: f64 = a5x + 0.011_953 * (t85 + t86) + 0.041_065 * u5_12
@@ -3322,9 +3301,9 @@ pub fn forward_dynamics(
     let f5z: f64 = s6 * f6x + c6 * f6y + 1.225_946 * ac5z;
     let n5x: f64 = c6 * n6x - s6 * n6y + 0.384 * f6z + idw5x + w5y * iw5z - w5z * iw5y
         + 0.050_343_472_49 * ac5z - 0.423_641_577_598_000_03 * ac5y;
-    let n5y: f64 = 0.384 * t109 - n6z + idw5y + w5z * iw5x - w5x * iw5z
+    let n5y: f64 = 0.384 * t109 - tau6 + idw5y + w5z * iw5x - w5x * iw5z
         + 0.423_641_577_598_000_03 * ac5x + 0.014_653_732_538 * ac5z;
-    let n5z: f64 = s6 * n6x + c6 * n6y + idw5z + w5x * iw5y - w5y * iw5x
+    let tau5: f64 = s6 * n6x + c6 * n6y + idw5z + w5x * iw5y - w5y * iw5x
         - 0.014_653_732_538 * ac5y - 0.050_343_472_49 * ac5x;
     let t110: f64 = s5 * f5x + c5 * f5y;
     let ac4x: f64 = a4x + 0.05317 * t78 + 0.104_419 * u4_12 + 0.027_454 * u4_13;
@@ -3341,9 +3320,9 @@ pub fn forward_dynamics(
     let f4z: f64 = 3.587_895 * ac4z - t110;
     let n4x: f64 = c5 * n5x - s5 * n5y + idw4x + w4y * iw4z - w4z * iw4y
         + 0.374_644_408_005 * ac4z - 0.098_502_069_33 * ac4y;
-    let n4y: f64 = n5z - 0.0825 * t110 + idw4y + w4z * iw4x - w4x * iw4z
+    let n4y: f64 = tau5 - 0.0825 * t110 + idw4y + w4z * iw4x - w4x * iw4z
         + 0.098_502_069_33 * ac4x + 0.190_768_377_15 * ac4z;
-    let n4z: f64 = -(s5 * n5x + c5 * n5y) - 0.0825 * f5z + idw4z + w4x * iw4y
+    let tau4: f64 = -(s5 * n5x + c5 * n5y) - 0.0825 * f5z + idw4z + w4x * iw4y
         - w4y * iw4x - 0.190_768_377_15 * ac4y - 0.374_644_408_005 * ac4x;
     let ac3x: f64 = a3x + 0.039_252 * u3_12 - 0.027_518 * t68 + 0.249_498 * u3_13;
     let ac3y: f64 = a3y + 0.027_518 * u3_21 - 0.039_252 * (t65 + t67)
@@ -3357,10 +3336,10 @@ pub fn forward_dynamics(
     let iw3z: f64 = 0.01083 * w3z - 0.011_396 * w3x - 0.012_805 * w3y;
     let n3x: f64 = c4 * n4x - s4 * n4y + 0.316 * f4z + idw3x + w3y * iw3z - w3z * iw3y
         + 0.126_729_164_208 * ac3z - 0.805_530_240_792 * ac3y;
-    let n3y: f64 = 0.316 * (c4 * f4x - s4 * f4y) - 0.0825 * (s4 * f4x + c4 * f4y) - n4z
+    let n3y: f64 = 0.316 * (c4 * f4x - s4 * f4y) - 0.0825 * (s4 * f4x + c4 * f4y) - tau4
         + idw3y + w3z * iw3x - w3x * iw3z + 0.805_530_240_792 * ac3x
         - 0.088_844_724_872 * ac3z;
-    let n3z: f64 = s4 * n4x + c4 * n4y - 0.0825 * f4z + idw3z + w3x * iw3y - w3y * iw3x
+    let tau3: f64 = s4 * n4x + c4 * n4y - 0.0825 * f4z + idw3z + w3x * iw3y - w3y * iw3x
         + 0.088_844_724_872 * ac3y - 0.126_729_164_208 * ac3x;
     let t111: f64 = t62 * t62;
     let t112: f64 = t63 * t63;
@@ -3378,62 +3357,57 @@ pub fn forward_dynamics(
     let n2x: f64 = c3 * n3x - s3 * n3y + idw2x - t63 * iw2z - qd[1] * iw2y
         - 0.018_579_714_719_999_998 * ac2z - 0.002_261_006_369_999_999_7 * ac2y;
     let n2y: f64 = idw2y + qd[1] * iw2x + t62 * iw2z + 0.002_261_006_369_999_999_7 * ac2x
-        + 0.002_031_994_566 * ac2z - n3z;
-    let n2z: f64 = s3 * n3x + c3 * n3y + idw2z + t63 * iw2x - t62 * iw2y
+        + 0.002_031_994_566 * ac2z - tau3;
+    let tau2: f64 = s3 * n3x + c3 * n3y + idw2z + t63 * iw2x - t62 * iw2y
         + 0.018_579_714_719_999_998 * ac2x - 0.002_031_994_566 * ac2y;
-    let inv_d1: f64 = 1.0 / ic1_33;
-    let l21: f64 = n2at1z * inv_d1;
-    let l31: f64 = n3at1z * inv_d1;
-    let l41: f64 = n4at1z * inv_d1;
-    let l51: f64 = n5at1z * inv_d1;
-    let l61: f64 = n6at1z * inv_d1;
-    let l71: f64 = n7at1z * inv_d1;
-    let d2: f64 = ic2_33 - ic1_33 * l21 * l21;
+    let inv_d1: f64 = 1.0 / m11;
+    let l21: f64 = m12 * inv_d1;
+    let l31: f64 = m13 * inv_d1;
+    let l41: f64 = m14 * inv_d1;
+    let l51: f64 = m15 * inv_d1;
+    let l61: f64 = m16 * inv_d1;
+    let l71: f64 = m17 * inv_d1;
+    let d2: f64 = m22 - m11 * l21 * l21;
     let inv_d2: f64 = 1.0 / d2;
-    let l32: f64 = inv_d2 * (n3at2z - ic1_33 * l21 * l31);
-    let l42: f64 = inv_d2 * (n4at2z - ic1_33 * l21 * l41);
-    let l52: f64 = inv_d2 * (n5at2z - ic1_33 * l21 * l51);
-    let l62: f64 = inv_d2 * (n6at2z - ic1_33 * l21 * l61);
-    let l72: f64 = inv_d2 * (n7at2z - ic1_33 * l21 * l71);
-    let d3: f64 = ic3_33 - ic1_33 * l31 * l31 - d2 * l32 * l32;
+    let l32: f64 = inv_d2 * (m23 - m11 * l21 * l31);
+    let l42: f64 = inv_d2 * (m24 - m11 * l21 * l41);
+    let l52: f64 = inv_d2 * (m25 - m11 * l21 * l51);
+    let l62: f64 = inv_d2 * (m26 - m11 * l21 * l61);
+    let l72: f64 = inv_d2 * (m27 - m11 * l21 * l71);
+    let d3: f64 = m33 - m11 * l31 * l31 - d2 * l32 * l32;
     let inv_d3: f64 = 1.0 / d3;
-    let l43: f64 = inv_d3 * (n4at3z - ic1_33 * l31 * l41 - d2 * l32 * l42);
-    let l53: f64 = inv_d3 * (n5at3z - ic1_33 * l31 * l51 - d2 * l32 * l52);
-    let l63: f64 = inv_d3 * (n6at3z - ic1_33 * l31 * l61 - d2 * l32 * l62);
-    let l73: f64 = inv_d3 * (n7at3z - ic1_33 * l31 * l71 - d2 * l32 * l72);
-    let d4: f64 = ic4_33 - ic1_33 * l41 * l41 - d2 * l42 * l42 - d3 * l43 * l43;
+    let l43: f64 = inv_d3 * (m34 - m11 * l31 * l41 - d2 * l32 * l42);
+    let l53: f64 = inv_d3 * (m35 - m11 * l31 * l51 - d2 * l32 * l52);
+    let l63: f64 = inv_d3 * (m36 - m11 * l31 * l61 - d2 * l32 * l62);
+    let l73: f64 = inv_d3 * (m37 - m11 * l31 * l71 - d2 * l32 * l72);
+    let d4: f64 = m44 - m11 * l41 * l41 - d2 * l42 * l42 - d3 * l43 * l43;
     let inv_d4: f64 = 1.0 / d4;
-    let l54: f64 = inv_d4
-        * (n5at4z - ic1_33 * l41 * l51 - d2 * l42 * l52 - d3 * l43 * l53);
-    let l64: f64 = inv_d4
-        * (n6at4z - ic1_33 * l41 * l61 - d2 * l42 * l62 - d3 * l43 * l63);
-    let l74: f64 = inv_d4
-        * (n7at4z - ic1_33 * l41 * l71 - d2 * l42 * l72 - d3 * l43 * l73);
-    let d5: f64 = ic5_33 - ic1_33 * l51 * l51 - d2 * l52 * l52 - d3 * l53 * l53
+    let l54: f64 = inv_d4 * (m45 - m11 * l41 * l51 - d2 * l42 * l52 - d3 * l43 * l53);
+    let l64: f64 = inv_d4 * (m46 - m11 * l41 * l61 - d2 * l42 * l62 - d3 * l43 * l63);
+    let l74: f64 = inv_d4 * (m47 - m11 * l41 * l71 - d2 * l42 * l72 - d3 * l43 * l73);
+    let d5: f64 = m55 - m11 * l51 * l51 - d2 * l52 * l52 - d3 * l53 * l53
         - d4 * l54 * l54;
     let inv_d5: f64 = 1.0 / d5;
     let l65: f64 = inv_d5
-        * (n6at5z - ic1_33 * l51 * l61 - d2 * l52 * l62 - d3 * l53 * l63
-            - d4 * l54 * l64);
+        * (m56 - m11 * l51 * l61 - d2 * l52 * l62 - d3 * l53 * l63 - d4 * l54 * l64);
     let l75: f64 = inv_d5
-        * (n7at5z - ic1_33 * l51 * l71 - d2 * l52 * l72 - d3 * l53 * l73
-            - d4 * l54 * l74);
-    let d6: f64 = ic6_33 - ic1_33 * l61 * l61 - d2 * l62 * l62 - d3 * l63 * l63
+        * (m57 - m11 * l51 * l71 - d2 * l52 * l72 - d3 * l53 * l73 - d4 * l54 * l74);
+    let d6: f64 = m66 - m11 * l61 * l61 - d2 * l62 * l62 - d3 * l63 * l63
         - d4 * l64 * l64 - d5 * l65 * l65;
     let inv_d6: f64 = 1.0 / d6;
     let l76: f64 = inv_d6
-        * (n7at6z - ic1_33 * l61 * l71 - d2 * l62 * l72 - d3 * l63 * l73 - d4 * l64 * l74
+        * (m67 - m11 * l61 * l71 - d2 * l62 * l72 - d3 * l63 * l73 - d4 * l64 * l74
             - d5 * l65 * l75);
-    let d7: f64 = 0.004_909_651_967_360_946 - ic1_33 * l71 * l71 - d2 * l72 * l72
+    let d7: f64 = 0.004_909_651_967_360_946 - m11 * l71 * l71 - d2 * l72 * l72
         - d3 * l73 * l73 - d4 * l74 * l74 - d5 * l75 * l75 - d6 * l76 * l76;
     let inv_d7: f64 = 1.0 / d7;
     let z1: f64 = s2 * n2x + c2 * n2y + tau[0];
-    let z2: f64 = tau[1] - n2z - l21 * z1;
-    let z3: f64 = tau[2] - n3z - l31 * z1 - l32 * z2;
-    let z4: f64 = tau[3] - n4z - l41 * z1 - l42 * z2 - l43 * z3;
-    let z5: f64 = tau[4] - n5z - l51 * z1 - l52 * z2 - l53 * z3 - l54 * z4;
-    let z6: f64 = tau[5] - n6z - l61 * z1 - l62 * z2 - l63 * z3 - l64 * z4 - l65 * z5;
-    let z7: f64 = tau[6] - n7z - l71 * z1 - l72 * z2 - l73 * z3 - l74 * z4 - l75 * z5
+    let z2: f64 = tau[1] - tau2 - l21 * z1;
+    let z3: f64 = tau[2] - tau3 - l31 * z1 - l32 * z2;
+    let z4: f64 = tau[3] - tau4 - l41 * z1 - l42 * z2 - l43 * z3;
+    let z5: f64 = tau[4] - tau5 - l51 * z1 - l52 * z2 - l53 * z3 - l54 * z4;
+    let z6: f64 = tau[5] - tau6 - l61 * z1 - l62 * z2 - l63 * z3 - l64 * z4 - l65 * z5;
+    let z7: f64 = tau[6] - tau7 - l71 * z1 - l72 * z2 - l73 * z3 - l74 * z4 - l75 * z5
         - l76 * z6;
     let qdd7: f64 = inv_d7 * z7;
     let qdd6: f64 = inv_d6 * z6 - l76 * qdd7;
@@ -3485,7 +3459,7 @@ fn forward_dynamics_lanes(
     let t10: Lanes = Lanes::splat(0.012_899_064_612_428_356) * c7 - t3;
     let t11: Lanes = Lanes::splat(0.001_672_482_661_783_778) * s7;
     let t12: Lanes = Lanes::splat(0.000_548_359_106_408_232) * c7;
-    let n7at6z: Lanes = -t11 - t12;
+    let m67: Lanes = -t11 - t12;
     let ir7_11: Lanes = c7 * t4 - s7 * t6;
     let ir7_13: Lanes = s7 * t4 + c7 * t6;
     let ir7_23: Lanes = t11 + t12;
@@ -3506,8 +3480,8 @@ fn forward_dynamics_lanes(
     let ic6_23: Lanes = ir7_23 + Lanes::splat(0.000_093_569_097_314_605);
     let t16: Lanes = c7 * t9 - s7 * t10 + t13
         - Lanes::splat(0.000_103_758_917_218_684_92);
-    let t17: Lanes = Lanes::splat(0.000_093_569_097_314_605) - n7at6z;
-    let ic6_33: Lanes = ir7_33 + t14 + Lanes::splat(0.005_695_882_368)
+    let t17: Lanes = Lanes::splat(0.000_093_569_097_314_605) - m67;
+    let m66: Lanes = ir7_33 + t14 + Lanes::splat(0.005_695_882_368)
         + Lanes::splat(0.011_794_560_230_238_949);
     let hr6x: Lanes = c6 * hc6x + Lanes::splat(0.068_832_705_569) * s6;
     let t18: Lanes = s6 * hc6x;
@@ -3518,7 +3492,7 @@ fn forward_dynamics_lanes(
     let n6at5x: Lanes = c6 * ic6_13 - s6 * ic6_23;
     let t22: Lanes = s6 * ic6_11 + c6 * t15;
     let t23: Lanes = s6 * ic6_12 + c6 * ic6_22;
-    let n6at5z: Lanes = s6 * ic6_13 + c6 * ic6_23;
+    let m56: Lanes = s6 * ic6_13 + c6 * ic6_23;
     let ir6_11: Lanes = c6 * t20 - s6 * t21;
     let ir6_13: Lanes = s6 * t20 + c6 * t21;
     let ir6_23: Lanes = -s6 * t16 - c6 * t17;
@@ -3535,13 +3509,13 @@ fn forward_dynamics_lanes(
     let ic5_12: Lanes = -n6at5x - Lanes::splat(0.001_515_244_473_327_030_1);
     let ic5_13: Lanes = ir6_13 + t25 + Lanes::splat(0.001_026_787_777_028_893_8);
     let t27: Lanes = s6 * t17 - c6 * t16 - Lanes::splat(0.001_515_244_473_327_030_1);
-    let ic5_22: Lanes = ic6_33 + t24 + Lanes::splat(0.354_200_666_112)
+    let ic5_22: Lanes = m66 + t24 + Lanes::splat(0.354_200_666_112)
         + Lanes::splat(0.176_044_010_544_524_4);
     let ic5_23: Lanes = ir6_23 + t26 - Lanes::splat(0.017_167_841_384_061_87);
     let t28: Lanes = c6 * t22 - s6 * t23 + t25
         + Lanes::splat(0.001_026_787_777_028_893_8);
-    let t29: Lanes = t26 - n6at5z - Lanes::splat(0.017_167_841_384_061_87);
-    let ic5_33: Lanes = ir6_33 + Lanes::splat(0.010_869_510_762_828_565);
+    let t29: Lanes = t26 - m56 - Lanes::splat(0.017_167_841_384_061_87);
+    let m55: Lanes = ir6_33 + Lanes::splat(0.010_869_510_762_828_565);
     let t30: Lanes = c5 * hc5x;
     let t31: Lanes = s5 * hc5y;
     let hr5x: Lanes = t30 - t31;
@@ -3551,7 +3525,7 @@ fn forward_dynamics_lanes(
     let ir5_12: Lanes = c5 * ic5_13 - s5 * ic5_23;
     let t34: Lanes = -s5 * ic5_11 - c5 * t27;
     let t35: Lanes = -s5 * ic5_12 - c5 * ic5_22;
-    let n5at4z: Lanes = -s5 * ic5_13 - c5 * ic5_23;
+    let m45: Lanes = -s5 * ic5_13 - c5 * ic5_23;
     let ir5_11: Lanes = c5 * t32 - s5 * t33;
     let ir5_13: Lanes = -s5 * t32 - c5 * t33;
     let ir5_23: Lanes = -s5 * t28 - c5 * t29;
@@ -3567,13 +3541,13 @@ fn forward_dynamics_lanes(
     let ic4_12: Lanes = ir5_12 + t36 + Lanes::splat(0.027_715_843_173_625_85);
     let ic4_13: Lanes = ir5_13 + t37 + Lanes::splat(0.003_905_355_026_276_100_3);
     let t39: Lanes = c5 * t28 - s5 * t29 + t36 + Lanes::splat(0.027_715_843_173_625_85);
-    let ic4_22: Lanes = ic5_33 + t38 + Lanes::splat(0.024_693_231_543_750_003)
+    let ic4_22: Lanes = m55 + t38 + Lanes::splat(0.024_693_231_543_750_003)
         + Lanes::splat(0.032_399_430_424_451_32);
     let ic4_23: Lanes = ir5_23 - Lanes::splat(0.001_644_487_577_369_270_5);
     let t40: Lanes = c5 * t34 - s5 * t35 + t37
         + Lanes::splat(0.003_905_355_026_276_100_3);
-    let t41: Lanes = n5at4z - Lanes::splat(0.001_644_487_577_369_270_5);
-    let ic4_33: Lanes = ir5_33 + t38 + Lanes::splat(0.024_693_231_543_750_003)
+    let t41: Lanes = m45 - Lanes::splat(0.001_644_487_577_369_270_5);
+    let m44: Lanes = ir5_33 + t38 + Lanes::splat(0.024_693_231_543_750_003)
         + Lanes::splat(0.077_586_149_052_539_6);
     let hr4x: Lanes = c4 * hc4x - s4 * hc4y;
     let t42: Lanes = s4 * hc4x;
@@ -3584,7 +3558,7 @@ fn forward_dynamics_lanes(
     let n4at3x: Lanes = c4 * ic4_13 - s4 * ic4_23;
     let t46: Lanes = s4 * ic4_11 + c4 * t39;
     let t47: Lanes = s4 * ic4_12 + c4 * ic4_22;
-    let n4at3z: Lanes = s4 * ic4_13 + c4 * ic4_23;
+    let m34: Lanes = s4 * ic4_13 + c4 * ic4_23;
     let ir4_11: Lanes = c4 * t44 - s4 * t45;
     let ir4_13: Lanes = s4 * t44 + c4 * t45;
     let ir4_23: Lanes = -s4 * t40 - c4 * t41;
@@ -3601,18 +3575,18 @@ fn forward_dynamics_lanes(
     let ic3_13: Lanes = ir4_13 + t50 + t51 - Lanes::splat(0.188_118_982_26)
         - Lanes::splat(0.033_562_581_166_114_255);
     let t54: Lanes = s4 * t41 - c4 * t40 + t49 - Lanes::splat(0.008_248_333_140_675_744);
-    let ic3_22: Lanes = ic4_33 + t48 + t52 + Lanes::splat(0.769_666_049_695_500_1)
+    let ic3_22: Lanes = m44 + t48 + t52 + Lanes::splat(0.769_666_049_695_500_1)
         + Lanes::splat(0.239_578_013_156_150_1);
     let ic3_23: Lanes = ir4_23 + t53 - Lanes::splat(0.044_423_673_011_567_58);
     let t55: Lanes = c4 * t46 - s4 * t47 + t50 + t51 - Lanes::splat(0.188_118_982_26)
         - Lanes::splat(0.033_562_581_166_114_255);
-    let t56: Lanes = t53 - n4at3z - Lanes::splat(0.044_423_673_011_567_58);
-    let ic3_33: Lanes = ir4_33 + t52 + Lanes::splat(0.049_113_341_887_5)
+    let t56: Lanes = t53 - m34 - Lanes::splat(0.044_423_673_011_567_58);
+    let m33: Lanes = ir4_33 + t52 + Lanes::splat(0.049_113_341_887_5)
         + Lanes::splat(0.018_249_202_292_520_125);
     let t57: Lanes = c3 * ic3_11 - s3 * t54;
     let t58: Lanes = c3 * ic3_12 - s3 * ic3_22;
     let n3at2x: Lanes = c3 * ic3_13 - s3 * ic3_23;
-    let n3at2z: Lanes = s3 * ic3_13 + c3 * ic3_23;
+    let m23: Lanes = s3 * ic3_13 + c3 * ic3_23;
     let ir3_11: Lanes = c3 * t57 - s3 * t58;
     let ir3_13: Lanes = s3 * t57 + c3 * t58;
     let ir3_23: Lanes = -s3 * t55 - c3 * t56;
@@ -3620,74 +3594,73 @@ fn forward_dynamics_lanes(
     let ic2_11: Lanes = ir3_11 + Lanes::splat(0.008_503_511_624_021_55);
     let ic2_12: Lanes = -n3at2x - Lanes::splat(0.003_983_358_883_935_52);
     let ic2_13: Lanes = ir3_13 + Lanes::splat(0.010_261_101_821_008_17);
-    let ic2_22: Lanes = ic3_33 + Lanes::splat(0.028_124_284_712_194_955);
+    let ic2_22: Lanes = m33 + Lanes::splat(0.028_124_284_712_194_955);
     let ic2_23: Lanes = ir3_23 + Lanes::splat(0.000_768_936_102_946_4);
-    let ic2_33: Lanes = ir3_33 + Lanes::splat(0.026_534_991_901_690_206);
-    let n2at1z: Lanes = -s2 * ic2_13 - c2 * ic2_23;
+    let m22: Lanes = ir3_33 + Lanes::splat(0.026_534_991_901_690_206);
+    let m12: Lanes = -s2 * ic2_13 - c2 * ic2_23;
     let ir2_33: Lanes = -s2
         * (-s2 * ic2_11
             - c2 * (s3 * t56 - c3 * t55 - Lanes::splat(0.003_983_358_883_935_52)))
         - c2 * (-s2 * ic2_12 - c2 * ic2_22);
-    let ic1_33: Lanes = ir2_33 + Lanes::splat(0.009_213_163_777_211_207);
-    let n3at1z: Lanes = c2 * ic3_33 - s2 * n3at2x;
+    let m11: Lanes = ir2_33 + Lanes::splat(0.009_213_163_777_211_207);
+    let m13: Lanes = c2 * m33 - s2 * n3at2x;
     let f4at3x: Lanes = -t42 - t43;
-    let n4at3y: Lanes = Lanes::splat(0.316) * f4at3x - Lanes::splat(0.0825) * hr4x
-        - ic4_33;
+    let n4at3y: Lanes = Lanes::splat(0.316) * f4at3x - Lanes::splat(0.0825) * hr4x - m44;
     let n4at2x: Lanes = c3 * n4at3x - s3 * n4at3y;
-    let n4at2z: Lanes = s3 * n4at3x + c3 * n4at3y;
-    let n4at1z: Lanes = c2 * n4at3z - s2 * n4at2x;
+    let m24: Lanes = s3 * n4at3x + c3 * n4at3y;
+    let m14: Lanes = c2 * m34 - s2 * n4at2x;
     let f5at4z: Lanes = t31 - t30;
     let t59: Lanes = Lanes::splat(0.0825) * f5at4z;
-    let n5at4y: Lanes = ic5_33 + t59;
+    let n5at4y: Lanes = m55 + t59;
     let f5at3x: Lanes = c4 * hr5z;
     let f5at3z: Lanes = s4 * hr5z;
     let n5at3x: Lanes = c4 * ir5_12 - s4 * n5at4y + Lanes::splat(0.316) * f5at4z;
     let n5at3y: Lanes = Lanes::splat(0.316) * f5at3x - Lanes::splat(0.0825) * f5at3z
-        - n5at4z;
-    let n5at3z: Lanes = s4 * ir5_12 + c4 * n5at4y - t59;
+        - m45;
+    let m35: Lanes = s4 * ir5_12 + c4 * n5at4y - t59;
     let n5at2x: Lanes = c3 * n5at3x - s3 * n5at3y;
-    let n5at2z: Lanes = s3 * n5at3x + c3 * n5at3y;
-    let n5at1z: Lanes = c2 * n5at3z - s2 * n5at2x;
+    let m25: Lanes = s3 * n5at3x + c3 * n5at3y;
+    let m15: Lanes = c2 * m35 - s2 * n5at2x;
     let f6at5x: Lanes = t19 - t18;
-    let n6at5y: Lanes = Lanes::splat(0.384) * f6at5x - ic6_33;
+    let n6at5y: Lanes = Lanes::splat(0.384) * f6at5x - m66;
     let f6at4x: Lanes = c5 * f6at5x;
     let f6at3y: Lanes = s5 * f6at5x;
     let n6at4x: Lanes = c5 * n6at5x - s5 * n6at5y;
     let t60: Lanes = Lanes::splat(0.0825) * f6at3y;
-    let n6at4y: Lanes = n6at5z - t60;
-    let n6at4z: Lanes = -s5 * n6at5x - c5 * n6at5y - Lanes::splat(0.0825) * hr6x;
+    let n6at4y: Lanes = m56 - t60;
+    let m46: Lanes = -s5 * n6at5x - c5 * n6at5y - Lanes::splat(0.0825) * hr6x;
     let f6at3x: Lanes = c4 * f6at4x - s4 * hr6x;
     let f6at3z: Lanes = s4 * f6at4x + c4 * hr6x;
     let n6at3x: Lanes = c4 * n6at4x - s4 * n6at4y - Lanes::splat(0.316) * f6at3y;
     let n6at3y: Lanes = Lanes::splat(0.316) * f6at3x - Lanes::splat(0.0825) * f6at3z
-        - n6at4z;
-    let n6at3z: Lanes = t60 + s4 * n6at4x + c4 * n6at4y;
+        - m46;
+    let m36: Lanes = t60 + s4 * n6at4x + c4 * n6at4y;
     let n6at2x: Lanes = c3 * n6at3x - s3 * n6at3y;
-    let n6at2z: Lanes = s3 * n6at3x + c3 * n6at3y;
-    let n6at1z: Lanes = c2 * n6at3z - s2 * n6at2x;
+    let m26: Lanes = s3 * n6at3x + c3 * n6at3y;
+    let m16: Lanes = c2 * m36 - s2 * n6at2x;
     let f7at6x: Lanes = t2 - t1;
     let n7at6y: Lanes = -Lanes::splat(0.088) * hr7x
         - Lanes::splat(0.004_909_651_967_360_946);
     let f7at5x: Lanes = c6 * f7at6x;
     let f7at5z: Lanes = s6 * f7at6x;
-    let n7at5z: Lanes = s6 * n7at6x + c6 * n7at6y;
+    let m57: Lanes = s6 * n7at6x + c6 * n7at6y;
     let n7at5x: Lanes = c6 * n7at6x - s6 * n7at6y + Lanes::splat(0.384) * hr7x;
-    let n7at5y: Lanes = Lanes::splat(0.384) * f7at5x - n7at6z;
+    let n7at5y: Lanes = Lanes::splat(0.384) * f7at5x - m67;
     let f7at4x: Lanes = c5 * f7at5x + s5 * hr7x;
     let f7at4z: Lanes = c5 * hr7x - s5 * f7at5x;
     let n7at4x: Lanes = c5 * n7at5x - s5 * n7at5y;
     let t61: Lanes = Lanes::splat(0.0825) * f7at4z;
-    let n7at4y: Lanes = n7at5z + t61;
-    let n7at4z: Lanes = -s5 * n7at5x - c5 * n7at5y - Lanes::splat(0.0825) * f7at5z;
+    let n7at4y: Lanes = m57 + t61;
+    let m47: Lanes = -s5 * n7at5x - c5 * n7at5y - Lanes::splat(0.0825) * f7at5z;
     let f7at3x: Lanes = c4 * f7at4x - s4 * f7at5z;
     let f7at3z: Lanes = s4 * f7at4x + c4 * f7at5z;
     let n7at3x: Lanes = c4 * n7at4x - s4 * n7at4y + Lanes::splat(0.316) * f7at4z;
     let n7at3y: Lanes = Lanes::splat(0.316) * f7at3x - Lanes::splat(0.0825) * f7at3z
-        - n7at4z;
-    let n7at3z: Lanes = s4 * n7at4x + c4 * n7at4y - t61;
+        - m47;
+    let m37: Lanes = s4 * n7at4x + c4 * n7at4y - t61;
     let n7at2x: Lanes = c3 * n7at3x - s3 * n7at3y;
-    let n7at2z: Lanes = s3 * n7at3x + c3 * n7at3y;
-    let n7at1z: Lanes = c2 * n7at3z - s2 * n7at2x;
+    let m27: Lanes = s3 * n7at3x + c3 * n7at3y;
+    let m17: Lanes = c2 * m37 - s2 * n7at2x;
     let t62: Lanes = s2 * qd[0];
     let t63: Lanes = c2 * qd[0];
     let a2x: Lanes = -Lanes::splat(9.81) * s2;
@@ -3833,7 +3806,7 @@ fn forward_dynamics_lanes(
     let n7y: Lanes = idw7y + w7z * iw7x - w7x * iw7z
         + Lanes::splat(0.045_305_948_634) * ac7x
         - Lanes::splat(0.007_735_484_874) * ac7z;
-    let n7z: Lanes = idw7z + w7x * iw7y - w7y * iw7x
+    let tau7: Lanes = idw7z + w7x * iw7y - w7y * iw7x
         + Lanes::splat(0.007_735_484_874) * ac7y
         + Lanes::splat(0.003_127_439_543_999_999_6) * ac7x;
     let t108: Lanes = s7 * f7x + c7 * f7y;
@@ -3861,10 +3834,10 @@ fn forward_dynamics_lanes(
     let n6x: Lanes = c7 * n7x - s7 * n7y + idw6x + w6y * iw6z - w6z * iw6y
         + Lanes::splat(0.017_527_158_935_000_002) * ac6y
         - Lanes::splat(0.023_526_756_935) * ac6z;
-    let n6y: Lanes = -n7z - Lanes::splat(0.088) * t108 + idw6y + w6z * iw6x - w6x * iw6z
+    let n6y: Lanes = -tau7 - Lanes::splat(0.088) * t108 + idw6y + w6z * iw6x - w6x * iw6z
         - Lanes::splat(0.017_527_158_935_000_002) * ac6x
         - Lanes::splat(0.100_241_616_695_000_01) * ac6z;
-    let n6z: Lanes = s7 * n7x + c7 * n7y - Lanes::splat(0.064_725_936) * ac7z + idw6z
+    let tau6: Lanes = s7 * n7x + c7 * n7y - Lanes::splat(0.064_725_936) * ac7z + idw6z
         + w6x * iw6y - w6y * iw6x + Lanes::splat(0.100_241_616_695_000_01) * ac6y
         + Lanes::splat(0.023_526_756_935) * ac6x;
     let t109: Lanes = c6 * f6x - s6 * f6y;
@@ -3892,10 +3865,10 @@ fn forward_dynamics_lanes(
     let n5x: Lanes = c6 * n6x - s6 * n6y + Lanes::splat(0.384) * f6z + idw5x + w5y * iw5z
         - w5z * iw5y + Lanes::splat(0.050_343_472_49) * ac5z
         - Lanes::splat(0.423_641_577_598_000_03) * ac5y;
-    let n5y: Lanes = Lanes::splat(0.384) * t109 - n6z + idw5y + w5z * iw5x - w5x * iw5z
+    let n5y: Lanes = Lanes::splat(0.384) * t109 - tau6 + idw5y + w5z * iw5x - w5x * iw5z
         + Lanes::splat(0.423_641_577_598_000_03) * ac5x
         + Lanes::splat(0.014_653_732_538) * ac5z;
-    let n5z: Lanes = s6 * n6x + c6 * n6y + idw5z + w5x * iw5y - w5y * iw5x
+    let tau5: Lanes = s6 * n6x + c6 * n6y + idw5z + w5x * iw5y - w5y * iw5x
         - Lanes::splat(0.014_653_732_538) * ac5y - Lanes::splat(0.050_343_472_49) * ac5x;
     let t110: Lanes = s5 * f5x + c5 * f5y;
     let ac4x: Lanes = a4x + Lanes::splat(0.05317) * t78 + Lanes::splat(0.104_419) * u4_12
@@ -3921,9 +3894,9 @@ fn forward_dynamics_lanes(
     let f4z: Lanes = Lanes::splat(3.587_895) * ac4z - t110;
     let n4x: Lanes = c5 * n5x - s5 * n5y + idw4x + w4y * iw4z - w4z * iw4y
         + Lanes::splat(0.374_644_408_005) * ac4z - Lanes::splat(0.098_502_069_33) * ac4y;
-    let n4y: Lanes = n5z - Lanes::splat(0.0825) * t110 + idw4y + w4z * iw4x - w4x * iw4z
+    let n4y: Lanes = tau5 - Lanes::splat(0.0825) * t110 + idw4y + w4z * iw4x - w4x * iw4z
         + Lanes::splat(0.098_502_069_33) * ac4x + Lanes::splat(0.190_768_377_15) * ac4z;
-    let n4z: Lanes = -(s5 * n5x + c5 * n5y) - Lanes::splat(0.0825) * f5z + idw4z
+    let tau4: Lanes = -(s5 * n5x + c5 * n5y) - Lanes::splat(0.0825) * f5z + idw4z
         + w4x * iw4y - w4y * iw4x - Lanes::splat(0.190_768_377_15) * ac4y
         - Lanes::splat(0.374_644_408_005) * ac4x;
     let ac3x: Lanes = a3x + Lanes::splat(0.039_252) * u3_12
@@ -3948,10 +3921,10 @@ fn forward_dynamics_lanes(
         - w3z * iw3y + Lanes::splat(0.126_729_164_208) * ac3z
         - Lanes::splat(0.805_530_240_792) * ac3y;
     let n3y: Lanes = Lanes::splat(0.316) * (c4 * f4x - s4 * f4y)
-        - Lanes::splat(0.0825) * (s4 * f4x + c4 * f4y) - n4z + idw3y + w3z * iw3x
+        - Lanes::splat(0.0825) * (s4 * f4x + c4 * f4y) - tau4 + idw3y + w3z * iw3x
         - w3x * iw3z + Lanes::splat(0.805_530_240_792) * ac3x
         - Lanes::splat(0.088_844_724_872) * ac3z;
-    let n3z: Lanes = s4 * n4x + c4 * n4y - Lanes::splat(0.0825) * f4z + idw3z
+    let tau3: Lanes = s4 * n4x + c4 * n4y - Lanes::splat(0.0825) * f4z + idw3z
         + w3x * iw3y - w3y * iw3x + Lanes::splat(0.088_844_724_872) * ac3y
         - Lanes::splat(0.126_729_164_208) * ac3x;
     let t111: Lanes = t62 * t62;
@@ -3978,64 +3951,59 @@ fn forward_dynamics_lanes(
         - Lanes::splat(0.002_261_006_369_999_999_7) * ac2y;
     let n2y: Lanes = idw2y + qd[1] * iw2x + t62 * iw2z
         + Lanes::splat(0.002_261_006_369_999_999_7) * ac2x
-        + Lanes::splat(0.002_031_994_566) * ac2z - n3z;
-    let n2z: Lanes = s3 * n3x + c3 * n3y + idw2z + t63 * iw2x - t62 * iw2y
+        + Lanes::splat(0.002_031_994_566) * ac2z - tau3;
+    let tau2: Lanes = s3 * n3x + c3 * n3y + idw2z + t63 * iw2x - t62 * iw2y
         + Lanes::splat(0.018_579_714_719_999_998) * ac2x
         - Lanes::splat(0.002_031_994_566) * ac2y;
-    let inv_d1: Lanes = Lanes::splat(1.0) / ic1_33;
-    let l21: Lanes = n2at1z * inv_d1;
-    let l31: Lanes = n3at1z * inv_d1;
-    let l41: Lanes = n4at1z * inv_d1;
-    let l51: Lanes = n5at1z * inv_d1;
-    let l61: Lanes = n6at1z * inv_d1;
-    let l71: Lanes = n7at1z * inv_d1;
-    let d2: Lanes = ic2_33 - ic1_33 * l21 * l21;
+    let inv_d1: Lanes = Lanes::splat(1.0) / m11;
+    let l21: Lanes = m12 * inv_d1;
+    let l31: Lanes = m13 * inv_d1;
+    let l41: Lanes = m14 * inv_d1;
+    let l51: Lanes = m15 * inv_d1;
+    let l61: Lanes = m16 * inv_d1;
+    let l71: Lanes = m17 * inv_d1;
+    let d2: Lanes = m22 - m11 * l21 * l21;
     let inv_d2: Lanes = Lanes::splat(1.0) / d2;
-    let l32: Lanes = inv_d2 * (n3at2z - ic1_33 * l21 * l31);
-    let l42: Lanes = inv_d2 * (n4at2z - ic1_33 * l21 * l41);
-    let l52: Lanes = inv_d2 * (n5at2z - ic1_33 * l21 * l51);
-    let l62: Lanes = inv_d2 * (n6at2z - ic1_33 * l21 * l61);
-    let l72: Lanes = inv_d2 * (n7at2z - ic1_33 * l21 * l71);
-    let d3: Lanes = ic3_33 - ic1_33 * l31 * l31 - d2 * l32 * l32;
+    let l32: Lanes = inv_d2 * (m23 - m11 * l21 * l31);
+    let l42: Lanes = inv_d2 * (m24 - m11 * l21 * l41);
+    let l52: Lanes = inv_d2 * (m25 - m11 * l21 * l51);
+    let l62: Lanes = inv_d2 * (m26 - m11 * l21 * l61);
+    let l72: Lanes = inv_d2 * (m27 - m11 * l21 * l71);
+    let d3: Lanes = m33 - m11 * l31 * l31 - d2 * l32 * l32;
     let inv_d3: Lanes = Lanes::splat(1.0) / d3;
-    let l43: Lanes = inv_d3 * (n4at3z - ic1_33 * l31 * l41 - d2 * l32 * l42);
-    let l53: Lanes = inv_d3 * (n5at3z - ic1_33 * l31 * l51 - d2 * l32 * l52);
-    let l63: Lanes = inv_d3 * (n6at3z - ic1_33 * l31 * l61 - d2 * l32 * l62);
-    let l73: Lanes = inv_d3 * (n7at3z - ic1_33 * l31 * l71 - d2 * l32 * l72);
-    let d4: Lanes = ic4_33 - ic1_33 * l41 * l41 - d2 * l42 * l42 - d3 * l43 * l43;
+    let l43: Lanes = inv_d3 * (m34 - m11 * l31 * l41 - d2 * l32 * l42);
+    let l53: Lanes = inv_d3 * (m35 - m11 * l31 * l51 - d2 * l32 * l52);
+    let l63: Lanes = inv_d3 * (m36 - m11 * l31 * l61 - d2 * l32 * l62);
+    let l73: Lanes = inv_d3 * (m37 - m11 * l31 * l71 - d2 * l32 * l72);
+    let d4: Lanes = m44 - m11 * l41 * l41 - d2 * l42 * l42 - d3 * l43 * l43;
     let inv_d4: Lanes = Lanes::splat(1.0) / d4;
-    let l54: Lanes = inv_d4
-        * (n5at4z - ic1_33 * l41 * l51 - d2 * l42 * l52 - d3 * l43 * l53);
-    let l64: Lanes = inv_d4
-        * (n6at4z - ic1_33 * l41 * l61 - d2 * l42 * l62 - d3 * l43 * l63);
-    let l74: Lanes = inv_d4
-        * (n7at4z - ic1_33 * l41 * l71 - d2 * l42 * l72 - d3 * l43 * l73);
-    let d5: Lanes = ic5_33 - ic1_33 * l51 * l51 - d2 * l52 * l52 - d3 * l53 * l53
+    let l54: Lanes = inv_d4 * (m45 - m11 * l41 * l51 - d2 * l42 * l52 - d3 * l43 * l53);
+    let l64: Lanes = inv_d4 * (m46 - m11 * l41 * l61 - d2 * l42 * l62 - d3 * l43 * l63);
+    let l74: Lanes = inv_d4 * (m47 - m11 * l41 * l71 - d2 * l42 * l72 - d3 * l43 * l73);
+    let d5: Lanes = m55 - m11 * l51 * l51 - d2 * l52 * l52 - d3 * l53 * l53
         - d4 * l54 * l54;
     let inv_d5: Lanes = Lanes::splat(1.0) / d5;
     let l65: Lanes = inv_d5
-        * (n6at5z - ic1_33 * l51 * l61 - d2 * l52 * l62 - d3 * l53 * l63
-            - d4 * l54 * l64);
+        * (m56 - m11 * l51 * l61 - d2 * l52 * l62 - d3 * l53 * l63 - d4 * l54 * l64);
     let l75: Lanes = inv_d5
-        * (n7at5z - ic1_33 * l51 * l71 - d2 * l52 * l72 - d3 * l53 * l73
-            - d4 * l54 * l74);
-    let d6: Lanes = ic6_33 - ic1_33 * l61 * l61 - d2 * l62 * l62 - d3 * l63 * l63
+        * (m57 - m11 * l51 * l71 - d2 * l52 * l72 - d3 * l53 * l73 - d4 * l54 * l74);
+    let d6: Lanes = m66 - m11 * l61 * l61 - d2 * l62 * l62 - d3 * l63 * l63
         - d4 * l64 * l64 - d5 * l65 * l65;
     let inv_d6: Lanes = Lanes::splat(1.0) / d6;
     let l76: Lanes = inv_d6
-        * (n7at6z - ic1_33 * l61 * l71 - d2 * l62 * l72 - d3 * l63 * l73 - d4 * l64 * l74
+        * (m67 - m11 * l61 * l71 - d2 * l62 * l72 - d3 * l63 * l73 - d4 * l64 * l74
             - d5 * l65 * l75);
-    let d7: Lanes = Lanes::splat(0.004_909_651_967_360_946) - ic1_33 * l71 * l71
+    let d7: Lanes = Lanes::splat(0.004_909_651_967_360_946) - m11 * l71 * l71
         - d2 * l72 * l72 - d3 * l73 * l73 - d4 * l74 * l74 - d5 * l75 * l75
         - d6 * l76 * l76;
     let inv_d7: Lanes = Lanes::splat(1.0) / d7;
     let z1: Lanes = s2 * n2x + c2 * n2y + tau[0];
-    let z2: Lanes = tau[1] - n2z - l21 * z1;
-    let z3: Lanes = tau[2] - n3z - l31 * z1 - l32 * z2;
-    let z4: Lanes = tau[3] - n4z - l41 * z1 - l42 * z2 - l43 * z3;
-    let z5: Lanes = tau[4] - n5z - l51 * z1 - l52 * z2 - l53 * z3 - l54 * z4;
-    let z6: Lanes = tau[5] - n6z - l61 * z1 - l62 * z2 - l63 * z3 - l64 * z4 - l65 * z5;
-    let z7: Lanes = tau[6] - n7z - l71 * z1 - l72 * z2 - l73 * z3 - l74 * z4 - l75 * z5
+    let z2: Lanes = tau[1] - tau2 - l21 * z1;
+    let z3: Lanes = tau[2] - tau3 - l31 * z1 - l32 * z2;
+    let z4: Lanes = tau[3] - tau4 - l41 * z1 - l42 * z2 - l43 * z3;
+    let z5: Lanes = tau[4] - tau5 - l51 * z1 - l52 * z2 - l53 * z3 - l54 * z4;
+    let z6: Lanes = tau[5] - tau6 - l61 * z1 - l62 * z2 - l63 * z3 - l64 * z4 - l65 * z5;
+    let z7: Lanes = tau[6] - tau7 - l71 * z1 - l72 * z2 - l73 * z3 - l74 * z4 - l75 * z5
         - l76 * z6;
     let qdd7: Lanes = inv_d7 * z7;
     let qdd6: Lanes = inv_d6 * z6 - l76 * qdd7;
@@ -4115,7 +4083,7 @@ pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
     let t10: f64 = 0.012_899_064_612_428_356 * c7 - t3;
     let t11: f64 = 0.001_672_482_661_783_778 * s7;
     let t12: f64 = 0.000_548_359_106_408_232 * c7;
-    let n7at6z: f64 = -t11 - t12;
+    let m67: f64 = -t11 - t12;
     let ir7_11: f64 = c7 * t4 - s7 * t6;
     let ir7_13: f64 = s7 * t4 + c7 * t6;
     let ir7_23: f64 = t11 + t12;
@@ -4131,8 +4099,8 @@ pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
     let ic6_22: f64 = t14 + 0.010_605_534_335_360_945 + 0.010_567_766_133_106_95;
     let ic6_23: f64 = ir7_23 + 0.000_093_569_097_314_605;
     let t16: f64 = c7 * t9 - s7 * t10 + t13 - 0.000_103_758_917_218_684_92;
-    let t17: f64 = 0.000_093_569_097_314_605 - n7at6z;
-    let ic6_33: f64 = ir7_33 + t14 + 0.005_695_882_368 + 0.011_794_560_230_238_949;
+    let t17: f64 = 0.000_093_569_097_314_605 - m67;
+    let m66: f64 = ir7_33 + t14 + 0.005_695_882_368 + 0.011_794_560_230_238_949;
     let hr6x: f64 = c6 * hc6x + 0.068_832_705_569 * s6;
     let t18: f64 = s6 * hc6x;
     let t19: f64 = 0.068_832_705_569 * c6;
@@ -4142,7 +4110,7 @@ pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
     let n6at5x: f64 = c6 * ic6_13 - s6 * ic6_23;
     let t22: f64 = s6 * ic6_11 + c6 * t15;
     let t23: f64 = s6 * ic6_12 + c6 * ic6_22;
-    let n6at5z: f64 = s6 * ic6_13 + c6 * ic6_23;
+    let m56: f64 = s6 * ic6_13 + c6 * ic6_23;
     let ir6_11: f64 = c6 * t20 - s6 * t21;
     let ir6_13: f64 = s6 * t20 + c6 * t21;
     let ir6_23: f64 = -s6 * t16 - c6 * t17;
@@ -4157,11 +4125,11 @@ pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
     let ic5_12: f64 = -n6at5x - 0.001_515_244_473_327_030_1;
     let ic5_13: f64 = ir6_13 + t25 + 0.001_026_787_777_028_893_8;
     let t27: f64 = s6 * t17 - c6 * t16 - 0.001_515_244_473_327_030_1;
-    let ic5_22: f64 = ic6_33 + t24 + 0.354_200_666_112 + 0.176_044_010_544_524_4;
+    let ic5_22: f64 = m66 + t24 + 0.354_200_666_112 + 0.176_044_010_544_524_4;
     let ic5_23: f64 = ir6_23 + t26 - 0.017_167_841_384_061_87;
     let t28: f64 = c6 * t22 - s6 * t23 + t25 + 0.001_026_787_777_028_893_8;
-    let t29: f64 = t26 - n6at5z - 0.017_167_841_384_061_87;
-    let ic5_33: f64 = ir6_33 + 0.010_869_510_762_828_565;
+    let t29: f64 = t26 - m56 - 0.017_167_841_384_061_87;
+    let m55: f64 = ir6_33 + 0.010_869_510_762_828_565;
     let t30: f64 = c5 * hc5x;
     let t31: f64 = s5 * hc5y;
     let hr5x: f64 = t30 - t31;
@@ -4171,7 +4139,7 @@ pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
     let ir5_12: f64 = c5 * ic5_13 - s5 * ic5_23;
     let t34: f64 = -s5 * ic5_11 - c5 * t27;
     let t35: f64 = -s5 * ic5_12 - c5 * ic5_22;
-    let n5at4z: f64 = -s5 * ic5_13 - c5 * ic5_23;
+    let m45: f64 = -s5 * ic5_13 - c5 * ic5_23;
     let ir5_11: f64 = c5 * t32 - s5 * t33;
     let ir5_13: f64 = -s5 * t32 - c5 * t33;
     let ir5_23: f64 = -s5 * t28 - c5 * t29;
@@ -4186,12 +4154,11 @@ pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
     let ic4_12: f64 = ir5_12 + t36 + 0.027_715_843_173_625_85;
     let ic4_13: f64 = ir5_13 + t37 + 0.003_905_355_026_276_100_3;
     let t39: f64 = c5 * t28 - s5 * t29 + t36 + 0.027_715_843_173_625_85;
-    let ic4_22: f64 = ic5_33 + t38 + 0.024_693_231_543_750_003
-        + 0.032_399_430_424_451_32;
+    let ic4_22: f64 = m55 + t38 + 0.024_693_231_543_750_003 + 0.032_399_430_424_451_32;
     let ic4_23: f64 = ir5_23 - 0.001_644_487_577_369_270_5;
     let t40: f64 = c5 * t34 - s5 * t35 + t37 + 0.003_905_355_026_276_100_3;
-    let t41: f64 = n5at4z - 0.001_644_487_577_369_270_5;
-    let ic4_33: f64 = ir5_33 + t38 + 0.024_693_231_543_750_003 + 0.077_586_149_052_539_6;
+    let t41: f64 = m45 - 0.001_644_487_577_369_270_5;
+    let m44: f64 = ir5_33 + t38 + 0.024_693_231_543_750_003 + 0.077_586_149_052_539_6;
     let hr4x: f64 = c4 * hc4x - s4 * hc4y;
     let t42: f64 = s4 * hc4x;
     let t43: f64 = c4 * hc4y;
@@ -4201,7 +4168,7 @@ pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
     let n4at3x: f64 = c4 * ic4_13 - s4 * ic4_23;
     let t46: f64 = s4 * ic4_11 + c4 * t39;
     let t47: f64 = s4 * ic4_12 + c4 * ic4_22;
-    let n4at3z: f64 = s4 * ic4_13 + c4 * ic4_23;
+    let m34: f64 = s4 * ic4_13 + c4 * ic4_23;
     let ir4_11: f64 = c4 * t44 - s4 * t45;
     let ir4_13: f64 = s4 * t44 + c4 * t45;
     let ir4_23: f64 = -s4 * t40 - c4 * t41;
@@ -4216,17 +4183,17 @@ pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
     let ic3_12: f64 = t49 - n4at3x - 0.008_248_333_140_675_744;
     let ic3_13: f64 = ir4_13 + t50 + t51 - 0.188_118_982_26 - 0.033_562_581_166_114_255;
     let t54: f64 = s4 * t41 - c4 * t40 + t49 - 0.008_248_333_140_675_744;
-    let ic3_22: f64 = ic4_33 + t48 + t52 + 0.769_666_049_695_500_1
+    let ic3_22: f64 = m44 + t48 + t52 + 0.769_666_049_695_500_1
         + 0.239_578_013_156_150_1;
     let ic3_23: f64 = ir4_23 + t53 - 0.044_423_673_011_567_58;
     let t55: f64 = c4 * t46 - s4 * t47 + t50 + t51 - 0.188_118_982_26
         - 0.033_562_581_166_114_255;
-    let t56: f64 = t53 - n4at3z - 0.044_423_673_011_567_58;
-    let ic3_33: f64 = ir4_33 + t52 + 0.049_113_341_887_5 + 0.018_249_202_292_520_125;
+    let t56: f64 = t53 - m34 - 0.044_423_673_011_567_58;
+    let m33: f64 = ir4_33 + t52 + 0.049_113_341_887_5 + 0.018_249_202_292_520_125;
     let t57: f64 = c3 * ic3_11 - s3 * t54;
     let t58: f64 = c3 * ic3_12 - s3 * ic3_22;
     let n3at2x: f64 = c3 * ic3_13 - s3 * ic3_23;
-    let n3at2z: f64 = s3 * ic3_13 + c3 * ic3_23;
+    let m23: f64 = s3 * ic3_13 + c3 * ic3_23;
     let ir3_11: f64 = c3 * t57 - s3 * t58;
     let ir3_13: f64 = s3 * t57 + c3 * t58;
     let ir3_23: f64 = -s3 * t55 - c3 * t56;
@@ -4234,77 +4201,77 @@ pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
     let ic2_11: f64 = ir3_11 + 0.008_503_511_624_021_55;
     let ic2_12: f64 = -n3at2x - 0.003_983_358_883_935_52;
     let ic2_13: f64 = ir3_13 + 0.010_261_101_821_008_17;
-    let ic2_22: f64 = ic3_33 + 0.028_124_284_712_194_955;
+    let ic2_22: f64 = m33 + 0.028_124_284_712_194_955;
     let ic2_23: f64 = ir3_23 + 0.000_768_936_102_946_4;
-    let ic2_33: f64 = ir3_33 + 0.026_534_991_901_690_206;
-    let n2at1z: f64 = -s2 * ic2_13 - c2 * ic2_23;
+    let m22: f64 = ir3_33 + 0.026_534_991_901_690_206;
+    let m12: f64 = -s2 * ic2_13 - c2 * ic2_23;
     let ir2_33: f64 = -s2
         * (-s2 * ic2_11 - c2 * (s3 * t56 - c3 * t55 - 0.003_983_358_883_935_52))
         - c2 * (-s2 * ic2_12 - c2 * ic2_22);
-    let ic1_33: f64 = ir2_33 + 0.009_213_163_777_211_207;
-    let n3at1z: f64 = c2 * ic3_33 - s2 * n3at2x;
+    let m11: f64 = ir2_33 + 0.009_213_163_777_211_207;
+    let m13: f64 = c2 * m33 - s2 * n3at2x;
     let f4at3x: f64 = -t42 - t43;
-    let n4at3y: f64 = 0.316 * f4at3x - 0.0825 * hr4x - ic4_33;
+    let n4at3y: f64 = 0.316 * f4at3x - 0.0825 * hr4x - m44;
     let n4at2x: f64 = c3 * n4at3x - s3 * n4at3y;
-    let n4at2z: f64 = s3 * n4at3x + c3 * n4at3y;
-    let n4at1z: f64 = c2 * n4at3z - s2 * n4at2x;
+    let m24: f64 = s3 * n4at3x + c3 * n4at3y;
+    let m14: f64 = c2 * m34 - s2 * n4at2x;
     let f5at4z: f64 = t31 - t30;
     let t59: f64 = 0.0825 * f5at4z;
-    let n5at4y: f64 = ic5_33 + t59;
+    let n5at4y: f64 = m55 + t59;
     let f5at3x: f64 = c4 * hr5z;
     let f5at3z: f64 = s4 * hr5z;
     let n5at3x: f64 = c4 * ir5_12 - s4 * n5at4y + 0.316 * f5at4z;
-    let n5at3y: f64 = 0.316 * f5at3x - 0.0825 * f5at3z - n5at4z;
-    let n5at3z: f64 = s4 * ir5_12 + c4 * n5at4y - t59;
+    let n5at3y: f64 = 0.316 * f5at3x - 0.0825 * f5at3z - m45;
+    let m35: f64 = s4 * ir5_12 + c4 * n5at4y - t59;
     let n5at2x: f64 = c3 * n5at3x - s3 * n5at3y;
-    let n5at2z: f64 = s3 * n5at3x + c3 * n5at3y;
-    let n5at1z: f64 = c2 * n5at3z - s2 * n5at2x;
+    let m25: f64 = s3 * n5at3x + c3 * n5at3y;
+    let m15: f64 = c2 * m35 - s2 * n5at2x;
     let f6at5x: f64 = t19 - t18;
-    let n6at5y: f64 = 0.384 * f6at5x - ic6_33;
+    let n6at5y: f64 = 0.384 * f6at5x - m66;
     let f6at4x: f64 = c5 * f6at5x;
     let f6at3y: f64 = s5 * f6at5x;
     let n6at4x: f64 = c5 * n6at5x - s5 * n6at5y;
     let t60: f64 = 0.0825 * f6at3y;
-    let n6at4y: f64 = n6at5z - t60;
-    let n6at4z: f64 = -s5 * n6at5x - c5 * n6at5y - 0.0825 * hr6x;
+    let n6at4y: f64 = m56 - t60;
+    let m46: f64 = -s5 * n6at5x - c5 * n6at5y - 0.0825 * hr6x;
     let f6at3x: f64 = c4 * f6at4x - s4 * hr6x;
     let f6at3z: f64 = s4 * f6at4x + c4 * hr6x;
     let n6at3x: f64 = c4 * n6at4x - s4 * n6at4y - 0.316 * f6at3y;
-    let n6at3y: f64 = 0.316 * f6at3x - 0.0825 * f6at3z - n6at4z;
-    let n6at3z: f64 = t60 + s4 * n6at4x + c4 * n6at4y;
+    let n6at3y: f64 = 0.316 * f6at3x - 0.0825 * f6at3z - m46;
+    let m36: f64 = t60 + s4 * n6at4x + c4 * n6at4y;
     let n6at2x: f64 = c3 * n6at3x - s3 * n6at3y;
-    let n6at2z: f64 = s3 * n6at3x + c3 * n6at3y;
-    let n6at1z: f64 = c2 * n6at3z - s2 * n6at2x;
+    let m26: f64 = s3 * n6at3x + c3 * n6at3y;
+    let m16: f64 = c2 * m36 - s2 * n6at2x;
     let f7at6x: f64 = t2 - t1;
     let n7at6y: f64 = -0.088 * hr7x - 0.004_909_651_967_360_946;
     let f7at5x: f64 = c6 * f7at6x;
     let f7at5z: f64 = s6 * f7at6x;
-    let n7at5z: f64 = s6 * n7at6x + c6 * n7at6y;
+    let m57: f64 = s6 * n7at6x + c6 * n7at6y;
     let n7at5x: f64 = c6 * n7at6x - s6 * n7at6y + 0.384 * hr7x;
-    let n7at5y: f64 = 0.384 * f7at5x - n7at6z;
+    let n7at5y: f64 = 0.384 * f7at5x - m67;
     let f7at4x: f64 = c5 * f7at5x + s5 * hr7x;
     let f7at4z: f64 = c5 * hr7x - s5 * f7at5x;
     let n7at4x: f64 = c5 * n7at5x - s5 * n7at5y;
     let t61: f64 = 0.0825 * f7at4z;
-    let n7at4y: f64 = n7at5z + t61;
-    let n7at4z: f64 = -s5 * n7at5x - c5 * n7at5y - 0.0825 * f7at5z;
+    let n7at4y: f64 = m57 + t61;
+    let m47: f64 = -s5 * n7at5x - c5 * n7at5y - 0.0825 * f7at5z;
     let f7at3x: f64 = c4 * f7at4x - s4 * f7at5z;
     let f7at3z: f64 = s4 * f7at4x + c4 * f7at5z;
     let n7at3x: f64 = c4 * n7at4x - s4 * n7at4y + 0.316 * f7at4z;
-    let n7at3y: f64 = 0.316 * f7at3x - 0.0825 * f7at3z - n7at4z;
-    let n7at3z: f64 = s4 * n7at4x + c4 * n7at4y - t61;
+    let n7at3y: f64 = 0.316 * f7at3x - 0.0825 * f7at3z - m47;
+    let m37: f64 = s4 * n7at4x + c4 * n7at4y - t61;
     let n7at2x: f64 = c3 * n7at3x - s3 * n7at3y;
-    let n7at2z: f64 = s3 * n7at3x + c3 * n7at3y;
-    let n7at1z: f64 = c2 * n7at3z - s2 * n7at2x;
-    0.5 * qd[0] * qd[0] * ic1_33 + qd[0] * qd[1] * n2at1z + qd[0] * qd[2] * n3at1z
-        + qd[0] * qd[3] * n4at1z + qd[0] * qd[4] * n5at1z + qd[0] * qd[5] * n6at1z
-        + qd[0] * qd[6] * n7at1z + 0.5 * qd[1] * qd[1] * ic2_33 + qd[1] * qd[2] * n3at2z
-        + qd[1] * qd[3] * n4at2z + qd[1] * qd[4] * n5at2z + qd[1] * qd[5] * n6at2z
-        + qd[1] * qd[6] * n7at2z + 0.5 * qd[2] * qd[2] * ic3_33 + qd[2] * qd[3] * n4at3z
-        + qd[2] * qd[4] * n5at3z + qd[2] * qd[5] * n6at3z + qd[2] * qd[6] * n7at3z
-        + 0.5 * qd[3] * qd[3] * ic4_33 + qd[3] * qd[4] * n5at4z + qd[3] * qd[5] * n6at4z
-        + qd[3] * qd[6] * n7at4z + 0.5 * qd[4] * qd[4] * ic5_33 + qd[4] * qd[5] * n6at5z
-        + qd[4] * qd[6] * n7at5z + 0.5 * qd[5] * qd[5] * ic6_33 + qd[5] * qd[6] * n7at6z
+    let m27: f64 = s3 * n7at3x + c3 * n7at3y;
+    let m17: f64 = c2 * m37 - s2 * n7at2x;
+    0.5 * qd[0] * qd[0] * m11 + qd[0] * qd[1] * m12 + qd[0] * qd[2] * m13
+        + qd[0] * qd[3] * m14 + qd[0] * qd[4] * m15 + qd[0] * qd[5] * m16
+        + qd[0] * qd[6] * m17 + 0.5 * qd[1] * qd[1] * m22 + qd[1] * qd[2] * m23
+        + qd[1] * qd[3] * m24 + qd[1] * qd[4] * m25 + qd[1] * qd[5] * m26
+        + qd[1] * qd[6] * m27 + 0.5 * qd[2] * qd[2] * m33 + qd[2] * qd[3] * m34
+        + qd[2] * qd[4] * m35 + qd[2] * qd[5] * m36 + qd[2] * qd[6] * m37
+        + 0.5 * qd[3] * qd[3] * m44 + qd[3] * qd[4] * m45 + qd[3] * qd[5] * m46
+        + qd[3] * qd[6] * m47 + 0.5 * qd[4] * qd[4] * m55 + qd[4] * qd[5] * m56
+        + qd[4] * qd[6] * m57 + 0.5 * qd[5] * qd[5] * m66 + qd[5] * qd[6] * m67
         + 0.002_454_825_983_680_473 * qd[6] * qd[6]
 }
 

@@ -107,8 +107,8 @@ pub fn jacobian(q: &[f64; DOF]) -> [[f64; DOF]; 3] {
 pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let c2 = Real::cos(q[1]);
     let m11: f64 = 0.000_290_518_800_000_000_03 * c2 + 0.000_486_297_106_666_666_7;
-    let m12: f64 = 0.000_145_259_400_000_000_01 * c2 + 0.000_098_329_440_000_000_02;
-    [[m11, m12], [m12, 0.000_098_329_440_000_000_02]]
+    let m21: f64 = 0.000_145_259_400_000_000_01 * c2 + 0.000_098_329_440_000_000_02;
+    [[m11, m21], [m21, 0.000_098_329_440_000_000_02]]
 }
 
 /// [`mass_matrix`] on [`LANES`] states at once, lane by lane.
@@ -119,9 +119,9 @@ fn mass_matrix_lanes(q: &[Lanes; DOF]) -> [[Lanes; DOF]; DOF] {
     let c2 = Real::cos(q[1]);
     let m11: Lanes = Lanes::splat(0.000_290_518_800_000_000_03) * c2
         + Lanes::splat(0.000_486_297_106_666_666_7);
-    let m12: Lanes = Lanes::splat(0.000_145_259_400_000_000_01) * c2
+    let m21: Lanes = Lanes::splat(0.000_145_259_400_000_000_01) * c2
         + Lanes::splat(0.000_098_329_440_000_000_02);
-    [[m11, m12], [m12, Lanes::splat(0.000_098_329_440_000_000_02)]]
+    [[m11, m21], [m21, Lanes::splat(0.000_098_329_440_000_000_02)]]
 }
 
 /// [`mass_matrix`] at many states: `m[k] = mass_matrix(&q[k])` for every `k`, the same to the last bit, [`LANES`] states at a time.
@@ -211,10 +211,10 @@ pub fn inverse_dynamics(
     let g2: f64 = 0.010_961_497_800_000_001 * c12;
     let g1: f64 = 0.033_119_541 * c1 + g2;
     let m11: f64 = 0.000_290_518_800_000_000_03 * c2 + 0.000_486_297_106_666_666_7;
-    let m12: f64 = 0.000_145_259_400_000_000_01 * c2 + 0.000_098_329_440_000_000_02;
+    let m21: f64 = 0.000_145_259_400_000_000_01 * c2 + 0.000_098_329_440_000_000_02;
     [
-        cqd1 + g1 + qdd[0] * m11 + qdd[1] * m12,
-        cqd2 + g2 + qdd[0] * m12 + 0.000_098_329_440_000_000_02 * qdd[1],
+        cqd1 + g1 + qdd[0] * m11 + qdd[1] * m21,
+        cqd2 + g2 + qdd[0] * m21 + 0.000_098_329_440_000_000_02 * qdd[1],
     ]
 }
 
@@ -237,11 +237,11 @@ fn inverse_dynamics_lanes(
     let g1: Lanes = Lanes::splat(0.033_119_541) * c1 + g2;
     let m11: Lanes = Lanes::splat(0.000_290_518_800_000_000_03) * c2
         + Lanes::splat(0.000_486_297_106_666_666_7);
-    let m12: Lanes = Lanes::splat(0.000_145_259_400_000_000_01) * c2
+    let m21: Lanes = Lanes::splat(0.000_145_259_400_000_000_01) * c2
         + Lanes::splat(0.000_098_329_440_000_000_02);
     [
-        cqd1 + g1 + qdd[0] * m11 + qdd[1] * m12,
-        cqd2 + g2 + qdd[0] * m12 + Lanes::splat(0.000_098_329_440_000_000_02) * qdd[1],
+        cqd1 + g1 + qdd[0] * m11 + qdd[1] * m21,
+        cqd2 + g2 + qdd[0] * m21 + Lanes::splat(0.000_098_329_440_000_000_02) * qdd[1],
     ]
 }
 
@@ -288,7 +288,7 @@ pub fn forward_dynamics(
 ) -> [f64; DOF] {
     let ([s1, s2], [c1, c2]) = Real::sin_cos_array([q[0], q[1]]);
     let m11: f64 = 0.000_290_518_800_000_000_03 * c2 + 0.000_486_297_106_666_666_7;
-    let m12: f64 = 0.000_145_259_400_000_000_01 * c2 + 0.000_098_329_440_000_000_02;
+    let m21: f64 = 0.000_145_259_400_000_000_01 * c2 + 0.000_098_329_440_000_000_02;
     let cqd1: f64 = s2 * qd[1]
         * (-0.000_290_518_800_000_000_03 * qd[0] - 0.000_145_259_400_000_000_01 * qd[1]);
     let cqd2: f64 = 0.000_145_259_400_000_000_01 * s2 * qd[0] * qd[0];
@@ -296,7 +296,7 @@ pub fn forward_dynamics(
     let g2: f64 = 0.010_961_497_800_000_001 * c12;
     let g1: f64 = 0.033_119_541 * c1 + g2;
     let inv_d1: f64 = 1.0 / m11;
-    let l21: f64 = m12 * inv_d1;
+    let l21: f64 = m21 * inv_d1;
     let d2: f64 = 0.000_098_329_440_000_000_02 - m11 * l21 * l21;
     let inv_d2: f64 = 1.0 / d2;
     let z1: f64 = tau[0] - (cqd1 + g1);
@@ -318,7 +318,7 @@ fn forward_dynamics_lanes(
     let ([s1, s2], [c1, c2]) = Real::sin_cos_array([q[0], q[1]]);
     let m11: Lanes = Lanes::splat(0.000_290_518_800_000_000_03) * c2
         + Lanes::splat(0.000_486_297_106_666_666_7);
-    let m12: Lanes = Lanes::splat(0.000_145_259_400_000_000_01) * c2
+    let m21: Lanes = Lanes::splat(0.000_145_259_400_000_000_01) * c2
         + Lanes::splat(0.000_098_329_440_000_000_02);
     let cqd1: Lanes = s2 * qd[1]
         * (-Lanes::splat(0.000_290_518_800_000_000_03) * qd[0]
@@ -328,7 +328,7 @@ fn forward_dynamics_lanes(
     let g2: Lanes = Lanes::splat(0.010_961_497_800_000_001) * c12;
     let g1: Lanes = Lanes::splat(0.033_119_541) * c1 + g2;
     let inv_d1: Lanes = Lanes::splat(1.0) / m11;
-    let l21: Lanes = m12 * inv_d1;
+    let l21: Lanes = m21 * inv_d1;
     let d2: Lanes = Lanes::splat(0.000_098_329_440_000_000_02) - m11 * l21 * l21;
     let inv_d2: Lanes = Lanes::splat(1.0) / d2;
     let z1: Lanes = tau[0] - (cqd1 + g1);

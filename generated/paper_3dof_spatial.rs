@@ -78,38 +78,34 @@ pub fn tool_pose(q: &[f64; DOF]) -> Pose3<f64> {
 #[must_use]
 pub fn link_poses(q: &[f64; DOF]) -> [Pose3<f64>; ROWS] {
     let ([s1, s2, s3], [c1, c2, c3]) = Real::sin_cos_array([q[0], q[1], q[2]]);
-    let rot2_11: f64 = c1 * c2;
-    let rot2_12: f64 = -c1 * s2;
-    let rot2_21: f64 = s1 * c2;
-    let rot2_22: f64 = -s1 * s2;
-    let o3x: f64 = 0.13 * rot2_11;
-    let o3y: f64 = 0.13 * rot2_21;
-    let o3z: f64 = 0.13 * s2;
-    let rot3_11: f64 = c3 * rot2_11 + s3 * rot2_12;
-    let rot3_12: f64 = c3 * rot2_12 - s3 * rot2_11;
-    let rot3_21: f64 = c3 * rot2_21 + s3 * rot2_22;
-    let rot3_22: f64 = c3 * rot2_22 - s3 * rot2_21;
-    let rot3_31: f64 = s2 * c3 + c2 * s3;
-    let rot3_32: f64 = c2 * c3 - s2 * s3;
-    let x3: f64 = o3x + 0.132 * rot3_11;
-    let y3: f64 = o3y + 0.132 * rot3_21;
-    let z3: f64 = o3z + 0.132 * rot3_31;
+    let r2_11: f64 = c1 * c2;
+    let r2_12: f64 = -c1 * s2;
+    let r2_21: f64 = s1 * c2;
+    let r2_22: f64 = -s1 * s2;
+    let x2: f64 = 0.13 * r2_11;
+    let y2: f64 = 0.13 * r2_21;
+    let z2: f64 = 0.13 * s2;
+    let r3_11: f64 = c3 * r2_11 + s3 * r2_12;
+    let r3_12: f64 = c3 * r2_12 - s3 * r2_11;
+    let r3_21: f64 = c3 * r2_21 + s3 * r2_22;
+    let r3_22: f64 = c3 * r2_22 - s3 * r2_21;
+    let r3_31: f64 = s2 * c3 + c2 * s3;
+    let r3_32: f64 = c2 * c3 - s2 * s3;
+    let x3: f64 = x2 + 0.132 * r3_11;
+    let y3: f64 = y2 + 0.132 * r3_21;
+    let z3: f64 = z2 + 0.132 * r3_31;
     [
         Pose3 {
             position: [0.0, 0.0, 0.0],
             rotation: [[c1, 0.0, s1], [s1, 0.0, -c1], [0.0, 1.0, 0.0]],
         },
         Pose3 {
-            position: [o3x, o3y, o3z],
-            rotation: [[rot2_11, rot2_12, s1], [rot2_21, rot2_22, -c1], [s2, c2, 0.0]],
+            position: [x2, y2, z2],
+            rotation: [[r2_11, r2_12, s1], [r2_21, r2_22, -c1], [s2, c2, 0.0]],
         },
         Pose3 {
             position: [x3, y3, z3],
-            rotation: [
-                [rot3_11, rot3_12, s1],
-                [rot3_21, rot3_22, -c1],
-                [rot3_31, rot3_32, 0.0],
-            ],
+            rotation: [[r3_11, r3_12, s1], [r3_21, r3_22, -c1], [r3_31, r3_32, 0.0]],
         },
     ]
 }
@@ -133,19 +129,19 @@ pub fn tool_transform(q: &[f64; DOF]) -> [[f64; 4]; 4] {
     let o3x: f64 = 0.13 * rot2_11;
     let o3y: f64 = 0.13 * rot2_21;
     let o3z: f64 = 0.13 * s2;
-    let rot3_11: f64 = c3 * rot2_11 - s3 * t1;
-    let rot3_12: f64 = -s3 * rot2_11 - c3 * t1;
-    let rot3_21: f64 = c3 * rot2_21 - s3 * t2;
-    let rot3_22: f64 = -s3 * rot2_21 - c3 * t2;
-    let rot3_31: f64 = s2 * c3 + c2 * s3;
-    let rot3_32: f64 = c2 * c3 - s2 * s3;
-    let h14: f64 = o3x + 0.132 * rot3_11;
-    let h24: f64 = o3y + 0.132 * rot3_21;
-    let h34: f64 = o3z + 0.132 * rot3_31;
+    let h11: f64 = c3 * rot2_11 - s3 * t1;
+    let h12: f64 = -s3 * rot2_11 - c3 * t1;
+    let h21: f64 = c3 * rot2_21 - s3 * t2;
+    let h22: f64 = -s3 * rot2_21 - c3 * t2;
+    let h31: f64 = s2 * c3 + c2 * s3;
+    let h32: f64 = c2 * c3 - s2 * s3;
+    let h14: f64 = o3x + 0.132 * h11;
+    let h24: f64 = o3y + 0.132 * h21;
+    let h34: f64 = o3z + 0.132 * h31;
     [
-        [rot3_11, rot3_12, s1, h14],
-        [rot3_21, rot3_22, -c1, h24],
-        [rot3_31, rot3_32, 0.0, h34],
+        [h11, h12, s1, h14],
+        [h21, h22, -c1, h24],
+        [h31, h32, 0.0, h34],
         [0.0, 0.0, 0.0, 1.0],
     ]
 }
@@ -221,15 +217,11 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let t6: f64 = 0.000_290_518_800_000_000_03 * c3;
     let ic2_11: f64 = ir3_11 + 0.000_001_187_253_333_333_333_4;
     let ic2_22: f64 = ir3_22 + t6 + 0.000_286_117 + 0.000_102_444_293_333_333_34;
-    let ic2_33: f64 = t6 + 0.000_384_855_581_666_666_7 + 0.000_102_444_293_333_333_34;
-    let ir2_33: f64 = s2 * (s2 * ic2_11 + c2 * (c3 * t3 - s3 * t4 + t5))
+    let m22: f64 = t6 + 0.000_384_855_581_666_666_7 + 0.000_102_444_293_333_333_34;
+    let m11: f64 = s2 * (s2 * ic2_11 + c2 * (c3 * t3 - s3 * t4 + t5))
         + c2 * (s2 * ic2_12 + c2 * ic2_22);
-    let n3at2z: f64 = 0.000_145_259_400_000_000_01 * c3 + 0.000_098_738_581_666_666_7;
-    [
-        [ir2_33, 0.0, 0.0],
-        [0.0, ic2_33, n3at2z],
-        [0.0, n3at2z, 0.000_098_738_581_666_666_7],
-    ]
+    let m23: f64 = 0.000_145_259_400_000_000_01 * c3 + 0.000_098_738_581_666_666_7;
+    [[m11, 0.0, 0.0], [0.0, m22, m23], [0.0, m23, 0.000_098_738_581_666_666_7]]
 }
 
 /// [`mass_matrix`] on [`LANES`] states at once, lane by lane.
@@ -255,16 +247,16 @@ fn mass_matrix_lanes(q: &[Lanes; DOF]) -> [[Lanes; DOF]; DOF] {
     let ic2_11: Lanes = ir3_11 + Lanes::splat(0.000_001_187_253_333_333_333_4);
     let ic2_22: Lanes = ir3_22 + t6 + Lanes::splat(0.000_286_117)
         + Lanes::splat(0.000_102_444_293_333_333_34);
-    let ic2_33: Lanes = t6 + Lanes::splat(0.000_384_855_581_666_666_7)
+    let m22: Lanes = t6 + Lanes::splat(0.000_384_855_581_666_666_7)
         + Lanes::splat(0.000_102_444_293_333_333_34);
-    let ir2_33: Lanes = s2 * (s2 * ic2_11 + c2 * (c3 * t3 - s3 * t4 + t5))
+    let m11: Lanes = s2 * (s2 * ic2_11 + c2 * (c3 * t3 - s3 * t4 + t5))
         + c2 * (s2 * ic2_12 + c2 * ic2_22);
-    let n3at2z: Lanes = Lanes::splat(0.000_145_259_400_000_000_01) * c3
+    let m23: Lanes = Lanes::splat(0.000_145_259_400_000_000_01) * c3
         + Lanes::splat(0.000_098_738_581_666_666_7);
     [
-        [ir2_33, Lanes::splat(0.0), Lanes::splat(0.0)],
-        [Lanes::splat(0.0), ic2_33, n3at2z],
-        [Lanes::splat(0.0), n3at2z, Lanes::splat(0.000_098_738_581_666_666_7)],
+        [m11, Lanes::splat(0.0), Lanes::splat(0.0)],
+        [Lanes::splat(0.0), m22, m23],
+        [Lanes::splat(0.0), m23, Lanes::splat(0.000_098_738_581_666_666_7)],
     ]
 }
 
@@ -318,27 +310,27 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let t11: f64 = s3 * t3;
     let t12: f64 = c3 * t4;
     let ir3_22: f64 = t11 + t12;
-    let dn3at2z_dq3: f64 = -0.000_145_259_400_000_000_01 * s3;
-    let ic2_12: f64 = ir3_12 + dn3at2z_dq3;
-    let t13: f64 = t9 - t10 + dn3at2z_dq3;
+    let dm23_dq3: f64 = -0.000_145_259_400_000_000_01 * s3;
+    let ic2_12: f64 = ir3_12 + dm23_dq3;
+    let t13: f64 = t9 - t10 + dm23_dq3;
     let ic2_11: f64 = ir3_11 + 0.000_001_187_253_333_333_333_4;
     let ic2_22: f64 = ir3_22 + 0.000_290_518_800_000_000_03 * c3 + 0.000_286_117
         + 0.000_102_444_293_333_333_34;
-    let dir2_33_dq2: f64 = s2 * (c2 * ic2_11 - s2 * t13) + c2 * (s2 * ic2_11 + c2 * t13)
+    let dm11_dq2: f64 = s2 * (c2 * ic2_11 - s2 * t13) + c2 * (s2 * ic2_11 + c2 * t13)
         + c2 * (c2 * ic2_12 - s2 * ic2_22) - s2 * (s2 * ic2_12 + c2 * ic2_22);
     let dir3_11_dq3: f64 = -t7 - t9 + t8 + t10;
     let dir3_12_dq3: f64 = t5 - t11 - (t12 - t6);
     let dir3_22_dq3: f64 = t7 + t9 - t8 - t10;
     let dic2_12_dq3: f64 = dir3_12_dq3 - 0.000_145_259_400_000_000_01 * c3;
-    let dic2_33_dq3: f64 = -0.000_290_518_800_000_000_03 * s3;
-    let dic2_22_dq3: f64 = dir3_22_dq3 + dic2_33_dq3;
-    let dir2_33_dq3: f64 = s2 * (s2 * dir3_11_dq3 + c2 * dic2_12_dq3)
+    let dm22_dq3: f64 = -0.000_290_518_800_000_000_03 * s3;
+    let dic2_22_dq3: f64 = dir3_22_dq3 + dm22_dq3;
+    let dm11_dq3: f64 = s2 * (s2 * dir3_11_dq3 + c2 * dic2_12_dq3)
         + c2 * (s2 * dic2_12_dq3 + c2 * dic2_22_dq3);
-    let cm11: f64 = 0.5 * qd[1] * dir2_33_dq2 + 0.5 * qd[2] * dir2_33_dq3;
-    let cm12: f64 = 0.5 * qd[0] * dir2_33_dq2;
-    let cm13: f64 = 0.5 * qd[0] * dir2_33_dq3;
-    let cm22: f64 = 0.5 * qd[2] * dic2_33_dq3;
-    let cm32: f64 = -0.5 * qd[1] * dic2_33_dq3;
+    let cm11: f64 = 0.5 * qd[1] * dm11_dq2 + 0.5 * qd[2] * dm11_dq3;
+    let cm12: f64 = 0.5 * qd[0] * dm11_dq2;
+    let cm13: f64 = 0.5 * qd[0] * dm11_dq3;
+    let cm22: f64 = 0.5 * qd[2] * dm22_dq3;
+    let cm32: f64 = -0.5 * qd[1] * dm22_dq3;
     let cm23: f64 = cm22 - cm32;
     [[cm11, cm12, cm13], [-cm12, cm22, cm23], [-cm13, cm32, 0.0]]
 }
@@ -389,7 +381,7 @@ pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
     let iw3z: f64 = 0.000_024_991_501_666_666_682 * w3z;
     let n3x: f64 = idw3x + w3y * iw3z - w3z * iw3y;
     let n3y: f64 = idw3y + w3z * iw3x - w3x * iw3z - 0.001_117_38 * ac3z;
-    let n3z: f64 = w3x * iw3y - w3y * iw3x + 0.001_117_38 * ac3y;
+    let cqd3: f64 = w3x * iw3y - w3y * iw3x + 0.001_117_38 * ac3y;
     let idw2x: f64 = 0.000_001_187_253_333_333_333_4 * dw2x;
     let idw2y: f64 = -0.000_026_056_293_333_333_34 * t1;
     let iw2x: f64 = 0.000_001_187_253_333_333_333_4 * w2x;
@@ -398,10 +390,10 @@ pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
     let n2x: f64 = c3 * n3x - s3 * n3y + idw2x + w2y * iw2z - qd[1] * iw2y;
     let n2y: f64 = s3 * n3x + c3 * n3y - 0.002_200_9 * ac3z + qd[1] * iw2x - w2x * iw2z
         + idw2y - 0.000_152_776 * t1;
-    let n2z: f64 = n3z + 0.13 * (s3 * f3x + c3 * f3y) + w2x * iw2y - w2y * iw2x
+    let cqd2: f64 = cqd3 + 0.13 * (s3 * f3x + c3 * f3y) + w2x * iw2y - w2y * iw2x
         + 0.000_076_388 * u2_12;
-    let n1z: f64 = s2 * n2x + c2 * n2y;
-    [n1z, n2z, n3z]
+    let cqd1: f64 = s2 * n2x + c2 * n2y;
+    [cqd1, cqd2, cqd3]
 }
 
 /// The gravity torques `g(q) = ∂V/∂q`: N·m (N for prismatic joints).
@@ -490,7 +482,7 @@ pub fn inverse_dynamics(
     let iw3z: f64 = 0.000_024_991_501_666_666_682 * w3z;
     let n3x: f64 = idw3x + w3y * iw3z - w3z * iw3y;
     let n3y: f64 = idw3y + w3z * iw3x - w3x * iw3z - 0.001_117_38 * ac3z;
-    let n3z: f64 = idw3z + w3x * iw3y - w3y * iw3x + 0.001_117_38 * ac3y;
+    let tau3: f64 = idw3z + w3x * iw3y - w3y * iw3x + 0.001_117_38 * ac3y;
     let ac2y: f64 = a2y + 0.065 * u2_21;
     let idw2x: f64 = 0.000_001_187_253_333_333_333_4 * dw2x;
     let idw2y: f64 = 0.000_026_056_293_333_333_34 * dw2y;
@@ -501,10 +493,10 @@ pub fn inverse_dynamics(
     let n2x: f64 = c3 * n3x - s3 * n3y + idw2x + w2y * iw2z - qd[1] * iw2y;
     let n2y: f64 = s3 * n3x + c3 * n3y - 0.002_200_9 * ac3z + idw2y + qd[1] * iw2x
         - w2x * iw2z - 0.000_076_388 * u2_31;
-    let n2z: f64 = n3z + 0.13 * (s3 * f3x + c3 * f3y) + idw2z + w2x * iw2y - w2y * iw2x
+    let tau2: f64 = tau3 + 0.13 * (s3 * f3x + c3 * f3y) + idw2z + w2x * iw2y - w2y * iw2x
         + 0.001_175_2 * ac2y;
-    let n1z: f64 = s2 * n2x + c2 * n2y;
-    [n1z, n2z, n3z]
+    let tau1: f64 = s2 * n2x + c2 * n2y;
+    [tau1, tau2, tau3]
 }
 
 /// [`inverse_dynamics`] on [`LANES`] states at once, lane by lane.
@@ -556,7 +548,8 @@ fn inverse_dynamics_lanes(
     let iw3z: Lanes = Lanes::splat(0.000_024_991_501_666_666_682) * w3z;
     let n3x: Lanes = idw3x + w3y * iw3z - w3z * iw3y;
     let n3y: Lanes = idw3y + w3z * iw3x - w3x * iw3z - Lanes::splat(0.001_117_38) * ac3z;
-    let n3z: Lanes = idw3z + w3x * iw3y - w3y * iw3x + Lanes::splat(0.001_117_38) * ac3y;
+    let tau3: Lanes = idw3z + w3x * iw3y - w3y * iw3x
+        + Lanes::splat(0.001_117_38) * ac3y;
     let ac2y: Lanes = a2y + Lanes::splat(0.065) * u2_21;
     let idw2x: Lanes = Lanes::splat(0.000_001_187_253_333_333_333_4) * dw2x;
     let idw2y: Lanes = Lanes::splat(0.000_026_056_293_333_333_34) * dw2y;
@@ -567,10 +560,10 @@ fn inverse_dynamics_lanes(
     let n2x: Lanes = c3 * n3x - s3 * n3y + idw2x + w2y * iw2z - qd[1] * iw2y;
     let n2y: Lanes = s3 * n3x + c3 * n3y - Lanes::splat(0.002_200_9) * ac3z + idw2y
         + qd[1] * iw2x - w2x * iw2z - Lanes::splat(0.000_076_388) * u2_31;
-    let n2z: Lanes = n3z + Lanes::splat(0.13) * (s3 * f3x + c3 * f3y) + idw2z
+    let tau2: Lanes = tau3 + Lanes::splat(0.13) * (s3 * f3x + c3 * f3y) + idw2z
         + w2x * iw2y - w2y * iw2x + Lanes::splat(0.001_175_2) * ac2y;
-    let n1z: Lanes = s2 * n2x + c2 * n2y;
-    [n1z, n2z, n3z]
+    let tau1: Lanes = s2 * n2x + c2 * n2y;
+    [tau1, tau2, tau3]
 }
 
 /// [`inverse_dynamics`] at many states: `tau[k] = inverse_dynamics(&q[k], &qd[k], &qdd[k])` for every `k`, the same to the last bit, [`LANES`] states at a time.
@@ -637,10 +630,10 @@ pub fn forward_dynamics(
     let t6: f64 = 0.000_290_518_800_000_000_03 * c3;
     let ic2_11: f64 = ir3_11 + 0.000_001_187_253_333_333_333_4;
     let ic2_22: f64 = ir3_22 + t6 + 0.000_286_117 + 0.000_102_444_293_333_333_34;
-    let ic2_33: f64 = t6 + 0.000_384_855_581_666_666_7 + 0.000_102_444_293_333_333_34;
-    let ir2_33: f64 = s2 * (s2 * ic2_11 + c2 * (c3 * t3 - s3 * t4 + t5))
+    let m22: f64 = t6 + 0.000_384_855_581_666_666_7 + 0.000_102_444_293_333_333_34;
+    let m11: f64 = s2 * (s2 * ic2_11 + c2 * (c3 * t3 - s3 * t4 + t5))
         + c2 * (s2 * ic2_12 + c2 * ic2_22);
-    let n3at2z: f64 = 0.000_145_259_400_000_000_01 * c3 + 0.000_098_738_581_666_666_7;
+    let m23: f64 = 0.000_145_259_400_000_000_01 * c3 + 0.000_098_738_581_666_666_7;
     let w2x: f64 = s2 * qd[0];
     let w2y: f64 = c2 * qd[0];
     let a2x: f64 = 9.81 * s2;
@@ -672,7 +665,7 @@ pub fn forward_dynamics(
     let iw3z: f64 = 0.000_024_991_501_666_666_682 * w3z;
     let n3x: f64 = idw3x + w3y * iw3z - w3z * iw3y;
     let n3y: f64 = idw3y + w3z * iw3x - w3x * iw3z - 0.001_117_38 * ac3z;
-    let n3z: f64 = w3x * iw3y - w3y * iw3x + 0.001_117_38 * ac3y;
+    let tau3: f64 = w3x * iw3y - w3y * iw3x + 0.001_117_38 * ac3y;
     let ac2y: f64 = a2y + 0.065 * u2_12;
     let idw2x: f64 = 0.000_001_187_253_333_333_333_4 * dw2x;
     let idw2y: f64 = -0.000_026_056_293_333_333_34 * t7;
@@ -682,17 +675,17 @@ pub fn forward_dynamics(
     let n2x: f64 = c3 * n3x - s3 * n3y + idw2x + w2y * iw2z - qd[1] * iw2y;
     let n2y: f64 = s3 * n3x + c3 * n3y - 0.002_200_9 * ac3z + qd[1] * iw2x - w2x * iw2z
         + idw2y - 0.000_152_776 * t7;
-    let n2z: f64 = n3z + 0.13 * (s3 * f3x + c3 * f3y) + w2x * iw2y - w2y * iw2x
+    let tau2: f64 = tau3 + 0.13 * (s3 * f3x + c3 * f3y) + w2x * iw2y - w2y * iw2x
         + 0.001_175_2 * ac2y;
-    let n1z: f64 = s2 * n2x + c2 * n2y;
-    let inv_d1: f64 = 1.0 / ir2_33;
-    let inv_d2: f64 = 1.0 / ic2_33;
-    let l32: f64 = n3at2z * inv_d2;
-    let d3: f64 = 0.000_098_738_581_666_666_7 - ic2_33 * l32 * l32;
+    let tau1: f64 = s2 * n2x + c2 * n2y;
+    let inv_d1: f64 = 1.0 / m11;
+    let inv_d2: f64 = 1.0 / m22;
+    let l32: f64 = m23 * inv_d2;
+    let d3: f64 = 0.000_098_738_581_666_666_7 - m22 * l32 * l32;
     let inv_d3: f64 = 1.0 / d3;
-    let z1: f64 = tau[0] - n1z;
-    let z2: f64 = tau[1] - n2z;
-    let z3: f64 = tau[2] - n3z - l32 * z2;
+    let z1: f64 = tau[0] - tau1;
+    let z2: f64 = tau[1] - tau2;
+    let z3: f64 = tau[2] - tau3 - l32 * z2;
     let qdd3: f64 = inv_d3 * z3;
     let qdd2: f64 = inv_d2 * z2 - l32 * qdd3;
     let qdd1: f64 = inv_d1 * z1;
@@ -726,11 +719,11 @@ fn forward_dynamics_lanes(
     let ic2_11: Lanes = ir3_11 + Lanes::splat(0.000_001_187_253_333_333_333_4);
     let ic2_22: Lanes = ir3_22 + t6 + Lanes::splat(0.000_286_117)
         + Lanes::splat(0.000_102_444_293_333_333_34);
-    let ic2_33: Lanes = t6 + Lanes::splat(0.000_384_855_581_666_666_7)
+    let m22: Lanes = t6 + Lanes::splat(0.000_384_855_581_666_666_7)
         + Lanes::splat(0.000_102_444_293_333_333_34);
-    let ir2_33: Lanes = s2 * (s2 * ic2_11 + c2 * (c3 * t3 - s3 * t4 + t5))
+    let m11: Lanes = s2 * (s2 * ic2_11 + c2 * (c3 * t3 - s3 * t4 + t5))
         + c2 * (s2 * ic2_12 + c2 * ic2_22);
-    let n3at2z: Lanes = Lanes::splat(0.000_145_259_400_000_000_01) * c3
+    let m23: Lanes = Lanes::splat(0.000_145_259_400_000_000_01) * c3
         + Lanes::splat(0.000_098_738_581_666_666_7);
     let w2x: Lanes = s2 * qd[0];
     let w2y: Lanes = c2 * qd[0];
@@ -763,7 +756,7 @@ fn forward_dynamics_lanes(
     let iw3z: Lanes = Lanes::splat(0.000_024_991_501_666_666_682) * w3z;
     let n3x: Lanes = idw3x + w3y * iw3z - w3z * iw3y;
     let n3y: Lanes = idw3y + w3z * iw3x - w3x * iw3z - Lanes::splat(0.001_117_38) * ac3z;
-    let n3z: Lanes = w3x * iw3y - w3y * iw3x + Lanes::splat(0.001_117_38) * ac3y;
+    let tau3: Lanes = w3x * iw3y - w3y * iw3x + Lanes::splat(0.001_117_38) * ac3y;
     let ac2y: Lanes = a2y + Lanes::splat(0.065) * u2_12;
     let idw2x: Lanes = Lanes::splat(0.000_001_187_253_333_333_333_4) * dw2x;
     let idw2y: Lanes = -Lanes::splat(0.000_026_056_293_333_333_34) * t7;
@@ -773,17 +766,17 @@ fn forward_dynamics_lanes(
     let n2x: Lanes = c3 * n3x - s3 * n3y + idw2x + w2y * iw2z - qd[1] * iw2y;
     let n2y: Lanes = s3 * n3x + c3 * n3y - Lanes::splat(0.002_200_9) * ac3z
         + qd[1] * iw2x - w2x * iw2z + idw2y - Lanes::splat(0.000_152_776) * t7;
-    let n2z: Lanes = n3z + Lanes::splat(0.13) * (s3 * f3x + c3 * f3y) + w2x * iw2y
+    let tau2: Lanes = tau3 + Lanes::splat(0.13) * (s3 * f3x + c3 * f3y) + w2x * iw2y
         - w2y * iw2x + Lanes::splat(0.001_175_2) * ac2y;
-    let n1z: Lanes = s2 * n2x + c2 * n2y;
-    let inv_d1: Lanes = Lanes::splat(1.0) / ir2_33;
-    let inv_d2: Lanes = Lanes::splat(1.0) / ic2_33;
-    let l32: Lanes = n3at2z * inv_d2;
-    let d3: Lanes = Lanes::splat(0.000_098_738_581_666_666_7) - ic2_33 * l32 * l32;
+    let tau1: Lanes = s2 * n2x + c2 * n2y;
+    let inv_d1: Lanes = Lanes::splat(1.0) / m11;
+    let inv_d2: Lanes = Lanes::splat(1.0) / m22;
+    let l32: Lanes = m23 * inv_d2;
+    let d3: Lanes = Lanes::splat(0.000_098_738_581_666_666_7) - m22 * l32 * l32;
     let inv_d3: Lanes = Lanes::splat(1.0) / d3;
-    let z1: Lanes = tau[0] - n1z;
-    let z2: Lanes = tau[1] - n2z;
-    let z3: Lanes = tau[2] - n3z - l32 * z2;
+    let z1: Lanes = tau[0] - tau1;
+    let z2: Lanes = tau[1] - tau2;
+    let z3: Lanes = tau[2] - tau3 - l32 * z2;
     let qdd3: Lanes = inv_d3 * z3;
     let qdd2: Lanes = inv_d2 * z2 - l32 * qdd3;
     let qdd1: Lanes = inv_d1 * z1;
@@ -845,11 +838,11 @@ pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
     let t6: f64 = 0.000_290_518_800_000_000_03 * c3;
     let ic2_11: f64 = ir3_11 + 0.000_001_187_253_333_333_333_4;
     let ic2_22: f64 = ir3_22 + t6 + 0.000_286_117 + 0.000_102_444_293_333_333_34;
-    let ic2_33: f64 = t6 + 0.000_384_855_581_666_666_7 + 0.000_102_444_293_333_333_34;
-    let ir2_33: f64 = s2 * (s2 * ic2_11 + c2 * (c3 * t3 - s3 * t4 + t5))
+    let m22: f64 = t6 + 0.000_384_855_581_666_666_7 + 0.000_102_444_293_333_333_34;
+    let m11: f64 = s2 * (s2 * ic2_11 + c2 * (c3 * t3 - s3 * t4 + t5))
         + c2 * (s2 * ic2_12 + c2 * ic2_22);
-    let n3at2z: f64 = 0.000_145_259_400_000_000_01 * c3 + 0.000_098_738_581_666_666_7;
-    0.5 * qd[0] * qd[0] * ir2_33 + 0.5 * qd[1] * qd[1] * ic2_33 + qd[1] * qd[2] * n3at2z
+    let m23: f64 = 0.000_145_259_400_000_000_01 * c3 + 0.000_098_738_581_666_666_7;
+    0.5 * qd[0] * qd[0] * m11 + 0.5 * qd[1] * qd[1] * m22 + qd[1] * qd[2] * m23
         + 0.000_049_369_290_833_333_35 * qd[2] * qd[2]
 }
 

@@ -65,7 +65,7 @@ pub fn link_poses(q: &[f64; DOF]) -> [Pose2<f64>; ROWS] {
     let x3: f64 = x2 + t1;
     let t2: f64 = 0.4 * s12;
     let y3: f64 = y2 + t2;
-    let phi3: f64 = q[0] + q[1] + q[2];
+    let phi4: f64 = q[0] + q[1] + q[2];
     let c123: f64 = c12 * c3 - s12 * s3;
     let s123: f64 = s12 * c3 + c12 * s3;
     let x4: f64 = x2 + t1 + 0.3 * c123;
@@ -73,8 +73,8 @@ pub fn link_poses(q: &[f64; DOF]) -> [Pose2<f64>; ROWS] {
     [
         Pose2 { x: 0.0, y: 0.0, phi: q[0] },
         Pose2 { x: x2, y: y2, phi: phi2 },
-        Pose2 { x: x3, y: y3, phi: phi3 },
-        Pose2 { x: x4, y: y4, phi: phi3 },
+        Pose2 { x: x3, y: y3, phi: phi4 },
+        Pose2 { x: x4, y: y4, phi: phi4 },
     ]
 }
 
@@ -135,12 +135,12 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let m11: f64 = t1 + 0.820_000_000_000_000_1 * c2 + 0.248_999_999_999_999_97 * c23
         + 1.228_404_130_000_000_1;
     let t2: f64 = 0.124_499_999_999_999_99 * c23;
-    let m12: f64 = t1 + 0.410_000_000_000_000_03 * c2 + t2 + 0.351_320_830_000_000_03;
+    let m21: f64 = t1 + 0.410_000_000_000_000_03 * c2 + t2 + 0.351_320_830_000_000_03;
     let t3: f64 = 0.0996 * c3;
-    let m13: f64 = t2 + t3 + 0.063_008_329_999_999_99;
+    let m31: f64 = t2 + t3 + 0.063_008_329_999_999_99;
     let m22: f64 = t1 + 0.359_320_830_000_000_04;
-    let m23: f64 = t3 + 0.063_008_329_999_999_99;
-    [[m11, m12, m13], [m12, m22, m23], [m13, m23, 0.068_008_329_999_999_99]]
+    let m32: f64 = t3 + 0.063_008_329_999_999_99;
+    [[m11, m21, m31], [m21, m22, m32], [m31, m32, 0.068_008_329_999_999_99]]
 }
 
 /// [`mass_matrix`] on [`LANES`] states at once, lane by lane.
@@ -155,16 +155,16 @@ fn mass_matrix_lanes(q: &[Lanes; DOF]) -> [[Lanes; DOF]; DOF] {
         + Lanes::splat(0.248_999_999_999_999_97) * c23
         + Lanes::splat(1.228_404_130_000_000_1);
     let t2: Lanes = Lanes::splat(0.124_499_999_999_999_99) * c23;
-    let m12: Lanes = t1 + Lanes::splat(0.410_000_000_000_000_03) * c2 + t2
+    let m21: Lanes = t1 + Lanes::splat(0.410_000_000_000_000_03) * c2 + t2
         + Lanes::splat(0.351_320_830_000_000_03);
     let t3: Lanes = Lanes::splat(0.0996) * c3;
-    let m13: Lanes = t2 + t3 + Lanes::splat(0.063_008_329_999_999_99);
+    let m31: Lanes = t2 + t3 + Lanes::splat(0.063_008_329_999_999_99);
     let m22: Lanes = t1 + Lanes::splat(0.359_320_830_000_000_04);
-    let m23: Lanes = t3 + Lanes::splat(0.063_008_329_999_999_99);
+    let m32: Lanes = t3 + Lanes::splat(0.063_008_329_999_999_99);
     [
-        [m11, m12, m13],
-        [m12, m22, m23],
-        [m13, m23, Lanes::splat(0.068_008_329_999_999_99)],
+        [m11, m21, m31],
+        [m21, m22, m32],
+        [m31, m32, Lanes::splat(0.068_008_329_999_999_99)],
     ]
 }
 
@@ -240,15 +240,15 @@ pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
     let ac3x: f64 = a3x - 0.191_538_461_538_461_52 * w3z * w3z;
     let f3x: f64 = 1.3 * ac3x;
     let f3y: f64 = 1.3 * a3y;
-    let n3z: f64 = 0.248_999_999_999_999_97 * a3y;
+    let cqd3: f64 = 0.248_999_999_999_999_97 * a3y;
     let t4: f64 = s3 * f3x + c3 * f3y;
     let ac2x: f64 = a2x - 0.2 * t2;
     let f2x: f64 = c3 * f3x - s3 * f3y + 1.5 * ac2x;
     let f2y: f64 = t4 + 1.5 * a2y;
-    let n2z: f64 = n3z + 0.4 * t4 + 0.300_000_000_000_000_04 * a2y;
+    let cqd2: f64 = cqd3 + 0.4 * t4 + 0.300_000_000_000_000_04 * a2y;
     let f1y: f64 = s2 * f2x + c2 * f2y;
-    let n1z: f64 = n2z + 0.5 * f1y;
-    [n1z, n2z, n3z]
+    let cqd1: f64 = cqd2 + 0.5 * f1y;
+    [cqd1, cqd2, cqd3]
 }
 
 /// The gravity torques `g(q) = ∂V/∂q`: N·m (N for prismatic joints).
@@ -439,11 +439,11 @@ pub fn forward_dynamics(
     let m11: f64 = t1 + 0.820_000_000_000_000_1 * c2 + 0.248_999_999_999_999_97 * c23
         + 1.228_404_130_000_000_1;
     let t2: f64 = 0.124_499_999_999_999_99 * c23;
-    let m12: f64 = t1 + 0.410_000_000_000_000_03 * c2 + t2 + 0.351_320_830_000_000_03;
+    let m21: f64 = t1 + 0.410_000_000_000_000_03 * c2 + t2 + 0.351_320_830_000_000_03;
     let t3: f64 = 0.0996 * c3;
-    let m13: f64 = t2 + t3 + 0.063_008_329_999_999_99;
+    let m31: f64 = t2 + t3 + 0.063_008_329_999_999_99;
     let m22: f64 = t1 + 0.359_320_830_000_000_04;
-    let m23: f64 = t3 + 0.063_008_329_999_999_99;
+    let m32: f64 = t3 + 0.063_008_329_999_999_99;
     let a1x: f64 = 9.81 * s1;
     let a1y: f64 = 9.81 * c1;
     let t4: f64 = a1x - 0.5 * qd[0] * qd[0];
@@ -469,11 +469,11 @@ pub fn forward_dynamics(
     let tau2: f64 = 0.04 * qd[1] + 0.08 * Real::signum0(qd[1]) + n2z;
     let tau3: f64 = 0.03 * qd[2] + 0.05 * Real::signum0(qd[2]) + n3z;
     let inv_d1: f64 = 1.0 / m11;
-    let l21: f64 = m12 * inv_d1;
-    let l31: f64 = m13 * inv_d1;
+    let l21: f64 = m21 * inv_d1;
+    let l31: f64 = m31 * inv_d1;
     let d2: f64 = m22 - m11 * l21 * l21;
     let inv_d2: f64 = 1.0 / d2;
-    let l32: f64 = inv_d2 * (m23 - m11 * l21 * l31);
+    let l32: f64 = inv_d2 * (m32 - m11 * l21 * l31);
     let d3: f64 = 0.068_008_329_999_999_99 - m11 * l31 * l31 - d2 * l32 * l32;
     let inv_d3: f64 = 1.0 / d3;
     let z1: f64 = tau[0] - tau1;
@@ -505,12 +505,12 @@ fn forward_dynamics_lanes(
         + Lanes::splat(0.248_999_999_999_999_97) * c23
         + Lanes::splat(1.228_404_130_000_000_1);
     let t2: Lanes = Lanes::splat(0.124_499_999_999_999_99) * c23;
-    let m12: Lanes = t1 + Lanes::splat(0.410_000_000_000_000_03) * c2 + t2
+    let m21: Lanes = t1 + Lanes::splat(0.410_000_000_000_000_03) * c2 + t2
         + Lanes::splat(0.351_320_830_000_000_03);
     let t3: Lanes = Lanes::splat(0.0996) * c3;
-    let m13: Lanes = t2 + t3 + Lanes::splat(0.063_008_329_999_999_99);
+    let m31: Lanes = t2 + t3 + Lanes::splat(0.063_008_329_999_999_99);
     let m22: Lanes = t1 + Lanes::splat(0.359_320_830_000_000_04);
-    let m23: Lanes = t3 + Lanes::splat(0.063_008_329_999_999_99);
+    let m32: Lanes = t3 + Lanes::splat(0.063_008_329_999_999_99);
     let a1x: Lanes = Lanes::splat(9.81) * s1;
     let a1y: Lanes = Lanes::splat(9.81) * c1;
     let t4: Lanes = a1x - Lanes::splat(0.5) * qd[0] * qd[0];
@@ -541,11 +541,11 @@ fn forward_dynamics_lanes(
     let tau3: Lanes = Lanes::splat(0.03) * qd[2]
         + Lanes::splat(0.05) * Real::signum0(qd[2]) + n3z;
     let inv_d1: Lanes = Lanes::splat(1.0) / m11;
-    let l21: Lanes = m12 * inv_d1;
-    let l31: Lanes = m13 * inv_d1;
+    let l21: Lanes = m21 * inv_d1;
+    let l31: Lanes = m31 * inv_d1;
     let d2: Lanes = m22 - m11 * l21 * l21;
     let inv_d2: Lanes = Lanes::splat(1.0) / d2;
-    let l32: Lanes = inv_d2 * (m23 - m11 * l21 * l31);
+    let l32: Lanes = inv_d2 * (m32 - m11 * l21 * l31);
     let d3: Lanes = Lanes::splat(0.068_008_329_999_999_99) - m11 * l31 * l31
         - d2 * l32 * l32;
     let inv_d3: Lanes = Lanes::splat(1.0) / d3;

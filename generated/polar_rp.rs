@@ -51,13 +51,13 @@ pub fn tool_pose(q: &[f64; DOF]) -> Pose2<f64> {
 #[must_use]
 pub fn link_poses(q: &[f64; DOF]) -> [Pose2<f64>; ROWS] {
     let (s1, c1) = Real::sin_cos(q[0]);
-    let phi1: f64 = q[0] - core::f64::consts::FRAC_PI_2;
-    let x2: f64 = c1 * q[1];
-    let y2: f64 = s1 * q[1];
+    let phi2: f64 = q[0] - core::f64::consts::FRAC_PI_2;
+    let x3: f64 = c1 * q[1];
+    let y3: f64 = s1 * q[1];
     [
-        Pose2 { x: 0.0, y: 0.0, phi: phi1 },
-        Pose2 { x: x2, y: y2, phi: phi1 },
-        Pose2 { x: x2, y: y2, phi: q[0] },
+        Pose2 { x: 0.0, y: 0.0, phi: phi2 },
+        Pose2 { x: x3, y: y3, phi: phi2 },
+        Pose2 { x: x3, y: y3, phi: q[0] },
     ]
 }
 

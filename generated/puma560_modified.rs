@@ -119,45 +119,45 @@ pub fn link_poses(q: &[f64; DOF]) -> [Pose3<f64>; ROWS] {
         q[4],
         q[5],
     ]);
-    let rot2_11: f64 = c1 * c2;
-    let rot2_12: f64 = -c1 * s2;
-    let rot2_21: f64 = s1 * c2;
-    let rot2_22: f64 = -s1 * s2;
-    let o3x: f64 = 0.4318 * rot2_11;
-    let o3y: f64 = 0.4318 * rot2_21;
-    let o3z: f64 = 0.4318 * s2 + 0.67183;
-    let rot3_11: f64 = c3 * rot2_11 + s3 * rot2_12;
-    let rot3_12: f64 = c3 * rot2_12 - s3 * rot2_11;
-    let rot3_21: f64 = c3 * rot2_21 + s3 * rot2_22;
-    let rot3_22: f64 = c3 * rot2_22 - s3 * rot2_21;
-    let rot3_31: f64 = s2 * c3 + c2 * s3;
-    let rot3_32: f64 = c2 * c3 - s2 * s3;
+    let r2_11: f64 = c1 * c2;
+    let r2_12: f64 = -c1 * s2;
+    let r2_21: f64 = s1 * c2;
+    let r2_22: f64 = -s1 * s2;
+    let o3x: f64 = 0.4318 * r2_11;
+    let o3y: f64 = 0.4318 * r2_21;
+    let z3: f64 = 0.4318 * s2 + 0.67183;
+    let r3_11: f64 = c3 * r2_11 + s3 * r2_12;
+    let r4_13: f64 = c3 * r2_12 - s3 * r2_11;
+    let r3_21: f64 = c3 * r2_21 + s3 * r2_22;
+    let r4_23: f64 = c3 * r2_22 - s3 * r2_21;
+    let r3_31: f64 = s2 * c3 + c2 * s3;
+    let r4_33: f64 = c2 * c3 - s2 * s3;
     let t1: f64 = 0.15005 * s1;
     let t2: f64 = -0.15005 * c1;
-    let o4x: f64 = o3x + 0.0203 * rot3_11 + t1;
-    let o4y: f64 = o3y + 0.0203 * rot3_21 + t2;
-    let o4z: f64 = o3z + 0.0203 * rot3_31;
-    let rot4_11: f64 = c4 * rot3_11 - s1 * s4;
-    let rot4_12: f64 = -s4 * rot3_11 - s1 * c4;
-    let rot4_21: f64 = c4 * rot3_21 + c1 * s4;
-    let rot4_22: f64 = c1 * c4 - s4 * rot3_21;
-    let rot4_31: f64 = c4 * rot3_31;
-    let rot5_33: f64 = s4 * rot3_31;
-    let o5x: f64 = o4x + 0.4318 * rot3_12;
-    let o5y: f64 = o4y + 0.4318 * rot3_22;
-    let o5z: f64 = o4z + 0.4318 * rot3_32;
-    let rot5_11: f64 = c5 * rot4_11 + s5 * rot3_12;
-    let rot5_12: f64 = c5 * rot3_12 - s5 * rot4_11;
-    let rot5_21: f64 = c5 * rot4_21 + s5 * rot3_22;
-    let rot5_22: f64 = c5 * rot3_22 - s5 * rot4_21;
-    let rot5_31: f64 = c5 * rot4_31 + s5 * rot3_32;
-    let rot5_32: f64 = c5 * rot3_32 - s5 * rot4_31;
-    let rot6_11: f64 = c6 * rot5_11 + s6 * rot4_12;
-    let rot6_12: f64 = c6 * rot4_12 - s6 * rot5_11;
-    let rot6_21: f64 = c6 * rot5_21 + s6 * rot4_22;
-    let rot6_22: f64 = c6 * rot4_22 - s6 * rot5_21;
-    let rot6_31: f64 = c6 * rot5_31 - s6 * rot5_33;
-    let rot6_32: f64 = -s6 * rot5_31 - c6 * rot5_33;
+    let o4x: f64 = o3x + 0.0203 * r3_11 + t1;
+    let o4y: f64 = o3y + 0.0203 * r3_21 + t2;
+    let o4z: f64 = z3 + 0.0203 * r3_31;
+    let r4_11: f64 = c4 * r3_11 - s1 * s4;
+    let r4_12: f64 = -s4 * r3_11 - s1 * c4;
+    let r4_21: f64 = c4 * r3_21 + c1 * s4;
+    let r4_22: f64 = c1 * c4 - s4 * r3_21;
+    let r4_31: f64 = c4 * r3_31;
+    let r5_33: f64 = s4 * r3_31;
+    let x6: f64 = o4x + 0.4318 * r4_13;
+    let y6: f64 = o4y + 0.4318 * r4_23;
+    let z6: f64 = o4z + 0.4318 * r4_33;
+    let r5_11: f64 = c5 * r4_11 + s5 * r4_13;
+    let r6_13: f64 = c5 * r4_13 - s5 * r4_11;
+    let r5_21: f64 = c5 * r4_21 + s5 * r4_23;
+    let r6_23: f64 = c5 * r4_23 - s5 * r4_21;
+    let r5_31: f64 = c5 * r4_31 + s5 * r4_33;
+    let r6_33: f64 = c5 * r4_33 - s5 * r4_31;
+    let r6_11: f64 = c6 * r5_11 + s6 * r4_12;
+    let r6_12: f64 = c6 * r4_12 - s6 * r5_11;
+    let r6_21: f64 = c6 * r5_21 + s6 * r4_22;
+    let r6_22: f64 = c6 * r4_22 - s6 * r5_21;
+    let r6_31: f64 = c6 * r5_31 - s6 * r5_33;
+    let r6_32: f64 = -s6 * r5_31 - c6 * r5_33;
     let x3: f64 = o3x + t1;
     let y3: f64 = o3y + t2;
     [
@@ -167,38 +167,34 @@ pub fn link_poses(q: &[f64; DOF]) -> [Pose3<f64>; ROWS] {
         },
         Pose3 {
             position: [0.0, 0.0, 0.67183],
-            rotation: [[rot2_11, rot2_12, s1], [rot2_21, rot2_22, -c1], [s2, c2, 0.0]],
+            rotation: [[r2_11, r2_12, s1], [r2_21, r2_22, -c1], [s2, c2, 0.0]],
         },
         Pose3 {
-            position: [x3, y3, o3z],
+            position: [x3, y3, z3],
+            rotation: [[r3_11, r4_13, s1], [r3_21, r4_23, -c1], [r3_31, r4_33, 0.0]],
+        },
+        Pose3 {
+            position: [x6, y6, z6],
             rotation: [
-                [rot3_11, rot3_12, s1],
-                [rot3_21, rot3_22, -c1],
-                [rot3_31, rot3_32, 0.0],
+                [r4_11, r4_12, r4_13],
+                [r4_21, r4_22, r4_23],
+                [r4_31, -r5_33, r4_33],
             ],
         },
         Pose3 {
-            position: [o5x, o5y, o5z],
+            position: [x6, y6, z6],
             rotation: [
-                [rot4_11, rot4_12, rot3_12],
-                [rot4_21, rot4_22, rot3_22],
-                [rot4_31, -rot5_33, rot3_32],
+                [r5_11, r6_13, -r4_12],
+                [r5_21, r6_23, -r4_22],
+                [r5_31, r6_33, r5_33],
             ],
         },
         Pose3 {
-            position: [o5x, o5y, o5z],
+            position: [x6, y6, z6],
             rotation: [
-                [rot5_11, rot5_12, -rot4_12],
-                [rot5_21, rot5_22, -rot4_22],
-                [rot5_31, rot5_32, rot5_33],
-            ],
-        },
-        Pose3 {
-            position: [o5x, o5y, o5z],
-            rotation: [
-                [rot6_11, rot6_12, rot5_12],
-                [rot6_21, rot6_22, rot5_22],
-                [rot6_31, rot6_32, rot5_32],
+                [r6_11, r6_12, r6_13],
+                [r6_21, r6_22, r6_23],
+                [r6_31, r6_32, r6_33],
             ],
         },
     ]
@@ -245,25 +241,25 @@ pub fn tool_transform(q: &[f64; DOF]) -> [[f64; 4]; 4] {
     let rot4_22: f64 = c1 * c4 - s4 * rot3_21;
     let rot4_31: f64 = c4 * rot3_31;
     let rot5_33: f64 = s4 * rot3_31;
-    let o5x: f64 = o4x + 0.4318 * rot3_12;
-    let o5y: f64 = o4y + 0.4318 * rot3_22;
-    let o5z: f64 = o4z + 0.4318 * rot3_32;
+    let h14: f64 = o4x + 0.4318 * rot3_12;
+    let h24: f64 = o4y + 0.4318 * rot3_22;
+    let h34: f64 = o4z + 0.4318 * rot3_32;
     let rot5_11: f64 = c5 * rot4_11 + s5 * rot3_12;
-    let rot5_12: f64 = c5 * rot3_12 - s5 * rot4_11;
+    let h13: f64 = c5 * rot3_12 - s5 * rot4_11;
     let rot5_21: f64 = c5 * rot4_21 + s5 * rot3_22;
-    let rot5_22: f64 = c5 * rot3_22 - s5 * rot4_21;
+    let h23: f64 = c5 * rot3_22 - s5 * rot4_21;
     let rot5_31: f64 = c5 * rot4_31 + s5 * rot3_32;
-    let rot5_32: f64 = c5 * rot3_32 - s5 * rot4_31;
-    let rot6_11: f64 = c6 * rot5_11 + s6 * rot4_12;
-    let rot6_12: f64 = c6 * rot4_12 - s6 * rot5_11;
-    let rot6_21: f64 = c6 * rot5_21 + s6 * rot4_22;
-    let rot6_22: f64 = c6 * rot4_22 - s6 * rot5_21;
-    let rot6_31: f64 = c6 * rot5_31 - s6 * rot5_33;
-    let rot6_32: f64 = -s6 * rot5_31 - c6 * rot5_33;
+    let h33: f64 = c5 * rot3_32 - s5 * rot4_31;
+    let h11: f64 = c6 * rot5_11 + s6 * rot4_12;
+    let h12: f64 = c6 * rot4_12 - s6 * rot5_11;
+    let h21: f64 = c6 * rot5_21 + s6 * rot4_22;
+    let h22: f64 = c6 * rot4_22 - s6 * rot5_21;
+    let h31: f64 = c6 * rot5_31 - s6 * rot5_33;
+    let h32: f64 = -s6 * rot5_31 - c6 * rot5_33;
     [
-        [rot6_11, rot6_12, rot5_12, o5x],
-        [rot6_21, rot6_22, rot5_22, o5y],
-        [rot6_31, rot6_32, rot5_32, o5z],
+        [h11, h12, h13, h14],
+        [h21, h22, h23, h24],
+        [h31, h32, h33, h34],
         [0.0, 0.0, 0.0, 1.0],
     ]
 }
@@ -296,11 +292,11 @@ pub fn jacobian(q: &[f64; DOF]) -> [[f64; DOF]; 6] {
     let o3y: f64 = 0.4318 * rot2_21;
     let o3z: f64 = 0.4318 * s2 + 0.67183;
     let rot3_11: f64 = c3 * rot2_11 - s3 * t1;
-    let rot3_12: f64 = -s3 * rot2_11 - c3 * t1;
+    let j44: f64 = -s3 * rot2_11 - c3 * t1;
     let rot3_21: f64 = c3 * rot2_21 - s3 * t2;
-    let rot3_22: f64 = -s3 * rot2_21 - c3 * t2;
+    let j54: f64 = -s3 * rot2_21 - c3 * t2;
     let rot3_31: f64 = s2 * c3 + c2 * s3;
-    let rot3_32: f64 = c2 * c3 - s2 * s3;
+    let j64: f64 = c2 * c3 - s2 * s3;
     let o4x: f64 = o3x + 0.0203 * rot3_11 + 0.15005 * s1;
     let o4y: f64 = o3y + 0.0203 * rot3_21 - 0.15005 * c1;
     let o4z: f64 = o3z + 0.0203 * rot3_31;
@@ -309,34 +305,34 @@ pub fn jacobian(q: &[f64; DOF]) -> [[f64; DOF]; 6] {
     let rot4_21: f64 = c4 * rot3_21 + c1 * s4;
     let rot4_22: f64 = c1 * c4 - s4 * rot3_21;
     let rot4_31: f64 = c4 * rot3_31;
-    let rot5_33: f64 = s4 * rot3_31;
-    let o5x: f64 = o4x + 0.4318 * rot3_12;
-    let o5y: f64 = o4y + 0.4318 * rot3_22;
-    let o5z: f64 = o4z + 0.4318 * rot3_32;
-    let rot5_12: f64 = c5 * rot3_12 - s5 * rot4_11;
-    let rot5_22: f64 = c5 * rot3_22 - s5 * rot4_21;
-    let rot5_32: f64 = c5 * rot3_32 - s5 * rot4_31;
+    let j65: f64 = s4 * rot3_31;
+    let j21: f64 = o4x + 0.4318 * j44;
+    let o5y: f64 = o4y + 0.4318 * j54;
+    let o5z: f64 = o4z + 0.4318 * j64;
+    let j46: f64 = c5 * j44 - s5 * rot4_11;
+    let j56: f64 = c5 * j54 - s5 * rot4_21;
+    let j66: f64 = c5 * j64 - s5 * rot4_31;
     let t3: f64 = o5z - 0.67183;
     let j12: f64 = -c1 * t3;
     let j22: f64 = -s1 * t3;
-    let j32: f64 = s1 * o5y + c1 * o5x;
+    let j32: f64 = s1 * o5y + c1 * j21;
     let t4: f64 = o5z - o3z;
     let j13: f64 = -c1 * t4;
     let j23: f64 = -s1 * t4;
-    let j33: f64 = s1 * (o5y - o3y) + c1 * (o5x - o3x);
-    let t5: f64 = o5x - o4x;
+    let j33: f64 = s1 * (o5y - o3y) + c1 * (j21 - o3x);
+    let t5: f64 = j21 - o4x;
     let t6: f64 = o5y - o4y;
     let t7: f64 = o5z - o4z;
-    let j14: f64 = rot3_22 * t7 - rot3_32 * t6;
-    let j24: f64 = rot3_32 * t5 - rot3_12 * t7;
-    let j34: f64 = rot3_12 * t6 - rot3_22 * t5;
+    let j14: f64 = j54 * t7 - j64 * t6;
+    let j24: f64 = j64 * t5 - j44 * t7;
+    let j34: f64 = j44 * t6 - j54 * t5;
     [
         [-o5y, j12, j13, j14, 0.0, 0.0],
-        [o5x, j22, j23, j24, 0.0, 0.0],
+        [j21, j22, j23, j24, 0.0, 0.0],
         [0.0, j32, j33, j34, 0.0, 0.0],
-        [0.0, s1, s1, rot3_12, -rot4_12, rot5_12],
-        [0.0, -c1, -c1, rot3_22, -rot4_22, rot5_22],
-        [1.0, 0.0, 0.0, rot3_32, rot5_33, rot5_32],
+        [0.0, s1, s1, j44, -rot4_12, j46],
+        [0.0, -c1, -c1, j54, -rot4_22, j56],
+        [1.0, 0.0, 0.0, j64, j65, j66],
     ]
 }
 
@@ -380,7 +376,7 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let n5at4x: f64 = c5 * ir6_13;
     let t9: f64 = s5 * ic5_11;
     let t10: f64 = 0.000_339_999_999_999_999_97 * c5;
-    let n5at4z: f64 = s5 * ir6_13;
+    let m45: f64 = s5 * ir6_13;
     let ir5_11: f64 = c5 * t7 + s5 * t8;
     let ir5_13: f64 = s5 * t7 - c5 * t8;
     let t11: f64 = c5 * t5;
@@ -402,17 +398,17 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let t18: f64 = -t17 - s4 * ic4_22;
     let ir4_12: f64 = c4 * ic4_13 + s4 * t12;
     let t19: f64 = s4 * n5at4x;
-    let n4at3z: f64 = c4 * t12 - s4 * ic4_13;
+    let m34: f64 = c4 * t12 - s4 * ic4_13;
     let ir4_11: f64 = c4 * t16 - s4 * t18;
     let ir4_13: f64 = -s4 * t16 - c4 * t18;
-    let ir4_23: f64 = c4 * n5at4z - s4 * t15;
+    let ir4_23: f64 = c4 * m45 - s4 * t15;
     let ir4_33: f64 = -s4 * (c4 * t11 - s4 * ic4_11) - c4 * (t19 - c4 * ic4_22);
     let t20: f64 = 0.3001 * hr4z;
     let t21: f64 = -0.0203 * hc4z;
     let ic3_12: f64 = ir4_12 + t21;
     let ic3_13: f64 = ir4_13 + 0.15005 * f4at3z - 0.0203 * hr4z
         - 0.003_807_518_749_999_999_4;
-    let t22: f64 = c4 * t15 + s4 * n5at4z + t21;
+    let t22: f64 = c4 * t15 + s4 * m45 + t21;
     let t23: f64 = -0.0406 * f4at3z;
     let hc3y: f64 = hc4z + 0.336;
     let hc3z: f64 = hr4z + 0.187_562_5 + 0.78792;
@@ -439,48 +435,48 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let ic2_22: f64 = ir3_22 + t29 + 1.128_030_002 + 1.505_016_35;
     let ic2_23: f64 = ir3_23 - 0.023_751;
     let ic2_33: f64 = ic3_33 + t29 + 1.128_030_002 + 0.620_084;
-    let n2at1z: f64 = s2 * ic2_13 + c2 * ic2_23;
+    let m12: f64 = s2 * ic2_13 + c2 * ic2_23;
     let ir2_33: f64 = s2 * (s2 * ic2_11 + c2 * (c3 * t26 - s3 * t27 + t28 - 0.007_099_2))
         + c2 * (s2 * ic2_12 + c2 * ic2_22);
     let ic1_33: f64 = ir2_33 + 0.35;
-    let n3at2z: f64 = ic3_33 + 0.4318 * hr3x;
-    let n3at1z: f64 = s2 * ir3_13 + c2 * ir3_23;
+    let m23: f64 = ic3_33 + 0.4318 * hr3x;
+    let m13: f64 = s2 * ir3_13 + c2 * ir3_23;
     let n4at3y: f64 = ic4_33 + 0.15005 * hr4z - 0.0203 * f4at3z;
     let f4at2y: f64 = s3 * hr4z;
     let n4at2x: f64 = c3 * ir4_12 - s3 * n4at3y;
     let n4at2y: f64 = s3 * ir4_12 + c3 * n4at3y - 0.4318 * f4at3z;
-    let n4at2z: f64 = n4at3z + 0.4318 * f4at2y;
-    let n4at1z: f64 = s2 * n4at2x + c2 * n4at2y;
+    let m24: f64 = m34 + 0.4318 * f4at2y;
+    let m14: f64 = s2 * n4at2x + c2 * n4at2y;
     let n5at4y: f64 = -ic5_33 - 0.001_243_583_999_999_999_8 * c5;
     let t30: f64 = c4 * hr5z;
     let f5at3z: f64 = s4 * hr5z;
     let n5at3x: f64 = t17 - s4 * n5at4y + 0.000_432_143_999_999_999_9 * s5;
-    let n5at3y: f64 = n5at4z - 0.15005 * t30 - 0.0203 * f5at3z;
-    let n5at3z: f64 = -t19 - c4 * n5at4y - 0.000_058_463_999_999_999_99 * s5;
+    let n5at3y: f64 = m45 - 0.15005 * t30 - 0.0203 * f5at3z;
+    let m35: f64 = -t19 - c4 * n5at4y - 0.000_058_463_999_999_999_99 * s5;
     let f5at2y: f64 = -s3 * t30 - c3 * t6;
     let n5at2x: f64 = c3 * n5at3x - s3 * n5at3y;
     let n5at2y: f64 = s3 * n5at3x + c3 * n5at3y - 0.4318 * f5at3z;
-    let n5at2z: f64 = n5at3z + 0.4318 * f5at2y;
-    let n5at1z: f64 = s2 * n5at2x + c2 * n5at2y;
+    let m25: f64 = m35 + 0.4318 * f5at2y;
+    let m15: f64 = s2 * n5at2x + c2 * n5at2y;
     let t31: f64 = 0.00004 * s5;
-    let n6at4z: f64 = 0.00004 * c5;
+    let m46: f64 = 0.00004 * c5;
     let t32: f64 = c4 * t31;
-    let n6at3z: f64 = s4 * t31;
-    let n6at2x: f64 = -c3 * t32 - s3 * n6at4z;
-    let n6at2y: f64 = c3 * n6at4z - s3 * t32;
-    let n6at1z: f64 = s2 * n6at2x + c2 * n6at2y;
+    let m36: f64 = s4 * t31;
+    let n6at2x: f64 = -c3 * t32 - s3 * m46;
+    let n6at2y: f64 = c3 * m46 - s3 * t32;
+    let m16: f64 = s2 * n6at2x + c2 * n6at2y;
     let m11: f64 = ic1_33 + 0.784_029_968_642;
     let m22: f64 = ic2_33 + 2.324_814_845;
     let m33: f64 = ic3_33 + 0.576_873_331_938_000_1;
     let m44: f64 = ic4_33 + 0.190_790_626_123_68;
     let m55: f64 = ic5_33 + 0.170_706_291_657_000_02;
     [
-        [m11, n2at1z, n3at1z, n4at1z, n5at1z, n6at1z],
-        [n2at1z, m22, n3at2z, n4at2z, n5at2z, n6at3z],
-        [n3at1z, n3at2z, m33, n4at3z, n5at3z, n6at3z],
-        [n4at1z, n4at2z, n4at3z, m44, n5at4z, n6at4z],
-        [n5at1z, n5at2z, n5at3z, n5at4z, m55, 0.0],
-        [n6at1z, n6at3z, n6at3z, n6at4z, 0.0, 0.194_104_505_668_000_05],
+        [m11, m12, m13, m14, m15, m16],
+        [m12, m22, m23, m24, m25, m36],
+        [m13, m23, m33, m34, m35, m36],
+        [m14, m24, m34, m44, m45, m46],
+        [m15, m25, m35, m45, m55, 0.0],
+        [m16, m36, m36, m46, 0.0, 0.194_104_505_668_000_05],
     ]
 }
 
@@ -517,7 +513,7 @@ fn mass_matrix_lanes(q: &[Lanes; DOF]) -> [[Lanes; DOF]; DOF] {
     let n5at4x: Lanes = c5 * ir6_13;
     let t9: Lanes = s5 * ic5_11;
     let t10: Lanes = Lanes::splat(0.000_339_999_999_999_999_97) * c5;
-    let n5at4z: Lanes = s5 * ir6_13;
+    let m45: Lanes = s5 * ir6_13;
     let ir5_11: Lanes = c5 * t7 + s5 * t8;
     let ir5_13: Lanes = s5 * t7 - c5 * t8;
     let t11: Lanes = c5 * t5;
@@ -542,17 +538,17 @@ fn mass_matrix_lanes(q: &[Lanes; DOF]) -> [[Lanes; DOF]; DOF] {
     let t18: Lanes = -t17 - s4 * ic4_22;
     let ir4_12: Lanes = c4 * ic4_13 + s4 * t12;
     let t19: Lanes = s4 * n5at4x;
-    let n4at3z: Lanes = c4 * t12 - s4 * ic4_13;
+    let m34: Lanes = c4 * t12 - s4 * ic4_13;
     let ir4_11: Lanes = c4 * t16 - s4 * t18;
     let ir4_13: Lanes = -s4 * t16 - c4 * t18;
-    let ir4_23: Lanes = c4 * n5at4z - s4 * t15;
+    let ir4_23: Lanes = c4 * m45 - s4 * t15;
     let ir4_33: Lanes = -s4 * (c4 * t11 - s4 * ic4_11) - c4 * (t19 - c4 * ic4_22);
     let t20: Lanes = Lanes::splat(0.3001) * hr4z;
     let t21: Lanes = -Lanes::splat(0.0203) * hc4z;
     let ic3_12: Lanes = ir4_12 + t21;
     let ic3_13: Lanes = ir4_13 + Lanes::splat(0.15005) * f4at3z
         - Lanes::splat(0.0203) * hr4z - Lanes::splat(0.003_807_518_749_999_999_4);
-    let t22: Lanes = c4 * t15 + s4 * n5at4z + t21;
+    let t22: Lanes = c4 * t15 + s4 * m45 + t21;
     let t23: Lanes = -Lanes::splat(0.0406) * f4at3z;
     let hc3y: Lanes = hc4z + Lanes::splat(0.336);
     let hc3z: Lanes = hr4z + Lanes::splat(0.187_562_5) + Lanes::splat(0.78792);
@@ -585,60 +581,53 @@ fn mass_matrix_lanes(q: &[Lanes; DOF]) -> [[Lanes; DOF]; DOF] {
     let ic2_23: Lanes = ir3_23 - Lanes::splat(0.023_751);
     let ic2_33: Lanes = ic3_33 + t29 + Lanes::splat(1.128_030_002)
         + Lanes::splat(0.620_084);
-    let n2at1z: Lanes = s2 * ic2_13 + c2 * ic2_23;
+    let m12: Lanes = s2 * ic2_13 + c2 * ic2_23;
     let ir2_33: Lanes = s2
         * (s2 * ic2_11 + c2 * (c3 * t26 - s3 * t27 + t28 - Lanes::splat(0.007_099_2)))
         + c2 * (s2 * ic2_12 + c2 * ic2_22);
     let ic1_33: Lanes = ir2_33 + Lanes::splat(0.35);
-    let n3at2z: Lanes = ic3_33 + Lanes::splat(0.4318) * hr3x;
-    let n3at1z: Lanes = s2 * ir3_13 + c2 * ir3_23;
+    let m23: Lanes = ic3_33 + Lanes::splat(0.4318) * hr3x;
+    let m13: Lanes = s2 * ir3_13 + c2 * ir3_23;
     let n4at3y: Lanes = ic4_33 + Lanes::splat(0.15005) * hr4z
         - Lanes::splat(0.0203) * f4at3z;
     let f4at2y: Lanes = s3 * hr4z;
     let n4at2x: Lanes = c3 * ir4_12 - s3 * n4at3y;
     let n4at2y: Lanes = s3 * ir4_12 + c3 * n4at3y - Lanes::splat(0.4318) * f4at3z;
-    let n4at2z: Lanes = n4at3z + Lanes::splat(0.4318) * f4at2y;
-    let n4at1z: Lanes = s2 * n4at2x + c2 * n4at2y;
+    let m24: Lanes = m34 + Lanes::splat(0.4318) * f4at2y;
+    let m14: Lanes = s2 * n4at2x + c2 * n4at2y;
     let n5at4y: Lanes = -ic5_33 - Lanes::splat(0.001_243_583_999_999_999_8) * c5;
     let t30: Lanes = c4 * hr5z;
     let f5at3z: Lanes = s4 * hr5z;
     let n5at3x: Lanes = t17 - s4 * n5at4y
         + Lanes::splat(0.000_432_143_999_999_999_9) * s5;
-    let n5at3y: Lanes = n5at4z - Lanes::splat(0.15005) * t30
+    let n5at3y: Lanes = m45 - Lanes::splat(0.15005) * t30
         - Lanes::splat(0.0203) * f5at3z;
-    let n5at3z: Lanes = -t19 - c4 * n5at4y
+    let m35: Lanes = -t19 - c4 * n5at4y
         - Lanes::splat(0.000_058_463_999_999_999_99) * s5;
     let f5at2y: Lanes = -s3 * t30 - c3 * t6;
     let n5at2x: Lanes = c3 * n5at3x - s3 * n5at3y;
     let n5at2y: Lanes = s3 * n5at3x + c3 * n5at3y - Lanes::splat(0.4318) * f5at3z;
-    let n5at2z: Lanes = n5at3z + Lanes::splat(0.4318) * f5at2y;
-    let n5at1z: Lanes = s2 * n5at2x + c2 * n5at2y;
+    let m25: Lanes = m35 + Lanes::splat(0.4318) * f5at2y;
+    let m15: Lanes = s2 * n5at2x + c2 * n5at2y;
     let t31: Lanes = Lanes::splat(0.00004) * s5;
-    let n6at4z: Lanes = Lanes::splat(0.00004) * c5;
+    let m46: Lanes = Lanes::splat(0.00004) * c5;
     let t32: Lanes = c4 * t31;
-    let n6at3z: Lanes = s4 * t31;
-    let n6at2x: Lanes = -c3 * t32 - s3 * n6at4z;
-    let n6at2y: Lanes = c3 * n6at4z - s3 * t32;
-    let n6at1z: Lanes = s2 * n6at2x + c2 * n6at2y;
+    let m36: Lanes = s4 * t31;
+    let n6at2x: Lanes = -c3 * t32 - s3 * m46;
+    let n6at2y: Lanes = c3 * m46 - s3 * t32;
+    let m16: Lanes = s2 * n6at2x + c2 * n6at2y;
     let m11: Lanes = ic1_33 + Lanes::splat(0.784_029_968_642);
     let m22: Lanes = ic2_33 + Lanes::splat(2.324_814_845);
     let m33: Lanes = ic3_33 + Lanes::splat(0.576_873_331_938_000_1);
     let m44: Lanes = ic4_33 + Lanes::splat(0.190_790_626_123_68);
     let m55: Lanes = ic5_33 + Lanes::splat(0.170_706_291_657_000_02);
     [
-        [m11, n2at1z, n3at1z, n4at1z, n5at1z, n6at1z],
-        [n2at1z, m22, n3at2z, n4at2z, n5at2z, n6at3z],
-        [n3at1z, n3at2z, m33, n4at3z, n5at3z, n6at3z],
-        [n4at1z, n4at2z, n4at3z, m44, n5at4z, n6at4z],
-        [n5at1z, n5at2z, n5at3z, n5at4z, m55, Lanes::splat(0.0)],
-        [
-            n6at1z,
-            n6at3z,
-            n6at3z,
-            n6at4z,
-            Lanes::splat(0.0),
-            Lanes::splat(0.194_104_505_668_000_05),
-        ],
+        [m11, m12, m13, m14, m15, m16],
+        [m12, m22, m23, m24, m25, m36],
+        [m13, m23, m33, m34, m35, m36],
+        [m14, m24, m34, m44, m45, m46],
+        [m15, m25, m35, m45, m55, Lanes::splat(0.0)],
+        [m16, m36, m36, m46, Lanes::splat(0.0), Lanes::splat(0.194_104_505_668_000_05)],
     ]
 }
 
@@ -700,7 +689,7 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let n5at4x: f64 = c5 * ir6_13;
     let t9: f64 = s5 * ic5_11;
     let t10: f64 = 0.000_339_999_999_999_999_97 * c5;
-    let n5at4z: f64 = s5 * ir6_13;
+    let m45: f64 = s5 * ir6_13;
     let t11: f64 = c5 * t7;
     let t12: f64 = s5 * t8;
     let ir5_11: f64 = t11 + t12;
@@ -739,7 +728,7 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let t33: f64 = s4 * n5at4x;
     let t34: f64 = t33 - c4 * ic4_22;
     let t35: f64 = c4 * t16;
-    let n4at3z: f64 = t35 - s4 * ic4_13;
+    let m34: f64 = t35 - s4 * ic4_13;
     let t36: f64 = c4 * t25;
     let t37: f64 = -s4 * t28;
     let ir4_11: f64 = t36 + t37;
@@ -747,8 +736,8 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let t39: f64 = c4 * t28;
     let ir4_13: f64 = t38 - t39;
     let t40: f64 = c4 * t22;
-    let t41: f64 = s4 * n5at4z;
-    let t42: f64 = c4 * n5at4z;
+    let t41: f64 = s4 * m45;
+    let t42: f64 = c4 * m45;
     let ir4_23: f64 = t42 - s4 * t22;
     let t43: f64 = c4 * t32;
     let t44: f64 = s4 * t34;
@@ -814,7 +803,7 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let t77: f64 = -0.4318 * f4at3z;
     let n4at2y: f64 = t75 + t76 + t77;
     let t78: f64 = c2 * n4at2x;
-    let dn4at1z_dq2: f64 = t78 - s2 * n4at2y;
+    let dm14_dq2: f64 = t78 - s2 * n4at2y;
     let t79: f64 = 0.001_243_583_999_999_999_8 * c5;
     let n5at4y: f64 = -ic5_33 - t79;
     let df5at3z_dq4: f64 = c4 * hr5z;
@@ -826,7 +815,7 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let t83: f64 = -0.0203 * f5at3z;
     let t84: f64 = 0.000_058_463_999_999_999_99 * s5;
     let n5at3x: f64 = t26 - t80 + t81;
-    let n5at3y: f64 = n5at4z + t83 - t82;
+    let n5at3y: f64 = m45 + t83 - t82;
     let f5at2x: f64 = s3 * t6 - c3 * df5at3z_dq4;
     let f5at2y: f64 = -s3 * df5at3z_dq4 - c3 * t6;
     let n5at2x: f64 = c3 * n5at3x - s3 * n5at3y;
@@ -835,14 +824,14 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let t87: f64 = -0.4318 * f5at3z;
     let n5at2y: f64 = t85 + t86 + t87;
     let t88: f64 = c2 * n5at2x;
-    let dn5at1z_dq2: f64 = t88 - s2 * n5at2y;
+    let dm15_dq2: f64 = t88 - s2 * n5at2y;
     let t89: f64 = 0.00004 * s5;
-    let n6at4z: f64 = 0.00004 * c5;
-    let dn6at3z_dq4: f64 = c4 * t89;
-    let n6at3z: f64 = s4 * t89;
-    let n6at2x: f64 = -c3 * dn6at3z_dq4 - s3 * n6at4z;
-    let t90: f64 = s3 * dn6at3z_dq4;
-    let t91: f64 = c3 * n6at4z;
+    let m46: f64 = 0.00004 * c5;
+    let dm36_dq4: f64 = c4 * t89;
+    let m36: f64 = s4 * t89;
+    let n6at2x: f64 = -c3 * dm36_dq4 - s3 * m46;
+    let t90: f64 = s3 * dm36_dq4;
+    let t91: f64 = c3 * m46;
     let n6at2y: f64 = t91 - t90;
     let t92: f64 = c2 * n6at2x;
     let n6at1x: f64 = t92 - s2 * n6at2y;
@@ -858,18 +847,18 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let dic2_12_dq3: f64 = t95 + dir3_12_dq3;
     let dic2_33_dq3: f64 = 0.8636 * f3at2x;
     let dic2_22_dq3: f64 = dir3_22_dq3 + dic2_33_dq3;
-    let dn2at1z_dq3: f64 = t72 + s2 * dir3_13_dq3;
+    let dm12_dq3: f64 = t72 + s2 * dir3_13_dq3;
     let dir2_33_dq3: f64 = s2 * (s2 * dir3_11_dq3 + c2 * (t62 - t68 - (t63 + t69) + t95))
         + c2 * (s2 * dic2_12_dq3 + c2 * dic2_22_dq3);
     let dn4at2x_dq3: f64 = -t75 - t76;
-    let dn4at2z_dq3: f64 = 0.4318 * f4at2x;
-    let dn4at1z_dq3: f64 = t78 + s2 * dn4at2x_dq3;
+    let dm24_dq3: f64 = 0.4318 * f4at2x;
+    let dm14_dq3: f64 = t78 + s2 * dn4at2x_dq3;
     let dn5at2x_dq3: f64 = -t85 - t86;
-    let dn5at2z_dq3: f64 = 0.4318 * f5at2x;
-    let dn5at1z_dq3: f64 = t88 + s2 * dn5at2x_dq3;
+    let dm25_dq3: f64 = 0.4318 * f5at2x;
+    let dm15_dq3: f64 = t88 + s2 * dn5at2x_dq3;
     let dn6at2x_dq3: f64 = t90 - t91;
-    let dn6at1z_dq3: f64 = t92 + s2 * dn6at2x_dq3;
-    let dn4at3z_dq4: f64 = -t29 - t30;
+    let dm16_dq3: f64 = t92 + s2 * dn6at2x_dq3;
+    let dm34_dq4: f64 = -t29 - t30;
     let dir4_11_dq4: f64 = t38 + t43 - (t39 + t44);
     let dir4_13_dq4: f64 = -(t36 + s4 * t32) - (t37 + c4 * t34);
     let dir4_23_dq4: f64 = -t40 - t41;
@@ -881,11 +870,11 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let dic3_22_dq4: f64 = t96 + t97;
     let dic3_33_dq4: f64 = dir4_33_dq4 + t97;
     let t98: f64 = c3 * dic3_11_dq4 - s3 * ir4_23;
-    let t99: f64 = c3 * n4at3z;
+    let t99: f64 = c3 * m34;
     let t100: f64 = t99 - s3 * dic3_22_dq4;
     let dir3_13_dq4: f64 = c3 * dic3_13_dq4 - s3 * dir4_23_dq4;
     let t101: f64 = s3 * dic3_11_dq4 + c3 * ir4_23;
-    let t102: f64 = s3 * n4at3z;
+    let t102: f64 = s3 * m34;
     let t103: f64 = t102 + c3 * dic3_22_dq4;
     let dir3_23_dq4: f64 = s3 * dic3_13_dq4 + c3 * dir4_23_dq4;
     let dir3_11_dq4: f64 = c3 * t98 - s3 * t100;
@@ -898,30 +887,30 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let dic2_22_dq4: f64 = dir3_22_dq4 + t105;
     let dic2_33_dq4: f64 = dic3_33_dq4 + t105;
     let t106: f64 = c2 * dir3_23_dq4;
-    let dn2at1z_dq4: f64 = s2 * dic2_13_dq4 + t106;
+    let dm12_dq4: f64 = s2 * dic2_13_dq4 + t106;
     let dir2_33_dq4: f64 = s2 * (s2 * dir3_11_dq4 + c2 * (c3 * t101 - s3 * t103 + t104))
         + c2 * (s2 * dic2_12_dq4 + c2 * dic2_22_dq4);
-    let dn3at2z_dq4: f64 = dn4at2z_dq3 + dic3_33_dq4;
-    let dn3at1z_dq4: f64 = t106 + s2 * dir3_13_dq4;
+    let dm23_dq4: f64 = dm24_dq3 + dic3_33_dq4;
+    let dm13_dq4: f64 = t106 + s2 * dir3_13_dq4;
     let dn4at3y_dq4: f64 = t47 + t48;
     let df4at2y_dq4: f64 = s3 * f4at3z;
     let dn4at2x_dq4: f64 = t99 - s3 * dn4at3y_dq4;
     let t107: f64 = 0.4318 * hr4z;
     let dn4at2y_dq4: f64 = t102 + c3 * dn4at3y_dq4 + t107;
-    let dn4at2z_dq4: f64 = dn4at3z_dq4 + 0.4318 * df4at2y_dq4;
-    let dn4at1z_dq4: f64 = s2 * dn4at2x_dq4 + c2 * dn4at2y_dq4;
-    let dn5at3z_dq4: f64 = t80 - t26;
+    let dm24_dq4: f64 = dm34_dq4 + 0.4318 * df4at2y_dq4;
+    let dm14_dq4: f64 = s2 * dn4at2x_dq4 + c2 * dn4at2y_dq4;
+    let dm35_dq4: f64 = t80 - t26;
     let dn5at3y_dq4: f64 = 0.15005 * f5at3z - 0.0203 * df5at3z_dq4;
     let df5at2y_dq4: f64 = s3 * f5at3z;
     let dn5at2x_dq4: f64 = c3 * dn5at3x_dq4 - s3 * dn5at3y_dq4;
     let t108: f64 = -0.4318 * df5at3z_dq4;
     let t109: f64 = 0.4318 * df5at2y_dq4;
     let dn5at2y_dq4: f64 = s3 * dn5at3x_dq4 + c3 * dn5at3y_dq4 + t108;
-    let dn5at2z_dq4: f64 = dn5at3z_dq4 + t109;
-    let dn5at1z_dq4: f64 = s2 * dn5at2x_dq4 + c2 * dn5at2y_dq4;
-    let dn6at2x_dq4: f64 = c3 * n6at3z;
-    let dn6at2y_dq4: f64 = s3 * n6at3z;
-    let dn6at1z_dq4: f64 = s2 * dn6at2x_dq4 + c2 * dn6at2y_dq4;
+    let dm25_dq4: f64 = dm35_dq4 + t109;
+    let dm15_dq4: f64 = s2 * dn5at2x_dq4 + c2 * dn5at2y_dq4;
+    let dn6at2x_dq4: f64 = c3 * m36;
+    let dn6at2y_dq4: f64 = s3 * m36;
+    let dm16_dq4: f64 = s2 * dn6at2x_dq4 + c2 * dn6at2y_dq4;
     let dir5_11_dq5: f64 = -t13 - t17 + t14 + t18;
     let dir5_13_dq5: f64 = t11 - t19 - (t20 - t12);
     let dir5_33_dq5: f64 = t13 + t17 - t14 - t18;
@@ -933,7 +922,7 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let t112: f64 = c4 * dic4_13_dq5;
     let dir4_12_dq5: f64 = t24 + t112;
     let t113: f64 = -s4 * dic4_13_dq5;
-    let dn4at3z_dq5: f64 = t31 + t113;
+    let dm34_dq5: f64 = t31 + t113;
     let dir4_11_dq5: f64 = c4 * t110 - s4 * t111;
     let dir4_13_dq5: f64 = -s4 * t110 - c4 * t111;
     let dir4_23_dq5: f64 = t26 + t113;
@@ -964,30 +953,30 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let dic2_22_dq5: f64 = dir3_22_dq5 + t122;
     let dic2_33_dq5: f64 = dic3_33_dq5 + t122;
     let t123: f64 = c2 * dir3_23_dq5;
-    let dn2at1z_dq5: f64 = s2 * dic2_13_dq5 + t123;
+    let dm12_dq5: f64 = s2 * dic2_13_dq5 + t123;
     let dir2_33_dq5: f64 = s2 * (s2 * dir3_11_dq5 + c2 * (c3 * t119 - s3 * t120 + t121))
         + c2 * (s2 * dic2_12_dq5 + c2 * dic2_22_dq5);
-    let dn3at2z_dq5: f64 = dn5at2z_dq3 + dic3_33_dq5;
-    let dn3at1z_dq5: f64 = t123 + s2 * dir3_13_dq5;
+    let dm23_dq5: f64 = dm25_dq3 + dic3_33_dq5;
+    let dm13_dq5: f64 = t123 + s2 * dir3_13_dq5;
     let dn4at3y_dq5: f64 = dn5at3y_dq4 + dir5_33_dq5;
     let dn4at2x_dq5: f64 = c3 * dir4_12_dq5 - s3 * dn4at3y_dq5;
     let dn4at2y_dq5: f64 = t108 + s3 * dir4_12_dq5 + c3 * dn4at3y_dq5;
-    let dn4at2z_dq5: f64 = t109 + dn4at3z_dq5;
-    let dn4at1z_dq5: f64 = s2 * dn4at2x_dq5 + c2 * dn4at2y_dq5;
+    let dm24_dq5: f64 = t109 + dm34_dq5;
+    let dm14_dq5: f64 = s2 * dn4at2x_dq5 + c2 * dn4at2y_dq5;
     let ddn5at3x_dq4_dq5: f64 = t41 - c4 * dn5at4y_dq5;
     let dn5at3x_dq5: f64 = -t42 - s4 * dn5at4y_dq5 + 0.000_432_143_999_999_999_9 * c5;
     let dn5at3y_dq5: f64 = n5at4x + dn4at3y_dq4;
-    let dn5at3z_dq5: f64 = ddn5at3x_dq4_dq5 - 0.000_058_463_999_999_999_99 * c5;
+    let dm35_dq5: f64 = ddn5at3x_dq4_dq5 - 0.000_058_463_999_999_999_99 * c5;
     let df5at2y_dq5: f64 = df4at2y_dq4 - c3 * hr5z;
     let dn5at2x_dq5: f64 = c3 * dn5at3x_dq5 - s3 * dn5at3y_dq5;
     let dn5at2y_dq5: f64 = t107 + s3 * dn5at3x_dq5 + c3 * dn5at3y_dq5;
-    let dn5at2z_dq5: f64 = dn5at3z_dq5 + 0.4318 * df5at2y_dq5;
-    let dn5at1z_dq5: f64 = s2 * dn5at2x_dq5 + c2 * dn5at2y_dq5;
-    let ddn6at3z_dq4_dq5: f64 = c4 * n6at4z;
-    let dn6at3z_dq5: f64 = s4 * n6at4z;
-    let dn6at2x_dq5: f64 = s3 * t89 - c3 * ddn6at3z_dq4_dq5;
-    let dn6at2y_dq5: f64 = -s3 * ddn6at3z_dq4_dq5 - c3 * t89;
-    let dn6at1z_dq5: f64 = s2 * dn6at2x_dq5 + c2 * dn6at2y_dq5;
+    let dm25_dq5: f64 = dm35_dq5 + 0.4318 * df5at2y_dq5;
+    let dm15_dq5: f64 = s2 * dn5at2x_dq5 + c2 * dn5at2y_dq5;
+    let ddm36_dq4_dq5: f64 = c4 * m46;
+    let dm36_dq5: f64 = s4 * m46;
+    let dn6at2x_dq5: f64 = s3 * t89 - c3 * ddm36_dq4_dq5;
+    let dn6at2y_dq5: f64 = -s3 * ddm36_dq4_dq5 - c3 * t89;
+    let dm16_dq5: f64 = s2 * dn6at2x_dq5 + c2 * dn6at2y_dq5;
     let dir6_11_dq6: f64 = -t3 - t4 + t3 + t4;
     let t124: f64 = c5 * dir6_11_dq6;
     let t125: f64 = s5 * dir6_11_dq6;
@@ -999,7 +988,7 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let dn5at3x_dq6: f64 = s4 * dir6_11_dq6;
     let dir4_12_dq6: f64 = c4 * dir5_13_dq6;
     let ddn5at3x_dq4_dq6: f64 = c4 * dir6_11_dq6;
-    let dn4at3z_dq6: f64 = -s4 * dir5_13_dq6;
+    let dm34_dq6: f64 = -s4 * dir5_13_dq6;
     let dir4_11_dq6: f64 = c4 * t127 + s4 * dn5at3x_dq6;
     let dir4_13_dq6: f64 = c4 * dn5at3x_dq6 - s4 * t127;
     let t128: f64 = c4 * t126;
@@ -1014,103 +1003,103 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let dir3_11_dq6: f64 = c3 * t130 - s3 * dn4at2x_dq6;
     let dir3_12_dq6: f64 = s3 * t130 + c3 * dn4at2x_dq6;
     let dir3_22_dq6: f64 = s3 * t131 + c3 * dn4at2y_dq6;
-    let dn2at1z_dq6: f64 = s2 * dir3_13_dq6 + c2 * dir3_23_dq6;
+    let dm12_dq6: f64 = s2 * dir3_13_dq6 + c2 * dir3_23_dq6;
     let dir2_33_dq6: f64 = s2 * (s2 * dir3_11_dq6 + c2 * (c3 * t131 - s3 * dn4at2y_dq6))
         + c2 * (s2 * dir3_12_dq6 + c2 * dir3_22_dq6);
-    let dn4at1z_dq6: f64 = s2 * dn4at2x_dq6 + c2 * dn4at2y_dq6;
+    let dm14_dq6: f64 = s2 * dn4at2x_dq6 + c2 * dn4at2y_dq6;
     let dn5at2x_dq6: f64 = c3 * dn5at3x_dq6;
     let dn5at2y_dq6: f64 = s3 * dn5at3x_dq6;
-    let dn5at1z_dq6: f64 = s2 * dn5at2x_dq6 + c2 * dn5at2y_dq6;
+    let dm15_dq6: f64 = s2 * dn5at2x_dq6 + c2 * dn5at2y_dq6;
     let cm11: f64 = 0.5 * qd[1] * dir2_33_dq2 + 0.5 * qd[2] * dir2_33_dq3
         + 0.5 * qd[3] * dir2_33_dq4 + 0.5 * qd[4] * dir2_33_dq5
         + 0.5 * qd[5] * dir2_33_dq6;
     let t132: f64 = 0.5 * qd[0] * dir2_33_dq2;
-    let t133: f64 = n3at1x + dn2at1z_dq3;
-    let t134: f64 = dn4at1z_dq2 + dn2at1z_dq4;
-    let t135: f64 = dn5at1z_dq2 + dn2at1z_dq5;
-    let t136: f64 = n6at1x + dn2at1z_dq6;
+    let t133: f64 = n3at1x + dm12_dq3;
+    let t134: f64 = dm14_dq2 + dm12_dq4;
+    let t135: f64 = dm15_dq2 + dm12_dq5;
+    let t136: f64 = n6at1x + dm12_dq6;
     let cm12: f64 = t132 + 0.5 * qd[1] * 2.0 * n2at1x + 0.5 * qd[2] * t133
         + 0.5 * qd[3] * t134 + 0.5 * qd[4] * t135 + 0.5 * qd[5] * t136;
     let t137: f64 = 0.5 * qd[0] * dir2_33_dq3;
-    let t138: f64 = dn4at1z_dq3 + dn3at1z_dq4;
-    let t139: f64 = dn5at1z_dq3 + dn3at1z_dq5;
-    let t140: f64 = dn6at1z_dq3 + dn2at1z_dq6;
-    let cm13: f64 = t137 + 0.5 * qd[1] * t133 + 0.5 * qd[2] * 2.0 * dn2at1z_dq3
+    let t138: f64 = dm14_dq3 + dm13_dq4;
+    let t139: f64 = dm15_dq3 + dm13_dq5;
+    let t140: f64 = dm16_dq3 + dm12_dq6;
+    let cm13: f64 = t137 + 0.5 * qd[1] * t133 + 0.5 * qd[2] * 2.0 * dm12_dq3
         + 0.5 * qd[3] * t138 + 0.5 * qd[4] * t139 + 0.5 * qd[5] * t140;
     let t141: f64 = 0.5 * qd[0] * dir2_33_dq4;
-    let t142: f64 = dn5at1z_dq4 + dn4at1z_dq5;
-    let t143: f64 = dn6at1z_dq4 + dn4at1z_dq6;
+    let t142: f64 = dm15_dq4 + dm14_dq5;
+    let t143: f64 = dm16_dq4 + dm14_dq6;
     let cm14: f64 = t141 + 0.5 * qd[1] * t134 + 0.5 * qd[2] * t138
-        + 0.5 * qd[3] * 2.0 * dn4at1z_dq4 + 0.5 * qd[4] * t142 + 0.5 * qd[5] * t143;
+        + 0.5 * qd[3] * 2.0 * dm14_dq4 + 0.5 * qd[4] * t142 + 0.5 * qd[5] * t143;
     let t144: f64 = 0.5 * qd[0] * dir2_33_dq5;
-    let t145: f64 = dn6at1z_dq5 + dn5at1z_dq6;
+    let t145: f64 = dm16_dq5 + dm15_dq6;
     let cm15: f64 = t144 + 0.5 * qd[1] * t135 + 0.5 * qd[2] * t139 + 0.5 * qd[3] * t142
-        + 0.5 * qd[4] * 2.0 * dn5at1z_dq5 + 0.5 * qd[5] * t145;
+        + 0.5 * qd[4] * 2.0 * dm15_dq5 + 0.5 * qd[5] * t145;
     let t146: f64 = 0.5 * qd[0] * dir2_33_dq6;
     let cm16: f64 = t146 + 0.5 * qd[1] * t136 + 0.5 * qd[2] * t140 + 0.5 * qd[3] * t143
         + 0.5 * qd[4] * t145;
-    let t147: f64 = dn2at1z_dq3 - n3at1x;
-    let t148: f64 = dn2at1z_dq4 - dn4at1z_dq2;
-    let t149: f64 = dn2at1z_dq5 - dn5at1z_dq2;
-    let t150: f64 = dn2at1z_dq6 - n6at1x;
+    let t147: f64 = dm12_dq3 - n3at1x;
+    let t148: f64 = dm12_dq4 - dm14_dq2;
+    let t149: f64 = dm12_dq5 - dm15_dq2;
+    let t150: f64 = dm12_dq6 - n6at1x;
     let cm21: f64 = 0.5 * qd[2] * t147 - t132 + 0.5 * qd[3] * t148 + 0.5 * qd[4] * t149
         + 0.5 * qd[5] * t150;
     let t151: f64 = 0.5 * qd[2] * dic2_33_dq3;
     let t152: f64 = 0.5 * qd[5] * dir4_33_dq6;
     let cm22: f64 = t151 + 0.5 * qd[3] * dic2_33_dq4 + 0.5 * qd[4] * dic2_33_dq5 + t152;
     let t153: f64 = 0.5 * qd[1] * dic2_33_dq3;
-    let t154: f64 = dn4at2z_dq3 + dn3at2z_dq4;
-    let t155: f64 = dn5at2z_dq3 + dn3at2z_dq5;
+    let t154: f64 = dm24_dq3 + dm23_dq4;
+    let t155: f64 = dm25_dq3 + dm23_dq5;
     let cm23: f64 = t151 + t152 + 0.5 * qd[0] * t147 + t153 + 0.5 * qd[3] * t154
         + 0.5 * qd[4] * t155;
     let t156: f64 = 0.5 * qd[1] * dic2_33_dq4;
-    let t157: f64 = dn5at2z_dq4 + dn4at2z_dq5;
-    let t158: f64 = dn6at3z_dq4 + dn4at3z_dq6;
+    let t157: f64 = dm25_dq4 + dm24_dq5;
+    let t158: f64 = dm36_dq4 + dm34_dq6;
     let t159: f64 = 0.5 * qd[5] * t158;
     let cm24: f64 = 0.5 * qd[0] * t148 + t156 + 0.5 * qd[2] * t154
-        + 0.5 * qd[3] * 2.0 * dn4at2z_dq4 + 0.5 * qd[4] * t157 + t159;
+        + 0.5 * qd[3] * 2.0 * dm24_dq4 + 0.5 * qd[4] * t157 + t159;
     let t160: f64 = 0.5 * qd[1] * dic2_33_dq5;
-    let t161: f64 = dn6at3z_dq5 + ddn5at3x_dq4_dq6;
+    let t161: f64 = dm36_dq5 + ddn5at3x_dq4_dq6;
     let t162: f64 = 0.5 * qd[5] * t161;
     let cm25: f64 = 0.5 * qd[0] * t149 + t160 + 0.5 * qd[2] * t155 + 0.5 * qd[3] * t157
-        + 0.5 * qd[4] * 2.0 * dn5at2z_dq5 + t162;
+        + 0.5 * qd[4] * 2.0 * dm25_dq5 + t162;
     let t163: f64 = 0.5 * qd[1] * dir4_33_dq6;
     let t164: f64 = 0.5 * qd[2] * dir4_33_dq6;
     let t165: f64 = 0.5 * qd[3] * t158;
     let t166: f64 = 0.5 * qd[4] * t161;
     let cm26: f64 = 0.5 * qd[0] * t150 + t163 + t164 + t165 + t166;
-    let t167: f64 = n3at1x - dn2at1z_dq3;
-    let t168: f64 = dn3at1z_dq4 - dn4at1z_dq3;
-    let t169: f64 = dn3at1z_dq5 - dn5at1z_dq3;
-    let t170: f64 = dn2at1z_dq6 - dn6at1z_dq3;
+    let t167: f64 = n3at1x - dm12_dq3;
+    let t168: f64 = dm13_dq4 - dm14_dq3;
+    let t169: f64 = dm13_dq5 - dm15_dq3;
+    let t170: f64 = dm12_dq6 - dm16_dq3;
     let cm31: f64 = 0.5 * qd[1] * t167 - t137 + 0.5 * qd[3] * t168 + 0.5 * qd[4] * t169
         + 0.5 * qd[5] * t170;
-    let t171: f64 = dn3at2z_dq4 - dn4at2z_dq3;
-    let t172: f64 = dn3at2z_dq5 - dn5at2z_dq3;
+    let t171: f64 = dm23_dq4 - dm24_dq3;
+    let t172: f64 = dm23_dq5 - dm25_dq3;
     let cm32: f64 = t152 + 0.5 * qd[0] * t167 - t153 + 0.5 * qd[3] * t171
         + 0.5 * qd[4] * t172;
     let cm33: f64 = t152 + 0.5 * qd[3] * dic3_33_dq4 + 0.5 * qd[4] * dic3_33_dq5;
     let t173: f64 = 0.5 * qd[2] * dic3_33_dq4;
-    let t174: f64 = dn5at3z_dq4 + dn4at3z_dq5;
+    let t174: f64 = dm35_dq4 + dm34_dq5;
     let cm34: f64 = t159 + 0.5 * qd[0] * t168 + 0.5 * qd[1] * t171 + t173
-        + 0.5 * qd[3] * 2.0 * dn4at3z_dq4 + 0.5 * qd[4] * t174;
+        + 0.5 * qd[3] * 2.0 * dm34_dq4 + 0.5 * qd[4] * t174;
     let t175: f64 = 0.5 * qd[2] * dic3_33_dq5;
     let cm35: f64 = t162 + 0.5 * qd[0] * t169 + 0.5 * qd[1] * t172 + t175
-        + 0.5 * qd[3] * t174 + 0.5 * qd[4] * 2.0 * dn5at3z_dq5;
+        + 0.5 * qd[3] * t174 + 0.5 * qd[4] * 2.0 * dm35_dq5;
     let cm36: f64 = t163 + t164 + t165 + t166 + 0.5 * qd[0] * t170;
-    let t176: f64 = dn4at1z_dq2 - dn2at1z_dq4;
-    let t177: f64 = dn4at1z_dq3 - dn3at1z_dq4;
-    let t178: f64 = dn4at1z_dq5 - dn5at1z_dq4;
-    let t179: f64 = dn4at1z_dq6 - dn6at1z_dq4;
+    let t176: f64 = dm14_dq2 - dm12_dq4;
+    let t177: f64 = dm14_dq3 - dm13_dq4;
+    let t178: f64 = dm14_dq5 - dm15_dq4;
+    let t179: f64 = dm14_dq6 - dm16_dq4;
     let cm41: f64 = 0.5 * qd[1] * t176 - t141 + 0.5 * qd[2] * t177 + 0.5 * qd[4] * t178
         + 0.5 * qd[5] * t179;
-    let t180: f64 = dn4at2z_dq3 - dn3at2z_dq4;
-    let t181: f64 = dn4at2z_dq5 - dn5at2z_dq4;
-    let t182: f64 = dn4at3z_dq6 - dn6at3z_dq4;
+    let t180: f64 = dm24_dq3 - dm23_dq4;
+    let t181: f64 = dm24_dq5 - dm25_dq4;
+    let t182: f64 = dm34_dq6 - dm36_dq4;
     let t183: f64 = 0.5 * qd[5] * t182;
     let cm42: f64 = 0.5 * qd[0] * t176 - t156 + 0.5 * qd[2] * t180 + 0.5 * qd[4] * t181
         + t183;
-    let t184: f64 = dn4at3z_dq5 - dn5at3z_dq4;
+    let t184: f64 = dm34_dq5 - dm35_dq4;
     let cm43: f64 = t183 + 0.5 * qd[0] * t177 + 0.5 * qd[1] * t180 - t173
         + 0.5 * qd[4] * t184;
     let cm44: f64 = 0.5 * qd[4] * dir5_33_dq5 + 0.5 * qd[5] * dir5_33_dq6;
@@ -1122,19 +1111,19 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let t188: f64 = -0.5 * qd[4] * t89;
     let cm46: f64 = 0.5 * qd[0] * t179 + 0.5 * qd[1] * t182 + 0.5 * qd[2] * t182 + t187
         + t188;
-    let t189: f64 = dn5at1z_dq2 - dn2at1z_dq5;
-    let t190: f64 = dn5at1z_dq3 - dn3at1z_dq5;
-    let t191: f64 = dn5at1z_dq4 - dn4at1z_dq5;
-    let t192: f64 = dn5at1z_dq6 - dn6at1z_dq5;
+    let t189: f64 = dm15_dq2 - dm12_dq5;
+    let t190: f64 = dm15_dq3 - dm13_dq5;
+    let t191: f64 = dm15_dq4 - dm14_dq5;
+    let t192: f64 = dm15_dq6 - dm16_dq5;
     let cm51: f64 = 0.5 * qd[1] * t189 - t144 + 0.5 * qd[2] * t190 + 0.5 * qd[3] * t191
         + 0.5 * qd[5] * t192;
-    let t193: f64 = dn5at2z_dq3 - dn3at2z_dq5;
-    let t194: f64 = dn5at2z_dq4 - dn4at2z_dq5;
-    let t195: f64 = ddn5at3x_dq4_dq6 - dn6at3z_dq5;
+    let t193: f64 = dm25_dq3 - dm23_dq5;
+    let t194: f64 = dm25_dq4 - dm24_dq5;
+    let t195: f64 = ddn5at3x_dq4_dq6 - dm36_dq5;
     let t196: f64 = 0.5 * qd[5] * t195;
     let cm52: f64 = 0.5 * qd[0] * t189 - t160 + 0.5 * qd[2] * t193 + 0.5 * qd[3] * t194
         + t196;
-    let t197: f64 = dn5at3z_dq4 - dn4at3z_dq5;
+    let t197: f64 = dm35_dq4 - dm34_dq5;
     let cm53: f64 = t196 + 0.5 * qd[0] * t190 + 0.5 * qd[1] * t193 - t175
         + 0.5 * qd[3] * t197;
     let cm54: f64 = t186 + 0.5 * qd[0] * t191 + 0.5 * qd[1] * t194 + 0.5 * qd[2] * t197
@@ -1144,15 +1133,15 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let t199: f64 = 0.5 * qd[4] * dir6_11_dq6;
     let cm56: f64 = 0.5 * qd[0] * t192 + 0.5 * qd[1] * t195 + 0.5 * qd[2] * t195 + t198
         + t199;
-    let t200: f64 = n6at1x - dn2at1z_dq6;
-    let t201: f64 = dn6at1z_dq3 - dn2at1z_dq6;
-    let t202: f64 = dn6at1z_dq4 - dn4at1z_dq6;
-    let t203: f64 = dn6at1z_dq5 - dn5at1z_dq6;
+    let t200: f64 = n6at1x - dm12_dq6;
+    let t201: f64 = dm16_dq3 - dm12_dq6;
+    let t202: f64 = dm16_dq4 - dm14_dq6;
+    let t203: f64 = dm16_dq5 - dm15_dq6;
     let cm61: f64 = 0.5 * qd[1] * t200 - t146 + 0.5 * qd[2] * t201 + 0.5 * qd[3] * t202
         + 0.5 * qd[4] * t203;
-    let t204: f64 = dn6at3z_dq4 - dn4at3z_dq6;
+    let t204: f64 = dm36_dq4 - dm34_dq6;
     let t205: f64 = 0.5 * qd[3] * t204;
-    let t206: f64 = dn6at3z_dq5 - ddn5at3x_dq4_dq6;
+    let t206: f64 = dm36_dq5 - ddn5at3x_dq4_dq6;
     let t207: f64 = 0.5 * qd[4] * t206;
     let cm62: f64 = 0.5 * qd[0] * t200 - t163 - t164 + t205 + t207;
     let cm63: f64 = t205 - t163 - t164 + t207 + 0.5 * qd[0] * t201;
@@ -1268,7 +1257,7 @@ pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
     let iw6x: f64 = 0.00015 * w6x;
     let iw6y: f64 = 0.00015 * w6y;
     let iw6z: f64 = 0.00004 * w6z;
-    let n6z: f64 = idw6z + w6x * iw6y - w6y * iw6x;
+    let cqd6: f64 = idw6z + w6x * iw6y - w6y * iw6x;
     let n6x: f64 = idw6x + w6y * iw6z - w6z * iw6y - 0.002_879_999_999_999_999_7 * ac6y;
     let n6y: f64 = idw6y + w6z * iw6x - w6x * iw6z + 0.002_879_999_999_999_999_7 * ac6x;
     let idw5x: f64 = 0.0003 * dw5x;
@@ -1281,8 +1270,8 @@ pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
     let f5y: f64 = f6z + 0.34 * a5y;
     let f5z: f64 = -(s6 * f6x + c6 * f6y) - 0.34 * t18;
     let n5x: f64 = c6 * n6x - s6 * n6y + idw5x + w5y * iw5z - w5z * iw5y;
-    let n5y: f64 = n6z + idw5y + w5z * iw5x - w5x * iw5z;
-    let n5z: f64 = w5x * iw5y - w5y * iw5x + idw5z - (s6 * n6x + c6 * n6y);
+    let n5y: f64 = cqd6 + idw5y + w5z * iw5x - w5x * iw5z;
+    let cqd5: f64 = w5x * iw5y - w5y * iw5x + idw5z - (s6 * n6x + c6 * n6y);
     let t20: f64 = c5 * f5x - s5 * f5y;
     let ac4x: f64 = a4x + 0.450_800_000_000_000_03 * u4_13;
     let ac4y: f64 = a4y + 0.450_800_000_000_000_03 * u4_23;
@@ -1298,9 +1287,9 @@ pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
     let f4z: f64 = s5 * f5x + c5 * f5y + 0.82 * ac4z;
     let n4x: f64 = c5 * n5x - s5 * n5y + 0.4318 * f5z + idw4x + w4y * iw4z - w4z * iw4y
         - 0.369_656 * ac4y;
-    let n4y: f64 = 0.4318 * t20 - n5z + idw4y + w4z * iw4x - w4x * iw4z
+    let n4y: f64 = 0.4318 * t20 - cqd5 + idw4y + w4z * iw4x - w4x * iw4z
         + 0.369_656 * ac4x;
-    let n4z: f64 = s5 * n5x + c5 * n5y + idw4z + w4x * iw4y - w4y * iw4x;
+    let cqd4: f64 = s5 * n5x + c5 * n5y + idw4z + w4x * iw4y - w4y * iw4x;
     let t21: f64 = c4 * f4x - s4 * f4y;
     let t22: f64 = s4 * f4x + c4 * f4y;
     let ac3x: f64 = a3x + 0.07 * u3_12 + 0.16415 * u3_13;
@@ -1316,9 +1305,9 @@ pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
     let f3z: f64 = 4.8 * ac3z - t22;
     let n3x: f64 = c4 * n4x - s4 * n4y - 0.15005 * f4z + idw3x + w3y * iw3z - w3z * iw3y
         + 0.336 * ac3z - 0.78792 * ac3y;
-    let n3y: f64 = n4z + 0.15005 * t21 + 0.0203 * t22 + idw3y + w3z * iw3x - w3x * iw3z
+    let n3y: f64 = cqd4 + 0.15005 * t21 + 0.0203 * t22 + idw3y + w3z * iw3x - w3x * iw3z
         + 0.78792 * ac3x;
-    let n3z: f64 = 0.0203 * f4z - (s4 * n4x + c4 * n4y) + w3x * iw3y - w3y * iw3x
+    let cqd3: f64 = 0.0203 * f4z - (s4 * n4x + c4 * n4y) + w3x * iw3y - w3y * iw3x
         - 0.336 * ac3x;
     let ac2x: f64 = 0.006 * u2_12 - 0.068 * t5;
     let ac2y: f64 = 0.068 * u2_12 - 0.006 * (t2 + t4);
@@ -1332,10 +1321,10 @@ pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
         + 0.104_399_999_999_999_99 * ac2z - 3.9585 * ac2y;
     let n2y: f64 = s3 * n3x + c3 * n3y - 0.4318 * f3z + qd[1] * iw2x - w2x * iw2z + idw2y
         + 3.9585 * ac2x - 1.1832 * ac2z;
-    let n2z: f64 = n3z + 0.4318 * (s3 * f3x + c3 * f3y) + w2x * iw2y - w2y * iw2x
+    let cqd2: f64 = cqd3 + 0.4318 * (s3 * f3x + c3 * f3y) + w2x * iw2y - w2y * iw2x
         + 1.1832 * ac2y - 0.104_399_999_999_999_99 * ac2x;
-    let n1z: f64 = s2 * n2x + c2 * n2y;
-    [n1z, n2z, n3z, n4z, n5z, n6z]
+    let cqd1: f64 = s2 * n2x + c2 * n2y;
+    [cqd1, cqd2, cqd3, cqd4, cqd5, cqd6]
 }
 
 /// The gravity torques `g(q) = ∂V/∂q`: N·m (N for prismatic joints).
@@ -1877,7 +1866,7 @@ pub fn forward_dynamics(
     let n5at4x: f64 = c5 * ir6_13;
     let t9: f64 = s5 * ic5_11;
     let t10: f64 = 0.000_339_999_999_999_999_97 * c5;
-    let n5at4z: f64 = s5 * ir6_13;
+    let m45: f64 = s5 * ir6_13;
     let ir5_11: f64 = c5 * t7 + s5 * t8;
     let ir5_13: f64 = s5 * t7 - c5 * t8;
     let t11: f64 = c5 * t5;
@@ -1899,17 +1888,17 @@ pub fn forward_dynamics(
     let t18: f64 = -t17 - s4 * ic4_22;
     let ir4_12: f64 = c4 * ic4_13 + s4 * t12;
     let t19: f64 = s4 * n5at4x;
-    let n4at3z: f64 = c4 * t12 - s4 * ic4_13;
+    let m34: f64 = c4 * t12 - s4 * ic4_13;
     let ir4_11: f64 = c4 * t16 - s4 * t18;
     let ir4_13: f64 = -s4 * t16 - c4 * t18;
-    let ir4_23: f64 = c4 * n5at4z - s4 * t15;
+    let ir4_23: f64 = c4 * m45 - s4 * t15;
     let ir4_33: f64 = -s4 * (c4 * t11 - s4 * ic4_11) - c4 * (t19 - c4 * ic4_22);
     let t20: f64 = 0.3001 * hr4z;
     let t21: f64 = -0.0203 * hc4z;
     let ic3_12: f64 = ir4_12 + t21;
     let ic3_13: f64 = ir4_13 + 0.15005 * f4at3z - 0.0203 * hr4z
         - 0.003_807_518_749_999_999_4;
-    let t22: f64 = c4 * t15 + s4 * n5at4z + t21;
+    let t22: f64 = c4 * t15 + s4 * m45 + t21;
     let t23: f64 = -0.0406 * f4at3z;
     let hc3y: f64 = hc4z + 0.336;
     let hc3z: f64 = hr4z + 0.187_562_5 + 0.78792;
@@ -1936,36 +1925,36 @@ pub fn forward_dynamics(
     let ic2_22: f64 = ir3_22 + t29 + 1.128_030_002 + 1.505_016_35;
     let ic2_23: f64 = ir3_23 - 0.023_751;
     let ic2_33: f64 = ic3_33 + t29 + 1.128_030_002 + 0.620_084;
-    let n2at1z: f64 = s2 * ic2_13 + c2 * ic2_23;
+    let m12: f64 = s2 * ic2_13 + c2 * ic2_23;
     let ir2_33: f64 = s2 * (s2 * ic2_11 + c2 * (c3 * t26 - s3 * t27 + t28 - 0.007_099_2))
         + c2 * (s2 * ic2_12 + c2 * ic2_22);
     let ic1_33: f64 = ir2_33 + 0.35;
-    let n3at2z: f64 = ic3_33 + 0.4318 * hr3x;
-    let n3at1z: f64 = s2 * ir3_13 + c2 * ir3_23;
+    let m23: f64 = ic3_33 + 0.4318 * hr3x;
+    let m13: f64 = s2 * ir3_13 + c2 * ir3_23;
     let n4at3y: f64 = ic4_33 + 0.15005 * hr4z - 0.0203 * f4at3z;
     let f4at2y: f64 = s3 * hr4z;
     let n4at2x: f64 = c3 * ir4_12 - s3 * n4at3y;
     let n4at2y: f64 = s3 * ir4_12 + c3 * n4at3y - 0.4318 * f4at3z;
-    let n4at2z: f64 = n4at3z + 0.4318 * f4at2y;
-    let n4at1z: f64 = s2 * n4at2x + c2 * n4at2y;
+    let m24: f64 = m34 + 0.4318 * f4at2y;
+    let m14: f64 = s2 * n4at2x + c2 * n4at2y;
     let n5at4y: f64 = -ic5_33 - 0.001_243_583_999_999_999_8 * c5;
     let t30: f64 = c4 * hr5z;
     let f5at3z: f64 = s4 * hr5z;
     let n5at3x: f64 = t17 - s4 * n5at4y + 0.000_432_143_999_999_999_9 * s5;
-    let n5at3y: f64 = n5at4z - 0.15005 * t30 - 0.0203 * f5at3z;
-    let n5at3z: f64 = -t19 - c4 * n5at4y - 0.000_058_463_999_999_999_99 * s5;
+    let n5at3y: f64 = m45 - 0.15005 * t30 - 0.0203 * f5at3z;
+    let m35: f64 = -t19 - c4 * n5at4y - 0.000_058_463_999_999_999_99 * s5;
     let f5at2y: f64 = -s3 * t30 - c3 * t6;
     let n5at2x: f64 = c3 * n5at3x - s3 * n5at3y;
     let n5at2y: f64 = s3 * n5at3x + c3 * n5at3y - 0.4318 * f5at3z;
-    let n5at2z: f64 = n5at3z + 0.4318 * f5at2y;
-    let n5at1z: f64 = s2 * n5at2x + c2 * n5at2y;
+    let m25: f64 = m35 + 0.4318 * f5at2y;
+    let m15: f64 = s2 * n5at2x + c2 * n5at2y;
     let t31: f64 = 0.00004 * s5;
-    let n6at4z: f64 = 0.00004 * c5;
+    let m46: f64 = 0.00004 * c5;
     let t32: f64 = c4 * t31;
-    let n6at3z: f64 = s4 * t31;
-    let n6at2x: f64 = -c3 * t32 - s3 * n6at4z;
-    let n6at2y: f64 = c3 * n6at4z - s3 * t32;
-    let n6at1z: f64 = s2 * n6at2x + c2 * n6at2y;
+    let m36: f64 = s4 * t31;
+    let n6at2x: f64 = -c3 * t32 - s3 * m46;
+    let n6at2y: f64 = c3 * m46 - s3 * t32;
+    let m16: f64 = s2 * n6at2x + c2 * n6at2y;
     let m11: f64 = ic1_33 + 0.784_029_968_642;
     let m22: f64 = ic2_33 + 2.324_814_845;
     let m33: f64 = ic3_33 + 0.576_873_331_938_000_1;
@@ -2127,26 +2116,26 @@ pub fn forward_dynamics(
     let tau6: f64 = 0.215_823_253_273_2 * qd[5] + 0.554_439_78 * Real::signum0(qd[5])
         + n6z;
     let inv_d1: f64 = 1.0 / m11;
-    let l21: f64 = n2at1z * inv_d1;
-    let l31: f64 = n3at1z * inv_d1;
-    let l41: f64 = n4at1z * inv_d1;
-    let l51: f64 = n5at1z * inv_d1;
-    let l61: f64 = n6at1z * inv_d1;
+    let l21: f64 = m12 * inv_d1;
+    let l31: f64 = m13 * inv_d1;
+    let l41: f64 = m14 * inv_d1;
+    let l51: f64 = m15 * inv_d1;
+    let l61: f64 = m16 * inv_d1;
     let d2: f64 = m22 - m11 * l21 * l21;
     let inv_d2: f64 = 1.0 / d2;
-    let l32: f64 = inv_d2 * (n3at2z - m11 * l21 * l31);
-    let l42: f64 = inv_d2 * (n4at2z - m11 * l21 * l41);
-    let l52: f64 = inv_d2 * (n5at2z - m11 * l21 * l51);
-    let l62: f64 = inv_d2 * (n6at3z - m11 * l21 * l61);
+    let l32: f64 = inv_d2 * (m23 - m11 * l21 * l31);
+    let l42: f64 = inv_d2 * (m24 - m11 * l21 * l41);
+    let l52: f64 = inv_d2 * (m25 - m11 * l21 * l51);
+    let l62: f64 = inv_d2 * (m36 - m11 * l21 * l61);
     let d3: f64 = m33 - m11 * l31 * l31 - d2 * l32 * l32;
     let inv_d3: f64 = 1.0 / d3;
-    let l43: f64 = inv_d3 * (n4at3z - m11 * l31 * l41 - d2 * l32 * l42);
-    let l53: f64 = inv_d3 * (n5at3z - m11 * l31 * l51 - d2 * l32 * l52);
-    let l63: f64 = inv_d3 * (n6at3z - m11 * l31 * l61 - d2 * l32 * l62);
+    let l43: f64 = inv_d3 * (m34 - m11 * l31 * l41 - d2 * l32 * l42);
+    let l53: f64 = inv_d3 * (m35 - m11 * l31 * l51 - d2 * l32 * l52);
+    let l63: f64 = inv_d3 * (m36 - m11 * l31 * l61 - d2 * l32 * l62);
     let d4: f64 = m44 - m11 * l41 * l41 - d2 * l42 * l42 - d3 * l43 * l43;
     let inv_d4: f64 = 1.0 / d4;
-    let l54: f64 = inv_d4 * (n5at4z - m11 * l41 * l51 - d2 * l42 * l52 - d3 * l43 * l53);
-    let l64: f64 = inv_d4 * (n6at4z - m11 * l41 * l61 - d2 * l42 * l62 - d3 * l43 * l63);
+    let l54: f64 = inv_d4 * (m45 - m11 * l41 * l51 - d2 * l42 * l52 - d3 * l43 * l53);
+    let l64: f64 = inv_d4 * (m46 - m11 * l41 * l61 - d2 * l42 * l62 - d3 * l43 * l63);
     let d5: f64 = m55 - m11 * l51 * l51 - d2 * l52 * l52 - d3 * l53 * l53
         - d4 * l54 * l54;
     let inv_d5: f64 = 1.0 / d5;
@@ -2208,7 +2197,7 @@ fn forward_dynamics_lanes(
     let n5at4x: Lanes = c5 * ir6_13;
     let t9: Lanes = s5 * ic5_11;
     let t10: Lanes = Lanes::splat(0.000_339_999_999_999_999_97) * c5;
-    let n5at4z: Lanes = s5 * ir6_13;
+    let m45: Lanes = s5 * ir6_13;
     let ir5_11: Lanes = c5 * t7 + s5 * t8;
     let ir5_13: Lanes = s5 * t7 - c5 * t8;
     let t11: Lanes = c5 * t5;
@@ -2233,17 +2222,17 @@ fn forward_dynamics_lanes(
     let t18: Lanes = -t17 - s4 * ic4_22;
     let ir4_12: Lanes = c4 * ic4_13 + s4 * t12;
     let t19: Lanes = s4 * n5at4x;
-    let n4at3z: Lanes = c4 * t12 - s4 * ic4_13;
+    let m34: Lanes = c4 * t12 - s4 * ic4_13;
     let ir4_11: Lanes = c4 * t16 - s4 * t18;
     let ir4_13: Lanes = -s4 * t16 - c4 * t18;
-    let ir4_23: Lanes = c4 * n5at4z - s4 * t15;
+    let ir4_23: Lanes = c4 * m45 - s4 * t15;
     let ir4_33: Lanes = -s4 * (c4 * t11 - s4 * ic4_11) - c4 * (t19 - c4 * ic4_22);
     let t20: Lanes = Lanes::splat(0.3001) * hr4z;
     let t21: Lanes = -Lanes::splat(0.0203) * hc4z;
     let ic3_12: Lanes = ir4_12 + t21;
     let ic3_13: Lanes = ir4_13 + Lanes::splat(0.15005) * f4at3z
         - Lanes::splat(0.0203) * hr4z - Lanes::splat(0.003_807_518_749_999_999_4);
-    let t22: Lanes = c4 * t15 + s4 * n5at4z + t21;
+    let t22: Lanes = c4 * t15 + s4 * m45 + t21;
     let t23: Lanes = -Lanes::splat(0.0406) * f4at3z;
     let hc3y: Lanes = hc4z + Lanes::splat(0.336);
     let hc3z: Lanes = hr4z + Lanes::splat(0.187_562_5) + Lanes::splat(0.78792);
@@ -2276,41 +2265,41 @@ fn forward_dynamics_lanes(
     let ic2_23: Lanes = ir3_23 - Lanes::splat(0.023_751);
     let ic2_33: Lanes = ic3_33 + t29 + Lanes::splat(1.128_030_002)
         + Lanes::splat(0.620_084);
-    let n2at1z: Lanes = s2 * ic2_13 + c2 * ic2_23;
+    let m12: Lanes = s2 * ic2_13 + c2 * ic2_23;
     let ir2_33: Lanes = s2
         * (s2 * ic2_11 + c2 * (c3 * t26 - s3 * t27 + t28 - Lanes::splat(0.007_099_2)))
         + c2 * (s2 * ic2_12 + c2 * ic2_22);
     let ic1_33: Lanes = ir2_33 + Lanes::splat(0.35);
-    let n3at2z: Lanes = ic3_33 + Lanes::splat(0.4318) * hr3x;
-    let n3at1z: Lanes = s2 * ir3_13 + c2 * ir3_23;
+    let m23: Lanes = ic3_33 + Lanes::splat(0.4318) * hr3x;
+    let m13: Lanes = s2 * ir3_13 + c2 * ir3_23;
     let n4at3y: Lanes = ic4_33 + Lanes::splat(0.15005) * hr4z
         - Lanes::splat(0.0203) * f4at3z;
     let f4at2y: Lanes = s3 * hr4z;
     let n4at2x: Lanes = c3 * ir4_12 - s3 * n4at3y;
     let n4at2y: Lanes = s3 * ir4_12 + c3 * n4at3y - Lanes::splat(0.4318) * f4at3z;
-    let n4at2z: Lanes = n4at3z + Lanes::splat(0.4318) * f4at2y;
-    let n4at1z: Lanes = s2 * n4at2x + c2 * n4at2y;
+    let m24: Lanes = m34 + Lanes::splat(0.4318) * f4at2y;
+    let m14: Lanes = s2 * n4at2x + c2 * n4at2y;
     let n5at4y: Lanes = -ic5_33 - Lanes::splat(0.001_243_583_999_999_999_8) * c5;
     let t30: Lanes = c4 * hr5z;
     let f5at3z: Lanes = s4 * hr5z;
     let n5at3x: Lanes = t17 - s4 * n5at4y
         + Lanes::splat(0.000_432_143_999_999_999_9) * s5;
-    let n5at3y: Lanes = n5at4z - Lanes::splat(0.15005) * t30
+    let n5at3y: Lanes = m45 - Lanes::splat(0.15005) * t30
         - Lanes::splat(0.0203) * f5at3z;
-    let n5at3z: Lanes = -t19 - c4 * n5at4y
+    let m35: Lanes = -t19 - c4 * n5at4y
         - Lanes::splat(0.000_058_463_999_999_999_99) * s5;
     let f5at2y: Lanes = -s3 * t30 - c3 * t6;
     let n5at2x: Lanes = c3 * n5at3x - s3 * n5at3y;
     let n5at2y: Lanes = s3 * n5at3x + c3 * n5at3y - Lanes::splat(0.4318) * f5at3z;
-    let n5at2z: Lanes = n5at3z + Lanes::splat(0.4318) * f5at2y;
-    let n5at1z: Lanes = s2 * n5at2x + c2 * n5at2y;
+    let m25: Lanes = m35 + Lanes::splat(0.4318) * f5at2y;
+    let m15: Lanes = s2 * n5at2x + c2 * n5at2y;
     let t31: Lanes = Lanes::splat(0.00004) * s5;
-    let n6at4z: Lanes = Lanes::splat(0.00004) * c5;
+    let m46: Lanes = Lanes::splat(0.00004) * c5;
     let t32: Lanes = c4 * t31;
-    let n6at3z: Lanes = s4 * t31;
-    let n6at2x: Lanes = -c3 * t32 - s3 * n6at4z;
-    let n6at2y: Lanes = c3 * n6at4z - s3 * t32;
-    let n6at1z: Lanes = s2 * n6at2x + c2 * n6at2y;
+    let m36: Lanes = s4 * t31;
+    let n6at2x: Lanes = -c3 * t32 - s3 * m46;
+    let n6at2y: Lanes = c3 * m46 - s3 * t32;
+    let m16: Lanes = s2 * n6at2x + c2 * n6at2y;
     let m11: Lanes = ic1_33 + Lanes::splat(0.784_029_968_642);
     let m22: Lanes = ic2_33 + Lanes::splat(2.324_814_845);
     let m33: Lanes = ic3_33 + Lanes::splat(0.576_873_331_938_000_1);
@@ -2480,28 +2469,26 @@ fn forward_dynamics_lanes(
     let tau6: Lanes = Lanes::splat(0.215_823_253_273_2) * qd[5]
         + Lanes::splat(0.554_439_78) * Real::signum0(qd[5]) + n6z;
     let inv_d1: Lanes = Lanes::splat(1.0) / m11;
-    let l21: Lanes = n2at1z * inv_d1;
-    let l31: Lanes = n3at1z * inv_d1;
-    let l41: Lanes = n4at1z * inv_d1;
-    let l51: Lanes = n5at1z * inv_d1;
-    let l61: Lanes = n6at1z * inv_d1;
+    let l21: Lanes = m12 * inv_d1;
+    let l31: Lanes = m13 * inv_d1;
+    let l41: Lanes = m14 * inv_d1;
+    let l51: Lanes = m15 * inv_d1;
+    let l61: Lanes = m16 * inv_d1;
     let d2: Lanes = m22 - m11 * l21 * l21;
     let inv_d2: Lanes = Lanes::splat(1.0) / d2;
-    let l32: Lanes = inv_d2 * (n3at2z - m11 * l21 * l31);
-    let l42: Lanes = inv_d2 * (n4at2z - m11 * l21 * l41);
-    let l52: Lanes = inv_d2 * (n5at2z - m11 * l21 * l51);
-    let l62: Lanes = inv_d2 * (n6at3z - m11 * l21 * l61);
+    let l32: Lanes = inv_d2 * (m23 - m11 * l21 * l31);
+    let l42: Lanes = inv_d2 * (m24 - m11 * l21 * l41);
+    let l52: Lanes = inv_d2 * (m25 - m11 * l21 * l51);
+    let l62: Lanes = inv_d2 * (m36 - m11 * l21 * l61);
     let d3: Lanes = m33 - m11 * l31 * l31 - d2 * l32 * l32;
     let inv_d3: Lanes = Lanes::splat(1.0) / d3;
-    let l43: Lanes = inv_d3 * (n4at3z - m11 * l31 * l41 - d2 * l32 * l42);
-    let l53: Lanes = inv_d3 * (n5at3z - m11 * l31 * l51 - d2 * l32 * l52);
-    let l63: Lanes = inv_d3 * (n6at3z - m11 * l31 * l61 - d2 * l32 * l62);
+    let l43: Lanes = inv_d3 * (m34 - m11 * l31 * l41 - d2 * l32 * l42);
+    let l53: Lanes = inv_d3 * (m35 - m11 * l31 * l51 - d2 * l32 * l52);
+    let l63: Lanes = inv_d3 * (m36 - m11 * l31 * l61 - d2 * l32 * l62);
     let d4: Lanes = m44 - m11 * l41 * l41 - d2 * l42 * l42 - d3 * l43 * l43;
     let inv_d4: Lanes = Lanes::splat(1.0) / d4;
-    let l54: Lanes = inv_d4
-        * (n5at4z - m11 * l41 * l51 - d2 * l42 * l52 - d3 * l43 * l53);
-    let l64: Lanes = inv_d4
-        * (n6at4z - m11 * l41 * l61 - d2 * l42 * l62 - d3 * l43 * l63);
+    let l54: Lanes = inv_d4 * (m45 - m11 * l41 * l51 - d2 * l42 * l52 - d3 * l43 * l53);
+    let l64: Lanes = inv_d4 * (m46 - m11 * l41 * l61 - d2 * l42 * l62 - d3 * l43 * l63);
     let d5: Lanes = m55 - m11 * l51 * l51 - d2 * l52 * l52 - d3 * l53 * l53
         - d4 * l54 * l54;
     let inv_d5: Lanes = Lanes::splat(1.0) / d5;
@@ -2592,7 +2579,7 @@ pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
     let n5at4x: f64 = c5 * ir6_13;
     let t9: f64 = s5 * ic5_11;
     let t10: f64 = 0.000_339_999_999_999_999_97 * c5;
-    let n5at4z: f64 = s5 * ir6_13;
+    let m45: f64 = s5 * ir6_13;
     let ir5_11: f64 = c5 * t7 + s5 * t8;
     let ir5_13: f64 = s5 * t7 - c5 * t8;
     let t11: f64 = c5 * t5;
@@ -2614,17 +2601,17 @@ pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
     let t18: f64 = -t17 - s4 * ic4_22;
     let ir4_12: f64 = c4 * ic4_13 + s4 * t12;
     let t19: f64 = s4 * n5at4x;
-    let n4at3z: f64 = c4 * t12 - s4 * ic4_13;
+    let m34: f64 = c4 * t12 - s4 * ic4_13;
     let ir4_11: f64 = c4 * t16 - s4 * t18;
     let ir4_13: f64 = -s4 * t16 - c4 * t18;
-    let ir4_23: f64 = c4 * n5at4z - s4 * t15;
+    let ir4_23: f64 = c4 * m45 - s4 * t15;
     let ir4_33: f64 = -s4 * (c4 * t11 - s4 * ic4_11) - c4 * (t19 - c4 * ic4_22);
     let t20: f64 = 0.3001 * hr4z;
     let t21: f64 = -0.0203 * hc4z;
     let ic3_12: f64 = ir4_12 + t21;
     let ic3_13: f64 = ir4_13 + 0.15005 * f4at3z - 0.0203 * hr4z
         - 0.003_807_518_749_999_999_4;
-    let t22: f64 = c4 * t15 + s4 * n5at4z + t21;
+    let t22: f64 = c4 * t15 + s4 * m45 + t21;
     let t23: f64 = -0.0406 * f4at3z;
     let hc3y: f64 = hc4z + 0.336;
     let hc3z: f64 = hr4z + 0.187_562_5 + 0.78792;
@@ -2651,47 +2638,47 @@ pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
     let ic2_22: f64 = ir3_22 + t29 + 1.128_030_002 + 1.505_016_35;
     let ic2_23: f64 = ir3_23 - 0.023_751;
     let ic2_33: f64 = ic3_33 + t29 + 1.128_030_002 + 0.620_084;
-    let n2at1z: f64 = s2 * ic2_13 + c2 * ic2_23;
+    let m12: f64 = s2 * ic2_13 + c2 * ic2_23;
     let ir2_33: f64 = s2 * (s2 * ic2_11 + c2 * (c3 * t26 - s3 * t27 + t28 - 0.007_099_2))
         + c2 * (s2 * ic2_12 + c2 * ic2_22);
     let ic1_33: f64 = ir2_33 + 0.35;
-    let n3at2z: f64 = ic3_33 + 0.4318 * hr3x;
-    let n3at1z: f64 = s2 * ir3_13 + c2 * ir3_23;
+    let m23: f64 = ic3_33 + 0.4318 * hr3x;
+    let m13: f64 = s2 * ir3_13 + c2 * ir3_23;
     let n4at3y: f64 = ic4_33 + 0.15005 * hr4z - 0.0203 * f4at3z;
     let f4at2y: f64 = s3 * hr4z;
     let n4at2x: f64 = c3 * ir4_12 - s3 * n4at3y;
     let n4at2y: f64 = s3 * ir4_12 + c3 * n4at3y - 0.4318 * f4at3z;
-    let n4at2z: f64 = n4at3z + 0.4318 * f4at2y;
-    let n4at1z: f64 = s2 * n4at2x + c2 * n4at2y;
+    let m24: f64 = m34 + 0.4318 * f4at2y;
+    let m14: f64 = s2 * n4at2x + c2 * n4at2y;
     let n5at4y: f64 = -ic5_33 - 0.001_243_583_999_999_999_8 * c5;
     let t30: f64 = c4 * hr5z;
     let f5at3z: f64 = s4 * hr5z;
     let n5at3x: f64 = t17 - s4 * n5at4y + 0.000_432_143_999_999_999_9 * s5;
-    let n5at3y: f64 = n5at4z - 0.15005 * t30 - 0.0203 * f5at3z;
-    let n5at3z: f64 = -t19 - c4 * n5at4y - 0.000_058_463_999_999_999_99 * s5;
+    let n5at3y: f64 = m45 - 0.15005 * t30 - 0.0203 * f5at3z;
+    let m35: f64 = -t19 - c4 * n5at4y - 0.000_058_463_999_999_999_99 * s5;
     let f5at2y: f64 = -s3 * t30 - c3 * t6;
     let n5at2x: f64 = c3 * n5at3x - s3 * n5at3y;
     let n5at2y: f64 = s3 * n5at3x + c3 * n5at3y - 0.4318 * f5at3z;
-    let n5at2z: f64 = n5at3z + 0.4318 * f5at2y;
-    let n5at1z: f64 = s2 * n5at2x + c2 * n5at2y;
+    let m25: f64 = m35 + 0.4318 * f5at2y;
+    let m15: f64 = s2 * n5at2x + c2 * n5at2y;
     let t31: f64 = 0.00004 * s5;
-    let n6at4z: f64 = 0.00004 * c5;
+    let m46: f64 = 0.00004 * c5;
     let t32: f64 = c4 * t31;
-    let n6at3z: f64 = s4 * t31;
-    let n6at2x: f64 = -c3 * t32 - s3 * n6at4z;
-    let n6at2y: f64 = c3 * n6at4z - s3 * t32;
-    let n6at1z: f64 = s2 * n6at2x + c2 * n6at2y;
+    let m36: f64 = s4 * t31;
+    let n6at2x: f64 = -c3 * t32 - s3 * m46;
+    let n6at2y: f64 = c3 * m46 - s3 * t32;
+    let m16: f64 = s2 * n6at2x + c2 * n6at2y;
     let m11: f64 = ic1_33 + 0.784_029_968_642;
     let m22: f64 = ic2_33 + 2.324_814_845;
     let m33: f64 = ic3_33 + 0.576_873_331_938_000_1;
     let m44: f64 = ic4_33 + 0.190_790_626_123_68;
     let m55: f64 = ic5_33 + 0.170_706_291_657_000_02;
-    0.5 * qd[0] * qd[0] * m11 + qd[0] * qd[1] * n2at1z + qd[0] * qd[2] * n3at1z
-        + qd[0] * qd[3] * n4at1z + qd[0] * qd[4] * n5at1z + qd[0] * qd[5] * n6at1z
-        + 0.5 * qd[1] * qd[1] * m22 + qd[1] * qd[2] * n3at2z + qd[1] * qd[3] * n4at2z
-        + qd[1] * qd[4] * n5at2z + qd[1] * qd[5] * n6at3z + 0.5 * qd[2] * qd[2] * m33
-        + qd[2] * qd[3] * n4at3z + qd[2] * qd[4] * n5at3z + qd[2] * qd[5] * n6at3z
-        + 0.5 * qd[3] * qd[3] * m44 + qd[3] * qd[4] * n5at4z + qd[3] * qd[5] * n6at4z
+    0.5 * qd[0] * qd[0] * m11 + qd[0] * qd[1] * m12 + qd[0] * qd[2] * m13
+        + qd[0] * qd[3] * m14 + qd[0] * qd[4] * m15 + qd[0] * qd[5] * m16
+        + 0.5 * qd[1] * qd[1] * m22 + qd[1] * qd[2] * m23 + qd[1] * qd[3] * m24
+        + qd[1] * qd[4] * m25 + qd[1] * qd[5] * m36 + 0.5 * qd[2] * qd[2] * m33
+        + qd[2] * qd[3] * m34 + qd[2] * qd[4] * m35 + qd[2] * qd[5] * m36
+        + 0.5 * qd[3] * qd[3] * m44 + qd[3] * qd[4] * m45 + qd[3] * qd[5] * m46
         + 0.5 * qd[4] * qd[4] * m55 + 0.097_052_252_834_000_03 * qd[5] * qd[5]
 }
 

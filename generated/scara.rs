@@ -78,50 +78,38 @@ pub fn tool_pose(q: &[f64; DOF]) -> Pose3<f64> {
 #[must_use]
 pub fn link_poses(q: &[f64; DOF]) -> [Pose3<f64>; ROWS] {
     let ([s1, s2, s4], [c1, c2, c4]) = Real::sin_cos_array([q[0], q[1], q[3]]);
-    let o2x: f64 = 0.325 * c1;
-    let o2y: f64 = 0.325 * s1;
-    let rot2_11: f64 = c1 * c2 - s1 * s2;
+    let x1: f64 = 0.325 * c1;
+    let y1: f64 = 0.325 * s1;
+    let r3_11: f64 = c1 * c2 - s1 * s2;
     let t1: f64 = c1 * s2;
     let t2: f64 = s1 * c2;
     let rot2_12: f64 = -t1 - t2;
-    let rot2_21: f64 = t1 + t2;
-    let o3x: f64 = o2x + 0.275 * rot2_11;
-    let o3y: f64 = o2y + 0.275 * rot2_21;
-    let o3z: f64 = 0.387 - q[2];
-    let t3: f64 = c4 * rot2_11;
-    let rot4_11: f64 = t3 - s4 * rot2_12;
-    let t4: f64 = -s4 * rot2_11;
-    let rot4_12: f64 = t4 - c4 * rot2_12;
-    let rot4_21: f64 = t4 + c4 * rot2_21;
-    let rot4_22: f64 = -t3 - s4 * rot2_21;
+    let r3_21: f64 = t1 + t2;
+    let x4: f64 = x1 + 0.275 * r3_11;
+    let y4: f64 = y1 + 0.275 * r3_21;
+    let z4: f64 = 0.387 - q[2];
+    let t3: f64 = c4 * r3_11;
+    let r4_11: f64 = t3 - s4 * rot2_12;
+    let t4: f64 = -s4 * r3_11;
+    let r4_12: f64 = t4 - c4 * rot2_12;
+    let r4_21: f64 = t4 + c4 * r3_21;
+    let r4_22: f64 = -t3 - s4 * r3_21;
     [
         Pose3 {
-            position: [o2x, o2y, 0.387],
+            position: [x1, y1, 0.387],
             rotation: [[c1, -s1, 0.0], [s1, c1, 0.0], [0.0, 0.0, 1.0]],
         },
         Pose3 {
-            position: [o3x, o3y, 0.387],
-            rotation: [
-                [rot2_11, -rot2_12, 0.0],
-                [rot2_21, -rot2_11, 0.0],
-                [0.0, 0.0, -1.0],
-            ],
+            position: [x4, y4, 0.387],
+            rotation: [[r3_11, -rot2_12, 0.0], [r3_21, -r3_11, 0.0], [0.0, 0.0, -1.0]],
         },
         Pose3 {
-            position: [o3x, o3y, o3z],
-            rotation: [
-                [rot2_11, -rot2_12, 0.0],
-                [rot2_21, -rot2_11, 0.0],
-                [0.0, 0.0, -1.0],
-            ],
+            position: [x4, y4, z4],
+            rotation: [[r3_11, -rot2_12, 0.0], [r3_21, -r3_11, 0.0], [0.0, 0.0, -1.0]],
         },
         Pose3 {
-            position: [o3x, o3y, o3z],
-            rotation: [
-                [rot4_11, rot4_12, 0.0],
-                [rot4_21, rot4_22, 0.0],
-                [0.0, 0.0, -1.0],
-            ],
+            position: [x4, y4, z4],
+            rotation: [[r4_11, r4_12, 0.0], [r4_21, r4_22, 0.0], [0.0, 0.0, -1.0]],
         },
     ]
 }
@@ -145,19 +133,19 @@ pub fn tool_transform(q: &[f64; DOF]) -> [[f64; 4]; 4] {
     let t2: f64 = s1 * c2;
     let rot2_12: f64 = -t1 - t2;
     let rot2_21: f64 = t1 + t2;
-    let o3x: f64 = o2x + 0.275 * rot2_11;
-    let o3y: f64 = o2y + 0.275 * rot2_21;
-    let o3z: f64 = 0.387 - q[2];
+    let h14: f64 = o2x + 0.275 * rot2_11;
+    let h24: f64 = o2y + 0.275 * rot2_21;
+    let h34: f64 = 0.387 - q[2];
     let t3: f64 = c4 * rot2_11;
-    let rot4_11: f64 = t3 - s4 * rot2_12;
+    let h11: f64 = t3 - s4 * rot2_12;
     let t4: f64 = -s4 * rot2_11;
-    let rot4_12: f64 = t4 - c4 * rot2_12;
-    let rot4_21: f64 = t4 + c4 * rot2_21;
-    let rot4_22: f64 = -t3 - s4 * rot2_21;
+    let h12: f64 = t4 - c4 * rot2_12;
+    let h21: f64 = t4 + c4 * rot2_21;
+    let h22: f64 = -t3 - s4 * rot2_21;
     [
-        [rot4_11, rot4_12, 0.0, o3x],
-        [rot4_21, rot4_22, 0.0, o3y],
-        [0.0, 0.0, -1.0, o3z],
+        [h11, h12, 0.0, h14],
+        [h21, h22, 0.0, h24],
+        [0.0, 0.0, -1.0, h34],
         [0.0, 0.0, 0.0, 1.0],
     ]
 }
@@ -180,13 +168,13 @@ pub fn jacobian(q: &[f64; DOF]) -> [[f64; DOF]; 6] {
     let o2y: f64 = 0.325 * s1;
     let rot2_11: f64 = c1 * c2 - s1 * s2;
     let rot2_21: f64 = c1 * s2 + s1 * c2;
-    let o3x: f64 = o2x + 0.275 * rot2_11;
+    let j21: f64 = o2x + 0.275 * rot2_11;
     let o3y: f64 = o2y + 0.275 * rot2_21;
-    let j22: f64 = o3x - o2x;
+    let j22: f64 = j21 - o2x;
     let j12: f64 = -(o3y - o2y);
     [
         [-o3y, j12, 0.0, 0.0],
-        [o3x, j22, 0.0, 0.0],
+        [j21, j22, 0.0, 0.0],
         [0.0, 0.0, -1.0, 0.0],
         [0.0, 0.0, 0.0, 0.0],
         [0.0, 0.0, 0.0, 0.0],
@@ -208,11 +196,11 @@ pub fn jacobian(q: &[f64; DOF]) -> [[f64; DOF]; 6] {
 pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let c2 = Real::cos(q[1]);
     let ic1_33: f64 = 0.67925 * c2 + 0.894_143_333_333_333_4 + 0.254_858_333_333_333_3;
-    let n2at1z: f64 = 0.339_625 * c2 + 0.228_705_833_333_333_39;
+    let m12: f64 = 0.339_625 * c2 + 0.228_705_833_333_333_39;
     let m11: f64 = ic1_33 + 0.05;
     [
-        [m11, n2at1z, 0.0, -0.000_134_999_999_999_999_97],
-        [n2at1z, 0.248_705_833_333_333_38, 0.0, -0.000_134_999_999_999_999_97],
+        [m11, m12, 0.0, -0.000_134_999_999_999_999_97],
+        [m12, 0.248_705_833_333_333_38, 0.0, -0.000_134_999_999_999_999_97],
         [0.0, 0.0, 1.8, 0.0],
         [-0.000_134_999_999_999_999_97, -0.000_134_999_999_999_999_97, 0.0, 0.001_135],
     ]
@@ -226,13 +214,13 @@ fn mass_matrix_lanes(q: &[Lanes; DOF]) -> [[Lanes; DOF]; DOF] {
     let c2 = Real::cos(q[1]);
     let ic1_33: Lanes = Lanes::splat(0.67925) * c2
         + Lanes::splat(0.894_143_333_333_333_4) + Lanes::splat(0.254_858_333_333_333_3);
-    let n2at1z: Lanes = Lanes::splat(0.339_625) * c2
+    let m12: Lanes = Lanes::splat(0.339_625) * c2
         + Lanes::splat(0.228_705_833_333_333_39);
     let m11: Lanes = ic1_33 + Lanes::splat(0.05);
     [
-        [m11, n2at1z, Lanes::splat(0.0), -Lanes::splat(0.000_134_999_999_999_999_97)],
+        [m11, m12, Lanes::splat(0.0), -Lanes::splat(0.000_134_999_999_999_999_97)],
         [
-            n2at1z,
+            m12,
             Lanes::splat(0.248_705_833_333_333_38),
             Lanes::splat(0.0),
             -Lanes::splat(0.000_134_999_999_999_999_97),
@@ -322,10 +310,10 @@ pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
     let ac2x: f64 = a2x - 0.1375 * t2;
     let f2x: f64 = f3x + 5.0 * ac2x;
     let f2y: f64 = 5.0 * a2y - f3y;
-    let n2z: f64 = 0.6875 * a2y - 0.275 * f3y;
+    let cqd2: f64 = 0.6875 * a2y - 0.275 * f3y;
     let f1y: f64 = s2 * f2x + c2 * f2y;
-    let n1z: f64 = n2z + 0.325 * f1y;
-    [n1z, n2z, 0.0, 0.0]
+    let cqd1: f64 = cqd2 + 0.325 * f1y;
+    [cqd1, cqd2, 0.0, 0.0]
 }
 
 /// The gravity torques `g(q) = ∂V/∂q`: N·m (N for prismatic joints).
@@ -511,7 +499,7 @@ pub fn forward_dynamics(
 ) -> [f64; DOF] {
     let ([s2, s4], [c2, c4]) = Real::sin_cos_array([q[1], q[3]]);
     let ic1_33: f64 = 0.67925 * c2 + 0.894_143_333_333_333_4 + 0.254_858_333_333_333_3;
-    let n2at1z: f64 = 0.339_625 * c2 + 0.228_705_833_333_333_39;
+    let m12: f64 = 0.339_625 * c2 + 0.228_705_833_333_333_39;
     let m11: f64 = ic1_33 + 0.05;
     let tau4: f64 = 0.02 * qd[3] + 0.05 * Real::signum0(qd[3]);
     let t1: f64 = 0.325 * qd[0] * qd[0];
@@ -536,7 +524,7 @@ pub fn forward_dynamics(
     let tau2: f64 = 0.3 * qd[1] + 0.5 * Real::signum0(qd[1]) + n2z;
     let tau3: f64 = 20.0 * qd[2] + 5.0 * Real::signum0(qd[2]) - 12.753;
     let inv_d1: f64 = 1.0 / m11;
-    let l21: f64 = n2at1z * inv_d1;
+    let l21: f64 = m12 * inv_d1;
     let t3: f64 = 0.000_134_999_999_999_999_97 * inv_d1;
     let d2: f64 = 0.248_705_833_333_333_38 - m11 * l21 * l21;
     let inv_d2: f64 = 1.0 / d2;
@@ -570,7 +558,7 @@ fn forward_dynamics_lanes(
     let ([s2, s4], [c2, c4]) = Real::sin_cos_array([q[1], q[3]]);
     let ic1_33: Lanes = Lanes::splat(0.67925) * c2
         + Lanes::splat(0.894_143_333_333_333_4) + Lanes::splat(0.254_858_333_333_333_3);
-    let n2at1z: Lanes = Lanes::splat(0.339_625) * c2
+    let m12: Lanes = Lanes::splat(0.339_625) * c2
         + Lanes::splat(0.228_705_833_333_333_39);
     let m11: Lanes = ic1_33 + Lanes::splat(0.05);
     let tau4: Lanes = Lanes::splat(0.02) * qd[3]
@@ -599,7 +587,7 @@ fn forward_dynamics_lanes(
     let tau3: Lanes = Lanes::splat(20.0) * qd[2]
         + Lanes::splat(5.0) * Real::signum0(qd[2]) - Lanes::splat(12.753);
     let inv_d1: Lanes = Lanes::splat(1.0) / m11;
-    let l21: Lanes = n2at1z * inv_d1;
+    let l21: Lanes = m12 * inv_d1;
     let t3: Lanes = Lanes::splat(0.000_134_999_999_999_999_97) * inv_d1;
     let d2: Lanes = Lanes::splat(0.248_705_833_333_333_38) - m11 * l21 * l21;
     let inv_d2: Lanes = Lanes::splat(1.0) / d2;
@@ -658,9 +646,9 @@ pub fn forward_dynamics_batch(
 pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
     let c2 = Real::cos(q[1]);
     let ic1_33: f64 = 0.67925 * c2 + 0.894_143_333_333_333_4 + 0.254_858_333_333_333_3;
-    let n2at1z: f64 = 0.339_625 * c2 + 0.228_705_833_333_333_39;
+    let m12: f64 = 0.339_625 * c2 + 0.228_705_833_333_333_39;
     let m11: f64 = ic1_33 + 0.05;
-    0.5 * qd[0] * qd[0] * m11 + qd[0] * qd[1] * n2at1z
+    0.5 * qd[0] * qd[0] * m11 + qd[0] * qd[1] * m12
         - 0.000_134_999_999_999_999_97 * qd[0] * qd[3]
         + 0.124_352_916_666_666_69 * qd[1] * qd[1]
         - 0.000_134_999_999_999_999_97 * qd[1] * qd[3] + 0.9 * qd[2] * qd[2]

@@ -107,35 +107,35 @@ pub fn link_poses(q: &[f64; DOF]) -> [Pose3<f64>; ROWS] {
         q[4],
         q[5],
     ]);
-    let rot2_11: f64 = c1 * c2;
-    let rot3_13: f64 = c1 * s2;
-    let rot2_21: f64 = s1 * c2;
-    let rot3_23: f64 = s1 * s2;
+    let r3_12: f64 = c1 * c2;
+    let r3_13: f64 = c1 * s2;
+    let r3_22: f64 = s1 * c2;
+    let r3_23: f64 = s1 * s2;
     let x2: f64 = -0.154 * s1;
     let y2: f64 = 0.154 * c1;
-    let o3x: f64 = x2 + q[2] * rot3_13;
-    let o3y: f64 = y2 + q[2] * rot3_23;
-    let o3z: f64 = c2 * q[2] + 0.412;
-    let o4x: f64 = o3x + 0.0203 * s1;
-    let o4y: f64 = o3y - 0.0203 * c1;
-    let rot4_11: f64 = s1 * c4 + s4 * rot2_11;
-    let rot4_12: f64 = c4 * rot2_11 - s1 * s4;
-    let rot4_21: f64 = s4 * rot2_21 - c1 * c4;
-    let rot4_22: f64 = c1 * s4 + c4 * rot2_21;
-    let rot4_31: f64 = -s2 * s4;
-    let rot4_32: f64 = -s2 * c4;
-    let rot5_11: f64 = c5 * rot4_11 - s5 * rot3_13;
-    let rot5_12: f64 = -s5 * rot4_11 - c5 * rot3_13;
-    let rot5_21: f64 = c5 * rot4_21 - s5 * rot3_23;
-    let rot5_22: f64 = -s5 * rot4_21 - c5 * rot3_23;
-    let rot5_31: f64 = c5 * rot4_31 - c2 * s5;
-    let rot5_32: f64 = -s5 * rot4_31 - c2 * c5;
-    let rot6_11: f64 = c6 * rot5_11 + s6 * rot4_12;
-    let rot6_12: f64 = c6 * rot4_12 - s6 * rot5_11;
-    let rot6_21: f64 = c6 * rot5_21 + s6 * rot4_22;
-    let rot6_22: f64 = c6 * rot4_22 - s6 * rot5_21;
-    let rot6_31: f64 = c6 * rot5_31 + s6 * rot4_32;
-    let rot6_32: f64 = c6 * rot4_32 - s6 * rot5_31;
+    let o3x: f64 = x2 + q[2] * r3_13;
+    let o3y: f64 = y2 + q[2] * r3_23;
+    let z6: f64 = c2 * q[2] + 0.412;
+    let x6: f64 = o3x + 0.0203 * s1;
+    let y6: f64 = o3y - 0.0203 * c1;
+    let r4_11: f64 = s1 * c4 + s4 * r3_12;
+    let r5_12: f64 = c4 * r3_12 - s1 * s4;
+    let r4_21: f64 = s4 * r3_22 - c1 * c4;
+    let r5_22: f64 = c1 * s4 + c4 * r3_22;
+    let r4_31: f64 = -s2 * s4;
+    let r5_32: f64 = -s2 * c4;
+    let r5_11: f64 = c5 * r4_11 - s5 * r3_13;
+    let rot5_12: f64 = -s5 * r4_11 - c5 * r3_13;
+    let r5_21: f64 = c5 * r4_21 - s5 * r3_23;
+    let rot5_22: f64 = -s5 * r4_21 - c5 * r3_23;
+    let r5_31: f64 = c5 * r4_31 - c2 * s5;
+    let rot5_32: f64 = -s5 * r4_31 - c2 * c5;
+    let r6_11: f64 = c6 * r5_11 + s6 * r5_12;
+    let r6_12: f64 = c6 * r5_12 - s6 * r5_11;
+    let r6_21: f64 = c6 * r5_21 + s6 * r5_22;
+    let r6_22: f64 = c6 * r5_22 - s6 * r5_21;
+    let r6_31: f64 = c6 * r5_31 + s6 * r5_32;
+    let r6_32: f64 = c6 * r5_32 - s6 * r5_31;
     [
         Pose3 {
             position: [0.0, 0.0, 0.412],
@@ -143,34 +143,34 @@ pub fn link_poses(q: &[f64; DOF]) -> [Pose3<f64>; ROWS] {
         },
         Pose3 {
             position: [x2, y2, 0.412],
-            rotation: [[rot2_11, -s1, rot3_13], [rot2_21, c1, rot3_23], [-s2, 0.0, c2]],
+            rotation: [[r3_12, -s1, r3_13], [r3_22, c1, r3_23], [-s2, 0.0, c2]],
         },
         Pose3 {
-            position: [o4x, o4y, o3z],
-            rotation: [[s1, rot2_11, rot3_13], [-c1, rot2_21, rot3_23], [0.0, -s2, c2]],
+            position: [x6, y6, z6],
+            rotation: [[s1, r3_12, r3_13], [-c1, r3_22, r3_23], [0.0, -s2, c2]],
         },
         Pose3 {
-            position: [o4x, o4y, o3z],
+            position: [x6, y6, z6],
             rotation: [
-                [rot4_11, -rot3_13, rot4_12],
-                [rot4_21, -rot3_23, rot4_22],
-                [rot4_31, -c2, rot4_32],
+                [r4_11, -r3_13, r5_12],
+                [r4_21, -r3_23, r5_22],
+                [r4_31, -c2, r5_32],
             ],
         },
         Pose3 {
-            position: [o4x, o4y, o3z],
+            position: [x6, y6, z6],
             rotation: [
-                [rot5_11, rot4_12, -rot5_12],
-                [rot5_21, rot4_22, -rot5_22],
-                [rot5_31, rot4_32, -rot5_32],
+                [r5_11, r5_12, -rot5_12],
+                [r5_21, r5_22, -rot5_22],
+                [r5_31, r5_32, -rot5_32],
             ],
         },
         Pose3 {
-            position: [o4x, o4y, o3z],
+            position: [x6, y6, z6],
             rotation: [
-                [rot6_11, rot6_12, -rot5_12],
-                [rot6_21, rot6_22, -rot5_22],
-                [rot6_31, rot6_32, -rot5_32],
+                [r6_11, r6_12, -rot5_12],
+                [r6_21, r6_22, -rot5_22],
+                [r6_31, r6_32, -rot5_32],
             ],
         },
     ]
@@ -200,9 +200,9 @@ pub fn tool_transform(q: &[f64; DOF]) -> [[f64; 4]; 4] {
     let rot3_23: f64 = s1 * s2;
     let o3x: f64 = q[2] * rot3_13 - 0.154 * s1;
     let o3y: f64 = 0.154 * c1 + q[2] * rot3_23;
-    let o3z: f64 = c2 * q[2] + 0.412;
-    let o4x: f64 = o3x + 0.0203 * s1;
-    let o4y: f64 = o3y - 0.0203 * c1;
+    let h34: f64 = c2 * q[2] + 0.412;
+    let h14: f64 = o3x + 0.0203 * s1;
+    let h24: f64 = o3y - 0.0203 * c1;
     let rot4_11: f64 = s1 * c4 + s4 * rot2_11;
     let rot4_12: f64 = c4 * rot2_11 - s1 * s4;
     let rot4_21: f64 = s4 * rot2_21 - c1 * c4;
@@ -215,16 +215,16 @@ pub fn tool_transform(q: &[f64; DOF]) -> [[f64; 4]; 4] {
     let rot5_22: f64 = -s5 * rot4_21 - c5 * rot3_23;
     let rot5_31: f64 = -c5 * t1 - c2 * s5;
     let rot5_32: f64 = s5 * t1 - c2 * c5;
-    let rot6_11: f64 = c6 * rot5_11 + s6 * rot4_12;
-    let rot6_12: f64 = c6 * rot4_12 - s6 * rot5_11;
-    let rot6_21: f64 = c6 * rot5_21 + s6 * rot4_22;
-    let rot6_22: f64 = c6 * rot4_22 - s6 * rot5_21;
-    let rot6_31: f64 = c6 * rot5_31 - s6 * t2;
-    let rot6_32: f64 = -s6 * rot5_31 - c6 * t2;
+    let h11: f64 = c6 * rot5_11 + s6 * rot4_12;
+    let h12: f64 = c6 * rot4_12 - s6 * rot5_11;
+    let h21: f64 = c6 * rot5_21 + s6 * rot4_22;
+    let h22: f64 = c6 * rot4_22 - s6 * rot5_21;
+    let h31: f64 = c6 * rot5_31 - s6 * t2;
+    let h32: f64 = -s6 * rot5_31 - c6 * t2;
     [
-        [rot6_11, rot6_12, -rot5_12, o4x],
-        [rot6_21, rot6_22, -rot5_22, o4y],
-        [rot6_31, rot6_32, -rot5_32, o3z],
+        [h11, h12, -rot5_12, h14],
+        [h21, h22, -rot5_22, h24],
+        [h31, h32, -rot5_32, h34],
         [0.0, 0.0, 0.0, 1.0],
     ]
 }
@@ -249,33 +249,33 @@ pub fn jacobian(q: &[f64; DOF]) -> [[f64; DOF]; 6] {
         q[4],
     ]);
     let rot2_11: f64 = c1 * c2;
-    let rot3_13: f64 = c1 * s2;
+    let j44: f64 = c1 * s2;
     let rot2_21: f64 = s1 * c2;
-    let rot3_23: f64 = s1 * s2;
-    let o3x: f64 = q[2] * rot3_13 - 0.154 * s1;
-    let o3y: f64 = 0.154 * c1 + q[2] * rot3_23;
+    let j54: f64 = s1 * s2;
+    let o3x: f64 = q[2] * j44 - 0.154 * s1;
+    let o3y: f64 = 0.154 * c1 + q[2] * j54;
     let o3z: f64 = c2 * q[2] + 0.412;
-    let o4x: f64 = o3x + 0.0203 * s1;
+    let j21: f64 = o3x + 0.0203 * s1;
     let o4y: f64 = o3y - 0.0203 * c1;
     let rot4_11: f64 = s1 * c4 + s4 * rot2_11;
-    let rot4_12: f64 = c4 * rot2_11 - s1 * s4;
+    let j45: f64 = c4 * rot2_11 - s1 * s4;
     let rot4_21: f64 = s4 * rot2_21 - c1 * c4;
-    let rot4_22: f64 = c1 * s4 + c4 * rot2_21;
-    let rot4_32: f64 = -s2 * c4;
-    let rot5_12: f64 = -s5 * rot4_11 - c5 * rot3_13;
-    let rot5_22: f64 = -s5 * rot4_21 - c5 * rot3_23;
+    let j55: f64 = c1 * s4 + c4 * rot2_21;
+    let j65: f64 = -s2 * c4;
+    let rot5_12: f64 = -s5 * rot4_11 - c5 * j44;
+    let rot5_22: f64 = -s5 * rot4_21 - c5 * j54;
     let rot5_32: f64 = s5 * s2 * s4 - c2 * c5;
     let t1: f64 = o3z - 0.412;
     let j12: f64 = c1 * t1;
     let j22: f64 = s1 * t1;
-    let j32: f64 = -s1 * o4y - c1 * o4x;
+    let j32: f64 = -s1 * o4y - c1 * j21;
     [
-        [-o4y, j12, rot3_13, 0.0, 0.0, 0.0],
-        [o4x, j22, rot3_23, 0.0, 0.0, 0.0],
+        [-o4y, j12, j44, 0.0, 0.0, 0.0],
+        [j21, j22, j54, 0.0, 0.0, 0.0],
         [0.0, j32, c2, 0.0, 0.0, 0.0],
-        [0.0, -s1, 0.0, rot3_13, rot4_12, -rot5_12],
-        [0.0, c1, 0.0, rot3_23, rot4_22, -rot5_22],
-        [1.0, 0.0, 0.0, c2, rot4_32, -rot5_32],
+        [0.0, -s1, 0.0, j44, j45, -rot5_12],
+        [0.0, c1, 0.0, j54, j55, -rot5_22],
+        [1.0, 0.0, 0.0, c2, j65, -rot5_32],
     ]
 }
 
@@ -320,7 +320,7 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let t9: f64 = s5 * ic5_11;
     let t10: f64 = 0.202_124_279_999_999_93 * c5;
     let t11: f64 = -0.001_069_74 * c5;
-    let n5at4z: f64 = t11 - s5 * ir6_13;
+    let m45: f64 = t11 - s5 * ir6_13;
     let ir5_11: f64 = c5 * t6 + s5 * t7;
     let ir5_13: f64 = c5 * t7 - s5 * t6;
     let t12: f64 = t8 + c5 * t5;
@@ -331,7 +331,7 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let ic4_11: f64 = ir5_11 + 0.014_290_4;
     let ic4_22: f64 = ic5_33 + 0.010_141_12;
     let ic4_23: f64 = ir5_23 - 0.005_365_440_000_000_001;
-    let t14: f64 = n5at4z - 0.005_365_440_000_000_001;
+    let t14: f64 = m45 - 0.005_365_440_000_000_001;
     let ic4_33: f64 = ir5_33 + 0.004_149_28;
     let hr4x: f64 = c4 * hr5x - 0.298_259_999_999_999_97 * s4;
     let t15: f64 = s4 * hr5x;
@@ -364,42 +364,42 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let ic2_11: f64 = ic3_22 + t22 + t23 + t24 + 0.153_442_52 + 4.1661;
     let ic2_22: f64 = ic3_33 + t24 + 0.153_442_52 + 4.1581;
     let ic2_33: f64 = ic3_11 + t22 + t23 + 0.018;
-    let n2at1z: f64 = -s2 * ic2_13 - c2 * ic2_23;
+    let m12: f64 = -s2 * ic2_13 - c2 * ic2_23;
     let ir2_33: f64 = -s2 * (-s2 * ic2_11 - c2 * (t25 - (s4 * t13 + c4 * t14)))
         - c2 * (-s2 * ic2_12 - c2 * ic2_22);
     let ic1_33: f64 = ir2_33 + 0.368_433_222_500_000_05;
-    let n3at1z: f64 = -s2 * n3at2x;
+    let m13: f64 = -s2 * n3at2x;
     let f4at3x: f64 = -t15 - t16;
     let n4at3z: f64 = ic4_33 + 0.0203 * hr4x;
     let n4at2x: f64 = ir4_23 + q[2] * f4at3x;
     let n4at2y: f64 = 0.154 * hr4x - n4at3z;
-    let n4at2z: f64 = q[2] * hr4x - ir4_13;
-    let n4at1z: f64 = -s2 * n4at2x - c2 * n4at2y;
+    let m24: f64 = q[2] * hr4x - ir4_13;
+    let m14: f64 = -s2 * n4at2x - c2 * n4at2y;
     let f5at3x: f64 = c4 * hr5z;
     let f5at3y: f64 = s4 * hr5z;
     let n5at3x: f64 = t17 - s4 * ic5_33;
     let n5at3y: f64 = t19 + c4 * ic5_33 + 0.016_126_928_999_999_998 * s5;
-    let n5at3z: f64 = n5at4z + 0.0203 * f5at3y;
+    let n5at3z: f64 = m45 + 0.0203 * f5at3y;
     let n5at2x: f64 = n5at3y + q[2] * f5at3x - 0.122_342_219_999_999_99 * s5;
     let n5at2y: f64 = 0.154 * f5at3y - n5at3z;
-    let n5at2z: f64 = q[2] * f5at3y - n5at3x;
-    let n5at1z: f64 = -s2 * n5at2x - c2 * n5at2y;
+    let m25: f64 = q[2] * f5at3y - n5at3x;
+    let m15: f64 = -s2 * n5at2x - c2 * n5at2y;
     let n6at4x: f64 = 0.0003 * s5;
-    let n6at4z: f64 = 0.0003 * c5;
+    let m46: f64 = 0.0003 * c5;
     let n6at3x: f64 = c4 * n6at4x;
     let n6at3y: f64 = s4 * n6at4x;
-    let n6at1z: f64 = c2 * n6at4z - s2 * n6at3y;
+    let m16: f64 = c2 * m46 - s2 * n6at3y;
     let m11: f64 = ic1_33 + 0.953;
     let m22: f64 = ic2_33 + 2.193;
     let m44: f64 = ic4_33 + 0.106;
     let m55: f64 = ic5_33 + 0.097;
     [
-        [m11, n2at1z, n3at1z, n4at1z, n5at1z, n6at1z],
-        [n2at1z, m22, -hr4y, n4at2z, n5at2z, -n6at3x],
-        [n3at1z, -hr4y, 7.252_000_000_000_001, 0.0, -hr5x, 0.0],
-        [n4at1z, n4at2z, 0.0, m44, n5at4z, n6at4z],
-        [n5at1z, n5at2z, -hr5x, n5at4z, m55, 0.0],
-        [n6at1z, -n6at3x, 0.0, n6at4z, 0.0, 0.020_300_000_000_000_002],
+        [m11, m12, m13, m14, m15, m16],
+        [m12, m22, -hr4y, m24, m25, -n6at3x],
+        [m13, -hr4y, 7.252_000_000_000_001, 0.0, -hr5x, 0.0],
+        [m14, m24, 0.0, m44, m45, m46],
+        [m15, m25, -hr5x, m45, m55, 0.0],
+        [m16, -n6at3x, 0.0, m46, 0.0, 0.020_300_000_000_000_002],
     ]
 }
 
@@ -437,7 +437,7 @@ fn mass_matrix_lanes(q: &[Lanes; DOF]) -> [[Lanes; DOF]; DOF] {
     let t9: Lanes = s5 * ic5_11;
     let t10: Lanes = Lanes::splat(0.202_124_279_999_999_93) * c5;
     let t11: Lanes = -Lanes::splat(0.001_069_74) * c5;
-    let n5at4z: Lanes = t11 - s5 * ir6_13;
+    let m45: Lanes = t11 - s5 * ir6_13;
     let ir5_11: Lanes = c5 * t6 + s5 * t7;
     let ir5_13: Lanes = c5 * t7 - s5 * t6;
     let t12: Lanes = t8 + c5 * t5;
@@ -448,7 +448,7 @@ fn mass_matrix_lanes(q: &[Lanes; DOF]) -> [[Lanes; DOF]; DOF] {
     let ic4_11: Lanes = ir5_11 + Lanes::splat(0.014_290_4);
     let ic4_22: Lanes = ic5_33 + Lanes::splat(0.010_141_12);
     let ic4_23: Lanes = ir5_23 - Lanes::splat(0.005_365_440_000_000_001);
-    let t14: Lanes = n5at4z - Lanes::splat(0.005_365_440_000_000_001);
+    let t14: Lanes = m45 - Lanes::splat(0.005_365_440_000_000_001);
     let ic4_33: Lanes = ir5_33 + Lanes::splat(0.004_149_28);
     let hr4x: Lanes = c4 * hr5x - Lanes::splat(0.298_259_999_999_999_97) * s4;
     let t15: Lanes = s4 * hr5x;
@@ -487,54 +487,54 @@ fn mass_matrix_lanes(q: &[Lanes; DOF]) -> [[Lanes; DOF]; DOF] {
         + Lanes::splat(4.1661);
     let ic2_22: Lanes = ic3_33 + t24 + Lanes::splat(0.153_442_52) + Lanes::splat(4.1581);
     let ic2_33: Lanes = ic3_11 + t22 + t23 + Lanes::splat(0.018);
-    let n2at1z: Lanes = -s2 * ic2_13 - c2 * ic2_23;
+    let m12: Lanes = -s2 * ic2_13 - c2 * ic2_23;
     let ir2_33: Lanes = -s2 * (-s2 * ic2_11 - c2 * (t25 - (s4 * t13 + c4 * t14)))
         - c2 * (-s2 * ic2_12 - c2 * ic2_22);
     let ic1_33: Lanes = ir2_33 + Lanes::splat(0.368_433_222_500_000_05);
-    let n3at1z: Lanes = -s2 * n3at2x;
+    let m13: Lanes = -s2 * n3at2x;
     let f4at3x: Lanes = -t15 - t16;
     let n4at3z: Lanes = ic4_33 + Lanes::splat(0.0203) * hr4x;
     let n4at2x: Lanes = ir4_23 + q[2] * f4at3x;
     let n4at2y: Lanes = Lanes::splat(0.154) * hr4x - n4at3z;
-    let n4at2z: Lanes = q[2] * hr4x - ir4_13;
-    let n4at1z: Lanes = -s2 * n4at2x - c2 * n4at2y;
+    let m24: Lanes = q[2] * hr4x - ir4_13;
+    let m14: Lanes = -s2 * n4at2x - c2 * n4at2y;
     let f5at3x: Lanes = c4 * hr5z;
     let f5at3y: Lanes = s4 * hr5z;
     let n5at3x: Lanes = t17 - s4 * ic5_33;
     let n5at3y: Lanes = t19 + c4 * ic5_33 + Lanes::splat(0.016_126_928_999_999_998) * s5;
-    let n5at3z: Lanes = n5at4z + Lanes::splat(0.0203) * f5at3y;
+    let n5at3z: Lanes = m45 + Lanes::splat(0.0203) * f5at3y;
     let n5at2x: Lanes = n5at3y + q[2] * f5at3x
         - Lanes::splat(0.122_342_219_999_999_99) * s5;
     let n5at2y: Lanes = Lanes::splat(0.154) * f5at3y - n5at3z;
-    let n5at2z: Lanes = q[2] * f5at3y - n5at3x;
-    let n5at1z: Lanes = -s2 * n5at2x - c2 * n5at2y;
+    let m25: Lanes = q[2] * f5at3y - n5at3x;
+    let m15: Lanes = -s2 * n5at2x - c2 * n5at2y;
     let n6at4x: Lanes = Lanes::splat(0.0003) * s5;
-    let n6at4z: Lanes = Lanes::splat(0.0003) * c5;
+    let m46: Lanes = Lanes::splat(0.0003) * c5;
     let n6at3x: Lanes = c4 * n6at4x;
     let n6at3y: Lanes = s4 * n6at4x;
-    let n6at1z: Lanes = c2 * n6at4z - s2 * n6at3y;
+    let m16: Lanes = c2 * m46 - s2 * n6at3y;
     let m11: Lanes = ic1_33 + Lanes::splat(0.953);
     let m22: Lanes = ic2_33 + Lanes::splat(2.193);
     let m44: Lanes = ic4_33 + Lanes::splat(0.106);
     let m55: Lanes = ic5_33 + Lanes::splat(0.097);
     [
-        [m11, n2at1z, n3at1z, n4at1z, n5at1z, n6at1z],
-        [n2at1z, m22, -hr4y, n4at2z, n5at2z, -n6at3x],
+        [m11, m12, m13, m14, m15, m16],
+        [m12, m22, -hr4y, m24, m25, -n6at3x],
         [
-            n3at1z,
+            m13,
             -hr4y,
             Lanes::splat(7.252_000_000_000_001),
             Lanes::splat(0.0),
             -hr5x,
             Lanes::splat(0.0),
         ],
-        [n4at1z, n4at2z, Lanes::splat(0.0), m44, n5at4z, n6at4z],
-        [n5at1z, n5at2z, -hr5x, n5at4z, m55, Lanes::splat(0.0)],
+        [m14, m24, Lanes::splat(0.0), m44, m45, m46],
+        [m15, m25, -hr5x, m45, m55, Lanes::splat(0.0)],
         [
-            n6at1z,
+            m16,
             -n6at3x,
             Lanes::splat(0.0),
-            n6at4z,
+            m46,
             Lanes::splat(0.0),
             Lanes::splat(0.020_300_000_000_000_002),
         ],
@@ -601,7 +601,7 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let t10: f64 = s5 * ic5_11;
     let t11: f64 = 0.202_124_279_999_999_93 * c5;
     let t12: f64 = -0.001_069_74 * c5;
-    let n5at4z: f64 = t12 - s5 * ir6_13;
+    let m45: f64 = t12 - s5 * ir6_13;
     let t13: f64 = c5 * t6;
     let t14: f64 = s5 * t7;
     let ir5_11: f64 = t13 + t14;
@@ -621,7 +621,7 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let ic4_11: f64 = ir5_11 + 0.014_290_4;
     let ic4_22: f64 = ic5_33 + 0.010_141_12;
     let ic4_23: f64 = ir5_23 - 0.005_365_440_000_000_001;
-    let t24: f64 = n5at4z - 0.005_365_440_000_000_001;
+    let t24: f64 = m45 - 0.005_365_440_000_000_001;
     let ic4_33: f64 = ir5_33 + 0.004_149_28;
     let df5at3x_dq5: f64 = -c4 * hr5x;
     let t25: f64 = 0.298_259_999_999_999_97 * s4;
@@ -678,7 +678,7 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let t54: f64 = q[2] * hr4x;
     let n4at2x: f64 = ir4_23 + t52;
     let n4at2y: f64 = t53 - n4at3z;
-    let n4at2z: f64 = t54 - ir4_13;
+    let m24: f64 = t54 - ir4_13;
     let f5at3x: f64 = c4 * hr5z;
     let f5at3y: f64 = s4 * hr5z;
     let n5at3x: f64 = t28 - s4 * ic5_33;
@@ -686,7 +686,7 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let t56: f64 = 0.016_126_928_999_999_998 * s5;
     let t57: f64 = 0.0203 * f5at3y;
     let n5at3y: f64 = t33 + t55 + t56;
-    let n5at3z: f64 = n5at4z + t57;
+    let n5at3z: f64 = m45 + t57;
     let t58: f64 = q[2] * f5at3x;
     let t59: f64 = -0.122_342_219_999_999_99 * s5;
     let t60: f64 = 0.154 * f5at3y;
@@ -694,20 +694,20 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let n5at2x: f64 = n5at3y + t58 + t59;
     let n5at2y: f64 = t60 - n5at3z;
     let n6at4x: f64 = 0.0003 * s5;
-    let n6at4z: f64 = 0.0003 * c5;
+    let m46: f64 = 0.0003 * c5;
     let n6at3x: f64 = c4 * n6at4x;
     let n6at3y: f64 = s4 * n6at4x;
-    let dn2at1z_dq2: f64 = s2 * ic2_23 - c2 * ic2_13;
+    let dm12_dq2: f64 = s2 * ic2_23 - c2 * ic2_13;
     let dir2_33_dq2: f64 = -(c2 * (-s2 * ic2_11 - c2 * t50)
         + s2 * (s2 * t50 - c2 * ic2_11))
         - (c2 * (s2 * ic2_22 - c2 * ic2_12) - s2 * (-s2 * ic2_12 - c2 * ic2_22));
-    let dn4at1z_dq2: f64 = s2 * n4at2y - c2 * n4at2x;
-    let dn5at1z_dq2: f64 = s2 * n5at2y - c2 * n5at2x;
-    let dn6at1z_dq2: f64 = -c2 * n6at3y - s2 * n6at4z;
+    let dm14_dq2: f64 = s2 * n4at2y - c2 * n4at2x;
+    let dm15_dq2: f64 = s2 * n5at2y - c2 * n5at2x;
+    let dm16_dq2: f64 = -c2 * n6at3y - s2 * m46;
     let dic2_11_dq3: f64 = 12.940_000_000_000_001 * q[2] + 2.0 * hc3z;
     let dir2_33_dq3: f64 = c2 * s2 * hr4y - s2 * (-c2 * hr4y - s2 * dic2_11_dq3);
-    let dn3at1z_dq4: f64 = s2 * f4at3x;
-    let dn3at1z_dq5: f64 = s2 * f5at3x;
+    let dm13_dq4: f64 = s2 * f4at3x;
+    let dm13_dq5: f64 = s2 * f5at3x;
     let dir4_13_dq4: f64 = -t36 - t37;
     let dir4_11_dq4: f64 = c4 * (-t30 - t31) - t38 - (t39 + s4 * (-t33 - t34));
     let dir4_22_dq4: f64 = t38 + t40 + t39 + t41;
@@ -718,31 +718,31 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let dic2_11_dq4: f64 = dic3_22_dq4 - 0.308 * f4at3x;
     let dic2_13_dq4: f64 = dir3_13_dq4 - t53;
     let dic2_23_dq4: f64 = dir3_23_dq4 - t52;
-    let dn2at1z_dq4: f64 = -s2 * dic2_13_dq4 - c2 * dic2_23_dq4;
+    let dm12_dq4: f64 = -s2 * dic2_13_dq4 - c2 * dic2_23_dq4;
     let dir2_33_dq4: f64 = -s2 * (-s2 * dic2_11_dq4 - c2 * (t54 - t44))
-        - c2 * (c2 * 0.267_399_999_999_999_97 * f4at3x - s2 * n4at2z);
+        - c2 * (c2 * 0.267_399_999_999_999_97 * f4at3x - s2 * m24);
     let df4at3x_dq4: f64 = df5at3x_dq5 + t25;
     let dn4at2x_dq4: f64 = ir4_13 + q[2] * df4at3x_dq4;
     let dn4at2y_dq4: f64 = 0.133_699_999_999_999_99 * f4at3x;
-    let dn4at2z_dq4: f64 = t52 - dir4_13_dq4;
-    let dn4at1z_dq4: f64 = -s2 * dn4at2x_dq4 - c2 * dn4at2y_dq4;
+    let dm24_dq4: f64 = t52 - dir4_13_dq4;
+    let dm14_dq4: f64 = -s2 * dn4at2x_dq4 - c2 * dn4at2y_dq4;
     let dn5at3x_dq4: f64 = -t33 - t55;
     let dn5at3z_dq4: f64 = 0.0203 * f5at3x;
     let dn5at2x_dq4: f64 = n5at3x - t61;
     let dn5at2y_dq4: f64 = 0.133_699_999_999_999_99 * f5at3x;
-    let dn5at2z_dq4: f64 = t58 - dn5at3x_dq4;
-    let dn5at1z_dq4: f64 = -s2 * dn5at2x_dq4 - c2 * dn5at2y_dq4;
-    let dn6at1z_dq4: f64 = -s2 * n6at3x;
-    let dn5at4z_dq5: f64 = t9 - t8;
+    let dm25_dq4: f64 = t58 - dn5at3x_dq4;
+    let dm15_dq4: f64 = -s2 * dn5at2x_dq4 - c2 * dn5at2y_dq4;
+    let dm16_dq4: f64 = -s2 * n6at3x;
+    let dm45_dq5: f64 = t9 - t8;
     let dir5_11_dq5: f64 = -t15 - t19 + t16 + t20;
     let dir5_13_dq5: f64 = t23 - t14 - (t13 - t22);
     let dir5_23_dq5: f64 = t9 - t17;
     let dir5_33_dq5: f64 = t15 + t19 - t16 - t20;
-    let dn5at3x_dq5: f64 = c4 * n5at4z;
+    let dn5at3x_dq5: f64 = c4 * m45;
     let t62: f64 = c4 * dir5_13_dq5;
     let dir4_13_dq5: f64 = t62 - s4 * dir5_23_dq5;
     let t63: f64 = s4 * dir5_11_dq5 + c4 * ir5_23;
-    let t64: f64 = s4 * n5at4z;
+    let t64: f64 = s4 * m45;
     let t65: f64 = s4 * dir5_13_dq5;
     let dir4_23_dq5: f64 = t65 + c4 * dir5_23_dq5;
     let dir4_11_dq5: f64 = c4 * (c4 * dir5_11_dq5 - s4 * ir5_23) - s4 * dn5at3x_dq5;
@@ -750,7 +750,7 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let dir3_13_dq5: f64 = -(c4 * t63 - s4 * t64 - t57);
     let t66: f64 = 0.0406 * f5at3x;
     let dic3_22_dq5: f64 = dir4_22_dq5 + t66;
-    let dir3_23_dq5: f64 = t56 + t62 - s4 * dn5at4z_dq5;
+    let dir3_23_dq5: f64 = t56 + t62 - s4 * dm45_dq5;
     let dic3_33_dq5: f64 = dir5_33_dq5 + t66;
     let t67: f64 = -2.0 * q[2] * hr5x;
     let t68: f64 = -0.308 * f5at3x;
@@ -760,25 +760,24 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let dic2_22_dq5: f64 = dic3_33_dq5 + t68;
     let dic2_23_dq5: f64 = t59 + dir3_23_dq5 - t58;
     let dic2_33_dq5: f64 = dir4_11_dq5 + t67;
-    let dn2at1z_dq5: f64 = -s2 * dic2_13_dq5 - c2 * dic2_23_dq5;
-    let dir2_33_dq5: f64 = -s2
-        * (-s2 * dic2_11_dq5 - c2 * (t61 - (t65 + c4 * dn5at4z_dq5)))
+    let dm12_dq5: f64 = -s2 * dic2_13_dq5 - c2 * dic2_23_dq5;
+    let dir2_33_dq5: f64 = -s2 * (-s2 * dic2_11_dq5 - c2 * (t61 - (t65 + c4 * dm45_dq5)))
         - c2 * (-s2 * dic2_12_dq5 - c2 * dic2_22_dq5);
     let dn4at3z_dq5: f64 = dn5at3z_dq4 + dir5_33_dq5;
     let dn4at2x_dq5: f64 = dir4_23_dq5 - t61;
     let dn4at2y_dq5: f64 = 0.154 * f5at3x - dn4at3z_dq5;
-    let dn4at2z_dq5: f64 = t58 - dir4_13_dq5;
-    let dn4at1z_dq5: f64 = -s2 * dn4at2x_dq5 - c2 * dn4at2y_dq5;
+    let dm24_dq5: f64 = t58 - dir4_13_dq5;
+    let dm14_dq5: f64 = -s2 * dn4at2x_dq5 - c2 * dn4at2y_dq5;
     let dn5at3y_dq5: f64 = t64 + 0.016_126_928_999_999_998 * c5;
-    let dn5at3z_dq5: f64 = dn5at4z_dq5 + 0.0203 * df5at3y_dq5;
+    let dn5at3z_dq5: f64 = dm45_dq5 + 0.0203 * df5at3y_dq5;
     let dn5at2x_dq5: f64 = dn5at3y_dq5 + q[2] * df5at3x_dq5
         - 0.122_342_219_999_999_99 * c5;
     let dn5at2y_dq5: f64 = 0.154 * df5at3y_dq5 - dn5at3z_dq5;
-    let dn5at2z_dq5: f64 = q[2] * df5at3y_dq5 - dn5at3x_dq5;
-    let dn5at1z_dq5: f64 = -s2 * dn5at2x_dq5 - c2 * dn5at2y_dq5;
-    let dn6at3x_dq5: f64 = c4 * n6at4z;
-    let dn6at3y_dq5: f64 = s4 * n6at4z;
-    let dn6at1z_dq5: f64 = -s2 * dn6at3y_dq5 - c2 * n6at4x;
+    let dm25_dq5: f64 = q[2] * df5at3y_dq5 - dn5at3x_dq5;
+    let dm15_dq5: f64 = -s2 * dn5at2x_dq5 - c2 * dn5at2y_dq5;
+    let dn6at3x_dq5: f64 = c4 * m46;
+    let dn6at3y_dq5: f64 = s4 * m46;
+    let dm16_dq5: f64 = -s2 * dn6at3y_dq5 - c2 * n6at4x;
     let dir6_11_dq6: f64 = -t3 - t4 + t3 + t4;
     let t69: f64 = c5 * dir6_11_dq6;
     let t70: f64 = s5 * dir6_11_dq6;
@@ -786,62 +785,62 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let t71: f64 = s5 * t69;
     let t72: f64 = c5 * t70;
     let dir5_33_dq6: f64 = s5 * t70;
-    let dn5at2z_dq6: f64 = s4 * dir6_11_dq6;
+    let dm25_dq6: f64 = s4 * dir6_11_dq6;
     let ddir3_12_dq4_dq6: f64 = c4 * t71;
     let t73: f64 = s4 * dir5_11_dq6;
     let dn5at3y_dq6: f64 = c4 * dir6_11_dq6;
     let dir3_12_dq6: f64 = s4 * t71;
-    let dir4_11_dq6: f64 = c4 * c4 * dir5_11_dq6 + s4 * dn5at2z_dq6;
+    let dir4_11_dq6: f64 = c4 * c4 * dir5_11_dq6 + s4 * dm25_dq6;
     let dir4_22_dq6: f64 = s4 * t73 + c4 * dn5at3y_dq6;
     let t74: f64 = s2 * dir3_12_dq6;
     let t75: f64 = c2 * dir5_33_dq6;
-    let dn2at1z_dq6: f64 = s2 * (c4 * t73 - s4 * dn5at3y_dq6) + c2 * c4 * t72;
+    let dm12_dq6: f64 = s2 * (c4 * t73 - s4 * dn5at3y_dq6) + c2 * c4 * t72;
     let dir2_33_dq6: f64 = -s2 * (-s2 * dir4_22_dq6 - c2 * s4 * t72) - c2 * (-t74 - t75);
-    let dn4at1z_dq6: f64 = t74 + t75;
-    let dn5at1z_dq6: f64 = -s2 * dn5at3y_dq6;
+    let dm14_dq6: f64 = t74 + t75;
+    let dm15_dq6: f64 = -s2 * dn5at3y_dq6;
     let cm11: f64 = 0.5 * qd[1] * dir2_33_dq2 + 0.5 * qd[2] * dir2_33_dq3
         + 0.5 * qd[3] * dir2_33_dq4 + 0.5 * qd[4] * dir2_33_dq5
         + 0.5 * qd[5] * dir2_33_dq6;
     let t76: f64 = 0.5 * qd[0] * dir2_33_dq2;
     let t77: f64 = 2.0 * n3at1x;
-    let t78: f64 = dn4at1z_dq2 + dn2at1z_dq4;
-    let t79: f64 = dn5at1z_dq2 + dn2at1z_dq5;
-    let t80: f64 = dn6at1z_dq2 + dn2at1z_dq6;
-    let cm12: f64 = t76 + 0.5 * qd[1] * 2.0 * dn2at1z_dq2 - 0.5 * qd[2] * t77
+    let t78: f64 = dm14_dq2 + dm12_dq4;
+    let t79: f64 = dm15_dq2 + dm12_dq5;
+    let t80: f64 = dm16_dq2 + dm12_dq6;
+    let cm12: f64 = t76 + 0.5 * qd[1] * 2.0 * dm12_dq2 - 0.5 * qd[2] * t77
         + 0.5 * qd[3] * t78 + 0.5 * qd[4] * t79 + 0.5 * qd[5] * t80;
     let t81: f64 = 0.5 * qd[0] * dir2_33_dq3;
     let cm13: f64 = t81 - 0.5 * qd[1] * t77;
     let t82: f64 = 0.5 * qd[0] * dir2_33_dq4;
-    let t83: f64 = dn5at1z_dq4 + dn4at1z_dq5;
-    let t84: f64 = dn6at1z_dq4 + dn4at1z_dq6;
-    let cm14: f64 = t82 + 0.5 * qd[1] * t78 + 0.5 * qd[3] * 2.0 * dn4at1z_dq4
+    let t83: f64 = dm15_dq4 + dm14_dq5;
+    let t84: f64 = dm16_dq4 + dm14_dq6;
+    let cm14: f64 = t82 + 0.5 * qd[1] * t78 + 0.5 * qd[3] * 2.0 * dm14_dq4
         + 0.5 * qd[4] * t83 + 0.5 * qd[5] * t84;
     let t85: f64 = 0.5 * qd[0] * dir2_33_dq5;
-    let t86: f64 = dn6at1z_dq5 + dn5at1z_dq6;
+    let t86: f64 = dm16_dq5 + dm15_dq6;
     let cm15: f64 = t85 + 0.5 * qd[1] * t79 + 0.5 * qd[3] * t83
-        + 0.5 * qd[4] * 2.0 * dn5at1z_dq5 + 0.5 * qd[5] * t86;
+        + 0.5 * qd[4] * 2.0 * dm15_dq5 + 0.5 * qd[5] * t86;
     let t87: f64 = 0.5 * qd[0] * dir2_33_dq6;
     let cm16: f64 = t87 + 0.5 * qd[1] * t80 + 0.5 * qd[3] * t84 + 0.5 * qd[4] * t86;
-    let t88: f64 = dn2at1z_dq4 - dn4at1z_dq2;
-    let t89: f64 = dn2at1z_dq5 - dn5at1z_dq2;
-    let t90: f64 = dn2at1z_dq6 - dn6at1z_dq2;
+    let t88: f64 = dm12_dq4 - dm14_dq2;
+    let t89: f64 = dm12_dq5 - dm15_dq2;
+    let t90: f64 = dm12_dq6 - dm16_dq2;
     let cm21: f64 = 0.5 * qd[3] * t88 - t76 + 0.5 * qd[4] * t89 + 0.5 * qd[5] * t90;
     let cm22: f64 = 0.5 * qd[2] * dic2_11_dq3 + 0.5 * qd[3] * dir4_11_dq4
         + 0.5 * qd[4] * dic2_33_dq5 + 0.5 * qd[5] * dir4_11_dq6;
     let cm23: f64 = 0.5 * qd[1] * dic2_11_dq3;
     let t91: f64 = 0.5 * qd[1] * dir4_11_dq4;
-    let t92: f64 = dn5at2z_dq4 + dn4at2z_dq5;
+    let t92: f64 = dm25_dq4 + dm24_dq5;
     let t93: f64 = n6at3y + ddir3_12_dq4_dq6;
-    let cm24: f64 = 0.5 * qd[0] * t88 + t91 + 0.5 * qd[3] * 2.0 * dn4at2z_dq4
+    let cm24: f64 = 0.5 * qd[0] * t88 + t91 + 0.5 * qd[3] * 2.0 * dm24_dq4
         + 0.5 * qd[4] * t92 + 0.5 * qd[5] * t93;
     let t94: f64 = 0.5 * qd[1] * dic2_33_dq5;
-    let t95: f64 = dn5at2z_dq6 - dn6at3x_dq5;
+    let t95: f64 = dm25_dq6 - dn6at3x_dq5;
     let cm25: f64 = 0.5 * qd[0] * t89 + t94 + 0.5 * qd[3] * t92
-        + 0.5 * qd[4] * 2.0 * dn5at2z_dq5 + 0.5 * qd[5] * t95;
+        + 0.5 * qd[4] * 2.0 * dm25_dq5 + 0.5 * qd[5] * t95;
     let t96: f64 = 0.5 * qd[1] * dir4_11_dq6;
     let cm26: f64 = 0.5 * qd[0] * t90 + t96 + 0.5 * qd[3] * t93 + 0.5 * qd[4] * t95;
-    let t97: f64 = 2.0 * dn3at1z_dq4;
-    let t98: f64 = 2.0 * dn3at1z_dq5;
+    let t97: f64 = 2.0 * dm13_dq4;
+    let t98: f64 = 2.0 * dm13_dq5;
     let cm31: f64 = 0.5 * qd[3] * t97 - t81 + 0.5 * qd[4] * t98;
     let t99: f64 = 2.0 * hr4x;
     let t100: f64 = 2.0 * f5at3y;
@@ -852,12 +851,12 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let t103: f64 = 0.5 * qd[0] * t98;
     let t104: f64 = 0.5 * qd[1] * t100;
     let cm35: f64 = t103 - t104 - 0.5 * qd[4] * 1.58886 * c5;
-    let t105: f64 = dn4at1z_dq2 - dn2at1z_dq4;
-    let t106: f64 = dn4at1z_dq5 - dn5at1z_dq4;
-    let t107: f64 = dn4at1z_dq6 - dn6at1z_dq4;
+    let t105: f64 = dm14_dq2 - dm12_dq4;
+    let t106: f64 = dm14_dq5 - dm15_dq4;
+    let t107: f64 = dm14_dq6 - dm16_dq4;
     let cm41: f64 = 0.5 * qd[1] * t105 - t82 - 0.5 * qd[2] * t97 + 0.5 * qd[4] * t106
         + 0.5 * qd[5] * t107;
-    let t108: f64 = dn4at2z_dq5 - dn5at2z_dq4;
+    let t108: f64 = dm24_dq5 - dm25_dq4;
     let t109: f64 = ddir3_12_dq4_dq6 - n6at3y;
     let cm42: f64 = 0.5 * qd[0] * t105 - t91 + 0.5 * qd[2] * t99 + 0.5 * qd[4] * t108
         + 0.5 * qd[5] * t109;
@@ -866,17 +865,17 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let t110: f64 = 0.5 * qd[3] * dir5_33_dq5;
     let t111: f64 = 0.5 * qd[5] * n6at4x;
     let cm45: f64 = 0.5 * qd[0] * t106 + 0.5 * qd[1] * t108 + t110
-        + 0.5 * qd[4] * 2.0 * dn5at4z_dq5 - t111;
+        + 0.5 * qd[4] * 2.0 * dm45_dq5 - t111;
     let t112: f64 = 0.5 * qd[3] * dir5_33_dq6;
     let t113: f64 = -0.5 * qd[4] * n6at4x;
     let cm46: f64 = 0.5 * qd[0] * t107 + 0.5 * qd[1] * t109 + t112 + t113;
-    let t114: f64 = dn5at1z_dq2 - dn2at1z_dq5;
-    let t115: f64 = dn5at1z_dq4 - dn4at1z_dq5;
-    let t116: f64 = dn5at1z_dq6 - dn6at1z_dq5;
+    let t114: f64 = dm15_dq2 - dm12_dq5;
+    let t115: f64 = dm15_dq4 - dm14_dq5;
+    let t116: f64 = dm15_dq6 - dm16_dq5;
     let cm51: f64 = 0.5 * qd[1] * t114 - t85 - 0.5 * qd[2] * t98 + 0.5 * qd[3] * t115
         + 0.5 * qd[5] * t116;
-    let t117: f64 = dn5at2z_dq4 - dn4at2z_dq5;
-    let t118: f64 = dn6at3x_dq5 + dn5at2z_dq6;
+    let t117: f64 = dm25_dq4 - dm24_dq5;
+    let t118: f64 = dn6at3x_dq5 + dm25_dq6;
     let cm52: f64 = 0.5 * qd[0] * t114 - t94 + 0.5 * qd[2] * t100 + 0.5 * qd[3] * t117
         + 0.5 * qd[5] * t118;
     let cm53: f64 = t104 - t103;
@@ -885,12 +884,12 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let t119: f64 = 0.5 * qd[3] * n6at4x;
     let t120: f64 = 0.5 * qd[4] * dir6_11_dq6;
     let cm56: f64 = 0.5 * qd[0] * t116 + 0.5 * qd[1] * t118 + t119 + t120;
-    let t121: f64 = dn6at1z_dq2 - dn2at1z_dq6;
-    let t122: f64 = dn6at1z_dq4 - dn4at1z_dq6;
-    let t123: f64 = dn6at1z_dq5 - dn5at1z_dq6;
+    let t121: f64 = dm16_dq2 - dm12_dq6;
+    let t122: f64 = dm16_dq4 - dm14_dq6;
+    let t123: f64 = dm16_dq5 - dm15_dq6;
     let cm61: f64 = 0.5 * qd[1] * t121 - t87 + 0.5 * qd[3] * t122 + 0.5 * qd[4] * t123;
     let t124: f64 = n6at3y - ddir3_12_dq4_dq6;
-    let t125: f64 = -dn6at3x_dq5 - dn5at2z_dq6;
+    let t125: f64 = -dn6at3x_dq5 - dm25_dq6;
     let cm62: f64 = 0.5 * qd[0] * t121 - t96 + 0.5 * qd[3] * t124 + 0.5 * qd[4] * t125;
     let cm64: f64 = t113 + 0.5 * qd[0] * t122 + 0.5 * qd[1] * t124 - t112;
     let cm65: f64 = 0.5 * qd[0] * t123 + 0.5 * qd[1] * t125 - t119 - t120;
@@ -976,7 +975,7 @@ pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
     let iw6x: f64 = 0.013 * w6x;
     let iw6y: f64 = 0.013 * w6y;
     let iw6z: f64 = 0.0003 * w6z;
-    let n6z: f64 = w6x * iw6y - w6y * iw6x + idw6z;
+    let cqd6: f64 = w6x * iw6y - w6y * iw6x + idw6z;
     let n6x: f64 = idw6x + w6y * iw6z - w6z * iw6y - 0.79254 * ac6y;
     let n6y: f64 = idw6y + w6z * iw6x - w6x * iw6z + 0.79254 * ac6x;
     let t9: f64 = w5x * w5x;
@@ -997,8 +996,8 @@ pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
     let f5z: f64 = s6 * f6x + c6 * f6y + 0.63 * ac5z;
     let n5x: f64 = c6 * n6x - s6 * n6y + idw5x + w5y * iw5z - 0.00189 * ac5z
         - 0.356_579_999_999_999_95 * ac5y;
-    let n5y: f64 = w5z * iw5x - w5x * iw5z + 0.356_579_999_999_999_95 * ac5x - n6z;
-    let n5z: f64 = s6 * n6x + c6 * n6y + idw5z - w5y * iw5x + 0.00189 * ac5x;
+    let n5y: f64 = w5z * iw5x - w5x * iw5z + 0.356_579_999_999_999_95 * ac5x - cqd6;
+    let cqd5: f64 = s6 * n6x + c6 * n6y + idw5z - w5y * iw5x + 0.00189 * ac5x;
     let t11: f64 = w4x * w4x;
     let u4_12: f64 = dw2y + w4x * w4y;
     let u4_13: f64 = dw4y + w4x * w4z;
@@ -1019,8 +1018,8 @@ pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
     let f4z: f64 = 1.08 * ac4z - (s5 * f5x + c5 * f5y);
     let n4x: f64 = c5 * n5x - s5 * n5y + idw4x + w4y * iw4z - w4z * iw4y + 0.09936 * ac4y
         - 0.058_320_000_000_000_004 * ac4z;
-    let n4y: f64 = n5z + idw4y + w4z * iw4x - w4x * iw4z - 0.09936 * ac4x;
-    let n4z: f64 = w4x * iw4y - w4y * iw4x + idw4z + 0.058_320_000_000_000_004 * ac4x
+    let n4y: f64 = cqd5 + idw4y + w4z * iw4x - w4x * iw4z - 0.09936 * ac4x;
+    let cqd4: f64 = w4x * iw4y - w4y * iw4x + idw4z + 0.058_320_000_000_000_004 * ac4x
         - (s5 * n5x + c5 * n5y);
     let t13: f64 = s4 * f4x + c4 * f4y;
     let ac3x: f64 = a3x + t7 + 12.894 * t2;
@@ -1033,22 +1032,22 @@ pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
     let iw3z: f64 = 0.006 * w3z;
     let f3x: f64 = c4 * f4x - s4 * f4y + 4.25 * ac3x;
     let f3y: f64 = t13 + 4.25 * ac3y;
-    let f3z: f64 = f4z + 4.25 * ac3z;
+    let cqd3: f64 = f4z + 4.25 * ac3z;
     let n3x: f64 = c4 * n4x - s4 * n4y + w3z * t15 - t1 * iw3z + 27.39975 * ac3y;
     let n3y: f64 = s4 * n4x + c4 * n4y - 0.0203 * f4z + qd[1] * iw3z - w3z * t14 + idw3y
         - 27.39975 * ac3x - 0.086_274_999_999_999_99 * ac3z;
-    let n3z: f64 = n4z + 0.0203 * t13 + qd[1] * t15 - t1 * t14 + idw3z
+    let n3z: f64 = cqd4 + 0.0203 * t13 + qd[1] * t15 - t1 * t14 + idw3z
         + 0.086_274_999_999_999_99 * ac3y;
     let idw2x: f64 = -0.108 * t2;
     let idw2y: f64 = 0.1 * dw2y;
     let t16: f64 = 0.108 * t1;
     let t17: f64 = 0.1 * w3z;
     let iw2z: f64 = 0.018 * qd[1];
-    let n2x: f64 = n3y + q[2] * f3x + 0.154 * f3z + qd[1] * t17 - w3z * iw2z + idw2x;
+    let n2x: f64 = n3y + q[2] * f3x + 0.154 * cqd3 + qd[1] * t17 - w3z * iw2z + idw2x;
     let n2y: f64 = 0.154 * f3y - n3z + idw2y + t1 * iw2z - qd[1] * t16;
-    let n2z: f64 = t1 * t17 - w3z * t16 - (n3x - q[2] * f3y);
-    let n1z: f64 = -(s2 * n2x + c2 * n2y);
-    [n1z, n2z, f3z, n4z, n5z, n6z]
+    let cqd2: f64 = t1 * t17 - w3z * t16 - (n3x - q[2] * f3y);
+    let cqd1: f64 = -(s2 * n2x + c2 * n2y);
+    [cqd1, cqd2, cqd3, cqd4, cqd5, cqd6]
 }
 
 /// The gravity torques `g(q) = ∂V/∂q`: N·m (N for prismatic joints).
@@ -1521,7 +1520,7 @@ pub fn forward_dynamics(
     let t9: f64 = s5 * ic5_11;
     let t10: f64 = 0.202_124_279_999_999_93 * c5;
     let t11: f64 = -0.001_069_74 * c5;
-    let n5at4z: f64 = t11 - s5 * ir6_13;
+    let m45: f64 = t11 - s5 * ir6_13;
     let ir5_11: f64 = c5 * t6 + s5 * t7;
     let ir5_13: f64 = c5 * t7 - s5 * t6;
     let t12: f64 = t8 + c5 * t5;
@@ -1532,7 +1531,7 @@ pub fn forward_dynamics(
     let ic4_11: f64 = ir5_11 + 0.014_290_4;
     let ic4_22: f64 = ic5_33 + 0.010_141_12;
     let ic4_23: f64 = ir5_23 - 0.005_365_440_000_000_001;
-    let t14: f64 = n5at4z - 0.005_365_440_000_000_001;
+    let t14: f64 = m45 - 0.005_365_440_000_000_001;
     let ic4_33: f64 = ir5_33 + 0.004_149_28;
     let hr4x: f64 = c4 * hr5x - 0.298_259_999_999_999_97 * s4;
     let t15: f64 = s4 * hr5x;
@@ -1565,7 +1564,7 @@ pub fn forward_dynamics(
     let ic2_11: f64 = ic3_22 + t22 + t23 + t24 + 0.153_442_52 + 4.1661;
     let ic2_22: f64 = ic3_33 + t24 + 0.153_442_52 + 4.1581;
     let ic2_33: f64 = ic3_11 + t22 + t23 + 0.018;
-    let n2at1z: f64 = -s2 * ic2_13 - c2 * ic2_23;
+    let m12: f64 = -s2 * ic2_13 - c2 * ic2_23;
     let ir2_33: f64 = -s2 * (-s2 * ic2_11 - c2 * (t25 - (s4 * t13 + c4 * t14)))
         - c2 * (-s2 * ic2_12 - c2 * ic2_22);
     let ic1_33: f64 = ir2_33 + 0.368_433_222_500_000_05;
@@ -1573,22 +1572,22 @@ pub fn forward_dynamics(
     let n4at3z: f64 = ic4_33 + 0.0203 * hr4x;
     let n4at2x: f64 = ir4_23 + q[2] * f4at3x;
     let n4at2y: f64 = 0.154 * hr4x - n4at3z;
-    let n4at2z: f64 = q[2] * hr4x - ir4_13;
-    let n4at1z: f64 = -s2 * n4at2x - c2 * n4at2y;
+    let m24: f64 = q[2] * hr4x - ir4_13;
+    let m14: f64 = -s2 * n4at2x - c2 * n4at2y;
     let f5at3x: f64 = c4 * hr5z;
     let f5at3y: f64 = s4 * hr5z;
     let n5at3x: f64 = t17 - s4 * ic5_33;
     let n5at3y: f64 = t19 + c4 * ic5_33 + 0.016_126_928_999_999_998 * s5;
-    let n5at3z: f64 = n5at4z + 0.0203 * f5at3y;
+    let n5at3z: f64 = m45 + 0.0203 * f5at3y;
     let n5at2x: f64 = n5at3y + q[2] * f5at3x - 0.122_342_219_999_999_99 * s5;
     let n5at2y: f64 = 0.154 * f5at3y - n5at3z;
-    let n5at2z: f64 = q[2] * f5at3y - n5at3x;
-    let n5at1z: f64 = -s2 * n5at2x - c2 * n5at2y;
+    let m25: f64 = q[2] * f5at3y - n5at3x;
+    let m15: f64 = -s2 * n5at2x - c2 * n5at2y;
     let n6at4x: f64 = 0.0003 * s5;
-    let n6at4z: f64 = 0.0003 * c5;
+    let m46: f64 = 0.0003 * c5;
     let n6at3x: f64 = c4 * n6at4x;
     let n6at3y: f64 = s4 * n6at4x;
-    let n6at1z: f64 = c2 * n6at4z - s2 * n6at3y;
+    let m16: f64 = c2 * m46 - s2 * n6at3y;
     let m11: f64 = ic1_33 + 0.953;
     let m22: f64 = ic2_33 + 2.193;
     let m44: f64 = ic4_33 + 0.106;
@@ -1643,7 +1642,7 @@ pub fn forward_dynamics(
     let iw6x: f64 = 0.013 * w6x;
     let iw6y: f64 = 0.013 * w6y;
     let iw6z: f64 = 0.0003 * w6z;
-    let n6z: f64 = w6x * iw6y - w6y * iw6x + idw6z;
+    let tau6: f64 = w6x * iw6y - w6y * iw6x + idw6z;
     let n6x: f64 = idw6x + w6y * iw6z - w6z * iw6y - 0.79254 * ac6y;
     let n6y: f64 = idw6y + w6z * iw6x - w6x * iw6z + 0.79254 * ac6x;
     let t34: f64 = w5x * w5x;
@@ -1664,8 +1663,8 @@ pub fn forward_dynamics(
     let f5z: f64 = s6 * f6x + c6 * f6y + 0.63 * ac5z;
     let n5x: f64 = c6 * n6x - s6 * n6y + idw5x + w5y * iw5z - 0.00189 * ac5z
         - 0.356_579_999_999_999_95 * ac5y;
-    let n5y: f64 = w5z * iw5x - w5x * iw5z + 0.356_579_999_999_999_95 * ac5x - n6z;
-    let n5z: f64 = s6 * n6x + c6 * n6y + idw5z - w5y * iw5x + 0.00189 * ac5x;
+    let n5y: f64 = w5z * iw5x - w5x * iw5z + 0.356_579_999_999_999_95 * ac5x - tau6;
+    let tau5: f64 = s6 * n6x + c6 * n6y + idw5z - w5y * iw5x + 0.00189 * ac5x;
     let t36: f64 = w4x * w4x;
     let u4_12: f64 = dw2y + w4x * w4y;
     let u4_13: f64 = dw4y + w4x * w4z;
@@ -1686,8 +1685,8 @@ pub fn forward_dynamics(
     let f4z: f64 = 1.08 * ac4z - (s5 * f5x + c5 * f5y);
     let n4x: f64 = c5 * n5x - s5 * n5y + idw4x + w4y * iw4z - w4z * iw4y + 0.09936 * ac4y
         - 0.058_320_000_000_000_004 * ac4z;
-    let n4y: f64 = n5z + idw4y + w4z * iw4x - w4x * iw4z - 0.09936 * ac4x;
-    let n4z: f64 = w4x * iw4y - w4y * iw4x + idw4z + 0.058_320_000_000_000_004 * ac4x
+    let n4y: f64 = tau5 + idw4y + w4z * iw4x - w4x * iw4z - 0.09936 * ac4x;
+    let tau4: f64 = w4x * iw4y - w4y * iw4x + idw4z + 0.058_320_000_000_000_004 * ac4x
         - (s5 * n5x + c5 * n5y);
     let t38: f64 = s4 * f4x + c4 * f4y;
     let ac3x: f64 = a3x + t32 + 12.894 * t27;
@@ -1700,33 +1699,33 @@ pub fn forward_dynamics(
     let iw3z: f64 = 0.006 * w3z;
     let f3x: f64 = c4 * f4x - s4 * f4y + 4.25 * ac3x;
     let f3y: f64 = t38 + 4.25 * ac3y;
-    let f3z: f64 = f4z + 4.25 * ac3z;
+    let tau3: f64 = f4z + 4.25 * ac3z;
     let n3x: f64 = c4 * n4x - s4 * n4y + w3z * t40 - t26 * iw3z + 27.39975 * ac3y;
     let n3y: f64 = s4 * n4x + c4 * n4y - 0.0203 * f4z + qd[1] * iw3z - w3z * t39 + idw3y
         - 27.39975 * ac3x - 0.086_274_999_999_999_99 * ac3z;
-    let n3z: f64 = n4z + 0.0203 * t38 + qd[1] * t40 - t26 * t39 + idw3z
+    let n3z: f64 = tau4 + 0.0203 * t38 + qd[1] * t40 - t26 * t39 + idw3z
         + 0.086_274_999_999_999_99 * ac3y;
     let idw2x: f64 = -0.108 * t27;
     let idw2y: f64 = 0.1 * dw2y;
     let t41: f64 = 0.108 * t26;
     let t42: f64 = 0.1 * w3z;
     let iw2z: f64 = 0.018 * qd[1];
-    let n2x: f64 = n3y + q[2] * f3x + 0.154 * f3z + qd[1] * t42 - w3z * iw2z + idw2x
+    let n2x: f64 = n3y + q[2] * f3x + 0.154 * tau3 + qd[1] * t42 - w3z * iw2z + idw2x
         - 44.233_290_000_000_004 * c2;
     let n2y: f64 = 0.154 * f3y - n3z + idw2y + t26 * iw2z - qd[1] * t41
         + 44.233_290_000_000_004 * s2;
-    let n2z: f64 = t26 * t42 - w3z * t41 - (n3x - q[2] * f3y);
+    let tau2: f64 = t26 * t42 - w3z * t41 - (n3x - q[2] * f3y);
     let inv_d1: f64 = 1.0 / m11;
-    let l21: f64 = n2at1z * inv_d1;
+    let l21: f64 = m12 * inv_d1;
     let t43: f64 = s2 * n3at2x * inv_d1;
-    let l41: f64 = n4at1z * inv_d1;
-    let l51: f64 = n5at1z * inv_d1;
-    let l61: f64 = n6at1z * inv_d1;
+    let l41: f64 = m14 * inv_d1;
+    let l51: f64 = m15 * inv_d1;
+    let l61: f64 = m16 * inv_d1;
     let d2: f64 = m22 - m11 * l21 * l21;
     let inv_d2: f64 = 1.0 / d2;
     let l32: f64 = inv_d2 * (m11 * l21 * t43 - hr4y);
-    let l42: f64 = inv_d2 * (n4at2z - m11 * l21 * l41);
-    let l52: f64 = inv_d2 * (n5at2z - m11 * l21 * l51);
+    let l42: f64 = inv_d2 * (m24 - m11 * l21 * l41);
+    let l52: f64 = inv_d2 * (m25 - m11 * l21 * l51);
     let l62: f64 = inv_d2 * (-n6at3x - m11 * l21 * l61);
     let d3: f64 = 7.252_000_000_000_001 - m11 * t43 * t43 - d2 * l32 * l32;
     let inv_d3: f64 = 1.0 / d3;
@@ -1735,8 +1734,8 @@ pub fn forward_dynamics(
     let l63: f64 = inv_d3 * (m11 * t43 * l61 - d2 * l32 * l62);
     let d4: f64 = m44 - m11 * l41 * l41 - d2 * l42 * l42 - d3 * l43 * l43;
     let inv_d4: f64 = 1.0 / d4;
-    let l54: f64 = inv_d4 * (n5at4z - m11 * l41 * l51 - d2 * l42 * l52 - d3 * l43 * l53);
-    let l64: f64 = inv_d4 * (n6at4z - m11 * l41 * l61 - d2 * l42 * l62 - d3 * l43 * l63);
+    let l54: f64 = inv_d4 * (m45 - m11 * l41 * l51 - d2 * l42 * l52 - d3 * l43 * l53);
+    let l64: f64 = inv_d4 * (m46 - m11 * l41 * l61 - d2 * l42 * l62 - d3 * l43 * l63);
     let d5: f64 = m55 - m11 * l51 * l51 - d2 * l52 * l52 - d3 * l53 * l53
         - d4 * l54 * l54;
     let inv_d5: f64 = 1.0 / d5;
@@ -1746,11 +1745,11 @@ pub fn forward_dynamics(
         - d3 * l63 * l63 - d4 * l64 * l64 - d5 * l65 * l65;
     let inv_d6: f64 = 1.0 / d6;
     let z1: f64 = s2 * n2x + c2 * n2y + tau[0];
-    let z2: f64 = tau[1] - n2z - l21 * z1;
-    let z3: f64 = tau[2] - f3z + t43 * z1 - l32 * z2;
-    let z4: f64 = tau[3] - n4z - l41 * z1 - l42 * z2 - l43 * z3;
-    let z5: f64 = tau[4] - n5z - l51 * z1 - l52 * z2 - l53 * z3 - l54 * z4;
-    let z6: f64 = tau[5] - n6z - l61 * z1 - l62 * z2 - l63 * z3 - l64 * z4 - l65 * z5;
+    let z2: f64 = tau[1] - tau2 - l21 * z1;
+    let z3: f64 = tau[2] - tau3 + t43 * z1 - l32 * z2;
+    let z4: f64 = tau[3] - tau4 - l41 * z1 - l42 * z2 - l43 * z3;
+    let z5: f64 = tau[4] - tau5 - l51 * z1 - l52 * z2 - l53 * z3 - l54 * z4;
+    let z6: f64 = tau[5] - tau6 - l61 * z1 - l62 * z2 - l63 * z3 - l64 * z4 - l65 * z5;
     let qdd6: f64 = inv_d6 * z6;
     let qdd5: f64 = inv_d5 * z5 - l65 * qdd6;
     let qdd4: f64 = inv_d4 * z4 - l54 * qdd5 - l64 * qdd6;
@@ -1799,7 +1798,7 @@ fn forward_dynamics_lanes(
     let t9: Lanes = s5 * ic5_11;
     let t10: Lanes = Lanes::splat(0.202_124_279_999_999_93) * c5;
     let t11: Lanes = -Lanes::splat(0.001_069_74) * c5;
-    let n5at4z: Lanes = t11 - s5 * ir6_13;
+    let m45: Lanes = t11 - s5 * ir6_13;
     let ir5_11: Lanes = c5 * t6 + s5 * t7;
     let ir5_13: Lanes = c5 * t7 - s5 * t6;
     let t12: Lanes = t8 + c5 * t5;
@@ -1810,7 +1809,7 @@ fn forward_dynamics_lanes(
     let ic4_11: Lanes = ir5_11 + Lanes::splat(0.014_290_4);
     let ic4_22: Lanes = ic5_33 + Lanes::splat(0.010_141_12);
     let ic4_23: Lanes = ir5_23 - Lanes::splat(0.005_365_440_000_000_001);
-    let t14: Lanes = n5at4z - Lanes::splat(0.005_365_440_000_000_001);
+    let t14: Lanes = m45 - Lanes::splat(0.005_365_440_000_000_001);
     let ic4_33: Lanes = ir5_33 + Lanes::splat(0.004_149_28);
     let hr4x: Lanes = c4 * hr5x - Lanes::splat(0.298_259_999_999_999_97) * s4;
     let t15: Lanes = s4 * hr5x;
@@ -1849,7 +1848,7 @@ fn forward_dynamics_lanes(
         + Lanes::splat(4.1661);
     let ic2_22: Lanes = ic3_33 + t24 + Lanes::splat(0.153_442_52) + Lanes::splat(4.1581);
     let ic2_33: Lanes = ic3_11 + t22 + t23 + Lanes::splat(0.018);
-    let n2at1z: Lanes = -s2 * ic2_13 - c2 * ic2_23;
+    let m12: Lanes = -s2 * ic2_13 - c2 * ic2_23;
     let ir2_33: Lanes = -s2 * (-s2 * ic2_11 - c2 * (t25 - (s4 * t13 + c4 * t14)))
         - c2 * (-s2 * ic2_12 - c2 * ic2_22);
     let ic1_33: Lanes = ir2_33 + Lanes::splat(0.368_433_222_500_000_05);
@@ -1857,23 +1856,23 @@ fn forward_dynamics_lanes(
     let n4at3z: Lanes = ic4_33 + Lanes::splat(0.0203) * hr4x;
     let n4at2x: Lanes = ir4_23 + q[2] * f4at3x;
     let n4at2y: Lanes = Lanes::splat(0.154) * hr4x - n4at3z;
-    let n4at2z: Lanes = q[2] * hr4x - ir4_13;
-    let n4at1z: Lanes = -s2 * n4at2x - c2 * n4at2y;
+    let m24: Lanes = q[2] * hr4x - ir4_13;
+    let m14: Lanes = -s2 * n4at2x - c2 * n4at2y;
     let f5at3x: Lanes = c4 * hr5z;
     let f5at3y: Lanes = s4 * hr5z;
     let n5at3x: Lanes = t17 - s4 * ic5_33;
     let n5at3y: Lanes = t19 + c4 * ic5_33 + Lanes::splat(0.016_126_928_999_999_998) * s5;
-    let n5at3z: Lanes = n5at4z + Lanes::splat(0.0203) * f5at3y;
+    let n5at3z: Lanes = m45 + Lanes::splat(0.0203) * f5at3y;
     let n5at2x: Lanes = n5at3y + q[2] * f5at3x
         - Lanes::splat(0.122_342_219_999_999_99) * s5;
     let n5at2y: Lanes = Lanes::splat(0.154) * f5at3y - n5at3z;
-    let n5at2z: Lanes = q[2] * f5at3y - n5at3x;
-    let n5at1z: Lanes = -s2 * n5at2x - c2 * n5at2y;
+    let m25: Lanes = q[2] * f5at3y - n5at3x;
+    let m15: Lanes = -s2 * n5at2x - c2 * n5at2y;
     let n6at4x: Lanes = Lanes::splat(0.0003) * s5;
-    let n6at4z: Lanes = Lanes::splat(0.0003) * c5;
+    let m46: Lanes = Lanes::splat(0.0003) * c5;
     let n6at3x: Lanes = c4 * n6at4x;
     let n6at3y: Lanes = s4 * n6at4x;
-    let n6at1z: Lanes = c2 * n6at4z - s2 * n6at3y;
+    let m16: Lanes = c2 * m46 - s2 * n6at3y;
     let m11: Lanes = ic1_33 + Lanes::splat(0.953);
     let m22: Lanes = ic2_33 + Lanes::splat(2.193);
     let m44: Lanes = ic4_33 + Lanes::splat(0.106);
@@ -1929,7 +1928,7 @@ fn forward_dynamics_lanes(
     let iw6x: Lanes = Lanes::splat(0.013) * w6x;
     let iw6y: Lanes = Lanes::splat(0.013) * w6y;
     let iw6z: Lanes = Lanes::splat(0.0003) * w6z;
-    let n6z: Lanes = w6x * iw6y - w6y * iw6x + idw6z;
+    let tau6: Lanes = w6x * iw6y - w6y * iw6x + idw6z;
     let n6x: Lanes = idw6x + w6y * iw6z - w6z * iw6y - Lanes::splat(0.79254) * ac6y;
     let n6y: Lanes = idw6y + w6z * iw6x - w6x * iw6z + Lanes::splat(0.79254) * ac6x;
     let t34: Lanes = w5x * w5x;
@@ -1953,8 +1952,8 @@ fn forward_dynamics_lanes(
     let n5x: Lanes = c6 * n6x - s6 * n6y + idw5x + w5y * iw5z
         - Lanes::splat(0.00189) * ac5z - Lanes::splat(0.356_579_999_999_999_95) * ac5y;
     let n5y: Lanes = w5z * iw5x - w5x * iw5z
-        + Lanes::splat(0.356_579_999_999_999_95) * ac5x - n6z;
-    let n5z: Lanes = s6 * n6x + c6 * n6y + idw5z - w5y * iw5x
+        + Lanes::splat(0.356_579_999_999_999_95) * ac5x - tau6;
+    let tau5: Lanes = s6 * n6x + c6 * n6y + idw5z - w5y * iw5x
         + Lanes::splat(0.00189) * ac5x;
     let t36: Lanes = w4x * w4x;
     let u4_12: Lanes = dw2y + w4x * w4y;
@@ -1978,9 +1977,9 @@ fn forward_dynamics_lanes(
     let f4z: Lanes = Lanes::splat(1.08) * ac4z - (s5 * f5x + c5 * f5y);
     let n4x: Lanes = c5 * n5x - s5 * n5y + idw4x + w4y * iw4z - w4z * iw4y
         + Lanes::splat(0.09936) * ac4y - Lanes::splat(0.058_320_000_000_000_004) * ac4z;
-    let n4y: Lanes = n5z + idw4y + w4z * iw4x - w4x * iw4z
+    let n4y: Lanes = tau5 + idw4y + w4z * iw4x - w4x * iw4z
         - Lanes::splat(0.09936) * ac4x;
-    let n4z: Lanes = w4x * iw4y - w4y * iw4x + idw4z
+    let tau4: Lanes = w4x * iw4y - w4y * iw4x + idw4z
         + Lanes::splat(0.058_320_000_000_000_004) * ac4x - (s5 * n5x + c5 * n5y);
     let t38: Lanes = s4 * f4x + c4 * f4y;
     let ac3x: Lanes = a3x + t32 + Lanes::splat(12.894) * t27;
@@ -1993,35 +1992,35 @@ fn forward_dynamics_lanes(
     let iw3z: Lanes = Lanes::splat(0.006) * w3z;
     let f3x: Lanes = c4 * f4x - s4 * f4y + Lanes::splat(4.25) * ac3x;
     let f3y: Lanes = t38 + Lanes::splat(4.25) * ac3y;
-    let f3z: Lanes = f4z + Lanes::splat(4.25) * ac3z;
+    let tau3: Lanes = f4z + Lanes::splat(4.25) * ac3z;
     let n3x: Lanes = c4 * n4x - s4 * n4y + w3z * t40 - t26 * iw3z
         + Lanes::splat(27.39975) * ac3y;
     let n3y: Lanes = s4 * n4x + c4 * n4y - Lanes::splat(0.0203) * f4z + qd[1] * iw3z
         - w3z * t39 + idw3y - Lanes::splat(27.39975) * ac3x
         - Lanes::splat(0.086_274_999_999_999_99) * ac3z;
-    let n3z: Lanes = n4z + Lanes::splat(0.0203) * t38 + qd[1] * t40 - t26 * t39 + idw3z
+    let n3z: Lanes = tau4 + Lanes::splat(0.0203) * t38 + qd[1] * t40 - t26 * t39 + idw3z
         + Lanes::splat(0.086_274_999_999_999_99) * ac3y;
     let idw2x: Lanes = -Lanes::splat(0.108) * t27;
     let idw2y: Lanes = Lanes::splat(0.1) * dw2y;
     let t41: Lanes = Lanes::splat(0.108) * t26;
     let t42: Lanes = Lanes::splat(0.1) * w3z;
     let iw2z: Lanes = Lanes::splat(0.018) * qd[1];
-    let n2x: Lanes = n3y + q[2] * f3x + Lanes::splat(0.154) * f3z + qd[1] * t42
+    let n2x: Lanes = n3y + q[2] * f3x + Lanes::splat(0.154) * tau3 + qd[1] * t42
         - w3z * iw2z + idw2x - Lanes::splat(44.233_290_000_000_004) * c2;
     let n2y: Lanes = Lanes::splat(0.154) * f3y - n3z + idw2y + t26 * iw2z - qd[1] * t41
         + Lanes::splat(44.233_290_000_000_004) * s2;
-    let n2z: Lanes = t26 * t42 - w3z * t41 - (n3x - q[2] * f3y);
+    let tau2: Lanes = t26 * t42 - w3z * t41 - (n3x - q[2] * f3y);
     let inv_d1: Lanes = Lanes::splat(1.0) / m11;
-    let l21: Lanes = n2at1z * inv_d1;
+    let l21: Lanes = m12 * inv_d1;
     let t43: Lanes = s2 * n3at2x * inv_d1;
-    let l41: Lanes = n4at1z * inv_d1;
-    let l51: Lanes = n5at1z * inv_d1;
-    let l61: Lanes = n6at1z * inv_d1;
+    let l41: Lanes = m14 * inv_d1;
+    let l51: Lanes = m15 * inv_d1;
+    let l61: Lanes = m16 * inv_d1;
     let d2: Lanes = m22 - m11 * l21 * l21;
     let inv_d2: Lanes = Lanes::splat(1.0) / d2;
     let l32: Lanes = inv_d2 * (m11 * l21 * t43 - hr4y);
-    let l42: Lanes = inv_d2 * (n4at2z - m11 * l21 * l41);
-    let l52: Lanes = inv_d2 * (n5at2z - m11 * l21 * l51);
+    let l42: Lanes = inv_d2 * (m24 - m11 * l21 * l41);
+    let l52: Lanes = inv_d2 * (m25 - m11 * l21 * l51);
     let l62: Lanes = inv_d2 * (-n6at3x - m11 * l21 * l61);
     let d3: Lanes = Lanes::splat(7.252_000_000_000_001) - m11 * t43 * t43
         - d2 * l32 * l32;
@@ -2031,10 +2030,8 @@ fn forward_dynamics_lanes(
     let l63: Lanes = inv_d3 * (m11 * t43 * l61 - d2 * l32 * l62);
     let d4: Lanes = m44 - m11 * l41 * l41 - d2 * l42 * l42 - d3 * l43 * l43;
     let inv_d4: Lanes = Lanes::splat(1.0) / d4;
-    let l54: Lanes = inv_d4
-        * (n5at4z - m11 * l41 * l51 - d2 * l42 * l52 - d3 * l43 * l53);
-    let l64: Lanes = inv_d4
-        * (n6at4z - m11 * l41 * l61 - d2 * l42 * l62 - d3 * l43 * l63);
+    let l54: Lanes = inv_d4 * (m45 - m11 * l41 * l51 - d2 * l42 * l52 - d3 * l43 * l53);
+    let l64: Lanes = inv_d4 * (m46 - m11 * l41 * l61 - d2 * l42 * l62 - d3 * l43 * l63);
     let d5: Lanes = m55 - m11 * l51 * l51 - d2 * l52 * l52 - d3 * l53 * l53
         - d4 * l54 * l54;
     let inv_d5: Lanes = Lanes::splat(1.0) / d5;
@@ -2044,11 +2041,11 @@ fn forward_dynamics_lanes(
         - d2 * l62 * l62 - d3 * l63 * l63 - d4 * l64 * l64 - d5 * l65 * l65;
     let inv_d6: Lanes = Lanes::splat(1.0) / d6;
     let z1: Lanes = s2 * n2x + c2 * n2y + tau[0];
-    let z2: Lanes = tau[1] - n2z - l21 * z1;
-    let z3: Lanes = tau[2] - f3z + t43 * z1 - l32 * z2;
-    let z4: Lanes = tau[3] - n4z - l41 * z1 - l42 * z2 - l43 * z3;
-    let z5: Lanes = tau[4] - n5z - l51 * z1 - l52 * z2 - l53 * z3 - l54 * z4;
-    let z6: Lanes = tau[5] - n6z - l61 * z1 - l62 * z2 - l63 * z3 - l64 * z4 - l65 * z5;
+    let z2: Lanes = tau[1] - tau2 - l21 * z1;
+    let z3: Lanes = tau[2] - tau3 + t43 * z1 - l32 * z2;
+    let z4: Lanes = tau[3] - tau4 - l41 * z1 - l42 * z2 - l43 * z3;
+    let z5: Lanes = tau[4] - tau5 - l51 * z1 - l52 * z2 - l53 * z3 - l54 * z4;
+    let z6: Lanes = tau[5] - tau6 - l61 * z1 - l62 * z2 - l63 * z3 - l64 * z4 - l65 * z5;
     let qdd6: Lanes = inv_d6 * z6;
     let qdd5: Lanes = inv_d5 * z5 - l65 * qdd6;
     let qdd4: Lanes = inv_d4 * z4 - l54 * qdd5 - l64 * qdd6;
@@ -2126,7 +2123,7 @@ pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
     let t9: f64 = s5 * ic5_11;
     let t10: f64 = 0.202_124_279_999_999_93 * c5;
     let t11: f64 = -0.001_069_74 * c5;
-    let n5at4z: f64 = t11 - s5 * ir6_13;
+    let m45: f64 = t11 - s5 * ir6_13;
     let ir5_11: f64 = c5 * t6 + s5 * t7;
     let ir5_13: f64 = c5 * t7 - s5 * t6;
     let t12: f64 = t8 + c5 * t5;
@@ -2137,7 +2134,7 @@ pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
     let ic4_11: f64 = ir5_11 + 0.014_290_4;
     let ic4_22: f64 = ic5_33 + 0.010_141_12;
     let ic4_23: f64 = ir5_23 - 0.005_365_440_000_000_001;
-    let t14: f64 = n5at4z - 0.005_365_440_000_000_001;
+    let t14: f64 = m45 - 0.005_365_440_000_000_001;
     let ic4_33: f64 = ir5_33 + 0.004_149_28;
     let hr4x: f64 = c4 * hr5x - 0.298_259_999_999_999_97 * s4;
     let t15: f64 = s4 * hr5x;
@@ -2170,7 +2167,7 @@ pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
     let ic2_11: f64 = ic3_22 + t22 + t23 + t24 + 0.153_442_52 + 4.1661;
     let ic2_22: f64 = ic3_33 + t24 + 0.153_442_52 + 4.1581;
     let ic2_33: f64 = ic3_11 + t22 + t23 + 0.018;
-    let n2at1z: f64 = -s2 * ic2_13 - c2 * ic2_23;
+    let m12: f64 = -s2 * ic2_13 - c2 * ic2_23;
     let ir2_33: f64 = -s2 * (-s2 * ic2_11 - c2 * (t25 - (s4 * t13 + c4 * t14)))
         - c2 * (-s2 * ic2_12 - c2 * ic2_22);
     let ic1_33: f64 = ir2_33 + 0.368_433_222_500_000_05;
@@ -2178,32 +2175,32 @@ pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
     let n4at3z: f64 = ic4_33 + 0.0203 * hr4x;
     let n4at2x: f64 = ir4_23 + q[2] * f4at3x;
     let n4at2y: f64 = 0.154 * hr4x - n4at3z;
-    let n4at2z: f64 = q[2] * hr4x - ir4_13;
-    let n4at1z: f64 = -s2 * n4at2x - c2 * n4at2y;
+    let m24: f64 = q[2] * hr4x - ir4_13;
+    let m14: f64 = -s2 * n4at2x - c2 * n4at2y;
     let f5at3x: f64 = c4 * hr5z;
     let f5at3y: f64 = s4 * hr5z;
     let n5at3x: f64 = t17 - s4 * ic5_33;
     let n5at3y: f64 = t19 + c4 * ic5_33 + 0.016_126_928_999_999_998 * s5;
-    let n5at3z: f64 = n5at4z + 0.0203 * f5at3y;
+    let n5at3z: f64 = m45 + 0.0203 * f5at3y;
     let n5at2x: f64 = n5at3y + q[2] * f5at3x - 0.122_342_219_999_999_99 * s5;
     let n5at2y: f64 = 0.154 * f5at3y - n5at3z;
-    let n5at2z: f64 = q[2] * f5at3y - n5at3x;
-    let n5at1z: f64 = -s2 * n5at2x - c2 * n5at2y;
+    let m25: f64 = q[2] * f5at3y - n5at3x;
+    let m15: f64 = -s2 * n5at2x - c2 * n5at2y;
     let n6at4x: f64 = 0.0003 * s5;
-    let n6at4z: f64 = 0.0003 * c5;
+    let m46: f64 = 0.0003 * c5;
     let n6at3x: f64 = c4 * n6at4x;
     let n6at3y: f64 = s4 * n6at4x;
-    let n6at1z: f64 = c2 * n6at4z - s2 * n6at3y;
+    let m16: f64 = c2 * m46 - s2 * n6at3y;
     let m11: f64 = ic1_33 + 0.953;
     let m22: f64 = ic2_33 + 2.193;
     let m44: f64 = ic4_33 + 0.106;
     let m55: f64 = ic5_33 + 0.097;
-    0.5 * qd[0] * qd[0] * m11 + qd[0] * qd[1] * n2at1z - qd[0] * qd[2] * s2 * n3at2x
-        + qd[0] * qd[3] * n4at1z + qd[0] * qd[4] * n5at1z + qd[0] * qd[5] * n6at1z
-        + 0.5 * qd[1] * qd[1] * m22 - qd[1] * qd[2] * hr4y + qd[1] * qd[3] * n4at2z
-        + qd[1] * qd[4] * n5at2z - qd[1] * qd[5] * n6at3x
+    0.5 * qd[0] * qd[0] * m11 + qd[0] * qd[1] * m12 - qd[0] * qd[2] * s2 * n3at2x
+        + qd[0] * qd[3] * m14 + qd[0] * qd[4] * m15 + qd[0] * qd[5] * m16
+        + 0.5 * qd[1] * qd[1] * m22 - qd[1] * qd[2] * hr4y + qd[1] * qd[3] * m24
+        + qd[1] * qd[4] * m25 - qd[1] * qd[5] * n6at3x
         + 3.626_000_000_000_000_3 * qd[2] * qd[2] - qd[2] * qd[4] * hr5x
-        + 0.5 * qd[3] * qd[3] * m44 + qd[3] * qd[4] * n5at4z + qd[3] * qd[5] * n6at4z
+        + 0.5 * qd[3] * qd[3] * m44 + qd[3] * qd[4] * m45 + qd[3] * qd[5] * m46
         + 0.5 * qd[4] * qd[4] * m55 + 0.010_150_000_000_000_001 * qd[5] * qd[5]
 }
 

@@ -169,6 +169,19 @@ impl Graph {
         id
     }
 
+    /// Names `id` as [`Graph::name`] does, but over the name it has: what a function returns
+    /// (`m36`) reads better than the step of an algorithm that computed it (`n6at3z`). Nothing
+    /// changes if another node has the name.
+    pub fn rename(&mut self, id: Id, name: String) -> Id {
+        let spelled = matches!(self.node(id), Node::Const(_) | Node::Input(..)) || self.harmonic_of.contains_key(&id);
+        if !spelled && self.taken.insert(name.clone()) {
+            if let Some(old) = self.names.insert(id, name) {
+                self.taken.remove(&old);
+            }
+        }
+        id
+    }
+
     /// The name given to `id` with [`Graph::name`], if any.
     pub fn name_of(&self, id: Id) -> Option<&str> {
         self.names.get(&id).map(String::as_str)

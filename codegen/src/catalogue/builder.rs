@@ -53,8 +53,9 @@ impl<'m> Builder<'m> {
         self.graph.poly(poly, &var)
     }
 
+    /// Names an output or an entry's own step (`m11`, `tau1`), over a name an algorithm gave it.
     pub(super) fn named(&mut self, id: Id, name: String) -> Id {
-        self.graph.name(id, || name)
+        self.graph.rename(id, name)
     }
 
     pub(super) fn matrix(&mut self, prefix: &str, m: &[Vec<TrigPoly>]) -> Vec<Vec<Id>> {
@@ -231,9 +232,10 @@ impl<'m> Builder<'m> {
         let mut ring = self.ring();
         let mut m = crba::mass_matrix(&mut ring, &model.frames);
         model.add_armature(&mut ring, &mut m);
-        for (i, row) in m.iter_mut().enumerate() {
-            for (j, entry) in row.iter_mut().enumerate() {
-                *entry = self.named(*entry, indexed("m", &[i, j]));
+        // The upper triangle names the entries both triangles share (`m12`, not `m21`).
+        for (i, row) in m.iter().enumerate() {
+            for (j, &entry) in row.iter().enumerate().skip(i) {
+                self.named(entry, indexed("m", &[i, j]));
             }
         }
         m

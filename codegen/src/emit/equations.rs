@@ -5,7 +5,7 @@ use std::collections::BTreeMap;
 use std::fmt::Write;
 
 use crate::algebra::canonical::{Phase, Quantity, Symbols};
-use crate::algebra::graph::{Arg, Graph, Id, Node};
+use crate::algebra::graph::{Arg, Graph, Id, Node, indexed};
 use crate::algebra::poly::{Harmonic, TrigPoly, Wave};
 use crate::catalogue::Generated;
 use crate::catalogue::model::Model;
@@ -193,19 +193,50 @@ pub fn equations(model: &Model, notation: Notation) -> String {
     out
 }
 
-/// The spatial API's equations: the tool transform, `M` and `g` as the generated code computes
-/// them, each named intermediate on a line of its own (joint sines and cosines `c1`, `s1`,
-/// harmonics `c12`, frame quantities `w3z`, subexpressions used twice `t1`, …), so that an entry
-/// of a 7-joint arm reads as a few short lines rather than thousands of terms.
+/// The labels of an entry's outputs in the equations, and which outputs get a line: `h11` …
+/// `h34` (the last row of the tool transform is `0 0 0 1`), `m11` … of `M`'s upper triangle,
+/// `cm11` … of `C`, `g1` …, `T`, `V`.
+fn output_labels(generated: Generated, dof: usize) -> Vec<(usize, String)> {
+    let matrix = |prefix: &str, rows: usize, cols: usize, upper: bool| {
+        (0..rows)
+            .flat_map(|i| (0..cols).map(move |j| (i, j)))
+            .filter(|&(i, j)| !upper || j >= i)
+            .map(|(i, j)| (i * cols + j, indexed(prefix, &[i, j])))
+            .collect()
+    };
+    match generated {
+        Generated::ToolTransform => matrix("h", 3, 4, false),
+        Generated::MassMatrix => matrix("m", dof, dof, true),
+        Generated::CoriolisMatrix => matrix("cm", dof, dof, false),
+        Generated::Gravity => (0..dof).map(|i| (i, indexed("g", &[i]))).collect(),
+        Generated::KineticEnergy => vec![(0, "T".to_owned())],
+        Generated::PotentialEnergy => vec![(0, "V".to_owned())],
+        Generated::ToolPose
+        | Generated::LinkPoses
+        | Generated::Jacobian
+        | Generated::Coriolis
+        | Generated::InverseDynamics
+        | Generated::ForwardDynamics => Vec::new(),
+    }
+}
+
+/// The spatial API's equations: the tool transform, `M`, `C`, `g` and the energies as the
+/// generated code computes them, each named intermediate on a line of its own (joint sines and
+/// cosines `c1`, `s1`, harmonics `c12`, frame quantities `rot3_12`, `mc3`, subexpressions used
+/// twice `t1`, …), then every output that is not itself one of those lines (`m66 = ic6_33`), so
+/// that an entry of a 7-joint arm reads as short lines rather than thousands of terms.
 fn recursion(model: &Model, notation: Notation) -> String {
     let mut out = String::new();
     if notation == Notation::Latex {
         out.push_str("\\begin{align*}\n");
     }
     for (generated, title) in [
-        (Generated::ToolTransform, "Tool transform 0T_tool (row-major; m):"),
-        (Generated::MassMatrix, "Mass matrix M(q), armature included:"),
+        (Generated::ToolTransform, "Tool transform 0T_tool (row-major, the last row 0 0 0 1; m):"),
+        (Generated::MassMatrix, "Mass matrix M(q), armature included (symmetric; upper triangle):"),
+        (Generated::CoriolisMatrix, "Coriolis matrix C(q, qd) (Christoffel symbols):"),
         (Generated::Gravity, "Gravity g(q):"),
+        (Generated::KineticEnergy, "Kinetic energy T (J):"),
+        (Generated::PotentialEnergy, "Potential energy V (J):"),
     ] {
         let function = generated.lower(model);
         let _ = match notation {
@@ -229,9 +260,10 @@ fn recursion(model: &Model, notation: Notation) -> String {
                 line(&binding.name, value);
             }
         }
-        for (k, &id) in function.outputs.iter().enumerate() {
-            if !bound.contains_key(&id) && function.graph.as_constant(id).is_none() {
-                line(&format!("{}[{k}]", function.name()), render.expr(id).0);
+        for (k, label) in output_labels(generated, model.dof()) {
+            let id = function.outputs[k];
+            if bound.get(&id).is_none_or(|binding| binding.name != label || binding.negated) {
+                line(&label, render.expr(id).0);
             }
         }
     }
@@ -249,9 +281,11 @@ struct GraphText<'g> {
 }
 
 impl GraphText<'_> {
-    /// `m11` as `m_{11}` in LaTeX.
+    /// `m11` as `m_{11}` in LaTeX, and a name with underscores (`rot3_12`, `dm12_dq3`) upright,
+    /// `\mathrm{rot3\_12}`.
     fn name(&self, name: &str) -> String {
         match (self.notation, name.find(|c: char| c.is_ascii_digit())) {
+            (Notation::Latex, _) if name.contains('_') => format!("\\mathrm{{{}}}", name.replace('_', "\\_")),
             (Notation::Latex, Some(at)) => format!("{}_{{{}}}", &name[..at], &name[at..]),
             _ => name.to_owned(),
         }
@@ -310,18 +344,31 @@ impl GraphText<'_> {
                 (text, true)
             }
             Node::Mul(ops) => {
+                // A negated factor's sign goes to the front: `-0.08 * h33`, not `0.08 * -h33`.
+                let mut negative = false;
                 let factors: Vec<String> = ops
                     .iter()
                     .map(|&op| match self.expr(op) {
                         (text, true) => format!("({text})"),
-                        (text, false) => text,
+                        (text, false) => match text.strip_prefix('-') {
+                            Some(rest) => {
+                                negative = !negative;
+                                rest.to_owned()
+                            }
+                            None => text,
+                        },
                     })
                     .collect();
-                (factors.join(times), false)
+                let sign = if negative { "-" } else { "" };
+                (format!("{sign}{}", factors.join(times)), false)
             }
             Node::Neg(a) => match self.expr(*a) {
                 (text, true) => (format!("-({text})"), false),
-                (text, false) => (format!("-{text}"), false),
+                // `−(−x)` is `x`.
+                (text, false) => match text.strip_prefix('-') {
+                    Some(rest) => (rest.to_owned(), false),
+                    None => (format!("-{text}"), false),
+                },
             },
             Node::Div(a, b) => {
                 let (a, b) = (self.expr(*a), self.expr(*b));
@@ -330,6 +377,85 @@ impl GraphText<'_> {
             }
             Node::Sign(a) => (self.call("sign", &self.expr(*a).0), false),
             Node::Atan2(y, x) => (format!("atan2({}, {})", self.expr(*y).0, self.expr(*x).0), false),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every bundled robot's equations, in text and in LaTeX.
+    fn bundled() -> Vec<(String, Model, [String; 2])> {
+        let robots = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../robots");
+        let mut paths: Vec<_> =
+            std::fs::read_dir(&robots).expect("robots/").map(|e| e.expect("entry").path()).collect();
+        paths.sort();
+        paths
+            .into_iter()
+            .filter(|path| path.extension().is_some_and(|ext| ext == "toml"))
+            .map(|path| {
+                let chain = crate::load(&path).unwrap_or_else(|e| panic!("{e}"));
+                let model = Model::derive(&chain);
+                let texts = [Notation::Text, Notation::Latex].map(|notation| equations(&model, notation));
+                (chain.name, model, texts)
+            })
+            .collect()
+    }
+
+    #[test]
+    fn every_output_of_every_printed_entry_has_a_line_on_every_bundled_robot() {
+        for (robot, model, [text, _]) in bundled() {
+            let n = model.dof();
+            let labels: Vec<String> = match model.canonical {
+                Some(_) => {
+                    let matrix = |symbol: &'static str, upper: bool| {
+                        (0..n)
+                            .flat_map(move |i| (0..n).map(move |j| (i, j)))
+                            .filter(move |&(i, j)| !upper || j >= i)
+                            .map(move |(i, j)| format!("{symbol}{}{}{}", i + 1, if n > 9 { "," } else { "" }, j + 1))
+                    };
+                    let mut labels: Vec<String> = ["x", "y", "phi", "T", "V"].map(str::to_owned).into();
+                    labels.extend(matrix("M", true).chain(matrix("C", false)));
+                    labels.extend((1..=n).map(|i| format!("g{i}")));
+                    labels
+                }
+                None => [
+                    Generated::ToolTransform,
+                    Generated::MassMatrix,
+                    Generated::CoriolisMatrix,
+                    Generated::Gravity,
+                    Generated::KineticEnergy,
+                    Generated::PotentialEnergy,
+                ]
+                .into_iter()
+                .flat_map(|entry| output_labels(entry, n).into_iter().map(|(_, label)| label))
+                .collect(),
+            };
+            for label in labels {
+                assert!(text.contains(&format!("\n  {label} = ")), "{robot}: no line for `{label}`:\n{text}");
+            }
+        }
+    }
+
+    #[test]
+    fn the_equations_have_no_double_signs_and_the_latex_balances() {
+        for (robot, _, [text, latex]) in bundled() {
+            for glitch in ["--", "+ -", "* -", "\\, -"] {
+                assert!(!text.contains(glitch) && !latex.contains(glitch), "{robot}: `{glitch}` in the equations");
+            }
+            let mut depth = 0i64;
+            for c in latex.chars() {
+                depth += match c {
+                    '{' => 1,
+                    '}' => -1,
+                    _ => 0,
+                };
+                assert!(depth >= 0, "{robot}: a `}}` closes nothing");
+            }
+            assert_eq!(depth, 0, "{robot}: unbalanced braces in the LaTeX");
+            assert_eq!(latex.matches("\\begin{align*}").count(), latex.matches("\\end{align*}").count(), "{robot}");
+            assert!(!latex.contains("_{1}]") && !latex.contains("[_"), "{robot}: an array index in a subscript");
         }
     }
 }

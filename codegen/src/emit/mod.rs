@@ -842,10 +842,10 @@ mod tests {
 
     #[test]
     fn a_named_negation_keeps_its_name() {
-        // The Panda's joint frame 2 is turned by alpha = −π/2, so the moment it passes to joint
-        // frame 1 has n1z = −(s2 n2x + c2 n2y): the sum is bound under the negation's name.
+        // The Panda's joint frame 4 is turned by alpha = π/2 from frame 3, so its origin's
+        // acceleration has a4z = −(a3y + …): the sum is bound under the negation's name.
         let code = bundled("panda");
-        assert!(code.contains("let n1z: f64 = -(s2 * n2x + c2 * n2y);"), "n1z lost its name");
+        assert!(code.contains("let a4z: f64 = -(a3y + 0.0825 * u3_21 + 0.316 * u3_23);"), "a4z lost its name");
         // Row 3 of chain_6r flips z (alpha = π), which joint frame 4's placement carries: its ω
         // subtracts, it does not add a negative.
         let code = bundled("chain_6r");
