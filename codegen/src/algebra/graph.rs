@@ -594,8 +594,14 @@ impl Graph {
 
     /// Evaluates every node up to the last output; `input` gives the arguments' values.
     pub fn eval(&self, outputs: &[Id], input: impl Fn(Arg, usize) -> f64) -> Vec<f64> {
+        self.eval_in(&self.reachable(outputs), outputs, input)
+    }
+
+    /// [`Graph::eval`] along `order`, the outputs' [`Graph::reachable`] nodes computed once
+    /// beforehand (an evaluator of many states).
+    pub fn eval_in(&self, order: &[Id], outputs: &[Id], input: impl Fn(Arg, usize) -> f64) -> Vec<f64> {
         let mut value = vec![0.0; self.nodes.len()];
-        for id in self.reachable(outputs) {
+        for &id in order {
             value[id.index()] = self.value_of(id, |i| value[i.index()], &input);
         }
         outputs.iter().map(|id| value[id.index()]).collect()

@@ -184,7 +184,7 @@ impl<'m> Builder<'m> {
             doc.extend([String::new(), "Steps:".to_owned()]);
             doc.extend(self.steps.iter().enumerate().map(|(k, step)| format!("{}. {step}", k + 1)));
         }
-        Function { generated, api, doc, graph: self.graph, outputs, form }
+        Function::new(generated, api, doc, self.graph, outputs, form)
     }
 
     /// The graph as a ring, for the algorithms.

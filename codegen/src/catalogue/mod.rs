@@ -243,9 +243,17 @@ pub struct Function {
     pub outputs: Vec<Id>,
     /// The formulation it was built in.
     pub form: Form,
+    /// The nodes the outputs need, in evaluation order ([`Graph::reachable`]), for
+    /// [`Function::eval`].
+    order: Vec<Id>,
 }
 
 impl Function {
+    fn new(generated: Generated, api: Api, doc: Vec<String>, graph: Graph, outputs: Vec<Id>, form: Form) -> Function {
+        let order = graph.reachable(&outputs);
+        Function { generated, api, doc, graph, outputs, form, order }
+    }
+
     /// The Rust name of the function.
     pub fn name(&self) -> &'static str {
         self.generated.name()
@@ -267,7 +275,7 @@ impl Function {
 
     /// Evaluates the function's outputs at `inputs`, which give every argument it reads.
     pub fn eval(&self, inputs: Inputs) -> Vec<f64> {
-        self.graph.eval(&self.outputs, |arg, i| inputs.value(arg, i))
+        self.graph.eval_in(&self.order, &self.outputs, |arg, i| inputs.value(arg, i))
     }
 
     /// [`Function::eval`] with a first-order bound on each output's error in a floating-point
