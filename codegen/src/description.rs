@@ -16,15 +16,23 @@
 //! readable and valid, so they run only when no other problem was found.
 //!
 //! A link with `inertia_check = "warn"` turns its inconsistent mass properties into warnings
-//! ([`Warning`]): the chain is built, and [`load_with_warnings`] returns them beside it. What is
-//! valid but looks like a slip is a warning too, whatever the description says: an angle in
-//! radians that reads as degrees (`alpha = 90`), a rounded multiple of π/2 (`alpha = 1.5708`),
-//! and a spatial chain left on the default gravity (see `validate`).
+//! ([`Warning`]): the chain is built, and [`load_with_warnings`] returns them beside it. With
+//! `inertia_check = "accept"` the same bodies are taken without a warning: only
+//! [`Loaded::load_with_accepted`], for a person reviewing the description, returns them (as
+//! warnings marked [`Warning::accepted`]). What is valid but looks like a slip is a warning too,
+//! whatever the description says: an angle in radians that reads as degrees (`alpha = 90`), a
+//! rounded multiple of π/2 (`alpha = 1.5708`), and a spatial chain left on the default gravity
+//! (see `validate`).
+//!
+//! A misspelt row header (`[[joint]]`) makes the TOML itself invalid when the rows have
+//! `[joints.link]` tables: `recover` reads such a file as it was meant, so that the misspelling
+//! is reported with its "did you mean `joints`" rather than as a duplicate key.
 //!
 //! Nothing here prints; [`Error`]'s and [`Warning`]'s `Display` render the problems against the
 //! source text.
 
 mod format;
+mod recover;
 mod validate;
 mod write;
 
@@ -35,18 +43,20 @@ use std::path::Path;
 
 use eomgen_runtime::chain::Chain;
 
-use crate::error::{Error, FileProblem, Location, MAX_PROBLEMS, Problem, ProblemKind, Warning};
+use crate::error::{Error, FieldProblem, FileProblem, Location, MAX_PROBLEMS, Problem, ProblemKind, Warning};
 
 pub use write::to_toml;
 
 /// Problems, each with its span in the text.
 type Recorded = RefCell<Vec<(Option<Range<usize>>, Problem)>>;
 
-/// The problems found in one description so far, and the warnings.
+/// The problems found in one description so far, the warnings, and what the description
+/// accepts knowingly.
 #[derive(Default)]
 struct Findings {
     problems: Recorded,
     warnings: Recorded,
+    accepted: Recorded,
 }
 
 impl Findings {
@@ -61,35 +71,62 @@ impl Findings {
         self.warnings.borrow_mut().push((span, problem));
     }
 
+    /// Records a problem that the description accepts knowingly (`inertia_check = "accept"`):
+    /// neither an error nor a warning, but shown to a person reviewing it.
+    fn accept(&self, span: Option<Range<usize>>, row: Option<usize>, field: &str, kind: ProblemKind) {
+        let problem = Problem { location: None, row, field: field.to_owned(), kind };
+        self.accepted.borrow_mut().push((span, problem));
+    }
+
     fn is_empty(&self) -> bool {
         self.problems.borrow().is_empty()
+    }
+
+    /// Moves every span recorded so far by `to_source`: from a rewritten text
+    /// ([`recover::Rewritten`]) back to the text as written.
+    fn remap(&self, to_source: impl Fn(Range<usize>) -> Range<usize>) {
+        for recorded in [&self.problems, &self.warnings, &self.accepted] {
+            for (span, _) in recorded.borrow_mut().iter_mut() {
+                *span = span.take().map(&to_source);
+            }
+        }
     }
 
     /// The error of `file` holding the problems in file order (those about no place in the text
     /// first); the first [`MAX_PROBLEMS`] are kept, located in `source`, and the rest counted.
     fn into_error(self, source: &str, file: &Path) -> Error {
-        let count = self.problems.borrow().len();
-        let problems = located(self.problems, source, MAX_PROBLEMS);
+        let problems = self.problems.into_inner();
+        let count = problems.len();
+        let problems: Vec<Problem> = located(problems, source, MAX_PROBLEMS)
+            .into_iter()
+            .map(|(problem, location)| Problem { location, ..problem })
+            .collect();
         Error::Description { file: file.to_owned(), more: count - problems.len(), problems }
     }
 
-    /// The warnings of `file`, in file order, located in `source`.
+    /// The warnings of `file` and what it accepts knowingly (marked [`Warning::accepted`]),
+    /// together in file order, located in `source`.
     fn into_warnings(self, source: &str, file: &Path) -> Vec<Warning> {
-        let warnings = located(self.warnings, source, usize::MAX);
-        warnings.into_iter().map(|problem| Warning { file: file.to_owned(), problem }).collect()
+        let warned = self.warnings.into_inner().into_iter().map(|(span, problem)| (span, (problem, false)));
+        let accepted = self.accepted.into_inner().into_iter().map(|(span, problem)| (span, (problem, true)));
+        let warnings = located(warned.chain(accepted).collect(), source, usize::MAX);
+        warnings
+            .into_iter()
+            .map(|((problem, accepted), location)| Warning {
+                file: file.to_owned(),
+                problem: Problem { location, ..problem },
+                accepted,
+            })
+            .collect()
     }
 }
 
-/// The first `limit` of `found` in file order (those about no place in the text first), located
-/// in `source` (each location costs a pass over the text, so only the kept ones are located).
-fn located(found: Recorded, source: &str, limit: usize) -> Vec<Problem> {
-    let mut found = found.into_inner();
+/// The first `limit` of `found` in file order (those about no place in the text first), each
+/// with its location in `source` (each location costs a pass over the text, so only the kept
+/// ones are located).
+fn located<T>(mut found: Vec<(Option<Range<usize>>, T)>, source: &str, limit: usize) -> Vec<(T, Option<Location>)> {
     found.sort_by_key(|(span, _)| span.as_ref().map(|span| span.start));
-    found
-        .into_iter()
-        .take(limit)
-        .map(|(span, problem)| Problem { location: span.map(|span| Location::new(source, span)), ..problem })
-        .collect()
+    found.into_iter().take(limit).map(|(span, item)| (item, span.map(|span| Location::new(source, span)))).collect()
 }
 
 /// A valid description: its chain, and the warnings about what it accepts.
@@ -99,8 +136,30 @@ pub struct Loaded {
     pub chain: Chain,
     /// In file order: the inconsistent bodies that links accept with `inertia_check = "warn"`, and
     /// what looks like a slip (an angle that reads as degrees or as a rounded multiple of π/2, a
-    /// spatial chain on the default gravity).
+    /// spatial chain on the default gravity). From [`Loaded::load_with_accepted`], also the
+    /// bodies accepted with `inertia_check = "accept"`, marked [`Warning::accepted`].
     pub warnings: Vec<Warning>,
+}
+
+impl Loaded {
+    /// Reads, parses and validates the description file at `path` as [`load_with_warnings`]
+    /// does, and keeps among its `warnings`, in file order, what its links accept knowingly
+    /// (`inertia_check = "accept"`): the findings that `"warn"` would make warnings, each marked
+    /// [`Warning::accepted`] and shown as a `note:`. For a person reviewing the description
+    /// (`eomgen check`); a build ([`crate::Config`]) stays quiet about them.
+    pub fn load_with_accepted(path: &Path) -> Result<Loaded, Error> {
+        load_all_findings(path)
+    }
+
+    /// [`Loaded::load_with_accepted`] for the description `source`; `file` names it.
+    pub fn parse_with_accepted(source: &str, file: &Path) -> Result<Loaded, Error> {
+        parse_all_findings(source, file)
+    }
+
+    /// Without what the description accepts knowingly ([`Warning::accepted`]).
+    fn without_accepted(self) -> Loaded {
+        Loaded { warnings: self.warnings.into_iter().filter(|warning| !warning.accepted).collect(), ..self }
+    }
 }
 
 /// The error of a file that is not a description at all.
@@ -119,25 +178,66 @@ pub fn parse(source: &str, file: &Path) -> Result<Chain, Error> {
 /// Parses and validates the description `source`, and returns its warnings beside the chain;
 /// `file` names it in errors and warnings.
 pub fn parse_with_warnings(source: &str, file: &Path) -> Result<Loaded, Error> {
+    parse_all_findings(source, file).map(Loaded::without_accepted)
+}
+
+/// Parses and validates the description `source`: its chain, with its warnings and what it
+/// accepts knowingly; `file` names it.
+fn parse_all_findings(source: &str, file: &Path) -> Result<Loaded, Error> {
     if source.trim().is_empty() {
         return Err(file_error(file, FileProblem::Empty));
     }
     let found = Findings::default();
     let chain = match toml_edit::ImDocument::parse(source) {
-        Ok(document) => {
-            let description = format::read(document.as_table(), &found);
-            validate::chain(&description, &found)
-        }
+        Ok(document) => read(document.as_table(), &found),
+        // A misspelt row header may be what made the TOML invalid: read the text as it was meant,
+        // so that the misspelling is what is reported.
         Err(error) => {
-            let message = error.message().trim().replace('\n', "; ");
-            found.add(error.span(), None, "", ProblemKind::Syntax(message));
-            None
+            if let Some(rewritten) = recover::misspelt_rows(source) {
+                read_rewritten(&rewritten, &found)
+            } else {
+                syntax_error(&error, &found);
+                None
+            }
         }
     };
     match chain {
         Some(chain) if found.is_empty() => Ok(Loaded { chain, warnings: found.into_warnings(source, file) }),
         _ => Err(found.into_error(source, file)),
     }
+}
+
+/// Reads the parsed document `root` and checks it.
+fn read(root: &toml_edit::Table, found: &Findings) -> Option<Chain> {
+    let description = format::read(root, found);
+    validate::chain(&description, found)
+}
+
+/// Reads and checks the text `rewritten` from one made invalid by a misspelt row header, its
+/// spans taken back to the text as written.
+fn read_rewritten(rewritten: &recover::Rewritten, found: &Findings) -> Option<Chain> {
+    let parsed = toml_edit::ImDocument::parse(rewritten.text.as_str());
+    let chain = match &parsed {
+        // The reading reports the misspelt key, as in a file that is valid TOML.
+        Ok(document) => read(document.as_table(), found),
+        Err(error) => {
+            syntax_error(error, found);
+            None
+        }
+    };
+    found.remap(|span| rewritten.source_span(span));
+    // Invalid for another reason too: both are reported, the misspelling here.
+    if parsed.is_err() {
+        let problem = FieldProblem::Unknown { known: format::TOP_FIELDS };
+        found.add(Some(rewritten.misspelt.clone()), None, &rewritten.key, ProblemKind::Field(problem));
+    }
+    chain
+}
+
+/// Records the parser's `error`: nothing after it can be read.
+fn syntax_error(error: &toml_edit::TomlError, found: &Findings) {
+    let message = error.message().trim().replace('\n', "; ");
+    found.add(error.span(), None, "", ProblemKind::Syntax(message));
 }
 
 /// Reads, parses and validates the description file at `path`. Warnings are dropped:
@@ -147,8 +247,15 @@ pub fn load(path: &Path) -> Result<Chain, Error> {
 }
 
 /// Reads, parses and validates the description file at `path`, and returns its warnings
-/// beside the chain.
+/// beside the chain. What its links accept knowingly (`inertia_check = "accept"`) is not among
+/// them: [`Loaded::load_with_accepted`] returns that too.
 pub fn load_with_warnings(path: &Path) -> Result<Loaded, Error> {
+    load_all_findings(path).map(Loaded::without_accepted)
+}
+
+/// Reads, parses and validates the description file at `path`: its chain, with its warnings and
+/// what it accepts knowingly.
+fn load_all_findings(path: &Path) -> Result<Loaded, Error> {
     let io = |source| Error::Io { file: path.to_owned(), source };
     if fs::metadata(path).map_err(io)?.is_dir() {
         return Err(file_error(path, FileProblem::Directory));
@@ -173,5 +280,5 @@ pub fn load_with_warnings(path: &Path) -> Result<Loaded, Error> {
     if let Some(offset) = source.find('\0') {
         return Err(binary(&source, offset, 0));
     }
-    parse_with_warnings(&source, path)
+    parse_all_findings(&source, path)
 }

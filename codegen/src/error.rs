@@ -220,7 +220,8 @@ pub enum ValueProblem {
 }
 
 impl ValueProblem {
-    /// Whether `inertia_check = "warn"` turns this problem into a warning: a body that is
+    /// Whether `inertia_check = "warn"` turns this problem into a warning (and
+    /// `inertia_check = "accept"` into an accepted finding, [`Warning::accepted`]): a body that is
     /// inconsistent as published (a zero mass with inertia, a bare rotor inertia; principal moments
     /// that violate the triangle inequality) but whose mass matrix is still symmetric and positive
     /// semi-definite. A negative principal moment, a negative mass and every other problem stay
@@ -388,17 +389,26 @@ pub enum Error {
 /// error: an angle in radians that reads as degrees ([`ValueProblem::LooksLikeDegrees`]), a rounded
 /// multiple of π/2 ([`ValueProblem::NearRightAngle`]), and a spatial chain on the default gravity
 /// ([`ChainProblem::DefaultGravity`]).
+///
+/// A body accepted knowingly (`inertia_check = "accept"`) is no warning: [`crate::load_with_warnings`]
+/// and [`crate::Config`] leave it out. [`crate::Loaded::load_with_accepted`] gives it, for a person
+/// reviewing the description (`eomgen check`), as a `Warning` with [`Warning::accepted`] set,
+/// shown as `note:` with the words and the caret of the warning `"warn"` would give.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Warning {
     /// The description it is about.
     pub file: PathBuf,
     /// What is inconsistent, and where.
     pub problem: Problem,
+    /// Whether the description accepts it knowingly (`inertia_check = "accept"`): then it is
+    /// shown as a `note:`, and only where asked for ([`crate::Loaded::load_with_accepted`]).
+    pub accepted: bool,
 }
 
 impl fmt::Display for Warning {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        self.problem.render(f, Level::Warning, &self.file)
+        let level = if self.accepted { Level::Note } else { Level::Warning };
+        self.problem.render(f, level, &self.file)
     }
 }
 
@@ -493,7 +503,8 @@ pub fn write_plain(f: &mut fmt::Formatter<'_>, message: &str, help: Option<&str>
 }
 
 /// Writes a diagnostic the way rustc does: the message, then, when `at` names a file, ` --> ` and
-/// the file (with the line and a caret under the span when the location is known), then the help.
+/// the file (with the line and a caret under the span when the location is known), then the help
+/// and, for a [`Level::Note`], the line that says why it is only a note.
 fn render(
     f: &mut fmt::Formatter<'_>,
     level: Level,
@@ -502,9 +513,14 @@ fn render(
     help: Option<&str>,
     at: Option<(&Path, Option<&Location>)>,
 ) -> fmt::Result {
+    let note = match level {
+        Level::Note => Some(ACCEPTED_NOTE),
+        Level::Error | Level::Warning => None,
+    };
     let level = match level {
         Level::Error => "error",
         Level::Warning => "warning",
+        Level::Note => "note",
     };
     write!(f, "{level}: {message}")?;
     let location = match at {
@@ -518,6 +534,9 @@ fn render(
     let Some((file, location)) = location else {
         if let Some(help) = help {
             write!(f, "\n  = help: {help}")?;
+        }
+        if let Some(note) = note {
+            write!(f, "\n  = note: {note}")?;
         }
         return Ok(());
     };
@@ -534,17 +553,29 @@ fn render(
     if let Some(label) = label {
         write!(f, " {label}")?;
     }
+    if help.is_some() || note.is_some() {
+        write!(f, "\n{pad} |")?;
+    }
     if let Some(help) = help {
-        write!(f, "\n{pad} |\n{pad} = help: {help}")?;
+        write!(f, "\n{pad} = help: {help}")?;
+    }
+    if let Some(note) = note {
+        write!(f, "\n{pad} = note: {note}")?;
     }
     Ok(())
 }
 
-/// What a rendered diagnostic is: `error:` or `warning:`.
+/// Why a [`Level::Note`] is not a warning.
+const ACCEPTED_NOTE: &str =
+    "accepted as published: this `link` has `inertia_check = \"accept\"`, so builds do not warn of it";
+
+/// What a rendered diagnostic is: `error:`, `warning:`, or `note:` for a warning that the
+/// description accepts knowingly ([`Warning::accepted`]).
 #[derive(Clone, Copy)]
 enum Level {
     Error,
     Warning,
+    Note,
 }
 
 impl Problem {
@@ -554,7 +585,8 @@ impl Problem {
         if let (Level::Error, ProblemKind::Value(problem)) = (level, &self.kind)
             && problem.is_accepted_by_warn()
         {
-            let accept = "to use a published model as printed, set `inertia_check = \"warn\"` in this `link`";
+            let accept = "to use a published model as printed, set `inertia_check = \"accept\"` in this `link`, or \
+                          `\"warn\"` to accept it with a warning on every build";
             help = Some(help.map_or(accept.to_owned(), |help| format!("{help}; {accept}")));
         }
         render(f, level, &message, label.as_deref(), help.as_deref(), Some((file, self.location.as_ref())))
@@ -799,8 +831,8 @@ fn value_label(problem: &ValueProblem) -> String {
 /// How to fix a value problem of `field`, when there is more to say than the message.
 fn value_help(field: &str, problem: &ValueProblem) -> Option<String> {
     Some(match problem {
+        ValueProblem::WrongLength { found, .. } => return array_order(field, *found),
         ValueProblem::NotFinite(_)
-        | ValueProblem::WrongLength { .. }
         | ValueProblem::Negative(_)
         | ValueProblem::NegativeMass(_)
         | ValueProblem::NotPositive(_) => return None,
@@ -850,6 +882,32 @@ fn value_help(field: &str, problem: &ValueProblem) -> Option<String> {
             right_angles(*quarter_turns),
             number(quarter_turns * 90.0)
         ),
+    })
+}
+
+/// What the entries of the array `field` are, in order, for an array of the wrong length
+/// (`found` entries); `None` for a field whose order goes without saying.
+fn array_order(field: &str, found: usize) -> Option<String> {
+    Some(match field {
+        "link.inertia" => {
+            let order = "the order is [ixx, iyy, izz, ixy, ixz, iyz] (kg·m², about the centre of mass, along this \
+                         row's frame's axes)";
+            if found == 3 {
+                format!(
+                    "{order}; for a body whose principal axes are the frame's, write the three products as zeros: \
+                         [ixx, iyy, izz, 0.0, 0.0, 0.0]"
+                )
+            } else {
+                order.to_owned()
+            }
+        }
+        "link.com" => "the order is [x, y, z] (m, in this row's frame)".to_owned(),
+        "gravity" => "the order is [gx, gy, gz] (m/s², in the base frame), e.g. [0.0, 0.0, -9.81]".to_owned(),
+        "limits" => "the order is [lower, upper], with lower < upper".to_owned(),
+        "link.shape.box" => "the order is [length, width, height] (m)".to_owned(),
+        "link.shape.tube" => "the order is [length, width, height, wall] (m)".to_owned(),
+        "link.shape.cylinder" => "the order is [length, radius] (m)".to_owned(),
+        _ => return None,
     })
 }
 

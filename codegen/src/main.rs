@@ -240,9 +240,11 @@ fn print_warnings(warnings: &[Warning]) {
     }
 }
 
-/// `eomgen check ROBOT`: validate and summarise.
+/// `eomgen check ROBOT`: validate and summarise; what the description accepts knowingly
+/// (`inertia_check = "accept"`) is shown too, as notes among its warnings.
 fn check(robot: &Path, out: &mut Stdout) -> Result<(), Failure> {
-    let chain = load(robot)?;
+    let Loaded { chain, warnings } = Loaded::load_with_accepted(robot)?;
+    print_warnings(&warnings);
     out.print(&internal::summary(&chain))
 }
 

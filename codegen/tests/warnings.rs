@@ -2,7 +2,9 @@
 //! generates, and its warnings are exactly the text of the `.expected` file beside it. A case is
 //! one of two kinds:
 //! - an **inertia case** accepts an inconsistent body with `inertia_check = "warn"`; without the
-//!   field (the line commented out) the same file is rejected with those problems as errors;
+//!   field (the line commented out) the same file is rejected with those problems as errors, and
+//!   with `inertia_check = "accept"` it is taken without a warning, its findings given only to
+//!   who asks for them ([`Loaded::load_with_accepted`]), as notes;
 //! - a **plain case**, whose first line starts with [`PLAIN`], says something valid that looks
 //!   like a slip (an angle in radians that reads as degrees, a rounded π/2, a spatial chain on the
 //!   default gravity): no field accepts it and it is never an error, so it has no
@@ -27,6 +29,13 @@ const PLAIN: &str = "# plain warning:";
 
 /// The field an inertia case turns its errors into warnings with.
 const ACCEPT: &str = "inertia_check = \"warn\"";
+
+/// The field that takes the same bodies knowingly, without a warning.
+const ACCEPT_QUIETLY: &str = "inertia_check = \"accept\"";
+
+/// The line under an accepted finding's rendering, after the padding of its line number.
+const ACCEPTED_NOTE: &str =
+    "= note: accepted as published: this `link` has `inertia_check = \"accept\"`, so builds do not warn of it";
 
 fn workspace() -> &'static Path {
     Path::new(env!("CARGO_MANIFEST_DIR")).parent().expect("codegen sits in the workspace")
@@ -292,5 +301,119 @@ fn the_cli_prints_the_warnings_on_stderr_before_its_output() {
             assert_eq!(String::from_utf8_lossy(&output.stderr), expected, "{args:?}");
             assert!(!output.stdout.is_empty(), "{args:?}");
         }
+    }
+}
+
+/// Whether `warning` is of a kind that `inertia_check = "warn"` (or `"accept"`) takes.
+fn is_inertia_finding(warning: &Warning) -> bool {
+    matches!(&warning.problem.kind, ProblemKind::Value(problem) if problem.is_accepted_by_warn())
+}
+
+/// `source` written to a file of its own under cargo's temporary directory, named `name.toml`.
+fn written(name: &str, source: &str) -> PathBuf {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("warnings-{}", std::process::id()));
+    fs::create_dir_all(&dir).unwrap();
+    let path = dir.join(format!("{name}.toml"));
+    fs::write(&path, source).unwrap();
+    path
+}
+
+#[test]
+fn accept_takes_what_warn_takes_without_a_warning() {
+    for name in cases_of(false) {
+        let warned = load(&name);
+        let source = source_of(&name).replace(ACCEPT, ACCEPT_QUIETLY);
+        let path = written(&name, &source);
+        // The same chain, and no warning: not from loading, generating or a build's `Config`.
+        let quiet = eomgen_codegen::load_with_warnings(&path).unwrap_or_else(|error| panic!("{name}: {error}"));
+        assert_eq!(quiet.chain, warned.chain, "{name}");
+        let others: Vec<&Warning> = warned.warnings.iter().filter(|warning| !is_inertia_finding(warning)).collect();
+        assert_eq!(quiet.warnings.iter().collect::<Vec<_>>(), others, "{name}");
+        assert!(quiet.warnings.iter().all(|warning| !warning.accepted), "{name}");
+        let generated = eomgen_codegen::generate_all(&[&path], Scalar::F64).unwrap();
+        assert_eq!(generated.warnings, quiet.warnings, "{name}");
+        let out_dir = path.with_extension("out");
+        let built = eomgen_codegen::Config::new().robot(&path).out_dir(&out_dir).rerun_if_changed(false).write();
+        assert_eq!(built.unwrap().warnings, quiet.warnings, "{name}");
+        // Asked for, the findings are those `"warn"` gives, in the same order, marked accepted.
+        let reviewed = Loaded::load_with_accepted(&path).unwrap();
+        assert_eq!(reviewed.chain, warned.chain, "{name}");
+        assert_eq!(reviewed.warnings.len(), warned.warnings.len(), "{name}");
+        for (note, warning) in reviewed.warnings.iter().zip(&warned.warnings) {
+            assert_eq!(note.accepted, is_inertia_finding(warning), "{name}: {note}");
+            assert_eq!(
+                (note.problem.row, &note.problem.field, &note.problem.kind),
+                (warning.problem.row, &warning.problem.field, &warning.problem.kind),
+                "{name}"
+            );
+            // Shown as the warning would be, as a note, with the line that says why.
+            let (note, warning) = (
+                note.to_string(),
+                warning.to_string().replace(&path_of(&name).display().to_string(), &path.display().to_string()),
+            );
+            let tail =
+                note.strip_prefix(&warning.replacen("warning: ", "note: ", 1)).unwrap_or_else(|| panic!("{note}"));
+            assert!(tail.starts_with('\n') && tail.trim_start().starts_with(ACCEPTED_NOTE), "{note}");
+        }
+        let reparsed = Loaded::parse_with_accepted(&source, &path).unwrap();
+        assert_eq!(reparsed.warnings, reviewed.warnings, "{name}");
+        let _ = fs::remove_dir_all(&out_dir);
+        let _ = fs::remove_file(&path);
+    }
+}
+
+/// The bundled descriptions, `robots/*.toml`.
+fn robots() -> Vec<PathBuf> {
+    let dir = workspace().join("robots");
+    common::toml_stems(&dir).into_iter().map(|name| dir.join(format!("{name}.toml"))).collect()
+}
+
+#[test]
+fn the_bundled_published_models_are_accepted_without_warnings() {
+    let mut accepting = Vec::new();
+    for path in robots() {
+        let name = path.file_stem().unwrap().to_string_lossy().into_owned();
+        let loaded = eomgen_codegen::load_with_warnings(&path).unwrap_or_else(|error| panic!("{error}"));
+        assert_eq!(loaded.warnings, [], "{name}: a build would print {} warnings", loaded.warnings.len());
+        let accepted = Loaded::load_with_accepted(&path).unwrap().warnings;
+        assert!(accepted.iter().all(|warning| warning.accepted && is_inertia_finding(warning)), "{name}");
+        if !accepted.is_empty() {
+            accepting.push((name, accepted.len()));
+        }
+    }
+    // The PUMA 560's bare rotor inertia of link 1 (a zero mass, moments 0, 0, 0.35) and its
+    // link 3; the Stanford arm's link 5.
+    let expected = [("puma560", 3), ("puma560_modified", 3), ("stanford", 1)].map(|(name, n)| (name.to_owned(), n));
+    assert_eq!(accepting, expected);
+}
+
+#[test]
+fn an_accepted_body_is_shown_as_a_note() {
+    let path = workspace().join("robots/stanford.toml");
+    let [note] = &Loaded::load_with_accepted(&path).unwrap().warnings[..] else { panic!() };
+    assert_eq!(
+        rendered(std::slice::from_ref(note)),
+        "note: `link.inertia` of joint 5 is not physically possible: principal moments 0, 0.0004, 0.003\n  \
+         --> robots/stanford.toml:86:11\n   \
+         |\n\
+         86 | inertia = [0.003, 0.0004, 0.0, 0.0, 0.0, 0.0]\n   \
+         |           ^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^ violates I1 + I2 ≥ I3\n   \
+         |\n   \
+         = help: no principal moment of a rigid body exceeds the sum of the other two; the order is [ixx, iyy, \
+         izz, ixy, ixz, iyz], about the centre of mass\n   \
+         = note: accepted as published: this `link` has `inertia_check = \"accept\"`, so builds do not warn of \
+         it\n\n"
+    );
+}
+
+/// `eomgen check` shows what a description accepts knowingly; the other subcommands do not.
+#[test]
+fn the_cli_shows_accepted_bodies_in_check_alone() {
+    let relative = "robots/stanford.toml";
+    let accepted = Loaded::load_with_accepted(&workspace().join(relative)).unwrap().warnings;
+    for (args, stderr) in [(&["check", relative][..], rendered(&accepted)), (&["ops", relative], String::new())] {
+        let output = Command::new(env!("CARGO_BIN_EXE_eomgen")).args(args).current_dir(workspace()).output().unwrap();
+        assert_eq!(output.status.code(), Some(0), "{args:?}: {output:?}");
+        assert_eq!(String::from_utf8_lossy(&output.stderr), stderr, "{args:?}");
     }
 }

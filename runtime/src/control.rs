@@ -3,7 +3,7 @@
 //!
 //! - [`PdGravity`]: `τ = g(q) + Kp (q_ref − q) + Kd (q̇_ref − q̇)`, a PD law with gravity
 //!   compensation. Simple and robust; it tracks a moving setpoint with a lag that shrinks as the
-//!   gains grow.
+//!   gains grow. [`PdGravity::critically_damped`] sizes its gains from `M(q)`'s diagonal.
 //! - [`ComputedTorque`]: `τ = M(q) (q̈_ref + Kp e + Kd ė) + C(q, q̇) q̇ + g(q) + friction(q̇)`
 //!   with `e = q_ref − q`, through the generated `inverse_dynamics`. On an exact model the error
 //!   obeys `ë + Kd ė + Kp e = 0` for every joint, whatever the configuration.
@@ -37,7 +37,8 @@
 //! assert!((state.q[0] - 0.5).abs() < 1e-7);
 //!
 //! // Held at its setpoint, PD with gravity compensation gives gravity's torque alone.
-//! let pd = PdGravity { kp: [50.0], kd: [5.0] };
+//! let pd = PdGravity::critically_damped(Pendulum, &[0.5], 10.0); // Kp = M ω² = 100, Kd = 2 M ω = 20
+//! assert_eq!((pd.kp, pd.kd), ([100.0], [20.0]));
 //! let held = pd.torque(Pendulum, &State::at_rest([0.5]), &target);
 //! assert!((held[0] - 9.81 * 0.5f64.cos()).abs() < 1e-15);
 //!
@@ -60,6 +61,51 @@ pub struct PdGravity<const N: usize, T = f64> {
 }
 
 impl<const N: usize, T: Scalar> PdGravity<N, T> {
+    /// Gains that make each joint's closed loop critically damped with natural frequency `omega`
+    /// (rad/s) about the configuration `q`: `Kp_i = M_ii(q) ω²`, `Kd_i = 2 M_ii(q) ω`, from the
+    /// diagonal of `robot`'s mass matrix (armature included).
+    ///
+    /// The assumption is that each joint moves alone: with gravity compensated, joint `i` then
+    /// obeys `M_ii ë + Kd_i ė + Kp_i e = 0`, that is `ë + 2ω ė + ω² e = 0` (`e = q_ref − q`),
+    /// and a step's error decays as `(1 + ω t) e^(−ω t)`, without overshoot. That is exact for
+    /// a single joint whose inertia does not change with `q`; on an arm, the joints' coupling (the
+    /// off-diagonal of `M`, and `C(q, q̇) q̇`) and the change of `M` away from `q` make it an
+    /// approximation, good while `M` is near diagonal and near `M(q)` along the motion. Coupling
+    /// lowers the damping of some motions below critical, so a step of several joints at once may
+    /// overshoot: on the textbook two-link arm (uniform links of 1 kg and 1 m, gains at the
+    /// target), a step of 0.6 rad at both joints overshoots by 1.4 % at the shoulder and 8.5 % at
+    /// the elbow. Friction adds damping. For error dynamics that are critically damped whatever
+    /// the coupling and the configuration, use [`ComputedTorque::critically_damped`].
+    ///
+    /// ```
+    /// # mod doc { include!("../doc/pendulum.rs"); }
+    /// # use doc::Pendulum; // the 1-DOF pendulum of the `Dynamics` example: M = 1 kg·m², q = 0 horizontal
+    /// use eomgen_runtime::control::PdGravity;
+    /// use eomgen_runtime::integrate::{self, State};
+    /// use eomgen_runtime::trajectory::Setpoint;
+    ///
+    /// // A step from rest at 0 to 0.5 rad, ω = 10 rad/s: Kp = M ω² = 100, Kd = 2 M ω = 20.
+    /// let pd = PdGravity::critically_damped(Pendulum, &[0.5], 10.0);
+    /// assert_eq!((pd.kp, pd.kd), ([100.0], [20.0]));
+    /// let target = Setpoint::hold([0.5]);
+    /// let mut state = State::at_rest([0.0]);
+    /// for _ in 0..2000 {
+    ///     let tau = pd.torque(Pendulum, &state, &target);
+    ///     state = integrate::rk4(Pendulum, &state, &tau, 1e-3);
+    ///     assert!(state.q[0] <= 0.5); // no overshoot
+    /// }
+    /// // The error decays as (1 + ω t) e^(−ω t): 21 e^(−20) · 0.5 rad ≈ 2e-8 rad after 2 s.
+    /// assert!((state.q[0] - 0.5).abs() < 1e-7);
+    /// ```
+    pub fn critically_damped<R: Dynamics<N, T>>(_robot: R, q: &[T; N], omega: T) -> PdGravity<N, T> {
+        let m = R::mass_matrix(q);
+        let two_omega = T::from_f64(2.0) * omega;
+        PdGravity {
+            kp: core::array::from_fn(|j| m[j][j] * omega * omega),
+            kd: core::array::from_fn(|j| m[j][j] * two_omega),
+        }
+    }
+
     /// The torques that drive `robot` from `state` towards `setpoint` (its acceleration is not
     /// used).
     pub fn torque<R: Dynamics<N, T>>(&self, _robot: R, state: &State<N, T>, setpoint: &Setpoint<N, T>) -> [T; N] {

@@ -174,10 +174,11 @@ impl Graph {
     /// changes if another node has the name.
     pub fn rename(&mut self, id: Id, name: String) -> Id {
         let spelled = matches!(self.node(id), Node::Const(_) | Node::Input(..)) || self.harmonic_of.contains_key(&id);
-        if !spelled && self.taken.insert(name.clone()) {
-            if let Some(old) = self.names.insert(id, name) {
-                self.taken.remove(&old);
-            }
+        if !spelled
+            && self.taken.insert(name.clone())
+            && let Some(old) = self.names.insert(id, name)
+        {
+            self.taken.remove(&old);
         }
         id
     }

@@ -99,14 +99,16 @@ pub(super) struct Friction {
     pub coulomb: Option<Number>,
 }
 
-/// `inertia_check = "check" | "warn"` in a `[joints.link]`: whether a body that is inconsistent
-/// as published is an error (the default) or accepted with a warning
-/// ([`crate::ValueProblem::is_accepted_by_warn`]).
+/// `inertia_check = "check" | "warn" | "accept"` in a `[joints.link]`: whether a body that is
+/// inconsistent as published is an error (the default), accepted with a warning, or accepted
+/// knowingly, without one ([`crate::ValueProblem::is_accepted_by_warn`] says which problems
+/// the last two accept).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub(super) enum InertiaCheck {
     #[default]
     Check,
     Warn,
+    Accept,
 }
 
 /// `[joints.link]`: the body a row carries, written in one of two ways.
@@ -192,7 +194,7 @@ pub(super) fn read(root: &Table, found: &Findings) -> Description {
             .transpose(),
         angles: reader.optional(root, "angles").and_then(|field| reader.word(&field, &angles).ok()).unwrap_or_default(),
         api: reader.optional(root, "api").and_then(|field| reader.word(&field, &apis).ok()),
-        joints: reader.optional(root, "joints").map_or(Ok(Vec::new()), |field| reader.rows(&field)),
+        joints: reader.joints(root, &meant),
     }
 }
 
@@ -370,6 +372,19 @@ impl<'a> Reader<'a> {
         }
     }
 
+    /// The rows: none when `joints` is absent. When an unknown key was `meant` to be `joints`
+    /// (`[[joint]]`), its "did you mean" says what is wrong with the rows: they are not read, and
+    /// nothing more is said of a `joints` that is absent or only a table (which `[joints.link]`
+    /// headers under `[[joint]]` make).
+    fn joints(&self, root: &Table, meant: &[&str]) -> Result<Vec<Option<Joint>>, Reported> {
+        let misspelt = meant.contains(&"joints");
+        match self.optional(root, "joints") {
+            None | Some(Field { node: Node::Item(Item::Table(_)), .. }) if misspelt => Err(Reported),
+            None => Ok(Vec::new()),
+            Some(field) => self.rows(&field),
+        }
+    }
+
     /// The rows of `joints`, an array of tables (`[[joints]]`) or an array of inline tables.
     fn rows(&self, field: &Field) -> Result<Vec<Option<Joint>>, Reported> {
         let in_row = |row| Reader { row: Some(row), ..*self };
@@ -432,7 +447,7 @@ impl<'a> Reader<'a> {
         let inertia = numbers("link.inertia", "an array of 6 numbers");
         let density = self.optional(table, "link.density").map(|field| self.number(&field)).transpose();
         let solid = self.optional(table, "link.shape").map(|field| self.solid(&field)).transpose();
-        let checks = [("check", InertiaCheck::Check), ("warn", InertiaCheck::Warn)];
+        let checks = [("check", InertiaCheck::Check), ("warn", InertiaCheck::Warn), ("accept", InertiaCheck::Accept)];
         let check = self
             .optional(table, "link.inertia_check")
             .map(|field| self.word(&field, &checks).map(|check| Spanned::new(field.span.clone(), check)))

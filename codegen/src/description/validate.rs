@@ -18,7 +18,8 @@
 //! and a chain has at most [`MAX_ROWS`] rows and [`MAX_JOINTS`] joint variables.
 //!
 //! # Warnings
-//! Besides the inconsistent bodies a link accepts with `inertia_check = "warn"`, three things
+//! Besides the inconsistent bodies a link accepts with `inertia_check = "warn"` (with
+//! `"accept"` they are recorded apart, as accepted knowingly, and are no warning), three things
 //! that are valid but look like slips are warned about, and taken as written:
 //! - an angle in radians (`alpha`, `theta`, revolute `limits`: what `angles` applies to) larger
 //!   than 2π that is, read as degrees, a whole multiple of 15°: `alpha = 90` without
@@ -267,8 +268,9 @@ impl Check<'_> {
         None
     }
 
-    /// A problem of a body's mass properties: a warning when `check` is `Warn` and the problem is
-    /// one it accepts ([`ValueProblem::is_accepted_by_warn`]), otherwise rejected.
+    /// A problem of a body's mass properties: when the problem is one that `"warn"` and
+    /// `"accept"` take ([`ValueProblem::is_accepted_by_warn`]), a warning with `Warn` and an
+    /// accepted finding with `Accept`; otherwise rejected.
     fn inconsistent(
         &self,
         check: InertiaCheck,
@@ -276,11 +278,18 @@ impl Check<'_> {
         field: &str,
         problem: ValueProblem,
     ) -> Option<()> {
-        if check == InertiaCheck::Warn && problem.is_accepted_by_warn() {
-            self.found.warn(span, self.row, field, ProblemKind::Value(problem));
-            return Some(());
+        match check {
+            InertiaCheck::Warn if problem.is_accepted_by_warn() => {
+                self.found.warn(span, self.row, field, ProblemKind::Value(problem));
+            }
+            InertiaCheck::Accept if problem.is_accepted_by_warn() => {
+                self.found.accept(span, self.row, field, ProblemKind::Value(problem));
+            }
+            InertiaCheck::Check | InertiaCheck::Warn | InertiaCheck::Accept => {
+                return self.reject(span, field, problem);
+            }
         }
-        self.reject(span, field, problem)
+        Some(())
     }
 
     fn chain_problem(&self, span: Option<Range<usize>>, problem: ChainProblem) {
@@ -482,8 +491,9 @@ impl Check<'_> {
     }
 
     /// A body given by its mass properties; `Some(None)` for a zero mass with zero inertia. With
-    /// `InertiaCheck::Warn`, a body inconsistent as published is kept (a zero mass with inertia
-    /// becomes a massless body with that inertia) and its problems are warnings.
+    /// `InertiaCheck::Warn` or `Accept`, a body inconsistent as published is kept (a zero mass
+    /// with inertia becomes a massless body with that inertia) and its problems are warnings, or
+    /// accepted findings.
     fn given_link(
         &self,
         mass: &Number,
