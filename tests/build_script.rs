@@ -1,7 +1,8 @@
 //! End to end, the way the README tells users: a temporary crate whose `build.rs` is three lines,
 //! `#![no_std]`, depending on `eomgen-runtime` without its `std` feature, generating a random
 //! planar chain and a random spatial one in `f64` and in `f32`; built with clippy denying warnings,
-//! `pedantic` included, then run, and its numbers compared with the reference.
+//! `pedantic` included, then run, and its numbers compared with the reference. And the same
+//! manifest's dependency tree: the generator without the command line's dependencies.
 
 mod common;
 
@@ -22,6 +23,19 @@ fn run(command: &mut Command) -> String {
         String::from_utf8_lossy(&output.stderr)
     );
     stdout
+}
+
+/// The README's manifest of a user crate, the paths made absolute: the runtime without `std`,
+/// the generator without its command line.
+fn users_manifest(workspace: &Path) -> String {
+    let path = |p: &str| workspace.join(p).display().to_string();
+    format!(
+        "[package]\nname = \"user\"\nversion = \"0.0.0\"\nedition = \"2024\"\n\n\
+         [dependencies]\neomgen-runtime = {{ path = {:?}, default-features = false }}\n\n\
+         [build-dependencies]\neomgen-codegen = {{ path = {:?}, default-features = false }}\n\n[workspace]\n",
+        path("runtime"),
+        path("codegen")
+    )
 }
 
 #[test]
@@ -50,18 +64,7 @@ fn a_users_build_script_generates_no_std_code_that_runs() {
         robots.push((chain, state));
     }
     std::fs::copy(workspace.join("Cargo.lock"), dir.join("Cargo.lock")).expect("lock file copied");
-    let path = |p: &str| workspace.join(p).display().to_string();
-    std::fs::write(
-        dir.join("Cargo.toml"),
-        format!(
-            "[package]\nname = \"user\"\nversion = \"0.0.0\"\nedition = \"2024\"\n\n\
-             [dependencies]\neomgen-runtime = {{ path = {:?}, default-features = false }}\n\n\
-             [build-dependencies]\neomgen-codegen = {{ path = {:?} }}\n\n[workspace]\n",
-            path("runtime"),
-            path("codegen")
-        ),
-    )
-    .expect("manifest written");
+    std::fs::write(dir.join("Cargo.toml"), users_manifest(workspace)).expect("manifest written");
     std::fs::write(
         dir.join("build.rs"),
         "fn main() {\n    eomgen_codegen::Config::new().robot(\"random.toml\").robot(\"spatial.toml\").generate_or_exit();\n    \
@@ -126,4 +129,31 @@ fn a_users_build_script_generates_no_std_code_that_runs() {
             chain.api.name()
         );
     }
+}
+
+/// With the README's `default-features = false`, a build script user compiles the generator
+/// alone: nothing that only the `eomgen` command line uses (its `cli` feature: clap and
+/// serde_json) is in the user crate's dependency tree, resolved offline from the workspace's lock.
+#[test]
+fn a_users_build_script_compiles_the_generator_without_the_command_line() {
+    let workspace = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("build_script_tree");
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(dir.join("src")).expect("temporary crate folder");
+    std::fs::write(dir.join("src/lib.rs"), "#![no_std]\n").expect("library written");
+    std::fs::copy(workspace.join("Cargo.lock"), dir.join("Cargo.lock")).expect("lock file copied");
+    std::fs::write(dir.join("Cargo.toml"), users_manifest(workspace)).expect("manifest written");
+
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+    let tree = run(Command::new(&cargo)
+        .args(["tree", "--offline", "--edges", "normal,build", "--prefix", "none", "--format", "{p}"])
+        .current_dir(&dir));
+    let crates: Vec<&str> = tree.lines().filter_map(|line| line.split(' ').next()).collect();
+    assert!(crates.contains(&"eomgen-codegen"), "the tree has no eomgen-codegen:\n{tree}");
+    let command_line_only: Vec<&str> =
+        crates.iter().copied().filter(|name| name.starts_with("clap") || *name == "serde_json").collect();
+    assert!(
+        command_line_only.is_empty(),
+        "a build script user compiles the command line's dependencies {command_line_only:?}:\n{tree}"
+    );
 }

@@ -178,7 +178,7 @@ fn a_build_script_on_a_bad_description_prints_the_error_without_a_panic() {
         dir.join("Cargo.toml"),
         format!(
             "[package]\nname = \"bad_user\"\nversion = \"0.0.0\"\nedition = \"2024\"\n\n\
-             [build-dependencies]\neomgen-codegen = {{ path = {:?} }}\n\n[workspace]\n",
+             [build-dependencies]\neomgen-codegen = {{ path = {:?}, default-features = false }}\n\n[workspace]\n",
             env!("CARGO_MANIFEST_DIR")
         ),
     )

@@ -1,15 +1,19 @@
-//! A fourth engine: Pinocchio's C++ RNEA, CRBA and ABA (the `pin` wheel's headers, through
-//! `bench/pinocchio`) against the reference on every bundled robot and on random planar and
-//! spatial chains. Pinocchio builds its model from joint placements and bodies, not from a DH
-//! table, so this also checks the reference's reading of both conventions. Its algorithms have no
-//! friction: the reference's friction is added to its torques and taken from the forward
-//! dynamics' torques.
+//! A fourth engine: Pinocchio's C++ RNEA, CRBA and ABA (the `pin` wheel's headers, through this
+//! crate) against the reference on every bundled robot and on random planar and spatial chains.
+//! Pinocchio builds its model from joint placements and bodies, not from a DH table, so this also
+//! checks the reference's reading of both conventions. Its algorithms have no friction: the
+//! reference's friction is added to its torques and taken from the forward dynamics' torques.
+//!
+//! A test of this crate rather than of the root package, so that only the tests build the C++
+//! harness (and need the venv of `EOMGEN_PYTHON`): the root's examples need nothing but cargo.
 
+// The root tests' helpers (random chains and states, the worst-error bookkeeping), shared as is.
+#[path = "../../../tests/common/mod.rs"]
 mod common;
 
-use common::{
-    Case, EXACT, Worst, bundled_robots, random_cases, random_chain, random_spatial_chain, random_state, row_major,
-};
+use std::path::{Path, PathBuf};
+
+use common::{Case, EXACT, Worst, random_cases, random_chain, random_spatial_chain, random_state, row_major};
 use eomgen_pinocchio::Model;
 use eomgen_runtime::chain::Chain;
 use eomgen_runtime::reference;
@@ -63,6 +67,20 @@ impl Checks {
         self.crba.finish();
         self.aba.finish();
     }
+}
+
+/// Every bundled description, `robots/*.toml` at the workspace root, sorted (`common`'s
+/// `bundled_robots` looks in the including crate's folder, which is this one).
+fn bundled_robots() -> Vec<PathBuf> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../robots");
+    let mut robots: Vec<PathBuf> = std::fs::read_dir(&dir)
+        .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
+        .map(|entry| entry.expect("readable entry").path())
+        .filter(|path| path.extension().is_some_and(|ext| ext == "toml"))
+        .collect();
+    robots.sort();
+    assert!(!robots.is_empty(), "no descriptions in {}", dir.display());
+    robots
 }
 
 #[test]
