@@ -15,9 +15,11 @@ use eomgen_codegen::internal::{
     self, Evaluator, Method, Model, Notation, State, joint_letters, short_number, write_if_changed, write_plain,
 };
 use eomgen_codegen::{Config, Loaded, Scalar, Warning};
-use eomgen_runtime::chain::{Chain, Variable};
+use eomgen_runtime::chain::{Api, Chain, Variable};
+use eomgen_runtime::reference::check_planar;
 
-/// Closed-form kinematics and dynamics of planar serial chains described by DH tables.
+/// Kinematics and dynamics of serial chains, planar or spatial, described by DH tables: closed
+/// forms and unrolled recursions, generated as Rust.
 #[derive(Parser)]
 #[command(name = "eomgen", version)]
 struct Cli {
@@ -120,6 +122,24 @@ struct EvalArgs {
     /// Which engine computes the numbers.
     #[arg(long, value_enum, default_value_t = Engine::Reference)]
     method: Engine,
+    /// The interface to evaluate: `spatial` gives any chain the spatial output (no `tool_pose`,
+    /// a 6-row `jacobian`), so that a script comparing random chains with another library sees
+    /// one shape; `planar` asks for the planar one, an error for a spatial chain. The
+    /// description's own by default.
+    #[arg(long, value_enum)]
+    api: Option<Interface>,
+    /// No warnings of positions outside the joints' limits.
+    #[arg(long)]
+    quiet: bool,
+}
+
+/// `--api`: [`Api`] for the command line.
+#[derive(Clone, Copy, ValueEnum)]
+enum Interface {
+    /// `tool_pose` {x, y, phi} and a 3-row `jacobian`; only for a chain that moves in the plane.
+    Planar,
+    /// The tool frame's pose in `tool_transform` and a 6-row `jacobian`; for every chain.
+    Spatial,
 }
 
 /// `--method`: [`Method`] for the command line.
@@ -141,7 +161,11 @@ fn number(text: &str) -> Result<f64, String> {
         return Err("an empty value: two commas in a row, or a comma at the end".to_owned());
     }
     let value: f64 = text.parse().map_err(|_| format!("`{text}` is not a number"))?;
-    if value.is_finite() { Ok(value) } else { Err(format!("{text} is not finite; every value must be")) }
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(format!("`{text}` is not a finite number, and every value must be one"))
+    }
 }
 
 /// The arguments, with a list that the shell split after a comma joined back: `--q 0.1, 0.2`
@@ -250,14 +274,26 @@ fn check(robot: &Path, out: &mut Stdout) -> Result<(), Failure> {
 
 /// `eomgen eval ROBOT (--q … [--qd …] [--qdd …] | --states FILE)`: one JSON line per state.
 fn eval(args: &EvalArgs, out: &mut Stdout) -> Result<(), Failure> {
-    let chain = load(&args.robot)?;
+    let mut chain = load(&args.robot)?;
+    match (args.api, check_planar(&chain)) {
+        (None, _) => {}
+        (Some(Interface::Spatial), _) => chain.api = Api::Spatial,
+        (Some(Interface::Planar), Ok(())) => chain.api = Api::Planar,
+        (Some(Interface::Planar), Err(not_planar)) => {
+            return Err(Failure::Usage {
+                message: format!("`--api planar` on a spatial chain: {not_planar}"),
+                help: Some("leave `--api` out, or give `--api spatial`".to_owned()),
+            });
+        }
+    }
+    let limits = LimitWarnings::new(&chain, args.quiet);
     let method = match args.method {
         Engine::Reference => Method::Reference,
         Engine::Symbolic => Method::Symbolic,
     };
     let Some(path) = &args.states else {
         let state = State { q: args.q.clone(), qd: args.qd.clone(), qdd: args.qdd.clone() };
-        let state = checked_state(&chain, state, &|field| format!("--{field}"))?;
+        let state = checked_state(&chain, state, &|field| format!("--{field}"), &limits)?;
         return print_record(&Evaluator::new(&chain, method), state, out);
     };
     let stdin = path.as_os_str() == "-";
@@ -276,10 +312,44 @@ fn eval(args: &EvalArgs, out: &mut Stdout) -> Result<(), Failure> {
         }
         let number = index + 1;
         let state: State = serde_json::from_str(&line).map_err(|error| bad_state_line(&name, number, &error))?;
-        let state = checked_state(&chain, state, &|field| format!("`{field}` on line {number} of {name}"))?;
+        let state = checked_state(&chain, state, &|field| format!("`{field}` on line {number} of {name}"), &limits)?;
         print_record(&evaluator, state, out)?;
     }
+    limits.finish();
     Ok(())
+}
+
+/// The warnings of positions outside the joints' limits: the first for each joint in full, and
+/// at the end how many more states had that joint outside, so that a long run says it once per
+/// joint; none with `--quiet`.
+struct LimitWarnings {
+    quiet: bool,
+    /// Per joint variable, the states with it outside its limits so far.
+    outside: std::cell::RefCell<Vec<usize>>,
+}
+
+impl LimitWarnings {
+    fn new(chain: &Chain, quiet: bool) -> LimitWarnings {
+        LimitWarnings { quiet, outside: std::cell::RefCell::new(vec![0; chain.dof()]) }
+    }
+
+    /// Joint `joint` of `chain` is outside its limits in this state: `message` says how.
+    fn outside(&self, joint: usize, message: impl FnOnce() -> String) {
+        let mut outside = self.outside.borrow_mut();
+        outside[joint] += 1;
+        if !self.quiet && outside[joint] == 1 {
+            eprintln!("warning: {}", message());
+        }
+    }
+
+    /// Says, for each joint outside its limits in more than one state, in how many.
+    fn finish(&self) {
+        for (joint, &count) in self.outside.borrow().iter().enumerate() {
+            if !self.quiet && count > 1 {
+                eprintln!("warning: q{} was outside its limits in {count} states, warned of once above", joint + 1);
+            }
+        }
+    }
 }
 
 /// Evaluates `state` and prints it as one line of JSON.
@@ -300,9 +370,14 @@ fn bad_state_line(name: &str, line: usize, error: &serde_json::Error) -> Failure
 }
 
 /// `state` with its lengths checked against the chain and empty velocities and accelerations
-/// made zero; warns on stderr of each position outside its joint's limits. `label` names a
+/// made zero; a position outside its joint's limits is told to `limits`. `label` names a
 /// field (`q`, `qd`, `qdd`) where the state came from.
-fn checked_state(chain: &Chain, state: State, label: &dyn Fn(&str) -> String) -> Result<State, Failure> {
+fn checked_state(
+    chain: &Chain,
+    state: State,
+    label: &dyn Fn(&str) -> String,
+    limits: &LimitWarnings,
+) -> Result<State, Failure> {
     let state = State {
         q: joint_vector(chain, &label("q"), state.q)?,
         qd: joint_vector(chain, &label("qd"), state.qd)?,
@@ -317,15 +392,17 @@ fn checked_state(chain: &Chain, state: State, label: &dyn Fn(&str) -> String) ->
                 Variable::Angle => "rad",
                 Variable::Displacement => "m",
             };
-            eprintln!(
-                "warning: {}: q{} = {value} {unit} is outside the limits of joint {} ({}), [{}, {}] {unit}",
-                label("q"),
-                joint.index + 1,
-                joint.row_index + 1,
-                joint.row.kind.name(),
-                short_number(lower),
-                short_number(upper),
-            );
+            limits.outside(joint.index, || {
+                format!(
+                    "{}: q{} = {value} {unit} is outside the limits of joint {} ({}), [{}, {}] {unit}",
+                    label("q"),
+                    joint.index + 1,
+                    joint.row_index + 1,
+                    joint.row.kind.name(),
+                    short_number(lower),
+                    short_number(upper),
+                )
+            });
         }
     }
     Ok(state)

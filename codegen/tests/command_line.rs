@@ -368,3 +368,48 @@ fn a_closed_pipe_ends_every_printing_subcommand_quietly_with_success() {
     assert!(Path::new(out_dir).join("paper_2dof.rs").exists(), "written before the path was printed");
     let _ = fs::remove_dir_all(out_dir);
 }
+
+#[test]
+fn api_spatial_gives_any_chain_the_spatial_output_and_api_planar_on_a_spatial_chain_is_an_error() {
+    let line = quiet_success(&eomgen(&["eval", "robots/paper_2dof.toml", "--q", "0.1,0.2", "--api", "spatial"]));
+    let record: Value = serde_json::from_str(&line).unwrap();
+    assert_eq!(record["planar"], false, "{line}");
+    assert!(record.get("tool_pose").is_none(), "{line}");
+    assert_eq!(record["jacobian"].as_array().unwrap().len(), 6, "{line}");
+    // The planar chain's own interface, asked for by name, is its default.
+    let planar = quiet_success(&eomgen(&["eval", "robots/paper_2dof.toml", "--q", "0.1,0.2", "--api", "planar"]));
+    assert_eq!(planar, quiet_success(&eomgen(&["eval", "robots/paper_2dof.toml", "--q", "0.1,0.2"])));
+    let output = eomgen(&["eval", "robots/puma560.toml", "--q", "0,0,0,0,0,0", "--api", "planar"]);
+    assert_eq!(output.status.code(), Some(1), "{output:?}");
+    assert!(stdout_of(&output).is_empty(), "{output:?}");
+    let stderr = stderr_of(&output);
+    assert!(
+        stderr.starts_with("error: `--api planar` on a spatial chain: row 2 (revolute) makes the chain spatial"),
+        "{stderr}"
+    );
+    assert!(stderr.contains("give `--api spatial`"), "{stderr}");
+}
+
+#[test]
+fn many_states_outside_the_limits_warn_once_per_joint_with_a_count_and_quiet_warns_of_none() {
+    // gantry_prr's joint 2 (q1) slides within ±0.5 m: three states outside, one inside.
+    let input = "{\"q\": [0.7, 0, 0]}\n{\"q\": [0, 0, 0]}\n{\"q\": [0.9, 0, 0]}\n{\"q\": [-0.8, 0, 0]}\n";
+    check_states(
+        "gantry_prr",
+        input,
+        (0, 4),
+        "warning: `q` on line 1 of standard input: q1 = 0.7 m is outside the limits of joint 2 (prismatic), \
+         [-0.5, 0.5] m\nwarning: q1 was outside its limits in 3 states, warned of once above\n",
+    );
+    let quiet = eomgen_with_input(&["eval", "robots/gantry_prr.toml", "--states", "-", "--quiet"], input);
+    assert_eq!(stdout_of(&quiet).lines().count(), 4, "{quiet:?}");
+    assert!(quiet.stderr.is_empty(), "{}", stderr_of(&quiet));
+}
+
+#[test]
+fn a_value_that_is_not_finite_is_an_error_that_says_so_whole() {
+    let output = eomgen(&["eval", "robots/paper_2dof.toml", "--q", "nan,1"]);
+    assert_eq!(output.status.code(), Some(2), "{output:?}");
+    let stderr = stderr_of(&output);
+    assert!(stderr.contains("`nan` is not a finite number, and every value must be one"), "{stderr}");
+}
