@@ -74,7 +74,7 @@ pub struct Generation {
 }
 
 /// Loads and checks every description ([`load_all`]), then generates each: the step that
-/// [`Config::generate`] and `eomgen generate` share. One bad description generates nothing.
+/// [`Config::generate`](crate::Config::generate) and `eomgen generate` share. One bad description generates nothing.
 pub fn generate_all(paths: &[impl AsRef<Path>], scalar: Scalar) -> Result<Generation, Error> {
     let mut generated = Generation { modules: Vec::with_capacity(paths.len()), warnings: Vec::new() };
     for (Loaded { chain, warnings }, path) in load_all(paths)?.into_iter().zip(paths) {
