@@ -159,8 +159,7 @@ impl Graph {
     /// (which have their own spelling), if it has a name already, or if another node has this
     /// one (so a name always means one value).
     pub fn name(&mut self, id: Id, name: impl FnOnce() -> String) -> Id {
-        let spelled = matches!(self.node(id), Node::Const(_) | Node::Input(..)) || self.harmonic_of.contains_key(&id);
-        if !spelled && !self.names.contains_key(&id) {
+        if !self.spelled(id) && !self.names.contains_key(&id) {
             let name = name();
             if self.taken.insert(name.clone()) {
                 self.names.insert(id, name);
@@ -173,14 +172,19 @@ impl Graph {
     /// (`m36`) reads better than the step of an algorithm that computed it (`n6at3z`). Nothing
     /// changes if another node has the name.
     pub fn rename(&mut self, id: Id, name: String) -> Id {
-        let spelled = matches!(self.node(id), Node::Const(_) | Node::Input(..)) || self.harmonic_of.contains_key(&id);
-        if !spelled
+        if !self.spelled(id)
             && self.taken.insert(name.clone())
             && let Some(old) = self.names.insert(id, name)
         {
             self.taken.remove(&old);
         }
         id
+    }
+
+    /// Whether `id` has its own spelling in emitted code (a constant, an input, a harmonic) and
+    /// so takes no name.
+    fn spelled(&self, id: Id) -> bool {
+        matches!(self.node(id), Node::Const(_) | Node::Input(..)) || self.harmonic_of.contains_key(&id)
     }
 
     /// The name given to `id` with [`Graph::name`], if any.

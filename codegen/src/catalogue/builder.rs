@@ -173,8 +173,7 @@ impl<'m> Builder<'m> {
             "Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.",
         ]);
         let frames = &self.model.frames;
-        let mut ring = GraphRing { g: &mut self.graph, dof: frames.dof() };
-        newton_euler::inverse_dynamics(&mut ring, frames, (qd, qdd), gravity)
+        newton_euler::inverse_dynamics(&mut self.ring(), frames, (qd, qdd), gravity)
     }
 
     pub(super) fn finish(self, generated: Generated, outputs: Vec<Id>, form: Form) -> Function {
