@@ -279,7 +279,7 @@ pub fn jacobian(q: &[f64; DOF]) -> [[f64; DOF]; 3] {
 /// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
 /// 3. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
 ///
-/// Computed in the unrolled recursion (80 mul, 71 add, 0 div, 5 trig; the Lagrange closed form would take 98 mul, 295 add, 0 div, 5 trig).
+/// Computed in the unrolled recursion (80 mul, 62 add, 0 div, 5 trig; the Lagrange closed form would take 98 mul, 295 add, 0 div, 5 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -305,31 +305,30 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let hr6x: f64 = 0.034_824_000_000_000_01 * t7;
     let t8: f64 = 0.034_824_000_000_000_01
         * (0.996_194_698_091_745_5 * s6 + 0.087_155_742_747_658_17 * c6);
-    let hc5x: f64 = hr6x + 0.065_472 + 0.031_103_999_999_999_996;
-    let m55: f64 = 0.008_357_760_000_000_002 * t7 + 0.010_901_666_7 + 0.002_557_44;
+    let hc5x: f64 = hr6x + 0.096_576;
+    let m55: f64 = 0.008_357_760_000_000_002 * t7 + 0.013_459_106_699_999_999;
     let t9: f64 = t6 * t8;
     let hr5x: f64 = t5 * hc5x + t9;
     let t10: f64 = t6 * hc5x;
     let t11: f64 = t5 * t8;
     let hr5y: f64 = t10 - t11;
-    let hc4x: f64 = hr5x + 0.1596 + 0.0486;
-    let m44: f64 = m55 + 0.3 * hr5x + 0.02394 + 0.004_946_4;
+    let hc4x: f64 = hr5x + 0.2082;
+    let m44: f64 = m55 + 0.3 * hr5x + 0.028_886_4;
     let t12: f64 = t3 * hc4x;
     let t13: f64 = t4 * hr5y;
     let hr4x: f64 = t12 - t13;
     let hr4y: f64 = -t4 * hc4x - t3 * hr5y;
-    let hc3x: f64 = hr4x + 0.342_400_000_000_000_04 + 0.0864;
-    let m33: f64 = m44 + 0.4 * hr4x + 0.068_480_000_000_000_01
-        + 0.011_635_200_000_000_002;
+    let hc3x: f64 = hr4x + 0.428_800_000_000_000_07;
+    let m33: f64 = m44 + 0.4 * hr4x + 0.080_115_200_000_000_01;
     let t14: f64 = s3 * hr4y;
     let hr3x: f64 = c3 * hc3x - t14;
     let t15: f64 = s3 * hc3x;
     let t16: f64 = c3 * hr4y;
     let hr3y: f64 = t15 + t16;
-    let hc2x: f64 = hr3x + 0.644 + 0.135;
-    let m22: f64 = m33 + 0.5 * hr3x + 0.161 + 0.022_644;
+    let hc2x: f64 = hr3x + 0.779;
+    let m22: f64 = m33 + 0.5 * hr3x + 0.183_644;
     let hr2x: f64 = t1 * hc2x - t2 * hr3y;
-    let m11: f64 = m22 + 0.6 * hr2x + 0.32904 + 0.039_052_8;
+    let m11: f64 = m22 + 0.6 * hr2x + 0.368_092_8;
     let m12: f64 = m22 + 0.3 * hr2x;
     let f3at2x: f64 = -t15 - t16;
     let m23: f64 = m33 + 0.25 * hr3x;
@@ -382,7 +381,6 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     clippy::similar_names,
     reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
 )]
-#[allow(clippy::too_many_lines, reason = "the formula, unrolled")]
 fn mass_matrix_lanes(q: &[Lanes; DOF]) -> [[Lanes; DOF]; DOF] {
     let ([s2, s3, s4, s5, s6], [c2, c3, c4, c5, c6]) = Real::sin_cos_array([
         q[1],
@@ -409,38 +407,32 @@ fn mass_matrix_lanes(q: &[Lanes; DOF]) -> [[Lanes; DOF]; DOF] {
     let t8: Lanes = Lanes::splat(0.034_824_000_000_000_01)
         * (Lanes::splat(0.996_194_698_091_745_5) * s6
             + Lanes::splat(0.087_155_742_747_658_17) * c6);
-    let hc5x: Lanes = hr6x + Lanes::splat(0.065_472)
-        + Lanes::splat(0.031_103_999_999_999_996);
+    let hc5x: Lanes = hr6x + Lanes::splat(0.096_576);
     let m55: Lanes = Lanes::splat(0.008_357_760_000_000_002) * t7
-        + Lanes::splat(0.010_901_666_7) + Lanes::splat(0.002_557_44);
+        + Lanes::splat(0.013_459_106_699_999_999);
     let t9: Lanes = t6 * t8;
     let hr5x: Lanes = t5 * hc5x + t9;
     let t10: Lanes = t6 * hc5x;
     let t11: Lanes = t5 * t8;
     let hr5y: Lanes = t10 - t11;
-    let hc4x: Lanes = hr5x + Lanes::splat(0.1596) + Lanes::splat(0.0486);
-    let m44: Lanes = m55 + Lanes::splat(0.3) * hr5x + Lanes::splat(0.02394)
-        + Lanes::splat(0.004_946_4);
+    let hc4x: Lanes = hr5x + Lanes::splat(0.2082);
+    let m44: Lanes = m55 + Lanes::splat(0.3) * hr5x + Lanes::splat(0.028_886_4);
     let t12: Lanes = t3 * hc4x;
     let t13: Lanes = t4 * hr5y;
     let hr4x: Lanes = t12 - t13;
     let hr4y: Lanes = -t4 * hc4x - t3 * hr5y;
-    let hc3x: Lanes = hr4x + Lanes::splat(0.342_400_000_000_000_04)
-        + Lanes::splat(0.0864);
+    let hc3x: Lanes = hr4x + Lanes::splat(0.428_800_000_000_000_07);
     let m33: Lanes = m44 + Lanes::splat(0.4) * hr4x
-        + Lanes::splat(0.068_480_000_000_000_01)
-        + Lanes::splat(0.011_635_200_000_000_002);
+        + Lanes::splat(0.080_115_200_000_000_01);
     let t14: Lanes = s3 * hr4y;
     let hr3x: Lanes = c3 * hc3x - t14;
     let t15: Lanes = s3 * hc3x;
     let t16: Lanes = c3 * hr4y;
     let hr3y: Lanes = t15 + t16;
-    let hc2x: Lanes = hr3x + Lanes::splat(0.644) + Lanes::splat(0.135);
-    let m22: Lanes = m33 + Lanes::splat(0.5) * hr3x + Lanes::splat(0.161)
-        + Lanes::splat(0.022_644);
+    let hc2x: Lanes = hr3x + Lanes::splat(0.779);
+    let m22: Lanes = m33 + Lanes::splat(0.5) * hr3x + Lanes::splat(0.183_644);
     let hr2x: Lanes = t1 * hc2x - t2 * hr3y;
-    let m11: Lanes = m22 + Lanes::splat(0.6) * hr2x + Lanes::splat(0.32904)
-        + Lanes::splat(0.039_052_8);
+    let m11: Lanes = m22 + Lanes::splat(0.6) * hr2x + Lanes::splat(0.368_092_8);
     let m12: Lanes = m22 + Lanes::splat(0.3) * hr2x;
     let f3at2x: Lanes = -t15 - t16;
     let m23: Lanes = m33 + Lanes::splat(0.25) * hr3x;
@@ -504,7 +496,7 @@ pub fn mass_matrix_batch(
 
 /// The Coriolis matrix `C(q, q̇)` from the Christoffel symbols of `M`, so that `Ṁ − 2C` is skew-symmetric.
 ///
-/// Computed in the Lagrange closed form (242 mul, 662 add, 0 div, 5 trig; the unrolled recursion would take 566 mul, 382 add, 0 div, 5 trig).
+/// Computed in the Lagrange closed form (242 mul, 662 add, 0 div, 5 trig; the unrolled recursion would take 545 mul, 378 add, 0 div, 5 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -840,7 +832,7 @@ pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
 
 /// The gravity torques `g(q) = ∂V/∂q`: N·m (N for prismatic joints).
 ///
-/// Computed in the Lagrange closed form (32 mul, 46 add, 0 div, 6 trig; the unrolled recursion would take 69 mul, 42 add, 0 div, 6 trig).
+/// Computed in the Lagrange closed form (32 mul, 46 add, 0 div, 6 trig; the unrolled recursion would take 69 mul, 37 add, 0 div, 6 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -1158,7 +1150,7 @@ pub fn inverse_dynamics_batch(
 /// 6. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
 /// 7. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
 ///
-/// Computed in the unrolled Newton–Euler (282 mul, 196 add, 6 div, 6 trig; the Lagrange closed form would take 478 mul, 865 add, 6 div, 6 trig).
+/// Computed in the unrolled Newton–Euler (282 mul, 187 add, 6 div, 6 trig; the Lagrange closed form would take 478 mul, 865 add, 6 div, 6 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -1191,31 +1183,30 @@ pub fn forward_dynamics(
     let t9: f64 = 0.996_194_698_091_745_5 * s6 + 0.087_155_742_747_658_17 * c6;
     let hr6x: f64 = 0.034_824_000_000_000_01 * t8;
     let t10: f64 = 0.034_824_000_000_000_01 * t9;
-    let hc5x: f64 = hr6x + 0.065_472 + 0.031_103_999_999_999_996;
-    let m55: f64 = 0.008_357_760_000_000_002 * t8 + 0.010_901_666_7 + 0.002_557_44;
+    let hc5x: f64 = hr6x + 0.096_576;
+    let m55: f64 = 0.008_357_760_000_000_002 * t8 + 0.013_459_106_699_999_999;
     let t11: f64 = t7 * t10;
     let hr5x: f64 = t6 * hc5x + t11;
     let t12: f64 = t7 * hc5x;
     let t13: f64 = t6 * t10;
     let hr5y: f64 = t12 - t13;
-    let hc4x: f64 = hr5x + 0.1596 + 0.0486;
-    let m44: f64 = m55 + 0.3 * hr5x + 0.02394 + 0.004_946_4;
+    let hc4x: f64 = hr5x + 0.2082;
+    let m44: f64 = m55 + 0.3 * hr5x + 0.028_886_4;
     let t14: f64 = t4 * hc4x;
     let t15: f64 = t5 * hr5y;
     let hr4x: f64 = t14 - t15;
     let hr4y: f64 = -t5 * hc4x - t4 * hr5y;
-    let hc3x: f64 = hr4x + 0.342_400_000_000_000_04 + 0.0864;
-    let m33: f64 = m44 + 0.4 * hr4x + 0.068_480_000_000_000_01
-        + 0.011_635_200_000_000_002;
+    let hc3x: f64 = hr4x + 0.428_800_000_000_000_07;
+    let m33: f64 = m44 + 0.4 * hr4x + 0.080_115_200_000_000_01;
     let t16: f64 = s3 * hr4y;
     let hr3x: f64 = c3 * hc3x - t16;
     let t17: f64 = s3 * hc3x;
     let t18: f64 = c3 * hr4y;
     let hr3y: f64 = t17 + t18;
-    let hc2x: f64 = hr3x + 0.644 + 0.135;
-    let m22: f64 = m33 + 0.5 * hr3x + 0.161 + 0.022_644;
+    let hc2x: f64 = hr3x + 0.779;
+    let m22: f64 = m33 + 0.5 * hr3x + 0.183_644;
     let hr2x: f64 = t2 * hc2x - t3 * hr3y;
-    let m11: f64 = m22 + 0.6 * hr2x + 0.32904 + 0.039_052_8;
+    let m11: f64 = m22 + 0.6 * hr2x + 0.368_092_8;
     let m12: f64 = m22 + 0.3 * hr2x;
     let f3at2x: f64 = -t17 - t18;
     let m23: f64 = m33 + 0.25 * hr3x;
@@ -1388,38 +1379,32 @@ fn forward_dynamics_lanes(
         + Lanes::splat(0.087_155_742_747_658_17) * c6;
     let hr6x: Lanes = Lanes::splat(0.034_824_000_000_000_01) * t8;
     let t10: Lanes = Lanes::splat(0.034_824_000_000_000_01) * t9;
-    let hc5x: Lanes = hr6x + Lanes::splat(0.065_472)
-        + Lanes::splat(0.031_103_999_999_999_996);
+    let hc5x: Lanes = hr6x + Lanes::splat(0.096_576);
     let m55: Lanes = Lanes::splat(0.008_357_760_000_000_002) * t8
-        + Lanes::splat(0.010_901_666_7) + Lanes::splat(0.002_557_44);
+        + Lanes::splat(0.013_459_106_699_999_999);
     let t11: Lanes = t7 * t10;
     let hr5x: Lanes = t6 * hc5x + t11;
     let t12: Lanes = t7 * hc5x;
     let t13: Lanes = t6 * t10;
     let hr5y: Lanes = t12 - t13;
-    let hc4x: Lanes = hr5x + Lanes::splat(0.1596) + Lanes::splat(0.0486);
-    let m44: Lanes = m55 + Lanes::splat(0.3) * hr5x + Lanes::splat(0.02394)
-        + Lanes::splat(0.004_946_4);
+    let hc4x: Lanes = hr5x + Lanes::splat(0.2082);
+    let m44: Lanes = m55 + Lanes::splat(0.3) * hr5x + Lanes::splat(0.028_886_4);
     let t14: Lanes = t4 * hc4x;
     let t15: Lanes = t5 * hr5y;
     let hr4x: Lanes = t14 - t15;
     let hr4y: Lanes = -t5 * hc4x - t4 * hr5y;
-    let hc3x: Lanes = hr4x + Lanes::splat(0.342_400_000_000_000_04)
-        + Lanes::splat(0.0864);
+    let hc3x: Lanes = hr4x + Lanes::splat(0.428_800_000_000_000_07);
     let m33: Lanes = m44 + Lanes::splat(0.4) * hr4x
-        + Lanes::splat(0.068_480_000_000_000_01)
-        + Lanes::splat(0.011_635_200_000_000_002);
+        + Lanes::splat(0.080_115_200_000_000_01);
     let t16: Lanes = s3 * hr4y;
     let hr3x: Lanes = c3 * hc3x - t16;
     let t17: Lanes = s3 * hc3x;
     let t18: Lanes = c3 * hr4y;
     let hr3y: Lanes = t17 + t18;
-    let hc2x: Lanes = hr3x + Lanes::splat(0.644) + Lanes::splat(0.135);
-    let m22: Lanes = m33 + Lanes::splat(0.5) * hr3x + Lanes::splat(0.161)
-        + Lanes::splat(0.022_644);
+    let hc2x: Lanes = hr3x + Lanes::splat(0.779);
+    let m22: Lanes = m33 + Lanes::splat(0.5) * hr3x + Lanes::splat(0.183_644);
     let hr2x: Lanes = t2 * hc2x - t3 * hr3y;
-    let m11: Lanes = m22 + Lanes::splat(0.6) * hr2x + Lanes::splat(0.32904)
-        + Lanes::splat(0.039_052_8);
+    let m11: Lanes = m22 + Lanes::splat(0.6) * hr2x + Lanes::splat(0.368_092_8);
     let m12: Lanes = m22 + Lanes::splat(0.3) * hr2x;
     let f3at2x: Lanes = -t17 - t18;
     let m23: Lanes = m33 + Lanes::splat(0.25) * hr3x;
@@ -1588,7 +1573,7 @@ pub fn forward_dynamics_batch(
 /// 3. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
 /// 4. `½ q̇ᵀ M q̇`, each off-diagonal pair once.
 ///
-/// Computed in the unrolled recursion (127 mul, 91 add, 0 div, 5 trig; the Lagrange closed form would take 122 mul, 315 add, 0 div, 5 trig).
+/// Computed in the unrolled recursion (127 mul, 82 add, 0 div, 5 trig; the Lagrange closed form would take 122 mul, 315 add, 0 div, 5 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -1614,31 +1599,30 @@ pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
     let hr6x: f64 = 0.034_824_000_000_000_01 * t7;
     let t8: f64 = 0.034_824_000_000_000_01
         * (0.996_194_698_091_745_5 * s6 + 0.087_155_742_747_658_17 * c6);
-    let hc5x: f64 = hr6x + 0.065_472 + 0.031_103_999_999_999_996;
-    let m55: f64 = 0.008_357_760_000_000_002 * t7 + 0.010_901_666_7 + 0.002_557_44;
+    let hc5x: f64 = hr6x + 0.096_576;
+    let m55: f64 = 0.008_357_760_000_000_002 * t7 + 0.013_459_106_699_999_999;
     let t9: f64 = t6 * t8;
     let hr5x: f64 = t5 * hc5x + t9;
     let t10: f64 = t6 * hc5x;
     let t11: f64 = t5 * t8;
     let hr5y: f64 = t10 - t11;
-    let hc4x: f64 = hr5x + 0.1596 + 0.0486;
-    let m44: f64 = m55 + 0.3 * hr5x + 0.02394 + 0.004_946_4;
+    let hc4x: f64 = hr5x + 0.2082;
+    let m44: f64 = m55 + 0.3 * hr5x + 0.028_886_4;
     let t12: f64 = t3 * hc4x;
     let t13: f64 = t4 * hr5y;
     let hr4x: f64 = t12 - t13;
     let hr4y: f64 = -t4 * hc4x - t3 * hr5y;
-    let hc3x: f64 = hr4x + 0.342_400_000_000_000_04 + 0.0864;
-    let m33: f64 = m44 + 0.4 * hr4x + 0.068_480_000_000_000_01
-        + 0.011_635_200_000_000_002;
+    let hc3x: f64 = hr4x + 0.428_800_000_000_000_07;
+    let m33: f64 = m44 + 0.4 * hr4x + 0.080_115_200_000_000_01;
     let t14: f64 = s3 * hr4y;
     let hr3x: f64 = c3 * hc3x - t14;
     let t15: f64 = s3 * hc3x;
     let t16: f64 = c3 * hr4y;
     let hr3y: f64 = t15 + t16;
-    let hc2x: f64 = hr3x + 0.644 + 0.135;
-    let m22: f64 = m33 + 0.5 * hr3x + 0.161 + 0.022_644;
+    let hc2x: f64 = hr3x + 0.779;
+    let m22: f64 = m33 + 0.5 * hr3x + 0.183_644;
     let hr2x: f64 = t1 * hc2x - t2 * hr3y;
-    let m11: f64 = m22 + 0.6 * hr2x + 0.32904 + 0.039_052_8;
+    let m11: f64 = m22 + 0.6 * hr2x + 0.368_092_8;
     let m12: f64 = m22 + 0.3 * hr2x;
     let f3at2x: f64 = -t15 - t16;
     let m23: f64 = m33 + 0.25 * hr3x;

@@ -116,7 +116,7 @@ pub fn jacobian(q: &[f64; DOF]) -> [[f64; DOF]; 3] {
 
 /// The joint-space mass matrix `M(q)`, symmetric positive definite, armature included: kg·m², kg for prismatic rows and columns.
 ///
-/// Computed in the Lagrange closed form (6 mul, 4 add, 0 div, 2 trig; the unrolled recursion would take 7 mul, 7 add, 0 div, 2 trig).
+/// Computed in the Lagrange closed form (6 mul, 4 add, 0 div, 2 trig; the unrolled recursion would take 7 mul, 5 add, 0 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -162,7 +162,7 @@ pub fn mass_matrix_batch(
 
 /// The Coriolis matrix `C(q, q̇)` from the Christoffel symbols of `M`, so that `Ṁ − 2C` is skew-symmetric.
 ///
-/// Computed in the Lagrange closed form (14 mul, 4 add, 0 div, 2 trig; the unrolled recursion would take 18 mul, 7 add, 0 div, 2 trig).
+/// Computed in the Lagrange closed form (14 mul, 4 add, 0 div, 2 trig; the unrolled recursion would take 16 mul, 6 add, 0 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -200,7 +200,7 @@ pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
 
 /// The gravity torques `g(q) = ∂V/∂q`: N·m (N for prismatic joints).
 ///
-/// Computed in the Lagrange closed form (4 mul, 2 add, 0 div, 2 trig; the unrolled recursion would take 9 mul, 4 add, 0 div, 2 trig).
+/// Computed in the Lagrange closed form (4 mul, 2 add, 0 div, 2 trig; the unrolled recursion would take 9 mul, 3 add, 0 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -422,7 +422,7 @@ pub fn forward_dynamics_batch(
 
 /// Kinetic energy `½ q̇ᵀ M(q) q̇`, J, armature included.
 ///
-/// Computed in the Lagrange closed form (17 mul, 9 add, 0 div, 2 trig; the unrolled recursion would take 20 mul, 12 add, 0 div, 2 trig).
+/// Computed in the Lagrange closed form (17 mul, 9 add, 0 div, 2 trig; the unrolled recursion would take 20 mul, 10 add, 0 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]

@@ -431,7 +431,7 @@ pub fn jacobian(q: &[f64; DOF]) -> [[f64; DOF]; 6] {
 /// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
 /// 3. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
 ///
-/// Computed in the unrolled recursion (238 mul, 224 add, 0 div, 6 trig).
+/// Computed in the unrolled recursion (238 mul, 208 add, 0 div, 6 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -471,17 +471,17 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let ir7_33: f64 = s7 * t9 + c7 * t10;
     let t13: f64 = -0.088 * hr7z;
     let t14: f64 = 0.176 * hr7x;
-    let hc6x: f64 = hr7x + 0.064_725_936 + 0.100_241_616_695_000_01;
+    let hc6x: f64 = hr7x + 0.164_967_552_695_000_02;
     let hc6z: f64 = hr7z - 0.017_527_158_935_000_002;
     let ic6_11: f64 = ir7_11 + 0.002_480_460_358_170_789_3;
-    let ic6_12: f64 = 0.003_986_923_479_791_999 - n7at6x + 0.001_524_110_902_883_315;
+    let ic6_12: f64 = 0.005_511_034_382_675_315 - n7at6x;
     let ic6_13: f64 = ir7_13 + t13 - 0.000_103_758_917_218_684_92;
-    let t15: f64 = t7 - t8 + 0.003_986_923_479_791_999 + 0.001_524_110_902_883_315;
-    let ic6_22: f64 = t14 + 0.010_605_534_335_360_945 + 0.010_567_766_133_106_95;
+    let t15: f64 = t7 - t8 + 0.005_511_034_382_675_315;
+    let ic6_22: f64 = t14 + 0.021_173_300_468_467_895;
     let ic6_23: f64 = ir7_23 + 0.000_093_569_097_314_605;
     let t16: f64 = c7 * t9 - s7 * t10 + t13 - 0.000_103_758_917_218_684_92;
     let t17: f64 = 0.000_093_569_097_314_605 - m67;
-    let m66: f64 = ir7_33 + t14 + 0.005_695_882_368 + 0.011_794_560_230_238_949;
+    let m66: f64 = ir7_33 + t14 + 0.017_490_442_598_238_946;
     let hr6x: f64 = c6 * hc6x + 0.068_832_705_569 * s6;
     let t18: f64 = s6 * hc6x;
     let t19: f64 = 0.068_832_705_569 * c6;
@@ -501,12 +501,12 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let t26: f64 = 0.384 * hc6z;
     let hc5x: f64 = hr6x - 0.014_653_732_538;
     let hc5y: f64 = 0.050_343_472_49 - hc6z;
-    let hc5z: f64 = hr6z + 0.922_397_568_000_000_1 + 0.423_641_577_598_000_03;
-    let ic5_11: f64 = ir6_11 + t24 + 0.354_200_666_112 + 0.184_011_209_177_299_55;
+    let hc5z: f64 = hr6z + 1.346_039_145_598;
+    let ic5_11: f64 = ir6_11 + t24 + 0.538_211_875_289_299_6;
     let ic5_12: f64 = -n6at5x - 0.001_515_244_473_327_030_1;
     let ic5_13: f64 = ir6_13 + t25 + 0.001_026_787_777_028_893_8;
     let t27: f64 = s6 * t17 - c6 * t16 - 0.001_515_244_473_327_030_1;
-    let ic5_22: f64 = m66 + t24 + 0.354_200_666_112 + 0.176_044_010_544_524_4;
+    let ic5_22: f64 = m66 + t24 + 0.530_244_676_656_524_4;
     let ic5_23: f64 = ir6_23 + t26 - 0.017_167_841_384_061_87;
     let t28: f64 = c6 * t22 - s6 * t23 + t25 + 0.001_026_787_777_028_893_8;
     let t29: f64 = t26 - m56 - 0.017_167_841_384_061_87;
@@ -528,18 +528,18 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let t36: f64 = 0.0825 * hc5z;
     let t37: f64 = 0.0825 * hr5z;
     let t38: f64 = -0.165 * hr5x;
-    let hc4x: f64 = hr5x - 0.299_311_897_500_000_03 - 0.190_768_377_15;
+    let hc4x: f64 = hr5x - 0.490_080_274_650_000_04;
     let hc4y: f64 = hc5z + 0.374_644_408_005;
     let hc4z: f64 = hr5z + 0.098_502_069_33;
     let ic4_11: f64 = ir5_11 + 0.067_677_270_250_859_91;
     let ic4_12: f64 = ir5_12 + t36 + 0.027_715_843_173_625_85;
     let ic4_13: f64 = ir5_13 + t37 + 0.003_905_355_026_276_100_3;
     let t39: f64 = c5 * t28 - s5 * t29 + t36 + 0.027_715_843_173_625_85;
-    let ic4_22: f64 = m55 + t38 + 0.024_693_231_543_750_003 + 0.032_399_430_424_451_32;
+    let ic4_22: f64 = m55 + t38 + 0.057_092_661_968_201_33;
     let ic4_23: f64 = ir5_23 - 0.001_644_487_577_369_270_5;
     let t40: f64 = c5 * t34 - s5 * t35 + t37 + 0.003_905_355_026_276_100_3;
     let t41: f64 = m45 - 0.001_644_487_577_369_270_5;
-    let m44: f64 = ir5_33 + t38 + 0.024_693_231_543_750_003 + 0.077_586_149_052_539_6;
+    let m44: f64 = ir5_33 + t38 + 0.102_279_380_596_289_6;
     let hr4x: f64 = c4 * hc4x - s4 * hc4y;
     let t42: f64 = s4 * hc4x;
     let t43: f64 = c4 * hc4y;
@@ -560,17 +560,15 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let t51: f64 = -0.0825 * hr4z;
     let t52: f64 = 0.165 * hr4x;
     let t53: f64 = 0.316 * hc4z;
-    let ic3_11: f64 = ir4_11 + t48 + 0.720_552_707_808_000_1 + 0.243_194_557_170_614_83;
+    let ic3_11: f64 = ir4_11 + t48 + 0.963_747_264_978_615;
     let ic3_12: f64 = t49 - n4at3x - 0.008_248_333_140_675_744;
-    let ic3_13: f64 = ir4_13 + t50 + t51 - 0.188_118_982_26 - 0.033_562_581_166_114_255;
+    let ic3_13: f64 = ir4_13 + t50 + t51 - 0.221_681_563_426_114_28;
     let t54: f64 = s4 * t41 - c4 * t40 + t49 - 0.008_248_333_140_675_744;
-    let ic3_22: f64 = m44 + t48 + t52 + 0.769_666_049_695_500_1
-        + 0.239_578_013_156_150_1;
+    let ic3_22: f64 = m44 + t48 + t52 + 1.009_244_062_851_650_1;
     let ic3_23: f64 = ir4_23 + t53 - 0.044_423_673_011_567_58;
-    let t55: f64 = c4 * t46 - s4 * t47 + t50 + t51 - 0.188_118_982_26
-        - 0.033_562_581_166_114_255;
+    let t55: f64 = c4 * t46 - s4 * t47 + t50 + t51 - 0.221_681_563_426_114_28;
     let t56: f64 = t53 - m34 - 0.044_423_673_011_567_58;
-    let m33: f64 = ir4_33 + t52 + 0.049_113_341_887_5 + 0.018_249_202_292_520_125;
+    let m33: f64 = ir4_33 + t52 + 0.067_362_544_180_020_13;
     let t57: f64 = c3 * ic3_11 - s3 * t54;
     let t58: f64 = c3 * ic3_12 - s3 * ic3_22;
     let n3at2x: f64 = c3 * ic3_13 - s3 * ic3_23;
@@ -696,23 +694,18 @@ fn mass_matrix_lanes(q: &[Lanes; DOF]) -> [[Lanes; DOF]; DOF] {
     let ir7_33: Lanes = s7 * t9 + c7 * t10;
     let t13: Lanes = -Lanes::splat(0.088) * hr7z;
     let t14: Lanes = Lanes::splat(0.176) * hr7x;
-    let hc6x: Lanes = hr7x + Lanes::splat(0.064_725_936)
-        + Lanes::splat(0.100_241_616_695_000_01);
+    let hc6x: Lanes = hr7x + Lanes::splat(0.164_967_552_695_000_02);
     let hc6z: Lanes = hr7z - Lanes::splat(0.017_527_158_935_000_002);
     let ic6_11: Lanes = ir7_11 + Lanes::splat(0.002_480_460_358_170_789_3);
-    let ic6_12: Lanes = Lanes::splat(0.003_986_923_479_791_999) - n7at6x
-        + Lanes::splat(0.001_524_110_902_883_315);
+    let ic6_12: Lanes = Lanes::splat(0.005_511_034_382_675_315) - n7at6x;
     let ic6_13: Lanes = ir7_13 + t13 - Lanes::splat(0.000_103_758_917_218_684_92);
-    let t15: Lanes = t7 - t8 + Lanes::splat(0.003_986_923_479_791_999)
-        + Lanes::splat(0.001_524_110_902_883_315);
-    let ic6_22: Lanes = t14 + Lanes::splat(0.010_605_534_335_360_945)
-        + Lanes::splat(0.010_567_766_133_106_95);
+    let t15: Lanes = t7 - t8 + Lanes::splat(0.005_511_034_382_675_315);
+    let ic6_22: Lanes = t14 + Lanes::splat(0.021_173_300_468_467_895);
     let ic6_23: Lanes = ir7_23 + Lanes::splat(0.000_093_569_097_314_605);
     let t16: Lanes = c7 * t9 - s7 * t10 + t13
         - Lanes::splat(0.000_103_758_917_218_684_92);
     let t17: Lanes = Lanes::splat(0.000_093_569_097_314_605) - m67;
-    let m66: Lanes = ir7_33 + t14 + Lanes::splat(0.005_695_882_368)
-        + Lanes::splat(0.011_794_560_230_238_949);
+    let m66: Lanes = ir7_33 + t14 + Lanes::splat(0.017_490_442_598_238_946);
     let hr6x: Lanes = c6 * hc6x + Lanes::splat(0.068_832_705_569) * s6;
     let t18: Lanes = s6 * hc6x;
     let t19: Lanes = Lanes::splat(0.068_832_705_569) * c6;
@@ -732,15 +725,12 @@ fn mass_matrix_lanes(q: &[Lanes; DOF]) -> [[Lanes; DOF]; DOF] {
     let t26: Lanes = Lanes::splat(0.384) * hc6z;
     let hc5x: Lanes = hr6x - Lanes::splat(0.014_653_732_538);
     let hc5y: Lanes = Lanes::splat(0.050_343_472_49) - hc6z;
-    let hc5z: Lanes = hr6z + Lanes::splat(0.922_397_568_000_000_1)
-        + Lanes::splat(0.423_641_577_598_000_03);
-    let ic5_11: Lanes = ir6_11 + t24 + Lanes::splat(0.354_200_666_112)
-        + Lanes::splat(0.184_011_209_177_299_55);
+    let hc5z: Lanes = hr6z + Lanes::splat(1.346_039_145_598);
+    let ic5_11: Lanes = ir6_11 + t24 + Lanes::splat(0.538_211_875_289_299_6);
     let ic5_12: Lanes = -n6at5x - Lanes::splat(0.001_515_244_473_327_030_1);
     let ic5_13: Lanes = ir6_13 + t25 + Lanes::splat(0.001_026_787_777_028_893_8);
     let t27: Lanes = s6 * t17 - c6 * t16 - Lanes::splat(0.001_515_244_473_327_030_1);
-    let ic5_22: Lanes = m66 + t24 + Lanes::splat(0.354_200_666_112)
-        + Lanes::splat(0.176_044_010_544_524_4);
+    let ic5_22: Lanes = m66 + t24 + Lanes::splat(0.530_244_676_656_524_4);
     let ic5_23: Lanes = ir6_23 + t26 - Lanes::splat(0.017_167_841_384_061_87);
     let t28: Lanes = c6 * t22 - s6 * t23 + t25
         + Lanes::splat(0.001_026_787_777_028_893_8);
@@ -763,22 +753,19 @@ fn mass_matrix_lanes(q: &[Lanes; DOF]) -> [[Lanes; DOF]; DOF] {
     let t36: Lanes = Lanes::splat(0.0825) * hc5z;
     let t37: Lanes = Lanes::splat(0.0825) * hr5z;
     let t38: Lanes = -Lanes::splat(0.165) * hr5x;
-    let hc4x: Lanes = hr5x - Lanes::splat(0.299_311_897_500_000_03)
-        - Lanes::splat(0.190_768_377_15);
+    let hc4x: Lanes = hr5x - Lanes::splat(0.490_080_274_650_000_04);
     let hc4y: Lanes = hc5z + Lanes::splat(0.374_644_408_005);
     let hc4z: Lanes = hr5z + Lanes::splat(0.098_502_069_33);
     let ic4_11: Lanes = ir5_11 + Lanes::splat(0.067_677_270_250_859_91);
     let ic4_12: Lanes = ir5_12 + t36 + Lanes::splat(0.027_715_843_173_625_85);
     let ic4_13: Lanes = ir5_13 + t37 + Lanes::splat(0.003_905_355_026_276_100_3);
     let t39: Lanes = c5 * t28 - s5 * t29 + t36 + Lanes::splat(0.027_715_843_173_625_85);
-    let ic4_22: Lanes = m55 + t38 + Lanes::splat(0.024_693_231_543_750_003)
-        + Lanes::splat(0.032_399_430_424_451_32);
+    let ic4_22: Lanes = m55 + t38 + Lanes::splat(0.057_092_661_968_201_33);
     let ic4_23: Lanes = ir5_23 - Lanes::splat(0.001_644_487_577_369_270_5);
     let t40: Lanes = c5 * t34 - s5 * t35 + t37
         + Lanes::splat(0.003_905_355_026_276_100_3);
     let t41: Lanes = m45 - Lanes::splat(0.001_644_487_577_369_270_5);
-    let m44: Lanes = ir5_33 + t38 + Lanes::splat(0.024_693_231_543_750_003)
-        + Lanes::splat(0.077_586_149_052_539_6);
+    let m44: Lanes = ir5_33 + t38 + Lanes::splat(0.102_279_380_596_289_6);
     let hr4x: Lanes = c4 * hc4x - s4 * hc4y;
     let t42: Lanes = s4 * hc4x;
     let t43: Lanes = c4 * hc4y;
@@ -799,20 +786,16 @@ fn mass_matrix_lanes(q: &[Lanes; DOF]) -> [[Lanes; DOF]; DOF] {
     let t51: Lanes = -Lanes::splat(0.0825) * hr4z;
     let t52: Lanes = Lanes::splat(0.165) * hr4x;
     let t53: Lanes = Lanes::splat(0.316) * hc4z;
-    let ic3_11: Lanes = ir4_11 + t48 + Lanes::splat(0.720_552_707_808_000_1)
-        + Lanes::splat(0.243_194_557_170_614_83);
+    let ic3_11: Lanes = ir4_11 + t48 + Lanes::splat(0.963_747_264_978_615);
     let ic3_12: Lanes = t49 - n4at3x - Lanes::splat(0.008_248_333_140_675_744);
-    let ic3_13: Lanes = ir4_13 + t50 + t51 - Lanes::splat(0.188_118_982_26)
-        - Lanes::splat(0.033_562_581_166_114_255);
+    let ic3_13: Lanes = ir4_13 + t50 + t51 - Lanes::splat(0.221_681_563_426_114_28);
     let t54: Lanes = s4 * t41 - c4 * t40 + t49 - Lanes::splat(0.008_248_333_140_675_744);
-    let ic3_22: Lanes = m44 + t48 + t52 + Lanes::splat(0.769_666_049_695_500_1)
-        + Lanes::splat(0.239_578_013_156_150_1);
+    let ic3_22: Lanes = m44 + t48 + t52 + Lanes::splat(1.009_244_062_851_650_1);
     let ic3_23: Lanes = ir4_23 + t53 - Lanes::splat(0.044_423_673_011_567_58);
-    let t55: Lanes = c4 * t46 - s4 * t47 + t50 + t51 - Lanes::splat(0.188_118_982_26)
-        - Lanes::splat(0.033_562_581_166_114_255);
+    let t55: Lanes = c4 * t46 - s4 * t47 + t50 + t51
+        - Lanes::splat(0.221_681_563_426_114_28);
     let t56: Lanes = t53 - m34 - Lanes::splat(0.044_423_673_011_567_58);
-    let m33: Lanes = ir4_33 + t52 + Lanes::splat(0.049_113_341_887_5)
-        + Lanes::splat(0.018_249_202_292_520_125);
+    let m33: Lanes = ir4_33 + t52 + Lanes::splat(0.067_362_544_180_020_13);
     let t57: Lanes = c3 * ic3_11 - s3 * t54;
     let t58: Lanes = c3 * ic3_12 - s3 * ic3_22;
     let n3at2x: Lanes = c3 * ic3_13 - s3 * ic3_23;
@@ -927,7 +910,7 @@ pub fn mass_matrix_batch(
 /// 4. `∂M/∂qₖ` by differentiating the graph of `M`, each derivative named after what it differentiates (`dm12_dq3`, `dic2_11_dq3`).
 /// 5. The Christoffel symbols `½ (∂M_ij/∂q_k + ∂M_ik/∂q_j − ∂M_jk/∂q_i)` contracted with `q̇` (`cm11`, …).
 ///
-/// Computed in the unrolled recursion (1324 mul, 1009 add, 0 div, 6 trig).
+/// Computed in the unrolled recursion (1282 mul, 993 add, 0 div, 6 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -980,17 +963,17 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let ir7_33: f64 = t23 + t24;
     let t25: f64 = -0.088 * hr7z;
     let t26: f64 = 0.176 * hr7x;
-    let hc6x: f64 = hr7x + 0.064_725_936 + 0.100_241_616_695_000_01;
+    let hc6x: f64 = hr7x + 0.164_967_552_695_000_02;
     let hc6z: f64 = hr7z - 0.017_527_158_935_000_002;
     let ic6_11: f64 = ir7_11 + 0.002_480_460_358_170_789_3;
-    let ic6_12: f64 = 0.003_986_923_479_791_999 - n7at6x + 0.001_524_110_902_883_315;
+    let ic6_12: f64 = 0.005_511_034_382_675_315 - n7at6x;
     let ic6_13: f64 = ir7_13 + t25 - 0.000_103_758_917_218_684_92;
-    let t27: f64 = dir7_23_dq7 + 0.003_986_923_479_791_999 + 0.001_524_110_902_883_315;
-    let ic6_22: f64 = t26 + 0.010_605_534_335_360_945 + 0.010_567_766_133_106_95;
+    let t27: f64 = dir7_23_dq7 + 0.005_511_034_382_675_315;
+    let ic6_22: f64 = t26 + 0.021_173_300_468_467_895;
     let ic6_23: f64 = ir7_23 + 0.000_093_569_097_314_605;
     let t28: f64 = t21 + t22 + t25 - 0.000_103_758_917_218_684_92;
     let t29: f64 = 0.000_093_569_097_314_605 - m67;
-    let m66: f64 = ir7_33 + t26 + 0.005_695_882_368 + 0.011_794_560_230_238_949;
+    let m66: f64 = ir7_33 + t26 + 0.017_490_442_598_238_946;
     let t30: f64 = c6 * hc6x;
     let t31: f64 = 0.068_832_705_569 * s6;
     let hr6x: f64 = t30 + t31;
@@ -1029,12 +1012,12 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let t56: f64 = 0.384 * hc6z;
     let hc5x: f64 = hr6x - 0.014_653_732_538;
     let hc5y: f64 = 0.050_343_472_49 - hc6z;
-    let hc5z: f64 = hr6z + 0.922_397_568_000_000_1 + 0.423_641_577_598_000_03;
-    let ic5_11: f64 = ir6_11 + t54 + 0.354_200_666_112 + 0.184_011_209_177_299_55;
+    let hc5z: f64 = hr6z + 1.346_039_145_598;
+    let ic5_11: f64 = ir6_11 + t54 + 0.538_211_875_289_299_6;
     let ic5_12: f64 = -n6at5x - 0.001_515_244_473_327_030_1;
     let ic5_13: f64 = ir6_13 + t55 + 0.001_026_787_777_028_893_8;
     let t57: f64 = dir6_23_dq6 - 0.001_515_244_473_327_030_1;
-    let ic5_22: f64 = m66 + t54 + 0.354_200_666_112 + 0.176_044_010_544_524_4;
+    let ic5_22: f64 = m66 + t54 + 0.530_244_676_656_524_4;
     let ic5_23: f64 = ir6_23 + t56 - 0.017_167_841_384_061_87;
     let t58: f64 = t50 + t51 + t55 + 0.001_026_787_777_028_893_8;
     let t59: f64 = t56 - m56 - 0.017_167_841_384_061_87;
@@ -1074,18 +1057,18 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let t84: f64 = 0.0825 * hc5z;
     let t85: f64 = 0.0825 * hr5z;
     let t86: f64 = -0.165 * hr5x;
-    let hc4x: f64 = hr5x - 0.299_311_897_500_000_03 - 0.190_768_377_15;
+    let hc4x: f64 = hr5x - 0.490_080_274_650_000_04;
     let hc4y: f64 = hc5z + 0.374_644_408_005;
     let hc4z: f64 = hr5z + 0.098_502_069_33;
     let ic4_11: f64 = ir5_11 + 0.067_677_270_250_859_91;
     let ic4_12: f64 = ir5_12 + t84 + 0.027_715_843_173_625_85;
     let ic4_13: f64 = ir5_13 + t85 + 0.003_905_355_026_276_100_3;
     let t87: f64 = t78 - t79 + t84 + 0.027_715_843_173_625_85;
-    let ic4_22: f64 = m55 + t86 + 0.024_693_231_543_750_003 + 0.032_399_430_424_451_32;
+    let ic4_22: f64 = m55 + t86 + 0.057_092_661_968_201_33;
     let ic4_23: f64 = ir5_23 - 0.001_644_487_577_369_270_5;
     let t88: f64 = t80 - t81 + t85 + 0.003_905_355_026_276_100_3;
     let t89: f64 = m45 - 0.001_644_487_577_369_270_5;
-    let m44: f64 = ir5_33 + t86 + 0.024_693_231_543_750_003 + 0.077_586_149_052_539_6;
+    let m44: f64 = ir5_33 + t86 + 0.102_279_380_596_289_6;
     let t90: f64 = c4 * hc4x;
     let t91: f64 = s4 * hc4y;
     let hr4x: f64 = t90 - t91;
@@ -1125,18 +1108,15 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let t117: f64 = -0.0825 * hr4z;
     let t118: f64 = 0.165 * hr4x;
     let t119: f64 = 0.316 * hc4z;
-    let ic3_11: f64 = ir4_11 + t114 + 0.720_552_707_808_000_1 + 0.243_194_557_170_614_83;
+    let ic3_11: f64 = ir4_11 + t114 + 0.963_747_264_978_615;
     let ic3_12: f64 = t115 - n4at3x - 0.008_248_333_140_675_744;
-    let ic3_13: f64 = ir4_13 + t116 + t117 - 0.188_118_982_26
-        - 0.033_562_581_166_114_255;
+    let ic3_13: f64 = ir4_13 + t116 + t117 - 0.221_681_563_426_114_28;
     let t120: f64 = dir4_23_dq4 + t115 - 0.008_248_333_140_675_744;
-    let ic3_22: f64 = m44 + t114 + t118 + 0.769_666_049_695_500_1
-        + 0.239_578_013_156_150_1;
+    let ic3_22: f64 = m44 + t114 + t118 + 1.009_244_062_851_650_1;
     let ic3_23: f64 = ir4_23 + t119 - 0.044_423_673_011_567_58;
-    let t121: f64 = t110 + t111 + t116 + t117 - 0.188_118_982_26
-        - 0.033_562_581_166_114_255;
+    let t121: f64 = t110 + t111 + t116 + t117 - 0.221_681_563_426_114_28;
     let t122: f64 = t119 - m34 - 0.044_423_673_011_567_58;
-    let m33: f64 = ir4_33 + t118 + 0.049_113_341_887_5 + 0.018_249_202_292_520_125;
+    let m33: f64 = ir4_33 + t118 + 0.067_362_544_180_020_13;
     let t123: f64 = c3 * ic3_11 - s3 * t120;
     let t124: f64 = c3 * ic3_12 - s3 * ic3_22;
     let n3at2x: f64 = c3 * ic3_13 - s3 * ic3_23;
@@ -1683,36 +1663,33 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let t286: f64 = dm15_dq2 + dm12_dq5;
     let t287: f64 = dm16_dq2 + dm12_dq6;
     let t288: f64 = dm17_dq2 + dm12_dq7;
-    let cm12: f64 = t283 + 0.5 * qd[1] * 2.0 * dm12_dq2 + 0.5 * qd[2] * t284
-        + 0.5 * qd[3] * t285 + 0.5 * qd[4] * t286 + 0.5 * qd[5] * t287
-        + 0.5 * qd[6] * t288;
+    let cm12: f64 = t283 + qd[1] * dm12_dq2 + 0.5 * qd[2] * t284 + 0.5 * qd[3] * t285
+        + 0.5 * qd[4] * t286 + 0.5 * qd[5] * t287 + 0.5 * qd[6] * t288;
     let t289: f64 = 0.5 * qd[0] * dir2_33_dq3;
     let t290: f64 = dm14_dq3 + dm13_dq4;
     let t291: f64 = dm15_dq3 + dm13_dq5;
     let t292: f64 = dm16_dq3 + dm13_dq6;
     let t293: f64 = dm17_dq3 + dm13_dq7;
-    let cm13: f64 = t289 + 0.5 * qd[1] * t284 - 0.5 * qd[2] * 2.0 * t179
-        + 0.5 * qd[3] * t290 + 0.5 * qd[4] * t291 + 0.5 * qd[5] * t292
-        + 0.5 * qd[6] * t293;
+    let cm13: f64 = t289 + 0.5 * qd[1] * t284 - qd[2] * t179 + 0.5 * qd[3] * t290
+        + 0.5 * qd[4] * t291 + 0.5 * qd[5] * t292 + 0.5 * qd[6] * t293;
     let t294: f64 = 0.5 * qd[0] * dir2_33_dq4;
     let t295: f64 = dm15_dq4 + dm14_dq5;
     let t296: f64 = dm16_dq4 + dm14_dq6;
     let t297: f64 = dm17_dq4 + dm14_dq7;
-    let cm14: f64 = t294 + 0.5 * qd[1] * t285 + 0.5 * qd[2] * t290
-        + 0.5 * qd[3] * 2.0 * dm14_dq4 + 0.5 * qd[4] * t295 + 0.5 * qd[5] * t296
-        + 0.5 * qd[6] * t297;
+    let cm14: f64 = t294 + 0.5 * qd[1] * t285 + 0.5 * qd[2] * t290 + qd[3] * dm14_dq4
+        + 0.5 * qd[4] * t295 + 0.5 * qd[5] * t296 + 0.5 * qd[6] * t297;
     let t298: f64 = 0.5 * qd[0] * dir2_33_dq5;
     let t299: f64 = dm16_dq5 + dm15_dq6;
     let t300: f64 = dm17_dq5 + dm15_dq7;
     let cm15: f64 = t298 + 0.5 * qd[1] * t286 + 0.5 * qd[2] * t291 + 0.5 * qd[3] * t295
-        + 0.5 * qd[4] * 2.0 * dm15_dq5 + 0.5 * qd[5] * t299 + 0.5 * qd[6] * t300;
+        + qd[4] * dm15_dq5 + 0.5 * qd[5] * t299 + 0.5 * qd[6] * t300;
     let t301: f64 = 0.5 * qd[0] * dir2_33_dq6;
     let t302: f64 = dm17_dq6 + dm16_dq7;
     let cm16: f64 = t301 + 0.5 * qd[1] * t287 + 0.5 * qd[2] * t292 + 0.5 * qd[3] * t296
-        + 0.5 * qd[4] * t299 + 0.5 * qd[5] * 2.0 * dm16_dq6 + 0.5 * qd[6] * t302;
+        + 0.5 * qd[4] * t299 + qd[5] * dm16_dq6 + 0.5 * qd[6] * t302;
     let t303: f64 = 0.5 * qd[0] * dir2_33_dq7;
     let cm17: f64 = t303 + 0.5 * qd[1] * t288 + 0.5 * qd[2] * t293 + 0.5 * qd[3] * t297
-        + 0.5 * qd[4] * t300 + 0.5 * qd[5] * t302 + 0.5 * qd[6] * 2.0 * dm17_dq7;
+        + 0.5 * qd[4] * t300 + 0.5 * qd[5] * t302 + qd[6] * dm17_dq7;
     let t304: f64 = dm12_dq3 - dm13_dq2;
     let t305: f64 = dm12_dq4 - dm14_dq2;
     let t306: f64 = dm12_dq5 - dm15_dq2;
@@ -1728,28 +1705,26 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let t311: f64 = n5at2x + dm23_dq5;
     let t312: f64 = n6at2x + dm23_dq6;
     let t313: f64 = n7at2x + dm23_dq7;
-    let cm23: f64 = 0.5 * qd[0] * t304 + t309 + 0.5 * qd[2] * 2.0 * n3at2x
-        + 0.5 * qd[3] * t310 + 0.5 * qd[4] * t311 + 0.5 * qd[5] * t312
-        + 0.5 * qd[6] * t313;
+    let cm23: f64 = 0.5 * qd[0] * t304 + t309 + qd[2] * n3at2x + 0.5 * qd[3] * t310
+        + 0.5 * qd[4] * t311 + 0.5 * qd[5] * t312 + 0.5 * qd[6] * t313;
     let t314: f64 = 0.5 * qd[1] * dir3_33_dq4;
     let t315: f64 = dm25_dq4 + dm24_dq5;
     let t316: f64 = dm26_dq4 + dm24_dq6;
     let t317: f64 = dm27_dq4 + dm24_dq7;
-    let cm24: f64 = 0.5 * qd[0] * t305 + t314 + 0.5 * qd[2] * t310
-        + 0.5 * qd[3] * 2.0 * dm24_dq4 + 0.5 * qd[4] * t315 + 0.5 * qd[5] * t316
-        + 0.5 * qd[6] * t317;
+    let cm24: f64 = 0.5 * qd[0] * t305 + t314 + 0.5 * qd[2] * t310 + qd[3] * dm24_dq4
+        + 0.5 * qd[4] * t315 + 0.5 * qd[5] * t316 + 0.5 * qd[6] * t317;
     let t318: f64 = 0.5 * qd[1] * dir3_33_dq5;
     let t319: f64 = dm26_dq5 + dm25_dq6;
     let t320: f64 = dm27_dq5 + dm25_dq7;
     let cm25: f64 = 0.5 * qd[0] * t306 + t318 + 0.5 * qd[2] * t311 + 0.5 * qd[3] * t315
-        + 0.5 * qd[4] * 2.0 * dm25_dq5 + 0.5 * qd[5] * t319 + 0.5 * qd[6] * t320;
+        + qd[4] * dm25_dq5 + 0.5 * qd[5] * t319 + 0.5 * qd[6] * t320;
     let t321: f64 = 0.5 * qd[1] * dir3_33_dq6;
     let t322: f64 = dm27_dq6 + dm26_dq7;
     let cm26: f64 = 0.5 * qd[0] * t307 + t321 + 0.5 * qd[2] * t312 + 0.5 * qd[3] * t316
-        + 0.5 * qd[4] * t319 + 0.5 * qd[5] * 2.0 * dm26_dq6 + 0.5 * qd[6] * t322;
+        + 0.5 * qd[4] * t319 + qd[5] * dm26_dq6 + 0.5 * qd[6] * t322;
     let t323: f64 = 0.5 * qd[1] * dir3_33_dq7;
     let cm27: f64 = 0.5 * qd[0] * t308 + t323 + 0.5 * qd[2] * t313 + 0.5 * qd[3] * t317
-        + 0.5 * qd[4] * t320 + 0.5 * qd[5] * t322 + 0.5 * qd[6] * 2.0 * dm27_dq7;
+        + 0.5 * qd[4] * t320 + 0.5 * qd[5] * t322 + qd[6] * dm27_dq7;
     let t324: f64 = dm13_dq2 - dm12_dq3;
     let t325: f64 = dm13_dq4 - dm14_dq3;
     let t326: f64 = dm13_dq5 - dm15_dq3;
@@ -1769,21 +1744,20 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let t334: f64 = dm35_dq4 + dm34_dq5;
     let t335: f64 = dm36_dq4 + dm34_dq6;
     let t336: f64 = dm37_dq4 + dm34_dq7;
-    let cm34: f64 = 0.5 * qd[0] * t325 + 0.5 * qd[1] * t329 + t333
-        + 0.5 * qd[3] * 2.0 * n4at3x + 0.5 * qd[4] * t334 + 0.5 * qd[5] * t335
-        + 0.5 * qd[6] * t336;
+    let cm34: f64 = 0.5 * qd[0] * t325 + 0.5 * qd[1] * t329 + t333 + qd[3] * n4at3x
+        + 0.5 * qd[4] * t334 + 0.5 * qd[5] * t335 + 0.5 * qd[6] * t336;
     let t337: f64 = 0.5 * qd[2] * dm33_dq5;
     let t338: f64 = dm36_dq5 + dm35_dq6;
     let t339: f64 = dm37_dq5 + dm35_dq7;
     let cm35: f64 = 0.5 * qd[0] * t326 + 0.5 * qd[1] * t330 + t337 + 0.5 * qd[3] * t334
-        + 0.5 * qd[4] * 2.0 * dm35_dq5 + 0.5 * qd[5] * t338 + 0.5 * qd[6] * t339;
+        + qd[4] * dm35_dq5 + 0.5 * qd[5] * t338 + 0.5 * qd[6] * t339;
     let t340: f64 = 0.5 * qd[2] * dm33_dq6;
     let t341: f64 = dm37_dq6 + dm36_dq7;
     let cm36: f64 = 0.5 * qd[0] * t327 + 0.5 * qd[1] * t331 + t340 + 0.5 * qd[3] * t335
-        + 0.5 * qd[4] * t338 + 0.5 * qd[5] * 2.0 * dm36_dq6 + 0.5 * qd[6] * t341;
+        + 0.5 * qd[4] * t338 + qd[5] * dm36_dq6 + 0.5 * qd[6] * t341;
     let t342: f64 = 0.5 * qd[2] * dm33_dq7;
     let cm37: f64 = 0.5 * qd[0] * t328 + 0.5 * qd[1] * t332 + t342 + 0.5 * qd[3] * t336
-        + 0.5 * qd[4] * t339 + 0.5 * qd[5] * t341 + 0.5 * qd[6] * 2.0 * dm37_dq7;
+        + 0.5 * qd[4] * t339 + 0.5 * qd[5] * t341 + qd[6] * dm37_dq7;
     let t343: f64 = dm14_dq2 - dm12_dq4;
     let t344: f64 = dm14_dq3 - dm13_dq4;
     let t345: f64 = dm14_dq5 - dm15_dq4;
@@ -1808,14 +1782,14 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let t356: f64 = ddn6at4x_dq5_dq5 + dm45_dq6;
     let t357: f64 = ddn7at4x_dq5_dq5 + dm45_dq7;
     let cm45: f64 = 0.5 * qd[0] * t345 + 0.5 * qd[1] * t349 + 0.5 * qd[2] * t352 + t355
-        + 0.5 * qd[4] * 2.0 * dm45_dq5 + 0.5 * qd[5] * t356 + 0.5 * qd[6] * t357;
+        + qd[4] * dm45_dq5 + 0.5 * qd[5] * t356 + 0.5 * qd[6] * t357;
     let t358: f64 = 0.5 * qd[3] * dm44_dq6;
     let t359: f64 = dm47_dq6 + dm46_dq7;
     let cm46: f64 = 0.5 * qd[0] * t346 + 0.5 * qd[1] * t350 + 0.5 * qd[2] * t353 + t358
-        + 0.5 * qd[4] * t356 + 0.5 * qd[5] * 2.0 * dm46_dq6 + 0.5 * qd[6] * t359;
+        + 0.5 * qd[4] * t356 + qd[5] * dm46_dq6 + 0.5 * qd[6] * t359;
     let t360: f64 = 0.5 * qd[3] * dm44_dq7;
     let cm47: f64 = 0.5 * qd[0] * t347 + 0.5 * qd[1] * t351 + 0.5 * qd[2] * t354 + t360
-        + 0.5 * qd[4] * t357 + 0.5 * qd[5] * t359 + 0.5 * qd[6] * 2.0 * dm47_dq7;
+        + 0.5 * qd[4] * t357 + 0.5 * qd[5] * t359 + qd[6] * dm47_dq7;
     let t361: f64 = dm15_dq2 - dm12_dq5;
     let t362: f64 = dm15_dq3 - dm13_dq5;
     let t363: f64 = dm15_dq4 - dm14_dq5;
@@ -1842,10 +1816,10 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let t375: f64 = 0.5 * qd[4] * dir6_33_dq6;
     let t376: f64 = dm57_dq6 + dm56_dq7;
     let cm56: f64 = 0.5 * qd[0] * t364 + 0.5 * qd[1] * t368 + 0.5 * qd[2] * t371
-        + 0.5 * qd[3] * t373 + t375 + 0.5 * qd[5] * 2.0 * n6at5x + 0.5 * qd[6] * t376;
+        + 0.5 * qd[3] * t373 + t375 + qd[5] * n6at5x + 0.5 * qd[6] * t376;
     let t377: f64 = 0.5 * qd[4] * dir6_33_dq7;
     let cm57: f64 = 0.5 * qd[0] * t365 + 0.5 * qd[1] * t369 + 0.5 * qd[2] * t372
-        + 0.5 * qd[3] * t374 + t377 + 0.5 * qd[5] * t376 + 0.5 * qd[6] * 2.0 * dm57_dq7;
+        + 0.5 * qd[3] * t374 + t377 + 0.5 * qd[5] * t376 + qd[6] * dm57_dq7;
     let t378: f64 = dm16_dq2 - dm12_dq6;
     let t379: f64 = dm16_dq3 - dm13_dq6;
     let t380: f64 = dm16_dq4 - dm14_dq6;
@@ -1874,7 +1848,7 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let cm66: f64 = 0.5 * qd[6] * dm66_dq7;
     let t393: f64 = 0.5 * qd[5] * dm66_dq7;
     let cm67: f64 = 0.5 * qd[0] * t382 + 0.5 * qd[1] * t386 + 0.5 * qd[2] * t389
-        + 0.5 * qd[3] * t391 + 0.5 * qd[4] * t392 + t393 + 0.5 * qd[6] * 2.0 * n7at6x;
+        + 0.5 * qd[3] * t391 + 0.5 * qd[4] * t392 + t393 + qd[6] * n7at6x;
     let t394: f64 = dm17_dq2 - dm12_dq7;
     let t395: f64 = dm17_dq3 - dm13_dq7;
     let t396: f64 = dm17_dq4 - dm14_dq7;
@@ -2180,7 +2154,7 @@ pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
 /// 2. The composite bodies' masses and first moments from the tip in (`mc3`, `hc3x`).
 /// 3. Per joint, the moment `g × h` about its axis (a joint that turns) or the weight along it (one that slides).
 ///
-/// Computed in the unrolled recursion (50 mul, 41 add, 0 div, 6 trig).
+/// Computed in the unrolled recursion (50 mul, 36 add, 0 div, 6 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -2199,23 +2173,23 @@ pub fn gravity(q: &[f64; DOF]) -> [f64; DOF] {
     ]);
     let hr7x: f64 = 0.007_735_484_874 * c7 + 0.003_127_439_543_999_999_6 * s7;
     let hr7z: f64 = 0.007_735_484_874 * s7 - 0.003_127_439_543_999_999_6 * c7;
-    let hc6x: f64 = hr7x + 0.064_725_936 + 0.100_241_616_695_000_01;
+    let hc6x: f64 = hr7x + 0.164_967_552_695_000_02;
     let hc6z: f64 = hr7z - 0.017_527_158_935_000_002;
     let hr6x: f64 = c6 * hc6x + 0.068_832_705_569 * s6;
     let hr6z: f64 = s6 * hc6x - 0.068_832_705_569 * c6;
     let hc5x: f64 = hr6x - 0.014_653_732_538;
     let hc5y: f64 = 0.050_343_472_49 - hc6z;
-    let hc5z: f64 = hr6z + 0.922_397_568_000_000_1 + 0.423_641_577_598_000_03;
+    let hc5z: f64 = hr6z + 1.346_039_145_598;
     let hr5x: f64 = c5 * hc5x - s5 * hc5y;
     let hr5z: f64 = -s5 * hc5x - c5 * hc5y;
-    let hc4x: f64 = hr5x - 0.299_311_897_500_000_03 - 0.190_768_377_15;
+    let hc4x: f64 = hr5x - 0.490_080_274_650_000_04;
     let hc4y: f64 = hc5z + 0.374_644_408_005;
     let hc4z: f64 = hr5z + 0.098_502_069_33;
     let hr4x: f64 = c4 * hc4x - s4 * hc4y;
     let hr4z: f64 = s4 * hc4x + c4 * hc4y;
-    let hc3x: f64 = hr4x + 0.595_313_235 + 0.088_844_724_872;
+    let hc3x: f64 = hr4x + 0.684_157_959_872;
     let hc3y: f64 = 0.126_729_164_208 - hc4z;
-    let hc3z: f64 = hr4z + 2.280_230_088 + 0.805_530_240_792;
+    let hc3z: f64 = hr4z + 3.085_760_328_792_000_4;
     let hr3x: f64 = c3 * hc3x - s3 * hc3y;
     let hc2x: f64 = hr3x - 0.002_031_994_566;
     let hc2y: f64 = -hc3z - 0.018_579_714_719_999_998;
@@ -2907,7 +2881,7 @@ pub fn inverse_dynamics_batch(
 /// 6. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
 /// 7. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
 ///
-/// Computed in the unrolled Newton–Euler (830 mul, 678 add, 7 div, 6 trig).
+/// Computed in the unrolled Newton–Euler (830 mul, 662 add, 7 div, 6 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -2951,17 +2925,17 @@ pub fn forward_dynamics(
     let ir7_33: f64 = s7 * t9 + c7 * t10;
     let t13: f64 = -0.088 * hr7z;
     let t14: f64 = 0.176 * hr7x;
-    let hc6x: f64 = hr7x + 0.064_725_936 + 0.100_241_616_695_000_01;
+    let hc6x: f64 = hr7x + 0.164_967_552_695_000_02;
     let hc6z: f64 = hr7z - 0.017_527_158_935_000_002;
     let ic6_11: f64 = ir7_11 + 0.002_480_460_358_170_789_3;
-    let ic6_12: f64 = 0.003_986_923_479_791_999 - n7at6x + 0.001_524_110_902_883_315;
+    let ic6_12: f64 = 0.005_511_034_382_675_315 - n7at6x;
     let ic6_13: f64 = ir7_13 + t13 - 0.000_103_758_917_218_684_92;
-    let t15: f64 = t7 - t8 + 0.003_986_923_479_791_999 + 0.001_524_110_902_883_315;
-    let ic6_22: f64 = t14 + 0.010_605_534_335_360_945 + 0.010_567_766_133_106_95;
+    let t15: f64 = t7 - t8 + 0.005_511_034_382_675_315;
+    let ic6_22: f64 = t14 + 0.021_173_300_468_467_895;
     let ic6_23: f64 = ir7_23 + 0.000_093_569_097_314_605;
     let t16: f64 = c7 * t9 - s7 * t10 + t13 - 0.000_103_758_917_218_684_92;
     let t17: f64 = 0.000_093_569_097_314_605 - m67;
-    let m66: f64 = ir7_33 + t14 + 0.005_695_882_368 + 0.011_794_560_230_238_949;
+    let m66: f64 = ir7_33 + t14 + 0.017_490_442_598_238_946;
     let hr6x: f64 = c6 * hc6x + 0.068_832_705_569 * s6;
     let t18: f64 = s6 * hc6x;
     let t19: f64 = 0.068_832_705_569 * c6;
@@ -2981,12 +2955,12 @@ pub fn forward_dynamics(
     let t26: f64 = 0.384 * hc6z;
     let hc5x: f64 = hr6x - 0.014_653_732_538;
     let hc5y: f64 = 0.050_343_472_49 - hc6z;
-    let hc5z: f64 = hr6z + 0.922_397_568_000_000_1 + 0.423_641_577_598_000_03;
-    let ic5_11: f64 = ir6_11 + t24 + 0.354_200_666_112 + 0.184_011_209_177_299_55;
+    let hc5z: f64 = hr6z + 1.346_039_145_598;
+    let ic5_11: f64 = ir6_11 + t24 + 0.538_211_875_289_299_6;
     let ic5_12: f64 = -n6at5x - 0.001_515_244_473_327_030_1;
     let ic5_13: f64 = ir6_13 + t25 + 0.001_026_787_777_028_893_8;
     let t27: f64 = s6 * t17 - c6 * t16 - 0.001_515_244_473_327_030_1;
-    let ic5_22: f64 = m66 + t24 + 0.354_200_666_112 + 0.176_044_010_544_524_4;
+    let ic5_22: f64 = m66 + t24 + 0.530_244_676_656_524_4;
     let ic5_23: f64 = ir6_23 + t26 - 0.017_167_841_384_061_87;
     let t28: f64 = c6 * t22 - s6 * t23 + t25 + 0.001_026_787_777_028_893_8;
     let t29: f64 = t26 - m56 - 0.017_167_841_384_061_87;
@@ -3008,18 +2982,18 @@ pub fn forward_dynamics(
     let t36: f64 = 0.0825 * hc5z;
     let t37: f64 = 0.0825 * hr5z;
     let t38: f64 = -0.165 * hr5x;
-    let hc4x: f64 = hr5x - 0.299_311_897_500_000_03 - 0.190_768_377_15;
+    let hc4x: f64 = hr5x - 0.490_080_274_650_000_04;
     let hc4y: f64 = hc5z + 0.374_644_408_005;
     let hc4z: f64 = hr5z + 0.098_502_069_33;
     let ic4_11: f64 = ir5_11 + 0.067_677_270_250_859_91;
     let ic4_12: f64 = ir5_12 + t36 + 0.027_715_843_173_625_85;
     let ic4_13: f64 = ir5_13 + t37 + 0.003_905_355_026_276_100_3;
     let t39: f64 = c5 * t28 - s5 * t29 + t36 + 0.027_715_843_173_625_85;
-    let ic4_22: f64 = m55 + t38 + 0.024_693_231_543_750_003 + 0.032_399_430_424_451_32;
+    let ic4_22: f64 = m55 + t38 + 0.057_092_661_968_201_33;
     let ic4_23: f64 = ir5_23 - 0.001_644_487_577_369_270_5;
     let t40: f64 = c5 * t34 - s5 * t35 + t37 + 0.003_905_355_026_276_100_3;
     let t41: f64 = m45 - 0.001_644_487_577_369_270_5;
-    let m44: f64 = ir5_33 + t38 + 0.024_693_231_543_750_003 + 0.077_586_149_052_539_6;
+    let m44: f64 = ir5_33 + t38 + 0.102_279_380_596_289_6;
     let hr4x: f64 = c4 * hc4x - s4 * hc4y;
     let t42: f64 = s4 * hc4x;
     let t43: f64 = c4 * hc4y;
@@ -3040,17 +3014,15 @@ pub fn forward_dynamics(
     let t51: f64 = -0.0825 * hr4z;
     let t52: f64 = 0.165 * hr4x;
     let t53: f64 = 0.316 * hc4z;
-    let ic3_11: f64 = ir4_11 + t48 + 0.720_552_707_808_000_1 + 0.243_194_557_170_614_83;
+    let ic3_11: f64 = ir4_11 + t48 + 0.963_747_264_978_615;
     let ic3_12: f64 = t49 - n4at3x - 0.008_248_333_140_675_744;
-    let ic3_13: f64 = ir4_13 + t50 + t51 - 0.188_118_982_26 - 0.033_562_581_166_114_255;
+    let ic3_13: f64 = ir4_13 + t50 + t51 - 0.221_681_563_426_114_28;
     let t54: f64 = s4 * t41 - c4 * t40 + t49 - 0.008_248_333_140_675_744;
-    let ic3_22: f64 = m44 + t48 + t52 + 0.769_666_049_695_500_1
-        + 0.239_578_013_156_150_1;
+    let ic3_22: f64 = m44 + t48 + t52 + 1.009_244_062_851_650_1;
     let ic3_23: f64 = ir4_23 + t53 - 0.044_423_673_011_567_58;
-    let t55: f64 = c4 * t46 - s4 * t47 + t50 + t51 - 0.188_118_982_26
-        - 0.033_562_581_166_114_255;
+    let t55: f64 = c4 * t46 - s4 * t47 + t50 + t51 - 0.221_681_563_426_114_28;
     let t56: f64 = t53 - m34 - 0.044_423_673_011_567_58;
-    let m33: f64 = ir4_33 + t52 + 0.049_113_341_887_5 + 0.018_249_202_292_520_125;
+    let m33: f64 = ir4_33 + t52 + 0.067_362_544_180_020_13;
     let t57: f64 = c3 * ic3_11 - s3 * t54;
     let t58: f64 = c3 * ic3_12 - s3 * ic3_22;
     let n3at2x: f64 = c3 * ic3_13 - s3 * ic3_23;
@@ -3466,23 +3438,18 @@ fn forward_dynamics_lanes(
     let ir7_33: Lanes = s7 * t9 + c7 * t10;
     let t13: Lanes = -Lanes::splat(0.088) * hr7z;
     let t14: Lanes = Lanes::splat(0.176) * hr7x;
-    let hc6x: Lanes = hr7x + Lanes::splat(0.064_725_936)
-        + Lanes::splat(0.100_241_616_695_000_01);
+    let hc6x: Lanes = hr7x + Lanes::splat(0.164_967_552_695_000_02);
     let hc6z: Lanes = hr7z - Lanes::splat(0.017_527_158_935_000_002);
     let ic6_11: Lanes = ir7_11 + Lanes::splat(0.002_480_460_358_170_789_3);
-    let ic6_12: Lanes = Lanes::splat(0.003_986_923_479_791_999) - n7at6x
-        + Lanes::splat(0.001_524_110_902_883_315);
+    let ic6_12: Lanes = Lanes::splat(0.005_511_034_382_675_315) - n7at6x;
     let ic6_13: Lanes = ir7_13 + t13 - Lanes::splat(0.000_103_758_917_218_684_92);
-    let t15: Lanes = t7 - t8 + Lanes::splat(0.003_986_923_479_791_999)
-        + Lanes::splat(0.001_524_110_902_883_315);
-    let ic6_22: Lanes = t14 + Lanes::splat(0.010_605_534_335_360_945)
-        + Lanes::splat(0.010_567_766_133_106_95);
+    let t15: Lanes = t7 - t8 + Lanes::splat(0.005_511_034_382_675_315);
+    let ic6_22: Lanes = t14 + Lanes::splat(0.021_173_300_468_467_895);
     let ic6_23: Lanes = ir7_23 + Lanes::splat(0.000_093_569_097_314_605);
     let t16: Lanes = c7 * t9 - s7 * t10 + t13
         - Lanes::splat(0.000_103_758_917_218_684_92);
     let t17: Lanes = Lanes::splat(0.000_093_569_097_314_605) - m67;
-    let m66: Lanes = ir7_33 + t14 + Lanes::splat(0.005_695_882_368)
-        + Lanes::splat(0.011_794_560_230_238_949);
+    let m66: Lanes = ir7_33 + t14 + Lanes::splat(0.017_490_442_598_238_946);
     let hr6x: Lanes = c6 * hc6x + Lanes::splat(0.068_832_705_569) * s6;
     let t18: Lanes = s6 * hc6x;
     let t19: Lanes = Lanes::splat(0.068_832_705_569) * c6;
@@ -3502,15 +3469,12 @@ fn forward_dynamics_lanes(
     let t26: Lanes = Lanes::splat(0.384) * hc6z;
     let hc5x: Lanes = hr6x - Lanes::splat(0.014_653_732_538);
     let hc5y: Lanes = Lanes::splat(0.050_343_472_49) - hc6z;
-    let hc5z: Lanes = hr6z + Lanes::splat(0.922_397_568_000_000_1)
-        + Lanes::splat(0.423_641_577_598_000_03);
-    let ic5_11: Lanes = ir6_11 + t24 + Lanes::splat(0.354_200_666_112)
-        + Lanes::splat(0.184_011_209_177_299_55);
+    let hc5z: Lanes = hr6z + Lanes::splat(1.346_039_145_598);
+    let ic5_11: Lanes = ir6_11 + t24 + Lanes::splat(0.538_211_875_289_299_6);
     let ic5_12: Lanes = -n6at5x - Lanes::splat(0.001_515_244_473_327_030_1);
     let ic5_13: Lanes = ir6_13 + t25 + Lanes::splat(0.001_026_787_777_028_893_8);
     let t27: Lanes = s6 * t17 - c6 * t16 - Lanes::splat(0.001_515_244_473_327_030_1);
-    let ic5_22: Lanes = m66 + t24 + Lanes::splat(0.354_200_666_112)
-        + Lanes::splat(0.176_044_010_544_524_4);
+    let ic5_22: Lanes = m66 + t24 + Lanes::splat(0.530_244_676_656_524_4);
     let ic5_23: Lanes = ir6_23 + t26 - Lanes::splat(0.017_167_841_384_061_87);
     let t28: Lanes = c6 * t22 - s6 * t23 + t25
         + Lanes::splat(0.001_026_787_777_028_893_8);
@@ -3533,22 +3497,19 @@ fn forward_dynamics_lanes(
     let t36: Lanes = Lanes::splat(0.0825) * hc5z;
     let t37: Lanes = Lanes::splat(0.0825) * hr5z;
     let t38: Lanes = -Lanes::splat(0.165) * hr5x;
-    let hc4x: Lanes = hr5x - Lanes::splat(0.299_311_897_500_000_03)
-        - Lanes::splat(0.190_768_377_15);
+    let hc4x: Lanes = hr5x - Lanes::splat(0.490_080_274_650_000_04);
     let hc4y: Lanes = hc5z + Lanes::splat(0.374_644_408_005);
     let hc4z: Lanes = hr5z + Lanes::splat(0.098_502_069_33);
     let ic4_11: Lanes = ir5_11 + Lanes::splat(0.067_677_270_250_859_91);
     let ic4_12: Lanes = ir5_12 + t36 + Lanes::splat(0.027_715_843_173_625_85);
     let ic4_13: Lanes = ir5_13 + t37 + Lanes::splat(0.003_905_355_026_276_100_3);
     let t39: Lanes = c5 * t28 - s5 * t29 + t36 + Lanes::splat(0.027_715_843_173_625_85);
-    let ic4_22: Lanes = m55 + t38 + Lanes::splat(0.024_693_231_543_750_003)
-        + Lanes::splat(0.032_399_430_424_451_32);
+    let ic4_22: Lanes = m55 + t38 + Lanes::splat(0.057_092_661_968_201_33);
     let ic4_23: Lanes = ir5_23 - Lanes::splat(0.001_644_487_577_369_270_5);
     let t40: Lanes = c5 * t34 - s5 * t35 + t37
         + Lanes::splat(0.003_905_355_026_276_100_3);
     let t41: Lanes = m45 - Lanes::splat(0.001_644_487_577_369_270_5);
-    let m44: Lanes = ir5_33 + t38 + Lanes::splat(0.024_693_231_543_750_003)
-        + Lanes::splat(0.077_586_149_052_539_6);
+    let m44: Lanes = ir5_33 + t38 + Lanes::splat(0.102_279_380_596_289_6);
     let hr4x: Lanes = c4 * hc4x - s4 * hc4y;
     let t42: Lanes = s4 * hc4x;
     let t43: Lanes = c4 * hc4y;
@@ -3569,20 +3530,16 @@ fn forward_dynamics_lanes(
     let t51: Lanes = -Lanes::splat(0.0825) * hr4z;
     let t52: Lanes = Lanes::splat(0.165) * hr4x;
     let t53: Lanes = Lanes::splat(0.316) * hc4z;
-    let ic3_11: Lanes = ir4_11 + t48 + Lanes::splat(0.720_552_707_808_000_1)
-        + Lanes::splat(0.243_194_557_170_614_83);
+    let ic3_11: Lanes = ir4_11 + t48 + Lanes::splat(0.963_747_264_978_615);
     let ic3_12: Lanes = t49 - n4at3x - Lanes::splat(0.008_248_333_140_675_744);
-    let ic3_13: Lanes = ir4_13 + t50 + t51 - Lanes::splat(0.188_118_982_26)
-        - Lanes::splat(0.033_562_581_166_114_255);
+    let ic3_13: Lanes = ir4_13 + t50 + t51 - Lanes::splat(0.221_681_563_426_114_28);
     let t54: Lanes = s4 * t41 - c4 * t40 + t49 - Lanes::splat(0.008_248_333_140_675_744);
-    let ic3_22: Lanes = m44 + t48 + t52 + Lanes::splat(0.769_666_049_695_500_1)
-        + Lanes::splat(0.239_578_013_156_150_1);
+    let ic3_22: Lanes = m44 + t48 + t52 + Lanes::splat(1.009_244_062_851_650_1);
     let ic3_23: Lanes = ir4_23 + t53 - Lanes::splat(0.044_423_673_011_567_58);
-    let t55: Lanes = c4 * t46 - s4 * t47 + t50 + t51 - Lanes::splat(0.188_118_982_26)
-        - Lanes::splat(0.033_562_581_166_114_255);
+    let t55: Lanes = c4 * t46 - s4 * t47 + t50 + t51
+        - Lanes::splat(0.221_681_563_426_114_28);
     let t56: Lanes = t53 - m34 - Lanes::splat(0.044_423_673_011_567_58);
-    let m33: Lanes = ir4_33 + t52 + Lanes::splat(0.049_113_341_887_5)
-        + Lanes::splat(0.018_249_202_292_520_125);
+    let m33: Lanes = ir4_33 + t52 + Lanes::splat(0.067_362_544_180_020_13);
     let t57: Lanes = c3 * ic3_11 - s3 * t54;
     let t58: Lanes = c3 * ic3_12 - s3 * ic3_22;
     let n3at2x: Lanes = c3 * ic3_13 - s3 * ic3_23;
@@ -4050,7 +4007,7 @@ pub fn forward_dynamics_batch(
 /// 3. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
 /// 4. `½ q̇ᵀ M q̇`, each off-diagonal pair once.
 ///
-/// Computed in the unrolled recursion (300 mul, 251 add, 0 div, 6 trig).
+/// Computed in the unrolled recursion (300 mul, 235 add, 0 div, 6 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -4090,17 +4047,17 @@ pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
     let ir7_33: f64 = s7 * t9 + c7 * t10;
     let t13: f64 = -0.088 * hr7z;
     let t14: f64 = 0.176 * hr7x;
-    let hc6x: f64 = hr7x + 0.064_725_936 + 0.100_241_616_695_000_01;
+    let hc6x: f64 = hr7x + 0.164_967_552_695_000_02;
     let hc6z: f64 = hr7z - 0.017_527_158_935_000_002;
     let ic6_11: f64 = ir7_11 + 0.002_480_460_358_170_789_3;
-    let ic6_12: f64 = 0.003_986_923_479_791_999 - n7at6x + 0.001_524_110_902_883_315;
+    let ic6_12: f64 = 0.005_511_034_382_675_315 - n7at6x;
     let ic6_13: f64 = ir7_13 + t13 - 0.000_103_758_917_218_684_92;
-    let t15: f64 = t7 - t8 + 0.003_986_923_479_791_999 + 0.001_524_110_902_883_315;
-    let ic6_22: f64 = t14 + 0.010_605_534_335_360_945 + 0.010_567_766_133_106_95;
+    let t15: f64 = t7 - t8 + 0.005_511_034_382_675_315;
+    let ic6_22: f64 = t14 + 0.021_173_300_468_467_895;
     let ic6_23: f64 = ir7_23 + 0.000_093_569_097_314_605;
     let t16: f64 = c7 * t9 - s7 * t10 + t13 - 0.000_103_758_917_218_684_92;
     let t17: f64 = 0.000_093_569_097_314_605 - m67;
-    let m66: f64 = ir7_33 + t14 + 0.005_695_882_368 + 0.011_794_560_230_238_949;
+    let m66: f64 = ir7_33 + t14 + 0.017_490_442_598_238_946;
     let hr6x: f64 = c6 * hc6x + 0.068_832_705_569 * s6;
     let t18: f64 = s6 * hc6x;
     let t19: f64 = 0.068_832_705_569 * c6;
@@ -4120,12 +4077,12 @@ pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
     let t26: f64 = 0.384 * hc6z;
     let hc5x: f64 = hr6x - 0.014_653_732_538;
     let hc5y: f64 = 0.050_343_472_49 - hc6z;
-    let hc5z: f64 = hr6z + 0.922_397_568_000_000_1 + 0.423_641_577_598_000_03;
-    let ic5_11: f64 = ir6_11 + t24 + 0.354_200_666_112 + 0.184_011_209_177_299_55;
+    let hc5z: f64 = hr6z + 1.346_039_145_598;
+    let ic5_11: f64 = ir6_11 + t24 + 0.538_211_875_289_299_6;
     let ic5_12: f64 = -n6at5x - 0.001_515_244_473_327_030_1;
     let ic5_13: f64 = ir6_13 + t25 + 0.001_026_787_777_028_893_8;
     let t27: f64 = s6 * t17 - c6 * t16 - 0.001_515_244_473_327_030_1;
-    let ic5_22: f64 = m66 + t24 + 0.354_200_666_112 + 0.176_044_010_544_524_4;
+    let ic5_22: f64 = m66 + t24 + 0.530_244_676_656_524_4;
     let ic5_23: f64 = ir6_23 + t26 - 0.017_167_841_384_061_87;
     let t28: f64 = c6 * t22 - s6 * t23 + t25 + 0.001_026_787_777_028_893_8;
     let t29: f64 = t26 - m56 - 0.017_167_841_384_061_87;
@@ -4147,18 +4104,18 @@ pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
     let t36: f64 = 0.0825 * hc5z;
     let t37: f64 = 0.0825 * hr5z;
     let t38: f64 = -0.165 * hr5x;
-    let hc4x: f64 = hr5x - 0.299_311_897_500_000_03 - 0.190_768_377_15;
+    let hc4x: f64 = hr5x - 0.490_080_274_650_000_04;
     let hc4y: f64 = hc5z + 0.374_644_408_005;
     let hc4z: f64 = hr5z + 0.098_502_069_33;
     let ic4_11: f64 = ir5_11 + 0.067_677_270_250_859_91;
     let ic4_12: f64 = ir5_12 + t36 + 0.027_715_843_173_625_85;
     let ic4_13: f64 = ir5_13 + t37 + 0.003_905_355_026_276_100_3;
     let t39: f64 = c5 * t28 - s5 * t29 + t36 + 0.027_715_843_173_625_85;
-    let ic4_22: f64 = m55 + t38 + 0.024_693_231_543_750_003 + 0.032_399_430_424_451_32;
+    let ic4_22: f64 = m55 + t38 + 0.057_092_661_968_201_33;
     let ic4_23: f64 = ir5_23 - 0.001_644_487_577_369_270_5;
     let t40: f64 = c5 * t34 - s5 * t35 + t37 + 0.003_905_355_026_276_100_3;
     let t41: f64 = m45 - 0.001_644_487_577_369_270_5;
-    let m44: f64 = ir5_33 + t38 + 0.024_693_231_543_750_003 + 0.077_586_149_052_539_6;
+    let m44: f64 = ir5_33 + t38 + 0.102_279_380_596_289_6;
     let hr4x: f64 = c4 * hc4x - s4 * hc4y;
     let t42: f64 = s4 * hc4x;
     let t43: f64 = c4 * hc4y;
@@ -4179,17 +4136,15 @@ pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
     let t51: f64 = -0.0825 * hr4z;
     let t52: f64 = 0.165 * hr4x;
     let t53: f64 = 0.316 * hc4z;
-    let ic3_11: f64 = ir4_11 + t48 + 0.720_552_707_808_000_1 + 0.243_194_557_170_614_83;
+    let ic3_11: f64 = ir4_11 + t48 + 0.963_747_264_978_615;
     let ic3_12: f64 = t49 - n4at3x - 0.008_248_333_140_675_744;
-    let ic3_13: f64 = ir4_13 + t50 + t51 - 0.188_118_982_26 - 0.033_562_581_166_114_255;
+    let ic3_13: f64 = ir4_13 + t50 + t51 - 0.221_681_563_426_114_28;
     let t54: f64 = s4 * t41 - c4 * t40 + t49 - 0.008_248_333_140_675_744;
-    let ic3_22: f64 = m44 + t48 + t52 + 0.769_666_049_695_500_1
-        + 0.239_578_013_156_150_1;
+    let ic3_22: f64 = m44 + t48 + t52 + 1.009_244_062_851_650_1;
     let ic3_23: f64 = ir4_23 + t53 - 0.044_423_673_011_567_58;
-    let t55: f64 = c4 * t46 - s4 * t47 + t50 + t51 - 0.188_118_982_26
-        - 0.033_562_581_166_114_255;
+    let t55: f64 = c4 * t46 - s4 * t47 + t50 + t51 - 0.221_681_563_426_114_28;
     let t56: f64 = t53 - m34 - 0.044_423_673_011_567_58;
-    let m33: f64 = ir4_33 + t52 + 0.049_113_341_887_5 + 0.018_249_202_292_520_125;
+    let m33: f64 = ir4_33 + t52 + 0.067_362_544_180_020_13;
     let t57: f64 = c3 * ic3_11 - s3 * t54;
     let t58: f64 = c3 * ic3_12 - s3 * ic3_22;
     let n3at2x: f64 = c3 * ic3_13 - s3 * ic3_23;

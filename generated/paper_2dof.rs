@@ -100,7 +100,7 @@ pub fn jacobian(q: &[f64; DOF]) -> [[f64; DOF]; 3] {
 
 /// The joint-space mass matrix `M(q)`, symmetric positive definite, armature included: kg·m², kg for prismatic rows and columns.
 ///
-/// Computed in the Lagrange closed form (2 mul, 2 add, 0 div, 1 trig; the unrolled recursion would take 2 mul, 3 add, 0 div, 1 trig).
+/// Computed in the Lagrange closed form (2 mul, 2 add, 0 div, 1 trig; the unrolled recursion would take 2 mul, 2 add, 0 div, 1 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -178,7 +178,7 @@ pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
 
 /// The gravity torques `g(q) = ∂V/∂q`: N·m (N for prismatic joints).
 ///
-/// Computed in the Lagrange closed form (4 mul, 2 add, 0 div, 2 trig; the unrolled recursion would take 9 mul, 4 add, 0 div, 2 trig).
+/// Computed in the Lagrange closed form (4 mul, 2 add, 0 div, 2 trig; the unrolled recursion would take 9 mul, 3 add, 0 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -365,7 +365,7 @@ pub fn forward_dynamics_batch(
 
 /// Kinetic energy `½ q̇ᵀ M(q) q̇`, J, armature included.
 ///
-/// Computed in the Lagrange closed form (8 mul, 4 add, 0 div, 1 trig; the unrolled recursion would take 9 mul, 5 add, 0 div, 1 trig).
+/// Computed in the Lagrange closed form (8 mul, 4 add, 0 div, 1 trig; the unrolled recursion would take 9 mul, 4 add, 0 div, 1 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]

@@ -195,7 +195,7 @@ pub fn jacobian(q: &[f64; DOF]) -> [[f64; DOF]; 6] {
 /// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
 /// 3. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
 ///
-/// Computed in the unrolled recursion (21 mul, 16 add, 0 div, 2 trig).
+/// Computed in the unrolled recursion (21 mul, 14 add, 0 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -216,8 +216,8 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let ic2_12: f64 = ir3_12 + t5;
     let t6: f64 = 0.000_290_518_800_000_000_03 * c3;
     let ic2_11: f64 = ir3_11 + 0.000_001_187_253_333_333_333_4;
-    let ic2_22: f64 = ir3_22 + t6 + 0.000_286_117 + 0.000_102_444_293_333_333_34;
-    let m22: f64 = t6 + 0.000_384_855_581_666_666_7 + 0.000_102_444_293_333_333_34;
+    let ic2_22: f64 = ir3_22 + t6 + 0.000_388_561_293_333_333_37;
+    let m22: f64 = t6 + 0.000_487_299_875_000_000_04;
     let m11: f64 = s2 * (s2 * ic2_11 + c2 * (c3 * t3 - s3 * t4 + t5))
         + c2 * (s2 * ic2_12 + c2 * ic2_22);
     let m23: f64 = 0.000_145_259_400_000_000_01 * c3 + 0.000_098_738_581_666_666_7;
@@ -245,10 +245,8 @@ fn mass_matrix_lanes(q: &[Lanes; DOF]) -> [[Lanes; DOF]; DOF] {
     let ic2_12: Lanes = ir3_12 + t5;
     let t6: Lanes = Lanes::splat(0.000_290_518_800_000_000_03) * c3;
     let ic2_11: Lanes = ir3_11 + Lanes::splat(0.000_001_187_253_333_333_333_4);
-    let ic2_22: Lanes = ir3_22 + t6 + Lanes::splat(0.000_286_117)
-        + Lanes::splat(0.000_102_444_293_333_333_34);
-    let m22: Lanes = t6 + Lanes::splat(0.000_384_855_581_666_666_7)
-        + Lanes::splat(0.000_102_444_293_333_333_34);
+    let ic2_22: Lanes = ir3_22 + t6 + Lanes::splat(0.000_388_561_293_333_333_37);
+    let m22: Lanes = t6 + Lanes::splat(0.000_487_299_875_000_000_04);
     let m11: Lanes = s2 * (s2 * ic2_11 + c2 * (c3 * t3 - s3 * t4 + t5))
         + c2 * (s2 * ic2_12 + c2 * ic2_22);
     let m23: Lanes = Lanes::splat(0.000_145_259_400_000_000_01) * c3
@@ -285,7 +283,7 @@ pub fn mass_matrix_batch(
 /// 4. `∂M/∂qₖ` by differentiating the graph of `M`, each derivative named after what it differentiates (`dm12_dq3`, `dic2_11_dq3`).
 /// 5. The Christoffel symbols `½ (∂M_ij/∂q_k + ∂M_ik/∂q_j − ∂M_jk/∂q_i)` contracted with `q̇` (`cm11`, …).
 ///
-/// Computed in the unrolled recursion (46 mul, 33 add, 0 div, 2 trig).
+/// Computed in the unrolled recursion (46 mul, 32 add, 0 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -314,8 +312,8 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let ic2_12: f64 = ir3_12 + dm23_dq3;
     let t13: f64 = t9 - t10 + dm23_dq3;
     let ic2_11: f64 = ir3_11 + 0.000_001_187_253_333_333_333_4;
-    let ic2_22: f64 = ir3_22 + 0.000_290_518_800_000_000_03 * c3 + 0.000_286_117
-        + 0.000_102_444_293_333_333_34;
+    let ic2_22: f64 = ir3_22 + 0.000_290_518_800_000_000_03 * c3
+        + 0.000_388_561_293_333_333_37;
     let dm11_dq2: f64 = s2 * (c2 * ic2_11 - s2 * t13) + c2 * (s2 * ic2_11 + c2 * t13)
         + c2 * (c2 * ic2_12 - s2 * ic2_22) - s2 * (s2 * ic2_12 + c2 * ic2_22);
     let dir3_11_dq3: f64 = -t7 - t9 + t8 + t10;
@@ -342,7 +340,7 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
 /// 2. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
 /// 3. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
 ///
-/// Computed in the unrolled Newton–Euler (69 mul, 38 add, 0 div, 2 trig).
+/// Computed in the unrolled Newton–Euler (68 mul, 37 add, 0 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -383,13 +381,12 @@ pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
     let n3y: f64 = idw3y + w3z * iw3x - w3x * iw3z - 0.001_117_38 * ac3z;
     let cqd3: f64 = w3x * iw3y - w3y * iw3x + 0.001_117_38 * ac3y;
     let idw2x: f64 = 0.000_001_187_253_333_333_333_4 * dw2x;
-    let idw2y: f64 = -0.000_026_056_293_333_333_34 * t1;
     let iw2x: f64 = 0.000_001_187_253_333_333_333_4 * w2x;
     let iw2y: f64 = 0.000_026_056_293_333_333_34 * w2y;
     let iw2z: f64 = 0.000_026_056_293_333_333_34 * qd[1];
     let n2x: f64 = c3 * n3x - s3 * n3y + idw2x + w2y * iw2z - qd[1] * iw2y;
     let n2y: f64 = s3 * n3x + c3 * n3y - 0.002_200_9 * ac3z + qd[1] * iw2x - w2x * iw2z
-        + idw2y - 0.000_152_776 * t1;
+        - 0.000_178_832_293_333_333_34 * t1;
     let cqd2: f64 = cqd3 + 0.13 * (s3 * f3x + c3 * f3y) + w2x * iw2y - w2y * iw2x
         + 0.000_076_388 * u2_12;
     let cqd1: f64 = s2 * n2x + c2 * n2y;
@@ -403,7 +400,7 @@ pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
 /// 2. The composite bodies' masses and first moments from the tip in (`mc3`, `hc3x`).
 /// 3. Per joint, the moment `g × h` about its axis (a joint that turns) or the weight along it (one that slides).
 ///
-/// Computed in the unrolled recursion (9 mul, 4 add, 0 div, 2 trig).
+/// Computed in the unrolled recursion (9 mul, 3 add, 0 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -415,7 +412,7 @@ pub fn gravity(q: &[f64; DOF]) -> [f64; DOF] {
     let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
     let hr3x: f64 = 0.001_117_38 * c3;
     let hr3y: f64 = 0.001_117_38 * s3;
-    let hc2x: f64 = hr3x + 0.002_200_9 + 0.001_175_2;
+    let hc2x: f64 = hr3x + 0.003_376_1;
     let t1: f64 = 9.81 * s2;
     let t2: f64 = 9.81 * c2;
     let g2: f64 = hc2x * t2 - hr3y * t1;
@@ -604,7 +601,7 @@ pub fn inverse_dynamics_batch(
 /// 6. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
 /// 7. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
 ///
-/// Computed in the unrolled Newton–Euler (101 mul, 63 add, 3 div, 2 trig).
+/// Computed in the unrolled Newton–Euler (100 mul, 60 add, 3 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -629,8 +626,8 @@ pub fn forward_dynamics(
     let ic2_12: f64 = ir3_12 + t5;
     let t6: f64 = 0.000_290_518_800_000_000_03 * c3;
     let ic2_11: f64 = ir3_11 + 0.000_001_187_253_333_333_333_4;
-    let ic2_22: f64 = ir3_22 + t6 + 0.000_286_117 + 0.000_102_444_293_333_333_34;
-    let m22: f64 = t6 + 0.000_384_855_581_666_666_7 + 0.000_102_444_293_333_333_34;
+    let ic2_22: f64 = ir3_22 + t6 + 0.000_388_561_293_333_333_37;
+    let m22: f64 = t6 + 0.000_487_299_875_000_000_04;
     let m11: f64 = s2 * (s2 * ic2_11 + c2 * (c3 * t3 - s3 * t4 + t5))
         + c2 * (s2 * ic2_12 + c2 * ic2_22);
     let m23: f64 = 0.000_145_259_400_000_000_01 * c3 + 0.000_098_738_581_666_666_7;
@@ -668,13 +665,12 @@ pub fn forward_dynamics(
     let tau3: f64 = w3x * iw3y - w3y * iw3x + 0.001_117_38 * ac3y;
     let ac2y: f64 = a2y + 0.065 * u2_12;
     let idw2x: f64 = 0.000_001_187_253_333_333_333_4 * dw2x;
-    let idw2y: f64 = -0.000_026_056_293_333_333_34 * t7;
     let iw2x: f64 = 0.000_001_187_253_333_333_333_4 * w2x;
     let iw2y: f64 = 0.000_026_056_293_333_333_34 * w2y;
     let iw2z: f64 = 0.000_026_056_293_333_333_34 * qd[1];
     let n2x: f64 = c3 * n3x - s3 * n3y + idw2x + w2y * iw2z - qd[1] * iw2y;
     let n2y: f64 = s3 * n3x + c3 * n3y - 0.002_200_9 * ac3z + qd[1] * iw2x - w2x * iw2z
-        + idw2y - 0.000_152_776 * t7;
+        - 0.000_178_832_293_333_333_34 * t7;
     let tau2: f64 = tau3 + 0.13 * (s3 * f3x + c3 * f3y) + w2x * iw2y - w2y * iw2x
         + 0.001_175_2 * ac2y;
     let tau1: f64 = s2 * n2x + c2 * n2y;
@@ -717,10 +713,8 @@ fn forward_dynamics_lanes(
     let ic2_12: Lanes = ir3_12 + t5;
     let t6: Lanes = Lanes::splat(0.000_290_518_800_000_000_03) * c3;
     let ic2_11: Lanes = ir3_11 + Lanes::splat(0.000_001_187_253_333_333_333_4);
-    let ic2_22: Lanes = ir3_22 + t6 + Lanes::splat(0.000_286_117)
-        + Lanes::splat(0.000_102_444_293_333_333_34);
-    let m22: Lanes = t6 + Lanes::splat(0.000_384_855_581_666_666_7)
-        + Lanes::splat(0.000_102_444_293_333_333_34);
+    let ic2_22: Lanes = ir3_22 + t6 + Lanes::splat(0.000_388_561_293_333_333_37);
+    let m22: Lanes = t6 + Lanes::splat(0.000_487_299_875_000_000_04);
     let m11: Lanes = s2 * (s2 * ic2_11 + c2 * (c3 * t3 - s3 * t4 + t5))
         + c2 * (s2 * ic2_12 + c2 * ic2_22);
     let m23: Lanes = Lanes::splat(0.000_145_259_400_000_000_01) * c3
@@ -759,13 +753,12 @@ fn forward_dynamics_lanes(
     let tau3: Lanes = w3x * iw3y - w3y * iw3x + Lanes::splat(0.001_117_38) * ac3y;
     let ac2y: Lanes = a2y + Lanes::splat(0.065) * u2_12;
     let idw2x: Lanes = Lanes::splat(0.000_001_187_253_333_333_333_4) * dw2x;
-    let idw2y: Lanes = -Lanes::splat(0.000_026_056_293_333_333_34) * t7;
     let iw2x: Lanes = Lanes::splat(0.000_001_187_253_333_333_333_4) * w2x;
     let iw2y: Lanes = Lanes::splat(0.000_026_056_293_333_333_34) * w2y;
     let iw2z: Lanes = Lanes::splat(0.000_026_056_293_333_333_34) * qd[1];
     let n2x: Lanes = c3 * n3x - s3 * n3y + idw2x + w2y * iw2z - qd[1] * iw2y;
     let n2y: Lanes = s3 * n3x + c3 * n3y - Lanes::splat(0.002_200_9) * ac3z
-        + qd[1] * iw2x - w2x * iw2z + idw2y - Lanes::splat(0.000_152_776) * t7;
+        + qd[1] * iw2x - w2x * iw2z - Lanes::splat(0.000_178_832_293_333_333_34) * t7;
     let tau2: Lanes = tau3 + Lanes::splat(0.13) * (s3 * f3x + c3 * f3y) + w2x * iw2y
         - w2y * iw2x + Lanes::splat(0.001_175_2) * ac2y;
     let tau1: Lanes = s2 * n2x + c2 * n2y;
@@ -816,7 +809,7 @@ pub fn forward_dynamics_batch(
 /// 3. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
 /// 4. `½ q̇ᵀ M q̇`, each off-diagonal pair once.
 ///
-/// Computed in the unrolled recursion (31 mul, 19 add, 0 div, 2 trig).
+/// Computed in the unrolled recursion (31 mul, 17 add, 0 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -837,8 +830,8 @@ pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
     let ic2_12: f64 = ir3_12 + t5;
     let t6: f64 = 0.000_290_518_800_000_000_03 * c3;
     let ic2_11: f64 = ir3_11 + 0.000_001_187_253_333_333_333_4;
-    let ic2_22: f64 = ir3_22 + t6 + 0.000_286_117 + 0.000_102_444_293_333_333_34;
-    let m22: f64 = t6 + 0.000_384_855_581_666_666_7 + 0.000_102_444_293_333_333_34;
+    let ic2_22: f64 = ir3_22 + t6 + 0.000_388_561_293_333_333_37;
+    let m22: f64 = t6 + 0.000_487_299_875_000_000_04;
     let m11: f64 = s2 * (s2 * ic2_11 + c2 * (c3 * t3 - s3 * t4 + t5))
         + c2 * (s2 * ic2_12 + c2 * ic2_22);
     let m23: f64 = 0.000_145_259_400_000_000_01 * c3 + 0.000_098_738_581_666_666_7;

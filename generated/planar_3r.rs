@@ -124,7 +124,7 @@ pub fn jacobian(q: &[f64; DOF]) -> [[f64; DOF]; 3] {
 
 /// The joint-space mass matrix `M(q)`, symmetric positive definite, armature included: kg·m², kg for prismatic rows and columns.
 ///
-/// Computed in the Lagrange closed form (8 mul, 11 add, 0 div, 2 trig; the unrolled recursion would take 9 mul, 14 add, 0 div, 2 trig).
+/// Computed in the Lagrange closed form (8 mul, 11 add, 0 div, 2 trig; the unrolled recursion would take 9 mul, 11 add, 0 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -186,7 +186,7 @@ pub fn mass_matrix_batch(
 
 /// The Coriolis matrix `C(q, q̇)` from the Christoffel symbols of `M`, so that `Ṁ − 2C` is skew-symmetric.
 ///
-/// Computed in the Lagrange closed form (24 mul, 16 add, 0 div, 2 trig; the unrolled recursion would take 35 mul, 20 add, 0 div, 2 trig).
+/// Computed in the Lagrange closed form (24 mul, 16 add, 0 div, 2 trig; the unrolled recursion would take 33 mul, 19 add, 0 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -253,7 +253,7 @@ pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
 
 /// The gravity torques `g(q) = ∂V/∂q`: N·m (N for prismatic joints).
 ///
-/// Computed in the Lagrange closed form (9 mul, 6 add, 0 div, 3 trig; the unrolled recursion would take 19 mul, 11 add, 0 div, 3 trig).
+/// Computed in the Lagrange closed form (9 mul, 6 add, 0 div, 3 trig; the unrolled recursion would take 19 mul, 9 add, 0 div, 3 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -585,7 +585,7 @@ pub fn forward_dynamics_batch(
 
 /// Kinetic energy `½ q̇ᵀ M(q) q̇`, J, armature included.
 ///
-/// Computed in the Lagrange closed form (18 mul, 16 add, 0 div, 2 trig; the unrolled recursion would take 23 mul, 19 add, 0 div, 2 trig).
+/// Computed in the Lagrange closed form (18 mul, 16 add, 0 div, 2 trig; the unrolled recursion would take 23 mul, 16 add, 0 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]

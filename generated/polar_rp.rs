@@ -88,7 +88,7 @@ pub fn jacobian(q: &[f64; DOF]) -> [[f64; DOF]; 3] {
 
 /// The joint-space mass matrix `M(q)`, symmetric positive definite, armature included: kg·m², kg for prismatic rows and columns.
 ///
-/// Computed in the Lagrange closed form (2 mul, 2 add, 0 div, 0 trig; the unrolled recursion would take 3 mul, 3 add, 0 div, 0 trig).
+/// Computed in the Lagrange closed form (2 mul, 2 add, 0 div, 0 trig; the unrolled recursion would take 3 mul, 2 add, 0 div, 0 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -330,7 +330,7 @@ pub fn forward_dynamics_batch(
 
 /// Kinetic energy `½ q̇ᵀ M(q) q̇`, J, armature included.
 ///
-/// Computed in the Lagrange closed form (6 mul, 3 add, 0 div, 0 trig; the unrolled recursion would take 8 mul, 4 add, 0 div, 0 trig).
+/// Computed in the Lagrange closed form (6 mul, 3 add, 0 div, 0 trig; the unrolled recursion would take 8 mul, 3 add, 0 div, 0 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]

@@ -343,7 +343,7 @@ pub fn jacobian(q: &[f64; DOF]) -> [[f64; DOF]; 6] {
 /// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
 /// 3. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
 ///
-/// Computed in the unrolled recursion (134 mul, 113 add, 0 div, 5 trig).
+/// Computed in the unrolled recursion (134 mul, 104 add, 0 div, 5 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -386,9 +386,9 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let t14: f64 = 0.001_243_583_999_999_999_8 * s5;
     let ic4_13: f64 = ir5_13 + t14;
     let t15: f64 = c5 * t9 - s5 * t10 + t14;
-    let hc4z: f64 = hr5z + 0.185_674_000_000_000_03 + 0.369_656;
-    let ic4_11: f64 = ir5_11 + t13 + 0.080_174_033_200_000_02 + 0.168_440_924_8;
-    let ic4_22: f64 = ic5_33 + t13 + 0.080_174_033_200_000_02 + 0.168_440_924_8;
+    let hc4z: f64 = hr5z + 0.55533;
+    let ic4_11: f64 = ir5_11 + t13 + 0.248_614_958_000_000_02;
+    let ic4_22: f64 = ic5_33 + t13 + 0.248_614_958_000_000_02;
     let ic4_33: f64 = ir5_33 + 0.0013;
     let f4at3z: f64 = c4 * t6;
     let hr4z: f64 = s4 * t6;
@@ -411,11 +411,11 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let t22: f64 = c4 * t15 + s4 * m45 + t21;
     let t23: f64 = -0.0406 * f4at3z;
     let hc3y: f64 = hc4z + 0.336;
-    let hc3z: f64 = hr4z + 0.187_562_5 + 0.78792;
-    let ic3_11: f64 = ir4_11 + t20 + 0.028_143_753_124_999_997 + 0.218_857_068;
-    let ic3_22: f64 = ic4_33 + t20 + t23 + 0.028_658_865_625 + 0.141_837_067_999_999_98;
+    let hc3z: f64 = hr4z + 0.975_482_499_999_999_9;
+    let ic3_11: f64 = ir4_11 + t20 + 0.247_000_821_125;
+    let ic3_22: f64 = ic4_33 + t20 + t23 + 0.170_495_933_624_999_98;
     let ic3_23: f64 = ir4_23 - 0.15005 * hc4z - 0.055_154_4;
-    let ic3_33: f64 = ir4_33 + t23 + 0.000_515_112_499_999_999_9 + 0.10952;
+    let ic3_33: f64 = ir4_33 + t23 + 0.110_035_112_5;
     let hr3x: f64 = c3 * hc3x - s3 * hc3y;
     let hr3y: f64 = s3 * hc3x + c3 * hc3y;
     let t24: f64 = c3 * ic3_11 - s3 * t22;
@@ -432,9 +432,9 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let ic2_11: f64 = ir3_11 + 1.031_185_149_999_999_8;
     let ic2_12: f64 = ir3_12 + t28 - 0.007_099_2;
     let ic2_13: f64 = ir3_13 - 0.4318 * hc3z - 0.269_178;
-    let ic2_22: f64 = ir3_22 + t29 + 1.128_030_002 + 1.505_016_35;
+    let ic2_22: f64 = ir3_22 + t29 + 2.633_046_352;
     let ic2_23: f64 = ir3_23 - 0.023_751;
-    let ic2_33: f64 = ic3_33 + t29 + 1.128_030_002 + 0.620_084;
+    let ic2_33: f64 = ic3_33 + t29 + 1.748_114_002;
     let m12: f64 = s2 * ic2_13 + c2 * ic2_23;
     let ir2_33: f64 = s2 * (s2 * ic2_11 + c2 * (c3 * t26 - s3 * t27 + t28 - 0.007_099_2))
         + c2 * (s2 * ic2_12 + c2 * ic2_22);
@@ -523,12 +523,9 @@ fn mass_matrix_lanes(q: &[Lanes; DOF]) -> [[Lanes; DOF]; DOF] {
     let t14: Lanes = Lanes::splat(0.001_243_583_999_999_999_8) * s5;
     let ic4_13: Lanes = ir5_13 + t14;
     let t15: Lanes = c5 * t9 - s5 * t10 + t14;
-    let hc4z: Lanes = hr5z + Lanes::splat(0.185_674_000_000_000_03)
-        + Lanes::splat(0.369_656);
-    let ic4_11: Lanes = ir5_11 + t13 + Lanes::splat(0.080_174_033_200_000_02)
-        + Lanes::splat(0.168_440_924_8);
-    let ic4_22: Lanes = ic5_33 + t13 + Lanes::splat(0.080_174_033_200_000_02)
-        + Lanes::splat(0.168_440_924_8);
+    let hc4z: Lanes = hr5z + Lanes::splat(0.55533);
+    let ic4_11: Lanes = ir5_11 + t13 + Lanes::splat(0.248_614_958_000_000_02);
+    let ic4_22: Lanes = ic5_33 + t13 + Lanes::splat(0.248_614_958_000_000_02);
     let ic4_33: Lanes = ir5_33 + Lanes::splat(0.0013);
     let f4at3z: Lanes = c4 * t6;
     let hr4z: Lanes = s4 * t6;
@@ -551,15 +548,12 @@ fn mass_matrix_lanes(q: &[Lanes; DOF]) -> [[Lanes; DOF]; DOF] {
     let t22: Lanes = c4 * t15 + s4 * m45 + t21;
     let t23: Lanes = -Lanes::splat(0.0406) * f4at3z;
     let hc3y: Lanes = hc4z + Lanes::splat(0.336);
-    let hc3z: Lanes = hr4z + Lanes::splat(0.187_562_5) + Lanes::splat(0.78792);
-    let ic3_11: Lanes = ir4_11 + t20 + Lanes::splat(0.028_143_753_124_999_997)
-        + Lanes::splat(0.218_857_068);
-    let ic3_22: Lanes = ic4_33 + t20 + t23 + Lanes::splat(0.028_658_865_625)
-        + Lanes::splat(0.141_837_067_999_999_98);
+    let hc3z: Lanes = hr4z + Lanes::splat(0.975_482_499_999_999_9);
+    let ic3_11: Lanes = ir4_11 + t20 + Lanes::splat(0.247_000_821_125);
+    let ic3_22: Lanes = ic4_33 + t20 + t23 + Lanes::splat(0.170_495_933_624_999_98);
     let ic3_23: Lanes = ir4_23 - Lanes::splat(0.15005) * hc4z
         - Lanes::splat(0.055_154_4);
-    let ic3_33: Lanes = ir4_33 + t23 + Lanes::splat(0.000_515_112_499_999_999_9)
-        + Lanes::splat(0.10952);
+    let ic3_33: Lanes = ir4_33 + t23 + Lanes::splat(0.110_035_112_5);
     let hr3x: Lanes = c3 * hc3x - s3 * hc3y;
     let hr3y: Lanes = s3 * hc3x + c3 * hc3y;
     let t24: Lanes = c3 * ic3_11 - s3 * t22;
@@ -576,11 +570,9 @@ fn mass_matrix_lanes(q: &[Lanes; DOF]) -> [[Lanes; DOF]; DOF] {
     let ic2_11: Lanes = ir3_11 + Lanes::splat(1.031_185_149_999_999_8);
     let ic2_12: Lanes = ir3_12 + t28 - Lanes::splat(0.007_099_2);
     let ic2_13: Lanes = ir3_13 - Lanes::splat(0.4318) * hc3z - Lanes::splat(0.269_178);
-    let ic2_22: Lanes = ir3_22 + t29 + Lanes::splat(1.128_030_002)
-        + Lanes::splat(1.505_016_35);
+    let ic2_22: Lanes = ir3_22 + t29 + Lanes::splat(2.633_046_352);
     let ic2_23: Lanes = ir3_23 - Lanes::splat(0.023_751);
-    let ic2_33: Lanes = ic3_33 + t29 + Lanes::splat(1.128_030_002)
-        + Lanes::splat(0.620_084);
+    let ic2_33: Lanes = ic3_33 + t29 + Lanes::splat(1.748_114_002);
     let m12: Lanes = s2 * ic2_13 + c2 * ic2_23;
     let ir2_33: Lanes = s2
         * (s2 * ic2_11 + c2 * (c3 * t26 - s3 * t27 + t28 - Lanes::splat(0.007_099_2)))
@@ -656,7 +648,7 @@ pub fn mass_matrix_batch(
 /// 4. `∂M/∂qₖ` by differentiating the graph of `M`, each derivative named after what it differentiates (`dm12_dq3`, `dic2_11_dq3`).
 /// 5. The Christoffel symbols `½ (∂M_ij/∂q_k + ∂M_ik/∂q_j − ∂M_jk/∂q_i)` contracted with `q̇` (`cm11`, …).
 ///
-/// Computed in the unrolled recursion (634 mul, 465 add, 0 div, 5 trig).
+/// Computed in the unrolled recursion (504 mul, 395 add, 0 div, 5 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -707,9 +699,9 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let dn5at4y_dq5: f64 = 0.001_243_583_999_999_999_8 * s5;
     let ic4_13: f64 = ir5_13 + dn5at4y_dq5;
     let t22: f64 = t17 - t18 + dn5at4y_dq5;
-    let hc4z: f64 = hr5z + 0.185_674_000_000_000_03 + 0.369_656;
-    let ic4_11: f64 = ir5_11 + t21 + 0.080_174_033_200_000_02 + 0.168_440_924_8;
-    let ic4_22: f64 = ic5_33 + t21 + 0.080_174_033_200_000_02 + 0.168_440_924_8;
+    let hc4z: f64 = hr5z + 0.55533;
+    let ic4_11: f64 = ir5_11 + t21 + 0.248_614_958_000_000_02;
+    let ic4_22: f64 = ic5_33 + t21 + 0.248_614_958_000_000_02;
     let ic4_33: f64 = ir5_33 + 0.0013;
     let f4at3z: f64 = c4 * t6;
     let hr4z: f64 = s4 * t6;
@@ -749,10 +741,9 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let ic3_13: f64 = ir4_13 + t47 - t48 - 0.003_807_518_749_999_999_4;
     let t49: f64 = t40 + t41 + t46;
     let hc3y: f64 = hc4z + 0.336;
-    let hc3z: f64 = hr4z + 0.187_562_5 + 0.78792;
-    let ic3_11: f64 = ir4_11 + t45 + 0.028_143_753_124_999_997 + 0.218_857_068;
-    let ic3_22: f64 = ic4_33 + t45 - 0.0406 * f4at3z + 0.028_658_865_625
-        + 0.141_837_067_999_999_98;
+    let hc3z: f64 = hr4z + 0.975_482_499_999_999_9;
+    let ic3_11: f64 = ir4_11 + t45 + 0.247_000_821_125;
+    let ic3_22: f64 = ic4_33 + t45 - 0.0406 * f4at3z + 0.170_495_933_624_999_98;
     let ic3_23: f64 = ir4_23 - 0.15005 * hc4z - 0.055_154_4;
     let hr3x: f64 = c3 * hc3x - s3 * hc3y;
     let t50: f64 = s3 * hc3x;
@@ -786,7 +777,7 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let ic2_12: f64 = ir3_12 + t70 - 0.007_099_2;
     let ic2_13: f64 = ir3_13 - 0.4318 * hc3z - 0.269_178;
     let t71: f64 = t66 + t67 + t70 - 0.007_099_2;
-    let ic2_22: f64 = ir3_22 + 0.8636 * hr3x + 1.128_030_002 + 1.505_016_35;
+    let ic2_22: f64 = ir3_22 + 0.8636 * hr3x + 2.633_046_352;
     let ic2_23: f64 = ir3_23 - 0.023_751;
     let n2at1x: f64 = c2 * ic2_13 - s2 * ic2_23;
     let f3at2x: f64 = -t50 - t51;
@@ -977,185 +968,127 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let dn6at2x_dq5: f64 = s3 * t89 - c3 * ddm36_dq4_dq5;
     let dn6at2y_dq5: f64 = -s3 * ddm36_dq4_dq5 - c3 * t89;
     let dm16_dq5: f64 = s2 * dn6at2x_dq5 + c2 * dn6at2y_dq5;
-    let dir6_11_dq6: f64 = -t3 - t4 + t3 + t4;
-    let t124: f64 = c5 * dir6_11_dq6;
-    let t125: f64 = s5 * dir6_11_dq6;
-    let dir5_11_dq6: f64 = c5 * t124;
-    let dir5_13_dq6: f64 = s5 * t124;
-    let t126: f64 = c5 * t125;
-    let dir5_33_dq6: f64 = s5 * t125;
-    let t127: f64 = c4 * dir5_11_dq6;
-    let dn5at3x_dq6: f64 = s4 * dir6_11_dq6;
-    let dir4_12_dq6: f64 = c4 * dir5_13_dq6;
-    let ddn5at3x_dq4_dq6: f64 = c4 * dir6_11_dq6;
-    let dm34_dq6: f64 = -s4 * dir5_13_dq6;
-    let dir4_11_dq6: f64 = c4 * t127 + s4 * dn5at3x_dq6;
-    let dir4_13_dq6: f64 = c4 * dn5at3x_dq6 - s4 * t127;
-    let t128: f64 = c4 * t126;
-    let t129: f64 = s4 * t126;
-    let dir4_33_dq6: f64 = s4 * s4 * dir5_11_dq6 + c4 * ddn5at3x_dq4_dq6;
-    let t130: f64 = c3 * dir4_11_dq6 - s3 * t128;
-    let dn4at2x_dq6: f64 = c3 * dir4_12_dq6 - s3 * dir5_33_dq6;
-    let dir3_13_dq6: f64 = c3 * dir4_13_dq6 + s3 * t129;
-    let t131: f64 = s3 * dir4_11_dq6 + c3 * t128;
-    let dn4at2y_dq6: f64 = s3 * dir4_12_dq6 + c3 * dir5_33_dq6;
-    let dir3_23_dq6: f64 = s3 * dir4_13_dq6 - c3 * t129;
-    let dir3_11_dq6: f64 = c3 * t130 - s3 * dn4at2x_dq6;
-    let dir3_12_dq6: f64 = s3 * t130 + c3 * dn4at2x_dq6;
-    let dir3_22_dq6: f64 = s3 * t131 + c3 * dn4at2y_dq6;
-    let dm12_dq6: f64 = s2 * dir3_13_dq6 + c2 * dir3_23_dq6;
-    let dir2_33_dq6: f64 = s2 * (s2 * dir3_11_dq6 + c2 * (c3 * t131 - s3 * dn4at2y_dq6))
-        + c2 * (s2 * dir3_12_dq6 + c2 * dir3_22_dq6);
-    let dm14_dq6: f64 = s2 * dn4at2x_dq6 + c2 * dn4at2y_dq6;
-    let dn5at2x_dq6: f64 = c3 * dn5at3x_dq6;
-    let dn5at2y_dq6: f64 = s3 * dn5at3x_dq6;
-    let dm15_dq6: f64 = s2 * dn5at2x_dq6 + c2 * dn5at2y_dq6;
     let cm11: f64 = 0.5 * qd[1] * dir2_33_dq2 + 0.5 * qd[2] * dir2_33_dq3
-        + 0.5 * qd[3] * dir2_33_dq4 + 0.5 * qd[4] * dir2_33_dq5
-        + 0.5 * qd[5] * dir2_33_dq6;
-    let t132: f64 = 0.5 * qd[0] * dir2_33_dq2;
-    let t133: f64 = n3at1x + dm12_dq3;
-    let t134: f64 = dm14_dq2 + dm12_dq4;
-    let t135: f64 = dm15_dq2 + dm12_dq5;
-    let t136: f64 = n6at1x + dm12_dq6;
-    let cm12: f64 = t132 + 0.5 * qd[1] * 2.0 * n2at1x + 0.5 * qd[2] * t133
-        + 0.5 * qd[3] * t134 + 0.5 * qd[4] * t135 + 0.5 * qd[5] * t136;
-    let t137: f64 = 0.5 * qd[0] * dir2_33_dq3;
-    let t138: f64 = dm14_dq3 + dm13_dq4;
-    let t139: f64 = dm15_dq3 + dm13_dq5;
-    let t140: f64 = dm16_dq3 + dm12_dq6;
-    let cm13: f64 = t137 + 0.5 * qd[1] * t133 + 0.5 * qd[2] * 2.0 * dm12_dq3
-        + 0.5 * qd[3] * t138 + 0.5 * qd[4] * t139 + 0.5 * qd[5] * t140;
-    let t141: f64 = 0.5 * qd[0] * dir2_33_dq4;
-    let t142: f64 = dm15_dq4 + dm14_dq5;
-    let t143: f64 = dm16_dq4 + dm14_dq6;
-    let cm14: f64 = t141 + 0.5 * qd[1] * t134 + 0.5 * qd[2] * t138
-        + 0.5 * qd[3] * 2.0 * dm14_dq4 + 0.5 * qd[4] * t142 + 0.5 * qd[5] * t143;
-    let t144: f64 = 0.5 * qd[0] * dir2_33_dq5;
-    let t145: f64 = dm16_dq5 + dm15_dq6;
-    let cm15: f64 = t144 + 0.5 * qd[1] * t135 + 0.5 * qd[2] * t139 + 0.5 * qd[3] * t142
-        + 0.5 * qd[4] * 2.0 * dm15_dq5 + 0.5 * qd[5] * t145;
-    let t146: f64 = 0.5 * qd[0] * dir2_33_dq6;
-    let cm16: f64 = t146 + 0.5 * qd[1] * t136 + 0.5 * qd[2] * t140 + 0.5 * qd[3] * t143
-        + 0.5 * qd[4] * t145;
-    let t147: f64 = dm12_dq3 - n3at1x;
-    let t148: f64 = dm12_dq4 - dm14_dq2;
-    let t149: f64 = dm12_dq5 - dm15_dq2;
-    let t150: f64 = dm12_dq6 - n6at1x;
-    let cm21: f64 = 0.5 * qd[2] * t147 - t132 + 0.5 * qd[3] * t148 + 0.5 * qd[4] * t149
-        + 0.5 * qd[5] * t150;
-    let t151: f64 = 0.5 * qd[2] * dic2_33_dq3;
-    let t152: f64 = 0.5 * qd[5] * dir4_33_dq6;
-    let cm22: f64 = t151 + 0.5 * qd[3] * dic2_33_dq4 + 0.5 * qd[4] * dic2_33_dq5 + t152;
-    let t153: f64 = 0.5 * qd[1] * dic2_33_dq3;
-    let t154: f64 = dm24_dq3 + dm23_dq4;
-    let t155: f64 = dm25_dq3 + dm23_dq5;
-    let cm23: f64 = t151 + t152 + 0.5 * qd[0] * t147 + t153 + 0.5 * qd[3] * t154
-        + 0.5 * qd[4] * t155;
-    let t156: f64 = 0.5 * qd[1] * dic2_33_dq4;
-    let t157: f64 = dm25_dq4 + dm24_dq5;
-    let t158: f64 = dm36_dq4 + dm34_dq6;
-    let t159: f64 = 0.5 * qd[5] * t158;
-    let cm24: f64 = 0.5 * qd[0] * t148 + t156 + 0.5 * qd[2] * t154
-        + 0.5 * qd[3] * 2.0 * dm24_dq4 + 0.5 * qd[4] * t157 + t159;
-    let t160: f64 = 0.5 * qd[1] * dic2_33_dq5;
-    let t161: f64 = dm36_dq5 + ddn5at3x_dq4_dq6;
-    let t162: f64 = 0.5 * qd[5] * t161;
-    let cm25: f64 = 0.5 * qd[0] * t149 + t160 + 0.5 * qd[2] * t155 + 0.5 * qd[3] * t157
-        + 0.5 * qd[4] * 2.0 * dm25_dq5 + t162;
-    let t163: f64 = 0.5 * qd[1] * dir4_33_dq6;
-    let t164: f64 = 0.5 * qd[2] * dir4_33_dq6;
-    let t165: f64 = 0.5 * qd[3] * t158;
-    let t166: f64 = 0.5 * qd[4] * t161;
-    let cm26: f64 = 0.5 * qd[0] * t150 + t163 + t164 + t165 + t166;
-    let t167: f64 = n3at1x - dm12_dq3;
-    let t168: f64 = dm13_dq4 - dm14_dq3;
-    let t169: f64 = dm13_dq5 - dm15_dq3;
-    let t170: f64 = dm12_dq6 - dm16_dq3;
-    let cm31: f64 = 0.5 * qd[1] * t167 - t137 + 0.5 * qd[3] * t168 + 0.5 * qd[4] * t169
-        + 0.5 * qd[5] * t170;
-    let t171: f64 = dm23_dq4 - dm24_dq3;
-    let t172: f64 = dm23_dq5 - dm25_dq3;
-    let cm32: f64 = t152 + 0.5 * qd[0] * t167 - t153 + 0.5 * qd[3] * t171
-        + 0.5 * qd[4] * t172;
-    let cm33: f64 = t152 + 0.5 * qd[3] * dic3_33_dq4 + 0.5 * qd[4] * dic3_33_dq5;
-    let t173: f64 = 0.5 * qd[2] * dic3_33_dq4;
-    let t174: f64 = dm35_dq4 + dm34_dq5;
-    let cm34: f64 = t159 + 0.5 * qd[0] * t168 + 0.5 * qd[1] * t171 + t173
-        + 0.5 * qd[3] * 2.0 * dm34_dq4 + 0.5 * qd[4] * t174;
-    let t175: f64 = 0.5 * qd[2] * dic3_33_dq5;
-    let cm35: f64 = t162 + 0.5 * qd[0] * t169 + 0.5 * qd[1] * t172 + t175
-        + 0.5 * qd[3] * t174 + 0.5 * qd[4] * 2.0 * dm35_dq5;
-    let cm36: f64 = t163 + t164 + t165 + t166 + 0.5 * qd[0] * t170;
-    let t176: f64 = dm14_dq2 - dm12_dq4;
-    let t177: f64 = dm14_dq3 - dm13_dq4;
-    let t178: f64 = dm14_dq5 - dm15_dq4;
-    let t179: f64 = dm14_dq6 - dm16_dq4;
-    let cm41: f64 = 0.5 * qd[1] * t176 - t141 + 0.5 * qd[2] * t177 + 0.5 * qd[4] * t178
-        + 0.5 * qd[5] * t179;
-    let t180: f64 = dm24_dq3 - dm23_dq4;
-    let t181: f64 = dm24_dq5 - dm25_dq4;
-    let t182: f64 = dm34_dq6 - dm36_dq4;
-    let t183: f64 = 0.5 * qd[5] * t182;
-    let cm42: f64 = 0.5 * qd[0] * t176 - t156 + 0.5 * qd[2] * t180 + 0.5 * qd[4] * t181
-        + t183;
-    let t184: f64 = dm34_dq5 - dm35_dq4;
-    let cm43: f64 = t183 + 0.5 * qd[0] * t177 + 0.5 * qd[1] * t180 - t173
-        + 0.5 * qd[4] * t184;
-    let cm44: f64 = 0.5 * qd[4] * dir5_33_dq5 + 0.5 * qd[5] * dir5_33_dq6;
-    let t185: f64 = 0.5 * qd[3] * dir5_33_dq5;
-    let t186: f64 = 0.5 * qd[5] * t89;
-    let cm45: f64 = 0.5 * qd[0] * t178 + 0.5 * qd[1] * t181 + 0.5 * qd[2] * t184 + t185
-        + 0.5 * qd[4] * 2.0 * n5at4x - t186;
-    let t187: f64 = 0.5 * qd[3] * dir5_33_dq6;
-    let t188: f64 = -0.5 * qd[4] * t89;
-    let cm46: f64 = 0.5 * qd[0] * t179 + 0.5 * qd[1] * t182 + 0.5 * qd[2] * t182 + t187
-        + t188;
-    let t189: f64 = dm15_dq2 - dm12_dq5;
-    let t190: f64 = dm15_dq3 - dm13_dq5;
-    let t191: f64 = dm15_dq4 - dm14_dq5;
-    let t192: f64 = dm15_dq6 - dm16_dq5;
-    let cm51: f64 = 0.5 * qd[1] * t189 - t144 + 0.5 * qd[2] * t190 + 0.5 * qd[3] * t191
-        + 0.5 * qd[5] * t192;
-    let t193: f64 = dm25_dq3 - dm23_dq5;
-    let t194: f64 = dm25_dq4 - dm24_dq5;
-    let t195: f64 = ddn5at3x_dq4_dq6 - dm36_dq5;
-    let t196: f64 = 0.5 * qd[5] * t195;
-    let cm52: f64 = 0.5 * qd[0] * t189 - t160 + 0.5 * qd[2] * t193 + 0.5 * qd[3] * t194
-        + t196;
-    let t197: f64 = dm35_dq4 - dm34_dq5;
-    let cm53: f64 = t196 + 0.5 * qd[0] * t190 + 0.5 * qd[1] * t193 - t175
-        + 0.5 * qd[3] * t197;
-    let cm54: f64 = t186 + 0.5 * qd[0] * t191 + 0.5 * qd[1] * t194 + 0.5 * qd[2] * t197
-        - t185;
-    let cm55: f64 = 0.5 * qd[5] * dir6_11_dq6;
-    let t198: f64 = 0.5 * qd[3] * t89;
-    let t199: f64 = 0.5 * qd[4] * dir6_11_dq6;
-    let cm56: f64 = 0.5 * qd[0] * t192 + 0.5 * qd[1] * t195 + 0.5 * qd[2] * t195 + t198
-        + t199;
-    let t200: f64 = n6at1x - dm12_dq6;
-    let t201: f64 = dm16_dq3 - dm12_dq6;
-    let t202: f64 = dm16_dq4 - dm14_dq6;
-    let t203: f64 = dm16_dq5 - dm15_dq6;
-    let cm61: f64 = 0.5 * qd[1] * t200 - t146 + 0.5 * qd[2] * t201 + 0.5 * qd[3] * t202
-        + 0.5 * qd[4] * t203;
-    let t204: f64 = dm36_dq4 - dm34_dq6;
-    let t205: f64 = 0.5 * qd[3] * t204;
-    let t206: f64 = dm36_dq5 - ddn5at3x_dq4_dq6;
-    let t207: f64 = 0.5 * qd[4] * t206;
-    let cm62: f64 = 0.5 * qd[0] * t200 - t163 - t164 + t205 + t207;
-    let cm63: f64 = t205 - t163 - t164 + t207 + 0.5 * qd[0] * t201;
-    let cm64: f64 = t188 + 0.5 * qd[0] * t202 + 0.5 * qd[1] * t204 + 0.5 * qd[2] * t204
-        - t187;
-    let cm65: f64 = 0.5 * qd[0] * t203 + 0.5 * qd[1] * t206 + 0.5 * qd[2] * t206 - t198
-        - t199;
+        + 0.5 * qd[3] * dir2_33_dq4 + 0.5 * qd[4] * dir2_33_dq5;
+    let t124: f64 = 0.5 * qd[0] * dir2_33_dq2;
+    let t125: f64 = n3at1x + dm12_dq3;
+    let t126: f64 = dm14_dq2 + dm12_dq4;
+    let t127: f64 = dm15_dq2 + dm12_dq5;
+    let t128: f64 = 0.5 * qd[5] * n6at1x;
+    let cm12: f64 = t124 + qd[1] * n2at1x + 0.5 * qd[2] * t125 + 0.5 * qd[3] * t126
+        + 0.5 * qd[4] * t127 + t128;
+    let t129: f64 = 0.5 * qd[0] * dir2_33_dq3;
+    let t130: f64 = dm14_dq3 + dm13_dq4;
+    let t131: f64 = dm15_dq3 + dm13_dq5;
+    let t132: f64 = 0.5 * qd[5] * dm16_dq3;
+    let cm13: f64 = t129 + 0.5 * qd[1] * t125 + qd[2] * dm12_dq3 + 0.5 * qd[3] * t130
+        + 0.5 * qd[4] * t131 + t132;
+    let t133: f64 = 0.5 * qd[0] * dir2_33_dq4;
+    let t134: f64 = dm15_dq4 + dm14_dq5;
+    let t135: f64 = 0.5 * qd[5] * dm16_dq4;
+    let cm14: f64 = t133 + 0.5 * qd[1] * t126 + 0.5 * qd[2] * t130 + qd[3] * dm14_dq4
+        + 0.5 * qd[4] * t134 + t135;
+    let t136: f64 = 0.5 * qd[0] * dir2_33_dq5;
+    let t137: f64 = 0.5 * qd[5] * dm16_dq5;
+    let cm15: f64 = t136 + 0.5 * qd[1] * t127 + 0.5 * qd[2] * t131 + 0.5 * qd[3] * t134
+        + qd[4] * dm15_dq5 + t137;
+    let cm16: f64 = 0.5 * qd[1] * n6at1x + 0.5 * qd[2] * dm16_dq3
+        + 0.5 * qd[3] * dm16_dq4 + 0.5 * qd[4] * dm16_dq5;
+    let t138: f64 = dm12_dq3 - n3at1x;
+    let t139: f64 = dm12_dq4 - dm14_dq2;
+    let t140: f64 = dm12_dq5 - dm15_dq2;
+    let cm21: f64 = 0.5 * qd[2] * t138 - t124 + 0.5 * qd[3] * t139 + 0.5 * qd[4] * t140
+        - t128;
+    let t141: f64 = 0.5 * qd[2] * dic2_33_dq3;
+    let cm22: f64 = t141 + 0.5 * qd[3] * dic2_33_dq4 + 0.5 * qd[4] * dic2_33_dq5;
+    let t142: f64 = 0.5 * qd[1] * dic2_33_dq3;
+    let t143: f64 = dm24_dq3 + dm23_dq4;
+    let t144: f64 = dm25_dq3 + dm23_dq5;
+    let cm23: f64 = t141 + 0.5 * qd[0] * t138 + t142 + 0.5 * qd[3] * t143
+        + 0.5 * qd[4] * t144;
+    let t145: f64 = 0.5 * qd[1] * dic2_33_dq4;
+    let t146: f64 = dm25_dq4 + dm24_dq5;
+    let t147: f64 = 0.5 * qd[5] * dm36_dq4;
+    let cm24: f64 = 0.5 * qd[0] * t139 + t145 + 0.5 * qd[2] * t143 + qd[3] * dm24_dq4
+        + 0.5 * qd[4] * t146 + t147;
+    let t148: f64 = 0.5 * qd[1] * dic2_33_dq5;
+    let t149: f64 = 0.5 * qd[5] * dm36_dq5;
+    let cm25: f64 = 0.5 * qd[0] * t140 + t148 + 0.5 * qd[2] * t144 + 0.5 * qd[3] * t146
+        + qd[4] * dm25_dq5 + t149;
+    let t150: f64 = 0.5 * qd[0] * n6at1x;
+    let t151: f64 = 0.5 * qd[3] * dm36_dq4;
+    let t152: f64 = 0.5 * qd[4] * dm36_dq5;
+    let cm26: f64 = t151 - t150 + t152;
+    let t153: f64 = n3at1x - dm12_dq3;
+    let t154: f64 = dm13_dq4 - dm14_dq3;
+    let t155: f64 = dm13_dq5 - dm15_dq3;
+    let cm31: f64 = 0.5 * qd[1] * t153 - t129 + 0.5 * qd[3] * t154 + 0.5 * qd[4] * t155
+        - t132;
+    let t156: f64 = dm23_dq4 - dm24_dq3;
+    let t157: f64 = dm23_dq5 - dm25_dq3;
+    let cm32: f64 = 0.5 * qd[0] * t153 - t142 + 0.5 * qd[3] * t156 + 0.5 * qd[4] * t157;
+    let cm33: f64 = 0.5 * qd[3] * dic3_33_dq4 + 0.5 * qd[4] * dic3_33_dq5;
+    let t158: f64 = 0.5 * qd[2] * dic3_33_dq4;
+    let t159: f64 = dm35_dq4 + dm34_dq5;
+    let cm34: f64 = t147 + 0.5 * qd[0] * t154 + 0.5 * qd[1] * t156 + t158
+        + qd[3] * dm34_dq4 + 0.5 * qd[4] * t159;
+    let t160: f64 = 0.5 * qd[2] * dic3_33_dq5;
+    let cm35: f64 = t149 + 0.5 * qd[0] * t155 + 0.5 * qd[1] * t157 + t160
+        + 0.5 * qd[3] * t159 + qd[4] * dm35_dq5;
+    let t161: f64 = 0.5 * qd[0] * dm16_dq3;
+    let cm36: f64 = t151 + t152 - t161;
+    let t162: f64 = dm14_dq2 - dm12_dq4;
+    let t163: f64 = dm14_dq3 - dm13_dq4;
+    let t164: f64 = dm14_dq5 - dm15_dq4;
+    let cm41: f64 = 0.5 * qd[1] * t162 - t133 + 0.5 * qd[2] * t163 + 0.5 * qd[4] * t164
+        - t135;
+    let t165: f64 = dm24_dq3 - dm23_dq4;
+    let t166: f64 = dm24_dq5 - dm25_dq4;
+    let cm42: f64 = 0.5 * qd[0] * t162 - t145 + 0.5 * qd[2] * t165 + 0.5 * qd[4] * t166
+        - t147;
+    let t167: f64 = dm34_dq5 - dm35_dq4;
+    let cm43: f64 = 0.5 * qd[0] * t163 - t147 + 0.5 * qd[1] * t165 - t158
+        + 0.5 * qd[4] * t167;
+    let cm44: f64 = 0.5 * qd[4] * dir5_33_dq5;
+    let t168: f64 = 0.5 * qd[3] * dir5_33_dq5;
+    let t169: f64 = 0.5 * qd[5] * t89;
+    let cm45: f64 = 0.5 * qd[0] * t164 + 0.5 * qd[1] * t166 + 0.5 * qd[2] * t167 + t168
+        + qd[4] * n5at4x - t169;
+    let t170: f64 = 0.5 * qd[0] * dm16_dq4;
+    let t171: f64 = 0.5 * qd[1] * dm36_dq4;
+    let t172: f64 = 0.5 * qd[2] * dm36_dq4;
+    let t173: f64 = -0.5 * qd[4] * t89;
+    let cm46: f64 = t173 - t170 - t171 - t172;
+    let t174: f64 = dm15_dq2 - dm12_dq5;
+    let t175: f64 = dm15_dq3 - dm13_dq5;
+    let t176: f64 = dm15_dq4 - dm14_dq5;
+    let cm51: f64 = 0.5 * qd[1] * t174 - t136 + 0.5 * qd[2] * t175 + 0.5 * qd[3] * t176
+        - t137;
+    let t177: f64 = dm25_dq3 - dm23_dq5;
+    let t178: f64 = dm25_dq4 - dm24_dq5;
+    let cm52: f64 = 0.5 * qd[0] * t174 - t148 + 0.5 * qd[2] * t177 + 0.5 * qd[3] * t178
+        - t149;
+    let t179: f64 = dm35_dq4 - dm34_dq5;
+    let cm53: f64 = 0.5 * qd[0] * t175 - t149 + 0.5 * qd[1] * t177 - t160
+        + 0.5 * qd[3] * t179;
+    let cm54: f64 = t169 + 0.5 * qd[0] * t176 + 0.5 * qd[1] * t178 + 0.5 * qd[2] * t179
+        - t168;
+    let t180: f64 = 0.5 * qd[0] * dm16_dq5;
+    let t181: f64 = 0.5 * qd[1] * dm36_dq5;
+    let t182: f64 = 0.5 * qd[2] * dm36_dq5;
+    let t183: f64 = 0.5 * qd[3] * t89;
+    let cm56: f64 = t183 - t180 - t181 - t182;
+    let cm62: f64 = t150 + t151 + t152;
+    let cm63: f64 = t151 + t152 + t161;
+    let cm64: f64 = t170 + t171 + t172 + t173;
+    let cm65: f64 = t180 + t181 + t182 - t183;
     [
         [cm11, cm12, cm13, cm14, cm15, cm16],
         [cm21, cm22, cm23, cm24, cm25, cm26],
         [cm31, cm32, cm33, cm34, cm35, cm36],
         [cm41, cm42, cm43, cm44, cm45, cm46],
-        [cm51, cm52, cm53, cm54, cm55, cm56],
-        [cm61, cm62, cm63, cm64, cm65, 0.0],
+        [cm51, cm52, cm53, cm54, 0.0, cm56],
+        [cm16, cm62, cm63, cm64, cm65, 0.0],
     ]
 }
 
@@ -1334,7 +1267,7 @@ pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
 /// 2. The composite bodies' masses and first moments from the tip in (`mc3`, `hc3x`).
 /// 3. Per joint, the moment `g × h` about its axis (a joint that turns) or the weight along it (one that slides).
 ///
-/// Computed in the unrolled recursion (23 mul, 14 add, 0 div, 4 trig).
+/// Computed in the unrolled recursion (23 mul, 12 add, 0 div, 4 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -1351,13 +1284,13 @@ pub fn gravity(q: &[f64; DOF]) -> [f64; DOF] {
     ]);
     let t1: f64 = 0.002_879_999_999_999_999_7 * s5;
     let hr5z: f64 = 0.002_879_999_999_999_999_7 * c5;
-    let hc4z: f64 = hr5z + 0.185_674_000_000_000_03 + 0.369_656;
+    let hc4z: f64 = hr5z + 0.55533;
     let hr4x: f64 = -c4 * t1;
     let hc3x: f64 = 0.025_374_999_999_999_998 + hr4x;
     let hc3y: f64 = hc4z + 0.336;
     let hr3x: f64 = c3 * hc3x - s3 * hc3y;
     let hr3y: f64 = s3 * hc3x + c3 * hc3y;
-    let hc2x: f64 = hr3x + 2.61239 + 1.1832;
+    let hc2x: f64 = hr3x + 3.79559;
     let hc2y: f64 = hr3y + 0.104_399_999_999_999_99;
     let t2: f64 = 9.81 * s2;
     let t3: f64 = 9.81 * c2;
@@ -1829,7 +1762,7 @@ pub fn inverse_dynamics_batch(
 /// 6. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
 /// 7. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
 ///
-/// Computed in the unrolled Newton–Euler (500 mul, 361 add, 6 div, 5 trig).
+/// Computed in the unrolled Newton–Euler (500 mul, 352 add, 6 div, 5 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -1876,9 +1809,9 @@ pub fn forward_dynamics(
     let t14: f64 = 0.001_243_583_999_999_999_8 * s5;
     let ic4_13: f64 = ir5_13 + t14;
     let t15: f64 = c5 * t9 - s5 * t10 + t14;
-    let hc4z: f64 = hr5z + 0.185_674_000_000_000_03 + 0.369_656;
-    let ic4_11: f64 = ir5_11 + t13 + 0.080_174_033_200_000_02 + 0.168_440_924_8;
-    let ic4_22: f64 = ic5_33 + t13 + 0.080_174_033_200_000_02 + 0.168_440_924_8;
+    let hc4z: f64 = hr5z + 0.55533;
+    let ic4_11: f64 = ir5_11 + t13 + 0.248_614_958_000_000_02;
+    let ic4_22: f64 = ic5_33 + t13 + 0.248_614_958_000_000_02;
     let ic4_33: f64 = ir5_33 + 0.0013;
     let f4at3z: f64 = c4 * t6;
     let hr4z: f64 = s4 * t6;
@@ -1901,11 +1834,11 @@ pub fn forward_dynamics(
     let t22: f64 = c4 * t15 + s4 * m45 + t21;
     let t23: f64 = -0.0406 * f4at3z;
     let hc3y: f64 = hc4z + 0.336;
-    let hc3z: f64 = hr4z + 0.187_562_5 + 0.78792;
-    let ic3_11: f64 = ir4_11 + t20 + 0.028_143_753_124_999_997 + 0.218_857_068;
-    let ic3_22: f64 = ic4_33 + t20 + t23 + 0.028_658_865_625 + 0.141_837_067_999_999_98;
+    let hc3z: f64 = hr4z + 0.975_482_499_999_999_9;
+    let ic3_11: f64 = ir4_11 + t20 + 0.247_000_821_125;
+    let ic3_22: f64 = ic4_33 + t20 + t23 + 0.170_495_933_624_999_98;
     let ic3_23: f64 = ir4_23 - 0.15005 * hc4z - 0.055_154_4;
-    let ic3_33: f64 = ir4_33 + t23 + 0.000_515_112_499_999_999_9 + 0.10952;
+    let ic3_33: f64 = ir4_33 + t23 + 0.110_035_112_5;
     let hr3x: f64 = c3 * hc3x - s3 * hc3y;
     let hr3y: f64 = s3 * hc3x + c3 * hc3y;
     let t24: f64 = c3 * ic3_11 - s3 * t22;
@@ -1922,9 +1855,9 @@ pub fn forward_dynamics(
     let ic2_11: f64 = ir3_11 + 1.031_185_149_999_999_8;
     let ic2_12: f64 = ir3_12 + t28 - 0.007_099_2;
     let ic2_13: f64 = ir3_13 - 0.4318 * hc3z - 0.269_178;
-    let ic2_22: f64 = ir3_22 + t29 + 1.128_030_002 + 1.505_016_35;
+    let ic2_22: f64 = ir3_22 + t29 + 2.633_046_352;
     let ic2_23: f64 = ir3_23 - 0.023_751;
-    let ic2_33: f64 = ic3_33 + t29 + 1.128_030_002 + 0.620_084;
+    let ic2_33: f64 = ic3_33 + t29 + 1.748_114_002;
     let m12: f64 = s2 * ic2_13 + c2 * ic2_23;
     let ir2_33: f64 = s2 * (s2 * ic2_11 + c2 * (c3 * t26 - s3 * t27 + t28 - 0.007_099_2))
         + c2 * (s2 * ic2_12 + c2 * ic2_22);
@@ -2207,12 +2140,9 @@ fn forward_dynamics_lanes(
     let t14: Lanes = Lanes::splat(0.001_243_583_999_999_999_8) * s5;
     let ic4_13: Lanes = ir5_13 + t14;
     let t15: Lanes = c5 * t9 - s5 * t10 + t14;
-    let hc4z: Lanes = hr5z + Lanes::splat(0.185_674_000_000_000_03)
-        + Lanes::splat(0.369_656);
-    let ic4_11: Lanes = ir5_11 + t13 + Lanes::splat(0.080_174_033_200_000_02)
-        + Lanes::splat(0.168_440_924_8);
-    let ic4_22: Lanes = ic5_33 + t13 + Lanes::splat(0.080_174_033_200_000_02)
-        + Lanes::splat(0.168_440_924_8);
+    let hc4z: Lanes = hr5z + Lanes::splat(0.55533);
+    let ic4_11: Lanes = ir5_11 + t13 + Lanes::splat(0.248_614_958_000_000_02);
+    let ic4_22: Lanes = ic5_33 + t13 + Lanes::splat(0.248_614_958_000_000_02);
     let ic4_33: Lanes = ir5_33 + Lanes::splat(0.0013);
     let f4at3z: Lanes = c4 * t6;
     let hr4z: Lanes = s4 * t6;
@@ -2235,15 +2165,12 @@ fn forward_dynamics_lanes(
     let t22: Lanes = c4 * t15 + s4 * m45 + t21;
     let t23: Lanes = -Lanes::splat(0.0406) * f4at3z;
     let hc3y: Lanes = hc4z + Lanes::splat(0.336);
-    let hc3z: Lanes = hr4z + Lanes::splat(0.187_562_5) + Lanes::splat(0.78792);
-    let ic3_11: Lanes = ir4_11 + t20 + Lanes::splat(0.028_143_753_124_999_997)
-        + Lanes::splat(0.218_857_068);
-    let ic3_22: Lanes = ic4_33 + t20 + t23 + Lanes::splat(0.028_658_865_625)
-        + Lanes::splat(0.141_837_067_999_999_98);
+    let hc3z: Lanes = hr4z + Lanes::splat(0.975_482_499_999_999_9);
+    let ic3_11: Lanes = ir4_11 + t20 + Lanes::splat(0.247_000_821_125);
+    let ic3_22: Lanes = ic4_33 + t20 + t23 + Lanes::splat(0.170_495_933_624_999_98);
     let ic3_23: Lanes = ir4_23 - Lanes::splat(0.15005) * hc4z
         - Lanes::splat(0.055_154_4);
-    let ic3_33: Lanes = ir4_33 + t23 + Lanes::splat(0.000_515_112_499_999_999_9)
-        + Lanes::splat(0.10952);
+    let ic3_33: Lanes = ir4_33 + t23 + Lanes::splat(0.110_035_112_5);
     let hr3x: Lanes = c3 * hc3x - s3 * hc3y;
     let hr3y: Lanes = s3 * hc3x + c3 * hc3y;
     let t24: Lanes = c3 * ic3_11 - s3 * t22;
@@ -2260,11 +2187,9 @@ fn forward_dynamics_lanes(
     let ic2_11: Lanes = ir3_11 + Lanes::splat(1.031_185_149_999_999_8);
     let ic2_12: Lanes = ir3_12 + t28 - Lanes::splat(0.007_099_2);
     let ic2_13: Lanes = ir3_13 - Lanes::splat(0.4318) * hc3z - Lanes::splat(0.269_178);
-    let ic2_22: Lanes = ir3_22 + t29 + Lanes::splat(1.128_030_002)
-        + Lanes::splat(1.505_016_35);
+    let ic2_22: Lanes = ir3_22 + t29 + Lanes::splat(2.633_046_352);
     let ic2_23: Lanes = ir3_23 - Lanes::splat(0.023_751);
-    let ic2_33: Lanes = ic3_33 + t29 + Lanes::splat(1.128_030_002)
-        + Lanes::splat(0.620_084);
+    let ic2_33: Lanes = ic3_33 + t29 + Lanes::splat(1.748_114_002);
     let m12: Lanes = s2 * ic2_13 + c2 * ic2_23;
     let ir2_33: Lanes = s2
         * (s2 * ic2_11 + c2 * (c3 * t26 - s3 * t27 + t28 - Lanes::splat(0.007_099_2)))
@@ -2546,7 +2471,7 @@ pub fn forward_dynamics_batch(
 /// 3. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
 /// 4. `½ q̇ᵀ M q̇`, each off-diagonal pair once.
 ///
-/// Computed in the unrolled recursion (179 mul, 132 add, 0 div, 5 trig).
+/// Computed in the unrolled recursion (179 mul, 123 add, 0 div, 5 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -2589,9 +2514,9 @@ pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
     let t14: f64 = 0.001_243_583_999_999_999_8 * s5;
     let ic4_13: f64 = ir5_13 + t14;
     let t15: f64 = c5 * t9 - s5 * t10 + t14;
-    let hc4z: f64 = hr5z + 0.185_674_000_000_000_03 + 0.369_656;
-    let ic4_11: f64 = ir5_11 + t13 + 0.080_174_033_200_000_02 + 0.168_440_924_8;
-    let ic4_22: f64 = ic5_33 + t13 + 0.080_174_033_200_000_02 + 0.168_440_924_8;
+    let hc4z: f64 = hr5z + 0.55533;
+    let ic4_11: f64 = ir5_11 + t13 + 0.248_614_958_000_000_02;
+    let ic4_22: f64 = ic5_33 + t13 + 0.248_614_958_000_000_02;
     let ic4_33: f64 = ir5_33 + 0.0013;
     let f4at3z: f64 = c4 * t6;
     let hr4z: f64 = s4 * t6;
@@ -2614,11 +2539,11 @@ pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
     let t22: f64 = c4 * t15 + s4 * m45 + t21;
     let t23: f64 = -0.0406 * f4at3z;
     let hc3y: f64 = hc4z + 0.336;
-    let hc3z: f64 = hr4z + 0.187_562_5 + 0.78792;
-    let ic3_11: f64 = ir4_11 + t20 + 0.028_143_753_124_999_997 + 0.218_857_068;
-    let ic3_22: f64 = ic4_33 + t20 + t23 + 0.028_658_865_625 + 0.141_837_067_999_999_98;
+    let hc3z: f64 = hr4z + 0.975_482_499_999_999_9;
+    let ic3_11: f64 = ir4_11 + t20 + 0.247_000_821_125;
+    let ic3_22: f64 = ic4_33 + t20 + t23 + 0.170_495_933_624_999_98;
     let ic3_23: f64 = ir4_23 - 0.15005 * hc4z - 0.055_154_4;
-    let ic3_33: f64 = ir4_33 + t23 + 0.000_515_112_499_999_999_9 + 0.10952;
+    let ic3_33: f64 = ir4_33 + t23 + 0.110_035_112_5;
     let hr3x: f64 = c3 * hc3x - s3 * hc3y;
     let hr3y: f64 = s3 * hc3x + c3 * hc3y;
     let t24: f64 = c3 * ic3_11 - s3 * t22;
@@ -2635,9 +2560,9 @@ pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
     let ic2_11: f64 = ir3_11 + 1.031_185_149_999_999_8;
     let ic2_12: f64 = ir3_12 + t28 - 0.007_099_2;
     let ic2_13: f64 = ir3_13 - 0.4318 * hc3z - 0.269_178;
-    let ic2_22: f64 = ir3_22 + t29 + 1.128_030_002 + 1.505_016_35;
+    let ic2_22: f64 = ir3_22 + t29 + 2.633_046_352;
     let ic2_23: f64 = ir3_23 - 0.023_751;
-    let ic2_33: f64 = ic3_33 + t29 + 1.128_030_002 + 0.620_084;
+    let ic2_33: f64 = ic3_33 + t29 + 1.748_114_002;
     let m12: f64 = s2 * ic2_13 + c2 * ic2_23;
     let ir2_33: f64 = s2 * (s2 * ic2_11 + c2 * (c3 * t26 - s3 * t27 + t28 - 0.007_099_2))
         + c2 * (s2 * ic2_12 + c2 * ic2_22);

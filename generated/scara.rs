@@ -189,13 +189,13 @@ pub fn jacobian(q: &[f64; DOF]) -> [[f64; DOF]; 6] {
 /// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
 /// 3. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
 ///
-/// Computed in the unrolled recursion (2 mul, 4 add, 0 div, 1 trig).
+/// Computed in the unrolled recursion (2 mul, 3 add, 0 div, 1 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
 pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let c2 = Real::cos(q[1]);
-    let ic1_33: f64 = 0.67925 * c2 + 0.894_143_333_333_333_4 + 0.254_858_333_333_333_3;
+    let ic1_33: f64 = 0.67925 * c2 + 1.149_001_666_666_666_7;
     let m12: f64 = 0.339_625 * c2 + 0.228_705_833_333_333_39;
     let m11: f64 = ic1_33 + 0.05;
     [
@@ -213,7 +213,7 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
 fn mass_matrix_lanes(q: &[Lanes; DOF]) -> [[Lanes; DOF]; DOF] {
     let c2 = Real::cos(q[1]);
     let ic1_33: Lanes = Lanes::splat(0.67925) * c2
-        + Lanes::splat(0.894_143_333_333_333_4) + Lanes::splat(0.254_858_333_333_333_3);
+        + Lanes::splat(1.149_001_666_666_666_7);
     let m12: Lanes = Lanes::splat(0.339_625) * c2
         + Lanes::splat(0.228_705_833_333_333_39);
     let m11: Lanes = ic1_33 + Lanes::splat(0.05);
@@ -484,7 +484,7 @@ pub fn inverse_dynamics_batch(
 /// 6. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
 /// 7. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
 ///
-/// Computed in the unrolled Newton–Euler (54 mul, 39 add, 3 div, 2 trig).
+/// Computed in the unrolled Newton–Euler (54 mul, 38 add, 3 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -498,7 +498,7 @@ pub fn forward_dynamics(
     tau: &[f64; DOF],
 ) -> [f64; DOF] {
     let ([s2, s4], [c2, c4]) = Real::sin_cos_array([q[1], q[3]]);
-    let ic1_33: f64 = 0.67925 * c2 + 0.894_143_333_333_333_4 + 0.254_858_333_333_333_3;
+    let ic1_33: f64 = 0.67925 * c2 + 1.149_001_666_666_666_7;
     let m12: f64 = 0.339_625 * c2 + 0.228_705_833_333_333_39;
     let m11: f64 = ic1_33 + 0.05;
     let tau4: f64 = 0.02 * qd[3] + 0.05 * Real::signum0(qd[3]);
@@ -557,7 +557,7 @@ fn forward_dynamics_lanes(
 ) -> [Lanes; DOF] {
     let ([s2, s4], [c2, c4]) = Real::sin_cos_array([q[1], q[3]]);
     let ic1_33: Lanes = Lanes::splat(0.67925) * c2
-        + Lanes::splat(0.894_143_333_333_333_4) + Lanes::splat(0.254_858_333_333_333_3);
+        + Lanes::splat(1.149_001_666_666_666_7);
     let m12: Lanes = Lanes::splat(0.339_625) * c2
         + Lanes::splat(0.228_705_833_333_333_39);
     let m11: Lanes = ic1_33 + Lanes::splat(0.05);
@@ -639,13 +639,13 @@ pub fn forward_dynamics_batch(
 /// 3. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
 /// 4. `½ q̇ᵀ M q̇`, each off-diagonal pair once.
 ///
-/// Computed in the unrolled recursion (17 mul, 10 add, 0 div, 1 trig).
+/// Computed in the unrolled recursion (17 mul, 9 add, 0 div, 1 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
 pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
     let c2 = Real::cos(q[1]);
-    let ic1_33: f64 = 0.67925 * c2 + 0.894_143_333_333_333_4 + 0.254_858_333_333_333_3;
+    let ic1_33: f64 = 0.67925 * c2 + 1.149_001_666_666_666_7;
     let m12: f64 = 0.339_625 * c2 + 0.228_705_833_333_333_39;
     let m11: f64 = ic1_33 + 0.05;
     0.5 * qd[0] * qd[0] * m11 + qd[0] * qd[1] * m12

@@ -286,7 +286,7 @@ pub fn jacobian(q: &[f64; DOF]) -> [[f64; DOF]; 6] {
 /// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
 /// 3. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
 ///
-/// Computed in the unrolled recursion (98 mul, 88 add, 0 div, 4 trig).
+/// Computed in the unrolled recursion (98 mul, 83 add, 0 div, 4 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -347,12 +347,12 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let ir4_22: f64 = s4 * t18 + c4 * t20;
     let ir3_13: f64 = -(c4 * t18 - s4 * t20 - 0.0203 * hr4y);
     let t21: f64 = 0.0406 * hr4x;
-    let hc3x: f64 = hr4x + 0.045_066 + 0.086_274_999_999_999_99;
+    let hc3x: f64 = hr4x + 0.131_340_999_999_999_99;
     let hc3z: f64 = hc4z - 27.39975;
     let ic3_11: f64 = ir4_11 + 179.156_188_249_999_99;
-    let ic3_22: f64 = ir4_22 + t21 + 0.000_914_839_8 + 179.157_939_632_5;
+    let ic3_22: f64 = ir4_22 + t21 + 179.158_854_472_3;
     let ir3_23: f64 = c4 * t13 - s4 * t14 - 0.0203 * hc4z + 0.556_214_924_999_999_9;
-    let ic3_33: f64 = ic4_33 + t21 + 0.000_914_839_8 + 0.007_751_382_499_989_518;
+    let ic3_33: f64 = ic4_33 + t21 + 0.008_666_222_299_989_517;
     let n3at2x: f64 = 0.99638 - hc3x;
     let t22: f64 = 6.470_000_000_000_001 * q[2] * q[2];
     let t23: f64 = 2.0 * q[2] * hc3z;
@@ -361,8 +361,8 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let ic2_12: f64 = t25 - ir4_23;
     let ic2_13: f64 = ir3_13 - 0.154 * hr4y;
     let ic2_23: f64 = ir3_23 + 0.99638 * q[2] + 0.154 * hc3z - q[2] * hc3x;
-    let ic2_11: f64 = ic3_22 + t22 + t23 + t24 + 0.153_442_52 + 4.1661;
-    let ic2_22: f64 = ic3_33 + t24 + 0.153_442_52 + 4.1581;
+    let ic2_11: f64 = ic3_22 + t22 + t23 + t24 + 4.319_542_52;
+    let ic2_22: f64 = ic3_33 + t24 + 4.311_542_52;
     let ic2_33: f64 = ic3_11 + t22 + t23 + 0.018;
     let m12: f64 = -s2 * ic2_13 - c2 * ic2_23;
     let ir2_33: f64 = -s2 * (-s2 * ic2_11 - c2 * (t25 - (s4 * t13 + c4 * t14)))
@@ -464,16 +464,13 @@ fn mass_matrix_lanes(q: &[Lanes; DOF]) -> [[Lanes; DOF]; DOF] {
     let ir4_22: Lanes = s4 * t18 + c4 * t20;
     let ir3_13: Lanes = -(c4 * t18 - s4 * t20 - Lanes::splat(0.0203) * hr4y);
     let t21: Lanes = Lanes::splat(0.0406) * hr4x;
-    let hc3x: Lanes = hr4x + Lanes::splat(0.045_066)
-        + Lanes::splat(0.086_274_999_999_999_99);
+    let hc3x: Lanes = hr4x + Lanes::splat(0.131_340_999_999_999_99);
     let hc3z: Lanes = hc4z - Lanes::splat(27.39975);
     let ic3_11: Lanes = ir4_11 + Lanes::splat(179.156_188_249_999_99);
-    let ic3_22: Lanes = ir4_22 + t21 + Lanes::splat(0.000_914_839_8)
-        + Lanes::splat(179.157_939_632_5);
+    let ic3_22: Lanes = ir4_22 + t21 + Lanes::splat(179.158_854_472_3);
     let ir3_23: Lanes = c4 * t13 - s4 * t14 - Lanes::splat(0.0203) * hc4z
         + Lanes::splat(0.556_214_924_999_999_9);
-    let ic3_33: Lanes = ic4_33 + t21 + Lanes::splat(0.000_914_839_8)
-        + Lanes::splat(0.007_751_382_499_989_518);
+    let ic3_33: Lanes = ic4_33 + t21 + Lanes::splat(0.008_666_222_299_989_517);
     let n3at2x: Lanes = Lanes::splat(0.99638) - hc3x;
     let t22: Lanes = Lanes::splat(6.470_000_000_000_001) * q[2] * q[2];
     let t23: Lanes = Lanes::splat(2.0) * q[2] * hc3z;
@@ -483,9 +480,8 @@ fn mass_matrix_lanes(q: &[Lanes; DOF]) -> [[Lanes; DOF]; DOF] {
     let ic2_13: Lanes = ir3_13 - Lanes::splat(0.154) * hr4y;
     let ic2_23: Lanes = ir3_23 + Lanes::splat(0.99638) * q[2]
         + Lanes::splat(0.154) * hc3z - q[2] * hc3x;
-    let ic2_11: Lanes = ic3_22 + t22 + t23 + t24 + Lanes::splat(0.153_442_52)
-        + Lanes::splat(4.1661);
-    let ic2_22: Lanes = ic3_33 + t24 + Lanes::splat(0.153_442_52) + Lanes::splat(4.1581);
+    let ic2_11: Lanes = ic3_22 + t22 + t23 + t24 + Lanes::splat(4.319_542_52);
+    let ic2_22: Lanes = ic3_33 + t24 + Lanes::splat(4.311_542_52);
     let ic2_33: Lanes = ic3_11 + t22 + t23 + Lanes::splat(0.018);
     let m12: Lanes = -s2 * ic2_13 - c2 * ic2_23;
     let ir2_33: Lanes = -s2 * (-s2 * ic2_11 - c2 * (t25 - (s4 * t13 + c4 * t14)))
@@ -566,7 +562,7 @@ pub fn mass_matrix_batch(
 /// 4. `∂M/∂qₖ` by differentiating the graph of `M`, each derivative named after what it differentiates (`dm12_dq3`, `dic2_11_dq3`).
 /// 5. The Christoffel symbols `½ (∂M_ij/∂q_k + ∂M_ik/∂q_j − ∂M_jk/∂q_i)` contracted with `q̇` (`cm11`, …).
 ///
-/// Computed in the unrolled recursion (427 mul, 292 add, 0 div, 4 trig).
+/// Computed in the unrolled recursion (339 mul, 248 add, 0 div, 4 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -654,11 +650,11 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let t46: f64 = c4 * t24;
     let ir3_13: f64 = -(t40 + t41 - 0.0203 * hr4y);
     let t47: f64 = 0.0406 * hr4x;
-    let hc3x: f64 = hr4x + 0.045_066 + 0.086_274_999_999_999_99;
+    let hc3x: f64 = hr4x + 0.131_340_999_999_999_99;
     let hc3z: f64 = hc4z - 27.39975;
-    let ic3_22: f64 = ir4_22 + t47 + 0.000_914_839_8 + 179.157_939_632_5;
+    let ic3_22: f64 = ir4_22 + t47 + 179.158_854_472_3;
     let ir3_23: f64 = t44 - 0.0203 * hc4z + 0.556_214_924_999_999_9;
-    let ic3_33: f64 = ic4_33 + t47 + 0.000_914_839_8 + 0.007_751_382_499_989_518;
+    let ic3_33: f64 = ic4_33 + t47 + 0.008_666_222_299_989_517;
     let n3at2x: f64 = 0.99638 - hc3x;
     let t48: f64 = -0.308 * hc3x;
     let t49: f64 = q[2] * hr4y;
@@ -667,8 +663,8 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let t50: f64 = t49 - (t45 + t46);
     let ic2_23: f64 = ir3_23 + 0.99638 * q[2] + 0.154 * hc3z - q[2] * hc3x;
     let ic2_11: f64 = ic3_22 + 6.470_000_000_000_001 * q[2] * q[2] + 2.0 * q[2] * hc3z
-        + t48 + 0.153_442_52 + 4.1661;
-    let ic2_22: f64 = ic3_33 + t48 + 0.153_442_52 + 4.1581;
+        + t48 + 4.319_542_52;
+    let ic2_22: f64 = ic3_33 + t48 + 4.311_542_52;
     let n3at1x: f64 = c2 * n3at2x;
     let f4at3x: f64 = df5at3y_dq5 - t26;
     let t51: f64 = 0.0203 * hr4x;
@@ -732,43 +728,43 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let dn5at2y_dq4: f64 = 0.133_699_999_999_999_99 * f5at3x;
     let dm25_dq4: f64 = t58 - dn5at3x_dq4;
     let dm15_dq4: f64 = -s2 * dn5at2x_dq4 - c2 * dn5at2y_dq4;
-    let dm16_dq4: f64 = -s2 * n6at3x;
+    let t62: f64 = s2 * n6at3x;
     let dm45_dq5: f64 = t9 - t8;
     let dir5_11_dq5: f64 = -t15 - t19 + t16 + t20;
     let dir5_13_dq5: f64 = t23 - t14 - (t13 - t22);
     let dir5_23_dq5: f64 = t9 - t17;
     let dir5_33_dq5: f64 = t15 + t19 - t16 - t20;
     let dn5at3x_dq5: f64 = c4 * m45;
-    let t62: f64 = c4 * dir5_13_dq5;
-    let dir4_13_dq5: f64 = t62 - s4 * dir5_23_dq5;
-    let t63: f64 = s4 * dir5_11_dq5 + c4 * ir5_23;
-    let t64: f64 = s4 * m45;
-    let t65: f64 = s4 * dir5_13_dq5;
-    let dir4_23_dq5: f64 = t65 + c4 * dir5_23_dq5;
+    let t63: f64 = c4 * dir5_13_dq5;
+    let dir4_13_dq5: f64 = t63 - s4 * dir5_23_dq5;
+    let t64: f64 = s4 * dir5_11_dq5 + c4 * ir5_23;
+    let t65: f64 = s4 * m45;
+    let t66: f64 = s4 * dir5_13_dq5;
+    let dir4_23_dq5: f64 = t66 + c4 * dir5_23_dq5;
     let dir4_11_dq5: f64 = c4 * (c4 * dir5_11_dq5 - s4 * ir5_23) - s4 * dn5at3x_dq5;
-    let dir4_22_dq5: f64 = s4 * t63 + c4 * t64;
-    let dir3_13_dq5: f64 = -(c4 * t63 - s4 * t64 - t57);
-    let t66: f64 = 0.0406 * f5at3x;
-    let dic3_22_dq5: f64 = dir4_22_dq5 + t66;
-    let dir3_23_dq5: f64 = t56 + t62 - s4 * dm45_dq5;
-    let dic3_33_dq5: f64 = dir5_33_dq5 + t66;
-    let t67: f64 = -2.0 * q[2] * hr5x;
-    let t68: f64 = -0.308 * f5at3x;
-    let dic2_11_dq5: f64 = dic3_22_dq5 + t67 + t68;
+    let dir4_22_dq5: f64 = s4 * t64 + c4 * t65;
+    let dir3_13_dq5: f64 = -(c4 * t64 - s4 * t65 - t57);
+    let t67: f64 = 0.0406 * f5at3x;
+    let dic3_22_dq5: f64 = dir4_22_dq5 + t67;
+    let dir3_23_dq5: f64 = t56 + t63 - s4 * dm45_dq5;
+    let dic3_33_dq5: f64 = dir5_33_dq5 + t67;
+    let t68: f64 = -2.0 * q[2] * hr5x;
+    let t69: f64 = -0.308 * f5at3x;
+    let dic2_11_dq5: f64 = dic3_22_dq5 + t68 + t69;
     let dic2_12_dq5: f64 = t61 - dir4_23_dq5;
     let dic2_13_dq5: f64 = dir3_13_dq5 - t60;
-    let dic2_22_dq5: f64 = dic3_33_dq5 + t68;
+    let dic2_22_dq5: f64 = dic3_33_dq5 + t69;
     let dic2_23_dq5: f64 = t59 + dir3_23_dq5 - t58;
-    let dic2_33_dq5: f64 = dir4_11_dq5 + t67;
+    let dic2_33_dq5: f64 = dir4_11_dq5 + t68;
     let dm12_dq5: f64 = -s2 * dic2_13_dq5 - c2 * dic2_23_dq5;
-    let dir2_33_dq5: f64 = -s2 * (-s2 * dic2_11_dq5 - c2 * (t61 - (t65 + c4 * dm45_dq5)))
+    let dir2_33_dq5: f64 = -s2 * (-s2 * dic2_11_dq5 - c2 * (t61 - (t66 + c4 * dm45_dq5)))
         - c2 * (-s2 * dic2_12_dq5 - c2 * dic2_22_dq5);
     let dn4at3z_dq5: f64 = dn5at3z_dq4 + dir5_33_dq5;
     let dn4at2x_dq5: f64 = dir4_23_dq5 - t61;
     let dn4at2y_dq5: f64 = 0.154 * f5at3x - dn4at3z_dq5;
     let dm24_dq5: f64 = t58 - dir4_13_dq5;
     let dm14_dq5: f64 = -s2 * dn4at2x_dq5 - c2 * dn4at2y_dq5;
-    let dn5at3y_dq5: f64 = t64 + 0.016_126_928_999_999_998 * c5;
+    let dn5at3y_dq5: f64 = t65 + 0.016_126_928_999_999_998 * c5;
     let dn5at3z_dq5: f64 = dm45_dq5 + 0.0203 * df5at3y_dq5;
     let dn5at2x_dq5: f64 = dn5at3y_dq5 + q[2] * df5at3x_dq5
         - 0.122_342_219_999_999_99 * c5;
@@ -778,128 +774,94 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let dn6at3x_dq5: f64 = c4 * m46;
     let dn6at3y_dq5: f64 = s4 * m46;
     let dm16_dq5: f64 = -s2 * dn6at3y_dq5 - c2 * n6at4x;
-    let dir6_11_dq6: f64 = -t3 - t4 + t3 + t4;
-    let t69: f64 = c5 * dir6_11_dq6;
-    let t70: f64 = s5 * dir6_11_dq6;
-    let dir5_11_dq6: f64 = c5 * t69;
-    let t71: f64 = s5 * t69;
-    let t72: f64 = c5 * t70;
-    let dir5_33_dq6: f64 = s5 * t70;
-    let dm25_dq6: f64 = s4 * dir6_11_dq6;
-    let ddir3_12_dq4_dq6: f64 = c4 * t71;
-    let t73: f64 = s4 * dir5_11_dq6;
-    let dn5at3y_dq6: f64 = c4 * dir6_11_dq6;
-    let dir3_12_dq6: f64 = s4 * t71;
-    let dir4_11_dq6: f64 = c4 * c4 * dir5_11_dq6 + s4 * dm25_dq6;
-    let dir4_22_dq6: f64 = s4 * t73 + c4 * dn5at3y_dq6;
-    let t74: f64 = s2 * dir3_12_dq6;
-    let t75: f64 = c2 * dir5_33_dq6;
-    let dm12_dq6: f64 = s2 * (c4 * t73 - s4 * dn5at3y_dq6) + c2 * c4 * t72;
-    let dir2_33_dq6: f64 = -s2 * (-s2 * dir4_22_dq6 - c2 * s4 * t72) - c2 * (-t74 - t75);
-    let dm14_dq6: f64 = t74 + t75;
-    let dm15_dq6: f64 = -s2 * dn5at3y_dq6;
     let cm11: f64 = 0.5 * qd[1] * dir2_33_dq2 + 0.5 * qd[2] * dir2_33_dq3
-        + 0.5 * qd[3] * dir2_33_dq4 + 0.5 * qd[4] * dir2_33_dq5
-        + 0.5 * qd[5] * dir2_33_dq6;
-    let t76: f64 = 0.5 * qd[0] * dir2_33_dq2;
-    let t77: f64 = 2.0 * n3at1x;
-    let t78: f64 = dm14_dq2 + dm12_dq4;
-    let t79: f64 = dm15_dq2 + dm12_dq5;
-    let t80: f64 = dm16_dq2 + dm12_dq6;
-    let cm12: f64 = t76 + 0.5 * qd[1] * 2.0 * dm12_dq2 - 0.5 * qd[2] * t77
-        + 0.5 * qd[3] * t78 + 0.5 * qd[4] * t79 + 0.5 * qd[5] * t80;
-    let t81: f64 = 0.5 * qd[0] * dir2_33_dq3;
-    let cm13: f64 = t81 - 0.5 * qd[1] * t77;
-    let t82: f64 = 0.5 * qd[0] * dir2_33_dq4;
-    let t83: f64 = dm15_dq4 + dm14_dq5;
-    let t84: f64 = dm16_dq4 + dm14_dq6;
-    let cm14: f64 = t82 + 0.5 * qd[1] * t78 + 0.5 * qd[3] * 2.0 * dm14_dq4
-        + 0.5 * qd[4] * t83 + 0.5 * qd[5] * t84;
-    let t85: f64 = 0.5 * qd[0] * dir2_33_dq5;
-    let t86: f64 = dm16_dq5 + dm15_dq6;
-    let cm15: f64 = t85 + 0.5 * qd[1] * t79 + 0.5 * qd[3] * t83
-        + 0.5 * qd[4] * 2.0 * dm15_dq5 + 0.5 * qd[5] * t86;
-    let t87: f64 = 0.5 * qd[0] * dir2_33_dq6;
-    let cm16: f64 = t87 + 0.5 * qd[1] * t80 + 0.5 * qd[3] * t84 + 0.5 * qd[4] * t86;
-    let t88: f64 = dm12_dq4 - dm14_dq2;
-    let t89: f64 = dm12_dq5 - dm15_dq2;
-    let t90: f64 = dm12_dq6 - dm16_dq2;
-    let cm21: f64 = 0.5 * qd[3] * t88 - t76 + 0.5 * qd[4] * t89 + 0.5 * qd[5] * t90;
+        + 0.5 * qd[3] * dir2_33_dq4 + 0.5 * qd[4] * dir2_33_dq5;
+    let t70: f64 = 0.5 * qd[0] * dir2_33_dq2;
+    let t71: f64 = 2.0 * n3at1x;
+    let t72: f64 = dm14_dq2 + dm12_dq4;
+    let t73: f64 = dm15_dq2 + dm12_dq5;
+    let t74: f64 = 0.5 * qd[5] * dm16_dq2;
+    let cm12: f64 = t70 + qd[1] * dm12_dq2 - 0.5 * qd[2] * t71 + 0.5 * qd[3] * t72
+        + 0.5 * qd[4] * t73 + t74;
+    let t75: f64 = 0.5 * qd[0] * dir2_33_dq3;
+    let cm13: f64 = t75 - 0.5 * qd[1] * t71;
+    let t76: f64 = 0.5 * qd[0] * dir2_33_dq4;
+    let t77: f64 = dm15_dq4 + dm14_dq5;
+    let t78: f64 = 0.5 * qd[5] * t62;
+    let cm14: f64 = t76 + 0.5 * qd[1] * t72 + qd[3] * dm14_dq4 + 0.5 * qd[4] * t77 - t78;
+    let t79: f64 = 0.5 * qd[0] * dir2_33_dq5;
+    let t80: f64 = 0.5 * qd[5] * dm16_dq5;
+    let cm15: f64 = t79 + 0.5 * qd[1] * t73 + 0.5 * qd[3] * t77 + qd[4] * dm15_dq5 + t80;
+    let cm16: f64 = 0.5 * qd[1] * dm16_dq2 - 0.5 * qd[3] * t62 + 0.5 * qd[4] * dm16_dq5;
+    let t81: f64 = dm12_dq4 - dm14_dq2;
+    let t82: f64 = dm12_dq5 - dm15_dq2;
+    let cm21: f64 = 0.5 * qd[3] * t81 - t70 + 0.5 * qd[4] * t82 - t74;
     let cm22: f64 = 0.5 * qd[2] * dic2_11_dq3 + 0.5 * qd[3] * dir4_11_dq4
-        + 0.5 * qd[4] * dic2_33_dq5 + 0.5 * qd[5] * dir4_11_dq6;
+        + 0.5 * qd[4] * dic2_33_dq5;
     let cm23: f64 = 0.5 * qd[1] * dic2_11_dq3;
-    let t91: f64 = 0.5 * qd[1] * dir4_11_dq4;
-    let t92: f64 = dm25_dq4 + dm24_dq5;
-    let t93: f64 = n6at3y + ddir3_12_dq4_dq6;
-    let cm24: f64 = 0.5 * qd[0] * t88 + t91 + 0.5 * qd[3] * 2.0 * dm24_dq4
-        + 0.5 * qd[4] * t92 + 0.5 * qd[5] * t93;
-    let t94: f64 = 0.5 * qd[1] * dic2_33_dq5;
-    let t95: f64 = dm25_dq6 - dn6at3x_dq5;
-    let cm25: f64 = 0.5 * qd[0] * t89 + t94 + 0.5 * qd[3] * t92
-        + 0.5 * qd[4] * 2.0 * dm25_dq5 + 0.5 * qd[5] * t95;
-    let t96: f64 = 0.5 * qd[1] * dir4_11_dq6;
-    let cm26: f64 = 0.5 * qd[0] * t90 + t96 + 0.5 * qd[3] * t93 + 0.5 * qd[4] * t95;
-    let t97: f64 = 2.0 * dm13_dq4;
-    let t98: f64 = 2.0 * dm13_dq5;
-    let cm31: f64 = 0.5 * qd[3] * t97 - t81 + 0.5 * qd[4] * t98;
-    let t99: f64 = 2.0 * hr4x;
-    let t100: f64 = 2.0 * f5at3y;
-    let cm32: f64 = -cm23 - 0.5 * qd[3] * t99 - 0.5 * qd[4] * t100;
-    let t101: f64 = 0.5 * qd[0] * t97;
-    let t102: f64 = 0.5 * qd[1] * t99;
-    let cm34: f64 = t101 - t102;
-    let t103: f64 = 0.5 * qd[0] * t98;
-    let t104: f64 = 0.5 * qd[1] * t100;
-    let cm35: f64 = t103 - t104 - 0.5 * qd[4] * 1.58886 * c5;
-    let t105: f64 = dm14_dq2 - dm12_dq4;
-    let t106: f64 = dm14_dq5 - dm15_dq4;
-    let t107: f64 = dm14_dq6 - dm16_dq4;
-    let cm41: f64 = 0.5 * qd[1] * t105 - t82 - 0.5 * qd[2] * t97 + 0.5 * qd[4] * t106
-        + 0.5 * qd[5] * t107;
-    let t108: f64 = dm24_dq5 - dm25_dq4;
-    let t109: f64 = ddir3_12_dq4_dq6 - n6at3y;
-    let cm42: f64 = 0.5 * qd[0] * t105 - t91 + 0.5 * qd[2] * t99 + 0.5 * qd[4] * t108
-        + 0.5 * qd[5] * t109;
-    let cm43: f64 = t102 - t101;
-    let cm44: f64 = 0.5 * qd[4] * dir5_33_dq5 + 0.5 * qd[5] * dir5_33_dq6;
-    let t110: f64 = 0.5 * qd[3] * dir5_33_dq5;
-    let t111: f64 = 0.5 * qd[5] * n6at4x;
-    let cm45: f64 = 0.5 * qd[0] * t106 + 0.5 * qd[1] * t108 + t110
-        + 0.5 * qd[4] * 2.0 * dm45_dq5 - t111;
-    let t112: f64 = 0.5 * qd[3] * dir5_33_dq6;
-    let t113: f64 = -0.5 * qd[4] * n6at4x;
-    let cm46: f64 = 0.5 * qd[0] * t107 + 0.5 * qd[1] * t109 + t112 + t113;
-    let t114: f64 = dm15_dq2 - dm12_dq5;
-    let t115: f64 = dm15_dq4 - dm14_dq5;
-    let t116: f64 = dm15_dq6 - dm16_dq5;
-    let cm51: f64 = 0.5 * qd[1] * t114 - t85 - 0.5 * qd[2] * t98 + 0.5 * qd[3] * t115
-        + 0.5 * qd[5] * t116;
-    let t117: f64 = dm25_dq4 - dm24_dq5;
-    let t118: f64 = dn6at3x_dq5 + dm25_dq6;
-    let cm52: f64 = 0.5 * qd[0] * t114 - t94 + 0.5 * qd[2] * t100 + 0.5 * qd[3] * t117
-        + 0.5 * qd[5] * t118;
-    let cm53: f64 = t104 - t103;
-    let cm54: f64 = t111 + 0.5 * qd[0] * t115 + 0.5 * qd[1] * t117 - t110;
-    let cm55: f64 = 0.5 * qd[5] * dir6_11_dq6;
-    let t119: f64 = 0.5 * qd[3] * n6at4x;
-    let t120: f64 = 0.5 * qd[4] * dir6_11_dq6;
-    let cm56: f64 = 0.5 * qd[0] * t116 + 0.5 * qd[1] * t118 + t119 + t120;
-    let t121: f64 = dm16_dq2 - dm12_dq6;
-    let t122: f64 = dm16_dq4 - dm14_dq6;
-    let t123: f64 = dm16_dq5 - dm15_dq6;
-    let cm61: f64 = 0.5 * qd[1] * t121 - t87 + 0.5 * qd[3] * t122 + 0.5 * qd[4] * t123;
-    let t124: f64 = n6at3y - ddir3_12_dq4_dq6;
-    let t125: f64 = -dn6at3x_dq5 - dm25_dq6;
-    let cm62: f64 = 0.5 * qd[0] * t121 - t96 + 0.5 * qd[3] * t124 + 0.5 * qd[4] * t125;
-    let cm64: f64 = t113 + 0.5 * qd[0] * t122 + 0.5 * qd[1] * t124 - t112;
-    let cm65: f64 = 0.5 * qd[0] * t123 + 0.5 * qd[1] * t125 - t119 - t120;
+    let t83: f64 = 0.5 * qd[1] * dir4_11_dq4;
+    let t84: f64 = dm25_dq4 + dm24_dq5;
+    let t85: f64 = 0.5 * qd[5] * n6at3y;
+    let cm24: f64 = 0.5 * qd[0] * t81 + t83 + qd[3] * dm24_dq4 + 0.5 * qd[4] * t84 + t85;
+    let t86: f64 = 0.5 * qd[1] * dic2_33_dq5;
+    let t87: f64 = 0.5 * qd[5] * dn6at3x_dq5;
+    let cm25: f64 = 0.5 * qd[0] * t82 + t86 + 0.5 * qd[3] * t84 + qd[4] * dm25_dq5 - t87;
+    let t88: f64 = 0.5 * qd[0] * dm16_dq2;
+    let t89: f64 = 0.5 * qd[3] * n6at3y;
+    let t90: f64 = -0.5 * qd[4] * dn6at3x_dq5;
+    let cm26: f64 = t89 - t88 + t90;
+    let t91: f64 = 2.0 * dm13_dq4;
+    let t92: f64 = 2.0 * dm13_dq5;
+    let cm31: f64 = 0.5 * qd[3] * t91 - t75 + 0.5 * qd[4] * t92;
+    let t93: f64 = 2.0 * hr4x;
+    let t94: f64 = 2.0 * f5at3y;
+    let cm32: f64 = -cm23 - 0.5 * qd[3] * t93 - 0.5 * qd[4] * t94;
+    let t95: f64 = 0.5 * qd[0] * t91;
+    let t96: f64 = 0.5 * qd[1] * t93;
+    let cm34: f64 = t95 - t96;
+    let t97: f64 = 0.5 * qd[0] * t92;
+    let t98: f64 = 0.5 * qd[1] * t94;
+    let cm35: f64 = t97 - t98 - 0.79443 * c5 * qd[4];
+    let t99: f64 = dm14_dq2 - dm12_dq4;
+    let t100: f64 = dm14_dq5 - dm15_dq4;
+    let cm41: f64 = t78 - t76 + 0.5 * qd[1] * t99 - 0.5 * qd[2] * t91
+        + 0.5 * qd[4] * t100;
+    let t101: f64 = dm24_dq5 - dm25_dq4;
+    let cm42: f64 = 0.5 * qd[0] * t99 - t83 + 0.5 * qd[2] * t93 + 0.5 * qd[4] * t101
+        - t85;
+    let cm43: f64 = t96 - t95;
+    let cm44: f64 = 0.5 * qd[4] * dir5_33_dq5;
+    let t102: f64 = 0.5 * qd[3] * dir5_33_dq5;
+    let t103: f64 = 0.5 * qd[5] * n6at4x;
+    let cm45: f64 = 0.5 * qd[0] * t100 + 0.5 * qd[1] * t101 + t102 + qd[4] * dm45_dq5
+        - t103;
+    let t104: f64 = 0.5 * qd[0] * t62;
+    let t105: f64 = 0.5 * qd[1] * n6at3y;
+    let t106: f64 = -0.5 * qd[4] * n6at4x;
+    let cm46: f64 = t104 - t105 + t106;
+    let t107: f64 = dm15_dq2 - dm12_dq5;
+    let t108: f64 = dm15_dq4 - dm14_dq5;
+    let cm51: f64 = 0.5 * qd[1] * t107 - t79 - 0.5 * qd[2] * t92 + 0.5 * qd[3] * t108
+        - t80;
+    let t109: f64 = dm25_dq4 - dm24_dq5;
+    let cm52: f64 = t87 + 0.5 * qd[0] * t107 - t86 + 0.5 * qd[2] * t94
+        + 0.5 * qd[3] * t109;
+    let cm53: f64 = t98 - t97;
+    let cm54: f64 = t103 + 0.5 * qd[0] * t108 + 0.5 * qd[1] * t109 - t102;
+    let t110: f64 = 0.5 * qd[0] * dm16_dq5;
+    let t111: f64 = 0.5 * qd[1] * dn6at3x_dq5;
+    let t112: f64 = 0.5 * qd[3] * n6at4x;
+    let cm56: f64 = t111 - t110 + t112;
+    let cm62: f64 = t88 + t89 + t90;
+    let cm64: f64 = t105 + t106 - t104;
+    let cm65: f64 = t110 - t111 - t112;
     [
         [cm11, cm12, cm13, cm14, cm15, cm16],
         [cm21, cm22, cm23, cm24, cm25, cm26],
         [cm31, cm32, 0.0, cm34, cm35, 0.0],
         [cm41, cm42, cm43, cm44, cm45, cm46],
-        [cm51, cm52, cm53, cm54, cm55, cm56],
-        [cm61, cm62, 0.0, cm64, cm65, 0.0],
+        [cm51, cm52, cm53, cm54, 0.0, cm56],
+        [cm16, cm62, 0.0, cm64, cm65, 0.0],
     ]
 }
 
@@ -1482,7 +1444,7 @@ pub fn inverse_dynamics_batch(
 /// 6. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
 /// 7. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
 ///
-/// Computed in the unrolled Newton–Euler (426 mul, 304 add, 6 div, 4 trig).
+/// Computed in the unrolled Newton–Euler (426 mul, 299 add, 6 div, 4 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -1547,12 +1509,12 @@ pub fn forward_dynamics(
     let ir4_22: f64 = s4 * t18 + c4 * t20;
     let ir3_13: f64 = -(c4 * t18 - s4 * t20 - 0.0203 * hr4y);
     let t21: f64 = 0.0406 * hr4x;
-    let hc3x: f64 = hr4x + 0.045_066 + 0.086_274_999_999_999_99;
+    let hc3x: f64 = hr4x + 0.131_340_999_999_999_99;
     let hc3z: f64 = hc4z - 27.39975;
     let ic3_11: f64 = ir4_11 + 179.156_188_249_999_99;
-    let ic3_22: f64 = ir4_22 + t21 + 0.000_914_839_8 + 179.157_939_632_5;
+    let ic3_22: f64 = ir4_22 + t21 + 179.158_854_472_3;
     let ir3_23: f64 = c4 * t13 - s4 * t14 - 0.0203 * hc4z + 0.556_214_924_999_999_9;
-    let ic3_33: f64 = ic4_33 + t21 + 0.000_914_839_8 + 0.007_751_382_499_989_518;
+    let ic3_33: f64 = ic4_33 + t21 + 0.008_666_222_299_989_517;
     let n3at2x: f64 = 0.99638 - hc3x;
     let t22: f64 = 6.470_000_000_000_001 * q[2] * q[2];
     let t23: f64 = 2.0 * q[2] * hc3z;
@@ -1561,8 +1523,8 @@ pub fn forward_dynamics(
     let ic2_12: f64 = t25 - ir4_23;
     let ic2_13: f64 = ir3_13 - 0.154 * hr4y;
     let ic2_23: f64 = ir3_23 + 0.99638 * q[2] + 0.154 * hc3z - q[2] * hc3x;
-    let ic2_11: f64 = ic3_22 + t22 + t23 + t24 + 0.153_442_52 + 4.1661;
-    let ic2_22: f64 = ic3_33 + t24 + 0.153_442_52 + 4.1581;
+    let ic2_11: f64 = ic3_22 + t22 + t23 + t24 + 4.319_542_52;
+    let ic2_22: f64 = ic3_33 + t24 + 4.311_542_52;
     let ic2_33: f64 = ic3_11 + t22 + t23 + 0.018;
     let m12: f64 = -s2 * ic2_13 - c2 * ic2_23;
     let ir2_33: f64 = -s2 * (-s2 * ic2_11 - c2 * (t25 - (s4 * t13 + c4 * t14)))
@@ -1825,16 +1787,13 @@ fn forward_dynamics_lanes(
     let ir4_22: Lanes = s4 * t18 + c4 * t20;
     let ir3_13: Lanes = -(c4 * t18 - s4 * t20 - Lanes::splat(0.0203) * hr4y);
     let t21: Lanes = Lanes::splat(0.0406) * hr4x;
-    let hc3x: Lanes = hr4x + Lanes::splat(0.045_066)
-        + Lanes::splat(0.086_274_999_999_999_99);
+    let hc3x: Lanes = hr4x + Lanes::splat(0.131_340_999_999_999_99);
     let hc3z: Lanes = hc4z - Lanes::splat(27.39975);
     let ic3_11: Lanes = ir4_11 + Lanes::splat(179.156_188_249_999_99);
-    let ic3_22: Lanes = ir4_22 + t21 + Lanes::splat(0.000_914_839_8)
-        + Lanes::splat(179.157_939_632_5);
+    let ic3_22: Lanes = ir4_22 + t21 + Lanes::splat(179.158_854_472_3);
     let ir3_23: Lanes = c4 * t13 - s4 * t14 - Lanes::splat(0.0203) * hc4z
         + Lanes::splat(0.556_214_924_999_999_9);
-    let ic3_33: Lanes = ic4_33 + t21 + Lanes::splat(0.000_914_839_8)
-        + Lanes::splat(0.007_751_382_499_989_518);
+    let ic3_33: Lanes = ic4_33 + t21 + Lanes::splat(0.008_666_222_299_989_517);
     let n3at2x: Lanes = Lanes::splat(0.99638) - hc3x;
     let t22: Lanes = Lanes::splat(6.470_000_000_000_001) * q[2] * q[2];
     let t23: Lanes = Lanes::splat(2.0) * q[2] * hc3z;
@@ -1844,9 +1803,8 @@ fn forward_dynamics_lanes(
     let ic2_13: Lanes = ir3_13 - Lanes::splat(0.154) * hr4y;
     let ic2_23: Lanes = ir3_23 + Lanes::splat(0.99638) * q[2]
         + Lanes::splat(0.154) * hc3z - q[2] * hc3x;
-    let ic2_11: Lanes = ic3_22 + t22 + t23 + t24 + Lanes::splat(0.153_442_52)
-        + Lanes::splat(4.1661);
-    let ic2_22: Lanes = ic3_33 + t24 + Lanes::splat(0.153_442_52) + Lanes::splat(4.1581);
+    let ic2_11: Lanes = ic3_22 + t22 + t23 + t24 + Lanes::splat(4.319_542_52);
+    let ic2_22: Lanes = ic3_33 + t24 + Lanes::splat(4.311_542_52);
     let ic2_33: Lanes = ic3_11 + t22 + t23 + Lanes::splat(0.018);
     let m12: Lanes = -s2 * ic2_13 - c2 * ic2_23;
     let ir2_33: Lanes = -s2 * (-s2 * ic2_11 - c2 * (t25 - (s4 * t13 + c4 * t14)))
@@ -2089,7 +2047,7 @@ pub fn forward_dynamics_batch(
 /// 3. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
 /// 4. `½ q̇ᵀ M q̇`, each off-diagonal pair once.
 ///
-/// Computed in the unrolled recursion (138 mul, 105 add, 0 div, 4 trig).
+/// Computed in the unrolled recursion (138 mul, 100 add, 0 div, 4 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -2150,12 +2108,12 @@ pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
     let ir4_22: f64 = s4 * t18 + c4 * t20;
     let ir3_13: f64 = -(c4 * t18 - s4 * t20 - 0.0203 * hr4y);
     let t21: f64 = 0.0406 * hr4x;
-    let hc3x: f64 = hr4x + 0.045_066 + 0.086_274_999_999_999_99;
+    let hc3x: f64 = hr4x + 0.131_340_999_999_999_99;
     let hc3z: f64 = hc4z - 27.39975;
     let ic3_11: f64 = ir4_11 + 179.156_188_249_999_99;
-    let ic3_22: f64 = ir4_22 + t21 + 0.000_914_839_8 + 179.157_939_632_5;
+    let ic3_22: f64 = ir4_22 + t21 + 179.158_854_472_3;
     let ir3_23: f64 = c4 * t13 - s4 * t14 - 0.0203 * hc4z + 0.556_214_924_999_999_9;
-    let ic3_33: f64 = ic4_33 + t21 + 0.000_914_839_8 + 0.007_751_382_499_989_518;
+    let ic3_33: f64 = ic4_33 + t21 + 0.008_666_222_299_989_517;
     let n3at2x: f64 = 0.99638 - hc3x;
     let t22: f64 = 6.470_000_000_000_001 * q[2] * q[2];
     let t23: f64 = 2.0 * q[2] * hc3z;
@@ -2164,8 +2122,8 @@ pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
     let ic2_12: f64 = t25 - ir4_23;
     let ic2_13: f64 = ir3_13 - 0.154 * hr4y;
     let ic2_23: f64 = ir3_23 + 0.99638 * q[2] + 0.154 * hc3z - q[2] * hc3x;
-    let ic2_11: f64 = ic3_22 + t22 + t23 + t24 + 0.153_442_52 + 4.1661;
-    let ic2_22: f64 = ic3_33 + t24 + 0.153_442_52 + 4.1581;
+    let ic2_11: f64 = ic3_22 + t22 + t23 + t24 + 4.319_542_52;
+    let ic2_22: f64 = ic3_33 + t24 + 4.311_542_52;
     let ic2_33: f64 = ic3_11 + t22 + t23 + 0.018;
     let m12: f64 = -s2 * ic2_13 - c2 * ic2_23;
     let ir2_33: f64 = -s2 * (-s2 * ic2_11 - c2 * (t25 - (s4 * t13 + c4 * t14)))

@@ -181,6 +181,26 @@ impl Graph {
         id
     }
 
+    /// Takes over what `from` knows of its node `old`, rebuilt here as `new`: that it is a
+    /// harmonic, and its name (unless `new` is spelled or named already, or the name taken).
+    pub(super) fn adopt(&mut self, from: &Graph, old: Id, new: Id) {
+        if let Some(harmonic) = from.harmonic_of.get(&old) {
+            let pair = self.harmonics.entry(harmonic.freq.clone()).or_insert((new, new));
+            match harmonic.wave {
+                Wave::Cos => pair.0 = new,
+                Wave::Sin => pair.1 = new,
+            }
+            self.harmonic_of.insert(new, harmonic.clone());
+        }
+        if let Some(name) = from.names.get(&old)
+            && !self.spelled(new)
+            && !self.names.contains_key(&new)
+            && self.taken.insert(name.clone())
+        {
+            self.names.insert(new, name.clone());
+        }
+    }
+
     /// Whether `id` has its own spelling in emitted code (a constant, an input, a harmonic) and
     /// so takes no name.
     fn spelled(&self, id: Id) -> bool {

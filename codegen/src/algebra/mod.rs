@@ -14,6 +14,7 @@ pub mod canonical;
 mod derivative;
 pub mod graph;
 pub mod poly;
+mod splice;
 pub mod vector;
 
 use eomgen_runtime::chain::cos_sin_snapped;

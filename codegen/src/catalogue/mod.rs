@@ -250,6 +250,8 @@ pub struct Function {
 
 impl Function {
     fn new(generated: Generated, api: Api, doc: Vec<String>, graph: Graph, outputs: Vec<Id>, form: Form) -> Function {
+        // The canonical forms have one spelling per expression already.
+        let (graph, outputs) = if form == Form::Lagrange { (graph, outputs) } else { graph.spliced(&outputs) };
         let order = graph.reachable(&outputs);
         Function { generated, api, doc, graph, outputs, form, order }
     }
