@@ -8,11 +8,11 @@ use std::f64::consts::PI;
 use eomgen_runtime::Pose2;
 use eomgen_runtime::chain::{Api, Chain};
 use eomgen_runtime::reference;
-use nalgebra::{Dim, Matrix, RawStorage};
+use nalgebra::{Dim as Dim2, Matrix, RawStorage};
 
 use crate::algebra::graph::Arg;
 use crate::catalogue::model::Model;
-use crate::catalogue::{Function, Generated, Inputs, functions};
+use crate::catalogue::{Dim, Function, Generated, Inputs, Output};
 
 /// Which engine computes an [`Evaluation`]; in JSON `"reference"` or `"symbolic"`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
@@ -39,27 +39,73 @@ pub struct State {
     pub qdd: Vec<f64>,
 }
 
-/// Kinematics and dynamics at one state; `eomgen eval --help` and the README say what each
-/// key of the JSON is.
+/// Kinematics and dynamics at one state: the value of every catalogue entry `eomgen eval`
+/// prints ([`crate::catalogue::Spec::eval`]), under its key, in catalogue order; `eomgen eval --help` lists them
+/// from the catalogue.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Evaluation(pub Vec<(&'static str, Value)>);
+
+impl Evaluation {
+    /// The value under `key`, if the evaluation has it.
+    pub fn get(&self, key: &str) -> Option<&Value> {
+        self.0.iter().find(|(k, _)| *k == key).map(|(_, value)| value)
+    }
+}
+
+impl serde::Serialize for Evaluation {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let mut map = serializer.serialize_map(Some(self.0.len()))?;
+        for (key, value) in &self.0 {
+            map.serialize_entry(key, value)?;
+        }
+        map.end()
+    }
+}
+
+/// One entry's value, shaped as its [`Output`]: a planar pose, a vector, or a matrix as its rows.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
-pub struct Evaluation {
-    /// The tool frame's planar pose (planar API only); `phi` wrapped to (−π, π] by both
-    /// methods.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub tool_pose: Option<PoseJson>,
-    /// `0T_tool`, 4×4, row-major rows; translation in m.
-    pub tool_transform: Vec<Vec<f64>>,
-    /// Rows vx, vy (m/s), ωz (rad/s) for the planar API; vx, vy, vz (m/s), ωx, ωy, ωz (rad/s)
-    /// for the spatial one; one column per joint.
-    pub jacobian: Vec<Vec<f64>>,
-    /// `M(q)`, armature on the diagonal.
-    pub mass_matrix: Vec<Vec<f64>>,
-    /// `C(q, q̇) q̇`.
-    pub coriolis: Vec<f64>,
-    /// `g(q)`.
-    pub gravity: Vec<f64>,
-    /// `M q̈ + C q̇ + g + friction`, armature included in `M`.
-    pub tau: Vec<f64>,
+#[serde(untagged)]
+pub enum Value {
+    /// `{x, y, phi}`.
+    Pose(PoseJson),
+    /// Numbers in a row (a vector, or a pose's numbers).
+    Vector(Vec<f64>),
+    /// A matrix, row after row.
+    Rows(Vec<Vec<f64>>),
+}
+
+impl Value {
+    /// The outputs `flat` of a function of `output` shape (flattened as [`Output`] says) for a
+    /// chain of `dof` joint variables and `rows` DH rows.
+    fn shaped(output: Output, flat: Vec<f64>, dof: usize, rows: usize) -> Value {
+        match output {
+            Output::Pose2 => Value::Pose(Pose2 { x: flat[0], y: flat[1], phi: flat[2] }.into()),
+            Output::Matrix(_, cols) => {
+                Value::Rows(flat.chunks(cols.size(dof, rows).max(1)).map(<[f64]>::to_vec).collect())
+            }
+            Output::Scalar | Output::Vector(_) | Output::Pose3 | Output::Poses2(_) | Output::Poses3(_) => {
+                Value::Vector(flat)
+            }
+        }
+    }
+
+    /// How `eomgen eval --help` describes the shape, `n` being the number of joint variables.
+    pub fn shape(output: Output) -> String {
+        let size = |dim: Dim| match dim {
+            Dim::Dof => "n".to_owned(),
+            Dim::Rows => "rows".to_owned(),
+            Dim::Fixed(k) => k.to_string(),
+        };
+        match output {
+            Output::Scalar => "a number".to_owned(),
+            Output::Vector(dim) => size(dim),
+            Output::Matrix(r, c) => format!("{}×{}", size(r), size(c)),
+            Output::Pose2 => "{x, y, phi}, phi wrapped to (−π, π] by both methods".to_owned(),
+            Output::Pose3 => "12 numbers".to_owned(),
+            Output::Poses2(dim) | Output::Poses3(dim) => format!("{} poses", size(dim)),
+        }
+    }
 }
 
 /// [`Pose2`] as JSON `{x, y, phi}`, `phi` wrapped to (−π, π].
@@ -127,7 +173,7 @@ impl<'c> Evaluator<'c> {
     pub fn new(chain: &'c Chain, method: Method) -> Evaluator<'c> {
         let engine = match method {
             Method::Reference => Engine::Reference,
-            Method::Symbolic => Engine::Symbolic(Symbolic::new(chain)),
+            Method::Symbolic => Engine::Symbolic(Symbolic::of(chain, evaluated(chain.api).map(|(entry, _)| entry))),
         };
         Evaluator { chain, engine }
     }
@@ -152,32 +198,61 @@ impl<'c> Evaluator<'c> {
     }
 }
 
-/// A matrix as its rows.
-fn rows<R: Dim, C: Dim, S: RawStorage<f64, R, C>>(matrix: &Matrix<f64, R, C, S>) -> Vec<Vec<f64>> {
-    matrix.row_iter().map(|row| row.iter().copied().collect()).collect()
+/// The entries `eomgen eval` prints for a chain of `api`, with their keys, in catalogue order.
+pub fn evaluated(api: Api) -> impl Iterator<Item = (Generated, &'static str)> {
+    Generated::ALL.into_iter().filter_map(move |entry| Some((entry, entry.spec(api).eval?)))
+}
+
+/// A matrix's entries, row after row.
+fn flat<R: Dim2, C: Dim2, S: RawStorage<f64, R, C>>(matrix: &Matrix<f64, R, C, S>) -> Vec<f64> {
+    matrix.row_iter().flat_map(|row| row.iter().copied().collect::<Vec<f64>>()).collect()
+}
+
+/// Entry `generated` by the runtime's reference algorithms, flattened as its [`Output`]; `None`
+/// for an entry `eomgen eval` does not print.
+fn reference_value(generated: Generated, chain: &Chain, q: &[f64], qd: &[f64], qdd: &[f64]) -> Option<Vec<f64>> {
+    let vector = |v: nalgebra::DVector<f64>| v.iter().copied().collect();
+    Some(match generated {
+        Generated::ToolPose => {
+            let pose = reference::tool_pose(chain, q);
+            vec![pose.x, pose.y, pose.phi]
+        }
+        Generated::ToolTransform => flat(&reference::tool_transform(chain, q)),
+        Generated::Jacobian => match chain.api {
+            Api::Planar => flat(&reference::jacobian(chain, q)),
+            Api::Spatial => flat(&reference::spatial_jacobian(chain, q)),
+        },
+        Generated::MassMatrix => flat(&reference::mass_matrix(chain, q)),
+        Generated::Coriolis => vector(reference::coriolis(chain, q, qd)),
+        Generated::Gravity => vector(reference::gravity(chain, q)),
+        Generated::InverseDynamics => vector(reference::inverse_dynamics(chain, q, qd, qdd)),
+        Generated::LinkPoses
+        | Generated::CoriolisMatrix
+        | Generated::ForwardDynamics
+        | Generated::KineticEnergy
+        | Generated::PotentialEnergy => return None,
+    })
 }
 
 /// [`Evaluation`] by the runtime's reference algorithms.
 fn reference_evaluation(chain: &Chain, q: &[f64], qd: &[f64], qdd: &[f64]) -> Evaluation {
-    let vector = |v: nalgebra::DVector<f64>| v.iter().copied().collect();
-    let (tool_pose, jacobian) = match chain.api {
-        Api::Planar => (Some(reference::tool_pose(chain, q).into()), reference::jacobian(chain, q)),
-        Api::Spatial => (None, reference::spatial_jacobian(chain, q)),
-    };
-    Evaluation {
-        tool_pose,
-        tool_transform: rows(&reference::tool_transform(chain, q)),
-        jacobian: rows(&jacobian),
-        mass_matrix: rows(&reference::mass_matrix(chain, q)),
-        coriolis: vector(reference::coriolis(chain, q, qd)),
-        gravity: vector(reference::gravity(chain, q)),
-        tau: vector(reference::inverse_dynamics(chain, q, qd, qdd)),
-    }
+    let (dof, rows) = (chain.dof(), chain.rows.len());
+    Evaluation(
+        evaluated(chain.api)
+            .map(|(entry, key)| {
+                let flat =
+                    reference_value(entry, chain, q, qd, qdd).expect("the reference computes every key eval prints");
+                (key, Value::shaped(entry.spec(chain.api).output, flat, dof, rows))
+            })
+            .collect(),
+    )
 }
 
 /// The derived functions of one chain, ready to evaluate many states.
 pub struct Symbolic {
     dof: usize,
+    /// The number of DH rows.
+    rows: usize,
     api: Api,
     functions: Vec<Function>,
 }
@@ -185,15 +260,33 @@ pub struct Symbolic {
 impl Symbolic {
     /// Derives the equations of `chain` and lowers them to the generated functions' graphs.
     pub fn new(chain: &Chain) -> Symbolic {
+        Symbolic::of(chain, Generated::ALL)
+    }
+
+    /// [`Symbolic::new`] for the `entries` only (those `eomgen eval` prints, say): the others
+    /// cannot be called.
+    pub fn of(chain: &Chain, entries: impl IntoIterator<Item = Generated>) -> Symbolic {
         let model = Model::derive(chain);
-        Symbolic { dof: model.dof(), api: chain.api, functions: functions(&model) }
+        let functions = entries.into_iter().map(|entry| entry.lower(&model)).collect();
+        Symbolic { dof: model.dof(), rows: chain.rows.len(), api: chain.api, functions }
+    }
+
+    /// The lowered function of `generated`; panics for an entry it was not made with
+    /// ([`Symbolic::of`]).
+    fn function(&self, generated: Generated) -> &Function {
+        self.functions.iter().find(|f| f.generated == generated).expect("the entry was lowered")
     }
 
     /// Evaluates the generated function `generated`, outputs flattened row-major; the third
     /// slice is `q̈`, or `τ` for `forward_dynamics`.
     pub fn call(&self, generated: Generated, q: &[f64], qd: &[f64], qdd_or_tau: &[f64]) -> Vec<f64> {
-        let function = self.functions.iter().find(|f| f.generated == generated).expect("every entry is lowered");
-        function.eval(Inputs(&[(Arg::Q, q), (Arg::Qd, qd), (Arg::Qdd, qdd_or_tau), (Arg::Tau, qdd_or_tau)]))
+        self.call_in(generated, (q, qd, qdd_or_tau), &mut Vec::new())
+    }
+
+    /// [`Symbolic::call`] with the nodes' values kept in `values` ([`Function::eval_in`]).
+    fn call_in(&self, generated: Generated, (q, qd, x): (&[f64], &[f64], &[f64]), values: &mut Vec<f64>) -> Vec<f64> {
+        let inputs = Inputs(&[(Arg::Q, q), (Arg::Qd, qd), (Arg::Qdd, x), (Arg::Tau, x)]);
+        self.function(generated).eval_in(inputs, values)
     }
 
     /// [`Symbolic::call`] with, per output, a first-order bound on the error of the generated
@@ -207,27 +300,81 @@ impl Symbolic {
         qdd_or_tau: &[f64],
         u: f64,
     ) -> (Vec<f64>, Vec<f64>) {
-        let function = self.functions.iter().find(|f| f.generated == generated).expect("every entry is lowered");
+        let function = self.function(generated);
         let inputs = Inputs(&[(Arg::Q, q), (Arg::Qd, qd), (Arg::Qdd, qdd_or_tau), (Arg::Tau, qdd_or_tau)]);
         function.eval_with_error_bound(inputs, u)
     }
 
     /// Evaluates the chain at `(q, q̇, q̈)` (each of length DOF).
     pub fn evaluate(&self, q: &[f64], qd: &[f64], qdd: &[f64]) -> Evaluation {
-        let n = self.dof;
-        let tool_pose = (self.api == Api::Planar).then(|| {
-            let pose = self.call(Generated::ToolPose, q, qd, qdd);
-            Pose2 { x: pose[0], y: pose[1], phi: pose[2] }.into()
-        });
-        let rows = |flat: Vec<f64>| flat.chunks(n).map(<[f64]>::to_vec).collect();
-        Evaluation {
-            tool_pose,
-            tool_transform: self.call(Generated::ToolTransform, q, qd, qdd).chunks(4).map(<[f64]>::to_vec).collect(),
-            jacobian: rows(self.call(Generated::Jacobian, q, qd, qdd)),
-            mass_matrix: rows(self.call(Generated::MassMatrix, q, qd, qdd)),
-            coriolis: self.call(Generated::Coriolis, q, qd, qdd),
-            gravity: self.call(Generated::Gravity, q, qd, qdd),
-            tau: self.call(Generated::InverseDynamics, q, qd, qdd),
+        let mut values = Vec::new();
+        Evaluation(
+            evaluated(self.api)
+                .map(|(entry, key)| {
+                    let flat = self.call_in(entry, (q, qd, qdd), &mut values);
+                    (key, Value::shaped(entry.spec(self.api).output, flat, self.dof, self.rows))
+                })
+                .collect(),
+        )
+    }
+}
+
+/// The key list of `eomgen eval --help`, from the catalogue: each key that [`evaluated`] prints,
+/// its shape (`n` the number of joint variables) and the first paragraph of its function's doc,
+/// per API where the two differ, wrapped to 100 columns under the key.
+pub fn eval_keys_help() -> String {
+    const INDENT: usize = 18;
+    let mut help = String::new();
+    for entry in Generated::ALL {
+        let specs: Vec<(Api, crate::catalogue::Spec)> = [Api::Planar, Api::Spatial]
+            .into_iter()
+            .map(|api| (api, entry.spec(api)))
+            .filter(|(_, spec)| spec.eval.is_some())
+            .collect();
+        let Some(key) = specs.first().and_then(|(_, spec)| spec.eval) else { continue };
+        let alike = specs.len() == 2 && specs[0].1.output == specs[1].1.output && specs[0].1.doc == specs[1].1.doc;
+        let described: Vec<&(Api, crate::catalogue::Spec)> =
+            if alike { specs[..1].iter().collect() } else { specs.iter().collect() };
+        for (line, (api, spec)) in described.into_iter().enumerate() {
+            let label = match (alike, specs.len(), api) {
+                (true, _, _) => "",
+                (false, 1, Api::Planar) => "planar API only: ",
+                (false, 1, Api::Spatial) => "spatial API only: ",
+                (false, _, Api::Planar) => "planar API: ",
+                (false, _, Api::Spatial) => "spatial API: ",
+            };
+            let paragraph: Vec<&str> = spec.doc.iter().take_while(|line| !line.is_empty()).copied().collect();
+            let mut text = format!("{label}{}. {}", Value::shape(spec.output), paragraph.join(" ").replace('`', ""));
+            if spec.name != key {
+                text.push_str(&format!(" In a generated module: {}.", spec.name));
+            }
+            let first = if line == 0 { format!("  {key:<width$}", width = INDENT - 2) } else { " ".repeat(INDENT) };
+            help.push_str(&wrapped_under(&first, &text, INDENT, 100));
         }
     }
+    help
+}
+
+/// `text` after `first`, its words wrapped to `width` columns, continuation lines indented by
+/// `indent`; ends with a newline.
+fn wrapped_under(first: &str, text: &str, indent: usize, width: usize) -> String {
+    let mut out = String::new();
+    let mut line = first.to_owned();
+    let mut empty = true;
+    for word in text.split_whitespace() {
+        if !empty && line.chars().count() + 1 + word.chars().count() > width {
+            out.push_str(line.trim_end());
+            out.push('\n');
+            line = " ".repeat(indent);
+            empty = true;
+        }
+        if !empty {
+            line.push(' ');
+        }
+        line.push_str(word);
+        empty = false;
+    }
+    out.push_str(line.trim_end());
+    out.push('\n');
+    out
 }

@@ -43,5 +43,5 @@ pub mod internal {
     pub use crate::emit::equations::{Notation, equations};
     pub use crate::emit::report::{joint_letters, short_number, summary, table};
     pub use crate::error::write_plain;
-    pub use crate::evaluate::{Evaluation, Evaluator, Method, State, Symbolic};
+    pub use crate::evaluate::{Evaluation, Evaluator, Method, State, Symbolic, Value, eval_keys_help, evaluated};
 }

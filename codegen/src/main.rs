@@ -36,7 +36,7 @@ enum Command {
     },
     /// Evaluate the kinematics and dynamics at one state, or at many (--states); print one line
     /// of JSON per state.
-    #[command(after_help = EVAL_OUTPUT)]
+    #[command(after_help = eval_help())]
     Eval(EvalArgs),
     /// Generate the Rust module of one or more robots: to stdout, to a file, or into a folder.
     Generate(GenerateArgs),
@@ -55,8 +55,14 @@ enum Command {
     },
 }
 
-/// What `eomgen eval --help` says about the states and the output (the README has the same table).
-const EVAL_OUTPUT: &str = "\
+/// What `eomgen eval --help` says about the states and the output: the keys of the catalogue's
+/// functions listed from it (the README has the same table, checked against this).
+fn eval_help() -> String {
+    format!("{EVAL_STATES}\n{EVAL_RECORD}{}", internal::eval_keys_help())
+}
+
+/// The states `eomgen eval` reads.
+const EVAL_STATES: &str = "\
 States:
   --q, --qd, --qdd give one state; each is DOF numbers separated by commas (spaces after a comma
   are allowed: --q 0.1,0.2 or --q \"0.1, 0.2\" or --q 0.1, 0.2). Each flag may be given once.
@@ -64,7 +70,10 @@ States:
   {\"q\": [..], \"qd\": [..], \"qdd\": [..]}, qd and qdd optional (zero); blank lines are skipped.
   The equations are derived once, and each result is printed as soon as its line is read.
   A position outside its joint's limits is evaluated, with a warning on stderr.
+";
 
+/// The keys of `eomgen eval`'s output before the functions' values.
+const EVAL_RECORD: &str = "\
 Output: one JSON object per state, on one line, with these keys in this order
 (n = dof; revolute joints in rad, rad/s, N·m; prismatic ones in m, m/s, N):
   robot           the description's name
@@ -73,18 +82,7 @@ Output: one JSON object per state, on one line, with these keys in this order
                   the spatial API
   dof             n, the number of joint variables
   q, qd, qdd      the state evaluated (n numbers each), zeros filled in
-  tool_pose       planar API only: {x, y, phi}, the tool frame's origin in the base frame (m) and
-                  the angle of its x axis from the base x axis (rad), wrapped to (−π, π] by both
-                  methods
-  tool_transform  4×4, the homogeneous transform base → tool frame, as rows; translation in m
-  jacobian        the tool frame's geometric Jacobian in the base frame, one column per joint:
-                  planar API 3×n, rows vx, vy (m/s) and ωz (rad/s), [vx, vy, ωz] = J(q) qd;
-                  spatial API 6×n, rows vx, vy, vz (m/s) and ωx, ωy, ωz (rad/s)
-  mass_matrix     n×n, M(q), armature included on the diagonal (kg·m², kg for prismatic)
-  coriolis        n, C(q, qd) qd, the velocity-product torques
-  gravity         n, g(q), the gravity torques
-  tau             n, the inverse dynamics M(q) qdd + C(q, qd) qd + g(q) + friction, armature
-                  included in M and friction = viscous · qd + coulomb · sign(qd)";
+";
 
 #[derive(Args)]
 struct GenerateArgs {

@@ -68,23 +68,13 @@ fn quiet_success(output: &Output) -> String {
     stdout_of(output)
 }
 
-/// The keys of `eval`'s output, in order, as `eval --help` and the README document them.
-const KEYS: [&str; 14] = [
-    "robot",
-    "method",
-    "planar",
-    "dof",
-    "q",
-    "qd",
-    "qdd",
-    "tool_pose",
-    "tool_transform",
-    "jacobian",
-    "mass_matrix",
-    "coriolis",
-    "gravity",
-    "tau",
-];
+/// The keys of `eval`'s output for a planar chain, in order, as `eval --help` and the README
+/// document them: the record's own, then the catalogue entries `eval` prints.
+fn documented_keys() -> Vec<&'static str> {
+    let record = ["robot", "method", "planar", "dof", "q", "qd", "qdd"];
+    let entries = eomgen_codegen::internal::evaluated(eomgen_runtime::chain::Api::Planar).map(|(_, key)| key);
+    record.into_iter().chain(entries).collect()
+}
 
 #[test]
 fn a_list_may_have_spaces_after_its_commas() {
@@ -298,11 +288,12 @@ fn every_key_of_the_output_is_documented_in_help_and_readme() {
     let record: Value = serde_json::from_str(&line).unwrap();
     let mut keys: Vec<&str> = record.as_object().unwrap().keys().map(String::as_str).collect();
     keys.sort_unstable();
-    let mut documented = KEYS;
+    let mut documented = documented_keys();
     documented.sort_unstable();
     assert_eq!(keys, documented, "the keys of `eval`'s output");
     // serde_json's `Value` sorts its keys: the order is the line's.
-    let positions: Vec<usize> = KEYS.iter().map(|key| line.find(&format!("\"{key}\":")).unwrap()).collect();
+    let positions: Vec<usize> =
+        documented_keys().iter().map(|key| line.find(&format!("\"{key}\":")).unwrap()).collect();
     assert!(positions.is_sorted(), "the keys are not in the documented order: {line}");
     assert!(line.contains(r#""tool_pose":{"x":"#) && line.contains(r#","phi":"#), "{line}");
     assert_eq!(record["planar"], true);
@@ -318,13 +309,13 @@ fn every_key_of_the_output_is_documented_in_help_and_readme() {
         .flat_map(|column| column.split(", "))
         .collect();
     let readme = fs::read_to_string(workspace().join("README.md")).unwrap();
-    for key in KEYS {
+    let mut in_readme = Vec::new();
+    for key in documented_keys() {
         assert!(listed.contains(&key), "--help does not list `{key}`: {listed:?}");
-        assert!(
-            readme.contains(&format!("| `{key}`")) || readme.contains(&format!(", `{key}`")),
-            "the README does not list `{key}`"
-        );
+        let row = readme.find(&format!("| `{key}`")).or_else(|| readme.find(&format!(", `{key}`")));
+        in_readme.push(row.unwrap_or_else(|| panic!("the README does not list `{key}`")));
     }
+    assert!(in_readme.is_sorted(), "the README's table lists the keys in another order");
     assert!(help.contains("{x, y, phi}") && readme.contains("`{x, y, phi}`"), "`tool_pose` is not described");
 }
 

@@ -619,17 +619,27 @@ impl Graph {
 
     /// Evaluates every node up to the last output; `input` gives the arguments' values.
     pub fn eval(&self, outputs: &[Id], input: impl Fn(Arg, usize) -> f64) -> Vec<f64> {
-        self.eval_in(&self.reachable(outputs), outputs, input)
+        self.eval_in(&self.reachable(outputs), outputs, input, &mut Vec::new())
     }
 
     /// [`Graph::eval`] along `order`, the outputs' [`Graph::reachable`] nodes computed once
-    /// beforehand (an evaluator of many states).
-    pub fn eval_in(&self, order: &[Id], outputs: &[Id], input: impl Fn(Arg, usize) -> f64) -> Vec<f64> {
-        let mut value = vec![0.0; self.nodes.len()];
-        for &id in order {
-            value[id.index()] = self.value_of(id, |i| value[i.index()], &input);
+    /// beforehand, the nodes' values kept in `values` (grown to the graph's size; an evaluator
+    /// of many states or functions allocates it once).
+    pub fn eval_in(
+        &self,
+        order: &[Id],
+        outputs: &[Id],
+        input: impl Fn(Arg, usize) -> f64,
+        values: &mut Vec<f64>,
+    ) -> Vec<f64> {
+        if values.len() < self.nodes.len() {
+            values.resize(self.nodes.len(), 0.0);
         }
-        outputs.iter().map(|id| value[id.index()]).collect()
+        for &id in order {
+            let value = self.value_of(id, |i| values[i.index()], &input);
+            values[id.index()] = value;
+        }
+        outputs.iter().map(|id| values[id.index()]).collect()
     }
 
     /// Node `id`'s value from its operands' values `v` and the arguments' `input`.

@@ -178,6 +178,9 @@ pub struct Spec {
     /// For an entry with a batch form (`<name>_batch`, many states per call), the name of its
     /// output slice.
     pub batch: Option<&'static str>,
+    /// The key `eomgen eval` prints the function's value under, if it prints it (the reference
+    /// engine of [`crate::evaluate`] computes it too); its help lists the keys from here.
+    pub eval: Option<&'static str>,
     /// The formulations it can be built in, the preferred first: of those the model allows
     /// ([`Form::available`]), the one with the lowest [`OpCount::cost`] is kept, the first on a
     /// tie ([`cheaper`]).
@@ -277,7 +280,13 @@ impl Function {
 
     /// Evaluates the function's outputs at `inputs`, which give every argument it reads.
     pub fn eval(&self, inputs: Inputs) -> Vec<f64> {
-        self.graph.eval_in(&self.order, &self.outputs, |arg, i| inputs.value(arg, i))
+        self.eval_in(inputs, &mut Vec::new())
+    }
+
+    /// [`Function::eval`] with the nodes' values kept in `values`, which an evaluator of many
+    /// states allocates once ([`Graph::eval_in`]).
+    pub fn eval_in(&self, inputs: Inputs, values: &mut Vec<f64>) -> Vec<f64> {
+        self.graph.eval_in(&self.order, &self.outputs, |arg, i| inputs.value(arg, i), values)
     }
 
     /// [`Function::eval`] with a first-order bound on each output's error in a floating-point

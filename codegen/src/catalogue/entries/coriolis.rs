@@ -13,6 +13,7 @@ const SPEC: Spec = Spec {
     doc: &["The Coriolis and centrifugal torques `C(q, q̇) q̇`: N·m (N for prismatic joints)."],
     in_trait: Some(Trait::Dynamics),
     batch: None,
+    eval: Some("coriolis"),
     forms: &[Form::Lagrange, Form::NewtonEuler],
     build: coriolis,
 };

@@ -14,6 +14,7 @@ const SPEC: Spec = Spec {
     doc: &["The Coriolis matrix `C(q, q̇)` from the Christoffel symbols of `M`, so that `Ṁ − 2C` is skew-symmetric."],
     in_trait: Some(Trait::Dynamics),
     batch: None,
+    eval: None,
     forms: &[Form::Lagrange, Form::Recursive],
     build: coriolis_matrix,
 };

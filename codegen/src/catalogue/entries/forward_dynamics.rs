@@ -18,6 +18,7 @@ const SPEC: Spec = Spec {
     ],
     in_trait: Some(Trait::Dynamics),
     batch: Some("qdd"),
+    eval: None,
     forms: &[Form::Lagrange, Form::NewtonEuler],
     build: forward_dynamics,
 };

@@ -14,6 +14,7 @@ const SPEC: Spec = Spec {
     doc: &["The gravity torques `g(q) = ∂V/∂q`: N·m (N for prismatic joints)."],
     in_trait: Some(Trait::Dynamics),
     batch: None,
+    eval: Some("gravity"),
     forms: &[Form::Lagrange, Form::Recursive],
     build: gravity,
 };

@@ -17,6 +17,7 @@ const SPEC: Spec = Spec {
     ],
     in_trait: Some(Trait::Dynamics),
     batch: Some("tau"),
+    eval: Some("tau"),
     forms: &[Form::Lagrange, Form::NewtonEuler],
     build: inverse_dynamics,
 };

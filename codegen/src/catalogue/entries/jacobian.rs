@@ -17,6 +17,7 @@ const JACOBIAN: Spec = Spec {
     ],
     in_trait: Some(Trait::Kinematics),
     batch: None,
+    eval: Some("jacobian"),
     forms: &[Form::Lagrange],
     build: jacobian,
 };
@@ -36,6 +37,7 @@ const JACOBIAN_6: Spec = Spec {
     ],
     in_trait: Some(Trait::Kinematics),
     batch: None,
+    eval: Some("jacobian"),
     forms: &[Form::Recursive],
     build: jacobian_6,
 };

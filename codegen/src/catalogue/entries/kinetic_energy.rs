@@ -14,6 +14,7 @@ const SPEC: Spec = Spec {
     doc: &["Kinetic energy `½ q̇ᵀ M(q) q̇`, J, armature included."],
     in_trait: Some(Trait::Dynamics),
     batch: None,
+    eval: None,
     forms: &[Form::Lagrange, Form::Recursive],
     build: kinetic_energy,
 };

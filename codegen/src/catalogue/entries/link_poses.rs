@@ -18,6 +18,7 @@ const LINK_POSES: Spec = Spec {
     ],
     in_trait: None,
     batch: None,
+    eval: None,
     forms: &[Form::Lagrange],
     build: link_poses,
 };
@@ -48,6 +49,7 @@ const LINK_POSES_3: Spec = Spec {
     ],
     in_trait: None,
     batch: None,
+    eval: None,
     forms: &[Form::Recursive],
     build: link_poses_3,
 };

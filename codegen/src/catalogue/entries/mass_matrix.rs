@@ -15,6 +15,7 @@ const SPEC: Spec = Spec {
     ],
     in_trait: Some(Trait::Dynamics),
     batch: Some("m"),
+    eval: Some("mass_matrix"),
     forms: &[Form::Lagrange, Form::Recursive],
     build: mass_matrix,
 };

@@ -16,6 +16,7 @@ const SPEC: Spec = Spec {
     ],
     in_trait: Some(Trait::Dynamics),
     batch: None,
+    eval: None,
     forms: &[Form::Lagrange, Form::Recursive],
     build: potential_energy,
 };

@@ -20,6 +20,7 @@ const TOOL_POSE: Spec = Spec {
     ],
     in_trait: Some(Trait::Kinematics),
     batch: None,
+    eval: Some("tool_pose"),
     forms: &[Form::Lagrange],
     build: tool_pose,
 };
@@ -41,6 +42,7 @@ const TOOL_POSE_3: Spec = Spec {
     ],
     in_trait: Some(Trait::Kinematics),
     batch: None,
+    eval: None,
     forms: &[Form::Recursive],
     build: tool_pose_3,
 };

@@ -13,6 +13,7 @@ const SPEC: Spec = Spec {
     doc: &["The homogeneous transform from the base frame to the tool frame, `0T_tool`, row-major; translation in m."],
     in_trait: Some(Trait::Kinematics),
     batch: None,
+    eval: Some("tool_transform"),
     forms: &[Form::Lagrange, Form::Recursive],
     build: tool_transform,
 };
