@@ -1,8 +1,9 @@
 //! End to end, the way the README tells users: a temporary crate whose `build.rs` is three lines,
 //! `#![no_std]`, depending on `eomgen-runtime` without its `std` feature, generating a random
 //! planar chain and a random spatial one in `f64` and in `f32`; built with clippy denying warnings,
-//! `pedantic` included, then run, and its numbers compared with the reference. And the same
-//! manifest's dependency tree: the generator without the command line's dependencies.
+//! `pedantic` included, documented with rustdoc denying warnings, then run, and its numbers
+//! compared with the reference. And the same manifest's dependency tree: the generator without
+//! the command line's dependencies.
 
 mod common;
 
@@ -102,6 +103,12 @@ fn a_users_build_script_generates_no_std_code_that_runs() {
         .args(["clippy", "--quiet", "--all-targets", "--", "-D", "warnings"])
         .current_dir(&dir)
         .env("CARGO_TARGET_DIR", &target));
+    // A user documenting their crate with warnings denied sees none from the generated modules.
+    run(Command::new(&cargo)
+        .args(["doc", "--quiet", "--no-deps"])
+        .current_dir(&dir)
+        .env("CARGO_TARGET_DIR", &target)
+        .env("RUSTDOCFLAGS", "-D warnings"));
     let stdout = run(Command::new(&cargo)
         .args(["run", "--quiet", "--example", "run"])
         .current_dir(&dir)

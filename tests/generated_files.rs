@@ -1,5 +1,6 @@
-//! `generated/` holds the emitted code of every bundled robot, checked in for reading; this
-//! test fails when a file there differs from a fresh generation, or is missing, or is extra.
+//! `generated/` holds the emitted code of every bundled robot, checked in for reading; one test
+//! fails when a file there differs from a fresh generation, or is missing, or is extra, another
+//! when a sum in it adds a term and subtracts it again.
 
 mod common;
 
@@ -30,4 +31,65 @@ fn generated_files_are_fresh() {
         .collect();
     assert!(stale.is_empty(), "stale or missing: {}\nrefresh them with:\n    {REFRESH}", stale.join(", "));
     assert!(extra.is_empty(), "generated/ has files no description produces: {}", extra.join(", "));
+}
+
+/// The top-level terms of a sum as written, each with its sign: `a - (b + c) + d * e` is
+/// `+a`, `-(b + c)`, `+d * e`.
+fn signed_terms(expression: &str) -> Vec<(bool, String)> {
+    let mut terms = Vec::new();
+    let (mut depth, mut positive, mut term) = (0_i32, true, String::new());
+    let mut previous = ' ';
+    for c in expression.chars() {
+        match c {
+            '(' | '[' => depth += 1,
+            ')' | ']' => depth -= 1,
+            '+' | '-' if depth == 0 && (term.trim().is_empty() || previous == ' ') => {
+                if !term.trim().is_empty() {
+                    terms.push((positive, term.trim().to_owned()));
+                    positive = true;
+                }
+                if c == '-' {
+                    positive = !positive;
+                }
+                term.clear();
+                previous = c;
+                continue;
+            }
+            _ => {}
+        }
+        term.push(c);
+        previous = c;
+    }
+    if !term.trim().is_empty() {
+        terms.push((positive, term.trim().to_owned()));
+    }
+    terms
+}
+
+/// No generated expression adds a term and subtracts it again (`-t3 - t4 + t3 + t4`, which the
+/// graph once left in the PUMA's Coriolis matrix): terms that cancel are cancelled before
+/// emission.
+#[test]
+fn no_generated_sum_adds_and_subtracts_the_same_term() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut cancelling = Vec::new();
+    let mut sums = 0;
+    for robot in common::bundled_robots() {
+        let chain = eomgen_codegen::load(&robot).unwrap_or_else(|e| panic!("{e}"));
+        let file = format!("{}.rs", chain.name);
+        let code = std::fs::read_to_string(root.join("generated").join(&file)).expect("generated module");
+        for statement in code.split("let ").skip(1) {
+            let Some((name, rest)) = statement.split_once(": f64 = ") else { continue };
+            let Some((expression, _)) = rest.split_once(';') else { continue };
+            let terms = signed_terms(&expression.replace('\n', " "));
+            sums += usize::from(terms.len() > 1);
+            let pair = terms.iter().find(|(sign, term)| terms.iter().any(|(s, t)| s != sign && t == term));
+            if let Some((_, term)) = pair {
+                cancelling.push(format!("generated/{file}: {name} = {} (`{term}`)", expression.trim()));
+            }
+        }
+    }
+    println!("{sums} sums of two terms or more read, {} with a term that cancels", cancelling.len());
+    assert!(sums > 1000, "the sums were not found: {sums}");
+    assert!(cancelling.is_empty(), "terms that cancel:\n{}", cancelling.join("\n"));
 }
