@@ -18,6 +18,7 @@ use std::cmp::Ordering;
 use std::collections::{BTreeMap, HashMap};
 
 use crate::algebra::poly::{Harmonic, TrigPoly, Var, Wave};
+use crate::algebra::tape::Tape;
 
 /// A node's index in its [`Graph`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
@@ -617,29 +618,9 @@ impl Graph {
         count
     }
 
-    /// Evaluates every node up to the last output; `input` gives the arguments' values.
+    /// Evaluates every node the outputs need; `input` gives the arguments' values.
     pub fn eval(&self, outputs: &[Id], input: impl Fn(Arg, usize) -> f64) -> Vec<f64> {
-        self.eval_in(&self.reachable(outputs), outputs, input, &mut Vec::new())
-    }
-
-    /// [`Graph::eval`] along `order`, the outputs' [`Graph::reachable`] nodes computed once
-    /// beforehand, the nodes' values kept in `values` (grown to the graph's size; an evaluator
-    /// of many states or functions allocates it once).
-    pub fn eval_in(
-        &self,
-        order: &[Id],
-        outputs: &[Id],
-        input: impl Fn(Arg, usize) -> f64,
-        values: &mut Vec<f64>,
-    ) -> Vec<f64> {
-        if values.len() < self.nodes.len() {
-            values.resize(self.nodes.len(), 0.0);
-        }
-        for &id in order {
-            let value = self.value_of(id, |i| values[i.index()], &input);
-            values[id.index()] = value;
-        }
-        outputs.iter().map(|id| values[id.index()]).collect()
+        Tape::new(self, outputs).eval(input, &mut Vec::new())
     }
 
     /// Node `id`'s value from its operands' values `v` and the arguments' `input`.

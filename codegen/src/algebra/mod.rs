@@ -15,6 +15,7 @@ mod derivative;
 pub mod graph;
 pub mod poly;
 mod splice;
+pub mod tape;
 pub mod vector;
 
 use eomgen_runtime::chain::cos_sin_snapped;

@@ -14,6 +14,7 @@ pub mod model;
 use eomgen_runtime::chain::Api;
 
 use crate::algebra::graph::{Arg, Graph, Id, OpCount};
+use crate::algebra::tape::Tape;
 use builder::Builder;
 use model::Model;
 
@@ -246,17 +247,16 @@ pub struct Function {
     pub outputs: Vec<Id>,
     /// The formulation it was built in.
     pub form: Form,
-    /// The nodes the outputs need, in evaluation order ([`Graph::reachable`]), for
-    /// [`Function::eval`].
-    order: Vec<Id>,
+    /// The outputs' graph flattened for [`Function::eval`].
+    tape: Tape,
 }
 
 impl Function {
     fn new(generated: Generated, api: Api, doc: Vec<String>, graph: Graph, outputs: Vec<Id>, form: Form) -> Function {
         // The canonical forms have one spelling per expression already.
         let (graph, outputs) = if form == Form::Lagrange { (graph, outputs) } else { graph.spliced(&outputs) };
-        let order = graph.reachable(&outputs);
-        Function { generated, api, doc, graph, outputs, form, order }
+        let tape = Tape::new(&graph, &outputs);
+        Function { generated, api, doc, graph, outputs, form, tape }
     }
 
     /// The Rust name of the function.
@@ -284,9 +284,9 @@ impl Function {
     }
 
     /// [`Function::eval`] with the nodes' values kept in `values`, which an evaluator of many
-    /// states allocates once ([`Graph::eval_in`]).
+    /// states allocates once ([`Tape::eval`]).
     pub fn eval_in(&self, inputs: Inputs, values: &mut Vec<f64>) -> Vec<f64> {
-        self.graph.eval_in(&self.order, &self.outputs, |arg, i| inputs.value(arg, i), values)
+        self.tape.eval(|arg, i| inputs.value(arg, i), values)
     }
 
     /// [`Function::eval`] with a first-order bound on each output's error in a floating-point

@@ -1,0 +1,126 @@
+//! A function's graph flattened for evaluation at many states (`eomgen eval --method symbolic`,
+//! the cross-checks): the nodes its outputs need, in evaluation order, each reading its operands
+//! by position, so that a state is one pass pushing values, with no lookup by node.
+
+use super::graph::{Arg, Graph, Id, Node};
+
+/// One node of a [`Tape`]; operands are the positions of earlier steps, a sum's or a product's
+/// in `Tape::operands[start..end]`.
+#[derive(Clone, Copy, Debug)]
+enum Step {
+    Const(f64),
+    Input(Arg, usize),
+    Cos(usize),
+    Sin(usize),
+    Add2(u32, u32),
+    Mul2(u32, u32),
+    Add(u32, u32),
+    Mul(u32, u32),
+    Neg(u32),
+    Div(u32, u32),
+    Sign(u32),
+    Atan2(u32, u32),
+}
+
+/// The outputs of a graph as a list of steps.
+pub struct Tape {
+    steps: Vec<Step>,
+    operands: Vec<u32>,
+    outputs: Vec<u32>,
+}
+
+impl Tape {
+    /// The steps that compute `outputs` of `graph`, in its evaluation order.
+    pub fn new(graph: &Graph, outputs: &[Id]) -> Tape {
+        let order = graph.reachable(outputs);
+        let mut position = vec![u32::MAX; order.last().map_or(0, |id| id.index() + 1)];
+        let (mut steps, mut operands) = (Vec::with_capacity(order.len()), Vec::new());
+        for (k, &id) in order.iter().enumerate() {
+            let at = |x: &Id| position[x.index()];
+            let step = match graph.node(id) {
+                Node::Const(bits) => Step::Const(f64::from_bits(*bits)),
+                Node::Input(arg, i) => Step::Input(*arg, *i),
+                Node::Cos(j) => Step::Cos(*j),
+                Node::Sin(j) => Step::Sin(*j),
+                Node::Add(ops) if ops.len() == 2 => Step::Add2(at(&ops[0]), at(&ops[1])),
+                Node::Mul(ops) if ops.len() == 2 => Step::Mul2(at(&ops[0]), at(&ops[1])),
+                Node::Add(ops) | Node::Mul(ops) => {
+                    let start = operands.len() as u32;
+                    operands.extend(ops.iter().map(at));
+                    let end = operands.len() as u32;
+                    if matches!(graph.node(id), Node::Add(_)) { Step::Add(start, end) } else { Step::Mul(start, end) }
+                }
+                Node::Neg(a) => Step::Neg(at(a)),
+                Node::Div(a, b) => Step::Div(at(a), at(b)),
+                Node::Sign(a) => Step::Sign(at(a)),
+                Node::Atan2(y, x) => Step::Atan2(at(y), at(x)),
+            };
+            steps.push(step);
+            position[id.index()] = k as u32;
+        }
+        let outputs = outputs.iter().map(|out| position[out.index()]).collect();
+        Tape { steps, operands, outputs }
+    }
+
+    /// The outputs at the arguments' values `input`: the graph's operations in its order;
+    /// `values` holds the steps' values (an evaluator of many states allocates it once).
+    pub fn eval(&self, input: impl Fn(Arg, usize) -> f64, values: &mut Vec<f64>) -> Vec<f64> {
+        values.clear();
+        for &step in &self.steps {
+            let v = |k: u32| values[k as usize];
+            let terms = |start: u32, end: u32| self.operands[start as usize..end as usize].iter().map(|&k| v(k));
+            let value = match step {
+                Step::Const(c) => c,
+                Step::Input(arg, i) => input(arg, i),
+                Step::Cos(j) => input(Arg::Q, j).cos(),
+                Step::Sin(j) => input(Arg::Q, j).sin(),
+                Step::Add2(a, b) => v(a) + v(b),
+                Step::Mul2(a, b) => v(a) * v(b),
+                Step::Add(start, end) => terms(start, end).sum(),
+                Step::Mul(start, end) => terms(start, end).product(),
+                Step::Neg(a) => -v(a),
+                Step::Div(a, b) => v(a) / v(b),
+                Step::Sign(a) => eomgen_runtime::Real::signum0(v(a)),
+                Step::Atan2(y, x) => v(y).atan2(v(x)),
+            };
+            values.push(value);
+        }
+        self.outputs.iter().map(|&k| values[k as usize]).collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_tape_computes_what_the_graph_says_node_by_node() {
+        // Every kind of node, sums and products of two and of three operands; the node-by-node
+        // evaluation of the error analysis is the other reading of the same graph.
+        let mut g = Graph::new();
+        let (c1, s1) = g.harmonic(&[1, 0]);
+        let (c12, s12) = g.harmonic(&[1, 1]);
+        let (qd, tau) = (g.input(Arg::Qd, 1), g.input(Arg::Tau, 0));
+        let k = g.constant(0.3);
+        let sum3 = g.add(&[c1, qd, tau]);
+        let product3 = g.mul(&[k, s1, c12]);
+        let quotient = g.div(sum3, product3);
+        let minus = g.sub(quotient, s12);
+        let sign = g.sign(minus);
+        let angle = g.atan2(minus, product3);
+        let outputs = [sum3, product3, minus, sign, angle, k];
+        let input = |arg: Arg, i: usize| match arg {
+            Arg::Q => [0.7, -1.3][i],
+            Arg::Qd => [0.0, 2.5][i],
+            Arg::Qdd => 0.0,
+            Arg::Tau => -0.4,
+        };
+        let tape = Tape::new(&g, &outputs);
+        let (expected, _) = g.eval_with_error_bound(&outputs, input, f64::EPSILON / 2.0);
+        let mut values = Vec::new();
+        assert_eq!(tape.eval(input, &mut values), expected);
+        // The buffer is reused, not appended to.
+        assert_eq!(tape.eval(input, &mut values), expected);
+        assert_eq!(values.len(), tape.steps.len());
+    }
+}
