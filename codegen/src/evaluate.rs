@@ -40,7 +40,7 @@ pub struct State {
 }
 
 /// Kinematics and dynamics at one state: the value of every catalogue entry `eomgen eval`
-/// prints ([`crate::catalogue::Spec::eval`]), under its key, in catalogue order; `eomgen eval --help` lists them
+/// prints (the `eval` key of its `Spec`), under its key, in catalogue order; `eomgen eval --help` lists them
 /// from the catalogue.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Evaluation(pub Vec<(&'static str, Value)>);
@@ -63,7 +63,7 @@ impl serde::Serialize for Evaluation {
     }
 }
 
-/// One entry's value, shaped as its [`Output`]: a planar pose, a vector, or a matrix as its rows.
+/// One entry's value, shaped as its `Output`: a planar pose, a vector, or a matrix as its rows.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 #[serde(untagged)]
 pub enum Value {
@@ -76,7 +76,7 @@ pub enum Value {
 }
 
 impl Value {
-    /// The outputs `flat` of a function of `output` shape (flattened as [`Output`] says) for a
+    /// The outputs `flat` of a function of `output` shape (flattened as `Output` says) for a
     /// chain of `dof` joint variables and `rows` DH rows.
     fn shaped(output: Output, flat: Vec<f64>, dof: usize, rows: usize) -> Value {
         match output {
@@ -208,7 +208,7 @@ fn flat<R: Dim2, C: Dim2, S: RawStorage<f64, R, C>>(matrix: &Matrix<f64, R, C, S
     matrix.row_iter().flat_map(|row| row.iter().copied().collect::<Vec<f64>>()).collect()
 }
 
-/// Entry `generated` by the runtime's reference algorithms, flattened as its [`Output`]; `None`
+/// Entry `generated` by the runtime's reference algorithms, flattened as its `Output`; `None`
 /// for an entry `eomgen eval` does not print.
 fn reference_value(generated: Generated, chain: &Chain, q: &[f64], qd: &[f64], qdd: &[f64]) -> Option<Vec<f64>> {
     let vector = |v: nalgebra::DVector<f64>| v.iter().copied().collect();
