@@ -1565,6 +1565,152 @@ pub fn forward_dynamics_batch(
     Ok(())
 }
 
+/// The joint reaction wrenches of a motion: for each joint, `[fx, fy, fz, mx, my, mz]`, the force (N) and the moment (N·m) that the body before the joint exerts on the body after it, at the origin of the joint's frame and in its axes.
+///
+/// A joint's frame has its z axis along the joint's axis and moves with the body after the joint: in standard DH, frame `i − 1` turned by `θᵢ` (origin on axis `i`, x along `xᵢ`; a prismatic joint's frame also slides by `dᵢ`); in modified DH, frame `i` (a revolute joint's frame before its constant `dᵢ` along z). Friction and armature are the joint's own and are not in the wrench; its component about a revolute joint's z axis (along a prismatic joint's) is the torque `inverse_dynamics` gives less friction and armature, and the other five are what the bearing and the link's root carry.
+///
+/// Steps:
+/// 1. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes).
+/// 2. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), then the force and moment on everything beyond each joint (`f3x`, `n3x`), carried joint by joint to the base.
+///
+/// Computed in the unrolled Newton–Euler (160 mul, 116 add, 0 div, 6 trig).
+///
+/// Arguments are per joint, in the units given at [`DOF`].
+#[must_use]
+#[allow(
+    clippy::similar_names,
+    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
+)]
+#[allow(clippy::too_many_lines, reason = "the formula, unrolled")]
+pub fn joint_wrenches(
+    q: &[f64; DOF],
+    qd: &[f64; DOF],
+    qdd: &[f64; DOF],
+) -> [[f64; 6]; DOF] {
+    let ([s1, s2, s3, s4, s5, s6], [c1, c2, c3, c4, c5, c6]) = Real::sin_cos_array([
+        q[0],
+        q[1],
+        q[2],
+        q[3],
+        q[4],
+        q[5],
+    ]);
+    let a1x: f64 = 9.81 * (0.984_807_753_012_208 * s1 + 0.173_648_177_666_930_33 * c1);
+    let a1y: f64 = 9.81 * (0.984_807_753_012_208 * c1 - 0.173_648_177_666_930_33 * s1);
+    let t1: f64 = qd[0] * qd[0];
+    let t2: f64 = a1x - 0.3 * t1;
+    let t3: f64 = a1y + 0.3 * qdd[0];
+    let t4: f64 = 0.939_692_620_785_908_4 * c2 + 0.342_020_143_325_668_7 * s2;
+    let t5: f64 = 0.939_692_620_785_908_4 * s2 - 0.342_020_143_325_668_7 * c2;
+    let a2x: f64 = t2 * t4 + t3 * t5;
+    let a2y: f64 = t3 * t4 - t2 * t5;
+    let w2z: f64 = qd[0] + qd[1];
+    let dw2z: f64 = qdd[0] + qdd[1];
+    let t6: f64 = w2z * w2z;
+    let t7: f64 = a2x - 0.25 * t6;
+    let t8: f64 = a2y + 0.25 * dw2z;
+    let a3x: f64 = c3 * t7 + s3 * t8;
+    let a3y: f64 = c3 * t8 - s3 * t7;
+    let w3z: f64 = qd[2] + w2z;
+    let dw3z: f64 = qdd[2] + dw2z;
+    let t9: f64 = w3z * w3z;
+    let t10: f64 = a3x - 0.2 * t9;
+    let t11: f64 = a3y + 0.2 * dw3z;
+    let t12: f64 = 0.866_025_403_784_438_7 * c4 - 0.499_999_999_999_999_94 * s4;
+    let t13: f64 = 0.866_025_403_784_438_7 * s4 + 0.499_999_999_999_999_94 * c4;
+    let a4x: f64 = t10 * t12 - t11 * t13;
+    let a4y: f64 = -t10 * t13 - t11 * t12;
+    let w4z: f64 = qd[3] - w3z;
+    let dw4z: f64 = qdd[3] - dw3z;
+    let t14: f64 = w4z * w4z;
+    let t15: f64 = a4x - 0.15 * t14;
+    let t16: f64 = a4y + 0.15 * dw4z;
+    let t17: f64 = 0.965_925_826_289_068_3 * c5 + 0.258_819_045_102_520_74 * s5;
+    let t18: f64 = 0.965_925_826_289_068_3 * s5 - 0.258_819_045_102_520_74 * c5;
+    let a5x: f64 = t15 * t17 + t16 * t18;
+    let a5y: f64 = t16 * t17 - t15 * t18;
+    let w5z: f64 = qd[4] + w4z;
+    let dw5z: f64 = qdd[4] + dw4z;
+    let t19: f64 = w5z * w5z;
+    let t20: f64 = a5x - 0.12 * t19;
+    let t21: f64 = a5y + 0.12 * dw5z;
+    let t22: f64 = 0.996_194_698_091_745_5 * c6 - 0.087_155_742_747_658_17 * s6;
+    let t23: f64 = 0.996_194_698_091_745_5 * s6 + 0.087_155_742_747_658_17 * c6;
+    let a6x: f64 = t20 * t22 - t21 * t23;
+    let a6y: f64 = -t20 * t23 - t21 * t22;
+    let w6z: f64 = qd[5] - w5z;
+    let dw6z: f64 = qdd[5] - dw5z;
+    let ac6x: f64 = a6x - 0.063_826_979_472_140_76 * w6z * w6z;
+    let ac6y: f64 = a6y + 0.063_826_979_472_140_76 * dw6z;
+    let f6x: f64 = 0.545_600_000_000_000_1 * ac6x;
+    let f6y: f64 = 0.545_600_000_000_000_1 * ac6y;
+    let idw6x: f64 = -0.000_000_000_000_000_000_000_000_000_000_000_003_009_265_538_105_056
+        * dw6z;
+    let idw6z: f64 = 0.000_822_315_966_862_170_3 * dw6z;
+    let n6x: f64 = idw6x - 0.008_184 * ac6y;
+    let n6y: f64 = 0.008_184 * ac6x
+        - w6z * 0.000_000_000_000_000_000_000_000_000_000_000_003_009_265_538_105_056
+            * w6z;
+    let n6z: f64 = idw6z + 0.034_824_000_000_000_01 * ac6y;
+    let t24: f64 = t23 * f6x + t22 * f6y;
+    let n5x: f64 = t22 * n6x - t23 * n6y;
+    let n5y: f64 = -(t23 * n6x + t22 * n6y);
+    let ac5x: f64 = a5x - 0.06 * t19;
+    let ac5y: f64 = a5y + 0.06 * dw5z;
+    let idw5z: f64 = 0.000_691_2 * dw5z;
+    let f5x: f64 = t22 * f6x - t23 * f6y + 0.5184 * ac5x;
+    let f5y: f64 = 0.5184 * ac5y - t24;
+    let n5z: f64 = -n6z - 0.12 * t24 + idw5z + 0.031_103_999_999_999_996 * ac5y;
+    let t25: f64 = t17 * f5x - t18 * f5y;
+    let t26: f64 = t18 * f5x + t17 * f5y;
+    let ac4x: f64 = a4x - 0.075 * t14;
+    let ac4y: f64 = a4y + 0.075 * dw4z;
+    let idw4z: f64 = 0.001_301_4 * dw4z;
+    let f4x: f64 = t25 + 0.648 * ac4x;
+    let f4y: f64 = t26 + 0.648 * ac4y;
+    let n4x: f64 = t17 * n5x - t18 * n5y - 0.02 * t26 - 0.012_960_000_000_000_001 * ac4y;
+    let n4y: f64 = t18 * n5x + t17 * n5y + 0.02 * t25 + 0.012_960_000_000_000_001 * ac4x;
+    let n4z: f64 = n5z + 0.15 * t26 + idw4z + 0.0486 * ac4y;
+    let t27: f64 = t12 * f4x - t13 * f4y;
+    let t28: f64 = t13 * f4x + t12 * f4y;
+    let ac3x: f64 = a3x - 0.1 * t9;
+    let ac3y: f64 = a3y + 0.1 * dw3z;
+    let idw3z: f64 = 0.002_995_2 * dw3z;
+    let f3x: f64 = t27 + 0.864 * ac3x;
+    let f3y: f64 = 0.864 * ac3y - t28;
+    let n3x: f64 = t12 * n4x - t13 * n4y - 0.03 * t28 + 0.02592 * ac3y;
+    let n3y: f64 = -(t13 * n4x + t12 * n4y) - 0.03 * t27 - 0.02592 * ac3x;
+    let n3z: f64 = -n4z - 0.2 * t28 + idw3z + 0.0864 * ac3y;
+    let t29: f64 = c3 * f3x - s3 * f3y;
+    let t30: f64 = s3 * f3x + c3 * f3y;
+    let ac2x: f64 = a2x - 0.125 * t6;
+    let ac2y: f64 = a2y + 0.125 * dw2z;
+    let idw2z: f64 = 0.005_769 * dw2z;
+    let f2x: f64 = t29 + 1.08 * ac2x;
+    let f2y: f64 = t30 + 1.08 * ac2y;
+    let n2x: f64 = c3 * n3x - s3 * n3y - 0.02 * t30 - 0.0216 * ac2y;
+    let n2y: f64 = s3 * n3x + c3 * n3y + 0.02 * t29 + 0.0216 * ac2x;
+    let n2z: f64 = n3z + 0.25 * t30 + idw2z + 0.135 * ac2y;
+    let t31: f64 = t4 * f2x - t5 * f2y;
+    let t32: f64 = t5 * f2x + t4 * f2y;
+    let ac1x: f64 = a1x - 0.15 * t1;
+    let ac1y: f64 = a1y + 0.15 * qdd[0];
+    let idw1z: f64 = 0.009_892_8 * qdd[0];
+    let f1x: f64 = t31 + 1.296 * ac1x;
+    let f1y: f64 = t32 + 1.296 * ac1y;
+    let n1x: f64 = t4 * n2x - t5 * n2y - 0.1 * t32 - 0.129_600_000_000_000_02 * ac1y;
+    let n1y: f64 = t5 * n2x + t4 * n2y + 0.1 * t31 + 0.129_600_000_000_000_02 * ac1x;
+    let n1z: f64 = n2z + 0.3 * t32 + idw1z + 0.1944 * ac1y;
+    [
+        [f1x, f1y, 0.0, n1x, n1y, n1z],
+        [f2x, f2y, 0.0, n2x, n2y, n2z],
+        [f3x, f3y, 0.0, n3x, n3y, n3z],
+        [f4x, f4y, 0.0, n4x, n4y, n4z],
+        [f5x, f5y, 0.0, n5x, n5y, n5z],
+        [f6x, f6y, 0.0, n6x, n6y, n6z],
+    ]
+}
+
 /// Kinetic energy `½ q̇ᵀ M(q) q̇`, J, armature included.
 ///
 /// Steps:

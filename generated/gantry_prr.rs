@@ -420,6 +420,59 @@ pub fn forward_dynamics_batch(
     Ok(())
 }
 
+/// The joint reaction wrenches of a motion: for each joint, `[fx, fy, fz, mx, my, mz]`, the force (N) and the moment (N·m) that the body before the joint exerts on the body after it, at the origin of the joint's frame and in its axes.
+///
+/// A joint's frame has its z axis along the joint's axis and moves with the body after the joint: in standard DH, frame `i − 1` turned by `θᵢ` (origin on axis `i`, x along `xᵢ`; a prismatic joint's frame also slides by `dᵢ`); in modified DH, frame `i` (a revolute joint's frame before its constant `dᵢ` along z). Friction and armature are the joint's own and are not in the wrench; its component about a revolute joint's z axis (along a prismatic joint's) is the torque `inverse_dynamics` gives less friction and armature, and the other five are what the bearing and the link's root carry.
+///
+/// Steps:
+/// 1. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes).
+/// 2. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), then the force and moment on everything beyond each joint (`f3x`, `n3x`), carried joint by joint to the base.
+///
+/// Computed in the unrolled Newton–Euler (34 mul, 24 add, 0 div, 2 trig).
+///
+/// Arguments are per joint, in the units given at [`DOF`].
+#[must_use]
+#[allow(
+    clippy::similar_names,
+    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
+)]
+pub fn joint_wrenches(
+    q: &[f64; DOF],
+    qd: &[f64; DOF],
+    qdd: &[f64; DOF],
+) -> [[f64; 6]; DOF] {
+    let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
+    let a2x: f64 = 9.81 * s2 + c2 * qdd[0];
+    let a2y: f64 = 9.81 * c2 - s2 * qdd[0];
+    let t1: f64 = qd[1] * qd[1];
+    let t2: f64 = a2x - 0.35 * t1;
+    let t3: f64 = a2y + 0.35 * qdd[1];
+    let a3x: f64 = c3 * t2 + s3 * t3;
+    let a3y: f64 = c3 * t3 - s3 * t2;
+    let w3z: f64 = qd[1] + qd[2];
+    let dw3z: f64 = qdd[1] + qdd[2];
+    let ac3x: f64 = a3x - 0.125 * w3z * w3z;
+    let ac3y: f64 = a3y + 0.125 * dw3z;
+    let f3x: f64 = 0.6 * ac3x;
+    let f3y: f64 = 0.6 * ac3y;
+    let idw3z: f64 = 0.00317 * dw3z;
+    let n3z: f64 = idw3z + 0.075 * ac3y;
+    let t4: f64 = s3 * f3x + c3 * f3y;
+    let ac2x: f64 = a2x - 0.175 * t1;
+    let ac2y: f64 = a2y + 0.175 * qdd[1];
+    let idw2z: f64 = 0.01241 * qdd[1];
+    let f2x: f64 = c3 * f3x - s3 * f3y + 1.2 * ac2x;
+    let f2y: f64 = t4 + 1.2 * ac2y;
+    let n2z: f64 = n3z + 0.35 * t4 + idw2z + 0.21 * ac2y;
+    let f1x: f64 = s2 * f2x + c2 * f2y + 29.43;
+    let f1z: f64 = 3.0 * qdd[0] - (s2 * f2y - c2 * f2x);
+    [
+        [f1x, 0.0, f1z, 0.0, n2z, 0.0],
+        [f2x, f2y, 0.0, 0.0, 0.0, n2z],
+        [f3x, f3y, 0.0, 0.0, 0.0, n3z],
+    ]
+}
+
 /// Kinetic energy `½ q̇ᵀ M(q) q̇`, J, armature included.
 ///
 /// Computed in the Lagrange closed form (17 mul, 9 add, 0 div, 2 trig; the unrolled recursion would take 20 mul, 10 add, 0 div, 2 trig).

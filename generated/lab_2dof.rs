@@ -363,6 +363,53 @@ pub fn forward_dynamics_batch(
     Ok(())
 }
 
+/// The joint reaction wrenches of a motion: for each joint, `[fx, fy, fz, mx, my, mz]`, the force (N) and the moment (N·m) that the body before the joint exerts on the body after it, at the origin of the joint's frame and in its axes.
+///
+/// A joint's frame has its z axis along the joint's axis and moves with the body after the joint: in standard DH, frame `i − 1` turned by `θᵢ` (origin on axis `i`, x along `xᵢ`; a prismatic joint's frame also slides by `dᵢ`); in modified DH, frame `i` (a revolute joint's frame before its constant `dᵢ` along z). Friction and armature are the joint's own and are not in the wrench; its component about a revolute joint's z axis (along a prismatic joint's) is the torque `inverse_dynamics` gives less friction and armature, and the other five are what the bearing and the link's root carry.
+///
+/// Steps:
+/// 1. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes).
+/// 2. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), then the force and moment on everything beyond each joint (`f3x`, `n3x`), carried joint by joint to the base.
+///
+/// Computed in the unrolled Newton–Euler (27 mul, 18 add, 0 div, 2 trig).
+///
+/// Arguments are per joint, in the units given at [`DOF`].
+#[must_use]
+#[allow(
+    clippy::similar_names,
+    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
+)]
+pub fn joint_wrenches(
+    q: &[f64; DOF],
+    qd: &[f64; DOF],
+    qdd: &[f64; DOF],
+) -> [[f64; 6]; DOF] {
+    let ([s1, s2], [c1, c2]) = Real::sin_cos_array([q[0], q[1]]);
+    let a1x: f64 = 9.81 * s1;
+    let a1y: f64 = 9.81 * c1;
+    let t1: f64 = qd[0] * qd[0];
+    let t2: f64 = a1x - 0.4 * t1;
+    let t3: f64 = a1y + 0.4 * qdd[0];
+    let a2x: f64 = c2 * t2 + s2 * t3;
+    let a2y: f64 = c2 * t3 - s2 * t2;
+    let w2z: f64 = qd[0] + qd[1];
+    let dw2z: f64 = qdd[0] + qdd[1];
+    let ac2x: f64 = a2x - 0.12 * w2z * w2z;
+    let ac2y: f64 = a2y + 0.12 * dw2z;
+    let f2x: f64 = 0.216 * ac2x;
+    let f2y: f64 = 0.216 * ac2y;
+    let idw2z: f64 = 0.001_053 * dw2z;
+    let n2z: f64 = idw2z + 0.02592 * ac2y;
+    let t4: f64 = s2 * f2x + c2 * f2y;
+    let ac1x: f64 = a1x - 0.2 * t1;
+    let ac1y: f64 = a1y + 0.2 * qdd[0];
+    let idw1z: f64 = 0.004_827 * qdd[0];
+    let f1x: f64 = c2 * f2x - s2 * f2y + 0.36 * ac1x;
+    let f1y: f64 = t4 + 0.36 * ac1y;
+    let n1z: f64 = n2z + 0.4 * t4 + idw1z + 0.072 * ac1y;
+    [[f1x, f1y, 0.0, 0.0, 0.0, n1z], [f2x, f2y, 0.0, 0.0, 0.0, n2z]]
+}
+
 /// Kinetic energy `½ q̇ᵀ M(q) q̇`, J, armature included.
 ///
 /// Computed in the Lagrange closed form (8 mul, 4 add, 0 div, 1 trig; the unrolled recursion would take 9 mul, 4 add, 0 div, 1 trig).

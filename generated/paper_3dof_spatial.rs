@@ -801,6 +801,94 @@ pub fn forward_dynamics_batch(
     Ok(())
 }
 
+/// The joint reaction wrenches of a motion: for each joint, `[fx, fy, fz, mx, my, mz]`, the force (N) and the moment (N·m) that the body before the joint exerts on the body after it, at the origin of the joint's frame and in its axes.
+///
+/// A joint's frame has its z axis along the joint's axis and moves with the body after the joint: in standard DH, frame `i − 1` turned by `θᵢ` (origin on axis `i`, x along `xᵢ`; a prismatic joint's frame also slides by `dᵢ`); in modified DH, frame `i` (a revolute joint's frame before its constant `dᵢ` along z). Friction and armature are the joint's own and are not in the wrench; its component about a revolute joint's z axis (along a prismatic joint's) is the torque `inverse_dynamics` gives less friction and armature, and the other five are what the bearing and the link's root carry.
+///
+/// Steps:
+/// 1. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes).
+/// 2. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), then the force and moment on everything beyond each joint (`f3x`, `n3x`), carried joint by joint to the base.
+///
+/// Computed in the unrolled Newton–Euler (89 mul, 57 add, 0 div, 2 trig).
+///
+/// Arguments are per joint, in the units given at [`DOF`].
+#[must_use]
+#[allow(
+    clippy::similar_names,
+    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
+)]
+pub fn joint_wrenches(
+    q: &[f64; DOF],
+    qd: &[f64; DOF],
+    qdd: &[f64; DOF],
+) -> [[f64; 6]; DOF] {
+    let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
+    let w2x: f64 = s2 * qd[0];
+    let w2y: f64 = c2 * qd[0];
+    let a2x: f64 = 9.81 * s2;
+    let a2y: f64 = 9.81 * c2;
+    let t1: f64 = qd[1] * w2x;
+    let dw2x: f64 = s2 * qdd[0] + qd[1] * w2y;
+    let dw2y: f64 = c2 * qdd[0] - t1;
+    let t2: f64 = w2y * w2y + qd[1] * qd[1];
+    let u2_21: f64 = qdd[1] + w2x * w2y;
+    let u2_31: f64 = t1 - dw2y;
+    let t3: f64 = a2x - 0.13 * t2;
+    let t4: f64 = a2y + 0.13 * u2_21;
+    let a3z: f64 = 0.13 * u2_31;
+    let w3x: f64 = c3 * w2x + s3 * w2y;
+    let w3y: f64 = c3 * w2y - s3 * w2x;
+    let a3x: f64 = c3 * t3 + s3 * t4;
+    let a3y: f64 = c3 * t4 - s3 * t3;
+    let w3z: f64 = qd[1] + qd[2];
+    let dw3x: f64 = c3 * dw2x + s3 * dw2y + qd[2] * w3y;
+    let dw3y: f64 = c3 * dw2y - s3 * dw2x - qd[2] * w3x;
+    let dw3z: f64 = qdd[1] + qdd[2];
+    let u3_21: f64 = dw3z + w3x * w3y;
+    let u3_31: f64 = w3x * w3z - dw3y;
+    let ac3x: f64 = a3x - 0.066 * (w3y * w3y + w3z * w3z);
+    let ac3y: f64 = a3y + 0.066 * u3_21;
+    let ac3z: f64 = a3z + 0.066 * u3_31;
+    let f3x: f64 = 0.01693 * ac3x;
+    let f3y: f64 = 0.01693 * ac3y;
+    let f3z: f64 = 0.01693 * ac3z;
+    let idw3x: f64 = 0.000_000_818_283_333_333_333_3 * dw3x;
+    let idw3y: f64 = 0.000_024_991_501_666_666_682 * dw3y;
+    let idw3z: f64 = 0.000_024_991_501_666_666_682 * dw3z;
+    let iw3x: f64 = 0.000_000_818_283_333_333_333_3 * w3x;
+    let iw3y: f64 = 0.000_024_991_501_666_666_682 * w3y;
+    let iw3z: f64 = 0.000_024_991_501_666_666_682 * w3z;
+    let n3x: f64 = idw3x + w3y * iw3z - w3z * iw3y;
+    let n3y: f64 = idw3y + w3z * iw3x - w3x * iw3z - 0.001_117_38 * ac3z;
+    let n3z: f64 = idw3z + w3x * iw3y - w3y * iw3x + 0.001_117_38 * ac3y;
+    let t5: f64 = s3 * f3x + c3 * f3y;
+    let ac2x: f64 = a2x - 0.065 * t2;
+    let ac2y: f64 = a2y + 0.065 * u2_21;
+    let idw2x: f64 = 0.000_001_187_253_333_333_333_4 * dw2x;
+    let idw2y: f64 = 0.000_026_056_293_333_333_34 * dw2y;
+    let idw2z: f64 = 0.000_026_056_293_333_333_34 * qdd[1];
+    let iw2x: f64 = 0.000_001_187_253_333_333_333_4 * w2x;
+    let iw2y: f64 = 0.000_026_056_293_333_333_34 * w2y;
+    let iw2z: f64 = 0.000_026_056_293_333_333_34 * qd[1];
+    let f2x: f64 = c3 * f3x - s3 * f3y + 0.01808 * ac2x;
+    let f2y: f64 = t5 + 0.01808 * ac2y;
+    let f2z: f64 = f3z + 0.001_175_2 * u2_31;
+    let n2x: f64 = c3 * n3x - s3 * n3y + idw2x + w2y * iw2z - qd[1] * iw2y;
+    let n2y: f64 = s3 * n3x + c3 * n3y - 0.002_200_9 * ac3z + idw2y + qd[1] * iw2x
+        - w2x * iw2z - 0.000_076_388 * u2_31;
+    let n2z: f64 = n3z + 0.13 * t5 + idw2z + w2x * iw2y - w2y * iw2x
+        + 0.001_175_2 * ac2y;
+    let f1x: f64 = c2 * f2x - s2 * f2y;
+    let f1z: f64 = s2 * f2x + c2 * f2y;
+    let n1x: f64 = c2 * n2x - s2 * n2y;
+    let n1z: f64 = s2 * n2x + c2 * n2y;
+    [
+        [f1x, -f2z, f1z, n1x, -n2z, n1z],
+        [f2x, f2y, f2z, n2x, n2y, n2z],
+        [f3x, f3y, f3z, n3x, n3y, n3z],
+    ]
+}
+
 /// Kinetic energy `½ q̇ᵀ M(q) q̇`, J, armature included.
 ///
 /// Steps:

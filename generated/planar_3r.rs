@@ -583,6 +583,71 @@ pub fn forward_dynamics_batch(
     Ok(())
 }
 
+/// The joint reaction wrenches of a motion: for each joint, `[fx, fy, fz, mx, my, mz]`, the force (N) and the moment (N·m) that the body before the joint exerts on the body after it, at the origin of the joint's frame and in its axes.
+///
+/// A joint's frame has its z axis along the joint's axis and moves with the body after the joint: in standard DH, frame `i − 1` turned by `θᵢ` (origin on axis `i`, x along `xᵢ`; a prismatic joint's frame also slides by `dᵢ`); in modified DH, frame `i` (a revolute joint's frame before its constant `dᵢ` along z). Friction and armature are the joint's own and are not in the wrench; its component about a revolute joint's z axis (along a prismatic joint's) is the torque `inverse_dynamics` gives less friction and armature, and the other five are what the bearing and the link's root carry.
+///
+/// Steps:
+/// 1. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes).
+/// 2. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), then the force and moment on everything beyond each joint (`f3x`, `n3x`), carried joint by joint to the base.
+///
+/// Computed in the unrolled Newton–Euler (45 mul, 33 add, 0 div, 3 trig).
+///
+/// Arguments are per joint, in the units given at [`DOF`].
+#[must_use]
+#[allow(
+    clippy::similar_names,
+    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
+)]
+pub fn joint_wrenches(
+    q: &[f64; DOF],
+    qd: &[f64; DOF],
+    qdd: &[f64; DOF],
+) -> [[f64; 6]; DOF] {
+    let ([s1, s2, s3], [c1, c2, c3]) = Real::sin_cos_array([q[0], q[1], q[2]]);
+    let a1x: f64 = 9.81 * s1;
+    let a1y: f64 = 9.81 * c1;
+    let t1: f64 = qd[0] * qd[0];
+    let t2: f64 = a1x - 0.5 * t1;
+    let t3: f64 = a1y + 0.5 * qdd[0];
+    let a2x: f64 = c2 * t2 + s2 * t3;
+    let a2y: f64 = c2 * t3 - s2 * t2;
+    let w2z: f64 = qd[0] + qd[1];
+    let dw2z: f64 = qdd[0] + qdd[1];
+    let t4: f64 = w2z * w2z;
+    let t5: f64 = a2x - 0.4 * t4;
+    let t6: f64 = a2y + 0.4 * dw2z;
+    let a3x: f64 = c3 * t5 + s3 * t6;
+    let a3y: f64 = c3 * t6 - s3 * t5;
+    let w3z: f64 = qd[2] + w2z;
+    let dw3z: f64 = qdd[2] + dw2z;
+    let ac3x: f64 = a3x - 0.191_538_461_538_461_52 * w3z * w3z;
+    let ac3y: f64 = a3y + 0.191_538_461_538_461_52 * dw3z;
+    let f3x: f64 = 1.3 * ac3x;
+    let f3y: f64 = 1.3 * ac3y;
+    let idw3z: f64 = 0.015_315_253_076_923_075 * dw3z;
+    let n3z: f64 = idw3z + 0.248_999_999_999_999_97 * ac3y;
+    let t7: f64 = s3 * f3x + c3 * f3y;
+    let ac2x: f64 = a2x - 0.2 * t4;
+    let ac2y: f64 = a2y + 0.2 * dw2z;
+    let idw2z: f64 = 0.020_312_5 * dw2z;
+    let f2x: f64 = c3 * f3x - s3 * f3y + 1.5 * ac2x;
+    let f2y: f64 = t7 + 1.5 * ac2y;
+    let n2z: f64 = n3z + 0.4 * t7 + idw2z + 0.300_000_000_000_000_04 * ac2y;
+    let t8: f64 = s2 * f2x + c2 * f2y;
+    let ac1x: f64 = a1x - 0.25 * t1;
+    let ac1y: f64 = a1y + 0.25 * qdd[0];
+    let idw1z: f64 = 0.042_083_3 * qdd[0];
+    let f1x: f64 = c2 * f2x - s2 * f2y + 2.0 * ac1x;
+    let f1y: f64 = t8 + 2.0 * ac1y;
+    let n1z: f64 = n2z + 0.5 * t8 + idw1z + 0.5 * ac1y;
+    [
+        [f1x, f1y, 0.0, 0.0, 0.0, n1z],
+        [f2x, f2y, 0.0, 0.0, 0.0, n2z],
+        [f3x, f3y, 0.0, 0.0, 0.0, n3z],
+    ]
+}
+
 /// Kinetic energy `½ q̇ᵀ M(q) q̇`, J, armature included.
 ///
 /// Computed in the Lagrange closed form (18 mul, 16 add, 0 div, 2 trig; the unrolled recursion would take 23 mul, 16 add, 0 div, 2 trig).

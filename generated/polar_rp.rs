@@ -328,6 +328,46 @@ pub fn forward_dynamics_batch(
     Ok(())
 }
 
+/// The joint reaction wrenches of a motion: for each joint, `[fx, fy, fz, mx, my, mz]`, the force (N) and the moment (N·m) that the body before the joint exerts on the body after it, at the origin of the joint's frame and in its axes.
+///
+/// A joint's frame has its z axis along the joint's axis and moves with the body after the joint: in standard DH, frame `i − 1` turned by `θᵢ` (origin on axis `i`, x along `xᵢ`; a prismatic joint's frame also slides by `dᵢ`); in modified DH, frame `i` (a revolute joint's frame before its constant `dᵢ` along z). Friction and armature are the joint's own and are not in the wrench; its component about a revolute joint's z axis (along a prismatic joint's) is the torque `inverse_dynamics` gives less friction and armature, and the other five are what the bearing and the link's root carry.
+///
+/// Steps:
+/// 1. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes).
+/// 2. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), then the force and moment on everything beyond each joint (`f3x`, `n3x`), carried joint by joint to the base.
+///
+/// Computed in the unrolled Newton–Euler (17 mul, 11 add, 0 div, 1 trig).
+///
+/// Arguments are per joint, in the units given at [`DOF`].
+#[must_use]
+#[allow(
+    clippy::similar_names,
+    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
+)]
+pub fn joint_wrenches(
+    q: &[f64; DOF],
+    qd: &[f64; DOF],
+    qdd: &[f64; DOF],
+) -> [[f64; 6]; DOF] {
+    let (s1, c1) = Real::sin_cos(q[0]);
+    let a1x: f64 = -9.81 * c1;
+    let a1y: f64 = 9.81 * s1;
+    let t1: f64 = qd[0] * qd[0];
+    let a2x: f64 = a1x - q[1] * qdd[0] - qd[0] * 2.0 * qd[1];
+    let a2z: f64 = qdd[1] + a1y - q[1] * t1;
+    let ac2x: f64 = a2x + 0.240_864_878_038_290_9 * qdd[0];
+    let ac2z: f64 = a2z + 0.240_864_878_038_290_9 * t1;
+    let f2x: f64 = 1.39511 * ac2x;
+    let f2z: f64 = 1.39511 * ac2z;
+    let idw2y: f64 = -0.056_872_385_438_159 * qdd[0];
+    let n2y: f64 = idw2y - 0.336_033 * ac2x;
+    let idw1z: f64 = 0.0025 * qdd[0];
+    let f1x: f64 = f2x - 19.62 * c1;
+    let f1y: f64 = f2z + 19.62 * s1;
+    let n1z: f64 = idw1z - (n2y + q[1] * f2x);
+    [[f1x, f1y, 0.0, 0.0, 0.0, n1z], [f2x, 0.0, f2z, 0.0, n2y, 0.0]]
+}
+
 /// Kinetic energy `½ q̇ᵀ M(q) q̇`, J, armature included.
 ///
 /// Computed in the Lagrange closed form (6 mul, 3 add, 0 div, 0 trig; the unrolled recursion would take 8 mul, 3 add, 0 div, 0 trig).

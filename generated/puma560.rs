@@ -2459,6 +2459,213 @@ pub fn forward_dynamics_batch(
     Ok(())
 }
 
+/// The joint reaction wrenches of a motion: for each joint, `[fx, fy, fz, mx, my, mz]`, the force (N) and the moment (N·m) that the body before the joint exerts on the body after it, at the origin of the joint's frame and in its axes.
+///
+/// A joint's frame has its z axis along the joint's axis and moves with the body after the joint: in standard DH, frame `i − 1` turned by `θᵢ` (origin on axis `i`, x along `xᵢ`; a prismatic joint's frame also slides by `dᵢ`); in modified DH, frame `i` (a revolute joint's frame before its constant `dᵢ` along z). Friction and armature are the joint's own and are not in the wrench; its component about a revolute joint's z axis (along a prismatic joint's) is the torque `inverse_dynamics` gives less friction and armature, and the other five are what the bearing and the link's root carry.
+///
+/// Steps:
+/// 1. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes).
+/// 2. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), then the force and moment on everything beyond each joint (`f3x`, `n3x`), carried joint by joint to the base.
+///
+/// Computed in the unrolled Newton–Euler (255 mul, 196 add, 0 div, 5 trig).
+///
+/// Arguments are per joint, in the units given at [`DOF`].
+#[must_use]
+#[allow(
+    clippy::similar_names,
+    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
+)]
+#[allow(clippy::too_many_lines, reason = "the formula, unrolled")]
+pub fn joint_wrenches(
+    q: &[f64; DOF],
+    qd: &[f64; DOF],
+    qdd: &[f64; DOF],
+) -> [[f64; 6]; DOF] {
+    let ([s2, s3, s4, s5, s6], [c2, c3, c4, c5, c6]) = Real::sin_cos_array([
+        q[1],
+        q[2],
+        q[3],
+        q[4],
+        q[5],
+    ]);
+    let w2x: f64 = s2 * qd[0];
+    let w2y: f64 = c2 * qd[0];
+    let a2x: f64 = 9.81 * s2;
+    let a2y: f64 = 9.81 * c2;
+    let t1: f64 = qd[1] * w2y;
+    let t2: f64 = qd[1] * w2x;
+    let dw2x: f64 = s2 * qdd[0] + t1;
+    let dw2y: f64 = c2 * qdd[0] - t2;
+    let t3: f64 = w2x * w2x;
+    let t4: f64 = w2y * w2y;
+    let t5: f64 = qd[1] * qd[1];
+    let t6: f64 = t4 + t5;
+    let t7: f64 = w2x * w2y;
+    let u2_12: f64 = t7 - qdd[1];
+    let u2_13: f64 = t2 + dw2y;
+    let u2_21: f64 = qdd[1] + t7;
+    let u2_23: f64 = t1 - dw2x;
+    let u2_31: f64 = t2 - dw2y;
+    let u2_32: f64 = t1 + dw2x;
+    let t8: f64 = a2x - 0.4318 * t6;
+    let t9: f64 = a2y + 0.4318 * u2_21;
+    let a3z: f64 = 0.4318 * u2_31;
+    let w3x: f64 = c3 * w2x + s3 * w2y;
+    let w3y: f64 = c3 * w2y - s3 * w2x;
+    let a3x: f64 = c3 * t8 + s3 * t9;
+    let a3y: f64 = c3 * t9 - s3 * t8;
+    let w3z: f64 = qd[1] + qd[2];
+    let dw3x: f64 = c3 * dw2x + s3 * dw2y + qd[2] * w3y;
+    let dw3y: f64 = c3 * dw2y - s3 * dw2x - qd[2] * w3x;
+    let dw3z: f64 = qdd[1] + qdd[2];
+    let t10: f64 = w3x * w3x;
+    let t11: f64 = w3y * w3y;
+    let t12: f64 = w3z * w3z;
+    let t13: f64 = w3x * w3y;
+    let u3_12: f64 = t13 - dw3z;
+    let t14: f64 = w3x * w3z;
+    let u3_13: f64 = dw3y + t14;
+    let u3_21: f64 = dw3z + t13;
+    let t15: f64 = w3y * w3z;
+    let u3_23: f64 = t15 - dw3x;
+    let u3_31: f64 = t14 - dw3y;
+    let u3_32: f64 = dw3x + t15;
+    let t16: f64 = t10 + t11;
+    let t17: f64 = a3x - 0.0203 * (t11 + t12) + 0.15005 * u3_13;
+    let a4z: f64 = a3y + 0.0203 * u3_21 + 0.15005 * u3_23;
+    let t18: f64 = a3z + 0.0203 * u3_31 - 0.15005 * t16;
+    let w4x: f64 = c4 * w3x - s4 * w3z;
+    let w4y: f64 = -s4 * w3x - c4 * w3z;
+    let a4x: f64 = c4 * t17 - s4 * t18;
+    let a4y: f64 = -s4 * t17 - c4 * t18;
+    let w4z: f64 = qd[3] + w3y;
+    let dw4x: f64 = c4 * dw3x - s4 * dw3z + qd[3] * w4y;
+    let dw4y: f64 = -s4 * dw3x - c4 * dw3z - qd[3] * w4x;
+    let dw4z: f64 = qdd[3] + dw3y;
+    let u4_13: f64 = dw4y + w4x * w4z;
+    let u4_23: f64 = w4y * w4z - dw4x;
+    let t19: f64 = w4x * w4x + w4y * w4y;
+    let t20: f64 = a4x + 0.4318 * u4_13;
+    let t21: f64 = a4y + 0.4318 * u4_23;
+    let t22: f64 = a4z - 0.4318 * t19;
+    let w5x: f64 = c5 * w4x + s5 * w4z;
+    let w5y: f64 = c5 * w4z - s5 * w4x;
+    let a5x: f64 = c5 * t20 + s5 * t22;
+    let a5y: f64 = c5 * t22 - s5 * t20;
+    let w5z: f64 = qd[4] - w4y;
+    let dw5x: f64 = c5 * dw4x + s5 * dw4z + qd[4] * w5y;
+    let dw5y: f64 = c5 * dw4z - s5 * dw4x - qd[4] * w5x;
+    let dw5z: f64 = qdd[4] - dw4y;
+    let w6x: f64 = c6 * w5x - s6 * w5z;
+    let w6y: f64 = -s6 * w5x - c6 * w5z;
+    let a6x: f64 = c6 * a5x + s6 * t21;
+    let a6y: f64 = c6 * t21 - s6 * a5x;
+    let w6z: f64 = qd[5] + w5y;
+    let dw6x: f64 = c6 * dw5x - s6 * dw5z + qd[5] * w6y;
+    let dw6y: f64 = -s6 * dw5x - c6 * dw5z - qd[5] * w6x;
+    let dw6z: f64 = qdd[5] + dw5y;
+    let u6_13: f64 = dw6y + w6x * w6z;
+    let u6_23: f64 = w6y * w6z - dw6x;
+    let ac6x: f64 = a6x + 0.032 * u6_13;
+    let ac6y: f64 = a6y + 0.032 * u6_23;
+    let ac6z: f64 = a5y - 0.032 * (w6x * w6x + w6y * w6y);
+    let f6x: f64 = 0.09 * ac6x;
+    let f6y: f64 = 0.09 * ac6y;
+    let f6z: f64 = 0.09 * ac6z;
+    let idw6x: f64 = 0.00015 * dw6x;
+    let idw6y: f64 = 0.00015 * dw6y;
+    let idw6z: f64 = 0.00004 * dw6z;
+    let iw6x: f64 = 0.00015 * w6x;
+    let iw6y: f64 = 0.00015 * w6y;
+    let iw6z: f64 = 0.00004 * w6z;
+    let n6z: f64 = idw6z + w6x * iw6y - w6y * iw6x;
+    let n6x: f64 = idw6x + w6y * iw6z - w6z * iw6y - 0.002_879_999_999_999_999_7 * ac6y;
+    let n6y: f64 = idw6y + w6z * iw6x - w6x * iw6z + 0.002_879_999_999_999_999_7 * ac6x;
+    let idw5x: f64 = 0.0003 * dw5x;
+    let idw5y: f64 = 0.0003 * dw5y;
+    let idw5z: f64 = 0.0004 * dw5z;
+    let iw5x: f64 = 0.0003 * w5x;
+    let iw5y: f64 = 0.0003 * w5y;
+    let iw5z: f64 = 0.0004 * w5z;
+    let f5x: f64 = c6 * f6x - s6 * f6y + 0.34 * a5x;
+    let f5y: f64 = f6z + 0.34 * a5y;
+    let f5z: f64 = -(s6 * f6x + c6 * f6y) - 0.34 * t21;
+    let n5x: f64 = c6 * n6x - s6 * n6y + idw5x + w5y * iw5z - w5z * iw5y;
+    let n5y: f64 = n6z + idw5y + w5z * iw5x - w5x * iw5z;
+    let n5z: f64 = idw5z + w5x * iw5y - w5y * iw5x - (s6 * n6x + c6 * n6y);
+    let t23: f64 = c5 * f5x - s5 * f5y;
+    let ac4x: f64 = a4x + 0.450_800_000_000_000_03 * u4_13;
+    let ac4y: f64 = a4y + 0.450_800_000_000_000_03 * u4_23;
+    let ac4z: f64 = a4z - 0.450_800_000_000_000_03 * t19;
+    let idw4x: f64 = 0.0018 * dw4x;
+    let idw4y: f64 = 0.0018 * dw4y;
+    let idw4z: f64 = 0.0013 * dw4z;
+    let iw4x: f64 = 0.0018 * w4x;
+    let iw4y: f64 = 0.0018 * w4y;
+    let iw4z: f64 = 0.0013 * w4z;
+    let f4x: f64 = t23 + 0.82 * ac4x;
+    let f4y: f64 = 0.82 * ac4y - f5z;
+    let f4z: f64 = s5 * f5x + c5 * f5y + 0.82 * ac4z;
+    let n4x: f64 = c5 * n5x - s5 * n5y + 0.4318 * f5z + idw4x + w4y * iw4z - w4z * iw4y
+        - 0.369_656 * ac4y;
+    let n4y: f64 = 0.4318 * t23 - n5z + idw4y + w4z * iw4x - w4x * iw4z
+        + 0.369_656 * ac4x;
+    let n4z: f64 = s5 * n5x + c5 * n5y + idw4z + w4x * iw4y - w4y * iw4x;
+    let t24: f64 = c4 * f4x - s4 * f4y;
+    let t25: f64 = s4 * f4x + c4 * f4y;
+    let ac3x: f64 = a3x + 0.07 * u3_12 + 0.16415 * u3_13;
+    let ac3y: f64 = a3y - 0.07 * (t10 + t12) + 0.16415 * u3_23;
+    let ac3z: f64 = a3z + 0.07 * u3_32 - 0.16415 * t16;
+    let idw3x: f64 = 0.066 * dw3x;
+    let idw3y: f64 = 0.0125 * dw3y;
+    let idw3z: f64 = 0.086 * dw3z;
+    let iw3x: f64 = 0.066 * w3x;
+    let iw3y: f64 = 0.0125 * w3y;
+    let iw3z: f64 = 0.086 * w3z;
+    let f3x: f64 = t24 + 4.8 * ac3x;
+    let f3y: f64 = f4z + 4.8 * ac3y;
+    let f3z: f64 = 4.8 * ac3z - t25;
+    let n3x: f64 = c4 * n4x - s4 * n4y - 0.15005 * f4z + idw3x + w3y * iw3z - w3z * iw3y
+        + 0.336 * ac3z - 0.78792 * ac3y;
+    let n3y: f64 = n4z + 0.15005 * t24 + 0.0203 * t25 + idw3y + w3z * iw3x - w3x * iw3z
+        + 0.78792 * ac3x;
+    let n3z: f64 = 0.0203 * f4z - (s4 * n4x + c4 * n4y) + idw3z + w3x * iw3y - w3y * iw3x
+        - 0.336 * ac3x;
+    let t26: f64 = s3 * f3x + c3 * f3y;
+    let ac2x: f64 = a2x - 0.068 * t6 + 0.006 * u2_12 + 0.2275 * u2_13;
+    let ac2y: f64 = a2y + 0.068 * u2_21 - 0.006 * (t3 + t5) + 0.2275 * u2_23;
+    let ac2z: f64 = 0.068 * u2_31 + 0.006 * u2_32 - 0.2275 * (t3 + t4);
+    let idw2x: f64 = 0.13 * dw2x;
+    let idw2y: f64 = 0.524 * dw2y;
+    let idw2z: f64 = 0.539 * qdd[1];
+    let iw2x: f64 = 0.13 * w2x;
+    let iw2y: f64 = 0.524 * w2y;
+    let iw2z: f64 = 0.539 * qd[1];
+    let f2x: f64 = c3 * f3x - s3 * f3y + 17.4 * ac2x;
+    let f2y: f64 = t26 + 17.4 * ac2y;
+    let f2z: f64 = f3z + 17.4 * ac2z;
+    let n2x: f64 = c3 * n3x - s3 * n3y + idw2x + w2y * iw2z - qd[1] * iw2y
+        + 0.104_399_999_999_999_99 * ac2z - 3.9585 * ac2y;
+    let n2y: f64 = s3 * n3x + c3 * n3y - 0.4318 * f3z + idw2y + qd[1] * iw2x - w2x * iw2z
+        + 3.9585 * ac2x - 1.1832 * ac2z;
+    let n2z: f64 = n3z + 0.4318 * t26 + idw2z + w2x * iw2y - w2y * iw2x + 1.1832 * ac2y
+        - 0.104_399_999_999_999_99 * ac2x;
+    let f1x: f64 = c2 * f2x - s2 * f2y;
+    let f1z: f64 = s2 * f2x + c2 * f2y;
+    let n1x: f64 = c2 * n2x - s2 * n2y + 0.67183 * f2z;
+    let n1y: f64 = 0.67183 * f1x - n2z;
+    let idw1z: f64 = 0.35 * qdd[0];
+    let n1z: f64 = s2 * n2x + c2 * n2y + idw1z;
+    [
+        [f1x, -f2z, f1z, n1x, n1y, n1z],
+        [f2x, f2y, f2z, n2x, n2y, n2z],
+        [f3x, f3y, f3z, n3x, n3y, n3z],
+        [f4x, f4y, f4z, n4x, n4y, n4z],
+        [f5x, f5y, f5z, n5x, n5y, n5z],
+        [f6x, f6y, f6z, n6x, n6y, n6z],
+    ]
+}
+
 /// Kinetic energy `½ q̇ᵀ M(q) q̇`, J, armature included.
 ///
 /// Steps:

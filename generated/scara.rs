@@ -631,6 +631,82 @@ pub fn forward_dynamics_batch(
     Ok(())
 }
 
+/// The joint reaction wrenches of a motion: for each joint, `[fx, fy, fz, mx, my, mz]`, the force (N) and the moment (N·m) that the body before the joint exerts on the body after it, at the origin of the joint's frame and in its axes.
+///
+/// A joint's frame has its z axis along the joint's axis and moves with the body after the joint: in standard DH, frame `i − 1` turned by `θᵢ` (origin on axis `i`, x along `xᵢ`; a prismatic joint's frame also slides by `dᵢ`); in modified DH, frame `i` (a revolute joint's frame before its constant `dᵢ` along z). Friction and armature are the joint's own and are not in the wrench; its component about a revolute joint's z axis (along a prismatic joint's) is the torque `inverse_dynamics` gives less friction and armature, and the other five are what the bearing and the link's root carry.
+///
+/// Steps:
+/// 1. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes).
+/// 2. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), then the force and moment on everything beyond each joint (`f3x`, `n3x`), carried joint by joint to the base.
+///
+/// Computed in the unrolled Newton–Euler (59 mul, 46 add, 0 div, 2 trig).
+///
+/// Arguments are per joint, in the units given at [`DOF`].
+#[must_use]
+#[allow(
+    clippy::similar_names,
+    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
+)]
+pub fn joint_wrenches(
+    q: &[f64; DOF],
+    qd: &[f64; DOF],
+    qdd: &[f64; DOF],
+) -> [[f64; 6]; DOF] {
+    let ([s2, s4], [c2, c4]) = Real::sin_cos_array([q[1], q[3]]);
+    let t1: f64 = qd[0] * qd[0];
+    let t2: f64 = 0.325 * t1;
+    let t3: f64 = 0.325 * qdd[0];
+    let a2x: f64 = s2 * t3 - c2 * t2;
+    let a2y: f64 = s2 * t2 + c2 * t3;
+    let w2z: f64 = qd[0] + qd[1];
+    let dw2z: f64 = qdd[0] + qdd[1];
+    let t4: f64 = w2z * w2z;
+    let a3x: f64 = a2x - 0.275 * t4;
+    let a3y: f64 = -(a2y + 0.275 * dw2z);
+    let a3z: f64 = qdd[2] - 9.81;
+    let a4x: f64 = c4 * a3x + s4 * a3y;
+    let a4y: f64 = c4 * a3y - s4 * a3x;
+    let dw4z: f64 = qdd[3] - dw2z;
+    let f4x: f64 = 0.3 * a4x;
+    let f4y: f64 = 0.3 * a4y;
+    let f4z: f64 = 0.3 * a3z;
+    let idw4z: f64 = 0.000_134_999_999_999_999_97 * dw4z;
+    let n4x: f64 = -0.003 * a4y;
+    let n4y: f64 = 0.003 * a4x;
+    let idw3z: f64 = -0.00005 * dw2z;
+    let f3x: f64 = a3x + c4 * f4x - s4 * f4y;
+    let f3y: f64 = s4 * f4x + c4 * f4y + a3y;
+    let f3z: f64 = 1.3 * a3z;
+    let n3x: f64 = c4 * n4x - s4 * n4y + 0.2 * a3y;
+    let n3y: f64 = s4 * n4x + c4 * n4y - 0.2 * a3x;
+    let n3z: f64 = idw4z + idw3z;
+    let n2x: f64 = n3x - q[2] * f3y;
+    let ac2x: f64 = a2x - 0.1375 * t4;
+    let ac2y: f64 = a2y + 0.1375 * dw2z;
+    let idw2z: f64 = 0.035_677_083_333_333_34 * dw2z;
+    let f2x: f64 = f3x + 5.0 * ac2x;
+    let f2y: f64 = 5.0 * ac2y - f3y;
+    let f2z: f64 = 49.050_000_000_000_004 - f3z;
+    let n2y: f64 = 0.357_500_000_000_000_04 * a3z - (n3y + q[2] * f3x)
+        - 6.744_375_000_000_002;
+    let n2z: f64 = -n3z - 0.275 * f3y + idw2z + 0.6875 * ac2y;
+    let t5: f64 = c2 * f2x - s2 * f2y;
+    let t6: f64 = s2 * f2x + c2 * f2y;
+    let f1x: f64 = t5 - 1.1375 * t1;
+    let f1y: f64 = t6 + 1.1375 * qdd[0];
+    let f1z: f64 = f2z + 68.67;
+    let n1x: f64 = c2 * n2x - s2 * n2y - 0.387 * t6 - 0.440_212_5 * qdd[0];
+    let n1y: f64 = s2 * n2x + c2 * n2y + 0.387 * t5 - 0.325 * f2z - 0.440_212_5 * t1
+        - 11.158_875;
+    let n1z: f64 = n2z + 0.325 * t6 + 0.254_858_333_333_333_35 * qdd[0];
+    [
+        [f1x, f1y, f1z, n1x, n1y, n1z],
+        [f2x, f2y, f2z, n2x, n2y, n2z],
+        [f3x, f3y, f3z, n3x, n3y, n3z],
+        [f4x, f4y, f4z, n4x, n4y, idw4z],
+    ]
+}
+
 /// Kinetic energy `½ q̇ᵀ M(q) q̇`, J, armature included.
 ///
 /// Steps:

@@ -2039,6 +2039,196 @@ pub fn forward_dynamics_batch(
     Ok(())
 }
 
+/// The joint reaction wrenches of a motion: for each joint, `[fx, fy, fz, mx, my, mz]`, the force (N) and the moment (N·m) that the body before the joint exerts on the body after it, at the origin of the joint's frame and in its axes.
+///
+/// A joint's frame has its z axis along the joint's axis and moves with the body after the joint: in standard DH, frame `i − 1` turned by `θᵢ` (origin on axis `i`, x along `xᵢ`; a prismatic joint's frame also slides by `dᵢ`); in modified DH, frame `i` (a revolute joint's frame before its constant `dᵢ` along z). Friction and armature are the joint's own and are not in the wrench; its component about a revolute joint's z axis (along a prismatic joint's) is the torque `inverse_dynamics` gives less friction and armature, and the other five are what the bearing and the link's root carry.
+///
+/// Steps:
+/// 1. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes).
+/// 2. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), then the force and moment on everything beyond each joint (`f3x`, `n3x`), carried joint by joint to the base.
+///
+/// Computed in the unrolled Newton–Euler (235 mul, 186 add, 0 div, 4 trig).
+///
+/// Arguments are per joint, in the units given at [`DOF`].
+#[must_use]
+#[allow(
+    clippy::similar_names,
+    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
+)]
+#[allow(clippy::too_many_lines, reason = "the formula, unrolled")]
+pub fn joint_wrenches(
+    q: &[f64; DOF],
+    qd: &[f64; DOF],
+    qdd: &[f64; DOF],
+) -> [[f64; 6]; DOF] {
+    let ([s2, s4, s5, s6], [c2, c4, c5, c6]) = Real::sin_cos_array([
+        q[1],
+        q[3],
+        q[4],
+        q[5],
+    ]);
+    let t1: f64 = qd[0] * qd[0];
+    let t2: f64 = s2 * qd[0];
+    let w3z: f64 = c2 * qd[0];
+    let a2x: f64 = -9.81 * s2;
+    let a2y: f64 = -9.81 * c2;
+    let t3: f64 = -qd[1] * w3z;
+    let t4: f64 = qd[1] * t2;
+    let dw2x: f64 = t3 - s2 * qdd[0];
+    let dw2y: f64 = t4 - c2 * qdd[0];
+    let t5: f64 = t2 * t2;
+    let u2_13: f64 = dw2y - t4;
+    let t6: f64 = t5 + qd[1] * qd[1];
+    let u2_23: f64 = t3 - dw2x;
+    let u2_32: f64 = t3 + dw2x;
+    let t7: f64 = t5 + w3z * w3z;
+    let u3_21: f64 = t4 - dw2y;
+    let u3_23: f64 = qdd[1] - t2 * w3z;
+    let t8: f64 = 2.0 * qd[2];
+    let a3x: f64 = 0.154 * t7 + q[2] * u2_32 - t2 * t8;
+    let a3y: f64 = a2x + 0.154 * u2_13 + q[2] * u3_23 + qd[1] * t8;
+    let a3z: f64 = qdd[2] - (a2y + 0.154 * u2_23) - q[2] * t6;
+    let t9: f64 = -0.0203 * t7;
+    let t10: f64 = a3x + t9;
+    let t11: f64 = 0.0203 * u3_21;
+    let t12: f64 = a3y + t11;
+    let t13: f64 = 0.0203 * u2_23;
+    let a4z: f64 = a3z + t13;
+    let w4x: f64 = -c4 * qd[1] - s4 * t2;
+    let w4y: f64 = s4 * qd[1] - c4 * t2;
+    let a4x: f64 = c4 * t10 + s4 * t12;
+    let a4y: f64 = c4 * t12 - s4 * t10;
+    let w4z: f64 = qd[3] + w3z;
+    let dw4x: f64 = s4 * dw2x - c4 * qdd[1] + qd[3] * w4y;
+    let dw4y: f64 = s4 * qdd[1] + c4 * dw2x - qd[3] * w4x;
+    let dw4z: f64 = qdd[3] - dw2y;
+    let w5x: f64 = c5 * w4x - s5 * w4z;
+    let w5y: f64 = -s5 * w4x - c5 * w4z;
+    let a5x: f64 = c5 * a4x - s5 * a4z;
+    let a5y: f64 = -s5 * a4x - c5 * a4z;
+    let w5z: f64 = qd[4] + w4y;
+    let dw5x: f64 = c5 * dw4x - s5 * dw4z + qd[4] * w5y;
+    let dw5y: f64 = -s5 * dw4x - c5 * dw4z - qd[4] * w5x;
+    let dw5z: f64 = qdd[4] + dw4y;
+    let w6x: f64 = c6 * w5x + s6 * w5z;
+    let w6y: f64 = c6 * w5z - s6 * w5x;
+    let a6x: f64 = c6 * a5x + s6 * a4y;
+    let a6y: f64 = c6 * a4y - s6 * a5x;
+    let w6z: f64 = qd[5] - w5y;
+    let dw6x: f64 = c6 * dw5x + s6 * dw5z + qd[5] * w6y;
+    let dw6y: f64 = c6 * dw5z - s6 * dw5x - qd[5] * w6x;
+    let dw6z: f64 = qdd[5] - dw5y;
+    let u6_13: f64 = dw6y + w6x * w6z;
+    let u6_23: f64 = w6y * w6z - dw6x;
+    let ac6x: f64 = a6x + 1.554 * u6_13;
+    let ac6y: f64 = a6y + 1.554 * u6_23;
+    let ac6z: f64 = -a5y - 1.554 * (w6x * w6x + w6y * w6y);
+    let f6x: f64 = 0.51 * ac6x;
+    let f6y: f64 = 0.51 * ac6y;
+    let f6z: f64 = 0.51 * ac6z;
+    let idw6x: f64 = 0.013 * dw6x;
+    let idw6y: f64 = 0.013 * dw6y;
+    let idw6z: f64 = 0.0003 * dw6z;
+    let iw6x: f64 = 0.013 * w6x;
+    let iw6y: f64 = 0.013 * w6y;
+    let iw6z: f64 = 0.0003 * w6z;
+    let n6z: f64 = idw6z + w6x * iw6y - w6y * iw6x;
+    let n6x: f64 = idw6x + w6y * iw6z - w6z * iw6y - 0.79254 * ac6y;
+    let n6y: f64 = idw6y + w6z * iw6x - w6x * iw6z + 0.79254 * ac6x;
+    let t14: f64 = w5x * w5x;
+    let u5_12: f64 = w5x * w5y - dw5z;
+    let u5_13: f64 = dw5y + w5x * w5z;
+    let t15: f64 = w5y * w5z;
+    let u5_23: f64 = t15 - dw5x;
+    let u5_32: f64 = dw5x + t15;
+    let ac5x: f64 = a5x - 0.003 * u5_12 + 0.566 * u5_13;
+    let ac5y: f64 = a5y + 0.003 * (t14 + w5z * w5z) + 0.566 * u5_23;
+    let ac5z: f64 = a4y - 0.003 * u5_32 - 0.566 * (t14 + w5y * w5y);
+    let idw5x: f64 = 0.003 * dw5x;
+    let idw5z: f64 = 0.0004 * dw5z;
+    let iw5x: f64 = 0.003 * w5x;
+    let iw5z: f64 = 0.0004 * w5z;
+    let f5x: f64 = c6 * f6x - s6 * f6y + 0.63 * ac5x;
+    let f5y: f64 = 0.63 * ac5y - f6z;
+    let f5z: f64 = s6 * f6x + c6 * f6y + 0.63 * ac5z;
+    let n5x: f64 = c6 * n6x - s6 * n6y + idw5x + w5y * iw5z - 0.00189 * ac5z
+        - 0.356_579_999_999_999_95 * ac5y;
+    let n5y: f64 = w5z * iw5x - w5x * iw5z + 0.356_579_999_999_999_95 * ac5x - n6z;
+    let n5z: f64 = s6 * n6x + c6 * n6y + idw5z - w5y * iw5x + 0.00189 * ac5x;
+    let t16: f64 = w4x * w4x;
+    let u4_12: f64 = w4x * w4y - dw4z;
+    let u4_13: f64 = dw4y + w4x * w4z;
+    let t17: f64 = w4y * w4z;
+    let u4_23: f64 = t17 - dw4x;
+    let u4_32: f64 = dw4x + t17;
+    let ac4x: f64 = a4x - 0.054 * u4_12 - 0.092 * u4_13;
+    let ac4y: f64 = a4y + 0.054 * (t16 + w4z * w4z) - 0.092 * u4_23;
+    let ac4z: f64 = a4z - 0.054 * u4_32 + 0.092 * (t16 + w4y * w4y);
+    let idw4x: f64 = 0.002 * dw4x;
+    let idw4y: f64 = 0.001 * dw4y;
+    let idw4z: f64 = 0.001 * dw4z;
+    let iw4x: f64 = 0.002 * w4x;
+    let iw4y: f64 = 0.001 * w4y;
+    let iw4z: f64 = 0.001 * w4z;
+    let f4x: f64 = c5 * f5x - s5 * f5y + 1.08 * ac4x;
+    let f4y: f64 = f5z + 1.08 * ac4y;
+    let f4z: f64 = 1.08 * ac4z - (s5 * f5x + c5 * f5y);
+    let n4x: f64 = c5 * n5x - s5 * n5y + idw4x + w4y * iw4z - w4z * iw4y + 0.09936 * ac4y
+        - 0.058_320_000_000_000_004 * ac4z;
+    let n4y: f64 = n5z + idw4y + w4z * iw4x - w4x * iw4z - 0.09936 * ac4x;
+    let n4z: f64 = idw4z + w4x * iw4y - w4y * iw4x + 0.058_320_000_000_000_004 * ac4x
+        - (s5 * n5x + c5 * n5y);
+    let t18: f64 = s4 * f4x + c4 * f4y;
+    let ac3x: f64 = a3x + t9 - 6.447 * u2_32;
+    let ac3y: f64 = a3y + t11 - 6.447 * u3_23;
+    let ac3z: f64 = a3z + t13 + 6.447 * t6;
+    let idw3x: f64 = -2.51 * qdd[1];
+    let idw3y: f64 = 2.51 * dw2x;
+    let idw3z: f64 = -0.006 * dw2y;
+    let t19: f64 = 2.51 * qd[1];
+    let t20: f64 = 2.51 * t2;
+    let iw3z: f64 = 0.006 * w3z;
+    let f3x: f64 = c4 * f4x - s4 * f4y + 4.25 * ac3x;
+    let f3y: f64 = t18 + 4.25 * ac3y;
+    let f3z: f64 = f4z + 4.25 * ac3z;
+    let n3x: f64 = c4 * n4x - s4 * n4y + w3z * t20 - t2 * iw3z + idw3x + 27.39975 * ac3y;
+    let n3y: f64 = s4 * n4x + c4 * n4y - 0.0203 * f4z + idw3y + qd[1] * iw3z - w3z * t19
+        - 27.39975 * ac3x - 0.086_274_999_999_999_99 * ac3z;
+    let n3z: f64 = n4z + 0.0203 * t18 + qd[1] * t20 - t2 * t19 + idw3z
+        + 0.086_274_999_999_999_99 * ac3y;
+    let ac2x: f64 = a2x - 0.9 * u2_13;
+    let ac2y: f64 = a2y - 0.9 * u2_23;
+    let idw2x: f64 = 0.108 * dw2x;
+    let idw2y: f64 = 0.1 * dw2y;
+    let idw2z: f64 = 0.018 * qdd[1];
+    let t21: f64 = 0.108 * t2;
+    let t22: f64 = 0.1 * w3z;
+    let iw2z: f64 = 0.018 * qd[1];
+    let f2x: f64 = f3y + 5.01 * ac2x;
+    let f2y: f64 = 5.01 * ac2y - f3z;
+    let f2z: f64 = 4.509 * t7 - f3x;
+    let n2x: f64 = n3y + q[2] * f3x + 0.154 * f3z + idw2x + qd[1] * t22 - w3z * iw2z
+        + 4.509 * ac2y;
+    let n2y: f64 = 0.154 * f3y - n3z + idw2y + t2 * iw2z - qd[1] * t21 - 4.509 * ac2x;
+    let n2z: f64 = idw2z + t2 * t22 - w3z * t21 - (n3x - q[2] * f3y);
+    let t23: f64 = c2 * f2x - s2 * f2y;
+    let f1x: f64 = t23 + 1.026_544_999_999_999_8 * qdd[0];
+    let f1y: f64 = f2z + 1.026_544_999_999_999_8 * t1;
+    let f1z: f64 = 91.1349 - (s2 * f2x + c2 * f2y);
+    let n1x: f64 = c2 * n2x - s2 * n2y - 0.412 * f2z - 0.404_972_002_499_999_9 * t1
+        - 10.070_406_45;
+    let n1y: f64 = n2z + 0.412 * t23 + 0.404_972_002_499_999_9 * qdd[0];
+    let n1z: f64 = 0.368_433_222_5 * qdd[0] - (s2 * n2x + c2 * n2y);
+    [
+        [f1x, f1y, f1z, n1x, n1y, n1z],
+        [f2x, f2y, f2z, n2x, n2y, n2z],
+        [f3x, f3y, f3z, n3x, n3y, n3z],
+        [f4x, f4y, f4z, n4x, n4y, n4z],
+        [f5x, f5y, f5z, n5x, n5y, n5z],
+        [f6x, f6y, f6z, n6x, n6y, n6z],
+    ]
+}
+
 /// Kinetic energy `½ q̇ᵀ M(q) q̇`, J, armature included.
 ///
 /// Steps:

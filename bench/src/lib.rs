@@ -46,6 +46,7 @@ macro_rules! not_compared {
             | Generated::CoriolisMatrix
             | Generated::KineticEnergy
             | Generated::PotentialEnergy
+            | Generated::JointWrenches
     };
 }
 

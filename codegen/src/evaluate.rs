@@ -226,6 +226,7 @@ fn reference_value(generated: Generated, chain: &Chain, q: &[f64], qd: &[f64], q
         Generated::Coriolis => vector(reference::coriolis(chain, q, qd)),
         Generated::Gravity => vector(reference::gravity(chain, q)),
         Generated::InverseDynamics => vector(reference::inverse_dynamics(chain, q, qd, qdd)),
+        Generated::JointWrenches => reference::joint_wrenches(chain, q, qd, qdd).concat(),
         Generated::LinkPoses
         | Generated::CoriolisMatrix
         | Generated::ForwardDynamics

@@ -397,6 +397,7 @@ pub fn against_reference(
         }
         (Generated::KineticEnergy, _) => (actual(), vec![reference::kinetic_energy(chain, q, qd)], TOLERANCE),
         (Generated::PotentialEnergy, _) => (actual(), vec![reference::potential_energy(chain, q)], TOLERANCE),
+        (Generated::JointWrenches, _) => (actual(), reference::joint_wrenches(chain, q, qd, qdd).concat(), TOLERANCE),
     }
 }
 

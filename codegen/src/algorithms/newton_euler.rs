@@ -13,6 +13,9 @@ use crate::algebra::Ring;
 use crate::algebra::vector::{Linear, Matrix, Pose, Vector};
 use crate::model::frames::JointFrames;
 
+/// A force and a moment about a frame's origin, in its axes.
+pub type Wrench<E> = (Vector<E>, Vector<E>);
+
 /// Velocities and accelerations of a frame, in its own axes.
 #[derive(Clone, Copy)]
 struct Motion<E> {
@@ -87,19 +90,41 @@ fn name_vector<R: Ring>(r: &mut R, symbol: &str, joint: usize, vector: Vector<R:
 }
 
 /// Joint torques (forces) `τ = M q̈ + C q̇ + g` without friction or armature, by one outward and
-/// one inward pass. `qd` and `qdd` supply the velocities and accelerations (inputs, or zeros for
-/// the bias or the gravity terms alone); `gravity` is the field to include (the chain's, or zero
-/// for the Coriolis terms alone).
+/// one inward pass ([`joint_wrenches`]), each joint's wrench projected on its motion subspace.
+/// `qd` and `qdd` supply the velocities and accelerations (inputs, or zeros for the bias or the
+/// gravity terms alone); `gravity` is the field to include (the chain's, or zero for the
+/// Coriolis terms alone).
+pub fn inverse_dynamics<R: Ring>(
+    r: &mut R,
+    frames: &JointFrames,
+    motion: (&[R::E], &[R::E]),
+    gravity: [f64; 3],
+) -> Vec<R::E> {
+    let wrenches = joint_wrenches(r, frames, motion, gravity);
+    let mut tau = vec![r.constant(0.0); frames.dof()];
+    for (frame, (f, n)) in frames.joints.iter().zip(wrenches) {
+        let subspace = frame.joint.subspace();
+        let (angular, linear) = (r.vector(subspace.angular), r.vector(subspace.linear));
+        let (about, along) = (r.dot(angular, n), r.dot(linear, f));
+        tau[frame.index] = r.add(&[about, along]);
+    }
+    tau
+}
+
+/// The wrench each joint carries, by one outward and one inward pass: for joint frame `k`, the
+/// force `f` and the moment `n` about its origin, in its axes, that the body before the joint
+/// exerts on the body after it (and so on everything beyond), friction and armature not
+/// included; its component along the joint's motion subspace is the joint's rigid-body torque.
+/// `qd`, `qdd` and `gravity` as for [`inverse_dynamics`].
 ///
 /// Each joint frame `k`'s quantities are named in emitted code: `w3z` (ω), `dw3z` (ω̇), `a3x`
-/// (origin acceleration), `f3x`, `n3z` (force and moment its body and those beyond it take),
-/// each in joint frame `k`'s axes.
-pub fn inverse_dynamics<R: Ring>(
+/// (origin acceleration), `f3x`, `n3z` (the wrench), each in joint frame `k`'s axes.
+pub fn joint_wrenches<R: Ring>(
     r: &mut R,
     frames: &JointFrames,
     (qd, qdd): (&[R::E], &[R::E]),
     gravity: [f64; 3],
-) -> Vec<R::E> {
+) -> Vec<Wrench<R::E>> {
     // Outwards: gravity enters as an upward acceleration of the base.
     let mut motion = Motion { w: r.zero_vector(), dw: r.zero_vector(), a: r.vector(gravity.map(|x| -x)), joint: None };
     let mut motions = Vec::with_capacity(frames.dof());
@@ -142,9 +167,9 @@ pub fn inverse_dynamics<R: Ring>(
         motions.push(motion);
         moves.push((placement, movement));
     }
-    // Inwards: each frame's wrench (force f, moment n about its origin), projected on its
-    // joint's subspace, then carried to the parent through the motion and the placement.
-    let mut tau = vec![r.constant(0.0); frames.dof()];
+    // Inwards: each frame's wrench (force f, moment n about its origin), carried to the parent
+    // through the motion and the placement.
+    let mut wrenches = vec![(r.zero_vector(), r.zero_vector()); frames.dof()];
     let (mut f, mut n) = (r.zero_vector(), r.zero_vector());
     for (k, frame) in frames.joints.iter().enumerate().rev() {
         if let Some(body) = &frame.body {
@@ -154,17 +179,14 @@ pub fn inverse_dynamics<R: Ring>(
         }
         name_vector(r, "f", k, f);
         name_vector(r, "n", k, n);
-        let subspace = frame.joint.subspace();
-        let (angular, linear) = (r.vector(subspace.angular), r.vector(subspace.linear));
-        let (about, along) = (r.dot(angular, n), r.dot(linear, f));
-        tau[frame.index] = r.add(&[about, along]);
+        wrenches[k] = (f, n);
         let (placement, movement) = &moves[k];
         (f, n) = to_parent(r, movement, (f, n));
         if frame.placement != crate::model::frames::Rigid::IDENTITY {
             (f, n) = to_parent(r, placement, (f, n));
         }
     }
-    tau
+    wrenches
 }
 
 /// A wrench in a child frame at `child` in its parent, in the parent's axes about its origin:

@@ -148,6 +148,8 @@ catalogue! {
     InverseDynamics => inverse_dynamics,
     /// `forward_dynamics(q, qd, tau) -> [T; DOF]`.
     ForwardDynamics => forward_dynamics,
+    /// `joint_wrenches(q, qd, qdd) -> [[T; 6]; DOF]`.
+    JointWrenches => joint_wrenches,
     /// `kinetic_energy(q, qd) -> T`.
     KineticEnergy => kinetic_energy,
     /// `potential_energy(q) -> T`.

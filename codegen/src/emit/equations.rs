@@ -216,7 +216,8 @@ fn output_labels(generated: Generated, dof: usize) -> Vec<(usize, String)> {
         | Generated::Jacobian
         | Generated::Coriolis
         | Generated::InverseDynamics
-        | Generated::ForwardDynamics => Vec::new(),
+        | Generated::ForwardDynamics
+        | Generated::JointWrenches => Vec::new(),
     }
 }
 

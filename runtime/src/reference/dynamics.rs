@@ -80,13 +80,21 @@ fn body_motions(bodies: &[Body], qd: &[f64], qdd: &[f64], base_acceleration: Vec
         .collect()
 }
 
-/// RNEA for the rigid bodies alone (no armature, no friction) under gravitational acceleration
-/// `gravity` (m/s², base frame): `M_rb(q) q̈ + C(q, q̇) q̇ + g(q)`.
-fn rigid_body_torques(chain: &Chain, q: &[f64], qd: &[f64], qdd: &[f64], gravity: Vector3<f64>) -> DVector<f64> {
+/// RNEA's two passes for the rigid bodies alone (no armature, no friction) under gravitational
+/// acceleration `gravity` (m/s², base frame): the bodies, and the spatial force `[n; f]` each
+/// body's row transmits to it from its parent, about the body frame's origin in its coordinates
+/// (what moves it and everything beyond it).
+fn transmitted(
+    chain: &Chain,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+    gravity: Vector3<f64>,
+) -> (Vec<Body>, Vec<Vector6<f64>>) {
     let bodies = bodies(chain, q);
     // Gravity acts on every body as if the base accelerated upwards at −gravity.
     let motions = body_motions(&bodies, qd, qdd, spatial_vector(&Vector3::zeros(), &-gravity));
-    // Newton–Euler: the net force on each body, then (tool to base) what its joint transmits.
+    // Newton–Euler: the net force on each body, then (tool to base) what its row transmits.
     let mut forces: Vec<Vector6<f64>> = bodies
         .iter()
         .zip(&motions)
@@ -95,17 +103,45 @@ fn rigid_body_torques(chain: &Chain, q: &[f64], qd: &[f64], qdd: &[f64], gravity
             body.inertia * motion.acceleration + cross_force(&motion.velocity) * momentum
         })
         .collect();
+    for i in (1..bodies.len()).rev() {
+        let carried = bodies[i].from_parent.transpose() * forces[i];
+        forces[i - 1] += carried;
+    }
+    (bodies, forces)
+}
+
+/// RNEA for the rigid bodies alone (no armature, no friction) under gravitational acceleration
+/// `gravity` (m/s², base frame): `M_rb(q) q̈ + C(q, q̇) q̇ + g(q)`.
+fn rigid_body_torques(chain: &Chain, q: &[f64], qd: &[f64], qdd: &[f64], gravity: Vector3<f64>) -> DVector<f64> {
+    let (bodies, forces) = transmitted(chain, q, qd, qdd, gravity);
     let mut torques = DVector::zeros(chain.dof());
-    for i in (0..bodies.len()).rev() {
-        let force = forces[i];
-        if let Some(joint) = &bodies[i].joint {
-            torques[joint.index] = joint.axis.dot(&force);
-        }
-        if i > 0 {
-            forces[i - 1] += bodies[i].from_parent.transpose() * force;
+    for (body, force) in bodies.iter().zip(&forces) {
+        if let Some(joint) = &body.joint {
+            torques[joint.index] = joint.axis.dot(force);
         }
     }
     torques
+}
+
+/// The reaction wrench of each joint for the motion `q`, `qd`, `qdd`, `[fx, fy, fz, mx, my, mz]`
+/// (N, N·m): what the body before the joint exerts on the body after it, friction and armature
+/// not included, at the origin of the joint's frame and in its axes. The joint's frame is its
+/// row's frame `i − 1` carried through the row's factors up to the joint's own (`pre · joint`):
+/// its z axis is the joint axis, and the row's factors after it (`post`) lead to frame `i`.
+pub fn joint_wrenches(chain: &Chain, q: &[f64], qd: &[f64], qdd: &[f64]) -> Vec<[f64; 6]> {
+    assert_dof(chain, "q", q);
+    assert_dof(chain, "qd", qd);
+    assert_dof(chain, "qdd", qdd);
+    let (_, forces) = transmitted(chain, q, qd, qdd, Vector3::from(chain.gravity));
+    let mut wrenches = vec![[0.0; 6]; chain.dof()];
+    for (((_, joint), parts), force) in chain.rows_with_joints().zip(RowParts::of_chain(chain, q)).zip(&forces) {
+        if let Some(joint) = joint {
+            // ᴶX*_B = (ᴮX_J)ᵀ: the force from body coordinates to the joint frame's.
+            let at_joint = motion_transform(&parts.post).transpose() * force;
+            wrenches[joint.index] = [at_joint[3], at_joint[4], at_joint[5], at_joint[0], at_joint[1], at_joint[2]];
+        }
+    }
+    wrenches
 }
 
 /// Joint torques (N·m, N for prismatic) for the motion `q`, `qd`, `qdd`:
