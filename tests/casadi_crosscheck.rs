@@ -1,6 +1,7 @@
 //! An independent cross-check against CasADi (`tests/casadi/eomgen_casadi.py`) that shares only
 //! the description file with eomgen: the script reads the TOML itself, builds the frames and the
-//! Lagrangian in CasADi and differentiates it. Compared: every bundled robot's generated code,
+//! Lagrangian in CasADi and differentiates it, and takes the joint wrenches from a Newton–Euler
+//! force pass of its own. Compared: every bundled robot's generated code,
 //! and the derived equations (`Symbolic`) of random chains written out as description files.
 //!
 //! Needs a Python with CasADi in `EOMGEN_PYTHON`:
@@ -33,9 +34,10 @@ const RANDOM_SPATIAL_CHAINS: usize = 40;
 const STATES: usize = 25;
 const TOLERANCE: f64 = 1e-9;
 
-/// The six functions compared and the script's key for each, in the order of [`Quantities`]'s
-/// fields.
-const COMPARED: [(Generated, Key); 7] = [
+/// The functions compared and the script's key for each, in the order of [`Quantities`]'s
+/// fields (the joint wrenches from the script's Newton–Euler force pass, the rest from its
+/// Lagrangian).
+const COMPARED: [(Generated, Key); 8] = [
     (Generated::ToolPose, Key::Planar("tool_pose")),
     (Generated::ToolTransform, Key::Both("tool_transform")),
     (Generated::Jacobian, Key::Each { planar: "jacobian", spatial: "jacobian6" }),
@@ -43,6 +45,7 @@ const COMPARED: [(Generated, Key); 7] = [
     (Generated::Coriolis, Key::Both("coriolis")),
     (Generated::Gravity, Key::Both("gravity")),
     (Generated::InverseDynamics, Key::Both("tau")),
+    (Generated::JointWrenches, Key::Both("joint_wrenches")),
 ];
 
 /// The script's key for an entry, by the module's API (a spatial module's tool pose is compared
@@ -68,7 +71,7 @@ impl Key {
 
 /// Every quantity at one state, matrices flattened row-major; the planar tool pose is
 /// `[x, y, φ]`; an entry the API does not compare is empty.
-struct Quantities([Vec<f64>; 7]);
+struct Quantities([Vec<f64>; COMPARED.len()]);
 
 type Evaluate = Box<dyn Fn(&[f64], &[f64], &[f64]) -> Quantities>;
 

@@ -12,7 +12,8 @@ Input (stdin, JSON):
 Output (stdout, JSON), one list per case, one entry per state:
     {"results": [[{"tool_pose": [x, y, phi], "jacobian": [[...], [...], [...]],
                    "mass_matrix": [[...], ...], "coriolis": [...], "gravity": [...],
-                   "tau": [...], "tool_transform": [[...], ...], "jacobian6": [[...], ...]},
+                   "tau": [...], "tool_transform": [[...], ...], "jacobian6": [[...], ...],
+                   "joint_wrenches": [[fx, fy, fz, mx, my, mz], ...]},
                   ...], ...]}
 where "coriolis" is C(q, qd) qd and "tau" = M qdd + C qd + g + friction. Any serial chain:
 planar or spatial, any gravity 3-vector, full inertia tensors, either DH convention, revolute,
@@ -21,7 +22,10 @@ row-major, translation in m) and "jacobian6" the 6xN geometric Jacobian of the t
 origin in the base frame, rows vx, vy, vz (∂p/∂q of the tool origin), wx, wy, wz (∂ω/∂q̇, ω
 from Ṙ Rᵀ of the tool rotation). "tool_pose" (x, y and the angle of the tool's x axis about
 z) and the 3-row "jacobian" (vx, vy, wz) are the planar API's and mean something only for a
-chain in the x-y plane; they are computed for every chain.
+chain in the x-y plane; they are computed for every chain. "joint_wrenches" comes from a
+recursive Newton–Euler force pass (below), not from the Lagrangian: each joint's reaction force
+and moment at the origin of the joint's frame (the row's frame before the factors after the
+joint's: z along the joint's axis), in its axes, friction and armature not included.
 
 With `--export-c DIR`, also writes CasADi-generated C of each case's inverse dynamics to DIR.
 
@@ -255,11 +259,14 @@ def build_function(description):
     jacobian = ca.vertcat(ca.jacobian(ca.vertcat(x, y), q), ca.jacobian(omega[2], qd))
     jacobian6 = ca.vertcat(ca.jacobian(tool[0:3, 3], q), ca.jacobian(omega, qd))
 
+    # The joint wrenches from the Newton–Euler force pass (the Lagrangian has no reactions).
+    _, wrenches = _newton_euler_passes(description, q, qd, qdd, with_gravity=True)
     return ca.Function("eom", [q, qd, qdd],
-                       [pose, jacobian, mass_matrix, coriolis, gravity, tau, tool, jacobian6],
+                       [pose, jacobian, mass_matrix, coriolis, gravity, tau, tool, jacobian6,
+                        wrenches],
                        ["q", "qd", "qdd"],
                        ["tool_pose", "jacobian", "mass_matrix", "coriolis", "gravity", "tau",
-                        "tool_transform", "jacobian6"])
+                        "tool_transform", "jacobian6", "joint_wrenches"])
 
 
 def inverse_dynamics_function(eom, name):
@@ -332,9 +339,32 @@ def _joint_axis(description, row):
     return ca.DM([0.0, 0.0, 0.0]), axis
 
 
-def newton_euler(description, q, qd, qdd, with_gravity=True, with_friction=True):
-    """Joint torques by the recursive Newton–Euler algorithm (spatial vectors, Featherstone's
-    convention, each body in the frame after its row) as SX in q, qd, qdd."""
+def _after_joint(description, row):
+    """The row's factors after the one its variable adds to, as a 4x4 (the joint's frame in the
+    coordinates of the frame after the row is its inverse): standard DH Rz(θ) Tz(d) Tx(a) Rx(α),
+    modified DH Rx(α) Tx(a) Rz(θ) Tz(d), split after Rz for a revolute row, after Tz for a
+    prismatic one."""
+    if description.convention == "standard":
+        tail = trans(row.a, 0.0, 0.0) @ rot_x(row.alpha)
+        return trans(0.0, 0.0, row.d) @ tail if row.kind == "revolute" else tail
+    return trans(0.0, 0.0, row.d) if row.kind == "revolute" else ca.DM.eye(4)
+
+
+def _wrench_before(transform, wrench):
+    """A wrench (n about the origin, f) in the coordinates of the frame `transform` leads to,
+    in the coordinates of the frame it starts from, about that frame's origin:
+    Xᵀ f = (R n + p × R f, R f)."""
+    rotation, offset = transform[0:3, 0:3], transform[0:3, 3]
+    f_before = rotation @ wrench[1]
+    return rotation @ wrench[0] + ca.cross(offset, f_before), f_before
+
+
+def _newton_euler_passes(description, q, qd, qdd, with_gravity):
+    """The recursive Newton–Euler algorithm (spatial vectors, Featherstone's convention, each
+    body in the frame after its row) as SX in q, qd, qdd: the rigid-body joint torques, and each
+    joint's wrench [fx, fy, fz, mx, my, mz] (what the body before it exerts on the body after
+    it) at the origin of the joint's frame (the row's frame before the factors after the
+    joint's), in its axes."""
     n = description.dof
     zero = ca.SX.zeros(3, 1)
     omega, velocity = zero, zero
@@ -373,21 +403,26 @@ def newton_euler(description, q, qd, qdd, with_gravity=True, with_friction=True)
             # f = I a + v ×* I v
             force = (ia_n + ca.cross(omega, iv_n) + ca.cross(velocity, iv_f),
                      ia_f + ca.cross(omega, iv_f))
-        bodies.append((transform, joint, force))
+        bodies.append((row, transform, joint, force))
 
     tau = [ca.SX(0)] * n
+    wrenches = [None] * n
     carried = (zero, zero)
-    for transform, joint, force in reversed(bodies):
+    for row, transform, joint, force in reversed(bodies):
         n_i, f_i = force[0] + carried[0], force[1] + carried[1]
         if joint is not None:
             k, s_ang, s_lin = joint
             tau[k] = ca.dot(s_ang, n_i) + ca.dot(s_lin, f_i)
-        # Into the frame before the row: Xᵀ f = (R n + p × R f, R f).
-        rotation = transform[0:3, 0:3]
-        offset = transform[0:3, 3]
-        f_before = rotation @ f_i
-        carried = (rotation @ n_i + ca.cross(offset, f_before), f_before)
-    tau = _vec(tau)
+            n_joint, f_joint = _wrench_before(_after_joint(description, row), (n_i, f_i))
+            wrenches[k] = ca.horzcat(f_joint.T, n_joint.T)
+        carried = _wrench_before(transform, (n_i, f_i))
+    return _vec(tau), (ca.vertcat(*wrenches) if n else ca.SX.zeros(0, 6))
+
+
+def newton_euler(description, q, qd, qdd, with_gravity=True, with_friction=True):
+    """Joint torques by the recursive Newton–Euler algorithm ([`_newton_euler_passes`]), armature
+    and (unless `with_friction` is false) friction included, as SX in q, qd, qdd."""
+    tau, _ = _newton_euler_passes(description, q, qd, qdd, with_gravity)
     joint_rows = [row for row in description.rows if row.kind != "fixed"]
     tau = tau + ca.DM([row.armature for row in joint_rows]) * qdd
     if with_friction:
