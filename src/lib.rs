@@ -36,6 +36,10 @@ pub mod robots {
     pub mod chain_6r {
         eomgen_runtime::include_robot!("chain_6r");
     }
+    /// The seed paper's 3-DOF planar arm: three hollow-box links in the x–y plane.
+    pub mod paper_3dof_planar {
+        eomgen_runtime::include_robot!("paper_3dof_planar");
+    }
     /// The seed paper's 3-DOF spatial arm: base yaw, shoulder and elbow pitch.
     pub mod paper_3dof_spatial {
         eomgen_runtime::include_robot!("paper_3dof_spatial");

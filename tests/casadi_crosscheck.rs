@@ -229,6 +229,7 @@ fn casadi_agrees() {
         bundled!(polar_rp, Api::Planar, &mut rng),
         bundled!(gantry_prr, Api::Planar, &mut rng),
         bundled!(chain_6r, Api::Planar, &mut rng),
+        bundled!(paper_3dof_planar, Api::Planar, &mut rng),
         bundled!(paper_3dof_spatial, Api::Spatial, &mut rng),
         bundled!(scara, Api::Spatial, &mut rng),
         bundled!(panda, Api::Spatial, &mut rng),

@@ -67,6 +67,7 @@ robot_test!(planar_3r);
 robot_test!(polar_rp);
 robot_test!(gantry_prr);
 robot_test!(chain_6r);
+robot_test!(paper_3dof_planar);
 robot_test!(paper_3dof_spatial);
 robot_test!(scara);
 robot_test!(panda);

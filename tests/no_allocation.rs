@@ -79,6 +79,7 @@ fn generated_functions_do_not_allocate() {
         polar_rp,
         gantry_prr,
         chain_6r,
+        paper_3dof_planar,
         paper_3dof_spatial,
         scara,
         panda,

@@ -184,3 +184,28 @@ fn the_polar_and_gantry_arms_move_as_their_comments_say() {
         }
     }
 }
+
+/// The seed paper's 3-DOF planar arm (`robots/paper_3dof_planar.toml`): its links are the paper's
+/// hollow boxes (links 1 and 3 15 × 15 × 1 mm, link 2 13 × 13 × 1 mm; shared/seeds/001, its
+/// "3DOF Planar Manipulator") at 2571 kg/m³, so each mass is the box's wall area times its
+/// length times the density, and a stretched arm's gravity torque at joint 1 is the links'
+/// weights at their mid-lengths.
+#[test]
+fn paper_3dof_planar_is_the_papers_boxes() {
+    let chain = robot("paper_3dof_planar");
+    let density = 2571.0;
+    let wall_area = |side: f64| side * side - (side - 0.002) * (side - 0.002);
+    let expected = [(0.130, 0.015), (0.132, 0.013), (0.130, 0.015)].map(|(l, side)| (l, wall_area(side) * l * density));
+    let mut arm_moment = 0.0;
+    let mut reach = 0.0;
+    for (row, &(length, mass)) in chain.rows.iter().zip(&expected) {
+        let link = row.link.as_ref().expect("every link has a body");
+        approx::assert_relative_eq!(link.mass, mass, max_relative = 1e-12);
+        approx::assert_relative_eq!(row.dh.a, length, max_relative = 1e-15);
+        arm_moment += mass * (reach + length / 2.0);
+        reach += length;
+    }
+    let g = reference::gravity(&chain, &[0.0; 3]);
+    approx::assert_relative_eq!(g[0], 9.81 * arm_moment, max_relative = 1e-12);
+    println!("paper_3dof_planar: masses {:?} kg, g1 at q = 0 {:.6e} N·m", expected.map(|(_, m)| m), g[0]);
+}
