@@ -17,7 +17,8 @@ Output (stdout, JSON), one list per case, one entry per state:
                   ...], ...]}
 where "coriolis" is C(q, qd) qd and "tau" = M qdd + C qd + g + friction. Any serial chain:
 planar or spatial, any gravity 3-vector, full inertia tensors, either DH convention, revolute,
-prismatic and fixed rows (bodies on any of them). "tool_transform" is 0T_tool (4x4 homogeneous,
+prismatic and fixed rows (bodies on any of them, given by mass, com and inertia or by a shape
+and its density or mass, whose inertia the script computes itself). "tool_transform" is 0T_tool (4x4 homogeneous,
 row-major, translation in m) and "jacobian6" the 6xN geometric Jacobian of the tool frame's
 origin in the base frame, rows vx, vy, vz (∂p/∂q of the tool origin), wx, wy, wz (∂ω/∂q̇, ω
 from Ṙ Rᵀ of the tool rotation). "tool_pose" (x, y and the angle of the tool's x axis about
@@ -103,6 +104,46 @@ def inertia_tensor(six):
     return [[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]]
 
 
+def shape_body(shape, link, convention):
+    """A link given by its `shape` (the solid along the row's x axis) and its `density` (kg/m³)
+    or `mass` (kg), as a Body: the textbook inertias of a uniform block, a hollow rectangular
+    tube (the outer block less the hole, open ends), a cylinder or a thin rod about the
+    centroid, which sits at `com` or mid-link (−length/2 on x in the standard convention, where
+    the frame is at the link's far end; +length/2 in the modified one)."""
+    (kind, size), = shape.items()
+    if kind == "rod":
+        length, volume = float(size), 0.0
+    else:
+        length = float(size[0])
+
+    def block(w, h):
+        """(volume, [ixx, iyy, izz] per unit density) of a length × w × h block."""
+        v = length * w * h
+        return v, [v * (w * w + h * h) / 12, v * (length ** 2 + h * h) / 12, v * (length ** 2 + w * w) / 12]
+
+    if kind == "box":
+        volume, unit = block(float(size[1]), float(size[2]))
+    elif kind == "tube":
+        w, h, wall = (float(x) for x in size[1:])
+        (v_out, i_out), (v_in, i_in) = block(w, h), block(w - 2 * wall, h - 2 * wall)
+        volume, unit = v_out - v_in, [a - b for a, b in zip(i_out, i_in)]
+    elif kind == "cylinder":
+        r = float(size[1])
+        volume = math.pi * r * r * length
+        unit = [volume * r * r / 2, volume * (3 * r * r + length ** 2) / 12,
+                volume * (3 * r * r + length ** 2) / 12]
+    elif kind != "rod":
+        raise ValueError(f"unknown shape {kind!r}")
+    mass = float(link["mass"]) if "mass" in link else float(link["density"]) * volume
+    if kind == "rod":
+        diagonal = [0.0, mass * length ** 2 / 12, mass * length ** 2 / 12]
+    else:
+        diagonal = [i * mass / volume for i in unit]
+    side = -0.5 if convention == "standard" else 0.5
+    com = [float(c) for c in link["com"]] if "com" in link else [side * length, 0.0, 0.0]
+    return Body(mass, com, inertia_tensor(diagonal + [0.0, 0.0, 0.0]))
+
+
 def read_description(path):
     """Parses a robot description file (the subset of fields the dynamics depend on)."""
     with open(path, "rb") as file:
@@ -123,7 +164,9 @@ def read_description(path):
         friction = joint.get("friction", {})
         link = joint.get("link")
         body = None
-        if link is not None:
+        if link is not None and "shape" in link:
+            body = shape_body(link["shape"], link, convention)
+        elif link is not None:
             body = Body(float(link["mass"]), [float(c) for c in link["com"]],
                         inertia_tensor([float(i) for i in link["inertia"]]))
         rows.append(Row(
