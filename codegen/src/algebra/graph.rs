@@ -18,7 +18,6 @@ use std::cmp::Ordering;
 use std::collections::{BTreeMap, HashMap};
 
 use crate::algebra::poly::{Harmonic, TrigPoly, Var, Wave};
-use crate::algebra::tape::Tape;
 
 /// A node's index in its [`Graph`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
@@ -616,11 +615,6 @@ impl Graph {
         }
         count.trig += joints.len();
         count
-    }
-
-    /// Evaluates every node the outputs need; `input` gives the arguments' values.
-    pub fn eval(&self, outputs: &[Id], input: impl Fn(Arg, usize) -> f64) -> Vec<f64> {
-        Tape::new(self, outputs).eval(input, &mut Vec::new())
     }
 
     /// Node `id`'s value from its operands' values `v` and the arguments' `input`.

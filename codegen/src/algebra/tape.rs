@@ -22,6 +22,13 @@ enum Step {
     Atan2(u32, u32),
 }
 
+impl Graph {
+    /// Evaluates every node the outputs need; `input` gives the arguments' values.
+    pub fn eval(&self, outputs: &[Id], input: impl Fn(Arg, usize) -> f64) -> Vec<f64> {
+        Tape::new(self, outputs).eval(input, &mut Vec::new())
+    }
+}
+
 /// The outputs of a graph as a list of steps.
 pub struct Tape {
     steps: Vec<Step>,
