@@ -1,10 +1,12 @@
-//! Sums spliced into the sums that use them, once a function's outputs are known.
+//! Sums and products spliced into the sums and products that use them, once a function's outputs
+//! are known.
 //!
 //! An algorithm adds in steps: a composite body's first moment is its child's moved inwards plus
 //! its own, `(h + m p) + m c`, and two constants of one sum sit in two nodes. While the graph is
 //! being built it cannot know that the inner sum has no other use; once the outputs are fixed it
 //! can. A sum used once, unnamed, is spliced into the sum that uses it where that combines
-//! something: their constants fold, or like terms meet (`−t₃ − t₄ + t₃ + t₄` is 0). Where nothing
+//! something: their constants fold, or like terms meet (`−t₃ − t₄ + t₃ + t₄` is 0); a product
+//! into a product where two constants meet (`0.5 q̇ (2 n)`). Where nothing
 //! combines the nested sum stays as it is, so the order its formula added in is kept.
 //!
 //! The result is a fresh graph, built in the evaluation order of the old one: emission writes
@@ -68,49 +70,48 @@ impl Splice<'_> {
     /// The sum of old terms `ops`, rebuilt as `operands`, with the single-use unnamed sums among
     /// them spliced in if that combines terms.
     fn sum(&mut self, ops: &[Id], operands: &[Id]) -> Id {
-        let nested = self.new.add(operands);
-        let mut terms = Vec::new();
-        for (op, &rebuilt) in ops.iter().zip(operands) {
-            match self.new.node(rebuilt) {
-                Node::Add(inner) if self.uses[op] == 1 && self.old.name_of(*op).is_none() => {
-                    terms.extend(inner.iter().copied());
-                }
-                _ => terms.push(rebuilt),
+        let terms = self.inlined(ops, operands, |node| match node {
+            Node::Add(inner) => Some(inner),
+            _ => None,
+        });
+        if terms.len() > operands.len() {
+            let spliced = self.new.add(&terms);
+            if term_count(&self.new, spliced) < terms.len() {
+                return spliced;
             }
         }
-        if terms.len() == operands.len() {
-            return nested;
-        }
-        let spliced = self.new.add(&terms);
-        if term_count(&self.new, spliced) < terms.len() { spliced } else { nested }
+        self.new.add(operands)
     }
-}
 
-impl Splice<'_> {
     /// The product of old factors `ops`, rebuilt as `operands`, with the single-use unnamed
     /// products among them spliced in if that folds constants: `0.5 q̇ (2 n)` is `q̇ n`.
     fn product(&mut self, ops: &[Id], operands: &[Id]) -> Id {
-        let mut factors = Vec::new();
-        for (op, &rebuilt) in ops.iter().zip(operands) {
-            match self.new.node(rebuilt) {
-                Node::Mul(inner) if self.uses[op] == 1 && self.old.name_of(*op).is_none() => {
-                    factors.extend(inner.iter().copied());
-                }
-                _ => factors.push(rebuilt),
-            }
-        }
+        let factors = self.inlined(ops, operands, |node| match node {
+            Node::Mul(inner) => Some(inner),
+            _ => None,
+        });
         let constants = factors.iter().filter(|&&f| self.new.as_constant(f).is_some()).count();
         self.new.mul(if constants > 1 { &factors } else { operands })
     }
+
+    /// `operands` (old `ops` rebuilt) with each one whose old node is used once and unnamed, and
+    /// whose rebuilt node is of the kind `own` opens (a sum in a sum, a product in a product),
+    /// replaced by its own operands.
+    fn inlined(&self, ops: &[Id], operands: &[Id], own: impl Fn(&Node) -> Option<&Vec<Id>>) -> Vec<Id> {
+        let mut flat = Vec::with_capacity(operands.len());
+        for (op, &rebuilt) in ops.iter().zip(operands) {
+            match own(self.new.node(rebuilt)) {
+                Some(inner) if self.uses[op] == 1 && self.old.name_of(*op).is_none() => flat.extend(inner),
+                _ => flat.push(rebuilt),
+            }
+        }
+        flat
+    }
 }
 
-/// The number of terms of `id` as a sum (a negated sum's own), 1 for any other node.
+/// The number of terms of `id` as a sum, 1 for any other node.
 fn term_count(g: &Graph, id: Id) -> usize {
-    let sum = match g.node(id) {
-        Node::Neg(inner) => *inner,
-        _ => id,
-    };
-    match g.node(sum) {
+    match g.node(id) {
         Node::Add(terms) => terms.len(),
         _ => 1,
     }
