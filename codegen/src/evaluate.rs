@@ -39,16 +39,19 @@ pub struct State {
     pub qdd: Vec<f64>,
 }
 
-/// Kinematics and dynamics at one state: the value of every catalogue entry `eomgen eval`
-/// prints (the `eval` key of its `Spec`), under its key, in catalogue order; `eomgen eval --help` lists them
-/// from the catalogue.
+/// Kinematics and dynamics at one state: the value of every catalogue entry `eomgen eval` prints
+/// (the `eval` key of its `Spec`), under its key, in catalogue order; `eomgen eval --help` lists
+/// them from the catalogue.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Evaluation(pub Vec<(&'static str, Value)>);
 
 impl Evaluation {
-    /// The value under `key`, if the evaluation has it.
-    pub fn get(&self, key: &str) -> Option<&Value> {
-        self.0.iter().find(|(k, _)| *k == key).map(|(_, value)| value)
+    /// The entries `eval` prints for a chain of `api`, with `dof` joint variables and `rows` DH
+    /// rows, each computed by `engine` (its outputs flattened as its `Output` says) and shaped.
+    fn of(api: Api, (dof, rows): (usize, usize), mut engine: impl FnMut(Generated) -> Vec<f64>) -> Evaluation {
+        let values =
+            evaluated(api).map(|(entry, key)| (key, Value::shaped(entry.spec(api).output, engine(entry), dof, rows)));
+        Evaluation(values.collect())
     }
 }
 
@@ -237,16 +240,9 @@ fn reference_value(generated: Generated, chain: &Chain, q: &[f64], qd: &[f64], q
 
 /// [`Evaluation`] by the runtime's reference algorithms.
 fn reference_evaluation(chain: &Chain, q: &[f64], qd: &[f64], qdd: &[f64]) -> Evaluation {
-    let (dof, rows) = (chain.dof(), chain.rows.len());
-    Evaluation(
-        evaluated(chain.api)
-            .map(|(entry, key)| {
-                let flat =
-                    reference_value(entry, chain, q, qd, qdd).expect("the reference computes every key eval prints");
-                (key, Value::shaped(entry.spec(chain.api).output, flat, dof, rows))
-            })
-            .collect(),
-    )
+    Evaluation::of(chain.api, (chain.dof(), chain.rows.len()), |entry| {
+        reference_value(entry, chain, q, qd, qdd).expect("the reference computes every key eval prints")
+    })
 }
 
 /// The derived functions of one chain, ready to evaluate many states.
@@ -309,14 +305,7 @@ impl Symbolic {
     /// Evaluates the chain at `(q, q̇, q̈)` (each of length DOF).
     pub fn evaluate(&self, q: &[f64], qd: &[f64], qdd: &[f64]) -> Evaluation {
         let mut values = Vec::new();
-        Evaluation(
-            evaluated(self.api)
-                .map(|(entry, key)| {
-                    let flat = self.call_in(entry, (q, qd, qdd), &mut values);
-                    (key, Value::shaped(entry.spec(self.api).output, flat, self.dof, self.rows))
-                })
-                .collect(),
-        )
+        Evaluation::of(self.api, (self.dof, self.rows), |entry| self.call_in(entry, (q, qd, qdd), &mut values))
     }
 }
 

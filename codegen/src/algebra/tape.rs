@@ -44,6 +44,12 @@ impl Tape {
         let (mut steps, mut operands) = (Vec::with_capacity(order.len()), Vec::new());
         for (k, &id) in order.iter().enumerate() {
             let at = |x: &Id| position[x.index()];
+            // A longer sum's or product's operands, appended: their range.
+            let mut span = |ops: &[Id]| {
+                let start = operands.len() as u32;
+                operands.extend(ops.iter().map(at));
+                (start, operands.len() as u32)
+            };
             let step = match graph.node(id) {
                 Node::Const(bits) => Step::Const(f64::from_bits(*bits)),
                 Node::Input(arg, i) => Step::Input(*arg, *i),
@@ -51,11 +57,13 @@ impl Tape {
                 Node::Sin(j) => Step::Sin(*j),
                 Node::Add(ops) if ops.len() == 2 => Step::Add2(at(&ops[0]), at(&ops[1])),
                 Node::Mul(ops) if ops.len() == 2 => Step::Mul2(at(&ops[0]), at(&ops[1])),
-                Node::Add(ops) | Node::Mul(ops) => {
-                    let start = operands.len() as u32;
-                    operands.extend(ops.iter().map(at));
-                    let end = operands.len() as u32;
-                    if matches!(graph.node(id), Node::Add(_)) { Step::Add(start, end) } else { Step::Mul(start, end) }
+                Node::Add(ops) => {
+                    let (start, end) = span(ops);
+                    Step::Add(start, end)
+                }
+                Node::Mul(ops) => {
+                    let (start, end) = span(ops);
+                    Step::Mul(start, end)
                 }
                 Node::Neg(a) => Step::Neg(at(a)),
                 Node::Div(a, b) => Step::Div(at(a), at(b)),
