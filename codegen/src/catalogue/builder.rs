@@ -9,7 +9,11 @@ use crate::algebra::canonical::Quantity;
 use crate::algebra::graph::{Arg, Graph, Id, indexed};
 use crate::algebra::poly::{TrigPoly, Var};
 use crate::algebra::vector::Pose;
+use crate::algorithms::newton_euler::Wrench;
 use crate::algorithms::{crba, kinematics, newton_euler};
+
+/// The outward pass of Newton–Euler as a function's doc says it, for every function built on it.
+const NEWTON_EULER_OUTWARDS: &str = "Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).";
 
 /// Builds the graph of one function.
 pub(crate) struct Builder<'m> {
@@ -151,7 +155,7 @@ impl<'m> Builder<'m> {
                     .collect()
             }
             Form::NewtonEuler | Form::Recursive => {
-                let qd: Vec<Id> = (0..n).map(|j| self.graph.input(Arg::Qd, j)).collect();
+                let qd = self.inputs(Arg::Qd);
                 let rigid = self.newton_euler(&qd, &qdd, model.frames.gravity);
                 self.steps(&["Per joint, the friction and the armature's `k q̈` added (`tau1`, …)."]);
                 (0..n)
@@ -169,11 +173,27 @@ impl<'m> Builder<'m> {
     /// The rigid-body torques by the unrolled recursion, its frame quantities named.
     pub(super) fn newton_euler(&mut self, qd: &[Id], qdd: &[Id], gravity: [f64; 3]) -> Vec<Id> {
         self.steps(&[
-            "Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).",
+            NEWTON_EULER_OUTWARDS,
             "Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.",
         ]);
         let frames = &self.model.frames;
         newton_euler::inverse_dynamics(&mut self.ring(), frames, (qd, qdd), gravity)
+    }
+
+    /// Each joint's wrench by the unrolled recursion (its inward pass without the projection), its
+    /// frame quantities named.
+    pub(super) fn joint_wrenches(&mut self, qd: &[Id], qdd: &[Id], gravity: [f64; 3]) -> Vec<Wrench<Id>> {
+        self.steps(&[
+            NEWTON_EULER_OUTWARDS,
+            "Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), then the force and moment on everything beyond each joint (`f3x`, `n3x`), carried joint by joint to the base.",
+        ]);
+        let frames = &self.model.frames;
+        newton_euler::joint_wrenches(&mut self.ring(), frames, (qd, qdd), gravity)
+    }
+
+    /// Argument `arg` of every joint: `arg[0]`, `arg[1]`, ….
+    pub(super) fn inputs(&mut self, arg: Arg) -> Vec<Id> {
+        (0..self.model.dof()).map(|j| self.graph.input(arg, j)).collect()
     }
 
     pub(super) fn finish(self, generated: Generated, outputs: Vec<Id>, form: Form) -> Function {

@@ -26,7 +26,7 @@ fn coriolis(b: &mut Builder, form: Form) -> Vec<Id> {
         Form::Lagrange => b.vector("cqd", &b.canonical().coriolis),
         Form::NewtonEuler | Form::Recursive => {
             let zero = b.graph.constant(0.0);
-            let qd: Vec<Id> = (0..model.dof()).map(|j| b.graph.input(Arg::Qd, j)).collect();
+            let qd = b.inputs(Arg::Qd);
             b.steps(&["Newton–Euler with `q̈ = 0` and no gravity, so that only the velocity products remain."]);
             let torques = b.newton_euler(&qd, &vec![zero; model.dof()], [0.0; 3]);
             torques.into_iter().enumerate().map(|(i, t)| b.named(t, indexed("cqd", &[i]))).collect()

@@ -4,7 +4,6 @@
 use eomgen_runtime::chain::Api;
 
 use crate::algebra::graph::{Arg, Id};
-use crate::algorithms::newton_euler;
 use crate::catalogue::builder::Builder;
 use crate::catalogue::{Dim, Form, Output, Spec};
 
@@ -25,15 +24,8 @@ const SPEC: Spec = Spec {
 };
 
 fn joint_wrenches(b: &mut Builder, _: Form) -> Vec<Id> {
-    let model = b.model;
-    let n = model.dof();
-    let qd: Vec<Id> = (0..n).map(|j| b.graph.input(Arg::Qd, j)).collect();
-    let qdd: Vec<Id> = (0..n).map(|j| b.graph.input(Arg::Qdd, j)).collect();
-    b.steps(&[
-        "Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes).",
-        "Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), then the force and moment on everything beyond each joint (`f3x`, `n3x`), carried joint by joint to the base.",
-    ]);
-    let wrenches = newton_euler::joint_wrenches(&mut b.ring(), &model.frames, (&qd, &qdd), model.frames.gravity);
+    let (qd, qdd) = (b.inputs(Arg::Qd), b.inputs(Arg::Qdd));
+    let wrenches = b.joint_wrenches(&qd, &qdd, b.model.frames.gravity);
     wrenches.into_iter().flat_map(|(f, m)| f.into_iter().chain(m)).collect()
 }
 
