@@ -18,11 +18,25 @@ use eomgen_runtime::lanes::{self, LengthMismatch};
 use eomgen_runtime::{Dynamics, Kinematics, Pose2};
 use eomgen_runtime::Real;
 
-/// Number of joint variables, the length of every argument: joint positions `q` in rad (revolute) or m (prismatic), velocities `qd` per s, accelerations `qdd` per s², and torques `tau` in N·m (forces in N for prismatic joints). Each function says the units of what it returns.
+/// Number of joint variables, the length of every per-joint argument: joint positions `q` in rad (revolute) or m (prismatic), velocities `qd` per s, accelerations `qdd` per s², and torques `tau` in N·m (forces in N for prismatic joints). Each function says the units of what it returns.
 pub const DOF: usize = 6;
 
 /// Number of DH rows, fixed rows included.
 pub const ROWS: usize = 7;
+
+/// The root section of each joint's link, where the joint's wrench (its row of
+/// `joint_wrenches`) enters the link: the link's cross-section and its centroid and axes
+/// in the joint's frame, for [`RootSection::stress`](eomgen_runtime::stress::RootSection::stress)
+/// (Pa). `None` where the description gives the link by its mass properties rather
+/// than a `shape`.
+pub const SECTIONS: [Option<eomgen_runtime::stress::RootSection>; DOF] = [
+    None,
+    None,
+    None,
+    None,
+    None,
+    None,
+];
 
 /// States per step of the batch functions (`*_batch`): the lanes of
 /// [`Lanes`](lanes::Lanes), as many as a 256-bit vector register holds.
@@ -1137,6 +1151,152 @@ pub fn inverse_dynamics_batch(
     Ok(())
 }
 
+/// Joint torques for a motion against a load at the tool: `τ = M(q) q̈ + C(q, q̇) q̇ + g(q) + friction(q̇) − J(q)ᵀ f`, N·m (N for prismatic joints).
+///
+/// `tool_wrench` is `f = [fx, fy, fz, mx, my, mz]`, N and N·m: the wrench the load exerts *on* the robot, in the base frame's axes, about the tool frame's origin (a 1 N weight hanging from the tool, gravity along −z, is `[0, 0, -1, 0, 0, 0]`); `J` is the geometric Jacobian of the tool frame's origin, rows `[v, ω]`. So `−Jᵀ f` is what the joints add to hold the load, and with `f = 0` this is `inverse_dynamics`. A planar chain's torques read `fx`, `fy` and `mz` only.
+///
+/// Steps:
+/// 1. Each joint frame's pose, composed from the base out, its placement then its joint's motion (`rot3_12`, `o3x`: joint frame 3's rotation and origin).
+/// 2. The tool wrench `tool_wrench` in the axes of the joint frame the tool rides on, about its origin (`ft3x`, `nt3x`: in joint frame 3's).
+/// 3. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
+/// 4. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 5. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
+///
+/// Computed in the unrolled Newton–Euler (153 mul, 109 add, 0 div, 6 trig; the Lagrange closed form would take 407 mul, 1124 add, 0 div, 6 trig).
+///
+/// Arguments but `tool_wrench` are per joint, in the units given at [`DOF`].
+#[must_use]
+#[allow(
+    clippy::similar_names,
+    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
+)]
+#[allow(clippy::too_many_lines, reason = "the formula, unrolled")]
+pub fn inverse_dynamics_loaded(
+    q: &[f64; DOF],
+    qd: &[f64; DOF],
+    qdd: &[f64; DOF],
+    tool_wrench: &[f64; 6],
+) -> [f64; DOF] {
+    let ([s1, s2, s3, s4, s5, s6], [c1, c2, c3, c4, c5, c6]) = Real::sin_cos_array([
+        q[0],
+        q[1],
+        q[2],
+        q[3],
+        q[4],
+        q[5],
+    ]);
+    let rot1_11: f64 = 0.984_807_753_012_208 * c1 - 0.173_648_177_666_930_33 * s1;
+    let rot1_21: f64 = 0.984_807_753_012_208 * s1 + 0.173_648_177_666_930_33 * c1;
+    let t1: f64 = 0.939_692_620_785_908_4 * c2 + 0.342_020_143_325_668_7 * s2;
+    let t2: f64 = 0.939_692_620_785_908_4 * s2 - 0.342_020_143_325_668_7 * c2;
+    let rot2_11: f64 = rot1_11 * t1 - rot1_21 * t2;
+    let t3: f64 = rot1_11 * t2;
+    let t4: f64 = rot1_21 * t1;
+    let rot2_12: f64 = -t3 - t4;
+    let rot2_21: f64 = t3 + t4;
+    let t5: f64 = c3 * rot2_11;
+    let rot3_11: f64 = t5 + s3 * rot2_12;
+    let t6: f64 = s3 * rot2_11;
+    let rot3_12: f64 = c3 * rot2_12 - t6;
+    let rot3_21: f64 = t6 + c3 * rot2_21;
+    let rot3_22: f64 = t5 - s3 * rot2_21;
+    let t7: f64 = 0.866_025_403_784_438_7 * c4 - 0.499_999_999_999_999_94 * s4;
+    let t8: f64 = 0.866_025_403_784_438_7 * s4 + 0.499_999_999_999_999_94 * c4;
+    let rot4_11: f64 = rot3_11 * t7 - rot3_12 * t8;
+    let rot4_12: f64 = -rot3_11 * t8 - rot3_12 * t7;
+    let rot4_21: f64 = rot3_21 * t7 - rot3_22 * t8;
+    let rot4_22: f64 = -rot3_21 * t8 - rot3_22 * t7;
+    let t9: f64 = 0.965_925_826_289_068_3 * c5 + 0.258_819_045_102_520_74 * s5;
+    let t10: f64 = 0.965_925_826_289_068_3 * s5 - 0.258_819_045_102_520_74 * c5;
+    let rot5_11: f64 = rot4_11 * t9 + rot4_12 * t10;
+    let rot5_12: f64 = rot4_12 * t9 - rot4_11 * t10;
+    let rot5_21: f64 = rot4_21 * t9 + rot4_22 * t10;
+    let rot5_22: f64 = rot4_22 * t9 - rot4_21 * t10;
+    let t11: f64 = 0.996_194_698_091_745_5 * c6 - 0.087_155_742_747_658_17 * s6;
+    let t12: f64 = 0.996_194_698_091_745_5 * s6 + 0.087_155_742_747_658_17 * c6;
+    let rot6_11: f64 = rot5_11 * t11 - rot5_12 * t12;
+    let rot6_12: f64 = -rot5_11 * t12 - rot5_12 * t11;
+    let rot6_21: f64 = rot5_21 * t11 - rot5_22 * t12;
+    let rot6_22: f64 = -rot5_21 * t12 - rot5_22 * t11;
+    let ft6x: f64 = tool_wrench[0] * rot6_11 + tool_wrench[1] * rot6_21;
+    let ft6y: f64 = tool_wrench[0] * rot6_12 + tool_wrench[1] * rot6_22;
+    let nt6z: f64 = tool_wrench[5] + 0.13 * ft6y;
+    let a1x: f64 = 9.81 * rot1_21;
+    let a1y: f64 = 9.81 * rot1_11;
+    let t13: f64 = a1x - 0.3 * qd[0] * qd[0];
+    let t14: f64 = a1y + 0.3 * qdd[0];
+    let a2x: f64 = t1 * t13 + t2 * t14;
+    let a2y: f64 = t1 * t14 - t2 * t13;
+    let w2z: f64 = qd[0] + qd[1];
+    let dw2z: f64 = qdd[0] + qdd[1];
+    let t15: f64 = w2z * w2z;
+    let t16: f64 = a2x - 0.25 * t15;
+    let t17: f64 = a2y + 0.25 * dw2z;
+    let a3x: f64 = c3 * t16 + s3 * t17;
+    let a3y: f64 = c3 * t17 - s3 * t16;
+    let w3z: f64 = qd[2] + w2z;
+    let dw3z: f64 = qdd[2] + dw2z;
+    let t18: f64 = w3z * w3z;
+    let t19: f64 = a3x - 0.2 * t18;
+    let t20: f64 = a3y + 0.2 * dw3z;
+    let a4x: f64 = t7 * t19 - t8 * t20;
+    let a4y: f64 = -t8 * t19 - t7 * t20;
+    let w4z: f64 = qd[3] - w3z;
+    let dw4z: f64 = qdd[3] - dw3z;
+    let t21: f64 = w4z * w4z;
+    let t22: f64 = a4x - 0.15 * t21;
+    let t23: f64 = a4y + 0.15 * dw4z;
+    let a5x: f64 = t9 * t22 + t10 * t23;
+    let a5y: f64 = t9 * t23 - t10 * t22;
+    let w5z: f64 = qd[4] + w4z;
+    let dw5z: f64 = qdd[4] + dw4z;
+    let t24: f64 = w5z * w5z;
+    let t25: f64 = a5x - 0.12 * t24;
+    let t26: f64 = a5y + 0.12 * dw5z;
+    let a6x: f64 = t11 * t25 - t12 * t26;
+    let a6y: f64 = -t12 * t25 - t11 * t26;
+    let w6z: f64 = qd[5] - w5z;
+    let dw6z: f64 = qdd[5] - dw5z;
+    let ac6x: f64 = a6x - 0.063_826_979_472_140_76 * w6z * w6z;
+    let ac6y: f64 = a6y + 0.063_826_979_472_140_76 * dw6z;
+    let idw6z: f64 = 0.000_822_315_966_862_170_3 * dw6z;
+    let f6x: f64 = 0.545_600_000_000_000_1 * ac6x - ft6x;
+    let f6y: f64 = 0.545_600_000_000_000_1 * ac6y - ft6y;
+    let tau6: f64 = idw6z + 0.034_824_000_000_000_01 * ac6y - nt6z;
+    let t27: f64 = t12 * f6x + t11 * f6y;
+    let ac5x: f64 = a5x - 0.06 * t24;
+    let ac5y: f64 = a5y + 0.06 * dw5z;
+    let idw5z: f64 = 0.000_691_2 * dw5z;
+    let f5x: f64 = t11 * f6x - t12 * f6y + 0.5184 * ac5x;
+    let f5y: f64 = 0.5184 * ac5y - t27;
+    let tau5: f64 = -tau6 - 0.12 * t27 + idw5z + 0.031_103_999_999_999_996 * ac5y;
+    let t28: f64 = t10 * f5x + t9 * f5y;
+    let ac4x: f64 = a4x - 0.075 * t21;
+    let ac4y: f64 = a4y + 0.075 * dw4z;
+    let idw4z: f64 = 0.001_301_4 * dw4z;
+    let f4x: f64 = t9 * f5x - t10 * f5y + 0.648 * ac4x;
+    let f4y: f64 = t28 + 0.648 * ac4y;
+    let tau4: f64 = tau5 + 0.15 * t28 + idw4z + 0.0486 * ac4y;
+    let t29: f64 = t8 * f4x + t7 * f4y;
+    let ac3x: f64 = a3x - 0.1 * t18;
+    let ac3y: f64 = a3y + 0.1 * dw3z;
+    let idw3z: f64 = 0.002_995_2 * dw3z;
+    let f3x: f64 = t7 * f4x - t8 * f4y + 0.864 * ac3x;
+    let f3y: f64 = 0.864 * ac3y - t29;
+    let tau3: f64 = -tau4 - 0.2 * t29 + idw3z + 0.0864 * ac3y;
+    let t30: f64 = s3 * f3x + c3 * f3y;
+    let ac2x: f64 = a2x - 0.125 * t15;
+    let ac2y: f64 = a2y + 0.125 * dw2z;
+    let idw2z: f64 = 0.005_769 * dw2z;
+    let f2x: f64 = c3 * f3x - s3 * f3y + 1.08 * ac2x;
+    let f2y: f64 = t30 + 1.08 * ac2y;
+    let tau2: f64 = tau3 + 0.25 * t30 + idw2z + 0.135 * ac2y;
+    let ac1y: f64 = a1y + 0.15 * qdd[0];
+    let idw1z: f64 = 0.009_892_8 * qdd[0];
+    let tau1: f64 = tau2 + 0.3 * (t2 * f2x + t1 * f2y) + idw1z + 0.1944 * ac1y;
+    [tau1, tau2, tau3, tau4, tau5, tau6]
+}
+
 /// Joint accelerations under torques: solves `M(q) q̈ = τ − C(q, q̇) q̇ − g(q) − friction(q̇)` by an unrolled
 /// `LDLᵀ` factorisation of `M`. `M` is positive definite for every valid description (each joint moves a body
 /// with mass or inertia, or has armature), so the pivots `d` are positive and the divisions safe.
@@ -1708,6 +1868,190 @@ pub fn joint_wrenches(
         [f4x, f4y, 0.0, n4x, n4y, n4z],
         [f5x, f5y, 0.0, n5x, n5y, n5z],
         [f6x, f6y, 0.0, n6x, n6y, n6z],
+    ]
+}
+
+/// The joint reaction wrenches of a motion against a load at the tool: for each joint, `[fx, fy, fz, mx, my, mz]`, N and N·m, as [`joint_wrenches`] gives them (in the joint's frame, at its origin, from the body before the joint on the body after it), with the load `tool_wrench` acting on the robot.
+///
+/// `tool_wrench` is `[fx, fy, fz, mx, my, mz]`, N and N·m, the wrench the load exerts on the robot, in the base frame's axes, about the tool frame's origin, as [`inverse_dynamics_loaded`] takes it; with it zero this is [`joint_wrenches`].
+///
+/// Steps:
+/// 1. Each joint frame's pose, composed from the base out, its placement then its joint's motion (`rot3_12`, `o3x`: joint frame 3's rotation and origin).
+/// 2. The tool wrench `tool_wrench` in the axes of the joint frame the tool rides on, about its origin (`ft3x`, `nt3x`: in joint frame 3's).
+/// 3. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
+/// 4. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), then the force and moment on everything beyond each joint (`f3x`, `n3x`), carried joint by joint to the base.
+///
+/// Computed in the unrolled Newton–Euler (211 mul, 153 add, 0 div, 6 trig).
+///
+/// Arguments but `tool_wrench` are per joint, in the units given at [`DOF`].
+#[must_use]
+#[allow(
+    clippy::similar_names,
+    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
+)]
+#[allow(clippy::too_many_lines, reason = "the formula, unrolled")]
+pub fn joint_wrenches_loaded(
+    q: &[f64; DOF],
+    qd: &[f64; DOF],
+    qdd: &[f64; DOF],
+    tool_wrench: &[f64; 6],
+) -> [[f64; 6]; DOF] {
+    let ([s1, s2, s3, s4, s5, s6], [c1, c2, c3, c4, c5, c6]) = Real::sin_cos_array([
+        q[0],
+        q[1],
+        q[2],
+        q[3],
+        q[4],
+        q[5],
+    ]);
+    let rot1_11: f64 = 0.984_807_753_012_208 * c1 - 0.173_648_177_666_930_33 * s1;
+    let rot1_21: f64 = 0.984_807_753_012_208 * s1 + 0.173_648_177_666_930_33 * c1;
+    let t1: f64 = 0.939_692_620_785_908_4 * c2 + 0.342_020_143_325_668_7 * s2;
+    let t2: f64 = 0.939_692_620_785_908_4 * s2 - 0.342_020_143_325_668_7 * c2;
+    let rot2_11: f64 = rot1_11 * t1 - rot1_21 * t2;
+    let t3: f64 = rot1_11 * t2;
+    let t4: f64 = rot1_21 * t1;
+    let rot2_12: f64 = -t3 - t4;
+    let rot2_21: f64 = t3 + t4;
+    let t5: f64 = c3 * rot2_11;
+    let rot3_11: f64 = t5 + s3 * rot2_12;
+    let t6: f64 = s3 * rot2_11;
+    let rot3_12: f64 = c3 * rot2_12 - t6;
+    let rot3_21: f64 = t6 + c3 * rot2_21;
+    let rot3_22: f64 = t5 - s3 * rot2_21;
+    let t7: f64 = 0.866_025_403_784_438_7 * c4 - 0.499_999_999_999_999_94 * s4;
+    let t8: f64 = 0.866_025_403_784_438_7 * s4 + 0.499_999_999_999_999_94 * c4;
+    let rot4_11: f64 = rot3_11 * t7 - rot3_12 * t8;
+    let rot4_12: f64 = -rot3_11 * t8 - rot3_12 * t7;
+    let rot4_21: f64 = rot3_21 * t7 - rot3_22 * t8;
+    let rot4_22: f64 = -rot3_21 * t8 - rot3_22 * t7;
+    let t9: f64 = 0.965_925_826_289_068_3 * c5 + 0.258_819_045_102_520_74 * s5;
+    let t10: f64 = 0.965_925_826_289_068_3 * s5 - 0.258_819_045_102_520_74 * c5;
+    let rot5_11: f64 = rot4_11 * t9 + rot4_12 * t10;
+    let rot5_12: f64 = rot4_12 * t9 - rot4_11 * t10;
+    let rot5_21: f64 = rot4_21 * t9 + rot4_22 * t10;
+    let rot5_22: f64 = rot4_22 * t9 - rot4_21 * t10;
+    let t11: f64 = 0.996_194_698_091_745_5 * c6 - 0.087_155_742_747_658_17 * s6;
+    let t12: f64 = 0.996_194_698_091_745_5 * s6 + 0.087_155_742_747_658_17 * c6;
+    let rot6_11: f64 = rot5_11 * t11 - rot5_12 * t12;
+    let rot6_12: f64 = -rot5_11 * t12 - rot5_12 * t11;
+    let rot6_21: f64 = rot5_21 * t11 - rot5_22 * t12;
+    let rot6_22: f64 = -rot5_21 * t12 - rot5_22 * t11;
+    let ft6x: f64 = tool_wrench[0] * rot6_11 + tool_wrench[1] * rot6_21;
+    let ft6y: f64 = tool_wrench[0] * rot6_12 + tool_wrench[1] * rot6_22;
+    let nt6x: f64 = tool_wrench[3] * rot6_11 + tool_wrench[4] * rot6_21 - 0.015 * ft6y;
+    let nt6y: f64 = tool_wrench[3] * rot6_12 + tool_wrench[4] * rot6_22 + 0.015 * ft6x
+        - 0.13 * tool_wrench[2];
+    let nt6z: f64 = tool_wrench[5] + 0.13 * ft6y;
+    let a1x: f64 = 9.81 * rot1_21;
+    let a1y: f64 = 9.81 * rot1_11;
+    let t13: f64 = qd[0] * qd[0];
+    let t14: f64 = a1x - 0.3 * t13;
+    let t15: f64 = a1y + 0.3 * qdd[0];
+    let a2x: f64 = t1 * t14 + t2 * t15;
+    let a2y: f64 = t1 * t15 - t2 * t14;
+    let w2z: f64 = qd[0] + qd[1];
+    let dw2z: f64 = qdd[0] + qdd[1];
+    let t16: f64 = w2z * w2z;
+    let t17: f64 = a2x - 0.25 * t16;
+    let t18: f64 = a2y + 0.25 * dw2z;
+    let a3x: f64 = c3 * t17 + s3 * t18;
+    let a3y: f64 = c3 * t18 - s3 * t17;
+    let w3z: f64 = qd[2] + w2z;
+    let dw3z: f64 = qdd[2] + dw2z;
+    let t19: f64 = w3z * w3z;
+    let t20: f64 = a3x - 0.2 * t19;
+    let t21: f64 = a3y + 0.2 * dw3z;
+    let a4x: f64 = t7 * t20 - t8 * t21;
+    let a4y: f64 = -t8 * t20 - t7 * t21;
+    let w4z: f64 = qd[3] - w3z;
+    let dw4z: f64 = qdd[3] - dw3z;
+    let t22: f64 = w4z * w4z;
+    let t23: f64 = a4x - 0.15 * t22;
+    let t24: f64 = a4y + 0.15 * dw4z;
+    let a5x: f64 = t9 * t23 + t10 * t24;
+    let a5y: f64 = t9 * t24 - t10 * t23;
+    let w5z: f64 = qd[4] + w4z;
+    let dw5z: f64 = qdd[4] + dw4z;
+    let t25: f64 = w5z * w5z;
+    let t26: f64 = a5x - 0.12 * t25;
+    let t27: f64 = a5y + 0.12 * dw5z;
+    let a6x: f64 = t11 * t26 - t12 * t27;
+    let a6y: f64 = -t12 * t26 - t11 * t27;
+    let w6z: f64 = qd[5] - w5z;
+    let dw6z: f64 = qdd[5] - dw5z;
+    let ac6x: f64 = a6x - 0.063_826_979_472_140_76 * w6z * w6z;
+    let ac6y: f64 = a6y + 0.063_826_979_472_140_76 * dw6z;
+    let idw6x: f64 = -0.000_000_000_000_000_000_000_000_000_000_000_003_009_265_538_105_056
+        * dw6z;
+    let idw6z: f64 = 0.000_822_315_966_862_170_3 * dw6z;
+    let f6x: f64 = 0.545_600_000_000_000_1 * ac6x - ft6x;
+    let f6y: f64 = 0.545_600_000_000_000_1 * ac6y - ft6y;
+    let n6x: f64 = idw6x - 0.008_184 * ac6y - nt6x;
+    let n6y: f64 = 0.008_184 * ac6x
+        - w6z * 0.000_000_000_000_000_000_000_000_000_000_000_003_009_265_538_105_056
+            * w6z - nt6y;
+    let n6z: f64 = idw6z + 0.034_824_000_000_000_01 * ac6y - nt6z;
+    let t28: f64 = t12 * f6x + t11 * f6y;
+    let n5x: f64 = t11 * n6x - t12 * n6y;
+    let n5y: f64 = -(t12 * n6x + t11 * n6y) - 0.12 * tool_wrench[2];
+    let ac5x: f64 = a5x - 0.06 * t25;
+    let ac5y: f64 = a5y + 0.06 * dw5z;
+    let idw5z: f64 = 0.000_691_2 * dw5z;
+    let f5x: f64 = t11 * f6x - t12 * f6y + 0.5184 * ac5x;
+    let f5y: f64 = 0.5184 * ac5y - t28;
+    let n5z: f64 = -n6z - 0.12 * t28 + idw5z + 0.031_103_999_999_999_996 * ac5y;
+    let t29: f64 = t9 * f5x - t10 * f5y;
+    let t30: f64 = t10 * f5x + t9 * f5y;
+    let ac4x: f64 = a4x - 0.075 * t22;
+    let ac4y: f64 = a4y + 0.075 * dw4z;
+    let idw4z: f64 = 0.001_301_4 * dw4z;
+    let f4x: f64 = t29 + 0.648 * ac4x;
+    let f4y: f64 = t30 + 0.648 * ac4y;
+    let n4x: f64 = t9 * n5x - t10 * n5y - 0.02 * t30 - 0.012_960_000_000_000_001 * ac4y;
+    let n4y: f64 = t10 * n5x + t9 * n5y + 0.02 * t29 - 0.15 * tool_wrench[2]
+        + 0.012_960_000_000_000_001 * ac4x;
+    let n4z: f64 = n5z + 0.15 * t30 + idw4z + 0.0486 * ac4y;
+    let t31: f64 = t7 * f4x - t8 * f4y;
+    let t32: f64 = t8 * f4x + t7 * f4y;
+    let ac3x: f64 = a3x - 0.1 * t19;
+    let ac3y: f64 = a3y + 0.1 * dw3z;
+    let idw3z: f64 = 0.002_995_2 * dw3z;
+    let f3x: f64 = t31 + 0.864 * ac3x;
+    let f3y: f64 = 0.864 * ac3y - t32;
+    let n3x: f64 = t7 * n4x - t8 * n4y - 0.03 * t32 + 0.02592 * ac3y;
+    let n3y: f64 = 0.2 * tool_wrench[2] - 0.03 * t31 - (t8 * n4x + t7 * n4y)
+        - 0.02592 * ac3x;
+    let n3z: f64 = -n4z - 0.2 * t32 + idw3z + 0.0864 * ac3y;
+    let t33: f64 = c3 * f3x - s3 * f3y;
+    let t34: f64 = s3 * f3x + c3 * f3y;
+    let ac2x: f64 = a2x - 0.125 * t16;
+    let ac2y: f64 = a2y + 0.125 * dw2z;
+    let idw2z: f64 = 0.005_769 * dw2z;
+    let f2x: f64 = t33 + 1.08 * ac2x;
+    let f2y: f64 = t34 + 1.08 * ac2y;
+    let n2x: f64 = c3 * n3x - s3 * n3y - 0.02 * t34 - 0.0216 * ac2y;
+    let n2y: f64 = s3 * n3x + c3 * n3y + 0.02 * t33 + 0.25 * tool_wrench[2]
+        + 0.0216 * ac2x;
+    let n2z: f64 = n3z + 0.25 * t34 + idw2z + 0.135 * ac2y;
+    let t35: f64 = t1 * f2x - t2 * f2y;
+    let t36: f64 = t2 * f2x + t1 * f2y;
+    let ac1x: f64 = a1x - 0.15 * t13;
+    let ac1y: f64 = a1y + 0.15 * qdd[0];
+    let idw1z: f64 = 0.009_892_8 * qdd[0];
+    let f1x: f64 = t35 + 1.296 * ac1x;
+    let f1y: f64 = t36 + 1.296 * ac1y;
+    let n1x: f64 = t1 * n2x - t2 * n2y - 0.1 * t36 - 0.129_600_000_000_000_02 * ac1y;
+    let n1y: f64 = t2 * n2x + t1 * n2y + 0.1 * t35 + 0.3 * tool_wrench[2]
+        + 0.129_600_000_000_000_02 * ac1x;
+    let n1z: f64 = n2z + 0.3 * t36 + idw1z + 0.1944 * ac1y;
+    [
+        [f1x, f1y, -tool_wrench[2], n1x, n1y, n1z],
+        [f2x, f2y, -tool_wrench[2], n2x, n2y, n2z],
+        [f3x, f3y, -tool_wrench[2], n3x, n3y, n3z],
+        [f4x, f4y, tool_wrench[2], n4x, n4y, n4z],
+        [f5x, f5y, tool_wrench[2], n5x, n5y, n5z],
+        [f6x, f6y, -tool_wrench[2], n6x, n6y, n6z],
     ]
 }
 

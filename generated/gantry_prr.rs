@@ -15,11 +15,22 @@ use eomgen_runtime::lanes::{self, LengthMismatch};
 use eomgen_runtime::{Dynamics, Kinematics, Pose2};
 use eomgen_runtime::Real;
 
-/// Number of joint variables, the length of every argument: joint positions `q` in rad (revolute) or m (prismatic), velocities `qd` per s, accelerations `qdd` per s², and torques `tau` in N·m (forces in N for prismatic joints). Each function says the units of what it returns.
+/// Number of joint variables, the length of every per-joint argument: joint positions `q` in rad (revolute) or m (prismatic), velocities `qd` per s, accelerations `qdd` per s², and torques `tau` in N·m (forces in N for prismatic joints). Each function says the units of what it returns.
 pub const DOF: usize = 3;
 
 /// Number of DH rows, fixed rows included.
 pub const ROWS: usize = 4;
+
+/// The root section of each joint's link, where the joint's wrench (its row of
+/// `joint_wrenches`) enters the link: the link's cross-section and its centroid and axes
+/// in the joint's frame, for [`RootSection::stress`](eomgen_runtime::stress::RootSection::stress)
+/// (Pa). `None` where the description gives the link by its mass properties rather
+/// than a `shape`.
+pub const SECTIONS: [Option<eomgen_runtime::stress::RootSection>; DOF] = [
+    None,
+    None,
+    None,
+];
 
 /// States per step of the batch functions (`*_batch`): the lanes of
 /// [`Lanes`](lanes::Lanes), as many as a 256-bit vector register holds.
@@ -305,6 +316,48 @@ pub fn inverse_dynamics_batch(
     Ok(())
 }
 
+/// Joint torques for a motion against a load at the tool: `τ = M(q) q̈ + C(q, q̇) q̇ + g(q) + friction(q̇) − J(q)ᵀ f`, N·m (N for prismatic joints).
+///
+/// `tool_wrench` is `f = [fx, fy, fz, mx, my, mz]`, N and N·m: the wrench the load exerts *on* the robot, in the base frame's axes, about the tool frame's origin (a 1 N weight hanging from the tool, gravity along −z, is `[0, 0, -1, 0, 0, 0]`); `J` is the geometric Jacobian of the tool frame's origin, rows `[v, ω]`. So `−Jᵀ f` is what the joints add to hold the load, and with `f = 0` this is `inverse_dynamics`. A planar chain's torques read `fx`, `fy` and `mz` only.
+///
+/// Computed in the Lagrange closed form (45 mul, 32 add, 0 div, 2 trig; the unrolled Newton–Euler would take 44 mul, 34 add, 0 div, 2 trig).
+///
+/// Arguments but `tool_wrench` are per joint, in the units given at [`DOF`].
+#[must_use]
+pub fn inverse_dynamics_loaded(
+    q: &[f64; DOF],
+    qd: &[f64; DOF],
+    qdd: &[f64; DOF],
+    tool_wrench: &[f64; 6],
+) -> [f64; DOF] {
+    let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
+    let c23: f64 = c2 * c3 - s2 * s3;
+    let s23: f64 = s2 * c3 + c2 * s3;
+    let cqd1: f64 = c23
+        * (qd[1] * (-0.15 * qd[2] - 0.075 * qd[1]) - 0.075 * qd[2] * qd[2])
+        - 0.42 * c2 * qd[1] * qd[1];
+    let cqd2: f64 = s3 * qd[2] * (-0.0525 * qd[1] - 0.02625 * qd[2]);
+    let cqd3: f64 = 0.02625 * s3 * qd[1] * qd[1];
+    let g3: f64 = 0.73575 * c23;
+    let g2: f64 = 4.1202 * c2 + g3;
+    let m31: f64 = -0.075 * s23;
+    let m21: f64 = m31 - 0.42 * s2;
+    let m22: f64 = 0.0525 * c3 + 0.135_205;
+    let m32: f64 = 0.02625 * c3 + 0.012_545;
+    let j13: f64 = -0.25 * s23;
+    let j12: f64 = j13 - 0.35 * s2;
+    let j23: f64 = 0.25 * c23;
+    let j22: f64 = 0.35 * c2 + j23;
+    let jtf2: f64 = tool_wrench[5] + tool_wrench[0] * j12 + tool_wrench[1] * j22;
+    let jtf3: f64 = tool_wrench[5] + tool_wrench[0] * j13 + tool_wrench[1] * j23;
+    [
+        20.0 * qd[0] + 5.0 * Real::signum0(qd[0]) + cqd1 + 5.3 * qdd[0] + qdd[1] * m21
+            + qdd[2] * m31 - tool_wrench[0],
+        cqd2 + g2 + qdd[0] * m21 + qdd[1] * m22 + qdd[2] * m32 - jtf2,
+        cqd3 + g3 + qdd[0] * m31 + qdd[1] * m32 + 0.012_545 * qdd[2] - jtf3,
+    ]
+}
+
 /// Joint accelerations under torques: solves `M(q) q̈ = τ − C(q, q̇) q̇ − g(q) − friction(q̇)` by an unrolled
 /// `LDLᵀ` factorisation of `M`. `M` is positive definite for every valid description (each joint moves a body
 /// with mass or inertia, or has armature), so the pivots `d` are positive and the divisions safe.
@@ -470,6 +523,77 @@ pub fn joint_wrenches(
         [f1x, 0.0, f1z, 0.0, n2z, 0.0],
         [f2x, f2y, 0.0, 0.0, 0.0, n2z],
         [f3x, f3y, 0.0, 0.0, 0.0, n3z],
+    ]
+}
+
+/// The joint reaction wrenches of a motion against a load at the tool: for each joint, `[fx, fy, fz, mx, my, mz]`, N and N·m, as [`joint_wrenches`] gives them (in the joint's frame, at its origin, from the body before the joint on the body after it), with the load `tool_wrench` acting on the robot.
+///
+/// `tool_wrench` is `[fx, fy, fz, mx, my, mz]`, N and N·m, the wrench the load exerts on the robot, in the base frame's axes, about the tool frame's origin, as [`inverse_dynamics_loaded`] takes it; with it zero this is [`joint_wrenches`].
+///
+/// Steps:
+/// 1. Each joint frame's pose, composed from the base out, its placement then its joint's motion (`rot3_12`, `o3x`: joint frame 3's rotation and origin).
+/// 2. The tool wrench `tool_wrench` in the axes of the joint frame the tool rides on, about its origin (`ft3x`, `nt3x`: in joint frame 3's).
+/// 3. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
+/// 4. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), then the force and moment on everything beyond each joint (`f3x`, `n3x`), carried joint by joint to the base.
+///
+/// Computed in the unrolled Newton–Euler (57 mul, 41 add, 0 div, 2 trig).
+///
+/// Arguments but `tool_wrench` are per joint, in the units given at [`DOF`].
+#[must_use]
+#[allow(
+    clippy::similar_names,
+    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
+)]
+pub fn joint_wrenches_loaded(
+    q: &[f64; DOF],
+    qd: &[f64; DOF],
+    qdd: &[f64; DOF],
+    tool_wrench: &[f64; 6],
+) -> [[f64; 6]; DOF] {
+    let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
+    let rot3_11: f64 = c2 * c3 - s2 * s3;
+    let t1: f64 = c2 * s3;
+    let t2: f64 = s2 * c3;
+    let rot3_12: f64 = -t1 - t2;
+    let rot3_21: f64 = t1 + t2;
+    let ft3x: f64 = tool_wrench[0] * rot3_11 + tool_wrench[1] * rot3_21;
+    let ft3y: f64 = tool_wrench[0] * rot3_12 + tool_wrench[1] * rot3_11;
+    let nt3x: f64 = tool_wrench[3] * rot3_11 + tool_wrench[4] * rot3_21;
+    let nt3y: f64 = tool_wrench[3] * rot3_12 + tool_wrench[4] * rot3_11
+        - 0.25 * tool_wrench[2];
+    let nt3z: f64 = tool_wrench[5] + 0.25 * ft3y;
+    let a2x: f64 = 9.81 * s2 + c2 * qdd[0];
+    let a2y: f64 = 9.81 * c2 - s2 * qdd[0];
+    let t3: f64 = qd[1] * qd[1];
+    let t4: f64 = a2x - 0.35 * t3;
+    let t5: f64 = a2y + 0.35 * qdd[1];
+    let a3x: f64 = c3 * t4 + s3 * t5;
+    let a3y: f64 = c3 * t5 - s3 * t4;
+    let w3z: f64 = qd[1] + qd[2];
+    let dw3z: f64 = qdd[1] + qdd[2];
+    let ac3x: f64 = a3x - 0.125 * w3z * w3z;
+    let ac3y: f64 = a3y + 0.125 * dw3z;
+    let idw3z: f64 = 0.00317 * dw3z;
+    let f3x: f64 = 0.6 * ac3x - ft3x;
+    let f3y: f64 = 0.6 * ac3y - ft3y;
+    let n3z: f64 = idw3z + 0.075 * ac3y - nt3z;
+    let t6: f64 = s3 * f3x + c3 * f3y;
+    let n2x: f64 = s3 * nt3y - c3 * nt3x;
+    let n2y: f64 = -s3 * nt3x - c3 * nt3y + 0.35 * tool_wrench[2];
+    let ac2x: f64 = a2x - 0.175 * t3;
+    let ac2y: f64 = a2y + 0.175 * qdd[1];
+    let idw2z: f64 = 0.01241 * qdd[1];
+    let f2x: f64 = c3 * f3x - s3 * f3y + 1.2 * ac2x;
+    let f2y: f64 = t6 + 1.2 * ac2y;
+    let n2z: f64 = n3z + 0.35 * t6 + idw2z + 0.21 * ac2y;
+    let n1x: f64 = s2 * n2x + c2 * n2y;
+    let n1z: f64 = -(s2 * n2y - c2 * n2x);
+    let f1x: f64 = s2 * f2x + c2 * f2y + 29.43;
+    let f1z: f64 = 3.0 * qdd[0] - (s2 * f2y - c2 * f2x);
+    [
+        [f1x, -tool_wrench[2], f1z, n1x, n2z, n1z],
+        [f2x, f2y, -tool_wrench[2], n2x, n2y, n2z],
+        [f3x, f3y, -tool_wrench[2], -nt3x, -nt3y, n3z],
     ]
 }
 

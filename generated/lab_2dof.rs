@@ -14,11 +14,18 @@ use eomgen_runtime::lanes::{self, LengthMismatch};
 use eomgen_runtime::{Dynamics, Kinematics, Pose2};
 use eomgen_runtime::Real;
 
-/// Number of joint variables, the length of every argument: joint positions `q` in rad (revolute) or m (prismatic), velocities `qd` per s, accelerations `qdd` per s², and torques `tau` in N·m (forces in N for prismatic joints). Each function says the units of what it returns.
+/// Number of joint variables, the length of every per-joint argument: joint positions `q` in rad (revolute) or m (prismatic), velocities `qd` per s, accelerations `qdd` per s², and torques `tau` in N·m (forces in N for prismatic joints). Each function says the units of what it returns.
 pub const DOF: usize = 2;
 
 /// Number of DH rows, fixed rows included.
 pub const ROWS: usize = 3;
+
+/// The root section of each joint's link, where the joint's wrench (its row of
+/// `joint_wrenches`) enters the link: the link's cross-section and its centroid and axes
+/// in the joint's frame, for [`RootSection::stress`](eomgen_runtime::stress::RootSection::stress)
+/// (Pa). `None` where the description gives the link by its mass properties rather
+/// than a `shape`.
+pub const SECTIONS: [Option<eomgen_runtime::stress::RootSection>; DOF] = [None, None];
 
 /// States per step of the batch functions (`*_batch`): the lanes of
 /// [`Lanes`](lanes::Lanes), as many as a 256-bit vector register holds.
@@ -272,6 +279,41 @@ pub fn inverse_dynamics_batch(
     Ok(())
 }
 
+/// Joint torques for a motion against a load at the tool: `τ = M(q) q̈ + C(q, q̇) q̇ + g(q) + friction(q̇) − J(q)ᵀ f`, N·m (N for prismatic joints).
+///
+/// `tool_wrench` is `f = [fx, fy, fz, mx, my, mz]`, N and N·m: the wrench the load exerts *on* the robot, in the base frame's axes, about the tool frame's origin (a 1 N weight hanging from the tool, gravity along −z, is `[0, 0, -1, 0, 0, 0]`); `J` is the geometric Jacobian of the tool frame's origin, rows `[v, ω]`. So `−Jᵀ f` is what the joints add to hold the load, and with `f = 0` this is `inverse_dynamics`. A planar chain's torques read `fx`, `fy` and `mz` only.
+///
+/// Computed in the Lagrange closed form (27 mul, 20 add, 0 div, 2 trig; the unrolled Newton–Euler would take 31 mul, 23 add, 0 div, 2 trig).
+///
+/// Arguments but `tool_wrench` are per joint, in the units given at [`DOF`].
+#[must_use]
+pub fn inverse_dynamics_loaded(
+    q: &[f64; DOF],
+    qd: &[f64; DOF],
+    qdd: &[f64; DOF],
+    tool_wrench: &[f64; 6],
+) -> [f64; DOF] {
+    let ([s1, s2], [c1, c2]) = Real::sin_cos_array([q[0], q[1]]);
+    let cqd1: f64 = s2 * qd[1] * (-0.020_736 * qd[0] - 0.010_368 * qd[1]);
+    let cqd2: f64 = 0.010_368 * s2 * qd[0] * qd[0];
+    let c12: f64 = c1 * c2 - s1 * s2;
+    let s12: f64 = s1 * c2 + c1 * s2;
+    let g2: f64 = 0.254_275_2 * c12;
+    let g1: f64 = 1.553_904_000_000_000_2 * c1 + g2;
+    let m11: f64 = 0.020_736 * c2 + 0.057_950_400_000_000_006;
+    let m21: f64 = 0.010_368 * c2 + 0.004_163_399_999_999_999;
+    let j12: f64 = -0.2 * s12;
+    let j11: f64 = j12 - 0.4 * s1;
+    let j22: f64 = 0.2 * c12;
+    let j21: f64 = 0.4 * c1 + j22;
+    let jtf1: f64 = tool_wrench[5] + tool_wrench[0] * j11 + tool_wrench[1] * j21;
+    let jtf2: f64 = tool_wrench[5] + tool_wrench[0] * j12 + tool_wrench[1] * j22;
+    [
+        cqd1 + g1 + qdd[0] * m11 + qdd[1] * m21 - jtf1,
+        cqd2 + g2 + qdd[0] * m21 + 0.004_163_399_999_999_999 * qdd[1] - jtf2,
+    ]
+}
+
 /// Joint accelerations under torques: solves `M(q) q̈ = τ − C(q, q̇) q̇ − g(q) − friction(q̇)` by an unrolled
 /// `LDLᵀ` factorisation of `M`. `M` is positive definite for every valid description (each joint moves a body
 /// with mass or inertia, or has armature), so the pivots `d` are positive and the divisions safe.
@@ -408,6 +450,72 @@ pub fn joint_wrenches(
     let f1y: f64 = t4 + 0.36 * ac1y;
     let n1z: f64 = n2z + 0.4 * t4 + idw1z + 0.072 * ac1y;
     [[f1x, f1y, 0.0, 0.0, 0.0, n1z], [f2x, f2y, 0.0, 0.0, 0.0, n2z]]
+}
+
+/// The joint reaction wrenches of a motion against a load at the tool: for each joint, `[fx, fy, fz, mx, my, mz]`, N and N·m, as [`joint_wrenches`] gives them (in the joint's frame, at its origin, from the body before the joint on the body after it), with the load `tool_wrench` acting on the robot.
+///
+/// `tool_wrench` is `[fx, fy, fz, mx, my, mz]`, N and N·m, the wrench the load exerts on the robot, in the base frame's axes, about the tool frame's origin, as [`inverse_dynamics_loaded`] takes it; with it zero this is [`joint_wrenches`].
+///
+/// Steps:
+/// 1. Each joint frame's pose, composed from the base out, its placement then its joint's motion (`rot3_12`, `o3x`: joint frame 3's rotation and origin).
+/// 2. The tool wrench `tool_wrench` in the axes of the joint frame the tool rides on, about its origin (`ft3x`, `nt3x`: in joint frame 3's).
+/// 3. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
+/// 4. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), then the force and moment on everything beyond each joint (`f3x`, `n3x`), carried joint by joint to the base.
+///
+/// Computed in the unrolled Newton–Euler (46 mul, 33 add, 0 div, 2 trig).
+///
+/// Arguments but `tool_wrench` are per joint, in the units given at [`DOF`].
+#[must_use]
+#[allow(
+    clippy::similar_names,
+    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
+)]
+pub fn joint_wrenches_loaded(
+    q: &[f64; DOF],
+    qd: &[f64; DOF],
+    qdd: &[f64; DOF],
+    tool_wrench: &[f64; 6],
+) -> [[f64; 6]; DOF] {
+    let ([s1, s2], [c1, c2]) = Real::sin_cos_array([q[0], q[1]]);
+    let rot2_11: f64 = c1 * c2 - s1 * s2;
+    let t1: f64 = c1 * s2;
+    let t2: f64 = s1 * c2;
+    let rot2_12: f64 = -t1 - t2;
+    let rot2_21: f64 = t1 + t2;
+    let ft2x: f64 = tool_wrench[0] * rot2_11 + tool_wrench[1] * rot2_21;
+    let ft2y: f64 = tool_wrench[0] * rot2_12 + tool_wrench[1] * rot2_11;
+    let nt2x: f64 = tool_wrench[3] * rot2_11 + tool_wrench[4] * rot2_21;
+    let nt2y: f64 = tool_wrench[3] * rot2_12 + tool_wrench[4] * rot2_11
+        - 0.2 * tool_wrench[2];
+    let nt2z: f64 = tool_wrench[5] + 0.2 * ft2y;
+    let a1x: f64 = 9.81 * s1;
+    let a1y: f64 = 9.81 * c1;
+    let t3: f64 = qd[0] * qd[0];
+    let t4: f64 = a1x - 0.4 * t3;
+    let t5: f64 = a1y + 0.4 * qdd[0];
+    let a2x: f64 = c2 * t4 + s2 * t5;
+    let a2y: f64 = c2 * t5 - s2 * t4;
+    let w2z: f64 = qd[0] + qd[1];
+    let dw2z: f64 = qdd[0] + qdd[1];
+    let ac2x: f64 = a2x - 0.12 * w2z * w2z;
+    let ac2y: f64 = a2y + 0.12 * dw2z;
+    let idw2z: f64 = 0.001_053 * dw2z;
+    let f2x: f64 = 0.216 * ac2x - ft2x;
+    let f2y: f64 = 0.216 * ac2y - ft2y;
+    let n2z: f64 = idw2z + 0.02592 * ac2y - nt2z;
+    let t6: f64 = s2 * f2x + c2 * f2y;
+    let n1x: f64 = s2 * nt2y - c2 * nt2x;
+    let n1y: f64 = -s2 * nt2x - c2 * nt2y + 0.4 * tool_wrench[2];
+    let ac1x: f64 = a1x - 0.2 * t3;
+    let ac1y: f64 = a1y + 0.2 * qdd[0];
+    let idw1z: f64 = 0.004_827 * qdd[0];
+    let f1x: f64 = c2 * f2x - s2 * f2y + 0.36 * ac1x;
+    let f1y: f64 = t6 + 0.36 * ac1y;
+    let n1z: f64 = n2z + 0.4 * t6 + idw1z + 0.072 * ac1y;
+    [
+        [f1x, f1y, -tool_wrench[2], n1x, n1y, n1z],
+        [f2x, f2y, -tool_wrench[2], -nt2x, -nt2y, n2z],
+    ]
 }
 
 /// Kinetic energy `½ q̇ᵀ M(q) q̇`, J, armature included.

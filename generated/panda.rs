@@ -19,11 +19,26 @@ use eomgen_runtime::lanes::{self, LengthMismatch};
 use eomgen_runtime::{Dynamics, Kinematics, Pose3};
 use eomgen_runtime::Real;
 
-/// Number of joint variables, the length of every argument: joint positions `q` in rad (revolute) or m (prismatic), velocities `qd` per s, accelerations `qdd` per s², and torques `tau` in N·m (forces in N for prismatic joints). Each function says the units of what it returns.
+/// Number of joint variables, the length of every per-joint argument: joint positions `q` in rad (revolute) or m (prismatic), velocities `qd` per s, accelerations `qdd` per s², and torques `tau` in N·m (forces in N for prismatic joints). Each function says the units of what it returns.
 pub const DOF: usize = 7;
 
 /// Number of DH rows, fixed rows included.
 pub const ROWS: usize = 8;
+
+/// The root section of each joint's link, where the joint's wrench (its row of
+/// `joint_wrenches`) enters the link: the link's cross-section and its centroid and axes
+/// in the joint's frame, for [`RootSection::stress`](eomgen_runtime::stress::RootSection::stress)
+/// (Pa). `None` where the description gives the link by its mass properties rather
+/// than a `shape`.
+pub const SECTIONS: [Option<eomgen_runtime::stress::RootSection>; DOF] = [
+    None,
+    None,
+    None,
+    None,
+    None,
+    None,
+    None,
+];
 
 /// States per step of the batch functions (`*_batch`): the lanes of
 /// [`Lanes`](lanes::Lanes), as many as a 256-bit vector register holds.
@@ -2868,6 +2883,344 @@ pub fn inverse_dynamics_batch(
     Ok(())
 }
 
+/// Joint torques for a motion against a load at the tool: `τ = M(q) q̈ + C(q, q̇) q̇ + g(q) + friction(q̇) − J(q)ᵀ f`, N·m (N for prismatic joints).
+///
+/// `tool_wrench` is `f = [fx, fy, fz, mx, my, mz]`, N and N·m: the wrench the load exerts *on* the robot, in the base frame's axes, about the tool frame's origin (a 1 N weight hanging from the tool, gravity along −z, is `[0, 0, -1, 0, 0, 0]`); `J` is the geometric Jacobian of the tool frame's origin, rows `[v, ω]`. So `−Jᵀ f` is what the joints add to hold the load, and with `f = 0` this is `inverse_dynamics`. A planar chain's torques read `fx`, `fy` and `mz` only.
+///
+/// Steps:
+/// 1. Each joint frame's pose, composed from the base out, its placement then its joint's motion (`rot3_12`, `o3x`: joint frame 3's rotation and origin).
+/// 2. The tool wrench `tool_wrench` in the axes of the joint frame the tool rides on, about its origin (`ft3x`, `nt3x`: in joint frame 3's).
+/// 3. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
+/// 4. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 5. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
+///
+/// Computed in the unrolled Newton–Euler (509 mul, 422 add, 0 div, 7 trig).
+///
+/// Arguments but `tool_wrench` are per joint, in the units given at [`DOF`].
+#[must_use]
+#[allow(
+    clippy::similar_names,
+    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
+)]
+#[allow(clippy::too_many_lines, reason = "the formula, unrolled")]
+pub fn inverse_dynamics_loaded(
+    q: &[f64; DOF],
+    qd: &[f64; DOF],
+    qdd: &[f64; DOF],
+    tool_wrench: &[f64; 6],
+) -> [f64; DOF] {
+    let ([s1, s2, s3, s4, s5, s6, s7], [c1, c2, c3, c4, c5, c6, c7]) = Real::sin_cos_array([
+        q[0],
+        q[1],
+        q[2],
+        q[3],
+        q[4],
+        q[5],
+        q[6],
+    ]);
+    let rot2_11: f64 = c1 * c2;
+    let rot3_13: f64 = c1 * s2;
+    let rot2_21: f64 = s1 * c2;
+    let rot3_23: f64 = s1 * s2;
+    let rot3_11: f64 = c3 * rot2_11 - s1 * s3;
+    let rot3_12: f64 = -s3 * rot2_11 - s1 * c3;
+    let rot3_21: f64 = c3 * rot2_21 + c1 * s3;
+    let rot3_22: f64 = c1 * c3 - s3 * rot2_21;
+    let t1: f64 = s2 * c3;
+    let rot3_32: f64 = s2 * s3;
+    let rot4_11: f64 = c4 * rot3_11 + s4 * rot3_13;
+    let rot4_12: f64 = c4 * rot3_13 - s4 * rot3_11;
+    let rot4_21: f64 = c4 * rot3_21 + s4 * rot3_23;
+    let rot4_22: f64 = c4 * rot3_23 - s4 * rot3_21;
+    let rot4_31: f64 = c2 * s4 - c4 * t1;
+    let rot4_32: f64 = s4 * t1 + c2 * c4;
+    let rot5_11: f64 = c5 * rot4_11 + s5 * rot3_12;
+    let rot5_12: f64 = c5 * rot3_12 - s5 * rot4_11;
+    let rot5_21: f64 = c5 * rot4_21 + s5 * rot3_22;
+    let rot5_22: f64 = c5 * rot3_22 - s5 * rot4_21;
+    let rot5_31: f64 = c5 * rot4_31 + s5 * rot3_32;
+    let rot5_32: f64 = c5 * rot3_32 - s5 * rot4_31;
+    let rot6_11: f64 = c6 * rot5_11 + s6 * rot4_12;
+    let rot6_12: f64 = c6 * rot4_12 - s6 * rot5_11;
+    let rot6_21: f64 = c6 * rot5_21 + s6 * rot4_22;
+    let rot6_22: f64 = c6 * rot4_22 - s6 * rot5_21;
+    let rot6_31: f64 = c6 * rot5_31 + s6 * rot4_32;
+    let rot6_32: f64 = c6 * rot4_32 - s6 * rot5_31;
+    let rot7_11: f64 = c7 * rot6_11 - s7 * rot5_12;
+    let rot7_12: f64 = -s7 * rot6_11 - c7 * rot5_12;
+    let rot7_21: f64 = c7 * rot6_21 - s7 * rot5_22;
+    let rot7_22: f64 = -s7 * rot6_21 - c7 * rot5_22;
+    let rot7_31: f64 = c7 * rot6_31 - s7 * rot5_32;
+    let rot7_32: f64 = -s7 * rot6_31 - c7 * rot5_32;
+    let ft7x: f64 = tool_wrench[0] * rot7_11 + tool_wrench[1] * rot7_21
+        + tool_wrench[2] * rot7_31;
+    let ft7y: f64 = tool_wrench[0] * rot7_12 + tool_wrench[1] * rot7_22
+        + tool_wrench[2] * rot7_32;
+    let ft7z: f64 = -tool_wrench[0] * rot6_12 - tool_wrench[1] * rot6_22
+        - tool_wrench[2] * rot6_32;
+    let nt7z: f64 = -tool_wrench[3] * rot6_12 - tool_wrench[4] * rot6_22
+        - tool_wrench[5] * rot6_32;
+    let nt7x: f64 = tool_wrench[3] * rot7_11 + tool_wrench[4] * rot7_21
+        + tool_wrench[5] * rot7_31 - 0.107 * ft7y;
+    let nt7y: f64 = tool_wrench[3] * rot7_12 + tool_wrench[4] * rot7_22
+        + tool_wrench[5] * rot7_32 + 0.107 * ft7x;
+    let t2: f64 = qd[0] * qd[0];
+    let t3: f64 = s2 * qd[0];
+    let t4: f64 = c2 * qd[0];
+    let a2x: f64 = -9.81 * s2;
+    let a3z: f64 = 9.81 * c2;
+    let t5: f64 = -qd[1] * t4;
+    let t6: f64 = qd[1] * t3;
+    let dw2x: f64 = t5 - s2 * qdd[0];
+    let dw2y: f64 = t6 - c2 * qdd[0];
+    let w3x: f64 = s3 * qd[1] - c3 * t3;
+    let w3y: f64 = s3 * t3 + c3 * qd[1];
+    let a3x: f64 = c3 * a2x;
+    let a3y: f64 = -s3 * a2x;
+    let w3z: f64 = qd[2] + t4;
+    let dw3x: f64 = c3 * dw2x + s3 * qdd[1] + qd[2] * w3y;
+    let dw3y: f64 = c3 * qdd[1] - s3 * dw2x - qd[2] * w3x;
+    let dw3z: f64 = qdd[2] - dw2y;
+    let t7: f64 = w3x * w3x;
+    let t8: f64 = w3y * w3y;
+    let t9: f64 = w3z * w3z;
+    let t10: f64 = t8 + t9;
+    let t11: f64 = w3x * w3y;
+    let u3_12: f64 = t11 - dw3z;
+    let t12: f64 = w3x * w3z;
+    let u3_13: f64 = dw3y + t12;
+    let u3_21: f64 = dw3z + t11;
+    let t13: f64 = w3y * w3z;
+    let u3_23: f64 = t13 - dw3x;
+    let u3_31: f64 = t12 - dw3y;
+    let u3_32: f64 = dw3x + t13;
+    let t14: f64 = t7 + t8;
+    let t15: f64 = a3x + 0.316 * u3_13 - 0.0825 * t10;
+    let a4z: f64 = -(a3y + 0.0825 * u3_21 + 0.316 * u3_23);
+    let t16: f64 = a3z + 0.0825 * u3_31 - 0.316 * t14;
+    let w4x: f64 = c4 * w3x + s4 * w3z;
+    let w4y: f64 = c4 * w3z - s4 * w3x;
+    let a4x: f64 = c4 * t15 + s4 * t16;
+    let a4y: f64 = c4 * t16 - s4 * t15;
+    let w4z: f64 = qd[3] - w3y;
+    let dw4x: f64 = c4 * dw3x + s4 * dw3z + qd[3] * w4y;
+    let dw4y: f64 = c4 * dw3z - s4 * dw3x - qd[3] * w4x;
+    let dw4z: f64 = qdd[3] - dw3y;
+    let t17: f64 = w4x * w4x;
+    let t18: f64 = w4y * w4y;
+    let t19: f64 = w4z * w4z;
+    let t20: f64 = t18 + t19;
+    let t21: f64 = w4x * w4y;
+    let u4_12: f64 = t21 - dw4z;
+    let t22: f64 = w4x * w4z;
+    let u4_13: f64 = dw4y + t22;
+    let u4_21: f64 = dw4z + t21;
+    let t23: f64 = w4y * w4z;
+    let u4_23: f64 = t23 - dw4x;
+    let u4_31: f64 = t22 - dw4y;
+    let u4_32: f64 = dw4x + t23;
+    let t24: f64 = a4x + 0.0825 * t20;
+    let a5z: f64 = a4y - 0.0825 * u4_21;
+    let t25: f64 = a4z - 0.0825 * u4_31;
+    let w5x: f64 = c5 * w4x - s5 * w4z;
+    let w5y: f64 = -s5 * w4x - c5 * w4z;
+    let a5x: f64 = c5 * t24 - s5 * t25;
+    let a5y: f64 = -s5 * t24 - c5 * t25;
+    let w5z: f64 = qd[4] + w4y;
+    let dw5x: f64 = c5 * dw4x - s5 * dw4z + qd[4] * w5y;
+    let dw5y: f64 = -s5 * dw4x - c5 * dw4z - qd[4] * w5x;
+    let dw5z: f64 = qdd[4] + dw4y;
+    let t26: f64 = w5x * w5x;
+    let t27: f64 = w5y * w5y;
+    let t28: f64 = w5z * w5z;
+    let t29: f64 = w5x * w5y;
+    let u5_12: f64 = t29 - dw5z;
+    let t30: f64 = w5x * w5z;
+    let u5_13: f64 = dw5y + t30;
+    let u5_21: f64 = dw5z + t29;
+    let t31: f64 = w5y * w5z;
+    let u5_23: f64 = t31 - dw5x;
+    let u5_31: f64 = t30 - dw5y;
+    let u5_32: f64 = dw5x + t31;
+    let t32: f64 = t26 + t27;
+    let t33: f64 = a5x + 0.384 * u5_13;
+    let a6z: f64 = -(a5y + 0.384 * u5_23);
+    let t34: f64 = a5z - 0.384 * t32;
+    let w6x: f64 = c6 * w5x + s6 * w5z;
+    let w6y: f64 = c6 * w5z - s6 * w5x;
+    let a6x: f64 = c6 * t33 + s6 * t34;
+    let a6y: f64 = c6 * t34 - s6 * t33;
+    let w6z: f64 = qd[5] - w5y;
+    let dw6x: f64 = c6 * dw5x + s6 * dw5z + qd[5] * w6y;
+    let dw6y: f64 = c6 * dw5z - s6 * dw5x - qd[5] * w6x;
+    let dw6z: f64 = qdd[5] - dw5y;
+    let t35: f64 = w6x * w6x;
+    let t36: f64 = w6y * w6y;
+    let t37: f64 = w6z * w6z;
+    let t38: f64 = t36 + t37;
+    let t39: f64 = w6x * w6y;
+    let u6_12: f64 = t39 - dw6z;
+    let t40: f64 = w6x * w6z;
+    let u6_13: f64 = dw6y + t40;
+    let u6_21: f64 = dw6z + t39;
+    let t41: f64 = w6y * w6z;
+    let u6_23: f64 = t41 - dw6x;
+    let u6_31: f64 = t40 - dw6y;
+    let u6_32: f64 = dw6x + t41;
+    let t42: f64 = a6x - 0.088 * t38;
+    let a7z: f64 = -(a6y + 0.088 * u6_21);
+    let t43: f64 = a6z + 0.088 * u6_31;
+    let w7x: f64 = c7 * w6x + s7 * w6z;
+    let w7y: f64 = c7 * w6z - s7 * w6x;
+    let a7x: f64 = c7 * t42 + s7 * t43;
+    let a7y: f64 = c7 * t43 - s7 * t42;
+    let w7z: f64 = qd[6] - w6y;
+    let dw7x: f64 = c7 * dw6x + s7 * dw6z + qd[6] * w7y;
+    let dw7y: f64 = c7 * dw6z - s7 * dw6x - qd[6] * w7x;
+    let dw7z: f64 = qdd[6] - dw6y;
+    let t44: f64 = w7x * w7x;
+    let t45: f64 = w7y * w7y;
+    let t46: f64 = w7z * w7z;
+    let t47: f64 = w7x * w7y;
+    let u7_12: f64 = t47 - dw7z;
+    let t48: f64 = w7x * w7z;
+    let u7_13: f64 = dw7y + t48;
+    let u7_21: f64 = dw7z + t47;
+    let t49: f64 = w7y * w7z;
+    let u7_23: f64 = t49 - dw7x;
+    let u7_31: f64 = t48 - dw7y;
+    let u7_32: f64 = dw7x + t49;
+    let ac7x: f64 = a7x - 0.010_517 * (t45 + t46) - 0.004_252 * u7_12
+        + 0.061_597 * u7_13;
+    let ac7y: f64 = a7y + 0.010_517 * u7_21 + 0.004_252 * (t44 + t46)
+        + 0.061_597 * u7_23;
+    let ac7z: f64 = a7z + 0.010_517 * u7_31 - 0.004_252 * u7_32
+        - 0.061_597 * (t44 + t45);
+    let idw7x: f64 = 0.012_516 * dw7x - 0.000_428 * dw7y - 0.001_196 * dw7z;
+    let idw7y: f64 = 0.010_027 * dw7y - 0.000_428 * dw7x - 0.000_741 * dw7z;
+    let idw7z: f64 = 0.004_815 * dw7z - 0.001_196 * dw7x - 0.000_741 * dw7y;
+    let iw7x: f64 = 0.012_516 * w7x - 0.000_428 * w7y - 0.001_196 * w7z;
+    let iw7y: f64 = 0.010_027 * w7y - 0.000_428 * w7x - 0.000_741 * w7z;
+    let iw7z: f64 = 0.004_815 * w7z - 0.001_196 * w7x - 0.000_741 * w7y;
+    let f7x: f64 = 0.735_522 * ac7x - ft7x;
+    let f7y: f64 = 0.735_522 * ac7y - ft7y;
+    let f7z: f64 = 0.735_522 * ac7z - ft7z;
+    let n7x: f64 = idw7x + w7y * iw7z - w7z * iw7y - 0.003_127_439_543_999_999_6 * ac7z
+        - 0.045_305_948_634 * ac7y - nt7x;
+    let n7y: f64 = idw7y + w7z * iw7x - w7x * iw7z + 0.045_305_948_634 * ac7x
+        - 0.007_735_484_874 * ac7z - nt7y;
+    let tau7: f64 = idw7z + w7x * iw7y - w7y * iw7x + 0.007_735_484_874 * ac7y
+        + 0.003_127_439_543_999_999_6 * ac7x - nt7z;
+    let t50: f64 = s7 * f7x + c7 * f7y;
+    let ac6x: f64 = a6x - 0.060_149 * t38 - 0.014_117 * u6_12 - 0.010_517 * u6_13;
+    let ac6y: f64 = a6y + 0.060_149 * u6_21 + 0.014_117 * (t35 + t37)
+        - 0.010_517 * u6_23;
+    let ac6z: f64 = a6z + 0.060_149 * u6_31 - 0.014_117 * u6_32
+        + 0.010_517 * (t35 + t36);
+    let idw6x: f64 = 0.001_964 * dw6x + 0.000_109 * dw6y - 0.001_158 * dw6z;
+    let idw6y: f64 = 0.000_109 * dw6x + 0.004_354 * dw6y + 0.000_341 * dw6z;
+    let idw6z: f64 = 0.000_341 * dw6y - 0.001_158 * dw6x + 0.005_433 * dw6z;
+    let iw6x: f64 = 0.001_964 * w6x + 0.000_109 * w6y - 0.001_158 * w6z;
+    let iw6y: f64 = 0.000_109 * w6x + 0.004_354 * w6y + 0.000_341 * w6z;
+    let iw6z: f64 = 0.000_341 * w6y - 0.001_158 * w6x + 0.005_433 * w6z;
+    let f6x: f64 = c7 * f7x - s7 * f7y + 1.666_555 * ac6x;
+    let f6y: f64 = 1.666_555 * ac6y - f7z;
+    let f6z: f64 = t50 + 1.666_555 * ac6z;
+    let n6x: f64 = c7 * n7x - s7 * n7y + idw6x + w6y * iw6z - w6z * iw6y
+        + 0.017_527_158_935_000_002 * ac6y - 0.023_526_756_935 * ac6z;
+    let n6y: f64 = -tau7 - 0.088 * t50 + idw6y + w6z * iw6x - w6x * iw6z
+        - 0.017_527_158_935_000_002 * ac6x - 0.100_241_616_695_000_01 * ac6z;
+    let tau6: f64 = s7 * n7x + c7 * n7y - 0.088 * f7z + idw6z + w6x * iw6y - w6y * iw6x
+        + 0.100_241_616_695_000_01 * ac6y + 0.023_526_756_935 * ac6x;
+    let t51: f64 = c6 * f6x - s6 * f6y;
+    let ac5x: f64 = a5x + 0.011_953 * (t27 + t28) + 0.041_065 * u5_12
+        + 0.345_563 * u5_13;
+    let ac5y: f64 = a5y - 0.011_953 * u5_21 - 0.041_065 * (t26 + t28)
+        + 0.345_563 * u5_23;
+    let ac5z: f64 = a5z - 0.011_953 * u5_31 + 0.041_065 * u5_32 - 0.345_563 * t32;
+    let idw5x: f64 = 0.035_549 * dw5x - 0.002_117 * dw5y - 0.004_037 * dw5z;
+    let idw5y: f64 = 0.029_474 * dw5y - 0.002_117 * dw5x + 0.000_229 * dw5z;
+    let idw5z: f64 = 0.000_229 * dw5y - 0.004_037 * dw5x + 0.008_627 * dw5z;
+    let iw5x: f64 = 0.035_549 * w5x - 0.002_117 * w5y - 0.004_037 * w5z;
+    let iw5y: f64 = 0.029_474 * w5y - 0.002_117 * w5x + 0.000_229 * w5z;
+    let iw5z: f64 = 0.000_229 * w5y - 0.004_037 * w5x + 0.008_627 * w5z;
+    let f5x: f64 = t51 + 1.225_946 * ac5x;
+    let f5y: f64 = 1.225_946 * ac5y - f6z;
+    let f5z: f64 = s6 * f6x + c6 * f6y + 1.225_946 * ac5z;
+    let n5x: f64 = c6 * n6x - s6 * n6y + 0.384 * f6z + idw5x + w5y * iw5z - w5z * iw5y
+        + 0.050_343_472_49 * ac5z - 0.423_641_577_598_000_03 * ac5y;
+    let n5y: f64 = 0.384 * t51 - tau6 + idw5y + w5z * iw5x - w5x * iw5z
+        + 0.423_641_577_598_000_03 * ac5x + 0.014_653_732_538 * ac5z;
+    let tau5: f64 = s6 * n6x + c6 * n6y + idw5z + w5x * iw5y - w5y * iw5x
+        - 0.014_653_732_538 * ac5y - 0.050_343_472_49 * ac5x;
+    let t52: f64 = s5 * f5x + c5 * f5y;
+    let ac4x: f64 = a4x + 0.05317 * t20 + 0.104_419 * u4_12 + 0.027_454 * u4_13;
+    let ac4y: f64 = a4y - 0.05317 * u4_21 - 0.104_419 * (t17 + t19) + 0.027_454 * u4_23;
+    let ac4z: f64 = a4z + 0.104_419 * u4_32 - 0.05317 * u4_31 - 0.027_454 * (t17 + t18);
+    let idw4x: f64 = 0.025_853 * dw4x + 0.007_796 * dw4y - 0.001_332 * dw4z;
+    let idw4y: f64 = 0.007_796 * dw4x + 0.019_552 * dw4y + 0.008_641 * dw4z;
+    let idw4z: f64 = 0.008_641 * dw4y - 0.001_332 * dw4x + 0.028_323 * dw4z;
+    let iw4x: f64 = 0.025_853 * w4x + 0.007_796 * w4y - 0.001_332 * w4z;
+    let iw4y: f64 = 0.007_796 * w4x + 0.019_552 * w4y + 0.008_641 * w4z;
+    let iw4z: f64 = 0.008_641 * w4y - 0.001_332 * w4x + 0.028_323 * w4z;
+    let f4x: f64 = c5 * f5x - s5 * f5y + 3.587_895 * ac4x;
+    let f4y: f64 = f5z + 3.587_895 * ac4y;
+    let f4z: f64 = 3.587_895 * ac4z - t52;
+    let n4x: f64 = c5 * n5x - s5 * n5y + idw4x + w4y * iw4z - w4z * iw4y
+        + 0.374_644_408_005 * ac4z - 0.098_502_069_33 * ac4y;
+    let n4y: f64 = tau5 - 0.0825 * t52 + idw4y + w4z * iw4x - w4x * iw4z
+        + 0.098_502_069_33 * ac4x + 0.190_768_377_15 * ac4z;
+    let tau4: f64 = -(s5 * n5x + c5 * n5y) - 0.0825 * f5z + idw4z + w4x * iw4y
+        - w4y * iw4x - 0.190_768_377_15 * ac4y - 0.374_644_408_005 * ac4x;
+    let ac3x: f64 = a3x + 0.039_252 * u3_12 - 0.027_518 * t10 + 0.249_498 * u3_13;
+    let ac3y: f64 = a3y + 0.027_518 * u3_21 - 0.039_252 * (t7 + t9) + 0.249_498 * u3_23;
+    let ac3z: f64 = a3z + 0.027_518 * u3_31 + 0.039_252 * u3_32 - 0.249_498 * t14;
+    let idw3x: f64 = 0.037_242 * dw3x - 0.004_761 * dw3y - 0.011_396 * dw3z;
+    let idw3y: f64 = 0.036_155 * dw3y - 0.004_761 * dw3x - 0.012_805 * dw3z;
+    let idw3z: f64 = 0.01083 * dw3z - 0.011_396 * dw3x - 0.012_805 * dw3y;
+    let iw3x: f64 = 0.037_242 * w3x - 0.004_761 * w3y - 0.011_396 * w3z;
+    let iw3y: f64 = 0.036_155 * w3y - 0.004_761 * w3x - 0.012_805 * w3z;
+    let iw3z: f64 = 0.01083 * w3z - 0.011_396 * w3x - 0.012_805 * w3y;
+    let n3x: f64 = c4 * n4x - s4 * n4y + 0.316 * f4z + idw3x + w3y * iw3z - w3z * iw3y
+        + 0.126_729_164_208 * ac3z - 0.805_530_240_792 * ac3y;
+    let n3y: f64 = 0.316 * (c4 * f4x - s4 * f4y) - 0.0825 * (s4 * f4x + c4 * f4y) - tau4
+        + idw3y + w3z * iw3x - w3x * iw3z + 0.805_530_240_792 * ac3x
+        - 0.088_844_724_872 * ac3z;
+    let tau3: f64 = s4 * n4x + c4 * n4y - 0.0825 * f4z + idw3z + w3x * iw3y - w3y * iw3x
+        + 0.088_844_724_872 * ac3y - 0.126_729_164_208 * ac3x;
+    let t53: f64 = t3 * t3;
+    let t54: f64 = t4 * t4;
+    let t55: f64 = qd[1] * qd[1];
+    let t56: f64 = t3 * t4;
+    let u2_12: f64 = t56 - qdd[1];
+    let u2_13: f64 = dw2y - t6;
+    let u2_21: f64 = qdd[1] + t56;
+    let u2_23: f64 = t5 - dw2x;
+    let u2_31: f64 = -t6 - dw2y;
+    let u2_32: f64 = t5 + dw2x;
+    let ac2x: f64 = a2x + 0.003_141 * (t54 + t55) - 0.02872 * u2_12 + 0.003_495 * u2_13;
+    let ac2y: f64 = 0.02872 * (t53 + t55) - a3z - 0.003_141 * u2_21 + 0.003_495 * u2_23;
+    let ac2z: f64 = -0.003_141 * u2_31 - 0.02872 * u2_32 - 0.003_495 * (t53 + t54);
+    let idw2x: f64 = 0.007_962 * dw2x - 0.003_925 * dw2y + 0.010_254 * qdd[1];
+    let idw2y: f64 = 0.02811 * dw2y - 0.003_925 * dw2x + 0.000_704 * qdd[1];
+    let idw2z: f64 = 0.010_254 * dw2x + 0.000_704 * dw2y + 0.025_995 * qdd[1];
+    let iw2x: f64 = 0.003_925 * t4 - 0.007_962 * t3 + 0.010_254 * qd[1];
+    let iw2y: f64 = 0.003_925 * t3 - 0.02811 * t4 + 0.000_704 * qd[1];
+    let iw2z: f64 = 0.025_995 * qd[1] - 0.010_254 * t3 - 0.000_704 * t4;
+    let n2x: f64 = c3 * n3x - s3 * n3y + idw2x - t4 * iw2z - qd[1] * iw2y
+        - 0.018_579_714_719_999_998 * ac2z - 0.002_261_006_369_999_999_7 * ac2y;
+    let n2y: f64 = idw2y + qd[1] * iw2x + t3 * iw2z + 0.002_261_006_369_999_999_7 * ac2x
+        + 0.002_031_994_566 * ac2z - tau3;
+    let tau2: f64 = s3 * n3x + c3 * n3y + idw2z + t4 * iw2x - t3 * iw2y
+        + 0.018_579_714_719_999_998 * ac2x - 0.002_031_994_566 * ac2y;
+    let ac1x: f64 = -0.003_875 * t2 - 0.002_081 * qdd[0];
+    let ac1y: f64 = 0.003_875 * qdd[0] - 0.002_081 * t2;
+    let idw1z: f64 = 0.009_117 * qdd[0];
+    let tau1: f64 = idw1z + 0.019_261_400_5 * ac1y - 0.010_343_993_404_000_001 * ac1x
+        - (s2 * n2x + c2 * n2y);
+    [tau1, tau2, tau3, tau4, tau5, tau6, tau7]
+}
+
 /// Joint accelerations under torques: solves `M(q) q̈ = τ − C(q, q̇) q̇ − g(q) − friction(q̇)` by an unrolled
 /// `LDLᵀ` factorisation of `M`. `M` is positive definite for every valid description (each joint moves a body
 /// with mass or inertia, or has armature), so the pivots `d` are positive and the divisions safe.
@@ -4299,6 +4652,370 @@ pub fn joint_wrenches(
     let n1x: f64 = c2 * n2x - s2 * n2y - 0.333 * f2z + idw1x - qd[0] * iw1y
         + 0.101_474_575_293_240_01 - 1.418_533_799_920_000_3 * ac1y;
     let n1y: f64 = n2z + 0.333 * t58 + idw1y + qd[0] * iw1x
+        + 1.418_533_799_920_000_3 * ac1x - 0.188_954_338_905_000_02;
+    let n1z: f64 = idw1z + 0.019_261_400_5 * ac1y - 0.010_343_993_404_000_001 * ac1x
+        - (s2 * n2x + c2 * n2y);
+    [
+        [f1x, f1y, f1z, n1x, n1y, n1z],
+        [f2x, f2y, f2z, n2x, n2y, n2z],
+        [f3x, f3y, f3z, n3x, n3y, n3z],
+        [f4x, f4y, f4z, n4x, n4y, n4z],
+        [f5x, f5y, f5z, n5x, n5y, n5z],
+        [f6x, f6y, f6z, n6x, n6y, n6z],
+        [f7x, f7y, f7z, n7x, n7y, n7z],
+    ]
+}
+
+/// The joint reaction wrenches of a motion against a load at the tool: for each joint, `[fx, fy, fz, mx, my, mz]`, N and N·m, as [`joint_wrenches`] gives them (in the joint's frame, at its origin, from the body before the joint on the body after it), with the load `tool_wrench` acting on the robot.
+///
+/// `tool_wrench` is `[fx, fy, fz, mx, my, mz]`, N and N·m, the wrench the load exerts on the robot, in the base frame's axes, about the tool frame's origin, as [`inverse_dynamics_loaded`] takes it; with it zero this is [`joint_wrenches`].
+///
+/// Steps:
+/// 1. Each joint frame's pose, composed from the base out, its placement then its joint's motion (`rot3_12`, `o3x`: joint frame 3's rotation and origin).
+/// 2. The tool wrench `tool_wrench` in the axes of the joint frame the tool rides on, about its origin (`ft3x`, `nt3x`: in joint frame 3's).
+/// 3. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
+/// 4. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), then the force and moment on everything beyond each joint (`f3x`, `n3x`), carried joint by joint to the base.
+///
+/// Computed in the unrolled Newton–Euler (537 mul, 446 add, 0 div, 7 trig).
+///
+/// Arguments but `tool_wrench` are per joint, in the units given at [`DOF`].
+#[must_use]
+#[allow(
+    clippy::similar_names,
+    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
+)]
+#[allow(clippy::too_many_lines, reason = "the formula, unrolled")]
+pub fn joint_wrenches_loaded(
+    q: &[f64; DOF],
+    qd: &[f64; DOF],
+    qdd: &[f64; DOF],
+    tool_wrench: &[f64; 6],
+) -> [[f64; 6]; DOF] {
+    let ([s1, s2, s3, s4, s5, s6, s7], [c1, c2, c3, c4, c5, c6, c7]) = Real::sin_cos_array([
+        q[0],
+        q[1],
+        q[2],
+        q[3],
+        q[4],
+        q[5],
+        q[6],
+    ]);
+    let rot2_11: f64 = c1 * c2;
+    let rot3_13: f64 = c1 * s2;
+    let rot2_21: f64 = s1 * c2;
+    let rot3_23: f64 = s1 * s2;
+    let rot3_11: f64 = c3 * rot2_11 - s1 * s3;
+    let rot3_12: f64 = -s3 * rot2_11 - s1 * c3;
+    let rot3_21: f64 = c3 * rot2_21 + c1 * s3;
+    let rot3_22: f64 = c1 * c3 - s3 * rot2_21;
+    let t1: f64 = s2 * c3;
+    let rot3_32: f64 = s2 * s3;
+    let rot4_11: f64 = c4 * rot3_11 + s4 * rot3_13;
+    let rot4_12: f64 = c4 * rot3_13 - s4 * rot3_11;
+    let rot4_21: f64 = c4 * rot3_21 + s4 * rot3_23;
+    let rot4_22: f64 = c4 * rot3_23 - s4 * rot3_21;
+    let rot4_31: f64 = c2 * s4 - c4 * t1;
+    let rot4_32: f64 = s4 * t1 + c2 * c4;
+    let rot5_11: f64 = c5 * rot4_11 + s5 * rot3_12;
+    let rot5_12: f64 = c5 * rot3_12 - s5 * rot4_11;
+    let rot5_21: f64 = c5 * rot4_21 + s5 * rot3_22;
+    let rot5_22: f64 = c5 * rot3_22 - s5 * rot4_21;
+    let rot5_31: f64 = c5 * rot4_31 + s5 * rot3_32;
+    let rot5_32: f64 = c5 * rot3_32 - s5 * rot4_31;
+    let rot6_11: f64 = c6 * rot5_11 + s6 * rot4_12;
+    let rot6_12: f64 = c6 * rot4_12 - s6 * rot5_11;
+    let rot6_21: f64 = c6 * rot5_21 + s6 * rot4_22;
+    let rot6_22: f64 = c6 * rot4_22 - s6 * rot5_21;
+    let rot6_31: f64 = c6 * rot5_31 + s6 * rot4_32;
+    let rot6_32: f64 = c6 * rot4_32 - s6 * rot5_31;
+    let rot7_11: f64 = c7 * rot6_11 - s7 * rot5_12;
+    let rot7_12: f64 = -s7 * rot6_11 - c7 * rot5_12;
+    let rot7_21: f64 = c7 * rot6_21 - s7 * rot5_22;
+    let rot7_22: f64 = -s7 * rot6_21 - c7 * rot5_22;
+    let rot7_31: f64 = c7 * rot6_31 - s7 * rot5_32;
+    let rot7_32: f64 = -s7 * rot6_31 - c7 * rot5_32;
+    let ft7x: f64 = tool_wrench[0] * rot7_11 + tool_wrench[1] * rot7_21
+        + tool_wrench[2] * rot7_31;
+    let ft7y: f64 = tool_wrench[0] * rot7_12 + tool_wrench[1] * rot7_22
+        + tool_wrench[2] * rot7_32;
+    let ft7z: f64 = -tool_wrench[0] * rot6_12 - tool_wrench[1] * rot6_22
+        - tool_wrench[2] * rot6_32;
+    let nt7z: f64 = -tool_wrench[3] * rot6_12 - tool_wrench[4] * rot6_22
+        - tool_wrench[5] * rot6_32;
+    let nt7x: f64 = tool_wrench[3] * rot7_11 + tool_wrench[4] * rot7_21
+        + tool_wrench[5] * rot7_31 - 0.107 * ft7y;
+    let nt7y: f64 = tool_wrench[3] * rot7_12 + tool_wrench[4] * rot7_22
+        + tool_wrench[5] * rot7_32 + 0.107 * ft7x;
+    let t2: f64 = qd[0] * qd[0];
+    let t3: f64 = s2 * qd[0];
+    let t4: f64 = c2 * qd[0];
+    let a2x: f64 = -9.81 * s2;
+    let a3z: f64 = 9.81 * c2;
+    let t5: f64 = -qd[1] * t4;
+    let t6: f64 = qd[1] * t3;
+    let dw2x: f64 = t5 - s2 * qdd[0];
+    let dw2y: f64 = t6 - c2 * qdd[0];
+    let w3x: f64 = s3 * qd[1] - c3 * t3;
+    let w3y: f64 = s3 * t3 + c3 * qd[1];
+    let a3x: f64 = c3 * a2x;
+    let a3y: f64 = -s3 * a2x;
+    let w3z: f64 = qd[2] + t4;
+    let dw3x: f64 = c3 * dw2x + s3 * qdd[1] + qd[2] * w3y;
+    let dw3y: f64 = c3 * qdd[1] - s3 * dw2x - qd[2] * w3x;
+    let dw3z: f64 = qdd[2] - dw2y;
+    let t7: f64 = w3x * w3x;
+    let t8: f64 = w3y * w3y;
+    let t9: f64 = w3z * w3z;
+    let t10: f64 = t8 + t9;
+    let t11: f64 = w3x * w3y;
+    let u3_12: f64 = t11 - dw3z;
+    let t12: f64 = w3x * w3z;
+    let u3_13: f64 = dw3y + t12;
+    let u3_21: f64 = dw3z + t11;
+    let t13: f64 = w3y * w3z;
+    let u3_23: f64 = t13 - dw3x;
+    let u3_31: f64 = t12 - dw3y;
+    let u3_32: f64 = dw3x + t13;
+    let t14: f64 = t7 + t8;
+    let t15: f64 = a3x + 0.316 * u3_13 - 0.0825 * t10;
+    let a4z: f64 = -(a3y + 0.0825 * u3_21 + 0.316 * u3_23);
+    let t16: f64 = a3z + 0.0825 * u3_31 - 0.316 * t14;
+    let w4x: f64 = c4 * w3x + s4 * w3z;
+    let w4y: f64 = c4 * w3z - s4 * w3x;
+    let a4x: f64 = c4 * t15 + s4 * t16;
+    let a4y: f64 = c4 * t16 - s4 * t15;
+    let w4z: f64 = qd[3] - w3y;
+    let dw4x: f64 = c4 * dw3x + s4 * dw3z + qd[3] * w4y;
+    let dw4y: f64 = c4 * dw3z - s4 * dw3x - qd[3] * w4x;
+    let dw4z: f64 = qdd[3] - dw3y;
+    let t17: f64 = w4x * w4x;
+    let t18: f64 = w4y * w4y;
+    let t19: f64 = w4z * w4z;
+    let t20: f64 = t18 + t19;
+    let t21: f64 = w4x * w4y;
+    let u4_12: f64 = t21 - dw4z;
+    let t22: f64 = w4x * w4z;
+    let u4_13: f64 = dw4y + t22;
+    let u4_21: f64 = dw4z + t21;
+    let t23: f64 = w4y * w4z;
+    let u4_23: f64 = t23 - dw4x;
+    let u4_31: f64 = t22 - dw4y;
+    let u4_32: f64 = dw4x + t23;
+    let t24: f64 = a4x + 0.0825 * t20;
+    let a5z: f64 = a4y - 0.0825 * u4_21;
+    let t25: f64 = a4z - 0.0825 * u4_31;
+    let w5x: f64 = c5 * w4x - s5 * w4z;
+    let w5y: f64 = -s5 * w4x - c5 * w4z;
+    let a5x: f64 = c5 * t24 - s5 * t25;
+    let a5y: f64 = -s5 * t24 - c5 * t25;
+    let w5z: f64 = qd[4] + w4y;
+    let dw5x: f64 = c5 * dw4x - s5 * dw4z + qd[4] * w5y;
+    let dw5y: f64 = -s5 * dw4x - c5 * dw4z - qd[4] * w5x;
+    let dw5z: f64 = qdd[4] + dw4y;
+    let t26: f64 = w5x * w5x;
+    let t27: f64 = w5y * w5y;
+    let t28: f64 = w5z * w5z;
+    let t29: f64 = w5x * w5y;
+    let u5_12: f64 = t29 - dw5z;
+    let t30: f64 = w5x * w5z;
+    let u5_13: f64 = dw5y + t30;
+    let u5_21: f64 = dw5z + t29;
+    let t31: f64 = w5y * w5z;
+    let u5_23: f64 = t31 - dw5x;
+    let u5_31: f64 = t30 - dw5y;
+    let u5_32: f64 = dw5x + t31;
+    let t32: f64 = t26 + t27;
+    let t33: f64 = a5x + 0.384 * u5_13;
+    let a6z: f64 = -(a5y + 0.384 * u5_23);
+    let t34: f64 = a5z - 0.384 * t32;
+    let w6x: f64 = c6 * w5x + s6 * w5z;
+    let w6y: f64 = c6 * w5z - s6 * w5x;
+    let a6x: f64 = c6 * t33 + s6 * t34;
+    let a6y: f64 = c6 * t34 - s6 * t33;
+    let w6z: f64 = qd[5] - w5y;
+    let dw6x: f64 = c6 * dw5x + s6 * dw5z + qd[5] * w6y;
+    let dw6y: f64 = c6 * dw5z - s6 * dw5x - qd[5] * w6x;
+    let dw6z: f64 = qdd[5] - dw5y;
+    let t35: f64 = w6x * w6x;
+    let t36: f64 = w6y * w6y;
+    let t37: f64 = w6z * w6z;
+    let t38: f64 = t36 + t37;
+    let t39: f64 = w6x * w6y;
+    let u6_12: f64 = t39 - dw6z;
+    let t40: f64 = w6x * w6z;
+    let u6_13: f64 = dw6y + t40;
+    let u6_21: f64 = dw6z + t39;
+    let t41: f64 = w6y * w6z;
+    let u6_23: f64 = t41 - dw6x;
+    let u6_31: f64 = t40 - dw6y;
+    let u6_32: f64 = dw6x + t41;
+    let t42: f64 = a6x - 0.088 * t38;
+    let a7z: f64 = -(a6y + 0.088 * u6_21);
+    let t43: f64 = a6z + 0.088 * u6_31;
+    let w7x: f64 = c7 * w6x + s7 * w6z;
+    let w7y: f64 = c7 * w6z - s7 * w6x;
+    let a7x: f64 = c7 * t42 + s7 * t43;
+    let a7y: f64 = c7 * t43 - s7 * t42;
+    let w7z: f64 = qd[6] - w6y;
+    let dw7x: f64 = c7 * dw6x + s7 * dw6z + qd[6] * w7y;
+    let dw7y: f64 = c7 * dw6z - s7 * dw6x - qd[6] * w7x;
+    let dw7z: f64 = qdd[6] - dw6y;
+    let t44: f64 = w7x * w7x;
+    let t45: f64 = w7y * w7y;
+    let t46: f64 = w7z * w7z;
+    let t47: f64 = w7x * w7y;
+    let u7_12: f64 = t47 - dw7z;
+    let t48: f64 = w7x * w7z;
+    let u7_13: f64 = dw7y + t48;
+    let u7_21: f64 = dw7z + t47;
+    let t49: f64 = w7y * w7z;
+    let u7_23: f64 = t49 - dw7x;
+    let u7_31: f64 = t48 - dw7y;
+    let u7_32: f64 = dw7x + t49;
+    let ac7x: f64 = a7x - 0.010_517 * (t45 + t46) - 0.004_252 * u7_12
+        + 0.061_597 * u7_13;
+    let ac7y: f64 = a7y + 0.010_517 * u7_21 + 0.004_252 * (t44 + t46)
+        + 0.061_597 * u7_23;
+    let ac7z: f64 = a7z + 0.010_517 * u7_31 - 0.004_252 * u7_32
+        - 0.061_597 * (t44 + t45);
+    let idw7x: f64 = 0.012_516 * dw7x - 0.000_428 * dw7y - 0.001_196 * dw7z;
+    let idw7y: f64 = 0.010_027 * dw7y - 0.000_428 * dw7x - 0.000_741 * dw7z;
+    let idw7z: f64 = 0.004_815 * dw7z - 0.001_196 * dw7x - 0.000_741 * dw7y;
+    let iw7x: f64 = 0.012_516 * w7x - 0.000_428 * w7y - 0.001_196 * w7z;
+    let iw7y: f64 = 0.010_027 * w7y - 0.000_428 * w7x - 0.000_741 * w7z;
+    let iw7z: f64 = 0.004_815 * w7z - 0.001_196 * w7x - 0.000_741 * w7y;
+    let f7x: f64 = 0.735_522 * ac7x - ft7x;
+    let f7y: f64 = 0.735_522 * ac7y - ft7y;
+    let f7z: f64 = 0.735_522 * ac7z - ft7z;
+    let n7x: f64 = idw7x + w7y * iw7z - w7z * iw7y - 0.003_127_439_543_999_999_6 * ac7z
+        - 0.045_305_948_634 * ac7y - nt7x;
+    let n7y: f64 = idw7y + w7z * iw7x - w7x * iw7z + 0.045_305_948_634 * ac7x
+        - 0.007_735_484_874 * ac7z - nt7y;
+    let n7z: f64 = idw7z + w7x * iw7y - w7y * iw7x + 0.007_735_484_874 * ac7y
+        + 0.003_127_439_543_999_999_6 * ac7x - nt7z;
+    let t50: f64 = s7 * f7x + c7 * f7y;
+    let ac6x: f64 = a6x - 0.060_149 * t38 - 0.014_117 * u6_12 - 0.010_517 * u6_13;
+    let ac6y: f64 = a6y + 0.060_149 * u6_21 + 0.014_117 * (t35 + t37)
+        - 0.010_517 * u6_23;
+    let ac6z: f64 = a6z + 0.060_149 * u6_31 - 0.014_117 * u6_32
+        + 0.010_517 * (t35 + t36);
+    let idw6x: f64 = 0.001_964 * dw6x + 0.000_109 * dw6y - 0.001_158 * dw6z;
+    let idw6y: f64 = 0.000_109 * dw6x + 0.004_354 * dw6y + 0.000_341 * dw6z;
+    let idw6z: f64 = 0.000_341 * dw6y - 0.001_158 * dw6x + 0.005_433 * dw6z;
+    let iw6x: f64 = 0.001_964 * w6x + 0.000_109 * w6y - 0.001_158 * w6z;
+    let iw6y: f64 = 0.000_109 * w6x + 0.004_354 * w6y + 0.000_341 * w6z;
+    let iw6z: f64 = 0.000_341 * w6y - 0.001_158 * w6x + 0.005_433 * w6z;
+    let f6x: f64 = c7 * f7x - s7 * f7y + 1.666_555 * ac6x;
+    let f6y: f64 = 1.666_555 * ac6y - f7z;
+    let f6z: f64 = t50 + 1.666_555 * ac6z;
+    let n6x: f64 = c7 * n7x - s7 * n7y + idw6x + w6y * iw6z - w6z * iw6y
+        + 0.017_527_158_935_000_002 * ac6y - 0.023_526_756_935 * ac6z;
+    let n6y: f64 = -n7z - 0.088 * t50 + idw6y + w6z * iw6x - w6x * iw6z
+        - 0.017_527_158_935_000_002 * ac6x - 0.100_241_616_695_000_01 * ac6z;
+    let n6z: f64 = s7 * n7x + c7 * n7y - 0.088 * f7z + idw6z + w6x * iw6y - w6y * iw6x
+        + 0.100_241_616_695_000_01 * ac6y + 0.023_526_756_935 * ac6x;
+    let t51: f64 = c6 * f6x - s6 * f6y;
+    let ac5x: f64 = a5x + 0.011_953 * (t27 + t28) + 0.041_065 * u5_12
+        + 0.345_563 * u5_13;
+    let ac5y: f64 = a5y - 0.011_953 * u5_21 - 0.041_065 * (t26 + t28)
+        + 0.345_563 * u5_23;
+    let ac5z: f64 = a5z - 0.011_953 * u5_31 + 0.041_065 * u5_32 - 0.345_563 * t32;
+    let idw5x: f64 = 0.035_549 * dw5x - 0.002_117 * dw5y - 0.004_037 * dw5z;
+    let idw5y: f64 = 0.029_474 * dw5y - 0.002_117 * dw5x + 0.000_229 * dw5z;
+    let idw5z: f64 = 0.000_229 * dw5y - 0.004_037 * dw5x + 0.008_627 * dw5z;
+    let iw5x: f64 = 0.035_549 * w5x - 0.002_117 * w5y - 0.004_037 * w5z;
+    let iw5y: f64 = 0.029_474 * w5y - 0.002_117 * w5x + 0.000_229 * w5z;
+    let iw5z: f64 = 0.000_229 * w5y - 0.004_037 * w5x + 0.008_627 * w5z;
+    let f5x: f64 = t51 + 1.225_946 * ac5x;
+    let f5y: f64 = 1.225_946 * ac5y - f6z;
+    let f5z: f64 = s6 * f6x + c6 * f6y + 1.225_946 * ac5z;
+    let n5x: f64 = c6 * n6x - s6 * n6y + 0.384 * f6z + idw5x + w5y * iw5z - w5z * iw5y
+        + 0.050_343_472_49 * ac5z - 0.423_641_577_598_000_03 * ac5y;
+    let n5y: f64 = 0.384 * t51 - n6z + idw5y + w5z * iw5x - w5x * iw5z
+        + 0.423_641_577_598_000_03 * ac5x + 0.014_653_732_538 * ac5z;
+    let n5z: f64 = s6 * n6x + c6 * n6y + idw5z + w5x * iw5y - w5y * iw5x
+        - 0.014_653_732_538 * ac5y - 0.050_343_472_49 * ac5x;
+    let t52: f64 = s5 * f5x + c5 * f5y;
+    let ac4x: f64 = a4x + 0.05317 * t20 + 0.104_419 * u4_12 + 0.027_454 * u4_13;
+    let ac4y: f64 = a4y - 0.05317 * u4_21 - 0.104_419 * (t17 + t19) + 0.027_454 * u4_23;
+    let ac4z: f64 = a4z + 0.104_419 * u4_32 - 0.05317 * u4_31 - 0.027_454 * (t17 + t18);
+    let idw4x: f64 = 0.025_853 * dw4x + 0.007_796 * dw4y - 0.001_332 * dw4z;
+    let idw4y: f64 = 0.007_796 * dw4x + 0.019_552 * dw4y + 0.008_641 * dw4z;
+    let idw4z: f64 = 0.008_641 * dw4y - 0.001_332 * dw4x + 0.028_323 * dw4z;
+    let iw4x: f64 = 0.025_853 * w4x + 0.007_796 * w4y - 0.001_332 * w4z;
+    let iw4y: f64 = 0.007_796 * w4x + 0.019_552 * w4y + 0.008_641 * w4z;
+    let iw4z: f64 = 0.008_641 * w4y - 0.001_332 * w4x + 0.028_323 * w4z;
+    let f4x: f64 = c5 * f5x - s5 * f5y + 3.587_895 * ac4x;
+    let f4y: f64 = f5z + 3.587_895 * ac4y;
+    let f4z: f64 = 3.587_895 * ac4z - t52;
+    let n4x: f64 = c5 * n5x - s5 * n5y + idw4x + w4y * iw4z - w4z * iw4y
+        + 0.374_644_408_005 * ac4z - 0.098_502_069_33 * ac4y;
+    let n4y: f64 = n5z - 0.0825 * t52 + idw4y + w4z * iw4x - w4x * iw4z
+        + 0.098_502_069_33 * ac4x + 0.190_768_377_15 * ac4z;
+    let n4z: f64 = -(s5 * n5x + c5 * n5y) - 0.0825 * f5z + idw4z + w4x * iw4y
+        - w4y * iw4x - 0.190_768_377_15 * ac4y - 0.374_644_408_005 * ac4x;
+    let t53: f64 = c4 * f4x - s4 * f4y;
+    let t54: f64 = s4 * f4x + c4 * f4y;
+    let ac3x: f64 = a3x + 0.039_252 * u3_12 - 0.027_518 * t10 + 0.249_498 * u3_13;
+    let ac3y: f64 = a3y + 0.027_518 * u3_21 - 0.039_252 * (t7 + t9) + 0.249_498 * u3_23;
+    let ac3z: f64 = a3z + 0.027_518 * u3_31 + 0.039_252 * u3_32 - 0.249_498 * t14;
+    let idw3x: f64 = 0.037_242 * dw3x - 0.004_761 * dw3y - 0.011_396 * dw3z;
+    let idw3y: f64 = 0.036_155 * dw3y - 0.004_761 * dw3x - 0.012_805 * dw3z;
+    let idw3z: f64 = 0.01083 * dw3z - 0.011_396 * dw3x - 0.012_805 * dw3y;
+    let iw3x: f64 = 0.037_242 * w3x - 0.004_761 * w3y - 0.011_396 * w3z;
+    let iw3y: f64 = 0.036_155 * w3y - 0.004_761 * w3x - 0.012_805 * w3z;
+    let iw3z: f64 = 0.01083 * w3z - 0.011_396 * w3x - 0.012_805 * w3y;
+    let f3x: f64 = t53 + 3.228_604 * ac3x;
+    let f3y: f64 = 3.228_604 * ac3y - f4z;
+    let f3z: f64 = t54 + 3.228_604 * ac3z;
+    let n3x: f64 = c4 * n4x - s4 * n4y + 0.316 * f4z + idw3x + w3y * iw3z - w3z * iw3y
+        + 0.126_729_164_208 * ac3z - 0.805_530_240_792 * ac3y;
+    let n3y: f64 = 0.316 * t53 - 0.0825 * t54 - n4z + idw3y + w3z * iw3x - w3x * iw3z
+        + 0.805_530_240_792 * ac3x - 0.088_844_724_872 * ac3z;
+    let n3z: f64 = s4 * n4x + c4 * n4y - 0.0825 * f4z + idw3z + w3x * iw3y - w3y * iw3x
+        + 0.088_844_724_872 * ac3y - 0.126_729_164_208 * ac3x;
+    let t55: f64 = t3 * t3;
+    let t56: f64 = t4 * t4;
+    let t57: f64 = qd[1] * qd[1];
+    let t58: f64 = t3 * t4;
+    let u2_12: f64 = t58 - qdd[1];
+    let u2_13: f64 = dw2y - t6;
+    let u2_21: f64 = qdd[1] + t58;
+    let u2_23: f64 = t5 - dw2x;
+    let u2_31: f64 = -t6 - dw2y;
+    let u2_32: f64 = t5 + dw2x;
+    let ac2x: f64 = a2x + 0.003_141 * (t56 + t57) - 0.02872 * u2_12 + 0.003_495 * u2_13;
+    let ac2y: f64 = 0.02872 * (t55 + t57) - a3z - 0.003_141 * u2_21 + 0.003_495 * u2_23;
+    let ac2z: f64 = -0.003_141 * u2_31 - 0.02872 * u2_32 - 0.003_495 * (t55 + t56);
+    let idw2x: f64 = 0.007_962 * dw2x - 0.003_925 * dw2y + 0.010_254 * qdd[1];
+    let idw2y: f64 = 0.02811 * dw2y - 0.003_925 * dw2x + 0.000_704 * qdd[1];
+    let idw2z: f64 = 0.010_254 * dw2x + 0.000_704 * dw2y + 0.025_995 * qdd[1];
+    let iw2x: f64 = 0.003_925 * t4 - 0.007_962 * t3 + 0.010_254 * qd[1];
+    let iw2y: f64 = 0.003_925 * t3 - 0.02811 * t4 + 0.000_704 * qd[1];
+    let iw2z: f64 = 0.025_995 * qd[1] - 0.010_254 * t3 - 0.000_704 * t4;
+    let f2x: f64 = c3 * f3x - s3 * f3y + 0.646_926 * ac2x;
+    let f2y: f64 = 0.646_926 * ac2y - f3z;
+    let f2z: f64 = s3 * f3x + c3 * f3y + 0.646_926 * ac2z;
+    let n2x: f64 = c3 * n3x - s3 * n3y + idw2x - t4 * iw2z - qd[1] * iw2y
+        - 0.018_579_714_719_999_998 * ac2z - 0.002_261_006_369_999_999_7 * ac2y;
+    let n2y: f64 = idw2y + qd[1] * iw2x + t3 * iw2z + 0.002_261_006_369_999_999_7 * ac2x
+        + 0.002_031_994_566 * ac2z - n3z;
+    let n2z: f64 = s3 * n3x + c3 * n3y + idw2z + t4 * iw2x - t3 * iw2y
+        + 0.018_579_714_719_999_998 * ac2x - 0.002_031_994_566 * ac2y;
+    let t59: f64 = c2 * f2x - s2 * f2y;
+    let ac1x: f64 = -0.003_875 * t2 - 0.002_081 * qdd[0];
+    let ac1y: f64 = 0.003_875 * qdd[0] - 0.002_081 * t2;
+    let idw1x: f64 = 0.006_772 * qdd[0];
+    let idw1y: f64 = 0.019_169 * qdd[0];
+    let idw1z: f64 = 0.009_117 * qdd[0];
+    let iw1x: f64 = 0.006_772 * qd[0];
+    let iw1y: f64 = 0.019_169 * qd[0];
+    let f1x: f64 = t59 + 4.970_684 * ac1x;
+    let f1y: f64 = f2z + 4.970_684 * ac1y;
+    let f1z: f64 = 48.762_410_040_000_006 - (s2 * f2x + c2 * f2y);
+    let n1x: f64 = c2 * n2x - s2 * n2y - 0.333 * f2z + idw1x - qd[0] * iw1y
+        + 0.101_474_575_293_240_01 - 1.418_533_799_920_000_3 * ac1y;
+    let n1y: f64 = n2z + 0.333 * t59 + idw1y + qd[0] * iw1x
         + 1.418_533_799_920_000_3 * ac1x - 0.188_954_338_905_000_02;
     let n1z: f64 = idw1z + 0.019_261_400_5 * ac1y - 0.010_343_993_404_000_001 * ac1x
         - (s2 * n2x + c2 * n2y);

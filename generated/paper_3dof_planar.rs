@@ -12,13 +12,49 @@
 
 use eomgen_runtime::lanes::{self, LengthMismatch};
 use eomgen_runtime::{Dynamics, Kinematics, Pose2};
+use eomgen_runtime::stress::{Profile, RootSection};
 use eomgen_runtime::Real;
 
-/// Number of joint variables, the length of every argument: joint positions `q` in rad (revolute) or m (prismatic), velocities `qd` per s, accelerations `qdd` per s², and torques `tau` in N·m (forces in N for prismatic joints). Each function says the units of what it returns.
+/// Number of joint variables, the length of every per-joint argument: joint positions `q` in rad (revolute) or m (prismatic), velocities `qd` per s, accelerations `qdd` per s², and torques `tau` in N·m (forces in N for prismatic joints). Each function says the units of what it returns.
 pub const DOF: usize = 3;
 
 /// Number of DH rows, fixed rows included.
 pub const ROWS: usize = 3;
+
+/// The root section of each joint's link, where the joint's wrench (its row of
+/// `joint_wrenches`) enters the link: the link's cross-section and its centroid and axes
+/// in the joint's frame, for [`RootSection::stress`](eomgen_runtime::stress::RootSection::stress)
+/// (Pa). `None` where the description gives the link by its mass properties rather
+/// than a `shape`.
+pub const SECTIONS: [Option<RootSection>; DOF] = [
+    Some(RootSection {
+        profile: Profile::Tube {
+            width: 0.015,
+            height: 0.015,
+            wall: 0.001,
+        },
+        origin: [0.0, 0.0, 0.0],
+        axes: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+    }),
+    Some(RootSection {
+        profile: Profile::Tube {
+            width: 0.013,
+            height: 0.013,
+            wall: 0.001,
+        },
+        origin: [0.0, 0.0, 0.0],
+        axes: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+    }),
+    Some(RootSection {
+        profile: Profile::Tube {
+            width: 0.015,
+            height: 0.015,
+            wall: 0.001,
+        },
+        origin: [0.0, 0.0, 0.0],
+        axes: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+    }),
+];
 
 /// States per step of the batch functions (`*_batch`): the lanes of
 /// [`Lanes`](lanes::Lanes), as many as a 256-bit vector register holds.
@@ -404,6 +440,80 @@ pub fn inverse_dynamics_batch(
     Ok(())
 }
 
+/// Joint torques for a motion against a load at the tool: `τ = M(q) q̈ + C(q, q̇) q̇ + g(q) + friction(q̇) − J(q)ᵀ f`, N·m (N for prismatic joints).
+///
+/// `tool_wrench` is `f = [fx, fy, fz, mx, my, mz]`, N and N·m: the wrench the load exerts *on* the robot, in the base frame's axes, about the tool frame's origin (a 1 N weight hanging from the tool, gravity along −z, is `[0, 0, -1, 0, 0, 0]`); `J` is the geometric Jacobian of the tool frame's origin, rows `[v, ω]`. So `−Jᵀ f` is what the joints add to hold the load, and with `f = 0` this is `inverse_dynamics`. A planar chain's torques read `fx`, `fy` and `mz` only.
+///
+/// Steps:
+/// 1. Each joint frame's pose, composed from the base out, its placement then its joint's motion (`rot3_12`, `o3x`: joint frame 3's rotation and origin).
+/// 2. The tool wrench `tool_wrench` in the axes of the joint frame the tool rides on, about its origin (`ft3x`, `nt3x`: in joint frame 3's).
+/// 3. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
+/// 4. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 5. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
+///
+/// Computed in the unrolled Newton–Euler (55 mul, 42 add, 0 div, 3 trig; the Lagrange closed form would take 73 mul, 62 add, 0 div, 3 trig).
+///
+/// Arguments but `tool_wrench` are per joint, in the units given at [`DOF`].
+#[must_use]
+#[allow(
+    clippy::similar_names,
+    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
+)]
+pub fn inverse_dynamics_loaded(
+    q: &[f64; DOF],
+    qd: &[f64; DOF],
+    qdd: &[f64; DOF],
+    tool_wrench: &[f64; 6],
+) -> [f64; DOF] {
+    let ([s1, s2, s3], [c1, c2, c3]) = Real::sin_cos_array([q[0], q[1], q[2]]);
+    let rot2_11: f64 = c1 * c2 - s1 * s2;
+    let t1: f64 = c1 * s2;
+    let t2: f64 = s1 * c2;
+    let rot2_12: f64 = -t1 - t2;
+    let rot2_21: f64 = t1 + t2;
+    let t3: f64 = c3 * rot2_11;
+    let rot3_11: f64 = t3 + s3 * rot2_12;
+    let t4: f64 = s3 * rot2_11;
+    let rot3_12: f64 = c3 * rot2_12 - t4;
+    let rot3_21: f64 = t4 + c3 * rot2_21;
+    let rot3_22: f64 = t3 - s3 * rot2_21;
+    let ft3x: f64 = tool_wrench[0] * rot3_11 + tool_wrench[1] * rot3_21;
+    let ft3y: f64 = tool_wrench[0] * rot3_12 + tool_wrench[1] * rot3_22;
+    let nt3z: f64 = tool_wrench[5] + 0.13 * ft3y;
+    let a1x: f64 = 9.81 * s1;
+    let a1y: f64 = 9.81 * c1;
+    let t5: f64 = a1x - 0.13 * qd[0] * qd[0];
+    let t6: f64 = a1y + 0.13 * qdd[0];
+    let a2x: f64 = c2 * t5 + s2 * t6;
+    let a2y: f64 = c2 * t6 - s2 * t5;
+    let w2z: f64 = qd[0] + qd[1];
+    let dw2z: f64 = qdd[0] + qdd[1];
+    let t7: f64 = w2z * w2z;
+    let t8: f64 = a2x - 0.132 * t7;
+    let t9: f64 = a2y + 0.132 * dw2z;
+    let a3x: f64 = c3 * t8 + s3 * t9;
+    let a3y: f64 = c3 * t9 - s3 * t8;
+    let w3z: f64 = qd[2] + w2z;
+    let dw3z: f64 = qdd[2] + dw2z;
+    let ac3x: f64 = a3x - 0.065 * w3z * w3z;
+    let ac3y: f64 = a3y + 0.065 * dw3z;
+    let idw3z: f64 = 0.000_026_974_143_560_000_004 * dw3z;
+    let f3x: f64 = 0.018_716_88 * ac3x - ft3x;
+    let f3y: f64 = 0.018_716_88 * ac3y - ft3y;
+    let tau3: f64 = idw3z + 0.001_216_597_2 * ac3y - nt3z;
+    let t10: f64 = s3 * f3x + c3 * f3y;
+    let ac2x: f64 = a2x - 0.066 * t7;
+    let ac2y: f64 = a2y + 0.066 * dw2z;
+    let idw2z: f64 = 0.000_024_046_542_431_999_992 * dw2z;
+    let f2x: f64 = c3 * f3x - s3 * f3y + 0.016_289_856_000_000_002 * ac2x;
+    let f2y: f64 = t10 + 0.016_289_856_000_000_002 * ac2y;
+    let tau2: f64 = tau3 + 0.132 * t10 + idw2z + 0.001_075_130_496 * ac2y;
+    let ac1y: f64 = a1y + 0.065 * qdd[0];
+    let idw1z: f64 = 0.000_026_974_143_560_000_004 * qdd[0];
+    let tau1: f64 = tau2 + 0.13 * (s2 * f2x + c2 * f2y) + idw1z + 0.001_216_597_2 * ac1y;
+    [tau1, tau2, tau3]
+}
+
 /// Joint accelerations under torques: solves `M(q) q̈ = τ − C(q, q̇) q̇ − g(q) − friction(q̇)` by an unrolled
 /// `LDLᵀ` factorisation of `M`. `M` is positive definite for every valid description (each joint moves a body
 /// with mass or inertia, or has armature), so the pivots `d` are positive and the divisions safe.
@@ -632,6 +742,95 @@ pub fn joint_wrenches(
         [f1x, f1y, 0.0, 0.0, 0.0, n1z],
         [f2x, f2y, 0.0, 0.0, 0.0, n2z],
         [f3x, f3y, 0.0, 0.0, 0.0, n3z],
+    ]
+}
+
+/// The joint reaction wrenches of a motion against a load at the tool: for each joint, `[fx, fy, fz, mx, my, mz]`, N and N·m, as [`joint_wrenches`] gives them (in the joint's frame, at its origin, from the body before the joint on the body after it), with the load `tool_wrench` acting on the robot.
+///
+/// `tool_wrench` is `[fx, fy, fz, mx, my, mz]`, N and N·m, the wrench the load exerts on the robot, in the base frame's axes, about the tool frame's origin, as [`inverse_dynamics_loaded`] takes it; with it zero this is [`joint_wrenches`].
+///
+/// Steps:
+/// 1. Each joint frame's pose, composed from the base out, its placement then its joint's motion (`rot3_12`, `o3x`: joint frame 3's rotation and origin).
+/// 2. The tool wrench `tool_wrench` in the axes of the joint frame the tool rides on, about its origin (`ft3x`, `nt3x`: in joint frame 3's).
+/// 3. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
+/// 4. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), then the force and moment on everything beyond each joint (`f3x`, `n3x`), carried joint by joint to the base.
+///
+/// Computed in the unrolled Newton–Euler (74 mul, 55 add, 0 div, 3 trig).
+///
+/// Arguments but `tool_wrench` are per joint, in the units given at [`DOF`].
+#[must_use]
+#[allow(
+    clippy::similar_names,
+    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
+)]
+pub fn joint_wrenches_loaded(
+    q: &[f64; DOF],
+    qd: &[f64; DOF],
+    qdd: &[f64; DOF],
+    tool_wrench: &[f64; 6],
+) -> [[f64; 6]; DOF] {
+    let ([s1, s2, s3], [c1, c2, c3]) = Real::sin_cos_array([q[0], q[1], q[2]]);
+    let rot2_11: f64 = c1 * c2 - s1 * s2;
+    let t1: f64 = c1 * s2;
+    let t2: f64 = s1 * c2;
+    let rot2_12: f64 = -t1 - t2;
+    let rot2_21: f64 = t1 + t2;
+    let t3: f64 = c3 * rot2_11;
+    let rot3_11: f64 = t3 + s3 * rot2_12;
+    let t4: f64 = s3 * rot2_11;
+    let rot3_12: f64 = c3 * rot2_12 - t4;
+    let rot3_21: f64 = t4 + c3 * rot2_21;
+    let rot3_22: f64 = t3 - s3 * rot2_21;
+    let ft3x: f64 = tool_wrench[0] * rot3_11 + tool_wrench[1] * rot3_21;
+    let ft3y: f64 = tool_wrench[0] * rot3_12 + tool_wrench[1] * rot3_22;
+    let nt3x: f64 = tool_wrench[3] * rot3_11 + tool_wrench[4] * rot3_21;
+    let t5: f64 = 0.13 * tool_wrench[2];
+    let nt3y: f64 = tool_wrench[3] * rot3_12 + tool_wrench[4] * rot3_22 - t5;
+    let nt3z: f64 = tool_wrench[5] + 0.13 * ft3y;
+    let a1x: f64 = 9.81 * s1;
+    let a1y: f64 = 9.81 * c1;
+    let t6: f64 = qd[0] * qd[0];
+    let t7: f64 = a1x - 0.13 * t6;
+    let t8: f64 = a1y + 0.13 * qdd[0];
+    let a2x: f64 = c2 * t7 + s2 * t8;
+    let a2y: f64 = c2 * t8 - s2 * t7;
+    let w2z: f64 = qd[0] + qd[1];
+    let dw2z: f64 = qdd[0] + qdd[1];
+    let t9: f64 = w2z * w2z;
+    let t10: f64 = a2x - 0.132 * t9;
+    let t11: f64 = a2y + 0.132 * dw2z;
+    let a3x: f64 = c3 * t10 + s3 * t11;
+    let a3y: f64 = c3 * t11 - s3 * t10;
+    let w3z: f64 = qd[2] + w2z;
+    let dw3z: f64 = qdd[2] + dw2z;
+    let ac3x: f64 = a3x - 0.065 * w3z * w3z;
+    let ac3y: f64 = a3y + 0.065 * dw3z;
+    let idw3z: f64 = 0.000_026_974_143_560_000_004 * dw3z;
+    let f3x: f64 = 0.018_716_88 * ac3x - ft3x;
+    let f3y: f64 = 0.018_716_88 * ac3y - ft3y;
+    let n3z: f64 = idw3z + 0.001_216_597_2 * ac3y - nt3z;
+    let t12: f64 = s3 * f3x + c3 * f3y;
+    let n2x: f64 = s3 * nt3y - c3 * nt3x;
+    let n2y: f64 = -s3 * nt3x - c3 * nt3y + 0.132 * tool_wrench[2];
+    let ac2x: f64 = a2x - 0.066 * t9;
+    let ac2y: f64 = a2y + 0.066 * dw2z;
+    let idw2z: f64 = 0.000_024_046_542_431_999_992 * dw2z;
+    let f2x: f64 = c3 * f3x - s3 * f3y + 0.016_289_856_000_000_002 * ac2x;
+    let f2y: f64 = t12 + 0.016_289_856_000_000_002 * ac2y;
+    let n2z: f64 = n3z + 0.132 * t12 + idw2z + 0.001_075_130_496 * ac2y;
+    let t13: f64 = s2 * f2x + c2 * f2y;
+    let n1x: f64 = c2 * n2x - s2 * n2y;
+    let n1y: f64 = t5 + s2 * n2x + c2 * n2y;
+    let ac1x: f64 = a1x - 0.065 * t6;
+    let ac1y: f64 = a1y + 0.065 * qdd[0];
+    let idw1z: f64 = 0.000_026_974_143_560_000_004 * qdd[0];
+    let f1x: f64 = c2 * f2x - s2 * f2y + 0.018_716_88 * ac1x;
+    let f1y: f64 = t13 + 0.018_716_88 * ac1y;
+    let n1z: f64 = n2z + 0.13 * t13 + idw1z + 0.001_216_597_2 * ac1y;
+    [
+        [f1x, f1y, -tool_wrench[2], n1x, n1y, n1z],
+        [f2x, f2y, -tool_wrench[2], n2x, n2y, n2z],
+        [f3x, f3y, -tool_wrench[2], -nt3x, -nt3y, n3z],
     ]
 }
 

@@ -14,11 +14,22 @@ use eomgen_runtime::lanes::{self, LengthMismatch};
 use eomgen_runtime::{Dynamics, Kinematics, Pose3};
 use eomgen_runtime::Real;
 
-/// Number of joint variables, the length of every argument: joint positions `q` in rad (revolute) or m (prismatic), velocities `qd` per s, accelerations `qdd` per s², and torques `tau` in N·m (forces in N for prismatic joints). Each function says the units of what it returns.
+/// Number of joint variables, the length of every per-joint argument: joint positions `q` in rad (revolute) or m (prismatic), velocities `qd` per s, accelerations `qdd` per s², and torques `tau` in N·m (forces in N for prismatic joints). Each function says the units of what it returns.
 pub const DOF: usize = 3;
 
 /// Number of DH rows, fixed rows included.
 pub const ROWS: usize = 3;
+
+/// The root section of each joint's link, where the joint's wrench (its row of
+/// `joint_wrenches`) enters the link: the link's cross-section and its centroid and axes
+/// in the joint's frame, for [`RootSection::stress`](eomgen_runtime::stress::RootSection::stress)
+/// (Pa). `None` where the description gives the link by its mass properties rather
+/// than a `shape`.
+pub const SECTIONS: [Option<eomgen_runtime::stress::RootSection>; DOF] = [
+    None,
+    None,
+    None,
+];
 
 /// States per step of the batch functions (`*_batch`): the lanes of
 /// [`Lanes`](lanes::Lanes), as many as a 256-bit vector register holds.
@@ -588,6 +599,105 @@ pub fn inverse_dynamics_batch(
     Ok(())
 }
 
+/// Joint torques for a motion against a load at the tool: `τ = M(q) q̈ + C(q, q̇) q̇ + g(q) + friction(q̇) − J(q)ᵀ f`, N·m (N for prismatic joints).
+///
+/// `tool_wrench` is `f = [fx, fy, fz, mx, my, mz]`, N and N·m: the wrench the load exerts *on* the robot, in the base frame's axes, about the tool frame's origin (a 1 N weight hanging from the tool, gravity along −z, is `[0, 0, -1, 0, 0, 0]`); `J` is the geometric Jacobian of the tool frame's origin, rows `[v, ω]`. So `−Jᵀ f` is what the joints add to hold the load, and with `f = 0` this is `inverse_dynamics`. A planar chain's torques read `fx`, `fy` and `mz` only.
+///
+/// Steps:
+/// 1. Each joint frame's pose, composed from the base out, its placement then its joint's motion (`rot3_12`, `o3x`: joint frame 3's rotation and origin).
+/// 2. The tool wrench `tool_wrench` in the axes of the joint frame the tool rides on, about its origin (`ft3x`, `nt3x`: in joint frame 3's).
+/// 3. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
+/// 4. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 5. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
+///
+/// Computed in the unrolled Newton–Euler (111 mul, 73 add, 0 div, 3 trig).
+///
+/// Arguments but `tool_wrench` are per joint, in the units given at [`DOF`].
+#[must_use]
+#[allow(
+    clippy::similar_names,
+    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
+)]
+pub fn inverse_dynamics_loaded(
+    q: &[f64; DOF],
+    qd: &[f64; DOF],
+    qdd: &[f64; DOF],
+    tool_wrench: &[f64; 6],
+) -> [f64; DOF] {
+    let ([s1, s2, s3], [c1, c2, c3]) = Real::sin_cos_array([q[0], q[1], q[2]]);
+    let rot2_11: f64 = c1 * c2;
+    let t1: f64 = c1 * s2;
+    let rot2_21: f64 = s1 * c2;
+    let t2: f64 = s1 * s2;
+    let rot3_11: f64 = c3 * rot2_11 - s3 * t1;
+    let rot3_12: f64 = -s3 * rot2_11 - c3 * t1;
+    let rot3_21: f64 = c3 * rot2_21 - s3 * t2;
+    let rot3_22: f64 = -s3 * rot2_21 - c3 * t2;
+    let rot3_31: f64 = s2 * c3 + c2 * s3;
+    let rot3_32: f64 = c2 * c3 - s2 * s3;
+    let ft3x: f64 = tool_wrench[0] * rot3_11 + tool_wrench[1] * rot3_21
+        + tool_wrench[2] * rot3_31;
+    let ft3y: f64 = tool_wrench[0] * rot3_12 + tool_wrench[1] * rot3_22
+        + tool_wrench[2] * rot3_32;
+    let ft3z: f64 = s1 * tool_wrench[0] - c1 * tool_wrench[1];
+    let nt3x: f64 = tool_wrench[3] * rot3_11 + tool_wrench[4] * rot3_21
+        + tool_wrench[5] * rot3_31;
+    let nt3y: f64 = tool_wrench[3] * rot3_12 + tool_wrench[4] * rot3_22
+        + tool_wrench[5] * rot3_32 - 0.132 * ft3z;
+    let nt3z: f64 = s1 * tool_wrench[3] - c1 * tool_wrench[4] + 0.132 * ft3y;
+    let w2x: f64 = s2 * qd[0];
+    let w2y: f64 = c2 * qd[0];
+    let a2x: f64 = 9.81 * s2;
+    let a2y: f64 = 9.81 * c2;
+    let t3: f64 = qd[1] * w2x;
+    let dw2x: f64 = s2 * qdd[0] + qd[1] * w2y;
+    let dw2y: f64 = c2 * qdd[0] - t3;
+    let u2_21: f64 = qdd[1] + w2x * w2y;
+    let u2_31: f64 = t3 - dw2y;
+    let t4: f64 = a2x - 0.13 * (w2y * w2y + qd[1] * qd[1]);
+    let t5: f64 = a2y + 0.13 * u2_21;
+    let a3z: f64 = 0.13 * u2_31;
+    let w3x: f64 = c3 * w2x + s3 * w2y;
+    let w3y: f64 = c3 * w2y - s3 * w2x;
+    let a3x: f64 = c3 * t4 + s3 * t5;
+    let a3y: f64 = c3 * t5 - s3 * t4;
+    let w3z: f64 = qd[1] + qd[2];
+    let dw3x: f64 = c3 * dw2x + s3 * dw2y + qd[2] * w3y;
+    let dw3y: f64 = c3 * dw2y - s3 * dw2x - qd[2] * w3x;
+    let dw3z: f64 = qdd[1] + qdd[2];
+    let u3_21: f64 = dw3z + w3x * w3y;
+    let u3_31: f64 = w3x * w3z - dw3y;
+    let ac3x: f64 = a3x - 0.066 * (w3y * w3y + w3z * w3z);
+    let ac3y: f64 = a3y + 0.066 * u3_21;
+    let ac3z: f64 = a3z + 0.066 * u3_31;
+    let idw3x: f64 = 0.000_000_818_283_333_333_333_3 * dw3x;
+    let idw3y: f64 = 0.000_024_991_501_666_666_682 * dw3y;
+    let idw3z: f64 = 0.000_024_991_501_666_666_682 * dw3z;
+    let iw3x: f64 = 0.000_000_818_283_333_333_333_3 * w3x;
+    let iw3y: f64 = 0.000_024_991_501_666_666_682 * w3y;
+    let iw3z: f64 = 0.000_024_991_501_666_666_682 * w3z;
+    let f3x: f64 = 0.01693 * ac3x - ft3x;
+    let f3y: f64 = 0.01693 * ac3y - ft3y;
+    let f3z: f64 = 0.01693 * ac3z - ft3z;
+    let n3x: f64 = idw3x + w3y * iw3z - w3z * iw3y - nt3x;
+    let n3y: f64 = idw3y + w3z * iw3x - w3x * iw3z - 0.001_117_38 * ac3z - nt3y;
+    let tau3: f64 = idw3z + w3x * iw3y - w3y * iw3x + 0.001_117_38 * ac3y - nt3z;
+    let ac2y: f64 = a2y + 0.065 * u2_21;
+    let idw2x: f64 = 0.000_001_187_253_333_333_333_4 * dw2x;
+    let idw2y: f64 = 0.000_026_056_293_333_333_34 * dw2y;
+    let idw2z: f64 = 0.000_026_056_293_333_333_34 * qdd[1];
+    let iw2x: f64 = 0.000_001_187_253_333_333_333_4 * w2x;
+    let iw2y: f64 = 0.000_026_056_293_333_333_34 * w2y;
+    let iw2z: f64 = 0.000_026_056_293_333_333_34 * qd[1];
+    let n2x: f64 = c3 * n3x - s3 * n3y + idw2x + w2y * iw2z - qd[1] * iw2y;
+    let n2y: f64 = s3 * n3x + c3 * n3y - 0.13 * f3z + idw2y + qd[1] * iw2x - w2x * iw2z
+        - 0.000_076_388 * u2_31;
+    let tau2: f64 = tau3 + 0.13 * (s3 * f3x + c3 * f3y) + idw2z + w2x * iw2y - w2y * iw2x
+        + 0.001_175_2 * ac2y;
+    let tau1: f64 = s2 * n2x + c2 * n2y;
+    [tau1, tau2, tau3]
+}
+
 /// Joint accelerations under torques: solves `M(q) q̈ = τ − C(q, q̇) q̇ − g(q) − friction(q̇)` by an unrolled
 /// `LDLᵀ` factorisation of `M`. `M` is positive definite for every valid description (each joint moves a body
 /// with mass or inertia, or has armature), so the pivots `d` are positive and the divisions safe.
@@ -877,6 +987,117 @@ pub fn joint_wrenches(
     let n2y: f64 = s3 * n3x + c3 * n3y - 0.002_200_9 * ac3z + idw2y + qd[1] * iw2x
         - w2x * iw2z - 0.000_076_388 * u2_31;
     let n2z: f64 = n3z + 0.13 * t5 + idw2z + w2x * iw2y - w2y * iw2x
+        + 0.001_175_2 * ac2y;
+    let f1x: f64 = c2 * f2x - s2 * f2y;
+    let f1z: f64 = s2 * f2x + c2 * f2y;
+    let n1x: f64 = c2 * n2x - s2 * n2y;
+    let n1z: f64 = s2 * n2x + c2 * n2y;
+    [
+        [f1x, -f2z, f1z, n1x, -n2z, n1z],
+        [f2x, f2y, f2z, n2x, n2y, n2z],
+        [f3x, f3y, f3z, n3x, n3y, n3z],
+    ]
+}
+
+/// The joint reaction wrenches of a motion against a load at the tool: for each joint, `[fx, fy, fz, mx, my, mz]`, N and N·m, as [`joint_wrenches`] gives them (in the joint's frame, at its origin, from the body before the joint on the body after it), with the load `tool_wrench` acting on the robot.
+///
+/// `tool_wrench` is `[fx, fy, fz, mx, my, mz]`, N and N·m, the wrench the load exerts on the robot, in the base frame's axes, about the tool frame's origin, as [`inverse_dynamics_loaded`] takes it; with it zero this is [`joint_wrenches`].
+///
+/// Steps:
+/// 1. Each joint frame's pose, composed from the base out, its placement then its joint's motion (`rot3_12`, `o3x`: joint frame 3's rotation and origin).
+/// 2. The tool wrench `tool_wrench` in the axes of the joint frame the tool rides on, about its origin (`ft3x`, `nt3x`: in joint frame 3's).
+/// 3. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
+/// 4. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), then the force and moment on everything beyond each joint (`f3x`, `n3x`), carried joint by joint to the base.
+///
+/// Computed in the unrolled Newton–Euler (123 mul, 81 add, 0 div, 3 trig).
+///
+/// Arguments but `tool_wrench` are per joint, in the units given at [`DOF`].
+#[must_use]
+#[allow(
+    clippy::similar_names,
+    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
+)]
+pub fn joint_wrenches_loaded(
+    q: &[f64; DOF],
+    qd: &[f64; DOF],
+    qdd: &[f64; DOF],
+    tool_wrench: &[f64; 6],
+) -> [[f64; 6]; DOF] {
+    let ([s1, s2, s3], [c1, c2, c3]) = Real::sin_cos_array([q[0], q[1], q[2]]);
+    let rot2_11: f64 = c1 * c2;
+    let t1: f64 = c1 * s2;
+    let rot2_21: f64 = s1 * c2;
+    let t2: f64 = s1 * s2;
+    let rot3_11: f64 = c3 * rot2_11 - s3 * t1;
+    let rot3_12: f64 = -s3 * rot2_11 - c3 * t1;
+    let rot3_21: f64 = c3 * rot2_21 - s3 * t2;
+    let rot3_22: f64 = -s3 * rot2_21 - c3 * t2;
+    let rot3_31: f64 = s2 * c3 + c2 * s3;
+    let rot3_32: f64 = c2 * c3 - s2 * s3;
+    let ft3x: f64 = tool_wrench[0] * rot3_11 + tool_wrench[1] * rot3_21
+        + tool_wrench[2] * rot3_31;
+    let ft3y: f64 = tool_wrench[0] * rot3_12 + tool_wrench[1] * rot3_22
+        + tool_wrench[2] * rot3_32;
+    let ft3z: f64 = s1 * tool_wrench[0] - c1 * tool_wrench[1];
+    let nt3x: f64 = tool_wrench[3] * rot3_11 + tool_wrench[4] * rot3_21
+        + tool_wrench[5] * rot3_31;
+    let nt3y: f64 = tool_wrench[3] * rot3_12 + tool_wrench[4] * rot3_22
+        + tool_wrench[5] * rot3_32 - 0.132 * ft3z;
+    let nt3z: f64 = s1 * tool_wrench[3] - c1 * tool_wrench[4] + 0.132 * ft3y;
+    let w2x: f64 = s2 * qd[0];
+    let w2y: f64 = c2 * qd[0];
+    let a2x: f64 = 9.81 * s2;
+    let a2y: f64 = 9.81 * c2;
+    let t3: f64 = qd[1] * w2x;
+    let dw2x: f64 = s2 * qdd[0] + qd[1] * w2y;
+    let dw2y: f64 = c2 * qdd[0] - t3;
+    let t4: f64 = w2y * w2y + qd[1] * qd[1];
+    let u2_21: f64 = qdd[1] + w2x * w2y;
+    let u2_31: f64 = t3 - dw2y;
+    let t5: f64 = a2x - 0.13 * t4;
+    let t6: f64 = a2y + 0.13 * u2_21;
+    let a3z: f64 = 0.13 * u2_31;
+    let w3x: f64 = c3 * w2x + s3 * w2y;
+    let w3y: f64 = c3 * w2y - s3 * w2x;
+    let a3x: f64 = c3 * t5 + s3 * t6;
+    let a3y: f64 = c3 * t6 - s3 * t5;
+    let w3z: f64 = qd[1] + qd[2];
+    let dw3x: f64 = c3 * dw2x + s3 * dw2y + qd[2] * w3y;
+    let dw3y: f64 = c3 * dw2y - s3 * dw2x - qd[2] * w3x;
+    let dw3z: f64 = qdd[1] + qdd[2];
+    let u3_21: f64 = dw3z + w3x * w3y;
+    let u3_31: f64 = w3x * w3z - dw3y;
+    let ac3x: f64 = a3x - 0.066 * (w3y * w3y + w3z * w3z);
+    let ac3y: f64 = a3y + 0.066 * u3_21;
+    let ac3z: f64 = a3z + 0.066 * u3_31;
+    let idw3x: f64 = 0.000_000_818_283_333_333_333_3 * dw3x;
+    let idw3y: f64 = 0.000_024_991_501_666_666_682 * dw3y;
+    let idw3z: f64 = 0.000_024_991_501_666_666_682 * dw3z;
+    let iw3x: f64 = 0.000_000_818_283_333_333_333_3 * w3x;
+    let iw3y: f64 = 0.000_024_991_501_666_666_682 * w3y;
+    let iw3z: f64 = 0.000_024_991_501_666_666_682 * w3z;
+    let f3x: f64 = 0.01693 * ac3x - ft3x;
+    let f3y: f64 = 0.01693 * ac3y - ft3y;
+    let f3z: f64 = 0.01693 * ac3z - ft3z;
+    let n3x: f64 = idw3x + w3y * iw3z - w3z * iw3y - nt3x;
+    let n3y: f64 = idw3y + w3z * iw3x - w3x * iw3z - 0.001_117_38 * ac3z - nt3y;
+    let n3z: f64 = idw3z + w3x * iw3y - w3y * iw3x + 0.001_117_38 * ac3y - nt3z;
+    let t7: f64 = s3 * f3x + c3 * f3y;
+    let ac2x: f64 = a2x - 0.065 * t4;
+    let ac2y: f64 = a2y + 0.065 * u2_21;
+    let idw2x: f64 = 0.000_001_187_253_333_333_333_4 * dw2x;
+    let idw2y: f64 = 0.000_026_056_293_333_333_34 * dw2y;
+    let idw2z: f64 = 0.000_026_056_293_333_333_34 * qdd[1];
+    let iw2x: f64 = 0.000_001_187_253_333_333_333_4 * w2x;
+    let iw2y: f64 = 0.000_026_056_293_333_333_34 * w2y;
+    let iw2z: f64 = 0.000_026_056_293_333_333_34 * qd[1];
+    let f2x: f64 = c3 * f3x - s3 * f3y + 0.01808 * ac2x;
+    let f2y: f64 = t7 + 0.01808 * ac2y;
+    let f2z: f64 = f3z + 0.001_175_2 * u2_31;
+    let n2x: f64 = c3 * n3x - s3 * n3y + idw2x + w2y * iw2z - qd[1] * iw2y;
+    let n2y: f64 = s3 * n3x + c3 * n3y - 0.13 * f3z + idw2y + qd[1] * iw2x - w2x * iw2z
+        - 0.000_076_388 * u2_31;
+    let n2z: f64 = n3z + 0.13 * t7 + idw2z + w2x * iw2y - w2y * iw2x
         + 0.001_175_2 * ac2y;
     let f1x: f64 = c2 * f2x - s2 * f2y;
     let f1z: f64 = s2 * f2x + c2 * f2y;

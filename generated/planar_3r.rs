@@ -15,11 +15,22 @@ use eomgen_runtime::lanes::{self, LengthMismatch};
 use eomgen_runtime::{Dynamics, Kinematics, Pose2};
 use eomgen_runtime::Real;
 
-/// Number of joint variables, the length of every argument: joint positions `q` in rad (revolute) or m (prismatic), velocities `qd` per s, accelerations `qdd` per s², and torques `tau` in N·m (forces in N for prismatic joints). Each function says the units of what it returns.
+/// Number of joint variables, the length of every per-joint argument: joint positions `q` in rad (revolute) or m (prismatic), velocities `qd` per s, accelerations `qdd` per s², and torques `tau` in N·m (forces in N for prismatic joints). Each function says the units of what it returns.
 pub const DOF: usize = 3;
 
 /// Number of DH rows, fixed rows included.
 pub const ROWS: usize = 4;
+
+/// The root section of each joint's link, where the joint's wrench (its row of
+/// `joint_wrenches`) enters the link: the link's cross-section and its centroid and axes
+/// in the joint's frame, for [`RootSection::stress`](eomgen_runtime::stress::RootSection::stress)
+/// (Pa). `None` where the description gives the link by its mass properties rather
+/// than a `shape`.
+pub const SECTIONS: [Option<eomgen_runtime::stress::RootSection>; DOF] = [
+    None,
+    None,
+    None,
+];
 
 /// States per step of the batch functions (`*_batch`): the lanes of
 /// [`Lanes`](lanes::Lanes), as many as a 256-bit vector register holds.
@@ -410,6 +421,83 @@ pub fn inverse_dynamics_batch(
     Ok(())
 }
 
+/// Joint torques for a motion against a load at the tool: `τ = M(q) q̈ + C(q, q̇) q̇ + g(q) + friction(q̇) − J(q)ᵀ f`, N·m (N for prismatic joints).
+///
+/// `tool_wrench` is `f = [fx, fy, fz, mx, my, mz]`, N and N·m: the wrench the load exerts *on* the robot, in the base frame's axes, about the tool frame's origin (a 1 N weight hanging from the tool, gravity along −z, is `[0, 0, -1, 0, 0, 0]`); `J` is the geometric Jacobian of the tool frame's origin, rows `[v, ω]`. So `−Jᵀ f` is what the joints add to hold the load, and with `f = 0` this is `inverse_dynamics`. A planar chain's torques read `fx`, `fy` and `mz` only.
+///
+/// Steps:
+/// 1. Each joint frame's pose, composed from the base out, its placement then its joint's motion (`rot3_12`, `o3x`: joint frame 3's rotation and origin).
+/// 2. The tool wrench `tool_wrench` in the axes of the joint frame the tool rides on, about its origin (`ft3x`, `nt3x`: in joint frame 3's).
+/// 3. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
+/// 4. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 5. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
+///
+/// Computed in the unrolled Newton–Euler (64 mul, 51 add, 0 div, 3 trig; the Lagrange closed form would take 79 mul, 68 add, 0 div, 3 trig).
+///
+/// Arguments but `tool_wrench` are per joint, in the units given at [`DOF`].
+#[must_use]
+#[allow(
+    clippy::similar_names,
+    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
+)]
+pub fn inverse_dynamics_loaded(
+    q: &[f64; DOF],
+    qd: &[f64; DOF],
+    qdd: &[f64; DOF],
+    tool_wrench: &[f64; 6],
+) -> [f64; DOF] {
+    let ([s1, s2, s3], [c1, c2, c3]) = Real::sin_cos_array([q[0], q[1], q[2]]);
+    let rot2_11: f64 = c1 * c2 - s1 * s2;
+    let t1: f64 = c1 * s2;
+    let t2: f64 = s1 * c2;
+    let rot2_12: f64 = -t1 - t2;
+    let rot2_21: f64 = t1 + t2;
+    let t3: f64 = c3 * rot2_11;
+    let rot3_11: f64 = t3 + s3 * rot2_12;
+    let t4: f64 = s3 * rot2_11;
+    let rot3_12: f64 = c3 * rot2_12 - t4;
+    let rot3_21: f64 = t4 + c3 * rot2_21;
+    let rot3_22: f64 = t3 - s3 * rot2_21;
+    let ft3x: f64 = tool_wrench[0] * rot3_11 + tool_wrench[1] * rot3_21;
+    let ft3y: f64 = tool_wrench[0] * rot3_12 + tool_wrench[1] * rot3_22;
+    let nt3z: f64 = tool_wrench[5] + 0.3 * ft3y;
+    let a1x: f64 = 9.81 * s1;
+    let a1y: f64 = 9.81 * c1;
+    let t5: f64 = a1x - 0.5 * qd[0] * qd[0];
+    let t6: f64 = a1y + 0.5 * qdd[0];
+    let a2x: f64 = c2 * t5 + s2 * t6;
+    let a2y: f64 = c2 * t6 - s2 * t5;
+    let w2z: f64 = qd[0] + qd[1];
+    let dw2z: f64 = qdd[0] + qdd[1];
+    let t7: f64 = w2z * w2z;
+    let t8: f64 = a2x - 0.4 * t7;
+    let t9: f64 = a2y + 0.4 * dw2z;
+    let a3x: f64 = c3 * t8 + s3 * t9;
+    let a3y: f64 = c3 * t9 - s3 * t8;
+    let w3z: f64 = qd[2] + w2z;
+    let dw3z: f64 = qdd[2] + dw2z;
+    let ac3x: f64 = a3x - 0.191_538_461_538_461_52 * w3z * w3z;
+    let ac3y: f64 = a3y + 0.191_538_461_538_461_52 * dw3z;
+    let idw3z: f64 = 0.015_315_253_076_923_075 * dw3z;
+    let f3x: f64 = 1.3 * ac3x - ft3x;
+    let f3y: f64 = 1.3 * ac3y - ft3y;
+    let n3z: f64 = idw3z + 0.248_999_999_999_999_97 * ac3y - nt3z;
+    let t10: f64 = s3 * f3x + c3 * f3y;
+    let ac2x: f64 = a2x - 0.2 * t7;
+    let ac2y: f64 = a2y + 0.2 * dw2z;
+    let idw2z: f64 = 0.020_312_5 * dw2z;
+    let f2x: f64 = c3 * f3x - s3 * f3y + 1.5 * ac2x;
+    let f2y: f64 = t10 + 1.5 * ac2y;
+    let n2z: f64 = n3z + 0.4 * t10 + idw2z + 0.300_000_000_000_000_04 * ac2y;
+    let ac1y: f64 = a1y + 0.25 * qdd[0];
+    let idw1z: f64 = 0.042_083_3 * qdd[0];
+    let n1z: f64 = n2z + 0.5 * (s2 * f2x + c2 * f2y) + idw1z + 0.5 * ac1y;
+    let tau1: f64 = 0.05 * qd[0] + 0.1 * Real::signum0(qd[0]) + n1z + 0.01 * qdd[0];
+    let tau2: f64 = 0.04 * qd[1] + 0.08 * Real::signum0(qd[1]) + n2z + 0.008 * qdd[1];
+    let tau3: f64 = 0.03 * qd[2] + 0.05 * Real::signum0(qd[2]) + n3z + 0.005 * qdd[2];
+    [tau1, tau2, tau3]
+}
+
 /// Joint accelerations under torques: solves `M(q) q̈ = τ − C(q, q̇) q̇ − g(q) − friction(q̇)` by an unrolled
 /// `LDLᵀ` factorisation of `M`. `M` is positive definite for every valid description (each joint moves a body
 /// with mass or inertia, or has armature), so the pivots `d` are positive and the divisions safe.
@@ -645,6 +733,95 @@ pub fn joint_wrenches(
         [f1x, f1y, 0.0, 0.0, 0.0, n1z],
         [f2x, f2y, 0.0, 0.0, 0.0, n2z],
         [f3x, f3y, 0.0, 0.0, 0.0, n3z],
+    ]
+}
+
+/// The joint reaction wrenches of a motion against a load at the tool: for each joint, `[fx, fy, fz, mx, my, mz]`, N and N·m, as [`joint_wrenches`] gives them (in the joint's frame, at its origin, from the body before the joint on the body after it), with the load `tool_wrench` acting on the robot.
+///
+/// `tool_wrench` is `[fx, fy, fz, mx, my, mz]`, N and N·m, the wrench the load exerts on the robot, in the base frame's axes, about the tool frame's origin, as [`inverse_dynamics_loaded`] takes it; with it zero this is [`joint_wrenches`].
+///
+/// Steps:
+/// 1. Each joint frame's pose, composed from the base out, its placement then its joint's motion (`rot3_12`, `o3x`: joint frame 3's rotation and origin).
+/// 2. The tool wrench `tool_wrench` in the axes of the joint frame the tool rides on, about its origin (`ft3x`, `nt3x`: in joint frame 3's).
+/// 3. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
+/// 4. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), then the force and moment on everything beyond each joint (`f3x`, `n3x`), carried joint by joint to the base.
+///
+/// Computed in the unrolled Newton–Euler (75 mul, 55 add, 0 div, 3 trig).
+///
+/// Arguments but `tool_wrench` are per joint, in the units given at [`DOF`].
+#[must_use]
+#[allow(
+    clippy::similar_names,
+    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
+)]
+pub fn joint_wrenches_loaded(
+    q: &[f64; DOF],
+    qd: &[f64; DOF],
+    qdd: &[f64; DOF],
+    tool_wrench: &[f64; 6],
+) -> [[f64; 6]; DOF] {
+    let ([s1, s2, s3], [c1, c2, c3]) = Real::sin_cos_array([q[0], q[1], q[2]]);
+    let rot2_11: f64 = c1 * c2 - s1 * s2;
+    let t1: f64 = c1 * s2;
+    let t2: f64 = s1 * c2;
+    let rot2_12: f64 = -t1 - t2;
+    let rot2_21: f64 = t1 + t2;
+    let t3: f64 = c3 * rot2_11;
+    let rot3_11: f64 = t3 + s3 * rot2_12;
+    let t4: f64 = s3 * rot2_11;
+    let rot3_12: f64 = c3 * rot2_12 - t4;
+    let rot3_21: f64 = t4 + c3 * rot2_21;
+    let rot3_22: f64 = t3 - s3 * rot2_21;
+    let ft3x: f64 = tool_wrench[0] * rot3_11 + tool_wrench[1] * rot3_21;
+    let ft3y: f64 = tool_wrench[0] * rot3_12 + tool_wrench[1] * rot3_22;
+    let nt3x: f64 = tool_wrench[3] * rot3_11 + tool_wrench[4] * rot3_21;
+    let nt3y: f64 = tool_wrench[3] * rot3_12 + tool_wrench[4] * rot3_22
+        - 0.3 * tool_wrench[2];
+    let nt3z: f64 = tool_wrench[5] + 0.3 * ft3y;
+    let a1x: f64 = 9.81 * s1;
+    let a1y: f64 = 9.81 * c1;
+    let t5: f64 = qd[0] * qd[0];
+    let t6: f64 = a1x - 0.5 * t5;
+    let t7: f64 = a1y + 0.5 * qdd[0];
+    let a2x: f64 = c2 * t6 + s2 * t7;
+    let a2y: f64 = c2 * t7 - s2 * t6;
+    let w2z: f64 = qd[0] + qd[1];
+    let dw2z: f64 = qdd[0] + qdd[1];
+    let t8: f64 = w2z * w2z;
+    let t9: f64 = a2x - 0.4 * t8;
+    let t10: f64 = a2y + 0.4 * dw2z;
+    let a3x: f64 = c3 * t9 + s3 * t10;
+    let a3y: f64 = c3 * t10 - s3 * t9;
+    let w3z: f64 = qd[2] + w2z;
+    let dw3z: f64 = qdd[2] + dw2z;
+    let ac3x: f64 = a3x - 0.191_538_461_538_461_52 * w3z * w3z;
+    let ac3y: f64 = a3y + 0.191_538_461_538_461_52 * dw3z;
+    let idw3z: f64 = 0.015_315_253_076_923_075 * dw3z;
+    let f3x: f64 = 1.3 * ac3x - ft3x;
+    let f3y: f64 = 1.3 * ac3y - ft3y;
+    let n3z: f64 = idw3z + 0.248_999_999_999_999_97 * ac3y - nt3z;
+    let t11: f64 = s3 * f3x + c3 * f3y;
+    let n2x: f64 = s3 * nt3y - c3 * nt3x;
+    let n2y: f64 = -s3 * nt3x - c3 * nt3y + 0.4 * tool_wrench[2];
+    let ac2x: f64 = a2x - 0.2 * t8;
+    let ac2y: f64 = a2y + 0.2 * dw2z;
+    let idw2z: f64 = 0.020_312_5 * dw2z;
+    let f2x: f64 = c3 * f3x - s3 * f3y + 1.5 * ac2x;
+    let f2y: f64 = t11 + 1.5 * ac2y;
+    let n2z: f64 = n3z + 0.4 * t11 + idw2z + 0.300_000_000_000_000_04 * ac2y;
+    let t12: f64 = s2 * f2x + c2 * f2y;
+    let n1x: f64 = c2 * n2x - s2 * n2y;
+    let n1y: f64 = s2 * n2x + c2 * n2y + 0.5 * tool_wrench[2];
+    let ac1x: f64 = a1x - 0.25 * t5;
+    let ac1y: f64 = a1y + 0.25 * qdd[0];
+    let idw1z: f64 = 0.042_083_3 * qdd[0];
+    let f1x: f64 = c2 * f2x - s2 * f2y + 2.0 * ac1x;
+    let f1y: f64 = t12 + 2.0 * ac1y;
+    let n1z: f64 = n2z + 0.5 * t12 + idw1z + 0.5 * ac1y;
+    [
+        [f1x, f1y, -tool_wrench[2], n1x, n1y, n1z],
+        [f2x, f2y, -tool_wrench[2], n2x, n2y, n2z],
+        [f3x, f3y, -tool_wrench[2], -nt3x, -nt3y, n3z],
     ]
 }
 

@@ -14,11 +14,18 @@ use eomgen_runtime::lanes::{self, LengthMismatch};
 use eomgen_runtime::{Dynamics, Kinematics, Pose2};
 use eomgen_runtime::Real;
 
-/// Number of joint variables, the length of every argument: joint positions `q` in rad (revolute) or m (prismatic), velocities `qd` per s, accelerations `qdd` per s², and torques `tau` in N·m (forces in N for prismatic joints). Each function says the units of what it returns.
+/// Number of joint variables, the length of every per-joint argument: joint positions `q` in rad (revolute) or m (prismatic), velocities `qd` per s, accelerations `qdd` per s², and torques `tau` in N·m (forces in N for prismatic joints). Each function says the units of what it returns.
 pub const DOF: usize = 2;
 
 /// Number of DH rows, fixed rows included.
 pub const ROWS: usize = 3;
+
+/// The root section of each joint's link, where the joint's wrench (its row of
+/// `joint_wrenches`) enters the link: the link's cross-section and its centroid and axes
+/// in the joint's frame, for [`RootSection::stress`](eomgen_runtime::stress::RootSection::stress)
+/// (Pa). `None` where the description gives the link by its mass properties rather
+/// than a `shape`.
+pub const SECTIONS: [Option<eomgen_runtime::stress::RootSection>; DOF] = [None, None];
 
 /// States per step of the batch functions (`*_batch`): the lanes of
 /// [`Lanes`](lanes::Lanes), as many as a 256-bit vector register holds.
@@ -241,6 +248,36 @@ pub fn inverse_dynamics_batch(
     Ok(())
 }
 
+/// Joint torques for a motion against a load at the tool: `τ = M(q) q̈ + C(q, q̇) q̇ + g(q) + friction(q̇) − J(q)ᵀ f`, N·m (N for prismatic joints).
+///
+/// `tool_wrench` is `f = [fx, fy, fz, mx, my, mz]`, N and N·m: the wrench the load exerts *on* the robot, in the base frame's axes, about the tool frame's origin (a 1 N weight hanging from the tool, gravity along −z, is `[0, 0, -1, 0, 0, 0]`); `J` is the geometric Jacobian of the tool frame's origin, rows `[v, ω]`. So `−Jᵀ f` is what the joints add to hold the load, and with `f = 0` this is `inverse_dynamics`. A planar chain's torques read `fx`, `fy` and `mz` only.
+///
+/// Computed in the Lagrange closed form (22 mul, 18 add, 0 div, 1 trig; the unrolled Newton–Euler would take 23 mul, 18 add, 0 div, 1 trig).
+///
+/// Arguments but `tool_wrench` are per joint, in the units given at [`DOF`].
+#[must_use]
+pub fn inverse_dynamics_loaded(
+    q: &[f64; DOF],
+    qd: &[f64; DOF],
+    qdd: &[f64; DOF],
+    tool_wrench: &[f64; 6],
+) -> [f64; DOF] {
+    let (s1, c1) = Real::sin_cos(q[0]);
+    let cqd1: f64 = qd[0] * qd[1] * (2.79022 * q[1] - 0.672_066);
+    let t1: f64 = 1.39511 * q[1];
+    let cqd2: f64 = qd[0] * qd[0] * (0.336_033 - t1);
+    let g1: f64 = c1 * (13.686_029_1 * q[1] - 3.296_483_730_000_000_3);
+    let g2: f64 = 13.686_029_1 * s1;
+    let m11: f64 = q[1] * (t1 - 0.672_066) + 0.140_310_933_000_000_03;
+    let j21: f64 = c1 * q[1];
+    let jtf1: f64 = tool_wrench[5] - tool_wrench[0] * s1 * q[1] + tool_wrench[1] * j21;
+    let jtf2: f64 = c1 * tool_wrench[0] + s1 * tool_wrench[1];
+    [
+        0.2 * qd[0] + 0.3 * Real::signum0(qd[0]) + cqd1 + g1 + qdd[0] * m11 - jtf1,
+        5.0 * qd[1] + 2.0 * Real::signum0(qd[1]) + cqd2 + g2 + 1.39511 * qdd[1] - jtf2,
+    ]
+}
+
 /// Joint accelerations under torques: solves `M(q) q̈ = τ − C(q, q̇) q̇ − g(q) − friction(q̇)` by an unrolled
 /// `LDLᵀ` factorisation of `M`. `M` is positive definite for every valid description (each joint moves a body
 /// with mass or inertia, or has armature), so the pivots `d` are positive and the divisions safe.
@@ -366,6 +403,57 @@ pub fn joint_wrenches(
     let f1y: f64 = f2z + 19.62 * s1;
     let n1z: f64 = idw1z - (n2y + q[1] * f2x);
     [[f1x, f1y, 0.0, 0.0, 0.0, n1z], [f2x, 0.0, f2z, 0.0, n2y, 0.0]]
+}
+
+/// The joint reaction wrenches of a motion against a load at the tool: for each joint, `[fx, fy, fz, mx, my, mz]`, N and N·m, as [`joint_wrenches`] gives them (in the joint's frame, at its origin, from the body before the joint on the body after it), with the load `tool_wrench` acting on the robot.
+///
+/// `tool_wrench` is `[fx, fy, fz, mx, my, mz]`, N and N·m, the wrench the load exerts on the robot, in the base frame's axes, about the tool frame's origin, as [`inverse_dynamics_loaded`] takes it; with it zero this is [`joint_wrenches`].
+///
+/// Steps:
+/// 1. Each joint frame's pose, composed from the base out, its placement then its joint's motion (`rot3_12`, `o3x`: joint frame 3's rotation and origin).
+/// 2. The tool wrench `tool_wrench` in the axes of the joint frame the tool rides on, about its origin (`ft3x`, `nt3x`: in joint frame 3's).
+/// 3. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
+/// 4. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), then the force and moment on everything beyond each joint (`f3x`, `n3x`), carried joint by joint to the base.
+///
+/// Computed in the unrolled Newton–Euler (26 mul, 19 add, 0 div, 1 trig).
+///
+/// Arguments but `tool_wrench` are per joint, in the units given at [`DOF`].
+#[must_use]
+#[allow(
+    clippy::similar_names,
+    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
+)]
+pub fn joint_wrenches_loaded(
+    q: &[f64; DOF],
+    qd: &[f64; DOF],
+    qdd: &[f64; DOF],
+    tool_wrench: &[f64; 6],
+) -> [[f64; 6]; DOF] {
+    let (s1, c1) = Real::sin_cos(q[0]);
+    let ft2x: f64 = s1 * tool_wrench[0] - c1 * tool_wrench[1];
+    let ft2z: f64 = c1 * tool_wrench[0] + s1 * tool_wrench[1];
+    let nt2x: f64 = s1 * tool_wrench[3] - c1 * tool_wrench[4];
+    let nt2z: f64 = c1 * tool_wrench[3] + s1 * tool_wrench[4];
+    let a1x: f64 = -9.81 * c1;
+    let a1y: f64 = 9.81 * s1;
+    let t1: f64 = qd[0] * qd[0];
+    let a2x: f64 = a1x - q[1] * qdd[0] - qd[0] * 2.0 * qd[1];
+    let a2z: f64 = qdd[1] + a1y - q[1] * t1;
+    let ac2x: f64 = a2x + 0.240_864_878_038_290_9 * qdd[0];
+    let ac2z: f64 = a2z + 0.240_864_878_038_290_9 * t1;
+    let idw2y: f64 = -0.056_872_385_438_159 * qdd[0];
+    let f2x: f64 = 1.39511 * ac2x - ft2x;
+    let f2z: f64 = 1.39511 * ac2z - ft2z;
+    let n2y: f64 = tool_wrench[5] + idw2y - 0.336_033 * ac2x;
+    let n1x: f64 = -nt2x - q[1] * tool_wrench[2];
+    let idw1z: f64 = 0.0025 * qdd[0];
+    let f1x: f64 = f2x - 19.62 * c1;
+    let f1y: f64 = f2z + 19.62 * s1;
+    let n1z: f64 = idw1z - (n2y + q[1] * f2x);
+    [
+        [f1x, f1y, -tool_wrench[2], n1x, -nt2z, n1z],
+        [f2x, tool_wrench[2], f2z, -nt2x, n2y, -nt2z],
+    ]
 }
 
 /// Kinetic energy `½ q̇ᵀ M(q) q̇`, J, armature included.

@@ -17,11 +17,25 @@ use eomgen_runtime::lanes::{self, LengthMismatch};
 use eomgen_runtime::{Dynamics, Kinematics, Pose3};
 use eomgen_runtime::Real;
 
-/// Number of joint variables, the length of every argument: joint positions `q` in rad (revolute) or m (prismatic), velocities `qd` per s, accelerations `qdd` per s², and torques `tau` in N·m (forces in N for prismatic joints). Each function says the units of what it returns.
+/// Number of joint variables, the length of every per-joint argument: joint positions `q` in rad (revolute) or m (prismatic), velocities `qd` per s, accelerations `qdd` per s², and torques `tau` in N·m (forces in N for prismatic joints). Each function says the units of what it returns.
 pub const DOF: usize = 6;
 
 /// Number of DH rows, fixed rows included.
 pub const ROWS: usize = 6;
+
+/// The root section of each joint's link, where the joint's wrench (its row of
+/// `joint_wrenches`) enters the link: the link's cross-section and its centroid and axes
+/// in the joint's frame, for [`RootSection::stress`](eomgen_runtime::stress::RootSection::stress)
+/// (Pa). `None` where the description gives the link by its mass properties rather
+/// than a `shape`.
+pub const SECTIONS: [Option<eomgen_runtime::stress::RootSection>; DOF] = [
+    None,
+    None,
+    None,
+    None,
+    None,
+    None,
+];
 
 /// States per step of the batch functions (`*_batch`): the lanes of
 /// [`Lanes`](lanes::Lanes), as many as a 256-bit vector register holds.
@@ -1749,6 +1763,258 @@ pub fn inverse_dynamics_batch(
     Ok(())
 }
 
+/// Joint torques for a motion against a load at the tool: `τ = M(q) q̈ + C(q, q̇) q̇ + g(q) + friction(q̇) − J(q)ᵀ f`, N·m (N for prismatic joints).
+///
+/// `tool_wrench` is `f = [fx, fy, fz, mx, my, mz]`, N and N·m: the wrench the load exerts *on* the robot, in the base frame's axes, about the tool frame's origin (a 1 N weight hanging from the tool, gravity along −z, is `[0, 0, -1, 0, 0, 0]`); `J` is the geometric Jacobian of the tool frame's origin, rows `[v, ω]`. So `−Jᵀ f` is what the joints add to hold the load, and with `f = 0` this is `inverse_dynamics`. A planar chain's torques read `fx`, `fy` and `mz` only.
+///
+/// Steps:
+/// 1. Each joint frame's pose, composed from the base out, its placement then its joint's motion (`rot3_12`, `o3x`: joint frame 3's rotation and origin).
+/// 2. The tool wrench `tool_wrench` in the axes of the joint frame the tool rides on, about its origin (`ft3x`, `nt3x`: in joint frame 3's).
+/// 3. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
+/// 4. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 5. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
+///
+/// Computed in the unrolled Newton–Euler (328 mul, 245 add, 0 div, 6 trig).
+///
+/// Arguments but `tool_wrench` are per joint, in the units given at [`DOF`].
+#[must_use]
+#[allow(
+    clippy::similar_names,
+    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
+)]
+#[allow(clippy::too_many_lines, reason = "the formula, unrolled")]
+pub fn inverse_dynamics_loaded(
+    q: &[f64; DOF],
+    qd: &[f64; DOF],
+    qdd: &[f64; DOF],
+    tool_wrench: &[f64; 6],
+) -> [f64; DOF] {
+    let ([s1, s2, s3, s4, s5, s6], [c1, c2, c3, c4, c5, c6]) = Real::sin_cos_array([
+        q[0],
+        q[1],
+        q[2],
+        q[3],
+        q[4],
+        q[5],
+    ]);
+    let rot2_11: f64 = c1 * c2;
+    let t1: f64 = c1 * s2;
+    let rot2_21: f64 = s1 * c2;
+    let t2: f64 = s1 * s2;
+    let rot3_11: f64 = c3 * rot2_11 - s3 * t1;
+    let rot3_12: f64 = -s3 * rot2_11 - c3 * t1;
+    let rot3_21: f64 = c3 * rot2_21 - s3 * t2;
+    let rot3_22: f64 = -s3 * rot2_21 - c3 * t2;
+    let rot3_31: f64 = s2 * c3 + c2 * s3;
+    let rot3_32: f64 = c2 * c3 - s2 * s3;
+    let rot4_11: f64 = c4 * rot3_11 - s1 * s4;
+    let rot4_12: f64 = -s4 * rot3_11 - s1 * c4;
+    let rot4_21: f64 = c4 * rot3_21 + c1 * s4;
+    let rot4_22: f64 = c1 * c4 - s4 * rot3_21;
+    let rot4_31: f64 = c4 * rot3_31;
+    let rot5_33: f64 = s4 * rot3_31;
+    let rot5_11: f64 = c5 * rot4_11 + s5 * rot3_12;
+    let rot5_12: f64 = c5 * rot3_12 - s5 * rot4_11;
+    let rot5_21: f64 = c5 * rot4_21 + s5 * rot3_22;
+    let rot5_22: f64 = c5 * rot3_22 - s5 * rot4_21;
+    let rot5_31: f64 = c5 * rot4_31 + s5 * rot3_32;
+    let rot5_32: f64 = c5 * rot3_32 - s5 * rot4_31;
+    let rot6_11: f64 = c6 * rot5_11 + s6 * rot4_12;
+    let rot6_12: f64 = c6 * rot4_12 - s6 * rot5_11;
+    let rot6_21: f64 = c6 * rot5_21 + s6 * rot4_22;
+    let rot6_22: f64 = c6 * rot4_22 - s6 * rot5_21;
+    let rot6_31: f64 = c6 * rot5_31 - s6 * rot5_33;
+    let rot6_32: f64 = -s6 * rot5_31 - c6 * rot5_33;
+    let ft6x: f64 = tool_wrench[0] * rot6_11 + tool_wrench[1] * rot6_21
+        + tool_wrench[2] * rot6_31;
+    let ft6y: f64 = tool_wrench[0] * rot6_12 + tool_wrench[1] * rot6_22
+        + tool_wrench[2] * rot6_32;
+    let ft6z: f64 = tool_wrench[0] * rot5_12 + tool_wrench[1] * rot5_22
+        + tool_wrench[2] * rot5_32;
+    let nt6x: f64 = tool_wrench[3] * rot6_11 + tool_wrench[4] * rot6_21
+        + tool_wrench[5] * rot6_31;
+    let nt6y: f64 = tool_wrench[3] * rot6_12 + tool_wrench[4] * rot6_22
+        + tool_wrench[5] * rot6_32;
+    let nt6z: f64 = tool_wrench[3] * rot5_12 + tool_wrench[4] * rot5_22
+        + tool_wrench[5] * rot5_32;
+    let w2x: f64 = s2 * qd[0];
+    let w2y: f64 = c2 * qd[0];
+    let a2x: f64 = 9.81 * s2;
+    let a2y: f64 = 9.81 * c2;
+    let t3: f64 = qd[1] * w2y;
+    let t4: f64 = qd[1] * w2x;
+    let dw2x: f64 = s2 * qdd[0] + t3;
+    let dw2y: f64 = c2 * qdd[0] - t4;
+    let t5: f64 = w2x * w2x;
+    let t6: f64 = w2y * w2y;
+    let t7: f64 = qd[1] * qd[1];
+    let t8: f64 = t6 + t7;
+    let t9: f64 = w2x * w2y;
+    let u2_12: f64 = t9 - qdd[1];
+    let u2_13: f64 = t4 + dw2y;
+    let u2_21: f64 = qdd[1] + t9;
+    let u2_23: f64 = t3 - dw2x;
+    let u2_31: f64 = t4 - dw2y;
+    let u2_32: f64 = t3 + dw2x;
+    let t10: f64 = a2x - 0.4318 * t8;
+    let t11: f64 = a2y + 0.4318 * u2_21;
+    let a3z: f64 = 0.4318 * u2_31;
+    let w3x: f64 = c3 * w2x + s3 * w2y;
+    let w3y: f64 = c3 * w2y - s3 * w2x;
+    let a3x: f64 = c3 * t10 + s3 * t11;
+    let a3y: f64 = c3 * t11 - s3 * t10;
+    let w3z: f64 = qd[1] + qd[2];
+    let dw3x: f64 = c3 * dw2x + s3 * dw2y + qd[2] * w3y;
+    let dw3y: f64 = c3 * dw2y - s3 * dw2x - qd[2] * w3x;
+    let dw3z: f64 = qdd[1] + qdd[2];
+    let t12: f64 = w3x * w3x;
+    let t13: f64 = w3y * w3y;
+    let t14: f64 = w3z * w3z;
+    let t15: f64 = w3x * w3y;
+    let u3_12: f64 = t15 - dw3z;
+    let t16: f64 = w3x * w3z;
+    let u3_13: f64 = dw3y + t16;
+    let u3_21: f64 = dw3z + t15;
+    let t17: f64 = w3y * w3z;
+    let u3_23: f64 = t17 - dw3x;
+    let u3_31: f64 = t16 - dw3y;
+    let u3_32: f64 = dw3x + t17;
+    let t18: f64 = t12 + t13;
+    let t19: f64 = a3x - 0.0203 * (t13 + t14) + 0.15005 * u3_13;
+    let a4z: f64 = a3y + 0.0203 * u3_21 + 0.15005 * u3_23;
+    let t20: f64 = a3z + 0.0203 * u3_31 - 0.15005 * t18;
+    let w4x: f64 = c4 * w3x - s4 * w3z;
+    let w4y: f64 = -s4 * w3x - c4 * w3z;
+    let a4x: f64 = c4 * t19 - s4 * t20;
+    let a4y: f64 = -s4 * t19 - c4 * t20;
+    let w4z: f64 = qd[3] + w3y;
+    let dw4x: f64 = c4 * dw3x - s4 * dw3z + qd[3] * w4y;
+    let dw4y: f64 = -s4 * dw3x - c4 * dw3z - qd[3] * w4x;
+    let dw4z: f64 = qdd[3] + dw3y;
+    let u4_13: f64 = dw4y + w4x * w4z;
+    let u4_23: f64 = w4y * w4z - dw4x;
+    let t21: f64 = w4x * w4x + w4y * w4y;
+    let t22: f64 = a4x + 0.4318 * u4_13;
+    let t23: f64 = a4y + 0.4318 * u4_23;
+    let t24: f64 = a4z - 0.4318 * t21;
+    let w5x: f64 = c5 * w4x + s5 * w4z;
+    let w5y: f64 = c5 * w4z - s5 * w4x;
+    let a5x: f64 = c5 * t22 + s5 * t24;
+    let a5y: f64 = c5 * t24 - s5 * t22;
+    let w5z: f64 = qd[4] - w4y;
+    let dw5x: f64 = c5 * dw4x + s5 * dw4z + qd[4] * w5y;
+    let dw5y: f64 = c5 * dw4z - s5 * dw4x - qd[4] * w5x;
+    let dw5z: f64 = qdd[4] - dw4y;
+    let w6x: f64 = c6 * w5x - s6 * w5z;
+    let w6y: f64 = -s6 * w5x - c6 * w5z;
+    let a6x: f64 = c6 * a5x + s6 * t23;
+    let a6y: f64 = c6 * t23 - s6 * a5x;
+    let w6z: f64 = qd[5] + w5y;
+    let dw6x: f64 = c6 * dw5x - s6 * dw5z + qd[5] * w6y;
+    let dw6y: f64 = -s6 * dw5x - c6 * dw5z - qd[5] * w6x;
+    let dw6z: f64 = qdd[5] + dw5y;
+    let u6_13: f64 = dw6y + w6x * w6z;
+    let u6_23: f64 = w6y * w6z - dw6x;
+    let ac6x: f64 = a6x + 0.032 * u6_13;
+    let ac6y: f64 = a6y + 0.032 * u6_23;
+    let ac6z: f64 = a5y - 0.032 * (w6x * w6x + w6y * w6y);
+    let idw6x: f64 = 0.00015 * dw6x;
+    let idw6y: f64 = 0.00015 * dw6y;
+    let idw6z: f64 = 0.00004 * dw6z;
+    let iw6x: f64 = 0.00015 * w6x;
+    let iw6y: f64 = 0.00015 * w6y;
+    let iw6z: f64 = 0.00004 * w6z;
+    let f6x: f64 = 0.09 * ac6x - ft6x;
+    let f6y: f64 = 0.09 * ac6y - ft6y;
+    let f6z: f64 = 0.09 * ac6z - ft6z;
+    let n6x: f64 = idw6x + w6y * iw6z - w6z * iw6y - 0.002_879_999_999_999_999_7 * ac6y
+        - nt6x;
+    let n6y: f64 = idw6y + w6z * iw6x - w6x * iw6z + 0.002_879_999_999_999_999_7 * ac6x
+        - nt6y;
+    let n6z: f64 = idw6z + w6x * iw6y - w6y * iw6x - nt6z;
+    let idw5x: f64 = 0.0003 * dw5x;
+    let idw5y: f64 = 0.0003 * dw5y;
+    let idw5z: f64 = 0.0004 * dw5z;
+    let iw5x: f64 = 0.0003 * w5x;
+    let iw5y: f64 = 0.0003 * w5y;
+    let iw5z: f64 = 0.0004 * w5z;
+    let f5x: f64 = c6 * f6x - s6 * f6y + 0.34 * a5x;
+    let f5y: f64 = f6z + 0.34 * a5y;
+    let f5z: f64 = -(s6 * f6x + c6 * f6y) - 0.34 * t23;
+    let n5x: f64 = c6 * n6x - s6 * n6y + idw5x + w5y * iw5z - w5z * iw5y;
+    let n5y: f64 = n6z + idw5y + w5z * iw5x - w5x * iw5z;
+    let n5z: f64 = idw5z + w5x * iw5y - w5y * iw5x - (s6 * n6x + c6 * n6y);
+    let t25: f64 = c5 * f5x - s5 * f5y;
+    let ac4x: f64 = a4x + 0.450_800_000_000_000_03 * u4_13;
+    let ac4y: f64 = a4y + 0.450_800_000_000_000_03 * u4_23;
+    let ac4z: f64 = a4z - 0.450_800_000_000_000_03 * t21;
+    let idw4x: f64 = 0.0018 * dw4x;
+    let idw4y: f64 = 0.0018 * dw4y;
+    let idw4z: f64 = 0.0013 * dw4z;
+    let iw4x: f64 = 0.0018 * w4x;
+    let iw4y: f64 = 0.0018 * w4y;
+    let iw4z: f64 = 0.0013 * w4z;
+    let f4x: f64 = t25 + 0.82 * ac4x;
+    let f4y: f64 = 0.82 * ac4y - f5z;
+    let f4z: f64 = s5 * f5x + c5 * f5y + 0.82 * ac4z;
+    let n4x: f64 = c5 * n5x - s5 * n5y + 0.4318 * f5z + idw4x + w4y * iw4z - w4z * iw4y
+        - 0.369_656 * ac4y;
+    let n4y: f64 = 0.4318 * t25 - n5z + idw4y + w4z * iw4x - w4x * iw4z
+        + 0.369_656 * ac4x;
+    let n4z: f64 = s5 * n5x + c5 * n5y + idw4z + w4x * iw4y - w4y * iw4x;
+    let t26: f64 = c4 * f4x - s4 * f4y;
+    let t27: f64 = s4 * f4x + c4 * f4y;
+    let ac3x: f64 = a3x + 0.07 * u3_12 + 0.16415 * u3_13;
+    let ac3y: f64 = a3y - 0.07 * (t12 + t14) + 0.16415 * u3_23;
+    let ac3z: f64 = a3z + 0.07 * u3_32 - 0.16415 * t18;
+    let idw3x: f64 = 0.066 * dw3x;
+    let idw3y: f64 = 0.0125 * dw3y;
+    let idw3z: f64 = 0.086 * dw3z;
+    let iw3x: f64 = 0.066 * w3x;
+    let iw3y: f64 = 0.0125 * w3y;
+    let iw3z: f64 = 0.086 * w3z;
+    let f3x: f64 = t26 + 4.8 * ac3x;
+    let f3y: f64 = f4z + 4.8 * ac3y;
+    let f3z: f64 = 4.8 * ac3z - t27;
+    let n3x: f64 = c4 * n4x - s4 * n4y - 0.15005 * f4z + idw3x + w3y * iw3z - w3z * iw3y
+        + 0.336 * ac3z - 0.78792 * ac3y;
+    let n3y: f64 = n4z + 0.15005 * t26 + 0.0203 * t27 + idw3y + w3z * iw3x - w3x * iw3z
+        + 0.78792 * ac3x;
+    let n3z: f64 = 0.0203 * f4z - (s4 * n4x + c4 * n4y) + idw3z + w3x * iw3y - w3y * iw3x
+        - 0.336 * ac3x;
+    let ac2x: f64 = a2x - 0.068 * t8 + 0.006 * u2_12 + 0.2275 * u2_13;
+    let ac2y: f64 = a2y + 0.068 * u2_21 - 0.006 * (t5 + t7) + 0.2275 * u2_23;
+    let ac2z: f64 = 0.068 * u2_31 + 0.006 * u2_32 - 0.2275 * (t5 + t6);
+    let idw2x: f64 = 0.13 * dw2x;
+    let idw2y: f64 = 0.524 * dw2y;
+    let idw2z: f64 = 0.539 * qdd[1];
+    let iw2x: f64 = 0.13 * w2x;
+    let iw2y: f64 = 0.524 * w2y;
+    let iw2z: f64 = 0.539 * qd[1];
+    let n2x: f64 = c3 * n3x - s3 * n3y + idw2x + w2y * iw2z - qd[1] * iw2y
+        + 0.104_399_999_999_999_99 * ac2z - 3.9585 * ac2y;
+    let n2y: f64 = s3 * n3x + c3 * n3y - 0.4318 * f3z + idw2y + qd[1] * iw2x - w2x * iw2z
+        + 3.9585 * ac2x - 1.1832 * ac2z;
+    let n2z: f64 = n3z + 0.4318 * (s3 * f3x + c3 * f3y) + idw2z + w2x * iw2y - w2y * iw2x
+        + 1.1832 * ac2y - 0.104_399_999_999_999_99 * ac2x;
+    let idw1z: f64 = 0.35 * qdd[0];
+    let n1z: f64 = s2 * n2x + c2 * n2y + idw1z;
+    let tau1: f64 = 5.801_821_767_950_799 * qd[0]
+        + 25.983_606_500_000_004 * Real::signum0(qd[0]) + n1z
+        + 0.784_029_968_642 * qdd[0];
+    let tau2: f64 = 9.496_868_641_825 * qd[1] + 10.619_777_5 * Real::signum0(qd[1]) + n2z
+        + 2.324_814_845 * qdd[1];
+    let tau3: f64 = 3.980_425_990_372_199_7 * qd[2] + 6.364_196_55 * Real::signum0(qd[2])
+        + n3z + 0.576_873_331_938_000_1 * qdd[2];
+    let tau4: f64 = 0.411_645_229_697_152 * qd[3] + 1.068_311_42 * Real::signum0(qd[3])
+        + n4z + 0.190_790_626_123_68 * qdd[3];
+    let tau5: f64 = 0.427_283_020_935_4 * qd[4] + 0.854_445_24 * Real::signum0(qd[4])
+        + n5z + 0.170_706_291_657_000_02 * qdd[4];
+    let tau6: f64 = 0.215_823_253_273_2 * qd[5] + 0.554_439_78 * Real::signum0(qd[5])
+        + n6z + 0.194_064_505_668_000_04 * qdd[5];
+    [tau1, tau2, tau3, tau4, tau5, tau6]
+}
+
 /// Joint accelerations under torques: solves `M(q) q̈ = τ − C(q, q̇) q̇ − g(q) − friction(q̇)` by an unrolled
 /// `LDLᵀ` factorisation of `M`. `M` is positive definite for every valid description (each joint moves a body
 /// with mass or inertia, or has armature), so the pivots `d` are positive and the divisions safe.
@@ -2653,6 +2919,259 @@ pub fn joint_wrenches(
     let n2y: f64 = s3 * n3x + c3 * n3y - 0.4318 * f3z + idw2y + qd[1] * iw2x - w2x * iw2z
         + 3.9585 * ac2x - 1.1832 * ac2z;
     let n2z: f64 = n3z + 0.4318 * t26 + idw2z + w2x * iw2y - w2y * iw2x + 1.1832 * ac2y
+        - 0.104_399_999_999_999_99 * ac2x;
+    let f1x: f64 = c2 * f2x - s2 * f2y;
+    let f1z: f64 = s2 * f2x + c2 * f2y;
+    let n1x: f64 = c2 * n2x - s2 * n2y + 0.67183 * f2z;
+    let n1y: f64 = 0.67183 * f1x - n2z;
+    let idw1z: f64 = 0.35 * qdd[0];
+    let n1z: f64 = s2 * n2x + c2 * n2y + idw1z;
+    [
+        [f1x, -f2z, f1z, n1x, n1y, n1z],
+        [f2x, f2y, f2z, n2x, n2y, n2z],
+        [f3x, f3y, f3z, n3x, n3y, n3z],
+        [f4x, f4y, f4z, n4x, n4y, n4z],
+        [f5x, f5y, f5z, n5x, n5y, n5z],
+        [f6x, f6y, f6z, n6x, n6y, n6z],
+    ]
+}
+
+/// The joint reaction wrenches of a motion against a load at the tool: for each joint, `[fx, fy, fz, mx, my, mz]`, N and N·m, as [`joint_wrenches`] gives them (in the joint's frame, at its origin, from the body before the joint on the body after it), with the load `tool_wrench` acting on the robot.
+///
+/// `tool_wrench` is `[fx, fy, fz, mx, my, mz]`, N and N·m, the wrench the load exerts on the robot, in the base frame's axes, about the tool frame's origin, as [`inverse_dynamics_loaded`] takes it; with it zero this is [`joint_wrenches`].
+///
+/// Steps:
+/// 1. Each joint frame's pose, composed from the base out, its placement then its joint's motion (`rot3_12`, `o3x`: joint frame 3's rotation and origin).
+/// 2. The tool wrench `tool_wrench` in the axes of the joint frame the tool rides on, about its origin (`ft3x`, `nt3x`: in joint frame 3's).
+/// 3. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
+/// 4. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), then the force and moment on everything beyond each joint (`f3x`, `n3x`), carried joint by joint to the base.
+///
+/// Computed in the unrolled Newton–Euler (323 mul, 236 add, 0 div, 6 trig).
+///
+/// Arguments but `tool_wrench` are per joint, in the units given at [`DOF`].
+#[must_use]
+#[allow(
+    clippy::similar_names,
+    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
+)]
+#[allow(clippy::too_many_lines, reason = "the formula, unrolled")]
+pub fn joint_wrenches_loaded(
+    q: &[f64; DOF],
+    qd: &[f64; DOF],
+    qdd: &[f64; DOF],
+    tool_wrench: &[f64; 6],
+) -> [[f64; 6]; DOF] {
+    let ([s1, s2, s3, s4, s5, s6], [c1, c2, c3, c4, c5, c6]) = Real::sin_cos_array([
+        q[0],
+        q[1],
+        q[2],
+        q[3],
+        q[4],
+        q[5],
+    ]);
+    let rot2_11: f64 = c1 * c2;
+    let t1: f64 = c1 * s2;
+    let rot2_21: f64 = s1 * c2;
+    let t2: f64 = s1 * s2;
+    let rot3_11: f64 = c3 * rot2_11 - s3 * t1;
+    let rot3_12: f64 = -s3 * rot2_11 - c3 * t1;
+    let rot3_21: f64 = c3 * rot2_21 - s3 * t2;
+    let rot3_22: f64 = -s3 * rot2_21 - c3 * t2;
+    let rot3_31: f64 = s2 * c3 + c2 * s3;
+    let rot3_32: f64 = c2 * c3 - s2 * s3;
+    let rot4_11: f64 = c4 * rot3_11 - s1 * s4;
+    let rot4_12: f64 = -s4 * rot3_11 - s1 * c4;
+    let rot4_21: f64 = c4 * rot3_21 + c1 * s4;
+    let rot4_22: f64 = c1 * c4 - s4 * rot3_21;
+    let rot4_31: f64 = c4 * rot3_31;
+    let rot5_33: f64 = s4 * rot3_31;
+    let rot5_11: f64 = c5 * rot4_11 + s5 * rot3_12;
+    let rot5_12: f64 = c5 * rot3_12 - s5 * rot4_11;
+    let rot5_21: f64 = c5 * rot4_21 + s5 * rot3_22;
+    let rot5_22: f64 = c5 * rot3_22 - s5 * rot4_21;
+    let rot5_31: f64 = c5 * rot4_31 + s5 * rot3_32;
+    let rot5_32: f64 = c5 * rot3_32 - s5 * rot4_31;
+    let rot6_11: f64 = c6 * rot5_11 + s6 * rot4_12;
+    let rot6_12: f64 = c6 * rot4_12 - s6 * rot5_11;
+    let rot6_21: f64 = c6 * rot5_21 + s6 * rot4_22;
+    let rot6_22: f64 = c6 * rot4_22 - s6 * rot5_21;
+    let rot6_31: f64 = c6 * rot5_31 - s6 * rot5_33;
+    let rot6_32: f64 = -s6 * rot5_31 - c6 * rot5_33;
+    let ft6x: f64 = tool_wrench[0] * rot6_11 + tool_wrench[1] * rot6_21
+        + tool_wrench[2] * rot6_31;
+    let ft6y: f64 = tool_wrench[0] * rot6_12 + tool_wrench[1] * rot6_22
+        + tool_wrench[2] * rot6_32;
+    let ft6z: f64 = tool_wrench[0] * rot5_12 + tool_wrench[1] * rot5_22
+        + tool_wrench[2] * rot5_32;
+    let nt6x: f64 = tool_wrench[3] * rot6_11 + tool_wrench[4] * rot6_21
+        + tool_wrench[5] * rot6_31;
+    let nt6y: f64 = tool_wrench[3] * rot6_12 + tool_wrench[4] * rot6_22
+        + tool_wrench[5] * rot6_32;
+    let nt6z: f64 = tool_wrench[3] * rot5_12 + tool_wrench[4] * rot5_22
+        + tool_wrench[5] * rot5_32;
+    let w2x: f64 = s2 * qd[0];
+    let w2y: f64 = c2 * qd[0];
+    let a2x: f64 = 9.81 * s2;
+    let a2y: f64 = 9.81 * c2;
+    let t3: f64 = qd[1] * w2y;
+    let t4: f64 = qd[1] * w2x;
+    let dw2x: f64 = s2 * qdd[0] + t3;
+    let dw2y: f64 = c2 * qdd[0] - t4;
+    let t5: f64 = w2x * w2x;
+    let t6: f64 = w2y * w2y;
+    let t7: f64 = qd[1] * qd[1];
+    let t8: f64 = t6 + t7;
+    let t9: f64 = w2x * w2y;
+    let u2_12: f64 = t9 - qdd[1];
+    let u2_13: f64 = t4 + dw2y;
+    let u2_21: f64 = qdd[1] + t9;
+    let u2_23: f64 = t3 - dw2x;
+    let u2_31: f64 = t4 - dw2y;
+    let u2_32: f64 = t3 + dw2x;
+    let t10: f64 = a2x - 0.4318 * t8;
+    let t11: f64 = a2y + 0.4318 * u2_21;
+    let a3z: f64 = 0.4318 * u2_31;
+    let w3x: f64 = c3 * w2x + s3 * w2y;
+    let w3y: f64 = c3 * w2y - s3 * w2x;
+    let a3x: f64 = c3 * t10 + s3 * t11;
+    let a3y: f64 = c3 * t11 - s3 * t10;
+    let w3z: f64 = qd[1] + qd[2];
+    let dw3x: f64 = c3 * dw2x + s3 * dw2y + qd[2] * w3y;
+    let dw3y: f64 = c3 * dw2y - s3 * dw2x - qd[2] * w3x;
+    let dw3z: f64 = qdd[1] + qdd[2];
+    let t12: f64 = w3x * w3x;
+    let t13: f64 = w3y * w3y;
+    let t14: f64 = w3z * w3z;
+    let t15: f64 = w3x * w3y;
+    let u3_12: f64 = t15 - dw3z;
+    let t16: f64 = w3x * w3z;
+    let u3_13: f64 = dw3y + t16;
+    let u3_21: f64 = dw3z + t15;
+    let t17: f64 = w3y * w3z;
+    let u3_23: f64 = t17 - dw3x;
+    let u3_31: f64 = t16 - dw3y;
+    let u3_32: f64 = dw3x + t17;
+    let t18: f64 = t12 + t13;
+    let t19: f64 = a3x - 0.0203 * (t13 + t14) + 0.15005 * u3_13;
+    let a4z: f64 = a3y + 0.0203 * u3_21 + 0.15005 * u3_23;
+    let t20: f64 = a3z + 0.0203 * u3_31 - 0.15005 * t18;
+    let w4x: f64 = c4 * w3x - s4 * w3z;
+    let w4y: f64 = -s4 * w3x - c4 * w3z;
+    let a4x: f64 = c4 * t19 - s4 * t20;
+    let a4y: f64 = -s4 * t19 - c4 * t20;
+    let w4z: f64 = qd[3] + w3y;
+    let dw4x: f64 = c4 * dw3x - s4 * dw3z + qd[3] * w4y;
+    let dw4y: f64 = -s4 * dw3x - c4 * dw3z - qd[3] * w4x;
+    let dw4z: f64 = qdd[3] + dw3y;
+    let u4_13: f64 = dw4y + w4x * w4z;
+    let u4_23: f64 = w4y * w4z - dw4x;
+    let t21: f64 = w4x * w4x + w4y * w4y;
+    let t22: f64 = a4x + 0.4318 * u4_13;
+    let t23: f64 = a4y + 0.4318 * u4_23;
+    let t24: f64 = a4z - 0.4318 * t21;
+    let w5x: f64 = c5 * w4x + s5 * w4z;
+    let w5y: f64 = c5 * w4z - s5 * w4x;
+    let a5x: f64 = c5 * t22 + s5 * t24;
+    let a5y: f64 = c5 * t24 - s5 * t22;
+    let w5z: f64 = qd[4] - w4y;
+    let dw5x: f64 = c5 * dw4x + s5 * dw4z + qd[4] * w5y;
+    let dw5y: f64 = c5 * dw4z - s5 * dw4x - qd[4] * w5x;
+    let dw5z: f64 = qdd[4] - dw4y;
+    let w6x: f64 = c6 * w5x - s6 * w5z;
+    let w6y: f64 = -s6 * w5x - c6 * w5z;
+    let a6x: f64 = c6 * a5x + s6 * t23;
+    let a6y: f64 = c6 * t23 - s6 * a5x;
+    let w6z: f64 = qd[5] + w5y;
+    let dw6x: f64 = c6 * dw5x - s6 * dw5z + qd[5] * w6y;
+    let dw6y: f64 = -s6 * dw5x - c6 * dw5z - qd[5] * w6x;
+    let dw6z: f64 = qdd[5] + dw5y;
+    let u6_13: f64 = dw6y + w6x * w6z;
+    let u6_23: f64 = w6y * w6z - dw6x;
+    let ac6x: f64 = a6x + 0.032 * u6_13;
+    let ac6y: f64 = a6y + 0.032 * u6_23;
+    let ac6z: f64 = a5y - 0.032 * (w6x * w6x + w6y * w6y);
+    let idw6x: f64 = 0.00015 * dw6x;
+    let idw6y: f64 = 0.00015 * dw6y;
+    let idw6z: f64 = 0.00004 * dw6z;
+    let iw6x: f64 = 0.00015 * w6x;
+    let iw6y: f64 = 0.00015 * w6y;
+    let iw6z: f64 = 0.00004 * w6z;
+    let f6x: f64 = 0.09 * ac6x - ft6x;
+    let f6y: f64 = 0.09 * ac6y - ft6y;
+    let f6z: f64 = 0.09 * ac6z - ft6z;
+    let n6x: f64 = idw6x + w6y * iw6z - w6z * iw6y - 0.002_879_999_999_999_999_7 * ac6y
+        - nt6x;
+    let n6y: f64 = idw6y + w6z * iw6x - w6x * iw6z + 0.002_879_999_999_999_999_7 * ac6x
+        - nt6y;
+    let n6z: f64 = idw6z + w6x * iw6y - w6y * iw6x - nt6z;
+    let idw5x: f64 = 0.0003 * dw5x;
+    let idw5y: f64 = 0.0003 * dw5y;
+    let idw5z: f64 = 0.0004 * dw5z;
+    let iw5x: f64 = 0.0003 * w5x;
+    let iw5y: f64 = 0.0003 * w5y;
+    let iw5z: f64 = 0.0004 * w5z;
+    let f5x: f64 = c6 * f6x - s6 * f6y + 0.34 * a5x;
+    let f5y: f64 = f6z + 0.34 * a5y;
+    let f5z: f64 = -(s6 * f6x + c6 * f6y) - 0.34 * t23;
+    let n5x: f64 = c6 * n6x - s6 * n6y + idw5x + w5y * iw5z - w5z * iw5y;
+    let n5y: f64 = n6z + idw5y + w5z * iw5x - w5x * iw5z;
+    let n5z: f64 = idw5z + w5x * iw5y - w5y * iw5x - (s6 * n6x + c6 * n6y);
+    let t25: f64 = c5 * f5x - s5 * f5y;
+    let ac4x: f64 = a4x + 0.450_800_000_000_000_03 * u4_13;
+    let ac4y: f64 = a4y + 0.450_800_000_000_000_03 * u4_23;
+    let ac4z: f64 = a4z - 0.450_800_000_000_000_03 * t21;
+    let idw4x: f64 = 0.0018 * dw4x;
+    let idw4y: f64 = 0.0018 * dw4y;
+    let idw4z: f64 = 0.0013 * dw4z;
+    let iw4x: f64 = 0.0018 * w4x;
+    let iw4y: f64 = 0.0018 * w4y;
+    let iw4z: f64 = 0.0013 * w4z;
+    let f4x: f64 = t25 + 0.82 * ac4x;
+    let f4y: f64 = 0.82 * ac4y - f5z;
+    let f4z: f64 = s5 * f5x + c5 * f5y + 0.82 * ac4z;
+    let n4x: f64 = c5 * n5x - s5 * n5y + 0.4318 * f5z + idw4x + w4y * iw4z - w4z * iw4y
+        - 0.369_656 * ac4y;
+    let n4y: f64 = 0.4318 * t25 - n5z + idw4y + w4z * iw4x - w4x * iw4z
+        + 0.369_656 * ac4x;
+    let n4z: f64 = s5 * n5x + c5 * n5y + idw4z + w4x * iw4y - w4y * iw4x;
+    let t26: f64 = c4 * f4x - s4 * f4y;
+    let t27: f64 = s4 * f4x + c4 * f4y;
+    let ac3x: f64 = a3x + 0.07 * u3_12 + 0.16415 * u3_13;
+    let ac3y: f64 = a3y - 0.07 * (t12 + t14) + 0.16415 * u3_23;
+    let ac3z: f64 = a3z + 0.07 * u3_32 - 0.16415 * t18;
+    let idw3x: f64 = 0.066 * dw3x;
+    let idw3y: f64 = 0.0125 * dw3y;
+    let idw3z: f64 = 0.086 * dw3z;
+    let iw3x: f64 = 0.066 * w3x;
+    let iw3y: f64 = 0.0125 * w3y;
+    let iw3z: f64 = 0.086 * w3z;
+    let f3x: f64 = t26 + 4.8 * ac3x;
+    let f3y: f64 = f4z + 4.8 * ac3y;
+    let f3z: f64 = 4.8 * ac3z - t27;
+    let n3x: f64 = c4 * n4x - s4 * n4y - 0.15005 * f4z + idw3x + w3y * iw3z - w3z * iw3y
+        + 0.336 * ac3z - 0.78792 * ac3y;
+    let n3y: f64 = n4z + 0.15005 * t26 + 0.0203 * t27 + idw3y + w3z * iw3x - w3x * iw3z
+        + 0.78792 * ac3x;
+    let n3z: f64 = 0.0203 * f4z - (s4 * n4x + c4 * n4y) + idw3z + w3x * iw3y - w3y * iw3x
+        - 0.336 * ac3x;
+    let t28: f64 = s3 * f3x + c3 * f3y;
+    let ac2x: f64 = a2x - 0.068 * t8 + 0.006 * u2_12 + 0.2275 * u2_13;
+    let ac2y: f64 = a2y + 0.068 * u2_21 - 0.006 * (t5 + t7) + 0.2275 * u2_23;
+    let ac2z: f64 = 0.068 * u2_31 + 0.006 * u2_32 - 0.2275 * (t5 + t6);
+    let idw2x: f64 = 0.13 * dw2x;
+    let idw2y: f64 = 0.524 * dw2y;
+    let idw2z: f64 = 0.539 * qdd[1];
+    let iw2x: f64 = 0.13 * w2x;
+    let iw2y: f64 = 0.524 * w2y;
+    let iw2z: f64 = 0.539 * qd[1];
+    let f2x: f64 = c3 * f3x - s3 * f3y + 17.4 * ac2x;
+    let f2y: f64 = t28 + 17.4 * ac2y;
+    let f2z: f64 = f3z + 17.4 * ac2z;
+    let n2x: f64 = c3 * n3x - s3 * n3y + idw2x + w2y * iw2z - qd[1] * iw2y
+        + 0.104_399_999_999_999_99 * ac2z - 3.9585 * ac2y;
+    let n2y: f64 = s3 * n3x + c3 * n3y - 0.4318 * f3z + idw2y + qd[1] * iw2x - w2x * iw2z
+        + 3.9585 * ac2x - 1.1832 * ac2z;
+    let n2z: f64 = n3z + 0.4318 * t28 + idw2z + w2x * iw2y - w2y * iw2x + 1.1832 * ac2y
         - 0.104_399_999_999_999_99 * ac2x;
     let f1x: f64 = c2 * f2x - s2 * f2y;
     let f1z: f64 = s2 * f2x + c2 * f2y;

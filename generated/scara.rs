@@ -15,11 +15,23 @@ use eomgen_runtime::lanes::{self, LengthMismatch};
 use eomgen_runtime::{Dynamics, Kinematics, Pose3};
 use eomgen_runtime::Real;
 
-/// Number of joint variables, the length of every argument: joint positions `q` in rad (revolute) or m (prismatic), velocities `qd` per s, accelerations `qdd` per s², and torques `tau` in N·m (forces in N for prismatic joints). Each function says the units of what it returns.
+/// Number of joint variables, the length of every per-joint argument: joint positions `q` in rad (revolute) or m (prismatic), velocities `qd` per s, accelerations `qdd` per s², and torques `tau` in N·m (forces in N for prismatic joints). Each function says the units of what it returns.
 pub const DOF: usize = 4;
 
 /// Number of DH rows, fixed rows included.
 pub const ROWS: usize = 4;
+
+/// The root section of each joint's link, where the joint's wrench (its row of
+/// `joint_wrenches`) enters the link: the link's cross-section and its centroid and axes
+/// in the joint's frame, for [`RootSection::stress`](eomgen_runtime::stress::RootSection::stress)
+/// (Pa). `None` where the description gives the link by its mass properties rather
+/// than a `shape`.
+pub const SECTIONS: [Option<eomgen_runtime::stress::RootSection>; DOF] = [
+    None,
+    None,
+    None,
+    None,
+];
 
 /// States per step of the batch functions (`*_batch`): the lanes of
 /// [`Lanes`](lanes::Lanes), as many as a 256-bit vector register holds.
@@ -471,6 +483,83 @@ pub fn inverse_dynamics_batch(
     Ok(())
 }
 
+/// Joint torques for a motion against a load at the tool: `τ = M(q) q̈ + C(q, q̇) q̇ + g(q) + friction(q̇) − J(q)ᵀ f`, N·m (N for prismatic joints).
+///
+/// `tool_wrench` is `f = [fx, fy, fz, mx, my, mz]`, N and N·m: the wrench the load exerts *on* the robot, in the base frame's axes, about the tool frame's origin (a 1 N weight hanging from the tool, gravity along −z, is `[0, 0, -1, 0, 0, 0]`); `J` is the geometric Jacobian of the tool frame's origin, rows `[v, ω]`. So `−Jᵀ f` is what the joints add to hold the load, and with `f = 0` this is `inverse_dynamics`. A planar chain's torques read `fx`, `fy` and `mz` only.
+///
+/// Steps:
+/// 1. Each joint frame's pose, composed from the base out, its placement then its joint's motion (`rot3_12`, `o3x`: joint frame 3's rotation and origin).
+/// 2. The tool wrench `tool_wrench` in the axes of the joint frame the tool rides on, about its origin (`ft3x`, `nt3x`: in joint frame 3's).
+/// 3. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
+/// 4. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 5. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
+///
+/// Computed in the unrolled Newton–Euler (59 mul, 51 add, 0 div, 3 trig).
+///
+/// Arguments but `tool_wrench` are per joint, in the units given at [`DOF`].
+#[must_use]
+#[allow(
+    clippy::similar_names,
+    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
+)]
+pub fn inverse_dynamics_loaded(
+    q: &[f64; DOF],
+    qd: &[f64; DOF],
+    qdd: &[f64; DOF],
+    tool_wrench: &[f64; 6],
+) -> [f64; DOF] {
+    let ([s1, s2, s4], [c1, c2, c4]) = Real::sin_cos_array([q[0], q[1], q[3]]);
+    let rot2_11: f64 = c1 * c2 - s1 * s2;
+    let t1: f64 = c1 * s2;
+    let t2: f64 = s1 * c2;
+    let rot2_12: f64 = -t1 - t2;
+    let rot2_21: f64 = t1 + t2;
+    let t3: f64 = c4 * rot2_11;
+    let rot4_11: f64 = t3 - s4 * rot2_12;
+    let t4: f64 = -s4 * rot2_11;
+    let rot4_12: f64 = t4 - c4 * rot2_12;
+    let rot4_21: f64 = t4 + c4 * rot2_21;
+    let rot4_22: f64 = -t3 - s4 * rot2_21;
+    let ft4x: f64 = tool_wrench[0] * rot4_11 + tool_wrench[1] * rot4_21;
+    let ft4y: f64 = tool_wrench[0] * rot4_12 + tool_wrench[1] * rot4_22;
+    let t5: f64 = 0.325 * qd[0] * qd[0];
+    let t6: f64 = 0.325 * qdd[0];
+    let a2x: f64 = s2 * t6 - c2 * t5;
+    let a2y: f64 = s2 * t5 + c2 * t6;
+    let w2z: f64 = qd[0] + qd[1];
+    let dw2z: f64 = qdd[0] + qdd[1];
+    let t7: f64 = w2z * w2z;
+    let a3x: f64 = a2x - 0.275 * t7;
+    let a3y: f64 = -(a2y + 0.275 * dw2z);
+    let a3z: f64 = qdd[2] - 9.81;
+    let a4x: f64 = c4 * a3x + s4 * a3y;
+    let a4y: f64 = c4 * a3y - s4 * a3x;
+    let dw4z: f64 = qdd[3] - dw2z;
+    let idw4z: f64 = 0.000_134_999_999_999_999_97 * dw4z;
+    let f4x: f64 = 0.3 * a4x - ft4x;
+    let f4y: f64 = 0.3 * a4y - ft4y;
+    let f4z: f64 = tool_wrench[2] + 0.3 * a3z;
+    let n4z: f64 = tool_wrench[5] + idw4z;
+    let idw3z: f64 = -0.00005 * dw2z;
+    let f3x: f64 = a3x + c4 * f4x - s4 * f4y;
+    let f3y: f64 = s4 * f4x + c4 * f4y + a3y;
+    let f3z: f64 = a3z + f4z;
+    let n3z: f64 = n4z + idw3z;
+    let ac2x: f64 = a2x - 0.1375 * t7;
+    let ac2y: f64 = a2y + 0.1375 * dw2z;
+    let idw2z: f64 = 0.035_677_083_333_333_34 * dw2z;
+    let f2x: f64 = f3x + 5.0 * ac2x;
+    let f2y: f64 = 5.0 * ac2y - f3y;
+    let n2z: f64 = -n3z - 0.275 * f3y + idw2z + 0.6875 * ac2y;
+    let n1z: f64 = n2z + 0.325 * (s2 * f2x + c2 * f2y)
+        + 0.254_858_333_333_333_35 * qdd[0];
+    let tau1: f64 = 0.5 * qd[0] + Real::signum0(qd[0]) + n1z + 0.05 * qdd[0];
+    let tau2: f64 = 0.3 * qd[1] + 0.5 * Real::signum0(qd[1]) + n2z + 0.02 * qdd[1];
+    let tau3: f64 = 20.0 * qd[2] + 5.0 * Real::signum0(qd[2]) + f3z + 0.5 * qdd[2];
+    let tau4: f64 = 0.02 * qd[3] + 0.05 * Real::signum0(qd[3]) + n4z + 0.001 * qdd[3];
+    [tau1, tau2, tau3, tau4]
+}
+
 /// Joint accelerations under torques: solves `M(q) q̈ = τ − C(q, q̇) q̇ − g(q) − friction(q̇)` by an unrolled
 /// `LDLᵀ` factorisation of `M`. `M` is positive definite for every valid description (each joint moves a body
 /// with mass or inertia, or has armature), so the pivots `d` are positive and the divisions safe.
@@ -704,6 +793,100 @@ pub fn joint_wrenches(
         [f2x, f2y, f2z, n2x, n2y, n2z],
         [f3x, f3y, f3z, n3x, n3y, n3z],
         [f4x, f4y, f4z, n4x, n4y, idw4z],
+    ]
+}
+
+/// The joint reaction wrenches of a motion against a load at the tool: for each joint, `[fx, fy, fz, mx, my, mz]`, N and N·m, as [`joint_wrenches`] gives them (in the joint's frame, at its origin, from the body before the joint on the body after it), with the load `tool_wrench` acting on the robot.
+///
+/// `tool_wrench` is `[fx, fy, fz, mx, my, mz]`, N and N·m, the wrench the load exerts on the robot, in the base frame's axes, about the tool frame's origin, as [`inverse_dynamics_loaded`] takes it; with it zero this is [`joint_wrenches`].
+///
+/// Steps:
+/// 1. Each joint frame's pose, composed from the base out, its placement then its joint's motion (`rot3_12`, `o3x`: joint frame 3's rotation and origin).
+/// 2. The tool wrench `tool_wrench` in the axes of the joint frame the tool rides on, about its origin (`ft3x`, `nt3x`: in joint frame 3's).
+/// 3. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
+/// 4. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), then the force and moment on everything beyond each joint (`f3x`, `n3x`), carried joint by joint to the base.
+///
+/// Computed in the unrolled Newton–Euler (76 mul, 64 add, 0 div, 3 trig).
+///
+/// Arguments but `tool_wrench` are per joint, in the units given at [`DOF`].
+#[must_use]
+#[allow(
+    clippy::similar_names,
+    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
+)]
+pub fn joint_wrenches_loaded(
+    q: &[f64; DOF],
+    qd: &[f64; DOF],
+    qdd: &[f64; DOF],
+    tool_wrench: &[f64; 6],
+) -> [[f64; 6]; DOF] {
+    let ([s1, s2, s4], [c1, c2, c4]) = Real::sin_cos_array([q[0], q[1], q[3]]);
+    let rot2_11: f64 = c1 * c2 - s1 * s2;
+    let t1: f64 = c1 * s2;
+    let t2: f64 = s1 * c2;
+    let rot2_12: f64 = -t1 - t2;
+    let rot2_21: f64 = t1 + t2;
+    let t3: f64 = c4 * rot2_11;
+    let rot4_11: f64 = t3 - s4 * rot2_12;
+    let t4: f64 = -s4 * rot2_11;
+    let rot4_12: f64 = t4 - c4 * rot2_12;
+    let rot4_21: f64 = t4 + c4 * rot2_21;
+    let rot4_22: f64 = -t3 - s4 * rot2_21;
+    let ft4x: f64 = tool_wrench[0] * rot4_11 + tool_wrench[1] * rot4_21;
+    let ft4y: f64 = tool_wrench[0] * rot4_12 + tool_wrench[1] * rot4_22;
+    let nt4x: f64 = tool_wrench[3] * rot4_11 + tool_wrench[4] * rot4_21;
+    let nt4y: f64 = tool_wrench[3] * rot4_12 + tool_wrench[4] * rot4_22;
+    let t5: f64 = qd[0] * qd[0];
+    let t6: f64 = 0.325 * t5;
+    let t7: f64 = 0.325 * qdd[0];
+    let a2x: f64 = s2 * t7 - c2 * t6;
+    let a2y: f64 = s2 * t6 + c2 * t7;
+    let w2z: f64 = qd[0] + qd[1];
+    let dw2z: f64 = qdd[0] + qdd[1];
+    let t8: f64 = w2z * w2z;
+    let a3x: f64 = a2x - 0.275 * t8;
+    let a3y: f64 = -(a2y + 0.275 * dw2z);
+    let a3z: f64 = qdd[2] - 9.81;
+    let a4x: f64 = c4 * a3x + s4 * a3y;
+    let a4y: f64 = c4 * a3y - s4 * a3x;
+    let dw4z: f64 = qdd[3] - dw2z;
+    let idw4z: f64 = 0.000_134_999_999_999_999_97 * dw4z;
+    let f4x: f64 = 0.3 * a4x - ft4x;
+    let f4y: f64 = 0.3 * a4y - ft4y;
+    let f4z: f64 = tool_wrench[2] + 0.3 * a3z;
+    let n4x: f64 = -nt4x - 0.003 * a4y;
+    let n4y: f64 = 0.003 * a4x - nt4y;
+    let n4z: f64 = tool_wrench[5] + idw4z;
+    let idw3z: f64 = -0.00005 * dw2z;
+    let f3x: f64 = a3x + c4 * f4x - s4 * f4y;
+    let f3y: f64 = s4 * f4x + c4 * f4y + a3y;
+    let f3z: f64 = a3z + f4z;
+    let n3x: f64 = c4 * n4x - s4 * n4y + 0.2 * a3y;
+    let n3y: f64 = s4 * n4x + c4 * n4y - 0.2 * a3x;
+    let n3z: f64 = n4z + idw3z;
+    let n2x: f64 = n3x - q[2] * f3y;
+    let ac2x: f64 = a2x - 0.1375 * t8;
+    let ac2y: f64 = a2y + 0.1375 * dw2z;
+    let idw2z: f64 = 0.035_677_083_333_333_34 * dw2z;
+    let f2x: f64 = f3x + 5.0 * ac2x;
+    let f2y: f64 = 5.0 * ac2y - f3y;
+    let f2z: f64 = 49.050_000_000_000_004 - f3z;
+    let n2y: f64 = 0.275 * f3z - (n3y + q[2] * f3x) - 6.744_375_000_000_002;
+    let n2z: f64 = -n3z - 0.275 * f3y + idw2z + 0.6875 * ac2y;
+    let t9: f64 = c2 * f2x - s2 * f2y;
+    let t10: f64 = s2 * f2x + c2 * f2y;
+    let f1x: f64 = t9 - 1.1375 * t5;
+    let f1y: f64 = t10 + 1.1375 * qdd[0];
+    let f1z: f64 = f2z + 68.67;
+    let n1x: f64 = c2 * n2x - s2 * n2y - 0.387 * t10 - 0.440_212_5 * qdd[0];
+    let n1y: f64 = s2 * n2x + c2 * n2y + 0.387 * t9 - 0.325 * f2z - 0.440_212_5 * t5
+        - 11.158_875;
+    let n1z: f64 = n2z + 0.325 * t10 + 0.254_858_333_333_333_35 * qdd[0];
+    [
+        [f1x, f1y, f1z, n1x, n1y, n1z],
+        [f2x, f2y, f2z, n2x, n2y, n2z],
+        [f3x, f3y, f3z, n3x, n3y, n3z],
+        [f4x, f4y, f4z, n4x, n4y, n4z],
     ]
 }
 

@@ -17,11 +17,25 @@ use eomgen_runtime::lanes::{self, LengthMismatch};
 use eomgen_runtime::{Dynamics, Kinematics, Pose3};
 use eomgen_runtime::Real;
 
-/// Number of joint variables, the length of every argument: joint positions `q` in rad (revolute) or m (prismatic), velocities `qd` per s, accelerations `qdd` per s², and torques `tau` in N·m (forces in N for prismatic joints). Each function says the units of what it returns.
+/// Number of joint variables, the length of every per-joint argument: joint positions `q` in rad (revolute) or m (prismatic), velocities `qd` per s, accelerations `qdd` per s², and torques `tau` in N·m (forces in N for prismatic joints). Each function says the units of what it returns.
 pub const DOF: usize = 6;
 
 /// Number of DH rows, fixed rows included.
 pub const ROWS: usize = 6;
+
+/// The root section of each joint's link, where the joint's wrench (its row of
+/// `joint_wrenches`) enters the link: the link's cross-section and its centroid and axes
+/// in the joint's frame, for [`RootSection::stress`](eomgen_runtime::stress::RootSection::stress)
+/// (Pa). `None` where the description gives the link by its mass properties rather
+/// than a `shape`.
+pub const SECTIONS: [Option<eomgen_runtime::stress::RootSection>; DOF] = [
+    None,
+    None,
+    None,
+    None,
+    None,
+    None,
+];
 
 /// States per step of the batch functions (`*_batch`): the lanes of
 /// [`Lanes`](lanes::Lanes), as many as a 256-bit vector register holds.
@@ -1431,6 +1445,223 @@ pub fn inverse_dynamics_batch(
     Ok(())
 }
 
+/// Joint torques for a motion against a load at the tool: `τ = M(q) q̈ + C(q, q̇) q̇ + g(q) + friction(q̇) − J(q)ᵀ f`, N·m (N for prismatic joints).
+///
+/// `tool_wrench` is `f = [fx, fy, fz, mx, my, mz]`, N and N·m: the wrench the load exerts *on* the robot, in the base frame's axes, about the tool frame's origin (a 1 N weight hanging from the tool, gravity along −z, is `[0, 0, -1, 0, 0, 0]`); `J` is the geometric Jacobian of the tool frame's origin, rows `[v, ω]`. So `−Jᵀ f` is what the joints add to hold the load, and with `f = 0` this is `inverse_dynamics`. A planar chain's torques read `fx`, `fy` and `mz` only.
+///
+/// Steps:
+/// 1. Each joint frame's pose, composed from the base out, its placement then its joint's motion (`rot3_12`, `o3x`: joint frame 3's rotation and origin).
+/// 2. The tool wrench `tool_wrench` in the axes of the joint frame the tool rides on, about its origin (`ft3x`, `nt3x`: in joint frame 3's).
+/// 3. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
+/// 4. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 5. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
+///
+/// Computed in the unrolled Newton–Euler (281 mul, 212 add, 0 div, 5 trig).
+///
+/// Arguments but `tool_wrench` are per joint, in the units given at [`DOF`].
+#[must_use]
+#[allow(
+    clippy::similar_names,
+    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
+)]
+#[allow(clippy::too_many_lines, reason = "the formula, unrolled")]
+pub fn inverse_dynamics_loaded(
+    q: &[f64; DOF],
+    qd: &[f64; DOF],
+    qdd: &[f64; DOF],
+    tool_wrench: &[f64; 6],
+) -> [f64; DOF] {
+    let ([s1, s2, s4, s5, s6], [c1, c2, c4, c5, c6]) = Real::sin_cos_array([
+        q[0],
+        q[1],
+        q[3],
+        q[4],
+        q[5],
+    ]);
+    let rot2_11: f64 = c1 * c2;
+    let rot3_13: f64 = c1 * s2;
+    let rot2_21: f64 = s1 * c2;
+    let rot3_23: f64 = s1 * s2;
+    let rot4_11: f64 = s1 * c4 + s4 * rot2_11;
+    let rot4_12: f64 = c4 * rot2_11 - s1 * s4;
+    let rot4_21: f64 = s4 * rot2_21 - c1 * c4;
+    let rot4_22: f64 = c1 * s4 + c4 * rot2_21;
+    let t1: f64 = s2 * s4;
+    let t2: f64 = s2 * c4;
+    let rot5_11: f64 = c5 * rot4_11 - s5 * rot3_13;
+    let rot5_12: f64 = -s5 * rot4_11 - c5 * rot3_13;
+    let rot5_21: f64 = c5 * rot4_21 - s5 * rot3_23;
+    let rot5_22: f64 = -s5 * rot4_21 - c5 * rot3_23;
+    let rot5_31: f64 = -c5 * t1 - c2 * s5;
+    let rot5_32: f64 = s5 * t1 - c2 * c5;
+    let rot6_11: f64 = c6 * rot5_11 + s6 * rot4_12;
+    let rot6_12: f64 = c6 * rot4_12 - s6 * rot5_11;
+    let rot6_21: f64 = c6 * rot5_21 + s6 * rot4_22;
+    let rot6_22: f64 = c6 * rot4_22 - s6 * rot5_21;
+    let rot6_31: f64 = c6 * rot5_31 - s6 * t2;
+    let rot6_32: f64 = -s6 * rot5_31 - c6 * t2;
+    let ft6x: f64 = tool_wrench[0] * rot6_11 + tool_wrench[1] * rot6_21
+        + tool_wrench[2] * rot6_31;
+    let ft6y: f64 = tool_wrench[0] * rot6_12 + tool_wrench[1] * rot6_22
+        + tool_wrench[2] * rot6_32;
+    let ft6z: f64 = -tool_wrench[0] * rot5_12 - tool_wrench[1] * rot5_22
+        - tool_wrench[2] * rot5_32;
+    let nt6x: f64 = tool_wrench[3] * rot6_11 + tool_wrench[4] * rot6_21
+        + tool_wrench[5] * rot6_31;
+    let nt6y: f64 = tool_wrench[3] * rot6_12 + tool_wrench[4] * rot6_22
+        + tool_wrench[5] * rot6_32;
+    let nt6z: f64 = -tool_wrench[3] * rot5_12 - tool_wrench[4] * rot5_22
+        - tool_wrench[5] * rot5_32;
+    let t3: f64 = s2 * qd[0];
+    let w3z: f64 = c2 * qd[0];
+    let a2x: f64 = -9.81 * s2;
+    let a2y: f64 = -9.81 * c2;
+    let t4: f64 = -qd[1] * w3z;
+    let t5: f64 = qd[1] * t3;
+    let dw2x: f64 = t4 - s2 * qdd[0];
+    let dw2y: f64 = t5 - c2 * qdd[0];
+    let t6: f64 = t3 * t3;
+    let u2_13: f64 = dw2y - t5;
+    let t7: f64 = t6 + qd[1] * qd[1];
+    let u2_23: f64 = t4 - dw2x;
+    let u2_32: f64 = t4 + dw2x;
+    let t8: f64 = t6 + w3z * w3z;
+    let u3_21: f64 = t5 - dw2y;
+    let u3_23: f64 = qdd[1] - t3 * w3z;
+    let t9: f64 = 2.0 * qd[2];
+    let a3x: f64 = 0.154 * t8 + q[2] * u2_32 - t3 * t9;
+    let a3y: f64 = a2x + 0.154 * u2_13 + q[2] * u3_23 + qd[1] * t9;
+    let a3z: f64 = qdd[2] - (a2y + 0.154 * u2_23) - q[2] * t7;
+    let t10: f64 = -0.0203 * t8;
+    let t11: f64 = a3x + t10;
+    let t12: f64 = 0.0203 * u3_21;
+    let t13: f64 = a3y + t12;
+    let t14: f64 = 0.0203 * u2_23;
+    let a4z: f64 = a3z + t14;
+    let w4x: f64 = -c4 * qd[1] - s4 * t3;
+    let w4y: f64 = s4 * qd[1] - c4 * t3;
+    let a4x: f64 = c4 * t11 + s4 * t13;
+    let a4y: f64 = c4 * t13 - s4 * t11;
+    let w4z: f64 = qd[3] + w3z;
+    let dw4x: f64 = s4 * dw2x - c4 * qdd[1] + qd[3] * w4y;
+    let dw4y: f64 = s4 * qdd[1] + c4 * dw2x - qd[3] * w4x;
+    let dw4z: f64 = qdd[3] - dw2y;
+    let w5x: f64 = c5 * w4x - s5 * w4z;
+    let w5y: f64 = -s5 * w4x - c5 * w4z;
+    let a5x: f64 = c5 * a4x - s5 * a4z;
+    let a5y: f64 = -s5 * a4x - c5 * a4z;
+    let w5z: f64 = qd[4] + w4y;
+    let dw5x: f64 = c5 * dw4x - s5 * dw4z + qd[4] * w5y;
+    let dw5y: f64 = -s5 * dw4x - c5 * dw4z - qd[4] * w5x;
+    let dw5z: f64 = qdd[4] + dw4y;
+    let w6x: f64 = c6 * w5x + s6 * w5z;
+    let w6y: f64 = c6 * w5z - s6 * w5x;
+    let a6x: f64 = c6 * a5x + s6 * a4y;
+    let a6y: f64 = c6 * a4y - s6 * a5x;
+    let w6z: f64 = qd[5] - w5y;
+    let dw6x: f64 = c6 * dw5x + s6 * dw5z + qd[5] * w6y;
+    let dw6y: f64 = c6 * dw5z - s6 * dw5x - qd[5] * w6x;
+    let dw6z: f64 = qdd[5] - dw5y;
+    let u6_13: f64 = dw6y + w6x * w6z;
+    let u6_23: f64 = w6y * w6z - dw6x;
+    let ac6x: f64 = a6x + 1.554 * u6_13;
+    let ac6y: f64 = a6y + 1.554 * u6_23;
+    let ac6z: f64 = -a5y - 1.554 * (w6x * w6x + w6y * w6y);
+    let idw6x: f64 = 0.013 * dw6x;
+    let idw6y: f64 = 0.013 * dw6y;
+    let idw6z: f64 = 0.0003 * dw6z;
+    let iw6x: f64 = 0.013 * w6x;
+    let iw6y: f64 = 0.013 * w6y;
+    let iw6z: f64 = 0.0003 * w6z;
+    let f6x: f64 = 0.51 * ac6x - ft6x;
+    let f6y: f64 = 0.51 * ac6y - ft6y;
+    let f6z: f64 = 0.51 * ac6z - ft6z;
+    let n6x: f64 = idw6x + w6y * iw6z - w6z * iw6y - 0.79254 * ac6y - nt6x;
+    let n6y: f64 = idw6y + w6z * iw6x - w6x * iw6z + 0.79254 * ac6x - nt6y;
+    let n6z: f64 = idw6z + w6x * iw6y - w6y * iw6x - nt6z;
+    let t15: f64 = w5x * w5x;
+    let u5_12: f64 = w5x * w5y - dw5z;
+    let u5_13: f64 = dw5y + w5x * w5z;
+    let t16: f64 = w5y * w5z;
+    let u5_23: f64 = t16 - dw5x;
+    let u5_32: f64 = dw5x + t16;
+    let ac5x: f64 = a5x - 0.003 * u5_12 + 0.566 * u5_13;
+    let ac5y: f64 = a5y + 0.003 * (t15 + w5z * w5z) + 0.566 * u5_23;
+    let ac5z: f64 = a4y - 0.003 * u5_32 - 0.566 * (t15 + w5y * w5y);
+    let idw5x: f64 = 0.003 * dw5x;
+    let idw5z: f64 = 0.0004 * dw5z;
+    let iw5x: f64 = 0.003 * w5x;
+    let iw5z: f64 = 0.0004 * w5z;
+    let f5x: f64 = c6 * f6x - s6 * f6y + 0.63 * ac5x;
+    let f5y: f64 = 0.63 * ac5y - f6z;
+    let f5z: f64 = s6 * f6x + c6 * f6y + 0.63 * ac5z;
+    let n5x: f64 = c6 * n6x - s6 * n6y + idw5x + w5y * iw5z - 0.00189 * ac5z
+        - 0.356_579_999_999_999_95 * ac5y;
+    let n5y: f64 = w5z * iw5x - w5x * iw5z + 0.356_579_999_999_999_95 * ac5x - n6z;
+    let n5z: f64 = s6 * n6x + c6 * n6y + idw5z - w5y * iw5x + 0.00189 * ac5x;
+    let t17: f64 = w4x * w4x;
+    let u4_12: f64 = w4x * w4y - dw4z;
+    let u4_13: f64 = dw4y + w4x * w4z;
+    let t18: f64 = w4y * w4z;
+    let u4_23: f64 = t18 - dw4x;
+    let u4_32: f64 = dw4x + t18;
+    let ac4x: f64 = a4x - 0.054 * u4_12 - 0.092 * u4_13;
+    let ac4y: f64 = a4y + 0.054 * (t17 + w4z * w4z) - 0.092 * u4_23;
+    let ac4z: f64 = a4z - 0.054 * u4_32 + 0.092 * (t17 + w4y * w4y);
+    let idw4x: f64 = 0.002 * dw4x;
+    let idw4y: f64 = 0.001 * dw4y;
+    let idw4z: f64 = 0.001 * dw4z;
+    let iw4x: f64 = 0.002 * w4x;
+    let iw4y: f64 = 0.001 * w4y;
+    let iw4z: f64 = 0.001 * w4z;
+    let f4x: f64 = c5 * f5x - s5 * f5y + 1.08 * ac4x;
+    let f4y: f64 = f5z + 1.08 * ac4y;
+    let f4z: f64 = 1.08 * ac4z - (s5 * f5x + c5 * f5y);
+    let n4x: f64 = c5 * n5x - s5 * n5y + idw4x + w4y * iw4z - w4z * iw4y + 0.09936 * ac4y
+        - 0.058_320_000_000_000_004 * ac4z;
+    let n4y: f64 = n5z + idw4y + w4z * iw4x - w4x * iw4z - 0.09936 * ac4x;
+    let n4z: f64 = idw4z + w4x * iw4y - w4y * iw4x + 0.058_320_000_000_000_004 * ac4x
+        - (s5 * n5x + c5 * n5y);
+    let t19: f64 = s4 * f4x + c4 * f4y;
+    let ac3x: f64 = a3x + t10 - 6.447 * u2_32;
+    let ac3y: f64 = a3y + t12 - 6.447 * u3_23;
+    let ac3z: f64 = a3z + t14 + 6.447 * t7;
+    let idw3x: f64 = -2.51 * qdd[1];
+    let idw3y: f64 = 2.51 * dw2x;
+    let idw3z: f64 = -0.006 * dw2y;
+    let t20: f64 = 2.51 * qd[1];
+    let t21: f64 = 2.51 * t3;
+    let iw3z: f64 = 0.006 * w3z;
+    let f3x: f64 = c4 * f4x - s4 * f4y + 4.25 * ac3x;
+    let f3y: f64 = t19 + 4.25 * ac3y;
+    let f3z: f64 = f4z + 4.25 * ac3z;
+    let n3x: f64 = c4 * n4x - s4 * n4y + w3z * t21 - t3 * iw3z + idw3x + 27.39975 * ac3y;
+    let n3y: f64 = s4 * n4x + c4 * n4y - 0.0203 * f4z + idw3y + qd[1] * iw3z - w3z * t20
+        - 27.39975 * ac3x - 0.086_274_999_999_999_99 * ac3z;
+    let n3z: f64 = n4z + 0.0203 * t19 + qd[1] * t21 - t3 * t20 + idw3z
+        + 0.086_274_999_999_999_99 * ac3y;
+    let ac2x: f64 = a2x - 0.9 * u2_13;
+    let ac2y: f64 = a2y - 0.9 * u2_23;
+    let idw2x: f64 = 0.108 * dw2x;
+    let idw2y: f64 = 0.1 * dw2y;
+    let idw2z: f64 = 0.018 * qdd[1];
+    let t22: f64 = 0.108 * t3;
+    let t23: f64 = 0.1 * w3z;
+    let iw2z: f64 = 0.018 * qd[1];
+    let n2x: f64 = n3y + q[2] * f3x + 0.154 * f3z + idw2x + qd[1] * t23 - w3z * iw2z
+        + 4.509 * ac2y;
+    let n2y: f64 = 0.154 * f3y - n3z + idw2y + t3 * iw2z - qd[1] * t22 - 4.509 * ac2x;
+    let n2z: f64 = idw2z + t3 * t23 - w3z * t22 - (n3x - q[2] * f3y);
+    let n1z: f64 = 0.368_433_222_5 * qdd[0] - (s2 * n2x + c2 * n2y);
+    let tau1: f64 = n1z + 0.953 * qdd[0];
+    let tau2: f64 = n2z + 2.193 * qdd[1];
+    let tau3: f64 = f3z + 0.782 * qdd[2];
+    let tau4: f64 = n4z + 0.106 * qdd[3];
+    let tau5: f64 = n5z + 0.097 * qdd[4];
+    let tau6: f64 = n6z + 0.02 * qdd[5];
+    [tau1, tau2, tau3, tau4, tau5, tau6]
+}
+
 /// Joint accelerations under torques: solves `M(q) q̈ = τ − C(q, q̇) q̇ − g(q) − friction(q̇)` by an unrolled
 /// `LDLᵀ` factorisation of `M`. `M` is positive definite for every valid description (each joint moves a body
 /// with mass or inertia, or has armature), so the pivots `d` are positive and the divisions safe.
@@ -2218,6 +2449,234 @@ pub fn joint_wrenches(
     let n1x: f64 = c2 * n2x - s2 * n2y - 0.412 * f2z - 0.404_972_002_499_999_9 * t1
         - 10.070_406_45;
     let n1y: f64 = n2z + 0.412 * t23 + 0.404_972_002_499_999_9 * qdd[0];
+    let n1z: f64 = 0.368_433_222_5 * qdd[0] - (s2 * n2x + c2 * n2y);
+    [
+        [f1x, f1y, f1z, n1x, n1y, n1z],
+        [f2x, f2y, f2z, n2x, n2y, n2z],
+        [f3x, f3y, f3z, n3x, n3y, n3z],
+        [f4x, f4y, f4z, n4x, n4y, n4z],
+        [f5x, f5y, f5z, n5x, n5y, n5z],
+        [f6x, f6y, f6z, n6x, n6y, n6z],
+    ]
+}
+
+/// The joint reaction wrenches of a motion against a load at the tool: for each joint, `[fx, fy, fz, mx, my, mz]`, N and N·m, as [`joint_wrenches`] gives them (in the joint's frame, at its origin, from the body before the joint on the body after it), with the load `tool_wrench` acting on the robot.
+///
+/// `tool_wrench` is `[fx, fy, fz, mx, my, mz]`, N and N·m, the wrench the load exerts on the robot, in the base frame's axes, about the tool frame's origin, as [`inverse_dynamics_loaded`] takes it; with it zero this is [`joint_wrenches`].
+///
+/// Steps:
+/// 1. Each joint frame's pose, composed from the base out, its placement then its joint's motion (`rot3_12`, `o3x`: joint frame 3's rotation and origin).
+/// 2. The tool wrench `tool_wrench` in the axes of the joint frame the tool rides on, about its origin (`ft3x`, `nt3x`: in joint frame 3's).
+/// 3. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
+/// 4. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), then the force and moment on everything beyond each joint (`f3x`, `n3x`), carried joint by joint to the base.
+///
+/// Computed in the unrolled Newton–Euler (291 mul, 220 add, 0 div, 5 trig).
+///
+/// Arguments but `tool_wrench` are per joint, in the units given at [`DOF`].
+#[must_use]
+#[allow(
+    clippy::similar_names,
+    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
+)]
+#[allow(clippy::too_many_lines, reason = "the formula, unrolled")]
+pub fn joint_wrenches_loaded(
+    q: &[f64; DOF],
+    qd: &[f64; DOF],
+    qdd: &[f64; DOF],
+    tool_wrench: &[f64; 6],
+) -> [[f64; 6]; DOF] {
+    let ([s1, s2, s4, s5, s6], [c1, c2, c4, c5, c6]) = Real::sin_cos_array([
+        q[0],
+        q[1],
+        q[3],
+        q[4],
+        q[5],
+    ]);
+    let rot2_11: f64 = c1 * c2;
+    let rot3_13: f64 = c1 * s2;
+    let rot2_21: f64 = s1 * c2;
+    let rot3_23: f64 = s1 * s2;
+    let rot4_11: f64 = s1 * c4 + s4 * rot2_11;
+    let rot4_12: f64 = c4 * rot2_11 - s1 * s4;
+    let rot4_21: f64 = s4 * rot2_21 - c1 * c4;
+    let rot4_22: f64 = c1 * s4 + c4 * rot2_21;
+    let t1: f64 = s2 * s4;
+    let t2: f64 = s2 * c4;
+    let rot5_11: f64 = c5 * rot4_11 - s5 * rot3_13;
+    let rot5_12: f64 = -s5 * rot4_11 - c5 * rot3_13;
+    let rot5_21: f64 = c5 * rot4_21 - s5 * rot3_23;
+    let rot5_22: f64 = -s5 * rot4_21 - c5 * rot3_23;
+    let rot5_31: f64 = -c5 * t1 - c2 * s5;
+    let rot5_32: f64 = s5 * t1 - c2 * c5;
+    let rot6_11: f64 = c6 * rot5_11 + s6 * rot4_12;
+    let rot6_12: f64 = c6 * rot4_12 - s6 * rot5_11;
+    let rot6_21: f64 = c6 * rot5_21 + s6 * rot4_22;
+    let rot6_22: f64 = c6 * rot4_22 - s6 * rot5_21;
+    let rot6_31: f64 = c6 * rot5_31 - s6 * t2;
+    let rot6_32: f64 = -s6 * rot5_31 - c6 * t2;
+    let ft6x: f64 = tool_wrench[0] * rot6_11 + tool_wrench[1] * rot6_21
+        + tool_wrench[2] * rot6_31;
+    let ft6y: f64 = tool_wrench[0] * rot6_12 + tool_wrench[1] * rot6_22
+        + tool_wrench[2] * rot6_32;
+    let ft6z: f64 = -tool_wrench[0] * rot5_12 - tool_wrench[1] * rot5_22
+        - tool_wrench[2] * rot5_32;
+    let nt6x: f64 = tool_wrench[3] * rot6_11 + tool_wrench[4] * rot6_21
+        + tool_wrench[5] * rot6_31;
+    let nt6y: f64 = tool_wrench[3] * rot6_12 + tool_wrench[4] * rot6_22
+        + tool_wrench[5] * rot6_32;
+    let nt6z: f64 = -tool_wrench[3] * rot5_12 - tool_wrench[4] * rot5_22
+        - tool_wrench[5] * rot5_32;
+    let t3: f64 = qd[0] * qd[0];
+    let t4: f64 = s2 * qd[0];
+    let w3z: f64 = c2 * qd[0];
+    let a2x: f64 = -9.81 * s2;
+    let a2y: f64 = -9.81 * c2;
+    let t5: f64 = -qd[1] * w3z;
+    let t6: f64 = qd[1] * t4;
+    let dw2x: f64 = t5 - s2 * qdd[0];
+    let dw2y: f64 = t6 - c2 * qdd[0];
+    let t7: f64 = t4 * t4;
+    let u2_13: f64 = dw2y - t6;
+    let t8: f64 = t7 + qd[1] * qd[1];
+    let u2_23: f64 = t5 - dw2x;
+    let u2_32: f64 = t5 + dw2x;
+    let t9: f64 = t7 + w3z * w3z;
+    let u3_21: f64 = t6 - dw2y;
+    let u3_23: f64 = qdd[1] - t4 * w3z;
+    let t10: f64 = 2.0 * qd[2];
+    let a3x: f64 = 0.154 * t9 + q[2] * u2_32 - t4 * t10;
+    let a3y: f64 = a2x + 0.154 * u2_13 + q[2] * u3_23 + qd[1] * t10;
+    let a3z: f64 = qdd[2] - (a2y + 0.154 * u2_23) - q[2] * t8;
+    let t11: f64 = -0.0203 * t9;
+    let t12: f64 = a3x + t11;
+    let t13: f64 = 0.0203 * u3_21;
+    let t14: f64 = a3y + t13;
+    let t15: f64 = 0.0203 * u2_23;
+    let a4z: f64 = a3z + t15;
+    let w4x: f64 = -c4 * qd[1] - s4 * t4;
+    let w4y: f64 = s4 * qd[1] - c4 * t4;
+    let a4x: f64 = c4 * t12 + s4 * t14;
+    let a4y: f64 = c4 * t14 - s4 * t12;
+    let w4z: f64 = qd[3] + w3z;
+    let dw4x: f64 = s4 * dw2x - c4 * qdd[1] + qd[3] * w4y;
+    let dw4y: f64 = s4 * qdd[1] + c4 * dw2x - qd[3] * w4x;
+    let dw4z: f64 = qdd[3] - dw2y;
+    let w5x: f64 = c5 * w4x - s5 * w4z;
+    let w5y: f64 = -s5 * w4x - c5 * w4z;
+    let a5x: f64 = c5 * a4x - s5 * a4z;
+    let a5y: f64 = -s5 * a4x - c5 * a4z;
+    let w5z: f64 = qd[4] + w4y;
+    let dw5x: f64 = c5 * dw4x - s5 * dw4z + qd[4] * w5y;
+    let dw5y: f64 = -s5 * dw4x - c5 * dw4z - qd[4] * w5x;
+    let dw5z: f64 = qdd[4] + dw4y;
+    let w6x: f64 = c6 * w5x + s6 * w5z;
+    let w6y: f64 = c6 * w5z - s6 * w5x;
+    let a6x: f64 = c6 * a5x + s6 * a4y;
+    let a6y: f64 = c6 * a4y - s6 * a5x;
+    let w6z: f64 = qd[5] - w5y;
+    let dw6x: f64 = c6 * dw5x + s6 * dw5z + qd[5] * w6y;
+    let dw6y: f64 = c6 * dw5z - s6 * dw5x - qd[5] * w6x;
+    let dw6z: f64 = qdd[5] - dw5y;
+    let u6_13: f64 = dw6y + w6x * w6z;
+    let u6_23: f64 = w6y * w6z - dw6x;
+    let ac6x: f64 = a6x + 1.554 * u6_13;
+    let ac6y: f64 = a6y + 1.554 * u6_23;
+    let ac6z: f64 = -a5y - 1.554 * (w6x * w6x + w6y * w6y);
+    let idw6x: f64 = 0.013 * dw6x;
+    let idw6y: f64 = 0.013 * dw6y;
+    let idw6z: f64 = 0.0003 * dw6z;
+    let iw6x: f64 = 0.013 * w6x;
+    let iw6y: f64 = 0.013 * w6y;
+    let iw6z: f64 = 0.0003 * w6z;
+    let f6x: f64 = 0.51 * ac6x - ft6x;
+    let f6y: f64 = 0.51 * ac6y - ft6y;
+    let f6z: f64 = 0.51 * ac6z - ft6z;
+    let n6x: f64 = idw6x + w6y * iw6z - w6z * iw6y - 0.79254 * ac6y - nt6x;
+    let n6y: f64 = idw6y + w6z * iw6x - w6x * iw6z + 0.79254 * ac6x - nt6y;
+    let n6z: f64 = idw6z + w6x * iw6y - w6y * iw6x - nt6z;
+    let t16: f64 = w5x * w5x;
+    let u5_12: f64 = w5x * w5y - dw5z;
+    let u5_13: f64 = dw5y + w5x * w5z;
+    let t17: f64 = w5y * w5z;
+    let u5_23: f64 = t17 - dw5x;
+    let u5_32: f64 = dw5x + t17;
+    let ac5x: f64 = a5x - 0.003 * u5_12 + 0.566 * u5_13;
+    let ac5y: f64 = a5y + 0.003 * (t16 + w5z * w5z) + 0.566 * u5_23;
+    let ac5z: f64 = a4y - 0.003 * u5_32 - 0.566 * (t16 + w5y * w5y);
+    let idw5x: f64 = 0.003 * dw5x;
+    let idw5z: f64 = 0.0004 * dw5z;
+    let iw5x: f64 = 0.003 * w5x;
+    let iw5z: f64 = 0.0004 * w5z;
+    let f5x: f64 = c6 * f6x - s6 * f6y + 0.63 * ac5x;
+    let f5y: f64 = 0.63 * ac5y - f6z;
+    let f5z: f64 = s6 * f6x + c6 * f6y + 0.63 * ac5z;
+    let n5x: f64 = c6 * n6x - s6 * n6y + idw5x + w5y * iw5z - 0.00189 * ac5z
+        - 0.356_579_999_999_999_95 * ac5y;
+    let n5y: f64 = w5z * iw5x - w5x * iw5z + 0.356_579_999_999_999_95 * ac5x - n6z;
+    let n5z: f64 = s6 * n6x + c6 * n6y + idw5z - w5y * iw5x + 0.00189 * ac5x;
+    let t18: f64 = w4x * w4x;
+    let u4_12: f64 = w4x * w4y - dw4z;
+    let u4_13: f64 = dw4y + w4x * w4z;
+    let t19: f64 = w4y * w4z;
+    let u4_23: f64 = t19 - dw4x;
+    let u4_32: f64 = dw4x + t19;
+    let ac4x: f64 = a4x - 0.054 * u4_12 - 0.092 * u4_13;
+    let ac4y: f64 = a4y + 0.054 * (t18 + w4z * w4z) - 0.092 * u4_23;
+    let ac4z: f64 = a4z - 0.054 * u4_32 + 0.092 * (t18 + w4y * w4y);
+    let idw4x: f64 = 0.002 * dw4x;
+    let idw4y: f64 = 0.001 * dw4y;
+    let idw4z: f64 = 0.001 * dw4z;
+    let iw4x: f64 = 0.002 * w4x;
+    let iw4y: f64 = 0.001 * w4y;
+    let iw4z: f64 = 0.001 * w4z;
+    let f4x: f64 = c5 * f5x - s5 * f5y + 1.08 * ac4x;
+    let f4y: f64 = f5z + 1.08 * ac4y;
+    let f4z: f64 = 1.08 * ac4z - (s5 * f5x + c5 * f5y);
+    let n4x: f64 = c5 * n5x - s5 * n5y + idw4x + w4y * iw4z - w4z * iw4y + 0.09936 * ac4y
+        - 0.058_320_000_000_000_004 * ac4z;
+    let n4y: f64 = n5z + idw4y + w4z * iw4x - w4x * iw4z - 0.09936 * ac4x;
+    let n4z: f64 = idw4z + w4x * iw4y - w4y * iw4x + 0.058_320_000_000_000_004 * ac4x
+        - (s5 * n5x + c5 * n5y);
+    let t20: f64 = s4 * f4x + c4 * f4y;
+    let ac3x: f64 = a3x + t11 - 6.447 * u2_32;
+    let ac3y: f64 = a3y + t13 - 6.447 * u3_23;
+    let ac3z: f64 = a3z + t15 + 6.447 * t8;
+    let idw3x: f64 = -2.51 * qdd[1];
+    let idw3y: f64 = 2.51 * dw2x;
+    let idw3z: f64 = -0.006 * dw2y;
+    let t21: f64 = 2.51 * qd[1];
+    let t22: f64 = 2.51 * t4;
+    let iw3z: f64 = 0.006 * w3z;
+    let f3x: f64 = c4 * f4x - s4 * f4y + 4.25 * ac3x;
+    let f3y: f64 = t20 + 4.25 * ac3y;
+    let f3z: f64 = f4z + 4.25 * ac3z;
+    let n3x: f64 = c4 * n4x - s4 * n4y + w3z * t22 - t4 * iw3z + idw3x + 27.39975 * ac3y;
+    let n3y: f64 = s4 * n4x + c4 * n4y - 0.0203 * f4z + idw3y + qd[1] * iw3z - w3z * t21
+        - 27.39975 * ac3x - 0.086_274_999_999_999_99 * ac3z;
+    let n3z: f64 = n4z + 0.0203 * t20 + qd[1] * t22 - t4 * t21 + idw3z
+        + 0.086_274_999_999_999_99 * ac3y;
+    let ac2x: f64 = a2x - 0.9 * u2_13;
+    let ac2y: f64 = a2y - 0.9 * u2_23;
+    let idw2x: f64 = 0.108 * dw2x;
+    let idw2y: f64 = 0.1 * dw2y;
+    let idw2z: f64 = 0.018 * qdd[1];
+    let t23: f64 = 0.108 * t4;
+    let t24: f64 = 0.1 * w3z;
+    let iw2z: f64 = 0.018 * qd[1];
+    let f2x: f64 = f3y + 5.01 * ac2x;
+    let f2y: f64 = 5.01 * ac2y - f3z;
+    let f2z: f64 = 4.509 * t9 - f3x;
+    let n2x: f64 = n3y + q[2] * f3x + 0.154 * f3z + idw2x + qd[1] * t24 - w3z * iw2z
+        + 4.509 * ac2y;
+    let n2y: f64 = 0.154 * f3y - n3z + idw2y + t4 * iw2z - qd[1] * t23 - 4.509 * ac2x;
+    let n2z: f64 = idw2z + t4 * t24 - w3z * t23 - (n3x - q[2] * f3y);
+    let t25: f64 = c2 * f2x - s2 * f2y;
+    let f1x: f64 = t25 + 1.026_544_999_999_999_8 * qdd[0];
+    let f1y: f64 = f2z + 1.026_544_999_999_999_8 * t3;
+    let f1z: f64 = 91.1349 - (s2 * f2x + c2 * f2y);
+    let n1x: f64 = c2 * n2x - s2 * n2y - 0.412 * f2z - 0.404_972_002_499_999_9 * t3
+        - 10.070_406_45;
+    let n1y: f64 = n2z + 0.412 * t25 + 0.404_972_002_499_999_9 * qdd[0];
     let n1z: f64 = 0.368_433_222_5 * qdd[0] - (s2 * n2x + c2 * n2y);
     [
         [f1x, f1y, f1z, n1x, n1y, n1z],

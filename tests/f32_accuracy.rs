@@ -18,7 +18,7 @@ mod common;
 
 use std::collections::BTreeMap;
 
-use common::random_state;
+use common::{random_state, tool_wrench};
 use eomgen_codegen::internal::{Generated, Symbolic};
 use rand::SeedableRng;
 use rand::rngs::SmallRng;
@@ -78,7 +78,7 @@ fn check(
                 _ => qdd.clone(),
             };
             let actual = call(entry, &q, &qd, &third);
-            let (expected, bound) = symbolic.call_with_error_bound(entry, &q, &qd, &third, U);
+            let (expected, bound) = symbolic.call_with_error_bound(entry, (&q, &qd, &third), &tool_wrench(), U);
             let slot = worst.entry(entry).or_default();
             for ((a, e), b) in actual.iter().zip(&expected).zip(&bound) {
                 let error = (a - e).abs();

@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::{ReferenceCheck, Worst, random_chain, random_spatial_chain, random_state, to_toml};
+use common::{ReferenceCheck, Worst, random_chain, random_spatial_chain, random_state, to_toml, tool_wrench};
 use eomgen_codegen::internal::Symbolic;
 use eomgen_runtime::chain::Chain;
 use eomgen_runtime::reference;
@@ -29,7 +29,7 @@ fn check_derivation(mut chains: impl FnMut(&mut SmallRng) -> Chain, seed: u64, c
             against_reference.record_all(
                 &chain,
                 (&q, &qd, &qdd),
-                &|entry, q, qd, third| symbolic.call(entry, q, qd, third),
+                &|entry, q, qd, third| symbolic.call_loaded(entry, q, qd, third, &tool_wrench()),
                 case,
             );
         }
@@ -62,14 +62,21 @@ fn both_torque_formulations_match_the_reference_on_random_chains() {
         Worst::new("forward_dynamics, Newton–Euler bias", 1e-8),
         Worst::new("coriolis, Lagrange closed form", TOLERANCE),
         Worst::new("coriolis, unrolled Newton–Euler", TOLERANCE),
+        Worst::new("inverse_dynamics_loaded, Lagrange closed form", TOLERANCE),
+        Worst::new("inverse_dynamics_loaded, unrolled Newton–Euler", TOLERANCE),
     ];
     for _ in 0..CHAINS {
         let chain = random_chain(&mut rng);
         let model = Model::derive(&chain);
         let forms = [Form::Lagrange, Form::NewtonEuler];
-        let [inverse, forward, coriolis] =
-            [Generated::InverseDynamics, Generated::ForwardDynamics, Generated::Coriolis]
-                .map(|entry| forms.map(|form| entry.lower_in(&model, form).expect("two formulations")));
+        let [inverse, forward, coriolis, loaded] = [
+            Generated::InverseDynamics,
+            Generated::ForwardDynamics,
+            Generated::Coriolis,
+            Generated::InverseDynamicsLoaded,
+        ]
+        .map(|entry| forms.map(|form| entry.lower_in(&model, form).expect("two formulations")));
+        let wrench = tool_wrench();
         for _ in 0..STATES {
             let (q, qd, qdd) = random_state(&mut rng, chain.dof());
             let case = || format!("{}\nq = {q:?}\nqd = {qd:?}\nqdd = {qdd:?}", to_toml(&chain));
@@ -82,6 +89,9 @@ fn both_torque_formulations_match_the_reference_on_random_chains() {
                 worst[2 + k].record(&forward[k].eval(Inputs(&state)), &qdd, case);
                 let expected = reference::coriolis(&chain, &q, &qd);
                 worst[4 + k].record(&coriolis[k].eval(Inputs(&motion[..2])), expected.as_slice(), case);
+                let against = [motion[0], motion[1], motion[2], (Arg::ToolWrench, &wrench[..])];
+                let expected = reference::inverse_dynamics_loaded(&chain, &q, &qd, &qdd, &wrench);
+                worst[6 + k].record(&loaded[k].eval(Inputs(&against)), expected.as_slice(), case);
             }
         }
     }

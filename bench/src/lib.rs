@@ -47,6 +47,8 @@ macro_rules! not_compared {
             | Generated::KineticEnergy
             | Generated::PotentialEnergy
             | Generated::JointWrenches
+            | Generated::InverseDynamicsLoaded
+            | Generated::JointWrenchesLoaded
     };
 }
 

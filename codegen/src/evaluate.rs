@@ -25,7 +25,8 @@ pub enum Method {
 }
 
 /// A state `(q, q̇, q̈)`: rad, rad/s, rad/s² for revolute joints, m, m/s, m/s² for prismatic
-/// ones. In JSON `{"q": [..], "qd": [..], "qdd": [..]}`, `qd` and `qdd` optional (empty).
+/// ones, and the load at the tool for the `_loaded` entries. In JSON `{"q": [..], "qd": [..],
+/// "qdd": [..], "tool_wrench": [..]}`, all but `q` optional (empty).
 #[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct State {
@@ -37,6 +38,10 @@ pub struct State {
     /// Joint accelerations.
     #[serde(default)]
     pub qdd: Vec<f64>,
+    /// The wrench on the robot at its tool, `[fx, fy, fz, mx, my, mz]` (N, N·m; base axes, about
+    /// the tool frame's origin), six numbers or none (zero).
+    #[serde(default)]
+    pub tool_wrench: Vec<f64>,
 }
 
 /// Kinematics and dynamics at one state: the value of every catalogue entry `eomgen eval` prints
@@ -183,7 +188,7 @@ impl<'c> Evaluator<'c> {
 
     /// The state (each slice of length DOF) and its numbers, as `eomgen eval` prints them.
     pub fn record(&self, state: State) -> Record<'c> {
-        let evaluation = self.evaluate(&state.q, &state.qd, &state.qdd);
+        let evaluation = self.evaluate(&state);
         let method = match self.engine {
             Engine::Reference => Method::Reference,
             Engine::Symbolic(_) => Method::Symbolic,
@@ -192,13 +197,19 @@ impl<'c> Evaluator<'c> {
         Record { robot: &self.chain.name, method, planar, dof: self.chain.dof(), state, evaluation }
     }
 
-    /// Evaluates the chain at `(q, q̇, q̈)` (each of length DOF).
-    pub fn evaluate(&self, q: &[f64], qd: &[f64], qdd: &[f64]) -> Evaluation {
+    /// Evaluates the chain at `state` (`q`, `qd`, `qdd` of length DOF, the tool wrench of six).
+    pub fn evaluate(&self, state: &State) -> Evaluation {
+        let wrench = tool_wrench(state);
         match &self.engine {
-            Engine::Symbolic(symbolic) => symbolic.evaluate(q, qd, qdd),
-            Engine::Reference => reference_evaluation(self.chain, q, qd, qdd),
+            Engine::Symbolic(symbolic) => symbolic.evaluate_loaded(&state.q, &state.qd, &state.qdd, &wrench),
+            Engine::Reference => reference_evaluation(self.chain, (&state.q, &state.qd, &state.qdd), &wrench),
         }
     }
+}
+
+/// The state's tool wrench, zero when it gives none.
+fn tool_wrench(state: &State) -> [f64; 6] {
+    state.tool_wrench.as_slice().try_into().unwrap_or([0.0; 6])
 }
 
 /// The entries `eomgen eval` prints for a chain of `api`, with their keys, in catalogue order.
@@ -211,9 +222,14 @@ fn flat<R: Dim2, C: Dim2, S: RawStorage<f64, R, C>>(matrix: &Matrix<f64, R, C, S
     matrix.row_iter().flat_map(|row| row.iter().copied().collect::<Vec<f64>>()).collect()
 }
 
-/// Entry `generated` by the runtime's reference algorithms, flattened as its `Output`; `None`
-/// for an entry `eomgen eval` does not print.
-fn reference_value(generated: Generated, chain: &Chain, q: &[f64], qd: &[f64], qdd: &[f64]) -> Option<Vec<f64>> {
+/// Entry `generated` by the runtime's reference algorithms at `(q, q̇, q̈)` and the tool wrench,
+/// flattened as its `Output`; `None` for an entry `eomgen eval` does not print.
+fn reference_value(
+    generated: Generated,
+    chain: &Chain,
+    (q, qd, qdd): (&[f64], &[f64], &[f64]),
+    tool_wrench: &[f64; 6],
+) -> Option<Vec<f64>> {
     let vector = |v: nalgebra::DVector<f64>| v.iter().copied().collect();
     Some(match generated {
         Generated::ToolPose => {
@@ -229,7 +245,9 @@ fn reference_value(generated: Generated, chain: &Chain, q: &[f64], qd: &[f64], q
         Generated::Coriolis => vector(reference::coriolis(chain, q, qd)),
         Generated::Gravity => vector(reference::gravity(chain, q)),
         Generated::InverseDynamics => vector(reference::inverse_dynamics(chain, q, qd, qdd)),
+        Generated::InverseDynamicsLoaded => vector(reference::inverse_dynamics_loaded(chain, q, qd, qdd, tool_wrench)),
         Generated::JointWrenches => reference::joint_wrenches(chain, q, qd, qdd).concat(),
+        Generated::JointWrenchesLoaded => reference::joint_wrenches_loaded(chain, q, qd, qdd, tool_wrench).concat(),
         Generated::LinkPoses
         | Generated::CoriolisMatrix
         | Generated::ForwardDynamics
@@ -239,9 +257,9 @@ fn reference_value(generated: Generated, chain: &Chain, q: &[f64], qd: &[f64], q
 }
 
 /// [`Evaluation`] by the runtime's reference algorithms.
-fn reference_evaluation(chain: &Chain, q: &[f64], qd: &[f64], qdd: &[f64]) -> Evaluation {
+fn reference_evaluation(chain: &Chain, motion: (&[f64], &[f64], &[f64]), tool_wrench: &[f64; 6]) -> Evaluation {
     Evaluation::of(chain.api, (chain.dof(), chain.rows.len()), |entry| {
-        reference_value(entry, chain, q, qd, qdd).expect("the reference computes every key eval prints")
+        reference_value(entry, chain, motion, tool_wrench).expect("the reference computes every key eval prints")
     })
 }
 
@@ -275,37 +293,62 @@ impl Symbolic {
     }
 
     /// Evaluates the generated function `generated`, outputs flattened row-major; the third
-    /// slice is `q̈`, or `τ` for `forward_dynamics`.
+    /// slice is `q̈`, or `τ` for `forward_dynamics`; a `_loaded` entry's tool wrench is zero.
     pub fn call(&self, generated: Generated, q: &[f64], qd: &[f64], qdd_or_tau: &[f64]) -> Vec<f64> {
-        self.call_in(generated, (q, qd, qdd_or_tau), &mut Vec::new())
+        self.call_loaded(generated, q, qd, qdd_or_tau, &[0.0; 6])
     }
 
-    /// [`Symbolic::call`] with the nodes' values kept in `values` ([`Function::eval_in`]).
-    fn call_in(&self, generated: Generated, (q, qd, x): (&[f64], &[f64], &[f64]), values: &mut Vec<f64>) -> Vec<f64> {
-        let inputs = Inputs(&[(Arg::Q, q), (Arg::Qd, qd), (Arg::Qdd, x), (Arg::Tau, x)]);
-        self.function(generated).eval_in(inputs, values)
-    }
-
-    /// [`Symbolic::call`] with, per output, a first-order bound on the error of the generated
-    /// code in a floating-point type of unit roundoff `u` (`f32::EPSILON / 2` for `f32` code)
-    /// at these exact inputs.
-    pub fn call_with_error_bound(
+    /// [`Symbolic::call`] with the wrench `tool_wrench` on the robot at its tool, for the
+    /// `_loaded` entries (the others do not read it).
+    pub fn call_loaded(
         &self,
         generated: Generated,
         q: &[f64],
         qd: &[f64],
         qdd_or_tau: &[f64],
+        tool_wrench: &[f64; 6],
+    ) -> Vec<f64> {
+        self.call_in(generated, (q, qd, qdd_or_tau, tool_wrench), &mut Vec::new())
+    }
+
+    /// [`Symbolic::call_loaded`] with the nodes' values kept in `values` ([`Function::eval_in`]).
+    fn call_in(
+        &self,
+        generated: Generated,
+        (q, qd, x, wrench): (&[f64], &[f64], &[f64], &[f64]),
+        values: &mut Vec<f64>,
+    ) -> Vec<f64> {
+        let inputs = Inputs(&[(Arg::Q, q), (Arg::Qd, qd), (Arg::Qdd, x), (Arg::Tau, x), (Arg::ToolWrench, wrench)]);
+        self.function(generated).eval_in(inputs, values)
+    }
+
+    /// [`Symbolic::call_loaded`] with, per output, a first-order bound on the error of the
+    /// generated code in a floating-point type of unit roundoff `u` (`f32::EPSILON / 2` for
+    /// `f32` code) at these exact inputs.
+    pub fn call_with_error_bound(
+        &self,
+        generated: Generated,
+        (q, qd, qdd_or_tau): (&[f64], &[f64], &[f64]),
+        tool_wrench: &[f64; 6],
         u: f64,
     ) -> (Vec<f64>, Vec<f64>) {
         let function = self.function(generated);
-        let inputs = Inputs(&[(Arg::Q, q), (Arg::Qd, qd), (Arg::Qdd, qdd_or_tau), (Arg::Tau, qdd_or_tau)]);
+        let inputs = Inputs(&[
+            (Arg::Q, q),
+            (Arg::Qd, qd),
+            (Arg::Qdd, qdd_or_tau),
+            (Arg::Tau, qdd_or_tau),
+            (Arg::ToolWrench, tool_wrench),
+        ]);
         function.eval_with_error_bound(inputs, u)
     }
 
-    /// Evaluates the chain at `(q, q̇, q̈)` (each of length DOF).
-    pub fn evaluate(&self, q: &[f64], qd: &[f64], qdd: &[f64]) -> Evaluation {
+    /// Evaluates the chain at `(q, q̇, q̈)` (each of length DOF) with the wrench `tool_wrench`
+    /// on the robot at its tool.
+    pub fn evaluate_loaded(&self, q: &[f64], qd: &[f64], qdd: &[f64], tool_wrench: &[f64; 6]) -> Evaluation {
         let mut values = Vec::new();
-        Evaluation::of(self.api, (self.dof, self.rows), |entry| self.call_in(entry, (q, qd, qdd), &mut values))
+        let state = (q, qd, qdd, &tool_wrench[..]);
+        Evaluation::of(self.api, (self.dof, self.rows), |entry| self.call_in(entry, state, &mut values))
     }
 }
 

@@ -66,8 +66,11 @@ const EVAL_STATES: &str = "\
 States:
   --q, --qd, --qdd give one state; each is DOF numbers separated by commas (spaces after a comma
   are allowed: --q 0.1,0.2 or --q \"0.1, 0.2\" or --q 0.1, 0.2). Each flag may be given once.
+  --tool-wrench fx,fy,fz,mx,my,mz is a load on the robot at its tool (N, N·m; base axes, about the
+  tool frame's origin), zero when omitted: the _loaded keys are computed with it.
   --states FILE (- for standard input) gives many: one JSON object per line,
-  {\"q\": [..], \"qd\": [..], \"qdd\": [..]}, qd and qdd optional (zero); blank lines are skipped.
+  {\"q\": [..], \"qd\": [..], \"qdd\": [..], \"tool_wrench\": [..]}, all but q optional (zero);
+  blank lines are skipped.
   The equations are derived once, and each result is printed as soon as its line is read.
   A position outside its joint's limits is evaluated, with a warning on stderr.
 ";
@@ -82,6 +85,7 @@ Output: one JSON object per state, on one line, with these keys in this order
                   the spatial API
   dof             n, the number of joint variables
   q, qd, qdd      the state evaluated (n numbers each), zeros filled in
+  tool_wrench     the load at the tool (6 numbers), zeros filled in
 ";
 
 #[derive(Args)]
@@ -114,8 +118,12 @@ struct EvalArgs {
     /// Joint accelerations (rad/s², m/s²); zero when omitted.
     #[arg(long, value_delimiter = ',', value_parser = number, allow_hyphen_values = true, action = ArgAction::Set)]
     qdd: Vec<f64>,
+    /// A wrench on the robot at its tool, `fx,fy,fz,mx,my,mz` (N, N·m; base axes, about the
+    /// tool frame's origin), for the `_loaded` keys; zero when omitted.
+    #[arg(long, value_delimiter = ',', value_parser = number, allow_hyphen_values = true, action = ArgAction::Set)]
+    tool_wrench: Vec<f64>,
     /// Read the states from FILE (- for standard input), one JSON object per line.
-    #[arg(long, value_name = "FILE", conflicts_with_all = ["q", "qd", "qdd"])]
+    #[arg(long, value_name = "FILE", conflicts_with_all = ["q", "qd", "qdd", "tool_wrench"])]
     states: Option<PathBuf>,
     /// Which engine computes the numbers.
     #[arg(long, value_enum, default_value_t = Engine::Reference)]
@@ -150,9 +158,9 @@ enum Engine {
 }
 
 /// The flags whose value is a list of numbers.
-const LIST_FLAGS: [&str; 3] = ["--q", "--qd", "--qdd"];
+const LIST_FLAGS: [&str; 4] = ["--q", "--qd", "--qdd", "--tool-wrench"];
 
-/// One number of a `--q`/`--qd`/`--qdd` list; spaces around it are allowed.
+/// One number of a `--q`/`--qd`/`--qdd`/`--tool-wrench` list; spaces around it are allowed.
 fn number(text: &str) -> Result<f64, String> {
     let text = text.trim();
     if text.is_empty() {
@@ -290,8 +298,13 @@ fn eval(args: &EvalArgs, out: &mut Stdout) -> Result<(), Failure> {
         Engine::Symbolic => Method::Symbolic,
     };
     let Some(path) = &args.states else {
-        let state = State { q: args.q.clone(), qd: args.qd.clone(), qdd: args.qdd.clone() };
-        let state = checked_state(&chain, state, &|field| format!("--{field}"), &limits)?;
+        let state = State {
+            q: args.q.clone(),
+            qd: args.qd.clone(),
+            qdd: args.qdd.clone(),
+            tool_wrench: args.tool_wrench.clone(),
+        };
+        let state = checked_state(&chain, state, &|field| format!("--{}", field.replace('_', "-")), &limits)?;
         return print_record(&Evaluator::new(&chain, method), state, out);
     };
     let stdin = path.as_os_str() == "-";
@@ -367,9 +380,9 @@ fn bad_state_line(name: &str, line: usize, error: &serde_json::Error) -> Failure
     }
 }
 
-/// `state` with its lengths checked against the chain and empty velocities and accelerations
-/// made zero; a position outside its joint's limits is told to `limits`. `label` names a
-/// field (`q`, `qd`, `qdd`) where the state came from.
+/// `state` with its lengths checked against the chain and empty velocities, accelerations and
+/// tool wrench made zero; a position outside its joint's limits is told to `limits`. `label`
+/// names a field (`q`, `qd`, `qdd`, `tool_wrench`) where the state came from.
 fn checked_state(
     chain: &Chain,
     state: State,
@@ -380,6 +393,7 @@ fn checked_state(
         q: joint_vector(chain, &label("q"), state.q)?,
         qd: joint_vector(chain, &label("qd"), state.qd)?,
         qdd: joint_vector(chain, &label("qdd"), state.qdd)?,
+        tool_wrench: tool_wrench(&label("tool_wrench"), state.tool_wrench)?,
     };
     for joint in chain.joints() {
         let value = state.q[joint.index];
@@ -426,6 +440,20 @@ fn joint_vector(chain: &Chain, what: &str, values: Vec<f64>) -> Result<Vec<f64>,
         });
     }
     Ok(values)
+}
+
+/// A tool wrench of six numbers; zeros when none were given.
+fn tool_wrench(what: &str, values: Vec<f64>) -> Result<Vec<f64>, Failure> {
+    match values.len() {
+        0 => Ok(vec![0.0; 6]),
+        6 => Ok(values),
+        n => Err(Failure::Usage {
+            message: format!("{what} has {n} value{}, but a wrench has 6", if n == 1 { "" } else { "s" }),
+            help: Some(
+                "give fx,fy,fz,mx,my,mz: the force (N) then the moment (N·m), in the base frame's axes".to_owned(),
+            ),
+        }),
+    }
 }
 
 /// `eomgen generate ROBOT… [-o FILE | --out-dir DIR] [--f32]`: to a folder through [`Config`],

@@ -51,7 +51,7 @@ pub fn generate(chain: &Chain, description: &Path, scalar: Scalar) -> String {
     let model = Model::derive(chain);
     let functions = catalogue::functions(&model);
     let source = description.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-    emit::module(&functions, &chain.name, model.dof(), chain.rows.len(), scalar, &source, &emit::report::table(chain))
+    emit::module(&functions, &model, &chain.name, scalar, &source, &emit::report::table(chain))
 }
 
 /// One robot's generated module: what [`generate_all`] gives back.

@@ -71,7 +71,7 @@ fn quiet_success(output: &Output) -> String {
 /// The keys of `eval`'s output for a planar chain, in order, as `eval --help` and the README
 /// document them: the record's own, then the catalogue entries `eval` prints.
 fn documented_keys() -> Vec<&'static str> {
-    let record = ["robot", "method", "planar", "dof", "q", "qd", "qdd"];
+    let record = ["robot", "method", "planar", "dof", "q", "qd", "qdd", "tool_wrench"];
     let entries = eomgen_codegen::internal::evaluated(eomgen_runtime::chain::Api::Planar).map(|(_, key)| key);
     record.into_iter().chain(entries).collect()
 }

@@ -43,6 +43,7 @@ fn a_full_description_becomes_its_chain() {
         friction: Friction { viscous: 1.5, coulomb: 0.5 },
         armature: 0.25,
         link: Some(MassProperties { mass: 2.0, com: [0.1, 0.0, 0.0], inertia: [1.0, 2.0, 2.0, 0.0, 0.0, 0.0] }),
+        shape: None,
     };
     let expected = Chain {
         name: "arm".to_owned(),
@@ -140,4 +141,32 @@ fn a_point_mass_and_the_largest_accepted_values_are_fine() {
          [joints.link]\nmass = 1e9\ncom = [-1e6, 0, 0]\ninertia = [0, 0, 0, 0, 0, 0]\n"
     ));
     assert_eq!(chain.rows[0].link.unwrap().mass, 1e9);
+}
+
+#[test]
+fn shaped_links_keep_their_shape_and_read_back_from_to_toml() {
+    let chain = parse(
+        r#"
+        name = "shaped"
+        convention = "standard"
+        gravity = [0.0, -9.81, 0.0]
+        [[joints]]
+        type = "revolute"
+        a = 0.13
+        link = { shape = { tube = [0.13, 0.015, 0.015, 0.001] }, density = 2571.0 }
+        [[joints]]
+        type = "revolute"
+        a = 0.2
+        link = { shape = { cylinder = [0.2, 0.01] }, mass = 0.0 }
+        [[joints]]
+        type = "fixed"
+        a = 0.1
+        link = { shape = { rod = 0.1 }, mass = 0.05 }
+        "#,
+    );
+    let placed = |row: usize| chain.rows[row].shape.expect("a shaped link keeps its shape");
+    assert_eq!(placed(0).centroid, [-0.065, 0.0, 0.0]);
+    assert_eq!(placed(1).shape, eomgen_runtime::geometry::Shape::Cylinder { length: 0.2, radius: 0.01 });
+    assert_eq!(chain.rows[1].link, None, "a massless shaped link has no body, but its shape");
+    assert_eq!(parse(&eomgen_codegen::to_toml(&chain)), chain);
 }

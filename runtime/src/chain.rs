@@ -34,7 +34,7 @@
 //! assert_eq!((factors[0], factors[2], moving), (Factor::RotZ(0.0), Factor::TransX(0.4), Some(0)));
 //! ```
 
-use crate::geometry::MassProperties;
+use crate::geometry::{MassProperties, Placed};
 
 /// Which DH convention the rows follow.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -223,12 +223,15 @@ pub struct Row {
     pub armature: f64,
     /// The body this row carries, in the row's frame (frame `i`); `None` for a massless row.
     pub link: Option<MassProperties>,
+    /// The solid the link is described by (`shape = …`), in the row's frame, massless or not;
+    /// `None` for a link given by its mass properties, or none.
+    pub shape: Option<Placed>,
 }
 
 impl Row {
     /// A row with no joint limits, friction, armature or body.
     pub fn new(kind: JointKind, dh: Dh) -> Row {
-        Row { kind, dh, limits: None, friction: Friction::default(), armature: 0.0, link: None }
+        Row { kind, dh, limits: None, friction: Friction::default(), armature: 0.0, link: None, shape: None }
     }
 
     /// The row's transform as four [`Factor`]s from the parent frame out, with the joint

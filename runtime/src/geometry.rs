@@ -141,6 +141,17 @@ impl Shape {
     }
 }
 
+/// A [`Shape`] placed in a frame: its centroid there, its axes along the frame's. A chain row
+/// keeps the shape its link is described by ([`Row::shape`](crate::chain::Row::shape)), so that
+/// a generated module can say where its link's root section is ([`crate::stress`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Placed {
+    /// The solid, along the frame's x axis.
+    pub shape: Shape,
+    /// The shape's centroid, m.
+    pub centroid: [f64; 3],
+}
+
 /// The inner width and height of a tube's hole, zero when the walls meet.
 fn hole(width: f64, height: f64, wall: f64) -> (f64, f64) {
     let inner = |side: f64| (side - 2.0 * wall).max(0.0);

@@ -24,6 +24,7 @@ pub mod control;
 pub mod geometry;
 pub mod integrate;
 pub mod lanes;
+pub mod stress;
 pub mod trajectory;
 
 #[cfg(feature = "std")]

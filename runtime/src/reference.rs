@@ -78,8 +78,8 @@ mod planarity;
 mod spatial;
 
 pub use dynamics::{
-    coriolis, forward_dynamics, friction, gravity, inverse_dynamics, joint_wrenches, kinetic_energy, mass_matrix,
-    potential_energy,
+    coriolis, forward_dynamics, friction, gravity, inverse_dynamics, inverse_dynamics_loaded, joint_wrenches,
+    joint_wrenches_loaded, kinetic_energy, mass_matrix, potential_energy,
 };
 pub use kinematics::{
     jacobian, link_frames, pose2, row_transforms, spatial_jacobian, tool_frame, tool_pose, tool_transform,

@@ -279,8 +279,19 @@ impl<T: Flatten, const N: usize> Flatten for [T; N] {
     }
 }
 
+/// The load the cross-checks put on the robot at its tool for the `_loaded` entries, `[fx, fy,
+/// fz, mx, my, mz]` (N, N·m, base axes): every component non-zero, each exact in `f32`, so the
+/// `f32` modules see the same load.
+pub const TOOL_WRENCH: [f32; 6] = [0.75, -1.25, 0.5, 0.25, -0.375, 0.125];
+
+/// [`TOOL_WRENCH`] in `f64`, as the reference and the derived graphs take it.
+pub fn tool_wrench() -> [f64; 6] {
+    TOOL_WRENCH.map(f64::from)
+}
+
 /// One catalogue entry of a bundled robot's module called at `(q, q̇, third)` (`third` is `q̈`,
-/// or `τ` for `forward_dynamics`), its outputs flattened into `out` (cleared first).
+/// or `τ` for `forward_dynamics`; a `_loaded` entry's load is [`TOOL_WRENCH`]), its outputs
+/// flattened into `out` (cleared first).
 pub type CallGenerated<const N: usize> =
     fn(eomgen_codegen::internal::Generated, &[f64; N], &[f64; N], &[f64; N], &mut Vec<f64>);
 
@@ -309,7 +320,8 @@ macro_rules! call_generated {
         ) {
             use $crate::common::Flatten;
             out.clear();
-            entries::call_entry!(entry, robot, q, qd, third, out);
+            let wrench = &$crate::common::TOOL_WRENCH.map(<$float>::from);
+            entries::call_entry!(entry, robot, q, qd, third, wrench, out);
         }
         call
     }};
@@ -389,6 +401,9 @@ pub fn against_reference(
         (Generated::InverseDynamics, _) => {
             (actual(), vector(reference::inverse_dynamics(chain, q, qd, qdd)), TOLERANCE)
         }
+        (Generated::InverseDynamicsLoaded, _) => {
+            (actual(), vector(reference::inverse_dynamics_loaded(chain, q, qd, qdd, &tool_wrench())), TOLERANCE)
+        }
         // Forward dynamics undoes the reference's inverse dynamics; the solve loses a few
         // digits on an ill-conditioned M.
         (Generated::ForwardDynamics, _) => {
@@ -398,10 +413,14 @@ pub fn against_reference(
         (Generated::KineticEnergy, _) => (actual(), vec![reference::kinetic_energy(chain, q, qd)], TOLERANCE),
         (Generated::PotentialEnergy, _) => (actual(), vec![reference::potential_energy(chain, q)], TOLERANCE),
         (Generated::JointWrenches, _) => (actual(), reference::joint_wrenches(chain, q, qd, qdd).concat(), TOLERANCE),
+        (Generated::JointWrenchesLoaded, _) => {
+            (actual(), reference::joint_wrenches_loaded(chain, q, qd, qdd, &tool_wrench()).concat(), TOLERANCE)
+        }
     }
 }
 
-/// A generated function as a test calls it: `(entry, q, q̇, third)` → outputs, flattened.
+/// A generated function as a test calls it: `(entry, q, q̇, third)` → outputs, flattened (a
+/// `_loaded` entry's load [`TOOL_WRENCH`]).
 pub type Call<'a> = &'a dyn Fn(eomgen_codegen::internal::Generated, &[f64], &[f64], &[f64]) -> Vec<f64>;
 
 /// The worst error of every catalogue entry against the reference ([`against_reference`]),

@@ -40,6 +40,9 @@ pub enum Arg {
     Qdd,
     /// Joint torques `τ`: N·m, N for prismatic joints.
     Tau,
+    /// A wrench on the robot at its tool, `[fx, fy, fz, mx, my, mz]`: N and N·m, in the base
+    /// frame's axes, about the tool frame's origin. Six entries, not one per joint.
+    ToolWrench,
 }
 
 impl Arg {
@@ -50,7 +53,13 @@ impl Arg {
             Arg::Qd => "qd",
             Arg::Qdd => "qdd",
             Arg::Tau => "tau",
+            Arg::ToolWrench => "tool_wrench",
         }
+    }
+
+    /// Whether it has one entry per joint (`DOF`); the tool wrench has six.
+    pub fn per_joint(self) -> bool {
+        self != Arg::ToolWrench
     }
 }
 

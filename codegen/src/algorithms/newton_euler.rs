@@ -93,14 +93,15 @@ fn name_vector<R: Ring>(r: &mut R, symbol: &str, joint: usize, vector: Vector<R:
 /// one inward pass ([`joint_wrenches`]), each joint's wrench projected on its motion subspace.
 /// `qd` and `qdd` supply the velocities and accelerations (inputs, or zeros for the bias or the
 /// gravity terms alone); `gravity` is the field to include (the chain's, or zero for the
-/// Coriolis terms alone).
+/// Coriolis terms alone); `load` as for [`joint_wrenches`].
 pub fn inverse_dynamics<R: Ring>(
     r: &mut R,
     frames: &JointFrames,
     motion: (&[R::E], &[R::E]),
     gravity: [f64; 3],
+    load: Option<(usize, Wrench<R::E>)>,
 ) -> Vec<R::E> {
-    let wrenches = joint_wrenches(r, frames, motion, gravity);
+    let wrenches = joint_wrenches(r, frames, motion, gravity, load);
     let mut tau = vec![r.constant(0.0); frames.dof()];
     for (frame, (f, n)) in frames.joints.iter().zip(wrenches) {
         let subspace = frame.joint.subspace();
@@ -115,7 +116,9 @@ pub fn inverse_dynamics<R: Ring>(
 /// force `f` and the moment `n` about its origin, in its axes, that the body before the joint
 /// exerts on the body after it (and so on everything beyond), friction and armature not
 /// included; its component along the joint's motion subspace is the joint's rigid-body torque.
-/// `qd`, `qdd` and `gravity` as for [`inverse_dynamics`].
+/// `qd`, `qdd` and `gravity` as for [`inverse_dynamics`]; `load`, a wrench on the robot at a
+/// joint frame (its index, and the wrench in its axes about its origin, [`tool_load`]), is what
+/// the joints need not supply.
 ///
 /// Each joint frame `k`'s quantities are named in emitted code: `w3z` (ω), `dw3z` (ω̇), `a3x`
 /// (origin acceleration), `f3x`, `n3z` (the wrench), each in joint frame `k`'s axes.
@@ -124,6 +127,7 @@ pub fn joint_wrenches<R: Ring>(
     frames: &JointFrames,
     (qd, qdd): (&[R::E], &[R::E]),
     gravity: [f64; 3],
+    load: Option<(usize, Wrench<R::E>)>,
 ) -> Vec<Wrench<R::E>> {
     // Outwards: gravity enters as an upward acceleration of the base.
     let mut motion = Motion { w: r.zero_vector(), dw: r.zero_vector(), a: r.vector(gravity.map(|x| -x)), joint: None };
@@ -177,6 +181,12 @@ pub fn joint_wrenches<R: Ring>(
             f = r.vadd(f, force);
             n = r.vadd(n, moment);
         }
+        if let Some((on, (load_f, load_n))) = load
+            && on == k
+        {
+            f = r.vsub(f, load_f);
+            n = r.vsub(n, load_n);
+        }
         name_vector(r, "f", k, f);
         name_vector(r, "n", k, n);
         wrenches[k] = (f, n);
@@ -187,6 +197,30 @@ pub fn joint_wrenches<R: Ring>(
         }
     }
     wrenches
+}
+
+/// A wrench on the robot at its tool, `[fx, fy, fz, mx, my, mz]` in the base frame's axes about
+/// the tool frame's origin, as a load for [`joint_wrenches`]: the joint frame the tool rides on
+/// and the wrench in its axes about its origin, `f = Rᵀ f₀`, `n = Rᵀ m₀ + p × f` with `R` that
+/// frame's rotation (`joints`, base frame) and `p` the tool's constant place in it; named `ft3x`,
+/// `nt3x` for joint frame 3. `None` when the tool sits on the base, which the joints do not carry.
+pub fn tool_load<R: Ring>(
+    r: &mut R,
+    frames: &JointFrames,
+    joints: &[Pose<R::E>],
+    wrench: [R::E; 6],
+) -> Option<(usize, Wrench<R::E>)> {
+    let tool = frames.tool();
+    let on = tool.on?;
+    let rotation = &joints[on].rotation;
+    let force = r.apply_transpose(rotation, [wrench[0], wrench[1], wrench[2]]);
+    let moment = r.apply_transpose(rotation, [wrench[3], wrench[4], wrench[5]]);
+    let place = r.vector(tool.placement.translation);
+    let lever = r.cross(place, force);
+    let moment = r.vadd(moment, lever);
+    name_vector(r, "ft", on, force);
+    name_vector(r, "nt", on, moment);
+    Some((on, (force, moment)))
 }
 
 /// A wrench in a child frame at `child` in its parent, in the parent's axes about its origin:
@@ -249,7 +283,7 @@ mod tests {
         let mut r = ring(&frames);
         let qd: Vec<_> = (0..n).map(|j| r.input(Quantity::Velocity, j)).collect();
         let qdd: Vec<_> = (0..n).map(|j| r.input(Quantity::Acceleration, j)).collect();
-        let tau = inverse_dynamics(&mut r, &frames, (&qd, &qdd), chain.gravity);
+        let tau = inverse_dynamics(&mut r, &frames, (&qd, &qdd), chain.gravity, None);
         let joints = kinematics::joint_poses(&mut r, &frames);
         let m = lagrange::mass_matrix(&mut r, &frames, &joints);
         let c = lagrange::coriolis_matrix(&mut r, &m);

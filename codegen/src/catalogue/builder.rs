@@ -130,8 +130,9 @@ impl<'m> Builder<'m> {
     }
 
     /// `M q̈ + C q̇ + g + friction` per joint, or with `with_acceleration` false only the bias
-    /// `C q̇ + g + friction`, computed in `form`.
-    pub(super) fn torques(&mut self, form: Form, with_acceleration: bool) -> Vec<Id> {
+    /// `C q̇ + g + friction`, computed in `form`; with `loaded`, less `Jᵀ f` for the wrench
+    /// `tool_wrench` on the robot at its tool.
+    pub(super) fn torques(&mut self, form: Form, with_acceleration: bool, loaded: bool) -> Vec<Id> {
         let model = self.model;
         let n = model.dof();
         let friction = self.friction();
@@ -144,11 +145,15 @@ impl<'m> Builder<'m> {
                 let coriolis = self.vector("cqd", &canonical.coriolis);
                 let gravity = self.vector("g", &canonical.gravity);
                 let m = if with_acceleration { self.matrix("m", &canonical.mass_matrix) } else { Vec::new() };
+                let resisted = if loaded { self.planar_tool_torques() } else { Vec::new() };
                 (0..n)
                     .map(|i| {
                         let mut terms = vec![coriolis[i], gravity[i], friction[i]];
                         for (j, &qdd_j) in qdd.iter().enumerate().filter(|_| with_acceleration) {
                             terms.push(self.graph.mul(&[m[i][j], qdd_j]));
+                        }
+                        if let Some(&jtf) = resisted.get(i) {
+                            terms.push(self.graph.neg(jtf));
                         }
                         self.graph.add(&terms)
                     })
@@ -156,7 +161,8 @@ impl<'m> Builder<'m> {
             }
             Form::NewtonEuler | Form::Recursive => {
                 let qd = self.inputs(Arg::Qd);
-                let rigid = self.newton_euler(&qd, &qdd, model.frames.gravity);
+                let load = if loaded { self.tool_load() } else { None };
+                let rigid = self.newton_euler(&qd, &qdd, model.frames.gravity, load);
                 self.steps(&["Per joint, the friction and the armature's `k q̈` added (`tau1`, …)."]);
                 (0..n)
                     .map(|i| {
@@ -170,25 +176,65 @@ impl<'m> Builder<'m> {
         }
     }
 
-    /// The rigid-body torques by the unrolled recursion, its frame quantities named.
-    pub(super) fn newton_euler(&mut self, qd: &[Id], qdd: &[Id], gravity: [f64; 3]) -> Vec<Id> {
+    /// `Jᵀ f` per joint for the planar Jacobian's closed form (rows `vx`, `vy`, `ωz`) and the
+    /// tool wrench's in-plane components `fx`, `fy`, `mz` (the others turn no joint of a planar
+    /// chain), named `jtf1`, ….
+    fn planar_tool_torques(&mut self) -> Vec<Id> {
+        let jacobian = self.matrix("j", &self.canonical().jacobian);
+        let wrench = [0, 1, 5].map(|k| self.graph.input(Arg::ToolWrench, k));
+        (0..self.model.dof())
+            .map(|i| {
+                let terms: Vec<Id> = (0..3).map(|row| self.graph.mul(&[jacobian[row][i], wrench[row]])).collect();
+                let jtf = self.graph.add(&terms);
+                self.named(jtf, indexed("jtf", &[i]))
+            })
+            .collect()
+    }
+
+    /// The wrench `tool_wrench` on the robot at its tool as a load on the joint frame the tool
+    /// rides on, in its axes about its origin ([`newton_euler::tool_load`]).
+    pub(super) fn tool_load(&mut self) -> Option<(usize, Wrench<Id>)> {
+        let joints = self.joint_poses();
+        self.steps(&[
+            "The tool wrench `tool_wrench` in the axes of the joint frame the tool rides on, about its origin (`ft3x`, `nt3x`: in joint frame 3's).",
+        ]);
+        let wrench = std::array::from_fn(|k| self.graph.input(Arg::ToolWrench, k));
+        let frames = &self.model.frames;
+        newton_euler::tool_load(&mut self.ring(), frames, &joints, wrench)
+    }
+
+    /// The rigid-body torques by the unrolled recursion, its frame quantities named; `load` on
+    /// the robot as for [`newton_euler::joint_wrenches`].
+    pub(super) fn newton_euler(
+        &mut self,
+        qd: &[Id],
+        qdd: &[Id],
+        gravity: [f64; 3],
+        load: Option<(usize, Wrench<Id>)>,
+    ) -> Vec<Id> {
         self.steps(&[
             NEWTON_EULER_OUTWARDS,
             "Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.",
         ]);
         let frames = &self.model.frames;
-        newton_euler::inverse_dynamics(&mut self.ring(), frames, (qd, qdd), gravity)
+        newton_euler::inverse_dynamics(&mut self.ring(), frames, (qd, qdd), gravity, load)
     }
 
     /// Each joint's wrench by the unrolled recursion (its inward pass without the projection), its
-    /// frame quantities named.
-    pub(super) fn joint_wrenches(&mut self, qd: &[Id], qdd: &[Id], gravity: [f64; 3]) -> Vec<Wrench<Id>> {
+    /// frame quantities named; `load` as for [`Builder::newton_euler`].
+    pub(super) fn joint_wrenches(
+        &mut self,
+        qd: &[Id],
+        qdd: &[Id],
+        gravity: [f64; 3],
+        load: Option<(usize, Wrench<Id>)>,
+    ) -> Vec<Wrench<Id>> {
         self.steps(&[
             NEWTON_EULER_OUTWARDS,
             "Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), then the force and moment on everything beyond each joint (`f3x`, `n3x`), carried joint by joint to the base.",
         ]);
         let frames = &self.model.frames;
-        newton_euler::joint_wrenches(&mut self.ring(), frames, (qd, qdd), gravity)
+        newton_euler::joint_wrenches(&mut self.ring(), frames, (qd, qdd), gravity, load)
     }
 
     /// Argument `arg` of every joint: `arg[0]`, `arg[1]`, ….

@@ -146,10 +146,14 @@ catalogue! {
     Gravity => gravity,
     /// `inverse_dynamics(q, qd, qdd) -> [T; DOF]`.
     InverseDynamics => inverse_dynamics,
+    /// `inverse_dynamics_loaded(q, qd, qdd, tool_wrench) -> [T; DOF]`.
+    InverseDynamicsLoaded => inverse_dynamics_loaded,
     /// `forward_dynamics(q, qd, tau) -> [T; DOF]`.
     ForwardDynamics => forward_dynamics,
     /// `joint_wrenches(q, qd, qdd) -> [[T; 6]; DOF]`.
     JointWrenches => joint_wrenches,
+    /// `joint_wrenches_loaded(q, qd, qdd, tool_wrench) -> [[T; 6]; DOF]`.
+    JointWrenchesLoaded => joint_wrenches_loaded,
     /// `kinetic_energy(q, qd) -> T`.
     KineticEnergy => kinetic_energy,
     /// `potential_energy(q) -> T`.
@@ -170,7 +174,7 @@ pub enum Trait {
 pub struct Spec {
     /// The Rust name of the function (and of the trait method).
     pub name: &'static str,
-    /// Its parameters, each `&[T; DOF]`, in order.
+    /// Its parameters in order, each `&[T; DOF]` (`&[T; 6]` for the tool wrench).
     pub args: &'static [Arg],
     pub output: Output,
     /// Doc comment lines: what it computes, units and conventions.

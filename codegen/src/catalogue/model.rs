@@ -164,6 +164,7 @@ mod tests {
             body: Some(body),
             friction: Friction::default(),
             armature: 0.0,
+            root: None,
         };
         let frames = JointFrames {
             joints: vec![joint(0, Rigid::IDENTITY, body(m1, 0.061)), joint(1, along_x(l1), body(m2, 0.07))],

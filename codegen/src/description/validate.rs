@@ -35,7 +35,7 @@ use std::f64::consts::{FRAC_PI_2, PI};
 use std::ops::Range;
 
 use eomgen_runtime::chain::{Api, Chain, Convention, Dh, Friction, JointKind, Row, SNAP_TOLERANCE};
-use eomgen_runtime::geometry::{MassProperties, Shape};
+use eomgen_runtime::geometry::{MassProperties, Placed, Shape};
 use eomgen_runtime::reference::check_planar;
 use nalgebra::Matrix3;
 
@@ -394,11 +394,12 @@ impl Check<'_> {
             )
         };
         let link = match &joint.link {
-            None => Some(None),
+            None => Some((None, None)),
             Some(link) => self.link(link, convention),
         };
         let dh = Dh { a: a?, alpha: alpha?, d: d?, theta: theta? };
-        Some(Row { kind: joint.kind?, dh, limits: limits?, friction: friction?, armature: armature?, link: link? })
+        let (link, shape) = link?;
+        Some(Row { kind: joint.kind?, dh, limits: limits?, friction: friction?, armature: armature?, link, shape })
     }
 
     /// `limits = [lower, upper]`, if given. Limits in radians (`measure`) are warned about once
@@ -445,14 +446,19 @@ impl Check<'_> {
         joint.limits.is_none() && joint.friction.is_none() && joint.armature.is_none()
     }
 
-    /// The body of a row; `Some(None)` for a zero mass with zero inertia.
-    fn link(&self, link: &format::Link, convention: Option<Convention>) -> Option<Option<MassProperties>> {
+    /// The body of a row (`None` for a zero mass with zero inertia) and the solid it is made of,
+    /// if it is given by one.
+    fn link(
+        &self,
+        link: &format::Link,
+        convention: Option<Convention>,
+    ) -> Option<(Option<MassProperties>, Option<Placed>)> {
         match link {
             format::Link::Given { mass, com, inertia, density, check } => {
                 let body = self.given_link(mass, com, inertia, *check);
                 match density {
                     Some(density) => self.reject(density.span(), "link.density", ValueProblem::DensityWithoutShape),
-                    None => body,
+                    None => body.map(|body| (body, None)),
                 }
             }
             format::Link::Shaped { solid, amount, com, inertia, check } => {
@@ -475,7 +481,7 @@ impl Check<'_> {
                     return self.reject(check.span(), "link.inertia_check", ValueProblem::InertiaCheckWithShape);
                 }
                 let (shape, mass, com) = (shape?, mass?, com?);
-                Some((mass != 0.0).then(|| shape.body(mass, com)))
+                Some(((mass != 0.0).then(|| shape.body(mass, com)), Some(Placed { shape, centroid: com })))
             }
         }
     }

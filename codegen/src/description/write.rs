@@ -4,6 +4,7 @@
 use std::fmt::Write;
 
 use eomgen_runtime::chain::{Chain, Dh, Friction, JointKind};
+use eomgen_runtime::geometry::{Placed, Shape};
 
 use super::format::convention_word;
 
@@ -30,13 +31,33 @@ pub fn to_toml(chain: &Chain) -> String {
             let _ = writeln!(text, "friction = {{ viscous = {viscous:?}, coulomb = {coulomb:?} }}");
             let _ = writeln!(text, "armature = {:?}", row.armature);
         }
-        if let Some(link) = &row.link {
-            let [cx, cy, cz] = link.com;
-            let [ixx, iyy, izz, ixy, ixz, iyz] = link.inertia;
-            let _ = writeln!(text, "\n[joints.link]\nmass = {:?}", link.mass);
-            let _ = writeln!(text, "com = [{cx:?}, {cy:?}, {cz:?}]");
-            let _ = writeln!(text, "inertia = [{ixx:?}, {iyy:?}, {izz:?}, {ixy:?}, {ixz:?}, {iyz:?}]");
+        match (&row.link, &row.shape) {
+            // A shaped link: its solid, its mass and its centroid; the inertia follows from them
+            // as it did when the chain was read.
+            (link, Some(Placed { shape, centroid: [cx, cy, cz] })) => {
+                let _ = writeln!(text, "\n[joints.link]\nshape = {{ {} }}", solid(shape));
+                let _ = writeln!(text, "mass = {:?}", link.map_or(0.0, |link| link.mass));
+                let _ = writeln!(text, "com = [{cx:?}, {cy:?}, {cz:?}]");
+            }
+            (Some(link), None) => {
+                let [cx, cy, cz] = link.com;
+                let [ixx, iyy, izz, ixy, ixz, iyz] = link.inertia;
+                let _ = writeln!(text, "\n[joints.link]\nmass = {:?}", link.mass);
+                let _ = writeln!(text, "com = [{cx:?}, {cy:?}, {cz:?}]");
+                let _ = writeln!(text, "inertia = [{ixx:?}, {iyy:?}, {izz:?}, {ixy:?}, {ixz:?}, {iyz:?}]");
+            }
+            (None, None) => {}
         }
     }
     text
+}
+
+/// A solid as the `shape` field spells it: `tube = [length, width, height, wall]`, ….
+fn solid(shape: &Shape) -> String {
+    match *shape {
+        Shape::Box { length, width, height } => format!("box = [{length:?}, {width:?}, {height:?}]"),
+        Shape::Tube { length, width, height, wall } => format!("tube = [{length:?}, {width:?}, {height:?}, {wall:?}]"),
+        Shape::Cylinder { length, radius } => format!("cylinder = [{length:?}, {radius:?}]"),
+        Shape::Rod { length } => format!("rod = {length:?}"),
+    }
 }

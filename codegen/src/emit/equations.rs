@@ -216,8 +216,10 @@ fn output_labels(generated: Generated, dof: usize) -> Vec<(usize, String)> {
         | Generated::Jacobian
         | Generated::Coriolis
         | Generated::InverseDynamics
+        | Generated::InverseDynamicsLoaded
         | Generated::ForwardDynamics
-        | Generated::JointWrenches => Vec::new(),
+        | Generated::JointWrenches
+        | Generated::JointWrenchesLoaded => Vec::new(),
     }
 }
 
@@ -313,6 +315,13 @@ impl GraphText<'_> {
             Arg::Qd => Quantity::Velocity,
             Arg::Qdd => Quantity::Acceleration,
             Arg::Tau => return format!("tau{}", index + 1),
+            Arg::ToolWrench => {
+                let (kind, axis) = (["f", "m"][index / 3], ["x", "y", "z"][index % 3]);
+                return match self.notation {
+                    Notation::Text => format!("{kind}{axis}"),
+                    Notation::Latex => format!("{kind}_{{{axis}}}"),
+                };
+            }
         };
         self.notation.joint(quantity, index)
     }

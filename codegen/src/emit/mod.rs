@@ -47,8 +47,10 @@ use proc_macro2::{Literal, TokenStream};
 use quote::{format_ident, quote};
 
 use eomgen_runtime::chain::Api;
+use eomgen_runtime::stress::Profile;
 
 use crate::algebra::graph::{Arg, Graph, Id, Node};
+use crate::catalogue::model::Model;
 use crate::catalogue::{Dim, Function, Output, Trait};
 
 pub mod equations;
@@ -456,12 +458,16 @@ fn used_args(graph: &Graph, reachable: &[Id]) -> BTreeSet<Arg> {
 }
 
 /// The doc of `DOF`: the units of every function's arguments, said once.
-const DOF_DOC: &str = " Number of joint variables, the length of every argument: joint positions `q` in rad \
+const DOF_DOC: &str = " Number of joint variables, the length of every per-joint argument: joint positions `q` in rad \
 (revolute) or m (prismatic), velocities `qd` per s, accelerations `qdd` per s², and torques `tau` in N·m (forces in N \
 for prismatic joints). Each function says the units of what it returns.";
 
-/// The line of each function's doc that points at [`DOF_DOC`].
-const ARGUMENTS_DOC: &str = " Arguments are per joint, in the units given at [`DOF`].";
+/// The line of each function's doc that points at [`DOF_DOC`]; the second for a function that
+/// also takes the tool wrench, which its own doc describes.
+const ARGUMENTS_DOC: [&str; 2] = [
+    " Arguments are per joint, in the units given at [`DOF`].",
+    " Arguments but `tool_wrench` are per joint, in the units given at [`DOF`].",
+];
 
 /// The longest function clippy's `too_many_lines` lets by, in lines.
 const CLIPPY_MAX_LINES: usize = 100;
@@ -478,7 +484,7 @@ fn function(f: &Function, scalar: Scalar, dof: usize, rows: usize, lanes: bool) 
     let used = used_args(&f.graph, &reachable);
     let params = f.args().iter().map(|&arg| {
         let name = if used.contains(&arg) { format_ident!("{}", arg.name()) } else { format_ident!("_{}", arg.name()) };
-        quote!(#name: &[#ty; DOF])
+        if arg.per_joint() { quote!(#name: &[#ty; DOF]) } else { quote!(#name: &[#ty; 6]) }
     });
     let outputs: Vec<TokenStream> = f.outputs.iter().map(|&id| renderer.value(id)).collect();
     let pose = |xs: &[TokenStream]| {
@@ -523,10 +529,11 @@ fn function(f: &Function, scalar: Scalar, dof: usize, rows: usize, lanes: bool) 
         quote!(#[allow(clippy::trivially_copy_pass_by_ref, reason = "every robot takes `&[T; DOF]`, as `Dynamics` does")])
     });
     let visibility = if lanes { quote!() } else { quote!(pub) };
+    let arguments_doc = ARGUMENTS_DOC[usize::from(!f.args().iter().all(|arg| arg.per_joint()))];
     let tokens = quote! {
         #(#docs)*
         #[doc = ""]
-        #[doc = #ARGUMENTS_DOC]
+        #[doc = #arguments_doc]
         #[must_use]
         #similar
         #by_value
@@ -680,13 +687,13 @@ fn type_name(name: &str) -> String {
 /// the header.
 pub fn module(
     functions: &[Function],
+    model: &Model,
     name: &str,
-    dof: usize,
-    rows: usize,
     scalar: Scalar,
     source: &str,
     summary: &str,
 ) -> String {
+    let (dof, rows) = (model.dof(), model.frames.rows.len());
     let mut uses_real = false;
     let mut items: Vec<String> = Vec::new();
     for f in functions {
@@ -734,10 +741,12 @@ pub fn module(
     };
     let struct_doc =
         format!(" The `{name}` robot as a [`Dynamics`] implementation; every method calls this module's function.");
+    let (stress_uses, sections_item) = root_sections(model);
     let sections = [
         format(quote! {
             use eomgen_runtime::lanes::{self, LengthMismatch};
             use eomgen_runtime::{Dynamics, Kinematics, #pose};
+            #stress_uses
             #real
         }),
         format(quote! {
@@ -748,6 +757,7 @@ pub fn module(
             /// Number of DH rows, fixed rows included.
             pub const ROWS: usize = #rows_literal;
         }),
+        sections_item,
         format(quote! {
             /// States per step of the batch functions (`*_batch`): the lanes of
             /// [`Lanes`](lanes::Lanes), as many as a 256-bit vector register holds.
@@ -787,6 +797,54 @@ pub fn module(
     }
     header.push('\n');
     header + &sections.collect::<Vec<String>>().join("\n")
+}
+
+/// `SECTIONS`: each joint's link's root section, from the model, in `f64` whatever the scalar
+/// (the stress code is `f64`); and the `use` it needs.
+fn root_sections(model: &Model) -> (TokenStream, String) {
+    let number = |x: f64| Scalar::F64.literal(x);
+    let vector = |v: [f64; 3]| {
+        let v = v.map(number);
+        quote!([#(#v),*])
+    };
+    let sections = model.frames.joints.iter().map(|joint| {
+        let Some(root) = &joint.root else { return quote!(None) };
+        let profile = match root.profile {
+            Profile::Rectangle { width, height } => {
+                let (width, height) = (number(width), number(height));
+                quote!(Profile::Rectangle { width: #width, height: #height })
+            }
+            Profile::Tube { width, height, wall } => {
+                let (width, height, wall) = (number(width), number(height), number(wall));
+                quote!(Profile::Tube { width: #width, height: #height, wall: #wall })
+            }
+            Profile::Circle { radius } => {
+                let radius = number(radius);
+                quote!(Profile::Circle { radius: #radius })
+            }
+        };
+        let origin = vector(root.origin);
+        let axes = root.axes.map(vector);
+        quote!(Some(RootSection { profile: #profile, origin: #origin, axes: [#(#axes),*] }))
+    });
+    let any = model.frames.joints.iter().any(|joint| joint.root.is_some());
+    let uses = if any {
+        quote!(
+            use eomgen_runtime::stress::{Profile, RootSection};
+        )
+    } else {
+        quote!()
+    };
+    let ty = if any { quote!(RootSection) } else { quote!(eomgen_runtime::stress::RootSection) };
+    let item = format(quote! {
+        /// The root section of each joint's link, where the joint's wrench (its row of
+        /// `joint_wrenches`) enters the link: the link's cross-section and its centroid and axes
+        /// in the joint's frame, for [`RootSection::stress`](eomgen_runtime::stress::RootSection::stress)
+        /// (Pa). `None` where the description gives the link by its mass properties rather
+        /// than a `shape`.
+        pub const SECTIONS: [Option<#ty>; DOF] = [#(#sections),*];
+    });
+    (uses, item)
 }
 
 /// The header's key to the names, in lines, with examples spelled the way this robot's are.

@@ -2,6 +2,7 @@
 //! [`JointFrames`]. The only place in the generator that reads DH rows.
 
 use eomgen_runtime::chain::{Chain, Factor, Variable, cos_sin_snapped};
+use eomgen_runtime::stress::RootSection;
 
 use super::frames::{Attached, JointFrame, JointFrames, Rigid};
 use super::joint::JointModel;
@@ -48,6 +49,7 @@ impl JointFrames {
                         body: None,
                         friction: row.friction,
                         armature: row.armature,
+                        root: None,
                     });
                     since_joint = Rigid::IDENTITY;
                 } else {
@@ -56,6 +58,11 @@ impl JointFrames {
             }
             let on = joints.len().checked_sub(1);
             rows.push(Attached { on, placement: since_joint });
+            // A joint's own row's link starts at the joint: its shape's root is the section the
+            // joint's wrench enters.
+            if let (Some(_), Some(j), Some(placed)) = (index, on, &row.shape) {
+                joints[j].root = RootSection::of(placed, since_joint.translation, since_joint.rotation);
+            }
             if let Some(link) = &row.link {
                 let body = since_joint.carry(link);
                 let slot = match on {

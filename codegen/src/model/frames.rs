@@ -7,6 +7,7 @@
 
 use eomgen_runtime::chain::Friction;
 use eomgen_runtime::geometry::MassProperties;
+use eomgen_runtime::stress::RootSection;
 
 use super::joint::JointModel;
 use crate::algebra::Ring;
@@ -76,6 +77,9 @@ pub struct JointFrame {
     pub friction: Friction,
     /// The rotor inertia reflected through the gearbox, on `M`'s diagonal: kg·m², kg when it slides.
     pub armature: f64,
+    /// The root section of the link the joint's row describes by a shape, in this frame's
+    /// coordinates: where the joint's wrench goes into the link ([`eomgen_runtime::stress`]).
+    pub root: Option<RootSection>,
 }
 
 impl JointFrame {

@@ -81,15 +81,15 @@ fn body_motions(bodies: &[Body], qd: &[f64], qdd: &[f64], base_acceleration: Vec
 }
 
 /// RNEA's two passes for the rigid bodies alone (no armature, no friction) under gravitational
-/// acceleration `gravity` (m/s², base frame): the bodies, and the spatial force `[n; f]` each
-/// body's row transmits to it from its parent, about the body frame's origin in its coordinates
-/// (what moves it and everything beyond it).
+/// acceleration `gravity` (m/s², base frame), with the wrench `tool_wrench` acting on the robot
+/// at its tool (`[fx, fy, fz, mx, my, mz]`, base axes, about the tool frame's origin): the
+/// bodies, and the spatial force `[n; f]` each body's row transmits to it from its parent, about
+/// the body frame's origin in its coordinates (what moves it and everything beyond it).
 fn transmitted(
     chain: &Chain,
-    q: &[f64],
-    qd: &[f64],
-    qdd: &[f64],
+    (q, qd, qdd): (&[f64], &[f64], &[f64]),
     gravity: Vector3<f64>,
+    tool_wrench: &[f64; 6],
 ) -> (Vec<Body>, Vec<Vector6<f64>>) {
     let bodies = bodies(chain, q);
     // Gravity acts on every body as if the base accelerated upwards at −gravity.
@@ -103,6 +103,14 @@ fn transmitted(
             body.inertia * motion.acceleration + cross_force(&motion.velocity) * momentum
         })
         .collect();
+    // The last body's frame is the tool frame: the load, turned into its axes, is a wrench the
+    // joints need not supply.
+    if let (Some(tool), Some(last)) = (row_poses(chain, q).last(), forces.last_mut()) {
+        let to_tool = tool.frame.rotation.inverse();
+        let force = to_tool * Vector3::new(tool_wrench[0], tool_wrench[1], tool_wrench[2]);
+        let moment = to_tool * Vector3::new(tool_wrench[3], tool_wrench[4], tool_wrench[5]);
+        *last -= spatial_vector(&moment, &force);
+    }
     for i in (1..bodies.len()).rev() {
         let carried = bodies[i].from_parent.transpose() * forces[i];
         forces[i - 1] += carried;
@@ -113,7 +121,17 @@ fn transmitted(
 /// RNEA for the rigid bodies alone (no armature, no friction) under gravitational acceleration
 /// `gravity` (m/s², base frame): `M_rb(q) q̈ + C(q, q̇) q̇ + g(q)`.
 fn rigid_body_torques(chain: &Chain, q: &[f64], qd: &[f64], qdd: &[f64], gravity: Vector3<f64>) -> DVector<f64> {
-    let (bodies, forces) = transmitted(chain, q, qd, qdd, gravity);
+    loaded_rigid_body_torques(chain, (q, qd, qdd), gravity, &[0.0; 6])
+}
+
+/// [`rigid_body_torques`] with the wrench `tool_wrench` on the robot at its tool.
+fn loaded_rigid_body_torques(
+    chain: &Chain,
+    motion: (&[f64], &[f64], &[f64]),
+    gravity: Vector3<f64>,
+    tool_wrench: &[f64; 6],
+) -> DVector<f64> {
+    let (bodies, forces) = transmitted(chain, motion, gravity, tool_wrench);
     let mut torques = DVector::zeros(chain.dof());
     for (body, force) in bodies.iter().zip(&forces) {
         if let Some(joint) = &body.joint {
@@ -129,10 +147,23 @@ fn rigid_body_torques(chain: &Chain, q: &[f64], qd: &[f64], qdd: &[f64], gravity
 /// row's frame `i − 1` carried through the row's factors up to the joint's own (`pre · joint`):
 /// its z axis is the joint axis, and the row's factors after it (`post`) lead to frame `i`.
 pub fn joint_wrenches(chain: &Chain, q: &[f64], qd: &[f64], qdd: &[f64]) -> Vec<[f64; 6]> {
+    joint_wrenches_loaded(chain, q, qd, qdd, &[0.0; 6])
+}
+
+/// [`joint_wrenches`] with a load on the robot at its tool: `tool_wrench`, `[fx, fy, fz, mx, my,
+/// mz]` (N, N·m), acting *on* the robot, in the base frame's axes about the tool frame's origin
+/// (a 1 N weight hanging from the tool is `[0, 0, -1, 0, 0, 0]` for gravity along −z).
+pub fn joint_wrenches_loaded(
+    chain: &Chain,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+    tool_wrench: &[f64; 6],
+) -> Vec<[f64; 6]> {
     assert_dof(chain, "q", q);
     assert_dof(chain, "qd", qd);
     assert_dof(chain, "qdd", qdd);
-    let (_, forces) = transmitted(chain, q, qd, qdd, Vector3::from(chain.gravity));
+    let (_, forces) = transmitted(chain, (q, qd, qdd), Vector3::from(chain.gravity), tool_wrench);
     let mut wrenches = vec![[0.0; 6]; chain.dof()];
     for (((_, joint), parts), force) in chain.rows_with_joints().zip(RowParts::of_chain(chain, q)).zip(&forces) {
         if let Some(joint) = joint {
@@ -150,9 +181,31 @@ pub fn inverse_dynamics(chain: &Chain, q: &[f64], qd: &[f64], qdd: &[f64]) -> DV
     assert_dof(chain, "q", q);
     assert_dof(chain, "qd", qd);
     assert_dof(chain, "qdd", qdd);
-    let rotor_torques =
-        DVector::from_iterator(chain.dof(), chain.joints().map(|joint| joint.row.armature * qdd[joint.index]));
-    rigid_body_torques(chain, q, qd, qdd, Vector3::from(chain.gravity)) + rotor_torques + friction(chain, qd)
+    rigid_body_torques(chain, q, qd, qdd, Vector3::from(chain.gravity))
+        + rotor_torques(chain, qdd)
+        + friction(chain, qd)
+}
+
+/// The torques `k q̈` of the joints' armatures.
+fn rotor_torques(chain: &Chain, qdd: &[f64]) -> DVector<f64> {
+    DVector::from_iterator(chain.dof(), chain.joints().map(|joint| joint.row.armature * qdd[joint.index]))
+}
+
+/// [`inverse_dynamics`] with a load on the robot at its tool (`tool_wrench` as for
+/// [`joint_wrenches_loaded`]): `τ = M q̈ + C q̇ + g + friction − Jᵀ f`, the torques that move the
+/// robot while it resists the load.
+pub fn inverse_dynamics_loaded(
+    chain: &Chain,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+    tool_wrench: &[f64; 6],
+) -> DVector<f64> {
+    assert_dof(chain, "q", q);
+    assert_dof(chain, "qd", qd);
+    assert_dof(chain, "qdd", qdd);
+    let rigid = loaded_rigid_body_torques(chain, (q, qd, qdd), Vector3::from(chain.gravity), tool_wrench);
+    rigid + rotor_torques(chain, qdd) + friction(chain, qd)
 }
 
 /// The gravity torques `g(q) = ∂V/∂q` (N·m, N for prismatic) at joint positions `q`.

@@ -28,7 +28,7 @@ fn coriolis(b: &mut Builder, form: Form) -> Vec<Id> {
             let zero = b.graph.constant(0.0);
             let qd = b.inputs(Arg::Qd);
             b.steps(&["Newton–Euler with `q̈ = 0` and no gravity, so that only the velocity products remain."]);
-            let torques = b.newton_euler(&qd, &vec![zero; model.dof()], [0.0; 3]);
+            let torques = b.newton_euler(&qd, &vec![zero; model.dof()], [0.0; 3], None);
             torques.into_iter().enumerate().map(|(i, t)| b.named(t, indexed("cqd", &[i]))).collect()
         }
     }

@@ -28,7 +28,7 @@ const SPEC: Spec = Spec {
 fn forward_dynamics(b: &mut Builder, form: Form) -> Vec<Id> {
     let kept = Generated::MassMatrix.lower(b.model).form;
     let m = b.mass_matrix(kept);
-    let bias = b.torques(form, false);
+    let bias = b.torques(form, false, false);
     let rhs: Vec<Vec<Id>> = bias
         .iter()
         .enumerate()

@@ -23,7 +23,7 @@ const SPEC: Spec = Spec {
 };
 
 fn inverse_dynamics(b: &mut Builder, form: Form) -> Vec<Id> {
-    b.torques(form, true)
+    b.torques(form, true, false)
 }
 
 /// The entry, the same for both APIs.

@@ -25,7 +25,7 @@ const SPEC: Spec = Spec {
 
 fn joint_wrenches(b: &mut Builder, _: Form) -> Vec<Id> {
     let (qd, qdd) = (b.inputs(Arg::Qd), b.inputs(Arg::Qdd));
-    let wrenches = b.joint_wrenches(&qd, &qdd, b.model.frames.gravity);
+    let wrenches = b.joint_wrenches(&qd, &qdd, b.model.frames.gravity, None);
     wrenches.into_iter().flat_map(|(f, m)| f.into_iter().chain(m)).collect()
 }
 
