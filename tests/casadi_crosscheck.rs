@@ -20,7 +20,7 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 
-use common::{Worst, angle_difference, random_chain, random_spatial_chain, random_state, to_toml};
+use common::{Worst, angle_difference, random_chain, random_spatial_chain, random_state, to_toml, tool_wrench};
 use eomgen_codegen::internal::Generated;
 use eomgen_codegen::internal::Symbolic;
 use eomgen_runtime::chain::{Api, Chain};
@@ -36,8 +36,8 @@ const TOLERANCE: f64 = 1e-9;
 
 /// The functions compared and the script's key for each, in the order of [`Quantities`]'s
 /// fields (the joint wrenches from the script's Newton–Euler force pass, the rest from its
-/// Lagrangian).
-const COMPARED: [(Generated, Key); 8] = [
+/// Lagrangian; the `_loaded` entries at the tests' load, `common::TOOL_WRENCH`).
+const COMPARED: [(Generated, Key); 10] = [
     (Generated::ToolPose, Key::Planar("tool_pose")),
     (Generated::ToolTransform, Key::Both("tool_transform")),
     (Generated::Jacobian, Key::Each { planar: "jacobian", spatial: "jacobian6" }),
@@ -45,7 +45,9 @@ const COMPARED: [(Generated, Key); 8] = [
     (Generated::Coriolis, Key::Both("coriolis")),
     (Generated::Gravity, Key::Both("gravity")),
     (Generated::InverseDynamics, Key::Both("tau")),
+    (Generated::InverseDynamicsLoaded, Key::Both("tau_loaded")),
     (Generated::JointWrenches, Key::Both("joint_wrenches")),
+    (Generated::JointWrenchesLoaded, Key::Both("joint_wrenches_loaded")),
 ];
 
 /// The script's key for an entry, by the module's API (a spatial module's tool pose is compared
@@ -159,7 +161,7 @@ fn random_cases(rng: &mut SmallRng) -> Vec<Case> {
             let api = chain.api;
             let eomgen: Evaluate = Box::new(move |q, qd, qdd| {
                 Quantities(COMPARED.map(|(entry, key)| match key.of(api) {
-                    Some(_) => symbolic.call(entry, q, qd, qdd),
+                    Some(_) => symbolic.call_loaded(entry, q, qd, qdd, &tool_wrench()),
                     None => Vec::new(),
                 }))
             });
@@ -179,7 +181,9 @@ fn run_casadi(python: &str, cases: &[Case]) -> Vec<Vec<Value>> {
     let request = json!({
         "cases": cases.iter().map(|case| json!({
             "description": case.path,
-            "states": case.states.iter().map(|(q, qd, qdd)| json!({"q": q, "qd": qd, "qdd": qdd})).collect::<Vec<_>>(),
+            "states": case.states.iter().map(|(q, qd, qdd)| {
+                json!({"q": q, "qd": qd, "qdd": qdd, "tool_wrench": tool_wrench()})
+            }).collect::<Vec<_>>(),
         })).collect::<Vec<_>>(),
     });
     let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/casadi/eomgen_casadi.py");

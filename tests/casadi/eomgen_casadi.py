@@ -8,12 +8,14 @@ of the rotation matrices, not from joint axes) and differentiates it.
 
 Input (stdin, JSON):
     {"cases": [{"description": "robots/arm.toml",
-                "states": [{"q": [...], "qd": [...], "qdd": [...]}, ...]}, ...]}
+                "states": [{"q": [...], "qd": [...], "qdd": [...], "tool_wrench": [...]},
+                           ...]}, ...]}
 Output (stdout, JSON), one list per case, one entry per state:
     {"results": [[{"tool_pose": [x, y, phi], "jacobian": [[...], [...], [...]],
                    "mass_matrix": [[...], ...], "coriolis": [...], "gravity": [...],
                    "tau": [...], "tool_transform": [[...], ...], "jacobian6": [[...], ...],
-                   "joint_wrenches": [[fx, fy, fz, mx, my, mz], ...]},
+                   "joint_wrenches": [[fx, fy, fz, mx, my, mz], ...],
+                   "tau_loaded": [...], "joint_wrenches_loaded": [[...], ...]},
                   ...], ...]}
 where "coriolis" is C(q, qd) qd and "tau" = M qdd + C qd + g + friction. Any serial chain:
 planar or spatial, any gravity 3-vector, full inertia tensors, either DH convention, revolute,
@@ -27,6 +29,10 @@ chain in the x-y plane; they are computed for every chain. "joint_wrenches" come
 recursive Newton–Euler force pass (below), not from the Lagrangian: each joint's reaction force
 and moment at the origin of the joint's frame (the row's frame before the factors after the
 joint's: z along the joint's axis), in its axes, friction and armature not included.
+"tool_wrench" (six numbers, optional: zero) is a load [fx, fy, fz, mx, my, mz] on the robot at
+its tool, in base axes about the tool frame's origin: "tau_loaded" is tau − jacobian6ᵀ
+tool_wrench (the Lagrangian's torques and the differentiated Jacobian), and
+"joint_wrenches_loaded" the force pass with the load on the last body.
 
 With `--export-c DIR`, also writes CasADi-generated C of each case's inverse dynamics to DIR.
 
@@ -278,9 +284,11 @@ def energies(description, q, qd):
 
 
 def build_function(description):
-    """One casadi.Function (q, qd, qdd) -> (pose, J, M, C qd, g, tau) for a description."""
+    """One casadi.Function (q, qd, qdd, tool_wrench) -> (pose, J, M, C qd, g, tau, …) for a
+    description."""
     n = description.dof
     q, qd, qdd = ca.SX.sym("q", n), ca.SX.sym("qd", n), ca.SX.sym("qdd", n)
+    load = ca.SX.sym("tool_wrench", 6)
     kinetic, potential = energies(description, q, qd)
 
     # Lagrange: d/dt(∂T/∂q̇) − ∂T/∂q + ∂V/∂q = τ − friction.
@@ -302,14 +310,20 @@ def build_function(description):
     jacobian = ca.vertcat(ca.jacobian(ca.vertcat(x, y), q), ca.jacobian(omega[2], qd))
     jacobian6 = ca.vertcat(ca.jacobian(tool[0:3, 3], q), ca.jacobian(omega, qd))
 
+    # The load resisted: the power it puts in is ω · m + v · f, so its torques are Jᵀ w.
+    tau_loaded = tau - jacobian6.T @ load
+
     # The joint wrenches from the Newton–Euler force pass (the Lagrangian has no reactions).
     _, wrenches = _newton_euler_passes(description, q, qd, qdd, with_gravity=True)
-    return ca.Function("eom", [q, qd, qdd],
+    _, wrenches_loaded = _newton_euler_passes(description, q, qd, qdd, with_gravity=True,
+                                              load=(tool, load))
+    return ca.Function("eom", [q, qd, qdd, load],
                        [pose, jacobian, mass_matrix, coriolis, gravity, tau, tool, jacobian6,
-                        wrenches],
-                       ["q", "qd", "qdd"],
+                        wrenches, tau_loaded, wrenches_loaded],
+                       ["q", "qd", "qdd", "tool_wrench"],
                        ["tool_pose", "jacobian", "mass_matrix", "coriolis", "gravity", "tau",
-                        "tool_transform", "jacobian6", "joint_wrenches"])
+                        "tool_transform", "jacobian6", "joint_wrenches", "tau_loaded",
+                        "joint_wrenches_loaded"])
 
 
 def inverse_dynamics_function(eom, name):
@@ -325,7 +339,7 @@ def inverse_dynamics_function(eom, name):
 
 
 # The outputs that are column vectors (written as flat lists); the others are matrices (rows).
-COLUMNS = ("tool_pose", "coriolis", "gravity", "tau")
+COLUMNS = ("tool_pose", "coriolis", "gravity", "tau", "tau_loaded")
 
 
 def evaluate_case(eom, states):
@@ -336,6 +350,7 @@ def evaluate_case(eom, states):
     count = len(states)
     inputs = {name: ca.DM([state[name] for state in states]).T if eom.size1_in(0) else
               ca.DM.zeros(0, count) for name in ("q", "qd", "qdd")}
+    inputs["tool_wrench"] = ca.DM([state.get("tool_wrench", [0.0] * 6) for state in states]).T
     out = eom.map(count)(**inputs)
     results = [{} for _ in states]
     for name in eom.name_out():
@@ -402,12 +417,14 @@ def _wrench_before(transform, wrench):
     return rotation @ wrench[0] + ca.cross(offset, f_before), f_before
 
 
-def _newton_euler_passes(description, q, qd, qdd, with_gravity):
+def _newton_euler_passes(description, q, qd, qdd, with_gravity, load=None):
     """The recursive Newton–Euler algorithm (spatial vectors, Featherstone's convention, each
     body in the frame after its row) as SX in q, qd, qdd: the rigid-body joint torques, and each
     joint's wrench [fx, fy, fz, mx, my, mz] (what the body before it exerts on the body after
     it) at the origin of the joint's frame (the row's frame before the factors after the
-    joint's), in its axes."""
+    joint's), in its axes. `load`, `(tool, wrench)`, is a wrench on the robot at the tool (the
+    frame after the last row, `tool` its 4x4 in the base), base axes: the last body need not be
+    pushed by it."""
     n = description.dof
     zero = ca.SX.zeros(3, 1)
     omega, velocity = zero, zero
@@ -448,6 +465,11 @@ def _newton_euler_passes(description, q, qd, qdd, with_gravity):
                      ia_f + ca.cross(omega, iv_f))
         bodies.append((row, transform, joint, force))
 
+    if load is not None and bodies:
+        tool, wrench = load
+        to_tool = tool[0:3, 0:3].T
+        row, transform, joint, (n_last, f_last) = bodies[-1]
+        bodies[-1] = (row, transform, joint, (n_last - to_tool @ wrench[3:6], f_last - to_tool @ wrench[0:3]))
     tau = [ca.SX(0)] * n
     wrenches = [None] * n
     carried = (zero, zero)
