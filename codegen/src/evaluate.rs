@@ -377,11 +377,21 @@ pub fn eval_keys_help() -> String {
                 (false, _, Api::Spatial) => "spatial API: ",
             };
             let paragraph: Vec<&str> = spec.doc.iter().take_while(|line| !line.is_empty()).copied().collect();
-            let mut text = format!("{label}{}. {}", Value::shape(spec.output), paragraph.join(" ").replace('`', ""));
+            let mut text = format!(
+                "{label}{}. {}",
+                Value::shape(spec.output),
+                paragraph.join(" ").replace("[`", "").replace("`]", "").replace('`', "")
+            );
             if spec.name != key {
                 text.push_str(&format!(" In a generated module: {}.", spec.name));
             }
-            let first = if line == 0 { format!("  {key:<width$}", width = INDENT - 2) } else { " ".repeat(INDENT) };
+            // A key too long for its column has the column's text on the lines below it.
+            let fits = key.chars().count() < INDENT - 3;
+            if line == 0 && !fits {
+                help.push_str(&format!("  {key}\n"));
+            }
+            let first =
+                if line == 0 && fits { format!("  {key:<width$}", width = INDENT - 2) } else { " ".repeat(INDENT) };
             help.push_str(&wrapped_under(&first, &text, INDENT, 100));
         }
     }

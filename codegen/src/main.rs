@@ -504,12 +504,14 @@ fn equations(robot: &Path, latex: bool, out: &mut Stdout) -> Result<(), Failure>
 fn ops(robot: &Path, out: &mut Stdout) -> Result<(), Failure> {
     let chain = load(robot)?;
     let model = Model::derive(&chain);
-    let mut text = format!("{:<18} {:>6} {:>6} {:>6} {:>6}  form\n", "function", "mul", "add", "div", "trig");
-    for function in internal::functions(&model) {
+    let functions = internal::functions(&model);
+    let width = functions.iter().map(|function| function.name().len()).max().unwrap_or(0);
+    let mut text = format!("{:<width$} {:>6} {:>6} {:>6} {:>6}  form\n", "function", "mul", "add", "div", "trig");
+    for function in functions {
         let count = function.op_count();
         let form = function.form.name();
         text += &format!(
-            "{:<18} {:>6} {:>6} {:>6} {:>6}  {form}\n",
+            "{:<width$} {:>6} {:>6} {:>6} {:>6}  {form}\n",
             function.name(),
             count.mul,
             count.add,

@@ -200,7 +200,7 @@ fn a_bad_line_of_states_is_an_error_naming_it_after_the_lines_before() {
         "paper_2dof",
         "{\"q\": [0, 0]}\n{\"q\": [0, 0], \"qqd\": [1, 1]}\n",
         (1, 1),
-        "error: line 2 of standard input, column 19: unknown field `qqd`, expected one of `q`, `qd`, `qdd`\n  \
+        "error: line 2 of standard input, column 19: unknown field `qqd`, expected one of `q`, `qd`, `qdd`, `tool_wrench`\n  \
          = help: each line is one JSON object, e.g. {\"q\": [0.1, 0.2], \"qd\": [0, 0], \"qdd\": [0, 0]}\n",
     );
     check_states(
