@@ -12,6 +12,7 @@
 
 use eomgen_runtime::lanes::{self, LengthMismatch};
 use eomgen_runtime::{Dynamics, Kinematics, Pose3};
+use eomgen_runtime::stress::{Profile, RootSection};
 use eomgen_runtime::Real;
 
 /// Number of joint variables, the length of every per-joint argument: joint positions `q` in rad (revolute) or m (prismatic), velocities `qd` per s, accelerations `qdd` per s², and torques `tau` in N·m (forces in N for prismatic joints). Each function says the units of what it returns.
@@ -25,10 +26,26 @@ pub const ROWS: usize = 3;
 /// in the joint's frame, for [`RootSection::stress`](eomgen_runtime::stress::RootSection::stress)
 /// (Pa). `None` where the description gives the link by its mass properties rather
 /// than a `shape`.
-pub const SECTIONS: [Option<eomgen_runtime::stress::RootSection>; DOF] = [
+pub const SECTIONS: [Option<RootSection>; DOF] = [
     None,
-    None,
-    None,
+    Some(RootSection {
+        profile: Profile::Tube {
+            width: 0.015,
+            height: 0.015,
+            wall: 0.001,
+        },
+        origin: [0.0, 0.0, 0.0],
+        axes: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+    }),
+    Some(RootSection {
+        profile: Profile::Tube {
+            width: 0.013,
+            height: 0.013,
+            wall: 0.001,
+        },
+        origin: [0.0, 0.0, 0.0],
+        axes: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+    }),
 ];
 
 /// States per step of the batch functions (`*_batch`): the lanes of
@@ -226,7 +243,7 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let t5: f64 = -0.000_145_259_400_000_000_01 * s3;
     let ic2_12: f64 = ir3_12 + t5;
     let t6: f64 = 0.000_290_518_800_000_000_03 * c3;
-    let ic2_11: f64 = ir3_11 + 0.000_001_187_253_333_333_333_4;
+    let ic2_11: f64 = ir3_11 + 0.000_001_187_253_333_333_333_2;
     let ic2_22: f64 = ir3_22 + t6 + 0.000_388_561_293_333_333_37;
     let m22: f64 = t6 + 0.000_487_299_875_000_000_04;
     let m11: f64 = s2 * (s2 * ic2_11 + c2 * (c3 * t3 - s3 * t4 + t5))
@@ -255,7 +272,7 @@ fn mass_matrix_lanes(q: &[Lanes; DOF]) -> [[Lanes; DOF]; DOF] {
     let t5: Lanes = -Lanes::splat(0.000_145_259_400_000_000_01) * s3;
     let ic2_12: Lanes = ir3_12 + t5;
     let t6: Lanes = Lanes::splat(0.000_290_518_800_000_000_03) * c3;
-    let ic2_11: Lanes = ir3_11 + Lanes::splat(0.000_001_187_253_333_333_333_4);
+    let ic2_11: Lanes = ir3_11 + Lanes::splat(0.000_001_187_253_333_333_333_2);
     let ic2_22: Lanes = ir3_22 + t6 + Lanes::splat(0.000_388_561_293_333_333_37);
     let m22: Lanes = t6 + Lanes::splat(0.000_487_299_875_000_000_04);
     let m11: Lanes = s2 * (s2 * ic2_11 + c2 * (c3 * t3 - s3 * t4 + t5))
@@ -322,7 +339,7 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let dm23_dq3: f64 = -0.000_145_259_400_000_000_01 * s3;
     let ic2_12: f64 = ir3_12 + dm23_dq3;
     let t13: f64 = t9 - t10 + dm23_dq3;
-    let ic2_11: f64 = ir3_11 + 0.000_001_187_253_333_333_333_4;
+    let ic2_11: f64 = ir3_11 + 0.000_001_187_253_333_333_333_2;
     let ic2_22: f64 = ir3_22 + 0.000_290_518_800_000_000_03 * c3
         + 0.000_388_561_293_333_333_37;
     let dm11_dq2: f64 = s2 * (c2 * ic2_11 - s2 * t13) + c2 * (s2 * ic2_11 + c2 * t13)
@@ -391,8 +408,8 @@ pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
     let n3x: f64 = idw3x + w3y * iw3z - w3z * iw3y;
     let n3y: f64 = idw3y + w3z * iw3x - w3x * iw3z - 0.001_117_38 * ac3z;
     let cqd3: f64 = w3x * iw3y - w3y * iw3x + 0.001_117_38 * ac3y;
-    let idw2x: f64 = 0.000_001_187_253_333_333_333_4 * dw2x;
-    let iw2x: f64 = 0.000_001_187_253_333_333_333_4 * w2x;
+    let idw2x: f64 = 0.000_001_187_253_333_333_333_2 * dw2x;
+    let iw2x: f64 = 0.000_001_187_253_333_333_333_2 * w2x;
     let iw2y: f64 = 0.000_026_056_293_333_333_34 * w2y;
     let iw2z: f64 = 0.000_026_056_293_333_333_34 * qd[1];
     let n2x: f64 = c3 * n3x - s3 * n3y + idw2x + w2y * iw2z - qd[1] * iw2y;
@@ -492,10 +509,10 @@ pub fn inverse_dynamics(
     let n3y: f64 = idw3y + w3z * iw3x - w3x * iw3z - 0.001_117_38 * ac3z;
     let tau3: f64 = idw3z + w3x * iw3y - w3y * iw3x + 0.001_117_38 * ac3y;
     let ac2y: f64 = a2y + 0.065 * u2_21;
-    let idw2x: f64 = 0.000_001_187_253_333_333_333_4 * dw2x;
+    let idw2x: f64 = 0.000_001_187_253_333_333_333_2 * dw2x;
     let idw2y: f64 = 0.000_026_056_293_333_333_34 * dw2y;
     let idw2z: f64 = 0.000_026_056_293_333_333_34 * qdd[1];
-    let iw2x: f64 = 0.000_001_187_253_333_333_333_4 * w2x;
+    let iw2x: f64 = 0.000_001_187_253_333_333_333_2 * w2x;
     let iw2y: f64 = 0.000_026_056_293_333_333_34 * w2y;
     let iw2z: f64 = 0.000_026_056_293_333_333_34 * qd[1];
     let n2x: f64 = c3 * n3x - s3 * n3y + idw2x + w2y * iw2z - qd[1] * iw2y;
@@ -559,10 +576,10 @@ fn inverse_dynamics_lanes(
     let tau3: Lanes = idw3z + w3x * iw3y - w3y * iw3x
         + Lanes::splat(0.001_117_38) * ac3y;
     let ac2y: Lanes = a2y + Lanes::splat(0.065) * u2_21;
-    let idw2x: Lanes = Lanes::splat(0.000_001_187_253_333_333_333_4) * dw2x;
+    let idw2x: Lanes = Lanes::splat(0.000_001_187_253_333_333_333_2) * dw2x;
     let idw2y: Lanes = Lanes::splat(0.000_026_056_293_333_333_34) * dw2y;
     let idw2z: Lanes = Lanes::splat(0.000_026_056_293_333_333_34) * qdd[1];
-    let iw2x: Lanes = Lanes::splat(0.000_001_187_253_333_333_333_4) * w2x;
+    let iw2x: Lanes = Lanes::splat(0.000_001_187_253_333_333_333_2) * w2x;
     let iw2y: Lanes = Lanes::splat(0.000_026_056_293_333_333_34) * w2y;
     let iw2z: Lanes = Lanes::splat(0.000_026_056_293_333_333_34) * qd[1];
     let n2x: Lanes = c3 * n3x - s3 * n3y + idw2x + w2y * iw2z - qd[1] * iw2y;
@@ -683,10 +700,10 @@ pub fn inverse_dynamics_loaded(
     let n3y: f64 = idw3y + w3z * iw3x - w3x * iw3z - 0.001_117_38 * ac3z - nt3y;
     let tau3: f64 = idw3z + w3x * iw3y - w3y * iw3x + 0.001_117_38 * ac3y - nt3z;
     let ac2y: f64 = a2y + 0.065 * u2_21;
-    let idw2x: f64 = 0.000_001_187_253_333_333_333_4 * dw2x;
+    let idw2x: f64 = 0.000_001_187_253_333_333_333_2 * dw2x;
     let idw2y: f64 = 0.000_026_056_293_333_333_34 * dw2y;
     let idw2z: f64 = 0.000_026_056_293_333_333_34 * qdd[1];
-    let iw2x: f64 = 0.000_001_187_253_333_333_333_4 * w2x;
+    let iw2x: f64 = 0.000_001_187_253_333_333_333_2 * w2x;
     let iw2y: f64 = 0.000_026_056_293_333_333_34 * w2y;
     let iw2z: f64 = 0.000_026_056_293_333_333_34 * qd[1];
     let n2x: f64 = c3 * n3x - s3 * n3y + idw2x + w2y * iw2z - qd[1] * iw2y;
@@ -735,7 +752,7 @@ pub fn forward_dynamics(
     let t5: f64 = -0.000_145_259_400_000_000_01 * s3;
     let ic2_12: f64 = ir3_12 + t5;
     let t6: f64 = 0.000_290_518_800_000_000_03 * c3;
-    let ic2_11: f64 = ir3_11 + 0.000_001_187_253_333_333_333_4;
+    let ic2_11: f64 = ir3_11 + 0.000_001_187_253_333_333_333_2;
     let ic2_22: f64 = ir3_22 + t6 + 0.000_388_561_293_333_333_37;
     let m22: f64 = t6 + 0.000_487_299_875_000_000_04;
     let m11: f64 = s2 * (s2 * ic2_11 + c2 * (c3 * t3 - s3 * t4 + t5))
@@ -774,8 +791,8 @@ pub fn forward_dynamics(
     let n3y: f64 = idw3y + w3z * iw3x - w3x * iw3z - 0.001_117_38 * ac3z;
     let tau3: f64 = w3x * iw3y - w3y * iw3x + 0.001_117_38 * ac3y;
     let ac2y: f64 = a2y + 0.065 * u2_12;
-    let idw2x: f64 = 0.000_001_187_253_333_333_333_4 * dw2x;
-    let iw2x: f64 = 0.000_001_187_253_333_333_333_4 * w2x;
+    let idw2x: f64 = 0.000_001_187_253_333_333_333_2 * dw2x;
+    let iw2x: f64 = 0.000_001_187_253_333_333_333_2 * w2x;
     let iw2y: f64 = 0.000_026_056_293_333_333_34 * w2y;
     let iw2z: f64 = 0.000_026_056_293_333_333_34 * qd[1];
     let n2x: f64 = c3 * n3x - s3 * n3y + idw2x + w2y * iw2z - qd[1] * iw2y;
@@ -822,7 +839,7 @@ fn forward_dynamics_lanes(
     let t5: Lanes = -Lanes::splat(0.000_145_259_400_000_000_01) * s3;
     let ic2_12: Lanes = ir3_12 + t5;
     let t6: Lanes = Lanes::splat(0.000_290_518_800_000_000_03) * c3;
-    let ic2_11: Lanes = ir3_11 + Lanes::splat(0.000_001_187_253_333_333_333_4);
+    let ic2_11: Lanes = ir3_11 + Lanes::splat(0.000_001_187_253_333_333_333_2);
     let ic2_22: Lanes = ir3_22 + t6 + Lanes::splat(0.000_388_561_293_333_333_37);
     let m22: Lanes = t6 + Lanes::splat(0.000_487_299_875_000_000_04);
     let m11: Lanes = s2 * (s2 * ic2_11 + c2 * (c3 * t3 - s3 * t4 + t5))
@@ -862,8 +879,8 @@ fn forward_dynamics_lanes(
     let n3y: Lanes = idw3y + w3z * iw3x - w3x * iw3z - Lanes::splat(0.001_117_38) * ac3z;
     let tau3: Lanes = w3x * iw3y - w3y * iw3x + Lanes::splat(0.001_117_38) * ac3y;
     let ac2y: Lanes = a2y + Lanes::splat(0.065) * u2_12;
-    let idw2x: Lanes = Lanes::splat(0.000_001_187_253_333_333_333_4) * dw2x;
-    let iw2x: Lanes = Lanes::splat(0.000_001_187_253_333_333_333_4) * w2x;
+    let idw2x: Lanes = Lanes::splat(0.000_001_187_253_333_333_333_2) * dw2x;
+    let iw2x: Lanes = Lanes::splat(0.000_001_187_253_333_333_333_2) * w2x;
     let iw2y: Lanes = Lanes::splat(0.000_026_056_293_333_333_34) * w2y;
     let iw2z: Lanes = Lanes::splat(0.000_026_056_293_333_333_34) * qd[1];
     let n2x: Lanes = c3 * n3x - s3 * n3y + idw2x + w2y * iw2z - qd[1] * iw2y;
@@ -974,10 +991,10 @@ pub fn joint_wrenches(
     let t5: f64 = s3 * f3x + c3 * f3y;
     let ac2x: f64 = a2x - 0.065 * t2;
     let ac2y: f64 = a2y + 0.065 * u2_21;
-    let idw2x: f64 = 0.000_001_187_253_333_333_333_4 * dw2x;
+    let idw2x: f64 = 0.000_001_187_253_333_333_333_2 * dw2x;
     let idw2y: f64 = 0.000_026_056_293_333_333_34 * dw2y;
     let idw2z: f64 = 0.000_026_056_293_333_333_34 * qdd[1];
-    let iw2x: f64 = 0.000_001_187_253_333_333_333_4 * w2x;
+    let iw2x: f64 = 0.000_001_187_253_333_333_333_2 * w2x;
     let iw2y: f64 = 0.000_026_056_293_333_333_34 * w2y;
     let iw2z: f64 = 0.000_026_056_293_333_333_34 * qd[1];
     let f2x: f64 = c3 * f3x - s3 * f3y + 0.01808 * ac2x;
@@ -1085,10 +1102,10 @@ pub fn joint_wrenches_loaded(
     let t7: f64 = s3 * f3x + c3 * f3y;
     let ac2x: f64 = a2x - 0.065 * t4;
     let ac2y: f64 = a2y + 0.065 * u2_21;
-    let idw2x: f64 = 0.000_001_187_253_333_333_333_4 * dw2x;
+    let idw2x: f64 = 0.000_001_187_253_333_333_333_2 * dw2x;
     let idw2y: f64 = 0.000_026_056_293_333_333_34 * dw2y;
     let idw2z: f64 = 0.000_026_056_293_333_333_34 * qdd[1];
-    let iw2x: f64 = 0.000_001_187_253_333_333_333_4 * w2x;
+    let iw2x: f64 = 0.000_001_187_253_333_333_333_2 * w2x;
     let iw2y: f64 = 0.000_026_056_293_333_333_34 * w2y;
     let iw2z: f64 = 0.000_026_056_293_333_333_34 * qd[1];
     let f2x: f64 = c3 * f3x - s3 * f3y + 0.01808 * ac2x;
@@ -1138,7 +1155,7 @@ pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
     let t5: f64 = -0.000_145_259_400_000_000_01 * s3;
     let ic2_12: f64 = ir3_12 + t5;
     let t6: f64 = 0.000_290_518_800_000_000_03 * c3;
-    let ic2_11: f64 = ir3_11 + 0.000_001_187_253_333_333_333_4;
+    let ic2_11: f64 = ir3_11 + 0.000_001_187_253_333_333_333_2;
     let ic2_22: f64 = ir3_22 + t6 + 0.000_388_561_293_333_333_37;
     let m22: f64 = t6 + 0.000_487_299_875_000_000_04;
     let m11: f64 = s2 * (s2 * ic2_11 + c2 * (c3 * t3 - s3 * t4 + t5))

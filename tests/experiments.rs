@@ -1,6 +1,6 @@
 //! The seed experiments end to end, on the bundled robots' generated code: energy conservation
 //! of unactuated simulations, computed-torque tracking of the paper's trajectory, the paper arm
-//! rebuilt from its tube geometry, and the three examples run on a short horizon.
+//! rebuilt from its tube geometry, and the four examples run on a short horizon.
 //!
 //! Each example's work is a `run(out_dir, short)` function in `examples/support/`, which the
 //! example's `main` calls and which is included here as a module: this test runs exactly what
@@ -12,6 +12,8 @@ mod arm_pose;
 mod figures;
 #[path = "../examples/support/lab_fk.rs"]
 mod lab_fk;
+#[path = "../examples/support/paper_3dof.rs"]
+mod paper_3dof;
 #[path = "../examples/support/paper_torques.rs"]
 mod paper_torques;
 
@@ -270,6 +272,70 @@ fn the_paper_torques_example_runs() {
     assert!(summary.aluminium_masses[0] > 0.0196 && summary.aluminium_masses[0] < 0.0197);
     // 1 N at a lever of at most l1 + l2 = 0.262 m.
     assert!(summary.worst_load_torque <= 0.262 + 1e-12 && summary.worst_load_torque > 0.26);
+}
+
+#[test]
+fn the_paper_3dof_example_runs() {
+    use approx::assert_relative_eq;
+    use eomgen_runtime::reference;
+    let summary = paper_3dof::run(&out_dir("paper_3dof"), true).unwrap();
+    print!("{summary}");
+    check_files(&summary.files);
+    assert_eq!(summary.files.len(), 4);
+    assert_eq!(summary.samples, 101);
+    // The printed tables, each second of both motions, against the reference RNEA (another
+    // engine, the same descriptions, the load through its own Plücker transform).
+    let load = |chain: &eomgen_runtime::chain::Chain| {
+        let down = chain.gravity.map(|g| g / 9.81);
+        [down[0], down[1], down[2], 0.0, 0.0, 0.0]
+    };
+    let spatial_rows = summary.spatial_table.iter().map(|(row, _)| *row);
+    let mut worst: f64 = 0.0;
+    for (robot, rows) in
+        [("paper_3dof_planar", summary.planar_table.clone()), ("paper_3dof_spatial", spatial_rows.collect())]
+    {
+        let chain =
+            eomgen_codegen::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("robots/{robot}.toml"))).unwrap();
+        assert_eq!(rows.len(), 6, "{robot}: a row per second from 0 to 5 s");
+        for row in rows {
+            let (q, qd, qdd) = row.state;
+            let free = reference::inverse_dynamics(&chain, &q, &qd, &qdd);
+            let loaded = reference::inverse_dynamics_loaded(&chain, &q, &qd, &qdd, &load(&chain));
+            for j in 0..3 {
+                assert_relative_eq!(row.free[j], free[j], epsilon = 1e-14, max_relative = 1e-12);
+                assert_relative_eq!(row.loaded[j], loaded[j], epsilon = 1e-14, max_relative = 1e-12);
+                worst = worst.max((row.free[j] - free[j]).abs()).max((row.loaded[j] - loaded[j]).abs());
+            }
+        }
+    }
+    println!("the tables against the reference: worst {worst:.1e} N·m");
+    // At t = 0 both arms are stretched along base x: 1 N down adds its lever arm to each joint
+    // that lifts, 0.392, 0.262, 0.130 m (planar) and 0.262, 0.132 m (spatial: joints 2, 3).
+    let (planar_start, spatial_start) = (summary.planar_table[0], summary.spatial_table[0].0);
+    for (row, levers) in [(planar_start, [0.392, 0.262, 0.130]), (spatial_start, [0.0, 0.262, 0.132])] {
+        for (j, lever) in levers.into_iter().enumerate() {
+            assert_relative_eq!(row.loaded[j] - row.free[j], lever, epsilon = 1e-12);
+        }
+    }
+    assert!(summary.worst_load_identity < 1e-13, "{}", summary.worst_load_identity);
+    // A 0.102 kg mass at ≤ 0.262 m, its joints accelerating at ≤ 0.38 rad/s² (6 · π/2 / 5²):
+    // its inertia is of the order of m r² α = 2.6e-3 N·m.
+    let inertia = summary.largest_load_inertia;
+    assert!(inertia > 1e-3 && inertia < 5e-3, "{inertia}");
+    // The stretched planar arm at rest: the generated wrenches and SECTIONS give M c / I.
+    let (by_code, by_hand) = summary.static_check;
+    assert_relative_eq!(by_code, by_hand, max_relative = 1e-12);
+    // The motion is slow: the loaded planar arm's peak (at the stretched start) is within 1 % of
+    // the static stress, link 1's root the most stressed section, and link 2, the thinner
+    // tube, the most stressed for about half the motion.
+    let [[planar_free, planar_loaded], [_, spatial_loaded]] = summary.peak_stress;
+    let peak = |link: Option<(f64, f64)>| link.expect("a shaped link").0;
+    assert_relative_eq!(peak(planar_loaded[0]), by_hand, max_relative = 0.01);
+    assert!(peak(planar_loaded[0]) > peak(planar_loaded[1]) && peak(planar_loaded[1]) > peak(planar_loaded[2]));
+    assert!(peak(planar_free[0]) > peak(planar_free[1]));
+    assert!(peak(spatial_loaded[1]) > peak(spatial_loaded[2]) && spatial_loaded[0].is_none());
+    let link_2_share = summary.most_stressed[0][1][1];
+    assert!(link_2_share > 0.4 && link_2_share < 0.6, "{link_2_share}");
 }
 
 #[test]
