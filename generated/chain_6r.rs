@@ -24,6 +24,10 @@ pub const DOF: usize = 6;
 /// Number of DH rows, fixed rows included.
 pub const ROWS: usize = 7;
 
+/// A matrix over the joints, row `i` and column `j` for joints `i` and `j`, as the
+/// derivative functions return them.
+pub type JointMatrix<T> = [[T; DOF]; DOF];
+
 /// The root section of each joint's link, where the joint's wrench (its row of
 /// `joint_wrenches`) enters the link: the link's cross-section and its centroid and axes
 /// in the joint's frame, for [`RootSection::stress`](eomgen_runtime::stress::RootSection::stress)
@@ -1297,6 +1301,483 @@ pub fn inverse_dynamics_loaded(
     [tau1, tau2, tau3, tau4, tau5, tau6]
 }
 
+/// The derivatives of `inverse_dynamics` at a motion: `(∂τ/∂q, ∂τ/∂q̇)`, row `i`, column `j` the derivative of `τᵢ` by `qⱼ` (by `q̇ⱼ`): N·m/rad and N·m·s/rad (N/m, N·s/m for prismatic joints).
+///
+/// `∂τ/∂q̈` is `M(q)` (`mass_matrix`). Viscous friction is in `∂τ/∂q̇`; Coulomb friction, `coulomb · sign(q̇)`, is constant away from `q̇ = 0` and adds nothing, at `q̇ = 0` too, where `τ` jumps and has no derivative. Exact: the torques' own expression graph, differentiated.
+///
+/// Steps:
+/// 1. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
+/// 2. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 3. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
+/// 4. `∂τ/∂qⱼ` and `∂τ/∂q̇ⱼ` by differentiating the torques' graph, each derivative named after what it differentiates (`dtau1_dq2`, `dw3z_dqd1`).
+///
+/// Computed in the unrolled Newton–Euler (616 mul, 415 add, 0 div, 6 trig; the Lagrange closed form would take 1141 mul, 3190 add, 0 div, 6 trig).
+///
+/// Arguments are per joint, in the units given at [`DOF`].
+#[must_use]
+#[allow(
+    clippy::similar_names,
+    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
+)]
+#[allow(clippy::too_many_lines, reason = "the formula, unrolled")]
+pub fn inverse_dynamics_derivatives(
+    q: &[f64; DOF],
+    qd: &[f64; DOF],
+    qdd: &[f64; DOF],
+) -> (JointMatrix<f64>, JointMatrix<f64>) {
+    let ([s1, s2, s3, s4, s5, s6], [c1, c2, c3, c4, c5, c6]) = Real::sin_cos_array([
+        q[0],
+        q[1],
+        q[2],
+        q[3],
+        q[4],
+        q[5],
+    ]);
+    let t1: f64 = 0.984_807_753_012_208 * s1;
+    let t2: f64 = 0.173_648_177_666_930_33 * c1;
+    let a1x: f64 = 9.81 * (t1 + t2);
+    let a1y: f64 = 9.81 * (0.984_807_753_012_208 * c1 - 0.173_648_177_666_930_33 * s1);
+    let t3: f64 = a1x - 0.3 * qd[0] * qd[0];
+    let t4: f64 = a1y + 0.3 * qdd[0];
+    let t5: f64 = 0.939_692_620_785_908_4 * s2;
+    let t6: f64 = 0.342_020_143_325_668_7 * c2;
+    let t7: f64 = 0.939_692_620_785_908_4 * c2 + 0.342_020_143_325_668_7 * s2;
+    let t8: f64 = t5 - t6;
+    let t9: f64 = t3 * t7;
+    let a2x: f64 = t9 + t4 * t8;
+    let t10: f64 = t4 * t7;
+    let a2y: f64 = t10 - t3 * t8;
+    let w2z: f64 = qd[0] + qd[1];
+    let dw2z: f64 = qdd[0] + qdd[1];
+    let t11: f64 = w2z * w2z;
+    let t12: f64 = a2x - 0.25 * t11;
+    let t13: f64 = a2y + 0.25 * dw2z;
+    let t14: f64 = c3 * t12;
+    let t15: f64 = s3 * t13;
+    let a3x: f64 = t14 + t15;
+    let a3y: f64 = c3 * t13 - s3 * t12;
+    let w3z: f64 = qd[2] + w2z;
+    let dw3z: f64 = qdd[2] + dw2z;
+    let t16: f64 = w3z * w3z;
+    let t17: f64 = a3x - 0.2 * t16;
+    let t18: f64 = a3y + 0.2 * dw3z;
+    let t19: f64 = 0.866_025_403_784_438_7 * s4;
+    let t20: f64 = 0.499_999_999_999_999_94 * c4;
+    let t21: f64 = 0.866_025_403_784_438_7 * c4 - 0.499_999_999_999_999_94 * s4;
+    let t22: f64 = t19 + t20;
+    let t23: f64 = t17 * t21;
+    let a4x: f64 = t23 - t18 * t22;
+    let t24: f64 = -t18 * t21;
+    let a4y: f64 = t24 - t17 * t22;
+    let w4z: f64 = qd[3] - w3z;
+    let dw4z: f64 = qdd[3] - dw3z;
+    let t25: f64 = w4z * w4z;
+    let t26: f64 = a4x - 0.15 * t25;
+    let t27: f64 = a4y + 0.15 * dw4z;
+    let t28: f64 = 0.965_925_826_289_068_3 * s5;
+    let t29: f64 = 0.258_819_045_102_520_74 * c5;
+    let t30: f64 = 0.965_925_826_289_068_3 * c5 + 0.258_819_045_102_520_74 * s5;
+    let t31: f64 = t28 - t29;
+    let t32: f64 = t26 * t30;
+    let a5x: f64 = t32 + t27 * t31;
+    let t33: f64 = t27 * t30;
+    let a5y: f64 = t33 - t26 * t31;
+    let w5z: f64 = qd[4] + w4z;
+    let dw5z: f64 = qdd[4] + dw4z;
+    let t34: f64 = w5z * w5z;
+    let t35: f64 = a5x - 0.12 * t34;
+    let t36: f64 = a5y + 0.12 * dw5z;
+    let t37: f64 = 0.996_194_698_091_745_5 * s6;
+    let t38: f64 = 0.087_155_742_747_658_17 * c6;
+    let t39: f64 = 0.996_194_698_091_745_5 * c6 - 0.087_155_742_747_658_17 * s6;
+    let t40: f64 = t37 + t38;
+    let t41: f64 = t35 * t39;
+    let a6x: f64 = t41 - t36 * t40;
+    let t42: f64 = -t36 * t39;
+    let a6y: f64 = t42 - t35 * t40;
+    let w6z: f64 = qd[5] - w5z;
+    let dw6z: f64 = qdd[5] - dw5z;
+    let ac6x: f64 = a6x - 0.063_826_979_472_140_76 * w6z * w6z;
+    let ac6y: f64 = a6y + 0.063_826_979_472_140_76 * dw6z;
+    let f6x: f64 = 0.545_600_000_000_000_1 * ac6x;
+    let f6y: f64 = 0.545_600_000_000_000_1 * ac6y;
+    let t43: f64 = t39 * f6x;
+    let t44: f64 = t39 * f6y;
+    let ac5x: f64 = a5x - 0.06 * t34;
+    let ac5y: f64 = a5y + 0.06 * dw5z;
+    let f5x: f64 = t43 - t40 * f6y + 0.5184 * ac5x;
+    let f5y: f64 = 0.5184 * ac5y - (t40 * f6x + t44);
+    let t45: f64 = t30 * f5x;
+    let t46: f64 = t30 * f5y;
+    let ac4x: f64 = a4x - 0.075 * t25;
+    let ac4y: f64 = a4y + 0.075 * dw4z;
+    let f4x: f64 = t45 - t31 * f5y + 0.648 * ac4x;
+    let f4y: f64 = t31 * f5x + t46 + 0.648 * ac4y;
+    let t47: f64 = t21 * f4x;
+    let t48: f64 = t21 * f4y;
+    let ac3x: f64 = a3x - 0.1 * t16;
+    let ac3y: f64 = a3y + 0.1 * dw3z;
+    let f3x: f64 = t47 - t22 * f4y + 0.864 * ac3x;
+    let f3y: f64 = 0.864 * ac3y - (t22 * f4x + t48);
+    let t49: f64 = c3 * f3x;
+    let t50: f64 = -s3 * f3y;
+    let t51: f64 = s3 * f3x;
+    let t52: f64 = c3 * f3y;
+    let ac2x: f64 = a2x - 0.125 * t11;
+    let ac2y: f64 = a2y + 0.125 * dw2z;
+    let f2x: f64 = t49 + t50 + 1.08 * ac2x;
+    let f2y: f64 = t51 + t52 + 1.08 * ac2y;
+    let t53: f64 = -t1 - t2;
+    let da1y_dq1: f64 = 9.81 * t53;
+    let da2x_dq1: f64 = a1y * t7 + t8 * da1y_dq1;
+    let da2y_dq1: f64 = t7 * da1y_dq1 - a1y * t8;
+    let da3x_dq1: f64 = c3 * da2x_dq1 + s3 * da2y_dq1;
+    let da3y_dq1: f64 = c3 * da2y_dq1 - s3 * da2x_dq1;
+    let da4x_dq1: f64 = t21 * da3x_dq1 - t22 * da3y_dq1;
+    let da4y_dq1: f64 = -t22 * da3x_dq1 - t21 * da3y_dq1;
+    let da5x_dq1: f64 = t30 * da4x_dq1 + t31 * da4y_dq1;
+    let da5y_dq1: f64 = t30 * da4y_dq1 - t31 * da4x_dq1;
+    let da6x_dq1: f64 = t39 * da5x_dq1 - t40 * da5y_dq1;
+    let da6y_dq1: f64 = -t40 * da5x_dq1 - t39 * da5y_dq1;
+    let df6x_dq1: f64 = 0.545_600_000_000_000_1 * da6x_dq1;
+    let df6y_dq1: f64 = 0.545_600_000_000_000_1 * da6y_dq1;
+    let dtau6_dq1: f64 = 0.034_824_000_000_000_01 * da6y_dq1;
+    let t54: f64 = t40 * df6x_dq1 + t39 * df6y_dq1;
+    let df5x_dq1: f64 = t39 * df6x_dq1 - t40 * df6y_dq1 + 0.5184 * da5x_dq1;
+    let df5y_dq1: f64 = 0.5184 * da5y_dq1 - t54;
+    let dtau5_dq1: f64 = -dtau6_dq1 - 0.12 * t54 + 0.031_103_999_999_999_996 * da5y_dq1;
+    let t55: f64 = t31 * df5x_dq1 + t30 * df5y_dq1;
+    let df4x_dq1: f64 = t30 * df5x_dq1 - t31 * df5y_dq1 + 0.648 * da4x_dq1;
+    let df4y_dq1: f64 = t55 + 0.648 * da4y_dq1;
+    let dtau4_dq1: f64 = dtau5_dq1 + 0.15 * t55 + 0.0486 * da4y_dq1;
+    let t56: f64 = t22 * df4x_dq1 + t21 * df4y_dq1;
+    let df3x_dq1: f64 = t21 * df4x_dq1 - t22 * df4y_dq1 + 0.864 * da3x_dq1;
+    let df3y_dq1: f64 = 0.864 * da3y_dq1 - t56;
+    let dtau3_dq1: f64 = -dtau4_dq1 - 0.2 * t56 + 0.0864 * da3y_dq1;
+    let t57: f64 = s3 * df3x_dq1 + c3 * df3y_dq1;
+    let df2x_dq1: f64 = c3 * df3x_dq1 - s3 * df3y_dq1 + 1.08 * da2x_dq1;
+    let df2y_dq1: f64 = t57 + 1.08 * da2y_dq1;
+    let dtau2_dq1: f64 = dtau3_dq1 + 0.25 * t57 + 0.135 * da2y_dq1;
+    let dtau1_dq1: f64 = dtau2_dq1 + 0.3 * (t8 * df2x_dq1 + t7 * df2y_dq1)
+        + 1.907_064 * t53;
+    let t58: f64 = t6 - t5;
+    let da2x_dq2: f64 = t10 + t3 * t58;
+    let da2y_dq2: f64 = t4 * t58 - t9;
+    let da3x_dq2: f64 = c3 * da2x_dq2 + s3 * da2y_dq2;
+    let da3y_dq2: f64 = c3 * da2y_dq2 - s3 * da2x_dq2;
+    let da4x_dq2: f64 = t21 * da3x_dq2 - t22 * da3y_dq2;
+    let da4y_dq2: f64 = -t22 * da3x_dq2 - t21 * da3y_dq2;
+    let da5x_dq2: f64 = t30 * da4x_dq2 + t31 * da4y_dq2;
+    let da5y_dq2: f64 = t30 * da4y_dq2 - t31 * da4x_dq2;
+    let da6x_dq2: f64 = t39 * da5x_dq2 - t40 * da5y_dq2;
+    let da6y_dq2: f64 = -t40 * da5x_dq2 - t39 * da5y_dq2;
+    let df6x_dq2: f64 = 0.545_600_000_000_000_1 * da6x_dq2;
+    let df6y_dq2: f64 = 0.545_600_000_000_000_1 * da6y_dq2;
+    let dtau6_dq2: f64 = 0.034_824_000_000_000_01 * da6y_dq2;
+    let t59: f64 = t40 * df6x_dq2 + t39 * df6y_dq2;
+    let df5x_dq2: f64 = t39 * df6x_dq2 - t40 * df6y_dq2 + 0.5184 * da5x_dq2;
+    let df5y_dq2: f64 = 0.5184 * da5y_dq2 - t59;
+    let dtau5_dq2: f64 = -dtau6_dq2 - 0.12 * t59 + 0.031_103_999_999_999_996 * da5y_dq2;
+    let t60: f64 = t31 * df5x_dq2 + t30 * df5y_dq2;
+    let df4x_dq2: f64 = t30 * df5x_dq2 - t31 * df5y_dq2 + 0.648 * da4x_dq2;
+    let df4y_dq2: f64 = t60 + 0.648 * da4y_dq2;
+    let dtau4_dq2: f64 = dtau5_dq2 + 0.15 * t60 + 0.0486 * da4y_dq2;
+    let t61: f64 = t22 * df4x_dq2 + t21 * df4y_dq2;
+    let df3x_dq2: f64 = t21 * df4x_dq2 - t22 * df4y_dq2 + 0.864 * da3x_dq2;
+    let df3y_dq2: f64 = 0.864 * da3y_dq2 - t61;
+    let dtau3_dq2: f64 = -dtau4_dq2 - 0.2 * t61 + 0.0864 * da3y_dq2;
+    let t62: f64 = s3 * df3x_dq2 + c3 * df3y_dq2;
+    let df2x_dq2: f64 = c3 * df3x_dq2 - s3 * df3y_dq2 + 1.08 * da2x_dq2;
+    let df2y_dq2: f64 = t62 + 1.08 * da2y_dq2;
+    let dtau2_dq2: f64 = dtau3_dq2 + 0.25 * t62 + 0.135 * da2y_dq2;
+    let dtau1_dq2: f64 = dtau2_dq2
+        + 0.3 * (t7 * f2x + t8 * df2x_dq2 + f2y * t58 + t7 * df2y_dq2);
+    let da3y_dq3: f64 = -t14 - t15;
+    let da4x_dq3: f64 = a3y * t21 - t22 * da3y_dq3;
+    let da4y_dq3: f64 = -a3y * t22 - t21 * da3y_dq3;
+    let da5x_dq3: f64 = t30 * da4x_dq3 + t31 * da4y_dq3;
+    let da5y_dq3: f64 = t30 * da4y_dq3 - t31 * da4x_dq3;
+    let da6x_dq3: f64 = t39 * da5x_dq3 - t40 * da5y_dq3;
+    let da6y_dq3: f64 = -t40 * da5x_dq3 - t39 * da5y_dq3;
+    let df6x_dq3: f64 = 0.545_600_000_000_000_1 * da6x_dq3;
+    let df6y_dq3: f64 = 0.545_600_000_000_000_1 * da6y_dq3;
+    let dtau6_dq3: f64 = 0.034_824_000_000_000_01 * da6y_dq3;
+    let t63: f64 = t40 * df6x_dq3 + t39 * df6y_dq3;
+    let df5x_dq3: f64 = t39 * df6x_dq3 - t40 * df6y_dq3 + 0.5184 * da5x_dq3;
+    let df5y_dq3: f64 = 0.5184 * da5y_dq3 - t63;
+    let dtau5_dq3: f64 = -dtau6_dq3 - 0.12 * t63 + 0.031_103_999_999_999_996 * da5y_dq3;
+    let t64: f64 = t31 * df5x_dq3 + t30 * df5y_dq3;
+    let df4x_dq3: f64 = t30 * df5x_dq3 - t31 * df5y_dq3 + 0.648 * da4x_dq3;
+    let df4y_dq3: f64 = t64 + 0.648 * da4y_dq3;
+    let dtau4_dq3: f64 = dtau5_dq3 + 0.15 * t64 + 0.0486 * da4y_dq3;
+    let t65: f64 = t22 * df4x_dq3 + t21 * df4y_dq3;
+    let df3x_dq3: f64 = t21 * df4x_dq3 - t22 * df4y_dq3 + 0.864 * a3y;
+    let df3y_dq3: f64 = 0.864 * da3y_dq3 - t65;
+    let dtau3_dq3: f64 = -dtau4_dq3 - 0.2 * t65 + 0.0864 * da3y_dq3;
+    let df2x_dq3: f64 = c3 * df3x_dq3 - t51 - (t52 + s3 * df3y_dq3);
+    let df2y_dq3: f64 = t49 + s3 * df3x_dq3 + t50 + c3 * df3y_dq3;
+    let dtau2_dq3: f64 = dtau3_dq3 + 0.25 * df2y_dq3;
+    let dtau1_dq3: f64 = dtau2_dq3 + 0.3 * (t8 * df2x_dq3 + t7 * df2y_dq3);
+    let t66: f64 = -t19 - t20;
+    let da4x_dq4: f64 = t24 + t17 * t66;
+    let da4y_dq4: f64 = -t23 - t18 * t66;
+    let da5x_dq4: f64 = t30 * da4x_dq4 + t31 * da4y_dq4;
+    let da5y_dq4: f64 = t30 * da4y_dq4 - t31 * da4x_dq4;
+    let da6x_dq4: f64 = t39 * da5x_dq4 - t40 * da5y_dq4;
+    let da6y_dq4: f64 = -t40 * da5x_dq4 - t39 * da5y_dq4;
+    let df6x_dq4: f64 = 0.545_600_000_000_000_1 * da6x_dq4;
+    let df6y_dq4: f64 = 0.545_600_000_000_000_1 * da6y_dq4;
+    let dtau6_dq4: f64 = 0.034_824_000_000_000_01 * da6y_dq4;
+    let t67: f64 = t40 * df6x_dq4 + t39 * df6y_dq4;
+    let df5x_dq4: f64 = t39 * df6x_dq4 - t40 * df6y_dq4 + 0.5184 * da5x_dq4;
+    let df5y_dq4: f64 = 0.5184 * da5y_dq4 - t67;
+    let dtau5_dq4: f64 = -dtau6_dq4 - 0.12 * t67 + 0.031_103_999_999_999_996 * da5y_dq4;
+    let t68: f64 = t31 * df5x_dq4 + t30 * df5y_dq4;
+    let df4x_dq4: f64 = t30 * df5x_dq4 - t31 * df5y_dq4 + 0.648 * da4x_dq4;
+    let df4y_dq4: f64 = t68 + 0.648 * da4y_dq4;
+    let dtau4_dq4: f64 = dtau5_dq4 + 0.15 * t68 + 0.0486 * da4y_dq4;
+    let df3x_dq4: f64 = f4x * t66 + t21 * df4x_dq4 - (t48 + t22 * df4y_dq4);
+    let t69: f64 = t47 + t22 * df4x_dq4 + f4y * t66 + t21 * df4y_dq4;
+    let dtau3_dq4: f64 = -dtau4_dq4 - 0.2 * t69;
+    let df2x_dq4: f64 = c3 * df3x_dq4 + s3 * t69;
+    let df2y_dq4: f64 = s3 * df3x_dq4 - c3 * t69;
+    let dtau2_dq4: f64 = dtau3_dq4 + 0.25 * df2y_dq4;
+    let dtau1_dq4: f64 = dtau2_dq4 + 0.3 * (t8 * df2x_dq4 + t7 * df2y_dq4);
+    let t70: f64 = t29 - t28;
+    let da5x_dq5: f64 = t33 + t26 * t70;
+    let da5y_dq5: f64 = t27 * t70 - t32;
+    let da6x_dq5: f64 = t39 * da5x_dq5 - t40 * da5y_dq5;
+    let da6y_dq5: f64 = -t40 * da5x_dq5 - t39 * da5y_dq5;
+    let df6x_dq5: f64 = 0.545_600_000_000_000_1 * da6x_dq5;
+    let df6y_dq5: f64 = 0.545_600_000_000_000_1 * da6y_dq5;
+    let dtau6_dq5: f64 = 0.034_824_000_000_000_01 * da6y_dq5;
+    let t71: f64 = t40 * df6x_dq5 + t39 * df6y_dq5;
+    let df5x_dq5: f64 = t39 * df6x_dq5 - t40 * df6y_dq5 + 0.5184 * da5x_dq5;
+    let df5y_dq5: f64 = 0.5184 * da5y_dq5 - t71;
+    let dtau5_dq5: f64 = -dtau6_dq5 - 0.12 * t71 + 0.031_103_999_999_999_996 * da5y_dq5;
+    let df4x_dq5: f64 = f5x * t70 + t30 * df5x_dq5 - (t46 + t31 * df5y_dq5);
+    let df4y_dq5: f64 = t45 + t31 * df5x_dq5 + f5y * t70 + t30 * df5y_dq5;
+    let dtau4_dq5: f64 = dtau5_dq5 + 0.15 * df4y_dq5;
+    let df3x_dq5: f64 = t21 * df4x_dq5 - t22 * df4y_dq5;
+    let t72: f64 = t22 * df4x_dq5 + t21 * df4y_dq5;
+    let dtau3_dq5: f64 = -dtau4_dq5 - 0.2 * t72;
+    let df2x_dq5: f64 = c3 * df3x_dq5 + s3 * t72;
+    let df2y_dq5: f64 = s3 * df3x_dq5 - c3 * t72;
+    let dtau2_dq5: f64 = dtau3_dq5 + 0.25 * df2y_dq5;
+    let dtau1_dq5: f64 = dtau2_dq5 + 0.3 * (t8 * df2x_dq5 + t7 * df2y_dq5);
+    let t73: f64 = -t37 - t38;
+    let da6x_dq6: f64 = t42 + t35 * t73;
+    let da6y_dq6: f64 = -t41 - t36 * t73;
+    let df6x_dq6: f64 = 0.545_600_000_000_000_1 * da6x_dq6;
+    let df6y_dq6: f64 = 0.545_600_000_000_000_1 * da6y_dq6;
+    let dtau6_dq6: f64 = 0.034_824_000_000_000_01 * da6y_dq6;
+    let df5x_dq6: f64 = f6x * t73 + t39 * df6x_dq6 - (t44 + t40 * df6y_dq6);
+    let t74: f64 = t43 + t40 * df6x_dq6 + f6y * t73 + t39 * df6y_dq6;
+    let dtau5_dq6: f64 = -dtau6_dq6 - 0.12 * t74;
+    let df4x_dq6: f64 = t30 * df5x_dq6 + t31 * t74;
+    let df4y_dq6: f64 = t31 * df5x_dq6 - t30 * t74;
+    let dtau4_dq6: f64 = dtau5_dq6 + 0.15 * df4y_dq6;
+    let df3x_dq6: f64 = t21 * df4x_dq6 - t22 * df4y_dq6;
+    let t75: f64 = t22 * df4x_dq6 + t21 * df4y_dq6;
+    let dtau3_dq6: f64 = -dtau4_dq6 - 0.2 * t75;
+    let df2x_dq6: f64 = c3 * df3x_dq6 + s3 * t75;
+    let df2y_dq6: f64 = s3 * df3x_dq6 - c3 * t75;
+    let dtau2_dq6: f64 = dtau3_dq6 + 0.25 * df2y_dq6;
+    let dtau1_dq6: f64 = dtau2_dq6 + 0.3 * (t8 * df2x_dq6 + t7 * df2y_dq6);
+    let t76: f64 = 0.6 * qd[0];
+    let da2x_dqd1: f64 = -t7 * t76;
+    let da2y_dqd1: f64 = t8 * t76;
+    let t77: f64 = 0.5 * w2z;
+    let t78: f64 = da2x_dqd1 - t77;
+    let da3x_dqd1: f64 = c3 * t78 + s3 * da2y_dqd1;
+    let da3y_dqd1: f64 = c3 * da2y_dqd1 - s3 * t78;
+    let t79: f64 = 0.4 * w3z;
+    let t80: f64 = da3x_dqd1 - t79;
+    let da4x_dqd1: f64 = t21 * t80 - t22 * da3y_dqd1;
+    let da4y_dqd1: f64 = -t22 * t80 - t21 * da3y_dqd1;
+    let t81: f64 = 0.3 * w4z;
+    let t82: f64 = da4x_dqd1 + t81;
+    let da5x_dqd1: f64 = t30 * t82 + t31 * da4y_dqd1;
+    let da5y_dqd1: f64 = t30 * da4y_dqd1 - t31 * t82;
+    let t83: f64 = 0.24 * w5z;
+    let t84: f64 = da5x_dqd1 + t83;
+    let da6x_dqd1: f64 = t39 * t84 - t40 * da5y_dqd1;
+    let da6y_dqd1: f64 = -t40 * t84 - t39 * da5y_dqd1;
+    let dac6x_dqd6: f64 = -0.127_653_958_944_281_53 * w6z;
+    let dac6x_dqd1: f64 = da6x_dqd1 + dac6x_dqd6;
+    let df6x_dqd1: f64 = 0.545_600_000_000_000_1 * dac6x_dqd1;
+    let df6y_dqd1: f64 = 0.545_600_000_000_000_1 * da6y_dqd1;
+    let dtau6_dqd1: f64 = 0.034_824_000_000_000_01 * da6y_dqd1;
+    let t85: f64 = t40 * df6x_dqd1 + t39 * df6y_dqd1;
+    let dac5x_dqd5: f64 = -0.12 * w5z;
+    let dac5x_dqd1: f64 = da5x_dqd1 - dac5x_dqd5;
+    let df5x_dqd1: f64 = t39 * df6x_dqd1 - t40 * df6y_dqd1 + 0.5184 * dac5x_dqd1;
+    let df5y_dqd1: f64 = 0.5184 * da5y_dqd1 - t85;
+    let dtau5_dqd1: f64 = -dtau6_dqd1 - 0.12 * t85
+        + 0.031_103_999_999_999_996 * da5y_dqd1;
+    let t86: f64 = t31 * df5x_dqd1 + t30 * df5y_dqd1;
+    let t87: f64 = 0.15 * w4z;
+    let dac4x_dqd1: f64 = da4x_dqd1 + t87;
+    let df4x_dqd1: f64 = t30 * df5x_dqd1 - t31 * df5y_dqd1 + 0.648 * dac4x_dqd1;
+    let df4y_dqd1: f64 = t86 + 0.648 * da4y_dqd1;
+    let dtau4_dqd1: f64 = dtau5_dqd1 + 0.15 * t86 + 0.0486 * da4y_dqd1;
+    let t88: f64 = t22 * df4x_dqd1 + t21 * df4y_dqd1;
+    let dac3x_dqd3: f64 = -0.2 * w3z;
+    let dac3x_dqd1: f64 = da3x_dqd1 + dac3x_dqd3;
+    let df3x_dqd1: f64 = t21 * df4x_dqd1 - t22 * df4y_dqd1 + 0.864 * dac3x_dqd1;
+    let df3y_dqd1: f64 = 0.864 * da3y_dqd1 - t88;
+    let dtau3_dqd1: f64 = -dtau4_dqd1 - 0.2 * t88 + 0.0864 * da3y_dqd1;
+    let t89: f64 = s3 * df3x_dqd1 + c3 * df3y_dqd1;
+    let dac2x_dqd2: f64 = -0.25 * w2z;
+    let dac2x_dqd1: f64 = da2x_dqd1 + dac2x_dqd2;
+    let df2x_dqd1: f64 = c3 * df3x_dqd1 - s3 * df3y_dqd1 + 1.08 * dac2x_dqd1;
+    let df2y_dqd1: f64 = t89 + 1.08 * da2y_dqd1;
+    let dtau2_dqd1: f64 = dtau3_dqd1 + 0.25 * t89 + 0.135 * da2y_dqd1;
+    let dtau1_dqd1: f64 = dtau2_dqd1 + 0.3 * (t8 * df2x_dqd1 + t7 * df2y_dqd1);
+    let da3x_dqd2: f64 = -c3 * t77;
+    let da3y_dqd2: f64 = s3 * t77;
+    let t90: f64 = da3x_dqd2 - t79;
+    let da4x_dqd2: f64 = t21 * t90 - t22 * da3y_dqd2;
+    let da4y_dqd2: f64 = -t22 * t90 - t21 * da3y_dqd2;
+    let t91: f64 = t81 + da4x_dqd2;
+    let da5x_dqd2: f64 = t30 * t91 + t31 * da4y_dqd2;
+    let da5y_dqd2: f64 = t30 * da4y_dqd2 - t31 * t91;
+    let t92: f64 = t83 + da5x_dqd2;
+    let da6x_dqd2: f64 = t39 * t92 - t40 * da5y_dqd2;
+    let da6y_dqd2: f64 = -t40 * t92 - t39 * da5y_dqd2;
+    let dac6x_dqd2: f64 = dac6x_dqd6 + da6x_dqd2;
+    let df6x_dqd2: f64 = 0.545_600_000_000_000_1 * dac6x_dqd2;
+    let df6y_dqd2: f64 = 0.545_600_000_000_000_1 * da6y_dqd2;
+    let dtau6_dqd2: f64 = 0.034_824_000_000_000_01 * da6y_dqd2;
+    let t93: f64 = t40 * df6x_dqd2 + t39 * df6y_dqd2;
+    let dac5x_dqd2: f64 = da5x_dqd2 - dac5x_dqd5;
+    let df5x_dqd2: f64 = t39 * df6x_dqd2 - t40 * df6y_dqd2 + 0.5184 * dac5x_dqd2;
+    let df5y_dqd2: f64 = 0.5184 * da5y_dqd2 - t93;
+    let dtau5_dqd2: f64 = -dtau6_dqd2 - 0.12 * t93
+        + 0.031_103_999_999_999_996 * da5y_dqd2;
+    let t94: f64 = t31 * df5x_dqd2 + t30 * df5y_dqd2;
+    let dac4x_dqd2: f64 = t87 + da4x_dqd2;
+    let df4x_dqd2: f64 = t30 * df5x_dqd2 - t31 * df5y_dqd2 + 0.648 * dac4x_dqd2;
+    let df4y_dqd2: f64 = t94 + 0.648 * da4y_dqd2;
+    let dtau4_dqd2: f64 = dtau5_dqd2 + 0.15 * t94 + 0.0486 * da4y_dqd2;
+    let t95: f64 = t22 * df4x_dqd2 + t21 * df4y_dqd2;
+    let dac3x_dqd2: f64 = dac3x_dqd3 + da3x_dqd2;
+    let df3x_dqd2: f64 = t21 * df4x_dqd2 - t22 * df4y_dqd2 + 0.864 * dac3x_dqd2;
+    let df3y_dqd2: f64 = 0.864 * da3y_dqd2 - t95;
+    let dtau3_dqd2: f64 = -dtau4_dqd2 - 0.2 * t95 + 0.0864 * da3y_dqd2;
+    let df2y_dqd2: f64 = s3 * df3x_dqd2 + c3 * df3y_dqd2;
+    let dtau2_dqd2: f64 = dtau3_dqd2 + 0.25 * df2y_dqd2;
+    let df2x_dqd2: f64 = c3 * df3x_dqd2 - s3 * df3y_dqd2 - 0.27 * w2z;
+    let dtau1_dqd2: f64 = dtau2_dqd2 + 0.3 * (t8 * df2x_dqd2 + t7 * df2y_dqd2);
+    let da4x_dqd3: f64 = -t21 * t79;
+    let da4y_dqd3: f64 = t22 * t79;
+    let t96: f64 = t81 + da4x_dqd3;
+    let da5x_dqd3: f64 = t30 * t96 + t31 * da4y_dqd3;
+    let da5y_dqd3: f64 = t30 * da4y_dqd3 - t31 * t96;
+    let t97: f64 = t83 + da5x_dqd3;
+    let da6x_dqd3: f64 = t39 * t97 - t40 * da5y_dqd3;
+    let da6y_dqd3: f64 = -t40 * t97 - t39 * da5y_dqd3;
+    let dac6x_dqd3: f64 = dac6x_dqd6 + da6x_dqd3;
+    let df6x_dqd3: f64 = 0.545_600_000_000_000_1 * dac6x_dqd3;
+    let df6y_dqd3: f64 = 0.545_600_000_000_000_1 * da6y_dqd3;
+    let dtau6_dqd3: f64 = 0.034_824_000_000_000_01 * da6y_dqd3;
+    let t98: f64 = t40 * df6x_dqd3 + t39 * df6y_dqd3;
+    let dac5x_dqd3: f64 = da5x_dqd3 - dac5x_dqd5;
+    let df5x_dqd3: f64 = t39 * df6x_dqd3 - t40 * df6y_dqd3 + 0.5184 * dac5x_dqd3;
+    let df5y_dqd3: f64 = 0.5184 * da5y_dqd3 - t98;
+    let dtau5_dqd3: f64 = -dtau6_dqd3 - 0.12 * t98
+        + 0.031_103_999_999_999_996 * da5y_dqd3;
+    let t99: f64 = t31 * df5x_dqd3 + t30 * df5y_dqd3;
+    let dac4x_dqd3: f64 = t87 + da4x_dqd3;
+    let df4x_dqd3: f64 = t30 * df5x_dqd3 - t31 * df5y_dqd3 + 0.648 * dac4x_dqd3;
+    let df4y_dqd3: f64 = t99 + 0.648 * da4y_dqd3;
+    let dtau4_dqd3: f64 = dtau5_dqd3 + 0.15 * t99 + 0.0486 * da4y_dqd3;
+    let t100: f64 = t22 * df4x_dqd3 + t21 * df4y_dqd3;
+    let dtau3_dqd3: f64 = -dtau4_dqd3 - 0.2 * t100;
+    let df3x_dqd3: f64 = t21 * df4x_dqd3 - t22 * df4y_dqd3 - 0.1728 * w3z;
+    let df2x_dqd3: f64 = c3 * df3x_dqd3 + s3 * t100;
+    let df2y_dqd3: f64 = s3 * df3x_dqd3 - c3 * t100;
+    let dtau2_dqd3: f64 = dtau3_dqd3 + 0.25 * df2y_dqd3;
+    let dtau1_dqd3: f64 = dtau2_dqd3 + 0.3 * (t8 * df2x_dqd3 + t7 * df2y_dqd3);
+    let da5x_dqd4: f64 = -t30 * t81;
+    let da5y_dqd4: f64 = t31 * t81;
+    let t101: f64 = da5x_dqd4 - t83;
+    let da6x_dqd4: f64 = t39 * t101 - t40 * da5y_dqd4;
+    let da6y_dqd4: f64 = -t40 * t101 - t39 * da5y_dqd4;
+    let dac6x_dqd4: f64 = da6x_dqd4 - dac6x_dqd6;
+    let df6x_dqd4: f64 = 0.545_600_000_000_000_1 * dac6x_dqd4;
+    let df6y_dqd4: f64 = 0.545_600_000_000_000_1 * da6y_dqd4;
+    let dtau6_dqd4: f64 = 0.034_824_000_000_000_01 * da6y_dqd4;
+    let t102: f64 = t40 * df6x_dqd4 + t39 * df6y_dqd4;
+    let dac5x_dqd4: f64 = dac5x_dqd5 + da5x_dqd4;
+    let df5x_dqd4: f64 = t39 * df6x_dqd4 - t40 * df6y_dqd4 + 0.5184 * dac5x_dqd4;
+    let df5y_dqd4: f64 = 0.5184 * da5y_dqd4 - t102;
+    let dtau5_dqd4: f64 = -dtau6_dqd4 - 0.12 * t102
+        + 0.031_103_999_999_999_996 * da5y_dqd4;
+    let df4y_dqd4: f64 = t31 * df5x_dqd4 + t30 * df5y_dqd4;
+    let dtau4_dqd4: f64 = dtau5_dqd4 + 0.15 * df4y_dqd4;
+    let df4x_dqd4: f64 = t30 * df5x_dqd4 - t31 * df5y_dqd4 - 0.0972 * w4z;
+    let df3x_dqd4: f64 = t21 * df4x_dqd4 - t22 * df4y_dqd4;
+    let t103: f64 = t22 * df4x_dqd4 + t21 * df4y_dqd4;
+    let dtau3_dqd4: f64 = -dtau4_dqd4 - 0.2 * t103;
+    let df2x_dqd4: f64 = c3 * df3x_dqd4 + s3 * t103;
+    let df2y_dqd4: f64 = s3 * df3x_dqd4 - c3 * t103;
+    let dtau2_dqd4: f64 = dtau3_dqd4 + 0.25 * df2y_dqd4;
+    let dtau1_dqd4: f64 = dtau2_dqd4 + 0.3 * (t8 * df2x_dqd4 + t7 * df2y_dqd4);
+    let da6x_dqd5: f64 = -t39 * t83;
+    let da6y_dqd5: f64 = t40 * t83;
+    let dac6x_dqd5: f64 = da6x_dqd5 - dac6x_dqd6;
+    let df6x_dqd5: f64 = 0.545_600_000_000_000_1 * dac6x_dqd5;
+    let df6y_dqd5: f64 = 0.545_600_000_000_000_1 * da6y_dqd5;
+    let dtau6_dqd5: f64 = 0.034_824_000_000_000_01 * da6y_dqd5;
+    let t104: f64 = t40 * df6x_dqd5 + t39 * df6y_dqd5;
+    let dtau5_dqd5: f64 = -dtau6_dqd5 - 0.12 * t104;
+    let df5x_dqd5: f64 = t39 * df6x_dqd5 - t40 * df6y_dqd5
+        - 0.062_207_999_999_999_99 * w5z;
+    let df4x_dqd5: f64 = t30 * df5x_dqd5 + t31 * t104;
+    let df4y_dqd5: f64 = t31 * df5x_dqd5 - t30 * t104;
+    let dtau4_dqd5: f64 = dtau5_dqd5 + 0.15 * df4y_dqd5;
+    let df3x_dqd5: f64 = t21 * df4x_dqd5 - t22 * df4y_dqd5;
+    let t105: f64 = t22 * df4x_dqd5 + t21 * df4y_dqd5;
+    let dtau3_dqd5: f64 = -dtau4_dqd5 - 0.2 * t105;
+    let df2x_dqd5: f64 = c3 * df3x_dqd5 + s3 * t105;
+    let df2y_dqd5: f64 = s3 * df3x_dqd5 - c3 * t105;
+    let dtau2_dqd5: f64 = dtau3_dqd5 + 0.25 * df2y_dqd5;
+    let dtau1_dqd5: f64 = dtau2_dqd5 + 0.3 * (t8 * df2x_dqd5 + t7 * df2y_dqd5);
+    let t106: f64 = 0.069_648_000_000_000_02 * w6z;
+    let t107: f64 = t39 * t106;
+    let df5y_dqd6: f64 = t40 * t106;
+    let dtau5_dqd6: f64 = 0.12 * df5y_dqd6;
+    let df4x_dqd6: f64 = -t30 * t107 - t31 * df5y_dqd6;
+    let df4y_dqd6: f64 = t30 * df5y_dqd6 - t31 * t107;
+    let dtau4_dqd6: f64 = dtau5_dqd6 + 0.15 * df4y_dqd6;
+    let df3x_dqd6: f64 = t21 * df4x_dqd6 - t22 * df4y_dqd6;
+    let t108: f64 = t22 * df4x_dqd6 + t21 * df4y_dqd6;
+    let dtau3_dqd6: f64 = -dtau4_dqd6 - 0.2 * t108;
+    let df2x_dqd6: f64 = c3 * df3x_dqd6 + s3 * t108;
+    let df2y_dqd6: f64 = s3 * df3x_dqd6 - c3 * t108;
+    let dtau2_dqd6: f64 = dtau3_dqd6 + 0.25 * df2y_dqd6;
+    let dtau1_dqd6: f64 = dtau2_dqd6 + 0.3 * (t8 * df2x_dqd6 + t7 * df2y_dqd6);
+    (
+        [
+            [dtau1_dq1, dtau1_dq2, dtau1_dq3, dtau1_dq4, dtau1_dq5, dtau1_dq6],
+            [dtau2_dq1, dtau2_dq2, dtau2_dq3, dtau2_dq4, dtau2_dq5, dtau2_dq6],
+            [dtau3_dq1, dtau3_dq2, dtau3_dq3, dtau3_dq4, dtau3_dq5, dtau3_dq6],
+            [dtau4_dq1, dtau4_dq2, dtau4_dq3, dtau4_dq4, dtau4_dq5, dtau4_dq6],
+            [dtau5_dq1, dtau5_dq2, dtau5_dq3, dtau5_dq4, dtau5_dq5, dtau5_dq6],
+            [dtau6_dq1, dtau6_dq2, dtau6_dq3, dtau6_dq4, dtau6_dq5, dtau6_dq6],
+        ],
+        [
+            [dtau1_dqd1, dtau1_dqd2, dtau1_dqd3, dtau1_dqd4, dtau1_dqd5, dtau1_dqd6],
+            [dtau2_dqd1, dtau2_dqd2, dtau2_dqd3, dtau2_dqd4, dtau2_dqd5, dtau2_dqd6],
+            [dtau3_dqd1, dtau3_dqd2, dtau3_dqd3, dtau3_dqd4, dtau3_dqd5, dtau3_dqd6],
+            [dtau4_dqd1, dtau4_dqd2, dtau4_dqd3, dtau4_dqd4, dtau4_dqd5, dtau4_dqd6],
+            [dtau5_dqd1, dtau5_dqd2, dtau5_dqd3, dtau5_dqd4, dtau5_dqd5, dtau5_dqd6],
+            [dtau6_dqd1, dtau6_dqd2, dtau6_dqd3, dtau6_dqd4, dtau6_dqd5, 0.0],
+        ],
+    )
+}
+
 /// Joint accelerations under torques: solves `M(q) q̈ = τ − C(q, q̇) q̇ − g(q) − friction(q̇)` by an unrolled
 /// `LDLᵀ` factorisation of `M`. `M` is positive definite for every valid description (each joint moves a body
 /// with mass or inertia, or has armature), so the pivots `d` are positive and the divisions safe.
@@ -1723,6 +2204,1497 @@ pub fn forward_dynamics_batch(
         lanes::scatter(&values, qdd, start);
     }
     Ok(())
+}
+
+/// The derivatives of `forward_dynamics` under torques `τ`: `(∂q̈/∂q, ∂q̈/∂q̇, M⁻¹)`, row `i`, column `j` the derivative of `q̈ᵢ` by `qⱼ` (by `q̇ⱼ`, by `τⱼ`): 1/s², 1/s and 1/(kg·m²) for revolute joints.
+///
+/// What a linearisation of `ẋ = f(x, τ)`, `x = [q; q̇]`, needs: `A = [[0, I], [∂q̈/∂q, ∂q̈/∂q̇]]`, `B = [[0], [M⁻¹]]`. They equal `−M⁻¹ ∂τ/∂q` and `−M⁻¹ ∂τ/∂q̇` at `q̈ = forward_dynamics(q, q̇, τ)`. Coulomb friction adds nothing, as for `inverse_dynamics_derivatives`. Exact: the `LDLᵀ` solve's own expression graph, differentiated.
+///
+/// Steps:
+/// 1. Each joint frame in the one before it: its placement, then its joint's motion.
+/// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
+/// 3. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
+/// 4. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
+/// 5. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 6. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
+/// 7. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
+/// 8. `∂q̈/∂qⱼ`, `∂q̈/∂q̇ⱼ`, `∂q̈/∂τⱼ` by differentiating the solve's graph, each derivative named after what it differentiates (`dqdd1_dq2`, `dz2_dtau1`).
+///
+/// Computed in the unrolled Newton–Euler (2868 mul, 1791 add, 36 div, 6 trig; the Lagrange closed form would take 3256 mul, 3994 add, 36 div, 6 trig).
+///
+/// Arguments are per joint, in the units given at [`DOF`].
+#[must_use]
+#[allow(
+    clippy::similar_names,
+    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
+)]
+#[allow(clippy::too_many_lines, reason = "the formula, unrolled")]
+pub fn forward_dynamics_derivatives(
+    q: &[f64; DOF],
+    qd: &[f64; DOF],
+    tau: &[f64; DOF],
+) -> (JointMatrix<f64>, JointMatrix<f64>, JointMatrix<f64>) {
+    let ([s1, s2, s3, s4, s5, s6], [c1, c2, c3, c4, c5, c6]) = Real::sin_cos_array([
+        q[0],
+        q[1],
+        q[2],
+        q[3],
+        q[4],
+        q[5],
+    ]);
+    let t1: f64 = 0.984_807_753_012_208 * s1;
+    let t2: f64 = 0.173_648_177_666_930_33 * c1;
+    let t3: f64 = 0.984_807_753_012_208 * c1 - 0.173_648_177_666_930_33 * s1;
+    let t4: f64 = 0.939_692_620_785_908_4 * s2;
+    let t5: f64 = 0.342_020_143_325_668_7 * c2;
+    let t6: f64 = 0.939_692_620_785_908_4 * c2 + 0.342_020_143_325_668_7 * s2;
+    let t7: f64 = t4 - t5;
+    let t8: f64 = 0.866_025_403_784_438_7 * s4;
+    let t9: f64 = 0.499_999_999_999_999_94 * c4;
+    let t10: f64 = 0.866_025_403_784_438_7 * c4 - 0.499_999_999_999_999_94 * s4;
+    let t11: f64 = t8 + t9;
+    let t12: f64 = 0.965_925_826_289_068_3 * s5;
+    let t13: f64 = 0.258_819_045_102_520_74 * c5;
+    let t14: f64 = 0.965_925_826_289_068_3 * c5 + 0.258_819_045_102_520_74 * s5;
+    let t15: f64 = t12 - t13;
+    let t16: f64 = 0.996_194_698_091_745_5 * s6;
+    let t17: f64 = 0.087_155_742_747_658_17 * c6;
+    let t18: f64 = 0.996_194_698_091_745_5 * c6 - 0.087_155_742_747_658_17 * s6;
+    let t19: f64 = t16 + t17;
+    let hr6x: f64 = 0.034_824_000_000_000_01 * t18;
+    let t20: f64 = 0.034_824_000_000_000_01 * t19;
+    let hc5x: f64 = hr6x + 0.096_576;
+    let m55: f64 = 0.008_357_760_000_000_002 * t18 + 0.013_459_106_699_999_999;
+    let t21: f64 = t14 * hc5x;
+    let t22: f64 = t15 * t20;
+    let hr5x: f64 = t21 + t22;
+    let t23: f64 = t15 * hc5x;
+    let t24: f64 = t14 * t20;
+    let hr5y: f64 = t23 - t24;
+    let hc4x: f64 = hr5x + 0.2082;
+    let m44: f64 = m55 + 0.3 * hr5x + 0.028_886_4;
+    let t25: f64 = t10 * hc4x;
+    let t26: f64 = t11 * hr5y;
+    let hr4x: f64 = t25 - t26;
+    let t27: f64 = t10 * hr5y;
+    let hr4y: f64 = -t11 * hc4x - t27;
+    let hc3x: f64 = hr4x + 0.428_800_000_000_000_07;
+    let m33: f64 = m44 + 0.4 * hr4x + 0.080_115_200_000_000_01;
+    let t28: f64 = c3 * hc3x;
+    let t29: f64 = s3 * hr4y;
+    let hr3x: f64 = t28 - t29;
+    let t30: f64 = s3 * hc3x;
+    let t31: f64 = c3 * hr4y;
+    let hr3y: f64 = t30 + t31;
+    let hc2x: f64 = hr3x + 0.779;
+    let m22: f64 = m33 + 0.5 * hr3x + 0.183_644;
+    let hr2x: f64 = t6 * hc2x - t7 * hr3y;
+    let m11: f64 = m22 + 0.6 * hr2x + 0.368_092_8;
+    let m12: f64 = m22 + 0.3 * hr2x;
+    let f3at2x: f64 = -t30 - t31;
+    let m23: f64 = m33 + 0.25 * hr3x;
+    let t32: f64 = t6 * f3at2x;
+    let f3at1x: f64 = t32 - t7 * hr3x;
+    let f3at1y: f64 = t7 * f3at2x + t6 * hr3x;
+    let m13: f64 = m23 + 0.3 * f3at1y;
+    let f4at3y: f64 = t26 - t25;
+    let m34: f64 = 0.2 * f4at3y - m44;
+    let f4at2x: f64 = t31 - s3 * f4at3y;
+    let t33: f64 = c3 * f4at3y;
+    let f4at2y: f64 = t29 + t33;
+    let m24: f64 = m34 + 0.25 * f4at2y;
+    let t34: f64 = t6 * f4at2x;
+    let f4at1y: f64 = t7 * f4at2x + t6 * f4at2y;
+    let m14: f64 = m24 + 0.3 * f4at1y;
+    let f5at4x: f64 = t24 - t23;
+    let m45: f64 = m55 + 0.15 * hr5x;
+    let t35: f64 = t10 * f5at4x;
+    let f5at3x: f64 = t35 - t11 * hr5x;
+    let t36: f64 = -t10 * hr5x;
+    let f5at3y: f64 = t36 - t11 * f5at4x;
+    let m35: f64 = 0.2 * f5at3y - m45;
+    let f5at2x: f64 = c3 * f5at3x - s3 * f5at3y;
+    let t37: f64 = s3 * f5at3x;
+    let t38: f64 = c3 * f5at3y;
+    let f5at2y: f64 = t37 + t38;
+    let m25: f64 = m35 + 0.25 * f5at2y;
+    let t39: f64 = t6 * f5at2x;
+    let f5at1y: f64 = t7 * f5at2x + t6 * f5at2y;
+    let m15: f64 = m25 + 0.3 * f5at1y;
+    let m56: f64 = -0.004_178_880_000_000_001 * t18 - 0.003_045_026_700_000_000_4;
+    let t40: f64 = t15 * hr6x;
+    let f6at4x: f64 = t40 - t24;
+    let t41: f64 = t14 * hr6x;
+    let f6at4y: f64 = -t22 - t41;
+    let m46: f64 = m56 + 0.15 * f6at4y;
+    let t42: f64 = t10 * f6at4x;
+    let f6at3x: f64 = t42 - t11 * f6at4y;
+    let t43: f64 = -t10 * f6at4y;
+    let f6at3y: f64 = t43 - t11 * f6at4x;
+    let m36: f64 = 0.2 * f6at3y - m46;
+    let f6at2x: f64 = c3 * f6at3x - s3 * f6at3y;
+    let t44: f64 = s3 * f6at3x;
+    let t45: f64 = c3 * f6at3y;
+    let f6at2y: f64 = t44 + t45;
+    let m26: f64 = m36 + 0.25 * f6at2y;
+    let t46: f64 = t6 * f6at2x;
+    let f6at1y: f64 = t7 * f6at2x + t6 * f6at2y;
+    let m16: f64 = m26 + 0.3 * f6at1y;
+    let a1x: f64 = 9.81 * (t1 + t2);
+    let a1y: f64 = 9.81 * t3;
+    let t47: f64 = a1x - 0.3 * qd[0] * qd[0];
+    let t48: f64 = t6 * t47;
+    let t49: f64 = t7 * a1y;
+    let a2x: f64 = t48 + t49;
+    let t50: f64 = t6 * a1y;
+    let a2y: f64 = t50 - t7 * t47;
+    let w2z: f64 = qd[0] + qd[1];
+    let t51: f64 = w2z * w2z;
+    let t52: f64 = a2x - 0.25 * t51;
+    let t53: f64 = c3 * t52;
+    let t54: f64 = s3 * a2y;
+    let a3x: f64 = t53 + t54;
+    let a3y: f64 = c3 * a2y - s3 * t52;
+    let w3z: f64 = qd[2] + w2z;
+    let t55: f64 = w3z * w3z;
+    let t56: f64 = a3x - 0.2 * t55;
+    let t57: f64 = t10 * t56;
+    let t58: f64 = -t11 * a3y;
+    let a4x: f64 = t57 + t58;
+    let t59: f64 = t10 * a3y;
+    let a4y: f64 = -t11 * t56 - t59;
+    let w4z: f64 = qd[3] - w3z;
+    let t60: f64 = w4z * w4z;
+    let t61: f64 = a4x - 0.15 * t60;
+    let t62: f64 = t14 * t61;
+    let a5x: f64 = t62 + t15 * a4y;
+    let t63: f64 = t14 * a4y;
+    let a5y: f64 = t63 - t15 * t61;
+    let w5z: f64 = qd[4] + w4z;
+    let t64: f64 = w5z * w5z;
+    let t65: f64 = a5x - 0.12 * t64;
+    let t66: f64 = t18 * t65;
+    let a6x: f64 = t66 - t19 * a5y;
+    let t67: f64 = -t18 * a5y;
+    let a6y: f64 = t67 - t19 * t65;
+    let w6z: f64 = qd[5] - w5z;
+    let ac6x: f64 = a6x - 0.063_826_979_472_140_76 * w6z * w6z;
+    let f6x: f64 = 0.545_600_000_000_000_1 * ac6x;
+    let f6y: f64 = 0.545_600_000_000_000_1 * a6y;
+    let tau6: f64 = 0.034_824_000_000_000_01 * a6y;
+    let t68: f64 = t18 * f6x;
+    let t69: f64 = t18 * f6y;
+    let t70: f64 = t19 * f6x + t69;
+    let ac5x: f64 = a5x - 0.06 * t64;
+    let f5x: f64 = t68 - t19 * f6y + 0.5184 * ac5x;
+    let f5y: f64 = 0.5184 * a5y - t70;
+    let tau5: f64 = -tau6 - 0.12 * t70 + 0.031_103_999_999_999_996 * a5y;
+    let t71: f64 = t14 * f5x;
+    let t72: f64 = t14 * f5y;
+    let t73: f64 = t15 * f5x + t72;
+    let ac4x: f64 = a4x - 0.075 * t60;
+    let f4x: f64 = t71 - t15 * f5y + 0.648 * ac4x;
+    let f4y: f64 = t73 + 0.648 * a4y;
+    let tau4: f64 = tau5 + 0.15 * t73 + 0.0486 * a4y;
+    let t74: f64 = t10 * f4x;
+    let t75: f64 = t10 * f4y;
+    let t76: f64 = t11 * f4x + t75;
+    let ac3x: f64 = a3x - 0.1 * t55;
+    let t77: f64 = 0.864 * a3y;
+    let f3x: f64 = t74 - t11 * f4y + 0.864 * ac3x;
+    let f3y: f64 = t77 - t76;
+    let tau3: f64 = -tau4 - 0.2 * t76 + 0.0864 * a3y;
+    let t78: f64 = c3 * f3x;
+    let t79: f64 = -s3 * f3y;
+    let t80: f64 = s3 * f3x;
+    let t81: f64 = c3 * f3y;
+    let t82: f64 = t80 + t81;
+    let ac2x: f64 = a2x - 0.125 * t51;
+    let f2x: f64 = t78 + t79 + 1.08 * ac2x;
+    let f2y: f64 = t82 + 1.08 * a2y;
+    let tau2: f64 = tau3 + 0.25 * t82 + 0.135 * a2y;
+    let tau1: f64 = tau2 + 0.3 * (t7 * f2x + t6 * f2y) + 1.907_064 * t3;
+    let inv_d1: f64 = 1.0 / m11;
+    let l21: f64 = m12 * inv_d1;
+    let l31: f64 = m13 * inv_d1;
+    let l41: f64 = m14 * inv_d1;
+    let l51: f64 = m15 * inv_d1;
+    let l61: f64 = m16 * inv_d1;
+    let d2: f64 = m22 - m11 * l21 * l21;
+    let inv_d2: f64 = 1.0 / d2;
+    let t83: f64 = m23 - m11 * l21 * l31;
+    let l32: f64 = inv_d2 * t83;
+    let t84: f64 = m24 - m11 * l21 * l41;
+    let l42: f64 = inv_d2 * t84;
+    let t85: f64 = m25 - m11 * l21 * l51;
+    let l52: f64 = inv_d2 * t85;
+    let t86: f64 = m26 - m11 * l21 * l61;
+    let l62: f64 = inv_d2 * t86;
+    let d3: f64 = m33 - m11 * l31 * l31 - d2 * l32 * l32;
+    let inv_d3: f64 = 1.0 / d3;
+    let t87: f64 = m34 - m11 * l31 * l41 - d2 * l32 * l42;
+    let l43: f64 = inv_d3 * t87;
+    let t88: f64 = m35 - m11 * l31 * l51 - d2 * l32 * l52;
+    let l53: f64 = inv_d3 * t88;
+    let t89: f64 = m36 - m11 * l31 * l61 - d2 * l32 * l62;
+    let l63: f64 = inv_d3 * t89;
+    let d4: f64 = m44 - m11 * l41 * l41 - d2 * l42 * l42 - d3 * l43 * l43;
+    let inv_d4: f64 = 1.0 / d4;
+    let t90: f64 = m45 - m11 * l41 * l51 - d2 * l42 * l52 - d3 * l43 * l53;
+    let l54: f64 = inv_d4 * t90;
+    let t91: f64 = m46 - m11 * l41 * l61 - d2 * l42 * l62 - d3 * l43 * l63;
+    let l64: f64 = inv_d4 * t91;
+    let d5: f64 = m55 - m11 * l51 * l51 - d2 * l52 * l52 - d3 * l53 * l53
+        - d4 * l54 * l54;
+    let inv_d5: f64 = 1.0 / d5;
+    let t92: f64 = m56 - m11 * l51 * l61 - d2 * l52 * l62 - d3 * l53 * l63
+        - d4 * l54 * l64;
+    let l65: f64 = inv_d5 * t92;
+    let d6: f64 = 0.003_045_026_700_000_000_4 - m11 * l61 * l61 - d2 * l62 * l62
+        - d3 * l63 * l63 - d4 * l64 * l64 - d5 * l65 * l65;
+    let dqdd6_dtau6: f64 = 1.0 / d6;
+    let z1: f64 = tau[0] - tau1;
+    let z2: f64 = tau[1] - tau2 - l21 * z1;
+    let z3: f64 = tau[2] - tau3 - l31 * z1 - l32 * z2;
+    let z4: f64 = tau[3] - tau4 - l41 * z1 - l42 * z2 - l43 * z3;
+    let z5: f64 = tau[4] - tau5 - l51 * z1 - l52 * z2 - l53 * z3 - l54 * z4;
+    let z6: f64 = tau[5] - tau6 - l61 * z1 - l62 * z2 - l63 * z3 - l64 * z4 - l65 * z5;
+    let qdd6: f64 = dqdd6_dtau6 * z6;
+    let qdd5: f64 = inv_d5 * z5 - l65 * qdd6;
+    let qdd4: f64 = inv_d4 * z4 - l54 * qdd5 - l64 * qdd6;
+    let qdd3: f64 = inv_d3 * z3 - l43 * qdd4 - l53 * qdd5 - l63 * qdd6;
+    let qdd2: f64 = inv_d2 * z2 - l32 * qdd3 - l42 * qdd4 - l52 * qdd5 - l62 * qdd6;
+    let t93: f64 = -t1 - t2;
+    let da1y_dq1: f64 = 9.81 * t93;
+    let da2x_dq1: f64 = t50 + t7 * da1y_dq1;
+    let da2y_dq1: f64 = t6 * da1y_dq1 - t49;
+    let da3x_dq1: f64 = c3 * da2x_dq1 + s3 * da2y_dq1;
+    let da3y_dq1: f64 = c3 * da2y_dq1 - s3 * da2x_dq1;
+    let da4x_dq1: f64 = t10 * da3x_dq1 - t11 * da3y_dq1;
+    let da4y_dq1: f64 = -t11 * da3x_dq1 - t10 * da3y_dq1;
+    let da5x_dq1: f64 = t14 * da4x_dq1 + t15 * da4y_dq1;
+    let da5y_dq1: f64 = t14 * da4y_dq1 - t15 * da4x_dq1;
+    let da6x_dq1: f64 = t18 * da5x_dq1 - t19 * da5y_dq1;
+    let da6y_dq1: f64 = -t19 * da5x_dq1 - t18 * da5y_dq1;
+    let df6x_dq1: f64 = 0.545_600_000_000_000_1 * da6x_dq1;
+    let df6y_dq1: f64 = 0.545_600_000_000_000_1 * da6y_dq1;
+    let dtau6_dq1: f64 = 0.034_824_000_000_000_01 * da6y_dq1;
+    let t94: f64 = t19 * df6x_dq1 + t18 * df6y_dq1;
+    let df5x_dq1: f64 = t18 * df6x_dq1 - t19 * df6y_dq1 + 0.5184 * da5x_dq1;
+    let df5y_dq1: f64 = 0.5184 * da5y_dq1 - t94;
+    let dtau5_dq1: f64 = -dtau6_dq1 - 0.12 * t94 + 0.031_103_999_999_999_996 * da5y_dq1;
+    let t95: f64 = t15 * df5x_dq1 + t14 * df5y_dq1;
+    let df4x_dq1: f64 = t14 * df5x_dq1 - t15 * df5y_dq1 + 0.648 * da4x_dq1;
+    let df4y_dq1: f64 = t95 + 0.648 * da4y_dq1;
+    let dtau4_dq1: f64 = dtau5_dq1 + 0.15 * t95 + 0.0486 * da4y_dq1;
+    let t96: f64 = t11 * df4x_dq1 + t10 * df4y_dq1;
+    let df3x_dq1: f64 = t10 * df4x_dq1 - t11 * df4y_dq1 + 0.864 * da3x_dq1;
+    let df3y_dq1: f64 = 0.864 * da3y_dq1 - t96;
+    let dtau3_dq1: f64 = -dtau4_dq1 - 0.2 * t96 + 0.0864 * da3y_dq1;
+    let t97: f64 = s3 * df3x_dq1 + c3 * df3y_dq1;
+    let df2x_dq1: f64 = c3 * df3x_dq1 - s3 * df3y_dq1 + 1.08 * da2x_dq1;
+    let df2y_dq1: f64 = t97 + 1.08 * da2y_dq1;
+    let dtau2_dq1: f64 = dtau3_dq1 + 0.25 * t97 + 0.135 * da2y_dq1;
+    let dtau1_dq1: f64 = dtau2_dq1 + 0.3 * (t7 * df2x_dq1 + t6 * df2y_dq1)
+        + 1.907_064 * t93;
+    let dz2_dq1: f64 = l21 * dtau1_dq1 - dtau2_dq1;
+    let dz3_dq1: f64 = l31 * dtau1_dq1 - dtau3_dq1 - l32 * dz2_dq1;
+    let dz4_dq1: f64 = l41 * dtau1_dq1 - dtau4_dq1 - l42 * dz2_dq1 - l43 * dz3_dq1;
+    let dz5_dq1: f64 = l51 * dtau1_dq1 - dtau5_dq1 - l52 * dz2_dq1 - l53 * dz3_dq1
+        - l54 * dz4_dq1;
+    let dz6_dq1: f64 = l61 * dtau1_dq1 - dtau6_dq1 - l62 * dz2_dq1 - l63 * dz3_dq1
+        - l64 * dz4_dq1 - l65 * dz5_dq1;
+    let dqdd6_dq1: f64 = dqdd6_dtau6 * dz6_dq1;
+    let dqdd5_dq1: f64 = inv_d5 * dz5_dq1 - l65 * dqdd6_dq1;
+    let dqdd4_dq1: f64 = inv_d4 * dz4_dq1 - l54 * dqdd5_dq1 - l64 * dqdd6_dq1;
+    let dqdd3_dq1: f64 = inv_d3 * dz3_dq1 - l43 * dqdd4_dq1 - l53 * dqdd5_dq1
+        - l63 * dqdd6_dq1;
+    let dqdd2_dq1: f64 = inv_d2 * dz2_dq1 - l32 * dqdd3_dq1 - l42 * dqdd4_dq1
+        - l52 * dqdd5_dq1 - l62 * dqdd6_dq1;
+    let dqdd1_dq1: f64 = -inv_d1 * dtau1_dq1 - l21 * dqdd2_dq1 - l31 * dqdd3_dq1
+        - l41 * dqdd4_dq1 - l51 * dqdd5_dq1 - l61 * dqdd6_dq1;
+    let t98: f64 = t5 - t4;
+    let dhr2x_dq2: f64 = hc2x * t98 - t6 * hr3y;
+    let dm11_dq2: f64 = 0.6 * dhr2x_dq2;
+    let dm12_dq2: f64 = 0.3 * dhr2x_dq2;
+    let df3at1y_dq2: f64 = t32 + hr3x * t98;
+    let dm13_dq2: f64 = 0.3 * df3at1y_dq2;
+    let df4at1y_dq2: f64 = t34 + f4at2y * t98;
+    let dm14_dq2: f64 = 0.3 * df4at1y_dq2;
+    let df5at1y_dq2: f64 = t39 + f5at2y * t98;
+    let dm15_dq2: f64 = 0.3 * df5at1y_dq2;
+    let df6at1y_dq2: f64 = t46 + f6at2y * t98;
+    let dm16_dq2: f64 = 0.3 * df6at1y_dq2;
+    let da2x_dq2: f64 = t50 + t47 * t98;
+    let da2y_dq2: f64 = a1y * t98 - t48;
+    let da3x_dq2: f64 = c3 * da2x_dq2 + s3 * da2y_dq2;
+    let da3y_dq2: f64 = c3 * da2y_dq2 - s3 * da2x_dq2;
+    let da4x_dq2: f64 = t10 * da3x_dq2 - t11 * da3y_dq2;
+    let da4y_dq2: f64 = -t11 * da3x_dq2 - t10 * da3y_dq2;
+    let da5x_dq2: f64 = t14 * da4x_dq2 + t15 * da4y_dq2;
+    let da5y_dq2: f64 = t14 * da4y_dq2 - t15 * da4x_dq2;
+    let da6x_dq2: f64 = t18 * da5x_dq2 - t19 * da5y_dq2;
+    let da6y_dq2: f64 = -t19 * da5x_dq2 - t18 * da5y_dq2;
+    let df6x_dq2: f64 = 0.545_600_000_000_000_1 * da6x_dq2;
+    let df6y_dq2: f64 = 0.545_600_000_000_000_1 * da6y_dq2;
+    let dtau6_dq2: f64 = 0.034_824_000_000_000_01 * da6y_dq2;
+    let t99: f64 = t19 * df6x_dq2 + t18 * df6y_dq2;
+    let df5x_dq2: f64 = t18 * df6x_dq2 - t19 * df6y_dq2 + 0.5184 * da5x_dq2;
+    let df5y_dq2: f64 = 0.5184 * da5y_dq2 - t99;
+    let dtau5_dq2: f64 = -dtau6_dq2 - 0.12 * t99 + 0.031_103_999_999_999_996 * da5y_dq2;
+    let t100: f64 = t15 * df5x_dq2 + t14 * df5y_dq2;
+    let df4x_dq2: f64 = t14 * df5x_dq2 - t15 * df5y_dq2 + 0.648 * da4x_dq2;
+    let df4y_dq2: f64 = t100 + 0.648 * da4y_dq2;
+    let dtau4_dq2: f64 = dtau5_dq2 + 0.15 * t100 + 0.0486 * da4y_dq2;
+    let t101: f64 = t11 * df4x_dq2 + t10 * df4y_dq2;
+    let df3x_dq2: f64 = t10 * df4x_dq2 - t11 * df4y_dq2 + 0.864 * da3x_dq2;
+    let df3y_dq2: f64 = 0.864 * da3y_dq2 - t101;
+    let dtau3_dq2: f64 = -dtau4_dq2 - 0.2 * t101 + 0.0864 * da3y_dq2;
+    let t102: f64 = s3 * df3x_dq2 + c3 * df3y_dq2;
+    let df2x_dq2: f64 = c3 * df3x_dq2 - s3 * df3y_dq2 + 1.08 * da2x_dq2;
+    let df2y_dq2: f64 = t102 + 1.08 * da2y_dq2;
+    let dtau2_dq2: f64 = dtau3_dq2 + 0.25 * t102 + 0.135 * da2y_dq2;
+    let dtau1_dq2: f64 = dtau2_dq2
+        + 0.3 * (t6 * f2x + t7 * df2x_dq2 + f2y * t98 + t6 * df2y_dq2);
+    let t103: f64 = inv_d1 * dm11_dq2 / m11;
+    let dl21_dq2: f64 = inv_d1 * dm12_dq2 - m12 * t103;
+    let dl31_dq2: f64 = inv_d1 * dm13_dq2 - m13 * t103;
+    let dl41_dq2: f64 = inv_d1 * dm14_dq2 - m14 * t103;
+    let dl51_dq2: f64 = inv_d1 * dm15_dq2 - m15 * t103;
+    let dl61_dq2: f64 = inv_d1 * dm16_dq2 - m16 * t103;
+    let t104: f64 = l21 * l21 * dm11_dq2 + 2.0 * m11 * l21 * dl21_dq2;
+    let t105: f64 = -inv_d2 * t104 / d2;
+    let dl32_dq2: f64 = -t83 * t105
+        - inv_d2 * (l21 * l31 * dm11_dq2 + m11 * l31 * dl21_dq2 + m11 * l21 * dl31_dq2);
+    let dl42_dq2: f64 = -t84 * t105
+        - inv_d2 * (l21 * l41 * dm11_dq2 + m11 * l41 * dl21_dq2 + m11 * l21 * dl41_dq2);
+    let dl52_dq2: f64 = -t85 * t105
+        - inv_d2 * (l21 * l51 * dm11_dq2 + m11 * l51 * dl21_dq2 + m11 * l21 * dl51_dq2);
+    let dl62_dq2: f64 = -t86 * t105
+        - inv_d2 * (l21 * l61 * dm11_dq2 + m11 * l61 * dl21_dq2 + m11 * l21 * dl61_dq2);
+    let dd3_dq2: f64 = -(l31 * l31 * dm11_dq2 + 2.0 * m11 * l31 * dl31_dq2)
+        - (2.0 * d2 * l32 * dl32_dq2 - l32 * l32 * t104);
+    let t106: f64 = inv_d3 * dd3_dq2 / d3;
+    let dl43_dq2: f64 = inv_d3
+        * (-(l31 * l41 * dm11_dq2 + m11 * l41 * dl31_dq2 + m11 * l31 * dl41_dq2)
+            - (d2 * l42 * dl32_dq2 - l32 * l42 * t104 + d2 * l32 * dl42_dq2))
+        - t87 * t106;
+    let dl53_dq2: f64 = inv_d3
+        * (-(l31 * l51 * dm11_dq2 + m11 * l51 * dl31_dq2 + m11 * l31 * dl51_dq2)
+            - (d2 * l52 * dl32_dq2 - l32 * l52 * t104 + d2 * l32 * dl52_dq2))
+        - t88 * t106;
+    let dl63_dq2: f64 = inv_d3
+        * (-(l31 * l61 * dm11_dq2 + m11 * l61 * dl31_dq2 + m11 * l31 * dl61_dq2)
+            - (d2 * l62 * dl32_dq2 - l32 * l62 * t104 + d2 * l32 * dl62_dq2))
+        - t89 * t106;
+    let dd4_dq2: f64 = -(l41 * l41 * dm11_dq2 + 2.0 * m11 * l41 * dl41_dq2)
+        - (2.0 * d2 * l42 * dl42_dq2 - l42 * l42 * t104)
+        - (l43 * l43 * dd3_dq2 + 2.0 * d3 * l43 * dl43_dq2);
+    let t107: f64 = inv_d4 * dd4_dq2 / d4;
+    let dl54_dq2: f64 = inv_d4
+        * (-(l41 * l51 * dm11_dq2 + m11 * l51 * dl41_dq2 + m11 * l41 * dl51_dq2)
+            - (d2 * l52 * dl42_dq2 - l42 * l52 * t104 + d2 * l42 * dl52_dq2)
+            - (l43 * l53 * dd3_dq2 + d3 * l53 * dl43_dq2 + d3 * l43 * dl53_dq2))
+        - t90 * t107;
+    let dl64_dq2: f64 = inv_d4
+        * (-(l41 * l61 * dm11_dq2 + m11 * l61 * dl41_dq2 + m11 * l41 * dl61_dq2)
+            - (d2 * l62 * dl42_dq2 - l42 * l62 * t104 + d2 * l42 * dl62_dq2)
+            - (l43 * l63 * dd3_dq2 + d3 * l63 * dl43_dq2 + d3 * l43 * dl63_dq2))
+        - t91 * t107;
+    let dd5_dq2: f64 = -(l51 * l51 * dm11_dq2 + 2.0 * m11 * l51 * dl51_dq2)
+        - (2.0 * d2 * l52 * dl52_dq2 - l52 * l52 * t104)
+        - (l53 * l53 * dd3_dq2 + 2.0 * d3 * l53 * dl53_dq2)
+        - (l54 * l54 * dd4_dq2 + 2.0 * d4 * l54 * dl54_dq2);
+    let t108: f64 = inv_d5 * dd5_dq2 / d5;
+    let dl65_dq2: f64 = inv_d5
+        * (-(l51 * l61 * dm11_dq2 + m11 * l61 * dl51_dq2 + m11 * l51 * dl61_dq2)
+            - (d2 * l62 * dl52_dq2 - l52 * l62 * t104 + d2 * l52 * dl62_dq2)
+            - (l53 * l63 * dd3_dq2 + d3 * l63 * dl53_dq2 + d3 * l53 * dl63_dq2)
+            - (l54 * l64 * dd4_dq2 + d4 * l64 * dl54_dq2 + d4 * l54 * dl64_dq2))
+        - t92 * t108;
+    let dd6_dq2: f64 = -(l61 * l61 * dm11_dq2 + 2.0 * m11 * l61 * dl61_dq2)
+        - (2.0 * d2 * l62 * dl62_dq2 - l62 * l62 * t104)
+        - (l63 * l63 * dd3_dq2 + 2.0 * d3 * l63 * dl63_dq2)
+        - (l64 * l64 * dd4_dq2 + 2.0 * d4 * l64 * dl64_dq2)
+        - (l65 * l65 * dd5_dq2 + 2.0 * d5 * l65 * dl65_dq2);
+    let dz2_dq2: f64 = -dtau2_dq2 - (z1 * dl21_dq2 - l21 * dtau1_dq2);
+    let dz3_dq2: f64 = -dtau3_dq2 - (z1 * dl31_dq2 - l31 * dtau1_dq2)
+        - (z2 * dl32_dq2 + l32 * dz2_dq2);
+    let dz4_dq2: f64 = -dtau4_dq2 - (z1 * dl41_dq2 - l41 * dtau1_dq2)
+        - (z2 * dl42_dq2 + l42 * dz2_dq2) - (z3 * dl43_dq2 + l43 * dz3_dq2);
+    let dz5_dq2: f64 = -dtau5_dq2 - (z1 * dl51_dq2 - l51 * dtau1_dq2)
+        - (z2 * dl52_dq2 + l52 * dz2_dq2) - (z3 * dl53_dq2 + l53 * dz3_dq2)
+        - (z4 * dl54_dq2 + l54 * dz4_dq2);
+    let dz6_dq2: f64 = -dtau6_dq2 - (z1 * dl61_dq2 - l61 * dtau1_dq2)
+        - (z2 * dl62_dq2 + l62 * dz2_dq2) - (z3 * dl63_dq2 + l63 * dz3_dq2)
+        - (z4 * dl64_dq2 + l64 * dz4_dq2) - (z5 * dl65_dq2 + l65 * dz5_dq2);
+    let dqdd6_dq2: f64 = dqdd6_dtau6 * dz6_dq2 - z6 * dqdd6_dtau6 * dd6_dq2 / d6;
+    let dqdd5_dq2: f64 = inv_d5 * dz5_dq2 - z5 * t108
+        - (qdd6 * dl65_dq2 + l65 * dqdd6_dq2);
+    let dqdd4_dq2: f64 = inv_d4 * dz4_dq2 - z4 * t107
+        - (qdd5 * dl54_dq2 + l54 * dqdd5_dq2) - (qdd6 * dl64_dq2 + l64 * dqdd6_dq2);
+    let dqdd3_dq2: f64 = inv_d3 * dz3_dq2 - z3 * t106
+        - (qdd4 * dl43_dq2 + l43 * dqdd4_dq2) - (qdd5 * dl53_dq2 + l53 * dqdd5_dq2)
+        - (qdd6 * dl63_dq2 + l63 * dqdd6_dq2);
+    let dqdd2_dq2: f64 = inv_d2 * dz2_dq2 - z2 * t105
+        - (qdd3 * dl32_dq2 + l32 * dqdd3_dq2) - (qdd4 * dl42_dq2 + l42 * dqdd4_dq2)
+        - (qdd5 * dl52_dq2 + l52 * dqdd5_dq2) - (qdd6 * dl62_dq2 + l62 * dqdd6_dq2);
+    let dqdd1_dq2: f64 = -z1 * t103 - inv_d1 * dtau1_dq2
+        - (qdd2 * dl21_dq2 + l21 * dqdd2_dq2) - (qdd3 * dl31_dq2 + l31 * dqdd3_dq2)
+        - (qdd4 * dl41_dq2 + l41 * dqdd4_dq2) - (qdd5 * dl51_dq2 + l51 * dqdd5_dq2)
+        - (qdd6 * dl61_dq2 + l61 * dqdd6_dq2);
+    let dm22_dq3: f64 = 0.5 * f3at2x;
+    let dm11_dq3: f64 = dm22_dq3 + 0.6 * f3at1x;
+    let dm12_dq3: f64 = dm22_dq3 + 0.3 * f3at1x;
+    let df3at2x_dq3: f64 = t29 - t28;
+    let dm23_dq3: f64 = 0.25 * f3at2x;
+    let df3at1y_dq3: f64 = t32 + t7 * df3at2x_dq3;
+    let dm13_dq3: f64 = dm23_dq3 + 0.3 * df3at1y_dq3;
+    let df4at2x_dq3: f64 = -t29 - t33;
+    let dm24_dq3: f64 = 0.25 * f4at2x;
+    let df4at1y_dq3: f64 = t34 + t7 * df4at2x_dq3;
+    let dm14_dq3: f64 = dm24_dq3 + 0.3 * df4at1y_dq3;
+    let df5at2x_dq3: f64 = -t37 - t38;
+    let dm25_dq3: f64 = 0.25 * f5at2x;
+    let df5at1y_dq3: f64 = t39 + t7 * df5at2x_dq3;
+    let dm15_dq3: f64 = dm25_dq3 + 0.3 * df5at1y_dq3;
+    let df6at2x_dq3: f64 = -t44 - t45;
+    let dm26_dq3: f64 = 0.25 * f6at2x;
+    let df6at1y_dq3: f64 = t46 + t7 * df6at2x_dq3;
+    let dm16_dq3: f64 = dm26_dq3 + 0.3 * df6at1y_dq3;
+    let da3y_dq3: f64 = -t53 - t54;
+    let da4x_dq3: f64 = t59 - t11 * da3y_dq3;
+    let da4y_dq3: f64 = t58 - t10 * da3y_dq3;
+    let da5x_dq3: f64 = t14 * da4x_dq3 + t15 * da4y_dq3;
+    let da5y_dq3: f64 = t14 * da4y_dq3 - t15 * da4x_dq3;
+    let da6x_dq3: f64 = t18 * da5x_dq3 - t19 * da5y_dq3;
+    let da6y_dq3: f64 = -t19 * da5x_dq3 - t18 * da5y_dq3;
+    let df6x_dq3: f64 = 0.545_600_000_000_000_1 * da6x_dq3;
+    let df6y_dq3: f64 = 0.545_600_000_000_000_1 * da6y_dq3;
+    let dtau6_dq3: f64 = 0.034_824_000_000_000_01 * da6y_dq3;
+    let t109: f64 = t19 * df6x_dq3 + t18 * df6y_dq3;
+    let df5x_dq3: f64 = t18 * df6x_dq3 - t19 * df6y_dq3 + 0.5184 * da5x_dq3;
+    let df5y_dq3: f64 = 0.5184 * da5y_dq3 - t109;
+    let dtau5_dq3: f64 = -dtau6_dq3 - 0.12 * t109 + 0.031_103_999_999_999_996 * da5y_dq3;
+    let t110: f64 = t15 * df5x_dq3 + t14 * df5y_dq3;
+    let df4x_dq3: f64 = t14 * df5x_dq3 - t15 * df5y_dq3 + 0.648 * da4x_dq3;
+    let df4y_dq3: f64 = t110 + 0.648 * da4y_dq3;
+    let dtau4_dq3: f64 = dtau5_dq3 + 0.15 * t110 + 0.0486 * da4y_dq3;
+    let t111: f64 = t11 * df4x_dq3 + t10 * df4y_dq3;
+    let df3x_dq3: f64 = t77 + t10 * df4x_dq3 - t11 * df4y_dq3;
+    let df3y_dq3: f64 = 0.864 * da3y_dq3 - t111;
+    let dtau3_dq3: f64 = -dtau4_dq3 - 0.2 * t111 + 0.0864 * da3y_dq3;
+    let df2x_dq3: f64 = c3 * df3x_dq3 - t80 - (t81 + s3 * df3y_dq3);
+    let df2y_dq3: f64 = t78 + s3 * df3x_dq3 + t79 + c3 * df3y_dq3;
+    let dtau2_dq3: f64 = dtau3_dq3 + 0.25 * df2y_dq3;
+    let dtau1_dq3: f64 = dtau2_dq3 + 0.3 * (t7 * df2x_dq3 + t6 * df2y_dq3);
+    let t112: f64 = inv_d1 * dm11_dq3 / m11;
+    let dl21_dq3: f64 = inv_d1 * dm12_dq3 - m12 * t112;
+    let dl31_dq3: f64 = inv_d1 * dm13_dq3 - m13 * t112;
+    let dl41_dq3: f64 = inv_d1 * dm14_dq3 - m14 * t112;
+    let dl51_dq3: f64 = inv_d1 * dm15_dq3 - m15 * t112;
+    let dl61_dq3: f64 = inv_d1 * dm16_dq3 - m16 * t112;
+    let dd2_dq3: f64 = dm22_dq3 - (l21 * l21 * dm11_dq3 + 2.0 * m11 * l21 * dl21_dq3);
+    let t113: f64 = inv_d2 * dd2_dq3 / d2;
+    let dl32_dq3: f64 = inv_d2
+        * (dm23_dq3
+            - (l21 * l31 * dm11_dq3 + m11 * l31 * dl21_dq3 + m11 * l21 * dl31_dq3))
+        - t83 * t113;
+    let dl42_dq3: f64 = inv_d2
+        * (dm24_dq3
+            - (l21 * l41 * dm11_dq3 + m11 * l41 * dl21_dq3 + m11 * l21 * dl41_dq3))
+        - t84 * t113;
+    let dl52_dq3: f64 = inv_d2
+        * (dm25_dq3
+            - (l21 * l51 * dm11_dq3 + m11 * l51 * dl21_dq3 + m11 * l21 * dl51_dq3))
+        - t85 * t113;
+    let dl62_dq3: f64 = inv_d2
+        * (dm26_dq3
+            - (l21 * l61 * dm11_dq3 + m11 * l61 * dl21_dq3 + m11 * l21 * dl61_dq3))
+        - t86 * t113;
+    let dd3_dq3: f64 = -(l31 * l31 * dm11_dq3 + 2.0 * m11 * l31 * dl31_dq3)
+        - (l32 * l32 * dd2_dq3 + 2.0 * d2 * l32 * dl32_dq3);
+    let t114: f64 = inv_d3 * dd3_dq3 / d3;
+    let dl43_dq3: f64 = inv_d3
+        * (-(l31 * l41 * dm11_dq3 + m11 * l41 * dl31_dq3 + m11 * l31 * dl41_dq3)
+            - (l32 * l42 * dd2_dq3 + d2 * l42 * dl32_dq3 + d2 * l32 * dl42_dq3))
+        - t87 * t114;
+    let dl53_dq3: f64 = inv_d3
+        * (-(l31 * l51 * dm11_dq3 + m11 * l51 * dl31_dq3 + m11 * l31 * dl51_dq3)
+            - (l32 * l52 * dd2_dq3 + d2 * l52 * dl32_dq3 + d2 * l32 * dl52_dq3))
+        - t88 * t114;
+    let dl63_dq3: f64 = inv_d3
+        * (-(l31 * l61 * dm11_dq3 + m11 * l61 * dl31_dq3 + m11 * l31 * dl61_dq3)
+            - (l32 * l62 * dd2_dq3 + d2 * l62 * dl32_dq3 + d2 * l32 * dl62_dq3))
+        - t89 * t114;
+    let dd4_dq3: f64 = -(l41 * l41 * dm11_dq3 + 2.0 * m11 * l41 * dl41_dq3)
+        - (l42 * l42 * dd2_dq3 + 2.0 * d2 * l42 * dl42_dq3)
+        - (l43 * l43 * dd3_dq3 + 2.0 * d3 * l43 * dl43_dq3);
+    let t115: f64 = inv_d4 * dd4_dq3 / d4;
+    let dl54_dq3: f64 = inv_d4
+        * (-(l41 * l51 * dm11_dq3 + m11 * l51 * dl41_dq3 + m11 * l41 * dl51_dq3)
+            - (l42 * l52 * dd2_dq3 + d2 * l52 * dl42_dq3 + d2 * l42 * dl52_dq3)
+            - (l43 * l53 * dd3_dq3 + d3 * l53 * dl43_dq3 + d3 * l43 * dl53_dq3))
+        - t90 * t115;
+    let dl64_dq3: f64 = inv_d4
+        * (-(l41 * l61 * dm11_dq3 + m11 * l61 * dl41_dq3 + m11 * l41 * dl61_dq3)
+            - (l42 * l62 * dd2_dq3 + d2 * l62 * dl42_dq3 + d2 * l42 * dl62_dq3)
+            - (l43 * l63 * dd3_dq3 + d3 * l63 * dl43_dq3 + d3 * l43 * dl63_dq3))
+        - t91 * t115;
+    let dd5_dq3: f64 = -(l51 * l51 * dm11_dq3 + 2.0 * m11 * l51 * dl51_dq3)
+        - (l52 * l52 * dd2_dq3 + 2.0 * d2 * l52 * dl52_dq3)
+        - (l53 * l53 * dd3_dq3 + 2.0 * d3 * l53 * dl53_dq3)
+        - (l54 * l54 * dd4_dq3 + 2.0 * d4 * l54 * dl54_dq3);
+    let t116: f64 = inv_d5 * dd5_dq3 / d5;
+    let dl65_dq3: f64 = inv_d5
+        * (-(l51 * l61 * dm11_dq3 + m11 * l61 * dl51_dq3 + m11 * l51 * dl61_dq3)
+            - (l52 * l62 * dd2_dq3 + d2 * l62 * dl52_dq3 + d2 * l52 * dl62_dq3)
+            - (l53 * l63 * dd3_dq3 + d3 * l63 * dl53_dq3 + d3 * l53 * dl63_dq3)
+            - (l54 * l64 * dd4_dq3 + d4 * l64 * dl54_dq3 + d4 * l54 * dl64_dq3))
+        - t92 * t116;
+    let dd6_dq3: f64 = -(l61 * l61 * dm11_dq3 + 2.0 * m11 * l61 * dl61_dq3)
+        - (l62 * l62 * dd2_dq3 + 2.0 * d2 * l62 * dl62_dq3)
+        - (l63 * l63 * dd3_dq3 + 2.0 * d3 * l63 * dl63_dq3)
+        - (l64 * l64 * dd4_dq3 + 2.0 * d4 * l64 * dl64_dq3)
+        - (l65 * l65 * dd5_dq3 + 2.0 * d5 * l65 * dl65_dq3);
+    let dz2_dq3: f64 = -dtau2_dq3 - (z1 * dl21_dq3 - l21 * dtau1_dq3);
+    let dz3_dq3: f64 = -dtau3_dq3 - (z1 * dl31_dq3 - l31 * dtau1_dq3)
+        - (z2 * dl32_dq3 + l32 * dz2_dq3);
+    let dz4_dq3: f64 = -dtau4_dq3 - (z1 * dl41_dq3 - l41 * dtau1_dq3)
+        - (z2 * dl42_dq3 + l42 * dz2_dq3) - (z3 * dl43_dq3 + l43 * dz3_dq3);
+    let dz5_dq3: f64 = -dtau5_dq3 - (z1 * dl51_dq3 - l51 * dtau1_dq3)
+        - (z2 * dl52_dq3 + l52 * dz2_dq3) - (z3 * dl53_dq3 + l53 * dz3_dq3)
+        - (z4 * dl54_dq3 + l54 * dz4_dq3);
+    let dz6_dq3: f64 = -dtau6_dq3 - (z1 * dl61_dq3 - l61 * dtau1_dq3)
+        - (z2 * dl62_dq3 + l62 * dz2_dq3) - (z3 * dl63_dq3 + l63 * dz3_dq3)
+        - (z4 * dl64_dq3 + l64 * dz4_dq3) - (z5 * dl65_dq3 + l65 * dz5_dq3);
+    let dqdd6_dq3: f64 = dqdd6_dtau6 * dz6_dq3 - z6 * dqdd6_dtau6 * dd6_dq3 / d6;
+    let dqdd5_dq3: f64 = inv_d5 * dz5_dq3 - z5 * t116
+        - (qdd6 * dl65_dq3 + l65 * dqdd6_dq3);
+    let dqdd4_dq3: f64 = inv_d4 * dz4_dq3 - z4 * t115
+        - (qdd5 * dl54_dq3 + l54 * dqdd5_dq3) - (qdd6 * dl64_dq3 + l64 * dqdd6_dq3);
+    let dqdd3_dq3: f64 = inv_d3 * dz3_dq3 - z3 * t114
+        - (qdd4 * dl43_dq3 + l43 * dqdd4_dq3) - (qdd5 * dl53_dq3 + l53 * dqdd5_dq3)
+        - (qdd6 * dl63_dq3 + l63 * dqdd6_dq3);
+    let dqdd2_dq3: f64 = inv_d2 * dz2_dq3 - z2 * t113
+        - (qdd3 * dl32_dq3 + l32 * dqdd3_dq3) - (qdd4 * dl42_dq3 + l42 * dqdd4_dq3)
+        - (qdd5 * dl52_dq3 + l52 * dqdd5_dq3) - (qdd6 * dl62_dq3 + l62 * dqdd6_dq3);
+    let dqdd1_dq3: f64 = -z1 * t112 - inv_d1 * dtau1_dq3
+        - (qdd2 * dl21_dq3 + l21 * dqdd2_dq3) - (qdd3 * dl31_dq3 + l31 * dqdd3_dq3)
+        - (qdd4 * dl41_dq3 + l41 * dqdd4_dq3) - (qdd5 * dl51_dq3 + l51 * dqdd5_dq3)
+        - (qdd6 * dl61_dq3 + l61 * dqdd6_dq3);
+    let t117: f64 = -t8 - t9;
+    let t118: f64 = hc4x * t117;
+    let dhr4x_dq4: f64 = t118 - t27;
+    let dhr4y_dq4: f64 = -t25 - hr5y * t117;
+    let dm33_dq4: f64 = 0.4 * dhr4x_dq4;
+    let t119: f64 = s3 * dhr4y_dq4;
+    let dhr3x_dq4: f64 = c3 * dhr4x_dq4 - t119;
+    let t120: f64 = s3 * dhr4x_dq4;
+    let t121: f64 = c3 * dhr4y_dq4;
+    let dhr3y_dq4: f64 = t120 + t121;
+    let dm22_dq4: f64 = dm33_dq4 + 0.5 * dhr3x_dq4;
+    let t122: f64 = t6 * dhr3x_dq4;
+    let dhr2x_dq4: f64 = t122 - t7 * dhr3y_dq4;
+    let dm11_dq4: f64 = dm22_dq4 + 0.6 * dhr2x_dq4;
+    let dm12_dq4: f64 = dm22_dq4 + 0.3 * dhr2x_dq4;
+    let df3at2x_dq4: f64 = -t120 - t121;
+    let dm23_dq4: f64 = dm33_dq4 + 0.25 * dhr3x_dq4;
+    let df3at1y_dq4: f64 = t122 + t7 * df3at2x_dq4;
+    let dm13_dq4: f64 = dm23_dq4 + 0.3 * df3at1y_dq4;
+    let df4at3y_dq4: f64 = t27 - t118;
+    let dm34_dq4: f64 = 0.2 * df4at3y_dq4;
+    let df4at2x_dq4: f64 = t121 - s3 * df4at3y_dq4;
+    let df4at2y_dq4: f64 = t119 + c3 * df4at3y_dq4;
+    let dm24_dq4: f64 = dm34_dq4 + 0.25 * df4at2y_dq4;
+    let df4at1y_dq4: f64 = t7 * df4at2x_dq4 + t6 * df4at2y_dq4;
+    let dm14_dq4: f64 = dm24_dq4 + 0.3 * df4at1y_dq4;
+    let df5at3x_dq4: f64 = t36 + f5at4x * t117;
+    let df5at3y_dq4: f64 = -t35 - hr5x * t117;
+    let dm35_dq4: f64 = 0.2 * df5at3y_dq4;
+    let df5at2x_dq4: f64 = c3 * df5at3x_dq4 - s3 * df5at3y_dq4;
+    let df5at2y_dq4: f64 = s3 * df5at3x_dq4 + c3 * df5at3y_dq4;
+    let dm25_dq4: f64 = dm35_dq4 + 0.25 * df5at2y_dq4;
+    let df5at1y_dq4: f64 = t7 * df5at2x_dq4 + t6 * df5at2y_dq4;
+    let dm15_dq4: f64 = dm25_dq4 + 0.3 * df5at1y_dq4;
+    let df6at3x_dq4: f64 = t43 + f6at4x * t117;
+    let df6at3y_dq4: f64 = -t42 - f6at4y * t117;
+    let dm36_dq4: f64 = 0.2 * df6at3y_dq4;
+    let df6at2x_dq4: f64 = c3 * df6at3x_dq4 - s3 * df6at3y_dq4;
+    let df6at2y_dq4: f64 = s3 * df6at3x_dq4 + c3 * df6at3y_dq4;
+    let dm26_dq4: f64 = dm36_dq4 + 0.25 * df6at2y_dq4;
+    let df6at1y_dq4: f64 = t7 * df6at2x_dq4 + t6 * df6at2y_dq4;
+    let dm16_dq4: f64 = dm26_dq4 + 0.3 * df6at1y_dq4;
+    let da4x_dq4: f64 = t56 * t117 - t59;
+    let da4y_dq4: f64 = -t57 - a3y * t117;
+    let da5x_dq4: f64 = t14 * da4x_dq4 + t15 * da4y_dq4;
+    let da5y_dq4: f64 = t14 * da4y_dq4 - t15 * da4x_dq4;
+    let da6x_dq4: f64 = t18 * da5x_dq4 - t19 * da5y_dq4;
+    let da6y_dq4: f64 = -t19 * da5x_dq4 - t18 * da5y_dq4;
+    let df6x_dq4: f64 = 0.545_600_000_000_000_1 * da6x_dq4;
+    let df6y_dq4: f64 = 0.545_600_000_000_000_1 * da6y_dq4;
+    let dtau6_dq4: f64 = 0.034_824_000_000_000_01 * da6y_dq4;
+    let t123: f64 = t19 * df6x_dq4 + t18 * df6y_dq4;
+    let df5x_dq4: f64 = t18 * df6x_dq4 - t19 * df6y_dq4 + 0.5184 * da5x_dq4;
+    let df5y_dq4: f64 = 0.5184 * da5y_dq4 - t123;
+    let dtau5_dq4: f64 = -dtau6_dq4 - 0.12 * t123 + 0.031_103_999_999_999_996 * da5y_dq4;
+    let t124: f64 = t15 * df5x_dq4 + t14 * df5y_dq4;
+    let df4x_dq4: f64 = t14 * df5x_dq4 - t15 * df5y_dq4 + 0.648 * da4x_dq4;
+    let df4y_dq4: f64 = t124 + 0.648 * da4y_dq4;
+    let dtau4_dq4: f64 = dtau5_dq4 + 0.15 * t124 + 0.0486 * da4y_dq4;
+    let df3x_dq4: f64 = f4x * t117 + t10 * df4x_dq4 - (t75 + t11 * df4y_dq4);
+    let t125: f64 = t74 + t11 * df4x_dq4 + f4y * t117 + t10 * df4y_dq4;
+    let dtau3_dq4: f64 = -dtau4_dq4 - 0.2 * t125;
+    let df2x_dq4: f64 = c3 * df3x_dq4 + s3 * t125;
+    let df2y_dq4: f64 = s3 * df3x_dq4 - c3 * t125;
+    let dtau2_dq4: f64 = dtau3_dq4 + 0.25 * df2y_dq4;
+    let dtau1_dq4: f64 = dtau2_dq4 + 0.3 * (t7 * df2x_dq4 + t6 * df2y_dq4);
+    let t126: f64 = inv_d1 * dm11_dq4 / m11;
+    let dl21_dq4: f64 = inv_d1 * dm12_dq4 - m12 * t126;
+    let dl31_dq4: f64 = inv_d1 * dm13_dq4 - m13 * t126;
+    let dl41_dq4: f64 = inv_d1 * dm14_dq4 - m14 * t126;
+    let dl51_dq4: f64 = inv_d1 * dm15_dq4 - m15 * t126;
+    let dl61_dq4: f64 = inv_d1 * dm16_dq4 - m16 * t126;
+    let dd2_dq4: f64 = dm22_dq4 - (l21 * l21 * dm11_dq4 + 2.0 * m11 * l21 * dl21_dq4);
+    let t127: f64 = inv_d2 * dd2_dq4 / d2;
+    let dl32_dq4: f64 = inv_d2
+        * (dm23_dq4
+            - (l21 * l31 * dm11_dq4 + m11 * l31 * dl21_dq4 + m11 * l21 * dl31_dq4))
+        - t83 * t127;
+    let dl42_dq4: f64 = inv_d2
+        * (dm24_dq4
+            - (l21 * l41 * dm11_dq4 + m11 * l41 * dl21_dq4 + m11 * l21 * dl41_dq4))
+        - t84 * t127;
+    let dl52_dq4: f64 = inv_d2
+        * (dm25_dq4
+            - (l21 * l51 * dm11_dq4 + m11 * l51 * dl21_dq4 + m11 * l21 * dl51_dq4))
+        - t85 * t127;
+    let dl62_dq4: f64 = inv_d2
+        * (dm26_dq4
+            - (l21 * l61 * dm11_dq4 + m11 * l61 * dl21_dq4 + m11 * l21 * dl61_dq4))
+        - t86 * t127;
+    let dd3_dq4: f64 = dm33_dq4 - (l31 * l31 * dm11_dq4 + 2.0 * m11 * l31 * dl31_dq4)
+        - (l32 * l32 * dd2_dq4 + 2.0 * d2 * l32 * dl32_dq4);
+    let t128: f64 = inv_d3 * dd3_dq4 / d3;
+    let dl43_dq4: f64 = inv_d3
+        * (dm34_dq4
+            - (l31 * l41 * dm11_dq4 + m11 * l41 * dl31_dq4 + m11 * l31 * dl41_dq4)
+            - (l32 * l42 * dd2_dq4 + d2 * l42 * dl32_dq4 + d2 * l32 * dl42_dq4))
+        - t87 * t128;
+    let dl53_dq4: f64 = inv_d3
+        * (dm35_dq4
+            - (l31 * l51 * dm11_dq4 + m11 * l51 * dl31_dq4 + m11 * l31 * dl51_dq4)
+            - (l32 * l52 * dd2_dq4 + d2 * l52 * dl32_dq4 + d2 * l32 * dl52_dq4))
+        - t88 * t128;
+    let dl63_dq4: f64 = inv_d3
+        * (dm36_dq4
+            - (l31 * l61 * dm11_dq4 + m11 * l61 * dl31_dq4 + m11 * l31 * dl61_dq4)
+            - (l32 * l62 * dd2_dq4 + d2 * l62 * dl32_dq4 + d2 * l32 * dl62_dq4))
+        - t89 * t128;
+    let dd4_dq4: f64 = -(l41 * l41 * dm11_dq4 + 2.0 * m11 * l41 * dl41_dq4)
+        - (l42 * l42 * dd2_dq4 + 2.0 * d2 * l42 * dl42_dq4)
+        - (l43 * l43 * dd3_dq4 + 2.0 * d3 * l43 * dl43_dq4);
+    let t129: f64 = inv_d4 * dd4_dq4 / d4;
+    let dl54_dq4: f64 = inv_d4
+        * (-(l41 * l51 * dm11_dq4 + m11 * l51 * dl41_dq4 + m11 * l41 * dl51_dq4)
+            - (l42 * l52 * dd2_dq4 + d2 * l52 * dl42_dq4 + d2 * l42 * dl52_dq4)
+            - (l43 * l53 * dd3_dq4 + d3 * l53 * dl43_dq4 + d3 * l43 * dl53_dq4))
+        - t90 * t129;
+    let dl64_dq4: f64 = inv_d4
+        * (-(l41 * l61 * dm11_dq4 + m11 * l61 * dl41_dq4 + m11 * l41 * dl61_dq4)
+            - (l42 * l62 * dd2_dq4 + d2 * l62 * dl42_dq4 + d2 * l42 * dl62_dq4)
+            - (l43 * l63 * dd3_dq4 + d3 * l63 * dl43_dq4 + d3 * l43 * dl63_dq4))
+        - t91 * t129;
+    let dd5_dq4: f64 = -(l51 * l51 * dm11_dq4 + 2.0 * m11 * l51 * dl51_dq4)
+        - (l52 * l52 * dd2_dq4 + 2.0 * d2 * l52 * dl52_dq4)
+        - (l53 * l53 * dd3_dq4 + 2.0 * d3 * l53 * dl53_dq4)
+        - (l54 * l54 * dd4_dq4 + 2.0 * d4 * l54 * dl54_dq4);
+    let t130: f64 = inv_d5 * dd5_dq4 / d5;
+    let dl65_dq4: f64 = inv_d5
+        * (-(l51 * l61 * dm11_dq4 + m11 * l61 * dl51_dq4 + m11 * l51 * dl61_dq4)
+            - (l52 * l62 * dd2_dq4 + d2 * l62 * dl52_dq4 + d2 * l52 * dl62_dq4)
+            - (l53 * l63 * dd3_dq4 + d3 * l63 * dl53_dq4 + d3 * l53 * dl63_dq4)
+            - (l54 * l64 * dd4_dq4 + d4 * l64 * dl54_dq4 + d4 * l54 * dl64_dq4))
+        - t92 * t130;
+    let dd6_dq4: f64 = -(l61 * l61 * dm11_dq4 + 2.0 * m11 * l61 * dl61_dq4)
+        - (l62 * l62 * dd2_dq4 + 2.0 * d2 * l62 * dl62_dq4)
+        - (l63 * l63 * dd3_dq4 + 2.0 * d3 * l63 * dl63_dq4)
+        - (l64 * l64 * dd4_dq4 + 2.0 * d4 * l64 * dl64_dq4)
+        - (l65 * l65 * dd5_dq4 + 2.0 * d5 * l65 * dl65_dq4);
+    let dz2_dq4: f64 = -dtau2_dq4 - (z1 * dl21_dq4 - l21 * dtau1_dq4);
+    let dz3_dq4: f64 = -dtau3_dq4 - (z1 * dl31_dq4 - l31 * dtau1_dq4)
+        - (z2 * dl32_dq4 + l32 * dz2_dq4);
+    let dz4_dq4: f64 = -dtau4_dq4 - (z1 * dl41_dq4 - l41 * dtau1_dq4)
+        - (z2 * dl42_dq4 + l42 * dz2_dq4) - (z3 * dl43_dq4 + l43 * dz3_dq4);
+    let dz5_dq4: f64 = -dtau5_dq4 - (z1 * dl51_dq4 - l51 * dtau1_dq4)
+        - (z2 * dl52_dq4 + l52 * dz2_dq4) - (z3 * dl53_dq4 + l53 * dz3_dq4)
+        - (z4 * dl54_dq4 + l54 * dz4_dq4);
+    let dz6_dq4: f64 = -dtau6_dq4 - (z1 * dl61_dq4 - l61 * dtau1_dq4)
+        - (z2 * dl62_dq4 + l62 * dz2_dq4) - (z3 * dl63_dq4 + l63 * dz3_dq4)
+        - (z4 * dl64_dq4 + l64 * dz4_dq4) - (z5 * dl65_dq4 + l65 * dz5_dq4);
+    let dqdd6_dq4: f64 = dqdd6_dtau6 * dz6_dq4 - z6 * dqdd6_dtau6 * dd6_dq4 / d6;
+    let dqdd5_dq4: f64 = inv_d5 * dz5_dq4 - z5 * t130
+        - (qdd6 * dl65_dq4 + l65 * dqdd6_dq4);
+    let dqdd4_dq4: f64 = inv_d4 * dz4_dq4 - z4 * t129
+        - (qdd5 * dl54_dq4 + l54 * dqdd5_dq4) - (qdd6 * dl64_dq4 + l64 * dqdd6_dq4);
+    let dqdd3_dq4: f64 = inv_d3 * dz3_dq4 - z3 * t128
+        - (qdd4 * dl43_dq4 + l43 * dqdd4_dq4) - (qdd5 * dl53_dq4 + l53 * dqdd5_dq4)
+        - (qdd6 * dl63_dq4 + l63 * dqdd6_dq4);
+    let dqdd2_dq4: f64 = inv_d2 * dz2_dq4 - z2 * t127
+        - (qdd3 * dl32_dq4 + l32 * dqdd3_dq4) - (qdd4 * dl42_dq4 + l42 * dqdd4_dq4)
+        - (qdd5 * dl52_dq4 + l52 * dqdd5_dq4) - (qdd6 * dl62_dq4 + l62 * dqdd6_dq4);
+    let dqdd1_dq4: f64 = -z1 * t126 - inv_d1 * dtau1_dq4
+        - (qdd2 * dl21_dq4 + l21 * dqdd2_dq4) - (qdd3 * dl31_dq4 + l31 * dqdd3_dq4)
+        - (qdd4 * dl41_dq4 + l41 * dqdd4_dq4) - (qdd5 * dl51_dq4 + l51 * dqdd5_dq4)
+        - (qdd6 * dl61_dq4 + l61 * dqdd6_dq4);
+    let t131: f64 = t13 - t12;
+    let dhr5x_dq5: f64 = t24 + hc5x * t131;
+    let t132: f64 = t20 * t131;
+    let dhr5y_dq5: f64 = t21 - t132;
+    let dm44_dq5: f64 = 0.3 * dhr5x_dq5;
+    let t133: f64 = t10 * dhr5x_dq5;
+    let t134: f64 = t11 * dhr5y_dq5;
+    let dhr4x_dq5: f64 = t133 - t134;
+    let t135: f64 = -t11 * dhr5x_dq5;
+    let dhr4y_dq5: f64 = t135 - t10 * dhr5y_dq5;
+    let dm33_dq5: f64 = dm44_dq5 + 0.4 * dhr4x_dq5;
+    let t136: f64 = s3 * dhr4y_dq5;
+    let dhr3x_dq5: f64 = c3 * dhr4x_dq5 - t136;
+    let t137: f64 = s3 * dhr4x_dq5;
+    let t138: f64 = c3 * dhr4y_dq5;
+    let dhr3y_dq5: f64 = t137 + t138;
+    let dm22_dq5: f64 = dm33_dq5 + 0.5 * dhr3x_dq5;
+    let t139: f64 = t6 * dhr3x_dq5;
+    let dhr2x_dq5: f64 = t139 - t7 * dhr3y_dq5;
+    let dm11_dq5: f64 = dm22_dq5 + 0.6 * dhr2x_dq5;
+    let dm12_dq5: f64 = dm22_dq5 + 0.3 * dhr2x_dq5;
+    let df3at2x_dq5: f64 = -t137 - t138;
+    let dm23_dq5: f64 = dm33_dq5 + 0.25 * dhr3x_dq5;
+    let df3at1y_dq5: f64 = t139 + t7 * df3at2x_dq5;
+    let dm13_dq5: f64 = dm23_dq5 + 0.3 * df3at1y_dq5;
+    let df4at3y_dq5: f64 = t134 - t133;
+    let dm34_dq5: f64 = 0.2 * df4at3y_dq5 - dm44_dq5;
+    let df4at2x_dq5: f64 = t138 - s3 * df4at3y_dq5;
+    let df4at2y_dq5: f64 = t136 + c3 * df4at3y_dq5;
+    let dm24_dq5: f64 = dm34_dq5 + 0.25 * df4at2y_dq5;
+    let df4at1y_dq5: f64 = t7 * df4at2x_dq5 + t6 * df4at2y_dq5;
+    let dm14_dq5: f64 = dm24_dq5 + 0.3 * df4at1y_dq5;
+    let df5at4x_dq5: f64 = t132 - t21;
+    let dm45_dq5: f64 = 0.15 * dhr5x_dq5;
+    let df5at3x_dq5: f64 = t135 + t10 * df5at4x_dq5;
+    let df5at3y_dq5: f64 = -t133 - t11 * df5at4x_dq5;
+    let dm35_dq5: f64 = 0.2 * df5at3y_dq5 - dm45_dq5;
+    let df5at2x_dq5: f64 = c3 * df5at3x_dq5 - s3 * df5at3y_dq5;
+    let df5at2y_dq5: f64 = s3 * df5at3x_dq5 + c3 * df5at3y_dq5;
+    let dm25_dq5: f64 = dm35_dq5 + 0.25 * df5at2y_dq5;
+    let df5at1y_dq5: f64 = t7 * df5at2x_dq5 + t6 * df5at2y_dq5;
+    let dm15_dq5: f64 = dm25_dq5 + 0.3 * df5at1y_dq5;
+    let df6at4x_dq5: f64 = t41 - t132;
+    let df6at4y_dq5: f64 = -t24 - hr6x * t131;
+    let dm46_dq5: f64 = 0.15 * df6at4y_dq5;
+    let df6at3x_dq5: f64 = t10 * df6at4x_dq5 - t11 * df6at4y_dq5;
+    let df6at3y_dq5: f64 = -t11 * df6at4x_dq5 - t10 * df6at4y_dq5;
+    let dm36_dq5: f64 = 0.2 * df6at3y_dq5 - dm46_dq5;
+    let df6at2x_dq5: f64 = c3 * df6at3x_dq5 - s3 * df6at3y_dq5;
+    let df6at2y_dq5: f64 = s3 * df6at3x_dq5 + c3 * df6at3y_dq5;
+    let dm26_dq5: f64 = dm36_dq5 + 0.25 * df6at2y_dq5;
+    let df6at1y_dq5: f64 = t7 * df6at2x_dq5 + t6 * df6at2y_dq5;
+    let dm16_dq5: f64 = dm26_dq5 + 0.3 * df6at1y_dq5;
+    let da5x_dq5: f64 = t63 + t61 * t131;
+    let da5y_dq5: f64 = a4y * t131 - t62;
+    let da6x_dq5: f64 = t18 * da5x_dq5 - t19 * da5y_dq5;
+    let da6y_dq5: f64 = -t19 * da5x_dq5 - t18 * da5y_dq5;
+    let df6x_dq5: f64 = 0.545_600_000_000_000_1 * da6x_dq5;
+    let df6y_dq5: f64 = 0.545_600_000_000_000_1 * da6y_dq5;
+    let dtau6_dq5: f64 = 0.034_824_000_000_000_01 * da6y_dq5;
+    let t140: f64 = t19 * df6x_dq5 + t18 * df6y_dq5;
+    let df5x_dq5: f64 = t18 * df6x_dq5 - t19 * df6y_dq5 + 0.5184 * da5x_dq5;
+    let df5y_dq5: f64 = 0.5184 * da5y_dq5 - t140;
+    let dtau5_dq5: f64 = -dtau6_dq5 - 0.12 * t140 + 0.031_103_999_999_999_996 * da5y_dq5;
+    let df4x_dq5: f64 = f5x * t131 + t14 * df5x_dq5 - (t72 + t15 * df5y_dq5);
+    let df4y_dq5: f64 = t71 + t15 * df5x_dq5 + f5y * t131 + t14 * df5y_dq5;
+    let dtau4_dq5: f64 = dtau5_dq5 + 0.15 * df4y_dq5;
+    let df3x_dq5: f64 = t10 * df4x_dq5 - t11 * df4y_dq5;
+    let t141: f64 = t11 * df4x_dq5 + t10 * df4y_dq5;
+    let dtau3_dq5: f64 = -dtau4_dq5 - 0.2 * t141;
+    let df2x_dq5: f64 = c3 * df3x_dq5 + s3 * t141;
+    let df2y_dq5: f64 = s3 * df3x_dq5 - c3 * t141;
+    let dtau2_dq5: f64 = dtau3_dq5 + 0.25 * df2y_dq5;
+    let dtau1_dq5: f64 = dtau2_dq5 + 0.3 * (t7 * df2x_dq5 + t6 * df2y_dq5);
+    let t142: f64 = inv_d1 * dm11_dq5 / m11;
+    let dl21_dq5: f64 = inv_d1 * dm12_dq5 - m12 * t142;
+    let dl31_dq5: f64 = inv_d1 * dm13_dq5 - m13 * t142;
+    let dl41_dq5: f64 = inv_d1 * dm14_dq5 - m14 * t142;
+    let dl51_dq5: f64 = inv_d1 * dm15_dq5 - m15 * t142;
+    let dl61_dq5: f64 = inv_d1 * dm16_dq5 - m16 * t142;
+    let dd2_dq5: f64 = dm22_dq5 - (l21 * l21 * dm11_dq5 + 2.0 * m11 * l21 * dl21_dq5);
+    let t143: f64 = inv_d2 * dd2_dq5 / d2;
+    let dl32_dq5: f64 = inv_d2
+        * (dm23_dq5
+            - (l21 * l31 * dm11_dq5 + m11 * l31 * dl21_dq5 + m11 * l21 * dl31_dq5))
+        - t83 * t143;
+    let dl42_dq5: f64 = inv_d2
+        * (dm24_dq5
+            - (l21 * l41 * dm11_dq5 + m11 * l41 * dl21_dq5 + m11 * l21 * dl41_dq5))
+        - t84 * t143;
+    let dl52_dq5: f64 = inv_d2
+        * (dm25_dq5
+            - (l21 * l51 * dm11_dq5 + m11 * l51 * dl21_dq5 + m11 * l21 * dl51_dq5))
+        - t85 * t143;
+    let dl62_dq5: f64 = inv_d2
+        * (dm26_dq5
+            - (l21 * l61 * dm11_dq5 + m11 * l61 * dl21_dq5 + m11 * l21 * dl61_dq5))
+        - t86 * t143;
+    let dd3_dq5: f64 = dm33_dq5 - (l31 * l31 * dm11_dq5 + 2.0 * m11 * l31 * dl31_dq5)
+        - (l32 * l32 * dd2_dq5 + 2.0 * d2 * l32 * dl32_dq5);
+    let t144: f64 = inv_d3 * dd3_dq5 / d3;
+    let dl43_dq5: f64 = inv_d3
+        * (dm34_dq5
+            - (l31 * l41 * dm11_dq5 + m11 * l41 * dl31_dq5 + m11 * l31 * dl41_dq5)
+            - (l32 * l42 * dd2_dq5 + d2 * l42 * dl32_dq5 + d2 * l32 * dl42_dq5))
+        - t87 * t144;
+    let dl53_dq5: f64 = inv_d3
+        * (dm35_dq5
+            - (l31 * l51 * dm11_dq5 + m11 * l51 * dl31_dq5 + m11 * l31 * dl51_dq5)
+            - (l32 * l52 * dd2_dq5 + d2 * l52 * dl32_dq5 + d2 * l32 * dl52_dq5))
+        - t88 * t144;
+    let dl63_dq5: f64 = inv_d3
+        * (dm36_dq5
+            - (l31 * l61 * dm11_dq5 + m11 * l61 * dl31_dq5 + m11 * l31 * dl61_dq5)
+            - (l32 * l62 * dd2_dq5 + d2 * l62 * dl32_dq5 + d2 * l32 * dl62_dq5))
+        - t89 * t144;
+    let dd4_dq5: f64 = dm44_dq5 - (l41 * l41 * dm11_dq5 + 2.0 * m11 * l41 * dl41_dq5)
+        - (l42 * l42 * dd2_dq5 + 2.0 * d2 * l42 * dl42_dq5)
+        - (l43 * l43 * dd3_dq5 + 2.0 * d3 * l43 * dl43_dq5);
+    let t145: f64 = inv_d4 * dd4_dq5 / d4;
+    let dl54_dq5: f64 = inv_d4
+        * (dm45_dq5
+            - (l41 * l51 * dm11_dq5 + m11 * l51 * dl41_dq5 + m11 * l41 * dl51_dq5)
+            - (l42 * l52 * dd2_dq5 + d2 * l52 * dl42_dq5 + d2 * l42 * dl52_dq5)
+            - (l43 * l53 * dd3_dq5 + d3 * l53 * dl43_dq5 + d3 * l43 * dl53_dq5))
+        - t90 * t145;
+    let dl64_dq5: f64 = inv_d4
+        * (dm46_dq5
+            - (l41 * l61 * dm11_dq5 + m11 * l61 * dl41_dq5 + m11 * l41 * dl61_dq5)
+            - (l42 * l62 * dd2_dq5 + d2 * l62 * dl42_dq5 + d2 * l42 * dl62_dq5)
+            - (l43 * l63 * dd3_dq5 + d3 * l63 * dl43_dq5 + d3 * l43 * dl63_dq5))
+        - t91 * t145;
+    let dd5_dq5: f64 = -(l51 * l51 * dm11_dq5 + 2.0 * m11 * l51 * dl51_dq5)
+        - (l52 * l52 * dd2_dq5 + 2.0 * d2 * l52 * dl52_dq5)
+        - (l53 * l53 * dd3_dq5 + 2.0 * d3 * l53 * dl53_dq5)
+        - (l54 * l54 * dd4_dq5 + 2.0 * d4 * l54 * dl54_dq5);
+    let t146: f64 = inv_d5 * dd5_dq5 / d5;
+    let dl65_dq5: f64 = inv_d5
+        * (-(l51 * l61 * dm11_dq5 + m11 * l61 * dl51_dq5 + m11 * l51 * dl61_dq5)
+            - (l52 * l62 * dd2_dq5 + d2 * l62 * dl52_dq5 + d2 * l52 * dl62_dq5)
+            - (l53 * l63 * dd3_dq5 + d3 * l63 * dl53_dq5 + d3 * l53 * dl63_dq5)
+            - (l54 * l64 * dd4_dq5 + d4 * l64 * dl54_dq5 + d4 * l54 * dl64_dq5))
+        - t92 * t146;
+    let dd6_dq5: f64 = -(l61 * l61 * dm11_dq5 + 2.0 * m11 * l61 * dl61_dq5)
+        - (l62 * l62 * dd2_dq5 + 2.0 * d2 * l62 * dl62_dq5)
+        - (l63 * l63 * dd3_dq5 + 2.0 * d3 * l63 * dl63_dq5)
+        - (l64 * l64 * dd4_dq5 + 2.0 * d4 * l64 * dl64_dq5)
+        - (l65 * l65 * dd5_dq5 + 2.0 * d5 * l65 * dl65_dq5);
+    let dz2_dq5: f64 = -dtau2_dq5 - (z1 * dl21_dq5 - l21 * dtau1_dq5);
+    let dz3_dq5: f64 = -dtau3_dq5 - (z1 * dl31_dq5 - l31 * dtau1_dq5)
+        - (z2 * dl32_dq5 + l32 * dz2_dq5);
+    let dz4_dq5: f64 = -dtau4_dq5 - (z1 * dl41_dq5 - l41 * dtau1_dq5)
+        - (z2 * dl42_dq5 + l42 * dz2_dq5) - (z3 * dl43_dq5 + l43 * dz3_dq5);
+    let dz5_dq5: f64 = -dtau5_dq5 - (z1 * dl51_dq5 - l51 * dtau1_dq5)
+        - (z2 * dl52_dq5 + l52 * dz2_dq5) - (z3 * dl53_dq5 + l53 * dz3_dq5)
+        - (z4 * dl54_dq5 + l54 * dz4_dq5);
+    let dz6_dq5: f64 = -dtau6_dq5 - (z1 * dl61_dq5 - l61 * dtau1_dq5)
+        - (z2 * dl62_dq5 + l62 * dz2_dq5) - (z3 * dl63_dq5 + l63 * dz3_dq5)
+        - (z4 * dl64_dq5 + l64 * dz4_dq5) - (z5 * dl65_dq5 + l65 * dz5_dq5);
+    let dqdd6_dq5: f64 = dqdd6_dtau6 * dz6_dq5 - z6 * dqdd6_dtau6 * dd6_dq5 / d6;
+    let dqdd5_dq5: f64 = inv_d5 * dz5_dq5 - z5 * t146
+        - (qdd6 * dl65_dq5 + l65 * dqdd6_dq5);
+    let dqdd4_dq5: f64 = inv_d4 * dz4_dq5 - z4 * t145
+        - (qdd5 * dl54_dq5 + l54 * dqdd5_dq5) - (qdd6 * dl64_dq5 + l64 * dqdd6_dq5);
+    let dqdd3_dq5: f64 = inv_d3 * dz3_dq5 - z3 * t144
+        - (qdd4 * dl43_dq5 + l43 * dqdd4_dq5) - (qdd5 * dl53_dq5 + l53 * dqdd5_dq5)
+        - (qdd6 * dl63_dq5 + l63 * dqdd6_dq5);
+    let dqdd2_dq5: f64 = inv_d2 * dz2_dq5 - z2 * t143
+        - (qdd3 * dl32_dq5 + l32 * dqdd3_dq5) - (qdd4 * dl42_dq5 + l42 * dqdd4_dq5)
+        - (qdd5 * dl52_dq5 + l52 * dqdd5_dq5) - (qdd6 * dl62_dq5 + l62 * dqdd6_dq5);
+    let dqdd1_dq5: f64 = -z1 * t142 - inv_d1 * dtau1_dq5
+        - (qdd2 * dl21_dq5 + l21 * dqdd2_dq5) - (qdd3 * dl31_dq5 + l31 * dqdd3_dq5)
+        - (qdd4 * dl41_dq5 + l41 * dqdd4_dq5) - (qdd5 * dl51_dq5 + l51 * dqdd5_dq5)
+        - (qdd6 * dl61_dq5 + l61 * dqdd6_dq5);
+    let t147: f64 = -t16 - t17;
+    let dhr6x_dq6: f64 = 0.034_824_000_000_000_01 * t147;
+    let dm55_dq6: f64 = 0.008_357_760_000_000_002 * t147;
+    let t148: f64 = t14 * dhr6x_dq6;
+    let dhr5x_dq6: f64 = t40 + t148;
+    let t149: f64 = t15 * dhr6x_dq6;
+    let dhr5y_dq6: f64 = t149 - t41;
+    let dm44_dq6: f64 = dm55_dq6 + 0.3 * dhr5x_dq6;
+    let t150: f64 = t10 * dhr5x_dq6;
+    let t151: f64 = t11 * dhr5y_dq6;
+    let dhr4x_dq6: f64 = t150 - t151;
+    let t152: f64 = -t11 * dhr5x_dq6;
+    let t153: f64 = t10 * dhr5y_dq6;
+    let dhr4y_dq6: f64 = t152 - t153;
+    let dm33_dq6: f64 = dm44_dq6 + 0.4 * dhr4x_dq6;
+    let t154: f64 = s3 * dhr4y_dq6;
+    let dhr3x_dq6: f64 = c3 * dhr4x_dq6 - t154;
+    let t155: f64 = s3 * dhr4x_dq6;
+    let t156: f64 = c3 * dhr4y_dq6;
+    let dhr3y_dq6: f64 = t155 + t156;
+    let dm22_dq6: f64 = dm33_dq6 + 0.5 * dhr3x_dq6;
+    let t157: f64 = t6 * dhr3x_dq6;
+    let dhr2x_dq6: f64 = t157 - t7 * dhr3y_dq6;
+    let dm11_dq6: f64 = dm22_dq6 + 0.6 * dhr2x_dq6;
+    let dm12_dq6: f64 = dm22_dq6 + 0.3 * dhr2x_dq6;
+    let df3at2x_dq6: f64 = -t155 - t156;
+    let dm23_dq6: f64 = dm33_dq6 + 0.25 * dhr3x_dq6;
+    let df3at1y_dq6: f64 = t157 + t7 * df3at2x_dq6;
+    let dm13_dq6: f64 = dm23_dq6 + 0.3 * df3at1y_dq6;
+    let df4at3y_dq6: f64 = t151 - t150;
+    let dm34_dq6: f64 = 0.2 * df4at3y_dq6 - dm44_dq6;
+    let df4at2x_dq6: f64 = t156 - s3 * df4at3y_dq6;
+    let df4at2y_dq6: f64 = t154 + c3 * df4at3y_dq6;
+    let dm24_dq6: f64 = dm34_dq6 + 0.25 * df4at2y_dq6;
+    let df4at1y_dq6: f64 = t7 * df4at2x_dq6 + t6 * df4at2y_dq6;
+    let dm14_dq6: f64 = dm24_dq6 + 0.3 * df4at1y_dq6;
+    let df5at4x_dq6: f64 = t41 - t149;
+    let dm45_dq6: f64 = dm55_dq6 + 0.15 * dhr5x_dq6;
+    let df5at3x_dq6: f64 = t152 + t10 * df5at4x_dq6;
+    let df5at3y_dq6: f64 = -t150 - t11 * df5at4x_dq6;
+    let dm35_dq6: f64 = 0.2 * df5at3y_dq6 - dm45_dq6;
+    let df5at2x_dq6: f64 = c3 * df5at3x_dq6 - s3 * df5at3y_dq6;
+    let df5at2y_dq6: f64 = s3 * df5at3x_dq6 + c3 * df5at3y_dq6;
+    let dm25_dq6: f64 = dm35_dq6 + 0.25 * df5at2y_dq6;
+    let df5at1y_dq6: f64 = t7 * df5at2x_dq6 + t6 * df5at2y_dq6;
+    let dm15_dq6: f64 = dm25_dq6 + 0.3 * df5at1y_dq6;
+    let dm56_dq6: f64 = -0.004_178_880_000_000_001 * t147;
+    let df6at4y_dq6: f64 = -t40 - t148;
+    let dm46_dq6: f64 = dm56_dq6 + 0.15 * df6at4y_dq6;
+    let df6at3x_dq6: f64 = t153 - t11 * df6at4y_dq6;
+    let df6at3y_dq6: f64 = -t151 - t10 * df6at4y_dq6;
+    let dm36_dq6: f64 = 0.2 * df6at3y_dq6 - dm46_dq6;
+    let df6at2x_dq6: f64 = c3 * df6at3x_dq6 - s3 * df6at3y_dq6;
+    let df6at2y_dq6: f64 = s3 * df6at3x_dq6 + c3 * df6at3y_dq6;
+    let dm26_dq6: f64 = dm36_dq6 + 0.25 * df6at2y_dq6;
+    let df6at1y_dq6: f64 = t7 * df6at2x_dq6 + t6 * df6at2y_dq6;
+    let dm16_dq6: f64 = dm26_dq6 + 0.3 * df6at1y_dq6;
+    let da6x_dq6: f64 = t67 + t65 * t147;
+    let da6y_dq6: f64 = -t66 - a5y * t147;
+    let df6x_dq6: f64 = 0.545_600_000_000_000_1 * da6x_dq6;
+    let df6y_dq6: f64 = 0.545_600_000_000_000_1 * da6y_dq6;
+    let dtau6_dq6: f64 = 0.034_824_000_000_000_01 * da6y_dq6;
+    let df5x_dq6: f64 = f6x * t147 + t18 * df6x_dq6 - (t69 + t19 * df6y_dq6);
+    let t158: f64 = t68 + t19 * df6x_dq6 + f6y * t147 + t18 * df6y_dq6;
+    let dtau5_dq6: f64 = -dtau6_dq6 - 0.12 * t158;
+    let df4x_dq6: f64 = t14 * df5x_dq6 + t15 * t158;
+    let df4y_dq6: f64 = t15 * df5x_dq6 - t14 * t158;
+    let dtau4_dq6: f64 = dtau5_dq6 + 0.15 * df4y_dq6;
+    let df3x_dq6: f64 = t10 * df4x_dq6 - t11 * df4y_dq6;
+    let t159: f64 = t11 * df4x_dq6 + t10 * df4y_dq6;
+    let dtau3_dq6: f64 = -dtau4_dq6 - 0.2 * t159;
+    let df2x_dq6: f64 = c3 * df3x_dq6 + s3 * t159;
+    let df2y_dq6: f64 = s3 * df3x_dq6 - c3 * t159;
+    let dtau2_dq6: f64 = dtau3_dq6 + 0.25 * df2y_dq6;
+    let dtau1_dq6: f64 = dtau2_dq6 + 0.3 * (t7 * df2x_dq6 + t6 * df2y_dq6);
+    let t160: f64 = inv_d1 * dm11_dq6 / m11;
+    let dl21_dq6: f64 = inv_d1 * dm12_dq6 - m12 * t160;
+    let dl31_dq6: f64 = inv_d1 * dm13_dq6 - m13 * t160;
+    let dl41_dq6: f64 = inv_d1 * dm14_dq6 - m14 * t160;
+    let dl51_dq6: f64 = inv_d1 * dm15_dq6 - m15 * t160;
+    let dl61_dq6: f64 = inv_d1 * dm16_dq6 - m16 * t160;
+    let dd2_dq6: f64 = dm22_dq6 - (l21 * l21 * dm11_dq6 + 2.0 * m11 * l21 * dl21_dq6);
+    let t161: f64 = inv_d2 * dd2_dq6 / d2;
+    let dl32_dq6: f64 = inv_d2
+        * (dm23_dq6
+            - (l21 * l31 * dm11_dq6 + m11 * l31 * dl21_dq6 + m11 * l21 * dl31_dq6))
+        - t83 * t161;
+    let dl42_dq6: f64 = inv_d2
+        * (dm24_dq6
+            - (l21 * l41 * dm11_dq6 + m11 * l41 * dl21_dq6 + m11 * l21 * dl41_dq6))
+        - t84 * t161;
+    let dl52_dq6: f64 = inv_d2
+        * (dm25_dq6
+            - (l21 * l51 * dm11_dq6 + m11 * l51 * dl21_dq6 + m11 * l21 * dl51_dq6))
+        - t85 * t161;
+    let dl62_dq6: f64 = inv_d2
+        * (dm26_dq6
+            - (l21 * l61 * dm11_dq6 + m11 * l61 * dl21_dq6 + m11 * l21 * dl61_dq6))
+        - t86 * t161;
+    let dd3_dq6: f64 = dm33_dq6 - (l31 * l31 * dm11_dq6 + 2.0 * m11 * l31 * dl31_dq6)
+        - (l32 * l32 * dd2_dq6 + 2.0 * d2 * l32 * dl32_dq6);
+    let t162: f64 = inv_d3 * dd3_dq6 / d3;
+    let dl43_dq6: f64 = inv_d3
+        * (dm34_dq6
+            - (l31 * l41 * dm11_dq6 + m11 * l41 * dl31_dq6 + m11 * l31 * dl41_dq6)
+            - (l32 * l42 * dd2_dq6 + d2 * l42 * dl32_dq6 + d2 * l32 * dl42_dq6))
+        - t87 * t162;
+    let dl53_dq6: f64 = inv_d3
+        * (dm35_dq6
+            - (l31 * l51 * dm11_dq6 + m11 * l51 * dl31_dq6 + m11 * l31 * dl51_dq6)
+            - (l32 * l52 * dd2_dq6 + d2 * l52 * dl32_dq6 + d2 * l32 * dl52_dq6))
+        - t88 * t162;
+    let dl63_dq6: f64 = inv_d3
+        * (dm36_dq6
+            - (l31 * l61 * dm11_dq6 + m11 * l61 * dl31_dq6 + m11 * l31 * dl61_dq6)
+            - (l32 * l62 * dd2_dq6 + d2 * l62 * dl32_dq6 + d2 * l32 * dl62_dq6))
+        - t89 * t162;
+    let dd4_dq6: f64 = dm44_dq6 - (l41 * l41 * dm11_dq6 + 2.0 * m11 * l41 * dl41_dq6)
+        - (l42 * l42 * dd2_dq6 + 2.0 * d2 * l42 * dl42_dq6)
+        - (l43 * l43 * dd3_dq6 + 2.0 * d3 * l43 * dl43_dq6);
+    let t163: f64 = inv_d4 * dd4_dq6 / d4;
+    let dl54_dq6: f64 = inv_d4
+        * (dm45_dq6
+            - (l41 * l51 * dm11_dq6 + m11 * l51 * dl41_dq6 + m11 * l41 * dl51_dq6)
+            - (l42 * l52 * dd2_dq6 + d2 * l52 * dl42_dq6 + d2 * l42 * dl52_dq6)
+            - (l43 * l53 * dd3_dq6 + d3 * l53 * dl43_dq6 + d3 * l43 * dl53_dq6))
+        - t90 * t163;
+    let dl64_dq6: f64 = inv_d4
+        * (dm46_dq6
+            - (l41 * l61 * dm11_dq6 + m11 * l61 * dl41_dq6 + m11 * l41 * dl61_dq6)
+            - (l42 * l62 * dd2_dq6 + d2 * l62 * dl42_dq6 + d2 * l42 * dl62_dq6)
+            - (l43 * l63 * dd3_dq6 + d3 * l63 * dl43_dq6 + d3 * l43 * dl63_dq6))
+        - t91 * t163;
+    let dd5_dq6: f64 = dm55_dq6 - (l51 * l51 * dm11_dq6 + 2.0 * m11 * l51 * dl51_dq6)
+        - (l52 * l52 * dd2_dq6 + 2.0 * d2 * l52 * dl52_dq6)
+        - (l53 * l53 * dd3_dq6 + 2.0 * d3 * l53 * dl53_dq6)
+        - (l54 * l54 * dd4_dq6 + 2.0 * d4 * l54 * dl54_dq6);
+    let t164: f64 = inv_d5 * dd5_dq6 / d5;
+    let dl65_dq6: f64 = inv_d5
+        * (dm56_dq6
+            - (l51 * l61 * dm11_dq6 + m11 * l61 * dl51_dq6 + m11 * l51 * dl61_dq6)
+            - (l52 * l62 * dd2_dq6 + d2 * l62 * dl52_dq6 + d2 * l52 * dl62_dq6)
+            - (l53 * l63 * dd3_dq6 + d3 * l63 * dl53_dq6 + d3 * l53 * dl63_dq6)
+            - (l54 * l64 * dd4_dq6 + d4 * l64 * dl54_dq6 + d4 * l54 * dl64_dq6))
+        - t92 * t164;
+    let dd6_dq6: f64 = -(l61 * l61 * dm11_dq6 + 2.0 * m11 * l61 * dl61_dq6)
+        - (l62 * l62 * dd2_dq6 + 2.0 * d2 * l62 * dl62_dq6)
+        - (l63 * l63 * dd3_dq6 + 2.0 * d3 * l63 * dl63_dq6)
+        - (l64 * l64 * dd4_dq6 + 2.0 * d4 * l64 * dl64_dq6)
+        - (l65 * l65 * dd5_dq6 + 2.0 * d5 * l65 * dl65_dq6);
+    let dz2_dq6: f64 = -dtau2_dq6 - (z1 * dl21_dq6 - l21 * dtau1_dq6);
+    let dz3_dq6: f64 = -dtau3_dq6 - (z1 * dl31_dq6 - l31 * dtau1_dq6)
+        - (z2 * dl32_dq6 + l32 * dz2_dq6);
+    let dz4_dq6: f64 = -dtau4_dq6 - (z1 * dl41_dq6 - l41 * dtau1_dq6)
+        - (z2 * dl42_dq6 + l42 * dz2_dq6) - (z3 * dl43_dq6 + l43 * dz3_dq6);
+    let dz5_dq6: f64 = -dtau5_dq6 - (z1 * dl51_dq6 - l51 * dtau1_dq6)
+        - (z2 * dl52_dq6 + l52 * dz2_dq6) - (z3 * dl53_dq6 + l53 * dz3_dq6)
+        - (z4 * dl54_dq6 + l54 * dz4_dq6);
+    let dz6_dq6: f64 = -dtau6_dq6 - (z1 * dl61_dq6 - l61 * dtau1_dq6)
+        - (z2 * dl62_dq6 + l62 * dz2_dq6) - (z3 * dl63_dq6 + l63 * dz3_dq6)
+        - (z4 * dl64_dq6 + l64 * dz4_dq6) - (z5 * dl65_dq6 + l65 * dz5_dq6);
+    let dqdd6_dq6: f64 = dqdd6_dtau6 * dz6_dq6 - z6 * dqdd6_dtau6 * dd6_dq6 / d6;
+    let dqdd5_dq6: f64 = inv_d5 * dz5_dq6 - z5 * t164
+        - (qdd6 * dl65_dq6 + l65 * dqdd6_dq6);
+    let dqdd4_dq6: f64 = inv_d4 * dz4_dq6 - z4 * t163
+        - (qdd5 * dl54_dq6 + l54 * dqdd5_dq6) - (qdd6 * dl64_dq6 + l64 * dqdd6_dq6);
+    let dqdd3_dq6: f64 = inv_d3 * dz3_dq6 - z3 * t162
+        - (qdd4 * dl43_dq6 + l43 * dqdd4_dq6) - (qdd5 * dl53_dq6 + l53 * dqdd5_dq6)
+        - (qdd6 * dl63_dq6 + l63 * dqdd6_dq6);
+    let dqdd2_dq6: f64 = inv_d2 * dz2_dq6 - z2 * t161
+        - (qdd3 * dl32_dq6 + l32 * dqdd3_dq6) - (qdd4 * dl42_dq6 + l42 * dqdd4_dq6)
+        - (qdd5 * dl52_dq6 + l52 * dqdd5_dq6) - (qdd6 * dl62_dq6 + l62 * dqdd6_dq6);
+    let dqdd1_dq6: f64 = -z1 * t160 - inv_d1 * dtau1_dq6
+        - (qdd2 * dl21_dq6 + l21 * dqdd2_dq6) - (qdd3 * dl31_dq6 + l31 * dqdd3_dq6)
+        - (qdd4 * dl41_dq6 + l41 * dqdd4_dq6) - (qdd5 * dl51_dq6 + l51 * dqdd5_dq6)
+        - (qdd6 * dl61_dq6 + l61 * dqdd6_dq6);
+    let t165: f64 = 0.6 * qd[0];
+    let da2x_dqd1: f64 = -t6 * t165;
+    let da2y_dqd1: f64 = t7 * t165;
+    let t166: f64 = 0.5 * w2z;
+    let t167: f64 = da2x_dqd1 - t166;
+    let da3x_dqd1: f64 = c3 * t167 + s3 * da2y_dqd1;
+    let da3y_dqd1: f64 = c3 * da2y_dqd1 - s3 * t167;
+    let t168: f64 = 0.4 * w3z;
+    let t169: f64 = da3x_dqd1 - t168;
+    let da4x_dqd1: f64 = t10 * t169 - t11 * da3y_dqd1;
+    let da4y_dqd1: f64 = -t11 * t169 - t10 * da3y_dqd1;
+    let t170: f64 = 0.3 * w4z;
+    let t171: f64 = da4x_dqd1 + t170;
+    let da5x_dqd1: f64 = t14 * t171 + t15 * da4y_dqd1;
+    let da5y_dqd1: f64 = t14 * da4y_dqd1 - t15 * t171;
+    let t172: f64 = 0.24 * w5z;
+    let t173: f64 = da5x_dqd1 + t172;
+    let da6x_dqd1: f64 = t18 * t173 - t19 * da5y_dqd1;
+    let da6y_dqd1: f64 = -t19 * t173 - t18 * da5y_dqd1;
+    let dac6x_dqd6: f64 = -0.127_653_958_944_281_53 * w6z;
+    let dac6x_dqd1: f64 = da6x_dqd1 + dac6x_dqd6;
+    let df6x_dqd1: f64 = 0.545_600_000_000_000_1 * dac6x_dqd1;
+    let df6y_dqd1: f64 = 0.545_600_000_000_000_1 * da6y_dqd1;
+    let dtau6_dqd1: f64 = 0.034_824_000_000_000_01 * da6y_dqd1;
+    let t174: f64 = t19 * df6x_dqd1 + t18 * df6y_dqd1;
+    let dac5x_dqd5: f64 = -0.12 * w5z;
+    let dac5x_dqd1: f64 = da5x_dqd1 - dac5x_dqd5;
+    let df5x_dqd1: f64 = t18 * df6x_dqd1 - t19 * df6y_dqd1 + 0.5184 * dac5x_dqd1;
+    let df5y_dqd1: f64 = 0.5184 * da5y_dqd1 - t174;
+    let dtau5_dqd1: f64 = -dtau6_dqd1 - 0.12 * t174
+        + 0.031_103_999_999_999_996 * da5y_dqd1;
+    let t175: f64 = t15 * df5x_dqd1 + t14 * df5y_dqd1;
+    let t176: f64 = 0.15 * w4z;
+    let dac4x_dqd1: f64 = da4x_dqd1 + t176;
+    let df4x_dqd1: f64 = t14 * df5x_dqd1 - t15 * df5y_dqd1 + 0.648 * dac4x_dqd1;
+    let df4y_dqd1: f64 = t175 + 0.648 * da4y_dqd1;
+    let dtau4_dqd1: f64 = dtau5_dqd1 + 0.15 * t175 + 0.0486 * da4y_dqd1;
+    let t177: f64 = t11 * df4x_dqd1 + t10 * df4y_dqd1;
+    let dac3x_dqd3: f64 = -0.2 * w3z;
+    let dac3x_dqd1: f64 = da3x_dqd1 + dac3x_dqd3;
+    let df3x_dqd1: f64 = t10 * df4x_dqd1 - t11 * df4y_dqd1 + 0.864 * dac3x_dqd1;
+    let df3y_dqd1: f64 = 0.864 * da3y_dqd1 - t177;
+    let dtau3_dqd1: f64 = -dtau4_dqd1 - 0.2 * t177 + 0.0864 * da3y_dqd1;
+    let t178: f64 = s3 * df3x_dqd1 + c3 * df3y_dqd1;
+    let dac2x_dqd2: f64 = -0.25 * w2z;
+    let dac2x_dqd1: f64 = da2x_dqd1 + dac2x_dqd2;
+    let df2x_dqd1: f64 = c3 * df3x_dqd1 - s3 * df3y_dqd1 + 1.08 * dac2x_dqd1;
+    let df2y_dqd1: f64 = t178 + 1.08 * da2y_dqd1;
+    let dtau2_dqd1: f64 = dtau3_dqd1 + 0.25 * t178 + 0.135 * da2y_dqd1;
+    let dtau1_dqd1: f64 = dtau2_dqd1 + 0.3 * (t7 * df2x_dqd1 + t6 * df2y_dqd1);
+    let dz2_dqd1: f64 = l21 * dtau1_dqd1 - dtau2_dqd1;
+    let dz3_dqd1: f64 = l31 * dtau1_dqd1 - dtau3_dqd1 - l32 * dz2_dqd1;
+    let dz4_dqd1: f64 = l41 * dtau1_dqd1 - dtau4_dqd1 - l42 * dz2_dqd1 - l43 * dz3_dqd1;
+    let dz5_dqd1: f64 = l51 * dtau1_dqd1 - dtau5_dqd1 - l52 * dz2_dqd1 - l53 * dz3_dqd1
+        - l54 * dz4_dqd1;
+    let dz6_dqd1: f64 = l61 * dtau1_dqd1 - dtau6_dqd1 - l62 * dz2_dqd1 - l63 * dz3_dqd1
+        - l64 * dz4_dqd1 - l65 * dz5_dqd1;
+    let dqdd6_dqd1: f64 = dqdd6_dtau6 * dz6_dqd1;
+    let dqdd5_dqd1: f64 = inv_d5 * dz5_dqd1 - l65 * dqdd6_dqd1;
+    let dqdd4_dqd1: f64 = inv_d4 * dz4_dqd1 - l54 * dqdd5_dqd1 - l64 * dqdd6_dqd1;
+    let dqdd3_dqd1: f64 = inv_d3 * dz3_dqd1 - l43 * dqdd4_dqd1 - l53 * dqdd5_dqd1
+        - l63 * dqdd6_dqd1;
+    let dqdd2_dqd1: f64 = inv_d2 * dz2_dqd1 - l32 * dqdd3_dqd1 - l42 * dqdd4_dqd1
+        - l52 * dqdd5_dqd1 - l62 * dqdd6_dqd1;
+    let dqdd1_dqd1: f64 = -inv_d1 * dtau1_dqd1 - l21 * dqdd2_dqd1 - l31 * dqdd3_dqd1
+        - l41 * dqdd4_dqd1 - l51 * dqdd5_dqd1 - l61 * dqdd6_dqd1;
+    let da3x_dqd2: f64 = -c3 * t166;
+    let da3y_dqd2: f64 = s3 * t166;
+    let t179: f64 = da3x_dqd2 - t168;
+    let da4x_dqd2: f64 = t10 * t179 - t11 * da3y_dqd2;
+    let da4y_dqd2: f64 = -t11 * t179 - t10 * da3y_dqd2;
+    let t180: f64 = t170 + da4x_dqd2;
+    let da5x_dqd2: f64 = t14 * t180 + t15 * da4y_dqd2;
+    let da5y_dqd2: f64 = t14 * da4y_dqd2 - t15 * t180;
+    let t181: f64 = t172 + da5x_dqd2;
+    let da6x_dqd2: f64 = t18 * t181 - t19 * da5y_dqd2;
+    let da6y_dqd2: f64 = -t19 * t181 - t18 * da5y_dqd2;
+    let dac6x_dqd2: f64 = dac6x_dqd6 + da6x_dqd2;
+    let df6x_dqd2: f64 = 0.545_600_000_000_000_1 * dac6x_dqd2;
+    let df6y_dqd2: f64 = 0.545_600_000_000_000_1 * da6y_dqd2;
+    let dtau6_dqd2: f64 = 0.034_824_000_000_000_01 * da6y_dqd2;
+    let t182: f64 = t19 * df6x_dqd2 + t18 * df6y_dqd2;
+    let dac5x_dqd2: f64 = da5x_dqd2 - dac5x_dqd5;
+    let df5x_dqd2: f64 = t18 * df6x_dqd2 - t19 * df6y_dqd2 + 0.5184 * dac5x_dqd2;
+    let df5y_dqd2: f64 = 0.5184 * da5y_dqd2 - t182;
+    let dtau5_dqd2: f64 = -dtau6_dqd2 - 0.12 * t182
+        + 0.031_103_999_999_999_996 * da5y_dqd2;
+    let t183: f64 = t15 * df5x_dqd2 + t14 * df5y_dqd2;
+    let dac4x_dqd2: f64 = t176 + da4x_dqd2;
+    let df4x_dqd2: f64 = t14 * df5x_dqd2 - t15 * df5y_dqd2 + 0.648 * dac4x_dqd2;
+    let df4y_dqd2: f64 = t183 + 0.648 * da4y_dqd2;
+    let dtau4_dqd2: f64 = dtau5_dqd2 + 0.15 * t183 + 0.0486 * da4y_dqd2;
+    let t184: f64 = t11 * df4x_dqd2 + t10 * df4y_dqd2;
+    let dac3x_dqd2: f64 = dac3x_dqd3 + da3x_dqd2;
+    let df3x_dqd2: f64 = t10 * df4x_dqd2 - t11 * df4y_dqd2 + 0.864 * dac3x_dqd2;
+    let df3y_dqd2: f64 = 0.864 * da3y_dqd2 - t184;
+    let dtau3_dqd2: f64 = -dtau4_dqd2 - 0.2 * t184 + 0.0864 * da3y_dqd2;
+    let df2y_dqd2: f64 = s3 * df3x_dqd2 + c3 * df3y_dqd2;
+    let dtau2_dqd2: f64 = dtau3_dqd2 + 0.25 * df2y_dqd2;
+    let df2x_dqd2: f64 = c3 * df3x_dqd2 - s3 * df3y_dqd2 - 0.27 * w2z;
+    let dtau1_dqd2: f64 = dtau2_dqd2 + 0.3 * (t7 * df2x_dqd2 + t6 * df2y_dqd2);
+    let dz2_dqd2: f64 = l21 * dtau1_dqd2 - dtau2_dqd2;
+    let dz3_dqd2: f64 = l31 * dtau1_dqd2 - dtau3_dqd2 - l32 * dz2_dqd2;
+    let dz4_dqd2: f64 = l41 * dtau1_dqd2 - dtau4_dqd2 - l42 * dz2_dqd2 - l43 * dz3_dqd2;
+    let dz5_dqd2: f64 = l51 * dtau1_dqd2 - dtau5_dqd2 - l52 * dz2_dqd2 - l53 * dz3_dqd2
+        - l54 * dz4_dqd2;
+    let dz6_dqd2: f64 = l61 * dtau1_dqd2 - dtau6_dqd2 - l62 * dz2_dqd2 - l63 * dz3_dqd2
+        - l64 * dz4_dqd2 - l65 * dz5_dqd2;
+    let dqdd6_dqd2: f64 = dqdd6_dtau6 * dz6_dqd2;
+    let dqdd5_dqd2: f64 = inv_d5 * dz5_dqd2 - l65 * dqdd6_dqd2;
+    let dqdd4_dqd2: f64 = inv_d4 * dz4_dqd2 - l54 * dqdd5_dqd2 - l64 * dqdd6_dqd2;
+    let dqdd3_dqd2: f64 = inv_d3 * dz3_dqd2 - l43 * dqdd4_dqd2 - l53 * dqdd5_dqd2
+        - l63 * dqdd6_dqd2;
+    let dqdd2_dqd2: f64 = inv_d2 * dz2_dqd2 - l32 * dqdd3_dqd2 - l42 * dqdd4_dqd2
+        - l52 * dqdd5_dqd2 - l62 * dqdd6_dqd2;
+    let dqdd1_dqd2: f64 = -inv_d1 * dtau1_dqd2 - l21 * dqdd2_dqd2 - l31 * dqdd3_dqd2
+        - l41 * dqdd4_dqd2 - l51 * dqdd5_dqd2 - l61 * dqdd6_dqd2;
+    let da4x_dqd3: f64 = -t10 * t168;
+    let da4y_dqd3: f64 = t11 * t168;
+    let t185: f64 = t170 + da4x_dqd3;
+    let da5x_dqd3: f64 = t14 * t185 + t15 * da4y_dqd3;
+    let da5y_dqd3: f64 = t14 * da4y_dqd3 - t15 * t185;
+    let t186: f64 = t172 + da5x_dqd3;
+    let da6x_dqd3: f64 = t18 * t186 - t19 * da5y_dqd3;
+    let da6y_dqd3: f64 = -t19 * t186 - t18 * da5y_dqd3;
+    let dac6x_dqd3: f64 = dac6x_dqd6 + da6x_dqd3;
+    let df6x_dqd3: f64 = 0.545_600_000_000_000_1 * dac6x_dqd3;
+    let df6y_dqd3: f64 = 0.545_600_000_000_000_1 * da6y_dqd3;
+    let dtau6_dqd3: f64 = 0.034_824_000_000_000_01 * da6y_dqd3;
+    let t187: f64 = t19 * df6x_dqd3 + t18 * df6y_dqd3;
+    let dac5x_dqd3: f64 = da5x_dqd3 - dac5x_dqd5;
+    let df5x_dqd3: f64 = t18 * df6x_dqd3 - t19 * df6y_dqd3 + 0.5184 * dac5x_dqd3;
+    let df5y_dqd3: f64 = 0.5184 * da5y_dqd3 - t187;
+    let dtau5_dqd3: f64 = -dtau6_dqd3 - 0.12 * t187
+        + 0.031_103_999_999_999_996 * da5y_dqd3;
+    let t188: f64 = t15 * df5x_dqd3 + t14 * df5y_dqd3;
+    let dac4x_dqd3: f64 = t176 + da4x_dqd3;
+    let df4x_dqd3: f64 = t14 * df5x_dqd3 - t15 * df5y_dqd3 + 0.648 * dac4x_dqd3;
+    let df4y_dqd3: f64 = t188 + 0.648 * da4y_dqd3;
+    let dtau4_dqd3: f64 = dtau5_dqd3 + 0.15 * t188 + 0.0486 * da4y_dqd3;
+    let t189: f64 = t11 * df4x_dqd3 + t10 * df4y_dqd3;
+    let dtau3_dqd3: f64 = -dtau4_dqd3 - 0.2 * t189;
+    let df3x_dqd3: f64 = t10 * df4x_dqd3 - t11 * df4y_dqd3 - 0.1728 * w3z;
+    let df2x_dqd3: f64 = c3 * df3x_dqd3 + s3 * t189;
+    let df2y_dqd3: f64 = s3 * df3x_dqd3 - c3 * t189;
+    let dtau2_dqd3: f64 = dtau3_dqd3 + 0.25 * df2y_dqd3;
+    let dtau1_dqd3: f64 = dtau2_dqd3 + 0.3 * (t7 * df2x_dqd3 + t6 * df2y_dqd3);
+    let dz2_dqd3: f64 = l21 * dtau1_dqd3 - dtau2_dqd3;
+    let dz3_dqd3: f64 = l31 * dtau1_dqd3 - dtau3_dqd3 - l32 * dz2_dqd3;
+    let dz4_dqd3: f64 = l41 * dtau1_dqd3 - dtau4_dqd3 - l42 * dz2_dqd3 - l43 * dz3_dqd3;
+    let dz5_dqd3: f64 = l51 * dtau1_dqd3 - dtau5_dqd3 - l52 * dz2_dqd3 - l53 * dz3_dqd3
+        - l54 * dz4_dqd3;
+    let dz6_dqd3: f64 = l61 * dtau1_dqd3 - dtau6_dqd3 - l62 * dz2_dqd3 - l63 * dz3_dqd3
+        - l64 * dz4_dqd3 - l65 * dz5_dqd3;
+    let dqdd6_dqd3: f64 = dqdd6_dtau6 * dz6_dqd3;
+    let dqdd5_dqd3: f64 = inv_d5 * dz5_dqd3 - l65 * dqdd6_dqd3;
+    let dqdd4_dqd3: f64 = inv_d4 * dz4_dqd3 - l54 * dqdd5_dqd3 - l64 * dqdd6_dqd3;
+    let dqdd3_dqd3: f64 = inv_d3 * dz3_dqd3 - l43 * dqdd4_dqd3 - l53 * dqdd5_dqd3
+        - l63 * dqdd6_dqd3;
+    let dqdd2_dqd3: f64 = inv_d2 * dz2_dqd3 - l32 * dqdd3_dqd3 - l42 * dqdd4_dqd3
+        - l52 * dqdd5_dqd3 - l62 * dqdd6_dqd3;
+    let dqdd1_dqd3: f64 = -inv_d1 * dtau1_dqd3 - l21 * dqdd2_dqd3 - l31 * dqdd3_dqd3
+        - l41 * dqdd4_dqd3 - l51 * dqdd5_dqd3 - l61 * dqdd6_dqd3;
+    let da5x_dqd4: f64 = -t14 * t170;
+    let da5y_dqd4: f64 = t15 * t170;
+    let t190: f64 = da5x_dqd4 - t172;
+    let da6x_dqd4: f64 = t18 * t190 - t19 * da5y_dqd4;
+    let da6y_dqd4: f64 = -t19 * t190 - t18 * da5y_dqd4;
+    let dac6x_dqd4: f64 = da6x_dqd4 - dac6x_dqd6;
+    let df6x_dqd4: f64 = 0.545_600_000_000_000_1 * dac6x_dqd4;
+    let df6y_dqd4: f64 = 0.545_600_000_000_000_1 * da6y_dqd4;
+    let dtau6_dqd4: f64 = 0.034_824_000_000_000_01 * da6y_dqd4;
+    let t191: f64 = t19 * df6x_dqd4 + t18 * df6y_dqd4;
+    let dac5x_dqd4: f64 = dac5x_dqd5 + da5x_dqd4;
+    let df5x_dqd4: f64 = t18 * df6x_dqd4 - t19 * df6y_dqd4 + 0.5184 * dac5x_dqd4;
+    let df5y_dqd4: f64 = 0.5184 * da5y_dqd4 - t191;
+    let dtau5_dqd4: f64 = -dtau6_dqd4 - 0.12 * t191
+        + 0.031_103_999_999_999_996 * da5y_dqd4;
+    let df4y_dqd4: f64 = t15 * df5x_dqd4 + t14 * df5y_dqd4;
+    let dtau4_dqd4: f64 = dtau5_dqd4 + 0.15 * df4y_dqd4;
+    let df4x_dqd4: f64 = t14 * df5x_dqd4 - t15 * df5y_dqd4 - 0.0972 * w4z;
+    let df3x_dqd4: f64 = t10 * df4x_dqd4 - t11 * df4y_dqd4;
+    let t192: f64 = t11 * df4x_dqd4 + t10 * df4y_dqd4;
+    let dtau3_dqd4: f64 = -dtau4_dqd4 - 0.2 * t192;
+    let df2x_dqd4: f64 = c3 * df3x_dqd4 + s3 * t192;
+    let df2y_dqd4: f64 = s3 * df3x_dqd4 - c3 * t192;
+    let dtau2_dqd4: f64 = dtau3_dqd4 + 0.25 * df2y_dqd4;
+    let dtau1_dqd4: f64 = dtau2_dqd4 + 0.3 * (t7 * df2x_dqd4 + t6 * df2y_dqd4);
+    let dz2_dqd4: f64 = l21 * dtau1_dqd4 - dtau2_dqd4;
+    let dz3_dqd4: f64 = l31 * dtau1_dqd4 - dtau3_dqd4 - l32 * dz2_dqd4;
+    let dz4_dqd4: f64 = l41 * dtau1_dqd4 - dtau4_dqd4 - l42 * dz2_dqd4 - l43 * dz3_dqd4;
+    let dz5_dqd4: f64 = l51 * dtau1_dqd4 - dtau5_dqd4 - l52 * dz2_dqd4 - l53 * dz3_dqd4
+        - l54 * dz4_dqd4;
+    let dz6_dqd4: f64 = l61 * dtau1_dqd4 - dtau6_dqd4 - l62 * dz2_dqd4 - l63 * dz3_dqd4
+        - l64 * dz4_dqd4 - l65 * dz5_dqd4;
+    let dqdd6_dqd4: f64 = dqdd6_dtau6 * dz6_dqd4;
+    let dqdd5_dqd4: f64 = inv_d5 * dz5_dqd4 - l65 * dqdd6_dqd4;
+    let dqdd4_dqd4: f64 = inv_d4 * dz4_dqd4 - l54 * dqdd5_dqd4 - l64 * dqdd6_dqd4;
+    let dqdd3_dqd4: f64 = inv_d3 * dz3_dqd4 - l43 * dqdd4_dqd4 - l53 * dqdd5_dqd4
+        - l63 * dqdd6_dqd4;
+    let dqdd2_dqd4: f64 = inv_d2 * dz2_dqd4 - l32 * dqdd3_dqd4 - l42 * dqdd4_dqd4
+        - l52 * dqdd5_dqd4 - l62 * dqdd6_dqd4;
+    let dqdd1_dqd4: f64 = -inv_d1 * dtau1_dqd4 - l21 * dqdd2_dqd4 - l31 * dqdd3_dqd4
+        - l41 * dqdd4_dqd4 - l51 * dqdd5_dqd4 - l61 * dqdd6_dqd4;
+    let da6x_dqd5: f64 = -t18 * t172;
+    let da6y_dqd5: f64 = t19 * t172;
+    let dac6x_dqd5: f64 = da6x_dqd5 - dac6x_dqd6;
+    let df6x_dqd5: f64 = 0.545_600_000_000_000_1 * dac6x_dqd5;
+    let df6y_dqd5: f64 = 0.545_600_000_000_000_1 * da6y_dqd5;
+    let dtau6_dqd5: f64 = 0.034_824_000_000_000_01 * da6y_dqd5;
+    let t193: f64 = t19 * df6x_dqd5 + t18 * df6y_dqd5;
+    let dtau5_dqd5: f64 = -dtau6_dqd5 - 0.12 * t193;
+    let df5x_dqd5: f64 = t18 * df6x_dqd5 - t19 * df6y_dqd5
+        - 0.062_207_999_999_999_99 * w5z;
+    let df4x_dqd5: f64 = t14 * df5x_dqd5 + t15 * t193;
+    let df4y_dqd5: f64 = t15 * df5x_dqd5 - t14 * t193;
+    let dtau4_dqd5: f64 = dtau5_dqd5 + 0.15 * df4y_dqd5;
+    let df3x_dqd5: f64 = t10 * df4x_dqd5 - t11 * df4y_dqd5;
+    let t194: f64 = t11 * df4x_dqd5 + t10 * df4y_dqd5;
+    let dtau3_dqd5: f64 = -dtau4_dqd5 - 0.2 * t194;
+    let df2x_dqd5: f64 = c3 * df3x_dqd5 + s3 * t194;
+    let df2y_dqd5: f64 = s3 * df3x_dqd5 - c3 * t194;
+    let dtau2_dqd5: f64 = dtau3_dqd5 + 0.25 * df2y_dqd5;
+    let dtau1_dqd5: f64 = dtau2_dqd5 + 0.3 * (t7 * df2x_dqd5 + t6 * df2y_dqd5);
+    let dz2_dqd5: f64 = l21 * dtau1_dqd5 - dtau2_dqd5;
+    let dz3_dqd5: f64 = l31 * dtau1_dqd5 - dtau3_dqd5 - l32 * dz2_dqd5;
+    let dz4_dqd5: f64 = l41 * dtau1_dqd5 - dtau4_dqd5 - l42 * dz2_dqd5 - l43 * dz3_dqd5;
+    let dz5_dqd5: f64 = l51 * dtau1_dqd5 - dtau5_dqd5 - l52 * dz2_dqd5 - l53 * dz3_dqd5
+        - l54 * dz4_dqd5;
+    let dz6_dqd5: f64 = l61 * dtau1_dqd5 - dtau6_dqd5 - l62 * dz2_dqd5 - l63 * dz3_dqd5
+        - l64 * dz4_dqd5 - l65 * dz5_dqd5;
+    let dqdd6_dqd5: f64 = dqdd6_dtau6 * dz6_dqd5;
+    let dqdd5_dqd5: f64 = inv_d5 * dz5_dqd5 - l65 * dqdd6_dqd5;
+    let dqdd4_dqd5: f64 = inv_d4 * dz4_dqd5 - l54 * dqdd5_dqd5 - l64 * dqdd6_dqd5;
+    let dqdd3_dqd5: f64 = inv_d3 * dz3_dqd5 - l43 * dqdd4_dqd5 - l53 * dqdd5_dqd5
+        - l63 * dqdd6_dqd5;
+    let dqdd2_dqd5: f64 = inv_d2 * dz2_dqd5 - l32 * dqdd3_dqd5 - l42 * dqdd4_dqd5
+        - l52 * dqdd5_dqd5 - l62 * dqdd6_dqd5;
+    let dqdd1_dqd5: f64 = -inv_d1 * dtau1_dqd5 - l21 * dqdd2_dqd5 - l31 * dqdd3_dqd5
+        - l41 * dqdd4_dqd5 - l51 * dqdd5_dqd5 - l61 * dqdd6_dqd5;
+    let t195: f64 = 0.069_648_000_000_000_02 * w6z;
+    let t196: f64 = t18 * t195;
+    let df5y_dqd6: f64 = t19 * t195;
+    let dtau5_dqd6: f64 = 0.12 * df5y_dqd6;
+    let df4x_dqd6: f64 = -t14 * t196 - t15 * df5y_dqd6;
+    let df4y_dqd6: f64 = t14 * df5y_dqd6 - t15 * t196;
+    let dtau4_dqd6: f64 = dtau5_dqd6 + 0.15 * df4y_dqd6;
+    let df3x_dqd6: f64 = t10 * df4x_dqd6 - t11 * df4y_dqd6;
+    let t197: f64 = t11 * df4x_dqd6 + t10 * df4y_dqd6;
+    let dtau3_dqd6: f64 = -dtau4_dqd6 - 0.2 * t197;
+    let df2x_dqd6: f64 = c3 * df3x_dqd6 + s3 * t197;
+    let df2y_dqd6: f64 = s3 * df3x_dqd6 - c3 * t197;
+    let dtau2_dqd6: f64 = dtau3_dqd6 + 0.25 * df2y_dqd6;
+    let dtau1_dqd6: f64 = dtau2_dqd6 + 0.3 * (t7 * df2x_dqd6 + t6 * df2y_dqd6);
+    let dz2_dqd6: f64 = l21 * dtau1_dqd6 - dtau2_dqd6;
+    let dz3_dqd6: f64 = l31 * dtau1_dqd6 - dtau3_dqd6 - l32 * dz2_dqd6;
+    let dz4_dqd6: f64 = l41 * dtau1_dqd6 - dtau4_dqd6 - l42 * dz2_dqd6 - l43 * dz3_dqd6;
+    let dz5_dqd6: f64 = l51 * dtau1_dqd6 - dtau5_dqd6 - l52 * dz2_dqd6 - l53 * dz3_dqd6
+        - l54 * dz4_dqd6;
+    let dz6_dqd6: f64 = l61 * dtau1_dqd6 - l62 * dz2_dqd6 - l63 * dz3_dqd6
+        - l64 * dz4_dqd6 - l65 * dz5_dqd6;
+    let dqdd6_dqd6: f64 = dqdd6_dtau6 * dz6_dqd6;
+    let dqdd5_dqd6: f64 = inv_d5 * dz5_dqd6 - l65 * dqdd6_dqd6;
+    let dqdd4_dqd6: f64 = inv_d4 * dz4_dqd6 - l54 * dqdd5_dqd6 - l64 * dqdd6_dqd6;
+    let dqdd3_dqd6: f64 = inv_d3 * dz3_dqd6 - l43 * dqdd4_dqd6 - l53 * dqdd5_dqd6
+        - l63 * dqdd6_dqd6;
+    let dqdd2_dqd6: f64 = inv_d2 * dz2_dqd6 - l32 * dqdd3_dqd6 - l42 * dqdd4_dqd6
+        - l52 * dqdd5_dqd6 - l62 * dqdd6_dqd6;
+    let dqdd1_dqd6: f64 = -inv_d1 * dtau1_dqd6 - l21 * dqdd2_dqd6 - l31 * dqdd3_dqd6
+        - l41 * dqdd4_dqd6 - l51 * dqdd5_dqd6 - l61 * dqdd6_dqd6;
+    let dz3_dtau1: f64 = l21 * l32 - l31;
+    let dz4_dtau1: f64 = l21 * l42 - l41 - l43 * dz3_dtau1;
+    let dz5_dtau1: f64 = l21 * l52 - l51 - l53 * dz3_dtau1 - l54 * dz4_dtau1;
+    let dz6_dtau1: f64 = l21 * l62 - l61 - l63 * dz3_dtau1 - l64 * dz4_dtau1
+        - l65 * dz5_dtau1;
+    let dqdd6_dtau1: f64 = dqdd6_dtau6 * dz6_dtau1;
+    let dqdd5_dtau1: f64 = inv_d5 * dz5_dtau1 - l65 * dqdd6_dtau1;
+    let dqdd4_dtau1: f64 = inv_d4 * dz4_dtau1 - l54 * dqdd5_dtau1 - l64 * dqdd6_dtau1;
+    let dqdd3_dtau1: f64 = inv_d3 * dz3_dtau1 - l43 * dqdd4_dtau1 - l53 * dqdd5_dtau1
+        - l63 * dqdd6_dtau1;
+    let dqdd2_dtau1: f64 = -l21 * inv_d2 - l32 * dqdd3_dtau1 - l42 * dqdd4_dtau1
+        - l52 * dqdd5_dtau1 - l62 * dqdd6_dtau1;
+    let dqdd1_dtau1: f64 = inv_d1 - l21 * dqdd2_dtau1 - l31 * dqdd3_dtau1
+        - l41 * dqdd4_dtau1 - l51 * dqdd5_dtau1 - l61 * dqdd6_dtau1;
+    let dz4_dtau2: f64 = l32 * l43 - l42;
+    let dz5_dtau2: f64 = l32 * l53 - l52 - l54 * dz4_dtau2;
+    let dz6_dtau2: f64 = l32 * l63 - l62 - l64 * dz4_dtau2 - l65 * dz5_dtau2;
+    let dqdd6_dtau2: f64 = dqdd6_dtau6 * dz6_dtau2;
+    let dqdd5_dtau2: f64 = inv_d5 * dz5_dtau2 - l65 * dqdd6_dtau2;
+    let dqdd4_dtau2: f64 = inv_d4 * dz4_dtau2 - l54 * dqdd5_dtau2 - l64 * dqdd6_dtau2;
+    let dqdd3_dtau2: f64 = -l32 * inv_d3 - l43 * dqdd4_dtau2 - l53 * dqdd5_dtau2
+        - l63 * dqdd6_dtau2;
+    let dqdd2_dtau2: f64 = inv_d2 - l32 * dqdd3_dtau2 - l42 * dqdd4_dtau2
+        - l52 * dqdd5_dtau2 - l62 * dqdd6_dtau2;
+    let dqdd1_dtau2: f64 = -l21 * dqdd2_dtau2 - l31 * dqdd3_dtau2 - l41 * dqdd4_dtau2
+        - l51 * dqdd5_dtau2 - l61 * dqdd6_dtau2;
+    let dz5_dtau3: f64 = l43 * l54 - l53;
+    let dz6_dtau3: f64 = l43 * l64 - l63 - l65 * dz5_dtau3;
+    let dqdd6_dtau3: f64 = dqdd6_dtau6 * dz6_dtau3;
+    let dqdd5_dtau3: f64 = inv_d5 * dz5_dtau3 - l65 * dqdd6_dtau3;
+    let dqdd4_dtau3: f64 = -l43 * inv_d4 - l54 * dqdd5_dtau3 - l64 * dqdd6_dtau3;
+    let dqdd3_dtau3: f64 = inv_d3 - l43 * dqdd4_dtau3 - l53 * dqdd5_dtau3
+        - l63 * dqdd6_dtau3;
+    let dqdd2_dtau3: f64 = -l32 * dqdd3_dtau3 - l42 * dqdd4_dtau3 - l52 * dqdd5_dtau3
+        - l62 * dqdd6_dtau3;
+    let dqdd1_dtau3: f64 = -l21 * dqdd2_dtau3 - l31 * dqdd3_dtau3 - l41 * dqdd4_dtau3
+        - l51 * dqdd5_dtau3 - l61 * dqdd6_dtau3;
+    let dz6_dtau4: f64 = l54 * l65 - l64;
+    let dqdd6_dtau4: f64 = dqdd6_dtau6 * dz6_dtau4;
+    let dqdd5_dtau4: f64 = -l54 * inv_d5 - l65 * dqdd6_dtau4;
+    let dqdd4_dtau4: f64 = inv_d4 - l54 * dqdd5_dtau4 - l64 * dqdd6_dtau4;
+    let dqdd3_dtau4: f64 = -l43 * dqdd4_dtau4 - l53 * dqdd5_dtau4 - l63 * dqdd6_dtau4;
+    let dqdd2_dtau4: f64 = -l32 * dqdd3_dtau4 - l42 * dqdd4_dtau4 - l52 * dqdd5_dtau4
+        - l62 * dqdd6_dtau4;
+    let dqdd1_dtau4: f64 = -l21 * dqdd2_dtau4 - l31 * dqdd3_dtau4 - l41 * dqdd4_dtau4
+        - l51 * dqdd5_dtau4 - l61 * dqdd6_dtau4;
+    let dqdd6_dtau5: f64 = -l65 * dqdd6_dtau6;
+    let dqdd5_dtau5: f64 = inv_d5 - l65 * dqdd6_dtau5;
+    let dqdd4_dtau5: f64 = -l54 * dqdd5_dtau5 - l64 * dqdd6_dtau5;
+    let dqdd3_dtau5: f64 = -l43 * dqdd4_dtau5 - l63 * dqdd6_dtau5 - l53 * dqdd5_dtau5;
+    let dqdd2_dtau5: f64 = -l32 * dqdd3_dtau5 - l62 * dqdd6_dtau5 - l42 * dqdd4_dtau5
+        - l52 * dqdd5_dtau5;
+    let dqdd1_dtau5: f64 = -l21 * dqdd2_dtau5 - l61 * dqdd6_dtau5 - l31 * dqdd3_dtau5
+        - l41 * dqdd4_dtau5 - l51 * dqdd5_dtau5;
+    let dqdd4_dtau6: f64 = -l54 * dqdd6_dtau5 - l64 * dqdd6_dtau6;
+    let dqdd3_dtau6: f64 = -l43 * dqdd4_dtau6 - l53 * dqdd6_dtau5 - l63 * dqdd6_dtau6;
+    let dqdd2_dtau6: f64 = -l32 * dqdd3_dtau6 - l52 * dqdd6_dtau5 - l42 * dqdd4_dtau6
+        - l62 * dqdd6_dtau6;
+    let dqdd1_dtau6: f64 = -l21 * dqdd2_dtau6 - l51 * dqdd6_dtau5 - l31 * dqdd3_dtau6
+        - l41 * dqdd4_dtau6 - l61 * dqdd6_dtau6;
+    (
+        [
+            [dqdd1_dq1, dqdd1_dq2, dqdd1_dq3, dqdd1_dq4, dqdd1_dq5, dqdd1_dq6],
+            [dqdd2_dq1, dqdd2_dq2, dqdd2_dq3, dqdd2_dq4, dqdd2_dq5, dqdd2_dq6],
+            [dqdd3_dq1, dqdd3_dq2, dqdd3_dq3, dqdd3_dq4, dqdd3_dq5, dqdd3_dq6],
+            [dqdd4_dq1, dqdd4_dq2, dqdd4_dq3, dqdd4_dq4, dqdd4_dq5, dqdd4_dq6],
+            [dqdd5_dq1, dqdd5_dq2, dqdd5_dq3, dqdd5_dq4, dqdd5_dq5, dqdd5_dq6],
+            [dqdd6_dq1, dqdd6_dq2, dqdd6_dq3, dqdd6_dq4, dqdd6_dq5, dqdd6_dq6],
+        ],
+        [
+            [dqdd1_dqd1, dqdd1_dqd2, dqdd1_dqd3, dqdd1_dqd4, dqdd1_dqd5, dqdd1_dqd6],
+            [dqdd2_dqd1, dqdd2_dqd2, dqdd2_dqd3, dqdd2_dqd4, dqdd2_dqd5, dqdd2_dqd6],
+            [dqdd3_dqd1, dqdd3_dqd2, dqdd3_dqd3, dqdd3_dqd4, dqdd3_dqd5, dqdd3_dqd6],
+            [dqdd4_dqd1, dqdd4_dqd2, dqdd4_dqd3, dqdd4_dqd4, dqdd4_dqd5, dqdd4_dqd6],
+            [dqdd5_dqd1, dqdd5_dqd2, dqdd5_dqd3, dqdd5_dqd4, dqdd5_dqd5, dqdd5_dqd6],
+            [dqdd6_dqd1, dqdd6_dqd2, dqdd6_dqd3, dqdd6_dqd4, dqdd6_dqd5, dqdd6_dqd6],
+        ],
+        [
+            [
+                dqdd1_dtau1,
+                dqdd1_dtau2,
+                dqdd1_dtau3,
+                dqdd1_dtau4,
+                dqdd1_dtau5,
+                dqdd1_dtau6,
+            ],
+            [
+                dqdd2_dtau1,
+                dqdd2_dtau2,
+                dqdd2_dtau3,
+                dqdd2_dtau4,
+                dqdd2_dtau5,
+                dqdd2_dtau6,
+            ],
+            [
+                dqdd3_dtau1,
+                dqdd3_dtau2,
+                dqdd3_dtau3,
+                dqdd3_dtau4,
+                dqdd3_dtau5,
+                dqdd3_dtau6,
+            ],
+            [
+                dqdd4_dtau1,
+                dqdd4_dtau2,
+                dqdd4_dtau3,
+                dqdd4_dtau4,
+                dqdd4_dtau5,
+                dqdd4_dtau6,
+            ],
+            [
+                dqdd5_dtau1,
+                dqdd5_dtau2,
+                dqdd5_dtau3,
+                dqdd5_dtau4,
+                dqdd5_dtau5,
+                dqdd6_dtau5,
+            ],
+            [
+                dqdd6_dtau1,
+                dqdd6_dtau2,
+                dqdd6_dtau3,
+                dqdd6_dtau4,
+                dqdd6_dtau5,
+                dqdd6_dtau6,
+            ],
+        ],
+    )
 }
 
 /// The joint reaction wrenches of a motion: for each joint, `[fx, fy, fz, mx, my, mz]`, the force (N) and the moment (N·m) that the body before the joint exerts on the body after it, at the origin of the joint's frame and in its axes.

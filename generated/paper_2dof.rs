@@ -19,6 +19,10 @@ pub const DOF: usize = 2;
 /// Number of DH rows, fixed rows included.
 pub const ROWS: usize = 2;
 
+/// A matrix over the joints, row `i` and column `j` for joints `i` and `j`, as the
+/// derivative functions return them.
+pub type JointMatrix<T> = [[T; DOF]; DOF];
+
 /// The root section of each joint's link, where the joint's wrench (its row of
 /// `joint_wrenches`) enters the link: the link's cross-section and its centroid and axes
 /// in the joint's frame, for [`RootSection::stress`](eomgen_runtime::stress::RootSection::stress)
@@ -313,6 +317,46 @@ pub fn inverse_dynamics_loaded(
     ]
 }
 
+/// The derivatives of `inverse_dynamics` at a motion: `(∂τ/∂q, ∂τ/∂q̇)`, row `i`, column `j` the derivative of `τᵢ` by `qⱼ` (by `q̇ⱼ`): N·m/rad and N·m·s/rad (N/m, N·s/m for prismatic joints).
+///
+/// `∂τ/∂q̈` is `M(q)` (`mass_matrix`). Viscous friction is in `∂τ/∂q̇`; Coulomb friction, `coulomb · sign(q̇)`, is constant away from `q̇ = 0` and adds nothing, at `q̇ = 0` too, where `τ` jumps and has no derivative. Exact: the torques' own expression graph, differentiated.
+///
+/// Steps:
+/// 1. `∂τ/∂qⱼ` and `∂τ/∂q̇ⱼ` by differentiating the torques' graph, each derivative named after what it differentiates (`dtau1_dq2`, `dw3z_dqd1`).
+///
+/// Computed in the Lagrange closed form (22 mul, 9 add, 0 div, 2 trig; the unrolled Newton–Euler would take 46 mul, 21 add, 0 div, 2 trig).
+///
+/// Arguments are per joint, in the units given at [`DOF`].
+#[must_use]
+#[allow(
+    clippy::similar_names,
+    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
+)]
+pub fn inverse_dynamics_derivatives(
+    q: &[f64; DOF],
+    qd: &[f64; DOF],
+    qdd: &[f64; DOF],
+) -> (JointMatrix<f64>, JointMatrix<f64>) {
+    let ([s1, s2], [c1, c2]) = Real::sin_cos_array([q[0], q[1]]);
+    let t1: f64 = -0.000_145_259_400_000_000_01 * qd[1];
+    let t2: f64 = t1 - 0.000_290_518_800_000_000_03 * qd[0];
+    let dtau2_dq1: f64 = 0.010_961_497_800_000_001 * (-s1 * c2 - c1 * s2);
+    let dtau1_dq1: f64 = dtau2_dq1 - 0.033_119_541 * s1;
+    let dcqd1_dq2: f64 = c2 * qd[1] * t2;
+    let dcqd2_dq2: f64 = 0.000_145_259_400_000_000_01 * c2 * qd[0] * qd[0];
+    let t3: f64 = 0.000_145_259_400_000_000_01 * s2;
+    let dtau1_dq2: f64 = dtau2_dq1 + dcqd1_dq2
+        - qdd[0] * 0.000_290_518_800_000_000_03 * s2 - qdd[1] * t3;
+    let dtau2_dq2: f64 = dtau2_dq1 + dcqd2_dq2 - qdd[0] * t3;
+    let dtau1_dqd1: f64 = -s2 * 0.000_290_518_800_000_000_03 * qd[1];
+    let dtau2_dqd1: f64 = 2.0 * 0.000_145_259_400_000_000_01 * s2 * qd[0];
+    let dtau1_dqd2: f64 = s2 * (t1 + t2);
+    (
+        [[dtau1_dq1, dtau1_dq2], [dtau2_dq1, dtau2_dq2]],
+        [[dtau1_dqd1, dtau1_dqd2], [dtau2_dqd1, 0.0]],
+    )
+}
+
 /// Joint accelerations under torques: solves `M(q) q̈ = τ − C(q, q̇) q̇ − g(q) − friction(q̇)` by an unrolled
 /// `LDLᵀ` factorisation of `M`. `M` is positive definite for every valid description (each joint moves a body
 /// with mass or inertia, or has armature), so the pivots `d` are positive and the divisions safe.
@@ -404,6 +448,78 @@ pub fn forward_dynamics_batch(
         lanes::scatter(&values, qdd, start);
     }
     Ok(())
+}
+
+/// The derivatives of `forward_dynamics` under torques `τ`: `(∂q̈/∂q, ∂q̈/∂q̇, M⁻¹)`, row `i`, column `j` the derivative of `q̈ᵢ` by `qⱼ` (by `q̇ⱼ`, by `τⱼ`): 1/s², 1/s and 1/(kg·m²) for revolute joints.
+///
+/// What a linearisation of `ẋ = f(x, τ)`, `x = [q; q̇]`, needs: `A = [[0, I], [∂q̈/∂q, ∂q̈/∂q̇]]`, `B = [[0], [M⁻¹]]`. They equal `−M⁻¹ ∂τ/∂q` and `−M⁻¹ ∂τ/∂q̇` at `q̈ = forward_dynamics(q, q̇, τ)`. Coulomb friction adds nothing, as for `inverse_dynamics_derivatives`. Exact: the `LDLᵀ` solve's own expression graph, differentiated.
+///
+/// Steps:
+/// 1. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
+/// 2. `∂q̈/∂qⱼ`, `∂q̈/∂q̇ⱼ`, `∂q̈/∂τⱼ` by differentiating the solve's graph, each derivative named after what it differentiates (`dqdd1_dq2`, `dz2_dtau1`).
+///
+/// Computed in the Lagrange closed form (65 mul, 30 add, 4 div, 2 trig; the unrolled Newton–Euler would take 84 mul, 39 add, 4 div, 2 trig).
+///
+/// Arguments are per joint, in the units given at [`DOF`].
+#[must_use]
+#[allow(
+    clippy::similar_names,
+    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
+)]
+pub fn forward_dynamics_derivatives(
+    q: &[f64; DOF],
+    qd: &[f64; DOF],
+    tau: &[f64; DOF],
+) -> (JointMatrix<f64>, JointMatrix<f64>, JointMatrix<f64>) {
+    let ([s1, s2], [c1, c2]) = Real::sin_cos_array([q[0], q[1]]);
+    let m11: f64 = 0.000_290_518_800_000_000_03 * c2 + 0.000_486_297_106_666_666_7;
+    let m21: f64 = 0.000_145_259_400_000_000_01 * c2 + 0.000_098_329_440_000_000_02;
+    let t1: f64 = -0.000_145_259_400_000_000_01 * qd[1];
+    let t2: f64 = t1 - 0.000_290_518_800_000_000_03 * qd[0];
+    let t3: f64 = qd[1] * t2;
+    let cqd1: f64 = s2 * t3;
+    let cqd2: f64 = 0.000_145_259_400_000_000_01 * s2 * qd[0] * qd[0];
+    let c12: f64 = c1 * c2 - s1 * s2;
+    let g2: f64 = 0.010_961_497_800_000_001 * c12;
+    let g1: f64 = 0.033_119_541 * c1 + g2;
+    let inv_d1: f64 = 1.0 / m11;
+    let l21: f64 = m21 * inv_d1;
+    let d2: f64 = 0.000_098_329_440_000_000_02 - m11 * l21 * l21;
+    let dqdd2_dtau2: f64 = 1.0 / d2;
+    let z1: f64 = tau[0] - (cqd1 + g1);
+    let z2: f64 = tau[1] - (cqd2 + g2) - l21 * z1;
+    let qdd2: f64 = dqdd2_dtau2 * z2;
+    let dg2_dq1: f64 = 0.010_961_497_800_000_001 * (-s1 * c2 - c1 * s2);
+    let dg1_dq1: f64 = dg2_dq1 - 0.033_119_541 * s1;
+    let dz2_dq1: f64 = l21 * dg1_dq1 - dg2_dq1;
+    let dqdd2_dq1: f64 = dqdd2_dtau2 * dz2_dq1;
+    let dqdd1_dq1: f64 = -inv_d1 * dg1_dq1 - l21 * dqdd2_dq1;
+    let t4: f64 = 0.000_290_518_800_000_000_03 * s2;
+    let dcqd1_dq2: f64 = c2 * t3;
+    let dcqd2_dq2: f64 = 0.000_145_259_400_000_000_01 * c2 * qd[0] * qd[0];
+    let t5: f64 = dg2_dq1 + dcqd1_dq2;
+    let t6: f64 = -inv_d1 * t4 / m11;
+    let dl21_dq2: f64 = -inv_d1 * 0.000_145_259_400_000_000_01 * s2 - m21 * t6;
+    let dz2_dq2: f64 = -(dg2_dq1 + dcqd2_dq2) - (z1 * dl21_dq2 - l21 * t5);
+    let dqdd2_dq2: f64 = z2 * dqdd2_dtau2 * (2.0 * m11 * l21 * dl21_dq2 - l21 * l21 * t4)
+        / d2 + dqdd2_dtau2 * dz2_dq2;
+    let dqdd1_dq2: f64 = -z1 * t6 - inv_d1 * t5 - (qdd2 * dl21_dq2 + l21 * dqdd2_dq2);
+    let dz1_dqd1: f64 = s2 * 0.000_290_518_800_000_000_03 * qd[1];
+    let dcqd2_dqd1: f64 = 2.0 * 0.000_145_259_400_000_000_01 * s2 * qd[0];
+    let dz2_dqd1: f64 = -dcqd2_dqd1 - l21 * dz1_dqd1;
+    let dqdd2_dqd1: f64 = dqdd2_dtau2 * dz2_dqd1;
+    let dqdd1_dqd1: f64 = inv_d1 * dz1_dqd1 - l21 * dqdd2_dqd1;
+    let dcqd1_dqd2: f64 = s2 * (t1 + t2);
+    let dz2_dqd2: f64 = l21 * dcqd1_dqd2;
+    let dqdd2_dqd2: f64 = dqdd2_dtau2 * dz2_dqd2;
+    let dqdd1_dqd2: f64 = -inv_d1 * dcqd1_dqd2 - l21 * dqdd2_dqd2;
+    let dqdd2_dtau1: f64 = -l21 * dqdd2_dtau2;
+    let dqdd1_dtau1: f64 = inv_d1 - l21 * dqdd2_dtau1;
+    (
+        [[dqdd1_dq1, dqdd1_dq2], [dqdd2_dq1, dqdd2_dq2]],
+        [[dqdd1_dqd1, dqdd1_dqd2], [dqdd2_dqd1, dqdd2_dqd2]],
+        [[dqdd1_dtau1, dqdd2_dtau1], [dqdd2_dtau1, dqdd2_dtau2]],
+    )
 }
 
 /// The joint reaction wrenches of a motion: for each joint, `[fx, fy, fz, mx, my, mz]`, the force (N) and the moment (N·m) that the body before the joint exerts on the body after it, at the origin of the joint's frame and in its axes.

@@ -21,6 +21,10 @@ pub const DOF: usize = 3;
 /// Number of DH rows, fixed rows included.
 pub const ROWS: usize = 3;
 
+/// A matrix over the joints, row `i` and column `j` for joints `i` and `j`, as the
+/// derivative functions return them.
+pub type JointMatrix<T> = [[T; DOF]; DOF];
+
 /// The root section of each joint's link, where the joint's wrench (its row of
 /// `joint_wrenches`) enters the link: the link's cross-section and its centroid and axes
 /// in the joint's frame, for [`RootSection::stress`](eomgen_runtime::stress::RootSection::stress)
@@ -715,6 +719,234 @@ pub fn inverse_dynamics_loaded(
     [tau1, tau2, tau3]
 }
 
+/// The derivatives of `inverse_dynamics` at a motion: `(∂τ/∂q, ∂τ/∂q̇)`, row `i`, column `j` the derivative of `τᵢ` by `qⱼ` (by `q̇ⱼ`): N·m/rad and N·m·s/rad (N/m, N·s/m for prismatic joints).
+///
+/// `∂τ/∂q̈` is `M(q)` (`mass_matrix`). Viscous friction is in `∂τ/∂q̇`; Coulomb friction, `coulomb · sign(q̇)`, is constant away from `q̇ = 0` and adds nothing, at `q̇ = 0` too, where `τ` jumps and has no derivative. Exact: the torques' own expression graph, differentiated.
+///
+/// Steps:
+/// 1. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
+/// 2. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 3. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
+/// 4. `∂τ/∂qⱼ` and `∂τ/∂q̇ⱼ` by differentiating the torques' graph, each derivative named after what it differentiates (`dtau1_dq2`, `dw3z_dqd1`).
+///
+/// Computed in the unrolled Newton–Euler (236 mul, 165 add, 0 div, 2 trig).
+///
+/// Arguments are per joint, in the units given at [`DOF`].
+#[must_use]
+#[allow(
+    clippy::similar_names,
+    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
+)]
+#[allow(clippy::too_many_lines, reason = "the formula, unrolled")]
+pub fn inverse_dynamics_derivatives(
+    q: &[f64; DOF],
+    qd: &[f64; DOF],
+    qdd: &[f64; DOF],
+) -> (JointMatrix<f64>, JointMatrix<f64>) {
+    let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
+    let w2x: f64 = s2 * qd[0];
+    let w2y: f64 = c2 * qd[0];
+    let t1: f64 = s2 * qdd[0];
+    let a2x: f64 = 9.81 * s2;
+    let a2y: f64 = 9.81 * c2;
+    let t2: f64 = qd[1] * w2y;
+    let t3: f64 = qd[1] * w2x;
+    let dw2x: f64 = t1 + t2;
+    let dw2y: f64 = c2 * qdd[0] - t3;
+    let t4: f64 = w2y * w2y;
+    let t5: f64 = w2x * w2y;
+    let u2_21: f64 = qdd[1] + t5;
+    let u2_31: f64 = t3 - dw2y;
+    let t6: f64 = a2x - 0.13 * (t4 + qd[1] * qd[1]);
+    let t7: f64 = a2y + 0.13 * u2_21;
+    let a3z: f64 = 0.13 * u2_31;
+    let t8: f64 = c3 * w2x;
+    let t9: f64 = s3 * w2y;
+    let w3x: f64 = t8 + t9;
+    let w3y: f64 = c3 * w2y - s3 * w2x;
+    let t10: f64 = c3 * dw2x;
+    let t11: f64 = s3 * dw2y;
+    let t12: f64 = c3 * dw2y;
+    let t13: f64 = t12 - s3 * dw2x;
+    let t14: f64 = c3 * t6;
+    let t15: f64 = s3 * t7;
+    let a3x: f64 = t14 + t15;
+    let a3y: f64 = c3 * t7 - s3 * t6;
+    let t16: f64 = qd[2] * w3y;
+    let w3z: f64 = qd[1] + qd[2];
+    let dw3x: f64 = t10 + t11 + t16;
+    let dw3y: f64 = t13 - qd[2] * w3x;
+    let dw3z: f64 = qdd[1] + qdd[2];
+    let t17: f64 = w3y * w3y;
+    let u3_21: f64 = dw3z + w3x * w3y;
+    let t18: f64 = w3y * w3z;
+    let u3_31: f64 = w3x * w3z - dw3y;
+    let ac3x: f64 = a3x - 0.066 * (t17 + w3z * w3z);
+    let ac3y: f64 = a3y + 0.066 * u3_21;
+    let ac3z: f64 = a3z + 0.066 * u3_31;
+    let f3x: f64 = 0.01693 * ac3x;
+    let f3y: f64 = 0.01693 * ac3y;
+    let idw3x: f64 = 0.000_000_818_283_333_333_333_3 * dw3x;
+    let idw3y: f64 = 0.000_024_991_501_666_666_682 * dw3y;
+    let iw3x: f64 = 0.000_000_818_283_333_333_333_3 * w3x;
+    let iw3y: f64 = 0.000_024_991_501_666_666_682 * w3y;
+    let iw3z: f64 = 0.000_024_991_501_666_666_682 * w3z;
+    let t19: f64 = w3y * iw3z;
+    let n3x: f64 = idw3x + t19 - w3z * iw3y;
+    let n3y: f64 = idw3y + w3z * iw3x - w3x * iw3z - 0.001_117_38 * ac3z;
+    let t20: f64 = c3 * n3x;
+    let t21: f64 = -s3 * n3y;
+    let t22: f64 = s3 * n3x;
+    let t23: f64 = c3 * n3y;
+    let idw2x: f64 = 0.000_001_187_253_333_333_333_2 * dw2x;
+    let idw2y: f64 = 0.000_026_056_293_333_333_34 * dw2y;
+    let iw2x: f64 = 0.000_001_187_253_333_333_333_2 * w2x;
+    let iw2y: f64 = 0.000_026_056_293_333_333_34 * w2y;
+    let iw2z: f64 = 0.000_026_056_293_333_333_34 * qd[1];
+    let t24: f64 = w2y * iw2z;
+    let t25: f64 = -w2x * iw2z;
+    let n2x: f64 = t20 + t21 + idw2x + t24 - qd[1] * iw2y;
+    let n2y: f64 = t22 + t23 - 0.002_200_9 * ac3z + idw2y + qd[1] * iw2x + t25
+        - 0.000_076_388 * u2_31;
+    let ddw2y_dq2: f64 = -t1 - t2;
+    let du2_21_dq2: f64 = t4 - w2x * w2x;
+    let du2_31_dq2: f64 = t2 - ddw2y_dq2;
+    let t26: f64 = a2y + 0.26 * t5;
+    let t27: f64 = 0.13 * du2_21_dq2 - a2x;
+    let da3z_dq2: f64 = 0.13 * du2_31_dq2;
+    let dw3y_dq2: f64 = -t8 - t9;
+    let da3x_dq2: f64 = c3 * t26 + s3 * t27;
+    let da3y_dq2: f64 = c3 * t27 - s3 * t26;
+    let t28: f64 = qd[2] * dw3y_dq2;
+    let ddw3x_dq2: f64 = t12 + s3 * ddw2y_dq2 + t28;
+    let ddw3y_dq2: f64 = c3 * ddw2y_dq2 - t11 - t16;
+    let du3_21_dq2: f64 = t17 + w3x * dw3y_dq2;
+    let du3_31_dq2: f64 = t18 - ddw3y_dq2;
+    let t29: f64 = -0.132 * w3y * dw3y_dq2;
+    let dac3x_dq2: f64 = da3x_dq2 + t29;
+    let t30: f64 = 0.066 * du3_21_dq2;
+    let dac3y_dq2: f64 = da3y_dq2 + t30;
+    let dac3z_dq2: f64 = da3z_dq2 + 0.066 * du3_31_dq2;
+    let df3x_dq2: f64 = 0.01693 * dac3x_dq2;
+    let df3y_dq2: f64 = 0.01693 * dac3y_dq2;
+    let didw3x_dq2: f64 = 0.000_000_818_283_333_333_333_3 * ddw3x_dq2;
+    let didw3y_dq2: f64 = 0.000_024_991_501_666_666_682 * ddw3y_dq2;
+    let diw3x_dq2: f64 = 0.000_000_818_283_333_333_333_3 * w3y;
+    let diw3y_dq2: f64 = 0.000_024_991_501_666_666_682 * dw3y_dq2;
+    let t31: f64 = iw3z * dw3y_dq2 - w3z * diw3y_dq2;
+    let t32: f64 = w3z * diw3x_dq2 - t19;
+    let t33: f64 = w3y * iw3y + w3x * diw3y_dq2 - (iw3x * dw3y_dq2 + w3y * diw3x_dq2);
+    let dn3x_dq2: f64 = didw3x_dq2 + t31;
+    let dn3y_dq2: f64 = didw3y_dq2 + t32 - 0.001_117_38 * dac3z_dq2;
+    let dtau3_dq2: f64 = t33 + 0.001_117_38 * dac3y_dq2;
+    let dac2y_dq2: f64 = 0.065 * du2_21_dq2 - a2x;
+    let didw2x_dq2: f64 = 0.000_001_187_253_333_333_333_2 * dw2y;
+    let didw2y_dq2: f64 = 0.000_026_056_293_333_333_34 * ddw2y_dq2;
+    let diw2x_dq2: f64 = 0.000_001_187_253_333_333_333_2 * w2y;
+    let t34: f64 = 0.000_026_056_293_333_333_34 * w2x;
+    let dn2x_dq2: f64 = c3 * dn3x_dq2 - s3 * dn3y_dq2 + didw2x_dq2 + t25 + qd[1] * t34;
+    let dn2y_dq2: f64 = s3 * dn3x_dq2 + c3 * dn3y_dq2 - 0.002_200_9 * dac3z_dq2
+        + didw2y_dq2 + qd[1] * diw2x_dq2 - t24 - 0.000_076_388 * du2_31_dq2;
+    let dtau2_dq2: f64 = dtau3_dq2 + 0.13 * (s3 * df3x_dq2 + c3 * df3y_dq2) + w2y * iw2y
+        - w2x * t34 - (w2y * diw2x_dq2 - w2x * iw2x) + 0.001_175_2 * dac2y_dq2;
+    let dtau1_dq2: f64 = c2 * n2x + s2 * dn2x_dq2 + c2 * dn2y_dq2 - s2 * n2y;
+    let da3y_dq3: f64 = -t14 - t15;
+    let ddw3x_dq3: f64 = t13 + t28;
+    let ddw3y_dq3: f64 = -t10 - t11 - t16;
+    let du3_31_dq3: f64 = t18 - ddw3y_dq3;
+    let dac3x_dq3: f64 = a3y + t29;
+    let dac3y_dq3: f64 = t30 + da3y_dq3;
+    let df3x_dq3: f64 = 0.01693 * dac3x_dq3;
+    let df3y_dq3: f64 = 0.01693 * dac3y_dq3;
+    let didw3x_dq3: f64 = 0.000_000_818_283_333_333_333_3 * ddw3x_dq3;
+    let didw3y_dq3: f64 = 0.000_024_991_501_666_666_682 * ddw3y_dq3;
+    let dn3x_dq3: f64 = t31 + didw3x_dq3;
+    let dn3y_dq3: f64 = t32 + didw3y_dq3 - 0.000_073_747_08 * du3_31_dq3;
+    let dtau3_dq3: f64 = t33 + 0.001_117_38 * dac3y_dq3;
+    let dn2x_dq3: f64 = c3 * dn3x_dq3 - t22 - (t23 + s3 * dn3y_dq3);
+    let dn2y_dq3: f64 = t20 + s3 * dn3x_dq3 + t21 + c3 * dn3y_dq3
+        - 0.000_145_259_400_000_000_01 * du3_31_dq3;
+    let dtau2_dq3: f64 = dtau3_dq3
+        + 0.13 * (c3 * f3x + s3 * df3x_dq3 + c3 * df3y_dq3 - s3 * f3y);
+    let dtau1_dq3: f64 = s2 * dn2x_dq3 + c2 * dn2y_dq3;
+    let ddw2x_dqd1: f64 = c2 * qd[1];
+    let t35: f64 = s2 * qd[1];
+    let du2_21_dqd1: f64 = s2 * w2y + c2 * w2x;
+    let t36: f64 = 0.26 * c2 * w2y;
+    let t37: f64 = 0.13 * du2_21_dqd1;
+    let da3z_dqd1: f64 = 0.26 * t35;
+    let dw3x_dqd1: f64 = s2 * c3 + c2 * s3;
+    let dw3y_dqd1: f64 = c2 * c3 - s2 * s3;
+    let da3x_dqd1: f64 = s3 * t37 - c3 * t36;
+    let da3y_dqd1: f64 = s3 * t36 + c3 * t37;
+    let ddw3x_dqd1: f64 = c3 * ddw2x_dqd1 - s3 * t35 + qd[2] * dw3y_dqd1;
+    let ddw3y_dqd1: f64 = -s3 * ddw2x_dqd1 - c3 * t35 - qd[2] * dw3x_dqd1;
+    let du3_21_dqd1: f64 = w3y * dw3x_dqd1 + w3x * dw3y_dqd1;
+    let du3_31_dqd1: f64 = w3z * dw3x_dqd1 - ddw3y_dqd1;
+    let dac3x_dqd1: f64 = da3x_dqd1 - 0.132 * w3y * dw3y_dqd1;
+    let dac3y_dqd1: f64 = da3y_dqd1 + 0.066 * du3_21_dqd1;
+    let dac3z_dqd1: f64 = da3z_dqd1 + 0.066 * du3_31_dqd1;
+    let df3x_dqd1: f64 = 0.01693 * dac3x_dqd1;
+    let df3y_dqd1: f64 = 0.01693 * dac3y_dqd1;
+    let didw3x_dqd1: f64 = 0.000_000_818_283_333_333_333_3 * ddw3x_dqd1;
+    let didw3y_dqd1: f64 = 0.000_024_991_501_666_666_682 * ddw3y_dqd1;
+    let diw3x_dqd1: f64 = 0.000_000_818_283_333_333_333_3 * dw3x_dqd1;
+    let diw3y_dqd1: f64 = 0.000_024_991_501_666_666_682 * dw3y_dqd1;
+    let dn3x_dqd1: f64 = didw3x_dqd1 + iw3z * dw3y_dqd1 - w3z * diw3y_dqd1;
+    let dn3y_dqd1: f64 = didw3y_dqd1 + w3z * diw3x_dqd1 - iw3z * dw3x_dqd1
+        - 0.001_117_38 * dac3z_dqd1;
+    let dtau3_dqd1: f64 = iw3y * dw3x_dqd1 + w3x * diw3y_dqd1
+        - (iw3x * dw3y_dqd1 + w3y * diw3x_dqd1) + 0.001_117_38 * dac3y_dqd1;
+    let didw2x_dqd1: f64 = 0.000_001_187_253_333_333_333_2 * ddw2x_dqd1;
+    let diw2x_dqd1: f64 = 0.000_001_187_253_333_333_333_2 * s2;
+    let diw2y_dqd1: f64 = 0.000_026_056_293_333_333_34 * c2;
+    let dn2x_dqd1: f64 = c3 * dn3x_dqd1 - s3 * dn3y_dqd1 + didw2x_dqd1 + c2 * iw2z
+        - qd[1] * diw2y_dqd1;
+    let dn2y_dqd1: f64 = s3 * dn3x_dqd1 + c3 * dn3y_dqd1 - 0.002_200_9 * dac3z_dqd1
+        + qd[1] * diw2x_dqd1 - s2 * iw2z - 0.000_178_832_293_333_333_34 * t35;
+    let dtau2_dqd1: f64 = dtau3_dqd1 + 0.13 * (s3 * df3x_dqd1 + c3 * df3y_dqd1)
+        + s2 * iw2y + w2x * diw2y_dqd1 - (c2 * iw2x + w2y * diw2x_dqd1)
+        + 0.000_076_388 * du2_21_dqd1;
+    let dtau1_dqd1: f64 = s2 * dn2x_dqd1 + c2 * dn2y_dqd1;
+    let t38: f64 = 0.26 * qd[1];
+    let da3z_dqd2: f64 = 0.26 * w2x;
+    let da3x_dqd2: f64 = -c3 * t38;
+    let da3y_dqd2: f64 = s3 * t38;
+    let du3_31_dqd2: f64 = w3x - dw3y_dq2;
+    let dac3x_dqd3: f64 = -0.132 * w3z;
+    let dac3x_dqd2: f64 = da3x_dqd2 + dac3x_dqd3;
+    let dac3z_dqd2: f64 = da3z_dqd2 + 0.066 * du3_31_dqd2;
+    let df3x_dqd2: f64 = 0.01693 * dac3x_dqd2;
+    let df3y_dqd2: f64 = 0.01693 * da3y_dqd2;
+    let dtau3_dqd2: f64 = 0.001_117_38 * da3y_dqd2;
+    let dn3y_dqd2: f64 = diw3y_dq2 - 0.000_024_173_218_333_333_35 * w3x
+        - 0.001_117_38 * dac3z_dqd2;
+    let t39: f64 = c3 * diw3x_dq2;
+    let t40: f64 = s3 * diw3x_dq2;
+    let dtau2_dqd2: f64 = dtau3_dqd2 + 0.13 * (s3 * df3x_dqd2 + c3 * df3y_dqd2);
+    let dn2x_dqd2: f64 = diw2x_dq2 + t39 - s3 * dn3y_dqd2;
+    let dn2y_dqd2: f64 = t40 + c3 * dn3y_dqd2 - 0.002_200_9 * dac3z_dqd2
+        - 0.000_203_701_333_333_333_35 * w2x;
+    let dtau1_dqd2: f64 = s2 * dn2x_dqd2 + c2 * dn2y_dqd2;
+    let t41: f64 = 0.000_196_658_880_000_000_03 * w3x;
+    let dn2x_dqd3: f64 = t39 + s3 * t41;
+    let dtau2_dqd3: f64 = -0.13 * s3 * 0.002_234_76 * w3z;
+    let dn2y_dqd3: f64 = t40 - c3 * t41 - 0.000_290_518_800_000_000_03 * w3x;
+    let dtau1_dqd3: f64 = s2 * dn2x_dqd3 + c2 * dn2y_dqd3;
+    (
+        [
+            [0.0, dtau1_dq2, dtau1_dq3],
+            [0.0, dtau2_dq2, dtau2_dq3],
+            [0.0, dtau3_dq2, dtau3_dq3],
+        ],
+        [
+            [dtau1_dqd1, dtau1_dqd2, dtau1_dqd3],
+            [dtau2_dqd1, dtau2_dqd2, dtau2_dqd3],
+            [dtau3_dqd1, dtau3_dqd2, 0.0],
+        ],
+    )
+}
+
 /// Joint accelerations under torques: solves `M(q) q̈ = τ − C(q, q̇) q̇ − g(q) − friction(q̇)` by an unrolled
 /// `LDLᵀ` factorisation of `M`. `M` is positive definite for every valid description (each joint moves a body
 /// with mass or inertia, or has armature), so the pivots `d` are positive and the divisions safe.
@@ -926,6 +1158,303 @@ pub fn forward_dynamics_batch(
         lanes::scatter(&values, qdd, start);
     }
     Ok(())
+}
+
+/// The derivatives of `forward_dynamics` under torques `τ`: `(∂q̈/∂q, ∂q̈/∂q̇, M⁻¹)`, row `i`, column `j` the derivative of `q̈ᵢ` by `qⱼ` (by `q̇ⱼ`, by `τⱼ`): 1/s², 1/s and 1/(kg·m²) for revolute joints.
+///
+/// What a linearisation of `ẋ = f(x, τ)`, `x = [q; q̇]`, needs: `A = [[0, I], [∂q̈/∂q, ∂q̈/∂q̇]]`, `B = [[0], [M⁻¹]]`. They equal `−M⁻¹ ∂τ/∂q` and `−M⁻¹ ∂τ/∂q̇` at `q̈ = forward_dynamics(q, q̇, τ)`. Coulomb friction adds nothing, as for `inverse_dynamics_derivatives`. Exact: the `LDLᵀ` solve's own expression graph, differentiated.
+///
+/// Steps:
+/// 1. Each joint frame in the one before it: its placement, then its joint's motion.
+/// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
+/// 3. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
+/// 4. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
+/// 5. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 6. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
+/// 7. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
+/// 8. `∂q̈/∂qⱼ`, `∂q̈/∂q̇ⱼ`, `∂q̈/∂τⱼ` by differentiating the solve's graph, each derivative named after what it differentiates (`dqdd1_dq2`, `dz2_dtau1`).
+///
+/// Computed in the unrolled Newton–Euler (323 mul, 213 add, 7 div, 2 trig).
+///
+/// Arguments are per joint, in the units given at [`DOF`].
+#[must_use]
+#[allow(
+    clippy::similar_names,
+    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
+)]
+#[allow(clippy::too_many_lines, reason = "the formula, unrolled")]
+pub fn forward_dynamics_derivatives(
+    q: &[f64; DOF],
+    qd: &[f64; DOF],
+    tau: &[f64; DOF],
+) -> (JointMatrix<f64>, JointMatrix<f64>, JointMatrix<f64>) {
+    let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
+    let t1: f64 = 0.000_000_818_283_333_333_333_3 * c3;
+    let t2: f64 = 0.000_098_738_581_666_666_7 * s3;
+    let t3: f64 = 0.000_000_818_283_333_333_333_3 * s3;
+    let t4: f64 = 0.000_098_738_581_666_666_7 * c3;
+    let t5: f64 = c3 * t1;
+    let t6: f64 = s3 * t2;
+    let ir3_11: f64 = t5 + t6;
+    let t7: f64 = s3 * t1;
+    let t8: f64 = c3 * t2;
+    let ir3_12: f64 = t7 - t8;
+    let t9: f64 = c3 * t3;
+    let t10: f64 = s3 * t4;
+    let t11: f64 = s3 * t3;
+    let t12: f64 = c3 * t4;
+    let ir3_22: f64 = t11 + t12;
+    let dm23_dq3: f64 = -0.000_145_259_400_000_000_01 * s3;
+    let ic2_12: f64 = ir3_12 + dm23_dq3;
+    let t13: f64 = t9 - t10 + dm23_dq3;
+    let t14: f64 = 0.000_290_518_800_000_000_03 * c3;
+    let ic2_11: f64 = ir3_11 + 0.000_001_187_253_333_333_333_2;
+    let ic2_22: f64 = ir3_22 + t14 + 0.000_388_561_293_333_333_37;
+    let m22: f64 = t14 + 0.000_487_299_875_000_000_04;
+    let t15: f64 = s2 * ic2_11 + c2 * t13;
+    let t16: f64 = s2 * ic2_12 + c2 * ic2_22;
+    let m11: f64 = s2 * t15 + c2 * t16;
+    let t17: f64 = 0.000_145_259_400_000_000_01 * c3;
+    let m23: f64 = t17 + 0.000_098_738_581_666_666_7;
+    let w2x: f64 = s2 * qd[0];
+    let w2y: f64 = c2 * qd[0];
+    let a2x: f64 = 9.81 * s2;
+    let a2y: f64 = 9.81 * c2;
+    let dw2x: f64 = qd[1] * w2y;
+    let t18: f64 = qd[1] * w2x;
+    let t19: f64 = w2y * w2y;
+    let u2_12: f64 = w2x * w2y;
+    let t20: f64 = a2x - 0.13 * (t19 + qd[1] * qd[1]);
+    let t21: f64 = a2y + 0.13 * u2_12;
+    let a3z: f64 = 0.26 * t18;
+    let t22: f64 = c3 * w2x;
+    let t23: f64 = s3 * w2y;
+    let w3x: f64 = t22 + t23;
+    let w3y: f64 = c3 * w2y - s3 * w2x;
+    let t24: f64 = c3 * dw2x;
+    let t25: f64 = s3 * t18;
+    let t26: f64 = -s3 * dw2x - c3 * t18;
+    let t27: f64 = c3 * t20;
+    let t28: f64 = s3 * t21;
+    let a3x: f64 = t27 + t28;
+    let a3y: f64 = c3 * t21 - s3 * t20;
+    let t29: f64 = qd[2] * w3y;
+    let w3z: f64 = qd[1] + qd[2];
+    let dw3x: f64 = t24 - t25 + t29;
+    let dw3y: f64 = t26 - qd[2] * w3x;
+    let t30: f64 = w3y * w3y;
+    let u3_12: f64 = w3x * w3y;
+    let u3_31: f64 = w3x * w3z - dw3y;
+    let ac3x: f64 = a3x - 0.066 * (t30 + w3z * w3z);
+    let ac3y: f64 = a3y + 0.066 * u3_12;
+    let ac3z: f64 = a3z + 0.066 * u3_31;
+    let f3x: f64 = 0.01693 * ac3x;
+    let f3y: f64 = 0.01693 * ac3y;
+    let idw3x: f64 = 0.000_000_818_283_333_333_333_3 * dw3x;
+    let idw3y: f64 = 0.000_024_991_501_666_666_682 * dw3y;
+    let iw3x: f64 = 0.000_000_818_283_333_333_333_3 * w3x;
+    let iw3y: f64 = 0.000_024_991_501_666_666_682 * w3y;
+    let iw3z: f64 = 0.000_024_991_501_666_666_682 * w3z;
+    let t31: f64 = w3y * iw3z;
+    let n3x: f64 = idw3x + t31 - w3z * iw3y;
+    let n3y: f64 = idw3y + w3z * iw3x - w3x * iw3z - 0.001_117_38 * ac3z;
+    let tau3: f64 = w3x * iw3y - w3y * iw3x + 0.001_117_38 * ac3y;
+    let t32: f64 = c3 * n3x;
+    let t33: f64 = -s3 * n3y;
+    let t34: f64 = s3 * n3x;
+    let t35: f64 = c3 * n3y;
+    let ac2y: f64 = a2y + 0.065 * u2_12;
+    let idw2x: f64 = 0.000_001_187_253_333_333_333_2 * dw2x;
+    let iw2x: f64 = 0.000_001_187_253_333_333_333_2 * w2x;
+    let iw2y: f64 = 0.000_026_056_293_333_333_34 * w2y;
+    let iw2z: f64 = 0.000_026_056_293_333_333_34 * qd[1];
+    let t36: f64 = w2y * iw2z;
+    let t37: f64 = -w2x * iw2z;
+    let n2x: f64 = t32 + t33 + idw2x + t36 - qd[1] * iw2y;
+    let n2y: f64 = t34 + t35 - 0.002_200_9 * ac3z + qd[1] * iw2x + t37
+        - 0.000_178_832_293_333_333_34 * t18;
+    let tau2: f64 = tau3 + 0.13 * (s3 * f3x + c3 * f3y) + w2x * iw2y - w2y * iw2x
+        + 0.001_175_2 * ac2y;
+    let tau1: f64 = s2 * n2x + c2 * n2y;
+    let dqdd1_dtau1: f64 = 1.0 / m11;
+    let inv_d2: f64 = 1.0 / m22;
+    let l32: f64 = m23 * inv_d2;
+    let d3: f64 = 0.000_098_738_581_666_666_7 - m22 * l32 * l32;
+    let dqdd3_dtau3: f64 = 1.0 / d3;
+    let z1: f64 = tau[0] - tau1;
+    let z2: f64 = tau[1] - tau2;
+    let z3: f64 = tau[2] - tau3 - l32 * z2;
+    let qdd3: f64 = dqdd3_dtau3 * z3;
+    let dm11_dq2: f64 = s2 * (c2 * ic2_11 - s2 * t13) + c2 * t15
+        + c2 * (c2 * ic2_12 - s2 * ic2_22) - s2 * t16;
+    let du2_12_dq2: f64 = t19 - w2x * w2x;
+    let t38: f64 = a2y + 0.26 * u2_12;
+    let t39: f64 = 0.13 * du2_12_dq2 - a2x;
+    let da3z_dq2: f64 = 0.26 * dw2x;
+    let dw3y_dq2: f64 = -t22 - t23;
+    let da3x_dq2: f64 = c3 * t38 + s3 * t39;
+    let da3y_dq2: f64 = c3 * t39 - s3 * t38;
+    let ddw3x_dq2: f64 = t26 + qd[2] * dw3y_dq2;
+    let ddw3y_dq2: f64 = t25 - t24 - t29;
+    let du3_12_dq2: f64 = t30 + w3x * dw3y_dq2;
+    let du3_31_dq2: f64 = w3y * w3z - ddw3y_dq2;
+    let t40: f64 = -0.132 * w3y * dw3y_dq2;
+    let dac3x_dq2: f64 = da3x_dq2 + t40;
+    let t41: f64 = 0.066 * du3_12_dq2;
+    let dac3y_dq2: f64 = da3y_dq2 + t41;
+    let dac3z_dq3: f64 = 0.066 * du3_31_dq2;
+    let dac3z_dq2: f64 = da3z_dq2 + dac3z_dq3;
+    let df3x_dq2: f64 = 0.01693 * dac3x_dq2;
+    let df3y_dq2: f64 = 0.01693 * dac3y_dq2;
+    let didw3x_dq2: f64 = 0.000_000_818_283_333_333_333_3 * ddw3x_dq2;
+    let didw3y_dq2: f64 = 0.000_024_991_501_666_666_682 * ddw3y_dq2;
+    let diw3x_dq2: f64 = 0.000_000_818_283_333_333_333_3 * w3y;
+    let diw3y_dq2: f64 = 0.000_024_991_501_666_666_682 * dw3y_dq2;
+    let t42: f64 = w3y * iw3y + w3x * diw3y_dq2 - (iw3x * dw3y_dq2 + w3y * diw3x_dq2);
+    let dn3x_dq2: f64 = didw3x_dq2 + iw3z * dw3y_dq2 - w3z * diw3y_dq2;
+    let t43: f64 = didw3y_dq2 + w3z * diw3x_dq2 - t31;
+    let dn3y_dq2: f64 = t43 - 0.001_117_38 * dac3z_dq2;
+    let dtau3_dq2: f64 = t42 + 0.001_117_38 * dac3y_dq2;
+    let t44: f64 = c3 * dn3x_dq2;
+    let t45: f64 = s3 * dn3x_dq2;
+    let dac2y_dq2: f64 = 0.065 * du2_12_dq2 - a2x;
+    let didw2x_dq2: f64 = -0.000_001_187_253_333_333_333_2 * t18;
+    let diw2x_dq2: f64 = 0.000_001_187_253_333_333_333_2 * w2y;
+    let t46: f64 = 0.000_026_056_293_333_333_34 * w2x;
+    let dn2x_dq2: f64 = t44 - s3 * dn3y_dq2 + t37 + qd[1] * t46 + didw2x_dq2;
+    let dn2y_dq2: f64 = t45 + c3 * dn3y_dq2 - 0.002_200_9 * dac3z_dq2 + qd[1] * diw2x_dq2
+        - t36 - 0.000_178_832_293_333_333_34 * dw2x;
+    let dtau2_dq2: f64 = dtau3_dq2 + 0.13 * (s3 * df3x_dq2 + c3 * df3y_dq2) + w2y * iw2y
+        - w2x * t46 - (w2y * diw2x_dq2 - w2x * iw2x) + 0.001_175_2 * dac2y_dq2;
+    let dtau1_dq2: f64 = c2 * n2x + s2 * dn2x_dq2 + c2 * dn2y_dq2 - s2 * n2y;
+    let dz3_dq2: f64 = l32 * dtau2_dq2 - dtau3_dq2;
+    let dqdd3_dq2: f64 = dqdd3_dtau3 * dz3_dq2;
+    let dqdd2_dq2: f64 = -inv_d2 * dtau2_dq2 - l32 * dqdd3_dq2;
+    let dqdd1_dq2: f64 = -z1 * dqdd1_dtau1 * dm11_dq2 / m11 - dqdd1_dtau1 * dtau1_dq2;
+    let dir3_11_dq3: f64 = -t7 - t9 + t8 + t10;
+    let dir3_12_dq3: f64 = t5 - t11 - (t12 - t6);
+    let dir3_22_dq3: f64 = t7 + t9 - t8 - t10;
+    let dic2_12_dq3: f64 = dir3_12_dq3 - t17;
+    let dm22_dq3: f64 = -0.000_290_518_800_000_000_03 * s3;
+    let dic2_22_dq3: f64 = dir3_22_dq3 + dm22_dq3;
+    let dm11_dq3: f64 = s2 * (s2 * dir3_11_dq3 + c2 * dic2_12_dq3)
+        + c2 * (s2 * dic2_12_dq3 + c2 * dic2_22_dq3);
+    let da3y_dq3: f64 = -t27 - t28;
+    let dac3x_dq3: f64 = a3y + t40;
+    let dac3y_dq3: f64 = t41 + da3y_dq3;
+    let df3x_dq3: f64 = 0.01693 * dac3x_dq3;
+    let df3y_dq3: f64 = 0.01693 * dac3y_dq3;
+    let dn3y_dq3: f64 = t43 - 0.000_073_747_08 * du3_31_dq2;
+    let dtau3_dq3: f64 = t42 + 0.001_117_38 * dac3y_dq3;
+    let dn2x_dq3: f64 = t44 - t34 - (t35 + s3 * dn3y_dq3);
+    let dn2y_dq3: f64 = t32 + t45 + t33 + c3 * dn3y_dq3
+        - 0.000_145_259_400_000_000_01 * du3_31_dq2;
+    let dtau2_dq3: f64 = dtau3_dq3
+        + 0.13 * (c3 * f3x + s3 * df3x_dq3 + c3 * df3y_dq3 - s3 * f3y);
+    let dtau1_dq3: f64 = s2 * dn2x_dq3 + c2 * dn2y_dq3;
+    let t47: f64 = inv_d2 * dm22_dq3 / m22;
+    let dl32_dq3: f64 = dm23_dq3 * inv_d2 - m23 * t47;
+    let dz3_dq3: f64 = -dtau3_dq3 - (z2 * dl32_dq3 - l32 * dtau2_dq3);
+    let dqdd3_dq3: f64 = z3 * dqdd3_dtau3
+        * (l32 * l32 * dm22_dq3 + 2.0 * m22 * l32 * dl32_dq3) / d3
+        + dqdd3_dtau3 * dz3_dq3;
+    let dqdd2_dq3: f64 = -z2 * t47 - inv_d2 * dtau2_dq3
+        - (qdd3 * dl32_dq3 + l32 * dqdd3_dq3);
+    let dqdd1_dq3: f64 = -z1 * dqdd1_dtau1 * dm11_dq3 / m11 - dqdd1_dtau1 * dtau1_dq3;
+    let ddw2x_dqd1: f64 = c2 * qd[1];
+    let t48: f64 = s2 * qd[1];
+    let du2_12_dqd1: f64 = s2 * w2y + c2 * w2x;
+    let t49: f64 = 0.26 * c2 * w2y;
+    let t50: f64 = 0.13 * du2_12_dqd1;
+    let da3z_dqd1: f64 = 0.26 * t48;
+    let dw3x_dqd1: f64 = s2 * c3 + c2 * s3;
+    let dw3y_dqd1: f64 = c2 * c3 - s2 * s3;
+    let da3x_dqd1: f64 = s3 * t50 - c3 * t49;
+    let da3y_dqd1: f64 = s3 * t49 + c3 * t50;
+    let ddw3x_dqd1: f64 = c3 * ddw2x_dqd1 - s3 * t48 + qd[2] * dw3y_dqd1;
+    let ddw3y_dqd1: f64 = -s3 * ddw2x_dqd1 - c3 * t48 - qd[2] * dw3x_dqd1;
+    let du3_12_dqd1: f64 = w3y * dw3x_dqd1 + w3x * dw3y_dqd1;
+    let du3_31_dqd1: f64 = w3z * dw3x_dqd1 - ddw3y_dqd1;
+    let dac3x_dqd1: f64 = da3x_dqd1 - 0.132 * w3y * dw3y_dqd1;
+    let dac3y_dqd1: f64 = da3y_dqd1 + 0.066 * du3_12_dqd1;
+    let dac3z_dqd1: f64 = da3z_dqd1 + 0.066 * du3_31_dqd1;
+    let df3x_dqd1: f64 = 0.01693 * dac3x_dqd1;
+    let df3y_dqd1: f64 = 0.01693 * dac3y_dqd1;
+    let didw3x_dqd1: f64 = 0.000_000_818_283_333_333_333_3 * ddw3x_dqd1;
+    let didw3y_dqd1: f64 = 0.000_024_991_501_666_666_682 * ddw3y_dqd1;
+    let diw3x_dqd1: f64 = 0.000_000_818_283_333_333_333_3 * dw3x_dqd1;
+    let diw3y_dqd1: f64 = 0.000_024_991_501_666_666_682 * dw3y_dqd1;
+    let dn3x_dqd1: f64 = didw3x_dqd1 + iw3z * dw3y_dqd1 - w3z * diw3y_dqd1;
+    let dn3y_dqd1: f64 = didw3y_dqd1 + w3z * diw3x_dqd1 - iw3z * dw3x_dqd1
+        - 0.001_117_38 * dac3z_dqd1;
+    let dtau3_dqd1: f64 = iw3y * dw3x_dqd1 + w3x * diw3y_dqd1
+        - (iw3x * dw3y_dqd1 + w3y * diw3x_dqd1) + 0.001_117_38 * dac3y_dqd1;
+    let didw2x_dqd1: f64 = 0.000_001_187_253_333_333_333_2 * ddw2x_dqd1;
+    let diw2x_dqd1: f64 = 0.000_001_187_253_333_333_333_2 * s2;
+    let diw2y_dqd1: f64 = 0.000_026_056_293_333_333_34 * c2;
+    let dn2x_dqd1: f64 = c3 * dn3x_dqd1 - s3 * dn3y_dqd1 + didw2x_dqd1 + c2 * iw2z
+        - qd[1] * diw2y_dqd1;
+    let dn2y_dqd1: f64 = s3 * dn3x_dqd1 + c3 * dn3y_dqd1 - 0.002_200_9 * dac3z_dqd1
+        + qd[1] * diw2x_dqd1 - s2 * iw2z - 0.000_178_832_293_333_333_34 * t48;
+    let dtau2_dqd1: f64 = dtau3_dqd1 + 0.13 * (s3 * df3x_dqd1 + c3 * df3y_dqd1)
+        + s2 * iw2y + w2x * diw2y_dqd1 - (c2 * iw2x + w2y * diw2x_dqd1)
+        + 0.000_076_388 * du2_12_dqd1;
+    let dtau1_dqd1: f64 = s2 * dn2x_dqd1 + c2 * dn2y_dqd1;
+    let dz3_dqd1: f64 = l32 * dtau2_dqd1 - dtau3_dqd1;
+    let dqdd3_dqd1: f64 = dqdd3_dtau3 * dz3_dqd1;
+    let dqdd2_dqd1: f64 = -inv_d2 * dtau2_dqd1 - l32 * dqdd3_dqd1;
+    let dqdd1_dqd1: f64 = -dqdd1_dtau1 * dtau1_dqd1;
+    let t51: f64 = 0.26 * qd[1];
+    let da3z_dqd2: f64 = 0.26 * w2x;
+    let da3x_dqd2: f64 = -c3 * t51;
+    let da3y_dqd2: f64 = s3 * t51;
+    let du3_31_dqd2: f64 = w3x - dw3y_dq2;
+    let dac3x_dqd3: f64 = -0.132 * w3z;
+    let dac3x_dqd2: f64 = da3x_dqd2 + dac3x_dqd3;
+    let dac3z_dqd2: f64 = da3z_dqd2 + 0.066 * du3_31_dqd2;
+    let df3x_dqd2: f64 = 0.01693 * dac3x_dqd2;
+    let df3y_dqd2: f64 = 0.01693 * da3y_dqd2;
+    let dtau3_dqd2: f64 = 0.001_117_38 * da3y_dqd2;
+    let dn3y_dqd2: f64 = diw3y_dq2 - 0.000_024_173_218_333_333_35 * w3x
+        - 0.001_117_38 * dac3z_dqd2;
+    let t52: f64 = c3 * diw3x_dq2;
+    let t53: f64 = s3 * diw3x_dq2;
+    let dtau2_dqd2: f64 = dtau3_dqd2 + 0.13 * (s3 * df3x_dqd2 + c3 * df3y_dqd2);
+    let dn2x_dqd2: f64 = diw2x_dq2 + t52 - s3 * dn3y_dqd2;
+    let dn2y_dqd2: f64 = t53 + c3 * dn3y_dqd2 - 0.002_200_9 * dac3z_dqd2
+        - 0.000_203_701_333_333_333_35 * w2x;
+    let dtau1_dqd2: f64 = s2 * dn2x_dqd2 + c2 * dn2y_dqd2;
+    let dz3_dqd2: f64 = l32 * dtau2_dqd2 - dtau3_dqd2;
+    let dqdd3_dqd2: f64 = dqdd3_dtau3 * dz3_dqd2;
+    let dqdd2_dqd2: f64 = -inv_d2 * dtau2_dqd2 - l32 * dqdd3_dqd2;
+    let dqdd1_dqd2: f64 = -dqdd1_dtau1 * dtau1_dqd2;
+    let t54: f64 = 0.000_196_658_880_000_000_03 * w3x;
+    let dn2x_dqd3: f64 = t52 + s3 * t54;
+    let dn1y_dqd3: f64 = 0.13 * s3 * 0.002_234_76 * w3z;
+    let dn2y_dqd3: f64 = t53 - c3 * t54 - 0.000_290_518_800_000_000_03 * w3x;
+    let dtau1_dqd3: f64 = s2 * dn2x_dqd3 + c2 * dn2y_dqd3;
+    let dqdd3_dqd3: f64 = -dqdd3_dtau3 * l32 * dn1y_dqd3;
+    let dqdd2_dqd3: f64 = inv_d2 * dn1y_dqd3 - l32 * dqdd3_dqd3;
+    let dqdd1_dqd3: f64 = -dqdd1_dtau1 * dtau1_dqd3;
+    let dqdd3_dtau2: f64 = -l32 * dqdd3_dtau3;
+    let dqdd2_dtau2: f64 = inv_d2 - l32 * dqdd3_dtau2;
+    (
+        [
+            [0.0, dqdd1_dq2, dqdd1_dq3],
+            [0.0, dqdd2_dq2, dqdd2_dq3],
+            [0.0, dqdd3_dq2, dqdd3_dq3],
+        ],
+        [
+            [dqdd1_dqd1, dqdd1_dqd2, dqdd1_dqd3],
+            [dqdd2_dqd1, dqdd2_dqd2, dqdd2_dqd3],
+            [dqdd3_dqd1, dqdd3_dqd2, dqdd3_dqd3],
+        ],
+        [
+            [dqdd1_dtau1, 0.0, 0.0],
+            [0.0, dqdd2_dtau2, dqdd3_dtau2],
+            [0.0, dqdd3_dtau2, dqdd3_dtau3],
+        ],
+    )
 }
 
 /// The joint reaction wrenches of a motion: for each joint, `[fx, fy, fz, mx, my, mz]`, the force (N) and the moment (N·m) that the body before the joint exerts on the body after it, at the origin of the joint's frame and in its axes.

@@ -20,6 +20,10 @@ pub const DOF: usize = 2;
 /// Number of DH rows, fixed rows included.
 pub const ROWS: usize = 3;
 
+/// A matrix over the joints, row `i` and column `j` for joints `i` and `j`, as the
+/// derivative functions return them.
+pub type JointMatrix<T> = [[T; DOF]; DOF];
+
 /// The root section of each joint's link, where the joint's wrench (its row of
 /// `joint_wrenches`) enters the link: the link's cross-section and its centroid and axes
 /// in the joint's frame, for [`RootSection::stress`](eomgen_runtime::stress::RootSection::stress)
@@ -278,6 +282,45 @@ pub fn inverse_dynamics_loaded(
     ]
 }
 
+/// The derivatives of `inverse_dynamics` at a motion: `(∂τ/∂q, ∂τ/∂q̇)`, row `i`, column `j` the derivative of `τᵢ` by `qⱼ` (by `q̇ⱼ`): N·m/rad and N·m·s/rad (N/m, N·s/m for prismatic joints).
+///
+/// `∂τ/∂q̈` is `M(q)` (`mass_matrix`). Viscous friction is in `∂τ/∂q̇`; Coulomb friction, `coulomb · sign(q̇)`, is constant away from `q̇ = 0` and adds nothing, at `q̇ = 0` too, where `τ` jumps and has no derivative. Exact: the torques' own expression graph, differentiated.
+///
+/// Steps:
+/// 1. `∂τ/∂qⱼ` and `∂τ/∂q̇ⱼ` by differentiating the torques' graph, each derivative named after what it differentiates (`dtau1_dq2`, `dw3z_dqd1`).
+///
+/// Computed in the Lagrange closed form (14 mul, 8 add, 0 div, 1 trig; the unrolled Newton–Euler would take 25 mul, 10 add, 0 div, 1 trig).
+///
+/// Arguments are per joint, in the units given at [`DOF`].
+#[must_use]
+#[allow(
+    clippy::similar_names,
+    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
+)]
+pub fn inverse_dynamics_derivatives(
+    q: &[f64; DOF],
+    qd: &[f64; DOF],
+    qdd: &[f64; DOF],
+) -> (JointMatrix<f64>, JointMatrix<f64>) {
+    let (s1, c1) = Real::sin_cos(q[0]);
+    let ddcqd1_dqd1_dqd2: f64 = 2.79022 * q[1] - 0.672_066;
+    let dcqd1_dqd1: f64 = qd[1] * ddcqd1_dqd1_dqd2;
+    let t1: f64 = 1.39511 * q[1];
+    let dtau1_dq1: f64 = -s1 * (13.686_029_1 * q[1] - 3.296_483_730_000_000_3);
+    let dtau2_dq1: f64 = 13.686_029_1 * c1;
+    let dcqd1_dq2: f64 = qd[0] * 2.79022 * qd[1];
+    let dtau2_dq2: f64 = -qd[0] * 1.39511 * qd[0];
+    let dm11_dq2: f64 = t1 + t1 - 0.672_066;
+    let dtau1_dq2: f64 = dtau2_dq1 + dcqd1_dq2 + qdd[0] * dm11_dq2;
+    let dtau2_dqd1: f64 = 2.0 * qd[0] * (0.336_033 - t1);
+    let dtau1_dqd1: f64 = dcqd1_dqd1 + 0.2;
+    let dtau1_dqd2: f64 = qd[0] * ddcqd1_dqd1_dqd2;
+    (
+        [[dtau1_dq1, dtau1_dq2], [dtau2_dq1, dtau2_dq2]],
+        [[dtau1_dqd1, dtau1_dqd2], [dtau2_dqd1, 5.0]],
+    )
+}
+
 /// Joint accelerations under torques: solves `M(q) q̈ = τ − C(q, q̇) q̇ − g(q) − friction(q̇)` by an unrolled
 /// `LDLᵀ` factorisation of `M`. `M` is positive definite for every valid description (each joint moves a body
 /// with mass or inertia, or has armature), so the pivots `d` are positive and the divisions safe.
@@ -363,6 +406,59 @@ pub fn forward_dynamics_batch(
         lanes::scatter(&values, qdd, start);
     }
     Ok(())
+}
+
+/// The derivatives of `forward_dynamics` under torques `τ`: `(∂q̈/∂q, ∂q̈/∂q̇, M⁻¹)`, row `i`, column `j` the derivative of `q̈ᵢ` by `qⱼ` (by `q̇ⱼ`, by `τⱼ`): 1/s², 1/s and 1/(kg·m²) for revolute joints.
+///
+/// What a linearisation of `ẋ = f(x, τ)`, `x = [q; q̇]`, needs: `A = [[0, I], [∂q̈/∂q, ∂q̈/∂q̇]]`, `B = [[0], [M⁻¹]]`. They equal `−M⁻¹ ∂τ/∂q` and `−M⁻¹ ∂τ/∂q̇` at `q̈ = forward_dynamics(q, q̇, τ)`. Coulomb friction adds nothing, as for `inverse_dynamics_derivatives`. Exact: the `LDLᵀ` solve's own expression graph, differentiated.
+///
+/// Steps:
+/// 1. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
+/// 2. `∂q̈/∂qⱼ`, `∂q̈/∂q̇ⱼ`, `∂q̈/∂τⱼ` by differentiating the solve's graph, each derivative named after what it differentiates (`dqdd1_dq2`, `dz2_dtau1`).
+///
+/// Computed in the Lagrange closed form (26 mul, 13 add, 2 div, 1 trig; the unrolled Newton–Euler would take 29 mul, 14 add, 2 div, 1 trig).
+///
+/// Arguments are per joint, in the units given at [`DOF`].
+#[must_use]
+#[allow(
+    clippy::similar_names,
+    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
+)]
+pub fn forward_dynamics_derivatives(
+    q: &[f64; DOF],
+    qd: &[f64; DOF],
+    tau: &[f64; DOF],
+) -> (JointMatrix<f64>, JointMatrix<f64>, JointMatrix<f64>) {
+    let (s1, c1) = Real::sin_cos(q[0]);
+    let t1: f64 = 1.39511 * q[1];
+    let t2: f64 = t1 - 0.672_066;
+    let m11: f64 = q[1] * t2 + 0.140_310_933_000_000_03;
+    let ddcqd1_dqd1_dqd2: f64 = 2.79022 * q[1] - 0.672_066;
+    let dcqd1_dqd1: f64 = qd[1] * ddcqd1_dqd1_dqd2;
+    let cqd1: f64 = qd[0] * dcqd1_dqd1;
+    let t3: f64 = 13.686_029_1 * q[1] - 3.296_483_730_000_000_3;
+    let g1: f64 = c1 * t3;
+    let dqdd1_dtau1: f64 = 1.0 / m11;
+    let z1: f64 = tau[0] - (0.2 * qd[0] + 0.3 * Real::signum0(qd[0]) + cqd1 + g1);
+    let dz1_dq1: f64 = s1 * t3;
+    let dg2_dq1: f64 = 13.686_029_1 * c1;
+    let dqdd2_dq1: f64 = -9.81 * c1;
+    let dqdd1_dq1: f64 = dqdd1_dtau1 * dz1_dq1;
+    let dm11_dq2: f64 = t1 + t2;
+    let dcqd1_dq2: f64 = qd[0] * 2.79022 * qd[1];
+    let dz2_dq2: f64 = qd[0] * 1.39511 * qd[0];
+    let dqdd2_dq2: f64 = 0.716_789_357_111_625_6 * dz2_dq2;
+    let dqdd1_dq2: f64 = -z1 * dqdd1_dtau1 * dm11_dq2 / m11
+        - dqdd1_dtau1 * (dg2_dq1 + dcqd1_dq2);
+    let dqdd2_dqd1: f64 = -1.433_578_714_223_251_2 * qd[0] * (0.336_033 - t1);
+    let dqdd1_dqd1: f64 = -dqdd1_dtau1 * (dcqd1_dqd1 + 0.2);
+    let dcqd1_dqd2: f64 = qd[0] * ddcqd1_dqd1_dqd2;
+    let dqdd1_dqd2: f64 = -dqdd1_dtau1 * dcqd1_dqd2;
+    (
+        [[dqdd1_dq1, dqdd1_dq2], [dqdd2_dq1, dqdd2_dq2]],
+        [[dqdd1_dqd1, dqdd1_dqd2], [dqdd2_dqd1, -3.583_946_785_558_128]],
+        [[dqdd1_dtau1, 0.0], [0.0, 0.716_789_357_111_625_6]],
+    )
 }
 
 /// The joint reaction wrenches of a motion: for each joint, `[fx, fy, fz, mx, my, mz]`, the force (N) and the moment (N·m) that the body before the joint exerts on the body after it, at the origin of the joint's frame and in its axes.

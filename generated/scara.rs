@@ -21,6 +21,10 @@ pub const DOF: usize = 4;
 /// Number of DH rows, fixed rows included.
 pub const ROWS: usize = 4;
 
+/// A matrix over the joints, row `i` and column `j` for joints `i` and `j`, as the
+/// derivative functions return them.
+pub type JointMatrix<T> = [[T; DOF]; DOF];
+
 /// The root section of each joint's link, where the joint's wrench (its row of
 /// `joint_wrenches`) enters the link: the link's cross-section and its centroid and axes
 /// in the joint's frame, for [`RootSection::stress`](eomgen_runtime::stress::RootSection::stress)
@@ -560,6 +564,117 @@ pub fn inverse_dynamics_loaded(
     [tau1, tau2, tau3, tau4]
 }
 
+/// The derivatives of `inverse_dynamics` at a motion: `(∂τ/∂q, ∂τ/∂q̇)`, row `i`, column `j` the derivative of `τᵢ` by `qⱼ` (by `q̇ⱼ`): N·m/rad and N·m·s/rad (N/m, N·s/m for prismatic joints).
+///
+/// `∂τ/∂q̈` is `M(q)` (`mass_matrix`). Viscous friction is in `∂τ/∂q̇`; Coulomb friction, `coulomb · sign(q̇)`, is constant away from `q̇ = 0` and adds nothing, at `q̇ = 0` too, where `τ` jumps and has no derivative. Exact: the torques' own expression graph, differentiated.
+///
+/// Steps:
+/// 1. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
+/// 2. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 3. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
+/// 4. `∂τ/∂qⱼ` and `∂τ/∂q̇ⱼ` by differentiating the torques' graph, each derivative named after what it differentiates (`dtau1_dq2`, `dw3z_dqd1`).
+///
+/// Computed in the unrolled Newton–Euler (85 mul, 58 add, 0 div, 2 trig).
+///
+/// Arguments are per joint, in the units given at [`DOF`].
+#[must_use]
+#[allow(
+    clippy::similar_names,
+    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
+)]
+pub fn inverse_dynamics_derivatives(
+    q: &[f64; DOF],
+    qd: &[f64; DOF],
+    qdd: &[f64; DOF],
+) -> (JointMatrix<f64>, JointMatrix<f64>) {
+    let ([s2, s4], [c2, c4]) = Real::sin_cos_array([q[1], q[3]]);
+    let t1: f64 = 0.325 * qd[0] * qd[0];
+    let t2: f64 = 0.325 * qdd[0];
+    let t3: f64 = c2 * t1;
+    let t4: f64 = s2 * t2;
+    let a2x: f64 = t4 - t3;
+    let a2y: f64 = s2 * t1 + c2 * t2;
+    let w2z: f64 = qd[0] + qd[1];
+    let dw2z: f64 = qdd[0] + qdd[1];
+    let t5: f64 = w2z * w2z;
+    let a3x: f64 = a2x - 0.275 * t5;
+    let a3y: f64 = -(a2y + 0.275 * dw2z);
+    let t6: f64 = c4 * a3x;
+    let t7: f64 = -s4 * a3y;
+    let a4x: f64 = t6 - t7;
+    let a4y: f64 = c4 * a3y - s4 * a3x;
+    let f4x: f64 = 0.3 * a4x;
+    let f4y: f64 = 0.3 * a4y;
+    let t8: f64 = c4 * f4x;
+    let t9: f64 = s4 * f4x;
+    let t10: f64 = c4 * f4y;
+    let f3x: f64 = a3x + t8 - s4 * f4y;
+    let f3y: f64 = t9 + t10 + a3y;
+    let ac2x: f64 = a2x - 0.1375 * t5;
+    let ac2y: f64 = a2y + 0.1375 * dw2z;
+    let f2x: f64 = f3x + 5.0 * ac2x;
+    let f2y: f64 = 5.0 * ac2y - f3y;
+    let da2y_dq2: f64 = t3 - t4;
+    let da4x_dq2: f64 = c4 * a2y - s4 * da2y_dq2;
+    let da4y_dq2: f64 = -s4 * a2y - c4 * da2y_dq2;
+    let df4x_dq2: f64 = 0.3 * da4x_dq2;
+    let df4y_dq2: f64 = 0.3 * da4y_dq2;
+    let df3x_dq2: f64 = a2y + c4 * df4x_dq2 - s4 * df4y_dq2;
+    let df3y_dq2: f64 = s4 * df4x_dq2 + c4 * df4y_dq2 - da2y_dq2;
+    let df2x_dq2: f64 = df3x_dq2 + 5.0 * a2y;
+    let df2y_dq2: f64 = 5.0 * da2y_dq2 - df3y_dq2;
+    let dtau2_dq2: f64 = 0.6875 * da2y_dq2 - 0.275 * df3y_dq2;
+    let dtau1_dq2: f64 = dtau2_dq2
+        + 0.325 * (c2 * f2x + s2 * df2x_dq2 + c2 * df2y_dq2 - s2 * f2y);
+    let da4y_dq4: f64 = t7 - t6;
+    let df4y_dq4: f64 = 0.3 * da4y_dq4;
+    let df3x_dq4: f64 = t10 - t9 - (t10 + s4 * df4y_dq4);
+    let df3y_dq4: f64 = t8 + c4 * df4y_dq4;
+    let dtau2_dq4: f64 = -0.275 * df3y_dq4;
+    let dtau1_dq4: f64 = dtau2_dq4 + 0.325 * (s2 * df3x_dq4 - c2 * df3y_dq4);
+    let t11: f64 = 0.65 * qd[0];
+    let da2x_dqd1: f64 = -c2 * t11;
+    let da2y_dqd1: f64 = s2 * t11;
+    let da3x_dqd2: f64 = -0.55 * w2z;
+    let da3x_dqd1: f64 = da2x_dqd1 + da3x_dqd2;
+    let da4x_dqd1: f64 = c4 * da3x_dqd1 - s4 * da2y_dqd1;
+    let da4y_dqd1: f64 = -s4 * da3x_dqd1 - c4 * da2y_dqd1;
+    let df4x_dqd1: f64 = 0.3 * da4x_dqd1;
+    let df4y_dqd1: f64 = 0.3 * da4y_dqd1;
+    let df3x_dqd1: f64 = da3x_dqd1 + c4 * df4x_dqd1 - s4 * df4y_dqd1;
+    let df3y_dqd1: f64 = s4 * df4x_dqd1 + c4 * df4y_dqd1 - da2y_dqd1;
+    let dac2x_dqd2: f64 = -0.275 * w2z;
+    let dac2x_dqd1: f64 = da2x_dqd1 + dac2x_dqd2;
+    let df2x_dqd1: f64 = df3x_dqd1 + 5.0 * dac2x_dqd1;
+    let df2y_dqd1: f64 = 5.0 * da2y_dqd1 - df3y_dqd1;
+    let dtau2_dqd1: f64 = 0.6875 * da2y_dqd1 - 0.275 * df3y_dqd1;
+    let dn1z_dqd1: f64 = dtau2_dqd1 + 0.325 * (s2 * df2x_dqd1 + c2 * df2y_dqd1);
+    let dtau1_dqd1: f64 = dn1z_dqd1 + 0.5;
+    let da4y_dqd2: f64 = -s4 * da3x_dqd2;
+    let t12: f64 = -0.3 * c4 * da3x_dqd2;
+    let df4y_dqd2: f64 = 0.3 * da4y_dqd2;
+    let df3y_dqd2: f64 = c4 * df4y_dqd2 - s4 * t12;
+    let df3x_dqd2: f64 = -c4 * t12 - s4 * df4y_dqd2 + da3x_dqd2;
+    let dn2z_dqd2: f64 = -0.275 * df3y_dqd2;
+    let df2x_dqd2: f64 = df3x_dqd2 - 1.375 * w2z;
+    let dtau1_dqd2: f64 = dn2z_dqd2 + 0.325 * (s2 * df2x_dqd2 - c2 * df3y_dqd2);
+    let dtau2_dqd2: f64 = 0.3 + dn2z_dqd2;
+    (
+        [
+            [0.0, dtau1_dq2, 0.0, dtau1_dq4],
+            [0.0, dtau2_dq2, 0.0, dtau2_dq4],
+            [0.0, 0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0],
+        ],
+        [
+            [dtau1_dqd1, dtau1_dqd2, 0.0, 0.0],
+            [dtau2_dqd1, dtau2_dqd2, 0.0, 0.0],
+            [0.0, 0.0, 20.0, 0.0],
+            [0.0, 0.0, 0.0, 0.02],
+        ],
+    )
+}
+
 /// Joint accelerations under torques: solves `M(q) q̈ = τ − C(q, q̇) q̇ − g(q) − friction(q̇)` by an unrolled
 /// `LDLᵀ` factorisation of `M`. `M` is positive definite for every valid description (each joint moves a body
 /// with mass or inertia, or has armature), so the pivots `d` are positive and the divisions safe.
@@ -718,6 +833,192 @@ pub fn forward_dynamics_batch(
         lanes::scatter(&values, qdd, start);
     }
     Ok(())
+}
+
+/// The derivatives of `forward_dynamics` under torques `τ`: `(∂q̈/∂q, ∂q̈/∂q̇, M⁻¹)`, row `i`, column `j` the derivative of `q̈ᵢ` by `qⱼ` (by `q̇ⱼ`, by `τⱼ`): 1/s², 1/s and 1/(kg·m²) for revolute joints.
+///
+/// What a linearisation of `ẋ = f(x, τ)`, `x = [q; q̇]`, needs: `A = [[0, I], [∂q̈/∂q, ∂q̈/∂q̇]]`, `B = [[0], [M⁻¹]]`. They equal `−M⁻¹ ∂τ/∂q` and `−M⁻¹ ∂τ/∂q̇` at `q̈ = forward_dynamics(q, q̇, τ)`. Coulomb friction adds nothing, as for `inverse_dynamics_derivatives`. Exact: the `LDLᵀ` solve's own expression graph, differentiated.
+///
+/// Steps:
+/// 1. Each joint frame in the one before it: its placement, then its joint's motion.
+/// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
+/// 3. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
+/// 4. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
+/// 5. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 6. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
+/// 7. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
+/// 8. `∂q̈/∂qⱼ`, `∂q̈/∂q̇ⱼ`, `∂q̈/∂τⱼ` by differentiating the solve's graph, each derivative named after what it differentiates (`dqdd1_dq2`, `dz2_dtau1`).
+///
+/// Computed in the unrolled Newton–Euler (198 mul, 119 add, 6 div, 2 trig).
+///
+/// Arguments are per joint, in the units given at [`DOF`].
+#[must_use]
+#[allow(
+    clippy::similar_names,
+    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
+)]
+#[allow(clippy::too_many_lines, reason = "the formula, unrolled")]
+pub fn forward_dynamics_derivatives(
+    q: &[f64; DOF],
+    qd: &[f64; DOF],
+    tau: &[f64; DOF],
+) -> (JointMatrix<f64>, JointMatrix<f64>, JointMatrix<f64>) {
+    let ([s2, s4], [c2, c4]) = Real::sin_cos_array([q[1], q[3]]);
+    let ic1_33: f64 = 0.67925 * c2 + 1.149_001_666_666_666_7;
+    let m12: f64 = 0.339_625 * c2 + 0.228_705_833_333_333_39;
+    let m11: f64 = ic1_33 + 0.05;
+    let tau4: f64 = 0.02 * qd[3] + 0.05 * Real::signum0(qd[3]);
+    let t1: f64 = 0.325 * qd[0] * qd[0];
+    let da2y_dq2: f64 = c2 * t1;
+    let a2y: f64 = s2 * t1;
+    let w2z: f64 = qd[0] + qd[1];
+    let t2: f64 = w2z * w2z;
+    let a3x: f64 = -da2y_dq2 - 0.275 * t2;
+    let t3: f64 = c4 * a3x;
+    let t4: f64 = s4 * a2y;
+    let a4x: f64 = t3 - t4;
+    let t5: f64 = c4 * a2y;
+    let a4y: f64 = -s4 * a3x - t5;
+    let f4x: f64 = 0.3 * a4x;
+    let f4y: f64 = 0.3 * a4y;
+    let t6: f64 = c4 * f4x;
+    let t7: f64 = s4 * f4x;
+    let t8: f64 = c4 * f4y;
+    let f3x: f64 = a3x + t6 - s4 * f4y;
+    let f3y: f64 = t7 + t8 - a2y;
+    let ac2x: f64 = -da2y_dq2 - 0.1375 * t2;
+    let t9: f64 = 5.0 * a2y;
+    let f2x: f64 = f3x + 5.0 * ac2x;
+    let f2y: f64 = t9 - f3y;
+    let n2z: f64 = 0.6875 * a2y - 0.275 * f3y;
+    let f1y: f64 = s2 * f2x + c2 * f2y;
+    let n1z: f64 = n2z + 0.325 * f1y;
+    let tau1: f64 = 0.5 * qd[0] + Real::signum0(qd[0]) + n1z;
+    let tau2: f64 = 0.3 * qd[1] + 0.5 * Real::signum0(qd[1]) + n2z;
+    let inv_d1: f64 = 1.0 / m11;
+    let l21: f64 = m12 * inv_d1;
+    let t10: f64 = 0.000_134_999_999_999_999_97 * inv_d1;
+    let d2: f64 = 0.248_705_833_333_333_38 - m11 * l21 * l21;
+    let inv_d2: f64 = 1.0 / d2;
+    let t11: f64 = m11 * l21 * t10 - 0.000_134_999_999_999_999_97;
+    let l42: f64 = inv_d2 * t11;
+    let d4: f64 = 0.001_135 - m11 * t10 * t10 - d2 * l42 * l42;
+    let dqdd4_dtau4: f64 = 1.0 / d4;
+    let z1: f64 = tau[0] - tau1;
+    let z2: f64 = tau[1] - tau2 - l21 * z1;
+    let z4: f64 = tau[3] - tau4 + t10 * z1 - l42 * z2;
+    let qdd4: f64 = dqdd4_dtau4 * z4;
+    let qdd2: f64 = inv_d2 * z2 - l42 * qdd4;
+    let t12: f64 = 0.67925 * s2;
+    let da4x_dq2: f64 = t5 - s4 * da2y_dq2;
+    let da4y_dq2: f64 = -t4 - c4 * da2y_dq2;
+    let df4x_dq2: f64 = 0.3 * da4x_dq2;
+    let df4y_dq2: f64 = 0.3 * da4y_dq2;
+    let df3x_dq2: f64 = a2y + c4 * df4x_dq2 - s4 * df4y_dq2;
+    let df3y_dq2: f64 = s4 * df4x_dq2 + c4 * df4y_dq2 - da2y_dq2;
+    let df2x_dq2: f64 = t9 + df3x_dq2;
+    let df2y_dq2: f64 = 5.0 * da2y_dq2 - df3y_dq2;
+    let dn2z_dq2: f64 = 0.6875 * da2y_dq2 - 0.275 * df3y_dq2;
+    let df1y_dq2: f64 = c2 * f2x + s2 * df2x_dq2 + c2 * df2y_dq2 - s2 * f2y;
+    let dn1z_dq2: f64 = dn2z_dq2 + 0.325 * df1y_dq2;
+    let t13: f64 = -inv_d1 * t12 / m11;
+    let dl21_dq2: f64 = -0.339_625 * s2 * inv_d1 - m12 * t13;
+    let t14: f64 = 0.000_134_999_999_999_999_97 * t13;
+    let t15: f64 = 2.0 * m11 * l21 * dl21_dq2 - l21 * l21 * t12;
+    let t16: f64 = -inv_d2 * t15 / d2;
+    let dl42_dq2: f64 = inv_d2
+        * (m11 * t10 * dl21_dq2 - l21 * t10 * t12 - m11 * l21 * t14) - t11 * t16;
+    let dd4_dq2: f64 = (t10 * t10 * t12 + 2.0 * m11 * t10 * t14)
+        - (2.0 * d2 * l42 * dl42_dq2 - l42 * l42 * t15);
+    let dz2_dq2: f64 = -dn2z_dq2 - (z1 * dl21_dq2 - l21 * dn1z_dq2);
+    let dz4_dq2: f64 = -z1 * t14 - t10 * dn1z_dq2 - (z2 * dl42_dq2 + l42 * dz2_dq2);
+    let dqdd4_dq2: f64 = dqdd4_dtau4 * dz4_dq2 - z4 * dqdd4_dtau4 * dd4_dq2 / d4;
+    let dqdd2_dq2: f64 = inv_d2 * dz2_dq2 - z2 * t16
+        - (qdd4 * dl42_dq2 + l42 * dqdd4_dq2);
+    let dqdd1_dq2: f64 = -z1 * t13 - inv_d1 * dn1z_dq2
+        - (qdd2 * dl21_dq2 + l21 * dqdd2_dq2) + t10 * dqdd4_dq2 - qdd4 * t14;
+    let da4y_dq4: f64 = t4 - t3;
+    let df4y_dq4: f64 = 0.3 * da4y_dq4;
+    let df3x_dq4: f64 = t8 - t7 - (t8 + s4 * df4y_dq4);
+    let df3y_dq4: f64 = t6 + c4 * df4y_dq4;
+    let dn2z_dq4: f64 = -0.275 * df3y_dq4;
+    let df1y_dq4: f64 = s2 * df3x_dq4 - c2 * df3y_dq4;
+    let dn1z_dq4: f64 = dn2z_dq4 + 0.325 * df1y_dq4;
+    let dz2_dq4: f64 = l21 * dn1z_dq4 - dn2z_dq4;
+    let dz4_dq4: f64 = -t10 * dn1z_dq4 - l42 * dz2_dq4;
+    let dqdd4_dq4: f64 = dqdd4_dtau4 * dz4_dq4;
+    let dqdd2_dq4: f64 = inv_d2 * dz2_dq4 - l42 * dqdd4_dq4;
+    let dqdd1_dq4: f64 = t10 * dqdd4_dq4 - inv_d1 * dn1z_dq4 - l21 * dqdd2_dq4;
+    let t17: f64 = 0.65 * qd[0];
+    let dda2y_dq2_dqd1: f64 = c2 * t17;
+    let da2y_dqd1: f64 = s2 * t17;
+    let da3x_dqd2: f64 = -0.55 * w2z;
+    let da3x_dqd1: f64 = da3x_dqd2 - dda2y_dq2_dqd1;
+    let da4x_dqd1: f64 = c4 * da3x_dqd1 - s4 * da2y_dqd1;
+    let da4y_dqd1: f64 = -s4 * da3x_dqd1 - c4 * da2y_dqd1;
+    let df4x_dqd1: f64 = 0.3 * da4x_dqd1;
+    let df4y_dqd1: f64 = 0.3 * da4y_dqd1;
+    let df3x_dqd1: f64 = da3x_dqd1 + c4 * df4x_dqd1 - s4 * df4y_dqd1;
+    let df3y_dqd1: f64 = s4 * df4x_dqd1 + c4 * df4y_dqd1 - da2y_dqd1;
+    let dac2x_dqd2: f64 = -0.275 * w2z;
+    let dac2x_dqd1: f64 = dac2x_dqd2 - dda2y_dq2_dqd1;
+    let df2x_dqd1: f64 = df3x_dqd1 + 5.0 * dac2x_dqd1;
+    let df2y_dqd1: f64 = 5.0 * da2y_dqd1 - df3y_dqd1;
+    let dn2z_dqd1: f64 = 0.6875 * da2y_dqd1 - 0.275 * df3y_dqd1;
+    let df1y_dqd1: f64 = s2 * df2x_dqd1 + c2 * df2y_dqd1;
+    let dn1z_dqd1: f64 = dn2z_dqd1 + 0.325 * df1y_dqd1;
+    let dtau1_dqd1: f64 = dn1z_dqd1 + 0.5;
+    let dz2_dqd1: f64 = l21 * dtau1_dqd1 - dn2z_dqd1;
+    let dz4_dqd1: f64 = -t10 * dtau1_dqd1 - l42 * dz2_dqd1;
+    let dqdd4_dqd1: f64 = dqdd4_dtau4 * dz4_dqd1;
+    let dqdd2_dqd1: f64 = inv_d2 * dz2_dqd1 - l42 * dqdd4_dqd1;
+    let dqdd1_dqd1: f64 = t10 * dqdd4_dqd1 - inv_d1 * dtau1_dqd1 - l21 * dqdd2_dqd1;
+    let da4y_dqd2: f64 = -s4 * da3x_dqd2;
+    let t18: f64 = -0.3 * c4 * da3x_dqd2;
+    let df4y_dqd2: f64 = 0.3 * da4y_dqd2;
+    let df3y_dqd2: f64 = c4 * df4y_dqd2 - s4 * t18;
+    let df3x_dqd2: f64 = -c4 * t18 - s4 * df4y_dqd2 + da3x_dqd2;
+    let dn2z_dqd2: f64 = -0.275 * df3y_dqd2;
+    let df2x_dqd2: f64 = df3x_dqd2 - 1.375 * w2z;
+    let df1y_dqd2: f64 = s2 * df2x_dqd2 - c2 * df3y_dqd2;
+    let dn1z_dqd2: f64 = dn2z_dqd2 + 0.325 * df1y_dqd2;
+    let dtau2_dqd2: f64 = 0.3 + dn2z_dqd2;
+    let dz2_dqd2: f64 = l21 * dn1z_dqd2 - dtau2_dqd2;
+    let dz4_dqd2: f64 = -t10 * dn1z_dqd2 - l42 * dz2_dqd2;
+    let dqdd4_dqd2: f64 = dqdd4_dtau4 * dz4_dqd2;
+    let dqdd2_dqd2: f64 = inv_d2 * dz2_dqd2 - l42 * dqdd4_dqd2;
+    let dqdd1_dqd2: f64 = t10 * dqdd4_dqd2 - inv_d1 * dn1z_dqd2 - l21 * dqdd2_dqd2;
+    let dqdd4_dqd4: f64 = -0.02 * dqdd4_dtau4;
+    let dqdd2_dqd4: f64 = -l42 * dqdd4_dqd4;
+    let dqdd1_dqd4: f64 = t10 * dqdd4_dqd4 - l21 * dqdd2_dqd4;
+    let dz4_dtau1: f64 = t10 + l21 * l42;
+    let dqdd4_dtau1: f64 = dqdd4_dtau4 * dz4_dtau1;
+    let dqdd2_dtau1: f64 = -l21 * inv_d2 - l42 * dqdd4_dtau1;
+    let dqdd1_dtau1: f64 = inv_d1 - l21 * dqdd2_dtau1 + t10 * dqdd4_dtau1;
+    let dqdd4_dtau2: f64 = -l42 * dqdd4_dtau4;
+    let dqdd2_dtau2: f64 = inv_d2 - l42 * dqdd4_dtau2;
+    let dqdd1_dtau2: f64 = t10 * dqdd4_dtau2 - l21 * dqdd2_dtau2;
+    let dqdd1_dtau4: f64 = t10 * dqdd4_dtau4 - l21 * dqdd4_dtau2;
+    (
+        [
+            [0.0, dqdd1_dq2, 0.0, dqdd1_dq4],
+            [0.0, dqdd2_dq2, 0.0, dqdd2_dq4],
+            [0.0, 0.0, 0.0, 0.0],
+            [0.0, dqdd4_dq2, 0.0, dqdd4_dq4],
+        ],
+        [
+            [dqdd1_dqd1, dqdd1_dqd2, 0.0, dqdd1_dqd4],
+            [dqdd2_dqd1, dqdd2_dqd2, 0.0, dqdd2_dqd4],
+            [0.0, 0.0, -11.111_111_111_111_11, 0.0],
+            [dqdd4_dqd1, dqdd4_dqd2, 0.0, dqdd4_dqd4],
+        ],
+        [
+            [dqdd1_dtau1, dqdd1_dtau2, 0.0, dqdd1_dtau4],
+            [dqdd2_dtau1, dqdd2_dtau2, 0.0, dqdd4_dtau2],
+            [0.0, 0.0, 0.555_555_555_555_555_6, 0.0],
+            [dqdd4_dtau1, dqdd4_dtau2, 0.0, dqdd4_dtau4],
+        ],
+    )
 }
 
 /// The joint reaction wrenches of a motion: for each joint, `[fx, fy, fz, mx, my, mz]`, the force (N) and the moment (N·m) that the body before the joint exerts on the body after it, at the origin of the joint's frame and in its axes.

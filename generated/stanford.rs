@@ -23,6 +23,10 @@ pub const DOF: usize = 6;
 /// Number of DH rows, fixed rows included.
 pub const ROWS: usize = 6;
 
+/// A matrix over the joints, row `i` and column `j` for joints `i` and `j`, as the
+/// derivative functions return them.
+pub type JointMatrix<T> = [[T; DOF]; DOF];
+
 /// The root section of each joint's link, where the joint's wrench (its row of
 /// `joint_wrenches`) enters the link: the link's cross-section and its centroid and axes
 /// in the joint's frame, for [`RootSection::stress`](eomgen_runtime::stress::RootSection::stress)
@@ -1662,6 +1666,1001 @@ pub fn inverse_dynamics_loaded(
     [tau1, tau2, tau3, tau4, tau5, tau6]
 }
 
+/// The derivatives of `inverse_dynamics` at a motion: `(∂τ/∂q, ∂τ/∂q̇)`, row `i`, column `j` the derivative of `τᵢ` by `qⱼ` (by `q̇ⱼ`): N·m/rad and N·m·s/rad (N/m, N·s/m for prismatic joints).
+///
+/// `∂τ/∂q̈` is `M(q)` (`mass_matrix`). Viscous friction is in `∂τ/∂q̇`; Coulomb friction, `coulomb · sign(q̇)`, is constant away from `q̇ = 0` and adds nothing, at `q̇ = 0` too, where `τ` jumps and has no derivative. Exact: the torques' own expression graph, differentiated.
+///
+/// Steps:
+/// 1. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
+/// 2. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 3. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
+/// 4. `∂τ/∂qⱼ` and `∂τ/∂q̇ⱼ` by differentiating the torques' graph, each derivative named after what it differentiates (`dtau1_dq2`, `dw3z_dqd1`).
+///
+/// Computed in the unrolled Newton–Euler (1474 mul, 1088 add, 0 div, 4 trig).
+///
+/// Arguments are per joint, in the units given at [`DOF`].
+#[must_use]
+#[allow(
+    clippy::similar_names,
+    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
+)]
+#[allow(clippy::too_many_lines, reason = "the formula, unrolled")]
+pub fn inverse_dynamics_derivatives(
+    q: &[f64; DOF],
+    qd: &[f64; DOF],
+    qdd: &[f64; DOF],
+) -> (JointMatrix<f64>, JointMatrix<f64>) {
+    let ([s2, s4, s5, s6], [c2, c4, c5, c6]) = Real::sin_cos_array([
+        q[1],
+        q[3],
+        q[4],
+        q[5],
+    ]);
+    let ddw2y_dqd2: f64 = s2 * qd[0];
+    let w3z: f64 = c2 * qd[0];
+    let t1: f64 = s2 * qdd[0];
+    let da2y_dq2: f64 = 9.81 * s2;
+    let a2y: f64 = -9.81 * c2;
+    let t2: f64 = qd[1] * w3z;
+    let t3: f64 = qd[1] * ddw2y_dqd2;
+    let dw2x: f64 = -t1 - t2;
+    let dw2y: f64 = t3 - c2 * qdd[0];
+    let t4: f64 = ddw2y_dqd2 * ddw2y_dqd2;
+    let t5: f64 = w3z * w3z;
+    let t6: f64 = ddw2y_dqd2 * w3z;
+    let u2_13: f64 = dw2y - t3;
+    let t7: f64 = t4 + qd[1] * qd[1];
+    let u2_23: f64 = -t2 - dw2x;
+    let u2_32: f64 = dw2x - t2;
+    let t8: f64 = t4 + t5;
+    let u3_12: f64 = t3 + dw2y;
+    let u3_21: f64 = t3 - dw2y;
+    let u3_23: f64 = qdd[1] - t6;
+    let da3y_dqd2: f64 = 2.0 * qd[2];
+    let a3x: f64 = 0.154 * t8 + q[2] * u2_32 - ddw2y_dqd2 * da3y_dqd2;
+    let a3y: f64 = 0.154 * u2_13 - da2y_dq2 + q[2] * u3_23 + qd[1] * da3y_dqd2;
+    let a3z: f64 = qdd[2] - (a2y + 0.154 * u2_23) - q[2] * t7;
+    let t9: f64 = -0.0203 * t8;
+    let t10: f64 = a3x + t9;
+    let t11: f64 = 0.0203 * u3_21;
+    let t12: f64 = a3y + t11;
+    let t13: f64 = 0.0203 * u2_23;
+    let a4z: f64 = a3z + t13;
+    let t14: f64 = c4 * qd[1];
+    let t15: f64 = s4 * ddw2y_dqd2;
+    let w4x: f64 = -t14 - t15;
+    let w4y: f64 = s4 * qd[1] - c4 * ddw2y_dqd2;
+    let t16: f64 = c4 * qdd[1];
+    let t17: f64 = s4 * dw2x;
+    let t18: f64 = s4 * qdd[1] + c4 * dw2x;
+    let t19: f64 = c4 * t10;
+    let t20: f64 = s4 * t12;
+    let a4x: f64 = t19 + t20;
+    let a4y: f64 = c4 * t12 - s4 * t10;
+    let t21: f64 = qd[3] * w4y;
+    let w4z: f64 = qd[3] + w3z;
+    let dw4x: f64 = t17 - t16 + t21;
+    let dw4y: f64 = t18 - qd[3] * w4x;
+    let dw4z: f64 = qdd[3] - dw2y;
+    let t22: f64 = c5 * w4x;
+    let t23: f64 = s5 * w4z;
+    let w5x: f64 = t22 - t23;
+    let w5y: f64 = -s5 * w4x - c5 * w4z;
+    let t24: f64 = c5 * dw4x;
+    let t25: f64 = s5 * dw4z;
+    let t26: f64 = -s5 * dw4x - c5 * dw4z;
+    let t27: f64 = c5 * a4x;
+    let t28: f64 = s5 * a4z;
+    let a5x: f64 = t27 - t28;
+    let a5y: f64 = -s5 * a4x - c5 * a4z;
+    let t29: f64 = qd[4] * w5y;
+    let w5z: f64 = qd[4] + w4y;
+    let dw5x: f64 = t24 - t25 + t29;
+    let dw5y: f64 = t26 - qd[4] * w5x;
+    let dw5z: f64 = qdd[4] + dw4y;
+    let t30: f64 = c6 * w5x;
+    let t31: f64 = s6 * w5z;
+    let w6x: f64 = t30 + t31;
+    let w6y: f64 = c6 * w5z - s6 * w5x;
+    let t32: f64 = c6 * dw5x;
+    let t33: f64 = s6 * dw5z;
+    let t34: f64 = c6 * dw5z - s6 * dw5x;
+    let t35: f64 = c6 * a5x;
+    let t36: f64 = s6 * a4y;
+    let a6x: f64 = t35 + t36;
+    let a6y: f64 = c6 * a4y - s6 * a5x;
+    let t37: f64 = qd[5] * w6y;
+    let w6z: f64 = qd[5] - w5y;
+    let dw6x: f64 = t32 + t33 + t37;
+    let dw6y: f64 = t34 - qd[5] * w6x;
+    let dw6z: f64 = qdd[5] - dw5y;
+    let u6_13: f64 = dw6y + w6x * w6z;
+    let t38: f64 = w6y * w6z;
+    let u6_23: f64 = t38 - dw6x;
+    let ac6x: f64 = a6x + 1.554 * u6_13;
+    let ac6y: f64 = a6y + 1.554 * u6_23;
+    let ac6z: f64 = -a5y - 1.554 * (w6x * w6x + w6y * w6y);
+    let f6x: f64 = 0.51 * ac6x;
+    let f6y: f64 = 0.51 * ac6y;
+    let f6z: f64 = 0.51 * ac6z;
+    let idw6x: f64 = 0.013 * dw6x;
+    let idw6y: f64 = 0.013 * dw6y;
+    let idw6z: f64 = 0.0003 * dw6z;
+    let iw6x: f64 = 0.013 * w6x;
+    let iw6y: f64 = 0.013 * w6y;
+    let iw6z: f64 = 0.0003 * w6z;
+    let t39: f64 = w6y * iw6z;
+    let t40: f64 = w6z * iw6y;
+    let n6z: f64 = idw6z + w6x * iw6y - w6y * iw6x;
+    let n6x: f64 = idw6x + t39 - t40 - 0.79254 * ac6y;
+    let n6y: f64 = idw6y + w6z * iw6x - w6x * iw6z + 0.79254 * ac6x;
+    let t41: f64 = c6 * f6x;
+    let t42: f64 = -s6 * f6y;
+    let t43: f64 = s6 * f6x;
+    let t44: f64 = c6 * f6y;
+    let t45: f64 = c6 * n6x;
+    let t46: f64 = -s6 * n6y;
+    let t47: f64 = s6 * n6x;
+    let t48: f64 = c6 * n6y;
+    let t49: f64 = w5x * w5x;
+    let t50: f64 = w5y * w5y;
+    let t51: f64 = w5x * w5y;
+    let u5_12: f64 = t51 - dw5z;
+    let u5_13: f64 = dw5y + w5x * w5z;
+    let t52: f64 = w5y * w5z;
+    let u5_23: f64 = t52 - dw5x;
+    let u5_32: f64 = dw5x + t52;
+    let ac5x: f64 = a5x - 0.003 * u5_12 + 0.566 * u5_13;
+    let ac5y: f64 = a5y + 0.003 * (t49 + w5z * w5z) + 0.566 * u5_23;
+    let ac5z: f64 = a4y - 0.003 * u5_32 - 0.566 * (t49 + t50);
+    let idw5x: f64 = 0.003 * dw5x;
+    let idw5z: f64 = 0.0004 * dw5z;
+    let iw5x: f64 = 0.003 * w5x;
+    let iw5z: f64 = 0.0004 * w5z;
+    let t53: f64 = w5y * iw5z;
+    let f5x: f64 = t41 + t42 + 0.63 * ac5x;
+    let f5y: f64 = 0.63 * ac5y - f6z;
+    let f5z: f64 = t43 + t44 + 0.63 * ac5z;
+    let n5x: f64 = t45 + t46 + idw5x + t53 - 0.00189 * ac5z
+        - 0.356_579_999_999_999_95 * ac5y;
+    let n5y: f64 = w5z * iw5x - w5x * iw5z + 0.356_579_999_999_999_95 * ac5x - n6z;
+    let n5z: f64 = t47 + t48 + idw5z - w5y * iw5x + 0.00189 * ac5x;
+    let t54: f64 = c5 * f5x;
+    let t55: f64 = -s5 * f5y;
+    let t56: f64 = s5 * f5x;
+    let t57: f64 = c5 * f5y;
+    let t58: f64 = c5 * n5x;
+    let t59: f64 = -s5 * n5y;
+    let t60: f64 = s5 * n5x;
+    let t61: f64 = c5 * n5y;
+    let t62: f64 = w4x * w4x;
+    let t63: f64 = w4y * w4y;
+    let t64: f64 = w4x * w4y;
+    let u4_12: f64 = t64 - dw4z;
+    let u4_13: f64 = dw4y + w4x * w4z;
+    let t65: f64 = w4y * w4z;
+    let u4_23: f64 = t65 - dw4x;
+    let u4_32: f64 = dw4x + t65;
+    let ac4x: f64 = a4x - 0.054 * u4_12 - 0.092 * u4_13;
+    let ac4y: f64 = a4y + 0.054 * (t62 + w4z * w4z) - 0.092 * u4_23;
+    let ac4z: f64 = a4z - 0.054 * u4_32 + 0.092 * (t62 + t63);
+    let idw4x: f64 = 0.002 * dw4x;
+    let idw4y: f64 = 0.001 * dw4y;
+    let idw4z: f64 = 0.001 * dw4z;
+    let iw4x: f64 = 0.002 * w4x;
+    let iw4y: f64 = 0.001 * w4y;
+    let iw4z: f64 = 0.001 * w4z;
+    let t66: f64 = w4y * iw4z;
+    let f4x: f64 = t54 + t55 + 1.08 * ac4x;
+    let f4y: f64 = f5z + 1.08 * ac4y;
+    let f4z: f64 = 1.08 * ac4z - (t56 + t57);
+    let n4x: f64 = t58 + t59 + idw4x + t66 - w4z * iw4y + 0.09936 * ac4y
+        - 0.058_320_000_000_000_004 * ac4z;
+    let n4y: f64 = n5z + idw4y + w4z * iw4x - w4x * iw4z - 0.09936 * ac4x;
+    let n4z: f64 = idw4z + w4x * iw4y - w4y * iw4x + 0.058_320_000_000_000_004 * ac4x
+        - (t60 + t61);
+    let t67: f64 = c4 * f4x;
+    let t68: f64 = -s4 * f4y;
+    let t69: f64 = s4 * f4x;
+    let t70: f64 = c4 * f4y;
+    let t71: f64 = t69 + t70;
+    let t72: f64 = s4 * n4x;
+    let t73: f64 = c4 * n4y;
+    let ac3x: f64 = a3x + t9 - 6.447 * u2_32;
+    let ac3y: f64 = a3y + t11 - 6.447 * u3_23;
+    let ac3z: f64 = a3z + t13 + 6.447 * t7;
+    let idw3y: f64 = 2.51 * dw2x;
+    let idw3z: f64 = -0.006 * dw2y;
+    let t74: f64 = 2.51 * qd[1];
+    let t75: f64 = 2.51 * ddw2y_dqd2;
+    let iw3z: f64 = 0.006 * w3z;
+    let t76: f64 = -w3z * t74;
+    let t77: f64 = ddw2y_dqd2 * t74;
+    let f3x: f64 = t67 + t68 + 4.25 * ac3x;
+    let f3y: f64 = t71 + 4.25 * ac3y;
+    let f3z: f64 = f4z + 4.25 * ac3z;
+    let n3y: f64 = t72 + t73 - 0.0203 * f4z + idw3y + t76 + qd[1] * iw3z
+        - 27.39975 * ac3x - 0.086_274_999_999_999_99 * ac3z;
+    let n3z: f64 = n4z + 0.0203 * t71 + qd[1] * t75 - t77 + idw3z
+        + 0.086_274_999_999_999_99 * ac3y;
+    let ac2x: f64 = -da2y_dq2 - 0.9 * u2_13;
+    let ac2y: f64 = a2y - 0.9 * u2_23;
+    let idw2x: f64 = 0.108 * dw2x;
+    let idw2y: f64 = 0.1 * dw2y;
+    let t78: f64 = 0.108 * ddw2y_dqd2;
+    let t79: f64 = 0.1 * w3z;
+    let iw2z: f64 = 0.018 * qd[1];
+    let t80: f64 = w3z * iw2z;
+    let t81: f64 = ddw2y_dqd2 * iw2z;
+    let n2x: f64 = n3y + q[2] * f3x + 0.154 * f3z + idw2x + qd[1] * t79 - t80
+        + 4.509 * ac2y;
+    let n2y: f64 = 0.154 * f3y - n3z + idw2y + t81 - qd[1] * t78 - 4.509 * ac2x;
+    let ddw2y_dq2: f64 = t1 + t2;
+    let t82: f64 = t5 - t4;
+    let du2_13_dq2: f64 = ddw2y_dq2 - t2;
+    let du3_21_dq2: f64 = t2 - ddw2y_dq2;
+    let da3y_dq2: f64 = a2y + 0.154 * du2_13_dq2 - q[2] * t82;
+    let da3z_dq2: f64 = -(da2y_dq2 + 0.154 * u3_21) - q[2] * 2.0 * t6;
+    let da3x_dq2: f64 = q[2] * u3_12 - w3z * da3y_dqd2;
+    let t83: f64 = 0.0203 * du3_21_dq2;
+    let t84: f64 = da3y_dq2 + t83;
+    let da4z_dq2: f64 = t11 + da3z_dq2;
+    let dw4x_dq2: f64 = -s4 * w3z;
+    let dw4y_dq2: f64 = -c4 * w3z;
+    let da4x_dq2: f64 = c4 * da3x_dq2 + s4 * t84;
+    let da4y_dq2: f64 = c4 * t84 - s4 * da3x_dq2;
+    let ddw4x_dq2: f64 = s4 * dw2y + qd[3] * dw4y_dq2;
+    let ddw4y_dq2: f64 = c4 * dw2y - qd[3] * dw4x_dq2;
+    let t85: f64 = s5 * ddw2y_dqd2;
+    let dw5x_dq2: f64 = c5 * dw4x_dq2 + t85;
+    let t86: f64 = c5 * ddw2y_dqd2;
+    let dw5y_dq2: f64 = t86 - s5 * dw4x_dq2;
+    let da5x_dq2: f64 = c5 * da4x_dq2 - s5 * da4z_dq2;
+    let da5y_dq2: f64 = -s5 * da4x_dq2 - c5 * da4z_dq2;
+    let ddw5x_dq2: f64 = c5 * ddw4x_dq2 + s5 * ddw2y_dq2 + qd[4] * dw5y_dq2;
+    let ddw5y_dq2: f64 = c5 * ddw2y_dq2 - s5 * ddw4x_dq2 - qd[4] * dw5x_dq2;
+    let dw6x_dq2: f64 = c6 * dw5x_dq2 + s6 * dw4y_dq2;
+    let dw6y_dq2: f64 = c6 * dw4y_dq2 - s6 * dw5x_dq2;
+    let da6x_dq2: f64 = c6 * da5x_dq2 + s6 * da4y_dq2;
+    let da6y_dq2: f64 = c6 * da4y_dq2 - s6 * da5x_dq2;
+    let ddw6x_dq2: f64 = c6 * ddw5x_dq2 + s6 * ddw4y_dq2 + qd[5] * dw6y_dq2;
+    let ddw6y_dq2: f64 = c6 * ddw4y_dq2 - s6 * ddw5x_dq2 - qd[5] * dw6x_dq2;
+    let du6_13_dq2: f64 = ddw6y_dq2 + w6z * dw6x_dq2 - w6x * dw5y_dq2;
+    let du6_23_dq2: f64 = w6z * dw6y_dq2 - w6y * dw5y_dq2 - ddw6x_dq2;
+    let dac6x_dq2: f64 = da6x_dq2 + 1.554 * du6_13_dq2;
+    let dac6y_dq2: f64 = da6y_dq2 + 1.554 * du6_23_dq2;
+    let dac6z_dq2: f64 = -da5y_dq2
+        - 1.554 * (2.0 * w6x * dw6x_dq2 + 2.0 * w6y * dw6y_dq2);
+    let df6x_dq2: f64 = 0.51 * dac6x_dq2;
+    let df6y_dq2: f64 = 0.51 * dac6y_dq2;
+    let df6z_dq2: f64 = 0.51 * dac6z_dq2;
+    let didw6x_dq2: f64 = 0.013 * ddw6x_dq2;
+    let didw6y_dq2: f64 = 0.013 * ddw6y_dq2;
+    let didw6z_dq2: f64 = -0.0003 * ddw5y_dq2;
+    let diw6x_dq2: f64 = 0.013 * dw6x_dq2;
+    let diw6y_dq2: f64 = 0.013 * dw6y_dq2;
+    let t87: f64 = 0.0003 * dw5y_dq2;
+    let dtau6_dq2: f64 = iw6y * dw6x_dq2 + w6x * diw6y_dq2
+        - (iw6x * dw6y_dq2 + w6y * diw6x_dq2) + didw6z_dq2;
+    let dn6x_dq2: f64 = didw6x_dq2 + iw6z * dw6y_dq2 - w6y * t87
+        - (w6z * diw6y_dq2 - iw6y * dw5y_dq2) - 0.79254 * dac6y_dq2;
+    let dn6y_dq2: f64 = didw6y_dq2 + w6z * diw6x_dq2 - iw6x * dw5y_dq2
+        - (iw6z * dw6x_dq2 - w6x * t87) + 0.79254 * dac6x_dq2;
+    let t88: f64 = 2.0 * w5x * dw5x_dq2;
+    let du5_12_dq2: f64 = w5y * dw5x_dq2 + w5x * dw5y_dq2 - ddw4y_dq2;
+    let du5_13_dq2: f64 = ddw5y_dq2 + w5z * dw5x_dq2 + w5x * dw4y_dq2;
+    let t89: f64 = w5z * dw5y_dq2 + w5y * dw4y_dq2;
+    let du5_23_dq2: f64 = t89 - ddw5x_dq2;
+    let du5_32_dq2: f64 = ddw5x_dq2 + t89;
+    let dac5x_dq2: f64 = da5x_dq2 - 0.003 * du5_12_dq2 + 0.566 * du5_13_dq2;
+    let dac5y_dq2: f64 = da5y_dq2 + 0.003 * (t88 + 2.0 * w5z * dw4y_dq2)
+        + 0.566 * du5_23_dq2;
+    let dac5z_dq2: f64 = da4y_dq2 - 0.003 * du5_32_dq2
+        - 0.566 * (t88 + 2.0 * w5y * dw5y_dq2);
+    let didw5x_dq2: f64 = 0.003 * ddw5x_dq2;
+    let didw5z_dq2: f64 = 0.0004 * ddw4y_dq2;
+    let diw5x_dq2: f64 = 0.003 * dw5x_dq2;
+    let t90: f64 = -0.0004 * dw4y_dq2;
+    let df5x_dq2: f64 = c6 * df6x_dq2 - s6 * df6y_dq2 + 0.63 * dac5x_dq2;
+    let df5y_dq2: f64 = 0.63 * dac5y_dq2 - df6z_dq2;
+    let df5z_dq2: f64 = s6 * df6x_dq2 + c6 * df6y_dq2 + 0.63 * dac5z_dq2;
+    let dn5x_dq2: f64 = c6 * dn6x_dq2 - s6 * dn6y_dq2 + didw5x_dq2 + iw5z * dw5y_dq2
+        - w5y * t90 - 0.00189 * dac5z_dq2 - 0.356_579_999_999_999_95 * dac5y_dq2;
+    let dn5y_dq2: f64 = iw5x * dw4y_dq2 + w5z * diw5x_dq2 - (iw5z * dw5x_dq2 - w5x * t90)
+        + 0.356_579_999_999_999_95 * dac5x_dq2 - dtau6_dq2;
+    let dtau5_dq2: f64 = s6 * dn6x_dq2 + c6 * dn6y_dq2 + didw5z_dq2
+        - (iw5x * dw5y_dq2 + w5y * diw5x_dq2) + 0.00189 * dac5x_dq2;
+    let t91: f64 = 2.0 * w4x * dw4x_dq2;
+    let du4_12_dq2: f64 = ddw2y_dq2 + w4y * dw4x_dq2 + w4x * dw4y_dq2;
+    let du4_13_dq2: f64 = ddw4y_dq2 + w4z * dw4x_dq2 - ddw2y_dqd2 * w4x;
+    let t92: f64 = w4z * dw4y_dq2 - ddw2y_dqd2 * w4y;
+    let du4_23_dq2: f64 = t92 - ddw4x_dq2;
+    let du4_32_dq2: f64 = ddw4x_dq2 + t92;
+    let dac4x_dq2: f64 = da4x_dq2 - 0.054 * du4_12_dq2 - 0.092 * du4_13_dq2;
+    let dac4y_dq2: f64 = da4y_dq2 + 0.054 * (t91 - 2.0 * ddw2y_dqd2 * w4z)
+        - 0.092 * du4_23_dq2;
+    let dac4z_dq2: f64 = da4z_dq2 - 0.054 * du4_32_dq2
+        + 0.092 * (t91 + 2.0 * w4y * dw4y_dq2);
+    let didw4x_dq2: f64 = 0.002 * ddw4x_dq2;
+    let didw4y_dq2: f64 = 0.001 * ddw4y_dq2;
+    let didw4z_dq2: f64 = -0.001 * ddw2y_dq2;
+    let t93: f64 = -0.002 * dw4x_dq2;
+    let t94: f64 = -0.001 * dw4y_dq2;
+    let diw4z_dq2: f64 = -0.001 * ddw2y_dqd2;
+    let df4x_dq2: f64 = c5 * df5x_dq2 - s5 * df5y_dq2 + 1.08 * dac4x_dq2;
+    let df4y_dq2: f64 = df5z_dq2 + 1.08 * dac4y_dq2;
+    let df4z_dq2: f64 = 1.08 * dac4z_dq2 - (s5 * df5x_dq2 + c5 * df5y_dq2);
+    let dn4x_dq2: f64 = c5 * dn5x_dq2 - s5 * dn5y_dq2 + didw4x_dq2 + iw4z * dw4y_dq2
+        + w4y * diw4z_dq2 + (ddw2y_dqd2 * iw4y + w4z * t94) + 0.09936 * dac4y_dq2
+        - 0.058_320_000_000_000_004 * dac4z_dq2;
+    let dn4y_dq2: f64 = dtau5_dq2 + didw4y_dq2 - ddw2y_dqd2 * iw4x - w4z * t93
+        - (iw4z * dw4x_dq2 + w4x * diw4z_dq2) - 0.09936 * dac4x_dq2;
+    let dtau4_dq2: f64 = iw4y * dw4x_dq2 - w4x * t94 - (iw4x * dw4y_dq2 - w4y * t93)
+        + didw4z_dq2 + 0.058_320_000_000_000_004 * dac4x_dq2
+        - (s5 * dn5x_dq2 + c5 * dn5y_dq2);
+    let t95: f64 = s4 * df4x_dq2 + c4 * df4y_dq2;
+    let dac3x_dq2: f64 = da3x_dq2 - 6.447 * u3_12;
+    let dac3y_dq2: f64 = da3y_dq2 + t83 + 6.447 * t82;
+    let dac3z_dq2: f64 = t11 + da3z_dq2 + 12.894 * t6;
+    let didw3y_dq2: f64 = 2.51 * dw2y;
+    let didw3z_dq2: f64 = -0.006 * ddw2y_dq2;
+    let t96: f64 = 2.51 * w3z;
+    let diw3z_dq2: f64 = -0.006 * ddw2y_dqd2;
+    let df3x_dq2: f64 = c4 * df4x_dq2 - s4 * df4y_dq2 + 4.25 * dac3x_dq2;
+    let df3y_dq2: f64 = t95 + 4.25 * dac3y_dq2;
+    let dtau3_dq2: f64 = df4z_dq2 + 4.25 * dac3z_dq2;
+    let dn3x_dq2: f64 = c4 * dn4x_dq2 - s4 * dn4y_dq2 + w3z * t96 - ddw2y_dqd2 * t75
+        - (w3z * iw3z + ddw2y_dqd2 * diw3z_dq2) + 27.39975 * dac3y_dq2;
+    let dn3y_dq2: f64 = s4 * dn4x_dq2 + c4 * dn4y_dq2 - 0.0203 * df4z_dq2 + didw3y_dq2
+        + t77 + qd[1] * diw3z_dq2 - 27.39975 * dac3x_dq2
+        - 0.086_274_999_999_999_99 * dac3z_dq2;
+    let dn3z_dq2: f64 = dtau4_dq2 + 0.0203 * t95 + t76 + qd[1] * t96 + didw3z_dq2
+        + 0.086_274_999_999_999_99 * dac3y_dq2;
+    let dac2x_dq2: f64 = a2y - 0.9 * du2_13_dq2;
+    let dac2y_dq2: f64 = da2y_dq2 - 0.9 * u3_21;
+    let didw2x_dq2: f64 = 0.108 * dw2y;
+    let didw2y_dq2: f64 = 0.1 * ddw2y_dq2;
+    let t97: f64 = 0.108 * w3z;
+    let didw2y_dqd2: f64 = 0.1 * ddw2y_dqd2;
+    let dn2x_dq2: f64 = dn3y_dq2 + q[2] * df3x_dq2 + 0.154 * dtau3_dq2 + didw2x_dq2 + t81
+        - qd[1] * didw2y_dqd2 + 4.509 * dac2y_dq2;
+    let dn2y_dq2: f64 = 0.154 * df3y_dq2 - dn3z_dq2 + didw2y_dq2 + t80 - qd[1] * t97
+        - 4.509 * dac2x_dq2;
+    let dtau2_dq2: f64 = w3z * t79 - ddw2y_dqd2 * didw2y_dqd2
+        - (w3z * t97 - ddw2y_dqd2 * t78) - (dn3x_dq2 - q[2] * df3y_dq2);
+    let dtau1_dq2: f64 = -(c2 * n2x + s2 * dn2x_dq2 + c2 * dn2y_dq2 - s2 * n2y);
+    let da4x_dq3: f64 = c4 * u2_32 + s4 * u3_23;
+    let da4y_dq3: f64 = c4 * u3_23 - s4 * u2_32;
+    let da5x_dq3: f64 = c5 * da4x_dq3 + s5 * t7;
+    let da5y_dq3: f64 = c5 * t7 - s5 * da4x_dq3;
+    let da6x_dq3: f64 = c6 * da5x_dq3 + s6 * da4y_dq3;
+    let da6y_dq3: f64 = c6 * da4y_dq3 - s6 * da5x_dq3;
+    let df6x_dq3: f64 = 0.51 * da6x_dq3;
+    let df6y_dq3: f64 = 0.51 * da6y_dq3;
+    let t98: f64 = 0.79254 * da6y_dq3;
+    let dn6y_dq3: f64 = 0.79254 * da6x_dq3;
+    let dn5y_dq3: f64 = 0.356_579_999_999_999_95 * da5x_dq3;
+    let df5x_dq3: f64 = c6 * df6x_dq3 - s6 * df6y_dq3 + 0.63 * da5x_dq3;
+    let df5y_dq3: f64 = 1.140_000_000_000_000_1 * da5y_dq3;
+    let df5z_dq3: f64 = s6 * df6x_dq3 + c6 * df6y_dq3 + 0.63 * da4y_dq3;
+    let dn5x_dq3: f64 = -c6 * t98 - s6 * dn6y_dq3 - 0.00189 * da4y_dq3
+        - 0.356_579_999_999_999_95 * da5y_dq3;
+    let dtau5_dq3: f64 = c6 * dn6y_dq3 - s6 * t98 + 0.00189 * da5x_dq3;
+    let df4x_dq3: f64 = c5 * df5x_dq3 - s5 * df5y_dq3 + 1.08 * da4x_dq3;
+    let df4y_dq3: f64 = df5z_dq3 + 1.08 * da4y_dq3;
+    let df4z_dq3: f64 = -(s5 * df5x_dq3 + c5 * df5y_dq3) - 1.08 * t7;
+    let dn4x_dq3: f64 = c5 * dn5x_dq3 - s5 * dn5y_dq3 + 0.058_320_000_000_000_004 * t7
+        + 0.09936 * da4y_dq3;
+    let dn4y_dq3: f64 = dtau5_dq3 - 0.09936 * da4x_dq3;
+    let dtau4_dq3: f64 = 0.058_320_000_000_000_004 * da4x_dq3
+        - (s5 * dn5x_dq3 + c5 * dn5y_dq3);
+    let t99: f64 = s4 * df4x_dq3 + c4 * df4y_dq3;
+    let df3x_dq3: f64 = c4 * df4x_dq3 - s4 * df4y_dq3 + 4.25 * u2_32;
+    let df3y_dq3: f64 = t99 + 4.25 * u3_23;
+    let dtau3_dq3: f64 = df4z_dq3 - 4.25 * t7;
+    let dn3x_dq3: f64 = c4 * dn4x_dq3 - s4 * dn4y_dq3 + 27.39975 * u3_23;
+    let dn3y_dq3: f64 = s4 * dn4x_dq3 + c4 * dn4y_dq3 - 0.0203 * df4z_dq3
+        + 0.086_274_999_999_999_99 * t7 - 27.39975 * u2_32;
+    let dn3z_dq3: f64 = dtau4_dq3 + 0.0203 * t99 + 0.086_274_999_999_999_99 * u3_23;
+    let dtau2_dq3: f64 = -(dn3x_dq3 - (f3y + q[2] * df3y_dq3));
+    let dn2x_dq3: f64 = dn3y_dq3 + f3x + q[2] * df3x_dq3 + 0.154 * dtau3_dq3;
+    let dn2y_dq3: f64 = 0.154 * df3y_dq3 - dn3z_dq3;
+    let dtau1_dq3: f64 = -(s2 * dn2x_dq3 + c2 * dn2y_dq3);
+    let dw4y_dq4: f64 = t14 + t15;
+    let da4y_dq4: f64 = -t19 - t20;
+    let ddw4x_dq4: f64 = t18 + qd[3] * dw4y_dq4;
+    let ddw4y_dq4: f64 = t16 - t17 - t21;
+    let dw5x_dq4: f64 = c5 * w4y;
+    let dw6z_dq4: f64 = s5 * w4y;
+    let da5x_dq4: f64 = c5 * a4y;
+    let da6z_dq4: f64 = s5 * a4y;
+    let ddw5x_dq4: f64 = c5 * ddw4x_dq4 - qd[4] * dw6z_dq4;
+    let ddw5y_dq4: f64 = -s5 * ddw4x_dq4 - qd[4] * dw5x_dq4;
+    let dw6x_dq4: f64 = c6 * dw5x_dq4 + s6 * dw4y_dq4;
+    let dw6y_dq4: f64 = c6 * dw4y_dq4 - s6 * dw5x_dq4;
+    let da6x_dq4: f64 = c6 * da5x_dq4 + s6 * da4y_dq4;
+    let da6y_dq4: f64 = c6 * da4y_dq4 - s6 * da5x_dq4;
+    let ddw6x_dq4: f64 = c6 * ddw5x_dq4 + s6 * ddw4y_dq4 + qd[5] * dw6y_dq4;
+    let ddw6y_dq4: f64 = c6 * ddw4y_dq4 - s6 * ddw5x_dq4 - qd[5] * dw6x_dq4;
+    let du6_13_dq4: f64 = ddw6y_dq4 + w6z * dw6x_dq4 + w6x * dw6z_dq4;
+    let du6_23_dq4: f64 = w6z * dw6y_dq4 + w6y * dw6z_dq4 - ddw6x_dq4;
+    let dac6x_dq4: f64 = da6x_dq4 + 1.554 * du6_13_dq4;
+    let dac6y_dq4: f64 = da6y_dq4 + 1.554 * du6_23_dq4;
+    let dac6z_dq4: f64 = da6z_dq4
+        - 1.554 * (2.0 * w6x * dw6x_dq4 + 2.0 * w6y * dw6y_dq4);
+    let df6x_dq4: f64 = 0.51 * dac6x_dq4;
+    let df6y_dq4: f64 = 0.51 * dac6y_dq4;
+    let df6z_dq4: f64 = 0.51 * dac6z_dq4;
+    let didw6x_dq4: f64 = 0.013 * ddw6x_dq4;
+    let didw6y_dq4: f64 = 0.013 * ddw6y_dq4;
+    let didw6z_dq4: f64 = -0.0003 * ddw5y_dq4;
+    let diw6x_dq4: f64 = 0.013 * dw6x_dq4;
+    let diw6y_dq4: f64 = 0.013 * dw6y_dq4;
+    let diw6z_dq4: f64 = 0.0003 * dw6z_dq4;
+    let dtau6_dq4: f64 = iw6y * dw6x_dq4 + w6x * diw6y_dq4
+        - (iw6x * dw6y_dq4 + w6y * diw6x_dq4) + didw6z_dq4;
+    let dn6x_dq4: f64 = didw6x_dq4 + iw6z * dw6y_dq4 + w6y * diw6z_dq4
+        - (iw6y * dw6z_dq4 + w6z * diw6y_dq4) - 0.79254 * dac6y_dq4;
+    let dn6y_dq4: f64 = didw6y_dq4 + iw6x * dw6z_dq4 + w6z * diw6x_dq4
+        - (iw6z * dw6x_dq4 + w6x * diw6z_dq4) + 0.79254 * dac6x_dq4;
+    let t100: f64 = 2.0 * w5x * dw5x_dq4;
+    let du5_12_dq4: f64 = w5y * dw5x_dq4 - w5x * dw6z_dq4 - ddw4y_dq4;
+    let du5_13_dq4: f64 = ddw5y_dq4 + w5z * dw5x_dq4 + w5x * dw4y_dq4;
+    let t101: f64 = w5y * dw4y_dq4 - w5z * dw6z_dq4;
+    let du5_23_dq4: f64 = t101 - ddw5x_dq4;
+    let du5_32_dq4: f64 = ddw5x_dq4 + t101;
+    let dac5x_dq4: f64 = da5x_dq4 - 0.003 * du5_12_dq4 + 0.566 * du5_13_dq4;
+    let dac5y_dq4: f64 = 0.003 * (t100 + 2.0 * w5z * dw4y_dq4) - da6z_dq4
+        + 0.566 * du5_23_dq4;
+    let dac5z_dq4: f64 = da4y_dq4 - 0.003 * du5_32_dq4
+        - 0.566 * (t100 - 2.0 * w5y * dw6z_dq4);
+    let didw5x_dq4: f64 = 0.003 * ddw5x_dq4;
+    let didw5z_dq4: f64 = 0.0004 * ddw4y_dq4;
+    let diw5x_dq4: f64 = 0.003 * dw5x_dq4;
+    let diw5z_dq4: f64 = 0.0004 * dw4y_dq4;
+    let df5x_dq4: f64 = c6 * df6x_dq4 - s6 * df6y_dq4 + 0.63 * dac5x_dq4;
+    let df5y_dq4: f64 = 0.63 * dac5y_dq4 - df6z_dq4;
+    let df5z_dq4: f64 = s6 * df6x_dq4 + c6 * df6y_dq4 + 0.63 * dac5z_dq4;
+    let dn5x_dq4: f64 = c6 * dn6x_dq4 - s6 * dn6y_dq4 + didw5x_dq4 + w5y * diw5z_dq4
+        - iw5z * dw6z_dq4 - 0.00189 * dac5z_dq4 - 0.356_579_999_999_999_95 * dac5y_dq4;
+    let dn5y_dq4: f64 = iw5x * dw4y_dq4 + w5z * diw5x_dq4
+        - (iw5z * dw5x_dq4 + w5x * diw5z_dq4) + 0.356_579_999_999_999_95 * dac5x_dq4
+        - dtau6_dq4;
+    let dtau5_dq4: f64 = s6 * dn6x_dq4 + c6 * dn6y_dq4 + didw5z_dq4
+        - (w5y * diw5x_dq4 - iw5x * dw6z_dq4) + 0.00189 * dac5x_dq4;
+    let du4_12_dq4: f64 = t63 + w4x * dw4y_dq4;
+    let du4_13_dq4: f64 = t65 + ddw4y_dq4;
+    let t102: f64 = w4z * dw4y_dq4;
+    let du4_23_dq4: f64 = t102 - ddw4x_dq4;
+    let du4_32_dq4: f64 = ddw4x_dq4 + t102;
+    let dac4x_dq4: f64 = a4y - 0.054 * du4_12_dq4 - 0.092 * du4_13_dq4;
+    let dac4y_dq4: f64 = da4y_dq4 + 0.108 * t64 - 0.092 * du4_23_dq4;
+    let dac4z_dq4: f64 = 0.092 * (2.0 * t64 + 2.0 * w4y * dw4y_dq4) - 0.054 * du4_32_dq4;
+    let didw4x_dq4: f64 = 0.002 * ddw4x_dq4;
+    let didw4y_dq4: f64 = 0.001 * ddw4y_dq4;
+    let diw4x_dq4: f64 = 0.002 * w4y;
+    let diw4y_dq4: f64 = 0.001 * dw4y_dq4;
+    let df4x_dq4: f64 = c5 * df5x_dq4 - s5 * df5y_dq4 + 1.08 * dac4x_dq4;
+    let df4y_dq4: f64 = df5z_dq4 + 1.08 * dac4y_dq4;
+    let dtau3_dq4: f64 = 1.08 * dac4z_dq4 - (s5 * df5x_dq4 + c5 * df5y_dq4);
+    let dn4x_dq4: f64 = c5 * dn5x_dq4 - s5 * dn5y_dq4 + didw4x_dq4 + iw4z * dw4y_dq4
+        - w4z * diw4y_dq4 + 0.09936 * dac4y_dq4 - 0.058_320_000_000_000_004 * dac4z_dq4;
+    let dn4y_dq4: f64 = dtau5_dq4 + didw4y_dq4 + w4z * diw4x_dq4 - t66
+        - 0.09936 * dac4x_dq4;
+    let dtau4_dq4: f64 = w4y * iw4y + w4x * diw4y_dq4
+        - (iw4x * dw4y_dq4 + w4y * diw4x_dq4) + 0.058_320_000_000_000_004 * dac4x_dq4
+        - (s5 * dn5x_dq4 + c5 * dn5y_dq4);
+    let df3x_dq4: f64 = c4 * df4x_dq4 - t69 - (t70 + s4 * df4y_dq4);
+    let df3y_dq4: f64 = t67 + s4 * df4x_dq4 + t68 + c4 * df4y_dq4;
+    let dn3x_dq4: f64 = c4 * dn4x_dq4 - t72 - (t73 + s4 * dn4y_dq4);
+    let dn3y_dq4: f64 = c4 * n4x + s4 * dn4x_dq4 + c4 * dn4y_dq4 - s4 * n4y
+        - 0.0203 * dtau3_dq4;
+    let dn3z_dq4: f64 = dtau4_dq4 + 0.0203 * df3y_dq4;
+    let dtau2_dq4: f64 = -(dn3x_dq4 - q[2] * df3y_dq4);
+    let dn2x_dq4: f64 = dn3y_dq4 + q[2] * df3x_dq4 + 0.154 * dtau3_dq4;
+    let dn2y_dq4: f64 = 0.154 * df3y_dq4 - dn3z_dq4;
+    let dtau1_dq4: f64 = -(s2 * dn2x_dq4 + c2 * dn2y_dq4);
+    let dw5y_dq5: f64 = t23 - t22;
+    let da5y_dq5: f64 = t28 - t27;
+    let ddw5x_dq5: f64 = t26 + qd[4] * dw5y_dq5;
+    let ddw5y_dq5: f64 = t25 - t24 - t29;
+    let dw6x_dq5: f64 = c6 * w5y;
+    let dw6y_dq5: f64 = -s6 * w5y;
+    let da6x_dq5: f64 = c6 * a5y;
+    let da6y_dq5: f64 = -s6 * a5y;
+    let ddw6x_dq5: f64 = c6 * ddw5x_dq5 + qd[5] * dw6y_dq5;
+    let ddw6y_dq5: f64 = -s6 * ddw5x_dq5 - qd[5] * dw6x_dq5;
+    let du6_13_dq5: f64 = ddw6y_dq5 + w6z * dw6x_dq5 - w6x * dw5y_dq5;
+    let du6_23_dq5: f64 = w6z * dw6y_dq5 - w6y * dw5y_dq5 - ddw6x_dq5;
+    let dac6x_dq5: f64 = da6x_dq5 + 1.554 * du6_13_dq5;
+    let dac6y_dq5: f64 = da6y_dq5 + 1.554 * du6_23_dq5;
+    let dac6z_dq5: f64 = -da5y_dq5
+        - 1.554 * (2.0 * w6x * dw6x_dq5 + 2.0 * w6y * dw6y_dq5);
+    let df6x_dq5: f64 = 0.51 * dac6x_dq5;
+    let df6y_dq5: f64 = 0.51 * dac6y_dq5;
+    let df6z_dq5: f64 = 0.51 * dac6z_dq5;
+    let didw6x_dq5: f64 = 0.013 * ddw6x_dq5;
+    let didw6y_dq5: f64 = 0.013 * ddw6y_dq5;
+    let didw6z_dq5: f64 = -0.0003 * ddw5y_dq5;
+    let diw6x_dq5: f64 = 0.013 * dw6x_dq5;
+    let t103: f64 = -0.013 * dw6y_dq5;
+    let t104: f64 = 0.0003 * dw5y_dq5;
+    let dtau6_dq5: f64 = iw6y * dw6x_dq5 - w6x * t103
+        - (iw6x * dw6y_dq5 + w6y * diw6x_dq5) + didw6z_dq5;
+    let dn6x_dq5: f64 = didw6x_dq5 + iw6z * dw6y_dq5 - w6y * t104
+        + (iw6y * dw5y_dq5 + w6z * t103) - 0.79254 * dac6y_dq5;
+    let dn6y_dq5: f64 = didw6y_dq5 + w6z * diw6x_dq5 - iw6x * dw5y_dq5
+        - (iw6z * dw6x_dq5 - w6x * t104) + 0.79254 * dac6x_dq5;
+    let du5_12_dq5: f64 = t50 + w5x * dw5y_dq5;
+    let du5_13_dq5: f64 = t52 + ddw5y_dq5;
+    let t105: f64 = w5z * dw5y_dq5;
+    let du5_23_dq5: f64 = t105 - ddw5x_dq5;
+    let du5_32_dq5: f64 = ddw5x_dq5 + t105;
+    let dac5x_dq5: f64 = a5y - 0.003 * du5_12_dq5 + 0.566 * du5_13_dq5;
+    let dac5y_dq5: f64 = da5y_dq5 + 0.006 * t51 + 0.566 * du5_23_dq5;
+    let dac5z_dq5: f64 = -0.003 * du5_32_dq5
+        - 0.566 * (2.0 * t51 + 2.0 * w5y * dw5y_dq5);
+    let didw5x_dq5: f64 = 0.003 * ddw5x_dq5;
+    let diw5x_dq5: f64 = 0.003 * w5y;
+    let df5x_dq5: f64 = c6 * df6x_dq5 - s6 * df6y_dq5 + 0.63 * dac5x_dq5;
+    let df5y_dq5: f64 = 0.63 * dac5y_dq5 - df6z_dq5;
+    let df5z_dq5: f64 = s6 * df6x_dq5 + c6 * df6y_dq5 + 0.63 * dac5z_dq5;
+    let dn5x_dq5: f64 = c6 * dn6x_dq5 - s6 * dn6y_dq5 + didw5x_dq5 + iw5z * dw5y_dq5
+        - 0.00189 * dac5z_dq5 - 0.356_579_999_999_999_95 * dac5y_dq5;
+    let dn5y_dq5: f64 = w5z * diw5x_dq5 - t53 + 0.356_579_999_999_999_95 * dac5x_dq5
+        - dtau6_dq5;
+    let dtau5_dq5: f64 = s6 * dn6x_dq5 + c6 * dn6y_dq5 + 0.00189 * dac5x_dq5
+        - (iw5x * dw5y_dq5 + w5y * diw5x_dq5);
+    let df4x_dq5: f64 = c5 * df5x_dq5 - t56 - (t57 + s5 * df5y_dq5);
+    let dtau3_dq5: f64 = -(t54 + s5 * df5x_dq5 + t55 + c5 * df5y_dq5);
+    let dn4x_dq5: f64 = c5 * dn5x_dq5 - t60 - (t61 + s5 * dn5y_dq5);
+    let dtau4_dq5: f64 = -(t58 + s5 * dn5x_dq5 + t59 + c5 * dn5y_dq5);
+    let df3x_dq5: f64 = c4 * df4x_dq5 - s4 * df5z_dq5;
+    let df3y_dq5: f64 = s4 * df4x_dq5 + c4 * df5z_dq5;
+    let dn3x_dq5: f64 = c4 * dn4x_dq5 - s4 * dtau5_dq5;
+    let dn3y_dq5: f64 = s4 * dn4x_dq5 + c4 * dtau5_dq5 - 0.0203 * dtau3_dq5;
+    let dn3z_dq5: f64 = dtau4_dq5 + 0.0203 * df3y_dq5;
+    let dtau2_dq5: f64 = -(dn3x_dq5 - q[2] * df3y_dq5);
+    let dn2x_dq5: f64 = dn3y_dq5 + q[2] * df3x_dq5 + 0.154 * dtau3_dq5;
+    let dn2y_dq5: f64 = 0.154 * df3y_dq5 - dn3z_dq5;
+    let dtau1_dq5: f64 = -(s2 * dn2x_dq5 + c2 * dn2y_dq5);
+    let dw6y_dq6: f64 = -t30 - t31;
+    let da6y_dq6: f64 = -t35 - t36;
+    let ddw6x_dq6: f64 = t34 + qd[5] * dw6y_dq6;
+    let ddw6y_dq6: f64 = -t32 - t33 - t37;
+    let du6_13_dq6: f64 = t38 + ddw6y_dq6;
+    let du6_23_dq6: f64 = w6z * dw6y_dq6 - ddw6x_dq6;
+    let dac6x_dq6: f64 = a6y + 1.554 * du6_13_dq6;
+    let dac6y_dq6: f64 = da6y_dq6 + 1.554 * du6_23_dq6;
+    let df6x_dq6: f64 = 0.51 * dac6x_dq6;
+    let df6y_dq6: f64 = 0.51 * dac6y_dq6;
+    let df5y_dq6: f64 = 0.79254 * (2.0 * w6x * w6y + 2.0 * w6y * dw6y_dq6);
+    let didw6x_dq6: f64 = 0.013 * ddw6x_dq6;
+    let didw6y_dq6: f64 = 0.013 * ddw6y_dq6;
+    let diw6y_dq6: f64 = 0.013 * dw6y_dq6;
+    let t106: f64 = w6y * iw6y;
+    let dtau6_dq6: f64 = t106 + w6x * diw6y_dq6 - (t106 + iw6x * dw6y_dq6);
+    let dn6x_dq6: f64 = didw6x_dq6 + iw6z * dw6y_dq6 - w6z * diw6y_dq6
+        - 0.79254 * dac6y_dq6;
+    let dn6y_dq6: f64 = didw6y_dq6 + t40 - t39 + 0.79254 * dac6x_dq6;
+    let df5x_dq6: f64 = c6 * df6x_dq6 - t43 - (t44 + s6 * df6y_dq6);
+    let df5z_dq6: f64 = t41 + s6 * df6x_dq6 + t42 + c6 * df6y_dq6;
+    let dn5x_dq6: f64 = c6 * dn6x_dq6 - t47 - (t48 + s6 * dn6y_dq6);
+    let dtau5_dq6: f64 = t45 + s6 * dn6x_dq6 + t46 + c6 * dn6y_dq6;
+    let df4x_dq6: f64 = c5 * df5x_dq6 - s5 * df5y_dq6;
+    let dtau3_dq6: f64 = -(s5 * df5x_dq6 + c5 * df5y_dq6);
+    let dn4x_dq6: f64 = c5 * dn5x_dq6 + s5 * dtau6_dq6;
+    let dtau4_dq6: f64 = -(s5 * dn5x_dq6 - c5 * dtau6_dq6);
+    let df3x_dq6: f64 = c4 * df4x_dq6 - s4 * df5z_dq6;
+    let df3y_dq6: f64 = s4 * df4x_dq6 + c4 * df5z_dq6;
+    let dn3x_dq6: f64 = c4 * dn4x_dq6 - s4 * dtau5_dq6;
+    let dn3y_dq6: f64 = s4 * dn4x_dq6 + c4 * dtau5_dq6 - 0.0203 * dtau3_dq6;
+    let dn3z_dq6: f64 = dtau4_dq6 + 0.0203 * df3y_dq6;
+    let dtau2_dq6: f64 = -(dn3x_dq6 - q[2] * df3y_dq6);
+    let dn2x_dq6: f64 = dn3y_dq6 + q[2] * df3x_dq6 + 0.154 * dtau3_dq6;
+    let dn2y_dq6: f64 = 0.154 * df3y_dq6 - dn3z_dq6;
+    let dtau1_dq6: f64 = -(s2 * dn2x_dq6 + c2 * dn2y_dq6);
+    let t107: f64 = c2 * qd[1];
+    let ddw2y_dqd1: f64 = s2 * qd[1];
+    let t108: f64 = s2 * ddw2y_dqd2;
+    let t109: f64 = 2.0 * t108;
+    let t110: f64 = s2 * w3z + c2 * ddw2y_dqd2;
+    let t111: f64 = t109 + 2.0 * c2 * w3z;
+    let da3y_dqd1: f64 = -q[2] * t110;
+    let da3z_dqd1: f64 = -q[2] * t109;
+    let da3x_dqd1: f64 = 0.154 * t111 - q[2] * 2.0 * t107 - s2 * da3y_dqd2;
+    let t112: f64 = -0.0203 * t111;
+    let t113: f64 = da3x_dqd1 + t112;
+    let t114: f64 = s2 * s4;
+    let t115: f64 = s2 * c4;
+    let da4x_dqd1: f64 = c4 * t113 + s4 * da3y_dqd1;
+    let da4y_dqd1: f64 = c4 * da3y_dqd1 - s4 * t113;
+    let ddw4x_dqd1: f64 = -s4 * t107 - qd[3] * t115;
+    let ddw4y_dqd1: f64 = qd[3] * t114 - c4 * t107;
+    let dw5x_dqd1: f64 = -c5 * t114 - c2 * s5;
+    let dw5y_dqd1: f64 = s5 * t114 - c2 * c5;
+    let da5x_dqd1: f64 = c5 * da4x_dqd1 - s5 * da3z_dqd1;
+    let da5y_dqd1: f64 = -s5 * da4x_dqd1 - c5 * da3z_dqd1;
+    let ddw5x_dqd1: f64 = c5 * ddw4x_dqd1 + s5 * ddw2y_dqd1 + qd[4] * dw5y_dqd1;
+    let ddw5y_dqd1: f64 = c5 * ddw2y_dqd1 - s5 * ddw4x_dqd1 - qd[4] * dw5x_dqd1;
+    let dw6x_dqd1: f64 = c6 * dw5x_dqd1 - s6 * t115;
+    let dw6y_dqd1: f64 = -s6 * dw5x_dqd1 - c6 * t115;
+    let da6x_dqd1: f64 = c6 * da5x_dqd1 + s6 * da4y_dqd1;
+    let da6y_dqd1: f64 = c6 * da4y_dqd1 - s6 * da5x_dqd1;
+    let ddw6x_dqd1: f64 = c6 * ddw5x_dqd1 + s6 * ddw4y_dqd1 + qd[5] * dw6y_dqd1;
+    let ddw6y_dqd1: f64 = c6 * ddw4y_dqd1 - s6 * ddw5x_dqd1 - qd[5] * dw6x_dqd1;
+    let du6_13_dqd1: f64 = ddw6y_dqd1 + w6z * dw6x_dqd1 - w6x * dw5y_dqd1;
+    let du6_23_dqd1: f64 = w6z * dw6y_dqd1 - w6y * dw5y_dqd1 - ddw6x_dqd1;
+    let dac6x_dqd1: f64 = da6x_dqd1 + 1.554 * du6_13_dqd1;
+    let dac6y_dqd1: f64 = da6y_dqd1 + 1.554 * du6_23_dqd1;
+    let dac6z_dqd1: f64 = -da5y_dqd1
+        - 1.554 * (2.0 * w6x * dw6x_dqd1 + 2.0 * w6y * dw6y_dqd1);
+    let df6x_dqd1: f64 = 0.51 * dac6x_dqd1;
+    let df6y_dqd1: f64 = 0.51 * dac6y_dqd1;
+    let df6z_dqd1: f64 = 0.51 * dac6z_dqd1;
+    let didw6x_dqd1: f64 = 0.013 * ddw6x_dqd1;
+    let didw6y_dqd1: f64 = 0.013 * ddw6y_dqd1;
+    let didw6z_dqd1: f64 = -0.0003 * ddw5y_dqd1;
+    let diw6x_dqd1: f64 = 0.013 * dw6x_dqd1;
+    let diw6y_dqd1: f64 = 0.013 * dw6y_dqd1;
+    let t116: f64 = 0.0003 * dw5y_dqd1;
+    let dtau6_dqd1: f64 = iw6y * dw6x_dqd1 + w6x * diw6y_dqd1
+        - (iw6x * dw6y_dqd1 + w6y * diw6x_dqd1) + didw6z_dqd1;
+    let dn6x_dqd1: f64 = didw6x_dqd1 + iw6z * dw6y_dqd1 - w6y * t116
+        - (w6z * diw6y_dqd1 - iw6y * dw5y_dqd1) - 0.79254 * dac6y_dqd1;
+    let dn6y_dqd1: f64 = didw6y_dqd1 + w6z * diw6x_dqd1 - iw6x * dw5y_dqd1
+        - (iw6z * dw6x_dqd1 - w6x * t116) + 0.79254 * dac6x_dqd1;
+    let t117: f64 = 2.0 * w5x * dw5x_dqd1;
+    let du5_12_dqd1: f64 = w5y * dw5x_dqd1 + w5x * dw5y_dqd1 - ddw4y_dqd1;
+    let du5_13_dqd1: f64 = ddw5y_dqd1 + w5z * dw5x_dqd1 - w5x * t115;
+    let t118: f64 = w5z * dw5y_dqd1 - w5y * t115;
+    let du5_23_dqd1: f64 = t118 - ddw5x_dqd1;
+    let du5_32_dqd1: f64 = ddw5x_dqd1 + t118;
+    let dac5x_dqd1: f64 = da5x_dqd1 - 0.003 * du5_12_dqd1 + 0.566 * du5_13_dqd1;
+    let dac5y_dqd1: f64 = da5y_dqd1 + 0.003 * (t117 - 2.0 * w5z * t115)
+        + 0.566 * du5_23_dqd1;
+    let dac5z_dqd1: f64 = da4y_dqd1 - 0.003 * du5_32_dqd1
+        - 0.566 * (t117 + 2.0 * w5y * dw5y_dqd1);
+    let didw5x_dqd1: f64 = 0.003 * ddw5x_dqd1;
+    let didw5z_dqd1: f64 = 0.0004 * ddw4y_dqd1;
+    let diw5x_dqd1: f64 = 0.003 * dw5x_dqd1;
+    let t119: f64 = 0.0004 * t115;
+    let df5x_dqd1: f64 = c6 * df6x_dqd1 - s6 * df6y_dqd1 + 0.63 * dac5x_dqd1;
+    let df5y_dqd1: f64 = 0.63 * dac5y_dqd1 - df6z_dqd1;
+    let df5z_dqd1: f64 = s6 * df6x_dqd1 + c6 * df6y_dqd1 + 0.63 * dac5z_dqd1;
+    let dn5x_dqd1: f64 = c6 * dn6x_dqd1 - s6 * dn6y_dqd1 + didw5x_dqd1 + iw5z * dw5y_dqd1
+        - w5y * t119 - 0.00189 * dac5z_dqd1 - 0.356_579_999_999_999_95 * dac5y_dqd1;
+    let dn5y_dqd1: f64 = w5z * diw5x_dqd1 - iw5x * t115 - (iw5z * dw5x_dqd1 - w5x * t119)
+        + 0.356_579_999_999_999_95 * dac5x_dqd1 - dtau6_dqd1;
+    let dtau5_dqd1: f64 = s6 * dn6x_dqd1 + c6 * dn6y_dqd1 + didw5z_dqd1
+        - (iw5x * dw5y_dqd1 + w5y * diw5x_dqd1) + 0.00189 * dac5x_dqd1;
+    let t120: f64 = -2.0 * w4x * t114;
+    let du4_12_dqd1: f64 = ddw2y_dqd1 - w4y * t114 - w4x * t115;
+    let du4_13_dqd1: f64 = ddw4y_dqd1 + c2 * w4x - w4z * t114;
+    let t121: f64 = c2 * w4y - w4z * t115;
+    let du4_23_dqd1: f64 = t121 - ddw4x_dqd1;
+    let du4_32_dqd1: f64 = ddw4x_dqd1 + t121;
+    let dac4x_dqd1: f64 = da4x_dqd1 - 0.054 * du4_12_dqd1 - 0.092 * du4_13_dqd1;
+    let dac4y_dqd1: f64 = da4y_dqd1 + 0.054 * (t120 + 2.0 * c2 * w4z)
+        - 0.092 * du4_23_dqd1;
+    let dac4z_dqd1: f64 = da3z_dqd1 + 0.092 * (t120 - 2.0 * w4y * t115)
+        - 0.054 * du4_32_dqd1;
+    let didw4x_dqd1: f64 = 0.002 * ddw4x_dqd1;
+    let didw4y_dqd1: f64 = 0.001 * ddw4y_dqd1;
+    let didw4z_dqd1: f64 = -0.001 * ddw2y_dqd1;
+    let t122: f64 = 0.002 * t114;
+    let t123: f64 = 0.001 * t115;
+    let diw4z_dqd1: f64 = 0.001 * c2;
+    let df4x_dqd1: f64 = c5 * df5x_dqd1 - s5 * df5y_dqd1 + 1.08 * dac4x_dqd1;
+    let df4y_dqd1: f64 = df5z_dqd1 + 1.08 * dac4y_dqd1;
+    let df4z_dqd1: f64 = 1.08 * dac4z_dqd1 - (s5 * df5x_dqd1 + c5 * df5y_dqd1);
+    let dn4x_dqd1: f64 = c5 * dn5x_dqd1 - s5 * dn5y_dqd1 + didw4x_dqd1 + w4y * diw4z_dqd1
+        - iw4z * t115 - (c2 * iw4y - w4z * t123) + 0.09936 * dac4y_dqd1
+        - 0.058_320_000_000_000_004 * dac4z_dqd1;
+    let dn4y_dqd1: f64 = dtau5_dqd1 + didw4y_dqd1 + c2 * iw4x - w4z * t122
+        - (w4x * diw4z_dqd1 - iw4z * t114) - 0.09936 * dac4x_dqd1;
+    let dtau4_dqd1: f64 = -iw4y * t114 - w4x * t123 + (iw4x * t115 + w4y * t122)
+        + didw4z_dqd1 + 0.058_320_000_000_000_004 * dac4x_dqd1
+        - (s5 * dn5x_dqd1 + c5 * dn5y_dqd1);
+    let t124: f64 = s4 * df4x_dqd1 + c4 * df4y_dqd1;
+    let dac3x_dqd1: f64 = da3x_dqd1 + t112 + 12.894 * t107;
+    let dac3y_dqd1: f64 = da3y_dqd1 + 6.447 * t110;
+    let dac3z_dqd1: f64 = da3z_dqd1 + 12.894 * t108;
+    let didw3y_dqd1: f64 = -2.51 * t107;
+    let didw3z_dqd1: f64 = -0.006 * ddw2y_dqd1;
+    let t125: f64 = 2.51 * s2;
+    let diw3z_dqd1: f64 = 0.006 * c2;
+    let df3x_dqd1: f64 = c4 * df4x_dqd1 - s4 * df4y_dqd1 + 4.25 * dac3x_dqd1;
+    let df3y_dqd1: f64 = t124 + 4.25 * dac3y_dqd1;
+    let dtau3_dqd1: f64 = df4z_dqd1 + 4.25 * dac3z_dqd1;
+    let dn3x_dqd1: f64 = c4 * dn4x_dqd1 - s4 * dn4y_dqd1 + c2 * t75 + w3z * t125
+        - (s2 * iw3z + ddw2y_dqd2 * diw3z_dqd1) + 27.39975 * dac3y_dqd1;
+    let dn3y_dqd1: f64 = s4 * dn4x_dqd1 + c4 * dn4y_dqd1 - 0.0203 * df4z_dqd1
+        + qd[1] * diw3z_dqd1 - c2 * t74 + didw3y_dqd1 - 27.39975 * dac3x_dqd1
+        - 0.086_274_999_999_999_99 * dac3z_dqd1;
+    let dn3z_dqd1: f64 = dtau4_dqd1 + 0.0203 * t124 + qd[1] * t125 - s2 * t74
+        + didw3z_dqd1 + 0.086_274_999_999_999_99 * dac3y_dqd1;
+    let didw2x_dqd1: f64 = -0.108 * t107;
+    let didw2y_dqd1: f64 = 0.1 * ddw2y_dqd1;
+    let t126: f64 = 0.108 * s2;
+    let t127: f64 = 0.1 * c2;
+    let dn2x_dqd1: f64 = dn3y_dqd1 + q[2] * df3x_dqd1 + 0.154 * dtau3_dqd1 + qd[1] * t127
+        - c2 * iw2z + didw2x_dqd1;
+    let dn2y_dqd1: f64 = 0.154 * df3y_dqd1 - dn3z_dqd1 + didw2y_dqd1 + s2 * iw2z
+        - qd[1] * t126;
+    let dtau2_dqd1: f64 = s2 * t79 + ddw2y_dqd2 * t127 - (c2 * t78 + w3z * t126)
+        - (dn3x_dqd1 - q[2] * df3y_dqd1);
+    let dtau1_dqd1: f64 = -(s2 * dn2x_dqd1 + c2 * dn2y_dqd1);
+    let da3y_dqd3: f64 = 2.0 * qd[1];
+    let da3x_dqd2: f64 = -q[2] * 2.0 * w3z;
+    let da3z_dqd2: f64 = -q[2] * da3y_dqd3;
+    let da4x_dqd2: f64 = c4 * da3x_dqd2 + s4 * da3y_dqd2;
+    let da4y_dqd2: f64 = c4 * da3y_dqd2 - s4 * da3x_dqd2;
+    let ddw4x_dqd2: f64 = dw4x_dq2 + s4 * qd[3];
+    let ddw4y_dqd2: f64 = dw4y_dq2 + c4 * qd[3];
+    let t128: f64 = c4 * c5;
+    let dw5y_dqd2: f64 = c4 * s5;
+    let da5x_dqd2: f64 = c5 * da4x_dqd2 - s5 * da3z_dqd2;
+    let da5y_dqd2: f64 = -s5 * da4x_dqd2 - c5 * da3z_dqd2;
+    let ddw5x_dqd2: f64 = t85 + c5 * ddw4x_dqd2 + qd[4] * dw5y_dqd2;
+    let ddw5y_dqd2: f64 = t86 - s5 * ddw4x_dqd2 + qd[4] * t128;
+    let dw6x_dqd2: f64 = s4 * s6 - c6 * t128;
+    let dw6y_dqd2: f64 = s6 * t128 + s4 * c6;
+    let da6x_dqd2: f64 = c6 * da5x_dqd2 + s6 * da4y_dqd2;
+    let da6y_dqd2: f64 = c6 * da4y_dqd2 - s6 * da5x_dqd2;
+    let ddw6x_dqd2: f64 = c6 * ddw5x_dqd2 + s6 * ddw4y_dqd2 + qd[5] * dw6y_dqd2;
+    let ddw6y_dqd2: f64 = c6 * ddw4y_dqd2 - s6 * ddw5x_dqd2 - qd[5] * dw6x_dqd2;
+    let du6_13_dqd2: f64 = ddw6y_dqd2 + w6z * dw6x_dqd2 - w6x * dw5y_dqd2;
+    let du6_23_dqd2: f64 = w6z * dw6y_dqd2 - w6y * dw5y_dqd2 - ddw6x_dqd2;
+    let dac6x_dqd2: f64 = da6x_dqd2 + 1.554 * du6_13_dqd2;
+    let dac6y_dqd2: f64 = da6y_dqd2 + 1.554 * du6_23_dqd2;
+    let dac6z_dqd2: f64 = -da5y_dqd2
+        - 1.554 * (2.0 * w6x * dw6x_dqd2 + 2.0 * w6y * dw6y_dqd2);
+    let df6x_dqd2: f64 = 0.51 * dac6x_dqd2;
+    let df6y_dqd2: f64 = 0.51 * dac6y_dqd2;
+    let df6z_dqd2: f64 = 0.51 * dac6z_dqd2;
+    let didw6x_dqd2: f64 = 0.013 * ddw6x_dqd2;
+    let didw6y_dqd2: f64 = 0.013 * ddw6y_dqd2;
+    let didw6z_dqd2: f64 = -0.0003 * ddw5y_dqd2;
+    let diw6x_dqd2: f64 = 0.013 * dw6x_dqd2;
+    let diw6y_dqd2: f64 = 0.013 * dw6y_dqd2;
+    let t129: f64 = 0.0003 * dw5y_dqd2;
+    let dtau6_dqd2: f64 = iw6y * dw6x_dqd2 + w6x * diw6y_dqd2
+        - (iw6x * dw6y_dqd2 + w6y * diw6x_dqd2) + didw6z_dqd2;
+    let dn6x_dqd2: f64 = didw6x_dqd2 + iw6z * dw6y_dqd2 - w6y * t129
+        - (w6z * diw6y_dqd2 - iw6y * dw5y_dqd2) - 0.79254 * dac6y_dqd2;
+    let dn6y_dqd2: f64 = didw6y_dqd2 + w6z * diw6x_dqd2 - iw6x * dw5y_dqd2
+        - (iw6z * dw6x_dqd2 - w6x * t129) + 0.79254 * dac6x_dqd2;
+    let t130: f64 = -2.0 * w5x * t128;
+    let du5_12_dqd2: f64 = w5x * dw5y_dqd2 - w5y * t128 - ddw4y_dqd2;
+    let du5_13_dqd2: f64 = ddw5y_dqd2 + s4 * w5x - w5z * t128;
+    let t131: f64 = w5z * dw5y_dqd2 + s4 * w5y;
+    let du5_23_dqd2: f64 = t131 - ddw5x_dqd2;
+    let du5_32_dqd2: f64 = ddw5x_dqd2 + t131;
+    let dac5x_dqd2: f64 = da5x_dqd2 - 0.003 * du5_12_dqd2 + 0.566 * du5_13_dqd2;
+    let dac5y_dqd2: f64 = da5y_dqd2 + 0.003 * (t130 + 2.0 * s4 * w5z)
+        + 0.566 * du5_23_dqd2;
+    let dac5z_dqd2: f64 = da4y_dqd2 - 0.003 * du5_32_dqd2
+        - 0.566 * (t130 + 2.0 * w5y * dw5y_dqd2);
+    let didw5x_dqd2: f64 = 0.003 * ddw5x_dqd2;
+    let didw5z_dqd2: f64 = 0.0004 * ddw4y_dqd2;
+    let t132: f64 = 0.003 * t128;
+    let diw5z_dqd2: f64 = 0.0004 * s4;
+    let df5x_dqd2: f64 = c6 * df6x_dqd2 - s6 * df6y_dqd2 + 0.63 * dac5x_dqd2;
+    let df5y_dqd2: f64 = 0.63 * dac5y_dqd2 - df6z_dqd2;
+    let df5z_dqd2: f64 = s6 * df6x_dqd2 + c6 * df6y_dqd2 + 0.63 * dac5z_dqd2;
+    let dn5x_dqd2: f64 = c6 * dn6x_dqd2 - s6 * dn6y_dqd2 + didw5x_dqd2 + iw5z * dw5y_dqd2
+        + w5y * diw5z_dqd2 - 0.00189 * dac5z_dqd2
+        - 0.356_579_999_999_999_95 * dac5y_dqd2;
+    let dn5y_dqd2: f64 = s4 * iw5x - w5z * t132 - (w5x * diw5z_dqd2 - iw5z * t128)
+        + 0.356_579_999_999_999_95 * dac5x_dqd2 - dtau6_dqd2;
+    let dtau5_dqd2: f64 = s6 * dn6x_dqd2 + c6 * dn6y_dqd2 + didw5z_dqd2
+        - (iw5x * dw5y_dqd2 - w5y * t132) + 0.00189 * dac5x_dqd2;
+    let t133: f64 = c4 * w4x;
+    let du4_12_dqd2: f64 = ddw2y_dqd2 + s4 * w4x - c4 * w4y;
+    let du4_13_dqd2: f64 = ddw4y_dqd2 - c4 * w4z;
+    let t134: f64 = s4 * w4z;
+    let du4_23_dqd2: f64 = t134 - ddw4x_dqd2;
+    let du4_32_dqd2: f64 = ddw4x_dqd2 + t134;
+    let dac4x_dqd2: f64 = da4x_dqd2 - 0.054 * du4_12_dqd2 - 0.092 * du4_13_dqd2;
+    let dac4y_dqd2: f64 = da4y_dqd2 - 0.108 * t133 - 0.092 * du4_23_dqd2;
+    let dac4z_dqd2: f64 = da3z_dqd2 + 0.092 * (2.0 * s4 * w4y - 2.0 * t133)
+        - 0.054 * du4_32_dqd2;
+    let didw4x_dqd2: f64 = 0.002 * ddw4x_dqd2;
+    let didw4y_dqd2: f64 = 0.001 * ddw4y_dqd2;
+    let t135: f64 = 0.002 * c4;
+    let diw4y_dqd2: f64 = 0.001 * s4;
+    let df4x_dqd2: f64 = c5 * df5x_dqd2 - s5 * df5y_dqd2 + 1.08 * dac4x_dqd2;
+    let df4y_dqd2: f64 = df5z_dqd2 + 1.08 * dac4y_dqd2;
+    let df4z_dqd2: f64 = 1.08 * dac4z_dqd2 - (s5 * df5x_dqd2 + c5 * df5y_dqd2);
+    let dn4x_dqd2: f64 = c5 * dn5x_dqd2 - s5 * dn5y_dqd2 + didw4x_dqd2 + s4 * iw4z
+        - w4z * diw4y_dqd2 + 0.09936 * dac4y_dqd2
+        - 0.058_320_000_000_000_004 * dac4z_dqd2;
+    let dn4y_dqd2: f64 = dtau5_dqd2 + didw4y_dqd2 + c4 * iw4z - w4z * t135
+        - 0.09936 * dac4x_dqd2;
+    let dtau4_dqd2: f64 = w4x * diw4y_dqd2 - c4 * iw4y - (s4 * iw4x - w4y * t135)
+        + diw4z_dq2 + 0.058_320_000_000_000_004 * dac4x_dqd2
+        - (s5 * dn5x_dqd2 + c5 * dn5y_dqd2);
+    let t136: f64 = s4 * df4x_dqd2 + c4 * df4y_dqd2;
+    let dac3x_dqd2: f64 = da3x_dqd2 + 12.894 * w3z;
+    let dac3z_dqd2: f64 = da3z_dqd2 + 12.894 * qd[1];
+    let df3x_dqd2: f64 = c4 * df4x_dqd2 - s4 * df4y_dqd2 + 4.25 * dac3x_dqd2;
+    let df3y_dqd2: f64 = t136 + 8.5 * qd[2];
+    let dtau3_dqd2: f64 = df4z_dqd2 + 4.25 * dac3z_dqd2;
+    let dn3x_dqd2: f64 = c4 * dn4x_dqd2 - s4 * dn4y_dqd2 + 54.7995 * qd[2];
+    let dn3y_dqd2: f64 = s4 * dn4x_dqd2 + c4 * dn4y_dqd2 - 0.0203 * df4z_dqd2
+        - 27.39975 * dac3x_dqd2 - 0.086_274_999_999_999_99 * dac3z_dqd2
+        - 5.013_999_999_999_999 * w3z;
+    let dn3z_dqd2: f64 = dtau4_dqd2 + 0.0203 * t136 + diw3z_dq2
+        + 0.172_549_999_999_999_98 * qd[2];
+    let dtau2_dqd2: f64 = -(dn3x_dqd2 - q[2] * df3y_dqd2);
+    let dn2x_dqd2: f64 = dn3y_dqd2 + q[2] * df3x_dqd2 + 0.154 * dtau3_dqd2
+        - 0.025_999_999_999_999_995 * w3z;
+    let dn2y_dqd2: f64 = 0.154 * df3y_dqd2 - dn3z_dqd2
+        + 0.010_000_000_000_000_009 * ddw2y_dqd2;
+    let dtau1_dqd2: f64 = -(s2 * dn2x_dqd2 + c2 * dn2y_dqd2);
+    let t137: f64 = 2.0 * ddw2y_dqd2;
+    let da4x_dqd3: f64 = s4 * da3y_dqd3 - c4 * t137;
+    let da4y_dqd3: f64 = s4 * t137 + c4 * da3y_dqd3;
+    let da5x_dqd3: f64 = c5 * da4x_dqd3;
+    let da6z_dqd3: f64 = s5 * da4x_dqd3;
+    let da6x_dqd3: f64 = c6 * da5x_dqd3 + s6 * da4y_dqd3;
+    let da6y_dqd3: f64 = c6 * da4y_dqd3 - s6 * da5x_dqd3;
+    let df6x_dqd3: f64 = 0.51 * da6x_dqd3;
+    let df6y_dqd3: f64 = 0.51 * da6y_dqd3;
+    let t138: f64 = 0.79254 * da6y_dqd3;
+    let dn6y_dqd3: f64 = 0.79254 * da6x_dqd3;
+    let dn5y_dqd3: f64 = 0.356_579_999_999_999_95 * da5x_dqd3;
+    let df5x_dqd3: f64 = c6 * df6x_dqd3 - s6 * df6y_dqd3 + 0.63 * da5x_dqd3;
+    let t139: f64 = 1.140_000_000_000_000_1 * da6z_dqd3;
+    let df5z_dqd3: f64 = s6 * df6x_dqd3 + c6 * df6y_dqd3 + 0.63 * da4y_dqd3;
+    let dn5x_dqd3: f64 = -c6 * t138 - s6 * dn6y_dqd3
+        + 0.356_579_999_999_999_95 * da6z_dqd3 - 0.00189 * da4y_dqd3;
+    let dtau5_dqd3: f64 = c6 * dn6y_dqd3 - s6 * t138 + 0.00189 * da5x_dqd3;
+    let dtau3_dqd3: f64 = -(s5 * df5x_dqd3 - c5 * t139);
+    let df4x_dqd3: f64 = c5 * df5x_dqd3 + s5 * t139 + 1.08 * da4x_dqd3;
+    let df4y_dqd3: f64 = df5z_dqd3 + 1.08 * da4y_dqd3;
+    let dn4x_dqd3: f64 = c5 * dn5x_dqd3 - s5 * dn5y_dqd3 + 0.09936 * da4y_dqd3;
+    let dn4y_dqd3: f64 = dtau5_dqd3 - 0.09936 * da4x_dqd3;
+    let dtau4_dqd3: f64 = 0.058_320_000_000_000_004 * da4x_dqd3
+        - (s5 * dn5x_dqd3 + c5 * dn5y_dqd3);
+    let t140: f64 = s4 * df4x_dqd3 + c4 * df4y_dqd3;
+    let df3x_dqd3: f64 = c4 * df4x_dqd3 - s4 * df4y_dqd3 - 8.5 * ddw2y_dqd2;
+    let df3y_dqd3: f64 = t140 + 8.5 * qd[1];
+    let dn3x_dqd3: f64 = c4 * dn4x_dqd3 - s4 * dn4y_dqd3 + 54.7995 * qd[1];
+    let dn3y_dqd3: f64 = s4 * dn4x_dqd3 + c4 * dn4y_dqd3 - 0.0203 * dtau3_dqd3
+        + 54.7995 * ddw2y_dqd2;
+    let dn3z_dqd3: f64 = dtau4_dqd3 + 0.0203 * t140 + 0.172_549_999_999_999_98 * qd[1];
+    let dtau2_dqd3: f64 = -(dn3x_dqd3 - q[2] * df3y_dqd3);
+    let dn2x_dqd3: f64 = dn3y_dqd3 + q[2] * df3x_dqd3 + 0.154 * dtau3_dqd3;
+    let dn2y_dqd3: f64 = 0.154 * df3y_dqd3 - dn3z_dqd3;
+    let dtau1_dqd3: f64 = -(s2 * dn2x_dqd3 + c2 * dn2y_dqd3);
+    let ddw5x_dqd4: f64 = dw5x_dq4 - c5 * qd[4];
+    let ddw5y_dqd4: f64 = s5 * qd[4] - dw6z_dq4;
+    let t141: f64 = s5 * c6;
+    let dw6y_dqd4: f64 = s5 * s6;
+    let ddw6x_dqd4: f64 = c6 * ddw5x_dqd4 - s6 * w4x + qd[5] * dw6y_dqd4;
+    let ddw6y_dqd4: f64 = -s6 * ddw5x_dqd4 - c6 * w4x + qd[5] * t141;
+    let du6_13_dqd4: f64 = ddw6y_dqd4 + c5 * w6x - w6z * t141;
+    let du6_23_dqd4: f64 = w6z * dw6y_dqd4 + c5 * w6y - ddw6x_dqd4;
+    let df6x_dqd4: f64 = 0.79254 * du6_13_dqd4;
+    let df6y_dqd4: f64 = 0.79254 * du6_23_dqd4;
+    let didw6x_dqd4: f64 = 0.013 * ddw6x_dqd4;
+    let didw6y_dqd4: f64 = 0.013 * ddw6y_dqd4;
+    let didw6z_dqd4: f64 = -0.0003 * ddw5y_dqd4;
+    let t142: f64 = 0.013 * t141;
+    let diw6y_dqd4: f64 = 0.013 * dw6y_dqd4;
+    let diw6z_dqd4: f64 = 0.0003 * c5;
+    let dtau6_dqd4: f64 = w6x * diw6y_dqd4 - iw6y * t141
+        - (iw6x * dw6y_dqd4 - w6y * t142) + didw6z_dqd4;
+    let dn6x_dqd4: f64 = didw6x_dqd4 + iw6z * dw6y_dqd4 + w6y * diw6z_dqd4
+        - (c5 * iw6y + w6z * diw6y_dqd4) - 1.231_607_16 * du6_23_dqd4;
+    let dn6y_dqd4: f64 = didw6y_dqd4 + c5 * iw6x - w6z * t142
+        - (w6x * diw6z_dqd4 - iw6z * t141) + 1.231_607_16 * du6_13_dqd4;
+    let t143: f64 = s5 * w5x;
+    let du5_12_dqd4: f64 = w4x - s5 * w5y - c5 * w5x;
+    let du5_13_dqd4: f64 = ddw5y_dqd4 - s5 * w5z;
+    let t144: f64 = -c5 * w5z;
+    let du5_23_dqd4: f64 = t144 - ddw5x_dqd4;
+    let du5_32_dqd4: f64 = ddw5x_dqd4 + t144;
+    let dac5x_dqd4: f64 = 0.566 * du5_13_dqd4 - 0.003 * du5_12_dqd4;
+    let dac5y_dqd4: f64 = 0.566 * du5_23_dqd4 - 0.006 * t143;
+    let dac5z_dqd4: f64 = -0.003 * du5_32_dqd4 - 0.566 * (-2.0 * t143 - 2.0 * c5 * w5y);
+    let didw5x_dqd4: f64 = 0.003 * ddw5x_dqd4;
+    let didw5z_dqd4: f64 = -0.0004 * w4x;
+    let t145: f64 = 0.003 * s5;
+    let df5x_dqd4: f64 = c6 * df6x_dqd4 - s6 * df6y_dqd4 + 0.63 * dac5x_dqd4;
+    let df5y_dqd4: f64 = 0.79254 * (2.0 * w6y * dw6y_dqd4 - 2.0 * w6x * t141)
+        + 0.63 * dac5y_dqd4;
+    let df5z_dqd4: f64 = s6 * df6x_dqd4 + c6 * df6y_dqd4 + 0.63 * dac5z_dqd4;
+    let dn5x_dqd4: f64 = c6 * dn6x_dqd4 - s6 * dn6y_dqd4 + didw5x_dqd4 - c5 * iw5z
+        - 0.00189 * dac5z_dqd4 - 0.356_579_999_999_999_95 * dac5y_dqd4;
+    let dn5y_dqd4: f64 = s5 * iw5z - w5z * t145 + 0.356_579_999_999_999_95 * dac5x_dqd4
+        - dtau6_dqd4;
+    let dtau5_dqd4: f64 = s6 * dn6x_dqd4 + c6 * dn6y_dqd4 + didw5z_dqd4
+        + (c5 * iw5x + w5y * t145) + 0.00189 * dac5x_dqd4;
+    let df4x_dqd4: f64 = c5 * df5x_dqd4 - s5 * df5y_dqd4;
+    let dtau4_dqd4: f64 = -(s5 * dn5x_dqd4 + c5 * dn5y_dqd4);
+    let df4y_dqd4: f64 = df5z_dqd4 + 0.116_640_000_000_000_01 * w4z;
+    let dtau3_dqd4: f64 = -(s5 * df5x_dqd4 + c5 * df5y_dqd4)
+        - 0.116_640_000_000_000_01 * w4y;
+    let dn4x_dqd4: f64 = c5 * dn5x_dqd4 - s5 * dn5y_dqd4 + 0.010_730_88 * w4z
+        + 0.008_298_56 * w4y;
+    let df3x_dqd4: f64 = c4 * df4x_dqd4 - s4 * df4y_dqd4;
+    let df3y_dqd4: f64 = s4 * df4x_dqd4 + c4 * df4y_dqd4;
+    let dn3x_dqd4: f64 = c4 * dn4x_dqd4 - s4 * dtau5_dqd4;
+    let dn3y_dqd4: f64 = s4 * dn4x_dqd4 + c4 * dtau5_dqd4 - 0.0203 * dtau3_dqd4;
+    let dn3z_dqd4: f64 = dtau4_dqd4 + 0.0203 * df3y_dqd4;
+    let dtau2_dqd4: f64 = -(dn3x_dqd4 - q[2] * df3y_dqd4);
+    let dn2x_dqd4: f64 = dn3y_dqd4 + q[2] * df3x_dqd4 + 0.154 * dtau3_dqd4;
+    let dn2y_dqd4: f64 = 0.154 * df3y_dqd4 - dn3z_dqd4;
+    let dtau1_dqd4: f64 = -(s2 * dn2x_dqd4 + c2 * dn2y_dqd4);
+    let ddw6x_dqd5: f64 = dw6x_dq5 + c6 * qd[5];
+    let ddw6y_dqd5: f64 = dw6y_dq5 - s6 * qd[5];
+    let du6_13_dqd5: f64 = ddw6y_dqd5 + s6 * w6z;
+    let du6_23_dqd5: f64 = c6 * w6z - ddw6x_dqd5;
+    let df6x_dqd5: f64 = 0.79254 * du6_13_dqd5;
+    let df6y_dqd5: f64 = 0.79254 * du6_23_dqd5;
+    let didw6x_dqd5: f64 = 0.013 * ddw6x_dqd5;
+    let didw6y_dqd5: f64 = 0.013 * ddw6y_dqd5;
+    let didw6z_dqd5: f64 = 0.0003 * w5x;
+    let diw6x_dqd5: f64 = 0.013 * s6;
+    let diw6y_dqd5: f64 = 0.013 * c6;
+    let dtau6_dqd5: f64 = didw6z_dqd5 + s6 * iw6y + w6x * diw6y_dqd5
+        - (c6 * iw6x + w6y * diw6x_dqd5);
+    let dn6x_dqd5: f64 = didw6x_dqd5 + c6 * iw6z - w6z * diw6y_dqd5
+        - 1.231_607_16 * du6_23_dqd5;
+    let dn6y_dqd5: f64 = didw6y_dqd5 + w6z * diw6x_dqd5 - s6 * iw6z
+        + 1.231_607_16 * du6_13_dqd5;
+    let df5x_dqd5: f64 = c6 * df6x_dqd5 - s6 * df6y_dqd5;
+    let dtau5_dqd5: f64 = s6 * dn6x_dqd5 + c6 * dn6y_dqd5;
+    let df5y_dqd5: f64 = 0.79254 * (2.0 * s6 * w6x + 2.0 * c6 * w6y) + 0.00378 * w5z;
+    let df5z_dqd5: f64 = s6 * df6x_dqd5 + c6 * df6y_dqd5 - 0.00378 * w5y;
+    let dn5x_dqd5: f64 = c6 * dn6x_dqd5 - s6 * dn6y_dqd5 + 0.003_411_34 * w5y
+        - 0.002_139_479_999_999_999_6 * w5z;
+    let dn5y_dqd5: f64 = 0.0026 * w5x - dtau6_dqd5;
+    let df4x_dqd5: f64 = c5 * df5x_dqd5 - s5 * df5y_dqd5;
+    let dtau3_dqd5: f64 = -(s5 * df5x_dqd5 + c5 * df5y_dqd5);
+    let dn4x_dqd5: f64 = c5 * dn5x_dqd5 - s5 * dn5y_dqd5;
+    let dtau4_dqd5: f64 = -(s5 * dn5x_dqd5 + c5 * dn5y_dqd5);
+    let df3x_dqd5: f64 = c4 * df4x_dqd5 - s4 * df5z_dqd5;
+    let df3y_dqd5: f64 = s4 * df4x_dqd5 + c4 * df5z_dqd5;
+    let dn3x_dqd5: f64 = c4 * dn4x_dqd5 - s4 * dtau5_dqd5;
+    let dn3y_dqd5: f64 = s4 * dn4x_dqd5 + c4 * dtau5_dqd5 - 0.0203 * dtau3_dqd5;
+    let dn3z_dqd5: f64 = dtau4_dqd5 + 0.0203 * df3y_dqd5;
+    let dtau2_dqd5: f64 = -(dn3x_dqd5 - q[2] * df3y_dqd5);
+    let dn2x_dqd5: f64 = dn3y_dqd5 + q[2] * df3x_dqd5 + 0.154 * dtau3_dqd5;
+    let dn2y_dqd5: f64 = 0.154 * df3y_dqd5 - dn3z_dqd5;
+    let dtau1_dqd5: f64 = -(s2 * dn2x_dqd5 + c2 * dn2y_dqd5);
+    let dn6x_dqd6: f64 = 0.000_299_999_999_999_999_9 * w6y;
+    let t146: f64 = 0.000_299_999_999_999_999_9 * w6x;
+    let dn5x_dqd6: f64 = c6 * dn6x_dqd6 + s6 * t146;
+    let dtau5_dqd6: f64 = s6 * dn6x_dqd6 - c6 * t146;
+    let dn4x_dqd6: f64 = c5 * dn5x_dqd6;
+    let dn2y_dqd6: f64 = s5 * dn5x_dqd6;
+    let dn3x_dqd6: f64 = c4 * dn4x_dqd6 - s4 * dtau5_dqd6;
+    let dn3y_dqd6: f64 = s4 * dn4x_dqd6 + c4 * dtau5_dqd6;
+    let dtau1_dqd6: f64 = -(s2 * dn3y_dqd6 + c2 * dn2y_dqd6);
+    (
+        [
+            [0.0, dtau1_dq2, dtau1_dq3, dtau1_dq4, dtau1_dq5, dtau1_dq6],
+            [0.0, dtau2_dq2, dtau2_dq3, dtau2_dq4, dtau2_dq5, dtau2_dq6],
+            [0.0, dtau3_dq2, dtau3_dq3, dtau3_dq4, dtau3_dq5, dtau3_dq6],
+            [0.0, dtau4_dq2, dtau4_dq3, dtau4_dq4, dtau4_dq5, dtau4_dq6],
+            [0.0, dtau5_dq2, dtau5_dq3, dtau5_dq4, dtau5_dq5, dtau5_dq6],
+            [0.0, dtau6_dq2, 0.0, dtau6_dq4, dtau6_dq5, dtau6_dq6],
+        ],
+        [
+            [dtau1_dqd1, dtau1_dqd2, dtau1_dqd3, dtau1_dqd4, dtau1_dqd5, dtau1_dqd6],
+            [dtau2_dqd1, dtau2_dqd2, dtau2_dqd3, dtau2_dqd4, dtau2_dqd5, -dn3x_dqd6],
+            [dtau3_dqd1, dtau3_dqd2, dtau3_dqd3, dtau3_dqd4, dtau3_dqd5, 0.0],
+            [dtau4_dqd1, dtau4_dqd2, dtau4_dqd3, dtau4_dqd4, dtau4_dqd5, -dn2y_dqd6],
+            [dtau5_dqd1, dtau5_dqd2, dtau5_dqd3, dtau5_dqd4, dtau5_dqd5, dtau5_dqd6],
+            [dtau6_dqd1, dtau6_dqd2, 0.0, dtau6_dqd4, dtau6_dqd5, 0.0],
+        ],
+    )
+}
+
 /// Joint accelerations under torques: solves `M(q) q̈ = τ − C(q, q̇) q̇ − g(q) − friction(q̇)` by an unrolled
 /// `LDLᵀ` factorisation of `M`. `M` is positive definite for every valid description (each joint moves a body
 /// with mass or inertia, or has armature), so the pivots `d` are positive and the divisions safe.
@@ -2268,6 +3267,1842 @@ pub fn forward_dynamics_batch(
         lanes::scatter(&values, qdd, start);
     }
     Ok(())
+}
+
+/// The derivatives of `forward_dynamics` under torques `τ`: `(∂q̈/∂q, ∂q̈/∂q̇, M⁻¹)`, row `i`, column `j` the derivative of `q̈ᵢ` by `qⱼ` (by `q̇ⱼ`, by `τⱼ`): 1/s², 1/s and 1/(kg·m²) for revolute joints.
+///
+/// What a linearisation of `ẋ = f(x, τ)`, `x = [q; q̇]`, needs: `A = [[0, I], [∂q̈/∂q, ∂q̈/∂q̇]]`, `B = [[0], [M⁻¹]]`. They equal `−M⁻¹ ∂τ/∂q` and `−M⁻¹ ∂τ/∂q̇` at `q̈ = forward_dynamics(q, q̇, τ)`. Coulomb friction adds nothing, as for `inverse_dynamics_derivatives`. Exact: the `LDLᵀ` solve's own expression graph, differentiated.
+///
+/// Steps:
+/// 1. Each joint frame in the one before it: its placement, then its joint's motion.
+/// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
+/// 3. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
+/// 4. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
+/// 5. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 6. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
+/// 7. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
+/// 8. `∂q̈/∂qⱼ`, `∂q̈/∂q̇ⱼ`, `∂q̈/∂τⱼ` by differentiating the solve's graph, each derivative named after what it differentiates (`dqdd1_dq2`, `dz2_dtau1`).
+///
+/// Computed in the unrolled Newton–Euler (3357 mul, 2241 add, 30 div, 4 trig).
+///
+/// Arguments are per joint, in the units given at [`DOF`].
+#[must_use]
+#[allow(
+    clippy::similar_names,
+    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
+)]
+#[allow(clippy::too_many_lines, reason = "the formula, unrolled")]
+pub fn forward_dynamics_derivatives(
+    q: &[f64; DOF],
+    qd: &[f64; DOF],
+    tau: &[f64; DOF],
+) -> (JointMatrix<f64>, JointMatrix<f64>, JointMatrix<f64>) {
+    let ([s2, s4, s5, s6], [c2, c4, c5, c6]) = Real::sin_cos_array([
+        q[1],
+        q[3],
+        q[4],
+        q[5],
+    ]);
+    let t1: f64 = 1.244_607_160_000_000_2 * c6;
+    let t2: f64 = 1.244_607_160_000_000_2 * s6;
+    let ir6_11: f64 = c6 * t1 + s6 * t2;
+    let t3: f64 = s6 * t1;
+    let t4: f64 = c6 * t2;
+    let ir6_13: f64 = t3 - t4;
+    let t5: f64 = t4 - t3;
+    let ic5_11: f64 = ir6_11 + 0.204_829_949_999_999_93;
+    let ic5_33: f64 = ir6_11 + 0.000_405_669_999_999_988_2;
+    let hr5x: f64 = 0.79443 * s5;
+    let hr5z: f64 = 0.79443 * c5;
+    let t6: f64 = c5 * ic5_11;
+    let t7: f64 = 0.202_124_279_999_999_93 * s5;
+    let t8: f64 = c5 * ir6_13;
+    let t9: f64 = 0.001_069_74 * s5;
+    let ir5_12: f64 = t8 - t9;
+    let t10: f64 = s5 * ic5_11;
+    let t11: f64 = 0.202_124_279_999_999_93 * c5;
+    let t12: f64 = -0.001_069_74 * c5;
+    let m45: f64 = t12 - s5 * ir6_13;
+    let t13: f64 = c5 * t6;
+    let t14: f64 = s5 * t7;
+    let ir5_11: f64 = t13 + t14;
+    let t15: f64 = s5 * t6;
+    let t16: f64 = c5 * t7;
+    let ir5_13: f64 = t16 - t15;
+    let t17: f64 = c5 * t5;
+    let t18: f64 = t17 - t9;
+    let ir5_23: f64 = t12 - s5 * t5;
+    let t19: f64 = c5 * t10;
+    let t20: f64 = s5 * t11;
+    let t21: f64 = t20 - t19;
+    let t22: f64 = s5 * t10;
+    let t23: f64 = c5 * t11;
+    let ir5_33: f64 = t22 + t23;
+    let hc4z: f64 = hr5z - 0.09936;
+    let ic4_11: f64 = ir5_11 + 0.014_290_4;
+    let ic4_22: f64 = ic5_33 + 0.010_141_12;
+    let ic4_23: f64 = ir5_23 - 0.005_365_440_000_000_001;
+    let t24: f64 = m45 - 0.005_365_440_000_000_001;
+    let ic4_33: f64 = ir5_33 + 0.004_149_28;
+    let df5at3x_dq5: f64 = -c4 * hr5x;
+    let t25: f64 = 0.298_259_999_999_999_97 * s4;
+    let hr4x: f64 = -df5at3x_dq5 - t25;
+    let df5at3y_dq5: f64 = -s4 * hr5x;
+    let t26: f64 = 0.298_259_999_999_999_97 * c4;
+    let hr4y: f64 = t26 - df5at3y_dq5;
+    let t27: f64 = c4 * ic4_11 - s4 * t18;
+    let t28: f64 = c4 * ir5_12;
+    let t29: f64 = t28 - s4 * ic4_22;
+    let ir4_13: f64 = c4 * ir5_13 - s4 * ic4_23;
+    let t30: f64 = s4 * ic4_11;
+    let t31: f64 = c4 * t18;
+    let t32: f64 = t30 + t31;
+    let t33: f64 = s4 * ir5_12;
+    let t34: f64 = c4 * ic4_22;
+    let t35: f64 = t33 + t34;
+    let t36: f64 = s4 * ir5_13;
+    let t37: f64 = c4 * ic4_23;
+    let ir4_23: f64 = t36 + t37;
+    let t38: f64 = c4 * t27;
+    let t39: f64 = s4 * t29;
+    let ir4_11: f64 = t38 - t39;
+    let t40: f64 = s4 * t27;
+    let t41: f64 = c4 * t29;
+    let t42: f64 = c4 * t32;
+    let t43: f64 = -s4 * t35;
+    let t44: f64 = s4 * t32;
+    let t45: f64 = c4 * t35;
+    let ir4_22: f64 = t44 + t45;
+    let t46: f64 = c4 * t21 - s4 * t24;
+    let t47: f64 = s4 * t21;
+    let t48: f64 = c4 * t24;
+    let ir3_13: f64 = -(t42 + t43 - 0.0203 * hr4y);
+    let t49: f64 = 0.0406 * hr4x;
+    let hc3x: f64 = hr4x + 0.131_340_999_999_999_99;
+    let hc3z: f64 = hc4z - 27.39975;
+    let ic3_11: f64 = ir4_11 + 179.156_188_249_999_99;
+    let ic3_22: f64 = ir4_22 + t49 + 179.158_854_472_3;
+    let ir3_23: f64 = t46 - 0.0203 * hc4z + 0.556_214_924_999_999_9;
+    let ic3_33: f64 = ic4_33 + t49 + 0.008_666_222_299_989_517;
+    let n3at2x: f64 = 0.99638 - hc3x;
+    let t50: f64 = 6.470_000_000_000_001 * q[2] * q[2];
+    let t51: f64 = 2.0 * q[2] * hc3z;
+    let t52: f64 = -0.308 * hc3x;
+    let t53: f64 = q[2] * hr4y;
+    let ic2_12: f64 = t53 - ir4_23;
+    let ic2_13: f64 = ir3_13 - 0.154 * hr4y;
+    let t54: f64 = t53 - (t47 + t48);
+    let ic2_23: f64 = ir3_23 + 0.99638 * q[2] + 0.154 * hc3z - q[2] * hc3x;
+    let ic2_11: f64 = ic3_22 + t50 + t51 + t52 + 4.319_542_52;
+    let ic2_22: f64 = ic3_33 + t52 + 4.311_542_52;
+    let ic2_33: f64 = ic3_11 + t50 + t51 + 0.018;
+    let t55: f64 = -s2 * ic2_11 - c2 * t54;
+    let t56: f64 = -s2 * ic2_12 - c2 * ic2_22;
+    let m12: f64 = -s2 * ic2_13 - c2 * ic2_23;
+    let ir2_33: f64 = -s2 * t55 - c2 * t56;
+    let ic1_33: f64 = ir2_33 + 0.368_433_222_500_000_05;
+    let n3at1x: f64 = c2 * n3at2x;
+    let t57: f64 = s2 * n3at2x;
+    let f4at3x: f64 = df5at3y_dq5 - t26;
+    let t58: f64 = 0.0203 * hr4x;
+    let n4at3z: f64 = ic4_33 + t58;
+    let t59: f64 = q[2] * f4at3x;
+    let t60: f64 = 0.154 * hr4x;
+    let t61: f64 = q[2] * hr4x;
+    let n4at2x: f64 = ir4_23 + t59;
+    let n4at2y: f64 = t60 - n4at3z;
+    let m24: f64 = t61 - ir4_13;
+    let m14: f64 = -s2 * n4at2x - c2 * n4at2y;
+    let f5at3x: f64 = c4 * hr5z;
+    let f5at3y: f64 = s4 * hr5z;
+    let n5at3x: f64 = t28 - s4 * ic5_33;
+    let t62: f64 = c4 * ic5_33;
+    let t63: f64 = 0.016_126_928_999_999_998 * s5;
+    let t64: f64 = 0.0203 * f5at3y;
+    let n5at3y: f64 = t33 + t62 + t63;
+    let n5at3z: f64 = m45 + t64;
+    let t65: f64 = q[2] * f5at3x;
+    let t66: f64 = -0.122_342_219_999_999_99 * s5;
+    let t67: f64 = 0.154 * f5at3y;
+    let t68: f64 = q[2] * f5at3y;
+    let n5at2x: f64 = n5at3y + t65 + t66;
+    let n5at2y: f64 = t67 - n5at3z;
+    let m25: f64 = t68 - n5at3x;
+    let m15: f64 = -s2 * n5at2x - c2 * n5at2y;
+    let n6at4x: f64 = 0.0003 * s5;
+    let m46: f64 = 0.0003 * c5;
+    let n6at3x: f64 = c4 * n6at4x;
+    let n6at3y: f64 = s4 * n6at4x;
+    let m16: f64 = c2 * m46 - s2 * n6at3y;
+    let m11: f64 = ic1_33 + 0.953;
+    let m22: f64 = ic2_33 + 2.193;
+    let m44: f64 = ic4_33 + 0.106;
+    let m55: f64 = ic5_33 + 0.097;
+    let ddw2y_dqd2: f64 = s2 * qd[0];
+    let w3z: f64 = c2 * qd[0];
+    let a2x: f64 = -9.81 * s2;
+    let a2y: f64 = -9.81 * c2;
+    let ddw2y_dq2: f64 = qd[1] * w3z;
+    let dw2y: f64 = qd[1] * ddw2y_dqd2;
+    let t69: f64 = ddw2y_dqd2 * ddw2y_dqd2;
+    let t70: f64 = w3z * w3z;
+    let u2_12: f64 = ddw2y_dqd2 * w3z;
+    let t71: f64 = t69 + qd[1] * qd[1];
+    let u3_12: f64 = 2.0 * dw2y;
+    let t72: f64 = 2.0 * ddw2y_dq2;
+    let t73: f64 = t69 + t70;
+    let a3z: f64 = -a2y - q[2] * t71;
+    let da3y_dqd2: f64 = 2.0 * qd[2];
+    let a3x: f64 = 0.154 * t73 - q[2] * t72 - ddw2y_dqd2 * da3y_dqd2;
+    let a3y: f64 = a2x - q[2] * u2_12 + qd[1] * da3y_dqd2;
+    let t74: f64 = -0.0203 * t73;
+    let t75: f64 = a3x + t74;
+    let t76: f64 = c4 * qd[1];
+    let t77: f64 = s4 * ddw2y_dqd2;
+    let w4x: f64 = -t76 - t77;
+    let w4y: f64 = s4 * qd[1] - c4 * ddw2y_dqd2;
+    let t78: f64 = s4 * ddw2y_dq2;
+    let t79: f64 = -c4 * ddw2y_dq2;
+    let t80: f64 = c4 * t75;
+    let t81: f64 = s4 * a3y;
+    let a4x: f64 = t80 + t81;
+    let a4y: f64 = c4 * a3y - s4 * t75;
+    let t82: f64 = qd[3] * w4y;
+    let w4z: f64 = qd[3] + w3z;
+    let dw4x: f64 = t82 - t78;
+    let dw4y: f64 = t79 - qd[3] * w4x;
+    let t83: f64 = c5 * w4x;
+    let t84: f64 = s5 * w4z;
+    let w5x: f64 = t83 - t84;
+    let w5y: f64 = -s5 * w4x - c5 * w4z;
+    let t85: f64 = c5 * dw4x;
+    let t86: f64 = s5 * dw2y;
+    let t87: f64 = c5 * dw2y - s5 * dw4x;
+    let t88: f64 = c5 * a4x;
+    let t89: f64 = s5 * a3z;
+    let a5x: f64 = t88 - t89;
+    let a5y: f64 = -s5 * a4x - c5 * a3z;
+    let t90: f64 = qd[4] * w5y;
+    let w5z: f64 = qd[4] + w4y;
+    let dw5x: f64 = t85 + t86 + t90;
+    let dw5y: f64 = t87 - qd[4] * w5x;
+    let t91: f64 = c6 * w5x;
+    let t92: f64 = s6 * w5z;
+    let w6x: f64 = t91 + t92;
+    let w6y: f64 = c6 * w5z - s6 * w5x;
+    let t93: f64 = c6 * dw5x;
+    let t94: f64 = s6 * dw4y;
+    let t95: f64 = c6 * dw4y - s6 * dw5x;
+    let t96: f64 = c6 * a5x;
+    let t97: f64 = s6 * a4y;
+    let a6x: f64 = t96 + t97;
+    let a6y: f64 = c6 * a4y - s6 * a5x;
+    let t98: f64 = qd[5] * w6y;
+    let w6z: f64 = qd[5] - w5y;
+    let dw6x: f64 = t93 + t94 + t98;
+    let dw6y: f64 = t95 - qd[5] * w6x;
+    let u6_13: f64 = dw6y + w6x * w6z;
+    let t99: f64 = w6y * w6z;
+    let u6_23: f64 = t99 - dw6x;
+    let ac6x: f64 = a6x + 1.554 * u6_13;
+    let ac6y: f64 = a6y + 1.554 * u6_23;
+    let ac6z: f64 = -a5y - 1.554 * (w6x * w6x + w6y * w6y);
+    let f6x: f64 = 0.51 * ac6x;
+    let f6y: f64 = 0.51 * ac6y;
+    let f6z: f64 = 0.51 * ac6z;
+    let idw6x: f64 = 0.013 * dw6x;
+    let idw6y: f64 = 0.013 * dw6y;
+    let idw6z: f64 = -0.0003 * dw5y;
+    let iw6x: f64 = 0.013 * w6x;
+    let iw6y: f64 = 0.013 * w6y;
+    let iw6z: f64 = 0.0003 * w6z;
+    let t100: f64 = w6y * iw6z;
+    let t101: f64 = w6z * iw6y;
+    let tau6: f64 = w6x * iw6y - w6y * iw6x + idw6z;
+    let n6x: f64 = idw6x + t100 - t101 - 0.79254 * ac6y;
+    let n6y: f64 = idw6y + w6z * iw6x - w6x * iw6z + 0.79254 * ac6x;
+    let t102: f64 = c6 * f6x;
+    let t103: f64 = -s6 * f6y;
+    let t104: f64 = s6 * f6x;
+    let t105: f64 = c6 * f6y;
+    let t106: f64 = c6 * n6x;
+    let t107: f64 = -s6 * n6y;
+    let t108: f64 = s6 * n6x;
+    let t109: f64 = c6 * n6y;
+    let t110: f64 = w5x * w5x;
+    let t111: f64 = w5y * w5y;
+    let t112: f64 = w5x * w5y;
+    let u5_12: f64 = t112 - dw4y;
+    let u5_13: f64 = dw5y + w5x * w5z;
+    let t113: f64 = w5y * w5z;
+    let u5_23: f64 = t113 - dw5x;
+    let u5_32: f64 = dw5x + t113;
+    let ac5x: f64 = a5x - 0.003 * u5_12 + 0.566 * u5_13;
+    let ac5y: f64 = a5y + 0.003 * (t110 + w5z * w5z) + 0.566 * u5_23;
+    let ac5z: f64 = a4y - 0.003 * u5_32 - 0.566 * (t110 + t111);
+    let idw5x: f64 = 0.003 * dw5x;
+    let idw5z: f64 = 0.0004 * dw4y;
+    let iw5x: f64 = 0.003 * w5x;
+    let iw5z: f64 = 0.0004 * w5z;
+    let t114: f64 = w5y * iw5z;
+    let f5x: f64 = t102 + t103 + 0.63 * ac5x;
+    let f5y: f64 = 0.63 * ac5y - f6z;
+    let f5z: f64 = t104 + t105 + 0.63 * ac5z;
+    let n5x: f64 = t106 + t107 + idw5x + t114 - 0.00189 * ac5z
+        - 0.356_579_999_999_999_95 * ac5y;
+    let n5y: f64 = w5z * iw5x - w5x * iw5z + 0.356_579_999_999_999_95 * ac5x - tau6;
+    let tau5: f64 = t108 + t109 + idw5z - w5y * iw5x + 0.00189 * ac5x;
+    let t115: f64 = c5 * f5x;
+    let t116: f64 = -s5 * f5y;
+    let t117: f64 = s5 * f5x;
+    let t118: f64 = c5 * f5y;
+    let t119: f64 = c5 * n5x;
+    let t120: f64 = -s5 * n5y;
+    let t121: f64 = s5 * n5x;
+    let t122: f64 = c5 * n5y;
+    let t123: f64 = w4x * w4x;
+    let t124: f64 = w4y * w4y;
+    let t125: f64 = w4x * w4y;
+    let u4_12: f64 = dw2y + t125;
+    let u4_13: f64 = dw4y + w4x * w4z;
+    let t126: f64 = w4y * w4z;
+    let u4_23: f64 = t126 - dw4x;
+    let u4_32: f64 = dw4x + t126;
+    let ac4x: f64 = a4x - 0.054 * u4_12 - 0.092 * u4_13;
+    let ac4y: f64 = a4y + 0.054 * (t123 + w4z * w4z) - 0.092 * u4_23;
+    let ac4z: f64 = a3z - 0.054 * u4_32 + 0.092 * (t123 + t124);
+    let idw4x: f64 = 0.002 * dw4x;
+    let idw4y: f64 = 0.001 * dw4y;
+    let idw4z: f64 = -0.001 * dw2y;
+    let iw4x: f64 = 0.002 * w4x;
+    let iw4y: f64 = 0.001 * w4y;
+    let iw4z: f64 = 0.001 * w4z;
+    let t127: f64 = w4y * iw4z;
+    let f4x: f64 = t115 + t116 + 1.08 * ac4x;
+    let f4y: f64 = f5z + 1.08 * ac4y;
+    let f4z: f64 = 1.08 * ac4z - (t117 + t118);
+    let n4x: f64 = t119 + t120 + idw4x + t127 - w4z * iw4y + 0.09936 * ac4y
+        - 0.058_320_000_000_000_004 * ac4z;
+    let n4y: f64 = tau5 + idw4y + w4z * iw4x - w4x * iw4z - 0.09936 * ac4x;
+    let tau4: f64 = w4x * iw4y - w4y * iw4x + idw4z + 0.058_320_000_000_000_004 * ac4x
+        - (t121 + t122);
+    let t128: f64 = c4 * f4x;
+    let t129: f64 = -s4 * f4y;
+    let t130: f64 = s4 * f4x;
+    let t131: f64 = c4 * f4y;
+    let t132: f64 = t130 + t131;
+    let t133: f64 = c4 * n4x;
+    let t134: f64 = -s4 * n4y;
+    let t135: f64 = s4 * n4x;
+    let t136: f64 = c4 * n4y;
+    let ac3x: f64 = a3x + t74 + 12.894 * ddw2y_dq2;
+    let ac3y: f64 = a3y + 6.447 * u2_12;
+    let ac3z: f64 = a3z + 6.447 * t71;
+    let idw3y: f64 = -2.51 * ddw2y_dq2;
+    let idw3z: f64 = -0.006 * dw2y;
+    let t137: f64 = 2.51 * qd[1];
+    let t138: f64 = 2.51 * ddw2y_dqd2;
+    let iw3z: f64 = 0.006 * w3z;
+    let t139: f64 = -w3z * t137;
+    let t140: f64 = ddw2y_dqd2 * t137;
+    let f3x: f64 = t128 + t129 + 4.25 * ac3x;
+    let f3y: f64 = t132 + 4.25 * ac3y;
+    let tau3: f64 = f4z + 4.25 * ac3z;
+    let n3x: f64 = t133 + t134 + w3z * t138 - ddw2y_dqd2 * iw3z + 27.39975 * ac3y;
+    let n3y: f64 = t135 + t136 - 0.0203 * f4z + t139 + qd[1] * iw3z + idw3y
+        - 27.39975 * ac3x - 0.086_274_999_999_999_99 * ac3z;
+    let n3z: f64 = tau4 + 0.0203 * t132 + qd[1] * t138 - t140 + idw3z
+        + 0.086_274_999_999_999_99 * ac3y;
+    let idw2x: f64 = -0.108 * ddw2y_dq2;
+    let idw2y: f64 = 0.1 * dw2y;
+    let t141: f64 = 0.108 * ddw2y_dqd2;
+    let t142: f64 = 0.1 * w3z;
+    let iw2z: f64 = 0.018 * qd[1];
+    let t143: f64 = w3z * iw2z;
+    let t144: f64 = ddw2y_dqd2 * iw2z;
+    let t145: f64 = 44.233_290_000_000_004 * c2;
+    let t146: f64 = 44.233_290_000_000_004 * s2;
+    let n2x: f64 = n3y + q[2] * f3x + 0.154 * tau3 + qd[1] * t142 - t143 + idw2x - t145;
+    let n2y: f64 = 0.154 * f3y - n3z + idw2y + t144 - qd[1] * t141 + t146;
+    let tau2: f64 = ddw2y_dqd2 * t142 - w3z * t141 - (n3x - q[2] * f3y);
+    let inv_d1: f64 = 1.0 / m11;
+    let l21: f64 = m12 * inv_d1;
+    let t147: f64 = t57 * inv_d1;
+    let l41: f64 = m14 * inv_d1;
+    let l51: f64 = m15 * inv_d1;
+    let l61: f64 = m16 * inv_d1;
+    let d2: f64 = m22 - m11 * l21 * l21;
+    let inv_d2: f64 = 1.0 / d2;
+    let t148: f64 = m11 * l21 * t147 - hr4y;
+    let l32: f64 = inv_d2 * t148;
+    let t149: f64 = m24 - m11 * l21 * l41;
+    let l42: f64 = inv_d2 * t149;
+    let t150: f64 = m25 - m11 * l21 * l51;
+    let l52: f64 = inv_d2 * t150;
+    let t151: f64 = -n6at3x - m11 * l21 * l61;
+    let l62: f64 = inv_d2 * t151;
+    let d3: f64 = 7.252_000_000_000_001 - m11 * t147 * t147 - d2 * l32 * l32;
+    let inv_d3: f64 = 1.0 / d3;
+    let t152: f64 = m11 * t147 * l41 - d2 * l32 * l42;
+    let l43: f64 = inv_d3 * t152;
+    let t153: f64 = m11 * t147 * l51 - hr5x - d2 * l32 * l52;
+    let l53: f64 = inv_d3 * t153;
+    let t154: f64 = m11 * t147 * l61 - d2 * l32 * l62;
+    let l63: f64 = inv_d3 * t154;
+    let d4: f64 = m44 - m11 * l41 * l41 - d2 * l42 * l42 - d3 * l43 * l43;
+    let inv_d4: f64 = 1.0 / d4;
+    let t155: f64 = m45 - m11 * l41 * l51 - d2 * l42 * l52 - d3 * l43 * l53;
+    let l54: f64 = inv_d4 * t155;
+    let t156: f64 = m46 - m11 * l41 * l61 - d2 * l42 * l62 - d3 * l43 * l63;
+    let l64: f64 = inv_d4 * t156;
+    let d5: f64 = m55 - m11 * l51 * l51 - d2 * l52 * l52 - d3 * l53 * l53
+        - d4 * l54 * l54;
+    let inv_d5: f64 = 1.0 / d5;
+    let t157: f64 = -m11 * l51 * l61 - d2 * l52 * l62 - d3 * l53 * l63 - d4 * l54 * l64;
+    let l65: f64 = inv_d5 * t157;
+    let d6: f64 = 0.020_300_000_000_000_002 - m11 * l61 * l61 - d2 * l62 * l62
+        - d3 * l63 * l63 - d4 * l64 * l64 - d5 * l65 * l65;
+    let dqdd6_dtau6: f64 = 1.0 / d6;
+    let z1: f64 = s2 * n2x + c2 * n2y + tau[0];
+    let z2: f64 = tau[1] - tau2 - l21 * z1;
+    let z3: f64 = tau[2] - tau3 + t147 * z1 - l32 * z2;
+    let z4: f64 = tau[3] - tau4 - l41 * z1 - l42 * z2 - l43 * z3;
+    let z5: f64 = tau[4] - tau5 - l51 * z1 - l52 * z2 - l53 * z3 - l54 * z4;
+    let z6: f64 = tau[5] - tau6 - l61 * z1 - l62 * z2 - l63 * z3 - l64 * z4 - l65 * z5;
+    let qdd6: f64 = dqdd6_dtau6 * z6;
+    let qdd5: f64 = inv_d5 * z5 - l65 * qdd6;
+    let qdd4: f64 = inv_d4 * z4 - l54 * qdd5 - l64 * qdd6;
+    let qdd3: f64 = inv_d3 * z3 - l43 * qdd4 - l53 * qdd5 - l63 * qdd6;
+    let qdd2: f64 = inv_d2 * z2 - l32 * qdd3 - l42 * qdd4 - l52 * qdd5 - l62 * qdd6;
+    let dm12_dq2: f64 = s2 * ic2_23 - c2 * ic2_13;
+    let dir2_33_dq2: f64 = -(c2 * t55 + s2 * (s2 * t54 - c2 * ic2_11))
+        - (c2 * (s2 * ic2_22 - c2 * ic2_12) - s2 * t56);
+    let dm14_dq2: f64 = s2 * n4at2y - c2 * n4at2x;
+    let dm15_dq2: f64 = s2 * n5at2y - c2 * n5at2x;
+    let dm16_dq2: f64 = -c2 * n6at3y - s2 * m46;
+    let du2_12_dq2: f64 = t70 - t69;
+    let da3y_dq2: f64 = a2y - q[2] * du2_12_dq2;
+    let da3z_dq2: f64 = a2x - q[2] * 2.0 * u2_12;
+    let da3x_dq2: f64 = q[2] * u3_12 - w3z * da3y_dqd2;
+    let dw4x_dq2: f64 = -s4 * w3z;
+    let dw4y_dq2: f64 = -c4 * w3z;
+    let da4x_dq2: f64 = c4 * da3x_dq2 + s4 * da3y_dq2;
+    let da4y_dq2: f64 = c4 * da3y_dq2 - s4 * da3x_dq2;
+    let ddw4x_dq2: f64 = s4 * dw2y + qd[3] * dw4y_dq2;
+    let ddw4y_dq2: f64 = c4 * dw2y - qd[3] * dw4x_dq2;
+    let t158: f64 = s5 * ddw2y_dqd2;
+    let dw5x_dq2: f64 = c5 * dw4x_dq2 + t158;
+    let t159: f64 = c5 * ddw2y_dqd2;
+    let dw5y_dq2: f64 = t159 - s5 * dw4x_dq2;
+    let da5x_dq2: f64 = c5 * da4x_dq2 - s5 * da3z_dq2;
+    let da5y_dq2: f64 = -s5 * da4x_dq2 - c5 * da3z_dq2;
+    let ddw5x_dq2: f64 = c5 * ddw4x_dq2 + s5 * ddw2y_dq2 + qd[4] * dw5y_dq2;
+    let ddw5y_dq2: f64 = c5 * ddw2y_dq2 - s5 * ddw4x_dq2 - qd[4] * dw5x_dq2;
+    let dw6x_dq2: f64 = c6 * dw5x_dq2 + s6 * dw4y_dq2;
+    let dw6y_dq2: f64 = c6 * dw4y_dq2 - s6 * dw5x_dq2;
+    let da6x_dq2: f64 = c6 * da5x_dq2 + s6 * da4y_dq2;
+    let da6y_dq2: f64 = c6 * da4y_dq2 - s6 * da5x_dq2;
+    let ddw6x_dq2: f64 = c6 * ddw5x_dq2 + s6 * ddw4y_dq2 + qd[5] * dw6y_dq2;
+    let ddw6y_dq2: f64 = c6 * ddw4y_dq2 - s6 * ddw5x_dq2 - qd[5] * dw6x_dq2;
+    let du6_13_dq2: f64 = ddw6y_dq2 + w6z * dw6x_dq2 - w6x * dw5y_dq2;
+    let du6_23_dq2: f64 = w6z * dw6y_dq2 - w6y * dw5y_dq2 - ddw6x_dq2;
+    let dac6x_dq2: f64 = da6x_dq2 + 1.554 * du6_13_dq2;
+    let dac6y_dq2: f64 = da6y_dq2 + 1.554 * du6_23_dq2;
+    let dac6z_dq2: f64 = -da5y_dq2
+        - 1.554 * (2.0 * w6x * dw6x_dq2 + 2.0 * w6y * dw6y_dq2);
+    let df6x_dq2: f64 = 0.51 * dac6x_dq2;
+    let df6y_dq2: f64 = 0.51 * dac6y_dq2;
+    let df6z_dq2: f64 = 0.51 * dac6z_dq2;
+    let didw6x_dq2: f64 = 0.013 * ddw6x_dq2;
+    let didw6y_dq2: f64 = 0.013 * ddw6y_dq2;
+    let didw6z_dq2: f64 = -0.0003 * ddw5y_dq2;
+    let diw6x_dq2: f64 = 0.013 * dw6x_dq2;
+    let diw6y_dq2: f64 = 0.013 * dw6y_dq2;
+    let t160: f64 = 0.0003 * dw5y_dq2;
+    let dtau6_dq2: f64 = iw6y * dw6x_dq2 + w6x * diw6y_dq2
+        - (iw6x * dw6y_dq2 + w6y * diw6x_dq2) + didw6z_dq2;
+    let dn6x_dq2: f64 = didw6x_dq2 + iw6z * dw6y_dq2 - w6y * t160
+        - (w6z * diw6y_dq2 - iw6y * dw5y_dq2) - 0.79254 * dac6y_dq2;
+    let dn6y_dq2: f64 = didw6y_dq2 + w6z * diw6x_dq2 - iw6x * dw5y_dq2
+        - (iw6z * dw6x_dq2 - w6x * t160) + 0.79254 * dac6x_dq2;
+    let t161: f64 = 2.0 * w5x * dw5x_dq2;
+    let du5_12_dq2: f64 = w5y * dw5x_dq2 + w5x * dw5y_dq2 - ddw4y_dq2;
+    let du5_13_dq2: f64 = ddw5y_dq2 + w5z * dw5x_dq2 + w5x * dw4y_dq2;
+    let t162: f64 = w5z * dw5y_dq2 + w5y * dw4y_dq2;
+    let du5_23_dq2: f64 = t162 - ddw5x_dq2;
+    let du5_32_dq2: f64 = ddw5x_dq2 + t162;
+    let dac5x_dq2: f64 = da5x_dq2 - 0.003 * du5_12_dq2 + 0.566 * du5_13_dq2;
+    let dac5y_dq2: f64 = da5y_dq2 + 0.003 * (t161 + 2.0 * w5z * dw4y_dq2)
+        + 0.566 * du5_23_dq2;
+    let dac5z_dq2: f64 = da4y_dq2 - 0.003 * du5_32_dq2
+        - 0.566 * (t161 + 2.0 * w5y * dw5y_dq2);
+    let didw5x_dq2: f64 = 0.003 * ddw5x_dq2;
+    let didw5z_dq2: f64 = 0.0004 * ddw4y_dq2;
+    let diw5x_dq2: f64 = 0.003 * dw5x_dq2;
+    let t163: f64 = -0.0004 * dw4y_dq2;
+    let df5x_dq2: f64 = c6 * df6x_dq2 - s6 * df6y_dq2 + 0.63 * dac5x_dq2;
+    let df5y_dq2: f64 = 0.63 * dac5y_dq2 - df6z_dq2;
+    let df5z_dq2: f64 = s6 * df6x_dq2 + c6 * df6y_dq2 + 0.63 * dac5z_dq2;
+    let dn5x_dq2: f64 = c6 * dn6x_dq2 - s6 * dn6y_dq2 + didw5x_dq2 + iw5z * dw5y_dq2
+        - w5y * t163 - 0.00189 * dac5z_dq2 - 0.356_579_999_999_999_95 * dac5y_dq2;
+    let dn5y_dq2: f64 = iw5x * dw4y_dq2 + w5z * diw5x_dq2
+        - (iw5z * dw5x_dq2 - w5x * t163) + 0.356_579_999_999_999_95 * dac5x_dq2
+        - dtau6_dq2;
+    let dtau5_dq2: f64 = s6 * dn6x_dq2 + c6 * dn6y_dq2 + didw5z_dq2
+        - (iw5x * dw5y_dq2 + w5y * diw5x_dq2) + 0.00189 * dac5x_dq2;
+    let t164: f64 = 2.0 * w4x * dw4x_dq2;
+    let du4_12_dq2: f64 = ddw2y_dq2 + w4y * dw4x_dq2 + w4x * dw4y_dq2;
+    let du4_13_dq2: f64 = ddw4y_dq2 + w4z * dw4x_dq2 - ddw2y_dqd2 * w4x;
+    let t165: f64 = w4z * dw4y_dq2 - ddw2y_dqd2 * w4y;
+    let du4_23_dq2: f64 = t165 - ddw4x_dq2;
+    let du4_32_dq2: f64 = ddw4x_dq2 + t165;
+    let dac4x_dq2: f64 = da4x_dq2 - 0.054 * du4_12_dq2 - 0.092 * du4_13_dq2;
+    let dac4y_dq2: f64 = da4y_dq2 + 0.054 * (t164 - 2.0 * ddw2y_dqd2 * w4z)
+        - 0.092 * du4_23_dq2;
+    let dac4z_dq2: f64 = da3z_dq2 - 0.054 * du4_32_dq2
+        + 0.092 * (t164 + 2.0 * w4y * dw4y_dq2);
+    let didw4x_dq2: f64 = 0.002 * ddw4x_dq2;
+    let didw4y_dq2: f64 = 0.001 * ddw4y_dq2;
+    let didw4z_dq2: f64 = -0.001 * ddw2y_dq2;
+    let t166: f64 = -0.002 * dw4x_dq2;
+    let t167: f64 = -0.001 * dw4y_dq2;
+    let diw4z_dq2: f64 = -0.001 * ddw2y_dqd2;
+    let df4x_dq2: f64 = c5 * df5x_dq2 - s5 * df5y_dq2 + 1.08 * dac4x_dq2;
+    let df4y_dq2: f64 = df5z_dq2 + 1.08 * dac4y_dq2;
+    let df4z_dq2: f64 = 1.08 * dac4z_dq2 - (s5 * df5x_dq2 + c5 * df5y_dq2);
+    let dn4x_dq2: f64 = c5 * dn5x_dq2 - s5 * dn5y_dq2 + didw4x_dq2 + iw4z * dw4y_dq2
+        + w4y * diw4z_dq2 + (ddw2y_dqd2 * iw4y + w4z * t167) + 0.09936 * dac4y_dq2
+        - 0.058_320_000_000_000_004 * dac4z_dq2;
+    let dn4y_dq2: f64 = dtau5_dq2 + didw4y_dq2 - ddw2y_dqd2 * iw4x - w4z * t166
+        - (iw4z * dw4x_dq2 + w4x * diw4z_dq2) - 0.09936 * dac4x_dq2;
+    let dtau4_dq2: f64 = iw4y * dw4x_dq2 - w4x * t167 - (iw4x * dw4y_dq2 - w4y * t166)
+        + didw4z_dq2 + 0.058_320_000_000_000_004 * dac4x_dq2
+        - (s5 * dn5x_dq2 + c5 * dn5y_dq2);
+    let t168: f64 = s4 * df4x_dq2 + c4 * df4y_dq2;
+    let dac3x_dq2: f64 = da3x_dq2 - 12.894 * dw2y;
+    let dac3y_dq2: f64 = da3y_dq2 + 6.447 * du2_12_dq2;
+    let dac3z_dq2: f64 = da3z_dq2 + 12.894 * u2_12;
+    let didw3y_dq2: f64 = 2.51 * dw2y;
+    let didw3z_dq2: f64 = -0.006 * ddw2y_dq2;
+    let t169: f64 = 2.51 * w3z;
+    let diw3z_dq2: f64 = -0.006 * ddw2y_dqd2;
+    let df3x_dq2: f64 = c4 * df4x_dq2 - s4 * df4y_dq2 + 4.25 * dac3x_dq2;
+    let df3y_dq2: f64 = t168 + 4.25 * dac3y_dq2;
+    let dtau3_dq2: f64 = df4z_dq2 + 4.25 * dac3z_dq2;
+    let dn3x_dq2: f64 = c4 * dn4x_dq2 - s4 * dn4y_dq2 + w3z * t169 - ddw2y_dqd2 * t138
+        - (w3z * iw3z + ddw2y_dqd2 * diw3z_dq2) + 27.39975 * dac3y_dq2;
+    let dn3y_dq2: f64 = s4 * dn4x_dq2 + c4 * dn4y_dq2 - 0.0203 * df4z_dq2 + didw3y_dq2
+        + t140 + qd[1] * diw3z_dq2 - 27.39975 * dac3x_dq2
+        - 0.086_274_999_999_999_99 * dac3z_dq2;
+    let dn3z_dq2: f64 = dtau4_dq2 + 0.0203 * t168 + t139 + qd[1] * t169 + didw3z_dq2
+        + 0.086_274_999_999_999_99 * dac3y_dq2;
+    let didw2x_dq2: f64 = 0.108 * dw2y;
+    let didw2y_dq2: f64 = 0.1 * ddw2y_dq2;
+    let t170: f64 = 0.108 * w3z;
+    let didw2y_dqd2: f64 = 0.1 * ddw2y_dqd2;
+    let dn2x_dq2: f64 = dn3y_dq2 + q[2] * df3x_dq2 + 0.154 * dtau3_dq2 + t146
+        + didw2x_dq2 + t144 - qd[1] * didw2y_dqd2;
+    let dn2y_dq2: f64 = 0.154 * df3y_dq2 - dn3z_dq2 + t145 + didw2y_dq2 + t143
+        - qd[1] * t170;
+    let dtau2_dq2: f64 = w3z * t142 - ddw2y_dqd2 * didw2y_dqd2
+        - (w3z * t170 - ddw2y_dqd2 * t141) - (dn3x_dq2 - q[2] * df3y_dq2);
+    let dz1_dq2: f64 = c2 * n2x + s2 * dn2x_dq2 + c2 * dn2y_dq2 - s2 * n2y;
+    let t171: f64 = inv_d1 * dir2_33_dq2 / m11;
+    let dl21_dq2: f64 = inv_d1 * dm12_dq2 - m12 * t171;
+    let t172: f64 = n3at1x * inv_d1;
+    let t173: f64 = t172 - t57 * t171;
+    let dl41_dq2: f64 = inv_d1 * dm14_dq2 - m14 * t171;
+    let dl51_dq2: f64 = inv_d1 * dm15_dq2 - m15 * t171;
+    let dl61_dq2: f64 = inv_d1 * dm16_dq2 - m16 * t171;
+    let t174: f64 = l21 * l21 * dir2_33_dq2 + 2.0 * m11 * l21 * dl21_dq2;
+    let t175: f64 = -inv_d2 * t174 / d2;
+    let dl32_dq2: f64 = inv_d2
+        * (l21 * t147 * dir2_33_dq2 + m11 * t147 * dl21_dq2 + m11 * l21 * t173)
+        - t148 * t175;
+    let dl42_dq2: f64 = -t149 * t175
+        - inv_d2
+            * (l21 * l41 * dir2_33_dq2 + m11 * l41 * dl21_dq2 + m11 * l21 * dl41_dq2);
+    let dl52_dq2: f64 = -t150 * t175
+        - inv_d2
+            * (l21 * l51 * dir2_33_dq2 + m11 * l51 * dl21_dq2 + m11 * l21 * dl51_dq2);
+    let dl62_dq2: f64 = -t151 * t175
+        - inv_d2
+            * (l21 * l61 * dir2_33_dq2 + m11 * l61 * dl21_dq2 + m11 * l21 * dl61_dq2);
+    let dd3_dq2: f64 = -(t147 * t147 * dir2_33_dq2 + 2.0 * m11 * t147 * t173)
+        - (2.0 * d2 * l32 * dl32_dq2 - l32 * l32 * t174);
+    let t176: f64 = inv_d3 * dd3_dq2 / d3;
+    let dl43_dq2: f64 = inv_d3
+        * (t147 * l41 * dir2_33_dq2 + m11 * l41 * t173 + m11 * t147 * dl41_dq2
+            - (d2 * l42 * dl32_dq2 - l32 * l42 * t174 + d2 * l32 * dl42_dq2))
+        - t152 * t176;
+    let dl53_dq2: f64 = inv_d3
+        * (t147 * l51 * dir2_33_dq2 + m11 * l51 * t173 + m11 * t147 * dl51_dq2
+            - (d2 * l52 * dl32_dq2 - l32 * l52 * t174 + d2 * l32 * dl52_dq2))
+        - t153 * t176;
+    let dl63_dq2: f64 = inv_d3
+        * (t147 * l61 * dir2_33_dq2 + m11 * l61 * t173 + m11 * t147 * dl61_dq2
+            - (d2 * l62 * dl32_dq2 - l32 * l62 * t174 + d2 * l32 * dl62_dq2))
+        - t154 * t176;
+    let dd4_dq2: f64 = -(l41 * l41 * dir2_33_dq2 + 2.0 * m11 * l41 * dl41_dq2)
+        - (2.0 * d2 * l42 * dl42_dq2 - l42 * l42 * t174)
+        - (l43 * l43 * dd3_dq2 + 2.0 * d3 * l43 * dl43_dq2);
+    let t177: f64 = inv_d4 * dd4_dq2 / d4;
+    let dl54_dq2: f64 = inv_d4
+        * (-(l41 * l51 * dir2_33_dq2 + m11 * l51 * dl41_dq2 + m11 * l41 * dl51_dq2)
+            - (d2 * l52 * dl42_dq2 - l42 * l52 * t174 + d2 * l42 * dl52_dq2)
+            - (l43 * l53 * dd3_dq2 + d3 * l53 * dl43_dq2 + d3 * l43 * dl53_dq2))
+        - t155 * t177;
+    let dl64_dq2: f64 = inv_d4
+        * (-(l41 * l61 * dir2_33_dq2 + m11 * l61 * dl41_dq2 + m11 * l41 * dl61_dq2)
+            - (d2 * l62 * dl42_dq2 - l42 * l62 * t174 + d2 * l42 * dl62_dq2)
+            - (l43 * l63 * dd3_dq2 + d3 * l63 * dl43_dq2 + d3 * l43 * dl63_dq2))
+        - t156 * t177;
+    let dd5_dq2: f64 = -(l51 * l51 * dir2_33_dq2 + 2.0 * m11 * l51 * dl51_dq2)
+        - (2.0 * d2 * l52 * dl52_dq2 - l52 * l52 * t174)
+        - (l53 * l53 * dd3_dq2 + 2.0 * d3 * l53 * dl53_dq2)
+        - (l54 * l54 * dd4_dq2 + 2.0 * d4 * l54 * dl54_dq2);
+    let t178: f64 = inv_d5 * dd5_dq2 / d5;
+    let dl65_dq2: f64 = inv_d5
+        * (-(l51 * l61 * dir2_33_dq2 + m11 * l61 * dl51_dq2 + m11 * l51 * dl61_dq2)
+            - (d2 * l62 * dl52_dq2 - l52 * l62 * t174 + d2 * l52 * dl62_dq2)
+            - (l53 * l63 * dd3_dq2 + d3 * l63 * dl53_dq2 + d3 * l53 * dl63_dq2)
+            - (l54 * l64 * dd4_dq2 + d4 * l64 * dl54_dq2 + d4 * l54 * dl64_dq2))
+        - t157 * t178;
+    let dd6_dq2: f64 = -(l61 * l61 * dir2_33_dq2 + 2.0 * m11 * l61 * dl61_dq2)
+        - (2.0 * d2 * l62 * dl62_dq2 - l62 * l62 * t174)
+        - (l63 * l63 * dd3_dq2 + 2.0 * d3 * l63 * dl63_dq2)
+        - (l64 * l64 * dd4_dq2 + 2.0 * d4 * l64 * dl64_dq2)
+        - (l65 * l65 * dd5_dq2 + 2.0 * d5 * l65 * dl65_dq2);
+    let dz2_dq2: f64 = -dtau2_dq2 - (z1 * dl21_dq2 + l21 * dz1_dq2);
+    let dz3_dq2: f64 = z1 * t173 + t147 * dz1_dq2 - dtau3_dq2
+        - (z2 * dl32_dq2 + l32 * dz2_dq2);
+    let dz4_dq2: f64 = -dtau4_dq2 - (z1 * dl41_dq2 + l41 * dz1_dq2)
+        - (z2 * dl42_dq2 + l42 * dz2_dq2) - (z3 * dl43_dq2 + l43 * dz3_dq2);
+    let dz5_dq2: f64 = -dtau5_dq2 - (z1 * dl51_dq2 + l51 * dz1_dq2)
+        - (z2 * dl52_dq2 + l52 * dz2_dq2) - (z3 * dl53_dq2 + l53 * dz3_dq2)
+        - (z4 * dl54_dq2 + l54 * dz4_dq2);
+    let dz6_dq2: f64 = -dtau6_dq2 - (z1 * dl61_dq2 + l61 * dz1_dq2)
+        - (z2 * dl62_dq2 + l62 * dz2_dq2) - (z3 * dl63_dq2 + l63 * dz3_dq2)
+        - (z4 * dl64_dq2 + l64 * dz4_dq2) - (z5 * dl65_dq2 + l65 * dz5_dq2);
+    let dqdd6_dq2: f64 = dqdd6_dtau6 * dz6_dq2 - z6 * dqdd6_dtau6 * dd6_dq2 / d6;
+    let dqdd5_dq2: f64 = inv_d5 * dz5_dq2 - z5 * t178
+        - (qdd6 * dl65_dq2 + l65 * dqdd6_dq2);
+    let dqdd4_dq2: f64 = inv_d4 * dz4_dq2 - z4 * t177
+        - (qdd5 * dl54_dq2 + l54 * dqdd5_dq2) - (qdd6 * dl64_dq2 + l64 * dqdd6_dq2);
+    let dqdd3_dq2: f64 = inv_d3 * dz3_dq2 - z3 * t176
+        - (qdd4 * dl43_dq2 + l43 * dqdd4_dq2) - (qdd5 * dl53_dq2 + l53 * dqdd5_dq2)
+        - (qdd6 * dl63_dq2 + l63 * dqdd6_dq2);
+    let dqdd2_dq2: f64 = inv_d2 * dz2_dq2 - z2 * t175
+        - (qdd3 * dl32_dq2 + l32 * dqdd3_dq2) - (qdd4 * dl42_dq2 + l42 * dqdd4_dq2)
+        - (qdd5 * dl52_dq2 + l52 * dqdd5_dq2) - (qdd6 * dl62_dq2 + l62 * dqdd6_dq2);
+    let dqdd1_dq2: f64 = inv_d1 * dz1_dq2 - z1 * t171
+        - (qdd2 * dl21_dq2 + l21 * dqdd2_dq2) + qdd3 * t173 + t147 * dqdd3_dq2
+        - (qdd4 * dl41_dq2 + l41 * dqdd4_dq2) - (qdd5 * dl51_dq2 + l51 * dqdd5_dq2)
+        - (qdd6 * dl61_dq2 + l61 * dqdd6_dq2);
+    let dic2_11_dq3: f64 = 12.940_000_000_000_001 * q[2] + 2.0 * hc3z;
+    let dir2_33_dq3: f64 = c2 * s2 * hr4y - s2 * (-c2 * hr4y - s2 * dic2_11_dq3);
+    let da4x_dq3: f64 = -c4 * t72 - s4 * u2_12;
+    let da4y_dq3: f64 = s4 * t72 - c4 * u2_12;
+    let da5x_dq3: f64 = c5 * da4x_dq3 + s5 * t71;
+    let da5y_dq3: f64 = c5 * t71 - s5 * da4x_dq3;
+    let da6x_dq3: f64 = c6 * da5x_dq3 + s6 * da4y_dq3;
+    let da6y_dq3: f64 = c6 * da4y_dq3 - s6 * da5x_dq3;
+    let df6x_dq3: f64 = 0.51 * da6x_dq3;
+    let df6y_dq3: f64 = 0.51 * da6y_dq3;
+    let t179: f64 = 0.79254 * da6y_dq3;
+    let dn6y_dq3: f64 = 0.79254 * da6x_dq3;
+    let dn5y_dq3: f64 = 0.356_579_999_999_999_95 * da5x_dq3;
+    let df5x_dq3: f64 = c6 * df6x_dq3 - s6 * df6y_dq3 + 0.63 * da5x_dq3;
+    let df5y_dq3: f64 = 1.140_000_000_000_000_1 * da5y_dq3;
+    let df5z_dq3: f64 = s6 * df6x_dq3 + c6 * df6y_dq3 + 0.63 * da4y_dq3;
+    let dn5x_dq3: f64 = -c6 * t179 - s6 * dn6y_dq3 - 0.00189 * da4y_dq3
+        - 0.356_579_999_999_999_95 * da5y_dq3;
+    let dtau5_dq3: f64 = c6 * dn6y_dq3 - s6 * t179 + 0.00189 * da5x_dq3;
+    let df4x_dq3: f64 = c5 * df5x_dq3 - s5 * df5y_dq3 + 1.08 * da4x_dq3;
+    let df4y_dq3: f64 = df5z_dq3 + 1.08 * da4y_dq3;
+    let df4z_dq3: f64 = -(s5 * df5x_dq3 + c5 * df5y_dq3) - 1.08 * t71;
+    let dn4x_dq3: f64 = c5 * dn5x_dq3 - s5 * dn5y_dq3 + 0.058_320_000_000_000_004 * t71
+        + 0.09936 * da4y_dq3;
+    let dn4y_dq3: f64 = dtau5_dq3 - 0.09936 * da4x_dq3;
+    let dtau4_dq3: f64 = 0.058_320_000_000_000_004 * da4x_dq3
+        - (s5 * dn5x_dq3 + c5 * dn5y_dq3);
+    let t180: f64 = s4 * df4x_dq3 + c4 * df4y_dq3;
+    let df3x_dq3: f64 = c4 * df4x_dq3 - s4 * df4y_dq3 - 8.5 * ddw2y_dq2;
+    let df3y_dq3: f64 = t180 - 4.25 * u2_12;
+    let dtau3_dq3: f64 = df4z_dq3 - 4.25 * t71;
+    let dn3x_dq3: f64 = c4 * dn4x_dq3 - s4 * dn4y_dq3 - 27.39975 * u2_12;
+    let dn3y_dq3: f64 = s4 * dn4x_dq3 + c4 * dn4y_dq3 - 0.0203 * df4z_dq3
+        + 54.7995 * ddw2y_dq2 + 0.086_274_999_999_999_99 * t71;
+    let dn3z_dq3: f64 = dtau4_dq3 + 0.0203 * t180 - 0.086_274_999_999_999_99 * u2_12;
+    let dn2x_dq3: f64 = dn3y_dq3 + f3x + q[2] * df3x_dq3 + 0.154 * dtau3_dq3;
+    let dn2y_dq3: f64 = 0.154 * df3y_dq3 - dn3z_dq3;
+    let dz1_dq3: f64 = s2 * dn2x_dq3 + c2 * dn2y_dq3;
+    let t181: f64 = inv_d1 * dir2_33_dq3 / m11;
+    let dl21_dq3: f64 = -t172 - m12 * t181;
+    let t182: f64 = t57 * t181;
+    let t183: f64 = -inv_d1 * s2 * f4at3x;
+    let dl41_dq3: f64 = t183 - m14 * t181;
+    let t184: f64 = -inv_d1 * s2 * f5at3x;
+    let dl51_dq3: f64 = t184 - m15 * t181;
+    let t185: f64 = m16 * t181;
+    let dd2_dq3: f64 = dic2_11_dq3
+        - (l21 * l21 * dir2_33_dq3 + 2.0 * m11 * l21 * dl21_dq3);
+    let t186: f64 = inv_d2 * dd2_dq3 / d2;
+    let dl32_dq3: f64 = inv_d2
+        * (l21 * t147 * dir2_33_dq3 + m11 * t147 * dl21_dq3 - m11 * l21 * t182)
+        - t148 * t186;
+    let dl42_dq3: f64 = inv_d2
+        * (hr4x
+            - (l21 * l41 * dir2_33_dq3 + m11 * l41 * dl21_dq3 + m11 * l21 * dl41_dq3))
+        - t149 * t186;
+    let dl52_dq3: f64 = inv_d2
+        * (f5at3y
+            - (l21 * l51 * dir2_33_dq3 + m11 * l51 * dl21_dq3 + m11 * l21 * dl51_dq3))
+        - t150 * t186;
+    let dl62_dq3: f64 = -t151 * t186
+        - inv_d2 * (l21 * l61 * dir2_33_dq3 + m11 * l61 * dl21_dq3 - m11 * l21 * t185);
+    let dd3_dq3: f64 = -(t147 * t147 * dir2_33_dq3 - 2.0 * m11 * t147 * t182)
+        - (l32 * l32 * dd2_dq3 + 2.0 * d2 * l32 * dl32_dq3);
+    let t187: f64 = inv_d3 * dd3_dq3 / d3;
+    let dl43_dq3: f64 = inv_d3
+        * (t147 * l41 * dir2_33_dq3 - m11 * l41 * t182 + m11 * t147 * dl41_dq3
+            - (l32 * l42 * dd2_dq3 + d2 * l42 * dl32_dq3 + d2 * l32 * dl42_dq3))
+        - t152 * t187;
+    let dl53_dq3: f64 = inv_d3
+        * (t147 * l51 * dir2_33_dq3 - m11 * l51 * t182 + m11 * t147 * dl51_dq3
+            - (l32 * l52 * dd2_dq3 + d2 * l52 * dl32_dq3 + d2 * l32 * dl52_dq3))
+        - t153 * t187;
+    let dl63_dq3: f64 = inv_d3
+        * (t147 * l61 * dir2_33_dq3 - m11 * l61 * t182 - m11 * t147 * t185
+            - (l32 * l62 * dd2_dq3 + d2 * l62 * dl32_dq3 + d2 * l32 * dl62_dq3))
+        - t154 * t187;
+    let dd4_dq3: f64 = -(l41 * l41 * dir2_33_dq3 + 2.0 * m11 * l41 * dl41_dq3)
+        - (l42 * l42 * dd2_dq3 + 2.0 * d2 * l42 * dl42_dq3)
+        - (l43 * l43 * dd3_dq3 + 2.0 * d3 * l43 * dl43_dq3);
+    let t188: f64 = inv_d4 * dd4_dq3 / d4;
+    let dl54_dq3: f64 = inv_d4
+        * (-(l41 * l51 * dir2_33_dq3 + m11 * l51 * dl41_dq3 + m11 * l41 * dl51_dq3)
+            - (l42 * l52 * dd2_dq3 + d2 * l52 * dl42_dq3 + d2 * l42 * dl52_dq3)
+            - (l43 * l53 * dd3_dq3 + d3 * l53 * dl43_dq3 + d3 * l43 * dl53_dq3))
+        - t155 * t188;
+    let dl64_dq3: f64 = inv_d4
+        * (-(l41 * l61 * dir2_33_dq3 + m11 * l61 * dl41_dq3 - m11 * l41 * t185)
+            - (l42 * l62 * dd2_dq3 + d2 * l62 * dl42_dq3 + d2 * l42 * dl62_dq3)
+            - (l43 * l63 * dd3_dq3 + d3 * l63 * dl43_dq3 + d3 * l43 * dl63_dq3))
+        - t156 * t188;
+    let dd5_dq3: f64 = -(l51 * l51 * dir2_33_dq3 + 2.0 * m11 * l51 * dl51_dq3)
+        - (l52 * l52 * dd2_dq3 + 2.0 * d2 * l52 * dl52_dq3)
+        - (l53 * l53 * dd3_dq3 + 2.0 * d3 * l53 * dl53_dq3)
+        - (l54 * l54 * dd4_dq3 + 2.0 * d4 * l54 * dl54_dq3);
+    let t189: f64 = inv_d5 * dd5_dq3 / d5;
+    let dl65_dq3: f64 = inv_d5
+        * (-(l51 * l61 * dir2_33_dq3 + m11 * l61 * dl51_dq3 - m11 * l51 * t185)
+            - (l52 * l62 * dd2_dq3 + d2 * l62 * dl52_dq3 + d2 * l52 * dl62_dq3)
+            - (l53 * l63 * dd3_dq3 + d3 * l63 * dl53_dq3 + d3 * l53 * dl63_dq3)
+            - (l54 * l64 * dd4_dq3 + d4 * l64 * dl54_dq3 + d4 * l54 * dl64_dq3))
+        - t157 * t189;
+    let dd6_dq3: f64 = -(l61 * l61 * dir2_33_dq3 - 2.0 * m11 * l61 * t185)
+        - (l62 * l62 * dd2_dq3 + 2.0 * d2 * l62 * dl62_dq3)
+        - (l63 * l63 * dd3_dq3 + 2.0 * d3 * l63 * dl63_dq3)
+        - (l64 * l64 * dd4_dq3 + 2.0 * d4 * l64 * dl64_dq3)
+        - (l65 * l65 * dd5_dq3 + 2.0 * d5 * l65 * dl65_dq3);
+    let dz2_dq3: f64 = dn3x_dq3 - (f3y + q[2] * df3y_dq3)
+        - (z1 * dl21_dq3 + l21 * dz1_dq3);
+    let dz3_dq3: f64 = t147 * dz1_dq3 - z1 * t182 - dtau3_dq3
+        - (z2 * dl32_dq3 + l32 * dz2_dq3);
+    let dz4_dq3: f64 = -dtau4_dq3 - (z1 * dl41_dq3 + l41 * dz1_dq3)
+        - (z2 * dl42_dq3 + l42 * dz2_dq3) - (z3 * dl43_dq3 + l43 * dz3_dq3);
+    let dz5_dq3: f64 = -dtau5_dq3 - (z1 * dl51_dq3 + l51 * dz1_dq3)
+        - (z2 * dl52_dq3 + l52 * dz2_dq3) - (z3 * dl53_dq3 + l53 * dz3_dq3)
+        - (z4 * dl54_dq3 + l54 * dz4_dq3);
+    let dz6_dq3: f64 = -(l61 * dz1_dq3 - z1 * t185) - (z2 * dl62_dq3 + l62 * dz2_dq3)
+        - (z3 * dl63_dq3 + l63 * dz3_dq3) - (z4 * dl64_dq3 + l64 * dz4_dq3)
+        - (z5 * dl65_dq3 + l65 * dz5_dq3);
+    let dqdd6_dq3: f64 = dqdd6_dtau6 * dz6_dq3 - z6 * dqdd6_dtau6 * dd6_dq3 / d6;
+    let dqdd5_dq3: f64 = inv_d5 * dz5_dq3 - z5 * t189
+        - (qdd6 * dl65_dq3 + l65 * dqdd6_dq3);
+    let dqdd4_dq3: f64 = inv_d4 * dz4_dq3 - z4 * t188
+        - (qdd5 * dl54_dq3 + l54 * dqdd5_dq3) - (qdd6 * dl64_dq3 + l64 * dqdd6_dq3);
+    let dqdd3_dq3: f64 = inv_d3 * dz3_dq3 - z3 * t187
+        - (qdd4 * dl43_dq3 + l43 * dqdd4_dq3) - (qdd5 * dl53_dq3 + l53 * dqdd5_dq3)
+        - (qdd6 * dl63_dq3 + l63 * dqdd6_dq3);
+    let dqdd2_dq3: f64 = inv_d2 * dz2_dq3 - z2 * t186
+        - (qdd3 * dl32_dq3 + l32 * dqdd3_dq3) - (qdd4 * dl42_dq3 + l42 * dqdd4_dq3)
+        - (qdd5 * dl52_dq3 + l52 * dqdd5_dq3) - (qdd6 * dl62_dq3 + l62 * dqdd6_dq3);
+    let dqdd1_dq3: f64 = inv_d1 * dz1_dq3 - z1 * t181
+        - (qdd2 * dl21_dq3 + l21 * dqdd2_dq3) + t147 * dqdd3_dq3 - qdd3 * t182
+        - (qdd4 * dl41_dq3 + l41 * dqdd4_dq3) - (qdd5 * dl51_dq3 + l51 * dqdd5_dq3)
+        - (l61 * dqdd6_dq3 - qdd6 * t185);
+    let dir4_13_dq4: f64 = -t36 - t37;
+    let dir4_11_dq4: f64 = c4 * (-t30 - t31) - t40 - (t41 + s4 * (-t33 - t34));
+    let dir4_22_dq4: f64 = t40 + t42 + t41 + t43;
+    let dir3_23_dq4: f64 = -t47 - t48;
+    let dir3_13_dq4: f64 = -(t38 - t44 - (t39 + t45) - t58);
+    let dic3_33_dq4: f64 = 0.0406 * f4at3x;
+    let dic3_22_dq4: f64 = dir4_22_dq4 + dic3_33_dq4;
+    let dic2_11_dq4: f64 = dic3_22_dq4 - 0.308 * f4at3x;
+    let dic2_13_dq4: f64 = dir3_13_dq4 - t60;
+    let dic2_23_dq4: f64 = dir3_23_dq4 - t59;
+    let dm12_dq4: f64 = -s2 * dic2_13_dq4 - c2 * dic2_23_dq4;
+    let dir2_33_dq4: f64 = -s2 * (-s2 * dic2_11_dq4 - c2 * (t61 - t46))
+        - c2 * (c2 * 0.267_399_999_999_999_97 * f4at3x - s2 * m24);
+    let df4at3x_dq4: f64 = df5at3x_dq5 + t25;
+    let dn4at2x_dq4: f64 = ir4_13 + q[2] * df4at3x_dq4;
+    let dn4at2y_dq4: f64 = 0.133_699_999_999_999_99 * f4at3x;
+    let dm24_dq4: f64 = t59 - dir4_13_dq4;
+    let dm14_dq4: f64 = -s2 * dn4at2x_dq4 - c2 * dn4at2y_dq4;
+    let dn5at3x_dq4: f64 = -t33 - t62;
+    let dn5at3z_dq4: f64 = 0.0203 * f5at3x;
+    let dn5at2x_dq4: f64 = n5at3x - t68;
+    let dn5at2y_dq4: f64 = 0.133_699_999_999_999_99 * f5at3x;
+    let dm25_dq4: f64 = t65 - dn5at3x_dq4;
+    let dm15_dq4: f64 = -s2 * dn5at2x_dq4 - c2 * dn5at2y_dq4;
+    let dw4y_dq4: f64 = t76 + t77;
+    let da4y_dq4: f64 = -t80 - t81;
+    let ddw4x_dq4: f64 = t79 + qd[3] * dw4y_dq4;
+    let ddw4y_dq4: f64 = t78 - t82;
+    let dw5x_dq4: f64 = c5 * w4y;
+    let dw6z_dq4: f64 = s5 * w4y;
+    let da5x_dq4: f64 = c5 * a4y;
+    let da6z_dq4: f64 = s5 * a4y;
+    let ddw5x_dq4: f64 = c5 * ddw4x_dq4 - qd[4] * dw6z_dq4;
+    let ddw5y_dq4: f64 = -s5 * ddw4x_dq4 - qd[4] * dw5x_dq4;
+    let dw6x_dq4: f64 = c6 * dw5x_dq4 + s6 * dw4y_dq4;
+    let dw6y_dq4: f64 = c6 * dw4y_dq4 - s6 * dw5x_dq4;
+    let da6x_dq4: f64 = c6 * da5x_dq4 + s6 * da4y_dq4;
+    let da6y_dq4: f64 = c6 * da4y_dq4 - s6 * da5x_dq4;
+    let ddw6x_dq4: f64 = c6 * ddw5x_dq4 + s6 * ddw4y_dq4 + qd[5] * dw6y_dq4;
+    let ddw6y_dq4: f64 = c6 * ddw4y_dq4 - s6 * ddw5x_dq4 - qd[5] * dw6x_dq4;
+    let du6_13_dq4: f64 = ddw6y_dq4 + w6z * dw6x_dq4 + w6x * dw6z_dq4;
+    let du6_23_dq4: f64 = w6z * dw6y_dq4 + w6y * dw6z_dq4 - ddw6x_dq4;
+    let dac6x_dq4: f64 = da6x_dq4 + 1.554 * du6_13_dq4;
+    let dac6y_dq4: f64 = da6y_dq4 + 1.554 * du6_23_dq4;
+    let dac6z_dq4: f64 = da6z_dq4
+        - 1.554 * (2.0 * w6x * dw6x_dq4 + 2.0 * w6y * dw6y_dq4);
+    let df6x_dq4: f64 = 0.51 * dac6x_dq4;
+    let df6y_dq4: f64 = 0.51 * dac6y_dq4;
+    let df6z_dq4: f64 = 0.51 * dac6z_dq4;
+    let didw6x_dq4: f64 = 0.013 * ddw6x_dq4;
+    let didw6y_dq4: f64 = 0.013 * ddw6y_dq4;
+    let didw6z_dq4: f64 = -0.0003 * ddw5y_dq4;
+    let diw6x_dq4: f64 = 0.013 * dw6x_dq4;
+    let diw6y_dq4: f64 = 0.013 * dw6y_dq4;
+    let diw6z_dq4: f64 = 0.0003 * dw6z_dq4;
+    let dtau6_dq4: f64 = iw6y * dw6x_dq4 + w6x * diw6y_dq4
+        - (iw6x * dw6y_dq4 + w6y * diw6x_dq4) + didw6z_dq4;
+    let dn6x_dq4: f64 = didw6x_dq4 + iw6z * dw6y_dq4 + w6y * diw6z_dq4
+        - (iw6y * dw6z_dq4 + w6z * diw6y_dq4) - 0.79254 * dac6y_dq4;
+    let dn6y_dq4: f64 = didw6y_dq4 + iw6x * dw6z_dq4 + w6z * diw6x_dq4
+        - (iw6z * dw6x_dq4 + w6x * diw6z_dq4) + 0.79254 * dac6x_dq4;
+    let t190: f64 = 2.0 * w5x * dw5x_dq4;
+    let du5_12_dq4: f64 = w5y * dw5x_dq4 - w5x * dw6z_dq4 - ddw4y_dq4;
+    let du5_13_dq4: f64 = ddw5y_dq4 + w5z * dw5x_dq4 + w5x * dw4y_dq4;
+    let t191: f64 = w5y * dw4y_dq4 - w5z * dw6z_dq4;
+    let du5_23_dq4: f64 = t191 - ddw5x_dq4;
+    let du5_32_dq4: f64 = ddw5x_dq4 + t191;
+    let dac5x_dq4: f64 = da5x_dq4 - 0.003 * du5_12_dq4 + 0.566 * du5_13_dq4;
+    let dac5y_dq4: f64 = 0.003 * (t190 + 2.0 * w5z * dw4y_dq4) - da6z_dq4
+        + 0.566 * du5_23_dq4;
+    let dac5z_dq4: f64 = da4y_dq4 - 0.003 * du5_32_dq4
+        - 0.566 * (t190 - 2.0 * w5y * dw6z_dq4);
+    let didw5x_dq4: f64 = 0.003 * ddw5x_dq4;
+    let didw5z_dq4: f64 = 0.0004 * ddw4y_dq4;
+    let diw5x_dq4: f64 = 0.003 * dw5x_dq4;
+    let diw5z_dq4: f64 = 0.0004 * dw4y_dq4;
+    let df5x_dq4: f64 = c6 * df6x_dq4 - s6 * df6y_dq4 + 0.63 * dac5x_dq4;
+    let df5y_dq4: f64 = 0.63 * dac5y_dq4 - df6z_dq4;
+    let df5z_dq4: f64 = s6 * df6x_dq4 + c6 * df6y_dq4 + 0.63 * dac5z_dq4;
+    let dn5x_dq4: f64 = c6 * dn6x_dq4 - s6 * dn6y_dq4 + didw5x_dq4 + w5y * diw5z_dq4
+        - iw5z * dw6z_dq4 - 0.00189 * dac5z_dq4 - 0.356_579_999_999_999_95 * dac5y_dq4;
+    let dn5y_dq4: f64 = iw5x * dw4y_dq4 + w5z * diw5x_dq4
+        - (iw5z * dw5x_dq4 + w5x * diw5z_dq4) + 0.356_579_999_999_999_95 * dac5x_dq4
+        - dtau6_dq4;
+    let dtau5_dq4: f64 = s6 * dn6x_dq4 + c6 * dn6y_dq4 + didw5z_dq4
+        - (w5y * diw5x_dq4 - iw5x * dw6z_dq4) + 0.00189 * dac5x_dq4;
+    let du4_12_dq4: f64 = t124 + w4x * dw4y_dq4;
+    let du4_13_dq4: f64 = t126 + ddw4y_dq4;
+    let t192: f64 = w4z * dw4y_dq4;
+    let du4_23_dq4: f64 = t192 - ddw4x_dq4;
+    let du4_32_dq4: f64 = ddw4x_dq4 + t192;
+    let dac4x_dq4: f64 = a4y - 0.054 * du4_12_dq4 - 0.092 * du4_13_dq4;
+    let dac4y_dq4: f64 = da4y_dq4 + 0.108 * t125 - 0.092 * du4_23_dq4;
+    let dac4z_dq4: f64 = 0.092 * (2.0 * t125 + 2.0 * w4y * dw4y_dq4)
+        - 0.054 * du4_32_dq4;
+    let didw4x_dq4: f64 = 0.002 * ddw4x_dq4;
+    let didw4y_dq4: f64 = 0.001 * ddw4y_dq4;
+    let diw4x_dq4: f64 = 0.002 * w4y;
+    let diw4y_dq4: f64 = 0.001 * dw4y_dq4;
+    let df4x_dq4: f64 = c5 * df5x_dq4 - s5 * df5y_dq4 + 1.08 * dac4x_dq4;
+    let df4y_dq4: f64 = df5z_dq4 + 1.08 * dac4y_dq4;
+    let df4z_dq4: f64 = 1.08 * dac4z_dq4 - (s5 * df5x_dq4 + c5 * df5y_dq4);
+    let dn4x_dq4: f64 = c5 * dn5x_dq4 - s5 * dn5y_dq4 + didw4x_dq4 + iw4z * dw4y_dq4
+        - w4z * diw4y_dq4 + 0.09936 * dac4y_dq4 - 0.058_320_000_000_000_004 * dac4z_dq4;
+    let dn4y_dq4: f64 = dtau5_dq4 + didw4y_dq4 + w4z * diw4x_dq4 - t127
+        - 0.09936 * dac4x_dq4;
+    let dtau4_dq4: f64 = w4y * iw4y + w4x * diw4y_dq4
+        - (iw4x * dw4y_dq4 + w4y * diw4x_dq4) + 0.058_320_000_000_000_004 * dac4x_dq4
+        - (s5 * dn5x_dq4 + c5 * dn5y_dq4);
+    let df3x_dq4: f64 = c4 * df4x_dq4 - t130 - (t131 + s4 * df4y_dq4);
+    let df3y_dq4: f64 = t128 + s4 * df4x_dq4 + t129 + c4 * df4y_dq4;
+    let dn3x_dq4: f64 = c4 * dn4x_dq4 - t135 - (t136 + s4 * dn4y_dq4);
+    let dn3y_dq4: f64 = t133 + s4 * dn4x_dq4 + t134 + c4 * dn4y_dq4 - 0.0203 * df4z_dq4;
+    let dn3z_dq4: f64 = dtau4_dq4 + 0.0203 * df3y_dq4;
+    let dn2x_dq4: f64 = dn3y_dq4 + q[2] * df3x_dq4 + 0.154 * df4z_dq4;
+    let dn2y_dq4: f64 = 0.154 * df3y_dq4 - dn3z_dq4;
+    let dz1_dq4: f64 = s2 * dn2x_dq4 + c2 * dn2y_dq4;
+    let t193: f64 = inv_d1 * dir2_33_dq4 / m11;
+    let dl21_dq4: f64 = inv_d1 * dm12_dq4 - m12 * t193;
+    let t194: f64 = t183 - t57 * t193;
+    let dl41_dq4: f64 = inv_d1 * dm14_dq4 - m14 * t193;
+    let dl51_dq4: f64 = inv_d1 * dm15_dq4 - m15 * t193;
+    let dl61_dq4: f64 = -inv_d1 * s2 * n6at3x - m16 * t193;
+    let dd2_dq4: f64 = dir4_11_dq4
+        - (l21 * l21 * dir2_33_dq4 + 2.0 * m11 * l21 * dl21_dq4);
+    let t195: f64 = inv_d2 * dd2_dq4 / d2;
+    let dl32_dq4: f64 = inv_d2
+        * (l21 * t147 * dir2_33_dq4 + m11 * t147 * dl21_dq4 + m11 * l21 * t194 - hr4x)
+        - t148 * t195;
+    let dl42_dq4: f64 = inv_d2
+        * (dm24_dq4
+            - (l21 * l41 * dir2_33_dq4 + m11 * l41 * dl21_dq4 + m11 * l21 * dl41_dq4))
+        - t149 * t195;
+    let dl52_dq4: f64 = inv_d2
+        * (dm25_dq4
+            - (l21 * l51 * dir2_33_dq4 + m11 * l51 * dl21_dq4 + m11 * l21 * dl51_dq4))
+        - t150 * t195;
+    let dl62_dq4: f64 = inv_d2
+        * (n6at3y
+            - (l21 * l61 * dir2_33_dq4 + m11 * l61 * dl21_dq4 + m11 * l21 * dl61_dq4))
+        - t151 * t195;
+    let dd3_dq4: f64 = -(t147 * t147 * dir2_33_dq4 + 2.0 * m11 * t147 * t194)
+        - (l32 * l32 * dd2_dq4 + 2.0 * d2 * l32 * dl32_dq4);
+    let t196: f64 = inv_d3 * dd3_dq4 / d3;
+    let dl43_dq4: f64 = inv_d3
+        * (t147 * l41 * dir2_33_dq4 + m11 * l41 * t194 + m11 * t147 * dl41_dq4
+            - (l32 * l42 * dd2_dq4 + d2 * l42 * dl32_dq4 + d2 * l32 * dl42_dq4))
+        - t152 * t196;
+    let dl53_dq4: f64 = inv_d3
+        * (t147 * l51 * dir2_33_dq4 + m11 * l51 * t194 + m11 * t147 * dl51_dq4
+            - (l32 * l52 * dd2_dq4 + d2 * l52 * dl32_dq4 + d2 * l32 * dl52_dq4))
+        - t153 * t196;
+    let dl63_dq4: f64 = inv_d3
+        * (t147 * l61 * dir2_33_dq4 + m11 * l61 * t194 + m11 * t147 * dl61_dq4
+            - (l32 * l62 * dd2_dq4 + d2 * l62 * dl32_dq4 + d2 * l32 * dl62_dq4))
+        - t154 * t196;
+    let dd4_dq4: f64 = -(l41 * l41 * dir2_33_dq4 + 2.0 * m11 * l41 * dl41_dq4)
+        - (l42 * l42 * dd2_dq4 + 2.0 * d2 * l42 * dl42_dq4)
+        - (l43 * l43 * dd3_dq4 + 2.0 * d3 * l43 * dl43_dq4);
+    let t197: f64 = inv_d4 * dd4_dq4 / d4;
+    let dl54_dq4: f64 = inv_d4
+        * (-(l41 * l51 * dir2_33_dq4 + m11 * l51 * dl41_dq4 + m11 * l41 * dl51_dq4)
+            - (l42 * l52 * dd2_dq4 + d2 * l52 * dl42_dq4 + d2 * l42 * dl52_dq4)
+            - (l43 * l53 * dd3_dq4 + d3 * l53 * dl43_dq4 + d3 * l43 * dl53_dq4))
+        - t155 * t197;
+    let dl64_dq4: f64 = inv_d4
+        * (-(l41 * l61 * dir2_33_dq4 + m11 * l61 * dl41_dq4 + m11 * l41 * dl61_dq4)
+            - (l42 * l62 * dd2_dq4 + d2 * l62 * dl42_dq4 + d2 * l42 * dl62_dq4)
+            - (l43 * l63 * dd3_dq4 + d3 * l63 * dl43_dq4 + d3 * l43 * dl63_dq4))
+        - t156 * t197;
+    let dd5_dq4: f64 = -(l51 * l51 * dir2_33_dq4 + 2.0 * m11 * l51 * dl51_dq4)
+        - (l52 * l52 * dd2_dq4 + 2.0 * d2 * l52 * dl52_dq4)
+        - (l53 * l53 * dd3_dq4 + 2.0 * d3 * l53 * dl53_dq4)
+        - (l54 * l54 * dd4_dq4 + 2.0 * d4 * l54 * dl54_dq4);
+    let t198: f64 = inv_d5 * dd5_dq4 / d5;
+    let dl65_dq4: f64 = inv_d5
+        * (-(l51 * l61 * dir2_33_dq4 + m11 * l61 * dl51_dq4 + m11 * l51 * dl61_dq4)
+            - (l52 * l62 * dd2_dq4 + d2 * l62 * dl52_dq4 + d2 * l52 * dl62_dq4)
+            - (l53 * l63 * dd3_dq4 + d3 * l63 * dl53_dq4 + d3 * l53 * dl63_dq4)
+            - (l54 * l64 * dd4_dq4 + d4 * l64 * dl54_dq4 + d4 * l54 * dl64_dq4))
+        - t157 * t198;
+    let dd6_dq4: f64 = -(l61 * l61 * dir2_33_dq4 + 2.0 * m11 * l61 * dl61_dq4)
+        - (l62 * l62 * dd2_dq4 + 2.0 * d2 * l62 * dl62_dq4)
+        - (l63 * l63 * dd3_dq4 + 2.0 * d3 * l63 * dl63_dq4)
+        - (l64 * l64 * dd4_dq4 + 2.0 * d4 * l64 * dl64_dq4)
+        - (l65 * l65 * dd5_dq4 + 2.0 * d5 * l65 * dl65_dq4);
+    let dz2_dq4: f64 = dn3x_dq4 - q[2] * df3y_dq4 - (z1 * dl21_dq4 + l21 * dz1_dq4);
+    let dz3_dq4: f64 = z1 * t194 + t147 * dz1_dq4 - df4z_dq4
+        - (z2 * dl32_dq4 + l32 * dz2_dq4);
+    let dz4_dq4: f64 = -dtau4_dq4 - (z1 * dl41_dq4 + l41 * dz1_dq4)
+        - (z2 * dl42_dq4 + l42 * dz2_dq4) - (z3 * dl43_dq4 + l43 * dz3_dq4);
+    let dz5_dq4: f64 = -dtau5_dq4 - (z1 * dl51_dq4 + l51 * dz1_dq4)
+        - (z2 * dl52_dq4 + l52 * dz2_dq4) - (z3 * dl53_dq4 + l53 * dz3_dq4)
+        - (z4 * dl54_dq4 + l54 * dz4_dq4);
+    let dz6_dq4: f64 = -dtau6_dq4 - (z1 * dl61_dq4 + l61 * dz1_dq4)
+        - (z2 * dl62_dq4 + l62 * dz2_dq4) - (z3 * dl63_dq4 + l63 * dz3_dq4)
+        - (z4 * dl64_dq4 + l64 * dz4_dq4) - (z5 * dl65_dq4 + l65 * dz5_dq4);
+    let dqdd6_dq4: f64 = dqdd6_dtau6 * dz6_dq4 - z6 * dqdd6_dtau6 * dd6_dq4 / d6;
+    let dqdd5_dq4: f64 = inv_d5 * dz5_dq4 - z5 * t198
+        - (qdd6 * dl65_dq4 + l65 * dqdd6_dq4);
+    let dqdd4_dq4: f64 = inv_d4 * dz4_dq4 - z4 * t197
+        - (qdd5 * dl54_dq4 + l54 * dqdd5_dq4) - (qdd6 * dl64_dq4 + l64 * dqdd6_dq4);
+    let dqdd3_dq4: f64 = inv_d3 * dz3_dq4 - z3 * t196
+        - (qdd4 * dl43_dq4 + l43 * dqdd4_dq4) - (qdd5 * dl53_dq4 + l53 * dqdd5_dq4)
+        - (qdd6 * dl63_dq4 + l63 * dqdd6_dq4);
+    let dqdd2_dq4: f64 = inv_d2 * dz2_dq4 - z2 * t195
+        - (qdd3 * dl32_dq4 + l32 * dqdd3_dq4) - (qdd4 * dl42_dq4 + l42 * dqdd4_dq4)
+        - (qdd5 * dl52_dq4 + l52 * dqdd5_dq4) - (qdd6 * dl62_dq4 + l62 * dqdd6_dq4);
+    let dqdd1_dq4: f64 = inv_d1 * dz1_dq4 - z1 * t193
+        - (qdd2 * dl21_dq4 + l21 * dqdd2_dq4) + qdd3 * t194 + t147 * dqdd3_dq4
+        - (qdd4 * dl41_dq4 + l41 * dqdd4_dq4) - (qdd5 * dl51_dq4 + l51 * dqdd5_dq4)
+        - (qdd6 * dl61_dq4 + l61 * dqdd6_dq4);
+    let dm45_dq5: f64 = t9 - t8;
+    let dir5_11_dq5: f64 = -t15 - t19 + t16 + t20;
+    let dir5_13_dq5: f64 = t23 - t14 - (t13 - t22);
+    let dir5_23_dq5: f64 = t9 - t17;
+    let dir5_33_dq5: f64 = t15 + t19 - t16 - t20;
+    let dn5at3x_dq5: f64 = c4 * m45;
+    let t199: f64 = c4 * dir5_13_dq5;
+    let dir4_13_dq5: f64 = t199 - s4 * dir5_23_dq5;
+    let t200: f64 = s4 * dir5_11_dq5 + c4 * ir5_23;
+    let t201: f64 = s4 * m45;
+    let t202: f64 = s4 * dir5_13_dq5;
+    let dir4_23_dq5: f64 = t202 + c4 * dir5_23_dq5;
+    let dir4_11_dq5: f64 = c4 * (c4 * dir5_11_dq5 - s4 * ir5_23) - s4 * dn5at3x_dq5;
+    let dir4_22_dq5: f64 = s4 * t200 + c4 * t201;
+    let dir3_13_dq5: f64 = -(c4 * t200 - s4 * t201 - t64);
+    let t203: f64 = 0.0406 * f5at3x;
+    let dic3_22_dq5: f64 = dir4_22_dq5 + t203;
+    let dir3_23_dq5: f64 = t63 + t199 - s4 * dm45_dq5;
+    let dic3_33_dq5: f64 = dir5_33_dq5 + t203;
+    let t204: f64 = -2.0 * q[2] * hr5x;
+    let t205: f64 = -0.308 * f5at3x;
+    let dic2_11_dq5: f64 = dic3_22_dq5 + t204 + t205;
+    let dic2_12_dq5: f64 = t68 - dir4_23_dq5;
+    let dic2_13_dq5: f64 = dir3_13_dq5 - t67;
+    let dic2_22_dq5: f64 = dic3_33_dq5 + t205;
+    let dic2_23_dq5: f64 = t66 + dir3_23_dq5 - t65;
+    let dic2_33_dq5: f64 = dir4_11_dq5 + t204;
+    let dm12_dq5: f64 = -s2 * dic2_13_dq5 - c2 * dic2_23_dq5;
+    let dir2_33_dq5: f64 = -s2
+        * (-s2 * dic2_11_dq5 - c2 * (t68 - (t202 + c4 * dm45_dq5)))
+        - c2 * (-s2 * dic2_12_dq5 - c2 * dic2_22_dq5);
+    let dn4at3z_dq5: f64 = dn5at3z_dq4 + dir5_33_dq5;
+    let dn4at2x_dq5: f64 = dir4_23_dq5 - t68;
+    let dn4at2y_dq5: f64 = 0.154 * f5at3x - dn4at3z_dq5;
+    let dm24_dq5: f64 = t65 - dir4_13_dq5;
+    let dm14_dq5: f64 = -s2 * dn4at2x_dq5 - c2 * dn4at2y_dq5;
+    let dn5at3y_dq5: f64 = t201 + 0.016_126_928_999_999_998 * c5;
+    let dn5at3z_dq5: f64 = dm45_dq5 + 0.0203 * df5at3y_dq5;
+    let dn5at2x_dq5: f64 = dn5at3y_dq5 + q[2] * df5at3x_dq5
+        - 0.122_342_219_999_999_99 * c5;
+    let dn5at2y_dq5: f64 = 0.154 * df5at3y_dq5 - dn5at3z_dq5;
+    let dm25_dq5: f64 = q[2] * df5at3y_dq5 - dn5at3x_dq5;
+    let dm15_dq5: f64 = -s2 * dn5at2x_dq5 - c2 * dn5at2y_dq5;
+    let dn6at3x_dq5: f64 = c4 * m46;
+    let dn6at3y_dq5: f64 = s4 * m46;
+    let dm16_dq5: f64 = -s2 * dn6at3y_dq5 - c2 * n6at4x;
+    let dw5y_dq5: f64 = t84 - t83;
+    let da5y_dq5: f64 = t89 - t88;
+    let ddw5x_dq5: f64 = t87 + qd[4] * dw5y_dq5;
+    let ddw5y_dq5: f64 = -t85 - t86 - t90;
+    let dw6x_dq5: f64 = c6 * w5y;
+    let dw6y_dq5: f64 = -s6 * w5y;
+    let da6x_dq5: f64 = c6 * a5y;
+    let da6y_dq5: f64 = -s6 * a5y;
+    let ddw6x_dq5: f64 = c6 * ddw5x_dq5 + qd[5] * dw6y_dq5;
+    let ddw6y_dq5: f64 = -s6 * ddw5x_dq5 - qd[5] * dw6x_dq5;
+    let du6_13_dq5: f64 = ddw6y_dq5 + w6z * dw6x_dq5 - w6x * dw5y_dq5;
+    let du6_23_dq5: f64 = w6z * dw6y_dq5 - w6y * dw5y_dq5 - ddw6x_dq5;
+    let dac6x_dq5: f64 = da6x_dq5 + 1.554 * du6_13_dq5;
+    let dac6y_dq5: f64 = da6y_dq5 + 1.554 * du6_23_dq5;
+    let dac6z_dq5: f64 = -da5y_dq5
+        - 1.554 * (2.0 * w6x * dw6x_dq5 + 2.0 * w6y * dw6y_dq5);
+    let df6x_dq5: f64 = 0.51 * dac6x_dq5;
+    let df6y_dq5: f64 = 0.51 * dac6y_dq5;
+    let df6z_dq5: f64 = 0.51 * dac6z_dq5;
+    let didw6x_dq5: f64 = 0.013 * ddw6x_dq5;
+    let didw6y_dq5: f64 = 0.013 * ddw6y_dq5;
+    let didw6z_dq5: f64 = -0.0003 * ddw5y_dq5;
+    let diw6x_dq5: f64 = 0.013 * dw6x_dq5;
+    let t206: f64 = -0.013 * dw6y_dq5;
+    let t207: f64 = 0.0003 * dw5y_dq5;
+    let dtau6_dq5: f64 = iw6y * dw6x_dq5 - w6x * t206
+        - (iw6x * dw6y_dq5 + w6y * diw6x_dq5) + didw6z_dq5;
+    let dn6x_dq5: f64 = didw6x_dq5 + iw6z * dw6y_dq5 - w6y * t207
+        + (iw6y * dw5y_dq5 + w6z * t206) - 0.79254 * dac6y_dq5;
+    let dn6y_dq5: f64 = didw6y_dq5 + w6z * diw6x_dq5 - iw6x * dw5y_dq5
+        - (iw6z * dw6x_dq5 - w6x * t207) + 0.79254 * dac6x_dq5;
+    let du5_12_dq5: f64 = t111 + w5x * dw5y_dq5;
+    let du5_13_dq5: f64 = t113 + ddw5y_dq5;
+    let t208: f64 = w5z * dw5y_dq5;
+    let du5_23_dq5: f64 = t208 - ddw5x_dq5;
+    let du5_32_dq5: f64 = ddw5x_dq5 + t208;
+    let dac5x_dq5: f64 = a5y - 0.003 * du5_12_dq5 + 0.566 * du5_13_dq5;
+    let dac5y_dq5: f64 = da5y_dq5 + 0.006 * t112 + 0.566 * du5_23_dq5;
+    let dac5z_dq5: f64 = -0.003 * du5_32_dq5
+        - 0.566 * (2.0 * t112 + 2.0 * w5y * dw5y_dq5);
+    let didw5x_dq5: f64 = 0.003 * ddw5x_dq5;
+    let diw5x_dq5: f64 = 0.003 * w5y;
+    let df5x_dq5: f64 = c6 * df6x_dq5 - s6 * df6y_dq5 + 0.63 * dac5x_dq5;
+    let df5y_dq5: f64 = 0.63 * dac5y_dq5 - df6z_dq5;
+    let df5z_dq5: f64 = s6 * df6x_dq5 + c6 * df6y_dq5 + 0.63 * dac5z_dq5;
+    let dn5x_dq5: f64 = c6 * dn6x_dq5 - s6 * dn6y_dq5 + didw5x_dq5 + iw5z * dw5y_dq5
+        - 0.00189 * dac5z_dq5 - 0.356_579_999_999_999_95 * dac5y_dq5;
+    let dn5y_dq5: f64 = w5z * diw5x_dq5 - t114 + 0.356_579_999_999_999_95 * dac5x_dq5
+        - dtau6_dq5;
+    let dtau5_dq5: f64 = s6 * dn6x_dq5 + c6 * dn6y_dq5 + 0.00189 * dac5x_dq5
+        - (iw5x * dw5y_dq5 + w5y * diw5x_dq5);
+    let df4x_dq5: f64 = c5 * df5x_dq5 - t117 - (t118 + s5 * df5y_dq5);
+    let t209: f64 = t115 + s5 * df5x_dq5 + t116 + c5 * df5y_dq5;
+    let dn4x_dq5: f64 = c5 * dn5x_dq5 - t121 - (t122 + s5 * dn5y_dq5);
+    let dtau4_dq5: f64 = -(t119 + s5 * dn5x_dq5 + t120 + c5 * dn5y_dq5);
+    let df3x_dq5: f64 = c4 * df4x_dq5 - s4 * df5z_dq5;
+    let df3y_dq5: f64 = s4 * df4x_dq5 + c4 * df5z_dq5;
+    let dn3x_dq5: f64 = c4 * dn4x_dq5 - s4 * dtau5_dq5;
+    let dn3y_dq5: f64 = s4 * dn4x_dq5 + c4 * dtau5_dq5 + 0.0203 * t209;
+    let dn3z_dq5: f64 = dtau4_dq5 + 0.0203 * df3y_dq5;
+    let dn2x_dq5: f64 = dn3y_dq5 + q[2] * df3x_dq5 - 0.154 * t209;
+    let dn2y_dq5: f64 = 0.154 * df3y_dq5 - dn3z_dq5;
+    let dz1_dq5: f64 = s2 * dn2x_dq5 + c2 * dn2y_dq5;
+    let t210: f64 = inv_d1 * dir2_33_dq5 / m11;
+    let dl21_dq5: f64 = inv_d1 * dm12_dq5 - m12 * t210;
+    let t211: f64 = t184 - t57 * t210;
+    let dl41_dq5: f64 = inv_d1 * dm14_dq5 - m14 * t210;
+    let dl51_dq5: f64 = inv_d1 * dm15_dq5 - m15 * t210;
+    let dl61_dq5: f64 = inv_d1 * dm16_dq5 - m16 * t210;
+    let dd2_dq5: f64 = dic2_33_dq5
+        - (l21 * l21 * dir2_33_dq5 + 2.0 * m11 * l21 * dl21_dq5);
+    let t212: f64 = inv_d2 * dd2_dq5 / d2;
+    let dl32_dq5: f64 = inv_d2
+        * (l21 * t147 * dir2_33_dq5 + m11 * t147 * dl21_dq5 + m11 * l21 * t211 - f5at3y)
+        - t148 * t212;
+    let dl42_dq5: f64 = inv_d2
+        * (dm24_dq5
+            - (l21 * l41 * dir2_33_dq5 + m11 * l41 * dl21_dq5 + m11 * l21 * dl41_dq5))
+        - t149 * t212;
+    let dl52_dq5: f64 = inv_d2
+        * (dm25_dq5
+            - (l21 * l51 * dir2_33_dq5 + m11 * l51 * dl21_dq5 + m11 * l21 * dl51_dq5))
+        - t150 * t212;
+    let dl62_dq5: f64 = inv_d2
+        * (-dn6at3x_dq5
+            - (l21 * l61 * dir2_33_dq5 + m11 * l61 * dl21_dq5 + m11 * l21 * dl61_dq5))
+        - t151 * t212;
+    let dd3_dq5: f64 = -(t147 * t147 * dir2_33_dq5 + 2.0 * m11 * t147 * t211)
+        - (l32 * l32 * dd2_dq5 + 2.0 * d2 * l32 * dl32_dq5);
+    let t213: f64 = inv_d3 * dd3_dq5 / d3;
+    let dl43_dq5: f64 = inv_d3
+        * (t147 * l41 * dir2_33_dq5 + m11 * l41 * t211 + m11 * t147 * dl41_dq5
+            - (l32 * l42 * dd2_dq5 + d2 * l42 * dl32_dq5 + d2 * l32 * dl42_dq5))
+        - t152 * t213;
+    let dl53_dq5: f64 = inv_d3
+        * (t147 * l51 * dir2_33_dq5 + m11 * l51 * t211 + m11 * t147 * dl51_dq5 - hr5z
+            - (l32 * l52 * dd2_dq5 + d2 * l52 * dl32_dq5 + d2 * l32 * dl52_dq5))
+        - t153 * t213;
+    let dl63_dq5: f64 = inv_d3
+        * (t147 * l61 * dir2_33_dq5 + m11 * l61 * t211 + m11 * t147 * dl61_dq5
+            - (l32 * l62 * dd2_dq5 + d2 * l62 * dl32_dq5 + d2 * l32 * dl62_dq5))
+        - t154 * t213;
+    let dd4_dq5: f64 = dir5_33_dq5
+        - (l41 * l41 * dir2_33_dq5 + 2.0 * m11 * l41 * dl41_dq5)
+        - (l42 * l42 * dd2_dq5 + 2.0 * d2 * l42 * dl42_dq5)
+        - (l43 * l43 * dd3_dq5 + 2.0 * d3 * l43 * dl43_dq5);
+    let t214: f64 = inv_d4 * dd4_dq5 / d4;
+    let dl54_dq5: f64 = inv_d4
+        * (dm45_dq5
+            - (l41 * l51 * dir2_33_dq5 + m11 * l51 * dl41_dq5 + m11 * l41 * dl51_dq5)
+            - (l42 * l52 * dd2_dq5 + d2 * l52 * dl42_dq5 + d2 * l42 * dl52_dq5)
+            - (l43 * l53 * dd3_dq5 + d3 * l53 * dl43_dq5 + d3 * l43 * dl53_dq5))
+        - t155 * t214;
+    let dl64_dq5: f64 = inv_d4
+        * (-n6at4x
+            - (l41 * l61 * dir2_33_dq5 + m11 * l61 * dl41_dq5 + m11 * l41 * dl61_dq5)
+            - (l42 * l62 * dd2_dq5 + d2 * l62 * dl42_dq5 + d2 * l42 * dl62_dq5)
+            - (l43 * l63 * dd3_dq5 + d3 * l63 * dl43_dq5 + d3 * l43 * dl63_dq5))
+        - t156 * t214;
+    let dd5_dq5: f64 = -(l51 * l51 * dir2_33_dq5 + 2.0 * m11 * l51 * dl51_dq5)
+        - (l52 * l52 * dd2_dq5 + 2.0 * d2 * l52 * dl52_dq5)
+        - (l53 * l53 * dd3_dq5 + 2.0 * d3 * l53 * dl53_dq5)
+        - (l54 * l54 * dd4_dq5 + 2.0 * d4 * l54 * dl54_dq5);
+    let t215: f64 = inv_d5 * dd5_dq5 / d5;
+    let dl65_dq5: f64 = inv_d5
+        * (-(l51 * l61 * dir2_33_dq5 + m11 * l61 * dl51_dq5 + m11 * l51 * dl61_dq5)
+            - (l52 * l62 * dd2_dq5 + d2 * l62 * dl52_dq5 + d2 * l52 * dl62_dq5)
+            - (l53 * l63 * dd3_dq5 + d3 * l63 * dl53_dq5 + d3 * l53 * dl63_dq5)
+            - (l54 * l64 * dd4_dq5 + d4 * l64 * dl54_dq5 + d4 * l54 * dl64_dq5))
+        - t157 * t215;
+    let dd6_dq5: f64 = -(l61 * l61 * dir2_33_dq5 + 2.0 * m11 * l61 * dl61_dq5)
+        - (l62 * l62 * dd2_dq5 + 2.0 * d2 * l62 * dl62_dq5)
+        - (l63 * l63 * dd3_dq5 + 2.0 * d3 * l63 * dl63_dq5)
+        - (l64 * l64 * dd4_dq5 + 2.0 * d4 * l64 * dl64_dq5)
+        - (l65 * l65 * dd5_dq5 + 2.0 * d5 * l65 * dl65_dq5);
+    let dz2_dq5: f64 = dn3x_dq5 - q[2] * df3y_dq5 - (z1 * dl21_dq5 + l21 * dz1_dq5);
+    let dz3_dq5: f64 = t209 + z1 * t211 + t147 * dz1_dq5
+        - (z2 * dl32_dq5 + l32 * dz2_dq5);
+    let dz4_dq5: f64 = -dtau4_dq5 - (z1 * dl41_dq5 + l41 * dz1_dq5)
+        - (z2 * dl42_dq5 + l42 * dz2_dq5) - (z3 * dl43_dq5 + l43 * dz3_dq5);
+    let dz5_dq5: f64 = -dtau5_dq5 - (z1 * dl51_dq5 + l51 * dz1_dq5)
+        - (z2 * dl52_dq5 + l52 * dz2_dq5) - (z3 * dl53_dq5 + l53 * dz3_dq5)
+        - (z4 * dl54_dq5 + l54 * dz4_dq5);
+    let dz6_dq5: f64 = -dtau6_dq5 - (z1 * dl61_dq5 + l61 * dz1_dq5)
+        - (z2 * dl62_dq5 + l62 * dz2_dq5) - (z3 * dl63_dq5 + l63 * dz3_dq5)
+        - (z4 * dl64_dq5 + l64 * dz4_dq5) - (z5 * dl65_dq5 + l65 * dz5_dq5);
+    let dqdd6_dq5: f64 = dqdd6_dtau6 * dz6_dq5 - z6 * dqdd6_dtau6 * dd6_dq5 / d6;
+    let dqdd5_dq5: f64 = inv_d5 * dz5_dq5 - z5 * t215
+        - (qdd6 * dl65_dq5 + l65 * dqdd6_dq5);
+    let dqdd4_dq5: f64 = inv_d4 * dz4_dq5 - z4 * t214
+        - (qdd5 * dl54_dq5 + l54 * dqdd5_dq5) - (qdd6 * dl64_dq5 + l64 * dqdd6_dq5);
+    let dqdd3_dq5: f64 = inv_d3 * dz3_dq5 - z3 * t213
+        - (qdd4 * dl43_dq5 + l43 * dqdd4_dq5) - (qdd5 * dl53_dq5 + l53 * dqdd5_dq5)
+        - (qdd6 * dl63_dq5 + l63 * dqdd6_dq5);
+    let dqdd2_dq5: f64 = inv_d2 * dz2_dq5 - z2 * t212
+        - (qdd3 * dl32_dq5 + l32 * dqdd3_dq5) - (qdd4 * dl42_dq5 + l42 * dqdd4_dq5)
+        - (qdd5 * dl52_dq5 + l52 * dqdd5_dq5) - (qdd6 * dl62_dq5 + l62 * dqdd6_dq5);
+    let dqdd1_dq5: f64 = inv_d1 * dz1_dq5 - z1 * t210
+        - (qdd2 * dl21_dq5 + l21 * dqdd2_dq5) + qdd3 * t211 + t147 * dqdd3_dq5
+        - (qdd4 * dl41_dq5 + l41 * dqdd4_dq5) - (qdd5 * dl51_dq5 + l51 * dqdd5_dq5)
+        - (qdd6 * dl61_dq5 + l61 * dqdd6_dq5);
+    let dw6y_dq6: f64 = -t91 - t92;
+    let da6y_dq6: f64 = -t96 - t97;
+    let ddw6x_dq6: f64 = t95 + qd[5] * dw6y_dq6;
+    let ddw6y_dq6: f64 = -t93 - t94 - t98;
+    let du6_13_dq6: f64 = t99 + ddw6y_dq6;
+    let du6_23_dq6: f64 = w6z * dw6y_dq6 - ddw6x_dq6;
+    let dac6x_dq6: f64 = a6y + 1.554 * du6_13_dq6;
+    let dac6y_dq6: f64 = da6y_dq6 + 1.554 * du6_23_dq6;
+    let df6x_dq6: f64 = 0.51 * dac6x_dq6;
+    let df6y_dq6: f64 = 0.51 * dac6y_dq6;
+    let df5y_dq6: f64 = 0.79254 * (2.0 * w6x * w6y + 2.0 * w6y * dw6y_dq6);
+    let didw6x_dq6: f64 = 0.013 * ddw6x_dq6;
+    let didw6y_dq6: f64 = 0.013 * ddw6y_dq6;
+    let diw6y_dq6: f64 = 0.013 * dw6y_dq6;
+    let t216: f64 = w6y * iw6y;
+    let dtau6_dq6: f64 = t216 + w6x * diw6y_dq6 - (t216 + iw6x * dw6y_dq6);
+    let dn6x_dq6: f64 = didw6x_dq6 + iw6z * dw6y_dq6 - w6z * diw6y_dq6
+        - 0.79254 * dac6y_dq6;
+    let dn6y_dq6: f64 = didw6y_dq6 + t101 - t100 + 0.79254 * dac6x_dq6;
+    let df5x_dq6: f64 = c6 * df6x_dq6 - t104 - (t105 + s6 * df6y_dq6);
+    let df5z_dq6: f64 = t102 + s6 * df6x_dq6 + t103 + c6 * df6y_dq6;
+    let dn5x_dq6: f64 = c6 * dn6x_dq6 - t108 - (t109 + s6 * dn6y_dq6);
+    let dtau5_dq6: f64 = t106 + s6 * dn6x_dq6 + t107 + c6 * dn6y_dq6;
+    let df4x_dq6: f64 = c5 * df5x_dq6 - s5 * df5y_dq6;
+    let t217: f64 = s5 * df5x_dq6 + c5 * df5y_dq6;
+    let dn4x_dq6: f64 = c5 * dn5x_dq6 + s5 * dtau6_dq6;
+    let dtau4_dq6: f64 = -(s5 * dn5x_dq6 - c5 * dtau6_dq6);
+    let df3x_dq6: f64 = c4 * df4x_dq6 - s4 * df5z_dq6;
+    let df3y_dq6: f64 = s4 * df4x_dq6 + c4 * df5z_dq6;
+    let dn3x_dq6: f64 = c4 * dn4x_dq6 - s4 * dtau5_dq6;
+    let dn3y_dq6: f64 = s4 * dn4x_dq6 + c4 * dtau5_dq6 + 0.0203 * t217;
+    let dn3z_dq6: f64 = dtau4_dq6 + 0.0203 * df3y_dq6;
+    let dn2x_dq6: f64 = dn3y_dq6 + q[2] * df3x_dq6 - 0.154 * t217;
+    let dn2y_dq6: f64 = 0.154 * df3y_dq6 - dn3z_dq6;
+    let dz1_dq6: f64 = s2 * dn2x_dq6 + c2 * dn2y_dq6;
+    let dz2_dq6: f64 = dn3x_dq6 - q[2] * df3y_dq6 - l21 * dz1_dq6;
+    let dz3_dq6: f64 = t217 + t147 * dz1_dq6 - l32 * dz2_dq6;
+    let dz4_dq6: f64 = -dtau4_dq6 - l41 * dz1_dq6 - l42 * dz2_dq6 - l43 * dz3_dq6;
+    let dz5_dq6: f64 = -dtau5_dq6 - l51 * dz1_dq6 - l52 * dz2_dq6 - l53 * dz3_dq6
+        - l54 * dz4_dq6;
+    let dz6_dq6: f64 = -dtau6_dq6 - l61 * dz1_dq6 - l62 * dz2_dq6 - l63 * dz3_dq6
+        - l64 * dz4_dq6 - l65 * dz5_dq6;
+    let dqdd6_dq6: f64 = dqdd6_dtau6 * dz6_dq6;
+    let dqdd5_dq6: f64 = inv_d5 * dz5_dq6 - l65 * dqdd6_dq6;
+    let dqdd4_dq6: f64 = inv_d4 * dz4_dq6 - l54 * dqdd5_dq6 - l64 * dqdd6_dq6;
+    let dqdd3_dq6: f64 = inv_d3 * dz3_dq6 - l43 * dqdd4_dq6 - l53 * dqdd5_dq6
+        - l63 * dqdd6_dq6;
+    let dqdd2_dq6: f64 = inv_d2 * dz2_dq6 - l32 * dqdd3_dq6 - l42 * dqdd4_dq6
+        - l52 * dqdd5_dq6 - l62 * dqdd6_dq6;
+    let dqdd1_dq6: f64 = inv_d1 * dz1_dq6 - l21 * dqdd2_dq6 + t147 * dqdd3_dq6
+        - l41 * dqdd4_dq6 - l51 * dqdd5_dq6 - l61 * dqdd6_dq6;
+    let dddw2y_dq2_dqd1: f64 = c2 * qd[1];
+    let ddw2y_dqd1: f64 = s2 * qd[1];
+    let t218: f64 = s2 * ddw2y_dqd2;
+    let t219: f64 = 2.0 * t218;
+    let du2_12_dqd1: f64 = s2 * w3z + c2 * ddw2y_dqd2;
+    let t220: f64 = t219 + 2.0 * c2 * w3z;
+    let da3y_dqd1: f64 = -q[2] * du2_12_dqd1;
+    let da3z_dqd1: f64 = -q[2] * t219;
+    let da3x_dqd1: f64 = 0.154 * t220 - q[2] * 2.0 * dddw2y_dq2_dqd1 - s2 * da3y_dqd2;
+    let t221: f64 = -0.0203 * t220;
+    let t222: f64 = da3x_dqd1 + t221;
+    let t223: f64 = s2 * s4;
+    let t224: f64 = s2 * c4;
+    let da4x_dqd1: f64 = c4 * t222 + s4 * da3y_dqd1;
+    let da4y_dqd1: f64 = c4 * da3y_dqd1 - s4 * t222;
+    let ddw4x_dqd1: f64 = -s4 * dddw2y_dq2_dqd1 - qd[3] * t224;
+    let ddw4y_dqd1: f64 = qd[3] * t223 - c4 * dddw2y_dq2_dqd1;
+    let dw5x_dqd1: f64 = -c5 * t223 - c2 * s5;
+    let dw5y_dqd1: f64 = s5 * t223 - c2 * c5;
+    let da5x_dqd1: f64 = c5 * da4x_dqd1 - s5 * da3z_dqd1;
+    let da5y_dqd1: f64 = -s5 * da4x_dqd1 - c5 * da3z_dqd1;
+    let ddw5x_dqd1: f64 = c5 * ddw4x_dqd1 + s5 * ddw2y_dqd1 + qd[4] * dw5y_dqd1;
+    let ddw5y_dqd1: f64 = c5 * ddw2y_dqd1 - s5 * ddw4x_dqd1 - qd[4] * dw5x_dqd1;
+    let dw6x_dqd1: f64 = c6 * dw5x_dqd1 - s6 * t224;
+    let dw6y_dqd1: f64 = -s6 * dw5x_dqd1 - c6 * t224;
+    let da6x_dqd1: f64 = c6 * da5x_dqd1 + s6 * da4y_dqd1;
+    let da6y_dqd1: f64 = c6 * da4y_dqd1 - s6 * da5x_dqd1;
+    let ddw6x_dqd1: f64 = c6 * ddw5x_dqd1 + s6 * ddw4y_dqd1 + qd[5] * dw6y_dqd1;
+    let ddw6y_dqd1: f64 = c6 * ddw4y_dqd1 - s6 * ddw5x_dqd1 - qd[5] * dw6x_dqd1;
+    let du6_13_dqd1: f64 = ddw6y_dqd1 + w6z * dw6x_dqd1 - w6x * dw5y_dqd1;
+    let du6_23_dqd1: f64 = w6z * dw6y_dqd1 - w6y * dw5y_dqd1 - ddw6x_dqd1;
+    let dac6x_dqd1: f64 = da6x_dqd1 + 1.554 * du6_13_dqd1;
+    let dac6y_dqd1: f64 = da6y_dqd1 + 1.554 * du6_23_dqd1;
+    let dac6z_dqd1: f64 = -da5y_dqd1
+        - 1.554 * (2.0 * w6x * dw6x_dqd1 + 2.0 * w6y * dw6y_dqd1);
+    let df6x_dqd1: f64 = 0.51 * dac6x_dqd1;
+    let df6y_dqd1: f64 = 0.51 * dac6y_dqd1;
+    let df6z_dqd1: f64 = 0.51 * dac6z_dqd1;
+    let didw6x_dqd1: f64 = 0.013 * ddw6x_dqd1;
+    let didw6y_dqd1: f64 = 0.013 * ddw6y_dqd1;
+    let didw6z_dqd1: f64 = -0.0003 * ddw5y_dqd1;
+    let diw6x_dqd1: f64 = 0.013 * dw6x_dqd1;
+    let diw6y_dqd1: f64 = 0.013 * dw6y_dqd1;
+    let t225: f64 = 0.0003 * dw5y_dqd1;
+    let dtau6_dqd1: f64 = iw6y * dw6x_dqd1 + w6x * diw6y_dqd1
+        - (iw6x * dw6y_dqd1 + w6y * diw6x_dqd1) + didw6z_dqd1;
+    let dn6x_dqd1: f64 = didw6x_dqd1 + iw6z * dw6y_dqd1 - w6y * t225
+        - (w6z * diw6y_dqd1 - iw6y * dw5y_dqd1) - 0.79254 * dac6y_dqd1;
+    let dn6y_dqd1: f64 = didw6y_dqd1 + w6z * diw6x_dqd1 - iw6x * dw5y_dqd1
+        - (iw6z * dw6x_dqd1 - w6x * t225) + 0.79254 * dac6x_dqd1;
+    let t226: f64 = 2.0 * w5x * dw5x_dqd1;
+    let du5_12_dqd1: f64 = w5y * dw5x_dqd1 + w5x * dw5y_dqd1 - ddw4y_dqd1;
+    let du5_13_dqd1: f64 = ddw5y_dqd1 + w5z * dw5x_dqd1 - w5x * t224;
+    let t227: f64 = w5z * dw5y_dqd1 - w5y * t224;
+    let du5_23_dqd1: f64 = t227 - ddw5x_dqd1;
+    let du5_32_dqd1: f64 = ddw5x_dqd1 + t227;
+    let dac5x_dqd1: f64 = da5x_dqd1 - 0.003 * du5_12_dqd1 + 0.566 * du5_13_dqd1;
+    let dac5y_dqd1: f64 = da5y_dqd1 + 0.003 * (t226 - 2.0 * w5z * t224)
+        + 0.566 * du5_23_dqd1;
+    let dac5z_dqd1: f64 = da4y_dqd1 - 0.003 * du5_32_dqd1
+        - 0.566 * (t226 + 2.0 * w5y * dw5y_dqd1);
+    let didw5x_dqd1: f64 = 0.003 * ddw5x_dqd1;
+    let didw5z_dqd1: f64 = 0.0004 * ddw4y_dqd1;
+    let diw5x_dqd1: f64 = 0.003 * dw5x_dqd1;
+    let t228: f64 = 0.0004 * t224;
+    let df5x_dqd1: f64 = c6 * df6x_dqd1 - s6 * df6y_dqd1 + 0.63 * dac5x_dqd1;
+    let df5y_dqd1: f64 = 0.63 * dac5y_dqd1 - df6z_dqd1;
+    let df5z_dqd1: f64 = s6 * df6x_dqd1 + c6 * df6y_dqd1 + 0.63 * dac5z_dqd1;
+    let dn5x_dqd1: f64 = c6 * dn6x_dqd1 - s6 * dn6y_dqd1 + didw5x_dqd1 + iw5z * dw5y_dqd1
+        - w5y * t228 - 0.00189 * dac5z_dqd1 - 0.356_579_999_999_999_95 * dac5y_dqd1;
+    let dn5y_dqd1: f64 = w5z * diw5x_dqd1 - iw5x * t224 - (iw5z * dw5x_dqd1 - w5x * t228)
+        + 0.356_579_999_999_999_95 * dac5x_dqd1 - dtau6_dqd1;
+    let dtau5_dqd1: f64 = s6 * dn6x_dqd1 + c6 * dn6y_dqd1 + didw5z_dqd1
+        - (iw5x * dw5y_dqd1 + w5y * diw5x_dqd1) + 0.00189 * dac5x_dqd1;
+    let t229: f64 = -2.0 * w4x * t223;
+    let du4_12_dqd1: f64 = ddw2y_dqd1 - w4y * t223 - w4x * t224;
+    let du4_13_dqd1: f64 = ddw4y_dqd1 + c2 * w4x - w4z * t223;
+    let t230: f64 = c2 * w4y - w4z * t224;
+    let du4_23_dqd1: f64 = t230 - ddw4x_dqd1;
+    let du4_32_dqd1: f64 = ddw4x_dqd1 + t230;
+    let dac4x_dqd1: f64 = da4x_dqd1 - 0.054 * du4_12_dqd1 - 0.092 * du4_13_dqd1;
+    let dac4y_dqd1: f64 = da4y_dqd1 + 0.054 * (t229 + 2.0 * c2 * w4z)
+        - 0.092 * du4_23_dqd1;
+    let dac4z_dqd1: f64 = da3z_dqd1 + 0.092 * (t229 - 2.0 * w4y * t224)
+        - 0.054 * du4_32_dqd1;
+    let didw4x_dqd1: f64 = 0.002 * ddw4x_dqd1;
+    let didw4y_dqd1: f64 = 0.001 * ddw4y_dqd1;
+    let didw4z_dqd1: f64 = -0.001 * ddw2y_dqd1;
+    let t231: f64 = 0.002 * t223;
+    let t232: f64 = 0.001 * t224;
+    let diw4z_dqd1: f64 = 0.001 * c2;
+    let df4x_dqd1: f64 = c5 * df5x_dqd1 - s5 * df5y_dqd1 + 1.08 * dac4x_dqd1;
+    let df4y_dqd1: f64 = df5z_dqd1 + 1.08 * dac4y_dqd1;
+    let df4z_dqd1: f64 = 1.08 * dac4z_dqd1 - (s5 * df5x_dqd1 + c5 * df5y_dqd1);
+    let dn4x_dqd1: f64 = c5 * dn5x_dqd1 - s5 * dn5y_dqd1 + didw4x_dqd1 + w4y * diw4z_dqd1
+        - iw4z * t224 - (c2 * iw4y - w4z * t232) + 0.09936 * dac4y_dqd1
+        - 0.058_320_000_000_000_004 * dac4z_dqd1;
+    let dn4y_dqd1: f64 = dtau5_dqd1 + didw4y_dqd1 + c2 * iw4x - w4z * t231
+        - (w4x * diw4z_dqd1 - iw4z * t223) - 0.09936 * dac4x_dqd1;
+    let dtau4_dqd1: f64 = -iw4y * t223 - w4x * t232 + (iw4x * t224 + w4y * t231)
+        + didw4z_dqd1 + 0.058_320_000_000_000_004 * dac4x_dqd1
+        - (s5 * dn5x_dqd1 + c5 * dn5y_dqd1);
+    let t233: f64 = s4 * df4x_dqd1 + c4 * df4y_dqd1;
+    let dac3x_dqd1: f64 = da3x_dqd1 + t221 + 12.894 * dddw2y_dq2_dqd1;
+    let dac3y_dqd1: f64 = da3y_dqd1 + 6.447 * du2_12_dqd1;
+    let dac3z_dqd1: f64 = da3z_dqd1 + 12.894 * t218;
+    let didw3y_dqd1: f64 = -2.51 * dddw2y_dq2_dqd1;
+    let didw3z_dqd1: f64 = -0.006 * ddw2y_dqd1;
+    let t234: f64 = 2.51 * s2;
+    let diw3z_dqd1: f64 = 0.006 * c2;
+    let df3x_dqd1: f64 = c4 * df4x_dqd1 - s4 * df4y_dqd1 + 4.25 * dac3x_dqd1;
+    let df3y_dqd1: f64 = t233 + 4.25 * dac3y_dqd1;
+    let dtau3_dqd1: f64 = df4z_dqd1 + 4.25 * dac3z_dqd1;
+    let dn3x_dqd1: f64 = c4 * dn4x_dqd1 - s4 * dn4y_dqd1 + c2 * t138 + w3z * t234
+        - (s2 * iw3z + ddw2y_dqd2 * diw3z_dqd1) + 27.39975 * dac3y_dqd1;
+    let dn3y_dqd1: f64 = s4 * dn4x_dqd1 + c4 * dn4y_dqd1 - 0.0203 * df4z_dqd1
+        + qd[1] * diw3z_dqd1 - c2 * t137 + didw3y_dqd1 - 27.39975 * dac3x_dqd1
+        - 0.086_274_999_999_999_99 * dac3z_dqd1;
+    let dn3z_dqd1: f64 = dtau4_dqd1 + 0.0203 * t233 + qd[1] * t234 - s2 * t137
+        + didw3z_dqd1 + 0.086_274_999_999_999_99 * dac3y_dqd1;
+    let didw2x_dqd1: f64 = -0.108 * dddw2y_dq2_dqd1;
+    let didw2y_dqd1: f64 = 0.1 * ddw2y_dqd1;
+    let t235: f64 = 0.108 * s2;
+    let t236: f64 = 0.1 * c2;
+    let dn2x_dqd1: f64 = dn3y_dqd1 + q[2] * df3x_dqd1 + 0.154 * dtau3_dqd1 + qd[1] * t236
+        - c2 * iw2z + didw2x_dqd1;
+    let dn2y_dqd1: f64 = 0.154 * df3y_dqd1 - dn3z_dqd1 + didw2y_dqd1 + s2 * iw2z
+        - qd[1] * t235;
+    let dtau2_dqd1: f64 = s2 * t142 + ddw2y_dqd2 * t236 - (c2 * t141 + w3z * t235)
+        - (dn3x_dqd1 - q[2] * df3y_dqd1);
+    let dz1_dqd1: f64 = s2 * dn2x_dqd1 + c2 * dn2y_dqd1;
+    let dz2_dqd1: f64 = -dtau2_dqd1 - l21 * dz1_dqd1;
+    let dz3_dqd1: f64 = t147 * dz1_dqd1 - dtau3_dqd1 - l32 * dz2_dqd1;
+    let dz4_dqd1: f64 = -dtau4_dqd1 - l41 * dz1_dqd1 - l42 * dz2_dqd1 - l43 * dz3_dqd1;
+    let dz5_dqd1: f64 = -dtau5_dqd1 - l51 * dz1_dqd1 - l52 * dz2_dqd1 - l53 * dz3_dqd1
+        - l54 * dz4_dqd1;
+    let dz6_dqd1: f64 = -dtau6_dqd1 - l61 * dz1_dqd1 - l62 * dz2_dqd1 - l63 * dz3_dqd1
+        - l64 * dz4_dqd1 - l65 * dz5_dqd1;
+    let dqdd6_dqd1: f64 = dqdd6_dtau6 * dz6_dqd1;
+    let dqdd5_dqd1: f64 = inv_d5 * dz5_dqd1 - l65 * dqdd6_dqd1;
+    let dqdd4_dqd1: f64 = inv_d4 * dz4_dqd1 - l54 * dqdd5_dqd1 - l64 * dqdd6_dqd1;
+    let dqdd3_dqd1: f64 = inv_d3 * dz3_dqd1 - l43 * dqdd4_dqd1 - l53 * dqdd5_dqd1
+        - l63 * dqdd6_dqd1;
+    let dqdd2_dqd1: f64 = inv_d2 * dz2_dqd1 - l32 * dqdd3_dqd1 - l42 * dqdd4_dqd1
+        - l52 * dqdd5_dqd1 - l62 * dqdd6_dqd1;
+    let dqdd1_dqd1: f64 = inv_d1 * dz1_dqd1 - l21 * dqdd2_dqd1 + t147 * dqdd3_dqd1
+        - l41 * dqdd4_dqd1 - l51 * dqdd5_dqd1 - l61 * dqdd6_dqd1;
+    let da3y_dqd3: f64 = 2.0 * qd[1];
+    let da3x_dqd2: f64 = -q[2] * 2.0 * w3z;
+    let da3z_dqd2: f64 = -q[2] * da3y_dqd3;
+    let da4x_dqd2: f64 = c4 * da3x_dqd2 + s4 * da3y_dqd2;
+    let da4y_dqd2: f64 = c4 * da3y_dqd2 - s4 * da3x_dqd2;
+    let ddw4x_dqd2: f64 = dw4x_dq2 + s4 * qd[3];
+    let ddw4y_dqd2: f64 = dw4y_dq2 + c4 * qd[3];
+    let t237: f64 = c4 * c5;
+    let dw5y_dqd2: f64 = c4 * s5;
+    let da5x_dqd2: f64 = c5 * da4x_dqd2 - s5 * da3z_dqd2;
+    let da5y_dqd2: f64 = -s5 * da4x_dqd2 - c5 * da3z_dqd2;
+    let ddw5x_dqd2: f64 = t158 + c5 * ddw4x_dqd2 + qd[4] * dw5y_dqd2;
+    let ddw5y_dqd2: f64 = t159 - s5 * ddw4x_dqd2 + qd[4] * t237;
+    let dw6x_dqd2: f64 = s4 * s6 - c6 * t237;
+    let dw6y_dqd2: f64 = s6 * t237 + s4 * c6;
+    let da6x_dqd2: f64 = c6 * da5x_dqd2 + s6 * da4y_dqd2;
+    let da6y_dqd2: f64 = c6 * da4y_dqd2 - s6 * da5x_dqd2;
+    let ddw6x_dqd2: f64 = c6 * ddw5x_dqd2 + s6 * ddw4y_dqd2 + qd[5] * dw6y_dqd2;
+    let ddw6y_dqd2: f64 = c6 * ddw4y_dqd2 - s6 * ddw5x_dqd2 - qd[5] * dw6x_dqd2;
+    let du6_13_dqd2: f64 = ddw6y_dqd2 + w6z * dw6x_dqd2 - w6x * dw5y_dqd2;
+    let du6_23_dqd2: f64 = w6z * dw6y_dqd2 - w6y * dw5y_dqd2 - ddw6x_dqd2;
+    let dac6x_dqd2: f64 = da6x_dqd2 + 1.554 * du6_13_dqd2;
+    let dac6y_dqd2: f64 = da6y_dqd2 + 1.554 * du6_23_dqd2;
+    let dac6z_dqd2: f64 = -da5y_dqd2
+        - 1.554 * (2.0 * w6x * dw6x_dqd2 + 2.0 * w6y * dw6y_dqd2);
+    let df6x_dqd2: f64 = 0.51 * dac6x_dqd2;
+    let df6y_dqd2: f64 = 0.51 * dac6y_dqd2;
+    let df6z_dqd2: f64 = 0.51 * dac6z_dqd2;
+    let didw6x_dqd2: f64 = 0.013 * ddw6x_dqd2;
+    let didw6y_dqd2: f64 = 0.013 * ddw6y_dqd2;
+    let didw6z_dqd2: f64 = -0.0003 * ddw5y_dqd2;
+    let diw6x_dqd2: f64 = 0.013 * dw6x_dqd2;
+    let diw6y_dqd2: f64 = 0.013 * dw6y_dqd2;
+    let t238: f64 = 0.0003 * dw5y_dqd2;
+    let dtau6_dqd2: f64 = iw6y * dw6x_dqd2 + w6x * diw6y_dqd2
+        - (iw6x * dw6y_dqd2 + w6y * diw6x_dqd2) + didw6z_dqd2;
+    let dn6x_dqd2: f64 = didw6x_dqd2 + iw6z * dw6y_dqd2 - w6y * t238
+        - (w6z * diw6y_dqd2 - iw6y * dw5y_dqd2) - 0.79254 * dac6y_dqd2;
+    let dn6y_dqd2: f64 = didw6y_dqd2 + w6z * diw6x_dqd2 - iw6x * dw5y_dqd2
+        - (iw6z * dw6x_dqd2 - w6x * t238) + 0.79254 * dac6x_dqd2;
+    let t239: f64 = -2.0 * w5x * t237;
+    let du5_12_dqd2: f64 = w5x * dw5y_dqd2 - w5y * t237 - ddw4y_dqd2;
+    let du5_13_dqd2: f64 = ddw5y_dqd2 + s4 * w5x - w5z * t237;
+    let t240: f64 = w5z * dw5y_dqd2 + s4 * w5y;
+    let du5_23_dqd2: f64 = t240 - ddw5x_dqd2;
+    let du5_32_dqd2: f64 = ddw5x_dqd2 + t240;
+    let dac5x_dqd2: f64 = da5x_dqd2 - 0.003 * du5_12_dqd2 + 0.566 * du5_13_dqd2;
+    let dac5y_dqd2: f64 = da5y_dqd2 + 0.003 * (t239 + 2.0 * s4 * w5z)
+        + 0.566 * du5_23_dqd2;
+    let dac5z_dqd2: f64 = da4y_dqd2 - 0.003 * du5_32_dqd2
+        - 0.566 * (t239 + 2.0 * w5y * dw5y_dqd2);
+    let didw5x_dqd2: f64 = 0.003 * ddw5x_dqd2;
+    let didw5z_dqd2: f64 = 0.0004 * ddw4y_dqd2;
+    let t241: f64 = 0.003 * t237;
+    let diw5z_dqd2: f64 = 0.0004 * s4;
+    let df5x_dqd2: f64 = c6 * df6x_dqd2 - s6 * df6y_dqd2 + 0.63 * dac5x_dqd2;
+    let df5y_dqd2: f64 = 0.63 * dac5y_dqd2 - df6z_dqd2;
+    let df5z_dqd2: f64 = s6 * df6x_dqd2 + c6 * df6y_dqd2 + 0.63 * dac5z_dqd2;
+    let dn5x_dqd2: f64 = c6 * dn6x_dqd2 - s6 * dn6y_dqd2 + didw5x_dqd2 + iw5z * dw5y_dqd2
+        + w5y * diw5z_dqd2 - 0.00189 * dac5z_dqd2
+        - 0.356_579_999_999_999_95 * dac5y_dqd2;
+    let dn5y_dqd2: f64 = s4 * iw5x - w5z * t241 - (w5x * diw5z_dqd2 - iw5z * t237)
+        + 0.356_579_999_999_999_95 * dac5x_dqd2 - dtau6_dqd2;
+    let dtau5_dqd2: f64 = s6 * dn6x_dqd2 + c6 * dn6y_dqd2 + didw5z_dqd2
+        - (iw5x * dw5y_dqd2 - w5y * t241) + 0.00189 * dac5x_dqd2;
+    let t242: f64 = c4 * w4x;
+    let du4_12_dqd2: f64 = ddw2y_dqd2 + s4 * w4x - c4 * w4y;
+    let du4_13_dqd2: f64 = ddw4y_dqd2 - c4 * w4z;
+    let t243: f64 = s4 * w4z;
+    let du4_23_dqd2: f64 = t243 - ddw4x_dqd2;
+    let du4_32_dqd2: f64 = ddw4x_dqd2 + t243;
+    let dac4x_dqd2: f64 = da4x_dqd2 - 0.054 * du4_12_dqd2 - 0.092 * du4_13_dqd2;
+    let dac4y_dqd2: f64 = da4y_dqd2 - 0.108 * t242 - 0.092 * du4_23_dqd2;
+    let dac4z_dqd2: f64 = da3z_dqd2 + 0.092 * (2.0 * s4 * w4y - 2.0 * t242)
+        - 0.054 * du4_32_dqd2;
+    let didw4x_dqd2: f64 = 0.002 * ddw4x_dqd2;
+    let didw4y_dqd2: f64 = 0.001 * ddw4y_dqd2;
+    let t244: f64 = 0.002 * c4;
+    let diw4y_dqd2: f64 = 0.001 * s4;
+    let df4x_dqd2: f64 = c5 * df5x_dqd2 - s5 * df5y_dqd2 + 1.08 * dac4x_dqd2;
+    let df4y_dqd2: f64 = df5z_dqd2 + 1.08 * dac4y_dqd2;
+    let df4z_dqd2: f64 = 1.08 * dac4z_dqd2 - (s5 * df5x_dqd2 + c5 * df5y_dqd2);
+    let dn4x_dqd2: f64 = c5 * dn5x_dqd2 - s5 * dn5y_dqd2 + didw4x_dqd2 + s4 * iw4z
+        - w4z * diw4y_dqd2 + 0.09936 * dac4y_dqd2
+        - 0.058_320_000_000_000_004 * dac4z_dqd2;
+    let dn4y_dqd2: f64 = dtau5_dqd2 + didw4y_dqd2 + c4 * iw4z - w4z * t244
+        - 0.09936 * dac4x_dqd2;
+    let dtau4_dqd2: f64 = w4x * diw4y_dqd2 - c4 * iw4y - (s4 * iw4x - w4y * t244)
+        + diw4z_dq2 + 0.058_320_000_000_000_004 * dac4x_dqd2
+        - (s5 * dn5x_dqd2 + c5 * dn5y_dqd2);
+    let t245: f64 = s4 * df4x_dqd2 + c4 * df4y_dqd2;
+    let dac3x_dqd2: f64 = da3x_dqd2 + 12.894 * w3z;
+    let dac3z_dqd2: f64 = da3z_dqd2 + 12.894 * qd[1];
+    let df3x_dqd2: f64 = c4 * df4x_dqd2 - s4 * df4y_dqd2 + 4.25 * dac3x_dqd2;
+    let df3y_dqd2: f64 = t245 + 8.5 * qd[2];
+    let dtau3_dqd2: f64 = df4z_dqd2 + 4.25 * dac3z_dqd2;
+    let dn3x_dqd2: f64 = c4 * dn4x_dqd2 - s4 * dn4y_dqd2 + 54.7995 * qd[2];
+    let dn3y_dqd2: f64 = s4 * dn4x_dqd2 + c4 * dn4y_dqd2 - 0.0203 * df4z_dqd2
+        - 27.39975 * dac3x_dqd2 - 0.086_274_999_999_999_99 * dac3z_dqd2
+        - 5.013_999_999_999_999 * w3z;
+    let dn3z_dqd2: f64 = dtau4_dqd2 + 0.0203 * t245 + diw3z_dq2
+        + 0.172_549_999_999_999_98 * qd[2];
+    let dn2x_dqd2: f64 = dn3y_dqd2 + q[2] * df3x_dqd2 + 0.154 * dtau3_dqd2
+        - 0.025_999_999_999_999_995 * w3z;
+    let dn2y_dqd2: f64 = 0.154 * df3y_dqd2 - dn3z_dqd2
+        + 0.010_000_000_000_000_009 * ddw2y_dqd2;
+    let dz1_dqd2: f64 = s2 * dn2x_dqd2 + c2 * dn2y_dqd2;
+    let dz2_dqd2: f64 = dn3x_dqd2 - q[2] * df3y_dqd2 - l21 * dz1_dqd2;
+    let dz3_dqd2: f64 = t147 * dz1_dqd2 - dtau3_dqd2 - l32 * dz2_dqd2;
+    let dz4_dqd2: f64 = -dtau4_dqd2 - l41 * dz1_dqd2 - l42 * dz2_dqd2 - l43 * dz3_dqd2;
+    let dz5_dqd2: f64 = -dtau5_dqd2 - l51 * dz1_dqd2 - l52 * dz2_dqd2 - l53 * dz3_dqd2
+        - l54 * dz4_dqd2;
+    let dz6_dqd2: f64 = -dtau6_dqd2 - l61 * dz1_dqd2 - l62 * dz2_dqd2 - l63 * dz3_dqd2
+        - l64 * dz4_dqd2 - l65 * dz5_dqd2;
+    let dqdd6_dqd2: f64 = dqdd6_dtau6 * dz6_dqd2;
+    let dqdd5_dqd2: f64 = inv_d5 * dz5_dqd2 - l65 * dqdd6_dqd2;
+    let dqdd4_dqd2: f64 = inv_d4 * dz4_dqd2 - l54 * dqdd5_dqd2 - l64 * dqdd6_dqd2;
+    let dqdd3_dqd2: f64 = inv_d3 * dz3_dqd2 - l43 * dqdd4_dqd2 - l53 * dqdd5_dqd2
+        - l63 * dqdd6_dqd2;
+    let dqdd2_dqd2: f64 = inv_d2 * dz2_dqd2 - l32 * dqdd3_dqd2 - l42 * dqdd4_dqd2
+        - l52 * dqdd5_dqd2 - l62 * dqdd6_dqd2;
+    let dqdd1_dqd2: f64 = inv_d1 * dz1_dqd2 - l21 * dqdd2_dqd2 + t147 * dqdd3_dqd2
+        - l41 * dqdd4_dqd2 - l51 * dqdd5_dqd2 - l61 * dqdd6_dqd2;
+    let t246: f64 = 2.0 * ddw2y_dqd2;
+    let da4x_dqd3: f64 = s4 * da3y_dqd3 - c4 * t246;
+    let da4y_dqd3: f64 = s4 * t246 + c4 * da3y_dqd3;
+    let da5x_dqd3: f64 = c5 * da4x_dqd3;
+    let da6z_dqd3: f64 = s5 * da4x_dqd3;
+    let da6x_dqd3: f64 = c6 * da5x_dqd3 + s6 * da4y_dqd3;
+    let da6y_dqd3: f64 = c6 * da4y_dqd3 - s6 * da5x_dqd3;
+    let df6x_dqd3: f64 = 0.51 * da6x_dqd3;
+    let df6y_dqd3: f64 = 0.51 * da6y_dqd3;
+    let t247: f64 = 0.79254 * da6y_dqd3;
+    let dn6y_dqd3: f64 = 0.79254 * da6x_dqd3;
+    let dn5y_dqd3: f64 = 0.356_579_999_999_999_95 * da5x_dqd3;
+    let df5x_dqd3: f64 = c6 * df6x_dqd3 - s6 * df6y_dqd3 + 0.63 * da5x_dqd3;
+    let t248: f64 = 1.140_000_000_000_000_1 * da6z_dqd3;
+    let df5z_dqd3: f64 = s6 * df6x_dqd3 + c6 * df6y_dqd3 + 0.63 * da4y_dqd3;
+    let dn5x_dqd3: f64 = -c6 * t247 - s6 * dn6y_dqd3
+        + 0.356_579_999_999_999_95 * da6z_dqd3 - 0.00189 * da4y_dqd3;
+    let dtau5_dqd3: f64 = c6 * dn6y_dqd3 - s6 * t247 + 0.00189 * da5x_dqd3;
+    let t249: f64 = s5 * df5x_dqd3 - c5 * t248;
+    let df4x_dqd3: f64 = c5 * df5x_dqd3 + s5 * t248 + 1.08 * da4x_dqd3;
+    let df4y_dqd3: f64 = df5z_dqd3 + 1.08 * da4y_dqd3;
+    let dn4x_dqd3: f64 = c5 * dn5x_dqd3 - s5 * dn5y_dqd3 + 0.09936 * da4y_dqd3;
+    let dn4y_dqd3: f64 = dtau5_dqd3 - 0.09936 * da4x_dqd3;
+    let dtau4_dqd3: f64 = 0.058_320_000_000_000_004 * da4x_dqd3
+        - (s5 * dn5x_dqd3 + c5 * dn5y_dqd3);
+    let t250: f64 = s4 * df4x_dqd3 + c4 * df4y_dqd3;
+    let df3x_dqd3: f64 = c4 * df4x_dqd3 - s4 * df4y_dqd3 - 8.5 * ddw2y_dqd2;
+    let df3y_dqd3: f64 = t250 + 8.5 * qd[1];
+    let dn3x_dqd3: f64 = c4 * dn4x_dqd3 - s4 * dn4y_dqd3 + 54.7995 * qd[1];
+    let dn3y_dqd3: f64 = s4 * dn4x_dqd3 + c4 * dn4y_dqd3 + 0.0203 * t249
+        + 54.7995 * ddw2y_dqd2;
+    let dn3z_dqd3: f64 = dtau4_dqd3 + 0.0203 * t250 + 0.172_549_999_999_999_98 * qd[1];
+    let dn2x_dqd3: f64 = dn3y_dqd3 + q[2] * df3x_dqd3 - 0.154 * t249;
+    let dn2y_dqd3: f64 = 0.154 * df3y_dqd3 - dn3z_dqd3;
+    let dz1_dqd3: f64 = s2 * dn2x_dqd3 + c2 * dn2y_dqd3;
+    let dz2_dqd3: f64 = dn3x_dqd3 - q[2] * df3y_dqd3 - l21 * dz1_dqd3;
+    let dz3_dqd3: f64 = t249 + t147 * dz1_dqd3 - l32 * dz2_dqd3;
+    let dz4_dqd3: f64 = -dtau4_dqd3 - l41 * dz1_dqd3 - l42 * dz2_dqd3 - l43 * dz3_dqd3;
+    let dz5_dqd3: f64 = -dtau5_dqd3 - l51 * dz1_dqd3 - l52 * dz2_dqd3 - l53 * dz3_dqd3
+        - l54 * dz4_dqd3;
+    let dz6_dqd3: f64 = -l61 * dz1_dqd3 - l62 * dz2_dqd3 - l63 * dz3_dqd3
+        - l64 * dz4_dqd3 - l65 * dz5_dqd3;
+    let dqdd6_dqd3: f64 = dqdd6_dtau6 * dz6_dqd3;
+    let dqdd5_dqd3: f64 = inv_d5 * dz5_dqd3 - l65 * dqdd6_dqd3;
+    let dqdd4_dqd3: f64 = inv_d4 * dz4_dqd3 - l54 * dqdd5_dqd3 - l64 * dqdd6_dqd3;
+    let dqdd3_dqd3: f64 = inv_d3 * dz3_dqd3 - l43 * dqdd4_dqd3 - l53 * dqdd5_dqd3
+        - l63 * dqdd6_dqd3;
+    let dqdd2_dqd3: f64 = inv_d2 * dz2_dqd3 - l32 * dqdd3_dqd3 - l42 * dqdd4_dqd3
+        - l52 * dqdd5_dqd3 - l62 * dqdd6_dqd3;
+    let dqdd1_dqd3: f64 = inv_d1 * dz1_dqd3 - l21 * dqdd2_dqd3 + t147 * dqdd3_dqd3
+        - l41 * dqdd4_dqd3 - l51 * dqdd5_dqd3 - l61 * dqdd6_dqd3;
+    let ddw5x_dqd4: f64 = dw5x_dq4 - c5 * qd[4];
+    let ddw5y_dqd4: f64 = s5 * qd[4] - dw6z_dq4;
+    let t251: f64 = s5 * c6;
+    let dw6y_dqd4: f64 = s5 * s6;
+    let ddw6x_dqd4: f64 = c6 * ddw5x_dqd4 - s6 * w4x + qd[5] * dw6y_dqd4;
+    let ddw6y_dqd4: f64 = -s6 * ddw5x_dqd4 - c6 * w4x + qd[5] * t251;
+    let du6_13_dqd4: f64 = ddw6y_dqd4 + c5 * w6x - w6z * t251;
+    let du6_23_dqd4: f64 = w6z * dw6y_dqd4 + c5 * w6y - ddw6x_dqd4;
+    let df6x_dqd4: f64 = 0.79254 * du6_13_dqd4;
+    let df6y_dqd4: f64 = 0.79254 * du6_23_dqd4;
+    let didw6x_dqd4: f64 = 0.013 * ddw6x_dqd4;
+    let didw6y_dqd4: f64 = 0.013 * ddw6y_dqd4;
+    let didw6z_dqd4: f64 = -0.0003 * ddw5y_dqd4;
+    let t252: f64 = 0.013 * t251;
+    let diw6y_dqd4: f64 = 0.013 * dw6y_dqd4;
+    let dtau6_dqd4: f64 = w6x * diw6y_dqd4 - iw6y * t251
+        - (iw6x * dw6y_dqd4 - w6y * t252) + didw6z_dqd4;
+    let dn6x_dqd4: f64 = didw6x_dqd4 + iw6z * dw6y_dqd4 + m46 * w6y
+        - (c5 * iw6y + w6z * diw6y_dqd4) - 1.231_607_16 * du6_23_dqd4;
+    let dn6y_dqd4: f64 = didw6y_dqd4 + c5 * iw6x - w6z * t252 - (m46 * w6x - iw6z * t251)
+        + 1.231_607_16 * du6_13_dqd4;
+    let t253: f64 = s5 * w5x;
+    let du5_12_dqd4: f64 = w4x - s5 * w5y - c5 * w5x;
+    let du5_13_dqd4: f64 = ddw5y_dqd4 - s5 * w5z;
+    let t254: f64 = -c5 * w5z;
+    let du5_23_dqd4: f64 = t254 - ddw5x_dqd4;
+    let du5_32_dqd4: f64 = ddw5x_dqd4 + t254;
+    let dac5x_dqd4: f64 = 0.566 * du5_13_dqd4 - 0.003 * du5_12_dqd4;
+    let dac5y_dqd4: f64 = 0.566 * du5_23_dqd4 - 0.006 * t253;
+    let dac5z_dqd4: f64 = -0.003 * du5_32_dqd4 - 0.566 * (-2.0 * t253 - 2.0 * c5 * w5y);
+    let didw5x_dqd4: f64 = 0.003 * ddw5x_dqd4;
+    let didw5z_dqd4: f64 = -0.0004 * w4x;
+    let t255: f64 = 0.003 * s5;
+    let df5x_dqd4: f64 = c6 * df6x_dqd4 - s6 * df6y_dqd4 + 0.63 * dac5x_dqd4;
+    let df5y_dqd4: f64 = 0.79254 * (2.0 * w6y * dw6y_dqd4 - 2.0 * w6x * t251)
+        + 0.63 * dac5y_dqd4;
+    let df5z_dqd4: f64 = s6 * df6x_dqd4 + c6 * df6y_dqd4 + 0.63 * dac5z_dqd4;
+    let dn5x_dqd4: f64 = c6 * dn6x_dqd4 - s6 * dn6y_dqd4 + didw5x_dqd4 - c5 * iw5z
+        - 0.00189 * dac5z_dqd4 - 0.356_579_999_999_999_95 * dac5y_dqd4;
+    let dn5y_dqd4: f64 = s5 * iw5z - w5z * t255 + 0.356_579_999_999_999_95 * dac5x_dqd4
+        - dtau6_dqd4;
+    let dtau5_dqd4: f64 = s6 * dn6x_dqd4 + c6 * dn6y_dqd4 + didw5z_dqd4
+        + (c5 * iw5x + w5y * t255) + 0.00189 * dac5x_dqd4;
+    let df4x_dqd4: f64 = c5 * df5x_dqd4 - s5 * df5y_dqd4;
+    let dtau4_dqd4: f64 = -(s5 * dn5x_dqd4 + c5 * dn5y_dqd4);
+    let df4y_dqd4: f64 = df5z_dqd4 + 0.116_640_000_000_000_01 * w4z;
+    let df4z_dqd4: f64 = -(s5 * df5x_dqd4 + c5 * df5y_dqd4)
+        - 0.116_640_000_000_000_01 * w4y;
+    let dn4x_dqd4: f64 = c5 * dn5x_dqd4 - s5 * dn5y_dqd4 + 0.010_730_88 * w4z
+        + 0.008_298_56 * w4y;
+    let df3x_dqd4: f64 = c4 * df4x_dqd4 - s4 * df4y_dqd4;
+    let df3y_dqd4: f64 = s4 * df4x_dqd4 + c4 * df4y_dqd4;
+    let dn3x_dqd4: f64 = c4 * dn4x_dqd4 - s4 * dtau5_dqd4;
+    let dn3y_dqd4: f64 = s4 * dn4x_dqd4 + c4 * dtau5_dqd4 - 0.0203 * df4z_dqd4;
+    let dn3z_dqd4: f64 = dtau4_dqd4 + 0.0203 * df3y_dqd4;
+    let dn2x_dqd4: f64 = dn3y_dqd4 + q[2] * df3x_dqd4 + 0.154 * df4z_dqd4;
+    let dn2y_dqd4: f64 = 0.154 * df3y_dqd4 - dn3z_dqd4;
+    let dz1_dqd4: f64 = s2 * dn2x_dqd4 + c2 * dn2y_dqd4;
+    let dz2_dqd4: f64 = dn3x_dqd4 - q[2] * df3y_dqd4 - l21 * dz1_dqd4;
+    let dz3_dqd4: f64 = t147 * dz1_dqd4 - df4z_dqd4 - l32 * dz2_dqd4;
+    let dz4_dqd4: f64 = -dtau4_dqd4 - l41 * dz1_dqd4 - l42 * dz2_dqd4 - l43 * dz3_dqd4;
+    let dz5_dqd4: f64 = -dtau5_dqd4 - l51 * dz1_dqd4 - l52 * dz2_dqd4 - l53 * dz3_dqd4
+        - l54 * dz4_dqd4;
+    let dz6_dqd4: f64 = -dtau6_dqd4 - l61 * dz1_dqd4 - l62 * dz2_dqd4 - l63 * dz3_dqd4
+        - l64 * dz4_dqd4 - l65 * dz5_dqd4;
+    let dqdd6_dqd4: f64 = dqdd6_dtau6 * dz6_dqd4;
+    let dqdd5_dqd4: f64 = inv_d5 * dz5_dqd4 - l65 * dqdd6_dqd4;
+    let dqdd4_dqd4: f64 = inv_d4 * dz4_dqd4 - l54 * dqdd5_dqd4 - l64 * dqdd6_dqd4;
+    let dqdd3_dqd4: f64 = inv_d3 * dz3_dqd4 - l43 * dqdd4_dqd4 - l53 * dqdd5_dqd4
+        - l63 * dqdd6_dqd4;
+    let dqdd2_dqd4: f64 = inv_d2 * dz2_dqd4 - l32 * dqdd3_dqd4 - l42 * dqdd4_dqd4
+        - l52 * dqdd5_dqd4 - l62 * dqdd6_dqd4;
+    let dqdd1_dqd4: f64 = inv_d1 * dz1_dqd4 - l21 * dqdd2_dqd4 + t147 * dqdd3_dqd4
+        - l41 * dqdd4_dqd4 - l51 * dqdd5_dqd4 - l61 * dqdd6_dqd4;
+    let ddw6x_dqd5: f64 = dw6x_dq5 + c6 * qd[5];
+    let ddw6y_dqd5: f64 = dw6y_dq5 - s6 * qd[5];
+    let du6_13_dqd5: f64 = ddw6y_dqd5 + s6 * w6z;
+    let du6_23_dqd5: f64 = c6 * w6z - ddw6x_dqd5;
+    let df6x_dqd5: f64 = 0.79254 * du6_13_dqd5;
+    let df6y_dqd5: f64 = 0.79254 * du6_23_dqd5;
+    let didw6x_dqd5: f64 = 0.013 * ddw6x_dqd5;
+    let didw6y_dqd5: f64 = 0.013 * ddw6y_dqd5;
+    let didw6z_dqd5: f64 = 0.0003 * w5x;
+    let diw6x_dqd5: f64 = 0.013 * s6;
+    let diw6y_dqd5: f64 = 0.013 * c6;
+    let dtau6_dqd5: f64 = didw6z_dqd5 + s6 * iw6y + w6x * diw6y_dqd5
+        - (c6 * iw6x + w6y * diw6x_dqd5);
+    let dn6x_dqd5: f64 = didw6x_dqd5 + c6 * iw6z - w6z * diw6y_dqd5
+        - 1.231_607_16 * du6_23_dqd5;
+    let dn6y_dqd5: f64 = didw6y_dqd5 + w6z * diw6x_dqd5 - s6 * iw6z
+        + 1.231_607_16 * du6_13_dqd5;
+    let df5x_dqd5: f64 = c6 * df6x_dqd5 - s6 * df6y_dqd5;
+    let dtau5_dqd5: f64 = s6 * dn6x_dqd5 + c6 * dn6y_dqd5;
+    let df5y_dqd5: f64 = 0.79254 * (2.0 * s6 * w6x + 2.0 * c6 * w6y) + 0.00378 * w5z;
+    let df5z_dqd5: f64 = s6 * df6x_dqd5 + c6 * df6y_dqd5 - 0.00378 * w5y;
+    let dn5x_dqd5: f64 = c6 * dn6x_dqd5 - s6 * dn6y_dqd5 + 0.003_411_34 * w5y
+        - 0.002_139_479_999_999_999_6 * w5z;
+    let dn5y_dqd5: f64 = 0.0026 * w5x - dtau6_dqd5;
+    let df4x_dqd5: f64 = c5 * df5x_dqd5 - s5 * df5y_dqd5;
+    let t256: f64 = s5 * df5x_dqd5 + c5 * df5y_dqd5;
+    let dn4x_dqd5: f64 = c5 * dn5x_dqd5 - s5 * dn5y_dqd5;
+    let dtau4_dqd5: f64 = -(s5 * dn5x_dqd5 + c5 * dn5y_dqd5);
+    let df3x_dqd5: f64 = c4 * df4x_dqd5 - s4 * df5z_dqd5;
+    let df3y_dqd5: f64 = s4 * df4x_dqd5 + c4 * df5z_dqd5;
+    let dn3x_dqd5: f64 = c4 * dn4x_dqd5 - s4 * dtau5_dqd5;
+    let dn3y_dqd5: f64 = s4 * dn4x_dqd5 + c4 * dtau5_dqd5 + 0.0203 * t256;
+    let dn3z_dqd5: f64 = dtau4_dqd5 + 0.0203 * df3y_dqd5;
+    let dn2x_dqd5: f64 = dn3y_dqd5 + q[2] * df3x_dqd5 - 0.154 * t256;
+    let dn2y_dqd5: f64 = 0.154 * df3y_dqd5 - dn3z_dqd5;
+    let dz1_dqd5: f64 = s2 * dn2x_dqd5 + c2 * dn2y_dqd5;
+    let dz2_dqd5: f64 = dn3x_dqd5 - q[2] * df3y_dqd5 - l21 * dz1_dqd5;
+    let dz3_dqd5: f64 = t256 + t147 * dz1_dqd5 - l32 * dz2_dqd5;
+    let dz4_dqd5: f64 = -dtau4_dqd5 - l41 * dz1_dqd5 - l42 * dz2_dqd5 - l43 * dz3_dqd5;
+    let dz5_dqd5: f64 = -dtau5_dqd5 - l51 * dz1_dqd5 - l52 * dz2_dqd5 - l53 * dz3_dqd5
+        - l54 * dz4_dqd5;
+    let dz6_dqd5: f64 = -dtau6_dqd5 - l61 * dz1_dqd5 - l62 * dz2_dqd5 - l63 * dz3_dqd5
+        - l64 * dz4_dqd5 - l65 * dz5_dqd5;
+    let dqdd6_dqd5: f64 = dqdd6_dtau6 * dz6_dqd5;
+    let dqdd5_dqd5: f64 = inv_d5 * dz5_dqd5 - l65 * dqdd6_dqd5;
+    let dqdd4_dqd5: f64 = inv_d4 * dz4_dqd5 - l54 * dqdd5_dqd5 - l64 * dqdd6_dqd5;
+    let dqdd3_dqd5: f64 = inv_d3 * dz3_dqd5 - l43 * dqdd4_dqd5 - l53 * dqdd5_dqd5
+        - l63 * dqdd6_dqd5;
+    let dqdd2_dqd5: f64 = inv_d2 * dz2_dqd5 - l32 * dqdd3_dqd5 - l42 * dqdd4_dqd5
+        - l52 * dqdd5_dqd5 - l62 * dqdd6_dqd5;
+    let dqdd1_dqd5: f64 = inv_d1 * dz1_dqd5 - l21 * dqdd2_dqd5 + t147 * dqdd3_dqd5
+        - l41 * dqdd4_dqd5 - l51 * dqdd5_dqd5 - l61 * dqdd6_dqd5;
+    let dn6x_dqd6: f64 = 0.000_299_999_999_999_999_9 * w6y;
+    let t257: f64 = 0.000_299_999_999_999_999_9 * w6x;
+    let dn5x_dqd6: f64 = c6 * dn6x_dqd6 + s6 * t257;
+    let dtau5_dqd6: f64 = s6 * dn6x_dqd6 - c6 * t257;
+    let dn4x_dqd6: f64 = c5 * dn5x_dqd6;
+    let dn2y_dqd6: f64 = s5 * dn5x_dqd6;
+    let dn3x_dqd6: f64 = c4 * dn4x_dqd6 - s4 * dtau5_dqd6;
+    let dn3y_dqd6: f64 = s4 * dn4x_dqd6 + c4 * dtau5_dqd6;
+    let dz1_dqd6: f64 = s2 * dn3y_dqd6 + c2 * dn2y_dqd6;
+    let dz2_dqd6: f64 = dn3x_dqd6 - l21 * dz1_dqd6;
+    let dz3_dqd6: f64 = t147 * dz1_dqd6 - l32 * dz2_dqd6;
+    let dz4_dqd6: f64 = dn2y_dqd6 - l41 * dz1_dqd6 - l42 * dz2_dqd6 - l43 * dz3_dqd6;
+    let dz5_dqd6: f64 = -dtau5_dqd6 - l51 * dz1_dqd6 - l52 * dz2_dqd6 - l53 * dz3_dqd6
+        - l54 * dz4_dqd6;
+    let dz6_dqd6: f64 = -l61 * dz1_dqd6 - l62 * dz2_dqd6 - l63 * dz3_dqd6
+        - l64 * dz4_dqd6 - l65 * dz5_dqd6;
+    let dqdd6_dqd6: f64 = dqdd6_dtau6 * dz6_dqd6;
+    let dqdd5_dqd6: f64 = inv_d5 * dz5_dqd6 - l65 * dqdd6_dqd6;
+    let dqdd4_dqd6: f64 = inv_d4 * dz4_dqd6 - l54 * dqdd5_dqd6 - l64 * dqdd6_dqd6;
+    let dqdd3_dqd6: f64 = inv_d3 * dz3_dqd6 - l43 * dqdd4_dqd6 - l53 * dqdd5_dqd6
+        - l63 * dqdd6_dqd6;
+    let dqdd2_dqd6: f64 = inv_d2 * dz2_dqd6 - l32 * dqdd3_dqd6 - l42 * dqdd4_dqd6
+        - l52 * dqdd5_dqd6 - l62 * dqdd6_dqd6;
+    let dqdd1_dqd6: f64 = inv_d1 * dz1_dqd6 - l21 * dqdd2_dqd6 + t147 * dqdd3_dqd6
+        - l41 * dqdd4_dqd6 - l51 * dqdd5_dqd6 - l61 * dqdd6_dqd6;
+    let dz3_dtau1: f64 = t147 + l21 * l32;
+    let dz4_dtau1: f64 = l21 * l42 - l41 - l43 * dz3_dtau1;
+    let dz5_dtau1: f64 = l21 * l52 - l51 - l53 * dz3_dtau1 - l54 * dz4_dtau1;
+    let dz6_dtau1: f64 = l21 * l62 - l61 - l63 * dz3_dtau1 - l64 * dz4_dtau1
+        - l65 * dz5_dtau1;
+    let dqdd6_dtau1: f64 = dqdd6_dtau6 * dz6_dtau1;
+    let dqdd5_dtau1: f64 = inv_d5 * dz5_dtau1 - l65 * dqdd6_dtau1;
+    let dqdd4_dtau1: f64 = inv_d4 * dz4_dtau1 - l54 * dqdd5_dtau1 - l64 * dqdd6_dtau1;
+    let dqdd3_dtau1: f64 = inv_d3 * dz3_dtau1 - l43 * dqdd4_dtau1 - l53 * dqdd5_dtau1
+        - l63 * dqdd6_dtau1;
+    let dqdd2_dtau1: f64 = -l21 * inv_d2 - l32 * dqdd3_dtau1 - l42 * dqdd4_dtau1
+        - l52 * dqdd5_dtau1 - l62 * dqdd6_dtau1;
+    let dqdd1_dtau1: f64 = inv_d1 - l21 * dqdd2_dtau1 + t147 * dqdd3_dtau1
+        - l41 * dqdd4_dtau1 - l51 * dqdd5_dtau1 - l61 * dqdd6_dtau1;
+    let dz4_dtau2: f64 = l32 * l43 - l42;
+    let dz5_dtau2: f64 = l32 * l53 - l52 - l54 * dz4_dtau2;
+    let dz6_dtau2: f64 = l32 * l63 - l62 - l64 * dz4_dtau2 - l65 * dz5_dtau2;
+    let dqdd6_dtau2: f64 = dqdd6_dtau6 * dz6_dtau2;
+    let dqdd5_dtau2: f64 = inv_d5 * dz5_dtau2 - l65 * dqdd6_dtau2;
+    let dqdd4_dtau2: f64 = inv_d4 * dz4_dtau2 - l54 * dqdd5_dtau2 - l64 * dqdd6_dtau2;
+    let dqdd3_dtau2: f64 = -l32 * inv_d3 - l43 * dqdd4_dtau2 - l53 * dqdd5_dtau2
+        - l63 * dqdd6_dtau2;
+    let dqdd2_dtau2: f64 = inv_d2 - l32 * dqdd3_dtau2 - l42 * dqdd4_dtau2
+        - l52 * dqdd5_dtau2 - l62 * dqdd6_dtau2;
+    let dqdd1_dtau2: f64 = t147 * dqdd3_dtau2 - l21 * dqdd2_dtau2 - l41 * dqdd4_dtau2
+        - l51 * dqdd5_dtau2 - l61 * dqdd6_dtau2;
+    let dz5_dtau3: f64 = l43 * l54 - l53;
+    let dz6_dtau3: f64 = l43 * l64 - l63 - l65 * dz5_dtau3;
+    let dqdd6_dtau3: f64 = dqdd6_dtau6 * dz6_dtau3;
+    let dqdd5_dtau3: f64 = inv_d5 * dz5_dtau3 - l65 * dqdd6_dtau3;
+    let dqdd4_dtau3: f64 = -l43 * inv_d4 - l54 * dqdd5_dtau3 - l64 * dqdd6_dtau3;
+    let dqdd3_dtau3: f64 = inv_d3 - l43 * dqdd4_dtau3 - l53 * dqdd5_dtau3
+        - l63 * dqdd6_dtau3;
+    let dqdd2_dtau3: f64 = -l32 * dqdd3_dtau3 - l42 * dqdd4_dtau3 - l52 * dqdd5_dtau3
+        - l62 * dqdd6_dtau3;
+    let dqdd1_dtau3: f64 = t147 * dqdd3_dtau3 - l21 * dqdd2_dtau3 - l41 * dqdd4_dtau3
+        - l51 * dqdd5_dtau3 - l61 * dqdd6_dtau3;
+    let dz6_dtau4: f64 = l54 * l65 - l64;
+    let dqdd6_dtau4: f64 = dqdd6_dtau6 * dz6_dtau4;
+    let dqdd5_dtau4: f64 = -l54 * inv_d5 - l65 * dqdd6_dtau4;
+    let dqdd4_dtau4: f64 = inv_d4 - l54 * dqdd5_dtau4 - l64 * dqdd6_dtau4;
+    let dqdd3_dtau4: f64 = -l43 * dqdd4_dtau4 - l53 * dqdd5_dtau4 - l63 * dqdd6_dtau4;
+    let dqdd2_dtau4: f64 = -l32 * dqdd3_dtau4 - l42 * dqdd4_dtau4 - l52 * dqdd5_dtau4
+        - l62 * dqdd6_dtau4;
+    let dqdd1_dtau4: f64 = t147 * dqdd3_dtau4 - l21 * dqdd2_dtau4 - l41 * dqdd4_dtau4
+        - l51 * dqdd5_dtau4 - l61 * dqdd6_dtau4;
+    let dqdd6_dtau5: f64 = -l65 * dqdd6_dtau6;
+    let dqdd5_dtau5: f64 = inv_d5 - l65 * dqdd6_dtau5;
+    let dqdd4_dtau5: f64 = -l54 * dqdd5_dtau5 - l64 * dqdd6_dtau5;
+    let dqdd3_dtau5: f64 = -l43 * dqdd4_dtau5 - l63 * dqdd6_dtau5 - l53 * dqdd5_dtau5;
+    let dqdd2_dtau5: f64 = -l32 * dqdd3_dtau5 - l62 * dqdd6_dtau5 - l42 * dqdd4_dtau5
+        - l52 * dqdd5_dtau5;
+    let dqdd1_dtau5: f64 = t147 * dqdd3_dtau5 - l21 * dqdd2_dtau5 - l41 * dqdd4_dtau5
+        - l51 * dqdd5_dtau5 - l61 * dqdd6_dtau5;
+    let dqdd4_dtau6: f64 = -l54 * dqdd6_dtau5 - l64 * dqdd6_dtau6;
+    let dqdd3_dtau6: f64 = -l43 * dqdd4_dtau6 - l53 * dqdd6_dtau5 - l63 * dqdd6_dtau6;
+    let dqdd2_dtau6: f64 = -l32 * dqdd3_dtau6 - l52 * dqdd6_dtau5 - l42 * dqdd4_dtau6
+        - l62 * dqdd6_dtau6;
+    let dqdd1_dtau6: f64 = t147 * dqdd3_dtau6 - l21 * dqdd2_dtau6 - l41 * dqdd4_dtau6
+        - l51 * dqdd6_dtau5 - l61 * dqdd6_dtau6;
+    (
+        [
+            [0.0, dqdd1_dq2, dqdd1_dq3, dqdd1_dq4, dqdd1_dq5, dqdd1_dq6],
+            [0.0, dqdd2_dq2, dqdd2_dq3, dqdd2_dq4, dqdd2_dq5, dqdd2_dq6],
+            [0.0, dqdd3_dq2, dqdd3_dq3, dqdd3_dq4, dqdd3_dq5, dqdd3_dq6],
+            [0.0, dqdd4_dq2, dqdd4_dq3, dqdd4_dq4, dqdd4_dq5, dqdd4_dq6],
+            [0.0, dqdd5_dq2, dqdd5_dq3, dqdd5_dq4, dqdd5_dq5, dqdd5_dq6],
+            [0.0, dqdd6_dq2, dqdd6_dq3, dqdd6_dq4, dqdd6_dq5, dqdd6_dq6],
+        ],
+        [
+            [dqdd1_dqd1, dqdd1_dqd2, dqdd1_dqd3, dqdd1_dqd4, dqdd1_dqd5, dqdd1_dqd6],
+            [dqdd2_dqd1, dqdd2_dqd2, dqdd2_dqd3, dqdd2_dqd4, dqdd2_dqd5, dqdd2_dqd6],
+            [dqdd3_dqd1, dqdd3_dqd2, dqdd3_dqd3, dqdd3_dqd4, dqdd3_dqd5, dqdd3_dqd6],
+            [dqdd4_dqd1, dqdd4_dqd2, dqdd4_dqd3, dqdd4_dqd4, dqdd4_dqd5, dqdd4_dqd6],
+            [dqdd5_dqd1, dqdd5_dqd2, dqdd5_dqd3, dqdd5_dqd4, dqdd5_dqd5, dqdd5_dqd6],
+            [dqdd6_dqd1, dqdd6_dqd2, dqdd6_dqd3, dqdd6_dqd4, dqdd6_dqd5, dqdd6_dqd6],
+        ],
+        [
+            [
+                dqdd1_dtau1,
+                dqdd1_dtau2,
+                dqdd1_dtau3,
+                dqdd1_dtau4,
+                dqdd1_dtau5,
+                dqdd1_dtau6,
+            ],
+            [
+                dqdd2_dtau1,
+                dqdd2_dtau2,
+                dqdd2_dtau3,
+                dqdd2_dtau4,
+                dqdd2_dtau5,
+                dqdd2_dtau6,
+            ],
+            [
+                dqdd3_dtau1,
+                dqdd3_dtau2,
+                dqdd3_dtau3,
+                dqdd3_dtau4,
+                dqdd3_dtau5,
+                dqdd3_dtau6,
+            ],
+            [
+                dqdd4_dtau1,
+                dqdd4_dtau2,
+                dqdd4_dtau3,
+                dqdd4_dtau4,
+                dqdd4_dtau5,
+                dqdd4_dtau6,
+            ],
+            [
+                dqdd5_dtau1,
+                dqdd5_dtau2,
+                dqdd5_dtau3,
+                dqdd5_dtau4,
+                dqdd5_dtau5,
+                dqdd6_dtau5,
+            ],
+            [
+                dqdd6_dtau1,
+                dqdd6_dtau2,
+                dqdd6_dtau3,
+                dqdd6_dtau4,
+                dqdd6_dtau5,
+                dqdd6_dtau6,
+            ],
+        ],
+    )
 }
 
 /// The joint reaction wrenches of a motion: for each joint, `[fx, fy, fz, mx, my, mz]`, the force (N) and the moment (N·m) that the body before the joint exerts on the body after it, at the origin of the joint's frame and in its axes.

@@ -36,8 +36,9 @@ const TOLERANCE: f64 = 1e-9;
 
 /// The functions compared and the script's key for each, in the order of [`Quantities`]'s
 /// fields (the joint wrenches from the script's Newton–Euler force pass, the rest from its
-/// Lagrangian; the `_loaded` entries at the tests' load, `common::TOOL_WRENCH`).
-const COMPARED: [(Generated, Key); 10] = [
+/// Lagrangian; the `_loaded` entries at the tests' load, `common::TOOL_WRENCH`; the
+/// derivatives by its automatic differentiation, forward dynamics' with the third input as `τ`).
+const COMPARED: [(Generated, Key); 12] = [
     (Generated::ToolPose, Key::Planar("tool_pose")),
     (Generated::ToolTransform, Key::Both("tool_transform")),
     (Generated::Jacobian, Key::Each { planar: "jacobian", spatial: "jacobian6" }),
@@ -48,6 +49,8 @@ const COMPARED: [(Generated, Key); 10] = [
     (Generated::InverseDynamicsLoaded, Key::Both("tau_loaded")),
     (Generated::JointWrenches, Key::Both("joint_wrenches")),
     (Generated::JointWrenchesLoaded, Key::Both("joint_wrenches_loaded")),
+    (Generated::InverseDynamicsDerivatives, Key::Both("inverse_dynamics_derivatives")),
+    (Generated::ForwardDynamicsDerivatives, Key::Both("forward_dynamics_derivatives")),
 ];
 
 /// The script's key for an entry, by the module's API (a spatial module's tool pose is compared

@@ -74,7 +74,9 @@ fn check(
         for entry in Generated::ALL {
             // Forward dynamics at the torques of (q, q̇, q̈), so its accelerations are of order 1.
             let third = match entry {
-                Generated::ForwardDynamics => rounded(symbolic.call(Generated::InverseDynamics, &q, &qd, &qdd)),
+                Generated::ForwardDynamics | Generated::ForwardDynamicsDerivatives => {
+                    rounded(symbolic.call(Generated::InverseDynamics, &q, &qd, &qdd))
+                }
                 _ => qdd.clone(),
             };
             let actual = call(entry, &q, &qd, &third);

@@ -364,7 +364,9 @@ fn call(function: &Function, state: &[Vec<f64>; 3]) -> Vec<f64> {
 ///
 /// 1. Every argument hostile at once (all NaN, all +∞, all −∞): each output is non-finite, or a
 ///    constant of the robot (the same at several random finite states, like the Jacobian's ω
-///    row or a constant mass-matrix entry). No hostile value may come out as a plausible number.
+///    row or a constant mass-matrix entry), or, at ±∞, zero: the limit of a quotient by an
+///    infinite term (`M⁻¹` of an arm whose prismatic joint reaches infinitely far, in
+///    `forward_dynamics_derivatives`). No hostile value may come out as a plausible number.
 /// 2. One entry NaN, the rest a random finite state: each output is NaN, or does not depend on
 ///    that entry (the same for finite values of either sign there). NaN has no sign and no
 ///    order, so any output that depends on it must be NaN; for ±∞ a finite limit is legitimate
@@ -378,8 +380,9 @@ fn check_hostile(robot: &str, dof: usize, functions: &[(&str, Function)]) -> usi
             let out = call(function, &[vec![hostile; dof], vec![hostile; dof], vec![hostile; dof]]);
             for (j, value) in out.iter().enumerate() {
                 let constant = finite.iter().all(|f| f[j] == *value);
+                let vanishing = hostile.is_infinite() && *value == 0.0;
                 assert!(
-                    !value.is_finite() || constant,
+                    !value.is_finite() || constant || vanishing,
                     "{robot}::{name} with every argument {hostile}: output {j} is {value}, which is neither \
                      non-finite nor a constant (at finite states: {:?})",
                     finite.iter().map(|f| f[j]).collect::<Vec<_>>()

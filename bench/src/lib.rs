@@ -49,6 +49,8 @@ macro_rules! not_compared {
             | Generated::JointWrenches
             | Generated::InverseDynamicsLoaded
             | Generated::JointWrenchesLoaded
+            | Generated::InverseDynamicsDerivatives
+            | Generated::ForwardDynamicsDerivatives
     };
 }
 

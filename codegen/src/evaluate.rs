@@ -81,6 +81,13 @@ pub enum Value {
     Vector(Vec<f64>),
     /// A matrix, row after row.
     Rows(Vec<Vec<f64>>),
+    /// Several matrices, each row after row.
+    Matrices(Vec<Vec<Vec<f64>>>),
+}
+
+/// A matrix's entries, row-major, as its rows of `cols`.
+fn matrix_rows(entries: &[f64], cols: usize) -> Vec<Vec<f64>> {
+    entries.chunks(cols.max(1)).map(<[f64]>::to_vec).collect()
 }
 
 impl Value {
@@ -89,8 +96,10 @@ impl Value {
     fn shaped(output: Output, flat: Vec<f64>, dof: usize, rows: usize) -> Value {
         match output {
             Output::Pose2 => Value::Pose(Pose2 { x: flat[0], y: flat[1], phi: flat[2] }.into()),
-            Output::Matrix(_, cols) => {
-                Value::Rows(flat.chunks(cols.size(dof, rows).max(1)).map(<[f64]>::to_vec).collect())
+            Output::Matrix(_, cols) => Value::Rows(matrix_rows(&flat, cols.size(dof, rows))),
+            Output::Matrices(_, r, cols) => {
+                let size = (r.size(dof, rows) * cols.size(dof, rows)).max(1);
+                Value::Matrices(flat.chunks(size).map(|entries| matrix_rows(entries, cols.size(dof, rows))).collect())
             }
             Output::Scalar | Output::Vector(_) | Output::Pose3 | Output::Poses2(_) | Output::Poses3(_) => {
                 Value::Vector(flat)
@@ -109,6 +118,7 @@ impl Value {
             Output::Scalar => "a number".to_owned(),
             Output::Vector(dim) => size(dim),
             Output::Matrix(r, c) => format!("{}×{}", size(r), size(c)),
+            Output::Matrices(count, r, c) => format!("{count} matrices {}×{}", size(r), size(c)),
             Output::Pose2 => "{x, y, phi}, phi wrapped to (−π, π] by both methods".to_owned(),
             Output::Pose3 => "12 numbers".to_owned(),
             Output::Poses2(dim) | Output::Poses3(dim) => format!("{} poses", size(dim)),
@@ -251,6 +261,8 @@ fn reference_value(
         Generated::LinkPoses
         | Generated::CoriolisMatrix
         | Generated::ForwardDynamics
+        | Generated::InverseDynamicsDerivatives
+        | Generated::ForwardDynamicsDerivatives
         | Generated::KineticEnergy
         | Generated::PotentialEnergy => return None,
     })

@@ -15,7 +15,9 @@ Output (stdout, JSON), one list per case, one entry per state:
                    "mass_matrix": [[...], ...], "coriolis": [...], "gravity": [...],
                    "tau": [...], "tool_transform": [[...], ...], "jacobian6": [[...], ...],
                    "joint_wrenches": [[fx, fy, fz, mx, my, mz], ...],
-                   "tau_loaded": [...], "joint_wrenches_loaded": [[...], ...]},
+                   "tau_loaded": [...], "joint_wrenches_loaded": [[...], ...],
+                   "inverse_dynamics_derivatives": [[...], ...],
+                   "forward_dynamics_derivatives": [[...], ...]},
                   ...], ...]}
 where "coriolis" is C(q, qd) qd and "tau" = M qdd + C qd + g + friction. Any serial chain:
 planar or spatial, any gravity 3-vector, full inertia tensors, either DH convention, revolute,
@@ -33,6 +35,9 @@ joint's: z along the joint's axis), in its axes, friction and armature not inclu
 its tool, in base axes about the tool frame's origin: "tau_loaded" is tau − jacobian6ᵀ
 tool_wrench (the Lagrangian's torques and the differentiated Jacobian), and
 "joint_wrenches_loaded" the force pass with the load on the last body.
+"inverse_dynamics_derivatives" is ∂τ/∂q stacked on ∂τ/∂q̇ (2N x N), and
+"forward_dynamics_derivatives" ∂q̈/∂q, ∂q̈/∂q̇, ∂q̈/∂τ stacked (3N x N) of q̈ = M⁻¹ (τ − C q̇ − g −
+friction) with the state's "qdd" read as τ: all by CasADi's automatic differentiation.
 
 With `--export-c DIR`, also writes CasADi-generated C of each case's inverse dynamics to DIR.
 
@@ -313,17 +318,25 @@ def build_function(description):
     # The load resisted: the power it puts in is ω · m + v · f, so its torques are Jᵀ w.
     tau_loaded = tau - jacobian6.T @ load
 
+    # The derivatives by automatic differentiation: of τ, and of q̈ = M⁻¹ (τ − bias) with the
+    # third input read as τ (as the tests call forward dynamics).
+    tau_derivatives = ca.vertcat(ca.jacobian(tau, q), ca.jacobian(tau, qd))
+    accelerations = ca.solve(mass_matrix, qdd - (coriolis + gravity + friction))
+    fd_derivatives = ca.vertcat(ca.jacobian(accelerations, q), ca.jacobian(accelerations, qd),
+                                ca.jacobian(accelerations, qdd))
+
     # The joint wrenches from the Newton–Euler force pass (the Lagrangian has no reactions).
     _, wrenches = _newton_euler_passes(description, q, qd, qdd, with_gravity=True)
     _, wrenches_loaded = _newton_euler_passes(description, q, qd, qdd, with_gravity=True,
                                               load=(tool, load))
     return ca.Function("eom", [q, qd, qdd, load],
                        [pose, jacobian, mass_matrix, coriolis, gravity, tau, tool, jacobian6,
-                        wrenches, tau_loaded, wrenches_loaded],
+                        wrenches, tau_loaded, wrenches_loaded, tau_derivatives, fd_derivatives],
                        ["q", "qd", "qdd", "tool_wrench"],
                        ["tool_pose", "jacobian", "mass_matrix", "coriolis", "gravity", "tau",
                         "tool_transform", "jacobian6", "joint_wrenches", "tau_loaded",
-                        "joint_wrenches_loaded"])
+                        "joint_wrenches_loaded", "inverse_dynamics_derivatives",
+                        "forward_dynamics_derivatives"])
 
 
 def inverse_dynamics_function(eom, name):

@@ -271,6 +271,21 @@ macro_rules! flatten_scalar {
 
 flatten_scalar!(f64, f32);
 
+impl<A: Flatten, B: Flatten> Flatten for (A, B) {
+    fn flatten_into(&self, out: &mut Vec<f64>) {
+        self.0.flatten_into(out);
+        self.1.flatten_into(out);
+    }
+}
+
+impl<A: Flatten, B: Flatten, C: Flatten> Flatten for (A, B, C) {
+    fn flatten_into(&self, out: &mut Vec<f64>) {
+        self.0.flatten_into(out);
+        self.1.flatten_into(out);
+        self.2.flatten_into(out);
+    }
+}
+
 impl<T: Flatten, const N: usize> Flatten for [T; N] {
     fn flatten_into(&self, out: &mut Vec<f64>) {
         for item in self {
@@ -410,6 +425,25 @@ pub fn against_reference(
             let tau = reference::inverse_dynamics(chain, q, qd, qdd);
             (call(entry, q, qd, tau.as_slice()), qdd.to_vec(), 1e-8)
         }
+        // The derivatives against central differences of the reference: its RNEA, and its
+        // forward dynamics by Cholesky, each a route of its own.
+        (Generated::InverseDynamicsDerivatives, _) => {
+            let torques = |q: &[f64], qd: &[f64]| vector(reference::inverse_dynamics(chain, q, qd, qdd));
+            let expected = [central_differences(q, |x| torques(x, qd)), central_differences(qd, |x| torques(q, x))];
+            (actual(), expected.concat(), DIFFERENCES_TOLERANCE)
+        }
+        (Generated::ForwardDynamicsDerivatives, _) => {
+            let tau = vector(reference::inverse_dynamics(chain, q, qd, qdd));
+            let accelerations = |q: &[f64], qd: &[f64], tau: &[f64]| {
+                vector(reference::forward_dynamics(chain, q, qd, tau).expect("M is positive definite"))
+            };
+            let expected = [
+                central_differences(q, |x| accelerations(x, qd, &tau)),
+                central_differences(qd, |x| accelerations(q, x, &tau)),
+                central_differences(&tau, |x| accelerations(q, qd, x)),
+            ];
+            (call(entry, q, qd, &tau), expected.concat(), DIFFERENCES_TOLERANCE)
+        }
         (Generated::KineticEnergy, _) => (actual(), vec![reference::kinetic_energy(chain, q, qd)], TOLERANCE),
         (Generated::PotentialEnergy, _) => (actual(), vec![reference::potential_energy(chain, q)], TOLERANCE),
         (Generated::JointWrenches, _) => (actual(), reference::joint_wrenches(chain, q, qd, qdd).concat(), TOLERANCE),
@@ -417,6 +451,30 @@ pub fn against_reference(
             (actual(), reference::joint_wrenches_loaded(chain, q, qd, qdd, &tool_wrench()).concat(), TOLERANCE)
         }
     }
+}
+
+/// How close central differences with [`central_differences`]' steps come to a derivative,
+/// relative to the larger of the values and 1: their truncation error is `h²/6 f‴` at `h =
+/// 1e-5`, their rounding `ε f / h`, both far below.
+const DIFFERENCES_TOLERANCE: f64 = 1e-6;
+
+/// The Jacobian of `f` at `x` by central differences, `∂fᵢ/∂xⱼ` row-major, with steps `h = 1e-5
+/// max(1, |xⱼ|)`.
+pub fn central_differences(x: &[f64], f: impl Fn(&[f64]) -> Vec<f64>) -> Vec<f64> {
+    let columns: Vec<Vec<f64>> = (0..x.len())
+        .map(|j| {
+            let h = 1e-5 * x[j].abs().max(1.0);
+            let shifted = |s: f64| {
+                let mut y = x.to_vec();
+                y[j] += s * h;
+                f(&y)
+            };
+            let (plus, minus) = (shifted(1.0), shifted(-1.0));
+            plus.iter().zip(&minus).map(|(p, m)| (p - m) / (2.0 * h)).collect()
+        })
+        .collect();
+    let rows = columns.first().map_or(0, Vec::len);
+    (0..rows).flat_map(|i| columns.iter().map(move |column| column[i])).collect()
 }
 
 /// A generated function as a test calls it: `(entry, q, q̇, third)` → outputs, flattened (a

@@ -10,7 +10,7 @@ use crate::algebra::graph::{Arg, Graph, Id, indexed};
 use crate::algebra::poly::{TrigPoly, Var};
 use crate::algebra::vector::Pose;
 use crate::algorithms::newton_euler::Wrench;
-use crate::algorithms::{crba, kinematics, newton_euler};
+use crate::algorithms::{crba, kinematics, ldlt, newton_euler};
 
 /// The outward pass of Newton–Euler as a function's doc says it, for every function built on it.
 const NEWTON_EULER_OUTWARDS: &str = "Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).";
@@ -235,6 +235,43 @@ impl<'m> Builder<'m> {
         ]);
         let frames = &self.model.frames;
         newton_euler::joint_wrenches(&mut self.ring(), frames, (qd, qdd), gravity, load)
+    }
+
+    /// `q̈` from `M q̈ = τ − bias` by `M = L D Lᵀ` ([`ldlt::solve`]), the bias terms `C q̇ + g +
+    /// friction` computed in `form`, `M` in the form the module's `mass_matrix` keeps.
+    pub(super) fn forward_dynamics(&mut self, form: Form) -> Vec<Id> {
+        let kept = Generated::MassMatrix.lower(self.model).form;
+        let m = self.mass_matrix(kept);
+        let bias = self.torques(form, false, false);
+        let rhs: Vec<Vec<Id>> = bias
+            .iter()
+            .enumerate()
+            .map(|(i, &bias)| {
+                let tau = self.graph.input(Arg::Tau, i);
+                vec![tau, self.graph.neg(bias)]
+            })
+            .collect();
+        self.steps(&[
+            "`M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).",
+        ]);
+        ldlt::solve(&mut self.graph, &m, &rhs)
+    }
+
+    /// The partial derivatives of `outputs` (named `{prefix}1`, … in the doc's words) with
+    /// respect to each joint's entry of each of `args`: per argument the matrix of `∂outputᵢ/∂argⱼ`,
+    /// flattened row-major, one matrix after the other. Each entry is named `d{prefix}1_dq2`.
+    pub(super) fn partials(&mut self, outputs: &[Id], prefix: &str, args: &[Arg]) -> Vec<Id> {
+        let n = self.model.dof();
+        let mut flat = Vec::with_capacity(args.len() * outputs.len() * n);
+        for &arg in args {
+            let columns: Vec<Vec<Id>> = (0..n).map(|j| self.graph.derivative(outputs, (arg, j))).collect();
+            for i in 0..outputs.len() {
+                for (j, column) in columns.iter().enumerate() {
+                    flat.push(self.named(column[i], format!("d{prefix}{}_d{}{}", i + 1, arg.name(), j + 1)));
+                }
+            }
+        }
+        flat
     }
 
     /// Argument `arg` of every joint: `arg[0]`, `arg[1]`, ….

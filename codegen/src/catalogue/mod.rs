@@ -47,6 +47,9 @@ pub enum Output {
     Vector(Dim),
     /// `[[T; cols]; rows]`, flattened row-major.
     Matrix(Dim, Dim),
+    /// A tuple of `count` matrices `[[T; cols]; rows]`, flattened one after the other, each
+    /// row-major.
+    Matrices(usize, Dim, Dim),
     /// `Pose2 { x, y, phi }`, flattened `x, y, phi`.
     Pose2,
     /// `[Pose2; n]`, flattened pose after pose.
@@ -148,8 +151,12 @@ catalogue! {
     InverseDynamics => inverse_dynamics,
     /// `inverse_dynamics_loaded(q, qd, qdd, tool_wrench) -> [T; DOF]`.
     InverseDynamicsLoaded => inverse_dynamics_loaded,
+    /// `inverse_dynamics_derivatives(q, qd, qdd) -> ([[T; DOF]; DOF], [[T; DOF]; DOF])`.
+    InverseDynamicsDerivatives => inverse_dynamics_derivatives,
     /// `forward_dynamics(q, qd, tau) -> [T; DOF]`.
     ForwardDynamics => forward_dynamics,
+    /// `forward_dynamics_derivatives(q, qd, tau) -> ([[T; DOF]; DOF], [[T; DOF]; DOF], [[T; DOF]; DOF])`.
+    ForwardDynamicsDerivatives => forward_dynamics_derivatives,
     /// `joint_wrenches(q, qd, qdd) -> [[T; 6]; DOF]`.
     JointWrenches => joint_wrenches,
     /// `joint_wrenches_loaded(q, qd, qdd, tool_wrench) -> [[T; 6]; DOF]`.

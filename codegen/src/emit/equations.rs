@@ -217,7 +217,9 @@ fn output_labels(generated: Generated, dof: usize) -> Vec<(usize, String)> {
         | Generated::Coriolis
         | Generated::InverseDynamics
         | Generated::InverseDynamicsLoaded
+        | Generated::InverseDynamicsDerivatives
         | Generated::ForwardDynamics
+        | Generated::ForwardDynamicsDerivatives
         | Generated::JointWrenches
         | Generated::JointWrenchesLoaded => Vec::new(),
     }

@@ -392,18 +392,88 @@ pub(crate) fn bindings(f: &Function, reachable: &[Id]) -> BTreeMap<Id, Binding> 
 }
 
 /// The `let` statements of a function, in evaluation order.
-fn statements(renderer: &Renderer, reachable: &[Id]) -> Vec<TokenStream> {
+fn statements(renderer: &Renderer, reachable: &[Id], outputs: &[Id]) -> Vec<TokenStream> {
     let graph = renderer.graph;
     let ty = if renderer.lanes { quote!(Lanes) } else { renderer.scalar.ty() };
     let mut statements: Vec<TokenStream> = joint_sines_and_cosines(graph, reachable).into_iter().collect();
+    let mut lets: Vec<(Id, TokenStream)> = Vec::new();
     for &id in reachable {
         let Some(binding) = renderer.bound.get(&id) else { continue };
         if !matches!(graph.node(id), Node::Cos(_) | Node::Sin(_)) {
             let name = format_ident!("{}", binding.name);
             let definition = Renderer { defining: Some(id), ..*renderer };
             let value = if binding.negated { definition.signed(id).flip().written() } else { definition.value(id) };
-            statements.push(quote!(let #name: #ty = #value;));
+            lets.push((id, quote!(let #name: #ty = #value;)));
         }
+    }
+    if lets.len() <= SCOPED_LETS {
+        statements.extend(lets.into_iter().map(|(_, statement)| statement));
+    } else {
+        statements.extend(in_blocks(renderer, lets, outputs));
+    }
+    statements
+}
+
+/// The most `let`s a function body has one after the other; a longer body goes in blocks of
+/// [`LETS_PER_BLOCK`] ([`in_blocks`]). Each `let` opens a debug-info scope inside the one
+/// before, and LLVM builds them by recursion: a debug build of a function of 14 000 `let`s (the
+/// Panda's `forward_dynamics_derivatives`) overflowed rustc's stack.
+const SCOPED_LETS: usize = 2048;
+const LETS_PER_BLOCK: usize = 1024;
+
+/// `lets` (each node and its statement, in order) in blocks of [`LETS_PER_BLOCK`]: every block
+/// but the last is `let (a, b, …) = { …; (a, b, …) };`, handing on the values that later
+/// statements or the `outputs` read, so that scopes nest no deeper than the blocks and one
+/// block's `let`s.
+fn in_blocks(renderer: &Renderer, lets: Vec<(Id, TokenStream)>, outputs: &[Id]) -> Vec<TokenStream> {
+    let graph = renderer.graph;
+    // The named values an expression reads: the bound nodes it reaches through the inline ones
+    // (a joint's sine and cosine are defined before every block).
+    let reads = |id: Id| {
+        let (mut read, mut stack) = (Vec::new(), graph.operands(id));
+        while let Some(operand) = stack.pop() {
+            if matches!(graph.node(operand), Node::Cos(_) | Node::Sin(_)) {
+                continue;
+            }
+            if renderer.bound.contains_key(&operand) {
+                read.push(operand);
+            } else {
+                stack.extend(graph.operands(operand));
+            }
+        }
+        read
+    };
+    // Where each value is read last: a statement's position, or past them all for the outputs.
+    let mut last_read: BTreeMap<Id, usize> = BTreeMap::new();
+    for (position, &(id, _)) in lets.iter().enumerate() {
+        for read in reads(id) {
+            last_read.insert(read, position);
+        }
+    }
+    for &output in outputs {
+        let read = if renderer.bound.contains_key(&output) { vec![output] } else { reads(output) };
+        for id in read {
+            last_read.insert(id, usize::MAX);
+        }
+    }
+    let count = lets.len();
+    let mut statements = Vec::new();
+    for (block, chunk) in lets.chunks(LETS_PER_BLOCK).enumerate() {
+        let end = (block + 1) * LETS_PER_BLOCK;
+        let body = chunk.iter().map(|(_, statement)| statement);
+        if end >= count {
+            statements.extend(body.cloned());
+            continue;
+        }
+        let handed: Vec<_> = chunk
+            .iter()
+            .filter(|(id, _)| last_read.get(id).is_some_and(|&last| last >= end))
+            .map(|(id, _)| format_ident!("{}", renderer.bound[id].name))
+            .collect();
+        statements.push(match handed.as_slice() {
+            [one] => quote!(let #one = { #(#body)* #one };),
+            _ => quote!(let (#(#handed),*) = { #(#body)* (#(#handed),*) };),
+        });
     }
     statements
 }
@@ -479,7 +549,7 @@ fn function(f: &Function, scalar: Scalar, dof: usize, rows: usize, lanes: bool) 
     let reachable = f.graph.reachable(&f.outputs);
     let bound = bindings(f, &reachable);
     let renderer = Renderer { graph: &f.graph, scalar, lanes, bound: &bound, defining: None };
-    let statements = statements(&renderer, &reachable);
+    let statements = statements(&renderer, &reachable, &f.outputs);
     let ty = if lanes { quote!(Lanes) } else { scalar.ty() };
     let used = used_args(&f.graph, &reachable);
     let params = f.args().iter().map(|&arg| {
@@ -495,9 +565,11 @@ fn function(f: &Function, scalar: Scalar, dof: usize, rows: usize, lanes: bool) 
     let value = match f.output() {
         Output::Scalar => outputs[0].clone(),
         Output::Vector(_) => quote!([#(#outputs),*]),
-        Output::Matrix(_, cols) => {
-            let row_values = outputs.chunks(cols.size(dof, rows)).map(|row| quote!([#(#row),*]));
-            quote!([#(#row_values),*])
+        Output::Matrix(_, cols) => matrix(&outputs, cols.size(dof, rows)),
+        Output::Matrices(_, r, cols) => {
+            let size = r.size(dof, rows) * cols.size(dof, rows);
+            let matrices = outputs.chunks(size).map(|entries| matrix(entries, cols.size(dof, rows)));
+            quote!((#(#matrices),*))
         }
         Output::Pose2 => pose(&outputs),
         Output::Poses2(_) => {
@@ -640,6 +712,12 @@ fn pose_3(xs: &[TokenStream]) -> TokenStream {
     quote!(Pose3 { position: [#(#position),*], rotation: [#(#rows),*] })
 }
 
+/// A matrix's entries, row after row of `cols`, as a nested array.
+fn matrix(entries: &[TokenStream], cols: usize) -> TokenStream {
+    let rows = entries.chunks(cols.max(1)).map(|row| quote!([#(#row),*]));
+    quote!([#(#rows),*])
+}
+
 fn return_type(output: Output, ty: &TokenStream) -> TokenStream {
     let dim = |d: Dim| match d {
         Dim::Dof => quote!(DOF),
@@ -658,6 +736,17 @@ fn return_type(output: Output, ty: &TokenStream) -> TokenStream {
         Output::Matrix(rows, cols) => {
             let (rows, cols) = (dim(rows), dim(cols));
             quote!([[#ty; #cols]; #rows])
+        }
+        // The module's `JointMatrix<T>` where it fits (clippy's `type_complexity` counts a tuple
+        // of three nested arrays as too complex).
+        Output::Matrices(count, Dim::Dof, Dim::Dof) => {
+            let matrices = (0..count).map(|_| quote!(JointMatrix<#ty>));
+            quote!((#(#matrices),*))
+        }
+        Output::Matrices(count, rows, cols) => {
+            let (rows, cols) = (dim(rows), dim(cols));
+            let matrices = (0..count).map(|_| quote!([[#ty; #cols]; #rows]));
+            quote!((#(#matrices),*))
         }
         Output::Pose2 => quote!(Pose2<#ty>),
         Output::Poses2(n) => {
@@ -756,6 +845,11 @@ pub fn module(
         format(quote! {
             /// Number of DH rows, fixed rows included.
             pub const ROWS: usize = #rows_literal;
+        }),
+        format(quote! {
+            /// A matrix over the joints, row `i` and column `j` for joints `i` and `j`, as the
+            /// derivative functions return them.
+            pub type JointMatrix<T> = [[T; DOF]; DOF];
         }),
         sections_item,
         format(quote! {

@@ -1,0 +1,36 @@
+//! `inverse_dynamics_derivatives`: `∂τ/∂q` and `∂τ/∂q̇` by differentiating the torques' graph.
+
+use eomgen_runtime::chain::Api;
+
+use crate::algebra::graph::{Arg, Id};
+use crate::catalogue::builder::Builder;
+use crate::catalogue::{Dim, Form, Output, Spec};
+
+const SPEC: Spec = Spec {
+    name: "inverse_dynamics_derivatives",
+    args: &[Arg::Q, Arg::Qd, Arg::Qdd],
+    output: Output::Matrices(2, Dim::Dof, Dim::Dof),
+    doc: &[
+        "The derivatives of `inverse_dynamics` at a motion: `(∂τ/∂q, ∂τ/∂q̇)`, row `i`, column `j` the derivative of `τᵢ` by `qⱼ` (by `q̇ⱼ`): N·m/rad and N·m·s/rad (N/m, N·s/m for prismatic joints).",
+        "",
+        "`∂τ/∂q̈` is `M(q)` (`mass_matrix`). Viscous friction is in `∂τ/∂q̇`; Coulomb friction, `coulomb · sign(q̇)`, is constant away from `q̇ = 0` and adds nothing, at `q̇ = 0` too, where `τ` jumps and has no derivative. Exact: the torques' own expression graph, differentiated.",
+    ],
+    in_trait: None,
+    batch: None,
+    eval: None,
+    forms: &[Form::Lagrange, Form::NewtonEuler],
+    build: inverse_dynamics_derivatives,
+};
+
+fn inverse_dynamics_derivatives(b: &mut Builder, form: Form) -> Vec<Id> {
+    let tau = b.torques(form, true, false);
+    b.steps(&[
+        "`∂τ/∂qⱼ` and `∂τ/∂q̇ⱼ` by differentiating the torques' graph, each derivative named after what it differentiates (`dtau1_dq2`, `dw3z_dqd1`).",
+    ]);
+    b.partials(&tau, "tau", &[Arg::Q, Arg::Qd])
+}
+
+/// The entry, the same for both APIs.
+pub(crate) fn spec(_: Api) -> Spec {
+    SPEC
+}

@@ -1,0 +1,121 @@
+//! The derivatives of the dynamics (`inverse_dynamics_derivatives`, `forward_dynamics_derivatives`)
+//! against central differences of the derived `inverse_dynamics` and `forward_dynamics` at
+//! shrinking steps: the differences' error must fall as h², which says the derivatives are the
+//! functions' own and not merely close to them. On random planar and spatial chains and the
+//! bundled robots. The comparisons with the reference's differences and CasADi's automatic
+//! differentiation are in the cross-checks.
+
+mod common;
+
+use common::{bundled_robots, random_chain, random_spatial_chain, random_state};
+use eomgen_codegen::internal::{Generated, Symbolic};
+use eomgen_runtime::chain::Chain;
+use rand::SeedableRng;
+use rand::rngs::SmallRng;
+
+const SEED: u64 = 0xde21_0a7e;
+const CHAINS: usize = 20;
+/// The two steps compared: the error at the larger must be about 4 times that at the smaller.
+const STEPS: [f64; 2] = [2e-2, 1e-2];
+
+/// The chains checked: random planar and spatial ones, then the bundled robots.
+fn chains() -> Vec<Chain> {
+    let mut rng = SmallRng::seed_from_u64(SEED);
+    let mut chains: Vec<Chain> = (0..CHAINS).map(|_| random_chain(&mut rng)).collect();
+    chains.extend((0..CHAINS).map(|_| random_spatial_chain(&mut rng)));
+    chains.extend(bundled_robots().iter().map(|path| eomgen_codegen::load(path).unwrap_or_else(|e| panic!("{e}"))));
+    chains
+}
+
+/// The central differences of `f` at `x` with step `h`, `∂fᵢ/∂xⱼ` row-major.
+fn differences(x: &[f64], h: f64, f: impl Fn(&[f64]) -> Vec<f64>) -> Vec<f64> {
+    let columns: Vec<Vec<f64>> = (0..x.len())
+        .map(|j| {
+            let at = |s: f64| {
+                let mut y = x.to_vec();
+                y[j] += s * h;
+                f(&y)
+            };
+            at(1.0).iter().zip(at(-1.0)).map(|(p, m)| (p - m) / (2.0 * h)).collect()
+        })
+        .collect();
+    let rows = columns.first().map_or(0, Vec::len);
+    (0..rows).flat_map(|i| columns.iter().map(move |column| column[i])).collect()
+}
+
+/// The largest error of `approximate` against `exact`, relative to the largest of `exact` (or 1).
+fn error(approximate: &[f64], exact: &[f64]) -> f64 {
+    let scale = exact.iter().fold(1f64, |m, x| m.max(x.abs()));
+    approximate.iter().zip(exact).map(|(a, e)| (a - e).abs()).fold(0.0, f64::max) / scale
+}
+
+/// Per chain, the differences' errors at the two [`STEPS`] for each derivative.
+fn errors(chain: &Chain, rng: &mut SmallRng) -> Vec<(&'static str, [f64; 2])> {
+    let entries = [
+        Generated::InverseDynamics,
+        Generated::InverseDynamicsDerivatives,
+        Generated::ForwardDynamics,
+        Generated::ForwardDynamicsDerivatives,
+    ];
+    let symbolic = Symbolic::of(chain, entries);
+    let n = chain.dof();
+    let (q, mut qd, qdd) = random_state(rng, n);
+    // Away from q̇ = 0, where Coulomb friction jumps and no difference converges.
+    for v in &mut qd {
+        *v = v.signum() * v.abs().max(0.2);
+    }
+    let tau = symbolic.call(Generated::InverseDynamics, &q, &qd, &qdd);
+    let id = symbolic.call(Generated::InverseDynamicsDerivatives, &q, &qd, &qdd);
+    let fd = symbolic.call(Generated::ForwardDynamicsDerivatives, &q, &qd, &tau);
+    let block = |all: &[f64], k: usize| all[k * n * n..(k + 1) * n * n].to_vec();
+    let torques = |q: &[f64], qd: &[f64]| symbolic.call(Generated::InverseDynamics, q, qd, &qdd);
+    let accelerations = |q: &[f64], qd: &[f64], tau: &[f64]| symbolic.call(Generated::ForwardDynamics, q, qd, tau);
+    let at = |h: f64| {
+        [
+            error(&differences(&q, h, |x| torques(x, &qd)), &block(&id, 0)),
+            error(&differences(&qd, h, |x| torques(&q, x)), &block(&id, 1)),
+            error(&differences(&q, h, |x| accelerations(x, &qd, &tau)), &block(&fd, 0)),
+            error(&differences(&qd, h, |x| accelerations(&q, x, &tau)), &block(&fd, 1)),
+            error(&differences(&tau, h, |x| accelerations(&q, &qd, x)), &block(&fd, 2)),
+        ]
+    };
+    let (large, small) = (at(STEPS[0]), at(STEPS[1]));
+    ["∂τ/∂q", "∂τ/∂q̇", "∂q̈/∂q", "∂q̈/∂q̇", "∂q̈/∂τ"]
+        .into_iter()
+        .zip(large.into_iter().zip(small))
+        .map(|(name, (l, s))| (name, [l, s]))
+        .collect()
+}
+
+#[test]
+fn central_differences_converge_to_the_derivatives_as_the_step_squared() {
+    let mut rng = SmallRng::seed_from_u64(SEED ^ 1);
+    let (mut orders, mut exact) = (Vec::new(), 0usize);
+    for chain in chains() {
+        for (name, [large, small]) in errors(&chain, &mut rng) {
+            // Central differences are exact for a quadratic: τ and q̈ are quadratic in q̇ and q̈
+            // linear in τ, so only ∂τ/∂q and ∂q̈/∂q have an error to converge; the others must
+            // match to rounding at both steps.
+            if large < 1e-9 {
+                assert!(small < 1e-9, "{}: {name}: {small:e} at the smaller step, {large:e} at the larger", chain.name);
+                exact += 1;
+                continue;
+            }
+            let order = (large / small).log2();
+            assert!(
+                order > 1.7 && order < 2.3,
+                "{}: {name}: error {large:e} then {small:e}, order {order:.2}",
+                chain.name
+            );
+            orders.push(order);
+        }
+    }
+    orders.sort_by(f64::total_cmp);
+    let (lowest, highest, median) = (orders[0], orders[orders.len() - 1], orders[orders.len() / 2]);
+    println!(
+        "central differences: observed order {median:.3} (median of {}, from {lowest:.3} to {highest:.3}); {exact} derivatives differenced exactly",
+        orders.len()
+    );
+    // ∂τ/∂q and ∂q̈/∂q of (almost) every chain.
+    assert!(orders.len() > 80, "too few derivatives with a measurable truncation error: {}", orders.len());
+}
