@@ -153,7 +153,7 @@ pub struct Placed {
 }
 
 /// The inner width and height of a tube's hole, zero when the walls meet.
-fn hole(width: f64, height: f64, wall: f64) -> (f64, f64) {
+pub(crate) fn hole(width: f64, height: f64, wall: f64) -> (f64, f64) {
     let inner = |side: f64| (side - 2.0 * wall).max(0.0);
     let (inner_width, inner_height) = (inner(width), inner(height));
     if inner_width == 0.0 || inner_height == 0.0 { (0.0, 0.0) } else { (inner_width, inner_height) }

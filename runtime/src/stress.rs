@@ -38,7 +38,7 @@
 //! ```
 
 use crate::Real;
-use crate::geometry::{Placed, Shape};
+use crate::geometry::{Placed, Shape, hole};
 
 /// A link's cross-section, in the plane of its y (width) and z (height) axes, centred on the
 /// link's axis.
@@ -82,7 +82,10 @@ impl Profile {
     pub fn area(&self) -> f64 {
         match *self {
             Profile::Rectangle { width, height } => width * height,
-            Profile::Tube { width, height, wall } => width * height - inner(width, wall) * inner(height, wall),
+            Profile::Tube { width, height, wall } => {
+                let (inner_width, inner_height) = hole(width, height, wall);
+                width * height - inner_width * inner_height
+            }
             Profile::Circle { radius } => core::f64::consts::PI * radius * radius,
         }
     }
@@ -93,7 +96,8 @@ impl Profile {
         match *self {
             Profile::Rectangle { width, height } => rectangle(width, height),
             Profile::Tube { width, height, wall } => {
-                let (outer, hole) = (rectangle(width, height), rectangle(inner(width, wall), inner(height, wall)));
+                let (inner_width, inner_height) = hole(width, height, wall);
+                let (outer, hole) = (rectangle(width, height), rectangle(inner_width, inner_height));
                 [outer[0] - hole[0], outer[1] - hole[1]]
             }
             Profile::Circle { radius } => {
@@ -124,11 +128,6 @@ impl Profile {
         let normal = axial.abs() + bending;
         Stress { axial, bending, normal, torsion, von_mises: Real::sqrt(normal * normal + 3.0 * torsion * torsion) }
     }
-}
-
-/// A side's inner length, zero when the walls meet.
-fn inner(side: f64, wall: f64) -> f64 {
-    (side - 2.0 * wall).max(0.0)
 }
 
 /// The largest shear stress of a solid `width` × `height` rectangle twisted by `torque`, at the
