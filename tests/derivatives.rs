@@ -7,7 +7,7 @@
 
 mod common;
 
-use common::{bundled_robots, random_chain, random_spatial_chain, random_state};
+use common::{central_differences_by, random_and_bundled_chains, random_state};
 use eomgen_codegen::internal::{Generated, Symbolic};
 use eomgen_runtime::chain::Chain;
 use rand::SeedableRng;
@@ -20,27 +20,12 @@ const STEPS: [f64; 2] = [2e-2, 1e-2];
 
 /// The chains checked: random planar and spatial ones, then the bundled robots.
 fn chains() -> Vec<Chain> {
-    let mut rng = SmallRng::seed_from_u64(SEED);
-    let mut chains: Vec<Chain> = (0..CHAINS).map(|_| random_chain(&mut rng)).collect();
-    chains.extend((0..CHAINS).map(|_| random_spatial_chain(&mut rng)));
-    chains.extend(bundled_robots().iter().map(|path| eomgen_codegen::load(path).unwrap_or_else(|e| panic!("{e}"))));
-    chains
+    random_and_bundled_chains(SEED, CHAINS)
 }
 
 /// The central differences of `f` at `x` with step `h`, `∂fᵢ/∂xⱼ` row-major.
 fn differences(x: &[f64], h: f64, f: impl Fn(&[f64]) -> Vec<f64>) -> Vec<f64> {
-    let columns: Vec<Vec<f64>> = (0..x.len())
-        .map(|j| {
-            let at = |s: f64| {
-                let mut y = x.to_vec();
-                y[j] += s * h;
-                f(&y)
-            };
-            at(1.0).iter().zip(at(-1.0)).map(|(p, m)| (p - m) / (2.0 * h)).collect()
-        })
-        .collect();
-    let rows = columns.first().map_or(0, Vec::len);
-    (0..rows).flat_map(|i| columns.iter().map(move |column| column[i])).collect()
+    central_differences_by(x, |_| h, f)
 }
 
 /// The largest error of `approximate` against `exact`, relative to the largest of `exact` (or 1).

@@ -12,7 +12,7 @@
 mod common;
 
 use approx::assert_relative_eq;
-use common::{bundled_robots, random_chain, random_spatial_chain, random_state};
+use common::{random_and_bundled_chains, random_state};
 use eomgen_codegen::internal::{Generated, Symbolic};
 use eomgen_runtime::chain::{Chain, Factor, Variable};
 use eomgen_runtime::geometry::MassProperties;
@@ -88,11 +88,7 @@ fn static_wrenches(chain: &Chain, q: &[f64]) -> Vec<[f64; 6]> {
 
 /// The chains checked: random planar and spatial ones, then the bundled robots.
 fn chains() -> Vec<Chain> {
-    let mut rng = SmallRng::seed_from_u64(SEED);
-    let mut chains: Vec<Chain> = (0..CHAINS).map(|_| random_chain(&mut rng)).collect();
-    chains.extend((0..CHAINS).map(|_| random_spatial_chain(&mut rng)));
-    chains.extend(bundled_robots().iter().map(|path| eomgen_codegen::load(path).unwrap_or_else(|e| panic!("{e}"))));
-    chains
+    random_and_bundled_chains(SEED, CHAINS)
 }
 
 #[test]

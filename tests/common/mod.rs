@@ -8,7 +8,7 @@ use std::f64::consts::{FRAC_PI_2, PI};
 use eomgen_runtime::chain::{Api, Chain, Convention, Dh, Friction, JointKind, Row};
 use eomgen_runtime::geometry::MassProperties;
 use eomgen_runtime::reference::check_planar;
-use rand::Rng;
+use rand::{Rng, SeedableRng};
 
 /// Which way the current frame's axes point, which decides what a joint in it may do and
 /// stays known through every configuration (joints only turn frames about base z).
@@ -453,6 +453,16 @@ pub fn against_reference(
     }
 }
 
+/// `count` random planar chains, `count` random spatial ones (from `seed`), then the bundled
+/// robots: what the checks of one function over every kind of chain run on.
+pub fn random_and_bundled_chains(seed: u64, count: usize) -> Vec<Chain> {
+    let mut rng = rand::rngs::SmallRng::seed_from_u64(seed);
+    let mut chains: Vec<Chain> = (0..count).map(|_| random_chain(&mut rng)).collect();
+    chains.extend((0..count).map(|_| random_spatial_chain(&mut rng)));
+    chains.extend(bundled_robots().iter().map(|path| eomgen_codegen::load(path).unwrap_or_else(|e| panic!("{e}"))));
+    chains
+}
+
 /// How close central differences with [`central_differences`]' steps come to a derivative,
 /// relative to the larger of the values and 1: their truncation error is `h²/6 f‴` at `h =
 /// 1e-5`, their rounding `ε f / h`, both far below.
@@ -461,9 +471,14 @@ const DIFFERENCES_TOLERANCE: f64 = 1e-6;
 /// The Jacobian of `f` at `x` by central differences, `∂fᵢ/∂xⱼ` row-major, with steps `h = 1e-5
 /// max(1, |xⱼ|)`.
 pub fn central_differences(x: &[f64], f: impl Fn(&[f64]) -> Vec<f64>) -> Vec<f64> {
+    central_differences_by(x, |xj| 1e-5 * xj.abs().max(1.0), f)
+}
+
+/// [`central_differences`] with the step `step(xⱼ)` for each entry.
+pub fn central_differences_by(x: &[f64], step: impl Fn(f64) -> f64, f: impl Fn(&[f64]) -> Vec<f64>) -> Vec<f64> {
     let columns: Vec<Vec<f64>> = (0..x.len())
         .map(|j| {
-            let h = 1e-5 * x[j].abs().max(1.0);
+            let h = step(x[j]);
             let shifted = |s: f64| {
                 let mut y = x.to_vec();
                 y[j] += s * h;
