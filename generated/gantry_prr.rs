@@ -129,6 +129,20 @@ pub fn jacobian(q: &[f64; DOF]) -> [[f64; DOF]; 3] {
     [[1.0, j12, j13], [0.0, j22, j23], [0.0, 1.0, 1.0]]
 }
 
+/// `J̇(q, q̇) q̇` of the planar Jacobian: `ax`, `ay` (m/s²) and `αz` (rad/s²), the tool frame's acceleration in the base frame when `q̈ = 0`, so that its acceleration is `J q̈ + J̇ q̇` (for operational-space and acceleration-level control).
+///
+/// Arguments are per joint, in the units given at [`DOF`].
+#[must_use]
+pub fn jacobian_dot_qd(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; 3] {
+    let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
+    let c23: f64 = c2 * c3 - s2 * s3;
+    let s23: f64 = s2 * c3 + c2 * s3;
+    let t1: f64 = qd[1] * (-0.5 * qd[2] - 0.25 * qd[1]) - 0.25 * qd[2] * qd[2];
+    let jdqd1: f64 = c23 * t1 - 0.35 * c2 * qd[1] * qd[1];
+    let jdqd2: f64 = s23 * t1 - 0.35 * s2 * qd[1] * qd[1];
+    [jdqd1, jdqd2, 0.0]
+}
+
 /// The joint-space mass matrix `M(q)`, symmetric positive definite, armature included: kg·m², kg for prismatic rows and columns.
 ///
 /// Computed in the Lagrange closed form (6 mul, 4 add, 0 div, 2 trig; the unrolled recursion would take 7 mul, 5 add, 0 div, 2 trig).

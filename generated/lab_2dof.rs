@@ -114,6 +114,20 @@ pub fn jacobian(q: &[f64; DOF]) -> [[f64; DOF]; 3] {
     [[j11, j12], [j21, j22], [1.0, 1.0]]
 }
 
+/// `J̇(q, q̇) q̇` of the planar Jacobian: `ax`, `ay` (m/s²) and `αz` (rad/s²), the tool frame's acceleration in the base frame when `q̈ = 0`, so that its acceleration is `J q̈ + J̇ q̇` (for operational-space and acceleration-level control).
+///
+/// Arguments are per joint, in the units given at [`DOF`].
+#[must_use]
+pub fn jacobian_dot_qd(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; 3] {
+    let ([s1, s2], [c1, c2]) = Real::sin_cos_array([q[0], q[1]]);
+    let c12: f64 = c1 * c2 - s1 * s2;
+    let s12: f64 = s1 * c2 + c1 * s2;
+    let t1: f64 = qd[0] * (-0.4 * qd[1] - 0.2 * qd[0]) - 0.2 * qd[1] * qd[1];
+    let jdqd1: f64 = c12 * t1 - 0.4 * c1 * qd[0] * qd[0];
+    let jdqd2: f64 = s12 * t1 - 0.4 * s1 * qd[0] * qd[0];
+    [jdqd1, jdqd2, 0.0]
+}
+
 /// The joint-space mass matrix `M(q)`, symmetric positive definite, armature included: kg·m², kg for prismatic rows and columns.
 ///
 /// Computed in the Lagrange closed form (2 mul, 2 add, 0 div, 1 trig; the unrolled recursion would take 2 mul, 2 add, 0 div, 1 trig).

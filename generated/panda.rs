@@ -443,6 +443,141 @@ pub fn jacobian(q: &[f64; DOF]) -> [[f64; DOF]; 6] {
     ]
 }
 
+/// `J̇(q, q̇) q̇` of the geometric Jacobian of the tool frame's origin: `ax`, `ay`, `az` (m/s²) and `αx`, `αy`, `αz` (rad/s²), the tool's acceleration in the base frame when `q̈ = 0`, so that its acceleration is `J q̈ + J̇ q̇` (for operational-space and acceleration-level control).
+///
+/// Steps:
+/// 1. Each joint frame's pose, composed from the base out, its placement then its joint's motion (`rot3_12`, `o3x`: joint frame 3's rotation and origin).
+/// 2. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
+/// 3. The tool's acceleration `a + U p` at its place `p` on the last joint frame, and that frame's `ω̇`, turned into base axes (`jdqd1`, …).
+///
+/// Computed in the unrolled recursion (188 mul, 114 add, 0 div, 7 trig).
+///
+/// Arguments are per joint, in the units given at [`DOF`].
+#[must_use]
+#[allow(
+    clippy::similar_names,
+    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
+)]
+#[allow(clippy::too_many_lines, reason = "the formula, unrolled")]
+pub fn jacobian_dot_qd(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; 6] {
+    let ([s1, s2, s3, s4, s5, s6, s7], [c1, c2, c3, c4, c5, c6, c7]) = Real::sin_cos_array([
+        q[0],
+        q[1],
+        q[2],
+        q[3],
+        q[4],
+        q[5],
+        q[6],
+    ]);
+    let rot2_11: f64 = c1 * c2;
+    let rot3_13: f64 = c1 * s2;
+    let rot2_21: f64 = s1 * c2;
+    let rot3_23: f64 = s1 * s2;
+    let rot3_11: f64 = c3 * rot2_11 - s1 * s3;
+    let rot3_12: f64 = -s3 * rot2_11 - s1 * c3;
+    let rot3_21: f64 = c3 * rot2_21 + c1 * s3;
+    let rot3_22: f64 = c1 * c3 - s3 * rot2_21;
+    let t1: f64 = s2 * c3;
+    let rot3_32: f64 = s2 * s3;
+    let rot4_11: f64 = c4 * rot3_11 + s4 * rot3_13;
+    let rot4_12: f64 = c4 * rot3_13 - s4 * rot3_11;
+    let rot4_21: f64 = c4 * rot3_21 + s4 * rot3_23;
+    let rot4_22: f64 = c4 * rot3_23 - s4 * rot3_21;
+    let rot4_31: f64 = c2 * s4 - c4 * t1;
+    let rot4_32: f64 = s4 * t1 + c2 * c4;
+    let rot5_11: f64 = c5 * rot4_11 + s5 * rot3_12;
+    let rot5_12: f64 = c5 * rot3_12 - s5 * rot4_11;
+    let rot5_21: f64 = c5 * rot4_21 + s5 * rot3_22;
+    let rot5_22: f64 = c5 * rot3_22 - s5 * rot4_21;
+    let rot5_31: f64 = c5 * rot4_31 + s5 * rot3_32;
+    let rot5_32: f64 = c5 * rot3_32 - s5 * rot4_31;
+    let rot6_11: f64 = c6 * rot5_11 + s6 * rot4_12;
+    let rot6_12: f64 = c6 * rot4_12 - s6 * rot5_11;
+    let rot6_21: f64 = c6 * rot5_21 + s6 * rot4_22;
+    let rot6_22: f64 = c6 * rot4_22 - s6 * rot5_21;
+    let rot6_31: f64 = c6 * rot5_31 + s6 * rot4_32;
+    let rot6_32: f64 = c6 * rot4_32 - s6 * rot5_31;
+    let rot7_11: f64 = c7 * rot6_11 - s7 * rot5_12;
+    let rot7_12: f64 = -s7 * rot6_11 - c7 * rot5_12;
+    let rot7_21: f64 = c7 * rot6_21 - s7 * rot5_22;
+    let rot7_22: f64 = -s7 * rot6_21 - c7 * rot5_22;
+    let rot7_31: f64 = c7 * rot6_31 - s7 * rot5_32;
+    let rot7_32: f64 = -s7 * rot6_31 - c7 * rot5_32;
+    let t2: f64 = s2 * qd[0];
+    let t3: f64 = c2 * qd[0];
+    let t4: f64 = qd[1] * t3;
+    let dw2y: f64 = qd[1] * t2;
+    let w3x: f64 = s3 * qd[1] - c3 * t2;
+    let w3y: f64 = s3 * t2 + c3 * qd[1];
+    let w3z: f64 = qd[2] + t3;
+    let dw3x: f64 = qd[2] * w3y - c3 * t4;
+    let dw3y: f64 = s3 * t4 - qd[2] * w3x;
+    let t5: f64 = w3y * w3y;
+    let t6: f64 = w3x * w3z;
+    let u3_13: f64 = dw3y + t6;
+    let u3_21: f64 = w3x * w3y - dw2y;
+    let u3_23: f64 = w3y * w3z - dw3x;
+    let u3_31: f64 = t6 - dw3y;
+    let t7: f64 = 0.316 * u3_13 - 0.0825 * (t5 + w3z * w3z);
+    let a4z: f64 = -(0.0825 * u3_21 + 0.316 * u3_23);
+    let t8: f64 = 0.0825 * u3_31 - 0.316 * (w3x * w3x + t5);
+    let w4x: f64 = c4 * w3x + s4 * w3z;
+    let w4y: f64 = c4 * w3z - s4 * w3x;
+    let a4x: f64 = c4 * t7 + s4 * t8;
+    let a4y: f64 = c4 * t8 - s4 * t7;
+    let w4z: f64 = qd[3] - w3y;
+    let dw4x: f64 = c4 * dw3x - s4 * dw2y + qd[3] * w4y;
+    let dw4y: f64 = -s4 * dw3x - c4 * dw2y - qd[3] * w4x;
+    let u4_21: f64 = w4x * w4y - dw3y;
+    let u4_31: f64 = w4x * w4z - dw4y;
+    let t9: f64 = a4x + 0.0825 * (w4y * w4y + w4z * w4z);
+    let a5z: f64 = a4y - 0.0825 * u4_21;
+    let t10: f64 = a4z - 0.0825 * u4_31;
+    let w5x: f64 = c5 * w4x - s5 * w4z;
+    let w5y: f64 = -s5 * w4x - c5 * w4z;
+    let a5x: f64 = c5 * t9 - s5 * t10;
+    let a5y: f64 = -s5 * t9 - c5 * t10;
+    let w5z: f64 = qd[4] + w4y;
+    let dw5x: f64 = c5 * dw4x + s5 * dw3y + qd[4] * w5y;
+    let dw5y: f64 = c5 * dw3y - s5 * dw4x - qd[4] * w5x;
+    let u5_13: f64 = dw5y + w5x * w5z;
+    let u5_23: f64 = w5y * w5z - dw5x;
+    let t11: f64 = a5x + 0.384 * u5_13;
+    let a6z: f64 = -(a5y + 0.384 * u5_23);
+    let t12: f64 = a5z - 0.384 * (w5x * w5x + w5y * w5y);
+    let w6x: f64 = c6 * w5x + s6 * w5z;
+    let w6y: f64 = c6 * w5z - s6 * w5x;
+    let a6x: f64 = c6 * t11 + s6 * t12;
+    let a6y: f64 = c6 * t12 - s6 * t11;
+    let w6z: f64 = qd[5] - w5y;
+    let dw6x: f64 = c6 * dw5x + s6 * dw4y + qd[5] * w6y;
+    let dw6y: f64 = c6 * dw4y - s6 * dw5x - qd[5] * w6x;
+    let u6_21: f64 = w6x * w6y - dw5y;
+    let u6_31: f64 = w6x * w6z - dw6y;
+    let t13: f64 = a6x - 0.088 * (w6y * w6y + w6z * w6z);
+    let a7z: f64 = -(a6y + 0.088 * u6_21);
+    let t14: f64 = a6z + 0.088 * u6_31;
+    let w7x: f64 = c7 * w6x + s7 * w6z;
+    let w7y: f64 = c7 * w6z - s7 * w6x;
+    let a7x: f64 = c7 * t13 + s7 * t14;
+    let a7y: f64 = c7 * t14 - s7 * t13;
+    let w7z: f64 = qd[6] - w6y;
+    let dw7x: f64 = c7 * dw6x - s7 * dw5y + qd[6] * w7y;
+    let dw7y: f64 = -s7 * dw6x - c7 * dw5y - qd[6] * w7x;
+    let u7_13: f64 = dw7y + w7x * w7z;
+    let u7_23: f64 = w7y * w7z - dw7x;
+    let t15: f64 = a7x + 0.107 * u7_13;
+    let t16: f64 = a7y + 0.107 * u7_23;
+    let t17: f64 = a7z - 0.107 * (w7x * w7x + w7y * w7y);
+    let jdqd1: f64 = rot7_11 * t15 + rot7_12 * t16 - rot6_12 * t17;
+    let jdqd2: f64 = rot7_21 * t15 + rot7_22 * t16 - rot6_22 * t17;
+    let jdqd3: f64 = rot7_31 * t15 + rot7_32 * t16 - rot6_32 * t17;
+    let jdqd4: f64 = rot7_11 * dw7x + rot7_12 * dw7y + rot6_12 * dw6y;
+    let jdqd5: f64 = rot7_21 * dw7x + rot7_22 * dw7y + rot6_22 * dw6y;
+    let jdqd6: f64 = rot7_31 * dw7x + rot7_32 * dw7y + rot6_32 * dw6y;
+    [jdqd1, jdqd2, jdqd3, jdqd4, jdqd5, jdqd6]
+}
+
 /// The joint-space mass matrix `M(q)`, symmetric positive definite, armature included: kg·m², kg for prismatic rows and columns.
 ///
 /// Steps:

@@ -220,6 +220,62 @@ pub fn jacobian(q: &[f64; DOF]) -> [[f64; DOF]; 6] {
     ]
 }
 
+/// `J̇(q, q̇) q̇` of the geometric Jacobian of the tool frame's origin: `ax`, `ay`, `az` (m/s²) and `αx`, `αy`, `αz` (rad/s²), the tool's acceleration in the base frame when `q̈ = 0`, so that its acceleration is `J q̈ + J̇ q̇` (for operational-space and acceleration-level control).
+///
+/// Steps:
+/// 1. Each joint frame's pose, composed from the base out, its placement then its joint's motion (`rot3_12`, `o3x`: joint frame 3's rotation and origin).
+/// 2. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
+/// 3. The tool's acceleration `a + U p` at its place `p` on the last joint frame, and that frame's `ω̇`, turned into base axes (`jdqd1`, …).
+///
+/// Computed in the unrolled recursion (61 mul, 29 add, 0 div, 3 trig).
+///
+/// Arguments are per joint, in the units given at [`DOF`].
+#[must_use]
+#[allow(
+    clippy::similar_names,
+    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
+)]
+pub fn jacobian_dot_qd(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; 6] {
+    let ([s1, s2, s3], [c1, c2, c3]) = Real::sin_cos_array([q[0], q[1], q[2]]);
+    let rot2_11: f64 = c1 * c2;
+    let t1: f64 = c1 * s2;
+    let rot2_21: f64 = s1 * c2;
+    let t2: f64 = s1 * s2;
+    let rot3_11: f64 = c3 * rot2_11 - s3 * t1;
+    let rot3_12: f64 = -s3 * rot2_11 - c3 * t1;
+    let rot3_21: f64 = c3 * rot2_21 - s3 * t2;
+    let rot3_22: f64 = -s3 * rot2_21 - c3 * t2;
+    let rot3_31: f64 = s2 * c3 + c2 * s3;
+    let rot3_32: f64 = c2 * c3 - s2 * s3;
+    let w2x: f64 = s2 * qd[0];
+    let w2y: f64 = c2 * qd[0];
+    let dw2x: f64 = qd[1] * w2y;
+    let t3: f64 = qd[1] * w2x;
+    let u2_12: f64 = w2x * w2y;
+    let t4: f64 = 0.13 * (w2y * w2y + qd[1] * qd[1]);
+    let t5: f64 = 0.13 * u2_12;
+    let a3z: f64 = 0.26 * t3;
+    let w3x: f64 = c3 * w2x + s3 * w2y;
+    let w3y: f64 = c3 * w2y - s3 * w2x;
+    let a3x: f64 = s3 * t5 - c3 * t4;
+    let a3y: f64 = s3 * t4 + c3 * t5;
+    let w3z: f64 = qd[1] + qd[2];
+    let dw3x: f64 = c3 * dw2x - s3 * t3 + qd[2] * w3y;
+    let dw3y: f64 = -s3 * dw2x - c3 * t3 - qd[2] * w3x;
+    let u3_12: f64 = w3x * w3y;
+    let u3_31: f64 = w3x * w3z - dw3y;
+    let t6: f64 = a3x - 0.132 * (w3y * w3y + w3z * w3z);
+    let t7: f64 = a3y + 0.132 * u3_12;
+    let t8: f64 = a3z + 0.132 * u3_31;
+    let jdqd1: f64 = rot3_11 * t6 + rot3_12 * t7 + s1 * t8;
+    let jdqd2: f64 = rot3_21 * t6 + rot3_22 * t7 - c1 * t8;
+    let jdqd3: f64 = rot3_31 * t6 + rot3_32 * t7;
+    let jdqd4: f64 = rot3_11 * dw3x + rot3_12 * dw3y;
+    let jdqd5: f64 = rot3_21 * dw3x + rot3_22 * dw3y;
+    let jdqd6: f64 = rot3_31 * dw3x + rot3_32 * dw3y;
+    [jdqd1, jdqd2, jdqd3, jdqd4, jdqd5, jdqd6]
+}
+
 /// The joint-space mass matrix `M(q)`, symmetric positive definite, armature included: kg·m², kg for prismatic rows and columns.
 ///
 /// Steps:

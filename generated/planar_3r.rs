@@ -137,6 +137,25 @@ pub fn jacobian(q: &[f64; DOF]) -> [[f64; DOF]; 3] {
     [[j11, j12, j13], [j21, j22, j23], [1.0, 1.0, 1.0]]
 }
 
+/// `J̇(q, q̇) q̇` of the planar Jacobian: `ax`, `ay` (m/s²) and `αz` (rad/s²), the tool frame's acceleration in the base frame when `q̈ = 0`, so that its acceleration is `J q̈ + J̇ q̇` (for operational-space and acceleration-level control).
+///
+/// Arguments are per joint, in the units given at [`DOF`].
+#[must_use]
+pub fn jacobian_dot_qd(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; 3] {
+    let ([s1, s2, s3], [c1, c2, c3]) = Real::sin_cos_array([q[0], q[1], q[2]]);
+    let c12: f64 = c1 * c2 - s1 * s2;
+    let s12: f64 = s1 * c2 + c1 * s2;
+    let c123: f64 = c12 * c3 - s12 * s3;
+    let s123: f64 = s12 * c3 + c12 * s3;
+    let t1: f64 = -0.6 * qd[2];
+    let t2: f64 = qd[0] * (t1 - 0.6 * qd[1] - 0.3 * qd[0]) + qd[1] * (t1 - 0.3 * qd[1])
+        - 0.3 * qd[2] * qd[2];
+    let t3: f64 = qd[0] * (-0.8 * qd[1] - 0.4 * qd[0]) - 0.4 * qd[1] * qd[1];
+    let jdqd1: f64 = c123 * t2 + c12 * t3 - 0.5 * c1 * qd[0] * qd[0];
+    let jdqd2: f64 = s123 * t2 + s12 * t3 - 0.5 * s1 * qd[0] * qd[0];
+    [jdqd1, jdqd2, 0.0]
+}
+
 /// The joint-space mass matrix `M(q)`, symmetric positive definite, armature included: kg·m², kg for prismatic rows and columns.
 ///
 /// Computed in the Lagrange closed form (8 mul, 11 add, 0 div, 2 trig; the unrolled recursion would take 9 mul, 11 add, 0 div, 2 trig).

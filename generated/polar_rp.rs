@@ -97,6 +97,17 @@ pub fn jacobian(q: &[f64; DOF]) -> [[f64; DOF]; 3] {
     [[j11, c1], [j21, s1], [1.0, 0.0]]
 }
 
+/// `J̇(q, q̇) q̇` of the planar Jacobian: `ax`, `ay` (m/s²) and `αz` (rad/s²), the tool frame's acceleration in the base frame when `q̈ = 0`, so that its acceleration is `J q̈ + J̇ q̇` (for operational-space and acceleration-level control).
+///
+/// Arguments are per joint, in the units given at [`DOF`].
+#[must_use]
+pub fn jacobian_dot_qd(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; 3] {
+    let (s1, c1) = Real::sin_cos(q[0]);
+    let jdqd1: f64 = qd[0] * (-c1 * q[1] * qd[0] - 2.0 * s1 * qd[1]);
+    let jdqd2: f64 = qd[0] * (2.0 * c1 * qd[1] - s1 * q[1] * qd[0]);
+    [jdqd1, jdqd2, 0.0]
+}
+
 /// The joint-space mass matrix `M(q)`, symmetric positive definite, armature included: kg·m², kg for prismatic rows and columns.
 ///
 /// Computed in the Lagrange closed form (2 mul, 2 add, 0 div, 0 trig; the unrolled recursion would take 3 mul, 2 add, 0 div, 0 trig).

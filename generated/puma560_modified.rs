@@ -354,6 +354,116 @@ pub fn jacobian(q: &[f64; DOF]) -> [[f64; DOF]; 6] {
     ]
 }
 
+/// `J̇(q, q̇) q̇` of the geometric Jacobian of the tool frame's origin: `ax`, `ay`, `az` (m/s²) and `αx`, `αy`, `αz` (rad/s²), the tool's acceleration in the base frame when `q̈ = 0`, so that its acceleration is `J q̈ + J̇ q̇` (for operational-space and acceleration-level control).
+///
+/// Steps:
+/// 1. Each joint frame's pose, composed from the base out, its placement then its joint's motion (`rot3_12`, `o3x`: joint frame 3's rotation and origin).
+/// 2. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
+/// 3. The tool's acceleration `a + U p` at its place `p` on the last joint frame, and that frame's `ω̇`, turned into base axes (`jdqd1`, …).
+///
+/// Computed in the unrolled recursion (151 mul, 85 add, 0 div, 6 trig).
+///
+/// Arguments are per joint, in the units given at [`DOF`].
+#[must_use]
+#[allow(
+    clippy::similar_names,
+    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
+)]
+pub fn jacobian_dot_qd(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; 6] {
+    let ([s1, s2, s3, s4, s5, s6], [c1, c2, c3, c4, c5, c6]) = Real::sin_cos_array([
+        q[0],
+        q[1],
+        q[2],
+        q[3],
+        q[4],
+        q[5],
+    ]);
+    let rot2_11: f64 = c1 * c2;
+    let t1: f64 = c1 * s2;
+    let rot2_21: f64 = s1 * c2;
+    let t2: f64 = s1 * s2;
+    let rot3_11: f64 = c3 * rot2_11 - s3 * t1;
+    let rot3_12: f64 = -s3 * rot2_11 - c3 * t1;
+    let rot3_21: f64 = c3 * rot2_21 - s3 * t2;
+    let rot3_22: f64 = -s3 * rot2_21 - c3 * t2;
+    let rot3_31: f64 = s2 * c3 + c2 * s3;
+    let rot3_32: f64 = c2 * c3 - s2 * s3;
+    let rot4_11: f64 = c4 * rot3_11 - s1 * s4;
+    let rot4_12: f64 = -s4 * rot3_11 - s1 * c4;
+    let rot4_21: f64 = c4 * rot3_21 + c1 * s4;
+    let rot4_22: f64 = c1 * c4 - s4 * rot3_21;
+    let rot4_31: f64 = c4 * rot3_31;
+    let rot5_33: f64 = s4 * rot3_31;
+    let rot5_11: f64 = c5 * rot4_11 + s5 * rot3_12;
+    let rot5_12: f64 = c5 * rot3_12 - s5 * rot4_11;
+    let rot5_21: f64 = c5 * rot4_21 + s5 * rot3_22;
+    let rot5_22: f64 = c5 * rot3_22 - s5 * rot4_21;
+    let rot5_31: f64 = c5 * rot4_31 + s5 * rot3_32;
+    let rot5_32: f64 = c5 * rot3_32 - s5 * rot4_31;
+    let rot6_11: f64 = c6 * rot5_11 + s6 * rot4_12;
+    let rot6_12: f64 = c6 * rot4_12 - s6 * rot5_11;
+    let rot6_21: f64 = c6 * rot5_21 + s6 * rot4_22;
+    let rot6_22: f64 = c6 * rot4_22 - s6 * rot5_21;
+    let rot6_31: f64 = c6 * rot5_31 - s6 * rot5_33;
+    let rot6_32: f64 = -s6 * rot5_31 - c6 * rot5_33;
+    let w2x: f64 = s2 * qd[0];
+    let w2y: f64 = c2 * qd[0];
+    let dw2x: f64 = qd[1] * w2y;
+    let t3: f64 = qd[1] * w2x;
+    let u2_12: f64 = w2x * w2y;
+    let t4: f64 = 0.4318 * (w2y * w2y + qd[1] * qd[1]);
+    let t5: f64 = 0.4318 * u2_12;
+    let a3z: f64 = 0.8636 * t3;
+    let w3x: f64 = c3 * w2x + s3 * w2y;
+    let w3y: f64 = c3 * w2y - s3 * w2x;
+    let a3x: f64 = s3 * t5 - c3 * t4;
+    let a3y: f64 = s3 * t4 + c3 * t5;
+    let w3z: f64 = qd[1] + qd[2];
+    let dw3x: f64 = c3 * dw2x - s3 * t3 + qd[2] * w3y;
+    let dw3y: f64 = -s3 * dw2x - c3 * t3 - qd[2] * w3x;
+    let t6: f64 = w3y * w3y;
+    let u3_12: f64 = w3x * w3y;
+    let t7: f64 = w3x * w3z;
+    let u3_13: f64 = dw3y + t7;
+    let u3_23: f64 = w3y * w3z - dw3x;
+    let u3_31: f64 = t7 - dw3y;
+    let t8: f64 = a3x - 0.0203 * (t6 + w3z * w3z) + 0.15005 * u3_13;
+    let a4z: f64 = a3y + 0.0203 * u3_12 + 0.15005 * u3_23;
+    let t9: f64 = a3z + 0.0203 * u3_31 - 0.15005 * (w3x * w3x + t6);
+    let w4x: f64 = c4 * w3x - s4 * w3z;
+    let w4y: f64 = -s4 * w3x - c4 * w3z;
+    let a4x: f64 = c4 * t8 - s4 * t9;
+    let a4y: f64 = -s4 * t8 - c4 * t9;
+    let w4z: f64 = qd[3] + w3y;
+    let dw4x: f64 = c4 * dw3x + qd[3] * w4y;
+    let dw4y: f64 = -s4 * dw3x - qd[3] * w4x;
+    let u4_13: f64 = dw4y + w4x * w4z;
+    let u4_23: f64 = w4y * w4z - dw4x;
+    let t10: f64 = a4x + 0.4318 * u4_13;
+    let t11: f64 = a4y + 0.4318 * u4_23;
+    let t12: f64 = a4z - 0.4318 * (w4x * w4x + w4y * w4y);
+    let w5x: f64 = c5 * w4x + s5 * w4z;
+    let w5y: f64 = c5 * w4z - s5 * w4x;
+    let a5x: f64 = c5 * t10 + s5 * t12;
+    let a5y: f64 = c5 * t12 - s5 * t10;
+    let w5z: f64 = qd[4] - w4y;
+    let dw5x: f64 = c5 * dw4x + s5 * dw3y + qd[4] * w5y;
+    let dw5y: f64 = c5 * dw3y - s5 * dw4x - qd[4] * w5x;
+    let w6x: f64 = c6 * w5x - s6 * w5z;
+    let w6y: f64 = -s6 * w5x - c6 * w5z;
+    let a6x: f64 = c6 * a5x + s6 * t11;
+    let a6y: f64 = c6 * t11 - s6 * a5x;
+    let dw6x: f64 = c6 * dw5x + s6 * dw4y + qd[5] * w6y;
+    let dw6y: f64 = c6 * dw4y - s6 * dw5x - qd[5] * w6x;
+    let jdqd1: f64 = rot6_11 * a6x + rot6_12 * a6y + rot5_12 * a5y;
+    let jdqd2: f64 = rot6_21 * a6x + rot6_22 * a6y + rot5_22 * a5y;
+    let jdqd3: f64 = rot6_31 * a6x + rot6_32 * a6y + rot5_32 * a5y;
+    let jdqd4: f64 = rot6_11 * dw6x + rot6_12 * dw6y + rot5_12 * dw5y;
+    let jdqd5: f64 = rot6_21 * dw6x + rot6_22 * dw6y + rot5_22 * dw5y;
+    let jdqd6: f64 = rot6_31 * dw6x + rot6_32 * dw6y + rot5_32 * dw5y;
+    [jdqd1, jdqd2, jdqd3, jdqd4, jdqd5, jdqd6]
+}
+
 /// The joint-space mass matrix `M(q)`, symmetric positive definite, armature included: kg·m², kg for prismatic rows and columns.
 ///
 /// Steps:

@@ -198,6 +198,42 @@ pub fn jacobian(q: &[f64; DOF]) -> [[f64; DOF]; 6] {
     ]
 }
 
+/// `J̇(q, q̇) q̇` of the geometric Jacobian of the tool frame's origin: `ax`, `ay`, `az` (m/s²) and `αx`, `αy`, `αz` (rad/s²), the tool's acceleration in the base frame when `q̈ = 0`, so that its acceleration is `J q̈ + J̇ q̇` (for operational-space and acceleration-level control).
+///
+/// Steps:
+/// 1. Each joint frame's pose, composed from the base out, its placement then its joint's motion (`rot3_12`, `o3x`: joint frame 3's rotation and origin).
+/// 2. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
+/// 3. The tool's acceleration `a + U p` at its place `p` on the last joint frame, and that frame's `ω̇`, turned into base axes (`jdqd1`, …).
+///
+/// Computed in the unrolled recursion (24 mul, 13 add, 0 div, 3 trig).
+///
+/// Arguments are per joint, in the units given at [`DOF`].
+#[must_use]
+pub fn jacobian_dot_qd(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; 6] {
+    let ([s1, s2, s4], [c1, c2, c4]) = Real::sin_cos_array([q[0], q[1], q[3]]);
+    let rot2_11: f64 = c1 * c2 - s1 * s2;
+    let t1: f64 = c1 * s2;
+    let t2: f64 = s1 * c2;
+    let rot2_12: f64 = -t1 - t2;
+    let rot2_21: f64 = t1 + t2;
+    let t3: f64 = c4 * rot2_11;
+    let rot4_11: f64 = t3 - s4 * rot2_12;
+    let t4: f64 = -s4 * rot2_11;
+    let rot4_12: f64 = t4 - c4 * rot2_12;
+    let rot4_21: f64 = t4 + c4 * rot2_21;
+    let rot4_22: f64 = -t3 - s4 * rot2_21;
+    let t5: f64 = 0.325 * qd[0] * qd[0];
+    let a2x: f64 = -c2 * t5;
+    let a2y: f64 = s2 * t5;
+    let w2z: f64 = qd[0] + qd[1];
+    let a3x: f64 = a2x - 0.275 * w2z * w2z;
+    let a4x: f64 = c4 * a3x - s4 * a2y;
+    let a4y: f64 = -s4 * a3x - c4 * a2y;
+    let jdqd1: f64 = rot4_11 * a4x + rot4_12 * a4y;
+    let jdqd2: f64 = rot4_21 * a4x + rot4_22 * a4y;
+    [jdqd1, jdqd2, 0.0, 0.0, 0.0, 0.0]
+}
+
 /// The joint-space mass matrix `M(q)`, symmetric positive definite, armature included: kg·m², kg for prismatic rows and columns.
 ///
 /// Steps:

@@ -297,6 +297,92 @@ pub fn jacobian(q: &[f64; DOF]) -> [[f64; DOF]; 6] {
     ]
 }
 
+/// `J̇(q, q̇) q̇` of the geometric Jacobian of the tool frame's origin: `ax`, `ay`, `az` (m/s²) and `αx`, `αy`, `αz` (rad/s²), the tool's acceleration in the base frame when `q̈ = 0`, so that its acceleration is `J q̈ + J̇ q̇` (for operational-space and acceleration-level control).
+///
+/// Steps:
+/// 1. Each joint frame's pose, composed from the base out, its placement then its joint's motion (`rot3_12`, `o3x`: joint frame 3's rotation and origin).
+/// 2. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
+/// 3. The tool's acceleration `a + U p` at its place `p` on the last joint frame, and that frame's `ω̇`, turned into base axes (`jdqd1`, …).
+///
+/// Computed in the unrolled recursion (113 mul, 58 add, 0 div, 5 trig).
+///
+/// Arguments are per joint, in the units given at [`DOF`].
+#[must_use]
+#[allow(
+    clippy::similar_names,
+    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
+)]
+pub fn jacobian_dot_qd(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; 6] {
+    let ([s1, s2, s4, s5, s6], [c1, c2, c4, c5, c6]) = Real::sin_cos_array([
+        q[0],
+        q[1],
+        q[3],
+        q[4],
+        q[5],
+    ]);
+    let rot2_11: f64 = c1 * c2;
+    let rot3_13: f64 = c1 * s2;
+    let rot2_21: f64 = s1 * c2;
+    let rot3_23: f64 = s1 * s2;
+    let rot4_11: f64 = s1 * c4 + s4 * rot2_11;
+    let rot4_12: f64 = c4 * rot2_11 - s1 * s4;
+    let rot4_21: f64 = s4 * rot2_21 - c1 * c4;
+    let rot4_22: f64 = c1 * s4 + c4 * rot2_21;
+    let t1: f64 = s2 * s4;
+    let t2: f64 = s2 * c4;
+    let rot5_11: f64 = c5 * rot4_11 - s5 * rot3_13;
+    let rot5_12: f64 = -s5 * rot4_11 - c5 * rot3_13;
+    let rot5_21: f64 = c5 * rot4_21 - s5 * rot3_23;
+    let rot5_22: f64 = -s5 * rot4_21 - c5 * rot3_23;
+    let rot5_31: f64 = -c5 * t1 - c2 * s5;
+    let rot5_32: f64 = s5 * t1 - c2 * c5;
+    let rot6_11: f64 = c6 * rot5_11 + s6 * rot4_12;
+    let rot6_12: f64 = c6 * rot4_12 - s6 * rot5_11;
+    let rot6_21: f64 = c6 * rot5_21 + s6 * rot4_22;
+    let rot6_22: f64 = c6 * rot4_22 - s6 * rot5_21;
+    let rot6_31: f64 = c6 * rot5_31 - s6 * t2;
+    let rot6_32: f64 = -s6 * rot5_31 - c6 * t2;
+    let t3: f64 = s2 * qd[0];
+    let w3z: f64 = c2 * qd[0];
+    let t4: f64 = qd[1] * w3z;
+    let dw2y: f64 = qd[1] * t3;
+    let t5: f64 = t3 * t3;
+    let u2_12: f64 = t3 * w3z;
+    let t6: f64 = t5 + w3z * w3z;
+    let t7: f64 = q[2] * (t5 + qd[1] * qd[1]);
+    let t8: f64 = 2.0 * qd[2];
+    let a3x: f64 = 0.154 * t6 - q[2] * 2.0 * t4 - t3 * t8;
+    let a3y: f64 = qd[1] * t8 - q[2] * u2_12;
+    let t9: f64 = a3x - 0.0203 * t6;
+    let w4x: f64 = -c4 * qd[1] - s4 * t3;
+    let w4y: f64 = s4 * qd[1] - c4 * t3;
+    let a4x: f64 = c4 * t9 + s4 * a3y;
+    let a4y: f64 = c4 * a3y - s4 * t9;
+    let w4z: f64 = qd[3] + w3z;
+    let dw4x: f64 = qd[3] * w4y - s4 * t4;
+    let dw4y: f64 = -c4 * t4 - qd[3] * w4x;
+    let w5x: f64 = c5 * w4x - s5 * w4z;
+    let w5y: f64 = -s5 * w4x - c5 * w4z;
+    let a5x: f64 = c5 * a4x + s5 * t7;
+    let a5y: f64 = c5 * t7 - s5 * a4x;
+    let w5z: f64 = qd[4] + w4y;
+    let dw5x: f64 = c5 * dw4x + s5 * dw2y + qd[4] * w5y;
+    let dw5y: f64 = c5 * dw2y - s5 * dw4x - qd[4] * w5x;
+    let w6x: f64 = c6 * w5x + s6 * w5z;
+    let w6y: f64 = c6 * w5z - s6 * w5x;
+    let a6x: f64 = c6 * a5x + s6 * a4y;
+    let a6y: f64 = c6 * a4y - s6 * a5x;
+    let dw6x: f64 = c6 * dw5x + s6 * dw4y + qd[5] * w6y;
+    let dw6y: f64 = c6 * dw4y - s6 * dw5x - qd[5] * w6x;
+    let jdqd1: f64 = rot6_11 * a6x + rot6_12 * a6y + rot5_12 * a5y;
+    let jdqd2: f64 = rot6_21 * a6x + rot6_22 * a6y + rot5_22 * a5y;
+    let jdqd3: f64 = rot6_31 * a6x + rot6_32 * a6y + rot5_32 * a5y;
+    let jdqd4: f64 = rot6_11 * dw6x + rot6_12 * dw6y + rot5_12 * dw5y;
+    let jdqd5: f64 = rot6_21 * dw6x + rot6_22 * dw6y + rot5_22 * dw5y;
+    let jdqd6: f64 = rot6_31 * dw6x + rot6_32 * dw6y + rot5_32 * dw5y;
+    [jdqd1, jdqd2, jdqd3, jdqd4, jdqd5, jdqd6]
+}
+
 /// The joint-space mass matrix `M(q)`, symmetric positive definite, armature included: kg·m², kg for prismatic rows and columns.
 ///
 /// Steps:

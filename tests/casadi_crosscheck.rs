@@ -38,10 +38,11 @@ const TOLERANCE: f64 = 1e-9;
 /// fields (the joint wrenches from the script's Newton–Euler force pass, the rest from its
 /// Lagrangian; the `_loaded` entries at the tests' load, `common::TOOL_WRENCH`; the
 /// derivatives by its automatic differentiation, forward dynamics' with the third input as `τ`).
-const COMPARED: [(Generated, Key); 12] = [
+const COMPARED: [(Generated, Key); 13] = [
     (Generated::ToolPose, Key::Planar("tool_pose")),
     (Generated::ToolTransform, Key::Both("tool_transform")),
     (Generated::Jacobian, Key::Each { planar: "jacobian", spatial: "jacobian6" }),
+    (Generated::JacobianDotQd, Key::Each { planar: "jacobian_dot_qd", spatial: "jacobian6_dot_qd" }),
     (Generated::MassMatrix, Key::Both("mass_matrix")),
     (Generated::Coriolis, Key::Both("coriolis")),
     (Generated::Gravity, Key::Both("gravity")),

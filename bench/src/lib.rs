@@ -43,6 +43,7 @@ macro_rules! not_compared {
     () => {
         Generated::LinkPoses
             | Generated::ToolTransform
+            | Generated::JacobianDotQd
             | Generated::CoriolisMatrix
             | Generated::KineticEnergy
             | Generated::PotentialEnergy

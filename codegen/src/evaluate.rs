@@ -251,6 +251,10 @@ fn reference_value(
             Api::Planar => flat(&reference::jacobian(chain, q)),
             Api::Spatial => flat(&reference::spatial_jacobian(chain, q)),
         },
+        Generated::JacobianDotQd => match chain.api {
+            Api::Planar => reference::jacobian_dot_qd(chain, q, qd).as_slice().to_vec(),
+            Api::Spatial => reference::spatial_jacobian_dot_qd(chain, q, qd).as_slice().to_vec(),
+        },
         Generated::MassMatrix => flat(&reference::mass_matrix(chain, q)),
         Generated::Coriolis => vector(reference::coriolis(chain, q, qd)),
         Generated::Gravity => vector(reference::gravity(chain, q)),

@@ -14,6 +14,7 @@ Output (stdout, JSON), one list per case, one entry per state:
     {"results": [[{"tool_pose": [x, y, phi], "jacobian": [[...], [...], [...]],
                    "mass_matrix": [[...], ...], "coriolis": [...], "gravity": [...],
                    "tau": [...], "tool_transform": [[...], ...], "jacobian6": [[...], ...],
+                   "jacobian_dot_qd": [...], "jacobian6_dot_qd": [...],
                    "joint_wrenches": [[fx, fy, fz, mx, my, mz], ...],
                    "tau_loaded": [...], "joint_wrenches_loaded": [[...], ...],
                    "inverse_dynamics_derivatives": [[...], ...],
@@ -31,6 +32,7 @@ chain in the x-y plane; they are computed for every chain. "joint_wrenches" come
 recursive Newton–Euler force pass (below), not from the Lagrangian: each joint's reaction force
 and moment at the origin of the joint's frame (the row's frame before the factors after the
 joint's: z along the joint's axis), in its axes, friction and armature not included.
+"jacobian_dot_qd" and "jacobian6_dot_qd" are J̇ q̇ of the two Jacobians, ∂(J q̇)/∂q q̇.
 "tool_wrench" (six numbers, optional: zero) is a load [fx, fy, fz, mx, my, mz] on the robot at
 its tool, in base axes about the tool frame's origin: "tau_loaded" is tau − jacobian6ᵀ
 tool_wrench (the Lagrangian's torques and the differentiated Jacobian), and
@@ -315,6 +317,10 @@ def build_function(description):
     jacobian = ca.vertcat(ca.jacobian(ca.vertcat(x, y), q), ca.jacobian(omega[2], qd))
     jacobian6 = ca.vertcat(ca.jacobian(tool[0:3, 3], q), ca.jacobian(omega, qd))
 
+    # J̇ q̇ = ∂(J q̇)/∂q q̇: the tool's acceleration with the joints not accelerating.
+    jacobian_dot_qd = ca.jacobian(jacobian @ qd, q) @ qd
+    jacobian6_dot_qd = ca.jacobian(jacobian6 @ qd, q) @ qd
+
     # The load resisted: the power it puts in is ω · m + v · f, so its torques are Jᵀ w.
     tau_loaded = tau - jacobian6.T @ load
 
@@ -331,10 +337,11 @@ def build_function(description):
                                               load=(tool, load))
     return ca.Function("eom", [q, qd, qdd, load],
                        [pose, jacobian, mass_matrix, coriolis, gravity, tau, tool, jacobian6,
-                        wrenches, tau_loaded, wrenches_loaded, tau_derivatives, fd_derivatives],
+                        jacobian_dot_qd, jacobian6_dot_qd, wrenches, tau_loaded, wrenches_loaded, tau_derivatives, fd_derivatives],
                        ["q", "qd", "qdd", "tool_wrench"],
                        ["tool_pose", "jacobian", "mass_matrix", "coriolis", "gravity", "tau",
-                        "tool_transform", "jacobian6", "joint_wrenches", "tau_loaded",
+                        "tool_transform", "jacobian6", "jacobian_dot_qd", "jacobian6_dot_qd",
+                        "joint_wrenches", "tau_loaded",
                         "joint_wrenches_loaded", "inverse_dynamics_derivatives",
                         "forward_dynamics_derivatives"])
 
@@ -352,7 +359,8 @@ def inverse_dynamics_function(eom, name):
 
 
 # The outputs that are column vectors (written as flat lists); the others are matrices (rows).
-COLUMNS = ("tool_pose", "coriolis", "gravity", "tau", "tau_loaded")
+COLUMNS = ("tool_pose", "jacobian_dot_qd", "jacobian6_dot_qd", "coriolis", "gravity", "tau",
+           "tau_loaded")
 
 
 def evaluate_case(eom, states):

@@ -366,6 +366,12 @@ pub fn against_reference(
             (actual(), reference::link_frames(chain, q).iter().flat_map(pose_3).collect(), TOLERANCE)
         }
         (Generated::Jacobian, Api::Spatial) => (actual(), row_major(&reference::spatial_jacobian(chain, q)), TOLERANCE),
+        (Generated::JacobianDotQd, Api::Planar) => {
+            (actual(), reference::jacobian_dot_qd(chain, q, qd).as_slice().to_vec(), TOLERANCE)
+        }
+        (Generated::JacobianDotQd, Api::Spatial) => {
+            (actual(), reference::spatial_jacobian_dot_qd(chain, q, qd).as_slice().to_vec(), TOLERANCE)
+        }
         (Generated::ToolPose, Api::Planar) => {
             let (pose, expected) = (actual(), reference::tool_pose(chain, q));
             let phi_error = angle_difference(pose[2], expected.phi);

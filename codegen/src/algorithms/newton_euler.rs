@@ -125,14 +125,56 @@ pub fn inverse_dynamics<R: Ring>(
 pub fn joint_wrenches<R: Ring>(
     r: &mut R,
     frames: &JointFrames,
-    (qd, qdd): (&[R::E], &[R::E]),
+    motion: (&[R::E], &[R::E]),
     gravity: [f64; 3],
     load: Option<(usize, Wrench<R::E>)>,
 ) -> Vec<Wrench<R::E>> {
-    // Outwards: gravity enters as an upward acceleration of the base.
+    let passed = outwards(r, frames, motion, gravity);
+    // Inwards: each frame's wrench (force f, moment n about its origin), carried to the parent
+    // through the motion and the placement.
+    let mut wrenches = vec![(r.zero_vector(), r.zero_vector()); frames.dof()];
+    let (mut f, mut n) = (r.zero_vector(), r.zero_vector());
+    for (k, frame) in frames.joints.iter().enumerate().rev() {
+        if let Some(body) = &frame.body {
+            let (force, moment) = body_wrench(r, &passed[k].motion, k, body.mass, body.com, &body.tensor());
+            f = r.vadd(f, force);
+            n = r.vadd(n, moment);
+        }
+        if let Some((on, (load_f, load_n))) = load
+            && on == k
+        {
+            f = r.vsub(f, load_f);
+            n = r.vsub(n, load_n);
+        }
+        name_vector(r, "f", k, f);
+        name_vector(r, "n", k, n);
+        wrenches[k] = (f, n);
+        (f, n) = to_parent(r, &passed[k].movement, (f, n));
+        if frame.placement != crate::model::frames::Rigid::IDENTITY {
+            (f, n) = to_parent(r, &passed[k].placement, (f, n));
+        }
+    }
+    wrenches
+}
+
+/// A joint frame as the outward pass leaves it: its motion, and the placement in the frame
+/// before it and the joint's motion that lead to it, which carry a wrench back inwards.
+struct Outward<E> {
+    motion: Motion<E>,
+    placement: Pose<E>,
+    movement: Pose<E>,
+}
+
+/// The outward pass: each joint frame's motion (in its axes, named `w3z`, `dw3z`, `a3x`).
+fn outwards<R: Ring>(
+    r: &mut R,
+    frames: &JointFrames,
+    (qd, qdd): (&[R::E], &[R::E]),
+    gravity: [f64; 3],
+) -> Vec<Outward<R::E>> {
+    // Gravity enters as an upward acceleration of the base.
     let mut motion = Motion { w: r.zero_vector(), dw: r.zero_vector(), a: r.vector(gravity.map(|x| -x)), joint: None };
-    let mut motions = Vec::with_capacity(frames.dof());
-    let mut moves = Vec::with_capacity(frames.dof());
+    let mut passed = Vec::with_capacity(frames.dof());
     for (k, frame) in frames.joints.iter().enumerate() {
         let placement = frame.placement.pose(r);
         if frame.placement != crate::model::frames::Rigid::IDENTITY {
@@ -168,35 +210,31 @@ pub fn joint_wrenches<R: Ring>(
         for (symbol, vector) in [("w", motion.w), ("dw", motion.dw), ("a", motion.a)] {
             name_vector(r, symbol, k, vector);
         }
-        motions.push(motion);
-        moves.push((placement, movement));
+        passed.push(Outward { motion, placement, movement });
     }
-    // Inwards: each frame's wrench (force f, moment n about its origin), carried to the parent
-    // through the motion and the placement.
-    let mut wrenches = vec![(r.zero_vector(), r.zero_vector()); frames.dof()];
-    let (mut f, mut n) = (r.zero_vector(), r.zero_vector());
-    for (k, frame) in frames.joints.iter().enumerate().rev() {
-        if let Some(body) = &frame.body {
-            let (force, moment) = body_wrench(r, &motions[k], k, body.mass, body.com, &body.tensor());
-            f = r.vadd(f, force);
-            n = r.vadd(n, moment);
-        }
-        if let Some((on, (load_f, load_n))) = load
-            && on == k
-        {
-            f = r.vsub(f, load_f);
-            n = r.vsub(n, load_n);
-        }
-        name_vector(r, "f", k, f);
-        name_vector(r, "n", k, n);
-        wrenches[k] = (f, n);
-        let (placement, movement) = &moves[k];
-        (f, n) = to_parent(r, movement, (f, n));
-        if frame.placement != crate::model::frames::Rigid::IDENTITY {
-            (f, n) = to_parent(r, placement, (f, n));
-        }
-    }
-    wrenches
+    passed
+}
+
+/// `J̇ q̇ + J q̈`: the tool frame origin's acceleration and the tool frame's angular
+/// acceleration, in the base frame's axes, for joint velocities and accelerations `qd`, `qdd`
+/// and no gravity, as `[ax, ay, az, αx, αy, αz]` (with `qdd` zero, `J̇ q̇`). The outward pass
+/// gives the motion of the joint frame the tool rides on; `a + U p` moves its acceleration to the
+/// tool's constant place `p` in it, and that frame's rotation `R` (`joints`, base frame) turns
+/// both into base axes. Zero when the tool sits on the base.
+pub fn tool_acceleration<R: Ring>(
+    r: &mut R,
+    frames: &JointFrames,
+    joints: &[Pose<R::E>],
+    motion: (&[R::E], &[R::E]),
+) -> [R::E; 6] {
+    let tool = frames.tool();
+    let Some(on) = tool.on else { return std::array::from_fn(|_| r.constant(0.0)) };
+    let carrier = outwards(r, frames, motion, [0.0; 3]).swap_remove(on).motion;
+    let place = r.vector(tool.placement.translation);
+    let linear = point_acceleration(r, &carrier, place);
+    let rotation = &joints[on].rotation;
+    let (linear, angular) = (r.apply(rotation, linear), r.apply(rotation, carrier.dw));
+    [linear[0], linear[1], linear[2], angular[0], angular[1], angular[2]]
 }
 
 /// A wrench on the robot at its tool, `[fx, fy, fz, mx, my, mz]` in the base frame's axes about

@@ -220,6 +220,11 @@ impl<'m> Builder<'m> {
         newton_euler::inverse_dynamics(&mut self.ring(), frames, (qd, qdd), gravity, load)
     }
 
+    /// Says that the function runs Newton–Euler's outward pass.
+    pub(super) fn newton_euler_outwards(&mut self) {
+        self.steps(&[NEWTON_EULER_OUTWARDS]);
+    }
+
     /// Each joint's wrench by the unrolled recursion (its inward pass without the projection), its
     /// frame quantities named; `load` as for [`Builder::newton_euler`].
     pub(super) fn joint_wrenches(

@@ -139,6 +139,8 @@ catalogue! {
     ToolTransform => tool_transform,
     /// `jacobian(q) -> [[T; DOF]; 3]` (planar API) or `[[T; DOF]; 6]` (spatial API).
     Jacobian => jacobian,
+    /// `jacobian_dot_qd(q, qd) -> [T; 3]` (planar API) or `[T; 6]` (spatial API).
+    JacobianDotQd => jacobian_dot_qd,
     /// `mass_matrix(q) -> [[T; DOF]; DOF]`.
     MassMatrix => mass_matrix,
     /// `coriolis_matrix(q, qd) -> [[T; DOF]; DOF]`.

@@ -214,6 +214,7 @@ fn output_labels(generated: Generated, dof: usize) -> Vec<(usize, String)> {
         Generated::ToolPose
         | Generated::LinkPoses
         | Generated::Jacobian
+        | Generated::JacobianDotQd
         | Generated::Coriolis
         | Generated::InverseDynamics
         | Generated::InverseDynamicsLoaded

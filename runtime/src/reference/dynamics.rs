@@ -3,7 +3,7 @@
 //! Each body's quantities are in its own frame's coordinates (frame `i`); `ⁱX_λ` is the Plücker
 //! transform from the parent body's coordinates (the base for row 0) to body `i`'s.
 
-use nalgebra::{DMatrix, DVector, Matrix6, Point3, Vector3, Vector6};
+use nalgebra::{DMatrix, DVector, Isometry3, Matrix6, Point3, Vector3, Vector6};
 
 use super::assert_dof;
 use super::kinematics::{RowParts, joint_twist, row_poses};
@@ -78,6 +78,35 @@ fn body_motions(bodies: &[Body], qd: &[f64], qdd: &[f64], base_acceleration: Vec
             BodyMotion { velocity, acceleration }
         })
         .collect()
+}
+
+/// `J̇(q, q̇) q̇` of [`spatial_jacobian`](super::spatial_jacobian): the tool frame origin's
+/// acceleration (m/s²) and the tool frame's angular acceleration (rad/s²) in the base frame when
+/// `q̈ = 0`, rows `ax, ay, az, αx, αy, αz`.
+///
+/// By the forward pass with `q̈ = 0` and no gravity: the last body's spatial acceleration
+/// `[ω̇; a]` in its frame, whose linear part is the acceleration of the body-fixed point at the
+/// origin, plus `ω × v` for the classical acceleration of the moving origin, turned into base axes.
+pub fn spatial_jacobian_dot_qd(chain: &Chain, q: &[f64], qd: &[f64]) -> Vector6<f64> {
+    assert_dof(chain, "q", q);
+    assert_dof(chain, "qd", qd);
+    let bodies = bodies(chain, q);
+    let rest = vec![0.0; qd.len()];
+    let Some(tool) = body_motions(&bodies, qd, &rest, Vector6::zeros()).pop() else { return Vector6::zeros() };
+    let (omega, velocity) = (tool.velocity.fixed_rows::<3>(0), tool.velocity.fixed_rows::<3>(3));
+    let linear = tool.acceleration.fixed_rows::<3>(3) + omega.cross(&velocity);
+    let rotation = row_poses(chain, q).last().map_or_else(Isometry3::identity, |pose| pose.frame).rotation;
+    let mut result = Vector6::zeros();
+    result.fixed_rows_mut::<3>(0).copy_from(&(rotation * linear));
+    result.fixed_rows_mut::<3>(3).copy_from(&(rotation * tool.acceleration.fixed_rows::<3>(0)));
+    result
+}
+
+/// The planar rows of [`spatial_jacobian_dot_qd`]: `ax`, `ay` (m/s²) and `αz` (rad/s²), the
+/// `J̇ q̇` of [`jacobian`](super::jacobian).
+pub fn jacobian_dot_qd(chain: &Chain, q: &[f64], qd: &[f64]) -> Vector3<f64> {
+    let spatial = spatial_jacobian_dot_qd(chain, q, qd);
+    Vector3::new(spatial[0], spatial[1], spatial[5])
 }
 
 /// RNEA's two passes for the rigid bodies alone (no armature, no friction) under gravitational
