@@ -15,7 +15,7 @@
 // `c12m3p4` cos(q1 + q2 − q3 + q4) (`m` minus, `p` plus); `t1`, `t2`, … are subexpressions used twice or more.
 
 use eomgen_runtime::lanes::{self, LengthMismatch};
-use eomgen_runtime::{Dynamics, Kinematics, Pose2};
+use eomgen_runtime::{Derivatives, Dynamics, Kinematics, Pose2};
 use eomgen_runtime::Real;
 
 /// Number of joint variables, the length of every per-joint argument: joint positions `q` in rad (revolute) or m (prismatic), velocities `qd` per s, accelerations `qdd` per s², and torques `tau` in N·m (forces in N for prismatic joints). Each function says the units of what it returns.
@@ -4259,7 +4259,7 @@ pub fn potential_energy(q: &[f64; DOF]) -> f64 {
         + 1.564_601_344_492_811_7 * s123m4 + 4.142_621_387_662_937 * s123
 }
 
-/// The `chain_6r` robot as a [`Dynamics`] implementation; every method calls this module's function.
+/// The `chain_6r` robot as a [`Kinematics`], [`Dynamics`] and [`Derivatives`] implementation; every method calls this module's function.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Chain6r;
 
@@ -4273,6 +4273,9 @@ impl Kinematics<DOF, f64> for Chain6r {
     }
     fn jacobian(q: &[f64; DOF]) -> [[f64; DOF]; 3] {
         jacobian(q)
+    }
+    fn jacobian_dot_qd(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; 3] {
+        jacobian_dot_qd(q, qd)
     }
 }
 
@@ -4308,5 +4311,22 @@ impl Dynamics<DOF, f64> for Chain6r {
     }
     fn potential_energy(q: &[f64; DOF]) -> f64 {
         potential_energy(q)
+    }
+}
+
+impl Derivatives<DOF, f64> for Chain6r {
+    fn inverse_dynamics_derivatives(
+        q: &[f64; DOF],
+        qd: &[f64; DOF],
+        qdd: &[f64; DOF],
+    ) -> (JointMatrix<f64>, JointMatrix<f64>) {
+        inverse_dynamics_derivatives(q, qd, qdd)
+    }
+    fn forward_dynamics_derivatives(
+        q: &[f64; DOF],
+        qd: &[f64; DOF],
+        tau: &[f64; DOF],
+    ) -> (JointMatrix<f64>, JointMatrix<f64>, JointMatrix<f64>) {
+        forward_dynamics_derivatives(q, qd, tau)
     }
 }

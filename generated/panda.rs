@@ -16,7 +16,7 @@
 // `c12m3p4` cos(q1 + q2 − q3 + q4) (`m` minus, `p` plus); `t1`, `t2`, … are subexpressions used twice or more.
 
 use eomgen_runtime::lanes::{self, LengthMismatch};
-use eomgen_runtime::{Dynamics, Kinematics, Pose3};
+use eomgen_runtime::{Derivatives, Dynamics, Kinematics, Pose3};
 use eomgen_runtime::Real;
 
 /// Number of joint variables, the length of every per-joint argument: joint positions `q` in rad (revolute) or m (prismatic), velocities `qd` per s, accelerations `qdd` per s², and torques `tau` in N·m (forces in N for prismatic joints). Each function says the units of what it returns.
@@ -13966,7 +13966,7 @@ pub fn potential_energy(q: &[f64; DOF]) -> f64 {
         + 13.915_816_577_215_201
 }
 
-/// The `panda` robot as a [`Dynamics`] implementation; every method calls this module's function.
+/// The `panda` robot as a [`Kinematics`], [`Dynamics`] and [`Derivatives`] implementation; every method calls this module's function.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Panda;
 
@@ -13980,6 +13980,9 @@ impl Kinematics<DOF, f64, 6> for Panda {
     }
     fn jacobian(q: &[f64; DOF]) -> [[f64; DOF]; 6] {
         jacobian(q)
+    }
+    fn jacobian_dot_qd(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; 6] {
+        jacobian_dot_qd(q, qd)
     }
 }
 
@@ -14015,5 +14018,22 @@ impl Dynamics<DOF, f64> for Panda {
     }
     fn potential_energy(q: &[f64; DOF]) -> f64 {
         potential_energy(q)
+    }
+}
+
+impl Derivatives<DOF, f64> for Panda {
+    fn inverse_dynamics_derivatives(
+        q: &[f64; DOF],
+        qd: &[f64; DOF],
+        qdd: &[f64; DOF],
+    ) -> (JointMatrix<f64>, JointMatrix<f64>) {
+        inverse_dynamics_derivatives(q, qd, qdd)
+    }
+    fn forward_dynamics_derivatives(
+        q: &[f64; DOF],
+        qd: &[f64; DOF],
+        tau: &[f64; DOF],
+    ) -> (JointMatrix<f64>, JointMatrix<f64>, JointMatrix<f64>) {
+        forward_dynamics_derivatives(q, qd, tau)
     }
 }

@@ -11,7 +11,7 @@
 // `c12m3p4` cos(q1 + q2 − q3 + q4) (`m` minus, `p` plus); `t1`, `t2`, … are subexpressions used twice or more.
 
 use eomgen_runtime::lanes::{self, LengthMismatch};
-use eomgen_runtime::{Dynamics, Kinematics, Pose2};
+use eomgen_runtime::{Derivatives, Dynamics, Kinematics, Pose2};
 use eomgen_runtime::stress::{Profile, RootSection};
 use eomgen_runtime::Real;
 
@@ -1213,7 +1213,7 @@ pub fn potential_energy(q: &[f64; DOF]) -> f64 {
         + 0.011_934_818_532_000_003 * s123
 }
 
-/// The `paper_3dof_planar` robot as a [`Dynamics`] implementation; every method calls this module's function.
+/// The `paper_3dof_planar` robot as a [`Kinematics`], [`Dynamics`] and [`Derivatives`] implementation; every method calls this module's function.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Paper3dofPlanar;
 
@@ -1227,6 +1227,9 @@ impl Kinematics<DOF, f64> for Paper3dofPlanar {
     }
     fn jacobian(q: &[f64; DOF]) -> [[f64; DOF]; 3] {
         jacobian(q)
+    }
+    fn jacobian_dot_qd(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; 3] {
+        jacobian_dot_qd(q, qd)
     }
 }
 
@@ -1262,5 +1265,22 @@ impl Dynamics<DOF, f64> for Paper3dofPlanar {
     }
     fn potential_energy(q: &[f64; DOF]) -> f64 {
         potential_energy(q)
+    }
+}
+
+impl Derivatives<DOF, f64> for Paper3dofPlanar {
+    fn inverse_dynamics_derivatives(
+        q: &[f64; DOF],
+        qd: &[f64; DOF],
+        qdd: &[f64; DOF],
+    ) -> (JointMatrix<f64>, JointMatrix<f64>) {
+        inverse_dynamics_derivatives(q, qd, qdd)
+    }
+    fn forward_dynamics_derivatives(
+        q: &[f64; DOF],
+        qd: &[f64; DOF],
+        tau: &[f64; DOF],
+    ) -> (JointMatrix<f64>, JointMatrix<f64>, JointMatrix<f64>) {
+        forward_dynamics_derivatives(q, qd, tau)
     }
 }

@@ -11,7 +11,7 @@
 // `c12m3p4` cos(q1 + q2 − q3 + q4) (`m` minus, `p` plus); `t1`, `t2`, … are subexpressions used twice or more.
 
 use eomgen_runtime::lanes::{self, LengthMismatch};
-use eomgen_runtime::{Dynamics, Kinematics, Pose3};
+use eomgen_runtime::{Derivatives, Dynamics, Kinematics, Pose3};
 use eomgen_runtime::stress::{Profile, RootSection};
 use eomgen_runtime::Real;
 
@@ -1767,7 +1767,7 @@ pub fn potential_energy(q: &[f64; DOF]) -> f64 {
     0.011_528_712 * s2 + 0.166_083_300_000_000_02 * (o3z + 0.066 * rot3_31)
 }
 
-/// The `paper_3dof_spatial` robot as a [`Dynamics`] implementation; every method calls this module's function.
+/// The `paper_3dof_spatial` robot as a [`Kinematics`], [`Dynamics`] and [`Derivatives`] implementation; every method calls this module's function.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Paper3dofSpatial;
 
@@ -1781,6 +1781,9 @@ impl Kinematics<DOF, f64, 6> for Paper3dofSpatial {
     }
     fn jacobian(q: &[f64; DOF]) -> [[f64; DOF]; 6] {
         jacobian(q)
+    }
+    fn jacobian_dot_qd(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; 6] {
+        jacobian_dot_qd(q, qd)
     }
 }
 
@@ -1816,5 +1819,22 @@ impl Dynamics<DOF, f64> for Paper3dofSpatial {
     }
     fn potential_energy(q: &[f64; DOF]) -> f64 {
         potential_energy(q)
+    }
+}
+
+impl Derivatives<DOF, f64> for Paper3dofSpatial {
+    fn inverse_dynamics_derivatives(
+        q: &[f64; DOF],
+        qd: &[f64; DOF],
+        qdd: &[f64; DOF],
+    ) -> (JointMatrix<f64>, JointMatrix<f64>) {
+        inverse_dynamics_derivatives(q, qd, qdd)
+    }
+    fn forward_dynamics_derivatives(
+        q: &[f64; DOF],
+        qd: &[f64; DOF],
+        tau: &[f64; DOF],
+    ) -> (JointMatrix<f64>, JointMatrix<f64>, JointMatrix<f64>) {
+        forward_dynamics_derivatives(q, qd, tau)
     }
 }

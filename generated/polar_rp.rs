@@ -11,7 +11,7 @@
 // `c12m3p4` cos(q1 + q2 − q3 + q4) (`m` minus, `p` plus); `t1`, `t2`, … are subexpressions used twice or more.
 
 use eomgen_runtime::lanes::{self, LengthMismatch};
-use eomgen_runtime::{Dynamics, Kinematics, Pose2};
+use eomgen_runtime::{Derivatives, Dynamics, Kinematics, Pose2};
 use eomgen_runtime::Real;
 
 /// Number of joint variables, the length of every per-joint argument: joint positions `q` in rad (revolute) or m (prismatic), velocities `qd` per s, accelerations `qdd` per s², and torques `tau` in N·m (forces in N for prismatic joints). Each function says the units of what it returns.
@@ -585,7 +585,7 @@ pub fn potential_energy(q: &[f64; DOF]) -> f64 {
     s1 * (13.686_029_1 * q[1] - 3.296_483_730_000_000_3)
 }
 
-/// The `polar_rp` robot as a [`Dynamics`] implementation; every method calls this module's function.
+/// The `polar_rp` robot as a [`Kinematics`], [`Dynamics`] and [`Derivatives`] implementation; every method calls this module's function.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct PolarRp;
 
@@ -599,6 +599,9 @@ impl Kinematics<DOF, f64> for PolarRp {
     }
     fn jacobian(q: &[f64; DOF]) -> [[f64; DOF]; 3] {
         jacobian(q)
+    }
+    fn jacobian_dot_qd(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; 3] {
+        jacobian_dot_qd(q, qd)
     }
 }
 
@@ -634,5 +637,22 @@ impl Dynamics<DOF, f64> for PolarRp {
     }
     fn potential_energy(q: &[f64; DOF]) -> f64 {
         potential_energy(q)
+    }
+}
+
+impl Derivatives<DOF, f64> for PolarRp {
+    fn inverse_dynamics_derivatives(
+        q: &[f64; DOF],
+        qd: &[f64; DOF],
+        qdd: &[f64; DOF],
+    ) -> (JointMatrix<f64>, JointMatrix<f64>) {
+        inverse_dynamics_derivatives(q, qd, qdd)
+    }
+    fn forward_dynamics_derivatives(
+        q: &[f64; DOF],
+        qd: &[f64; DOF],
+        tau: &[f64; DOF],
+    ) -> (JointMatrix<f64>, JointMatrix<f64>, JointMatrix<f64>) {
+        forward_dynamics_derivatives(q, qd, tau)
     }
 }

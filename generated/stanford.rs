@@ -14,7 +14,7 @@
 // `c12m3p4` cos(q1 + q2 − q3 + q4) (`m` minus, `p` plus); `t1`, `t2`, … are subexpressions used twice or more.
 
 use eomgen_runtime::lanes::{self, LengthMismatch};
-use eomgen_runtime::{Dynamics, Kinematics, Pose3};
+use eomgen_runtime::{Derivatives, Dynamics, Kinematics, Pose3};
 use eomgen_runtime::Real;
 
 /// Number of joint variables, the length of every per-joint argument: joint positions `q` in rad (revolute) or m (prismatic), velocities `qd` per s, accelerations `qdd` per s², and torques `tau` in N·m (forces in N for prismatic joints). Each function says the units of what it returns.
@@ -5753,7 +5753,7 @@ pub fn potential_energy(q: &[f64; DOF]) -> f64 {
         + 5.003_100_000_000_001 * (o3z - 1.554 * rot5_32) + 56.201_735_249_999_99
 }
 
-/// The `stanford` robot as a [`Dynamics`] implementation; every method calls this module's function.
+/// The `stanford` robot as a [`Kinematics`], [`Dynamics`] and [`Derivatives`] implementation; every method calls this module's function.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Stanford;
 
@@ -5767,6 +5767,9 @@ impl Kinematics<DOF, f64, 6> for Stanford {
     }
     fn jacobian(q: &[f64; DOF]) -> [[f64; DOF]; 6] {
         jacobian(q)
+    }
+    fn jacobian_dot_qd(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; 6] {
+        jacobian_dot_qd(q, qd)
     }
 }
 
@@ -5802,5 +5805,22 @@ impl Dynamics<DOF, f64> for Stanford {
     }
     fn potential_energy(q: &[f64; DOF]) -> f64 {
         potential_energy(q)
+    }
+}
+
+impl Derivatives<DOF, f64> for Stanford {
+    fn inverse_dynamics_derivatives(
+        q: &[f64; DOF],
+        qd: &[f64; DOF],
+        qdd: &[f64; DOF],
+    ) -> (JointMatrix<f64>, JointMatrix<f64>) {
+        inverse_dynamics_derivatives(q, qd, qdd)
+    }
+    fn forward_dynamics_derivatives(
+        q: &[f64; DOF],
+        qd: &[f64; DOF],
+        tau: &[f64; DOF],
+    ) -> (JointMatrix<f64>, JointMatrix<f64>, JointMatrix<f64>) {
+        forward_dynamics_derivatives(q, qd, tau)
     }
 }

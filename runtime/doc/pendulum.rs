@@ -1,7 +1,7 @@
 // The doc examples' robot, written by hand as a generated module's unit struct would be: a point
 // mass of 1 kg on a massless rod 1 m long, turning about base z, gravity −y, q = 0 horizontal.
-// Then M(q) = 1, C = 0, g(q) = 9.81 cos q and V(q) = 9.81 sin q.
-use eomgen_runtime::{Dynamics, Kinematics, Pose2};
+// Then M(q) = 1, C = 0, g(q) = 9.81 cos q and V(q) = 9.81 sin q; upright, q = π/2, it balances.
+use eomgen_runtime::{Derivatives, Dynamics, JointMatrix, Kinematics, Pose2};
 
 /// The 1-DOF pendulum.
 #[derive(Clone, Copy, Debug)]
@@ -22,6 +22,10 @@ impl Kinematics<1> for Pendulum {
     }
     fn jacobian(q: &[f64; 1]) -> [[f64; 1]; 3] {
         [[-q[0].sin()], [q[0].cos()], [1.0]]
+    }
+    fn jacobian_dot_qd(q: &[f64; 1], qd: &[f64; 1]) -> [f64; 3] {
+        let (s, c) = q[0].sin_cos();
+        [-c * qd[0] * qd[0], -s * qd[0] * qd[0], 0.0]
     }
 }
 
@@ -49,6 +53,19 @@ impl Dynamics<1> for Pendulum {
     }
     fn potential_energy(q: &[f64; 1]) -> f64 {
         G * q[0].sin()
+    }
+}
+
+impl Derivatives<1> for Pendulum {
+    fn inverse_dynamics_derivatives(q: &[f64; 1], _qd: &[f64; 1], _qdd: &[f64; 1]) -> (JointMatrix<f64, 1>, JointMatrix<f64, 1>) {
+        ([[-G * q[0].sin()]], [[0.0]])
+    }
+    fn forward_dynamics_derivatives(
+        q: &[f64; 1],
+        _qd: &[f64; 1],
+        _tau: &[f64; 1],
+    ) -> (JointMatrix<f64, 1>, JointMatrix<f64, 1>, JointMatrix<f64, 1>) {
+        ([[G * q[0].sin()]], [[0.0]], [[1.0]])
     }
 }
 

@@ -176,6 +176,11 @@ impl<const N: usize, T: Scalar> ComputedTorque<N, T> {
 ///         let (s, c) = q[0].sin_cos();
 ///         [[-L * s], [0.0], [-L * c], [0.0], [1.0], [0.0]]
 ///     }
+///     fn jacobian_dot_qd(q: &[f64; 1], qd: &[f64; 1]) -> [f64; 6] {
+///         // The tip's centripetal acceleration, −L q̇² (cos q, 0, −sin q).
+///         let (s, c, w2) = (q[0].sin(), q[0].cos(), qd[0] * qd[0]);
+///         [-L * c * w2, 0.0, L * s * w2, 0.0, 0.0, 0.0]
+///     }
 /// }
 ///
 /// // Horizontal (q = 0) with a 1 N weight at the tip, gravity −z: the weight's moment about

@@ -1,7 +1,7 @@
 //! What eomgen-generated code and its users depend on.
 //!
 //! Without features this crate is `#![no_std]` and holds only the small types and traits the
-//! generated modules use ([`Pose2`], [`Pose3`], [`Kinematics`], [`Dynamics`]), the scalar
+//! generated modules use ([`Pose2`], [`Pose3`], [`Kinematics`], [`Dynamics`], [`Derivatives`]), the scalar
 //! shim ([`Real`]) and the lanes of their batch forms ([`lanes`]), with the simulation,
 //! trajectory and control code built on them. The
 //! `nalgebra` feature (`no_std` too) converts [`Pose3`] to and from nalgebra's `Isometry3`. The
@@ -24,6 +24,7 @@ pub mod control;
 pub mod geometry;
 pub mod integrate;
 pub mod lanes;
+pub mod linearise;
 pub mod stress;
 pub mod trajectory;
 
@@ -34,7 +35,7 @@ pub mod reference;
 
 pub use pose::{Pose2, Pose3};
 pub use real::Real;
-pub use traits::{Dynamics, Kinematics};
+pub use traits::{Derivatives, Dynamics, JointMatrix, Kinematics};
 
 /// Includes the module that `eomgen_codegen::Config` generated for robot `name` into `OUT_DIR`.
 ///

@@ -27,6 +27,9 @@ pub trait Kinematics<const N: usize, T = f64, const M: usize = 3> {
     /// The geometric Jacobian of the tool frame's origin in the base frame: rows `vx, vy, ωz`
     /// (`M = 3`, planar) or `vx, vy, vz, ωx, ωy, ωz` (`M = 6`, spatial), one column per joint.
     fn jacobian(q: &[T; N]) -> [[T; N]; M];
+    /// `J̇(q, q̇) q̇`: the tool's acceleration in the base frame when `q̈ = 0`, in the
+    /// Jacobian's rows (m/s², rad/s²), so that the tool accelerates at `J q̈ + J̇ q̇`.
+    fn jacobian_dot_qd(q: &[T; N], qd: &[T; N]) -> [T; M];
 }
 
 /// The dynamics of one robot with `N` joint variables, planar or spatial, as every generated
@@ -58,4 +61,26 @@ pub trait Dynamics<const N: usize, T = f64> {
     fn kinetic_energy(q: &[T; N], qd: &[T; N]) -> T;
     /// Potential energy in the gravity field, J, zero with every body at the base origin.
     fn potential_energy(q: &[T; N]) -> T;
+}
+
+/// A matrix over the joints, `[[T; N]; N]`: row `i`, column `j` for joints `i` and `j`.
+pub type JointMatrix<T, const N: usize> = [[T; N]; N];
+
+/// The derivatives of a robot's dynamics with `N` joint variables, as every generated module
+/// provides them (its unit struct implements this trait by calling the module's functions):
+/// what a linearisation ([`linearise`](crate::linearise)), LQR, MPC or iLQR needs.
+///
+/// Matrices are row `i`, column `j` = the derivative of output `i` by input `j`, in the units of
+/// the [`Dynamics`]: N·m/rad and N·m·s/rad for `∂τ/∂q` and `∂τ/∂q̇` (N/m, N·s/m for prismatic
+/// joints), s⁻² and s⁻¹ for `∂q̈/∂q` and `∂q̈/∂q̇`, `M⁻¹` in 1/(kg·m²) (1/kg). Coulomb friction,
+/// constant away from `q̇ = 0`, adds nothing to them, at `q̇ = 0` too.
+pub trait Derivatives<const N: usize, T = f64> {
+    /// `(∂τ/∂q, ∂τ/∂q̇)` of `inverse_dynamics` at a motion; `∂τ/∂q̈` is `M(q)`.
+    fn inverse_dynamics_derivatives(q: &[T; N], qd: &[T; N], qdd: &[T; N]) -> (JointMatrix<T, N>, JointMatrix<T, N>);
+    /// `(∂q̈/∂q, ∂q̈/∂q̇, M⁻¹)` of `forward_dynamics` under torques `tau` (`∂q̈/∂τ = M⁻¹`).
+    fn forward_dynamics_derivatives(
+        q: &[T; N],
+        qd: &[T; N],
+        tau: &[T; N],
+    ) -> (JointMatrix<T, N>, JointMatrix<T, N>, JointMatrix<T, N>);
 }

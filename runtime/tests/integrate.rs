@@ -94,6 +94,10 @@ impl Kinematics<1> for Pendulum {
     fn jacobian(q: &[f64; 1]) -> [[f64; 1]; 3] {
         [[-LENGTH * q[0].sin()], [LENGTH * q[0].cos()], [1.0]]
     }
+    fn jacobian_dot_qd(q: &[f64; 1], qd: &[f64; 1]) -> [f64; 3] {
+        let (s, c) = q[0].sin_cos();
+        [-LENGTH * c * qd[0] * qd[0], -LENGTH * s * qd[0] * qd[0], 0.0]
+    }
 }
 
 impl Dynamics<1> for Pendulum {

@@ -176,6 +176,8 @@ pub enum Trait {
     Kinematics,
     /// `eomgen_runtime::Dynamics`: the equations of motion and the energies.
     Dynamics,
+    /// `eomgen_runtime::Derivatives`: the dynamics' derivatives.
+    Derivatives,
 }
 
 /// What the catalogue says about one generated function.

@@ -815,7 +815,8 @@ pub fn module(
             }
         })
     };
-    let (kinematics_methods, dynamics_methods) = (methods(Trait::Kinematics), methods(Trait::Dynamics));
+    let (kinematics_methods, dynamics_methods, derivatives_methods) =
+        (methods(Trait::Kinematics), methods(Trait::Dynamics), methods(Trait::Derivatives));
     // The planar Jacobian's 3 rows are the trait's default task-space dimension.
     let (pose, kinematics_args) = match api {
         Api::Planar => (quote!(Pose2), quote!(DOF, #ty)),
@@ -828,13 +829,14 @@ pub fn module(
     } else {
         quote!()
     };
-    let struct_doc =
-        format!(" The `{name}` robot as a [`Dynamics`] implementation; every method calls this module's function.");
+    let struct_doc = format!(
+        " The `{name}` robot as a [`Kinematics`], [`Dynamics`] and [`Derivatives`] implementation; every method calls this module's function."
+    );
     let (stress_uses, sections_item) = root_sections(model);
     let sections = [
         format(quote! {
             use eomgen_runtime::lanes::{self, LengthMismatch};
-            use eomgen_runtime::{Dynamics, Kinematics, #pose};
+            use eomgen_runtime::{Derivatives, Dynamics, Kinematics, #pose};
             #stress_uses
             #real
         }),
@@ -880,6 +882,11 @@ pub fn module(
         format(quote! {
             impl Dynamics<DOF, #ty> for #type_ident {
                 #(#dynamics_methods)*
+            }
+        }),
+        format(quote! {
+            impl Derivatives<DOF, #ty> for #type_ident {
+                #(#derivatives_methods)*
             }
         }),
     ]);

@@ -5,7 +5,7 @@ use eomgen_runtime::chain::Api;
 
 use crate::algebra::graph::{Arg, Id};
 use crate::catalogue::builder::Builder;
-use crate::catalogue::{Dim, Form, Output, Spec};
+use crate::catalogue::{Dim, Form, Output, Spec, Trait};
 
 const SPEC: Spec = Spec {
     name: "forward_dynamics_derivatives",
@@ -16,7 +16,7 @@ const SPEC: Spec = Spec {
         "",
         "What a linearisation of `ẋ = f(x, τ)`, `x = [q; q̇]`, needs: `A = [[0, I], [∂q̈/∂q, ∂q̈/∂q̇]]`, `B = [[0], [M⁻¹]]`. They equal `−M⁻¹ ∂τ/∂q` and `−M⁻¹ ∂τ/∂q̇` at `q̈ = forward_dynamics(q, q̇, τ)`. Coulomb friction adds nothing, as for `inverse_dynamics_derivatives`. Exact: the `LDLᵀ` solve's own expression graph, differentiated.",
     ],
-    in_trait: None,
+    in_trait: Some(Trait::Derivatives),
     batch: None,
     eval: None,
     forms: &[Form::Lagrange, Form::NewtonEuler],

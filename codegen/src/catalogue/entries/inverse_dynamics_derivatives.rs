@@ -4,7 +4,7 @@ use eomgen_runtime::chain::Api;
 
 use crate::algebra::graph::{Arg, Id};
 use crate::catalogue::builder::Builder;
-use crate::catalogue::{Dim, Form, Output, Spec};
+use crate::catalogue::{Dim, Form, Output, Spec, Trait};
 
 const SPEC: Spec = Spec {
     name: "inverse_dynamics_derivatives",
@@ -15,7 +15,7 @@ const SPEC: Spec = Spec {
         "",
         "`∂τ/∂q̈` is `M(q)` (`mass_matrix`). Viscous friction is in `∂τ/∂q̇`; Coulomb friction, `coulomb · sign(q̇)`, is constant away from `q̇ = 0` and adds nothing, at `q̇ = 0` too, where `τ` jumps and has no derivative. Exact: the torques' own expression graph, differentiated.",
     ],
-    in_trait: None,
+    in_trait: Some(Trait::Derivatives),
     batch: None,
     eval: None,
     forms: &[Form::Lagrange, Form::NewtonEuler],

@@ -7,7 +7,7 @@ use crate::algebra::graph::{Arg, Id, indexed};
 use crate::algebra::poly::TrigPoly;
 use crate::catalogue::builder::Builder;
 use crate::algorithms::newton_euler;
-use crate::catalogue::{Dim, Form, Output, Spec};
+use crate::catalogue::{Dim, Form, Output, Spec, Trait};
 
 const PLANAR: Spec = Spec {
     name: "jacobian_dot_qd",
@@ -16,7 +16,7 @@ const PLANAR: Spec = Spec {
     doc: &[
         "`J̇(q, q̇) q̇` of the planar Jacobian: `ax`, `ay` (m/s²) and `αz` (rad/s²), the tool frame's acceleration in the base frame when `q̈ = 0`, so that its acceleration is `J q̈ + J̇ q̇` (for operational-space and acceleration-level control).",
     ],
-    in_trait: None,
+    in_trait: Some(Trait::Kinematics),
     batch: None,
     eval: Some("jacobian_dot_qd"),
     forms: &[Form::Lagrange],
