@@ -23,6 +23,6 @@ RUSTDOCFLAGS="-D warnings" cargo doc --no-deps --locked -p eomgen
 # The seed-experiment examples, as a user of a fresh clone runs them (short horizons), writing
 # their plots: with nothing but cargo, no venv and no EOMGEN_PYTHON (the Pinocchio harness, which
 # needs them, is built by its own crate's tests only).
-for example in paper_torques lab_fk arm_pose paper_3dof; do
+for example in paper_torques lab_fk arm_pose paper_3dof balance; do
     env -u EOMGEN_PYTHON cargo run --locked --quiet --example "$example" -- --short target/experiments
 done

@@ -32,6 +32,10 @@ pub mod robots {
     pub mod gantry_prr {
         eomgen_runtime::include_robot!("gantry_prr");
     }
+    /// The textbook cart-pole: a cart on a rail carrying a pendulum (the `balance` example's).
+    pub mod cart_pole {
+        eomgen_runtime::include_robot!("cart_pole");
+    }
     /// Six-link chain with offsets and a fixed tool row.
     pub mod chain_6r {
         eomgen_runtime::include_robot!("chain_6r");

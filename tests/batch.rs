@@ -65,6 +65,7 @@ mod f64_robots {
     batch_test!(planar_3r, f64, eomgen::robots::planar_3r);
     batch_test!(polar_rp, f64, eomgen::robots::polar_rp);
     batch_test!(gantry_prr, f64, eomgen::robots::gantry_prr);
+    batch_test!(cart_pole, f64, eomgen::robots::cart_pole);
     batch_test!(chain_6r, f64, eomgen::robots::chain_6r);
     batch_test!(paper_3dof_planar, f64, eomgen::robots::paper_3dof_planar);
     batch_test!(paper_3dof_spatial, f64, eomgen::robots::paper_3dof_spatial);

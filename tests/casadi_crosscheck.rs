@@ -236,6 +236,7 @@ fn casadi_agrees() {
         bundled!(planar_3r, Api::Planar, &mut rng),
         bundled!(polar_rp, Api::Planar, &mut rng),
         bundled!(gantry_prr, Api::Planar, &mut rng),
+        bundled!(cart_pole, Api::Planar, &mut rng),
         bundled!(chain_6r, Api::Planar, &mut rng),
         bundled!(paper_3dof_planar, Api::Planar, &mut rng),
         bundled!(paper_3dof_spatial, Api::Spatial, &mut rng),

@@ -1,6 +1,6 @@
 //! The seed experiments end to end, on the bundled robots' generated code: energy conservation
 //! of unactuated simulations, computed-torque tracking of the paper's trajectory, the paper arm
-//! rebuilt from its tube geometry, and the four examples run on a short horizon.
+//! rebuilt from its tube geometry, and the five examples run on a short horizon.
 //!
 //! Each example's work is a `run(out_dir, short)` function in `examples/support/`, which the
 //! example's `main` calls and which is included here as a module: this test runs exactly what
@@ -8,6 +8,8 @@
 
 #[path = "../examples/support/arm_pose.rs"]
 mod arm_pose;
+#[path = "../examples/support/balance.rs"]
+mod balance;
 #[path = "../examples/support/figures.rs"]
 mod figures;
 #[path = "../examples/support/lab_fk.rs"]
@@ -377,4 +379,54 @@ fn the_readme_control_loop_runs() {
     }
     let end = path.sample(2.0).q;
     assert!((state.q[0] - end[0]).abs() < 1e-2 && (state.q[1] - end[1]).abs() < 1e-2, "{state:?}");
+}
+
+/// The `balance` example: the cart-pole's linearisation is the textbook's, its LQR solves the
+/// Riccati equation and brings the pole upright and holds it; the PUMA 560 settles at its pose.
+#[test]
+fn the_balance_example_runs() {
+    use eomgen_runtime::chain::JointKind;
+    let summary = balance::run(&out_dir("balance"), true).unwrap();
+    print!("{summary}");
+    check_files(&summary.files);
+    assert_eq!(summary.files.len(), 3);
+    // The textbook's A and B from the description's own numbers (read here, not the example's
+    // constants): the cart's mass, the pole's mass and length, gravity.
+    let chain = eomgen_codegen::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("robots/cart_pole.toml")).unwrap();
+    let moving: Vec<_> = chain.rows.iter().filter(|row| row.kind != JointKind::Fixed).collect();
+    let mass = |k: usize| moving[k].link.as_ref().unwrap().mass;
+    let (cart, pole, length, g) = (mass(0), mass(1), moving[1].dh.a, -chain.gravity[1]);
+    let (a, b) = balance::textbook_cart_pole(cart, pole, length, g);
+    let mut worst: f64 = 0.0;
+    for i in 0..4 {
+        for j in 0..4 {
+            approx::assert_relative_eq!(
+                summary.cart_pole_linear.a[i][j],
+                a[(i, j)],
+                max_relative = 1e-12,
+                epsilon = 1e-12
+            );
+            worst = worst.max((summary.cart_pole_linear.a[i][j] - a[(i, j)]).abs());
+        }
+        approx::assert_relative_eq!(summary.cart_pole_linear.b[i][0], b[i], max_relative = 1e-12, epsilon = 1e-12);
+        worst = worst.max((summary.cart_pole_linear.b[i][0] - b[i]).abs());
+        // The pole's torque column: the unactuated joint's, M⁻¹'s second column.
+        assert!(summary.cart_pole_linear.b[i][1].is_finite());
+    }
+    println!("cart-pole linearisation against the textbook's: worst difference {worst:.1e}");
+    for lqr in [&summary.cart_pole_lqr, &summary.puma_lqr] {
+        assert!(lqr.residual < 1e-12, "Riccati residual {:e}", lqr.residual);
+        assert!(lqr.spectral_radius < 1.0, "closed loop unstable: {}", lqr.spectral_radius);
+    }
+    // Reached: from 0.25 rad off, within 1 mm and 1 mrad by 4 s, and held to the end (6 s).
+    let (x, angle) = summary.cart_pole_after(4.0);
+    assert!(x < 1e-3 && angle < 1e-3, "cart-pole after 4 s: |x| {x:e} m, |angle| {angle:e} rad");
+    let last = summary.cart_pole.last().unwrap();
+    assert!(last.t > 5.99, "the run lasts 6 s, not {}", last.t);
+    // The PUMA, from 0.05 rad off at every joint: within 0.2 mrad after 1.5 s.
+    let settled = balance::Summary::puma_after(&summary.puma, 1.5);
+    assert!(settled < 2e-4, "PUMA after 1.5 s: {settled:e} rad");
+    // With its Coulomb friction left in, the linear law stalls where |K e| is below it.
+    let stalled = balance::Summary::puma_after(&summary.puma_with_coulomb, 1.5);
+    assert!(stalled > 1e-2, "PUMA with Coulomb friction after 1.5 s: {stalled:e} rad");
 }

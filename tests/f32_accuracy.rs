@@ -114,6 +114,7 @@ f32_test!(paper_2dof);
 f32_test!(planar_3r);
 f32_test!(polar_rp);
 f32_test!(gantry_prr);
+f32_test!(cart_pole);
 f32_test!(chain_6r);
 f32_test!(paper_3dof_planar);
 f32_test!(paper_3dof_spatial);

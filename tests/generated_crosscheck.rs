@@ -66,6 +66,7 @@ robot_test!(paper_2dof);
 robot_test!(planar_3r);
 robot_test!(polar_rp);
 robot_test!(gantry_prr);
+robot_test!(cart_pole);
 robot_test!(chain_6r);
 robot_test!(paper_3dof_planar);
 robot_test!(paper_3dof_spatial);

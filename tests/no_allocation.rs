@@ -78,6 +78,7 @@ fn generated_functions_do_not_allocate() {
         planar_3r,
         polar_rp,
         gantry_prr,
+        cart_pole,
         chain_6r,
         paper_3dof_planar,
         paper_3dof_spatial,

@@ -432,6 +432,7 @@ hostile_test!(paper_2dof, hostile_joint_values_give_nan_paper_2dof);
 hostile_test!(planar_3r, hostile_joint_values_give_nan_planar_3r);
 hostile_test!(polar_rp, hostile_joint_values_give_nan_polar_rp);
 hostile_test!(gantry_prr, hostile_joint_values_give_nan_gantry_prr);
+hostile_test!(cart_pole, hostile_joint_values_give_nan_cart_pole);
 hostile_test!(chain_6r, hostile_joint_values_give_nan_chain_6r);
 hostile_test!(paper_3dof_planar, hostile_joint_values_give_nan_paper_3dof_planar);
 hostile_test!(paper_3dof_spatial, hostile_joint_values_give_nan_paper_3dof_spatial);

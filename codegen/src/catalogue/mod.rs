@@ -358,35 +358,49 @@ fn cheaper(mut candidates: Vec<Function>) -> Function {
 mod tests {
     use super::*;
 
-    /// `(name, parameters)` of each method of the hand-written `Dynamics` trait, in order.
-    fn trait_methods() -> Vec<(String, Vec<String>)> {
+    /// Each hand-written trait of `runtime/src/traits.rs` by name, with `(name, parameters)` of
+    /// each of its methods, in order (a signature may run over several lines).
+    fn trait_methods() -> Vec<(String, Vec<(String, Vec<String>)>)> {
         let source = include_str!("../../../runtime/src/traits.rs");
-        source
-            .lines()
-            .filter_map(|line| line.trim().strip_prefix("fn "))
-            .map(|signature| {
+        let mut traits: Vec<(String, Vec<(String, Vec<String>)>)> = Vec::new();
+        let mut lines = source.lines().map(str::trim);
+        while let Some(line) = lines.next() {
+            if let Some(declared) = line.strip_prefix("pub trait ") {
+                let name = declared.split(['<', ' ', '{']).next().unwrap_or("");
+                traits.push((name.to_owned(), Vec::new()));
+            } else if let Some(start) = line.strip_prefix("fn ") {
+                let mut signature = start.to_owned();
+                while !signature.contains(')') {
+                    signature.push_str(lines.next().expect("the parameter list closes"));
+                    signature.push(' ');
+                }
                 let (name, rest) = signature.split_once('(').expect("a method has parameters");
-                let (params, _) = rest.split_once(')').expect("its parameter list closes on the line");
-                let params = params.split(", ").map(|param| param.split(':').next().unwrap_or("").to_owned());
-                (name.to_owned(), params.collect())
-            })
-            .collect()
+                let (params, _) = rest.split_once(')').expect("its parameter list closes");
+                let params = params.split(',').map(|param| param.split(':').next().unwrap_or("").trim().to_owned());
+                let params = params.filter(|param| !param.is_empty()).collect();
+                traits.last_mut().expect("methods are in a trait").1.push((name.to_owned(), params));
+            }
+        }
+        traits
     }
 
     #[test]
-    fn trait_entries_are_the_methods_of_the_kinematics_and_dynamics_traits_in_order() {
-        let methods = trait_methods();
-        assert!(methods.len() >= 11, "the traits' methods were not found: {methods:?}");
+    fn trait_entries_are_the_methods_of_their_traits_in_order() {
+        let traits = trait_methods();
+        let names: Vec<&str> = traits.iter().map(|(name, _)| name.as_str()).collect();
+        assert_eq!(names, ["Kinematics", "Dynamics", "Derivatives"], "the traits were not found");
         for api in [Api::Planar, Api::Spatial] {
-            let entries: Vec<(String, Vec<String>)> = Generated::ALL
-                .into_iter()
-                .filter(|entry| entry.spec(api).in_trait.is_some())
-                .map(|entry| {
-                    let args = entry.spec(api).args.iter().map(|arg| arg.name().to_owned()).collect();
-                    (entry.name().to_owned(), args)
-                })
-                .collect();
-            assert_eq!(entries, methods, "{api:?}");
+            for (name, methods) in &traits {
+                let entries: Vec<(String, Vec<String>)> = Generated::ALL
+                    .into_iter()
+                    .filter(|entry| entry.spec(api).in_trait.is_some_and(|of| format!("{of:?}") == *name))
+                    .map(|entry| {
+                        let args = entry.spec(api).args.iter().map(|arg| arg.name().to_owned()).collect();
+                        (entry.name().to_owned(), args)
+                    })
+                    .collect();
+                assert_eq!(&entries, methods, "{name}, {api:?}");
+            }
         }
     }
 
