@@ -2,8 +2,9 @@
 //! against central differences of the derived `inverse_dynamics` and `forward_dynamics` at
 //! shrinking steps: the differences' error must fall as h², which says the derivatives are the
 //! functions' own and not merely close to them. On random planar and spatial chains and the
-//! bundled robots. The comparisons with the reference's differences and CasADi's automatic
-//! differentiation are in the cross-checks.
+//! bundled robots. And the reference's own derivatives (its RNEA on dual numbers), which the
+//! cross-checks compare the generated ones with, against central differences of the reference's
+//! torques. The comparisons with CasADi's automatic differentiation are in its cross-check.
 
 mod common;
 
@@ -103,4 +104,44 @@ fn central_differences_converge_to_the_derivatives_as_the_step_squared() {
     );
     // ∂τ/∂q and ∂q̈/∂q of (almost) every chain.
     assert!(orders.len() > 80, "too few derivatives with a measurable truncation error: {}", orders.len());
+}
+
+/// The reference's derivatives by dual numbers are its own torques' derivatives: central
+/// differences of `reference::inverse_dynamics` (step `1e-6 max(1, |x|)`, error `h²/6 τ‴` and
+/// `ε τ / h`, both below 1e-8 of the torques' size) agree with them, and the forward dynamics'
+/// with `−M⁻¹ ∂τ/∂x` by the same differences.
+#[test]
+fn the_reference_derivatives_are_its_torques_derivatives() {
+    use eomgen_runtime::reference;
+    let mut rng = SmallRng::seed_from_u64(SEED ^ 2);
+    let mut worst: f64 = 0.0;
+    for chain in chains() {
+        let n = chain.dof();
+        let (q, mut qd, qdd) = random_state(&mut rng, n);
+        for v in &mut qd {
+            *v = v.signum() * v.abs().max(0.2);
+        }
+        let torques = |q: &[f64], qd: &[f64]| reference::inverse_dynamics(&chain, q, qd, &qdd).as_slice().to_vec();
+        let step = |x: f64| 1e-6 * x.abs().max(1.0);
+        let row_major = |m: &nalgebra::DMatrix<f64>| m.transpose().as_slice().to_vec();
+        let (by_q, by_qd) = reference::inverse_dynamics_derivatives(&chain, &q, &qd, &qdd);
+        let by_q_error = error(&central_differences_by(&q, step, |x| torques(x, &qd)), &row_major(&by_q));
+        let by_qd_error = error(&central_differences_by(&qd, step, |x| torques(&q, x)), &row_major(&by_qd));
+        assert!(by_q_error < 1e-7 && by_qd_error < 1e-7, "{}: ∂τ/∂q {by_q_error:e}, ∂τ/∂q̇ {by_qd_error:e}", chain.name);
+        let tau = reference::inverse_dynamics(&chain, &q, &qd, &qdd);
+        let (fd_by_q, _, inverse_mass) =
+            reference::forward_dynamics_derivatives(&chain, &q, &qd, tau.as_slice()).expect("M is positive definite");
+        let accelerations =
+            |x: &[f64]| reference::forward_dynamics(&chain, x, &qd, tau.as_slice()).unwrap().as_slice().to_vec();
+        let fd_error = error(&central_differences_by(&q, step, accelerations), &row_major(&fd_by_q));
+        let identity = row_major(&(&inverse_mass * reference::mass_matrix(&chain, &q)));
+        let identity_error = error(&identity, &row_major(&nalgebra::DMatrix::identity(n, n)));
+        assert!(
+            fd_error < 1e-6 && identity_error < 1e-10,
+            "{}: ∂q̈/∂q {fd_error:e}, M⁻¹ M − I {identity_error:e}",
+            chain.name
+        );
+        worst = worst.max(by_q_error).max(by_qd_error).max(fd_error);
+    }
+    println!("reference derivatives by dual numbers against its central differences: worst {worst:.1e}");
 }

@@ -262,11 +262,19 @@ fn reference_value(
         Generated::InverseDynamicsLoaded => vector(reference::inverse_dynamics_loaded(chain, q, qd, qdd, tool_wrench)),
         Generated::JointWrenches => reference::joint_wrenches(chain, q, qd, qdd).concat(),
         Generated::JointWrenchesLoaded => reference::joint_wrenches_loaded(chain, q, qd, qdd, tool_wrench).concat(),
+        Generated::InverseDynamicsDerivatives => {
+            let (by_q, by_qd) = reference::inverse_dynamics_derivatives(chain, q, qd, qdd);
+            [flat(&by_q), flat(&by_qd)].concat()
+        }
+        // `eval`'s third argument is `q̈`: the derivatives under the torques that give it.
+        Generated::ForwardDynamicsDerivatives => {
+            let tau = reference::inverse_dynamics(chain, q, qd, qdd);
+            let (by_q, by_qd, inverse_mass) = reference::forward_dynamics_derivatives(chain, q, qd, tau.as_slice())?;
+            [flat(&by_q), flat(&by_qd), flat(&inverse_mass)].concat()
+        }
         Generated::LinkPoses
         | Generated::CoriolisMatrix
         | Generated::ForwardDynamics
-        | Generated::InverseDynamicsDerivatives
-        | Generated::ForwardDynamicsDerivatives
         | Generated::KineticEnergy
         | Generated::PotentialEnergy => return None,
     })
@@ -361,10 +369,16 @@ impl Symbolic {
 
     /// Evaluates the chain at `(q, q̇, q̈)` (each of length DOF) with the wrench `tool_wrench`
     /// on the robot at its tool.
+    ///
+    /// An entry that takes torques (`forward_dynamics_derivatives`) is evaluated under those that
+    /// accelerate the robot at `q̈`, `tau`, as the reference engine does.
     pub fn evaluate_loaded(&self, q: &[f64], qd: &[f64], qdd: &[f64], tool_wrench: &[f64; 6]) -> Evaluation {
         let mut values = Vec::new();
-        let state = (q, qd, qdd, &tool_wrench[..]);
-        Evaluation::of(self.api, (self.dof, self.rows), |entry| self.call_in(entry, state, &mut values))
+        let tau = self.call_in(Generated::InverseDynamics, (q, qd, qdd, &[]), &mut values);
+        Evaluation::of(self.api, (self.dof, self.rows), |entry| {
+            let third = if entry.args().contains(&Arg::Tau) { &tau[..] } else { qdd };
+            self.call_in(entry, (q, qd, third, &tool_wrench[..]), &mut values)
+        })
     }
 }
 

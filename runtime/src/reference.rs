@@ -17,6 +17,9 @@
 //! | [`spatial_jacobian`]: 6 × dof, rows `vx, vy, vz, ωx, ωy, ωz` | [`jacobian`]: 3 × dof, rows `vx, vy, ωz` |
 //! | [`spatial_jacobian_dot_qd`]: `J̇ q̇`, 6 rows  | [`jacobian_dot_qd`]: `J̇ q̇`, 3 rows     |
 //!
+//! The derivatives of the dynamics, [`inverse_dynamics_derivatives`] and
+//! [`forward_dynamics_derivatives`], are exact: the same RNEA run on dual numbers.
+//!
 //! Both Jacobians are the tool frame origin's velocity and the tool frame's angular velocity in
 //! the base frame, per unit joint velocity.
 //!
@@ -79,8 +82,9 @@ mod planarity;
 mod spatial;
 
 pub use dynamics::{
-    coriolis, forward_dynamics, friction, gravity, inverse_dynamics, inverse_dynamics_loaded, jacobian_dot_qd,
-    joint_wrenches, joint_wrenches_loaded, kinetic_energy, mass_matrix, potential_energy, spatial_jacobian_dot_qd,
+    coriolis, forward_dynamics, forward_dynamics_derivatives, friction, gravity, inverse_dynamics,
+    inverse_dynamics_derivatives, inverse_dynamics_loaded, jacobian_dot_qd, joint_wrenches, joint_wrenches_loaded,
+    kinetic_energy, mass_matrix, potential_energy, spatial_jacobian_dot_qd,
 };
 pub use kinematics::{
     jacobian, link_frames, pose2, row_transforms, spatial_jacobian, tool_frame, tool_pose, tool_transform,

@@ -431,24 +431,19 @@ pub fn against_reference(
             let tau = reference::inverse_dynamics(chain, q, qd, qdd);
             (call(entry, q, qd, tau.as_slice()), qdd.to_vec(), 1e-8)
         }
-        // The derivatives against central differences of the reference: its RNEA, and its
-        // forward dynamics by Cholesky, each a route of its own.
+        // The derivatives against the reference's own: its RNEA on dual numbers, and for forward
+        // dynamics −M⁻¹ ∂τ/∂x with M⁻¹ from its CRBA by Cholesky (the solve loses a few digits
+        // on an ill-conditioned M, as forward dynamics does).
         (Generated::InverseDynamicsDerivatives, _) => {
-            let torques = |q: &[f64], qd: &[f64]| vector(reference::inverse_dynamics(chain, q, qd, qdd));
-            let expected = [central_differences(q, |x| torques(x, qd)), central_differences(qd, |x| torques(q, x))];
-            (actual(), expected.concat(), DIFFERENCES_TOLERANCE)
+            let (by_q, by_qd) = reference::inverse_dynamics_derivatives(chain, q, qd, qdd);
+            (actual(), [row_major(&by_q), row_major(&by_qd)].concat(), TOLERANCE)
         }
         (Generated::ForwardDynamicsDerivatives, _) => {
-            let tau = vector(reference::inverse_dynamics(chain, q, qd, qdd));
-            let accelerations = |q: &[f64], qd: &[f64], tau: &[f64]| {
-                vector(reference::forward_dynamics(chain, q, qd, tau).expect("M is positive definite"))
-            };
-            let expected = [
-                central_differences(q, |x| accelerations(x, qd, &tau)),
-                central_differences(qd, |x| accelerations(q, x, &tau)),
-                central_differences(&tau, |x| accelerations(q, qd, x)),
-            ];
-            (call(entry, q, qd, &tau), expected.concat(), DIFFERENCES_TOLERANCE)
+            let tau = reference::inverse_dynamics(chain, q, qd, qdd);
+            let (by_q, by_qd, inverse_mass) =
+                reference::forward_dynamics_derivatives(chain, q, qd, tau.as_slice()).expect("M is positive definite");
+            let expected = [row_major(&by_q), row_major(&by_qd), row_major(&inverse_mass)].concat();
+            (call(entry, q, qd, tau.as_slice()), expected, 1e-8)
         }
         (Generated::KineticEnergy, _) => (actual(), vec![reference::kinetic_energy(chain, q, qd)], TOLERANCE),
         (Generated::PotentialEnergy, _) => (actual(), vec![reference::potential_energy(chain, q)], TOLERANCE),
@@ -469,18 +464,8 @@ pub fn random_and_bundled_chains(seed: u64, count: usize) -> Vec<Chain> {
     chains
 }
 
-/// How close central differences with [`central_differences`]' steps come to a derivative,
-/// relative to the larger of the values and 1: their truncation error is `h²/6 f‴` at `h =
-/// 1e-5`, their rounding `ε f / h`, both far below.
-const DIFFERENCES_TOLERANCE: f64 = 1e-6;
-
-/// The Jacobian of `f` at `x` by central differences, `∂fᵢ/∂xⱼ` row-major, with steps `h = 1e-5
-/// max(1, |xⱼ|)`.
-pub fn central_differences(x: &[f64], f: impl Fn(&[f64]) -> Vec<f64>) -> Vec<f64> {
-    central_differences_by(x, |xj| 1e-5 * xj.abs().max(1.0), f)
-}
-
-/// [`central_differences`] with the step `step(xⱼ)` for each entry.
+/// The Jacobian of `f` at `x` by central differences, `∂fᵢ/∂xⱼ` row-major, with the step
+/// `step(xⱼ)` for each entry.
 pub fn central_differences_by(x: &[f64], step: impl Fn(f64) -> f64, f: impl Fn(&[f64]) -> Vec<f64>) -> Vec<f64> {
     let columns: Vec<Vec<f64>> = (0..x.len())
         .map(|j| {

@@ -358,11 +358,14 @@ fn cheaper(mut candidates: Vec<Function>) -> Function {
 mod tests {
     use super::*;
 
+    /// A trait's methods: `(name, parameters)` each.
+    type Methods = Vec<(String, Vec<String>)>;
+
     /// Each hand-written trait of `runtime/src/traits.rs` by name, with `(name, parameters)` of
     /// each of its methods, in order (a signature may run over several lines).
-    fn trait_methods() -> Vec<(String, Vec<(String, Vec<String>)>)> {
+    fn trait_methods() -> Vec<(String, Methods)> {
         let source = include_str!("../../../runtime/src/traits.rs");
-        let mut traits: Vec<(String, Vec<(String, Vec<String>)>)> = Vec::new();
+        let mut traits: Vec<(String, Methods)> = Vec::new();
         let mut lines = source.lines().map(str::trim);
         while let Some(line) = lines.next() {
             if let Some(declared) = line.strip_prefix("pub trait ") {

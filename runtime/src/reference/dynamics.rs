@@ -2,8 +2,12 @@
 //!
 //! Each body's quantities are in its own frame's coordinates (frame `i`); `ⁱX_λ` is the Plücker
 //! transform from the parent body's coordinates (the base for row 0) to body `i`'s.
+//!
+//! The recursion is generic over its scalar: in `f64` it gives the dynamics, in dual numbers
+//! (`num_dual::Dual64`, one joint variable seeded per pass) their exact derivatives.
 
-use nalgebra::{DMatrix, DVector, Isometry3, Matrix6, Point3, Vector3, Vector6};
+use nalgebra::{DMatrix, DVector, Isometry3, Matrix6, Point3, RealField, Vector3, Vector6};
+use num_dual::Dual64;
 
 use super::assert_dof;
 use super::kinematics::{RowParts, joint_twist, row_poses};
@@ -11,35 +15,35 @@ use super::spatial::{cross_force, cross_motion, motion_transform, spatial_inerti
 use crate::chain::Chain;
 
 /// A row's joint as the dynamics sees it.
-struct BodyJoint {
+struct BodyJoint<T: RealField + Copy> {
     /// The joint variable's index in `q`.
     index: usize,
     /// The motion subspace `Sᵢ`: body `i`'s twist per unit joint velocity, body coordinates.
-    axis: Vector6<f64>,
+    axis: Vector6<T>,
     /// Reflected rotor inertia, kg·m² (kg for prismatic).
     armature: f64,
 }
 
 /// One row as a rigid body at a configuration.
-struct Body {
+struct Body<T: RealField + Copy> {
     /// `None` for a fixed row.
-    joint: Option<BodyJoint>,
+    joint: Option<BodyJoint<T>>,
     /// `ⁱX_λ`, from the parent's coordinates to this body's.
-    from_parent: Matrix6<f64>,
+    from_parent: Matrix6<T>,
     /// Spatial inertia about the frame origin, body coordinates; zero for a massless row.
-    inertia: Matrix6<f64>,
+    inertia: Matrix6<T>,
 }
 
-impl Body {
+impl<T: RealField + Copy> Body<T> {
     /// `Sᵢ · rate` for a joint-space vector `rates` (velocities or accelerations); zero for a
     /// fixed row.
-    fn joint_motion(&self, rates: &[f64]) -> Vector6<f64> {
+    fn joint_motion(&self, rates: &[T]) -> Vector6<T> {
         self.joint.as_ref().map_or_else(Vector6::zeros, |joint| joint.axis * rates[joint.index])
     }
 }
 
 /// The bodies of `chain` at joint positions `q`, base to tool.
-fn bodies(chain: &Chain, q: &[f64]) -> Vec<Body> {
+fn bodies<T: RealField + Copy>(chain: &Chain, q: &[T]) -> Vec<Body<T>> {
     chain
         .rows_with_joints()
         .zip(RowParts::of_chain(chain, q))
@@ -50,22 +54,28 @@ fn bodies(chain: &Chain, q: &[f64]) -> Vec<Body> {
                 axis: motion_transform(&parts.post) * joint_twist(joint.variable),
                 armature: row.armature,
             });
-            let inertia = row.link.as_ref().map_or_else(Matrix6::zeros, spatial_inertia);
+            let inertia =
+                row.link.as_ref().map_or_else(Matrix6::zeros, |link| spatial_inertia(link).map(nalgebra::convert));
             Body { joint, from_parent: motion_transform(&parts.transform()), inertia }
         })
         .collect()
 }
 
 /// A body's spatial velocity and acceleration, body coordinates.
-struct BodyMotion {
-    velocity: Vector6<f64>,
-    acceleration: Vector6<f64>,
+struct BodyMotion<T: RealField + Copy> {
+    velocity: Vector6<T>,
+    acceleration: Vector6<T>,
 }
 
 /// The forward pass: each body's velocity and acceleration for joint velocities `qd` and
 /// accelerations `qdd`, with the base at rest but accelerating by `base_acceleration`
 /// (base coordinates).
-fn body_motions(bodies: &[Body], qd: &[f64], qdd: &[f64], base_acceleration: Vector6<f64>) -> Vec<BodyMotion> {
+fn body_motions<T: RealField + Copy>(
+    bodies: &[Body<T>],
+    qd: &[T],
+    qdd: &[T],
+    base_acceleration: Vector6<T>,
+) -> Vec<BodyMotion<T>> {
     let mut velocity = Vector6::zeros();
     let mut acceleration = base_acceleration;
     bodies
@@ -114,17 +124,17 @@ pub fn jacobian_dot_qd(chain: &Chain, q: &[f64], qd: &[f64]) -> Vector3<f64> {
 /// at its tool (`[fx, fy, fz, mx, my, mz]`, base axes, about the tool frame's origin): the
 /// bodies, and the spatial force `[n; f]` each body's row transmits to it from its parent, about
 /// the body frame's origin in its coordinates (what moves it and everything beyond it).
-fn transmitted(
+fn transmitted<T: RealField + Copy>(
     chain: &Chain,
-    (q, qd, qdd): (&[f64], &[f64], &[f64]),
-    gravity: Vector3<f64>,
+    (q, qd, qdd): (&[T], &[T], &[T]),
+    gravity: Vector3<T>,
     tool_wrench: &[f64; 6],
-) -> (Vec<Body>, Vec<Vector6<f64>>) {
+) -> (Vec<Body<T>>, Vec<Vector6<T>>) {
     let bodies = bodies(chain, q);
     // Gravity acts on every body as if the base accelerated upwards at −gravity.
     let motions = body_motions(&bodies, qd, qdd, spatial_vector(&Vector3::zeros(), &-gravity));
     // Newton–Euler: the net force on each body, then (tool to base) what its row transmits.
-    let mut forces: Vec<Vector6<f64>> = bodies
+    let mut forces: Vec<Vector6<T>> = bodies
         .iter()
         .zip(&motions)
         .map(|(body, motion)| {
@@ -136,8 +146,8 @@ fn transmitted(
     // joints need not supply.
     if let (Some(tool), Some(last)) = (row_poses(chain, q).last(), forces.last_mut()) {
         let to_tool = tool.frame.rotation.inverse();
-        let force = to_tool * Vector3::new(tool_wrench[0], tool_wrench[1], tool_wrench[2]);
-        let moment = to_tool * Vector3::new(tool_wrench[3], tool_wrench[4], tool_wrench[5]);
+        let [fx, fy, fz, mx, my, mz] = tool_wrench.map(nalgebra::convert::<f64, T>);
+        let (force, moment) = (to_tool * Vector3::new(fx, fy, fz), to_tool * Vector3::new(mx, my, mz));
         *last -= spatial_vector(&moment, &force);
     }
     for i in (1..bodies.len()).rev() {
@@ -149,17 +159,23 @@ fn transmitted(
 
 /// RNEA for the rigid bodies alone (no armature, no friction) under gravitational acceleration
 /// `gravity` (m/s², base frame): `M_rb(q) q̈ + C(q, q̇) q̇ + g(q)`.
-fn rigid_body_torques(chain: &Chain, q: &[f64], qd: &[f64], qdd: &[f64], gravity: Vector3<f64>) -> DVector<f64> {
+fn rigid_body_torques<T: RealField + Copy>(
+    chain: &Chain,
+    q: &[T],
+    qd: &[T],
+    qdd: &[T],
+    gravity: Vector3<T>,
+) -> DVector<T> {
     loaded_rigid_body_torques(chain, (q, qd, qdd), gravity, &[0.0; 6])
 }
 
 /// [`rigid_body_torques`] with the wrench `tool_wrench` on the robot at its tool.
-fn loaded_rigid_body_torques(
+fn loaded_rigid_body_torques<T: RealField + Copy>(
     chain: &Chain,
-    motion: (&[f64], &[f64], &[f64]),
-    gravity: Vector3<f64>,
+    motion: (&[T], &[T], &[T]),
+    gravity: Vector3<T>,
     tool_wrench: &[f64; 6],
-) -> DVector<f64> {
+) -> DVector<T> {
     let (bodies, forces) = transmitted(chain, motion, gravity, tool_wrench);
     let mut torques = DVector::zeros(chain.dof());
     for (body, force) in bodies.iter().zip(&forces) {
@@ -295,6 +311,54 @@ pub fn forward_dynamics(chain: &Chain, q: &[f64], qd: &[f64], tau: &[f64]) -> Op
     let bias = inverse_dynamics(chain, q, qd, &vec![0.0; chain.dof()]);
     let cholesky = mass_matrix(chain, q).cholesky()?;
     Some(cholesky.solve(&(DVector::from_column_slice(tau) - bias)))
+}
+
+/// The derivatives of [`inverse_dynamics`] at a motion: `(∂τ/∂q, ∂τ/∂q̇)`, row `i`, column `j`
+/// the derivative of `τᵢ` by `qⱼ` (by `q̇ⱼ`).
+///
+/// Exact, by forward-mode automatic differentiation: the RNEA run once per joint variable and
+/// per argument on dual numbers (`num_dual::Dual64`), that variable seeded with derivative 1;
+/// the torques' derivative parts are a column. The armature's `k q̈` depends on neither; viscous
+/// friction adds its coefficient to `∂τ/∂q̇`'s diagonal, and Coulomb friction, constant away from
+/// `q̇ = 0`, adds nothing (at `q̇ = 0` too, as the generated code).
+pub fn inverse_dynamics_derivatives(chain: &Chain, q: &[f64], qd: &[f64], qdd: &[f64]) -> (DMatrix<f64>, DMatrix<f64>) {
+    assert_dof(chain, "q", q);
+    assert_dof(chain, "qd", qd);
+    assert_dof(chain, "qdd", qdd);
+    let n = chain.dof();
+    let constant = |x: &[f64]| -> Vec<Dual64> { x.iter().map(|&v| Dual64::from(v)).collect() };
+    let seeded = |x: &[f64], j: usize| -> Vec<Dual64> {
+        x.iter().enumerate().map(|(k, &v)| Dual64::new(v, if k == j { 1.0 } else { 0.0 })).collect()
+    };
+    let gravity = Vector3::from(chain.gravity).map(Dual64::from);
+    let (at_q, at_qd, at_qdd) = (constant(q), constant(qd), constant(qdd));
+    let (mut by_q, mut by_qd) = (DMatrix::zeros(n, n), DMatrix::zeros(n, n));
+    for j in 0..n {
+        let tau = rigid_body_torques(chain, &seeded(q, j), &at_qd, &at_qdd, gravity);
+        by_q.set_column(j, &tau.map(|t| t.eps));
+        let tau = rigid_body_torques(chain, &at_q, &seeded(qd, j), &at_qdd, gravity);
+        by_qd.set_column(j, &tau.map(|t| t.eps));
+    }
+    for joint in chain.joints() {
+        by_qd[(joint.index, joint.index)] += joint.row.friction.viscous;
+    }
+    (by_q, by_qd)
+}
+
+/// The derivatives of [`forward_dynamics`] under torques `tau`: `(∂q̈/∂q, ∂q̈/∂q̇, M⁻¹)`, as
+/// `∂q̈/∂x = −M⁻¹ ∂τ/∂x` at `q̈ = forward_dynamics(q, q̇, τ)` ([`inverse_dynamics_derivatives`]
+/// there, `M⁻¹` from the Cholesky factor of [`mass_matrix`]); `None` if `M(q)` is not positive
+/// definite.
+pub fn forward_dynamics_derivatives(
+    chain: &Chain,
+    q: &[f64],
+    qd: &[f64],
+    tau: &[f64],
+) -> Option<(DMatrix<f64>, DMatrix<f64>, DMatrix<f64>)> {
+    let qdd = forward_dynamics(chain, q, qd, tau)?;
+    let inverse = mass_matrix(chain, q).cholesky()?.inverse();
+    let (by_q, by_qd) = inverse_dynamics_derivatives(chain, q, qd, qdd.as_slice());
+    Some((-&inverse * by_q, -&inverse * by_qd, inverse))
 }
 
 /// The kinetic energy (J) at joint positions `q` and velocities `qd`: `½ Σ vᵢᵀ Iᵢ vᵢ` over the

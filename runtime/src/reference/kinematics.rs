@@ -1,6 +1,6 @@
 //! Forward kinematics and the geometric Jacobian, spatial and planar.
 
-use nalgebra::{DMatrix, Isometry3, Matrix4, Vector3, Vector6};
+use nalgebra::{DMatrix, Isometry3, Matrix4, Quaternion, RealField, Translation3, UnitQuaternion, Vector3, Vector6};
 
 use super::assert_dof;
 use super::spatial::{motion_transform, spatial_vector};
@@ -8,27 +8,29 @@ use crate::chain::{Chain, Convention, Factor, Row, Variable};
 use crate::{Pose2, Pose3};
 
 /// A row's transform from frame `i−1` to frame `i`, its [`Row::factors`] split at the one its
-/// joint variable adds to: `pre · joint · post`.
-pub(super) struct RowParts {
+/// joint variable adds to: `pre · joint · post`. Over `f64`, or dual numbers (whose
+/// derivative parts come from the joint variable alone).
+pub(super) struct RowParts<T: RealField + Copy> {
     /// The constant factors before the joint's (all four for a fixed row).
-    pub pre: Isometry3<f64>,
+    pub pre: Isometry3<T>,
     /// The joint's factor, `Rz(θ + q)` or `Tz(d + q)` (the identity for a fixed row); its z axis
     /// is the joint axis.
-    pub joint: Isometry3<f64>,
+    pub joint: Isometry3<T>,
     /// The constant factors after the joint's.
-    pub post: Isometry3<f64>,
+    pub post: Isometry3<T>,
 }
 
-impl RowParts {
+impl<T: RealField + Copy> RowParts<T> {
     /// The parts of `row` with its joint variable at `q` (rad or m; ignored for a fixed row).
-    pub fn new(convention: Convention, row: &Row, q: f64) -> RowParts {
+    pub fn new(convention: Convention, row: &Row, q: T) -> RowParts<T> {
         let (factors, moving) = row.factors(convention);
-        let product =
-            |factors: &[Factor]| factors.iter().fold(Isometry3::identity(), |product, &f| product * f.isometry());
+        let product = |factors: &[Factor]| {
+            scalar_isometry(&factors.iter().fold(Isometry3::identity(), |product, &f| product * f.isometry()))
+        };
         match moving {
             Some(k) => RowParts {
                 pre: product(&factors[..k]),
-                joint: advanced(factors[k], q).isometry(),
+                joint: advanced(factors[k], q),
                 post: product(&factors[k + 1..]),
             },
             None => RowParts { pre: product(&factors), joint: Isometry3::identity(), post: Isometry3::identity() },
@@ -36,39 +38,52 @@ impl RowParts {
     }
 
     /// The parts of each row of `chain` at joint positions `q`.
-    pub fn of_chain(chain: &Chain, q: &[f64]) -> Vec<RowParts> {
+    pub fn of_chain(chain: &Chain, q: &[T]) -> Vec<RowParts<T>> {
         chain
             .rows_with_joints()
-            .map(|(row, joint)| RowParts::new(chain.convention, row, joint.map_or(0.0, |joint| q[joint.index])))
+            .map(|(row, joint)| {
+                RowParts::new(chain.convention, row, joint.map_or_else(T::zero, |joint| q[joint.index]))
+            })
             .collect()
     }
 
     /// `(i−1)T(i) = pre · joint · post`.
-    pub fn transform(&self) -> Isometry3<f64> {
+    pub fn transform(&self) -> Isometry3<T> {
         self.pre * self.joint * self.post
     }
 }
 
+/// A constant `f64` isometry in the scalar `T`.
+fn scalar_isometry<T: RealField + Copy>(isometry: &Isometry3<f64>) -> Isometry3<T> {
+    let c = |x: f64| -> T { nalgebra::convert(x) };
+    let q = isometry.rotation.quaternion();
+    let rotation = UnitQuaternion::new_unchecked(Quaternion::new(c(q.w), c(q.i), c(q.j), c(q.k)));
+    Isometry3::from_parts(Translation3::from(isometry.translation.vector.map(c)), rotation)
+}
+
 /// `factor` carried on by `q` along or about its own axis: `Rz(θ)` becomes `Rz(θ + q)`.
-fn advanced(factor: Factor, q: f64) -> Factor {
+fn advanced<T: RealField + Copy>(factor: Factor, q: T) -> Isometry3<T> {
+    let (zero, c) = (T::zero(), |x: f64| -> T { nalgebra::convert(x) });
+    let rotation =
+        |axis, angle| Isometry3::from_parts(Translation3::identity(), UnitQuaternion::from_axis_angle(&axis, angle));
     match factor {
-        Factor::RotX(alpha) => Factor::RotX(alpha + q),
-        Factor::TransX(a) => Factor::TransX(a + q),
-        Factor::RotZ(theta) => Factor::RotZ(theta + q),
-        Factor::TransZ(d) => Factor::TransZ(d + q),
+        Factor::RotX(alpha) => rotation(Vector3::x_axis(), c(alpha) + q),
+        Factor::TransX(a) => Isometry3::translation(c(a) + q, zero, zero),
+        Factor::RotZ(theta) => rotation(Vector3::z_axis(), c(theta) + q),
+        Factor::TransZ(d) => Isometry3::translation(zero, zero, c(d) + q),
     }
 }
 
 /// Where a row's joint and frame are, relative to the base frame.
-pub(super) struct RowPose {
+pub(super) struct RowPose<T: RealField + Copy> {
     /// Base → the frame after the row's joint part; its z axis is the joint axis.
-    pub joint_frame: Isometry3<f64>,
+    pub joint_frame: Isometry3<T>,
     /// Base → frame `i`, the frame after the row.
-    pub frame: Isometry3<f64>,
+    pub frame: Isometry3<T>,
 }
 
 /// The pose of each row's joint and frame at joint positions `q`.
-pub(super) fn row_poses(chain: &Chain, q: &[f64]) -> Vec<RowPose> {
+pub(super) fn row_poses<T: RealField + Copy>(chain: &Chain, q: &[T]) -> Vec<RowPose<T>> {
     let mut frame = Isometry3::identity();
     RowParts::of_chain(chain, q)
         .into_iter()
@@ -124,7 +139,7 @@ pub fn pose2(frame: &Pose3) -> Pose2 {
 /// The unit twist of a joint in the coordinates of the frame after its joint part: rotation
 /// about (an angle) or translation along (a displacement) that frame's z axis, per unit joint
 /// velocity.
-pub(super) fn joint_twist(variable: Variable) -> Vector6<f64> {
+pub(super) fn joint_twist<T: RealField + Copy>(variable: Variable) -> Vector6<T> {
     match variable {
         Variable::Angle => spatial_vector(&Vector3::z(), &Vector3::zeros()),
         Variable::Displacement => spatial_vector(&Vector3::zeros(), &Vector3::z()),

@@ -4,18 +4,20 @@
 //! velocity of the body-fixed point at the coordinate origin. A force vector is `[n; f]`: the
 //! moment about the coordinate origin, then the force. Both are written in the axes of one
 //! frame, which each user names.
+//!
+//! Generic over the scalar: `f64`, or dual numbers for the derivatives of the dynamics.
 
-use nalgebra::{Isometry3, Matrix3, Matrix6, Vector3, Vector6};
+use nalgebra::{Isometry3, Matrix3, Matrix6, RealField, Vector3, Vector6};
 
 use crate::geometry::MassProperties;
 
 /// The 6×6 matrix `[[top_left, top_right], [bottom_left, bottom_right]]`.
-fn from_blocks(
-    top_left: &Matrix3<f64>,
-    top_right: &Matrix3<f64>,
-    bottom_left: &Matrix3<f64>,
-    bottom_right: &Matrix3<f64>,
-) -> Matrix6<f64> {
+fn from_blocks<T: RealField + Copy>(
+    top_left: &Matrix3<T>,
+    top_right: &Matrix3<T>,
+    bottom_left: &Matrix3<T>,
+    bottom_right: &Matrix3<T>,
+) -> Matrix6<T> {
     let mut matrix = Matrix6::zeros();
     matrix.fixed_view_mut::<3, 3>(0, 0).copy_from(top_left);
     matrix.fixed_view_mut::<3, 3>(0, 3).copy_from(top_right);
@@ -25,12 +27,12 @@ fn from_blocks(
 }
 
 /// The spatial vector `[angular; linear]`: `[ω; v]` for motion, `[n; f]` for force.
-pub fn spatial_vector(angular: &Vector3<f64>, linear: &Vector3<f64>) -> Vector6<f64> {
+pub fn spatial_vector<T: RealField + Copy>(angular: &Vector3<T>, linear: &Vector3<T>) -> Vector6<T> {
     Vector6::new(angular.x, angular.y, angular.z, linear.x, linear.y, linear.z)
 }
 
 /// `v×` for motion vectors (Featherstone's `crm`): `cross_motion(v) * m` is `v × m`.
-pub fn cross_motion(v: &Vector6<f64>) -> Matrix6<f64> {
+pub fn cross_motion<T: RealField + Copy>(v: &Vector6<T>) -> Matrix6<T> {
     let angular = v.fixed_rows::<3>(0).cross_matrix();
     let linear = v.fixed_rows::<3>(3).cross_matrix();
     from_blocks(&angular, &Matrix3::zeros(), &linear, &angular)
@@ -38,7 +40,7 @@ pub fn cross_motion(v: &Vector6<f64>) -> Matrix6<f64> {
 
 /// `v×*` for force vectors (Featherstone's `crf`): `cross_force(v) * f` is `v ×* f`, and
 /// `cross_force(v) = −cross_motion(v)ᵀ`.
-pub fn cross_force(v: &Vector6<f64>) -> Matrix6<f64> {
+pub fn cross_force<T: RealField + Copy>(v: &Vector6<T>) -> Matrix6<T> {
     -cross_motion(v).transpose()
 }
 
@@ -46,11 +48,11 @@ pub fn cross_force(v: &Vector6<f64>) -> Matrix6<f64> {
 /// frame B's, where `pose` is frame B in frame A (`p_A = pose · p_B`).
 ///
 /// Its transpose rewrites force vectors the other way, from B's coordinates in A's.
-pub fn motion_transform(pose: &Isometry3<f64>) -> Matrix6<f64> {
+pub fn motion_transform<T: RealField + Copy>(pose: &Isometry3<T>) -> Matrix6<T> {
     // E rotates A's axes into B's; the linear part moves the reference point to B's origin.
     let rotation = pose.rotation.to_rotation_matrix().matrix().transpose();
     let origin = pose.translation.vector.cross_matrix();
-    from_blocks(&rotation, &Matrix3::zeros(), &(-rotation * origin), &rotation)
+    from_blocks(&rotation, &Matrix3::zeros(), &(-(rotation * origin)), &rotation)
 }
 
 /// The spatial inertia about the frame's origin, in the frame's axes, of a body with mass

@@ -18,7 +18,7 @@ const SPEC: Spec = Spec {
     ],
     in_trait: Some(Trait::Derivatives),
     batch: None,
-    eval: None,
+    eval: Some("forward_dynamics_derivatives"),
     forms: &[Form::Lagrange, Form::NewtonEuler],
     build: forward_dynamics_derivatives,
 };

@@ -17,7 +17,7 @@ const SPEC: Spec = Spec {
     ],
     in_trait: Some(Trait::Derivatives),
     batch: None,
-    eval: None,
+    eval: Some("inverse_dynamics_derivatives"),
     forms: &[Form::Lagrange, Form::NewtonEuler],
     build: inverse_dynamics_derivatives,
 };
