@@ -1,13 +1,15 @@
-// Pinocchio's RNEA, CRBA and ABA behind a C interface, for eomgen's benchmarks and its
-// cross-check (src/lib.rs). The chain comes from Rust as joints (revolute about their z axis or
+// Pinocchio's RNEA, CRBA and ABA and the analytical derivatives of RNEA and ABA behind a C
+// interface, for eomgen's benchmarks and its cross-check (src/lib.rs). The chain comes from Rust as joints (revolute about their z axis or
 // prismatic along it, each placed in its parent joint's frame) and bodies (placed in their joint's
 // frame); the algorithms are Pinocchio's own, header-only, on its generic joint-model variant.
 #include <cstddef>
 #include <exception>
 #include <string>
 
+#include <pinocchio/algorithm/aba-derivatives.hpp>
 #include <pinocchio/algorithm/aba.hpp>
 #include <pinocchio/algorithm/crba.hpp>
+#include <pinocchio/algorithm/rnea-derivatives.hpp>
 #include <pinocchio/algorithm/rnea.hpp>
 #include <pinocchio/multibody.hpp>
 
@@ -48,6 +50,16 @@ pinocchio::SE3 placement(const double rotation[9], const double translation[3]) 
 }
 
 using Vector = Eigen::Map<const Eigen::VectorXd>;
+using RowMajor = Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>;
+
+// `to` (n × n, row-major) = the symmetric matrix whose upper triangle `upper` holds.
+void symmetric_from_upper(const Eigen::MatrixXd& upper, Eigen::Index n, double* to) {
+  for (Eigen::Index i = 0; i < n; ++i) {
+    for (Eigen::Index j = 0; j < n; ++j) {
+      to[i * n + j] = i <= j ? upper(i, j) : upper(j, i);
+    }
+  }
+}
 
 }  // namespace
 
@@ -98,11 +110,7 @@ void eomgen_pin_crba(void* handle, const double* q, double* m) {
   Chain& chain = *static_cast<Chain*>(handle);
   const Eigen::Index n = chain.model.nv;
   pinocchio::crba(chain.model, chain.data, Vector(q, n));
-  for (Eigen::Index i = 0; i < n; ++i) {
-    for (Eigen::Index j = 0; j < n; ++j) {
-      m[i * n + j] = i <= j ? chain.data.M(i, j) : chain.data.M(j, i);
-    }
-  }
+  symmetric_from_upper(chain.data.M, n, m);
 }
 
 // a = ABA(q, v, tau), without friction, with armature.
@@ -111,6 +119,32 @@ void eomgen_pin_aba(void* handle, const double* q, const double* v, const double
   const Eigen::Index n = chain.model.nv;
   pinocchio::aba(chain.model, chain.data, Vector(q, n), Vector(v, n), Vector(tau, n));
   Eigen::Map<Eigen::VectorXd>(a, n) = chain.data.ddq;
+}
+
+// ∂τ/∂q and ∂τ/∂v of RNEA(q, v, a), row-major (row i, column j = ∂τ_i/∂q_j), without friction,
+// with armature.
+void eomgen_pin_rnea_derivatives(void* handle, const double* q, const double* v, const double* a,
+                                 double* dtau_dq, double* dtau_dv) {
+  Chain& chain = *static_cast<Chain*>(handle);
+  const Eigen::Index n = chain.model.nv;
+  pinocchio::computeRNEADerivatives(chain.model, chain.data, Vector(q, n), Vector(v, n),
+                                    Vector(a, n));
+  RowMajor(dtau_dq, n, n) = chain.data.dtau_dq;
+  RowMajor(dtau_dv, n, n) = chain.data.dtau_dv;
+}
+
+// ∂a/∂q, ∂a/∂v and ∂a/∂τ = M⁻¹ of a = ABA(q, v, tau), row-major (row i, column j = ∂a_i/∂q_j),
+// without friction, with armature. Pinocchio documents only the upper triangle of `data.Minv`
+// as filled, so M⁻¹ is written from it.
+void eomgen_pin_aba_derivatives(void* handle, const double* q, const double* v, const double* tau,
+                                double* da_dq, double* da_dv, double* minv) {
+  Chain& chain = *static_cast<Chain*>(handle);
+  const Eigen::Index n = chain.model.nv;
+  pinocchio::computeABADerivatives(chain.model, chain.data, Vector(q, n), Vector(v, n),
+                                   Vector(tau, n));
+  RowMajor(da_dq, n, n) = chain.data.ddq_dq;
+  RowMajor(da_dv, n, n) = chain.data.ddq_dv;
+  symmetric_from_upper(chain.data.Minv, n, minv);
 }
 
 }  // extern "C"

@@ -1,6 +1,7 @@
-//! Pinocchio's C++ RNEA, CRBA and ABA on an eomgen [`Chain`], for the benchmarks (a peer) and
-//! for the cross-check in `tests/` (a fourth engine, beside the generated code, the reference and
-//! CasADi).
+//! Pinocchio's C++ RNEA, CRBA and ABA, and its analytical derivatives of RNEA and ABA
+//! (`computeRNEADerivatives`, `computeABADerivatives`), on an eomgen [`Chain`], for the
+//! benchmarks (a peer) and for the cross-check in `tests/` (a fourth engine, beside the generated
+//! code, the reference and CasADi).
 //!
 //! [`Model::new`] turns the chain into Pinocchio's model: each joint variable is a joint
 //! (`JointModelRZ` for a revolute row, `JointModelPZ` for a prismatic one) placed in its parent
@@ -11,8 +12,9 @@
 //! joint factor), and a body's placement is the product since its joint. Bodies before the first
 //! joint do not move and are left out.
 //!
-//! Pinocchio's algorithms know no friction: [`Model::rnea`] and [`Model::aba`] are the
-//! rigid-body dynamics with armature, and the cross-check adds the reference's friction.
+//! Pinocchio's algorithms know no friction: [`Model::rnea`] and [`Model::aba`] and their
+//! derivatives are the rigid-body dynamics with armature, and the cross-check adds the
+//! reference's friction.
 
 use std::ffi::c_void;
 
@@ -52,6 +54,23 @@ unsafe extern "C" {
     fn eomgen_pin_rnea(chain: *mut c_void, q: *const f64, v: *const f64, a: *const f64, tau: *mut f64);
     fn eomgen_pin_crba(chain: *mut c_void, q: *const f64, m: *mut f64);
     fn eomgen_pin_aba(chain: *mut c_void, q: *const f64, v: *const f64, tau: *const f64, a: *mut f64);
+    fn eomgen_pin_rnea_derivatives(
+        chain: *mut c_void,
+        q: *const f64,
+        v: *const f64,
+        a: *const f64,
+        dtau_dq: *mut f64,
+        dtau_dv: *mut f64,
+    );
+    fn eomgen_pin_aba_derivatives(
+        chain: *mut c_void,
+        q: *const f64,
+        v: *const f64,
+        tau: *const f64,
+        da_dq: *mut f64,
+        da_dv: *mut f64,
+        minv: *mut f64,
+    );
 }
 
 /// Pinocchio's model and data of one chain.
@@ -145,6 +164,62 @@ impl Model {
         unsafe { eomgen_pin_aba(self.raw, q.as_ptr(), qd.as_ptr(), tau.as_ptr(), qdd.as_mut_ptr()) }
     }
 
+    /// `(∂τ/∂q, ∂τ/∂q̇)` of [`Model::rnea`] at `(q, qd, qdd)`, without friction, each row-major
+    /// (`dof × dof`; row i, column j = ∂τᵢ/∂qⱼ), by Pinocchio's `computeRNEADerivatives`.
+    ///
+    /// # Panics
+    /// If a vector has not `dof` entries or a matrix not `dof²`.
+    #[inline]
+    pub fn rnea_derivatives(&mut self, q: &[f64], qd: &[f64], qdd: &[f64], dtau_dq: &mut [f64], dtau_dqd: &mut [f64]) {
+        self.check(&[q, qd, qdd]);
+        self.check_square(&[&*dtau_dq, &*dtau_dqd]);
+        // SAFETY: the vectors have `dof` entries and the matrices `dof²` (checked), as the
+        // harness reads and writes.
+        unsafe {
+            eomgen_pin_rnea_derivatives(
+                self.raw,
+                q.as_ptr(),
+                qd.as_ptr(),
+                qdd.as_ptr(),
+                dtau_dq.as_mut_ptr(),
+                dtau_dqd.as_mut_ptr(),
+            )
+        }
+    }
+
+    /// `(∂q̈/∂q, ∂q̈/∂q̇, M⁻¹)` of [`Model::aba`] at `(q, qd, tau)`, without friction, each
+    /// row-major as [`Model::rnea_derivatives`], by Pinocchio's `computeABADerivatives`; `M⁻¹`
+    /// (= ∂q̈/∂τ) both triangles.
+    ///
+    /// # Panics
+    /// If a vector has not `dof` entries or a matrix not `dof²`.
+    #[inline]
+    pub fn aba_derivatives(
+        &mut self,
+        q: &[f64],
+        qd: &[f64],
+        tau: &[f64],
+        dqdd_dq: &mut [f64],
+        dqdd_dqd: &mut [f64],
+        minv: &mut [f64],
+    ) {
+        self.check(&[q, qd, tau]);
+        self.check_square(&[&*dqdd_dq, &*dqdd_dqd, &*minv]);
+        // SAFETY: the vectors have `dof` entries and the matrices `dof²` (checked), as the
+        // harness reads and writes.
+        unsafe {
+            eomgen_pin_aba_derivatives(
+                self.raw,
+                q.as_ptr(),
+                qd.as_ptr(),
+                tau.as_ptr(),
+                dqdd_dq.as_mut_ptr(),
+                dqdd_dqd.as_mut_ptr(),
+                minv.as_mut_ptr(),
+            )
+        }
+    }
+
     /// The number of joint variables.
     pub fn dof(&self) -> usize {
         self.dof
@@ -153,6 +228,12 @@ impl Model {
     #[inline]
     fn check(&self, slices: &[&[f64]]) {
         assert!(slices.iter().all(|s| s.len() == self.dof), "every slice needs {} entries", self.dof);
+    }
+
+    #[inline]
+    fn check_square(&self, matrices: &[&[f64]]) {
+        let entries = self.dof * self.dof;
+        assert!(matrices.iter().all(|m| m.len() == entries), "every matrix needs {entries} entries");
     }
 }
 

@@ -4,6 +4,11 @@
 //! checks the reference's reading of both conventions. Its algorithms have no friction: the
 //! reference's friction is added to its torques and taken from the forward dynamics' torques.
 //!
+//! And Pinocchio's analytical derivatives (`computeRNEADerivatives`, `computeABADerivatives`)
+//! against the generated `inverse_dynamics_derivatives` and `forward_dynamics_derivatives` of
+//! every bundled robot, friction added by hand the same way (see
+//! [`generated_derivatives_agree_with_pinocchios_on_every_bundled_robot`]).
+//!
 //! A test of this crate rather than of the root package, so that only the tests build the C++
 //! harness (and need the venv of `EOMGEN_PYTHON`): the root's examples need nothing but cargo.
 
@@ -14,6 +19,7 @@ mod common;
 use std::path::{Path, PathBuf};
 
 use common::{Case, EXACT, Worst, random_cases, random_chain, random_spatial_chain, random_state, row_major};
+use eomgen::robots;
 use eomgen_pinocchio::Model;
 use eomgen_runtime::chain::Chain;
 use eomgen_runtime::reference;
@@ -22,6 +28,7 @@ const SEED: u64 = 0x916_0c10;
 const STATES_PER_ROBOT: usize = 50;
 const CHAINS: usize = 100;
 const STATES_PER_CHAIN: usize = 4;
+const DERIVATIVE_STATES_PER_ROBOT: usize = 20;
 
 /// The three checks, each with its worst error.
 struct Checks {
@@ -109,4 +116,184 @@ fn pinocchio_agrees_with_the_reference_on_random_chains() {
         }
     }
     checks.finish();
+}
+
+/// Derivative matrices of a function of three joint vectors, each flattened row-major.
+type Derivatives<const K: usize> = fn(&[f64], &[f64], &[f64]) -> [Vec<f64>; K];
+
+/// A bundled robot's generated derivatives, called with slices.
+struct GeneratedDerivatives {
+    /// The module's name, the description's `name`.
+    name: &'static str,
+    /// `inverse_dynamics_derivatives(q, q̇, q̈)`: `[∂τ/∂q, ∂τ/∂q̇]`.
+    inverse: Derivatives<2>,
+    /// `forward_dynamics_derivatives(q, q̇, τ)`: `[∂q̈/∂q, ∂q̈/∂q̇, M⁻¹]`.
+    forward: Derivatives<3>,
+}
+
+/// The [`GeneratedDerivatives`] of the bundled robot modules named.
+macro_rules! generated_derivatives {
+    ($($robot:ident),* $(,)?) => {
+        [$({
+            use robots::$robot as robot;
+            fn joints(values: &[f64]) -> [f64; robot::DOF] {
+                values.try_into().expect("one value per joint")
+            }
+            GeneratedDerivatives {
+                name: stringify!($robot),
+                inverse: |q, qd, qdd| {
+                    let (dq, dqd) = robot::inverse_dynamics_derivatives(&joints(q), &joints(qd), &joints(qdd));
+                    [dq, dqd].map(|m| m.as_flattened().to_vec())
+                },
+                forward: |q, qd, tau| {
+                    let (dq, dqd, minv) = robot::forward_dynamics_derivatives(&joints(q), &joints(qd), &joints(tau));
+                    [dq, dqd, minv].map(|m| m.as_flattened().to_vec())
+                },
+            }
+        }),*]
+    };
+}
+
+/// Tolerance of the derivative checks: both sides are exact algorithms, so only rounding
+/// separates them, as for [`EXACT`].
+const DERIVATIVE_TOLERANCE: f64 = EXACT;
+
+/// The worst disagreement of one derivative matrix over every robot and state. Entry by entry,
+/// `approx::relative_eq!` with `epsilon = max_relative = DERIVATIVE_TOLERANCE`: absolute below 1,
+/// relative above; the error printed is `|a − e| / max(1, |a|, |e|)`, the same measure.
+struct Agreement {
+    check: &'static str,
+    error: f64,
+    values: usize,
+    failures: usize,
+    worst_case: String,
+}
+
+impl Agreement {
+    fn new(check: &'static str) -> Agreement {
+        Agreement { check, error: 0.0, values: 0, failures: 0, worst_case: String::new() }
+    }
+
+    /// Compares row-major `actual` with `expected`; `case` describes the inputs.
+    fn record(&mut self, actual: &[f64], expected: &[f64], case: impl Fn() -> String) {
+        assert_eq!(actual.len(), expected.len(), "{}: sizes differ", self.check);
+        self.values += actual.len();
+        for (index, (&a, &e)) in actual.iter().zip(expected).enumerate() {
+            let agrees =
+                approx::relative_eq!(a, e, epsilon = DERIVATIVE_TOLERANCE, max_relative = DERIVATIVE_TOLERANCE);
+            self.failures += usize::from(!agrees);
+            let error = if a.is_finite() && e.is_finite() {
+                (a - e).abs() / 1f64.max(a.abs()).max(e.abs())
+            } else {
+                f64::INFINITY
+            };
+            if error > self.error || (!agrees && self.worst_case.is_empty()) {
+                self.error = error;
+                let dof = (actual.len() as f64).sqrt() as usize;
+                let (row, column) = (index / dof, index % dof);
+                self.worst_case = format!(
+                    "{}\nentry ({row}, {column}): generated {a:e}, Pinocchio {e:e}\ngenerated {actual:?}\nPinocchio {expected:?}",
+                    case()
+                );
+            }
+        }
+    }
+
+    fn print(&self) {
+        println!(
+            "{}: worst error {:.2e} over {} values (tolerance {:.0e})",
+            self.check, self.error, self.values, DERIVATIVE_TOLERANCE
+        );
+    }
+
+    fn assert_agrees(&self) {
+        assert!(
+            self.failures == 0,
+            "{}: {} of {} values differ by more than {:.0e}; the worst, {:.3e}, at\n{}",
+            self.check,
+            self.failures,
+            self.values,
+            DERIVATIVE_TOLERANCE,
+            self.error,
+            self.worst_case
+        );
+    }
+}
+
+/// Pinocchio's derivatives are the rigid-body dynamics with armature and no friction; the
+/// generated ones include friction `τ_f = viscous q̇ + coulomb sign(q̇)`. So, at a state with no
+/// joint at rest (where Coulomb's derivative is 0 on both sides):
+///
+/// - `∂τ/∂q` = Pinocchio's; `∂τ/∂q̇` = Pinocchio's + `diag(viscous)`;
+/// - forward dynamics at `τ` is Pinocchio's ABA at `τ − τ_f(q̇)`, so `∂q̈/∂q` and `M⁻¹` are
+///   its derivatives there, and `∂q̈/∂q̇` = its `∂q̈/∂q̇ − M⁻¹ diag(viscous)`.
+///
+/// `τ` is the reference's inverse dynamics at a random `q̈`, so the accelerations are of order 1.
+#[test]
+fn generated_derivatives_agree_with_pinocchios_on_every_bundled_robot() {
+    let modules = generated_derivatives!(
+        chain_6r,
+        gantry_prr,
+        lab_2dof,
+        panda,
+        paper_2dof,
+        paper_3dof_planar,
+        paper_3dof_spatial,
+        planar_3r,
+        polar_rp,
+        puma560,
+        puma560_modified,
+        scara,
+        stanford,
+    );
+    let mut checks = [
+        "∂τ/∂q: generated = Pinocchio's computeRNEADerivatives",
+        "∂τ/∂q̇: generated = Pinocchio's computeRNEADerivatives + viscous",
+        "∂q̈/∂q: generated = Pinocchio's computeABADerivatives at τ − friction",
+        "∂q̈/∂q̇: generated = Pinocchio's computeABADerivatives at τ − friction − M⁻¹ viscous",
+        "M⁻¹: generated = Pinocchio's computeABADerivatives (upper triangle mirrored)",
+    ]
+    .map(Agreement::new);
+    let mut rng = <rand::rngs::StdRng as rand::SeedableRng>::seed_from_u64(SEED ^ 0xde71);
+    let paths = bundled_robots();
+    for path in &paths {
+        let chain = eomgen_codegen::load(path).unwrap_or_else(|e| panic!("{e}"));
+        let generated = modules
+            .iter()
+            .find(|module| module.name == chain.name)
+            .unwrap_or_else(|| panic!("{}: add its module to this test's list", chain.name));
+        let n = chain.dof();
+        let viscous: Vec<f64> = chain.joints().map(|joint| joint.row.friction.viscous).collect();
+        let mut model = Model::new(&chain);
+        let (mut dtau_dq, mut dtau_dqd) = (vec![0.0; n * n], vec![0.0; n * n]);
+        let (mut dqdd_dq, mut dqdd_dqd, mut minv) = (vec![0.0; n * n], vec![0.0; n * n], vec![0.0; n * n]);
+        for _ in 0..DERIVATIVE_STATES_PER_ROBOT {
+            let (q, qd, qdd) = random_state(&mut rng, n);
+            assert!(qd.iter().all(|&v| v != 0.0), "a joint at rest: Coulomb friction has no derivative there");
+            let tau = reference::inverse_dynamics(&chain, &q, &qd, &qdd);
+            let rigid: Vec<f64> = tau.iter().zip(reference::friction(&chain, &qd).iter()).map(|(t, f)| t - f).collect();
+            let case = || format!("{} ({})\nq = {q:?}\nqd = {qd:?}\nqdd = {qdd:?}", chain.name, path.display());
+
+            model.rnea_derivatives(&q, &qd, &qdd, &mut dtau_dq, &mut dtau_dqd);
+            for (j, v) in viscous.iter().enumerate() {
+                dtau_dqd[j * n + j] += v;
+            }
+            let [generated_dq, generated_dqd] = (generated.inverse)(&q, &qd, &qdd);
+            checks[0].record(&generated_dq, &dtau_dq, case);
+            checks[1].record(&generated_dqd, &dtau_dqd, case);
+
+            model.aba_derivatives(&q, &qd, &rigid, &mut dqdd_dq, &mut dqdd_dqd, &mut minv);
+            for (i, j) in (0..n).flat_map(|i| (0..n).map(move |j| (i, j))) {
+                dqdd_dqd[i * n + j] -= minv[i * n + j] * viscous[j];
+            }
+            let [generated_dq, generated_dqd, generated_minv] = (generated.forward)(&q, &qd, tau.as_slice());
+            checks[2].record(&generated_dq, &dqdd_dq, case);
+            checks[3].record(&generated_dqd, &dqdd_dqd, case);
+            checks[4].record(&generated_minv, &minv, case);
+        }
+    }
+    assert_eq!(modules.len(), paths.len(), "this test lists a module with no description in robots/");
+    // Every worst error first, so that a failure shows the others too.
+    checks.iter().for_each(Agreement::print);
+    checks.iter().for_each(Agreement::assert_agrees);
 }
