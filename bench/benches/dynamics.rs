@@ -10,7 +10,7 @@
 use std::hint::black_box;
 
 use criterion::{BenchmarkGroup, Criterion, criterion_group, criterion_main, measurement::WallTime};
-use eomgen_bench::{Driver, FUNCTIONS, State, cases, visit};
+use eomgen_bench::{Driver, State, compared, visit};
 
 /// Benchmarks each implementation it is handed in one criterion group.
 struct Group<'a, 'c>(&'a mut BenchmarkGroup<'c, WallTime>);
@@ -34,12 +34,10 @@ impl Driver for Group<'_, '_> {
 }
 
 fn dynamics(c: &mut Criterion) {
-    for function in FUNCTIONS {
-        for case in cases() {
-            let mut group = c.benchmark_group(format!("{function}/{case}"));
-            visit(case, function, &mut Group(&mut group));
-            group.finish();
-        }
+    for (function, case) in compared() {
+        let mut group = c.benchmark_group(format!("{function}/{case}"));
+        visit(case, function, &mut Group(&mut group));
+        group.finish();
     }
 }
 

@@ -8,6 +8,10 @@
 //! [`Driver`] as a monomorphic closure over the case's precomputed random [`State`]s; the
 //! criterion bench (`benches/dynamics.rs`) and the instruction counter (`src/bin/instructions.rs`)
 //! are two drivers. See `BENCHMARKS.md` at the repository root.
+//!
+//! The derivatives ([`DERIVATIVES`]) are compared on a few cases only,
+//! [`cases::DERIVATIVE_CASES`], against CasADi's automatic differentiation of its Newton–Euler
+//! form and Pinocchio's analytical derivatives; [`compared`] lists every (function, case).
 
 pub mod casadi;
 pub mod chains;
@@ -38,6 +42,18 @@ pub const FUNCTIONS: [Generated; 7] = [
     Generated::ForwardDynamics,
 ];
 
+/// The derivatives compared, in table order, on [`cases::DERIVATIVE_CASES`] only.
+pub const DERIVATIVES: [Generated; 2] = [Generated::InverseDynamicsDerivatives, Generated::ForwardDynamicsDerivatives];
+
+/// Every (function, case) compared, in table order: [`FUNCTIONS`] on every case, then
+/// [`DERIVATIVES`] on [`cases::DERIVATIVE_CASES`].
+pub fn compared() -> Vec<(Generated, &'static str)> {
+    let mut cells: Vec<(Generated, &'static str)> =
+        FUNCTIONS.iter().flat_map(|&function| cases().into_iter().map(move |case| (function, case))).collect();
+    cells.extend(DERIVATIVES.iter().flat_map(|&function| cases::DERIVATIVE_CASES.map(|case| (function, case))));
+    cells
+}
+
 /// The catalogue entries no implementation but eomgen's has (so they are not compared).
 macro_rules! not_compared {
     () => {
@@ -49,8 +65,13 @@ macro_rules! not_compared {
             | Generated::JointWrenches
             | Generated::InverseDynamicsLoaded
             | Generated::JointWrenchesLoaded
-            | Generated::InverseDynamicsDerivatives
-            | Generated::ForwardDynamicsDerivatives
+    };
+}
+
+/// [`DERIVATIVES`] as a pattern.
+macro_rules! derivatives {
+    () => {
+        Generated::InverseDynamicsDerivatives | Generated::ForwardDynamicsDerivatives
     };
 }
 
@@ -164,14 +185,22 @@ macro_rules! run_batch {
                     $m::mass_matrix_batch(&q[k], &mut out).map(|()| out[0])
                 })
             }
-            Generated::ToolPose | Generated::Jacobian | Generated::Coriolis | Generated::Gravity | not_compared!() => {}
+            Generated::ToolPose
+            | Generated::Jacobian
+            | Generated::Coriolis
+            | Generated::Gravity
+            | derivatives!()
+            | not_compared!() => {}
         }
     }};
 }
 
 /// Hands every implementation of `function` for `case` to `driver`; `false` if there is no
-/// such case.
+/// such case, or `function` is a derivative and `case` not one of [`cases::DERIVATIVE_CASES`].
 pub fn visit<D: Driver>(case: &str, function: Generated, driver: &mut D) -> bool {
+    if DERIVATIVES.contains(&function) && !cases::DERIVATIVE_CASES.contains(&case) {
+        return false;
+    }
     macro_rules! visit_case {
         ($module:ident, $name:literal, $description:literal, $case:expr, $function:expr, $driver:expr) => {
             if $case == $name {
@@ -182,6 +211,12 @@ pub fn visit<D: Driver>(case: &str, function: Generated, driver: &mut D) -> bool
                 let states = states::<{ m::DOF }>();
                 let chain = &chain;
                 match function {
+                    Generated::InverseDynamicsDerivatives => {
+                        driver.run("eomgen", &states, |s| m::inverse_dynamics_derivatives(&s.q, &s.qd, &s.qdd))
+                    }
+                    Generated::ForwardDynamicsDerivatives => {
+                        driver.run("eomgen", &states, |s| m::forward_dynamics_derivatives(&s.q, &s.qd, &s.tau))
+                    }
                     Generated::ToolPose => driver.run("eomgen", &states, |s| m::tool_pose(&s.q)),
                     Generated::Jacobian => driver.run("eomgen", &states, |s| m::jacobian(&s.q)),
                     Generated::MassMatrix => driver.run("eomgen", &states, |s| m::mass_matrix(&s.q)),
@@ -205,10 +240,10 @@ pub fn visit<D: Driver>(case: &str, function: Generated, driver: &mut D) -> bool
                         run_casadi(driver, $name, function, &states, |s| [&s.q[..]])
                     }
                     Generated::Coriolis => run_casadi(driver, $name, function, &states, |s| [&s.q[..], &s.qd[..]]),
-                    Generated::InverseDynamics => {
+                    Generated::InverseDynamics | Generated::InverseDynamicsDerivatives => {
                         run_casadi(driver, $name, function, &states, |s| [&s.q[..], &s.qd[..], &s.qdd[..]])
                     }
-                    Generated::ForwardDynamics => {
+                    Generated::ForwardDynamics | Generated::ForwardDynamicsDerivatives => {
                         run_casadi(driver, $name, function, &states, |s| [&s.q[..], &s.qd[..], &s.tau[..]])
                     }
                     not_compared!() => {}
@@ -228,7 +263,8 @@ pub fn visit<D: Driver>(case: &str, function: Generated, driver: &mut D) -> bool
                     Generated::ForwardDynamics => {
                         driver.run("reference", &states, |s| reference::forward_dynamics(chain, &s.q, &s.qd, &s.tau))
                     }
-                    not_compared!() => {}
+                    // The reference has no derivatives.
+                    derivatives!() | not_compared!() => {}
                 }
                 return true;
             }
@@ -248,7 +284,7 @@ fn visit_textbook<D: Driver>(function: Generated, driver: &mut D) {
         Generated::InverseDynamics => {
             driver.run("textbook", &states, |s| textbook::inverse_dynamics(&s.q, &s.qd, &s.qdd))
         }
-        Generated::ToolPose | Generated::Jacobian | Generated::ForwardDynamics | not_compared!() => {}
+        Generated::ToolPose | Generated::Jacobian | Generated::ForwardDynamics | derivatives!() | not_compared!() => {}
     }
 }
 
@@ -270,11 +306,26 @@ fn run_casadi<D: Driver, const N: usize, const K: usize>(
     }
 }
 
-/// Pinocchio's algorithm for `function`, if it has one: RNEA, CRBA or ABA (without friction,
-/// which Pinocchio does not model).
+/// Pinocchio's algorithm for `function`, if it has one: RNEA, CRBA, ABA or the derivatives of
+/// RNEA and ABA (without friction, which Pinocchio does not model).
 fn run_pinocchio<D: Driver, const N: usize>(driver: &mut D, chain: &Chain, function: Generated, states: &[State<N>]) {
     let mut output = [0.0; N];
+    let [mut by_q, mut by_qd, mut by_tau] = [(); 3].map(|()| vec![0.0; N * N]);
     match function {
+        Generated::InverseDynamicsDerivatives => {
+            let mut model = eomgen_pinocchio::Model::new(chain);
+            driver.run("pinocchio", states, |s| {
+                model.rnea_derivatives(&s.q, &s.qd, &s.qdd, &mut by_q, &mut by_qd);
+                std::hint::black_box((&by_q, &by_qd));
+            });
+        }
+        Generated::ForwardDynamicsDerivatives => {
+            let mut model = eomgen_pinocchio::Model::new(chain);
+            driver.run("pinocchio", states, |s| {
+                model.aba_derivatives(&s.q, &s.qd, &s.tau, &mut by_q, &mut by_qd, &mut by_tau);
+                std::hint::black_box((&by_q, &by_qd, &by_tau));
+            });
+        }
         Generated::InverseDynamics => {
             let mut model = eomgen_pinocchio::Model::new(chain);
             driver.run("pinocchio", states, |s| {

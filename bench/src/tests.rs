@@ -1,5 +1,7 @@
 //! The compared implementations agree before anyone times them: CasADi's C against the
-//! reference on every case, the textbook formula against the generated `chain_n2`.
+//! reference on every case (its derivatives, which the reference has not, against the generated
+//! ones, themselves checked against CasADi's AD, Pinocchio and finite differences in the
+//! workspace's tests), the textbook formula against the generated `chain_n2`.
 
 use super::*;
 
@@ -41,6 +43,12 @@ fn casadi_agrees_with_the_reference() {
                     let qdd = reference::forward_dynamics(&chain, &q, &qd, &tau).expect("M is positive definite");
                     (vec![&q, &qd, &tau], qdd.as_slice().to_vec())
                 }
+                "inverse_dynamics_derivatives" => {
+                    (vec![&q, &qd, &qdd], generated_derivatives(exported.case, exported.function, &q, &qd, &qdd))
+                }
+                "forward_dynamics_derivatives" => {
+                    (vec![&q, &qd, &tau], generated_derivatives(exported.case, exported.function, &q, &qd, &tau))
+                }
                 other => panic!("unknown exported function {other}"),
             };
             let mut actual = evaluator.call(&inputs).to_vec();
@@ -56,6 +64,38 @@ fn casadi_agrees_with_the_reference() {
         checked += 1;
     }
     assert!(checked >= cases().len() * 7, "only {checked} CasADi functions checked");
+}
+
+/// The generated `function` (`inverse_dynamics_derivatives` at `(q, q̇, q̈)` or
+/// `forward_dynamics_derivatives` at `(q, q̇, τ)`) of `case`, laid out as CasADi's dense
+/// `jacobian` of the same function by `[q; q̇]` or `[q; q̇; τ]`: the matrices side by side
+/// (`N × 2N`, `N × 3N`), column-major.
+fn generated_derivatives(case: &str, function: &str, q: &[f64], qd: &[f64], third: &[f64]) -> Vec<f64> {
+    fn column_major<const N: usize>(blocks: &[[[f64; N]; N]]) -> Vec<f64> {
+        blocks.iter().flat_map(|m| (0..N).flat_map(move |j| (0..N).map(move |i| m[i][j]))).collect()
+    }
+    macro_rules! derivatives_of {
+        ($module:ident, $name:literal, $description:literal, $case:expr) => {
+            if $case == $name {
+                use cases::$module as m;
+                let joints = |v: &[f64]| -> [f64; m::DOF] { v.try_into().expect("one value per joint") };
+                let (q, qd, third) = (joints(q), joints(qd), joints(third));
+                return match function {
+                    "inverse_dynamics_derivatives" => {
+                        let (by_q, by_qd) = m::inverse_dynamics_derivatives(&q, &qd, &third);
+                        column_major(&[by_q, by_qd])
+                    }
+                    "forward_dynamics_derivatives" => {
+                        let (by_q, by_qd, by_tau) = m::forward_dynamics_derivatives(&q, &qd, &third);
+                        column_major(&[by_q, by_qd, by_tau])
+                    }
+                    other => panic!("{other} is not a derivative"),
+                };
+            }
+        };
+    }
+    for_each_case!(derivatives_of, case);
+    panic!("no case {case}")
 }
 
 #[test]
@@ -101,4 +141,19 @@ fn every_cell_has_eomgen_casadi_and_the_reference() {
         visit(case, Generated::InverseDynamics, &mut names);
         assert!(names.0.contains(&"casadi_ad") && names.0.contains(&"casadi_ne"), "{case}: {:?}", names.0);
     }
+}
+
+#[test]
+fn every_derivative_cell_has_eomgen_casadi_and_pinocchio() {
+    for case in cases::DERIVATIVE_CASES {
+        for function in DERIVATIVES {
+            let mut names = Names(Vec::new());
+            assert!(visit(case, function, &mut names), "{function} of {case} not visited");
+            assert_eq!(names.0, ["eomgen", "casadi_ne", "pinocchio"], "{function} of {case}");
+        }
+    }
+    let mut names = Names(Vec::new());
+    assert!(!visit("chain_n3", DERIVATIVES[0], &mut names) && names.0.is_empty(), "{:?}", names.0);
+    let listed = compared().iter().filter(|(function, _)| DERIVATIVES.contains(function)).count();
+    assert_eq!(listed, DERIVATIVES.len() * cases::DERIVATIVE_CASES.len());
 }

@@ -50,7 +50,12 @@ function of the same name, with dense outputs (matrices column-major):
     form "ne" (a recursive Newton–Euler in SX, spatial vectors in each row's frame, friction and
         armature included): inverse_dynamics, coriolis, gravity, mass_matrix as the derivative
         of its torques with respect to qdd, and forward_dynamics as M \\ (tau - bias) by
-        CasADi's symbolic solve of those two.
+        CasADi's symbolic solve of those two;
+    and, in form "ne", for the descriptions whose `name` is in the comma-separated list of
+        `--derivatives NAMES`: inverse_dynamics_derivatives = jacobian(tau, [q; qd]) (N x 2N:
+        dtau/dq, then dtau/dqd) and forward_dynamics_derivatives = jacobian(M \\ (tau - bias),
+        [q; qd; tau]) (N x 3N: dqdd/dq, dqdd/dqd, M^-1), CasADi's automatic differentiation of
+        the expressions above (the Panda's are 250 kB and 1.2 MB of C, so only a few cases).
 Every exported Function is built with CasADi's common-subexpression elimination (`cse`).
 Both forms hold for spatial chains too (checked against Corke's Robotics Toolbox for Python on
 the PUMA 560 and the Panda), but the "ad" C grows fast with N: the Panda's "ad"
@@ -509,8 +514,9 @@ def newton_euler(description, q, qd, qdd, with_gravity=True, with_friction=True)
     return tau
 
 
-def bench_functions(description):
-    """The benchmarks' CasADi functions of a description: (function, form, Function)."""
+def bench_functions(description, derivatives):
+    """The benchmarks' CasADi functions of a description: (function, form, Function); with
+    `derivatives`, those of the dynamics' derivatives too."""
     n = description.dof
     name = description.name
     q, qd, qdd, tau_in = (ca.SX.sym(s, n) for s in ("q", "qd", "qdd", "tau"))
@@ -522,6 +528,7 @@ def bench_functions(description):
     ne_gravity = newton_euler(description, q, zeros, zeros, with_friction=False)
     ne_mass = ca.jacobian(newton_euler(description, q, zeros, qdd, with_gravity=False,
                                        with_friction=False), qdd)
+    ne_forward = ca.solve(ne_mass, tau_in - newton_euler(description, q, qd, zeros))
     table = [
         ("tool_pose", "ad", [q], ad["tool_pose"]),
         ("jacobian", "ad", [q], ad["jacobian"]),
@@ -532,9 +539,14 @@ def bench_functions(description):
         ("coriolis", "ne", [q, qd], ne_coriolis),
         ("gravity", "ne", [q], ne_gravity),
         ("inverse_dynamics", "ne", [q, qd, qdd], ne_tau),
-        ("forward_dynamics", "ne", [q, qd, tau_in],
-         ca.solve(ne_mass, tau_in - newton_euler(description, q, qd, zeros))),
+        ("forward_dynamics", "ne", [q, qd, tau_in], ne_forward),
     ]
+    if derivatives:
+        table += [
+            ("inverse_dynamics_derivatives", "ne", [q, qd, qdd], ca.jacobian(ne_tau, ca.vertcat(q, qd))),
+            ("forward_dynamics_derivatives", "ne", [q, qd, tau_in],
+             ca.jacobian(ne_forward, ca.vertcat(q, qd, tau_in))),
+        ]
     result = []
     for function, form, inputs, output in table:
         # Inputs the expression does not use are still inputs: the calling convention is fixed.
@@ -543,14 +555,14 @@ def bench_functions(description):
     return result
 
 
-def export_bench(paths, directory):
-    """Writes `<C identifier>.c/.h` of each function of each description for the benchmarks,
-    and prints one line per function: `<name> <function> <form> <C identifier> <inputs>
-    <output length>`."""
+def export_bench(paths, directory, derivatives):
+    """Writes `<C identifier>.c/.h` of each function of each description for the benchmarks
+    (the derivatives too for the names in `derivatives`), and prints one line per function:
+    `<name> <function> <form> <C identifier> <inputs> <output length>`."""
     directory.mkdir(parents=True, exist_ok=True)
     for path in paths:
         description = read_description(path)
-        for function, form, f in bench_functions(description):
+        for function, form, f in bench_functions(description, description.name in derivatives):
             generator = ca.CodeGenerator(f"{f.name()}.c", {"with_header": True})
             generator.add(f)
             generator.generate(str(directory) + "/")
@@ -563,11 +575,14 @@ def main():
                         help="also write CasADi-generated C of each case's inverse dynamics")
     parser.add_argument("--export-bench", metavar="DIR", type=Path,
                         help="write the benchmarks' C of the DESCRIPTIONs given (no stdin/stdout JSON)")
+    parser.add_argument("--derivatives", metavar="NAMES", default="",
+                        help="with --export-bench: the comma-separated names of the descriptions "
+                             "whose derivatives to export too")
     parser.add_argument("descriptions", nargs="*", type=Path,
                         help="with --export-bench: the description files")
     args = parser.parse_args()
     if args.export_bench:
-        export_bench(args.descriptions, args.export_bench)
+        export_bench(args.descriptions, args.export_bench, set(filter(None, args.derivatives.split(","))))
         return
     request = json.load(sys.stdin)
     if args.export_c:

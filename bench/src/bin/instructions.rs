@@ -17,7 +17,7 @@ use std::process::{Command, exit};
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use eomgen_bench::{BATCH_LANES, Driver, FUNCTIONS, IMPLEMENTATIONS, State, cases, visit};
+use eomgen_bench::{BATCH_LANES, DERIVATIVES, Driver, IMPLEMENTATIONS, State, compared, visit};
 use eomgen_codegen::internal::Generated;
 
 /// Runs the one wanted implementation K times.
@@ -120,14 +120,12 @@ fn table(options: &[&str]) {
         }
     }
     let mut cells: Vec<Cell> = vec![("baseline", "chain_n1", "baseline")];
-    for function in FUNCTIONS {
-        for case in cases() {
-            let mut list = List(Vec::new());
-            visit(case, function, &mut list);
-            let function = function.name();
-            if format!("{function}/{case}").contains(&only) {
-                cells.extend(list.0.into_iter().map(|implementation| (function, case, implementation)));
-            }
+    for (function, case) in compared() {
+        let mut list = List(Vec::new());
+        visit(case, function, &mut list);
+        let function = function.name();
+        if format!("{function}/{case}").contains(&only) {
+            cells.extend(list.0.into_iter().map(|implementation| (function, case, implementation)));
         }
     }
     let out_dir = std::env::temp_dir().join(format!("eomgen-instructions-{}", std::process::id()));
@@ -188,7 +186,8 @@ fn measure(
 fn print_table(cells: &[Cell], counts: &[Option<f64>], baseline: f64, calls: usize) {
     println!("Instructions per call (callgrind, {calls} calls per cell, less {baseline:.1} of loop overhead).");
     println!("casadi best = the fewer of casadi_ne and casadi_ad; ✗ marks a miss of the targets");
-    println!("(eomgen ≤ 0.5 × casadi best, ≤ 0.15 × pinocchio, ≤ 0.1 × reference); eomgen_batch is per state");
+    println!("(eomgen ≤ 0.5 × casadi best, ≤ 0.15 × pinocchio (0.2 for the derivatives), ≤ 0.1 × reference);");
+    println!("eomgen_batch is per state");
     println!("(one call computes {BATCH_LANES}), and batch / eomgen its ratio to the single-state call.\n");
     let mut header = String::from("| function | case |");
     for implementation in IMPLEMENTATIONS {
@@ -230,7 +229,8 @@ fn print_table(cells: &[Cell], counts: &[Option<f64>], baseline: f64, calls: usi
             _ => " – |".to_owned(),
         };
         line.push_str(&ratio(casadi, 0.5));
-        line.push_str(&ratio(value("pinocchio"), 0.15));
+        let derivative = DERIVATIVES.iter().any(|d| d.name() == function);
+        line.push_str(&ratio(value("pinocchio"), if derivative { 0.2 } else { 0.15 }));
         line.push_str(&ratio(value("reference"), 0.1));
         let per_state = match (value("eomgen_batch"), eomgen) {
             (Some(b), Some(e)) if e > 0.0 => format!(" {:.3} |", b / e),
