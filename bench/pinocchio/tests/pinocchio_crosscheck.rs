@@ -234,6 +234,7 @@ fn generated_derivatives_agree_with_pinocchios_on_every_bundled_robot() {
     let modules = generated_derivatives!(
         chain_6r,
         gantry_prr,
+        cart_pole,
         lab_2dof,
         panda,
         paper_2dof,
