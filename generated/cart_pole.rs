@@ -391,13 +391,14 @@ pub fn forward_dynamics_batch(
 
 /// The derivatives of `forward_dynamics` under torques `τ`: `(∂q̈/∂q, ∂q̈/∂q̇, M⁻¹)`, row `i`, column `j` the derivative of `q̈ᵢ` by `qⱼ` (by `q̇ⱼ`, by `τⱼ`): 1/s², 1/s and 1/(kg·m²) for revolute joints.
 ///
-/// What a linearisation of `ẋ = f(x, τ)`, `x = [q; q̇]`, needs: `A = [[0, I], [∂q̈/∂q, ∂q̈/∂q̇]]`, `B = [[0], [M⁻¹]]`. They equal `−M⁻¹ ∂τ/∂q` and `−M⁻¹ ∂τ/∂q̇` at `q̈ = forward_dynamics(q, q̇, τ)`. Coulomb friction adds nothing, as for `inverse_dynamics_derivatives`. Exact: the `LDLᵀ` solve's own expression graph, differentiated.
+/// What a linearisation of `ẋ = f(x, τ)`, `x = [q; q̇]`, needs: `A = [[0, I], [∂q̈/∂q, ∂q̈/∂q̇]]`, `B = [[0], [M⁻¹]]`. Coulomb friction adds nothing, as for `inverse_dynamics_derivatives`. Exact: `∂q̈/∂x = −M⁻¹ ∂τ/∂x` at `q̈ = forward_dynamics(q, q̇, τ)` (`τ(q, q̇, q̈(q, q̇, τ))` is `τ` itself), with `∂τ/∂x` the torques' graph differentiated at those accelerations held fixed, and `M⁻¹` applied by the factors `M = L D Lᵀ` that forward dynamics computes.
 ///
 /// Steps:
 /// 1. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
-/// 2. `∂q̈/∂qⱼ`, `∂q̈/∂q̇ⱼ`, `∂q̈/∂τⱼ` by differentiating the solve's graph, each derivative named after what it differentiates (`dqdd1_dq2`, `dz2_dtau1`).
+/// 2. `∂τ/∂qⱼ`, `∂τ/∂q̇ⱼ` of the torques at those accelerations (`dtau1_dq2`, `dtau1_dqd2`).
+/// 3. Each column of `∂q̈/∂q`, `∂q̈/∂q̇` and `M⁻¹` by the same factors: `M x = −∂τ/∂xⱼ`, `M x = eⱼ` (`dqdd1_dq2`, `dqdd1_dtau2`).
 ///
-/// Computed in the Lagrange closed form (34 mul, 11 add, 2 div, 1 trig; the unrolled Newton–Euler would take 37 mul, 16 add, 2 div, 1 trig).
+/// Computed in the Lagrange closed form (31 mul, 11 add, 1 div, 1 trig; the unrolled Newton–Euler would take 40 mul, 19 add, 1 div, 1 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -412,29 +413,30 @@ pub fn forward_dynamics_derivatives(
 ) -> (JointMatrix<f64>, JointMatrix<f64>, JointMatrix<f64>) {
     let (s2, c2) = Real::sin_cos(q[1]);
     let cqd1: f64 = 0.05 * s2 * qd[1] * qd[1];
-    let dz2_dtau1: f64 = 0.045_454_545_454_545_456 * c2;
-    let d2: f64 = 0.025 - 1.1 * dz2_dtau1 * dz2_dtau1;
+    let t1: f64 = 0.045_454_545_454_545_456 * c2;
+    let d2: f64 = 0.025 - 1.1 * t1 * t1;
     let dqdd2_dtau2: f64 = 1.0 / d2;
     let z1: f64 = tau[0] - cqd1;
-    let z2: f64 = tau[1] + 0.490_500_000_000_000_05 * s2 + dz2_dtau1 * z1;
+    let z2: f64 = tau[1] + 0.490_500_000_000_000_05 * s2 + t1 * z1;
     let qdd2: f64 = dqdd2_dtau2 * z2;
+    let qdd1: f64 = 0.909_090_909_090_909_1 * z1 + t1 * qdd2;
     let dcqd1_dq2: f64 = 0.05 * c2 * qd[1] * qd[1];
-    let t1: f64 = 0.045_454_545_454_545_456 * s2;
-    let dd2_dq2: f64 = 2.0 * 1.1 * dz2_dtau1 * t1;
-    let dz2_dq2: f64 = 0.490_500_000_000_000_05 * c2 - z1 * t1 - dz2_dtau1 * dcqd1_dq2;
-    let dqdd2_dq2: f64 = dqdd2_dtau2 * dz2_dq2 - z2 * dqdd2_dtau2 * dd2_dq2 / d2;
-    let dqdd1_dq2: f64 = dz2_dtau1 * dqdd2_dq2 - qdd2 * t1
-        - 0.909_090_909_090_909_1 * dcqd1_dq2;
-    let t2: f64 = 0.05 * s2 * qd[1];
-    let dcqd1_dqd2: f64 = 2.0 * t2;
-    let dqdd2_dqd2: f64 = -dqdd2_dtau2 * dz2_dtau1 * dcqd1_dqd2;
-    let dqdd1_dqd2: f64 = dz2_dtau1 * dqdd2_dqd2 - 1.818_181_818_181_818_1 * t2;
-    let dqdd2_dtau1: f64 = dz2_dtau1 * dqdd2_dtau2;
-    let dqdd1_dtau1: f64 = dz2_dtau1 * dqdd2_dtau1 + 0.909_090_909_090_909_1;
+    let dg2_dq2: f64 = -0.490_500_000_000_000_05 * c2;
+    let t2: f64 = 0.05 * s2;
+    let t3: f64 = 0.05 * s2 * qd[1];
+    let dtau1_dqd2: f64 = 2.0 * t3;
+    let dtau1_dq2: f64 = dcqd1_dq2 + qdd2 * t2;
+    let dtau2_dq2: f64 = dg2_dq2 + qdd1 * t2;
+    let dqdd2_dq2: f64 = dqdd2_dtau2 * (-dtau2_dq2 - t1 * dtau1_dq2);
+    let dqdd1_dq2: f64 = t1 * dqdd2_dq2 - 0.909_090_909_090_909_1 * dtau1_dq2;
+    let dqdd2_dqd2: f64 = -dqdd2_dtau2 * t1 * dtau1_dqd2;
+    let dqdd1_dqd2: f64 = t1 * dqdd2_dqd2 - 1.818_181_818_181_818_1 * t3;
+    let dqdd1_dtau2: f64 = t1 * dqdd2_dtau2;
+    let dqdd1_dtau1: f64 = t1 * dqdd1_dtau2 + 0.909_090_909_090_909_1;
     (
         [[0.0, dqdd1_dq2], [0.0, dqdd2_dq2]],
         [[0.0, dqdd1_dqd2], [0.0, dqdd2_dqd2]],
-        [[dqdd1_dtau1, dqdd2_dtau1], [dqdd2_dtau1, dqdd2_dtau2]],
+        [[dqdd1_dtau1, dqdd1_dtau2], [dqdd1_dtau2, dqdd2_dtau2]],
     )
 }
 

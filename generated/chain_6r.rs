@@ -1880,13 +1880,13 @@ pub fn inverse_dynamics_derivatives(
 /// with mass or inertia, or has armature), so the pivots `d` are positive and the divisions safe.
 ///
 /// Steps:
-/// 1. Each joint frame in the one before it: its placement, then its joint's motion.
-/// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
-/// 3. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
-/// 4. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
-/// 5. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
-/// 6. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
-/// 7. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
+/// 1. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
+/// 2. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 3. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
+/// 4. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
+/// 5. Each joint frame in the one before it: its placement, then its joint's motion.
+/// 6. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
+/// 7. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
 ///
 /// Computed in the unrolled Newton–Euler (282 mul, 187 add, 6 div, 6 trig; the Lagrange closed form would take 478 mul, 865 add, 6 div, 6 trig).
 ///
@@ -1911,125 +1911,125 @@ pub fn forward_dynamics(
         q[5],
     ]);
     let t1: f64 = 0.984_807_753_012_208 * c1 - 0.173_648_177_666_930_33 * s1;
-    let t2: f64 = 0.939_692_620_785_908_4 * c2 + 0.342_020_143_325_668_7 * s2;
-    let t3: f64 = 0.939_692_620_785_908_4 * s2 - 0.342_020_143_325_668_7 * c2;
-    let t4: f64 = 0.866_025_403_784_438_7 * c4 - 0.499_999_999_999_999_94 * s4;
-    let t5: f64 = 0.866_025_403_784_438_7 * s4 + 0.499_999_999_999_999_94 * c4;
-    let t6: f64 = 0.965_925_826_289_068_3 * c5 + 0.258_819_045_102_520_74 * s5;
-    let t7: f64 = 0.965_925_826_289_068_3 * s5 - 0.258_819_045_102_520_74 * c5;
-    let t8: f64 = 0.996_194_698_091_745_5 * c6 - 0.087_155_742_747_658_17 * s6;
-    let t9: f64 = 0.996_194_698_091_745_5 * s6 + 0.087_155_742_747_658_17 * c6;
-    let hr6x: f64 = 0.034_824_000_000_000_01 * t8;
-    let t10: f64 = 0.034_824_000_000_000_01 * t9;
-    let hc5x: f64 = hr6x + 0.096_576;
-    let m55: f64 = 0.008_357_760_000_000_002 * t8 + 0.013_459_106_699_999_999;
-    let t11: f64 = t7 * t10;
-    let hr5x: f64 = t6 * hc5x + t11;
-    let t12: f64 = t7 * hc5x;
-    let t13: f64 = t6 * t10;
-    let hr5y: f64 = t12 - t13;
-    let hc4x: f64 = hr5x + 0.2082;
-    let m44: f64 = m55 + 0.3 * hr5x + 0.028_886_4;
-    let t14: f64 = t4 * hc4x;
-    let t15: f64 = t5 * hr5y;
-    let hr4x: f64 = t14 - t15;
-    let hr4y: f64 = -t5 * hc4x - t4 * hr5y;
-    let hc3x: f64 = hr4x + 0.428_800_000_000_000_07;
-    let m33: f64 = m44 + 0.4 * hr4x + 0.080_115_200_000_000_01;
-    let t16: f64 = s3 * hr4y;
-    let hr3x: f64 = c3 * hc3x - t16;
-    let t17: f64 = s3 * hc3x;
-    let t18: f64 = c3 * hr4y;
-    let hr3y: f64 = t17 + t18;
-    let hc2x: f64 = hr3x + 0.779;
-    let m22: f64 = m33 + 0.5 * hr3x + 0.183_644;
-    let hr2x: f64 = t2 * hc2x - t3 * hr3y;
-    let m11: f64 = m22 + 0.6 * hr2x + 0.368_092_8;
-    let m12: f64 = m22 + 0.3 * hr2x;
-    let f3at2x: f64 = -t17 - t18;
-    let m23: f64 = m33 + 0.25 * hr3x;
-    let f3at1y: f64 = t3 * f3at2x + t2 * hr3x;
-    let m13: f64 = m23 + 0.3 * f3at1y;
-    let f4at3y: f64 = t15 - t14;
-    let m34: f64 = 0.2 * f4at3y - m44;
-    let f4at2x: f64 = t18 - s3 * f4at3y;
-    let f4at2y: f64 = t16 + c3 * f4at3y;
-    let m24: f64 = m34 + 0.25 * f4at2y;
-    let f4at1y: f64 = t3 * f4at2x + t2 * f4at2y;
-    let m14: f64 = m24 + 0.3 * f4at1y;
-    let f5at4x: f64 = t13 - t12;
-    let m45: f64 = m55 + 0.15 * hr5x;
-    let f5at3x: f64 = t4 * f5at4x - t5 * hr5x;
-    let f5at3y: f64 = -t5 * f5at4x - t4 * hr5x;
-    let m35: f64 = 0.2 * f5at3y - m45;
-    let f5at2x: f64 = c3 * f5at3x - s3 * f5at3y;
-    let f5at2y: f64 = s3 * f5at3x + c3 * f5at3y;
-    let m25: f64 = m35 + 0.25 * f5at2y;
-    let f5at1y: f64 = t3 * f5at2x + t2 * f5at2y;
-    let m15: f64 = m25 + 0.3 * f5at1y;
-    let m56: f64 = -0.004_178_880_000_000_001 * t8 - 0.003_045_026_700_000_000_4;
-    let f6at4x: f64 = t7 * hr6x - t13;
-    let f6at4y: f64 = -t11 - t6 * hr6x;
-    let m46: f64 = m56 + 0.15 * f6at4y;
-    let f6at3x: f64 = t4 * f6at4x - t5 * f6at4y;
-    let f6at3y: f64 = -t5 * f6at4x - t4 * f6at4y;
-    let m36: f64 = 0.2 * f6at3y - m46;
-    let f6at2x: f64 = c3 * f6at3x - s3 * f6at3y;
-    let f6at2y: f64 = s3 * f6at3x + c3 * f6at3y;
-    let m26: f64 = m36 + 0.25 * f6at2y;
-    let f6at1y: f64 = t3 * f6at2x + t2 * f6at2y;
-    let m16: f64 = m26 + 0.3 * f6at1y;
     let a1x: f64 = 9.81 * (0.984_807_753_012_208 * s1 + 0.173_648_177_666_930_33 * c1);
     let a1y: f64 = 9.81 * t1;
-    let t19: f64 = a1x - 0.3 * qd[0] * qd[0];
-    let a2x: f64 = t2 * t19 + t3 * a1y;
-    let a2y: f64 = t2 * a1y - t3 * t19;
+    let t2: f64 = a1x - 0.3 * qd[0] * qd[0];
+    let t3: f64 = 0.939_692_620_785_908_4 * c2 + 0.342_020_143_325_668_7 * s2;
+    let t4: f64 = 0.939_692_620_785_908_4 * s2 - 0.342_020_143_325_668_7 * c2;
+    let a2x: f64 = t2 * t3 + a1y * t4;
+    let a2y: f64 = a1y * t3 - t2 * t4;
     let w2z: f64 = qd[0] + qd[1];
-    let t20: f64 = w2z * w2z;
-    let t21: f64 = a2x - 0.25 * t20;
-    let a3x: f64 = c3 * t21 + s3 * a2y;
-    let a3y: f64 = c3 * a2y - s3 * t21;
+    let t5: f64 = w2z * w2z;
+    let t6: f64 = a2x - 0.25 * t5;
+    let a3x: f64 = c3 * t6 + s3 * a2y;
+    let a3y: f64 = c3 * a2y - s3 * t6;
     let w3z: f64 = qd[2] + w2z;
-    let t22: f64 = w3z * w3z;
-    let t23: f64 = a3x - 0.2 * t22;
-    let a4x: f64 = t4 * t23 - t5 * a3y;
-    let a4y: f64 = -t5 * t23 - t4 * a3y;
+    let t7: f64 = w3z * w3z;
+    let t8: f64 = a3x - 0.2 * t7;
+    let t9: f64 = 0.866_025_403_784_438_7 * c4 - 0.499_999_999_999_999_94 * s4;
+    let t10: f64 = 0.866_025_403_784_438_7 * s4 + 0.499_999_999_999_999_94 * c4;
+    let a4x: f64 = t8 * t9 - a3y * t10;
+    let a4y: f64 = -t8 * t10 - a3y * t9;
     let w4z: f64 = qd[3] - w3z;
-    let t24: f64 = w4z * w4z;
-    let t25: f64 = a4x - 0.15 * t24;
-    let a5x: f64 = t6 * t25 + t7 * a4y;
-    let a5y: f64 = t6 * a4y - t7 * t25;
+    let t11: f64 = w4z * w4z;
+    let t12: f64 = a4x - 0.15 * t11;
+    let t13: f64 = 0.965_925_826_289_068_3 * c5 + 0.258_819_045_102_520_74 * s5;
+    let t14: f64 = 0.965_925_826_289_068_3 * s5 - 0.258_819_045_102_520_74 * c5;
+    let a5x: f64 = t12 * t13 + a4y * t14;
+    let a5y: f64 = a4y * t13 - t12 * t14;
     let w5z: f64 = qd[4] + w4z;
-    let t26: f64 = w5z * w5z;
-    let t27: f64 = a5x - 0.12 * t26;
-    let a6x: f64 = t8 * t27 - t9 * a5y;
-    let a6y: f64 = -t9 * t27 - t8 * a5y;
+    let t15: f64 = w5z * w5z;
+    let t16: f64 = a5x - 0.12 * t15;
+    let t17: f64 = 0.996_194_698_091_745_5 * c6 - 0.087_155_742_747_658_17 * s6;
+    let t18: f64 = 0.996_194_698_091_745_5 * s6 + 0.087_155_742_747_658_17 * c6;
+    let a6x: f64 = t16 * t17 - a5y * t18;
+    let a6y: f64 = -t16 * t18 - a5y * t17;
     let w6z: f64 = qd[5] - w5z;
     let ac6x: f64 = a6x - 0.063_826_979_472_140_76 * w6z * w6z;
     let f6x: f64 = 0.545_600_000_000_000_1 * ac6x;
     let f6y: f64 = 0.545_600_000_000_000_1 * a6y;
     let tau6: f64 = 0.034_824_000_000_000_01 * a6y;
-    let t28: f64 = t9 * f6x + t8 * f6y;
-    let ac5x: f64 = a5x - 0.06 * t26;
-    let f5x: f64 = t8 * f6x - t9 * f6y + 0.5184 * ac5x;
-    let f5y: f64 = 0.5184 * a5y - t28;
-    let tau5: f64 = -tau6 - 0.12 * t28 + 0.031_103_999_999_999_996 * a5y;
-    let t29: f64 = t7 * f5x + t6 * f5y;
-    let ac4x: f64 = a4x - 0.075 * t24;
-    let f4x: f64 = t6 * f5x - t7 * f5y + 0.648 * ac4x;
-    let f4y: f64 = t29 + 0.648 * a4y;
-    let tau4: f64 = tau5 + 0.15 * t29 + 0.0486 * a4y;
-    let t30: f64 = t5 * f4x + t4 * f4y;
-    let ac3x: f64 = a3x - 0.1 * t22;
-    let f3x: f64 = t4 * f4x - t5 * f4y + 0.864 * ac3x;
-    let f3y: f64 = 0.864 * a3y - t30;
-    let tau3: f64 = -tau4 - 0.2 * t30 + 0.0864 * a3y;
-    let t31: f64 = s3 * f3x + c3 * f3y;
-    let ac2x: f64 = a2x - 0.125 * t20;
+    let t19: f64 = t18 * f6x + t17 * f6y;
+    let ac5x: f64 = a5x - 0.06 * t15;
+    let f5x: f64 = t17 * f6x - t18 * f6y + 0.5184 * ac5x;
+    let f5y: f64 = 0.5184 * a5y - t19;
+    let tau5: f64 = -tau6 - 0.12 * t19 + 0.031_103_999_999_999_996 * a5y;
+    let t20: f64 = t14 * f5x + t13 * f5y;
+    let ac4x: f64 = a4x - 0.075 * t11;
+    let f4x: f64 = t13 * f5x - t14 * f5y + 0.648 * ac4x;
+    let f4y: f64 = t20 + 0.648 * a4y;
+    let tau4: f64 = tau5 + 0.15 * t20 + 0.0486 * a4y;
+    let t21: f64 = t10 * f4x + t9 * f4y;
+    let ac3x: f64 = a3x - 0.1 * t7;
+    let f3x: f64 = t9 * f4x - t10 * f4y + 0.864 * ac3x;
+    let f3y: f64 = 0.864 * a3y - t21;
+    let tau3: f64 = -tau4 - 0.2 * t21 + 0.0864 * a3y;
+    let t22: f64 = s3 * f3x + c3 * f3y;
+    let ac2x: f64 = a2x - 0.125 * t5;
     let f2x: f64 = c3 * f3x - s3 * f3y + 1.08 * ac2x;
-    let f2y: f64 = t31 + 1.08 * a2y;
-    let tau2: f64 = tau3 + 0.25 * t31 + 0.135 * a2y;
-    let tau1: f64 = tau2 + 0.3 * (t3 * f2x + t2 * f2y) + 1.907_064 * t1;
+    let f2y: f64 = t22 + 1.08 * a2y;
+    let tau2: f64 = tau3 + 0.25 * t22 + 0.135 * a2y;
+    let tau1: f64 = tau2 + 0.3 * (t4 * f2x + t3 * f2y) + 1.907_064 * t1;
+    let hr6x: f64 = 0.034_824_000_000_000_01 * t17;
+    let t23: f64 = 0.034_824_000_000_000_01 * t18;
+    let hc5x: f64 = hr6x + 0.096_576;
+    let m55: f64 = 0.008_357_760_000_000_002 * t17 + 0.013_459_106_699_999_999;
+    let t24: f64 = t14 * t23;
+    let hr5x: f64 = t13 * hc5x + t24;
+    let t25: f64 = t14 * hc5x;
+    let t26: f64 = t13 * t23;
+    let hr5y: f64 = t25 - t26;
+    let hc4x: f64 = hr5x + 0.2082;
+    let m44: f64 = m55 + 0.3 * hr5x + 0.028_886_4;
+    let t27: f64 = t9 * hc4x;
+    let t28: f64 = t10 * hr5y;
+    let hr4x: f64 = t27 - t28;
+    let hr4y: f64 = -t10 * hc4x - t9 * hr5y;
+    let hc3x: f64 = hr4x + 0.428_800_000_000_000_07;
+    let m33: f64 = m44 + 0.4 * hr4x + 0.080_115_200_000_000_01;
+    let t29: f64 = s3 * hr4y;
+    let hr3x: f64 = c3 * hc3x - t29;
+    let t30: f64 = s3 * hc3x;
+    let t31: f64 = c3 * hr4y;
+    let hr3y: f64 = t30 + t31;
+    let hc2x: f64 = hr3x + 0.779;
+    let m22: f64 = m33 + 0.5 * hr3x + 0.183_644;
+    let hr2x: f64 = t3 * hc2x - t4 * hr3y;
+    let m11: f64 = m22 + 0.6 * hr2x + 0.368_092_8;
+    let m12: f64 = m22 + 0.3 * hr2x;
+    let f3at2x: f64 = -t30 - t31;
+    let m23: f64 = m33 + 0.25 * hr3x;
+    let f3at1y: f64 = t4 * f3at2x + t3 * hr3x;
+    let m13: f64 = m23 + 0.3 * f3at1y;
+    let f4at3y: f64 = t28 - t27;
+    let m34: f64 = 0.2 * f4at3y - m44;
+    let f4at2x: f64 = t31 - s3 * f4at3y;
+    let f4at2y: f64 = t29 + c3 * f4at3y;
+    let m24: f64 = m34 + 0.25 * f4at2y;
+    let f4at1y: f64 = t4 * f4at2x + t3 * f4at2y;
+    let m14: f64 = m24 + 0.3 * f4at1y;
+    let f5at4x: f64 = t26 - t25;
+    let m45: f64 = m55 + 0.15 * hr5x;
+    let f5at3x: f64 = t9 * f5at4x - t10 * hr5x;
+    let f5at3y: f64 = -t10 * f5at4x - t9 * hr5x;
+    let m35: f64 = 0.2 * f5at3y - m45;
+    let f5at2x: f64 = c3 * f5at3x - s3 * f5at3y;
+    let f5at2y: f64 = s3 * f5at3x + c3 * f5at3y;
+    let m25: f64 = m35 + 0.25 * f5at2y;
+    let f5at1y: f64 = t4 * f5at2x + t3 * f5at2y;
+    let m15: f64 = m25 + 0.3 * f5at1y;
+    let m56: f64 = -0.004_178_880_000_000_001 * t17 - 0.003_045_026_700_000_000_4;
+    let f6at4x: f64 = t14 * hr6x - t26;
+    let f6at4y: f64 = -t24 - t13 * hr6x;
+    let m46: f64 = m56 + 0.15 * f6at4y;
+    let f6at3x: f64 = t9 * f6at4x - t10 * f6at4y;
+    let f6at3y: f64 = -t10 * f6at4x - t9 * f6at4y;
+    let m36: f64 = 0.2 * f6at3y - m46;
+    let f6at2x: f64 = c3 * f6at3x - s3 * f6at3y;
+    let f6at2y: f64 = s3 * f6at3x + c3 * f6at3y;
+    let m26: f64 = m36 + 0.25 * f6at2y;
+    let f6at1y: f64 = t4 * f6at2x + t3 * f6at2y;
+    let m16: f64 = m26 + 0.3 * f6at1y;
     let inv_d1: f64 = 1.0 / m11;
     let l21: f64 = m12 * inv_d1;
     let l31: f64 = m13 * inv_d1;
@@ -2099,140 +2099,140 @@ fn forward_dynamics_lanes(
     ]);
     let t1: Lanes = Lanes::splat(0.984_807_753_012_208) * c1
         - Lanes::splat(0.173_648_177_666_930_33) * s1;
-    let t2: Lanes = Lanes::splat(0.939_692_620_785_908_4) * c2
-        + Lanes::splat(0.342_020_143_325_668_7) * s2;
-    let t3: Lanes = Lanes::splat(0.939_692_620_785_908_4) * s2
-        - Lanes::splat(0.342_020_143_325_668_7) * c2;
-    let t4: Lanes = Lanes::splat(0.866_025_403_784_438_7) * c4
-        - Lanes::splat(0.499_999_999_999_999_94) * s4;
-    let t5: Lanes = Lanes::splat(0.866_025_403_784_438_7) * s4
-        + Lanes::splat(0.499_999_999_999_999_94) * c4;
-    let t6: Lanes = Lanes::splat(0.965_925_826_289_068_3) * c5
-        + Lanes::splat(0.258_819_045_102_520_74) * s5;
-    let t7: Lanes = Lanes::splat(0.965_925_826_289_068_3) * s5
-        - Lanes::splat(0.258_819_045_102_520_74) * c5;
-    let t8: Lanes = Lanes::splat(0.996_194_698_091_745_5) * c6
-        - Lanes::splat(0.087_155_742_747_658_17) * s6;
-    let t9: Lanes = Lanes::splat(0.996_194_698_091_745_5) * s6
-        + Lanes::splat(0.087_155_742_747_658_17) * c6;
-    let hr6x: Lanes = Lanes::splat(0.034_824_000_000_000_01) * t8;
-    let t10: Lanes = Lanes::splat(0.034_824_000_000_000_01) * t9;
-    let hc5x: Lanes = hr6x + Lanes::splat(0.096_576);
-    let m55: Lanes = Lanes::splat(0.008_357_760_000_000_002) * t8
-        + Lanes::splat(0.013_459_106_699_999_999);
-    let t11: Lanes = t7 * t10;
-    let hr5x: Lanes = t6 * hc5x + t11;
-    let t12: Lanes = t7 * hc5x;
-    let t13: Lanes = t6 * t10;
-    let hr5y: Lanes = t12 - t13;
-    let hc4x: Lanes = hr5x + Lanes::splat(0.2082);
-    let m44: Lanes = m55 + Lanes::splat(0.3) * hr5x + Lanes::splat(0.028_886_4);
-    let t14: Lanes = t4 * hc4x;
-    let t15: Lanes = t5 * hr5y;
-    let hr4x: Lanes = t14 - t15;
-    let hr4y: Lanes = -t5 * hc4x - t4 * hr5y;
-    let hc3x: Lanes = hr4x + Lanes::splat(0.428_800_000_000_000_07);
-    let m33: Lanes = m44 + Lanes::splat(0.4) * hr4x
-        + Lanes::splat(0.080_115_200_000_000_01);
-    let t16: Lanes = s3 * hr4y;
-    let hr3x: Lanes = c3 * hc3x - t16;
-    let t17: Lanes = s3 * hc3x;
-    let t18: Lanes = c3 * hr4y;
-    let hr3y: Lanes = t17 + t18;
-    let hc2x: Lanes = hr3x + Lanes::splat(0.779);
-    let m22: Lanes = m33 + Lanes::splat(0.5) * hr3x + Lanes::splat(0.183_644);
-    let hr2x: Lanes = t2 * hc2x - t3 * hr3y;
-    let m11: Lanes = m22 + Lanes::splat(0.6) * hr2x + Lanes::splat(0.368_092_8);
-    let m12: Lanes = m22 + Lanes::splat(0.3) * hr2x;
-    let f3at2x: Lanes = -t17 - t18;
-    let m23: Lanes = m33 + Lanes::splat(0.25) * hr3x;
-    let f3at1y: Lanes = t3 * f3at2x + t2 * hr3x;
-    let m13: Lanes = m23 + Lanes::splat(0.3) * f3at1y;
-    let f4at3y: Lanes = t15 - t14;
-    let m34: Lanes = Lanes::splat(0.2) * f4at3y - m44;
-    let f4at2x: Lanes = t18 - s3 * f4at3y;
-    let f4at2y: Lanes = t16 + c3 * f4at3y;
-    let m24: Lanes = m34 + Lanes::splat(0.25) * f4at2y;
-    let f4at1y: Lanes = t3 * f4at2x + t2 * f4at2y;
-    let m14: Lanes = m24 + Lanes::splat(0.3) * f4at1y;
-    let f5at4x: Lanes = t13 - t12;
-    let m45: Lanes = m55 + Lanes::splat(0.15) * hr5x;
-    let f5at3x: Lanes = t4 * f5at4x - t5 * hr5x;
-    let f5at3y: Lanes = -t5 * f5at4x - t4 * hr5x;
-    let m35: Lanes = Lanes::splat(0.2) * f5at3y - m45;
-    let f5at2x: Lanes = c3 * f5at3x - s3 * f5at3y;
-    let f5at2y: Lanes = s3 * f5at3x + c3 * f5at3y;
-    let m25: Lanes = m35 + Lanes::splat(0.25) * f5at2y;
-    let f5at1y: Lanes = t3 * f5at2x + t2 * f5at2y;
-    let m15: Lanes = m25 + Lanes::splat(0.3) * f5at1y;
-    let m56: Lanes = -Lanes::splat(0.004_178_880_000_000_001) * t8
-        - Lanes::splat(0.003_045_026_700_000_000_4);
-    let f6at4x: Lanes = t7 * hr6x - t13;
-    let f6at4y: Lanes = -t11 - t6 * hr6x;
-    let m46: Lanes = m56 + Lanes::splat(0.15) * f6at4y;
-    let f6at3x: Lanes = t4 * f6at4x - t5 * f6at4y;
-    let f6at3y: Lanes = -t5 * f6at4x - t4 * f6at4y;
-    let m36: Lanes = Lanes::splat(0.2) * f6at3y - m46;
-    let f6at2x: Lanes = c3 * f6at3x - s3 * f6at3y;
-    let f6at2y: Lanes = s3 * f6at3x + c3 * f6at3y;
-    let m26: Lanes = m36 + Lanes::splat(0.25) * f6at2y;
-    let f6at1y: Lanes = t3 * f6at2x + t2 * f6at2y;
-    let m16: Lanes = m26 + Lanes::splat(0.3) * f6at1y;
     let a1x: Lanes = Lanes::splat(9.81)
         * (Lanes::splat(0.984_807_753_012_208) * s1
             + Lanes::splat(0.173_648_177_666_930_33) * c1);
     let a1y: Lanes = Lanes::splat(9.81) * t1;
-    let t19: Lanes = a1x - Lanes::splat(0.3) * qd[0] * qd[0];
-    let a2x: Lanes = t2 * t19 + t3 * a1y;
-    let a2y: Lanes = t2 * a1y - t3 * t19;
+    let t2: Lanes = a1x - Lanes::splat(0.3) * qd[0] * qd[0];
+    let t3: Lanes = Lanes::splat(0.939_692_620_785_908_4) * c2
+        + Lanes::splat(0.342_020_143_325_668_7) * s2;
+    let t4: Lanes = Lanes::splat(0.939_692_620_785_908_4) * s2
+        - Lanes::splat(0.342_020_143_325_668_7) * c2;
+    let a2x: Lanes = t2 * t3 + a1y * t4;
+    let a2y: Lanes = a1y * t3 - t2 * t4;
     let w2z: Lanes = qd[0] + qd[1];
-    let t20: Lanes = w2z * w2z;
-    let t21: Lanes = a2x - Lanes::splat(0.25) * t20;
-    let a3x: Lanes = c3 * t21 + s3 * a2y;
-    let a3y: Lanes = c3 * a2y - s3 * t21;
+    let t5: Lanes = w2z * w2z;
+    let t6: Lanes = a2x - Lanes::splat(0.25) * t5;
+    let a3x: Lanes = c3 * t6 + s3 * a2y;
+    let a3y: Lanes = c3 * a2y - s3 * t6;
     let w3z: Lanes = qd[2] + w2z;
-    let t22: Lanes = w3z * w3z;
-    let t23: Lanes = a3x - Lanes::splat(0.2) * t22;
-    let a4x: Lanes = t4 * t23 - t5 * a3y;
-    let a4y: Lanes = -t5 * t23 - t4 * a3y;
+    let t7: Lanes = w3z * w3z;
+    let t8: Lanes = a3x - Lanes::splat(0.2) * t7;
+    let t9: Lanes = Lanes::splat(0.866_025_403_784_438_7) * c4
+        - Lanes::splat(0.499_999_999_999_999_94) * s4;
+    let t10: Lanes = Lanes::splat(0.866_025_403_784_438_7) * s4
+        + Lanes::splat(0.499_999_999_999_999_94) * c4;
+    let a4x: Lanes = t8 * t9 - a3y * t10;
+    let a4y: Lanes = -t8 * t10 - a3y * t9;
     let w4z: Lanes = qd[3] - w3z;
-    let t24: Lanes = w4z * w4z;
-    let t25: Lanes = a4x - Lanes::splat(0.15) * t24;
-    let a5x: Lanes = t6 * t25 + t7 * a4y;
-    let a5y: Lanes = t6 * a4y - t7 * t25;
+    let t11: Lanes = w4z * w4z;
+    let t12: Lanes = a4x - Lanes::splat(0.15) * t11;
+    let t13: Lanes = Lanes::splat(0.965_925_826_289_068_3) * c5
+        + Lanes::splat(0.258_819_045_102_520_74) * s5;
+    let t14: Lanes = Lanes::splat(0.965_925_826_289_068_3) * s5
+        - Lanes::splat(0.258_819_045_102_520_74) * c5;
+    let a5x: Lanes = t12 * t13 + a4y * t14;
+    let a5y: Lanes = a4y * t13 - t12 * t14;
     let w5z: Lanes = qd[4] + w4z;
-    let t26: Lanes = w5z * w5z;
-    let t27: Lanes = a5x - Lanes::splat(0.12) * t26;
-    let a6x: Lanes = t8 * t27 - t9 * a5y;
-    let a6y: Lanes = -t9 * t27 - t8 * a5y;
+    let t15: Lanes = w5z * w5z;
+    let t16: Lanes = a5x - Lanes::splat(0.12) * t15;
+    let t17: Lanes = Lanes::splat(0.996_194_698_091_745_5) * c6
+        - Lanes::splat(0.087_155_742_747_658_17) * s6;
+    let t18: Lanes = Lanes::splat(0.996_194_698_091_745_5) * s6
+        + Lanes::splat(0.087_155_742_747_658_17) * c6;
+    let a6x: Lanes = t16 * t17 - a5y * t18;
+    let a6y: Lanes = -t16 * t18 - a5y * t17;
     let w6z: Lanes = qd[5] - w5z;
     let ac6x: Lanes = a6x - Lanes::splat(0.063_826_979_472_140_76) * w6z * w6z;
     let f6x: Lanes = Lanes::splat(0.545_600_000_000_000_1) * ac6x;
     let f6y: Lanes = Lanes::splat(0.545_600_000_000_000_1) * a6y;
     let tau6: Lanes = Lanes::splat(0.034_824_000_000_000_01) * a6y;
-    let t28: Lanes = t9 * f6x + t8 * f6y;
-    let ac5x: Lanes = a5x - Lanes::splat(0.06) * t26;
-    let f5x: Lanes = t8 * f6x - t9 * f6y + Lanes::splat(0.5184) * ac5x;
-    let f5y: Lanes = Lanes::splat(0.5184) * a5y - t28;
-    let tau5: Lanes = -tau6 - Lanes::splat(0.12) * t28
+    let t19: Lanes = t18 * f6x + t17 * f6y;
+    let ac5x: Lanes = a5x - Lanes::splat(0.06) * t15;
+    let f5x: Lanes = t17 * f6x - t18 * f6y + Lanes::splat(0.5184) * ac5x;
+    let f5y: Lanes = Lanes::splat(0.5184) * a5y - t19;
+    let tau5: Lanes = -tau6 - Lanes::splat(0.12) * t19
         + Lanes::splat(0.031_103_999_999_999_996) * a5y;
-    let t29: Lanes = t7 * f5x + t6 * f5y;
-    let ac4x: Lanes = a4x - Lanes::splat(0.075) * t24;
-    let f4x: Lanes = t6 * f5x - t7 * f5y + Lanes::splat(0.648) * ac4x;
-    let f4y: Lanes = t29 + Lanes::splat(0.648) * a4y;
-    let tau4: Lanes = tau5 + Lanes::splat(0.15) * t29 + Lanes::splat(0.0486) * a4y;
-    let t30: Lanes = t5 * f4x + t4 * f4y;
-    let ac3x: Lanes = a3x - Lanes::splat(0.1) * t22;
-    let f3x: Lanes = t4 * f4x - t5 * f4y + Lanes::splat(0.864) * ac3x;
-    let f3y: Lanes = Lanes::splat(0.864) * a3y - t30;
-    let tau3: Lanes = -tau4 - Lanes::splat(0.2) * t30 + Lanes::splat(0.0864) * a3y;
-    let t31: Lanes = s3 * f3x + c3 * f3y;
-    let ac2x: Lanes = a2x - Lanes::splat(0.125) * t20;
+    let t20: Lanes = t14 * f5x + t13 * f5y;
+    let ac4x: Lanes = a4x - Lanes::splat(0.075) * t11;
+    let f4x: Lanes = t13 * f5x - t14 * f5y + Lanes::splat(0.648) * ac4x;
+    let f4y: Lanes = t20 + Lanes::splat(0.648) * a4y;
+    let tau4: Lanes = tau5 + Lanes::splat(0.15) * t20 + Lanes::splat(0.0486) * a4y;
+    let t21: Lanes = t10 * f4x + t9 * f4y;
+    let ac3x: Lanes = a3x - Lanes::splat(0.1) * t7;
+    let f3x: Lanes = t9 * f4x - t10 * f4y + Lanes::splat(0.864) * ac3x;
+    let f3y: Lanes = Lanes::splat(0.864) * a3y - t21;
+    let tau3: Lanes = -tau4 - Lanes::splat(0.2) * t21 + Lanes::splat(0.0864) * a3y;
+    let t22: Lanes = s3 * f3x + c3 * f3y;
+    let ac2x: Lanes = a2x - Lanes::splat(0.125) * t5;
     let f2x: Lanes = c3 * f3x - s3 * f3y + Lanes::splat(1.08) * ac2x;
-    let f2y: Lanes = t31 + Lanes::splat(1.08) * a2y;
-    let tau2: Lanes = tau3 + Lanes::splat(0.25) * t31 + Lanes::splat(0.135) * a2y;
-    let tau1: Lanes = tau2 + Lanes::splat(0.3) * (t3 * f2x + t2 * f2y)
+    let f2y: Lanes = t22 + Lanes::splat(1.08) * a2y;
+    let tau2: Lanes = tau3 + Lanes::splat(0.25) * t22 + Lanes::splat(0.135) * a2y;
+    let tau1: Lanes = tau2 + Lanes::splat(0.3) * (t4 * f2x + t3 * f2y)
         + Lanes::splat(1.907_064) * t1;
+    let hr6x: Lanes = Lanes::splat(0.034_824_000_000_000_01) * t17;
+    let t23: Lanes = Lanes::splat(0.034_824_000_000_000_01) * t18;
+    let hc5x: Lanes = hr6x + Lanes::splat(0.096_576);
+    let m55: Lanes = Lanes::splat(0.008_357_760_000_000_002) * t17
+        + Lanes::splat(0.013_459_106_699_999_999);
+    let t24: Lanes = t14 * t23;
+    let hr5x: Lanes = t13 * hc5x + t24;
+    let t25: Lanes = t14 * hc5x;
+    let t26: Lanes = t13 * t23;
+    let hr5y: Lanes = t25 - t26;
+    let hc4x: Lanes = hr5x + Lanes::splat(0.2082);
+    let m44: Lanes = m55 + Lanes::splat(0.3) * hr5x + Lanes::splat(0.028_886_4);
+    let t27: Lanes = t9 * hc4x;
+    let t28: Lanes = t10 * hr5y;
+    let hr4x: Lanes = t27 - t28;
+    let hr4y: Lanes = -t10 * hc4x - t9 * hr5y;
+    let hc3x: Lanes = hr4x + Lanes::splat(0.428_800_000_000_000_07);
+    let m33: Lanes = m44 + Lanes::splat(0.4) * hr4x
+        + Lanes::splat(0.080_115_200_000_000_01);
+    let t29: Lanes = s3 * hr4y;
+    let hr3x: Lanes = c3 * hc3x - t29;
+    let t30: Lanes = s3 * hc3x;
+    let t31: Lanes = c3 * hr4y;
+    let hr3y: Lanes = t30 + t31;
+    let hc2x: Lanes = hr3x + Lanes::splat(0.779);
+    let m22: Lanes = m33 + Lanes::splat(0.5) * hr3x + Lanes::splat(0.183_644);
+    let hr2x: Lanes = t3 * hc2x - t4 * hr3y;
+    let m11: Lanes = m22 + Lanes::splat(0.6) * hr2x + Lanes::splat(0.368_092_8);
+    let m12: Lanes = m22 + Lanes::splat(0.3) * hr2x;
+    let f3at2x: Lanes = -t30 - t31;
+    let m23: Lanes = m33 + Lanes::splat(0.25) * hr3x;
+    let f3at1y: Lanes = t4 * f3at2x + t3 * hr3x;
+    let m13: Lanes = m23 + Lanes::splat(0.3) * f3at1y;
+    let f4at3y: Lanes = t28 - t27;
+    let m34: Lanes = Lanes::splat(0.2) * f4at3y - m44;
+    let f4at2x: Lanes = t31 - s3 * f4at3y;
+    let f4at2y: Lanes = t29 + c3 * f4at3y;
+    let m24: Lanes = m34 + Lanes::splat(0.25) * f4at2y;
+    let f4at1y: Lanes = t4 * f4at2x + t3 * f4at2y;
+    let m14: Lanes = m24 + Lanes::splat(0.3) * f4at1y;
+    let f5at4x: Lanes = t26 - t25;
+    let m45: Lanes = m55 + Lanes::splat(0.15) * hr5x;
+    let f5at3x: Lanes = t9 * f5at4x - t10 * hr5x;
+    let f5at3y: Lanes = -t10 * f5at4x - t9 * hr5x;
+    let m35: Lanes = Lanes::splat(0.2) * f5at3y - m45;
+    let f5at2x: Lanes = c3 * f5at3x - s3 * f5at3y;
+    let f5at2y: Lanes = s3 * f5at3x + c3 * f5at3y;
+    let m25: Lanes = m35 + Lanes::splat(0.25) * f5at2y;
+    let f5at1y: Lanes = t4 * f5at2x + t3 * f5at2y;
+    let m15: Lanes = m25 + Lanes::splat(0.3) * f5at1y;
+    let m56: Lanes = -Lanes::splat(0.004_178_880_000_000_001) * t17
+        - Lanes::splat(0.003_045_026_700_000_000_4);
+    let f6at4x: Lanes = t14 * hr6x - t26;
+    let f6at4y: Lanes = -t24 - t13 * hr6x;
+    let m46: Lanes = m56 + Lanes::splat(0.15) * f6at4y;
+    let f6at3x: Lanes = t9 * f6at4x - t10 * f6at4y;
+    let f6at3y: Lanes = -t10 * f6at4x - t9 * f6at4y;
+    let m36: Lanes = Lanes::splat(0.2) * f6at3y - m46;
+    let f6at2x: Lanes = c3 * f6at3x - s3 * f6at3y;
+    let f6at2y: Lanes = s3 * f6at3x + c3 * f6at3y;
+    let m26: Lanes = m36 + Lanes::splat(0.25) * f6at2y;
+    let f6at1y: Lanes = t4 * f6at2x + t3 * f6at2y;
+    let m16: Lanes = m26 + Lanes::splat(0.3) * f6at1y;
     let inv_d1: Lanes = Lanes::splat(1.0) / m11;
     let l21: Lanes = m12 * inv_d1;
     let l31: Lanes = m13 * inv_d1;
@@ -2305,19 +2305,20 @@ pub fn forward_dynamics_batch(
 
 /// The derivatives of `forward_dynamics` under torques `τ`: `(∂q̈/∂q, ∂q̈/∂q̇, M⁻¹)`, row `i`, column `j` the derivative of `q̈ᵢ` by `qⱼ` (by `q̇ⱼ`, by `τⱼ`): 1/s², 1/s and 1/(kg·m²) for revolute joints.
 ///
-/// What a linearisation of `ẋ = f(x, τ)`, `x = [q; q̇]`, needs: `A = [[0, I], [∂q̈/∂q, ∂q̈/∂q̇]]`, `B = [[0], [M⁻¹]]`. They equal `−M⁻¹ ∂τ/∂q` and `−M⁻¹ ∂τ/∂q̇` at `q̈ = forward_dynamics(q, q̇, τ)`. Coulomb friction adds nothing, as for `inverse_dynamics_derivatives`. Exact: the `LDLᵀ` solve's own expression graph, differentiated.
+/// What a linearisation of `ẋ = f(x, τ)`, `x = [q; q̇]`, needs: `A = [[0, I], [∂q̈/∂q, ∂q̈/∂q̇]]`, `B = [[0], [M⁻¹]]`. Coulomb friction adds nothing, as for `inverse_dynamics_derivatives`. Exact: `∂q̈/∂x = −M⁻¹ ∂τ/∂x` at `q̈ = forward_dynamics(q, q̇, τ)` (`τ(q, q̇, q̈(q, q̇, τ))` is `τ` itself), with `∂τ/∂x` the torques' graph differentiated at those accelerations held fixed, and `M⁻¹` applied by the factors `M = L D Lᵀ` that forward dynamics computes.
 ///
 /// Steps:
-/// 1. Each joint frame in the one before it: its placement, then its joint's motion.
-/// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
-/// 3. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
-/// 4. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
-/// 5. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
-/// 6. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
-/// 7. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
-/// 8. `∂q̈/∂qⱼ`, `∂q̈/∂q̇ⱼ`, `∂q̈/∂τⱼ` by differentiating the solve's graph, each derivative named after what it differentiates (`dqdd1_dq2`, `dz2_dtau1`).
+/// 1. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
+/// 2. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 3. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
+/// 4. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
+/// 5. Each joint frame in the one before it: its placement, then its joint's motion.
+/// 6. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
+/// 7. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
+/// 8. `∂τ/∂qⱼ`, `∂τ/∂q̇ⱼ` of the torques at those accelerations (`dtau1_dq2`, `dtau1_dqd2`).
+/// 9. Each column of `∂q̈/∂q`, `∂q̈/∂q̇` and `M⁻¹` by the same factors: `M x = −∂τ/∂xⱼ`, `M x = eⱼ` (`dqdd1_dq2`, `dqdd1_dtau2`).
 ///
-/// Computed in the unrolled Newton–Euler (2868 mul, 1791 add, 36 div, 6 trig; the Lagrange closed form would take 3256 mul, 3994 add, 36 div, 6 trig).
+/// Computed in the unrolled Newton–Euler (1412 mul, 1040 add, 6 div, 6 trig; the Lagrange closed form would take 1940 mul, 3853 add, 6 div, 6 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -2342,175 +2343,146 @@ pub fn forward_dynamics_derivatives(
     let t1: f64 = 0.984_807_753_012_208 * s1;
     let t2: f64 = 0.173_648_177_666_930_33 * c1;
     let t3: f64 = 0.984_807_753_012_208 * c1 - 0.173_648_177_666_930_33 * s1;
-    let t4: f64 = 0.939_692_620_785_908_4 * s2;
-    let t5: f64 = 0.342_020_143_325_668_7 * c2;
-    let t6: f64 = 0.939_692_620_785_908_4 * c2 + 0.342_020_143_325_668_7 * s2;
-    let t7: f64 = t4 - t5;
-    let t8: f64 = 0.866_025_403_784_438_7 * s4;
-    let t9: f64 = 0.499_999_999_999_999_94 * c4;
-    let t10: f64 = 0.866_025_403_784_438_7 * c4 - 0.499_999_999_999_999_94 * s4;
-    let t11: f64 = t8 + t9;
-    let t12: f64 = 0.965_925_826_289_068_3 * s5;
-    let t13: f64 = 0.258_819_045_102_520_74 * c5;
-    let t14: f64 = 0.965_925_826_289_068_3 * c5 + 0.258_819_045_102_520_74 * s5;
-    let t15: f64 = t12 - t13;
-    let t16: f64 = 0.996_194_698_091_745_5 * s6;
-    let t17: f64 = 0.087_155_742_747_658_17 * c6;
-    let t18: f64 = 0.996_194_698_091_745_5 * c6 - 0.087_155_742_747_658_17 * s6;
-    let t19: f64 = t16 + t17;
-    let hr6x: f64 = 0.034_824_000_000_000_01 * t18;
-    let t20: f64 = 0.034_824_000_000_000_01 * t19;
-    let hc5x: f64 = hr6x + 0.096_576;
-    let m55: f64 = 0.008_357_760_000_000_002 * t18 + 0.013_459_106_699_999_999;
-    let t21: f64 = t14 * hc5x;
-    let t22: f64 = t15 * t20;
-    let hr5x: f64 = t21 + t22;
-    let t23: f64 = t15 * hc5x;
-    let t24: f64 = t14 * t20;
-    let hr5y: f64 = t23 - t24;
-    let hc4x: f64 = hr5x + 0.2082;
-    let m44: f64 = m55 + 0.3 * hr5x + 0.028_886_4;
-    let t25: f64 = t10 * hc4x;
-    let t26: f64 = t11 * hr5y;
-    let hr4x: f64 = t25 - t26;
-    let t27: f64 = t10 * hr5y;
-    let hr4y: f64 = -t11 * hc4x - t27;
-    let hc3x: f64 = hr4x + 0.428_800_000_000_000_07;
-    let m33: f64 = m44 + 0.4 * hr4x + 0.080_115_200_000_000_01;
-    let t28: f64 = c3 * hc3x;
-    let t29: f64 = s3 * hr4y;
-    let hr3x: f64 = t28 - t29;
-    let t30: f64 = s3 * hc3x;
-    let t31: f64 = c3 * hr4y;
-    let hr3y: f64 = t30 + t31;
-    let hc2x: f64 = hr3x + 0.779;
-    let m22: f64 = m33 + 0.5 * hr3x + 0.183_644;
-    let hr2x: f64 = t6 * hc2x - t7 * hr3y;
-    let m11: f64 = m22 + 0.6 * hr2x + 0.368_092_8;
-    let m12: f64 = m22 + 0.3 * hr2x;
-    let f3at2x: f64 = -t30 - t31;
-    let m23: f64 = m33 + 0.25 * hr3x;
-    let t32: f64 = t6 * f3at2x;
-    let f3at1x: f64 = t32 - t7 * hr3x;
-    let f3at1y: f64 = t7 * f3at2x + t6 * hr3x;
-    let m13: f64 = m23 + 0.3 * f3at1y;
-    let f4at3y: f64 = t26 - t25;
-    let m34: f64 = 0.2 * f4at3y - m44;
-    let f4at2x: f64 = t31 - s3 * f4at3y;
-    let t33: f64 = c3 * f4at3y;
-    let f4at2y: f64 = t29 + t33;
-    let m24: f64 = m34 + 0.25 * f4at2y;
-    let t34: f64 = t6 * f4at2x;
-    let f4at1y: f64 = t7 * f4at2x + t6 * f4at2y;
-    let m14: f64 = m24 + 0.3 * f4at1y;
-    let f5at4x: f64 = t24 - t23;
-    let m45: f64 = m55 + 0.15 * hr5x;
-    let t35: f64 = t10 * f5at4x;
-    let f5at3x: f64 = t35 - t11 * hr5x;
-    let t36: f64 = -t10 * hr5x;
-    let f5at3y: f64 = t36 - t11 * f5at4x;
-    let m35: f64 = 0.2 * f5at3y - m45;
-    let f5at2x: f64 = c3 * f5at3x - s3 * f5at3y;
-    let t37: f64 = s3 * f5at3x;
-    let t38: f64 = c3 * f5at3y;
-    let f5at2y: f64 = t37 + t38;
-    let m25: f64 = m35 + 0.25 * f5at2y;
-    let t39: f64 = t6 * f5at2x;
-    let f5at1y: f64 = t7 * f5at2x + t6 * f5at2y;
-    let m15: f64 = m25 + 0.3 * f5at1y;
-    let m56: f64 = -0.004_178_880_000_000_001 * t18 - 0.003_045_026_700_000_000_4;
-    let t40: f64 = t15 * hr6x;
-    let f6at4x: f64 = t40 - t24;
-    let t41: f64 = t14 * hr6x;
-    let f6at4y: f64 = -t22 - t41;
-    let m46: f64 = m56 + 0.15 * f6at4y;
-    let t42: f64 = t10 * f6at4x;
-    let f6at3x: f64 = t42 - t11 * f6at4y;
-    let t43: f64 = -t10 * f6at4y;
-    let f6at3y: f64 = t43 - t11 * f6at4x;
-    let m36: f64 = 0.2 * f6at3y - m46;
-    let f6at2x: f64 = c3 * f6at3x - s3 * f6at3y;
-    let t44: f64 = s3 * f6at3x;
-    let t45: f64 = c3 * f6at3y;
-    let f6at2y: f64 = t44 + t45;
-    let m26: f64 = m36 + 0.25 * f6at2y;
-    let t46: f64 = t6 * f6at2x;
-    let f6at1y: f64 = t7 * f6at2x + t6 * f6at2y;
-    let m16: f64 = m26 + 0.3 * f6at1y;
     let a1x: f64 = 9.81 * (t1 + t2);
     let a1y: f64 = 9.81 * t3;
-    let t47: f64 = a1x - 0.3 * qd[0] * qd[0];
-    let t48: f64 = t6 * t47;
-    let t49: f64 = t7 * a1y;
-    let a2x: f64 = t48 + t49;
-    let t50: f64 = t6 * a1y;
-    let a2y: f64 = t50 - t7 * t47;
+    let t4: f64 = a1x - 0.3 * qd[0] * qd[0];
+    let t5: f64 = 0.939_692_620_785_908_4 * s2;
+    let t6: f64 = 0.342_020_143_325_668_7 * c2;
+    let t7: f64 = 0.939_692_620_785_908_4 * c2 + 0.342_020_143_325_668_7 * s2;
+    let t8: f64 = t5 - t6;
+    let t9: f64 = t4 * t7;
+    let t10: f64 = a1y * t8;
+    let a2x: f64 = t9 + t10;
+    let t11: f64 = -t4 * t8;
+    let t12: f64 = a1y * t7;
+    let a2y: f64 = t11 + t12;
     let w2z: f64 = qd[0] + qd[1];
-    let t51: f64 = w2z * w2z;
-    let t52: f64 = a2x - 0.25 * t51;
-    let t53: f64 = c3 * t52;
-    let t54: f64 = s3 * a2y;
-    let a3x: f64 = t53 + t54;
-    let a3y: f64 = c3 * a2y - s3 * t52;
+    let t13: f64 = w2z * w2z;
+    let t14: f64 = -0.25 * t13;
+    let t15: f64 = a2x + t14;
+    let a3x: f64 = c3 * t15 + s3 * a2y;
+    let a3y: f64 = c3 * a2y - s3 * t15;
     let w3z: f64 = qd[2] + w2z;
-    let t55: f64 = w3z * w3z;
-    let t56: f64 = a3x - 0.2 * t55;
-    let t57: f64 = t10 * t56;
-    let t58: f64 = -t11 * a3y;
-    let a4x: f64 = t57 + t58;
-    let t59: f64 = t10 * a3y;
-    let a4y: f64 = -t11 * t56 - t59;
+    let t16: f64 = w3z * w3z;
+    let t17: f64 = -0.2 * t16;
+    let t18: f64 = a3x + t17;
+    let t19: f64 = 0.866_025_403_784_438_7 * s4;
+    let t20: f64 = 0.499_999_999_999_999_94 * c4;
+    let t21: f64 = 0.866_025_403_784_438_7 * c4 - 0.499_999_999_999_999_94 * s4;
+    let t22: f64 = t19 + t20;
+    let a4x: f64 = t18 * t21 - a3y * t22;
+    let a4y: f64 = -t18 * t22 - a3y * t21;
     let w4z: f64 = qd[3] - w3z;
-    let t60: f64 = w4z * w4z;
-    let t61: f64 = a4x - 0.15 * t60;
-    let t62: f64 = t14 * t61;
-    let a5x: f64 = t62 + t15 * a4y;
-    let t63: f64 = t14 * a4y;
-    let a5y: f64 = t63 - t15 * t61;
+    let t23: f64 = w4z * w4z;
+    let t24: f64 = -0.15 * t23;
+    let t25: f64 = a4x + t24;
+    let t26: f64 = 0.965_925_826_289_068_3 * s5;
+    let t27: f64 = 0.258_819_045_102_520_74 * c5;
+    let t28: f64 = 0.965_925_826_289_068_3 * c5 + 0.258_819_045_102_520_74 * s5;
+    let t29: f64 = t26 - t27;
+    let a5x: f64 = t25 * t28 + a4y * t29;
+    let a5y: f64 = a4y * t28 - t25 * t29;
     let w5z: f64 = qd[4] + w4z;
-    let t64: f64 = w5z * w5z;
-    let t65: f64 = a5x - 0.12 * t64;
-    let t66: f64 = t18 * t65;
-    let a6x: f64 = t66 - t19 * a5y;
-    let t67: f64 = -t18 * a5y;
-    let a6y: f64 = t67 - t19 * t65;
+    let t30: f64 = w5z * w5z;
+    let t31: f64 = -0.12 * t30;
+    let t32: f64 = a5x + t31;
+    let t33: f64 = 0.996_194_698_091_745_5 * s6;
+    let t34: f64 = 0.087_155_742_747_658_17 * c6;
+    let t35: f64 = 0.996_194_698_091_745_5 * c6 - 0.087_155_742_747_658_17 * s6;
+    let t36: f64 = t33 + t34;
+    let a6x: f64 = t32 * t35 - a5y * t36;
+    let a6y: f64 = -t32 * t36 - a5y * t35;
     let w6z: f64 = qd[5] - w5z;
-    let ac6x: f64 = a6x - 0.063_826_979_472_140_76 * w6z * w6z;
+    let t37: f64 = -0.063_826_979_472_140_76 * w6z * w6z;
+    let ac6x: f64 = a6x + t37;
     let f6x: f64 = 0.545_600_000_000_000_1 * ac6x;
     let f6y: f64 = 0.545_600_000_000_000_1 * a6y;
     let tau6: f64 = 0.034_824_000_000_000_01 * a6y;
-    let t68: f64 = t18 * f6x;
-    let t69: f64 = t18 * f6y;
-    let t70: f64 = t19 * f6x + t69;
-    let ac5x: f64 = a5x - 0.06 * t64;
-    let f5x: f64 = t68 - t19 * f6y + 0.5184 * ac5x;
-    let f5y: f64 = 0.5184 * a5y - t70;
-    let tau5: f64 = -tau6 - 0.12 * t70 + 0.031_103_999_999_999_996 * a5y;
-    let t71: f64 = t14 * f5x;
-    let t72: f64 = t14 * f5y;
-    let t73: f64 = t15 * f5x + t72;
-    let ac4x: f64 = a4x - 0.075 * t60;
-    let f4x: f64 = t71 - t15 * f5y + 0.648 * ac4x;
-    let f4y: f64 = t73 + 0.648 * a4y;
-    let tau4: f64 = tau5 + 0.15 * t73 + 0.0486 * a4y;
-    let t74: f64 = t10 * f4x;
-    let t75: f64 = t10 * f4y;
-    let t76: f64 = t11 * f4x + t75;
-    let ac3x: f64 = a3x - 0.1 * t55;
-    let t77: f64 = 0.864 * a3y;
-    let f3x: f64 = t74 - t11 * f4y + 0.864 * ac3x;
-    let f3y: f64 = t77 - t76;
-    let tau3: f64 = -tau4 - 0.2 * t76 + 0.0864 * a3y;
-    let t78: f64 = c3 * f3x;
-    let t79: f64 = -s3 * f3y;
-    let t80: f64 = s3 * f3x;
-    let t81: f64 = c3 * f3y;
-    let t82: f64 = t80 + t81;
-    let ac2x: f64 = a2x - 0.125 * t51;
-    let f2x: f64 = t78 + t79 + 1.08 * ac2x;
-    let f2y: f64 = t82 + 1.08 * a2y;
-    let tau2: f64 = tau3 + 0.25 * t82 + 0.135 * a2y;
-    let tau1: f64 = tau2 + 0.3 * (t7 * f2x + t6 * f2y) + 1.907_064 * t3;
+    let t38: f64 = t36 * f6x + t35 * f6y;
+    let t39: f64 = -0.06 * t30;
+    let ac5x: f64 = a5x + t39;
+    let f5x: f64 = t35 * f6x - t36 * f6y + 0.5184 * ac5x;
+    let f5y: f64 = 0.5184 * a5y - t38;
+    let tau5: f64 = -tau6 - 0.12 * t38 + 0.031_103_999_999_999_996 * a5y;
+    let t40: f64 = t29 * f5x + t28 * f5y;
+    let t41: f64 = -0.075 * t23;
+    let ac4x: f64 = a4x + t41;
+    let f4x: f64 = t28 * f5x - t29 * f5y + 0.648 * ac4x;
+    let f4y: f64 = t40 + 0.648 * a4y;
+    let tau4: f64 = tau5 + 0.15 * t40 + 0.0486 * a4y;
+    let t42: f64 = t22 * f4x + t21 * f4y;
+    let t43: f64 = -0.1 * t16;
+    let ac3x: f64 = a3x + t43;
+    let f3x: f64 = t21 * f4x - t22 * f4y + 0.864 * ac3x;
+    let f3y: f64 = 0.864 * a3y - t42;
+    let tau3: f64 = -tau4 - 0.2 * t42 + 0.0864 * a3y;
+    let t44: f64 = s3 * f3x + c3 * f3y;
+    let t45: f64 = -0.125 * t13;
+    let ac2x: f64 = a2x + t45;
+    let f2x: f64 = c3 * f3x - s3 * f3y + 1.08 * ac2x;
+    let f2y: f64 = t44 + 1.08 * a2y;
+    let tau2: f64 = tau3 + 0.25 * t44 + 0.135 * a2y;
+    let tau1: f64 = tau2 + 0.3 * (t8 * f2x + t7 * f2y) + 1.907_064 * t3;
+    let hr6x: f64 = 0.034_824_000_000_000_01 * t35;
+    let t46: f64 = 0.034_824_000_000_000_01 * t36;
+    let hc5x: f64 = hr6x + 0.096_576;
+    let m55: f64 = 0.008_357_760_000_000_002 * t35 + 0.013_459_106_699_999_999;
+    let t47: f64 = t29 * t46;
+    let hr5x: f64 = t28 * hc5x + t47;
+    let t48: f64 = t29 * hc5x;
+    let t49: f64 = t28 * t46;
+    let hr5y: f64 = t48 - t49;
+    let hc4x: f64 = hr5x + 0.2082;
+    let m44: f64 = m55 + 0.3 * hr5x + 0.028_886_4;
+    let t50: f64 = t21 * hc4x;
+    let t51: f64 = t22 * hr5y;
+    let hr4x: f64 = t50 - t51;
+    let hr4y: f64 = -t22 * hc4x - t21 * hr5y;
+    let hc3x: f64 = hr4x + 0.428_800_000_000_000_07;
+    let m33: f64 = m44 + 0.4 * hr4x + 0.080_115_200_000_000_01;
+    let t52: f64 = s3 * hr4y;
+    let hr3x: f64 = c3 * hc3x - t52;
+    let t53: f64 = s3 * hc3x;
+    let t54: f64 = c3 * hr4y;
+    let hr3y: f64 = t53 + t54;
+    let hc2x: f64 = hr3x + 0.779;
+    let m22: f64 = m33 + 0.5 * hr3x + 0.183_644;
+    let hr2x: f64 = t7 * hc2x - t8 * hr3y;
+    let m11: f64 = m22 + 0.6 * hr2x + 0.368_092_8;
+    let m12: f64 = m22 + 0.3 * hr2x;
+    let f3at2x: f64 = -t53 - t54;
+    let m23: f64 = m33 + 0.25 * hr3x;
+    let f3at1y: f64 = t8 * f3at2x + t7 * hr3x;
+    let m13: f64 = m23 + 0.3 * f3at1y;
+    let f4at3y: f64 = t51 - t50;
+    let m34: f64 = 0.2 * f4at3y - m44;
+    let f4at2x: f64 = t54 - s3 * f4at3y;
+    let f4at2y: f64 = t52 + c3 * f4at3y;
+    let m24: f64 = m34 + 0.25 * f4at2y;
+    let f4at1y: f64 = t8 * f4at2x + t7 * f4at2y;
+    let m14: f64 = m24 + 0.3 * f4at1y;
+    let f5at4x: f64 = t49 - t48;
+    let m45: f64 = m55 + 0.15 * hr5x;
+    let f5at3x: f64 = t21 * f5at4x - t22 * hr5x;
+    let f5at3y: f64 = -t22 * f5at4x - t21 * hr5x;
+    let m35: f64 = 0.2 * f5at3y - m45;
+    let f5at2x: f64 = c3 * f5at3x - s3 * f5at3y;
+    let f5at2y: f64 = s3 * f5at3x + c3 * f5at3y;
+    let m25: f64 = m35 + 0.25 * f5at2y;
+    let f5at1y: f64 = t8 * f5at2x + t7 * f5at2y;
+    let m15: f64 = m25 + 0.3 * f5at1y;
+    let m56: f64 = -0.004_178_880_000_000_001 * t35 - 0.003_045_026_700_000_000_4;
+    let f6at4x: f64 = t29 * hr6x - t49;
+    let f6at4y: f64 = -t47 - t28 * hr6x;
+    let m46: f64 = m56 + 0.15 * f6at4y;
+    let f6at3x: f64 = t21 * f6at4x - t22 * f6at4y;
+    let f6at3y: f64 = -t22 * f6at4x - t21 * f6at4y;
+    let m36: f64 = 0.2 * f6at3y - m46;
+    let f6at2x: f64 = c3 * f6at3x - s3 * f6at3y;
+    let f6at2y: f64 = s3 * f6at3x + c3 * f6at3y;
+    let m26: f64 = m36 + 0.25 * f6at2y;
+    let f6at1y: f64 = t8 * f6at2x + t7 * f6at2y;
+    let m16: f64 = m26 + 0.3 * f6at1y;
     let inv_d1: f64 = 1.0 / m11;
     let l21: f64 = m12 * inv_d1;
     let l31: f64 = m13 * inv_d1;
@@ -2519,34 +2491,24 @@ pub fn forward_dynamics_derivatives(
     let l61: f64 = m16 * inv_d1;
     let d2: f64 = m22 - m11 * l21 * l21;
     let inv_d2: f64 = 1.0 / d2;
-    let t83: f64 = m23 - m11 * l21 * l31;
-    let l32: f64 = inv_d2 * t83;
-    let t84: f64 = m24 - m11 * l21 * l41;
-    let l42: f64 = inv_d2 * t84;
-    let t85: f64 = m25 - m11 * l21 * l51;
-    let l52: f64 = inv_d2 * t85;
-    let t86: f64 = m26 - m11 * l21 * l61;
-    let l62: f64 = inv_d2 * t86;
+    let l32: f64 = inv_d2 * (m23 - m11 * l21 * l31);
+    let l42: f64 = inv_d2 * (m24 - m11 * l21 * l41);
+    let l52: f64 = inv_d2 * (m25 - m11 * l21 * l51);
+    let l62: f64 = inv_d2 * (m26 - m11 * l21 * l61);
     let d3: f64 = m33 - m11 * l31 * l31 - d2 * l32 * l32;
     let inv_d3: f64 = 1.0 / d3;
-    let t87: f64 = m34 - m11 * l31 * l41 - d2 * l32 * l42;
-    let l43: f64 = inv_d3 * t87;
-    let t88: f64 = m35 - m11 * l31 * l51 - d2 * l32 * l52;
-    let l53: f64 = inv_d3 * t88;
-    let t89: f64 = m36 - m11 * l31 * l61 - d2 * l32 * l62;
-    let l63: f64 = inv_d3 * t89;
+    let l43: f64 = inv_d3 * (m34 - m11 * l31 * l41 - d2 * l32 * l42);
+    let l53: f64 = inv_d3 * (m35 - m11 * l31 * l51 - d2 * l32 * l52);
+    let l63: f64 = inv_d3 * (m36 - m11 * l31 * l61 - d2 * l32 * l62);
     let d4: f64 = m44 - m11 * l41 * l41 - d2 * l42 * l42 - d3 * l43 * l43;
     let inv_d4: f64 = 1.0 / d4;
-    let t90: f64 = m45 - m11 * l41 * l51 - d2 * l42 * l52 - d3 * l43 * l53;
-    let l54: f64 = inv_d4 * t90;
-    let t91: f64 = m46 - m11 * l41 * l61 - d2 * l42 * l62 - d3 * l43 * l63;
-    let l64: f64 = inv_d4 * t91;
+    let l54: f64 = inv_d4 * (m45 - m11 * l41 * l51 - d2 * l42 * l52 - d3 * l43 * l53);
+    let l64: f64 = inv_d4 * (m46 - m11 * l41 * l61 - d2 * l42 * l62 - d3 * l43 * l63);
     let d5: f64 = m55 - m11 * l51 * l51 - d2 * l52 * l52 - d3 * l53 * l53
         - d4 * l54 * l54;
     let inv_d5: f64 = 1.0 / d5;
-    let t92: f64 = m56 - m11 * l51 * l61 - d2 * l52 * l62 - d3 * l53 * l63
-        - d4 * l54 * l64;
-    let l65: f64 = inv_d5 * t92;
+    let l65: f64 = inv_d5
+        * (m56 - m11 * l51 * l61 - d2 * l52 * l62 - d3 * l53 * l63 - d4 * l54 * l64);
     let d6: f64 = 0.003_045_026_700_000_000_4 - m11 * l61 * l61 - d2 * l62 * l62
         - d3 * l63 * l63 - d4 * l64 * l64 - d5 * l65 * l65;
     let dqdd6_dtau6: f64 = 1.0 / d6;
@@ -2561,1139 +2523,569 @@ pub fn forward_dynamics_derivatives(
     let qdd4: f64 = inv_d4 * z4 - l54 * qdd5 - l64 * qdd6;
     let qdd3: f64 = inv_d3 * z3 - l43 * qdd4 - l53 * qdd5 - l63 * qdd6;
     let qdd2: f64 = inv_d2 * z2 - l32 * qdd3 - l42 * qdd4 - l52 * qdd5 - l62 * qdd6;
-    let t93: f64 = -t1 - t2;
-    let da1y_dq1: f64 = 9.81 * t93;
-    let da2x_dq1: f64 = t50 + t7 * da1y_dq1;
-    let da2y_dq1: f64 = t6 * da1y_dq1 - t49;
-    let da3x_dq1: f64 = c3 * da2x_dq1 + s3 * da2y_dq1;
-    let da3y_dq1: f64 = c3 * da2y_dq1 - s3 * da2x_dq1;
-    let da4x_dq1: f64 = t10 * da3x_dq1 - t11 * da3y_dq1;
-    let da4y_dq1: f64 = -t11 * da3x_dq1 - t10 * da3y_dq1;
-    let da5x_dq1: f64 = t14 * da4x_dq1 + t15 * da4y_dq1;
-    let da5y_dq1: f64 = t14 * da4y_dq1 - t15 * da4x_dq1;
-    let da6x_dq1: f64 = t18 * da5x_dq1 - t19 * da5y_dq1;
-    let da6y_dq1: f64 = -t19 * da5x_dq1 - t18 * da5y_dq1;
-    let df6x_dq1: f64 = 0.545_600_000_000_000_1 * da6x_dq1;
-    let df6y_dq1: f64 = 0.545_600_000_000_000_1 * da6y_dq1;
-    let dtau6_dq1: f64 = 0.034_824_000_000_000_01 * da6y_dq1;
-    let t94: f64 = t19 * df6x_dq1 + t18 * df6y_dq1;
-    let df5x_dq1: f64 = t18 * df6x_dq1 - t19 * df6y_dq1 + 0.5184 * da5x_dq1;
-    let df5y_dq1: f64 = 0.5184 * da5y_dq1 - t94;
-    let dtau5_dq1: f64 = -dtau6_dq1 - 0.12 * t94 + 0.031_103_999_999_999_996 * da5y_dq1;
-    let t95: f64 = t15 * df5x_dq1 + t14 * df5y_dq1;
-    let df4x_dq1: f64 = t14 * df5x_dq1 - t15 * df5y_dq1 + 0.648 * da4x_dq1;
-    let df4y_dq1: f64 = t95 + 0.648 * da4y_dq1;
-    let dtau4_dq1: f64 = dtau5_dq1 + 0.15 * t95 + 0.0486 * da4y_dq1;
-    let t96: f64 = t11 * df4x_dq1 + t10 * df4y_dq1;
-    let df3x_dq1: f64 = t10 * df4x_dq1 - t11 * df4y_dq1 + 0.864 * da3x_dq1;
-    let df3y_dq1: f64 = 0.864 * da3y_dq1 - t96;
-    let dtau3_dq1: f64 = -dtau4_dq1 - 0.2 * t96 + 0.0864 * da3y_dq1;
-    let t97: f64 = s3 * df3x_dq1 + c3 * df3y_dq1;
-    let df2x_dq1: f64 = c3 * df3x_dq1 - s3 * df3y_dq1 + 1.08 * da2x_dq1;
-    let df2y_dq1: f64 = t97 + 1.08 * da2y_dq1;
-    let dtau2_dq1: f64 = dtau3_dq1 + 0.25 * t97 + 0.135 * da2y_dq1;
-    let dtau1_dq1: f64 = dtau2_dq1 + 0.3 * (t7 * df2x_dq1 + t6 * df2y_dq1)
-        + 1.907_064 * t93;
-    let dz2_dq1: f64 = l21 * dtau1_dq1 - dtau2_dq1;
-    let dz3_dq1: f64 = l31 * dtau1_dq1 - dtau3_dq1 - l32 * dz2_dq1;
-    let dz4_dq1: f64 = l41 * dtau1_dq1 - dtau4_dq1 - l42 * dz2_dq1 - l43 * dz3_dq1;
-    let dz5_dq1: f64 = l51 * dtau1_dq1 - dtau5_dq1 - l52 * dz2_dq1 - l53 * dz3_dq1
-        - l54 * dz4_dq1;
-    let dz6_dq1: f64 = l61 * dtau1_dq1 - dtau6_dq1 - l62 * dz2_dq1 - l63 * dz3_dq1
-        - l64 * dz4_dq1 - l65 * dz5_dq1;
-    let dqdd6_dq1: f64 = dqdd6_dtau6 * dz6_dq1;
-    let dqdd5_dq1: f64 = inv_d5 * dz5_dq1 - l65 * dqdd6_dq1;
-    let dqdd4_dq1: f64 = inv_d4 * dz4_dq1 - l54 * dqdd5_dq1 - l64 * dqdd6_dq1;
-    let dqdd3_dq1: f64 = inv_d3 * dz3_dq1 - l43 * dqdd4_dq1 - l53 * dqdd5_dq1
+    let qdd1: f64 = inv_d1 * z1 - l21 * qdd2 - l31 * qdd3 - l41 * qdd4 - l51 * qdd5
+        - l61 * qdd6;
+    let t55: f64 = -t1 - t2;
+    let da1y_dq1: f64 = 9.81 * t55;
+    let t56: f64 = t12 + t8 * da1y_dq1;
+    let dac2y_dq1: f64 = t7 * da1y_dq1 - t10;
+    let t57: f64 = c3 * t56 + s3 * dac2y_dq1;
+    let dac3y_dq1: f64 = c3 * dac2y_dq1 - s3 * t56;
+    let t58: f64 = t21 * t57 - t22 * dac3y_dq1;
+    let dac4y_dq1: f64 = -t22 * t57 - t21 * dac3y_dq1;
+    let t59: f64 = t28 * t58 + t29 * dac4y_dq1;
+    let dac5y_dq1: f64 = t28 * dac4y_dq1 - t29 * t58;
+    let dac6y_dq1: f64 = -t36 * t59 - t35 * dac5y_dq1;
+    let t60: f64 = 0.545_600_000_000_000_1 * (t35 * t59 - t36 * dac5y_dq1);
+    let t61: f64 = 0.545_600_000_000_000_1 * dac6y_dq1;
+    let dtau6_dq1: f64 = 0.034_824_000_000_000_01 * dac6y_dq1;
+    let t62: f64 = t36 * t60 + t35 * t61;
+    let t63: f64 = t35 * t60 - t36 * t61 + 0.5184 * t59;
+    let t64: f64 = 0.5184 * dac5y_dq1 - t62;
+    let dtau5_dq1: f64 = -dtau6_dq1 - 0.12 * t62 + 0.031_103_999_999_999_996 * dac5y_dq1;
+    let t65: f64 = t29 * t63 + t28 * t64;
+    let t66: f64 = t28 * t63 - t29 * t64 + 0.648 * t58;
+    let t67: f64 = t65 + 0.648 * dac4y_dq1;
+    let dtau4_dq1: f64 = dtau5_dq1 + 0.15 * t65 + 0.0486 * dac4y_dq1;
+    let t68: f64 = t22 * t66 + t21 * t67;
+    let t69: f64 = t21 * t66 - t22 * t67 + 0.864 * t57;
+    let t70: f64 = 0.864 * dac3y_dq1 - t68;
+    let dtau3_dq1: f64 = -dtau4_dq1 - 0.2 * t68 + 0.0864 * dac3y_dq1;
+    let t71: f64 = s3 * t69 + c3 * t70;
+    let dtau2_dq1: f64 = dtau3_dq1 + 0.25 * t71 + 0.135 * dac2y_dq1;
+    let dtau1_dq1: f64 = dtau2_dq1
+        + 0.3 * (t8 * (c3 * t69 - s3 * t70 + 1.08 * t56) + t7 * (t71 + 1.08 * dac2y_dq1))
+        + 1.907_064 * t55;
+    let t72: f64 = t6 - t5;
+    let t73: f64 = -t19 - t20;
+    let t74: f64 = t27 - t26;
+    let t75: f64 = -t33 - t34;
+    let t76: f64 = 0.6 * qd[0];
+    let t77: f64 = -t7 * t76;
+    let dac2y_dqd1: f64 = t8 * t76;
+    let t78: f64 = 0.5 * w2z;
+    let t79: f64 = 0.4 * w3z;
+    let t80: f64 = 0.3 * w4z;
+    let t81: f64 = 0.24 * w5z;
+    let t82: f64 = 0.127_653_958_944_281_53 * w6z;
+    let t83: f64 = 0.12 * w5z;
+    let t84: f64 = 0.15 * w4z;
+    let t85: f64 = -0.2 * w3z;
+    let t86: f64 = t77 - t78;
+    let t87: f64 = c3 * t86 + s3 * dac2y_dqd1;
+    let dac3y_dqd1: f64 = c3 * dac2y_dqd1 - s3 * t86;
+    let t88: f64 = t87 - t79;
+    let t89: f64 = t21 * t88 - t22 * dac3y_dqd1;
+    let dac4y_dqd1: f64 = -t22 * t88 - t21 * dac3y_dqd1;
+    let t90: f64 = t80 + t89;
+    let t91: f64 = t28 * t90 + t29 * dac4y_dqd1;
+    let dac5y_dqd1: f64 = t28 * dac4y_dqd1 - t29 * t90;
+    let t92: f64 = t81 + t91;
+    let dac6y_dqd1: f64 = -t36 * t92 - t35 * dac5y_dqd1;
+    let t93: f64 = 0.545_600_000_000_000_1 * (t35 * t92 - t36 * dac5y_dqd1 - t82);
+    let t94: f64 = 0.545_600_000_000_000_1 * dac6y_dqd1;
+    let dtau6_dqd1: f64 = 0.034_824_000_000_000_01 * dac6y_dqd1;
+    let t95: f64 = t36 * t93 + t35 * t94;
+    let t96: f64 = t35 * t93 - t36 * t94 + 0.5184 * (t83 + t91);
+    let t97: f64 = 0.5184 * dac5y_dqd1 - t95;
+    let dtau5_dqd1: f64 = -dtau6_dqd1 - 0.12 * t95
+        + 0.031_103_999_999_999_996 * dac5y_dqd1;
+    let t98: f64 = t29 * t96 + t28 * t97;
+    let t99: f64 = t28 * t96 - t29 * t97 + 0.648 * (t84 + t89);
+    let t100: f64 = t98 + 0.648 * dac4y_dqd1;
+    let dtau4_dqd1: f64 = dtau5_dqd1 + 0.15 * t98 + 0.0486 * dac4y_dqd1;
+    let t101: f64 = t22 * t99 + t21 * t100;
+    let t102: f64 = t21 * t99 - t22 * t100 + 0.864 * (t85 + t87);
+    let t103: f64 = 0.864 * dac3y_dqd1 - t101;
+    let dtau3_dqd1: f64 = -dtau4_dqd1 - 0.2 * t101 + 0.0864 * dac3y_dqd1;
+    let t104: f64 = s3 * t102 + c3 * t103;
+    let dtau2_dqd1: f64 = dtau3_dqd1 + 0.25 * t104 + 0.135 * dac2y_dqd1;
+    let dtau1_dqd1: f64 = dtau2_dqd1
+        + 0.3
+            * (t8 * (c3 * t102 - s3 * t103 + 1.08 * (t77 - 0.25 * w2z))
+                + t7 * (t104 + 1.08 * dac2y_dqd1));
+    let t105: f64 = -c3 * t78;
+    let dac3y_dqd2: f64 = s3 * t78;
+    let t106: f64 = t105 - t79;
+    let t107: f64 = t21 * t106 - t22 * dac3y_dqd2;
+    let dac4y_dqd2: f64 = -t22 * t106 - t21 * dac3y_dqd2;
+    let t108: f64 = t80 + t107;
+    let t109: f64 = t28 * t108 + t29 * dac4y_dqd2;
+    let dac5y_dqd2: f64 = t28 * dac4y_dqd2 - t29 * t108;
+    let t110: f64 = t81 + t109;
+    let dac6y_dqd2: f64 = -t36 * t110 - t35 * dac5y_dqd2;
+    let t111: f64 = 0.545_600_000_000_000_1 * (t35 * t110 - t36 * dac5y_dqd2 - t82);
+    let t112: f64 = 0.545_600_000_000_000_1 * dac6y_dqd2;
+    let dtau6_dqd2: f64 = 0.034_824_000_000_000_01 * dac6y_dqd2;
+    let t113: f64 = t36 * t111 + t35 * t112;
+    let t114: f64 = t35 * t111 - t36 * t112 + 0.5184 * (t83 + t109);
+    let t115: f64 = 0.5184 * dac5y_dqd2 - t113;
+    let dtau5_dqd2: f64 = -dtau6_dqd2 - 0.12 * t113
+        + 0.031_103_999_999_999_996 * dac5y_dqd2;
+    let t116: f64 = t29 * t114 + t28 * t115;
+    let t117: f64 = t28 * t114 - t29 * t115 + 0.648 * (t84 + t107);
+    let t118: f64 = t116 + 0.648 * dac4y_dqd2;
+    let dtau4_dqd2: f64 = dtau5_dqd2 + 0.15 * t116 + 0.0486 * dac4y_dqd2;
+    let t119: f64 = t22 * t117 + t21 * t118;
+    let t120: f64 = t21 * t117 - t22 * t118 + 0.864 * (t85 + t105);
+    let t121: f64 = 0.864 * dac3y_dqd2 - t119;
+    let dtau3_dqd2: f64 = -dtau4_dqd2 - 0.2 * t119 + 0.0864 * dac3y_dqd2;
+    let t122: f64 = s3 * t120 + c3 * t121;
+    let dtau2_dqd2: f64 = dtau3_dqd2 + 0.25 * t122;
+    let dtau1_dqd2: f64 = dtau2_dqd2
+        + 0.3 * (t8 * (c3 * t120 - s3 * t121 - 0.27 * w2z) + t7 * t122);
+    let t123: f64 = -t21 * t79;
+    let dac4y_dqd3: f64 = t22 * t79;
+    let t124: f64 = t80 + t123;
+    let t125: f64 = t28 * t124 + t29 * dac4y_dqd3;
+    let dac5y_dqd3: f64 = t28 * dac4y_dqd3 - t29 * t124;
+    let t126: f64 = t81 + t125;
+    let dac6y_dqd3: f64 = -t36 * t126 - t35 * dac5y_dqd3;
+    let t127: f64 = 0.545_600_000_000_000_1 * (t35 * t126 - t36 * dac5y_dqd3 - t82);
+    let t128: f64 = 0.545_600_000_000_000_1 * dac6y_dqd3;
+    let dtau6_dqd3: f64 = 0.034_824_000_000_000_01 * dac6y_dqd3;
+    let t129: f64 = t36 * t127 + t35 * t128;
+    let t130: f64 = t35 * t127 - t36 * t128 + 0.5184 * (t83 + t125);
+    let t131: f64 = 0.5184 * dac5y_dqd3 - t129;
+    let dtau5_dqd3: f64 = -dtau6_dqd3 - 0.12 * t129
+        + 0.031_103_999_999_999_996 * dac5y_dqd3;
+    let t132: f64 = t29 * t130 + t28 * t131;
+    let t133: f64 = t28 * t130 - t29 * t131 + 0.648 * (t84 + t123);
+    let t134: f64 = t132 + 0.648 * dac4y_dqd3;
+    let dtau4_dqd3: f64 = dtau5_dqd3 + 0.15 * t132 + 0.0486 * dac4y_dqd3;
+    let t135: f64 = t22 * t133 + t21 * t134;
+    let dtau3_dqd3: f64 = -dtau4_dqd3 - 0.2 * t135;
+    let t136: f64 = t21 * t133 - t22 * t134 - 0.1728 * w3z;
+    let t137: f64 = s3 * t136 - c3 * t135;
+    let dtau2_dqd3: f64 = dtau3_dqd3 + 0.25 * t137;
+    let dtau1_dqd3: f64 = dtau2_dqd3 + 0.3 * (t8 * (c3 * t136 + s3 * t135) + t7 * t137);
+    let t138: f64 = -t28 * t80;
+    let dac5y_dqd4: f64 = t29 * t80;
+    let t139: f64 = t138 - t81;
+    let dac6y_dqd4: f64 = -t36 * t139 - t35 * dac5y_dqd4;
+    let t140: f64 = 0.545_600_000_000_000_1 * (t82 + t35 * t139 - t36 * dac5y_dqd4);
+    let t141: f64 = 0.545_600_000_000_000_1 * dac6y_dqd4;
+    let dtau6_dqd4: f64 = 0.034_824_000_000_000_01 * dac6y_dqd4;
+    let t142: f64 = t36 * t140 + t35 * t141;
+    let t143: f64 = t35 * t140 - t36 * t141 + 0.5184 * (t138 - t83);
+    let t144: f64 = 0.5184 * dac5y_dqd4 - t142;
+    let dtau5_dqd4: f64 = -dtau6_dqd4 - 0.12 * t142
+        + 0.031_103_999_999_999_996 * dac5y_dqd4;
+    let t145: f64 = t29 * t143 + t28 * t144;
+    let dtau4_dqd4: f64 = dtau5_dqd4 + 0.15 * t145;
+    let t146: f64 = t28 * t143 - t29 * t144 - 0.0972 * w4z;
+    let t147: f64 = t21 * t146 - t22 * t145;
+    let t148: f64 = t22 * t146 + t21 * t145;
+    let dtau3_dqd4: f64 = -dtau4_dqd4 - 0.2 * t148;
+    let t149: f64 = s3 * t147 - c3 * t148;
+    let dtau2_dqd4: f64 = dtau3_dqd4 + 0.25 * t149;
+    let dtau1_dqd4: f64 = dtau2_dqd4 + 0.3 * (t8 * (c3 * t147 + s3 * t148) + t7 * t149);
+    let dac6y_dqd5: f64 = t36 * t81;
+    let t150: f64 = 0.545_600_000_000_000_1 * (t82 - t35 * t81);
+    let t151: f64 = 0.545_600_000_000_000_1 * dac6y_dqd5;
+    let dtau6_dqd5: f64 = 0.034_824_000_000_000_01 * dac6y_dqd5;
+    let t152: f64 = t36 * t150 + t35 * t151;
+    let dtau5_dqd5: f64 = -dtau6_dqd5 - 0.12 * t152;
+    let t153: f64 = t35 * t150 - t36 * t151 - 0.062_207_999_999_999_99 * w5z;
+    let t154: f64 = t28 * t153 + t29 * t152;
+    let t155: f64 = t29 * t153 - t28 * t152;
+    let dtau4_dqd5: f64 = dtau5_dqd5 + 0.15 * t155;
+    let t156: f64 = t21 * t154 - t22 * t155;
+    let t157: f64 = t22 * t154 + t21 * t155;
+    let dtau3_dqd5: f64 = -dtau4_dqd5 - 0.2 * t157;
+    let t158: f64 = s3 * t156 - c3 * t157;
+    let dtau2_dqd5: f64 = dtau3_dqd5 + 0.25 * t158;
+    let dtau1_dqd5: f64 = dtau2_dqd5 + 0.3 * (t8 * (c3 * t156 + s3 * t157) + t7 * t158);
+    let t159: f64 = 0.069_648_000_000_000_02 * w6z;
+    let t160: f64 = t35 * t159;
+    let t161: f64 = t36 * t159;
+    let dtau5_dqd6: f64 = 0.12 * t161;
+    let t162: f64 = -t28 * t160 - t29 * t161;
+    let t163: f64 = t28 * t161 - t29 * t160;
+    let dtau4_dqd6: f64 = dtau5_dqd6 + 0.15 * t163;
+    let t164: f64 = t21 * t162 - t22 * t163;
+    let t165: f64 = t22 * t162 + t21 * t163;
+    let dtau3_dqd6: f64 = -dtau4_dqd6 - 0.2 * t165;
+    let t166: f64 = s3 * t164 - c3 * t165;
+    let dtau2_dqd6: f64 = dtau3_dqd6 + 0.25 * t166;
+    let dtau1_dqd6: f64 = dtau2_dqd6 + 0.3 * (t8 * (c3 * t164 + s3 * t165) + t7 * t166);
+    let t167: f64 = a1y + 0.3 * qdd1;
+    let t168: f64 = t9 + t8 * t167;
+    let t169: f64 = t7 * t167;
+    let t170: f64 = t11 + t169;
+    let dw2z: f64 = qdd2 + qdd1;
+    let t171: f64 = t14 + t168;
+    let t172: f64 = t170 + 0.25 * dw2z;
+    let t173: f64 = c3 * t171;
+    let t174: f64 = s3 * t172;
+    let t175: f64 = t173 + t174;
+    let t176: f64 = c3 * t172 - s3 * t171;
+    let dw3z: f64 = qdd3 + dw2z;
+    let t177: f64 = t17 + t175;
+    let t178: f64 = t176 + 0.2 * dw3z;
+    let t179: f64 = t21 * t177;
+    let t180: f64 = t179 - t22 * t178;
+    let t181: f64 = -t21 * t178;
+    let t182: f64 = t181 - t22 * t177;
+    let dw4z: f64 = qdd4 - dw3z;
+    let t183: f64 = t24 + t180;
+    let t184: f64 = t182 + 0.15 * dw4z;
+    let t185: f64 = t28 * t183;
+    let t186: f64 = t185 + t29 * t184;
+    let t187: f64 = t28 * t184;
+    let t188: f64 = t187 - t29 * t183;
+    let dw5z: f64 = qdd5 + dw4z;
+    let t189: f64 = t31 + t186;
+    let t190: f64 = t188 + 0.12 * dw5z;
+    let t191: f64 = t35 * t189;
+    let t192: f64 = -t35 * t190;
+    let dw6z: f64 = qdd6 - dw5z;
+    let ac6y: f64 = t192 - t36 * t189 + 0.063_826_979_472_140_76 * dw6z;
+    let t193: f64 = 0.545_600_000_000_000_1 * (t37 + t191 - t36 * t190);
+    let t194: f64 = 0.545_600_000_000_000_1 * ac6y;
+    let t195: f64 = t35 * t193;
+    let t196: f64 = t35 * t194;
+    let ac5y: f64 = t188 + 0.06 * dw5z;
+    let t197: f64 = t195 - t36 * t194 + 0.5184 * (t39 + t186);
+    let t198: f64 = 0.5184 * ac5y - (t36 * t193 + t196);
+    let t199: f64 = t28 * t197;
+    let t200: f64 = t28 * t198;
+    let ac4y: f64 = t182 + 0.075 * dw4z;
+    let t201: f64 = t199 - t29 * t198 + 0.648 * (t41 + t180);
+    let t202: f64 = t29 * t197 + t200 + 0.648 * ac4y;
+    let t203: f64 = t21 * t201;
+    let t204: f64 = t21 * t202;
+    let ac3y: f64 = t176 + 0.1 * dw3z;
+    let t205: f64 = t203 - t22 * t202 + 0.864 * (t43 + t175);
+    let t206: f64 = 0.864 * ac3y - (t22 * t201 + t204);
+    let t207: f64 = c3 * t205;
+    let t208: f64 = -s3 * t206;
+    let t209: f64 = s3 * t205;
+    let t210: f64 = c3 * t206;
+    let ac2y: f64 = t170 + 0.125 * dw2z;
+    let t211: f64 = t4 * t72 + t169;
+    let dac2y_dq2: f64 = t72 * t167 - t9;
+    let t212: f64 = c3 * t211 + s3 * dac2y_dq2;
+    let dac3y_dq2: f64 = c3 * dac2y_dq2 - s3 * t211;
+    let t213: f64 = t21 * t212 - t22 * dac3y_dq2;
+    let dac4y_dq2: f64 = -t22 * t212 - t21 * dac3y_dq2;
+    let t214: f64 = t28 * t213 + t29 * dac4y_dq2;
+    let dac5y_dq2: f64 = t28 * dac4y_dq2 - t29 * t213;
+    let dac6y_dq2: f64 = -t36 * t214 - t35 * dac5y_dq2;
+    let t215: f64 = 0.545_600_000_000_000_1 * (t35 * t214 - t36 * dac5y_dq2);
+    let t216: f64 = 0.545_600_000_000_000_1 * dac6y_dq2;
+    let dtau6_dq2: f64 = 0.034_824_000_000_000_01 * dac6y_dq2;
+    let t217: f64 = t36 * t215 + t35 * t216;
+    let t218: f64 = t35 * t215 - t36 * t216 + 0.5184 * t214;
+    let t219: f64 = 0.5184 * dac5y_dq2 - t217;
+    let dtau5_dq2: f64 = -dtau6_dq2 - 0.12 * t217
+        + 0.031_103_999_999_999_996 * dac5y_dq2;
+    let t220: f64 = t29 * t218 + t28 * t219;
+    let t221: f64 = t28 * t218 - t29 * t219 + 0.648 * t213;
+    let t222: f64 = t220 + 0.648 * dac4y_dq2;
+    let dtau4_dq2: f64 = dtau5_dq2 + 0.15 * t220 + 0.0486 * dac4y_dq2;
+    let t223: f64 = t22 * t221 + t21 * t222;
+    let t224: f64 = t21 * t221 - t22 * t222 + 0.864 * t212;
+    let t225: f64 = 0.864 * dac3y_dq2 - t223;
+    let dtau3_dq2: f64 = -dtau4_dq2 - 0.2 * t223 + 0.0864 * dac3y_dq2;
+    let t226: f64 = s3 * t224 + c3 * t225;
+    let dtau2_dq2: f64 = dtau3_dq2 + 0.25 * t226 + 0.135 * dac2y_dq2;
+    let dtau1_dq2: f64 = dtau2_dq2
+        + 0.3
+            * (t7 * (t207 + t208 + 1.08 * (t45 + t168))
+                + t8 * (c3 * t224 - s3 * t225 + 1.08 * t211)
+                + t72 * (t209 + t210 + 1.08 * ac2y) + t7 * (t226 + 1.08 * dac2y_dq2));
+    let dac3y_dq3: f64 = -t173 - t174;
+    let t227: f64 = t21 * t176 - t22 * dac3y_dq3;
+    let dac4y_dq3: f64 = -t22 * t176 - t21 * dac3y_dq3;
+    let t228: f64 = t28 * t227 + t29 * dac4y_dq3;
+    let dac5y_dq3: f64 = t28 * dac4y_dq3 - t29 * t227;
+    let dac6y_dq3: f64 = -t36 * t228 - t35 * dac5y_dq3;
+    let t229: f64 = 0.545_600_000_000_000_1 * (t35 * t228 - t36 * dac5y_dq3);
+    let t230: f64 = 0.545_600_000_000_000_1 * dac6y_dq3;
+    let dtau6_dq3: f64 = 0.034_824_000_000_000_01 * dac6y_dq3;
+    let t231: f64 = t36 * t229 + t35 * t230;
+    let t232: f64 = t35 * t229 - t36 * t230 + 0.5184 * t228;
+    let t233: f64 = 0.5184 * dac5y_dq3 - t231;
+    let dtau5_dq3: f64 = -dtau6_dq3 - 0.12 * t231
+        + 0.031_103_999_999_999_996 * dac5y_dq3;
+    let t234: f64 = t29 * t232 + t28 * t233;
+    let t235: f64 = t28 * t232 - t29 * t233 + 0.648 * t227;
+    let t236: f64 = t234 + 0.648 * dac4y_dq3;
+    let dtau4_dq3: f64 = dtau5_dq3 + 0.15 * t234 + 0.0486 * dac4y_dq3;
+    let t237: f64 = t22 * t235 + t21 * t236;
+    let t238: f64 = t21 * t235 - t22 * t236 + 0.864 * t176;
+    let t239: f64 = 0.864 * dac3y_dq3 - t237;
+    let dtau3_dq3: f64 = -dtau4_dq3 - 0.2 * t237 + 0.0864 * dac3y_dq3;
+    let t240: f64 = t207 + s3 * t238 + t208 + c3 * t239;
+    let dtau2_dq3: f64 = dtau3_dq3 + 0.25 * t240;
+    let dtau1_dq3: f64 = dtau2_dq3
+        + 0.3 * (t8 * (c3 * t238 - t209 - (t210 + s3 * t239)) + t7 * t240);
+    let t241: f64 = t181 + t73 * t177;
+    let dac4y_dq4: f64 = -t179 - t73 * t178;
+    let t242: f64 = t28 * t241 + t29 * dac4y_dq4;
+    let dac5y_dq4: f64 = t28 * dac4y_dq4 - t29 * t241;
+    let dac6y_dq4: f64 = -t36 * t242 - t35 * dac5y_dq4;
+    let t243: f64 = 0.545_600_000_000_000_1 * (t35 * t242 - t36 * dac5y_dq4);
+    let t244: f64 = 0.545_600_000_000_000_1 * dac6y_dq4;
+    let dtau6_dq4: f64 = 0.034_824_000_000_000_01 * dac6y_dq4;
+    let t245: f64 = t36 * t243 + t35 * t244;
+    let t246: f64 = t35 * t243 - t36 * t244 + 0.5184 * t242;
+    let t247: f64 = 0.5184 * dac5y_dq4 - t245;
+    let dtau5_dq4: f64 = -dtau6_dq4 - 0.12 * t245
+        + 0.031_103_999_999_999_996 * dac5y_dq4;
+    let t248: f64 = t29 * t246 + t28 * t247;
+    let t249: f64 = t28 * t246 - t29 * t247 + 0.648 * t241;
+    let t250: f64 = t248 + 0.648 * dac4y_dq4;
+    let dtau4_dq4: f64 = dtau5_dq4 + 0.15 * t248 + 0.0486 * dac4y_dq4;
+    let t251: f64 = t73 * t201 + t21 * t249 - (t204 + t22 * t250);
+    let t252: f64 = t203 + t22 * t249 + t73 * t202 + t21 * t250;
+    let dtau3_dq4: f64 = -dtau4_dq4 - 0.2 * t252;
+    let t253: f64 = s3 * t251 - c3 * t252;
+    let dtau2_dq4: f64 = dtau3_dq4 + 0.25 * t253;
+    let dtau1_dq4: f64 = dtau2_dq4 + 0.3 * (t8 * (c3 * t251 + s3 * t252) + t7 * t253);
+    let t254: f64 = t187 + t74 * t183;
+    let dac5y_dq5: f64 = t74 * t184 - t185;
+    let dac6y_dq5: f64 = -t36 * t254 - t35 * dac5y_dq5;
+    let t255: f64 = 0.545_600_000_000_000_1 * (t35 * t254 - t36 * dac5y_dq5);
+    let t256: f64 = 0.545_600_000_000_000_1 * dac6y_dq5;
+    let dtau6_dq5: f64 = 0.034_824_000_000_000_01 * dac6y_dq5;
+    let t257: f64 = t36 * t255 + t35 * t256;
+    let t258: f64 = t35 * t255 - t36 * t256 + 0.5184 * t254;
+    let t259: f64 = 0.5184 * dac5y_dq5 - t257;
+    let dtau5_dq5: f64 = -dtau6_dq5 - 0.12 * t257
+        + 0.031_103_999_999_999_996 * dac5y_dq5;
+    let t260: f64 = t74 * t197 + t28 * t258 - (t200 + t29 * t259);
+    let t261: f64 = t199 + t29 * t258 + t74 * t198 + t28 * t259;
+    let dtau4_dq5: f64 = dtau5_dq5 + 0.15 * t261;
+    let t262: f64 = t21 * t260 - t22 * t261;
+    let t263: f64 = t22 * t260 + t21 * t261;
+    let dtau3_dq5: f64 = -dtau4_dq5 - 0.2 * t263;
+    let t264: f64 = s3 * t262 - c3 * t263;
+    let dtau2_dq5: f64 = dtau3_dq5 + 0.25 * t264;
+    let dtau1_dq5: f64 = dtau2_dq5 + 0.3 * (t8 * (c3 * t262 + s3 * t263) + t7 * t264);
+    let dac6y_dq6: f64 = -t191 - t75 * t190;
+    let t265: f64 = 0.545_600_000_000_000_1 * (t192 + t75 * t189);
+    let t266: f64 = 0.545_600_000_000_000_1 * dac6y_dq6;
+    let dtau6_dq6: f64 = 0.034_824_000_000_000_01 * dac6y_dq6;
+    let t267: f64 = t75 * t193 + t35 * t265 - (t196 + t36 * t266);
+    let t268: f64 = t195 + t36 * t265 + t75 * t194 + t35 * t266;
+    let dtau5_dq6: f64 = -dtau6_dq6 - 0.12 * t268;
+    let t269: f64 = t28 * t267 + t29 * t268;
+    let t270: f64 = t29 * t267 - t28 * t268;
+    let dtau4_dq6: f64 = dtau5_dq6 + 0.15 * t270;
+    let t271: f64 = t21 * t269 - t22 * t270;
+    let t272: f64 = t22 * t269 + t21 * t270;
+    let dtau3_dq6: f64 = -dtau4_dq6 - 0.2 * t272;
+    let t273: f64 = s3 * t271 - c3 * t272;
+    let dtau2_dq6: f64 = dtau3_dq6 + 0.25 * t273;
+    let dtau1_dq6: f64 = dtau2_dq6 + 0.3 * (t8 * (c3 * t271 + s3 * t272) + t7 * t273);
+    let t274: f64 = l21 * dtau1_dq1 - dtau2_dq1;
+    let t275: f64 = l31 * dtau1_dq1 - dtau3_dq1 - l32 * t274;
+    let t276: f64 = l41 * dtau1_dq1 - dtau4_dq1 - l42 * t274 - l43 * t275;
+    let t277: f64 = l51 * dtau1_dq1 - dtau5_dq1 - l52 * t274 - l53 * t275 - l54 * t276;
+    let dqdd6_dq1: f64 = dqdd6_dtau6
+        * (l61 * dtau1_dq1 - dtau6_dq1 - l62 * t274 - l63 * t275 - l64 * t276
+            - l65 * t277);
+    let dqdd5_dq1: f64 = inv_d5 * t277 - l65 * dqdd6_dq1;
+    let dqdd4_dq1: f64 = inv_d4 * t276 - l54 * dqdd5_dq1 - l64 * dqdd6_dq1;
+    let dqdd3_dq1: f64 = inv_d3 * t275 - l43 * dqdd4_dq1 - l53 * dqdd5_dq1
         - l63 * dqdd6_dq1;
-    let dqdd2_dq1: f64 = inv_d2 * dz2_dq1 - l32 * dqdd3_dq1 - l42 * dqdd4_dq1
+    let dqdd2_dq1: f64 = inv_d2 * t274 - l32 * dqdd3_dq1 - l42 * dqdd4_dq1
         - l52 * dqdd5_dq1 - l62 * dqdd6_dq1;
     let dqdd1_dq1: f64 = -inv_d1 * dtau1_dq1 - l21 * dqdd2_dq1 - l31 * dqdd3_dq1
         - l41 * dqdd4_dq1 - l51 * dqdd5_dq1 - l61 * dqdd6_dq1;
-    let t98: f64 = t5 - t4;
-    let dhr2x_dq2: f64 = hc2x * t98 - t6 * hr3y;
-    let dm11_dq2: f64 = 0.6 * dhr2x_dq2;
-    let dm12_dq2: f64 = 0.3 * dhr2x_dq2;
-    let df3at1y_dq2: f64 = t32 + hr3x * t98;
-    let dm13_dq2: f64 = 0.3 * df3at1y_dq2;
-    let df4at1y_dq2: f64 = t34 + f4at2y * t98;
-    let dm14_dq2: f64 = 0.3 * df4at1y_dq2;
-    let df5at1y_dq2: f64 = t39 + f5at2y * t98;
-    let dm15_dq2: f64 = 0.3 * df5at1y_dq2;
-    let df6at1y_dq2: f64 = t46 + f6at2y * t98;
-    let dm16_dq2: f64 = 0.3 * df6at1y_dq2;
-    let da2x_dq2: f64 = t50 + t47 * t98;
-    let da2y_dq2: f64 = a1y * t98 - t48;
-    let da3x_dq2: f64 = c3 * da2x_dq2 + s3 * da2y_dq2;
-    let da3y_dq2: f64 = c3 * da2y_dq2 - s3 * da2x_dq2;
-    let da4x_dq2: f64 = t10 * da3x_dq2 - t11 * da3y_dq2;
-    let da4y_dq2: f64 = -t11 * da3x_dq2 - t10 * da3y_dq2;
-    let da5x_dq2: f64 = t14 * da4x_dq2 + t15 * da4y_dq2;
-    let da5y_dq2: f64 = t14 * da4y_dq2 - t15 * da4x_dq2;
-    let da6x_dq2: f64 = t18 * da5x_dq2 - t19 * da5y_dq2;
-    let da6y_dq2: f64 = -t19 * da5x_dq2 - t18 * da5y_dq2;
-    let df6x_dq2: f64 = 0.545_600_000_000_000_1 * da6x_dq2;
-    let df6y_dq2: f64 = 0.545_600_000_000_000_1 * da6y_dq2;
-    let dtau6_dq2: f64 = 0.034_824_000_000_000_01 * da6y_dq2;
-    let t99: f64 = t19 * df6x_dq2 + t18 * df6y_dq2;
-    let df5x_dq2: f64 = t18 * df6x_dq2 - t19 * df6y_dq2 + 0.5184 * da5x_dq2;
-    let df5y_dq2: f64 = 0.5184 * da5y_dq2 - t99;
-    let dtau5_dq2: f64 = -dtau6_dq2 - 0.12 * t99 + 0.031_103_999_999_999_996 * da5y_dq2;
-    let t100: f64 = t15 * df5x_dq2 + t14 * df5y_dq2;
-    let df4x_dq2: f64 = t14 * df5x_dq2 - t15 * df5y_dq2 + 0.648 * da4x_dq2;
-    let df4y_dq2: f64 = t100 + 0.648 * da4y_dq2;
-    let dtau4_dq2: f64 = dtau5_dq2 + 0.15 * t100 + 0.0486 * da4y_dq2;
-    let t101: f64 = t11 * df4x_dq2 + t10 * df4y_dq2;
-    let df3x_dq2: f64 = t10 * df4x_dq2 - t11 * df4y_dq2 + 0.864 * da3x_dq2;
-    let df3y_dq2: f64 = 0.864 * da3y_dq2 - t101;
-    let dtau3_dq2: f64 = -dtau4_dq2 - 0.2 * t101 + 0.0864 * da3y_dq2;
-    let t102: f64 = s3 * df3x_dq2 + c3 * df3y_dq2;
-    let df2x_dq2: f64 = c3 * df3x_dq2 - s3 * df3y_dq2 + 1.08 * da2x_dq2;
-    let df2y_dq2: f64 = t102 + 1.08 * da2y_dq2;
-    let dtau2_dq2: f64 = dtau3_dq2 + 0.25 * t102 + 0.135 * da2y_dq2;
-    let dtau1_dq2: f64 = dtau2_dq2
-        + 0.3 * (t6 * f2x + t7 * df2x_dq2 + f2y * t98 + t6 * df2y_dq2);
-    let t103: f64 = inv_d1 * dm11_dq2 / m11;
-    let dl21_dq2: f64 = inv_d1 * dm12_dq2 - m12 * t103;
-    let dl31_dq2: f64 = inv_d1 * dm13_dq2 - m13 * t103;
-    let dl41_dq2: f64 = inv_d1 * dm14_dq2 - m14 * t103;
-    let dl51_dq2: f64 = inv_d1 * dm15_dq2 - m15 * t103;
-    let dl61_dq2: f64 = inv_d1 * dm16_dq2 - m16 * t103;
-    let t104: f64 = l21 * l21 * dm11_dq2 + 2.0 * m11 * l21 * dl21_dq2;
-    let t105: f64 = -inv_d2 * t104 / d2;
-    let dl32_dq2: f64 = -t83 * t105
-        - inv_d2 * (l21 * l31 * dm11_dq2 + m11 * l31 * dl21_dq2 + m11 * l21 * dl31_dq2);
-    let dl42_dq2: f64 = -t84 * t105
-        - inv_d2 * (l21 * l41 * dm11_dq2 + m11 * l41 * dl21_dq2 + m11 * l21 * dl41_dq2);
-    let dl52_dq2: f64 = -t85 * t105
-        - inv_d2 * (l21 * l51 * dm11_dq2 + m11 * l51 * dl21_dq2 + m11 * l21 * dl51_dq2);
-    let dl62_dq2: f64 = -t86 * t105
-        - inv_d2 * (l21 * l61 * dm11_dq2 + m11 * l61 * dl21_dq2 + m11 * l21 * dl61_dq2);
-    let dd3_dq2: f64 = -(l31 * l31 * dm11_dq2 + 2.0 * m11 * l31 * dl31_dq2)
-        - (2.0 * d2 * l32 * dl32_dq2 - l32 * l32 * t104);
-    let t106: f64 = inv_d3 * dd3_dq2 / d3;
-    let dl43_dq2: f64 = inv_d3
-        * (-(l31 * l41 * dm11_dq2 + m11 * l41 * dl31_dq2 + m11 * l31 * dl41_dq2)
-            - (d2 * l42 * dl32_dq2 - l32 * l42 * t104 + d2 * l32 * dl42_dq2))
-        - t87 * t106;
-    let dl53_dq2: f64 = inv_d3
-        * (-(l31 * l51 * dm11_dq2 + m11 * l51 * dl31_dq2 + m11 * l31 * dl51_dq2)
-            - (d2 * l52 * dl32_dq2 - l32 * l52 * t104 + d2 * l32 * dl52_dq2))
-        - t88 * t106;
-    let dl63_dq2: f64 = inv_d3
-        * (-(l31 * l61 * dm11_dq2 + m11 * l61 * dl31_dq2 + m11 * l31 * dl61_dq2)
-            - (d2 * l62 * dl32_dq2 - l32 * l62 * t104 + d2 * l32 * dl62_dq2))
-        - t89 * t106;
-    let dd4_dq2: f64 = -(l41 * l41 * dm11_dq2 + 2.0 * m11 * l41 * dl41_dq2)
-        - (2.0 * d2 * l42 * dl42_dq2 - l42 * l42 * t104)
-        - (l43 * l43 * dd3_dq2 + 2.0 * d3 * l43 * dl43_dq2);
-    let t107: f64 = inv_d4 * dd4_dq2 / d4;
-    let dl54_dq2: f64 = inv_d4
-        * (-(l41 * l51 * dm11_dq2 + m11 * l51 * dl41_dq2 + m11 * l41 * dl51_dq2)
-            - (d2 * l52 * dl42_dq2 - l42 * l52 * t104 + d2 * l42 * dl52_dq2)
-            - (l43 * l53 * dd3_dq2 + d3 * l53 * dl43_dq2 + d3 * l43 * dl53_dq2))
-        - t90 * t107;
-    let dl64_dq2: f64 = inv_d4
-        * (-(l41 * l61 * dm11_dq2 + m11 * l61 * dl41_dq2 + m11 * l41 * dl61_dq2)
-            - (d2 * l62 * dl42_dq2 - l42 * l62 * t104 + d2 * l42 * dl62_dq2)
-            - (l43 * l63 * dd3_dq2 + d3 * l63 * dl43_dq2 + d3 * l43 * dl63_dq2))
-        - t91 * t107;
-    let dd5_dq2: f64 = -(l51 * l51 * dm11_dq2 + 2.0 * m11 * l51 * dl51_dq2)
-        - (2.0 * d2 * l52 * dl52_dq2 - l52 * l52 * t104)
-        - (l53 * l53 * dd3_dq2 + 2.0 * d3 * l53 * dl53_dq2)
-        - (l54 * l54 * dd4_dq2 + 2.0 * d4 * l54 * dl54_dq2);
-    let t108: f64 = inv_d5 * dd5_dq2 / d5;
-    let dl65_dq2: f64 = inv_d5
-        * (-(l51 * l61 * dm11_dq2 + m11 * l61 * dl51_dq2 + m11 * l51 * dl61_dq2)
-            - (d2 * l62 * dl52_dq2 - l52 * l62 * t104 + d2 * l52 * dl62_dq2)
-            - (l53 * l63 * dd3_dq2 + d3 * l63 * dl53_dq2 + d3 * l53 * dl63_dq2)
-            - (l54 * l64 * dd4_dq2 + d4 * l64 * dl54_dq2 + d4 * l54 * dl64_dq2))
-        - t92 * t108;
-    let dd6_dq2: f64 = -(l61 * l61 * dm11_dq2 + 2.0 * m11 * l61 * dl61_dq2)
-        - (2.0 * d2 * l62 * dl62_dq2 - l62 * l62 * t104)
-        - (l63 * l63 * dd3_dq2 + 2.0 * d3 * l63 * dl63_dq2)
-        - (l64 * l64 * dd4_dq2 + 2.0 * d4 * l64 * dl64_dq2)
-        - (l65 * l65 * dd5_dq2 + 2.0 * d5 * l65 * dl65_dq2);
-    let dz2_dq2: f64 = -dtau2_dq2 - (z1 * dl21_dq2 - l21 * dtau1_dq2);
-    let dz3_dq2: f64 = -dtau3_dq2 - (z1 * dl31_dq2 - l31 * dtau1_dq2)
-        - (z2 * dl32_dq2 + l32 * dz2_dq2);
-    let dz4_dq2: f64 = -dtau4_dq2 - (z1 * dl41_dq2 - l41 * dtau1_dq2)
-        - (z2 * dl42_dq2 + l42 * dz2_dq2) - (z3 * dl43_dq2 + l43 * dz3_dq2);
-    let dz5_dq2: f64 = -dtau5_dq2 - (z1 * dl51_dq2 - l51 * dtau1_dq2)
-        - (z2 * dl52_dq2 + l52 * dz2_dq2) - (z3 * dl53_dq2 + l53 * dz3_dq2)
-        - (z4 * dl54_dq2 + l54 * dz4_dq2);
-    let dz6_dq2: f64 = -dtau6_dq2 - (z1 * dl61_dq2 - l61 * dtau1_dq2)
-        - (z2 * dl62_dq2 + l62 * dz2_dq2) - (z3 * dl63_dq2 + l63 * dz3_dq2)
-        - (z4 * dl64_dq2 + l64 * dz4_dq2) - (z5 * dl65_dq2 + l65 * dz5_dq2);
-    let dqdd6_dq2: f64 = dqdd6_dtau6 * dz6_dq2 - z6 * dqdd6_dtau6 * dd6_dq2 / d6;
-    let dqdd5_dq2: f64 = inv_d5 * dz5_dq2 - z5 * t108
-        - (qdd6 * dl65_dq2 + l65 * dqdd6_dq2);
-    let dqdd4_dq2: f64 = inv_d4 * dz4_dq2 - z4 * t107
-        - (qdd5 * dl54_dq2 + l54 * dqdd5_dq2) - (qdd6 * dl64_dq2 + l64 * dqdd6_dq2);
-    let dqdd3_dq2: f64 = inv_d3 * dz3_dq2 - z3 * t106
-        - (qdd4 * dl43_dq2 + l43 * dqdd4_dq2) - (qdd5 * dl53_dq2 + l53 * dqdd5_dq2)
-        - (qdd6 * dl63_dq2 + l63 * dqdd6_dq2);
-    let dqdd2_dq2: f64 = inv_d2 * dz2_dq2 - z2 * t105
-        - (qdd3 * dl32_dq2 + l32 * dqdd3_dq2) - (qdd4 * dl42_dq2 + l42 * dqdd4_dq2)
-        - (qdd5 * dl52_dq2 + l52 * dqdd5_dq2) - (qdd6 * dl62_dq2 + l62 * dqdd6_dq2);
-    let dqdd1_dq2: f64 = -z1 * t103 - inv_d1 * dtau1_dq2
-        - (qdd2 * dl21_dq2 + l21 * dqdd2_dq2) - (qdd3 * dl31_dq2 + l31 * dqdd3_dq2)
-        - (qdd4 * dl41_dq2 + l41 * dqdd4_dq2) - (qdd5 * dl51_dq2 + l51 * dqdd5_dq2)
-        - (qdd6 * dl61_dq2 + l61 * dqdd6_dq2);
-    let dm22_dq3: f64 = 0.5 * f3at2x;
-    let dm11_dq3: f64 = dm22_dq3 + 0.6 * f3at1x;
-    let dm12_dq3: f64 = dm22_dq3 + 0.3 * f3at1x;
-    let df3at2x_dq3: f64 = t29 - t28;
-    let dm23_dq3: f64 = 0.25 * f3at2x;
-    let df3at1y_dq3: f64 = t32 + t7 * df3at2x_dq3;
-    let dm13_dq3: f64 = dm23_dq3 + 0.3 * df3at1y_dq3;
-    let df4at2x_dq3: f64 = -t29 - t33;
-    let dm24_dq3: f64 = 0.25 * f4at2x;
-    let df4at1y_dq3: f64 = t34 + t7 * df4at2x_dq3;
-    let dm14_dq3: f64 = dm24_dq3 + 0.3 * df4at1y_dq3;
-    let df5at2x_dq3: f64 = -t37 - t38;
-    let dm25_dq3: f64 = 0.25 * f5at2x;
-    let df5at1y_dq3: f64 = t39 + t7 * df5at2x_dq3;
-    let dm15_dq3: f64 = dm25_dq3 + 0.3 * df5at1y_dq3;
-    let df6at2x_dq3: f64 = -t44 - t45;
-    let dm26_dq3: f64 = 0.25 * f6at2x;
-    let df6at1y_dq3: f64 = t46 + t7 * df6at2x_dq3;
-    let dm16_dq3: f64 = dm26_dq3 + 0.3 * df6at1y_dq3;
-    let da3y_dq3: f64 = -t53 - t54;
-    let da4x_dq3: f64 = t59 - t11 * da3y_dq3;
-    let da4y_dq3: f64 = t58 - t10 * da3y_dq3;
-    let da5x_dq3: f64 = t14 * da4x_dq3 + t15 * da4y_dq3;
-    let da5y_dq3: f64 = t14 * da4y_dq3 - t15 * da4x_dq3;
-    let da6x_dq3: f64 = t18 * da5x_dq3 - t19 * da5y_dq3;
-    let da6y_dq3: f64 = -t19 * da5x_dq3 - t18 * da5y_dq3;
-    let df6x_dq3: f64 = 0.545_600_000_000_000_1 * da6x_dq3;
-    let df6y_dq3: f64 = 0.545_600_000_000_000_1 * da6y_dq3;
-    let dtau6_dq3: f64 = 0.034_824_000_000_000_01 * da6y_dq3;
-    let t109: f64 = t19 * df6x_dq3 + t18 * df6y_dq3;
-    let df5x_dq3: f64 = t18 * df6x_dq3 - t19 * df6y_dq3 + 0.5184 * da5x_dq3;
-    let df5y_dq3: f64 = 0.5184 * da5y_dq3 - t109;
-    let dtau5_dq3: f64 = -dtau6_dq3 - 0.12 * t109 + 0.031_103_999_999_999_996 * da5y_dq3;
-    let t110: f64 = t15 * df5x_dq3 + t14 * df5y_dq3;
-    let df4x_dq3: f64 = t14 * df5x_dq3 - t15 * df5y_dq3 + 0.648 * da4x_dq3;
-    let df4y_dq3: f64 = t110 + 0.648 * da4y_dq3;
-    let dtau4_dq3: f64 = dtau5_dq3 + 0.15 * t110 + 0.0486 * da4y_dq3;
-    let t111: f64 = t11 * df4x_dq3 + t10 * df4y_dq3;
-    let df3x_dq3: f64 = t77 + t10 * df4x_dq3 - t11 * df4y_dq3;
-    let df3y_dq3: f64 = 0.864 * da3y_dq3 - t111;
-    let dtau3_dq3: f64 = -dtau4_dq3 - 0.2 * t111 + 0.0864 * da3y_dq3;
-    let df2x_dq3: f64 = c3 * df3x_dq3 - t80 - (t81 + s3 * df3y_dq3);
-    let df2y_dq3: f64 = t78 + s3 * df3x_dq3 + t79 + c3 * df3y_dq3;
-    let dtau2_dq3: f64 = dtau3_dq3 + 0.25 * df2y_dq3;
-    let dtau1_dq3: f64 = dtau2_dq3 + 0.3 * (t7 * df2x_dq3 + t6 * df2y_dq3);
-    let t112: f64 = inv_d1 * dm11_dq3 / m11;
-    let dl21_dq3: f64 = inv_d1 * dm12_dq3 - m12 * t112;
-    let dl31_dq3: f64 = inv_d1 * dm13_dq3 - m13 * t112;
-    let dl41_dq3: f64 = inv_d1 * dm14_dq3 - m14 * t112;
-    let dl51_dq3: f64 = inv_d1 * dm15_dq3 - m15 * t112;
-    let dl61_dq3: f64 = inv_d1 * dm16_dq3 - m16 * t112;
-    let dd2_dq3: f64 = dm22_dq3 - (l21 * l21 * dm11_dq3 + 2.0 * m11 * l21 * dl21_dq3);
-    let t113: f64 = inv_d2 * dd2_dq3 / d2;
-    let dl32_dq3: f64 = inv_d2
-        * (dm23_dq3
-            - (l21 * l31 * dm11_dq3 + m11 * l31 * dl21_dq3 + m11 * l21 * dl31_dq3))
-        - t83 * t113;
-    let dl42_dq3: f64 = inv_d2
-        * (dm24_dq3
-            - (l21 * l41 * dm11_dq3 + m11 * l41 * dl21_dq3 + m11 * l21 * dl41_dq3))
-        - t84 * t113;
-    let dl52_dq3: f64 = inv_d2
-        * (dm25_dq3
-            - (l21 * l51 * dm11_dq3 + m11 * l51 * dl21_dq3 + m11 * l21 * dl51_dq3))
-        - t85 * t113;
-    let dl62_dq3: f64 = inv_d2
-        * (dm26_dq3
-            - (l21 * l61 * dm11_dq3 + m11 * l61 * dl21_dq3 + m11 * l21 * dl61_dq3))
-        - t86 * t113;
-    let dd3_dq3: f64 = -(l31 * l31 * dm11_dq3 + 2.0 * m11 * l31 * dl31_dq3)
-        - (l32 * l32 * dd2_dq3 + 2.0 * d2 * l32 * dl32_dq3);
-    let t114: f64 = inv_d3 * dd3_dq3 / d3;
-    let dl43_dq3: f64 = inv_d3
-        * (-(l31 * l41 * dm11_dq3 + m11 * l41 * dl31_dq3 + m11 * l31 * dl41_dq3)
-            - (l32 * l42 * dd2_dq3 + d2 * l42 * dl32_dq3 + d2 * l32 * dl42_dq3))
-        - t87 * t114;
-    let dl53_dq3: f64 = inv_d3
-        * (-(l31 * l51 * dm11_dq3 + m11 * l51 * dl31_dq3 + m11 * l31 * dl51_dq3)
-            - (l32 * l52 * dd2_dq3 + d2 * l52 * dl32_dq3 + d2 * l32 * dl52_dq3))
-        - t88 * t114;
-    let dl63_dq3: f64 = inv_d3
-        * (-(l31 * l61 * dm11_dq3 + m11 * l61 * dl31_dq3 + m11 * l31 * dl61_dq3)
-            - (l32 * l62 * dd2_dq3 + d2 * l62 * dl32_dq3 + d2 * l32 * dl62_dq3))
-        - t89 * t114;
-    let dd4_dq3: f64 = -(l41 * l41 * dm11_dq3 + 2.0 * m11 * l41 * dl41_dq3)
-        - (l42 * l42 * dd2_dq3 + 2.0 * d2 * l42 * dl42_dq3)
-        - (l43 * l43 * dd3_dq3 + 2.0 * d3 * l43 * dl43_dq3);
-    let t115: f64 = inv_d4 * dd4_dq3 / d4;
-    let dl54_dq3: f64 = inv_d4
-        * (-(l41 * l51 * dm11_dq3 + m11 * l51 * dl41_dq3 + m11 * l41 * dl51_dq3)
-            - (l42 * l52 * dd2_dq3 + d2 * l52 * dl42_dq3 + d2 * l42 * dl52_dq3)
-            - (l43 * l53 * dd3_dq3 + d3 * l53 * dl43_dq3 + d3 * l43 * dl53_dq3))
-        - t90 * t115;
-    let dl64_dq3: f64 = inv_d4
-        * (-(l41 * l61 * dm11_dq3 + m11 * l61 * dl41_dq3 + m11 * l41 * dl61_dq3)
-            - (l42 * l62 * dd2_dq3 + d2 * l62 * dl42_dq3 + d2 * l42 * dl62_dq3)
-            - (l43 * l63 * dd3_dq3 + d3 * l63 * dl43_dq3 + d3 * l43 * dl63_dq3))
-        - t91 * t115;
-    let dd5_dq3: f64 = -(l51 * l51 * dm11_dq3 + 2.0 * m11 * l51 * dl51_dq3)
-        - (l52 * l52 * dd2_dq3 + 2.0 * d2 * l52 * dl52_dq3)
-        - (l53 * l53 * dd3_dq3 + 2.0 * d3 * l53 * dl53_dq3)
-        - (l54 * l54 * dd4_dq3 + 2.0 * d4 * l54 * dl54_dq3);
-    let t116: f64 = inv_d5 * dd5_dq3 / d5;
-    let dl65_dq3: f64 = inv_d5
-        * (-(l51 * l61 * dm11_dq3 + m11 * l61 * dl51_dq3 + m11 * l51 * dl61_dq3)
-            - (l52 * l62 * dd2_dq3 + d2 * l62 * dl52_dq3 + d2 * l52 * dl62_dq3)
-            - (l53 * l63 * dd3_dq3 + d3 * l63 * dl53_dq3 + d3 * l53 * dl63_dq3)
-            - (l54 * l64 * dd4_dq3 + d4 * l64 * dl54_dq3 + d4 * l54 * dl64_dq3))
-        - t92 * t116;
-    let dd6_dq3: f64 = -(l61 * l61 * dm11_dq3 + 2.0 * m11 * l61 * dl61_dq3)
-        - (l62 * l62 * dd2_dq3 + 2.0 * d2 * l62 * dl62_dq3)
-        - (l63 * l63 * dd3_dq3 + 2.0 * d3 * l63 * dl63_dq3)
-        - (l64 * l64 * dd4_dq3 + 2.0 * d4 * l64 * dl64_dq3)
-        - (l65 * l65 * dd5_dq3 + 2.0 * d5 * l65 * dl65_dq3);
-    let dz2_dq3: f64 = -dtau2_dq3 - (z1 * dl21_dq3 - l21 * dtau1_dq3);
-    let dz3_dq3: f64 = -dtau3_dq3 - (z1 * dl31_dq3 - l31 * dtau1_dq3)
-        - (z2 * dl32_dq3 + l32 * dz2_dq3);
-    let dz4_dq3: f64 = -dtau4_dq3 - (z1 * dl41_dq3 - l41 * dtau1_dq3)
-        - (z2 * dl42_dq3 + l42 * dz2_dq3) - (z3 * dl43_dq3 + l43 * dz3_dq3);
-    let dz5_dq3: f64 = -dtau5_dq3 - (z1 * dl51_dq3 - l51 * dtau1_dq3)
-        - (z2 * dl52_dq3 + l52 * dz2_dq3) - (z3 * dl53_dq3 + l53 * dz3_dq3)
-        - (z4 * dl54_dq3 + l54 * dz4_dq3);
-    let dz6_dq3: f64 = -dtau6_dq3 - (z1 * dl61_dq3 - l61 * dtau1_dq3)
-        - (z2 * dl62_dq3 + l62 * dz2_dq3) - (z3 * dl63_dq3 + l63 * dz3_dq3)
-        - (z4 * dl64_dq3 + l64 * dz4_dq3) - (z5 * dl65_dq3 + l65 * dz5_dq3);
-    let dqdd6_dq3: f64 = dqdd6_dtau6 * dz6_dq3 - z6 * dqdd6_dtau6 * dd6_dq3 / d6;
-    let dqdd5_dq3: f64 = inv_d5 * dz5_dq3 - z5 * t116
-        - (qdd6 * dl65_dq3 + l65 * dqdd6_dq3);
-    let dqdd4_dq3: f64 = inv_d4 * dz4_dq3 - z4 * t115
-        - (qdd5 * dl54_dq3 + l54 * dqdd5_dq3) - (qdd6 * dl64_dq3 + l64 * dqdd6_dq3);
-    let dqdd3_dq3: f64 = inv_d3 * dz3_dq3 - z3 * t114
-        - (qdd4 * dl43_dq3 + l43 * dqdd4_dq3) - (qdd5 * dl53_dq3 + l53 * dqdd5_dq3)
-        - (qdd6 * dl63_dq3 + l63 * dqdd6_dq3);
-    let dqdd2_dq3: f64 = inv_d2 * dz2_dq3 - z2 * t113
-        - (qdd3 * dl32_dq3 + l32 * dqdd3_dq3) - (qdd4 * dl42_dq3 + l42 * dqdd4_dq3)
-        - (qdd5 * dl52_dq3 + l52 * dqdd5_dq3) - (qdd6 * dl62_dq3 + l62 * dqdd6_dq3);
-    let dqdd1_dq3: f64 = -z1 * t112 - inv_d1 * dtau1_dq3
-        - (qdd2 * dl21_dq3 + l21 * dqdd2_dq3) - (qdd3 * dl31_dq3 + l31 * dqdd3_dq3)
-        - (qdd4 * dl41_dq3 + l41 * dqdd4_dq3) - (qdd5 * dl51_dq3 + l51 * dqdd5_dq3)
-        - (qdd6 * dl61_dq3 + l61 * dqdd6_dq3);
-    let t117: f64 = -t8 - t9;
-    let t118: f64 = hc4x * t117;
-    let dhr4x_dq4: f64 = t118 - t27;
-    let dhr4y_dq4: f64 = -t25 - hr5y * t117;
-    let dm33_dq4: f64 = 0.4 * dhr4x_dq4;
-    let t119: f64 = s3 * dhr4y_dq4;
-    let dhr3x_dq4: f64 = c3 * dhr4x_dq4 - t119;
-    let t120: f64 = s3 * dhr4x_dq4;
-    let t121: f64 = c3 * dhr4y_dq4;
-    let dhr3y_dq4: f64 = t120 + t121;
-    let dm22_dq4: f64 = dm33_dq4 + 0.5 * dhr3x_dq4;
-    let t122: f64 = t6 * dhr3x_dq4;
-    let dhr2x_dq4: f64 = t122 - t7 * dhr3y_dq4;
-    let dm11_dq4: f64 = dm22_dq4 + 0.6 * dhr2x_dq4;
-    let dm12_dq4: f64 = dm22_dq4 + 0.3 * dhr2x_dq4;
-    let df3at2x_dq4: f64 = -t120 - t121;
-    let dm23_dq4: f64 = dm33_dq4 + 0.25 * dhr3x_dq4;
-    let df3at1y_dq4: f64 = t122 + t7 * df3at2x_dq4;
-    let dm13_dq4: f64 = dm23_dq4 + 0.3 * df3at1y_dq4;
-    let df4at3y_dq4: f64 = t27 - t118;
-    let dm34_dq4: f64 = 0.2 * df4at3y_dq4;
-    let df4at2x_dq4: f64 = t121 - s3 * df4at3y_dq4;
-    let df4at2y_dq4: f64 = t119 + c3 * df4at3y_dq4;
-    let dm24_dq4: f64 = dm34_dq4 + 0.25 * df4at2y_dq4;
-    let df4at1y_dq4: f64 = t7 * df4at2x_dq4 + t6 * df4at2y_dq4;
-    let dm14_dq4: f64 = dm24_dq4 + 0.3 * df4at1y_dq4;
-    let df5at3x_dq4: f64 = t36 + f5at4x * t117;
-    let df5at3y_dq4: f64 = -t35 - hr5x * t117;
-    let dm35_dq4: f64 = 0.2 * df5at3y_dq4;
-    let df5at2x_dq4: f64 = c3 * df5at3x_dq4 - s3 * df5at3y_dq4;
-    let df5at2y_dq4: f64 = s3 * df5at3x_dq4 + c3 * df5at3y_dq4;
-    let dm25_dq4: f64 = dm35_dq4 + 0.25 * df5at2y_dq4;
-    let df5at1y_dq4: f64 = t7 * df5at2x_dq4 + t6 * df5at2y_dq4;
-    let dm15_dq4: f64 = dm25_dq4 + 0.3 * df5at1y_dq4;
-    let df6at3x_dq4: f64 = t43 + f6at4x * t117;
-    let df6at3y_dq4: f64 = -t42 - f6at4y * t117;
-    let dm36_dq4: f64 = 0.2 * df6at3y_dq4;
-    let df6at2x_dq4: f64 = c3 * df6at3x_dq4 - s3 * df6at3y_dq4;
-    let df6at2y_dq4: f64 = s3 * df6at3x_dq4 + c3 * df6at3y_dq4;
-    let dm26_dq4: f64 = dm36_dq4 + 0.25 * df6at2y_dq4;
-    let df6at1y_dq4: f64 = t7 * df6at2x_dq4 + t6 * df6at2y_dq4;
-    let dm16_dq4: f64 = dm26_dq4 + 0.3 * df6at1y_dq4;
-    let da4x_dq4: f64 = t56 * t117 - t59;
-    let da4y_dq4: f64 = -t57 - a3y * t117;
-    let da5x_dq4: f64 = t14 * da4x_dq4 + t15 * da4y_dq4;
-    let da5y_dq4: f64 = t14 * da4y_dq4 - t15 * da4x_dq4;
-    let da6x_dq4: f64 = t18 * da5x_dq4 - t19 * da5y_dq4;
-    let da6y_dq4: f64 = -t19 * da5x_dq4 - t18 * da5y_dq4;
-    let df6x_dq4: f64 = 0.545_600_000_000_000_1 * da6x_dq4;
-    let df6y_dq4: f64 = 0.545_600_000_000_000_1 * da6y_dq4;
-    let dtau6_dq4: f64 = 0.034_824_000_000_000_01 * da6y_dq4;
-    let t123: f64 = t19 * df6x_dq4 + t18 * df6y_dq4;
-    let df5x_dq4: f64 = t18 * df6x_dq4 - t19 * df6y_dq4 + 0.5184 * da5x_dq4;
-    let df5y_dq4: f64 = 0.5184 * da5y_dq4 - t123;
-    let dtau5_dq4: f64 = -dtau6_dq4 - 0.12 * t123 + 0.031_103_999_999_999_996 * da5y_dq4;
-    let t124: f64 = t15 * df5x_dq4 + t14 * df5y_dq4;
-    let df4x_dq4: f64 = t14 * df5x_dq4 - t15 * df5y_dq4 + 0.648 * da4x_dq4;
-    let df4y_dq4: f64 = t124 + 0.648 * da4y_dq4;
-    let dtau4_dq4: f64 = dtau5_dq4 + 0.15 * t124 + 0.0486 * da4y_dq4;
-    let df3x_dq4: f64 = f4x * t117 + t10 * df4x_dq4 - (t75 + t11 * df4y_dq4);
-    let t125: f64 = t74 + t11 * df4x_dq4 + f4y * t117 + t10 * df4y_dq4;
-    let dtau3_dq4: f64 = -dtau4_dq4 - 0.2 * t125;
-    let df2x_dq4: f64 = c3 * df3x_dq4 + s3 * t125;
-    let df2y_dq4: f64 = s3 * df3x_dq4 - c3 * t125;
-    let dtau2_dq4: f64 = dtau3_dq4 + 0.25 * df2y_dq4;
-    let dtau1_dq4: f64 = dtau2_dq4 + 0.3 * (t7 * df2x_dq4 + t6 * df2y_dq4);
-    let t126: f64 = inv_d1 * dm11_dq4 / m11;
-    let dl21_dq4: f64 = inv_d1 * dm12_dq4 - m12 * t126;
-    let dl31_dq4: f64 = inv_d1 * dm13_dq4 - m13 * t126;
-    let dl41_dq4: f64 = inv_d1 * dm14_dq4 - m14 * t126;
-    let dl51_dq4: f64 = inv_d1 * dm15_dq4 - m15 * t126;
-    let dl61_dq4: f64 = inv_d1 * dm16_dq4 - m16 * t126;
-    let dd2_dq4: f64 = dm22_dq4 - (l21 * l21 * dm11_dq4 + 2.0 * m11 * l21 * dl21_dq4);
-    let t127: f64 = inv_d2 * dd2_dq4 / d2;
-    let dl32_dq4: f64 = inv_d2
-        * (dm23_dq4
-            - (l21 * l31 * dm11_dq4 + m11 * l31 * dl21_dq4 + m11 * l21 * dl31_dq4))
-        - t83 * t127;
-    let dl42_dq4: f64 = inv_d2
-        * (dm24_dq4
-            - (l21 * l41 * dm11_dq4 + m11 * l41 * dl21_dq4 + m11 * l21 * dl41_dq4))
-        - t84 * t127;
-    let dl52_dq4: f64 = inv_d2
-        * (dm25_dq4
-            - (l21 * l51 * dm11_dq4 + m11 * l51 * dl21_dq4 + m11 * l21 * dl51_dq4))
-        - t85 * t127;
-    let dl62_dq4: f64 = inv_d2
-        * (dm26_dq4
-            - (l21 * l61 * dm11_dq4 + m11 * l61 * dl21_dq4 + m11 * l21 * dl61_dq4))
-        - t86 * t127;
-    let dd3_dq4: f64 = dm33_dq4 - (l31 * l31 * dm11_dq4 + 2.0 * m11 * l31 * dl31_dq4)
-        - (l32 * l32 * dd2_dq4 + 2.0 * d2 * l32 * dl32_dq4);
-    let t128: f64 = inv_d3 * dd3_dq4 / d3;
-    let dl43_dq4: f64 = inv_d3
-        * (dm34_dq4
-            - (l31 * l41 * dm11_dq4 + m11 * l41 * dl31_dq4 + m11 * l31 * dl41_dq4)
-            - (l32 * l42 * dd2_dq4 + d2 * l42 * dl32_dq4 + d2 * l32 * dl42_dq4))
-        - t87 * t128;
-    let dl53_dq4: f64 = inv_d3
-        * (dm35_dq4
-            - (l31 * l51 * dm11_dq4 + m11 * l51 * dl31_dq4 + m11 * l31 * dl51_dq4)
-            - (l32 * l52 * dd2_dq4 + d2 * l52 * dl32_dq4 + d2 * l32 * dl52_dq4))
-        - t88 * t128;
-    let dl63_dq4: f64 = inv_d3
-        * (dm36_dq4
-            - (l31 * l61 * dm11_dq4 + m11 * l61 * dl31_dq4 + m11 * l31 * dl61_dq4)
-            - (l32 * l62 * dd2_dq4 + d2 * l62 * dl32_dq4 + d2 * l32 * dl62_dq4))
-        - t89 * t128;
-    let dd4_dq4: f64 = -(l41 * l41 * dm11_dq4 + 2.0 * m11 * l41 * dl41_dq4)
-        - (l42 * l42 * dd2_dq4 + 2.0 * d2 * l42 * dl42_dq4)
-        - (l43 * l43 * dd3_dq4 + 2.0 * d3 * l43 * dl43_dq4);
-    let t129: f64 = inv_d4 * dd4_dq4 / d4;
-    let dl54_dq4: f64 = inv_d4
-        * (-(l41 * l51 * dm11_dq4 + m11 * l51 * dl41_dq4 + m11 * l41 * dl51_dq4)
-            - (l42 * l52 * dd2_dq4 + d2 * l52 * dl42_dq4 + d2 * l42 * dl52_dq4)
-            - (l43 * l53 * dd3_dq4 + d3 * l53 * dl43_dq4 + d3 * l43 * dl53_dq4))
-        - t90 * t129;
-    let dl64_dq4: f64 = inv_d4
-        * (-(l41 * l61 * dm11_dq4 + m11 * l61 * dl41_dq4 + m11 * l41 * dl61_dq4)
-            - (l42 * l62 * dd2_dq4 + d2 * l62 * dl42_dq4 + d2 * l42 * dl62_dq4)
-            - (l43 * l63 * dd3_dq4 + d3 * l63 * dl43_dq4 + d3 * l43 * dl63_dq4))
-        - t91 * t129;
-    let dd5_dq4: f64 = -(l51 * l51 * dm11_dq4 + 2.0 * m11 * l51 * dl51_dq4)
-        - (l52 * l52 * dd2_dq4 + 2.0 * d2 * l52 * dl52_dq4)
-        - (l53 * l53 * dd3_dq4 + 2.0 * d3 * l53 * dl53_dq4)
-        - (l54 * l54 * dd4_dq4 + 2.0 * d4 * l54 * dl54_dq4);
-    let t130: f64 = inv_d5 * dd5_dq4 / d5;
-    let dl65_dq4: f64 = inv_d5
-        * (-(l51 * l61 * dm11_dq4 + m11 * l61 * dl51_dq4 + m11 * l51 * dl61_dq4)
-            - (l52 * l62 * dd2_dq4 + d2 * l62 * dl52_dq4 + d2 * l52 * dl62_dq4)
-            - (l53 * l63 * dd3_dq4 + d3 * l63 * dl53_dq4 + d3 * l53 * dl63_dq4)
-            - (l54 * l64 * dd4_dq4 + d4 * l64 * dl54_dq4 + d4 * l54 * dl64_dq4))
-        - t92 * t130;
-    let dd6_dq4: f64 = -(l61 * l61 * dm11_dq4 + 2.0 * m11 * l61 * dl61_dq4)
-        - (l62 * l62 * dd2_dq4 + 2.0 * d2 * l62 * dl62_dq4)
-        - (l63 * l63 * dd3_dq4 + 2.0 * d3 * l63 * dl63_dq4)
-        - (l64 * l64 * dd4_dq4 + 2.0 * d4 * l64 * dl64_dq4)
-        - (l65 * l65 * dd5_dq4 + 2.0 * d5 * l65 * dl65_dq4);
-    let dz2_dq4: f64 = -dtau2_dq4 - (z1 * dl21_dq4 - l21 * dtau1_dq4);
-    let dz3_dq4: f64 = -dtau3_dq4 - (z1 * dl31_dq4 - l31 * dtau1_dq4)
-        - (z2 * dl32_dq4 + l32 * dz2_dq4);
-    let dz4_dq4: f64 = -dtau4_dq4 - (z1 * dl41_dq4 - l41 * dtau1_dq4)
-        - (z2 * dl42_dq4 + l42 * dz2_dq4) - (z3 * dl43_dq4 + l43 * dz3_dq4);
-    let dz5_dq4: f64 = -dtau5_dq4 - (z1 * dl51_dq4 - l51 * dtau1_dq4)
-        - (z2 * dl52_dq4 + l52 * dz2_dq4) - (z3 * dl53_dq4 + l53 * dz3_dq4)
-        - (z4 * dl54_dq4 + l54 * dz4_dq4);
-    let dz6_dq4: f64 = -dtau6_dq4 - (z1 * dl61_dq4 - l61 * dtau1_dq4)
-        - (z2 * dl62_dq4 + l62 * dz2_dq4) - (z3 * dl63_dq4 + l63 * dz3_dq4)
-        - (z4 * dl64_dq4 + l64 * dz4_dq4) - (z5 * dl65_dq4 + l65 * dz5_dq4);
-    let dqdd6_dq4: f64 = dqdd6_dtau6 * dz6_dq4 - z6 * dqdd6_dtau6 * dd6_dq4 / d6;
-    let dqdd5_dq4: f64 = inv_d5 * dz5_dq4 - z5 * t130
-        - (qdd6 * dl65_dq4 + l65 * dqdd6_dq4);
-    let dqdd4_dq4: f64 = inv_d4 * dz4_dq4 - z4 * t129
-        - (qdd5 * dl54_dq4 + l54 * dqdd5_dq4) - (qdd6 * dl64_dq4 + l64 * dqdd6_dq4);
-    let dqdd3_dq4: f64 = inv_d3 * dz3_dq4 - z3 * t128
-        - (qdd4 * dl43_dq4 + l43 * dqdd4_dq4) - (qdd5 * dl53_dq4 + l53 * dqdd5_dq4)
-        - (qdd6 * dl63_dq4 + l63 * dqdd6_dq4);
-    let dqdd2_dq4: f64 = inv_d2 * dz2_dq4 - z2 * t127
-        - (qdd3 * dl32_dq4 + l32 * dqdd3_dq4) - (qdd4 * dl42_dq4 + l42 * dqdd4_dq4)
-        - (qdd5 * dl52_dq4 + l52 * dqdd5_dq4) - (qdd6 * dl62_dq4 + l62 * dqdd6_dq4);
-    let dqdd1_dq4: f64 = -z1 * t126 - inv_d1 * dtau1_dq4
-        - (qdd2 * dl21_dq4 + l21 * dqdd2_dq4) - (qdd3 * dl31_dq4 + l31 * dqdd3_dq4)
-        - (qdd4 * dl41_dq4 + l41 * dqdd4_dq4) - (qdd5 * dl51_dq4 + l51 * dqdd5_dq4)
-        - (qdd6 * dl61_dq4 + l61 * dqdd6_dq4);
-    let t131: f64 = t13 - t12;
-    let dhr5x_dq5: f64 = t24 + hc5x * t131;
-    let t132: f64 = t20 * t131;
-    let dhr5y_dq5: f64 = t21 - t132;
-    let dm44_dq5: f64 = 0.3 * dhr5x_dq5;
-    let t133: f64 = t10 * dhr5x_dq5;
-    let t134: f64 = t11 * dhr5y_dq5;
-    let dhr4x_dq5: f64 = t133 - t134;
-    let t135: f64 = -t11 * dhr5x_dq5;
-    let dhr4y_dq5: f64 = t135 - t10 * dhr5y_dq5;
-    let dm33_dq5: f64 = dm44_dq5 + 0.4 * dhr4x_dq5;
-    let t136: f64 = s3 * dhr4y_dq5;
-    let dhr3x_dq5: f64 = c3 * dhr4x_dq5 - t136;
-    let t137: f64 = s3 * dhr4x_dq5;
-    let t138: f64 = c3 * dhr4y_dq5;
-    let dhr3y_dq5: f64 = t137 + t138;
-    let dm22_dq5: f64 = dm33_dq5 + 0.5 * dhr3x_dq5;
-    let t139: f64 = t6 * dhr3x_dq5;
-    let dhr2x_dq5: f64 = t139 - t7 * dhr3y_dq5;
-    let dm11_dq5: f64 = dm22_dq5 + 0.6 * dhr2x_dq5;
-    let dm12_dq5: f64 = dm22_dq5 + 0.3 * dhr2x_dq5;
-    let df3at2x_dq5: f64 = -t137 - t138;
-    let dm23_dq5: f64 = dm33_dq5 + 0.25 * dhr3x_dq5;
-    let df3at1y_dq5: f64 = t139 + t7 * df3at2x_dq5;
-    let dm13_dq5: f64 = dm23_dq5 + 0.3 * df3at1y_dq5;
-    let df4at3y_dq5: f64 = t134 - t133;
-    let dm34_dq5: f64 = 0.2 * df4at3y_dq5 - dm44_dq5;
-    let df4at2x_dq5: f64 = t138 - s3 * df4at3y_dq5;
-    let df4at2y_dq5: f64 = t136 + c3 * df4at3y_dq5;
-    let dm24_dq5: f64 = dm34_dq5 + 0.25 * df4at2y_dq5;
-    let df4at1y_dq5: f64 = t7 * df4at2x_dq5 + t6 * df4at2y_dq5;
-    let dm14_dq5: f64 = dm24_dq5 + 0.3 * df4at1y_dq5;
-    let df5at4x_dq5: f64 = t132 - t21;
-    let dm45_dq5: f64 = 0.15 * dhr5x_dq5;
-    let df5at3x_dq5: f64 = t135 + t10 * df5at4x_dq5;
-    let df5at3y_dq5: f64 = -t133 - t11 * df5at4x_dq5;
-    let dm35_dq5: f64 = 0.2 * df5at3y_dq5 - dm45_dq5;
-    let df5at2x_dq5: f64 = c3 * df5at3x_dq5 - s3 * df5at3y_dq5;
-    let df5at2y_dq5: f64 = s3 * df5at3x_dq5 + c3 * df5at3y_dq5;
-    let dm25_dq5: f64 = dm35_dq5 + 0.25 * df5at2y_dq5;
-    let df5at1y_dq5: f64 = t7 * df5at2x_dq5 + t6 * df5at2y_dq5;
-    let dm15_dq5: f64 = dm25_dq5 + 0.3 * df5at1y_dq5;
-    let df6at4x_dq5: f64 = t41 - t132;
-    let df6at4y_dq5: f64 = -t24 - hr6x * t131;
-    let dm46_dq5: f64 = 0.15 * df6at4y_dq5;
-    let df6at3x_dq5: f64 = t10 * df6at4x_dq5 - t11 * df6at4y_dq5;
-    let df6at3y_dq5: f64 = -t11 * df6at4x_dq5 - t10 * df6at4y_dq5;
-    let dm36_dq5: f64 = 0.2 * df6at3y_dq5 - dm46_dq5;
-    let df6at2x_dq5: f64 = c3 * df6at3x_dq5 - s3 * df6at3y_dq5;
-    let df6at2y_dq5: f64 = s3 * df6at3x_dq5 + c3 * df6at3y_dq5;
-    let dm26_dq5: f64 = dm36_dq5 + 0.25 * df6at2y_dq5;
-    let df6at1y_dq5: f64 = t7 * df6at2x_dq5 + t6 * df6at2y_dq5;
-    let dm16_dq5: f64 = dm26_dq5 + 0.3 * df6at1y_dq5;
-    let da5x_dq5: f64 = t63 + t61 * t131;
-    let da5y_dq5: f64 = a4y * t131 - t62;
-    let da6x_dq5: f64 = t18 * da5x_dq5 - t19 * da5y_dq5;
-    let da6y_dq5: f64 = -t19 * da5x_dq5 - t18 * da5y_dq5;
-    let df6x_dq5: f64 = 0.545_600_000_000_000_1 * da6x_dq5;
-    let df6y_dq5: f64 = 0.545_600_000_000_000_1 * da6y_dq5;
-    let dtau6_dq5: f64 = 0.034_824_000_000_000_01 * da6y_dq5;
-    let t140: f64 = t19 * df6x_dq5 + t18 * df6y_dq5;
-    let df5x_dq5: f64 = t18 * df6x_dq5 - t19 * df6y_dq5 + 0.5184 * da5x_dq5;
-    let df5y_dq5: f64 = 0.5184 * da5y_dq5 - t140;
-    let dtau5_dq5: f64 = -dtau6_dq5 - 0.12 * t140 + 0.031_103_999_999_999_996 * da5y_dq5;
-    let df4x_dq5: f64 = f5x * t131 + t14 * df5x_dq5 - (t72 + t15 * df5y_dq5);
-    let df4y_dq5: f64 = t71 + t15 * df5x_dq5 + f5y * t131 + t14 * df5y_dq5;
-    let dtau4_dq5: f64 = dtau5_dq5 + 0.15 * df4y_dq5;
-    let df3x_dq5: f64 = t10 * df4x_dq5 - t11 * df4y_dq5;
-    let t141: f64 = t11 * df4x_dq5 + t10 * df4y_dq5;
-    let dtau3_dq5: f64 = -dtau4_dq5 - 0.2 * t141;
-    let df2x_dq5: f64 = c3 * df3x_dq5 + s3 * t141;
-    let df2y_dq5: f64 = s3 * df3x_dq5 - c3 * t141;
-    let dtau2_dq5: f64 = dtau3_dq5 + 0.25 * df2y_dq5;
-    let dtau1_dq5: f64 = dtau2_dq5 + 0.3 * (t7 * df2x_dq5 + t6 * df2y_dq5);
-    let t142: f64 = inv_d1 * dm11_dq5 / m11;
-    let dl21_dq5: f64 = inv_d1 * dm12_dq5 - m12 * t142;
-    let dl31_dq5: f64 = inv_d1 * dm13_dq5 - m13 * t142;
-    let dl41_dq5: f64 = inv_d1 * dm14_dq5 - m14 * t142;
-    let dl51_dq5: f64 = inv_d1 * dm15_dq5 - m15 * t142;
-    let dl61_dq5: f64 = inv_d1 * dm16_dq5 - m16 * t142;
-    let dd2_dq5: f64 = dm22_dq5 - (l21 * l21 * dm11_dq5 + 2.0 * m11 * l21 * dl21_dq5);
-    let t143: f64 = inv_d2 * dd2_dq5 / d2;
-    let dl32_dq5: f64 = inv_d2
-        * (dm23_dq5
-            - (l21 * l31 * dm11_dq5 + m11 * l31 * dl21_dq5 + m11 * l21 * dl31_dq5))
-        - t83 * t143;
-    let dl42_dq5: f64 = inv_d2
-        * (dm24_dq5
-            - (l21 * l41 * dm11_dq5 + m11 * l41 * dl21_dq5 + m11 * l21 * dl41_dq5))
-        - t84 * t143;
-    let dl52_dq5: f64 = inv_d2
-        * (dm25_dq5
-            - (l21 * l51 * dm11_dq5 + m11 * l51 * dl21_dq5 + m11 * l21 * dl51_dq5))
-        - t85 * t143;
-    let dl62_dq5: f64 = inv_d2
-        * (dm26_dq5
-            - (l21 * l61 * dm11_dq5 + m11 * l61 * dl21_dq5 + m11 * l21 * dl61_dq5))
-        - t86 * t143;
-    let dd3_dq5: f64 = dm33_dq5 - (l31 * l31 * dm11_dq5 + 2.0 * m11 * l31 * dl31_dq5)
-        - (l32 * l32 * dd2_dq5 + 2.0 * d2 * l32 * dl32_dq5);
-    let t144: f64 = inv_d3 * dd3_dq5 / d3;
-    let dl43_dq5: f64 = inv_d3
-        * (dm34_dq5
-            - (l31 * l41 * dm11_dq5 + m11 * l41 * dl31_dq5 + m11 * l31 * dl41_dq5)
-            - (l32 * l42 * dd2_dq5 + d2 * l42 * dl32_dq5 + d2 * l32 * dl42_dq5))
-        - t87 * t144;
-    let dl53_dq5: f64 = inv_d3
-        * (dm35_dq5
-            - (l31 * l51 * dm11_dq5 + m11 * l51 * dl31_dq5 + m11 * l31 * dl51_dq5)
-            - (l32 * l52 * dd2_dq5 + d2 * l52 * dl32_dq5 + d2 * l32 * dl52_dq5))
-        - t88 * t144;
-    let dl63_dq5: f64 = inv_d3
-        * (dm36_dq5
-            - (l31 * l61 * dm11_dq5 + m11 * l61 * dl31_dq5 + m11 * l31 * dl61_dq5)
-            - (l32 * l62 * dd2_dq5 + d2 * l62 * dl32_dq5 + d2 * l32 * dl62_dq5))
-        - t89 * t144;
-    let dd4_dq5: f64 = dm44_dq5 - (l41 * l41 * dm11_dq5 + 2.0 * m11 * l41 * dl41_dq5)
-        - (l42 * l42 * dd2_dq5 + 2.0 * d2 * l42 * dl42_dq5)
-        - (l43 * l43 * dd3_dq5 + 2.0 * d3 * l43 * dl43_dq5);
-    let t145: f64 = inv_d4 * dd4_dq5 / d4;
-    let dl54_dq5: f64 = inv_d4
-        * (dm45_dq5
-            - (l41 * l51 * dm11_dq5 + m11 * l51 * dl41_dq5 + m11 * l41 * dl51_dq5)
-            - (l42 * l52 * dd2_dq5 + d2 * l52 * dl42_dq5 + d2 * l42 * dl52_dq5)
-            - (l43 * l53 * dd3_dq5 + d3 * l53 * dl43_dq5 + d3 * l43 * dl53_dq5))
-        - t90 * t145;
-    let dl64_dq5: f64 = inv_d4
-        * (dm46_dq5
-            - (l41 * l61 * dm11_dq5 + m11 * l61 * dl41_dq5 + m11 * l41 * dl61_dq5)
-            - (l42 * l62 * dd2_dq5 + d2 * l62 * dl42_dq5 + d2 * l42 * dl62_dq5)
-            - (l43 * l63 * dd3_dq5 + d3 * l63 * dl43_dq5 + d3 * l43 * dl63_dq5))
-        - t91 * t145;
-    let dd5_dq5: f64 = -(l51 * l51 * dm11_dq5 + 2.0 * m11 * l51 * dl51_dq5)
-        - (l52 * l52 * dd2_dq5 + 2.0 * d2 * l52 * dl52_dq5)
-        - (l53 * l53 * dd3_dq5 + 2.0 * d3 * l53 * dl53_dq5)
-        - (l54 * l54 * dd4_dq5 + 2.0 * d4 * l54 * dl54_dq5);
-    let t146: f64 = inv_d5 * dd5_dq5 / d5;
-    let dl65_dq5: f64 = inv_d5
-        * (-(l51 * l61 * dm11_dq5 + m11 * l61 * dl51_dq5 + m11 * l51 * dl61_dq5)
-            - (l52 * l62 * dd2_dq5 + d2 * l62 * dl52_dq5 + d2 * l52 * dl62_dq5)
-            - (l53 * l63 * dd3_dq5 + d3 * l63 * dl53_dq5 + d3 * l53 * dl63_dq5)
-            - (l54 * l64 * dd4_dq5 + d4 * l64 * dl54_dq5 + d4 * l54 * dl64_dq5))
-        - t92 * t146;
-    let dd6_dq5: f64 = -(l61 * l61 * dm11_dq5 + 2.0 * m11 * l61 * dl61_dq5)
-        - (l62 * l62 * dd2_dq5 + 2.0 * d2 * l62 * dl62_dq5)
-        - (l63 * l63 * dd3_dq5 + 2.0 * d3 * l63 * dl63_dq5)
-        - (l64 * l64 * dd4_dq5 + 2.0 * d4 * l64 * dl64_dq5)
-        - (l65 * l65 * dd5_dq5 + 2.0 * d5 * l65 * dl65_dq5);
-    let dz2_dq5: f64 = -dtau2_dq5 - (z1 * dl21_dq5 - l21 * dtau1_dq5);
-    let dz3_dq5: f64 = -dtau3_dq5 - (z1 * dl31_dq5 - l31 * dtau1_dq5)
-        - (z2 * dl32_dq5 + l32 * dz2_dq5);
-    let dz4_dq5: f64 = -dtau4_dq5 - (z1 * dl41_dq5 - l41 * dtau1_dq5)
-        - (z2 * dl42_dq5 + l42 * dz2_dq5) - (z3 * dl43_dq5 + l43 * dz3_dq5);
-    let dz5_dq5: f64 = -dtau5_dq5 - (z1 * dl51_dq5 - l51 * dtau1_dq5)
-        - (z2 * dl52_dq5 + l52 * dz2_dq5) - (z3 * dl53_dq5 + l53 * dz3_dq5)
-        - (z4 * dl54_dq5 + l54 * dz4_dq5);
-    let dz6_dq5: f64 = -dtau6_dq5 - (z1 * dl61_dq5 - l61 * dtau1_dq5)
-        - (z2 * dl62_dq5 + l62 * dz2_dq5) - (z3 * dl63_dq5 + l63 * dz3_dq5)
-        - (z4 * dl64_dq5 + l64 * dz4_dq5) - (z5 * dl65_dq5 + l65 * dz5_dq5);
-    let dqdd6_dq5: f64 = dqdd6_dtau6 * dz6_dq5 - z6 * dqdd6_dtau6 * dd6_dq5 / d6;
-    let dqdd5_dq5: f64 = inv_d5 * dz5_dq5 - z5 * t146
-        - (qdd6 * dl65_dq5 + l65 * dqdd6_dq5);
-    let dqdd4_dq5: f64 = inv_d4 * dz4_dq5 - z4 * t145
-        - (qdd5 * dl54_dq5 + l54 * dqdd5_dq5) - (qdd6 * dl64_dq5 + l64 * dqdd6_dq5);
-    let dqdd3_dq5: f64 = inv_d3 * dz3_dq5 - z3 * t144
-        - (qdd4 * dl43_dq5 + l43 * dqdd4_dq5) - (qdd5 * dl53_dq5 + l53 * dqdd5_dq5)
-        - (qdd6 * dl63_dq5 + l63 * dqdd6_dq5);
-    let dqdd2_dq5: f64 = inv_d2 * dz2_dq5 - z2 * t143
-        - (qdd3 * dl32_dq5 + l32 * dqdd3_dq5) - (qdd4 * dl42_dq5 + l42 * dqdd4_dq5)
-        - (qdd5 * dl52_dq5 + l52 * dqdd5_dq5) - (qdd6 * dl62_dq5 + l62 * dqdd6_dq5);
-    let dqdd1_dq5: f64 = -z1 * t142 - inv_d1 * dtau1_dq5
-        - (qdd2 * dl21_dq5 + l21 * dqdd2_dq5) - (qdd3 * dl31_dq5 + l31 * dqdd3_dq5)
-        - (qdd4 * dl41_dq5 + l41 * dqdd4_dq5) - (qdd5 * dl51_dq5 + l51 * dqdd5_dq5)
-        - (qdd6 * dl61_dq5 + l61 * dqdd6_dq5);
-    let t147: f64 = -t16 - t17;
-    let dhr6x_dq6: f64 = 0.034_824_000_000_000_01 * t147;
-    let dm55_dq6: f64 = 0.008_357_760_000_000_002 * t147;
-    let t148: f64 = t14 * dhr6x_dq6;
-    let dhr5x_dq6: f64 = t40 + t148;
-    let t149: f64 = t15 * dhr6x_dq6;
-    let dhr5y_dq6: f64 = t149 - t41;
-    let dm44_dq6: f64 = dm55_dq6 + 0.3 * dhr5x_dq6;
-    let t150: f64 = t10 * dhr5x_dq6;
-    let t151: f64 = t11 * dhr5y_dq6;
-    let dhr4x_dq6: f64 = t150 - t151;
-    let t152: f64 = -t11 * dhr5x_dq6;
-    let t153: f64 = t10 * dhr5y_dq6;
-    let dhr4y_dq6: f64 = t152 - t153;
-    let dm33_dq6: f64 = dm44_dq6 + 0.4 * dhr4x_dq6;
-    let t154: f64 = s3 * dhr4y_dq6;
-    let dhr3x_dq6: f64 = c3 * dhr4x_dq6 - t154;
-    let t155: f64 = s3 * dhr4x_dq6;
-    let t156: f64 = c3 * dhr4y_dq6;
-    let dhr3y_dq6: f64 = t155 + t156;
-    let dm22_dq6: f64 = dm33_dq6 + 0.5 * dhr3x_dq6;
-    let t157: f64 = t6 * dhr3x_dq6;
-    let dhr2x_dq6: f64 = t157 - t7 * dhr3y_dq6;
-    let dm11_dq6: f64 = dm22_dq6 + 0.6 * dhr2x_dq6;
-    let dm12_dq6: f64 = dm22_dq6 + 0.3 * dhr2x_dq6;
-    let df3at2x_dq6: f64 = -t155 - t156;
-    let dm23_dq6: f64 = dm33_dq6 + 0.25 * dhr3x_dq6;
-    let df3at1y_dq6: f64 = t157 + t7 * df3at2x_dq6;
-    let dm13_dq6: f64 = dm23_dq6 + 0.3 * df3at1y_dq6;
-    let df4at3y_dq6: f64 = t151 - t150;
-    let dm34_dq6: f64 = 0.2 * df4at3y_dq6 - dm44_dq6;
-    let df4at2x_dq6: f64 = t156 - s3 * df4at3y_dq6;
-    let df4at2y_dq6: f64 = t154 + c3 * df4at3y_dq6;
-    let dm24_dq6: f64 = dm34_dq6 + 0.25 * df4at2y_dq6;
-    let df4at1y_dq6: f64 = t7 * df4at2x_dq6 + t6 * df4at2y_dq6;
-    let dm14_dq6: f64 = dm24_dq6 + 0.3 * df4at1y_dq6;
-    let df5at4x_dq6: f64 = t41 - t149;
-    let dm45_dq6: f64 = dm55_dq6 + 0.15 * dhr5x_dq6;
-    let df5at3x_dq6: f64 = t152 + t10 * df5at4x_dq6;
-    let df5at3y_dq6: f64 = -t150 - t11 * df5at4x_dq6;
-    let dm35_dq6: f64 = 0.2 * df5at3y_dq6 - dm45_dq6;
-    let df5at2x_dq6: f64 = c3 * df5at3x_dq6 - s3 * df5at3y_dq6;
-    let df5at2y_dq6: f64 = s3 * df5at3x_dq6 + c3 * df5at3y_dq6;
-    let dm25_dq6: f64 = dm35_dq6 + 0.25 * df5at2y_dq6;
-    let df5at1y_dq6: f64 = t7 * df5at2x_dq6 + t6 * df5at2y_dq6;
-    let dm15_dq6: f64 = dm25_dq6 + 0.3 * df5at1y_dq6;
-    let dm56_dq6: f64 = -0.004_178_880_000_000_001 * t147;
-    let df6at4y_dq6: f64 = -t40 - t148;
-    let dm46_dq6: f64 = dm56_dq6 + 0.15 * df6at4y_dq6;
-    let df6at3x_dq6: f64 = t153 - t11 * df6at4y_dq6;
-    let df6at3y_dq6: f64 = -t151 - t10 * df6at4y_dq6;
-    let dm36_dq6: f64 = 0.2 * df6at3y_dq6 - dm46_dq6;
-    let df6at2x_dq6: f64 = c3 * df6at3x_dq6 - s3 * df6at3y_dq6;
-    let df6at2y_dq6: f64 = s3 * df6at3x_dq6 + c3 * df6at3y_dq6;
-    let dm26_dq6: f64 = dm36_dq6 + 0.25 * df6at2y_dq6;
-    let df6at1y_dq6: f64 = t7 * df6at2x_dq6 + t6 * df6at2y_dq6;
-    let dm16_dq6: f64 = dm26_dq6 + 0.3 * df6at1y_dq6;
-    let da6x_dq6: f64 = t67 + t65 * t147;
-    let da6y_dq6: f64 = -t66 - a5y * t147;
-    let df6x_dq6: f64 = 0.545_600_000_000_000_1 * da6x_dq6;
-    let df6y_dq6: f64 = 0.545_600_000_000_000_1 * da6y_dq6;
-    let dtau6_dq6: f64 = 0.034_824_000_000_000_01 * da6y_dq6;
-    let df5x_dq6: f64 = f6x * t147 + t18 * df6x_dq6 - (t69 + t19 * df6y_dq6);
-    let t158: f64 = t68 + t19 * df6x_dq6 + f6y * t147 + t18 * df6y_dq6;
-    let dtau5_dq6: f64 = -dtau6_dq6 - 0.12 * t158;
-    let df4x_dq6: f64 = t14 * df5x_dq6 + t15 * t158;
-    let df4y_dq6: f64 = t15 * df5x_dq6 - t14 * t158;
-    let dtau4_dq6: f64 = dtau5_dq6 + 0.15 * df4y_dq6;
-    let df3x_dq6: f64 = t10 * df4x_dq6 - t11 * df4y_dq6;
-    let t159: f64 = t11 * df4x_dq6 + t10 * df4y_dq6;
-    let dtau3_dq6: f64 = -dtau4_dq6 - 0.2 * t159;
-    let df2x_dq6: f64 = c3 * df3x_dq6 + s3 * t159;
-    let df2y_dq6: f64 = s3 * df3x_dq6 - c3 * t159;
-    let dtau2_dq6: f64 = dtau3_dq6 + 0.25 * df2y_dq6;
-    let dtau1_dq6: f64 = dtau2_dq6 + 0.3 * (t7 * df2x_dq6 + t6 * df2y_dq6);
-    let t160: f64 = inv_d1 * dm11_dq6 / m11;
-    let dl21_dq6: f64 = inv_d1 * dm12_dq6 - m12 * t160;
-    let dl31_dq6: f64 = inv_d1 * dm13_dq6 - m13 * t160;
-    let dl41_dq6: f64 = inv_d1 * dm14_dq6 - m14 * t160;
-    let dl51_dq6: f64 = inv_d1 * dm15_dq6 - m15 * t160;
-    let dl61_dq6: f64 = inv_d1 * dm16_dq6 - m16 * t160;
-    let dd2_dq6: f64 = dm22_dq6 - (l21 * l21 * dm11_dq6 + 2.0 * m11 * l21 * dl21_dq6);
-    let t161: f64 = inv_d2 * dd2_dq6 / d2;
-    let dl32_dq6: f64 = inv_d2
-        * (dm23_dq6
-            - (l21 * l31 * dm11_dq6 + m11 * l31 * dl21_dq6 + m11 * l21 * dl31_dq6))
-        - t83 * t161;
-    let dl42_dq6: f64 = inv_d2
-        * (dm24_dq6
-            - (l21 * l41 * dm11_dq6 + m11 * l41 * dl21_dq6 + m11 * l21 * dl41_dq6))
-        - t84 * t161;
-    let dl52_dq6: f64 = inv_d2
-        * (dm25_dq6
-            - (l21 * l51 * dm11_dq6 + m11 * l51 * dl21_dq6 + m11 * l21 * dl51_dq6))
-        - t85 * t161;
-    let dl62_dq6: f64 = inv_d2
-        * (dm26_dq6
-            - (l21 * l61 * dm11_dq6 + m11 * l61 * dl21_dq6 + m11 * l21 * dl61_dq6))
-        - t86 * t161;
-    let dd3_dq6: f64 = dm33_dq6 - (l31 * l31 * dm11_dq6 + 2.0 * m11 * l31 * dl31_dq6)
-        - (l32 * l32 * dd2_dq6 + 2.0 * d2 * l32 * dl32_dq6);
-    let t162: f64 = inv_d3 * dd3_dq6 / d3;
-    let dl43_dq6: f64 = inv_d3
-        * (dm34_dq6
-            - (l31 * l41 * dm11_dq6 + m11 * l41 * dl31_dq6 + m11 * l31 * dl41_dq6)
-            - (l32 * l42 * dd2_dq6 + d2 * l42 * dl32_dq6 + d2 * l32 * dl42_dq6))
-        - t87 * t162;
-    let dl53_dq6: f64 = inv_d3
-        * (dm35_dq6
-            - (l31 * l51 * dm11_dq6 + m11 * l51 * dl31_dq6 + m11 * l31 * dl51_dq6)
-            - (l32 * l52 * dd2_dq6 + d2 * l52 * dl32_dq6 + d2 * l32 * dl52_dq6))
-        - t88 * t162;
-    let dl63_dq6: f64 = inv_d3
-        * (dm36_dq6
-            - (l31 * l61 * dm11_dq6 + m11 * l61 * dl31_dq6 + m11 * l31 * dl61_dq6)
-            - (l32 * l62 * dd2_dq6 + d2 * l62 * dl32_dq6 + d2 * l32 * dl62_dq6))
-        - t89 * t162;
-    let dd4_dq6: f64 = dm44_dq6 - (l41 * l41 * dm11_dq6 + 2.0 * m11 * l41 * dl41_dq6)
-        - (l42 * l42 * dd2_dq6 + 2.0 * d2 * l42 * dl42_dq6)
-        - (l43 * l43 * dd3_dq6 + 2.0 * d3 * l43 * dl43_dq6);
-    let t163: f64 = inv_d4 * dd4_dq6 / d4;
-    let dl54_dq6: f64 = inv_d4
-        * (dm45_dq6
-            - (l41 * l51 * dm11_dq6 + m11 * l51 * dl41_dq6 + m11 * l41 * dl51_dq6)
-            - (l42 * l52 * dd2_dq6 + d2 * l52 * dl42_dq6 + d2 * l42 * dl52_dq6)
-            - (l43 * l53 * dd3_dq6 + d3 * l53 * dl43_dq6 + d3 * l43 * dl53_dq6))
-        - t90 * t163;
-    let dl64_dq6: f64 = inv_d4
-        * (dm46_dq6
-            - (l41 * l61 * dm11_dq6 + m11 * l61 * dl41_dq6 + m11 * l41 * dl61_dq6)
-            - (l42 * l62 * dd2_dq6 + d2 * l62 * dl42_dq6 + d2 * l42 * dl62_dq6)
-            - (l43 * l63 * dd3_dq6 + d3 * l63 * dl43_dq6 + d3 * l43 * dl63_dq6))
-        - t91 * t163;
-    let dd5_dq6: f64 = dm55_dq6 - (l51 * l51 * dm11_dq6 + 2.0 * m11 * l51 * dl51_dq6)
-        - (l52 * l52 * dd2_dq6 + 2.0 * d2 * l52 * dl52_dq6)
-        - (l53 * l53 * dd3_dq6 + 2.0 * d3 * l53 * dl53_dq6)
-        - (l54 * l54 * dd4_dq6 + 2.0 * d4 * l54 * dl54_dq6);
-    let t164: f64 = inv_d5 * dd5_dq6 / d5;
-    let dl65_dq6: f64 = inv_d5
-        * (dm56_dq6
-            - (l51 * l61 * dm11_dq6 + m11 * l61 * dl51_dq6 + m11 * l51 * dl61_dq6)
-            - (l52 * l62 * dd2_dq6 + d2 * l62 * dl52_dq6 + d2 * l52 * dl62_dq6)
-            - (l53 * l63 * dd3_dq6 + d3 * l63 * dl53_dq6 + d3 * l53 * dl63_dq6)
-            - (l54 * l64 * dd4_dq6 + d4 * l64 * dl54_dq6 + d4 * l54 * dl64_dq6))
-        - t92 * t164;
-    let dd6_dq6: f64 = -(l61 * l61 * dm11_dq6 + 2.0 * m11 * l61 * dl61_dq6)
-        - (l62 * l62 * dd2_dq6 + 2.0 * d2 * l62 * dl62_dq6)
-        - (l63 * l63 * dd3_dq6 + 2.0 * d3 * l63 * dl63_dq6)
-        - (l64 * l64 * dd4_dq6 + 2.0 * d4 * l64 * dl64_dq6)
-        - (l65 * l65 * dd5_dq6 + 2.0 * d5 * l65 * dl65_dq6);
-    let dz2_dq6: f64 = -dtau2_dq6 - (z1 * dl21_dq6 - l21 * dtau1_dq6);
-    let dz3_dq6: f64 = -dtau3_dq6 - (z1 * dl31_dq6 - l31 * dtau1_dq6)
-        - (z2 * dl32_dq6 + l32 * dz2_dq6);
-    let dz4_dq6: f64 = -dtau4_dq6 - (z1 * dl41_dq6 - l41 * dtau1_dq6)
-        - (z2 * dl42_dq6 + l42 * dz2_dq6) - (z3 * dl43_dq6 + l43 * dz3_dq6);
-    let dz5_dq6: f64 = -dtau5_dq6 - (z1 * dl51_dq6 - l51 * dtau1_dq6)
-        - (z2 * dl52_dq6 + l52 * dz2_dq6) - (z3 * dl53_dq6 + l53 * dz3_dq6)
-        - (z4 * dl54_dq6 + l54 * dz4_dq6);
-    let dz6_dq6: f64 = -dtau6_dq6 - (z1 * dl61_dq6 - l61 * dtau1_dq6)
-        - (z2 * dl62_dq6 + l62 * dz2_dq6) - (z3 * dl63_dq6 + l63 * dz3_dq6)
-        - (z4 * dl64_dq6 + l64 * dz4_dq6) - (z5 * dl65_dq6 + l65 * dz5_dq6);
-    let dqdd6_dq6: f64 = dqdd6_dtau6 * dz6_dq6 - z6 * dqdd6_dtau6 * dd6_dq6 / d6;
-    let dqdd5_dq6: f64 = inv_d5 * dz5_dq6 - z5 * t164
-        - (qdd6 * dl65_dq6 + l65 * dqdd6_dq6);
-    let dqdd4_dq6: f64 = inv_d4 * dz4_dq6 - z4 * t163
-        - (qdd5 * dl54_dq6 + l54 * dqdd5_dq6) - (qdd6 * dl64_dq6 + l64 * dqdd6_dq6);
-    let dqdd3_dq6: f64 = inv_d3 * dz3_dq6 - z3 * t162
-        - (qdd4 * dl43_dq6 + l43 * dqdd4_dq6) - (qdd5 * dl53_dq6 + l53 * dqdd5_dq6)
-        - (qdd6 * dl63_dq6 + l63 * dqdd6_dq6);
-    let dqdd2_dq6: f64 = inv_d2 * dz2_dq6 - z2 * t161
-        - (qdd3 * dl32_dq6 + l32 * dqdd3_dq6) - (qdd4 * dl42_dq6 + l42 * dqdd4_dq6)
-        - (qdd5 * dl52_dq6 + l52 * dqdd5_dq6) - (qdd6 * dl62_dq6 + l62 * dqdd6_dq6);
-    let dqdd1_dq6: f64 = -z1 * t160 - inv_d1 * dtau1_dq6
-        - (qdd2 * dl21_dq6 + l21 * dqdd2_dq6) - (qdd3 * dl31_dq6 + l31 * dqdd3_dq6)
-        - (qdd4 * dl41_dq6 + l41 * dqdd4_dq6) - (qdd5 * dl51_dq6 + l51 * dqdd5_dq6)
-        - (qdd6 * dl61_dq6 + l61 * dqdd6_dq6);
-    let t165: f64 = 0.6 * qd[0];
-    let da2x_dqd1: f64 = -t6 * t165;
-    let da2y_dqd1: f64 = t7 * t165;
-    let t166: f64 = 0.5 * w2z;
-    let t167: f64 = da2x_dqd1 - t166;
-    let da3x_dqd1: f64 = c3 * t167 + s3 * da2y_dqd1;
-    let da3y_dqd1: f64 = c3 * da2y_dqd1 - s3 * t167;
-    let t168: f64 = 0.4 * w3z;
-    let t169: f64 = da3x_dqd1 - t168;
-    let da4x_dqd1: f64 = t10 * t169 - t11 * da3y_dqd1;
-    let da4y_dqd1: f64 = -t11 * t169 - t10 * da3y_dqd1;
-    let t170: f64 = 0.3 * w4z;
-    let t171: f64 = da4x_dqd1 + t170;
-    let da5x_dqd1: f64 = t14 * t171 + t15 * da4y_dqd1;
-    let da5y_dqd1: f64 = t14 * da4y_dqd1 - t15 * t171;
-    let t172: f64 = 0.24 * w5z;
-    let t173: f64 = da5x_dqd1 + t172;
-    let da6x_dqd1: f64 = t18 * t173 - t19 * da5y_dqd1;
-    let da6y_dqd1: f64 = -t19 * t173 - t18 * da5y_dqd1;
-    let dac6x_dqd6: f64 = -0.127_653_958_944_281_53 * w6z;
-    let dac6x_dqd1: f64 = da6x_dqd1 + dac6x_dqd6;
-    let df6x_dqd1: f64 = 0.545_600_000_000_000_1 * dac6x_dqd1;
-    let df6y_dqd1: f64 = 0.545_600_000_000_000_1 * da6y_dqd1;
-    let dtau6_dqd1: f64 = 0.034_824_000_000_000_01 * da6y_dqd1;
-    let t174: f64 = t19 * df6x_dqd1 + t18 * df6y_dqd1;
-    let dac5x_dqd5: f64 = -0.12 * w5z;
-    let dac5x_dqd1: f64 = da5x_dqd1 - dac5x_dqd5;
-    let df5x_dqd1: f64 = t18 * df6x_dqd1 - t19 * df6y_dqd1 + 0.5184 * dac5x_dqd1;
-    let df5y_dqd1: f64 = 0.5184 * da5y_dqd1 - t174;
-    let dtau5_dqd1: f64 = -dtau6_dqd1 - 0.12 * t174
-        + 0.031_103_999_999_999_996 * da5y_dqd1;
-    let t175: f64 = t15 * df5x_dqd1 + t14 * df5y_dqd1;
-    let t176: f64 = 0.15 * w4z;
-    let dac4x_dqd1: f64 = da4x_dqd1 + t176;
-    let df4x_dqd1: f64 = t14 * df5x_dqd1 - t15 * df5y_dqd1 + 0.648 * dac4x_dqd1;
-    let df4y_dqd1: f64 = t175 + 0.648 * da4y_dqd1;
-    let dtau4_dqd1: f64 = dtau5_dqd1 + 0.15 * t175 + 0.0486 * da4y_dqd1;
-    let t177: f64 = t11 * df4x_dqd1 + t10 * df4y_dqd1;
-    let dac3x_dqd3: f64 = -0.2 * w3z;
-    let dac3x_dqd1: f64 = da3x_dqd1 + dac3x_dqd3;
-    let df3x_dqd1: f64 = t10 * df4x_dqd1 - t11 * df4y_dqd1 + 0.864 * dac3x_dqd1;
-    let df3y_dqd1: f64 = 0.864 * da3y_dqd1 - t177;
-    let dtau3_dqd1: f64 = -dtau4_dqd1 - 0.2 * t177 + 0.0864 * da3y_dqd1;
-    let t178: f64 = s3 * df3x_dqd1 + c3 * df3y_dqd1;
-    let dac2x_dqd2: f64 = -0.25 * w2z;
-    let dac2x_dqd1: f64 = da2x_dqd1 + dac2x_dqd2;
-    let df2x_dqd1: f64 = c3 * df3x_dqd1 - s3 * df3y_dqd1 + 1.08 * dac2x_dqd1;
-    let df2y_dqd1: f64 = t178 + 1.08 * da2y_dqd1;
-    let dtau2_dqd1: f64 = dtau3_dqd1 + 0.25 * t178 + 0.135 * da2y_dqd1;
-    let dtau1_dqd1: f64 = dtau2_dqd1 + 0.3 * (t7 * df2x_dqd1 + t6 * df2y_dqd1);
-    let dz2_dqd1: f64 = l21 * dtau1_dqd1 - dtau2_dqd1;
-    let dz3_dqd1: f64 = l31 * dtau1_dqd1 - dtau3_dqd1 - l32 * dz2_dqd1;
-    let dz4_dqd1: f64 = l41 * dtau1_dqd1 - dtau4_dqd1 - l42 * dz2_dqd1 - l43 * dz3_dqd1;
-    let dz5_dqd1: f64 = l51 * dtau1_dqd1 - dtau5_dqd1 - l52 * dz2_dqd1 - l53 * dz3_dqd1
-        - l54 * dz4_dqd1;
-    let dz6_dqd1: f64 = l61 * dtau1_dqd1 - dtau6_dqd1 - l62 * dz2_dqd1 - l63 * dz3_dqd1
-        - l64 * dz4_dqd1 - l65 * dz5_dqd1;
-    let dqdd6_dqd1: f64 = dqdd6_dtau6 * dz6_dqd1;
-    let dqdd5_dqd1: f64 = inv_d5 * dz5_dqd1 - l65 * dqdd6_dqd1;
-    let dqdd4_dqd1: f64 = inv_d4 * dz4_dqd1 - l54 * dqdd5_dqd1 - l64 * dqdd6_dqd1;
-    let dqdd3_dqd1: f64 = inv_d3 * dz3_dqd1 - l43 * dqdd4_dqd1 - l53 * dqdd5_dqd1
+    let t278: f64 = l21 * dtau1_dq2 - dtau2_dq2;
+    let t279: f64 = l31 * dtau1_dq2 - dtau3_dq2 - l32 * t278;
+    let t280: f64 = l41 * dtau1_dq2 - dtau4_dq2 - l42 * t278 - l43 * t279;
+    let t281: f64 = l51 * dtau1_dq2 - dtau5_dq2 - l52 * t278 - l53 * t279 - l54 * t280;
+    let dqdd6_dq2: f64 = dqdd6_dtau6
+        * (l61 * dtau1_dq2 - dtau6_dq2 - l62 * t278 - l63 * t279 - l64 * t280
+            - l65 * t281);
+    let dqdd5_dq2: f64 = inv_d5 * t281 - l65 * dqdd6_dq2;
+    let dqdd4_dq2: f64 = inv_d4 * t280 - l54 * dqdd5_dq2 - l64 * dqdd6_dq2;
+    let dqdd3_dq2: f64 = inv_d3 * t279 - l43 * dqdd4_dq2 - l53 * dqdd5_dq2
+        - l63 * dqdd6_dq2;
+    let dqdd2_dq2: f64 = inv_d2 * t278 - l32 * dqdd3_dq2 - l42 * dqdd4_dq2
+        - l52 * dqdd5_dq2 - l62 * dqdd6_dq2;
+    let dqdd1_dq2: f64 = -inv_d1 * dtau1_dq2 - l21 * dqdd2_dq2 - l31 * dqdd3_dq2
+        - l41 * dqdd4_dq2 - l51 * dqdd5_dq2 - l61 * dqdd6_dq2;
+    let t282: f64 = l21 * dtau1_dq3 - dtau2_dq3;
+    let t283: f64 = l31 * dtau1_dq3 - dtau3_dq3 - l32 * t282;
+    let t284: f64 = l41 * dtau1_dq3 - dtau4_dq3 - l42 * t282 - l43 * t283;
+    let t285: f64 = l51 * dtau1_dq3 - dtau5_dq3 - l52 * t282 - l53 * t283 - l54 * t284;
+    let dqdd6_dq3: f64 = dqdd6_dtau6
+        * (l61 * dtau1_dq3 - dtau6_dq3 - l62 * t282 - l63 * t283 - l64 * t284
+            - l65 * t285);
+    let dqdd5_dq3: f64 = inv_d5 * t285 - l65 * dqdd6_dq3;
+    let dqdd4_dq3: f64 = inv_d4 * t284 - l54 * dqdd5_dq3 - l64 * dqdd6_dq3;
+    let dqdd3_dq3: f64 = inv_d3 * t283 - l43 * dqdd4_dq3 - l53 * dqdd5_dq3
+        - l63 * dqdd6_dq3;
+    let dqdd2_dq3: f64 = inv_d2 * t282 - l32 * dqdd3_dq3 - l42 * dqdd4_dq3
+        - l52 * dqdd5_dq3 - l62 * dqdd6_dq3;
+    let dqdd1_dq3: f64 = -inv_d1 * dtau1_dq3 - l21 * dqdd2_dq3 - l31 * dqdd3_dq3
+        - l41 * dqdd4_dq3 - l51 * dqdd5_dq3 - l61 * dqdd6_dq3;
+    let t286: f64 = l21 * dtau1_dq4 - dtau2_dq4;
+    let t287: f64 = l31 * dtau1_dq4 - dtau3_dq4 - l32 * t286;
+    let t288: f64 = l41 * dtau1_dq4 - dtau4_dq4 - l42 * t286 - l43 * t287;
+    let t289: f64 = l51 * dtau1_dq4 - dtau5_dq4 - l52 * t286 - l53 * t287 - l54 * t288;
+    let dqdd6_dq4: f64 = dqdd6_dtau6
+        * (l61 * dtau1_dq4 - dtau6_dq4 - l62 * t286 - l63 * t287 - l64 * t288
+            - l65 * t289);
+    let dqdd5_dq4: f64 = inv_d5 * t289 - l65 * dqdd6_dq4;
+    let dqdd4_dq4: f64 = inv_d4 * t288 - l54 * dqdd5_dq4 - l64 * dqdd6_dq4;
+    let dqdd3_dq4: f64 = inv_d3 * t287 - l43 * dqdd4_dq4 - l53 * dqdd5_dq4
+        - l63 * dqdd6_dq4;
+    let dqdd2_dq4: f64 = inv_d2 * t286 - l32 * dqdd3_dq4 - l42 * dqdd4_dq4
+        - l52 * dqdd5_dq4 - l62 * dqdd6_dq4;
+    let dqdd1_dq4: f64 = -inv_d1 * dtau1_dq4 - l21 * dqdd2_dq4 - l31 * dqdd3_dq4
+        - l41 * dqdd4_dq4 - l51 * dqdd5_dq4 - l61 * dqdd6_dq4;
+    let t290: f64 = l21 * dtau1_dq5 - dtau2_dq5;
+    let t291: f64 = l31 * dtau1_dq5 - dtau3_dq5 - l32 * t290;
+    let t292: f64 = l41 * dtau1_dq5 - dtau4_dq5 - l42 * t290 - l43 * t291;
+    let t293: f64 = l51 * dtau1_dq5 - dtau5_dq5 - l52 * t290 - l53 * t291 - l54 * t292;
+    let dqdd6_dq5: f64 = dqdd6_dtau6
+        * (l61 * dtau1_dq5 - dtau6_dq5 - l62 * t290 - l63 * t291 - l64 * t292
+            - l65 * t293);
+    let dqdd5_dq5: f64 = inv_d5 * t293 - l65 * dqdd6_dq5;
+    let dqdd4_dq5: f64 = inv_d4 * t292 - l54 * dqdd5_dq5 - l64 * dqdd6_dq5;
+    let dqdd3_dq5: f64 = inv_d3 * t291 - l43 * dqdd4_dq5 - l53 * dqdd5_dq5
+        - l63 * dqdd6_dq5;
+    let dqdd2_dq5: f64 = inv_d2 * t290 - l32 * dqdd3_dq5 - l42 * dqdd4_dq5
+        - l52 * dqdd5_dq5 - l62 * dqdd6_dq5;
+    let dqdd1_dq5: f64 = -inv_d1 * dtau1_dq5 - l21 * dqdd2_dq5 - l31 * dqdd3_dq5
+        - l41 * dqdd4_dq5 - l51 * dqdd5_dq5 - l61 * dqdd6_dq5;
+    let t294: f64 = l21 * dtau1_dq6 - dtau2_dq6;
+    let t295: f64 = l31 * dtau1_dq6 - dtau3_dq6 - l32 * t294;
+    let t296: f64 = l41 * dtau1_dq6 - dtau4_dq6 - l42 * t294 - l43 * t295;
+    let t297: f64 = l51 * dtau1_dq6 - dtau5_dq6 - l52 * t294 - l53 * t295 - l54 * t296;
+    let dqdd6_dq6: f64 = dqdd6_dtau6
+        * (l61 * dtau1_dq6 - dtau6_dq6 - l62 * t294 - l63 * t295 - l64 * t296
+            - l65 * t297);
+    let dqdd5_dq6: f64 = inv_d5 * t297 - l65 * dqdd6_dq6;
+    let dqdd4_dq6: f64 = inv_d4 * t296 - l54 * dqdd5_dq6 - l64 * dqdd6_dq6;
+    let dqdd3_dq6: f64 = inv_d3 * t295 - l43 * dqdd4_dq6 - l53 * dqdd5_dq6
+        - l63 * dqdd6_dq6;
+    let dqdd2_dq6: f64 = inv_d2 * t294 - l32 * dqdd3_dq6 - l42 * dqdd4_dq6
+        - l52 * dqdd5_dq6 - l62 * dqdd6_dq6;
+    let dqdd1_dq6: f64 = -inv_d1 * dtau1_dq6 - l21 * dqdd2_dq6 - l31 * dqdd3_dq6
+        - l41 * dqdd4_dq6 - l51 * dqdd5_dq6 - l61 * dqdd6_dq6;
+    let t298: f64 = l21 * dtau1_dqd1 - dtau2_dqd1;
+    let t299: f64 = l31 * dtau1_dqd1 - dtau3_dqd1 - l32 * t298;
+    let t300: f64 = l41 * dtau1_dqd1 - dtau4_dqd1 - l42 * t298 - l43 * t299;
+    let t301: f64 = l51 * dtau1_dqd1 - dtau5_dqd1 - l52 * t298 - l53 * t299 - l54 * t300;
+    let dqdd6_dqd1: f64 = dqdd6_dtau6
+        * (l61 * dtau1_dqd1 - dtau6_dqd1 - l62 * t298 - l63 * t299 - l64 * t300
+            - l65 * t301);
+    let dqdd5_dqd1: f64 = inv_d5 * t301 - l65 * dqdd6_dqd1;
+    let dqdd4_dqd1: f64 = inv_d4 * t300 - l54 * dqdd5_dqd1 - l64 * dqdd6_dqd1;
+    let dqdd3_dqd1: f64 = inv_d3 * t299 - l43 * dqdd4_dqd1 - l53 * dqdd5_dqd1
         - l63 * dqdd6_dqd1;
-    let dqdd2_dqd1: f64 = inv_d2 * dz2_dqd1 - l32 * dqdd3_dqd1 - l42 * dqdd4_dqd1
+    let dqdd2_dqd1: f64 = inv_d2 * t298 - l32 * dqdd3_dqd1 - l42 * dqdd4_dqd1
         - l52 * dqdd5_dqd1 - l62 * dqdd6_dqd1;
     let dqdd1_dqd1: f64 = -inv_d1 * dtau1_dqd1 - l21 * dqdd2_dqd1 - l31 * dqdd3_dqd1
         - l41 * dqdd4_dqd1 - l51 * dqdd5_dqd1 - l61 * dqdd6_dqd1;
-    let da3x_dqd2: f64 = -c3 * t166;
-    let da3y_dqd2: f64 = s3 * t166;
-    let t179: f64 = da3x_dqd2 - t168;
-    let da4x_dqd2: f64 = t10 * t179 - t11 * da3y_dqd2;
-    let da4y_dqd2: f64 = -t11 * t179 - t10 * da3y_dqd2;
-    let t180: f64 = t170 + da4x_dqd2;
-    let da5x_dqd2: f64 = t14 * t180 + t15 * da4y_dqd2;
-    let da5y_dqd2: f64 = t14 * da4y_dqd2 - t15 * t180;
-    let t181: f64 = t172 + da5x_dqd2;
-    let da6x_dqd2: f64 = t18 * t181 - t19 * da5y_dqd2;
-    let da6y_dqd2: f64 = -t19 * t181 - t18 * da5y_dqd2;
-    let dac6x_dqd2: f64 = dac6x_dqd6 + da6x_dqd2;
-    let df6x_dqd2: f64 = 0.545_600_000_000_000_1 * dac6x_dqd2;
-    let df6y_dqd2: f64 = 0.545_600_000_000_000_1 * da6y_dqd2;
-    let dtau6_dqd2: f64 = 0.034_824_000_000_000_01 * da6y_dqd2;
-    let t182: f64 = t19 * df6x_dqd2 + t18 * df6y_dqd2;
-    let dac5x_dqd2: f64 = da5x_dqd2 - dac5x_dqd5;
-    let df5x_dqd2: f64 = t18 * df6x_dqd2 - t19 * df6y_dqd2 + 0.5184 * dac5x_dqd2;
-    let df5y_dqd2: f64 = 0.5184 * da5y_dqd2 - t182;
-    let dtau5_dqd2: f64 = -dtau6_dqd2 - 0.12 * t182
-        + 0.031_103_999_999_999_996 * da5y_dqd2;
-    let t183: f64 = t15 * df5x_dqd2 + t14 * df5y_dqd2;
-    let dac4x_dqd2: f64 = t176 + da4x_dqd2;
-    let df4x_dqd2: f64 = t14 * df5x_dqd2 - t15 * df5y_dqd2 + 0.648 * dac4x_dqd2;
-    let df4y_dqd2: f64 = t183 + 0.648 * da4y_dqd2;
-    let dtau4_dqd2: f64 = dtau5_dqd2 + 0.15 * t183 + 0.0486 * da4y_dqd2;
-    let t184: f64 = t11 * df4x_dqd2 + t10 * df4y_dqd2;
-    let dac3x_dqd2: f64 = dac3x_dqd3 + da3x_dqd2;
-    let df3x_dqd2: f64 = t10 * df4x_dqd2 - t11 * df4y_dqd2 + 0.864 * dac3x_dqd2;
-    let df3y_dqd2: f64 = 0.864 * da3y_dqd2 - t184;
-    let dtau3_dqd2: f64 = -dtau4_dqd2 - 0.2 * t184 + 0.0864 * da3y_dqd2;
-    let df2y_dqd2: f64 = s3 * df3x_dqd2 + c3 * df3y_dqd2;
-    let dtau2_dqd2: f64 = dtau3_dqd2 + 0.25 * df2y_dqd2;
-    let df2x_dqd2: f64 = c3 * df3x_dqd2 - s3 * df3y_dqd2 - 0.27 * w2z;
-    let dtau1_dqd2: f64 = dtau2_dqd2 + 0.3 * (t7 * df2x_dqd2 + t6 * df2y_dqd2);
-    let dz2_dqd2: f64 = l21 * dtau1_dqd2 - dtau2_dqd2;
-    let dz3_dqd2: f64 = l31 * dtau1_dqd2 - dtau3_dqd2 - l32 * dz2_dqd2;
-    let dz4_dqd2: f64 = l41 * dtau1_dqd2 - dtau4_dqd2 - l42 * dz2_dqd2 - l43 * dz3_dqd2;
-    let dz5_dqd2: f64 = l51 * dtau1_dqd2 - dtau5_dqd2 - l52 * dz2_dqd2 - l53 * dz3_dqd2
-        - l54 * dz4_dqd2;
-    let dz6_dqd2: f64 = l61 * dtau1_dqd2 - dtau6_dqd2 - l62 * dz2_dqd2 - l63 * dz3_dqd2
-        - l64 * dz4_dqd2 - l65 * dz5_dqd2;
-    let dqdd6_dqd2: f64 = dqdd6_dtau6 * dz6_dqd2;
-    let dqdd5_dqd2: f64 = inv_d5 * dz5_dqd2 - l65 * dqdd6_dqd2;
-    let dqdd4_dqd2: f64 = inv_d4 * dz4_dqd2 - l54 * dqdd5_dqd2 - l64 * dqdd6_dqd2;
-    let dqdd3_dqd2: f64 = inv_d3 * dz3_dqd2 - l43 * dqdd4_dqd2 - l53 * dqdd5_dqd2
+    let t302: f64 = l21 * dtau1_dqd2 - dtau2_dqd2;
+    let t303: f64 = l31 * dtau1_dqd2 - dtau3_dqd2 - l32 * t302;
+    let t304: f64 = l41 * dtau1_dqd2 - dtau4_dqd2 - l42 * t302 - l43 * t303;
+    let t305: f64 = l51 * dtau1_dqd2 - dtau5_dqd2 - l52 * t302 - l53 * t303 - l54 * t304;
+    let dqdd6_dqd2: f64 = dqdd6_dtau6
+        * (l61 * dtau1_dqd2 - dtau6_dqd2 - l62 * t302 - l63 * t303 - l64 * t304
+            - l65 * t305);
+    let dqdd5_dqd2: f64 = inv_d5 * t305 - l65 * dqdd6_dqd2;
+    let dqdd4_dqd2: f64 = inv_d4 * t304 - l54 * dqdd5_dqd2 - l64 * dqdd6_dqd2;
+    let dqdd3_dqd2: f64 = inv_d3 * t303 - l43 * dqdd4_dqd2 - l53 * dqdd5_dqd2
         - l63 * dqdd6_dqd2;
-    let dqdd2_dqd2: f64 = inv_d2 * dz2_dqd2 - l32 * dqdd3_dqd2 - l42 * dqdd4_dqd2
+    let dqdd2_dqd2: f64 = inv_d2 * t302 - l32 * dqdd3_dqd2 - l42 * dqdd4_dqd2
         - l52 * dqdd5_dqd2 - l62 * dqdd6_dqd2;
     let dqdd1_dqd2: f64 = -inv_d1 * dtau1_dqd2 - l21 * dqdd2_dqd2 - l31 * dqdd3_dqd2
         - l41 * dqdd4_dqd2 - l51 * dqdd5_dqd2 - l61 * dqdd6_dqd2;
-    let da4x_dqd3: f64 = -t10 * t168;
-    let da4y_dqd3: f64 = t11 * t168;
-    let t185: f64 = t170 + da4x_dqd3;
-    let da5x_dqd3: f64 = t14 * t185 + t15 * da4y_dqd3;
-    let da5y_dqd3: f64 = t14 * da4y_dqd3 - t15 * t185;
-    let t186: f64 = t172 + da5x_dqd3;
-    let da6x_dqd3: f64 = t18 * t186 - t19 * da5y_dqd3;
-    let da6y_dqd3: f64 = -t19 * t186 - t18 * da5y_dqd3;
-    let dac6x_dqd3: f64 = dac6x_dqd6 + da6x_dqd3;
-    let df6x_dqd3: f64 = 0.545_600_000_000_000_1 * dac6x_dqd3;
-    let df6y_dqd3: f64 = 0.545_600_000_000_000_1 * da6y_dqd3;
-    let dtau6_dqd3: f64 = 0.034_824_000_000_000_01 * da6y_dqd3;
-    let t187: f64 = t19 * df6x_dqd3 + t18 * df6y_dqd3;
-    let dac5x_dqd3: f64 = da5x_dqd3 - dac5x_dqd5;
-    let df5x_dqd3: f64 = t18 * df6x_dqd3 - t19 * df6y_dqd3 + 0.5184 * dac5x_dqd3;
-    let df5y_dqd3: f64 = 0.5184 * da5y_dqd3 - t187;
-    let dtau5_dqd3: f64 = -dtau6_dqd3 - 0.12 * t187
-        + 0.031_103_999_999_999_996 * da5y_dqd3;
-    let t188: f64 = t15 * df5x_dqd3 + t14 * df5y_dqd3;
-    let dac4x_dqd3: f64 = t176 + da4x_dqd3;
-    let df4x_dqd3: f64 = t14 * df5x_dqd3 - t15 * df5y_dqd3 + 0.648 * dac4x_dqd3;
-    let df4y_dqd3: f64 = t188 + 0.648 * da4y_dqd3;
-    let dtau4_dqd3: f64 = dtau5_dqd3 + 0.15 * t188 + 0.0486 * da4y_dqd3;
-    let t189: f64 = t11 * df4x_dqd3 + t10 * df4y_dqd3;
-    let dtau3_dqd3: f64 = -dtau4_dqd3 - 0.2 * t189;
-    let df3x_dqd3: f64 = t10 * df4x_dqd3 - t11 * df4y_dqd3 - 0.1728 * w3z;
-    let df2x_dqd3: f64 = c3 * df3x_dqd3 + s3 * t189;
-    let df2y_dqd3: f64 = s3 * df3x_dqd3 - c3 * t189;
-    let dtau2_dqd3: f64 = dtau3_dqd3 + 0.25 * df2y_dqd3;
-    let dtau1_dqd3: f64 = dtau2_dqd3 + 0.3 * (t7 * df2x_dqd3 + t6 * df2y_dqd3);
-    let dz2_dqd3: f64 = l21 * dtau1_dqd3 - dtau2_dqd3;
-    let dz3_dqd3: f64 = l31 * dtau1_dqd3 - dtau3_dqd3 - l32 * dz2_dqd3;
-    let dz4_dqd3: f64 = l41 * dtau1_dqd3 - dtau4_dqd3 - l42 * dz2_dqd3 - l43 * dz3_dqd3;
-    let dz5_dqd3: f64 = l51 * dtau1_dqd3 - dtau5_dqd3 - l52 * dz2_dqd3 - l53 * dz3_dqd3
-        - l54 * dz4_dqd3;
-    let dz6_dqd3: f64 = l61 * dtau1_dqd3 - dtau6_dqd3 - l62 * dz2_dqd3 - l63 * dz3_dqd3
-        - l64 * dz4_dqd3 - l65 * dz5_dqd3;
-    let dqdd6_dqd3: f64 = dqdd6_dtau6 * dz6_dqd3;
-    let dqdd5_dqd3: f64 = inv_d5 * dz5_dqd3 - l65 * dqdd6_dqd3;
-    let dqdd4_dqd3: f64 = inv_d4 * dz4_dqd3 - l54 * dqdd5_dqd3 - l64 * dqdd6_dqd3;
-    let dqdd3_dqd3: f64 = inv_d3 * dz3_dqd3 - l43 * dqdd4_dqd3 - l53 * dqdd5_dqd3
+    let t306: f64 = l21 * dtau1_dqd3 - dtau2_dqd3;
+    let t307: f64 = l31 * dtau1_dqd3 - dtau3_dqd3 - l32 * t306;
+    let t308: f64 = l41 * dtau1_dqd3 - dtau4_dqd3 - l42 * t306 - l43 * t307;
+    let t309: f64 = l51 * dtau1_dqd3 - dtau5_dqd3 - l52 * t306 - l53 * t307 - l54 * t308;
+    let dqdd6_dqd3: f64 = dqdd6_dtau6
+        * (l61 * dtau1_dqd3 - dtau6_dqd3 - l62 * t306 - l63 * t307 - l64 * t308
+            - l65 * t309);
+    let dqdd5_dqd3: f64 = inv_d5 * t309 - l65 * dqdd6_dqd3;
+    let dqdd4_dqd3: f64 = inv_d4 * t308 - l54 * dqdd5_dqd3 - l64 * dqdd6_dqd3;
+    let dqdd3_dqd3: f64 = inv_d3 * t307 - l43 * dqdd4_dqd3 - l53 * dqdd5_dqd3
         - l63 * dqdd6_dqd3;
-    let dqdd2_dqd3: f64 = inv_d2 * dz2_dqd3 - l32 * dqdd3_dqd3 - l42 * dqdd4_dqd3
+    let dqdd2_dqd3: f64 = inv_d2 * t306 - l32 * dqdd3_dqd3 - l42 * dqdd4_dqd3
         - l52 * dqdd5_dqd3 - l62 * dqdd6_dqd3;
     let dqdd1_dqd3: f64 = -inv_d1 * dtau1_dqd3 - l21 * dqdd2_dqd3 - l31 * dqdd3_dqd3
         - l41 * dqdd4_dqd3 - l51 * dqdd5_dqd3 - l61 * dqdd6_dqd3;
-    let da5x_dqd4: f64 = -t14 * t170;
-    let da5y_dqd4: f64 = t15 * t170;
-    let t190: f64 = da5x_dqd4 - t172;
-    let da6x_dqd4: f64 = t18 * t190 - t19 * da5y_dqd4;
-    let da6y_dqd4: f64 = -t19 * t190 - t18 * da5y_dqd4;
-    let dac6x_dqd4: f64 = da6x_dqd4 - dac6x_dqd6;
-    let df6x_dqd4: f64 = 0.545_600_000_000_000_1 * dac6x_dqd4;
-    let df6y_dqd4: f64 = 0.545_600_000_000_000_1 * da6y_dqd4;
-    let dtau6_dqd4: f64 = 0.034_824_000_000_000_01 * da6y_dqd4;
-    let t191: f64 = t19 * df6x_dqd4 + t18 * df6y_dqd4;
-    let dac5x_dqd4: f64 = dac5x_dqd5 + da5x_dqd4;
-    let df5x_dqd4: f64 = t18 * df6x_dqd4 - t19 * df6y_dqd4 + 0.5184 * dac5x_dqd4;
-    let df5y_dqd4: f64 = 0.5184 * da5y_dqd4 - t191;
-    let dtau5_dqd4: f64 = -dtau6_dqd4 - 0.12 * t191
-        + 0.031_103_999_999_999_996 * da5y_dqd4;
-    let df4y_dqd4: f64 = t15 * df5x_dqd4 + t14 * df5y_dqd4;
-    let dtau4_dqd4: f64 = dtau5_dqd4 + 0.15 * df4y_dqd4;
-    let df4x_dqd4: f64 = t14 * df5x_dqd4 - t15 * df5y_dqd4 - 0.0972 * w4z;
-    let df3x_dqd4: f64 = t10 * df4x_dqd4 - t11 * df4y_dqd4;
-    let t192: f64 = t11 * df4x_dqd4 + t10 * df4y_dqd4;
-    let dtau3_dqd4: f64 = -dtau4_dqd4 - 0.2 * t192;
-    let df2x_dqd4: f64 = c3 * df3x_dqd4 + s3 * t192;
-    let df2y_dqd4: f64 = s3 * df3x_dqd4 - c3 * t192;
-    let dtau2_dqd4: f64 = dtau3_dqd4 + 0.25 * df2y_dqd4;
-    let dtau1_dqd4: f64 = dtau2_dqd4 + 0.3 * (t7 * df2x_dqd4 + t6 * df2y_dqd4);
-    let dz2_dqd4: f64 = l21 * dtau1_dqd4 - dtau2_dqd4;
-    let dz3_dqd4: f64 = l31 * dtau1_dqd4 - dtau3_dqd4 - l32 * dz2_dqd4;
-    let dz4_dqd4: f64 = l41 * dtau1_dqd4 - dtau4_dqd4 - l42 * dz2_dqd4 - l43 * dz3_dqd4;
-    let dz5_dqd4: f64 = l51 * dtau1_dqd4 - dtau5_dqd4 - l52 * dz2_dqd4 - l53 * dz3_dqd4
-        - l54 * dz4_dqd4;
-    let dz6_dqd4: f64 = l61 * dtau1_dqd4 - dtau6_dqd4 - l62 * dz2_dqd4 - l63 * dz3_dqd4
-        - l64 * dz4_dqd4 - l65 * dz5_dqd4;
-    let dqdd6_dqd4: f64 = dqdd6_dtau6 * dz6_dqd4;
-    let dqdd5_dqd4: f64 = inv_d5 * dz5_dqd4 - l65 * dqdd6_dqd4;
-    let dqdd4_dqd4: f64 = inv_d4 * dz4_dqd4 - l54 * dqdd5_dqd4 - l64 * dqdd6_dqd4;
-    let dqdd3_dqd4: f64 = inv_d3 * dz3_dqd4 - l43 * dqdd4_dqd4 - l53 * dqdd5_dqd4
+    let t310: f64 = l21 * dtau1_dqd4 - dtau2_dqd4;
+    let t311: f64 = l31 * dtau1_dqd4 - dtau3_dqd4 - l32 * t310;
+    let t312: f64 = l41 * dtau1_dqd4 - dtau4_dqd4 - l42 * t310 - l43 * t311;
+    let t313: f64 = l51 * dtau1_dqd4 - dtau5_dqd4 - l52 * t310 - l53 * t311 - l54 * t312;
+    let dqdd6_dqd4: f64 = dqdd6_dtau6
+        * (l61 * dtau1_dqd4 - dtau6_dqd4 - l62 * t310 - l63 * t311 - l64 * t312
+            - l65 * t313);
+    let dqdd5_dqd4: f64 = inv_d5 * t313 - l65 * dqdd6_dqd4;
+    let dqdd4_dqd4: f64 = inv_d4 * t312 - l54 * dqdd5_dqd4 - l64 * dqdd6_dqd4;
+    let dqdd3_dqd4: f64 = inv_d3 * t311 - l43 * dqdd4_dqd4 - l53 * dqdd5_dqd4
         - l63 * dqdd6_dqd4;
-    let dqdd2_dqd4: f64 = inv_d2 * dz2_dqd4 - l32 * dqdd3_dqd4 - l42 * dqdd4_dqd4
+    let dqdd2_dqd4: f64 = inv_d2 * t310 - l32 * dqdd3_dqd4 - l42 * dqdd4_dqd4
         - l52 * dqdd5_dqd4 - l62 * dqdd6_dqd4;
     let dqdd1_dqd4: f64 = -inv_d1 * dtau1_dqd4 - l21 * dqdd2_dqd4 - l31 * dqdd3_dqd4
         - l41 * dqdd4_dqd4 - l51 * dqdd5_dqd4 - l61 * dqdd6_dqd4;
-    let da6x_dqd5: f64 = -t18 * t172;
-    let da6y_dqd5: f64 = t19 * t172;
-    let dac6x_dqd5: f64 = da6x_dqd5 - dac6x_dqd6;
-    let df6x_dqd5: f64 = 0.545_600_000_000_000_1 * dac6x_dqd5;
-    let df6y_dqd5: f64 = 0.545_600_000_000_000_1 * da6y_dqd5;
-    let dtau6_dqd5: f64 = 0.034_824_000_000_000_01 * da6y_dqd5;
-    let t193: f64 = t19 * df6x_dqd5 + t18 * df6y_dqd5;
-    let dtau5_dqd5: f64 = -dtau6_dqd5 - 0.12 * t193;
-    let df5x_dqd5: f64 = t18 * df6x_dqd5 - t19 * df6y_dqd5
-        - 0.062_207_999_999_999_99 * w5z;
-    let df4x_dqd5: f64 = t14 * df5x_dqd5 + t15 * t193;
-    let df4y_dqd5: f64 = t15 * df5x_dqd5 - t14 * t193;
-    let dtau4_dqd5: f64 = dtau5_dqd5 + 0.15 * df4y_dqd5;
-    let df3x_dqd5: f64 = t10 * df4x_dqd5 - t11 * df4y_dqd5;
-    let t194: f64 = t11 * df4x_dqd5 + t10 * df4y_dqd5;
-    let dtau3_dqd5: f64 = -dtau4_dqd5 - 0.2 * t194;
-    let df2x_dqd5: f64 = c3 * df3x_dqd5 + s3 * t194;
-    let df2y_dqd5: f64 = s3 * df3x_dqd5 - c3 * t194;
-    let dtau2_dqd5: f64 = dtau3_dqd5 + 0.25 * df2y_dqd5;
-    let dtau1_dqd5: f64 = dtau2_dqd5 + 0.3 * (t7 * df2x_dqd5 + t6 * df2y_dqd5);
-    let dz2_dqd5: f64 = l21 * dtau1_dqd5 - dtau2_dqd5;
-    let dz3_dqd5: f64 = l31 * dtau1_dqd5 - dtau3_dqd5 - l32 * dz2_dqd5;
-    let dz4_dqd5: f64 = l41 * dtau1_dqd5 - dtau4_dqd5 - l42 * dz2_dqd5 - l43 * dz3_dqd5;
-    let dz5_dqd5: f64 = l51 * dtau1_dqd5 - dtau5_dqd5 - l52 * dz2_dqd5 - l53 * dz3_dqd5
-        - l54 * dz4_dqd5;
-    let dz6_dqd5: f64 = l61 * dtau1_dqd5 - dtau6_dqd5 - l62 * dz2_dqd5 - l63 * dz3_dqd5
-        - l64 * dz4_dqd5 - l65 * dz5_dqd5;
-    let dqdd6_dqd5: f64 = dqdd6_dtau6 * dz6_dqd5;
-    let dqdd5_dqd5: f64 = inv_d5 * dz5_dqd5 - l65 * dqdd6_dqd5;
-    let dqdd4_dqd5: f64 = inv_d4 * dz4_dqd5 - l54 * dqdd5_dqd5 - l64 * dqdd6_dqd5;
-    let dqdd3_dqd5: f64 = inv_d3 * dz3_dqd5 - l43 * dqdd4_dqd5 - l53 * dqdd5_dqd5
+    let t314: f64 = l21 * dtau1_dqd5 - dtau2_dqd5;
+    let t315: f64 = l31 * dtau1_dqd5 - dtau3_dqd5 - l32 * t314;
+    let t316: f64 = l41 * dtau1_dqd5 - dtau4_dqd5 - l42 * t314 - l43 * t315;
+    let t317: f64 = l51 * dtau1_dqd5 - dtau5_dqd5 - l52 * t314 - l53 * t315 - l54 * t316;
+    let dqdd6_dqd5: f64 = dqdd6_dtau6
+        * (l61 * dtau1_dqd5 - dtau6_dqd5 - l62 * t314 - l63 * t315 - l64 * t316
+            - l65 * t317);
+    let dqdd5_dqd5: f64 = inv_d5 * t317 - l65 * dqdd6_dqd5;
+    let dqdd4_dqd5: f64 = inv_d4 * t316 - l54 * dqdd5_dqd5 - l64 * dqdd6_dqd5;
+    let dqdd3_dqd5: f64 = inv_d3 * t315 - l43 * dqdd4_dqd5 - l53 * dqdd5_dqd5
         - l63 * dqdd6_dqd5;
-    let dqdd2_dqd5: f64 = inv_d2 * dz2_dqd5 - l32 * dqdd3_dqd5 - l42 * dqdd4_dqd5
+    let dqdd2_dqd5: f64 = inv_d2 * t314 - l32 * dqdd3_dqd5 - l42 * dqdd4_dqd5
         - l52 * dqdd5_dqd5 - l62 * dqdd6_dqd5;
     let dqdd1_dqd5: f64 = -inv_d1 * dtau1_dqd5 - l21 * dqdd2_dqd5 - l31 * dqdd3_dqd5
         - l41 * dqdd4_dqd5 - l51 * dqdd5_dqd5 - l61 * dqdd6_dqd5;
-    let t195: f64 = 0.069_648_000_000_000_02 * w6z;
-    let t196: f64 = t18 * t195;
-    let df5y_dqd6: f64 = t19 * t195;
-    let dtau5_dqd6: f64 = 0.12 * df5y_dqd6;
-    let df4x_dqd6: f64 = -t14 * t196 - t15 * df5y_dqd6;
-    let df4y_dqd6: f64 = t14 * df5y_dqd6 - t15 * t196;
-    let dtau4_dqd6: f64 = dtau5_dqd6 + 0.15 * df4y_dqd6;
-    let df3x_dqd6: f64 = t10 * df4x_dqd6 - t11 * df4y_dqd6;
-    let t197: f64 = t11 * df4x_dqd6 + t10 * df4y_dqd6;
-    let dtau3_dqd6: f64 = -dtau4_dqd6 - 0.2 * t197;
-    let df2x_dqd6: f64 = c3 * df3x_dqd6 + s3 * t197;
-    let df2y_dqd6: f64 = s3 * df3x_dqd6 - c3 * t197;
-    let dtau2_dqd6: f64 = dtau3_dqd6 + 0.25 * df2y_dqd6;
-    let dtau1_dqd6: f64 = dtau2_dqd6 + 0.3 * (t7 * df2x_dqd6 + t6 * df2y_dqd6);
-    let dz2_dqd6: f64 = l21 * dtau1_dqd6 - dtau2_dqd6;
-    let dz3_dqd6: f64 = l31 * dtau1_dqd6 - dtau3_dqd6 - l32 * dz2_dqd6;
-    let dz4_dqd6: f64 = l41 * dtau1_dqd6 - dtau4_dqd6 - l42 * dz2_dqd6 - l43 * dz3_dqd6;
-    let dz5_dqd6: f64 = l51 * dtau1_dqd6 - dtau5_dqd6 - l52 * dz2_dqd6 - l53 * dz3_dqd6
-        - l54 * dz4_dqd6;
-    let dz6_dqd6: f64 = l61 * dtau1_dqd6 - l62 * dz2_dqd6 - l63 * dz3_dqd6
-        - l64 * dz4_dqd6 - l65 * dz5_dqd6;
-    let dqdd6_dqd6: f64 = dqdd6_dtau6 * dz6_dqd6;
-    let dqdd5_dqd6: f64 = inv_d5 * dz5_dqd6 - l65 * dqdd6_dqd6;
-    let dqdd4_dqd6: f64 = inv_d4 * dz4_dqd6 - l54 * dqdd5_dqd6 - l64 * dqdd6_dqd6;
-    let dqdd3_dqd6: f64 = inv_d3 * dz3_dqd6 - l43 * dqdd4_dqd6 - l53 * dqdd5_dqd6
+    let t318: f64 = l21 * dtau1_dqd6 - dtau2_dqd6;
+    let t319: f64 = l31 * dtau1_dqd6 - dtau3_dqd6 - l32 * t318;
+    let t320: f64 = l41 * dtau1_dqd6 - dtau4_dqd6 - l42 * t318 - l43 * t319;
+    let t321: f64 = l51 * dtau1_dqd6 - dtau5_dqd6 - l52 * t318 - l53 * t319 - l54 * t320;
+    let dqdd6_dqd6: f64 = dqdd6_dtau6
+        * (l61 * dtau1_dqd6 - l62 * t318 - l63 * t319 - l64 * t320 - l65 * t321);
+    let dqdd5_dqd6: f64 = inv_d5 * t321 - l65 * dqdd6_dqd6;
+    let dqdd4_dqd6: f64 = inv_d4 * t320 - l54 * dqdd5_dqd6 - l64 * dqdd6_dqd6;
+    let dqdd3_dqd6: f64 = inv_d3 * t319 - l43 * dqdd4_dqd6 - l53 * dqdd5_dqd6
         - l63 * dqdd6_dqd6;
-    let dqdd2_dqd6: f64 = inv_d2 * dz2_dqd6 - l32 * dqdd3_dqd6 - l42 * dqdd4_dqd6
+    let dqdd2_dqd6: f64 = inv_d2 * t318 - l32 * dqdd3_dqd6 - l42 * dqdd4_dqd6
         - l52 * dqdd5_dqd6 - l62 * dqdd6_dqd6;
     let dqdd1_dqd6: f64 = -inv_d1 * dtau1_dqd6 - l21 * dqdd2_dqd6 - l31 * dqdd3_dqd6
         - l41 * dqdd4_dqd6 - l51 * dqdd5_dqd6 - l61 * dqdd6_dqd6;
-    let dz3_dtau1: f64 = l21 * l32 - l31;
-    let dz4_dtau1: f64 = l21 * l42 - l41 - l43 * dz3_dtau1;
-    let dz5_dtau1: f64 = l21 * l52 - l51 - l53 * dz3_dtau1 - l54 * dz4_dtau1;
-    let dz6_dtau1: f64 = l21 * l62 - l61 - l63 * dz3_dtau1 - l64 * dz4_dtau1
-        - l65 * dz5_dtau1;
-    let dqdd6_dtau1: f64 = dqdd6_dtau6 * dz6_dtau1;
-    let dqdd5_dtau1: f64 = inv_d5 * dz5_dtau1 - l65 * dqdd6_dtau1;
-    let dqdd4_dtau1: f64 = inv_d4 * dz4_dtau1 - l54 * dqdd5_dtau1 - l64 * dqdd6_dtau1;
-    let dqdd3_dtau1: f64 = inv_d3 * dz3_dtau1 - l43 * dqdd4_dtau1 - l53 * dqdd5_dtau1
+    let t322: f64 = l21 * l32 - l31;
+    let t323: f64 = l21 * l42 - l41 - l43 * t322;
+    let t324: f64 = l21 * l52 - l51 - l53 * t322 - l54 * t323;
+    let dqdd6_dtau1: f64 = dqdd6_dtau6
+        * (l21 * l62 - l61 - l63 * t322 - l64 * t323 - l65 * t324);
+    let dqdd5_dtau1: f64 = inv_d5 * t324 - l65 * dqdd6_dtau1;
+    let dqdd4_dtau1: f64 = inv_d4 * t323 - l54 * dqdd5_dtau1 - l64 * dqdd6_dtau1;
+    let dqdd3_dtau1: f64 = inv_d3 * t322 - l43 * dqdd4_dtau1 - l53 * dqdd5_dtau1
         - l63 * dqdd6_dtau1;
     let dqdd2_dtau1: f64 = -l21 * inv_d2 - l32 * dqdd3_dtau1 - l42 * dqdd4_dtau1
         - l52 * dqdd5_dtau1 - l62 * dqdd6_dtau1;
     let dqdd1_dtau1: f64 = inv_d1 - l21 * dqdd2_dtau1 - l31 * dqdd3_dtau1
         - l41 * dqdd4_dtau1 - l51 * dqdd5_dtau1 - l61 * dqdd6_dtau1;
-    let dz4_dtau2: f64 = l32 * l43 - l42;
-    let dz5_dtau2: f64 = l32 * l53 - l52 - l54 * dz4_dtau2;
-    let dz6_dtau2: f64 = l32 * l63 - l62 - l64 * dz4_dtau2 - l65 * dz5_dtau2;
-    let dqdd6_dtau2: f64 = dqdd6_dtau6 * dz6_dtau2;
-    let dqdd5_dtau2: f64 = inv_d5 * dz5_dtau2 - l65 * dqdd6_dtau2;
-    let dqdd4_dtau2: f64 = inv_d4 * dz4_dtau2 - l54 * dqdd5_dtau2 - l64 * dqdd6_dtau2;
+    let t325: f64 = l32 * l43 - l42;
+    let t326: f64 = l32 * l53 - l52 - l54 * t325;
+    let dqdd6_dtau2: f64 = dqdd6_dtau6 * (l32 * l63 - l62 - l64 * t325 - l65 * t326);
+    let dqdd5_dtau2: f64 = inv_d5 * t326 - l65 * dqdd6_dtau2;
+    let dqdd4_dtau2: f64 = inv_d4 * t325 - l54 * dqdd5_dtau2 - l64 * dqdd6_dtau2;
     let dqdd3_dtau2: f64 = -l32 * inv_d3 - l43 * dqdd4_dtau2 - l53 * dqdd5_dtau2
         - l63 * dqdd6_dtau2;
     let dqdd2_dtau2: f64 = inv_d2 - l32 * dqdd3_dtau2 - l42 * dqdd4_dtau2
         - l52 * dqdd5_dtau2 - l62 * dqdd6_dtau2;
     let dqdd1_dtau2: f64 = -l21 * dqdd2_dtau2 - l31 * dqdd3_dtau2 - l41 * dqdd4_dtau2
         - l51 * dqdd5_dtau2 - l61 * dqdd6_dtau2;
-    let dz5_dtau3: f64 = l43 * l54 - l53;
-    let dz6_dtau3: f64 = l43 * l64 - l63 - l65 * dz5_dtau3;
-    let dqdd6_dtau3: f64 = dqdd6_dtau6 * dz6_dtau3;
-    let dqdd5_dtau3: f64 = inv_d5 * dz5_dtau3 - l65 * dqdd6_dtau3;
+    let t327: f64 = l43 * l54 - l53;
+    let dqdd6_dtau3: f64 = dqdd6_dtau6 * (l43 * l64 - l63 - l65 * t327);
+    let dqdd5_dtau3: f64 = inv_d5 * t327 - l65 * dqdd6_dtau3;
     let dqdd4_dtau3: f64 = -l43 * inv_d4 - l54 * dqdd5_dtau3 - l64 * dqdd6_dtau3;
     let dqdd3_dtau3: f64 = inv_d3 - l43 * dqdd4_dtau3 - l53 * dqdd5_dtau3
         - l63 * dqdd6_dtau3;
@@ -3701,8 +3093,7 @@ pub fn forward_dynamics_derivatives(
         - l62 * dqdd6_dtau3;
     let dqdd1_dtau3: f64 = -l21 * dqdd2_dtau3 - l31 * dqdd3_dtau3 - l41 * dqdd4_dtau3
         - l51 * dqdd5_dtau3 - l61 * dqdd6_dtau3;
-    let dz6_dtau4: f64 = l54 * l65 - l64;
-    let dqdd6_dtau4: f64 = dqdd6_dtau6 * dz6_dtau4;
+    let dqdd6_dtau4: f64 = dqdd6_dtau6 * (l54 * l65 - l64);
     let dqdd5_dtau4: f64 = -l54 * inv_d5 - l65 * dqdd6_dtau4;
     let dqdd4_dtau4: f64 = inv_d4 - l54 * dqdd5_dtau4 - l64 * dqdd6_dtau4;
     let dqdd3_dtau4: f64 = -l43 * dqdd4_dtau4 - l53 * dqdd5_dtau4 - l63 * dqdd6_dtau4;
@@ -3710,19 +3101,19 @@ pub fn forward_dynamics_derivatives(
         - l62 * dqdd6_dtau4;
     let dqdd1_dtau4: f64 = -l21 * dqdd2_dtau4 - l31 * dqdd3_dtau4 - l41 * dqdd4_dtau4
         - l51 * dqdd5_dtau4 - l61 * dqdd6_dtau4;
-    let dqdd6_dtau5: f64 = -l65 * dqdd6_dtau6;
-    let dqdd5_dtau5: f64 = inv_d5 - l65 * dqdd6_dtau5;
-    let dqdd4_dtau5: f64 = -l54 * dqdd5_dtau5 - l64 * dqdd6_dtau5;
-    let dqdd3_dtau5: f64 = -l43 * dqdd4_dtau5 - l63 * dqdd6_dtau5 - l53 * dqdd5_dtau5;
-    let dqdd2_dtau5: f64 = -l32 * dqdd3_dtau5 - l62 * dqdd6_dtau5 - l42 * dqdd4_dtau5
+    let dqdd5_dtau6: f64 = -l65 * dqdd6_dtau6;
+    let dqdd5_dtau5: f64 = inv_d5 - l65 * dqdd5_dtau6;
+    let dqdd4_dtau5: f64 = -l54 * dqdd5_dtau5 - l64 * dqdd5_dtau6;
+    let dqdd3_dtau5: f64 = -l43 * dqdd4_dtau5 - l63 * dqdd5_dtau6 - l53 * dqdd5_dtau5;
+    let dqdd2_dtau5: f64 = -l32 * dqdd3_dtau5 - l62 * dqdd5_dtau6 - l42 * dqdd4_dtau5
         - l52 * dqdd5_dtau5;
-    let dqdd1_dtau5: f64 = -l21 * dqdd2_dtau5 - l61 * dqdd6_dtau5 - l31 * dqdd3_dtau5
+    let dqdd1_dtau5: f64 = -l21 * dqdd2_dtau5 - l61 * dqdd5_dtau6 - l31 * dqdd3_dtau5
         - l41 * dqdd4_dtau5 - l51 * dqdd5_dtau5;
-    let dqdd4_dtau6: f64 = -l54 * dqdd6_dtau5 - l64 * dqdd6_dtau6;
-    let dqdd3_dtau6: f64 = -l43 * dqdd4_dtau6 - l53 * dqdd6_dtau5 - l63 * dqdd6_dtau6;
-    let dqdd2_dtau6: f64 = -l32 * dqdd3_dtau6 - l52 * dqdd6_dtau5 - l42 * dqdd4_dtau6
+    let dqdd4_dtau6: f64 = -l54 * dqdd5_dtau6 - l64 * dqdd6_dtau6;
+    let dqdd3_dtau6: f64 = -l43 * dqdd4_dtau6 - l53 * dqdd5_dtau6 - l63 * dqdd6_dtau6;
+    let dqdd2_dtau6: f64 = -l32 * dqdd3_dtau6 - l52 * dqdd5_dtau6 - l42 * dqdd4_dtau6
         - l62 * dqdd6_dtau6;
-    let dqdd1_dtau6: f64 = -l21 * dqdd2_dtau6 - l51 * dqdd6_dtau5 - l31 * dqdd3_dtau6
+    let dqdd1_dtau6: f64 = -l21 * dqdd2_dtau6 - l51 * dqdd5_dtau6 - l31 * dqdd3_dtau6
         - l41 * dqdd4_dtau6 - l61 * dqdd6_dtau6;
     (
         [
@@ -3780,14 +3171,14 @@ pub fn forward_dynamics_derivatives(
                 dqdd5_dtau3,
                 dqdd5_dtau4,
                 dqdd5_dtau5,
-                dqdd6_dtau5,
+                dqdd5_dtau6,
             ],
             [
                 dqdd6_dtau1,
                 dqdd6_dtau2,
                 dqdd6_dtau3,
                 dqdd6_dtau4,
-                dqdd6_dtau5,
+                dqdd5_dtau6,
                 dqdd6_dtau6,
             ],
         ],

@@ -459,10 +459,6 @@ pub fn forward_dynamics(
     let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
     let c23: f64 = c2 * c3 - s2 * s3;
     let s23: f64 = s2 * c3 + c2 * s3;
-    let m31: f64 = -0.075 * s23;
-    let m21: f64 = m31 - 0.42 * s2;
-    let m22: f64 = 0.0525 * c3 + 0.135_205;
-    let m32: f64 = 0.02625 * c3 + 0.012_545;
     let cqd1: f64 = c23
         * (qd[1] * (-0.15 * qd[2] - 0.075 * qd[1]) - 0.075 * qd[2] * qd[2])
         - 0.42 * c2 * qd[1] * qd[1];
@@ -470,6 +466,10 @@ pub fn forward_dynamics(
     let cqd3: f64 = 0.02625 * s3 * qd[1] * qd[1];
     let g3: f64 = 0.73575 * c23;
     let g2: f64 = 4.1202 * c2 + g3;
+    let m31: f64 = -0.075 * s23;
+    let m21: f64 = m31 - 0.42 * s2;
+    let m22: f64 = 0.0525 * c3 + 0.135_205;
+    let m32: f64 = 0.02625 * c3 + 0.012_545;
     let l21: f64 = 0.188_679_245_283_018_88 * m21;
     let t1: f64 = 0.014_150_943_396_226_415 * s23;
     let d2: f64 = m22 - 5.3 * l21 * l21;
@@ -498,10 +498,6 @@ fn forward_dynamics_lanes(
     let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
     let c23: Lanes = c2 * c3 - s2 * s3;
     let s23: Lanes = s2 * c3 + c2 * s3;
-    let m31: Lanes = -Lanes::splat(0.075) * s23;
-    let m21: Lanes = m31 - Lanes::splat(0.42) * s2;
-    let m22: Lanes = Lanes::splat(0.0525) * c3 + Lanes::splat(0.135_205);
-    let m32: Lanes = Lanes::splat(0.02625) * c3 + Lanes::splat(0.012_545);
     let cqd1: Lanes = c23
         * (qd[1] * (-Lanes::splat(0.15) * qd[2] - Lanes::splat(0.075) * qd[1])
             - Lanes::splat(0.075) * qd[2] * qd[2])
@@ -511,6 +507,10 @@ fn forward_dynamics_lanes(
     let cqd3: Lanes = Lanes::splat(0.02625) * s3 * qd[1] * qd[1];
     let g3: Lanes = Lanes::splat(0.73575) * c23;
     let g2: Lanes = Lanes::splat(4.1202) * c2 + g3;
+    let m31: Lanes = -Lanes::splat(0.075) * s23;
+    let m21: Lanes = m31 - Lanes::splat(0.42) * s2;
+    let m22: Lanes = Lanes::splat(0.0525) * c3 + Lanes::splat(0.135_205);
+    let m32: Lanes = Lanes::splat(0.02625) * c3 + Lanes::splat(0.012_545);
     let l21: Lanes = Lanes::splat(0.188_679_245_283_018_88) * m21;
     let t1: Lanes = Lanes::splat(0.014_150_943_396_226_415) * s23;
     let d2: Lanes = m22 - Lanes::splat(5.3) * l21 * l21;
@@ -557,13 +557,14 @@ pub fn forward_dynamics_batch(
 
 /// The derivatives of `forward_dynamics` under torques `τ`: `(∂q̈/∂q, ∂q̈/∂q̇, M⁻¹)`, row `i`, column `j` the derivative of `q̈ᵢ` by `qⱼ` (by `q̇ⱼ`, by `τⱼ`): 1/s², 1/s and 1/(kg·m²) for revolute joints.
 ///
-/// What a linearisation of `ẋ = f(x, τ)`, `x = [q; q̇]`, needs: `A = [[0, I], [∂q̈/∂q, ∂q̈/∂q̇]]`, `B = [[0], [M⁻¹]]`. They equal `−M⁻¹ ∂τ/∂q` and `−M⁻¹ ∂τ/∂q̇` at `q̈ = forward_dynamics(q, q̇, τ)`. Coulomb friction adds nothing, as for `inverse_dynamics_derivatives`. Exact: the `LDLᵀ` solve's own expression graph, differentiated.
+/// What a linearisation of `ẋ = f(x, τ)`, `x = [q; q̇]`, needs: `A = [[0, I], [∂q̈/∂q, ∂q̈/∂q̇]]`, `B = [[0], [M⁻¹]]`. Coulomb friction adds nothing, as for `inverse_dynamics_derivatives`. Exact: `∂q̈/∂x = −M⁻¹ ∂τ/∂x` at `q̈ = forward_dynamics(q, q̇, τ)` (`τ(q, q̇, q̈(q, q̇, τ))` is `τ` itself), with `∂τ/∂x` the torques' graph differentiated at those accelerations held fixed, and `M⁻¹` applied by the factors `M = L D Lᵀ` that forward dynamics computes.
 ///
 /// Steps:
 /// 1. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
-/// 2. `∂q̈/∂qⱼ`, `∂q̈/∂q̇ⱼ`, `∂q̈/∂τⱼ` by differentiating the solve's graph, each derivative named after what it differentiates (`dqdd1_dq2`, `dz2_dtau1`).
+/// 2. `∂τ/∂qⱼ`, `∂τ/∂q̇ⱼ` of the torques at those accelerations (`dtau1_dq2`, `dtau1_dqd2`).
+/// 3. Each column of `∂q̈/∂q`, `∂q̈/∂q̇` and `M⁻¹` by the same factors: `M x = −∂τ/∂xⱼ`, `M x = eⱼ` (`dqdd1_dq2`, `dqdd1_dtau2`).
 ///
-/// Computed in the Lagrange closed form (171 mul, 95 add, 6 div, 2 trig; the unrolled Newton–Euler would take 198 mul, 117 add, 6 div, 2 trig).
+/// Computed in the Lagrange closed form (138 mul, 82 add, 2 div, 2 trig; the unrolled Newton–Euler would take 175 mul, 109 add, 2 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -582,10 +583,6 @@ pub fn forward_dynamics_derivatives(
     let t2: f64 = c2 * s3;
     let c23: f64 = c2 * c3 - s2 * s3;
     let s23: f64 = t1 + t2;
-    let m31: f64 = -0.075 * s23;
-    let m21: f64 = m31 - 0.42 * s2;
-    let m22: f64 = 0.0525 * c3 + 0.135_205;
-    let m32: f64 = 0.02625 * c3 + 0.012_545;
     let t3: f64 = -0.15 * qd[2];
     let t4: f64 = -0.075 * qd[1];
     let t5: f64 = t3 + t4;
@@ -598,12 +595,15 @@ pub fn forward_dynamics_derivatives(
     let cqd3: f64 = 0.02625 * s3 * qd[1] * qd[1];
     let g3: f64 = 0.73575 * c23;
     let g2: f64 = 4.1202 * c2 + g3;
+    let m31: f64 = -0.075 * s23;
+    let m21: f64 = m31 - 0.42 * s2;
+    let m22: f64 = 0.0525 * c3 + 0.135_205;
+    let m32: f64 = 0.02625 * c3 + 0.012_545;
     let l21: f64 = 0.188_679_245_283_018_88 * m21;
     let t10: f64 = 0.014_150_943_396_226_415 * s23;
     let d2: f64 = m22 - 5.3 * l21 * l21;
     let inv_d2: f64 = 1.0 / d2;
-    let t11: f64 = m32 + 5.3 * l21 * t10;
-    let l32: f64 = inv_d2 * t11;
+    let l32: f64 = inv_d2 * (m32 + 5.3 * l21 * t10);
     let d3: f64 = 0.012_545 - 5.3 * t10 * t10 - d2 * l32 * l32;
     let dqdd3_dtau3: f64 = 1.0 / d3;
     let z1: f64 = tau[0] - (20.0 * qd[0] + 5.0 * Real::signum0(qd[0]) + cqd1);
@@ -611,77 +611,61 @@ pub fn forward_dynamics_derivatives(
     let z3: f64 = tau[2] - (cqd3 + g3) + t10 * z1 - l32 * z2;
     let qdd3: f64 = dqdd3_dtau3 * z3;
     let qdd2: f64 = inv_d2 * z2 - l32 * qdd3;
-    let t12: f64 = -t1 - t2;
+    let qdd1: f64 = 0.188_679_245_283_018_88 * z1 - l21 * qdd2 + t10 * qdd3;
+    let t11: f64 = -t1 - t2;
+    let dcqd1_dq3: f64 = t6 * t11;
+    let dcqd1_dq2: f64 = dcqd1_dq3 + 0.42 * s2 * qd[1] * qd[1];
+    let dg3_dq2: f64 = 0.73575 * t11;
+    let dg2_dq2: f64 = dg3_dq2 - 4.1202 * s2;
     let dm31_dq2: f64 = -0.075 * c23;
     let dm21_dq2: f64 = dm31_dq2 - 0.42 * c2;
-    let dcqd1_dq3: f64 = t6 * t12;
-    let dcqd1_dq2: f64 = dcqd1_dq3 + 0.42 * s2 * qd[1] * qd[1];
-    let dg3_dq2: f64 = 0.73575 * t12;
-    let dg2_dq2: f64 = dg3_dq2 - 4.1202 * s2;
-    let dl21_dq2: f64 = 0.188_679_245_283_018_88 * dm21_dq2;
-    let t13: f64 = 0.014_150_943_396_226_415 * c23;
-    let t14: f64 = 2.0 * 5.3 * l21 * dl21_dq2;
-    let t15: f64 = -inv_d2 * t14 / d2;
-    let t16: f64 = 5.3 * l21 * t13;
-    let dl32_dq2: f64 = inv_d2 * (5.3 * t10 * dl21_dq2 + t16) - t11 * t15;
-    let t17: f64 = 5.3 * t10 * t13;
-    let t18: f64 = -2.0 * t17;
-    let dd3_dq2: f64 = t18 - (2.0 * d2 * l32 * dl32_dq2 - l32 * l32 * t14);
-    let dz2_dq2: f64 = -dg2_dq2 - (z1 * dl21_dq2 - l21 * dcqd1_dq2);
-    let t19: f64 = z1 * t13;
-    let dz3_dq2: f64 = t19 - t10 * dcqd1_dq2 - dg3_dq2 - (z2 * dl32_dq2 + l32 * dz2_dq2);
-    let dqdd3_dq2: f64 = dqdd3_dtau3 * dz3_dq2 - z3 * dqdd3_dtau3 * dd3_dq2 / d3;
-    let dqdd2_dq2: f64 = inv_d2 * dz2_dq2 - z2 * t15
-        - (qdd3 * dl32_dq2 + l32 * dqdd3_dq2);
-    let t20: f64 = qdd3 * t13;
-    let dqdd1_dq2: f64 = t20 + t10 * dqdd3_dq2 - 0.188_679_245_283_018_88 * dcqd1_dq2
-        - (qdd2 * dl21_dq2 + l21 * dqdd2_dq2);
-    let dm22_dq3: f64 = -0.0525 * s3;
-    let dm32_dq3: f64 = -0.02625 * s3;
     let dcqd2_dq3: f64 = c3 * t9;
     let dcqd3_dq3: f64 = 0.02625 * c3 * qd[1] * qd[1];
-    let dd2_dq3: f64 = dm22_dq3 + 2.0 * t16;
-    let t21: f64 = inv_d2 * dd2_dq3 / d2;
-    let dl32_dq3: f64 = inv_d2 * (t16 - t17 + dm32_dq3) - t11 * t21;
-    let dd3_dq3: f64 = t18 - (l32 * l32 * dd2_dq3 + 2.0 * d2 * l32 * dl32_dq3);
-    let dz2_dq3: f64 = (t19 + l21 * dcqd1_dq3) - (dg3_dq2 + dcqd2_dq3);
-    let dz3_dq3: f64 = t19 - t10 * dcqd1_dq3 - (dg3_dq2 + dcqd3_dq3)
-        - (z2 * dl32_dq3 + l32 * dz2_dq3);
-    let dqdd3_dq3: f64 = dqdd3_dtau3 * dz3_dq3 - z3 * dqdd3_dtau3 * dd3_dq3 / d3;
-    let dqdd2_dq3: f64 = inv_d2 * dz2_dq3 - z2 * t21
-        - (qdd3 * dl32_dq3 + l32 * dqdd3_dq3);
-    let dqdd1_dq3: f64 = t20 + t10 * dqdd3_dq3 - 0.188_679_245_283_018_88 * dcqd1_dq3
-        - (l21 * dqdd2_dq3 - qdd2 * t13);
-    let dz2_dqd1: f64 = 3.773_584_905_660_377_4 * m21;
-    let dz3_dqd1: f64 = -0.283_018_867_924_528_3 * s23 - l32 * dz2_dqd1;
-    let dqdd3_dqd1: f64 = dqdd3_dtau3 * dz3_dqd1;
-    let dqdd2_dqd1: f64 = inv_d2 * dz2_dqd1 - l32 * dqdd3_dqd1;
+    let t12: f64 = 0.02625 * s3;
+    let dtau1_dqd2: f64 = c23 * (t4 + t5) - 2.0 * 0.42 * c2 * qd[1];
+    let dtau3_dqd2: f64 = 2.0 * 0.02625 * s3 * qd[1];
+    let dtau1_dqd3: f64 = c23 * (t3 - 0.15 * qd[1]);
+    let dtau2_dqd3: f64 = s3 * (t7 + t8);
+    let t13: f64 = qdd3 * dm31_dq2;
+    let dtau1_dq2: f64 = dcqd1_dq2 + qdd2 * dm21_dq2 + t13;
+    let dtau2_dq2: f64 = dg2_dq2 + qdd1 * dm21_dq2;
+    let t14: f64 = qdd1 * dm31_dq2;
+    let dtau3_dq2: f64 = dg3_dq2 + t14;
+    let dtau1_dq3: f64 = dcqd1_dq3 + t13 + qdd2 * dm31_dq2;
+    let dtau2_dq3: f64 = dg3_dq2 + dcqd2_dq3 + t14 - qdd2 * 0.0525 * s3 - qdd3 * t12;
+    let dtau3_dq3: f64 = dg3_dq2 + dcqd3_dq3 + t14 - qdd2 * t12;
+    let t15: f64 = l21 * dtau1_dq2 - dtau2_dq2;
+    let dqdd3_dq2: f64 = dqdd3_dtau3 * (-dtau3_dq2 - t10 * dtau1_dq2 - l32 * t15);
+    let dqdd2_dq2: f64 = inv_d2 * t15 - l32 * dqdd3_dq2;
+    let dqdd1_dq2: f64 = t10 * dqdd3_dq2 - 0.188_679_245_283_018_88 * dtau1_dq2
+        - l21 * dqdd2_dq2;
+    let t16: f64 = l21 * dtau1_dq3 - dtau2_dq3;
+    let dqdd3_dq3: f64 = dqdd3_dtau3 * (-dtau3_dq3 - t10 * dtau1_dq3 - l32 * t16);
+    let dqdd2_dq3: f64 = inv_d2 * t16 - l32 * dqdd3_dq3;
+    let dqdd1_dq3: f64 = t10 * dqdd3_dq3 - 0.188_679_245_283_018_88 * dtau1_dq3
+        - l21 * dqdd2_dq3;
+    let t17: f64 = 3.773_584_905_660_377_4 * m21;
+    let dqdd3_dqd1: f64 = dqdd3_dtau3 * (-0.283_018_867_924_528_3 * s23 - l32 * t17);
+    let dqdd2_dqd1: f64 = inv_d2 * t17 - l32 * dqdd3_dqd1;
     let dqdd1_dqd1: f64 = t10 * dqdd3_dqd1 - l21 * dqdd2_dqd1 - 3.773_584_905_660_377_4;
-    let dcqd1_dqd2: f64 = c23 * (t4 + t5) - 2.0 * 0.42 * c2 * qd[1];
-    let dcqd3_dqd2: f64 = 2.0 * 0.02625 * s3 * qd[1];
-    let dz2_dqd2: f64 = s3 * 0.0525 * qd[2] + l21 * dcqd1_dqd2;
-    let dz3_dqd2: f64 = -dcqd3_dqd2 - t10 * dcqd1_dqd2 - l32 * dz2_dqd2;
-    let dqdd3_dqd2: f64 = dqdd3_dtau3 * dz3_dqd2;
-    let dqdd2_dqd2: f64 = inv_d2 * dz2_dqd2 - l32 * dqdd3_dqd2;
-    let dqdd1_dqd2: f64 = t10 * dqdd3_dqd2 - 0.188_679_245_283_018_88 * dcqd1_dqd2
+    let t18: f64 = s3 * 0.0525 * qd[2] + l21 * dtau1_dqd2;
+    let dqdd3_dqd2: f64 = dqdd3_dtau3 * (-dtau3_dqd2 - t10 * dtau1_dqd2 - l32 * t18);
+    let dqdd2_dqd2: f64 = inv_d2 * t18 - l32 * dqdd3_dqd2;
+    let dqdd1_dqd2: f64 = t10 * dqdd3_dqd2 - 0.188_679_245_283_018_88 * dtau1_dqd2
         - l21 * dqdd2_dqd2;
-    let dcqd1_dqd3: f64 = c23 * (t3 - 0.15 * qd[1]);
-    let dcqd2_dqd3: f64 = s3 * (t7 + t8);
-    let dz2_dqd3: f64 = l21 * dcqd1_dqd3 - dcqd2_dqd3;
-    let dz3_dqd3: f64 = -t10 * dcqd1_dqd3 - l32 * dz2_dqd3;
-    let dqdd3_dqd3: f64 = dqdd3_dtau3 * dz3_dqd3;
-    let dqdd2_dqd3: f64 = inv_d2 * dz2_dqd3 - l32 * dqdd3_dqd3;
-    let dqdd1_dqd3: f64 = t10 * dqdd3_dqd3 - 0.188_679_245_283_018_88 * dcqd1_dqd3
+    let t19: f64 = l21 * dtau1_dqd3 - dtau2_dqd3;
+    let dqdd3_dqd3: f64 = dqdd3_dtau3 * (-t10 * dtau1_dqd3 - l32 * t19);
+    let dqdd2_dqd3: f64 = inv_d2 * t19 - l32 * dqdd3_dqd3;
+    let dqdd1_dqd3: f64 = t10 * dqdd3_dqd3 - 0.188_679_245_283_018_88 * dtau1_dqd3
         - l21 * dqdd2_dqd3;
-    let dz3_dtau1: f64 = t10 + l21 * l32;
-    let dqdd3_dtau1: f64 = dqdd3_dtau3 * dz3_dtau1;
+    let dqdd3_dtau1: f64 = dqdd3_dtau3 * (t10 + l21 * l32);
     let dqdd2_dtau1: f64 = -l21 * inv_d2 - l32 * dqdd3_dtau1;
     let dqdd1_dtau1: f64 = t10 * dqdd3_dtau1 - l21 * dqdd2_dtau1
         + 0.188_679_245_283_018_88;
-    let dqdd3_dtau2: f64 = -l32 * dqdd3_dtau3;
-    let dqdd2_dtau2: f64 = inv_d2 - l32 * dqdd3_dtau2;
-    let dqdd1_dtau2: f64 = t10 * dqdd3_dtau2 - l21 * dqdd2_dtau2;
-    let dqdd1_dtau3: f64 = t10 * dqdd3_dtau3 - l21 * dqdd3_dtau2;
+    let dqdd2_dtau3: f64 = -l32 * dqdd3_dtau3;
+    let dqdd2_dtau2: f64 = inv_d2 - l32 * dqdd2_dtau3;
+    let dqdd1_dtau2: f64 = t10 * dqdd2_dtau3 - l21 * dqdd2_dtau2;
+    let dqdd1_dtau3: f64 = t10 * dqdd3_dtau3 - l21 * dqdd2_dtau3;
     (
         [
             [0.0, dqdd1_dq2, dqdd1_dq3],
@@ -695,8 +679,8 @@ pub fn forward_dynamics_derivatives(
         ],
         [
             [dqdd1_dtau1, dqdd1_dtau2, dqdd1_dtau3],
-            [dqdd2_dtau1, dqdd2_dtau2, dqdd3_dtau2],
-            [dqdd3_dtau1, dqdd3_dtau2, dqdd3_dtau3],
+            [dqdd2_dtau1, dqdd2_dtau2, dqdd2_dtau3],
+            [dqdd3_dtau1, dqdd2_dtau3, dqdd3_dtau3],
         ],
     )
 }

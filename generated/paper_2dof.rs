@@ -388,14 +388,14 @@ pub fn forward_dynamics(
     tau: &[f64; DOF],
 ) -> [f64; DOF] {
     let ([s1, s2], [c1, c2]) = Real::sin_cos_array([q[0], q[1]]);
-    let m11: f64 = 0.000_290_518_800_000_000_03 * c2 + 0.000_486_297_106_666_666_7;
-    let m21: f64 = 0.000_145_259_400_000_000_01 * c2 + 0.000_098_329_440_000_000_02;
     let cqd1: f64 = s2 * qd[1]
         * (-0.000_290_518_800_000_000_03 * qd[0] - 0.000_145_259_400_000_000_01 * qd[1]);
     let cqd2: f64 = 0.000_145_259_400_000_000_01 * s2 * qd[0] * qd[0];
     let c12: f64 = c1 * c2 - s1 * s2;
     let g2: f64 = 0.010_961_497_800_000_001 * c12;
     let g1: f64 = 0.033_119_541 * c1 + g2;
+    let m11: f64 = 0.000_290_518_800_000_000_03 * c2 + 0.000_486_297_106_666_666_7;
+    let m21: f64 = 0.000_145_259_400_000_000_01 * c2 + 0.000_098_329_440_000_000_02;
     let inv_d1: f64 = 1.0 / m11;
     let l21: f64 = m21 * inv_d1;
     let d2: f64 = 0.000_098_329_440_000_000_02 - m11 * l21 * l21;
@@ -417,10 +417,6 @@ fn forward_dynamics_lanes(
     tau: &[Lanes; DOF],
 ) -> [Lanes; DOF] {
     let ([s1, s2], [c1, c2]) = Real::sin_cos_array([q[0], q[1]]);
-    let m11: Lanes = Lanes::splat(0.000_290_518_800_000_000_03) * c2
-        + Lanes::splat(0.000_486_297_106_666_666_7);
-    let m21: Lanes = Lanes::splat(0.000_145_259_400_000_000_01) * c2
-        + Lanes::splat(0.000_098_329_440_000_000_02);
     let cqd1: Lanes = s2 * qd[1]
         * (-Lanes::splat(0.000_290_518_800_000_000_03) * qd[0]
             - Lanes::splat(0.000_145_259_400_000_000_01) * qd[1]);
@@ -428,6 +424,10 @@ fn forward_dynamics_lanes(
     let c12: Lanes = c1 * c2 - s1 * s2;
     let g2: Lanes = Lanes::splat(0.010_961_497_800_000_001) * c12;
     let g1: Lanes = Lanes::splat(0.033_119_541) * c1 + g2;
+    let m11: Lanes = Lanes::splat(0.000_290_518_800_000_000_03) * c2
+        + Lanes::splat(0.000_486_297_106_666_666_7);
+    let m21: Lanes = Lanes::splat(0.000_145_259_400_000_000_01) * c2
+        + Lanes::splat(0.000_098_329_440_000_000_02);
     let inv_d1: Lanes = Lanes::splat(1.0) / m11;
     let l21: Lanes = m21 * inv_d1;
     let d2: Lanes = Lanes::splat(0.000_098_329_440_000_000_02) - m11 * l21 * l21;
@@ -466,13 +466,14 @@ pub fn forward_dynamics_batch(
 
 /// The derivatives of `forward_dynamics` under torques `τ`: `(∂q̈/∂q, ∂q̈/∂q̇, M⁻¹)`, row `i`, column `j` the derivative of `q̈ᵢ` by `qⱼ` (by `q̇ⱼ`, by `τⱼ`): 1/s², 1/s and 1/(kg·m²) for revolute joints.
 ///
-/// What a linearisation of `ẋ = f(x, τ)`, `x = [q; q̇]`, needs: `A = [[0, I], [∂q̈/∂q, ∂q̈/∂q̇]]`, `B = [[0], [M⁻¹]]`. They equal `−M⁻¹ ∂τ/∂q` and `−M⁻¹ ∂τ/∂q̇` at `q̈ = forward_dynamics(q, q̇, τ)`. Coulomb friction adds nothing, as for `inverse_dynamics_derivatives`. Exact: the `LDLᵀ` solve's own expression graph, differentiated.
+/// What a linearisation of `ẋ = f(x, τ)`, `x = [q; q̇]`, needs: `A = [[0, I], [∂q̈/∂q, ∂q̈/∂q̇]]`, `B = [[0], [M⁻¹]]`. Coulomb friction adds nothing, as for `inverse_dynamics_derivatives`. Exact: `∂q̈/∂x = −M⁻¹ ∂τ/∂x` at `q̈ = forward_dynamics(q, q̇, τ)` (`τ(q, q̇, q̈(q, q̇, τ))` is `τ` itself), with `∂τ/∂x` the torques' graph differentiated at those accelerations held fixed, and `M⁻¹` applied by the factors `M = L D Lᵀ` that forward dynamics computes.
 ///
 /// Steps:
 /// 1. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
-/// 2. `∂q̈/∂qⱼ`, `∂q̈/∂q̇ⱼ`, `∂q̈/∂τⱼ` by differentiating the solve's graph, each derivative named after what it differentiates (`dqdd1_dq2`, `dz2_dtau1`).
+/// 2. `∂τ/∂qⱼ`, `∂τ/∂q̇ⱼ` of the torques at those accelerations (`dtau1_dq2`, `dtau1_dqd2`).
+/// 3. Each column of `∂q̈/∂q`, `∂q̈/∂q̇` and `M⁻¹` by the same factors: `M x = −∂τ/∂xⱼ`, `M x = eⱼ` (`dqdd1_dq2`, `dqdd1_dtau2`).
 ///
-/// Computed in the Lagrange closed form (65 mul, 30 add, 4 div, 2 trig; the unrolled Newton–Euler would take 84 mul, 39 add, 4 div, 2 trig).
+/// Computed in the Lagrange closed form (57 mul, 28 add, 2 div, 2 trig; the unrolled Newton–Euler would take 80 mul, 42 add, 2 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -486,8 +487,6 @@ pub fn forward_dynamics_derivatives(
     tau: &[f64; DOF],
 ) -> (JointMatrix<f64>, JointMatrix<f64>, JointMatrix<f64>) {
     let ([s1, s2], [c1, c2]) = Real::sin_cos_array([q[0], q[1]]);
-    let m11: f64 = 0.000_290_518_800_000_000_03 * c2 + 0.000_486_297_106_666_666_7;
-    let m21: f64 = 0.000_145_259_400_000_000_01 * c2 + 0.000_098_329_440_000_000_02;
     let t1: f64 = -0.000_145_259_400_000_000_01 * qd[1];
     let t2: f64 = t1 - 0.000_290_518_800_000_000_03 * qd[0];
     let t3: f64 = qd[1] * t2;
@@ -496,6 +495,8 @@ pub fn forward_dynamics_derivatives(
     let c12: f64 = c1 * c2 - s1 * s2;
     let g2: f64 = 0.010_961_497_800_000_001 * c12;
     let g1: f64 = 0.033_119_541 * c1 + g2;
+    let m11: f64 = 0.000_290_518_800_000_000_03 * c2 + 0.000_486_297_106_666_666_7;
+    let m21: f64 = 0.000_145_259_400_000_000_01 * c2 + 0.000_098_329_440_000_000_02;
     let inv_d1: f64 = 1.0 / m11;
     let l21: f64 = m21 * inv_d1;
     let d2: f64 = 0.000_098_329_440_000_000_02 - m11 * l21 * l21;
@@ -503,36 +504,32 @@ pub fn forward_dynamics_derivatives(
     let z1: f64 = tau[0] - (cqd1 + g1);
     let z2: f64 = tau[1] - (cqd2 + g2) - l21 * z1;
     let qdd2: f64 = dqdd2_dtau2 * z2;
-    let dg2_dq1: f64 = 0.010_961_497_800_000_001 * (-s1 * c2 - c1 * s2);
-    let dg1_dq1: f64 = dg2_dq1 - 0.033_119_541 * s1;
-    let dz2_dq1: f64 = l21 * dg1_dq1 - dg2_dq1;
-    let dqdd2_dq1: f64 = dqdd2_dtau2 * dz2_dq1;
-    let dqdd1_dq1: f64 = -inv_d1 * dg1_dq1 - l21 * dqdd2_dq1;
-    let t4: f64 = 0.000_290_518_800_000_000_03 * s2;
+    let qdd1: f64 = inv_d1 * z1 - l21 * qdd2;
+    let dtau2_dq1: f64 = 0.010_961_497_800_000_001 * (-s1 * c2 - c1 * s2);
+    let dtau1_dq1: f64 = dtau2_dq1 - 0.033_119_541 * s1;
     let dcqd1_dq2: f64 = c2 * t3;
     let dcqd2_dq2: f64 = 0.000_145_259_400_000_000_01 * c2 * qd[0] * qd[0];
-    let t5: f64 = dg2_dq1 + dcqd1_dq2;
-    let t6: f64 = -inv_d1 * t4 / m11;
-    let dl21_dq2: f64 = -inv_d1 * 0.000_145_259_400_000_000_01 * s2 - m21 * t6;
-    let dz2_dq2: f64 = -(dg2_dq1 + dcqd2_dq2) - (z1 * dl21_dq2 - l21 * t5);
-    let dqdd2_dq2: f64 = z2 * dqdd2_dtau2 * (2.0 * m11 * l21 * dl21_dq2 - l21 * l21 * t4)
-        / d2 + dqdd2_dtau2 * dz2_dq2;
-    let dqdd1_dq2: f64 = -z1 * t6 - inv_d1 * t5 - (qdd2 * dl21_dq2 + l21 * dqdd2_dq2);
-    let dz1_dqd1: f64 = s2 * 0.000_290_518_800_000_000_03 * qd[1];
-    let dcqd2_dqd1: f64 = 2.0 * 0.000_145_259_400_000_000_01 * s2 * qd[0];
-    let dz2_dqd1: f64 = -dcqd2_dqd1 - l21 * dz1_dqd1;
-    let dqdd2_dqd1: f64 = dqdd2_dtau2 * dz2_dqd1;
-    let dqdd1_dqd1: f64 = inv_d1 * dz1_dqd1 - l21 * dqdd2_dqd1;
-    let dcqd1_dqd2: f64 = s2 * (t1 + t2);
-    let dz2_dqd2: f64 = l21 * dcqd1_dqd2;
-    let dqdd2_dqd2: f64 = dqdd2_dtau2 * dz2_dqd2;
-    let dqdd1_dqd2: f64 = -inv_d1 * dcqd1_dqd2 - l21 * dqdd2_dqd2;
-    let dqdd2_dtau1: f64 = -l21 * dqdd2_dtau2;
-    let dqdd1_dtau1: f64 = inv_d1 - l21 * dqdd2_dtau1;
+    let t4: f64 = 0.000_145_259_400_000_000_01 * s2;
+    let t5: f64 = s2 * 0.000_290_518_800_000_000_03 * qd[1];
+    let dtau2_dqd1: f64 = 2.0 * 0.000_145_259_400_000_000_01 * s2 * qd[0];
+    let dtau1_dqd2: f64 = s2 * (t1 + t2);
+    let dtau1_dq2: f64 = dtau2_dq1 + dcqd1_dq2 - qdd1 * 0.000_290_518_800_000_000_03 * s2
+        - qdd2 * t4;
+    let dtau2_dq2: f64 = dtau2_dq1 + dcqd2_dq2 - qdd1 * t4;
+    let dqdd2_dq1: f64 = dqdd2_dtau2 * (l21 * dtau1_dq1 - dtau2_dq1);
+    let dqdd1_dq1: f64 = -inv_d1 * dtau1_dq1 - l21 * dqdd2_dq1;
+    let dqdd2_dq2: f64 = dqdd2_dtau2 * (l21 * dtau1_dq2 - dtau2_dq2);
+    let dqdd1_dq2: f64 = -inv_d1 * dtau1_dq2 - l21 * dqdd2_dq2;
+    let dqdd2_dqd1: f64 = dqdd2_dtau2 * (-dtau2_dqd1 - l21 * t5);
+    let dqdd1_dqd1: f64 = inv_d1 * t5 - l21 * dqdd2_dqd1;
+    let dqdd2_dqd2: f64 = dqdd2_dtau2 * l21 * dtau1_dqd2;
+    let dqdd1_dqd2: f64 = -inv_d1 * dtau1_dqd2 - l21 * dqdd2_dqd2;
+    let dqdd1_dtau2: f64 = -l21 * dqdd2_dtau2;
+    let dqdd1_dtau1: f64 = inv_d1 - l21 * dqdd1_dtau2;
     (
         [[dqdd1_dq1, dqdd1_dq2], [dqdd2_dq1, dqdd2_dq2]],
         [[dqdd1_dqd1, dqdd1_dqd2], [dqdd2_dqd1, dqdd2_dqd2]],
-        [[dqdd1_dtau1, dqdd2_dtau1], [dqdd2_dtau1, dqdd2_dtau2]],
+        [[dqdd1_dtau1, dqdd1_dtau2], [dqdd1_dtau2, dqdd2_dtau2]],
     )
 }
 

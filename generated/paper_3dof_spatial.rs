@@ -1008,13 +1008,13 @@ pub fn inverse_dynamics_derivatives(
 /// with mass or inertia, or has armature), so the pivots `d` are positive and the divisions safe.
 ///
 /// Steps:
-/// 1. Each joint frame in the one before it: its placement, then its joint's motion.
-/// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
-/// 3. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
-/// 4. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
-/// 5. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
-/// 6. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
-/// 7. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
+/// 1. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
+/// 2. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 3. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
+/// 4. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
+/// 5. Each joint frame in the one before it: its placement, then its joint's motion.
+/// 6. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
+/// 7. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
 ///
 /// Computed in the unrolled Newton–Euler (100 mul, 60 add, 3 div, 2 trig).
 ///
@@ -1030,39 +1030,23 @@ pub fn forward_dynamics(
     tau: &[f64; DOF],
 ) -> [f64; DOF] {
     let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
-    let t1: f64 = 0.000_000_818_283_333_333_333_3 * c3;
-    let t2: f64 = 0.000_098_738_581_666_666_7 * s3;
-    let t3: f64 = 0.000_000_818_283_333_333_333_3 * s3;
-    let t4: f64 = 0.000_098_738_581_666_666_7 * c3;
-    let ir3_11: f64 = c3 * t1 + s3 * t2;
-    let ir3_12: f64 = s3 * t1 - c3 * t2;
-    let ir3_22: f64 = s3 * t3 + c3 * t4;
-    let t5: f64 = -0.000_145_259_400_000_000_01 * s3;
-    let ic2_12: f64 = ir3_12 + t5;
-    let t6: f64 = 0.000_290_518_800_000_000_03 * c3;
-    let ic2_11: f64 = ir3_11 + 0.000_001_187_253_333_333_333_2;
-    let ic2_22: f64 = ir3_22 + t6 + 0.000_388_561_293_333_333_37;
-    let m22: f64 = t6 + 0.000_487_299_875_000_000_04;
-    let m11: f64 = s2 * (s2 * ic2_11 + c2 * (c3 * t3 - s3 * t4 + t5))
-        + c2 * (s2 * ic2_12 + c2 * ic2_22);
-    let m23: f64 = 0.000_145_259_400_000_000_01 * c3 + 0.000_098_738_581_666_666_7;
     let w2x: f64 = s2 * qd[0];
     let w2y: f64 = c2 * qd[0];
     let a2x: f64 = 9.81 * s2;
     let a2y: f64 = 9.81 * c2;
     let dw2x: f64 = qd[1] * w2y;
-    let t7: f64 = qd[1] * w2x;
+    let t1: f64 = qd[1] * w2x;
     let u2_12: f64 = w2x * w2y;
-    let t8: f64 = a2x - 0.13 * (w2y * w2y + qd[1] * qd[1]);
-    let t9: f64 = a2y + 0.13 * u2_12;
-    let a3z: f64 = 0.26 * t7;
+    let t2: f64 = a2x - 0.13 * (w2y * w2y + qd[1] * qd[1]);
+    let t3: f64 = a2y + 0.13 * u2_12;
+    let a3z: f64 = 0.26 * t1;
     let w3x: f64 = c3 * w2x + s3 * w2y;
     let w3y: f64 = c3 * w2y - s3 * w2x;
-    let a3x: f64 = c3 * t8 + s3 * t9;
-    let a3y: f64 = c3 * t9 - s3 * t8;
+    let a3x: f64 = c3 * t2 + s3 * t3;
+    let a3y: f64 = c3 * t3 - s3 * t2;
     let w3z: f64 = qd[1] + qd[2];
-    let dw3x: f64 = c3 * dw2x - s3 * t7 + qd[2] * w3y;
-    let dw3y: f64 = -s3 * dw2x - c3 * t7 - qd[2] * w3x;
+    let dw3x: f64 = c3 * dw2x - s3 * t1 + qd[2] * w3y;
+    let dw3y: f64 = -s3 * dw2x - c3 * t1 - qd[2] * w3x;
     let u3_12: f64 = w3x * w3y;
     let u3_31: f64 = w3x * w3z - dw3y;
     let ac3x: f64 = a3x - 0.066 * (w3y * w3y + w3z * w3z);
@@ -1085,10 +1069,26 @@ pub fn forward_dynamics(
     let iw2z: f64 = 0.000_026_056_293_333_333_34 * qd[1];
     let n2x: f64 = c3 * n3x - s3 * n3y + idw2x + w2y * iw2z - qd[1] * iw2y;
     let n2y: f64 = s3 * n3x + c3 * n3y - 0.002_200_9 * ac3z + qd[1] * iw2x - w2x * iw2z
-        - 0.000_178_832_293_333_333_34 * t7;
+        - 0.000_178_832_293_333_333_34 * t1;
     let tau2: f64 = tau3 + 0.13 * (s3 * f3x + c3 * f3y) + w2x * iw2y - w2y * iw2x
         + 0.001_175_2 * ac2y;
     let tau1: f64 = s2 * n2x + c2 * n2y;
+    let t4: f64 = 0.000_000_818_283_333_333_333_3 * c3;
+    let t5: f64 = 0.000_098_738_581_666_666_7 * s3;
+    let t6: f64 = 0.000_000_818_283_333_333_333_3 * s3;
+    let t7: f64 = 0.000_098_738_581_666_666_7 * c3;
+    let ir3_11: f64 = c3 * t4 + s3 * t5;
+    let ir3_12: f64 = s3 * t4 - c3 * t5;
+    let ir3_22: f64 = s3 * t6 + c3 * t7;
+    let t8: f64 = -0.000_145_259_400_000_000_01 * s3;
+    let ic2_12: f64 = ir3_12 + t8;
+    let t9: f64 = 0.000_290_518_800_000_000_03 * c3;
+    let ic2_11: f64 = ir3_11 + 0.000_001_187_253_333_333_333_2;
+    let ic2_22: f64 = ir3_22 + t9 + 0.000_388_561_293_333_333_37;
+    let m22: f64 = t9 + 0.000_487_299_875_000_000_04;
+    let m11: f64 = s2 * (s2 * ic2_11 + c2 * (c3 * t6 - s3 * t7 + t8))
+        + c2 * (s2 * ic2_12 + c2 * ic2_22);
+    let m23: f64 = 0.000_145_259_400_000_000_01 * c3 + 0.000_098_738_581_666_666_7;
     let inv_d1: f64 = 1.0 / m11;
     let inv_d2: f64 = 1.0 / m22;
     let l32: f64 = m23 * inv_d2;
@@ -1117,40 +1117,23 @@ fn forward_dynamics_lanes(
     tau: &[Lanes; DOF],
 ) -> [Lanes; DOF] {
     let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
-    let t1: Lanes = Lanes::splat(0.000_000_818_283_333_333_333_3) * c3;
-    let t2: Lanes = Lanes::splat(0.000_098_738_581_666_666_7) * s3;
-    let t3: Lanes = Lanes::splat(0.000_000_818_283_333_333_333_3) * s3;
-    let t4: Lanes = Lanes::splat(0.000_098_738_581_666_666_7) * c3;
-    let ir3_11: Lanes = c3 * t1 + s3 * t2;
-    let ir3_12: Lanes = s3 * t1 - c3 * t2;
-    let ir3_22: Lanes = s3 * t3 + c3 * t4;
-    let t5: Lanes = -Lanes::splat(0.000_145_259_400_000_000_01) * s3;
-    let ic2_12: Lanes = ir3_12 + t5;
-    let t6: Lanes = Lanes::splat(0.000_290_518_800_000_000_03) * c3;
-    let ic2_11: Lanes = ir3_11 + Lanes::splat(0.000_001_187_253_333_333_333_2);
-    let ic2_22: Lanes = ir3_22 + t6 + Lanes::splat(0.000_388_561_293_333_333_37);
-    let m22: Lanes = t6 + Lanes::splat(0.000_487_299_875_000_000_04);
-    let m11: Lanes = s2 * (s2 * ic2_11 + c2 * (c3 * t3 - s3 * t4 + t5))
-        + c2 * (s2 * ic2_12 + c2 * ic2_22);
-    let m23: Lanes = Lanes::splat(0.000_145_259_400_000_000_01) * c3
-        + Lanes::splat(0.000_098_738_581_666_666_7);
     let w2x: Lanes = s2 * qd[0];
     let w2y: Lanes = c2 * qd[0];
     let a2x: Lanes = Lanes::splat(9.81) * s2;
     let a2y: Lanes = Lanes::splat(9.81) * c2;
     let dw2x: Lanes = qd[1] * w2y;
-    let t7: Lanes = qd[1] * w2x;
+    let t1: Lanes = qd[1] * w2x;
     let u2_12: Lanes = w2x * w2y;
-    let t8: Lanes = a2x - Lanes::splat(0.13) * (w2y * w2y + qd[1] * qd[1]);
-    let t9: Lanes = a2y + Lanes::splat(0.13) * u2_12;
-    let a3z: Lanes = Lanes::splat(0.26) * t7;
+    let t2: Lanes = a2x - Lanes::splat(0.13) * (w2y * w2y + qd[1] * qd[1]);
+    let t3: Lanes = a2y + Lanes::splat(0.13) * u2_12;
+    let a3z: Lanes = Lanes::splat(0.26) * t1;
     let w3x: Lanes = c3 * w2x + s3 * w2y;
     let w3y: Lanes = c3 * w2y - s3 * w2x;
-    let a3x: Lanes = c3 * t8 + s3 * t9;
-    let a3y: Lanes = c3 * t9 - s3 * t8;
+    let a3x: Lanes = c3 * t2 + s3 * t3;
+    let a3y: Lanes = c3 * t3 - s3 * t2;
     let w3z: Lanes = qd[1] + qd[2];
-    let dw3x: Lanes = c3 * dw2x - s3 * t7 + qd[2] * w3y;
-    let dw3y: Lanes = -s3 * dw2x - c3 * t7 - qd[2] * w3x;
+    let dw3x: Lanes = c3 * dw2x - s3 * t1 + qd[2] * w3y;
+    let dw3y: Lanes = -s3 * dw2x - c3 * t1 - qd[2] * w3x;
     let u3_12: Lanes = w3x * w3y;
     let u3_31: Lanes = w3x * w3z - dw3y;
     let ac3x: Lanes = a3x - Lanes::splat(0.066) * (w3y * w3y + w3z * w3z);
@@ -1173,10 +1156,27 @@ fn forward_dynamics_lanes(
     let iw2z: Lanes = Lanes::splat(0.000_026_056_293_333_333_34) * qd[1];
     let n2x: Lanes = c3 * n3x - s3 * n3y + idw2x + w2y * iw2z - qd[1] * iw2y;
     let n2y: Lanes = s3 * n3x + c3 * n3y - Lanes::splat(0.002_200_9) * ac3z
-        + qd[1] * iw2x - w2x * iw2z - Lanes::splat(0.000_178_832_293_333_333_34) * t7;
+        + qd[1] * iw2x - w2x * iw2z - Lanes::splat(0.000_178_832_293_333_333_34) * t1;
     let tau2: Lanes = tau3 + Lanes::splat(0.13) * (s3 * f3x + c3 * f3y) + w2x * iw2y
         - w2y * iw2x + Lanes::splat(0.001_175_2) * ac2y;
     let tau1: Lanes = s2 * n2x + c2 * n2y;
+    let t4: Lanes = Lanes::splat(0.000_000_818_283_333_333_333_3) * c3;
+    let t5: Lanes = Lanes::splat(0.000_098_738_581_666_666_7) * s3;
+    let t6: Lanes = Lanes::splat(0.000_000_818_283_333_333_333_3) * s3;
+    let t7: Lanes = Lanes::splat(0.000_098_738_581_666_666_7) * c3;
+    let ir3_11: Lanes = c3 * t4 + s3 * t5;
+    let ir3_12: Lanes = s3 * t4 - c3 * t5;
+    let ir3_22: Lanes = s3 * t6 + c3 * t7;
+    let t8: Lanes = -Lanes::splat(0.000_145_259_400_000_000_01) * s3;
+    let ic2_12: Lanes = ir3_12 + t8;
+    let t9: Lanes = Lanes::splat(0.000_290_518_800_000_000_03) * c3;
+    let ic2_11: Lanes = ir3_11 + Lanes::splat(0.000_001_187_253_333_333_333_2);
+    let ic2_22: Lanes = ir3_22 + t9 + Lanes::splat(0.000_388_561_293_333_333_37);
+    let m22: Lanes = t9 + Lanes::splat(0.000_487_299_875_000_000_04);
+    let m11: Lanes = s2 * (s2 * ic2_11 + c2 * (c3 * t6 - s3 * t7 + t8))
+        + c2 * (s2 * ic2_12 + c2 * ic2_22);
+    let m23: Lanes = Lanes::splat(0.000_145_259_400_000_000_01) * c3
+        + Lanes::splat(0.000_098_738_581_666_666_7);
     let inv_d1: Lanes = Lanes::splat(1.0) / m11;
     let inv_d2: Lanes = Lanes::splat(1.0) / m22;
     let l32: Lanes = m23 * inv_d2;
@@ -1218,19 +1218,20 @@ pub fn forward_dynamics_batch(
 
 /// The derivatives of `forward_dynamics` under torques `τ`: `(∂q̈/∂q, ∂q̈/∂q̇, M⁻¹)`, row `i`, column `j` the derivative of `q̈ᵢ` by `qⱼ` (by `q̇ⱼ`, by `τⱼ`): 1/s², 1/s and 1/(kg·m²) for revolute joints.
 ///
-/// What a linearisation of `ẋ = f(x, τ)`, `x = [q; q̇]`, needs: `A = [[0, I], [∂q̈/∂q, ∂q̈/∂q̇]]`, `B = [[0], [M⁻¹]]`. They equal `−M⁻¹ ∂τ/∂q` and `−M⁻¹ ∂τ/∂q̇` at `q̈ = forward_dynamics(q, q̇, τ)`. Coulomb friction adds nothing, as for `inverse_dynamics_derivatives`. Exact: the `LDLᵀ` solve's own expression graph, differentiated.
+/// What a linearisation of `ẋ = f(x, τ)`, `x = [q; q̇]`, needs: `A = [[0, I], [∂q̈/∂q, ∂q̈/∂q̇]]`, `B = [[0], [M⁻¹]]`. Coulomb friction adds nothing, as for `inverse_dynamics_derivatives`. Exact: `∂q̈/∂x = −M⁻¹ ∂τ/∂x` at `q̈ = forward_dynamics(q, q̇, τ)` (`τ(q, q̇, q̈(q, q̇, τ))` is `τ` itself), with `∂τ/∂x` the torques' graph differentiated at those accelerations held fixed, and `M⁻¹` applied by the factors `M = L D Lᵀ` that forward dynamics computes.
 ///
 /// Steps:
-/// 1. Each joint frame in the one before it: its placement, then its joint's motion.
-/// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
-/// 3. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
-/// 4. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
-/// 5. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
-/// 6. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
-/// 7. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
-/// 8. `∂q̈/∂qⱼ`, `∂q̈/∂q̇ⱼ`, `∂q̈/∂τⱼ` by differentiating the solve's graph, each derivative named after what it differentiates (`dqdd1_dq2`, `dz2_dtau1`).
+/// 1. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
+/// 2. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 3. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
+/// 4. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
+/// 5. Each joint frame in the one before it: its placement, then its joint's motion.
+/// 6. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
+/// 7. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
+/// 8. `∂τ/∂qⱼ`, `∂τ/∂q̇ⱼ` of the torques at those accelerations (`dtau1_dq2`, `dtau1_dqd2`).
+/// 9. Each column of `∂q̈/∂q`, `∂q̈/∂q̇` and `M⁻¹` by the same factors: `M x = −∂τ/∂xⱼ`, `M x = eⱼ` (`dqdd1_dq2`, `dqdd1_dtau2`).
 ///
-/// Computed in the unrolled Newton–Euler (323 mul, 213 add, 7 div, 2 trig).
+/// Computed in the unrolled Newton–Euler (326 mul, 225 add, 3 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -1245,63 +1246,37 @@ pub fn forward_dynamics_derivatives(
     tau: &[f64; DOF],
 ) -> (JointMatrix<f64>, JointMatrix<f64>, JointMatrix<f64>) {
     let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
-    let t1: f64 = 0.000_000_818_283_333_333_333_3 * c3;
-    let t2: f64 = 0.000_098_738_581_666_666_7 * s3;
-    let t3: f64 = 0.000_000_818_283_333_333_333_3 * s3;
-    let t4: f64 = 0.000_098_738_581_666_666_7 * c3;
-    let t5: f64 = c3 * t1;
-    let t6: f64 = s3 * t2;
-    let ir3_11: f64 = t5 + t6;
-    let t7: f64 = s3 * t1;
-    let t8: f64 = c3 * t2;
-    let ir3_12: f64 = t7 - t8;
-    let t9: f64 = c3 * t3;
-    let t10: f64 = s3 * t4;
-    let t11: f64 = s3 * t3;
-    let t12: f64 = c3 * t4;
-    let ir3_22: f64 = t11 + t12;
-    let dm23_dq3: f64 = -0.000_145_259_400_000_000_01 * s3;
-    let ic2_12: f64 = ir3_12 + dm23_dq3;
-    let t13: f64 = t9 - t10 + dm23_dq3;
-    let t14: f64 = 0.000_290_518_800_000_000_03 * c3;
-    let ic2_11: f64 = ir3_11 + 0.000_001_187_253_333_333_333_2;
-    let ic2_22: f64 = ir3_22 + t14 + 0.000_388_561_293_333_333_37;
-    let m22: f64 = t14 + 0.000_487_299_875_000_000_04;
-    let t15: f64 = s2 * ic2_11 + c2 * t13;
-    let t16: f64 = s2 * ic2_12 + c2 * ic2_22;
-    let m11: f64 = s2 * t15 + c2 * t16;
-    let t17: f64 = 0.000_145_259_400_000_000_01 * c3;
-    let m23: f64 = t17 + 0.000_098_738_581_666_666_7;
     let w2x: f64 = s2 * qd[0];
     let w2y: f64 = c2 * qd[0];
     let a2x: f64 = 9.81 * s2;
     let a2y: f64 = 9.81 * c2;
     let dw2x: f64 = qd[1] * w2y;
-    let t18: f64 = qd[1] * w2x;
-    let t19: f64 = w2y * w2y;
+    let dw2y: f64 = -qd[1] * w2x;
+    let t1: f64 = w2y * w2y;
     let u2_12: f64 = w2x * w2y;
-    let t20: f64 = a2x - 0.13 * (t19 + qd[1] * qd[1]);
-    let t21: f64 = a2y + 0.13 * u2_12;
-    let a3z: f64 = 0.26 * t18;
-    let t22: f64 = c3 * w2x;
-    let t23: f64 = s3 * w2y;
-    let w3x: f64 = t22 + t23;
+    let t2: f64 = a2x - 0.13 * (t1 + qd[1] * qd[1]);
+    let t3: f64 = a2y + 0.13 * u2_12;
+    let a3z: f64 = -0.26 * dw2y;
+    let t4: f64 = c3 * w2x;
+    let t5: f64 = s3 * w2y;
+    let w3x: f64 = t4 + t5;
     let w3y: f64 = c3 * w2y - s3 * w2x;
-    let t24: f64 = c3 * dw2x;
-    let t25: f64 = s3 * t18;
-    let t26: f64 = -s3 * dw2x - c3 * t18;
-    let t27: f64 = c3 * t20;
-    let t28: f64 = s3 * t21;
-    let a3x: f64 = t27 + t28;
-    let a3y: f64 = c3 * t21 - s3 * t20;
-    let t29: f64 = qd[2] * w3y;
+    let t6: f64 = c3 * t2;
+    let a3x: f64 = t6 + s3 * t3;
+    let t7: f64 = -s3 * t2;
+    let a3y: f64 = t7 + c3 * t3;
+    let t8: f64 = qd[2] * w3y;
+    let t9: f64 = -qd[2] * w3x;
     let w3z: f64 = qd[1] + qd[2];
-    let dw3x: f64 = t24 - t25 + t29;
-    let dw3y: f64 = t26 - qd[2] * w3x;
-    let t30: f64 = w3y * w3y;
+    let dw3x: f64 = c3 * dw2x + s3 * dw2y + t8;
+    let dw3y: f64 = c3 * dw2y - s3 * dw2x + t9;
+    let t10: f64 = w3y * w3y;
     let u3_12: f64 = w3x * w3y;
-    let u3_31: f64 = w3x * w3z - dw3y;
-    let ac3x: f64 = a3x - 0.066 * (t30 + w3z * w3z);
+    let t11: f64 = w3x * w3z;
+    let t12: f64 = w3y * w3z;
+    let u3_31: f64 = t11 - dw3y;
+    let t13: f64 = -0.066 * (t10 + w3z * w3z);
+    let ac3x: f64 = a3x + t13;
     let ac3y: f64 = a3y + 0.066 * u3_12;
     let ac3z: f64 = a3z + 0.066 * u3_31;
     let f3x: f64 = 0.01693 * ac3x;
@@ -1311,27 +1286,43 @@ pub fn forward_dynamics_derivatives(
     let iw3x: f64 = 0.000_000_818_283_333_333_333_3 * w3x;
     let iw3y: f64 = 0.000_024_991_501_666_666_682 * w3y;
     let iw3z: f64 = 0.000_024_991_501_666_666_682 * w3z;
-    let t31: f64 = w3y * iw3z;
-    let n3x: f64 = idw3x + t31 - w3z * iw3y;
-    let n3y: f64 = idw3y + w3z * iw3x - w3x * iw3z - 0.001_117_38 * ac3z;
+    let t14: f64 = w3y * iw3z;
+    let t15: f64 = t14 - w3z * iw3y;
+    let t16: f64 = w3z * iw3x - w3x * iw3z;
+    let n3x: f64 = idw3x + t15;
+    let n3y: f64 = idw3y + t16 - 0.001_117_38 * ac3z;
     let tau3: f64 = w3x * iw3y - w3y * iw3x + 0.001_117_38 * ac3y;
-    let t32: f64 = c3 * n3x;
-    let t33: f64 = -s3 * n3y;
-    let t34: f64 = s3 * n3x;
-    let t35: f64 = c3 * n3y;
     let ac2y: f64 = a2y + 0.065 * u2_12;
     let idw2x: f64 = 0.000_001_187_253_333_333_333_2 * dw2x;
     let iw2x: f64 = 0.000_001_187_253_333_333_333_2 * w2x;
     let iw2y: f64 = 0.000_026_056_293_333_333_34 * w2y;
     let iw2z: f64 = 0.000_026_056_293_333_333_34 * qd[1];
-    let t36: f64 = w2y * iw2z;
-    let t37: f64 = -w2x * iw2z;
-    let n2x: f64 = t32 + t33 + idw2x + t36 - qd[1] * iw2y;
-    let n2y: f64 = t34 + t35 - 0.002_200_9 * ac3z + qd[1] * iw2x + t37
-        - 0.000_178_832_293_333_333_34 * t18;
+    let t17: f64 = w2y * iw2z;
+    let t18: f64 = t17 - qd[1] * iw2y;
+    let t19: f64 = -w2x * iw2z;
+    let t20: f64 = qd[1] * iw2x + t19;
+    let n2x: f64 = c3 * n3x - s3 * n3y + idw2x + t18;
+    let n2y: f64 = s3 * n3x + c3 * n3y - 0.002_200_9 * ac3z + t20
+        + 0.000_178_832_293_333_333_34 * dw2y;
     let tau2: f64 = tau3 + 0.13 * (s3 * f3x + c3 * f3y) + w2x * iw2y - w2y * iw2x
         + 0.001_175_2 * ac2y;
     let tau1: f64 = s2 * n2x + c2 * n2y;
+    let t21: f64 = 0.000_000_818_283_333_333_333_3 * c3;
+    let t22: f64 = 0.000_098_738_581_666_666_7 * s3;
+    let t23: f64 = 0.000_000_818_283_333_333_333_3 * s3;
+    let t24: f64 = 0.000_098_738_581_666_666_7 * c3;
+    let ir3_11: f64 = c3 * t21 + s3 * t22;
+    let ir3_12: f64 = s3 * t21 - c3 * t22;
+    let ir3_22: f64 = s3 * t23 + c3 * t24;
+    let t25: f64 = -0.000_145_259_400_000_000_01 * s3;
+    let ic2_12: f64 = ir3_12 + t25;
+    let t26: f64 = 0.000_290_518_800_000_000_03 * c3;
+    let ic2_11: f64 = ir3_11 + 0.000_001_187_253_333_333_333_2;
+    let ic2_22: f64 = ir3_22 + t26 + 0.000_388_561_293_333_333_37;
+    let m22: f64 = t26 + 0.000_487_299_875_000_000_04;
+    let m11: f64 = s2 * (s2 * ic2_11 + c2 * (c3 * t23 - s3 * t24 + t25))
+        + c2 * (s2 * ic2_12 + c2 * ic2_22);
+    let m23: f64 = 0.000_145_259_400_000_000_01 * c3 + 0.000_098_738_581_666_666_7;
     let dqdd1_dtau1: f64 = 1.0 / m11;
     let inv_d2: f64 = 1.0 / m22;
     let l32: f64 = m23 * inv_d2;
@@ -1341,159 +1332,144 @@ pub fn forward_dynamics_derivatives(
     let z2: f64 = tau[1] - tau2;
     let z3: f64 = tau[2] - tau3 - l32 * z2;
     let qdd3: f64 = dqdd3_dtau3 * z3;
-    let dm11_dq2: f64 = s2 * (c2 * ic2_11 - s2 * t13) + c2 * t15
-        + c2 * (c2 * ic2_12 - s2 * ic2_22) - s2 * t16;
-    let du2_12_dq2: f64 = t19 - w2x * w2x;
-    let t38: f64 = a2y + 0.26 * u2_12;
-    let t39: f64 = 0.13 * du2_12_dq2 - a2x;
-    let da3z_dq2: f64 = 0.26 * dw2x;
-    let dw3y_dq2: f64 = -t22 - t23;
-    let da3x_dq2: f64 = c3 * t38 + s3 * t39;
-    let da3y_dq2: f64 = c3 * t39 - s3 * t38;
-    let ddw3x_dq2: f64 = t26 + qd[2] * dw3y_dq2;
-    let ddw3y_dq2: f64 = t25 - t24 - t29;
-    let du3_12_dq2: f64 = t30 + w3x * dw3y_dq2;
-    let du3_31_dq2: f64 = w3y * w3z - ddw3y_dq2;
-    let t40: f64 = -0.132 * w3y * dw3y_dq2;
-    let dac3x_dq2: f64 = da3x_dq2 + t40;
-    let t41: f64 = 0.066 * du3_12_dq2;
-    let dac3y_dq2: f64 = da3y_dq2 + t41;
-    let dac3z_dq3: f64 = 0.066 * du3_31_dq2;
-    let dac3z_dq2: f64 = da3z_dq2 + dac3z_dq3;
-    let df3x_dq2: f64 = 0.01693 * dac3x_dq2;
-    let df3y_dq2: f64 = 0.01693 * dac3y_dq2;
-    let didw3x_dq2: f64 = 0.000_000_818_283_333_333_333_3 * ddw3x_dq2;
-    let didw3y_dq2: f64 = 0.000_024_991_501_666_666_682 * ddw3y_dq2;
+    let qdd2: f64 = inv_d2 * z2 - l32 * qdd3;
+    let qdd1: f64 = dqdd1_dtau1 * z1;
+    let du2_12_dq2: f64 = t1 - w2x * w2x;
+    let t27: f64 = a2y + 0.26 * u2_12;
+    let dw3y_dq2: f64 = -t4 - t5;
+    let t28: f64 = qd[2] * dw3y_dq2;
+    let du3_12_dq2: f64 = t10 + w3x * dw3y_dq2;
+    let t29: f64 = -0.132 * w3y * dw3y_dq2;
     let diw3x_dq2: f64 = 0.000_000_818_283_333_333_333_3 * w3y;
     let diw3y_dq2: f64 = 0.000_024_991_501_666_666_682 * dw3y_dq2;
-    let t42: f64 = w3y * iw3y + w3x * diw3y_dq2 - (iw3x * dw3y_dq2 + w3y * diw3x_dq2);
-    let dn3x_dq2: f64 = didw3x_dq2 + iw3z * dw3y_dq2 - w3z * diw3y_dq2;
-    let t43: f64 = didw3y_dq2 + w3z * diw3x_dq2 - t31;
-    let dn3y_dq2: f64 = t43 - 0.001_117_38 * dac3z_dq2;
-    let dtau3_dq2: f64 = t42 + 0.001_117_38 * dac3y_dq2;
-    let t44: f64 = c3 * dn3x_dq2;
-    let t45: f64 = s3 * dn3x_dq2;
-    let dac2y_dq2: f64 = 0.065 * du2_12_dq2 - a2x;
-    let didw2x_dq2: f64 = -0.000_001_187_253_333_333_333_2 * t18;
+    let t30: f64 = iw3z * dw3y_dq2 - w3z * diw3y_dq2;
+    let t31: f64 = w3z * diw3x_dq2 - t14;
+    let t32: f64 = w3y * iw3y + w3x * diw3y_dq2 - (iw3x * dw3y_dq2 + w3y * diw3x_dq2);
     let diw2x_dq2: f64 = 0.000_001_187_253_333_333_333_2 * w2y;
-    let t46: f64 = 0.000_026_056_293_333_333_34 * w2x;
-    let dn2x_dq2: f64 = t44 - s3 * dn3y_dq2 + t37 + qd[1] * t46 + didw2x_dq2;
-    let dn2y_dq2: f64 = t45 + c3 * dn3y_dq2 - 0.002_200_9 * dac3z_dq2 + qd[1] * diw2x_dq2
-        - t36 - 0.000_178_832_293_333_333_34 * dw2x;
-    let dtau2_dq2: f64 = dtau3_dq2 + 0.13 * (s3 * df3x_dq2 + c3 * df3y_dq2) + w2y * iw2y
-        - w2x * t46 - (w2y * diw2x_dq2 - w2x * iw2x) + 0.001_175_2 * dac2y_dq2;
-    let dtau1_dq2: f64 = c2 * n2x + s2 * dn2x_dq2 + c2 * dn2y_dq2 - s2 * n2y;
-    let dz3_dq2: f64 = l32 * dtau2_dq2 - dtau3_dq2;
-    let dqdd3_dq2: f64 = dqdd3_dtau3 * dz3_dq2;
-    let dqdd2_dq2: f64 = -inv_d2 * dtau2_dq2 - l32 * dqdd3_dq2;
-    let dqdd1_dq2: f64 = -z1 * dqdd1_dtau1 * dm11_dq2 / m11 - dqdd1_dtau1 * dtau1_dq2;
-    let dir3_11_dq3: f64 = -t7 - t9 + t8 + t10;
-    let dir3_12_dq3: f64 = t5 - t11 - (t12 - t6);
-    let dir3_22_dq3: f64 = t7 + t9 - t8 - t10;
-    let dic2_12_dq3: f64 = dir3_12_dq3 - t17;
-    let dm22_dq3: f64 = -0.000_290_518_800_000_000_03 * s3;
-    let dic2_22_dq3: f64 = dir3_22_dq3 + dm22_dq3;
-    let dm11_dq3: f64 = s2 * (s2 * dir3_11_dq3 + c2 * dic2_12_dq3)
-        + c2 * (s2 * dic2_12_dq3 + c2 * dic2_22_dq3);
-    let da3y_dq3: f64 = -t27 - t28;
-    let dac3x_dq3: f64 = a3y + t40;
-    let dac3y_dq3: f64 = t41 + da3y_dq3;
-    let df3x_dq3: f64 = 0.01693 * dac3x_dq3;
-    let df3y_dq3: f64 = 0.01693 * dac3y_dq3;
-    let dn3y_dq3: f64 = t43 - 0.000_073_747_08 * du3_31_dq2;
-    let dtau3_dq3: f64 = t42 + 0.001_117_38 * dac3y_dq3;
-    let dn2x_dq3: f64 = t44 - t34 - (t35 + s3 * dn3y_dq3);
-    let dn2y_dq3: f64 = t32 + t45 + t33 + c3 * dn3y_dq3
-        - 0.000_145_259_400_000_000_01 * du3_31_dq2;
-    let dtau2_dq3: f64 = dtau3_dq3
-        + 0.13 * (c3 * f3x + s3 * df3x_dq3 + c3 * df3y_dq3 - s3 * f3y);
-    let dtau1_dq3: f64 = s2 * dn2x_dq3 + c2 * dn2y_dq3;
-    let t47: f64 = inv_d2 * dm22_dq3 / m22;
-    let dl32_dq3: f64 = dm23_dq3 * inv_d2 - m23 * t47;
-    let dz3_dq3: f64 = -dtau3_dq3 - (z2 * dl32_dq3 - l32 * dtau2_dq3);
-    let dqdd3_dq3: f64 = z3 * dqdd3_dtau3
-        * (l32 * l32 * dm22_dq3 + 2.0 * m22 * l32 * dl32_dq3) / d3
-        + dqdd3_dtau3 * dz3_dq3;
-    let dqdd2_dq3: f64 = -z2 * t47 - inv_d2 * dtau2_dq3
-        - (qdd3 * dl32_dq3 + l32 * dqdd3_dq3);
-    let dqdd1_dq3: f64 = -z1 * dqdd1_dtau1 * dm11_dq3 / m11 - dqdd1_dtau1 * dtau1_dq3;
+    let t33: f64 = 0.000_026_056_293_333_333_34 * w2x;
+    let t34: f64 = 0.13 * du2_12_dq2 - a2x;
+    let t35: f64 = 0.066 * du3_12_dq2;
+    let t36: f64 = c3 * t34 - s3 * t27 + t35;
+    let dtau3_dq2: f64 = t32 + 0.001_117_38 * t36;
+    let dtau2_dq2: f64 = dtau3_dq2
+        + 0.13 * (s3 * 0.01693 * (t29 + c3 * t27 + s3 * t34) + c3 * 0.01693 * t36)
+        + w2y * iw2y - w2x * t33 - (w2y * diw2x_dq2 - w2x * iw2x)
+        + 0.001_175_2 * (0.065 * du2_12_dq2 - a2x);
     let ddw2x_dqd1: f64 = c2 * qd[1];
-    let t48: f64 = s2 * qd[1];
+    let t37: f64 = s2 * qd[1];
     let du2_12_dqd1: f64 = s2 * w2y + c2 * w2x;
-    let t49: f64 = 0.26 * c2 * w2y;
-    let t50: f64 = 0.13 * du2_12_dqd1;
-    let da3z_dqd1: f64 = 0.26 * t48;
+    let t38: f64 = 0.26 * c2 * w2y;
     let dw3x_dqd1: f64 = s2 * c3 + c2 * s3;
     let dw3y_dqd1: f64 = c2 * c3 - s2 * s3;
-    let da3x_dqd1: f64 = s3 * t50 - c3 * t49;
-    let da3y_dqd1: f64 = s3 * t49 + c3 * t50;
-    let ddw3x_dqd1: f64 = c3 * ddw2x_dqd1 - s3 * t48 + qd[2] * dw3y_dqd1;
-    let ddw3y_dqd1: f64 = -s3 * ddw2x_dqd1 - c3 * t48 - qd[2] * dw3x_dqd1;
     let du3_12_dqd1: f64 = w3y * dw3x_dqd1 + w3x * dw3y_dqd1;
-    let du3_31_dqd1: f64 = w3z * dw3x_dqd1 - ddw3y_dqd1;
-    let dac3x_dqd1: f64 = da3x_dqd1 - 0.132 * w3y * dw3y_dqd1;
-    let dac3y_dqd1: f64 = da3y_dqd1 + 0.066 * du3_12_dqd1;
-    let dac3z_dqd1: f64 = da3z_dqd1 + 0.066 * du3_31_dqd1;
-    let df3x_dqd1: f64 = 0.01693 * dac3x_dqd1;
-    let df3y_dqd1: f64 = 0.01693 * dac3y_dqd1;
-    let didw3x_dqd1: f64 = 0.000_000_818_283_333_333_333_3 * ddw3x_dqd1;
-    let didw3y_dqd1: f64 = 0.000_024_991_501_666_666_682 * ddw3y_dqd1;
     let diw3x_dqd1: f64 = 0.000_000_818_283_333_333_333_3 * dw3x_dqd1;
     let diw3y_dqd1: f64 = 0.000_024_991_501_666_666_682 * dw3y_dqd1;
-    let dn3x_dqd1: f64 = didw3x_dqd1 + iw3z * dw3y_dqd1 - w3z * diw3y_dqd1;
-    let dn3y_dqd1: f64 = didw3y_dqd1 + w3z * diw3x_dqd1 - iw3z * dw3x_dqd1
-        - 0.001_117_38 * dac3z_dqd1;
-    let dtau3_dqd1: f64 = iw3y * dw3x_dqd1 + w3x * diw3y_dqd1
-        - (iw3x * dw3y_dqd1 + w3y * diw3x_dqd1) + 0.001_117_38 * dac3y_dqd1;
-    let didw2x_dqd1: f64 = 0.000_001_187_253_333_333_333_2 * ddw2x_dqd1;
     let diw2x_dqd1: f64 = 0.000_001_187_253_333_333_333_2 * s2;
     let diw2y_dqd1: f64 = 0.000_026_056_293_333_333_34 * c2;
-    let dn2x_dqd1: f64 = c3 * dn3x_dqd1 - s3 * dn3y_dqd1 + didw2x_dqd1 + c2 * iw2z
-        - qd[1] * diw2y_dqd1;
-    let dn2y_dqd1: f64 = s3 * dn3x_dqd1 + c3 * dn3y_dqd1 - 0.002_200_9 * dac3z_dqd1
-        + qd[1] * diw2x_dqd1 - s2 * iw2z - 0.000_178_832_293_333_333_34 * t48;
-    let dtau2_dqd1: f64 = dtau3_dqd1 + 0.13 * (s3 * df3x_dqd1 + c3 * df3y_dqd1)
-        + s2 * iw2y + w2x * diw2y_dqd1 - (c2 * iw2x + w2y * diw2x_dqd1)
-        + 0.000_076_388 * du2_12_dqd1;
-    let dtau1_dqd1: f64 = s2 * dn2x_dqd1 + c2 * dn2y_dqd1;
-    let dz3_dqd1: f64 = l32 * dtau2_dqd1 - dtau3_dqd1;
-    let dqdd3_dqd1: f64 = dqdd3_dtau3 * dz3_dqd1;
+    let t39: f64 = 0.13 * du2_12_dqd1;
+    let t40: f64 = -s3 * ddw2x_dqd1 - c3 * t37 - qd[2] * dw3x_dqd1;
+    let t41: f64 = s3 * t38 + c3 * t39 + 0.066 * du3_12_dqd1;
+    let t42: f64 = 0.26 * t37 + 0.066 * (w3z * dw3x_dqd1 - t40);
+    let t43: f64 = iw3z * dw3y_dqd1 - w3z * diw3y_dqd1
+        + 0.000_000_818_283_333_333_333_3
+            * (qd[2] * dw3y_dqd1 + c3 * ddw2x_dqd1 - s3 * t37);
+    let t44: f64 = w3z * diw3x_dqd1 - iw3z * dw3x_dqd1
+        + 0.000_024_991_501_666_666_682 * t40 - 0.001_117_38 * t42;
+    let dtau3_dqd1: f64 = iw3y * dw3x_dqd1 + w3x * diw3y_dqd1
+        - (iw3x * dw3y_dqd1 + w3y * diw3x_dqd1) + 0.001_117_38 * t41;
+    let dtau2_dqd1: f64 = dtau3_dqd1
+        + 0.13
+            * (s3 * 0.01693 * (s3 * t39 - c3 * t38 - 0.132 * w3y * dw3y_dqd1)
+                + c3 * 0.01693 * t41) + s2 * iw2y + w2x * diw2y_dqd1
+        - (c2 * iw2x + w2y * diw2x_dqd1) + 0.000_076_388 * du2_12_dqd1;
+    let dtau1_dqd1: f64 = s2
+        * (c3 * t43 - s3 * t44 + c2 * iw2z - qd[1] * diw2y_dqd1
+            + 0.000_001_187_253_333_333_333_2 * ddw2x_dqd1)
+        + c2
+            * (s3 * t43 + c3 * t44 - 0.002_200_9 * t42 + qd[1] * diw2x_dqd1 - s2 * iw2z
+                - 0.000_178_832_293_333_333_34 * t37);
+    let t45: f64 = 0.26 * qd[1];
+    let t46: f64 = s3 * t45;
+    let t47: f64 = 0.26 * w2x + 0.066 * (w3x - dw3y_dq2);
+    let dtau3_dqd2: f64 = 0.001_117_38 * t46;
+    let t48: f64 = diw3y_dq2 - 0.000_024_173_218_333_333_35 * w3x - 0.001_117_38 * t47;
+    let t49: f64 = c3 * diw3x_dq2;
+    let t50: f64 = s3 * diw3x_dq2;
+    let dtau2_dqd2: f64 = dtau3_dqd2
+        + 0.13 * (s3 * 0.01693 * (-c3 * t45 - 0.132 * w3z) + c3 * 0.01693 * t46);
+    let dtau1_dqd2: f64 = s2 * (diw2x_dq2 + t49 - s3 * t48)
+        + c2 * (t50 + c3 * t48 - 0.002_200_9 * t47 - 0.000_203_701_333_333_333_35 * w2x);
+    let t51: f64 = 0.000_196_658_880_000_000_03 * w3x;
+    let t52: f64 = 0.13 * s3 * 0.002_234_76 * w3z;
+    let dtau1_dqd3: f64 = s2 * (t49 + s3 * t51)
+        + c2 * (t50 - c3 * t51 - 0.000_290_518_800_000_000_03 * w3x);
+    let t53: f64 = s2 * qdd1;
+    let t54: f64 = dw2x + t53;
+    let t55: f64 = dw2y + c2 * qdd1;
+    let u2_21: f64 = u2_12 + qdd2;
+    let t56: f64 = -dw2y - t55;
+    let t57: f64 = a2y + 0.13 * u2_21;
+    let t58: f64 = c3 * t54;
+    let t59: f64 = s3 * t55;
+    let t60: f64 = c3 * t55;
+    let t61: f64 = t60 - s3 * t54;
+    let t62: f64 = s3 * t57;
+    let t63: f64 = t7 + c3 * t57;
+    let t64: f64 = t9 + t61;
+    let dw3z: f64 = qdd3 + qdd2;
+    let u3_21: f64 = u3_12 + dw3z;
+    let t65: f64 = 0.13 * t56 + 0.066 * (t11 - t64);
+    let t66: f64 = t15 + 0.000_000_818_283_333_333_333_3 * (t8 + t58 + t59);
+    let t67: f64 = t16 + 0.000_024_991_501_666_666_682 * t64 - 0.001_117_38 * t65;
+    let t68: f64 = c3 * t66;
+    let t69: f64 = -s3 * t67;
+    let t70: f64 = s3 * t66;
+    let t71: f64 = c3 * t67;
+    let t72: f64 = -dw2x - t53;
+    let t73: f64 = dw2x - t72;
+    let t74: f64 = c3 * t72 - t59 - t8;
+    let t75: f64 = 0.13 * t73 + 0.066 * (t12 - t74);
+    let t76: f64 = t30 + 0.000_000_818_283_333_333_333_3 * (t28 + t60 + s3 * t72);
+    let t77: f64 = t31 + 0.000_024_991_501_666_666_682 * t74 - 0.001_117_38 * t75;
+    let dtau1_dq2: f64 = c2 * (t68 + t69 + t18 + 0.000_001_187_253_333_333_333_2 * t54)
+        + s2
+            * (c3 * t76 - s3 * t77 + t19 + qd[1] * t33
+                + 0.000_001_187_253_333_333_333_2 * t55)
+        + c2
+            * (s3 * t76 + c3 * t77 - 0.002_200_9 * t75 + qd[1] * diw2x_dq2 - t17
+                + 0.000_026_056_293_333_333_34 * t72 - 0.000_076_388 * t73)
+        - s2
+            * (t70 + t71 - 0.002_200_9 * t65 + t20 + 0.000_026_056_293_333_333_34 * t55
+                - 0.000_076_388 * t56);
+    let t78: f64 = -t58 - t59 - t8;
+    let t79: f64 = t12 - t78;
+    let t80: f64 = t35 - t6 - t62;
+    let t81: f64 = t30 + 0.000_000_818_283_333_333_333_3 * (t28 + t61);
+    let t82: f64 = t31 + 0.000_024_991_501_666_666_682 * t78 - 0.000_073_747_08 * t79;
+    let dtau3_dq3: f64 = t32 + 0.001_117_38 * t80;
+    let dtau2_dq3: f64 = dtau3_dq3
+        + 0.13
+            * (c3 * 0.01693 * (t13 + t6 + t62) + s3 * 0.01693 * (t29 + t63)
+                + c3 * 0.01693 * t80 - s3 * 0.01693 * (t63 + 0.066 * u3_21));
+    let dtau1_dq3: f64 = s2 * (c3 * t81 - t70 - (t71 + s3 * t82))
+        + c2 * (t68 + s3 * t81 + t69 + c3 * t82 - 0.000_145_259_400_000_000_01 * t79);
+    let dqdd3_dq2: f64 = dqdd3_dtau3 * (l32 * dtau2_dq2 - dtau3_dq2);
+    let dqdd2_dq2: f64 = -inv_d2 * dtau2_dq2 - l32 * dqdd3_dq2;
+    let dqdd1_dq2: f64 = -dqdd1_dtau1 * dtau1_dq2;
+    let dqdd3_dq3: f64 = dqdd3_dtau3 * (l32 * dtau2_dq3 - dtau3_dq3);
+    let dqdd2_dq3: f64 = -inv_d2 * dtau2_dq3 - l32 * dqdd3_dq3;
+    let dqdd1_dq3: f64 = -dqdd1_dtau1 * dtau1_dq3;
+    let dqdd3_dqd1: f64 = dqdd3_dtau3 * (l32 * dtau2_dqd1 - dtau3_dqd1);
     let dqdd2_dqd1: f64 = -inv_d2 * dtau2_dqd1 - l32 * dqdd3_dqd1;
     let dqdd1_dqd1: f64 = -dqdd1_dtau1 * dtau1_dqd1;
-    let t51: f64 = 0.26 * qd[1];
-    let da3z_dqd2: f64 = 0.26 * w2x;
-    let da3x_dqd2: f64 = -c3 * t51;
-    let da3y_dqd2: f64 = s3 * t51;
-    let du3_31_dqd2: f64 = w3x - dw3y_dq2;
-    let dac3x_dqd3: f64 = -0.132 * w3z;
-    let dac3x_dqd2: f64 = da3x_dqd2 + dac3x_dqd3;
-    let dac3z_dqd2: f64 = da3z_dqd2 + 0.066 * du3_31_dqd2;
-    let df3x_dqd2: f64 = 0.01693 * dac3x_dqd2;
-    let df3y_dqd2: f64 = 0.01693 * da3y_dqd2;
-    let dtau3_dqd2: f64 = 0.001_117_38 * da3y_dqd2;
-    let dn3y_dqd2: f64 = diw3y_dq2 - 0.000_024_173_218_333_333_35 * w3x
-        - 0.001_117_38 * dac3z_dqd2;
-    let t52: f64 = c3 * diw3x_dq2;
-    let t53: f64 = s3 * diw3x_dq2;
-    let dtau2_dqd2: f64 = dtau3_dqd2 + 0.13 * (s3 * df3x_dqd2 + c3 * df3y_dqd2);
-    let dn2x_dqd2: f64 = diw2x_dq2 + t52 - s3 * dn3y_dqd2;
-    let dn2y_dqd2: f64 = t53 + c3 * dn3y_dqd2 - 0.002_200_9 * dac3z_dqd2
-        - 0.000_203_701_333_333_333_35 * w2x;
-    let dtau1_dqd2: f64 = s2 * dn2x_dqd2 + c2 * dn2y_dqd2;
-    let dz3_dqd2: f64 = l32 * dtau2_dqd2 - dtau3_dqd2;
-    let dqdd3_dqd2: f64 = dqdd3_dtau3 * dz3_dqd2;
+    let dqdd3_dqd2: f64 = dqdd3_dtau3 * (l32 * dtau2_dqd2 - dtau3_dqd2);
     let dqdd2_dqd2: f64 = -inv_d2 * dtau2_dqd2 - l32 * dqdd3_dqd2;
     let dqdd1_dqd2: f64 = -dqdd1_dtau1 * dtau1_dqd2;
-    let t54: f64 = 0.000_196_658_880_000_000_03 * w3x;
-    let dn2x_dqd3: f64 = t52 + s3 * t54;
-    let dn1y_dqd3: f64 = 0.13 * s3 * 0.002_234_76 * w3z;
-    let dn2y_dqd3: f64 = t53 - c3 * t54 - 0.000_290_518_800_000_000_03 * w3x;
-    let dtau1_dqd3: f64 = s2 * dn2x_dqd3 + c2 * dn2y_dqd3;
-    let dqdd3_dqd3: f64 = -dqdd3_dtau3 * l32 * dn1y_dqd3;
-    let dqdd2_dqd3: f64 = inv_d2 * dn1y_dqd3 - l32 * dqdd3_dqd3;
+    let dqdd3_dqd3: f64 = -dqdd3_dtau3 * l32 * t52;
+    let dqdd2_dqd3: f64 = inv_d2 * t52 - l32 * dqdd3_dqd3;
     let dqdd1_dqd3: f64 = -dqdd1_dtau1 * dtau1_dqd3;
-    let dqdd3_dtau2: f64 = -l32 * dqdd3_dtau3;
-    let dqdd2_dtau2: f64 = inv_d2 - l32 * dqdd3_dtau2;
+    let dqdd2_dtau3: f64 = -l32 * dqdd3_dtau3;
+    let dqdd2_dtau2: f64 = inv_d2 - l32 * dqdd2_dtau3;
     (
         [
             [0.0, dqdd1_dq2, dqdd1_dq3],
@@ -1507,8 +1483,8 @@ pub fn forward_dynamics_derivatives(
         ],
         [
             [dqdd1_dtau1, 0.0, 0.0],
-            [0.0, dqdd2_dtau2, dqdd3_dtau2],
-            [0.0, dqdd3_dtau2, dqdd3_dtau3],
+            [0.0, dqdd2_dtau2, dqdd2_dtau3],
+            [0.0, dqdd2_dtau3, dqdd3_dtau3],
         ],
     )
 }

@@ -652,40 +652,40 @@ pub fn forward_dynamics(
     tau: &[f64; DOF],
 ) -> [f64; DOF] {
     let ([s1, s2, s3], [c1, c2, c3]) = Real::sin_cos_array([q[0], q[1], q[2]]);
-    let t1: f64 = 0.1992 * c3;
-    let c23: f64 = c2 * c3 - s2 * s3;
-    let m11: f64 = t1 + 0.820_000_000_000_000_1 * c2 + 0.248_999_999_999_999_97 * c23
-        + 1.228_404_130_000_000_1;
-    let t2: f64 = 0.124_499_999_999_999_99 * c23;
-    let m21: f64 = t1 + 0.410_000_000_000_000_03 * c2 + t2 + 0.351_320_830_000_000_03;
-    let t3: f64 = 0.0996 * c3;
-    let m31: f64 = t2 + t3 + 0.063_008_329_999_999_99;
-    let m22: f64 = t1 + 0.359_320_830_000_000_04;
-    let m32: f64 = t3 + 0.063_008_329_999_999_99;
     let a1x: f64 = 9.81 * s1;
     let a1y: f64 = 9.81 * c1;
-    let t4: f64 = a1x - 0.5 * qd[0] * qd[0];
-    let a2x: f64 = c2 * t4 + s2 * a1y;
-    let a2y: f64 = c2 * a1y - s2 * t4;
+    let t1: f64 = a1x - 0.5 * qd[0] * qd[0];
+    let a2x: f64 = c2 * t1 + s2 * a1y;
+    let a2y: f64 = c2 * a1y - s2 * t1;
     let w2z: f64 = qd[0] + qd[1];
-    let t5: f64 = w2z * w2z;
-    let t6: f64 = a2x - 0.4 * t5;
-    let a3x: f64 = c3 * t6 + s3 * a2y;
-    let a3y: f64 = c3 * a2y - s3 * t6;
+    let t2: f64 = w2z * w2z;
+    let t3: f64 = a2x - 0.4 * t2;
+    let a3x: f64 = c3 * t3 + s3 * a2y;
+    let a3y: f64 = c3 * a2y - s3 * t3;
     let w3z: f64 = qd[2] + w2z;
     let ac3x: f64 = a3x - 0.191_538_461_538_461_52 * w3z * w3z;
     let f3x: f64 = 1.3 * ac3x;
     let f3y: f64 = 1.3 * a3y;
     let n3z: f64 = 0.248_999_999_999_999_97 * a3y;
-    let t7: f64 = s3 * f3x + c3 * f3y;
-    let ac2x: f64 = a2x - 0.2 * t5;
+    let t4: f64 = s3 * f3x + c3 * f3y;
+    let ac2x: f64 = a2x - 0.2 * t2;
     let f2x: f64 = c3 * f3x - s3 * f3y + 1.5 * ac2x;
-    let f2y: f64 = t7 + 1.5 * a2y;
-    let n2z: f64 = n3z + 0.4 * t7 + 0.300_000_000_000_000_04 * a2y;
+    let f2y: f64 = t4 + 1.5 * a2y;
+    let n2z: f64 = n3z + 0.4 * t4 + 0.300_000_000_000_000_04 * a2y;
     let n1z: f64 = n2z + 0.5 * (s2 * f2x + c2 * f2y) + 4.905 * c1;
     let tau1: f64 = 0.05 * qd[0] + 0.1 * Real::signum0(qd[0]) + n1z;
     let tau2: f64 = 0.04 * qd[1] + 0.08 * Real::signum0(qd[1]) + n2z;
     let tau3: f64 = 0.03 * qd[2] + 0.05 * Real::signum0(qd[2]) + n3z;
+    let t5: f64 = 0.1992 * c3;
+    let c23: f64 = c2 * c3 - s2 * s3;
+    let m11: f64 = t5 + 0.820_000_000_000_000_1 * c2 + 0.248_999_999_999_999_97 * c23
+        + 1.228_404_130_000_000_1;
+    let t6: f64 = 0.124_499_999_999_999_99 * c23;
+    let m21: f64 = t5 + 0.410_000_000_000_000_03 * c2 + t6 + 0.351_320_830_000_000_03;
+    let t7: f64 = 0.0996 * c3;
+    let m31: f64 = t6 + t7 + 0.063_008_329_999_999_99;
+    let m22: f64 = t5 + 0.359_320_830_000_000_04;
+    let m32: f64 = t7 + 0.063_008_329_999_999_99;
     let inv_d1: f64 = 1.0 / m11;
     let l21: f64 = m21 * inv_d1;
     let l31: f64 = m31 * inv_d1;
@@ -717,38 +717,26 @@ fn forward_dynamics_lanes(
     tau: &[Lanes; DOF],
 ) -> [Lanes; DOF] {
     let ([s1, s2, s3], [c1, c2, c3]) = Real::sin_cos_array([q[0], q[1], q[2]]);
-    let t1: Lanes = Lanes::splat(0.1992) * c3;
-    let c23: Lanes = c2 * c3 - s2 * s3;
-    let m11: Lanes = t1 + Lanes::splat(0.820_000_000_000_000_1) * c2
-        + Lanes::splat(0.248_999_999_999_999_97) * c23
-        + Lanes::splat(1.228_404_130_000_000_1);
-    let t2: Lanes = Lanes::splat(0.124_499_999_999_999_99) * c23;
-    let m21: Lanes = t1 + Lanes::splat(0.410_000_000_000_000_03) * c2 + t2
-        + Lanes::splat(0.351_320_830_000_000_03);
-    let t3: Lanes = Lanes::splat(0.0996) * c3;
-    let m31: Lanes = t2 + t3 + Lanes::splat(0.063_008_329_999_999_99);
-    let m22: Lanes = t1 + Lanes::splat(0.359_320_830_000_000_04);
-    let m32: Lanes = t3 + Lanes::splat(0.063_008_329_999_999_99);
     let a1x: Lanes = Lanes::splat(9.81) * s1;
     let a1y: Lanes = Lanes::splat(9.81) * c1;
-    let t4: Lanes = a1x - Lanes::splat(0.5) * qd[0] * qd[0];
-    let a2x: Lanes = c2 * t4 + s2 * a1y;
-    let a2y: Lanes = c2 * a1y - s2 * t4;
+    let t1: Lanes = a1x - Lanes::splat(0.5) * qd[0] * qd[0];
+    let a2x: Lanes = c2 * t1 + s2 * a1y;
+    let a2y: Lanes = c2 * a1y - s2 * t1;
     let w2z: Lanes = qd[0] + qd[1];
-    let t5: Lanes = w2z * w2z;
-    let t6: Lanes = a2x - Lanes::splat(0.4) * t5;
-    let a3x: Lanes = c3 * t6 + s3 * a2y;
-    let a3y: Lanes = c3 * a2y - s3 * t6;
+    let t2: Lanes = w2z * w2z;
+    let t3: Lanes = a2x - Lanes::splat(0.4) * t2;
+    let a3x: Lanes = c3 * t3 + s3 * a2y;
+    let a3y: Lanes = c3 * a2y - s3 * t3;
     let w3z: Lanes = qd[2] + w2z;
     let ac3x: Lanes = a3x - Lanes::splat(0.191_538_461_538_461_52) * w3z * w3z;
     let f3x: Lanes = Lanes::splat(1.3) * ac3x;
     let f3y: Lanes = Lanes::splat(1.3) * a3y;
     let n3z: Lanes = Lanes::splat(0.248_999_999_999_999_97) * a3y;
-    let t7: Lanes = s3 * f3x + c3 * f3y;
-    let ac2x: Lanes = a2x - Lanes::splat(0.2) * t5;
+    let t4: Lanes = s3 * f3x + c3 * f3y;
+    let ac2x: Lanes = a2x - Lanes::splat(0.2) * t2;
     let f2x: Lanes = c3 * f3x - s3 * f3y + Lanes::splat(1.5) * ac2x;
-    let f2y: Lanes = t7 + Lanes::splat(1.5) * a2y;
-    let n2z: Lanes = n3z + Lanes::splat(0.4) * t7
+    let f2y: Lanes = t4 + Lanes::splat(1.5) * a2y;
+    let n2z: Lanes = n3z + Lanes::splat(0.4) * t4
         + Lanes::splat(0.300_000_000_000_000_04) * a2y;
     let n1z: Lanes = n2z + Lanes::splat(0.5) * (s2 * f2x + c2 * f2y)
         + Lanes::splat(4.905) * c1;
@@ -758,6 +746,18 @@ fn forward_dynamics_lanes(
         + Lanes::splat(0.08) * Real::signum0(qd[1]) + n2z;
     let tau3: Lanes = Lanes::splat(0.03) * qd[2]
         + Lanes::splat(0.05) * Real::signum0(qd[2]) + n3z;
+    let t5: Lanes = Lanes::splat(0.1992) * c3;
+    let c23: Lanes = c2 * c3 - s2 * s3;
+    let m11: Lanes = t5 + Lanes::splat(0.820_000_000_000_000_1) * c2
+        + Lanes::splat(0.248_999_999_999_999_97) * c23
+        + Lanes::splat(1.228_404_130_000_000_1);
+    let t6: Lanes = Lanes::splat(0.124_499_999_999_999_99) * c23;
+    let m21: Lanes = t5 + Lanes::splat(0.410_000_000_000_000_03) * c2 + t6
+        + Lanes::splat(0.351_320_830_000_000_03);
+    let t7: Lanes = Lanes::splat(0.0996) * c3;
+    let m31: Lanes = t6 + t7 + Lanes::splat(0.063_008_329_999_999_99);
+    let m22: Lanes = t5 + Lanes::splat(0.359_320_830_000_000_04);
+    let m32: Lanes = t7 + Lanes::splat(0.063_008_329_999_999_99);
     let inv_d1: Lanes = Lanes::splat(1.0) / m11;
     let l21: Lanes = m21 * inv_d1;
     let l31: Lanes = m31 * inv_d1;
@@ -803,13 +803,14 @@ pub fn forward_dynamics_batch(
 
 /// The derivatives of `forward_dynamics` under torques `τ`: `(∂q̈/∂q, ∂q̈/∂q̇, M⁻¹)`, row `i`, column `j` the derivative of `q̈ᵢ` by `qⱼ` (by `q̇ⱼ`, by `τⱼ`): 1/s², 1/s and 1/(kg·m²) for revolute joints.
 ///
-/// What a linearisation of `ẋ = f(x, τ)`, `x = [q; q̇]`, needs: `A = [[0, I], [∂q̈/∂q, ∂q̈/∂q̇]]`, `B = [[0], [M⁻¹]]`. They equal `−M⁻¹ ∂τ/∂q` and `−M⁻¹ ∂τ/∂q̇` at `q̈ = forward_dynamics(q, q̇, τ)`. Coulomb friction adds nothing, as for `inverse_dynamics_derivatives`. Exact: the `LDLᵀ` solve's own expression graph, differentiated.
+/// What a linearisation of `ẋ = f(x, τ)`, `x = [q; q̇]`, needs: `A = [[0, I], [∂q̈/∂q, ∂q̈/∂q̇]]`, `B = [[0], [M⁻¹]]`. Coulomb friction adds nothing, as for `inverse_dynamics_derivatives`. Exact: `∂q̈/∂x = −M⁻¹ ∂τ/∂x` at `q̈ = forward_dynamics(q, q̇, τ)` (`τ(q, q̇, q̈(q, q̇, τ))` is `τ` itself), with `∂τ/∂x` the torques' graph differentiated at those accelerations held fixed, and `M⁻¹` applied by the factors `M = L D Lᵀ` that forward dynamics computes.
 ///
 /// Steps:
 /// 1. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
-/// 2. `∂q̈/∂qⱼ`, `∂q̈/∂q̇ⱼ`, `∂q̈/∂τⱼ` by differentiating the solve's graph, each derivative named after what it differentiates (`dqdd1_dq2`, `dz2_dtau1`).
+/// 2. `∂τ/∂qⱼ`, `∂τ/∂q̇ⱼ` of the torques at those accelerations (`dtau1_dq2`, `dtau1_dqd2`).
+/// 3. Each column of `∂q̈/∂q`, `∂q̈/∂q̇` and `M⁻¹` by the same factors: `M x = −∂τ/∂xⱼ`, `M x = eⱼ` (`dqdd1_dq2`, `dqdd1_dtau2`).
 ///
-/// Computed in the Lagrange closed form (263 mul, 176 add, 9 div, 3 trig; the unrolled Newton–Euler would take 305 mul, 192 add, 9 div, 3 trig).
+/// Computed in the Lagrange closed form (201 mul, 153 add, 3 div, 3 trig; the unrolled Newton–Euler would take 246 mul, 169 add, 3 div, 3 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -824,58 +825,57 @@ pub fn forward_dynamics_derivatives(
     tau: &[f64; DOF],
 ) -> (JointMatrix<f64>, JointMatrix<f64>, JointMatrix<f64>) {
     let ([s1, s2, s3], [c1, c2, c3]) = Real::sin_cos_array([q[0], q[1], q[2]]);
-    let t1: f64 = 0.1992 * c3;
-    let t2: f64 = s2 * c3;
-    let t3: f64 = c2 * s3;
+    let t1: f64 = s2 * c3;
+    let t2: f64 = c2 * s3;
     let c23: f64 = c2 * c3 - s2 * s3;
-    let s23: f64 = t2 + t3;
-    let m11: f64 = t1 + 0.820_000_000_000_000_1 * c2 + 0.248_999_999_999_999_97 * c23
-        + 1.228_404_130_000_000_1;
-    let t4: f64 = 0.410_000_000_000_000_03 * c2;
-    let t5: f64 = 0.124_499_999_999_999_99 * c23;
-    let m21: f64 = t1 + t4 + t5 + 0.351_320_830_000_000_03;
-    let t6: f64 = 0.0996 * c3;
-    let m31: f64 = t5 + t6 + 0.063_008_329_999_999_99;
-    let m22: f64 = t1 + 0.359_320_830_000_000_04;
-    let m32: f64 = t6 + 0.063_008_329_999_999_99;
-    let t7: f64 = -0.248_999_999_999_999_97 * qd[0];
-    let t8: f64 = t7 - 0.248_999_999_999_999_97 * qd[2]
+    let s23: f64 = t1 + t2;
+    let t3: f64 = -0.248_999_999_999_999_97 * qd[0];
+    let t4: f64 = t3 - 0.248_999_999_999_999_97 * qd[2]
         - 0.124_499_999_999_999_99 * qd[1];
-    let t9: f64 = -0.820_000_000_000_000_1 * qd[0] - 0.410_000_000_000_000_03 * qd[1];
-    let t10: f64 = s23 * t8 + s2 * t9 - 0.1992 * s3 * qd[2];
-    let t11: f64 = 0.1992 * qd[0];
-    let t12: f64 = -0.0996 * qd[2];
-    let t13: f64 = t12 - t11;
-    let t14: f64 = t7 - 0.124_499_999_999_999_99 * qd[2];
-    let t15: f64 = s3 * t13 + s23 * t14;
-    let cqd1: f64 = qd[1] * t10 + qd[2] * t15;
-    let t16: f64 = 0.1992 * qd[1];
-    let t17: f64 = t12 - t11 - t16;
-    let t18: f64 = qd[2] * t17;
-    let t19: f64 = 0.410_000_000_000_000_03 * s2;
-    let t20: f64 = 0.124_499_999_999_999_99 * s23;
-    let t21: f64 = qd[0] * (t19 + t20);
-    let cqd2: f64 = s3 * t18 + qd[0] * t21;
-    let t22: f64 = 0.0996 * qd[0];
-    let t23: f64 = t16 + t22;
-    let t24: f64 = qd[0] * t23 + 0.0996 * qd[1] * qd[1];
-    let cqd3: f64 = s3 * t24 + 0.124_499_999_999_999_99 * s23 * qd[0] * qd[0];
-    let t25: f64 = s1 * c2;
-    let t26: f64 = c1 * s2;
+    let t5: f64 = -0.820_000_000_000_000_1 * qd[0] - 0.410_000_000_000_000_03 * qd[1];
+    let t6: f64 = s23 * t4 + s2 * t5 - 0.1992 * s3 * qd[2];
+    let t7: f64 = 0.1992 * qd[0];
+    let t8: f64 = -0.0996 * qd[2];
+    let t9: f64 = t8 - t7;
+    let t10: f64 = t3 - 0.124_499_999_999_999_99 * qd[2];
+    let t11: f64 = s3 * t9 + s23 * t10;
+    let cqd1: f64 = qd[1] * t6 + qd[2] * t11;
+    let t12: f64 = 0.1992 * qd[1];
+    let t13: f64 = t8 - t7 - t12;
+    let t14: f64 = qd[2] * t13;
+    let t15: f64 = 0.410_000_000_000_000_03 * s2;
+    let t16: f64 = 0.124_499_999_999_999_99 * s23;
+    let t17: f64 = qd[0] * (t15 + t16);
+    let cqd2: f64 = s3 * t14 + qd[0] * t17;
+    let t18: f64 = 0.0996 * qd[0];
+    let t19: f64 = t12 + t18;
+    let t20: f64 = qd[0] * t19 + 0.0996 * qd[1] * qd[1];
+    let cqd3: f64 = s3 * t20 + 0.124_499_999_999_999_99 * s23 * qd[0] * qd[0];
+    let t21: f64 = s1 * c2;
+    let t22: f64 = c1 * s2;
     let c12: f64 = c1 * c2 - s1 * s2;
-    let s12: f64 = t25 + t26;
-    let t27: f64 = 8.0442 * c12;
+    let s12: f64 = t21 + t22;
+    let t23: f64 = 8.0442 * c12;
     let c123: f64 = c12 * c3 - s12 * s3;
     let g3: f64 = 2.44269 * c123;
-    let g1: f64 = 18.639 * c1 + t27 + g3;
-    let g2: f64 = t27 + g3;
+    let g1: f64 = 18.639 * c1 + t23 + g3;
+    let g2: f64 = t23 + g3;
+    let t24: f64 = 0.1992 * c3;
+    let m11: f64 = t24 + 0.820_000_000_000_000_1 * c2 + 0.248_999_999_999_999_97 * c23
+        + 1.228_404_130_000_000_1;
+    let t25: f64 = 0.410_000_000_000_000_03 * c2;
+    let t26: f64 = 0.124_499_999_999_999_99 * c23;
+    let m21: f64 = t24 + t25 + t26 + 0.351_320_830_000_000_03;
+    let t27: f64 = 0.0996 * c3;
+    let m31: f64 = t26 + t27 + 0.063_008_329_999_999_99;
+    let m22: f64 = t24 + 0.359_320_830_000_000_04;
+    let m32: f64 = t27 + 0.063_008_329_999_999_99;
     let inv_d1: f64 = 1.0 / m11;
     let l21: f64 = m21 * inv_d1;
     let l31: f64 = m31 * inv_d1;
     let d2: f64 = m22 - m11 * l21 * l21;
     let inv_d2: f64 = 1.0 / d2;
-    let t28: f64 = m32 - m11 * l21 * l31;
-    let l32: f64 = inv_d2 * t28;
+    let l32: f64 = inv_d2 * (m32 - m11 * l21 * l31);
     let d3: f64 = 0.068_008_329_999_999_99 - m11 * l31 * l31 - d2 * l32 * l32;
     let dqdd3_dtau3: f64 = 1.0 / d3;
     let z1: f64 = tau[0] - (0.05 * qd[0] + 0.1 * Real::signum0(qd[0]) + cqd1 + g1);
@@ -885,110 +885,86 @@ pub fn forward_dynamics_derivatives(
         - l31 * z1 - l32 * z2;
     let qdd3: f64 = dqdd3_dtau3 * z3;
     let qdd2: f64 = inv_d2 * z2 - l32 * qdd3;
-    let t29: f64 = -t25 - t26;
-    let t30: f64 = 8.0442 * t29;
-    let t31: f64 = -c12 * s3;
-    let dg3_dq1: f64 = 2.44269 * (t31 + c3 * t29);
-    let dg1_dq1: f64 = t30 - 18.639 * s1 + dg3_dq1;
-    let dg2_dq1: f64 = t30 + dg3_dq1;
-    let dz2_dq1: f64 = l21 * dg1_dq1 - dg2_dq1;
-    let dz3_dq1: f64 = l31 * dg1_dq1 - dg3_dq1 - l32 * dz2_dq1;
-    let dqdd3_dq1: f64 = dqdd3_dtau3 * dz3_dq1;
-    let dqdd2_dq1: f64 = inv_d2 * dz2_dq1 - l32 * dqdd3_dq1;
-    let dqdd1_dq1: f64 = -inv_d1 * dg1_dq1 - l21 * dqdd2_dq1 - l31 * dqdd3_dq1;
-    let t32: f64 = -0.820_000_000_000_000_1 * s2;
-    let t33: f64 = -t2 - t3;
-    let t34: f64 = 0.248_999_999_999_999_97 * t33;
-    let dm11_dq2: f64 = t32 + t34;
-    let dm31_dq2: f64 = 0.124_499_999_999_999_99 * t33;
-    let dm21_dq2: f64 = dm31_dq2 - t19;
-    let t35: f64 = c23 * t8;
-    let t36: f64 = c23 * t14;
-    let dcqd1_dq2: f64 = qd[1] * (t35 + c2 * t9) + qd[2] * t36;
-    let dcqd2_dq2: f64 = qd[0] * qd[0] * (t4 + t5);
+    let qdd1: f64 = inv_d1 * z1 - l21 * qdd2 - l31 * qdd3;
+    let t28: f64 = -t21 - t22;
+    let t29: f64 = 8.0442 * t28;
+    let t30: f64 = -c12 * s3;
+    let dtau3_dq1: f64 = 2.44269 * (t30 + c3 * t28);
+    let dtau1_dq1: f64 = t29 - 18.639 * s1 + dtau3_dq1;
+    let dtau2_dq1: f64 = t29 + dtau3_dq1;
+    let t31: f64 = -t1 - t2;
+    let t32: f64 = c23 * t4;
+    let t33: f64 = c23 * t10;
+    let dcqd1_dq2: f64 = qd[1] * (t32 + c2 * t5) + qd[2] * t33;
+    let dcqd2_dq2: f64 = qd[0] * qd[0] * (t25 + t26);
     let dcqd3_dq2: f64 = 0.124_499_999_999_999_99 * c23 * qd[0] * qd[0];
-    let t37: f64 = dg2_dq1 + dcqd1_dq2;
-    let t38: f64 = inv_d1 * dm11_dq2 / m11;
-    let dl21_dq2: f64 = inv_d1 * dm21_dq2 - m21 * t38;
-    let dl31_dq2: f64 = inv_d1 * dm31_dq2 - m31 * t38;
-    let t39: f64 = l21 * l21 * dm11_dq2 + 2.0 * m11 * l21 * dl21_dq2;
-    let t40: f64 = -inv_d2 * t39 / d2;
-    let dl32_dq2: f64 = -t28 * t40
-        - inv_d2 * (l21 * l31 * dm11_dq2 + m11 * l31 * dl21_dq2 + m11 * l21 * dl31_dq2);
-    let dd3_dq2: f64 = -(l31 * l31 * dm11_dq2 + 2.0 * m11 * l31 * dl31_dq2)
-        - (2.0 * d2 * l32 * dl32_dq2 - l32 * l32 * t39);
-    let dz2_dq2: f64 = -(dg2_dq1 + dcqd2_dq2) - (z1 * dl21_dq2 - l21 * t37);
-    let dz3_dq2: f64 = -(dg3_dq1 + dcqd3_dq2) - (z1 * dl31_dq2 - l31 * t37)
-        - (z2 * dl32_dq2 + l32 * dz2_dq2);
-    let dqdd3_dq2: f64 = dqdd3_dtau3 * dz3_dq2 - z3 * dqdd3_dtau3 * dd3_dq2 / d3;
-    let dqdd2_dq2: f64 = inv_d2 * dz2_dq2 - z2 * t40
-        - (qdd3 * dl32_dq2 + l32 * dqdd3_dq2);
-    let dqdd1_dq2: f64 = -z1 * t38 - inv_d1 * t37 - (qdd2 * dl21_dq2 + l21 * dqdd2_dq2)
-        - (qdd3 * dl31_dq2 + l31 * dqdd3_dq2);
+    let t34: f64 = -0.820_000_000_000_000_1 * s2;
+    let t35: f64 = 0.248_999_999_999_999_97 * t31;
+    let dm11_dq2: f64 = t34 + t35;
+    let dm31_dq2: f64 = 0.124_499_999_999_999_99 * t31;
+    let dm21_dq2: f64 = dm31_dq2 - t15;
+    let dcqd1_dq3: f64 = qd[1] * (t32 - 0.1992 * c3 * qd[2]) + qd[2] * (t33 + c3 * t9);
+    let dcqd2_dq3: f64 = c3 * t14 + qd[0] * qd[0] * t26;
+    let dcqd3_dq3: f64 = dcqd3_dq2 + c3 * t20;
+    let dg3_dq3: f64 = 2.44269 * (t30 - s12 * c3);
     let dm22_dq3: f64 = -0.1992 * s3;
-    let dm11_dq3: f64 = t34 + dm22_dq3;
+    let dm11_dq3: f64 = t35 + dm22_dq3;
     let dm21_dq3: f64 = dm31_dq2 + dm22_dq3;
     let dm32_dq3: f64 = -0.0996 * s3;
     let dm31_dq3: f64 = dm31_dq2 + dm32_dq3;
-    let dcqd1_dq3: f64 = qd[1] * (t35 - 0.1992 * c3 * qd[2]) + qd[2] * (t36 + c3 * t13);
-    let dcqd2_dq3: f64 = c3 * t18 + qd[0] * qd[0] * t5;
-    let dcqd3_dq3: f64 = dcqd3_dq2 + c3 * t24;
-    let dg3_dq3: f64 = 2.44269 * (t31 - s12 * c3);
-    let t41: f64 = dcqd1_dq3 + dg3_dq3;
-    let t42: f64 = inv_d1 * dm11_dq3 / m11;
-    let dl21_dq3: f64 = inv_d1 * dm21_dq3 - m21 * t42;
-    let dl31_dq3: f64 = inv_d1 * dm31_dq3 - m31 * t42;
-    let dd2_dq3: f64 = dm22_dq3 - (l21 * l21 * dm11_dq3 + 2.0 * m11 * l21 * dl21_dq3);
-    let t43: f64 = inv_d2 * dd2_dq3 / d2;
-    let dl32_dq3: f64 = inv_d2
-        * (dm32_dq3
-            - (l21 * l31 * dm11_dq3 + m11 * l31 * dl21_dq3 + m11 * l21 * dl31_dq3))
-        - t28 * t43;
-    let dd3_dq3: f64 = -(l31 * l31 * dm11_dq3 + 2.0 * m11 * l31 * dl31_dq3)
-        - (l32 * l32 * dd2_dq3 + 2.0 * d2 * l32 * dl32_dq3);
-    let dz2_dq3: f64 = -(dcqd2_dq3 + dg3_dq3) - (z1 * dl21_dq3 - l21 * t41);
-    let dz3_dq3: f64 = -(dcqd3_dq3 + dg3_dq3) - (z1 * dl31_dq3 - l31 * t41)
-        - (z2 * dl32_dq3 + l32 * dz2_dq3);
-    let dqdd3_dq3: f64 = dqdd3_dtau3 * dz3_dq3 - z3 * dqdd3_dtau3 * dd3_dq3 / d3;
-    let dqdd2_dq3: f64 = inv_d2 * dz2_dq3 - z2 * t43
-        - (qdd3 * dl32_dq3 + l32 * dqdd3_dq3);
-    let dqdd1_dq3: f64 = -z1 * t42 - inv_d1 * t41 - (qdd2 * dl21_dq3 + l21 * dqdd2_dq3)
-        - (qdd3 * dl31_dq3 + l31 * dqdd3_dq3);
-    let t44: f64 = -0.248_999_999_999_999_97 * s23;
-    let t45: f64 = dm22_dq3 + t44;
-    let dcqd1_dqd1: f64 = qd[1] * (t32 + t44) + qd[2] * t45;
+    let t36: f64 = -0.248_999_999_999_999_97 * s23;
+    let t37: f64 = dm22_dq3 + t36;
+    let dcqd1_dqd1: f64 = qd[1] * (t34 + t36) + qd[2] * t37;
     let dcqd2_dqd2: f64 = -s3 * 0.1992 * qd[2];
-    let dcqd2_dqd1: f64 = dcqd2_dqd2 + 2.0 * t21;
-    let dcqd3_dqd1: f64 = s3 * (t22 + t23)
+    let dtau2_dqd1: f64 = dcqd2_dqd2 + 2.0 * t17;
+    let dtau3_dqd1: f64 = s3 * (t18 + t19)
         + 2.0 * 0.124_499_999_999_999_99 * s23 * qd[0];
-    let t46: f64 = dcqd1_dqd1 + 0.05;
-    let dz2_dqd1: f64 = l21 * t46 - dcqd2_dqd1;
-    let dz3_dqd1: f64 = l31 * t46 - dcqd3_dqd1 - l32 * dz2_dqd1;
-    let dqdd3_dqd1: f64 = dqdd3_dtau3 * dz3_dqd1;
-    let dqdd2_dqd1: f64 = inv_d2 * dz2_dqd1 - l32 * dqdd3_dqd1;
-    let dqdd1_dqd1: f64 = -inv_d1 * t46 - l21 * dqdd2_dqd1 - l31 * dqdd3_dqd1;
-    let dcqd1_dqd2: f64 = t10 + qd[1] * (-t19 - t20);
-    let dcqd3_dqd2: f64 = s3 * (t11 + t16);
-    let dz2_dqd2: f64 = l21 * dcqd1_dqd2 - (0.04 + dcqd2_dqd2);
-    let dz3_dqd2: f64 = l31 * dcqd1_dqd2 - dcqd3_dqd2 - l32 * dz2_dqd2;
-    let dqdd3_dqd2: f64 = dqdd3_dtau3 * dz3_dqd2;
-    let dqdd2_dqd2: f64 = inv_d2 * dz2_dqd2 - l32 * dqdd3_dqd2;
-    let dqdd1_dqd2: f64 = -inv_d1 * dcqd1_dqd2 - l21 * dqdd2_dqd2 - l31 * dqdd3_dqd2;
-    let dcqd1_dqd3: f64 = qd[1] * t45 + t15 + qd[2] * (dm32_dq3 - t20);
-    let dcqd2_dqd3: f64 = s3 * (t12 + t17);
-    let dz2_dqd3: f64 = l21 * dcqd1_dqd3 - dcqd2_dqd3;
-    let dz3_dqd3: f64 = l31 * dcqd1_dqd3 - l32 * dz2_dqd3 - 0.03;
-    let dqdd3_dqd3: f64 = dqdd3_dtau3 * dz3_dqd3;
-    let dqdd2_dqd3: f64 = inv_d2 * dz2_dqd3 - l32 * dqdd3_dqd3;
-    let dqdd1_dqd3: f64 = -inv_d1 * dcqd1_dqd3 - l21 * dqdd2_dqd3 - l31 * dqdd3_dqd3;
-    let dz3_dtau1: f64 = l21 * l32 - l31;
-    let dqdd3_dtau1: f64 = dqdd3_dtau3 * dz3_dtau1;
+    let dtau1_dqd1: f64 = dcqd1_dqd1 + 0.05;
+    let dtau1_dqd2: f64 = t6 + qd[1] * (-t15 - t16);
+    let dtau3_dqd2: f64 = s3 * (t7 + t12);
+    let dtau2_dqd2: f64 = 0.04 + dcqd2_dqd2;
+    let dtau1_dqd3: f64 = qd[1] * t37 + t11 + qd[2] * (dm32_dq3 - t16);
+    let dtau2_dqd3: f64 = s3 * (t8 + t13);
+    let dtau1_dq2: f64 = dtau2_dq1 + dcqd1_dq2 + qdd1 * dm11_dq2 + qdd2 * dm21_dq2
+        + qdd3 * dm31_dq2;
+    let dtau2_dq2: f64 = dtau2_dq1 + dcqd2_dq2 + qdd1 * dm21_dq2;
+    let dtau3_dq2: f64 = dtau3_dq1 + dcqd3_dq2 + qdd1 * dm31_dq2;
+    let dtau1_dq3: f64 = dcqd1_dq3 + dg3_dq3 + qdd1 * dm11_dq3 + qdd2 * dm21_dq3
+        + qdd3 * dm31_dq3;
+    let dtau2_dq3: f64 = dcqd2_dq3 + dg3_dq3 + qdd1 * dm21_dq3 + qdd2 * dm22_dq3
+        + qdd3 * dm32_dq3;
+    let dtau3_dq3: f64 = dcqd3_dq3 + dg3_dq3 + qdd1 * dm31_dq3 + qdd2 * dm32_dq3;
+    let t38: f64 = l21 * dtau1_dq1 - dtau2_dq1;
+    let dqdd3_dq1: f64 = dqdd3_dtau3 * (l31 * dtau1_dq1 - dtau3_dq1 - l32 * t38);
+    let dqdd2_dq1: f64 = inv_d2 * t38 - l32 * dqdd3_dq1;
+    let dqdd1_dq1: f64 = -inv_d1 * dtau1_dq1 - l21 * dqdd2_dq1 - l31 * dqdd3_dq1;
+    let t39: f64 = l21 * dtau1_dq2 - dtau2_dq2;
+    let dqdd3_dq2: f64 = dqdd3_dtau3 * (l31 * dtau1_dq2 - dtau3_dq2 - l32 * t39);
+    let dqdd2_dq2: f64 = inv_d2 * t39 - l32 * dqdd3_dq2;
+    let dqdd1_dq2: f64 = -inv_d1 * dtau1_dq2 - l21 * dqdd2_dq2 - l31 * dqdd3_dq2;
+    let t40: f64 = l21 * dtau1_dq3 - dtau2_dq3;
+    let dqdd3_dq3: f64 = dqdd3_dtau3 * (l31 * dtau1_dq3 - dtau3_dq3 - l32 * t40);
+    let dqdd2_dq3: f64 = inv_d2 * t40 - l32 * dqdd3_dq3;
+    let dqdd1_dq3: f64 = -inv_d1 * dtau1_dq3 - l21 * dqdd2_dq3 - l31 * dqdd3_dq3;
+    let t41: f64 = l21 * dtau1_dqd1 - dtau2_dqd1;
+    let dqdd3_dqd1: f64 = dqdd3_dtau3 * (l31 * dtau1_dqd1 - dtau3_dqd1 - l32 * t41);
+    let dqdd2_dqd1: f64 = inv_d2 * t41 - l32 * dqdd3_dqd1;
+    let dqdd1_dqd1: f64 = -inv_d1 * dtau1_dqd1 - l21 * dqdd2_dqd1 - l31 * dqdd3_dqd1;
+    let t42: f64 = l21 * dtau1_dqd2 - dtau2_dqd2;
+    let dqdd3_dqd2: f64 = dqdd3_dtau3 * (l31 * dtau1_dqd2 - dtau3_dqd2 - l32 * t42);
+    let dqdd2_dqd2: f64 = inv_d2 * t42 - l32 * dqdd3_dqd2;
+    let dqdd1_dqd2: f64 = -inv_d1 * dtau1_dqd2 - l21 * dqdd2_dqd2 - l31 * dqdd3_dqd2;
+    let t43: f64 = l21 * dtau1_dqd3 - dtau2_dqd3;
+    let dqdd3_dqd3: f64 = dqdd3_dtau3 * (l31 * dtau1_dqd3 - l32 * t43 - 0.03);
+    let dqdd2_dqd3: f64 = inv_d2 * t43 - l32 * dqdd3_dqd3;
+    let dqdd1_dqd3: f64 = -inv_d1 * dtau1_dqd3 - l21 * dqdd2_dqd3 - l31 * dqdd3_dqd3;
+    let dqdd3_dtau1: f64 = dqdd3_dtau3 * (l21 * l32 - l31);
     let dqdd2_dtau1: f64 = -l21 * inv_d2 - l32 * dqdd3_dtau1;
     let dqdd1_dtau1: f64 = inv_d1 - l21 * dqdd2_dtau1 - l31 * dqdd3_dtau1;
-    let dqdd3_dtau2: f64 = -l32 * dqdd3_dtau3;
-    let dqdd2_dtau2: f64 = inv_d2 - l32 * dqdd3_dtau2;
-    let dqdd1_dtau2: f64 = -l21 * dqdd2_dtau2 - l31 * dqdd3_dtau2;
-    let dqdd1_dtau3: f64 = -l21 * dqdd3_dtau2 - l31 * dqdd3_dtau3;
+    let dqdd2_dtau3: f64 = -l32 * dqdd3_dtau3;
+    let dqdd2_dtau2: f64 = inv_d2 - l32 * dqdd2_dtau3;
+    let dqdd1_dtau2: f64 = -l21 * dqdd2_dtau2 - l31 * dqdd2_dtau3;
+    let dqdd1_dtau3: f64 = -l21 * dqdd2_dtau3 - l31 * dqdd3_dtau3;
     (
         [
             [dqdd1_dq1, dqdd1_dq2, dqdd1_dq3],
@@ -1002,8 +978,8 @@ pub fn forward_dynamics_derivatives(
         ],
         [
             [dqdd1_dtau1, dqdd1_dtau2, dqdd1_dtau3],
-            [dqdd2_dtau1, dqdd2_dtau2, dqdd3_dtau2],
-            [dqdd3_dtau1, dqdd3_dtau2, dqdd3_dtau3],
+            [dqdd2_dtau1, dqdd2_dtau2, dqdd2_dtau3],
+            [dqdd3_dtau1, dqdd2_dtau3, dqdd3_dtau3],
         ],
     )
 }

@@ -349,12 +349,12 @@ pub fn forward_dynamics(
     tau: &[f64; DOF],
 ) -> [f64; DOF] {
     let (s1, c1) = Real::sin_cos(q[0]);
-    let t1: f64 = 1.39511 * q[1];
-    let m11: f64 = q[1] * (t1 - 0.672_066) + 0.140_310_933_000_000_03;
     let cqd1: f64 = qd[0] * qd[1] * (2.79022 * q[1] - 0.672_066);
+    let t1: f64 = 1.39511 * q[1];
     let cqd2: f64 = qd[0] * qd[0] * (0.336_033 - t1);
     let g1: f64 = c1 * (13.686_029_1 * q[1] - 3.296_483_730_000_000_3);
     let g2: f64 = 13.686_029_1 * s1;
+    let m11: f64 = q[1] * (t1 - 0.672_066) + 0.140_310_933_000_000_03;
     let inv_d1: f64 = 1.0 / m11;
     let z1: f64 = tau[0] - (0.2 * qd[0] + 0.3 * Real::signum0(qd[0]) + cqd1 + g1);
     let z2: f64 = tau[1] - (5.0 * qd[1] + 2.0 * Real::signum0(qd[1]) + cqd2 + g2);
@@ -373,15 +373,15 @@ fn forward_dynamics_lanes(
     tau: &[Lanes; DOF],
 ) -> [Lanes; DOF] {
     let (s1, c1) = Real::sin_cos(q[0]);
-    let t1: Lanes = Lanes::splat(1.39511) * q[1];
-    let m11: Lanes = q[1] * (t1 - Lanes::splat(0.672_066))
-        + Lanes::splat(0.140_310_933_000_000_03);
     let cqd1: Lanes = qd[0] * qd[1]
         * (Lanes::splat(2.79022) * q[1] - Lanes::splat(0.672_066));
+    let t1: Lanes = Lanes::splat(1.39511) * q[1];
     let cqd2: Lanes = qd[0] * qd[0] * (Lanes::splat(0.336_033) - t1);
     let g1: Lanes = c1
         * (Lanes::splat(13.686_029_1) * q[1] - Lanes::splat(3.296_483_730_000_000_3));
     let g2: Lanes = Lanes::splat(13.686_029_1) * s1;
+    let m11: Lanes = q[1] * (t1 - Lanes::splat(0.672_066))
+        + Lanes::splat(0.140_310_933_000_000_03);
     let inv_d1: Lanes = Lanes::splat(1.0) / m11;
     let z1: Lanes = tau[0]
         - (Lanes::splat(0.2) * qd[0] + Lanes::splat(0.3) * Real::signum0(qd[0]) + cqd1
@@ -421,13 +421,14 @@ pub fn forward_dynamics_batch(
 
 /// The derivatives of `forward_dynamics` under torques `τ`: `(∂q̈/∂q, ∂q̈/∂q̇, M⁻¹)`, row `i`, column `j` the derivative of `q̈ᵢ` by `qⱼ` (by `q̇ⱼ`, by `τⱼ`): 1/s², 1/s and 1/(kg·m²) for revolute joints.
 ///
-/// What a linearisation of `ẋ = f(x, τ)`, `x = [q; q̇]`, needs: `A = [[0, I], [∂q̈/∂q, ∂q̈/∂q̇]]`, `B = [[0], [M⁻¹]]`. They equal `−M⁻¹ ∂τ/∂q` and `−M⁻¹ ∂τ/∂q̇` at `q̈ = forward_dynamics(q, q̇, τ)`. Coulomb friction adds nothing, as for `inverse_dynamics_derivatives`. Exact: the `LDLᵀ` solve's own expression graph, differentiated.
+/// What a linearisation of `ẋ = f(x, τ)`, `x = [q; q̇]`, needs: `A = [[0, I], [∂q̈/∂q, ∂q̈/∂q̇]]`, `B = [[0], [M⁻¹]]`. Coulomb friction adds nothing, as for `inverse_dynamics_derivatives`. Exact: `∂q̈/∂x = −M⁻¹ ∂τ/∂x` at `q̈ = forward_dynamics(q, q̇, τ)` (`τ(q, q̇, q̈(q, q̇, τ))` is `τ` itself), with `∂τ/∂x` the torques' graph differentiated at those accelerations held fixed, and `M⁻¹` applied by the factors `M = L D Lᵀ` that forward dynamics computes.
 ///
 /// Steps:
 /// 1. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
-/// 2. `∂q̈/∂qⱼ`, `∂q̈/∂q̇ⱼ`, `∂q̈/∂τⱼ` by differentiating the solve's graph, each derivative named after what it differentiates (`dqdd1_dq2`, `dz2_dtau1`).
+/// 2. `∂τ/∂qⱼ`, `∂τ/∂q̇ⱼ` of the torques at those accelerations (`dtau1_dq2`, `dtau1_dqd2`).
+/// 3. Each column of `∂q̈/∂q`, `∂q̈/∂q̇` and `M⁻¹` by the same factors: `M x = −∂τ/∂xⱼ`, `M x = eⱼ` (`dqdd1_dq2`, `dqdd1_dtau2`).
 ///
-/// Computed in the Lagrange closed form (26 mul, 13 add, 2 div, 1 trig; the unrolled Newton–Euler would take 29 mul, 14 add, 2 div, 1 trig).
+/// Computed in the Lagrange closed form (26 mul, 13 add, 1 div, 1 trig; the unrolled Newton–Euler would take 34 mul, 17 add, 1 div, 1 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -441,30 +442,30 @@ pub fn forward_dynamics_derivatives(
     tau: &[f64; DOF],
 ) -> (JointMatrix<f64>, JointMatrix<f64>, JointMatrix<f64>) {
     let (s1, c1) = Real::sin_cos(q[0]);
-    let t1: f64 = 1.39511 * q[1];
-    let t2: f64 = t1 - 0.672_066;
-    let m11: f64 = q[1] * t2 + 0.140_310_933_000_000_03;
     let ddcqd1_dqd1_dqd2: f64 = 2.79022 * q[1] - 0.672_066;
     let dcqd1_dqd1: f64 = qd[1] * ddcqd1_dqd1_dqd2;
     let cqd1: f64 = qd[0] * dcqd1_dqd1;
-    let t3: f64 = 13.686_029_1 * q[1] - 3.296_483_730_000_000_3;
-    let g1: f64 = c1 * t3;
+    let t1: f64 = 1.39511 * q[1];
+    let t2: f64 = 13.686_029_1 * q[1] - 3.296_483_730_000_000_3;
+    let g1: f64 = c1 * t2;
+    let t3: f64 = t1 - 0.672_066;
+    let m11: f64 = q[1] * t3 + 0.140_310_933_000_000_03;
     let dqdd1_dtau1: f64 = 1.0 / m11;
     let z1: f64 = tau[0] - (0.2 * qd[0] + 0.3 * Real::signum0(qd[0]) + cqd1 + g1);
-    let dz1_dq1: f64 = s1 * t3;
-    let dg2_dq1: f64 = 13.686_029_1 * c1;
-    let dqdd2_dq1: f64 = -9.81 * c1;
-    let dqdd1_dq1: f64 = dqdd1_dtau1 * dz1_dq1;
-    let dm11_dq2: f64 = t1 + t2;
+    let qdd1: f64 = dqdd1_dtau1 * z1;
+    let dtau2_dq1: f64 = 13.686_029_1 * c1;
     let dcqd1_dq2: f64 = qd[0] * 2.79022 * qd[1];
-    let dz2_dq2: f64 = qd[0] * 1.39511 * qd[0];
-    let dqdd2_dq2: f64 = 0.716_789_357_111_625_6 * dz2_dq2;
-    let dqdd1_dq2: f64 = -z1 * dqdd1_dtau1 * dm11_dq2 / m11
-        - dqdd1_dtau1 * (dg2_dq1 + dcqd1_dq2);
+    let dm11_dq2: f64 = t1 + t3;
+    let dtau1_dqd1: f64 = dcqd1_dqd1 + 0.2;
+    let dtau1_dqd2: f64 = qd[0] * ddcqd1_dqd1_dqd2;
+    let dtau1_dq2: f64 = dtau2_dq1 + dcqd1_dq2 + qdd1 * dm11_dq2;
+    let dqdd2_dq1: f64 = -9.81 * c1;
+    let dqdd1_dq1: f64 = dqdd1_dtau1 * s1 * t2;
+    let dqdd2_dq2: f64 = 0.716_789_357_111_625_6 * qd[0] * 1.39511 * qd[0];
+    let dqdd1_dq2: f64 = -dqdd1_dtau1 * dtau1_dq2;
     let dqdd2_dqd1: f64 = -1.433_578_714_223_251_2 * qd[0] * (0.336_033 - t1);
-    let dqdd1_dqd1: f64 = -dqdd1_dtau1 * (dcqd1_dqd1 + 0.2);
-    let dcqd1_dqd2: f64 = qd[0] * ddcqd1_dqd1_dqd2;
-    let dqdd1_dqd2: f64 = -dqdd1_dtau1 * dcqd1_dqd2;
+    let dqdd1_dqd1: f64 = -dqdd1_dtau1 * dtau1_dqd1;
+    let dqdd1_dqd2: f64 = -dqdd1_dtau1 * dtau1_dqd2;
     (
         [[dqdd1_dq1, dqdd1_dq2], [dqdd2_dq1, dqdd2_dq2]],
         [[dqdd1_dqd1, dqdd1_dqd2], [dqdd2_dqd1, -3.583_946_785_558_128]],

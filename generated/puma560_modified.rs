@@ -3291,13 +3291,13 @@ pub fn inverse_dynamics_derivatives(
 /// with mass or inertia, or has armature), so the pivots `d` are positive and the divisions safe.
 ///
 /// Steps:
-/// 1. Each joint frame in the one before it: its placement, then its joint's motion.
-/// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
-/// 3. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
-/// 4. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
-/// 5. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
-/// 6. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
-/// 7. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
+/// 1. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
+/// 2. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 3. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
+/// 4. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
+/// 5. Each joint frame in the one before it: its placement, then its joint's motion.
+/// 6. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
+/// 7. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
 ///
 /// Computed in the unrolled Newton–Euler (500 mul, 352 add, 6 div, 5 trig).
 ///
@@ -3320,175 +3320,65 @@ pub fn forward_dynamics(
         q[4],
         q[5],
     ]);
-    let t1: f64 = 0.000_242_16 * c6;
-    let t2: f64 = 0.000_242_16 * s6;
-    let ir6_11: f64 = c6 * t1 + s6 * t2;
-    let t3: f64 = s6 * t1;
-    let t4: f64 = c6 * t2;
-    let ir6_13: f64 = t4 - t3;
-    let t5: f64 = t3 - t4;
-    let ic5_11: f64 = ir6_11 + 0.0003;
-    let ic5_33: f64 = ir6_11 + 0.0004;
-    let t6: f64 = 0.002_879_999_999_999_999_7 * s5;
-    let hr5z: f64 = 0.002_879_999_999_999_999_7 * c5;
-    let t7: f64 = c5 * ic5_11;
-    let t8: f64 = 0.000_339_999_999_999_999_97 * s5;
-    let n5at4x: f64 = c5 * ir6_13;
-    let t9: f64 = s5 * ic5_11;
-    let t10: f64 = 0.000_339_999_999_999_999_97 * c5;
-    let m45: f64 = s5 * ir6_13;
-    let ir5_11: f64 = c5 * t7 + s5 * t8;
-    let ir5_13: f64 = s5 * t7 - c5 * t8;
-    let t11: f64 = c5 * t5;
-    let t12: f64 = s5 * t5;
-    let ir5_33: f64 = s5 * t9 + c5 * t10;
-    let t13: f64 = 0.002_487_167_999_999_999_7 * c5;
-    let t14: f64 = 0.001_243_583_999_999_999_8 * s5;
-    let ic4_13: f64 = ir5_13 + t14;
-    let t15: f64 = c5 * t9 - s5 * t10 + t14;
-    let hc4z: f64 = hr5z + 0.55533;
-    let ic4_11: f64 = ir5_11 + t13 + 0.248_614_958_000_000_02;
-    let ic4_22: f64 = ic5_33 + t13 + 0.248_614_958_000_000_02;
-    let ic4_33: f64 = ir5_33 + 0.0013;
-    let f4at3z: f64 = c4 * t6;
-    let hr4z: f64 = s4 * t6;
-    let hc3x: f64 = 0.025_374_999_999_999_998 - f4at3z;
-    let t16: f64 = c4 * ic4_11 + s4 * t11;
-    let t17: f64 = c4 * n5at4x;
-    let t18: f64 = -t17 - s4 * ic4_22;
-    let ir4_12: f64 = c4 * ic4_13 + s4 * t12;
-    let t19: f64 = s4 * n5at4x;
-    let m34: f64 = c4 * t12 - s4 * ic4_13;
-    let ir4_11: f64 = c4 * t16 - s4 * t18;
-    let ir4_13: f64 = -s4 * t16 - c4 * t18;
-    let ir4_23: f64 = c4 * m45 - s4 * t15;
-    let ir4_33: f64 = -s4 * (c4 * t11 - s4 * ic4_11) - c4 * (t19 - c4 * ic4_22);
-    let t20: f64 = 0.3001 * hr4z;
-    let t21: f64 = -0.0203 * hc4z;
-    let ic3_12: f64 = ir4_12 + t21;
-    let ic3_13: f64 = ir4_13 + 0.15005 * f4at3z - 0.0203 * hr4z
-        - 0.003_807_518_749_999_999_4;
-    let t22: f64 = c4 * t15 + s4 * m45 + t21;
-    let t23: f64 = -0.0406 * f4at3z;
-    let hc3y: f64 = hc4z + 0.336;
-    let hc3z: f64 = hr4z + 0.975_482_499_999_999_9;
-    let ic3_11: f64 = ir4_11 + t20 + 0.247_000_821_125;
-    let ic3_22: f64 = ic4_33 + t20 + t23 + 0.170_495_933_624_999_98;
-    let ic3_23: f64 = ir4_23 - 0.15005 * hc4z - 0.055_154_4;
-    let ic3_33: f64 = ir4_33 + t23 + 0.110_035_112_5;
-    let hr3x: f64 = c3 * hc3x - s3 * hc3y;
-    let hr3y: f64 = s3 * hc3x + c3 * hc3y;
-    let t24: f64 = c3 * ic3_11 - s3 * t22;
-    let t25: f64 = c3 * ic3_12 - s3 * ic3_22;
-    let ir3_13: f64 = c3 * ic3_13 - s3 * ic3_23;
-    let t26: f64 = s3 * ic3_11 + c3 * t22;
-    let t27: f64 = s3 * ic3_12 + c3 * ic3_22;
-    let ir3_23: f64 = s3 * ic3_13 + c3 * ic3_23;
-    let ir3_11: f64 = c3 * t24 - s3 * t25;
-    let ir3_12: f64 = s3 * t24 + c3 * t25;
-    let ir3_22: f64 = s3 * t26 + c3 * t27;
-    let t28: f64 = -0.4318 * hr3y;
-    let t29: f64 = 0.8636 * hr3x;
-    let ic2_11: f64 = ir3_11 + 1.031_185_149_999_999_8;
-    let ic2_12: f64 = ir3_12 + t28 - 0.007_099_2;
-    let ic2_13: f64 = ir3_13 - 0.4318 * hc3z - 0.269_178;
-    let ic2_22: f64 = ir3_22 + t29 + 2.633_046_352;
-    let ic2_23: f64 = ir3_23 - 0.023_751;
-    let ic2_33: f64 = ic3_33 + t29 + 1.748_114_002;
-    let m12: f64 = s2 * ic2_13 + c2 * ic2_23;
-    let ir2_33: f64 = s2 * (s2 * ic2_11 + c2 * (c3 * t26 - s3 * t27 + t28 - 0.007_099_2))
-        + c2 * (s2 * ic2_12 + c2 * ic2_22);
-    let ic1_33: f64 = ir2_33 + 0.35;
-    let m23: f64 = ic3_33 + 0.4318 * hr3x;
-    let m13: f64 = s2 * ir3_13 + c2 * ir3_23;
-    let n4at3y: f64 = ic4_33 + 0.15005 * hr4z - 0.0203 * f4at3z;
-    let f4at2y: f64 = s3 * hr4z;
-    let n4at2x: f64 = c3 * ir4_12 - s3 * n4at3y;
-    let n4at2y: f64 = s3 * ir4_12 + c3 * n4at3y - 0.4318 * f4at3z;
-    let m24: f64 = m34 + 0.4318 * f4at2y;
-    let m14: f64 = s2 * n4at2x + c2 * n4at2y;
-    let n5at4y: f64 = -ic5_33 - 0.001_243_583_999_999_999_8 * c5;
-    let t30: f64 = c4 * hr5z;
-    let f5at3z: f64 = s4 * hr5z;
-    let n5at3x: f64 = t17 - s4 * n5at4y + 0.000_432_143_999_999_999_9 * s5;
-    let n5at3y: f64 = m45 - 0.15005 * t30 - 0.0203 * f5at3z;
-    let m35: f64 = -t19 - c4 * n5at4y - 0.000_058_463_999_999_999_99 * s5;
-    let f5at2y: f64 = -s3 * t30 - c3 * t6;
-    let n5at2x: f64 = c3 * n5at3x - s3 * n5at3y;
-    let n5at2y: f64 = s3 * n5at3x + c3 * n5at3y - 0.4318 * f5at3z;
-    let m25: f64 = m35 + 0.4318 * f5at2y;
-    let m15: f64 = s2 * n5at2x + c2 * n5at2y;
-    let t31: f64 = 0.00004 * s5;
-    let m46: f64 = 0.00004 * c5;
-    let t32: f64 = c4 * t31;
-    let m36: f64 = s4 * t31;
-    let n6at2x: f64 = -c3 * t32 - s3 * m46;
-    let n6at2y: f64 = c3 * m46 - s3 * t32;
-    let m16: f64 = s2 * n6at2x + c2 * n6at2y;
-    let m11: f64 = ic1_33 + 0.784_029_968_642;
-    let m22: f64 = ic2_33 + 2.324_814_845;
-    let m33: f64 = ic3_33 + 0.576_873_331_938_000_1;
-    let m44: f64 = ic4_33 + 0.190_790_626_123_68;
-    let m55: f64 = ic5_33 + 0.170_706_291_657_000_02;
     let w2x: f64 = s2 * qd[0];
     let w2y: f64 = c2 * qd[0];
     let a2x: f64 = 9.81 * s2;
     let a2y: f64 = 9.81 * c2;
     let dw2x: f64 = qd[1] * w2y;
-    let t33: f64 = qd[1] * w2x;
-    let t34: f64 = w2x * w2x;
-    let t35: f64 = w2y * w2y;
-    let t36: f64 = qd[1] * qd[1];
-    let t37: f64 = t35 + t36;
+    let t1: f64 = qd[1] * w2x;
+    let t2: f64 = w2x * w2x;
+    let t3: f64 = w2y * w2y;
+    let t4: f64 = qd[1] * qd[1];
+    let t5: f64 = t3 + t4;
     let u2_12: f64 = w2x * w2y;
-    let t38: f64 = a2x - 0.4318 * t37;
-    let t39: f64 = a2y + 0.4318 * u2_12;
-    let a3z: f64 = 0.8636 * t33;
+    let t6: f64 = a2x - 0.4318 * t5;
+    let t7: f64 = a2y + 0.4318 * u2_12;
+    let a3z: f64 = 0.8636 * t1;
     let w3x: f64 = c3 * w2x + s3 * w2y;
     let w3y: f64 = c3 * w2y - s3 * w2x;
-    let a3x: f64 = c3 * t38 + s3 * t39;
-    let a3y: f64 = c3 * t39 - s3 * t38;
+    let a3x: f64 = c3 * t6 + s3 * t7;
+    let a3y: f64 = c3 * t7 - s3 * t6;
     let w3z: f64 = qd[1] + qd[2];
-    let dw3x: f64 = c3 * dw2x - s3 * t33 + qd[2] * w3y;
-    let dw3y: f64 = -s3 * dw2x - c3 * t33 - qd[2] * w3x;
-    let t40: f64 = w3x * w3x;
-    let t41: f64 = w3y * w3y;
-    let t42: f64 = w3z * w3z;
+    let dw3x: f64 = c3 * dw2x - s3 * t1 + qd[2] * w3y;
+    let dw3y: f64 = -s3 * dw2x - c3 * t1 - qd[2] * w3x;
+    let t8: f64 = w3x * w3x;
+    let t9: f64 = w3y * w3y;
+    let t10: f64 = w3z * w3z;
     let u3_12: f64 = w3x * w3y;
-    let t43: f64 = w3x * w3z;
-    let u3_13: f64 = dw3y + t43;
-    let t44: f64 = w3y * w3z;
-    let u3_23: f64 = t44 - dw3x;
-    let u3_31: f64 = t43 - dw3y;
-    let u3_32: f64 = dw3x + t44;
-    let t45: f64 = t40 + t41;
-    let t46: f64 = a3x - 0.0203 * (t41 + t42) + 0.15005 * u3_13;
+    let t11: f64 = w3x * w3z;
+    let u3_13: f64 = dw3y + t11;
+    let t12: f64 = w3y * w3z;
+    let u3_23: f64 = t12 - dw3x;
+    let u3_31: f64 = t11 - dw3y;
+    let u3_32: f64 = dw3x + t12;
+    let t13: f64 = t8 + t9;
+    let t14: f64 = a3x - 0.0203 * (t9 + t10) + 0.15005 * u3_13;
     let a4z: f64 = a3y + 0.0203 * u3_12 + 0.15005 * u3_23;
-    let t47: f64 = a3z + 0.0203 * u3_31 - 0.15005 * t45;
+    let t15: f64 = a3z + 0.0203 * u3_31 - 0.15005 * t13;
     let w4x: f64 = c4 * w3x - s4 * w3z;
     let w4y: f64 = -s4 * w3x - c4 * w3z;
-    let a4x: f64 = c4 * t46 - s4 * t47;
-    let a4y: f64 = -s4 * t46 - c4 * t47;
+    let a4x: f64 = c4 * t14 - s4 * t15;
+    let a4y: f64 = -s4 * t14 - c4 * t15;
     let w4z: f64 = qd[3] + w3y;
     let dw4x: f64 = c4 * dw3x + qd[3] * w4y;
     let dw4y: f64 = -s4 * dw3x - qd[3] * w4x;
     let u4_13: f64 = dw4y + w4x * w4z;
     let u4_23: f64 = w4y * w4z - dw4x;
-    let t48: f64 = w4x * w4x + w4y * w4y;
-    let t49: f64 = a4x + 0.4318 * u4_13;
-    let t50: f64 = a4y + 0.4318 * u4_23;
-    let t51: f64 = a4z - 0.4318 * t48;
+    let t16: f64 = w4x * w4x + w4y * w4y;
+    let t17: f64 = a4x + 0.4318 * u4_13;
+    let t18: f64 = a4y + 0.4318 * u4_23;
+    let t19: f64 = a4z - 0.4318 * t16;
     let w5x: f64 = c5 * w4x + s5 * w4z;
     let w5y: f64 = c5 * w4z - s5 * w4x;
-    let a5x: f64 = c5 * t49 + s5 * t51;
-    let a5y: f64 = c5 * t51 - s5 * t49;
+    let a5x: f64 = c5 * t17 + s5 * t19;
+    let a5y: f64 = c5 * t19 - s5 * t17;
     let w5z: f64 = qd[4] - w4y;
     let dw5x: f64 = c5 * dw4x + s5 * dw3y + qd[4] * w5y;
     let dw5y: f64 = c5 * dw3y - s5 * dw4x - qd[4] * w5x;
     let w6x: f64 = c6 * w5x - s6 * w5z;
     let w6y: f64 = -s6 * w5x - c6 * w5z;
-    let a6x: f64 = c6 * a5x + s6 * t50;
-    let a6y: f64 = c6 * t50 - s6 * a5x;
+    let a6x: f64 = c6 * a5x + s6 * t18;
+    let a6y: f64 = c6 * t18 - s6 * a5x;
     let w6z: f64 = qd[5] + w5y;
     let dw6x: f64 = c6 * dw5x + s6 * dw4y + qd[5] * w6y;
     let dw6y: f64 = c6 * dw4y - s6 * dw5x - qd[5] * w6x;
@@ -3517,52 +3407,52 @@ pub fn forward_dynamics(
     let iw5z: f64 = 0.0004 * w5z;
     let f5x: f64 = c6 * f6x - s6 * f6y + 0.34 * a5x;
     let f5y: f64 = f6z + 0.34 * a5y;
-    let f5z: f64 = -(s6 * f6x + c6 * f6y) - 0.34 * t50;
+    let f5z: f64 = -(s6 * f6x + c6 * f6y) - 0.34 * t18;
     let n5x: f64 = c6 * n6x - s6 * n6y + idw5x + w5y * iw5z - w5z * iw5y;
     let n5y: f64 = n6z + idw5y + w5z * iw5x - w5x * iw5z;
     let n5z: f64 = w5x * iw5y - w5y * iw5x + idw5z - (s6 * n6x + c6 * n6y);
-    let t52: f64 = c5 * f5x - s5 * f5y;
+    let t20: f64 = c5 * f5x - s5 * f5y;
     let ac4x: f64 = a4x + 0.450_800_000_000_000_03 * u4_13;
     let ac4y: f64 = a4y + 0.450_800_000_000_000_03 * u4_23;
-    let ac4z: f64 = a4z - 0.450_800_000_000_000_03 * t48;
+    let ac4z: f64 = a4z - 0.450_800_000_000_000_03 * t16;
     let idw4x: f64 = 0.0018 * dw4x;
     let idw4y: f64 = 0.0018 * dw4y;
     let idw4z: f64 = 0.0013 * dw3y;
     let iw4x: f64 = 0.0018 * w4x;
     let iw4y: f64 = 0.0018 * w4y;
     let iw4z: f64 = 0.0013 * w4z;
-    let f4x: f64 = t52 + 0.82 * ac4x;
+    let f4x: f64 = t20 + 0.82 * ac4x;
     let f4y: f64 = 0.82 * ac4y - f5z;
     let f4z: f64 = s5 * f5x + c5 * f5y + 0.82 * ac4z;
     let n4x: f64 = c5 * n5x - s5 * n5y + 0.4318 * f5z + idw4x + w4y * iw4z - w4z * iw4y
         - 0.369_656 * ac4y;
-    let n4y: f64 = 0.4318 * t52 - n5z + idw4y + w4z * iw4x - w4x * iw4z
+    let n4y: f64 = 0.4318 * t20 - n5z + idw4y + w4z * iw4x - w4x * iw4z
         + 0.369_656 * ac4x;
     let n4z: f64 = s5 * n5x + c5 * n5y + idw4z + w4x * iw4y - w4y * iw4x;
-    let t53: f64 = c4 * f4x - s4 * f4y;
-    let t54: f64 = s4 * f4x + c4 * f4y;
+    let t21: f64 = c4 * f4x - s4 * f4y;
+    let t22: f64 = s4 * f4x + c4 * f4y;
     let ac3x: f64 = a3x + 0.07 * u3_12 + 0.16415 * u3_13;
-    let ac3y: f64 = a3y - 0.07 * (t40 + t42) + 0.16415 * u3_23;
-    let ac3z: f64 = a3z + 0.07 * u3_32 - 0.16415 * t45;
+    let ac3y: f64 = a3y - 0.07 * (t8 + t10) + 0.16415 * u3_23;
+    let ac3z: f64 = a3z + 0.07 * u3_32 - 0.16415 * t13;
     let idw3x: f64 = 0.066 * dw3x;
     let idw3y: f64 = 0.0125 * dw3y;
     let iw3x: f64 = 0.066 * w3x;
     let iw3y: f64 = 0.0125 * w3y;
     let iw3z: f64 = 0.086 * w3z;
-    let f3x: f64 = t53 + 4.8 * ac3x;
+    let f3x: f64 = t21 + 4.8 * ac3x;
     let f3y: f64 = f4z + 4.8 * ac3y;
-    let f3z: f64 = 4.8 * ac3z - t54;
+    let f3z: f64 = 4.8 * ac3z - t22;
     let n3x: f64 = c4 * n4x - s4 * n4y - 0.15005 * f4z + idw3x + w3y * iw3z - w3z * iw3y
         + 0.336 * ac3z - 0.78792 * ac3y;
-    let n3y: f64 = n4z + 0.15005 * t53 + 0.0203 * t54 + idw3y + w3z * iw3x - w3x * iw3z
+    let n3y: f64 = n4z + 0.15005 * t21 + 0.0203 * t22 + idw3y + w3z * iw3x - w3x * iw3z
         + 0.78792 * ac3x;
     let n3z: f64 = 0.0203 * f4z - (s4 * n4x + c4 * n4y) + w3x * iw3y - w3y * iw3x
         - 0.336 * ac3x;
-    let ac2x: f64 = a2x - 0.068 * t37 + 0.006 * u2_12;
-    let ac2y: f64 = a2y + 0.068 * u2_12 - 0.006 * (t34 + t36);
-    let ac2z: f64 = 0.136 * t33 + 0.012 * dw2x - 0.2275 * (t34 + t35);
+    let ac2x: f64 = a2x - 0.068 * t5 + 0.006 * u2_12;
+    let ac2y: f64 = a2y + 0.068 * u2_12 - 0.006 * (t2 + t4);
+    let ac2z: f64 = 0.136 * t1 + 0.012 * dw2x - 0.2275 * (t2 + t3);
     let idw2x: f64 = 0.13 * dw2x;
-    let idw2y: f64 = -0.524 * t33;
+    let idw2y: f64 = -0.524 * t1;
     let iw2x: f64 = 0.13 * w2x;
     let iw2y: f64 = 0.524 * w2y;
     let iw2z: f64 = 0.539 * qd[1];
@@ -3585,6 +3475,116 @@ pub fn forward_dynamics(
         + n5z;
     let tau6: f64 = 0.215_823_253_273_2 * qd[5] + 0.554_439_78 * Real::signum0(qd[5])
         + n6z;
+    let t23: f64 = 0.000_242_16 * c6;
+    let t24: f64 = 0.000_242_16 * s6;
+    let ir6_11: f64 = c6 * t23 + s6 * t24;
+    let t25: f64 = s6 * t23;
+    let t26: f64 = c6 * t24;
+    let ir6_13: f64 = t26 - t25;
+    let t27: f64 = t25 - t26;
+    let ic5_11: f64 = ir6_11 + 0.0003;
+    let ic5_33: f64 = ir6_11 + 0.0004;
+    let t28: f64 = 0.002_879_999_999_999_999_7 * s5;
+    let hr5z: f64 = 0.002_879_999_999_999_999_7 * c5;
+    let t29: f64 = c5 * ic5_11;
+    let t30: f64 = 0.000_339_999_999_999_999_97 * s5;
+    let n5at4x: f64 = c5 * ir6_13;
+    let t31: f64 = s5 * ic5_11;
+    let t32: f64 = 0.000_339_999_999_999_999_97 * c5;
+    let m45: f64 = s5 * ir6_13;
+    let ir5_11: f64 = c5 * t29 + s5 * t30;
+    let ir5_13: f64 = s5 * t29 - c5 * t30;
+    let t33: f64 = c5 * t27;
+    let t34: f64 = s5 * t27;
+    let ir5_33: f64 = s5 * t31 + c5 * t32;
+    let t35: f64 = 0.002_487_167_999_999_999_7 * c5;
+    let t36: f64 = 0.001_243_583_999_999_999_8 * s5;
+    let ic4_13: f64 = ir5_13 + t36;
+    let t37: f64 = c5 * t31 - s5 * t32 + t36;
+    let hc4z: f64 = hr5z + 0.55533;
+    let ic4_11: f64 = ir5_11 + t35 + 0.248_614_958_000_000_02;
+    let ic4_22: f64 = ic5_33 + t35 + 0.248_614_958_000_000_02;
+    let ic4_33: f64 = ir5_33 + 0.0013;
+    let f4at3z: f64 = c4 * t28;
+    let hr4z: f64 = s4 * t28;
+    let hc3x: f64 = 0.025_374_999_999_999_998 - f4at3z;
+    let t38: f64 = c4 * ic4_11 + s4 * t33;
+    let t39: f64 = c4 * n5at4x;
+    let t40: f64 = -t39 - s4 * ic4_22;
+    let ir4_12: f64 = c4 * ic4_13 + s4 * t34;
+    let t41: f64 = s4 * n5at4x;
+    let m34: f64 = c4 * t34 - s4 * ic4_13;
+    let ir4_11: f64 = c4 * t38 - s4 * t40;
+    let ir4_13: f64 = -s4 * t38 - c4 * t40;
+    let ir4_23: f64 = c4 * m45 - s4 * t37;
+    let ir4_33: f64 = -s4 * (c4 * t33 - s4 * ic4_11) - c4 * (t41 - c4 * ic4_22);
+    let t42: f64 = 0.3001 * hr4z;
+    let t43: f64 = -0.0203 * hc4z;
+    let ic3_12: f64 = ir4_12 + t43;
+    let ic3_13: f64 = ir4_13 + 0.15005 * f4at3z - 0.0203 * hr4z
+        - 0.003_807_518_749_999_999_4;
+    let t44: f64 = c4 * t37 + s4 * m45 + t43;
+    let t45: f64 = -0.0406 * f4at3z;
+    let hc3y: f64 = hc4z + 0.336;
+    let hc3z: f64 = hr4z + 0.975_482_499_999_999_9;
+    let ic3_11: f64 = ir4_11 + t42 + 0.247_000_821_125;
+    let ic3_22: f64 = ic4_33 + t42 + t45 + 0.170_495_933_624_999_98;
+    let ic3_23: f64 = ir4_23 - 0.15005 * hc4z - 0.055_154_4;
+    let ic3_33: f64 = ir4_33 + t45 + 0.110_035_112_5;
+    let hr3x: f64 = c3 * hc3x - s3 * hc3y;
+    let hr3y: f64 = s3 * hc3x + c3 * hc3y;
+    let t46: f64 = c3 * ic3_11 - s3 * t44;
+    let t47: f64 = c3 * ic3_12 - s3 * ic3_22;
+    let ir3_13: f64 = c3 * ic3_13 - s3 * ic3_23;
+    let t48: f64 = s3 * ic3_11 + c3 * t44;
+    let t49: f64 = s3 * ic3_12 + c3 * ic3_22;
+    let ir3_23: f64 = s3 * ic3_13 + c3 * ic3_23;
+    let ir3_11: f64 = c3 * t46 - s3 * t47;
+    let ir3_12: f64 = s3 * t46 + c3 * t47;
+    let ir3_22: f64 = s3 * t48 + c3 * t49;
+    let t50: f64 = -0.4318 * hr3y;
+    let t51: f64 = 0.8636 * hr3x;
+    let ic2_11: f64 = ir3_11 + 1.031_185_149_999_999_8;
+    let ic2_12: f64 = ir3_12 + t50 - 0.007_099_2;
+    let ic2_13: f64 = ir3_13 - 0.4318 * hc3z - 0.269_178;
+    let ic2_22: f64 = ir3_22 + t51 + 2.633_046_352;
+    let ic2_23: f64 = ir3_23 - 0.023_751;
+    let ic2_33: f64 = ic3_33 + t51 + 1.748_114_002;
+    let m12: f64 = s2 * ic2_13 + c2 * ic2_23;
+    let ir2_33: f64 = s2 * (s2 * ic2_11 + c2 * (c3 * t48 - s3 * t49 + t50 - 0.007_099_2))
+        + c2 * (s2 * ic2_12 + c2 * ic2_22);
+    let ic1_33: f64 = ir2_33 + 0.35;
+    let m23: f64 = ic3_33 + 0.4318 * hr3x;
+    let m13: f64 = s2 * ir3_13 + c2 * ir3_23;
+    let n4at3y: f64 = ic4_33 + 0.15005 * hr4z - 0.0203 * f4at3z;
+    let f4at2y: f64 = s3 * hr4z;
+    let n4at2x: f64 = c3 * ir4_12 - s3 * n4at3y;
+    let n4at2y: f64 = s3 * ir4_12 + c3 * n4at3y - 0.4318 * f4at3z;
+    let m24: f64 = m34 + 0.4318 * f4at2y;
+    let m14: f64 = s2 * n4at2x + c2 * n4at2y;
+    let n5at4y: f64 = -ic5_33 - 0.001_243_583_999_999_999_8 * c5;
+    let t52: f64 = c4 * hr5z;
+    let f5at3z: f64 = s4 * hr5z;
+    let n5at3x: f64 = t39 - s4 * n5at4y + 0.000_432_143_999_999_999_9 * s5;
+    let n5at3y: f64 = m45 - 0.15005 * t52 - 0.0203 * f5at3z;
+    let m35: f64 = -t41 - c4 * n5at4y - 0.000_058_463_999_999_999_99 * s5;
+    let f5at2y: f64 = -s3 * t52 - c3 * t28;
+    let n5at2x: f64 = c3 * n5at3x - s3 * n5at3y;
+    let n5at2y: f64 = s3 * n5at3x + c3 * n5at3y - 0.4318 * f5at3z;
+    let m25: f64 = m35 + 0.4318 * f5at2y;
+    let m15: f64 = s2 * n5at2x + c2 * n5at2y;
+    let t53: f64 = 0.00004 * s5;
+    let m46: f64 = 0.00004 * c5;
+    let t54: f64 = c4 * t53;
+    let m36: f64 = s4 * t53;
+    let n6at2x: f64 = -c3 * t54 - s3 * m46;
+    let n6at2y: f64 = c3 * m46 - s3 * t54;
+    let m16: f64 = s2 * n6at2x + c2 * n6at2y;
+    let m11: f64 = ic1_33 + 0.784_029_968_642;
+    let m22: f64 = ic2_33 + 2.324_814_845;
+    let m33: f64 = ic3_33 + 0.576_873_331_938_000_1;
+    let m44: f64 = ic4_33 + 0.190_790_626_123_68;
+    let m55: f64 = ic5_33 + 0.170_706_291_657_000_02;
     let inv_d1: f64 = 1.0 / m11;
     let l21: f64 = m12 * inv_d1;
     let l31: f64 = m13 * inv_d1;
@@ -3651,182 +3651,66 @@ fn forward_dynamics_lanes(
         q[4],
         q[5],
     ]);
-    let t1: Lanes = Lanes::splat(0.000_242_16) * c6;
-    let t2: Lanes = Lanes::splat(0.000_242_16) * s6;
-    let ir6_11: Lanes = c6 * t1 + s6 * t2;
-    let t3: Lanes = s6 * t1;
-    let t4: Lanes = c6 * t2;
-    let ir6_13: Lanes = t4 - t3;
-    let t5: Lanes = t3 - t4;
-    let ic5_11: Lanes = ir6_11 + Lanes::splat(0.0003);
-    let ic5_33: Lanes = ir6_11 + Lanes::splat(0.0004);
-    let t6: Lanes = Lanes::splat(0.002_879_999_999_999_999_7) * s5;
-    let hr5z: Lanes = Lanes::splat(0.002_879_999_999_999_999_7) * c5;
-    let t7: Lanes = c5 * ic5_11;
-    let t8: Lanes = Lanes::splat(0.000_339_999_999_999_999_97) * s5;
-    let n5at4x: Lanes = c5 * ir6_13;
-    let t9: Lanes = s5 * ic5_11;
-    let t10: Lanes = Lanes::splat(0.000_339_999_999_999_999_97) * c5;
-    let m45: Lanes = s5 * ir6_13;
-    let ir5_11: Lanes = c5 * t7 + s5 * t8;
-    let ir5_13: Lanes = s5 * t7 - c5 * t8;
-    let t11: Lanes = c5 * t5;
-    let t12: Lanes = s5 * t5;
-    let ir5_33: Lanes = s5 * t9 + c5 * t10;
-    let t13: Lanes = Lanes::splat(0.002_487_167_999_999_999_7) * c5;
-    let t14: Lanes = Lanes::splat(0.001_243_583_999_999_999_8) * s5;
-    let ic4_13: Lanes = ir5_13 + t14;
-    let t15: Lanes = c5 * t9 - s5 * t10 + t14;
-    let hc4z: Lanes = hr5z + Lanes::splat(0.55533);
-    let ic4_11: Lanes = ir5_11 + t13 + Lanes::splat(0.248_614_958_000_000_02);
-    let ic4_22: Lanes = ic5_33 + t13 + Lanes::splat(0.248_614_958_000_000_02);
-    let ic4_33: Lanes = ir5_33 + Lanes::splat(0.0013);
-    let f4at3z: Lanes = c4 * t6;
-    let hr4z: Lanes = s4 * t6;
-    let hc3x: Lanes = Lanes::splat(0.025_374_999_999_999_998) - f4at3z;
-    let t16: Lanes = c4 * ic4_11 + s4 * t11;
-    let t17: Lanes = c4 * n5at4x;
-    let t18: Lanes = -t17 - s4 * ic4_22;
-    let ir4_12: Lanes = c4 * ic4_13 + s4 * t12;
-    let t19: Lanes = s4 * n5at4x;
-    let m34: Lanes = c4 * t12 - s4 * ic4_13;
-    let ir4_11: Lanes = c4 * t16 - s4 * t18;
-    let ir4_13: Lanes = -s4 * t16 - c4 * t18;
-    let ir4_23: Lanes = c4 * m45 - s4 * t15;
-    let ir4_33: Lanes = -s4 * (c4 * t11 - s4 * ic4_11) - c4 * (t19 - c4 * ic4_22);
-    let t20: Lanes = Lanes::splat(0.3001) * hr4z;
-    let t21: Lanes = -Lanes::splat(0.0203) * hc4z;
-    let ic3_12: Lanes = ir4_12 + t21;
-    let ic3_13: Lanes = ir4_13 + Lanes::splat(0.15005) * f4at3z
-        - Lanes::splat(0.0203) * hr4z - Lanes::splat(0.003_807_518_749_999_999_4);
-    let t22: Lanes = c4 * t15 + s4 * m45 + t21;
-    let t23: Lanes = -Lanes::splat(0.0406) * f4at3z;
-    let hc3y: Lanes = hc4z + Lanes::splat(0.336);
-    let hc3z: Lanes = hr4z + Lanes::splat(0.975_482_499_999_999_9);
-    let ic3_11: Lanes = ir4_11 + t20 + Lanes::splat(0.247_000_821_125);
-    let ic3_22: Lanes = ic4_33 + t20 + t23 + Lanes::splat(0.170_495_933_624_999_98);
-    let ic3_23: Lanes = ir4_23 - Lanes::splat(0.15005) * hc4z
-        - Lanes::splat(0.055_154_4);
-    let ic3_33: Lanes = ir4_33 + t23 + Lanes::splat(0.110_035_112_5);
-    let hr3x: Lanes = c3 * hc3x - s3 * hc3y;
-    let hr3y: Lanes = s3 * hc3x + c3 * hc3y;
-    let t24: Lanes = c3 * ic3_11 - s3 * t22;
-    let t25: Lanes = c3 * ic3_12 - s3 * ic3_22;
-    let ir3_13: Lanes = c3 * ic3_13 - s3 * ic3_23;
-    let t26: Lanes = s3 * ic3_11 + c3 * t22;
-    let t27: Lanes = s3 * ic3_12 + c3 * ic3_22;
-    let ir3_23: Lanes = s3 * ic3_13 + c3 * ic3_23;
-    let ir3_11: Lanes = c3 * t24 - s3 * t25;
-    let ir3_12: Lanes = s3 * t24 + c3 * t25;
-    let ir3_22: Lanes = s3 * t26 + c3 * t27;
-    let t28: Lanes = -Lanes::splat(0.4318) * hr3y;
-    let t29: Lanes = Lanes::splat(0.8636) * hr3x;
-    let ic2_11: Lanes = ir3_11 + Lanes::splat(1.031_185_149_999_999_8);
-    let ic2_12: Lanes = ir3_12 + t28 - Lanes::splat(0.007_099_2);
-    let ic2_13: Lanes = ir3_13 - Lanes::splat(0.4318) * hc3z - Lanes::splat(0.269_178);
-    let ic2_22: Lanes = ir3_22 + t29 + Lanes::splat(2.633_046_352);
-    let ic2_23: Lanes = ir3_23 - Lanes::splat(0.023_751);
-    let ic2_33: Lanes = ic3_33 + t29 + Lanes::splat(1.748_114_002);
-    let m12: Lanes = s2 * ic2_13 + c2 * ic2_23;
-    let ir2_33: Lanes = s2
-        * (s2 * ic2_11 + c2 * (c3 * t26 - s3 * t27 + t28 - Lanes::splat(0.007_099_2)))
-        + c2 * (s2 * ic2_12 + c2 * ic2_22);
-    let ic1_33: Lanes = ir2_33 + Lanes::splat(0.35);
-    let m23: Lanes = ic3_33 + Lanes::splat(0.4318) * hr3x;
-    let m13: Lanes = s2 * ir3_13 + c2 * ir3_23;
-    let n4at3y: Lanes = ic4_33 + Lanes::splat(0.15005) * hr4z
-        - Lanes::splat(0.0203) * f4at3z;
-    let f4at2y: Lanes = s3 * hr4z;
-    let n4at2x: Lanes = c3 * ir4_12 - s3 * n4at3y;
-    let n4at2y: Lanes = s3 * ir4_12 + c3 * n4at3y - Lanes::splat(0.4318) * f4at3z;
-    let m24: Lanes = m34 + Lanes::splat(0.4318) * f4at2y;
-    let m14: Lanes = s2 * n4at2x + c2 * n4at2y;
-    let n5at4y: Lanes = -ic5_33 - Lanes::splat(0.001_243_583_999_999_999_8) * c5;
-    let t30: Lanes = c4 * hr5z;
-    let f5at3z: Lanes = s4 * hr5z;
-    let n5at3x: Lanes = t17 - s4 * n5at4y
-        + Lanes::splat(0.000_432_143_999_999_999_9) * s5;
-    let n5at3y: Lanes = m45 - Lanes::splat(0.15005) * t30
-        - Lanes::splat(0.0203) * f5at3z;
-    let m35: Lanes = -t19 - c4 * n5at4y
-        - Lanes::splat(0.000_058_463_999_999_999_99) * s5;
-    let f5at2y: Lanes = -s3 * t30 - c3 * t6;
-    let n5at2x: Lanes = c3 * n5at3x - s3 * n5at3y;
-    let n5at2y: Lanes = s3 * n5at3x + c3 * n5at3y - Lanes::splat(0.4318) * f5at3z;
-    let m25: Lanes = m35 + Lanes::splat(0.4318) * f5at2y;
-    let m15: Lanes = s2 * n5at2x + c2 * n5at2y;
-    let t31: Lanes = Lanes::splat(0.00004) * s5;
-    let m46: Lanes = Lanes::splat(0.00004) * c5;
-    let t32: Lanes = c4 * t31;
-    let m36: Lanes = s4 * t31;
-    let n6at2x: Lanes = -c3 * t32 - s3 * m46;
-    let n6at2y: Lanes = c3 * m46 - s3 * t32;
-    let m16: Lanes = s2 * n6at2x + c2 * n6at2y;
-    let m11: Lanes = ic1_33 + Lanes::splat(0.784_029_968_642);
-    let m22: Lanes = ic2_33 + Lanes::splat(2.324_814_845);
-    let m33: Lanes = ic3_33 + Lanes::splat(0.576_873_331_938_000_1);
-    let m44: Lanes = ic4_33 + Lanes::splat(0.190_790_626_123_68);
-    let m55: Lanes = ic5_33 + Lanes::splat(0.170_706_291_657_000_02);
     let w2x: Lanes = s2 * qd[0];
     let w2y: Lanes = c2 * qd[0];
     let a2x: Lanes = Lanes::splat(9.81) * s2;
     let a2y: Lanes = Lanes::splat(9.81) * c2;
     let dw2x: Lanes = qd[1] * w2y;
-    let t33: Lanes = qd[1] * w2x;
-    let t34: Lanes = w2x * w2x;
-    let t35: Lanes = w2y * w2y;
-    let t36: Lanes = qd[1] * qd[1];
-    let t37: Lanes = t35 + t36;
+    let t1: Lanes = qd[1] * w2x;
+    let t2: Lanes = w2x * w2x;
+    let t3: Lanes = w2y * w2y;
+    let t4: Lanes = qd[1] * qd[1];
+    let t5: Lanes = t3 + t4;
     let u2_12: Lanes = w2x * w2y;
-    let t38: Lanes = a2x - Lanes::splat(0.4318) * t37;
-    let t39: Lanes = a2y + Lanes::splat(0.4318) * u2_12;
-    let a3z: Lanes = Lanes::splat(0.8636) * t33;
+    let t6: Lanes = a2x - Lanes::splat(0.4318) * t5;
+    let t7: Lanes = a2y + Lanes::splat(0.4318) * u2_12;
+    let a3z: Lanes = Lanes::splat(0.8636) * t1;
     let w3x: Lanes = c3 * w2x + s3 * w2y;
     let w3y: Lanes = c3 * w2y - s3 * w2x;
-    let a3x: Lanes = c3 * t38 + s3 * t39;
-    let a3y: Lanes = c3 * t39 - s3 * t38;
+    let a3x: Lanes = c3 * t6 + s3 * t7;
+    let a3y: Lanes = c3 * t7 - s3 * t6;
     let w3z: Lanes = qd[1] + qd[2];
-    let dw3x: Lanes = c3 * dw2x - s3 * t33 + qd[2] * w3y;
-    let dw3y: Lanes = -s3 * dw2x - c3 * t33 - qd[2] * w3x;
-    let t40: Lanes = w3x * w3x;
-    let t41: Lanes = w3y * w3y;
-    let t42: Lanes = w3z * w3z;
+    let dw3x: Lanes = c3 * dw2x - s3 * t1 + qd[2] * w3y;
+    let dw3y: Lanes = -s3 * dw2x - c3 * t1 - qd[2] * w3x;
+    let t8: Lanes = w3x * w3x;
+    let t9: Lanes = w3y * w3y;
+    let t10: Lanes = w3z * w3z;
     let u3_12: Lanes = w3x * w3y;
-    let t43: Lanes = w3x * w3z;
-    let u3_13: Lanes = dw3y + t43;
-    let t44: Lanes = w3y * w3z;
-    let u3_23: Lanes = t44 - dw3x;
-    let u3_31: Lanes = t43 - dw3y;
-    let u3_32: Lanes = dw3x + t44;
-    let t45: Lanes = t40 + t41;
-    let t46: Lanes = a3x - Lanes::splat(0.0203) * (t41 + t42)
+    let t11: Lanes = w3x * w3z;
+    let u3_13: Lanes = dw3y + t11;
+    let t12: Lanes = w3y * w3z;
+    let u3_23: Lanes = t12 - dw3x;
+    let u3_31: Lanes = t11 - dw3y;
+    let u3_32: Lanes = dw3x + t12;
+    let t13: Lanes = t8 + t9;
+    let t14: Lanes = a3x - Lanes::splat(0.0203) * (t9 + t10)
         + Lanes::splat(0.15005) * u3_13;
     let a4z: Lanes = a3y + Lanes::splat(0.0203) * u3_12 + Lanes::splat(0.15005) * u3_23;
-    let t47: Lanes = a3z + Lanes::splat(0.0203) * u3_31 - Lanes::splat(0.15005) * t45;
+    let t15: Lanes = a3z + Lanes::splat(0.0203) * u3_31 - Lanes::splat(0.15005) * t13;
     let w4x: Lanes = c4 * w3x - s4 * w3z;
     let w4y: Lanes = -s4 * w3x - c4 * w3z;
-    let a4x: Lanes = c4 * t46 - s4 * t47;
-    let a4y: Lanes = -s4 * t46 - c4 * t47;
+    let a4x: Lanes = c4 * t14 - s4 * t15;
+    let a4y: Lanes = -s4 * t14 - c4 * t15;
     let w4z: Lanes = qd[3] + w3y;
     let dw4x: Lanes = c4 * dw3x + qd[3] * w4y;
     let dw4y: Lanes = -s4 * dw3x - qd[3] * w4x;
     let u4_13: Lanes = dw4y + w4x * w4z;
     let u4_23: Lanes = w4y * w4z - dw4x;
-    let t48: Lanes = w4x * w4x + w4y * w4y;
-    let t49: Lanes = a4x + Lanes::splat(0.4318) * u4_13;
-    let t50: Lanes = a4y + Lanes::splat(0.4318) * u4_23;
-    let t51: Lanes = a4z - Lanes::splat(0.4318) * t48;
+    let t16: Lanes = w4x * w4x + w4y * w4y;
+    let t17: Lanes = a4x + Lanes::splat(0.4318) * u4_13;
+    let t18: Lanes = a4y + Lanes::splat(0.4318) * u4_23;
+    let t19: Lanes = a4z - Lanes::splat(0.4318) * t16;
     let w5x: Lanes = c5 * w4x + s5 * w4z;
     let w5y: Lanes = c5 * w4z - s5 * w4x;
-    let a5x: Lanes = c5 * t49 + s5 * t51;
-    let a5y: Lanes = c5 * t51 - s5 * t49;
+    let a5x: Lanes = c5 * t17 + s5 * t19;
+    let a5y: Lanes = c5 * t19 - s5 * t17;
     let w5z: Lanes = qd[4] - w4y;
     let dw5x: Lanes = c5 * dw4x + s5 * dw3y + qd[4] * w5y;
     let dw5y: Lanes = c5 * dw3y - s5 * dw4x - qd[4] * w5x;
     let w6x: Lanes = c6 * w5x - s6 * w5z;
     let w6y: Lanes = -s6 * w5x - c6 * w5z;
-    let a6x: Lanes = c6 * a5x + s6 * t50;
-    let a6y: Lanes = c6 * t50 - s6 * a5x;
+    let a6x: Lanes = c6 * a5x + s6 * t18;
+    let a6y: Lanes = c6 * t18 - s6 * a5x;
     let w6z: Lanes = qd[5] + w5y;
     let dw6x: Lanes = c6 * dw5x + s6 * dw4y + qd[5] * w6y;
     let dw6y: Lanes = c6 * dw4y - s6 * dw5x - qd[5] * w6x;
@@ -3857,56 +3741,56 @@ fn forward_dynamics_lanes(
     let iw5z: Lanes = Lanes::splat(0.0004) * w5z;
     let f5x: Lanes = c6 * f6x - s6 * f6y + Lanes::splat(0.34) * a5x;
     let f5y: Lanes = f6z + Lanes::splat(0.34) * a5y;
-    let f5z: Lanes = -(s6 * f6x + c6 * f6y) - Lanes::splat(0.34) * t50;
+    let f5z: Lanes = -(s6 * f6x + c6 * f6y) - Lanes::splat(0.34) * t18;
     let n5x: Lanes = c6 * n6x - s6 * n6y + idw5x + w5y * iw5z - w5z * iw5y;
     let n5y: Lanes = n6z + idw5y + w5z * iw5x - w5x * iw5z;
     let n5z: Lanes = w5x * iw5y - w5y * iw5x + idw5z - (s6 * n6x + c6 * n6y);
-    let t52: Lanes = c5 * f5x - s5 * f5y;
+    let t20: Lanes = c5 * f5x - s5 * f5y;
     let ac4x: Lanes = a4x + Lanes::splat(0.450_800_000_000_000_03) * u4_13;
     let ac4y: Lanes = a4y + Lanes::splat(0.450_800_000_000_000_03) * u4_23;
-    let ac4z: Lanes = a4z - Lanes::splat(0.450_800_000_000_000_03) * t48;
+    let ac4z: Lanes = a4z - Lanes::splat(0.450_800_000_000_000_03) * t16;
     let idw4x: Lanes = Lanes::splat(0.0018) * dw4x;
     let idw4y: Lanes = Lanes::splat(0.0018) * dw4y;
     let idw4z: Lanes = Lanes::splat(0.0013) * dw3y;
     let iw4x: Lanes = Lanes::splat(0.0018) * w4x;
     let iw4y: Lanes = Lanes::splat(0.0018) * w4y;
     let iw4z: Lanes = Lanes::splat(0.0013) * w4z;
-    let f4x: Lanes = t52 + Lanes::splat(0.82) * ac4x;
+    let f4x: Lanes = t20 + Lanes::splat(0.82) * ac4x;
     let f4y: Lanes = Lanes::splat(0.82) * ac4y - f5z;
     let f4z: Lanes = s5 * f5x + c5 * f5y + Lanes::splat(0.82) * ac4z;
     let n4x: Lanes = c5 * n5x - s5 * n5y + Lanes::splat(0.4318) * f5z + idw4x
         + w4y * iw4z - w4z * iw4y - Lanes::splat(0.369_656) * ac4y;
-    let n4y: Lanes = Lanes::splat(0.4318) * t52 - n5z + idw4y + w4z * iw4x - w4x * iw4z
+    let n4y: Lanes = Lanes::splat(0.4318) * t20 - n5z + idw4y + w4z * iw4x - w4x * iw4z
         + Lanes::splat(0.369_656) * ac4x;
     let n4z: Lanes = s5 * n5x + c5 * n5y + idw4z + w4x * iw4y - w4y * iw4x;
-    let t53: Lanes = c4 * f4x - s4 * f4y;
-    let t54: Lanes = s4 * f4x + c4 * f4y;
+    let t21: Lanes = c4 * f4x - s4 * f4y;
+    let t22: Lanes = s4 * f4x + c4 * f4y;
     let ac3x: Lanes = a3x + Lanes::splat(0.07) * u3_12 + Lanes::splat(0.16415) * u3_13;
-    let ac3y: Lanes = a3y - Lanes::splat(0.07) * (t40 + t42)
+    let ac3y: Lanes = a3y - Lanes::splat(0.07) * (t8 + t10)
         + Lanes::splat(0.16415) * u3_23;
-    let ac3z: Lanes = a3z + Lanes::splat(0.07) * u3_32 - Lanes::splat(0.16415) * t45;
+    let ac3z: Lanes = a3z + Lanes::splat(0.07) * u3_32 - Lanes::splat(0.16415) * t13;
     let idw3x: Lanes = Lanes::splat(0.066) * dw3x;
     let idw3y: Lanes = Lanes::splat(0.0125) * dw3y;
     let iw3x: Lanes = Lanes::splat(0.066) * w3x;
     let iw3y: Lanes = Lanes::splat(0.0125) * w3y;
     let iw3z: Lanes = Lanes::splat(0.086) * w3z;
-    let f3x: Lanes = t53 + Lanes::splat(4.8) * ac3x;
+    let f3x: Lanes = t21 + Lanes::splat(4.8) * ac3x;
     let f3y: Lanes = f4z + Lanes::splat(4.8) * ac3y;
-    let f3z: Lanes = Lanes::splat(4.8) * ac3z - t54;
+    let f3z: Lanes = Lanes::splat(4.8) * ac3z - t22;
     let n3x: Lanes = c4 * n4x - s4 * n4y - Lanes::splat(0.15005) * f4z + idw3x
         + w3y * iw3z - w3z * iw3y + Lanes::splat(0.336) * ac3z
         - Lanes::splat(0.78792) * ac3y;
-    let n3y: Lanes = n4z + Lanes::splat(0.15005) * t53 + Lanes::splat(0.0203) * t54
+    let n3y: Lanes = n4z + Lanes::splat(0.15005) * t21 + Lanes::splat(0.0203) * t22
         + idw3y + w3z * iw3x - w3x * iw3z + Lanes::splat(0.78792) * ac3x;
     let n3z: Lanes = Lanes::splat(0.0203) * f4z - (s4 * n4x + c4 * n4y) + w3x * iw3y
         - w3y * iw3x - Lanes::splat(0.336) * ac3x;
-    let ac2x: Lanes = a2x - Lanes::splat(0.068) * t37 + Lanes::splat(0.006) * u2_12;
+    let ac2x: Lanes = a2x - Lanes::splat(0.068) * t5 + Lanes::splat(0.006) * u2_12;
     let ac2y: Lanes = a2y + Lanes::splat(0.068) * u2_12
-        - Lanes::splat(0.006) * (t34 + t36);
-    let ac2z: Lanes = Lanes::splat(0.136) * t33 + Lanes::splat(0.012) * dw2x
-        - Lanes::splat(0.2275) * (t34 + t35);
+        - Lanes::splat(0.006) * (t2 + t4);
+    let ac2z: Lanes = Lanes::splat(0.136) * t1 + Lanes::splat(0.012) * dw2x
+        - Lanes::splat(0.2275) * (t2 + t3);
     let idw2x: Lanes = Lanes::splat(0.13) * dw2x;
-    let idw2y: Lanes = -Lanes::splat(0.524) * t33;
+    let idw2y: Lanes = -Lanes::splat(0.524) * t1;
     let iw2x: Lanes = Lanes::splat(0.13) * w2x;
     let iw2y: Lanes = Lanes::splat(0.524) * w2y;
     let iw2z: Lanes = Lanes::splat(0.539) * qd[1];
@@ -3930,6 +3814,122 @@ fn forward_dynamics_lanes(
         + Lanes::splat(0.854_445_24) * Real::signum0(qd[4]) + n5z;
     let tau6: Lanes = Lanes::splat(0.215_823_253_273_2) * qd[5]
         + Lanes::splat(0.554_439_78) * Real::signum0(qd[5]) + n6z;
+    let t23: Lanes = Lanes::splat(0.000_242_16) * c6;
+    let t24: Lanes = Lanes::splat(0.000_242_16) * s6;
+    let ir6_11: Lanes = c6 * t23 + s6 * t24;
+    let t25: Lanes = s6 * t23;
+    let t26: Lanes = c6 * t24;
+    let ir6_13: Lanes = t26 - t25;
+    let t27: Lanes = t25 - t26;
+    let ic5_11: Lanes = ir6_11 + Lanes::splat(0.0003);
+    let ic5_33: Lanes = ir6_11 + Lanes::splat(0.0004);
+    let t28: Lanes = Lanes::splat(0.002_879_999_999_999_999_7) * s5;
+    let hr5z: Lanes = Lanes::splat(0.002_879_999_999_999_999_7) * c5;
+    let t29: Lanes = c5 * ic5_11;
+    let t30: Lanes = Lanes::splat(0.000_339_999_999_999_999_97) * s5;
+    let n5at4x: Lanes = c5 * ir6_13;
+    let t31: Lanes = s5 * ic5_11;
+    let t32: Lanes = Lanes::splat(0.000_339_999_999_999_999_97) * c5;
+    let m45: Lanes = s5 * ir6_13;
+    let ir5_11: Lanes = c5 * t29 + s5 * t30;
+    let ir5_13: Lanes = s5 * t29 - c5 * t30;
+    let t33: Lanes = c5 * t27;
+    let t34: Lanes = s5 * t27;
+    let ir5_33: Lanes = s5 * t31 + c5 * t32;
+    let t35: Lanes = Lanes::splat(0.002_487_167_999_999_999_7) * c5;
+    let t36: Lanes = Lanes::splat(0.001_243_583_999_999_999_8) * s5;
+    let ic4_13: Lanes = ir5_13 + t36;
+    let t37: Lanes = c5 * t31 - s5 * t32 + t36;
+    let hc4z: Lanes = hr5z + Lanes::splat(0.55533);
+    let ic4_11: Lanes = ir5_11 + t35 + Lanes::splat(0.248_614_958_000_000_02);
+    let ic4_22: Lanes = ic5_33 + t35 + Lanes::splat(0.248_614_958_000_000_02);
+    let ic4_33: Lanes = ir5_33 + Lanes::splat(0.0013);
+    let f4at3z: Lanes = c4 * t28;
+    let hr4z: Lanes = s4 * t28;
+    let hc3x: Lanes = Lanes::splat(0.025_374_999_999_999_998) - f4at3z;
+    let t38: Lanes = c4 * ic4_11 + s4 * t33;
+    let t39: Lanes = c4 * n5at4x;
+    let t40: Lanes = -t39 - s4 * ic4_22;
+    let ir4_12: Lanes = c4 * ic4_13 + s4 * t34;
+    let t41: Lanes = s4 * n5at4x;
+    let m34: Lanes = c4 * t34 - s4 * ic4_13;
+    let ir4_11: Lanes = c4 * t38 - s4 * t40;
+    let ir4_13: Lanes = -s4 * t38 - c4 * t40;
+    let ir4_23: Lanes = c4 * m45 - s4 * t37;
+    let ir4_33: Lanes = -s4 * (c4 * t33 - s4 * ic4_11) - c4 * (t41 - c4 * ic4_22);
+    let t42: Lanes = Lanes::splat(0.3001) * hr4z;
+    let t43: Lanes = -Lanes::splat(0.0203) * hc4z;
+    let ic3_12: Lanes = ir4_12 + t43;
+    let ic3_13: Lanes = ir4_13 + Lanes::splat(0.15005) * f4at3z
+        - Lanes::splat(0.0203) * hr4z - Lanes::splat(0.003_807_518_749_999_999_4);
+    let t44: Lanes = c4 * t37 + s4 * m45 + t43;
+    let t45: Lanes = -Lanes::splat(0.0406) * f4at3z;
+    let hc3y: Lanes = hc4z + Lanes::splat(0.336);
+    let hc3z: Lanes = hr4z + Lanes::splat(0.975_482_499_999_999_9);
+    let ic3_11: Lanes = ir4_11 + t42 + Lanes::splat(0.247_000_821_125);
+    let ic3_22: Lanes = ic4_33 + t42 + t45 + Lanes::splat(0.170_495_933_624_999_98);
+    let ic3_23: Lanes = ir4_23 - Lanes::splat(0.15005) * hc4z
+        - Lanes::splat(0.055_154_4);
+    let ic3_33: Lanes = ir4_33 + t45 + Lanes::splat(0.110_035_112_5);
+    let hr3x: Lanes = c3 * hc3x - s3 * hc3y;
+    let hr3y: Lanes = s3 * hc3x + c3 * hc3y;
+    let t46: Lanes = c3 * ic3_11 - s3 * t44;
+    let t47: Lanes = c3 * ic3_12 - s3 * ic3_22;
+    let ir3_13: Lanes = c3 * ic3_13 - s3 * ic3_23;
+    let t48: Lanes = s3 * ic3_11 + c3 * t44;
+    let t49: Lanes = s3 * ic3_12 + c3 * ic3_22;
+    let ir3_23: Lanes = s3 * ic3_13 + c3 * ic3_23;
+    let ir3_11: Lanes = c3 * t46 - s3 * t47;
+    let ir3_12: Lanes = s3 * t46 + c3 * t47;
+    let ir3_22: Lanes = s3 * t48 + c3 * t49;
+    let t50: Lanes = -Lanes::splat(0.4318) * hr3y;
+    let t51: Lanes = Lanes::splat(0.8636) * hr3x;
+    let ic2_11: Lanes = ir3_11 + Lanes::splat(1.031_185_149_999_999_8);
+    let ic2_12: Lanes = ir3_12 + t50 - Lanes::splat(0.007_099_2);
+    let ic2_13: Lanes = ir3_13 - Lanes::splat(0.4318) * hc3z - Lanes::splat(0.269_178);
+    let ic2_22: Lanes = ir3_22 + t51 + Lanes::splat(2.633_046_352);
+    let ic2_23: Lanes = ir3_23 - Lanes::splat(0.023_751);
+    let ic2_33: Lanes = ic3_33 + t51 + Lanes::splat(1.748_114_002);
+    let m12: Lanes = s2 * ic2_13 + c2 * ic2_23;
+    let ir2_33: Lanes = s2
+        * (s2 * ic2_11 + c2 * (c3 * t48 - s3 * t49 + t50 - Lanes::splat(0.007_099_2)))
+        + c2 * (s2 * ic2_12 + c2 * ic2_22);
+    let ic1_33: Lanes = ir2_33 + Lanes::splat(0.35);
+    let m23: Lanes = ic3_33 + Lanes::splat(0.4318) * hr3x;
+    let m13: Lanes = s2 * ir3_13 + c2 * ir3_23;
+    let n4at3y: Lanes = ic4_33 + Lanes::splat(0.15005) * hr4z
+        - Lanes::splat(0.0203) * f4at3z;
+    let f4at2y: Lanes = s3 * hr4z;
+    let n4at2x: Lanes = c3 * ir4_12 - s3 * n4at3y;
+    let n4at2y: Lanes = s3 * ir4_12 + c3 * n4at3y - Lanes::splat(0.4318) * f4at3z;
+    let m24: Lanes = m34 + Lanes::splat(0.4318) * f4at2y;
+    let m14: Lanes = s2 * n4at2x + c2 * n4at2y;
+    let n5at4y: Lanes = -ic5_33 - Lanes::splat(0.001_243_583_999_999_999_8) * c5;
+    let t52: Lanes = c4 * hr5z;
+    let f5at3z: Lanes = s4 * hr5z;
+    let n5at3x: Lanes = t39 - s4 * n5at4y
+        + Lanes::splat(0.000_432_143_999_999_999_9) * s5;
+    let n5at3y: Lanes = m45 - Lanes::splat(0.15005) * t52
+        - Lanes::splat(0.0203) * f5at3z;
+    let m35: Lanes = -t41 - c4 * n5at4y
+        - Lanes::splat(0.000_058_463_999_999_999_99) * s5;
+    let f5at2y: Lanes = -s3 * t52 - c3 * t28;
+    let n5at2x: Lanes = c3 * n5at3x - s3 * n5at3y;
+    let n5at2y: Lanes = s3 * n5at3x + c3 * n5at3y - Lanes::splat(0.4318) * f5at3z;
+    let m25: Lanes = m35 + Lanes::splat(0.4318) * f5at2y;
+    let m15: Lanes = s2 * n5at2x + c2 * n5at2y;
+    let t53: Lanes = Lanes::splat(0.00004) * s5;
+    let m46: Lanes = Lanes::splat(0.00004) * c5;
+    let t54: Lanes = c4 * t53;
+    let m36: Lanes = s4 * t53;
+    let n6at2x: Lanes = -c3 * t54 - s3 * m46;
+    let n6at2y: Lanes = c3 * m46 - s3 * t54;
+    let m16: Lanes = s2 * n6at2x + c2 * n6at2y;
+    let m11: Lanes = ic1_33 + Lanes::splat(0.784_029_968_642);
+    let m22: Lanes = ic2_33 + Lanes::splat(2.324_814_845);
+    let m33: Lanes = ic3_33 + Lanes::splat(0.576_873_331_938_000_1);
+    let m44: Lanes = ic4_33 + Lanes::splat(0.190_790_626_123_68);
+    let m55: Lanes = ic5_33 + Lanes::splat(0.170_706_291_657_000_02);
     let inv_d1: Lanes = Lanes::splat(1.0) / m11;
     let l21: Lanes = m12 * inv_d1;
     let l31: Lanes = m13 * inv_d1;
@@ -4002,19 +4002,20 @@ pub fn forward_dynamics_batch(
 
 /// The derivatives of `forward_dynamics` under torques `τ`: `(∂q̈/∂q, ∂q̈/∂q̇, M⁻¹)`, row `i`, column `j` the derivative of `q̈ᵢ` by `qⱼ` (by `q̇ⱼ`, by `τⱼ`): 1/s², 1/s and 1/(kg·m²) for revolute joints.
 ///
-/// What a linearisation of `ẋ = f(x, τ)`, `x = [q; q̇]`, needs: `A = [[0, I], [∂q̈/∂q, ∂q̈/∂q̇]]`, `B = [[0], [M⁻¹]]`. They equal `−M⁻¹ ∂τ/∂q` and `−M⁻¹ ∂τ/∂q̇` at `q̈ = forward_dynamics(q, q̇, τ)`. Coulomb friction adds nothing, as for `inverse_dynamics_derivatives`. Exact: the `LDLᵀ` solve's own expression graph, differentiated.
+/// What a linearisation of `ẋ = f(x, τ)`, `x = [q; q̇]`, needs: `A = [[0, I], [∂q̈/∂q, ∂q̈/∂q̇]]`, `B = [[0], [M⁻¹]]`. Coulomb friction adds nothing, as for `inverse_dynamics_derivatives`. Exact: `∂q̈/∂x = −M⁻¹ ∂τ/∂x` at `q̈ = forward_dynamics(q, q̇, τ)` (`τ(q, q̇, q̈(q, q̇, τ))` is `τ` itself), with `∂τ/∂x` the torques' graph differentiated at those accelerations held fixed, and `M⁻¹` applied by the factors `M = L D Lᵀ` that forward dynamics computes.
 ///
 /// Steps:
-/// 1. Each joint frame in the one before it: its placement, then its joint's motion.
-/// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
-/// 3. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
-/// 4. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
-/// 5. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
-/// 6. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
-/// 7. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
-/// 8. `∂q̈/∂qⱼ`, `∂q̈/∂q̇ⱼ`, `∂q̈/∂τⱼ` by differentiating the solve's graph, each derivative named after what it differentiates (`dqdd1_dq2`, `dz2_dtau1`).
+/// 1. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
+/// 2. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 3. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
+/// 4. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
+/// 5. Each joint frame in the one before it: its placement, then its joint's motion.
+/// 6. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
+/// 7. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
+/// 8. `∂τ/∂qⱼ`, `∂τ/∂q̇ⱼ` of the torques at those accelerations (`dtau1_dq2`, `dtau1_dqd2`).
+/// 9. Each column of `∂q̈/∂q`, `∂q̈/∂q̇` and `M⁻¹` by the same factors: `M x = −∂τ/∂xⱼ`, `M x = eⱼ` (`dqdd1_dq2`, `dqdd1_dtau2`).
 ///
-/// Computed in the unrolled Newton–Euler (3558 mul, 2464 add, 30 div, 5 trig).
+/// Computed in the unrolled Newton–Euler (2492 mul, 1955 add, 6 div, 5 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -4035,295 +4036,99 @@ pub fn forward_dynamics_derivatives(
         q[4],
         q[5],
     ]);
-    let t1: f64 = 0.000_242_16 * c6;
-    let t2: f64 = 0.000_242_16 * s6;
-    let ir6_11: f64 = c6 * t1 + s6 * t2;
-    let t3: f64 = s6 * t1;
-    let t4: f64 = c6 * t2;
-    let ir6_13: f64 = t4 - t3;
-    let t5: f64 = t3 - t4;
-    let ic5_11: f64 = ir6_11 + 0.0003;
-    let ic5_33: f64 = ir6_11 + 0.0004;
-    let t6: f64 = 0.002_879_999_999_999_999_7 * s5;
-    let hr5z: f64 = 0.002_879_999_999_999_999_7 * c5;
-    let t7: f64 = c5 * ic5_11;
-    let t8: f64 = 0.000_339_999_999_999_999_97 * s5;
-    let n5at4x: f64 = c5 * ir6_13;
-    let t9: f64 = s5 * ic5_11;
-    let t10: f64 = 0.000_339_999_999_999_999_97 * c5;
-    let m45: f64 = s5 * ir6_13;
-    let t11: f64 = c5 * t7;
-    let t12: f64 = s5 * t8;
-    let ir5_11: f64 = t11 + t12;
-    let t13: f64 = s5 * t7;
-    let t14: f64 = c5 * t8;
-    let ir5_13: f64 = t13 - t14;
-    let t15: f64 = c5 * t5;
-    let t16: f64 = s5 * t5;
-    let t17: f64 = c5 * t9;
-    let t18: f64 = s5 * t10;
-    let t19: f64 = s5 * t9;
-    let t20: f64 = c5 * t10;
-    let ir5_33: f64 = t19 + t20;
-    let t21: f64 = 0.002_487_167_999_999_999_7 * c5;
-    let dn5at4y_dq5: f64 = 0.001_243_583_999_999_999_8 * s5;
-    let ic4_13: f64 = ir5_13 + dn5at4y_dq5;
-    let t22: f64 = t17 - t18 + dn5at4y_dq5;
-    let hc4z: f64 = hr5z + 0.55533;
-    let ic4_11: f64 = ir5_11 + t21 + 0.248_614_958_000_000_02;
-    let ic4_22: f64 = ic5_33 + t21 + 0.248_614_958_000_000_02;
-    let ic4_33: f64 = ir5_33 + 0.0013;
-    let f4at3z: f64 = c4 * t6;
-    let hr4z: f64 = s4 * t6;
-    let hc3x: f64 = 0.025_374_999_999_999_998 - f4at3z;
-    let t23: f64 = c4 * ic4_11;
-    let t24: f64 = s4 * t15;
-    let t25: f64 = t23 + t24;
-    let t26: f64 = c4 * n5at4x;
-    let t27: f64 = s4 * ic4_22;
-    let t28: f64 = -t26 - t27;
-    let t29: f64 = c4 * ic4_13;
-    let t30: f64 = s4 * t16;
-    let ir4_12: f64 = t29 + t30;
-    let t31: f64 = c4 * t15;
-    let t32: f64 = t31 - s4 * ic4_11;
-    let t33: f64 = s4 * n5at4x;
-    let t34: f64 = t33 - c4 * ic4_22;
-    let t35: f64 = c4 * t16;
-    let m34: f64 = t35 - s4 * ic4_13;
-    let t36: f64 = c4 * t25;
-    let t37: f64 = -s4 * t28;
-    let ir4_11: f64 = t36 + t37;
-    let t38: f64 = -s4 * t25;
-    let t39: f64 = c4 * t28;
-    let ir4_13: f64 = t38 - t39;
-    let t40: f64 = c4 * t22;
-    let t41: f64 = s4 * m45;
-    let t42: f64 = c4 * m45;
-    let ir4_23: f64 = t42 - s4 * t22;
-    let t43: f64 = c4 * t32;
-    let t44: f64 = s4 * t34;
-    let t45: f64 = s4 * t32;
-    let t46: f64 = c4 * t34;
-    let ir4_33: f64 = -t45 - t46;
-    let t47: f64 = 0.3001 * hr4z;
-    let t48: f64 = -0.0203 * hc4z;
-    let ic3_12: f64 = ir4_12 + t48;
-    let t49: f64 = 0.15005 * f4at3z;
-    let t50: f64 = 0.0203 * hr4z;
-    let ic3_13: f64 = ir4_13 + t49 - t50 - 0.003_807_518_749_999_999_4;
-    let t51: f64 = t40 + t41 + t48;
-    let t52: f64 = -0.0406 * f4at3z;
-    let hc3y: f64 = hc4z + 0.336;
-    let hc3z: f64 = hr4z + 0.975_482_499_999_999_9;
-    let ic3_11: f64 = ir4_11 + t47 + 0.247_000_821_125;
-    let ic3_22: f64 = ic4_33 + t47 + t52 + 0.170_495_933_624_999_98;
-    let ic3_23: f64 = ir4_23 - 0.15005 * hc4z - 0.055_154_4;
-    let ic3_33: f64 = ir4_33 + t52 + 0.110_035_112_5;
-    let hr3x: f64 = c3 * hc3x - s3 * hc3y;
-    let t53: f64 = s3 * hc3x;
-    let t54: f64 = c3 * hc3y;
-    let hr3y: f64 = t53 + t54;
-    let t55: f64 = c3 * ic3_11 - s3 * t51;
-    let t56: f64 = c3 * ic3_12 - s3 * ic3_22;
-    let ir3_13: f64 = c3 * ic3_13 - s3 * ic3_23;
-    let t57: f64 = s3 * ic3_11;
-    let t58: f64 = c3 * t51;
-    let t59: f64 = t57 + t58;
-    let t60: f64 = s3 * ic3_12;
-    let t61: f64 = c3 * ic3_22;
-    let t62: f64 = t60 + t61;
-    let t63: f64 = s3 * ic3_13;
-    let t64: f64 = c3 * ic3_23;
-    let ir3_23: f64 = t63 + t64;
-    let t65: f64 = c3 * t55;
-    let t66: f64 = s3 * t56;
-    let ir3_11: f64 = t65 - t66;
-    let t67: f64 = s3 * t55;
-    let t68: f64 = c3 * t56;
-    let ir3_12: f64 = t67 + t68;
-    let t69: f64 = c3 * t59;
-    let t70: f64 = -s3 * t62;
-    let t71: f64 = s3 * t59;
-    let t72: f64 = c3 * t62;
-    let ir3_22: f64 = t71 + t72;
-    let t73: f64 = -0.4318 * hr3y;
-    let t74: f64 = 0.8636 * hr3x;
-    let ic2_11: f64 = ir3_11 + 1.031_185_149_999_999_8;
-    let ic2_12: f64 = ir3_12 + t73 - 0.007_099_2;
-    let ic2_13: f64 = ir3_13 - 0.4318 * hc3z - 0.269_178;
-    let t75: f64 = t69 + t70 + t73 - 0.007_099_2;
-    let ic2_22: f64 = ir3_22 + t74 + 2.633_046_352;
-    let ic2_23: f64 = ir3_23 - 0.023_751;
-    let ic2_33: f64 = ic3_33 + t74 + 1.748_114_002;
-    let n2at1x: f64 = c2 * ic2_13 - s2 * ic2_23;
-    let t76: f64 = s2 * ic2_11 + c2 * t75;
-    let t77: f64 = s2 * ic2_12 + c2 * ic2_22;
-    let m12: f64 = s2 * ic2_13 + c2 * ic2_23;
-    let ir2_33: f64 = s2 * t76 + c2 * t77;
-    let ic1_33: f64 = ir2_33 + 0.35;
-    let f3at2x: f64 = -t53 - t54;
-    let t78: f64 = 0.4318 * hr3x;
-    let m23: f64 = ic3_33 + t78;
-    let t79: f64 = c2 * ir3_13;
-    let n3at1x: f64 = t79 - s2 * ir3_23;
-    let m13: f64 = s2 * ir3_13 + c2 * ir3_23;
-    let t80: f64 = 0.15005 * hr4z;
-    let t81: f64 = -0.0203 * f4at3z;
-    let n4at3y: f64 = ic4_33 + t80 + t81;
-    let f4at2x: f64 = c3 * hr4z;
-    let f4at2y: f64 = s3 * hr4z;
-    let n4at2x: f64 = c3 * ir4_12 - s3 * n4at3y;
-    let t82: f64 = s3 * ir4_12;
-    let t83: f64 = c3 * n4at3y;
-    let t84: f64 = -0.4318 * f4at3z;
-    let t85: f64 = 0.4318 * f4at2y;
-    let n4at2y: f64 = t82 + t83 + t84;
-    let m24: f64 = m34 + t85;
-    let t86: f64 = c2 * n4at2x;
-    let dm14_dq2: f64 = t86 - s2 * n4at2y;
-    let m14: f64 = s2 * n4at2x + c2 * n4at2y;
-    let t87: f64 = 0.001_243_583_999_999_999_8 * c5;
-    let n5at4y: f64 = -ic5_33 - t87;
-    let df5at3z_dq4: f64 = c4 * hr5z;
-    let f5at3z: f64 = s4 * hr5z;
-    let t88: f64 = s4 * n5at4y;
-    let dn5at3x_dq4: f64 = -t33 - c4 * n5at4y;
-    let t89: f64 = 0.000_432_143_999_999_999_9 * s5;
-    let t90: f64 = 0.15005 * df5at3z_dq4;
-    let t91: f64 = -0.0203 * f5at3z;
-    let t92: f64 = 0.000_058_463_999_999_999_99 * s5;
-    let n5at3x: f64 = t26 - t88 + t89;
-    let n5at3y: f64 = m45 + t91 - t90;
-    let m35: f64 = dn5at3x_dq4 - t92;
-    let f5at2x: f64 = s3 * t6 - c3 * df5at3z_dq4;
-    let f5at2y: f64 = -s3 * df5at3z_dq4 - c3 * t6;
-    let n5at2x: f64 = c3 * n5at3x - s3 * n5at3y;
-    let t93: f64 = s3 * n5at3x;
-    let t94: f64 = c3 * n5at3y;
-    let t95: f64 = -0.4318 * f5at3z;
-    let t96: f64 = 0.4318 * f5at2y;
-    let n5at2y: f64 = t93 + t94 + t95;
-    let m25: f64 = m35 + t96;
-    let t97: f64 = c2 * n5at2x;
-    let dm15_dq2: f64 = t97 - s2 * n5at2y;
-    let m15: f64 = s2 * n5at2x + c2 * n5at2y;
-    let n6at4x: f64 = -0.00004 * s5;
-    let m46: f64 = 0.00004 * c5;
-    let dm36_dq4: f64 = -c4 * n6at4x;
-    let m36: f64 = -s4 * n6at4x;
-    let n6at2x: f64 = -c3 * dm36_dq4 - s3 * m46;
-    let t98: f64 = s3 * dm36_dq4;
-    let t99: f64 = c3 * m46;
-    let n6at2y: f64 = t99 - t98;
-    let t100: f64 = c2 * n6at2x;
-    let n6at1x: f64 = t100 - s2 * n6at2y;
-    let m16: f64 = s2 * n6at2x + c2 * n6at2y;
-    let m11: f64 = ic1_33 + 0.784_029_968_642;
-    let m22: f64 = ic2_33 + 2.324_814_845;
-    let m33: f64 = ic3_33 + 0.576_873_331_938_000_1;
-    let m44: f64 = ic4_33 + 0.190_790_626_123_68;
-    let m55: f64 = ic5_33 + 0.170_706_291_657_000_02;
     let w2x: f64 = s2 * qd[0];
     let w2y: f64 = c2 * qd[0];
     let a2x: f64 = 9.81 * s2;
     let a2y: f64 = 9.81 * c2;
     let dw2x: f64 = qd[1] * w2y;
-    let t101: f64 = qd[1] * w2x;
-    let t102: f64 = w2x * w2x;
-    let t103: f64 = w2y * w2y;
-    let t104: f64 = qd[1] * qd[1];
-    let t105: f64 = t103 + t104;
+    let dw2y: f64 = -qd[1] * w2x;
+    let t1: f64 = w2x * w2x;
+    let t2: f64 = w2y * w2y;
+    let t3: f64 = qd[1] * qd[1];
+    let t4: f64 = t2 + t3;
     let u2_12: f64 = w2x * w2y;
-    let t106: f64 = a2x - 0.4318 * t105;
-    let t107: f64 = a2y + 0.4318 * u2_12;
-    let a3z: f64 = 0.8636 * t101;
-    let t108: f64 = c3 * w2x;
-    let t109: f64 = s3 * w2y;
-    let w3x: f64 = t108 + t109;
+    let t5: f64 = a2x - 0.4318 * t4;
+    let t6: f64 = a2y + 0.4318 * u2_12;
+    let a3z: f64 = -0.8636 * dw2y;
+    let t7: f64 = c3 * w2x;
+    let t8: f64 = s3 * w2y;
+    let w3x: f64 = t7 + t8;
     let w3y: f64 = c3 * w2y - s3 * w2x;
-    let t110: f64 = c3 * dw2x;
-    let t111: f64 = s3 * t101;
-    let t112: f64 = -s3 * dw2x - c3 * t101;
-    let t113: f64 = c3 * t106;
-    let t114: f64 = s3 * t107;
-    let a3x: f64 = t113 + t114;
-    let a3y: f64 = c3 * t107 - s3 * t106;
-    let t115: f64 = qd[2] * w3y;
+    let t9: f64 = c3 * t5;
+    let a3x: f64 = t9 + s3 * t6;
+    let t10: f64 = -s3 * t5;
+    let a3y: f64 = t10 + c3 * t6;
+    let t11: f64 = qd[2] * w3y;
+    let t12: f64 = -qd[2] * w3x;
     let w3z: f64 = qd[1] + qd[2];
-    let dw3x: f64 = t110 - t111 + t115;
-    let dw3y: f64 = t112 - qd[2] * w3x;
-    let t116: f64 = w3x * w3x;
-    let t117: f64 = w3y * w3y;
-    let t118: f64 = w3z * w3z;
+    let dw3x: f64 = c3 * dw2x + s3 * dw2y + t11;
+    let dw3y: f64 = c3 * dw2y - s3 * dw2x + t12;
+    let t13: f64 = w3x * w3x;
+    let t14: f64 = w3y * w3y;
+    let t15: f64 = w3z * w3z;
     let u3_12: f64 = w3x * w3y;
-    let t119: f64 = w3x * w3z;
-    let u3_13: f64 = dw3y + t119;
-    let t120: f64 = w3y * w3z;
-    let u3_23: f64 = t120 - dw3x;
-    let u3_31: f64 = t119 - dw3y;
-    let u3_32: f64 = dw3x + t120;
-    let t121: f64 = t116 + t117;
-    let t122: f64 = a3x - 0.0203 * (t117 + t118) + 0.15005 * u3_13;
+    let t16: f64 = w3x * w3z;
+    let u3_13: f64 = dw3y + t16;
+    let t17: f64 = w3y * w3z;
+    let u3_23: f64 = t17 - dw3x;
+    let u3_31: f64 = t16 - dw3y;
+    let u3_32: f64 = dw3x + t17;
+    let t18: f64 = t13 + t14;
+    let t19: f64 = -0.0203 * (t14 + t15);
+    let t20: f64 = a3x + t19 + 0.15005 * u3_13;
     let a4z: f64 = a3y + 0.0203 * u3_12 + 0.15005 * u3_23;
-    let t123: f64 = a3z + 0.0203 * u3_31 - 0.15005 * t121;
-    let t124: f64 = c4 * w3x;
-    let t125: f64 = s4 * w3z;
-    let w4x: f64 = t124 - t125;
+    let t21: f64 = -0.15005 * t18;
+    let t22: f64 = a3z + 0.0203 * u3_31 + t21;
+    let t23: f64 = c4 * w3x;
+    let t24: f64 = s4 * w3z;
+    let w4x: f64 = t23 - t24;
     let w4y: f64 = -s4 * w3x - c4 * w3z;
-    let t126: f64 = c4 * dw3x;
-    let t127: f64 = -s4 * dw3x;
-    let t128: f64 = c4 * t122;
-    let t129: f64 = s4 * t123;
-    let a4x: f64 = t128 - t129;
-    let a4y: f64 = -s4 * t122 - c4 * t123;
-    let t130: f64 = qd[3] * w4y;
+    let a4x: f64 = c4 * t20 - s4 * t22;
+    let a4y: f64 = -s4 * t20 - c4 * t22;
+    let t25: f64 = qd[3] * w4y;
+    let t26: f64 = -qd[3] * w4x;
     let w4z: f64 = qd[3] + w3y;
-    let dw4x: f64 = t126 + t130;
-    let dw4y: f64 = t127 - qd[3] * w4x;
-    let u4_13: f64 = dw4y + w4x * w4z;
-    let t131: f64 = w4y * w4z;
-    let u4_23: f64 = t131 - dw4x;
-    let t132: f64 = w4x * w4x + w4y * w4y;
-    let t133: f64 = a4x + 0.4318 * u4_13;
-    let t134: f64 = a4y + 0.4318 * u4_23;
-    let t135: f64 = a4z - 0.4318 * t132;
-    let t136: f64 = c5 * w4x;
-    let t137: f64 = s5 * w4z;
-    let w5x: f64 = t136 + t137;
+    let dw4x: f64 = c4 * dw3x + t25;
+    let dw4y: f64 = t26 - s4 * dw3x;
+    let t27: f64 = w4x * w4z;
+    let u4_13: f64 = dw4y + t27;
+    let t28: f64 = w4y * w4z;
+    let u4_23: f64 = t28 - dw4x;
+    let t29: f64 = w4x * w4x + w4y * w4y;
+    let t30: f64 = a4x + 0.4318 * u4_13;
+    let t31: f64 = a4y + 0.4318 * u4_23;
+    let t32: f64 = -0.4318 * t29;
+    let t33: f64 = a4z + t32;
+    let t34: f64 = c5 * w4x;
+    let t35: f64 = s5 * w4z;
+    let w5x: f64 = t34 + t35;
     let w5y: f64 = c5 * w4z - s5 * w4x;
-    let t138: f64 = c5 * dw4x;
-    let t139: f64 = s5 * dw3y;
-    let t140: f64 = c5 * dw3y - s5 * dw4x;
-    let t141: f64 = c5 * t133;
-    let t142: f64 = s5 * t135;
-    let a5x: f64 = t141 + t142;
-    let a5y: f64 = c5 * t135 - s5 * t133;
-    let t143: f64 = qd[4] * w5y;
+    let a5x: f64 = c5 * t30 + s5 * t33;
+    let a5y: f64 = c5 * t33 - s5 * t30;
+    let t36: f64 = qd[4] * w5y;
+    let t37: f64 = -qd[4] * w5x;
     let w5z: f64 = qd[4] - w4y;
-    let dw5x: f64 = t138 + t139 + t143;
-    let dw5y: f64 = t140 - qd[4] * w5x;
-    let t144: f64 = c6 * w5x;
-    let t145: f64 = s6 * w5z;
-    let w6x: f64 = t144 - t145;
+    let dw5x: f64 = c5 * dw4x + s5 * dw3y + t36;
+    let dw5y: f64 = c5 * dw3y - s5 * dw4x + t37;
+    let t38: f64 = c6 * w5x;
+    let t39: f64 = s6 * w5z;
+    let w6x: f64 = t38 - t39;
     let w6y: f64 = -s6 * w5x - c6 * w5z;
-    let t146: f64 = c6 * dw5x;
-    let t147: f64 = s6 * dw4y;
-    let t148: f64 = c6 * dw4y - s6 * dw5x;
-    let t149: f64 = c6 * a5x;
-    let t150: f64 = s6 * t134;
-    let a6x: f64 = t149 + t150;
-    let a6y: f64 = c6 * t134 - s6 * a5x;
-    let t151: f64 = qd[5] * w6y;
+    let a6x: f64 = c6 * a5x + s6 * t31;
+    let a6y: f64 = c6 * t31 - s6 * a5x;
+    let t40: f64 = qd[5] * w6y;
+    let t41: f64 = -qd[5] * w6x;
     let w6z: f64 = qd[5] + w5y;
-    let dw6x: f64 = t146 + t147 + t151;
-    let dw6y: f64 = t148 - qd[5] * w6x;
-    let u6_13: f64 = dw6y + w6x * w6z;
-    let t152: f64 = w6y * w6z;
-    let u6_23: f64 = t152 - dw6x;
+    let dw6x: f64 = c6 * dw5x + s6 * dw4y + t40;
+    let dw6y: f64 = c6 * dw4y - s6 * dw5x + t41;
+    let t42: f64 = w6x * w6z;
+    let u6_13: f64 = dw6y + t42;
+    let t43: f64 = w6y * w6z;
+    let u6_23: f64 = t43 - dw6x;
     let ac6x: f64 = a6x + 0.032 * u6_13;
     let ac6y: f64 = a6y + 0.032 * u6_23;
-    let ac6z: f64 = a5y - 0.032 * (w6x * w6x + w6y * w6y);
+    let t44: f64 = -0.032 * (w6x * w6x + w6y * w6y);
+    let ac6z: f64 = a5y + t44;
     let f6x: f64 = 0.09 * ac6x;
     let f6y: f64 = 0.09 * ac6y;
     let f6z: f64 = 0.09 * ac6z;
@@ -4333,106 +4138,95 @@ pub fn forward_dynamics_derivatives(
     let iw6x: f64 = 0.00015 * w6x;
     let iw6y: f64 = 0.00015 * w6y;
     let iw6z: f64 = 0.00004 * w6z;
-    let t153: f64 = w6y * iw6z;
-    let t154: f64 = w6z * iw6y;
-    let n6z: f64 = idw6z + w6x * iw6y - w6y * iw6x;
-    let n6x: f64 = idw6x + t153 - t154 - 0.002_879_999_999_999_999_7 * ac6y;
-    let n6y: f64 = idw6y + w6z * iw6x - w6x * iw6z + 0.002_879_999_999_999_999_7 * ac6x;
-    let t155: f64 = c6 * f6x;
-    let t156: f64 = -s6 * f6y;
-    let t157: f64 = s6 * f6x;
-    let t158: f64 = c6 * f6y;
-    let t159: f64 = c6 * n6x;
-    let t160: f64 = -s6 * n6y;
-    let t161: f64 = s6 * n6x;
-    let t162: f64 = c6 * n6y;
-    let t163: f64 = 0.34 * a5y;
+    let t45: f64 = w6y * iw6z;
+    let t46: f64 = w6z * iw6y;
+    let t47: f64 = t45 - t46;
+    let t48: f64 = w6z * iw6x - w6x * iw6z;
+    let t49: f64 = w6x * iw6y - w6y * iw6x;
+    let n6z: f64 = idw6z + t49;
+    let n6x: f64 = idw6x + t47 - 0.002_879_999_999_999_999_7 * ac6y;
+    let n6y: f64 = idw6y + t48 + 0.002_879_999_999_999_999_7 * ac6x;
     let idw5x: f64 = 0.0003 * dw5x;
     let idw5y: f64 = 0.0003 * dw5y;
     let idw5z: f64 = -0.0004 * dw4y;
     let iw5x: f64 = 0.0003 * w5x;
     let iw5y: f64 = 0.0003 * w5y;
     let iw5z: f64 = 0.0004 * w5z;
-    let t164: f64 = w5y * iw5z;
-    let t165: f64 = w5z * iw5y;
-    let f5x: f64 = t155 + t156 + 0.34 * a5x;
-    let f5y: f64 = f6z + t163;
-    let f5z: f64 = -(t157 + t158) - 0.34 * t134;
-    let n5x: f64 = t159 + t160 + idw5x + t164 - t165;
-    let n5y: f64 = n6z + idw5y + w5z * iw5x - w5x * iw5z;
-    let n5z: f64 = w5x * iw5y - w5y * iw5x + idw5z - (t161 + t162);
-    let t166: f64 = c5 * f5x;
-    let t167: f64 = -s5 * f5y;
-    let t168: f64 = t166 + t167;
-    let t169: f64 = s5 * f5x;
-    let t170: f64 = c5 * f5y;
-    let t171: f64 = c5 * n5x;
-    let t172: f64 = -s5 * n5y;
-    let t173: f64 = s5 * n5x;
-    let t174: f64 = c5 * n5y;
+    let t50: f64 = w5y * iw5z;
+    let t51: f64 = w5z * iw5y;
+    let t52: f64 = t50 - t51;
+    let t53: f64 = w5z * iw5x - w5x * iw5z;
+    let t54: f64 = w5x * iw5y - w5y * iw5x;
+    let f5x: f64 = c6 * f6x - s6 * f6y + 0.34 * a5x;
+    let f5y: f64 = f6z + 0.34 * a5y;
+    let f5z: f64 = -(s6 * f6x + c6 * f6y) - 0.34 * t31;
+    let n5x: f64 = c6 * n6x - s6 * n6y + idw5x + t52;
+    let n5y: f64 = n6z + idw5y + t53;
+    let n5z: f64 = idw5z + t54 - (s6 * n6x + c6 * n6y);
+    let t55: f64 = c5 * f5x - s5 * f5y;
     let ac4x: f64 = a4x + 0.450_800_000_000_000_03 * u4_13;
     let ac4y: f64 = a4y + 0.450_800_000_000_000_03 * u4_23;
-    let ac4z: f64 = a4z - 0.450_800_000_000_000_03 * t132;
+    let t56: f64 = -0.450_800_000_000_000_03 * t29;
+    let ac4z: f64 = a4z + t56;
     let idw4x: f64 = 0.0018 * dw4x;
     let idw4y: f64 = 0.0018 * dw4y;
     let idw4z: f64 = 0.0013 * dw3y;
     let iw4x: f64 = 0.0018 * w4x;
     let iw4y: f64 = 0.0018 * w4y;
     let iw4z: f64 = 0.0013 * w4z;
-    let t175: f64 = w4y * iw4z;
-    let t176: f64 = w4z * iw4y;
-    let f4x: f64 = t168 + 0.82 * ac4x;
+    let t57: f64 = w4y * iw4z;
+    let t58: f64 = w4z * iw4y;
+    let t59: f64 = t57 - t58;
+    let t60: f64 = w4z * iw4x - w4x * iw4z;
+    let t61: f64 = w4x * iw4y - w4y * iw4x;
+    let f4x: f64 = t55 + 0.82 * ac4x;
     let f4y: f64 = 0.82 * ac4y - f5z;
-    let f4z: f64 = t169 + t170 + 0.82 * ac4z;
-    let n4x: f64 = t171 + t172 + 0.4318 * f5z + idw4x + t175 - t176 - 0.369_656 * ac4y;
-    let n4y: f64 = 0.4318 * t168 - n5z + idw4y + w4z * iw4x - w4x * iw4z
-        + 0.369_656 * ac4x;
-    let n4z: f64 = t173 + t174 + idw4z + w4x * iw4y - w4y * iw4x;
-    let t177: f64 = c4 * f4x;
-    let t178: f64 = -s4 * f4y;
-    let t179: f64 = t177 + t178;
-    let t180: f64 = s4 * f4x;
-    let t181: f64 = c4 * f4y;
-    let t182: f64 = t180 + t181;
-    let t183: f64 = c4 * n4x;
-    let t184: f64 = -s4 * n4y;
-    let t185: f64 = s4 * n4x;
-    let t186: f64 = c4 * n4y;
+    let f4z: f64 = s5 * f5x + c5 * f5y + 0.82 * ac4z;
+    let n4x: f64 = c5 * n5x - s5 * n5y + 0.4318 * f5z + idw4x + t59 - 0.369_656 * ac4y;
+    let n4y: f64 = 0.4318 * t55 - n5z + idw4y + t60 + 0.369_656 * ac4x;
+    let n4z: f64 = s5 * n5x + c5 * n5y + idw4z + t61;
+    let t62: f64 = c4 * f4x - s4 * f4y;
+    let t63: f64 = s4 * f4x + c4 * f4y;
     let ac3x: f64 = a3x + 0.07 * u3_12 + 0.16415 * u3_13;
-    let ac3y: f64 = a3y - 0.07 * (t116 + t118) + 0.16415 * u3_23;
-    let ac3z: f64 = a3z + 0.07 * u3_32 - 0.16415 * t121;
+    let t64: f64 = -0.07 * (t13 + t15);
+    let ac3y: f64 = a3y + t64 + 0.16415 * u3_23;
+    let t65: f64 = -0.16415 * t18;
+    let ac3z: f64 = a3z + 0.07 * u3_32 + t65;
     let idw3x: f64 = 0.066 * dw3x;
     let idw3y: f64 = 0.0125 * dw3y;
     let iw3x: f64 = 0.066 * w3x;
     let iw3y: f64 = 0.0125 * w3y;
     let iw3z: f64 = 0.086 * w3z;
-    let t187: f64 = w3y * iw3z;
-    let f3x: f64 = t179 + 4.8 * ac3x;
+    let t66: f64 = w3y * iw3z;
+    let t67: f64 = t66 - w3z * iw3y;
+    let t68: f64 = w3z * iw3x - w3x * iw3z;
+    let f3x: f64 = t62 + 4.8 * ac3x;
     let f3y: f64 = f4z + 4.8 * ac3y;
-    let f3z: f64 = 4.8 * ac3z - t182;
-    let n3x: f64 = t183 + t184 - 0.15005 * f4z + idw3x + t187 - w3z * iw3y + 0.336 * ac3z
+    let f3z: f64 = 4.8 * ac3z - t63;
+    let n3x: f64 = c4 * n4x - s4 * n4y - 0.15005 * f4z + idw3x + t67 + 0.336 * ac3z
         - 0.78792 * ac3y;
-    let n3y: f64 = n4z + 0.15005 * t179 + 0.0203 * t182 + idw3y + w3z * iw3x - w3x * iw3z
-        + 0.78792 * ac3x;
-    let n3z: f64 = 0.0203 * f4z - (t185 + t186) + w3x * iw3y - w3y * iw3x - 0.336 * ac3x;
-    let t188: f64 = c3 * n3x;
-    let t189: f64 = -s3 * n3y;
-    let t190: f64 = s3 * n3x;
-    let t191: f64 = c3 * n3y;
-    let ac2x: f64 = a2x - 0.068 * t105 + 0.006 * u2_12;
-    let ac2y: f64 = a2y + 0.068 * u2_12 - 0.006 * (t102 + t104);
-    let ac2z: f64 = 0.136 * t101 + 0.012 * dw2x - 0.2275 * (t102 + t103);
+    let n3y: f64 = n4z + 0.15005 * t62 + 0.0203 * t63 + idw3y + t68 + 0.78792 * ac3x;
+    let n3z: f64 = 0.0203 * f4z - (s4 * n4x + c4 * n4y) + w3x * iw3y - w3y * iw3x
+        - 0.336 * ac3x;
+    let t69: f64 = -0.068 * t4;
+    let ac2x: f64 = a2x + t69 + 0.006 * u2_12;
+    let t70: f64 = -0.006 * (t1 + t3);
+    let ac2y: f64 = a2y + 0.068 * u2_12 + t70;
+    let t71: f64 = -0.2275 * (t1 + t2);
+    let ac2z: f64 = 0.012 * dw2x - 0.136 * dw2y + t71;
     let idw2x: f64 = 0.13 * dw2x;
-    let idw2y: f64 = -0.524 * t101;
+    let idw2y: f64 = 0.524 * dw2y;
     let iw2x: f64 = 0.13 * w2x;
     let iw2y: f64 = 0.524 * w2y;
     let iw2z: f64 = 0.539 * qd[1];
-    let t192: f64 = w2y * iw2z;
-    let t193: f64 = -w2x * iw2z;
-    let n2x: f64 = t188 + t189 + idw2x + t192 - qd[1] * iw2y
-        + 0.104_399_999_999_999_99 * ac2z - 3.9585 * ac2y;
-    let n2y: f64 = t190 + t191 - 0.4318 * f3z + qd[1] * iw2x + t193 + idw2y
-        + 3.9585 * ac2x - 1.1832 * ac2z;
+    let t72: f64 = w2y * iw2z;
+    let t73: f64 = t72 - qd[1] * iw2y;
+    let t74: f64 = -w2x * iw2z;
+    let t75: f64 = qd[1] * iw2x + t74;
+    let n2x: f64 = c3 * n3x - s3 * n3y + idw2x + t73 + 0.104_399_999_999_999_99 * ac2z
+        - 3.9585 * ac2y;
+    let n2y: f64 = s3 * n3x + c3 * n3y - 0.4318 * f3z + idw2y + t75 + 3.9585 * ac2x
+        - 1.1832 * ac2z;
     let n2z: f64 = n3z + 0.4318 * (s3 * f3x + c3 * f3y) + w2x * iw2y - w2y * iw2x
         + 1.1832 * ac2y - 0.104_399_999_999_999_99 * ac2x;
     let n1z: f64 = s2 * n2x + c2 * n2y;
@@ -4448,6 +4242,117 @@ pub fn forward_dynamics_derivatives(
         + n5z;
     let tau6: f64 = 0.215_823_253_273_2 * qd[5] + 0.554_439_78 * Real::signum0(qd[5])
         + n6z;
+    let t76: f64 = 0.000_242_16 * c6;
+    let t77: f64 = 0.000_242_16 * s6;
+    let ir6_11: f64 = c6 * t76 + s6 * t77;
+    let t78: f64 = s6 * t76;
+    let t79: f64 = c6 * t77;
+    let ir6_13: f64 = t79 - t78;
+    let t80: f64 = t78 - t79;
+    let ic5_11: f64 = ir6_11 + 0.0003;
+    let ic5_33: f64 = ir6_11 + 0.0004;
+    let t81: f64 = 0.002_879_999_999_999_999_7 * s5;
+    let hr5z: f64 = 0.002_879_999_999_999_999_7 * c5;
+    let t82: f64 = c5 * ic5_11;
+    let t83: f64 = 0.000_339_999_999_999_999_97 * s5;
+    let n5at4x: f64 = c5 * ir6_13;
+    let t84: f64 = s5 * ic5_11;
+    let t85: f64 = 0.000_339_999_999_999_999_97 * c5;
+    let m45: f64 = s5 * ir6_13;
+    let ir5_11: f64 = c5 * t82 + s5 * t83;
+    let ir5_13: f64 = s5 * t82 - c5 * t83;
+    let t86: f64 = c5 * t80;
+    let t87: f64 = s5 * t80;
+    let ir5_33: f64 = s5 * t84 + c5 * t85;
+    let t88: f64 = 0.002_487_167_999_999_999_7 * c5;
+    let t89: f64 = 0.001_243_583_999_999_999_8 * s5;
+    let ic4_13: f64 = ir5_13 + t89;
+    let t90: f64 = c5 * t84 - s5 * t85 + t89;
+    let hc4z: f64 = hr5z + 0.55533;
+    let ic4_11: f64 = ir5_11 + t88 + 0.248_614_958_000_000_02;
+    let ic4_22: f64 = ic5_33 + t88 + 0.248_614_958_000_000_02;
+    let ic4_33: f64 = ir5_33 + 0.0013;
+    let f4at3z: f64 = c4 * t81;
+    let hr4z: f64 = s4 * t81;
+    let hc3x: f64 = 0.025_374_999_999_999_998 - f4at3z;
+    let t91: f64 = c4 * ic4_11 + s4 * t86;
+    let t92: f64 = c4 * n5at4x;
+    let t93: f64 = -t92 - s4 * ic4_22;
+    let ir4_12: f64 = c4 * ic4_13 + s4 * t87;
+    let t94: f64 = s4 * n5at4x;
+    let m34: f64 = c4 * t87 - s4 * ic4_13;
+    let ir4_11: f64 = c4 * t91 - s4 * t93;
+    let ir4_13: f64 = -s4 * t91 - c4 * t93;
+    let ir4_23: f64 = c4 * m45 - s4 * t90;
+    let ir4_33: f64 = -s4 * (c4 * t86 - s4 * ic4_11) - c4 * (t94 - c4 * ic4_22);
+    let t95: f64 = 0.3001 * hr4z;
+    let t96: f64 = -0.0203 * hc4z;
+    let ic3_12: f64 = ir4_12 + t96;
+    let ic3_13: f64 = ir4_13 + 0.15005 * f4at3z - 0.0203 * hr4z
+        - 0.003_807_518_749_999_999_4;
+    let t97: f64 = c4 * t90 + s4 * m45 + t96;
+    let t98: f64 = -0.0406 * f4at3z;
+    let hc3y: f64 = hc4z + 0.336;
+    let hc3z: f64 = hr4z + 0.975_482_499_999_999_9;
+    let ic3_11: f64 = ir4_11 + t95 + 0.247_000_821_125;
+    let ic3_22: f64 = ic4_33 + t95 + t98 + 0.170_495_933_624_999_98;
+    let ic3_23: f64 = ir4_23 - 0.15005 * hc4z - 0.055_154_4;
+    let ic3_33: f64 = ir4_33 + t98 + 0.110_035_112_5;
+    let hr3x: f64 = c3 * hc3x - s3 * hc3y;
+    let hr3y: f64 = s3 * hc3x + c3 * hc3y;
+    let t99: f64 = c3 * ic3_11 - s3 * t97;
+    let t100: f64 = c3 * ic3_12 - s3 * ic3_22;
+    let ir3_13: f64 = c3 * ic3_13 - s3 * ic3_23;
+    let t101: f64 = s3 * ic3_11 + c3 * t97;
+    let t102: f64 = s3 * ic3_12 + c3 * ic3_22;
+    let ir3_23: f64 = s3 * ic3_13 + c3 * ic3_23;
+    let ir3_11: f64 = c3 * t99 - s3 * t100;
+    let ir3_12: f64 = s3 * t99 + c3 * t100;
+    let ir3_22: f64 = s3 * t101 + c3 * t102;
+    let t103: f64 = -0.4318 * hr3y;
+    let t104: f64 = 0.8636 * hr3x;
+    let ic2_11: f64 = ir3_11 + 1.031_185_149_999_999_8;
+    let ic2_12: f64 = ir3_12 + t103 - 0.007_099_2;
+    let ic2_13: f64 = ir3_13 - 0.4318 * hc3z - 0.269_178;
+    let ic2_22: f64 = ir3_22 + t104 + 2.633_046_352;
+    let ic2_23: f64 = ir3_23 - 0.023_751;
+    let ic2_33: f64 = ic3_33 + t104 + 1.748_114_002;
+    let m12: f64 = s2 * ic2_13 + c2 * ic2_23;
+    let ir2_33: f64 = s2
+        * (s2 * ic2_11 + c2 * (c3 * t101 - s3 * t102 + t103 - 0.007_099_2))
+        + c2 * (s2 * ic2_12 + c2 * ic2_22);
+    let ic1_33: f64 = ir2_33 + 0.35;
+    let m23: f64 = ic3_33 + 0.4318 * hr3x;
+    let m13: f64 = s2 * ir3_13 + c2 * ir3_23;
+    let n4at3y: f64 = ic4_33 + 0.15005 * hr4z - 0.0203 * f4at3z;
+    let f4at2y: f64 = s3 * hr4z;
+    let n4at2x: f64 = c3 * ir4_12 - s3 * n4at3y;
+    let n4at2y: f64 = s3 * ir4_12 + c3 * n4at3y - 0.4318 * f4at3z;
+    let m24: f64 = m34 + 0.4318 * f4at2y;
+    let m14: f64 = s2 * n4at2x + c2 * n4at2y;
+    let n5at4y: f64 = -ic5_33 - 0.001_243_583_999_999_999_8 * c5;
+    let t105: f64 = c4 * hr5z;
+    let f5at3z: f64 = s4 * hr5z;
+    let n5at3x: f64 = t92 - s4 * n5at4y + 0.000_432_143_999_999_999_9 * s5;
+    let n5at3y: f64 = m45 - 0.15005 * t105 - 0.0203 * f5at3z;
+    let m35: f64 = -t94 - c4 * n5at4y - 0.000_058_463_999_999_999_99 * s5;
+    let f5at2y: f64 = -s3 * t105 - c3 * t81;
+    let n5at2x: f64 = c3 * n5at3x - s3 * n5at3y;
+    let n5at2y: f64 = s3 * n5at3x + c3 * n5at3y - 0.4318 * f5at3z;
+    let m25: f64 = m35 + 0.4318 * f5at2y;
+    let m15: f64 = s2 * n5at2x + c2 * n5at2y;
+    let t106: f64 = 0.00004 * s5;
+    let m46: f64 = 0.00004 * c5;
+    let t107: f64 = c4 * t106;
+    let m36: f64 = s4 * t106;
+    let n6at2x: f64 = -c3 * t107 - s3 * m46;
+    let n6at2y: f64 = c3 * m46 - s3 * t107;
+    let m16: f64 = s2 * n6at2x + c2 * n6at2y;
+    let m11: f64 = ic1_33 + 0.784_029_968_642;
+    let m22: f64 = ic2_33 + 2.324_814_845;
+    let m33: f64 = ic3_33 + 0.576_873_331_938_000_1;
+    let m44: f64 = ic4_33 + 0.190_790_626_123_68;
+    let m55: f64 = ic5_33 + 0.170_706_291_657_000_02;
     let inv_d1: f64 = 1.0 / m11;
     let l21: f64 = m12 * inv_d1;
     let l31: f64 = m13 * inv_d1;
@@ -4456,33 +4361,24 @@ pub fn forward_dynamics_derivatives(
     let l61: f64 = m16 * inv_d1;
     let d2: f64 = m22 - m11 * l21 * l21;
     let inv_d2: f64 = 1.0 / d2;
-    let t194: f64 = m23 - m11 * l21 * l31;
-    let l32: f64 = inv_d2 * t194;
-    let t195: f64 = m24 - m11 * l21 * l41;
-    let l42: f64 = inv_d2 * t195;
-    let t196: f64 = m25 - m11 * l21 * l51;
-    let l52: f64 = inv_d2 * t196;
-    let t197: f64 = m36 - m11 * l21 * l61;
-    let l62: f64 = inv_d2 * t197;
+    let l32: f64 = inv_d2 * (m23 - m11 * l21 * l31);
+    let l42: f64 = inv_d2 * (m24 - m11 * l21 * l41);
+    let l52: f64 = inv_d2 * (m25 - m11 * l21 * l51);
+    let l62: f64 = inv_d2 * (m36 - m11 * l21 * l61);
     let d3: f64 = m33 - m11 * l31 * l31 - d2 * l32 * l32;
     let inv_d3: f64 = 1.0 / d3;
-    let t198: f64 = m34 - m11 * l31 * l41 - d2 * l32 * l42;
-    let l43: f64 = inv_d3 * t198;
-    let t199: f64 = m35 - m11 * l31 * l51 - d2 * l32 * l52;
-    let l53: f64 = inv_d3 * t199;
-    let t200: f64 = m36 - m11 * l31 * l61 - d2 * l32 * l62;
-    let l63: f64 = inv_d3 * t200;
+    let l43: f64 = inv_d3 * (m34 - m11 * l31 * l41 - d2 * l32 * l42);
+    let l53: f64 = inv_d3 * (m35 - m11 * l31 * l51 - d2 * l32 * l52);
+    let l63: f64 = inv_d3 * (m36 - m11 * l31 * l61 - d2 * l32 * l62);
     let d4: f64 = m44 - m11 * l41 * l41 - d2 * l42 * l42 - d3 * l43 * l43;
     let inv_d4: f64 = 1.0 / d4;
-    let t201: f64 = m45 - m11 * l41 * l51 - d2 * l42 * l52 - d3 * l43 * l53;
-    let l54: f64 = inv_d4 * t201;
-    let t202: f64 = m46 - m11 * l41 * l61 - d2 * l42 * l62 - d3 * l43 * l63;
-    let l64: f64 = inv_d4 * t202;
+    let l54: f64 = inv_d4 * (m45 - m11 * l41 * l51 - d2 * l42 * l52 - d3 * l43 * l53);
+    let l64: f64 = inv_d4 * (m46 - m11 * l41 * l61 - d2 * l42 * l62 - d3 * l43 * l63);
     let d5: f64 = m55 - m11 * l51 * l51 - d2 * l52 * l52 - d3 * l53 * l53
         - d4 * l54 * l54;
     let inv_d5: f64 = 1.0 / d5;
-    let t203: f64 = -m11 * l51 * l61 - d2 * l52 * l62 - d3 * l53 * l63 - d4 * l54 * l64;
-    let l65: f64 = inv_d5 * t203;
+    let l65: f64 = inv_d5
+        * (-m11 * l51 * l61 - d2 * l52 * l62 - d3 * l53 * l63 - d4 * l54 * l64);
     let d6: f64 = 0.194_104_505_668_000_05 - m11 * l61 * l61 - d2 * l62 * l62
         - d3 * l63 * l63 - d4 * l64 * l64 - d5 * l65 * l65;
     let dqdd6_dtau6: f64 = 1.0 / d6;
@@ -4497,1524 +4393,1041 @@ pub fn forward_dynamics_derivatives(
     let qdd4: f64 = inv_d4 * z4 - l54 * qdd5 - l64 * qdd6;
     let qdd3: f64 = inv_d3 * z3 - l43 * qdd4 - l53 * qdd5 - l63 * qdd6;
     let qdd2: f64 = inv_d2 * z2 - l32 * qdd3 - l42 * qdd4 - l52 * qdd5 - l62 * qdd6;
-    let dir2_33_dq2: f64 = s2 * (c2 * ic2_11 - s2 * t75) + c2 * t76
-        + c2 * (c2 * ic2_12 - s2 * ic2_22) - s2 * t77;
-    let du2_12_dq2: f64 = t103 - t102;
-    let t204: f64 = a2y + 0.8636 * u2_12;
-    let t205: f64 = 0.4318 * du2_12_dq2 - a2x;
-    let da3z_dq2: f64 = 0.8636 * dw2x;
-    let dw3y_dq2: f64 = -t108 - t109;
-    let da3x_dq2: f64 = c3 * t204 + s3 * t205;
-    let da3y_dq2: f64 = c3 * t205 - s3 * t204;
-    let ddw3x_dq2: f64 = t112 + qd[2] * dw3y_dq2;
-    let ddw3y_dq2: f64 = t111 - t110 - t115;
-    let t206: f64 = w3y * dw3y_dq2;
-    let du3_12_dq2: f64 = t117 + w3x * dw3y_dq2;
-    let du3_13_dq2: f64 = t120 + ddw3y_dq2;
-    let t207: f64 = w3z * dw3y_dq2;
-    let du3_23_dq2: f64 = t207 - ddw3x_dq2;
-    let du3_31_dq2: f64 = t120 - ddw3y_dq2;
-    let du3_32_dq2: f64 = ddw3x_dq2 + t207;
-    let t208: f64 = 2.0 * u3_12 + 2.0 * t206;
-    let t209: f64 = -0.0406 * t206;
-    let t210: f64 = 0.15005 * du3_13_dq2;
-    let t211: f64 = da3x_dq2 + t209 + t210;
-    let t212: f64 = 0.0203 * du3_12_dq2;
-    let t213: f64 = 0.15005 * du3_23_dq2;
-    let da4z_dq2: f64 = da3y_dq2 + t212 + t213;
-    let t214: f64 = 0.0203 * du3_31_dq2;
-    let t215: f64 = -0.15005 * t208;
-    let t216: f64 = da3z_dq2 + t214 + t215;
+    let qdd1: f64 = inv_d1 * z1 - l21 * qdd2 - l31 * qdd3 - l41 * qdd4 - l51 * qdd5
+        - l61 * qdd6;
+    let du2_12_dq2: f64 = t2 - t1;
+    let t108: f64 = a2y + 0.8636 * u2_12;
+    let dw3y_dq2: f64 = -t7 - t8;
+    let t109: f64 = qd[2] * dw3y_dq2;
+    let t110: f64 = w3y * dw3y_dq2;
+    let du3_12_dq2: f64 = t14 + w3x * dw3y_dq2;
+    let t111: f64 = w3z * dw3y_dq2;
+    let t112: f64 = 2.0 * u3_12 + 2.0 * t110;
+    let t113: f64 = -0.0406 * t110;
+    let t114: f64 = -0.15005 * t112;
     let dw4x_dq2: f64 = c4 * w3y;
     let dw5z_dq2: f64 = s4 * w3y;
-    let da4x_dq2: f64 = c4 * t211 - s4 * t216;
-    let da4y_dq2: f64 = -s4 * t211 - c4 * t216;
-    let ddw4x_dq2: f64 = c4 * ddw3x_dq2 - qd[3] * dw5z_dq2;
-    let ddw4y_dq2: f64 = -s4 * ddw3x_dq2 - qd[3] * dw4x_dq2;
-    let du4_13_dq2: f64 = ddw4y_dq2 + w4z * dw4x_dq2 + w4x * dw3y_dq2;
-    let du4_23_dq2: f64 = w4y * dw3y_dq2 - w4z * dw5z_dq2 - ddw4x_dq2;
-    let t217: f64 = 2.0 * w4x * dw4x_dq2 - 2.0 * w4y * dw5z_dq2;
-    let t218: f64 = 0.4318 * du4_13_dq2;
-    let t219: f64 = da4x_dq2 + t218;
-    let t220: f64 = 0.4318 * du4_23_dq2;
-    let t221: f64 = da4y_dq2 + t220;
-    let t222: f64 = -0.4318 * t217;
-    let t223: f64 = da4z_dq2 + t222;
-    let t224: f64 = s5 * dw3y_dq2;
-    let dw5x_dq2: f64 = c5 * dw4x_dq2 + t224;
-    let t225: f64 = c5 * dw3y_dq2;
-    let dw5y_dq2: f64 = t225 - s5 * dw4x_dq2;
-    let da5x_dq2: f64 = c5 * t219 + s5 * t223;
-    let da5y_dq2: f64 = c5 * t223 - s5 * t219;
-    let ddw5x_dq2: f64 = c5 * ddw4x_dq2 + s5 * ddw3y_dq2 + qd[4] * dw5y_dq2;
-    let ddw5y_dq2: f64 = c5 * ddw3y_dq2 - s5 * ddw4x_dq2 - qd[4] * dw5x_dq2;
+    let t115: f64 = -qd[3] * dw5z_dq2;
+    let t116: f64 = -qd[3] * dw4x_dq2;
+    let t117: f64 = w4z * dw4x_dq2 + w4x * dw3y_dq2;
+    let t118: f64 = w4y * dw3y_dq2 - w4z * dw5z_dq2;
+    let t119: f64 = 2.0 * w4x * dw4x_dq2 - 2.0 * w4y * dw5z_dq2;
+    let t120: f64 = -0.4318 * t119;
+    let t121: f64 = s5 * dw3y_dq2;
+    let dw5x_dq2: f64 = c5 * dw4x_dq2 + t121;
+    let t122: f64 = c5 * dw3y_dq2;
+    let dw5y_dq2: f64 = t122 - s5 * dw4x_dq2;
+    let t123: f64 = qd[4] * dw5y_dq2;
+    let t124: f64 = -qd[4] * dw5x_dq2;
     let dw6x_dq2: f64 = c6 * dw5x_dq2 - s6 * dw5z_dq2;
     let dw6y_dq2: f64 = -s6 * dw5x_dq2 - c6 * dw5z_dq2;
-    let da6x_dq2: f64 = c6 * da5x_dq2 + s6 * t221;
-    let da6y_dq2: f64 = c6 * t221 - s6 * da5x_dq2;
-    let ddw6x_dq2: f64 = c6 * ddw5x_dq2 + s6 * ddw4y_dq2 + qd[5] * dw6y_dq2;
-    let ddw6y_dq2: f64 = c6 * ddw4y_dq2 - s6 * ddw5x_dq2 - qd[5] * dw6x_dq2;
-    let du6_13_dq2: f64 = ddw6y_dq2 + w6z * dw6x_dq2 + w6x * dw5y_dq2;
-    let du6_23_dq2: f64 = w6z * dw6y_dq2 + w6y * dw5y_dq2 - ddw6x_dq2;
-    let t226: f64 = 0.032 * du6_13_dq2;
-    let dac6x_dq2: f64 = da6x_dq2 + t226;
-    let t227: f64 = 0.032 * du6_23_dq2;
-    let dac6y_dq2: f64 = da6y_dq2 + t227;
-    let t228: f64 = -0.032 * (2.0 * w6x * dw6x_dq2 + 2.0 * w6y * dw6y_dq2);
-    let dac6z_dq2: f64 = da5y_dq2 + t228;
-    let df6x_dq2: f64 = 0.09 * dac6x_dq2;
-    let df6y_dq2: f64 = 0.09 * dac6y_dq2;
-    let df6z_dq2: f64 = 0.09 * dac6z_dq2;
-    let didw6x_dq2: f64 = 0.00015 * ddw6x_dq2;
-    let didw6y_dq2: f64 = 0.00015 * ddw6y_dq2;
-    let didw6z_dq2: f64 = 0.00004 * ddw5y_dq2;
+    let t125: f64 = qd[5] * dw6y_dq2;
+    let t126: f64 = -qd[5] * dw6x_dq2;
+    let t127: f64 = w6z * dw6x_dq2 + w6x * dw5y_dq2;
+    let t128: f64 = w6z * dw6y_dq2 + w6y * dw5y_dq2;
+    let t129: f64 = -0.032 * (2.0 * w6x * dw6x_dq2 + 2.0 * w6y * dw6y_dq2);
     let diw6x_dq2: f64 = 0.00015 * dw6x_dq2;
     let diw6y_dq2: f64 = 0.00015 * dw6y_dq2;
     let diw6z_dq2: f64 = 0.00004 * dw5y_dq2;
-    let t229: f64 = didw6x_dq2 + iw6z * dw6y_dq2 + w6y * diw6z_dq2
+    let t130: f64 = iw6z * dw6y_dq2 + w6y * diw6z_dq2
         - (iw6y * dw5y_dq2 + w6z * diw6y_dq2);
-    let t230: f64 = didw6y_dq2 + iw6x * dw5y_dq2 + w6z * diw6x_dq2
+    let t131: f64 = iw6x * dw5y_dq2 + w6z * diw6x_dq2
         - (iw6z * dw6x_dq2 + w6x * diw6z_dq2);
-    let dn6z_dq2: f64 = didw6z_dq2 + iw6y * dw6x_dq2 + w6x * diw6y_dq2
+    let t132: f64 = iw6y * dw6x_dq2 + w6x * diw6y_dq2
         - (iw6x * dw6y_dq2 + w6y * diw6x_dq2);
-    let dn6x_dq2: f64 = t229 - 0.002_879_999_999_999_999_7 * dac6y_dq2;
-    let dn6y_dq2: f64 = t230 + 0.002_879_999_999_999_999_7 * dac6x_dq2;
-    let didw5x_dq2: f64 = 0.0003 * ddw5x_dq2;
-    let didw5y_dq2: f64 = 0.0003 * ddw5y_dq2;
-    let didw5z_dq2: f64 = -0.0004 * ddw4y_dq2;
     let diw5x_dq2: f64 = 0.0003 * dw5x_dq2;
     let diw5y_dq2: f64 = 0.0003 * dw5y_dq2;
     let diw5z_dq2: f64 = 0.0004 * dw5z_dq2;
-    let t231: f64 = didw5x_dq2 + iw5z * dw5y_dq2 + w5y * diw5z_dq2
+    let t133: f64 = iw5z * dw5y_dq2 + w5y * diw5z_dq2
         - (iw5y * dw5z_dq2 + w5z * diw5y_dq2);
-    let t232: f64 = iw5y * dw5x_dq2 + w5x * diw5y_dq2
-        - (iw5x * dw5y_dq2 + w5y * diw5x_dq2) + didw5z_dq2;
-    let df5x_dq2: f64 = c6 * df6x_dq2 - s6 * df6y_dq2 + 0.34 * da5x_dq2;
-    let df5y_dq2: f64 = df6z_dq2 + 0.34 * da5y_dq2;
-    let df5z_dq2: f64 = -(s6 * df6x_dq2 + c6 * df6y_dq2) - 0.34 * t221;
-    let dn5x_dq2: f64 = c6 * dn6x_dq2 - s6 * dn6y_dq2 + t231;
-    let dn5y_dq2: f64 = dn6z_dq2 + didw5y_dq2 + iw5x * dw5z_dq2 + w5z * diw5x_dq2
+    let t134: f64 = iw5x * dw5z_dq2 + w5z * diw5x_dq2
         - (iw5z * dw5x_dq2 + w5x * diw5z_dq2);
-    let dn5z_dq2: f64 = t232 - (s6 * dn6x_dq2 + c6 * dn6y_dq2);
-    let t233: f64 = c5 * df5x_dq2 - s5 * df5y_dq2;
-    let t234: f64 = -s5 * dn5y_dq2;
-    let t235: f64 = c5 * dn5y_dq2;
-    let t236: f64 = 0.450_800_000_000_000_03 * du4_13_dq2;
-    let dac4x_dq2: f64 = da4x_dq2 + t236;
-    let t237: f64 = 0.450_800_000_000_000_03 * du4_23_dq2;
-    let dac4y_dq2: f64 = da4y_dq2 + t237;
-    let t238: f64 = -0.450_800_000_000_000_03 * t217;
-    let dac4z_dq2: f64 = da4z_dq2 + t238;
-    let didw4x_dq2: f64 = 0.0018 * ddw4x_dq2;
-    let didw4y_dq2: f64 = 0.0018 * ddw4y_dq2;
-    let didw4z_dq2: f64 = 0.0013 * ddw3y_dq2;
+    let t135: f64 = iw5y * dw5x_dq2 + w5x * diw5y_dq2
+        - (iw5x * dw5y_dq2 + w5y * diw5x_dq2);
+    let t136: f64 = -0.450_800_000_000_000_03 * t119;
     let diw4x_dq2: f64 = 0.0018 * dw4x_dq2;
-    let t239: f64 = 0.0018 * dw5z_dq2;
+    let t137: f64 = 0.0018 * dw5z_dq2;
     let diw4z_dq2: f64 = 0.0013 * dw3y_dq2;
-    let t240: f64 = didw4x_dq2 + w4y * diw4z_dq2 - iw4z * dw5z_dq2
-        - (iw4y * dw3y_dq2 - w4z * t239);
-    let t241: f64 = didw4y_dq2 + iw4x * dw3y_dq2 + w4z * diw4x_dq2
+    let t138: f64 = w4y * diw4z_dq2 - iw4z * dw5z_dq2 - (iw4y * dw3y_dq2 - w4z * t137);
+    let t139: f64 = iw4x * dw3y_dq2 + w4z * diw4x_dq2
         - (iw4z * dw4x_dq2 + w4x * diw4z_dq2);
-    let t242: f64 = didw4z_dq2 + iw4y * dw4x_dq2 - w4x * t239
-        - (w4y * diw4x_dq2 - iw4x * dw5z_dq2);
-    let df4x_dq2: f64 = t233 + 0.82 * dac4x_dq2;
-    let df4y_dq2: f64 = 0.82 * dac4y_dq2 - df5z_dq2;
-    let df4z_dq2: f64 = s5 * df5x_dq2 + c5 * df5y_dq2 + 0.82 * dac4z_dq2;
-    let dn4x_dq2: f64 = c5 * dn5x_dq2 + t234 + 0.4318 * df5z_dq2 + t240
-        - 0.369_656 * dac4y_dq2;
-    let dn4y_dq2: f64 = 0.4318 * t233 - dn5z_dq2 + t241 + 0.369_656 * dac4x_dq2;
-    let dn4z_dq2: f64 = s5 * dn5x_dq2 + t235 + t242;
-    let t243: f64 = c4 * df4x_dq2 - s4 * df4y_dq2;
-    let t244: f64 = s4 * df4x_dq2 + c4 * df4y_dq2;
-    let t245: f64 = 0.07 * du3_12_dq2;
-    let t246: f64 = 0.16415 * du3_13_dq2;
-    let dac3x_dq2: f64 = da3x_dq2 + t245 + t246;
-    let t247: f64 = -0.14 * u3_12;
-    let t248: f64 = 0.16415 * du3_23_dq2;
-    let dac3y_dq2: f64 = da3y_dq2 + t247 + t248;
-    let t249: f64 = 0.07 * du3_32_dq2;
-    let t250: f64 = -0.16415 * t208;
-    let dac3z_dq2: f64 = da3z_dq2 + t249 + t250;
-    let didw3x_dq2: f64 = 0.066 * ddw3x_dq2;
-    let didw3y_dq2: f64 = 0.0125 * ddw3y_dq2;
+    let t140: f64 = iw4y * dw4x_dq2 - w4x * t137 - (w4y * diw4x_dq2 - iw4x * dw5z_dq2);
+    let t141: f64 = -0.14 * u3_12;
+    let t142: f64 = -0.16415 * t112;
     let diw3x_dq2: f64 = 0.066 * w3y;
     let diw3y_dq2: f64 = 0.0125 * dw3y_dq2;
-    let t251: f64 = w3y * iw3y + w3x * diw3y_dq2 - (iw3x * dw3y_dq2 + w3y * diw3x_dq2);
-    let t252: f64 = didw3x_dq2 + iw3z * dw3y_dq2 - w3z * diw3y_dq2;
-    let t253: f64 = didw3y_dq2 + w3z * diw3x_dq2 - t187;
-    let df3x_dq2: f64 = t243 + 4.8 * dac3x_dq2;
-    let df3y_dq2: f64 = df4z_dq2 + 4.8 * dac3y_dq2;
-    let df3z_dq2: f64 = 4.8 * dac3z_dq2 - t244;
-    let dn3x_dq2: f64 = c4 * dn4x_dq2 - s4 * dn4y_dq2 - 0.15005 * df4z_dq2 + t252
-        + 0.336 * dac3z_dq2 - 0.78792 * dac3y_dq2;
-    let dn3y_dq2: f64 = dn4z_dq2 + 0.15005 * t243 + 0.0203 * t244 + t253
-        + 0.78792 * dac3x_dq2;
-    let dn3z_dq2: f64 = 0.0203 * df4z_dq2 - (s4 * dn4x_dq2 + c4 * dn4y_dq2) + t251
-        - 0.336 * dac3x_dq2;
-    let dac2x_dq2: f64 = a2y + 0.136 * u2_12 + 0.006 * du2_12_dq2;
-    let dac2y_dq2: f64 = 0.068 * du2_12_dq2 - a2x - 0.012 * u2_12;
-    let dac2z_dq2: f64 = 0.136 * dw2x - 0.012 * t101;
-    let didw2x_dq2: f64 = -0.13 * t101;
-    let didw2y_dq2: f64 = -0.524 * dw2x;
+    let t143: f64 = iw3z * dw3y_dq2 - w3z * diw3y_dq2;
+    let t144: f64 = w3z * diw3x_dq2 - t66;
+    let t145: f64 = w3y * iw3y + w3x * diw3y_dq2 - (iw3x * dw3y_dq2 + w3y * diw3x_dq2);
     let diw2x_dq2: f64 = 0.13 * w2y;
-    let t254: f64 = 0.524 * w2x;
-    let dn2x_dq2: f64 = c3 * dn3x_dq2 - s3 * dn3y_dq2 + t193 + qd[1] * t254 + didw2x_dq2
-        + 0.104_399_999_999_999_99 * dac2z_dq2 - 3.9585 * dac2y_dq2;
-    let dn2y_dq2: f64 = s3 * dn3x_dq2 + c3 * dn3y_dq2 - 0.4318 * df3z_dq2
-        + qd[1] * diw2x_dq2 - t192 + didw2y_dq2 + 3.9585 * dac2x_dq2
-        - 1.1832 * dac2z_dq2;
-    let dn2z_dq2: f64 = dn3z_dq2 + 0.4318 * (s3 * df3x_dq2 + c3 * df3y_dq2) + w2y * iw2y
-        - w2x * t254 - (w2y * diw2x_dq2 - w2x * iw2x) + 1.1832 * dac2y_dq2
-        - 0.104_399_999_999_999_99 * dac2x_dq2;
-    let dn1z_dq2: f64 = c2 * n2x + s2 * dn2x_dq2 + c2 * dn2y_dq2 - s2 * n2y;
-    let t255: f64 = inv_d1 * dir2_33_dq2 / m11;
-    let dl21_dq2: f64 = n2at1x * inv_d1 - m12 * t255;
-    let dl31_dq2: f64 = n3at1x * inv_d1 - m13 * t255;
-    let dl41_dq2: f64 = dm14_dq2 * inv_d1 - m14 * t255;
-    let dl51_dq2: f64 = dm15_dq2 * inv_d1 - m15 * t255;
-    let dl61_dq2: f64 = n6at1x * inv_d1 - m16 * t255;
-    let t256: f64 = l21 * l21 * dir2_33_dq2 + 2.0 * m11 * l21 * dl21_dq2;
-    let t257: f64 = -inv_d2 * t256 / d2;
-    let dl32_dq2: f64 = -t194 * t257
-        - inv_d2
-            * (l21 * l31 * dir2_33_dq2 + m11 * l31 * dl21_dq2 + m11 * l21 * dl31_dq2);
-    let dl42_dq2: f64 = -t195 * t257
-        - inv_d2
-            * (l21 * l41 * dir2_33_dq2 + m11 * l41 * dl21_dq2 + m11 * l21 * dl41_dq2);
-    let dl52_dq2: f64 = -t196 * t257
-        - inv_d2
-            * (l21 * l51 * dir2_33_dq2 + m11 * l51 * dl21_dq2 + m11 * l21 * dl51_dq2);
-    let dl62_dq2: f64 = -t197 * t257
-        - inv_d2
-            * (l21 * l61 * dir2_33_dq2 + m11 * l61 * dl21_dq2 + m11 * l21 * dl61_dq2);
-    let dd3_dq2: f64 = -(l31 * l31 * dir2_33_dq2 + 2.0 * m11 * l31 * dl31_dq2)
-        - (2.0 * d2 * l32 * dl32_dq2 - l32 * l32 * t256);
-    let t258: f64 = inv_d3 * dd3_dq2 / d3;
-    let dl43_dq2: f64 = inv_d3
-        * (-(l31 * l41 * dir2_33_dq2 + m11 * l41 * dl31_dq2 + m11 * l31 * dl41_dq2)
-            - (d2 * l42 * dl32_dq2 - l32 * l42 * t256 + d2 * l32 * dl42_dq2))
-        - t198 * t258;
-    let dl53_dq2: f64 = inv_d3
-        * (-(l31 * l51 * dir2_33_dq2 + m11 * l51 * dl31_dq2 + m11 * l31 * dl51_dq2)
-            - (d2 * l52 * dl32_dq2 - l32 * l52 * t256 + d2 * l32 * dl52_dq2))
-        - t199 * t258;
-    let dl63_dq2: f64 = inv_d3
-        * (-(l31 * l61 * dir2_33_dq2 + m11 * l61 * dl31_dq2 + m11 * l31 * dl61_dq2)
-            - (d2 * l62 * dl32_dq2 - l32 * l62 * t256 + d2 * l32 * dl62_dq2))
-        - t200 * t258;
-    let dd4_dq2: f64 = -(l41 * l41 * dir2_33_dq2 + 2.0 * m11 * l41 * dl41_dq2)
-        - (2.0 * d2 * l42 * dl42_dq2 - l42 * l42 * t256)
-        - (l43 * l43 * dd3_dq2 + 2.0 * d3 * l43 * dl43_dq2);
-    let t259: f64 = inv_d4 * dd4_dq2 / d4;
-    let dl54_dq2: f64 = inv_d4
-        * (-(l41 * l51 * dir2_33_dq2 + m11 * l51 * dl41_dq2 + m11 * l41 * dl51_dq2)
-            - (d2 * l52 * dl42_dq2 - l42 * l52 * t256 + d2 * l42 * dl52_dq2)
-            - (l43 * l53 * dd3_dq2 + d3 * l53 * dl43_dq2 + d3 * l43 * dl53_dq2))
-        - t201 * t259;
-    let dl64_dq2: f64 = inv_d4
-        * (-(l41 * l61 * dir2_33_dq2 + m11 * l61 * dl41_dq2 + m11 * l41 * dl61_dq2)
-            - (d2 * l62 * dl42_dq2 - l42 * l62 * t256 + d2 * l42 * dl62_dq2)
-            - (l43 * l63 * dd3_dq2 + d3 * l63 * dl43_dq2 + d3 * l43 * dl63_dq2))
-        - t202 * t259;
-    let dd5_dq2: f64 = -(l51 * l51 * dir2_33_dq2 + 2.0 * m11 * l51 * dl51_dq2)
-        - (2.0 * d2 * l52 * dl52_dq2 - l52 * l52 * t256)
-        - (l53 * l53 * dd3_dq2 + 2.0 * d3 * l53 * dl53_dq2)
-        - (l54 * l54 * dd4_dq2 + 2.0 * d4 * l54 * dl54_dq2);
-    let t260: f64 = inv_d5 * dd5_dq2 / d5;
-    let dl65_dq2: f64 = inv_d5
-        * (-(l51 * l61 * dir2_33_dq2 + m11 * l61 * dl51_dq2 + m11 * l51 * dl61_dq2)
-            - (d2 * l62 * dl52_dq2 - l52 * l62 * t256 + d2 * l52 * dl62_dq2)
-            - (l53 * l63 * dd3_dq2 + d3 * l63 * dl53_dq2 + d3 * l53 * dl63_dq2)
-            - (l54 * l64 * dd4_dq2 + d4 * l64 * dl54_dq2 + d4 * l54 * dl64_dq2))
-        - t203 * t260;
-    let dd6_dq2: f64 = -(l61 * l61 * dir2_33_dq2 + 2.0 * m11 * l61 * dl61_dq2)
-        - (2.0 * d2 * l62 * dl62_dq2 - l62 * l62 * t256)
-        - (l63 * l63 * dd3_dq2 + 2.0 * d3 * l63 * dl63_dq2)
-        - (l64 * l64 * dd4_dq2 + 2.0 * d4 * l64 * dl64_dq2)
-        - (l65 * l65 * dd5_dq2 + 2.0 * d5 * l65 * dl65_dq2);
-    let dz2_dq2: f64 = -dn2z_dq2 - (z1 * dl21_dq2 - l21 * dn1z_dq2);
-    let dz3_dq2: f64 = -dn3z_dq2 - (z1 * dl31_dq2 - l31 * dn1z_dq2)
-        - (z2 * dl32_dq2 + l32 * dz2_dq2);
-    let dz4_dq2: f64 = -dn4z_dq2 - (z1 * dl41_dq2 - l41 * dn1z_dq2)
-        - (z2 * dl42_dq2 + l42 * dz2_dq2) - (z3 * dl43_dq2 + l43 * dz3_dq2);
-    let dz5_dq2: f64 = -dn5z_dq2 - (z1 * dl51_dq2 - l51 * dn1z_dq2)
-        - (z2 * dl52_dq2 + l52 * dz2_dq2) - (z3 * dl53_dq2 + l53 * dz3_dq2)
-        - (z4 * dl54_dq2 + l54 * dz4_dq2);
-    let dz6_dq2: f64 = -dn6z_dq2 - (z1 * dl61_dq2 - l61 * dn1z_dq2)
-        - (z2 * dl62_dq2 + l62 * dz2_dq2) - (z3 * dl63_dq2 + l63 * dz3_dq2)
-        - (z4 * dl64_dq2 + l64 * dz4_dq2) - (z5 * dl65_dq2 + l65 * dz5_dq2);
-    let dqdd6_dq2: f64 = dqdd6_dtau6 * dz6_dq2 - z6 * dqdd6_dtau6 * dd6_dq2 / d6;
-    let dqdd5_dq2: f64 = inv_d5 * dz5_dq2 - z5 * t260
-        - (qdd6 * dl65_dq2 + l65 * dqdd6_dq2);
-    let dqdd4_dq2: f64 = inv_d4 * dz4_dq2 - z4 * t259
-        - (qdd5 * dl54_dq2 + l54 * dqdd5_dq2) - (qdd6 * dl64_dq2 + l64 * dqdd6_dq2);
-    let dqdd3_dq2: f64 = inv_d3 * dz3_dq2 - z3 * t258
-        - (qdd4 * dl43_dq2 + l43 * dqdd4_dq2) - (qdd5 * dl53_dq2 + l53 * dqdd5_dq2)
-        - (qdd6 * dl63_dq2 + l63 * dqdd6_dq2);
-    let dqdd2_dq2: f64 = inv_d2 * dz2_dq2 - z2 * t257
-        - (qdd3 * dl32_dq2 + l32 * dqdd3_dq2) - (qdd4 * dl42_dq2 + l42 * dqdd4_dq2)
-        - (qdd5 * dl52_dq2 + l52 * dqdd5_dq2) - (qdd6 * dl62_dq2 + l62 * dqdd6_dq2);
-    let dqdd1_dq2: f64 = -z1 * t255 - inv_d1 * dn1z_dq2
-        - (qdd2 * dl21_dq2 + l21 * dqdd2_dq2) - (qdd3 * dl31_dq2 + l31 * dqdd3_dq2)
-        - (qdd4 * dl41_dq2 + l41 * dqdd4_dq2) - (qdd5 * dl51_dq2 + l51 * dqdd5_dq2)
-        - (qdd6 * dl61_dq2 + l61 * dqdd6_dq2);
-    let t261: f64 = -t57 - t58;
-    let t262: f64 = -t60 - t61;
-    let dir3_13_dq3: f64 = -t63 - t64;
-    let dir3_11_dq3: f64 = c3 * t261 - t67 - (t68 + s3 * t262);
-    let dir3_12_dq3: f64 = t65 + s3 * t261 + c3 * t262 - t66;
-    let dir3_22_dq3: f64 = t67 + t69 + t68 + t70;
-    let dic2_12_dq3: f64 = dir3_12_dq3 - t78;
-    let dic2_33_dq3: f64 = 0.8636 * f3at2x;
-    let dic2_22_dq3: f64 = dir3_22_dq3 + dic2_33_dq3;
-    let dm12_dq3: f64 = t79 + s2 * dir3_13_dq3;
-    let dir2_33_dq3: f64 = s2 * (s2 * dir3_11_dq3 + c2 * (t65 - t71 - (t66 + t72) - t78))
-        + c2 * (s2 * dic2_12_dq3 + c2 * dic2_22_dq3);
-    let dm23_dq3: f64 = 0.4318 * f3at2x;
-    let dn4at2x_dq3: f64 = -t82 - t83;
-    let dm24_dq3: f64 = 0.4318 * f4at2x;
-    let dm14_dq3: f64 = t86 + s2 * dn4at2x_dq3;
-    let dn5at2x_dq3: f64 = -t93 - t94;
-    let dm25_dq3: f64 = 0.4318 * f5at2x;
-    let dm15_dq3: f64 = t97 + s2 * dn5at2x_dq3;
-    let dn6at2x_dq3: f64 = t98 - t99;
-    let dm16_dq3: f64 = t100 + s2 * dn6at2x_dq3;
-    let da3y_dq3: f64 = -t113 - t114;
-    let t263: f64 = a3y + t209 + t210;
-    let da4z_dq3: f64 = t212 + t213 + da3y_dq3;
-    let t264: f64 = t214 + t215;
-    let da4x_dq3: f64 = c4 * t263 - s4 * t264;
-    let da4y_dq3: f64 = -s4 * t263 - c4 * t264;
-    let t265: f64 = t218 + da4x_dq3;
-    let t266: f64 = t220 + da4y_dq3;
-    let t267: f64 = t222 + da4z_dq3;
-    let da5x_dq3: f64 = c5 * t265 + s5 * t267;
-    let da5y_dq3: f64 = c5 * t267 - s5 * t265;
-    let da6x_dq3: f64 = c6 * da5x_dq3 + s6 * t266;
-    let da6y_dq3: f64 = c6 * t266 - s6 * da5x_dq3;
-    let dac6x_dq3: f64 = t226 + da6x_dq3;
-    let dac6y_dq3: f64 = t227 + da6y_dq3;
-    let dac6z_dq3: f64 = t228 + da5y_dq3;
-    let df6x_dq3: f64 = 0.09 * dac6x_dq3;
-    let df6y_dq3: f64 = 0.09 * dac6y_dq3;
-    let df6z_dq3: f64 = 0.09 * dac6z_dq3;
-    let dn6x_dq3: f64 = t229 - 0.002_879_999_999_999_999_7 * dac6y_dq3;
-    let dn6y_dq3: f64 = t230 + 0.002_879_999_999_999_999_7 * dac6x_dq3;
-    let df5x_dq3: f64 = c6 * df6x_dq3 - s6 * df6y_dq3 + 0.34 * da5x_dq3;
-    let df5y_dq3: f64 = df6z_dq3 + 0.34 * da5y_dq3;
-    let df5z_dq3: f64 = -(s6 * df6x_dq3 + c6 * df6y_dq3) - 0.34 * t266;
-    let dn5x_dq3: f64 = t231 + c6 * dn6x_dq3 - s6 * dn6y_dq3;
-    let dn5z_dq3: f64 = t232 - (s6 * dn6x_dq3 + c6 * dn6y_dq3);
-    let t268: f64 = c5 * df5x_dq3 - s5 * df5y_dq3;
-    let dac4x_dq3: f64 = t236 + da4x_dq3;
-    let dac4y_dq3: f64 = t237 + da4y_dq3;
-    let dac4z_dq3: f64 = t238 + da4z_dq3;
-    let df4x_dq3: f64 = t268 + 0.82 * dac4x_dq3;
-    let df4y_dq3: f64 = 0.82 * dac4y_dq3 - df5z_dq3;
-    let df4z_dq3: f64 = s5 * df5x_dq3 + c5 * df5y_dq3 + 0.82 * dac4z_dq3;
-    let dn4x_dq3: f64 = t234 + c5 * dn5x_dq3 + 0.4318 * df5z_dq3 + t240
-        - 0.369_656 * dac4y_dq3;
-    let dn4y_dq3: f64 = 0.4318 * t268 - dn5z_dq3 + t241 + 0.369_656 * dac4x_dq3;
-    let dn4z_dq3: f64 = t242 + t235 + s5 * dn5x_dq3;
-    let t269: f64 = c4 * df4x_dq3 - s4 * df4y_dq3;
-    let t270: f64 = s4 * df4x_dq3 + c4 * df4y_dq3;
-    let dac3x_dq3: f64 = a3y + t245 + t246;
-    let dac3y_dq3: f64 = t247 + t248 + da3y_dq3;
-    let dac3z_dq3: f64 = t249 + t250;
-    let df3x_dq3: f64 = t269 + 4.8 * dac3x_dq3;
-    let df3y_dq3: f64 = df4z_dq3 + 4.8 * dac3y_dq3;
-    let df3z_dq3: f64 = 4.8 * dac3z_dq3 - t270;
-    let dn3x_dq3: f64 = c4 * dn4x_dq3 - s4 * dn4y_dq3 - 0.15005 * df4z_dq3 + t252
-        + 0.336 * dac3z_dq3 - 0.78792 * dac3y_dq3;
-    let dn3y_dq3: f64 = dn4z_dq3 + 0.15005 * t269 + 0.0203 * t270 + t253
-        + 0.78792 * dac3x_dq3;
-    let dn3z_dq3: f64 = 0.0203 * df4z_dq3 - (s4 * dn4x_dq3 + c4 * dn4y_dq3) + t251
-        - 0.336 * dac3x_dq3;
-    let dn2x_dq3: f64 = c3 * dn3x_dq3 - t190 - (t191 + s3 * dn3y_dq3);
-    let dn2y_dq3: f64 = t188 + s3 * dn3x_dq3 + t189 + c3 * dn3y_dq3 - 0.4318 * df3z_dq3;
-    let dn2z_dq3: f64 = dn3z_dq3
-        + 0.4318 * (c3 * f3x + s3 * df3x_dq3 + c3 * df3y_dq3 - s3 * f3y);
-    let dn1z_dq3: f64 = s2 * dn2x_dq3 + c2 * dn2y_dq3;
-    let t271: f64 = inv_d1 * dir2_33_dq3 / m11;
-    let t272: f64 = inv_d1 * dm12_dq3;
-    let dl21_dq3: f64 = t272 - m12 * t271;
-    let dl31_dq3: f64 = t272 - m13 * t271;
-    let dl41_dq3: f64 = inv_d1 * dm14_dq3 - m14 * t271;
-    let dl51_dq3: f64 = inv_d1 * dm15_dq3 - m15 * t271;
-    let dl61_dq3: f64 = inv_d1 * dm16_dq3 - m16 * t271;
-    let dd2_dq3: f64 = dic2_33_dq3
-        - (l21 * l21 * dir2_33_dq3 + 2.0 * m11 * l21 * dl21_dq3);
-    let t273: f64 = inv_d2 * dd2_dq3 / d2;
-    let dl32_dq3: f64 = inv_d2
-        * (dm23_dq3
-            - (l21 * l31 * dir2_33_dq3 + m11 * l31 * dl21_dq3 + m11 * l21 * dl31_dq3))
-        - t194 * t273;
-    let dl42_dq3: f64 = inv_d2
-        * (dm24_dq3
-            - (l21 * l41 * dir2_33_dq3 + m11 * l41 * dl21_dq3 + m11 * l21 * dl41_dq3))
-        - t195 * t273;
-    let dl52_dq3: f64 = inv_d2
-        * (dm25_dq3
-            - (l21 * l51 * dir2_33_dq3 + m11 * l51 * dl21_dq3 + m11 * l21 * dl51_dq3))
-        - t196 * t273;
-    let dl62_dq3: f64 = -t197 * t273
-        - inv_d2
-            * (l21 * l61 * dir2_33_dq3 + m11 * l61 * dl21_dq3 + m11 * l21 * dl61_dq3);
-    let dd3_dq3: f64 = -(l31 * l31 * dir2_33_dq3 + 2.0 * m11 * l31 * dl31_dq3)
-        - (l32 * l32 * dd2_dq3 + 2.0 * d2 * l32 * dl32_dq3);
-    let t274: f64 = inv_d3 * dd3_dq3 / d3;
-    let dl43_dq3: f64 = inv_d3
-        * (-(l31 * l41 * dir2_33_dq3 + m11 * l41 * dl31_dq3 + m11 * l31 * dl41_dq3)
-            - (l32 * l42 * dd2_dq3 + d2 * l42 * dl32_dq3 + d2 * l32 * dl42_dq3))
-        - t198 * t274;
-    let dl53_dq3: f64 = inv_d3
-        * (-(l31 * l51 * dir2_33_dq3 + m11 * l51 * dl31_dq3 + m11 * l31 * dl51_dq3)
-            - (l32 * l52 * dd2_dq3 + d2 * l52 * dl32_dq3 + d2 * l32 * dl52_dq3))
-        - t199 * t274;
-    let dl63_dq3: f64 = inv_d3
-        * (-(l31 * l61 * dir2_33_dq3 + m11 * l61 * dl31_dq3 + m11 * l31 * dl61_dq3)
-            - (l32 * l62 * dd2_dq3 + d2 * l62 * dl32_dq3 + d2 * l32 * dl62_dq3))
-        - t200 * t274;
-    let dd4_dq3: f64 = -(l41 * l41 * dir2_33_dq3 + 2.0 * m11 * l41 * dl41_dq3)
-        - (l42 * l42 * dd2_dq3 + 2.0 * d2 * l42 * dl42_dq3)
-        - (l43 * l43 * dd3_dq3 + 2.0 * d3 * l43 * dl43_dq3);
-    let t275: f64 = inv_d4 * dd4_dq3 / d4;
-    let dl54_dq3: f64 = inv_d4
-        * (-(l41 * l51 * dir2_33_dq3 + m11 * l51 * dl41_dq3 + m11 * l41 * dl51_dq3)
-            - (l42 * l52 * dd2_dq3 + d2 * l52 * dl42_dq3 + d2 * l42 * dl52_dq3)
-            - (l43 * l53 * dd3_dq3 + d3 * l53 * dl43_dq3 + d3 * l43 * dl53_dq3))
-        - t201 * t275;
-    let dl64_dq3: f64 = inv_d4
-        * (-(l41 * l61 * dir2_33_dq3 + m11 * l61 * dl41_dq3 + m11 * l41 * dl61_dq3)
-            - (l42 * l62 * dd2_dq3 + d2 * l62 * dl42_dq3 + d2 * l42 * dl62_dq3)
-            - (l43 * l63 * dd3_dq3 + d3 * l63 * dl43_dq3 + d3 * l43 * dl63_dq3))
-        - t202 * t275;
-    let dd5_dq3: f64 = -(l51 * l51 * dir2_33_dq3 + 2.0 * m11 * l51 * dl51_dq3)
-        - (l52 * l52 * dd2_dq3 + 2.0 * d2 * l52 * dl52_dq3)
-        - (l53 * l53 * dd3_dq3 + 2.0 * d3 * l53 * dl53_dq3)
-        - (l54 * l54 * dd4_dq3 + 2.0 * d4 * l54 * dl54_dq3);
-    let t276: f64 = inv_d5 * dd5_dq3 / d5;
-    let dl65_dq3: f64 = inv_d5
-        * (-(l51 * l61 * dir2_33_dq3 + m11 * l61 * dl51_dq3 + m11 * l51 * dl61_dq3)
-            - (l52 * l62 * dd2_dq3 + d2 * l62 * dl52_dq3 + d2 * l52 * dl62_dq3)
-            - (l53 * l63 * dd3_dq3 + d3 * l63 * dl53_dq3 + d3 * l53 * dl63_dq3)
-            - (l54 * l64 * dd4_dq3 + d4 * l64 * dl54_dq3 + d4 * l54 * dl64_dq3))
-        - t203 * t276;
-    let dd6_dq3: f64 = -(l61 * l61 * dir2_33_dq3 + 2.0 * m11 * l61 * dl61_dq3)
-        - (l62 * l62 * dd2_dq3 + 2.0 * d2 * l62 * dl62_dq3)
-        - (l63 * l63 * dd3_dq3 + 2.0 * d3 * l63 * dl63_dq3)
-        - (l64 * l64 * dd4_dq3 + 2.0 * d4 * l64 * dl64_dq3)
-        - (l65 * l65 * dd5_dq3 + 2.0 * d5 * l65 * dl65_dq3);
-    let dz2_dq3: f64 = -dn2z_dq3 - (z1 * dl21_dq3 - l21 * dn1z_dq3);
-    let dz3_dq3: f64 = -dn3z_dq3 - (z1 * dl31_dq3 - l31 * dn1z_dq3)
-        - (z2 * dl32_dq3 + l32 * dz2_dq3);
-    let dz4_dq3: f64 = -dn4z_dq3 - (z1 * dl41_dq3 - l41 * dn1z_dq3)
-        - (z2 * dl42_dq3 + l42 * dz2_dq3) - (z3 * dl43_dq3 + l43 * dz3_dq3);
-    let dz5_dq3: f64 = -dn5z_dq3 - (z1 * dl51_dq3 - l51 * dn1z_dq3)
-        - (z2 * dl52_dq3 + l52 * dz2_dq3) - (z3 * dl53_dq3 + l53 * dz3_dq3)
-        - (z4 * dl54_dq3 + l54 * dz4_dq3);
-    let dz6_dq3: f64 = -dn6z_dq2 - (z1 * dl61_dq3 - l61 * dn1z_dq3)
-        - (z2 * dl62_dq3 + l62 * dz2_dq3) - (z3 * dl63_dq3 + l63 * dz3_dq3)
-        - (z4 * dl64_dq3 + l64 * dz4_dq3) - (z5 * dl65_dq3 + l65 * dz5_dq3);
-    let dqdd6_dq3: f64 = dqdd6_dtau6 * dz6_dq3 - z6 * dqdd6_dtau6 * dd6_dq3 / d6;
-    let dqdd5_dq3: f64 = inv_d5 * dz5_dq3 - z5 * t276
-        - (qdd6 * dl65_dq3 + l65 * dqdd6_dq3);
-    let dqdd4_dq3: f64 = inv_d4 * dz4_dq3 - z4 * t275
-        - (qdd5 * dl54_dq3 + l54 * dqdd5_dq3) - (qdd6 * dl64_dq3 + l64 * dqdd6_dq3);
-    let dqdd3_dq3: f64 = inv_d3 * dz3_dq3 - z3 * t274
-        - (qdd4 * dl43_dq3 + l43 * dqdd4_dq3) - (qdd5 * dl53_dq3 + l53 * dqdd5_dq3)
-        - (qdd6 * dl63_dq3 + l63 * dqdd6_dq3);
-    let dqdd2_dq3: f64 = inv_d2 * dz2_dq3 - z2 * t273
-        - (qdd3 * dl32_dq3 + l32 * dqdd3_dq3) - (qdd4 * dl42_dq3 + l42 * dqdd4_dq3)
-        - (qdd5 * dl52_dq3 + l52 * dqdd5_dq3) - (qdd6 * dl62_dq3 + l62 * dqdd6_dq3);
-    let dqdd1_dq3: f64 = -z1 * t271 - inv_d1 * dn1z_dq3
-        - (qdd2 * dl21_dq3 + l21 * dqdd2_dq3) - (qdd3 * dl31_dq3 + l31 * dqdd3_dq3)
-        - (qdd4 * dl41_dq3 + l41 * dqdd4_dq3) - (qdd5 * dl51_dq3 + l51 * dqdd5_dq3)
-        - (qdd6 * dl61_dq3 + l61 * dqdd6_dq3);
-    let dm34_dq4: f64 = -t29 - t30;
-    let dir4_11_dq4: f64 = t38 + t43 - (t39 + t44);
-    let dir4_13_dq4: f64 = -(t36 + t45) - (t37 + t46);
-    let dir4_23_dq4: f64 = -t40 - t41;
-    let dir4_33_dq4: f64 = -(t43 + s4 * (-t23 - t24)) - (c4 * (t26 + t27) - t44);
-    let t277: f64 = 0.3001 * f4at3z;
-    let dic3_11_dq4: f64 = dir4_11_dq4 + t277;
-    let dic3_13_dq4: f64 = t81 + dir4_13_dq4 - t80;
-    let t278: f64 = 0.0406 * hr4z;
-    let dic3_22_dq4: f64 = t277 + t278;
-    let dic3_33_dq4: f64 = dir4_33_dq4 + t278;
-    let t279: f64 = c3 * dic3_11_dq4 - s3 * ir4_23;
-    let t280: f64 = c3 * m34;
-    let t281: f64 = t280 - s3 * dic3_22_dq4;
-    let dir3_13_dq4: f64 = c3 * dic3_13_dq4 - s3 * dir4_23_dq4;
-    let t282: f64 = s3 * dic3_11_dq4 + c3 * ir4_23;
-    let t283: f64 = s3 * m34;
-    let t284: f64 = t283 + c3 * dic3_22_dq4;
-    let dir3_23_dq4: f64 = s3 * dic3_13_dq4 + c3 * dir4_23_dq4;
-    let dir3_11_dq4: f64 = c3 * t279 - s3 * t281;
-    let dir3_12_dq4: f64 = s3 * t279 + c3 * t281;
-    let dir3_22_dq4: f64 = s3 * t282 + c3 * t284;
-    let dic2_12_dq4: f64 = dir3_12_dq4 - t85;
-    let dic2_13_dq4: f64 = t84 + dir3_13_dq4;
-    let t285: f64 = 0.8636 * f4at2x;
-    let dic2_22_dq4: f64 = dir3_22_dq4 + t285;
-    let dic2_33_dq4: f64 = dic3_33_dq4 + t285;
-    let t286: f64 = c2 * dir3_23_dq4;
-    let dm12_dq4: f64 = s2 * dic2_13_dq4 + t286;
-    let dir2_33_dq4: f64 = s2 * (s2 * dir3_11_dq4 + c2 * (c3 * t282 - s3 * t284 - t85))
-        + c2 * (s2 * dic2_12_dq4 + c2 * dic2_22_dq4);
-    let dm23_dq4: f64 = dm24_dq3 + dic3_33_dq4;
-    let dm13_dq4: f64 = t286 + s2 * dir3_13_dq4;
-    let dn4at3y_dq4: f64 = t49 + t50;
-    let df4at2y_dq4: f64 = s3 * f4at3z;
-    let dn4at2x_dq4: f64 = t280 - s3 * dn4at3y_dq4;
-    let t287: f64 = 0.4318 * hr4z;
-    let dn4at2y_dq4: f64 = t283 + c3 * dn4at3y_dq4 + t287;
-    let dm24_dq4: f64 = dm34_dq4 + 0.4318 * df4at2y_dq4;
-    let dm14_dq4: f64 = s2 * dn4at2x_dq4 + c2 * dn4at2y_dq4;
-    let dm35_dq4: f64 = t88 - t26;
-    let dn5at3y_dq4: f64 = 0.15005 * f5at3z - 0.0203 * df5at3z_dq4;
-    let df5at2y_dq4: f64 = s3 * f5at3z;
-    let dn5at2x_dq4: f64 = c3 * dn5at3x_dq4 - s3 * dn5at3y_dq4;
-    let t288: f64 = -0.4318 * df5at3z_dq4;
-    let t289: f64 = 0.4318 * df5at2y_dq4;
-    let dn5at2y_dq4: f64 = s3 * dn5at3x_dq4 + c3 * dn5at3y_dq4 + t288;
-    let dm25_dq4: f64 = dm35_dq4 + t289;
-    let dm15_dq4: f64 = s2 * dn5at2x_dq4 + c2 * dn5at2y_dq4;
-    let dn6at2x_dq4: f64 = c3 * m36;
-    let dn6at2y_dq4: f64 = s3 * m36;
-    let dm16_dq4: f64 = s2 * dn6at2x_dq4 + c2 * dn6at2y_dq4;
-    let dw4y_dq4: f64 = t125 - t124;
-    let da4y_dq4: f64 = t129 - t128;
-    let ddw4x_dq4: f64 = t127 + qd[3] * dw4y_dq4;
-    let ddw4y_dq4: f64 = -t126 - t130;
-    let du4_13_dq4: f64 = t131 + ddw4y_dq4;
-    let du4_23_dq4: f64 = w4z * dw4y_dq4 - ddw4x_dq4;
-    let t290: f64 = 2.0 * w4x * w4y + 2.0 * w4y * dw4y_dq4;
-    let t291: f64 = a4y + 0.4318 * du4_13_dq4;
-    let t292: f64 = da4y_dq4 + 0.4318 * du4_23_dq4;
-    let t293: f64 = 0.4318 * t290;
+    let t146: f64 = 0.524 * w2x;
+    let t147: f64 = 0.4318 * du2_12_dq2 - a2x;
+    let t148: f64 = c3 * t108 + s3 * t147;
+    let t149: f64 = c3 * t147 - s3 * t108;
+    let t150: f64 = 0.0203 * du3_12_dq2;
+    let t151: f64 = 0.07 * du3_12_dq2;
+    let dw4y_dq4: f64 = t24 - t23;
+    let t152: f64 = 2.0 * w4x * w4y + 2.0 * w4y * dw4y_dq4;
+    let t153: f64 = 0.4318 * t152;
     let dw5x_dq4: f64 = c5 * w4y;
     let dw5y_dq4: f64 = -s5 * w4y;
-    let da5x_dq4: f64 = c5 * t291 - s5 * t293;
-    let da5y_dq4: f64 = -s5 * t291 - c5 * t293;
-    let ddw5x_dq4: f64 = c5 * ddw4x_dq4 + qd[4] * dw5y_dq4;
-    let ddw5y_dq4: f64 = -s5 * ddw4x_dq4 - qd[4] * dw5x_dq4;
     let dw6x_dq4: f64 = c6 * dw5x_dq4 + s6 * dw4y_dq4;
     let dw6y_dq4: f64 = c6 * dw4y_dq4 - s6 * dw5x_dq4;
-    let da6x_dq4: f64 = c6 * da5x_dq4 + s6 * t292;
-    let da6y_dq4: f64 = c6 * t292 - s6 * da5x_dq4;
-    let ddw6x_dq4: f64 = c6 * ddw5x_dq4 + s6 * ddw4y_dq4 + qd[5] * dw6y_dq4;
-    let ddw6y_dq4: f64 = c6 * ddw4y_dq4 - s6 * ddw5x_dq4 - qd[5] * dw6x_dq4;
-    let du6_13_dq4: f64 = ddw6y_dq4 + w6z * dw6x_dq4 + w6x * dw5y_dq4;
-    let du6_23_dq4: f64 = w6z * dw6y_dq4 + w6y * dw5y_dq4 - ddw6x_dq4;
-    let dac6x_dq4: f64 = da6x_dq4 + 0.032 * du6_13_dq4;
-    let dac6y_dq4: f64 = da6y_dq4 + 0.032 * du6_23_dq4;
-    let dac6z_dq4: f64 = da5y_dq4
-        - 0.032 * (2.0 * w6x * dw6x_dq4 + 2.0 * w6y * dw6y_dq4);
-    let df6x_dq4: f64 = 0.09 * dac6x_dq4;
-    let df6y_dq4: f64 = 0.09 * dac6y_dq4;
-    let df6z_dq4: f64 = 0.09 * dac6z_dq4;
-    let didw6x_dq4: f64 = 0.00015 * ddw6x_dq4;
-    let didw6y_dq4: f64 = 0.00015 * ddw6y_dq4;
-    let didw6z_dq4: f64 = 0.00004 * ddw5y_dq4;
     let diw6x_dq4: f64 = 0.00015 * dw6x_dq4;
     let diw6y_dq4: f64 = 0.00015 * dw6y_dq4;
-    let t294: f64 = -0.00004 * dw5y_dq4;
-    let dn6z_dq4: f64 = didw6z_dq4 + iw6y * dw6x_dq4 + w6x * diw6y_dq4
-        - (iw6x * dw6y_dq4 + w6y * diw6x_dq4);
-    let dn6x_dq4: f64 = didw6x_dq4 + iw6z * dw6y_dq4 - w6y * t294
-        - (iw6y * dw5y_dq4 + w6z * diw6y_dq4) - 0.002_879_999_999_999_999_7 * dac6y_dq4;
-    let dn6y_dq4: f64 = didw6y_dq4 + iw6x * dw5y_dq4 + w6z * diw6x_dq4
-        - (iw6z * dw6x_dq4 - w6x * t294) + 0.002_879_999_999_999_999_7 * dac6x_dq4;
-    let didw5x_dq4: f64 = 0.0003 * ddw5x_dq4;
-    let didw5y_dq4: f64 = 0.0003 * ddw5y_dq4;
-    let didw5z_dq4: f64 = -0.0004 * ddw4y_dq4;
+    let t154: f64 = -0.00004 * dw5y_dq4;
     let diw5x_dq4: f64 = 0.0003 * dw5x_dq4;
-    let t295: f64 = -0.0003 * dw5y_dq4;
-    let t296: f64 = 0.0004 * dw4y_dq4;
-    let df5x_dq4: f64 = c6 * df6x_dq4 - s6 * df6y_dq4 + 0.34 * da5x_dq4;
-    let df5y_dq4: f64 = df6z_dq4 + 0.34 * da5y_dq4;
-    let df5z_dq4: f64 = -(s6 * df6x_dq4 + c6 * df6y_dq4) - 0.34 * t292;
-    let dn5x_dq4: f64 = c6 * dn6x_dq4 - s6 * dn6y_dq4 + didw5x_dq4 + iw5z * dw5y_dq4
-        - w5y * t296 + (iw5y * dw4y_dq4 + w5z * t295);
-    let dn5y_dq4: f64 = dn6z_dq4 + didw5y_dq4 + w5z * diw5x_dq4 - iw5x * dw4y_dq4
-        - (iw5z * dw5x_dq4 - w5x * t296);
-    let dn5z_dq4: f64 = iw5y * dw5x_dq4 - w5x * t295
-        - (iw5x * dw5y_dq4 + w5y * diw5x_dq4) + didw5z_dq4
-        - (s6 * dn6x_dq4 + c6 * dn6y_dq4);
-    let t297: f64 = c5 * df5x_dq4 - s5 * df5y_dq4;
-    let dac4x_dq4: f64 = a4y + 0.450_800_000_000_000_03 * du4_13_dq4;
-    let dac4y_dq4: f64 = da4y_dq4 + 0.450_800_000_000_000_03 * du4_23_dq4;
-    let didw4x_dq4: f64 = 0.0018 * ddw4x_dq4;
-    let didw4y_dq4: f64 = 0.0018 * ddw4y_dq4;
+    let t155: f64 = -0.0003 * dw5y_dq4;
+    let t156: f64 = 0.0004 * dw4y_dq4;
     let diw4y_dq4: f64 = 0.0018 * dw4y_dq4;
-    let t298: f64 = w4y * iw4y;
-    let df4x_dq4: f64 = t297 + 0.82 * dac4x_dq4;
-    let df4y_dq4: f64 = 0.82 * dac4y_dq4 - df5z_dq4;
-    let df4z_dq4: f64 = s5 * df5x_dq4 + c5 * df5y_dq4 - 0.369_656 * t290;
-    let dn4x_dq4: f64 = c5 * dn5x_dq4 - s5 * dn5y_dq4 + 0.4318 * df5z_dq4 + didw4x_dq4
-        + iw4z * dw4y_dq4 - w4z * diw4y_dq4 - 0.369_656 * dac4y_dq4;
-    let dn4y_dq4: f64 = 0.4318 * t297 - dn5z_dq4 + didw4y_dq4 + t176 - t175
-        + 0.369_656 * dac4x_dq4;
-    let dn4z_dq4: f64 = s5 * dn5x_dq4 + c5 * dn5y_dq4 + t298 + w4x * diw4y_dq4
-        - (t298 + iw4x * dw4y_dq4);
-    let df3x_dq4: f64 = c4 * df4x_dq4 - t180 - (t181 + s4 * df4y_dq4);
-    let t299: f64 = t177 + s4 * df4x_dq4 + t178 + c4 * df4y_dq4;
-    let dn3x_dq4: f64 = c4 * dn4x_dq4 - t185 - (t186 + s4 * dn4y_dq4)
-        - 0.15005 * df4z_dq4;
-    let dn3y_dq4: f64 = dn4z_dq4 + 0.15005 * df3x_dq4 + 0.0203 * t299;
-    let dn3z_dq4: f64 = 0.0203 * df4z_dq4
-        - (t183 + s4 * dn4x_dq4 + t184 + c4 * dn4y_dq4);
-    let dn2x_dq4: f64 = c3 * dn3x_dq4 - s3 * dn3y_dq4;
-    let dn2y_dq4: f64 = s3 * dn3x_dq4 + c3 * dn3y_dq4 + 0.4318 * t299;
-    let dn2z_dq4: f64 = dn3z_dq4 + 0.4318 * (s3 * df3x_dq4 + c3 * df4z_dq4);
-    let dn1z_dq4: f64 = s2 * dn2x_dq4 + c2 * dn2y_dq4;
-    let t300: f64 = inv_d1 * dir2_33_dq4 / m11;
-    let dl21_dq4: f64 = inv_d1 * dm12_dq4 - m12 * t300;
-    let dl31_dq4: f64 = inv_d1 * dm13_dq4 - m13 * t300;
-    let dl41_dq4: f64 = inv_d1 * dm14_dq4 - m14 * t300;
-    let dl51_dq4: f64 = inv_d1 * dm15_dq4 - m15 * t300;
-    let dl61_dq4: f64 = inv_d1 * dm16_dq4 - m16 * t300;
-    let dd2_dq4: f64 = dic2_33_dq4
-        - (l21 * l21 * dir2_33_dq4 + 2.0 * m11 * l21 * dl21_dq4);
-    let t301: f64 = inv_d2 * dd2_dq4 / d2;
-    let dl32_dq4: f64 = inv_d2
-        * (dm23_dq4
-            - (l21 * l31 * dir2_33_dq4 + m11 * l31 * dl21_dq4 + m11 * l21 * dl31_dq4))
-        - t194 * t301;
-    let dl42_dq4: f64 = inv_d2
-        * (dm24_dq4
-            - (l21 * l41 * dir2_33_dq4 + m11 * l41 * dl21_dq4 + m11 * l21 * dl41_dq4))
-        - t195 * t301;
-    let dl52_dq4: f64 = inv_d2
-        * (dm25_dq4
-            - (l21 * l51 * dir2_33_dq4 + m11 * l51 * dl21_dq4 + m11 * l21 * dl51_dq4))
-        - t196 * t301;
-    let dl62_dq4: f64 = inv_d2
-        * (dm36_dq4
-            - (l21 * l61 * dir2_33_dq4 + m11 * l61 * dl21_dq4 + m11 * l21 * dl61_dq4))
-        - t197 * t301;
-    let dd3_dq4: f64 = dic3_33_dq4
-        - (l31 * l31 * dir2_33_dq4 + 2.0 * m11 * l31 * dl31_dq4)
-        - (l32 * l32 * dd2_dq4 + 2.0 * d2 * l32 * dl32_dq4);
-    let t302: f64 = inv_d3 * dd3_dq4 / d3;
-    let dl43_dq4: f64 = inv_d3
-        * (dm34_dq4
-            - (l31 * l41 * dir2_33_dq4 + m11 * l41 * dl31_dq4 + m11 * l31 * dl41_dq4)
-            - (l32 * l42 * dd2_dq4 + d2 * l42 * dl32_dq4 + d2 * l32 * dl42_dq4))
-        - t198 * t302;
-    let dl53_dq4: f64 = inv_d3
-        * (dm35_dq4
-            - (l31 * l51 * dir2_33_dq4 + m11 * l51 * dl31_dq4 + m11 * l31 * dl51_dq4)
-            - (l32 * l52 * dd2_dq4 + d2 * l52 * dl32_dq4 + d2 * l32 * dl52_dq4))
-        - t199 * t302;
-    let dl63_dq4: f64 = inv_d3
-        * (dm36_dq4
-            - (l31 * l61 * dir2_33_dq4 + m11 * l61 * dl31_dq4 + m11 * l31 * dl61_dq4)
-            - (l32 * l62 * dd2_dq4 + d2 * l62 * dl32_dq4 + d2 * l32 * dl62_dq4))
-        - t200 * t302;
-    let dd4_dq4: f64 = -(l41 * l41 * dir2_33_dq4 + 2.0 * m11 * l41 * dl41_dq4)
-        - (l42 * l42 * dd2_dq4 + 2.0 * d2 * l42 * dl42_dq4)
-        - (l43 * l43 * dd3_dq4 + 2.0 * d3 * l43 * dl43_dq4);
-    let t303: f64 = inv_d4 * dd4_dq4 / d4;
-    let dl54_dq4: f64 = inv_d4
-        * (-(l41 * l51 * dir2_33_dq4 + m11 * l51 * dl41_dq4 + m11 * l41 * dl51_dq4)
-            - (l42 * l52 * dd2_dq4 + d2 * l52 * dl42_dq4 + d2 * l42 * dl52_dq4)
-            - (l43 * l53 * dd3_dq4 + d3 * l53 * dl43_dq4 + d3 * l43 * dl53_dq4))
-        - t201 * t303;
-    let dl64_dq4: f64 = inv_d4
-        * (-(l41 * l61 * dir2_33_dq4 + m11 * l61 * dl41_dq4 + m11 * l41 * dl61_dq4)
-            - (l42 * l62 * dd2_dq4 + d2 * l62 * dl42_dq4 + d2 * l42 * dl62_dq4)
-            - (l43 * l63 * dd3_dq4 + d3 * l63 * dl43_dq4 + d3 * l43 * dl63_dq4))
-        - t202 * t303;
-    let dd5_dq4: f64 = -(l51 * l51 * dir2_33_dq4 + 2.0 * m11 * l51 * dl51_dq4)
-        - (l52 * l52 * dd2_dq4 + 2.0 * d2 * l52 * dl52_dq4)
-        - (l53 * l53 * dd3_dq4 + 2.0 * d3 * l53 * dl53_dq4)
-        - (l54 * l54 * dd4_dq4 + 2.0 * d4 * l54 * dl54_dq4);
-    let t304: f64 = inv_d5 * dd5_dq4 / d5;
-    let dl65_dq4: f64 = inv_d5
-        * (-(l51 * l61 * dir2_33_dq4 + m11 * l61 * dl51_dq4 + m11 * l51 * dl61_dq4)
-            - (l52 * l62 * dd2_dq4 + d2 * l62 * dl52_dq4 + d2 * l52 * dl62_dq4)
-            - (l53 * l63 * dd3_dq4 + d3 * l63 * dl53_dq4 + d3 * l53 * dl63_dq4)
-            - (l54 * l64 * dd4_dq4 + d4 * l64 * dl54_dq4 + d4 * l54 * dl64_dq4))
-        - t203 * t304;
-    let dd6_dq4: f64 = -(l61 * l61 * dir2_33_dq4 + 2.0 * m11 * l61 * dl61_dq4)
-        - (l62 * l62 * dd2_dq4 + 2.0 * d2 * l62 * dl62_dq4)
-        - (l63 * l63 * dd3_dq4 + 2.0 * d3 * l63 * dl63_dq4)
-        - (l64 * l64 * dd4_dq4 + 2.0 * d4 * l64 * dl64_dq4)
-        - (l65 * l65 * dd5_dq4 + 2.0 * d5 * l65 * dl65_dq4);
-    let dz2_dq4: f64 = -dn2z_dq4 - (z1 * dl21_dq4 - l21 * dn1z_dq4);
-    let dz3_dq4: f64 = -dn3z_dq4 - (z1 * dl31_dq4 - l31 * dn1z_dq4)
-        - (z2 * dl32_dq4 + l32 * dz2_dq4);
-    let dz4_dq4: f64 = -dn4z_dq4 - (z1 * dl41_dq4 - l41 * dn1z_dq4)
-        - (z2 * dl42_dq4 + l42 * dz2_dq4) - (z3 * dl43_dq4 + l43 * dz3_dq4);
-    let dz5_dq4: f64 = -dn5z_dq4 - (z1 * dl51_dq4 - l51 * dn1z_dq4)
-        - (z2 * dl52_dq4 + l52 * dz2_dq4) - (z3 * dl53_dq4 + l53 * dz3_dq4)
-        - (z4 * dl54_dq4 + l54 * dz4_dq4);
-    let dz6_dq4: f64 = -dn6z_dq4 - (z1 * dl61_dq4 - l61 * dn1z_dq4)
-        - (z2 * dl62_dq4 + l62 * dz2_dq4) - (z3 * dl63_dq4 + l63 * dz3_dq4)
-        - (z4 * dl64_dq4 + l64 * dz4_dq4) - (z5 * dl65_dq4 + l65 * dz5_dq4);
-    let dqdd6_dq4: f64 = dqdd6_dtau6 * dz6_dq4 - z6 * dqdd6_dtau6 * dd6_dq4 / d6;
-    let dqdd5_dq4: f64 = inv_d5 * dz5_dq4 - z5 * t304
-        - (qdd6 * dl65_dq4 + l65 * dqdd6_dq4);
-    let dqdd4_dq4: f64 = inv_d4 * dz4_dq4 - z4 * t303
-        - (qdd5 * dl54_dq4 + l54 * dqdd5_dq4) - (qdd6 * dl64_dq4 + l64 * dqdd6_dq4);
-    let dqdd3_dq4: f64 = inv_d3 * dz3_dq4 - z3 * t302
-        - (qdd4 * dl43_dq4 + l43 * dqdd4_dq4) - (qdd5 * dl53_dq4 + l53 * dqdd5_dq4)
-        - (qdd6 * dl63_dq4 + l63 * dqdd6_dq4);
-    let dqdd2_dq4: f64 = inv_d2 * dz2_dq4 - z2 * t301
-        - (qdd3 * dl32_dq4 + l32 * dqdd3_dq4) - (qdd4 * dl42_dq4 + l42 * dqdd4_dq4)
-        - (qdd5 * dl52_dq4 + l52 * dqdd5_dq4) - (qdd6 * dl62_dq4 + l62 * dqdd6_dq4);
-    let dqdd1_dq4: f64 = -z1 * t300 - inv_d1 * dn1z_dq4
-        - (qdd2 * dl21_dq4 + l21 * dqdd2_dq4) - (qdd3 * dl31_dq4 + l31 * dqdd3_dq4)
-        - (qdd4 * dl41_dq4 + l41 * dqdd4_dq4) - (qdd5 * dl51_dq4 + l51 * dqdd5_dq4)
-        - (qdd6 * dl61_dq4 + l61 * dqdd6_dq4);
-    let dir5_11_dq5: f64 = -t13 - t17 + t14 + t18;
-    let dir5_13_dq5: f64 = t11 - t19 - (t20 - t12);
-    let dir5_33_dq5: f64 = t13 + t17 - t14 - t18;
-    let dic4_22_dq5: f64 = -0.002_487_167_999_999_999_7 * s5;
-    let dic4_11_dq5: f64 = dir5_11_dq5 + dic4_22_dq5;
-    let dic4_13_dq5: f64 = t87 + dir5_13_dq5;
-    let t305: f64 = c4 * dic4_11_dq5 - t30;
-    let t306: f64 = t42 - s4 * dic4_22_dq5;
-    let t307: f64 = c4 * dic4_13_dq5;
-    let dir4_12_dq5: f64 = t24 + t307;
-    let t308: f64 = -s4 * dic4_13_dq5;
-    let dm34_dq5: f64 = t31 + t308;
-    let dir4_11_dq5: f64 = c4 * t305 - s4 * t306;
-    let dir4_13_dq5: f64 = -s4 * t305 - c4 * t306;
-    let dir4_23_dq5: f64 = t26 + t308;
-    let dir4_33_dq5: f64 = -s4 * (-t35 - s4 * dic4_11_dq5)
-        - c4 * (-t41 - c4 * dic4_22_dq5);
-    let t309: f64 = 0.3001 * f5at3z;
-    let dic3_11_dq5: f64 = dir4_11_dq5 + t309;
-    let dic3_12_dq5: f64 = t92 + dir4_12_dq5;
-    let dic3_13_dq5: f64 = t90 + t91 + dir4_13_dq5;
-    let t310: f64 = t92 + t33 + t307;
-    let t311: f64 = -0.0406 * df5at3z_dq4;
-    let dic3_22_dq5: f64 = dir5_33_dq5 + t309 + t311;
-    let dic3_23_dq5: f64 = t89 + dir4_23_dq5;
-    let dic3_33_dq5: f64 = dir4_33_dq5 + t311;
-    let t312: f64 = c3 * dic3_11_dq5 - s3 * t310;
-    let t313: f64 = c3 * dic3_12_dq5 - s3 * dic3_22_dq5;
-    let dir3_13_dq5: f64 = c3 * dic3_13_dq5 - s3 * dic3_23_dq5;
-    let t314: f64 = s3 * dic3_11_dq5 + c3 * t310;
-    let t315: f64 = s3 * dic3_12_dq5 + c3 * dic3_22_dq5;
-    let dir3_23_dq5: f64 = s3 * dic3_13_dq5 + c3 * dic3_23_dq5;
-    let dir3_11_dq5: f64 = c3 * t312 - s3 * t313;
-    let dir3_12_dq5: f64 = s3 * t312 + c3 * t313;
-    let dir3_22_dq5: f64 = s3 * t314 + c3 * t315;
-    let dic2_12_dq5: f64 = dir3_12_dq5 - t96;
-    let dic2_13_dq5: f64 = t95 + dir3_13_dq5;
-    let t316: f64 = 0.8636 * f5at2x;
-    let dic2_22_dq5: f64 = dir3_22_dq5 + t316;
-    let dic2_33_dq5: f64 = dic3_33_dq5 + t316;
-    let t317: f64 = c2 * dir3_23_dq5;
-    let dm12_dq5: f64 = s2 * dic2_13_dq5 + t317;
-    let dir2_33_dq5: f64 = s2 * (s2 * dir3_11_dq5 + c2 * (c3 * t314 - s3 * t315 - t96))
-        + c2 * (s2 * dic2_12_dq5 + c2 * dic2_22_dq5);
-    let dm23_dq5: f64 = dm25_dq3 + dic3_33_dq5;
-    let dm13_dq5: f64 = t317 + s2 * dir3_13_dq5;
-    let dn4at3y_dq5: f64 = dn5at3y_dq4 + dir5_33_dq5;
-    let dn4at2x_dq5: f64 = c3 * dir4_12_dq5 - s3 * dn4at3y_dq5;
-    let dn4at2y_dq5: f64 = t288 + s3 * dir4_12_dq5 + c3 * dn4at3y_dq5;
-    let dm24_dq5: f64 = t289 + dm34_dq5;
-    let dm14_dq5: f64 = s2 * dn4at2x_dq5 + c2 * dn4at2y_dq5;
-    let ddn5at3x_dq4_dq5: f64 = t41 - c4 * dn5at4y_dq5;
-    let dn5at3x_dq5: f64 = -t42 - s4 * dn5at4y_dq5 + 0.000_432_143_999_999_999_9 * c5;
-    let dn5at3y_dq5: f64 = n5at4x + dn4at3y_dq4;
-    let dm35_dq5: f64 = ddn5at3x_dq4_dq5 - 0.000_058_463_999_999_999_99 * c5;
-    let df5at2y_dq5: f64 = df4at2y_dq4 - c3 * hr5z;
-    let dn5at2x_dq5: f64 = c3 * dn5at3x_dq5 - s3 * dn5at3y_dq5;
-    let dn5at2y_dq5: f64 = t287 + s3 * dn5at3x_dq5 + c3 * dn5at3y_dq5;
-    let dm25_dq5: f64 = dm35_dq5 + 0.4318 * df5at2y_dq5;
-    let dm15_dq5: f64 = s2 * dn5at2x_dq5 + c2 * dn5at2y_dq5;
-    let ddm36_dq4_dq5: f64 = c4 * m46;
-    let dm36_dq5: f64 = s4 * m46;
-    let dn6at2x_dq5: f64 = -c3 * ddm36_dq4_dq5 - s3 * n6at4x;
-    let dn6at2y_dq5: f64 = c3 * n6at4x - s3 * ddm36_dq4_dq5;
-    let dm16_dq5: f64 = s2 * dn6at2x_dq5 + c2 * dn6at2y_dq5;
-    let dw5y_dq5: f64 = -t136 - t137;
-    let da5y_dq5: f64 = -t141 - t142;
-    let ddw5x_dq5: f64 = t140 + qd[4] * dw5y_dq5;
-    let ddw5y_dq5: f64 = -t138 - t139 - t143;
+    let t157: f64 = w4y * iw4y;
+    let dw5y_dq5: f64 = -t34 - t35;
     let dw6x_dq5: f64 = c6 * w5y;
     let dw6y_dq5: f64 = -s6 * w5y;
-    let da6x_dq5: f64 = c6 * a5y;
-    let da6y_dq5: f64 = -s6 * a5y;
-    let ddw6x_dq5: f64 = c6 * ddw5x_dq5 + qd[5] * dw6y_dq5;
-    let ddw6y_dq5: f64 = -s6 * ddw5x_dq5 - qd[5] * dw6x_dq5;
-    let du6_13_dq5: f64 = ddw6y_dq5 + w6z * dw6x_dq5 + w6x * dw5y_dq5;
-    let du6_23_dq5: f64 = w6z * dw6y_dq5 + w6y * dw5y_dq5 - ddw6x_dq5;
-    let dac6x_dq5: f64 = da6x_dq5 + 0.032 * du6_13_dq5;
-    let dac6y_dq5: f64 = da6y_dq5 + 0.032 * du6_23_dq5;
-    let dac6z_dq5: f64 = da5y_dq5
-        - 0.032 * (2.0 * w6x * dw6x_dq5 + 2.0 * w6y * dw6y_dq5);
-    let df6x_dq5: f64 = 0.09 * dac6x_dq5;
-    let df6y_dq5: f64 = 0.09 * dac6y_dq5;
-    let df6z_dq5: f64 = 0.09 * dac6z_dq5;
-    let didw6x_dq5: f64 = 0.00015 * ddw6x_dq5;
-    let didw6y_dq5: f64 = 0.00015 * ddw6y_dq5;
-    let didw6z_dq5: f64 = 0.00004 * ddw5y_dq5;
     let diw6x_dq5: f64 = 0.00015 * dw6x_dq5;
-    let t318: f64 = -0.00015 * dw6y_dq5;
+    let t158: f64 = -0.00015 * dw6y_dq5;
     let diw6z_dq5: f64 = 0.00004 * dw5y_dq5;
-    let dn6z_dq5: f64 = didw6z_dq5 + iw6y * dw6x_dq5 - w6x * t318
-        - (iw6x * dw6y_dq5 + w6y * diw6x_dq5);
-    let dn6x_dq5: f64 = didw6x_dq5 + iw6z * dw6y_dq5 + w6y * diw6z_dq5
-        - (iw6y * dw5y_dq5 - w6z * t318) - 0.002_879_999_999_999_999_7 * dac6y_dq5;
-    let dn6y_dq5: f64 = didw6y_dq5 + iw6x * dw5y_dq5 + w6z * diw6x_dq5
-        - (iw6z * dw6x_dq5 + w6x * diw6z_dq5) + 0.002_879_999_999_999_999_7 * dac6x_dq5;
-    let df4y_dq5: f64 = s6 * df6x_dq5 + c6 * df6y_dq5;
-    let didw5x_dq5: f64 = 0.0003 * ddw5x_dq5;
-    let didw5y_dq5: f64 = 0.0003 * ddw5y_dq5;
     let diw5y_dq5: f64 = 0.0003 * dw5y_dq5;
-    let t319: f64 = w5y * iw5y;
-    let df5x_dq5: f64 = t163 + c6 * df6x_dq5 - s6 * df6y_dq5;
-    let df5y_dq5: f64 = df6z_dq5 + 0.34 * da5y_dq5;
-    let dn5x_dq5: f64 = c6 * dn6x_dq5 - s6 * dn6y_dq5 + didw5x_dq5 + iw5z * dw5y_dq5
-        - w5z * diw5y_dq5;
-    let dn5y_dq5: f64 = dn6z_dq5 + didw5y_dq5 + t165 - t164;
-    let dn5z_dq5: f64 = t319 + w5x * diw5y_dq5 - (t319 + iw5x * dw5y_dq5)
-        - (s6 * dn6x_dq5 + c6 * dn6y_dq5);
-    let df4x_dq5: f64 = c5 * df5x_dq5 - t169 - (t170 + s5 * df5y_dq5);
-    let df4z_dq5: f64 = t166 + s5 * df5x_dq5 + t167 + c5 * df5y_dq5;
-    let dn4z_dq5: f64 = t171 + s5 * dn5x_dq5 + t172 + c5 * dn5y_dq5;
-    let dn4x_dq5: f64 = c5 * dn5x_dq5 - t173 - (t174 + s5 * dn5y_dq5)
-        - 0.4318 * df4y_dq5;
-    let dn4y_dq5: f64 = 0.4318 * df4x_dq5 - dn5z_dq5;
-    let df3x_dq5: f64 = c4 * df4x_dq5 - s4 * df4y_dq5;
-    let t320: f64 = s4 * df4x_dq5 + c4 * df4y_dq5;
-    let dn3x_dq5: f64 = c4 * dn4x_dq5 - s4 * dn4y_dq5 - 0.15005 * df4z_dq5;
-    let dn3y_dq5: f64 = dn4z_dq5 + 0.15005 * df3x_dq5 + 0.0203 * t320;
-    let dn3z_dq5: f64 = 0.0203 * df4z_dq5 - (s4 * dn4x_dq5 + c4 * dn4y_dq5);
-    let dn2x_dq5: f64 = c3 * dn3x_dq5 - s3 * dn3y_dq5;
-    let dn2y_dq5: f64 = s3 * dn3x_dq5 + c3 * dn3y_dq5 + 0.4318 * t320;
-    let dn2z_dq5: f64 = dn3z_dq5 + 0.4318 * (s3 * df3x_dq5 + c3 * df4z_dq5);
-    let dn1z_dq5: f64 = s2 * dn2x_dq5 + c2 * dn2y_dq5;
-    let t321: f64 = inv_d1 * dir2_33_dq5 / m11;
-    let dl21_dq5: f64 = inv_d1 * dm12_dq5 - m12 * t321;
-    let dl31_dq5: f64 = inv_d1 * dm13_dq5 - m13 * t321;
-    let dl41_dq5: f64 = inv_d1 * dm14_dq5 - m14 * t321;
-    let dl51_dq5: f64 = inv_d1 * dm15_dq5 - m15 * t321;
-    let dl61_dq5: f64 = inv_d1 * dm16_dq5 - m16 * t321;
-    let dd2_dq5: f64 = dic2_33_dq5
-        - (l21 * l21 * dir2_33_dq5 + 2.0 * m11 * l21 * dl21_dq5);
-    let t322: f64 = inv_d2 * dd2_dq5 / d2;
-    let dl32_dq5: f64 = inv_d2
-        * (dm23_dq5
-            - (l21 * l31 * dir2_33_dq5 + m11 * l31 * dl21_dq5 + m11 * l21 * dl31_dq5))
-        - t194 * t322;
-    let dl42_dq5: f64 = inv_d2
-        * (dm24_dq5
-            - (l21 * l41 * dir2_33_dq5 + m11 * l41 * dl21_dq5 + m11 * l21 * dl41_dq5))
-        - t195 * t322;
-    let dl52_dq5: f64 = inv_d2
-        * (dm25_dq5
-            - (l21 * l51 * dir2_33_dq5 + m11 * l51 * dl21_dq5 + m11 * l21 * dl51_dq5))
-        - t196 * t322;
-    let dl62_dq5: f64 = inv_d2
-        * (dm36_dq5
-            - (l21 * l61 * dir2_33_dq5 + m11 * l61 * dl21_dq5 + m11 * l21 * dl61_dq5))
-        - t197 * t322;
-    let dd3_dq5: f64 = dic3_33_dq5
-        - (l31 * l31 * dir2_33_dq5 + 2.0 * m11 * l31 * dl31_dq5)
-        - (l32 * l32 * dd2_dq5 + 2.0 * d2 * l32 * dl32_dq5);
-    let t323: f64 = inv_d3 * dd3_dq5 / d3;
-    let dl43_dq5: f64 = inv_d3
-        * (dm34_dq5
-            - (l31 * l41 * dir2_33_dq5 + m11 * l41 * dl31_dq5 + m11 * l31 * dl41_dq5)
-            - (l32 * l42 * dd2_dq5 + d2 * l42 * dl32_dq5 + d2 * l32 * dl42_dq5))
-        - t198 * t323;
-    let dl53_dq5: f64 = inv_d3
-        * (dm35_dq5
-            - (l31 * l51 * dir2_33_dq5 + m11 * l51 * dl31_dq5 + m11 * l31 * dl51_dq5)
-            - (l32 * l52 * dd2_dq5 + d2 * l52 * dl32_dq5 + d2 * l32 * dl52_dq5))
-        - t199 * t323;
-    let dl63_dq5: f64 = inv_d3
-        * (dm36_dq5
-            - (l31 * l61 * dir2_33_dq5 + m11 * l61 * dl31_dq5 + m11 * l31 * dl61_dq5)
-            - (l32 * l62 * dd2_dq5 + d2 * l62 * dl32_dq5 + d2 * l32 * dl62_dq5))
-        - t200 * t323;
-    let dd4_dq5: f64 = dir5_33_dq5
-        - (l41 * l41 * dir2_33_dq5 + 2.0 * m11 * l41 * dl41_dq5)
-        - (l42 * l42 * dd2_dq5 + 2.0 * d2 * l42 * dl42_dq5)
-        - (l43 * l43 * dd3_dq5 + 2.0 * d3 * l43 * dl43_dq5);
-    let t324: f64 = inv_d4 * dd4_dq5 / d4;
-    let dl54_dq5: f64 = inv_d4
-        * (n5at4x
-            - (l41 * l51 * dir2_33_dq5 + m11 * l51 * dl41_dq5 + m11 * l41 * dl51_dq5)
-            - (l42 * l52 * dd2_dq5 + d2 * l52 * dl42_dq5 + d2 * l42 * dl52_dq5)
-            - (l43 * l53 * dd3_dq5 + d3 * l53 * dl43_dq5 + d3 * l43 * dl53_dq5))
-        - t201 * t324;
-    let dl64_dq5: f64 = inv_d4
-        * (n6at4x
-            - (l41 * l61 * dir2_33_dq5 + m11 * l61 * dl41_dq5 + m11 * l41 * dl61_dq5)
-            - (l42 * l62 * dd2_dq5 + d2 * l62 * dl42_dq5 + d2 * l42 * dl62_dq5)
-            - (l43 * l63 * dd3_dq5 + d3 * l63 * dl43_dq5 + d3 * l43 * dl63_dq5))
-        - t202 * t324;
-    let dd5_dq5: f64 = -(l51 * l51 * dir2_33_dq5 + 2.0 * m11 * l51 * dl51_dq5)
-        - (l52 * l52 * dd2_dq5 + 2.0 * d2 * l52 * dl52_dq5)
-        - (l53 * l53 * dd3_dq5 + 2.0 * d3 * l53 * dl53_dq5)
-        - (l54 * l54 * dd4_dq5 + 2.0 * d4 * l54 * dl54_dq5);
-    let t325: f64 = inv_d5 * dd5_dq5 / d5;
-    let dl65_dq5: f64 = inv_d5
-        * (-(l51 * l61 * dir2_33_dq5 + m11 * l61 * dl51_dq5 + m11 * l51 * dl61_dq5)
-            - (l52 * l62 * dd2_dq5 + d2 * l62 * dl52_dq5 + d2 * l52 * dl62_dq5)
-            - (l53 * l63 * dd3_dq5 + d3 * l63 * dl53_dq5 + d3 * l53 * dl63_dq5)
-            - (l54 * l64 * dd4_dq5 + d4 * l64 * dl54_dq5 + d4 * l54 * dl64_dq5))
-        - t203 * t325;
-    let dd6_dq5: f64 = -(l61 * l61 * dir2_33_dq5 + 2.0 * m11 * l61 * dl61_dq5)
-        - (l62 * l62 * dd2_dq5 + 2.0 * d2 * l62 * dl62_dq5)
-        - (l63 * l63 * dd3_dq5 + 2.0 * d3 * l63 * dl63_dq5)
-        - (l64 * l64 * dd4_dq5 + 2.0 * d4 * l64 * dl64_dq5)
-        - (l65 * l65 * dd5_dq5 + 2.0 * d5 * l65 * dl65_dq5);
-    let dz2_dq5: f64 = -dn2z_dq5 - (z1 * dl21_dq5 - l21 * dn1z_dq5);
-    let dz3_dq5: f64 = -dn3z_dq5 - (z1 * dl31_dq5 - l31 * dn1z_dq5)
-        - (z2 * dl32_dq5 + l32 * dz2_dq5);
-    let dz4_dq5: f64 = -dn4z_dq5 - (z1 * dl41_dq5 - l41 * dn1z_dq5)
-        - (z2 * dl42_dq5 + l42 * dz2_dq5) - (z3 * dl43_dq5 + l43 * dz3_dq5);
-    let dz5_dq5: f64 = -dn5z_dq5 - (z1 * dl51_dq5 - l51 * dn1z_dq5)
-        - (z2 * dl52_dq5 + l52 * dz2_dq5) - (z3 * dl53_dq5 + l53 * dz3_dq5)
-        - (z4 * dl54_dq5 + l54 * dz4_dq5);
-    let dz6_dq5: f64 = -dn6z_dq5 - (z1 * dl61_dq5 - l61 * dn1z_dq5)
-        - (z2 * dl62_dq5 + l62 * dz2_dq5) - (z3 * dl63_dq5 + l63 * dz3_dq5)
-        - (z4 * dl64_dq5 + l64 * dz4_dq5) - (z5 * dl65_dq5 + l65 * dz5_dq5);
-    let dqdd6_dq5: f64 = dqdd6_dtau6 * dz6_dq5 - z6 * dqdd6_dtau6 * dd6_dq5 / d6;
-    let dqdd5_dq5: f64 = inv_d5 * dz5_dq5 - z5 * t325
-        - (qdd6 * dl65_dq5 + l65 * dqdd6_dq5);
-    let dqdd4_dq5: f64 = inv_d4 * dz4_dq5 - z4 * t324
-        - (qdd5 * dl54_dq5 + l54 * dqdd5_dq5) - (qdd6 * dl64_dq5 + l64 * dqdd6_dq5);
-    let dqdd3_dq5: f64 = inv_d3 * dz3_dq5 - z3 * t323
-        - (qdd4 * dl43_dq5 + l43 * dqdd4_dq5) - (qdd5 * dl53_dq5 + l53 * dqdd5_dq5)
-        - (qdd6 * dl63_dq5 + l63 * dqdd6_dq5);
-    let dqdd2_dq5: f64 = inv_d2 * dz2_dq5 - z2 * t322
-        - (qdd3 * dl32_dq5 + l32 * dqdd3_dq5) - (qdd4 * dl42_dq5 + l42 * dqdd4_dq5)
-        - (qdd5 * dl52_dq5 + l52 * dqdd5_dq5) - (qdd6 * dl62_dq5 + l62 * dqdd6_dq5);
-    let dqdd1_dq5: f64 = -z1 * t321 - inv_d1 * dn1z_dq5
-        - (qdd2 * dl21_dq5 + l21 * dqdd2_dq5) - (qdd3 * dl31_dq5 + l31 * dqdd3_dq5)
-        - (qdd4 * dl41_dq5 + l41 * dqdd4_dq5) - (qdd5 * dl51_dq5 + l51 * dqdd5_dq5)
-        - (qdd6 * dl61_dq5 + l61 * dqdd6_dq5);
-    let dw6y_dq6: f64 = t145 - t144;
-    let da6y_dq6: f64 = -t149 - t150;
-    let ddw6x_dq6: f64 = t148 + qd[5] * dw6y_dq6;
-    let ddw6y_dq6: f64 = -t146 - t147 - t151;
-    let du6_13_dq6: f64 = t152 + ddw6y_dq6;
-    let du6_23_dq6: f64 = w6z * dw6y_dq6 - ddw6x_dq6;
-    let dac6x_dq6: f64 = a6y + 0.032 * du6_13_dq6;
-    let dac6y_dq6: f64 = da6y_dq6 + 0.032 * du6_23_dq6;
-    let df6x_dq6: f64 = 0.09 * dac6x_dq6;
-    let df6y_dq6: f64 = 0.09 * dac6y_dq6;
-    let t326: f64 = 0.002_879_999_999_999_999_7
-        * (2.0 * w6x * w6y + 2.0 * w6y * dw6y_dq6);
-    let didw6x_dq6: f64 = 0.00015 * ddw6x_dq6;
-    let didw6y_dq6: f64 = 0.00015 * ddw6y_dq6;
+    let t159: f64 = w5y * iw5y;
+    let dw6y_dq6: f64 = t39 - t38;
     let diw6y_dq6: f64 = 0.00015 * dw6y_dq6;
-    let t327: f64 = w6y * iw6y;
-    let dn6z_dq6: f64 = t327 + w6x * diw6y_dq6 - (t327 + iw6x * dw6y_dq6);
-    let dn6x_dq6: f64 = didw6x_dq6 + iw6z * dw6y_dq6 - w6z * diw6y_dq6
-        - 0.002_879_999_999_999_999_7 * dac6y_dq6;
-    let dn6y_dq6: f64 = didw6y_dq6 + t154 - t153
-        + 0.002_879_999_999_999_999_7 * dac6x_dq6;
-    let df5x_dq6: f64 = c6 * df6x_dq6 - t157 - (t158 + s6 * df6y_dq6);
-    let df4y_dq6: f64 = t155 + s6 * df6x_dq6 + t156 + c6 * df6y_dq6;
-    let dn5x_dq6: f64 = c6 * dn6x_dq6 - t161 - (t162 + s6 * dn6y_dq6);
-    let t328: f64 = t159 + s6 * dn6x_dq6 + t160 + c6 * dn6y_dq6;
-    let df4x_dq6: f64 = c5 * df5x_dq6 + s5 * t326;
-    let df4z_dq6: f64 = s5 * df5x_dq6 - c5 * t326;
-    let dn4z_dq6: f64 = s5 * dn5x_dq6 + c5 * dn6z_dq6;
-    let dn4x_dq6: f64 = c5 * dn5x_dq6 - s5 * dn6z_dq6 - 0.4318 * df4y_dq6;
-    let dn4y_dq6: f64 = t328 + 0.4318 * df4x_dq6;
-    let df3x_dq6: f64 = c4 * df4x_dq6 - s4 * df4y_dq6;
-    let t329: f64 = s4 * df4x_dq6 + c4 * df4y_dq6;
-    let dn3x_dq6: f64 = c4 * dn4x_dq6 - s4 * dn4y_dq6 - 0.15005 * df4z_dq6;
-    let dn3y_dq6: f64 = dn4z_dq6 + 0.15005 * df3x_dq6 + 0.0203 * t329;
-    let dn3z_dq6: f64 = 0.0203 * df4z_dq6 - (s4 * dn4x_dq6 + c4 * dn4y_dq6);
-    let dn2x_dq6: f64 = c3 * dn3x_dq6 - s3 * dn3y_dq6;
-    let dn2y_dq6: f64 = s3 * dn3x_dq6 + c3 * dn3y_dq6 + 0.4318 * t329;
-    let dn2z_dq6: f64 = dn3z_dq6 + 0.4318 * (s3 * df3x_dq6 + c3 * df4z_dq6);
-    let dn1z_dq6: f64 = s2 * dn2x_dq6 + c2 * dn2y_dq6;
-    let dz2_dq6: f64 = l21 * dn1z_dq6 - dn2z_dq6;
-    let dz3_dq6: f64 = l31 * dn1z_dq6 - dn3z_dq6 - l32 * dz2_dq6;
-    let dz4_dq6: f64 = l41 * dn1z_dq6 - dn4z_dq6 - l42 * dz2_dq6 - l43 * dz3_dq6;
-    let dz5_dq6: f64 = t328 + l51 * dn1z_dq6 - l52 * dz2_dq6 - l53 * dz3_dq6
-        - l54 * dz4_dq6;
-    let dz6_dq6: f64 = l61 * dn1z_dq6 - dn6z_dq6 - l62 * dz2_dq6 - l63 * dz3_dq6
-        - l64 * dz4_dq6 - l65 * dz5_dq6;
-    let dqdd6_dq6: f64 = dqdd6_dtau6 * dz6_dq6;
-    let dqdd5_dq6: f64 = inv_d5 * dz5_dq6 - l65 * dqdd6_dq6;
-    let dqdd4_dq6: f64 = inv_d4 * dz4_dq6 - l54 * dqdd5_dq6 - l64 * dqdd6_dq6;
-    let dqdd3_dq6: f64 = inv_d3 * dz3_dq6 - l43 * dqdd4_dq6 - l53 * dqdd5_dq6
-        - l63 * dqdd6_dq6;
-    let dqdd2_dq6: f64 = inv_d2 * dz2_dq6 - l32 * dqdd3_dq6 - l42 * dqdd4_dq6
-        - l52 * dqdd5_dq6 - l62 * dqdd6_dq6;
-    let dqdd1_dq6: f64 = -inv_d1 * dn1z_dq6 - l21 * dqdd2_dq6 - l31 * dqdd3_dq6
-        - l41 * dqdd4_dq6 - l51 * dqdd5_dq6 - l61 * dqdd6_dq6;
+    let t160: f64 = w6y * iw6y;
+    let dtau6_dq6: f64 = t160 + w6x * diw6y_dq6 - (t160 + iw6x * dw6y_dq6);
+    let t161: f64 = 0.002_879_999_999_999_999_7
+        * (2.0 * w6x * w6y + 2.0 * w6y * dw6y_dq6);
     let ddw2x_dqd1: f64 = c2 * qd[1];
-    let t330: f64 = s2 * qd[1];
-    let t331: f64 = s2 * w2x;
-    let t332: f64 = c2 * w2y;
+    let t162: f64 = s2 * qd[1];
+    let t163: f64 = s2 * w2x;
+    let t164: f64 = c2 * w2y;
     let du2_12_dqd1: f64 = s2 * w2y + c2 * w2x;
-    let t333: f64 = 0.8636 * t332;
-    let t334: f64 = 0.4318 * du2_12_dqd1;
-    let da3z_dqd1: f64 = 0.8636 * t330;
+    let t165: f64 = 0.8636 * t164;
     let dw3x_dqd1: f64 = s2 * c3 + c2 * s3;
     let dw3y_dqd1: f64 = c2 * c3 - s2 * s3;
-    let da3x_dqd1: f64 = s3 * t334 - c3 * t333;
-    let da3y_dqd1: f64 = s3 * t333 + c3 * t334;
-    let ddw3x_dqd1: f64 = c3 * ddw2x_dqd1 - s3 * t330 + qd[2] * dw3y_dqd1;
-    let ddw3y_dqd1: f64 = -s3 * ddw2x_dqd1 - c3 * t330 - qd[2] * dw3x_dqd1;
-    let t335: f64 = w3x * dw3x_dqd1;
-    let t336: f64 = w3y * dw3y_dqd1;
+    let t166: f64 = w3x * dw3x_dqd1;
+    let t167: f64 = w3y * dw3y_dqd1;
     let du3_12_dqd1: f64 = w3y * dw3x_dqd1 + w3x * dw3y_dqd1;
-    let t337: f64 = w3z * dw3x_dqd1;
-    let du3_13_dqd1: f64 = ddw3y_dqd1 + t337;
-    let t338: f64 = w3z * dw3y_dqd1;
-    let du3_23_dqd1: f64 = t338 - ddw3x_dqd1;
-    let du3_31_dqd1: f64 = t337 - ddw3y_dqd1;
-    let du3_32_dqd1: f64 = ddw3x_dqd1 + t338;
-    let t339: f64 = 2.0 * t335 + 2.0 * t336;
-    let t340: f64 = da3x_dqd1 - 0.0406 * t336 + 0.15005 * du3_13_dqd1;
-    let da4z_dqd1: f64 = da3y_dqd1 + 0.0203 * du3_12_dqd1 + 0.15005 * du3_23_dqd1;
-    let t341: f64 = da3z_dqd1 + 0.0203 * du3_31_dqd1 - 0.15005 * t339;
+    let t168: f64 = w3z * dw3x_dqd1;
+    let t169: f64 = w3z * dw3y_dqd1;
+    let t170: f64 = 2.0 * t166 + 2.0 * t167;
     let dw4x_dqd1: f64 = c4 * dw3x_dqd1;
     let dw5z_dqd1: f64 = s4 * dw3x_dqd1;
-    let da4x_dqd1: f64 = c4 * t340 - s4 * t341;
-    let da4y_dqd1: f64 = -s4 * t340 - c4 * t341;
-    let ddw4x_dqd1: f64 = c4 * ddw3x_dqd1 - qd[3] * dw5z_dqd1;
-    let ddw4y_dqd1: f64 = -s4 * ddw3x_dqd1 - qd[3] * dw4x_dqd1;
-    let du4_13_dqd1: f64 = ddw4y_dqd1 + w4z * dw4x_dqd1 + w4x * dw3y_dqd1;
-    let du4_23_dqd1: f64 = w4y * dw3y_dqd1 - w4z * dw5z_dqd1 - ddw4x_dqd1;
-    let t342: f64 = 2.0 * w4x * dw4x_dqd1 - 2.0 * w4y * dw5z_dqd1;
-    let t343: f64 = da4x_dqd1 + 0.4318 * du4_13_dqd1;
-    let t344: f64 = da4y_dqd1 + 0.4318 * du4_23_dqd1;
-    let t345: f64 = da4z_dqd1 - 0.4318 * t342;
+    let t171: f64 = 2.0 * w4x * dw4x_dqd1 - 2.0 * w4y * dw5z_dqd1;
     let dw5x_dqd1: f64 = c5 * dw4x_dqd1 + s5 * dw3y_dqd1;
     let dw5y_dqd1: f64 = c5 * dw3y_dqd1 - s5 * dw4x_dqd1;
-    let da5x_dqd1: f64 = c5 * t343 + s5 * t345;
-    let da5y_dqd1: f64 = c5 * t345 - s5 * t343;
-    let ddw5x_dqd1: f64 = c5 * ddw4x_dqd1 + s5 * ddw3y_dqd1 + qd[4] * dw5y_dqd1;
-    let ddw5y_dqd1: f64 = c5 * ddw3y_dqd1 - s5 * ddw4x_dqd1 - qd[4] * dw5x_dqd1;
     let dw6x_dqd1: f64 = c6 * dw5x_dqd1 - s6 * dw5z_dqd1;
     let dw6y_dqd1: f64 = -s6 * dw5x_dqd1 - c6 * dw5z_dqd1;
-    let da6x_dqd1: f64 = c6 * da5x_dqd1 + s6 * t344;
-    let da6y_dqd1: f64 = c6 * t344 - s6 * da5x_dqd1;
-    let ddw6x_dqd1: f64 = c6 * ddw5x_dqd1 + s6 * ddw4y_dqd1 + qd[5] * dw6y_dqd1;
-    let ddw6y_dqd1: f64 = c6 * ddw4y_dqd1 - s6 * ddw5x_dqd1 - qd[5] * dw6x_dqd1;
-    let du6_13_dqd1: f64 = ddw6y_dqd1 + w6z * dw6x_dqd1 + w6x * dw5y_dqd1;
-    let du6_23_dqd1: f64 = w6z * dw6y_dqd1 + w6y * dw5y_dqd1 - ddw6x_dqd1;
-    let dac6x_dqd1: f64 = da6x_dqd1 + 0.032 * du6_13_dqd1;
-    let dac6y_dqd1: f64 = da6y_dqd1 + 0.032 * du6_23_dqd1;
-    let dac6z_dqd1: f64 = da5y_dqd1
-        - 0.032 * (2.0 * w6x * dw6x_dqd1 + 2.0 * w6y * dw6y_dqd1);
-    let df6x_dqd1: f64 = 0.09 * dac6x_dqd1;
-    let df6y_dqd1: f64 = 0.09 * dac6y_dqd1;
-    let df6z_dqd1: f64 = 0.09 * dac6z_dqd1;
-    let didw6x_dqd1: f64 = 0.00015 * ddw6x_dqd1;
-    let didw6y_dqd1: f64 = 0.00015 * ddw6y_dqd1;
-    let didw6z_dqd1: f64 = 0.00004 * ddw5y_dqd1;
     let diw6x_dqd1: f64 = 0.00015 * dw6x_dqd1;
     let diw6y_dqd1: f64 = 0.00015 * dw6y_dqd1;
     let diw6z_dqd1: f64 = 0.00004 * dw5y_dqd1;
-    let dn6z_dqd1: f64 = didw6z_dqd1 + iw6y * dw6x_dqd1 + w6x * diw6y_dqd1
-        - (iw6x * dw6y_dqd1 + w6y * diw6x_dqd1);
-    let dn6x_dqd1: f64 = didw6x_dqd1 + iw6z * dw6y_dqd1 + w6y * diw6z_dqd1
-        - (iw6y * dw5y_dqd1 + w6z * diw6y_dqd1)
-        - 0.002_879_999_999_999_999_7 * dac6y_dqd1;
-    let dn6y_dqd1: f64 = didw6y_dqd1 + iw6x * dw5y_dqd1 + w6z * diw6x_dqd1
-        - (iw6z * dw6x_dqd1 + w6x * diw6z_dqd1)
-        + 0.002_879_999_999_999_999_7 * dac6x_dqd1;
-    let didw5x_dqd1: f64 = 0.0003 * ddw5x_dqd1;
-    let didw5y_dqd1: f64 = 0.0003 * ddw5y_dqd1;
-    let didw5z_dqd1: f64 = -0.0004 * ddw4y_dqd1;
     let diw5x_dqd1: f64 = 0.0003 * dw5x_dqd1;
     let diw5y_dqd1: f64 = 0.0003 * dw5y_dqd1;
     let diw5z_dqd1: f64 = 0.0004 * dw5z_dqd1;
-    let df5x_dqd1: f64 = c6 * df6x_dqd1 - s6 * df6y_dqd1 + 0.34 * da5x_dqd1;
-    let df5y_dqd1: f64 = df6z_dqd1 + 0.34 * da5y_dqd1;
-    let df5z_dqd1: f64 = -(s6 * df6x_dqd1 + c6 * df6y_dqd1) - 0.34 * t344;
-    let dn5x_dqd1: f64 = c6 * dn6x_dqd1 - s6 * dn6y_dqd1 + didw5x_dqd1 + iw5z * dw5y_dqd1
-        + w5y * diw5z_dqd1 - (iw5y * dw5z_dqd1 + w5z * diw5y_dqd1);
-    let dn5y_dqd1: f64 = dn6z_dqd1 + didw5y_dqd1 + iw5x * dw5z_dqd1 + w5z * diw5x_dqd1
-        - (iw5z * dw5x_dqd1 + w5x * diw5z_dqd1);
-    let dn5z_dqd1: f64 = iw5y * dw5x_dqd1 + w5x * diw5y_dqd1
-        - (iw5x * dw5y_dqd1 + w5y * diw5x_dqd1) + didw5z_dqd1
-        - (s6 * dn6x_dqd1 + c6 * dn6y_dqd1);
-    let t346: f64 = c5 * df5x_dqd1 - s5 * df5y_dqd1;
-    let dac4x_dqd1: f64 = da4x_dqd1 + 0.450_800_000_000_000_03 * du4_13_dqd1;
-    let dac4y_dqd1: f64 = da4y_dqd1 + 0.450_800_000_000_000_03 * du4_23_dqd1;
-    let dac4z_dqd1: f64 = da4z_dqd1 - 0.450_800_000_000_000_03 * t342;
-    let didw4x_dqd1: f64 = 0.0018 * ddw4x_dqd1;
-    let didw4y_dqd1: f64 = 0.0018 * ddw4y_dqd1;
-    let didw4z_dqd1: f64 = 0.0013 * ddw3y_dqd1;
     let diw4x_dqd1: f64 = 0.0018 * dw4x_dqd1;
-    let t347: f64 = 0.0018 * dw5z_dqd1;
+    let t172: f64 = 0.0018 * dw5z_dqd1;
     let diw4z_dqd1: f64 = 0.0013 * dw3y_dqd1;
-    let df4x_dqd1: f64 = t346 + 0.82 * dac4x_dqd1;
-    let df4y_dqd1: f64 = 0.82 * dac4y_dqd1 - df5z_dqd1;
-    let df4z_dqd1: f64 = s5 * df5x_dqd1 + c5 * df5y_dqd1 + 0.82 * dac4z_dqd1;
-    let dn4x_dqd1: f64 = c5 * dn5x_dqd1 - s5 * dn5y_dqd1 + 0.4318 * df5z_dqd1
-        + didw4x_dqd1 + w4y * diw4z_dqd1 - iw4z * dw5z_dqd1
-        - (iw4y * dw3y_dqd1 - w4z * t347) - 0.369_656 * dac4y_dqd1;
-    let dn4y_dqd1: f64 = 0.4318 * t346 - dn5z_dqd1 + didw4y_dqd1 + iw4x * dw3y_dqd1
-        + w4z * diw4x_dqd1 - (iw4z * dw4x_dqd1 + w4x * diw4z_dqd1)
-        + 0.369_656 * dac4x_dqd1;
-    let dn4z_dqd1: f64 = s5 * dn5x_dqd1 + c5 * dn5y_dqd1 + didw4z_dqd1 + iw4y * dw4x_dqd1
-        - w4x * t347 - (w4y * diw4x_dqd1 - iw4x * dw5z_dqd1);
-    let t348: f64 = c4 * df4x_dqd1 - s4 * df4y_dqd1;
-    let t349: f64 = s4 * df4x_dqd1 + c4 * df4y_dqd1;
-    let dac3x_dqd1: f64 = da3x_dqd1 + 0.07 * du3_12_dqd1 + 0.16415 * du3_13_dqd1;
-    let dac3y_dqd1: f64 = da3y_dqd1 - 0.14 * t335 + 0.16415 * du3_23_dqd1;
-    let dac3z_dqd1: f64 = da3z_dqd1 + 0.07 * du3_32_dqd1 - 0.16415 * t339;
-    let didw3x_dqd1: f64 = 0.066 * ddw3x_dqd1;
-    let didw3y_dqd1: f64 = 0.0125 * ddw3y_dqd1;
     let diw3x_dqd1: f64 = 0.066 * dw3x_dqd1;
     let diw3y_dqd1: f64 = 0.0125 * dw3y_dqd1;
-    let df3x_dqd1: f64 = t348 + 4.8 * dac3x_dqd1;
-    let df3y_dqd1: f64 = df4z_dqd1 + 4.8 * dac3y_dqd1;
-    let df3z_dqd1: f64 = 4.8 * dac3z_dqd1 - t349;
-    let dn3x_dqd1: f64 = c4 * dn4x_dqd1 - s4 * dn4y_dqd1 - 0.15005 * df4z_dqd1
-        + didw3x_dqd1 + iw3z * dw3y_dqd1 - w3z * diw3y_dqd1 + 0.336 * dac3z_dqd1
-        - 0.78792 * dac3y_dqd1;
-    let dn3y_dqd1: f64 = dn4z_dqd1 + 0.15005 * t348 + 0.0203 * t349 + didw3y_dqd1
-        + w3z * diw3x_dqd1 - iw3z * dw3x_dqd1 + 0.78792 * dac3x_dqd1;
-    let dn3z_dqd1: f64 = 0.0203 * df4z_dqd1 - (s4 * dn4x_dqd1 + c4 * dn4y_dqd1)
-        + iw3y * dw3x_dqd1 + w3x * diw3y_dqd1 - (iw3x * dw3y_dqd1 + w3y * diw3x_dqd1)
-        - 0.336 * dac3x_dqd1;
-    let dac2x_dqd1: f64 = 0.006 * du2_12_dqd1 - 0.136 * t332;
-    let dac2y_dqd1: f64 = 0.068 * du2_12_dqd1 - 0.012 * t331;
-    let dac2z_dqd1: f64 = 0.136 * t330 + 0.012 * ddw2x_dqd1
-        - 0.2275 * (2.0 * t331 + 2.0 * t332);
-    let didw2x_dqd1: f64 = 0.13 * ddw2x_dqd1;
-    let didw2y_dqd1: f64 = -0.524 * t330;
     let diw2x_dqd1: f64 = 0.13 * s2;
     let diw2y_dqd1: f64 = 0.524 * c2;
-    let dn2x_dqd1: f64 = c3 * dn3x_dqd1 - s3 * dn3y_dqd1 + didw2x_dqd1 + c2 * iw2z
-        - qd[1] * diw2y_dqd1 + 0.104_399_999_999_999_99 * dac2z_dqd1
-        - 3.9585 * dac2y_dqd1;
-    let dn2y_dqd1: f64 = s3 * dn3x_dqd1 + c3 * dn3y_dqd1 - 0.4318 * df3z_dqd1
-        + qd[1] * diw2x_dqd1 - s2 * iw2z + didw2y_dqd1 + 3.9585 * dac2x_dqd1
-        - 1.1832 * dac2z_dqd1;
-    let dn2z_dqd1: f64 = dn3z_dqd1 + 0.4318 * (s3 * df3x_dqd1 + c3 * df3y_dqd1)
-        + s2 * iw2y + w2x * diw2y_dqd1 - (c2 * iw2x + w2y * diw2x_dqd1)
-        + 1.1832 * dac2y_dqd1 - 0.104_399_999_999_999_99 * dac2x_dqd1;
-    let dn1z_dqd1: f64 = s2 * dn2x_dqd1 + c2 * dn2y_dqd1;
-    let dtau1_dqd1: f64 = dn1z_dqd1 + 5.801_821_767_950_799;
-    let dz2_dqd1: f64 = l21 * dtau1_dqd1 - dn2z_dqd1;
-    let dz3_dqd1: f64 = l31 * dtau1_dqd1 - dn3z_dqd1 - l32 * dz2_dqd1;
-    let dz4_dqd1: f64 = l41 * dtau1_dqd1 - dn4z_dqd1 - l42 * dz2_dqd1 - l43 * dz3_dqd1;
-    let dz5_dqd1: f64 = l51 * dtau1_dqd1 - dn5z_dqd1 - l52 * dz2_dqd1 - l53 * dz3_dqd1
-        - l54 * dz4_dqd1;
-    let dz6_dqd1: f64 = l61 * dtau1_dqd1 - dn6z_dqd1 - l62 * dz2_dqd1 - l63 * dz3_dqd1
-        - l64 * dz4_dqd1 - l65 * dz5_dqd1;
-    let dqdd6_dqd1: f64 = dqdd6_dtau6 * dz6_dqd1;
-    let dqdd5_dqd1: f64 = inv_d5 * dz5_dqd1 - l65 * dqdd6_dqd1;
-    let dqdd4_dqd1: f64 = inv_d4 * dz4_dqd1 - l54 * dqdd5_dqd1 - l64 * dqdd6_dqd1;
-    let dqdd3_dqd1: f64 = inv_d3 * dz3_dqd1 - l43 * dqdd4_dqd1 - l53 * dqdd5_dqd1
-        - l63 * dqdd6_dqd1;
-    let dqdd2_dqd1: f64 = inv_d2 * dz2_dqd1 - l32 * dqdd3_dqd1 - l42 * dqdd4_dqd1
-        - l52 * dqdd5_dqd1 - l62 * dqdd6_dqd1;
-    let dqdd1_dqd1: f64 = -inv_d1 * dtau1_dqd1 - l21 * dqdd2_dqd1 - l31 * dqdd3_dqd1
-        - l41 * dqdd4_dqd1 - l51 * dqdd5_dqd1 - l61 * dqdd6_dqd1;
-    let t350: f64 = 0.8636 * qd[1];
-    let da3z_dqd2: f64 = 0.8636 * w2x;
-    let da3x_dqd2: f64 = -c3 * t350;
-    let da3y_dqd2: f64 = s3 * t350;
-    let du3_13_dqd2: f64 = w3x + dw3y_dq2;
-    let du3_31_dqd2: f64 = w3x - dw3y_dq2;
-    let t351: f64 = 0.0406 * w3z;
-    let t352: f64 = da3x_dqd2 + 0.15005 * du3_13_dqd2 - t351;
-    let t353: f64 = da3z_dqd2 + 0.0203 * du3_31_dqd2;
-    let da4x_dqd2: f64 = c4 * t352 - s4 * t353;
-    let da4y_dqd2: f64 = -s4 * t352 - c4 * t353;
-    let ddw4x_dqd2: f64 = dw4x_dq2 - c4 * qd[3];
-    let ddw4y_dqd2: f64 = s4 * qd[3] - dw5z_dq2;
-    let du4_13_dqd2: f64 = ddw4y_dqd2 - s4 * w4z;
-    let du4_23_dqd2: f64 = -ddw4x_dqd2 - c4 * w4z;
-    let t354: f64 = -2.0 * s4 * w4x - 2.0 * c4 * w4y;
-    let t355: f64 = 0.4318 * du4_13_dqd2;
-    let t356: f64 = da4x_dqd2 + t355;
-    let t357: f64 = 0.4318 * du4_23_dqd2;
-    let t358: f64 = da4y_dqd2 + t357;
-    let t359: f64 = 0.4318 * t354;
-    let t360: f64 = da3y_dqd2 - t359;
-    let t361: f64 = s4 * c5;
+    let t173: f64 = 0.4318 * du2_12_dqd1;
+    let t174: f64 = 0.8636 * t162;
+    let t175: f64 = s3 * t173 - c3 * t165;
+    let t176: f64 = s3 * t165 + c3 * t173;
+    let t177: f64 = qd[2] * dw3y_dqd1 + c3 * ddw2x_dqd1 - s3 * t162;
+    let ddw4z_dqd1: f64 = -s3 * ddw2x_dqd1 - c3 * t162 - qd[2] * dw3x_dqd1;
+    let t178: f64 = t168 + ddw4z_dqd1;
+    let t179: f64 = t169 - t177;
+    let t180: f64 = t175 - 0.0406 * t167 + 0.15005 * t178;
+    let t181: f64 = t176 + 0.0203 * du3_12_dqd1 + 0.15005 * t179;
+    let t182: f64 = t174 - 0.15005 * t170 + 0.0203 * (t168 - ddw4z_dqd1);
+    let t183: f64 = c4 * t180 - s4 * t182;
+    let t184: f64 = -s4 * t180 - c4 * t182;
+    let t185: f64 = c4 * t177 - qd[3] * dw5z_dqd1;
+    let t186: f64 = -qd[3] * dw4x_dqd1 - s4 * t177;
+    let t187: f64 = w4z * dw4x_dqd1 + w4x * dw3y_dqd1 + t186;
+    let t188: f64 = w4y * dw3y_dqd1 - w4z * dw5z_dqd1 - t185;
+    let t189: f64 = t183 + 0.4318 * t187;
+    let t190: f64 = t184 + 0.4318 * t188;
+    let t191: f64 = t181 - 0.4318 * t171;
+    let dac5x_dqd1: f64 = c5 * t189 + s5 * t191;
+    let da6z_dqd1: f64 = c5 * t191 - s5 * t189;
+    let t192: f64 = qd[4] * dw5y_dqd1 + c5 * t185 + s5 * ddw4z_dqd1;
+    let ddw6z_dqd1: f64 = c5 * ddw4z_dqd1 - s5 * t185 - qd[4] * dw5x_dqd1;
+    let t193: f64 = qd[5] * dw6y_dqd1 + c6 * t192 + s6 * t186;
+    let t194: f64 = c6 * t186 - s6 * t192 - qd[5] * dw6x_dqd1;
+    let t195: f64 = c6 * dac5x_dqd1 + s6 * t190
+        + 0.032 * (w6z * dw6x_dqd1 + w6x * dw5y_dqd1 + t194);
+    let t196: f64 = c6 * t190 - s6 * dac5x_dqd1
+        + 0.032 * (w6z * dw6y_dqd1 + w6y * dw5y_dqd1 - t193);
+    let t197: f64 = 0.09 * t195;
+    let t198: f64 = 0.09 * t196;
+    let dtau6_dqd1: f64 = iw6y * dw6x_dqd1 + w6x * diw6y_dqd1
+        - (iw6x * dw6y_dqd1 + w6y * diw6x_dqd1) + 0.00004 * ddw6z_dqd1;
+    let t199: f64 = iw6z * dw6y_dqd1 + w6y * diw6z_dqd1
+        - (iw6y * dw5y_dqd1 + w6z * diw6y_dqd1) + 0.00015 * t193
+        - 0.002_879_999_999_999_999_7 * t196;
+    let t200: f64 = iw6x * dw5y_dqd1 + w6z * diw6x_dqd1
+        - (iw6z * dw6x_dqd1 + w6x * diw6z_dqd1) + 0.00015 * t194
+        + 0.002_879_999_999_999_999_7 * t195;
+    let t201: f64 = c6 * t197 - s6 * t198 + 0.34 * dac5x_dqd1;
+    let t202: f64 = 0.09
+        * (da6z_dqd1 - 0.032 * (2.0 * w6x * dw6x_dqd1 + 2.0 * w6y * dw6y_dqd1))
+        + 0.34 * da6z_dqd1;
+    let t203: f64 = -(s6 * t197 + c6 * t198) - 0.34 * t190;
+    let t204: f64 = c6 * t199 - s6 * t200 + iw5z * dw5y_dqd1 + w5y * diw5z_dqd1
+        - (iw5y * dw5z_dqd1 + w5z * diw5y_dqd1) + 0.0003 * t192;
+    let t205: f64 = dtau6_dqd1 + iw5x * dw5z_dqd1 + w5z * diw5x_dqd1
+        - (iw5z * dw5x_dqd1 + w5x * diw5z_dqd1) + 0.0003 * ddw6z_dqd1;
+    let dtau5_dqd1: f64 = iw5y * dw5x_dqd1 + w5x * diw5y_dqd1
+        - (iw5x * dw5y_dqd1 + w5y * diw5x_dqd1) - 0.0004 * t186
+        - (s6 * t199 + c6 * t200);
+    let t206: f64 = c5 * t201 - s5 * t202;
+    let t207: f64 = t183 + 0.450_800_000_000_000_03 * t187;
+    let t208: f64 = t184 + 0.450_800_000_000_000_03 * t188;
+    let t209: f64 = t206 + 0.82 * t207;
+    let t210: f64 = 0.82 * t208 - t203;
+    let t211: f64 = s5 * t201 + c5 * t202
+        + 0.82 * (t181 - 0.450_800_000_000_000_03 * t171);
+    let t212: f64 = c5 * t204 - s5 * t205 + 0.4318 * t203 + w4y * diw4z_dqd1
+        - iw4z * dw5z_dqd1 - (iw4y * dw3y_dqd1 - w4z * t172) + 0.0018 * t185
+        - 0.369_656 * t208;
+    let t213: f64 = 0.4318 * t206 - dtau5_dqd1 + iw4x * dw3y_dqd1 + w4z * diw4x_dqd1
+        - (iw4z * dw4x_dqd1 + w4x * diw4z_dqd1) + 0.0018 * t186 + 0.369_656 * t207;
+    let dtau4_dqd1: f64 = s5 * t204 + c5 * t205 + iw4y * dw4x_dqd1 - w4x * t172
+        - (w4y * diw4x_dqd1 - iw4x * dw5z_dqd1) + 0.0013 * ddw4z_dqd1;
+    let t214: f64 = c4 * t209 - s4 * t210;
+    let t215: f64 = s4 * t209 + c4 * t210;
+    let t216: f64 = t175 + 0.07 * du3_12_dqd1 + 0.16415 * t178;
+    let t217: f64 = t176 - 0.14 * t166 + 0.16415 * t179;
+    let t218: f64 = t174 - 0.16415 * t170 + 0.07 * (t169 + t177);
+    let t219: f64 = c4 * t212 - s4 * t213 - 0.15005 * t211 + iw3z * dw3y_dqd1
+        - w3z * diw3y_dqd1 + 0.066 * t177 + 0.336 * t218 - 0.78792 * t217;
+    let t220: f64 = dtau4_dqd1 + 0.15005 * t214 + 0.0203 * t215 + w3z * diw3x_dqd1
+        - iw3z * dw3x_dqd1 + 0.0125 * ddw4z_dqd1 + 0.78792 * t216;
+    let dtau3_dqd1: f64 = 0.0203 * t211 - (s4 * t212 + c4 * t213) + iw3y * dw3x_dqd1
+        + w3x * diw3y_dqd1 - (iw3x * dw3y_dqd1 + w3y * diw3x_dqd1) - 0.336 * t216;
+    let t221: f64 = 0.006 * du2_12_dqd1 - 0.136 * t164;
+    let t222: f64 = 0.068 * du2_12_dqd1 - 0.012 * t163;
+    let t223: f64 = 0.136 * t162 - 0.2275 * (2.0 * t163 + 2.0 * t164)
+        + 0.012 * ddw2x_dqd1;
+    let dtau2_dqd1: f64 = dtau3_dqd1
+        + 0.4318 * (s3 * (t214 + 4.8 * t216) + c3 * (t211 + 4.8 * t217)) + s2 * iw2y
+        + w2x * diw2y_dqd1 - (c2 * iw2x + w2y * diw2x_dqd1) + 1.1832 * t222
+        - 0.104_399_999_999_999_99 * t221;
+    let dtau1_dqd1: f64 = s2
+        * (c3 * t219 - s3 * t220 + c2 * iw2z - qd[1] * diw2y_dqd1 + 0.13 * ddw2x_dqd1
+            + 0.104_399_999_999_999_99 * t223 - 3.9585 * t222)
+        + c2
+            * (s3 * t219 + c3 * t220 - 0.4318 * (4.8 * t218 - t215) + qd[1] * diw2x_dqd1
+                - s2 * iw2z - 0.524 * t162 + 3.9585 * t221 - 1.1832 * t223)
+        + 5.801_821_767_950_799;
+    let t224: f64 = 0.8636 * qd[1];
+    let t225: f64 = -c3 * t224;
+    let t226: f64 = s3 * t224;
+    let t227: f64 = 0.0406 * w3z;
+    let t228: f64 = -2.0 * s4 * w4x - 2.0 * c4 * w4y;
+    let t229: f64 = 0.4318 * t228;
+    let t230: f64 = s4 * c5;
     let dw5y_dqd2: f64 = s4 * s5;
-    let t362: f64 = c5 * ddw4x_dqd2;
-    let t363: f64 = -s5 * ddw4x_dqd2;
-    let da5x_dqd2: f64 = c5 * t356 + s5 * t360;
-    let da5y_dqd2: f64 = c5 * t360 - s5 * t356;
-    let t364: f64 = qd[4] * dw5y_dqd2;
-    let t365: f64 = qd[4] * t361;
-    let ddw5x_dqd2: f64 = t224 + t362 + t364;
-    let ddw5y_dqd2: f64 = t225 + t363 + t365;
-    let dw6x_dqd2: f64 = -c6 * t361 - c4 * s6;
-    let dw6y_dqd2: f64 = s6 * t361 - c4 * c6;
-    let t366: f64 = s6 * ddw4y_dqd2;
-    let t367: f64 = c6 * ddw4y_dqd2;
-    let da6x_dqd2: f64 = c6 * da5x_dqd2 + s6 * t358;
-    let da6y_dqd2: f64 = c6 * t358 - s6 * da5x_dqd2;
-    let t368: f64 = qd[5] * dw6y_dqd2;
-    let t369: f64 = -qd[5] * dw6x_dqd2;
-    let ddw6x_dqd2: f64 = c6 * ddw5x_dqd2 + t366 + t368;
-    let ddw6y_dqd2: f64 = t367 - s6 * ddw5x_dqd2 + t369;
-    let t370: f64 = w6z * dw6x_dqd2 + w6x * dw5y_dqd2;
-    let du6_13_dqd2: f64 = ddw6y_dqd2 + t370;
-    let t371: f64 = w6z * dw6y_dqd2 + w6y * dw5y_dqd2;
-    let du6_23_dqd2: f64 = t371 - ddw6x_dqd2;
-    let dac6x_dqd2: f64 = da6x_dqd2 + 0.032 * du6_13_dqd2;
-    let dac6y_dqd2: f64 = da6y_dqd2 + 0.032 * du6_23_dqd2;
-    let t372: f64 = -0.032 * (2.0 * w6x * dw6x_dqd2 + 2.0 * w6y * dw6y_dqd2);
-    let dac6z_dqd2: f64 = da5y_dqd2 + t372;
-    let df6x_dqd2: f64 = 0.09 * dac6x_dqd2;
-    let df6y_dqd2: f64 = 0.09 * dac6y_dqd2;
-    let df6z_dqd2: f64 = 0.09 * dac6z_dqd2;
-    let didw6x_dqd2: f64 = 0.00015 * ddw6x_dqd2;
-    let didw6y_dqd2: f64 = 0.00015 * ddw6y_dqd2;
-    let didw6z_dqd2: f64 = 0.00004 * ddw5y_dqd2;
+    let t231: f64 = qd[4] * dw5y_dqd2;
+    let t232: f64 = qd[4] * t230;
+    let dw6x_dqd2: f64 = -c6 * t230 - c4 * s6;
+    let dw6y_dqd2: f64 = s6 * t230 - c4 * c6;
+    let t233: f64 = qd[5] * dw6y_dqd2;
+    let t234: f64 = -qd[5] * dw6x_dqd2;
+    let t235: f64 = w6z * dw6x_dqd2 + w6x * dw5y_dqd2;
+    let t236: f64 = w6z * dw6y_dqd2 + w6y * dw5y_dqd2;
+    let t237: f64 = -0.032 * (2.0 * w6x * dw6x_dqd2 + 2.0 * w6y * dw6y_dqd2);
     let diw6x_dqd2: f64 = 0.00015 * dw6x_dqd2;
     let diw6y_dqd2: f64 = 0.00015 * dw6y_dqd2;
     let diw6z_dqd2: f64 = 0.00004 * dw5y_dqd2;
-    let t373: f64 = iw6z * dw6y_dqd2 + w6y * diw6z_dqd2
+    let t238: f64 = iw6z * dw6y_dqd2 + w6y * diw6z_dqd2
         - (iw6y * dw5y_dqd2 + w6z * diw6y_dqd2);
-    let t374: f64 = iw6x * dw5y_dqd2 + w6z * diw6x_dqd2
+    let t239: f64 = iw6x * dw5y_dqd2 + w6z * diw6x_dqd2
         - (iw6z * dw6x_dqd2 + w6x * diw6z_dqd2);
-    let t375: f64 = iw6y * dw6x_dqd2 + w6x * diw6y_dqd2
+    let t240: f64 = iw6y * dw6x_dqd2 + w6x * diw6y_dqd2
         - (iw6x * dw6y_dqd2 + w6y * diw6x_dqd2);
-    let dn6z_dqd2: f64 = didw6z_dqd2 + t375;
-    let dn6x_dqd2: f64 = didw6x_dqd2 + t373 - 0.002_879_999_999_999_999_7 * dac6y_dqd2;
-    let dn6y_dqd2: f64 = didw6y_dqd2 + t374 + 0.002_879_999_999_999_999_7 * dac6x_dqd2;
-    let didw5x_dqd2: f64 = 0.0003 * ddw5x_dqd2;
-    let didw5y_dqd2: f64 = 0.0003 * ddw5y_dqd2;
-    let didw5z_dqd2: f64 = -0.0004 * ddw4y_dqd2;
-    let t376: f64 = 0.0003 * t361;
+    let t241: f64 = 0.0003 * t230;
     let diw5y_dqd2: f64 = 0.0003 * dw5y_dqd2;
     let diw5z_dqd2: f64 = 0.0004 * c4;
-    let t377: f64 = iw5z * dw5y_dqd2 + w5y * diw5z_dqd2 - (c4 * iw5y + w5z * diw5y_dqd2);
-    let t378: f64 = c4 * iw5x - w5z * t376 - (w5x * diw5z_dqd2 - iw5z * t361);
-    let t379: f64 = w5x * diw5y_dqd2 - iw5y * t361 - (iw5x * dw5y_dqd2 - w5y * t376)
-        + didw5z_dqd2;
-    let df5x_dqd2: f64 = c6 * df6x_dqd2 - s6 * df6y_dqd2 + 0.34 * da5x_dqd2;
-    let df5y_dqd2: f64 = df6z_dqd2 + 0.34 * da5y_dqd2;
-    let df5z_dqd2: f64 = -(s6 * df6x_dqd2 + c6 * df6y_dqd2) - 0.34 * t358;
-    let dn5x_dqd2: f64 = c6 * dn6x_dqd2 - s6 * dn6y_dqd2 + didw5x_dqd2 + t377;
-    let dn5y_dqd2: f64 = dn6z_dqd2 + didw5y_dqd2 + t378;
-    let dn5z_dqd2: f64 = t379 - (s6 * dn6x_dqd2 + c6 * dn6y_dqd2);
-    let t380: f64 = c5 * df5x_dqd2 - s5 * df5y_dqd2;
-    let t381: f64 = 0.450_800_000_000_000_03 * du4_13_dqd2;
-    let dac4x_dqd2: f64 = da4x_dqd2 + t381;
-    let t382: f64 = 0.450_800_000_000_000_03 * du4_23_dqd2;
-    let dac4y_dqd2: f64 = da4y_dqd2 + t382;
-    let dac4z_dqd3: f64 = -0.450_800_000_000_000_03 * t354;
-    let dac4z_dqd2: f64 = da3y_dqd2 + dac4z_dqd3;
-    let didw4x_dqd2: f64 = 0.0018 * ddw4x_dqd2;
-    let didw4y_dqd2: f64 = 0.0018 * ddw4y_dqd2;
-    let t383: f64 = 0.0018 * s4;
-    let t384: f64 = 0.0018 * c4;
-    let t385: f64 = -s4 * iw4y - w4x * t384 + (c4 * iw4x + w4y * t383);
-    let t386: f64 = didw4x_dqd2 + w4z * t384 - c4 * iw4z;
-    let t387: f64 = didw4y_dqd2 + s4 * iw4z - w4z * t383;
-    let df4x_dqd2: f64 = t380 + 0.82 * dac4x_dqd2;
-    let df4y_dqd2: f64 = 0.82 * dac4y_dqd2 - df5z_dqd2;
-    let df4z_dqd2: f64 = s5 * df5x_dqd2 + c5 * df5y_dqd2 + 0.82 * dac4z_dqd2;
-    let dn4x_dqd2: f64 = c5 * dn5x_dqd2 - s5 * dn5y_dqd2 + 0.4318 * df5z_dqd2 + t386
-        - 0.369_656 * dac4y_dqd2;
-    let dn4y_dqd2: f64 = 0.4318 * t380 - dn5z_dqd2 + t387 + 0.369_656 * dac4x_dqd2;
-    let dn4z_dqd2: f64 = s5 * dn5x_dqd2 + c5 * dn5y_dqd2 + diw4z_dq2 + t385;
-    let t388: f64 = c4 * df4x_dqd2 - s4 * df4y_dqd2;
-    let t389: f64 = s4 * df4x_dqd2 + c4 * df4y_dqd2;
-    let dac3x_dqd2: f64 = da3x_dqd2 + 0.16415 * du3_13_dqd2;
-    let dac3y_dqd3: f64 = -0.14 * w3z;
-    let dac3y_dqd2: f64 = da3y_dqd2 + dac3y_dqd3;
-    let dac3z_dqd3: f64 = 0.14 * w3y;
-    let dac3z_dqd2: f64 = da3z_dqd2 + dac3z_dqd3;
-    let df3x_dqd2: f64 = t388 + 4.8 * dac3x_dqd2;
-    let df3y_dqd2: f64 = df4z_dqd2 + 4.8 * dac3y_dqd2;
-    let df3z_dqd2: f64 = 4.8 * dac3z_dqd2 - t389;
-    let dn3x_dqd2: f64 = c4 * dn4x_dqd2 - s4 * dn4y_dqd2 - 0.15005 * df4z_dqd2
-        + 0.1395 * w3y + 0.336 * dac3z_dqd2 - 0.78792 * dac3y_dqd2;
-    let dn3y_dqd2: f64 = dn4z_dqd2 + 0.15005 * t388 + 0.0203 * t389 + diw3y_dq2
-        - 0.019_999_999_999_999_99 * w3x + 0.78792 * dac3x_dqd2;
-    let dn3z_dqd2: f64 = 0.0203 * df4z_dqd2 - (s4 * dn4x_dqd2 + c4 * dn4y_dqd2)
-        - 0.336 * dac3x_dqd2;
-    let dn2z_dqd2: f64 = dn3z_dqd2 + 0.4318 * (s3 * df3x_dqd2 + c3 * df3y_dqd2);
-    let dac2z_dqd2: f64 = 0.136 * w2x + 0.012 * w2y;
-    let dn2x_dqd2: f64 = c3 * dn3x_dqd2 - s3 * dn3y_dqd2 + 0.145_000_000_000_000_02 * w2y
-        + 0.104_399_999_999_999_99 * dac2z_dqd2 + 0.047_502 * qd[1];
-    let dn2y_dqd2: f64 = s3 * dn3x_dqd2 + c3 * dn3y_dqd2 - 0.4318 * df3z_dqd2
-        - 0.538_356_000_000_000_1 * qd[1] - 1.1832 * dac2z_dqd2 - 0.933 * w2x;
-    let dn1z_dqd2: f64 = s2 * dn2x_dqd2 + c2 * dn2y_dqd2;
-    let dtau2_dqd2: f64 = dn2z_dqd2 + 9.496_868_641_825;
-    let dz2_dqd2: f64 = l21 * dn1z_dqd2 - dtau2_dqd2;
-    let dz3_dqd2: f64 = l31 * dn1z_dqd2 - dn3z_dqd2 - l32 * dz2_dqd2;
-    let dz4_dqd2: f64 = l41 * dn1z_dqd2 - dn4z_dqd2 - l42 * dz2_dqd2 - l43 * dz3_dqd2;
-    let dz5_dqd2: f64 = l51 * dn1z_dqd2 - dn5z_dqd2 - l52 * dz2_dqd2 - l53 * dz3_dqd2
-        - l54 * dz4_dqd2;
-    let dz6_dqd2: f64 = l61 * dn1z_dqd2 - dn6z_dqd2 - l62 * dz2_dqd2 - l63 * dz3_dqd2
-        - l64 * dz4_dqd2 - l65 * dz5_dqd2;
-    let dqdd6_dqd2: f64 = dqdd6_dtau6 * dz6_dqd2;
-    let dqdd5_dqd2: f64 = inv_d5 * dz5_dqd2 - l65 * dqdd6_dqd2;
-    let dqdd4_dqd2: f64 = inv_d4 * dz4_dqd2 - l54 * dqdd5_dqd2 - l64 * dqdd6_dqd2;
-    let dqdd3_dqd2: f64 = inv_d3 * dz3_dqd2 - l43 * dqdd4_dqd2 - l53 * dqdd5_dqd2
-        - l63 * dqdd6_dqd2;
-    let dqdd2_dqd2: f64 = inv_d2 * dz2_dqd2 - l32 * dqdd3_dqd2 - l42 * dqdd4_dqd2
-        - l52 * dqdd5_dqd2 - l62 * dqdd6_dqd2;
-    let dqdd1_dqd2: f64 = -inv_d1 * dn1z_dqd2 - l21 * dqdd2_dqd2 - l31 * dqdd3_dqd2
-        - l41 * dqdd4_dqd2 - l51 * dqdd5_dqd2 - l61 * dqdd6_dqd2;
-    let t390: f64 = 0.0406 * w3x;
-    let da4x_dqd3: f64 = -c4 * t351 - s4 * t390;
-    let da4y_dqd3: f64 = s4 * t351 - c4 * t390;
-    let t391: f64 = t355 + da4x_dqd3;
-    let t392: f64 = t357 + da4y_dqd3;
-    let da5x_dqd3: f64 = c5 * t391 - s5 * t359;
-    let da5y_dqd3: f64 = -s5 * t391 - c5 * t359;
-    let ddw5x_dqd3: f64 = t364 + t362 - s5 * w3x;
-    let ddw5y_dqd3: f64 = t365 + t363 - c5 * w3x;
-    let da6x_dqd3: f64 = c6 * da5x_dqd3 + s6 * t392;
-    let da6y_dqd3: f64 = c6 * t392 - s6 * da5x_dqd3;
-    let ddw6x_dqd3: f64 = t368 + t366 + c6 * ddw5x_dqd3;
-    let ddw6y_dqd3: f64 = t369 + t367 - s6 * ddw5x_dqd3;
-    let du6_13_dqd3: f64 = t370 + ddw6y_dqd3;
-    let du6_23_dqd3: f64 = t371 - ddw6x_dqd3;
-    let dac6x_dqd3: f64 = da6x_dqd3 + 0.032 * du6_13_dqd3;
-    let dac6y_dqd3: f64 = da6y_dqd3 + 0.032 * du6_23_dqd3;
-    let dac6z_dqd3: f64 = t372 + da5y_dqd3;
-    let df6x_dqd3: f64 = 0.09 * dac6x_dqd3;
-    let df6y_dqd3: f64 = 0.09 * dac6y_dqd3;
-    let df6z_dqd3: f64 = 0.09 * dac6z_dqd3;
-    let didw6x_dqd3: f64 = 0.00015 * ddw6x_dqd3;
-    let didw6y_dqd3: f64 = 0.00015 * ddw6y_dqd3;
-    let didw6z_dqd3: f64 = 0.00004 * ddw5y_dqd3;
-    let dn6z_dqd3: f64 = t375 + didw6z_dqd3;
-    let dn6x_dqd3: f64 = t373 + didw6x_dqd3 - 0.002_879_999_999_999_999_7 * dac6y_dqd3;
-    let dn6y_dqd3: f64 = t374 + didw6y_dqd3 + 0.002_879_999_999_999_999_7 * dac6x_dqd3;
-    let didw5x_dqd3: f64 = 0.0003 * ddw5x_dqd3;
-    let didw5y_dqd3: f64 = 0.0003 * ddw5y_dqd3;
-    let df5x_dqd3: f64 = c6 * df6x_dqd3 - s6 * df6y_dqd3 + 0.34 * da5x_dqd3;
-    let df5y_dqd3: f64 = df6z_dqd3 + 0.34 * da5y_dqd3;
-    let df5z_dqd3: f64 = -(s6 * df6x_dqd3 + c6 * df6y_dqd3) - 0.34 * t392;
-    let dn5x_dqd3: f64 = c6 * dn6x_dqd3 - s6 * dn6y_dqd3 + t377 + didw5x_dqd3;
-    let dn5y_dqd3: f64 = dn6z_dqd3 + t378 + didw5y_dqd3;
-    let dn5z_dqd3: f64 = t379 - (s6 * dn6x_dqd3 + c6 * dn6y_dqd3);
-    let t393: f64 = c5 * df5x_dqd3 - s5 * df5y_dqd3;
-    let dac4x_dqd3: f64 = t381 + da4x_dqd3;
-    let dac4y_dqd3: f64 = t382 + da4y_dqd3;
-    let didw4z_dqd3: f64 = -0.0013 * w3x;
-    let df4x_dqd3: f64 = t393 + 0.82 * dac4x_dqd3;
-    let df4y_dqd3: f64 = 0.82 * dac4y_dqd3 - df5z_dqd3;
-    let df4z_dqd3: f64 = s5 * df5x_dqd3 + c5 * df5y_dqd3 - 0.369_656 * t354;
-    let dn4x_dqd3: f64 = c5 * dn5x_dqd3 - s5 * dn5y_dqd3 + 0.4318 * df5z_dqd3 + t386
-        - 0.369_656 * dac4y_dqd3;
-    let dn4y_dqd3: f64 = 0.4318 * t393 - dn5z_dqd3 + t387 + 0.369_656 * dac4x_dqd3;
-    let dn4z_dqd3: f64 = s5 * dn5x_dqd3 + c5 * dn5y_dqd3 + t385 + didw4z_dqd3;
-    let df3x_dqd3: f64 = c4 * df4x_dqd3 - s4 * df4y_dqd3;
-    let t394: f64 = s4 * df4x_dqd3 + c4 * df4y_dqd3;
-    let dn3z_dqd3: f64 = 0.0203 * df4z_dqd3 - (s4 * dn4x_dqd3 + c4 * dn4y_dqd3);
-    let df3y_dqd3: f64 = df4z_dqd3 - 0.672 * w3z;
-    let df3z_dqd3: f64 = 0.672 * w3y - t394;
-    let dn3x_dqd3: f64 = c4 * dn4x_dqd3 - s4 * dn4y_dqd3 - 0.15005 * df4z_dqd3
-        + 0.110_308_8 * w3z + 0.18654 * w3y;
-    let dn3y_dqd3: f64 = dn4z_dqd3 + 0.15005 * df3x_dqd3 + 0.0203 * t394
+    let t242: f64 = iw5z * dw5y_dqd2 + w5y * diw5z_dqd2 - (c4 * iw5y + w5z * diw5y_dqd2);
+    let t243: f64 = c4 * iw5x - w5z * t241 - (w5x * diw5z_dqd2 - iw5z * t230);
+    let t244: f64 = 0.0018 * s4;
+    let t245: f64 = 0.0018 * c4;
+    let t246: f64 = -s4 * iw4y - w4x * t245 + (c4 * iw4x + w4y * t244);
+    let t247: f64 = 0.8636 * w2x;
+    let t248: f64 = w3x + dw3y_dq2;
+    let t249: f64 = t225 - t227 + 0.15005 * t248;
+    let t250: f64 = t247 + 0.0203 * (w3x - dw3y_dq2);
+    let t251: f64 = c4 * t249 - s4 * t250;
+    let t252: f64 = -s4 * t249 - c4 * t250;
+    let t253: f64 = dw4x_dq2 - c4 * qd[3];
+    let t254: f64 = s4 * qd[3] - dw5z_dq2;
+    let t255: f64 = t254 - s4 * w4z;
+    let t256: f64 = -c4 * w4z - t253;
+    let t257: f64 = 0.4318 * t255;
+    let t258: f64 = t251 + t257;
+    let t259: f64 = 0.4318 * t256;
+    let t260: f64 = t252 + t259;
+    let t261: f64 = t226 - t229;
+    let t262: f64 = c5 * t253;
+    let t263: f64 = -s5 * t253;
+    let dac5x_dqd2: f64 = c5 * t258 + s5 * t261;
+    let da6z_dqd2: f64 = c5 * t261 - s5 * t258;
+    let t264: f64 = t231 + t121 + t262;
+    let ddw6z_dqd2: f64 = t232 + t122 + t263;
+    let t265: f64 = s6 * t254;
+    let t266: f64 = c6 * t254;
+    let t267: f64 = t233 + c6 * t264 + t265;
+    let t268: f64 = t234 + t266 - s6 * t264;
+    let t269: f64 = c6 * dac5x_dqd2 + s6 * t260 + 0.032 * (t235 + t268);
+    let t270: f64 = c6 * t260 - s6 * dac5x_dqd2 + 0.032 * (t236 - t267);
+    let t271: f64 = 0.09 * t269;
+    let t272: f64 = 0.09 * t270;
+    let dtau6_dqd2: f64 = t240 + 0.00004 * ddw6z_dqd2;
+    let t273: f64 = t238 + 0.00015 * t267 - 0.002_879_999_999_999_999_7 * t270;
+    let t274: f64 = t239 + 0.00015 * t268 + 0.002_879_999_999_999_999_7 * t269;
+    let t275: f64 = w5x * diw5y_dqd2 - iw5y * t230 - (iw5x * dw5y_dqd2 - w5y * t241)
+        - 0.0004 * t254;
+    let t276: f64 = c6 * t271 - s6 * t272 + 0.34 * dac5x_dqd2;
+    let t277: f64 = 0.09 * (t237 + da6z_dqd2) + 0.34 * da6z_dqd2;
+    let t278: f64 = -(s6 * t271 + c6 * t272) - 0.34 * t260;
+    let t279: f64 = c6 * t273 - s6 * t274 + t242 + 0.0003 * t264;
+    let t280: f64 = dtau6_dqd2 + t243 + 0.0003 * ddw6z_dqd2;
+    let dtau5_dqd2: f64 = t275 - (s6 * t273 + c6 * t274);
+    let t281: f64 = c5 * t276 - s5 * t277;
+    let t282: f64 = 0.450_800_000_000_000_03 * t255;
+    let t283: f64 = t251 + t282;
+    let t284: f64 = 0.450_800_000_000_000_03 * t256;
+    let t285: f64 = t252 + t284;
+    let t286: f64 = w4z * t245 - c4 * iw4z + 0.0018 * t253;
+    let t287: f64 = s4 * iw4z - w4z * t244 + 0.0018 * t254;
+    let t288: f64 = t281 + 0.82 * t283;
+    let t289: f64 = 0.82 * t285 - t278;
+    let t290: f64 = s5 * t276 + c5 * t277
+        + 0.82 * (t226 - 0.450_800_000_000_000_03 * t228);
+    let t291: f64 = c5 * t279 - s5 * t280 + 0.4318 * t278 + t286 - 0.369_656 * t285;
+    let t292: f64 = 0.4318 * t281 - dtau5_dqd2 + t287 + 0.369_656 * t283;
+    let dtau4_dqd2: f64 = s5 * t279 + c5 * t280 + diw4z_dq2 + t246;
+    let t293: f64 = c4 * t288 - s4 * t289;
+    let t294: f64 = s4 * t288 + c4 * t289;
+    let t295: f64 = t225 + 0.16415 * t248;
+    let t296: f64 = t226 - 0.14 * w3z;
+    let t297: f64 = t247 + 0.14 * w3y;
+    let t298: f64 = c4 * t291 - s4 * t292 - 0.15005 * t290 + 0.1395 * w3y + 0.336 * t297
+        - 0.78792 * t296;
+    let t299: f64 = dtau4_dqd2 + 0.15005 * t293 + 0.0203 * t294 + diw3y_dq2
+        - 0.019_999_999_999_999_99 * w3x + 0.78792 * t295;
+    let dtau3_dqd2: f64 = 0.0203 * t290 - (s4 * t291 + c4 * t292) - 0.336 * t295;
+    let t300: f64 = 0.136 * w2x + 0.012 * w2y;
+    let dtau1_dqd2: f64 = s2
+        * (c3 * t298 - s3 * t299 + 0.145_000_000_000_000_02 * w2y
+            + 0.104_399_999_999_999_99 * t300 + 0.047_502 * qd[1])
+        + c2
+            * (s3 * t298 + c3 * t299 - 0.4318 * (4.8 * t297 - t294)
+                - 0.538_356_000_000_000_1 * qd[1] - 1.1832 * t300 - 0.933 * w2x);
+    let dtau2_dqd2: f64 = dtau3_dqd2
+        + 0.4318 * (s3 * (t293 + 4.8 * t295) + c3 * (t290 + 4.8 * t296))
+        + 9.496_868_641_825;
+    let t301: f64 = 0.0406 * w3x;
+    let t302: f64 = -c4 * t227 - s4 * t301;
+    let t303: f64 = s4 * t227 - c4 * t301;
+    let t304: f64 = t257 + t302;
+    let t305: f64 = t259 + t303;
+    let dac5x_dqd3: f64 = c5 * t304 - s5 * t229;
+    let da6z_dqd3: f64 = -s5 * t304 - c5 * t229;
+    let t306: f64 = t231 + t262 - s5 * w3x;
+    let ddw6z_dqd3: f64 = t232 + t263 - c5 * w3x;
+    let t307: f64 = t233 + t265 + c6 * t306;
+    let t308: f64 = t234 + t266 - s6 * t306;
+    let t309: f64 = c6 * dac5x_dqd3 + s6 * t305 + 0.032 * (t235 + t308);
+    let t310: f64 = c6 * t305 - s6 * dac5x_dqd3 + 0.032 * (t236 - t307);
+    let t311: f64 = 0.09 * t309;
+    let t312: f64 = 0.09 * t310;
+    let dtau6_dqd3: f64 = t240 + 0.00004 * ddw6z_dqd3;
+    let t313: f64 = t238 + 0.00015 * t307 - 0.002_879_999_999_999_999_7 * t310;
+    let t314: f64 = t239 + 0.00015 * t308 + 0.002_879_999_999_999_999_7 * t309;
+    let t315: f64 = c6 * t311 - s6 * t312 + 0.34 * dac5x_dqd3;
+    let t316: f64 = 0.09 * (t237 + da6z_dqd3) + 0.34 * da6z_dqd3;
+    let t317: f64 = -(s6 * t311 + c6 * t312) - 0.34 * t305;
+    let t318: f64 = c6 * t313 - s6 * t314 + t242 + 0.0003 * t306;
+    let t319: f64 = dtau6_dqd3 + t243 + 0.0003 * ddw6z_dqd3;
+    let dtau5_dqd3: f64 = t275 - (s6 * t313 + c6 * t314);
+    let t320: f64 = c5 * t315 - s5 * t316;
+    let t321: f64 = t282 + t302;
+    let t322: f64 = t284 + t303;
+    let t323: f64 = t320 + 0.82 * t321;
+    let t324: f64 = 0.82 * t322 - t317;
+    let t325: f64 = s5 * t315 + c5 * t316 - 0.369_656 * t228;
+    let t326: f64 = c5 * t318 - s5 * t319 + 0.4318 * t317 + t286 - 0.369_656 * t322;
+    let t327: f64 = 0.4318 * t320 - dtau5_dqd3 + t287 + 0.369_656 * t321;
+    let dtau4_dqd3: f64 = s5 * t318 + c5 * t319 + t246 - 0.0013 * w3x;
+    let t328: f64 = c4 * t323 - s4 * t324;
+    let t329: f64 = s4 * t323 + c4 * t324;
+    let t330: f64 = 0.0203 * t325 - (s4 * t326 + c4 * t327);
+    let t331: f64 = c4 * t326 - s4 * t327 - 0.15005 * t325 + 0.110_308_8 * w3z
+        + 0.18654 * w3y;
+    let t332: f64 = dtau4_dqd3 + 0.15005 * t328 + 0.0203 * t329
         - 0.032_499_999_999_999_99 * w3x;
-    let dn2x_dqd3: f64 = c3 * dn3x_dqd3 - s3 * dn3y_dqd3;
-    let dn2y_dqd3: f64 = s3 * dn3x_dqd3 + c3 * dn3y_dqd3 - 0.4318 * df3z_dqd3;
-    let dn2z_dqd3: f64 = dn3z_dqd3 + 0.4318 * (s3 * df3x_dqd3 + c3 * df3y_dqd3);
-    let dn1z_dqd3: f64 = s2 * dn2x_dqd3 + c2 * dn2y_dqd3;
-    let dtau3_dqd3: f64 = dn3z_dqd3 + 3.980_425_990_372_199_7;
-    let dz2_dqd3: f64 = l21 * dn1z_dqd3 - dn2z_dqd3;
-    let dz3_dqd3: f64 = l31 * dn1z_dqd3 - dtau3_dqd3 - l32 * dz2_dqd3;
-    let dz4_dqd3: f64 = l41 * dn1z_dqd3 - dn4z_dqd3 - l42 * dz2_dqd3 - l43 * dz3_dqd3;
-    let dz5_dqd3: f64 = l51 * dn1z_dqd3 - dn5z_dqd3 - l52 * dz2_dqd3 - l53 * dz3_dqd3
-        - l54 * dz4_dqd3;
-    let dz6_dqd3: f64 = l61 * dn1z_dqd3 - dn6z_dqd3 - l62 * dz2_dqd3 - l63 * dz3_dqd3
-        - l64 * dz4_dqd3 - l65 * dz5_dqd3;
-    let dqdd6_dqd3: f64 = dqdd6_dtau6 * dz6_dqd3;
-    let dqdd5_dqd3: f64 = inv_d5 * dz5_dqd3 - l65 * dqdd6_dqd3;
-    let dqdd4_dqd3: f64 = inv_d4 * dz4_dqd3 - l54 * dqdd5_dqd3 - l64 * dqdd6_dqd3;
-    let dqdd3_dqd3: f64 = inv_d3 * dz3_dqd3 - l43 * dqdd4_dqd3 - l53 * dqdd5_dqd3
-        - l63 * dqdd6_dqd3;
-    let dqdd2_dqd3: f64 = inv_d2 * dz2_dqd3 - l32 * dqdd3_dqd3 - l42 * dqdd4_dqd3
-        - l52 * dqdd5_dqd3 - l62 * dqdd6_dqd3;
-    let dqdd1_dqd3: f64 = -inv_d1 * dn1z_dqd3 - l21 * dqdd2_dqd3 - l31 * dqdd3_dqd3
-        - l41 * dqdd4_dqd3 - l51 * dqdd5_dqd3 - l61 * dqdd6_dqd3;
-    let ddw5x_dqd4: f64 = dw5x_dq4 + c5 * qd[4];
-    let ddw5y_dqd4: f64 = dw5y_dq4 - s5 * qd[4];
+    let dtau2_dqd3: f64 = t330 + 0.4318 * (s3 * t328 + c3 * (t325 - 0.672 * w3z));
+    let dtau1_dqd3: f64 = s2 * (c3 * t331 - s3 * t332)
+        + c2 * (s3 * t331 + c3 * t332 - 0.4318 * (0.672 * w3y - t329));
+    let dtau3_dqd3: f64 = t330 + 3.980_425_990_372_199_7;
     let dw6x_dqd4: f64 = s5 * c6;
-    let t395: f64 = s5 * s6;
-    let ddw6x_dqd4: f64 = c6 * ddw5x_dqd4 - s6 * w4x - qd[5] * t395;
-    let ddw6y_dqd4: f64 = -s6 * ddw5x_dqd4 - c6 * w4x - qd[5] * dw6x_dqd4;
-    let du6_13_dqd4: f64 = ddw6y_dqd4 + w6z * dw6x_dqd4 + c5 * w6x;
-    let du6_23_dqd4: f64 = c5 * w6y - w6z * t395 - ddw6x_dqd4;
-    let df6x_dqd4: f64 = 0.002_879_999_999_999_999_7 * du6_13_dqd4;
-    let df6y_dqd4: f64 = 0.002_879_999_999_999_999_7 * du6_23_dqd4;
-    let t396: f64 = 0.002_879_999_999_999_999_7
-        * (2.0 * w6x * dw6x_dqd4 - 2.0 * w6y * t395);
-    let didw6x_dqd4: f64 = 0.00015 * ddw6x_dqd4;
-    let didw6y_dqd4: f64 = 0.00015 * ddw6y_dqd4;
-    let didw6z_dqd4: f64 = 0.00004 * ddw5y_dqd4;
+    let t333: f64 = s5 * s6;
     let diw6x_dqd4: f64 = 0.00015 * dw6x_dqd4;
-    let t397: f64 = 0.00015 * t395;
-    let dn6z_dqd4: f64 = didw6z_dqd4 + iw6y * dw6x_dqd4 - w6x * t397
-        - (w6y * diw6x_dqd4 - iw6x * t395);
-    let dn6x_dqd4: f64 = didw6x_dqd4 + m46 * w6y - iw6z * t395 - (c5 * iw6y - w6z * t397)
-        - 0.000_092_16 * du6_23_dqd4;
-    let dn6y_dqd4: f64 = didw6y_dqd4 + c5 * iw6x + w6z * diw6x_dqd4
-        - (iw6z * dw6x_dqd4 + m46 * w6x) + 0.000_092_16 * du6_13_dqd4;
-    let df5x_dqd4: f64 = c6 * df6x_dqd4 - s6 * df6y_dqd4;
-    let df4y_dqd4: f64 = s6 * df6x_dqd4 + c6 * df6y_dqd4;
-    let didw5x_dqd4: f64 = 0.0003 * ddw5x_dqd4;
-    let didw5y_dqd4: f64 = 0.0003 * ddw5y_dqd4;
-    let didw5z_dqd4: f64 = 0.0004 * w4x;
+    let t334: f64 = 0.00015 * t333;
     let diw5x_dqd4: f64 = 0.0003 * s5;
     let diw5y_dqd4: f64 = 0.0003 * c5;
-    let dn5x_dqd4: f64 = c6 * dn6x_dqd4 - s6 * dn6y_dqd4 + didw5x_dqd4 + c5 * iw5z
-        - w5z * diw5y_dqd4;
-    let dn5y_dqd4: f64 = dn6z_dqd4 + didw5y_dqd4 + w5z * diw5x_dqd4 - s5 * iw5z;
-    let dn5z_dqd4: f64 = didw5z_dqd4 + s5 * iw5y + w5x * diw5y_dqd4
-        - (c5 * iw5x + w5y * diw5x_dqd4) - (s6 * dn6x_dqd4 + c6 * dn6y_dqd4);
-    let df4x_dqd4: f64 = c5 * df5x_dqd4 + s5 * t396;
-    let df4z_dqd4: f64 = s5 * df5x_dqd4 - c5 * t396;
-    let dn4z_dqd4: f64 = s5 * dn5x_dqd4 + c5 * dn5y_dqd4;
-    let dn4x_dqd4: f64 = c5 * dn5x_dqd4 - s5 * dn5y_dqd4 - 0.4318 * df4y_dqd4
-        + 0.0013 * w4y;
-    let dn4y_dqd4: f64 = 0.4318 * df4x_dqd4 - dn5z_dqd4 - 0.0013 * w4x;
-    let df3x_dqd4: f64 = c4 * df4x_dqd4 - s4 * df4y_dqd4;
-    let t398: f64 = s4 * df4x_dqd4 + c4 * df4y_dqd4;
-    let dn3x_dqd4: f64 = c4 * dn4x_dqd4 - s4 * dn4y_dqd4 - 0.15005 * df4z_dqd4;
-    let dn3y_dqd4: f64 = dn4z_dqd4 + 0.15005 * df3x_dqd4 + 0.0203 * t398;
-    let dn3z_dqd4: f64 = 0.0203 * df4z_dqd4 - (s4 * dn4x_dqd4 + c4 * dn4y_dqd4);
-    let dn2x_dqd4: f64 = c3 * dn3x_dqd4 - s3 * dn3y_dqd4;
-    let dn2y_dqd4: f64 = s3 * dn3x_dqd4 + c3 * dn3y_dqd4 + 0.4318 * t398;
-    let dn2z_dqd4: f64 = dn3z_dqd4 + 0.4318 * (s3 * df3x_dqd4 + c3 * df4z_dqd4);
-    let dn1z_dqd4: f64 = s2 * dn2x_dqd4 + c2 * dn2y_dqd4;
-    let dtau4_dqd4: f64 = dn4z_dqd4 + 0.411_645_229_697_152;
-    let dz2_dqd4: f64 = l21 * dn1z_dqd4 - dn2z_dqd4;
-    let dz3_dqd4: f64 = l31 * dn1z_dqd4 - dn3z_dqd4 - l32 * dz2_dqd4;
-    let dz4_dqd4: f64 = l41 * dn1z_dqd4 - dtau4_dqd4 - l42 * dz2_dqd4 - l43 * dz3_dqd4;
-    let dz5_dqd4: f64 = l51 * dn1z_dqd4 - dn5z_dqd4 - l52 * dz2_dqd4 - l53 * dz3_dqd4
-        - l54 * dz4_dqd4;
-    let dz6_dqd4: f64 = l61 * dn1z_dqd4 - dn6z_dqd4 - l62 * dz2_dqd4 - l63 * dz3_dqd4
-        - l64 * dz4_dqd4 - l65 * dz5_dqd4;
-    let dqdd6_dqd4: f64 = dqdd6_dtau6 * dz6_dqd4;
-    let dqdd5_dqd4: f64 = inv_d5 * dz5_dqd4 - l65 * dqdd6_dqd4;
-    let dqdd4_dqd4: f64 = inv_d4 * dz4_dqd4 - l54 * dqdd5_dqd4 - l64 * dqdd6_dqd4;
-    let dqdd3_dqd4: f64 = inv_d3 * dz3_dqd4 - l43 * dqdd4_dqd4 - l53 * dqdd5_dqd4
+    let t335: f64 = dw5x_dq4 + c5 * qd[4];
+    let ddw6z_dqd4: f64 = dw5y_dq4 - s5 * qd[4];
+    let t336: f64 = c6 * t335 - s6 * w4x - qd[5] * t333;
+    let t337: f64 = -s6 * t335 - c6 * w4x - qd[5] * dw6x_dqd4;
+    let t338: f64 = w6z * dw6x_dqd4 + c5 * w6x + t337;
+    let t339: f64 = c5 * w6y - w6z * t333 - t336;
+    let t340: f64 = 0.002_879_999_999_999_999_7 * t338;
+    let t341: f64 = 0.002_879_999_999_999_999_7 * t339;
+    let t342: f64 = 0.002_879_999_999_999_999_7
+        * (2.0 * w6x * dw6x_dqd4 - 2.0 * w6y * t333);
+    let dtau6_dqd4: f64 = iw6y * dw6x_dqd4 - w6x * t334
+        - (w6y * diw6x_dqd4 - iw6x * t333) + 0.00004 * ddw6z_dqd4;
+    let t343: f64 = w6y * m46 - iw6z * t333 - (c5 * iw6y - w6z * t334) + 0.00015 * t336
+        - 0.000_092_16 * t339;
+    let t344: f64 = c5 * iw6x + w6z * diw6x_dqd4 - (iw6z * dw6x_dqd4 + w6x * m46)
+        + 0.00015 * t337 + 0.000_092_16 * t338;
+    let t345: f64 = c6 * t340 - s6 * t341;
+    let t346: f64 = s6 * t340 + c6 * t341;
+    let t347: f64 = c6 * t343 - s6 * t344 + c5 * iw5z - w5z * diw5y_dqd4 + 0.0003 * t335;
+    let t348: f64 = dtau6_dqd4 + w5z * diw5x_dqd4 - s5 * iw5z + 0.0003 * ddw6z_dqd4;
+    let dtau5_dqd4: f64 = s5 * iw5y + w5x * diw5y_dqd4 - (c5 * iw5x + w5y * diw5x_dqd4)
+        + 0.0004 * w4x - (s6 * t343 + c6 * t344);
+    let t349: f64 = c5 * t345 + s5 * t342;
+    let t350: f64 = s5 * t345 - c5 * t342;
+    let t351: f64 = s5 * t347 + c5 * t348;
+    let t352: f64 = 0.0013 * w4y + c5 * t347 - s5 * t348 - 0.4318 * t346;
+    let t353: f64 = 0.4318 * t349 - dtau5_dqd4 - 0.0013 * w4x;
+    let t354: f64 = c4 * t349 - s4 * t346;
+    let t355: f64 = s4 * t349 + c4 * t346;
+    let t356: f64 = c4 * t352 - s4 * t353 - 0.15005 * t350;
+    let t357: f64 = t351 + 0.15005 * t354 + 0.0203 * t355;
+    let dtau3_dqd4: f64 = 0.0203 * t350 - (s4 * t352 + c4 * t353);
+    let dtau2_dqd4: f64 = dtau3_dqd4 + 0.4318 * (s3 * t354 + c3 * t350);
+    let dtau1_dqd4: f64 = s2 * (c3 * t356 - s3 * t357)
+        + c2 * (s3 * t356 + c3 * t357 + 0.4318 * t355);
+    let dtau4_dqd4: f64 = t351 + 0.411_645_229_697_152;
+    let t358: f64 = 0.00015 * s6;
+    let t359: f64 = 0.00015 * c6;
+    let t360: f64 = dw6x_dq5 - c6 * qd[5];
+    let t361: f64 = dw6y_dq5 + s6 * qd[5];
+    let t362: f64 = t361 - s6 * w6z;
+    let t363: f64 = -c6 * w6z - t360;
+    let t364: f64 = 0.002_879_999_999_999_999_7 * t362;
+    let t365: f64 = 0.002_879_999_999_999_999_7 * t363;
+    let t366: f64 = 0.002_879_999_999_999_999_7 * (-2.0 * s6 * w6x - 2.0 * c6 * w6y);
+    let dtau6_dqd5: f64 = -s6 * iw6y - w6x * t359 + (c6 * iw6x + w6y * t358)
+        - 0.00004 * w5x;
+    let t367: f64 = w6z * t359 - c6 * iw6z + 0.00015 * t360 - 0.000_092_16 * t363;
+    let t368: f64 = s6 * iw6z - w6z * t358 + 0.00015 * t361 + 0.000_092_16 * t362;
+    let t369: f64 = c6 * t364 - s6 * t365;
+    let t370: f64 = s6 * t364 + c6 * t365;
+    let t371: f64 = s6 * t367 + c6 * t368;
+    let t372: f64 = 0.0004 * w5y + c6 * t367 - s6 * t368;
+    let t373: f64 = dtau6_dqd5 - 0.0004 * w5x;
+    let t374: f64 = c5 * t369 + s5 * t366;
+    let t375: f64 = s5 * t369 - c5 * t366;
+    let dtau4_dqd5: f64 = s5 * t372 + c5 * t373;
+    let t376: f64 = c5 * t372 - s5 * t373 - 0.4318 * t370;
+    let t377: f64 = t371 + 0.4318 * t374;
+    let t378: f64 = c4 * t374 - s4 * t370;
+    let t379: f64 = s4 * t374 + c4 * t370;
+    let t380: f64 = c4 * t376 - s4 * t377 - 0.15005 * t375;
+    let t381: f64 = dtau4_dqd5 + 0.15005 * t378 + 0.0203 * t379;
+    let dtau3_dqd5: f64 = 0.0203 * t375 - (s4 * t376 + c4 * t377);
+    let dtau2_dqd5: f64 = dtau3_dqd5 + 0.4318 * (s3 * t378 + c3 * t375);
+    let dtau1_dqd5: f64 = s2 * (c3 * t380 - s3 * t381)
+        + c2 * (s3 * t380 + c3 * t381 + 0.4318 * t379);
+    let dtau5_dqd5: f64 = 0.427_283_020_935_4 - t371;
+    let t382: f64 = 0.000_039_999_999_999_999_996 * w6y;
+    let t383: f64 = 0.000_039_999_999_999_999_996 * w6x;
+    let t384: f64 = c6 * t382 + s6 * t383;
+    let t385: f64 = s6 * t382 - c6 * t383;
+    let t386: f64 = c5 * t384;
+    let dtau4_dqd6: f64 = s5 * t384;
+    let t387: f64 = c4 * t386 - s4 * t385;
+    let t388: f64 = s4 * t386 + c4 * t385;
+    let dtau1_dqd6: f64 = s2 * (c3 * t387 - s3 * dtau4_dqd6)
+        + c2 * (s3 * t387 + c3 * dtau4_dqd6);
+    let t389: f64 = s2 * qdd1;
+    let t390: f64 = dw2x + t389;
+    let t391: f64 = dw2y + c2 * qdd1;
+    let u2_13: f64 = t391 - dw2y;
+    let u2_21: f64 = u2_12 + qdd2;
+    let u2_23: f64 = dw2x - t390;
+    let t392: f64 = -dw2y - t391;
+    let t393: f64 = a2y + 0.4318 * u2_21;
+    let t394: f64 = 0.4318 * t392;
+    let t395: f64 = c3 * t390;
+    let t396: f64 = s3 * t391;
+    let t397: f64 = c3 * t391;
+    let t398: f64 = t397 - s3 * t390;
+    let t399: f64 = s3 * t393;
+    let t400: f64 = t9 + t399;
+    let t401: f64 = t10 + c3 * t393;
+    let t402: f64 = t11 + t395 + t396;
+    let t403: f64 = t12 + t398;
+    let dw3z: f64 = qdd3 + qdd2;
+    let t404: f64 = t16 + t403;
+    let u3_21: f64 = u3_12 + dw3z;
+    let t405: f64 = t17 - t402;
+    let t406: f64 = t19 + t400 + 0.15005 * t404;
+    let t407: f64 = t401 + 0.0203 * u3_21 + 0.15005 * t405;
+    let t408: f64 = t21 + t394 + 0.0203 * (t16 - t403);
+    let t409: f64 = c4 * t402;
+    let t410: f64 = s4 * dw3z;
+    let t411: f64 = -s4 * t402 - c4 * dw3z;
+    let t412: f64 = c4 * t406;
+    let t413: f64 = s4 * t408;
+    let t414: f64 = t412 - t413;
+    let t415: f64 = -s4 * t406 - c4 * t408;
+    let t416: f64 = t25 + t409 - t410;
+    let t417: f64 = t26 + t411;
+    let dw4z: f64 = qdd4 + t403;
+    let t418: f64 = t27 + t417;
+    let t419: f64 = t28 - t416;
+    let t420: f64 = t414 + 0.4318 * t418;
+    let t421: f64 = t415 + 0.4318 * t419;
+    let t422: f64 = t32 + t407;
+    let t423: f64 = c5 * t416;
+    let t424: f64 = s5 * dw4z;
+    let t425: f64 = c5 * dw4z - s5 * t416;
+    let t426: f64 = c5 * t420;
+    let t427: f64 = s5 * t422;
+    let ac5x: f64 = t426 + t427;
+    let a6z: f64 = c5 * t422 - s5 * t420;
+    let t428: f64 = t36 + t423 + t424;
+    let t429: f64 = t37 + t425;
+    let t430: f64 = qdd5 - t417;
+    let t431: f64 = c6 * t428;
+    let t432: f64 = s6 * t430;
+    let t433: f64 = -s6 * t428 - c6 * t430;
+    let t434: f64 = c6 * ac5x;
+    let t435: f64 = s6 * t421;
+    let t436: f64 = c6 * t421 - s6 * ac5x;
+    let t437: f64 = t40 + t431 - t432;
+    let t438: f64 = t41 + t433;
+    let dw6z: f64 = qdd6 + t429;
+    let t439: f64 = t434 + t435 + 0.032 * (t42 + t438);
+    let t440: f64 = t436 + 0.032 * (t43 - t437);
+    let t441: f64 = 0.09 * t439;
+    let t442: f64 = 0.09 * t440;
+    let t443: f64 = t47 + 0.00015 * t437 - 0.002_879_999_999_999_999_7 * t440;
+    let t444: f64 = t48 + 0.00015 * t438 + 0.002_879_999_999_999_999_7 * t439;
+    let t445: f64 = c6 * t441;
+    let t446: f64 = -s6 * t442;
+    let t447: f64 = s6 * t441;
+    let t448: f64 = c6 * t442;
+    let t449: f64 = c6 * t443;
+    let t450: f64 = -s6 * t444;
+    let t451: f64 = s6 * t443;
+    let t452: f64 = c6 * t444;
+    let t453: f64 = 0.34 * a6z;
+    let t454: f64 = t445 + t446 + 0.34 * ac5x;
+    let t455: f64 = 0.09 * (t44 + a6z) + t453;
+    let t456: f64 = -(t447 + t448) - 0.34 * t421;
+    let t457: f64 = t449 + t450 + t52 + 0.0003 * t428;
+    let t458: f64 = t49 + 0.00004 * dw6z + t53 + 0.0003 * t429;
+    let t459: f64 = c5 * t454;
+    let t460: f64 = -s5 * t455;
+    let t461: f64 = t459 + t460;
+    let t462: f64 = s5 * t454;
+    let t463: f64 = c5 * t455;
+    let t464: f64 = c5 * t457;
+    let t465: f64 = -s5 * t458;
+    let t466: f64 = s5 * t457;
+    let t467: f64 = c5 * t458;
+    let t468: f64 = t414 + 0.450_800_000_000_000_03 * t418;
+    let t469: f64 = t415 + 0.450_800_000_000_000_03 * t419;
+    let t470: f64 = t461 + 0.82 * t468;
+    let t471: f64 = 0.82 * t469 - t456;
+    let t472: f64 = t462 + t463 + 0.82 * (t56 + t407);
+    let t473: f64 = t464 + t465 + 0.4318 * t456 + t59 + 0.0018 * t416 - 0.369_656 * t469;
+    let t474: f64 = 0.4318 * t461 - (t54 + 0.0004 * t430 - (t451 + t452)) + t60
+        + 0.0018 * t417 + 0.369_656 * t468;
+    let t475: f64 = c4 * t470;
+    let t476: f64 = -s4 * t471;
+    let t477: f64 = t475 + t476;
+    let t478: f64 = s4 * t470;
+    let t479: f64 = c4 * t471;
+    let t480: f64 = t478 + t479;
+    let t481: f64 = c4 * t473;
+    let t482: f64 = -s4 * t474;
+    let t483: f64 = t400 + 0.07 * (u3_12 - dw3z) + 0.16415 * t404;
+    let t484: f64 = t64 + t401 + 0.16415 * t405;
+    let t485: f64 = t65 + t394 + 0.07 * (t17 + t402);
+    let t486: f64 = t481 + t482 - 0.15005 * t472 + t67 + 0.066 * t402 + 0.336 * t485
+        - 0.78792 * t484;
+    let t487: f64 = t466 + t467 + t61 + 0.0013 * dw4z + 0.15005 * t477 + 0.0203 * t480
+        + t68 + 0.0125 * t403 + 0.78792 * t483;
+    let t488: f64 = c3 * t486;
+    let t489: f64 = -s3 * t487;
+    let t490: f64 = s3 * t486;
+    let t491: f64 = c3 * t487;
+    let t492: f64 = t71 + 0.068 * t392 + 0.006 * (dw2x + t390);
+    let t493: f64 = -dw2x - t389;
+    let du2_13_dq2: f64 = dw2x + t493;
+    let du2_23_dq2: f64 = dw2y - t391;
+    let t494: f64 = dw2x - t493;
+    let t495: f64 = 0.4318 * t494;
+    let t496: f64 = t109 + t397 + s3 * t493;
+    let ddw4z_dq2: f64 = c3 * t493 - t396 - t11;
+    let t497: f64 = t17 + ddw4z_dq2;
+    let t498: f64 = t111 - t496;
+    let t499: f64 = t113 + t148 + 0.15005 * t497;
+    let t500: f64 = t149 + t150 + 0.15005 * t498;
+    let t501: f64 = t114 + t495 + 0.0203 * (t17 - ddw4z_dq2);
+    let t502: f64 = c4 * t499 - s4 * t501;
+    let t503: f64 = -s4 * t499 - c4 * t501;
+    let t504: f64 = t115 + c4 * t496;
+    let t505: f64 = t116 - s4 * t496;
+    let t506: f64 = t117 + t505;
+    let t507: f64 = t118 - t504;
+    let t508: f64 = t502 + 0.4318 * t506;
+    let t509: f64 = t503 + 0.4318 * t507;
+    let t510: f64 = t120 + t500;
+    let dac5x_dq2: f64 = c5 * t508 + s5 * t510;
+    let da6z_dq2: f64 = c5 * t510 - s5 * t508;
+    let t511: f64 = t123 + c5 * t504 + s5 * ddw4z_dq2;
+    let ddw6z_dq2: f64 = t124 + c5 * ddw4z_dq2 - s5 * t504;
+    let t512: f64 = t125 + c6 * t511 + s6 * t505;
+    let t513: f64 = t126 + c6 * t505 - s6 * t511;
+    let t514: f64 = c6 * dac5x_dq2 + s6 * t509 + 0.032 * (t127 + t513);
+    let t515: f64 = c6 * t509 - s6 * dac5x_dq2 + 0.032 * (t128 - t512);
+    let t516: f64 = 0.09 * t514;
+    let t517: f64 = 0.09 * t515;
+    let dtau6_dq2: f64 = t132 + 0.00004 * ddw6z_dq2;
+    let t518: f64 = t130 + 0.00015 * t512 - 0.002_879_999_999_999_999_7 * t515;
+    let t519: f64 = t131 + 0.00015 * t513 + 0.002_879_999_999_999_999_7 * t514;
+    let t520: f64 = c6 * t516 - s6 * t517 + 0.34 * dac5x_dq2;
+    let t521: f64 = 0.09 * (t129 + da6z_dq2) + 0.34 * da6z_dq2;
+    let t522: f64 = -(s6 * t516 + c6 * t517) - 0.34 * t509;
+    let t523: f64 = c6 * t518 - s6 * t519 + t133 + 0.0003 * t511;
+    let t524: f64 = dtau6_dq2 + t134 + 0.0003 * ddw6z_dq2;
+    let dtau5_dq2: f64 = t135 - 0.0004 * t505 - (s6 * t518 + c6 * t519);
+    let t525: f64 = c5 * t520 - s5 * t521;
+    let t526: f64 = t502 + 0.450_800_000_000_000_03 * t506;
+    let t527: f64 = t503 + 0.450_800_000_000_000_03 * t507;
+    let t528: f64 = t525 + 0.82 * t526;
+    let t529: f64 = 0.82 * t527 - t522;
+    let t530: f64 = s5 * t520 + c5 * t521 + 0.82 * (t136 + t500);
+    let t531: f64 = c5 * t523 - s5 * t524 + 0.4318 * t522 + t138 + 0.0018 * t504
+        - 0.369_656 * t527;
+    let t532: f64 = 0.4318 * t525 - dtau5_dq2 + t139 + 0.0018 * t505 + 0.369_656 * t526;
+    let dtau4_dq2: f64 = s5 * t523 + c5 * t524 + t140 + 0.0013 * ddw4z_dq2;
+    let t533: f64 = c4 * t528 - s4 * t529;
+    let t534: f64 = s4 * t528 + c4 * t529;
+    let t535: f64 = t148 + t151 + 0.16415 * t497;
+    let t536: f64 = t141 + t149 + 0.16415 * t498;
+    let t537: f64 = t142 + t495 + 0.07 * (t111 + t496);
+    let t538: f64 = c4 * t531 - s4 * t532 - 0.15005 * t530 + t143 + 0.066 * t496
+        + 0.336 * t537 - 0.78792 * t536;
+    let t539: f64 = dtau4_dq2 + 0.15005 * t533 + 0.0203 * t534 + t144
+        + 0.0125 * ddw4z_dq2 + 0.78792 * t535;
+    let dtau3_dq2: f64 = 0.0203 * t530 - (s4 * t531 + c4 * t532) + t145 - 0.336 * t535;
+    let t540: f64 = a2y + 0.136 * u2_12 + 0.006 * du2_12_dq2 + 0.2275 * du2_13_dq2;
+    let t541: f64 = 0.068 * du2_12_dq2 - a2x - 0.012 * u2_12 + 0.2275 * du2_23_dq2;
+    let t542: f64 = 0.068 * t494 + 0.006 * (dw2y + t391);
+    let dtau2_dq2: f64 = dtau3_dq2
+        + 0.4318 * (s3 * (t533 + 4.8 * t535) + c3 * (t530 + 4.8 * t536)) + w2y * iw2y
+        - w2x * t146 - (w2y * diw2x_dq2 - w2x * iw2x) + 1.1832 * t541
+        - 0.104_399_999_999_999_99 * t540;
+    let dtau1_dq2: f64 = c2
+        * (t488 + t489 + t73 + 0.13 * t390 + 0.104_399_999_999_999_99 * t492
+            - 3.9585 * (a2y + t70 + 0.068 * u2_21 + 0.2275 * u2_23))
+        + s2
+            * (c3 * t538 - s3 * t539 + t74 + qd[1] * t146 + 0.13 * t391
+                + 0.104_399_999_999_999_99 * t542 - 3.9585 * t541)
+        + c2
+            * (s3 * t538 + c3 * t539 - 0.4318 * (4.8 * t537 - t534) + qd[1] * diw2x_dq2
+                - t72 + 0.524 * t493 + 3.9585 * t540 - 1.1832 * t542)
+        - s2
+            * (t490 + t491 - 0.4318 * (4.8 * t485 - t480) + t75 + 0.524 * t391
+                + 3.9585 * (a2x + t69 + 0.006 * (u2_12 - qdd2) + 0.2275 * u2_13)
+                - 1.1832 * t492);
+    let t543: f64 = -t9 - t399;
+    let t544: f64 = t109 + t398;
+    let ddw4z_dq3: f64 = -t395 - t396 - t11;
+    let t545: f64 = t17 + ddw4z_dq3;
+    let t546: f64 = t111 - t544;
+    let t547: f64 = t113 + t401 + 0.15005 * t545;
+    let t548: f64 = t150 + t543 + 0.15005 * t546;
+    let t549: f64 = t114 + 0.0203 * (t17 - ddw4z_dq3);
+    let t550: f64 = c4 * t547 - s4 * t549;
+    let t551: f64 = -s4 * t547 - c4 * t549;
+    let t552: f64 = t115 + c4 * t544;
+    let t553: f64 = t116 - s4 * t544;
+    let t554: f64 = t117 + t553;
+    let t555: f64 = t118 - t552;
+    let t556: f64 = t550 + 0.4318 * t554;
+    let t557: f64 = t551 + 0.4318 * t555;
+    let t558: f64 = t120 + t548;
+    let dac5x_dq3: f64 = c5 * t556 + s5 * t558;
+    let da6z_dq3: f64 = c5 * t558 - s5 * t556;
+    let t559: f64 = t123 + c5 * t552 + s5 * ddw4z_dq3;
+    let ddw6z_dq3: f64 = t124 + c5 * ddw4z_dq3 - s5 * t552;
+    let t560: f64 = t125 + c6 * t559 + s6 * t553;
+    let t561: f64 = t126 + c6 * t553 - s6 * t559;
+    let t562: f64 = c6 * dac5x_dq3 + s6 * t557 + 0.032 * (t127 + t561);
+    let t563: f64 = c6 * t557 - s6 * dac5x_dq3 + 0.032 * (t128 - t560);
+    let t564: f64 = 0.09 * t562;
+    let t565: f64 = 0.09 * t563;
+    let dtau6_dq3: f64 = t132 + 0.00004 * ddw6z_dq3;
+    let t566: f64 = t130 + 0.00015 * t560 - 0.002_879_999_999_999_999_7 * t563;
+    let t567: f64 = t131 + 0.00015 * t561 + 0.002_879_999_999_999_999_7 * t562;
+    let t568: f64 = c6 * t564 - s6 * t565 + 0.34 * dac5x_dq3;
+    let t569: f64 = 0.09 * (t129 + da6z_dq3) + 0.34 * da6z_dq3;
+    let t570: f64 = -(s6 * t564 + c6 * t565) - 0.34 * t557;
+    let t571: f64 = c6 * t566 - s6 * t567 + t133 + 0.0003 * t559;
+    let t572: f64 = dtau6_dq3 + t134 + 0.0003 * ddw6z_dq3;
+    let dtau5_dq3: f64 = t135 - 0.0004 * t553 - (s6 * t566 + c6 * t567);
+    let t573: f64 = c5 * t568 - s5 * t569;
+    let t574: f64 = t550 + 0.450_800_000_000_000_03 * t554;
+    let t575: f64 = t551 + 0.450_800_000_000_000_03 * t555;
+    let t576: f64 = t573 + 0.82 * t574;
+    let t577: f64 = 0.82 * t575 - t570;
+    let t578: f64 = s5 * t568 + c5 * t569 + 0.82 * (t136 + t548);
+    let t579: f64 = c5 * t571 - s5 * t572 + 0.4318 * t570 + t138 + 0.0018 * t552
+        - 0.369_656 * t575;
+    let t580: f64 = 0.4318 * t573 - dtau5_dq3 + t139 + 0.0018 * t553 + 0.369_656 * t574;
+    let dtau4_dq3: f64 = s5 * t571 + c5 * t572 + t140 + 0.0013 * ddw4z_dq3;
+    let t581: f64 = c4 * t576 - s4 * t577;
+    let t582: f64 = s4 * t576 + c4 * t577;
+    let t583: f64 = t151 + t401 + 0.16415 * t545;
+    let t584: f64 = t141 + t543 + 0.16415 * t546;
+    let t585: f64 = t142 + 0.07 * (t111 + t544);
+    let t586: f64 = c4 * t579 - s4 * t580 - 0.15005 * t578 + t143 + 0.066 * t544
+        + 0.336 * t585 - 0.78792 * t584;
+    let t587: f64 = dtau4_dq3 + 0.15005 * t581 + 0.0203 * t582 + t144
+        + 0.0125 * ddw4z_dq3 + 0.78792 * t583;
+    let dtau3_dq3: f64 = 0.0203 * t578 - (s4 * t579 + c4 * t580) + t145 - 0.336 * t583;
+    let dtau2_dq3: f64 = dtau3_dq3
+        + 0.4318
+            * (c3 * (t477 + 4.8 * t483) + s3 * (t581 + 4.8 * t583)
+                + c3 * (t578 + 4.8 * t584) - s3 * (t472 + 4.8 * t484));
+    let dtau1_dq3: f64 = s2 * (c3 * t586 - t490 - (t491 + s3 * t587))
+        + c2 * (t488 + s3 * t586 + t489 + c3 * t587 - 0.4318 * (4.8 * t585 - t582));
+    let t588: f64 = t413 - t412;
+    let t589: f64 = qd[3] * dw4y_dq4 + t411;
+    let t590: f64 = t410 - t409 - t25;
+    let t591: f64 = t28 + t590;
+    let t592: f64 = w4z * dw4y_dq4 - t589;
+    let t593: f64 = t415 + 0.4318 * t591;
+    let t594: f64 = t588 + 0.4318 * t592;
+    let dac5x_dq4: f64 = c5 * t593 - s5 * t153;
+    let da6z_dq4: f64 = -c5 * t153 - s5 * t593;
+    let t595: f64 = qd[4] * dw5y_dq4 + c5 * t589;
+    let ddw6z_dq4: f64 = -qd[4] * dw5x_dq4 - s5 * t589;
+    let t596: f64 = qd[5] * dw6y_dq4 + c6 * t595 + s6 * t590;
+    let t597: f64 = c6 * t590 - s6 * t595 - qd[5] * dw6x_dq4;
+    let t598: f64 = c6 * dac5x_dq4 + s6 * t594
+        + 0.032 * (w6z * dw6x_dq4 + w6x * dw5y_dq4 + t597);
+    let t599: f64 = c6 * t594 - s6 * dac5x_dq4
+        + 0.032 * (w6z * dw6y_dq4 + w6y * dw5y_dq4 - t596);
+    let t600: f64 = 0.09 * t598;
+    let t601: f64 = 0.09 * t599;
+    let dtau6_dq4: f64 = iw6y * dw6x_dq4 + w6x * diw6y_dq4
+        - (iw6x * dw6y_dq4 + w6y * diw6x_dq4) + 0.00004 * ddw6z_dq4;
+    let t602: f64 = iw6z * dw6y_dq4 - w6y * t154 - (iw6y * dw5y_dq4 + w6z * diw6y_dq4)
+        + 0.00015 * t596 - 0.002_879_999_999_999_999_7 * t599;
+    let t603: f64 = iw6x * dw5y_dq4 + w6z * diw6x_dq4 - (iw6z * dw6x_dq4 - w6x * t154)
+        + 0.00015 * t597 + 0.002_879_999_999_999_999_7 * t598;
+    let t604: f64 = c6 * t600 - s6 * t601 + 0.34 * dac5x_dq4;
+    let t605: f64 = 0.09
+        * (da6z_dq4 - 0.032 * (2.0 * w6x * dw6x_dq4 + 2.0 * w6y * dw6y_dq4))
+        + 0.34 * da6z_dq4;
+    let t606: f64 = -(s6 * t600 + c6 * t601) - 0.34 * t594;
+    let t607: f64 = c6 * t602 - s6 * t603 + iw5z * dw5y_dq4 - w5y * t156
+        + (iw5y * dw4y_dq4 + w5z * t155) + 0.0003 * t595;
+    let t608: f64 = dtau6_dq4 + w5z * diw5x_dq4 - iw5x * dw4y_dq4
+        - (iw5z * dw5x_dq4 - w5x * t156) + 0.0003 * ddw6z_dq4;
+    let dtau5_dq4: f64 = iw5y * dw5x_dq4 - w5x * t155
+        - (iw5x * dw5y_dq4 + w5y * diw5x_dq4) - 0.0004 * t590 - (s6 * t602 + c6 * t603);
+    let t609: f64 = c5 * t604 - s5 * t605;
+    let t610: f64 = t415 + 0.450_800_000_000_000_03 * t591;
+    let t611: f64 = t588 + 0.450_800_000_000_000_03 * t592;
+    let t612: f64 = t609 + 0.82 * t610;
+    let t613: f64 = 0.82 * t611 - t606;
+    let t614: f64 = s5 * t604 + c5 * t605 - 0.369_656 * t152;
+    let t615: f64 = c5 * t607 - s5 * t608 + 0.4318 * t606 + iw4z * dw4y_dq4
+        - w4z * diw4y_dq4 + 0.0018 * t589 - 0.369_656 * t611;
+    let t616: f64 = 0.4318 * t609 - dtau5_dq4 + t58 - t57 + 0.0018 * t590
+        + 0.369_656 * t610;
+    let dtau4_dq4: f64 = t157 + w4x * diw4y_dq4 - (t157 + iw4x * dw4y_dq4) + s5 * t607
+        + c5 * t608;
+    let t617: f64 = c4 * t612 - t478 - (t479 + s4 * t613);
+    let t618: f64 = t475 + s4 * t612 + t476 + c4 * t613;
+    let t619: f64 = c4 * t615 - s4 * t473 - (c4 * t474 + s4 * t616) - 0.15005 * t614;
+    let t620: f64 = dtau4_dq4 + 0.15005 * t617 + 0.0203 * t618;
+    let dtau3_dq4: f64 = 0.0203 * t614 - (t481 + s4 * t615 + t482 + c4 * t616);
+    let dtau2_dq4: f64 = dtau3_dq4 + 0.4318 * (s3 * t617 + c3 * t614);
+    let dtau1_dq4: f64 = s2 * (c3 * t619 - s3 * t620)
+        + c2 * (s3 * t619 + c3 * t620 + 0.4318 * t618);
+    let da6z_dq5: f64 = -t426 - t427;
+    let t621: f64 = qd[4] * dw5y_dq5 + t425;
+    let ddw6z_dq5: f64 = -t423 - t424 - t36;
+    let t622: f64 = qd[5] * dw6y_dq5 + c6 * t621;
+    let t623: f64 = -qd[5] * dw6x_dq5 - s6 * t621;
+    let t624: f64 = c6 * a6z + 0.032 * (w6z * dw6x_dq5 + w6x * dw5y_dq5 + t623);
+    let t625: f64 = 0.032 * (w6z * dw6y_dq5 + w6y * dw5y_dq5 - t622) - s6 * a6z;
+    let t626: f64 = 0.09 * t624;
+    let t627: f64 = 0.09 * t625;
+    let dtau6_dq5: f64 = iw6y * dw6x_dq5 - w6x * t158
+        - (iw6x * dw6y_dq5 + w6y * diw6x_dq5) + 0.00004 * ddw6z_dq5;
+    let t628: f64 = iw6z * dw6y_dq5 + w6y * diw6z_dq5 - (iw6y * dw5y_dq5 - w6z * t158)
+        + 0.00015 * t622 - 0.002_879_999_999_999_999_7 * t625;
+    let t629: f64 = iw6x * dw5y_dq5 + w6z * diw6x_dq5
+        - (iw6z * dw6x_dq5 + w6x * diw6z_dq5) + 0.00015 * t623
+        + 0.002_879_999_999_999_999_7 * t624;
+    let t630: f64 = s6 * t626 + c6 * t627;
+    let t631: f64 = t453 + c6 * t626 - s6 * t627;
+    let t632: f64 = 0.09
+        * (da6z_dq5 - 0.032 * (2.0 * w6x * dw6x_dq5 + 2.0 * w6y * dw6y_dq5))
+        + 0.34 * da6z_dq5;
+    let t633: f64 = c6 * t628 - s6 * t629 + iw5z * dw5y_dq5 - w5z * diw5y_dq5
+        + 0.0003 * t621;
+    let t634: f64 = dtau6_dq5 + t51 - t50 + 0.0003 * ddw6z_dq5;
+    let dtau5_dq5: f64 = t159 + w5x * diw5y_dq5 - (t159 + iw5x * dw5y_dq5)
+        - (s6 * t628 + c6 * t629);
+    let t635: f64 = c5 * t631 - t462 - (t463 + s5 * t632);
+    let t636: f64 = t459 + s5 * t631 + t460 + c5 * t632;
+    let dtau4_dq5: f64 = t464 + s5 * t633 + t465 + c5 * t634;
+    let t637: f64 = c5 * t633 - t466 - (t467 + s5 * t634) - 0.4318 * t630;
+    let t638: f64 = 0.4318 * t635 - dtau5_dq5;
+    let t639: f64 = c4 * t635 - s4 * t630;
+    let t640: f64 = s4 * t635 + c4 * t630;
+    let t641: f64 = c4 * t637 - s4 * t638 - 0.15005 * t636;
+    let t642: f64 = dtau4_dq5 + 0.15005 * t639 + 0.0203 * t640;
+    let dtau3_dq5: f64 = 0.0203 * t636 - (s4 * t637 + c4 * t638);
+    let dtau2_dq5: f64 = dtau3_dq5 + 0.4318 * (s3 * t639 + c3 * t636);
+    let dtau1_dq5: f64 = s2 * (c3 * t641 - s3 * t642)
+        + c2 * (s3 * t641 + c3 * t642 + 0.4318 * t640);
+    let t643: f64 = qd[5] * dw6y_dq6 + t433;
+    let t644: f64 = t432 - t431 - t40;
+    let t645: f64 = t436 + 0.032 * (t43 + t644);
+    let t646: f64 = -t434 - t435 + 0.032 * (w6z * dw6y_dq6 - t643);
+    let t647: f64 = 0.09 * t645;
+    let t648: f64 = 0.09 * t646;
+    let t649: f64 = iw6z * dw6y_dq6 - w6z * diw6y_dq6 + 0.00015 * t643
+        - 0.002_879_999_999_999_999_7 * t646;
+    let t650: f64 = t46 - t45 + 0.00015 * t644 + 0.002_879_999_999_999_999_7 * t645;
+    let t651: f64 = c6 * t647 - t447 - (t448 + s6 * t648);
+    let t652: f64 = t445 + s6 * t647 + t446 + c6 * t648;
+    let t653: f64 = c6 * t649 - t451 - (t452 + s6 * t650);
+    let t654: f64 = t449 + s6 * t649 + t450 + c6 * t650;
+    let t655: f64 = s5 * t161 + c5 * t651;
+    let t656: f64 = s5 * t651 - c5 * t161;
+    let dtau4_dq6: f64 = c5 * dtau6_dq6 + s5 * t653;
+    let t657: f64 = c5 * t653 - s5 * dtau6_dq6 - 0.4318 * t652;
+    let t658: f64 = t654 + 0.4318 * t655;
+    let t659: f64 = c4 * t655 - s4 * t652;
+    let t660: f64 = s4 * t655 + c4 * t652;
+    let t661: f64 = c4 * t657 - s4 * t658 - 0.15005 * t656;
+    let t662: f64 = dtau4_dq6 + 0.15005 * t659 + 0.0203 * t660;
+    let dtau3_dq6: f64 = 0.0203 * t656 - (s4 * t657 + c4 * t658);
+    let dtau2_dq6: f64 = dtau3_dq6 + 0.4318 * (s3 * t659 + c3 * t656);
+    let dtau1_dq6: f64 = s2 * (c3 * t661 - s3 * t662)
+        + c2 * (s3 * t661 + c3 * t662 + 0.4318 * t660);
+    let t663: f64 = l21 * dtau1_dq2 - dtau2_dq2;
+    let t664: f64 = l31 * dtau1_dq2 - dtau3_dq2 - l32 * t663;
+    let t665: f64 = l41 * dtau1_dq2 - dtau4_dq2 - l42 * t663 - l43 * t664;
+    let t666: f64 = l51 * dtau1_dq2 - dtau5_dq2 - l52 * t663 - l53 * t664 - l54 * t665;
+    let dqdd6_dq2: f64 = dqdd6_dtau6
+        * (l61 * dtau1_dq2 - dtau6_dq2 - l62 * t663 - l63 * t664 - l64 * t665
+            - l65 * t666);
+    let dqdd5_dq2: f64 = inv_d5 * t666 - l65 * dqdd6_dq2;
+    let dqdd4_dq2: f64 = inv_d4 * t665 - l54 * dqdd5_dq2 - l64 * dqdd6_dq2;
+    let dqdd3_dq2: f64 = inv_d3 * t664 - l43 * dqdd4_dq2 - l53 * dqdd5_dq2
+        - l63 * dqdd6_dq2;
+    let dqdd2_dq2: f64 = inv_d2 * t663 - l32 * dqdd3_dq2 - l42 * dqdd4_dq2
+        - l52 * dqdd5_dq2 - l62 * dqdd6_dq2;
+    let dqdd1_dq2: f64 = -inv_d1 * dtau1_dq2 - l21 * dqdd2_dq2 - l31 * dqdd3_dq2
+        - l41 * dqdd4_dq2 - l51 * dqdd5_dq2 - l61 * dqdd6_dq2;
+    let t667: f64 = l21 * dtau1_dq3 - dtau2_dq3;
+    let t668: f64 = l31 * dtau1_dq3 - dtau3_dq3 - l32 * t667;
+    let t669: f64 = l41 * dtau1_dq3 - dtau4_dq3 - l42 * t667 - l43 * t668;
+    let t670: f64 = l51 * dtau1_dq3 - dtau5_dq3 - l52 * t667 - l53 * t668 - l54 * t669;
+    let dqdd6_dq3: f64 = dqdd6_dtau6
+        * (l61 * dtau1_dq3 - dtau6_dq3 - l62 * t667 - l63 * t668 - l64 * t669
+            - l65 * t670);
+    let dqdd5_dq3: f64 = inv_d5 * t670 - l65 * dqdd6_dq3;
+    let dqdd4_dq3: f64 = inv_d4 * t669 - l54 * dqdd5_dq3 - l64 * dqdd6_dq3;
+    let dqdd3_dq3: f64 = inv_d3 * t668 - l43 * dqdd4_dq3 - l53 * dqdd5_dq3
+        - l63 * dqdd6_dq3;
+    let dqdd2_dq3: f64 = inv_d2 * t667 - l32 * dqdd3_dq3 - l42 * dqdd4_dq3
+        - l52 * dqdd5_dq3 - l62 * dqdd6_dq3;
+    let dqdd1_dq3: f64 = -inv_d1 * dtau1_dq3 - l21 * dqdd2_dq3 - l31 * dqdd3_dq3
+        - l41 * dqdd4_dq3 - l51 * dqdd5_dq3 - l61 * dqdd6_dq3;
+    let t671: f64 = l21 * dtau1_dq4 - dtau2_dq4;
+    let t672: f64 = l31 * dtau1_dq4 - dtau3_dq4 - l32 * t671;
+    let t673: f64 = l41 * dtau1_dq4 - dtau4_dq4 - l42 * t671 - l43 * t672;
+    let t674: f64 = l51 * dtau1_dq4 - dtau5_dq4 - l52 * t671 - l53 * t672 - l54 * t673;
+    let dqdd6_dq4: f64 = dqdd6_dtau6
+        * (l61 * dtau1_dq4 - dtau6_dq4 - l62 * t671 - l63 * t672 - l64 * t673
+            - l65 * t674);
+    let dqdd5_dq4: f64 = inv_d5 * t674 - l65 * dqdd6_dq4;
+    let dqdd4_dq4: f64 = inv_d4 * t673 - l54 * dqdd5_dq4 - l64 * dqdd6_dq4;
+    let dqdd3_dq4: f64 = inv_d3 * t672 - l43 * dqdd4_dq4 - l53 * dqdd5_dq4
+        - l63 * dqdd6_dq4;
+    let dqdd2_dq4: f64 = inv_d2 * t671 - l32 * dqdd3_dq4 - l42 * dqdd4_dq4
+        - l52 * dqdd5_dq4 - l62 * dqdd6_dq4;
+    let dqdd1_dq4: f64 = -inv_d1 * dtau1_dq4 - l21 * dqdd2_dq4 - l31 * dqdd3_dq4
+        - l41 * dqdd4_dq4 - l51 * dqdd5_dq4 - l61 * dqdd6_dq4;
+    let t675: f64 = l21 * dtau1_dq5 - dtau2_dq5;
+    let t676: f64 = l31 * dtau1_dq5 - dtau3_dq5 - l32 * t675;
+    let t677: f64 = l41 * dtau1_dq5 - dtau4_dq5 - l42 * t675 - l43 * t676;
+    let t678: f64 = l51 * dtau1_dq5 - dtau5_dq5 - l52 * t675 - l53 * t676 - l54 * t677;
+    let dqdd6_dq5: f64 = dqdd6_dtau6
+        * (l61 * dtau1_dq5 - dtau6_dq5 - l62 * t675 - l63 * t676 - l64 * t677
+            - l65 * t678);
+    let dqdd5_dq5: f64 = inv_d5 * t678 - l65 * dqdd6_dq5;
+    let dqdd4_dq5: f64 = inv_d4 * t677 - l54 * dqdd5_dq5 - l64 * dqdd6_dq5;
+    let dqdd3_dq5: f64 = inv_d3 * t676 - l43 * dqdd4_dq5 - l53 * dqdd5_dq5
+        - l63 * dqdd6_dq5;
+    let dqdd2_dq5: f64 = inv_d2 * t675 - l32 * dqdd3_dq5 - l42 * dqdd4_dq5
+        - l52 * dqdd5_dq5 - l62 * dqdd6_dq5;
+    let dqdd1_dq5: f64 = -inv_d1 * dtau1_dq5 - l21 * dqdd2_dq5 - l31 * dqdd3_dq5
+        - l41 * dqdd4_dq5 - l51 * dqdd5_dq5 - l61 * dqdd6_dq5;
+    let t679: f64 = l21 * dtau1_dq6 - dtau2_dq6;
+    let t680: f64 = l31 * dtau1_dq6 - dtau3_dq6 - l32 * t679;
+    let t681: f64 = l41 * dtau1_dq6 - dtau4_dq6 - l42 * t679 - l43 * t680;
+    let t682: f64 = t654 + l51 * dtau1_dq6 - l52 * t679 - l53 * t680 - l54 * t681;
+    let dqdd6_dq6: f64 = dqdd6_dtau6
+        * (l61 * dtau1_dq6 - dtau6_dq6 - l62 * t679 - l63 * t680 - l64 * t681
+            - l65 * t682);
+    let dqdd5_dq6: f64 = inv_d5 * t682 - l65 * dqdd6_dq6;
+    let dqdd4_dq6: f64 = inv_d4 * t681 - l54 * dqdd5_dq6 - l64 * dqdd6_dq6;
+    let dqdd3_dq6: f64 = inv_d3 * t680 - l43 * dqdd4_dq6 - l53 * dqdd5_dq6
+        - l63 * dqdd6_dq6;
+    let dqdd2_dq6: f64 = inv_d2 * t679 - l32 * dqdd3_dq6 - l42 * dqdd4_dq6
+        - l52 * dqdd5_dq6 - l62 * dqdd6_dq6;
+    let dqdd1_dq6: f64 = -inv_d1 * dtau1_dq6 - l21 * dqdd2_dq6 - l31 * dqdd3_dq6
+        - l41 * dqdd4_dq6 - l51 * dqdd5_dq6 - l61 * dqdd6_dq6;
+    let t683: f64 = l21 * dtau1_dqd1 - dtau2_dqd1;
+    let t684: f64 = l31 * dtau1_dqd1 - dtau3_dqd1 - l32 * t683;
+    let t685: f64 = l41 * dtau1_dqd1 - dtau4_dqd1 - l42 * t683 - l43 * t684;
+    let t686: f64 = l51 * dtau1_dqd1 - dtau5_dqd1 - l52 * t683 - l53 * t684 - l54 * t685;
+    let dqdd6_dqd1: f64 = dqdd6_dtau6
+        * (l61 * dtau1_dqd1 - dtau6_dqd1 - l62 * t683 - l63 * t684 - l64 * t685
+            - l65 * t686);
+    let dqdd5_dqd1: f64 = inv_d5 * t686 - l65 * dqdd6_dqd1;
+    let dqdd4_dqd1: f64 = inv_d4 * t685 - l54 * dqdd5_dqd1 - l64 * dqdd6_dqd1;
+    let dqdd3_dqd1: f64 = inv_d3 * t684 - l43 * dqdd4_dqd1 - l53 * dqdd5_dqd1
+        - l63 * dqdd6_dqd1;
+    let dqdd2_dqd1: f64 = inv_d2 * t683 - l32 * dqdd3_dqd1 - l42 * dqdd4_dqd1
+        - l52 * dqdd5_dqd1 - l62 * dqdd6_dqd1;
+    let dqdd1_dqd1: f64 = -inv_d1 * dtau1_dqd1 - l21 * dqdd2_dqd1 - l31 * dqdd3_dqd1
+        - l41 * dqdd4_dqd1 - l51 * dqdd5_dqd1 - l61 * dqdd6_dqd1;
+    let t687: f64 = l21 * dtau1_dqd2 - dtau2_dqd2;
+    let t688: f64 = l31 * dtau1_dqd2 - dtau3_dqd2 - l32 * t687;
+    let t689: f64 = l41 * dtau1_dqd2 - dtau4_dqd2 - l42 * t687 - l43 * t688;
+    let t690: f64 = l51 * dtau1_dqd2 - dtau5_dqd2 - l52 * t687 - l53 * t688 - l54 * t689;
+    let dqdd6_dqd2: f64 = dqdd6_dtau6
+        * (l61 * dtau1_dqd2 - dtau6_dqd2 - l62 * t687 - l63 * t688 - l64 * t689
+            - l65 * t690);
+    let dqdd5_dqd2: f64 = inv_d5 * t690 - l65 * dqdd6_dqd2;
+    let dqdd4_dqd2: f64 = inv_d4 * t689 - l54 * dqdd5_dqd2 - l64 * dqdd6_dqd2;
+    let dqdd3_dqd2: f64 = inv_d3 * t688 - l43 * dqdd4_dqd2 - l53 * dqdd5_dqd2
+        - l63 * dqdd6_dqd2;
+    let dqdd2_dqd2: f64 = inv_d2 * t687 - l32 * dqdd3_dqd2 - l42 * dqdd4_dqd2
+        - l52 * dqdd5_dqd2 - l62 * dqdd6_dqd2;
+    let dqdd1_dqd2: f64 = -inv_d1 * dtau1_dqd2 - l21 * dqdd2_dqd2 - l31 * dqdd3_dqd2
+        - l41 * dqdd4_dqd2 - l51 * dqdd5_dqd2 - l61 * dqdd6_dqd2;
+    let t691: f64 = l21 * dtau1_dqd3 - dtau2_dqd3;
+    let t692: f64 = l31 * dtau1_dqd3 - dtau3_dqd3 - l32 * t691;
+    let t693: f64 = l41 * dtau1_dqd3 - dtau4_dqd3 - l42 * t691 - l43 * t692;
+    let t694: f64 = l51 * dtau1_dqd3 - dtau5_dqd3 - l52 * t691 - l53 * t692 - l54 * t693;
+    let dqdd6_dqd3: f64 = dqdd6_dtau6
+        * (l61 * dtau1_dqd3 - dtau6_dqd3 - l62 * t691 - l63 * t692 - l64 * t693
+            - l65 * t694);
+    let dqdd5_dqd3: f64 = inv_d5 * t694 - l65 * dqdd6_dqd3;
+    let dqdd4_dqd3: f64 = inv_d4 * t693 - l54 * dqdd5_dqd3 - l64 * dqdd6_dqd3;
+    let dqdd3_dqd3: f64 = inv_d3 * t692 - l43 * dqdd4_dqd3 - l53 * dqdd5_dqd3
+        - l63 * dqdd6_dqd3;
+    let dqdd2_dqd3: f64 = inv_d2 * t691 - l32 * dqdd3_dqd3 - l42 * dqdd4_dqd3
+        - l52 * dqdd5_dqd3 - l62 * dqdd6_dqd3;
+    let dqdd1_dqd3: f64 = -inv_d1 * dtau1_dqd3 - l21 * dqdd2_dqd3 - l31 * dqdd3_dqd3
+        - l41 * dqdd4_dqd3 - l51 * dqdd5_dqd3 - l61 * dqdd6_dqd3;
+    let t695: f64 = l21 * dtau1_dqd4 - dtau2_dqd4;
+    let t696: f64 = l31 * dtau1_dqd4 - dtau3_dqd4 - l32 * t695;
+    let t697: f64 = l41 * dtau1_dqd4 - dtau4_dqd4 - l42 * t695 - l43 * t696;
+    let t698: f64 = l51 * dtau1_dqd4 - dtau5_dqd4 - l52 * t695 - l53 * t696 - l54 * t697;
+    let dqdd6_dqd4: f64 = dqdd6_dtau6
+        * (l61 * dtau1_dqd4 - dtau6_dqd4 - l62 * t695 - l63 * t696 - l64 * t697
+            - l65 * t698);
+    let dqdd5_dqd4: f64 = inv_d5 * t698 - l65 * dqdd6_dqd4;
+    let dqdd4_dqd4: f64 = inv_d4 * t697 - l54 * dqdd5_dqd4 - l64 * dqdd6_dqd4;
+    let dqdd3_dqd4: f64 = inv_d3 * t696 - l43 * dqdd4_dqd4 - l53 * dqdd5_dqd4
         - l63 * dqdd6_dqd4;
-    let dqdd2_dqd4: f64 = inv_d2 * dz2_dqd4 - l32 * dqdd3_dqd4 - l42 * dqdd4_dqd4
+    let dqdd2_dqd4: f64 = inv_d2 * t695 - l32 * dqdd3_dqd4 - l42 * dqdd4_dqd4
         - l52 * dqdd5_dqd4 - l62 * dqdd6_dqd4;
-    let dqdd1_dqd4: f64 = -inv_d1 * dn1z_dqd4 - l21 * dqdd2_dqd4 - l31 * dqdd3_dqd4
+    let dqdd1_dqd4: f64 = -inv_d1 * dtau1_dqd4 - l21 * dqdd2_dqd4 - l31 * dqdd3_dqd4
         - l41 * dqdd4_dqd4 - l51 * dqdd5_dqd4 - l61 * dqdd6_dqd4;
-    let ddw6x_dqd5: f64 = dw6x_dq5 - c6 * qd[5];
-    let ddw6y_dqd5: f64 = dw6y_dq5 + s6 * qd[5];
-    let du6_13_dqd5: f64 = ddw6y_dqd5 - s6 * w6z;
-    let du6_23_dqd5: f64 = -ddw6x_dqd5 - c6 * w6z;
-    let df6x_dqd5: f64 = 0.002_879_999_999_999_999_7 * du6_13_dqd5;
-    let df6y_dqd5: f64 = 0.002_879_999_999_999_999_7 * du6_23_dqd5;
-    let t399: f64 = 0.002_879_999_999_999_999_7 * (-2.0 * s6 * w6x - 2.0 * c6 * w6y);
-    let didw6x_dqd5: f64 = 0.00015 * ddw6x_dqd5;
-    let didw6y_dqd5: f64 = 0.00015 * ddw6y_dqd5;
-    let didw6z_dqd5: f64 = -0.00004 * w5x;
-    let t400: f64 = 0.00015 * s6;
-    let t401: f64 = 0.00015 * c6;
-    let dn6z_dqd5: f64 = -s6 * iw6y - w6x * t401 + (c6 * iw6x + w6y * t400)
-        + didw6z_dqd5;
-    let dn6x_dqd5: f64 = didw6x_dqd5 + w6z * t401 - c6 * iw6z
-        - 0.000_092_16 * du6_23_dqd5;
-    let dn6y_dqd5: f64 = didw6y_dqd5 + s6 * iw6z - w6z * t400
-        + 0.000_092_16 * du6_13_dqd5;
-    let df5x_dqd5: f64 = c6 * df6x_dqd5 - s6 * df6y_dqd5;
-    let df4y_dqd5: f64 = s6 * df6x_dqd5 + c6 * df6y_dqd5;
-    let dn5z_dqd5: f64 = -(s6 * dn6x_dqd5 + c6 * dn6y_dqd5);
-    let dn5x_dqd5: f64 = c6 * dn6x_dqd5 - s6 * dn6y_dqd5 + 0.0004 * w5y;
-    let dn5y_dqd5: f64 = dn6z_dqd5 - 0.0004 * w5x;
-    let df4x_dqd5: f64 = c5 * df5x_dqd5 + s5 * t399;
-    let df4z_dqd5: f64 = s5 * df5x_dqd5 - c5 * t399;
-    let dn4z_dqd5: f64 = s5 * dn5x_dqd5 + c5 * dn5y_dqd5;
-    let dn4x_dqd5: f64 = c5 * dn5x_dqd5 - s5 * dn5y_dqd5 - 0.4318 * df4y_dqd5;
-    let dn4y_dqd5: f64 = 0.4318 * df4x_dqd5 - dn5z_dqd5;
-    let df3x_dqd5: f64 = c4 * df4x_dqd5 - s4 * df4y_dqd5;
-    let t402: f64 = s4 * df4x_dqd5 + c4 * df4y_dqd5;
-    let dn3x_dqd5: f64 = c4 * dn4x_dqd5 - s4 * dn4y_dqd5 - 0.15005 * df4z_dqd5;
-    let dn3y_dqd5: f64 = dn4z_dqd5 + 0.15005 * df3x_dqd5 + 0.0203 * t402;
-    let dn3z_dqd5: f64 = 0.0203 * df4z_dqd5 - (s4 * dn4x_dqd5 + c4 * dn4y_dqd5);
-    let dn2x_dqd5: f64 = c3 * dn3x_dqd5 - s3 * dn3y_dqd5;
-    let dn2y_dqd5: f64 = s3 * dn3x_dqd5 + c3 * dn3y_dqd5 + 0.4318 * t402;
-    let dn2z_dqd5: f64 = dn3z_dqd5 + 0.4318 * (s3 * df3x_dqd5 + c3 * df4z_dqd5);
-    let dn1z_dqd5: f64 = s2 * dn2x_dqd5 + c2 * dn2y_dqd5;
-    let dtau5_dqd5: f64 = 0.427_283_020_935_4 + dn5z_dqd5;
-    let dz2_dqd5: f64 = l21 * dn1z_dqd5 - dn2z_dqd5;
-    let dz3_dqd5: f64 = l31 * dn1z_dqd5 - dn3z_dqd5 - l32 * dz2_dqd5;
-    let dz4_dqd5: f64 = l41 * dn1z_dqd5 - dn4z_dqd5 - l42 * dz2_dqd5 - l43 * dz3_dqd5;
-    let dz5_dqd5: f64 = l51 * dn1z_dqd5 - dtau5_dqd5 - l52 * dz2_dqd5 - l53 * dz3_dqd5
-        - l54 * dz4_dqd5;
-    let dz6_dqd5: f64 = l61 * dn1z_dqd5 - dn6z_dqd5 - l62 * dz2_dqd5 - l63 * dz3_dqd5
-        - l64 * dz4_dqd5 - l65 * dz5_dqd5;
-    let dqdd6_dqd5: f64 = dqdd6_dtau6 * dz6_dqd5;
-    let dqdd5_dqd5: f64 = inv_d5 * dz5_dqd5 - l65 * dqdd6_dqd5;
-    let dqdd4_dqd5: f64 = inv_d4 * dz4_dqd5 - l54 * dqdd5_dqd5 - l64 * dqdd6_dqd5;
-    let dqdd3_dqd5: f64 = inv_d3 * dz3_dqd5 - l43 * dqdd4_dqd5 - l53 * dqdd5_dqd5
+    let t699: f64 = l21 * dtau1_dqd5 - dtau2_dqd5;
+    let t700: f64 = l31 * dtau1_dqd5 - dtau3_dqd5 - l32 * t699;
+    let t701: f64 = l41 * dtau1_dqd5 - dtau4_dqd5 - l42 * t699 - l43 * t700;
+    let t702: f64 = l51 * dtau1_dqd5 - dtau5_dqd5 - l52 * t699 - l53 * t700 - l54 * t701;
+    let dqdd6_dqd5: f64 = dqdd6_dtau6
+        * (l61 * dtau1_dqd5 - dtau6_dqd5 - l62 * t699 - l63 * t700 - l64 * t701
+            - l65 * t702);
+    let dqdd5_dqd5: f64 = inv_d5 * t702 - l65 * dqdd6_dqd5;
+    let dqdd4_dqd5: f64 = inv_d4 * t701 - l54 * dqdd5_dqd5 - l64 * dqdd6_dqd5;
+    let dqdd3_dqd5: f64 = inv_d3 * t700 - l43 * dqdd4_dqd5 - l53 * dqdd5_dqd5
         - l63 * dqdd6_dqd5;
-    let dqdd2_dqd5: f64 = inv_d2 * dz2_dqd5 - l32 * dqdd3_dqd5 - l42 * dqdd4_dqd5
+    let dqdd2_dqd5: f64 = inv_d2 * t699 - l32 * dqdd3_dqd5 - l42 * dqdd4_dqd5
         - l52 * dqdd5_dqd5 - l62 * dqdd6_dqd5;
-    let dqdd1_dqd5: f64 = -inv_d1 * dn1z_dqd5 - l21 * dqdd2_dqd5 - l31 * dqdd3_dqd5
+    let dqdd1_dqd5: f64 = -inv_d1 * dtau1_dqd5 - l21 * dqdd2_dqd5 - l31 * dqdd3_dqd5
         - l41 * dqdd4_dqd5 - l51 * dqdd5_dqd5 - l61 * dqdd6_dqd5;
-    let dn6x_dqd6: f64 = 0.000_039_999_999_999_999_996 * w6y;
-    let t403: f64 = 0.000_039_999_999_999_999_996 * w6x;
-    let dn5x_dqd6: f64 = c6 * dn6x_dqd6 + s6 * t403;
-    let dn4y_dqd6: f64 = s6 * dn6x_dqd6 - c6 * t403;
-    let dn4x_dqd6: f64 = c5 * dn5x_dqd6;
-    let dn4z_dqd6: f64 = s5 * dn5x_dqd6;
-    let dn3x_dqd6: f64 = c4 * dn4x_dqd6 - s4 * dn4y_dqd6;
-    let t404: f64 = s4 * dn4x_dqd6 + c4 * dn4y_dqd6;
-    let dn2x_dqd6: f64 = c3 * dn3x_dqd6 - s3 * dn4z_dqd6;
-    let dn2y_dqd6: f64 = s3 * dn3x_dqd6 + c3 * dn4z_dqd6;
-    let dn1z_dqd6: f64 = s2 * dn2x_dqd6 + c2 * dn2y_dqd6;
-    let dz2_dqd6: f64 = t404 + l21 * dn1z_dqd6;
-    let dz3_dqd6: f64 = t404 + l31 * dn1z_dqd6 - l32 * dz2_dqd6;
-    let dz4_dqd6: f64 = l41 * dn1z_dqd6 - dn4z_dqd6 - l42 * dz2_dqd6 - l43 * dz3_dqd6;
-    let dz5_dqd6: f64 = dn4y_dqd6 + l51 * dn1z_dqd6 - l52 * dz2_dqd6 - l53 * dz3_dqd6
-        - l54 * dz4_dqd6;
-    let dz6_dqd6: f64 = l61 * dn1z_dqd6 - l62 * dz2_dqd6 - l63 * dz3_dqd6
-        - l64 * dz4_dqd6 - l65 * dz5_dqd6 - 0.215_823_253_273_2;
-    let dqdd6_dqd6: f64 = dqdd6_dtau6 * dz6_dqd6;
-    let dqdd5_dqd6: f64 = inv_d5 * dz5_dqd6 - l65 * dqdd6_dqd6;
-    let dqdd4_dqd6: f64 = inv_d4 * dz4_dqd6 - l54 * dqdd5_dqd6 - l64 * dqdd6_dqd6;
-    let dqdd3_dqd6: f64 = inv_d3 * dz3_dqd6 - l43 * dqdd4_dqd6 - l53 * dqdd5_dqd6
+    let t703: f64 = t388 + l21 * dtau1_dqd6;
+    let t704: f64 = t388 + l31 * dtau1_dqd6 - l32 * t703;
+    let t705: f64 = l41 * dtau1_dqd6 - dtau4_dqd6 - l42 * t703 - l43 * t704;
+    let t706: f64 = t385 + l51 * dtau1_dqd6 - l52 * t703 - l53 * t704 - l54 * t705;
+    let dqdd6_dqd6: f64 = dqdd6_dtau6
+        * (l61 * dtau1_dqd6 - l62 * t703 - l63 * t704 - l64 * t705 - l65 * t706
+            - 0.215_823_253_273_2);
+    let dqdd5_dqd6: f64 = inv_d5 * t706 - l65 * dqdd6_dqd6;
+    let dqdd4_dqd6: f64 = inv_d4 * t705 - l54 * dqdd5_dqd6 - l64 * dqdd6_dqd6;
+    let dqdd3_dqd6: f64 = inv_d3 * t704 - l43 * dqdd4_dqd6 - l53 * dqdd5_dqd6
         - l63 * dqdd6_dqd6;
-    let dqdd2_dqd6: f64 = inv_d2 * dz2_dqd6 - l32 * dqdd3_dqd6 - l42 * dqdd4_dqd6
+    let dqdd2_dqd6: f64 = inv_d2 * t703 - l32 * dqdd3_dqd6 - l42 * dqdd4_dqd6
         - l52 * dqdd5_dqd6 - l62 * dqdd6_dqd6;
-    let dqdd1_dqd6: f64 = -inv_d1 * dn1z_dqd6 - l21 * dqdd2_dqd6 - l31 * dqdd3_dqd6
+    let dqdd1_dqd6: f64 = -inv_d1 * dtau1_dqd6 - l21 * dqdd2_dqd6 - l31 * dqdd3_dqd6
         - l41 * dqdd4_dqd6 - l51 * dqdd5_dqd6 - l61 * dqdd6_dqd6;
-    let dz3_dtau1: f64 = l21 * l32 - l31;
-    let dz4_dtau1: f64 = l21 * l42 - l41 - l43 * dz3_dtau1;
-    let dz5_dtau1: f64 = l21 * l52 - l51 - l53 * dz3_dtau1 - l54 * dz4_dtau1;
-    let dz6_dtau1: f64 = l21 * l62 - l61 - l63 * dz3_dtau1 - l64 * dz4_dtau1
-        - l65 * dz5_dtau1;
-    let dqdd6_dtau1: f64 = dqdd6_dtau6 * dz6_dtau1;
-    let dqdd5_dtau1: f64 = inv_d5 * dz5_dtau1 - l65 * dqdd6_dtau1;
-    let dqdd4_dtau1: f64 = inv_d4 * dz4_dtau1 - l54 * dqdd5_dtau1 - l64 * dqdd6_dtau1;
-    let dqdd3_dtau1: f64 = inv_d3 * dz3_dtau1 - l43 * dqdd4_dtau1 - l53 * dqdd5_dtau1
+    let t707: f64 = l21 * l32 - l31;
+    let t708: f64 = l21 * l42 - l41 - l43 * t707;
+    let t709: f64 = l21 * l52 - l51 - l53 * t707 - l54 * t708;
+    let dqdd6_dtau1: f64 = dqdd6_dtau6
+        * (l21 * l62 - l61 - l63 * t707 - l64 * t708 - l65 * t709);
+    let dqdd5_dtau1: f64 = inv_d5 * t709 - l65 * dqdd6_dtau1;
+    let dqdd4_dtau1: f64 = inv_d4 * t708 - l54 * dqdd5_dtau1 - l64 * dqdd6_dtau1;
+    let dqdd3_dtau1: f64 = inv_d3 * t707 - l43 * dqdd4_dtau1 - l53 * dqdd5_dtau1
         - l63 * dqdd6_dtau1;
     let dqdd2_dtau1: f64 = -l21 * inv_d2 - l32 * dqdd3_dtau1 - l42 * dqdd4_dtau1
         - l52 * dqdd5_dtau1 - l62 * dqdd6_dtau1;
     let dqdd1_dtau1: f64 = inv_d1 - l21 * dqdd2_dtau1 - l31 * dqdd3_dtau1
         - l41 * dqdd4_dtau1 - l51 * dqdd5_dtau1 - l61 * dqdd6_dtau1;
-    let dz4_dtau2: f64 = l32 * l43 - l42;
-    let dz5_dtau2: f64 = l32 * l53 - l52 - l54 * dz4_dtau2;
-    let dz6_dtau2: f64 = l32 * l63 - l62 - l64 * dz4_dtau2 - l65 * dz5_dtau2;
-    let dqdd6_dtau2: f64 = dqdd6_dtau6 * dz6_dtau2;
-    let dqdd5_dtau2: f64 = inv_d5 * dz5_dtau2 - l65 * dqdd6_dtau2;
-    let dqdd4_dtau2: f64 = inv_d4 * dz4_dtau2 - l54 * dqdd5_dtau2 - l64 * dqdd6_dtau2;
+    let t710: f64 = l32 * l43 - l42;
+    let t711: f64 = l32 * l53 - l52 - l54 * t710;
+    let dqdd6_dtau2: f64 = dqdd6_dtau6 * (l32 * l63 - l62 - l64 * t710 - l65 * t711);
+    let dqdd5_dtau2: f64 = inv_d5 * t711 - l65 * dqdd6_dtau2;
+    let dqdd4_dtau2: f64 = inv_d4 * t710 - l54 * dqdd5_dtau2 - l64 * dqdd6_dtau2;
     let dqdd3_dtau2: f64 = -l32 * inv_d3 - l43 * dqdd4_dtau2 - l53 * dqdd5_dtau2
         - l63 * dqdd6_dtau2;
     let dqdd2_dtau2: f64 = inv_d2 - l32 * dqdd3_dtau2 - l42 * dqdd4_dtau2
         - l52 * dqdd5_dtau2 - l62 * dqdd6_dtau2;
     let dqdd1_dtau2: f64 = -l21 * dqdd2_dtau2 - l31 * dqdd3_dtau2 - l41 * dqdd4_dtau2
         - l51 * dqdd5_dtau2 - l61 * dqdd6_dtau2;
-    let dz5_dtau3: f64 = l43 * l54 - l53;
-    let dz6_dtau3: f64 = l43 * l64 - l63 - l65 * dz5_dtau3;
-    let dqdd6_dtau3: f64 = dqdd6_dtau6 * dz6_dtau3;
-    let dqdd5_dtau3: f64 = inv_d5 * dz5_dtau3 - l65 * dqdd6_dtau3;
+    let t712: f64 = l43 * l54 - l53;
+    let dqdd6_dtau3: f64 = dqdd6_dtau6 * (l43 * l64 - l63 - l65 * t712);
+    let dqdd5_dtau3: f64 = inv_d5 * t712 - l65 * dqdd6_dtau3;
     let dqdd4_dtau3: f64 = -l43 * inv_d4 - l54 * dqdd5_dtau3 - l64 * dqdd6_dtau3;
     let dqdd3_dtau3: f64 = inv_d3 - l43 * dqdd4_dtau3 - l53 * dqdd5_dtau3
         - l63 * dqdd6_dtau3;
@@ -6022,8 +5435,7 @@ pub fn forward_dynamics_derivatives(
         - l62 * dqdd6_dtau3;
     let dqdd1_dtau3: f64 = -l21 * dqdd2_dtau3 - l31 * dqdd3_dtau3 - l41 * dqdd4_dtau3
         - l51 * dqdd5_dtau3 - l61 * dqdd6_dtau3;
-    let dz6_dtau4: f64 = l54 * l65 - l64;
-    let dqdd6_dtau4: f64 = dqdd6_dtau6 * dz6_dtau4;
+    let dqdd6_dtau4: f64 = dqdd6_dtau6 * (l54 * l65 - l64);
     let dqdd5_dtau4: f64 = -l54 * inv_d5 - l65 * dqdd6_dtau4;
     let dqdd4_dtau4: f64 = inv_d4 - l54 * dqdd5_dtau4 - l64 * dqdd6_dtau4;
     let dqdd3_dtau4: f64 = -l43 * dqdd4_dtau4 - l53 * dqdd5_dtau4 - l63 * dqdd6_dtau4;
@@ -6031,19 +5443,19 @@ pub fn forward_dynamics_derivatives(
         - l62 * dqdd6_dtau4;
     let dqdd1_dtau4: f64 = -l21 * dqdd2_dtau4 - l31 * dqdd3_dtau4 - l41 * dqdd4_dtau4
         - l51 * dqdd5_dtau4 - l61 * dqdd6_dtau4;
-    let dqdd6_dtau5: f64 = -l65 * dqdd6_dtau6;
-    let dqdd5_dtau5: f64 = inv_d5 - l65 * dqdd6_dtau5;
-    let dqdd4_dtau5: f64 = -l54 * dqdd5_dtau5 - l64 * dqdd6_dtau5;
-    let dqdd3_dtau5: f64 = -l43 * dqdd4_dtau5 - l63 * dqdd6_dtau5 - l53 * dqdd5_dtau5;
-    let dqdd2_dtau5: f64 = -l32 * dqdd3_dtau5 - l62 * dqdd6_dtau5 - l42 * dqdd4_dtau5
+    let dqdd5_dtau6: f64 = -l65 * dqdd6_dtau6;
+    let dqdd5_dtau5: f64 = inv_d5 - l65 * dqdd5_dtau6;
+    let dqdd4_dtau5: f64 = -l54 * dqdd5_dtau5 - l64 * dqdd5_dtau6;
+    let dqdd3_dtau5: f64 = -l43 * dqdd4_dtau5 - l63 * dqdd5_dtau6 - l53 * dqdd5_dtau5;
+    let dqdd2_dtau5: f64 = -l32 * dqdd3_dtau5 - l62 * dqdd5_dtau6 - l42 * dqdd4_dtau5
         - l52 * dqdd5_dtau5;
-    let dqdd1_dtau5: f64 = -l21 * dqdd2_dtau5 - l61 * dqdd6_dtau5 - l31 * dqdd3_dtau5
+    let dqdd1_dtau5: f64 = -l21 * dqdd2_dtau5 - l61 * dqdd5_dtau6 - l31 * dqdd3_dtau5
         - l41 * dqdd4_dtau5 - l51 * dqdd5_dtau5;
-    let dqdd4_dtau6: f64 = -l54 * dqdd6_dtau5 - l64 * dqdd6_dtau6;
-    let dqdd3_dtau6: f64 = -l43 * dqdd4_dtau6 - l53 * dqdd6_dtau5 - l63 * dqdd6_dtau6;
-    let dqdd2_dtau6: f64 = -l32 * dqdd3_dtau6 - l52 * dqdd6_dtau5 - l42 * dqdd4_dtau6
+    let dqdd4_dtau6: f64 = -l54 * dqdd5_dtau6 - l64 * dqdd6_dtau6;
+    let dqdd3_dtau6: f64 = -l43 * dqdd4_dtau6 - l53 * dqdd5_dtau6 - l63 * dqdd6_dtau6;
+    let dqdd2_dtau6: f64 = -l32 * dqdd3_dtau6 - l52 * dqdd5_dtau6 - l42 * dqdd4_dtau6
         - l62 * dqdd6_dtau6;
-    let dqdd1_dtau6: f64 = -l21 * dqdd2_dtau6 - l51 * dqdd6_dtau5 - l31 * dqdd3_dtau6
+    let dqdd1_dtau6: f64 = -l21 * dqdd2_dtau6 - l51 * dqdd5_dtau6 - l31 * dqdd3_dtau6
         - l41 * dqdd4_dtau6 - l61 * dqdd6_dtau6;
     (
         [
@@ -6101,14 +5513,14 @@ pub fn forward_dynamics_derivatives(
                 dqdd5_dtau3,
                 dqdd5_dtau4,
                 dqdd5_dtau5,
-                dqdd6_dtau5,
+                dqdd5_dtau6,
             ],
             [
                 dqdd6_dtau1,
                 dqdd6_dtau2,
                 dqdd6_dtau3,
                 dqdd6_dtau4,
-                dqdd6_dtau5,
+                dqdd5_dtau6,
                 dqdd6_dtau6,
             ],
         ],

@@ -716,13 +716,13 @@ pub fn inverse_dynamics_derivatives(
 /// with mass or inertia, or has armature), so the pivots `d` are positive and the divisions safe.
 ///
 /// Steps:
-/// 1. Each joint frame in the one before it: its placement, then its joint's motion.
-/// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
-/// 3. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
-/// 4. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
-/// 5. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
-/// 6. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
-/// 7. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
+/// 1. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
+/// 2. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 3. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
+/// 4. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
+/// 5. Each joint frame in the one before it: its placement, then its joint's motion.
+/// 6. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
+/// 7. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
 ///
 /// Computed in the unrolled Newton–Euler (54 mul, 38 add, 3 div, 2 trig).
 ///
@@ -738,9 +738,6 @@ pub fn forward_dynamics(
     tau: &[f64; DOF],
 ) -> [f64; DOF] {
     let ([s2, s4], [c2, c4]) = Real::sin_cos_array([q[1], q[3]]);
-    let ic1_33: f64 = 0.67925 * c2 + 1.149_001_666_666_666_7;
-    let m12: f64 = 0.339_625 * c2 + 0.228_705_833_333_333_39;
-    let m11: f64 = ic1_33 + 0.05;
     let tau4: f64 = 0.02 * qd[3] + 0.05 * Real::signum0(qd[3]);
     let t1: f64 = 0.325 * qd[0] * qd[0];
     let a2x: f64 = -c2 * t1;
@@ -763,6 +760,9 @@ pub fn forward_dynamics(
     let tau1: f64 = 0.5 * qd[0] + Real::signum0(qd[0]) + n1z;
     let tau2: f64 = 0.3 * qd[1] + 0.5 * Real::signum0(qd[1]) + n2z;
     let tau3: f64 = 20.0 * qd[2] + 5.0 * Real::signum0(qd[2]) - 12.753;
+    let ic1_33: f64 = 0.67925 * c2 + 1.149_001_666_666_666_7;
+    let m12: f64 = 0.339_625 * c2 + 0.228_705_833_333_333_39;
+    let m11: f64 = ic1_33 + 0.05;
     let inv_d1: f64 = 1.0 / m11;
     let l21: f64 = m12 * inv_d1;
     let t3: f64 = 0.000_134_999_999_999_999_97 * inv_d1;
@@ -796,11 +796,6 @@ fn forward_dynamics_lanes(
     tau: &[Lanes; DOF],
 ) -> [Lanes; DOF] {
     let ([s2, s4], [c2, c4]) = Real::sin_cos_array([q[1], q[3]]);
-    let ic1_33: Lanes = Lanes::splat(0.67925) * c2
-        + Lanes::splat(1.149_001_666_666_666_7);
-    let m12: Lanes = Lanes::splat(0.339_625) * c2
-        + Lanes::splat(0.228_705_833_333_333_39);
-    let m11: Lanes = ic1_33 + Lanes::splat(0.05);
     let tau4: Lanes = Lanes::splat(0.02) * qd[3]
         + Lanes::splat(0.05) * Real::signum0(qd[3]);
     let t1: Lanes = Lanes::splat(0.325) * qd[0] * qd[0];
@@ -826,6 +821,11 @@ fn forward_dynamics_lanes(
         + Lanes::splat(0.5) * Real::signum0(qd[1]) + n2z;
     let tau3: Lanes = Lanes::splat(20.0) * qd[2]
         + Lanes::splat(5.0) * Real::signum0(qd[2]) - Lanes::splat(12.753);
+    let ic1_33: Lanes = Lanes::splat(0.67925) * c2
+        + Lanes::splat(1.149_001_666_666_666_7);
+    let m12: Lanes = Lanes::splat(0.339_625) * c2
+        + Lanes::splat(0.228_705_833_333_333_39);
+    let m11: Lanes = ic1_33 + Lanes::splat(0.05);
     let inv_d1: Lanes = Lanes::splat(1.0) / m11;
     let l21: Lanes = m12 * inv_d1;
     let t3: Lanes = Lanes::splat(0.000_134_999_999_999_999_97) * inv_d1;
@@ -873,19 +873,20 @@ pub fn forward_dynamics_batch(
 
 /// The derivatives of `forward_dynamics` under torques `τ`: `(∂q̈/∂q, ∂q̈/∂q̇, M⁻¹)`, row `i`, column `j` the derivative of `q̈ᵢ` by `qⱼ` (by `q̇ⱼ`, by `τⱼ`): 1/s², 1/s and 1/(kg·m²) for revolute joints.
 ///
-/// What a linearisation of `ẋ = f(x, τ)`, `x = [q; q̇]`, needs: `A = [[0, I], [∂q̈/∂q, ∂q̈/∂q̇]]`, `B = [[0], [M⁻¹]]`. They equal `−M⁻¹ ∂τ/∂q` and `−M⁻¹ ∂τ/∂q̇` at `q̈ = forward_dynamics(q, q̇, τ)`. Coulomb friction adds nothing, as for `inverse_dynamics_derivatives`. Exact: the `LDLᵀ` solve's own expression graph, differentiated.
+/// What a linearisation of `ẋ = f(x, τ)`, `x = [q; q̇]`, needs: `A = [[0, I], [∂q̈/∂q, ∂q̈/∂q̇]]`, `B = [[0], [M⁻¹]]`. Coulomb friction adds nothing, as for `inverse_dynamics_derivatives`. Exact: `∂q̈/∂x = −M⁻¹ ∂τ/∂x` at `q̈ = forward_dynamics(q, q̇, τ)` (`τ(q, q̇, q̈(q, q̇, τ))` is `τ` itself), with `∂τ/∂x` the torques' graph differentiated at those accelerations held fixed, and `M⁻¹` applied by the factors `M = L D Lᵀ` that forward dynamics computes.
 ///
 /// Steps:
-/// 1. Each joint frame in the one before it: its placement, then its joint's motion.
-/// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
-/// 3. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
-/// 4. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
-/// 5. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
-/// 6. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
-/// 7. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
-/// 8. `∂q̈/∂qⱼ`, `∂q̈/∂q̇ⱼ`, `∂q̈/∂τⱼ` by differentiating the solve's graph, each derivative named after what it differentiates (`dqdd1_dq2`, `dz2_dtau1`).
+/// 1. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
+/// 2. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 3. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
+/// 4. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
+/// 5. Each joint frame in the one before it: its placement, then its joint's motion.
+/// 6. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
+/// 7. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
+/// 8. `∂τ/∂qⱼ`, `∂τ/∂q̇ⱼ` of the torques at those accelerations (`dtau1_dq2`, `dtau1_dqd2`).
+/// 9. Each column of `∂q̈/∂q`, `∂q̈/∂q̇` and `M⁻¹` by the same factors: `M x = −∂τ/∂xⱼ`, `M x = eⱼ` (`dqdd1_dq2`, `dqdd1_dtau2`).
 ///
-/// Computed in the unrolled Newton–Euler (198 mul, 119 add, 6 div, 2 trig).
+/// Computed in the unrolled Newton–Euler (181 mul, 118 add, 3 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -900,141 +901,132 @@ pub fn forward_dynamics_derivatives(
     tau: &[f64; DOF],
 ) -> (JointMatrix<f64>, JointMatrix<f64>, JointMatrix<f64>) {
     let ([s2, s4], [c2, c4]) = Real::sin_cos_array([q[1], q[3]]);
-    let ic1_33: f64 = 0.67925 * c2 + 1.149_001_666_666_666_7;
-    let m12: f64 = 0.339_625 * c2 + 0.228_705_833_333_333_39;
-    let m11: f64 = ic1_33 + 0.05;
     let tau4: f64 = 0.02 * qd[3] + 0.05 * Real::signum0(qd[3]);
     let t1: f64 = 0.325 * qd[0] * qd[0];
     let da2y_dq2: f64 = c2 * t1;
     let a2y: f64 = s2 * t1;
     let w2z: f64 = qd[0] + qd[1];
     let t2: f64 = w2z * w2z;
-    let a3x: f64 = -da2y_dq2 - 0.275 * t2;
-    let t3: f64 = c4 * a3x;
-    let t4: f64 = s4 * a2y;
-    let a4x: f64 = t3 - t4;
-    let t5: f64 = c4 * a2y;
-    let a4y: f64 = -s4 * a3x - t5;
+    let t3: f64 = -0.275 * t2;
+    let a3x: f64 = t3 - da2y_dq2;
+    let a4x: f64 = c4 * a3x - s4 * a2y;
+    let a4y: f64 = -s4 * a3x - c4 * a2y;
     let f4x: f64 = 0.3 * a4x;
     let f4y: f64 = 0.3 * a4y;
-    let t6: f64 = c4 * f4x;
-    let t7: f64 = s4 * f4x;
-    let t8: f64 = c4 * f4y;
-    let f3x: f64 = a3x + t6 - s4 * f4y;
-    let f3y: f64 = t7 + t8 - a2y;
-    let ac2x: f64 = -da2y_dq2 - 0.1375 * t2;
-    let t9: f64 = 5.0 * a2y;
+    let f3x: f64 = a3x + c4 * f4x - s4 * f4y;
+    let f3y: f64 = s4 * f4x + c4 * f4y - a2y;
+    let t4: f64 = -0.1375 * t2;
+    let ac2x: f64 = t4 - da2y_dq2;
     let f2x: f64 = f3x + 5.0 * ac2x;
-    let f2y: f64 = t9 - f3y;
+    let f2y: f64 = 5.0 * a2y - f3y;
     let n2z: f64 = 0.6875 * a2y - 0.275 * f3y;
     let f1y: f64 = s2 * f2x + c2 * f2y;
     let n1z: f64 = n2z + 0.325 * f1y;
     let tau1: f64 = 0.5 * qd[0] + Real::signum0(qd[0]) + n1z;
     let tau2: f64 = 0.3 * qd[1] + 0.5 * Real::signum0(qd[1]) + n2z;
+    let ic1_33: f64 = 0.67925 * c2 + 1.149_001_666_666_666_7;
+    let m12: f64 = 0.339_625 * c2 + 0.228_705_833_333_333_39;
+    let m11: f64 = ic1_33 + 0.05;
     let inv_d1: f64 = 1.0 / m11;
     let l21: f64 = m12 * inv_d1;
-    let t10: f64 = 0.000_134_999_999_999_999_97 * inv_d1;
+    let t5: f64 = 0.000_134_999_999_999_999_97 * inv_d1;
     let d2: f64 = 0.248_705_833_333_333_38 - m11 * l21 * l21;
     let inv_d2: f64 = 1.0 / d2;
-    let t11: f64 = m11 * l21 * t10 - 0.000_134_999_999_999_999_97;
-    let l42: f64 = inv_d2 * t11;
-    let d4: f64 = 0.001_135 - m11 * t10 * t10 - d2 * l42 * l42;
+    let l42: f64 = inv_d2 * (m11 * l21 * t5 - 0.000_134_999_999_999_999_97);
+    let d4: f64 = 0.001_135 - m11 * t5 * t5 - d2 * l42 * l42;
     let dqdd4_dtau4: f64 = 1.0 / d4;
     let z1: f64 = tau[0] - tau1;
     let z2: f64 = tau[1] - tau2 - l21 * z1;
-    let z4: f64 = tau[3] - tau4 + t10 * z1 - l42 * z2;
+    let z4: f64 = tau[3] - tau4 + t5 * z1 - l42 * z2;
     let qdd4: f64 = dqdd4_dtau4 * z4;
     let qdd2: f64 = inv_d2 * z2 - l42 * qdd4;
-    let t12: f64 = 0.67925 * s2;
-    let da4x_dq2: f64 = t5 - s4 * da2y_dq2;
-    let da4y_dq2: f64 = -t4 - c4 * da2y_dq2;
-    let df4x_dq2: f64 = 0.3 * da4x_dq2;
-    let df4y_dq2: f64 = 0.3 * da4y_dq2;
-    let df3x_dq2: f64 = a2y + c4 * df4x_dq2 - s4 * df4y_dq2;
-    let df3y_dq2: f64 = s4 * df4x_dq2 + c4 * df4y_dq2 - da2y_dq2;
-    let df2x_dq2: f64 = t9 + df3x_dq2;
-    let df2y_dq2: f64 = 5.0 * da2y_dq2 - df3y_dq2;
-    let dn2z_dq2: f64 = 0.6875 * da2y_dq2 - 0.275 * df3y_dq2;
-    let df1y_dq2: f64 = c2 * f2x + s2 * df2x_dq2 + c2 * df2y_dq2 - s2 * f2y;
-    let dn1z_dq2: f64 = dn2z_dq2 + 0.325 * df1y_dq2;
-    let t13: f64 = -inv_d1 * t12 / m11;
-    let dl21_dq2: f64 = -0.339_625 * s2 * inv_d1 - m12 * t13;
-    let t14: f64 = 0.000_134_999_999_999_999_97 * t13;
-    let t15: f64 = 2.0 * m11 * l21 * dl21_dq2 - l21 * l21 * t12;
-    let t16: f64 = -inv_d2 * t15 / d2;
-    let dl42_dq2: f64 = inv_d2
-        * (m11 * t10 * dl21_dq2 - l21 * t10 * t12 - m11 * l21 * t14) - t11 * t16;
-    let dd4_dq2: f64 = (t10 * t10 * t12 + 2.0 * m11 * t10 * t14)
-        - (2.0 * d2 * l42 * dl42_dq2 - l42 * l42 * t15);
-    let dz2_dq2: f64 = -dn2z_dq2 - (z1 * dl21_dq2 - l21 * dn1z_dq2);
-    let dz4_dq2: f64 = -z1 * t14 - t10 * dn1z_dq2 - (z2 * dl42_dq2 + l42 * dz2_dq2);
-    let dqdd4_dq2: f64 = dqdd4_dtau4 * dz4_dq2 - z4 * dqdd4_dtau4 * dd4_dq2 / d4;
-    let dqdd2_dq2: f64 = inv_d2 * dz2_dq2 - z2 * t16
-        - (qdd4 * dl42_dq2 + l42 * dqdd4_dq2);
-    let dqdd1_dq2: f64 = -z1 * t13 - inv_d1 * dn1z_dq2
-        - (qdd2 * dl21_dq2 + l21 * dqdd2_dq2) + t10 * dqdd4_dq2 - qdd4 * t14;
-    let da4y_dq4: f64 = t4 - t3;
-    let df4y_dq4: f64 = 0.3 * da4y_dq4;
-    let df3x_dq4: f64 = t8 - t7 - (t8 + s4 * df4y_dq4);
-    let df3y_dq4: f64 = t6 + c4 * df4y_dq4;
-    let dn2z_dq4: f64 = -0.275 * df3y_dq4;
-    let df1y_dq4: f64 = s2 * df3x_dq4 - c2 * df3y_dq4;
-    let dn1z_dq4: f64 = dn2z_dq4 + 0.325 * df1y_dq4;
-    let dz2_dq4: f64 = l21 * dn1z_dq4 - dn2z_dq4;
-    let dz4_dq4: f64 = -t10 * dn1z_dq4 - l42 * dz2_dq4;
-    let dqdd4_dq4: f64 = dqdd4_dtau4 * dz4_dq4;
-    let dqdd2_dq4: f64 = inv_d2 * dz2_dq4 - l42 * dqdd4_dq4;
-    let dqdd1_dq4: f64 = t10 * dqdd4_dq4 - inv_d1 * dn1z_dq4 - l21 * dqdd2_dq4;
-    let t17: f64 = 0.65 * qd[0];
-    let dda2y_dq2_dqd1: f64 = c2 * t17;
-    let da2y_dqd1: f64 = s2 * t17;
-    let da3x_dqd2: f64 = -0.55 * w2z;
-    let da3x_dqd1: f64 = da3x_dqd2 - dda2y_dq2_dqd1;
-    let da4x_dqd1: f64 = c4 * da3x_dqd1 - s4 * da2y_dqd1;
-    let da4y_dqd1: f64 = -s4 * da3x_dqd1 - c4 * da2y_dqd1;
-    let df4x_dqd1: f64 = 0.3 * da4x_dqd1;
-    let df4y_dqd1: f64 = 0.3 * da4y_dqd1;
-    let df3x_dqd1: f64 = da3x_dqd1 + c4 * df4x_dqd1 - s4 * df4y_dqd1;
-    let df3y_dqd1: f64 = s4 * df4x_dqd1 + c4 * df4y_dqd1 - da2y_dqd1;
-    let dac2x_dqd2: f64 = -0.275 * w2z;
-    let dac2x_dqd1: f64 = dac2x_dqd2 - dda2y_dq2_dqd1;
-    let df2x_dqd1: f64 = df3x_dqd1 + 5.0 * dac2x_dqd1;
-    let df2y_dqd1: f64 = 5.0 * da2y_dqd1 - df3y_dqd1;
-    let dn2z_dqd1: f64 = 0.6875 * da2y_dqd1 - 0.275 * df3y_dqd1;
-    let df1y_dqd1: f64 = s2 * df2x_dqd1 + c2 * df2y_dqd1;
-    let dn1z_dqd1: f64 = dn2z_dqd1 + 0.325 * df1y_dqd1;
-    let dtau1_dqd1: f64 = dn1z_dqd1 + 0.5;
-    let dz2_dqd1: f64 = l21 * dtau1_dqd1 - dn2z_dqd1;
-    let dz4_dqd1: f64 = -t10 * dtau1_dqd1 - l42 * dz2_dqd1;
-    let dqdd4_dqd1: f64 = dqdd4_dtau4 * dz4_dqd1;
-    let dqdd2_dqd1: f64 = inv_d2 * dz2_dqd1 - l42 * dqdd4_dqd1;
-    let dqdd1_dqd1: f64 = t10 * dqdd4_dqd1 - inv_d1 * dtau1_dqd1 - l21 * dqdd2_dqd1;
-    let da4y_dqd2: f64 = -s4 * da3x_dqd2;
-    let t18: f64 = -0.3 * c4 * da3x_dqd2;
-    let df4y_dqd2: f64 = 0.3 * da4y_dqd2;
-    let df3y_dqd2: f64 = c4 * df4y_dqd2 - s4 * t18;
-    let df3x_dqd2: f64 = -c4 * t18 - s4 * df4y_dqd2 + da3x_dqd2;
-    let dn2z_dqd2: f64 = -0.275 * df3y_dqd2;
-    let df2x_dqd2: f64 = df3x_dqd2 - 1.375 * w2z;
-    let df1y_dqd2: f64 = s2 * df2x_dqd2 - c2 * df3y_dqd2;
-    let dn1z_dqd2: f64 = dn2z_dqd2 + 0.325 * df1y_dqd2;
-    let dtau2_dqd2: f64 = 0.3 + dn2z_dqd2;
-    let dz2_dqd2: f64 = l21 * dn1z_dqd2 - dtau2_dqd2;
-    let dz4_dqd2: f64 = -t10 * dn1z_dqd2 - l42 * dz2_dqd2;
-    let dqdd4_dqd2: f64 = dqdd4_dtau4 * dz4_dqd2;
-    let dqdd2_dqd2: f64 = inv_d2 * dz2_dqd2 - l42 * dqdd4_dqd2;
-    let dqdd1_dqd2: f64 = t10 * dqdd4_dqd2 - inv_d1 * dn1z_dqd2 - l21 * dqdd2_dqd2;
+    let qdd1: f64 = inv_d1 * z1 - l21 * qdd2 + t5 * qdd4;
+    let t6: f64 = 0.65 * qd[0];
+    let dda2y_dq2_dqd1: f64 = c2 * t6;
+    let da2y_dqd1: f64 = s2 * t6;
+    let dac3x_dqd2: f64 = -0.55 * w2z;
+    let dac3x_dqd1: f64 = dac3x_dqd2 - dda2y_dq2_dqd1;
+    let dac4x_dqd1: f64 = c4 * dac3x_dqd1 - s4 * da2y_dqd1;
+    let dac4y_dqd1: f64 = -s4 * dac3x_dqd1 - c4 * da2y_dqd1;
+    let t7: f64 = 0.3 * dac4x_dqd1;
+    let t8: f64 = 0.3 * dac4y_dqd1;
+    let t9: f64 = s4 * t7 + c4 * t8 - da2y_dqd1;
+    let dtau2_dqd1: f64 = 0.6875 * da2y_dqd1 - 0.275 * t9;
+    let dtau1_dqd1: f64 = dtau2_dqd1
+        + 0.325
+            * (s2
+                * (dac3x_dqd1 + c4 * t7 - s4 * t8
+                    + 5.0 * (-dda2y_dq2_dqd1 - 0.275 * w2z))
+                + c2 * (5.0 * da2y_dqd1 - t9)) + 0.5;
+    let dac4y_dqd2: f64 = -s4 * dac3x_dqd2;
+    let t10: f64 = -0.3 * c4 * dac3x_dqd2;
+    let t11: f64 = 0.3 * dac4y_dqd2;
+    let t12: f64 = c4 * t11 - s4 * t10;
+    let t13: f64 = -0.275 * t12;
+    let dtau1_dqd2: f64 = t13
+        + 0.325 * (s2 * (-c4 * t10 - s4 * t11 - 1.925 * w2z) - c2 * t12);
+    let dtau2_dqd2: f64 = t13 + 0.3;
+    let t14: f64 = 0.325 * qdd1;
+    let t15: f64 = s2 * t14;
+    let t16: f64 = t15 - da2y_dq2;
+    let dac3x_dq2: f64 = a2y + c2 * t14;
+    let dw2z: f64 = qdd2 + qdd1;
+    let ac3x: f64 = t3 + t16;
+    let ac3y: f64 = -(dac3x_dq2 + 0.275 * dw2z);
+    let t17: f64 = c4 * ac3x;
+    let t18: f64 = -s4 * ac3y;
+    let ac4x: f64 = t17 - t18;
+    let ac4y: f64 = c4 * ac3y - s4 * ac3x;
+    let t19: f64 = 0.3 * ac4x;
+    let t20: f64 = 0.3 * ac4y;
+    let t21: f64 = c4 * t19;
+    let t22: f64 = s4 * t19;
+    let t23: f64 = c4 * t20;
+    let ac2y: f64 = dac3x_dq2 + 0.1375 * dw2z;
+    let dac2y_dq2: f64 = da2y_dq2 - t15;
+    let dac4x_dq2: f64 = c4 * dac3x_dq2 - s4 * dac2y_dq2;
+    let dac4y_dq2: f64 = -s4 * dac3x_dq2 - c4 * dac2y_dq2;
+    let t24: f64 = 0.3 * dac4x_dq2;
+    let t25: f64 = 0.3 * dac4y_dq2;
+    let t26: f64 = s4 * t24 + c4 * t25 - dac2y_dq2;
+    let dtau2_dq2: f64 = 0.6875 * dac2y_dq2 - 0.275 * t26;
+    let dtau1_dq2: f64 = dtau2_dq2
+        + 0.325
+            * (c2 * (ac3x + t21 - s4 * t20 + 5.0 * (t4 + t16))
+                + s2 * (c4 * t24 - s4 * t25 + 6.0 * dac3x_dq2)
+                + c2 * (5.0 * dac2y_dq2 - t26) - s2 * (5.0 * ac2y - (t22 + t23 + ac3y)));
+    let dac4y_dq4: f64 = t18 - t17;
+    let t27: f64 = 0.3 * dac4y_dq4;
+    let t28: f64 = t21 + c4 * t27;
+    let dtau2_dq4: f64 = -0.275 * t28;
+    let dtau1_dq4: f64 = dtau2_dq4
+        + 0.325 * (s2 * (t23 - t22 - (t23 + s4 * t27)) - c2 * t28);
+    let t29: f64 = l21 * dtau1_dq2 - dtau2_dq2;
+    let dqdd4_dq2: f64 = dqdd4_dtau4 * (-t5 * dtau1_dq2 - l42 * t29);
+    let dqdd2_dq2: f64 = inv_d2 * t29 - l42 * dqdd4_dq2;
+    let dqdd1_dq2: f64 = t5 * dqdd4_dq2 - inv_d1 * dtau1_dq2 - l21 * dqdd2_dq2;
+    let t30: f64 = l21 * dtau1_dq4 - dtau2_dq4;
+    let dqdd4_dq4: f64 = dqdd4_dtau4 * (-t5 * dtau1_dq4 - l42 * t30);
+    let dqdd2_dq4: f64 = inv_d2 * t30 - l42 * dqdd4_dq4;
+    let dqdd1_dq4: f64 = t5 * dqdd4_dq4 - inv_d1 * dtau1_dq4 - l21 * dqdd2_dq4;
+    let t31: f64 = l21 * dtau1_dqd1 - dtau2_dqd1;
+    let dqdd4_dqd1: f64 = dqdd4_dtau4 * (-t5 * dtau1_dqd1 - l42 * t31);
+    let dqdd2_dqd1: f64 = inv_d2 * t31 - l42 * dqdd4_dqd1;
+    let dqdd1_dqd1: f64 = t5 * dqdd4_dqd1 - inv_d1 * dtau1_dqd1 - l21 * dqdd2_dqd1;
+    let t32: f64 = l21 * dtau1_dqd2 - dtau2_dqd2;
+    let dqdd4_dqd2: f64 = dqdd4_dtau4 * (-t5 * dtau1_dqd2 - l42 * t32);
+    let dqdd2_dqd2: f64 = inv_d2 * t32 - l42 * dqdd4_dqd2;
+    let dqdd1_dqd2: f64 = t5 * dqdd4_dqd2 - inv_d1 * dtau1_dqd2 - l21 * dqdd2_dqd2;
     let dqdd4_dqd4: f64 = -0.02 * dqdd4_dtau4;
     let dqdd2_dqd4: f64 = -l42 * dqdd4_dqd4;
-    let dqdd1_dqd4: f64 = t10 * dqdd4_dqd4 - l21 * dqdd2_dqd4;
-    let dz4_dtau1: f64 = t10 + l21 * l42;
-    let dqdd4_dtau1: f64 = dqdd4_dtau4 * dz4_dtau1;
+    let dqdd1_dqd4: f64 = t5 * dqdd4_dqd4 - l21 * dqdd2_dqd4;
+    let dqdd4_dtau1: f64 = dqdd4_dtau4 * (t5 + l21 * l42);
     let dqdd2_dtau1: f64 = -l21 * inv_d2 - l42 * dqdd4_dtau1;
-    let dqdd1_dtau1: f64 = inv_d1 - l21 * dqdd2_dtau1 + t10 * dqdd4_dtau1;
-    let dqdd4_dtau2: f64 = -l42 * dqdd4_dtau4;
-    let dqdd2_dtau2: f64 = inv_d2 - l42 * dqdd4_dtau2;
-    let dqdd1_dtau2: f64 = t10 * dqdd4_dtau2 - l21 * dqdd2_dtau2;
-    let dqdd1_dtau4: f64 = t10 * dqdd4_dtau4 - l21 * dqdd4_dtau2;
+    let dqdd1_dtau1: f64 = inv_d1 - l21 * dqdd2_dtau1 + t5 * dqdd4_dtau1;
+    let dqdd2_dtau4: f64 = -l42 * dqdd4_dtau4;
+    let dqdd2_dtau2: f64 = inv_d2 - l42 * dqdd2_dtau4;
+    let dqdd1_dtau2: f64 = t5 * dqdd2_dtau4 - l21 * dqdd2_dtau2;
+    let dqdd1_dtau4: f64 = t5 * dqdd4_dtau4 - l21 * dqdd2_dtau4;
     (
         [
             [0.0, dqdd1_dq2, 0.0, dqdd1_dq4],
@@ -1050,9 +1042,9 @@ pub fn forward_dynamics_derivatives(
         ],
         [
             [dqdd1_dtau1, dqdd1_dtau2, 0.0, dqdd1_dtau4],
-            [dqdd2_dtau1, dqdd2_dtau2, 0.0, dqdd4_dtau2],
+            [dqdd2_dtau1, dqdd2_dtau2, 0.0, dqdd2_dtau4],
             [0.0, 0.0, 0.555_555_555_555_555_6, 0.0],
-            [dqdd4_dtau1, dqdd4_dtau2, 0.0, dqdd4_dtau4],
+            [dqdd4_dtau1, dqdd2_dtau4, 0.0, dqdd4_dtau4],
         ],
     )
 }

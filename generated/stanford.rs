@@ -2752,13 +2752,13 @@ pub fn inverse_dynamics_derivatives(
 /// with mass or inertia, or has armature), so the pivots `d` are positive and the divisions safe.
 ///
 /// Steps:
-/// 1. Each joint frame in the one before it: its placement, then its joint's motion.
-/// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
-/// 3. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
-/// 4. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
-/// 5. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
-/// 6. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
-/// 7. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
+/// 1. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
+/// 2. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 3. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
+/// 4. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
+/// 5. Each joint frame in the one before it: its placement, then its joint's motion.
+/// 6. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
+/// 7. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
 ///
 /// Computed in the unrolled Newton–Euler (426 mul, 299 add, 6 div, 4 trig).
 ///
@@ -2780,118 +2780,28 @@ pub fn forward_dynamics(
         q[4],
         q[5],
     ]);
-    let t1: f64 = 1.244_607_160_000_000_2 * c6;
-    let t2: f64 = 1.244_607_160_000_000_2 * s6;
-    let ir6_11: f64 = c6 * t1 + s6 * t2;
-    let t3: f64 = s6 * t1;
-    let t4: f64 = c6 * t2;
-    let ir6_13: f64 = t3 - t4;
-    let t5: f64 = t4 - t3;
-    let ic5_11: f64 = ir6_11 + 0.204_829_949_999_999_93;
-    let ic5_33: f64 = ir6_11 + 0.000_405_669_999_999_988_2;
-    let hr5x: f64 = 0.79443 * s5;
-    let hr5z: f64 = 0.79443 * c5;
-    let t6: f64 = c5 * ic5_11;
-    let t7: f64 = 0.202_124_279_999_999_93 * s5;
-    let t8: f64 = -0.001_069_74 * s5;
-    let ir5_12: f64 = c5 * ir6_13 + t8;
-    let t9: f64 = s5 * ic5_11;
-    let t10: f64 = 0.202_124_279_999_999_93 * c5;
-    let t11: f64 = -0.001_069_74 * c5;
-    let m45: f64 = t11 - s5 * ir6_13;
-    let ir5_11: f64 = c5 * t6 + s5 * t7;
-    let ir5_13: f64 = c5 * t7 - s5 * t6;
-    let t12: f64 = t8 + c5 * t5;
-    let ir5_23: f64 = t11 - s5 * t5;
-    let t13: f64 = s5 * t10 - c5 * t9;
-    let ir5_33: f64 = s5 * t9 + c5 * t10;
-    let hc4z: f64 = hr5z - 0.09936;
-    let ic4_11: f64 = ir5_11 + 0.014_290_4;
-    let ic4_22: f64 = ic5_33 + 0.010_141_12;
-    let ic4_23: f64 = ir5_23 - 0.005_365_440_000_000_001;
-    let t14: f64 = m45 - 0.005_365_440_000_000_001;
-    let ic4_33: f64 = ir5_33 + 0.004_149_28;
-    let hr4x: f64 = c4 * hr5x - 0.298_259_999_999_999_97 * s4;
-    let t15: f64 = s4 * hr5x;
-    let t16: f64 = 0.298_259_999_999_999_97 * c4;
-    let hr4y: f64 = t15 + t16;
-    let t17: f64 = c4 * ir5_12;
-    let ir4_13: f64 = c4 * ir5_13 - s4 * ic4_23;
-    let t18: f64 = s4 * ic4_11 + c4 * t12;
-    let t19: f64 = s4 * ir5_12;
-    let t20: f64 = t19 + c4 * ic4_22;
-    let ir4_23: f64 = s4 * ir5_13 + c4 * ic4_23;
-    let ir4_11: f64 = c4 * (c4 * ic4_11 - s4 * t12) - s4 * (t17 - s4 * ic4_22);
-    let ir4_22: f64 = s4 * t18 + c4 * t20;
-    let ir3_13: f64 = -(c4 * t18 - s4 * t20 - 0.0203 * hr4y);
-    let t21: f64 = 0.0406 * hr4x;
-    let hc3x: f64 = hr4x + 0.131_340_999_999_999_99;
-    let hc3z: f64 = hc4z - 27.39975;
-    let ic3_11: f64 = ir4_11 + 179.156_188_249_999_99;
-    let ic3_22: f64 = ir4_22 + t21 + 179.158_854_472_3;
-    let ir3_23: f64 = c4 * t13 - s4 * t14 - 0.0203 * hc4z + 0.556_214_924_999_999_9;
-    let ic3_33: f64 = ic4_33 + t21 + 0.008_666_222_299_989_517;
-    let n3at2x: f64 = 0.99638 - hc3x;
-    let t22: f64 = 6.470_000_000_000_001 * q[2] * q[2];
-    let t23: f64 = 2.0 * q[2] * hc3z;
-    let t24: f64 = -0.308 * hc3x;
-    let t25: f64 = q[2] * hr4y;
-    let ic2_12: f64 = t25 - ir4_23;
-    let ic2_13: f64 = ir3_13 - 0.154 * hr4y;
-    let ic2_23: f64 = ir3_23 + 0.99638 * q[2] + 0.154 * hc3z - q[2] * hc3x;
-    let ic2_11: f64 = ic3_22 + t22 + t23 + t24 + 4.319_542_52;
-    let ic2_22: f64 = ic3_33 + t24 + 4.311_542_52;
-    let ic2_33: f64 = ic3_11 + t22 + t23 + 0.018;
-    let m12: f64 = -s2 * ic2_13 - c2 * ic2_23;
-    let ir2_33: f64 = -s2 * (-s2 * ic2_11 - c2 * (t25 - (s4 * t13 + c4 * t14)))
-        - c2 * (-s2 * ic2_12 - c2 * ic2_22);
-    let ic1_33: f64 = ir2_33 + 0.368_433_222_500_000_05;
-    let f4at3x: f64 = -t15 - t16;
-    let n4at3z: f64 = ic4_33 + 0.0203 * hr4x;
-    let n4at2x: f64 = ir4_23 + q[2] * f4at3x;
-    let n4at2y: f64 = 0.154 * hr4x - n4at3z;
-    let m24: f64 = q[2] * hr4x - ir4_13;
-    let m14: f64 = -s2 * n4at2x - c2 * n4at2y;
-    let f5at3x: f64 = c4 * hr5z;
-    let f5at3y: f64 = s4 * hr5z;
-    let n5at3x: f64 = t17 - s4 * ic5_33;
-    let n5at3y: f64 = t19 + c4 * ic5_33 + 0.016_126_928_999_999_998 * s5;
-    let n5at3z: f64 = m45 + 0.0203 * f5at3y;
-    let n5at2x: f64 = n5at3y + q[2] * f5at3x - 0.122_342_219_999_999_99 * s5;
-    let n5at2y: f64 = 0.154 * f5at3y - n5at3z;
-    let m25: f64 = q[2] * f5at3y - n5at3x;
-    let m15: f64 = -s2 * n5at2x - c2 * n5at2y;
-    let n6at4x: f64 = 0.0003 * s5;
-    let m46: f64 = 0.0003 * c5;
-    let n6at3x: f64 = c4 * n6at4x;
-    let n6at3y: f64 = s4 * n6at4x;
-    let m16: f64 = c2 * m46 - s2 * n6at3y;
-    let m11: f64 = ic1_33 + 0.953;
-    let m22: f64 = ic2_33 + 2.193;
-    let m44: f64 = ic4_33 + 0.106;
-    let m55: f64 = ic5_33 + 0.097;
-    let t26: f64 = s2 * qd[0];
+    let t1: f64 = s2 * qd[0];
     let w3z: f64 = c2 * qd[0];
     let a2x: f64 = -9.81 * s2;
-    let t27: f64 = qd[1] * w3z;
-    let dw2y: f64 = qd[1] * t26;
-    let t28: f64 = t26 * t26;
-    let u2_12: f64 = t26 * w3z;
-    let t29: f64 = t28 + qd[1] * qd[1];
-    let t30: f64 = t28 + w3z * w3z;
-    let a3z: f64 = 9.81 * c2 - q[2] * t29;
-    let t31: f64 = 2.0 * qd[2];
-    let a3x: f64 = 0.154 * t30 - q[2] * 2.0 * t27 - t26 * t31;
-    let a3y: f64 = a2x - q[2] * u2_12 + qd[1] * t31;
-    let t32: f64 = -0.0203 * t30;
-    let t33: f64 = a3x + t32;
-    let w4x: f64 = -c4 * qd[1] - s4 * t26;
-    let w4y: f64 = s4 * qd[1] - c4 * t26;
-    let a4x: f64 = c4 * t33 + s4 * a3y;
-    let a4y: f64 = c4 * a3y - s4 * t33;
+    let t2: f64 = qd[1] * w3z;
+    let dw2y: f64 = qd[1] * t1;
+    let t3: f64 = t1 * t1;
+    let u2_12: f64 = t1 * w3z;
+    let t4: f64 = t3 + qd[1] * qd[1];
+    let t5: f64 = t3 + w3z * w3z;
+    let a3z: f64 = 9.81 * c2 - q[2] * t4;
+    let t6: f64 = 2.0 * qd[2];
+    let a3x: f64 = 0.154 * t5 - q[2] * 2.0 * t2 - t1 * t6;
+    let a3y: f64 = a2x - q[2] * u2_12 + qd[1] * t6;
+    let t7: f64 = -0.0203 * t5;
+    let t8: f64 = a3x + t7;
+    let w4x: f64 = -c4 * qd[1] - s4 * t1;
+    let w4y: f64 = s4 * qd[1] - c4 * t1;
+    let a4x: f64 = c4 * t8 + s4 * a3y;
+    let a4y: f64 = c4 * a3y - s4 * t8;
     let w4z: f64 = qd[3] + w3z;
-    let dw4x: f64 = qd[3] * w4y - s4 * t27;
-    let dw4y: f64 = -c4 * t27 - qd[3] * w4x;
+    let dw4x: f64 = qd[3] * w4y - s4 * t2;
+    let dw4y: f64 = -c4 * t2 - qd[3] * w4x;
     let w5x: f64 = c5 * w4x - s5 * w4z;
     let w5y: f64 = -s5 * w4x - c5 * w4z;
     let a5x: f64 = c5 * a4x - s5 * a3z;
@@ -2923,15 +2833,15 @@ pub fn forward_dynamics(
     let tau6: f64 = w6x * iw6y - w6y * iw6x + idw6z;
     let n6x: f64 = idw6x + w6y * iw6z - w6z * iw6y - 0.79254 * ac6y;
     let n6y: f64 = idw6y + w6z * iw6x - w6x * iw6z + 0.79254 * ac6x;
-    let t34: f64 = w5x * w5x;
+    let t9: f64 = w5x * w5x;
     let u5_12: f64 = w5x * w5y - dw4y;
     let u5_13: f64 = dw5y + w5x * w5z;
-    let t35: f64 = w5y * w5z;
-    let u5_23: f64 = t35 - dw5x;
-    let u5_32: f64 = dw5x + t35;
+    let t10: f64 = w5y * w5z;
+    let u5_23: f64 = t10 - dw5x;
+    let u5_32: f64 = dw5x + t10;
     let ac5x: f64 = a5x - 0.003 * u5_12 + 0.566 * u5_13;
-    let ac5y: f64 = a5y + 0.003 * (t34 + w5z * w5z) + 0.566 * u5_23;
-    let ac5z: f64 = a4y - 0.003 * u5_32 - 0.566 * (t34 + w5y * w5y);
+    let ac5y: f64 = a5y + 0.003 * (t9 + w5z * w5z) + 0.566 * u5_23;
+    let ac5z: f64 = a4y - 0.003 * u5_32 - 0.566 * (t9 + w5y * w5y);
     let idw5x: f64 = 0.003 * dw5x;
     let idw5z: f64 = 0.0004 * dw4y;
     let iw5x: f64 = 0.003 * w5x;
@@ -2943,15 +2853,15 @@ pub fn forward_dynamics(
         - 0.356_579_999_999_999_95 * ac5y;
     let n5y: f64 = w5z * iw5x - w5x * iw5z + 0.356_579_999_999_999_95 * ac5x - tau6;
     let tau5: f64 = s6 * n6x + c6 * n6y + idw5z - w5y * iw5x + 0.00189 * ac5x;
-    let t36: f64 = w4x * w4x;
+    let t11: f64 = w4x * w4x;
     let u4_12: f64 = dw2y + w4x * w4y;
     let u4_13: f64 = dw4y + w4x * w4z;
-    let t37: f64 = w4y * w4z;
-    let u4_23: f64 = t37 - dw4x;
-    let u4_32: f64 = dw4x + t37;
+    let t12: f64 = w4y * w4z;
+    let u4_23: f64 = t12 - dw4x;
+    let u4_32: f64 = dw4x + t12;
     let ac4x: f64 = a4x - 0.054 * u4_12 - 0.092 * u4_13;
-    let ac4y: f64 = a4y + 0.054 * (t36 + w4z * w4z) - 0.092 * u4_23;
-    let ac4z: f64 = a3z - 0.054 * u4_32 + 0.092 * (t36 + w4y * w4y);
+    let ac4y: f64 = a4y + 0.054 * (t11 + w4z * w4z) - 0.092 * u4_23;
+    let ac4z: f64 = a3z - 0.054 * u4_32 + 0.092 * (t11 + w4y * w4y);
     let idw4x: f64 = 0.002 * dw4x;
     let idw4y: f64 = 0.001 * dw4y;
     let idw4z: f64 = -0.001 * dw2y;
@@ -2966,33 +2876,123 @@ pub fn forward_dynamics(
     let n4y: f64 = tau5 + idw4y + w4z * iw4x - w4x * iw4z - 0.09936 * ac4x;
     let tau4: f64 = w4x * iw4y - w4y * iw4x + idw4z + 0.058_320_000_000_000_004 * ac4x
         - (s5 * n5x + c5 * n5y);
-    let t38: f64 = s4 * f4x + c4 * f4y;
-    let ac3x: f64 = a3x + t32 + 12.894 * t27;
+    let t13: f64 = s4 * f4x + c4 * f4y;
+    let ac3x: f64 = a3x + t7 + 12.894 * t2;
     let ac3y: f64 = a3y + 6.447 * u2_12;
-    let ac3z: f64 = a3z + 6.447 * t29;
-    let idw3y: f64 = -2.51 * t27;
+    let ac3z: f64 = a3z + 6.447 * t4;
+    let idw3y: f64 = -2.51 * t2;
     let idw3z: f64 = -0.006 * dw2y;
-    let t39: f64 = 2.51 * qd[1];
-    let t40: f64 = 2.51 * t26;
+    let t14: f64 = 2.51 * qd[1];
+    let t15: f64 = 2.51 * t1;
     let iw3z: f64 = 0.006 * w3z;
     let f3x: f64 = c4 * f4x - s4 * f4y + 4.25 * ac3x;
-    let f3y: f64 = t38 + 4.25 * ac3y;
+    let f3y: f64 = t13 + 4.25 * ac3y;
     let tau3: f64 = f4z + 4.25 * ac3z;
-    let n3x: f64 = c4 * n4x - s4 * n4y + w3z * t40 - t26 * iw3z + 27.39975 * ac3y;
-    let n3y: f64 = s4 * n4x + c4 * n4y - 0.0203 * f4z + qd[1] * iw3z - w3z * t39 + idw3y
+    let n3x: f64 = c4 * n4x - s4 * n4y + w3z * t15 - t1 * iw3z + 27.39975 * ac3y;
+    let n3y: f64 = s4 * n4x + c4 * n4y - 0.0203 * f4z + qd[1] * iw3z - w3z * t14 + idw3y
         - 27.39975 * ac3x - 0.086_274_999_999_999_99 * ac3z;
-    let n3z: f64 = tau4 + 0.0203 * t38 + qd[1] * t40 - t26 * t39 + idw3z
+    let n3z: f64 = tau4 + 0.0203 * t13 + qd[1] * t15 - t1 * t14 + idw3z
         + 0.086_274_999_999_999_99 * ac3y;
-    let idw2x: f64 = -0.108 * t27;
+    let idw2x: f64 = -0.108 * t2;
     let idw2y: f64 = 0.1 * dw2y;
-    let t41: f64 = 0.108 * t26;
-    let t42: f64 = 0.1 * w3z;
+    let t16: f64 = 0.108 * t1;
+    let t17: f64 = 0.1 * w3z;
     let iw2z: f64 = 0.018 * qd[1];
-    let n2x: f64 = n3y + q[2] * f3x + 0.154 * tau3 + qd[1] * t42 - w3z * iw2z + idw2x
+    let n2x: f64 = n3y + q[2] * f3x + 0.154 * tau3 + qd[1] * t17 - w3z * iw2z + idw2x
         - 44.233_290_000_000_004 * c2;
-    let n2y: f64 = 0.154 * f3y - n3z + idw2y + t26 * iw2z - qd[1] * t41
+    let n2y: f64 = 0.154 * f3y - n3z + idw2y + t1 * iw2z - qd[1] * t16
         + 44.233_290_000_000_004 * s2;
-    let tau2: f64 = t26 * t42 - w3z * t41 - (n3x - q[2] * f3y);
+    let tau2: f64 = t1 * t17 - w3z * t16 - (n3x - q[2] * f3y);
+    let t18: f64 = 1.244_607_160_000_000_2 * c6;
+    let t19: f64 = 1.244_607_160_000_000_2 * s6;
+    let ir6_11: f64 = c6 * t18 + s6 * t19;
+    let t20: f64 = s6 * t18;
+    let t21: f64 = c6 * t19;
+    let ir6_13: f64 = t20 - t21;
+    let t22: f64 = t21 - t20;
+    let ic5_11: f64 = ir6_11 + 0.204_829_949_999_999_93;
+    let ic5_33: f64 = ir6_11 + 0.000_405_669_999_999_988_2;
+    let hr5x: f64 = 0.79443 * s5;
+    let hr5z: f64 = 0.79443 * c5;
+    let t23: f64 = c5 * ic5_11;
+    let t24: f64 = 0.202_124_279_999_999_93 * s5;
+    let t25: f64 = -0.001_069_74 * s5;
+    let ir5_12: f64 = c5 * ir6_13 + t25;
+    let t26: f64 = s5 * ic5_11;
+    let t27: f64 = 0.202_124_279_999_999_93 * c5;
+    let t28: f64 = -0.001_069_74 * c5;
+    let m45: f64 = t28 - s5 * ir6_13;
+    let ir5_11: f64 = c5 * t23 + s5 * t24;
+    let ir5_13: f64 = c5 * t24 - s5 * t23;
+    let t29: f64 = t25 + c5 * t22;
+    let ir5_23: f64 = t28 - s5 * t22;
+    let t30: f64 = s5 * t27 - c5 * t26;
+    let ir5_33: f64 = s5 * t26 + c5 * t27;
+    let hc4z: f64 = hr5z - 0.09936;
+    let ic4_11: f64 = ir5_11 + 0.014_290_4;
+    let ic4_22: f64 = ic5_33 + 0.010_141_12;
+    let ic4_23: f64 = ir5_23 - 0.005_365_440_000_000_001;
+    let t31: f64 = m45 - 0.005_365_440_000_000_001;
+    let ic4_33: f64 = ir5_33 + 0.004_149_28;
+    let hr4x: f64 = c4 * hr5x - 0.298_259_999_999_999_97 * s4;
+    let t32: f64 = s4 * hr5x;
+    let t33: f64 = 0.298_259_999_999_999_97 * c4;
+    let hr4y: f64 = t32 + t33;
+    let t34: f64 = c4 * ir5_12;
+    let ir4_13: f64 = c4 * ir5_13 - s4 * ic4_23;
+    let t35: f64 = s4 * ic4_11 + c4 * t29;
+    let t36: f64 = s4 * ir5_12;
+    let t37: f64 = t36 + c4 * ic4_22;
+    let ir4_23: f64 = s4 * ir5_13 + c4 * ic4_23;
+    let ir4_11: f64 = c4 * (c4 * ic4_11 - s4 * t29) - s4 * (t34 - s4 * ic4_22);
+    let ir4_22: f64 = s4 * t35 + c4 * t37;
+    let ir3_13: f64 = -(c4 * t35 - s4 * t37 - 0.0203 * hr4y);
+    let t38: f64 = 0.0406 * hr4x;
+    let hc3x: f64 = hr4x + 0.131_340_999_999_999_99;
+    let hc3z: f64 = hc4z - 27.39975;
+    let ic3_11: f64 = ir4_11 + 179.156_188_249_999_99;
+    let ic3_22: f64 = ir4_22 + t38 + 179.158_854_472_3;
+    let ir3_23: f64 = c4 * t30 - s4 * t31 - 0.0203 * hc4z + 0.556_214_924_999_999_9;
+    let ic3_33: f64 = ic4_33 + t38 + 0.008_666_222_299_989_517;
+    let n3at2x: f64 = 0.99638 - hc3x;
+    let t39: f64 = 6.470_000_000_000_001 * q[2] * q[2];
+    let t40: f64 = 2.0 * q[2] * hc3z;
+    let t41: f64 = -0.308 * hc3x;
+    let t42: f64 = q[2] * hr4y;
+    let ic2_12: f64 = t42 - ir4_23;
+    let ic2_13: f64 = ir3_13 - 0.154 * hr4y;
+    let ic2_23: f64 = ir3_23 + 0.99638 * q[2] + 0.154 * hc3z - q[2] * hc3x;
+    let ic2_11: f64 = ic3_22 + t39 + t40 + t41 + 4.319_542_52;
+    let ic2_22: f64 = ic3_33 + t41 + 4.311_542_52;
+    let ic2_33: f64 = ic3_11 + t39 + t40 + 0.018;
+    let m12: f64 = -s2 * ic2_13 - c2 * ic2_23;
+    let ir2_33: f64 = -s2 * (-s2 * ic2_11 - c2 * (t42 - (s4 * t30 + c4 * t31)))
+        - c2 * (-s2 * ic2_12 - c2 * ic2_22);
+    let ic1_33: f64 = ir2_33 + 0.368_433_222_500_000_05;
+    let f4at3x: f64 = -t32 - t33;
+    let n4at3z: f64 = ic4_33 + 0.0203 * hr4x;
+    let n4at2x: f64 = ir4_23 + q[2] * f4at3x;
+    let n4at2y: f64 = 0.154 * hr4x - n4at3z;
+    let m24: f64 = q[2] * hr4x - ir4_13;
+    let m14: f64 = -s2 * n4at2x - c2 * n4at2y;
+    let f5at3x: f64 = c4 * hr5z;
+    let f5at3y: f64 = s4 * hr5z;
+    let n5at3x: f64 = t34 - s4 * ic5_33;
+    let n5at3y: f64 = t36 + c4 * ic5_33 + 0.016_126_928_999_999_998 * s5;
+    let n5at3z: f64 = m45 + 0.0203 * f5at3y;
+    let n5at2x: f64 = n5at3y + q[2] * f5at3x - 0.122_342_219_999_999_99 * s5;
+    let n5at2y: f64 = 0.154 * f5at3y - n5at3z;
+    let m25: f64 = q[2] * f5at3y - n5at3x;
+    let m15: f64 = -s2 * n5at2x - c2 * n5at2y;
+    let n6at4x: f64 = 0.0003 * s5;
+    let m46: f64 = 0.0003 * c5;
+    let n6at3x: f64 = c4 * n6at4x;
+    let n6at3y: f64 = s4 * n6at4x;
+    let m16: f64 = c2 * m46 - s2 * n6at3y;
+    let m11: f64 = ic1_33 + 0.953;
+    let m22: f64 = ic2_33 + 2.193;
+    let m44: f64 = ic4_33 + 0.106;
+    let m55: f64 = ic5_33 + 0.097;
     let inv_d1: f64 = 1.0 / m11;
     let l21: f64 = m12 * inv_d1;
     let t43: f64 = s2 * n3at2x * inv_d1;
@@ -3058,122 +3058,28 @@ fn forward_dynamics_lanes(
         q[4],
         q[5],
     ]);
-    let t1: Lanes = Lanes::splat(1.244_607_160_000_000_2) * c6;
-    let t2: Lanes = Lanes::splat(1.244_607_160_000_000_2) * s6;
-    let ir6_11: Lanes = c6 * t1 + s6 * t2;
-    let t3: Lanes = s6 * t1;
-    let t4: Lanes = c6 * t2;
-    let ir6_13: Lanes = t3 - t4;
-    let t5: Lanes = t4 - t3;
-    let ic5_11: Lanes = ir6_11 + Lanes::splat(0.204_829_949_999_999_93);
-    let ic5_33: Lanes = ir6_11 + Lanes::splat(0.000_405_669_999_999_988_2);
-    let hr5x: Lanes = Lanes::splat(0.79443) * s5;
-    let hr5z: Lanes = Lanes::splat(0.79443) * c5;
-    let t6: Lanes = c5 * ic5_11;
-    let t7: Lanes = Lanes::splat(0.202_124_279_999_999_93) * s5;
-    let t8: Lanes = -Lanes::splat(0.001_069_74) * s5;
-    let ir5_12: Lanes = c5 * ir6_13 + t8;
-    let t9: Lanes = s5 * ic5_11;
-    let t10: Lanes = Lanes::splat(0.202_124_279_999_999_93) * c5;
-    let t11: Lanes = -Lanes::splat(0.001_069_74) * c5;
-    let m45: Lanes = t11 - s5 * ir6_13;
-    let ir5_11: Lanes = c5 * t6 + s5 * t7;
-    let ir5_13: Lanes = c5 * t7 - s5 * t6;
-    let t12: Lanes = t8 + c5 * t5;
-    let ir5_23: Lanes = t11 - s5 * t5;
-    let t13: Lanes = s5 * t10 - c5 * t9;
-    let ir5_33: Lanes = s5 * t9 + c5 * t10;
-    let hc4z: Lanes = hr5z - Lanes::splat(0.09936);
-    let ic4_11: Lanes = ir5_11 + Lanes::splat(0.014_290_4);
-    let ic4_22: Lanes = ic5_33 + Lanes::splat(0.010_141_12);
-    let ic4_23: Lanes = ir5_23 - Lanes::splat(0.005_365_440_000_000_001);
-    let t14: Lanes = m45 - Lanes::splat(0.005_365_440_000_000_001);
-    let ic4_33: Lanes = ir5_33 + Lanes::splat(0.004_149_28);
-    let hr4x: Lanes = c4 * hr5x - Lanes::splat(0.298_259_999_999_999_97) * s4;
-    let t15: Lanes = s4 * hr5x;
-    let t16: Lanes = Lanes::splat(0.298_259_999_999_999_97) * c4;
-    let hr4y: Lanes = t15 + t16;
-    let t17: Lanes = c4 * ir5_12;
-    let ir4_13: Lanes = c4 * ir5_13 - s4 * ic4_23;
-    let t18: Lanes = s4 * ic4_11 + c4 * t12;
-    let t19: Lanes = s4 * ir5_12;
-    let t20: Lanes = t19 + c4 * ic4_22;
-    let ir4_23: Lanes = s4 * ir5_13 + c4 * ic4_23;
-    let ir4_11: Lanes = c4 * (c4 * ic4_11 - s4 * t12) - s4 * (t17 - s4 * ic4_22);
-    let ir4_22: Lanes = s4 * t18 + c4 * t20;
-    let ir3_13: Lanes = -(c4 * t18 - s4 * t20 - Lanes::splat(0.0203) * hr4y);
-    let t21: Lanes = Lanes::splat(0.0406) * hr4x;
-    let hc3x: Lanes = hr4x + Lanes::splat(0.131_340_999_999_999_99);
-    let hc3z: Lanes = hc4z - Lanes::splat(27.39975);
-    let ic3_11: Lanes = ir4_11 + Lanes::splat(179.156_188_249_999_99);
-    let ic3_22: Lanes = ir4_22 + t21 + Lanes::splat(179.158_854_472_3);
-    let ir3_23: Lanes = c4 * t13 - s4 * t14 - Lanes::splat(0.0203) * hc4z
-        + Lanes::splat(0.556_214_924_999_999_9);
-    let ic3_33: Lanes = ic4_33 + t21 + Lanes::splat(0.008_666_222_299_989_517);
-    let n3at2x: Lanes = Lanes::splat(0.99638) - hc3x;
-    let t22: Lanes = Lanes::splat(6.470_000_000_000_001) * q[2] * q[2];
-    let t23: Lanes = Lanes::splat(2.0) * q[2] * hc3z;
-    let t24: Lanes = -Lanes::splat(0.308) * hc3x;
-    let t25: Lanes = q[2] * hr4y;
-    let ic2_12: Lanes = t25 - ir4_23;
-    let ic2_13: Lanes = ir3_13 - Lanes::splat(0.154) * hr4y;
-    let ic2_23: Lanes = ir3_23 + Lanes::splat(0.99638) * q[2]
-        + Lanes::splat(0.154) * hc3z - q[2] * hc3x;
-    let ic2_11: Lanes = ic3_22 + t22 + t23 + t24 + Lanes::splat(4.319_542_52);
-    let ic2_22: Lanes = ic3_33 + t24 + Lanes::splat(4.311_542_52);
-    let ic2_33: Lanes = ic3_11 + t22 + t23 + Lanes::splat(0.018);
-    let m12: Lanes = -s2 * ic2_13 - c2 * ic2_23;
-    let ir2_33: Lanes = -s2 * (-s2 * ic2_11 - c2 * (t25 - (s4 * t13 + c4 * t14)))
-        - c2 * (-s2 * ic2_12 - c2 * ic2_22);
-    let ic1_33: Lanes = ir2_33 + Lanes::splat(0.368_433_222_500_000_05);
-    let f4at3x: Lanes = -t15 - t16;
-    let n4at3z: Lanes = ic4_33 + Lanes::splat(0.0203) * hr4x;
-    let n4at2x: Lanes = ir4_23 + q[2] * f4at3x;
-    let n4at2y: Lanes = Lanes::splat(0.154) * hr4x - n4at3z;
-    let m24: Lanes = q[2] * hr4x - ir4_13;
-    let m14: Lanes = -s2 * n4at2x - c2 * n4at2y;
-    let f5at3x: Lanes = c4 * hr5z;
-    let f5at3y: Lanes = s4 * hr5z;
-    let n5at3x: Lanes = t17 - s4 * ic5_33;
-    let n5at3y: Lanes = t19 + c4 * ic5_33 + Lanes::splat(0.016_126_928_999_999_998) * s5;
-    let n5at3z: Lanes = m45 + Lanes::splat(0.0203) * f5at3y;
-    let n5at2x: Lanes = n5at3y + q[2] * f5at3x
-        - Lanes::splat(0.122_342_219_999_999_99) * s5;
-    let n5at2y: Lanes = Lanes::splat(0.154) * f5at3y - n5at3z;
-    let m25: Lanes = q[2] * f5at3y - n5at3x;
-    let m15: Lanes = -s2 * n5at2x - c2 * n5at2y;
-    let n6at4x: Lanes = Lanes::splat(0.0003) * s5;
-    let m46: Lanes = Lanes::splat(0.0003) * c5;
-    let n6at3x: Lanes = c4 * n6at4x;
-    let n6at3y: Lanes = s4 * n6at4x;
-    let m16: Lanes = c2 * m46 - s2 * n6at3y;
-    let m11: Lanes = ic1_33 + Lanes::splat(0.953);
-    let m22: Lanes = ic2_33 + Lanes::splat(2.193);
-    let m44: Lanes = ic4_33 + Lanes::splat(0.106);
-    let m55: Lanes = ic5_33 + Lanes::splat(0.097);
-    let t26: Lanes = s2 * qd[0];
+    let t1: Lanes = s2 * qd[0];
     let w3z: Lanes = c2 * qd[0];
     let a2x: Lanes = -Lanes::splat(9.81) * s2;
-    let t27: Lanes = qd[1] * w3z;
-    let dw2y: Lanes = qd[1] * t26;
-    let t28: Lanes = t26 * t26;
-    let u2_12: Lanes = t26 * w3z;
-    let t29: Lanes = t28 + qd[1] * qd[1];
-    let t30: Lanes = t28 + w3z * w3z;
-    let a3z: Lanes = Lanes::splat(9.81) * c2 - q[2] * t29;
-    let t31: Lanes = Lanes::splat(2.0) * qd[2];
-    let a3x: Lanes = Lanes::splat(0.154) * t30 - q[2] * Lanes::splat(2.0) * t27
-        - t26 * t31;
-    let a3y: Lanes = a2x - q[2] * u2_12 + qd[1] * t31;
-    let t32: Lanes = -Lanes::splat(0.0203) * t30;
-    let t33: Lanes = a3x + t32;
-    let w4x: Lanes = -c4 * qd[1] - s4 * t26;
-    let w4y: Lanes = s4 * qd[1] - c4 * t26;
-    let a4x: Lanes = c4 * t33 + s4 * a3y;
-    let a4y: Lanes = c4 * a3y - s4 * t33;
+    let t2: Lanes = qd[1] * w3z;
+    let dw2y: Lanes = qd[1] * t1;
+    let t3: Lanes = t1 * t1;
+    let u2_12: Lanes = t1 * w3z;
+    let t4: Lanes = t3 + qd[1] * qd[1];
+    let t5: Lanes = t3 + w3z * w3z;
+    let a3z: Lanes = Lanes::splat(9.81) * c2 - q[2] * t4;
+    let t6: Lanes = Lanes::splat(2.0) * qd[2];
+    let a3x: Lanes = Lanes::splat(0.154) * t5 - q[2] * Lanes::splat(2.0) * t2 - t1 * t6;
+    let a3y: Lanes = a2x - q[2] * u2_12 + qd[1] * t6;
+    let t7: Lanes = -Lanes::splat(0.0203) * t5;
+    let t8: Lanes = a3x + t7;
+    let w4x: Lanes = -c4 * qd[1] - s4 * t1;
+    let w4y: Lanes = s4 * qd[1] - c4 * t1;
+    let a4x: Lanes = c4 * t8 + s4 * a3y;
+    let a4y: Lanes = c4 * a3y - s4 * t8;
     let w4z: Lanes = qd[3] + w3z;
-    let dw4x: Lanes = qd[3] * w4y - s4 * t27;
-    let dw4y: Lanes = -c4 * t27 - qd[3] * w4x;
+    let dw4x: Lanes = qd[3] * w4y - s4 * t2;
+    let dw4y: Lanes = -c4 * t2 - qd[3] * w4x;
     let w5x: Lanes = c5 * w4x - s5 * w4z;
     let w5y: Lanes = -s5 * w4x - c5 * w4z;
     let a5x: Lanes = c5 * a4x - s5 * a3z;
@@ -3205,17 +3111,17 @@ fn forward_dynamics_lanes(
     let tau6: Lanes = w6x * iw6y - w6y * iw6x + idw6z;
     let n6x: Lanes = idw6x + w6y * iw6z - w6z * iw6y - Lanes::splat(0.79254) * ac6y;
     let n6y: Lanes = idw6y + w6z * iw6x - w6x * iw6z + Lanes::splat(0.79254) * ac6x;
-    let t34: Lanes = w5x * w5x;
+    let t9: Lanes = w5x * w5x;
     let u5_12: Lanes = w5x * w5y - dw4y;
     let u5_13: Lanes = dw5y + w5x * w5z;
-    let t35: Lanes = w5y * w5z;
-    let u5_23: Lanes = t35 - dw5x;
-    let u5_32: Lanes = dw5x + t35;
+    let t10: Lanes = w5y * w5z;
+    let u5_23: Lanes = t10 - dw5x;
+    let u5_32: Lanes = dw5x + t10;
     let ac5x: Lanes = a5x - Lanes::splat(0.003) * u5_12 + Lanes::splat(0.566) * u5_13;
-    let ac5y: Lanes = a5y + Lanes::splat(0.003) * (t34 + w5z * w5z)
+    let ac5y: Lanes = a5y + Lanes::splat(0.003) * (t9 + w5z * w5z)
         + Lanes::splat(0.566) * u5_23;
     let ac5z: Lanes = a4y - Lanes::splat(0.003) * u5_32
-        - Lanes::splat(0.566) * (t34 + w5y * w5y);
+        - Lanes::splat(0.566) * (t9 + w5y * w5y);
     let idw5x: Lanes = Lanes::splat(0.003) * dw5x;
     let idw5z: Lanes = Lanes::splat(0.0004) * dw4y;
     let iw5x: Lanes = Lanes::splat(0.003) * w5x;
@@ -3229,17 +3135,17 @@ fn forward_dynamics_lanes(
         + Lanes::splat(0.356_579_999_999_999_95) * ac5x - tau6;
     let tau5: Lanes = s6 * n6x + c6 * n6y + idw5z - w5y * iw5x
         + Lanes::splat(0.00189) * ac5x;
-    let t36: Lanes = w4x * w4x;
+    let t11: Lanes = w4x * w4x;
     let u4_12: Lanes = dw2y + w4x * w4y;
     let u4_13: Lanes = dw4y + w4x * w4z;
-    let t37: Lanes = w4y * w4z;
-    let u4_23: Lanes = t37 - dw4x;
-    let u4_32: Lanes = dw4x + t37;
+    let t12: Lanes = w4y * w4z;
+    let u4_23: Lanes = t12 - dw4x;
+    let u4_32: Lanes = dw4x + t12;
     let ac4x: Lanes = a4x - Lanes::splat(0.054) * u4_12 - Lanes::splat(0.092) * u4_13;
-    let ac4y: Lanes = a4y + Lanes::splat(0.054) * (t36 + w4z * w4z)
+    let ac4y: Lanes = a4y + Lanes::splat(0.054) * (t11 + w4z * w4z)
         - Lanes::splat(0.092) * u4_23;
     let ac4z: Lanes = a3z - Lanes::splat(0.054) * u4_32
-        + Lanes::splat(0.092) * (t36 + w4y * w4y);
+        + Lanes::splat(0.092) * (t11 + w4y * w4y);
     let idw4x: Lanes = Lanes::splat(0.002) * dw4x;
     let idw4y: Lanes = Lanes::splat(0.001) * dw4y;
     let idw4z: Lanes = -Lanes::splat(0.001) * dw2y;
@@ -3255,35 +3161,128 @@ fn forward_dynamics_lanes(
         - Lanes::splat(0.09936) * ac4x;
     let tau4: Lanes = w4x * iw4y - w4y * iw4x + idw4z
         + Lanes::splat(0.058_320_000_000_000_004) * ac4x - (s5 * n5x + c5 * n5y);
-    let t38: Lanes = s4 * f4x + c4 * f4y;
-    let ac3x: Lanes = a3x + t32 + Lanes::splat(12.894) * t27;
+    let t13: Lanes = s4 * f4x + c4 * f4y;
+    let ac3x: Lanes = a3x + t7 + Lanes::splat(12.894) * t2;
     let ac3y: Lanes = a3y + Lanes::splat(6.447) * u2_12;
-    let ac3z: Lanes = a3z + Lanes::splat(6.447) * t29;
-    let idw3y: Lanes = -Lanes::splat(2.51) * t27;
+    let ac3z: Lanes = a3z + Lanes::splat(6.447) * t4;
+    let idw3y: Lanes = -Lanes::splat(2.51) * t2;
     let idw3z: Lanes = -Lanes::splat(0.006) * dw2y;
-    let t39: Lanes = Lanes::splat(2.51) * qd[1];
-    let t40: Lanes = Lanes::splat(2.51) * t26;
+    let t14: Lanes = Lanes::splat(2.51) * qd[1];
+    let t15: Lanes = Lanes::splat(2.51) * t1;
     let iw3z: Lanes = Lanes::splat(0.006) * w3z;
     let f3x: Lanes = c4 * f4x - s4 * f4y + Lanes::splat(4.25) * ac3x;
-    let f3y: Lanes = t38 + Lanes::splat(4.25) * ac3y;
+    let f3y: Lanes = t13 + Lanes::splat(4.25) * ac3y;
     let tau3: Lanes = f4z + Lanes::splat(4.25) * ac3z;
-    let n3x: Lanes = c4 * n4x - s4 * n4y + w3z * t40 - t26 * iw3z
+    let n3x: Lanes = c4 * n4x - s4 * n4y + w3z * t15 - t1 * iw3z
         + Lanes::splat(27.39975) * ac3y;
     let n3y: Lanes = s4 * n4x + c4 * n4y - Lanes::splat(0.0203) * f4z + qd[1] * iw3z
-        - w3z * t39 + idw3y - Lanes::splat(27.39975) * ac3x
+        - w3z * t14 + idw3y - Lanes::splat(27.39975) * ac3x
         - Lanes::splat(0.086_274_999_999_999_99) * ac3z;
-    let n3z: Lanes = tau4 + Lanes::splat(0.0203) * t38 + qd[1] * t40 - t26 * t39 + idw3z
+    let n3z: Lanes = tau4 + Lanes::splat(0.0203) * t13 + qd[1] * t15 - t1 * t14 + idw3z
         + Lanes::splat(0.086_274_999_999_999_99) * ac3y;
-    let idw2x: Lanes = -Lanes::splat(0.108) * t27;
+    let idw2x: Lanes = -Lanes::splat(0.108) * t2;
     let idw2y: Lanes = Lanes::splat(0.1) * dw2y;
-    let t41: Lanes = Lanes::splat(0.108) * t26;
-    let t42: Lanes = Lanes::splat(0.1) * w3z;
+    let t16: Lanes = Lanes::splat(0.108) * t1;
+    let t17: Lanes = Lanes::splat(0.1) * w3z;
     let iw2z: Lanes = Lanes::splat(0.018) * qd[1];
-    let n2x: Lanes = n3y + q[2] * f3x + Lanes::splat(0.154) * tau3 + qd[1] * t42
+    let n2x: Lanes = n3y + q[2] * f3x + Lanes::splat(0.154) * tau3 + qd[1] * t17
         - w3z * iw2z + idw2x - Lanes::splat(44.233_290_000_000_004) * c2;
-    let n2y: Lanes = Lanes::splat(0.154) * f3y - n3z + idw2y + t26 * iw2z - qd[1] * t41
+    let n2y: Lanes = Lanes::splat(0.154) * f3y - n3z + idw2y + t1 * iw2z - qd[1] * t16
         + Lanes::splat(44.233_290_000_000_004) * s2;
-    let tau2: Lanes = t26 * t42 - w3z * t41 - (n3x - q[2] * f3y);
+    let tau2: Lanes = t1 * t17 - w3z * t16 - (n3x - q[2] * f3y);
+    let t18: Lanes = Lanes::splat(1.244_607_160_000_000_2) * c6;
+    let t19: Lanes = Lanes::splat(1.244_607_160_000_000_2) * s6;
+    let ir6_11: Lanes = c6 * t18 + s6 * t19;
+    let t20: Lanes = s6 * t18;
+    let t21: Lanes = c6 * t19;
+    let ir6_13: Lanes = t20 - t21;
+    let t22: Lanes = t21 - t20;
+    let ic5_11: Lanes = ir6_11 + Lanes::splat(0.204_829_949_999_999_93);
+    let ic5_33: Lanes = ir6_11 + Lanes::splat(0.000_405_669_999_999_988_2);
+    let hr5x: Lanes = Lanes::splat(0.79443) * s5;
+    let hr5z: Lanes = Lanes::splat(0.79443) * c5;
+    let t23: Lanes = c5 * ic5_11;
+    let t24: Lanes = Lanes::splat(0.202_124_279_999_999_93) * s5;
+    let t25: Lanes = -Lanes::splat(0.001_069_74) * s5;
+    let ir5_12: Lanes = c5 * ir6_13 + t25;
+    let t26: Lanes = s5 * ic5_11;
+    let t27: Lanes = Lanes::splat(0.202_124_279_999_999_93) * c5;
+    let t28: Lanes = -Lanes::splat(0.001_069_74) * c5;
+    let m45: Lanes = t28 - s5 * ir6_13;
+    let ir5_11: Lanes = c5 * t23 + s5 * t24;
+    let ir5_13: Lanes = c5 * t24 - s5 * t23;
+    let t29: Lanes = t25 + c5 * t22;
+    let ir5_23: Lanes = t28 - s5 * t22;
+    let t30: Lanes = s5 * t27 - c5 * t26;
+    let ir5_33: Lanes = s5 * t26 + c5 * t27;
+    let hc4z: Lanes = hr5z - Lanes::splat(0.09936);
+    let ic4_11: Lanes = ir5_11 + Lanes::splat(0.014_290_4);
+    let ic4_22: Lanes = ic5_33 + Lanes::splat(0.010_141_12);
+    let ic4_23: Lanes = ir5_23 - Lanes::splat(0.005_365_440_000_000_001);
+    let t31: Lanes = m45 - Lanes::splat(0.005_365_440_000_000_001);
+    let ic4_33: Lanes = ir5_33 + Lanes::splat(0.004_149_28);
+    let hr4x: Lanes = c4 * hr5x - Lanes::splat(0.298_259_999_999_999_97) * s4;
+    let t32: Lanes = s4 * hr5x;
+    let t33: Lanes = Lanes::splat(0.298_259_999_999_999_97) * c4;
+    let hr4y: Lanes = t32 + t33;
+    let t34: Lanes = c4 * ir5_12;
+    let ir4_13: Lanes = c4 * ir5_13 - s4 * ic4_23;
+    let t35: Lanes = s4 * ic4_11 + c4 * t29;
+    let t36: Lanes = s4 * ir5_12;
+    let t37: Lanes = t36 + c4 * ic4_22;
+    let ir4_23: Lanes = s4 * ir5_13 + c4 * ic4_23;
+    let ir4_11: Lanes = c4 * (c4 * ic4_11 - s4 * t29) - s4 * (t34 - s4 * ic4_22);
+    let ir4_22: Lanes = s4 * t35 + c4 * t37;
+    let ir3_13: Lanes = -(c4 * t35 - s4 * t37 - Lanes::splat(0.0203) * hr4y);
+    let t38: Lanes = Lanes::splat(0.0406) * hr4x;
+    let hc3x: Lanes = hr4x + Lanes::splat(0.131_340_999_999_999_99);
+    let hc3z: Lanes = hc4z - Lanes::splat(27.39975);
+    let ic3_11: Lanes = ir4_11 + Lanes::splat(179.156_188_249_999_99);
+    let ic3_22: Lanes = ir4_22 + t38 + Lanes::splat(179.158_854_472_3);
+    let ir3_23: Lanes = c4 * t30 - s4 * t31 - Lanes::splat(0.0203) * hc4z
+        + Lanes::splat(0.556_214_924_999_999_9);
+    let ic3_33: Lanes = ic4_33 + t38 + Lanes::splat(0.008_666_222_299_989_517);
+    let n3at2x: Lanes = Lanes::splat(0.99638) - hc3x;
+    let t39: Lanes = Lanes::splat(6.470_000_000_000_001) * q[2] * q[2];
+    let t40: Lanes = Lanes::splat(2.0) * q[2] * hc3z;
+    let t41: Lanes = -Lanes::splat(0.308) * hc3x;
+    let t42: Lanes = q[2] * hr4y;
+    let ic2_12: Lanes = t42 - ir4_23;
+    let ic2_13: Lanes = ir3_13 - Lanes::splat(0.154) * hr4y;
+    let ic2_23: Lanes = ir3_23 + Lanes::splat(0.99638) * q[2]
+        + Lanes::splat(0.154) * hc3z - q[2] * hc3x;
+    let ic2_11: Lanes = ic3_22 + t39 + t40 + t41 + Lanes::splat(4.319_542_52);
+    let ic2_22: Lanes = ic3_33 + t41 + Lanes::splat(4.311_542_52);
+    let ic2_33: Lanes = ic3_11 + t39 + t40 + Lanes::splat(0.018);
+    let m12: Lanes = -s2 * ic2_13 - c2 * ic2_23;
+    let ir2_33: Lanes = -s2 * (-s2 * ic2_11 - c2 * (t42 - (s4 * t30 + c4 * t31)))
+        - c2 * (-s2 * ic2_12 - c2 * ic2_22);
+    let ic1_33: Lanes = ir2_33 + Lanes::splat(0.368_433_222_500_000_05);
+    let f4at3x: Lanes = -t32 - t33;
+    let n4at3z: Lanes = ic4_33 + Lanes::splat(0.0203) * hr4x;
+    let n4at2x: Lanes = ir4_23 + q[2] * f4at3x;
+    let n4at2y: Lanes = Lanes::splat(0.154) * hr4x - n4at3z;
+    let m24: Lanes = q[2] * hr4x - ir4_13;
+    let m14: Lanes = -s2 * n4at2x - c2 * n4at2y;
+    let f5at3x: Lanes = c4 * hr5z;
+    let f5at3y: Lanes = s4 * hr5z;
+    let n5at3x: Lanes = t34 - s4 * ic5_33;
+    let n5at3y: Lanes = t36 + c4 * ic5_33 + Lanes::splat(0.016_126_928_999_999_998) * s5;
+    let n5at3z: Lanes = m45 + Lanes::splat(0.0203) * f5at3y;
+    let n5at2x: Lanes = n5at3y + q[2] * f5at3x
+        - Lanes::splat(0.122_342_219_999_999_99) * s5;
+    let n5at2y: Lanes = Lanes::splat(0.154) * f5at3y - n5at3z;
+    let m25: Lanes = q[2] * f5at3y - n5at3x;
+    let m15: Lanes = -s2 * n5at2x - c2 * n5at2y;
+    let n6at4x: Lanes = Lanes::splat(0.0003) * s5;
+    let m46: Lanes = Lanes::splat(0.0003) * c5;
+    let n6at3x: Lanes = c4 * n6at4x;
+    let n6at3y: Lanes = s4 * n6at4x;
+    let m16: Lanes = c2 * m46 - s2 * n6at3y;
+    let m11: Lanes = ic1_33 + Lanes::splat(0.953);
+    let m22: Lanes = ic2_33 + Lanes::splat(2.193);
+    let m44: Lanes = ic4_33 + Lanes::splat(0.106);
+    let m55: Lanes = ic5_33 + Lanes::splat(0.097);
     let inv_d1: Lanes = Lanes::splat(1.0) / m11;
     let l21: Lanes = m12 * inv_d1;
     let t43: Lanes = s2 * n3at2x * inv_d1;
@@ -3357,19 +3356,20 @@ pub fn forward_dynamics_batch(
 
 /// The derivatives of `forward_dynamics` under torques `τ`: `(∂q̈/∂q, ∂q̈/∂q̇, M⁻¹)`, row `i`, column `j` the derivative of `q̈ᵢ` by `qⱼ` (by `q̇ⱼ`, by `τⱼ`): 1/s², 1/s and 1/(kg·m²) for revolute joints.
 ///
-/// What a linearisation of `ẋ = f(x, τ)`, `x = [q; q̇]`, needs: `A = [[0, I], [∂q̈/∂q, ∂q̈/∂q̇]]`, `B = [[0], [M⁻¹]]`. They equal `−M⁻¹ ∂τ/∂q` and `−M⁻¹ ∂τ/∂q̇` at `q̈ = forward_dynamics(q, q̇, τ)`. Coulomb friction adds nothing, as for `inverse_dynamics_derivatives`. Exact: the `LDLᵀ` solve's own expression graph, differentiated.
+/// What a linearisation of `ẋ = f(x, τ)`, `x = [q; q̇]`, needs: `A = [[0, I], [∂q̈/∂q, ∂q̈/∂q̇]]`, `B = [[0], [M⁻¹]]`. Coulomb friction adds nothing, as for `inverse_dynamics_derivatives`. Exact: `∂q̈/∂x = −M⁻¹ ∂τ/∂x` at `q̈ = forward_dynamics(q, q̇, τ)` (`τ(q, q̇, q̈(q, q̇, τ))` is `τ` itself), with `∂τ/∂x` the torques' graph differentiated at those accelerations held fixed, and `M⁻¹` applied by the factors `M = L D Lᵀ` that forward dynamics computes.
 ///
 /// Steps:
-/// 1. Each joint frame in the one before it: its placement, then its joint's motion.
-/// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
-/// 3. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
-/// 4. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
-/// 5. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
-/// 6. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
-/// 7. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
-/// 8. `∂q̈/∂qⱼ`, `∂q̈/∂q̇ⱼ`, `∂q̈/∂τⱼ` by differentiating the solve's graph, each derivative named after what it differentiates (`dqdd1_dq2`, `dz2_dtau1`).
+/// 1. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
+/// 2. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 3. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
+/// 4. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
+/// 5. Each joint frame in the one before it: its placement, then its joint's motion.
+/// 6. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
+/// 7. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
+/// 8. `∂τ/∂qⱼ`, `∂τ/∂q̇ⱼ` of the torques at those accelerations (`dtau1_dq2`, `dtau1_dqd2`).
+/// 9. Each column of `∂q̈/∂q`, `∂q̈/∂q̇` and `M⁻¹` by the same factors: `M x = −∂τ/∂xⱼ`, `M x = eⱼ` (`dqdd1_dq2`, `dqdd1_dtau2`).
 ///
-/// Computed in the unrolled Newton–Euler (3357 mul, 2241 add, 30 div, 4 trig).
+/// Computed in the unrolled Newton–Euler (2323 mul, 1779 add, 6 div, 4 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -3389,131 +3389,259 @@ pub fn forward_dynamics_derivatives(
         q[4],
         q[5],
     ]);
-    let t1: f64 = 1.244_607_160_000_000_2 * c6;
-    let t2: f64 = 1.244_607_160_000_000_2 * s6;
-    let ir6_11: f64 = c6 * t1 + s6 * t2;
-    let t3: f64 = s6 * t1;
-    let t4: f64 = c6 * t2;
-    let ir6_13: f64 = t3 - t4;
-    let t5: f64 = t4 - t3;
+    let ddw2y_dqd2: f64 = s2 * qd[0];
+    let w3z: f64 = c2 * qd[0];
+    let da2y_dq2: f64 = 9.81 * s2;
+    let a2y: f64 = -9.81 * c2;
+    let ddw2y_dq2: f64 = qd[1] * w3z;
+    let dw2y: f64 = qd[1] * ddw2y_dqd2;
+    let t1: f64 = ddw2y_dqd2 * ddw2y_dqd2;
+    let t2: f64 = w3z * w3z;
+    let u2_12: f64 = ddw2y_dqd2 * w3z;
+    let t3: f64 = t1 + qd[1] * qd[1];
+    let t4: f64 = t1 + t2;
+    let t5: f64 = 0.154 * t4;
+    let t6: f64 = -q[2] * t3;
+    let a3z: f64 = t6 - a2y;
+    let t7: f64 = 2.0 * qd[2];
+    let t8: f64 = -ddw2y_dqd2 * t7;
+    let t9: f64 = qd[1] * t7;
+    let a3x: f64 = t5 - q[2] * 2.0 * ddw2y_dq2 + t8;
+    let a3y: f64 = -da2y_dq2 - q[2] * u2_12 + t9;
+    let t10: f64 = -0.0203 * t4;
+    let t11: f64 = a3x + t10;
+    let t12: f64 = c4 * qd[1];
+    let t13: f64 = s4 * ddw2y_dqd2;
+    let w4x: f64 = -t12 - t13;
+    let w4y: f64 = s4 * qd[1] - c4 * ddw2y_dqd2;
+    let a4x: f64 = c4 * t11 + s4 * a3y;
+    let a4y: f64 = c4 * a3y - s4 * t11;
+    let t14: f64 = qd[3] * w4y;
+    let t15: f64 = -qd[3] * w4x;
+    let w4z: f64 = qd[3] + w3z;
+    let dw4x: f64 = t14 - s4 * ddw2y_dq2;
+    let dw4y: f64 = t15 - c4 * ddw2y_dq2;
+    let t16: f64 = c5 * w4x;
+    let t17: f64 = s5 * w4z;
+    let w5x: f64 = t16 - t17;
+    let w5y: f64 = -s5 * w4x - c5 * w4z;
+    let a5x: f64 = c5 * a4x - s5 * a3z;
+    let a5y: f64 = -s5 * a4x - c5 * a3z;
+    let t18: f64 = qd[4] * w5y;
+    let t19: f64 = -qd[4] * w5x;
+    let w5z: f64 = qd[4] + w4y;
+    let dw5x: f64 = c5 * dw4x + s5 * dw2y + t18;
+    let dw5y: f64 = c5 * dw2y - s5 * dw4x + t19;
+    let t20: f64 = c6 * w5x;
+    let t21: f64 = s6 * w5z;
+    let w6x: f64 = t20 + t21;
+    let w6y: f64 = c6 * w5z - s6 * w5x;
+    let a6x: f64 = c6 * a5x + s6 * a4y;
+    let a6y: f64 = c6 * a4y - s6 * a5x;
+    let t22: f64 = qd[5] * w6y;
+    let t23: f64 = -qd[5] * w6x;
+    let w6z: f64 = qd[5] - w5y;
+    let dw6x: f64 = c6 * dw5x + s6 * dw4y + t22;
+    let dw6y: f64 = c6 * dw4y - s6 * dw5x + t23;
+    let t24: f64 = w6x * w6z;
+    let u6_13: f64 = dw6y + t24;
+    let t25: f64 = w6y * w6z;
+    let u6_23: f64 = t25 - dw6x;
+    let ac6x: f64 = a6x + 1.554 * u6_13;
+    let ac6y: f64 = a6y + 1.554 * u6_23;
+    let t26: f64 = -1.554 * (w6x * w6x + w6y * w6y);
+    let ac6z: f64 = t26 - a5y;
+    let f6x: f64 = 0.51 * ac6x;
+    let f6y: f64 = 0.51 * ac6y;
+    let f6z: f64 = 0.51 * ac6z;
+    let idw6x: f64 = 0.013 * dw6x;
+    let idw6y: f64 = 0.013 * dw6y;
+    let idw6z: f64 = -0.0003 * dw5y;
+    let iw6x: f64 = 0.013 * w6x;
+    let iw6y: f64 = 0.013 * w6y;
+    let iw6z: f64 = 0.0003 * w6z;
+    let t27: f64 = w6y * iw6z;
+    let t28: f64 = w6z * iw6y;
+    let t29: f64 = t27 - t28;
+    let t30: f64 = w6z * iw6x - w6x * iw6z;
+    let t31: f64 = w6x * iw6y - w6y * iw6x;
+    let tau6: f64 = idw6z + t31;
+    let n6x: f64 = idw6x + t29 - 0.79254 * ac6y;
+    let n6y: f64 = idw6y + t30 + 0.79254 * ac6x;
+    let t32: f64 = w5x * w5x;
+    let t33: f64 = w5y * w5y;
+    let t34: f64 = w5x * w5y;
+    let u5_12: f64 = t34 - dw4y;
+    let t35: f64 = w5x * w5z;
+    let u5_13: f64 = dw5y + t35;
+    let t36: f64 = w5y * w5z;
+    let u5_23: f64 = t36 - dw5x;
+    let u5_32: f64 = dw5x + t36;
+    let ac5x: f64 = a5x - 0.003 * u5_12 + 0.566 * u5_13;
+    let t37: f64 = 0.003 * (t32 + w5z * w5z);
+    let ac5y: f64 = a5y + t37 + 0.566 * u5_23;
+    let t38: f64 = -0.566 * (t32 + t33);
+    let ac5z: f64 = a4y - 0.003 * u5_32 + t38;
+    let idw5x: f64 = 0.003 * dw5x;
+    let idw5z: f64 = 0.0004 * dw4y;
+    let iw5x: f64 = 0.003 * w5x;
+    let iw5z: f64 = 0.0004 * w5z;
+    let t39: f64 = w5y * iw5z;
+    let t40: f64 = w5z * iw5x - w5x * iw5z;
+    let t41: f64 = -w5y * iw5x;
+    let f5x: f64 = c6 * f6x - s6 * f6y + 0.63 * ac5x;
+    let f5y: f64 = 0.63 * ac5y - f6z;
+    let f5z: f64 = s6 * f6x + c6 * f6y + 0.63 * ac5z;
+    let n5x: f64 = c6 * n6x - s6 * n6y + idw5x + t39 - 0.00189 * ac5z
+        - 0.356_579_999_999_999_95 * ac5y;
+    let n5y: f64 = t40 + 0.356_579_999_999_999_95 * ac5x - tau6;
+    let tau5: f64 = s6 * n6x + c6 * n6y + idw5z + t41 + 0.00189 * ac5x;
+    let t42: f64 = w4x * w4x;
+    let t43: f64 = w4y * w4y;
+    let t44: f64 = w4x * w4y;
+    let u4_12: f64 = dw2y + t44;
+    let t45: f64 = w4x * w4z;
+    let u4_13: f64 = dw4y + t45;
+    let t46: f64 = w4y * w4z;
+    let u4_23: f64 = t46 - dw4x;
+    let u4_32: f64 = dw4x + t46;
+    let ac4x: f64 = a4x - 0.054 * u4_12 - 0.092 * u4_13;
+    let t47: f64 = 0.054 * (t42 + w4z * w4z);
+    let ac4y: f64 = a4y + t47 - 0.092 * u4_23;
+    let t48: f64 = 0.092 * (t42 + t43);
+    let ac4z: f64 = a3z - 0.054 * u4_32 + t48;
+    let idw4x: f64 = 0.002 * dw4x;
+    let idw4y: f64 = 0.001 * dw4y;
+    let idw4z: f64 = -0.001 * dw2y;
+    let iw4x: f64 = 0.002 * w4x;
+    let iw4y: f64 = 0.001 * w4y;
+    let iw4z: f64 = 0.001 * w4z;
+    let t49: f64 = w4y * iw4z;
+    let t50: f64 = t49 - w4z * iw4y;
+    let t51: f64 = w4z * iw4x - w4x * iw4z;
+    let t52: f64 = w4x * iw4y - w4y * iw4x;
+    let f4x: f64 = c5 * f5x - s5 * f5y + 1.08 * ac4x;
+    let f4y: f64 = f5z + 1.08 * ac4y;
+    let f4z: f64 = 1.08 * ac4z - (s5 * f5x + c5 * f5y);
+    let n4x: f64 = c5 * n5x - s5 * n5y + idw4x + t50 + 0.09936 * ac4y
+        - 0.058_320_000_000_000_004 * ac4z;
+    let n4y: f64 = tau5 + idw4y + t51 - 0.09936 * ac4x;
+    let tau4: f64 = idw4z + t52 + 0.058_320_000_000_000_004 * ac4x
+        - (s5 * n5x + c5 * n5y);
+    let t53: f64 = s4 * f4x + c4 * f4y;
+    let ac3x: f64 = a3x + t10 + 12.894 * ddw2y_dq2;
+    let ac3y: f64 = a3y + 6.447 * u2_12;
+    let t54: f64 = 6.447 * t3;
+    let ac3z: f64 = a3z + t54;
+    let idw3y: f64 = -2.51 * ddw2y_dq2;
+    let idw3z: f64 = -0.006 * dw2y;
+    let t55: f64 = 2.51 * qd[1];
+    let t56: f64 = 2.51 * ddw2y_dqd2;
+    let iw3z: f64 = 0.006 * w3z;
+    let t57: f64 = -w3z * t55;
+    let t58: f64 = t57 + qd[1] * iw3z;
+    let t59: f64 = ddw2y_dqd2 * t55;
+    let t60: f64 = qd[1] * t56 - t59;
+    let f3x: f64 = c4 * f4x - s4 * f4y + 4.25 * ac3x;
+    let f3y: f64 = t53 + 4.25 * ac3y;
+    let tau3: f64 = f4z + 4.25 * ac3z;
+    let n3x: f64 = c4 * n4x - s4 * n4y + w3z * t56 - ddw2y_dqd2 * iw3z + 27.39975 * ac3y;
+    let n3y: f64 = s4 * n4x + c4 * n4y - 0.0203 * f4z + idw3y + t58 - 27.39975 * ac3x
+        - 0.086_274_999_999_999_99 * ac3z;
+    let n3z: f64 = tau4 + 0.0203 * t53 + idw3z + t60 + 0.086_274_999_999_999_99 * ac3y;
+    let idw2x: f64 = -0.108 * ddw2y_dq2;
+    let idw2y: f64 = 0.1 * dw2y;
+    let t61: f64 = 0.108 * ddw2y_dqd2;
+    let t62: f64 = 0.1 * w3z;
+    let iw2z: f64 = 0.018 * qd[1];
+    let t63: f64 = w3z * iw2z;
+    let t64: f64 = qd[1] * t62 - t63;
+    let t65: f64 = ddw2y_dqd2 * iw2z;
+    let t66: f64 = t65 - qd[1] * t61;
+    let n2x: f64 = n3y + q[2] * f3x + 0.154 * tau3 + idw2x + t64
+        - 44.233_290_000_000_004 * c2;
+    let n2y: f64 = 0.154 * f3y - n3z + idw2y + t66 + 44.233_290_000_000_004 * s2;
+    let tau2: f64 = ddw2y_dqd2 * t62 - w3z * t61 - (n3x - q[2] * f3y);
+    let t67: f64 = 1.244_607_160_000_000_2 * c6;
+    let t68: f64 = 1.244_607_160_000_000_2 * s6;
+    let ir6_11: f64 = c6 * t67 + s6 * t68;
+    let t69: f64 = s6 * t67;
+    let t70: f64 = c6 * t68;
+    let ir6_13: f64 = t69 - t70;
+    let t71: f64 = t70 - t69;
     let ic5_11: f64 = ir6_11 + 0.204_829_949_999_999_93;
     let ic5_33: f64 = ir6_11 + 0.000_405_669_999_999_988_2;
     let hr5x: f64 = 0.79443 * s5;
     let hr5z: f64 = 0.79443 * c5;
-    let t6: f64 = c5 * ic5_11;
-    let t7: f64 = 0.202_124_279_999_999_93 * s5;
-    let t8: f64 = c5 * ir6_13;
-    let t9: f64 = 0.001_069_74 * s5;
-    let ir5_12: f64 = t8 - t9;
-    let t10: f64 = s5 * ic5_11;
-    let t11: f64 = 0.202_124_279_999_999_93 * c5;
-    let t12: f64 = -0.001_069_74 * c5;
-    let m45: f64 = t12 - s5 * ir6_13;
-    let t13: f64 = c5 * t6;
-    let t14: f64 = s5 * t7;
-    let ir5_11: f64 = t13 + t14;
-    let t15: f64 = s5 * t6;
-    let t16: f64 = c5 * t7;
-    let ir5_13: f64 = t16 - t15;
-    let t17: f64 = c5 * t5;
-    let t18: f64 = t17 - t9;
-    let ir5_23: f64 = t12 - s5 * t5;
-    let t19: f64 = c5 * t10;
-    let t20: f64 = s5 * t11;
-    let t21: f64 = t20 - t19;
-    let t22: f64 = s5 * t10;
-    let t23: f64 = c5 * t11;
-    let ir5_33: f64 = t22 + t23;
+    let t72: f64 = c5 * ic5_11;
+    let t73: f64 = 0.202_124_279_999_999_93 * s5;
+    let t74: f64 = -0.001_069_74 * s5;
+    let ir5_12: f64 = c5 * ir6_13 + t74;
+    let t75: f64 = s5 * ic5_11;
+    let t76: f64 = 0.202_124_279_999_999_93 * c5;
+    let t77: f64 = -0.001_069_74 * c5;
+    let m45: f64 = t77 - s5 * ir6_13;
+    let ir5_11: f64 = c5 * t72 + s5 * t73;
+    let ir5_13: f64 = c5 * t73 - s5 * t72;
+    let t78: f64 = t74 + c5 * t71;
+    let ir5_23: f64 = t77 - s5 * t71;
+    let t79: f64 = s5 * t76 - c5 * t75;
+    let ir5_33: f64 = s5 * t75 + c5 * t76;
     let hc4z: f64 = hr5z - 0.09936;
     let ic4_11: f64 = ir5_11 + 0.014_290_4;
     let ic4_22: f64 = ic5_33 + 0.010_141_12;
     let ic4_23: f64 = ir5_23 - 0.005_365_440_000_000_001;
-    let t24: f64 = m45 - 0.005_365_440_000_000_001;
+    let t80: f64 = m45 - 0.005_365_440_000_000_001;
     let ic4_33: f64 = ir5_33 + 0.004_149_28;
-    let df5at3x_dq5: f64 = -c4 * hr5x;
-    let t25: f64 = 0.298_259_999_999_999_97 * s4;
-    let hr4x: f64 = -df5at3x_dq5 - t25;
-    let df5at3y_dq5: f64 = -s4 * hr5x;
-    let t26: f64 = 0.298_259_999_999_999_97 * c4;
-    let hr4y: f64 = t26 - df5at3y_dq5;
-    let t27: f64 = c4 * ic4_11 - s4 * t18;
-    let t28: f64 = c4 * ir5_12;
-    let t29: f64 = t28 - s4 * ic4_22;
+    let hr4x: f64 = c4 * hr5x - 0.298_259_999_999_999_97 * s4;
+    let t81: f64 = s4 * hr5x;
+    let t82: f64 = 0.298_259_999_999_999_97 * c4;
+    let hr4y: f64 = t81 + t82;
+    let t83: f64 = c4 * ir5_12;
     let ir4_13: f64 = c4 * ir5_13 - s4 * ic4_23;
-    let t30: f64 = s4 * ic4_11;
-    let t31: f64 = c4 * t18;
-    let t32: f64 = t30 + t31;
-    let t33: f64 = s4 * ir5_12;
-    let t34: f64 = c4 * ic4_22;
-    let t35: f64 = t33 + t34;
-    let t36: f64 = s4 * ir5_13;
-    let t37: f64 = c4 * ic4_23;
-    let ir4_23: f64 = t36 + t37;
-    let t38: f64 = c4 * t27;
-    let t39: f64 = s4 * t29;
-    let ir4_11: f64 = t38 - t39;
-    let t40: f64 = s4 * t27;
-    let t41: f64 = c4 * t29;
-    let t42: f64 = c4 * t32;
-    let t43: f64 = -s4 * t35;
-    let t44: f64 = s4 * t32;
-    let t45: f64 = c4 * t35;
-    let ir4_22: f64 = t44 + t45;
-    let t46: f64 = c4 * t21 - s4 * t24;
-    let t47: f64 = s4 * t21;
-    let t48: f64 = c4 * t24;
-    let ir3_13: f64 = -(t42 + t43 - 0.0203 * hr4y);
-    let t49: f64 = 0.0406 * hr4x;
+    let t84: f64 = s4 * ic4_11 + c4 * t78;
+    let t85: f64 = s4 * ir5_12;
+    let t86: f64 = t85 + c4 * ic4_22;
+    let ir4_23: f64 = s4 * ir5_13 + c4 * ic4_23;
+    let ir4_11: f64 = c4 * (c4 * ic4_11 - s4 * t78) - s4 * (t83 - s4 * ic4_22);
+    let ir4_22: f64 = s4 * t84 + c4 * t86;
+    let ir3_13: f64 = -(c4 * t84 - s4 * t86 - 0.0203 * hr4y);
+    let t87: f64 = 0.0406 * hr4x;
     let hc3x: f64 = hr4x + 0.131_340_999_999_999_99;
     let hc3z: f64 = hc4z - 27.39975;
     let ic3_11: f64 = ir4_11 + 179.156_188_249_999_99;
-    let ic3_22: f64 = ir4_22 + t49 + 179.158_854_472_3;
-    let ir3_23: f64 = t46 - 0.0203 * hc4z + 0.556_214_924_999_999_9;
-    let ic3_33: f64 = ic4_33 + t49 + 0.008_666_222_299_989_517;
+    let ic3_22: f64 = ir4_22 + t87 + 179.158_854_472_3;
+    let ir3_23: f64 = c4 * t79 - s4 * t80 - 0.0203 * hc4z + 0.556_214_924_999_999_9;
+    let ic3_33: f64 = ic4_33 + t87 + 0.008_666_222_299_989_517;
     let n3at2x: f64 = 0.99638 - hc3x;
-    let t50: f64 = 6.470_000_000_000_001 * q[2] * q[2];
-    let t51: f64 = 2.0 * q[2] * hc3z;
-    let t52: f64 = -0.308 * hc3x;
-    let t53: f64 = q[2] * hr4y;
-    let ic2_12: f64 = t53 - ir4_23;
+    let t88: f64 = 6.470_000_000_000_001 * q[2] * q[2];
+    let t89: f64 = 2.0 * q[2] * hc3z;
+    let t90: f64 = -0.308 * hc3x;
+    let t91: f64 = q[2] * hr4y;
+    let ic2_12: f64 = t91 - ir4_23;
     let ic2_13: f64 = ir3_13 - 0.154 * hr4y;
-    let t54: f64 = t53 - (t47 + t48);
     let ic2_23: f64 = ir3_23 + 0.99638 * q[2] + 0.154 * hc3z - q[2] * hc3x;
-    let ic2_11: f64 = ic3_22 + t50 + t51 + t52 + 4.319_542_52;
-    let ic2_22: f64 = ic3_33 + t52 + 4.311_542_52;
-    let ic2_33: f64 = ic3_11 + t50 + t51 + 0.018;
-    let t55: f64 = -s2 * ic2_11 - c2 * t54;
-    let t56: f64 = -s2 * ic2_12 - c2 * ic2_22;
+    let ic2_11: f64 = ic3_22 + t88 + t89 + t90 + 4.319_542_52;
+    let ic2_22: f64 = ic3_33 + t90 + 4.311_542_52;
+    let ic2_33: f64 = ic3_11 + t88 + t89 + 0.018;
     let m12: f64 = -s2 * ic2_13 - c2 * ic2_23;
-    let ir2_33: f64 = -s2 * t55 - c2 * t56;
+    let ir2_33: f64 = -s2 * (-s2 * ic2_11 - c2 * (t91 - (s4 * t79 + c4 * t80)))
+        - c2 * (-s2 * ic2_12 - c2 * ic2_22);
     let ic1_33: f64 = ir2_33 + 0.368_433_222_500_000_05;
-    let n3at1x: f64 = c2 * n3at2x;
-    let t57: f64 = s2 * n3at2x;
-    let f4at3x: f64 = df5at3y_dq5 - t26;
-    let t58: f64 = 0.0203 * hr4x;
-    let n4at3z: f64 = ic4_33 + t58;
-    let t59: f64 = q[2] * f4at3x;
-    let t60: f64 = 0.154 * hr4x;
-    let t61: f64 = q[2] * hr4x;
-    let n4at2x: f64 = ir4_23 + t59;
-    let n4at2y: f64 = t60 - n4at3z;
-    let m24: f64 = t61 - ir4_13;
+    let f4at3x: f64 = -t81 - t82;
+    let n4at3z: f64 = ic4_33 + 0.0203 * hr4x;
+    let n4at2x: f64 = ir4_23 + q[2] * f4at3x;
+    let n4at2y: f64 = 0.154 * hr4x - n4at3z;
+    let m24: f64 = q[2] * hr4x - ir4_13;
     let m14: f64 = -s2 * n4at2x - c2 * n4at2y;
     let f5at3x: f64 = c4 * hr5z;
     let f5at3y: f64 = s4 * hr5z;
-    let n5at3x: f64 = t28 - s4 * ic5_33;
-    let t62: f64 = c4 * ic5_33;
-    let t63: f64 = 0.016_126_928_999_999_998 * s5;
-    let t64: f64 = 0.0203 * f5at3y;
-    let n5at3y: f64 = t33 + t62 + t63;
-    let n5at3z: f64 = m45 + t64;
-    let t65: f64 = q[2] * f5at3x;
-    let t66: f64 = -0.122_342_219_999_999_99 * s5;
-    let t67: f64 = 0.154 * f5at3y;
-    let t68: f64 = q[2] * f5at3y;
-    let n5at2x: f64 = n5at3y + t65 + t66;
-    let n5at2y: f64 = t67 - n5at3z;
-    let m25: f64 = t68 - n5at3x;
+    let n5at3x: f64 = t83 - s4 * ic5_33;
+    let n5at3y: f64 = t85 + c4 * ic5_33 + 0.016_126_928_999_999_998 * s5;
+    let n5at3z: f64 = m45 + 0.0203 * f5at3y;
+    let n5at2x: f64 = n5at3y + q[2] * f5at3x - 0.122_342_219_999_999_99 * s5;
+    let n5at2y: f64 = 0.154 * f5at3y - n5at3z;
+    let m25: f64 = q[2] * f5at3y - n5at3x;
     let m15: f64 = -s2 * n5at2x - c2 * n5at2y;
     let n6at4x: f64 = 0.0003 * s5;
     let m46: f64 = 0.0003 * c5;
@@ -3524,234 +3652,38 @@ pub fn forward_dynamics_derivatives(
     let m22: f64 = ic2_33 + 2.193;
     let m44: f64 = ic4_33 + 0.106;
     let m55: f64 = ic5_33 + 0.097;
-    let ddw2y_dqd2: f64 = s2 * qd[0];
-    let w3z: f64 = c2 * qd[0];
-    let a2x: f64 = -9.81 * s2;
-    let a2y: f64 = -9.81 * c2;
-    let ddw2y_dq2: f64 = qd[1] * w3z;
-    let dw2y: f64 = qd[1] * ddw2y_dqd2;
-    let t69: f64 = ddw2y_dqd2 * ddw2y_dqd2;
-    let t70: f64 = w3z * w3z;
-    let u2_12: f64 = ddw2y_dqd2 * w3z;
-    let t71: f64 = t69 + qd[1] * qd[1];
-    let u3_12: f64 = 2.0 * dw2y;
-    let t72: f64 = 2.0 * ddw2y_dq2;
-    let t73: f64 = t69 + t70;
-    let a3z: f64 = -a2y - q[2] * t71;
-    let da3y_dqd2: f64 = 2.0 * qd[2];
-    let a3x: f64 = 0.154 * t73 - q[2] * t72 - ddw2y_dqd2 * da3y_dqd2;
-    let a3y: f64 = a2x - q[2] * u2_12 + qd[1] * da3y_dqd2;
-    let t74: f64 = -0.0203 * t73;
-    let t75: f64 = a3x + t74;
-    let t76: f64 = c4 * qd[1];
-    let t77: f64 = s4 * ddw2y_dqd2;
-    let w4x: f64 = -t76 - t77;
-    let w4y: f64 = s4 * qd[1] - c4 * ddw2y_dqd2;
-    let t78: f64 = s4 * ddw2y_dq2;
-    let t79: f64 = -c4 * ddw2y_dq2;
-    let t80: f64 = c4 * t75;
-    let t81: f64 = s4 * a3y;
-    let a4x: f64 = t80 + t81;
-    let a4y: f64 = c4 * a3y - s4 * t75;
-    let t82: f64 = qd[3] * w4y;
-    let w4z: f64 = qd[3] + w3z;
-    let dw4x: f64 = t82 - t78;
-    let dw4y: f64 = t79 - qd[3] * w4x;
-    let t83: f64 = c5 * w4x;
-    let t84: f64 = s5 * w4z;
-    let w5x: f64 = t83 - t84;
-    let w5y: f64 = -s5 * w4x - c5 * w4z;
-    let t85: f64 = c5 * dw4x;
-    let t86: f64 = s5 * dw2y;
-    let t87: f64 = c5 * dw2y - s5 * dw4x;
-    let t88: f64 = c5 * a4x;
-    let t89: f64 = s5 * a3z;
-    let a5x: f64 = t88 - t89;
-    let a5y: f64 = -s5 * a4x - c5 * a3z;
-    let t90: f64 = qd[4] * w5y;
-    let w5z: f64 = qd[4] + w4y;
-    let dw5x: f64 = t85 + t86 + t90;
-    let dw5y: f64 = t87 - qd[4] * w5x;
-    let t91: f64 = c6 * w5x;
-    let t92: f64 = s6 * w5z;
-    let w6x: f64 = t91 + t92;
-    let w6y: f64 = c6 * w5z - s6 * w5x;
-    let t93: f64 = c6 * dw5x;
-    let t94: f64 = s6 * dw4y;
-    let t95: f64 = c6 * dw4y - s6 * dw5x;
-    let t96: f64 = c6 * a5x;
-    let t97: f64 = s6 * a4y;
-    let a6x: f64 = t96 + t97;
-    let a6y: f64 = c6 * a4y - s6 * a5x;
-    let t98: f64 = qd[5] * w6y;
-    let w6z: f64 = qd[5] - w5y;
-    let dw6x: f64 = t93 + t94 + t98;
-    let dw6y: f64 = t95 - qd[5] * w6x;
-    let u6_13: f64 = dw6y + w6x * w6z;
-    let t99: f64 = w6y * w6z;
-    let u6_23: f64 = t99 - dw6x;
-    let ac6x: f64 = a6x + 1.554 * u6_13;
-    let ac6y: f64 = a6y + 1.554 * u6_23;
-    let ac6z: f64 = -a5y - 1.554 * (w6x * w6x + w6y * w6y);
-    let f6x: f64 = 0.51 * ac6x;
-    let f6y: f64 = 0.51 * ac6y;
-    let f6z: f64 = 0.51 * ac6z;
-    let idw6x: f64 = 0.013 * dw6x;
-    let idw6y: f64 = 0.013 * dw6y;
-    let idw6z: f64 = -0.0003 * dw5y;
-    let iw6x: f64 = 0.013 * w6x;
-    let iw6y: f64 = 0.013 * w6y;
-    let iw6z: f64 = 0.0003 * w6z;
-    let t100: f64 = w6y * iw6z;
-    let t101: f64 = w6z * iw6y;
-    let tau6: f64 = w6x * iw6y - w6y * iw6x + idw6z;
-    let n6x: f64 = idw6x + t100 - t101 - 0.79254 * ac6y;
-    let n6y: f64 = idw6y + w6z * iw6x - w6x * iw6z + 0.79254 * ac6x;
-    let t102: f64 = c6 * f6x;
-    let t103: f64 = -s6 * f6y;
-    let t104: f64 = s6 * f6x;
-    let t105: f64 = c6 * f6y;
-    let t106: f64 = c6 * n6x;
-    let t107: f64 = -s6 * n6y;
-    let t108: f64 = s6 * n6x;
-    let t109: f64 = c6 * n6y;
-    let t110: f64 = w5x * w5x;
-    let t111: f64 = w5y * w5y;
-    let t112: f64 = w5x * w5y;
-    let u5_12: f64 = t112 - dw4y;
-    let u5_13: f64 = dw5y + w5x * w5z;
-    let t113: f64 = w5y * w5z;
-    let u5_23: f64 = t113 - dw5x;
-    let u5_32: f64 = dw5x + t113;
-    let ac5x: f64 = a5x - 0.003 * u5_12 + 0.566 * u5_13;
-    let ac5y: f64 = a5y + 0.003 * (t110 + w5z * w5z) + 0.566 * u5_23;
-    let ac5z: f64 = a4y - 0.003 * u5_32 - 0.566 * (t110 + t111);
-    let idw5x: f64 = 0.003 * dw5x;
-    let idw5z: f64 = 0.0004 * dw4y;
-    let iw5x: f64 = 0.003 * w5x;
-    let iw5z: f64 = 0.0004 * w5z;
-    let t114: f64 = w5y * iw5z;
-    let f5x: f64 = t102 + t103 + 0.63 * ac5x;
-    let f5y: f64 = 0.63 * ac5y - f6z;
-    let f5z: f64 = t104 + t105 + 0.63 * ac5z;
-    let n5x: f64 = t106 + t107 + idw5x + t114 - 0.00189 * ac5z
-        - 0.356_579_999_999_999_95 * ac5y;
-    let n5y: f64 = w5z * iw5x - w5x * iw5z + 0.356_579_999_999_999_95 * ac5x - tau6;
-    let tau5: f64 = t108 + t109 + idw5z - w5y * iw5x + 0.00189 * ac5x;
-    let t115: f64 = c5 * f5x;
-    let t116: f64 = -s5 * f5y;
-    let t117: f64 = s5 * f5x;
-    let t118: f64 = c5 * f5y;
-    let t119: f64 = c5 * n5x;
-    let t120: f64 = -s5 * n5y;
-    let t121: f64 = s5 * n5x;
-    let t122: f64 = c5 * n5y;
-    let t123: f64 = w4x * w4x;
-    let t124: f64 = w4y * w4y;
-    let t125: f64 = w4x * w4y;
-    let u4_12: f64 = dw2y + t125;
-    let u4_13: f64 = dw4y + w4x * w4z;
-    let t126: f64 = w4y * w4z;
-    let u4_23: f64 = t126 - dw4x;
-    let u4_32: f64 = dw4x + t126;
-    let ac4x: f64 = a4x - 0.054 * u4_12 - 0.092 * u4_13;
-    let ac4y: f64 = a4y + 0.054 * (t123 + w4z * w4z) - 0.092 * u4_23;
-    let ac4z: f64 = a3z - 0.054 * u4_32 + 0.092 * (t123 + t124);
-    let idw4x: f64 = 0.002 * dw4x;
-    let idw4y: f64 = 0.001 * dw4y;
-    let idw4z: f64 = -0.001 * dw2y;
-    let iw4x: f64 = 0.002 * w4x;
-    let iw4y: f64 = 0.001 * w4y;
-    let iw4z: f64 = 0.001 * w4z;
-    let t127: f64 = w4y * iw4z;
-    let f4x: f64 = t115 + t116 + 1.08 * ac4x;
-    let f4y: f64 = f5z + 1.08 * ac4y;
-    let f4z: f64 = 1.08 * ac4z - (t117 + t118);
-    let n4x: f64 = t119 + t120 + idw4x + t127 - w4z * iw4y + 0.09936 * ac4y
-        - 0.058_320_000_000_000_004 * ac4z;
-    let n4y: f64 = tau5 + idw4y + w4z * iw4x - w4x * iw4z - 0.09936 * ac4x;
-    let tau4: f64 = w4x * iw4y - w4y * iw4x + idw4z + 0.058_320_000_000_000_004 * ac4x
-        - (t121 + t122);
-    let t128: f64 = c4 * f4x;
-    let t129: f64 = -s4 * f4y;
-    let t130: f64 = s4 * f4x;
-    let t131: f64 = c4 * f4y;
-    let t132: f64 = t130 + t131;
-    let t133: f64 = c4 * n4x;
-    let t134: f64 = -s4 * n4y;
-    let t135: f64 = s4 * n4x;
-    let t136: f64 = c4 * n4y;
-    let ac3x: f64 = a3x + t74 + 12.894 * ddw2y_dq2;
-    let ac3y: f64 = a3y + 6.447 * u2_12;
-    let ac3z: f64 = a3z + 6.447 * t71;
-    let idw3y: f64 = -2.51 * ddw2y_dq2;
-    let idw3z: f64 = -0.006 * dw2y;
-    let t137: f64 = 2.51 * qd[1];
-    let t138: f64 = 2.51 * ddw2y_dqd2;
-    let iw3z: f64 = 0.006 * w3z;
-    let t139: f64 = -w3z * t137;
-    let t140: f64 = ddw2y_dqd2 * t137;
-    let f3x: f64 = t128 + t129 + 4.25 * ac3x;
-    let f3y: f64 = t132 + 4.25 * ac3y;
-    let tau3: f64 = f4z + 4.25 * ac3z;
-    let n3x: f64 = t133 + t134 + w3z * t138 - ddw2y_dqd2 * iw3z + 27.39975 * ac3y;
-    let n3y: f64 = t135 + t136 - 0.0203 * f4z + t139 + qd[1] * iw3z + idw3y
-        - 27.39975 * ac3x - 0.086_274_999_999_999_99 * ac3z;
-    let n3z: f64 = tau4 + 0.0203 * t132 + qd[1] * t138 - t140 + idw3z
-        + 0.086_274_999_999_999_99 * ac3y;
-    let idw2x: f64 = -0.108 * ddw2y_dq2;
-    let idw2y: f64 = 0.1 * dw2y;
-    let t141: f64 = 0.108 * ddw2y_dqd2;
-    let t142: f64 = 0.1 * w3z;
-    let iw2z: f64 = 0.018 * qd[1];
-    let t143: f64 = w3z * iw2z;
-    let t144: f64 = ddw2y_dqd2 * iw2z;
-    let t145: f64 = 44.233_290_000_000_004 * c2;
-    let t146: f64 = 44.233_290_000_000_004 * s2;
-    let n2x: f64 = n3y + q[2] * f3x + 0.154 * tau3 + qd[1] * t142 - t143 + idw2x - t145;
-    let n2y: f64 = 0.154 * f3y - n3z + idw2y + t144 - qd[1] * t141 + t146;
-    let tau2: f64 = ddw2y_dqd2 * t142 - w3z * t141 - (n3x - q[2] * f3y);
     let inv_d1: f64 = 1.0 / m11;
     let l21: f64 = m12 * inv_d1;
-    let t147: f64 = t57 * inv_d1;
+    let t92: f64 = s2 * n3at2x * inv_d1;
     let l41: f64 = m14 * inv_d1;
     let l51: f64 = m15 * inv_d1;
     let l61: f64 = m16 * inv_d1;
     let d2: f64 = m22 - m11 * l21 * l21;
     let inv_d2: f64 = 1.0 / d2;
-    let t148: f64 = m11 * l21 * t147 - hr4y;
-    let l32: f64 = inv_d2 * t148;
-    let t149: f64 = m24 - m11 * l21 * l41;
-    let l42: f64 = inv_d2 * t149;
-    let t150: f64 = m25 - m11 * l21 * l51;
-    let l52: f64 = inv_d2 * t150;
-    let t151: f64 = -n6at3x - m11 * l21 * l61;
-    let l62: f64 = inv_d2 * t151;
-    let d3: f64 = 7.252_000_000_000_001 - m11 * t147 * t147 - d2 * l32 * l32;
+    let l32: f64 = inv_d2 * (m11 * l21 * t92 - hr4y);
+    let l42: f64 = inv_d2 * (m24 - m11 * l21 * l41);
+    let l52: f64 = inv_d2 * (m25 - m11 * l21 * l51);
+    let l62: f64 = inv_d2 * (-n6at3x - m11 * l21 * l61);
+    let d3: f64 = 7.252_000_000_000_001 - m11 * t92 * t92 - d2 * l32 * l32;
     let inv_d3: f64 = 1.0 / d3;
-    let t152: f64 = m11 * t147 * l41 - d2 * l32 * l42;
-    let l43: f64 = inv_d3 * t152;
-    let t153: f64 = m11 * t147 * l51 - hr5x - d2 * l32 * l52;
-    let l53: f64 = inv_d3 * t153;
-    let t154: f64 = m11 * t147 * l61 - d2 * l32 * l62;
-    let l63: f64 = inv_d3 * t154;
+    let l43: f64 = inv_d3 * (m11 * t92 * l41 - d2 * l32 * l42);
+    let l53: f64 = inv_d3 * (m11 * t92 * l51 - hr5x - d2 * l32 * l52);
+    let l63: f64 = inv_d3 * (m11 * t92 * l61 - d2 * l32 * l62);
     let d4: f64 = m44 - m11 * l41 * l41 - d2 * l42 * l42 - d3 * l43 * l43;
     let inv_d4: f64 = 1.0 / d4;
-    let t155: f64 = m45 - m11 * l41 * l51 - d2 * l42 * l52 - d3 * l43 * l53;
-    let l54: f64 = inv_d4 * t155;
-    let t156: f64 = m46 - m11 * l41 * l61 - d2 * l42 * l62 - d3 * l43 * l63;
-    let l64: f64 = inv_d4 * t156;
+    let l54: f64 = inv_d4 * (m45 - m11 * l41 * l51 - d2 * l42 * l52 - d3 * l43 * l53);
+    let l64: f64 = inv_d4 * (m46 - m11 * l41 * l61 - d2 * l42 * l62 - d3 * l43 * l63);
     let d5: f64 = m55 - m11 * l51 * l51 - d2 * l52 * l52 - d3 * l53 * l53
         - d4 * l54 * l54;
     let inv_d5: f64 = 1.0 / d5;
-    let t157: f64 = -m11 * l51 * l61 - d2 * l52 * l62 - d3 * l53 * l63 - d4 * l54 * l64;
-    let l65: f64 = inv_d5 * t157;
+    let l65: f64 = inv_d5
+        * (-m11 * l51 * l61 - d2 * l52 * l62 - d3 * l53 * l63 - d4 * l54 * l64);
     let d6: f64 = 0.020_300_000_000_000_002 - m11 * l61 * l61 - d2 * l62 * l62
         - d3 * l63 * l63 - d4 * l64 * l64 - d5 * l65 * l65;
     let dqdd6_dtau6: f64 = 1.0 / d6;
     let z1: f64 = s2 * n2x + c2 * n2y + tau[0];
     let z2: f64 = tau[1] - tau2 - l21 * z1;
-    let z3: f64 = tau[2] - tau3 + t147 * z1 - l32 * z2;
+    let z3: f64 = tau[2] - tau3 + t92 * z1 - l32 * z2;
     let z4: f64 = tau[3] - tau4 - l41 * z1 - l42 * z2 - l43 * z3;
     let z5: f64 = tau[4] - tau5 - l51 * z1 - l52 * z2 - l53 * z3 - l54 * z4;
     let z6: f64 = tau[5] - tau6 - l61 * z1 - l62 * z2 - l63 * z3 - l64 * z4 - l65 * z5;
@@ -3760,1367 +3692,902 @@ pub fn forward_dynamics_derivatives(
     let qdd4: f64 = inv_d4 * z4 - l54 * qdd5 - l64 * qdd6;
     let qdd3: f64 = inv_d3 * z3 - l43 * qdd4 - l53 * qdd5 - l63 * qdd6;
     let qdd2: f64 = inv_d2 * z2 - l32 * qdd3 - l42 * qdd4 - l52 * qdd5 - l62 * qdd6;
-    let dm12_dq2: f64 = s2 * ic2_23 - c2 * ic2_13;
-    let dir2_33_dq2: f64 = -(c2 * t55 + s2 * (s2 * t54 - c2 * ic2_11))
-        - (c2 * (s2 * ic2_22 - c2 * ic2_12) - s2 * t56);
-    let dm14_dq2: f64 = s2 * n4at2y - c2 * n4at2x;
-    let dm15_dq2: f64 = s2 * n5at2y - c2 * n5at2x;
-    let dm16_dq2: f64 = -c2 * n6at3y - s2 * m46;
-    let du2_12_dq2: f64 = t70 - t69;
-    let da3y_dq2: f64 = a2y - q[2] * du2_12_dq2;
-    let da3z_dq2: f64 = a2x - q[2] * 2.0 * u2_12;
-    let da3x_dq2: f64 = q[2] * u3_12 - w3z * da3y_dqd2;
+    let qdd1: f64 = inv_d1 * z1 - l21 * qdd2 + t92 * qdd3 - l41 * qdd4 - l51 * qdd5
+        - l61 * qdd6;
+    let du2_12_dq2: f64 = t2 - t1;
     let dw4x_dq2: f64 = -s4 * w3z;
     let dw4y_dq2: f64 = -c4 * w3z;
-    let da4x_dq2: f64 = c4 * da3x_dq2 + s4 * da3y_dq2;
-    let da4y_dq2: f64 = c4 * da3y_dq2 - s4 * da3x_dq2;
-    let ddw4x_dq2: f64 = s4 * dw2y + qd[3] * dw4y_dq2;
-    let ddw4y_dq2: f64 = c4 * dw2y - qd[3] * dw4x_dq2;
-    let t158: f64 = s5 * ddw2y_dqd2;
-    let dw5x_dq2: f64 = c5 * dw4x_dq2 + t158;
-    let t159: f64 = c5 * ddw2y_dqd2;
-    let dw5y_dq2: f64 = t159 - s5 * dw4x_dq2;
-    let da5x_dq2: f64 = c5 * da4x_dq2 - s5 * da3z_dq2;
-    let da5y_dq2: f64 = -s5 * da4x_dq2 - c5 * da3z_dq2;
-    let ddw5x_dq2: f64 = c5 * ddw4x_dq2 + s5 * ddw2y_dq2 + qd[4] * dw5y_dq2;
-    let ddw5y_dq2: f64 = c5 * ddw2y_dq2 - s5 * ddw4x_dq2 - qd[4] * dw5x_dq2;
+    let t93: f64 = s5 * ddw2y_dqd2;
+    let dw5x_dq2: f64 = c5 * dw4x_dq2 + t93;
+    let t94: f64 = c5 * ddw2y_dqd2;
+    let dw5y_dq2: f64 = t94 - s5 * dw4x_dq2;
     let dw6x_dq2: f64 = c6 * dw5x_dq2 + s6 * dw4y_dq2;
     let dw6y_dq2: f64 = c6 * dw4y_dq2 - s6 * dw5x_dq2;
-    let da6x_dq2: f64 = c6 * da5x_dq2 + s6 * da4y_dq2;
-    let da6y_dq2: f64 = c6 * da4y_dq2 - s6 * da5x_dq2;
-    let ddw6x_dq2: f64 = c6 * ddw5x_dq2 + s6 * ddw4y_dq2 + qd[5] * dw6y_dq2;
-    let ddw6y_dq2: f64 = c6 * ddw4y_dq2 - s6 * ddw5x_dq2 - qd[5] * dw6x_dq2;
-    let du6_13_dq2: f64 = ddw6y_dq2 + w6z * dw6x_dq2 - w6x * dw5y_dq2;
-    let du6_23_dq2: f64 = w6z * dw6y_dq2 - w6y * dw5y_dq2 - ddw6x_dq2;
-    let dac6x_dq2: f64 = da6x_dq2 + 1.554 * du6_13_dq2;
-    let dac6y_dq2: f64 = da6y_dq2 + 1.554 * du6_23_dq2;
-    let dac6z_dq2: f64 = -da5y_dq2
-        - 1.554 * (2.0 * w6x * dw6x_dq2 + 2.0 * w6y * dw6y_dq2);
-    let df6x_dq2: f64 = 0.51 * dac6x_dq2;
-    let df6y_dq2: f64 = 0.51 * dac6y_dq2;
-    let df6z_dq2: f64 = 0.51 * dac6z_dq2;
-    let didw6x_dq2: f64 = 0.013 * ddw6x_dq2;
-    let didw6y_dq2: f64 = 0.013 * ddw6y_dq2;
-    let didw6z_dq2: f64 = -0.0003 * ddw5y_dq2;
     let diw6x_dq2: f64 = 0.013 * dw6x_dq2;
     let diw6y_dq2: f64 = 0.013 * dw6y_dq2;
-    let t160: f64 = 0.0003 * dw5y_dq2;
-    let dtau6_dq2: f64 = iw6y * dw6x_dq2 + w6x * diw6y_dq2
-        - (iw6x * dw6y_dq2 + w6y * diw6x_dq2) + didw6z_dq2;
-    let dn6x_dq2: f64 = didw6x_dq2 + iw6z * dw6y_dq2 - w6y * t160
-        - (w6z * diw6y_dq2 - iw6y * dw5y_dq2) - 0.79254 * dac6y_dq2;
-    let dn6y_dq2: f64 = didw6y_dq2 + w6z * diw6x_dq2 - iw6x * dw5y_dq2
-        - (iw6z * dw6x_dq2 - w6x * t160) + 0.79254 * dac6x_dq2;
-    let t161: f64 = 2.0 * w5x * dw5x_dq2;
-    let du5_12_dq2: f64 = w5y * dw5x_dq2 + w5x * dw5y_dq2 - ddw4y_dq2;
-    let du5_13_dq2: f64 = ddw5y_dq2 + w5z * dw5x_dq2 + w5x * dw4y_dq2;
-    let t162: f64 = w5z * dw5y_dq2 + w5y * dw4y_dq2;
-    let du5_23_dq2: f64 = t162 - ddw5x_dq2;
-    let du5_32_dq2: f64 = ddw5x_dq2 + t162;
-    let dac5x_dq2: f64 = da5x_dq2 - 0.003 * du5_12_dq2 + 0.566 * du5_13_dq2;
-    let dac5y_dq2: f64 = da5y_dq2 + 0.003 * (t161 + 2.0 * w5z * dw4y_dq2)
-        + 0.566 * du5_23_dq2;
-    let dac5z_dq2: f64 = da4y_dq2 - 0.003 * du5_32_dq2
-        - 0.566 * (t161 + 2.0 * w5y * dw5y_dq2);
-    let didw5x_dq2: f64 = 0.003 * ddw5x_dq2;
-    let didw5z_dq2: f64 = 0.0004 * ddw4y_dq2;
+    let t95: f64 = 0.0003 * dw5y_dq2;
+    let t96: f64 = 2.0 * w5x * dw5x_dq2;
+    let t97: f64 = w5z * dw5y_dq2 + w5y * dw4y_dq2;
     let diw5x_dq2: f64 = 0.003 * dw5x_dq2;
-    let t163: f64 = -0.0004 * dw4y_dq2;
-    let df5x_dq2: f64 = c6 * df6x_dq2 - s6 * df6y_dq2 + 0.63 * dac5x_dq2;
-    let df5y_dq2: f64 = 0.63 * dac5y_dq2 - df6z_dq2;
-    let df5z_dq2: f64 = s6 * df6x_dq2 + c6 * df6y_dq2 + 0.63 * dac5z_dq2;
-    let dn5x_dq2: f64 = c6 * dn6x_dq2 - s6 * dn6y_dq2 + didw5x_dq2 + iw5z * dw5y_dq2
-        - w5y * t163 - 0.00189 * dac5z_dq2 - 0.356_579_999_999_999_95 * dac5y_dq2;
-    let dn5y_dq2: f64 = iw5x * dw4y_dq2 + w5z * diw5x_dq2
-        - (iw5z * dw5x_dq2 - w5x * t163) + 0.356_579_999_999_999_95 * dac5x_dq2
-        - dtau6_dq2;
-    let dtau5_dq2: f64 = s6 * dn6x_dq2 + c6 * dn6y_dq2 + didw5z_dq2
-        - (iw5x * dw5y_dq2 + w5y * diw5x_dq2) + 0.00189 * dac5x_dq2;
-    let t164: f64 = 2.0 * w4x * dw4x_dq2;
-    let du4_12_dq2: f64 = ddw2y_dq2 + w4y * dw4x_dq2 + w4x * dw4y_dq2;
-    let du4_13_dq2: f64 = ddw4y_dq2 + w4z * dw4x_dq2 - ddw2y_dqd2 * w4x;
-    let t165: f64 = w4z * dw4y_dq2 - ddw2y_dqd2 * w4y;
-    let du4_23_dq2: f64 = t165 - ddw4x_dq2;
-    let du4_32_dq2: f64 = ddw4x_dq2 + t165;
-    let dac4x_dq2: f64 = da4x_dq2 - 0.054 * du4_12_dq2 - 0.092 * du4_13_dq2;
-    let dac4y_dq2: f64 = da4y_dq2 + 0.054 * (t164 - 2.0 * ddw2y_dqd2 * w4z)
-        - 0.092 * du4_23_dq2;
-    let dac4z_dq2: f64 = da3z_dq2 - 0.054 * du4_32_dq2
-        + 0.092 * (t164 + 2.0 * w4y * dw4y_dq2);
-    let didw4x_dq2: f64 = 0.002 * ddw4x_dq2;
-    let didw4y_dq2: f64 = 0.001 * ddw4y_dq2;
-    let didw4z_dq2: f64 = -0.001 * ddw2y_dq2;
-    let t166: f64 = -0.002 * dw4x_dq2;
-    let t167: f64 = -0.001 * dw4y_dq2;
+    let t98: f64 = -0.0004 * dw4y_dq2;
+    let t99: f64 = 2.0 * w4x * dw4x_dq2;
+    let t100: f64 = w4z * dw4y_dq2 - ddw2y_dqd2 * w4y;
+    let t101: f64 = -0.002 * dw4x_dq2;
+    let t102: f64 = -0.001 * dw4y_dq2;
     let diw4z_dq2: f64 = -0.001 * ddw2y_dqd2;
-    let df4x_dq2: f64 = c5 * df5x_dq2 - s5 * df5y_dq2 + 1.08 * dac4x_dq2;
-    let df4y_dq2: f64 = df5z_dq2 + 1.08 * dac4y_dq2;
-    let df4z_dq2: f64 = 1.08 * dac4z_dq2 - (s5 * df5x_dq2 + c5 * df5y_dq2);
-    let dn4x_dq2: f64 = c5 * dn5x_dq2 - s5 * dn5y_dq2 + didw4x_dq2 + iw4z * dw4y_dq2
-        + w4y * diw4z_dq2 + (ddw2y_dqd2 * iw4y + w4z * t167) + 0.09936 * dac4y_dq2
-        - 0.058_320_000_000_000_004 * dac4z_dq2;
-    let dn4y_dq2: f64 = dtau5_dq2 + didw4y_dq2 - ddw2y_dqd2 * iw4x - w4z * t166
-        - (iw4z * dw4x_dq2 + w4x * diw4z_dq2) - 0.09936 * dac4x_dq2;
-    let dtau4_dq2: f64 = iw4y * dw4x_dq2 - w4x * t167 - (iw4x * dw4y_dq2 - w4y * t166)
-        + didw4z_dq2 + 0.058_320_000_000_000_004 * dac4x_dq2
-        - (s5 * dn5x_dq2 + c5 * dn5y_dq2);
-    let t168: f64 = s4 * df4x_dq2 + c4 * df4y_dq2;
-    let dac3x_dq2: f64 = da3x_dq2 - 12.894 * dw2y;
-    let dac3y_dq2: f64 = da3y_dq2 + 6.447 * du2_12_dq2;
-    let dac3z_dq2: f64 = da3z_dq2 + 12.894 * u2_12;
-    let didw3y_dq2: f64 = 2.51 * dw2y;
-    let didw3z_dq2: f64 = -0.006 * ddw2y_dq2;
-    let t169: f64 = 2.51 * w3z;
+    let t103: f64 = 2.51 * w3z;
     let diw3z_dq2: f64 = -0.006 * ddw2y_dqd2;
-    let df3x_dq2: f64 = c4 * df4x_dq2 - s4 * df4y_dq2 + 4.25 * dac3x_dq2;
-    let df3y_dq2: f64 = t168 + 4.25 * dac3y_dq2;
-    let dtau3_dq2: f64 = df4z_dq2 + 4.25 * dac3z_dq2;
-    let dn3x_dq2: f64 = c4 * dn4x_dq2 - s4 * dn4y_dq2 + w3z * t169 - ddw2y_dqd2 * t138
-        - (w3z * iw3z + ddw2y_dqd2 * diw3z_dq2) + 27.39975 * dac3y_dq2;
-    let dn3y_dq2: f64 = s4 * dn4x_dq2 + c4 * dn4y_dq2 - 0.0203 * df4z_dq2 + didw3y_dq2
-        + t140 + qd[1] * diw3z_dq2 - 27.39975 * dac3x_dq2
-        - 0.086_274_999_999_999_99 * dac3z_dq2;
-    let dn3z_dq2: f64 = dtau4_dq2 + 0.0203 * t168 + t139 + qd[1] * t169 + didw3z_dq2
-        + 0.086_274_999_999_999_99 * dac3y_dq2;
-    let didw2x_dq2: f64 = 0.108 * dw2y;
-    let didw2y_dq2: f64 = 0.1 * ddw2y_dq2;
-    let t170: f64 = 0.108 * w3z;
-    let didw2y_dqd2: f64 = 0.1 * ddw2y_dqd2;
-    let dn2x_dq2: f64 = dn3y_dq2 + q[2] * df3x_dq2 + 0.154 * dtau3_dq2 + t146
-        + didw2x_dq2 + t144 - qd[1] * didw2y_dqd2;
-    let dn2y_dq2: f64 = 0.154 * df3y_dq2 - dn3z_dq2 + t145 + didw2y_dq2 + t143
-        - qd[1] * t170;
-    let dtau2_dq2: f64 = w3z * t142 - ddw2y_dqd2 * didw2y_dqd2
-        - (w3z * t170 - ddw2y_dqd2 * t141) - (dn3x_dq2 - q[2] * df3y_dq2);
-    let dz1_dq2: f64 = c2 * n2x + s2 * dn2x_dq2 + c2 * dn2y_dq2 - s2 * n2y;
-    let t171: f64 = inv_d1 * dir2_33_dq2 / m11;
-    let dl21_dq2: f64 = inv_d1 * dm12_dq2 - m12 * t171;
-    let t172: f64 = n3at1x * inv_d1;
-    let t173: f64 = t172 - t57 * t171;
-    let dl41_dq2: f64 = inv_d1 * dm14_dq2 - m14 * t171;
-    let dl51_dq2: f64 = inv_d1 * dm15_dq2 - m15 * t171;
-    let dl61_dq2: f64 = inv_d1 * dm16_dq2 - m16 * t171;
-    let t174: f64 = l21 * l21 * dir2_33_dq2 + 2.0 * m11 * l21 * dl21_dq2;
-    let t175: f64 = -inv_d2 * t174 / d2;
-    let dl32_dq2: f64 = inv_d2
-        * (l21 * t147 * dir2_33_dq2 + m11 * t147 * dl21_dq2 + m11 * l21 * t173)
-        - t148 * t175;
-    let dl42_dq2: f64 = -t149 * t175
-        - inv_d2
-            * (l21 * l41 * dir2_33_dq2 + m11 * l41 * dl21_dq2 + m11 * l21 * dl41_dq2);
-    let dl52_dq2: f64 = -t150 * t175
-        - inv_d2
-            * (l21 * l51 * dir2_33_dq2 + m11 * l51 * dl21_dq2 + m11 * l21 * dl51_dq2);
-    let dl62_dq2: f64 = -t151 * t175
-        - inv_d2
-            * (l21 * l61 * dir2_33_dq2 + m11 * l61 * dl21_dq2 + m11 * l21 * dl61_dq2);
-    let dd3_dq2: f64 = -(t147 * t147 * dir2_33_dq2 + 2.0 * m11 * t147 * t173)
-        - (2.0 * d2 * l32 * dl32_dq2 - l32 * l32 * t174);
-    let t176: f64 = inv_d3 * dd3_dq2 / d3;
-    let dl43_dq2: f64 = inv_d3
-        * (t147 * l41 * dir2_33_dq2 + m11 * l41 * t173 + m11 * t147 * dl41_dq2
-            - (d2 * l42 * dl32_dq2 - l32 * l42 * t174 + d2 * l32 * dl42_dq2))
-        - t152 * t176;
-    let dl53_dq2: f64 = inv_d3
-        * (t147 * l51 * dir2_33_dq2 + m11 * l51 * t173 + m11 * t147 * dl51_dq2
-            - (d2 * l52 * dl32_dq2 - l32 * l52 * t174 + d2 * l32 * dl52_dq2))
-        - t153 * t176;
-    let dl63_dq2: f64 = inv_d3
-        * (t147 * l61 * dir2_33_dq2 + m11 * l61 * t173 + m11 * t147 * dl61_dq2
-            - (d2 * l62 * dl32_dq2 - l32 * l62 * t174 + d2 * l32 * dl62_dq2))
-        - t154 * t176;
-    let dd4_dq2: f64 = -(l41 * l41 * dir2_33_dq2 + 2.0 * m11 * l41 * dl41_dq2)
-        - (2.0 * d2 * l42 * dl42_dq2 - l42 * l42 * t174)
-        - (l43 * l43 * dd3_dq2 + 2.0 * d3 * l43 * dl43_dq2);
-    let t177: f64 = inv_d4 * dd4_dq2 / d4;
-    let dl54_dq2: f64 = inv_d4
-        * (-(l41 * l51 * dir2_33_dq2 + m11 * l51 * dl41_dq2 + m11 * l41 * dl51_dq2)
-            - (d2 * l52 * dl42_dq2 - l42 * l52 * t174 + d2 * l42 * dl52_dq2)
-            - (l43 * l53 * dd3_dq2 + d3 * l53 * dl43_dq2 + d3 * l43 * dl53_dq2))
-        - t155 * t177;
-    let dl64_dq2: f64 = inv_d4
-        * (-(l41 * l61 * dir2_33_dq2 + m11 * l61 * dl41_dq2 + m11 * l41 * dl61_dq2)
-            - (d2 * l62 * dl42_dq2 - l42 * l62 * t174 + d2 * l42 * dl62_dq2)
-            - (l43 * l63 * dd3_dq2 + d3 * l63 * dl43_dq2 + d3 * l43 * dl63_dq2))
-        - t156 * t177;
-    let dd5_dq2: f64 = -(l51 * l51 * dir2_33_dq2 + 2.0 * m11 * l51 * dl51_dq2)
-        - (2.0 * d2 * l52 * dl52_dq2 - l52 * l52 * t174)
-        - (l53 * l53 * dd3_dq2 + 2.0 * d3 * l53 * dl53_dq2)
-        - (l54 * l54 * dd4_dq2 + 2.0 * d4 * l54 * dl54_dq2);
-    let t178: f64 = inv_d5 * dd5_dq2 / d5;
-    let dl65_dq2: f64 = inv_d5
-        * (-(l51 * l61 * dir2_33_dq2 + m11 * l61 * dl51_dq2 + m11 * l51 * dl61_dq2)
-            - (d2 * l62 * dl52_dq2 - l52 * l62 * t174 + d2 * l52 * dl62_dq2)
-            - (l53 * l63 * dd3_dq2 + d3 * l63 * dl53_dq2 + d3 * l53 * dl63_dq2)
-            - (l54 * l64 * dd4_dq2 + d4 * l64 * dl54_dq2 + d4 * l54 * dl64_dq2))
-        - t157 * t178;
-    let dd6_dq2: f64 = -(l61 * l61 * dir2_33_dq2 + 2.0 * m11 * l61 * dl61_dq2)
-        - (2.0 * d2 * l62 * dl62_dq2 - l62 * l62 * t174)
-        - (l63 * l63 * dd3_dq2 + 2.0 * d3 * l63 * dl63_dq2)
-        - (l64 * l64 * dd4_dq2 + 2.0 * d4 * l64 * dl64_dq2)
-        - (l65 * l65 * dd5_dq2 + 2.0 * d5 * l65 * dl65_dq2);
-    let dz2_dq2: f64 = -dtau2_dq2 - (z1 * dl21_dq2 + l21 * dz1_dq2);
-    let dz3_dq2: f64 = z1 * t173 + t147 * dz1_dq2 - dtau3_dq2
-        - (z2 * dl32_dq2 + l32 * dz2_dq2);
-    let dz4_dq2: f64 = -dtau4_dq2 - (z1 * dl41_dq2 + l41 * dz1_dq2)
-        - (z2 * dl42_dq2 + l42 * dz2_dq2) - (z3 * dl43_dq2 + l43 * dz3_dq2);
-    let dz5_dq2: f64 = -dtau5_dq2 - (z1 * dl51_dq2 + l51 * dz1_dq2)
-        - (z2 * dl52_dq2 + l52 * dz2_dq2) - (z3 * dl53_dq2 + l53 * dz3_dq2)
-        - (z4 * dl54_dq2 + l54 * dz4_dq2);
-    let dz6_dq2: f64 = -dtau6_dq2 - (z1 * dl61_dq2 + l61 * dz1_dq2)
-        - (z2 * dl62_dq2 + l62 * dz2_dq2) - (z3 * dl63_dq2 + l63 * dz3_dq2)
-        - (z4 * dl64_dq2 + l64 * dz4_dq2) - (z5 * dl65_dq2 + l65 * dz5_dq2);
-    let dqdd6_dq2: f64 = dqdd6_dtau6 * dz6_dq2 - z6 * dqdd6_dtau6 * dd6_dq2 / d6;
-    let dqdd5_dq2: f64 = inv_d5 * dz5_dq2 - z5 * t178
-        - (qdd6 * dl65_dq2 + l65 * dqdd6_dq2);
-    let dqdd4_dq2: f64 = inv_d4 * dz4_dq2 - z4 * t177
-        - (qdd5 * dl54_dq2 + l54 * dqdd5_dq2) - (qdd6 * dl64_dq2 + l64 * dqdd6_dq2);
-    let dqdd3_dq2: f64 = inv_d3 * dz3_dq2 - z3 * t176
-        - (qdd4 * dl43_dq2 + l43 * dqdd4_dq2) - (qdd5 * dl53_dq2 + l53 * dqdd5_dq2)
-        - (qdd6 * dl63_dq2 + l63 * dqdd6_dq2);
-    let dqdd2_dq2: f64 = inv_d2 * dz2_dq2 - z2 * t175
-        - (qdd3 * dl32_dq2 + l32 * dqdd3_dq2) - (qdd4 * dl42_dq2 + l42 * dqdd4_dq2)
-        - (qdd5 * dl52_dq2 + l52 * dqdd5_dq2) - (qdd6 * dl62_dq2 + l62 * dqdd6_dq2);
-    let dqdd1_dq2: f64 = inv_d1 * dz1_dq2 - z1 * t171
-        - (qdd2 * dl21_dq2 + l21 * dqdd2_dq2) + qdd3 * t173 + t147 * dqdd3_dq2
-        - (qdd4 * dl41_dq2 + l41 * dqdd4_dq2) - (qdd5 * dl51_dq2 + l51 * dqdd5_dq2)
-        - (qdd6 * dl61_dq2 + l61 * dqdd6_dq2);
-    let dic2_11_dq3: f64 = 12.940_000_000_000_001 * q[2] + 2.0 * hc3z;
-    let dir2_33_dq3: f64 = c2 * s2 * hr4y - s2 * (-c2 * hr4y - s2 * dic2_11_dq3);
-    let da4x_dq3: f64 = -c4 * t72 - s4 * u2_12;
-    let da4y_dq3: f64 = s4 * t72 - c4 * u2_12;
-    let da5x_dq3: f64 = c5 * da4x_dq3 + s5 * t71;
-    let da5y_dq3: f64 = c5 * t71 - s5 * da4x_dq3;
-    let da6x_dq3: f64 = c6 * da5x_dq3 + s6 * da4y_dq3;
-    let da6y_dq3: f64 = c6 * da4y_dq3 - s6 * da5x_dq3;
-    let df6x_dq3: f64 = 0.51 * da6x_dq3;
-    let df6y_dq3: f64 = 0.51 * da6y_dq3;
-    let t179: f64 = 0.79254 * da6y_dq3;
-    let dn6y_dq3: f64 = 0.79254 * da6x_dq3;
-    let dn5y_dq3: f64 = 0.356_579_999_999_999_95 * da5x_dq3;
-    let df5x_dq3: f64 = c6 * df6x_dq3 - s6 * df6y_dq3 + 0.63 * da5x_dq3;
-    let df5y_dq3: f64 = 1.140_000_000_000_000_1 * da5y_dq3;
-    let df5z_dq3: f64 = s6 * df6x_dq3 + c6 * df6y_dq3 + 0.63 * da4y_dq3;
-    let dn5x_dq3: f64 = -c6 * t179 - s6 * dn6y_dq3 - 0.00189 * da4y_dq3
-        - 0.356_579_999_999_999_95 * da5y_dq3;
-    let dtau5_dq3: f64 = c6 * dn6y_dq3 - s6 * t179 + 0.00189 * da5x_dq3;
-    let df4x_dq3: f64 = c5 * df5x_dq3 - s5 * df5y_dq3 + 1.08 * da4x_dq3;
-    let df4y_dq3: f64 = df5z_dq3 + 1.08 * da4y_dq3;
-    let df4z_dq3: f64 = -(s5 * df5x_dq3 + c5 * df5y_dq3) - 1.08 * t71;
-    let dn4x_dq3: f64 = c5 * dn5x_dq3 - s5 * dn5y_dq3 + 0.058_320_000_000_000_004 * t71
-        + 0.09936 * da4y_dq3;
-    let dn4y_dq3: f64 = dtau5_dq3 - 0.09936 * da4x_dq3;
-    let dtau4_dq3: f64 = 0.058_320_000_000_000_004 * da4x_dq3
-        - (s5 * dn5x_dq3 + c5 * dn5y_dq3);
-    let t180: f64 = s4 * df4x_dq3 + c4 * df4y_dq3;
-    let df3x_dq3: f64 = c4 * df4x_dq3 - s4 * df4y_dq3 - 8.5 * ddw2y_dq2;
-    let df3y_dq3: f64 = t180 - 4.25 * u2_12;
-    let dtau3_dq3: f64 = df4z_dq3 - 4.25 * t71;
-    let dn3x_dq3: f64 = c4 * dn4x_dq3 - s4 * dn4y_dq3 - 27.39975 * u2_12;
-    let dn3y_dq3: f64 = s4 * dn4x_dq3 + c4 * dn4y_dq3 - 0.0203 * df4z_dq3
-        + 54.7995 * ddw2y_dq2 + 0.086_274_999_999_999_99 * t71;
-    let dn3z_dq3: f64 = dtau4_dq3 + 0.0203 * t180 - 0.086_274_999_999_999_99 * u2_12;
-    let dn2x_dq3: f64 = dn3y_dq3 + f3x + q[2] * df3x_dq3 + 0.154 * dtau3_dq3;
-    let dn2y_dq3: f64 = 0.154 * df3y_dq3 - dn3z_dq3;
-    let dz1_dq3: f64 = s2 * dn2x_dq3 + c2 * dn2y_dq3;
-    let t181: f64 = inv_d1 * dir2_33_dq3 / m11;
-    let dl21_dq3: f64 = -t172 - m12 * t181;
-    let t182: f64 = t57 * t181;
-    let t183: f64 = -inv_d1 * s2 * f4at3x;
-    let dl41_dq3: f64 = t183 - m14 * t181;
-    let t184: f64 = -inv_d1 * s2 * f5at3x;
-    let dl51_dq3: f64 = t184 - m15 * t181;
-    let t185: f64 = m16 * t181;
-    let dd2_dq3: f64 = dic2_11_dq3
-        - (l21 * l21 * dir2_33_dq3 + 2.0 * m11 * l21 * dl21_dq3);
-    let t186: f64 = inv_d2 * dd2_dq3 / d2;
-    let dl32_dq3: f64 = inv_d2
-        * (l21 * t147 * dir2_33_dq3 + m11 * t147 * dl21_dq3 - m11 * l21 * t182)
-        - t148 * t186;
-    let dl42_dq3: f64 = inv_d2
-        * (hr4x
-            - (l21 * l41 * dir2_33_dq3 + m11 * l41 * dl21_dq3 + m11 * l21 * dl41_dq3))
-        - t149 * t186;
-    let dl52_dq3: f64 = inv_d2
-        * (f5at3y
-            - (l21 * l51 * dir2_33_dq3 + m11 * l51 * dl21_dq3 + m11 * l21 * dl51_dq3))
-        - t150 * t186;
-    let dl62_dq3: f64 = -t151 * t186
-        - inv_d2 * (l21 * l61 * dir2_33_dq3 + m11 * l61 * dl21_dq3 - m11 * l21 * t185);
-    let dd3_dq3: f64 = -(t147 * t147 * dir2_33_dq3 - 2.0 * m11 * t147 * t182)
-        - (l32 * l32 * dd2_dq3 + 2.0 * d2 * l32 * dl32_dq3);
-    let t187: f64 = inv_d3 * dd3_dq3 / d3;
-    let dl43_dq3: f64 = inv_d3
-        * (t147 * l41 * dir2_33_dq3 - m11 * l41 * t182 + m11 * t147 * dl41_dq3
-            - (l32 * l42 * dd2_dq3 + d2 * l42 * dl32_dq3 + d2 * l32 * dl42_dq3))
-        - t152 * t187;
-    let dl53_dq3: f64 = inv_d3
-        * (t147 * l51 * dir2_33_dq3 - m11 * l51 * t182 + m11 * t147 * dl51_dq3
-            - (l32 * l52 * dd2_dq3 + d2 * l52 * dl32_dq3 + d2 * l32 * dl52_dq3))
-        - t153 * t187;
-    let dl63_dq3: f64 = inv_d3
-        * (t147 * l61 * dir2_33_dq3 - m11 * l61 * t182 - m11 * t147 * t185
-            - (l32 * l62 * dd2_dq3 + d2 * l62 * dl32_dq3 + d2 * l32 * dl62_dq3))
-        - t154 * t187;
-    let dd4_dq3: f64 = -(l41 * l41 * dir2_33_dq3 + 2.0 * m11 * l41 * dl41_dq3)
-        - (l42 * l42 * dd2_dq3 + 2.0 * d2 * l42 * dl42_dq3)
-        - (l43 * l43 * dd3_dq3 + 2.0 * d3 * l43 * dl43_dq3);
-    let t188: f64 = inv_d4 * dd4_dq3 / d4;
-    let dl54_dq3: f64 = inv_d4
-        * (-(l41 * l51 * dir2_33_dq3 + m11 * l51 * dl41_dq3 + m11 * l41 * dl51_dq3)
-            - (l42 * l52 * dd2_dq3 + d2 * l52 * dl42_dq3 + d2 * l42 * dl52_dq3)
-            - (l43 * l53 * dd3_dq3 + d3 * l53 * dl43_dq3 + d3 * l43 * dl53_dq3))
-        - t155 * t188;
-    let dl64_dq3: f64 = inv_d4
-        * (-(l41 * l61 * dir2_33_dq3 + m11 * l61 * dl41_dq3 - m11 * l41 * t185)
-            - (l42 * l62 * dd2_dq3 + d2 * l62 * dl42_dq3 + d2 * l42 * dl62_dq3)
-            - (l43 * l63 * dd3_dq3 + d3 * l63 * dl43_dq3 + d3 * l43 * dl63_dq3))
-        - t156 * t188;
-    let dd5_dq3: f64 = -(l51 * l51 * dir2_33_dq3 + 2.0 * m11 * l51 * dl51_dq3)
-        - (l52 * l52 * dd2_dq3 + 2.0 * d2 * l52 * dl52_dq3)
-        - (l53 * l53 * dd3_dq3 + 2.0 * d3 * l53 * dl53_dq3)
-        - (l54 * l54 * dd4_dq3 + 2.0 * d4 * l54 * dl54_dq3);
-    let t189: f64 = inv_d5 * dd5_dq3 / d5;
-    let dl65_dq3: f64 = inv_d5
-        * (-(l51 * l61 * dir2_33_dq3 + m11 * l61 * dl51_dq3 - m11 * l51 * t185)
-            - (l52 * l62 * dd2_dq3 + d2 * l62 * dl52_dq3 + d2 * l52 * dl62_dq3)
-            - (l53 * l63 * dd3_dq3 + d3 * l63 * dl53_dq3 + d3 * l53 * dl63_dq3)
-            - (l54 * l64 * dd4_dq3 + d4 * l64 * dl54_dq3 + d4 * l54 * dl64_dq3))
-        - t157 * t189;
-    let dd6_dq3: f64 = -(l61 * l61 * dir2_33_dq3 - 2.0 * m11 * l61 * t185)
-        - (l62 * l62 * dd2_dq3 + 2.0 * d2 * l62 * dl62_dq3)
-        - (l63 * l63 * dd3_dq3 + 2.0 * d3 * l63 * dl63_dq3)
-        - (l64 * l64 * dd4_dq3 + 2.0 * d4 * l64 * dl64_dq3)
-        - (l65 * l65 * dd5_dq3 + 2.0 * d5 * l65 * dl65_dq3);
-    let dz2_dq3: f64 = dn3x_dq3 - (f3y + q[2] * df3y_dq3)
-        - (z1 * dl21_dq3 + l21 * dz1_dq3);
-    let dz3_dq3: f64 = t147 * dz1_dq3 - z1 * t182 - dtau3_dq3
-        - (z2 * dl32_dq3 + l32 * dz2_dq3);
-    let dz4_dq3: f64 = -dtau4_dq3 - (z1 * dl41_dq3 + l41 * dz1_dq3)
-        - (z2 * dl42_dq3 + l42 * dz2_dq3) - (z3 * dl43_dq3 + l43 * dz3_dq3);
-    let dz5_dq3: f64 = -dtau5_dq3 - (z1 * dl51_dq3 + l51 * dz1_dq3)
-        - (z2 * dl52_dq3 + l52 * dz2_dq3) - (z3 * dl53_dq3 + l53 * dz3_dq3)
-        - (z4 * dl54_dq3 + l54 * dz4_dq3);
-    let dz6_dq3: f64 = -(l61 * dz1_dq3 - z1 * t185) - (z2 * dl62_dq3 + l62 * dz2_dq3)
-        - (z3 * dl63_dq3 + l63 * dz3_dq3) - (z4 * dl64_dq3 + l64 * dz4_dq3)
-        - (z5 * dl65_dq3 + l65 * dz5_dq3);
-    let dqdd6_dq3: f64 = dqdd6_dtau6 * dz6_dq3 - z6 * dqdd6_dtau6 * dd6_dq3 / d6;
-    let dqdd5_dq3: f64 = inv_d5 * dz5_dq3 - z5 * t189
-        - (qdd6 * dl65_dq3 + l65 * dqdd6_dq3);
-    let dqdd4_dq3: f64 = inv_d4 * dz4_dq3 - z4 * t188
-        - (qdd5 * dl54_dq3 + l54 * dqdd5_dq3) - (qdd6 * dl64_dq3 + l64 * dqdd6_dq3);
-    let dqdd3_dq3: f64 = inv_d3 * dz3_dq3 - z3 * t187
-        - (qdd4 * dl43_dq3 + l43 * dqdd4_dq3) - (qdd5 * dl53_dq3 + l53 * dqdd5_dq3)
-        - (qdd6 * dl63_dq3 + l63 * dqdd6_dq3);
-    let dqdd2_dq3: f64 = inv_d2 * dz2_dq3 - z2 * t186
-        - (qdd3 * dl32_dq3 + l32 * dqdd3_dq3) - (qdd4 * dl42_dq3 + l42 * dqdd4_dq3)
-        - (qdd5 * dl52_dq3 + l52 * dqdd5_dq3) - (qdd6 * dl62_dq3 + l62 * dqdd6_dq3);
-    let dqdd1_dq3: f64 = inv_d1 * dz1_dq3 - z1 * t181
-        - (qdd2 * dl21_dq3 + l21 * dqdd2_dq3) + t147 * dqdd3_dq3 - qdd3 * t182
-        - (qdd4 * dl41_dq3 + l41 * dqdd4_dq3) - (qdd5 * dl51_dq3 + l51 * dqdd5_dq3)
-        - (l61 * dqdd6_dq3 - qdd6 * t185);
-    let dir4_13_dq4: f64 = -t36 - t37;
-    let dir4_11_dq4: f64 = c4 * (-t30 - t31) - t40 - (t41 + s4 * (-t33 - t34));
-    let dir4_22_dq4: f64 = t40 + t42 + t41 + t43;
-    let dir3_23_dq4: f64 = -t47 - t48;
-    let dir3_13_dq4: f64 = -(t38 - t44 - (t39 + t45) - t58);
-    let dic3_33_dq4: f64 = 0.0406 * f4at3x;
-    let dic3_22_dq4: f64 = dir4_22_dq4 + dic3_33_dq4;
-    let dic2_11_dq4: f64 = dic3_22_dq4 - 0.308 * f4at3x;
-    let dic2_13_dq4: f64 = dir3_13_dq4 - t60;
-    let dic2_23_dq4: f64 = dir3_23_dq4 - t59;
-    let dm12_dq4: f64 = -s2 * dic2_13_dq4 - c2 * dic2_23_dq4;
-    let dir2_33_dq4: f64 = -s2 * (-s2 * dic2_11_dq4 - c2 * (t61 - t46))
-        - c2 * (c2 * 0.267_399_999_999_999_97 * f4at3x - s2 * m24);
-    let df4at3x_dq4: f64 = df5at3x_dq5 + t25;
-    let dn4at2x_dq4: f64 = ir4_13 + q[2] * df4at3x_dq4;
-    let dn4at2y_dq4: f64 = 0.133_699_999_999_999_99 * f4at3x;
-    let dm24_dq4: f64 = t59 - dir4_13_dq4;
-    let dm14_dq4: f64 = -s2 * dn4at2x_dq4 - c2 * dn4at2y_dq4;
-    let dn5at3x_dq4: f64 = -t33 - t62;
-    let dn5at3z_dq4: f64 = 0.0203 * f5at3x;
-    let dn5at2x_dq4: f64 = n5at3x - t68;
-    let dn5at2y_dq4: f64 = 0.133_699_999_999_999_99 * f5at3x;
-    let dm25_dq4: f64 = t65 - dn5at3x_dq4;
-    let dm15_dq4: f64 = -s2 * dn5at2x_dq4 - c2 * dn5at2y_dq4;
-    let dw4y_dq4: f64 = t76 + t77;
-    let da4y_dq4: f64 = -t80 - t81;
-    let ddw4x_dq4: f64 = t79 + qd[3] * dw4y_dq4;
-    let ddw4y_dq4: f64 = t78 - t82;
+    let t104: f64 = 0.108 * w3z;
+    let t105: f64 = 0.1 * ddw2y_dqd2;
+    let dw4y_dq4: f64 = t12 + t13;
     let dw5x_dq4: f64 = c5 * w4y;
     let dw6z_dq4: f64 = s5 * w4y;
-    let da5x_dq4: f64 = c5 * a4y;
-    let da6z_dq4: f64 = s5 * a4y;
-    let ddw5x_dq4: f64 = c5 * ddw4x_dq4 - qd[4] * dw6z_dq4;
-    let ddw5y_dq4: f64 = -s5 * ddw4x_dq4 - qd[4] * dw5x_dq4;
     let dw6x_dq4: f64 = c6 * dw5x_dq4 + s6 * dw4y_dq4;
     let dw6y_dq4: f64 = c6 * dw4y_dq4 - s6 * dw5x_dq4;
-    let da6x_dq4: f64 = c6 * da5x_dq4 + s6 * da4y_dq4;
-    let da6y_dq4: f64 = c6 * da4y_dq4 - s6 * da5x_dq4;
-    let ddw6x_dq4: f64 = c6 * ddw5x_dq4 + s6 * ddw4y_dq4 + qd[5] * dw6y_dq4;
-    let ddw6y_dq4: f64 = c6 * ddw4y_dq4 - s6 * ddw5x_dq4 - qd[5] * dw6x_dq4;
-    let du6_13_dq4: f64 = ddw6y_dq4 + w6z * dw6x_dq4 + w6x * dw6z_dq4;
-    let du6_23_dq4: f64 = w6z * dw6y_dq4 + w6y * dw6z_dq4 - ddw6x_dq4;
-    let dac6x_dq4: f64 = da6x_dq4 + 1.554 * du6_13_dq4;
-    let dac6y_dq4: f64 = da6y_dq4 + 1.554 * du6_23_dq4;
-    let dac6z_dq4: f64 = da6z_dq4
-        - 1.554 * (2.0 * w6x * dw6x_dq4 + 2.0 * w6y * dw6y_dq4);
-    let df6x_dq4: f64 = 0.51 * dac6x_dq4;
-    let df6y_dq4: f64 = 0.51 * dac6y_dq4;
-    let df6z_dq4: f64 = 0.51 * dac6z_dq4;
-    let didw6x_dq4: f64 = 0.013 * ddw6x_dq4;
-    let didw6y_dq4: f64 = 0.013 * ddw6y_dq4;
-    let didw6z_dq4: f64 = -0.0003 * ddw5y_dq4;
     let diw6x_dq4: f64 = 0.013 * dw6x_dq4;
     let diw6y_dq4: f64 = 0.013 * dw6y_dq4;
     let diw6z_dq4: f64 = 0.0003 * dw6z_dq4;
-    let dtau6_dq4: f64 = iw6y * dw6x_dq4 + w6x * diw6y_dq4
-        - (iw6x * dw6y_dq4 + w6y * diw6x_dq4) + didw6z_dq4;
-    let dn6x_dq4: f64 = didw6x_dq4 + iw6z * dw6y_dq4 + w6y * diw6z_dq4
-        - (iw6y * dw6z_dq4 + w6z * diw6y_dq4) - 0.79254 * dac6y_dq4;
-    let dn6y_dq4: f64 = didw6y_dq4 + iw6x * dw6z_dq4 + w6z * diw6x_dq4
-        - (iw6z * dw6x_dq4 + w6x * diw6z_dq4) + 0.79254 * dac6x_dq4;
-    let t190: f64 = 2.0 * w5x * dw5x_dq4;
-    let du5_12_dq4: f64 = w5y * dw5x_dq4 - w5x * dw6z_dq4 - ddw4y_dq4;
-    let du5_13_dq4: f64 = ddw5y_dq4 + w5z * dw5x_dq4 + w5x * dw4y_dq4;
-    let t191: f64 = w5y * dw4y_dq4 - w5z * dw6z_dq4;
-    let du5_23_dq4: f64 = t191 - ddw5x_dq4;
-    let du5_32_dq4: f64 = ddw5x_dq4 + t191;
-    let dac5x_dq4: f64 = da5x_dq4 - 0.003 * du5_12_dq4 + 0.566 * du5_13_dq4;
-    let dac5y_dq4: f64 = 0.003 * (t190 + 2.0 * w5z * dw4y_dq4) - da6z_dq4
-        + 0.566 * du5_23_dq4;
-    let dac5z_dq4: f64 = da4y_dq4 - 0.003 * du5_32_dq4
-        - 0.566 * (t190 - 2.0 * w5y * dw6z_dq4);
-    let didw5x_dq4: f64 = 0.003 * ddw5x_dq4;
-    let didw5z_dq4: f64 = 0.0004 * ddw4y_dq4;
+    let t106: f64 = 2.0 * w5x * dw5x_dq4;
+    let t107: f64 = w5y * dw4y_dq4 - w5z * dw6z_dq4;
     let diw5x_dq4: f64 = 0.003 * dw5x_dq4;
     let diw5z_dq4: f64 = 0.0004 * dw4y_dq4;
-    let df5x_dq4: f64 = c6 * df6x_dq4 - s6 * df6y_dq4 + 0.63 * dac5x_dq4;
-    let df5y_dq4: f64 = 0.63 * dac5y_dq4 - df6z_dq4;
-    let df5z_dq4: f64 = s6 * df6x_dq4 + c6 * df6y_dq4 + 0.63 * dac5z_dq4;
-    let dn5x_dq4: f64 = c6 * dn6x_dq4 - s6 * dn6y_dq4 + didw5x_dq4 + w5y * diw5z_dq4
-        - iw5z * dw6z_dq4 - 0.00189 * dac5z_dq4 - 0.356_579_999_999_999_95 * dac5y_dq4;
-    let dn5y_dq4: f64 = iw5x * dw4y_dq4 + w5z * diw5x_dq4
-        - (iw5z * dw5x_dq4 + w5x * diw5z_dq4) + 0.356_579_999_999_999_95 * dac5x_dq4
-        - dtau6_dq4;
-    let dtau5_dq4: f64 = s6 * dn6x_dq4 + c6 * dn6y_dq4 + didw5z_dq4
-        - (w5y * diw5x_dq4 - iw5x * dw6z_dq4) + 0.00189 * dac5x_dq4;
-    let du4_12_dq4: f64 = t124 + w4x * dw4y_dq4;
-    let du4_13_dq4: f64 = t126 + ddw4y_dq4;
-    let t192: f64 = w4z * dw4y_dq4;
-    let du4_23_dq4: f64 = t192 - ddw4x_dq4;
-    let du4_32_dq4: f64 = ddw4x_dq4 + t192;
-    let dac4x_dq4: f64 = a4y - 0.054 * du4_12_dq4 - 0.092 * du4_13_dq4;
-    let dac4y_dq4: f64 = da4y_dq4 + 0.108 * t125 - 0.092 * du4_23_dq4;
-    let dac4z_dq4: f64 = 0.092 * (2.0 * t125 + 2.0 * w4y * dw4y_dq4)
-        - 0.054 * du4_32_dq4;
-    let didw4x_dq4: f64 = 0.002 * ddw4x_dq4;
-    let didw4y_dq4: f64 = 0.001 * ddw4y_dq4;
+    let t108: f64 = w4z * dw4y_dq4;
     let diw4x_dq4: f64 = 0.002 * w4y;
     let diw4y_dq4: f64 = 0.001 * dw4y_dq4;
-    let df4x_dq4: f64 = c5 * df5x_dq4 - s5 * df5y_dq4 + 1.08 * dac4x_dq4;
-    let df4y_dq4: f64 = df5z_dq4 + 1.08 * dac4y_dq4;
-    let df4z_dq4: f64 = 1.08 * dac4z_dq4 - (s5 * df5x_dq4 + c5 * df5y_dq4);
-    let dn4x_dq4: f64 = c5 * dn5x_dq4 - s5 * dn5y_dq4 + didw4x_dq4 + iw4z * dw4y_dq4
-        - w4z * diw4y_dq4 + 0.09936 * dac4y_dq4 - 0.058_320_000_000_000_004 * dac4z_dq4;
-    let dn4y_dq4: f64 = dtau5_dq4 + didw4y_dq4 + w4z * diw4x_dq4 - t127
-        - 0.09936 * dac4x_dq4;
-    let dtau4_dq4: f64 = w4y * iw4y + w4x * diw4y_dq4
-        - (iw4x * dw4y_dq4 + w4y * diw4x_dq4) + 0.058_320_000_000_000_004 * dac4x_dq4
-        - (s5 * dn5x_dq4 + c5 * dn5y_dq4);
-    let df3x_dq4: f64 = c4 * df4x_dq4 - t130 - (t131 + s4 * df4y_dq4);
-    let df3y_dq4: f64 = t128 + s4 * df4x_dq4 + t129 + c4 * df4y_dq4;
-    let dn3x_dq4: f64 = c4 * dn4x_dq4 - t135 - (t136 + s4 * dn4y_dq4);
-    let dn3y_dq4: f64 = t133 + s4 * dn4x_dq4 + t134 + c4 * dn4y_dq4 - 0.0203 * df4z_dq4;
-    let dn3z_dq4: f64 = dtau4_dq4 + 0.0203 * df3y_dq4;
-    let dn2x_dq4: f64 = dn3y_dq4 + q[2] * df3x_dq4 + 0.154 * df4z_dq4;
-    let dn2y_dq4: f64 = 0.154 * df3y_dq4 - dn3z_dq4;
-    let dz1_dq4: f64 = s2 * dn2x_dq4 + c2 * dn2y_dq4;
-    let t193: f64 = inv_d1 * dir2_33_dq4 / m11;
-    let dl21_dq4: f64 = inv_d1 * dm12_dq4 - m12 * t193;
-    let t194: f64 = t183 - t57 * t193;
-    let dl41_dq4: f64 = inv_d1 * dm14_dq4 - m14 * t193;
-    let dl51_dq4: f64 = inv_d1 * dm15_dq4 - m15 * t193;
-    let dl61_dq4: f64 = -inv_d1 * s2 * n6at3x - m16 * t193;
-    let dd2_dq4: f64 = dir4_11_dq4
-        - (l21 * l21 * dir2_33_dq4 + 2.0 * m11 * l21 * dl21_dq4);
-    let t195: f64 = inv_d2 * dd2_dq4 / d2;
-    let dl32_dq4: f64 = inv_d2
-        * (l21 * t147 * dir2_33_dq4 + m11 * t147 * dl21_dq4 + m11 * l21 * t194 - hr4x)
-        - t148 * t195;
-    let dl42_dq4: f64 = inv_d2
-        * (dm24_dq4
-            - (l21 * l41 * dir2_33_dq4 + m11 * l41 * dl21_dq4 + m11 * l21 * dl41_dq4))
-        - t149 * t195;
-    let dl52_dq4: f64 = inv_d2
-        * (dm25_dq4
-            - (l21 * l51 * dir2_33_dq4 + m11 * l51 * dl21_dq4 + m11 * l21 * dl51_dq4))
-        - t150 * t195;
-    let dl62_dq4: f64 = inv_d2
-        * (n6at3y
-            - (l21 * l61 * dir2_33_dq4 + m11 * l61 * dl21_dq4 + m11 * l21 * dl61_dq4))
-        - t151 * t195;
-    let dd3_dq4: f64 = -(t147 * t147 * dir2_33_dq4 + 2.0 * m11 * t147 * t194)
-        - (l32 * l32 * dd2_dq4 + 2.0 * d2 * l32 * dl32_dq4);
-    let t196: f64 = inv_d3 * dd3_dq4 / d3;
-    let dl43_dq4: f64 = inv_d3
-        * (t147 * l41 * dir2_33_dq4 + m11 * l41 * t194 + m11 * t147 * dl41_dq4
-            - (l32 * l42 * dd2_dq4 + d2 * l42 * dl32_dq4 + d2 * l32 * dl42_dq4))
-        - t152 * t196;
-    let dl53_dq4: f64 = inv_d3
-        * (t147 * l51 * dir2_33_dq4 + m11 * l51 * t194 + m11 * t147 * dl51_dq4
-            - (l32 * l52 * dd2_dq4 + d2 * l52 * dl32_dq4 + d2 * l32 * dl52_dq4))
-        - t153 * t196;
-    let dl63_dq4: f64 = inv_d3
-        * (t147 * l61 * dir2_33_dq4 + m11 * l61 * t194 + m11 * t147 * dl61_dq4
-            - (l32 * l62 * dd2_dq4 + d2 * l62 * dl32_dq4 + d2 * l32 * dl62_dq4))
-        - t154 * t196;
-    let dd4_dq4: f64 = -(l41 * l41 * dir2_33_dq4 + 2.0 * m11 * l41 * dl41_dq4)
-        - (l42 * l42 * dd2_dq4 + 2.0 * d2 * l42 * dl42_dq4)
-        - (l43 * l43 * dd3_dq4 + 2.0 * d3 * l43 * dl43_dq4);
-    let t197: f64 = inv_d4 * dd4_dq4 / d4;
-    let dl54_dq4: f64 = inv_d4
-        * (-(l41 * l51 * dir2_33_dq4 + m11 * l51 * dl41_dq4 + m11 * l41 * dl51_dq4)
-            - (l42 * l52 * dd2_dq4 + d2 * l52 * dl42_dq4 + d2 * l42 * dl52_dq4)
-            - (l43 * l53 * dd3_dq4 + d3 * l53 * dl43_dq4 + d3 * l43 * dl53_dq4))
-        - t155 * t197;
-    let dl64_dq4: f64 = inv_d4
-        * (-(l41 * l61 * dir2_33_dq4 + m11 * l61 * dl41_dq4 + m11 * l41 * dl61_dq4)
-            - (l42 * l62 * dd2_dq4 + d2 * l62 * dl42_dq4 + d2 * l42 * dl62_dq4)
-            - (l43 * l63 * dd3_dq4 + d3 * l63 * dl43_dq4 + d3 * l43 * dl63_dq4))
-        - t156 * t197;
-    let dd5_dq4: f64 = -(l51 * l51 * dir2_33_dq4 + 2.0 * m11 * l51 * dl51_dq4)
-        - (l52 * l52 * dd2_dq4 + 2.0 * d2 * l52 * dl52_dq4)
-        - (l53 * l53 * dd3_dq4 + 2.0 * d3 * l53 * dl53_dq4)
-        - (l54 * l54 * dd4_dq4 + 2.0 * d4 * l54 * dl54_dq4);
-    let t198: f64 = inv_d5 * dd5_dq4 / d5;
-    let dl65_dq4: f64 = inv_d5
-        * (-(l51 * l61 * dir2_33_dq4 + m11 * l61 * dl51_dq4 + m11 * l51 * dl61_dq4)
-            - (l52 * l62 * dd2_dq4 + d2 * l62 * dl52_dq4 + d2 * l52 * dl62_dq4)
-            - (l53 * l63 * dd3_dq4 + d3 * l63 * dl53_dq4 + d3 * l53 * dl63_dq4)
-            - (l54 * l64 * dd4_dq4 + d4 * l64 * dl54_dq4 + d4 * l54 * dl64_dq4))
-        - t157 * t198;
-    let dd6_dq4: f64 = -(l61 * l61 * dir2_33_dq4 + 2.0 * m11 * l61 * dl61_dq4)
-        - (l62 * l62 * dd2_dq4 + 2.0 * d2 * l62 * dl62_dq4)
-        - (l63 * l63 * dd3_dq4 + 2.0 * d3 * l63 * dl63_dq4)
-        - (l64 * l64 * dd4_dq4 + 2.0 * d4 * l64 * dl64_dq4)
-        - (l65 * l65 * dd5_dq4 + 2.0 * d5 * l65 * dl65_dq4);
-    let dz2_dq4: f64 = dn3x_dq4 - q[2] * df3y_dq4 - (z1 * dl21_dq4 + l21 * dz1_dq4);
-    let dz3_dq4: f64 = z1 * t194 + t147 * dz1_dq4 - df4z_dq4
-        - (z2 * dl32_dq4 + l32 * dz2_dq4);
-    let dz4_dq4: f64 = -dtau4_dq4 - (z1 * dl41_dq4 + l41 * dz1_dq4)
-        - (z2 * dl42_dq4 + l42 * dz2_dq4) - (z3 * dl43_dq4 + l43 * dz3_dq4);
-    let dz5_dq4: f64 = -dtau5_dq4 - (z1 * dl51_dq4 + l51 * dz1_dq4)
-        - (z2 * dl52_dq4 + l52 * dz2_dq4) - (z3 * dl53_dq4 + l53 * dz3_dq4)
-        - (z4 * dl54_dq4 + l54 * dz4_dq4);
-    let dz6_dq4: f64 = -dtau6_dq4 - (z1 * dl61_dq4 + l61 * dz1_dq4)
-        - (z2 * dl62_dq4 + l62 * dz2_dq4) - (z3 * dl63_dq4 + l63 * dz3_dq4)
-        - (z4 * dl64_dq4 + l64 * dz4_dq4) - (z5 * dl65_dq4 + l65 * dz5_dq4);
-    let dqdd6_dq4: f64 = dqdd6_dtau6 * dz6_dq4 - z6 * dqdd6_dtau6 * dd6_dq4 / d6;
-    let dqdd5_dq4: f64 = inv_d5 * dz5_dq4 - z5 * t198
-        - (qdd6 * dl65_dq4 + l65 * dqdd6_dq4);
-    let dqdd4_dq4: f64 = inv_d4 * dz4_dq4 - z4 * t197
-        - (qdd5 * dl54_dq4 + l54 * dqdd5_dq4) - (qdd6 * dl64_dq4 + l64 * dqdd6_dq4);
-    let dqdd3_dq4: f64 = inv_d3 * dz3_dq4 - z3 * t196
-        - (qdd4 * dl43_dq4 + l43 * dqdd4_dq4) - (qdd5 * dl53_dq4 + l53 * dqdd5_dq4)
-        - (qdd6 * dl63_dq4 + l63 * dqdd6_dq4);
-    let dqdd2_dq4: f64 = inv_d2 * dz2_dq4 - z2 * t195
-        - (qdd3 * dl32_dq4 + l32 * dqdd3_dq4) - (qdd4 * dl42_dq4 + l42 * dqdd4_dq4)
-        - (qdd5 * dl52_dq4 + l52 * dqdd5_dq4) - (qdd6 * dl62_dq4 + l62 * dqdd6_dq4);
-    let dqdd1_dq4: f64 = inv_d1 * dz1_dq4 - z1 * t193
-        - (qdd2 * dl21_dq4 + l21 * dqdd2_dq4) + qdd3 * t194 + t147 * dqdd3_dq4
-        - (qdd4 * dl41_dq4 + l41 * dqdd4_dq4) - (qdd5 * dl51_dq4 + l51 * dqdd5_dq4)
-        - (qdd6 * dl61_dq4 + l61 * dqdd6_dq4);
-    let dm45_dq5: f64 = t9 - t8;
-    let dir5_11_dq5: f64 = -t15 - t19 + t16 + t20;
-    let dir5_13_dq5: f64 = t23 - t14 - (t13 - t22);
-    let dir5_23_dq5: f64 = t9 - t17;
-    let dir5_33_dq5: f64 = t15 + t19 - t16 - t20;
-    let dn5at3x_dq5: f64 = c4 * m45;
-    let t199: f64 = c4 * dir5_13_dq5;
-    let dir4_13_dq5: f64 = t199 - s4 * dir5_23_dq5;
-    let t200: f64 = s4 * dir5_11_dq5 + c4 * ir5_23;
-    let t201: f64 = s4 * m45;
-    let t202: f64 = s4 * dir5_13_dq5;
-    let dir4_23_dq5: f64 = t202 + c4 * dir5_23_dq5;
-    let dir4_11_dq5: f64 = c4 * (c4 * dir5_11_dq5 - s4 * ir5_23) - s4 * dn5at3x_dq5;
-    let dir4_22_dq5: f64 = s4 * t200 + c4 * t201;
-    let dir3_13_dq5: f64 = -(c4 * t200 - s4 * t201 - t64);
-    let t203: f64 = 0.0406 * f5at3x;
-    let dic3_22_dq5: f64 = dir4_22_dq5 + t203;
-    let dir3_23_dq5: f64 = t63 + t199 - s4 * dm45_dq5;
-    let dic3_33_dq5: f64 = dir5_33_dq5 + t203;
-    let t204: f64 = -2.0 * q[2] * hr5x;
-    let t205: f64 = -0.308 * f5at3x;
-    let dic2_11_dq5: f64 = dic3_22_dq5 + t204 + t205;
-    let dic2_12_dq5: f64 = t68 - dir4_23_dq5;
-    let dic2_13_dq5: f64 = dir3_13_dq5 - t67;
-    let dic2_22_dq5: f64 = dic3_33_dq5 + t205;
-    let dic2_23_dq5: f64 = t66 + dir3_23_dq5 - t65;
-    let dic2_33_dq5: f64 = dir4_11_dq5 + t204;
-    let dm12_dq5: f64 = -s2 * dic2_13_dq5 - c2 * dic2_23_dq5;
-    let dir2_33_dq5: f64 = -s2
-        * (-s2 * dic2_11_dq5 - c2 * (t68 - (t202 + c4 * dm45_dq5)))
-        - c2 * (-s2 * dic2_12_dq5 - c2 * dic2_22_dq5);
-    let dn4at3z_dq5: f64 = dn5at3z_dq4 + dir5_33_dq5;
-    let dn4at2x_dq5: f64 = dir4_23_dq5 - t68;
-    let dn4at2y_dq5: f64 = 0.154 * f5at3x - dn4at3z_dq5;
-    let dm24_dq5: f64 = t65 - dir4_13_dq5;
-    let dm14_dq5: f64 = -s2 * dn4at2x_dq5 - c2 * dn4at2y_dq5;
-    let dn5at3y_dq5: f64 = t201 + 0.016_126_928_999_999_998 * c5;
-    let dn5at3z_dq5: f64 = dm45_dq5 + 0.0203 * df5at3y_dq5;
-    let dn5at2x_dq5: f64 = dn5at3y_dq5 + q[2] * df5at3x_dq5
-        - 0.122_342_219_999_999_99 * c5;
-    let dn5at2y_dq5: f64 = 0.154 * df5at3y_dq5 - dn5at3z_dq5;
-    let dm25_dq5: f64 = q[2] * df5at3y_dq5 - dn5at3x_dq5;
-    let dm15_dq5: f64 = -s2 * dn5at2x_dq5 - c2 * dn5at2y_dq5;
-    let dn6at3x_dq5: f64 = c4 * m46;
-    let dn6at3y_dq5: f64 = s4 * m46;
-    let dm16_dq5: f64 = -s2 * dn6at3y_dq5 - c2 * n6at4x;
-    let dw5y_dq5: f64 = t84 - t83;
-    let da5y_dq5: f64 = t89 - t88;
-    let ddw5x_dq5: f64 = t87 + qd[4] * dw5y_dq5;
-    let ddw5y_dq5: f64 = -t85 - t86 - t90;
+    let dw5y_dq5: f64 = t17 - t16;
     let dw6x_dq5: f64 = c6 * w5y;
     let dw6y_dq5: f64 = -s6 * w5y;
-    let da6x_dq5: f64 = c6 * a5y;
-    let da6y_dq5: f64 = -s6 * a5y;
-    let ddw6x_dq5: f64 = c6 * ddw5x_dq5 + qd[5] * dw6y_dq5;
-    let ddw6y_dq5: f64 = -s6 * ddw5x_dq5 - qd[5] * dw6x_dq5;
-    let du6_13_dq5: f64 = ddw6y_dq5 + w6z * dw6x_dq5 - w6x * dw5y_dq5;
-    let du6_23_dq5: f64 = w6z * dw6y_dq5 - w6y * dw5y_dq5 - ddw6x_dq5;
-    let dac6x_dq5: f64 = da6x_dq5 + 1.554 * du6_13_dq5;
-    let dac6y_dq5: f64 = da6y_dq5 + 1.554 * du6_23_dq5;
-    let dac6z_dq5: f64 = -da5y_dq5
-        - 1.554 * (2.0 * w6x * dw6x_dq5 + 2.0 * w6y * dw6y_dq5);
-    let df6x_dq5: f64 = 0.51 * dac6x_dq5;
-    let df6y_dq5: f64 = 0.51 * dac6y_dq5;
-    let df6z_dq5: f64 = 0.51 * dac6z_dq5;
-    let didw6x_dq5: f64 = 0.013 * ddw6x_dq5;
-    let didw6y_dq5: f64 = 0.013 * ddw6y_dq5;
-    let didw6z_dq5: f64 = -0.0003 * ddw5y_dq5;
     let diw6x_dq5: f64 = 0.013 * dw6x_dq5;
-    let t206: f64 = -0.013 * dw6y_dq5;
-    let t207: f64 = 0.0003 * dw5y_dq5;
-    let dtau6_dq5: f64 = iw6y * dw6x_dq5 - w6x * t206
-        - (iw6x * dw6y_dq5 + w6y * diw6x_dq5) + didw6z_dq5;
-    let dn6x_dq5: f64 = didw6x_dq5 + iw6z * dw6y_dq5 - w6y * t207
-        + (iw6y * dw5y_dq5 + w6z * t206) - 0.79254 * dac6y_dq5;
-    let dn6y_dq5: f64 = didw6y_dq5 + w6z * diw6x_dq5 - iw6x * dw5y_dq5
-        - (iw6z * dw6x_dq5 - w6x * t207) + 0.79254 * dac6x_dq5;
-    let du5_12_dq5: f64 = t111 + w5x * dw5y_dq5;
-    let du5_13_dq5: f64 = t113 + ddw5y_dq5;
-    let t208: f64 = w5z * dw5y_dq5;
-    let du5_23_dq5: f64 = t208 - ddw5x_dq5;
-    let du5_32_dq5: f64 = ddw5x_dq5 + t208;
-    let dac5x_dq5: f64 = a5y - 0.003 * du5_12_dq5 + 0.566 * du5_13_dq5;
-    let dac5y_dq5: f64 = da5y_dq5 + 0.006 * t112 + 0.566 * du5_23_dq5;
-    let dac5z_dq5: f64 = -0.003 * du5_32_dq5
-        - 0.566 * (2.0 * t112 + 2.0 * w5y * dw5y_dq5);
-    let didw5x_dq5: f64 = 0.003 * ddw5x_dq5;
+    let t109: f64 = -0.013 * dw6y_dq5;
+    let t110: f64 = 0.0003 * dw5y_dq5;
+    let t111: f64 = w5z * dw5y_dq5;
     let diw5x_dq5: f64 = 0.003 * w5y;
-    let df5x_dq5: f64 = c6 * df6x_dq5 - s6 * df6y_dq5 + 0.63 * dac5x_dq5;
-    let df5y_dq5: f64 = 0.63 * dac5y_dq5 - df6z_dq5;
-    let df5z_dq5: f64 = s6 * df6x_dq5 + c6 * df6y_dq5 + 0.63 * dac5z_dq5;
-    let dn5x_dq5: f64 = c6 * dn6x_dq5 - s6 * dn6y_dq5 + didw5x_dq5 + iw5z * dw5y_dq5
-        - 0.00189 * dac5z_dq5 - 0.356_579_999_999_999_95 * dac5y_dq5;
-    let dn5y_dq5: f64 = w5z * diw5x_dq5 - t114 + 0.356_579_999_999_999_95 * dac5x_dq5
-        - dtau6_dq5;
-    let dtau5_dq5: f64 = s6 * dn6x_dq5 + c6 * dn6y_dq5 + 0.00189 * dac5x_dq5
-        - (iw5x * dw5y_dq5 + w5y * diw5x_dq5);
-    let df4x_dq5: f64 = c5 * df5x_dq5 - t117 - (t118 + s5 * df5y_dq5);
-    let t209: f64 = t115 + s5 * df5x_dq5 + t116 + c5 * df5y_dq5;
-    let dn4x_dq5: f64 = c5 * dn5x_dq5 - t121 - (t122 + s5 * dn5y_dq5);
-    let dtau4_dq5: f64 = -(t119 + s5 * dn5x_dq5 + t120 + c5 * dn5y_dq5);
-    let df3x_dq5: f64 = c4 * df4x_dq5 - s4 * df5z_dq5;
-    let df3y_dq5: f64 = s4 * df4x_dq5 + c4 * df5z_dq5;
-    let dn3x_dq5: f64 = c4 * dn4x_dq5 - s4 * dtau5_dq5;
-    let dn3y_dq5: f64 = s4 * dn4x_dq5 + c4 * dtau5_dq5 + 0.0203 * t209;
-    let dn3z_dq5: f64 = dtau4_dq5 + 0.0203 * df3y_dq5;
-    let dn2x_dq5: f64 = dn3y_dq5 + q[2] * df3x_dq5 - 0.154 * t209;
-    let dn2y_dq5: f64 = 0.154 * df3y_dq5 - dn3z_dq5;
-    let dz1_dq5: f64 = s2 * dn2x_dq5 + c2 * dn2y_dq5;
-    let t210: f64 = inv_d1 * dir2_33_dq5 / m11;
-    let dl21_dq5: f64 = inv_d1 * dm12_dq5 - m12 * t210;
-    let t211: f64 = t184 - t57 * t210;
-    let dl41_dq5: f64 = inv_d1 * dm14_dq5 - m14 * t210;
-    let dl51_dq5: f64 = inv_d1 * dm15_dq5 - m15 * t210;
-    let dl61_dq5: f64 = inv_d1 * dm16_dq5 - m16 * t210;
-    let dd2_dq5: f64 = dic2_33_dq5
-        - (l21 * l21 * dir2_33_dq5 + 2.0 * m11 * l21 * dl21_dq5);
-    let t212: f64 = inv_d2 * dd2_dq5 / d2;
-    let dl32_dq5: f64 = inv_d2
-        * (l21 * t147 * dir2_33_dq5 + m11 * t147 * dl21_dq5 + m11 * l21 * t211 - f5at3y)
-        - t148 * t212;
-    let dl42_dq5: f64 = inv_d2
-        * (dm24_dq5
-            - (l21 * l41 * dir2_33_dq5 + m11 * l41 * dl21_dq5 + m11 * l21 * dl41_dq5))
-        - t149 * t212;
-    let dl52_dq5: f64 = inv_d2
-        * (dm25_dq5
-            - (l21 * l51 * dir2_33_dq5 + m11 * l51 * dl21_dq5 + m11 * l21 * dl51_dq5))
-        - t150 * t212;
-    let dl62_dq5: f64 = inv_d2
-        * (-dn6at3x_dq5
-            - (l21 * l61 * dir2_33_dq5 + m11 * l61 * dl21_dq5 + m11 * l21 * dl61_dq5))
-        - t151 * t212;
-    let dd3_dq5: f64 = -(t147 * t147 * dir2_33_dq5 + 2.0 * m11 * t147 * t211)
-        - (l32 * l32 * dd2_dq5 + 2.0 * d2 * l32 * dl32_dq5);
-    let t213: f64 = inv_d3 * dd3_dq5 / d3;
-    let dl43_dq5: f64 = inv_d3
-        * (t147 * l41 * dir2_33_dq5 + m11 * l41 * t211 + m11 * t147 * dl41_dq5
-            - (l32 * l42 * dd2_dq5 + d2 * l42 * dl32_dq5 + d2 * l32 * dl42_dq5))
-        - t152 * t213;
-    let dl53_dq5: f64 = inv_d3
-        * (t147 * l51 * dir2_33_dq5 + m11 * l51 * t211 + m11 * t147 * dl51_dq5 - hr5z
-            - (l32 * l52 * dd2_dq5 + d2 * l52 * dl32_dq5 + d2 * l32 * dl52_dq5))
-        - t153 * t213;
-    let dl63_dq5: f64 = inv_d3
-        * (t147 * l61 * dir2_33_dq5 + m11 * l61 * t211 + m11 * t147 * dl61_dq5
-            - (l32 * l62 * dd2_dq5 + d2 * l62 * dl32_dq5 + d2 * l32 * dl62_dq5))
-        - t154 * t213;
-    let dd4_dq5: f64 = dir5_33_dq5
-        - (l41 * l41 * dir2_33_dq5 + 2.0 * m11 * l41 * dl41_dq5)
-        - (l42 * l42 * dd2_dq5 + 2.0 * d2 * l42 * dl42_dq5)
-        - (l43 * l43 * dd3_dq5 + 2.0 * d3 * l43 * dl43_dq5);
-    let t214: f64 = inv_d4 * dd4_dq5 / d4;
-    let dl54_dq5: f64 = inv_d4
-        * (dm45_dq5
-            - (l41 * l51 * dir2_33_dq5 + m11 * l51 * dl41_dq5 + m11 * l41 * dl51_dq5)
-            - (l42 * l52 * dd2_dq5 + d2 * l52 * dl42_dq5 + d2 * l42 * dl52_dq5)
-            - (l43 * l53 * dd3_dq5 + d3 * l53 * dl43_dq5 + d3 * l43 * dl53_dq5))
-        - t155 * t214;
-    let dl64_dq5: f64 = inv_d4
-        * (-n6at4x
-            - (l41 * l61 * dir2_33_dq5 + m11 * l61 * dl41_dq5 + m11 * l41 * dl61_dq5)
-            - (l42 * l62 * dd2_dq5 + d2 * l62 * dl42_dq5 + d2 * l42 * dl62_dq5)
-            - (l43 * l63 * dd3_dq5 + d3 * l63 * dl43_dq5 + d3 * l43 * dl63_dq5))
-        - t156 * t214;
-    let dd5_dq5: f64 = -(l51 * l51 * dir2_33_dq5 + 2.0 * m11 * l51 * dl51_dq5)
-        - (l52 * l52 * dd2_dq5 + 2.0 * d2 * l52 * dl52_dq5)
-        - (l53 * l53 * dd3_dq5 + 2.0 * d3 * l53 * dl53_dq5)
-        - (l54 * l54 * dd4_dq5 + 2.0 * d4 * l54 * dl54_dq5);
-    let t215: f64 = inv_d5 * dd5_dq5 / d5;
-    let dl65_dq5: f64 = inv_d5
-        * (-(l51 * l61 * dir2_33_dq5 + m11 * l61 * dl51_dq5 + m11 * l51 * dl61_dq5)
-            - (l52 * l62 * dd2_dq5 + d2 * l62 * dl52_dq5 + d2 * l52 * dl62_dq5)
-            - (l53 * l63 * dd3_dq5 + d3 * l63 * dl53_dq5 + d3 * l53 * dl63_dq5)
-            - (l54 * l64 * dd4_dq5 + d4 * l64 * dl54_dq5 + d4 * l54 * dl64_dq5))
-        - t157 * t215;
-    let dd6_dq5: f64 = -(l61 * l61 * dir2_33_dq5 + 2.0 * m11 * l61 * dl61_dq5)
-        - (l62 * l62 * dd2_dq5 + 2.0 * d2 * l62 * dl62_dq5)
-        - (l63 * l63 * dd3_dq5 + 2.0 * d3 * l63 * dl63_dq5)
-        - (l64 * l64 * dd4_dq5 + 2.0 * d4 * l64 * dl64_dq5)
-        - (l65 * l65 * dd5_dq5 + 2.0 * d5 * l65 * dl65_dq5);
-    let dz2_dq5: f64 = dn3x_dq5 - q[2] * df3y_dq5 - (z1 * dl21_dq5 + l21 * dz1_dq5);
-    let dz3_dq5: f64 = t209 + z1 * t211 + t147 * dz1_dq5
-        - (z2 * dl32_dq5 + l32 * dz2_dq5);
-    let dz4_dq5: f64 = -dtau4_dq5 - (z1 * dl41_dq5 + l41 * dz1_dq5)
-        - (z2 * dl42_dq5 + l42 * dz2_dq5) - (z3 * dl43_dq5 + l43 * dz3_dq5);
-    let dz5_dq5: f64 = -dtau5_dq5 - (z1 * dl51_dq5 + l51 * dz1_dq5)
-        - (z2 * dl52_dq5 + l52 * dz2_dq5) - (z3 * dl53_dq5 + l53 * dz3_dq5)
-        - (z4 * dl54_dq5 + l54 * dz4_dq5);
-    let dz6_dq5: f64 = -dtau6_dq5 - (z1 * dl61_dq5 + l61 * dz1_dq5)
-        - (z2 * dl62_dq5 + l62 * dz2_dq5) - (z3 * dl63_dq5 + l63 * dz3_dq5)
-        - (z4 * dl64_dq5 + l64 * dz4_dq5) - (z5 * dl65_dq5 + l65 * dz5_dq5);
-    let dqdd6_dq5: f64 = dqdd6_dtau6 * dz6_dq5 - z6 * dqdd6_dtau6 * dd6_dq5 / d6;
-    let dqdd5_dq5: f64 = inv_d5 * dz5_dq5 - z5 * t215
-        - (qdd6 * dl65_dq5 + l65 * dqdd6_dq5);
-    let dqdd4_dq5: f64 = inv_d4 * dz4_dq5 - z4 * t214
-        - (qdd5 * dl54_dq5 + l54 * dqdd5_dq5) - (qdd6 * dl64_dq5 + l64 * dqdd6_dq5);
-    let dqdd3_dq5: f64 = inv_d3 * dz3_dq5 - z3 * t213
-        - (qdd4 * dl43_dq5 + l43 * dqdd4_dq5) - (qdd5 * dl53_dq5 + l53 * dqdd5_dq5)
-        - (qdd6 * dl63_dq5 + l63 * dqdd6_dq5);
-    let dqdd2_dq5: f64 = inv_d2 * dz2_dq5 - z2 * t212
-        - (qdd3 * dl32_dq5 + l32 * dqdd3_dq5) - (qdd4 * dl42_dq5 + l42 * dqdd4_dq5)
-        - (qdd5 * dl52_dq5 + l52 * dqdd5_dq5) - (qdd6 * dl62_dq5 + l62 * dqdd6_dq5);
-    let dqdd1_dq5: f64 = inv_d1 * dz1_dq5 - z1 * t210
-        - (qdd2 * dl21_dq5 + l21 * dqdd2_dq5) + qdd3 * t211 + t147 * dqdd3_dq5
-        - (qdd4 * dl41_dq5 + l41 * dqdd4_dq5) - (qdd5 * dl51_dq5 + l51 * dqdd5_dq5)
-        - (qdd6 * dl61_dq5 + l61 * dqdd6_dq5);
-    let dw6y_dq6: f64 = -t91 - t92;
-    let da6y_dq6: f64 = -t96 - t97;
-    let ddw6x_dq6: f64 = t95 + qd[5] * dw6y_dq6;
-    let ddw6y_dq6: f64 = -t93 - t94 - t98;
-    let du6_13_dq6: f64 = t99 + ddw6y_dq6;
-    let du6_23_dq6: f64 = w6z * dw6y_dq6 - ddw6x_dq6;
-    let dac6x_dq6: f64 = a6y + 1.554 * du6_13_dq6;
-    let dac6y_dq6: f64 = da6y_dq6 + 1.554 * du6_23_dq6;
-    let df6x_dq6: f64 = 0.51 * dac6x_dq6;
-    let df6y_dq6: f64 = 0.51 * dac6y_dq6;
-    let df5y_dq6: f64 = 0.79254 * (2.0 * w6x * w6y + 2.0 * w6y * dw6y_dq6);
-    let didw6x_dq6: f64 = 0.013 * ddw6x_dq6;
-    let didw6y_dq6: f64 = 0.013 * ddw6y_dq6;
+    let dw6y_dq6: f64 = -t20 - t21;
     let diw6y_dq6: f64 = 0.013 * dw6y_dq6;
-    let t216: f64 = w6y * iw6y;
-    let dtau6_dq6: f64 = t216 + w6x * diw6y_dq6 - (t216 + iw6x * dw6y_dq6);
-    let dn6x_dq6: f64 = didw6x_dq6 + iw6z * dw6y_dq6 - w6z * diw6y_dq6
-        - 0.79254 * dac6y_dq6;
-    let dn6y_dq6: f64 = didw6y_dq6 + t101 - t100 + 0.79254 * dac6x_dq6;
-    let df5x_dq6: f64 = c6 * df6x_dq6 - t104 - (t105 + s6 * df6y_dq6);
-    let df5z_dq6: f64 = t102 + s6 * df6x_dq6 + t103 + c6 * df6y_dq6;
-    let dn5x_dq6: f64 = c6 * dn6x_dq6 - t108 - (t109 + s6 * dn6y_dq6);
-    let dtau5_dq6: f64 = t106 + s6 * dn6x_dq6 + t107 + c6 * dn6y_dq6;
-    let df4x_dq6: f64 = c5 * df5x_dq6 - s5 * df5y_dq6;
-    let t217: f64 = s5 * df5x_dq6 + c5 * df5y_dq6;
-    let dn4x_dq6: f64 = c5 * dn5x_dq6 + s5 * dtau6_dq6;
-    let dtau4_dq6: f64 = -(s5 * dn5x_dq6 - c5 * dtau6_dq6);
-    let df3x_dq6: f64 = c4 * df4x_dq6 - s4 * df5z_dq6;
-    let df3y_dq6: f64 = s4 * df4x_dq6 + c4 * df5z_dq6;
-    let dn3x_dq6: f64 = c4 * dn4x_dq6 - s4 * dtau5_dq6;
-    let dn3y_dq6: f64 = s4 * dn4x_dq6 + c4 * dtau5_dq6 + 0.0203 * t217;
-    let dn3z_dq6: f64 = dtau4_dq6 + 0.0203 * df3y_dq6;
-    let dn2x_dq6: f64 = dn3y_dq6 + q[2] * df3x_dq6 - 0.154 * t217;
-    let dn2y_dq6: f64 = 0.154 * df3y_dq6 - dn3z_dq6;
-    let dz1_dq6: f64 = s2 * dn2x_dq6 + c2 * dn2y_dq6;
-    let dz2_dq6: f64 = dn3x_dq6 - q[2] * df3y_dq6 - l21 * dz1_dq6;
-    let dz3_dq6: f64 = t217 + t147 * dz1_dq6 - l32 * dz2_dq6;
-    let dz4_dq6: f64 = -dtau4_dq6 - l41 * dz1_dq6 - l42 * dz2_dq6 - l43 * dz3_dq6;
-    let dz5_dq6: f64 = -dtau5_dq6 - l51 * dz1_dq6 - l52 * dz2_dq6 - l53 * dz3_dq6
-        - l54 * dz4_dq6;
-    let dz6_dq6: f64 = -dtau6_dq6 - l61 * dz1_dq6 - l62 * dz2_dq6 - l63 * dz3_dq6
-        - l64 * dz4_dq6 - l65 * dz5_dq6;
-    let dqdd6_dq6: f64 = dqdd6_dtau6 * dz6_dq6;
-    let dqdd5_dq6: f64 = inv_d5 * dz5_dq6 - l65 * dqdd6_dq6;
-    let dqdd4_dq6: f64 = inv_d4 * dz4_dq6 - l54 * dqdd5_dq6 - l64 * dqdd6_dq6;
-    let dqdd3_dq6: f64 = inv_d3 * dz3_dq6 - l43 * dqdd4_dq6 - l53 * dqdd5_dq6
-        - l63 * dqdd6_dq6;
-    let dqdd2_dq6: f64 = inv_d2 * dz2_dq6 - l32 * dqdd3_dq6 - l42 * dqdd4_dq6
-        - l52 * dqdd5_dq6 - l62 * dqdd6_dq6;
-    let dqdd1_dq6: f64 = inv_d1 * dz1_dq6 - l21 * dqdd2_dq6 + t147 * dqdd3_dq6
-        - l41 * dqdd4_dq6 - l51 * dqdd5_dq6 - l61 * dqdd6_dq6;
+    let t112: f64 = w6y * iw6y;
+    let dtau6_dq6: f64 = t112 + w6x * diw6y_dq6 - (t112 + iw6x * dw6y_dq6);
+    let t113: f64 = 0.79254 * (2.0 * w6x * w6y + 2.0 * w6y * dw6y_dq6);
     let dddw2y_dq2_dqd1: f64 = c2 * qd[1];
     let ddw2y_dqd1: f64 = s2 * qd[1];
-    let t218: f64 = s2 * ddw2y_dqd2;
-    let t219: f64 = 2.0 * t218;
+    let t114: f64 = s2 * ddw2y_dqd2;
+    let t115: f64 = 2.0 * t114;
     let du2_12_dqd1: f64 = s2 * w3z + c2 * ddw2y_dqd2;
-    let t220: f64 = t219 + 2.0 * c2 * w3z;
-    let da3y_dqd1: f64 = -q[2] * du2_12_dqd1;
-    let da3z_dqd1: f64 = -q[2] * t219;
-    let da3x_dqd1: f64 = 0.154 * t220 - q[2] * 2.0 * dddw2y_dq2_dqd1 - s2 * da3y_dqd2;
-    let t221: f64 = -0.0203 * t220;
-    let t222: f64 = da3x_dqd1 + t221;
-    let t223: f64 = s2 * s4;
-    let t224: f64 = s2 * c4;
-    let da4x_dqd1: f64 = c4 * t222 + s4 * da3y_dqd1;
-    let da4y_dqd1: f64 = c4 * da3y_dqd1 - s4 * t222;
-    let ddw4x_dqd1: f64 = -s4 * dddw2y_dq2_dqd1 - qd[3] * t224;
-    let ddw4y_dqd1: f64 = qd[3] * t223 - c4 * dddw2y_dq2_dqd1;
-    let dw5x_dqd1: f64 = -c5 * t223 - c2 * s5;
-    let dw5y_dqd1: f64 = s5 * t223 - c2 * c5;
-    let da5x_dqd1: f64 = c5 * da4x_dqd1 - s5 * da3z_dqd1;
-    let da5y_dqd1: f64 = -s5 * da4x_dqd1 - c5 * da3z_dqd1;
-    let ddw5x_dqd1: f64 = c5 * ddw4x_dqd1 + s5 * ddw2y_dqd1 + qd[4] * dw5y_dqd1;
-    let ddw5y_dqd1: f64 = c5 * ddw2y_dqd1 - s5 * ddw4x_dqd1 - qd[4] * dw5x_dqd1;
-    let dw6x_dqd1: f64 = c6 * dw5x_dqd1 - s6 * t224;
-    let dw6y_dqd1: f64 = -s6 * dw5x_dqd1 - c6 * t224;
-    let da6x_dqd1: f64 = c6 * da5x_dqd1 + s6 * da4y_dqd1;
-    let da6y_dqd1: f64 = c6 * da4y_dqd1 - s6 * da5x_dqd1;
-    let ddw6x_dqd1: f64 = c6 * ddw5x_dqd1 + s6 * ddw4y_dqd1 + qd[5] * dw6y_dqd1;
-    let ddw6y_dqd1: f64 = c6 * ddw4y_dqd1 - s6 * ddw5x_dqd1 - qd[5] * dw6x_dqd1;
-    let du6_13_dqd1: f64 = ddw6y_dqd1 + w6z * dw6x_dqd1 - w6x * dw5y_dqd1;
-    let du6_23_dqd1: f64 = w6z * dw6y_dqd1 - w6y * dw5y_dqd1 - ddw6x_dqd1;
-    let dac6x_dqd1: f64 = da6x_dqd1 + 1.554 * du6_13_dqd1;
-    let dac6y_dqd1: f64 = da6y_dqd1 + 1.554 * du6_23_dqd1;
-    let dac6z_dqd1: f64 = -da5y_dqd1
-        - 1.554 * (2.0 * w6x * dw6x_dqd1 + 2.0 * w6y * dw6y_dqd1);
-    let df6x_dqd1: f64 = 0.51 * dac6x_dqd1;
-    let df6y_dqd1: f64 = 0.51 * dac6y_dqd1;
-    let df6z_dqd1: f64 = 0.51 * dac6z_dqd1;
-    let didw6x_dqd1: f64 = 0.013 * ddw6x_dqd1;
-    let didw6y_dqd1: f64 = 0.013 * ddw6y_dqd1;
-    let didw6z_dqd1: f64 = -0.0003 * ddw5y_dqd1;
+    let t116: f64 = t115 + 2.0 * c2 * w3z;
+    let da4z_dqd1: f64 = -q[2] * t115;
+    let t117: f64 = -0.0203 * t116;
+    let t118: f64 = s2 * s4;
+    let t119: f64 = s2 * c4;
+    let dw5x_dqd1: f64 = -c5 * t118 - c2 * s5;
+    let dw5y_dqd1: f64 = s5 * t118 - c2 * c5;
+    let dw6x_dqd1: f64 = c6 * dw5x_dqd1 - s6 * t119;
+    let dw6y_dqd1: f64 = -s6 * dw5x_dqd1 - c6 * t119;
     let diw6x_dqd1: f64 = 0.013 * dw6x_dqd1;
     let diw6y_dqd1: f64 = 0.013 * dw6y_dqd1;
-    let t225: f64 = 0.0003 * dw5y_dqd1;
-    let dtau6_dqd1: f64 = iw6y * dw6x_dqd1 + w6x * diw6y_dqd1
-        - (iw6x * dw6y_dqd1 + w6y * diw6x_dqd1) + didw6z_dqd1;
-    let dn6x_dqd1: f64 = didw6x_dqd1 + iw6z * dw6y_dqd1 - w6y * t225
-        - (w6z * diw6y_dqd1 - iw6y * dw5y_dqd1) - 0.79254 * dac6y_dqd1;
-    let dn6y_dqd1: f64 = didw6y_dqd1 + w6z * diw6x_dqd1 - iw6x * dw5y_dqd1
-        - (iw6z * dw6x_dqd1 - w6x * t225) + 0.79254 * dac6x_dqd1;
-    let t226: f64 = 2.0 * w5x * dw5x_dqd1;
-    let du5_12_dqd1: f64 = w5y * dw5x_dqd1 + w5x * dw5y_dqd1 - ddw4y_dqd1;
-    let du5_13_dqd1: f64 = ddw5y_dqd1 + w5z * dw5x_dqd1 - w5x * t224;
-    let t227: f64 = w5z * dw5y_dqd1 - w5y * t224;
-    let du5_23_dqd1: f64 = t227 - ddw5x_dqd1;
-    let du5_32_dqd1: f64 = ddw5x_dqd1 + t227;
-    let dac5x_dqd1: f64 = da5x_dqd1 - 0.003 * du5_12_dqd1 + 0.566 * du5_13_dqd1;
-    let dac5y_dqd1: f64 = da5y_dqd1 + 0.003 * (t226 - 2.0 * w5z * t224)
-        + 0.566 * du5_23_dqd1;
-    let dac5z_dqd1: f64 = da4y_dqd1 - 0.003 * du5_32_dqd1
-        - 0.566 * (t226 + 2.0 * w5y * dw5y_dqd1);
-    let didw5x_dqd1: f64 = 0.003 * ddw5x_dqd1;
-    let didw5z_dqd1: f64 = 0.0004 * ddw4y_dqd1;
+    let t120: f64 = 0.0003 * dw5y_dqd1;
+    let t121: f64 = 2.0 * w5x * dw5x_dqd1;
+    let t122: f64 = w5z * dw5y_dqd1 - w5y * t119;
     let diw5x_dqd1: f64 = 0.003 * dw5x_dqd1;
-    let t228: f64 = 0.0004 * t224;
-    let df5x_dqd1: f64 = c6 * df6x_dqd1 - s6 * df6y_dqd1 + 0.63 * dac5x_dqd1;
-    let df5y_dqd1: f64 = 0.63 * dac5y_dqd1 - df6z_dqd1;
-    let df5z_dqd1: f64 = s6 * df6x_dqd1 + c6 * df6y_dqd1 + 0.63 * dac5z_dqd1;
-    let dn5x_dqd1: f64 = c6 * dn6x_dqd1 - s6 * dn6y_dqd1 + didw5x_dqd1 + iw5z * dw5y_dqd1
-        - w5y * t228 - 0.00189 * dac5z_dqd1 - 0.356_579_999_999_999_95 * dac5y_dqd1;
-    let dn5y_dqd1: f64 = w5z * diw5x_dqd1 - iw5x * t224 - (iw5z * dw5x_dqd1 - w5x * t228)
-        + 0.356_579_999_999_999_95 * dac5x_dqd1 - dtau6_dqd1;
-    let dtau5_dqd1: f64 = s6 * dn6x_dqd1 + c6 * dn6y_dqd1 + didw5z_dqd1
-        - (iw5x * dw5y_dqd1 + w5y * diw5x_dqd1) + 0.00189 * dac5x_dqd1;
-    let t229: f64 = -2.0 * w4x * t223;
-    let du4_12_dqd1: f64 = ddw2y_dqd1 - w4y * t223 - w4x * t224;
-    let du4_13_dqd1: f64 = ddw4y_dqd1 + c2 * w4x - w4z * t223;
-    let t230: f64 = c2 * w4y - w4z * t224;
-    let du4_23_dqd1: f64 = t230 - ddw4x_dqd1;
-    let du4_32_dqd1: f64 = ddw4x_dqd1 + t230;
-    let dac4x_dqd1: f64 = da4x_dqd1 - 0.054 * du4_12_dqd1 - 0.092 * du4_13_dqd1;
-    let dac4y_dqd1: f64 = da4y_dqd1 + 0.054 * (t229 + 2.0 * c2 * w4z)
-        - 0.092 * du4_23_dqd1;
-    let dac4z_dqd1: f64 = da3z_dqd1 + 0.092 * (t229 - 2.0 * w4y * t224)
-        - 0.054 * du4_32_dqd1;
-    let didw4x_dqd1: f64 = 0.002 * ddw4x_dqd1;
-    let didw4y_dqd1: f64 = 0.001 * ddw4y_dqd1;
-    let didw4z_dqd1: f64 = -0.001 * ddw2y_dqd1;
-    let t231: f64 = 0.002 * t223;
-    let t232: f64 = 0.001 * t224;
+    let t123: f64 = 0.0004 * t119;
+    let t124: f64 = -2.0 * w4x * t118;
+    let t125: f64 = c2 * w4y - w4z * t119;
+    let t126: f64 = 0.002 * t118;
+    let t127: f64 = 0.001 * t119;
     let diw4z_dqd1: f64 = 0.001 * c2;
-    let df4x_dqd1: f64 = c5 * df5x_dqd1 - s5 * df5y_dqd1 + 1.08 * dac4x_dqd1;
-    let df4y_dqd1: f64 = df5z_dqd1 + 1.08 * dac4y_dqd1;
-    let df4z_dqd1: f64 = 1.08 * dac4z_dqd1 - (s5 * df5x_dqd1 + c5 * df5y_dqd1);
-    let dn4x_dqd1: f64 = c5 * dn5x_dqd1 - s5 * dn5y_dqd1 + didw4x_dqd1 + w4y * diw4z_dqd1
-        - iw4z * t224 - (c2 * iw4y - w4z * t232) + 0.09936 * dac4y_dqd1
-        - 0.058_320_000_000_000_004 * dac4z_dqd1;
-    let dn4y_dqd1: f64 = dtau5_dqd1 + didw4y_dqd1 + c2 * iw4x - w4z * t231
-        - (w4x * diw4z_dqd1 - iw4z * t223) - 0.09936 * dac4x_dqd1;
-    let dtau4_dqd1: f64 = -iw4y * t223 - w4x * t232 + (iw4x * t224 + w4y * t231)
-        + didw4z_dqd1 + 0.058_320_000_000_000_004 * dac4x_dqd1
-        - (s5 * dn5x_dqd1 + c5 * dn5y_dqd1);
-    let t233: f64 = s4 * df4x_dqd1 + c4 * df4y_dqd1;
-    let dac3x_dqd1: f64 = da3x_dqd1 + t221 + 12.894 * dddw2y_dq2_dqd1;
-    let dac3y_dqd1: f64 = da3y_dqd1 + 6.447 * du2_12_dqd1;
-    let dac3z_dqd1: f64 = da3z_dqd1 + 12.894 * t218;
-    let didw3y_dqd1: f64 = -2.51 * dddw2y_dq2_dqd1;
-    let didw3z_dqd1: f64 = -0.006 * ddw2y_dqd1;
-    let t234: f64 = 2.51 * s2;
+    let t128: f64 = 2.51 * s2;
     let diw3z_dqd1: f64 = 0.006 * c2;
-    let df3x_dqd1: f64 = c4 * df4x_dqd1 - s4 * df4y_dqd1 + 4.25 * dac3x_dqd1;
-    let df3y_dqd1: f64 = t233 + 4.25 * dac3y_dqd1;
-    let dtau3_dqd1: f64 = df4z_dqd1 + 4.25 * dac3z_dqd1;
-    let dn3x_dqd1: f64 = c4 * dn4x_dqd1 - s4 * dn4y_dqd1 + c2 * t138 + w3z * t234
-        - (s2 * iw3z + ddw2y_dqd2 * diw3z_dqd1) + 27.39975 * dac3y_dqd1;
-    let dn3y_dqd1: f64 = s4 * dn4x_dqd1 + c4 * dn4y_dqd1 - 0.0203 * df4z_dqd1
-        + qd[1] * diw3z_dqd1 - c2 * t137 + didw3y_dqd1 - 27.39975 * dac3x_dqd1
-        - 0.086_274_999_999_999_99 * dac3z_dqd1;
-    let dn3z_dqd1: f64 = dtau4_dqd1 + 0.0203 * t233 + qd[1] * t234 - s2 * t137
-        + didw3z_dqd1 + 0.086_274_999_999_999_99 * dac3y_dqd1;
-    let didw2x_dqd1: f64 = -0.108 * dddw2y_dq2_dqd1;
-    let didw2y_dqd1: f64 = 0.1 * ddw2y_dqd1;
-    let t235: f64 = 0.108 * s2;
-    let t236: f64 = 0.1 * c2;
-    let dn2x_dqd1: f64 = dn3y_dqd1 + q[2] * df3x_dqd1 + 0.154 * dtau3_dqd1 + qd[1] * t236
-        - c2 * iw2z + didw2x_dqd1;
-    let dn2y_dqd1: f64 = 0.154 * df3y_dqd1 - dn3z_dqd1 + didw2y_dqd1 + s2 * iw2z
-        - qd[1] * t235;
-    let dtau2_dqd1: f64 = s2 * t142 + ddw2y_dqd2 * t236 - (c2 * t141 + w3z * t235)
-        - (dn3x_dqd1 - q[2] * df3y_dqd1);
-    let dz1_dqd1: f64 = s2 * dn2x_dqd1 + c2 * dn2y_dqd1;
-    let dz2_dqd1: f64 = -dtau2_dqd1 - l21 * dz1_dqd1;
-    let dz3_dqd1: f64 = t147 * dz1_dqd1 - dtau3_dqd1 - l32 * dz2_dqd1;
-    let dz4_dqd1: f64 = -dtau4_dqd1 - l41 * dz1_dqd1 - l42 * dz2_dqd1 - l43 * dz3_dqd1;
-    let dz5_dqd1: f64 = -dtau5_dqd1 - l51 * dz1_dqd1 - l52 * dz2_dqd1 - l53 * dz3_dqd1
-        - l54 * dz4_dqd1;
-    let dz6_dqd1: f64 = -dtau6_dqd1 - l61 * dz1_dqd1 - l62 * dz2_dqd1 - l63 * dz3_dqd1
-        - l64 * dz4_dqd1 - l65 * dz5_dqd1;
-    let dqdd6_dqd1: f64 = dqdd6_dtau6 * dz6_dqd1;
-    let dqdd5_dqd1: f64 = inv_d5 * dz5_dqd1 - l65 * dqdd6_dqd1;
-    let dqdd4_dqd1: f64 = inv_d4 * dz4_dqd1 - l54 * dqdd5_dqd1 - l64 * dqdd6_dqd1;
-    let dqdd3_dqd1: f64 = inv_d3 * dz3_dqd1 - l43 * dqdd4_dqd1 - l53 * dqdd5_dqd1
-        - l63 * dqdd6_dqd1;
-    let dqdd2_dqd1: f64 = inv_d2 * dz2_dqd1 - l32 * dqdd3_dqd1 - l42 * dqdd4_dqd1
-        - l52 * dqdd5_dqd1 - l62 * dqdd6_dqd1;
-    let dqdd1_dqd1: f64 = inv_d1 * dz1_dqd1 - l21 * dqdd2_dqd1 + t147 * dqdd3_dqd1
-        - l41 * dqdd4_dqd1 - l51 * dqdd5_dqd1 - l61 * dqdd6_dqd1;
-    let da3y_dqd3: f64 = 2.0 * qd[1];
-    let da3x_dqd2: f64 = -q[2] * 2.0 * w3z;
-    let da3z_dqd2: f64 = -q[2] * da3y_dqd3;
-    let da4x_dqd2: f64 = c4 * da3x_dqd2 + s4 * da3y_dqd2;
-    let da4y_dqd2: f64 = c4 * da3y_dqd2 - s4 * da3x_dqd2;
-    let ddw4x_dqd2: f64 = dw4x_dq2 + s4 * qd[3];
-    let ddw4y_dqd2: f64 = dw4y_dq2 + c4 * qd[3];
-    let t237: f64 = c4 * c5;
+    let t129: f64 = 0.108 * s2;
+    let t130: f64 = 0.1 * c2;
+    let t131: f64 = q[2] * du2_12_dqd1;
+    let t132: f64 = 0.154 * t116 - q[2] * 2.0 * dddw2y_dq2_dqd1 - s2 * t7;
+    let t133: f64 = t117 + t132;
+    let t134: f64 = c4 * t133 - s4 * t131;
+    let da5z_dqd1: f64 = -s4 * t133 - c4 * t131;
+    let t135: f64 = -qd[3] * t119 - s4 * dddw2y_dq2_dqd1;
+    let ddw5z_dqd1: f64 = qd[3] * t118 - c4 * dddw2y_dq2_dqd1;
+    let t136: f64 = c5 * t134 - s5 * da4z_dqd1;
+    let t137: f64 = -s5 * t134 - c5 * da4z_dqd1;
+    let t138: f64 = qd[4] * dw5y_dqd1 + c5 * t135 + s5 * ddw2y_dqd1;
+    let t139: f64 = c5 * ddw2y_dqd1 - s5 * t135 - qd[4] * dw5x_dqd1;
+    let t140: f64 = qd[5] * dw6y_dqd1 + c6 * t138 + s6 * ddw5z_dqd1;
+    let t141: f64 = c6 * ddw5z_dqd1 - s6 * t138 - qd[5] * dw6x_dqd1;
+    let t142: f64 = c6 * t136 + s6 * da5z_dqd1
+        + 1.554 * (w6z * dw6x_dqd1 - w6x * dw5y_dqd1 + t141);
+    let t143: f64 = c6 * da5z_dqd1 - s6 * t136
+        + 1.554 * (w6z * dw6y_dqd1 - w6y * dw5y_dqd1 - t140);
+    let t144: f64 = 0.51 * t142;
+    let t145: f64 = 0.51 * t143;
+    let dtau6_dqd1: f64 = iw6y * dw6x_dqd1 + w6x * diw6y_dqd1
+        - (iw6x * dw6y_dqd1 + w6y * diw6x_dqd1) - 0.0003 * t139;
+    let t146: f64 = iw6z * dw6y_dqd1 - w6y * t120 - (w6z * diw6y_dqd1 - iw6y * dw5y_dqd1)
+        + 0.013 * t140 - 0.79254 * t143;
+    let t147: f64 = w6z * diw6x_dqd1 - iw6x * dw5y_dqd1 - (iw6z * dw6x_dqd1 - w6x * t120)
+        + 0.013 * t141 + 0.79254 * t142;
+    let t148: f64 = t136 - 0.003 * (w5y * dw5x_dqd1 + w5x * dw5y_dqd1 - ddw5z_dqd1)
+        + 0.566 * (w5z * dw5x_dqd1 - w5x * t119 + t139);
+    let t149: f64 = 0.003 * (t121 - 2.0 * w5z * t119) + t137 + 0.566 * (t122 - t138);
+    let t150: f64 = da5z_dqd1 - 0.566 * (t121 + 2.0 * w5y * dw5y_dqd1)
+        - 0.003 * (t122 + t138);
+    let t151: f64 = c6 * t144 - s6 * t145 + 0.63 * t148;
+    let t152: f64 = 0.63 * t149
+        - 0.51 * (-1.554 * (2.0 * w6x * dw6x_dqd1 + 2.0 * w6y * dw6y_dqd1) - t137);
+    let t153: f64 = c6 * t146 - s6 * t147 + iw5z * dw5y_dqd1 - w5y * t123 + 0.003 * t138
+        - 0.00189 * t150 - 0.356_579_999_999_999_95 * t149;
+    let t154: f64 = w5z * diw5x_dqd1 - iw5x * t119 - (iw5z * dw5x_dqd1 - w5x * t123)
+        + 0.356_579_999_999_999_95 * t148 - dtau6_dqd1;
+    let dtau5_dqd1: f64 = s6 * t146 + c6 * t147 + 0.0004 * ddw5z_dqd1
+        - (iw5x * dw5y_dqd1 + w5y * diw5x_dqd1) + 0.00189 * t148;
+    let t155: f64 = t134 - 0.054 * (ddw2y_dqd1 - w4y * t118 - w4x * t119)
+        - 0.092 * (c2 * w4x - w4z * t118 + ddw5z_dqd1);
+    let t156: f64 = 0.054 * (t124 + 2.0 * c2 * w4z) + da5z_dqd1 - 0.092 * (t125 - t135);
+    let t157: f64 = da4z_dqd1 + 0.092 * (t124 - 2.0 * w4y * t119)
+        - 0.054 * (t125 + t135);
+    let t158: f64 = c5 * t151 - s5 * t152 + 1.08 * t155;
+    let t159: f64 = s6 * t144 + c6 * t145 + 0.63 * t150 + 1.08 * t156;
+    let t160: f64 = 1.08 * t157 - (s5 * t151 + c5 * t152);
+    let t161: f64 = c5 * t153 - s5 * t154 + w4y * diw4z_dqd1 - iw4z * t119
+        - (c2 * iw4y - w4z * t127) + 0.002 * t135 + 0.09936 * t156
+        - 0.058_320_000_000_000_004 * t157;
+    let t162: f64 = dtau5_dqd1 + c2 * iw4x - w4z * t126
+        - (w4x * diw4z_dqd1 - iw4z * t118) + 0.001 * ddw5z_dqd1 - 0.09936 * t155;
+    let dtau4_dqd1: f64 = -iw4y * t118 - w4x * t127 + (iw4x * t119 + w4y * t126)
+        - 0.001 * ddw2y_dqd1 + 0.058_320_000_000_000_004 * t155
+        - (s5 * t153 + c5 * t154);
+    let t163: f64 = s4 * t158 + c4 * t159;
+    let t164: f64 = t117 + t132 + 12.894 * dddw2y_dq2_dqd1;
+    let t165: f64 = 6.447 * du2_12_dqd1 - t131;
+    let t166: f64 = da4z_dqd1 + 12.894 * t114;
+    let t167: f64 = t163 + 4.25 * t165;
+    let dtau3_dqd1: f64 = t160 + 4.25 * t166;
+    let dtau2_dqd1: f64 = s2 * t62 + ddw2y_dqd2 * t130 - (c2 * t61 + w3z * t129)
+        - (c4 * t161 - s4 * t162 + c2 * t56 + w3z * t128
+            - (s2 * iw3z + ddw2y_dqd2 * diw3z_dqd1) + 27.39975 * t165 - q[2] * t167);
+    let t168: f64 = s2
+        * (s4 * t161 + c4 * t162 - 0.0203 * t160 + qd[1] * diw3z_dqd1 - c2 * t55
+            - 2.51 * dddw2y_dq2_dqd1 - 27.39975 * t164 - 0.086_274_999_999_999_99 * t166
+            + q[2] * (c4 * t158 - s4 * t159 + 4.25 * t164) + 0.154 * dtau3_dqd1
+            + qd[1] * t130 - c2 * iw2z - 0.108 * dddw2y_dq2_dqd1)
+        + c2
+            * (0.154 * t167
+                - (dtau4_dqd1 + 0.0203 * t163 + qd[1] * t128 - s2 * t55
+                    - 0.006 * ddw2y_dqd1 + 0.086_274_999_999_999_99 * t165) + s2 * iw2z
+                - qd[1] * t129 + 0.1 * ddw2y_dqd1);
+    let t169: f64 = 2.0 * qd[1];
+    let da4z_dqd2: f64 = -q[2] * t169;
+    let t170: f64 = c4 * c5;
     let dw5y_dqd2: f64 = c4 * s5;
-    let da5x_dqd2: f64 = c5 * da4x_dqd2 - s5 * da3z_dqd2;
-    let da5y_dqd2: f64 = -s5 * da4x_dqd2 - c5 * da3z_dqd2;
-    let ddw5x_dqd2: f64 = t158 + c5 * ddw4x_dqd2 + qd[4] * dw5y_dqd2;
-    let ddw5y_dqd2: f64 = t159 - s5 * ddw4x_dqd2 + qd[4] * t237;
-    let dw6x_dqd2: f64 = s4 * s6 - c6 * t237;
-    let dw6y_dqd2: f64 = s6 * t237 + s4 * c6;
-    let da6x_dqd2: f64 = c6 * da5x_dqd2 + s6 * da4y_dqd2;
-    let da6y_dqd2: f64 = c6 * da4y_dqd2 - s6 * da5x_dqd2;
-    let ddw6x_dqd2: f64 = c6 * ddw5x_dqd2 + s6 * ddw4y_dqd2 + qd[5] * dw6y_dqd2;
-    let ddw6y_dqd2: f64 = c6 * ddw4y_dqd2 - s6 * ddw5x_dqd2 - qd[5] * dw6x_dqd2;
-    let du6_13_dqd2: f64 = ddw6y_dqd2 + w6z * dw6x_dqd2 - w6x * dw5y_dqd2;
-    let du6_23_dqd2: f64 = w6z * dw6y_dqd2 - w6y * dw5y_dqd2 - ddw6x_dqd2;
-    let dac6x_dqd2: f64 = da6x_dqd2 + 1.554 * du6_13_dqd2;
-    let dac6y_dqd2: f64 = da6y_dqd2 + 1.554 * du6_23_dqd2;
-    let dac6z_dqd2: f64 = -da5y_dqd2
-        - 1.554 * (2.0 * w6x * dw6x_dqd2 + 2.0 * w6y * dw6y_dqd2);
-    let df6x_dqd2: f64 = 0.51 * dac6x_dqd2;
-    let df6y_dqd2: f64 = 0.51 * dac6y_dqd2;
-    let df6z_dqd2: f64 = 0.51 * dac6z_dqd2;
-    let didw6x_dqd2: f64 = 0.013 * ddw6x_dqd2;
-    let didw6y_dqd2: f64 = 0.013 * ddw6y_dqd2;
-    let didw6z_dqd2: f64 = -0.0003 * ddw5y_dqd2;
+    let dw6x_dqd2: f64 = s4 * s6 - c6 * t170;
+    let dw6y_dqd2: f64 = s6 * t170 + s4 * c6;
     let diw6x_dqd2: f64 = 0.013 * dw6x_dqd2;
     let diw6y_dqd2: f64 = 0.013 * dw6y_dqd2;
-    let t238: f64 = 0.0003 * dw5y_dqd2;
-    let dtau6_dqd2: f64 = iw6y * dw6x_dqd2 + w6x * diw6y_dqd2
-        - (iw6x * dw6y_dqd2 + w6y * diw6x_dqd2) + didw6z_dqd2;
-    let dn6x_dqd2: f64 = didw6x_dqd2 + iw6z * dw6y_dqd2 - w6y * t238
-        - (w6z * diw6y_dqd2 - iw6y * dw5y_dqd2) - 0.79254 * dac6y_dqd2;
-    let dn6y_dqd2: f64 = didw6y_dqd2 + w6z * diw6x_dqd2 - iw6x * dw5y_dqd2
-        - (iw6z * dw6x_dqd2 - w6x * t238) + 0.79254 * dac6x_dqd2;
-    let t239: f64 = -2.0 * w5x * t237;
-    let du5_12_dqd2: f64 = w5x * dw5y_dqd2 - w5y * t237 - ddw4y_dqd2;
-    let du5_13_dqd2: f64 = ddw5y_dqd2 + s4 * w5x - w5z * t237;
-    let t240: f64 = w5z * dw5y_dqd2 + s4 * w5y;
-    let du5_23_dqd2: f64 = t240 - ddw5x_dqd2;
-    let du5_32_dqd2: f64 = ddw5x_dqd2 + t240;
-    let dac5x_dqd2: f64 = da5x_dqd2 - 0.003 * du5_12_dqd2 + 0.566 * du5_13_dqd2;
-    let dac5y_dqd2: f64 = da5y_dqd2 + 0.003 * (t239 + 2.0 * s4 * w5z)
-        + 0.566 * du5_23_dqd2;
-    let dac5z_dqd2: f64 = da4y_dqd2 - 0.003 * du5_32_dqd2
-        - 0.566 * (t239 + 2.0 * w5y * dw5y_dqd2);
-    let didw5x_dqd2: f64 = 0.003 * ddw5x_dqd2;
-    let didw5z_dqd2: f64 = 0.0004 * ddw4y_dqd2;
-    let t241: f64 = 0.003 * t237;
+    let t171: f64 = 0.0003 * dw5y_dqd2;
+    let t172: f64 = -2.0 * w5x * t170;
+    let t173: f64 = w5z * dw5y_dqd2 + s4 * w5y;
+    let t174: f64 = 0.003 * t170;
     let diw5z_dqd2: f64 = 0.0004 * s4;
-    let df5x_dqd2: f64 = c6 * df6x_dqd2 - s6 * df6y_dqd2 + 0.63 * dac5x_dqd2;
-    let df5y_dqd2: f64 = 0.63 * dac5y_dqd2 - df6z_dqd2;
-    let df5z_dqd2: f64 = s6 * df6x_dqd2 + c6 * df6y_dqd2 + 0.63 * dac5z_dqd2;
-    let dn5x_dqd2: f64 = c6 * dn6x_dqd2 - s6 * dn6y_dqd2 + didw5x_dqd2 + iw5z * dw5y_dqd2
-        + w5y * diw5z_dqd2 - 0.00189 * dac5z_dqd2
-        - 0.356_579_999_999_999_95 * dac5y_dqd2;
-    let dn5y_dqd2: f64 = s4 * iw5x - w5z * t241 - (w5x * diw5z_dqd2 - iw5z * t237)
-        + 0.356_579_999_999_999_95 * dac5x_dqd2 - dtau6_dqd2;
-    let dtau5_dqd2: f64 = s6 * dn6x_dqd2 + c6 * dn6y_dqd2 + didw5z_dqd2
-        - (iw5x * dw5y_dqd2 - w5y * t241) + 0.00189 * dac5x_dqd2;
-    let t242: f64 = c4 * w4x;
-    let du4_12_dqd2: f64 = ddw2y_dqd2 + s4 * w4x - c4 * w4y;
-    let du4_13_dqd2: f64 = ddw4y_dqd2 - c4 * w4z;
-    let t243: f64 = s4 * w4z;
-    let du4_23_dqd2: f64 = t243 - ddw4x_dqd2;
-    let du4_32_dqd2: f64 = ddw4x_dqd2 + t243;
-    let dac4x_dqd2: f64 = da4x_dqd2 - 0.054 * du4_12_dqd2 - 0.092 * du4_13_dqd2;
-    let dac4y_dqd2: f64 = da4y_dqd2 - 0.108 * t242 - 0.092 * du4_23_dqd2;
-    let dac4z_dqd2: f64 = da3z_dqd2 + 0.092 * (2.0 * s4 * w4y - 2.0 * t242)
-        - 0.054 * du4_32_dqd2;
-    let didw4x_dqd2: f64 = 0.002 * ddw4x_dqd2;
-    let didw4y_dqd2: f64 = 0.001 * ddw4y_dqd2;
-    let t244: f64 = 0.002 * c4;
+    let t175: f64 = c4 * w4x;
+    let t176: f64 = s4 * w4z;
+    let t177: f64 = 0.002 * c4;
     let diw4y_dqd2: f64 = 0.001 * s4;
-    let df4x_dqd2: f64 = c5 * df5x_dqd2 - s5 * df5y_dqd2 + 1.08 * dac4x_dqd2;
-    let df4y_dqd2: f64 = df5z_dqd2 + 1.08 * dac4y_dqd2;
-    let df4z_dqd2: f64 = 1.08 * dac4z_dqd2 - (s5 * df5x_dqd2 + c5 * df5y_dqd2);
-    let dn4x_dqd2: f64 = c5 * dn5x_dqd2 - s5 * dn5y_dqd2 + didw4x_dqd2 + s4 * iw4z
-        - w4z * diw4y_dqd2 + 0.09936 * dac4y_dqd2
-        - 0.058_320_000_000_000_004 * dac4z_dqd2;
-    let dn4y_dqd2: f64 = dtau5_dqd2 + didw4y_dqd2 + c4 * iw4z - w4z * t244
-        - 0.09936 * dac4x_dqd2;
-    let dtau4_dqd2: f64 = w4x * diw4y_dqd2 - c4 * iw4y - (s4 * iw4x - w4y * t244)
-        + diw4z_dq2 + 0.058_320_000_000_000_004 * dac4x_dqd2
-        - (s5 * dn5x_dqd2 + c5 * dn5y_dqd2);
-    let t245: f64 = s4 * df4x_dqd2 + c4 * df4y_dqd2;
-    let dac3x_dqd2: f64 = da3x_dqd2 + 12.894 * w3z;
-    let dac3z_dqd2: f64 = da3z_dqd2 + 12.894 * qd[1];
-    let df3x_dqd2: f64 = c4 * df4x_dqd2 - s4 * df4y_dqd2 + 4.25 * dac3x_dqd2;
-    let df3y_dqd2: f64 = t245 + 8.5 * qd[2];
-    let dtau3_dqd2: f64 = df4z_dqd2 + 4.25 * dac3z_dqd2;
-    let dn3x_dqd2: f64 = c4 * dn4x_dqd2 - s4 * dn4y_dqd2 + 54.7995 * qd[2];
-    let dn3y_dqd2: f64 = s4 * dn4x_dqd2 + c4 * dn4y_dqd2 - 0.0203 * df4z_dqd2
-        - 27.39975 * dac3x_dqd2 - 0.086_274_999_999_999_99 * dac3z_dqd2
-        - 5.013_999_999_999_999 * w3z;
-    let dn3z_dqd2: f64 = dtau4_dqd2 + 0.0203 * t245 + diw3z_dq2
-        + 0.172_549_999_999_999_98 * qd[2];
-    let dn2x_dqd2: f64 = dn3y_dqd2 + q[2] * df3x_dqd2 + 0.154 * dtau3_dqd2
-        - 0.025_999_999_999_999_995 * w3z;
-    let dn2y_dqd2: f64 = 0.154 * df3y_dqd2 - dn3z_dqd2
-        + 0.010_000_000_000_000_009 * ddw2y_dqd2;
-    let dz1_dqd2: f64 = s2 * dn2x_dqd2 + c2 * dn2y_dqd2;
-    let dz2_dqd2: f64 = dn3x_dqd2 - q[2] * df3y_dqd2 - l21 * dz1_dqd2;
-    let dz3_dqd2: f64 = t147 * dz1_dqd2 - dtau3_dqd2 - l32 * dz2_dqd2;
-    let dz4_dqd2: f64 = -dtau4_dqd2 - l41 * dz1_dqd2 - l42 * dz2_dqd2 - l43 * dz3_dqd2;
-    let dz5_dqd2: f64 = -dtau5_dqd2 - l51 * dz1_dqd2 - l52 * dz2_dqd2 - l53 * dz3_dqd2
-        - l54 * dz4_dqd2;
-    let dz6_dqd2: f64 = -dtau6_dqd2 - l61 * dz1_dqd2 - l62 * dz2_dqd2 - l63 * dz3_dqd2
-        - l64 * dz4_dqd2 - l65 * dz5_dqd2;
-    let dqdd6_dqd2: f64 = dqdd6_dtau6 * dz6_dqd2;
-    let dqdd5_dqd2: f64 = inv_d5 * dz5_dqd2 - l65 * dqdd6_dqd2;
-    let dqdd4_dqd2: f64 = inv_d4 * dz4_dqd2 - l54 * dqdd5_dqd2 - l64 * dqdd6_dqd2;
-    let dqdd3_dqd2: f64 = inv_d3 * dz3_dqd2 - l43 * dqdd4_dqd2 - l53 * dqdd5_dqd2
-        - l63 * dqdd6_dqd2;
-    let dqdd2_dqd2: f64 = inv_d2 * dz2_dqd2 - l32 * dqdd3_dqd2 - l42 * dqdd4_dqd2
-        - l52 * dqdd5_dqd2 - l62 * dqdd6_dqd2;
-    let dqdd1_dqd2: f64 = inv_d1 * dz1_dqd2 - l21 * dqdd2_dqd2 + t147 * dqdd3_dqd2
-        - l41 * dqdd4_dqd2 - l51 * dqdd5_dqd2 - l61 * dqdd6_dqd2;
-    let t246: f64 = 2.0 * ddw2y_dqd2;
-    let da4x_dqd3: f64 = s4 * da3y_dqd3 - c4 * t246;
-    let da4y_dqd3: f64 = s4 * t246 + c4 * da3y_dqd3;
-    let da5x_dqd3: f64 = c5 * da4x_dqd3;
-    let da6z_dqd3: f64 = s5 * da4x_dqd3;
-    let da6x_dqd3: f64 = c6 * da5x_dqd3 + s6 * da4y_dqd3;
-    let da6y_dqd3: f64 = c6 * da4y_dqd3 - s6 * da5x_dqd3;
-    let df6x_dqd3: f64 = 0.51 * da6x_dqd3;
-    let df6y_dqd3: f64 = 0.51 * da6y_dqd3;
-    let t247: f64 = 0.79254 * da6y_dqd3;
-    let dn6y_dqd3: f64 = 0.79254 * da6x_dqd3;
-    let dn5y_dqd3: f64 = 0.356_579_999_999_999_95 * da5x_dqd3;
-    let df5x_dqd3: f64 = c6 * df6x_dqd3 - s6 * df6y_dqd3 + 0.63 * da5x_dqd3;
-    let t248: f64 = 1.140_000_000_000_000_1 * da6z_dqd3;
-    let df5z_dqd3: f64 = s6 * df6x_dqd3 + c6 * df6y_dqd3 + 0.63 * da4y_dqd3;
-    let dn5x_dqd3: f64 = -c6 * t247 - s6 * dn6y_dqd3
-        + 0.356_579_999_999_999_95 * da6z_dqd3 - 0.00189 * da4y_dqd3;
-    let dtau5_dqd3: f64 = c6 * dn6y_dqd3 - s6 * t247 + 0.00189 * da5x_dqd3;
-    let t249: f64 = s5 * df5x_dqd3 - c5 * t248;
-    let df4x_dqd3: f64 = c5 * df5x_dqd3 + s5 * t248 + 1.08 * da4x_dqd3;
-    let df4y_dqd3: f64 = df5z_dqd3 + 1.08 * da4y_dqd3;
-    let dn4x_dqd3: f64 = c5 * dn5x_dqd3 - s5 * dn5y_dqd3 + 0.09936 * da4y_dqd3;
-    let dn4y_dqd3: f64 = dtau5_dqd3 - 0.09936 * da4x_dqd3;
-    let dtau4_dqd3: f64 = 0.058_320_000_000_000_004 * da4x_dqd3
-        - (s5 * dn5x_dqd3 + c5 * dn5y_dqd3);
-    let t250: f64 = s4 * df4x_dqd3 + c4 * df4y_dqd3;
-    let df3x_dqd3: f64 = c4 * df4x_dqd3 - s4 * df4y_dqd3 - 8.5 * ddw2y_dqd2;
-    let df3y_dqd3: f64 = t250 + 8.5 * qd[1];
-    let dn3x_dqd3: f64 = c4 * dn4x_dqd3 - s4 * dn4y_dqd3 + 54.7995 * qd[1];
-    let dn3y_dqd3: f64 = s4 * dn4x_dqd3 + c4 * dn4y_dqd3 + 0.0203 * t249
-        + 54.7995 * ddw2y_dqd2;
-    let dn3z_dqd3: f64 = dtau4_dqd3 + 0.0203 * t250 + 0.172_549_999_999_999_98 * qd[1];
-    let dn2x_dqd3: f64 = dn3y_dqd3 + q[2] * df3x_dqd3 - 0.154 * t249;
-    let dn2y_dqd3: f64 = 0.154 * df3y_dqd3 - dn3z_dqd3;
-    let dz1_dqd3: f64 = s2 * dn2x_dqd3 + c2 * dn2y_dqd3;
-    let dz2_dqd3: f64 = dn3x_dqd3 - q[2] * df3y_dqd3 - l21 * dz1_dqd3;
-    let dz3_dqd3: f64 = t249 + t147 * dz1_dqd3 - l32 * dz2_dqd3;
-    let dz4_dqd3: f64 = -dtau4_dqd3 - l41 * dz1_dqd3 - l42 * dz2_dqd3 - l43 * dz3_dqd3;
-    let dz5_dqd3: f64 = -dtau5_dqd3 - l51 * dz1_dqd3 - l52 * dz2_dqd3 - l53 * dz3_dqd3
-        - l54 * dz4_dqd3;
-    let dz6_dqd3: f64 = -l61 * dz1_dqd3 - l62 * dz2_dqd3 - l63 * dz3_dqd3
-        - l64 * dz4_dqd3 - l65 * dz5_dqd3;
-    let dqdd6_dqd3: f64 = dqdd6_dtau6 * dz6_dqd3;
-    let dqdd5_dqd3: f64 = inv_d5 * dz5_dqd3 - l65 * dqdd6_dqd3;
-    let dqdd4_dqd3: f64 = inv_d4 * dz4_dqd3 - l54 * dqdd5_dqd3 - l64 * dqdd6_dqd3;
-    let dqdd3_dqd3: f64 = inv_d3 * dz3_dqd3 - l43 * dqdd4_dqd3 - l53 * dqdd5_dqd3
-        - l63 * dqdd6_dqd3;
-    let dqdd2_dqd3: f64 = inv_d2 * dz2_dqd3 - l32 * dqdd3_dqd3 - l42 * dqdd4_dqd3
-        - l52 * dqdd5_dqd3 - l62 * dqdd6_dqd3;
-    let dqdd1_dqd3: f64 = inv_d1 * dz1_dqd3 - l21 * dqdd2_dqd3 + t147 * dqdd3_dqd3
-        - l41 * dqdd4_dqd3 - l51 * dqdd5_dqd3 - l61 * dqdd6_dqd3;
-    let ddw5x_dqd4: f64 = dw5x_dq4 - c5 * qd[4];
-    let ddw5y_dqd4: f64 = s5 * qd[4] - dw6z_dq4;
-    let t251: f64 = s5 * c6;
+    let t178: f64 = q[2] * 2.0 * w3z;
+    let t179: f64 = s4 * t7 - c4 * t178;
+    let da5z_dqd2: f64 = s4 * t178 + c4 * t7;
+    let t180: f64 = dw4x_dq2 + s4 * qd[3];
+    let ddw5z_dqd2: f64 = dw4y_dq2 + c4 * qd[3];
+    let t181: f64 = c5 * t179 - s5 * da4z_dqd2;
+    let t182: f64 = -s5 * t179 - c5 * da4z_dqd2;
+    let t183: f64 = qd[4] * dw5y_dqd2 + t93 + c5 * t180;
+    let t184: f64 = qd[4] * t170 + t94 - s5 * t180;
+    let t185: f64 = qd[5] * dw6y_dqd2 + c6 * t183 + s6 * ddw5z_dqd2;
+    let t186: f64 = c6 * ddw5z_dqd2 - s6 * t183 - qd[5] * dw6x_dqd2;
+    let t187: f64 = c6 * t181 + s6 * da5z_dqd2
+        + 1.554 * (w6z * dw6x_dqd2 - w6x * dw5y_dqd2 + t186);
+    let t188: f64 = c6 * da5z_dqd2 - s6 * t181
+        + 1.554 * (w6z * dw6y_dqd2 - w6y * dw5y_dqd2 - t185);
+    let t189: f64 = 0.51 * t187;
+    let t190: f64 = 0.51 * t188;
+    let dtau6_dqd2: f64 = iw6y * dw6x_dqd2 + w6x * diw6y_dqd2
+        - (iw6x * dw6y_dqd2 + w6y * diw6x_dqd2) - 0.0003 * t184;
+    let t191: f64 = iw6z * dw6y_dqd2 - w6y * t171 - (w6z * diw6y_dqd2 - iw6y * dw5y_dqd2)
+        + 0.013 * t185 - 0.79254 * t188;
+    let t192: f64 = w6z * diw6x_dqd2 - iw6x * dw5y_dqd2 - (iw6z * dw6x_dqd2 - w6x * t171)
+        + 0.013 * t186 + 0.79254 * t187;
+    let t193: f64 = t181 - 0.003 * (w5x * dw5y_dqd2 - w5y * t170 - ddw5z_dqd2)
+        + 0.566 * (s4 * w5x - w5z * t170 + t184);
+    let t194: f64 = 0.003 * (t172 + 2.0 * s4 * w5z) + t182 + 0.566 * (t173 - t183);
+    let t195: f64 = da5z_dqd2 - 0.566 * (t172 + 2.0 * w5y * dw5y_dqd2)
+        - 0.003 * (t173 + t183);
+    let t196: f64 = c6 * t189 - s6 * t190 + 0.63 * t193;
+    let t197: f64 = 0.63 * t194
+        - 0.51 * (-1.554 * (2.0 * w6x * dw6x_dqd2 + 2.0 * w6y * dw6y_dqd2) - t182);
+    let t198: f64 = c6 * t191 - s6 * t192 + iw5z * dw5y_dqd2 + w5y * diw5z_dqd2
+        + 0.003 * t183 - 0.00189 * t195 - 0.356_579_999_999_999_95 * t194;
+    let t199: f64 = s4 * iw5x - w5z * t174 - (w5x * diw5z_dqd2 - iw5z * t170)
+        + 0.356_579_999_999_999_95 * t193 - dtau6_dqd2;
+    let dtau5_dqd2: f64 = s6 * t191 + c6 * t192 + 0.0004 * ddw5z_dqd2
+        - (iw5x * dw5y_dqd2 - w5y * t174) + 0.00189 * t193;
+    let t200: f64 = t179 - 0.054 * (ddw2y_dqd2 + s4 * w4x - c4 * w4y)
+        - 0.092 * (ddw5z_dqd2 - c4 * w4z);
+    let t201: f64 = da5z_dqd2 - 0.108 * t175 - 0.092 * (t176 - t180);
+    let t202: f64 = da4z_dqd2 + 0.092 * (2.0 * s4 * w4y - 2.0 * t175)
+        - 0.054 * (t176 + t180);
+    let t203: f64 = c5 * t196 - s5 * t197 + 1.08 * t200;
+    let t204: f64 = s6 * t189 + c6 * t190 + 0.63 * t195 + 1.08 * t201;
+    let t205: f64 = 1.08 * t202 - (s5 * t196 + c5 * t197);
+    let t206: f64 = c5 * t198 - s5 * t199 + s4 * iw4z - w4z * diw4y_dqd2 + 0.002 * t180
+        + 0.09936 * t201 - 0.058_320_000_000_000_004 * t202;
+    let t207: f64 = dtau5_dqd2 + c4 * iw4z - w4z * t177 + 0.001 * ddw5z_dqd2
+        - 0.09936 * t200;
+    let dtau4_dqd2: f64 = w4x * diw4y_dqd2 - c4 * iw4y - (s4 * iw4x - w4y * t177)
+        + diw4z_dq2 + 0.058_320_000_000_000_004 * t200 - (s5 * t198 + c5 * t199);
+    let t208: f64 = s4 * t203 + c4 * t204;
+    let t209: f64 = 12.894 * w3z - t178;
+    let t210: f64 = da4z_dqd2 + 12.894 * qd[1];
+    let t211: f64 = t208 + 8.5 * qd[2];
+    let dtau3_dqd2: f64 = t205 + 4.25 * t210;
+    let t212: f64 = s2
+        * (s4 * t206 + c4 * t207 - 0.0203 * t205 - 27.39975 * t209
+            - 0.086_274_999_999_999_99 * t210 - 5.013_999_999_999_999 * w3z
+            + q[2] * (c4 * t203 - s4 * t204 + 4.25 * t209) + 0.154 * dtau3_dqd2
+            - 0.025_999_999_999_999_995 * w3z)
+        + c2
+            * (0.154 * t211
+                - (dtau4_dqd2 + 0.0203 * t208 + diw3z_dq2
+                    + 0.172_549_999_999_999_98 * qd[2])
+                + 0.010_000_000_000_000_009 * ddw2y_dqd2);
+    let t213: f64 = 2.0 * ddw2y_dqd2;
+    let t214: f64 = s4 * t169 - c4 * t213;
+    let da5z_dqd3: f64 = s4 * t213 + c4 * t169;
+    let t215: f64 = c5 * t214;
+    let t216: f64 = s5 * t214;
+    let t217: f64 = c6 * t215 + s6 * da5z_dqd3;
+    let t218: f64 = c6 * da5z_dqd3 - s6 * t215;
+    let t219: f64 = 0.51 * t217;
+    let t220: f64 = 0.51 * t218;
+    let t221: f64 = 0.79254 * t218;
+    let t222: f64 = 0.79254 * t217;
+    let t223: f64 = 0.356_579_999_999_999_95 * t215;
+    let t224: f64 = c6 * t219 - s6 * t220 + 0.63 * t215;
+    let t225: f64 = 1.140_000_000_000_000_1 * t216;
+    let t226: f64 = -c6 * t221 - s6 * t222 + 0.356_579_999_999_999_95 * t216
+        - 0.00189 * da5z_dqd3;
+    let dtau5_dqd3: f64 = c6 * t222 - s6 * t221 + 0.00189 * t215;
+    let t227: f64 = s5 * t224 - c5 * t225;
+    let t228: f64 = c5 * t224 + s5 * t225 + 1.08 * t214;
+    let t229: f64 = s6 * t219 + c6 * t220 + 1.71 * da5z_dqd3;
+    let t230: f64 = c5 * t226 - s5 * t223 + 0.09936 * da5z_dqd3;
+    let t231: f64 = dtau5_dqd3 - 0.09936 * t214;
+    let dtau4_dqd3: f64 = 0.058_320_000_000_000_004 * t214 - (s5 * t226 + c5 * t223);
+    let t232: f64 = s4 * t228 + c4 * t229;
+    let t233: f64 = t232 + 8.5 * qd[1];
+    let t234: f64 = s2
+        * (s4 * t230 + c4 * t231 + 0.0203 * t227 + 54.7995 * ddw2y_dqd2
+            + q[2] * (c4 * t228 - s4 * t229 - 8.5 * ddw2y_dqd2) - 0.154 * t227)
+        + c2
+            * (0.154 * t233
+                - (dtau4_dqd3 + 0.0203 * t232 + 0.172_549_999_999_999_98 * qd[1]));
+    let t235: f64 = s5 * c6;
     let dw6y_dqd4: f64 = s5 * s6;
-    let ddw6x_dqd4: f64 = c6 * ddw5x_dqd4 - s6 * w4x + qd[5] * dw6y_dqd4;
-    let ddw6y_dqd4: f64 = -s6 * ddw5x_dqd4 - c6 * w4x + qd[5] * t251;
-    let du6_13_dqd4: f64 = ddw6y_dqd4 + c5 * w6x - w6z * t251;
-    let du6_23_dqd4: f64 = w6z * dw6y_dqd4 + c5 * w6y - ddw6x_dqd4;
-    let df6x_dqd4: f64 = 0.79254 * du6_13_dqd4;
-    let df6y_dqd4: f64 = 0.79254 * du6_23_dqd4;
-    let didw6x_dqd4: f64 = 0.013 * ddw6x_dqd4;
-    let didw6y_dqd4: f64 = 0.013 * ddw6y_dqd4;
-    let didw6z_dqd4: f64 = -0.0003 * ddw5y_dqd4;
-    let t252: f64 = 0.013 * t251;
+    let t236: f64 = 0.013 * t235;
     let diw6y_dqd4: f64 = 0.013 * dw6y_dqd4;
-    let dtau6_dqd4: f64 = w6x * diw6y_dqd4 - iw6y * t251
-        - (iw6x * dw6y_dqd4 - w6y * t252) + didw6z_dqd4;
-    let dn6x_dqd4: f64 = didw6x_dqd4 + iw6z * dw6y_dqd4 + m46 * w6y
-        - (c5 * iw6y + w6z * diw6y_dqd4) - 1.231_607_16 * du6_23_dqd4;
-    let dn6y_dqd4: f64 = didw6y_dqd4 + c5 * iw6x - w6z * t252 - (m46 * w6x - iw6z * t251)
-        + 1.231_607_16 * du6_13_dqd4;
-    let t253: f64 = s5 * w5x;
-    let du5_12_dqd4: f64 = w4x - s5 * w5y - c5 * w5x;
-    let du5_13_dqd4: f64 = ddw5y_dqd4 - s5 * w5z;
-    let t254: f64 = -c5 * w5z;
-    let du5_23_dqd4: f64 = t254 - ddw5x_dqd4;
-    let du5_32_dqd4: f64 = ddw5x_dqd4 + t254;
-    let dac5x_dqd4: f64 = 0.566 * du5_13_dqd4 - 0.003 * du5_12_dqd4;
-    let dac5y_dqd4: f64 = 0.566 * du5_23_dqd4 - 0.006 * t253;
-    let dac5z_dqd4: f64 = -0.003 * du5_32_dqd4 - 0.566 * (-2.0 * t253 - 2.0 * c5 * w5y);
-    let didw5x_dqd4: f64 = 0.003 * ddw5x_dqd4;
-    let didw5z_dqd4: f64 = -0.0004 * w4x;
-    let t255: f64 = 0.003 * s5;
-    let df5x_dqd4: f64 = c6 * df6x_dqd4 - s6 * df6y_dqd4 + 0.63 * dac5x_dqd4;
-    let df5y_dqd4: f64 = 0.79254 * (2.0 * w6y * dw6y_dqd4 - 2.0 * w6x * t251)
-        + 0.63 * dac5y_dqd4;
-    let df5z_dqd4: f64 = s6 * df6x_dqd4 + c6 * df6y_dqd4 + 0.63 * dac5z_dqd4;
-    let dn5x_dqd4: f64 = c6 * dn6x_dqd4 - s6 * dn6y_dqd4 + didw5x_dqd4 - c5 * iw5z
-        - 0.00189 * dac5z_dqd4 - 0.356_579_999_999_999_95 * dac5y_dqd4;
-    let dn5y_dqd4: f64 = s5 * iw5z - w5z * t255 + 0.356_579_999_999_999_95 * dac5x_dqd4
+    let t237: f64 = s5 * w5x;
+    let t238: f64 = -c5 * w5z;
+    let t239: f64 = 0.003 * s5;
+    let t240: f64 = dw5x_dq4 - c5 * qd[4];
+    let t241: f64 = s5 * qd[4] - dw6z_dq4;
+    let t242: f64 = qd[5] * dw6y_dqd4 + c6 * t240 - s6 * w4x;
+    let t243: f64 = qd[5] * t235 - s6 * t240 - c6 * w4x;
+    let t244: f64 = c5 * w6x - w6z * t235 + t243;
+    let t245: f64 = w6z * dw6y_dqd4 + c5 * w6y - t242;
+    let t246: f64 = 0.79254 * t244;
+    let t247: f64 = 0.79254 * t245;
+    let dtau6_dqd4: f64 = w6x * diw6y_dqd4 - iw6y * t235
+        - (iw6x * dw6y_dqd4 - w6y * t236) - 0.0003 * t241;
+    let t248: f64 = iw6z * dw6y_dqd4 + w6y * m46 - (c5 * iw6y + w6z * diw6y_dqd4)
+        + 0.013 * t242 - 1.231_607_16 * t245;
+    let t249: f64 = c5 * iw6x - w6z * t236 - (w6x * m46 - iw6z * t235) + 0.013 * t243
+        + 1.231_607_16 * t244;
+    let t250: f64 = 0.566 * (t241 - s5 * w5z) - 0.003 * (w4x - s5 * w5y - c5 * w5x);
+    let t251: f64 = 0.566 * (t238 - t240) - 0.006 * t237;
+    let t252: f64 = -0.566 * (-2.0 * t237 - 2.0 * c5 * w5y) - 0.003 * (t238 + t240);
+    let t253: f64 = c6 * t246 - s6 * t247 + 0.63 * t250;
+    let t254: f64 = 0.79254 * (2.0 * w6y * dw6y_dqd4 - 2.0 * w6x * t235) + 0.63 * t251;
+    let t255: f64 = c6 * t248 - s6 * t249 + 0.003 * t240 - c5 * iw5z - 0.00189 * t252
+        - 0.356_579_999_999_999_95 * t251;
+    let t256: f64 = s5 * iw5z - w5z * t239 + 0.356_579_999_999_999_95 * t250
         - dtau6_dqd4;
-    let dtau5_dqd4: f64 = s6 * dn6x_dqd4 + c6 * dn6y_dqd4 + didw5z_dqd4
-        + (c5 * iw5x + w5y * t255) + 0.00189 * dac5x_dqd4;
-    let df4x_dqd4: f64 = c5 * df5x_dqd4 - s5 * df5y_dqd4;
-    let dtau4_dqd4: f64 = -(s5 * dn5x_dqd4 + c5 * dn5y_dqd4);
-    let df4y_dqd4: f64 = df5z_dqd4 + 0.116_640_000_000_000_01 * w4z;
-    let df4z_dqd4: f64 = -(s5 * df5x_dqd4 + c5 * df5y_dqd4)
-        - 0.116_640_000_000_000_01 * w4y;
-    let dn4x_dqd4: f64 = c5 * dn5x_dqd4 - s5 * dn5y_dqd4 + 0.010_730_88 * w4z
-        + 0.008_298_56 * w4y;
-    let df3x_dqd4: f64 = c4 * df4x_dqd4 - s4 * df4y_dqd4;
-    let df3y_dqd4: f64 = s4 * df4x_dqd4 + c4 * df4y_dqd4;
-    let dn3x_dqd4: f64 = c4 * dn4x_dqd4 - s4 * dtau5_dqd4;
-    let dn3y_dqd4: f64 = s4 * dn4x_dqd4 + c4 * dtau5_dqd4 - 0.0203 * df4z_dqd4;
-    let dn3z_dqd4: f64 = dtau4_dqd4 + 0.0203 * df3y_dqd4;
-    let dn2x_dqd4: f64 = dn3y_dqd4 + q[2] * df3x_dqd4 + 0.154 * df4z_dqd4;
-    let dn2y_dqd4: f64 = 0.154 * df3y_dqd4 - dn3z_dqd4;
-    let dz1_dqd4: f64 = s2 * dn2x_dqd4 + c2 * dn2y_dqd4;
-    let dz2_dqd4: f64 = dn3x_dqd4 - q[2] * df3y_dqd4 - l21 * dz1_dqd4;
-    let dz3_dqd4: f64 = t147 * dz1_dqd4 - df4z_dqd4 - l32 * dz2_dqd4;
-    let dz4_dqd4: f64 = -dtau4_dqd4 - l41 * dz1_dqd4 - l42 * dz2_dqd4 - l43 * dz3_dqd4;
-    let dz5_dqd4: f64 = -dtau5_dqd4 - l51 * dz1_dqd4 - l52 * dz2_dqd4 - l53 * dz3_dqd4
-        - l54 * dz4_dqd4;
-    let dz6_dqd4: f64 = -dtau6_dqd4 - l61 * dz1_dqd4 - l62 * dz2_dqd4 - l63 * dz3_dqd4
-        - l64 * dz4_dqd4 - l65 * dz5_dqd4;
-    let dqdd6_dqd4: f64 = dqdd6_dtau6 * dz6_dqd4;
-    let dqdd5_dqd4: f64 = inv_d5 * dz5_dqd4 - l65 * dqdd6_dqd4;
-    let dqdd4_dqd4: f64 = inv_d4 * dz4_dqd4 - l54 * dqdd5_dqd4 - l64 * dqdd6_dqd4;
-    let dqdd3_dqd4: f64 = inv_d3 * dz3_dqd4 - l43 * dqdd4_dqd4 - l53 * dqdd5_dqd4
-        - l63 * dqdd6_dqd4;
-    let dqdd2_dqd4: f64 = inv_d2 * dz2_dqd4 - l32 * dqdd3_dqd4 - l42 * dqdd4_dqd4
-        - l52 * dqdd5_dqd4 - l62 * dqdd6_dqd4;
-    let dqdd1_dqd4: f64 = inv_d1 * dz1_dqd4 - l21 * dqdd2_dqd4 + t147 * dqdd3_dqd4
-        - l41 * dqdd4_dqd4 - l51 * dqdd5_dqd4 - l61 * dqdd6_dqd4;
-    let ddw6x_dqd5: f64 = dw6x_dq5 + c6 * qd[5];
-    let ddw6y_dqd5: f64 = dw6y_dq5 - s6 * qd[5];
-    let du6_13_dqd5: f64 = ddw6y_dqd5 + s6 * w6z;
-    let du6_23_dqd5: f64 = c6 * w6z - ddw6x_dqd5;
-    let df6x_dqd5: f64 = 0.79254 * du6_13_dqd5;
-    let df6y_dqd5: f64 = 0.79254 * du6_23_dqd5;
-    let didw6x_dqd5: f64 = 0.013 * ddw6x_dqd5;
-    let didw6y_dqd5: f64 = 0.013 * ddw6y_dqd5;
-    let didw6z_dqd5: f64 = 0.0003 * w5x;
+    let dtau5_dqd4: f64 = s6 * t248 + c6 * t249 + (c5 * iw5x + w5y * t239) - 0.0004 * w4x
+        + 0.00189 * t250;
+    let t257: f64 = c5 * t253 - s5 * t254;
+    let dtau4_dqd4: f64 = -(s5 * t255 + c5 * t256);
+    let t258: f64 = s6 * t246 + c6 * t247 + 0.63 * t252 + 0.116_640_000_000_000_01 * w4z;
+    let dtau3_dqd4: f64 = -(s5 * t253 + c5 * t254) - 0.116_640_000_000_000_01 * w4y;
+    let t259: f64 = c5 * t255 - s5 * t256 + 0.010_730_88 * w4z + 0.008_298_56 * w4y;
+    let t260: f64 = s4 * t257 + c4 * t258;
+    let t261: f64 = s2
+        * (s4 * t259 + c4 * dtau5_dqd4 - 0.0203 * dtau3_dqd4
+            + q[2] * (c4 * t257 - s4 * t258) + 0.154 * dtau3_dqd4)
+        + c2 * (0.154 * t260 - (dtau4_dqd4 + 0.0203 * t260));
     let diw6x_dqd5: f64 = 0.013 * s6;
     let diw6y_dqd5: f64 = 0.013 * c6;
-    let dtau6_dqd5: f64 = didw6z_dqd5 + s6 * iw6y + w6x * diw6y_dqd5
-        - (c6 * iw6x + w6y * diw6x_dqd5);
-    let dn6x_dqd5: f64 = didw6x_dqd5 + c6 * iw6z - w6z * diw6y_dqd5
-        - 1.231_607_16 * du6_23_dqd5;
-    let dn6y_dqd5: f64 = didw6y_dqd5 + w6z * diw6x_dqd5 - s6 * iw6z
-        + 1.231_607_16 * du6_13_dqd5;
-    let df5x_dqd5: f64 = c6 * df6x_dqd5 - s6 * df6y_dqd5;
-    let dtau5_dqd5: f64 = s6 * dn6x_dqd5 + c6 * dn6y_dqd5;
-    let df5y_dqd5: f64 = 0.79254 * (2.0 * s6 * w6x + 2.0 * c6 * w6y) + 0.00378 * w5z;
-    let df5z_dqd5: f64 = s6 * df6x_dqd5 + c6 * df6y_dqd5 - 0.00378 * w5y;
-    let dn5x_dqd5: f64 = c6 * dn6x_dqd5 - s6 * dn6y_dqd5 + 0.003_411_34 * w5y
+    let t262: f64 = dw6x_dq5 + c6 * qd[5];
+    let t263: f64 = dw6y_dq5 - s6 * qd[5];
+    let t264: f64 = s6 * w6z + t263;
+    let t265: f64 = c6 * w6z - t262;
+    let t266: f64 = 0.79254 * t264;
+    let t267: f64 = 0.79254 * t265;
+    let dtau6_dqd5: f64 = s6 * iw6y + w6x * diw6y_dqd5 - (c6 * iw6x + w6y * diw6x_dqd5)
+        + 0.0003 * w5x;
+    let t268: f64 = c6 * iw6z - w6z * diw6y_dqd5 + 0.013 * t262 - 1.231_607_16 * t265;
+    let t269: f64 = w6z * diw6x_dqd5 - s6 * iw6z + 0.013 * t263 + 1.231_607_16 * t264;
+    let t270: f64 = c6 * t266 - s6 * t267;
+    let dtau5_dqd5: f64 = s6 * t268 + c6 * t269;
+    let t271: f64 = 0.79254 * (2.0 * s6 * w6x + 2.0 * c6 * w6y) + 0.00378 * w5z;
+    let t272: f64 = s6 * t266 + c6 * t267 - 0.00378 * w5y;
+    let t273: f64 = c6 * t268 - s6 * t269 + 0.003_411_34 * w5y
         - 0.002_139_479_999_999_999_6 * w5z;
-    let dn5y_dqd5: f64 = 0.0026 * w5x - dtau6_dqd5;
-    let df4x_dqd5: f64 = c5 * df5x_dqd5 - s5 * df5y_dqd5;
-    let t256: f64 = s5 * df5x_dqd5 + c5 * df5y_dqd5;
-    let dn4x_dqd5: f64 = c5 * dn5x_dqd5 - s5 * dn5y_dqd5;
-    let dtau4_dqd5: f64 = -(s5 * dn5x_dqd5 + c5 * dn5y_dqd5);
-    let df3x_dqd5: f64 = c4 * df4x_dqd5 - s4 * df5z_dqd5;
-    let df3y_dqd5: f64 = s4 * df4x_dqd5 + c4 * df5z_dqd5;
-    let dn3x_dqd5: f64 = c4 * dn4x_dqd5 - s4 * dtau5_dqd5;
-    let dn3y_dqd5: f64 = s4 * dn4x_dqd5 + c4 * dtau5_dqd5 + 0.0203 * t256;
-    let dn3z_dqd5: f64 = dtau4_dqd5 + 0.0203 * df3y_dqd5;
-    let dn2x_dqd5: f64 = dn3y_dqd5 + q[2] * df3x_dqd5 - 0.154 * t256;
-    let dn2y_dqd5: f64 = 0.154 * df3y_dqd5 - dn3z_dqd5;
-    let dz1_dqd5: f64 = s2 * dn2x_dqd5 + c2 * dn2y_dqd5;
-    let dz2_dqd5: f64 = dn3x_dqd5 - q[2] * df3y_dqd5 - l21 * dz1_dqd5;
-    let dz3_dqd5: f64 = t256 + t147 * dz1_dqd5 - l32 * dz2_dqd5;
-    let dz4_dqd5: f64 = -dtau4_dqd5 - l41 * dz1_dqd5 - l42 * dz2_dqd5 - l43 * dz3_dqd5;
-    let dz5_dqd5: f64 = -dtau5_dqd5 - l51 * dz1_dqd5 - l52 * dz2_dqd5 - l53 * dz3_dqd5
-        - l54 * dz4_dqd5;
-    let dz6_dqd5: f64 = -dtau6_dqd5 - l61 * dz1_dqd5 - l62 * dz2_dqd5 - l63 * dz3_dqd5
-        - l64 * dz4_dqd5 - l65 * dz5_dqd5;
-    let dqdd6_dqd5: f64 = dqdd6_dtau6 * dz6_dqd5;
-    let dqdd5_dqd5: f64 = inv_d5 * dz5_dqd5 - l65 * dqdd6_dqd5;
-    let dqdd4_dqd5: f64 = inv_d4 * dz4_dqd5 - l54 * dqdd5_dqd5 - l64 * dqdd6_dqd5;
-    let dqdd3_dqd5: f64 = inv_d3 * dz3_dqd5 - l43 * dqdd4_dqd5 - l53 * dqdd5_dqd5
+    let t274: f64 = 0.0026 * w5x - dtau6_dqd5;
+    let t275: f64 = c5 * t270 - s5 * t271;
+    let t276: f64 = s5 * t270 + c5 * t271;
+    let t277: f64 = c5 * t273 - s5 * t274;
+    let dtau4_dqd5: f64 = -(s5 * t273 + c5 * t274);
+    let t278: f64 = s4 * t275 + c4 * t272;
+    let t279: f64 = s2
+        * (s4 * t277 + c4 * dtau5_dqd5 + 0.0203 * t276 + q[2] * (c4 * t275 - s4 * t272)
+            - 0.154 * t276) + c2 * (0.154 * t278 - (dtau4_dqd5 + 0.0203 * t278));
+    let t280: f64 = 0.000_299_999_999_999_999_9 * w6y;
+    let t281: f64 = 0.000_299_999_999_999_999_9 * w6x;
+    let t282: f64 = c6 * t280 + s6 * t281;
+    let dtau5_dqd6: f64 = s6 * t280 - c6 * t281;
+    let t283: f64 = c5 * t282;
+    let t284: f64 = s5 * t282;
+    let t285: f64 = s2 * (s4 * t283 + c4 * dtau5_dqd6) + c2 * t284;
+    let t286: f64 = s2 * qdd1;
+    let dw3y: f64 = -ddw2y_dq2 - t286;
+    let ddw3y_dq2: f64 = dw2y - c2 * qdd1;
+    let u2_13: f64 = ddw3y_dq2 - dw2y;
+    let u2_23: f64 = -ddw2y_dq2 - dw3y;
+    let u3_13: f64 = dw3y - ddw2y_dq2;
+    let du3_13_dq2: f64 = dw2y + ddw3y_dq2;
+    let u3_21: f64 = dw2y - ddw3y_dq2;
+    let t287: f64 = qdd2 - u2_12;
+    let t288: f64 = t8 + t5 + q[2] * u3_13;
+    let t289: f64 = t9 + 0.154 * u2_13 - da2y_dq2 + q[2] * t287;
+    let t290: f64 = qdd3 + t6 - (a2y + 0.154 * u2_23);
+    let t291: f64 = t10 + t288;
+    let t292: f64 = 0.0203 * u3_21;
+    let t293: f64 = t289 + t292;
+    let t294: f64 = 0.0203 * u2_23;
+    let a4z: f64 = t290 + t294;
+    let t295: f64 = c4 * qdd2;
+    let t296: f64 = s4 * dw3y;
+    let t297: f64 = s4 * qdd2 + c4 * dw3y;
+    let t298: f64 = c4 * t291;
+    let t299: f64 = s4 * t293;
+    let t300: f64 = t298 + t299;
+    let a5z: f64 = c4 * t293 - s4 * t291;
+    let t301: f64 = t14 + t296 - t295;
+    let t302: f64 = t15 + t297;
+    let dw4z: f64 = qdd4 - ddw3y_dq2;
+    let t303: f64 = c5 * t301;
+    let t304: f64 = s5 * dw4z;
+    let t305: f64 = -s5 * t301 - c5 * dw4z;
+    let t306: f64 = c5 * t300;
+    let t307: f64 = s5 * a4z;
+    let t308: f64 = t306 - t307;
+    let t309: f64 = -s5 * t300 - c5 * a4z;
+    let t310: f64 = t18 + t303 - t304;
+    let t311: f64 = t19 + t305;
+    let dw5z: f64 = qdd5 + t302;
+    let t312: f64 = c6 * t310;
+    let t313: f64 = s6 * dw5z;
+    let t314: f64 = c6 * dw5z - s6 * t310;
+    let t315: f64 = c6 * t308;
+    let t316: f64 = s6 * a5z;
+    let t317: f64 = c6 * a5z - s6 * t308;
+    let t318: f64 = t22 + t312 + t313;
+    let t319: f64 = t23 + t314;
+    let t320: f64 = t315 + t316 + 1.554 * (t24 + t319);
+    let t321: f64 = t317 + 1.554 * (t25 - t318);
+    let t322: f64 = 0.51 * t320;
+    let t323: f64 = 0.51 * t321;
+    let n6z: f64 = t31 + 0.0003 * (qdd6 - t311);
+    let t324: f64 = t29 + 0.013 * t318 - 0.79254 * t321;
+    let t325: f64 = t30 + 0.013 * t319 + 0.79254 * t320;
+    let t326: f64 = c6 * t322;
+    let t327: f64 = -s6 * t323;
+    let t328: f64 = s6 * t322;
+    let t329: f64 = c6 * t323;
+    let t330: f64 = c6 * t324;
+    let t331: f64 = -s6 * t325;
+    let t332: f64 = s6 * t324;
+    let t333: f64 = c6 * t325;
+    let t334: f64 = t308 - 0.003 * (t34 - dw5z) + 0.566 * (t35 + t311);
+    let t335: f64 = t37 + t309 + 0.566 * (t36 - t310);
+    let t336: f64 = t38 + a5z - 0.003 * (t36 + t310);
+    let t337: f64 = t326 + t327 + 0.63 * t334;
+    let t338: f64 = 0.63 * t335 - 0.51 * (t26 - t309);
+    let t339: f64 = t330 + t331 + t39 + 0.003 * t310 - 0.00189 * t336
+        - 0.356_579_999_999_999_95 * t335;
+    let t340: f64 = t40 + 0.356_579_999_999_999_95 * t334 - n6z;
+    let n5z: f64 = t332 + t333 + t41 + 0.0004 * dw5z + 0.00189 * t334;
+    let t341: f64 = c5 * t337;
+    let t342: f64 = -s5 * t338;
+    let t343: f64 = s5 * t337;
+    let t344: f64 = c5 * t338;
+    let t345: f64 = c5 * t339;
+    let t346: f64 = -s5 * t340;
+    let t347: f64 = s5 * t339;
+    let t348: f64 = c5 * t340;
+    let t349: f64 = t300 - 0.054 * (t44 - dw4z) - 0.092 * (t45 + t302);
+    let t350: f64 = t47 + a5z - 0.092 * (t46 - t301);
+    let t351: f64 = t48 + a4z - 0.054 * (t46 + t301);
+    let t352: f64 = t341 + t342 + 1.08 * t349;
+    let t353: f64 = t328 + t329 + 0.63 * t336 + 1.08 * t350;
+    let t354: f64 = 1.08 * t351 - (t343 + t344);
+    let t355: f64 = t345 + t346 + t50 + 0.002 * t301 + 0.09936 * t350
+        - 0.058_320_000_000_000_004 * t351;
+    let t356: f64 = n5z + t51 + 0.001 * t302 - 0.09936 * t349;
+    let n4z: f64 = t52 + 0.001 * dw4z + 0.058_320_000_000_000_004 * t349 - (t347 + t348);
+    let t357: f64 = c4 * t352;
+    let t358: f64 = -s4 * t353;
+    let t359: f64 = s4 * t352;
+    let t360: f64 = c4 * t353;
+    let t361: f64 = t359 + t360;
+    let t362: f64 = s4 * t355;
+    let t363: f64 = c4 * t356;
+    let t364: f64 = t10 + t288 - 6.447 * u3_13;
+    let t365: f64 = t289 + t292 - 6.447 * t287;
+    let t366: f64 = t54 + t290 + t294;
+    let t367: f64 = t357 + t358 + 4.25 * t364;
+    let t368: f64 = t361 + 4.25 * t365;
+    let f3z: f64 = t354 + 4.25 * t366;
+    let ac2x: f64 = -da2y_dq2 - 0.9 * u2_13;
+    let ac2y: f64 = a2y - 0.9 * u2_23;
+    let dddw3y_dq2_dq2: f64 = ddw2y_dq2 + t286;
+    let du2_13_dq2: f64 = dddw3y_dq2_dq2 - ddw2y_dq2;
+    let du3_21_dq2: f64 = ddw2y_dq2 - dddw3y_dq2_dq2;
+    let t369: f64 = a2y + 0.154 * du2_13_dq2 - q[2] * du2_12_dq2;
+    let t370: f64 = -q[2] * 2.0 * u2_12 - (da2y_dq2 + 0.154 * u3_21);
+    let t371: f64 = q[2] * du3_13_dq2 - w3z * t7;
+    let t372: f64 = 0.0203 * du3_21_dq2;
+    let t373: f64 = t369 + t372;
+    let da4z_dq2: f64 = t292 + t370;
+    let t374: f64 = c4 * t371 + s4 * t373;
+    let da5z_dq2: f64 = c4 * t373 - s4 * t371;
+    let t375: f64 = qd[3] * dw4y_dq2 + s4 * ddw3y_dq2;
+    let ddw5z_dq2: f64 = c4 * ddw3y_dq2 - qd[3] * dw4x_dq2;
+    let t376: f64 = c5 * t374 - s5 * da4z_dq2;
+    let t377: f64 = -s5 * t374 - c5 * da4z_dq2;
+    let t378: f64 = qd[4] * dw5y_dq2 + c5 * t375 + s5 * dddw3y_dq2_dq2;
+    let t379: f64 = c5 * dddw3y_dq2_dq2 - s5 * t375 - qd[4] * dw5x_dq2;
+    let t380: f64 = qd[5] * dw6y_dq2 + c6 * t378 + s6 * ddw5z_dq2;
+    let t381: f64 = c6 * ddw5z_dq2 - s6 * t378 - qd[5] * dw6x_dq2;
+    let t382: f64 = c6 * t376 + s6 * da5z_dq2
+        + 1.554 * (w6z * dw6x_dq2 - w6x * dw5y_dq2 + t381);
+    let t383: f64 = c6 * da5z_dq2 - s6 * t376
+        + 1.554 * (w6z * dw6y_dq2 - w6y * dw5y_dq2 - t380);
+    let t384: f64 = 0.51 * t382;
+    let t385: f64 = 0.51 * t383;
+    let dtau6_dq2: f64 = iw6y * dw6x_dq2 + w6x * diw6y_dq2
+        - (iw6x * dw6y_dq2 + w6y * diw6x_dq2) - 0.0003 * t379;
+    let t386: f64 = iw6z * dw6y_dq2 - w6y * t95 - (w6z * diw6y_dq2 - iw6y * dw5y_dq2)
+        + 0.013 * t380 - 0.79254 * t383;
+    let t387: f64 = w6z * diw6x_dq2 - iw6x * dw5y_dq2 - (iw6z * dw6x_dq2 - w6x * t95)
+        + 0.013 * t381 + 0.79254 * t382;
+    let t388: f64 = t376 - 0.003 * (w5y * dw5x_dq2 + w5x * dw5y_dq2 - ddw5z_dq2)
+        + 0.566 * (w5z * dw5x_dq2 + w5x * dw4y_dq2 + t379);
+    let t389: f64 = 0.003 * (t96 + 2.0 * w5z * dw4y_dq2) + t377 + 0.566 * (t97 - t378);
+    let t390: f64 = da5z_dq2 - 0.566 * (t96 + 2.0 * w5y * dw5y_dq2)
+        - 0.003 * (t97 + t378);
+    let t391: f64 = c6 * t384 - s6 * t385 + 0.63 * t388;
+    let t392: f64 = 0.63 * t389
+        - 0.51 * (-1.554 * (2.0 * w6x * dw6x_dq2 + 2.0 * w6y * dw6y_dq2) - t377);
+    let t393: f64 = c6 * t386 - s6 * t387 + iw5z * dw5y_dq2 - w5y * t98 + 0.003 * t378
+        - 0.00189 * t390 - 0.356_579_999_999_999_95 * t389;
+    let t394: f64 = iw5x * dw4y_dq2 + w5z * diw5x_dq2 - (iw5z * dw5x_dq2 - w5x * t98)
+        + 0.356_579_999_999_999_95 * t388 - dtau6_dq2;
+    let dtau5_dq2: f64 = s6 * t386 + c6 * t387 + 0.0004 * ddw5z_dq2
+        - (iw5x * dw5y_dq2 + w5y * diw5x_dq2) + 0.00189 * t388;
+    let t395: f64 = t374 - 0.054 * (w4y * dw4x_dq2 + w4x * dw4y_dq2 + dddw3y_dq2_dq2)
+        - 0.092 * (w4z * dw4x_dq2 - ddw2y_dqd2 * w4x + ddw5z_dq2);
+    let t396: f64 = 0.054 * (t99 - 2.0 * ddw2y_dqd2 * w4z) + da5z_dq2
+        - 0.092 * (t100 - t375);
+    let t397: f64 = 0.092 * (t99 + 2.0 * w4y * dw4y_dq2) + da4z_dq2
+        - 0.054 * (t100 + t375);
+    let t398: f64 = c5 * t391 - s5 * t392 + 1.08 * t395;
+    let t399: f64 = s6 * t384 + c6 * t385 + 0.63 * t390 + 1.08 * t396;
+    let t400: f64 = 1.08 * t397 - (s5 * t391 + c5 * t392);
+    let t401: f64 = c5 * t393 - s5 * t394 + iw4z * dw4y_dq2 + w4y * diw4z_dq2
+        + (ddw2y_dqd2 * iw4y + w4z * t102) + 0.002 * t375 + 0.09936 * t396
+        - 0.058_320_000_000_000_004 * t397;
+    let t402: f64 = dtau5_dq2 - ddw2y_dqd2 * iw4x - w4z * t101
+        - (iw4z * dw4x_dq2 + w4x * diw4z_dq2) + 0.001 * ddw5z_dq2 - 0.09936 * t395;
+    let dtau4_dq2: f64 = iw4y * dw4x_dq2 - w4x * t102 - (iw4x * dw4y_dq2 - w4y * t101)
+        - 0.001 * dddw3y_dq2_dq2 + 0.058_320_000_000_000_004 * t395
+        - (s5 * t393 + c5 * t394);
+    let t403: f64 = s4 * t398 + c4 * t399;
+    let t404: f64 = t371 - 6.447 * du3_13_dq2;
+    let t405: f64 = 6.447 * du2_12_dq2 + t369 + t372;
+    let t406: f64 = 12.894 * u2_12 + t292 + t370;
+    let t407: f64 = t403 + 4.25 * t405;
+    let dtau3_dq2: f64 = t400 + 4.25 * t406;
+    let dac2x_dq2: f64 = a2y - 0.9 * du2_13_dq2;
+    let dac2y_dq2: f64 = da2y_dq2 - 0.9 * u3_21;
+    let dtau2_dq2: f64 = w3z * t62 - ddw2y_dqd2 * t105 - (w3z * t104 - ddw2y_dqd2 * t61)
+        - (c4 * t401 - s4 * t402 + w3z * t103 - ddw2y_dqd2 * t56
+            - (w3z * iw3z + ddw2y_dqd2 * diw3z_dq2) + 27.39975 * t405 - q[2] * t407);
+    let t408: f64 = c2
+        * (t362 + t363 - 0.0203 * t354 + t58 + 2.51 * dw3y - 27.39975 * t364
+            - 0.086_274_999_999_999_99 * t366 + q[2] * t367 + 0.154 * f3z + t64
+            + 0.108 * dw3y + 4.509 * ac2y)
+        + s2
+            * (s4 * t401 + c4 * t402 - 0.0203 * t400 + t59 + qd[1] * diw3z_dq2
+                + 2.51 * ddw3y_dq2 - 27.39975 * t404 - 0.086_274_999_999_999_99 * t406
+                + q[2] * (c4 * t398 - s4 * t399 + 4.25 * t404) + 0.154 * dtau3_dq2 + t65
+                - qd[1] * t105 + 0.108 * ddw3y_dq2 + 4.509 * dac2y_dq2)
+        + c2
+            * (0.154 * t407
+                - (dtau4_dq2 + 0.0203 * t403 + t57 + qd[1] * t103
+                    - 0.006 * dddw3y_dq2_dq2 + 0.086_274_999_999_999_99 * t405) + t63
+                - qd[1] * t104 + 0.1 * dddw3y_dq2_dq2 - 4.509 * dac2x_dq2)
+        - s2
+            * (0.154 * t368
+                - (n4z + 0.0203 * t361 + t60 - 0.006 * ddw3y_dq2
+                    + 0.086_274_999_999_999_99 * t365) + t66 + 0.1 * ddw3y_dq2
+                - 4.509 * ac2x);
+    let t409: f64 = c4 * u3_13 + s4 * t287;
+    let da5z_dq3: f64 = c4 * t287 - s4 * u3_13;
+    let t410: f64 = s5 * t3 + c5 * t409;
+    let t411: f64 = c5 * t3 - s5 * t409;
+    let t412: f64 = c6 * t410 + s6 * da5z_dq3;
+    let t413: f64 = c6 * da5z_dq3 - s6 * t410;
+    let t414: f64 = 0.51 * t412;
+    let t415: f64 = 0.51 * t413;
+    let t416: f64 = 0.79254 * t413;
+    let t417: f64 = 0.79254 * t412;
+    let t418: f64 = 0.356_579_999_999_999_95 * t410;
+    let t419: f64 = c6 * t414 - s6 * t415 + 0.63 * t410;
+    let t420: f64 = 1.140_000_000_000_000_1 * t411;
+    let t421: f64 = -c6 * t416 - s6 * t417 - 0.00189 * da5z_dq3
+        - 0.356_579_999_999_999_95 * t411;
+    let dtau5_dq3: f64 = c6 * t417 - s6 * t416 + 0.00189 * t410;
+    let t422: f64 = c5 * t419 - s5 * t420 + 1.08 * t409;
+    let t423: f64 = s6 * t414 + c6 * t415 + 1.71 * da5z_dq3;
+    let t424: f64 = -1.08 * t3 - (s5 * t419 + c5 * t420);
+    let t425: f64 = c5 * t421 - s5 * t418 + 0.058_320_000_000_000_004 * t3
+        + 0.09936 * da5z_dq3;
+    let t426: f64 = dtau5_dq3 - 0.09936 * t409;
+    let dtau4_dq3: f64 = 0.058_320_000_000_000_004 * t409 - (s5 * t421 + c5 * t418);
+    let t427: f64 = s4 * t422 + c4 * t423;
+    let t428: f64 = t427 + 4.25 * t287;
+    let dtau3_dq3: f64 = t424 - 4.25 * t3;
+    let t429: f64 = s2
+        * (s4 * t425 + c4 * t426 - 0.0203 * t424 + 0.086_274_999_999_999_99 * t3
+            - 27.39975 * u3_13 + t367 + q[2] * (c4 * t422 - s4 * t423 + 4.25 * u3_13)
+            + 0.154 * dtau3_dq3)
+        + c2
+            * (0.154 * t428
+                - (dtau4_dq3 + 0.0203 * t427 + 0.086_274_999_999_999_99 * t287));
+    let da5z_dq4: f64 = -t298 - t299;
+    let t430: f64 = qd[3] * dw4y_dq4 + t297;
+    let ddw5z_dq4: f64 = t295 - t296 - t14;
+    let t431: f64 = c5 * a5z;
+    let t432: f64 = s5 * a5z;
+    let t433: f64 = c5 * t430 - qd[4] * dw6z_dq4;
+    let t434: f64 = -qd[4] * dw5x_dq4 - s5 * t430;
+    let t435: f64 = qd[5] * dw6y_dq4 + c6 * t433 + s6 * ddw5z_dq4;
+    let t436: f64 = c6 * ddw5z_dq4 - s6 * t433 - qd[5] * dw6x_dq4;
+    let t437: f64 = c6 * t431 + s6 * da5z_dq4
+        + 1.554 * (w6z * dw6x_dq4 + w6x * dw6z_dq4 + t436);
+    let t438: f64 = c6 * da5z_dq4 - s6 * t431
+        + 1.554 * (w6z * dw6y_dq4 + w6y * dw6z_dq4 - t435);
+    let t439: f64 = 0.51 * t437;
+    let t440: f64 = 0.51 * t438;
+    let dtau6_dq4: f64 = iw6y * dw6x_dq4 + w6x * diw6y_dq4
+        - (iw6x * dw6y_dq4 + w6y * diw6x_dq4) - 0.0003 * t434;
+    let t441: f64 = iw6z * dw6y_dq4 + w6y * diw6z_dq4
+        - (iw6y * dw6z_dq4 + w6z * diw6y_dq4) + 0.013 * t435 - 0.79254 * t438;
+    let t442: f64 = iw6x * dw6z_dq4 + w6z * diw6x_dq4
+        - (iw6z * dw6x_dq4 + w6x * diw6z_dq4) + 0.013 * t436 + 0.79254 * t437;
+    let t443: f64 = t431 - 0.003 * (w5y * dw5x_dq4 - w5x * dw6z_dq4 - ddw5z_dq4)
+        + 0.566 * (w5z * dw5x_dq4 + w5x * dw4y_dq4 + t434);
+    let t444: f64 = 0.003 * (t106 + 2.0 * w5z * dw4y_dq4) - t432 + 0.566 * (t107 - t433);
+    let t445: f64 = da5z_dq4 - 0.566 * (t106 - 2.0 * w5y * dw6z_dq4)
+        - 0.003 * (t107 + t433);
+    let t446: f64 = c6 * t439 - s6 * t440 + 0.63 * t443;
+    let t447: f64 = 0.63 * t444
+        - 0.51 * (t432 - 1.554 * (2.0 * w6x * dw6x_dq4 + 2.0 * w6y * dw6y_dq4));
+    let t448: f64 = c6 * t441 - s6 * t442 + w5y * diw5z_dq4 - iw5z * dw6z_dq4
+        + 0.003 * t433 - 0.00189 * t445 - 0.356_579_999_999_999_95 * t444;
+    let t449: f64 = iw5x * dw4y_dq4 + w5z * diw5x_dq4
+        - (iw5z * dw5x_dq4 + w5x * diw5z_dq4) + 0.356_579_999_999_999_95 * t443
+        - dtau6_dq4;
+    let dtau5_dq4: f64 = s6 * t441 + c6 * t442 + 0.0004 * ddw5z_dq4
+        - (w5y * diw5x_dq4 - iw5x * dw6z_dq4) + 0.00189 * t443;
+    let t450: f64 = a5z - 0.054 * (t43 + w4x * dw4y_dq4) - 0.092 * (t46 + ddw5z_dq4);
+    let t451: f64 = 0.108 * t44 + da5z_dq4 - 0.092 * (t108 - t430);
+    let t452: f64 = 0.092 * (2.0 * t44 + 2.0 * w4y * dw4y_dq4) - 0.054 * (t108 + t430);
+    let t453: f64 = c5 * t446 - s5 * t447 + 1.08 * t450;
+    let t454: f64 = s6 * t439 + c6 * t440 + 0.63 * t445 + 1.08 * t451;
+    let dtau3_dq4: f64 = 1.08 * t452 - (s5 * t446 + c5 * t447);
+    let t455: f64 = c5 * t448 - s5 * t449 + iw4z * dw4y_dq4 - w4z * diw4y_dq4
+        + 0.002 * t430 + 0.09936 * t451 - 0.058_320_000_000_000_004 * t452;
+    let t456: f64 = dtau5_dq4 + w4z * diw4x_dq4 - t49 + 0.001 * ddw5z_dq4
+        - 0.09936 * t450;
+    let dtau4_dq4: f64 = w4y * iw4y + w4x * diw4y_dq4
+        - (iw4x * dw4y_dq4 + w4y * diw4x_dq4) + 0.058_320_000_000_000_004 * t450
+        - (s5 * t448 + c5 * t449);
+    let t457: f64 = t357 + s4 * t453 + t358 + c4 * t454;
+    let t458: f64 = s2
+        * (c4 * t355 + s4 * t455 + c4 * t456 - s4 * t356 - 0.0203 * dtau3_dq4
+            + q[2] * (c4 * t453 - t359 - (t360 + s4 * t454)) + 0.154 * dtau3_dq4)
+        + c2 * (0.154 * t457 - (dtau4_dq4 + 0.0203 * t457));
+    let t459: f64 = t307 - t306;
+    let t460: f64 = qd[4] * dw5y_dq5 + t305;
+    let t461: f64 = t304 - t303 - t18;
+    let t462: f64 = qd[5] * dw6y_dq5 + c6 * t460;
+    let t463: f64 = -qd[5] * dw6x_dq5 - s6 * t460;
+    let t464: f64 = c6 * t309 + 1.554 * (w6z * dw6x_dq5 - w6x * dw5y_dq5 + t463);
+    let t465: f64 = 1.554 * (w6z * dw6y_dq5 - w6y * dw5y_dq5 - t462) - s6 * t309;
+    let t466: f64 = 0.51 * t464;
+    let t467: f64 = 0.51 * t465;
+    let dtau6_dq5: f64 = iw6y * dw6x_dq5 - w6x * t109
+        - (iw6x * dw6y_dq5 + w6y * diw6x_dq5) - 0.0003 * t461;
+    let t468: f64 = iw6z * dw6y_dq5 - w6y * t110 + (iw6y * dw5y_dq5 + w6z * t109)
+        + 0.013 * t462 - 0.79254 * t465;
+    let t469: f64 = w6z * diw6x_dq5 - iw6x * dw5y_dq5 - (iw6z * dw6x_dq5 - w6x * t110)
+        + 0.013 * t463 + 0.79254 * t464;
+    let t470: f64 = t309 - 0.003 * (t33 + w5x * dw5y_dq5) + 0.566 * (t36 + t461);
+    let t471: f64 = 0.006 * t34 + t459 + 0.566 * (t111 - t460);
+    let t472: f64 = -0.566 * (2.0 * t34 + 2.0 * w5y * dw5y_dq5) - 0.003 * (t111 + t460);
+    let t473: f64 = c6 * t466 - s6 * t467 + 0.63 * t470;
+    let t474: f64 = 0.63 * t471
+        - 0.51 * (-1.554 * (2.0 * w6x * dw6x_dq5 + 2.0 * w6y * dw6y_dq5) - t459);
+    let t475: f64 = s6 * t466 + c6 * t467 + 0.63 * t472;
+    let t476: f64 = c6 * t468 - s6 * t469 + iw5z * dw5y_dq5 + 0.003 * t460
+        - 0.00189 * t472 - 0.356_579_999_999_999_95 * t471;
+    let t477: f64 = w5z * diw5x_dq5 - t39 + 0.356_579_999_999_999_95 * t470 - dtau6_dq5;
+    let dtau5_dq5: f64 = s6 * t468 + c6 * t469 + 0.00189 * t470
+        - (iw5x * dw5y_dq5 + w5y * diw5x_dq5);
+    let t478: f64 = c5 * t473 - t343 - (t344 + s5 * t474);
+    let t479: f64 = t341 + s5 * t473 + t342 + c5 * t474;
+    let t480: f64 = c5 * t476 - t347 - (t348 + s5 * t477);
+    let dtau4_dq5: f64 = -(t345 + s5 * t476 + t346 + c5 * t477);
+    let t481: f64 = s4 * t478 + c4 * t475;
+    let t482: f64 = s2
+        * (s4 * t480 + c4 * dtau5_dq5 + 0.0203 * t479 + q[2] * (c4 * t478 - s4 * t475)
+            - 0.154 * t479) + c2 * (0.154 * t481 - (dtau4_dq5 + 0.0203 * t481));
+    let t483: f64 = qd[5] * dw6y_dq6 + t314;
+    let t484: f64 = -t312 - t313 - t22;
+    let t485: f64 = t317 + 1.554 * (t25 + t484);
+    let t486: f64 = -t315 - t316 + 1.554 * (w6z * dw6y_dq6 - t483);
+    let t487: f64 = 0.51 * t485;
+    let t488: f64 = 0.51 * t486;
+    let t489: f64 = iw6z * dw6y_dq6 - w6z * diw6y_dq6 + 0.013 * t483 - 0.79254 * t486;
+    let t490: f64 = t28 - t27 + 0.013 * t484 + 0.79254 * t485;
+    let t491: f64 = c6 * t487 - t328 - (t329 + s6 * t488);
+    let t492: f64 = t326 + s6 * t487 + t327 + c6 * t488;
+    let t493: f64 = c6 * t489 - t332 - (t333 + s6 * t490);
+    let dtau5_dq6: f64 = t330 + s6 * t489 + t331 + c6 * t490;
+    let t494: f64 = c5 * t491 - s5 * t113;
+    let t495: f64 = c5 * t113 + s5 * t491;
+    let t496: f64 = s5 * dtau6_dq6 + c5 * t493;
+    let dtau4_dq6: f64 = -(s5 * t493 - c5 * dtau6_dq6);
+    let t497: f64 = s4 * t494 + c4 * t492;
+    let t498: f64 = s2
+        * (s4 * t496 + c4 * dtau5_dq6 + 0.0203 * t495 + q[2] * (c4 * t494 - s4 * t492)
+            - 0.154 * t495) + c2 * (0.154 * t497 - (dtau4_dq6 + 0.0203 * t497));
+    let t499: f64 = -dtau2_dq2 - l21 * t408;
+    let t500: f64 = t92 * t408 - dtau3_dq2 - l32 * t499;
+    let t501: f64 = -dtau4_dq2 - l41 * t408 - l42 * t499 - l43 * t500;
+    let t502: f64 = -dtau5_dq2 - l51 * t408 - l52 * t499 - l53 * t500 - l54 * t501;
+    let dqdd6_dq2: f64 = dqdd6_dtau6
+        * (-dtau6_dq2 - l61 * t408 - l62 * t499 - l63 * t500 - l64 * t501 - l65 * t502);
+    let dqdd5_dq2: f64 = inv_d5 * t502 - l65 * dqdd6_dq2;
+    let dqdd4_dq2: f64 = inv_d4 * t501 - l54 * dqdd5_dq2 - l64 * dqdd6_dq2;
+    let dqdd3_dq2: f64 = inv_d3 * t500 - l43 * dqdd4_dq2 - l53 * dqdd5_dq2
+        - l63 * dqdd6_dq2;
+    let dqdd2_dq2: f64 = inv_d2 * t499 - l32 * dqdd3_dq2 - l42 * dqdd4_dq2
+        - l52 * dqdd5_dq2 - l62 * dqdd6_dq2;
+    let dqdd1_dq2: f64 = inv_d1 * t408 - l21 * dqdd2_dq2 + t92 * dqdd3_dq2
+        - l41 * dqdd4_dq2 - l51 * dqdd5_dq2 - l61 * dqdd6_dq2;
+    let t503: f64 = c4 * t425 - s4 * t426 + 27.39975 * t287 - (t368 + q[2] * t428)
+        - l21 * t429;
+    let t504: f64 = t92 * t429 - dtau3_dq3 - l32 * t503;
+    let t505: f64 = -dtau4_dq3 - l41 * t429 - l42 * t503 - l43 * t504;
+    let t506: f64 = -dtau5_dq3 - l51 * t429 - l52 * t503 - l53 * t504 - l54 * t505;
+    let dqdd6_dq3: f64 = dqdd6_dtau6
+        * (-l61 * t429 - l62 * t503 - l63 * t504 - l64 * t505 - l65 * t506);
+    let dqdd5_dq3: f64 = inv_d5 * t506 - l65 * dqdd6_dq3;
+    let dqdd4_dq3: f64 = inv_d4 * t505 - l54 * dqdd5_dq3 - l64 * dqdd6_dq3;
+    let dqdd3_dq3: f64 = inv_d3 * t504 - l43 * dqdd4_dq3 - l53 * dqdd5_dq3
+        - l63 * dqdd6_dq3;
+    let dqdd2_dq3: f64 = inv_d2 * t503 - l32 * dqdd3_dq3 - l42 * dqdd4_dq3
+        - l52 * dqdd5_dq3 - l62 * dqdd6_dq3;
+    let dqdd1_dq3: f64 = inv_d1 * t429 - l21 * dqdd2_dq3 + t92 * dqdd3_dq3
+        - l41 * dqdd4_dq3 - l51 * dqdd5_dq3 - l61 * dqdd6_dq3;
+    let t507: f64 = c4 * t455 - t362 - (t363 + s4 * t456) - q[2] * t457 - l21 * t458;
+    let t508: f64 = t92 * t458 - dtau3_dq4 - l32 * t507;
+    let t509: f64 = -dtau4_dq4 - l41 * t458 - l42 * t507 - l43 * t508;
+    let t510: f64 = -dtau5_dq4 - l51 * t458 - l52 * t507 - l53 * t508 - l54 * t509;
+    let dqdd6_dq4: f64 = dqdd6_dtau6
+        * (-dtau6_dq4 - l61 * t458 - l62 * t507 - l63 * t508 - l64 * t509 - l65 * t510);
+    let dqdd5_dq4: f64 = inv_d5 * t510 - l65 * dqdd6_dq4;
+    let dqdd4_dq4: f64 = inv_d4 * t509 - l54 * dqdd5_dq4 - l64 * dqdd6_dq4;
+    let dqdd3_dq4: f64 = inv_d3 * t508 - l43 * dqdd4_dq4 - l53 * dqdd5_dq4
+        - l63 * dqdd6_dq4;
+    let dqdd2_dq4: f64 = inv_d2 * t507 - l32 * dqdd3_dq4 - l42 * dqdd4_dq4
+        - l52 * dqdd5_dq4 - l62 * dqdd6_dq4;
+    let dqdd1_dq4: f64 = inv_d1 * t458 - l21 * dqdd2_dq4 + t92 * dqdd3_dq4
+        - l41 * dqdd4_dq4 - l51 * dqdd5_dq4 - l61 * dqdd6_dq4;
+    let t511: f64 = c4 * t480 - s4 * dtau5_dq5 - q[2] * t481 - l21 * t482;
+    let t512: f64 = t479 + t92 * t482 - l32 * t511;
+    let t513: f64 = -dtau4_dq5 - l41 * t482 - l42 * t511 - l43 * t512;
+    let t514: f64 = -dtau5_dq5 - l51 * t482 - l52 * t511 - l53 * t512 - l54 * t513;
+    let dqdd6_dq5: f64 = dqdd6_dtau6
+        * (-dtau6_dq5 - l61 * t482 - l62 * t511 - l63 * t512 - l64 * t513 - l65 * t514);
+    let dqdd5_dq5: f64 = inv_d5 * t514 - l65 * dqdd6_dq5;
+    let dqdd4_dq5: f64 = inv_d4 * t513 - l54 * dqdd5_dq5 - l64 * dqdd6_dq5;
+    let dqdd3_dq5: f64 = inv_d3 * t512 - l43 * dqdd4_dq5 - l53 * dqdd5_dq5
+        - l63 * dqdd6_dq5;
+    let dqdd2_dq5: f64 = inv_d2 * t511 - l32 * dqdd3_dq5 - l42 * dqdd4_dq5
+        - l52 * dqdd5_dq5 - l62 * dqdd6_dq5;
+    let dqdd1_dq5: f64 = inv_d1 * t482 - l21 * dqdd2_dq5 + t92 * dqdd3_dq5
+        - l41 * dqdd4_dq5 - l51 * dqdd5_dq5 - l61 * dqdd6_dq5;
+    let t515: f64 = c4 * t496 - s4 * dtau5_dq6 - q[2] * t497 - l21 * t498;
+    let t516: f64 = t495 + t92 * t498 - l32 * t515;
+    let t517: f64 = -dtau4_dq6 - l41 * t498 - l42 * t515 - l43 * t516;
+    let t518: f64 = -dtau5_dq6 - l51 * t498 - l52 * t515 - l53 * t516 - l54 * t517;
+    let dqdd6_dq6: f64 = dqdd6_dtau6
+        * (-dtau6_dq6 - l61 * t498 - l62 * t515 - l63 * t516 - l64 * t517 - l65 * t518);
+    let dqdd5_dq6: f64 = inv_d5 * t518 - l65 * dqdd6_dq6;
+    let dqdd4_dq6: f64 = inv_d4 * t517 - l54 * dqdd5_dq6 - l64 * dqdd6_dq6;
+    let dqdd3_dq6: f64 = inv_d3 * t516 - l43 * dqdd4_dq6 - l53 * dqdd5_dq6
+        - l63 * dqdd6_dq6;
+    let dqdd2_dq6: f64 = inv_d2 * t515 - l32 * dqdd3_dq6 - l42 * dqdd4_dq6
+        - l52 * dqdd5_dq6 - l62 * dqdd6_dq6;
+    let dqdd1_dq6: f64 = inv_d1 * t498 - l21 * dqdd2_dq6 + t92 * dqdd3_dq6
+        - l41 * dqdd4_dq6 - l51 * dqdd5_dq6 - l61 * dqdd6_dq6;
+    let t519: f64 = -dtau2_dqd1 - l21 * t168;
+    let t520: f64 = t92 * t168 - dtau3_dqd1 - l32 * t519;
+    let t521: f64 = -dtau4_dqd1 - l41 * t168 - l42 * t519 - l43 * t520;
+    let t522: f64 = -dtau5_dqd1 - l51 * t168 - l52 * t519 - l53 * t520 - l54 * t521;
+    let dqdd6_dqd1: f64 = dqdd6_dtau6
+        * (-dtau6_dqd1 - l61 * t168 - l62 * t519 - l63 * t520 - l64 * t521 - l65 * t522);
+    let dqdd5_dqd1: f64 = inv_d5 * t522 - l65 * dqdd6_dqd1;
+    let dqdd4_dqd1: f64 = inv_d4 * t521 - l54 * dqdd5_dqd1 - l64 * dqdd6_dqd1;
+    let dqdd3_dqd1: f64 = inv_d3 * t520 - l43 * dqdd4_dqd1 - l53 * dqdd5_dqd1
+        - l63 * dqdd6_dqd1;
+    let dqdd2_dqd1: f64 = inv_d2 * t519 - l32 * dqdd3_dqd1 - l42 * dqdd4_dqd1
+        - l52 * dqdd5_dqd1 - l62 * dqdd6_dqd1;
+    let dqdd1_dqd1: f64 = inv_d1 * t168 - l21 * dqdd2_dqd1 + t92 * dqdd3_dqd1
+        - l41 * dqdd4_dqd1 - l51 * dqdd5_dqd1 - l61 * dqdd6_dqd1;
+    let t523: f64 = c4 * t206 - s4 * t207 + 54.7995 * qd[2] - q[2] * t211 - l21 * t212;
+    let t524: f64 = t92 * t212 - dtau3_dqd2 - l32 * t523;
+    let t525: f64 = -dtau4_dqd2 - l41 * t212 - l42 * t523 - l43 * t524;
+    let t526: f64 = -dtau5_dqd2 - l51 * t212 - l52 * t523 - l53 * t524 - l54 * t525;
+    let dqdd6_dqd2: f64 = dqdd6_dtau6
+        * (-dtau6_dqd2 - l61 * t212 - l62 * t523 - l63 * t524 - l64 * t525 - l65 * t526);
+    let dqdd5_dqd2: f64 = inv_d5 * t526 - l65 * dqdd6_dqd2;
+    let dqdd4_dqd2: f64 = inv_d4 * t525 - l54 * dqdd5_dqd2 - l64 * dqdd6_dqd2;
+    let dqdd3_dqd2: f64 = inv_d3 * t524 - l43 * dqdd4_dqd2 - l53 * dqdd5_dqd2
+        - l63 * dqdd6_dqd2;
+    let dqdd2_dqd2: f64 = inv_d2 * t523 - l32 * dqdd3_dqd2 - l42 * dqdd4_dqd2
+        - l52 * dqdd5_dqd2 - l62 * dqdd6_dqd2;
+    let dqdd1_dqd2: f64 = inv_d1 * t212 - l21 * dqdd2_dqd2 + t92 * dqdd3_dqd2
+        - l41 * dqdd4_dqd2 - l51 * dqdd5_dqd2 - l61 * dqdd6_dqd2;
+    let t527: f64 = c4 * t230 - s4 * t231 + 54.7995 * qd[1] - q[2] * t233 - l21 * t234;
+    let t528: f64 = t227 + t92 * t234 - l32 * t527;
+    let t529: f64 = -dtau4_dqd3 - l41 * t234 - l42 * t527 - l43 * t528;
+    let t530: f64 = -dtau5_dqd3 - l51 * t234 - l52 * t527 - l53 * t528 - l54 * t529;
+    let dqdd6_dqd3: f64 = dqdd6_dtau6
+        * (-l61 * t234 - l62 * t527 - l63 * t528 - l64 * t529 - l65 * t530);
+    let dqdd5_dqd3: f64 = inv_d5 * t530 - l65 * dqdd6_dqd3;
+    let dqdd4_dqd3: f64 = inv_d4 * t529 - l54 * dqdd5_dqd3 - l64 * dqdd6_dqd3;
+    let dqdd3_dqd3: f64 = inv_d3 * t528 - l43 * dqdd4_dqd3 - l53 * dqdd5_dqd3
+        - l63 * dqdd6_dqd3;
+    let dqdd2_dqd3: f64 = inv_d2 * t527 - l32 * dqdd3_dqd3 - l42 * dqdd4_dqd3
+        - l52 * dqdd5_dqd3 - l62 * dqdd6_dqd3;
+    let dqdd1_dqd3: f64 = inv_d1 * t234 - l21 * dqdd2_dqd3 + t92 * dqdd3_dqd3
+        - l41 * dqdd4_dqd3 - l51 * dqdd5_dqd3 - l61 * dqdd6_dqd3;
+    let t531: f64 = c4 * t259 - s4 * dtau5_dqd4 - q[2] * t260 - l21 * t261;
+    let t532: f64 = t92 * t261 - dtau3_dqd4 - l32 * t531;
+    let t533: f64 = -dtau4_dqd4 - l41 * t261 - l42 * t531 - l43 * t532;
+    let t534: f64 = -dtau5_dqd4 - l51 * t261 - l52 * t531 - l53 * t532 - l54 * t533;
+    let dqdd6_dqd4: f64 = dqdd6_dtau6
+        * (-dtau6_dqd4 - l61 * t261 - l62 * t531 - l63 * t532 - l64 * t533 - l65 * t534);
+    let dqdd5_dqd4: f64 = inv_d5 * t534 - l65 * dqdd6_dqd4;
+    let dqdd4_dqd4: f64 = inv_d4 * t533 - l54 * dqdd5_dqd4 - l64 * dqdd6_dqd4;
+    let dqdd3_dqd4: f64 = inv_d3 * t532 - l43 * dqdd4_dqd4 - l53 * dqdd5_dqd4
+        - l63 * dqdd6_dqd4;
+    let dqdd2_dqd4: f64 = inv_d2 * t531 - l32 * dqdd3_dqd4 - l42 * dqdd4_dqd4
+        - l52 * dqdd5_dqd4 - l62 * dqdd6_dqd4;
+    let dqdd1_dqd4: f64 = inv_d1 * t261 - l21 * dqdd2_dqd4 + t92 * dqdd3_dqd4
+        - l41 * dqdd4_dqd4 - l51 * dqdd5_dqd4 - l61 * dqdd6_dqd4;
+    let t535: f64 = c4 * t277 - s4 * dtau5_dqd5 - q[2] * t278 - l21 * t279;
+    let t536: f64 = t276 + t92 * t279 - l32 * t535;
+    let t537: f64 = -dtau4_dqd5 - l41 * t279 - l42 * t535 - l43 * t536;
+    let t538: f64 = -dtau5_dqd5 - l51 * t279 - l52 * t535 - l53 * t536 - l54 * t537;
+    let dqdd6_dqd5: f64 = dqdd6_dtau6
+        * (-dtau6_dqd5 - l61 * t279 - l62 * t535 - l63 * t536 - l64 * t537 - l65 * t538);
+    let dqdd5_dqd5: f64 = inv_d5 * t538 - l65 * dqdd6_dqd5;
+    let dqdd4_dqd5: f64 = inv_d4 * t537 - l54 * dqdd5_dqd5 - l64 * dqdd6_dqd5;
+    let dqdd3_dqd5: f64 = inv_d3 * t536 - l43 * dqdd4_dqd5 - l53 * dqdd5_dqd5
         - l63 * dqdd6_dqd5;
-    let dqdd2_dqd5: f64 = inv_d2 * dz2_dqd5 - l32 * dqdd3_dqd5 - l42 * dqdd4_dqd5
+    let dqdd2_dqd5: f64 = inv_d2 * t535 - l32 * dqdd3_dqd5 - l42 * dqdd4_dqd5
         - l52 * dqdd5_dqd5 - l62 * dqdd6_dqd5;
-    let dqdd1_dqd5: f64 = inv_d1 * dz1_dqd5 - l21 * dqdd2_dqd5 + t147 * dqdd3_dqd5
+    let dqdd1_dqd5: f64 = inv_d1 * t279 - l21 * dqdd2_dqd5 + t92 * dqdd3_dqd5
         - l41 * dqdd4_dqd5 - l51 * dqdd5_dqd5 - l61 * dqdd6_dqd5;
-    let dn6x_dqd6: f64 = 0.000_299_999_999_999_999_9 * w6y;
-    let t257: f64 = 0.000_299_999_999_999_999_9 * w6x;
-    let dn5x_dqd6: f64 = c6 * dn6x_dqd6 + s6 * t257;
-    let dtau5_dqd6: f64 = s6 * dn6x_dqd6 - c6 * t257;
-    let dn4x_dqd6: f64 = c5 * dn5x_dqd6;
-    let dn2y_dqd6: f64 = s5 * dn5x_dqd6;
-    let dn3x_dqd6: f64 = c4 * dn4x_dqd6 - s4 * dtau5_dqd6;
-    let dn3y_dqd6: f64 = s4 * dn4x_dqd6 + c4 * dtau5_dqd6;
-    let dz1_dqd6: f64 = s2 * dn3y_dqd6 + c2 * dn2y_dqd6;
-    let dz2_dqd6: f64 = dn3x_dqd6 - l21 * dz1_dqd6;
-    let dz3_dqd6: f64 = t147 * dz1_dqd6 - l32 * dz2_dqd6;
-    let dz4_dqd6: f64 = dn2y_dqd6 - l41 * dz1_dqd6 - l42 * dz2_dqd6 - l43 * dz3_dqd6;
-    let dz5_dqd6: f64 = -dtau5_dqd6 - l51 * dz1_dqd6 - l52 * dz2_dqd6 - l53 * dz3_dqd6
-        - l54 * dz4_dqd6;
-    let dz6_dqd6: f64 = -l61 * dz1_dqd6 - l62 * dz2_dqd6 - l63 * dz3_dqd6
-        - l64 * dz4_dqd6 - l65 * dz5_dqd6;
-    let dqdd6_dqd6: f64 = dqdd6_dtau6 * dz6_dqd6;
-    let dqdd5_dqd6: f64 = inv_d5 * dz5_dqd6 - l65 * dqdd6_dqd6;
-    let dqdd4_dqd6: f64 = inv_d4 * dz4_dqd6 - l54 * dqdd5_dqd6 - l64 * dqdd6_dqd6;
-    let dqdd3_dqd6: f64 = inv_d3 * dz3_dqd6 - l43 * dqdd4_dqd6 - l53 * dqdd5_dqd6
+    let t539: f64 = c4 * t283 - s4 * dtau5_dqd6 - l21 * t285;
+    let t540: f64 = t92 * t285 - l32 * t539;
+    let t541: f64 = t284 - l41 * t285 - l42 * t539 - l43 * t540;
+    let t542: f64 = -dtau5_dqd6 - l51 * t285 - l52 * t539 - l53 * t540 - l54 * t541;
+    let dqdd6_dqd6: f64 = dqdd6_dtau6
+        * (-l61 * t285 - l62 * t539 - l63 * t540 - l64 * t541 - l65 * t542);
+    let dqdd5_dqd6: f64 = inv_d5 * t542 - l65 * dqdd6_dqd6;
+    let dqdd4_dqd6: f64 = inv_d4 * t541 - l54 * dqdd5_dqd6 - l64 * dqdd6_dqd6;
+    let dqdd3_dqd6: f64 = inv_d3 * t540 - l43 * dqdd4_dqd6 - l53 * dqdd5_dqd6
         - l63 * dqdd6_dqd6;
-    let dqdd2_dqd6: f64 = inv_d2 * dz2_dqd6 - l32 * dqdd3_dqd6 - l42 * dqdd4_dqd6
+    let dqdd2_dqd6: f64 = inv_d2 * t539 - l32 * dqdd3_dqd6 - l42 * dqdd4_dqd6
         - l52 * dqdd5_dqd6 - l62 * dqdd6_dqd6;
-    let dqdd1_dqd6: f64 = inv_d1 * dz1_dqd6 - l21 * dqdd2_dqd6 + t147 * dqdd3_dqd6
+    let dqdd1_dqd6: f64 = inv_d1 * t285 - l21 * dqdd2_dqd6 + t92 * dqdd3_dqd6
         - l41 * dqdd4_dqd6 - l51 * dqdd5_dqd6 - l61 * dqdd6_dqd6;
-    let dz3_dtau1: f64 = t147 + l21 * l32;
-    let dz4_dtau1: f64 = l21 * l42 - l41 - l43 * dz3_dtau1;
-    let dz5_dtau1: f64 = l21 * l52 - l51 - l53 * dz3_dtau1 - l54 * dz4_dtau1;
-    let dz6_dtau1: f64 = l21 * l62 - l61 - l63 * dz3_dtau1 - l64 * dz4_dtau1
-        - l65 * dz5_dtau1;
-    let dqdd6_dtau1: f64 = dqdd6_dtau6 * dz6_dtau1;
-    let dqdd5_dtau1: f64 = inv_d5 * dz5_dtau1 - l65 * dqdd6_dtau1;
-    let dqdd4_dtau1: f64 = inv_d4 * dz4_dtau1 - l54 * dqdd5_dtau1 - l64 * dqdd6_dtau1;
-    let dqdd3_dtau1: f64 = inv_d3 * dz3_dtau1 - l43 * dqdd4_dtau1 - l53 * dqdd5_dtau1
+    let t543: f64 = t92 + l21 * l32;
+    let t544: f64 = l21 * l42 - l41 - l43 * t543;
+    let t545: f64 = l21 * l52 - l51 - l53 * t543 - l54 * t544;
+    let dqdd6_dtau1: f64 = dqdd6_dtau6
+        * (l21 * l62 - l61 - l63 * t543 - l64 * t544 - l65 * t545);
+    let dqdd5_dtau1: f64 = inv_d5 * t545 - l65 * dqdd6_dtau1;
+    let dqdd4_dtau1: f64 = inv_d4 * t544 - l54 * dqdd5_dtau1 - l64 * dqdd6_dtau1;
+    let dqdd3_dtau1: f64 = inv_d3 * t543 - l43 * dqdd4_dtau1 - l53 * dqdd5_dtau1
         - l63 * dqdd6_dtau1;
     let dqdd2_dtau1: f64 = -l21 * inv_d2 - l32 * dqdd3_dtau1 - l42 * dqdd4_dtau1
         - l52 * dqdd5_dtau1 - l62 * dqdd6_dtau1;
-    let dqdd1_dtau1: f64 = inv_d1 - l21 * dqdd2_dtau1 + t147 * dqdd3_dtau1
+    let dqdd1_dtau1: f64 = inv_d1 - l21 * dqdd2_dtau1 + t92 * dqdd3_dtau1
         - l41 * dqdd4_dtau1 - l51 * dqdd5_dtau1 - l61 * dqdd6_dtau1;
-    let dz4_dtau2: f64 = l32 * l43 - l42;
-    let dz5_dtau2: f64 = l32 * l53 - l52 - l54 * dz4_dtau2;
-    let dz6_dtau2: f64 = l32 * l63 - l62 - l64 * dz4_dtau2 - l65 * dz5_dtau2;
-    let dqdd6_dtau2: f64 = dqdd6_dtau6 * dz6_dtau2;
-    let dqdd5_dtau2: f64 = inv_d5 * dz5_dtau2 - l65 * dqdd6_dtau2;
-    let dqdd4_dtau2: f64 = inv_d4 * dz4_dtau2 - l54 * dqdd5_dtau2 - l64 * dqdd6_dtau2;
+    let t546: f64 = l32 * l43 - l42;
+    let t547: f64 = l32 * l53 - l52 - l54 * t546;
+    let dqdd6_dtau2: f64 = dqdd6_dtau6 * (l32 * l63 - l62 - l64 * t546 - l65 * t547);
+    let dqdd5_dtau2: f64 = inv_d5 * t547 - l65 * dqdd6_dtau2;
+    let dqdd4_dtau2: f64 = inv_d4 * t546 - l54 * dqdd5_dtau2 - l64 * dqdd6_dtau2;
     let dqdd3_dtau2: f64 = -l32 * inv_d3 - l43 * dqdd4_dtau2 - l53 * dqdd5_dtau2
         - l63 * dqdd6_dtau2;
     let dqdd2_dtau2: f64 = inv_d2 - l32 * dqdd3_dtau2 - l42 * dqdd4_dtau2
         - l52 * dqdd5_dtau2 - l62 * dqdd6_dtau2;
-    let dqdd1_dtau2: f64 = t147 * dqdd3_dtau2 - l21 * dqdd2_dtau2 - l41 * dqdd4_dtau2
+    let dqdd1_dtau2: f64 = t92 * dqdd3_dtau2 - l21 * dqdd2_dtau2 - l41 * dqdd4_dtau2
         - l51 * dqdd5_dtau2 - l61 * dqdd6_dtau2;
-    let dz5_dtau3: f64 = l43 * l54 - l53;
-    let dz6_dtau3: f64 = l43 * l64 - l63 - l65 * dz5_dtau3;
-    let dqdd6_dtau3: f64 = dqdd6_dtau6 * dz6_dtau3;
-    let dqdd5_dtau3: f64 = inv_d5 * dz5_dtau3 - l65 * dqdd6_dtau3;
+    let t548: f64 = l43 * l54 - l53;
+    let dqdd6_dtau3: f64 = dqdd6_dtau6 * (l43 * l64 - l63 - l65 * t548);
+    let dqdd5_dtau3: f64 = inv_d5 * t548 - l65 * dqdd6_dtau3;
     let dqdd4_dtau3: f64 = -l43 * inv_d4 - l54 * dqdd5_dtau3 - l64 * dqdd6_dtau3;
     let dqdd3_dtau3: f64 = inv_d3 - l43 * dqdd4_dtau3 - l53 * dqdd5_dtau3
         - l63 * dqdd6_dtau3;
     let dqdd2_dtau3: f64 = -l32 * dqdd3_dtau3 - l42 * dqdd4_dtau3 - l52 * dqdd5_dtau3
         - l62 * dqdd6_dtau3;
-    let dqdd1_dtau3: f64 = t147 * dqdd3_dtau3 - l21 * dqdd2_dtau3 - l41 * dqdd4_dtau3
+    let dqdd1_dtau3: f64 = t92 * dqdd3_dtau3 - l21 * dqdd2_dtau3 - l41 * dqdd4_dtau3
         - l51 * dqdd5_dtau3 - l61 * dqdd6_dtau3;
-    let dz6_dtau4: f64 = l54 * l65 - l64;
-    let dqdd6_dtau4: f64 = dqdd6_dtau6 * dz6_dtau4;
+    let dqdd6_dtau4: f64 = dqdd6_dtau6 * (l54 * l65 - l64);
     let dqdd5_dtau4: f64 = -l54 * inv_d5 - l65 * dqdd6_dtau4;
     let dqdd4_dtau4: f64 = inv_d4 - l54 * dqdd5_dtau4 - l64 * dqdd6_dtau4;
     let dqdd3_dtau4: f64 = -l43 * dqdd4_dtau4 - l53 * dqdd5_dtau4 - l63 * dqdd6_dtau4;
     let dqdd2_dtau4: f64 = -l32 * dqdd3_dtau4 - l42 * dqdd4_dtau4 - l52 * dqdd5_dtau4
         - l62 * dqdd6_dtau4;
-    let dqdd1_dtau4: f64 = t147 * dqdd3_dtau4 - l21 * dqdd2_dtau4 - l41 * dqdd4_dtau4
+    let dqdd1_dtau4: f64 = t92 * dqdd3_dtau4 - l21 * dqdd2_dtau4 - l41 * dqdd4_dtau4
         - l51 * dqdd5_dtau4 - l61 * dqdd6_dtau4;
-    let dqdd6_dtau5: f64 = -l65 * dqdd6_dtau6;
-    let dqdd5_dtau5: f64 = inv_d5 - l65 * dqdd6_dtau5;
-    let dqdd4_dtau5: f64 = -l54 * dqdd5_dtau5 - l64 * dqdd6_dtau5;
-    let dqdd3_dtau5: f64 = -l43 * dqdd4_dtau5 - l63 * dqdd6_dtau5 - l53 * dqdd5_dtau5;
-    let dqdd2_dtau5: f64 = -l32 * dqdd3_dtau5 - l62 * dqdd6_dtau5 - l42 * dqdd4_dtau5
+    let dqdd5_dtau6: f64 = -l65 * dqdd6_dtau6;
+    let dqdd5_dtau5: f64 = inv_d5 - l65 * dqdd5_dtau6;
+    let dqdd4_dtau5: f64 = -l54 * dqdd5_dtau5 - l64 * dqdd5_dtau6;
+    let dqdd3_dtau5: f64 = -l43 * dqdd4_dtau5 - l63 * dqdd5_dtau6 - l53 * dqdd5_dtau5;
+    let dqdd2_dtau5: f64 = -l32 * dqdd3_dtau5 - l62 * dqdd5_dtau6 - l42 * dqdd4_dtau5
         - l52 * dqdd5_dtau5;
-    let dqdd1_dtau5: f64 = t147 * dqdd3_dtau5 - l21 * dqdd2_dtau5 - l41 * dqdd4_dtau5
-        - l51 * dqdd5_dtau5 - l61 * dqdd6_dtau5;
-    let dqdd4_dtau6: f64 = -l54 * dqdd6_dtau5 - l64 * dqdd6_dtau6;
-    let dqdd3_dtau6: f64 = -l43 * dqdd4_dtau6 - l53 * dqdd6_dtau5 - l63 * dqdd6_dtau6;
-    let dqdd2_dtau6: f64 = -l32 * dqdd3_dtau6 - l52 * dqdd6_dtau5 - l42 * dqdd4_dtau6
+    let dqdd1_dtau5: f64 = t92 * dqdd3_dtau5 - l21 * dqdd2_dtau5 - l41 * dqdd4_dtau5
+        - l51 * dqdd5_dtau5 - l61 * dqdd5_dtau6;
+    let dqdd4_dtau6: f64 = -l54 * dqdd5_dtau6 - l64 * dqdd6_dtau6;
+    let dqdd3_dtau6: f64 = -l43 * dqdd4_dtau6 - l53 * dqdd5_dtau6 - l63 * dqdd6_dtau6;
+    let dqdd2_dtau6: f64 = -l32 * dqdd3_dtau6 - l52 * dqdd5_dtau6 - l42 * dqdd4_dtau6
         - l62 * dqdd6_dtau6;
-    let dqdd1_dtau6: f64 = t147 * dqdd3_dtau6 - l21 * dqdd2_dtau6 - l41 * dqdd4_dtau6
-        - l51 * dqdd6_dtau5 - l61 * dqdd6_dtau6;
+    let dqdd1_dtau6: f64 = t92 * dqdd3_dtau6 - l21 * dqdd2_dtau6 - l41 * dqdd4_dtau6
+        - l51 * dqdd5_dtau6 - l61 * dqdd6_dtau6;
     (
         [
             [0.0, dqdd1_dq2, dqdd1_dq3, dqdd1_dq4, dqdd1_dq5, dqdd1_dq6],
@@ -5177,14 +4644,14 @@ pub fn forward_dynamics_derivatives(
                 dqdd5_dtau3,
                 dqdd5_dtau4,
                 dqdd5_dtau5,
-                dqdd6_dtau5,
+                dqdd5_dtau6,
             ],
             [
                 dqdd6_dtau1,
                 dqdd6_dtau2,
                 dqdd6_dtau3,
                 dqdd6_dtau4,
-                dqdd6_dtau5,
+                dqdd5_dtau6,
                 dqdd6_dtau6,
             ],
         ],

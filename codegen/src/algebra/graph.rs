@@ -595,6 +595,35 @@ impl Graph {
         (0..self.nodes.len()).filter(|&i| needed[i]).map(|i| Id(i as u32)).collect()
     }
 
+    /// `outputs` with each input `arg[i]` replaced by `values[i]`: the nodes that depend on those
+    /// inputs rebuilt (the graph's rules applied again), each taking over its old node's name.
+    pub fn substitute(&mut self, outputs: &[Id], arg: Arg, values: &[Id]) -> Vec<Id> {
+        let mut rebuilt: HashMap<Id, Id> = HashMap::new();
+        for id in self.reachable(outputs) {
+            let new = {
+                let of = |x: &Id| rebuilt.get(x).copied().unwrap_or(*x);
+                match self.node(id).clone() {
+                    Node::Input(a, i) if a == arg => values[i],
+                    Node::Const(_) | Node::Input(..) | Node::Cos(_) | Node::Sin(_) => id,
+                    Node::Add(ops) => self.add(&ops.iter().map(of).collect::<Vec<Id>>()),
+                    Node::Mul(ops) => self.mul(&ops.iter().map(of).collect::<Vec<Id>>()),
+                    Node::Neg(a) => self.neg(of(&a)),
+                    Node::Div(a, b) => self.div(of(&a), of(&b)),
+                    Node::Sign(a) => self.sign(of(&a)),
+                    Node::Atan2(y, x) => self.atan2(of(&y), of(&x)),
+                }
+            };
+            if new != id {
+                if let Some(name) = self.names.remove(&id) {
+                    self.taken.remove(&name);
+                    self.name(new, || name);
+                }
+                rebuilt.insert(id, new);
+            }
+        }
+        outputs.iter().map(|x| rebuilt.get(x).copied().unwrap_or(*x)).collect()
+    }
+
     pub fn operands(&self, id: Id) -> Vec<Id> {
         match self.node(id) {
             Node::Const(_) | Node::Input(..) | Node::Cos(_) | Node::Sin(_) => Vec::new(),

@@ -129,16 +129,15 @@ impl<'m> Builder<'m> {
             .collect()
     }
 
-    /// `M q̈ + C q̇ + g + friction` per joint, or with `with_acceleration` false only the bias
-    /// `C q̇ + g + friction`, computed in `form`; with `loaded`, less `Jᵀ f` for the wrench
-    /// `tool_wrench` on the robot at its tool.
-    pub(super) fn torques(&mut self, form: Form, with_acceleration: bool, loaded: bool) -> Vec<Id> {
+    /// `M q̈ + C q̇ + g + friction` per joint at the accelerations `qdd` (the inputs, or nodes
+    /// of the graph), or with `qdd` `None` only the bias `C q̇ + g + friction`, computed in
+    /// `form`; with `loaded`, less `Jᵀ f` for the wrench `tool_wrench` on the robot at its tool.
+    pub(super) fn torques(&mut self, form: Form, qdd: Option<&[Id]>, loaded: bool) -> Vec<Id> {
         let model = self.model;
         let n = model.dof();
         let friction = self.friction();
-        let qdd: Vec<Id> = (0..n)
-            .map(|j| if with_acceleration { self.graph.input(Arg::Qdd, j) } else { self.graph.constant(0.0) })
-            .collect();
+        let with_acceleration = qdd.is_some();
+        let qdd: Vec<Id> = qdd.map_or_else(|| vec![self.graph.constant(0.0); n], <[Id]>::to_vec);
         match form {
             Form::Lagrange => {
                 let canonical = self.canonical();
@@ -245,9 +244,7 @@ impl<'m> Builder<'m> {
     /// `q̈` from `M q̈ = τ − bias` by `M = L D Lᵀ` ([`ldlt::solve`]), the bias terms `C q̇ + g +
     /// friction` computed in `form`, `M` in the form the module's `mass_matrix` keeps.
     pub(super) fn forward_dynamics(&mut self, form: Form) -> Vec<Id> {
-        let kept = Generated::MassMatrix.lower(self.model).form;
-        let m = self.mass_matrix(kept);
-        let bias = self.torques(form, false, false);
+        let bias = self.torques(form, None, false);
         let rhs: Vec<Vec<Id>> = bias
             .iter()
             .enumerate()
@@ -259,12 +256,22 @@ impl<'m> Builder<'m> {
         self.steps(&[
             "`M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).",
         ]);
-        ldlt::solve(&mut self.graph, &m, &rhs)
+        self.solve(&rhs)
+    }
+
+    /// `x` with `M x = b` by `M = L D Lᵀ` ([`ldlt::solve`]), `M` in the form the module's
+    /// `mass_matrix` keeps, each `bᵢ` as the terms of its sum. The graph shares one
+    /// factorisation between the solves of one function.
+    pub(super) fn solve(&mut self, b: &[Vec<Id>]) -> Vec<Id> {
+        let kept = Generated::MassMatrix.lower(self.model).form;
+        let m = self.mass_matrix(kept);
+        ldlt::solve(&mut self.graph, &m, b)
     }
 
     /// The partial derivatives of `outputs` (named `{prefix}1`, … in the doc's words) with
-    /// respect to each joint's entry of each of `args`: per argument the matrix of `∂outputᵢ/∂argⱼ`,
-    /// flattened row-major, one matrix after the other. Each entry is named `d{prefix}1_dq2`.
+    /// respect to each joint's entry of each of `args`: per argument the matrix of
+    /// `∂outputᵢ/∂argⱼ`, flattened row-major, one matrix after the other. Each entry is named
+    /// `d{prefix}1_dq2`.
     pub(super) fn partials(&mut self, outputs: &[Id], prefix: &str, args: &[Arg]) -> Vec<Id> {
         let n = self.model.dof();
         let mut flat = Vec::with_capacity(args.len() * outputs.len() * n);

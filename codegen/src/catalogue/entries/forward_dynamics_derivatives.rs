@@ -1,5 +1,5 @@
-//! `forward_dynamics_derivatives`: `∂q̈/∂q`, `∂q̈/∂q̇` and `∂q̈/∂τ = M⁻¹` by differentiating the
-//! forward dynamics' graph.
+//! `forward_dynamics_derivatives`: `∂q̈/∂q`, `∂q̈/∂q̇` and `∂q̈/∂τ = M⁻¹`, as `−M⁻¹ ∂τ/∂x` at
+//! the accelerations forward dynamics gives, through its own factorisation of `M`.
 
 use eomgen_runtime::chain::Api;
 
@@ -14,7 +14,7 @@ const SPEC: Spec = Spec {
     doc: &[
         "The derivatives of `forward_dynamics` under torques `τ`: `(∂q̈/∂q, ∂q̈/∂q̇, M⁻¹)`, row `i`, column `j` the derivative of `q̈ᵢ` by `qⱼ` (by `q̇ⱼ`, by `τⱼ`): 1/s², 1/s and 1/(kg·m²) for revolute joints.",
         "",
-        "What a linearisation of `ẋ = f(x, τ)`, `x = [q; q̇]`, needs: `A = [[0, I], [∂q̈/∂q, ∂q̈/∂q̇]]`, `B = [[0], [M⁻¹]]`. They equal `−M⁻¹ ∂τ/∂q` and `−M⁻¹ ∂τ/∂q̇` at `q̈ = forward_dynamics(q, q̇, τ)`. Coulomb friction adds nothing, as for `inverse_dynamics_derivatives`. Exact: the `LDLᵀ` solve's own expression graph, differentiated.",
+        "What a linearisation of `ẋ = f(x, τ)`, `x = [q; q̇]`, needs: `A = [[0, I], [∂q̈/∂q, ∂q̈/∂q̇]]`, `B = [[0], [M⁻¹]]`. Coulomb friction adds nothing, as for `inverse_dynamics_derivatives`. Exact: `∂q̈/∂x = −M⁻¹ ∂τ/∂x` at `q̈ = forward_dynamics(q, q̇, τ)` (`τ(q, q̇, q̈(q, q̇, τ))` is `τ` itself), with `∂τ/∂x` the torques' graph differentiated at those accelerations held fixed, and `M⁻¹` applied by the factors `M = L D Lᵀ` that forward dynamics computes.",
     ],
     in_trait: Some(Trait::Derivatives),
     batch: None,
@@ -24,11 +24,33 @@ const SPEC: Spec = Spec {
 };
 
 fn forward_dynamics_derivatives(b: &mut Builder, form: Form) -> Vec<Id> {
+    let n = b.model.dof();
     let qdd = b.forward_dynamics(form);
+    let accelerations = b.inputs(Arg::Qdd);
+    let tau = b.torques(form, Some(&accelerations), false);
     b.steps(&[
-        "`∂q̈/∂qⱼ`, `∂q̈/∂q̇ⱼ`, `∂q̈/∂τⱼ` by differentiating the solve's graph, each derivative named after what it differentiates (`dqdd1_dq2`, `dz2_dtau1`).",
+        "`∂τ/∂qⱼ`, `∂τ/∂q̇ⱼ` of the torques at those accelerations (`dtau1_dq2`, `dtau1_dqd2`).",
+        "Each column of `∂q̈/∂q`, `∂q̈/∂q̇` and `M⁻¹` by the same factors: `M x = −∂τ/∂xⱼ`, `M x = eⱼ` (`dqdd1_dq2`, `dqdd1_dtau2`).",
     ]);
-    b.partials(&qdd, "qdd", &[Arg::Q, Arg::Qd, Arg::Tau])
+    let by_state = b.partials(&tau, "tau", &[Arg::Q, Arg::Qd]);
+    let by_state = b.graph.substitute(&by_state, Arg::Qdd, &qdd);
+    let mut outputs = vec![b.graph.constant(0.0); 3 * n * n];
+    for (matrix, arg) in [Arg::Q, Arg::Qd, Arg::Tau].into_iter().enumerate() {
+        for j in 0..n {
+            let rhs: Vec<Vec<Id>> = (0..n)
+                .map(|i| match arg {
+                    Arg::Tau => vec![b.graph.constant(if i == j { 1.0 } else { 0.0 })],
+                    _ => vec![b.graph.neg(by_state[matrix * n * n + i * n + j])],
+                })
+                .collect();
+            let column = b.solve(&rhs);
+            for (i, &entry) in column.iter().enumerate() {
+                let name = format!("dqdd{}_d{}{}", i + 1, arg.name(), j + 1);
+                outputs[matrix * n * n + i * n + j] = b.named(entry, name);
+            }
+        }
+    }
+    outputs
 }
 
 /// The entry, the same for both APIs.

@@ -23,7 +23,8 @@ const SPEC: Spec = Spec {
 };
 
 fn inverse_dynamics(b: &mut Builder, form: Form) -> Vec<Id> {
-    b.torques(form, true, false)
+    let qdd = b.inputs(Arg::Qdd);
+    b.torques(form, Some(&qdd), false)
 }
 
 /// The entry, the same for both APIs.

@@ -23,7 +23,8 @@ const SPEC: Spec = Spec {
 };
 
 fn inverse_dynamics_derivatives(b: &mut Builder, form: Form) -> Vec<Id> {
-    let tau = b.torques(form, true, false);
+    let qdd = b.inputs(Arg::Qdd);
+    let tau = b.torques(form, Some(&qdd), false);
     b.steps(&[
         "`∂τ/∂qⱼ` and `∂τ/∂q̇ⱼ` by differentiating the torques' graph, each derivative named after what it differentiates (`dtau1_dq2`, `dw3z_dqd1`).",
     ]);

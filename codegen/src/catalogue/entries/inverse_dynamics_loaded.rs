@@ -24,7 +24,8 @@ const SPEC: Spec = Spec {
 };
 
 fn inverse_dynamics_loaded(b: &mut Builder, form: Form) -> Vec<Id> {
-    b.torques(form, true, true)
+    let qdd = b.inputs(Arg::Qdd);
+    b.torques(form, Some(&qdd), true)
 }
 
 /// The entry, the same for both APIs.
