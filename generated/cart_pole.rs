@@ -420,9 +420,9 @@ pub fn forward_dynamics_derivatives(
     let z2: f64 = tau[1] + 0.490_500_000_000_000_05 * s2 + t1 * z1;
     let qdd2: f64 = dqdd2_dtau2 * z2;
     let qdd1: f64 = 0.909_090_909_090_909_1 * z1 + t1 * qdd2;
+    let t2: f64 = 0.05 * s2;
     let dcqd1_dq2: f64 = 0.05 * c2 * qd[1] * qd[1];
     let dg2_dq2: f64 = -0.490_500_000_000_000_05 * c2;
-    let t2: f64 = 0.05 * s2;
     let t3: f64 = 0.05 * s2 * qd[1];
     let dtau1_dqd2: f64 = 2.0 * t3;
     let dtau1_dq2: f64 = dcqd1_dq2 + qdd2 * t2;

@@ -459,6 +459,10 @@ pub fn forward_dynamics(
     let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
     let c23: f64 = c2 * c3 - s2 * s3;
     let s23: f64 = s2 * c3 + c2 * s3;
+    let m31: f64 = -0.075 * s23;
+    let m21: f64 = m31 - 0.42 * s2;
+    let m22: f64 = 0.0525 * c3 + 0.135_205;
+    let m32: f64 = 0.02625 * c3 + 0.012_545;
     let cqd1: f64 = c23
         * (qd[1] * (-0.15 * qd[2] - 0.075 * qd[1]) - 0.075 * qd[2] * qd[2])
         - 0.42 * c2 * qd[1] * qd[1];
@@ -466,10 +470,6 @@ pub fn forward_dynamics(
     let cqd3: f64 = 0.02625 * s3 * qd[1] * qd[1];
     let g3: f64 = 0.73575 * c23;
     let g2: f64 = 4.1202 * c2 + g3;
-    let m31: f64 = -0.075 * s23;
-    let m21: f64 = m31 - 0.42 * s2;
-    let m22: f64 = 0.0525 * c3 + 0.135_205;
-    let m32: f64 = 0.02625 * c3 + 0.012_545;
     let l21: f64 = 0.188_679_245_283_018_88 * m21;
     let t1: f64 = 0.014_150_943_396_226_415 * s23;
     let d2: f64 = m22 - 5.3 * l21 * l21;
@@ -498,6 +498,10 @@ fn forward_dynamics_lanes(
     let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
     let c23: Lanes = c2 * c3 - s2 * s3;
     let s23: Lanes = s2 * c3 + c2 * s3;
+    let m31: Lanes = -Lanes::splat(0.075) * s23;
+    let m21: Lanes = m31 - Lanes::splat(0.42) * s2;
+    let m22: Lanes = Lanes::splat(0.0525) * c3 + Lanes::splat(0.135_205);
+    let m32: Lanes = Lanes::splat(0.02625) * c3 + Lanes::splat(0.012_545);
     let cqd1: Lanes = c23
         * (qd[1] * (-Lanes::splat(0.15) * qd[2] - Lanes::splat(0.075) * qd[1])
             - Lanes::splat(0.075) * qd[2] * qd[2])
@@ -507,10 +511,6 @@ fn forward_dynamics_lanes(
     let cqd3: Lanes = Lanes::splat(0.02625) * s3 * qd[1] * qd[1];
     let g3: Lanes = Lanes::splat(0.73575) * c23;
     let g2: Lanes = Lanes::splat(4.1202) * c2 + g3;
-    let m31: Lanes = -Lanes::splat(0.075) * s23;
-    let m21: Lanes = m31 - Lanes::splat(0.42) * s2;
-    let m22: Lanes = Lanes::splat(0.0525) * c3 + Lanes::splat(0.135_205);
-    let m32: Lanes = Lanes::splat(0.02625) * c3 + Lanes::splat(0.012_545);
     let l21: Lanes = Lanes::splat(0.188_679_245_283_018_88) * m21;
     let t1: Lanes = Lanes::splat(0.014_150_943_396_226_415) * s23;
     let d2: Lanes = m22 - Lanes::splat(5.3) * l21 * l21;
@@ -583,6 +583,10 @@ pub fn forward_dynamics_derivatives(
     let t2: f64 = c2 * s3;
     let c23: f64 = c2 * c3 - s2 * s3;
     let s23: f64 = t1 + t2;
+    let m31: f64 = -0.075 * s23;
+    let m21: f64 = m31 - 0.42 * s2;
+    let m22: f64 = 0.0525 * c3 + 0.135_205;
+    let m32: f64 = 0.02625 * c3 + 0.012_545;
     let t3: f64 = -0.15 * qd[2];
     let t4: f64 = -0.075 * qd[1];
     let t5: f64 = t3 + t4;
@@ -595,10 +599,6 @@ pub fn forward_dynamics_derivatives(
     let cqd3: f64 = 0.02625 * s3 * qd[1] * qd[1];
     let g3: f64 = 0.73575 * c23;
     let g2: f64 = 4.1202 * c2 + g3;
-    let m31: f64 = -0.075 * s23;
-    let m21: f64 = m31 - 0.42 * s2;
-    let m22: f64 = 0.0525 * c3 + 0.135_205;
-    let m32: f64 = 0.02625 * c3 + 0.012_545;
     let l21: f64 = 0.188_679_245_283_018_88 * m21;
     let t10: f64 = 0.014_150_943_396_226_415 * s23;
     let d2: f64 = m22 - 5.3 * l21 * l21;
@@ -613,15 +613,15 @@ pub fn forward_dynamics_derivatives(
     let qdd2: f64 = inv_d2 * z2 - l32 * qdd3;
     let qdd1: f64 = 0.188_679_245_283_018_88 * z1 - l21 * qdd2 + t10 * qdd3;
     let t11: f64 = -t1 - t2;
+    let dm31_dq2: f64 = -0.075 * c23;
+    let dm21_dq2: f64 = dm31_dq2 - 0.42 * c2;
     let dcqd1_dq3: f64 = t6 * t11;
     let dcqd1_dq2: f64 = dcqd1_dq3 + 0.42 * s2 * qd[1] * qd[1];
     let dg3_dq2: f64 = 0.73575 * t11;
     let dg2_dq2: f64 = dg3_dq2 - 4.1202 * s2;
-    let dm31_dq2: f64 = -0.075 * c23;
-    let dm21_dq2: f64 = dm31_dq2 - 0.42 * c2;
+    let t12: f64 = 0.02625 * s3;
     let dcqd2_dq3: f64 = c3 * t9;
     let dcqd3_dq3: f64 = 0.02625 * c3 * qd[1] * qd[1];
-    let t12: f64 = 0.02625 * s3;
     let dtau1_dqd2: f64 = c23 * (t4 + t5) - 2.0 * 0.42 * c2 * qd[1];
     let dtau3_dqd2: f64 = 2.0 * 0.02625 * s3 * qd[1];
     let dtau1_dqd3: f64 = c23 * (t3 - 0.15 * qd[1]);

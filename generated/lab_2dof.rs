@@ -388,13 +388,13 @@ pub fn forward_dynamics(
     tau: &[f64; DOF],
 ) -> [f64; DOF] {
     let ([s1, s2], [c1, c2]) = Real::sin_cos_array([q[0], q[1]]);
+    let m11: f64 = 0.020_736 * c2 + 0.057_950_400_000_000_006;
+    let m21: f64 = 0.010_368 * c2 + 0.004_163_399_999_999_999;
     let cqd1: f64 = s2 * qd[1] * (-0.020_736 * qd[0] - 0.010_368 * qd[1]);
     let cqd2: f64 = 0.010_368 * s2 * qd[0] * qd[0];
     let c12: f64 = c1 * c2 - s1 * s2;
     let g2: f64 = 0.254_275_2 * c12;
     let g1: f64 = 1.553_904_000_000_000_2 * c1 + g2;
-    let m11: f64 = 0.020_736 * c2 + 0.057_950_400_000_000_006;
-    let m21: f64 = 0.010_368 * c2 + 0.004_163_399_999_999_999;
     let inv_d1: f64 = 1.0 / m11;
     let l21: f64 = m21 * inv_d1;
     let d2: f64 = 0.004_163_399_999_999_999 - m11 * l21 * l21;
@@ -416,16 +416,16 @@ fn forward_dynamics_lanes(
     tau: &[Lanes; DOF],
 ) -> [Lanes; DOF] {
     let ([s1, s2], [c1, c2]) = Real::sin_cos_array([q[0], q[1]]);
+    let m11: Lanes = Lanes::splat(0.020_736) * c2
+        + Lanes::splat(0.057_950_400_000_000_006);
+    let m21: Lanes = Lanes::splat(0.010_368) * c2
+        + Lanes::splat(0.004_163_399_999_999_999);
     let cqd1: Lanes = s2 * qd[1]
         * (-Lanes::splat(0.020_736) * qd[0] - Lanes::splat(0.010_368) * qd[1]);
     let cqd2: Lanes = Lanes::splat(0.010_368) * s2 * qd[0] * qd[0];
     let c12: Lanes = c1 * c2 - s1 * s2;
     let g2: Lanes = Lanes::splat(0.254_275_2) * c12;
     let g1: Lanes = Lanes::splat(1.553_904_000_000_000_2) * c1 + g2;
-    let m11: Lanes = Lanes::splat(0.020_736) * c2
-        + Lanes::splat(0.057_950_400_000_000_006);
-    let m21: Lanes = Lanes::splat(0.010_368) * c2
-        + Lanes::splat(0.004_163_399_999_999_999);
     let inv_d1: Lanes = Lanes::splat(1.0) / m11;
     let l21: Lanes = m21 * inv_d1;
     let d2: Lanes = Lanes::splat(0.004_163_399_999_999_999) - m11 * l21 * l21;
@@ -485,6 +485,8 @@ pub fn forward_dynamics_derivatives(
     tau: &[f64; DOF],
 ) -> (JointMatrix<f64>, JointMatrix<f64>, JointMatrix<f64>) {
     let ([s1, s2], [c1, c2]) = Real::sin_cos_array([q[0], q[1]]);
+    let m11: f64 = 0.020_736 * c2 + 0.057_950_400_000_000_006;
+    let m21: f64 = 0.010_368 * c2 + 0.004_163_399_999_999_999;
     let t1: f64 = -0.010_368 * qd[1];
     let t2: f64 = t1 - 0.020_736 * qd[0];
     let t3: f64 = qd[1] * t2;
@@ -493,8 +495,6 @@ pub fn forward_dynamics_derivatives(
     let c12: f64 = c1 * c2 - s1 * s2;
     let g2: f64 = 0.254_275_2 * c12;
     let g1: f64 = 1.553_904_000_000_000_2 * c1 + g2;
-    let m11: f64 = 0.020_736 * c2 + 0.057_950_400_000_000_006;
-    let m21: f64 = 0.010_368 * c2 + 0.004_163_399_999_999_999;
     let inv_d1: f64 = 1.0 / m11;
     let l21: f64 = m21 * inv_d1;
     let d2: f64 = 0.004_163_399_999_999_999 - m11 * l21 * l21;
@@ -505,9 +505,9 @@ pub fn forward_dynamics_derivatives(
     let qdd1: f64 = inv_d1 * z1 - l21 * qdd2;
     let dtau2_dq1: f64 = 0.254_275_2 * (-s1 * c2 - c1 * s2);
     let dtau1_dq1: f64 = dtau2_dq1 - 1.553_904_000_000_000_2 * s1;
+    let t4: f64 = 0.010_368 * s2;
     let dcqd1_dq2: f64 = c2 * t3;
     let dcqd2_dq2: f64 = 0.010_368 * c2 * qd[0] * qd[0];
-    let t4: f64 = 0.010_368 * s2;
     let t5: f64 = s2 * 0.020_736 * qd[1];
     let dtau2_dqd1: f64 = 2.0 * 0.010_368 * s2 * qd[0];
     let dtau1_dqd2: f64 = s2 * (t1 + t2);

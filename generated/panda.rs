@@ -6057,13 +6057,13 @@ pub fn inverse_dynamics_derivatives(
 /// with mass or inertia, or has armature), so the pivots `d` are positive and the divisions safe.
 ///
 /// Steps:
-/// 1. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
-/// 2. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
-/// 3. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
-/// 4. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
-/// 5. Each joint frame in the one before it: its placement, then its joint's motion.
-/// 6. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
-/// 7. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
+/// 1. Each joint frame in the one before it: its placement, then its joint's motion.
+/// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
+/// 3. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
+/// 4. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
+/// 5. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 6. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
+/// 7. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
 ///
 /// Computed in the unrolled Newton–Euler (830 mul, 662 add, 7 div, 6 trig).
 ///
@@ -6087,130 +6087,323 @@ pub fn forward_dynamics(
         q[5],
         q[6],
     ]);
-    let t1: f64 = s2 * qd[0];
-    let t2: f64 = c2 * qd[0];
+    let hr7x: f64 = 0.007_735_484_874 * c7 + 0.003_127_439_543_999_999_6 * s7;
+    let t1: f64 = 0.007_735_484_874 * s7;
+    let t2: f64 = 0.003_127_439_543_999_999_6 * c7;
+    let hr7z: f64 = t1 - t2;
+    let t3: f64 = 0.000_395_108_718_315_752 * s7;
+    let t4: f64 = 0.015_320_008_390_949_585 * c7 + t3;
+    let t5: f64 = -0.000_395_108_718_315_752 * c7;
+    let t6: f64 = t5 - 0.012_899_064_612_428_356 * s7;
+    let t7: f64 = 0.001_672_482_661_783_778 * c7;
+    let t8: f64 = 0.000_548_359_106_408_232 * s7;
+    let n7at6x: f64 = t8 - t7;
+    let t9: f64 = t5 + 0.015_320_008_390_949_585 * s7;
+    let t10: f64 = 0.012_899_064_612_428_356 * c7 - t3;
+    let t11: f64 = 0.001_672_482_661_783_778 * s7;
+    let t12: f64 = 0.000_548_359_106_408_232 * c7;
+    let m67: f64 = -t11 - t12;
+    let ir7_11: f64 = c7 * t4 - s7 * t6;
+    let ir7_13: f64 = s7 * t4 + c7 * t6;
+    let ir7_23: f64 = t11 + t12;
+    let ir7_33: f64 = s7 * t9 + c7 * t10;
+    let t13: f64 = -0.088 * hr7z;
+    let t14: f64 = 0.176 * hr7x;
+    let hc6x: f64 = hr7x + 0.164_967_552_695_000_02;
+    let hc6z: f64 = hr7z - 0.017_527_158_935_000_002;
+    let ic6_11: f64 = ir7_11 + 0.002_480_460_358_170_789_3;
+    let ic6_12: f64 = 0.005_511_034_382_675_315 - n7at6x;
+    let ic6_13: f64 = ir7_13 + t13 - 0.000_103_758_917_218_684_92;
+    let t15: f64 = t7 - t8 + 0.005_511_034_382_675_315;
+    let ic6_22: f64 = t14 + 0.021_173_300_468_467_895;
+    let ic6_23: f64 = ir7_23 + 0.000_093_569_097_314_605;
+    let t16: f64 = c7 * t9 - s7 * t10 + t13 - 0.000_103_758_917_218_684_92;
+    let t17: f64 = 0.000_093_569_097_314_605 - m67;
+    let m66: f64 = ir7_33 + t14 + 0.017_490_442_598_238_946;
+    let hr6x: f64 = c6 * hc6x + 0.068_832_705_569 * s6;
+    let t18: f64 = s6 * hc6x;
+    let t19: f64 = 0.068_832_705_569 * c6;
+    let hr6z: f64 = t18 - t19;
+    let t20: f64 = c6 * ic6_11 - s6 * t15;
+    let t21: f64 = c6 * ic6_12 - s6 * ic6_22;
+    let n6at5x: f64 = c6 * ic6_13 - s6 * ic6_23;
+    let t22: f64 = s6 * ic6_11 + c6 * t15;
+    let t23: f64 = s6 * ic6_12 + c6 * ic6_22;
+    let m56: f64 = s6 * ic6_13 + c6 * ic6_23;
+    let ir6_11: f64 = c6 * t20 - s6 * t21;
+    let ir6_13: f64 = s6 * t20 + c6 * t21;
+    let ir6_23: f64 = -s6 * t16 - c6 * t17;
+    let ir6_33: f64 = s6 * t22 + c6 * t23;
+    let t24: f64 = 0.768 * hr6z;
+    let t25: f64 = -0.384 * hr6x;
+    let t26: f64 = 0.384 * hc6z;
+    let hc5x: f64 = hr6x - 0.014_653_732_538;
+    let hc5y: f64 = 0.050_343_472_49 - hc6z;
+    let hc5z: f64 = hr6z + 1.346_039_145_598;
+    let ic5_11: f64 = ir6_11 + t24 + 0.538_211_875_289_299_6;
+    let ic5_12: f64 = -n6at5x - 0.001_515_244_473_327_030_1;
+    let ic5_13: f64 = ir6_13 + t25 + 0.001_026_787_777_028_893_8;
+    let t27: f64 = s6 * t17 - c6 * t16 - 0.001_515_244_473_327_030_1;
+    let ic5_22: f64 = m66 + t24 + 0.530_244_676_656_524_4;
+    let ic5_23: f64 = ir6_23 + t26 - 0.017_167_841_384_061_87;
+    let t28: f64 = c6 * t22 - s6 * t23 + t25 + 0.001_026_787_777_028_893_8;
+    let t29: f64 = t26 - m56 - 0.017_167_841_384_061_87;
+    let m55: f64 = ir6_33 + 0.010_869_510_762_828_565;
+    let t30: f64 = c5 * hc5x;
+    let t31: f64 = s5 * hc5y;
+    let hr5x: f64 = t30 - t31;
+    let hr5z: f64 = -s5 * hc5x - c5 * hc5y;
+    let t32: f64 = c5 * ic5_11 - s5 * t27;
+    let t33: f64 = c5 * ic5_12 - s5 * ic5_22;
+    let ir5_12: f64 = c5 * ic5_13 - s5 * ic5_23;
+    let t34: f64 = -s5 * ic5_11 - c5 * t27;
+    let t35: f64 = -s5 * ic5_12 - c5 * ic5_22;
+    let m45: f64 = -s5 * ic5_13 - c5 * ic5_23;
+    let ir5_11: f64 = c5 * t32 - s5 * t33;
+    let ir5_13: f64 = -s5 * t32 - c5 * t33;
+    let ir5_23: f64 = -s5 * t28 - c5 * t29;
+    let ir5_33: f64 = -s5 * t34 - c5 * t35;
+    let t36: f64 = 0.0825 * hc5z;
+    let t37: f64 = 0.0825 * hr5z;
+    let t38: f64 = -0.165 * hr5x;
+    let hc4x: f64 = hr5x - 0.490_080_274_650_000_04;
+    let hc4y: f64 = hc5z + 0.374_644_408_005;
+    let hc4z: f64 = hr5z + 0.098_502_069_33;
+    let ic4_11: f64 = ir5_11 + 0.067_677_270_250_859_91;
+    let ic4_12: f64 = ir5_12 + t36 + 0.027_715_843_173_625_85;
+    let ic4_13: f64 = ir5_13 + t37 + 0.003_905_355_026_276_100_3;
+    let t39: f64 = c5 * t28 - s5 * t29 + t36 + 0.027_715_843_173_625_85;
+    let ic4_22: f64 = m55 + t38 + 0.057_092_661_968_201_33;
+    let ic4_23: f64 = ir5_23 - 0.001_644_487_577_369_270_5;
+    let t40: f64 = c5 * t34 - s5 * t35 + t37 + 0.003_905_355_026_276_100_3;
+    let t41: f64 = m45 - 0.001_644_487_577_369_270_5;
+    let m44: f64 = ir5_33 + t38 + 0.102_279_380_596_289_6;
+    let hr4x: f64 = c4 * hc4x - s4 * hc4y;
+    let t42: f64 = s4 * hc4x;
+    let t43: f64 = c4 * hc4y;
+    let hr4z: f64 = t42 + t43;
+    let t44: f64 = c4 * ic4_11 - s4 * t39;
+    let t45: f64 = c4 * ic4_12 - s4 * ic4_22;
+    let n4at3x: f64 = c4 * ic4_13 - s4 * ic4_23;
+    let t46: f64 = s4 * ic4_11 + c4 * t39;
+    let t47: f64 = s4 * ic4_12 + c4 * ic4_22;
+    let m34: f64 = s4 * ic4_13 + c4 * ic4_23;
+    let ir4_11: f64 = c4 * t44 - s4 * t45;
+    let ir4_13: f64 = s4 * t44 + c4 * t45;
+    let ir4_23: f64 = -s4 * t40 - c4 * t41;
+    let ir4_33: f64 = s4 * t46 + c4 * t47;
+    let t48: f64 = 0.632 * hr4z;
+    let t49: f64 = 0.0825 * hc4z;
+    let t50: f64 = -0.316 * hr4x;
+    let t51: f64 = -0.0825 * hr4z;
+    let t52: f64 = 0.165 * hr4x;
+    let t53: f64 = 0.316 * hc4z;
+    let ic3_11: f64 = ir4_11 + t48 + 0.963_747_264_978_615;
+    let ic3_12: f64 = t49 - n4at3x - 0.008_248_333_140_675_744;
+    let ic3_13: f64 = ir4_13 + t50 + t51 - 0.221_681_563_426_114_28;
+    let t54: f64 = s4 * t41 - c4 * t40 + t49 - 0.008_248_333_140_675_744;
+    let ic3_22: f64 = m44 + t48 + t52 + 1.009_244_062_851_650_1;
+    let ic3_23: f64 = ir4_23 + t53 - 0.044_423_673_011_567_58;
+    let t55: f64 = c4 * t46 - s4 * t47 + t50 + t51 - 0.221_681_563_426_114_28;
+    let t56: f64 = t53 - m34 - 0.044_423_673_011_567_58;
+    let m33: f64 = ir4_33 + t52 + 0.067_362_544_180_020_13;
+    let t57: f64 = c3 * ic3_11 - s3 * t54;
+    let t58: f64 = c3 * ic3_12 - s3 * ic3_22;
+    let n3at2x: f64 = c3 * ic3_13 - s3 * ic3_23;
+    let m23: f64 = s3 * ic3_13 + c3 * ic3_23;
+    let ir3_11: f64 = c3 * t57 - s3 * t58;
+    let ir3_13: f64 = s3 * t57 + c3 * t58;
+    let ir3_23: f64 = -s3 * t55 - c3 * t56;
+    let ir3_33: f64 = s3 * (s3 * ic3_11 + c3 * t54) + c3 * (s3 * ic3_12 + c3 * ic3_22);
+    let ic2_11: f64 = ir3_11 + 0.008_503_511_624_021_55;
+    let ic2_12: f64 = -n3at2x - 0.003_983_358_883_935_52;
+    let ic2_13: f64 = ir3_13 + 0.010_261_101_821_008_17;
+    let ic2_22: f64 = m33 + 0.028_124_284_712_194_955;
+    let ic2_23: f64 = ir3_23 + 0.000_768_936_102_946_4;
+    let m22: f64 = ir3_33 + 0.026_534_991_901_690_206;
+    let m12: f64 = -s2 * ic2_13 - c2 * ic2_23;
+    let ir2_33: f64 = -s2
+        * (-s2 * ic2_11 - c2 * (s3 * t56 - c3 * t55 - 0.003_983_358_883_935_52))
+        - c2 * (-s2 * ic2_12 - c2 * ic2_22);
+    let m11: f64 = ir2_33 + 0.009_213_163_777_211_207;
+    let m13: f64 = c2 * m33 - s2 * n3at2x;
+    let f4at3x: f64 = -t42 - t43;
+    let n4at3y: f64 = 0.316 * f4at3x - 0.0825 * hr4x - m44;
+    let n4at2x: f64 = c3 * n4at3x - s3 * n4at3y;
+    let m24: f64 = s3 * n4at3x + c3 * n4at3y;
+    let m14: f64 = c2 * m34 - s2 * n4at2x;
+    let f5at4z: f64 = t31 - t30;
+    let t59: f64 = 0.0825 * f5at4z;
+    let n5at4y: f64 = m55 + t59;
+    let f5at3x: f64 = c4 * hr5z;
+    let f5at3z: f64 = s4 * hr5z;
+    let n5at3x: f64 = c4 * ir5_12 - s4 * n5at4y + 0.316 * f5at4z;
+    let n5at3y: f64 = 0.316 * f5at3x - 0.0825 * f5at3z - m45;
+    let m35: f64 = s4 * ir5_12 + c4 * n5at4y - t59;
+    let n5at2x: f64 = c3 * n5at3x - s3 * n5at3y;
+    let m25: f64 = s3 * n5at3x + c3 * n5at3y;
+    let m15: f64 = c2 * m35 - s2 * n5at2x;
+    let f6at5x: f64 = t19 - t18;
+    let n6at5y: f64 = 0.384 * f6at5x - m66;
+    let f6at4x: f64 = c5 * f6at5x;
+    let f6at3y: f64 = s5 * f6at5x;
+    let n6at4x: f64 = c5 * n6at5x - s5 * n6at5y;
+    let t60: f64 = 0.0825 * f6at3y;
+    let n6at4y: f64 = m56 - t60;
+    let m46: f64 = -s5 * n6at5x - c5 * n6at5y - 0.0825 * hr6x;
+    let f6at3x: f64 = c4 * f6at4x - s4 * hr6x;
+    let f6at3z: f64 = s4 * f6at4x + c4 * hr6x;
+    let n6at3x: f64 = c4 * n6at4x - s4 * n6at4y - 0.316 * f6at3y;
+    let n6at3y: f64 = 0.316 * f6at3x - 0.0825 * f6at3z - m46;
+    let m36: f64 = t60 + s4 * n6at4x + c4 * n6at4y;
+    let n6at2x: f64 = c3 * n6at3x - s3 * n6at3y;
+    let m26: f64 = s3 * n6at3x + c3 * n6at3y;
+    let m16: f64 = c2 * m36 - s2 * n6at2x;
+    let f7at6x: f64 = t2 - t1;
+    let n7at6y: f64 = -0.088 * hr7x - 0.004_909_651_967_360_946;
+    let f7at5x: f64 = c6 * f7at6x;
+    let f7at5z: f64 = s6 * f7at6x;
+    let m57: f64 = s6 * n7at6x + c6 * n7at6y;
+    let n7at5x: f64 = c6 * n7at6x - s6 * n7at6y + 0.384 * hr7x;
+    let n7at5y: f64 = 0.384 * f7at5x - m67;
+    let f7at4x: f64 = c5 * f7at5x + s5 * hr7x;
+    let f7at4z: f64 = c5 * hr7x - s5 * f7at5x;
+    let n7at4x: f64 = c5 * n7at5x - s5 * n7at5y;
+    let t61: f64 = 0.0825 * f7at4z;
+    let n7at4y: f64 = m57 + t61;
+    let m47: f64 = -s5 * n7at5x - c5 * n7at5y - 0.0825 * f7at5z;
+    let f7at3x: f64 = c4 * f7at4x - s4 * f7at5z;
+    let f7at3z: f64 = s4 * f7at4x + c4 * f7at5z;
+    let n7at3x: f64 = c4 * n7at4x - s4 * n7at4y + 0.316 * f7at4z;
+    let n7at3y: f64 = 0.316 * f7at3x - 0.0825 * f7at3z - m47;
+    let m37: f64 = s4 * n7at4x + c4 * n7at4y - t61;
+    let n7at2x: f64 = c3 * n7at3x - s3 * n7at3y;
+    let m27: f64 = s3 * n7at3x + c3 * n7at3y;
+    let m17: f64 = c2 * m37 - s2 * n7at2x;
+    let t62: f64 = s2 * qd[0];
+    let t63: f64 = c2 * qd[0];
     let a2x: f64 = -9.81 * s2;
     let a3z: f64 = 9.81 * c2;
-    let t3: f64 = qd[1] * t2;
-    let dw2y: f64 = qd[1] * t1;
-    let w3x: f64 = s3 * qd[1] - c3 * t1;
-    let w3y: f64 = s3 * t1 + c3 * qd[1];
+    let t64: f64 = qd[1] * t63;
+    let dw2y: f64 = qd[1] * t62;
+    let w3x: f64 = s3 * qd[1] - c3 * t62;
+    let w3y: f64 = s3 * t62 + c3 * qd[1];
     let a3x: f64 = c3 * a2x;
     let a3y: f64 = -s3 * a2x;
-    let w3z: f64 = qd[2] + t2;
-    let dw3x: f64 = qd[2] * w3y - c3 * t3;
-    let dw3y: f64 = s3 * t3 - qd[2] * w3x;
-    let t4: f64 = w3x * w3x;
-    let t5: f64 = w3y * w3y;
-    let t6: f64 = w3z * w3z;
-    let t7: f64 = t5 + t6;
-    let t8: f64 = w3x * w3y;
-    let u3_12: f64 = dw2y + t8;
-    let t9: f64 = w3x * w3z;
-    let u3_13: f64 = dw3y + t9;
-    let u3_21: f64 = t8 - dw2y;
-    let t10: f64 = w3y * w3z;
-    let u3_23: f64 = t10 - dw3x;
-    let u3_31: f64 = t9 - dw3y;
-    let u3_32: f64 = dw3x + t10;
-    let t11: f64 = t4 + t5;
-    let t12: f64 = a3x + 0.316 * u3_13 - 0.0825 * t7;
+    let w3z: f64 = qd[2] + t63;
+    let dw3x: f64 = qd[2] * w3y - c3 * t64;
+    let dw3y: f64 = s3 * t64 - qd[2] * w3x;
+    let t65: f64 = w3x * w3x;
+    let t66: f64 = w3y * w3y;
+    let t67: f64 = w3z * w3z;
+    let t68: f64 = t66 + t67;
+    let t69: f64 = w3x * w3y;
+    let u3_12: f64 = dw2y + t69;
+    let t70: f64 = w3x * w3z;
+    let u3_13: f64 = dw3y + t70;
+    let u3_21: f64 = t69 - dw2y;
+    let t71: f64 = w3y * w3z;
+    let u3_23: f64 = t71 - dw3x;
+    let u3_31: f64 = t70 - dw3y;
+    let u3_32: f64 = dw3x + t71;
+    let t72: f64 = t65 + t66;
+    let t73: f64 = a3x + 0.316 * u3_13 - 0.0825 * t68;
     let a4z: f64 = -(a3y + 0.0825 * u3_21 + 0.316 * u3_23);
-    let t13: f64 = a3z + 0.0825 * u3_31 - 0.316 * t11;
+    let t74: f64 = a3z + 0.0825 * u3_31 - 0.316 * t72;
     let w4x: f64 = c4 * w3x + s4 * w3z;
     let w4y: f64 = c4 * w3z - s4 * w3x;
-    let a4x: f64 = c4 * t12 + s4 * t13;
-    let a4y: f64 = c4 * t13 - s4 * t12;
+    let a4x: f64 = c4 * t73 + s4 * t74;
+    let a4y: f64 = c4 * t74 - s4 * t73;
     let w4z: f64 = qd[3] - w3y;
     let dw4x: f64 = c4 * dw3x - s4 * dw2y + qd[3] * w4y;
     let dw4y: f64 = -s4 * dw3x - c4 * dw2y - qd[3] * w4x;
-    let t14: f64 = w4x * w4x;
-    let t15: f64 = w4y * w4y;
-    let t16: f64 = w4z * w4z;
-    let t17: f64 = t15 + t16;
-    let t18: f64 = w4x * w4y;
-    let u4_12: f64 = dw3y + t18;
-    let t19: f64 = w4x * w4z;
-    let u4_13: f64 = dw4y + t19;
-    let u4_21: f64 = t18 - dw3y;
-    let t20: f64 = w4y * w4z;
-    let u4_23: f64 = t20 - dw4x;
-    let u4_31: f64 = t19 - dw4y;
-    let u4_32: f64 = dw4x + t20;
-    let t21: f64 = a4x + 0.0825 * t17;
+    let t75: f64 = w4x * w4x;
+    let t76: f64 = w4y * w4y;
+    let t77: f64 = w4z * w4z;
+    let t78: f64 = t76 + t77;
+    let t79: f64 = w4x * w4y;
+    let u4_12: f64 = dw3y + t79;
+    let t80: f64 = w4x * w4z;
+    let u4_13: f64 = dw4y + t80;
+    let u4_21: f64 = t79 - dw3y;
+    let t81: f64 = w4y * w4z;
+    let u4_23: f64 = t81 - dw4x;
+    let u4_31: f64 = t80 - dw4y;
+    let u4_32: f64 = dw4x + t81;
+    let t82: f64 = a4x + 0.0825 * t78;
     let a5z: f64 = a4y - 0.0825 * u4_21;
-    let t22: f64 = a4z - 0.0825 * u4_31;
+    let t83: f64 = a4z - 0.0825 * u4_31;
     let w5x: f64 = c5 * w4x - s5 * w4z;
     let w5y: f64 = -s5 * w4x - c5 * w4z;
-    let a5x: f64 = c5 * t21 - s5 * t22;
-    let a5y: f64 = -s5 * t21 - c5 * t22;
+    let a5x: f64 = c5 * t82 - s5 * t83;
+    let a5y: f64 = -s5 * t82 - c5 * t83;
     let w5z: f64 = qd[4] + w4y;
     let dw5x: f64 = c5 * dw4x + s5 * dw3y + qd[4] * w5y;
     let dw5y: f64 = c5 * dw3y - s5 * dw4x - qd[4] * w5x;
-    let t23: f64 = w5x * w5x;
-    let t24: f64 = w5y * w5y;
-    let t25: f64 = w5z * w5z;
-    let t26: f64 = w5x * w5y;
-    let u5_12: f64 = t26 - dw4y;
-    let t27: f64 = w5x * w5z;
-    let u5_13: f64 = dw5y + t27;
-    let u5_21: f64 = dw4y + t26;
-    let t28: f64 = w5y * w5z;
-    let u5_23: f64 = t28 - dw5x;
-    let u5_31: f64 = t27 - dw5y;
-    let u5_32: f64 = dw5x + t28;
-    let t29: f64 = t23 + t24;
-    let t30: f64 = a5x + 0.384 * u5_13;
+    let t84: f64 = w5x * w5x;
+    let t85: f64 = w5y * w5y;
+    let t86: f64 = w5z * w5z;
+    let t87: f64 = w5x * w5y;
+    let u5_12: f64 = t87 - dw4y;
+    let t88: f64 = w5x * w5z;
+    let u5_13: f64 = dw5y + t88;
+    let u5_21: f64 = dw4y + t87;
+    let t89: f64 = w5y * w5z;
+    let u5_23: f64 = t89 - dw5x;
+    let u5_31: f64 = t88 - dw5y;
+    let u5_32: f64 = dw5x + t89;
+    let t90: f64 = t84 + t85;
+    let t91: f64 = a5x + 0.384 * u5_13;
     let a6z: f64 = -(a5y + 0.384 * u5_23);
-    let t31: f64 = a5z - 0.384 * t29;
+    let t92: f64 = a5z - 0.384 * t90;
     let w6x: f64 = c6 * w5x + s6 * w5z;
     let w6y: f64 = c6 * w5z - s6 * w5x;
-    let a6x: f64 = c6 * t30 + s6 * t31;
-    let a6y: f64 = c6 * t31 - s6 * t30;
+    let a6x: f64 = c6 * t91 + s6 * t92;
+    let a6y: f64 = c6 * t92 - s6 * t91;
     let w6z: f64 = qd[5] - w5y;
     let dw6x: f64 = c6 * dw5x + s6 * dw4y + qd[5] * w6y;
     let dw6y: f64 = c6 * dw4y - s6 * dw5x - qd[5] * w6x;
-    let t32: f64 = w6x * w6x;
-    let t33: f64 = w6y * w6y;
-    let t34: f64 = w6z * w6z;
-    let t35: f64 = t33 + t34;
-    let t36: f64 = w6x * w6y;
-    let u6_12: f64 = dw5y + t36;
-    let t37: f64 = w6x * w6z;
-    let u6_13: f64 = dw6y + t37;
-    let u6_21: f64 = t36 - dw5y;
-    let t38: f64 = w6y * w6z;
-    let u6_23: f64 = t38 - dw6x;
-    let u6_31: f64 = t37 - dw6y;
-    let u6_32: f64 = dw6x + t38;
-    let t39: f64 = a6x - 0.088 * t35;
+    let t93: f64 = w6x * w6x;
+    let t94: f64 = w6y * w6y;
+    let t95: f64 = w6z * w6z;
+    let t96: f64 = t94 + t95;
+    let t97: f64 = w6x * w6y;
+    let u6_12: f64 = dw5y + t97;
+    let t98: f64 = w6x * w6z;
+    let u6_13: f64 = dw6y + t98;
+    let u6_21: f64 = t97 - dw5y;
+    let t99: f64 = w6y * w6z;
+    let u6_23: f64 = t99 - dw6x;
+    let u6_31: f64 = t98 - dw6y;
+    let u6_32: f64 = dw6x + t99;
+    let t100: f64 = a6x - 0.088 * t96;
     let a7z: f64 = -(a6y + 0.088 * u6_21);
-    let t40: f64 = a6z + 0.088 * u6_31;
+    let t101: f64 = a6z + 0.088 * u6_31;
     let w7x: f64 = c7 * w6x + s7 * w6z;
     let w7y: f64 = c7 * w6z - s7 * w6x;
-    let a7x: f64 = c7 * t39 + s7 * t40;
-    let a7y: f64 = c7 * t40 - s7 * t39;
+    let a7x: f64 = c7 * t100 + s7 * t101;
+    let a7y: f64 = c7 * t101 - s7 * t100;
     let w7z: f64 = qd[6] - w6y;
     let dw7x: f64 = c7 * dw6x - s7 * dw5y + qd[6] * w7y;
     let dw7y: f64 = -s7 * dw6x - c7 * dw5y - qd[6] * w7x;
-    let t41: f64 = w7x * w7x;
-    let t42: f64 = w7y * w7y;
-    let t43: f64 = w7z * w7z;
-    let t44: f64 = w7x * w7y;
-    let u7_12: f64 = dw6y + t44;
-    let t45: f64 = w7x * w7z;
-    let u7_13: f64 = dw7y + t45;
-    let u7_21: f64 = t44 - dw6y;
-    let t46: f64 = w7y * w7z;
-    let u7_23: f64 = t46 - dw7x;
-    let u7_31: f64 = t45 - dw7y;
-    let u7_32: f64 = dw7x + t46;
-    let ac7x: f64 = a7x - 0.010_517 * (t42 + t43) - 0.004_252 * u7_12
+    let t102: f64 = w7x * w7x;
+    let t103: f64 = w7y * w7y;
+    let t104: f64 = w7z * w7z;
+    let t105: f64 = w7x * w7y;
+    let u7_12: f64 = dw6y + t105;
+    let t106: f64 = w7x * w7z;
+    let u7_13: f64 = dw7y + t106;
+    let u7_21: f64 = t105 - dw6y;
+    let t107: f64 = w7y * w7z;
+    let u7_23: f64 = t107 - dw7x;
+    let u7_31: f64 = t106 - dw7y;
+    let u7_32: f64 = dw7x + t107;
+    let ac7x: f64 = a7x - 0.010_517 * (t103 + t104) - 0.004_252 * u7_12
         + 0.061_597 * u7_13;
-    let ac7y: f64 = a7y + 0.010_517 * u7_21 + 0.004_252 * (t41 + t43)
+    let ac7y: f64 = a7y + 0.010_517 * u7_21 + 0.004_252 * (t102 + t104)
         + 0.061_597 * u7_23;
     let ac7z: f64 = a7z + 0.010_517 * u7_31 - 0.004_252 * u7_32
-        - 0.061_597 * (t41 + t42);
+        - 0.061_597 * (t102 + t103);
     let f7x: f64 = 0.735_522 * ac7x;
     let f7y: f64 = 0.735_522 * ac7y;
     let f7z: f64 = 0.735_522 * ac7z;
@@ -6226,12 +6419,12 @@ pub fn forward_dynamics(
         - 0.007_735_484_874 * ac7z;
     let tau7: f64 = idw7z + w7x * iw7y - w7y * iw7x + 0.007_735_484_874 * ac7y
         + 0.003_127_439_543_999_999_6 * ac7x;
-    let t47: f64 = s7 * f7x + c7 * f7y;
-    let ac6x: f64 = a6x - 0.060_149 * t35 - 0.014_117 * u6_12 - 0.010_517 * u6_13;
-    let ac6y: f64 = a6y + 0.060_149 * u6_21 + 0.014_117 * (t32 + t34)
+    let t108: f64 = s7 * f7x + c7 * f7y;
+    let ac6x: f64 = a6x - 0.060_149 * t96 - 0.014_117 * u6_12 - 0.010_517 * u6_13;
+    let ac6y: f64 = a6y + 0.060_149 * u6_21 + 0.014_117 * (t93 + t95)
         - 0.010_517 * u6_23;
     let ac6z: f64 = a6z + 0.060_149 * u6_31 - 0.014_117 * u6_32
-        + 0.010_517 * (t32 + t33);
+        + 0.010_517 * (t93 + t94);
     let idw6x: f64 = 0.001_964 * dw6x + 0.000_109 * dw6y + 0.001_158 * dw5y;
     let idw6y: f64 = 0.000_109 * dw6x + 0.004_354 * dw6y - 0.000_341 * dw5y;
     let idw6z: f64 = 0.000_341 * dw6y - 0.001_158 * dw6x - 0.005_433 * dw5y;
@@ -6240,38 +6433,38 @@ pub fn forward_dynamics(
     let iw6z: f64 = 0.000_341 * w6y - 0.001_158 * w6x + 0.005_433 * w6z;
     let f6x: f64 = c7 * f7x - s7 * f7y + 1.666_555 * ac6x;
     let f6y: f64 = 1.666_555 * ac6y - f7z;
-    let f6z: f64 = t47 + 1.666_555 * ac6z;
+    let f6z: f64 = t108 + 1.666_555 * ac6z;
     let n6x: f64 = c7 * n7x - s7 * n7y + idw6x + w6y * iw6z - w6z * iw6y
         + 0.017_527_158_935_000_002 * ac6y - 0.023_526_756_935 * ac6z;
-    let n6y: f64 = -tau7 - 0.088 * t47 + idw6y + w6z * iw6x - w6x * iw6z
+    let n6y: f64 = -tau7 - 0.088 * t108 + idw6y + w6z * iw6x - w6x * iw6z
         - 0.017_527_158_935_000_002 * ac6x - 0.100_241_616_695_000_01 * ac6z;
     let tau6: f64 = s7 * n7x + c7 * n7y - 0.064_725_936 * ac7z + idw6z + w6x * iw6y
         - w6y * iw6x + 0.100_241_616_695_000_01 * ac6y + 0.023_526_756_935 * ac6x;
-    let t48: f64 = c6 * f6x - s6 * f6y;
-    let ac5x: f64 = a5x + 0.011_953 * (t24 + t25) + 0.041_065 * u5_12
+    let t109: f64 = c6 * f6x - s6 * f6y;
+    let ac5x: f64 = a5x + 0.011_953 * (t85 + t86) + 0.041_065 * u5_12
         + 0.345_563 * u5_13;
-    let ac5y: f64 = a5y - 0.011_953 * u5_21 - 0.041_065 * (t23 + t25)
+    let ac5y: f64 = a5y - 0.011_953 * u5_21 - 0.041_065 * (t84 + t86)
         + 0.345_563 * u5_23;
-    let ac5z: f64 = a5z - 0.011_953 * u5_31 + 0.041_065 * u5_32 - 0.345_563 * t29;
+    let ac5z: f64 = a5z - 0.011_953 * u5_31 + 0.041_065 * u5_32 - 0.345_563 * t90;
     let idw5x: f64 = 0.035_549 * dw5x - 0.002_117 * dw5y - 0.004_037 * dw4y;
     let idw5y: f64 = 0.029_474 * dw5y - 0.002_117 * dw5x + 0.000_229 * dw4y;
     let idw5z: f64 = 0.000_229 * dw5y - 0.004_037 * dw5x + 0.008_627 * dw4y;
     let iw5x: f64 = 0.035_549 * w5x - 0.002_117 * w5y - 0.004_037 * w5z;
     let iw5y: f64 = 0.029_474 * w5y - 0.002_117 * w5x + 0.000_229 * w5z;
     let iw5z: f64 = 0.000_229 * w5y - 0.004_037 * w5x + 0.008_627 * w5z;
-    let f5x: f64 = t48 + 1.225_946 * ac5x;
+    let f5x: f64 = t109 + 1.225_946 * ac5x;
     let f5y: f64 = 1.225_946 * ac5y - f6z;
     let f5z: f64 = s6 * f6x + c6 * f6y + 1.225_946 * ac5z;
     let n5x: f64 = c6 * n6x - s6 * n6y + 0.384 * f6z + idw5x + w5y * iw5z - w5z * iw5y
         + 0.050_343_472_49 * ac5z - 0.423_641_577_598_000_03 * ac5y;
-    let n5y: f64 = 0.384 * t48 - tau6 + idw5y + w5z * iw5x - w5x * iw5z
+    let n5y: f64 = 0.384 * t109 - tau6 + idw5y + w5z * iw5x - w5x * iw5z
         + 0.423_641_577_598_000_03 * ac5x + 0.014_653_732_538 * ac5z;
     let tau5: f64 = s6 * n6x + c6 * n6y + idw5z + w5x * iw5y - w5y * iw5x
         - 0.014_653_732_538 * ac5y - 0.050_343_472_49 * ac5x;
-    let t49: f64 = s5 * f5x + c5 * f5y;
-    let ac4x: f64 = a4x + 0.05317 * t17 + 0.104_419 * u4_12 + 0.027_454 * u4_13;
-    let ac4y: f64 = a4y - 0.05317 * u4_21 - 0.104_419 * (t14 + t16) + 0.027_454 * u4_23;
-    let ac4z: f64 = a4z + 0.104_419 * u4_32 - 0.05317 * u4_31 - 0.027_454 * (t14 + t15);
+    let t110: f64 = s5 * f5x + c5 * f5y;
+    let ac4x: f64 = a4x + 0.05317 * t78 + 0.104_419 * u4_12 + 0.027_454 * u4_13;
+    let ac4y: f64 = a4y - 0.05317 * u4_21 - 0.104_419 * (t75 + t77) + 0.027_454 * u4_23;
+    let ac4z: f64 = a4z + 0.104_419 * u4_32 - 0.05317 * u4_31 - 0.027_454 * (t75 + t76);
     let idw4x: f64 = 0.025_853 * dw4x + 0.007_796 * dw4y + 0.001_332 * dw3y;
     let idw4y: f64 = 0.007_796 * dw4x + 0.019_552 * dw4y - 0.008_641 * dw3y;
     let idw4z: f64 = 0.008_641 * dw4y - 0.001_332 * dw4x - 0.028_323 * dw3y;
@@ -6280,16 +6473,17 @@ pub fn forward_dynamics(
     let iw4z: f64 = 0.008_641 * w4y - 0.001_332 * w4x + 0.028_323 * w4z;
     let f4x: f64 = c5 * f5x - s5 * f5y + 3.587_895 * ac4x;
     let f4y: f64 = f5z + 3.587_895 * ac4y;
-    let f4z: f64 = 3.587_895 * ac4z - t49;
+    let f4z: f64 = 3.587_895 * ac4z - t110;
     let n4x: f64 = c5 * n5x - s5 * n5y + idw4x + w4y * iw4z - w4z * iw4y
         + 0.374_644_408_005 * ac4z - 0.098_502_069_33 * ac4y;
-    let n4y: f64 = tau5 - 0.0825 * t49 + idw4y + w4z * iw4x - w4x * iw4z
+    let n4y: f64 = tau5 - 0.0825 * t110 + idw4y + w4z * iw4x - w4x * iw4z
         + 0.098_502_069_33 * ac4x + 0.190_768_377_15 * ac4z;
     let tau4: f64 = -(s5 * n5x + c5 * n5y) - 0.0825 * f5z + idw4z + w4x * iw4y
         - w4y * iw4x - 0.190_768_377_15 * ac4y - 0.374_644_408_005 * ac4x;
-    let ac3x: f64 = a3x + 0.039_252 * u3_12 - 0.027_518 * t7 + 0.249_498 * u3_13;
-    let ac3y: f64 = a3y + 0.027_518 * u3_21 - 0.039_252 * (t4 + t6) + 0.249_498 * u3_23;
-    let ac3z: f64 = a3z + 0.027_518 * u3_31 + 0.039_252 * u3_32 - 0.249_498 * t11;
+    let ac3x: f64 = a3x + 0.039_252 * u3_12 - 0.027_518 * t68 + 0.249_498 * u3_13;
+    let ac3y: f64 = a3y + 0.027_518 * u3_21 - 0.039_252 * (t65 + t67)
+        + 0.249_498 * u3_23;
+    let ac3z: f64 = a3z + 0.027_518 * u3_31 + 0.039_252 * u3_32 - 0.249_498 * t72;
     let idw3x: f64 = 0.037_242 * dw3x - 0.004_761 * dw3y + 0.011_396 * dw2y;
     let idw3y: f64 = 0.036_155 * dw3y - 0.004_761 * dw3x + 0.012_805 * dw2y;
     let idw3z: f64 = -0.011_396 * dw3x - 0.012_805 * dw3y - 0.01083 * dw2y;
@@ -6303,218 +6497,25 @@ pub fn forward_dynamics(
         - 0.088_844_724_872 * ac3z;
     let tau3: f64 = s4 * n4x + c4 * n4y - 0.0825 * f4z + idw3z + w3x * iw3y - w3y * iw3x
         + 0.088_844_724_872 * ac3y - 0.126_729_164_208 * ac3x;
-    let t50: f64 = t1 * t1;
-    let t51: f64 = t2 * t2;
-    let t52: f64 = qd[1] * qd[1];
-    let u2_12: f64 = t1 * t2;
-    let ac2x: f64 = a2x + 0.003_141 * (t51 + t52) - 0.02872 * u2_12;
-    let ac2y: f64 = 0.02872 * (t50 + t52) - a3z - 0.003_141 * u2_12;
-    let ac2z: f64 = 0.006_282 * dw2y + 0.05744 * t3 - 0.003_495 * (t50 + t51);
-    let idw2x: f64 = -0.007_962 * t3 - 0.003_925 * dw2y;
-    let idw2y: f64 = 0.003_925 * t3 + 0.02811 * dw2y;
-    let idw2z: f64 = 0.000_704 * dw2y - 0.010_254 * t3;
-    let iw2x: f64 = 0.003_925 * t2 - 0.007_962 * t1 + 0.010_254 * qd[1];
-    let iw2y: f64 = 0.003_925 * t1 - 0.02811 * t2 + 0.000_704 * qd[1];
-    let iw2z: f64 = 0.025_995 * qd[1] - 0.010_254 * t1 - 0.000_704 * t2;
-    let n2x: f64 = c3 * n3x - s3 * n3y + idw2x - t2 * iw2z - qd[1] * iw2y
+    let t111: f64 = t62 * t62;
+    let t112: f64 = t63 * t63;
+    let t113: f64 = qd[1] * qd[1];
+    let u2_12: f64 = t62 * t63;
+    let ac2x: f64 = a2x + 0.003_141 * (t112 + t113) - 0.02872 * u2_12;
+    let ac2y: f64 = 0.02872 * (t111 + t113) - a3z - 0.003_141 * u2_12;
+    let ac2z: f64 = 0.006_282 * dw2y + 0.05744 * t64 - 0.003_495 * (t111 + t112);
+    let idw2x: f64 = -0.007_962 * t64 - 0.003_925 * dw2y;
+    let idw2y: f64 = 0.003_925 * t64 + 0.02811 * dw2y;
+    let idw2z: f64 = 0.000_704 * dw2y - 0.010_254 * t64;
+    let iw2x: f64 = 0.003_925 * t63 - 0.007_962 * t62 + 0.010_254 * qd[1];
+    let iw2y: f64 = 0.003_925 * t62 - 0.02811 * t63 + 0.000_704 * qd[1];
+    let iw2z: f64 = 0.025_995 * qd[1] - 0.010_254 * t62 - 0.000_704 * t63;
+    let n2x: f64 = c3 * n3x - s3 * n3y + idw2x - t63 * iw2z - qd[1] * iw2y
         - 0.018_579_714_719_999_998 * ac2z - 0.002_261_006_369_999_999_7 * ac2y;
-    let n2y: f64 = idw2y + qd[1] * iw2x + t1 * iw2z + 0.002_261_006_369_999_999_7 * ac2x
+    let n2y: f64 = idw2y + qd[1] * iw2x + t62 * iw2z + 0.002_261_006_369_999_999_7 * ac2x
         + 0.002_031_994_566 * ac2z - tau3;
-    let tau2: f64 = s3 * n3x + c3 * n3y + idw2z + t2 * iw2x - t1 * iw2y
+    let tau2: f64 = s3 * n3x + c3 * n3y + idw2z + t63 * iw2x - t62 * iw2y
         + 0.018_579_714_719_999_998 * ac2x - 0.002_031_994_566 * ac2y;
-    let hr7x: f64 = 0.007_735_484_874 * c7 + 0.003_127_439_543_999_999_6 * s7;
-    let t53: f64 = 0.007_735_484_874 * s7;
-    let t54: f64 = 0.003_127_439_543_999_999_6 * c7;
-    let hr7z: f64 = t53 - t54;
-    let t55: f64 = 0.000_395_108_718_315_752 * s7;
-    let t56: f64 = 0.015_320_008_390_949_585 * c7 + t55;
-    let t57: f64 = -0.000_395_108_718_315_752 * c7;
-    let t58: f64 = t57 - 0.012_899_064_612_428_356 * s7;
-    let t59: f64 = 0.001_672_482_661_783_778 * c7;
-    let t60: f64 = 0.000_548_359_106_408_232 * s7;
-    let n7at6x: f64 = t60 - t59;
-    let t61: f64 = t57 + 0.015_320_008_390_949_585 * s7;
-    let t62: f64 = 0.012_899_064_612_428_356 * c7 - t55;
-    let t63: f64 = 0.001_672_482_661_783_778 * s7;
-    let t64: f64 = 0.000_548_359_106_408_232 * c7;
-    let m67: f64 = -t63 - t64;
-    let ir7_11: f64 = c7 * t56 - s7 * t58;
-    let ir7_13: f64 = s7 * t56 + c7 * t58;
-    let ir7_23: f64 = t63 + t64;
-    let ir7_33: f64 = s7 * t61 + c7 * t62;
-    let t65: f64 = -0.088 * hr7z;
-    let t66: f64 = 0.176 * hr7x;
-    let hc6x: f64 = hr7x + 0.164_967_552_695_000_02;
-    let hc6z: f64 = hr7z - 0.017_527_158_935_000_002;
-    let ic6_11: f64 = ir7_11 + 0.002_480_460_358_170_789_3;
-    let ic6_12: f64 = 0.005_511_034_382_675_315 - n7at6x;
-    let ic6_13: f64 = ir7_13 + t65 - 0.000_103_758_917_218_684_92;
-    let t67: f64 = t59 - t60 + 0.005_511_034_382_675_315;
-    let ic6_22: f64 = t66 + 0.021_173_300_468_467_895;
-    let ic6_23: f64 = ir7_23 + 0.000_093_569_097_314_605;
-    let t68: f64 = c7 * t61 - s7 * t62 + t65 - 0.000_103_758_917_218_684_92;
-    let t69: f64 = 0.000_093_569_097_314_605 - m67;
-    let m66: f64 = ir7_33 + t66 + 0.017_490_442_598_238_946;
-    let hr6x: f64 = c6 * hc6x + 0.068_832_705_569 * s6;
-    let t70: f64 = s6 * hc6x;
-    let t71: f64 = 0.068_832_705_569 * c6;
-    let hr6z: f64 = t70 - t71;
-    let t72: f64 = c6 * ic6_11 - s6 * t67;
-    let t73: f64 = c6 * ic6_12 - s6 * ic6_22;
-    let n6at5x: f64 = c6 * ic6_13 - s6 * ic6_23;
-    let t74: f64 = s6 * ic6_11 + c6 * t67;
-    let t75: f64 = s6 * ic6_12 + c6 * ic6_22;
-    let m56: f64 = s6 * ic6_13 + c6 * ic6_23;
-    let ir6_11: f64 = c6 * t72 - s6 * t73;
-    let ir6_13: f64 = s6 * t72 + c6 * t73;
-    let ir6_23: f64 = -s6 * t68 - c6 * t69;
-    let ir6_33: f64 = s6 * t74 + c6 * t75;
-    let t76: f64 = 0.768 * hr6z;
-    let t77: f64 = -0.384 * hr6x;
-    let t78: f64 = 0.384 * hc6z;
-    let hc5x: f64 = hr6x - 0.014_653_732_538;
-    let hc5y: f64 = 0.050_343_472_49 - hc6z;
-    let hc5z: f64 = hr6z + 1.346_039_145_598;
-    let ic5_11: f64 = ir6_11 + t76 + 0.538_211_875_289_299_6;
-    let ic5_12: f64 = -n6at5x - 0.001_515_244_473_327_030_1;
-    let ic5_13: f64 = ir6_13 + t77 + 0.001_026_787_777_028_893_8;
-    let t79: f64 = s6 * t69 - c6 * t68 - 0.001_515_244_473_327_030_1;
-    let ic5_22: f64 = m66 + t76 + 0.530_244_676_656_524_4;
-    let ic5_23: f64 = ir6_23 + t78 - 0.017_167_841_384_061_87;
-    let t80: f64 = c6 * t74 - s6 * t75 + t77 + 0.001_026_787_777_028_893_8;
-    let t81: f64 = t78 - m56 - 0.017_167_841_384_061_87;
-    let m55: f64 = ir6_33 + 0.010_869_510_762_828_565;
-    let t82: f64 = c5 * hc5x;
-    let t83: f64 = s5 * hc5y;
-    let hr5x: f64 = t82 - t83;
-    let hr5z: f64 = -s5 * hc5x - c5 * hc5y;
-    let t84: f64 = c5 * ic5_11 - s5 * t79;
-    let t85: f64 = c5 * ic5_12 - s5 * ic5_22;
-    let ir5_12: f64 = c5 * ic5_13 - s5 * ic5_23;
-    let t86: f64 = -s5 * ic5_11 - c5 * t79;
-    let t87: f64 = -s5 * ic5_12 - c5 * ic5_22;
-    let m45: f64 = -s5 * ic5_13 - c5 * ic5_23;
-    let ir5_11: f64 = c5 * t84 - s5 * t85;
-    let ir5_13: f64 = -s5 * t84 - c5 * t85;
-    let ir5_23: f64 = -s5 * t80 - c5 * t81;
-    let ir5_33: f64 = -s5 * t86 - c5 * t87;
-    let t88: f64 = 0.0825 * hc5z;
-    let t89: f64 = 0.0825 * hr5z;
-    let t90: f64 = -0.165 * hr5x;
-    let hc4x: f64 = hr5x - 0.490_080_274_650_000_04;
-    let hc4y: f64 = hc5z + 0.374_644_408_005;
-    let hc4z: f64 = hr5z + 0.098_502_069_33;
-    let ic4_11: f64 = ir5_11 + 0.067_677_270_250_859_91;
-    let ic4_12: f64 = ir5_12 + t88 + 0.027_715_843_173_625_85;
-    let ic4_13: f64 = ir5_13 + t89 + 0.003_905_355_026_276_100_3;
-    let t91: f64 = c5 * t80 - s5 * t81 + t88 + 0.027_715_843_173_625_85;
-    let ic4_22: f64 = m55 + t90 + 0.057_092_661_968_201_33;
-    let ic4_23: f64 = ir5_23 - 0.001_644_487_577_369_270_5;
-    let t92: f64 = c5 * t86 - s5 * t87 + t89 + 0.003_905_355_026_276_100_3;
-    let t93: f64 = m45 - 0.001_644_487_577_369_270_5;
-    let m44: f64 = ir5_33 + t90 + 0.102_279_380_596_289_6;
-    let hr4x: f64 = c4 * hc4x - s4 * hc4y;
-    let t94: f64 = s4 * hc4x;
-    let t95: f64 = c4 * hc4y;
-    let hr4z: f64 = t94 + t95;
-    let t96: f64 = c4 * ic4_11 - s4 * t91;
-    let t97: f64 = c4 * ic4_12 - s4 * ic4_22;
-    let n4at3x: f64 = c4 * ic4_13 - s4 * ic4_23;
-    let t98: f64 = s4 * ic4_11 + c4 * t91;
-    let t99: f64 = s4 * ic4_12 + c4 * ic4_22;
-    let m34: f64 = s4 * ic4_13 + c4 * ic4_23;
-    let ir4_11: f64 = c4 * t96 - s4 * t97;
-    let ir4_13: f64 = s4 * t96 + c4 * t97;
-    let ir4_23: f64 = -s4 * t92 - c4 * t93;
-    let ir4_33: f64 = s4 * t98 + c4 * t99;
-    let t100: f64 = 0.632 * hr4z;
-    let t101: f64 = 0.0825 * hc4z;
-    let t102: f64 = -0.316 * hr4x;
-    let t103: f64 = -0.0825 * hr4z;
-    let t104: f64 = 0.165 * hr4x;
-    let t105: f64 = 0.316 * hc4z;
-    let ic3_11: f64 = ir4_11 + t100 + 0.963_747_264_978_615;
-    let ic3_12: f64 = t101 - n4at3x - 0.008_248_333_140_675_744;
-    let ic3_13: f64 = ir4_13 + t102 + t103 - 0.221_681_563_426_114_28;
-    let t106: f64 = s4 * t93 - c4 * t92 + t101 - 0.008_248_333_140_675_744;
-    let ic3_22: f64 = m44 + t100 + t104 + 1.009_244_062_851_650_1;
-    let ic3_23: f64 = ir4_23 + t105 - 0.044_423_673_011_567_58;
-    let t107: f64 = c4 * t98 - s4 * t99 + t102 + t103 - 0.221_681_563_426_114_28;
-    let t108: f64 = t105 - m34 - 0.044_423_673_011_567_58;
-    let m33: f64 = ir4_33 + t104 + 0.067_362_544_180_020_13;
-    let t109: f64 = c3 * ic3_11 - s3 * t106;
-    let t110: f64 = c3 * ic3_12 - s3 * ic3_22;
-    let n3at2x: f64 = c3 * ic3_13 - s3 * ic3_23;
-    let m23: f64 = s3 * ic3_13 + c3 * ic3_23;
-    let ir3_11: f64 = c3 * t109 - s3 * t110;
-    let ir3_13: f64 = s3 * t109 + c3 * t110;
-    let ir3_23: f64 = -s3 * t107 - c3 * t108;
-    let ir3_33: f64 = s3 * (s3 * ic3_11 + c3 * t106) + c3 * (s3 * ic3_12 + c3 * ic3_22);
-    let ic2_11: f64 = ir3_11 + 0.008_503_511_624_021_55;
-    let ic2_12: f64 = -n3at2x - 0.003_983_358_883_935_52;
-    let ic2_13: f64 = ir3_13 + 0.010_261_101_821_008_17;
-    let ic2_22: f64 = m33 + 0.028_124_284_712_194_955;
-    let ic2_23: f64 = ir3_23 + 0.000_768_936_102_946_4;
-    let m22: f64 = ir3_33 + 0.026_534_991_901_690_206;
-    let m12: f64 = -s2 * ic2_13 - c2 * ic2_23;
-    let ir2_33: f64 = -s2
-        * (-s2 * ic2_11 - c2 * (s3 * t108 - c3 * t107 - 0.003_983_358_883_935_52))
-        - c2 * (-s2 * ic2_12 - c2 * ic2_22);
-    let m11: f64 = ir2_33 + 0.009_213_163_777_211_207;
-    let m13: f64 = c2 * m33 - s2 * n3at2x;
-    let f4at3x: f64 = -t94 - t95;
-    let n4at3y: f64 = 0.316 * f4at3x - 0.0825 * hr4x - m44;
-    let n4at2x: f64 = c3 * n4at3x - s3 * n4at3y;
-    let m24: f64 = s3 * n4at3x + c3 * n4at3y;
-    let m14: f64 = c2 * m34 - s2 * n4at2x;
-    let f5at4z: f64 = t83 - t82;
-    let t111: f64 = 0.0825 * f5at4z;
-    let n5at4y: f64 = m55 + t111;
-    let f5at3x: f64 = c4 * hr5z;
-    let f5at3z: f64 = s4 * hr5z;
-    let n5at3x: f64 = c4 * ir5_12 - s4 * n5at4y + 0.316 * f5at4z;
-    let n5at3y: f64 = 0.316 * f5at3x - 0.0825 * f5at3z - m45;
-    let m35: f64 = s4 * ir5_12 + c4 * n5at4y - t111;
-    let n5at2x: f64 = c3 * n5at3x - s3 * n5at3y;
-    let m25: f64 = s3 * n5at3x + c3 * n5at3y;
-    let m15: f64 = c2 * m35 - s2 * n5at2x;
-    let f6at5x: f64 = t71 - t70;
-    let n6at5y: f64 = 0.384 * f6at5x - m66;
-    let f6at4x: f64 = c5 * f6at5x;
-    let f6at3y: f64 = s5 * f6at5x;
-    let n6at4x: f64 = c5 * n6at5x - s5 * n6at5y;
-    let t112: f64 = 0.0825 * f6at3y;
-    let n6at4y: f64 = m56 - t112;
-    let m46: f64 = -s5 * n6at5x - c5 * n6at5y - 0.0825 * hr6x;
-    let f6at3x: f64 = c4 * f6at4x - s4 * hr6x;
-    let f6at3z: f64 = s4 * f6at4x + c4 * hr6x;
-    let n6at3x: f64 = c4 * n6at4x - s4 * n6at4y - 0.316 * f6at3y;
-    let n6at3y: f64 = 0.316 * f6at3x - 0.0825 * f6at3z - m46;
-    let m36: f64 = t112 + s4 * n6at4x + c4 * n6at4y;
-    let n6at2x: f64 = c3 * n6at3x - s3 * n6at3y;
-    let m26: f64 = s3 * n6at3x + c3 * n6at3y;
-    let m16: f64 = c2 * m36 - s2 * n6at2x;
-    let f7at6x: f64 = t54 - t53;
-    let n7at6y: f64 = -0.088 * hr7x - 0.004_909_651_967_360_946;
-    let f7at5x: f64 = c6 * f7at6x;
-    let f7at5z: f64 = s6 * f7at6x;
-    let m57: f64 = s6 * n7at6x + c6 * n7at6y;
-    let n7at5x: f64 = c6 * n7at6x - s6 * n7at6y + 0.384 * hr7x;
-    let n7at5y: f64 = 0.384 * f7at5x - m67;
-    let f7at4x: f64 = c5 * f7at5x + s5 * hr7x;
-    let f7at4z: f64 = c5 * hr7x - s5 * f7at5x;
-    let n7at4x: f64 = c5 * n7at5x - s5 * n7at5y;
-    let t113: f64 = 0.0825 * f7at4z;
-    let n7at4y: f64 = m57 + t113;
-    let m47: f64 = -s5 * n7at5x - c5 * n7at5y - 0.0825 * f7at5z;
-    let f7at3x: f64 = c4 * f7at4x - s4 * f7at5z;
-    let f7at3z: f64 = s4 * f7at4x + c4 * f7at5z;
-    let n7at3x: f64 = c4 * n7at4x - s4 * n7at4y + 0.316 * f7at4z;
-    let n7at3y: f64 = 0.316 * f7at3x - 0.0825 * f7at3z - m47;
-    let m37: f64 = s4 * n7at4x + c4 * n7at4y - t113;
-    let n7at2x: f64 = c3 * n7at3x - s3 * n7at3y;
-    let m27: f64 = s3 * n7at3x + c3 * n7at3y;
-    let m17: f64 = c2 * m37 - s2 * n7at2x;
     let inv_d1: f64 = 1.0 / m11;
     let l21: f64 = m12 * inv_d1;
     let l31: f64 = m13 * inv_d1;
@@ -6598,130 +6599,333 @@ fn forward_dynamics_lanes(
         q[5],
         q[6],
     ]);
-    let t1: Lanes = s2 * qd[0];
-    let t2: Lanes = c2 * qd[0];
+    let hr7x: Lanes = Lanes::splat(0.007_735_484_874) * c7
+        + Lanes::splat(0.003_127_439_543_999_999_6) * s7;
+    let t1: Lanes = Lanes::splat(0.007_735_484_874) * s7;
+    let t2: Lanes = Lanes::splat(0.003_127_439_543_999_999_6) * c7;
+    let hr7z: Lanes = t1 - t2;
+    let t3: Lanes = Lanes::splat(0.000_395_108_718_315_752) * s7;
+    let t4: Lanes = Lanes::splat(0.015_320_008_390_949_585) * c7 + t3;
+    let t5: Lanes = -Lanes::splat(0.000_395_108_718_315_752) * c7;
+    let t6: Lanes = t5 - Lanes::splat(0.012_899_064_612_428_356) * s7;
+    let t7: Lanes = Lanes::splat(0.001_672_482_661_783_778) * c7;
+    let t8: Lanes = Lanes::splat(0.000_548_359_106_408_232) * s7;
+    let n7at6x: Lanes = t8 - t7;
+    let t9: Lanes = t5 + Lanes::splat(0.015_320_008_390_949_585) * s7;
+    let t10: Lanes = Lanes::splat(0.012_899_064_612_428_356) * c7 - t3;
+    let t11: Lanes = Lanes::splat(0.001_672_482_661_783_778) * s7;
+    let t12: Lanes = Lanes::splat(0.000_548_359_106_408_232) * c7;
+    let m67: Lanes = -t11 - t12;
+    let ir7_11: Lanes = c7 * t4 - s7 * t6;
+    let ir7_13: Lanes = s7 * t4 + c7 * t6;
+    let ir7_23: Lanes = t11 + t12;
+    let ir7_33: Lanes = s7 * t9 + c7 * t10;
+    let t13: Lanes = -Lanes::splat(0.088) * hr7z;
+    let t14: Lanes = Lanes::splat(0.176) * hr7x;
+    let hc6x: Lanes = hr7x + Lanes::splat(0.164_967_552_695_000_02);
+    let hc6z: Lanes = hr7z - Lanes::splat(0.017_527_158_935_000_002);
+    let ic6_11: Lanes = ir7_11 + Lanes::splat(0.002_480_460_358_170_789_3);
+    let ic6_12: Lanes = Lanes::splat(0.005_511_034_382_675_315) - n7at6x;
+    let ic6_13: Lanes = ir7_13 + t13 - Lanes::splat(0.000_103_758_917_218_684_92);
+    let t15: Lanes = t7 - t8 + Lanes::splat(0.005_511_034_382_675_315);
+    let ic6_22: Lanes = t14 + Lanes::splat(0.021_173_300_468_467_895);
+    let ic6_23: Lanes = ir7_23 + Lanes::splat(0.000_093_569_097_314_605);
+    let t16: Lanes = c7 * t9 - s7 * t10 + t13
+        - Lanes::splat(0.000_103_758_917_218_684_92);
+    let t17: Lanes = Lanes::splat(0.000_093_569_097_314_605) - m67;
+    let m66: Lanes = ir7_33 + t14 + Lanes::splat(0.017_490_442_598_238_946);
+    let hr6x: Lanes = c6 * hc6x + Lanes::splat(0.068_832_705_569) * s6;
+    let t18: Lanes = s6 * hc6x;
+    let t19: Lanes = Lanes::splat(0.068_832_705_569) * c6;
+    let hr6z: Lanes = t18 - t19;
+    let t20: Lanes = c6 * ic6_11 - s6 * t15;
+    let t21: Lanes = c6 * ic6_12 - s6 * ic6_22;
+    let n6at5x: Lanes = c6 * ic6_13 - s6 * ic6_23;
+    let t22: Lanes = s6 * ic6_11 + c6 * t15;
+    let t23: Lanes = s6 * ic6_12 + c6 * ic6_22;
+    let m56: Lanes = s6 * ic6_13 + c6 * ic6_23;
+    let ir6_11: Lanes = c6 * t20 - s6 * t21;
+    let ir6_13: Lanes = s6 * t20 + c6 * t21;
+    let ir6_23: Lanes = -s6 * t16 - c6 * t17;
+    let ir6_33: Lanes = s6 * t22 + c6 * t23;
+    let t24: Lanes = Lanes::splat(0.768) * hr6z;
+    let t25: Lanes = -Lanes::splat(0.384) * hr6x;
+    let t26: Lanes = Lanes::splat(0.384) * hc6z;
+    let hc5x: Lanes = hr6x - Lanes::splat(0.014_653_732_538);
+    let hc5y: Lanes = Lanes::splat(0.050_343_472_49) - hc6z;
+    let hc5z: Lanes = hr6z + Lanes::splat(1.346_039_145_598);
+    let ic5_11: Lanes = ir6_11 + t24 + Lanes::splat(0.538_211_875_289_299_6);
+    let ic5_12: Lanes = -n6at5x - Lanes::splat(0.001_515_244_473_327_030_1);
+    let ic5_13: Lanes = ir6_13 + t25 + Lanes::splat(0.001_026_787_777_028_893_8);
+    let t27: Lanes = s6 * t17 - c6 * t16 - Lanes::splat(0.001_515_244_473_327_030_1);
+    let ic5_22: Lanes = m66 + t24 + Lanes::splat(0.530_244_676_656_524_4);
+    let ic5_23: Lanes = ir6_23 + t26 - Lanes::splat(0.017_167_841_384_061_87);
+    let t28: Lanes = c6 * t22 - s6 * t23 + t25
+        + Lanes::splat(0.001_026_787_777_028_893_8);
+    let t29: Lanes = t26 - m56 - Lanes::splat(0.017_167_841_384_061_87);
+    let m55: Lanes = ir6_33 + Lanes::splat(0.010_869_510_762_828_565);
+    let t30: Lanes = c5 * hc5x;
+    let t31: Lanes = s5 * hc5y;
+    let hr5x: Lanes = t30 - t31;
+    let hr5z: Lanes = -s5 * hc5x - c5 * hc5y;
+    let t32: Lanes = c5 * ic5_11 - s5 * t27;
+    let t33: Lanes = c5 * ic5_12 - s5 * ic5_22;
+    let ir5_12: Lanes = c5 * ic5_13 - s5 * ic5_23;
+    let t34: Lanes = -s5 * ic5_11 - c5 * t27;
+    let t35: Lanes = -s5 * ic5_12 - c5 * ic5_22;
+    let m45: Lanes = -s5 * ic5_13 - c5 * ic5_23;
+    let ir5_11: Lanes = c5 * t32 - s5 * t33;
+    let ir5_13: Lanes = -s5 * t32 - c5 * t33;
+    let ir5_23: Lanes = -s5 * t28 - c5 * t29;
+    let ir5_33: Lanes = -s5 * t34 - c5 * t35;
+    let t36: Lanes = Lanes::splat(0.0825) * hc5z;
+    let t37: Lanes = Lanes::splat(0.0825) * hr5z;
+    let t38: Lanes = -Lanes::splat(0.165) * hr5x;
+    let hc4x: Lanes = hr5x - Lanes::splat(0.490_080_274_650_000_04);
+    let hc4y: Lanes = hc5z + Lanes::splat(0.374_644_408_005);
+    let hc4z: Lanes = hr5z + Lanes::splat(0.098_502_069_33);
+    let ic4_11: Lanes = ir5_11 + Lanes::splat(0.067_677_270_250_859_91);
+    let ic4_12: Lanes = ir5_12 + t36 + Lanes::splat(0.027_715_843_173_625_85);
+    let ic4_13: Lanes = ir5_13 + t37 + Lanes::splat(0.003_905_355_026_276_100_3);
+    let t39: Lanes = c5 * t28 - s5 * t29 + t36 + Lanes::splat(0.027_715_843_173_625_85);
+    let ic4_22: Lanes = m55 + t38 + Lanes::splat(0.057_092_661_968_201_33);
+    let ic4_23: Lanes = ir5_23 - Lanes::splat(0.001_644_487_577_369_270_5);
+    let t40: Lanes = c5 * t34 - s5 * t35 + t37
+        + Lanes::splat(0.003_905_355_026_276_100_3);
+    let t41: Lanes = m45 - Lanes::splat(0.001_644_487_577_369_270_5);
+    let m44: Lanes = ir5_33 + t38 + Lanes::splat(0.102_279_380_596_289_6);
+    let hr4x: Lanes = c4 * hc4x - s4 * hc4y;
+    let t42: Lanes = s4 * hc4x;
+    let t43: Lanes = c4 * hc4y;
+    let hr4z: Lanes = t42 + t43;
+    let t44: Lanes = c4 * ic4_11 - s4 * t39;
+    let t45: Lanes = c4 * ic4_12 - s4 * ic4_22;
+    let n4at3x: Lanes = c4 * ic4_13 - s4 * ic4_23;
+    let t46: Lanes = s4 * ic4_11 + c4 * t39;
+    let t47: Lanes = s4 * ic4_12 + c4 * ic4_22;
+    let m34: Lanes = s4 * ic4_13 + c4 * ic4_23;
+    let ir4_11: Lanes = c4 * t44 - s4 * t45;
+    let ir4_13: Lanes = s4 * t44 + c4 * t45;
+    let ir4_23: Lanes = -s4 * t40 - c4 * t41;
+    let ir4_33: Lanes = s4 * t46 + c4 * t47;
+    let t48: Lanes = Lanes::splat(0.632) * hr4z;
+    let t49: Lanes = Lanes::splat(0.0825) * hc4z;
+    let t50: Lanes = -Lanes::splat(0.316) * hr4x;
+    let t51: Lanes = -Lanes::splat(0.0825) * hr4z;
+    let t52: Lanes = Lanes::splat(0.165) * hr4x;
+    let t53: Lanes = Lanes::splat(0.316) * hc4z;
+    let ic3_11: Lanes = ir4_11 + t48 + Lanes::splat(0.963_747_264_978_615);
+    let ic3_12: Lanes = t49 - n4at3x - Lanes::splat(0.008_248_333_140_675_744);
+    let ic3_13: Lanes = ir4_13 + t50 + t51 - Lanes::splat(0.221_681_563_426_114_28);
+    let t54: Lanes = s4 * t41 - c4 * t40 + t49 - Lanes::splat(0.008_248_333_140_675_744);
+    let ic3_22: Lanes = m44 + t48 + t52 + Lanes::splat(1.009_244_062_851_650_1);
+    let ic3_23: Lanes = ir4_23 + t53 - Lanes::splat(0.044_423_673_011_567_58);
+    let t55: Lanes = c4 * t46 - s4 * t47 + t50 + t51
+        - Lanes::splat(0.221_681_563_426_114_28);
+    let t56: Lanes = t53 - m34 - Lanes::splat(0.044_423_673_011_567_58);
+    let m33: Lanes = ir4_33 + t52 + Lanes::splat(0.067_362_544_180_020_13);
+    let t57: Lanes = c3 * ic3_11 - s3 * t54;
+    let t58: Lanes = c3 * ic3_12 - s3 * ic3_22;
+    let n3at2x: Lanes = c3 * ic3_13 - s3 * ic3_23;
+    let m23: Lanes = s3 * ic3_13 + c3 * ic3_23;
+    let ir3_11: Lanes = c3 * t57 - s3 * t58;
+    let ir3_13: Lanes = s3 * t57 + c3 * t58;
+    let ir3_23: Lanes = -s3 * t55 - c3 * t56;
+    let ir3_33: Lanes = s3 * (s3 * ic3_11 + c3 * t54) + c3 * (s3 * ic3_12 + c3 * ic3_22);
+    let ic2_11: Lanes = ir3_11 + Lanes::splat(0.008_503_511_624_021_55);
+    let ic2_12: Lanes = -n3at2x - Lanes::splat(0.003_983_358_883_935_52);
+    let ic2_13: Lanes = ir3_13 + Lanes::splat(0.010_261_101_821_008_17);
+    let ic2_22: Lanes = m33 + Lanes::splat(0.028_124_284_712_194_955);
+    let ic2_23: Lanes = ir3_23 + Lanes::splat(0.000_768_936_102_946_4);
+    let m22: Lanes = ir3_33 + Lanes::splat(0.026_534_991_901_690_206);
+    let m12: Lanes = -s2 * ic2_13 - c2 * ic2_23;
+    let ir2_33: Lanes = -s2
+        * (-s2 * ic2_11
+            - c2 * (s3 * t56 - c3 * t55 - Lanes::splat(0.003_983_358_883_935_52)))
+        - c2 * (-s2 * ic2_12 - c2 * ic2_22);
+    let m11: Lanes = ir2_33 + Lanes::splat(0.009_213_163_777_211_207);
+    let m13: Lanes = c2 * m33 - s2 * n3at2x;
+    let f4at3x: Lanes = -t42 - t43;
+    let n4at3y: Lanes = Lanes::splat(0.316) * f4at3x - Lanes::splat(0.0825) * hr4x - m44;
+    let n4at2x: Lanes = c3 * n4at3x - s3 * n4at3y;
+    let m24: Lanes = s3 * n4at3x + c3 * n4at3y;
+    let m14: Lanes = c2 * m34 - s2 * n4at2x;
+    let f5at4z: Lanes = t31 - t30;
+    let t59: Lanes = Lanes::splat(0.0825) * f5at4z;
+    let n5at4y: Lanes = m55 + t59;
+    let f5at3x: Lanes = c4 * hr5z;
+    let f5at3z: Lanes = s4 * hr5z;
+    let n5at3x: Lanes = c4 * ir5_12 - s4 * n5at4y + Lanes::splat(0.316) * f5at4z;
+    let n5at3y: Lanes = Lanes::splat(0.316) * f5at3x - Lanes::splat(0.0825) * f5at3z
+        - m45;
+    let m35: Lanes = s4 * ir5_12 + c4 * n5at4y - t59;
+    let n5at2x: Lanes = c3 * n5at3x - s3 * n5at3y;
+    let m25: Lanes = s3 * n5at3x + c3 * n5at3y;
+    let m15: Lanes = c2 * m35 - s2 * n5at2x;
+    let f6at5x: Lanes = t19 - t18;
+    let n6at5y: Lanes = Lanes::splat(0.384) * f6at5x - m66;
+    let f6at4x: Lanes = c5 * f6at5x;
+    let f6at3y: Lanes = s5 * f6at5x;
+    let n6at4x: Lanes = c5 * n6at5x - s5 * n6at5y;
+    let t60: Lanes = Lanes::splat(0.0825) * f6at3y;
+    let n6at4y: Lanes = m56 - t60;
+    let m46: Lanes = -s5 * n6at5x - c5 * n6at5y - Lanes::splat(0.0825) * hr6x;
+    let f6at3x: Lanes = c4 * f6at4x - s4 * hr6x;
+    let f6at3z: Lanes = s4 * f6at4x + c4 * hr6x;
+    let n6at3x: Lanes = c4 * n6at4x - s4 * n6at4y - Lanes::splat(0.316) * f6at3y;
+    let n6at3y: Lanes = Lanes::splat(0.316) * f6at3x - Lanes::splat(0.0825) * f6at3z
+        - m46;
+    let m36: Lanes = t60 + s4 * n6at4x + c4 * n6at4y;
+    let n6at2x: Lanes = c3 * n6at3x - s3 * n6at3y;
+    let m26: Lanes = s3 * n6at3x + c3 * n6at3y;
+    let m16: Lanes = c2 * m36 - s2 * n6at2x;
+    let f7at6x: Lanes = t2 - t1;
+    let n7at6y: Lanes = -Lanes::splat(0.088) * hr7x
+        - Lanes::splat(0.004_909_651_967_360_946);
+    let f7at5x: Lanes = c6 * f7at6x;
+    let f7at5z: Lanes = s6 * f7at6x;
+    let m57: Lanes = s6 * n7at6x + c6 * n7at6y;
+    let n7at5x: Lanes = c6 * n7at6x - s6 * n7at6y + Lanes::splat(0.384) * hr7x;
+    let n7at5y: Lanes = Lanes::splat(0.384) * f7at5x - m67;
+    let f7at4x: Lanes = c5 * f7at5x + s5 * hr7x;
+    let f7at4z: Lanes = c5 * hr7x - s5 * f7at5x;
+    let n7at4x: Lanes = c5 * n7at5x - s5 * n7at5y;
+    let t61: Lanes = Lanes::splat(0.0825) * f7at4z;
+    let n7at4y: Lanes = m57 + t61;
+    let m47: Lanes = -s5 * n7at5x - c5 * n7at5y - Lanes::splat(0.0825) * f7at5z;
+    let f7at3x: Lanes = c4 * f7at4x - s4 * f7at5z;
+    let f7at3z: Lanes = s4 * f7at4x + c4 * f7at5z;
+    let n7at3x: Lanes = c4 * n7at4x - s4 * n7at4y + Lanes::splat(0.316) * f7at4z;
+    let n7at3y: Lanes = Lanes::splat(0.316) * f7at3x - Lanes::splat(0.0825) * f7at3z
+        - m47;
+    let m37: Lanes = s4 * n7at4x + c4 * n7at4y - t61;
+    let n7at2x: Lanes = c3 * n7at3x - s3 * n7at3y;
+    let m27: Lanes = s3 * n7at3x + c3 * n7at3y;
+    let m17: Lanes = c2 * m37 - s2 * n7at2x;
+    let t62: Lanes = s2 * qd[0];
+    let t63: Lanes = c2 * qd[0];
     let a2x: Lanes = -Lanes::splat(9.81) * s2;
     let a3z: Lanes = Lanes::splat(9.81) * c2;
-    let t3: Lanes = qd[1] * t2;
-    let dw2y: Lanes = qd[1] * t1;
-    let w3x: Lanes = s3 * qd[1] - c3 * t1;
-    let w3y: Lanes = s3 * t1 + c3 * qd[1];
+    let t64: Lanes = qd[1] * t63;
+    let dw2y: Lanes = qd[1] * t62;
+    let w3x: Lanes = s3 * qd[1] - c3 * t62;
+    let w3y: Lanes = s3 * t62 + c3 * qd[1];
     let a3x: Lanes = c3 * a2x;
     let a3y: Lanes = -s3 * a2x;
-    let w3z: Lanes = qd[2] + t2;
-    let dw3x: Lanes = qd[2] * w3y - c3 * t3;
-    let dw3y: Lanes = s3 * t3 - qd[2] * w3x;
-    let t4: Lanes = w3x * w3x;
-    let t5: Lanes = w3y * w3y;
-    let t6: Lanes = w3z * w3z;
-    let t7: Lanes = t5 + t6;
-    let t8: Lanes = w3x * w3y;
-    let u3_12: Lanes = dw2y + t8;
-    let t9: Lanes = w3x * w3z;
-    let u3_13: Lanes = dw3y + t9;
-    let u3_21: Lanes = t8 - dw2y;
-    let t10: Lanes = w3y * w3z;
-    let u3_23: Lanes = t10 - dw3x;
-    let u3_31: Lanes = t9 - dw3y;
-    let u3_32: Lanes = dw3x + t10;
-    let t11: Lanes = t4 + t5;
-    let t12: Lanes = a3x + Lanes::splat(0.316) * u3_13 - Lanes::splat(0.0825) * t7;
+    let w3z: Lanes = qd[2] + t63;
+    let dw3x: Lanes = qd[2] * w3y - c3 * t64;
+    let dw3y: Lanes = s3 * t64 - qd[2] * w3x;
+    let t65: Lanes = w3x * w3x;
+    let t66: Lanes = w3y * w3y;
+    let t67: Lanes = w3z * w3z;
+    let t68: Lanes = t66 + t67;
+    let t69: Lanes = w3x * w3y;
+    let u3_12: Lanes = dw2y + t69;
+    let t70: Lanes = w3x * w3z;
+    let u3_13: Lanes = dw3y + t70;
+    let u3_21: Lanes = t69 - dw2y;
+    let t71: Lanes = w3y * w3z;
+    let u3_23: Lanes = t71 - dw3x;
+    let u3_31: Lanes = t70 - dw3y;
+    let u3_32: Lanes = dw3x + t71;
+    let t72: Lanes = t65 + t66;
+    let t73: Lanes = a3x + Lanes::splat(0.316) * u3_13 - Lanes::splat(0.0825) * t68;
     let a4z: Lanes = -(a3y + Lanes::splat(0.0825) * u3_21 + Lanes::splat(0.316) * u3_23);
-    let t13: Lanes = a3z + Lanes::splat(0.0825) * u3_31 - Lanes::splat(0.316) * t11;
+    let t74: Lanes = a3z + Lanes::splat(0.0825) * u3_31 - Lanes::splat(0.316) * t72;
     let w4x: Lanes = c4 * w3x + s4 * w3z;
     let w4y: Lanes = c4 * w3z - s4 * w3x;
-    let a4x: Lanes = c4 * t12 + s4 * t13;
-    let a4y: Lanes = c4 * t13 - s4 * t12;
+    let a4x: Lanes = c4 * t73 + s4 * t74;
+    let a4y: Lanes = c4 * t74 - s4 * t73;
     let w4z: Lanes = qd[3] - w3y;
     let dw4x: Lanes = c4 * dw3x - s4 * dw2y + qd[3] * w4y;
     let dw4y: Lanes = -s4 * dw3x - c4 * dw2y - qd[3] * w4x;
-    let t14: Lanes = w4x * w4x;
-    let t15: Lanes = w4y * w4y;
-    let t16: Lanes = w4z * w4z;
-    let t17: Lanes = t15 + t16;
-    let t18: Lanes = w4x * w4y;
-    let u4_12: Lanes = dw3y + t18;
-    let t19: Lanes = w4x * w4z;
-    let u4_13: Lanes = dw4y + t19;
-    let u4_21: Lanes = t18 - dw3y;
-    let t20: Lanes = w4y * w4z;
-    let u4_23: Lanes = t20 - dw4x;
-    let u4_31: Lanes = t19 - dw4y;
-    let u4_32: Lanes = dw4x + t20;
-    let t21: Lanes = a4x + Lanes::splat(0.0825) * t17;
+    let t75: Lanes = w4x * w4x;
+    let t76: Lanes = w4y * w4y;
+    let t77: Lanes = w4z * w4z;
+    let t78: Lanes = t76 + t77;
+    let t79: Lanes = w4x * w4y;
+    let u4_12: Lanes = dw3y + t79;
+    let t80: Lanes = w4x * w4z;
+    let u4_13: Lanes = dw4y + t80;
+    let u4_21: Lanes = t79 - dw3y;
+    let t81: Lanes = w4y * w4z;
+    let u4_23: Lanes = t81 - dw4x;
+    let u4_31: Lanes = t80 - dw4y;
+    let u4_32: Lanes = dw4x + t81;
+    let t82: Lanes = a4x + Lanes::splat(0.0825) * t78;
     let a5z: Lanes = a4y - Lanes::splat(0.0825) * u4_21;
-    let t22: Lanes = a4z - Lanes::splat(0.0825) * u4_31;
+    let t83: Lanes = a4z - Lanes::splat(0.0825) * u4_31;
     let w5x: Lanes = c5 * w4x - s5 * w4z;
     let w5y: Lanes = -s5 * w4x - c5 * w4z;
-    let a5x: Lanes = c5 * t21 - s5 * t22;
-    let a5y: Lanes = -s5 * t21 - c5 * t22;
+    let a5x: Lanes = c5 * t82 - s5 * t83;
+    let a5y: Lanes = -s5 * t82 - c5 * t83;
     let w5z: Lanes = qd[4] + w4y;
     let dw5x: Lanes = c5 * dw4x + s5 * dw3y + qd[4] * w5y;
     let dw5y: Lanes = c5 * dw3y - s5 * dw4x - qd[4] * w5x;
-    let t23: Lanes = w5x * w5x;
-    let t24: Lanes = w5y * w5y;
-    let t25: Lanes = w5z * w5z;
-    let t26: Lanes = w5x * w5y;
-    let u5_12: Lanes = t26 - dw4y;
-    let t27: Lanes = w5x * w5z;
-    let u5_13: Lanes = dw5y + t27;
-    let u5_21: Lanes = dw4y + t26;
-    let t28: Lanes = w5y * w5z;
-    let u5_23: Lanes = t28 - dw5x;
-    let u5_31: Lanes = t27 - dw5y;
-    let u5_32: Lanes = dw5x + t28;
-    let t29: Lanes = t23 + t24;
-    let t30: Lanes = a5x + Lanes::splat(0.384) * u5_13;
+    let t84: Lanes = w5x * w5x;
+    let t85: Lanes = w5y * w5y;
+    let t86: Lanes = w5z * w5z;
+    let t87: Lanes = w5x * w5y;
+    let u5_12: Lanes = t87 - dw4y;
+    let t88: Lanes = w5x * w5z;
+    let u5_13: Lanes = dw5y + t88;
+    let u5_21: Lanes = dw4y + t87;
+    let t89: Lanes = w5y * w5z;
+    let u5_23: Lanes = t89 - dw5x;
+    let u5_31: Lanes = t88 - dw5y;
+    let u5_32: Lanes = dw5x + t89;
+    let t90: Lanes = t84 + t85;
+    let t91: Lanes = a5x + Lanes::splat(0.384) * u5_13;
     let a6z: Lanes = -(a5y + Lanes::splat(0.384) * u5_23);
-    let t31: Lanes = a5z - Lanes::splat(0.384) * t29;
+    let t92: Lanes = a5z - Lanes::splat(0.384) * t90;
     let w6x: Lanes = c6 * w5x + s6 * w5z;
     let w6y: Lanes = c6 * w5z - s6 * w5x;
-    let a6x: Lanes = c6 * t30 + s6 * t31;
-    let a6y: Lanes = c6 * t31 - s6 * t30;
+    let a6x: Lanes = c6 * t91 + s6 * t92;
+    let a6y: Lanes = c6 * t92 - s6 * t91;
     let w6z: Lanes = qd[5] - w5y;
     let dw6x: Lanes = c6 * dw5x + s6 * dw4y + qd[5] * w6y;
     let dw6y: Lanes = c6 * dw4y - s6 * dw5x - qd[5] * w6x;
-    let t32: Lanes = w6x * w6x;
-    let t33: Lanes = w6y * w6y;
-    let t34: Lanes = w6z * w6z;
-    let t35: Lanes = t33 + t34;
-    let t36: Lanes = w6x * w6y;
-    let u6_12: Lanes = dw5y + t36;
-    let t37: Lanes = w6x * w6z;
-    let u6_13: Lanes = dw6y + t37;
-    let u6_21: Lanes = t36 - dw5y;
-    let t38: Lanes = w6y * w6z;
-    let u6_23: Lanes = t38 - dw6x;
-    let u6_31: Lanes = t37 - dw6y;
-    let u6_32: Lanes = dw6x + t38;
-    let t39: Lanes = a6x - Lanes::splat(0.088) * t35;
+    let t93: Lanes = w6x * w6x;
+    let t94: Lanes = w6y * w6y;
+    let t95: Lanes = w6z * w6z;
+    let t96: Lanes = t94 + t95;
+    let t97: Lanes = w6x * w6y;
+    let u6_12: Lanes = dw5y + t97;
+    let t98: Lanes = w6x * w6z;
+    let u6_13: Lanes = dw6y + t98;
+    let u6_21: Lanes = t97 - dw5y;
+    let t99: Lanes = w6y * w6z;
+    let u6_23: Lanes = t99 - dw6x;
+    let u6_31: Lanes = t98 - dw6y;
+    let u6_32: Lanes = dw6x + t99;
+    let t100: Lanes = a6x - Lanes::splat(0.088) * t96;
     let a7z: Lanes = -(a6y + Lanes::splat(0.088) * u6_21);
-    let t40: Lanes = a6z + Lanes::splat(0.088) * u6_31;
+    let t101: Lanes = a6z + Lanes::splat(0.088) * u6_31;
     let w7x: Lanes = c7 * w6x + s7 * w6z;
     let w7y: Lanes = c7 * w6z - s7 * w6x;
-    let a7x: Lanes = c7 * t39 + s7 * t40;
-    let a7y: Lanes = c7 * t40 - s7 * t39;
+    let a7x: Lanes = c7 * t100 + s7 * t101;
+    let a7y: Lanes = c7 * t101 - s7 * t100;
     let w7z: Lanes = qd[6] - w6y;
     let dw7x: Lanes = c7 * dw6x - s7 * dw5y + qd[6] * w7y;
     let dw7y: Lanes = -s7 * dw6x - c7 * dw5y - qd[6] * w7x;
-    let t41: Lanes = w7x * w7x;
-    let t42: Lanes = w7y * w7y;
-    let t43: Lanes = w7z * w7z;
-    let t44: Lanes = w7x * w7y;
-    let u7_12: Lanes = dw6y + t44;
-    let t45: Lanes = w7x * w7z;
-    let u7_13: Lanes = dw7y + t45;
-    let u7_21: Lanes = t44 - dw6y;
-    let t46: Lanes = w7y * w7z;
-    let u7_23: Lanes = t46 - dw7x;
-    let u7_31: Lanes = t45 - dw7y;
-    let u7_32: Lanes = dw7x + t46;
-    let ac7x: Lanes = a7x - Lanes::splat(0.010_517) * (t42 + t43)
+    let t102: Lanes = w7x * w7x;
+    let t103: Lanes = w7y * w7y;
+    let t104: Lanes = w7z * w7z;
+    let t105: Lanes = w7x * w7y;
+    let u7_12: Lanes = dw6y + t105;
+    let t106: Lanes = w7x * w7z;
+    let u7_13: Lanes = dw7y + t106;
+    let u7_21: Lanes = t105 - dw6y;
+    let t107: Lanes = w7y * w7z;
+    let u7_23: Lanes = t107 - dw7x;
+    let u7_31: Lanes = t106 - dw7y;
+    let u7_32: Lanes = dw7x + t107;
+    let ac7x: Lanes = a7x - Lanes::splat(0.010_517) * (t103 + t104)
         - Lanes::splat(0.004_252) * u7_12 + Lanes::splat(0.061_597) * u7_13;
     let ac7y: Lanes = a7y + Lanes::splat(0.010_517) * u7_21
-        + Lanes::splat(0.004_252) * (t41 + t43) + Lanes::splat(0.061_597) * u7_23;
+        + Lanes::splat(0.004_252) * (t102 + t104) + Lanes::splat(0.061_597) * u7_23;
     let ac7z: Lanes = a7z + Lanes::splat(0.010_517) * u7_31
-        - Lanes::splat(0.004_252) * u7_32 - Lanes::splat(0.061_597) * (t41 + t42);
+        - Lanes::splat(0.004_252) * u7_32 - Lanes::splat(0.061_597) * (t102 + t103);
     let f7x: Lanes = Lanes::splat(0.735_522) * ac7x;
     let f7y: Lanes = Lanes::splat(0.735_522) * ac7y;
     let f7z: Lanes = Lanes::splat(0.735_522) * ac7z;
@@ -6746,13 +6950,13 @@ fn forward_dynamics_lanes(
     let tau7: Lanes = idw7z + w7x * iw7y - w7y * iw7x
         + Lanes::splat(0.007_735_484_874) * ac7y
         + Lanes::splat(0.003_127_439_543_999_999_6) * ac7x;
-    let t47: Lanes = s7 * f7x + c7 * f7y;
-    let ac6x: Lanes = a6x - Lanes::splat(0.060_149) * t35
+    let t108: Lanes = s7 * f7x + c7 * f7y;
+    let ac6x: Lanes = a6x - Lanes::splat(0.060_149) * t96
         - Lanes::splat(0.014_117) * u6_12 - Lanes::splat(0.010_517) * u6_13;
     let ac6y: Lanes = a6y + Lanes::splat(0.060_149) * u6_21
-        + Lanes::splat(0.014_117) * (t32 + t34) - Lanes::splat(0.010_517) * u6_23;
+        + Lanes::splat(0.014_117) * (t93 + t95) - Lanes::splat(0.010_517) * u6_23;
     let ac6z: Lanes = a6z + Lanes::splat(0.060_149) * u6_31
-        - Lanes::splat(0.014_117) * u6_32 + Lanes::splat(0.010_517) * (t32 + t33);
+        - Lanes::splat(0.014_117) * u6_32 + Lanes::splat(0.010_517) * (t93 + t94);
     let idw6x: Lanes = Lanes::splat(0.001_964) * dw6x + Lanes::splat(0.000_109) * dw6y
         + Lanes::splat(0.001_158) * dw5y;
     let idw6y: Lanes = Lanes::splat(0.000_109) * dw6x + Lanes::splat(0.004_354) * dw6y
@@ -6767,23 +6971,23 @@ fn forward_dynamics_lanes(
         + Lanes::splat(0.005_433) * w6z;
     let f6x: Lanes = c7 * f7x - s7 * f7y + Lanes::splat(1.666_555) * ac6x;
     let f6y: Lanes = Lanes::splat(1.666_555) * ac6y - f7z;
-    let f6z: Lanes = t47 + Lanes::splat(1.666_555) * ac6z;
+    let f6z: Lanes = t108 + Lanes::splat(1.666_555) * ac6z;
     let n6x: Lanes = c7 * n7x - s7 * n7y + idw6x + w6y * iw6z - w6z * iw6y
         + Lanes::splat(0.017_527_158_935_000_002) * ac6y
         - Lanes::splat(0.023_526_756_935) * ac6z;
-    let n6y: Lanes = -tau7 - Lanes::splat(0.088) * t47 + idw6y + w6z * iw6x - w6x * iw6z
+    let n6y: Lanes = -tau7 - Lanes::splat(0.088) * t108 + idw6y + w6z * iw6x - w6x * iw6z
         - Lanes::splat(0.017_527_158_935_000_002) * ac6x
         - Lanes::splat(0.100_241_616_695_000_01) * ac6z;
     let tau6: Lanes = s7 * n7x + c7 * n7y - Lanes::splat(0.064_725_936) * ac7z + idw6z
         + w6x * iw6y - w6y * iw6x + Lanes::splat(0.100_241_616_695_000_01) * ac6y
         + Lanes::splat(0.023_526_756_935) * ac6x;
-    let t48: Lanes = c6 * f6x - s6 * f6y;
-    let ac5x: Lanes = a5x + Lanes::splat(0.011_953) * (t24 + t25)
+    let t109: Lanes = c6 * f6x - s6 * f6y;
+    let ac5x: Lanes = a5x + Lanes::splat(0.011_953) * (t85 + t86)
         + Lanes::splat(0.041_065) * u5_12 + Lanes::splat(0.345_563) * u5_13;
     let ac5y: Lanes = a5y - Lanes::splat(0.011_953) * u5_21
-        - Lanes::splat(0.041_065) * (t23 + t25) + Lanes::splat(0.345_563) * u5_23;
+        - Lanes::splat(0.041_065) * (t84 + t86) + Lanes::splat(0.345_563) * u5_23;
     let ac5z: Lanes = a5z - Lanes::splat(0.011_953) * u5_31
-        + Lanes::splat(0.041_065) * u5_32 - Lanes::splat(0.345_563) * t29;
+        + Lanes::splat(0.041_065) * u5_32 - Lanes::splat(0.345_563) * t90;
     let idw5x: Lanes = Lanes::splat(0.035_549) * dw5x - Lanes::splat(0.002_117) * dw5y
         - Lanes::splat(0.004_037) * dw4y;
     let idw5y: Lanes = Lanes::splat(0.029_474) * dw5y - Lanes::splat(0.002_117) * dw5x
@@ -6796,24 +7000,24 @@ fn forward_dynamics_lanes(
         + Lanes::splat(0.000_229) * w5z;
     let iw5z: Lanes = Lanes::splat(0.000_229) * w5y - Lanes::splat(0.004_037) * w5x
         + Lanes::splat(0.008_627) * w5z;
-    let f5x: Lanes = t48 + Lanes::splat(1.225_946) * ac5x;
+    let f5x: Lanes = t109 + Lanes::splat(1.225_946) * ac5x;
     let f5y: Lanes = Lanes::splat(1.225_946) * ac5y - f6z;
     let f5z: Lanes = s6 * f6x + c6 * f6y + Lanes::splat(1.225_946) * ac5z;
     let n5x: Lanes = c6 * n6x - s6 * n6y + Lanes::splat(0.384) * f6z + idw5x + w5y * iw5z
         - w5z * iw5y + Lanes::splat(0.050_343_472_49) * ac5z
         - Lanes::splat(0.423_641_577_598_000_03) * ac5y;
-    let n5y: Lanes = Lanes::splat(0.384) * t48 - tau6 + idw5y + w5z * iw5x - w5x * iw5z
+    let n5y: Lanes = Lanes::splat(0.384) * t109 - tau6 + idw5y + w5z * iw5x - w5x * iw5z
         + Lanes::splat(0.423_641_577_598_000_03) * ac5x
         + Lanes::splat(0.014_653_732_538) * ac5z;
     let tau5: Lanes = s6 * n6x + c6 * n6y + idw5z + w5x * iw5y - w5y * iw5x
         - Lanes::splat(0.014_653_732_538) * ac5y - Lanes::splat(0.050_343_472_49) * ac5x;
-    let t49: Lanes = s5 * f5x + c5 * f5y;
-    let ac4x: Lanes = a4x + Lanes::splat(0.05317) * t17 + Lanes::splat(0.104_419) * u4_12
+    let t110: Lanes = s5 * f5x + c5 * f5y;
+    let ac4x: Lanes = a4x + Lanes::splat(0.05317) * t78 + Lanes::splat(0.104_419) * u4_12
         + Lanes::splat(0.027_454) * u4_13;
     let ac4y: Lanes = a4y - Lanes::splat(0.05317) * u4_21
-        - Lanes::splat(0.104_419) * (t14 + t16) + Lanes::splat(0.027_454) * u4_23;
+        - Lanes::splat(0.104_419) * (t75 + t77) + Lanes::splat(0.027_454) * u4_23;
     let ac4z: Lanes = a4z + Lanes::splat(0.104_419) * u4_32
-        - Lanes::splat(0.05317) * u4_31 - Lanes::splat(0.027_454) * (t14 + t15);
+        - Lanes::splat(0.05317) * u4_31 - Lanes::splat(0.027_454) * (t75 + t76);
     let idw4x: Lanes = Lanes::splat(0.025_853) * dw4x + Lanes::splat(0.007_796) * dw4y
         + Lanes::splat(0.001_332) * dw3y;
     let idw4y: Lanes = Lanes::splat(0.007_796) * dw4x + Lanes::splat(0.019_552) * dw4y
@@ -6828,20 +7032,20 @@ fn forward_dynamics_lanes(
         + Lanes::splat(0.028_323) * w4z;
     let f4x: Lanes = c5 * f5x - s5 * f5y + Lanes::splat(3.587_895) * ac4x;
     let f4y: Lanes = f5z + Lanes::splat(3.587_895) * ac4y;
-    let f4z: Lanes = Lanes::splat(3.587_895) * ac4z - t49;
+    let f4z: Lanes = Lanes::splat(3.587_895) * ac4z - t110;
     let n4x: Lanes = c5 * n5x - s5 * n5y + idw4x + w4y * iw4z - w4z * iw4y
         + Lanes::splat(0.374_644_408_005) * ac4z - Lanes::splat(0.098_502_069_33) * ac4y;
-    let n4y: Lanes = tau5 - Lanes::splat(0.0825) * t49 + idw4y + w4z * iw4x - w4x * iw4z
+    let n4y: Lanes = tau5 - Lanes::splat(0.0825) * t110 + idw4y + w4z * iw4x - w4x * iw4z
         + Lanes::splat(0.098_502_069_33) * ac4x + Lanes::splat(0.190_768_377_15) * ac4z;
     let tau4: Lanes = -(s5 * n5x + c5 * n5y) - Lanes::splat(0.0825) * f5z + idw4z
         + w4x * iw4y - w4y * iw4x - Lanes::splat(0.190_768_377_15) * ac4y
         - Lanes::splat(0.374_644_408_005) * ac4x;
     let ac3x: Lanes = a3x + Lanes::splat(0.039_252) * u3_12
-        - Lanes::splat(0.027_518) * t7 + Lanes::splat(0.249_498) * u3_13;
+        - Lanes::splat(0.027_518) * t68 + Lanes::splat(0.249_498) * u3_13;
     let ac3y: Lanes = a3y + Lanes::splat(0.027_518) * u3_21
-        - Lanes::splat(0.039_252) * (t4 + t6) + Lanes::splat(0.249_498) * u3_23;
+        - Lanes::splat(0.039_252) * (t65 + t67) + Lanes::splat(0.249_498) * u3_23;
     let ac3z: Lanes = a3z + Lanes::splat(0.027_518) * u3_31
-        + Lanes::splat(0.039_252) * u3_32 - Lanes::splat(0.249_498) * t11;
+        + Lanes::splat(0.039_252) * u3_32 - Lanes::splat(0.249_498) * t72;
     let idw3x: Lanes = Lanes::splat(0.037_242) * dw3x - Lanes::splat(0.004_761) * dw3y
         + Lanes::splat(0.011_396) * dw2y;
     let idw3y: Lanes = Lanes::splat(0.036_155) * dw3y - Lanes::splat(0.004_761) * dw3x
@@ -6864,239 +7068,34 @@ fn forward_dynamics_lanes(
     let tau3: Lanes = s4 * n4x + c4 * n4y - Lanes::splat(0.0825) * f4z + idw3z
         + w3x * iw3y - w3y * iw3x + Lanes::splat(0.088_844_724_872) * ac3y
         - Lanes::splat(0.126_729_164_208) * ac3x;
-    let t50: Lanes = t1 * t1;
-    let t51: Lanes = t2 * t2;
-    let t52: Lanes = qd[1] * qd[1];
-    let u2_12: Lanes = t1 * t2;
-    let ac2x: Lanes = a2x + Lanes::splat(0.003_141) * (t51 + t52)
+    let t111: Lanes = t62 * t62;
+    let t112: Lanes = t63 * t63;
+    let t113: Lanes = qd[1] * qd[1];
+    let u2_12: Lanes = t62 * t63;
+    let ac2x: Lanes = a2x + Lanes::splat(0.003_141) * (t112 + t113)
         - Lanes::splat(0.02872) * u2_12;
-    let ac2y: Lanes = Lanes::splat(0.02872) * (t50 + t52) - a3z
+    let ac2y: Lanes = Lanes::splat(0.02872) * (t111 + t113) - a3z
         - Lanes::splat(0.003_141) * u2_12;
-    let ac2z: Lanes = Lanes::splat(0.006_282) * dw2y + Lanes::splat(0.05744) * t3
-        - Lanes::splat(0.003_495) * (t50 + t51);
-    let idw2x: Lanes = -Lanes::splat(0.007_962) * t3 - Lanes::splat(0.003_925) * dw2y;
-    let idw2y: Lanes = Lanes::splat(0.003_925) * t3 + Lanes::splat(0.02811) * dw2y;
-    let idw2z: Lanes = Lanes::splat(0.000_704) * dw2y - Lanes::splat(0.010_254) * t3;
-    let iw2x: Lanes = Lanes::splat(0.003_925) * t2 - Lanes::splat(0.007_962) * t1
+    let ac2z: Lanes = Lanes::splat(0.006_282) * dw2y + Lanes::splat(0.05744) * t64
+        - Lanes::splat(0.003_495) * (t111 + t112);
+    let idw2x: Lanes = -Lanes::splat(0.007_962) * t64 - Lanes::splat(0.003_925) * dw2y;
+    let idw2y: Lanes = Lanes::splat(0.003_925) * t64 + Lanes::splat(0.02811) * dw2y;
+    let idw2z: Lanes = Lanes::splat(0.000_704) * dw2y - Lanes::splat(0.010_254) * t64;
+    let iw2x: Lanes = Lanes::splat(0.003_925) * t63 - Lanes::splat(0.007_962) * t62
         + Lanes::splat(0.010_254) * qd[1];
-    let iw2y: Lanes = Lanes::splat(0.003_925) * t1 - Lanes::splat(0.02811) * t2
+    let iw2y: Lanes = Lanes::splat(0.003_925) * t62 - Lanes::splat(0.02811) * t63
         + Lanes::splat(0.000_704) * qd[1];
-    let iw2z: Lanes = Lanes::splat(0.025_995) * qd[1] - Lanes::splat(0.010_254) * t1
-        - Lanes::splat(0.000_704) * t2;
-    let n2x: Lanes = c3 * n3x - s3 * n3y + idw2x - t2 * iw2z - qd[1] * iw2y
+    let iw2z: Lanes = Lanes::splat(0.025_995) * qd[1] - Lanes::splat(0.010_254) * t62
+        - Lanes::splat(0.000_704) * t63;
+    let n2x: Lanes = c3 * n3x - s3 * n3y + idw2x - t63 * iw2z - qd[1] * iw2y
         - Lanes::splat(0.018_579_714_719_999_998) * ac2z
         - Lanes::splat(0.002_261_006_369_999_999_7) * ac2y;
-    let n2y: Lanes = idw2y + qd[1] * iw2x + t1 * iw2z
+    let n2y: Lanes = idw2y + qd[1] * iw2x + t62 * iw2z
         + Lanes::splat(0.002_261_006_369_999_999_7) * ac2x
         + Lanes::splat(0.002_031_994_566) * ac2z - tau3;
-    let tau2: Lanes = s3 * n3x + c3 * n3y + idw2z + t2 * iw2x - t1 * iw2y
+    let tau2: Lanes = s3 * n3x + c3 * n3y + idw2z + t63 * iw2x - t62 * iw2y
         + Lanes::splat(0.018_579_714_719_999_998) * ac2x
         - Lanes::splat(0.002_031_994_566) * ac2y;
-    let hr7x: Lanes = Lanes::splat(0.007_735_484_874) * c7
-        + Lanes::splat(0.003_127_439_543_999_999_6) * s7;
-    let t53: Lanes = Lanes::splat(0.007_735_484_874) * s7;
-    let t54: Lanes = Lanes::splat(0.003_127_439_543_999_999_6) * c7;
-    let hr7z: Lanes = t53 - t54;
-    let t55: Lanes = Lanes::splat(0.000_395_108_718_315_752) * s7;
-    let t56: Lanes = Lanes::splat(0.015_320_008_390_949_585) * c7 + t55;
-    let t57: Lanes = -Lanes::splat(0.000_395_108_718_315_752) * c7;
-    let t58: Lanes = t57 - Lanes::splat(0.012_899_064_612_428_356) * s7;
-    let t59: Lanes = Lanes::splat(0.001_672_482_661_783_778) * c7;
-    let t60: Lanes = Lanes::splat(0.000_548_359_106_408_232) * s7;
-    let n7at6x: Lanes = t60 - t59;
-    let t61: Lanes = t57 + Lanes::splat(0.015_320_008_390_949_585) * s7;
-    let t62: Lanes = Lanes::splat(0.012_899_064_612_428_356) * c7 - t55;
-    let t63: Lanes = Lanes::splat(0.001_672_482_661_783_778) * s7;
-    let t64: Lanes = Lanes::splat(0.000_548_359_106_408_232) * c7;
-    let m67: Lanes = -t63 - t64;
-    let ir7_11: Lanes = c7 * t56 - s7 * t58;
-    let ir7_13: Lanes = s7 * t56 + c7 * t58;
-    let ir7_23: Lanes = t63 + t64;
-    let ir7_33: Lanes = s7 * t61 + c7 * t62;
-    let t65: Lanes = -Lanes::splat(0.088) * hr7z;
-    let t66: Lanes = Lanes::splat(0.176) * hr7x;
-    let hc6x: Lanes = hr7x + Lanes::splat(0.164_967_552_695_000_02);
-    let hc6z: Lanes = hr7z - Lanes::splat(0.017_527_158_935_000_002);
-    let ic6_11: Lanes = ir7_11 + Lanes::splat(0.002_480_460_358_170_789_3);
-    let ic6_12: Lanes = Lanes::splat(0.005_511_034_382_675_315) - n7at6x;
-    let ic6_13: Lanes = ir7_13 + t65 - Lanes::splat(0.000_103_758_917_218_684_92);
-    let t67: Lanes = t59 - t60 + Lanes::splat(0.005_511_034_382_675_315);
-    let ic6_22: Lanes = t66 + Lanes::splat(0.021_173_300_468_467_895);
-    let ic6_23: Lanes = ir7_23 + Lanes::splat(0.000_093_569_097_314_605);
-    let t68: Lanes = c7 * t61 - s7 * t62 + t65
-        - Lanes::splat(0.000_103_758_917_218_684_92);
-    let t69: Lanes = Lanes::splat(0.000_093_569_097_314_605) - m67;
-    let m66: Lanes = ir7_33 + t66 + Lanes::splat(0.017_490_442_598_238_946);
-    let hr6x: Lanes = c6 * hc6x + Lanes::splat(0.068_832_705_569) * s6;
-    let t70: Lanes = s6 * hc6x;
-    let t71: Lanes = Lanes::splat(0.068_832_705_569) * c6;
-    let hr6z: Lanes = t70 - t71;
-    let t72: Lanes = c6 * ic6_11 - s6 * t67;
-    let t73: Lanes = c6 * ic6_12 - s6 * ic6_22;
-    let n6at5x: Lanes = c6 * ic6_13 - s6 * ic6_23;
-    let t74: Lanes = s6 * ic6_11 + c6 * t67;
-    let t75: Lanes = s6 * ic6_12 + c6 * ic6_22;
-    let m56: Lanes = s6 * ic6_13 + c6 * ic6_23;
-    let ir6_11: Lanes = c6 * t72 - s6 * t73;
-    let ir6_13: Lanes = s6 * t72 + c6 * t73;
-    let ir6_23: Lanes = -s6 * t68 - c6 * t69;
-    let ir6_33: Lanes = s6 * t74 + c6 * t75;
-    let t76: Lanes = Lanes::splat(0.768) * hr6z;
-    let t77: Lanes = -Lanes::splat(0.384) * hr6x;
-    let t78: Lanes = Lanes::splat(0.384) * hc6z;
-    let hc5x: Lanes = hr6x - Lanes::splat(0.014_653_732_538);
-    let hc5y: Lanes = Lanes::splat(0.050_343_472_49) - hc6z;
-    let hc5z: Lanes = hr6z + Lanes::splat(1.346_039_145_598);
-    let ic5_11: Lanes = ir6_11 + t76 + Lanes::splat(0.538_211_875_289_299_6);
-    let ic5_12: Lanes = -n6at5x - Lanes::splat(0.001_515_244_473_327_030_1);
-    let ic5_13: Lanes = ir6_13 + t77 + Lanes::splat(0.001_026_787_777_028_893_8);
-    let t79: Lanes = s6 * t69 - c6 * t68 - Lanes::splat(0.001_515_244_473_327_030_1);
-    let ic5_22: Lanes = m66 + t76 + Lanes::splat(0.530_244_676_656_524_4);
-    let ic5_23: Lanes = ir6_23 + t78 - Lanes::splat(0.017_167_841_384_061_87);
-    let t80: Lanes = c6 * t74 - s6 * t75 + t77
-        + Lanes::splat(0.001_026_787_777_028_893_8);
-    let t81: Lanes = t78 - m56 - Lanes::splat(0.017_167_841_384_061_87);
-    let m55: Lanes = ir6_33 + Lanes::splat(0.010_869_510_762_828_565);
-    let t82: Lanes = c5 * hc5x;
-    let t83: Lanes = s5 * hc5y;
-    let hr5x: Lanes = t82 - t83;
-    let hr5z: Lanes = -s5 * hc5x - c5 * hc5y;
-    let t84: Lanes = c5 * ic5_11 - s5 * t79;
-    let t85: Lanes = c5 * ic5_12 - s5 * ic5_22;
-    let ir5_12: Lanes = c5 * ic5_13 - s5 * ic5_23;
-    let t86: Lanes = -s5 * ic5_11 - c5 * t79;
-    let t87: Lanes = -s5 * ic5_12 - c5 * ic5_22;
-    let m45: Lanes = -s5 * ic5_13 - c5 * ic5_23;
-    let ir5_11: Lanes = c5 * t84 - s5 * t85;
-    let ir5_13: Lanes = -s5 * t84 - c5 * t85;
-    let ir5_23: Lanes = -s5 * t80 - c5 * t81;
-    let ir5_33: Lanes = -s5 * t86 - c5 * t87;
-    let t88: Lanes = Lanes::splat(0.0825) * hc5z;
-    let t89: Lanes = Lanes::splat(0.0825) * hr5z;
-    let t90: Lanes = -Lanes::splat(0.165) * hr5x;
-    let hc4x: Lanes = hr5x - Lanes::splat(0.490_080_274_650_000_04);
-    let hc4y: Lanes = hc5z + Lanes::splat(0.374_644_408_005);
-    let hc4z: Lanes = hr5z + Lanes::splat(0.098_502_069_33);
-    let ic4_11: Lanes = ir5_11 + Lanes::splat(0.067_677_270_250_859_91);
-    let ic4_12: Lanes = ir5_12 + t88 + Lanes::splat(0.027_715_843_173_625_85);
-    let ic4_13: Lanes = ir5_13 + t89 + Lanes::splat(0.003_905_355_026_276_100_3);
-    let t91: Lanes = c5 * t80 - s5 * t81 + t88 + Lanes::splat(0.027_715_843_173_625_85);
-    let ic4_22: Lanes = m55 + t90 + Lanes::splat(0.057_092_661_968_201_33);
-    let ic4_23: Lanes = ir5_23 - Lanes::splat(0.001_644_487_577_369_270_5);
-    let t92: Lanes = c5 * t86 - s5 * t87 + t89
-        + Lanes::splat(0.003_905_355_026_276_100_3);
-    let t93: Lanes = m45 - Lanes::splat(0.001_644_487_577_369_270_5);
-    let m44: Lanes = ir5_33 + t90 + Lanes::splat(0.102_279_380_596_289_6);
-    let hr4x: Lanes = c4 * hc4x - s4 * hc4y;
-    let t94: Lanes = s4 * hc4x;
-    let t95: Lanes = c4 * hc4y;
-    let hr4z: Lanes = t94 + t95;
-    let t96: Lanes = c4 * ic4_11 - s4 * t91;
-    let t97: Lanes = c4 * ic4_12 - s4 * ic4_22;
-    let n4at3x: Lanes = c4 * ic4_13 - s4 * ic4_23;
-    let t98: Lanes = s4 * ic4_11 + c4 * t91;
-    let t99: Lanes = s4 * ic4_12 + c4 * ic4_22;
-    let m34: Lanes = s4 * ic4_13 + c4 * ic4_23;
-    let ir4_11: Lanes = c4 * t96 - s4 * t97;
-    let ir4_13: Lanes = s4 * t96 + c4 * t97;
-    let ir4_23: Lanes = -s4 * t92 - c4 * t93;
-    let ir4_33: Lanes = s4 * t98 + c4 * t99;
-    let t100: Lanes = Lanes::splat(0.632) * hr4z;
-    let t101: Lanes = Lanes::splat(0.0825) * hc4z;
-    let t102: Lanes = -Lanes::splat(0.316) * hr4x;
-    let t103: Lanes = -Lanes::splat(0.0825) * hr4z;
-    let t104: Lanes = Lanes::splat(0.165) * hr4x;
-    let t105: Lanes = Lanes::splat(0.316) * hc4z;
-    let ic3_11: Lanes = ir4_11 + t100 + Lanes::splat(0.963_747_264_978_615);
-    let ic3_12: Lanes = t101 - n4at3x - Lanes::splat(0.008_248_333_140_675_744);
-    let ic3_13: Lanes = ir4_13 + t102 + t103 - Lanes::splat(0.221_681_563_426_114_28);
-    let t106: Lanes = s4 * t93 - c4 * t92 + t101
-        - Lanes::splat(0.008_248_333_140_675_744);
-    let ic3_22: Lanes = m44 + t100 + t104 + Lanes::splat(1.009_244_062_851_650_1);
-    let ic3_23: Lanes = ir4_23 + t105 - Lanes::splat(0.044_423_673_011_567_58);
-    let t107: Lanes = c4 * t98 - s4 * t99 + t102 + t103
-        - Lanes::splat(0.221_681_563_426_114_28);
-    let t108: Lanes = t105 - m34 - Lanes::splat(0.044_423_673_011_567_58);
-    let m33: Lanes = ir4_33 + t104 + Lanes::splat(0.067_362_544_180_020_13);
-    let t109: Lanes = c3 * ic3_11 - s3 * t106;
-    let t110: Lanes = c3 * ic3_12 - s3 * ic3_22;
-    let n3at2x: Lanes = c3 * ic3_13 - s3 * ic3_23;
-    let m23: Lanes = s3 * ic3_13 + c3 * ic3_23;
-    let ir3_11: Lanes = c3 * t109 - s3 * t110;
-    let ir3_13: Lanes = s3 * t109 + c3 * t110;
-    let ir3_23: Lanes = -s3 * t107 - c3 * t108;
-    let ir3_33: Lanes = s3 * (s3 * ic3_11 + c3 * t106)
-        + c3 * (s3 * ic3_12 + c3 * ic3_22);
-    let ic2_11: Lanes = ir3_11 + Lanes::splat(0.008_503_511_624_021_55);
-    let ic2_12: Lanes = -n3at2x - Lanes::splat(0.003_983_358_883_935_52);
-    let ic2_13: Lanes = ir3_13 + Lanes::splat(0.010_261_101_821_008_17);
-    let ic2_22: Lanes = m33 + Lanes::splat(0.028_124_284_712_194_955);
-    let ic2_23: Lanes = ir3_23 + Lanes::splat(0.000_768_936_102_946_4);
-    let m22: Lanes = ir3_33 + Lanes::splat(0.026_534_991_901_690_206);
-    let m12: Lanes = -s2 * ic2_13 - c2 * ic2_23;
-    let ir2_33: Lanes = -s2
-        * (-s2 * ic2_11
-            - c2 * (s3 * t108 - c3 * t107 - Lanes::splat(0.003_983_358_883_935_52)))
-        - c2 * (-s2 * ic2_12 - c2 * ic2_22);
-    let m11: Lanes = ir2_33 + Lanes::splat(0.009_213_163_777_211_207);
-    let m13: Lanes = c2 * m33 - s2 * n3at2x;
-    let f4at3x: Lanes = -t94 - t95;
-    let n4at3y: Lanes = Lanes::splat(0.316) * f4at3x - Lanes::splat(0.0825) * hr4x - m44;
-    let n4at2x: Lanes = c3 * n4at3x - s3 * n4at3y;
-    let m24: Lanes = s3 * n4at3x + c3 * n4at3y;
-    let m14: Lanes = c2 * m34 - s2 * n4at2x;
-    let f5at4z: Lanes = t83 - t82;
-    let t111: Lanes = Lanes::splat(0.0825) * f5at4z;
-    let n5at4y: Lanes = m55 + t111;
-    let f5at3x: Lanes = c4 * hr5z;
-    let f5at3z: Lanes = s4 * hr5z;
-    let n5at3x: Lanes = c4 * ir5_12 - s4 * n5at4y + Lanes::splat(0.316) * f5at4z;
-    let n5at3y: Lanes = Lanes::splat(0.316) * f5at3x - Lanes::splat(0.0825) * f5at3z
-        - m45;
-    let m35: Lanes = s4 * ir5_12 + c4 * n5at4y - t111;
-    let n5at2x: Lanes = c3 * n5at3x - s3 * n5at3y;
-    let m25: Lanes = s3 * n5at3x + c3 * n5at3y;
-    let m15: Lanes = c2 * m35 - s2 * n5at2x;
-    let f6at5x: Lanes = t71 - t70;
-    let n6at5y: Lanes = Lanes::splat(0.384) * f6at5x - m66;
-    let f6at4x: Lanes = c5 * f6at5x;
-    let f6at3y: Lanes = s5 * f6at5x;
-    let n6at4x: Lanes = c5 * n6at5x - s5 * n6at5y;
-    let t112: Lanes = Lanes::splat(0.0825) * f6at3y;
-    let n6at4y: Lanes = m56 - t112;
-    let m46: Lanes = -s5 * n6at5x - c5 * n6at5y - Lanes::splat(0.0825) * hr6x;
-    let f6at3x: Lanes = c4 * f6at4x - s4 * hr6x;
-    let f6at3z: Lanes = s4 * f6at4x + c4 * hr6x;
-    let n6at3x: Lanes = c4 * n6at4x - s4 * n6at4y - Lanes::splat(0.316) * f6at3y;
-    let n6at3y: Lanes = Lanes::splat(0.316) * f6at3x - Lanes::splat(0.0825) * f6at3z
-        - m46;
-    let m36: Lanes = t112 + s4 * n6at4x + c4 * n6at4y;
-    let n6at2x: Lanes = c3 * n6at3x - s3 * n6at3y;
-    let m26: Lanes = s3 * n6at3x + c3 * n6at3y;
-    let m16: Lanes = c2 * m36 - s2 * n6at2x;
-    let f7at6x: Lanes = t54 - t53;
-    let n7at6y: Lanes = -Lanes::splat(0.088) * hr7x
-        - Lanes::splat(0.004_909_651_967_360_946);
-    let f7at5x: Lanes = c6 * f7at6x;
-    let f7at5z: Lanes = s6 * f7at6x;
-    let m57: Lanes = s6 * n7at6x + c6 * n7at6y;
-    let n7at5x: Lanes = c6 * n7at6x - s6 * n7at6y + Lanes::splat(0.384) * hr7x;
-    let n7at5y: Lanes = Lanes::splat(0.384) * f7at5x - m67;
-    let f7at4x: Lanes = c5 * f7at5x + s5 * hr7x;
-    let f7at4z: Lanes = c5 * hr7x - s5 * f7at5x;
-    let n7at4x: Lanes = c5 * n7at5x - s5 * n7at5y;
-    let t113: Lanes = Lanes::splat(0.0825) * f7at4z;
-    let n7at4y: Lanes = m57 + t113;
-    let m47: Lanes = -s5 * n7at5x - c5 * n7at5y - Lanes::splat(0.0825) * f7at5z;
-    let f7at3x: Lanes = c4 * f7at4x - s4 * f7at5z;
-    let f7at3z: Lanes = s4 * f7at4x + c4 * f7at5z;
-    let n7at3x: Lanes = c4 * n7at4x - s4 * n7at4y + Lanes::splat(0.316) * f7at4z;
-    let n7at3y: Lanes = Lanes::splat(0.316) * f7at3x - Lanes::splat(0.0825) * f7at3z
-        - m47;
-    let m37: Lanes = s4 * n7at4x + c4 * n7at4y - t113;
-    let n7at2x: Lanes = c3 * n7at3x - s3 * n7at3y;
-    let m27: Lanes = s3 * n7at3x + c3 * n7at3y;
-    let m17: Lanes = c2 * m37 - s2 * n7at2x;
     let inv_d1: Lanes = Lanes::splat(1.0) / m11;
     let l21: Lanes = m12 * inv_d1;
     let l31: Lanes = m13 * inv_d1;
@@ -7189,13 +7188,13 @@ pub fn forward_dynamics_batch(
 /// What a linearisation of `ẋ = f(x, τ)`, `x = [q; q̇]`, needs: `A = [[0, I], [∂q̈/∂q, ∂q̈/∂q̇]]`, `B = [[0], [M⁻¹]]`. Coulomb friction adds nothing, as for `inverse_dynamics_derivatives`. Exact: `∂q̈/∂x = −M⁻¹ ∂τ/∂x` at `q̈ = forward_dynamics(q, q̇, τ)` (`τ(q, q̇, q̈(q, q̇, τ))` is `τ` itself), with `∂τ/∂x` the torques' graph differentiated at those accelerations held fixed, and `M⁻¹` applied by the factors `M = L D Lᵀ` that forward dynamics computes.
 ///
 /// Steps:
-/// 1. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
-/// 2. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
-/// 3. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
-/// 4. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
-/// 5. Each joint frame in the one before it: its placement, then its joint's motion.
-/// 6. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
-/// 7. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
+/// 1. Each joint frame in the one before it: its placement, then its joint's motion.
+/// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
+/// 3. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
+/// 4. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
+/// 5. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 6. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
+/// 7. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
 /// 8. `∂τ/∂qⱼ`, `∂τ/∂q̇ⱼ` of the torques at those accelerations (`dtau1_dq2`, `dtau1_dqd2`).
 /// 9. Each column of `∂q̈/∂q`, `∂q̈/∂q̇` and `M⁻¹` by the same factors: `M x = −∂τ/∂xⱼ`, `M x = eⱼ` (`dqdd1_dq2`, `dqdd1_dtau2`).
 ///
@@ -7232,131 +7231,131 @@ pub fn forward_dynamics_derivatives(
         w3y,
         da3y_dq3,
         a3y,
-        t3,
-        t4,
+        t64,
+        t65,
         w3z,
-        t9,
-        t10,
-        t11,
-        t13,
-        t15,
-        w4x,
-        w4y,
-        t19,
-        t20,
-        w4z,
-        t25,
-        t26,
-        t27,
-        t28,
-        w5x,
-        w5y,
-        t33,
-        t34,
-        w5z,
-        t38,
-        t39,
-        t40,
-        t43,
-        w6x,
-        w6y,
-        t47,
-        t48,
-        w6z,
-        t53,
-        t54,
-        t55,
-        t56,
-        w7x,
-        w7y,
-        t61,
-        t62,
-        w7z,
-        t66,
-        t67,
-        t68,
-        t69,
         t70,
         t71,
         t72,
-        t73,
-        iw7x,
         t74,
-        t75,
-        iw7y,
-        iw7z,
         t76,
-        t77,
-        t78,
-        t79,
+        w4x,
+        w4y,
+        t80,
         t81,
-        t82,
-        t83,
-        t84,
-        t85,
-        iw6x,
+        w4z,
         t86,
         t87,
-        iw6y,
-        iw6z,
         t88,
         t89,
-        t90,
-        t91,
-        t93,
+        w5x,
+        w5y,
         t94,
         t95,
-        t96,
-        t97,
-        iw5x,
-        t98,
+        w5z,
         t99,
-        iw5y,
-        iw5z,
         t100,
         t101,
-        t102,
-        t103,
-        t105,
-        t106,
-        t107,
+        t104,
+        w6x,
+        w6y,
         t108,
         t109,
-        iw4x,
-        t110,
-        t111,
-        iw4y,
-        iw4z,
-        t112,
-        t113,
+        w6z,
         t114,
         t115,
         t116,
         t117,
-        t118,
-        t119,
-        t120,
-        iw3x,
-        t121,
+        w7x,
+        w7y,
         t122,
-        iw3y,
-        iw3z,
         t123,
-        t124,
-        t125,
-        t126,
-        u2_12,
+        w7z,
+        t127,
+        t128,
+        t129,
         t130,
         t131,
         t132,
+        t133,
         t134,
-        iw2x,
+        iw7x,
+        t135,
         t136,
-        iw2y,
+        iw7y,
+        iw7z,
         t137,
         t138,
         t139,
         t140,
+        t142,
+        t143,
+        t144,
+        t145,
+        t146,
+        iw6x,
+        t147,
+        t148,
+        iw6y,
+        iw6z,
+        t149,
+        t150,
+        t151,
+        t152,
+        t154,
+        t155,
+        t156,
+        t157,
+        t158,
+        iw5x,
+        t159,
+        t160,
+        iw5y,
+        iw5z,
+        t161,
+        t162,
+        t163,
+        t164,
+        t166,
+        t167,
+        t168,
+        t169,
+        t170,
+        iw4x,
+        t171,
+        t172,
+        iw4y,
+        iw4z,
+        t173,
+        t174,
+        t175,
+        t176,
+        t177,
+        t178,
+        t179,
+        t180,
+        t181,
+        iw3x,
+        t182,
+        t183,
+        iw3y,
+        iw3z,
+        t184,
+        t185,
+        t186,
+        t187,
+        u2_12,
+        t191,
+        t192,
+        t193,
+        t195,
+        iw2x,
+        t197,
+        iw2y,
+        t198,
+        t199,
+        t200,
+        t201,
         inv_d1,
         l21,
         l31,
@@ -7697,453 +7696,134 @@ pub fn forward_dynamics_derivatives(
         t523,
         t524,
     ) = {
-        let ddw2y_dqd2: f64 = s2 * qd[0];
-        let dddw2y_dq2_dqd2: f64 = c2 * qd[0];
-        let da2y_dq2: f64 = 9.81 * s2;
-        let a3z: f64 = 9.81 * c2;
-        let ddw2y_dq2: f64 = qd[1] * dddw2y_dq2_dqd2;
-        let dw2y: f64 = qd[1] * ddw2y_dqd2;
-        let t1: f64 = c3 * ddw2y_dqd2;
-        let t2: f64 = s3 * qd[1];
-        let w3x: f64 = t2 - t1;
-        let w3y: f64 = s3 * ddw2y_dqd2 + c3 * qd[1];
-        let da3y_dq3: f64 = c3 * da2y_dq2;
-        let a3y: f64 = s3 * da2y_dq2;
-        let t3: f64 = qd[2] * w3y;
-        let t4: f64 = -qd[2] * w3x;
-        let w3z: f64 = qd[2] + dddw2y_dq2_dqd2;
-        let dw3x: f64 = t3 - c3 * ddw2y_dq2;
-        let dw3y: f64 = s3 * ddw2y_dq2 + t4;
-        let t5: f64 = w3x * w3x;
-        let t6: f64 = w3y * w3y;
-        let t7: f64 = w3z * w3z;
-        let t8: f64 = t6 + t7;
-        let t9: f64 = w3x * w3y;
-        let u3_12: f64 = dw2y + t9;
-        let t10: f64 = w3x * w3z;
-        let u3_13: f64 = dw3y + t10;
-        let u3_21: f64 = t9 - dw2y;
-        let t11: f64 = w3y * w3z;
-        let u3_23: f64 = t11 - dw3x;
-        let u3_31: f64 = t10 - dw3y;
-        let u3_32: f64 = dw3x + t11;
-        let t12: f64 = t5 + t6;
-        let t13: f64 = -0.0825 * t8;
-        let t14: f64 = t13 - da3y_dq3 + 0.316 * u3_13;
-        let a4z: f64 = -(a3y + 0.0825 * u3_21 + 0.316 * u3_23);
-        let t15: f64 = -0.316 * t12;
-        let t16: f64 = a3z + 0.0825 * u3_31 + t15;
-        let t17: f64 = c4 * w3x;
-        let t18: f64 = s4 * w3z;
-        let w4x: f64 = t17 + t18;
-        let w4y: f64 = c4 * w3z - s4 * w3x;
-        let a4x: f64 = c4 * t14 + s4 * t16;
-        let a4y: f64 = c4 * t16 - s4 * t14;
-        let t19: f64 = qd[3] * w4y;
-        let t20: f64 = -qd[3] * w4x;
-        let w4z: f64 = qd[3] - w3y;
-        let dw4x: f64 = c4 * dw3x - s4 * dw2y + t19;
-        let dw4y: f64 = -s4 * dw3x - c4 * dw2y + t20;
-        let t21: f64 = w4x * w4x;
-        let t22: f64 = w4y * w4y;
-        let t23: f64 = w4z * w4z;
-        let t24: f64 = t22 + t23;
-        let t25: f64 = w4x * w4y;
-        let u4_12: f64 = dw3y + t25;
-        let t26: f64 = w4x * w4z;
-        let u4_13: f64 = dw4y + t26;
-        let u4_21: f64 = t25 - dw3y;
-        let t27: f64 = w4y * w4z;
-        let u4_23: f64 = t27 - dw4x;
-        let u4_31: f64 = t26 - dw4y;
-        let u4_32: f64 = dw4x + t27;
-        let t28: f64 = 0.0825 * t24;
-        let t29: f64 = a4x + t28;
-        let a5z: f64 = a4y - 0.0825 * u4_21;
-        let t30: f64 = a4z - 0.0825 * u4_31;
-        let t31: f64 = c5 * w4x;
-        let t32: f64 = s5 * w4z;
-        let w5x: f64 = t31 - t32;
-        let w5y: f64 = -s5 * w4x - c5 * w4z;
-        let a5x: f64 = c5 * t29 - s5 * t30;
-        let a5y: f64 = -s5 * t29 - c5 * t30;
-        let t33: f64 = qd[4] * w5y;
-        let t34: f64 = -qd[4] * w5x;
-        let w5z: f64 = qd[4] + w4y;
-        let dw5x: f64 = c5 * dw4x + s5 * dw3y + t33;
-        let dw5y: f64 = c5 * dw3y - s5 * dw4x + t34;
-        let t35: f64 = w5x * w5x;
-        let t36: f64 = w5y * w5y;
-        let t37: f64 = w5z * w5z;
-        let t38: f64 = w5x * w5y;
-        let u5_12: f64 = t38 - dw4y;
-        let t39: f64 = w5x * w5z;
-        let u5_13: f64 = dw5y + t39;
-        let u5_21: f64 = dw4y + t38;
-        let t40: f64 = w5y * w5z;
-        let u5_23: f64 = t40 - dw5x;
-        let u5_31: f64 = t39 - dw5y;
-        let u5_32: f64 = dw5x + t40;
-        let t41: f64 = t35 + t36;
-        let t42: f64 = a5x + 0.384 * u5_13;
-        let a6z: f64 = -(a5y + 0.384 * u5_23);
-        let t43: f64 = -0.384 * t41;
-        let t44: f64 = a5z + t43;
-        let t45: f64 = c6 * w5x;
-        let t46: f64 = s6 * w5z;
-        let w6x: f64 = t45 + t46;
-        let w6y: f64 = c6 * w5z - s6 * w5x;
-        let a6x: f64 = c6 * t42 + s6 * t44;
-        let a6y: f64 = c6 * t44 - s6 * t42;
-        let t47: f64 = qd[5] * w6y;
-        let t48: f64 = -qd[5] * w6x;
-        let w6z: f64 = qd[5] - w5y;
-        let dw6x: f64 = c6 * dw5x + s6 * dw4y + t47;
-        let dw6y: f64 = c6 * dw4y - s6 * dw5x + t48;
-        let t49: f64 = w6x * w6x;
-        let t50: f64 = w6y * w6y;
-        let t51: f64 = w6z * w6z;
-        let t52: f64 = t50 + t51;
-        let t53: f64 = w6x * w6y;
-        let u6_12: f64 = dw5y + t53;
-        let t54: f64 = w6x * w6z;
-        let u6_13: f64 = dw6y + t54;
-        let u6_21: f64 = t53 - dw5y;
-        let t55: f64 = w6y * w6z;
-        let u6_23: f64 = t55 - dw6x;
-        let u6_31: f64 = t54 - dw6y;
-        let u6_32: f64 = dw6x + t55;
-        let t56: f64 = -0.088 * t52;
-        let t57: f64 = a6x + t56;
-        let a7z: f64 = -(a6y + 0.088 * u6_21);
-        let t58: f64 = a6z + 0.088 * u6_31;
-        let t59: f64 = c7 * w6x;
-        let t60: f64 = s7 * w6z;
-        let w7x: f64 = t59 + t60;
-        let w7y: f64 = c7 * w6z - s7 * w6x;
-        let a7x: f64 = c7 * t57 + s7 * t58;
-        let a7y: f64 = c7 * t58 - s7 * t57;
-        let t61: f64 = qd[6] * w7y;
-        let t62: f64 = -qd[6] * w7x;
-        let w7z: f64 = qd[6] - w6y;
-        let dw7x: f64 = c7 * dw6x - s7 * dw5y + t61;
-        let dw7y: f64 = -s7 * dw6x - c7 * dw5y + t62;
-        let t63: f64 = w7x * w7x;
-        let t64: f64 = w7y * w7y;
-        let t65: f64 = w7z * w7z;
-        let t66: f64 = w7x * w7y;
-        let u7_12: f64 = dw6y + t66;
-        let t67: f64 = w7x * w7z;
-        let u7_13: f64 = dw7y + t67;
-        let u7_21: f64 = t66 - dw6y;
-        let t68: f64 = w7y * w7z;
-        let u7_23: f64 = t68 - dw7x;
-        let u7_31: f64 = t67 - dw7y;
-        let u7_32: f64 = dw7x + t68;
-        let t69: f64 = -0.010_517 * (t64 + t65);
-        let ac7x: f64 = a7x + t69 - 0.004_252 * u7_12 + 0.061_597 * u7_13;
-        let t70: f64 = 0.004_252 * (t63 + t65);
-        let ac7y: f64 = a7y + 0.010_517 * u7_21 + t70 + 0.061_597 * u7_23;
-        let t71: f64 = -0.061_597 * (t63 + t64);
-        let ac7z: f64 = a7z + 0.010_517 * u7_31 - 0.004_252 * u7_32 + t71;
-        let f7x: f64 = 0.735_522 * ac7x;
-        let f7y: f64 = 0.735_522 * ac7y;
-        let f7z: f64 = 0.735_522 * ac7z;
-        let idw7x: f64 = 0.012_516 * dw7x - 0.000_428 * dw7y + 0.001_196 * dw6y;
-        let idw7y: f64 = 0.010_027 * dw7y - 0.000_428 * dw7x + 0.000_741 * dw6y;
-        let idw7z: f64 = -0.001_196 * dw7x - 0.000_741 * dw7y - 0.004_815 * dw6y;
-        let t72: f64 = -0.000_428 * w7y;
-        let t73: f64 = -0.001_196 * w7z;
-        let iw7x: f64 = 0.012_516 * w7x + t72 + t73;
-        let t74: f64 = 0.000_428 * w7x;
-        let t75: f64 = -0.000_741 * w7z;
-        let iw7y: f64 = 0.010_027 * w7y - t74 + t75;
-        let iw7z: f64 = 0.004_815 * w7z - 0.001_196 * w7x - 0.000_741 * w7y;
-        let t76: f64 = w7y * iw7z;
-        let t77: f64 = t76 - w7z * iw7y;
-        let t78: f64 = w7z * iw7x - w7x * iw7z;
-        let t79: f64 = w7x * iw7y - w7y * iw7x;
-        let n7x: f64 = idw7x + t77 - 0.003_127_439_543_999_999_6 * ac7z
-            - 0.045_305_948_634 * ac7y;
-        let n7y: f64 = idw7y + t78 + 0.045_305_948_634 * ac7x - 0.007_735_484_874 * ac7z;
-        let tau7: f64 = idw7z + t79 + 0.007_735_484_874 * ac7y
-            + 0.003_127_439_543_999_999_6 * ac7x;
-        let t80: f64 = s7 * f7x + c7 * f7y;
-        let t81: f64 = -0.060_149 * t52;
-        let ac6x: f64 = a6x + t81 - 0.014_117 * u6_12 - 0.010_517 * u6_13;
-        let t82: f64 = 0.014_117 * (t49 + t51);
-        let ac6y: f64 = a6y + 0.060_149 * u6_21 + t82 - 0.010_517 * u6_23;
-        let t83: f64 = 0.010_517 * (t49 + t50);
-        let ac6z: f64 = a6z + 0.060_149 * u6_31 - 0.014_117 * u6_32 + t83;
-        let idw6x: f64 = 0.001_964 * dw6x + 0.000_109 * dw6y + 0.001_158 * dw5y;
-        let idw6y: f64 = 0.000_109 * dw6x + 0.004_354 * dw6y - 0.000_341 * dw5y;
-        let idw6z: f64 = 0.000_341 * dw6y - 0.001_158 * dw6x - 0.005_433 * dw5y;
-        let t84: f64 = 0.000_109 * w6y;
-        let t85: f64 = -0.001_158 * w6z;
-        let iw6x: f64 = 0.001_964 * w6x + t84 + t85;
-        let t86: f64 = 0.000_109 * w6x;
-        let t87: f64 = 0.000_341 * w6z;
-        let iw6y: f64 = t86 + 0.004_354 * w6y + t87;
-        let iw6z: f64 = 0.000_341 * w6y - 0.001_158 * w6x + 0.005_433 * w6z;
-        let t88: f64 = w6y * iw6z;
-        let t89: f64 = t88 - w6z * iw6y;
-        let t90: f64 = w6z * iw6x - w6x * iw6z;
-        let t91: f64 = w6x * iw6y - w6y * iw6x;
-        let f6x: f64 = c7 * f7x - s7 * f7y + 1.666_555 * ac6x;
-        let f6y: f64 = 1.666_555 * ac6y - f7z;
-        let f6z: f64 = t80 + 1.666_555 * ac6z;
-        let n6x: f64 = c7 * n7x - s7 * n7y + idw6x + t89
-            + 0.017_527_158_935_000_002 * ac6y - 0.023_526_756_935 * ac6z;
-        let n6y: f64 = -tau7 - 0.088 * t80 + idw6y + t90
-            - 0.017_527_158_935_000_002 * ac6x - 0.100_241_616_695_000_01 * ac6z;
-        let tau6: f64 = s7 * n7x + c7 * n7y - 0.064_725_936 * ac7z + idw6z + t91
-            + 0.100_241_616_695_000_01 * ac6y + 0.023_526_756_935 * ac6x;
-        let t92: f64 = c6 * f6x - s6 * f6y;
-        let t93: f64 = 0.011_953 * (t36 + t37);
-        let ac5x: f64 = a5x + t93 + 0.041_065 * u5_12 + 0.345_563 * u5_13;
-        let t94: f64 = -0.041_065 * (t35 + t37);
-        let ac5y: f64 = a5y - 0.011_953 * u5_21 + t94 + 0.345_563 * u5_23;
-        let t95: f64 = -0.345_563 * t41;
-        let ac5z: f64 = a5z - 0.011_953 * u5_31 + 0.041_065 * u5_32 + t95;
-        let idw5x: f64 = 0.035_549 * dw5x - 0.002_117 * dw5y - 0.004_037 * dw4y;
-        let idw5y: f64 = 0.029_474 * dw5y - 0.002_117 * dw5x + 0.000_229 * dw4y;
-        let idw5z: f64 = 0.000_229 * dw5y - 0.004_037 * dw5x + 0.008_627 * dw4y;
-        let t96: f64 = -0.002_117 * w5y;
-        let t97: f64 = -0.004_037 * w5z;
-        let iw5x: f64 = 0.035_549 * w5x + t96 + t97;
-        let t98: f64 = 0.002_117 * w5x;
-        let t99: f64 = 0.000_229 * w5z;
-        let iw5y: f64 = 0.029_474 * w5y - t98 + t99;
-        let iw5z: f64 = 0.000_229 * w5y - 0.004_037 * w5x + 0.008_627 * w5z;
-        let t100: f64 = w5y * iw5z;
-        let t101: f64 = t100 - w5z * iw5y;
-        let t102: f64 = w5z * iw5x - w5x * iw5z;
-        let t103: f64 = w5x * iw5y - w5y * iw5x;
-        let f5x: f64 = t92 + 1.225_946 * ac5x;
-        let f5y: f64 = 1.225_946 * ac5y - f6z;
-        let f5z: f64 = s6 * f6x + c6 * f6y + 1.225_946 * ac5z;
-        let n5x: f64 = c6 * n6x - s6 * n6y + 0.384 * f6z + idw5x + t101
-            + 0.050_343_472_49 * ac5z - 0.423_641_577_598_000_03 * ac5y;
-        let n5y: f64 = 0.384 * t92 - tau6 + idw5y + t102
-            + 0.423_641_577_598_000_03 * ac5x + 0.014_653_732_538 * ac5z;
-        let tau5: f64 = s6 * n6x + c6 * n6y + idw5z + t103 - 0.014_653_732_538 * ac5y
-            - 0.050_343_472_49 * ac5x;
-        let t104: f64 = s5 * f5x + c5 * f5y;
-        let t105: f64 = 0.05317 * t24;
-        let ac4x: f64 = a4x + t105 + 0.104_419 * u4_12 + 0.027_454 * u4_13;
-        let t106: f64 = -0.104_419 * (t21 + t23);
-        let ac4y: f64 = a4y - 0.05317 * u4_21 + t106 + 0.027_454 * u4_23;
-        let t107: f64 = -0.027_454 * (t21 + t22);
-        let ac4z: f64 = a4z + 0.104_419 * u4_32 - 0.05317 * u4_31 + t107;
-        let idw4x: f64 = 0.025_853 * dw4x + 0.007_796 * dw4y + 0.001_332 * dw3y;
-        let idw4y: f64 = 0.007_796 * dw4x + 0.019_552 * dw4y - 0.008_641 * dw3y;
-        let idw4z: f64 = 0.008_641 * dw4y - 0.001_332 * dw4x - 0.028_323 * dw3y;
-        let t108: f64 = 0.007_796 * w4y;
-        let t109: f64 = -0.001_332 * w4z;
-        let iw4x: f64 = 0.025_853 * w4x + t108 + t109;
-        let t110: f64 = 0.007_796 * w4x;
-        let t111: f64 = 0.008_641 * w4z;
-        let iw4y: f64 = t110 + 0.019_552 * w4y + t111;
-        let iw4z: f64 = 0.008_641 * w4y - 0.001_332 * w4x + 0.028_323 * w4z;
-        let t112: f64 = w4y * iw4z;
-        let t113: f64 = t112 - w4z * iw4y;
-        let t114: f64 = w4z * iw4x - w4x * iw4z;
-        let t115: f64 = w4x * iw4y - w4y * iw4x;
-        let f4x: f64 = c5 * f5x - s5 * f5y + 3.587_895 * ac4x;
-        let f4y: f64 = f5z + 3.587_895 * ac4y;
-        let f4z: f64 = 3.587_895 * ac4z - t104;
-        let n4x: f64 = c5 * n5x - s5 * n5y + idw4x + t113 + 0.374_644_408_005 * ac4z
-            - 0.098_502_069_33 * ac4y;
-        let n4y: f64 = tau5 - 0.0825 * t104 + idw4y + t114 + 0.098_502_069_33 * ac4x
-            + 0.190_768_377_15 * ac4z;
-        let tau4: f64 = -(s5 * n5x + c5 * n5y) - 0.0825 * f5z + idw4z + t115
-            - 0.190_768_377_15 * ac4y - 0.374_644_408_005 * ac4x;
-        let t116: f64 = -0.027_518 * t8;
-        let ac3x: f64 = t116 - da3y_dq3 + 0.039_252 * u3_12 + 0.249_498 * u3_13;
-        let t117: f64 = -0.039_252 * (t5 + t7);
-        let ac3y: f64 = a3y + 0.027_518 * u3_21 + t117 + 0.249_498 * u3_23;
-        let t118: f64 = -0.249_498 * t12;
-        let ac3z: f64 = a3z + 0.027_518 * u3_31 + 0.039_252 * u3_32 + t118;
-        let idw3x: f64 = 0.037_242 * dw3x - 0.004_761 * dw3y + 0.011_396 * dw2y;
-        let idw3y: f64 = 0.036_155 * dw3y - 0.004_761 * dw3x + 0.012_805 * dw2y;
-        let idw3z: f64 = -0.011_396 * dw3x - 0.012_805 * dw3y - 0.01083 * dw2y;
-        let t119: f64 = -0.004_761 * w3y;
-        let t120: f64 = -0.011_396 * w3z;
-        let iw3x: f64 = 0.037_242 * w3x + t119 + t120;
-        let t121: f64 = 0.004_761 * w3x;
-        let t122: f64 = -0.012_805 * w3z;
-        let iw3y: f64 = 0.036_155 * w3y - t121 + t122;
-        let iw3z: f64 = 0.01083 * w3z - 0.011_396 * w3x - 0.012_805 * w3y;
-        let t123: f64 = w3y * iw3z;
-        let t124: f64 = t123 - w3z * iw3y;
-        let t125: f64 = w3z * iw3x - w3x * iw3z;
-        let t126: f64 = w3x * iw3y - w3y * iw3x;
-        let n3x: f64 = c4 * n4x - s4 * n4y + 0.316 * f4z + idw3x + t124
-            + 0.126_729_164_208 * ac3z - 0.805_530_240_792 * ac3y;
-        let n3y: f64 = 0.316 * (c4 * f4x - s4 * f4y) - 0.0825 * (s4 * f4x + c4 * f4y)
-            - tau4 + idw3y + t125 + 0.805_530_240_792 * ac3x - 0.088_844_724_872 * ac3z;
-        let tau3: f64 = s4 * n4x + c4 * n4y - 0.0825 * f4z + idw3z + t126
-            + 0.088_844_724_872 * ac3y - 0.126_729_164_208 * ac3x;
-        let t127: f64 = ddw2y_dqd2 * ddw2y_dqd2;
-        let t128: f64 = dddw2y_dq2_dqd2 * dddw2y_dq2_dqd2;
-        let t129: f64 = qd[1] * qd[1];
-        let u2_12: f64 = ddw2y_dqd2 * dddw2y_dq2_dqd2;
-        let t130: f64 = 0.003_141 * (t128 + t129);
-        let ac2x: f64 = t130 - da2y_dq2 - 0.02872 * u2_12;
-        let t131: f64 = 0.02872 * (t127 + t129);
-        let ac2y: f64 = t131 - a3z - 0.003_141 * u2_12;
-        let t132: f64 = -0.003_495 * (t127 + t128);
-        let ac2z: f64 = 0.006_282 * dw2y + 0.05744 * ddw2y_dq2 + t132;
-        let idw2x: f64 = -0.007_962 * ddw2y_dq2 - 0.003_925 * dw2y;
-        let idw2y: f64 = 0.003_925 * ddw2y_dq2 + 0.02811 * dw2y;
-        let idw2z: f64 = 0.000_704 * dw2y - 0.010_254 * ddw2y_dq2;
-        let t133: f64 = 0.003_925 * dddw2y_dq2_dqd2;
-        let t134: f64 = 0.010_254 * qd[1];
-        let iw2x: f64 = t133 - 0.007_962 * ddw2y_dqd2 + t134;
-        let t135: f64 = 0.003_925 * ddw2y_dqd2;
-        let t136: f64 = 0.000_704 * qd[1];
-        let iw2y: f64 = t135 - 0.02811 * dddw2y_dq2_dqd2 + t136;
-        let iw2z: f64 = 0.025_995 * qd[1] - 0.010_254 * ddw2y_dqd2
-            - 0.000_704 * dddw2y_dq2_dqd2;
-        let t137: f64 = dddw2y_dq2_dqd2 * iw2z;
-        let t138: f64 = -t137 - qd[1] * iw2y;
-        let t139: f64 = ddw2y_dqd2 * iw2z;
-        let t140: f64 = qd[1] * iw2x + t139;
-        let n2x: f64 = c3 * n3x - s3 * n3y + idw2x + t138
-            - 0.018_579_714_719_999_998 * ac2z - 0.002_261_006_369_999_999_7 * ac2y;
-        let n2y: f64 = idw2y + t140 + 0.002_261_006_369_999_999_7 * ac2x
-            + 0.002_031_994_566 * ac2z - tau3;
-        let tau2: f64 = s3 * n3x + c3 * n3y + idw2z + dddw2y_dq2_dqd2 * iw2x
-            - ddw2y_dqd2 * iw2y + 0.018_579_714_719_999_998 * ac2x
-            - 0.002_031_994_566 * ac2y;
         let hr7x: f64 = 0.007_735_484_874 * c7 + 0.003_127_439_543_999_999_6 * s7;
-        let t141: f64 = 0.007_735_484_874 * s7;
-        let t142: f64 = 0.003_127_439_543_999_999_6 * c7;
-        let hr7z: f64 = t141 - t142;
-        let t143: f64 = 0.000_395_108_718_315_752 * s7;
-        let t144: f64 = 0.015_320_008_390_949_585 * c7 + t143;
-        let t145: f64 = -0.000_395_108_718_315_752 * c7;
-        let t146: f64 = t145 - 0.012_899_064_612_428_356 * s7;
-        let t147: f64 = 0.001_672_482_661_783_778 * c7;
-        let t148: f64 = 0.000_548_359_106_408_232 * s7;
-        let n7at6x: f64 = t148 - t147;
-        let t149: f64 = t145 + 0.015_320_008_390_949_585 * s7;
-        let t150: f64 = 0.012_899_064_612_428_356 * c7 - t143;
-        let t151: f64 = 0.001_672_482_661_783_778 * s7;
-        let t152: f64 = 0.000_548_359_106_408_232 * c7;
-        let m67: f64 = -t151 - t152;
-        let ir7_11: f64 = c7 * t144 - s7 * t146;
-        let ir7_13: f64 = s7 * t144 + c7 * t146;
-        let ir7_23: f64 = t151 + t152;
-        let ir7_33: f64 = s7 * t149 + c7 * t150;
-        let t153: f64 = -0.088 * hr7z;
-        let t154: f64 = 0.176 * hr7x;
+        let t1: f64 = 0.007_735_484_874 * s7;
+        let t2: f64 = 0.003_127_439_543_999_999_6 * c7;
+        let hr7z: f64 = t1 - t2;
+        let t3: f64 = 0.000_395_108_718_315_752 * s7;
+        let t4: f64 = 0.015_320_008_390_949_585 * c7 + t3;
+        let t5: f64 = -0.000_395_108_718_315_752 * c7;
+        let t6: f64 = t5 - 0.012_899_064_612_428_356 * s7;
+        let t7: f64 = 0.001_672_482_661_783_778 * c7;
+        let t8: f64 = 0.000_548_359_106_408_232 * s7;
+        let n7at6x: f64 = t8 - t7;
+        let t9: f64 = t5 + 0.015_320_008_390_949_585 * s7;
+        let t10: f64 = 0.012_899_064_612_428_356 * c7 - t3;
+        let t11: f64 = 0.001_672_482_661_783_778 * s7;
+        let t12: f64 = 0.000_548_359_106_408_232 * c7;
+        let m67: f64 = -t11 - t12;
+        let ir7_11: f64 = c7 * t4 - s7 * t6;
+        let ir7_13: f64 = s7 * t4 + c7 * t6;
+        let ir7_23: f64 = t11 + t12;
+        let ir7_33: f64 = s7 * t9 + c7 * t10;
+        let t13: f64 = -0.088 * hr7z;
+        let t14: f64 = 0.176 * hr7x;
         let hc6x: f64 = hr7x + 0.164_967_552_695_000_02;
         let hc6z: f64 = hr7z - 0.017_527_158_935_000_002;
         let ic6_11: f64 = ir7_11 + 0.002_480_460_358_170_789_3;
         let ic6_12: f64 = 0.005_511_034_382_675_315 - n7at6x;
-        let ic6_13: f64 = ir7_13 + t153 - 0.000_103_758_917_218_684_92;
-        let t155: f64 = t147 - t148 + 0.005_511_034_382_675_315;
-        let ic6_22: f64 = t154 + 0.021_173_300_468_467_895;
+        let ic6_13: f64 = ir7_13 + t13 - 0.000_103_758_917_218_684_92;
+        let t15: f64 = t7 - t8 + 0.005_511_034_382_675_315;
+        let ic6_22: f64 = t14 + 0.021_173_300_468_467_895;
         let ic6_23: f64 = ir7_23 + 0.000_093_569_097_314_605;
-        let t156: f64 = c7 * t149 - s7 * t150 + t153 - 0.000_103_758_917_218_684_92;
-        let t157: f64 = 0.000_093_569_097_314_605 - m67;
-        let m66: f64 = ir7_33 + t154 + 0.017_490_442_598_238_946;
+        let t16: f64 = c7 * t9 - s7 * t10 + t13 - 0.000_103_758_917_218_684_92;
+        let t17: f64 = 0.000_093_569_097_314_605 - m67;
+        let m66: f64 = ir7_33 + t14 + 0.017_490_442_598_238_946;
         let hr6x: f64 = c6 * hc6x + 0.068_832_705_569 * s6;
-        let t158: f64 = s6 * hc6x;
-        let t159: f64 = 0.068_832_705_569 * c6;
-        let hr6z: f64 = t158 - t159;
-        let t160: f64 = c6 * ic6_11 - s6 * t155;
-        let t161: f64 = c6 * ic6_12 - s6 * ic6_22;
+        let t18: f64 = s6 * hc6x;
+        let t19: f64 = 0.068_832_705_569 * c6;
+        let hr6z: f64 = t18 - t19;
+        let t20: f64 = c6 * ic6_11 - s6 * t15;
+        let t21: f64 = c6 * ic6_12 - s6 * ic6_22;
         let n6at5x: f64 = c6 * ic6_13 - s6 * ic6_23;
-        let t162: f64 = s6 * ic6_11 + c6 * t155;
-        let t163: f64 = s6 * ic6_12 + c6 * ic6_22;
+        let t22: f64 = s6 * ic6_11 + c6 * t15;
+        let t23: f64 = s6 * ic6_12 + c6 * ic6_22;
         let m56: f64 = s6 * ic6_13 + c6 * ic6_23;
-        let ir6_11: f64 = c6 * t160 - s6 * t161;
-        let ir6_13: f64 = s6 * t160 + c6 * t161;
-        let ir6_23: f64 = -s6 * t156 - c6 * t157;
-        let ir6_33: f64 = s6 * t162 + c6 * t163;
-        let t164: f64 = 0.768 * hr6z;
-        let t165: f64 = -0.384 * hr6x;
-        let t166: f64 = 0.384 * hc6z;
+        let ir6_11: f64 = c6 * t20 - s6 * t21;
+        let ir6_13: f64 = s6 * t20 + c6 * t21;
+        let ir6_23: f64 = -s6 * t16 - c6 * t17;
+        let ir6_33: f64 = s6 * t22 + c6 * t23;
+        let t24: f64 = 0.768 * hr6z;
+        let t25: f64 = -0.384 * hr6x;
+        let t26: f64 = 0.384 * hc6z;
         let hc5x: f64 = hr6x - 0.014_653_732_538;
         let hc5y: f64 = 0.050_343_472_49 - hc6z;
         let hc5z: f64 = hr6z + 1.346_039_145_598;
-        let ic5_11: f64 = ir6_11 + t164 + 0.538_211_875_289_299_6;
+        let ic5_11: f64 = ir6_11 + t24 + 0.538_211_875_289_299_6;
         let ic5_12: f64 = -n6at5x - 0.001_515_244_473_327_030_1;
-        let ic5_13: f64 = ir6_13 + t165 + 0.001_026_787_777_028_893_8;
-        let t167: f64 = s6 * t157 - c6 * t156 - 0.001_515_244_473_327_030_1;
-        let ic5_22: f64 = m66 + t164 + 0.530_244_676_656_524_4;
-        let ic5_23: f64 = ir6_23 + t166 - 0.017_167_841_384_061_87;
-        let t168: f64 = c6 * t162 - s6 * t163 + t165 + 0.001_026_787_777_028_893_8;
-        let t169: f64 = t166 - m56 - 0.017_167_841_384_061_87;
+        let ic5_13: f64 = ir6_13 + t25 + 0.001_026_787_777_028_893_8;
+        let t27: f64 = s6 * t17 - c6 * t16 - 0.001_515_244_473_327_030_1;
+        let ic5_22: f64 = m66 + t24 + 0.530_244_676_656_524_4;
+        let ic5_23: f64 = ir6_23 + t26 - 0.017_167_841_384_061_87;
+        let t28: f64 = c6 * t22 - s6 * t23 + t25 + 0.001_026_787_777_028_893_8;
+        let t29: f64 = t26 - m56 - 0.017_167_841_384_061_87;
         let m55: f64 = ir6_33 + 0.010_869_510_762_828_565;
-        let t170: f64 = c5 * hc5x;
-        let t171: f64 = s5 * hc5y;
-        let hr5x: f64 = t170 - t171;
+        let t30: f64 = c5 * hc5x;
+        let t31: f64 = s5 * hc5y;
+        let hr5x: f64 = t30 - t31;
         let hr5z: f64 = -s5 * hc5x - c5 * hc5y;
-        let t172: f64 = c5 * ic5_11 - s5 * t167;
-        let t173: f64 = c5 * ic5_12 - s5 * ic5_22;
+        let t32: f64 = c5 * ic5_11 - s5 * t27;
+        let t33: f64 = c5 * ic5_12 - s5 * ic5_22;
         let ir5_12: f64 = c5 * ic5_13 - s5 * ic5_23;
-        let t174: f64 = -s5 * ic5_11 - c5 * t167;
-        let t175: f64 = -s5 * ic5_12 - c5 * ic5_22;
+        let t34: f64 = -s5 * ic5_11 - c5 * t27;
+        let t35: f64 = -s5 * ic5_12 - c5 * ic5_22;
         let m45: f64 = -s5 * ic5_13 - c5 * ic5_23;
-        let ir5_11: f64 = c5 * t172 - s5 * t173;
-        let ir5_13: f64 = -s5 * t172 - c5 * t173;
-        let ir5_23: f64 = -s5 * t168 - c5 * t169;
-        let ir5_33: f64 = -s5 * t174 - c5 * t175;
-        let t176: f64 = 0.0825 * hc5z;
-        let t177: f64 = 0.0825 * hr5z;
-        let t178: f64 = -0.165 * hr5x;
+        let ir5_11: f64 = c5 * t32 - s5 * t33;
+        let ir5_13: f64 = -s5 * t32 - c5 * t33;
+        let ir5_23: f64 = -s5 * t28 - c5 * t29;
+        let ir5_33: f64 = -s5 * t34 - c5 * t35;
+        let t36: f64 = 0.0825 * hc5z;
+        let t37: f64 = 0.0825 * hr5z;
+        let t38: f64 = -0.165 * hr5x;
         let hc4x: f64 = hr5x - 0.490_080_274_650_000_04;
         let hc4y: f64 = hc5z + 0.374_644_408_005;
         let hc4z: f64 = hr5z + 0.098_502_069_33;
         let ic4_11: f64 = ir5_11 + 0.067_677_270_250_859_91;
-        let ic4_12: f64 = ir5_12 + t176 + 0.027_715_843_173_625_85;
-        let ic4_13: f64 = ir5_13 + t177 + 0.003_905_355_026_276_100_3;
-        let t179: f64 = c5 * t168 - s5 * t169 + t176 + 0.027_715_843_173_625_85;
-        let ic4_22: f64 = m55 + t178 + 0.057_092_661_968_201_33;
+        let ic4_12: f64 = ir5_12 + t36 + 0.027_715_843_173_625_85;
+        let ic4_13: f64 = ir5_13 + t37 + 0.003_905_355_026_276_100_3;
+        let t39: f64 = c5 * t28 - s5 * t29 + t36 + 0.027_715_843_173_625_85;
+        let ic4_22: f64 = m55 + t38 + 0.057_092_661_968_201_33;
         let ic4_23: f64 = ir5_23 - 0.001_644_487_577_369_270_5;
-        let t180: f64 = c5 * t174 - s5 * t175 + t177 + 0.003_905_355_026_276_100_3;
-        let t181: f64 = m45 - 0.001_644_487_577_369_270_5;
-        let m44: f64 = ir5_33 + t178 + 0.102_279_380_596_289_6;
+        let t40: f64 = c5 * t34 - s5 * t35 + t37 + 0.003_905_355_026_276_100_3;
+        let t41: f64 = m45 - 0.001_644_487_577_369_270_5;
+        let m44: f64 = ir5_33 + t38 + 0.102_279_380_596_289_6;
         let hr4x: f64 = c4 * hc4x - s4 * hc4y;
-        let t182: f64 = s4 * hc4x;
-        let t183: f64 = c4 * hc4y;
-        let hr4z: f64 = t182 + t183;
-        let t184: f64 = c4 * ic4_11 - s4 * t179;
-        let t185: f64 = c4 * ic4_12 - s4 * ic4_22;
+        let t42: f64 = s4 * hc4x;
+        let t43: f64 = c4 * hc4y;
+        let hr4z: f64 = t42 + t43;
+        let t44: f64 = c4 * ic4_11 - s4 * t39;
+        let t45: f64 = c4 * ic4_12 - s4 * ic4_22;
         let n4at3x: f64 = c4 * ic4_13 - s4 * ic4_23;
-        let t186: f64 = s4 * ic4_11 + c4 * t179;
-        let t187: f64 = s4 * ic4_12 + c4 * ic4_22;
+        let t46: f64 = s4 * ic4_11 + c4 * t39;
+        let t47: f64 = s4 * ic4_12 + c4 * ic4_22;
         let m34: f64 = s4 * ic4_13 + c4 * ic4_23;
-        let ir4_11: f64 = c4 * t184 - s4 * t185;
-        let ir4_13: f64 = s4 * t184 + c4 * t185;
-        let ir4_23: f64 = -s4 * t180 - c4 * t181;
-        let ir4_33: f64 = s4 * t186 + c4 * t187;
-        let t188: f64 = 0.632 * hr4z;
-        let t189: f64 = 0.0825 * hc4z;
-        let t190: f64 = -0.316 * hr4x;
-        let t191: f64 = -0.0825 * hr4z;
-        let t192: f64 = 0.165 * hr4x;
-        let t193: f64 = 0.316 * hc4z;
-        let ic3_11: f64 = ir4_11 + t188 + 0.963_747_264_978_615;
-        let ic3_12: f64 = t189 - n4at3x - 0.008_248_333_140_675_744;
-        let ic3_13: f64 = ir4_13 + t190 + t191 - 0.221_681_563_426_114_28;
-        let t194: f64 = s4 * t181 - c4 * t180 + t189 - 0.008_248_333_140_675_744;
-        let ic3_22: f64 = m44 + t188 + t192 + 1.009_244_062_851_650_1;
-        let ic3_23: f64 = ir4_23 + t193 - 0.044_423_673_011_567_58;
-        let t195: f64 = c4 * t186 - s4 * t187 + t190 + t191 - 0.221_681_563_426_114_28;
-        let t196: f64 = t193 - m34 - 0.044_423_673_011_567_58;
-        let m33: f64 = ir4_33 + t192 + 0.067_362_544_180_020_13;
-        let t197: f64 = c3 * ic3_11 - s3 * t194;
-        let t198: f64 = c3 * ic3_12 - s3 * ic3_22;
+        let ir4_11: f64 = c4 * t44 - s4 * t45;
+        let ir4_13: f64 = s4 * t44 + c4 * t45;
+        let ir4_23: f64 = -s4 * t40 - c4 * t41;
+        let ir4_33: f64 = s4 * t46 + c4 * t47;
+        let t48: f64 = 0.632 * hr4z;
+        let t49: f64 = 0.0825 * hc4z;
+        let t50: f64 = -0.316 * hr4x;
+        let t51: f64 = -0.0825 * hr4z;
+        let t52: f64 = 0.165 * hr4x;
+        let t53: f64 = 0.316 * hc4z;
+        let ic3_11: f64 = ir4_11 + t48 + 0.963_747_264_978_615;
+        let ic3_12: f64 = t49 - n4at3x - 0.008_248_333_140_675_744;
+        let ic3_13: f64 = ir4_13 + t50 + t51 - 0.221_681_563_426_114_28;
+        let t54: f64 = s4 * t41 - c4 * t40 + t49 - 0.008_248_333_140_675_744;
+        let ic3_22: f64 = m44 + t48 + t52 + 1.009_244_062_851_650_1;
+        let ic3_23: f64 = ir4_23 + t53 - 0.044_423_673_011_567_58;
+        let t55: f64 = c4 * t46 - s4 * t47 + t50 + t51 - 0.221_681_563_426_114_28;
+        let t56: f64 = t53 - m34 - 0.044_423_673_011_567_58;
+        let m33: f64 = ir4_33 + t52 + 0.067_362_544_180_020_13;
+        let t57: f64 = c3 * ic3_11 - s3 * t54;
+        let t58: f64 = c3 * ic3_12 - s3 * ic3_22;
         let n3at2x: f64 = c3 * ic3_13 - s3 * ic3_23;
         let m23: f64 = s3 * ic3_13 + c3 * ic3_23;
-        let ir3_11: f64 = c3 * t197 - s3 * t198;
-        let ir3_13: f64 = s3 * t197 + c3 * t198;
-        let ir3_23: f64 = -s3 * t195 - c3 * t196;
-        let ir3_33: f64 = s3 * (s3 * ic3_11 + c3 * t194)
+        let ir3_11: f64 = c3 * t57 - s3 * t58;
+        let ir3_13: f64 = s3 * t57 + c3 * t58;
+        let ir3_23: f64 = -s3 * t55 - c3 * t56;
+        let ir3_33: f64 = s3 * (s3 * ic3_11 + c3 * t54)
             + c3 * (s3 * ic3_12 + c3 * ic3_22);
         let ic2_11: f64 = ir3_11 + 0.008_503_511_624_021_55;
         let ic2_12: f64 = -n3at2x - 0.003_983_358_883_935_52;
@@ -8153,43 +7833,43 @@ pub fn forward_dynamics_derivatives(
         let m22: f64 = ir3_33 + 0.026_534_991_901_690_206;
         let m12: f64 = -s2 * ic2_13 - c2 * ic2_23;
         let ir2_33: f64 = -s2
-            * (-s2 * ic2_11 - c2 * (s3 * t196 - c3 * t195 - 0.003_983_358_883_935_52))
+            * (-s2 * ic2_11 - c2 * (s3 * t56 - c3 * t55 - 0.003_983_358_883_935_52))
             - c2 * (-s2 * ic2_12 - c2 * ic2_22);
         let m11: f64 = ir2_33 + 0.009_213_163_777_211_207;
         let m13: f64 = c2 * m33 - s2 * n3at2x;
-        let f4at3x: f64 = -t182 - t183;
+        let f4at3x: f64 = -t42 - t43;
         let n4at3y: f64 = 0.316 * f4at3x - 0.0825 * hr4x - m44;
         let n4at2x: f64 = c3 * n4at3x - s3 * n4at3y;
         let m24: f64 = s3 * n4at3x + c3 * n4at3y;
         let m14: f64 = c2 * m34 - s2 * n4at2x;
-        let f5at4z: f64 = t171 - t170;
-        let t199: f64 = 0.0825 * f5at4z;
-        let n5at4y: f64 = m55 + t199;
+        let f5at4z: f64 = t31 - t30;
+        let t59: f64 = 0.0825 * f5at4z;
+        let n5at4y: f64 = m55 + t59;
         let f5at3x: f64 = c4 * hr5z;
         let f5at3z: f64 = s4 * hr5z;
         let n5at3x: f64 = c4 * ir5_12 - s4 * n5at4y + 0.316 * f5at4z;
         let n5at3y: f64 = 0.316 * f5at3x - 0.0825 * f5at3z - m45;
-        let m35: f64 = s4 * ir5_12 + c4 * n5at4y - t199;
+        let m35: f64 = s4 * ir5_12 + c4 * n5at4y - t59;
         let n5at2x: f64 = c3 * n5at3x - s3 * n5at3y;
         let m25: f64 = s3 * n5at3x + c3 * n5at3y;
         let m15: f64 = c2 * m35 - s2 * n5at2x;
-        let f6at5x: f64 = t159 - t158;
+        let f6at5x: f64 = t19 - t18;
         let n6at5y: f64 = 0.384 * f6at5x - m66;
         let f6at4x: f64 = c5 * f6at5x;
         let f6at3y: f64 = s5 * f6at5x;
         let n6at4x: f64 = c5 * n6at5x - s5 * n6at5y;
-        let t200: f64 = 0.0825 * f6at3y;
-        let n6at4y: f64 = m56 - t200;
+        let t60: f64 = 0.0825 * f6at3y;
+        let n6at4y: f64 = m56 - t60;
         let m46: f64 = -s5 * n6at5x - c5 * n6at5y - 0.0825 * hr6x;
         let f6at3x: f64 = c4 * f6at4x - s4 * hr6x;
         let f6at3z: f64 = s4 * f6at4x + c4 * hr6x;
         let n6at3x: f64 = c4 * n6at4x - s4 * n6at4y - 0.316 * f6at3y;
         let n6at3y: f64 = 0.316 * f6at3x - 0.0825 * f6at3z - m46;
-        let m36: f64 = t200 + s4 * n6at4x + c4 * n6at4y;
+        let m36: f64 = t60 + s4 * n6at4x + c4 * n6at4y;
         let n6at2x: f64 = c3 * n6at3x - s3 * n6at3y;
         let m26: f64 = s3 * n6at3x + c3 * n6at3y;
         let m16: f64 = c2 * m36 - s2 * n6at2x;
-        let f7at6x: f64 = t142 - t141;
+        let f7at6x: f64 = t2 - t1;
         let n7at6y: f64 = -0.088 * hr7x - 0.004_909_651_967_360_946;
         let f7at5x: f64 = c6 * f7at6x;
         let f7at5z: f64 = s6 * f7at6x;
@@ -8199,17 +7879,337 @@ pub fn forward_dynamics_derivatives(
         let f7at4x: f64 = c5 * f7at5x + s5 * hr7x;
         let f7at4z: f64 = c5 * hr7x - s5 * f7at5x;
         let n7at4x: f64 = c5 * n7at5x - s5 * n7at5y;
-        let t201: f64 = 0.0825 * f7at4z;
-        let n7at4y: f64 = m57 + t201;
+        let t61: f64 = 0.0825 * f7at4z;
+        let n7at4y: f64 = m57 + t61;
         let m47: f64 = -s5 * n7at5x - c5 * n7at5y - 0.0825 * f7at5z;
         let f7at3x: f64 = c4 * f7at4x - s4 * f7at5z;
         let f7at3z: f64 = s4 * f7at4x + c4 * f7at5z;
         let n7at3x: f64 = c4 * n7at4x - s4 * n7at4y + 0.316 * f7at4z;
         let n7at3y: f64 = 0.316 * f7at3x - 0.0825 * f7at3z - m47;
-        let m37: f64 = s4 * n7at4x + c4 * n7at4y - t201;
+        let m37: f64 = s4 * n7at4x + c4 * n7at4y - t61;
         let n7at2x: f64 = c3 * n7at3x - s3 * n7at3y;
         let m27: f64 = s3 * n7at3x + c3 * n7at3y;
         let m17: f64 = c2 * m37 - s2 * n7at2x;
+        let ddw2y_dqd2: f64 = s2 * qd[0];
+        let dddw2y_dq2_dqd2: f64 = c2 * qd[0];
+        let da2y_dq2: f64 = 9.81 * s2;
+        let a3z: f64 = 9.81 * c2;
+        let ddw2y_dq2: f64 = qd[1] * dddw2y_dq2_dqd2;
+        let dw2y: f64 = qd[1] * ddw2y_dqd2;
+        let t62: f64 = c3 * ddw2y_dqd2;
+        let t63: f64 = s3 * qd[1];
+        let w3x: f64 = t63 - t62;
+        let w3y: f64 = s3 * ddw2y_dqd2 + c3 * qd[1];
+        let da3y_dq3: f64 = c3 * da2y_dq2;
+        let a3y: f64 = s3 * da2y_dq2;
+        let t64: f64 = qd[2] * w3y;
+        let t65: f64 = -qd[2] * w3x;
+        let w3z: f64 = qd[2] + dddw2y_dq2_dqd2;
+        let dw3x: f64 = t64 - c3 * ddw2y_dq2;
+        let dw3y: f64 = s3 * ddw2y_dq2 + t65;
+        let t66: f64 = w3x * w3x;
+        let t67: f64 = w3y * w3y;
+        let t68: f64 = w3z * w3z;
+        let t69: f64 = t67 + t68;
+        let t70: f64 = w3x * w3y;
+        let u3_12: f64 = dw2y + t70;
+        let t71: f64 = w3x * w3z;
+        let u3_13: f64 = dw3y + t71;
+        let u3_21: f64 = t70 - dw2y;
+        let t72: f64 = w3y * w3z;
+        let u3_23: f64 = t72 - dw3x;
+        let u3_31: f64 = t71 - dw3y;
+        let u3_32: f64 = dw3x + t72;
+        let t73: f64 = t66 + t67;
+        let t74: f64 = -0.0825 * t69;
+        let t75: f64 = t74 - da3y_dq3 + 0.316 * u3_13;
+        let a4z: f64 = -(a3y + 0.0825 * u3_21 + 0.316 * u3_23);
+        let t76: f64 = -0.316 * t73;
+        let t77: f64 = a3z + 0.0825 * u3_31 + t76;
+        let t78: f64 = c4 * w3x;
+        let t79: f64 = s4 * w3z;
+        let w4x: f64 = t78 + t79;
+        let w4y: f64 = c4 * w3z - s4 * w3x;
+        let a4x: f64 = c4 * t75 + s4 * t77;
+        let a4y: f64 = c4 * t77 - s4 * t75;
+        let t80: f64 = qd[3] * w4y;
+        let t81: f64 = -qd[3] * w4x;
+        let w4z: f64 = qd[3] - w3y;
+        let dw4x: f64 = c4 * dw3x - s4 * dw2y + t80;
+        let dw4y: f64 = -s4 * dw3x - c4 * dw2y + t81;
+        let t82: f64 = w4x * w4x;
+        let t83: f64 = w4y * w4y;
+        let t84: f64 = w4z * w4z;
+        let t85: f64 = t83 + t84;
+        let t86: f64 = w4x * w4y;
+        let u4_12: f64 = dw3y + t86;
+        let t87: f64 = w4x * w4z;
+        let u4_13: f64 = dw4y + t87;
+        let u4_21: f64 = t86 - dw3y;
+        let t88: f64 = w4y * w4z;
+        let u4_23: f64 = t88 - dw4x;
+        let u4_31: f64 = t87 - dw4y;
+        let u4_32: f64 = dw4x + t88;
+        let t89: f64 = 0.0825 * t85;
+        let t90: f64 = a4x + t89;
+        let a5z: f64 = a4y - 0.0825 * u4_21;
+        let t91: f64 = a4z - 0.0825 * u4_31;
+        let t92: f64 = c5 * w4x;
+        let t93: f64 = s5 * w4z;
+        let w5x: f64 = t92 - t93;
+        let w5y: f64 = -s5 * w4x - c5 * w4z;
+        let a5x: f64 = c5 * t90 - s5 * t91;
+        let a5y: f64 = -s5 * t90 - c5 * t91;
+        let t94: f64 = qd[4] * w5y;
+        let t95: f64 = -qd[4] * w5x;
+        let w5z: f64 = qd[4] + w4y;
+        let dw5x: f64 = c5 * dw4x + s5 * dw3y + t94;
+        let dw5y: f64 = c5 * dw3y - s5 * dw4x + t95;
+        let t96: f64 = w5x * w5x;
+        let t97: f64 = w5y * w5y;
+        let t98: f64 = w5z * w5z;
+        let t99: f64 = w5x * w5y;
+        let u5_12: f64 = t99 - dw4y;
+        let t100: f64 = w5x * w5z;
+        let u5_13: f64 = dw5y + t100;
+        let u5_21: f64 = dw4y + t99;
+        let t101: f64 = w5y * w5z;
+        let u5_23: f64 = t101 - dw5x;
+        let u5_31: f64 = t100 - dw5y;
+        let u5_32: f64 = dw5x + t101;
+        let t102: f64 = t96 + t97;
+        let t103: f64 = a5x + 0.384 * u5_13;
+        let a6z: f64 = -(a5y + 0.384 * u5_23);
+        let t104: f64 = -0.384 * t102;
+        let t105: f64 = a5z + t104;
+        let t106: f64 = c6 * w5x;
+        let t107: f64 = s6 * w5z;
+        let w6x: f64 = t106 + t107;
+        let w6y: f64 = c6 * w5z - s6 * w5x;
+        let a6x: f64 = c6 * t103 + s6 * t105;
+        let a6y: f64 = c6 * t105 - s6 * t103;
+        let t108: f64 = qd[5] * w6y;
+        let t109: f64 = -qd[5] * w6x;
+        let w6z: f64 = qd[5] - w5y;
+        let dw6x: f64 = c6 * dw5x + s6 * dw4y + t108;
+        let dw6y: f64 = c6 * dw4y - s6 * dw5x + t109;
+        let t110: f64 = w6x * w6x;
+        let t111: f64 = w6y * w6y;
+        let t112: f64 = w6z * w6z;
+        let t113: f64 = t111 + t112;
+        let t114: f64 = w6x * w6y;
+        let u6_12: f64 = dw5y + t114;
+        let t115: f64 = w6x * w6z;
+        let u6_13: f64 = dw6y + t115;
+        let u6_21: f64 = t114 - dw5y;
+        let t116: f64 = w6y * w6z;
+        let u6_23: f64 = t116 - dw6x;
+        let u6_31: f64 = t115 - dw6y;
+        let u6_32: f64 = dw6x + t116;
+        let t117: f64 = -0.088 * t113;
+        let t118: f64 = a6x + t117;
+        let a7z: f64 = -(a6y + 0.088 * u6_21);
+        let t119: f64 = a6z + 0.088 * u6_31;
+        let t120: f64 = c7 * w6x;
+        let t121: f64 = s7 * w6z;
+        let w7x: f64 = t120 + t121;
+        let w7y: f64 = c7 * w6z - s7 * w6x;
+        let a7x: f64 = c7 * t118 + s7 * t119;
+        let a7y: f64 = c7 * t119 - s7 * t118;
+        let t122: f64 = qd[6] * w7y;
+        let t123: f64 = -qd[6] * w7x;
+        let w7z: f64 = qd[6] - w6y;
+        let dw7x: f64 = c7 * dw6x - s7 * dw5y + t122;
+        let dw7y: f64 = -s7 * dw6x - c7 * dw5y + t123;
+        let t124: f64 = w7x * w7x;
+        let t125: f64 = w7y * w7y;
+        let t126: f64 = w7z * w7z;
+        let t127: f64 = w7x * w7y;
+        let u7_12: f64 = dw6y + t127;
+        let t128: f64 = w7x * w7z;
+        let u7_13: f64 = dw7y + t128;
+        let u7_21: f64 = t127 - dw6y;
+        let t129: f64 = w7y * w7z;
+        let u7_23: f64 = t129 - dw7x;
+        let u7_31: f64 = t128 - dw7y;
+        let u7_32: f64 = dw7x + t129;
+        let t130: f64 = -0.010_517 * (t125 + t126);
+        let ac7x: f64 = a7x + t130 - 0.004_252 * u7_12 + 0.061_597 * u7_13;
+        let t131: f64 = 0.004_252 * (t124 + t126);
+        let ac7y: f64 = a7y + 0.010_517 * u7_21 + t131 + 0.061_597 * u7_23;
+        let t132: f64 = -0.061_597 * (t124 + t125);
+        let ac7z: f64 = a7z + 0.010_517 * u7_31 - 0.004_252 * u7_32 + t132;
+        let f7x: f64 = 0.735_522 * ac7x;
+        let f7y: f64 = 0.735_522 * ac7y;
+        let f7z: f64 = 0.735_522 * ac7z;
+        let idw7x: f64 = 0.012_516 * dw7x - 0.000_428 * dw7y + 0.001_196 * dw6y;
+        let idw7y: f64 = 0.010_027 * dw7y - 0.000_428 * dw7x + 0.000_741 * dw6y;
+        let idw7z: f64 = -0.001_196 * dw7x - 0.000_741 * dw7y - 0.004_815 * dw6y;
+        let t133: f64 = -0.000_428 * w7y;
+        let t134: f64 = -0.001_196 * w7z;
+        let iw7x: f64 = 0.012_516 * w7x + t133 + t134;
+        let t135: f64 = 0.000_428 * w7x;
+        let t136: f64 = -0.000_741 * w7z;
+        let iw7y: f64 = 0.010_027 * w7y - t135 + t136;
+        let iw7z: f64 = 0.004_815 * w7z - 0.001_196 * w7x - 0.000_741 * w7y;
+        let t137: f64 = w7y * iw7z;
+        let t138: f64 = t137 - w7z * iw7y;
+        let t139: f64 = w7z * iw7x - w7x * iw7z;
+        let t140: f64 = w7x * iw7y - w7y * iw7x;
+        let n7x: f64 = idw7x + t138 - 0.003_127_439_543_999_999_6 * ac7z
+            - 0.045_305_948_634 * ac7y;
+        let n7y: f64 = idw7y + t139 + 0.045_305_948_634 * ac7x
+            - 0.007_735_484_874 * ac7z;
+        let tau7: f64 = idw7z + t140 + 0.007_735_484_874 * ac7y
+            + 0.003_127_439_543_999_999_6 * ac7x;
+        let t141: f64 = s7 * f7x + c7 * f7y;
+        let t142: f64 = -0.060_149 * t113;
+        let ac6x: f64 = a6x + t142 - 0.014_117 * u6_12 - 0.010_517 * u6_13;
+        let t143: f64 = 0.014_117 * (t110 + t112);
+        let ac6y: f64 = a6y + 0.060_149 * u6_21 + t143 - 0.010_517 * u6_23;
+        let t144: f64 = 0.010_517 * (t110 + t111);
+        let ac6z: f64 = a6z + 0.060_149 * u6_31 - 0.014_117 * u6_32 + t144;
+        let idw6x: f64 = 0.001_964 * dw6x + 0.000_109 * dw6y + 0.001_158 * dw5y;
+        let idw6y: f64 = 0.000_109 * dw6x + 0.004_354 * dw6y - 0.000_341 * dw5y;
+        let idw6z: f64 = 0.000_341 * dw6y - 0.001_158 * dw6x - 0.005_433 * dw5y;
+        let t145: f64 = 0.000_109 * w6y;
+        let t146: f64 = -0.001_158 * w6z;
+        let iw6x: f64 = 0.001_964 * w6x + t145 + t146;
+        let t147: f64 = 0.000_109 * w6x;
+        let t148: f64 = 0.000_341 * w6z;
+        let iw6y: f64 = t147 + 0.004_354 * w6y + t148;
+        let iw6z: f64 = 0.000_341 * w6y - 0.001_158 * w6x + 0.005_433 * w6z;
+        let t149: f64 = w6y * iw6z;
+        let t150: f64 = t149 - w6z * iw6y;
+        let t151: f64 = w6z * iw6x - w6x * iw6z;
+        let t152: f64 = w6x * iw6y - w6y * iw6x;
+        let f6x: f64 = c7 * f7x - s7 * f7y + 1.666_555 * ac6x;
+        let f6y: f64 = 1.666_555 * ac6y - f7z;
+        let f6z: f64 = t141 + 1.666_555 * ac6z;
+        let n6x: f64 = c7 * n7x - s7 * n7y + idw6x + t150
+            + 0.017_527_158_935_000_002 * ac6y - 0.023_526_756_935 * ac6z;
+        let n6y: f64 = -tau7 - 0.088 * t141 + idw6y + t151
+            - 0.017_527_158_935_000_002 * ac6x - 0.100_241_616_695_000_01 * ac6z;
+        let tau6: f64 = s7 * n7x + c7 * n7y - 0.064_725_936 * ac7z + idw6z + t152
+            + 0.100_241_616_695_000_01 * ac6y + 0.023_526_756_935 * ac6x;
+        let t153: f64 = c6 * f6x - s6 * f6y;
+        let t154: f64 = 0.011_953 * (t97 + t98);
+        let ac5x: f64 = a5x + t154 + 0.041_065 * u5_12 + 0.345_563 * u5_13;
+        let t155: f64 = -0.041_065 * (t96 + t98);
+        let ac5y: f64 = a5y - 0.011_953 * u5_21 + t155 + 0.345_563 * u5_23;
+        let t156: f64 = -0.345_563 * t102;
+        let ac5z: f64 = a5z - 0.011_953 * u5_31 + 0.041_065 * u5_32 + t156;
+        let idw5x: f64 = 0.035_549 * dw5x - 0.002_117 * dw5y - 0.004_037 * dw4y;
+        let idw5y: f64 = 0.029_474 * dw5y - 0.002_117 * dw5x + 0.000_229 * dw4y;
+        let idw5z: f64 = 0.000_229 * dw5y - 0.004_037 * dw5x + 0.008_627 * dw4y;
+        let t157: f64 = -0.002_117 * w5y;
+        let t158: f64 = -0.004_037 * w5z;
+        let iw5x: f64 = 0.035_549 * w5x + t157 + t158;
+        let t159: f64 = 0.002_117 * w5x;
+        let t160: f64 = 0.000_229 * w5z;
+        let iw5y: f64 = 0.029_474 * w5y - t159 + t160;
+        let iw5z: f64 = 0.000_229 * w5y - 0.004_037 * w5x + 0.008_627 * w5z;
+        let t161: f64 = w5y * iw5z;
+        let t162: f64 = t161 - w5z * iw5y;
+        let t163: f64 = w5z * iw5x - w5x * iw5z;
+        let t164: f64 = w5x * iw5y - w5y * iw5x;
+        let f5x: f64 = t153 + 1.225_946 * ac5x;
+        let f5y: f64 = 1.225_946 * ac5y - f6z;
+        let f5z: f64 = s6 * f6x + c6 * f6y + 1.225_946 * ac5z;
+        let n5x: f64 = c6 * n6x - s6 * n6y + 0.384 * f6z + idw5x + t162
+            + 0.050_343_472_49 * ac5z - 0.423_641_577_598_000_03 * ac5y;
+        let n5y: f64 = 0.384 * t153 - tau6 + idw5y + t163
+            + 0.423_641_577_598_000_03 * ac5x + 0.014_653_732_538 * ac5z;
+        let tau5: f64 = s6 * n6x + c6 * n6y + idw5z + t164 - 0.014_653_732_538 * ac5y
+            - 0.050_343_472_49 * ac5x;
+        let t165: f64 = s5 * f5x + c5 * f5y;
+        let t166: f64 = 0.05317 * t85;
+        let ac4x: f64 = a4x + t166 + 0.104_419 * u4_12 + 0.027_454 * u4_13;
+        let t167: f64 = -0.104_419 * (t82 + t84);
+        let ac4y: f64 = a4y - 0.05317 * u4_21 + t167 + 0.027_454 * u4_23;
+        let t168: f64 = -0.027_454 * (t82 + t83);
+        let ac4z: f64 = a4z + 0.104_419 * u4_32 - 0.05317 * u4_31 + t168;
+        let idw4x: f64 = 0.025_853 * dw4x + 0.007_796 * dw4y + 0.001_332 * dw3y;
+        let idw4y: f64 = 0.007_796 * dw4x + 0.019_552 * dw4y - 0.008_641 * dw3y;
+        let idw4z: f64 = 0.008_641 * dw4y - 0.001_332 * dw4x - 0.028_323 * dw3y;
+        let t169: f64 = 0.007_796 * w4y;
+        let t170: f64 = -0.001_332 * w4z;
+        let iw4x: f64 = 0.025_853 * w4x + t169 + t170;
+        let t171: f64 = 0.007_796 * w4x;
+        let t172: f64 = 0.008_641 * w4z;
+        let iw4y: f64 = t171 + 0.019_552 * w4y + t172;
+        let iw4z: f64 = 0.008_641 * w4y - 0.001_332 * w4x + 0.028_323 * w4z;
+        let t173: f64 = w4y * iw4z;
+        let t174: f64 = t173 - w4z * iw4y;
+        let t175: f64 = w4z * iw4x - w4x * iw4z;
+        let t176: f64 = w4x * iw4y - w4y * iw4x;
+        let f4x: f64 = c5 * f5x - s5 * f5y + 3.587_895 * ac4x;
+        let f4y: f64 = f5z + 3.587_895 * ac4y;
+        let f4z: f64 = 3.587_895 * ac4z - t165;
+        let n4x: f64 = c5 * n5x - s5 * n5y + idw4x + t174 + 0.374_644_408_005 * ac4z
+            - 0.098_502_069_33 * ac4y;
+        let n4y: f64 = tau5 - 0.0825 * t165 + idw4y + t175 + 0.098_502_069_33 * ac4x
+            + 0.190_768_377_15 * ac4z;
+        let tau4: f64 = -(s5 * n5x + c5 * n5y) - 0.0825 * f5z + idw4z + t176
+            - 0.190_768_377_15 * ac4y - 0.374_644_408_005 * ac4x;
+        let t177: f64 = -0.027_518 * t69;
+        let ac3x: f64 = t177 - da3y_dq3 + 0.039_252 * u3_12 + 0.249_498 * u3_13;
+        let t178: f64 = -0.039_252 * (t66 + t68);
+        let ac3y: f64 = a3y + 0.027_518 * u3_21 + t178 + 0.249_498 * u3_23;
+        let t179: f64 = -0.249_498 * t73;
+        let ac3z: f64 = a3z + 0.027_518 * u3_31 + 0.039_252 * u3_32 + t179;
+        let idw3x: f64 = 0.037_242 * dw3x - 0.004_761 * dw3y + 0.011_396 * dw2y;
+        let idw3y: f64 = 0.036_155 * dw3y - 0.004_761 * dw3x + 0.012_805 * dw2y;
+        let idw3z: f64 = -0.011_396 * dw3x - 0.012_805 * dw3y - 0.01083 * dw2y;
+        let t180: f64 = -0.004_761 * w3y;
+        let t181: f64 = -0.011_396 * w3z;
+        let iw3x: f64 = 0.037_242 * w3x + t180 + t181;
+        let t182: f64 = 0.004_761 * w3x;
+        let t183: f64 = -0.012_805 * w3z;
+        let iw3y: f64 = 0.036_155 * w3y - t182 + t183;
+        let iw3z: f64 = 0.01083 * w3z - 0.011_396 * w3x - 0.012_805 * w3y;
+        let t184: f64 = w3y * iw3z;
+        let t185: f64 = t184 - w3z * iw3y;
+        let t186: f64 = w3z * iw3x - w3x * iw3z;
+        let t187: f64 = w3x * iw3y - w3y * iw3x;
+        let n3x: f64 = c4 * n4x - s4 * n4y + 0.316 * f4z + idw3x + t185
+            + 0.126_729_164_208 * ac3z - 0.805_530_240_792 * ac3y;
+        let n3y: f64 = 0.316 * (c4 * f4x - s4 * f4y) - 0.0825 * (s4 * f4x + c4 * f4y)
+            - tau4 + idw3y + t186 + 0.805_530_240_792 * ac3x - 0.088_844_724_872 * ac3z;
+        let tau3: f64 = s4 * n4x + c4 * n4y - 0.0825 * f4z + idw3z + t187
+            + 0.088_844_724_872 * ac3y - 0.126_729_164_208 * ac3x;
+        let t188: f64 = ddw2y_dqd2 * ddw2y_dqd2;
+        let t189: f64 = dddw2y_dq2_dqd2 * dddw2y_dq2_dqd2;
+        let t190: f64 = qd[1] * qd[1];
+        let u2_12: f64 = ddw2y_dqd2 * dddw2y_dq2_dqd2;
+        let t191: f64 = 0.003_141 * (t189 + t190);
+        let ac2x: f64 = t191 - da2y_dq2 - 0.02872 * u2_12;
+        let t192: f64 = 0.02872 * (t188 + t190);
+        let ac2y: f64 = t192 - a3z - 0.003_141 * u2_12;
+        let t193: f64 = -0.003_495 * (t188 + t189);
+        let ac2z: f64 = 0.006_282 * dw2y + 0.05744 * ddw2y_dq2 + t193;
+        let idw2x: f64 = -0.007_962 * ddw2y_dq2 - 0.003_925 * dw2y;
+        let idw2y: f64 = 0.003_925 * ddw2y_dq2 + 0.02811 * dw2y;
+        let idw2z: f64 = 0.000_704 * dw2y - 0.010_254 * ddw2y_dq2;
+        let t194: f64 = 0.003_925 * dddw2y_dq2_dqd2;
+        let t195: f64 = 0.010_254 * qd[1];
+        let iw2x: f64 = t194 - 0.007_962 * ddw2y_dqd2 + t195;
+        let t196: f64 = 0.003_925 * ddw2y_dqd2;
+        let t197: f64 = 0.000_704 * qd[1];
+        let iw2y: f64 = t196 - 0.02811 * dddw2y_dq2_dqd2 + t197;
+        let iw2z: f64 = 0.025_995 * qd[1] - 0.010_254 * ddw2y_dqd2
+            - 0.000_704 * dddw2y_dq2_dqd2;
+        let t198: f64 = dddw2y_dq2_dqd2 * iw2z;
+        let t199: f64 = -t198 - qd[1] * iw2y;
+        let t200: f64 = ddw2y_dqd2 * iw2z;
+        let t201: f64 = qd[1] * iw2x + t200;
+        let n2x: f64 = c3 * n3x - s3 * n3y + idw2x + t199
+            - 0.018_579_714_719_999_998 * ac2z - 0.002_261_006_369_999_999_7 * ac2y;
+        let n2y: f64 = idw2y + t201 + 0.002_261_006_369_999_999_7 * ac2x
+            + 0.002_031_994_566 * ac2z - tau3;
+        let tau2: f64 = s3 * n3x + c3 * n3y + idw2z + dddw2y_dq2_dqd2 * iw2x
+            - ddw2y_dqd2 * iw2y + 0.018_579_714_719_999_998 * ac2x
+            - 0.002_031_994_566 * ac2y;
         let inv_d1: f64 = 1.0 / m11;
         let l21: f64 = m12 * inv_d1;
         let l31: f64 = m13 * inv_d1;
@@ -8351,17 +8351,17 @@ pub fn forward_dynamics_derivatives(
         let diw3y_dq2: f64 = 0.036_155 * dw3y_dq2 - 0.004_761 * dw3x_dq2 + t240;
         let t241: f64 = -0.01083 * ddw2y_dqd2;
         let diw3z_dq2: f64 = -0.011_396 * dw3x_dq2 - 0.012_805 * dw3y_dq2 + t241;
-        let du2_12_dq2: f64 = t128 - t127;
-        let diw2x_dq2: f64 = -t135 - 0.007_962 * dddw2y_dq2_dqd2;
-        let diw2y_dq2: f64 = t133 + 0.02811 * ddw2y_dqd2;
+        let du2_12_dq2: f64 = t189 - t188;
+        let diw2x_dq2: f64 = -t196 - 0.007_962 * dddw2y_dq2_dqd2;
+        let diw2y_dq2: f64 = t194 + 0.02811 * ddw2y_dqd2;
         let t242: f64 = 0.010_254 * dddw2y_dq2_dqd2;
         let t243: f64 = 0.000_704 * ddw2y_dqd2;
         let diw2z_dq2: f64 = t243 - t242;
-        let dw3y_dq3: f64 = t1 - t2;
+        let dw3y_dq3: f64 = t62 - t63;
         let t244: f64 = w3y * dw3y_dq3;
-        let t245: f64 = t6 + w3x * dw3y_dq3;
+        let t245: f64 = t67 + w3x * dw3y_dq3;
         let t246: f64 = w3z * dw3y_dq3;
-        let t247: f64 = 2.0 * t9 + 2.0 * t244;
+        let t247: f64 = 2.0 * t70 + 2.0 * t244;
         let dw4x_dq3: f64 = c4 * w3y;
         let dw4y_dq3: f64 = -s4 * w3y;
         let t248: f64 = 2.0 * w4x * dw4x_dq3;
@@ -8422,11 +8422,11 @@ pub fn forward_dynamics_derivatives(
         let diw4z_dq3: f64 = 0.008_641 * dw4y_dq3 - 0.001_332 * dw4x_dq3
             - 0.028_323 * dw3y_dq3;
         let diw3x_dq3: f64 = 0.037_242 * w3y - 0.004_761 * dw3y_dq3;
-        let diw3y_dq3: f64 = t119 + 0.036_155 * dw3y_dq3;
+        let diw3y_dq3: f64 = t180 + 0.036_155 * dw3y_dq3;
         let diw3z_dq3: f64 = -0.011_396 * w3y - 0.012_805 * dw3y_dq3;
-        let dw4y_dq4: f64 = -t17 - t18;
+        let dw4y_dq4: f64 = -t78 - t79;
         let t275: f64 = w4y * dw4y_dq4;
-        let t276: f64 = t22 + w4x * dw4y_dq4;
+        let t276: f64 = t83 + w4x * dw4y_dq4;
         let t277: f64 = w4z * dw4y_dq4;
         let dw5x_dq4: f64 = c5 * w4y;
         let dw6z_dq4: f64 = s5 * w4y;
@@ -8473,13 +8473,13 @@ pub fn forward_dynamics_derivatives(
         let diw5z_dq4: f64 = 0.008_627 * dw4y_dq4 - 0.004_037 * dw5x_dq4
             - 0.000_229 * dw6z_dq4;
         let diw4x_dq4: f64 = 0.025_853 * w4y + 0.007_796 * dw4y_dq4;
-        let diw4y_dq4: f64 = t108 + 0.019_552 * dw4y_dq4;
+        let diw4y_dq4: f64 = t169 + 0.019_552 * dw4y_dq4;
         let diw4z_dq4: f64 = 0.008_641 * dw4y_dq4 - 0.001_332 * w4y;
-        let dw5y_dq5: f64 = t32 - t31;
+        let dw5y_dq5: f64 = t93 - t92;
         let t298: f64 = w5y * dw5y_dq5;
-        let t299: f64 = t36 + w5x * dw5y_dq5;
+        let t299: f64 = t97 + w5x * dw5y_dq5;
         let t300: f64 = w5z * dw5y_dq5;
-        let t301: f64 = 2.0 * t38 + 2.0 * t298;
+        let t301: f64 = 2.0 * t99 + 2.0 * t298;
         let t302: f64 = 0.384 * t301;
         let dw6x_dq5: f64 = c6 * w5y;
         let dw7z_dq5: f64 = s6 * w5y;
@@ -8511,11 +8511,11 @@ pub fn forward_dynamics_derivatives(
         let diw6z_dq5: f64 = -0.001_158 * dw6x_dq5 - 0.000_341 * dw7z_dq5
             - 0.005_433 * dw5y_dq5;
         let diw5x_dq5: f64 = 0.035_549 * w5y - 0.002_117 * dw5y_dq5;
-        let diw5y_dq5: f64 = t96 + 0.029_474 * dw5y_dq5;
+        let diw5y_dq5: f64 = t157 + 0.029_474 * dw5y_dq5;
         let diw5z_dq5: f64 = 0.000_229 * dw5y_dq5 - 0.004_037 * w5y;
-        let dw6y_dq6: f64 = -t45 - t46;
+        let dw6y_dq6: f64 = -t106 - t107;
         let t316: f64 = w6y * dw6y_dq6;
-        let t317: f64 = t50 + w6x * dw6y_dq6;
+        let t317: f64 = t111 + w6x * dw6y_dq6;
         let t318: f64 = w6z * dw6y_dq6;
         let dw7x_dq6: f64 = c7 * w6y;
         let dw7y_dq6: f64 = -s7 * w6y;
@@ -8532,14 +8532,14 @@ pub fn forward_dynamics_derivatives(
         let diw7z_dq6: f64 = -0.001_196 * dw7x_dq6 - 0.000_741 * dw7y_dq6
             - 0.004_815 * dw6y_dq6;
         let diw6x_dq6: f64 = 0.001_964 * w6y + 0.000_109 * dw6y_dq6;
-        let diw6y_dq6: f64 = t84 + 0.004_354 * dw6y_dq6;
+        let diw6y_dq6: f64 = t145 + 0.004_354 * dw6y_dq6;
         let diw6z_dq6: f64 = 0.000_341 * dw6y_dq6 - 0.001_158 * w6y;
-        let dw7y_dq7: f64 = -t59 - t60;
+        let dw7y_dq7: f64 = -t120 - t121;
         let t325: f64 = w7y * dw7y_dq7;
-        let t326: f64 = t64 + w7x * dw7y_dq7;
+        let t326: f64 = t125 + w7x * dw7y_dq7;
         let t327: f64 = w7z * dw7y_dq7;
         let diw7x_dq7: f64 = 0.012_516 * w7y - 0.000_428 * dw7y_dq7;
-        let diw7y_dq7: f64 = t72 + 0.010_027 * dw7y_dq7;
+        let diw7y_dq7: f64 = t133 + 0.010_027 * dw7y_dq7;
         let diw7z_dq7: f64 = -0.001_196 * w7y - 0.000_741 * dw7y_dq7;
         let dddw2y_dq2_dqd1: f64 = c2 * qd[1];
         let ddw2y_dqd1: f64 = s2 * qd[1];
@@ -8915,131 +8915,131 @@ pub fn forward_dynamics_derivatives(
             w3y,
             da3y_dq3,
             a3y,
-            t3,
-            t4,
+            t64,
+            t65,
             w3z,
-            t9,
-            t10,
-            t11,
-            t13,
-            t15,
-            w4x,
-            w4y,
-            t19,
-            t20,
-            w4z,
-            t25,
-            t26,
-            t27,
-            t28,
-            w5x,
-            w5y,
-            t33,
-            t34,
-            w5z,
-            t38,
-            t39,
-            t40,
-            t43,
-            w6x,
-            w6y,
-            t47,
-            t48,
-            w6z,
-            t53,
-            t54,
-            t55,
-            t56,
-            w7x,
-            w7y,
-            t61,
-            t62,
-            w7z,
-            t66,
-            t67,
-            t68,
-            t69,
             t70,
             t71,
             t72,
-            t73,
-            iw7x,
             t74,
-            t75,
-            iw7y,
-            iw7z,
             t76,
-            t77,
-            t78,
-            t79,
+            w4x,
+            w4y,
+            t80,
             t81,
-            t82,
-            t83,
-            t84,
-            t85,
-            iw6x,
+            w4z,
             t86,
             t87,
-            iw6y,
-            iw6z,
             t88,
             t89,
-            t90,
-            t91,
-            t93,
+            w5x,
+            w5y,
             t94,
             t95,
-            t96,
-            t97,
-            iw5x,
-            t98,
+            w5z,
             t99,
-            iw5y,
-            iw5z,
             t100,
             t101,
-            t102,
-            t103,
-            t105,
-            t106,
-            t107,
+            t104,
+            w6x,
+            w6y,
             t108,
             t109,
-            iw4x,
-            t110,
-            t111,
-            iw4y,
-            iw4z,
-            t112,
-            t113,
+            w6z,
             t114,
             t115,
             t116,
             t117,
-            t118,
-            t119,
-            t120,
-            iw3x,
-            t121,
+            w7x,
+            w7y,
             t122,
-            iw3y,
-            iw3z,
             t123,
-            t124,
-            t125,
-            t126,
-            u2_12,
+            w7z,
+            t127,
+            t128,
+            t129,
             t130,
             t131,
             t132,
+            t133,
             t134,
-            iw2x,
+            iw7x,
+            t135,
             t136,
-            iw2y,
+            iw7y,
+            iw7z,
             t137,
             t138,
             t139,
             t140,
+            t142,
+            t143,
+            t144,
+            t145,
+            t146,
+            iw6x,
+            t147,
+            t148,
+            iw6y,
+            iw6z,
+            t149,
+            t150,
+            t151,
+            t152,
+            t154,
+            t155,
+            t156,
+            t157,
+            t158,
+            iw5x,
+            t159,
+            t160,
+            iw5y,
+            iw5z,
+            t161,
+            t162,
+            t163,
+            t164,
+            t166,
+            t167,
+            t168,
+            t169,
+            t170,
+            iw4x,
+            t171,
+            t172,
+            iw4y,
+            iw4z,
+            t173,
+            t174,
+            t175,
+            t176,
+            t177,
+            t178,
+            t179,
+            t180,
+            t181,
+            iw3x,
+            t182,
+            t183,
+            iw3y,
+            iw3z,
+            t184,
+            t185,
+            t186,
+            t187,
+            u2_12,
+            t191,
+            t192,
+            t193,
+            t195,
+            iw2x,
+            t197,
+            iw2y,
+            t198,
+            t199,
+            t200,
+            t201,
             inv_d1,
             l21,
             l31,
@@ -9551,10 +9551,10 @@ pub fn forward_dynamics_derivatives(
         let dtau2_dqd2: f64 = s3 * t552 + c3 * t553 + diw2z_dq2 + t242 - t243;
         let t555: f64 = s2
             * (c3 * t552 - s3 * t553 + diw2x_dq2 - 0.025_995 * dddw2y_dq2_dqd2
-                - (t136 + iw2y) - 0.018_579_714_719_999_998 * t554
+                - (t197 + iw2y) - 0.018_579_714_719_999_998 * t554
                 - 0.000_129_872_205_892_799_97 * qd[1])
             + c2
-                * (diw2y_dq2 + t134 + iw2x + 0.025_995 * ddw2y_dqd2
+                * (diw2y_dq2 + t195 + iw2x + 0.025_995 * ddw2y_dqd2
                     + 0.000_014_203_642_016_339_998 * qd[1] + 0.002_031_994_566 * t554
                     - dtau3_dqd2);
         let t556: f64 = 0.165 * w3z;
@@ -9724,11 +9724,11 @@ pub fn forward_dynamics_derivatives(
             - 0.374_644_408_005 * t636;
         let dtau3_dqd3: f64 = s4 * t642 + c4 * t643 - 0.0825 * t641;
         let t644: f64 = 0.055_036 * w3x + 0.078_504 * w3y;
-        let t645: f64 = c4 * t642 - s4 * t643 + 0.316 * t641 + t121 - (t122 + iw3y)
+        let t645: f64 = c4 * t642 - s4 * t643 + 0.316 * t641 + t182 - (t183 + iw3y)
             + 0.048_072 * w3y + 0.126_729_164_208 * t644
             + 0.063_237_346_023_135_17 * w3z;
         let t646: f64 = 0.316 * (c4 * t639 - s4 * t640)
-            - 0.0825 * (s4 * t639 + c4 * t640) - dtau4_dqd3 + t119 + t120 + iw3x
+            - 0.0825 * (s4 * t639 + c4 * t640) - dtau4_dqd3 + t180 + t181 + iw3x
             - 0.046_985 * w3x - 0.044_333_162_332_228_51 * w3z
             - 0.088_844_724_872 * t644;
         let dtau2_dqd3: f64 = s3 * t645 + c3 * t646;
@@ -9857,9 +9857,9 @@ pub fn forward_dynamics_derivatives(
         let t716: f64 = c5 * t709 - s5 * t710 + 0.381_536_754_3 * w4z;
         let t717: f64 = t711 - 0.749_288_816_01 * w4z;
         let t718: f64 = 3.587_895 * t715 - t714;
-        let t719: f64 = c5 * t712 - s5 * t713 + 0.054_176 * w4y - (t111 + iw4y) - t110
+        let t719: f64 = c5 * t712 - s5 * t713 + 0.054_176 * w4y - (t172 + iw4y) - t171
             + 0.374_644_408_005 * t715 + 0.020_570_975_154_738_54 * w4z;
-        let t720: f64 = dtau5_dqd4 - 0.0825 * t714 + t108 + t109 + iw4x - 0.047_875 * w4x
+        let t720: f64 = dtau5_dqd4 - 0.0825 * t714 + t169 + t170 + iw4x - 0.047_875 * w4x
             + 0.010_474_710_052_552_2 * w4z + 0.190_768_377_15 * t715;
         let t721: f64 = c4 * t719 - s4 * t720 + 0.316 * t718;
         let t722: f64 = 0.316 * (c4 * t716 - s4 * t717)
@@ -9938,10 +9938,10 @@ pub fn forward_dynamics_derivatives(
         let t762: f64 = t760 + 0.029_307_465_076 * w5z;
         let t763: f64 = -t757 - 0.100_686_944_98 * w5z;
         let t764: f64 = s6 * t755 + c6 * t756 + 1.225_946 * t761;
-        let t765: f64 = c6 * t758 - s6 * t759 + 0.384 * t757 + t98 - (t99 + iw5y)
+        let t765: f64 = c6 * t758 - s6 * t759 + 0.384 * t757 + t159 - (t160 + iw5y)
             + 0.044_175_999_999_999_99 * w5y + 0.050_343_472_49 * t761
             + 0.034_793_682_768_123_74 * w5z;
-        let t766: f64 = 0.384 * t760 - dtau6_dqd5 + t96 + t97 + iw5x
+        let t766: f64 = 0.384 * t760 - dtau6_dqd5 + t157 + t158 + iw5x
             - 0.038_100_999_999_999_996 * w5x + 0.010_127_575_554_057_789 * w5z
             + 0.014_653_732_538 * t761;
         let t767: f64 = c5 * t762 - s5 * t763;
@@ -9993,9 +9993,9 @@ pub fn forward_dynamics_derivatives(
         let t794: f64 = 0.047_053_513_87 * w6z - 0.735_522 * t786;
         let t795: f64 = t791 + 1.666_555 * t792;
         let t796: f64 = c7 * t789 - s7 * t790 + 0.007_397_000_000_000_001 * w6y
-            - (t87 + iw6y) - t86 + 0.000_494_861_805_370_79 * w6z
+            - (t148 + iw6y) - t147 + 0.000_494_861_805_370_79 * w6z
             - 0.023_526_756_935 * t792;
-        let t797: f64 = -dtau7_dqd6 - 0.088 * t791 + t84 + t85 + iw6x - 0.009_787 * w6x
+        let t797: f64 = -dtau7_dqd6 - 0.088 * t791 + t145 + t146 + iw6x - 0.009_787 * w6x
             + 0.002_108_482_165_562_63 * w6z - 0.100_241_616_695_000_01 * t792;
         let t798: f64 = c6 * t793 - s6 * t794;
         let t799: f64 = s6 * t793 + c6 * t794;
@@ -10018,9 +10018,9 @@ pub fn forward_dynamics_derivatives(
         let t811: f64 = 0.015_470_969_748 * w7z;
         let t812: f64 = 0.006_254_879_087_999_999 * w7z;
         let t813: f64 = 0.735_522 * t810;
-        let t814: f64 = t74 - (t75 + iw7y) + 0.017_331 * w7y
+        let t814: f64 = t135 - (t136 + iw7y) + 0.017_331 * w7y
             - 0.003_127_439_543_999_999_6 * t810 - 0.000_385_281_787_183_535_9 * w7z;
-        let t815: f64 = t72 + t73 + iw7x - 0.014_842 * w7x
+        let t815: f64 = t133 + t134 + iw7x - 0.014_842 * w7x
             - 0.000_952_965_323_567_556 * w7z - 0.007_735_484_874 * t810;
         let t816: f64 = -c7 * t811 - s7 * t812;
         let t817: f64 = c7 * t812 - s7 * t811;
@@ -10050,15 +10050,15 @@ pub fn forward_dynamics_derivatives(
         let t835: f64 = c3 * t833;
         let t836: f64 = s3 * qdd2;
         let t837: f64 = c3 * qdd2 - s3 * t833;
-        let t838: f64 = t3 + t835 + t836;
-        let t839: f64 = t4 + t837;
+        let t838: f64 = t64 + t835 + t836;
+        let t839: f64 = t65 + t837;
         let t840: f64 = qdd3 - t834;
-        let t841: f64 = t10 + t839;
-        let t842: f64 = t9 + t840;
-        let t843: f64 = t11 - t838;
-        let t844: f64 = t10 - t839;
-        let t845: f64 = t13 - da3y_dq3 + 0.316 * t841;
-        let t846: f64 = a3z + t15 + 0.0825 * t844;
+        let t841: f64 = t71 + t839;
+        let t842: f64 = t70 + t840;
+        let t843: f64 = t72 - t838;
+        let t844: f64 = t71 - t839;
+        let t845: f64 = t74 - da3y_dq3 + 0.316 * t841;
+        let t846: f64 = a3z + t76 + 0.0825 * t844;
         let t847: f64 = -(a3y + 0.0825 * t842 + 0.316 * t843);
         let t848: f64 = c4 * t838;
         let t849: f64 = s4 * t840;
@@ -10067,12 +10067,12 @@ pub fn forward_dynamics_derivatives(
         let t852: f64 = s4 * t846;
         let t853: f64 = t851 + t852;
         let t854: f64 = c4 * t846 - s4 * t845;
-        let t855: f64 = t19 + t848 + t849;
-        let t856: f64 = t20 + t850;
+        let t855: f64 = t80 + t848 + t849;
+        let t856: f64 = t81 + t850;
         let t857: f64 = qdd4 - t839;
-        let t858: f64 = t25 + t857;
-        let t859: f64 = t26 - t856;
-        let t860: f64 = t28 + t853;
+        let t858: f64 = t86 + t857;
+        let t859: f64 = t87 - t856;
+        let t860: f64 = t89 + t853;
         let t861: f64 = t854 - 0.0825 * t858;
         let t862: f64 = t847 - 0.0825 * t859;
         let t863: f64 = c5 * t855;
@@ -10082,13 +10082,13 @@ pub fn forward_dynamics_derivatives(
         let t867: f64 = s5 * t862;
         let t868: f64 = t866 - t867;
         let t869: f64 = -s5 * t860 - c5 * t862;
-        let t870: f64 = t33 + t863 - t864;
-        let t871: f64 = t34 + t865;
+        let t870: f64 = t94 + t863 - t864;
+        let t871: f64 = t95 + t865;
         let dw5z: f64 = qdd5 + t856;
-        let t872: f64 = t39 + t871;
-        let t873: f64 = t40 - t870;
+        let t872: f64 = t100 + t871;
+        let t873: f64 = t101 - t870;
         let t874: f64 = t868 + 0.384 * t872;
-        let t875: f64 = t43 + t861;
+        let t875: f64 = t104 + t861;
         let t876: f64 = -(t869 + 0.384 * t873);
         let t877: f64 = c6 * t870;
         let t878: f64 = s6 * dw5z;
@@ -10097,12 +10097,12 @@ pub fn forward_dynamics_derivatives(
         let t881: f64 = s6 * t875;
         let t882: f64 = t880 + t881;
         let t883: f64 = c6 * t875 - s6 * t874;
-        let t884: f64 = t47 + t877 + t878;
-        let t885: f64 = t48 + t879;
+        let t884: f64 = t108 + t877 + t878;
+        let t885: f64 = t109 + t879;
         let t886: f64 = qdd6 - t871;
-        let t887: f64 = t53 + t886;
-        let t888: f64 = t54 - t885;
-        let t889: f64 = t56 + t882;
+        let t887: f64 = t114 + t886;
+        let t888: f64 = t115 - t885;
+        let t889: f64 = t117 + t882;
         let t890: f64 = t876 + 0.088 * t888;
         let t891: f64 = c7 * t884;
         let t892: f64 = s7 * t886;
@@ -10110,21 +10110,22 @@ pub fn forward_dynamics_derivatives(
         let t894: f64 = c7 * t889;
         let t895: f64 = s7 * t890;
         let t896: f64 = c7 * t890 - s7 * t889;
-        let t897: f64 = t61 + t891 + t892;
-        let t898: f64 = t62 + t893;
+        let t897: f64 = t122 + t891 + t892;
+        let t898: f64 = t123 + t893;
         let t899: f64 = qdd7 - t885;
-        let t900: f64 = t69 + t894 + t895 - 0.004_252 * (t66 - t899)
-            + 0.061_597 * (t67 + t898);
-        let t901: f64 = t70 + t896 + 0.010_517 * (t66 + t899) + 0.061_597 * (t68 - t897);
-        let t902: f64 = t71 - (t883 + 0.088 * t887) + 0.010_517 * (t67 - t898)
-            - 0.004_252 * (t68 + t897);
+        let t900: f64 = t130 + t894 + t895 - 0.004_252 * (t127 - t899)
+            + 0.061_597 * (t128 + t898);
+        let t901: f64 = t131 + t896 + 0.010_517 * (t127 + t899)
+            + 0.061_597 * (t129 - t897);
+        let t902: f64 = t132 - (t883 + 0.088 * t887) + 0.010_517 * (t128 - t898)
+            - 0.004_252 * (t129 + t897);
         let t903: f64 = 0.735_522 * t900;
         let t904: f64 = 0.735_522 * t901;
-        let t905: f64 = t77 + 0.012_516 * t897 - 0.000_428 * t898 - 0.001_196 * t899
+        let t905: f64 = t138 + 0.012_516 * t897 - 0.000_428 * t898 - 0.001_196 * t899
             - 0.003_127_439_543_999_999_6 * t902 - 0.045_305_948_634 * t901;
-        let t906: f64 = t78 + 0.010_027 * t898 - 0.000_428 * t897 - 0.000_741 * t899
+        let t906: f64 = t139 + 0.010_027 * t898 - 0.000_428 * t897 - 0.000_741 * t899
             + 0.045_305_948_634 * t900 - 0.007_735_484_874 * t902;
-        let n7z: f64 = t79 + 0.004_815 * t899 - 0.001_196 * t897 - 0.000_741 * t898
+        let n7z: f64 = t140 + 0.004_815 * t899 - 0.001_196 * t897 - 0.000_741 * t898
             + 0.007_735_484_874 * t901 + 0.003_127_439_543_999_999_6 * t900;
         let t907: f64 = c7 * t903;
         let t908: f64 = -s7 * t904;
@@ -10135,19 +10136,20 @@ pub fn forward_dynamics_derivatives(
         let t913: f64 = -s7 * t906;
         let t914: f64 = s7 * t905;
         let t915: f64 = c7 * t906;
-        let t916: f64 = t81 + t882 - 0.014_117 * (t53 - t886) - 0.010_517 * (t54 + t885);
-        let t917: f64 = t82 + t883 + 0.060_149 * t887 - 0.010_517 * (t55 - t884);
-        let t918: f64 = t83 + t876 + 0.060_149 * t888 - 0.014_117 * (t55 + t884);
+        let t916: f64 = t142 + t882 - 0.014_117 * (t114 - t886)
+            - 0.010_517 * (t115 + t885);
+        let t917: f64 = t143 + t883 + 0.060_149 * t887 - 0.010_517 * (t116 - t884);
+        let t918: f64 = t144 + t876 + 0.060_149 * t888 - 0.014_117 * (t116 + t884);
         let t919: f64 = t907 + t908 + 1.666_555 * t916;
         let t920: f64 = 1.666_555 * t917 - 0.735_522 * t902;
         let t921: f64 = t911 + 1.666_555 * t918;
-        let t922: f64 = t912 + t913 + t89 + 0.001_964 * t884 + 0.000_109 * t885
+        let t922: f64 = t912 + t913 + t150 + 0.001_964 * t884 + 0.000_109 * t885
             - 0.001_158 * t886 + 0.017_527_158_935_000_002 * t917
             - 0.023_526_756_935 * t918;
-        let t923: f64 = -n7z - 0.088 * t911 + t90 + 0.000_109 * t884 + 0.004_354 * t885
+        let t923: f64 = -n7z - 0.088 * t911 + t151 + 0.000_109 * t884 + 0.004_354 * t885
             + 0.000_341 * t886 - 0.017_527_158_935_000_002 * t916
             - 0.100_241_616_695_000_01 * t918;
-        let n6z: f64 = t914 + t915 - 0.064_725_936 * t902 + t91 + 0.000_341 * t885
+        let n6z: f64 = t914 + t915 - 0.064_725_936 * t902 + t152 + 0.000_341 * t885
             - 0.001_158 * t884 + 0.005_433 * t886 + 0.100_241_616_695_000_01 * t917
             + 0.023_526_756_935 * t916;
         let t924: f64 = c6 * t919;
@@ -10159,19 +10161,20 @@ pub fn forward_dynamics_derivatives(
         let t930: f64 = -s6 * t923;
         let t931: f64 = s6 * t922;
         let t932: f64 = c6 * t923;
-        let t933: f64 = t93 + t868 + 0.041_065 * (t38 - dw5z) + 0.345_563 * t872;
-        let t934: f64 = t94 + t869 - 0.011_953 * (t38 + dw5z) + 0.345_563 * t873;
-        let t935: f64 = t95 + t861 - 0.011_953 * (t39 - t871) + 0.041_065 * (t40 + t870);
+        let t933: f64 = t154 + t868 + 0.041_065 * (t99 - dw5z) + 0.345_563 * t872;
+        let t934: f64 = t155 + t869 - 0.011_953 * (t99 + dw5z) + 0.345_563 * t873;
+        let t935: f64 = t156 + t861 - 0.011_953 * (t100 - t871)
+            + 0.041_065 * (t101 + t870);
         let t936: f64 = t926 + 1.225_946 * t933;
         let t937: f64 = 1.225_946 * t934 - t921;
         let t938: f64 = t927 + t928 + 1.225_946 * t935;
-        let t939: f64 = t929 + t930 + 0.384 * t921 + t101 + 0.035_549 * t870
+        let t939: f64 = t929 + t930 + 0.384 * t921 + t162 + 0.035_549 * t870
             - 0.002_117 * t871 - 0.004_037 * dw5z + 0.050_343_472_49 * t935
             - 0.423_641_577_598_000_03 * t934;
-        let t940: f64 = 0.384 * t926 - n6z + t102 + 0.029_474 * t871 - 0.002_117 * t870
+        let t940: f64 = 0.384 * t926 - n6z + t163 + 0.029_474 * t871 - 0.002_117 * t870
             + 0.000_229 * dw5z + 0.423_641_577_598_000_03 * t933
             + 0.014_653_732_538 * t935;
-        let n5z: f64 = t931 + t932 + t103 + 0.000_229 * t871 - 0.004_037 * t870
+        let n5z: f64 = t931 + t932 + t164 + 0.000_229 * t871 - 0.004_037 * t870
             + 0.008_627 * dw5z - 0.014_653_732_538 * t934 - 0.050_343_472_49 * t933;
         let t941: f64 = c5 * t936;
         let t942: f64 = -s5 * t937;
@@ -10182,18 +10185,18 @@ pub fn forward_dynamics_derivatives(
         let t947: f64 = -s5 * t940;
         let t948: f64 = s5 * t939;
         let t949: f64 = c5 * t940;
-        let t950: f64 = t105 + t853 + 0.104_419 * (t25 - t857)
-            + 0.027_454 * (t26 + t856);
-        let t951: f64 = t106 + t854 - 0.05317 * t858 + 0.027_454 * (t27 - t855);
-        let t952: f64 = t107 + t847 - 0.05317 * t859 + 0.104_419 * (t27 + t855);
+        let t950: f64 = t166 + t853 + 0.104_419 * (t86 - t857)
+            + 0.027_454 * (t87 + t856);
+        let t951: f64 = t167 + t854 - 0.05317 * t858 + 0.027_454 * (t88 - t855);
+        let t952: f64 = t168 + t847 - 0.05317 * t859 + 0.104_419 * (t88 + t855);
         let t953: f64 = t941 + t942 + 3.587_895 * t950;
         let t954: f64 = t938 + 3.587_895 * t951;
         let t955: f64 = 3.587_895 * t952 - t945;
-        let t956: f64 = t946 + t947 + t113 + 0.025_853 * t855 + 0.007_796 * t856
+        let t956: f64 = t946 + t947 + t174 + 0.025_853 * t855 + 0.007_796 * t856
             - 0.001_332 * t857 + 0.374_644_408_005 * t952 - 0.098_502_069_33 * t951;
-        let t957: f64 = n5z - 0.0825 * t945 + t114 + 0.007_796 * t855 + 0.019_552 * t856
+        let t957: f64 = n5z - 0.0825 * t945 + t175 + 0.007_796 * t855 + 0.019_552 * t856
             + 0.008_641 * t857 + 0.098_502_069_33 * t950 + 0.190_768_377_15 * t952;
-        let n4z: f64 = -(t948 + t949) - 0.0825 * t938 + t115 + 0.008_641 * t856
+        let n4z: f64 = -(t948 + t949) - 0.0825 * t938 + t176 + 0.008_641 * t856
             - 0.001_332 * t855 + 0.028_323 * t857 - 0.190_768_377_15 * t951
             - 0.374_644_408_005 * t950;
         let t958: f64 = c4 * t953;
@@ -10204,16 +10207,16 @@ pub fn forward_dynamics_derivatives(
         let t963: f64 = -s4 * t957;
         let t964: f64 = s4 * t956;
         let t965: f64 = c4 * t957;
-        let t966: f64 = t116 - da3y_dq3 + 0.039_252 * (t9 - t840) + 0.249_498 * t841;
-        let t967: f64 = a3y + t117 + 0.027_518 * t842 + 0.249_498 * t843;
-        let t968: f64 = a3z + t118 + 0.027_518 * t844 + 0.039_252 * (t11 + t838);
-        let t969: f64 = t962 + t963 + 0.316 * t955 + t124 + 0.037_242 * t838
+        let t966: f64 = t177 - da3y_dq3 + 0.039_252 * (t70 - t840) + 0.249_498 * t841;
+        let t967: f64 = a3y + t178 + 0.027_518 * t842 + 0.249_498 * t843;
+        let t968: f64 = a3z + t179 + 0.027_518 * t844 + 0.039_252 * (t72 + t838);
+        let t969: f64 = t962 + t963 + 0.316 * t955 + t185 + 0.037_242 * t838
             - 0.004_761 * t839 - 0.011_396 * t840 + 0.126_729_164_208 * t968
             - 0.805_530_240_792 * t967;
-        let t970: f64 = 0.316 * (t958 + t959) - 0.0825 * (t960 + t961) - n4z + t125
+        let t970: f64 = 0.316 * (t958 + t959) - 0.0825 * (t960 + t961) - n4z + t186
             + 0.036_155 * t839 - 0.004_761 * t838 - 0.012_805 * t840
             + 0.805_530_240_792 * t966 - 0.088_844_724_872 * t968;
-        let n3z: f64 = t964 + t965 - 0.0825 * t955 + t126 + 0.01083 * t840
+        let n3z: f64 = t964 + t965 - 0.0825 * t955 + t187 + 0.01083 * t840
             - 0.011_396 * t838 - 0.012_805 * t839 + 0.088_844_724_872 * t967
             - 0.126_729_164_208 * t966;
         let t971: f64 = c3 * t969;
@@ -10221,7 +10224,7 @@ pub fn forward_dynamics_derivatives(
         let u2_13: f64 = t834 - dw2y;
         let u2_21: f64 = u2_12 + qdd2;
         let u2_23: f64 = -ddw2y_dq2 - t833;
-        let t973: f64 = t132 - 0.003_141 * (-dw2y - t834) - 0.02872 * (t833 - ddw2y_dq2);
+        let t973: f64 = t193 - 0.003_141 * (-dw2y - t834) - 0.02872 * (t833 - ddw2y_dq2);
         let t974: f64 = -0.003_925 * t834;
         let t975: f64 = ddw2y_dq2 + t832;
         let t976: f64 = qd[2] * dw3y_dq2 + c3 * t834;
@@ -10377,29 +10380,29 @@ pub fn forward_dynamics_derivatives(
             + 0.010_254 * t834 + 0.000_704 * t975 + 0.018_579_714_719_999_998 * t1051
             - 0.002_031_994_566 * t1052;
         let t1054: f64 = c2
-            * (t971 + t972 + t138 + 0.007_962 * t833 + t974 + 0.010_254 * qdd2
+            * (t971 + t972 + t199 + 0.007_962 * t833 + t974 + 0.010_254 * qdd2
                 - 0.018_579_714_719_999_998 * t973
                 - 0.002_261_006_369_999_999_7
-                    * (t131 - a3z - 0.003_141 * u2_21 + 0.003_495 * u2_23))
+                    * (t192 - a3z - 0.003_141 * u2_21 + 0.003_495 * u2_23))
             + s2
-                * (c3 * t1049 - s3 * t1050 - (dddw2y_dq2_dqd2 * diw2z_dq2 - t139)
+                * (c3 * t1049 - s3 * t1050 - (dddw2y_dq2_dqd2 * diw2z_dq2 - t200)
                     - qd[1] * diw2y_dq2 + 0.007_962 * t834 - 0.003_925 * t975
                     - 0.018_579_714_719_999_998 * t1053
                     - 0.002_261_006_369_999_999_7 * t1052)
             + c2
-                * (qd[1] * diw2x_dq2 + t137 + ddw2y_dqd2 * diw2z_dq2 + t974
+                * (qd[1] * diw2x_dq2 + t198 + ddw2y_dqd2 * diw2z_dq2 + t974
                     + 0.02811 * t975 + 0.002_261_006_369_999_999_7 * t1051
                     + 0.002_031_994_566 * t1053 - dtau3_dq2)
             - s2
-                * (t140 + 0.02811 * t834 - 0.003_925 * t833 + 0.000_704 * qdd2
+                * (t201 + 0.02811 * t834 - 0.003_925 * t833 + 0.000_704 * qdd2
                     + 0.002_261_006_369_999_999_7
-                        * (t130 - da2y_dq2 - 0.02872 * (u2_12 - qdd2)
+                        * (t191 - da2y_dq2 - 0.02872 * (u2_12 - qdd2)
                             + 0.003_495 * u2_13) + 0.002_031_994_566 * t973 - n3z);
         let t1055: f64 = qd[2] * dw3y_dq3 + t837;
-        let t1056: f64 = -t835 - t836 - t3;
-        let t1057: f64 = t11 + t1056;
+        let t1056: f64 = -t835 - t836 - t64;
+        let t1057: f64 = t72 + t1056;
         let t1058: f64 = t246 - t1055;
-        let t1059: f64 = t11 - t1056;
+        let t1059: f64 = t72 - t1056;
         let t1060: f64 = a3y - 0.165 * t244 + 0.316 * t1057;
         let t1061: f64 = 0.0825 * t1059 - 0.316 * t247;
         let t1062: f64 = -(da3y_dq3 + 0.0825 * t245 + 0.316 * t1058);
@@ -10517,7 +10520,7 @@ pub fn forward_dynamics_derivatives(
             + 0.008_641 * ddw5z_dq3 - 0.001_332 * t1065 - 0.028_323 * t1056
             - 0.190_768_377_15 * t1117 - 0.374_644_408_005 * t1116;
         let t1124: f64 = a3y - 0.055_036 * t244 + 0.039_252 * t245 + 0.249_498 * t1057;
-        let t1125: f64 = da3y_dq3 - 0.078_504 * t9 + 0.027_518 * t245
+        let t1125: f64 = da3y_dq3 - 0.078_504 * t70 + 0.027_518 * t245
             + 0.249_498 * t1058;
         let t1126: f64 = 0.027_518 * t1059 - 0.249_498 * t247
             + 0.039_252 * (t246 + t1055);
@@ -10526,7 +10529,7 @@ pub fn forward_dynamics_derivatives(
             + 0.126_729_164_208 * t1126 - 0.805_530_240_792 * t1125;
         let t1128: f64 = 0.316 * (c4 * t1119 - s4 * t1120)
             - 0.0825 * (s4 * t1119 + c4 * t1120) - dtau4_dq3 + w3z * diw3x_dq3
-            - (t123 + w3x * diw3z_dq3) + 0.036_155 * t1056 - 0.004_761 * t1055
+            - (t184 + w3x * diw3z_dq3) + 0.036_155 * t1056 - 0.004_761 * t1055
             + 0.805_530_240_792 * t1124 - 0.088_844_724_872 * t1126;
         let dtau3_dq3: f64 = s4 * t1122 + c4 * t1123 - 0.0825 * t1121 + w3y * iw3y
             + w3x * diw3y_dq3 - (iw3x * dw3y_dq3 + w3y * diw3x_dq3) - 0.011_396 * t1055
@@ -10536,8 +10539,8 @@ pub fn forward_dynamics_derivatives(
             - c2 * dtau3_dq3;
         let t1130: f64 = -t851 - t852;
         let t1131: f64 = qd[3] * dw4y_dq4 + t850;
-        let ddw5z_dq4: f64 = -t848 - t849 - t19;
-        let t1132: f64 = t27 - ddw5z_dq4;
+        let ddw5z_dq4: f64 = -t848 - t849 - t80;
+        let t1132: f64 = t88 - ddw5z_dq4;
         let t1133: f64 = 0.165 * t275 + t854;
         let t1134: f64 = t1130 - 0.0825 * t276;
         let t1135: f64 = 0.0825 * t1132;
@@ -10625,11 +10628,11 @@ pub fn forward_dynamics_derivatives(
             - 0.050_343_472_49 * t1172;
         let t1180: f64 = s5 * t1175 + c5 * t1176;
         let t1181: f64 = 0.10634 * t275 + 0.104_419 * t276 + t854
-            + 0.027_454 * (t27 + ddw5z_dq4);
-        let t1182: f64 = t1130 - 0.208_838 * t25 - 0.05317 * t276
+            + 0.027_454 * (t88 + ddw5z_dq4);
+        let t1182: f64 = t1130 - 0.208_838 * t86 - 0.05317 * t276
             + 0.027_454 * (t277 - t1131);
         let t1183: f64 = 0.104_419 * (t277 + t1131)
-            - 0.027_454 * (2.0 * t25 + 2.0 * t275) - 0.05317 * t1132;
+            - 0.027_454 * (2.0 * t86 + 2.0 * t275) - 0.05317 * t1132;
         let t1184: f64 = c5 * t1175 - s5 * t1176 + 3.587_895 * t1181;
         let t1185: f64 = t1177 + 3.587_895 * t1182;
         let t1186: f64 = 3.587_895 * t1183 - t1180;
@@ -10637,7 +10640,7 @@ pub fn forward_dynamics_derivatives(
             - w4z * diw4y_dq4 + 0.025_853 * t1131 + 0.007_796 * ddw5z_dq4
             + 0.374_644_408_005 * t1183 - 0.098_502_069_33 * t1182;
         let t1188: f64 = dtau5_dq4 - 0.0825 * t1180 + w4z * diw4x_dq4
-            - (t112 + w4x * diw4z_dq4) + 0.007_796 * t1131 + 0.019_552 * ddw5z_dq4
+            - (t173 + w4x * diw4z_dq4) + 0.007_796 * t1131 + 0.019_552 * ddw5z_dq4
             + 0.098_502_069_33 * t1181 + 0.190_768_377_15 * t1183;
         let dtau4_dq4: f64 = -(s5 * t1178 + c5 * t1179) - 0.0825 * t1177 + w4y * iw4y
             + w4x * diw4y_dq4 - (iw4x * dw4y_dq4 + w4y * diw4x_dq4)
@@ -10651,8 +10654,8 @@ pub fn forward_dynamics_derivatives(
         let t1191: f64 = s2 * (c3 * t1189 - s3 * t1190) - c2 * dtau3_dq4;
         let t1192: f64 = t867 - t866;
         let t1193: f64 = qd[4] * dw5y_dq5 + t865;
-        let t1194: f64 = t864 - t863 - t33;
-        let t1195: f64 = t40 + t1194;
+        let t1194: f64 = t864 - t863 - t94;
+        let t1195: f64 = t101 + t1194;
         let t1196: f64 = t300 - t1193;
         let t1197: f64 = t869 + 0.384 * t1195;
         let t1198: f64 = -(t1192 + 0.384 * t1196);
@@ -10709,9 +10712,9 @@ pub fn forward_dynamics_derivatives(
             + 0.100_241_616_695_000_01 * t1218 + 0.023_526_756_935 * t1217;
         let t1225: f64 = c6 * t1220 - s6 * t1221;
         let t1226: f64 = 0.023_906 * t298 + 0.041_065 * t299 + t869 + 0.345_563 * t1195;
-        let t1227: f64 = t1192 - 0.08213 * t38 - 0.011_953 * t299 + 0.345_563 * t1196;
+        let t1227: f64 = t1192 - 0.08213 * t99 - 0.011_953 * t299 + 0.345_563 * t1196;
         let t1228: f64 = 0.041_065 * (t300 + t1193) - 0.345_563 * t301
-            - 0.011_953 * (t40 - t1194);
+            - 0.011_953 * (t101 - t1194);
         let t1229: f64 = t1225 + 1.225_946 * t1226;
         let t1230: f64 = 1.225_946 * t1227 - t1222;
         let t1231: f64 = s6 * t1220 + c6 * t1221 + 1.225_946 * t1228;
@@ -10719,7 +10722,7 @@ pub fn forward_dynamics_derivatives(
             + w5y * diw5z_dq5 - w5z * diw5y_dq5 + 0.035_549 * t1193 - 0.002_117 * t1194
             + 0.050_343_472_49 * t1228 - 0.423_641_577_598_000_03 * t1227;
         let t1233: f64 = 0.384 * t1225 - dtau6_dq5 + w5z * diw5x_dq5
-            - (t100 + w5x * diw5z_dq5) + 0.029_474 * t1194 - 0.002_117 * t1193
+            - (t161 + w5x * diw5z_dq5) + 0.029_474 * t1194 - 0.002_117 * t1193
             + 0.423_641_577_598_000_03 * t1226 + 0.014_653_732_538 * t1228;
         let dtau5_dq5: f64 = s6 * t1223 + c6 * t1224 + w5y * iw5y + w5x * diw5y_dq5
             - (iw5x * dw5y_dq5 + w5y * diw5x_dq5) + 0.000_229 * t1194 - 0.004_037 * t1193
@@ -10738,8 +10741,8 @@ pub fn forward_dynamics_derivatives(
         let t1241: f64 = s2 * (c3 * t1239 - s3 * t1240) - c2 * dtau3_dq5;
         let t1242: f64 = -t880 - t881;
         let t1243: f64 = qd[5] * dw6y_dq6 + t879;
-        let t1244: f64 = -t877 - t878 - t47;
-        let t1245: f64 = t55 - t1244;
+        let t1244: f64 = -t877 - t878 - t108;
+        let t1245: f64 = t116 - t1244;
         let t1246: f64 = t883 - 0.176 * t316;
         let t1247: f64 = 0.088 * t1245;
         let t1248: f64 = qd[6] * dw7y_dq6 + c7 * t1243;
@@ -10765,10 +10768,10 @@ pub fn forward_dynamics_derivatives(
             + 0.003_127_439_543_999_999_6 * t1250;
         let t1257: f64 = s7 * t1253 + c7 * t1254;
         let t1258: f64 = t883 - 0.120_298 * t316 - 0.014_117 * t317
-            - 0.010_517 * (t55 + t1244);
-        let t1259: f64 = 0.028_234 * t53 + 0.060_149 * t317 + t1242
+            - 0.010_517 * (t116 + t1244);
+        let t1259: f64 = 0.028_234 * t114 + 0.060_149 * t317 + t1242
             - 0.010_517 * (t318 - t1243);
-        let t1260: f64 = 0.010_517 * (2.0 * t53 + 2.0 * t316) + 0.060_149 * t1245
+        let t1260: f64 = 0.010_517 * (2.0 * t114 + 2.0 * t316) + 0.060_149 * t1245
             - 0.014_117 * (t318 + t1243);
         let t1261: f64 = c7 * t1253 - s7 * t1254 + 1.666_555 * t1258;
         let t1262: f64 = 1.666_555 * t1259 - 0.735_522 * t1252;
@@ -10777,7 +10780,7 @@ pub fn forward_dynamics_derivatives(
             - w6z * diw6y_dq6 + 0.001_964 * t1243 + 0.000_109 * t1244
             + 0.017_527_158_935_000_002 * t1259 - 0.023_526_756_935 * t1260;
         let t1265: f64 = -dtau7_dq6 - 0.088 * t1257 + w6z * diw6x_dq6
-            - (t88 + w6x * diw6z_dq6) + 0.000_109 * t1243 + 0.004_354 * t1244
+            - (t149 + w6x * diw6z_dq6) + 0.000_109 * t1243 + 0.004_354 * t1244
             - 0.017_527_158_935_000_002 * t1258 - 0.100_241_616_695_000_01 * t1260;
         let dtau6_dq6: f64 = s7 * t1255 + c7 * t1256 - 0.064_725_936 * t1252 + w6y * iw6y
             + w6x * diw6y_dq6 - (iw6x * dw6y_dq6 + w6y * diw6x_dq6) + 0.000_341 * t1244
@@ -10801,20 +10804,20 @@ pub fn forward_dynamics_derivatives(
         let dtau2_dq6: f64 = s3 * t1275 + c3 * t1276;
         let t1277: f64 = s2 * (c3 * t1275 - s3 * t1276) - c2 * dtau3_dq6;
         let t1278: f64 = qd[6] * dw7y_dq7 + t893;
-        let t1279: f64 = -t891 - t892 - t61;
+        let t1279: f64 = -t891 - t892 - t122;
         let t1280: f64 = t896 - 0.021_034 * t325 - 0.004_252 * t326
-            + 0.061_597 * (t68 + t1279);
-        let t1281: f64 = 0.008_504 * t66 + 0.010_517 * t326 - t894 - t895
+            + 0.061_597 * (t129 + t1279);
+        let t1281: f64 = 0.008_504 * t127 + 0.010_517 * t326 - t894 - t895
             + 0.061_597 * (t327 - t1278);
-        let t1282: f64 = 0.010_517 * (t68 - t1279) - 0.061_597 * (2.0 * t66 + 2.0 * t325)
-            - 0.004_252 * (t327 + t1278);
+        let t1282: f64 = 0.010_517 * (t129 - t1279)
+            - 0.061_597 * (2.0 * t127 + 2.0 * t325) - 0.004_252 * (t327 + t1278);
         let t1283: f64 = 0.735_522 * t1280;
         let t1284: f64 = 0.735_522 * t1281;
         let t1285: f64 = 0.735_522 * t1282;
         let t1286: f64 = iw7z * dw7y_dq7 + w7y * diw7z_dq7 - w7z * diw7y_dq7
             + 0.012_516 * t1278 - 0.000_428 * t1279 - 0.003_127_439_543_999_999_6 * t1282
             - 0.045_305_948_634 * t1281;
-        let t1287: f64 = w7z * diw7x_dq7 - (t76 + w7x * diw7z_dq7) + 0.010_027 * t1279
+        let t1287: f64 = w7z * diw7x_dq7 - (t137 + w7x * diw7z_dq7) + 0.010_027 * t1279
             - 0.000_428 * t1278 + 0.045_305_948_634 * t1280 - 0.007_735_484_874 * t1282;
         let dtau7_dq7: f64 = w7y * iw7y + w7x * diw7y_dq7
             - (iw7x * dw7y_dq7 + w7y * diw7x_dq7) - 0.001_196 * t1278 - 0.000_741 * t1279

@@ -669,38 +669,38 @@ pub fn forward_dynamics(
     tau: &[f64; DOF],
 ) -> [f64; DOF] {
     let ([s1, s2, s3], [c1, c2, c3]) = Real::sin_cos_array([q[0], q[1], q[2]]);
+    let t1: f64 = 0.000_321_181_660_800_000_1 * c3;
+    let c23: f64 = c2 * c3 - s2 * s3;
+    let m11: f64 = t1 + 0.000_921_897_250_560_000_2 * c2
+        + 0.000_316_315_272_000_000_06 * c23 + 0.001_224_847_833_808_000_3;
+    let t2: f64 = 0.000_158_157_636_000_000_03 * c23;
+    let m21: f64 = t1 + 0.000_460_948_625_280_000_1 * c2 + t2
+        + 0.000_527_181_033_848_000_1;
+    let t3: f64 = 0.000_160_590_830_400_000_04 * c3;
+    let m31: f64 = t2 + t3 + 0.000_106_052_961_560_000_02;
+    let m22: f64 = t1 + 0.000_527_181_033_848_000_1;
+    let m32: f64 = t3 + 0.000_106_052_961_560_000_02;
     let a1x: f64 = 9.81 * s1;
     let a1y: f64 = 9.81 * c1;
-    let t1: f64 = a1x - 0.13 * qd[0] * qd[0];
-    let a2x: f64 = c2 * t1 + s2 * a1y;
-    let a2y: f64 = c2 * a1y - s2 * t1;
+    let t4: f64 = a1x - 0.13 * qd[0] * qd[0];
+    let a2x: f64 = c2 * t4 + s2 * a1y;
+    let a2y: f64 = c2 * a1y - s2 * t4;
     let w2z: f64 = qd[0] + qd[1];
-    let t2: f64 = w2z * w2z;
-    let t3: f64 = a2x - 0.132 * t2;
-    let a3x: f64 = c3 * t3 + s3 * a2y;
-    let a3y: f64 = c3 * a2y - s3 * t3;
+    let t5: f64 = w2z * w2z;
+    let t6: f64 = a2x - 0.132 * t5;
+    let a3x: f64 = c3 * t6 + s3 * a2y;
+    let a3y: f64 = c3 * a2y - s3 * t6;
     let w3z: f64 = qd[2] + w2z;
     let ac3x: f64 = a3x - 0.065 * w3z * w3z;
     let f3x: f64 = 0.018_716_88 * ac3x;
     let f3y: f64 = 0.018_716_88 * a3y;
     let tau3: f64 = 0.001_216_597_2 * a3y;
-    let t4: f64 = s3 * f3x + c3 * f3y;
-    let ac2x: f64 = a2x - 0.066 * t2;
+    let t7: f64 = s3 * f3x + c3 * f3y;
+    let ac2x: f64 = a2x - 0.066 * t5;
     let f2x: f64 = c3 * f3x - s3 * f3y + 0.016_289_856_000_000_002 * ac2x;
-    let f2y: f64 = t4 + 0.016_289_856_000_000_002 * a2y;
-    let tau2: f64 = tau3 + 0.132 * t4 + 0.001_075_130_496 * a2y;
+    let f2y: f64 = t7 + 0.016_289_856_000_000_002 * a2y;
+    let tau2: f64 = tau3 + 0.132 * t7 + 0.001_075_130_496 * a2y;
     let tau1: f64 = tau2 + 0.13 * (s2 * f2x + c2 * f2y) + 0.011_934_818_532_000_003 * c1;
-    let t5: f64 = 0.000_321_181_660_800_000_1 * c3;
-    let c23: f64 = c2 * c3 - s2 * s3;
-    let m11: f64 = t5 + 0.000_921_897_250_560_000_2 * c2
-        + 0.000_316_315_272_000_000_06 * c23 + 0.001_224_847_833_808_000_3;
-    let t6: f64 = 0.000_158_157_636_000_000_03 * c23;
-    let m21: f64 = t5 + 0.000_460_948_625_280_000_1 * c2 + t6
-        + 0.000_527_181_033_848_000_1;
-    let t7: f64 = 0.000_160_590_830_400_000_04 * c3;
-    let m31: f64 = t6 + t7 + 0.000_106_052_961_560_000_02;
-    let m22: f64 = t5 + 0.000_527_181_033_848_000_1;
-    let m32: f64 = t7 + 0.000_106_052_961_560_000_02;
     let inv_d1: f64 = 1.0 / m11;
     let l21: f64 = m21 * inv_d1;
     let l31: f64 = m31 * inv_d1;
@@ -732,42 +732,42 @@ fn forward_dynamics_lanes(
     tau: &[Lanes; DOF],
 ) -> [Lanes; DOF] {
     let ([s1, s2, s3], [c1, c2, c3]) = Real::sin_cos_array([q[0], q[1], q[2]]);
+    let t1: Lanes = Lanes::splat(0.000_321_181_660_800_000_1) * c3;
+    let c23: Lanes = c2 * c3 - s2 * s3;
+    let m11: Lanes = t1 + Lanes::splat(0.000_921_897_250_560_000_2) * c2
+        + Lanes::splat(0.000_316_315_272_000_000_06) * c23
+        + Lanes::splat(0.001_224_847_833_808_000_3);
+    let t2: Lanes = Lanes::splat(0.000_158_157_636_000_000_03) * c23;
+    let m21: Lanes = t1 + Lanes::splat(0.000_460_948_625_280_000_1) * c2 + t2
+        + Lanes::splat(0.000_527_181_033_848_000_1);
+    let t3: Lanes = Lanes::splat(0.000_160_590_830_400_000_04) * c3;
+    let m31: Lanes = t2 + t3 + Lanes::splat(0.000_106_052_961_560_000_02);
+    let m22: Lanes = t1 + Lanes::splat(0.000_527_181_033_848_000_1);
+    let m32: Lanes = t3 + Lanes::splat(0.000_106_052_961_560_000_02);
     let a1x: Lanes = Lanes::splat(9.81) * s1;
     let a1y: Lanes = Lanes::splat(9.81) * c1;
-    let t1: Lanes = a1x - Lanes::splat(0.13) * qd[0] * qd[0];
-    let a2x: Lanes = c2 * t1 + s2 * a1y;
-    let a2y: Lanes = c2 * a1y - s2 * t1;
+    let t4: Lanes = a1x - Lanes::splat(0.13) * qd[0] * qd[0];
+    let a2x: Lanes = c2 * t4 + s2 * a1y;
+    let a2y: Lanes = c2 * a1y - s2 * t4;
     let w2z: Lanes = qd[0] + qd[1];
-    let t2: Lanes = w2z * w2z;
-    let t3: Lanes = a2x - Lanes::splat(0.132) * t2;
-    let a3x: Lanes = c3 * t3 + s3 * a2y;
-    let a3y: Lanes = c3 * a2y - s3 * t3;
+    let t5: Lanes = w2z * w2z;
+    let t6: Lanes = a2x - Lanes::splat(0.132) * t5;
+    let a3x: Lanes = c3 * t6 + s3 * a2y;
+    let a3y: Lanes = c3 * a2y - s3 * t6;
     let w3z: Lanes = qd[2] + w2z;
     let ac3x: Lanes = a3x - Lanes::splat(0.065) * w3z * w3z;
     let f3x: Lanes = Lanes::splat(0.018_716_88) * ac3x;
     let f3y: Lanes = Lanes::splat(0.018_716_88) * a3y;
     let tau3: Lanes = Lanes::splat(0.001_216_597_2) * a3y;
-    let t4: Lanes = s3 * f3x + c3 * f3y;
-    let ac2x: Lanes = a2x - Lanes::splat(0.066) * t2;
+    let t7: Lanes = s3 * f3x + c3 * f3y;
+    let ac2x: Lanes = a2x - Lanes::splat(0.066) * t5;
     let f2x: Lanes = c3 * f3x - s3 * f3y
         + Lanes::splat(0.016_289_856_000_000_002) * ac2x;
-    let f2y: Lanes = t4 + Lanes::splat(0.016_289_856_000_000_002) * a2y;
-    let tau2: Lanes = tau3 + Lanes::splat(0.132) * t4
+    let f2y: Lanes = t7 + Lanes::splat(0.016_289_856_000_000_002) * a2y;
+    let tau2: Lanes = tau3 + Lanes::splat(0.132) * t7
         + Lanes::splat(0.001_075_130_496) * a2y;
     let tau1: Lanes = tau2 + Lanes::splat(0.13) * (s2 * f2x + c2 * f2y)
         + Lanes::splat(0.011_934_818_532_000_003) * c1;
-    let t5: Lanes = Lanes::splat(0.000_321_181_660_800_000_1) * c3;
-    let c23: Lanes = c2 * c3 - s2 * s3;
-    let m11: Lanes = t5 + Lanes::splat(0.000_921_897_250_560_000_2) * c2
-        + Lanes::splat(0.000_316_315_272_000_000_06) * c23
-        + Lanes::splat(0.001_224_847_833_808_000_3);
-    let t6: Lanes = Lanes::splat(0.000_158_157_636_000_000_03) * c23;
-    let m21: Lanes = t5 + Lanes::splat(0.000_460_948_625_280_000_1) * c2 + t6
-        + Lanes::splat(0.000_527_181_033_848_000_1);
-    let t7: Lanes = Lanes::splat(0.000_160_590_830_400_000_04) * c3;
-    let m31: Lanes = t6 + t7 + Lanes::splat(0.000_106_052_961_560_000_02);
-    let m22: Lanes = t5 + Lanes::splat(0.000_527_181_033_848_000_1);
-    let m32: Lanes = t7 + Lanes::splat(0.000_106_052_961_560_000_02);
     let inv_d1: Lanes = Lanes::splat(1.0) / m11;
     let l21: Lanes = m21 * inv_d1;
     let l31: Lanes = m31 * inv_d1;
@@ -835,52 +835,52 @@ pub fn forward_dynamics_derivatives(
     tau: &[f64; DOF],
 ) -> (JointMatrix<f64>, JointMatrix<f64>, JointMatrix<f64>) {
     let ([s1, s2, s3], [c1, c2, c3]) = Real::sin_cos_array([q[0], q[1], q[2]]);
-    let t1: f64 = s2 * c3;
-    let t2: f64 = c2 * s3;
+    let t1: f64 = 0.000_321_181_660_800_000_1 * c3;
+    let t2: f64 = s2 * c3;
+    let t3: f64 = c2 * s3;
     let c23: f64 = c2 * c3 - s2 * s3;
-    let s23: f64 = t1 + t2;
-    let t3: f64 = -0.000_316_315_272_000_000_06 * qd[0];
-    let t4: f64 = t3 - 0.000_316_315_272_000_000_06 * qd[2]
+    let s23: f64 = t2 + t3;
+    let m11: f64 = t1 + 0.000_921_897_250_560_000_2 * c2
+        + 0.000_316_315_272_000_000_06 * c23 + 0.001_224_847_833_808_000_3;
+    let t4: f64 = 0.000_460_948_625_280_000_1 * c2;
+    let t5: f64 = 0.000_158_157_636_000_000_03 * c23;
+    let m21: f64 = t1 + t4 + t5 + 0.000_527_181_033_848_000_1;
+    let t6: f64 = 0.000_160_590_830_400_000_04 * c3;
+    let m31: f64 = t5 + t6 + 0.000_106_052_961_560_000_02;
+    let m22: f64 = t1 + 0.000_527_181_033_848_000_1;
+    let m32: f64 = t6 + 0.000_106_052_961_560_000_02;
+    let t7: f64 = -0.000_316_315_272_000_000_06 * qd[0];
+    let t8: f64 = t7 - 0.000_316_315_272_000_000_06 * qd[2]
         - 0.000_158_157_636_000_000_03 * qd[1];
-    let t5: f64 = -0.000_921_897_250_560_000_2 * qd[0]
+    let t9: f64 = -0.000_921_897_250_560_000_2 * qd[0]
         - 0.000_460_948_625_280_000_1 * qd[1];
-    let t6: f64 = s23 * t4 + s2 * t5 - 0.000_321_181_660_800_000_1 * s3 * qd[2];
-    let t7: f64 = 0.000_321_181_660_800_000_1 * qd[0];
-    let t8: f64 = -0.000_160_590_830_400_000_04 * qd[2];
-    let t9: f64 = t8 - t7;
-    let t10: f64 = t3 - 0.000_158_157_636_000_000_03 * qd[2];
-    let t11: f64 = s3 * t9 + s23 * t10;
-    let cqd1: f64 = qd[1] * t6 + qd[2] * t11;
-    let t12: f64 = 0.000_321_181_660_800_000_1 * qd[1];
-    let t13: f64 = t8 - t7 - t12;
-    let t14: f64 = qd[2] * t13;
-    let t15: f64 = 0.000_460_948_625_280_000_1 * s2;
-    let t16: f64 = 0.000_158_157_636_000_000_03 * s23;
-    let t17: f64 = qd[0] * (t15 + t16);
-    let cqd2: f64 = s3 * t14 + qd[0] * t17;
-    let t18: f64 = 0.000_160_590_830_400_000_04 * qd[0];
-    let t19: f64 = t12 + t18;
-    let t20: f64 = qd[0] * t19 + 0.000_160_590_830_400_000_04 * qd[1] * qd[1];
-    let cqd3: f64 = s3 * t20 + 0.000_158_157_636_000_000_03 * s23 * qd[0] * qd[0];
-    let t21: f64 = s1 * c2;
-    let t22: f64 = c1 * s2;
+    let t10: f64 = s23 * t8 + s2 * t9 - 0.000_321_181_660_800_000_1 * s3 * qd[2];
+    let t11: f64 = 0.000_321_181_660_800_000_1 * qd[0];
+    let t12: f64 = -0.000_160_590_830_400_000_04 * qd[2];
+    let t13: f64 = t12 - t11;
+    let t14: f64 = t7 - 0.000_158_157_636_000_000_03 * qd[2];
+    let t15: f64 = s3 * t13 + s23 * t14;
+    let cqd1: f64 = qd[1] * t10 + qd[2] * t15;
+    let t16: f64 = 0.000_321_181_660_800_000_1 * qd[1];
+    let t17: f64 = t12 - t11 - t16;
+    let t18: f64 = qd[2] * t17;
+    let t19: f64 = 0.000_460_948_625_280_000_1 * s2;
+    let t20: f64 = 0.000_158_157_636_000_000_03 * s23;
+    let t21: f64 = qd[0] * (t19 + t20);
+    let cqd2: f64 = s3 * t18 + qd[0] * t21;
+    let t22: f64 = 0.000_160_590_830_400_000_04 * qd[0];
+    let t23: f64 = t16 + t22;
+    let t24: f64 = qd[0] * t23 + 0.000_160_590_830_400_000_04 * qd[1] * qd[1];
+    let cqd3: f64 = s3 * t24 + 0.000_158_157_636_000_000_03 * s23 * qd[0] * qd[0];
+    let t25: f64 = s1 * c2;
+    let t26: f64 = c1 * s2;
     let c12: f64 = c1 * c2 - s1 * s2;
-    let s12: f64 = t21 + t22;
-    let t23: f64 = 0.034_783_892_415_360_01 * c12;
+    let s12: f64 = t25 + t26;
+    let t27: f64 = 0.034_783_892_415_360_01 * c12;
     let c123: f64 = c12 * c3 - s12 * s3;
     let g3: f64 = 0.011_934_818_532_000_003 * c123;
-    let g1: f64 = 0.056_578_908_952_800_01 * c1 + t23 + g3;
-    let g2: f64 = t23 + g3;
-    let t24: f64 = 0.000_321_181_660_800_000_1 * c3;
-    let m11: f64 = t24 + 0.000_921_897_250_560_000_2 * c2
-        + 0.000_316_315_272_000_000_06 * c23 + 0.001_224_847_833_808_000_3;
-    let t25: f64 = 0.000_460_948_625_280_000_1 * c2;
-    let t26: f64 = 0.000_158_157_636_000_000_03 * c23;
-    let m21: f64 = t24 + t25 + t26 + 0.000_527_181_033_848_000_1;
-    let t27: f64 = 0.000_160_590_830_400_000_04 * c3;
-    let m31: f64 = t26 + t27 + 0.000_106_052_961_560_000_02;
-    let m22: f64 = t24 + 0.000_527_181_033_848_000_1;
-    let m32: f64 = t27 + 0.000_106_052_961_560_000_02;
+    let g1: f64 = 0.056_578_908_952_800_01 * c1 + t27 + g3;
+    let g2: f64 = t27 + g3;
     let inv_d1: f64 = 1.0 / m11;
     let l21: f64 = m21 * inv_d1;
     let l31: f64 = m31 * inv_d1;
@@ -895,44 +895,44 @@ pub fn forward_dynamics_derivatives(
     let qdd3: f64 = dqdd3_dtau3 * z3;
     let qdd2: f64 = inv_d2 * z2 - l32 * qdd3;
     let qdd1: f64 = inv_d1 * z1 - l21 * qdd2 - l31 * qdd3;
-    let t28: f64 = -t21 - t22;
+    let t28: f64 = -t25 - t26;
     let t29: f64 = 0.034_783_892_415_360_01 * t28;
     let t30: f64 = -c12 * s3;
     let dtau3_dq1: f64 = 0.011_934_818_532_000_003 * (t30 + c3 * t28);
     let dtau1_dq1: f64 = t29 - 0.056_578_908_952_800_01 * s1 + dtau3_dq1;
     let dtau2_dq1: f64 = t29 + dtau3_dq1;
-    let t31: f64 = -t1 - t2;
-    let t32: f64 = c23 * t4;
-    let t33: f64 = c23 * t10;
-    let dcqd1_dq2: f64 = qd[1] * (t32 + c2 * t5) + qd[2] * t33;
-    let dcqd2_dq2: f64 = qd[0] * qd[0] * (t25 + t26);
+    let t31: f64 = -0.000_921_897_250_560_000_2 * s2;
+    let t32: f64 = -t2 - t3;
+    let t33: f64 = 0.000_316_315_272_000_000_06 * t32;
+    let dm11_dq2: f64 = t31 + t33;
+    let dm31_dq2: f64 = 0.000_158_157_636_000_000_03 * t32;
+    let dm21_dq2: f64 = dm31_dq2 - t19;
+    let t34: f64 = c23 * t8;
+    let t35: f64 = c23 * t14;
+    let dcqd1_dq2: f64 = qd[1] * (t34 + c2 * t9) + qd[2] * t35;
+    let dcqd2_dq2: f64 = qd[0] * qd[0] * (t4 + t5);
     let dcqd3_dq2: f64 = 0.000_158_157_636_000_000_03 * c23 * qd[0] * qd[0];
-    let t34: f64 = -0.000_921_897_250_560_000_2 * s2;
-    let t35: f64 = 0.000_316_315_272_000_000_06 * t31;
-    let dm11_dq2: f64 = t34 + t35;
-    let dm31_dq2: f64 = 0.000_158_157_636_000_000_03 * t31;
-    let dm21_dq2: f64 = dm31_dq2 - t15;
-    let dcqd1_dq3: f64 = qd[1] * (t32 - 0.000_321_181_660_800_000_1 * c3 * qd[2])
-        + qd[2] * (t33 + c3 * t9);
-    let dcqd2_dq3: f64 = c3 * t14 + qd[0] * qd[0] * t26;
-    let dcqd3_dq3: f64 = dcqd3_dq2 + c3 * t20;
-    let dg3_dq3: f64 = 0.011_934_818_532_000_003 * (t30 - s12 * c3);
     let dm22_dq3: f64 = -0.000_321_181_660_800_000_1 * s3;
-    let dm11_dq3: f64 = t35 + dm22_dq3;
+    let dm11_dq3: f64 = t33 + dm22_dq3;
     let dm21_dq3: f64 = dm31_dq2 + dm22_dq3;
     let dm32_dq3: f64 = -0.000_160_590_830_400_000_04 * s3;
     let dm31_dq3: f64 = dm31_dq2 + dm32_dq3;
+    let dcqd1_dq3: f64 = qd[1] * (t34 - 0.000_321_181_660_800_000_1 * c3 * qd[2])
+        + qd[2] * (t35 + c3 * t13);
+    let dcqd2_dq3: f64 = c3 * t18 + qd[0] * qd[0] * t5;
+    let dcqd3_dq3: f64 = dcqd3_dq2 + c3 * t24;
+    let dg3_dq3: f64 = 0.011_934_818_532_000_003 * (t30 - s12 * c3);
     let t36: f64 = -0.000_316_315_272_000_000_06 * s23;
     let t37: f64 = dm22_dq3 + t36;
-    let dtau1_dqd1: f64 = qd[1] * (t34 + t36) + qd[2] * t37;
+    let dtau1_dqd1: f64 = qd[1] * (t31 + t36) + qd[2] * t37;
     let dtau2_dqd2: f64 = -s3 * 0.000_321_181_660_800_000_1 * qd[2];
-    let dtau2_dqd1: f64 = dtau2_dqd2 + 2.0 * t17;
-    let dtau3_dqd1: f64 = s3 * (t18 + t19)
+    let dtau2_dqd1: f64 = dtau2_dqd2 + 2.0 * t21;
+    let dtau3_dqd1: f64 = s3 * (t22 + t23)
         + 2.0 * 0.000_158_157_636_000_000_03 * s23 * qd[0];
-    let dtau1_dqd2: f64 = t6 + qd[1] * (-t15 - t16);
-    let dtau3_dqd2: f64 = s3 * (t7 + t12);
-    let dtau1_dqd3: f64 = qd[1] * t37 + t11 + qd[2] * (dm32_dq3 - t16);
-    let dtau2_dqd3: f64 = s3 * (t8 + t13);
+    let dtau1_dqd2: f64 = t10 + qd[1] * (-t19 - t20);
+    let dtau3_dqd2: f64 = s3 * (t11 + t16);
+    let dtau1_dqd3: f64 = qd[1] * t37 + t15 + qd[2] * (dm32_dq3 - t20);
+    let dtau2_dqd3: f64 = s3 * (t12 + t17);
     let dtau1_dq2: f64 = dtau2_dq1 + dcqd1_dq2 + qdd1 * dm11_dq2 + qdd2 * dm21_dq2
         + qdd3 * dm31_dq2;
     let dtau2_dq2: f64 = dtau2_dq1 + dcqd2_dq2 + qdd1 * dm21_dq2;

@@ -1008,13 +1008,13 @@ pub fn inverse_dynamics_derivatives(
 /// with mass or inertia, or has armature), so the pivots `d` are positive and the divisions safe.
 ///
 /// Steps:
-/// 1. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
-/// 2. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
-/// 3. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
-/// 4. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
-/// 5. Each joint frame in the one before it: its placement, then its joint's motion.
-/// 6. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
-/// 7. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
+/// 1. Each joint frame in the one before it: its placement, then its joint's motion.
+/// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
+/// 3. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
+/// 4. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
+/// 5. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 6. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
+/// 7. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
 ///
 /// Computed in the unrolled Newton–Euler (100 mul, 60 add, 3 div, 2 trig).
 ///
@@ -1030,23 +1030,39 @@ pub fn forward_dynamics(
     tau: &[f64; DOF],
 ) -> [f64; DOF] {
     let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
+    let t1: f64 = 0.000_000_818_283_333_333_333_3 * c3;
+    let t2: f64 = 0.000_098_738_581_666_666_7 * s3;
+    let t3: f64 = 0.000_000_818_283_333_333_333_3 * s3;
+    let t4: f64 = 0.000_098_738_581_666_666_7 * c3;
+    let ir3_11: f64 = c3 * t1 + s3 * t2;
+    let ir3_12: f64 = s3 * t1 - c3 * t2;
+    let ir3_22: f64 = s3 * t3 + c3 * t4;
+    let t5: f64 = -0.000_145_259_400_000_000_01 * s3;
+    let ic2_12: f64 = ir3_12 + t5;
+    let t6: f64 = 0.000_290_518_800_000_000_03 * c3;
+    let ic2_11: f64 = ir3_11 + 0.000_001_187_253_333_333_333_2;
+    let ic2_22: f64 = ir3_22 + t6 + 0.000_388_561_293_333_333_37;
+    let m22: f64 = t6 + 0.000_487_299_875_000_000_04;
+    let m11: f64 = s2 * (s2 * ic2_11 + c2 * (c3 * t3 - s3 * t4 + t5))
+        + c2 * (s2 * ic2_12 + c2 * ic2_22);
+    let m23: f64 = 0.000_145_259_400_000_000_01 * c3 + 0.000_098_738_581_666_666_7;
     let w2x: f64 = s2 * qd[0];
     let w2y: f64 = c2 * qd[0];
     let a2x: f64 = 9.81 * s2;
     let a2y: f64 = 9.81 * c2;
     let dw2x: f64 = qd[1] * w2y;
-    let t1: f64 = qd[1] * w2x;
+    let t7: f64 = qd[1] * w2x;
     let u2_12: f64 = w2x * w2y;
-    let t2: f64 = a2x - 0.13 * (w2y * w2y + qd[1] * qd[1]);
-    let t3: f64 = a2y + 0.13 * u2_12;
-    let a3z: f64 = 0.26 * t1;
+    let t8: f64 = a2x - 0.13 * (w2y * w2y + qd[1] * qd[1]);
+    let t9: f64 = a2y + 0.13 * u2_12;
+    let a3z: f64 = 0.26 * t7;
     let w3x: f64 = c3 * w2x + s3 * w2y;
     let w3y: f64 = c3 * w2y - s3 * w2x;
-    let a3x: f64 = c3 * t2 + s3 * t3;
-    let a3y: f64 = c3 * t3 - s3 * t2;
+    let a3x: f64 = c3 * t8 + s3 * t9;
+    let a3y: f64 = c3 * t9 - s3 * t8;
     let w3z: f64 = qd[1] + qd[2];
-    let dw3x: f64 = c3 * dw2x - s3 * t1 + qd[2] * w3y;
-    let dw3y: f64 = -s3 * dw2x - c3 * t1 - qd[2] * w3x;
+    let dw3x: f64 = c3 * dw2x - s3 * t7 + qd[2] * w3y;
+    let dw3y: f64 = -s3 * dw2x - c3 * t7 - qd[2] * w3x;
     let u3_12: f64 = w3x * w3y;
     let u3_31: f64 = w3x * w3z - dw3y;
     let ac3x: f64 = a3x - 0.066 * (w3y * w3y + w3z * w3z);
@@ -1069,26 +1085,10 @@ pub fn forward_dynamics(
     let iw2z: f64 = 0.000_026_056_293_333_333_34 * qd[1];
     let n2x: f64 = c3 * n3x - s3 * n3y + idw2x + w2y * iw2z - qd[1] * iw2y;
     let n2y: f64 = s3 * n3x + c3 * n3y - 0.002_200_9 * ac3z + qd[1] * iw2x - w2x * iw2z
-        - 0.000_178_832_293_333_333_34 * t1;
+        - 0.000_178_832_293_333_333_34 * t7;
     let tau2: f64 = tau3 + 0.13 * (s3 * f3x + c3 * f3y) + w2x * iw2y - w2y * iw2x
         + 0.001_175_2 * ac2y;
     let tau1: f64 = s2 * n2x + c2 * n2y;
-    let t4: f64 = 0.000_000_818_283_333_333_333_3 * c3;
-    let t5: f64 = 0.000_098_738_581_666_666_7 * s3;
-    let t6: f64 = 0.000_000_818_283_333_333_333_3 * s3;
-    let t7: f64 = 0.000_098_738_581_666_666_7 * c3;
-    let ir3_11: f64 = c3 * t4 + s3 * t5;
-    let ir3_12: f64 = s3 * t4 - c3 * t5;
-    let ir3_22: f64 = s3 * t6 + c3 * t7;
-    let t8: f64 = -0.000_145_259_400_000_000_01 * s3;
-    let ic2_12: f64 = ir3_12 + t8;
-    let t9: f64 = 0.000_290_518_800_000_000_03 * c3;
-    let ic2_11: f64 = ir3_11 + 0.000_001_187_253_333_333_333_2;
-    let ic2_22: f64 = ir3_22 + t9 + 0.000_388_561_293_333_333_37;
-    let m22: f64 = t9 + 0.000_487_299_875_000_000_04;
-    let m11: f64 = s2 * (s2 * ic2_11 + c2 * (c3 * t6 - s3 * t7 + t8))
-        + c2 * (s2 * ic2_12 + c2 * ic2_22);
-    let m23: f64 = 0.000_145_259_400_000_000_01 * c3 + 0.000_098_738_581_666_666_7;
     let inv_d1: f64 = 1.0 / m11;
     let inv_d2: f64 = 1.0 / m22;
     let l32: f64 = m23 * inv_d2;
@@ -1117,23 +1117,40 @@ fn forward_dynamics_lanes(
     tau: &[Lanes; DOF],
 ) -> [Lanes; DOF] {
     let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
+    let t1: Lanes = Lanes::splat(0.000_000_818_283_333_333_333_3) * c3;
+    let t2: Lanes = Lanes::splat(0.000_098_738_581_666_666_7) * s3;
+    let t3: Lanes = Lanes::splat(0.000_000_818_283_333_333_333_3) * s3;
+    let t4: Lanes = Lanes::splat(0.000_098_738_581_666_666_7) * c3;
+    let ir3_11: Lanes = c3 * t1 + s3 * t2;
+    let ir3_12: Lanes = s3 * t1 - c3 * t2;
+    let ir3_22: Lanes = s3 * t3 + c3 * t4;
+    let t5: Lanes = -Lanes::splat(0.000_145_259_400_000_000_01) * s3;
+    let ic2_12: Lanes = ir3_12 + t5;
+    let t6: Lanes = Lanes::splat(0.000_290_518_800_000_000_03) * c3;
+    let ic2_11: Lanes = ir3_11 + Lanes::splat(0.000_001_187_253_333_333_333_2);
+    let ic2_22: Lanes = ir3_22 + t6 + Lanes::splat(0.000_388_561_293_333_333_37);
+    let m22: Lanes = t6 + Lanes::splat(0.000_487_299_875_000_000_04);
+    let m11: Lanes = s2 * (s2 * ic2_11 + c2 * (c3 * t3 - s3 * t4 + t5))
+        + c2 * (s2 * ic2_12 + c2 * ic2_22);
+    let m23: Lanes = Lanes::splat(0.000_145_259_400_000_000_01) * c3
+        + Lanes::splat(0.000_098_738_581_666_666_7);
     let w2x: Lanes = s2 * qd[0];
     let w2y: Lanes = c2 * qd[0];
     let a2x: Lanes = Lanes::splat(9.81) * s2;
     let a2y: Lanes = Lanes::splat(9.81) * c2;
     let dw2x: Lanes = qd[1] * w2y;
-    let t1: Lanes = qd[1] * w2x;
+    let t7: Lanes = qd[1] * w2x;
     let u2_12: Lanes = w2x * w2y;
-    let t2: Lanes = a2x - Lanes::splat(0.13) * (w2y * w2y + qd[1] * qd[1]);
-    let t3: Lanes = a2y + Lanes::splat(0.13) * u2_12;
-    let a3z: Lanes = Lanes::splat(0.26) * t1;
+    let t8: Lanes = a2x - Lanes::splat(0.13) * (w2y * w2y + qd[1] * qd[1]);
+    let t9: Lanes = a2y + Lanes::splat(0.13) * u2_12;
+    let a3z: Lanes = Lanes::splat(0.26) * t7;
     let w3x: Lanes = c3 * w2x + s3 * w2y;
     let w3y: Lanes = c3 * w2y - s3 * w2x;
-    let a3x: Lanes = c3 * t2 + s3 * t3;
-    let a3y: Lanes = c3 * t3 - s3 * t2;
+    let a3x: Lanes = c3 * t8 + s3 * t9;
+    let a3y: Lanes = c3 * t9 - s3 * t8;
     let w3z: Lanes = qd[1] + qd[2];
-    let dw3x: Lanes = c3 * dw2x - s3 * t1 + qd[2] * w3y;
-    let dw3y: Lanes = -s3 * dw2x - c3 * t1 - qd[2] * w3x;
+    let dw3x: Lanes = c3 * dw2x - s3 * t7 + qd[2] * w3y;
+    let dw3y: Lanes = -s3 * dw2x - c3 * t7 - qd[2] * w3x;
     let u3_12: Lanes = w3x * w3y;
     let u3_31: Lanes = w3x * w3z - dw3y;
     let ac3x: Lanes = a3x - Lanes::splat(0.066) * (w3y * w3y + w3z * w3z);
@@ -1156,27 +1173,10 @@ fn forward_dynamics_lanes(
     let iw2z: Lanes = Lanes::splat(0.000_026_056_293_333_333_34) * qd[1];
     let n2x: Lanes = c3 * n3x - s3 * n3y + idw2x + w2y * iw2z - qd[1] * iw2y;
     let n2y: Lanes = s3 * n3x + c3 * n3y - Lanes::splat(0.002_200_9) * ac3z
-        + qd[1] * iw2x - w2x * iw2z - Lanes::splat(0.000_178_832_293_333_333_34) * t1;
+        + qd[1] * iw2x - w2x * iw2z - Lanes::splat(0.000_178_832_293_333_333_34) * t7;
     let tau2: Lanes = tau3 + Lanes::splat(0.13) * (s3 * f3x + c3 * f3y) + w2x * iw2y
         - w2y * iw2x + Lanes::splat(0.001_175_2) * ac2y;
     let tau1: Lanes = s2 * n2x + c2 * n2y;
-    let t4: Lanes = Lanes::splat(0.000_000_818_283_333_333_333_3) * c3;
-    let t5: Lanes = Lanes::splat(0.000_098_738_581_666_666_7) * s3;
-    let t6: Lanes = Lanes::splat(0.000_000_818_283_333_333_333_3) * s3;
-    let t7: Lanes = Lanes::splat(0.000_098_738_581_666_666_7) * c3;
-    let ir3_11: Lanes = c3 * t4 + s3 * t5;
-    let ir3_12: Lanes = s3 * t4 - c3 * t5;
-    let ir3_22: Lanes = s3 * t6 + c3 * t7;
-    let t8: Lanes = -Lanes::splat(0.000_145_259_400_000_000_01) * s3;
-    let ic2_12: Lanes = ir3_12 + t8;
-    let t9: Lanes = Lanes::splat(0.000_290_518_800_000_000_03) * c3;
-    let ic2_11: Lanes = ir3_11 + Lanes::splat(0.000_001_187_253_333_333_333_2);
-    let ic2_22: Lanes = ir3_22 + t9 + Lanes::splat(0.000_388_561_293_333_333_37);
-    let m22: Lanes = t9 + Lanes::splat(0.000_487_299_875_000_000_04);
-    let m11: Lanes = s2 * (s2 * ic2_11 + c2 * (c3 * t6 - s3 * t7 + t8))
-        + c2 * (s2 * ic2_12 + c2 * ic2_22);
-    let m23: Lanes = Lanes::splat(0.000_145_259_400_000_000_01) * c3
-        + Lanes::splat(0.000_098_738_581_666_666_7);
     let inv_d1: Lanes = Lanes::splat(1.0) / m11;
     let inv_d2: Lanes = Lanes::splat(1.0) / m22;
     let l32: Lanes = m23 * inv_d2;
@@ -1221,13 +1221,13 @@ pub fn forward_dynamics_batch(
 /// What a linearisation of `ẋ = f(x, τ)`, `x = [q; q̇]`, needs: `A = [[0, I], [∂q̈/∂q, ∂q̈/∂q̇]]`, `B = [[0], [M⁻¹]]`. Coulomb friction adds nothing, as for `inverse_dynamics_derivatives`. Exact: `∂q̈/∂x = −M⁻¹ ∂τ/∂x` at `q̈ = forward_dynamics(q, q̇, τ)` (`τ(q, q̇, q̈(q, q̇, τ))` is `τ` itself), with `∂τ/∂x` the torques' graph differentiated at those accelerations held fixed, and `M⁻¹` applied by the factors `M = L D Lᵀ` that forward dynamics computes.
 ///
 /// Steps:
-/// 1. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
-/// 2. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
-/// 3. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
-/// 4. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
-/// 5. Each joint frame in the one before it: its placement, then its joint's motion.
-/// 6. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
-/// 7. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
+/// 1. Each joint frame in the one before it: its placement, then its joint's motion.
+/// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
+/// 3. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
+/// 4. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
+/// 5. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 6. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
+/// 7. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
 /// 8. `∂τ/∂qⱼ`, `∂τ/∂q̇ⱼ` of the torques at those accelerations (`dtau1_dq2`, `dtau1_dqd2`).
 /// 9. Each column of `∂q̈/∂q`, `∂q̈/∂q̇` and `M⁻¹` by the same factors: `M x = −∂τ/∂xⱼ`, `M x = eⱼ` (`dqdd1_dq2`, `dqdd1_dtau2`).
 ///
@@ -1246,37 +1246,53 @@ pub fn forward_dynamics_derivatives(
     tau: &[f64; DOF],
 ) -> (JointMatrix<f64>, JointMatrix<f64>, JointMatrix<f64>) {
     let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
+    let t1: f64 = 0.000_000_818_283_333_333_333_3 * c3;
+    let t2: f64 = 0.000_098_738_581_666_666_7 * s3;
+    let t3: f64 = 0.000_000_818_283_333_333_333_3 * s3;
+    let t4: f64 = 0.000_098_738_581_666_666_7 * c3;
+    let ir3_11: f64 = c3 * t1 + s3 * t2;
+    let ir3_12: f64 = s3 * t1 - c3 * t2;
+    let ir3_22: f64 = s3 * t3 + c3 * t4;
+    let t5: f64 = -0.000_145_259_400_000_000_01 * s3;
+    let ic2_12: f64 = ir3_12 + t5;
+    let t6: f64 = 0.000_290_518_800_000_000_03 * c3;
+    let ic2_11: f64 = ir3_11 + 0.000_001_187_253_333_333_333_2;
+    let ic2_22: f64 = ir3_22 + t6 + 0.000_388_561_293_333_333_37;
+    let m22: f64 = t6 + 0.000_487_299_875_000_000_04;
+    let m11: f64 = s2 * (s2 * ic2_11 + c2 * (c3 * t3 - s3 * t4 + t5))
+        + c2 * (s2 * ic2_12 + c2 * ic2_22);
+    let m23: f64 = 0.000_145_259_400_000_000_01 * c3 + 0.000_098_738_581_666_666_7;
     let w2x: f64 = s2 * qd[0];
     let w2y: f64 = c2 * qd[0];
     let a2x: f64 = 9.81 * s2;
     let a2y: f64 = 9.81 * c2;
     let dw2x: f64 = qd[1] * w2y;
     let dw2y: f64 = -qd[1] * w2x;
-    let t1: f64 = w2y * w2y;
+    let t7: f64 = w2y * w2y;
     let u2_12: f64 = w2x * w2y;
-    let t2: f64 = a2x - 0.13 * (t1 + qd[1] * qd[1]);
-    let t3: f64 = a2y + 0.13 * u2_12;
+    let t8: f64 = a2x - 0.13 * (t7 + qd[1] * qd[1]);
+    let t9: f64 = a2y + 0.13 * u2_12;
     let a3z: f64 = -0.26 * dw2y;
-    let t4: f64 = c3 * w2x;
-    let t5: f64 = s3 * w2y;
-    let w3x: f64 = t4 + t5;
+    let t10: f64 = c3 * w2x;
+    let t11: f64 = s3 * w2y;
+    let w3x: f64 = t10 + t11;
     let w3y: f64 = c3 * w2y - s3 * w2x;
-    let t6: f64 = c3 * t2;
-    let a3x: f64 = t6 + s3 * t3;
-    let t7: f64 = -s3 * t2;
-    let a3y: f64 = t7 + c3 * t3;
-    let t8: f64 = qd[2] * w3y;
-    let t9: f64 = -qd[2] * w3x;
+    let t12: f64 = c3 * t8;
+    let a3x: f64 = t12 + s3 * t9;
+    let t13: f64 = -s3 * t8;
+    let a3y: f64 = t13 + c3 * t9;
+    let t14: f64 = qd[2] * w3y;
+    let t15: f64 = -qd[2] * w3x;
     let w3z: f64 = qd[1] + qd[2];
-    let dw3x: f64 = c3 * dw2x + s3 * dw2y + t8;
-    let dw3y: f64 = c3 * dw2y - s3 * dw2x + t9;
-    let t10: f64 = w3y * w3y;
+    let dw3x: f64 = c3 * dw2x + s3 * dw2y + t14;
+    let dw3y: f64 = c3 * dw2y - s3 * dw2x + t15;
+    let t16: f64 = w3y * w3y;
     let u3_12: f64 = w3x * w3y;
-    let t11: f64 = w3x * w3z;
-    let t12: f64 = w3y * w3z;
-    let u3_31: f64 = t11 - dw3y;
-    let t13: f64 = -0.066 * (t10 + w3z * w3z);
-    let ac3x: f64 = a3x + t13;
+    let t17: f64 = w3x * w3z;
+    let t18: f64 = w3y * w3z;
+    let u3_31: f64 = t17 - dw3y;
+    let t19: f64 = -0.066 * (t16 + w3z * w3z);
+    let ac3x: f64 = a3x + t19;
     let ac3y: f64 = a3y + 0.066 * u3_12;
     let ac3z: f64 = a3z + 0.066 * u3_31;
     let f3x: f64 = 0.01693 * ac3x;
@@ -1286,43 +1302,27 @@ pub fn forward_dynamics_derivatives(
     let iw3x: f64 = 0.000_000_818_283_333_333_333_3 * w3x;
     let iw3y: f64 = 0.000_024_991_501_666_666_682 * w3y;
     let iw3z: f64 = 0.000_024_991_501_666_666_682 * w3z;
-    let t14: f64 = w3y * iw3z;
-    let t15: f64 = t14 - w3z * iw3y;
-    let t16: f64 = w3z * iw3x - w3x * iw3z;
-    let n3x: f64 = idw3x + t15;
-    let n3y: f64 = idw3y + t16 - 0.001_117_38 * ac3z;
+    let t20: f64 = w3y * iw3z;
+    let t21: f64 = t20 - w3z * iw3y;
+    let t22: f64 = w3z * iw3x - w3x * iw3z;
+    let n3x: f64 = idw3x + t21;
+    let n3y: f64 = idw3y + t22 - 0.001_117_38 * ac3z;
     let tau3: f64 = w3x * iw3y - w3y * iw3x + 0.001_117_38 * ac3y;
     let ac2y: f64 = a2y + 0.065 * u2_12;
     let idw2x: f64 = 0.000_001_187_253_333_333_333_2 * dw2x;
     let iw2x: f64 = 0.000_001_187_253_333_333_333_2 * w2x;
     let iw2y: f64 = 0.000_026_056_293_333_333_34 * w2y;
     let iw2z: f64 = 0.000_026_056_293_333_333_34 * qd[1];
-    let t17: f64 = w2y * iw2z;
-    let t18: f64 = t17 - qd[1] * iw2y;
-    let t19: f64 = -w2x * iw2z;
-    let t20: f64 = qd[1] * iw2x + t19;
-    let n2x: f64 = c3 * n3x - s3 * n3y + idw2x + t18;
-    let n2y: f64 = s3 * n3x + c3 * n3y - 0.002_200_9 * ac3z + t20
+    let t23: f64 = w2y * iw2z;
+    let t24: f64 = t23 - qd[1] * iw2y;
+    let t25: f64 = -w2x * iw2z;
+    let t26: f64 = qd[1] * iw2x + t25;
+    let n2x: f64 = c3 * n3x - s3 * n3y + idw2x + t24;
+    let n2y: f64 = s3 * n3x + c3 * n3y - 0.002_200_9 * ac3z + t26
         + 0.000_178_832_293_333_333_34 * dw2y;
     let tau2: f64 = tau3 + 0.13 * (s3 * f3x + c3 * f3y) + w2x * iw2y - w2y * iw2x
         + 0.001_175_2 * ac2y;
     let tau1: f64 = s2 * n2x + c2 * n2y;
-    let t21: f64 = 0.000_000_818_283_333_333_333_3 * c3;
-    let t22: f64 = 0.000_098_738_581_666_666_7 * s3;
-    let t23: f64 = 0.000_000_818_283_333_333_333_3 * s3;
-    let t24: f64 = 0.000_098_738_581_666_666_7 * c3;
-    let ir3_11: f64 = c3 * t21 + s3 * t22;
-    let ir3_12: f64 = s3 * t21 - c3 * t22;
-    let ir3_22: f64 = s3 * t23 + c3 * t24;
-    let t25: f64 = -0.000_145_259_400_000_000_01 * s3;
-    let ic2_12: f64 = ir3_12 + t25;
-    let t26: f64 = 0.000_290_518_800_000_000_03 * c3;
-    let ic2_11: f64 = ir3_11 + 0.000_001_187_253_333_333_333_2;
-    let ic2_22: f64 = ir3_22 + t26 + 0.000_388_561_293_333_333_37;
-    let m22: f64 = t26 + 0.000_487_299_875_000_000_04;
-    let m11: f64 = s2 * (s2 * ic2_11 + c2 * (c3 * t23 - s3 * t24 + t25))
-        + c2 * (s2 * ic2_12 + c2 * ic2_22);
-    let m23: f64 = 0.000_145_259_400_000_000_01 * c3 + 0.000_098_738_581_666_666_7;
     let dqdd1_dtau1: f64 = 1.0 / m11;
     let inv_d2: f64 = 1.0 / m22;
     let l32: f64 = m23 * inv_d2;
@@ -1334,16 +1334,16 @@ pub fn forward_dynamics_derivatives(
     let qdd3: f64 = dqdd3_dtau3 * z3;
     let qdd2: f64 = inv_d2 * z2 - l32 * qdd3;
     let qdd1: f64 = dqdd1_dtau1 * z1;
-    let du2_12_dq2: f64 = t1 - w2x * w2x;
+    let du2_12_dq2: f64 = t7 - w2x * w2x;
     let t27: f64 = a2y + 0.26 * u2_12;
-    let dw3y_dq2: f64 = -t4 - t5;
+    let dw3y_dq2: f64 = -t10 - t11;
     let t28: f64 = qd[2] * dw3y_dq2;
-    let du3_12_dq2: f64 = t10 + w3x * dw3y_dq2;
+    let du3_12_dq2: f64 = t16 + w3x * dw3y_dq2;
     let t29: f64 = -0.132 * w3y * dw3y_dq2;
     let diw3x_dq2: f64 = 0.000_000_818_283_333_333_333_3 * w3y;
     let diw3y_dq2: f64 = 0.000_024_991_501_666_666_682 * dw3y_dq2;
     let t30: f64 = iw3z * dw3y_dq2 - w3z * diw3y_dq2;
-    let t31: f64 = w3z * diw3x_dq2 - t14;
+    let t31: f64 = w3z * diw3x_dq2 - t20;
     let t32: f64 = w3y * iw3y + w3x * diw3y_dq2 - (iw3x * dw3y_dq2 + w3y * diw3x_dq2);
     let diw2x_dq2: f64 = 0.000_001_187_253_333_333_333_2 * w2y;
     let t33: f64 = 0.000_026_056_293_333_333_34 * w2x;
@@ -1414,42 +1414,42 @@ pub fn forward_dynamics_derivatives(
     let t60: f64 = c3 * t55;
     let t61: f64 = t60 - s3 * t54;
     let t62: f64 = s3 * t57;
-    let t63: f64 = t7 + c3 * t57;
-    let t64: f64 = t9 + t61;
+    let t63: f64 = t13 + c3 * t57;
+    let t64: f64 = t15 + t61;
     let dw3z: f64 = qdd3 + qdd2;
     let u3_21: f64 = u3_12 + dw3z;
-    let t65: f64 = 0.13 * t56 + 0.066 * (t11 - t64);
-    let t66: f64 = t15 + 0.000_000_818_283_333_333_333_3 * (t8 + t58 + t59);
-    let t67: f64 = t16 + 0.000_024_991_501_666_666_682 * t64 - 0.001_117_38 * t65;
+    let t65: f64 = 0.13 * t56 + 0.066 * (t17 - t64);
+    let t66: f64 = t21 + 0.000_000_818_283_333_333_333_3 * (t14 + t58 + t59);
+    let t67: f64 = t22 + 0.000_024_991_501_666_666_682 * t64 - 0.001_117_38 * t65;
     let t68: f64 = c3 * t66;
     let t69: f64 = -s3 * t67;
     let t70: f64 = s3 * t66;
     let t71: f64 = c3 * t67;
     let t72: f64 = -dw2x - t53;
     let t73: f64 = dw2x - t72;
-    let t74: f64 = c3 * t72 - t59 - t8;
-    let t75: f64 = 0.13 * t73 + 0.066 * (t12 - t74);
+    let t74: f64 = c3 * t72 - t59 - t14;
+    let t75: f64 = 0.13 * t73 + 0.066 * (t18 - t74);
     let t76: f64 = t30 + 0.000_000_818_283_333_333_333_3 * (t28 + t60 + s3 * t72);
     let t77: f64 = t31 + 0.000_024_991_501_666_666_682 * t74 - 0.001_117_38 * t75;
-    let dtau1_dq2: f64 = c2 * (t68 + t69 + t18 + 0.000_001_187_253_333_333_333_2 * t54)
+    let dtau1_dq2: f64 = c2 * (t68 + t69 + t24 + 0.000_001_187_253_333_333_333_2 * t54)
         + s2
-            * (c3 * t76 - s3 * t77 + t19 + qd[1] * t33
+            * (c3 * t76 - s3 * t77 + t25 + qd[1] * t33
                 + 0.000_001_187_253_333_333_333_2 * t55)
         + c2
-            * (s3 * t76 + c3 * t77 - 0.002_200_9 * t75 + qd[1] * diw2x_dq2 - t17
+            * (s3 * t76 + c3 * t77 - 0.002_200_9 * t75 + qd[1] * diw2x_dq2 - t23
                 + 0.000_026_056_293_333_333_34 * t72 - 0.000_076_388 * t73)
         - s2
-            * (t70 + t71 - 0.002_200_9 * t65 + t20 + 0.000_026_056_293_333_333_34 * t55
+            * (t70 + t71 - 0.002_200_9 * t65 + t26 + 0.000_026_056_293_333_333_34 * t55
                 - 0.000_076_388 * t56);
-    let t78: f64 = -t58 - t59 - t8;
-    let t79: f64 = t12 - t78;
-    let t80: f64 = t35 - t6 - t62;
+    let t78: f64 = -t58 - t59 - t14;
+    let t79: f64 = t18 - t78;
+    let t80: f64 = t35 - t12 - t62;
     let t81: f64 = t30 + 0.000_000_818_283_333_333_333_3 * (t28 + t61);
     let t82: f64 = t31 + 0.000_024_991_501_666_666_682 * t78 - 0.000_073_747_08 * t79;
     let dtau3_dq3: f64 = t32 + 0.001_117_38 * t80;
     let dtau2_dq3: f64 = dtau3_dq3
         + 0.13
-            * (c3 * 0.01693 * (t13 + t6 + t62) + s3 * 0.01693 * (t29 + t63)
+            * (c3 * 0.01693 * (t19 + t12 + t62) + s3 * 0.01693 * (t29 + t63)
                 + c3 * 0.01693 * t80 - s3 * 0.01693 * (t63 + 0.066 * u3_21));
     let dtau1_dq3: f64 = s2 * (c3 * t81 - t70 - (t71 + s3 * t82))
         + c2 * (t68 + s3 * t81 + t69 + c3 * t82 - 0.000_145_259_400_000_000_01 * t79);

@@ -349,12 +349,12 @@ pub fn forward_dynamics(
     tau: &[f64; DOF],
 ) -> [f64; DOF] {
     let (s1, c1) = Real::sin_cos(q[0]);
-    let cqd1: f64 = qd[0] * qd[1] * (2.79022 * q[1] - 0.672_066);
     let t1: f64 = 1.39511 * q[1];
+    let m11: f64 = q[1] * (t1 - 0.672_066) + 0.140_310_933_000_000_03;
+    let cqd1: f64 = qd[0] * qd[1] * (2.79022 * q[1] - 0.672_066);
     let cqd2: f64 = qd[0] * qd[0] * (0.336_033 - t1);
     let g1: f64 = c1 * (13.686_029_1 * q[1] - 3.296_483_730_000_000_3);
     let g2: f64 = 13.686_029_1 * s1;
-    let m11: f64 = q[1] * (t1 - 0.672_066) + 0.140_310_933_000_000_03;
     let inv_d1: f64 = 1.0 / m11;
     let z1: f64 = tau[0] - (0.2 * qd[0] + 0.3 * Real::signum0(qd[0]) + cqd1 + g1);
     let z2: f64 = tau[1] - (5.0 * qd[1] + 2.0 * Real::signum0(qd[1]) + cqd2 + g2);
@@ -373,15 +373,15 @@ fn forward_dynamics_lanes(
     tau: &[Lanes; DOF],
 ) -> [Lanes; DOF] {
     let (s1, c1) = Real::sin_cos(q[0]);
+    let t1: Lanes = Lanes::splat(1.39511) * q[1];
+    let m11: Lanes = q[1] * (t1 - Lanes::splat(0.672_066))
+        + Lanes::splat(0.140_310_933_000_000_03);
     let cqd1: Lanes = qd[0] * qd[1]
         * (Lanes::splat(2.79022) * q[1] - Lanes::splat(0.672_066));
-    let t1: Lanes = Lanes::splat(1.39511) * q[1];
     let cqd2: Lanes = qd[0] * qd[0] * (Lanes::splat(0.336_033) - t1);
     let g1: Lanes = c1
         * (Lanes::splat(13.686_029_1) * q[1] - Lanes::splat(3.296_483_730_000_000_3));
     let g2: Lanes = Lanes::splat(13.686_029_1) * s1;
-    let m11: Lanes = q[1] * (t1 - Lanes::splat(0.672_066))
-        + Lanes::splat(0.140_310_933_000_000_03);
     let inv_d1: Lanes = Lanes::splat(1.0) / m11;
     let z1: Lanes = tau[0]
         - (Lanes::splat(0.2) * qd[0] + Lanes::splat(0.3) * Real::signum0(qd[0]) + cqd1
@@ -442,25 +442,25 @@ pub fn forward_dynamics_derivatives(
     tau: &[f64; DOF],
 ) -> (JointMatrix<f64>, JointMatrix<f64>, JointMatrix<f64>) {
     let (s1, c1) = Real::sin_cos(q[0]);
+    let t1: f64 = 1.39511 * q[1];
+    let t2: f64 = t1 - 0.672_066;
+    let m11: f64 = q[1] * t2 + 0.140_310_933_000_000_03;
     let ddcqd1_dqd1_dqd2: f64 = 2.79022 * q[1] - 0.672_066;
     let dcqd1_dqd1: f64 = qd[1] * ddcqd1_dqd1_dqd2;
     let cqd1: f64 = qd[0] * dcqd1_dqd1;
-    let t1: f64 = 1.39511 * q[1];
-    let t2: f64 = 13.686_029_1 * q[1] - 3.296_483_730_000_000_3;
-    let g1: f64 = c1 * t2;
-    let t3: f64 = t1 - 0.672_066;
-    let m11: f64 = q[1] * t3 + 0.140_310_933_000_000_03;
+    let t3: f64 = 13.686_029_1 * q[1] - 3.296_483_730_000_000_3;
+    let g1: f64 = c1 * t3;
     let dqdd1_dtau1: f64 = 1.0 / m11;
     let z1: f64 = tau[0] - (0.2 * qd[0] + 0.3 * Real::signum0(qd[0]) + cqd1 + g1);
     let qdd1: f64 = dqdd1_dtau1 * z1;
     let dtau2_dq1: f64 = 13.686_029_1 * c1;
+    let dm11_dq2: f64 = t1 + t2;
     let dcqd1_dq2: f64 = qd[0] * 2.79022 * qd[1];
-    let dm11_dq2: f64 = t1 + t3;
     let dtau1_dqd1: f64 = dcqd1_dqd1 + 0.2;
     let dtau1_dqd2: f64 = qd[0] * ddcqd1_dqd1_dqd2;
     let dtau1_dq2: f64 = dtau2_dq1 + dcqd1_dq2 + qdd1 * dm11_dq2;
     let dqdd2_dq1: f64 = -9.81 * c1;
-    let dqdd1_dq1: f64 = dqdd1_dtau1 * s1 * t2;
+    let dqdd1_dq1: f64 = dqdd1_dtau1 * s1 * t3;
     let dqdd2_dq2: f64 = 0.716_789_357_111_625_6 * qd[0] * 1.39511 * qd[0];
     let dqdd1_dq2: f64 = -dqdd1_dtau1 * dtau1_dq2;
     let dqdd2_dqd1: f64 = -1.433_578_714_223_251_2 * qd[0] * (0.336_033 - t1);

@@ -716,13 +716,13 @@ pub fn inverse_dynamics_derivatives(
 /// with mass or inertia, or has armature), so the pivots `d` are positive and the divisions safe.
 ///
 /// Steps:
-/// 1. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
-/// 2. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
-/// 3. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
-/// 4. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
-/// 5. Each joint frame in the one before it: its placement, then its joint's motion.
-/// 6. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
-/// 7. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
+/// 1. Each joint frame in the one before it: its placement, then its joint's motion.
+/// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
+/// 3. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
+/// 4. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
+/// 5. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 6. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
+/// 7. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
 ///
 /// Computed in the unrolled Newton–Euler (54 mul, 38 add, 3 div, 2 trig).
 ///
@@ -738,6 +738,9 @@ pub fn forward_dynamics(
     tau: &[f64; DOF],
 ) -> [f64; DOF] {
     let ([s2, s4], [c2, c4]) = Real::sin_cos_array([q[1], q[3]]);
+    let ic1_33: f64 = 0.67925 * c2 + 1.149_001_666_666_666_7;
+    let m12: f64 = 0.339_625 * c2 + 0.228_705_833_333_333_39;
+    let m11: f64 = ic1_33 + 0.05;
     let tau4: f64 = 0.02 * qd[3] + 0.05 * Real::signum0(qd[3]);
     let t1: f64 = 0.325 * qd[0] * qd[0];
     let a2x: f64 = -c2 * t1;
@@ -760,9 +763,6 @@ pub fn forward_dynamics(
     let tau1: f64 = 0.5 * qd[0] + Real::signum0(qd[0]) + n1z;
     let tau2: f64 = 0.3 * qd[1] + 0.5 * Real::signum0(qd[1]) + n2z;
     let tau3: f64 = 20.0 * qd[2] + 5.0 * Real::signum0(qd[2]) - 12.753;
-    let ic1_33: f64 = 0.67925 * c2 + 1.149_001_666_666_666_7;
-    let m12: f64 = 0.339_625 * c2 + 0.228_705_833_333_333_39;
-    let m11: f64 = ic1_33 + 0.05;
     let inv_d1: f64 = 1.0 / m11;
     let l21: f64 = m12 * inv_d1;
     let t3: f64 = 0.000_134_999_999_999_999_97 * inv_d1;
@@ -796,6 +796,11 @@ fn forward_dynamics_lanes(
     tau: &[Lanes; DOF],
 ) -> [Lanes; DOF] {
     let ([s2, s4], [c2, c4]) = Real::sin_cos_array([q[1], q[3]]);
+    let ic1_33: Lanes = Lanes::splat(0.67925) * c2
+        + Lanes::splat(1.149_001_666_666_666_7);
+    let m12: Lanes = Lanes::splat(0.339_625) * c2
+        + Lanes::splat(0.228_705_833_333_333_39);
+    let m11: Lanes = ic1_33 + Lanes::splat(0.05);
     let tau4: Lanes = Lanes::splat(0.02) * qd[3]
         + Lanes::splat(0.05) * Real::signum0(qd[3]);
     let t1: Lanes = Lanes::splat(0.325) * qd[0] * qd[0];
@@ -821,11 +826,6 @@ fn forward_dynamics_lanes(
         + Lanes::splat(0.5) * Real::signum0(qd[1]) + n2z;
     let tau3: Lanes = Lanes::splat(20.0) * qd[2]
         + Lanes::splat(5.0) * Real::signum0(qd[2]) - Lanes::splat(12.753);
-    let ic1_33: Lanes = Lanes::splat(0.67925) * c2
-        + Lanes::splat(1.149_001_666_666_666_7);
-    let m12: Lanes = Lanes::splat(0.339_625) * c2
-        + Lanes::splat(0.228_705_833_333_333_39);
-    let m11: Lanes = ic1_33 + Lanes::splat(0.05);
     let inv_d1: Lanes = Lanes::splat(1.0) / m11;
     let l21: Lanes = m12 * inv_d1;
     let t3: Lanes = Lanes::splat(0.000_134_999_999_999_999_97) * inv_d1;
@@ -876,13 +876,13 @@ pub fn forward_dynamics_batch(
 /// What a linearisation of `ẋ = f(x, τ)`, `x = [q; q̇]`, needs: `A = [[0, I], [∂q̈/∂q, ∂q̈/∂q̇]]`, `B = [[0], [M⁻¹]]`. Coulomb friction adds nothing, as for `inverse_dynamics_derivatives`. Exact: `∂q̈/∂x = −M⁻¹ ∂τ/∂x` at `q̈ = forward_dynamics(q, q̇, τ)` (`τ(q, q̇, q̈(q, q̇, τ))` is `τ` itself), with `∂τ/∂x` the torques' graph differentiated at those accelerations held fixed, and `M⁻¹` applied by the factors `M = L D Lᵀ` that forward dynamics computes.
 ///
 /// Steps:
-/// 1. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
-/// 2. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
-/// 3. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
-/// 4. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
-/// 5. Each joint frame in the one before it: its placement, then its joint's motion.
-/// 6. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
-/// 7. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
+/// 1. Each joint frame in the one before it: its placement, then its joint's motion.
+/// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
+/// 3. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
+/// 4. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
+/// 5. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 6. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
+/// 7. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
 /// 8. `∂τ/∂qⱼ`, `∂τ/∂q̇ⱼ` of the torques at those accelerations (`dtau1_dq2`, `dtau1_dqd2`).
 /// 9. Each column of `∂q̈/∂q`, `∂q̈/∂q̇` and `M⁻¹` by the same factors: `M x = −∂τ/∂xⱼ`, `M x = eⱼ` (`dqdd1_dq2`, `dqdd1_dtau2`).
 ///
@@ -901,6 +901,9 @@ pub fn forward_dynamics_derivatives(
     tau: &[f64; DOF],
 ) -> (JointMatrix<f64>, JointMatrix<f64>, JointMatrix<f64>) {
     let ([s2, s4], [c2, c4]) = Real::sin_cos_array([q[1], q[3]]);
+    let ic1_33: f64 = 0.67925 * c2 + 1.149_001_666_666_666_7;
+    let m12: f64 = 0.339_625 * c2 + 0.228_705_833_333_333_39;
+    let m11: f64 = ic1_33 + 0.05;
     let tau4: f64 = 0.02 * qd[3] + 0.05 * Real::signum0(qd[3]);
     let t1: f64 = 0.325 * qd[0] * qd[0];
     let da2y_dq2: f64 = c2 * t1;
@@ -924,9 +927,6 @@ pub fn forward_dynamics_derivatives(
     let n1z: f64 = n2z + 0.325 * f1y;
     let tau1: f64 = 0.5 * qd[0] + Real::signum0(qd[0]) + n1z;
     let tau2: f64 = 0.3 * qd[1] + 0.5 * Real::signum0(qd[1]) + n2z;
-    let ic1_33: f64 = 0.67925 * c2 + 1.149_001_666_666_666_7;
-    let m12: f64 = 0.339_625 * c2 + 0.228_705_833_333_333_39;
-    let m11: f64 = ic1_33 + 0.05;
     let inv_d1: f64 = 1.0 / m11;
     let l21: f64 = m12 * inv_d1;
     let t5: f64 = 0.000_134_999_999_999_999_97 * inv_d1;

@@ -2752,13 +2752,13 @@ pub fn inverse_dynamics_derivatives(
 /// with mass or inertia, or has armature), so the pivots `d` are positive and the divisions safe.
 ///
 /// Steps:
-/// 1. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
-/// 2. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
-/// 3. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
-/// 4. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
-/// 5. Each joint frame in the one before it: its placement, then its joint's motion.
-/// 6. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
-/// 7. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
+/// 1. Each joint frame in the one before it: its placement, then its joint's motion.
+/// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
+/// 3. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
+/// 4. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
+/// 5. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 6. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
+/// 7. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
 ///
 /// Computed in the unrolled Newton–Euler (426 mul, 299 add, 6 div, 4 trig).
 ///
@@ -2780,28 +2780,118 @@ pub fn forward_dynamics(
         q[4],
         q[5],
     ]);
-    let t1: f64 = s2 * qd[0];
+    let t1: f64 = 1.244_607_160_000_000_2 * c6;
+    let t2: f64 = 1.244_607_160_000_000_2 * s6;
+    let ir6_11: f64 = c6 * t1 + s6 * t2;
+    let t3: f64 = s6 * t1;
+    let t4: f64 = c6 * t2;
+    let ir6_13: f64 = t3 - t4;
+    let t5: f64 = t4 - t3;
+    let ic5_11: f64 = ir6_11 + 0.204_829_949_999_999_93;
+    let ic5_33: f64 = ir6_11 + 0.000_405_669_999_999_988_2;
+    let hr5x: f64 = 0.79443 * s5;
+    let hr5z: f64 = 0.79443 * c5;
+    let t6: f64 = c5 * ic5_11;
+    let t7: f64 = 0.202_124_279_999_999_93 * s5;
+    let t8: f64 = -0.001_069_74 * s5;
+    let ir5_12: f64 = c5 * ir6_13 + t8;
+    let t9: f64 = s5 * ic5_11;
+    let t10: f64 = 0.202_124_279_999_999_93 * c5;
+    let t11: f64 = -0.001_069_74 * c5;
+    let m45: f64 = t11 - s5 * ir6_13;
+    let ir5_11: f64 = c5 * t6 + s5 * t7;
+    let ir5_13: f64 = c5 * t7 - s5 * t6;
+    let t12: f64 = t8 + c5 * t5;
+    let ir5_23: f64 = t11 - s5 * t5;
+    let t13: f64 = s5 * t10 - c5 * t9;
+    let ir5_33: f64 = s5 * t9 + c5 * t10;
+    let hc4z: f64 = hr5z - 0.09936;
+    let ic4_11: f64 = ir5_11 + 0.014_290_4;
+    let ic4_22: f64 = ic5_33 + 0.010_141_12;
+    let ic4_23: f64 = ir5_23 - 0.005_365_440_000_000_001;
+    let t14: f64 = m45 - 0.005_365_440_000_000_001;
+    let ic4_33: f64 = ir5_33 + 0.004_149_28;
+    let hr4x: f64 = c4 * hr5x - 0.298_259_999_999_999_97 * s4;
+    let t15: f64 = s4 * hr5x;
+    let t16: f64 = 0.298_259_999_999_999_97 * c4;
+    let hr4y: f64 = t15 + t16;
+    let t17: f64 = c4 * ir5_12;
+    let ir4_13: f64 = c4 * ir5_13 - s4 * ic4_23;
+    let t18: f64 = s4 * ic4_11 + c4 * t12;
+    let t19: f64 = s4 * ir5_12;
+    let t20: f64 = t19 + c4 * ic4_22;
+    let ir4_23: f64 = s4 * ir5_13 + c4 * ic4_23;
+    let ir4_11: f64 = c4 * (c4 * ic4_11 - s4 * t12) - s4 * (t17 - s4 * ic4_22);
+    let ir4_22: f64 = s4 * t18 + c4 * t20;
+    let ir3_13: f64 = -(c4 * t18 - s4 * t20 - 0.0203 * hr4y);
+    let t21: f64 = 0.0406 * hr4x;
+    let hc3x: f64 = hr4x + 0.131_340_999_999_999_99;
+    let hc3z: f64 = hc4z - 27.39975;
+    let ic3_11: f64 = ir4_11 + 179.156_188_249_999_99;
+    let ic3_22: f64 = ir4_22 + t21 + 179.158_854_472_3;
+    let ir3_23: f64 = c4 * t13 - s4 * t14 - 0.0203 * hc4z + 0.556_214_924_999_999_9;
+    let ic3_33: f64 = ic4_33 + t21 + 0.008_666_222_299_989_517;
+    let n3at2x: f64 = 0.99638 - hc3x;
+    let t22: f64 = 6.470_000_000_000_001 * q[2] * q[2];
+    let t23: f64 = 2.0 * q[2] * hc3z;
+    let t24: f64 = -0.308 * hc3x;
+    let t25: f64 = q[2] * hr4y;
+    let ic2_12: f64 = t25 - ir4_23;
+    let ic2_13: f64 = ir3_13 - 0.154 * hr4y;
+    let ic2_23: f64 = ir3_23 + 0.99638 * q[2] + 0.154 * hc3z - q[2] * hc3x;
+    let ic2_11: f64 = ic3_22 + t22 + t23 + t24 + 4.319_542_52;
+    let ic2_22: f64 = ic3_33 + t24 + 4.311_542_52;
+    let ic2_33: f64 = ic3_11 + t22 + t23 + 0.018;
+    let m12: f64 = -s2 * ic2_13 - c2 * ic2_23;
+    let ir2_33: f64 = -s2 * (-s2 * ic2_11 - c2 * (t25 - (s4 * t13 + c4 * t14)))
+        - c2 * (-s2 * ic2_12 - c2 * ic2_22);
+    let ic1_33: f64 = ir2_33 + 0.368_433_222_500_000_05;
+    let f4at3x: f64 = -t15 - t16;
+    let n4at3z: f64 = ic4_33 + 0.0203 * hr4x;
+    let n4at2x: f64 = ir4_23 + q[2] * f4at3x;
+    let n4at2y: f64 = 0.154 * hr4x - n4at3z;
+    let m24: f64 = q[2] * hr4x - ir4_13;
+    let m14: f64 = -s2 * n4at2x - c2 * n4at2y;
+    let f5at3x: f64 = c4 * hr5z;
+    let f5at3y: f64 = s4 * hr5z;
+    let n5at3x: f64 = t17 - s4 * ic5_33;
+    let n5at3y: f64 = t19 + c4 * ic5_33 + 0.016_126_928_999_999_998 * s5;
+    let n5at3z: f64 = m45 + 0.0203 * f5at3y;
+    let n5at2x: f64 = n5at3y + q[2] * f5at3x - 0.122_342_219_999_999_99 * s5;
+    let n5at2y: f64 = 0.154 * f5at3y - n5at3z;
+    let m25: f64 = q[2] * f5at3y - n5at3x;
+    let m15: f64 = -s2 * n5at2x - c2 * n5at2y;
+    let n6at4x: f64 = 0.0003 * s5;
+    let m46: f64 = 0.0003 * c5;
+    let n6at3x: f64 = c4 * n6at4x;
+    let n6at3y: f64 = s4 * n6at4x;
+    let m16: f64 = c2 * m46 - s2 * n6at3y;
+    let m11: f64 = ic1_33 + 0.953;
+    let m22: f64 = ic2_33 + 2.193;
+    let m44: f64 = ic4_33 + 0.106;
+    let m55: f64 = ic5_33 + 0.097;
+    let t26: f64 = s2 * qd[0];
     let w3z: f64 = c2 * qd[0];
     let a2x: f64 = -9.81 * s2;
-    let t2: f64 = qd[1] * w3z;
-    let dw2y: f64 = qd[1] * t1;
-    let t3: f64 = t1 * t1;
-    let u2_12: f64 = t1 * w3z;
-    let t4: f64 = t3 + qd[1] * qd[1];
-    let t5: f64 = t3 + w3z * w3z;
-    let a3z: f64 = 9.81 * c2 - q[2] * t4;
-    let t6: f64 = 2.0 * qd[2];
-    let a3x: f64 = 0.154 * t5 - q[2] * 2.0 * t2 - t1 * t6;
-    let a3y: f64 = a2x - q[2] * u2_12 + qd[1] * t6;
-    let t7: f64 = -0.0203 * t5;
-    let t8: f64 = a3x + t7;
-    let w4x: f64 = -c4 * qd[1] - s4 * t1;
-    let w4y: f64 = s4 * qd[1] - c4 * t1;
-    let a4x: f64 = c4 * t8 + s4 * a3y;
-    let a4y: f64 = c4 * a3y - s4 * t8;
+    let t27: f64 = qd[1] * w3z;
+    let dw2y: f64 = qd[1] * t26;
+    let t28: f64 = t26 * t26;
+    let u2_12: f64 = t26 * w3z;
+    let t29: f64 = t28 + qd[1] * qd[1];
+    let t30: f64 = t28 + w3z * w3z;
+    let a3z: f64 = 9.81 * c2 - q[2] * t29;
+    let t31: f64 = 2.0 * qd[2];
+    let a3x: f64 = 0.154 * t30 - q[2] * 2.0 * t27 - t26 * t31;
+    let a3y: f64 = a2x - q[2] * u2_12 + qd[1] * t31;
+    let t32: f64 = -0.0203 * t30;
+    let t33: f64 = a3x + t32;
+    let w4x: f64 = -c4 * qd[1] - s4 * t26;
+    let w4y: f64 = s4 * qd[1] - c4 * t26;
+    let a4x: f64 = c4 * t33 + s4 * a3y;
+    let a4y: f64 = c4 * a3y - s4 * t33;
     let w4z: f64 = qd[3] + w3z;
-    let dw4x: f64 = qd[3] * w4y - s4 * t2;
-    let dw4y: f64 = -c4 * t2 - qd[3] * w4x;
+    let dw4x: f64 = qd[3] * w4y - s4 * t27;
+    let dw4y: f64 = -c4 * t27 - qd[3] * w4x;
     let w5x: f64 = c5 * w4x - s5 * w4z;
     let w5y: f64 = -s5 * w4x - c5 * w4z;
     let a5x: f64 = c5 * a4x - s5 * a3z;
@@ -2833,15 +2923,15 @@ pub fn forward_dynamics(
     let tau6: f64 = w6x * iw6y - w6y * iw6x + idw6z;
     let n6x: f64 = idw6x + w6y * iw6z - w6z * iw6y - 0.79254 * ac6y;
     let n6y: f64 = idw6y + w6z * iw6x - w6x * iw6z + 0.79254 * ac6x;
-    let t9: f64 = w5x * w5x;
+    let t34: f64 = w5x * w5x;
     let u5_12: f64 = w5x * w5y - dw4y;
     let u5_13: f64 = dw5y + w5x * w5z;
-    let t10: f64 = w5y * w5z;
-    let u5_23: f64 = t10 - dw5x;
-    let u5_32: f64 = dw5x + t10;
+    let t35: f64 = w5y * w5z;
+    let u5_23: f64 = t35 - dw5x;
+    let u5_32: f64 = dw5x + t35;
     let ac5x: f64 = a5x - 0.003 * u5_12 + 0.566 * u5_13;
-    let ac5y: f64 = a5y + 0.003 * (t9 + w5z * w5z) + 0.566 * u5_23;
-    let ac5z: f64 = a4y - 0.003 * u5_32 - 0.566 * (t9 + w5y * w5y);
+    let ac5y: f64 = a5y + 0.003 * (t34 + w5z * w5z) + 0.566 * u5_23;
+    let ac5z: f64 = a4y - 0.003 * u5_32 - 0.566 * (t34 + w5y * w5y);
     let idw5x: f64 = 0.003 * dw5x;
     let idw5z: f64 = 0.0004 * dw4y;
     let iw5x: f64 = 0.003 * w5x;
@@ -2853,15 +2943,15 @@ pub fn forward_dynamics(
         - 0.356_579_999_999_999_95 * ac5y;
     let n5y: f64 = w5z * iw5x - w5x * iw5z + 0.356_579_999_999_999_95 * ac5x - tau6;
     let tau5: f64 = s6 * n6x + c6 * n6y + idw5z - w5y * iw5x + 0.00189 * ac5x;
-    let t11: f64 = w4x * w4x;
+    let t36: f64 = w4x * w4x;
     let u4_12: f64 = dw2y + w4x * w4y;
     let u4_13: f64 = dw4y + w4x * w4z;
-    let t12: f64 = w4y * w4z;
-    let u4_23: f64 = t12 - dw4x;
-    let u4_32: f64 = dw4x + t12;
+    let t37: f64 = w4y * w4z;
+    let u4_23: f64 = t37 - dw4x;
+    let u4_32: f64 = dw4x + t37;
     let ac4x: f64 = a4x - 0.054 * u4_12 - 0.092 * u4_13;
-    let ac4y: f64 = a4y + 0.054 * (t11 + w4z * w4z) - 0.092 * u4_23;
-    let ac4z: f64 = a3z - 0.054 * u4_32 + 0.092 * (t11 + w4y * w4y);
+    let ac4y: f64 = a4y + 0.054 * (t36 + w4z * w4z) - 0.092 * u4_23;
+    let ac4z: f64 = a3z - 0.054 * u4_32 + 0.092 * (t36 + w4y * w4y);
     let idw4x: f64 = 0.002 * dw4x;
     let idw4y: f64 = 0.001 * dw4y;
     let idw4z: f64 = -0.001 * dw2y;
@@ -2876,123 +2966,33 @@ pub fn forward_dynamics(
     let n4y: f64 = tau5 + idw4y + w4z * iw4x - w4x * iw4z - 0.09936 * ac4x;
     let tau4: f64 = w4x * iw4y - w4y * iw4x + idw4z + 0.058_320_000_000_000_004 * ac4x
         - (s5 * n5x + c5 * n5y);
-    let t13: f64 = s4 * f4x + c4 * f4y;
-    let ac3x: f64 = a3x + t7 + 12.894 * t2;
+    let t38: f64 = s4 * f4x + c4 * f4y;
+    let ac3x: f64 = a3x + t32 + 12.894 * t27;
     let ac3y: f64 = a3y + 6.447 * u2_12;
-    let ac3z: f64 = a3z + 6.447 * t4;
-    let idw3y: f64 = -2.51 * t2;
+    let ac3z: f64 = a3z + 6.447 * t29;
+    let idw3y: f64 = -2.51 * t27;
     let idw3z: f64 = -0.006 * dw2y;
-    let t14: f64 = 2.51 * qd[1];
-    let t15: f64 = 2.51 * t1;
+    let t39: f64 = 2.51 * qd[1];
+    let t40: f64 = 2.51 * t26;
     let iw3z: f64 = 0.006 * w3z;
     let f3x: f64 = c4 * f4x - s4 * f4y + 4.25 * ac3x;
-    let f3y: f64 = t13 + 4.25 * ac3y;
+    let f3y: f64 = t38 + 4.25 * ac3y;
     let tau3: f64 = f4z + 4.25 * ac3z;
-    let n3x: f64 = c4 * n4x - s4 * n4y + w3z * t15 - t1 * iw3z + 27.39975 * ac3y;
-    let n3y: f64 = s4 * n4x + c4 * n4y - 0.0203 * f4z + qd[1] * iw3z - w3z * t14 + idw3y
+    let n3x: f64 = c4 * n4x - s4 * n4y + w3z * t40 - t26 * iw3z + 27.39975 * ac3y;
+    let n3y: f64 = s4 * n4x + c4 * n4y - 0.0203 * f4z + qd[1] * iw3z - w3z * t39 + idw3y
         - 27.39975 * ac3x - 0.086_274_999_999_999_99 * ac3z;
-    let n3z: f64 = tau4 + 0.0203 * t13 + qd[1] * t15 - t1 * t14 + idw3z
+    let n3z: f64 = tau4 + 0.0203 * t38 + qd[1] * t40 - t26 * t39 + idw3z
         + 0.086_274_999_999_999_99 * ac3y;
-    let idw2x: f64 = -0.108 * t2;
+    let idw2x: f64 = -0.108 * t27;
     let idw2y: f64 = 0.1 * dw2y;
-    let t16: f64 = 0.108 * t1;
-    let t17: f64 = 0.1 * w3z;
+    let t41: f64 = 0.108 * t26;
+    let t42: f64 = 0.1 * w3z;
     let iw2z: f64 = 0.018 * qd[1];
-    let n2x: f64 = n3y + q[2] * f3x + 0.154 * tau3 + qd[1] * t17 - w3z * iw2z + idw2x
+    let n2x: f64 = n3y + q[2] * f3x + 0.154 * tau3 + qd[1] * t42 - w3z * iw2z + idw2x
         - 44.233_290_000_000_004 * c2;
-    let n2y: f64 = 0.154 * f3y - n3z + idw2y + t1 * iw2z - qd[1] * t16
+    let n2y: f64 = 0.154 * f3y - n3z + idw2y + t26 * iw2z - qd[1] * t41
         + 44.233_290_000_000_004 * s2;
-    let tau2: f64 = t1 * t17 - w3z * t16 - (n3x - q[2] * f3y);
-    let t18: f64 = 1.244_607_160_000_000_2 * c6;
-    let t19: f64 = 1.244_607_160_000_000_2 * s6;
-    let ir6_11: f64 = c6 * t18 + s6 * t19;
-    let t20: f64 = s6 * t18;
-    let t21: f64 = c6 * t19;
-    let ir6_13: f64 = t20 - t21;
-    let t22: f64 = t21 - t20;
-    let ic5_11: f64 = ir6_11 + 0.204_829_949_999_999_93;
-    let ic5_33: f64 = ir6_11 + 0.000_405_669_999_999_988_2;
-    let hr5x: f64 = 0.79443 * s5;
-    let hr5z: f64 = 0.79443 * c5;
-    let t23: f64 = c5 * ic5_11;
-    let t24: f64 = 0.202_124_279_999_999_93 * s5;
-    let t25: f64 = -0.001_069_74 * s5;
-    let ir5_12: f64 = c5 * ir6_13 + t25;
-    let t26: f64 = s5 * ic5_11;
-    let t27: f64 = 0.202_124_279_999_999_93 * c5;
-    let t28: f64 = -0.001_069_74 * c5;
-    let m45: f64 = t28 - s5 * ir6_13;
-    let ir5_11: f64 = c5 * t23 + s5 * t24;
-    let ir5_13: f64 = c5 * t24 - s5 * t23;
-    let t29: f64 = t25 + c5 * t22;
-    let ir5_23: f64 = t28 - s5 * t22;
-    let t30: f64 = s5 * t27 - c5 * t26;
-    let ir5_33: f64 = s5 * t26 + c5 * t27;
-    let hc4z: f64 = hr5z - 0.09936;
-    let ic4_11: f64 = ir5_11 + 0.014_290_4;
-    let ic4_22: f64 = ic5_33 + 0.010_141_12;
-    let ic4_23: f64 = ir5_23 - 0.005_365_440_000_000_001;
-    let t31: f64 = m45 - 0.005_365_440_000_000_001;
-    let ic4_33: f64 = ir5_33 + 0.004_149_28;
-    let hr4x: f64 = c4 * hr5x - 0.298_259_999_999_999_97 * s4;
-    let t32: f64 = s4 * hr5x;
-    let t33: f64 = 0.298_259_999_999_999_97 * c4;
-    let hr4y: f64 = t32 + t33;
-    let t34: f64 = c4 * ir5_12;
-    let ir4_13: f64 = c4 * ir5_13 - s4 * ic4_23;
-    let t35: f64 = s4 * ic4_11 + c4 * t29;
-    let t36: f64 = s4 * ir5_12;
-    let t37: f64 = t36 + c4 * ic4_22;
-    let ir4_23: f64 = s4 * ir5_13 + c4 * ic4_23;
-    let ir4_11: f64 = c4 * (c4 * ic4_11 - s4 * t29) - s4 * (t34 - s4 * ic4_22);
-    let ir4_22: f64 = s4 * t35 + c4 * t37;
-    let ir3_13: f64 = -(c4 * t35 - s4 * t37 - 0.0203 * hr4y);
-    let t38: f64 = 0.0406 * hr4x;
-    let hc3x: f64 = hr4x + 0.131_340_999_999_999_99;
-    let hc3z: f64 = hc4z - 27.39975;
-    let ic3_11: f64 = ir4_11 + 179.156_188_249_999_99;
-    let ic3_22: f64 = ir4_22 + t38 + 179.158_854_472_3;
-    let ir3_23: f64 = c4 * t30 - s4 * t31 - 0.0203 * hc4z + 0.556_214_924_999_999_9;
-    let ic3_33: f64 = ic4_33 + t38 + 0.008_666_222_299_989_517;
-    let n3at2x: f64 = 0.99638 - hc3x;
-    let t39: f64 = 6.470_000_000_000_001 * q[2] * q[2];
-    let t40: f64 = 2.0 * q[2] * hc3z;
-    let t41: f64 = -0.308 * hc3x;
-    let t42: f64 = q[2] * hr4y;
-    let ic2_12: f64 = t42 - ir4_23;
-    let ic2_13: f64 = ir3_13 - 0.154 * hr4y;
-    let ic2_23: f64 = ir3_23 + 0.99638 * q[2] + 0.154 * hc3z - q[2] * hc3x;
-    let ic2_11: f64 = ic3_22 + t39 + t40 + t41 + 4.319_542_52;
-    let ic2_22: f64 = ic3_33 + t41 + 4.311_542_52;
-    let ic2_33: f64 = ic3_11 + t39 + t40 + 0.018;
-    let m12: f64 = -s2 * ic2_13 - c2 * ic2_23;
-    let ir2_33: f64 = -s2 * (-s2 * ic2_11 - c2 * (t42 - (s4 * t30 + c4 * t31)))
-        - c2 * (-s2 * ic2_12 - c2 * ic2_22);
-    let ic1_33: f64 = ir2_33 + 0.368_433_222_500_000_05;
-    let f4at3x: f64 = -t32 - t33;
-    let n4at3z: f64 = ic4_33 + 0.0203 * hr4x;
-    let n4at2x: f64 = ir4_23 + q[2] * f4at3x;
-    let n4at2y: f64 = 0.154 * hr4x - n4at3z;
-    let m24: f64 = q[2] * hr4x - ir4_13;
-    let m14: f64 = -s2 * n4at2x - c2 * n4at2y;
-    let f5at3x: f64 = c4 * hr5z;
-    let f5at3y: f64 = s4 * hr5z;
-    let n5at3x: f64 = t34 - s4 * ic5_33;
-    let n5at3y: f64 = t36 + c4 * ic5_33 + 0.016_126_928_999_999_998 * s5;
-    let n5at3z: f64 = m45 + 0.0203 * f5at3y;
-    let n5at2x: f64 = n5at3y + q[2] * f5at3x - 0.122_342_219_999_999_99 * s5;
-    let n5at2y: f64 = 0.154 * f5at3y - n5at3z;
-    let m25: f64 = q[2] * f5at3y - n5at3x;
-    let m15: f64 = -s2 * n5at2x - c2 * n5at2y;
-    let n6at4x: f64 = 0.0003 * s5;
-    let m46: f64 = 0.0003 * c5;
-    let n6at3x: f64 = c4 * n6at4x;
-    let n6at3y: f64 = s4 * n6at4x;
-    let m16: f64 = c2 * m46 - s2 * n6at3y;
-    let m11: f64 = ic1_33 + 0.953;
-    let m22: f64 = ic2_33 + 2.193;
-    let m44: f64 = ic4_33 + 0.106;
-    let m55: f64 = ic5_33 + 0.097;
+    let tau2: f64 = t26 * t42 - w3z * t41 - (n3x - q[2] * f3y);
     let inv_d1: f64 = 1.0 / m11;
     let l21: f64 = m12 * inv_d1;
     let t43: f64 = s2 * n3at2x * inv_d1;
@@ -3058,28 +3058,122 @@ fn forward_dynamics_lanes(
         q[4],
         q[5],
     ]);
-    let t1: Lanes = s2 * qd[0];
+    let t1: Lanes = Lanes::splat(1.244_607_160_000_000_2) * c6;
+    let t2: Lanes = Lanes::splat(1.244_607_160_000_000_2) * s6;
+    let ir6_11: Lanes = c6 * t1 + s6 * t2;
+    let t3: Lanes = s6 * t1;
+    let t4: Lanes = c6 * t2;
+    let ir6_13: Lanes = t3 - t4;
+    let t5: Lanes = t4 - t3;
+    let ic5_11: Lanes = ir6_11 + Lanes::splat(0.204_829_949_999_999_93);
+    let ic5_33: Lanes = ir6_11 + Lanes::splat(0.000_405_669_999_999_988_2);
+    let hr5x: Lanes = Lanes::splat(0.79443) * s5;
+    let hr5z: Lanes = Lanes::splat(0.79443) * c5;
+    let t6: Lanes = c5 * ic5_11;
+    let t7: Lanes = Lanes::splat(0.202_124_279_999_999_93) * s5;
+    let t8: Lanes = -Lanes::splat(0.001_069_74) * s5;
+    let ir5_12: Lanes = c5 * ir6_13 + t8;
+    let t9: Lanes = s5 * ic5_11;
+    let t10: Lanes = Lanes::splat(0.202_124_279_999_999_93) * c5;
+    let t11: Lanes = -Lanes::splat(0.001_069_74) * c5;
+    let m45: Lanes = t11 - s5 * ir6_13;
+    let ir5_11: Lanes = c5 * t6 + s5 * t7;
+    let ir5_13: Lanes = c5 * t7 - s5 * t6;
+    let t12: Lanes = t8 + c5 * t5;
+    let ir5_23: Lanes = t11 - s5 * t5;
+    let t13: Lanes = s5 * t10 - c5 * t9;
+    let ir5_33: Lanes = s5 * t9 + c5 * t10;
+    let hc4z: Lanes = hr5z - Lanes::splat(0.09936);
+    let ic4_11: Lanes = ir5_11 + Lanes::splat(0.014_290_4);
+    let ic4_22: Lanes = ic5_33 + Lanes::splat(0.010_141_12);
+    let ic4_23: Lanes = ir5_23 - Lanes::splat(0.005_365_440_000_000_001);
+    let t14: Lanes = m45 - Lanes::splat(0.005_365_440_000_000_001);
+    let ic4_33: Lanes = ir5_33 + Lanes::splat(0.004_149_28);
+    let hr4x: Lanes = c4 * hr5x - Lanes::splat(0.298_259_999_999_999_97) * s4;
+    let t15: Lanes = s4 * hr5x;
+    let t16: Lanes = Lanes::splat(0.298_259_999_999_999_97) * c4;
+    let hr4y: Lanes = t15 + t16;
+    let t17: Lanes = c4 * ir5_12;
+    let ir4_13: Lanes = c4 * ir5_13 - s4 * ic4_23;
+    let t18: Lanes = s4 * ic4_11 + c4 * t12;
+    let t19: Lanes = s4 * ir5_12;
+    let t20: Lanes = t19 + c4 * ic4_22;
+    let ir4_23: Lanes = s4 * ir5_13 + c4 * ic4_23;
+    let ir4_11: Lanes = c4 * (c4 * ic4_11 - s4 * t12) - s4 * (t17 - s4 * ic4_22);
+    let ir4_22: Lanes = s4 * t18 + c4 * t20;
+    let ir3_13: Lanes = -(c4 * t18 - s4 * t20 - Lanes::splat(0.0203) * hr4y);
+    let t21: Lanes = Lanes::splat(0.0406) * hr4x;
+    let hc3x: Lanes = hr4x + Lanes::splat(0.131_340_999_999_999_99);
+    let hc3z: Lanes = hc4z - Lanes::splat(27.39975);
+    let ic3_11: Lanes = ir4_11 + Lanes::splat(179.156_188_249_999_99);
+    let ic3_22: Lanes = ir4_22 + t21 + Lanes::splat(179.158_854_472_3);
+    let ir3_23: Lanes = c4 * t13 - s4 * t14 - Lanes::splat(0.0203) * hc4z
+        + Lanes::splat(0.556_214_924_999_999_9);
+    let ic3_33: Lanes = ic4_33 + t21 + Lanes::splat(0.008_666_222_299_989_517);
+    let n3at2x: Lanes = Lanes::splat(0.99638) - hc3x;
+    let t22: Lanes = Lanes::splat(6.470_000_000_000_001) * q[2] * q[2];
+    let t23: Lanes = Lanes::splat(2.0) * q[2] * hc3z;
+    let t24: Lanes = -Lanes::splat(0.308) * hc3x;
+    let t25: Lanes = q[2] * hr4y;
+    let ic2_12: Lanes = t25 - ir4_23;
+    let ic2_13: Lanes = ir3_13 - Lanes::splat(0.154) * hr4y;
+    let ic2_23: Lanes = ir3_23 + Lanes::splat(0.99638) * q[2]
+        + Lanes::splat(0.154) * hc3z - q[2] * hc3x;
+    let ic2_11: Lanes = ic3_22 + t22 + t23 + t24 + Lanes::splat(4.319_542_52);
+    let ic2_22: Lanes = ic3_33 + t24 + Lanes::splat(4.311_542_52);
+    let ic2_33: Lanes = ic3_11 + t22 + t23 + Lanes::splat(0.018);
+    let m12: Lanes = -s2 * ic2_13 - c2 * ic2_23;
+    let ir2_33: Lanes = -s2 * (-s2 * ic2_11 - c2 * (t25 - (s4 * t13 + c4 * t14)))
+        - c2 * (-s2 * ic2_12 - c2 * ic2_22);
+    let ic1_33: Lanes = ir2_33 + Lanes::splat(0.368_433_222_500_000_05);
+    let f4at3x: Lanes = -t15 - t16;
+    let n4at3z: Lanes = ic4_33 + Lanes::splat(0.0203) * hr4x;
+    let n4at2x: Lanes = ir4_23 + q[2] * f4at3x;
+    let n4at2y: Lanes = Lanes::splat(0.154) * hr4x - n4at3z;
+    let m24: Lanes = q[2] * hr4x - ir4_13;
+    let m14: Lanes = -s2 * n4at2x - c2 * n4at2y;
+    let f5at3x: Lanes = c4 * hr5z;
+    let f5at3y: Lanes = s4 * hr5z;
+    let n5at3x: Lanes = t17 - s4 * ic5_33;
+    let n5at3y: Lanes = t19 + c4 * ic5_33 + Lanes::splat(0.016_126_928_999_999_998) * s5;
+    let n5at3z: Lanes = m45 + Lanes::splat(0.0203) * f5at3y;
+    let n5at2x: Lanes = n5at3y + q[2] * f5at3x
+        - Lanes::splat(0.122_342_219_999_999_99) * s5;
+    let n5at2y: Lanes = Lanes::splat(0.154) * f5at3y - n5at3z;
+    let m25: Lanes = q[2] * f5at3y - n5at3x;
+    let m15: Lanes = -s2 * n5at2x - c2 * n5at2y;
+    let n6at4x: Lanes = Lanes::splat(0.0003) * s5;
+    let m46: Lanes = Lanes::splat(0.0003) * c5;
+    let n6at3x: Lanes = c4 * n6at4x;
+    let n6at3y: Lanes = s4 * n6at4x;
+    let m16: Lanes = c2 * m46 - s2 * n6at3y;
+    let m11: Lanes = ic1_33 + Lanes::splat(0.953);
+    let m22: Lanes = ic2_33 + Lanes::splat(2.193);
+    let m44: Lanes = ic4_33 + Lanes::splat(0.106);
+    let m55: Lanes = ic5_33 + Lanes::splat(0.097);
+    let t26: Lanes = s2 * qd[0];
     let w3z: Lanes = c2 * qd[0];
     let a2x: Lanes = -Lanes::splat(9.81) * s2;
-    let t2: Lanes = qd[1] * w3z;
-    let dw2y: Lanes = qd[1] * t1;
-    let t3: Lanes = t1 * t1;
-    let u2_12: Lanes = t1 * w3z;
-    let t4: Lanes = t3 + qd[1] * qd[1];
-    let t5: Lanes = t3 + w3z * w3z;
-    let a3z: Lanes = Lanes::splat(9.81) * c2 - q[2] * t4;
-    let t6: Lanes = Lanes::splat(2.0) * qd[2];
-    let a3x: Lanes = Lanes::splat(0.154) * t5 - q[2] * Lanes::splat(2.0) * t2 - t1 * t6;
-    let a3y: Lanes = a2x - q[2] * u2_12 + qd[1] * t6;
-    let t7: Lanes = -Lanes::splat(0.0203) * t5;
-    let t8: Lanes = a3x + t7;
-    let w4x: Lanes = -c4 * qd[1] - s4 * t1;
-    let w4y: Lanes = s4 * qd[1] - c4 * t1;
-    let a4x: Lanes = c4 * t8 + s4 * a3y;
-    let a4y: Lanes = c4 * a3y - s4 * t8;
+    let t27: Lanes = qd[1] * w3z;
+    let dw2y: Lanes = qd[1] * t26;
+    let t28: Lanes = t26 * t26;
+    let u2_12: Lanes = t26 * w3z;
+    let t29: Lanes = t28 + qd[1] * qd[1];
+    let t30: Lanes = t28 + w3z * w3z;
+    let a3z: Lanes = Lanes::splat(9.81) * c2 - q[2] * t29;
+    let t31: Lanes = Lanes::splat(2.0) * qd[2];
+    let a3x: Lanes = Lanes::splat(0.154) * t30 - q[2] * Lanes::splat(2.0) * t27
+        - t26 * t31;
+    let a3y: Lanes = a2x - q[2] * u2_12 + qd[1] * t31;
+    let t32: Lanes = -Lanes::splat(0.0203) * t30;
+    let t33: Lanes = a3x + t32;
+    let w4x: Lanes = -c4 * qd[1] - s4 * t26;
+    let w4y: Lanes = s4 * qd[1] - c4 * t26;
+    let a4x: Lanes = c4 * t33 + s4 * a3y;
+    let a4y: Lanes = c4 * a3y - s4 * t33;
     let w4z: Lanes = qd[3] + w3z;
-    let dw4x: Lanes = qd[3] * w4y - s4 * t2;
-    let dw4y: Lanes = -c4 * t2 - qd[3] * w4x;
+    let dw4x: Lanes = qd[3] * w4y - s4 * t27;
+    let dw4y: Lanes = -c4 * t27 - qd[3] * w4x;
     let w5x: Lanes = c5 * w4x - s5 * w4z;
     let w5y: Lanes = -s5 * w4x - c5 * w4z;
     let a5x: Lanes = c5 * a4x - s5 * a3z;
@@ -3111,17 +3205,17 @@ fn forward_dynamics_lanes(
     let tau6: Lanes = w6x * iw6y - w6y * iw6x + idw6z;
     let n6x: Lanes = idw6x + w6y * iw6z - w6z * iw6y - Lanes::splat(0.79254) * ac6y;
     let n6y: Lanes = idw6y + w6z * iw6x - w6x * iw6z + Lanes::splat(0.79254) * ac6x;
-    let t9: Lanes = w5x * w5x;
+    let t34: Lanes = w5x * w5x;
     let u5_12: Lanes = w5x * w5y - dw4y;
     let u5_13: Lanes = dw5y + w5x * w5z;
-    let t10: Lanes = w5y * w5z;
-    let u5_23: Lanes = t10 - dw5x;
-    let u5_32: Lanes = dw5x + t10;
+    let t35: Lanes = w5y * w5z;
+    let u5_23: Lanes = t35 - dw5x;
+    let u5_32: Lanes = dw5x + t35;
     let ac5x: Lanes = a5x - Lanes::splat(0.003) * u5_12 + Lanes::splat(0.566) * u5_13;
-    let ac5y: Lanes = a5y + Lanes::splat(0.003) * (t9 + w5z * w5z)
+    let ac5y: Lanes = a5y + Lanes::splat(0.003) * (t34 + w5z * w5z)
         + Lanes::splat(0.566) * u5_23;
     let ac5z: Lanes = a4y - Lanes::splat(0.003) * u5_32
-        - Lanes::splat(0.566) * (t9 + w5y * w5y);
+        - Lanes::splat(0.566) * (t34 + w5y * w5y);
     let idw5x: Lanes = Lanes::splat(0.003) * dw5x;
     let idw5z: Lanes = Lanes::splat(0.0004) * dw4y;
     let iw5x: Lanes = Lanes::splat(0.003) * w5x;
@@ -3135,17 +3229,17 @@ fn forward_dynamics_lanes(
         + Lanes::splat(0.356_579_999_999_999_95) * ac5x - tau6;
     let tau5: Lanes = s6 * n6x + c6 * n6y + idw5z - w5y * iw5x
         + Lanes::splat(0.00189) * ac5x;
-    let t11: Lanes = w4x * w4x;
+    let t36: Lanes = w4x * w4x;
     let u4_12: Lanes = dw2y + w4x * w4y;
     let u4_13: Lanes = dw4y + w4x * w4z;
-    let t12: Lanes = w4y * w4z;
-    let u4_23: Lanes = t12 - dw4x;
-    let u4_32: Lanes = dw4x + t12;
+    let t37: Lanes = w4y * w4z;
+    let u4_23: Lanes = t37 - dw4x;
+    let u4_32: Lanes = dw4x + t37;
     let ac4x: Lanes = a4x - Lanes::splat(0.054) * u4_12 - Lanes::splat(0.092) * u4_13;
-    let ac4y: Lanes = a4y + Lanes::splat(0.054) * (t11 + w4z * w4z)
+    let ac4y: Lanes = a4y + Lanes::splat(0.054) * (t36 + w4z * w4z)
         - Lanes::splat(0.092) * u4_23;
     let ac4z: Lanes = a3z - Lanes::splat(0.054) * u4_32
-        + Lanes::splat(0.092) * (t11 + w4y * w4y);
+        + Lanes::splat(0.092) * (t36 + w4y * w4y);
     let idw4x: Lanes = Lanes::splat(0.002) * dw4x;
     let idw4y: Lanes = Lanes::splat(0.001) * dw4y;
     let idw4z: Lanes = -Lanes::splat(0.001) * dw2y;
@@ -3161,128 +3255,35 @@ fn forward_dynamics_lanes(
         - Lanes::splat(0.09936) * ac4x;
     let tau4: Lanes = w4x * iw4y - w4y * iw4x + idw4z
         + Lanes::splat(0.058_320_000_000_000_004) * ac4x - (s5 * n5x + c5 * n5y);
-    let t13: Lanes = s4 * f4x + c4 * f4y;
-    let ac3x: Lanes = a3x + t7 + Lanes::splat(12.894) * t2;
+    let t38: Lanes = s4 * f4x + c4 * f4y;
+    let ac3x: Lanes = a3x + t32 + Lanes::splat(12.894) * t27;
     let ac3y: Lanes = a3y + Lanes::splat(6.447) * u2_12;
-    let ac3z: Lanes = a3z + Lanes::splat(6.447) * t4;
-    let idw3y: Lanes = -Lanes::splat(2.51) * t2;
+    let ac3z: Lanes = a3z + Lanes::splat(6.447) * t29;
+    let idw3y: Lanes = -Lanes::splat(2.51) * t27;
     let idw3z: Lanes = -Lanes::splat(0.006) * dw2y;
-    let t14: Lanes = Lanes::splat(2.51) * qd[1];
-    let t15: Lanes = Lanes::splat(2.51) * t1;
+    let t39: Lanes = Lanes::splat(2.51) * qd[1];
+    let t40: Lanes = Lanes::splat(2.51) * t26;
     let iw3z: Lanes = Lanes::splat(0.006) * w3z;
     let f3x: Lanes = c4 * f4x - s4 * f4y + Lanes::splat(4.25) * ac3x;
-    let f3y: Lanes = t13 + Lanes::splat(4.25) * ac3y;
+    let f3y: Lanes = t38 + Lanes::splat(4.25) * ac3y;
     let tau3: Lanes = f4z + Lanes::splat(4.25) * ac3z;
-    let n3x: Lanes = c4 * n4x - s4 * n4y + w3z * t15 - t1 * iw3z
+    let n3x: Lanes = c4 * n4x - s4 * n4y + w3z * t40 - t26 * iw3z
         + Lanes::splat(27.39975) * ac3y;
     let n3y: Lanes = s4 * n4x + c4 * n4y - Lanes::splat(0.0203) * f4z + qd[1] * iw3z
-        - w3z * t14 + idw3y - Lanes::splat(27.39975) * ac3x
+        - w3z * t39 + idw3y - Lanes::splat(27.39975) * ac3x
         - Lanes::splat(0.086_274_999_999_999_99) * ac3z;
-    let n3z: Lanes = tau4 + Lanes::splat(0.0203) * t13 + qd[1] * t15 - t1 * t14 + idw3z
+    let n3z: Lanes = tau4 + Lanes::splat(0.0203) * t38 + qd[1] * t40 - t26 * t39 + idw3z
         + Lanes::splat(0.086_274_999_999_999_99) * ac3y;
-    let idw2x: Lanes = -Lanes::splat(0.108) * t2;
+    let idw2x: Lanes = -Lanes::splat(0.108) * t27;
     let idw2y: Lanes = Lanes::splat(0.1) * dw2y;
-    let t16: Lanes = Lanes::splat(0.108) * t1;
-    let t17: Lanes = Lanes::splat(0.1) * w3z;
+    let t41: Lanes = Lanes::splat(0.108) * t26;
+    let t42: Lanes = Lanes::splat(0.1) * w3z;
     let iw2z: Lanes = Lanes::splat(0.018) * qd[1];
-    let n2x: Lanes = n3y + q[2] * f3x + Lanes::splat(0.154) * tau3 + qd[1] * t17
+    let n2x: Lanes = n3y + q[2] * f3x + Lanes::splat(0.154) * tau3 + qd[1] * t42
         - w3z * iw2z + idw2x - Lanes::splat(44.233_290_000_000_004) * c2;
-    let n2y: Lanes = Lanes::splat(0.154) * f3y - n3z + idw2y + t1 * iw2z - qd[1] * t16
+    let n2y: Lanes = Lanes::splat(0.154) * f3y - n3z + idw2y + t26 * iw2z - qd[1] * t41
         + Lanes::splat(44.233_290_000_000_004) * s2;
-    let tau2: Lanes = t1 * t17 - w3z * t16 - (n3x - q[2] * f3y);
-    let t18: Lanes = Lanes::splat(1.244_607_160_000_000_2) * c6;
-    let t19: Lanes = Lanes::splat(1.244_607_160_000_000_2) * s6;
-    let ir6_11: Lanes = c6 * t18 + s6 * t19;
-    let t20: Lanes = s6 * t18;
-    let t21: Lanes = c6 * t19;
-    let ir6_13: Lanes = t20 - t21;
-    let t22: Lanes = t21 - t20;
-    let ic5_11: Lanes = ir6_11 + Lanes::splat(0.204_829_949_999_999_93);
-    let ic5_33: Lanes = ir6_11 + Lanes::splat(0.000_405_669_999_999_988_2);
-    let hr5x: Lanes = Lanes::splat(0.79443) * s5;
-    let hr5z: Lanes = Lanes::splat(0.79443) * c5;
-    let t23: Lanes = c5 * ic5_11;
-    let t24: Lanes = Lanes::splat(0.202_124_279_999_999_93) * s5;
-    let t25: Lanes = -Lanes::splat(0.001_069_74) * s5;
-    let ir5_12: Lanes = c5 * ir6_13 + t25;
-    let t26: Lanes = s5 * ic5_11;
-    let t27: Lanes = Lanes::splat(0.202_124_279_999_999_93) * c5;
-    let t28: Lanes = -Lanes::splat(0.001_069_74) * c5;
-    let m45: Lanes = t28 - s5 * ir6_13;
-    let ir5_11: Lanes = c5 * t23 + s5 * t24;
-    let ir5_13: Lanes = c5 * t24 - s5 * t23;
-    let t29: Lanes = t25 + c5 * t22;
-    let ir5_23: Lanes = t28 - s5 * t22;
-    let t30: Lanes = s5 * t27 - c5 * t26;
-    let ir5_33: Lanes = s5 * t26 + c5 * t27;
-    let hc4z: Lanes = hr5z - Lanes::splat(0.09936);
-    let ic4_11: Lanes = ir5_11 + Lanes::splat(0.014_290_4);
-    let ic4_22: Lanes = ic5_33 + Lanes::splat(0.010_141_12);
-    let ic4_23: Lanes = ir5_23 - Lanes::splat(0.005_365_440_000_000_001);
-    let t31: Lanes = m45 - Lanes::splat(0.005_365_440_000_000_001);
-    let ic4_33: Lanes = ir5_33 + Lanes::splat(0.004_149_28);
-    let hr4x: Lanes = c4 * hr5x - Lanes::splat(0.298_259_999_999_999_97) * s4;
-    let t32: Lanes = s4 * hr5x;
-    let t33: Lanes = Lanes::splat(0.298_259_999_999_999_97) * c4;
-    let hr4y: Lanes = t32 + t33;
-    let t34: Lanes = c4 * ir5_12;
-    let ir4_13: Lanes = c4 * ir5_13 - s4 * ic4_23;
-    let t35: Lanes = s4 * ic4_11 + c4 * t29;
-    let t36: Lanes = s4 * ir5_12;
-    let t37: Lanes = t36 + c4 * ic4_22;
-    let ir4_23: Lanes = s4 * ir5_13 + c4 * ic4_23;
-    let ir4_11: Lanes = c4 * (c4 * ic4_11 - s4 * t29) - s4 * (t34 - s4 * ic4_22);
-    let ir4_22: Lanes = s4 * t35 + c4 * t37;
-    let ir3_13: Lanes = -(c4 * t35 - s4 * t37 - Lanes::splat(0.0203) * hr4y);
-    let t38: Lanes = Lanes::splat(0.0406) * hr4x;
-    let hc3x: Lanes = hr4x + Lanes::splat(0.131_340_999_999_999_99);
-    let hc3z: Lanes = hc4z - Lanes::splat(27.39975);
-    let ic3_11: Lanes = ir4_11 + Lanes::splat(179.156_188_249_999_99);
-    let ic3_22: Lanes = ir4_22 + t38 + Lanes::splat(179.158_854_472_3);
-    let ir3_23: Lanes = c4 * t30 - s4 * t31 - Lanes::splat(0.0203) * hc4z
-        + Lanes::splat(0.556_214_924_999_999_9);
-    let ic3_33: Lanes = ic4_33 + t38 + Lanes::splat(0.008_666_222_299_989_517);
-    let n3at2x: Lanes = Lanes::splat(0.99638) - hc3x;
-    let t39: Lanes = Lanes::splat(6.470_000_000_000_001) * q[2] * q[2];
-    let t40: Lanes = Lanes::splat(2.0) * q[2] * hc3z;
-    let t41: Lanes = -Lanes::splat(0.308) * hc3x;
-    let t42: Lanes = q[2] * hr4y;
-    let ic2_12: Lanes = t42 - ir4_23;
-    let ic2_13: Lanes = ir3_13 - Lanes::splat(0.154) * hr4y;
-    let ic2_23: Lanes = ir3_23 + Lanes::splat(0.99638) * q[2]
-        + Lanes::splat(0.154) * hc3z - q[2] * hc3x;
-    let ic2_11: Lanes = ic3_22 + t39 + t40 + t41 + Lanes::splat(4.319_542_52);
-    let ic2_22: Lanes = ic3_33 + t41 + Lanes::splat(4.311_542_52);
-    let ic2_33: Lanes = ic3_11 + t39 + t40 + Lanes::splat(0.018);
-    let m12: Lanes = -s2 * ic2_13 - c2 * ic2_23;
-    let ir2_33: Lanes = -s2 * (-s2 * ic2_11 - c2 * (t42 - (s4 * t30 + c4 * t31)))
-        - c2 * (-s2 * ic2_12 - c2 * ic2_22);
-    let ic1_33: Lanes = ir2_33 + Lanes::splat(0.368_433_222_500_000_05);
-    let f4at3x: Lanes = -t32 - t33;
-    let n4at3z: Lanes = ic4_33 + Lanes::splat(0.0203) * hr4x;
-    let n4at2x: Lanes = ir4_23 + q[2] * f4at3x;
-    let n4at2y: Lanes = Lanes::splat(0.154) * hr4x - n4at3z;
-    let m24: Lanes = q[2] * hr4x - ir4_13;
-    let m14: Lanes = -s2 * n4at2x - c2 * n4at2y;
-    let f5at3x: Lanes = c4 * hr5z;
-    let f5at3y: Lanes = s4 * hr5z;
-    let n5at3x: Lanes = t34 - s4 * ic5_33;
-    let n5at3y: Lanes = t36 + c4 * ic5_33 + Lanes::splat(0.016_126_928_999_999_998) * s5;
-    let n5at3z: Lanes = m45 + Lanes::splat(0.0203) * f5at3y;
-    let n5at2x: Lanes = n5at3y + q[2] * f5at3x
-        - Lanes::splat(0.122_342_219_999_999_99) * s5;
-    let n5at2y: Lanes = Lanes::splat(0.154) * f5at3y - n5at3z;
-    let m25: Lanes = q[2] * f5at3y - n5at3x;
-    let m15: Lanes = -s2 * n5at2x - c2 * n5at2y;
-    let n6at4x: Lanes = Lanes::splat(0.0003) * s5;
-    let m46: Lanes = Lanes::splat(0.0003) * c5;
-    let n6at3x: Lanes = c4 * n6at4x;
-    let n6at3y: Lanes = s4 * n6at4x;
-    let m16: Lanes = c2 * m46 - s2 * n6at3y;
-    let m11: Lanes = ic1_33 + Lanes::splat(0.953);
-    let m22: Lanes = ic2_33 + Lanes::splat(2.193);
-    let m44: Lanes = ic4_33 + Lanes::splat(0.106);
-    let m55: Lanes = ic5_33 + Lanes::splat(0.097);
+    let tau2: Lanes = t26 * t42 - w3z * t41 - (n3x - q[2] * f3y);
     let inv_d1: Lanes = Lanes::splat(1.0) / m11;
     let l21: Lanes = m12 * inv_d1;
     let t43: Lanes = s2 * n3at2x * inv_d1;
@@ -3359,13 +3360,13 @@ pub fn forward_dynamics_batch(
 /// What a linearisation of `ẋ = f(x, τ)`, `x = [q; q̇]`, needs: `A = [[0, I], [∂q̈/∂q, ∂q̈/∂q̇]]`, `B = [[0], [M⁻¹]]`. Coulomb friction adds nothing, as for `inverse_dynamics_derivatives`. Exact: `∂q̈/∂x = −M⁻¹ ∂τ/∂x` at `q̈ = forward_dynamics(q, q̇, τ)` (`τ(q, q̇, q̈(q, q̇, τ))` is `τ` itself), with `∂τ/∂x` the torques' graph differentiated at those accelerations held fixed, and `M⁻¹` applied by the factors `M = L D Lᵀ` that forward dynamics computes.
 ///
 /// Steps:
-/// 1. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
-/// 2. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
-/// 3. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
-/// 4. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
-/// 5. Each joint frame in the one before it: its placement, then its joint's motion.
-/// 6. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
-/// 7. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
+/// 1. Each joint frame in the one before it: its placement, then its joint's motion.
+/// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
+/// 3. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
+/// 4. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
+/// 5. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 6. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
+/// 7. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
 /// 8. `∂τ/∂qⱼ`, `∂τ/∂q̇ⱼ` of the torques at those accelerations (`dtau1_dq2`, `dtau1_dqd2`).
 /// 9. Each column of `∂q̈/∂q`, `∂q̈/∂q̇` and `M⁻¹` by the same factors: `M x = −∂τ/∂xⱼ`, `M x = eⱼ` (`dqdd1_dq2`, `dqdd1_dtau2`).
 ///
@@ -3389,246 +3390,73 @@ pub fn forward_dynamics_derivatives(
         q[4],
         q[5],
     ]);
-    let ddw2y_dqd2: f64 = s2 * qd[0];
-    let w3z: f64 = c2 * qd[0];
-    let da2y_dq2: f64 = 9.81 * s2;
-    let a2y: f64 = -9.81 * c2;
-    let ddw2y_dq2: f64 = qd[1] * w3z;
-    let dw2y: f64 = qd[1] * ddw2y_dqd2;
-    let t1: f64 = ddw2y_dqd2 * ddw2y_dqd2;
-    let t2: f64 = w3z * w3z;
-    let u2_12: f64 = ddw2y_dqd2 * w3z;
-    let t3: f64 = t1 + qd[1] * qd[1];
-    let t4: f64 = t1 + t2;
-    let t5: f64 = 0.154 * t4;
-    let t6: f64 = -q[2] * t3;
-    let a3z: f64 = t6 - a2y;
-    let t7: f64 = 2.0 * qd[2];
-    let t8: f64 = -ddw2y_dqd2 * t7;
-    let t9: f64 = qd[1] * t7;
-    let a3x: f64 = t5 - q[2] * 2.0 * ddw2y_dq2 + t8;
-    let a3y: f64 = -da2y_dq2 - q[2] * u2_12 + t9;
-    let t10: f64 = -0.0203 * t4;
-    let t11: f64 = a3x + t10;
-    let t12: f64 = c4 * qd[1];
-    let t13: f64 = s4 * ddw2y_dqd2;
-    let w4x: f64 = -t12 - t13;
-    let w4y: f64 = s4 * qd[1] - c4 * ddw2y_dqd2;
-    let a4x: f64 = c4 * t11 + s4 * a3y;
-    let a4y: f64 = c4 * a3y - s4 * t11;
-    let t14: f64 = qd[3] * w4y;
-    let t15: f64 = -qd[3] * w4x;
-    let w4z: f64 = qd[3] + w3z;
-    let dw4x: f64 = t14 - s4 * ddw2y_dq2;
-    let dw4y: f64 = t15 - c4 * ddw2y_dq2;
-    let t16: f64 = c5 * w4x;
-    let t17: f64 = s5 * w4z;
-    let w5x: f64 = t16 - t17;
-    let w5y: f64 = -s5 * w4x - c5 * w4z;
-    let a5x: f64 = c5 * a4x - s5 * a3z;
-    let a5y: f64 = -s5 * a4x - c5 * a3z;
-    let t18: f64 = qd[4] * w5y;
-    let t19: f64 = -qd[4] * w5x;
-    let w5z: f64 = qd[4] + w4y;
-    let dw5x: f64 = c5 * dw4x + s5 * dw2y + t18;
-    let dw5y: f64 = c5 * dw2y - s5 * dw4x + t19;
-    let t20: f64 = c6 * w5x;
-    let t21: f64 = s6 * w5z;
-    let w6x: f64 = t20 + t21;
-    let w6y: f64 = c6 * w5z - s6 * w5x;
-    let a6x: f64 = c6 * a5x + s6 * a4y;
-    let a6y: f64 = c6 * a4y - s6 * a5x;
-    let t22: f64 = qd[5] * w6y;
-    let t23: f64 = -qd[5] * w6x;
-    let w6z: f64 = qd[5] - w5y;
-    let dw6x: f64 = c6 * dw5x + s6 * dw4y + t22;
-    let dw6y: f64 = c6 * dw4y - s6 * dw5x + t23;
-    let t24: f64 = w6x * w6z;
-    let u6_13: f64 = dw6y + t24;
-    let t25: f64 = w6y * w6z;
-    let u6_23: f64 = t25 - dw6x;
-    let ac6x: f64 = a6x + 1.554 * u6_13;
-    let ac6y: f64 = a6y + 1.554 * u6_23;
-    let t26: f64 = -1.554 * (w6x * w6x + w6y * w6y);
-    let ac6z: f64 = t26 - a5y;
-    let f6x: f64 = 0.51 * ac6x;
-    let f6y: f64 = 0.51 * ac6y;
-    let f6z: f64 = 0.51 * ac6z;
-    let idw6x: f64 = 0.013 * dw6x;
-    let idw6y: f64 = 0.013 * dw6y;
-    let idw6z: f64 = -0.0003 * dw5y;
-    let iw6x: f64 = 0.013 * w6x;
-    let iw6y: f64 = 0.013 * w6y;
-    let iw6z: f64 = 0.0003 * w6z;
-    let t27: f64 = w6y * iw6z;
-    let t28: f64 = w6z * iw6y;
-    let t29: f64 = t27 - t28;
-    let t30: f64 = w6z * iw6x - w6x * iw6z;
-    let t31: f64 = w6x * iw6y - w6y * iw6x;
-    let tau6: f64 = idw6z + t31;
-    let n6x: f64 = idw6x + t29 - 0.79254 * ac6y;
-    let n6y: f64 = idw6y + t30 + 0.79254 * ac6x;
-    let t32: f64 = w5x * w5x;
-    let t33: f64 = w5y * w5y;
-    let t34: f64 = w5x * w5y;
-    let u5_12: f64 = t34 - dw4y;
-    let t35: f64 = w5x * w5z;
-    let u5_13: f64 = dw5y + t35;
-    let t36: f64 = w5y * w5z;
-    let u5_23: f64 = t36 - dw5x;
-    let u5_32: f64 = dw5x + t36;
-    let ac5x: f64 = a5x - 0.003 * u5_12 + 0.566 * u5_13;
-    let t37: f64 = 0.003 * (t32 + w5z * w5z);
-    let ac5y: f64 = a5y + t37 + 0.566 * u5_23;
-    let t38: f64 = -0.566 * (t32 + t33);
-    let ac5z: f64 = a4y - 0.003 * u5_32 + t38;
-    let idw5x: f64 = 0.003 * dw5x;
-    let idw5z: f64 = 0.0004 * dw4y;
-    let iw5x: f64 = 0.003 * w5x;
-    let iw5z: f64 = 0.0004 * w5z;
-    let t39: f64 = w5y * iw5z;
-    let t40: f64 = w5z * iw5x - w5x * iw5z;
-    let t41: f64 = -w5y * iw5x;
-    let f5x: f64 = c6 * f6x - s6 * f6y + 0.63 * ac5x;
-    let f5y: f64 = 0.63 * ac5y - f6z;
-    let f5z: f64 = s6 * f6x + c6 * f6y + 0.63 * ac5z;
-    let n5x: f64 = c6 * n6x - s6 * n6y + idw5x + t39 - 0.00189 * ac5z
-        - 0.356_579_999_999_999_95 * ac5y;
-    let n5y: f64 = t40 + 0.356_579_999_999_999_95 * ac5x - tau6;
-    let tau5: f64 = s6 * n6x + c6 * n6y + idw5z + t41 + 0.00189 * ac5x;
-    let t42: f64 = w4x * w4x;
-    let t43: f64 = w4y * w4y;
-    let t44: f64 = w4x * w4y;
-    let u4_12: f64 = dw2y + t44;
-    let t45: f64 = w4x * w4z;
-    let u4_13: f64 = dw4y + t45;
-    let t46: f64 = w4y * w4z;
-    let u4_23: f64 = t46 - dw4x;
-    let u4_32: f64 = dw4x + t46;
-    let ac4x: f64 = a4x - 0.054 * u4_12 - 0.092 * u4_13;
-    let t47: f64 = 0.054 * (t42 + w4z * w4z);
-    let ac4y: f64 = a4y + t47 - 0.092 * u4_23;
-    let t48: f64 = 0.092 * (t42 + t43);
-    let ac4z: f64 = a3z - 0.054 * u4_32 + t48;
-    let idw4x: f64 = 0.002 * dw4x;
-    let idw4y: f64 = 0.001 * dw4y;
-    let idw4z: f64 = -0.001 * dw2y;
-    let iw4x: f64 = 0.002 * w4x;
-    let iw4y: f64 = 0.001 * w4y;
-    let iw4z: f64 = 0.001 * w4z;
-    let t49: f64 = w4y * iw4z;
-    let t50: f64 = t49 - w4z * iw4y;
-    let t51: f64 = w4z * iw4x - w4x * iw4z;
-    let t52: f64 = w4x * iw4y - w4y * iw4x;
-    let f4x: f64 = c5 * f5x - s5 * f5y + 1.08 * ac4x;
-    let f4y: f64 = f5z + 1.08 * ac4y;
-    let f4z: f64 = 1.08 * ac4z - (s5 * f5x + c5 * f5y);
-    let n4x: f64 = c5 * n5x - s5 * n5y + idw4x + t50 + 0.09936 * ac4y
-        - 0.058_320_000_000_000_004 * ac4z;
-    let n4y: f64 = tau5 + idw4y + t51 - 0.09936 * ac4x;
-    let tau4: f64 = idw4z + t52 + 0.058_320_000_000_000_004 * ac4x
-        - (s5 * n5x + c5 * n5y);
-    let t53: f64 = s4 * f4x + c4 * f4y;
-    let ac3x: f64 = a3x + t10 + 12.894 * ddw2y_dq2;
-    let ac3y: f64 = a3y + 6.447 * u2_12;
-    let t54: f64 = 6.447 * t3;
-    let ac3z: f64 = a3z + t54;
-    let idw3y: f64 = -2.51 * ddw2y_dq2;
-    let idw3z: f64 = -0.006 * dw2y;
-    let t55: f64 = 2.51 * qd[1];
-    let t56: f64 = 2.51 * ddw2y_dqd2;
-    let iw3z: f64 = 0.006 * w3z;
-    let t57: f64 = -w3z * t55;
-    let t58: f64 = t57 + qd[1] * iw3z;
-    let t59: f64 = ddw2y_dqd2 * t55;
-    let t60: f64 = qd[1] * t56 - t59;
-    let f3x: f64 = c4 * f4x - s4 * f4y + 4.25 * ac3x;
-    let f3y: f64 = t53 + 4.25 * ac3y;
-    let tau3: f64 = f4z + 4.25 * ac3z;
-    let n3x: f64 = c4 * n4x - s4 * n4y + w3z * t56 - ddw2y_dqd2 * iw3z + 27.39975 * ac3y;
-    let n3y: f64 = s4 * n4x + c4 * n4y - 0.0203 * f4z + idw3y + t58 - 27.39975 * ac3x
-        - 0.086_274_999_999_999_99 * ac3z;
-    let n3z: f64 = tau4 + 0.0203 * t53 + idw3z + t60 + 0.086_274_999_999_999_99 * ac3y;
-    let idw2x: f64 = -0.108 * ddw2y_dq2;
-    let idw2y: f64 = 0.1 * dw2y;
-    let t61: f64 = 0.108 * ddw2y_dqd2;
-    let t62: f64 = 0.1 * w3z;
-    let iw2z: f64 = 0.018 * qd[1];
-    let t63: f64 = w3z * iw2z;
-    let t64: f64 = qd[1] * t62 - t63;
-    let t65: f64 = ddw2y_dqd2 * iw2z;
-    let t66: f64 = t65 - qd[1] * t61;
-    let n2x: f64 = n3y + q[2] * f3x + 0.154 * tau3 + idw2x + t64
-        - 44.233_290_000_000_004 * c2;
-    let n2y: f64 = 0.154 * f3y - n3z + idw2y + t66 + 44.233_290_000_000_004 * s2;
-    let tau2: f64 = ddw2y_dqd2 * t62 - w3z * t61 - (n3x - q[2] * f3y);
-    let t67: f64 = 1.244_607_160_000_000_2 * c6;
-    let t68: f64 = 1.244_607_160_000_000_2 * s6;
-    let ir6_11: f64 = c6 * t67 + s6 * t68;
-    let t69: f64 = s6 * t67;
-    let t70: f64 = c6 * t68;
-    let ir6_13: f64 = t69 - t70;
-    let t71: f64 = t70 - t69;
+    let t1: f64 = 1.244_607_160_000_000_2 * c6;
+    let t2: f64 = 1.244_607_160_000_000_2 * s6;
+    let ir6_11: f64 = c6 * t1 + s6 * t2;
+    let t3: f64 = s6 * t1;
+    let t4: f64 = c6 * t2;
+    let ir6_13: f64 = t3 - t4;
+    let t5: f64 = t4 - t3;
     let ic5_11: f64 = ir6_11 + 0.204_829_949_999_999_93;
     let ic5_33: f64 = ir6_11 + 0.000_405_669_999_999_988_2;
     let hr5x: f64 = 0.79443 * s5;
     let hr5z: f64 = 0.79443 * c5;
-    let t72: f64 = c5 * ic5_11;
-    let t73: f64 = 0.202_124_279_999_999_93 * s5;
-    let t74: f64 = -0.001_069_74 * s5;
-    let ir5_12: f64 = c5 * ir6_13 + t74;
-    let t75: f64 = s5 * ic5_11;
-    let t76: f64 = 0.202_124_279_999_999_93 * c5;
-    let t77: f64 = -0.001_069_74 * c5;
-    let m45: f64 = t77 - s5 * ir6_13;
-    let ir5_11: f64 = c5 * t72 + s5 * t73;
-    let ir5_13: f64 = c5 * t73 - s5 * t72;
-    let t78: f64 = t74 + c5 * t71;
-    let ir5_23: f64 = t77 - s5 * t71;
-    let t79: f64 = s5 * t76 - c5 * t75;
-    let ir5_33: f64 = s5 * t75 + c5 * t76;
+    let t6: f64 = c5 * ic5_11;
+    let t7: f64 = 0.202_124_279_999_999_93 * s5;
+    let t8: f64 = -0.001_069_74 * s5;
+    let ir5_12: f64 = c5 * ir6_13 + t8;
+    let t9: f64 = s5 * ic5_11;
+    let t10: f64 = 0.202_124_279_999_999_93 * c5;
+    let t11: f64 = -0.001_069_74 * c5;
+    let m45: f64 = t11 - s5 * ir6_13;
+    let ir5_11: f64 = c5 * t6 + s5 * t7;
+    let ir5_13: f64 = c5 * t7 - s5 * t6;
+    let t12: f64 = t8 + c5 * t5;
+    let ir5_23: f64 = t11 - s5 * t5;
+    let t13: f64 = s5 * t10 - c5 * t9;
+    let ir5_33: f64 = s5 * t9 + c5 * t10;
     let hc4z: f64 = hr5z - 0.09936;
     let ic4_11: f64 = ir5_11 + 0.014_290_4;
     let ic4_22: f64 = ic5_33 + 0.010_141_12;
     let ic4_23: f64 = ir5_23 - 0.005_365_440_000_000_001;
-    let t80: f64 = m45 - 0.005_365_440_000_000_001;
+    let t14: f64 = m45 - 0.005_365_440_000_000_001;
     let ic4_33: f64 = ir5_33 + 0.004_149_28;
     let hr4x: f64 = c4 * hr5x - 0.298_259_999_999_999_97 * s4;
-    let t81: f64 = s4 * hr5x;
-    let t82: f64 = 0.298_259_999_999_999_97 * c4;
-    let hr4y: f64 = t81 + t82;
-    let t83: f64 = c4 * ir5_12;
+    let t15: f64 = s4 * hr5x;
+    let t16: f64 = 0.298_259_999_999_999_97 * c4;
+    let hr4y: f64 = t15 + t16;
+    let t17: f64 = c4 * ir5_12;
     let ir4_13: f64 = c4 * ir5_13 - s4 * ic4_23;
-    let t84: f64 = s4 * ic4_11 + c4 * t78;
-    let t85: f64 = s4 * ir5_12;
-    let t86: f64 = t85 + c4 * ic4_22;
+    let t18: f64 = s4 * ic4_11 + c4 * t12;
+    let t19: f64 = s4 * ir5_12;
+    let t20: f64 = t19 + c4 * ic4_22;
     let ir4_23: f64 = s4 * ir5_13 + c4 * ic4_23;
-    let ir4_11: f64 = c4 * (c4 * ic4_11 - s4 * t78) - s4 * (t83 - s4 * ic4_22);
-    let ir4_22: f64 = s4 * t84 + c4 * t86;
-    let ir3_13: f64 = -(c4 * t84 - s4 * t86 - 0.0203 * hr4y);
-    let t87: f64 = 0.0406 * hr4x;
+    let ir4_11: f64 = c4 * (c4 * ic4_11 - s4 * t12) - s4 * (t17 - s4 * ic4_22);
+    let ir4_22: f64 = s4 * t18 + c4 * t20;
+    let ir3_13: f64 = -(c4 * t18 - s4 * t20 - 0.0203 * hr4y);
+    let t21: f64 = 0.0406 * hr4x;
     let hc3x: f64 = hr4x + 0.131_340_999_999_999_99;
     let hc3z: f64 = hc4z - 27.39975;
     let ic3_11: f64 = ir4_11 + 179.156_188_249_999_99;
-    let ic3_22: f64 = ir4_22 + t87 + 179.158_854_472_3;
-    let ir3_23: f64 = c4 * t79 - s4 * t80 - 0.0203 * hc4z + 0.556_214_924_999_999_9;
-    let ic3_33: f64 = ic4_33 + t87 + 0.008_666_222_299_989_517;
+    let ic3_22: f64 = ir4_22 + t21 + 179.158_854_472_3;
+    let ir3_23: f64 = c4 * t13 - s4 * t14 - 0.0203 * hc4z + 0.556_214_924_999_999_9;
+    let ic3_33: f64 = ic4_33 + t21 + 0.008_666_222_299_989_517;
     let n3at2x: f64 = 0.99638 - hc3x;
-    let t88: f64 = 6.470_000_000_000_001 * q[2] * q[2];
-    let t89: f64 = 2.0 * q[2] * hc3z;
-    let t90: f64 = -0.308 * hc3x;
-    let t91: f64 = q[2] * hr4y;
-    let ic2_12: f64 = t91 - ir4_23;
+    let t22: f64 = 6.470_000_000_000_001 * q[2] * q[2];
+    let t23: f64 = 2.0 * q[2] * hc3z;
+    let t24: f64 = -0.308 * hc3x;
+    let t25: f64 = q[2] * hr4y;
+    let ic2_12: f64 = t25 - ir4_23;
     let ic2_13: f64 = ir3_13 - 0.154 * hr4y;
     let ic2_23: f64 = ir3_23 + 0.99638 * q[2] + 0.154 * hc3z - q[2] * hc3x;
-    let ic2_11: f64 = ic3_22 + t88 + t89 + t90 + 4.319_542_52;
-    let ic2_22: f64 = ic3_33 + t90 + 4.311_542_52;
-    let ic2_33: f64 = ic3_11 + t88 + t89 + 0.018;
+    let ic2_11: f64 = ic3_22 + t22 + t23 + t24 + 4.319_542_52;
+    let ic2_22: f64 = ic3_33 + t24 + 4.311_542_52;
+    let ic2_33: f64 = ic3_11 + t22 + t23 + 0.018;
     let m12: f64 = -s2 * ic2_13 - c2 * ic2_23;
-    let ir2_33: f64 = -s2 * (-s2 * ic2_11 - c2 * (t91 - (s4 * t79 + c4 * t80)))
+    let ir2_33: f64 = -s2 * (-s2 * ic2_11 - c2 * (t25 - (s4 * t13 + c4 * t14)))
         - c2 * (-s2 * ic2_12 - c2 * ic2_22);
     let ic1_33: f64 = ir2_33 + 0.368_433_222_500_000_05;
-    let f4at3x: f64 = -t81 - t82;
+    let f4at3x: f64 = -t15 - t16;
     let n4at3z: f64 = ic4_33 + 0.0203 * hr4x;
     let n4at2x: f64 = ir4_23 + q[2] * f4at3x;
     let n4at2y: f64 = 0.154 * hr4x - n4at3z;
@@ -3636,8 +3464,8 @@ pub fn forward_dynamics_derivatives(
     let m14: f64 = -s2 * n4at2x - c2 * n4at2y;
     let f5at3x: f64 = c4 * hr5z;
     let f5at3y: f64 = s4 * hr5z;
-    let n5at3x: f64 = t83 - s4 * ic5_33;
-    let n5at3y: f64 = t85 + c4 * ic5_33 + 0.016_126_928_999_999_998 * s5;
+    let n5at3x: f64 = t17 - s4 * ic5_33;
+    let n5at3y: f64 = t19 + c4 * ic5_33 + 0.016_126_928_999_999_998 * s5;
     let n5at3z: f64 = m45 + 0.0203 * f5at3y;
     let n5at2x: f64 = n5at3y + q[2] * f5at3x - 0.122_342_219_999_999_99 * s5;
     let n5at2y: f64 = 0.154 * f5at3y - n5at3z;
@@ -3652,6 +3480,179 @@ pub fn forward_dynamics_derivatives(
     let m22: f64 = ic2_33 + 2.193;
     let m44: f64 = ic4_33 + 0.106;
     let m55: f64 = ic5_33 + 0.097;
+    let ddw2y_dqd2: f64 = s2 * qd[0];
+    let w3z: f64 = c2 * qd[0];
+    let da2y_dq2: f64 = 9.81 * s2;
+    let a2y: f64 = -9.81 * c2;
+    let ddw2y_dq2: f64 = qd[1] * w3z;
+    let dw2y: f64 = qd[1] * ddw2y_dqd2;
+    let t26: f64 = ddw2y_dqd2 * ddw2y_dqd2;
+    let t27: f64 = w3z * w3z;
+    let u2_12: f64 = ddw2y_dqd2 * w3z;
+    let t28: f64 = t26 + qd[1] * qd[1];
+    let t29: f64 = t26 + t27;
+    let t30: f64 = 0.154 * t29;
+    let t31: f64 = -q[2] * t28;
+    let a3z: f64 = t31 - a2y;
+    let t32: f64 = 2.0 * qd[2];
+    let t33: f64 = -ddw2y_dqd2 * t32;
+    let t34: f64 = qd[1] * t32;
+    let a3x: f64 = t30 - q[2] * 2.0 * ddw2y_dq2 + t33;
+    let a3y: f64 = -da2y_dq2 - q[2] * u2_12 + t34;
+    let t35: f64 = -0.0203 * t29;
+    let t36: f64 = a3x + t35;
+    let t37: f64 = c4 * qd[1];
+    let t38: f64 = s4 * ddw2y_dqd2;
+    let w4x: f64 = -t37 - t38;
+    let w4y: f64 = s4 * qd[1] - c4 * ddw2y_dqd2;
+    let a4x: f64 = c4 * t36 + s4 * a3y;
+    let a4y: f64 = c4 * a3y - s4 * t36;
+    let t39: f64 = qd[3] * w4y;
+    let t40: f64 = -qd[3] * w4x;
+    let w4z: f64 = qd[3] + w3z;
+    let dw4x: f64 = t39 - s4 * ddw2y_dq2;
+    let dw4y: f64 = t40 - c4 * ddw2y_dq2;
+    let t41: f64 = c5 * w4x;
+    let t42: f64 = s5 * w4z;
+    let w5x: f64 = t41 - t42;
+    let w5y: f64 = -s5 * w4x - c5 * w4z;
+    let a5x: f64 = c5 * a4x - s5 * a3z;
+    let a5y: f64 = -s5 * a4x - c5 * a3z;
+    let t43: f64 = qd[4] * w5y;
+    let t44: f64 = -qd[4] * w5x;
+    let w5z: f64 = qd[4] + w4y;
+    let dw5x: f64 = c5 * dw4x + s5 * dw2y + t43;
+    let dw5y: f64 = c5 * dw2y - s5 * dw4x + t44;
+    let t45: f64 = c6 * w5x;
+    let t46: f64 = s6 * w5z;
+    let w6x: f64 = t45 + t46;
+    let w6y: f64 = c6 * w5z - s6 * w5x;
+    let a6x: f64 = c6 * a5x + s6 * a4y;
+    let a6y: f64 = c6 * a4y - s6 * a5x;
+    let t47: f64 = qd[5] * w6y;
+    let t48: f64 = -qd[5] * w6x;
+    let w6z: f64 = qd[5] - w5y;
+    let dw6x: f64 = c6 * dw5x + s6 * dw4y + t47;
+    let dw6y: f64 = c6 * dw4y - s6 * dw5x + t48;
+    let t49: f64 = w6x * w6z;
+    let u6_13: f64 = dw6y + t49;
+    let t50: f64 = w6y * w6z;
+    let u6_23: f64 = t50 - dw6x;
+    let ac6x: f64 = a6x + 1.554 * u6_13;
+    let ac6y: f64 = a6y + 1.554 * u6_23;
+    let t51: f64 = -1.554 * (w6x * w6x + w6y * w6y);
+    let ac6z: f64 = t51 - a5y;
+    let f6x: f64 = 0.51 * ac6x;
+    let f6y: f64 = 0.51 * ac6y;
+    let f6z: f64 = 0.51 * ac6z;
+    let idw6x: f64 = 0.013 * dw6x;
+    let idw6y: f64 = 0.013 * dw6y;
+    let idw6z: f64 = -0.0003 * dw5y;
+    let iw6x: f64 = 0.013 * w6x;
+    let iw6y: f64 = 0.013 * w6y;
+    let iw6z: f64 = 0.0003 * w6z;
+    let t52: f64 = w6y * iw6z;
+    let t53: f64 = w6z * iw6y;
+    let t54: f64 = t52 - t53;
+    let t55: f64 = w6z * iw6x - w6x * iw6z;
+    let t56: f64 = w6x * iw6y - w6y * iw6x;
+    let tau6: f64 = idw6z + t56;
+    let n6x: f64 = idw6x + t54 - 0.79254 * ac6y;
+    let n6y: f64 = idw6y + t55 + 0.79254 * ac6x;
+    let t57: f64 = w5x * w5x;
+    let t58: f64 = w5y * w5y;
+    let t59: f64 = w5x * w5y;
+    let u5_12: f64 = t59 - dw4y;
+    let t60: f64 = w5x * w5z;
+    let u5_13: f64 = dw5y + t60;
+    let t61: f64 = w5y * w5z;
+    let u5_23: f64 = t61 - dw5x;
+    let u5_32: f64 = dw5x + t61;
+    let ac5x: f64 = a5x - 0.003 * u5_12 + 0.566 * u5_13;
+    let t62: f64 = 0.003 * (t57 + w5z * w5z);
+    let ac5y: f64 = a5y + t62 + 0.566 * u5_23;
+    let t63: f64 = -0.566 * (t57 + t58);
+    let ac5z: f64 = a4y - 0.003 * u5_32 + t63;
+    let idw5x: f64 = 0.003 * dw5x;
+    let idw5z: f64 = 0.0004 * dw4y;
+    let iw5x: f64 = 0.003 * w5x;
+    let iw5z: f64 = 0.0004 * w5z;
+    let t64: f64 = w5y * iw5z;
+    let t65: f64 = w5z * iw5x - w5x * iw5z;
+    let t66: f64 = -w5y * iw5x;
+    let f5x: f64 = c6 * f6x - s6 * f6y + 0.63 * ac5x;
+    let f5y: f64 = 0.63 * ac5y - f6z;
+    let f5z: f64 = s6 * f6x + c6 * f6y + 0.63 * ac5z;
+    let n5x: f64 = c6 * n6x - s6 * n6y + idw5x + t64 - 0.00189 * ac5z
+        - 0.356_579_999_999_999_95 * ac5y;
+    let n5y: f64 = t65 + 0.356_579_999_999_999_95 * ac5x - tau6;
+    let tau5: f64 = s6 * n6x + c6 * n6y + idw5z + t66 + 0.00189 * ac5x;
+    let t67: f64 = w4x * w4x;
+    let t68: f64 = w4y * w4y;
+    let t69: f64 = w4x * w4y;
+    let u4_12: f64 = dw2y + t69;
+    let t70: f64 = w4x * w4z;
+    let u4_13: f64 = dw4y + t70;
+    let t71: f64 = w4y * w4z;
+    let u4_23: f64 = t71 - dw4x;
+    let u4_32: f64 = dw4x + t71;
+    let ac4x: f64 = a4x - 0.054 * u4_12 - 0.092 * u4_13;
+    let t72: f64 = 0.054 * (t67 + w4z * w4z);
+    let ac4y: f64 = a4y + t72 - 0.092 * u4_23;
+    let t73: f64 = 0.092 * (t67 + t68);
+    let ac4z: f64 = a3z - 0.054 * u4_32 + t73;
+    let idw4x: f64 = 0.002 * dw4x;
+    let idw4y: f64 = 0.001 * dw4y;
+    let idw4z: f64 = -0.001 * dw2y;
+    let iw4x: f64 = 0.002 * w4x;
+    let iw4y: f64 = 0.001 * w4y;
+    let iw4z: f64 = 0.001 * w4z;
+    let t74: f64 = w4y * iw4z;
+    let t75: f64 = t74 - w4z * iw4y;
+    let t76: f64 = w4z * iw4x - w4x * iw4z;
+    let t77: f64 = w4x * iw4y - w4y * iw4x;
+    let f4x: f64 = c5 * f5x - s5 * f5y + 1.08 * ac4x;
+    let f4y: f64 = f5z + 1.08 * ac4y;
+    let f4z: f64 = 1.08 * ac4z - (s5 * f5x + c5 * f5y);
+    let n4x: f64 = c5 * n5x - s5 * n5y + idw4x + t75 + 0.09936 * ac4y
+        - 0.058_320_000_000_000_004 * ac4z;
+    let n4y: f64 = tau5 + idw4y + t76 - 0.09936 * ac4x;
+    let tau4: f64 = idw4z + t77 + 0.058_320_000_000_000_004 * ac4x
+        - (s5 * n5x + c5 * n5y);
+    let t78: f64 = s4 * f4x + c4 * f4y;
+    let ac3x: f64 = a3x + t35 + 12.894 * ddw2y_dq2;
+    let ac3y: f64 = a3y + 6.447 * u2_12;
+    let t79: f64 = 6.447 * t28;
+    let ac3z: f64 = a3z + t79;
+    let idw3y: f64 = -2.51 * ddw2y_dq2;
+    let idw3z: f64 = -0.006 * dw2y;
+    let t80: f64 = 2.51 * qd[1];
+    let t81: f64 = 2.51 * ddw2y_dqd2;
+    let iw3z: f64 = 0.006 * w3z;
+    let t82: f64 = -w3z * t80;
+    let t83: f64 = t82 + qd[1] * iw3z;
+    let t84: f64 = ddw2y_dqd2 * t80;
+    let t85: f64 = qd[1] * t81 - t84;
+    let f3x: f64 = c4 * f4x - s4 * f4y + 4.25 * ac3x;
+    let f3y: f64 = t78 + 4.25 * ac3y;
+    let tau3: f64 = f4z + 4.25 * ac3z;
+    let n3x: f64 = c4 * n4x - s4 * n4y + w3z * t81 - ddw2y_dqd2 * iw3z + 27.39975 * ac3y;
+    let n3y: f64 = s4 * n4x + c4 * n4y - 0.0203 * f4z + idw3y + t83 - 27.39975 * ac3x
+        - 0.086_274_999_999_999_99 * ac3z;
+    let n3z: f64 = tau4 + 0.0203 * t78 + idw3z + t85 + 0.086_274_999_999_999_99 * ac3y;
+    let idw2x: f64 = -0.108 * ddw2y_dq2;
+    let idw2y: f64 = 0.1 * dw2y;
+    let t86: f64 = 0.108 * ddw2y_dqd2;
+    let t87: f64 = 0.1 * w3z;
+    let iw2z: f64 = 0.018 * qd[1];
+    let t88: f64 = w3z * iw2z;
+    let t89: f64 = qd[1] * t87 - t88;
+    let t90: f64 = ddw2y_dqd2 * iw2z;
+    let t91: f64 = t90 - qd[1] * t86;
+    let n2x: f64 = n3y + q[2] * f3x + 0.154 * tau3 + idw2x + t89
+        - 44.233_290_000_000_004 * c2;
+    let n2y: f64 = 0.154 * f3y - n3z + idw2y + t91 + 44.233_290_000_000_004 * s2;
+    let tau2: f64 = ddw2y_dqd2 * t87 - w3z * t86 - (n3x - q[2] * f3y);
     let inv_d1: f64 = 1.0 / m11;
     let l21: f64 = m12 * inv_d1;
     let t92: f64 = s2 * n3at2x * inv_d1;
@@ -3694,7 +3695,7 @@ pub fn forward_dynamics_derivatives(
     let qdd2: f64 = inv_d2 * z2 - l32 * qdd3 - l42 * qdd4 - l52 * qdd5 - l62 * qdd6;
     let qdd1: f64 = inv_d1 * z1 - l21 * qdd2 + t92 * qdd3 - l41 * qdd4 - l51 * qdd5
         - l61 * qdd6;
-    let du2_12_dq2: f64 = t2 - t1;
+    let du2_12_dq2: f64 = t27 - t26;
     let dw4x_dq2: f64 = -s4 * w3z;
     let dw4y_dq2: f64 = -c4 * w3z;
     let t93: f64 = s5 * ddw2y_dqd2;
@@ -3719,7 +3720,7 @@ pub fn forward_dynamics_derivatives(
     let diw3z_dq2: f64 = -0.006 * ddw2y_dqd2;
     let t104: f64 = 0.108 * w3z;
     let t105: f64 = 0.1 * ddw2y_dqd2;
-    let dw4y_dq4: f64 = t12 + t13;
+    let dw4y_dq4: f64 = t37 + t38;
     let dw5x_dq4: f64 = c5 * w4y;
     let dw6z_dq4: f64 = s5 * w4y;
     let dw6x_dq4: f64 = c6 * dw5x_dq4 + s6 * dw4y_dq4;
@@ -3734,7 +3735,7 @@ pub fn forward_dynamics_derivatives(
     let t108: f64 = w4z * dw4y_dq4;
     let diw4x_dq4: f64 = 0.002 * w4y;
     let diw4y_dq4: f64 = 0.001 * dw4y_dq4;
-    let dw5y_dq5: f64 = t17 - t16;
+    let dw5y_dq5: f64 = t42 - t41;
     let dw6x_dq5: f64 = c6 * w5y;
     let dw6y_dq5: f64 = -s6 * w5y;
     let diw6x_dq5: f64 = 0.013 * dw6x_dq5;
@@ -3742,7 +3743,7 @@ pub fn forward_dynamics_derivatives(
     let t110: f64 = 0.0003 * dw5y_dq5;
     let t111: f64 = w5z * dw5y_dq5;
     let diw5x_dq5: f64 = 0.003 * w5y;
-    let dw6y_dq6: f64 = -t20 - t21;
+    let dw6y_dq6: f64 = -t45 - t46;
     let diw6y_dq6: f64 = 0.013 * dw6y_dq6;
     let t112: f64 = w6y * iw6y;
     let dtau6_dq6: f64 = t112 + w6x * diw6y_dq6 - (t112 + iw6x * dw6y_dq6);
@@ -3778,7 +3779,7 @@ pub fn forward_dynamics_derivatives(
     let t129: f64 = 0.108 * s2;
     let t130: f64 = 0.1 * c2;
     let t131: f64 = q[2] * du2_12_dqd1;
-    let t132: f64 = 0.154 * t116 - q[2] * 2.0 * dddw2y_dq2_dqd1 - s2 * t7;
+    let t132: f64 = 0.154 * t116 - q[2] * 2.0 * dddw2y_dq2_dqd1 - s2 * t32;
     let t133: f64 = t117 + t132;
     let t134: f64 = c4 * t133 - s4 * t131;
     let da5z_dqd1: f64 = -s4 * t133 - c4 * t131;
@@ -3838,17 +3839,17 @@ pub fn forward_dynamics_derivatives(
     let t166: f64 = da4z_dqd1 + 12.894 * t114;
     let t167: f64 = t163 + 4.25 * t165;
     let dtau3_dqd1: f64 = t160 + 4.25 * t166;
-    let dtau2_dqd1: f64 = s2 * t62 + ddw2y_dqd2 * t130 - (c2 * t61 + w3z * t129)
-        - (c4 * t161 - s4 * t162 + c2 * t56 + w3z * t128
+    let dtau2_dqd1: f64 = s2 * t87 + ddw2y_dqd2 * t130 - (c2 * t86 + w3z * t129)
+        - (c4 * t161 - s4 * t162 + c2 * t81 + w3z * t128
             - (s2 * iw3z + ddw2y_dqd2 * diw3z_dqd1) + 27.39975 * t165 - q[2] * t167);
     let t168: f64 = s2
-        * (s4 * t161 + c4 * t162 - 0.0203 * t160 + qd[1] * diw3z_dqd1 - c2 * t55
+        * (s4 * t161 + c4 * t162 - 0.0203 * t160 + qd[1] * diw3z_dqd1 - c2 * t80
             - 2.51 * dddw2y_dq2_dqd1 - 27.39975 * t164 - 0.086_274_999_999_999_99 * t166
             + q[2] * (c4 * t158 - s4 * t159 + 4.25 * t164) + 0.154 * dtau3_dqd1
             + qd[1] * t130 - c2 * iw2z - 0.108 * dddw2y_dq2_dqd1)
         + c2
             * (0.154 * t167
-                - (dtau4_dqd1 + 0.0203 * t163 + qd[1] * t128 - s2 * t55
+                - (dtau4_dqd1 + 0.0203 * t163 + qd[1] * t128 - s2 * t80
                     - 0.006 * ddw2y_dqd1 + 0.086_274_999_999_999_99 * t165) + s2 * iw2z
                 - qd[1] * t129 + 0.1 * ddw2y_dqd1);
     let t169: f64 = 2.0 * qd[1];
@@ -3869,8 +3870,8 @@ pub fn forward_dynamics_derivatives(
     let t177: f64 = 0.002 * c4;
     let diw4y_dqd2: f64 = 0.001 * s4;
     let t178: f64 = q[2] * 2.0 * w3z;
-    let t179: f64 = s4 * t7 - c4 * t178;
-    let da5z_dqd2: f64 = s4 * t178 + c4 * t7;
+    let t179: f64 = s4 * t32 - c4 * t178;
+    let da5z_dqd2: f64 = s4 * t178 + c4 * t32;
     let t180: f64 = dw4x_dq2 + s4 * qd[3];
     let ddw5z_dqd2: f64 = dw4y_dq2 + c4 * qd[3];
     let t181: f64 = c5 * t179 - s5 * da4z_dqd2;
@@ -3982,9 +3983,9 @@ pub fn forward_dynamics_derivatives(
     let t247: f64 = 0.79254 * t245;
     let dtau6_dqd4: f64 = w6x * diw6y_dqd4 - iw6y * t235
         - (iw6x * dw6y_dqd4 - w6y * t236) - 0.0003 * t241;
-    let t248: f64 = iw6z * dw6y_dqd4 + w6y * m46 - (c5 * iw6y + w6z * diw6y_dqd4)
+    let t248: f64 = iw6z * dw6y_dqd4 + m46 * w6y - (c5 * iw6y + w6z * diw6y_dqd4)
         + 0.013 * t242 - 1.231_607_16 * t245;
-    let t249: f64 = c5 * iw6x - w6z * t236 - (w6x * m46 - iw6z * t235) + 0.013 * t243
+    let t249: f64 = c5 * iw6x - w6z * t236 - (m46 * w6x - iw6z * t235) + 0.013 * t243
         + 1.231_607_16 * t244;
     let t250: f64 = 0.566 * (t241 - s5 * w5z) - 0.003 * (w4x - s5 * w5y - c5 * w5x);
     let t251: f64 = 0.566 * (t238 - t240) - 0.006 * t237;
@@ -4050,10 +4051,10 @@ pub fn forward_dynamics_derivatives(
     let du3_13_dq2: f64 = dw2y + ddw3y_dq2;
     let u3_21: f64 = dw2y - ddw3y_dq2;
     let t287: f64 = qdd2 - u2_12;
-    let t288: f64 = t8 + t5 + q[2] * u3_13;
-    let t289: f64 = t9 + 0.154 * u2_13 - da2y_dq2 + q[2] * t287;
-    let t290: f64 = qdd3 + t6 - (a2y + 0.154 * u2_23);
-    let t291: f64 = t10 + t288;
+    let t288: f64 = t33 + t30 + q[2] * u3_13;
+    let t289: f64 = t34 + 0.154 * u2_13 - da2y_dq2 + q[2] * t287;
+    let t290: f64 = qdd3 + t31 - (a2y + 0.154 * u2_23);
+    let t291: f64 = t35 + t288;
     let t292: f64 = 0.0203 * u3_21;
     let t293: f64 = t289 + t292;
     let t294: f64 = 0.0203 * u2_23;
@@ -4065,8 +4066,8 @@ pub fn forward_dynamics_derivatives(
     let t299: f64 = s4 * t293;
     let t300: f64 = t298 + t299;
     let a5z: f64 = c4 * t293 - s4 * t291;
-    let t301: f64 = t14 + t296 - t295;
-    let t302: f64 = t15 + t297;
+    let t301: f64 = t39 + t296 - t295;
+    let t302: f64 = t40 + t297;
     let dw4z: f64 = qdd4 - ddw3y_dq2;
     let t303: f64 = c5 * t301;
     let t304: f64 = s5 * dw4z;
@@ -4075,8 +4076,8 @@ pub fn forward_dynamics_derivatives(
     let t307: f64 = s5 * a4z;
     let t308: f64 = t306 - t307;
     let t309: f64 = -s5 * t300 - c5 * a4z;
-    let t310: f64 = t18 + t303 - t304;
-    let t311: f64 = t19 + t305;
+    let t310: f64 = t43 + t303 - t304;
+    let t311: f64 = t44 + t305;
     let dw5z: f64 = qdd5 + t302;
     let t312: f64 = c6 * t310;
     let t313: f64 = s6 * dw5z;
@@ -4084,15 +4085,15 @@ pub fn forward_dynamics_derivatives(
     let t315: f64 = c6 * t308;
     let t316: f64 = s6 * a5z;
     let t317: f64 = c6 * a5z - s6 * t308;
-    let t318: f64 = t22 + t312 + t313;
-    let t319: f64 = t23 + t314;
-    let t320: f64 = t315 + t316 + 1.554 * (t24 + t319);
-    let t321: f64 = t317 + 1.554 * (t25 - t318);
+    let t318: f64 = t47 + t312 + t313;
+    let t319: f64 = t48 + t314;
+    let t320: f64 = t315 + t316 + 1.554 * (t49 + t319);
+    let t321: f64 = t317 + 1.554 * (t50 - t318);
     let t322: f64 = 0.51 * t320;
     let t323: f64 = 0.51 * t321;
-    let n6z: f64 = t31 + 0.0003 * (qdd6 - t311);
-    let t324: f64 = t29 + 0.013 * t318 - 0.79254 * t321;
-    let t325: f64 = t30 + 0.013 * t319 + 0.79254 * t320;
+    let n6z: f64 = t56 + 0.0003 * (qdd6 - t311);
+    let t324: f64 = t54 + 0.013 * t318 - 0.79254 * t321;
+    let t325: f64 = t55 + 0.013 * t319 + 0.79254 * t320;
     let t326: f64 = c6 * t322;
     let t327: f64 = -s6 * t323;
     let t328: f64 = s6 * t322;
@@ -4101,15 +4102,15 @@ pub fn forward_dynamics_derivatives(
     let t331: f64 = -s6 * t325;
     let t332: f64 = s6 * t324;
     let t333: f64 = c6 * t325;
-    let t334: f64 = t308 - 0.003 * (t34 - dw5z) + 0.566 * (t35 + t311);
-    let t335: f64 = t37 + t309 + 0.566 * (t36 - t310);
-    let t336: f64 = t38 + a5z - 0.003 * (t36 + t310);
+    let t334: f64 = t308 - 0.003 * (t59 - dw5z) + 0.566 * (t60 + t311);
+    let t335: f64 = t62 + t309 + 0.566 * (t61 - t310);
+    let t336: f64 = t63 + a5z - 0.003 * (t61 + t310);
     let t337: f64 = t326 + t327 + 0.63 * t334;
-    let t338: f64 = 0.63 * t335 - 0.51 * (t26 - t309);
-    let t339: f64 = t330 + t331 + t39 + 0.003 * t310 - 0.00189 * t336
+    let t338: f64 = 0.63 * t335 - 0.51 * (t51 - t309);
+    let t339: f64 = t330 + t331 + t64 + 0.003 * t310 - 0.00189 * t336
         - 0.356_579_999_999_999_95 * t335;
-    let t340: f64 = t40 + 0.356_579_999_999_999_95 * t334 - n6z;
-    let n5z: f64 = t332 + t333 + t41 + 0.0004 * dw5z + 0.00189 * t334;
+    let t340: f64 = t65 + 0.356_579_999_999_999_95 * t334 - n6z;
+    let n5z: f64 = t332 + t333 + t66 + 0.0004 * dw5z + 0.00189 * t334;
     let t341: f64 = c5 * t337;
     let t342: f64 = -s5 * t338;
     let t343: f64 = s5 * t337;
@@ -4118,16 +4119,16 @@ pub fn forward_dynamics_derivatives(
     let t346: f64 = -s5 * t340;
     let t347: f64 = s5 * t339;
     let t348: f64 = c5 * t340;
-    let t349: f64 = t300 - 0.054 * (t44 - dw4z) - 0.092 * (t45 + t302);
-    let t350: f64 = t47 + a5z - 0.092 * (t46 - t301);
-    let t351: f64 = t48 + a4z - 0.054 * (t46 + t301);
+    let t349: f64 = t300 - 0.054 * (t69 - dw4z) - 0.092 * (t70 + t302);
+    let t350: f64 = t72 + a5z - 0.092 * (t71 - t301);
+    let t351: f64 = t73 + a4z - 0.054 * (t71 + t301);
     let t352: f64 = t341 + t342 + 1.08 * t349;
     let t353: f64 = t328 + t329 + 0.63 * t336 + 1.08 * t350;
     let t354: f64 = 1.08 * t351 - (t343 + t344);
-    let t355: f64 = t345 + t346 + t50 + 0.002 * t301 + 0.09936 * t350
+    let t355: f64 = t345 + t346 + t75 + 0.002 * t301 + 0.09936 * t350
         - 0.058_320_000_000_000_004 * t351;
-    let t356: f64 = n5z + t51 + 0.001 * t302 - 0.09936 * t349;
-    let n4z: f64 = t52 + 0.001 * dw4z + 0.058_320_000_000_000_004 * t349 - (t347 + t348);
+    let t356: f64 = n5z + t76 + 0.001 * t302 - 0.09936 * t349;
+    let n4z: f64 = t77 + 0.001 * dw4z + 0.058_320_000_000_000_004 * t349 - (t347 + t348);
     let t357: f64 = c4 * t352;
     let t358: f64 = -s4 * t353;
     let t359: f64 = s4 * t352;
@@ -4135,9 +4136,9 @@ pub fn forward_dynamics_derivatives(
     let t361: f64 = t359 + t360;
     let t362: f64 = s4 * t355;
     let t363: f64 = c4 * t356;
-    let t364: f64 = t10 + t288 - 6.447 * u3_13;
+    let t364: f64 = t35 + t288 - 6.447 * u3_13;
     let t365: f64 = t289 + t292 - 6.447 * t287;
-    let t366: f64 = t54 + t290 + t294;
+    let t366: f64 = t79 + t290 + t294;
     let t367: f64 = t357 + t358 + 4.25 * t364;
     let t368: f64 = t361 + 4.25 * t365;
     let f3z: f64 = t354 + 4.25 * t366;
@@ -4148,7 +4149,7 @@ pub fn forward_dynamics_derivatives(
     let du3_21_dq2: f64 = ddw2y_dq2 - dddw3y_dq2_dq2;
     let t369: f64 = a2y + 0.154 * du2_13_dq2 - q[2] * du2_12_dq2;
     let t370: f64 = -q[2] * 2.0 * u2_12 - (da2y_dq2 + 0.154 * u3_21);
-    let t371: f64 = q[2] * du3_13_dq2 - w3z * t7;
+    let t371: f64 = q[2] * du3_13_dq2 - w3z * t32;
     let t372: f64 = 0.0203 * du3_21_dq2;
     let t373: f64 = t369 + t372;
     let da4z_dq2: f64 = t292 + t370;
@@ -4213,32 +4214,32 @@ pub fn forward_dynamics_derivatives(
     let dtau3_dq2: f64 = t400 + 4.25 * t406;
     let dac2x_dq2: f64 = a2y - 0.9 * du2_13_dq2;
     let dac2y_dq2: f64 = da2y_dq2 - 0.9 * u3_21;
-    let dtau2_dq2: f64 = w3z * t62 - ddw2y_dqd2 * t105 - (w3z * t104 - ddw2y_dqd2 * t61)
-        - (c4 * t401 - s4 * t402 + w3z * t103 - ddw2y_dqd2 * t56
+    let dtau2_dq2: f64 = w3z * t87 - ddw2y_dqd2 * t105 - (w3z * t104 - ddw2y_dqd2 * t86)
+        - (c4 * t401 - s4 * t402 + w3z * t103 - ddw2y_dqd2 * t81
             - (w3z * iw3z + ddw2y_dqd2 * diw3z_dq2) + 27.39975 * t405 - q[2] * t407);
     let t408: f64 = c2
-        * (t362 + t363 - 0.0203 * t354 + t58 + 2.51 * dw3y - 27.39975 * t364
-            - 0.086_274_999_999_999_99 * t366 + q[2] * t367 + 0.154 * f3z + t64
+        * (t362 + t363 - 0.0203 * t354 + t83 + 2.51 * dw3y - 27.39975 * t364
+            - 0.086_274_999_999_999_99 * t366 + q[2] * t367 + 0.154 * f3z + t89
             + 0.108 * dw3y + 4.509 * ac2y)
         + s2
-            * (s4 * t401 + c4 * t402 - 0.0203 * t400 + t59 + qd[1] * diw3z_dq2
+            * (s4 * t401 + c4 * t402 - 0.0203 * t400 + t84 + qd[1] * diw3z_dq2
                 + 2.51 * ddw3y_dq2 - 27.39975 * t404 - 0.086_274_999_999_999_99 * t406
-                + q[2] * (c4 * t398 - s4 * t399 + 4.25 * t404) + 0.154 * dtau3_dq2 + t65
+                + q[2] * (c4 * t398 - s4 * t399 + 4.25 * t404) + 0.154 * dtau3_dq2 + t90
                 - qd[1] * t105 + 0.108 * ddw3y_dq2 + 4.509 * dac2y_dq2)
         + c2
             * (0.154 * t407
-                - (dtau4_dq2 + 0.0203 * t403 + t57 + qd[1] * t103
-                    - 0.006 * dddw3y_dq2_dq2 + 0.086_274_999_999_999_99 * t405) + t63
+                - (dtau4_dq2 + 0.0203 * t403 + t82 + qd[1] * t103
+                    - 0.006 * dddw3y_dq2_dq2 + 0.086_274_999_999_999_99 * t405) + t88
                 - qd[1] * t104 + 0.1 * dddw3y_dq2_dq2 - 4.509 * dac2x_dq2)
         - s2
             * (0.154 * t368
-                - (n4z + 0.0203 * t361 + t60 - 0.006 * ddw3y_dq2
-                    + 0.086_274_999_999_999_99 * t365) + t66 + 0.1 * ddw3y_dq2
+                - (n4z + 0.0203 * t361 + t85 - 0.006 * ddw3y_dq2
+                    + 0.086_274_999_999_999_99 * t365) + t91 + 0.1 * ddw3y_dq2
                 - 4.509 * ac2x);
     let t409: f64 = c4 * u3_13 + s4 * t287;
     let da5z_dq3: f64 = c4 * t287 - s4 * u3_13;
-    let t410: f64 = s5 * t3 + c5 * t409;
-    let t411: f64 = c5 * t3 - s5 * t409;
+    let t410: f64 = s5 * t28 + c5 * t409;
+    let t411: f64 = c5 * t28 - s5 * t409;
     let t412: f64 = c6 * t410 + s6 * da5z_dq3;
     let t413: f64 = c6 * da5z_dq3 - s6 * t410;
     let t414: f64 = 0.51 * t412;
@@ -4253,16 +4254,16 @@ pub fn forward_dynamics_derivatives(
     let dtau5_dq3: f64 = c6 * t417 - s6 * t416 + 0.00189 * t410;
     let t422: f64 = c5 * t419 - s5 * t420 + 1.08 * t409;
     let t423: f64 = s6 * t414 + c6 * t415 + 1.71 * da5z_dq3;
-    let t424: f64 = -1.08 * t3 - (s5 * t419 + c5 * t420);
-    let t425: f64 = c5 * t421 - s5 * t418 + 0.058_320_000_000_000_004 * t3
+    let t424: f64 = -1.08 * t28 - (s5 * t419 + c5 * t420);
+    let t425: f64 = c5 * t421 - s5 * t418 + 0.058_320_000_000_000_004 * t28
         + 0.09936 * da5z_dq3;
     let t426: f64 = dtau5_dq3 - 0.09936 * t409;
     let dtau4_dq3: f64 = 0.058_320_000_000_000_004 * t409 - (s5 * t421 + c5 * t418);
     let t427: f64 = s4 * t422 + c4 * t423;
     let t428: f64 = t427 + 4.25 * t287;
-    let dtau3_dq3: f64 = t424 - 4.25 * t3;
+    let dtau3_dq3: f64 = t424 - 4.25 * t28;
     let t429: f64 = s2
-        * (s4 * t425 + c4 * t426 - 0.0203 * t424 + 0.086_274_999_999_999_99 * t3
+        * (s4 * t425 + c4 * t426 - 0.0203 * t424 + 0.086_274_999_999_999_99 * t28
             - 27.39975 * u3_13 + t367 + q[2] * (c4 * t422 - s4 * t423 + 4.25 * u3_13)
             + 0.154 * dtau3_dq3)
         + c2
@@ -4270,7 +4271,7 @@ pub fn forward_dynamics_derivatives(
                 - (dtau4_dq3 + 0.0203 * t427 + 0.086_274_999_999_999_99 * t287));
     let da5z_dq4: f64 = -t298 - t299;
     let t430: f64 = qd[3] * dw4y_dq4 + t297;
-    let ddw5z_dq4: f64 = t295 - t296 - t14;
+    let ddw5z_dq4: f64 = t295 - t296 - t39;
     let t431: f64 = c5 * a5z;
     let t432: f64 = s5 * a5z;
     let t433: f64 = c5 * t430 - qd[4] * dw6z_dq4;
@@ -4304,15 +4305,15 @@ pub fn forward_dynamics_derivatives(
         - dtau6_dq4;
     let dtau5_dq4: f64 = s6 * t441 + c6 * t442 + 0.0004 * ddw5z_dq4
         - (w5y * diw5x_dq4 - iw5x * dw6z_dq4) + 0.00189 * t443;
-    let t450: f64 = a5z - 0.054 * (t43 + w4x * dw4y_dq4) - 0.092 * (t46 + ddw5z_dq4);
-    let t451: f64 = 0.108 * t44 + da5z_dq4 - 0.092 * (t108 - t430);
-    let t452: f64 = 0.092 * (2.0 * t44 + 2.0 * w4y * dw4y_dq4) - 0.054 * (t108 + t430);
+    let t450: f64 = a5z - 0.054 * (t68 + w4x * dw4y_dq4) - 0.092 * (t71 + ddw5z_dq4);
+    let t451: f64 = 0.108 * t69 + da5z_dq4 - 0.092 * (t108 - t430);
+    let t452: f64 = 0.092 * (2.0 * t69 + 2.0 * w4y * dw4y_dq4) - 0.054 * (t108 + t430);
     let t453: f64 = c5 * t446 - s5 * t447 + 1.08 * t450;
     let t454: f64 = s6 * t439 + c6 * t440 + 0.63 * t445 + 1.08 * t451;
     let dtau3_dq4: f64 = 1.08 * t452 - (s5 * t446 + c5 * t447);
     let t455: f64 = c5 * t448 - s5 * t449 + iw4z * dw4y_dq4 - w4z * diw4y_dq4
         + 0.002 * t430 + 0.09936 * t451 - 0.058_320_000_000_000_004 * t452;
-    let t456: f64 = dtau5_dq4 + w4z * diw4x_dq4 - t49 + 0.001 * ddw5z_dq4
+    let t456: f64 = dtau5_dq4 + w4z * diw4x_dq4 - t74 + 0.001 * ddw5z_dq4
         - 0.09936 * t450;
     let dtau4_dq4: f64 = w4y * iw4y + w4x * diw4y_dq4
         - (iw4x * dw4y_dq4 + w4y * diw4x_dq4) + 0.058_320_000_000_000_004 * t450
@@ -4324,7 +4325,7 @@ pub fn forward_dynamics_derivatives(
         + c2 * (0.154 * t457 - (dtau4_dq4 + 0.0203 * t457));
     let t459: f64 = t307 - t306;
     let t460: f64 = qd[4] * dw5y_dq5 + t305;
-    let t461: f64 = t304 - t303 - t18;
+    let t461: f64 = t304 - t303 - t43;
     let t462: f64 = qd[5] * dw6y_dq5 + c6 * t460;
     let t463: f64 = -qd[5] * dw6x_dq5 - s6 * t460;
     let t464: f64 = c6 * t309 + 1.554 * (w6z * dw6x_dq5 - w6x * dw5y_dq5 + t463);
@@ -4337,16 +4338,16 @@ pub fn forward_dynamics_derivatives(
         + 0.013 * t462 - 0.79254 * t465;
     let t469: f64 = w6z * diw6x_dq5 - iw6x * dw5y_dq5 - (iw6z * dw6x_dq5 - w6x * t110)
         + 0.013 * t463 + 0.79254 * t464;
-    let t470: f64 = t309 - 0.003 * (t33 + w5x * dw5y_dq5) + 0.566 * (t36 + t461);
-    let t471: f64 = 0.006 * t34 + t459 + 0.566 * (t111 - t460);
-    let t472: f64 = -0.566 * (2.0 * t34 + 2.0 * w5y * dw5y_dq5) - 0.003 * (t111 + t460);
+    let t470: f64 = t309 - 0.003 * (t58 + w5x * dw5y_dq5) + 0.566 * (t61 + t461);
+    let t471: f64 = 0.006 * t59 + t459 + 0.566 * (t111 - t460);
+    let t472: f64 = -0.566 * (2.0 * t59 + 2.0 * w5y * dw5y_dq5) - 0.003 * (t111 + t460);
     let t473: f64 = c6 * t466 - s6 * t467 + 0.63 * t470;
     let t474: f64 = 0.63 * t471
         - 0.51 * (-1.554 * (2.0 * w6x * dw6x_dq5 + 2.0 * w6y * dw6y_dq5) - t459);
     let t475: f64 = s6 * t466 + c6 * t467 + 0.63 * t472;
     let t476: f64 = c6 * t468 - s6 * t469 + iw5z * dw5y_dq5 + 0.003 * t460
         - 0.00189 * t472 - 0.356_579_999_999_999_95 * t471;
-    let t477: f64 = w5z * diw5x_dq5 - t39 + 0.356_579_999_999_999_95 * t470 - dtau6_dq5;
+    let t477: f64 = w5z * diw5x_dq5 - t64 + 0.356_579_999_999_999_95 * t470 - dtau6_dq5;
     let dtau5_dq5: f64 = s6 * t468 + c6 * t469 + 0.00189 * t470
         - (iw5x * dw5y_dq5 + w5y * diw5x_dq5);
     let t478: f64 = c5 * t473 - t343 - (t344 + s5 * t474);
@@ -4358,13 +4359,13 @@ pub fn forward_dynamics_derivatives(
         * (s4 * t480 + c4 * dtau5_dq5 + 0.0203 * t479 + q[2] * (c4 * t478 - s4 * t475)
             - 0.154 * t479) + c2 * (0.154 * t481 - (dtau4_dq5 + 0.0203 * t481));
     let t483: f64 = qd[5] * dw6y_dq6 + t314;
-    let t484: f64 = -t312 - t313 - t22;
-    let t485: f64 = t317 + 1.554 * (t25 + t484);
+    let t484: f64 = -t312 - t313 - t47;
+    let t485: f64 = t317 + 1.554 * (t50 + t484);
     let t486: f64 = -t315 - t316 + 1.554 * (w6z * dw6y_dq6 - t483);
     let t487: f64 = 0.51 * t485;
     let t488: f64 = 0.51 * t486;
     let t489: f64 = iw6z * dw6y_dq6 - w6z * diw6y_dq6 + 0.013 * t483 - 0.79254 * t486;
-    let t490: f64 = t28 - t27 + 0.013 * t484 + 0.79254 * t485;
+    let t490: f64 = t53 - t52 + 0.013 * t484 + 0.79254 * t485;
     let t491: f64 = c6 * t487 - t328 - (t329 + s6 * t488);
     let t492: f64 = t326 + s6 * t487 + t327 + c6 * t488;
     let t493: f64 = c6 * t489 - t332 - (t333 + s6 * t490);

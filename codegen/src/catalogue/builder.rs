@@ -241,9 +241,16 @@ impl<'m> Builder<'m> {
         newton_euler::joint_wrenches(&mut self.ring(), frames, (qd, qdd), gravity, load)
     }
 
+    /// `M(q)` in the form the module's `mass_matrix` keeps (lowering that function once to
+    /// learn which), for the solves of forward dynamics.
+    pub(super) fn kept_mass_matrix(&mut self) -> Vec<Vec<Id>> {
+        let kept = Generated::MassMatrix.lower(self.model).form;
+        self.mass_matrix(kept)
+    }
+
     /// `q̈` from `M q̈ = τ − bias` by `M = L D Lᵀ` ([`ldlt::solve`]), the bias terms `C q̇ + g +
-    /// friction` computed in `form`, `M` in the form the module's `mass_matrix` keeps.
-    pub(super) fn forward_dynamics(&mut self, form: Form) -> Vec<Id> {
+    /// friction` computed in `form`, `m` from [`Builder::kept_mass_matrix`].
+    pub(super) fn forward_dynamics(&mut self, form: Form, m: &[Vec<Id>]) -> Vec<Id> {
         let bias = self.torques(form, None, false);
         let rhs: Vec<Vec<Id>> = bias
             .iter()
@@ -256,16 +263,13 @@ impl<'m> Builder<'m> {
         self.steps(&[
             "`M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).",
         ]);
-        self.solve(&rhs)
+        self.solve(m, &rhs)
     }
 
-    /// `x` with `M x = b` by `M = L D Lᵀ` ([`ldlt::solve`]), `M` in the form the module's
-    /// `mass_matrix` keeps, each `bᵢ` as the terms of its sum. The graph shares one
-    /// factorisation between the solves of one function.
-    pub(super) fn solve(&mut self, b: &[Vec<Id>]) -> Vec<Id> {
-        let kept = Generated::MassMatrix.lower(self.model).form;
-        let m = self.mass_matrix(kept);
-        ldlt::solve(&mut self.graph, &m, b)
+    /// `x` with `m x = b` by `m = L D Lᵀ` ([`ldlt::solve`]), each `bᵢ` as the terms of its sum.
+    /// The graph shares one factorisation between the solves of one function.
+    pub(super) fn solve(&mut self, m: &[Vec<Id>], b: &[Vec<Id>]) -> Vec<Id> {
+        ldlt::solve(&mut self.graph, m, b)
     }
 
     /// The partial derivatives of `outputs` (named `{prefix}1`, … in the doc's words) with

@@ -23,7 +23,8 @@ const SPEC: Spec = Spec {
 };
 
 fn forward_dynamics(b: &mut Builder, form: Form) -> Vec<Id> {
-    b.forward_dynamics(form)
+    let m = b.kept_mass_matrix();
+    b.forward_dynamics(form, &m)
 }
 
 /// The entry, the same for both APIs.

@@ -25,7 +25,8 @@ const SPEC: Spec = Spec {
 
 fn forward_dynamics_derivatives(b: &mut Builder, form: Form) -> Vec<Id> {
     let n = b.model.dof();
-    let qdd = b.forward_dynamics(form);
+    let m = b.kept_mass_matrix();
+    let qdd = b.forward_dynamics(form, &m);
     let accelerations = b.inputs(Arg::Qdd);
     let tau = b.torques(form, Some(&accelerations), false);
     b.steps(&[
@@ -43,7 +44,7 @@ fn forward_dynamics_derivatives(b: &mut Builder, form: Form) -> Vec<Id> {
                     _ => vec![b.graph.neg(by_state[matrix * n * n + i * n + j])],
                 })
                 .collect();
-            let column = b.solve(&rhs);
+            let column = b.solve(&m, &rhs);
             for (i, &entry) in column.iter().enumerate() {
                 let name = format!("dqdd{}_d{}{}", i + 1, arg.name(), j + 1);
                 outputs[matrix * n * n + i * n + j] = b.named(entry, name);
