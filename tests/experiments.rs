@@ -404,7 +404,7 @@ fn the_balance_example_runs() {
     let chain = eomgen_codegen::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("robots/cart_pole.toml")).unwrap();
     let moving: Vec<_> = chain.rows.iter().filter(|row| row.kind != JointKind::Fixed).collect();
     let mass = |k: usize| moving[k].link.as_ref().unwrap().mass;
-    let (cart, pole, length, g) = (mass(0), mass(1), moving[1].dh.a, -chain.gravity[1]);
+    let (cart, pole, length, g) = (mass(0), mass(1), moving[1].dh().unwrap().a, -chain.gravity[1]);
     let (a, b) = balance::textbook_cart_pole(cart, pole, length, g);
     let mut worst: f64 = 0.0;
     for i in 0..4 {

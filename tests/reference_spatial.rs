@@ -90,8 +90,8 @@ fn random_spatial_chains_cover_the_model() {
     }
     count("fixed rows with a payload", rows().filter(|row| row.kind == JointKind::Fixed && row.link.is_some()).count());
     count("massless joint rows", rows().filter(|row| row.link.is_none() && row.kind != JointKind::Fixed).count());
-    count("rows with ±π/2 alpha", rows().filter(|row| row.dh.alpha.abs() == FRAC_PI_2).count());
-    count("rows with zero a", rows().filter(|row| row.dh.a == 0.0).count());
+    count("rows with ±π/2 alpha", rows().filter(|row| row.dh().unwrap().alpha.abs() == FRAC_PI_2).count());
+    count("rows with zero a", rows().filter(|row| row.dh().unwrap().a == 0.0).count());
     let products_of_inertia = |row: &&eomgen_runtime::chain::Row| {
         row.link.is_some_and(|link| link.inertia[3..].iter().all(|&product| product != 0.0))
     };

@@ -3,7 +3,7 @@
 use std::f64::consts::{FRAC_PI_2, PI};
 use std::path::Path;
 
-use eomgen_runtime::chain::{Api, Chain, Convention, Dh, Friction, JointKind, Row};
+use eomgen_runtime::chain::{Api, Chain, Convention, Dh, Friction, JointKind, Placement, Row};
 use eomgen_runtime::geometry::MassProperties;
 
 fn parse(source: &str) -> Chain {
@@ -38,7 +38,7 @@ fn a_full_description_becomes_its_chain() {
     );
     let prismatic = Row {
         kind: JointKind::Prismatic,
-        dh: Dh { a: 0.1, alpha: FRAC_PI_2, d: 0.2, theta: 0.3 },
+        placement: Placement::Dh(Dh { a: 0.1, alpha: FRAC_PI_2, d: 0.2, theta: 0.3 }),
         limits: Some([-0.5, 0.5]),
         friction: Friction { viscous: 1.5, coulomb: 0.5 },
         armature: 0.25,
@@ -85,12 +85,12 @@ fn degrees_convert_exactly_and_right_angles_snap() {
          [[joints]]\ntype = \"revolute\"\ntheta = 30\nlimits = [-180, 135]\n"
     ));
     let [base, slide, turn, _] = &chain.rows[..] else { panic!("{chain:?}") };
-    assert_eq!(base.dh.alpha.to_bits(), FRAC_PI_2.to_bits());
-    assert_eq!(base.dh.theta.to_bits(), FRAC_PI_2.to_bits());
-    assert_eq!(slide.dh.alpha.to_bits(), (-FRAC_PI_2).to_bits());
+    assert_eq!(base.dh().unwrap().alpha.to_bits(), FRAC_PI_2.to_bits());
+    assert_eq!(base.dh().unwrap().theta.to_bits(), FRAC_PI_2.to_bits());
+    assert_eq!(slide.dh().unwrap().alpha.to_bits(), (-FRAC_PI_2).to_bits());
     // A prismatic joint's limits are lengths: not converted.
     assert_eq!(slide.limits, Some([-0.5, 0.5]));
-    assert_eq!(turn.dh.theta.to_bits(), (30.0 * (PI / 180.0)).to_bits());
+    assert_eq!(turn.dh().unwrap().theta.to_bits(), (30.0 * (PI / 180.0)).to_bits());
     assert_eq!(turn.limits, Some([-PI, 135.0 * (PI / 180.0)]));
 }
 
@@ -100,10 +100,10 @@ fn radians_near_a_right_angle_snap_too() {
         "{HEADER}[[joints]]\ntype = \"revolute\"\na = 0.2\nalpha = 3.141592653589793\ntheta = 1.5707963267949\n\
          [[joints]]\ntype = \"revolute\"\ntheta = 0.3\nalpha = 1e-13\n"
     ));
-    assert_eq!(chain.rows[0].dh.alpha.to_bits(), PI.to_bits());
-    assert_eq!(chain.rows[0].dh.theta.to_bits(), FRAC_PI_2.to_bits());
-    assert_eq!(chain.rows[1].dh.theta, 0.3);
-    assert_eq!(chain.rows[1].dh.alpha.to_bits(), 0.0f64.to_bits());
+    assert_eq!(chain.rows[0].dh().unwrap().alpha.to_bits(), PI.to_bits());
+    assert_eq!(chain.rows[0].dh().unwrap().theta.to_bits(), FRAC_PI_2.to_bits());
+    assert_eq!(chain.rows[1].dh().unwrap().theta, 0.3);
+    assert_eq!(chain.rows[1].dh().unwrap().alpha.to_bits(), 0.0f64.to_bits());
 }
 
 #[test]

@@ -56,7 +56,7 @@ fn every_robot_passes_check_on_the_command_line() {
         assert_eq!(output.status.code(), Some(0), "{}: {output:?}", relative.display());
         // Standard error holds the description's warnings (of the inconsistent bodies it
         // accepts), and nothing else.
-        let Loaded { chain, warnings } = Loaded::load_with_accepted(&path).unwrap();
+        let Loaded { chain, warnings, .. } = Loaded::load_with_accepted(&path, &Default::default()).unwrap();
         let warnings: String = warnings.iter().map(|warning| format!("{warning}\n\n")).collect();
         let warnings = warnings.replace(&format!("{}/", workspace().display()), "");
         assert_eq!(String::from_utf8_lossy(&output.stderr), warnings, "{}", relative.display());
@@ -201,7 +201,7 @@ fn paper_3dof_planar_is_the_papers_boxes() {
     for (row, &(length, mass)) in chain.rows.iter().zip(&expected) {
         let link = row.link.as_ref().expect("every link has a body");
         approx::assert_relative_eq!(link.mass, mass, max_relative = 1e-12);
-        approx::assert_relative_eq!(row.dh.a, length, max_relative = 1e-15);
+        approx::assert_relative_eq!(row.dh().unwrap().a, length, max_relative = 1e-15);
         arm_moment += mass * (reach + length / 2.0);
         reach += length;
     }

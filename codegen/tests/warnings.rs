@@ -125,7 +125,7 @@ fn every_case_renders_its_expected_warnings() {
 fn every_case_generates_with_the_same_warnings() {
     for name in cases() {
         let loaded = load(&name);
-        let generated = eomgen_codegen::generate_all(&[path_of(&name)], Scalar::F64).unwrap();
+        let generated = eomgen_codegen::generate_all(&[path_of(&name)], Scalar::F64, &Default::default()).unwrap();
         assert_eq!(generated.modules.len(), 1);
         assert!(generated.modules[0].code.contains(&format!("from {name}.toml")), "{name}");
         assert_eq!(generated.warnings, loaded.warnings, "{name}");
@@ -173,9 +173,9 @@ fn no_plain_case_warns_of_what_inertia_check_accepts() {
 
 #[test]
 fn alpha_90_in_radians_warns_that_it_looks_like_degrees() {
-    let Loaded { chain, warnings } = load("degrees_in_radians");
+    let Loaded { chain, warnings, .. } = load("degrees_in_radians");
     // Taken as written: 90 rad.
-    assert_eq!(chain.rows[0].dh.alpha.to_bits(), 90.0f64.to_bits());
+    assert_eq!(chain.rows[0].dh().unwrap().alpha.to_bits(), 90.0f64.to_bits());
     let found: Vec<(Option<usize>, &str, &ProblemKind)> =
         warnings.iter().map(|w| (w.problem.row, w.problem.field.as_str(), &w.problem.kind)).collect();
     let [(Some(0), "alpha", alpha), (Some(1), "limits", limits)] = found[..] else { panic!("{found:?}") };
@@ -192,8 +192,8 @@ fn alpha_90_in_radians_warns_that_it_looks_like_degrees() {
 #[test]
 #[allow(clippy::approx_constant, reason = "the rounded constants are what the test is about")]
 fn alpha_1_5708_warns_how_far_it_is_from_a_right_angle() {
-    let Loaded { chain, warnings } = load("rounded_right_angle");
-    assert_eq!(chain.rows[0].dh.alpha.to_bits(), 1.5708f64.to_bits());
+    let Loaded { chain, warnings, .. } = load("rounded_right_angle");
+    assert_eq!(chain.rows[0].dh().unwrap().alpha.to_bits(), 1.5708f64.to_bits());
     let kinds: Vec<&ProblemKind> = warnings.iter().map(|w| &w.problem.kind).collect();
     let [ProblemKind::Value(alpha), ProblemKind::Value(theta)] = kinds[..] else { panic!("{kinds:?}") };
     let right = std::f64::consts::FRAC_PI_2;
@@ -209,7 +209,7 @@ fn alpha_1_5708_warns_how_far_it_is_from_a_right_angle() {
 
 #[test]
 fn a_spatial_chain_without_gravity_warns_of_the_default() {
-    let Loaded { chain, warnings } = load("spatial_default_gravity");
+    let Loaded { chain, warnings, .. } = load("spatial_default_gravity");
     assert_eq!((chain.api, chain.gravity), (Api::Spatial, [0.0, -9.81, 0.0]));
     let [warning] = &warnings[..] else { panic!("{warnings:?}") };
     let problem = ChainProblem::DefaultGravity { gravity: [0.0, -9.81, 0.0], out_of_plane: Some(1) };
@@ -280,7 +280,7 @@ fn angles_that_are_not_slips_say_nothing() {
 
 #[test]
 fn a_massless_link_with_inertia_becomes_a_body_of_mass_zero() {
-    let Loaded { chain, warnings } = load("puma560_arm");
+    let Loaded { chain, warnings, .. } = load("puma560_arm");
     let link = MassProperties { mass: 0.0, com: [0.0; 3], inertia: [0.0, 0.35, 0.0, 0.0, 0.0, 0.0] };
     assert_eq!(chain.rows[0].link, Some(link));
     let kinds: Vec<&ProblemKind> = warnings.iter().map(|w| &w.problem.kind).collect();
@@ -330,13 +330,13 @@ fn accept_takes_what_warn_takes_without_a_warning() {
         let others: Vec<&Warning> = warned.warnings.iter().filter(|warning| !is_inertia_finding(warning)).collect();
         assert_eq!(quiet.warnings.iter().collect::<Vec<_>>(), others, "{name}");
         assert!(quiet.warnings.iter().all(|warning| !warning.accepted), "{name}");
-        let generated = eomgen_codegen::generate_all(&[&path], Scalar::F64).unwrap();
+        let generated = eomgen_codegen::generate_all(&[&path], Scalar::F64, &Default::default()).unwrap();
         assert_eq!(generated.warnings, quiet.warnings, "{name}");
         let out_dir = path.with_extension("out");
         let built = eomgen_codegen::Config::new().robot(&path).out_dir(&out_dir).rerun_if_changed(false).write();
         assert_eq!(built.unwrap().warnings, quiet.warnings, "{name}");
         // Asked for, the findings are those `"warn"` gives, in the same order, marked accepted.
-        let reviewed = Loaded::load_with_accepted(&path).unwrap();
+        let reviewed = Loaded::load_with_accepted(&path, &Default::default()).unwrap();
         assert_eq!(reviewed.chain, warned.chain, "{name}");
         assert_eq!(reviewed.warnings.len(), warned.warnings.len(), "{name}");
         for (note, warning) in reviewed.warnings.iter().zip(&warned.warnings) {
@@ -355,7 +355,7 @@ fn accept_takes_what_warn_takes_without_a_warning() {
                 note.strip_prefix(&warning.replacen("warning: ", "note: ", 1)).unwrap_or_else(|| panic!("{note}"));
             assert!(tail.starts_with('\n') && tail.trim_start().starts_with(ACCEPTED_NOTE), "{note}");
         }
-        let reparsed = Loaded::parse_with_accepted(&source, &path).unwrap();
+        let reparsed = Loaded::parse_with_accepted(&source, &path, &Default::default()).unwrap();
         assert_eq!(reparsed.warnings, reviewed.warnings, "{name}");
         let _ = fs::remove_dir_all(&out_dir);
         let _ = fs::remove_file(&path);
@@ -375,7 +375,7 @@ fn the_bundled_published_models_are_accepted_without_warnings() {
         let name = path.file_stem().unwrap().to_string_lossy().into_owned();
         let loaded = eomgen_codegen::load_with_warnings(&path).unwrap_or_else(|error| panic!("{error}"));
         assert_eq!(loaded.warnings, [], "{name}: a build would print {} warnings", loaded.warnings.len());
-        let accepted = Loaded::load_with_accepted(&path).unwrap().warnings;
+        let accepted = Loaded::load_with_accepted(&path, &Default::default()).unwrap().warnings;
         assert!(accepted.iter().all(|warning| warning.accepted && is_inertia_finding(warning)), "{name}");
         if !accepted.is_empty() {
             accepting.push((name, accepted.len()));
@@ -390,7 +390,7 @@ fn the_bundled_published_models_are_accepted_without_warnings() {
 #[test]
 fn an_accepted_body_is_shown_as_a_note() {
     let path = workspace().join("robots/stanford.toml");
-    let [note] = &Loaded::load_with_accepted(&path).unwrap().warnings[..] else { panic!() };
+    let [note] = &Loaded::load_with_accepted(&path, &Default::default()).unwrap().warnings[..] else { panic!() };
     assert_eq!(
         rendered(std::slice::from_ref(note)),
         "note: `link.inertia` of joint 5 is not physically possible: principal moments 0, 0.0004, 0.003\n  \
@@ -410,7 +410,7 @@ fn an_accepted_body_is_shown_as_a_note() {
 #[test]
 fn the_cli_shows_accepted_bodies_in_check_alone() {
     let relative = "robots/stanford.toml";
-    let accepted = Loaded::load_with_accepted(&workspace().join(relative)).unwrap().warnings;
+    let accepted = Loaded::load_with_accepted(&workspace().join(relative), &Default::default()).unwrap().warnings;
     for (args, stderr) in [(&["check", relative][..], rendered(&accepted)), (&["ops", relative], String::new())] {
         let output = Command::new(env!("CARGO_BIN_EXE_eomgen")).args(args).current_dir(workspace()).output().unwrap();
         assert_eq!(output.status.code(), Some(0), "{args:?}: {output:?}");

@@ -10,6 +10,9 @@
 //!   `T = Rx(α) · Tx(a) · Rz(θ) · Tz(d)`. The joint moves along/about the z axis of frame `i`.
 //!
 //! A revolute joint variable adds to `θ`, a prismatic one to `d`; a fixed row has no variable.
+//! A row may instead give its placement as a URDF joint does ([`Origin`]): `Trans(xyz) ·
+//! Rz(yaw) Ry(pitch) Rx(roll)`, then the joint about or along its `axis`; the convention does not
+//! apply to such a row, and the two kinds mix freely in one chain.
 //! The body a row carries ([`Row::link`]) is rigidly attached to frame `i` and its centre of
 //! mass and inertia are expressed in frame `i`.
 //!
@@ -64,7 +67,8 @@ impl Convention {
     }
 }
 
-/// One of the four elementary motions whose product is a DH row's transform.
+/// One of the four factors whose product is a row's transform: a DH row's elementary motions,
+/// or an origin row's translation, rotations and joint.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Factor {
     /// Rotation about x by `α`, rad.
@@ -75,6 +79,10 @@ pub enum Factor {
     RotZ(f64),
     /// Translation along z by `d`, m (a prismatic joint's variable adds to it).
     TransZ(f64),
+    /// A constant rotation (row-major; its columns are the new axes in the old frame).
+    Rotation([[f64; 3]; 3]),
+    /// A constant translation, m.
+    Translation([f64; 3]),
 }
 
 impl Factor {
@@ -89,6 +97,12 @@ impl Factor {
             Factor::TransX(a) => Isometry3::translation(a, 0.0, 0.0),
             Factor::RotZ(theta) => rotation(Vector3::z_axis(), theta),
             Factor::TransZ(d) => Isometry3::translation(0.0, 0.0, d),
+            Factor::Rotation(r) => {
+                let matrix = nalgebra::Matrix3::from_fn(|i, j| r[i][j]);
+                let rotation = nalgebra::Rotation3::from_matrix_unchecked(matrix);
+                Isometry3::from_parts(Translation3::identity(), UnitQuaternion::from_rotation_matrix(&rotation))
+            }
+            Factor::Translation([x, y, z]) => Isometry3::translation(x, y, z),
         }
     }
 }
@@ -208,13 +222,86 @@ impl Friction {
     }
 }
 
-/// One DH row.
+/// A URDF joint's placement: the row's transform is `Trans(xyz) · Rz(yaw) Ry(pitch) Rx(roll)`
+/// (URDF's fixed-axis roll, pitch, yaw), then the joint's rotation about (or translation along)
+/// `axis`, a unit vector in the frame after the origin. No convention applies to it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Origin {
+    /// The translation, m.
+    pub xyz: [f64; 3],
+    /// Roll, pitch and yaw, rad.
+    pub rpy: [f64; 3],
+    /// The joint axis, a unit vector (`[0, 0, 1]` for a fixed row, where it means nothing).
+    pub axis: [f64; 3],
+}
+
+impl Default for Origin {
+    fn default() -> Origin {
+        Origin { xyz: [0.0; 3], rpy: [0.0; 3], axis: [0.0, 0.0, 1.0] }
+    }
+}
+
+impl Origin {
+    /// `Rz(yaw) Ry(pitch) Rx(roll)`, row-major, exact at multiples of π/2 ([`cos_sin_snapped`]).
+    pub fn rotation(&self) -> [[f64; 3]; 3] {
+        let [(cr, sr), (cp, sp), (cy, sy)] = self.rpy.map(cos_sin_snapped);
+        [
+            [cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
+            [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
+            [-sp, cp * sr, cp * cr],
+        ]
+    }
+
+    /// A rotation whose z axis is `axis` (its third column), exact for the coordinate axes:
+    /// the identity for `+z`, a quarter turn for `±x` and `±y`, a half turn about x for `−z`.
+    /// A joint about `axis` is this rotation, a joint about z, and its inverse.
+    pub fn alignment(&self) -> [[f64; 3]; 3] {
+        // The rotation about z × a turning z onto a unit a, in closed form (Rodrigues), is
+        // exact for the coordinate axes; near −z it loses digits, so there it turns z onto −a
+        // and then a half turn about x finishes the job: A(a) = A(−a) · Rx(π).
+        let turn = |[x, y, z]: [f64; 3]| {
+            let k = 1.0 / (1.0 + z);
+            [[1.0 - x * x * k, -x * y * k, x], [-x * y * k, 1.0 - y * y * k, y], [-x, -y, z]]
+        };
+        let axis = self.axis;
+        if axis[2] >= 0.0 {
+            turn(axis)
+        } else {
+            let flipped = turn(axis.map(|x| -x));
+            flipped.map(|[a, b, c]| [a, -b, -c])
+        }
+    }
+}
+
+/// Where a row puts its frame: DH parameters in the chain's convention, or a URDF joint's origin
+/// and axis.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Placement {
+    /// The four DH parameters, the joint variable not included.
+    Dh(Dh),
+    /// A URDF joint's origin and axis.
+    Origin(Origin),
+}
+
+impl From<Dh> for Placement {
+    fn from(dh: Dh) -> Placement {
+        Placement::Dh(dh)
+    }
+}
+
+impl From<Origin> for Placement {
+    fn from(origin: Origin) -> Placement {
+        Placement::Origin(origin)
+    }
+}
+
+/// One row of the chain: a joint (or none) and the link after it.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Row {
     /// What moves in the row.
     pub kind: JointKind,
-    /// The row's DH parameters, the joint variable not included.
-    pub dh: Dh,
+    /// Where the row puts its frame.
+    pub placement: Placement,
     /// Optional joint-variable range `[lower, upper]` (rad or m).
     pub limits: Option<[f64; 2]>,
     /// The joint's friction (none for a fixed row).
@@ -230,15 +317,30 @@ pub struct Row {
 
 impl Row {
     /// A row with no joint limits, friction, armature or body.
-    pub fn new(kind: JointKind, dh: Dh) -> Row {
-        Row { kind, dh, limits: None, friction: Friction::default(), armature: 0.0, link: None, shape: None }
+    pub fn new(kind: JointKind, placement: impl Into<Placement>) -> Row {
+        let placement = placement.into();
+        Row { kind, placement, limits: None, friction: Friction::default(), armature: 0.0, link: None, shape: None }
+    }
+
+    /// The row's DH parameters, `None` for an origin row.
+    pub fn dh(&self) -> Option<Dh> {
+        match self.placement {
+            Placement::Dh(dh) => Some(dh),
+            Placement::Origin(_) => None,
+        }
     }
 
     /// The row's transform as four [`Factor`]s from the parent frame out, with the joint
     /// variable not yet added, and the position of the factor it adds to (`None` for a fixed
-    /// row): `Rz(θ) Tz(d) Tx(a) Rx(α)` (standard) or `Rx(α) Tx(a) Rz(θ) Tz(d)` (modified).
+    /// row), always a `RotZ` or a `TransZ`: `Rz(θ) Tz(d) Tx(a) Rx(α)` (standard) or
+    /// `Rx(α) Tx(a) Rz(θ) Tz(d)` (modified); for an origin row `Trans(xyz)`, `Rpy · A`, the
+    /// joint about or along z, `Aᵀ`, where `A` turns z onto the axis ([`Origin::alignment`]).
     pub fn factors(&self, convention: Convention) -> ([Factor; 4], Option<usize>) {
-        let Dh { a, alpha, d, theta } = self.dh;
+        let dh = match self.placement {
+            Placement::Dh(dh) => dh,
+            Placement::Origin(origin) => return self.origin_factors(&origin),
+        };
+        let Dh { a, alpha, d, theta } = dh;
         let (factors, rot_z, trans_z) = match convention {
             Convention::Standard => {
                 ([Factor::RotZ(theta), Factor::TransZ(d), Factor::TransX(a), Factor::RotX(alpha)], 0, 1)
@@ -252,6 +354,19 @@ impl Row {
             Variable::Displacement => trans_z,
         });
         (factors, moving)
+    }
+
+    /// An origin row's factors (see [`Row::factors`]).
+    fn origin_factors(&self, origin: &Origin) -> ([Factor; 4], Option<usize>) {
+        let (rotation, alignment) = (origin.rotation(), origin.alignment());
+        let aligned = core::array::from_fn(|i| core::array::from_fn(|j| (0..3).map(|k| rotation[i][k] * alignment[k][j]).sum()));
+        let back = core::array::from_fn(|i| core::array::from_fn(|j| alignment[j][i]));
+        let joint = match self.kind.variable() {
+            Some(Variable::Displacement) => Factor::TransZ(0.0),
+            Some(Variable::Angle) | None => Factor::RotZ(0.0),
+        };
+        let factors = [Factor::Translation(origin.xyz), Factor::Rotation(aligned), joint, Factor::Rotation(back)];
+        (factors, self.kind.variable().map(|_| 2))
     }
 }
 

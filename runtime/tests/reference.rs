@@ -3,7 +3,7 @@
 use std::f64::consts::{FRAC_PI_2, PI};
 
 use approx::relative_eq;
-use eomgen_runtime::chain::{Api, Chain, Convention, Dh, Friction, JointKind, Row};
+use eomgen_runtime::chain::{Api, Chain, Convention, Dh, Friction, JointKind, Placement, Row};
 use eomgen_runtime::geometry::MassProperties;
 use eomgen_runtime::reference::{
     self, NotPlanar, check_planar, coriolis, forward_dynamics, gravity, inverse_dynamics, jacobian, kinetic_energy,
@@ -385,11 +385,17 @@ fn check_not_planar(chain: &Chain, row: usize, kind: JointKind, message_start: &
     assert!(message.starts_with(message_start), "{message}");
 }
 
+/// Sets a DH row's twist.
+fn set_alpha(row: &mut Row, alpha: f64) {
+    let Placement::Dh(dh) = &mut row.placement else { panic!("a DH row") };
+    dh.alpha = alpha;
+}
+
 #[test]
 fn planarity_accepts_planar_chains() {
     let mut tilted_and_back = ARM.standard();
     // A ±π/2 twist, a prismatic joint in the plane, a twist back and a revolute joint about z.
-    tilted_and_back.rows[1].dh.alpha = FRAC_PI_2;
+    set_alpha(&mut tilted_and_back.rows[1], FRAC_PI_2);
     tilted_and_back.rows.push(Row::new(JointKind::Prismatic, Dh { a: 0.1, alpha: -FRAC_PI_2, d: 0.2, theta: PI }));
     tilted_and_back.rows.push(Row::new(JointKind::Revolute, Dh { a: 0.3, alpha: PI, d: -0.1, theta: 0.4 }));
     for chain in [ARM.standard(), ARM.modified(), lab_arm(), tilted_and_back] {
@@ -404,7 +410,7 @@ fn planarity_accepts_planar_chains() {
 fn planarity_reports_the_first_row_out_of_the_plane() {
     // A twist of π/2 after row 0 tips the axis of revolute row 1 into the plane.
     let mut tipped = ARM.standard();
-    tipped.rows[0].dh.alpha = FRAC_PI_2;
+    set_alpha(&mut tipped.rows[0], FRAC_PI_2);
     tipped.rows.push(revolute(0.1, 0.0, None));
     check_not_planar(
         &tipped,
@@ -415,7 +421,7 @@ fn planarity_reports_the_first_row_out_of_the_plane() {
 
     // In the modified convention a row's own twist moves its axis.
     let mut own_twist = ARM.modified();
-    own_twist.rows[1].dh.alpha = 0.3;
+    set_alpha(&mut own_twist.rows[1], 0.3);
     check_not_planar(&own_twist, 1, JointKind::Revolute, "row 2 (revolute) makes the chain spatial");
 
     // A standard prismatic first row slides along base z.

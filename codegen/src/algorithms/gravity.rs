@@ -53,7 +53,7 @@ mod tests {
     fn composite_moments_give_the_gradient_of_the_potential_energy() {
         for convention in [Convention::Standard, Convention::Modified] {
             let chain = spatial_rpr(convention);
-            let frames = JointFrames::from_dh(&chain);
+            let frames = JointFrames::from_rows(&chain);
             let mut r = ring(&frames);
             let joints = kinematics::joint_poses(&mut r, &frames);
             let v = energy::potential(&mut r, &frames, &joints, chain.gravity);

@@ -100,7 +100,7 @@ mod tests {
     #[test]
     fn the_geometric_jacobian_is_the_derivative_of_the_tool_position() {
         for convention in [Convention::Standard, Convention::Modified] {
-            let frames = JointFrames::from_dh(&spatial_rpr(convention));
+            let frames = JointFrames::from_rows(&spatial_rpr(convention));
             let mut r = ring(&frames);
             let joints = joint_poses(&mut r, &frames);
             let tool = attached_pose(&mut r, &joints, frames.tool());
@@ -120,7 +120,7 @@ mod tests {
     #[test]
     fn joint_frame_rotations_are_orthonormal() {
         // RᵀR = 1 holds as polynomials: sin² + cos² is 1 in the canonical form.
-        let frames = JointFrames::from_dh(&spatial_rpr(Convention::Modified));
+        let frames = JointFrames::from_rows(&spatial_rpr(Convention::Modified));
         let mut r = ring(&frames);
         let joints = joint_poses(&mut r, &frames);
         for pose in &joints {

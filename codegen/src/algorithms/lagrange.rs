@@ -122,7 +122,7 @@ mod tests {
     fn two_link_mass_matrix_is_the_textbook_closed_form() {
         for convention in [Convention::Standard, Convention::Modified] {
             let (chain, [l1, _, lc1, lc2, m1, m2, i1, i2]) = two_link(convention);
-            let frames = JointFrames::from_dh(&chain);
+            let frames = JointFrames::from_rows(&chain);
             let mut r = ring(&frames);
             let joints = kinematics::joint_poses(&mut r, &frames);
             let m: Vec<Vec<_>> = mass_matrix(&mut r, &frames, &joints)
@@ -160,7 +160,7 @@ mod tests {
     #[test]
     fn mass_matrix_derivative_minus_twice_coriolis_is_skew_symmetric() {
         for convention in [Convention::Standard, Convention::Modified] {
-            let frames = JointFrames::from_dh(&spatial_rpr(convention));
+            let frames = JointFrames::from_rows(&spatial_rpr(convention));
             let mut r = ring(&frames);
             let joints = kinematics::joint_poses(&mut r, &frames);
             let m = mass_matrix(&mut r, &frames, &joints);
@@ -199,7 +199,7 @@ mod tests {
     #[test]
     fn lagrange_and_the_composite_rigid_body_algorithm_give_the_same_mass_matrix() {
         for convention in [Convention::Standard, Convention::Modified] {
-            let frames = JointFrames::from_dh(&spatial_rpr(convention));
+            let frames = JointFrames::from_rows(&spatial_rpr(convention));
             let mut r = ring(&frames);
             let joints = kinematics::joint_poses(&mut r, &frames);
             let lagrange = mass_matrix(&mut r, &frames, &joints).concat();

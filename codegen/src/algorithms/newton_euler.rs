@@ -349,7 +349,7 @@ mod tests {
 
     /// Newton–Euler against `M q̈ + C q̇ + g` of the Lagrange derivation, as polynomials.
     fn check(chain: &eomgen_runtime::chain::Chain) {
-        let frames = JointFrames::from_dh(chain);
+        let frames = JointFrames::from_rows(chain);
         let n = frames.dof();
         let mut r = ring(&frames);
         let qd: Vec<_> = (0..n).map(|j| r.input(Quantity::Velocity, j)).collect();

@@ -112,9 +112,9 @@ impl Canonical {
 
 impl Model {
     /// The model of a DH chain, which must be valid (see [`crate::description`]): its joint
-    /// frames by the DH front-end ([`JointFrames::from_dh`]).
+    /// frames by the rows front-end ([`JointFrames::from_rows`]).
     pub fn derive(chain: &Chain) -> Model {
-        Model::new(JointFrames::from_dh(chain), chain.api)
+        Model::new(JointFrames::from_rows(chain), chain.api)
     }
 
     /// The model of joint frames from any front-end, with the interface `api`; for the planar

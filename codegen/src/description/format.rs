@@ -85,10 +85,21 @@ pub(super) struct Joint {
     pub alpha: Option<Number>,
     pub d: Option<Number>,
     pub theta: Option<Number>,
+    /// `origin = { xyz, rpy }`, placing the row as a URDF joint is placed.
+    pub origin: Option<Origin>,
+    /// `axis = [x, y, z]`, the joint's axis in the frame after `origin`.
+    pub axis: Option<Numbers>,
     pub limits: Option<Numbers>,
     pub friction: Option<Friction>,
     pub armature: Option<Number>,
     pub link: Option<Link>,
+}
+
+/// `origin = { xyz, rpy }`, each optional.
+#[derive(Debug)]
+pub(super) struct Origin {
+    pub xyz: Option<Numbers>,
+    pub rpy: Option<Numbers>,
 }
 
 /// `friction = { viscous, coulomb }`, each optional.
@@ -156,7 +167,10 @@ pub(super) enum Solid {
 /// The fields of the top level, in documentation order.
 pub const TOP_FIELDS: &[&str] = &["name", "convention", "gravity", "angles", "api", "joints"];
 /// The fields of a `[[joints]]` row.
-pub const JOINT_FIELDS: &[&str] = &["type", "a", "alpha", "d", "theta", "limits", "friction", "armature", "link"];
+pub const JOINT_FIELDS: &[&str] =
+    &["type", "a", "alpha", "d", "theta", "origin", "axis", "limits", "friction", "armature", "link"];
+/// The fields of `origin`.
+pub const ORIGIN_FIELDS: &[&str] = &["xyz", "rpy"];
 /// The fields of `friction`.
 pub const FRICTION_FIELDS: &[&str] = &["viscous", "coulomb"];
 /// The fields of `link`.
@@ -417,12 +431,23 @@ impl<'a> Reader<'a> {
             alpha: self.optional_number(table, "alpha"),
             d: self.optional_number(table, "d"),
             theta: self.optional_number(table, "theta"),
+            origin: self.optional(table, "origin").and_then(|field| self.origin(&field).ok()),
+            axis: self.optional(table, "axis").and_then(|field| self.numbers(&field, "an array of 3 numbers").ok()),
             limits: self.optional(table, "limits").and_then(|field| self.numbers(&field, "an array of 2 numbers").ok()),
             friction: self.optional(table, "friction").and_then(|field| self.friction(&field).ok()),
             armature: self.optional_number(table, "armature"),
             link: self.optional(table, "link").and_then(|field| self.link(&field).ok()),
             span,
         })
+    }
+
+    fn origin(&self, field: &Field) -> Result<Origin, Reported> {
+        let table = self.table(field)?;
+        self.unknown_keys(table, "origin", ORIGIN_FIELDS);
+        let numbers = |path| {
+            self.optional(table, path).and_then(|field| self.numbers(&field, "an array of 3 numbers").ok())
+        };
+        Ok(Origin { xyz: numbers("origin.xyz"), rpy: numbers("origin.rpy") })
     }
 
     fn friction(&self, field: &Field) -> Result<Friction, Reported> {

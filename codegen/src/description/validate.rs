@@ -34,7 +34,7 @@
 use std::f64::consts::{FRAC_PI_2, PI};
 use std::ops::Range;
 
-use eomgen_runtime::chain::{Api, Chain, Convention, Dh, Friction, JointKind, Row, SNAP_TOLERANCE};
+use eomgen_runtime::chain::{Api, Chain, Convention, Dh, Friction, JointKind, Origin, Placement, Row, SNAP_TOLERANCE};
 use eomgen_runtime::geometry::{MassProperties, Placed, Shape};
 use eomgen_runtime::reference::check_planar;
 use nalgebra::Matrix3;
@@ -114,10 +114,26 @@ impl Measure {
 /// `angle`, or the multiple of π/2 within [`SNAP_TOLERANCE`] of it (computed as `k · π/2`), so
 /// that `alpha = 90` in degrees and `alpha = 1.5707963267948966` give the same bits.
 pub fn snap(angle: f64) -> f64 {
+    snap_within(angle, SNAP_TOLERANCE)
+}
+
+/// `angle` (rad), or the multiple of π/2 within `tolerance` of it.
+pub fn snap_within(angle: f64, tolerance: f64) -> f64 {
     let k = (angle / FRAC_PI_2).round();
     let multiple = k * FRAC_PI_2;
     // `+ 0.0` turns −0 into +0.
-    if (angle - multiple).abs() <= SNAP_TOLERANCE { multiple + 0.0 } else { angle }
+    if (angle - multiple).abs() <= tolerance { multiple + 0.0 } else { angle }
+}
+
+/// `axis` scaled to unit length, unchanged when it is one already (a coordinate axis stays
+/// exact); `None` for a zero vector.
+pub fn unit_axis(axis: [f64; 3]) -> Option<[f64; 3]> {
+    let length = axis.iter().map(|x| x * x).sum::<f64>().sqrt();
+    match length {
+        0.0 => None,
+        1.0 => Some(axis),
+        _ => Some(axis.map(|x| x / length)),
+    }
 }
 
 /// The warning about an angle `value` written in radians that reads as degrees, if it does: its
@@ -204,7 +220,7 @@ pub(super) fn chain(description: &Description, found: &Findings) -> Option<Chain
 /// Also settles the chain's [`Api`]: the one `requested`, or planar when the chain moves in the
 /// base x–y plane and spatial when it does not; a planar API for a chain that is not planar is
 /// a problem.
-fn whole_chain_problem(chain: &mut Chain, requested: Option<Api>) -> Option<(Option<usize>, ChainProblem)> {
+pub(super) fn whole_chain_problem(chain: &mut Chain, requested: Option<Api>) -> Option<(Option<usize>, ChainProblem)> {
     let row_of_joint = |chain: &Chain, joint| chain.joint_indices().iter().position(|&j| j == Some(joint)).unwrap_or(0);
     if chain.dof() == 0 {
         return Some((None, ChainProblem::NoJointVariable));
@@ -374,10 +390,17 @@ impl Check<'_> {
     /// The row `joint`; `convention` is needed only for a shaped link's default centre of mass.
     fn row(&self, joint: &Joint, angles: Angles, convention: Option<Convention>) -> Option<Row> {
         let angle = Measure::Angle(angles);
-        let a = self.optional(&joint.a, "a", Measure::Length);
-        let alpha = self.angle(&joint.alpha, "alpha", angles);
-        let d = self.optional(&joint.d, "d", Measure::Length);
-        let theta = self.angle(&joint.theta, "theta", angles);
+        let placement = if joint.origin.is_some() || joint.axis.is_some() {
+            self.origin(joint, angles)
+        } else {
+            self.dh(joint, angles)
+        };
+        // An origin row's frame is on its joint, as a modified DH row's is: a shaped link's
+        // default centre of mass is where the modified convention puts it.
+        let convention = match placement {
+            Some(Placement::Origin(_)) => Some(Convention::Modified),
+            Some(Placement::Dh(_)) | None => convention,
+        };
         let limits_measure = match joint.kind {
             Some(JointKind::Prismatic) => Measure::Length,
             Some(JointKind::Revolute | JointKind::Fixed) | None => angle,
@@ -397,9 +420,49 @@ impl Check<'_> {
             None => Some((None, None)),
             Some(link) => self.link(link, convention),
         };
-        let dh = Dh { a: a?, alpha: alpha?, d: d?, theta: theta? };
         let (link, shape) = link?;
-        Some(Row { kind: joint.kind?, dh, limits: limits?, friction: friction?, armature: armature?, link, shape })
+        let (kind, placement) = (joint.kind?, placement?);
+        Some(Row { kind, placement, limits: limits?, friction: friction?, armature: armature?, link, shape })
+    }
+
+    /// A row's DH parameters, each zero when absent.
+    fn dh(&self, joint: &Joint, angles: Angles) -> Option<Placement> {
+        let a = self.optional(&joint.a, "a", Measure::Length);
+        let alpha = self.angle(&joint.alpha, "alpha", angles);
+        let d = self.optional(&joint.d, "d", Measure::Length);
+        let theta = self.angle(&joint.theta, "theta", angles);
+        Some(Placement::Dh(Dh { a: a?, alpha: alpha?, d: d?, theta: theta? }))
+    }
+
+    /// A row's `origin = { xyz, rpy }` (zeros when absent; `rpy` in `angles`) and `axis`
+    /// (`[0, 0, 1]` when absent, normalised), with no DH parameter beside them and no axis on a
+    /// fixed row.
+    fn origin(&self, joint: &Joint, angles: Angles) -> Option<Placement> {
+        let mut fine = true;
+        for (number, field) in [(&joint.a, "a"), (&joint.alpha, "alpha"), (&joint.d, "d"), (&joint.theta, "theta")] {
+            if let Some(number) = number {
+                fine = false;
+                self.reject::<()>(number.span(), field, ValueProblem::DhWithOrigin);
+            }
+        }
+        let origin = joint.origin.as_ref();
+        let xyz = origin.and_then(|origin| origin.xyz.as_ref());
+        let rpy = origin.and_then(|origin| origin.rpy.as_ref());
+        let xyz = xyz.map_or(Some([0.0; 3]), |xyz| self.array::<3>(xyz, "origin.xyz", Measure::Length));
+        let rpy = rpy.map_or(Some([0.0; 3]), |rpy| self.array::<3>(rpy, "origin.rpy", Measure::Angle(angles)));
+        let axis = match (&joint.axis, joint.kind) {
+            (None, _) => Some([0.0, 0.0, 1.0]),
+            (Some(axis), Some(JointKind::Fixed)) => self.reject(axis.span(), "axis", ValueProblem::NotOnFixedRow),
+            (Some(axis), _) => self.axis(axis),
+        };
+        let origin = Origin { xyz: xyz?, rpy: rpy?, axis: axis? };
+        fine.then_some(Placement::Origin(origin))
+    }
+
+    /// A joint axis, normalised; a zero one is rejected.
+    fn axis(&self, axis: &Numbers) -> Option<[f64; 3]> {
+        let vector = self.array::<3>(axis, "axis", Measure::Coefficient)?;
+        unit_axis(vector).or_else(|| self.reject(axis.span(), "axis", ValueProblem::ZeroAxis))
     }
 
     /// `limits = [lower, upper]`, if given. Limits in radians (`measure`) are warned about once
@@ -592,7 +655,7 @@ fn default_com(shape: &Shape, convention: Convention) -> [f64; 3] {
 
 /// Why an inertia `[ixx, iyy, izz, ixy, ixz, iyz]` (about the centre of mass) cannot be a
 /// rigid body's: a negative principal moment, or a moment larger than the sum of the other two.
-fn inertia_problem(inertia: &[f64; 6]) -> Option<ValueProblem> {
+pub(super) fn inertia_problem(inertia: &[f64; 6]) -> Option<ValueProblem> {
     let [ixx, iyy, izz, ixy, ixz, iyz] = *inertia;
     let tensor = Matrix3::new(ixx, ixy, ixz, ixy, iyy, iyz, ixz, iyz, izz);
     let mut moments: [f64; 3] = tensor.symmetric_eigenvalues().into();
@@ -619,7 +682,7 @@ const RESERVED: &[&str] = &[
 ];
 
 /// Why `name` cannot be the generated module's name, if it cannot.
-fn name_problem(name: &str) -> Option<&'static str> {
+pub(super) fn name_problem(name: &str) -> Option<&'static str> {
     let Some(first) = name.chars().next() else {
         return Some("the name is empty");
     };
@@ -639,7 +702,7 @@ fn name_problem(name: &str) -> Option<&'static str> {
 }
 
 /// A valid name close to `name`, if one is easy to make.
-fn suggest_name(name: &str) -> Option<String> {
+pub(super) fn suggest_name(name: &str) -> Option<String> {
     let mut snake = String::new();
     let mut previous: Option<char> = None;
     for c in name.chars() {

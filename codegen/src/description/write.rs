@@ -3,7 +3,7 @@
 
 use std::fmt::Write;
 
-use eomgen_runtime::chain::{Chain, Dh, Friction, JointKind};
+use eomgen_runtime::chain::{Chain, Dh, Friction, JointKind, Origin, Placement};
 use eomgen_runtime::geometry::{Placed, Shape};
 
 use super::format::convention_word;
@@ -19,9 +19,19 @@ pub fn to_toml(chain: &Chain) -> String {
     let _ = writeln!(text, "gravity = [{gx:?}, {gy:?}, {gz:?}]");
     for row in &chain.rows {
         let kind = row.kind.name();
-        let Dh { a, alpha, d, theta } = row.dh;
         let _ = writeln!(text, "\n[[joints]]\ntype = \"{kind}\"");
-        let _ = writeln!(text, "a = {a:?}\nalpha = {alpha:?}\nd = {d:?}\ntheta = {theta:?}");
+        match row.placement {
+            Placement::Dh(Dh { a, alpha, d, theta }) => {
+                let _ = writeln!(text, "a = {a:?}\nalpha = {alpha:?}\nd = {d:?}\ntheta = {theta:?}");
+            }
+            Placement::Origin(Origin { xyz: [x, y, z], rpy: [roll, pitch, yaw], axis: [ax, ay, az] }) => {
+                let _ = writeln!(text, "origin = {{ xyz = [{x:?}, {y:?}, {z:?}], rpy = [{roll:?}, {pitch:?}, {yaw:?}] }}");
+                // A fixed row has no axis to give.
+                if row.kind != JointKind::Fixed {
+                    let _ = writeln!(text, "axis = [{ax:?}, {ay:?}, {az:?}]");
+                }
+            }
+        }
         if let Some([lower, upper]) = row.limits {
             let _ = writeln!(text, "limits = [{lower:?}, {upper:?}]");
         }

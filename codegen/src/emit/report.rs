@@ -11,29 +11,56 @@
 
 use std::fmt::Write;
 
-use eomgen_runtime::chain::Chain;
+use eomgen_runtime::chain::{Chain, Placement};
+
+use crate::description::Reading;
 use eomgen_runtime::reference::check_planar;
 
 /// The chain's joints and DH table, as the generated file's header and `eomgen equations`
 /// print them.
 pub fn table(chain: &Chain) -> String {
     let [gx, gy, gz] = chain.gravity;
+    let has_dh = chain.rows.iter().any(|row| row.dh().is_some());
+    let placement = if has_dh {
+        format!("{} DH: T = {}", chain.convention.name(), chain.convention.formula())
+    } else {
+        "rows placed as URDF joints".to_owned()
+    };
     let mut text = format!(
-        "Robot `{}`: {} joint variables ({}), {} DH: T = {}.\nGravity [{gx}, {gy}, {gz}] m/s² in the base frame.\n\n",
+        "Robot `{}`: {} joint variables ({}), {placement}.\nGravity [{gx}, {gy}, {gz}] m/s² in the base frame.\n\n",
         chain.name,
         chain.dof(),
         joint_letters(chain, true),
-        chain.convention.name(),
-        chain.convention.formula(),
     );
-    text.push_str("row  type       a (m)      alpha (rad)  d (m)      theta (rad)  mass (kg)\n");
+    if has_dh {
+        text.push_str("row  type       a (m)      alpha (rad)  d (m)      theta (rad)  mass (kg)\n");
+    }
+    let mut origin_rows = Vec::new();
     for (i, row) in chain.rows.iter().enumerate() {
         let kind = row.kind.name();
         let mass = row.link.map_or("-".to_string(), |link| short_number(link.mass));
-        let dh = row.dh;
-        let [a, alpha, d, theta] = [dh.a, dh.alpha, dh.d, dh.theta].map(short_number);
-        // Writing into a String cannot fail.
-        let _ = writeln!(text, "{:<4} {kind:<10} {a:<10} {alpha:<12} {d:<10} {theta:<12} {mass}", i + 1);
+        match row.placement {
+            Placement::Dh(dh) => {
+                let [a, alpha, d, theta] = [dh.a, dh.alpha, dh.d, dh.theta].map(short_number);
+                // Writing into a String cannot fail.
+                let _ = writeln!(text, "{:<4} {kind:<10} {a:<10} {alpha:<12} {d:<10} {theta:<12} {mass}", i + 1);
+            }
+            Placement::Origin(origin) => origin_rows.push((i, kind, origin, mass)),
+        }
+    }
+    if !origin_rows.is_empty() {
+        if has_dh {
+            text.push('\n');
+        }
+        text.push_str(
+            "Rows placed as URDF joints: T = Trans(xyz) Rz(yaw) Ry(pitch) Rx(roll), then the joint about or along axis.\n",
+        );
+        text.push_str("row  type       xyz (m)                   rpy (rad)                 axis             mass (kg)\n");
+        for (i, kind, origin, mass) in origin_rows {
+            let triple = |v: [f64; 3]| v.map(short_number).join(" ");
+            let (xyz, rpy, axis) = (triple(origin.xyz), triple(origin.rpy), triple(origin.axis));
+            let _ = writeln!(text, "{:<4} {kind:<10} {xyz:<25} {rpy:<25} {axis:<16} {mass}", i + 1);
+        }
     }
     text
 }
@@ -43,16 +70,19 @@ pub fn table(chain: &Chain) -> String {
 pub fn summary(chain: &Chain) -> String {
     let total_mass: f64 = chain.rows.iter().filter_map(|row| row.link).map(|link| link.mass).sum();
     let [gx, gy, gz] = chain.gravity;
+    let convention = if chain.rows.iter().any(|row| row.dh().is_some()) {
+        format!("{}: {}", chain.convention.name(), chain.convention.formula())
+    } else {
+        "none: every row is placed as a URDF joint, Trans(xyz) Rz(yaw) Ry(pitch) Rx(roll), then its axis".to_owned()
+    };
     let planar = match check_planar(chain) {
         Ok(()) => "yes".to_owned(),
         Err(not_planar) => format!("no ({not_planar})"),
     };
     format!(
-        "robot       {}\nconvention  {}: {}\ndof         {} ({})\nrows        {} ({})\n\
+        "robot       {}\nconvention  {convention}\ndof         {} ({})\nrows        {} ({})\n\
          total mass  {} kg\ngravity     [{gx}, {gy}, {gz}] m/s²\nplanar      {planar}\napi         {}\n",
         chain.name,
-        chain.convention.name(),
-        chain.convention.formula(),
         chain.dof(),
         joint_letters(chain, false),
         chain.rows.len(),
@@ -77,4 +107,28 @@ pub fn joint_letters(chain: &Chain, with_fixed: bool) -> String {
 pub fn short_number(value: f64) -> String {
     let rounded: f64 = format!("{value:.5e}").parse().unwrap_or(value);
     rounded.to_string()
+}
+
+/// What `eomgen check` adds for a URDF: the chain chosen, the joints locked and the links lumped
+/// off it, and the gravity taken.
+pub fn urdf_summary(reading: &Reading, chain: &Chain) -> String {
+    let (base, tip) = &reading.ends;
+    let mut text = format!("urdf chain  {base} → {tip}\n");
+    let listed = |pairs: &[(String, String)]| {
+        pairs.iter().map(|(name, on)| format!("{name} (on {on})")).collect::<Vec<_>>().join(", ")
+    };
+    if !reading.locked.is_empty() {
+        let _ = writeln!(text, "locked at 0 {}", listed(&reading.locked));
+    }
+    if !reading.lumped.is_empty() {
+        let _ = writeln!(text, "lumped      {}", listed(&reading.lumped));
+    }
+    if reading.default_gravity {
+        let [gx, gy, gz] = chain.gravity;
+        let _ = writeln!(
+            text,
+            "gravity     [{gx}, {gy}, {gz}] m/s² taken: a URDF gives none, and ROS's frames are z up (REP 103); --gravity sets it"
+        );
+    }
+    text
 }

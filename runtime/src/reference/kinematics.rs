@@ -61,16 +61,16 @@ fn scalar_isometry<T: RealField + Copy>(isometry: &Isometry3<f64>) -> Isometry3<
     Isometry3::from_parts(Translation3::from(isometry.translation.vector.map(c)), rotation)
 }
 
-/// `factor` carried on by `q` along or about its own axis: `Rz(θ)` becomes `Rz(θ + q)`.
+/// The joint's factor carried on by `q` about or along z: `Rz(θ)` becomes `Rz(θ + q)`.
 fn advanced<T: RealField + Copy>(factor: Factor, q: T) -> Isometry3<T> {
     let (zero, c) = (T::zero(), |x: f64| -> T { nalgebra::convert(x) });
-    let rotation =
-        |axis, angle| Isometry3::from_parts(Translation3::identity(), UnitQuaternion::from_axis_angle(&axis, angle));
     match factor {
-        Factor::RotX(alpha) => rotation(Vector3::x_axis(), c(alpha) + q),
-        Factor::TransX(a) => Isometry3::translation(c(a) + q, zero, zero),
-        Factor::RotZ(theta) => rotation(Vector3::z_axis(), c(theta) + q),
+        Factor::RotZ(theta) => Isometry3::from_parts(
+            Translation3::identity(),
+            UnitQuaternion::from_axis_angle(&Vector3::z_axis(), c(theta) + q),
+        ),
         Factor::TransZ(d) => Isometry3::translation(zero, zero, c(d) + q),
+        constant => unreachable!("Row::factors moves a RotZ or a TransZ, not {constant:?}"),
     }
 }
 

@@ -1,13 +1,17 @@
-//! The DH front-end: a validated [`Chain`] (standard or modified DH rows) reduced to its
-//! [`JointFrames`]. The only place in the generator that reads DH rows.
+//! The rows front-end: a validated [`Chain`] (DH rows in its convention, origin rows as a URDF
+//! joint places its frame) reduced to its [`JointFrames`]. The only place in the generator that
+//! reads a chain's rows; it reads them as their factors ([`Row::factors`]), so it never asks
+//! which kind of row it has.
+//!
+//! [`Row::factors`]: eomgen_runtime::chain::Row::factors
 
-use eomgen_runtime::chain::{Chain, Factor, Variable, cos_sin_snapped};
+use eomgen_runtime::chain::{Chain, Factor, cos_sin_snapped};
 use eomgen_runtime::stress::RootSection;
 
 use super::frames::{Attached, JointFrame, JointFrames, Rigid};
 use super::joint::JointModel;
 
-/// One factor of a DH row as a transform.
+/// One constant factor of a row as a transform.
 fn factor(factor: Factor) -> Rigid {
     let rotation = |axis_x: bool, angle: f64| {
         let (c, s) = cos_sin_snapped(angle);
@@ -18,6 +22,8 @@ fn factor(factor: Factor) -> Rigid {
         Factor::RotZ(angle) => Rigid { rotation: rotation(false, angle), ..Rigid::IDENTITY },
         Factor::TransX(a) => Rigid { translation: [a, 0.0, 0.0], ..Rigid::IDENTITY },
         Factor::TransZ(d) => Rigid { translation: [0.0, 0.0, d], ..Rigid::IDENTITY },
+        Factor::Rotation(rotation) => Rigid { rotation, ..Rigid::IDENTITY },
+        Factor::Translation(translation) => Rigid { translation, ..Rigid::IDENTITY },
     }
 }
 
@@ -25,7 +31,7 @@ impl JointFrames {
     /// Reduces a valid chain: each row's factors ([`eomgen_runtime::chain::Row::factors`]) in
     /// order, the moving one starting a joint frame, the constant ones composed into the
     /// placements; each row's body carried into the joint frame it rides on.
-    pub fn from_dh(chain: &Chain) -> JointFrames {
+    pub fn from_rows(chain: &Chain) -> JointFrames {
         let mut joints: Vec<JointFrame> = Vec::new();
         let mut rows = Vec::with_capacity(chain.rows.len());
         let mut base_body = None;
@@ -36,9 +42,10 @@ impl JointFrames {
                 if Some(k) == moving
                     && let (Some(index), Some(variable)) = (index, row.kind.variable())
                 {
-                    let offset = match variable {
-                        Variable::Angle => row.dh.theta,
-                        Variable::Displacement => row.dh.d,
+                    // The constant the variable adds to: θ or d of a DH row, 0 for an origin row.
+                    let offset = match f {
+                        Factor::RotZ(offset) | Factor::TransZ(offset) => offset,
+                        _ => unreachable!("Row::factors moves a RotZ or a TransZ, not {f:?}"),
                     };
                     let joint = JointModel::new(variable);
                     joints.push(JointFrame {
