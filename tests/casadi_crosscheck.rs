@@ -2,7 +2,8 @@
 //! the description file with eomgen: the script reads the TOML itself, builds the frames and the
 //! Lagrangian in CasADi and differentiates it, and takes the joint wrenches from a Newton–Euler
 //! force pass of its own. Compared: every bundled robot's generated code,
-//! and the derived equations (`Symbolic`) of random chains written out as description files.
+//! and the derived equations (`Symbolic`) of random chains and of URDF robots (as origin rows)
+//! written out as description files.
 //!
 //! Needs a Python with CasADi in `EOMGEN_PYTHON`:
 //!
@@ -93,32 +94,6 @@ struct Case {
     eomgen: Evaluate,
 }
 
-/// The Python of `EOMGEN_PYTHON` if it can import casadi; otherwise `None` after one loud line,
-/// or a failure under `CI=true`.
-fn casadi_python() -> Option<String> {
-    let problem = match std::env::var("EOMGEN_PYTHON") {
-        Err(_) => "EOMGEN_PYTHON is not set".to_owned(),
-        Ok(python) => match Command::new(&python).args(["-c", "import casadi"]).output() {
-            Ok(output) if output.status.success() => return Some(python),
-            Ok(output) => format!(
-                "EOMGEN_PYTHON={python} cannot import casadi: {}",
-                String::from_utf8_lossy(&output.stderr).trim().lines().last().unwrap_or("")
-            ),
-            Err(error) => format!("EOMGEN_PYTHON={python} cannot be run: {error}"),
-        },
-    };
-    let setup = "run `export EOMGEN_PYTHON=$(scripts/casadi-env.sh | tail -n1)` first";
-    if std::env::var("CI").as_deref() == Ok("true") {
-        panic!("CASADI CROSS-CHECK CANNOT RUN under CI=true: {problem}; {setup}");
-    }
-    // Straight to the process's stderr: the test harness captures `eprintln!` of passing tests.
-    let _ = writeln!(
-        std::io::stderr(),
-        "CASADI CROSS-CHECK NOT RUN: {problem}; run scripts/casadi-env.sh and set EOMGEN_PYTHON ({setup})"
-    );
-    None
-}
-
 /// A bundled robot's case: its description in `robots/` and its generated module.
 macro_rules! bundled {
     ($name:ident, $api:expr, $rng:expr) => {{
@@ -148,15 +123,38 @@ macro_rules! bundled {
 
 /// Random chains written as description files, checked against the derived equations.
 fn random_cases(rng: &mut SmallRng) -> Vec<Case> {
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("casadi_crosscheck");
-    std::fs::create_dir_all(&dir).unwrap();
     let planar = (0..RANDOM_CHAINS).map(|k| (format!("random_{k:02}"), random_chain(rng)));
     let planar: Vec<(String, Chain)> = planar.collect();
     let spatial = (0..RANDOM_SPATIAL_CHAINS).map(|k| (format!("random_spatial_{k:02}"), random_spatial_chain(rng)));
     let spatial: Vec<(String, Chain)> = spatial.collect();
-    planar
+    described_cases(planar.into_iter().chain(spatial).collect(), rng)
+}
+
+/// Robots read from URDF files (`tests/data/urdf/`), written as description files of origin
+/// rows (what `eomgen import` writes), checked against the derived equations.
+fn urdf_cases(rng: &mut SmallRng) -> Vec<Case> {
+    let robots = [
+        ("ur5.urdf", "base_link", "tool0"),
+        ("kinova.urdf", "base", "j2s6s200_end_effector"),
+        ("double_pendulum.urdf", "base_link", "link2"),
+        ("talos.urdf", "torso_2_link", "arm_left_7_link"),
+    ];
+    let chains = robots.map(|(file, base, tip)| {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/urdf").join(file);
+        let options =
+            eomgen_codegen::UrdfOptions { base: Some(base.into()), tip: Some(tip.into()), ..Default::default() };
+        let chain = eomgen_codegen::load_with_options(&path, &options).unwrap().chain;
+        (format!("urdf_{}", chain.name), chain)
+    });
+    described_cases(chains.into(), rng)
+}
+
+/// Chains written as description files, checked against the derived equations.
+fn described_cases(chains: Vec<(String, Chain)>, rng: &mut SmallRng) -> Vec<Case> {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("casadi_crosscheck");
+    std::fs::create_dir_all(&dir).unwrap();
+    chains
         .into_iter()
-        .chain(spatial)
         .map(|(name, mut chain)| {
             chain.name = name;
             let path = dir.join(format!("{}.toml", chain.name));
@@ -226,7 +224,7 @@ fn numbers(value: &Value) -> Vec<f64> {
 
 #[test]
 fn casadi_agrees() {
-    let Some(python) = casadi_python() else {
+    let Some(python) = common::python_importing("casadi", "CASADI CROSS-CHECK") else {
         return;
     };
     let started = std::time::Instant::now();
@@ -248,6 +246,7 @@ fn casadi_agrees() {
         bundled!(stanford, Api::Spatial, &mut rng),
     ];
     cases.extend(random_cases(&mut rng));
+    cases.extend(urdf_cases(&mut rng));
 
     let results = run_casadi(&python, &cases);
     let mut worst = COMPARED.map(|(entry, _)| Worst::new(entry.name(), TOLERANCE));

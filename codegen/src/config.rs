@@ -11,6 +11,7 @@
 
 use std::path::{Path, PathBuf};
 
+use crate::description::UrdfOptions;
 use crate::emit::Scalar;
 use crate::error::{Error, Warning};
 
@@ -55,6 +56,7 @@ pub struct Config {
     scalar: Scalar,
     file_suffix: String,
     rerun_if_changed: bool,
+    urdf: UrdfOptions,
 }
 
 /// What [`Config::write`] did: the files, in the order the robots were added, and the warnings
@@ -99,6 +101,37 @@ impl Config {
     /// Writes into `dir` instead of `OUT_DIR`.
     pub fn out_dir(&mut self, dir: impl AsRef<Path>) -> &mut Config {
         self.out_dir = Some(dir.as_ref().to_path_buf());
+        self
+    }
+
+    /// A URDF's chain starts at link `base` (by default the file's root link).
+    pub fn base(&mut self, base: &str) -> &mut Config {
+        self.urdf.base = Some(base.to_owned());
+        self
+    }
+
+    /// A URDF's chain ends at link `tip`, whose frame is the tool frame (by default the one leaf
+    /// below the base; a tree with several, a robot with a gripper say, needs it).
+    pub fn tip(&mut self, tip: &str) -> &mut Config {
+        self.urdf.tip = Some(tip.to_owned());
+        self
+    }
+
+    /// A URDF's module is named `name` rather than after the robot's `name`.
+    pub fn module_name(&mut self, name: &str) -> &mut Config {
+        self.urdf.name = Some(name.to_owned());
+        self
+    }
+
+    /// A URDF's gravity, m/s² in its base link's frame, rather than `[0, 0, −9.81]` (ROS's z up).
+    pub fn gravity(&mut self, gravity: [f64; 3]) -> &mut Config {
+        self.urdf.gravity = Some(gravity);
+        self
+    }
+
+    /// Every URDF option at once ([`UrdfOptions`]), as the command line hands them on.
+    pub fn urdf(&mut self, options: UrdfOptions) -> &mut Config {
+        self.urdf = options;
         self
     }
 
@@ -159,7 +192,7 @@ impl Config {
             None => std::env::var_os("OUT_DIR").map(PathBuf::from).ok_or(Error::NoOutDir)?,
         };
         let robots = self.descriptions()?;
-        let generated = crate::pipeline::generate_all(&robots, self.scalar)?;
+        let generated = crate::pipeline::generate_all(&robots, self.scalar, &self.urdf)?;
         std::fs::create_dir_all(&out_dir).map_err(|source| Error::Write { file: out_dir.clone(), source })?;
         let modules: Vec<(PathBuf, String)> = generated
             .modules

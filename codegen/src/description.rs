@@ -33,6 +33,7 @@
 
 mod format;
 mod recover;
+mod urdf;
 mod validate;
 mod write;
 
@@ -45,6 +46,7 @@ use eomgen_runtime::chain::Chain;
 
 use crate::error::{Error, FieldProblem, FileProblem, Location, MAX_PROBLEMS, Problem, ProblemKind, Warning};
 
+pub use urdf::{Reading, URDF_GRAVITY, URDF_SNAP_TOLERANCE, UrdfOptions, module_name};
 pub use write::to_toml;
 
 /// Problems, each with its span in the text.
@@ -139,6 +141,8 @@ pub struct Loaded {
     /// spatial chain on the default gravity). From [`Loaded::load_with_accepted`], also the
     /// bodies accepted with `inertia_check = "accept"`, marked [`Warning::accepted`].
     pub warnings: Vec<Warning>,
+    /// For a URDF, what its reading decided: the chain's ends, the joints locked, the links lumped.
+    pub urdf: Option<Reading>,
 }
 
 impl Loaded {
@@ -147,13 +151,13 @@ impl Loaded {
     /// (`inertia_check = "accept"`): the findings that `"warn"` would make warnings, each marked
     /// [`Warning::accepted`] and shown as a `note:`. For a person reviewing the description
     /// (`eomgen check`); a build ([`crate::Config`]) stays quiet about them.
-    pub fn load_with_accepted(path: &Path) -> Result<Loaded, Error> {
-        load_all_findings(path)
+    pub fn load_with_accepted(path: &Path, options: &UrdfOptions) -> Result<Loaded, Error> {
+        load_all_findings(path, options)
     }
 
     /// [`Loaded::load_with_accepted`] for the description `source`; `file` names it.
-    pub fn parse_with_accepted(source: &str, file: &Path) -> Result<Loaded, Error> {
-        parse_all_findings(source, file)
+    pub fn parse_with_accepted(source: &str, file: &Path, options: &UrdfOptions) -> Result<Loaded, Error> {
+        parse_all_findings(source, file, options)
     }
 
     /// Without what the description accepts knowingly ([`Warning::accepted`]).
@@ -178,16 +182,31 @@ pub fn parse(source: &str, file: &Path) -> Result<Chain, Error> {
 /// Parses and validates the description `source`, and returns its warnings beside the chain;
 /// `file` names it in errors and warnings.
 pub fn parse_with_warnings(source: &str, file: &Path) -> Result<Loaded, Error> {
-    parse_all_findings(source, file).map(Loaded::without_accepted)
+    parse_all_findings(source, file, &UrdfOptions::default()).map(Loaded::without_accepted)
+}
+
+/// Whether `source` (from `file`) is a URDF: its name ends in `.urdf`, or it starts as XML does
+/// (no TOML file starts with `<`).
+fn is_urdf(source: &str, file: &Path) -> bool {
+    file.extension().is_some_and(|extension| extension.eq_ignore_ascii_case("urdf"))
+        || source.trim_start().starts_with('<')
 }
 
 /// Parses and validates the description `source`: its chain, with its warnings and what it
-/// accepts knowingly; `file` names it.
-fn parse_all_findings(source: &str, file: &Path) -> Result<Loaded, Error> {
+/// accepts knowingly; `file` names it. A URDF is read as `options` say.
+fn parse_all_findings(source: &str, file: &Path, options: &UrdfOptions) -> Result<Loaded, Error> {
     if source.trim().is_empty() {
         return Err(file_error(file, FileProblem::Empty));
     }
     let found = Findings::default();
+    if is_urdf(source, file) {
+        return match urdf::read(source, options, &found) {
+            Some((chain, reading)) if found.is_empty() => {
+                Ok(Loaded { chain, warnings: found.into_warnings(source, file), urdf: Some(reading) })
+            }
+            _ => Err(found.into_error(source, file)),
+        };
+    }
     let chain = match toml_edit::ImDocument::parse(source) {
         Ok(document) => read(document.as_table(), &found),
         // A misspelt row header may be what made the TOML invalid: read the text as it was meant,
@@ -202,7 +221,7 @@ fn parse_all_findings(source: &str, file: &Path) -> Result<Loaded, Error> {
         }
     };
     match chain {
-        Some(chain) if found.is_empty() => Ok(Loaded { chain, warnings: found.into_warnings(source, file) }),
+        Some(chain) if found.is_empty() => Ok(Loaded { chain, warnings: found.into_warnings(source, file), urdf: None }),
         _ => Err(found.into_error(source, file)),
     }
 }
@@ -250,12 +269,17 @@ pub fn load(path: &Path) -> Result<Chain, Error> {
 /// beside the chain. What its links accept knowingly (`inertia_check = "accept"`) is not among
 /// them: [`Loaded::load_with_accepted`] returns that too.
 pub fn load_with_warnings(path: &Path) -> Result<Loaded, Error> {
-    load_all_findings(path).map(Loaded::without_accepted)
+    load_with_options(path, &UrdfOptions::default())
+}
+
+/// [`load_with_warnings`], a URDF's chain chosen and named as `options` say.
+pub fn load_with_options(path: &Path, options: &UrdfOptions) -> Result<Loaded, Error> {
+    load_all_findings(path, options).map(Loaded::without_accepted)
 }
 
 /// Reads, parses and validates the description file at `path`: its chain, with its warnings and
 /// what it accepts knowingly.
-fn load_all_findings(path: &Path) -> Result<Loaded, Error> {
+fn load_all_findings(path: &Path, options: &UrdfOptions) -> Result<Loaded, Error> {
     let io = |source| Error::Io { file: path.to_owned(), source };
     if fs::metadata(path).map_err(io)?.is_dir() {
         return Err(file_error(path, FileProblem::Directory));
@@ -280,5 +304,5 @@ fn load_all_findings(path: &Path) -> Result<Loaded, Error> {
     if let Some(offset) = source.find('\0') {
         return Err(binary(&source, offset, 0));
     }
-    parse_all_findings(&source, path)
+    parse_all_findings(&source, path, options)
 }

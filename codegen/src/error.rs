@@ -195,6 +195,10 @@ pub enum ValueProblem {
     DensityWithoutShape,
     /// `density` on a thin rod, which has no volume.
     RodHasNoVolume,
+    /// A DH parameter given in a row that gives its placement by `origin` or `axis`.
+    DhWithOrigin,
+    /// A joint `axis` of zero length, which has no direction.
+    ZeroAxis,
     /// `inertia_check` on a link with a `shape`, whose inertia is always consistent.
     InertiaCheckWithShape,
     /// An angle in radians that is larger than 2π and, read as degrees, a whole multiple of 15°
@@ -244,6 +248,8 @@ impl ValueProblem {
             | ValueProblem::MassAndDensity
             | ValueProblem::DensityWithoutShape
             | ValueProblem::RodHasNoVolume
+            | ValueProblem::DhWithOrigin
+            | ValueProblem::ZeroAxis
             | ValueProblem::InertiaCheckWithShape
             | ValueProblem::LooksLikeDegrees { .. }
             | ValueProblem::NearRightAngle { .. } => false,
@@ -308,6 +314,124 @@ pub enum ProblemKind {
     Value(ValueProblem),
     /// The chain as a whole is not acceptable.
     Chain(ChainProblem),
+    /// What a URDF file says is not acceptable, or not a chain eomgen can take.
+    Urdf(UrdfProblem),
+}
+
+/// A problem with a URDF file. Elements are named as a person finds them: "joint `elbow`",
+/// "link `forearm`'s `<inertial>`".
+#[derive(Clone, Debug, PartialEq)]
+pub enum UrdfProblem {
+    /// The text is not well-formed XML (the parser's message).
+    NotXml(String),
+    /// The file uses xacro (`xacro:` elements or `${…}` expressions), which must be expanded first.
+    Xacro,
+    /// The top element is not `<robot>`.
+    NotRobot {
+        /// The top element's name.
+        found: String,
+    },
+    /// An element lacks an attribute it needs.
+    MissingAttribute {
+        /// The element, in words.
+        element: String,
+        /// The attribute.
+        attribute: &'static str,
+    },
+    /// An element lacks a child element it needs (a joint's `<parent>`, an inertial's `<mass>`).
+    MissingElement {
+        /// The element, in words.
+        element: String,
+        /// The child element's tag.
+        child: &'static str,
+    },
+    /// An attribute is not the numbers it should hold.
+    NotNumbers {
+        /// The element and attribute, in words.
+        element: String,
+        /// How many numbers it takes.
+        expected: usize,
+        /// The text found.
+        found: String,
+    },
+    /// A value is well-formed but not acceptable (not finite, a zero axis, a body that cannot be).
+    Value {
+        /// The element, in words.
+        element: String,
+        /// What is wrong.
+        problem: ValueProblem,
+    },
+    /// Two links, or two joints, share a name.
+    DuplicateName {
+        /// `"link"` or `"joint"`.
+        what: &'static str,
+        /// The shared name.
+        name: String,
+    },
+    /// A joint names a link that does not exist.
+    UnknownLink {
+        /// The joint.
+        joint: String,
+        /// The link named.
+        link: String,
+        /// A close existing link's name, if any.
+        suggestion: Option<String>,
+    },
+    /// A link is the child of two joints.
+    TwoParents {
+        /// The link.
+        link: String,
+        /// The joint that names it first.
+        first: String,
+    },
+    /// The joints form a cycle through this link.
+    Cycle {
+        /// A link on the cycle.
+        link: String,
+    },
+    /// Not exactly one link is nobody's child.
+    Roots {
+        /// The links that are nobody's child (none: every link is in a cycle).
+        roots: Vec<String>,
+    },
+    /// A joint type that is not URDF's.
+    UnknownJointType {
+        /// The joint.
+        joint: String,
+        /// The type given.
+        found: String,
+    },
+    /// A joint on the chain is of a type eomgen does not model (`floating`, `planar`), or
+    /// follows another (`mimic`).
+    Unsupported {
+        /// The joint.
+        joint: String,
+        /// What it is.
+        kind: &'static str,
+    },
+    /// The base or tip asked for is no link of the file.
+    NoSuchLink {
+        /// `"base"` or `"tip"`.
+        end: &'static str,
+        /// The name asked for.
+        name: String,
+        /// A close existing link's name, if any.
+        suggestion: Option<String>,
+    },
+    /// The tip asked for does not hang below the base.
+    NotBelow {
+        /// The base link.
+        base: String,
+        /// The tip link.
+        tip: String,
+    },
+    /// No tip is given and the tree below the base has more than one leaf.
+    AmbiguousTip {
+        /// The base link.
+        base: String,
+        /// The leaves below it.
+        leaves: Vec<String>,
+    },
 }
 
 /// One thing wrong with a description.
@@ -607,6 +731,89 @@ impl Problem {
                 }
             }
             ProblemKind::Chain(problem) => chain_parts(*row, problem),
+            ProblemKind::Urdf(problem) => urdf_parts(problem),
+        }
+    }
+}
+
+fn urdf_parts(problem: &UrdfProblem) -> Parts {
+    let listed = |names: &[String]| names.iter().map(|name| format!("`{name}`")).collect::<Vec<_>>().join(", ");
+    match problem {
+        UrdfProblem::NotXml(message) => Parts::new("the file is not well-formed XML".to_owned()).label(message.clone()),
+        UrdfProblem::Xacro => Parts::new("the file is a xacro file, not a URDF".to_owned())
+            .label("xacro".to_owned())
+            .help("expand it first: `xacro robot.urdf.xacro > robot.urdf` (ROS's xacro), then give eomgen the URDF".to_owned()),
+        UrdfProblem::NotRobot { found } => Parts::new(format!("the top element is `<{found}>`, not `<robot>`"))
+            .label("expected `<robot name=\"…\">`".to_owned()),
+        UrdfProblem::MissingAttribute { element, attribute } => {
+            Parts::new(format!("{element} has no `{attribute}` attribute")).label(format!("`{attribute}` missing"))
+        }
+        UrdfProblem::MissingElement { element, child } => {
+            Parts::new(format!("{element} has no `<{child}>`")).label(format!("`<{child}>` missing"))
+        }
+        UrdfProblem::NotNumbers { element, expected, found } => {
+            let numbers = if *expected == 1 { "a number".to_owned() } else { format!("{expected} numbers") };
+            Parts::new(format!("{element} is `{found}`, not {numbers}"))
+                .label(format!("{numbers}, separated by spaces"))
+        }
+        UrdfProblem::Value { element, problem } => {
+            let parts = Parts::new(value_message(element, problem)).label(value_label(problem));
+            match value_help("", problem) {
+                Some(help) => parts.help(help),
+                None => parts,
+            }
+        }
+        UrdfProblem::DuplicateName { what, name } => {
+            Parts::new(format!("two {what}s are named `{name}`")).label("the second".to_owned())
+        }
+        UrdfProblem::UnknownLink { joint, link, suggestion } => {
+            let parts = Parts::new(format!("joint `{joint}` names link `{link}`, which the file does not have"))
+                .label("no such link".to_owned());
+            match suggestion {
+                Some(suggestion) => parts.help(format!("did you mean `{suggestion}`?")),
+                None => parts,
+            }
+        }
+        UrdfProblem::TwoParents { link, first } => {
+            Parts::new(format!("link `{link}` is the child of two joints; joint `{first}` names it first"))
+                .label("the second".to_owned())
+                .help("a URDF is a tree: each link hangs from one joint".to_owned())
+        }
+        UrdfProblem::Cycle { link } => Parts::new(format!("the joints form a cycle through link `{link}`"))
+            .help("a URDF is a tree: follow the `<parent>` links up from here".to_owned()),
+        UrdfProblem::Roots { roots } if roots.is_empty() => {
+            Parts::new("every link is some joint's child: the file has no root link".to_owned())
+        }
+        UrdfProblem::Roots { roots } => Parts::new(format!("the file has {} root links: {}", roots.len(), listed(roots)))
+            .help("a URDF is one tree: join the parts with a joint (a `fixed` one if they do not move)".to_owned()),
+        UrdfProblem::UnknownJointType { joint, found } => {
+            Parts::new(format!("joint `{joint}` is of type `{found}`, which URDF does not define"))
+                .label("unknown type".to_owned())
+                .help("URDF's joint types: revolute, continuous, prismatic, fixed, floating, planar".to_owned())
+        }
+        UrdfProblem::Unsupported { joint, kind } => {
+            Parts::new(format!("joint `{joint}` on the chain is {kind}, which eomgen does not model"))
+                .label("on the chain".to_owned())
+                .help(
+                    "eomgen takes serial chains of one-degree-of-freedom joints moved independently; choose a \
+                     chain that avoids this joint (`--base`, `--tip`), or make it `fixed`"
+                        .to_owned(),
+                )
+        }
+        UrdfProblem::NoSuchLink { end, name, suggestion } => {
+            let parts = Parts::new(format!("the {end} link `{name}` is not in the file"));
+            match suggestion {
+                Some(suggestion) => parts.help(format!("did you mean `{suggestion}`?")),
+                None => parts,
+            }
+        }
+        UrdfProblem::NotBelow { base, tip } => {
+            Parts::new(format!("link `{tip}` does not hang below link `{base}`, so they bound no chain"))
+                .help("the base is the fixed end, the tip the moving one: is it the other way round?".to_owned())
+        }
+        UrdfProblem::AmbiguousTip { base, leaves } => {
+            Parts::new(format!("the tree below link `{base}` ends in {} links, so the tip is not clear", leaves.len()))
+                .help(format!("choose one with `--tip` (or `.tip(…)` in a build script): {}", listed(leaves)))
         }
     }
 }
@@ -782,6 +989,8 @@ fn value_message(subject: &str, problem: &ValueProblem) -> String {
         ValueProblem::MassAndDensity => format!("{subject} cannot be given with `mass`"),
         ValueProblem::DensityWithoutShape => format!("{subject} needs a `shape` to fill"),
         ValueProblem::RodHasNoVolume => format!("{subject} cannot fill a thin rod"),
+        ValueProblem::DhWithOrigin => format!("{subject} cannot be given in a row placed by `origin` and `axis`"),
+        ValueProblem::ZeroAxis => format!("{subject} has no direction"),
         ValueProblem::InertiaCheckWithShape => format!("{subject} has nothing to accept on a link with a `shape`"),
         ValueProblem::LooksLikeDegrees { value, .. } => {
             format!("{subject} is read as {} rad; did you mean {}°?", number(*value), number(*value))
@@ -817,6 +1026,8 @@ fn value_label(problem: &ValueProblem) -> String {
         ValueProblem::MassAndDensity => "the mass is given too",
         ValueProblem::DensityWithoutShape => "no shape",
         ValueProblem::RodHasNoVolume => "a rod has no volume",
+        ValueProblem::DhWithOrigin => "the row is placed by `origin` and `axis`",
+        ValueProblem::ZeroAxis => "a zero vector",
         ValueProblem::InertiaCheckWithShape => "a shape's inertia is always consistent",
         ValueProblem::LooksLikeDegrees { value, .. } => {
             return format!("{} rad is {:.1} turns", number(*value), value.abs() / std::f64::consts::TAU);
@@ -869,6 +1080,12 @@ fn value_help(field: &str, problem: &ValueProblem) -> Option<String> {
                                               (or `tube`, `cylinder`, `rod`), or remove `density`"
             .to_owned(),
         ValueProblem::RodHasNoVolume => "give the rod's `mass` (kg) instead".to_owned(),
+        ValueProblem::DhWithOrigin => "place the row either by `a`, `alpha`, `d`, `theta` in the file's convention, \
+                                       or by `origin = { xyz, rpy }` and `axis` as a URDF joint, not both"
+            .to_owned(),
+        ValueProblem::ZeroAxis => "give the direction the joint turns about or slides along, e.g. `[0, 0, 1]`; it \
+                                   need not be of unit length"
+            .to_owned(),
         ValueProblem::InertiaCheckWithShape => "remove `inertia_check`".to_owned(),
         ValueProblem::LooksLikeDegrees { value, radians } => format!(
             "write `angles = \"degrees\"` at the top level (then every `alpha`, `theta` and revolute `limits` \
@@ -907,6 +1124,9 @@ fn array_order(field: &str, found: usize) -> Option<String> {
         "link.shape.box" => "the order is [length, width, height] (m)".to_owned(),
         "link.shape.tube" => "the order is [length, width, height, wall] (m)".to_owned(),
         "link.shape.cylinder" => "the order is [length, radius] (m)".to_owned(),
+        "origin.xyz" => "the order is [x, y, z] (m, in the previous row's frame)".to_owned(),
+        "origin.rpy" => "the order is [roll, pitch, yaw]: Rz(yaw) Ry(pitch) Rx(roll), about fixed axes".to_owned(),
+        "axis" => "the order is [x, y, z], in the frame after `origin`".to_owned(),
         _ => return None,
     })
 }

@@ -27,10 +27,14 @@ mod pipeline;
 mod suggest;
 
 pub use config::{Config, Written};
-pub use description::{Loaded, load, load_with_warnings, parse, parse_with_warnings, to_toml};
+pub use description::{
+    Loaded, Reading, URDF_GRAVITY, URDF_SNAP_TOLERANCE, UrdfOptions, load, load_with_options, load_with_warnings, module_name, parse,
+    parse_with_warnings, to_toml,
+};
 pub use emit::Scalar;
 pub use error::{
-    ChainProblem, Error, FieldProblem, FileProblem, Location, MAX_PROBLEMS, Problem, ProblemKind, ValueProblem, Warning,
+    ChainProblem, Error, FieldProblem, FileProblem, Location, MAX_PROBLEMS, Problem, ProblemKind, UrdfProblem, ValueProblem,
+    Warning,
 };
 pub use pipeline::{Generation, Module, generate, generate_all, load_all};
 
@@ -44,7 +48,7 @@ pub mod internal {
     pub use crate::catalogue::{Form, Function, Generated, Inputs, Trait, functions};
     pub use crate::config::write_if_changed;
     pub use crate::emit::equations::{Notation, equations, symbolic_equations};
-    pub use crate::emit::report::{joint_letters, short_number, summary, table};
+    pub use crate::emit::report::{joint_letters, short_number, summary, table, urdf_summary};
     pub use crate::error::write_plain;
     pub use crate::evaluate::{Evaluation, Evaluator, Method, State, Symbolic, Value, eval_keys_help, evaluated};
     pub use crate::excite::{Excitation, Options as ExciteOptions, design as excite};

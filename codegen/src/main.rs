@@ -14,7 +14,7 @@ use clap::{ArgAction, Args, Parser, Subcommand, ValueEnum};
 use eomgen_codegen::internal::{
     self, Evaluator, Method, Model, Notation, State, joint_letters, short_number, write_if_changed, write_plain,
 };
-use eomgen_codegen::{Config, Loaded, Scalar, Warning};
+use eomgen_codegen::{Config, Loaded, Scalar, UrdfOptions, Warning};
 use eomgen_runtime::chain::{Api, Chain, Variable};
 use eomgen_runtime::reference::check_planar;
 
@@ -25,13 +25,59 @@ use eomgen_runtime::reference::check_planar;
 struct Cli {
     #[command(subcommand)]
     command: Command,
+    #[command(flatten)]
+    urdf: UrdfArgs,
+}
+
+/// How a URDF's chain is chosen: options every subcommand takes, used only for a `.urdf` robot.
+#[derive(Args)]
+#[command(next_help_heading = "URDF")]
+struct UrdfArgs {
+    /// A URDF's base link, the chain's fixed end (default: the file's root link).
+    #[arg(long, global = true, value_name = "LINK")]
+    base: Option<String>,
+    /// A URDF's tip link, whose frame is the tool frame (default: the one leaf below the base).
+    #[arg(long, global = true, value_name = "LINK")]
+    tip: Option<String>,
+    /// A URDF's module name (default: the robot's name, made a valid module name).
+    #[arg(long, global = true, value_name = "NAME")]
+    name: Option<String>,
+    /// A URDF's gravity in the base link's frame, m/s², comma-separated (default: 0,0,-9.81).
+    #[arg(long, global = true, value_delimiter = ',', value_parser = number, allow_hyphen_values = true, num_args = 1)]
+    gravity: Vec<f64>,
+    /// Accept a URDF link whose inertia no rigid body can have, with a warning (as
+    /// `inertia_check = "warn"` does in a TOML link).
+    #[arg(long, global = true)]
+    inertia_warn: bool,
+}
+
+impl UrdfArgs {
+    fn options(&self) -> Result<UrdfOptions, Failure> {
+        let gravity = match self.gravity[..] {
+            [] => None,
+            [x, y, z] => Some([x, y, z]),
+            _ => {
+                return Err(Failure::Usage {
+                    message: format!("--gravity takes 3 numbers, gx,gy,gz; {} were given", self.gravity.len()),
+                    help: Some("e.g. --gravity 0,0,-9.81 (m/s², in the base link's frame)".to_owned()),
+                });
+            }
+        };
+        Ok(UrdfOptions {
+            base: self.base.clone(),
+            tip: self.tip.clone(),
+            name: self.name.clone(),
+            gravity,
+            inertia_warn: self.inertia_warn,
+        })
+    }
 }
 
 #[derive(Subcommand)]
 enum Command {
     /// Validate a robot description and print a short summary of it.
     Check {
-        /// The robot description (TOML), e.g. robots/paper_2dof.toml.
+        /// The robot description (TOML or URDF), e.g. robots/paper_2dof.toml.
         robot: PathBuf,
     },
     /// Evaluate the kinematics and dynamics at one state, or at many (--states); print one line
@@ -42,7 +88,7 @@ enum Command {
     Generate(GenerateArgs),
     /// Print the derived equations in closed form: tool FK, M, C, g, energies.
     Equations {
-        /// The robot description (TOML).
+        /// The robot description (TOML or URDF).
         robot: PathBuf,
         /// LaTeX (an align* block) instead of plain text.
         #[arg(long)]
@@ -54,7 +100,7 @@ enum Command {
     },
     /// Print the operation count of every generated function.
     Ops {
-        /// The robot description (TOML).
+        /// The robot description (TOML or URDF).
         robot: PathBuf,
     },
     /// Identify the base parameters from a log of motion and torques: weighted least squares on
@@ -64,6 +110,15 @@ enum Command {
     /// Write a periodic motion (CSV) that excites every base parameter, within the joint limits,
     /// for `identify`: a Fourier series per joint chosen for the regressor's condition number.
     Excite(ExciteArgs),
+    /// Write a robot (a URDF, say) as a TOML description that generates the same module, its
+    /// rows placed by `origin` and `axis`.
+    Import {
+        /// The robot (URDF or TOML).
+        robot: PathBuf,
+        /// Write to this file instead of stdout.
+        #[arg(short, long)]
+        output: Option<PathBuf>,
+    },
 }
 
 /// What `eomgen identify --help` says about the log.
@@ -84,7 +139,7 @@ What it prints:
 
 #[derive(Args)]
 struct IdentifyArgs {
-    /// The robot description (TOML).
+    /// The robot description (TOML or URDF).
     robot: PathBuf,
     /// The log (CSV).
     data: PathBuf,
@@ -101,7 +156,7 @@ struct IdentifyArgs {
 
 #[derive(Args)]
 struct ExciteArgs {
-    /// The robot description (TOML).
+    /// The robot description (TOML or URDF).
     robot: PathBuf,
     /// The period of the motion, s.
     #[arg(long, default_value_t = 10.0, value_parser = number)]
@@ -152,7 +207,7 @@ Output: one JSON object per state, on one line, with these keys in this order
 
 #[derive(Args)]
 struct GenerateArgs {
-    /// Robot descriptions (TOML).
+    /// Robot descriptions (TOML or URDF).
     #[arg(required = true)]
     robots: Vec<PathBuf>,
     /// Write the one robot's module to this file instead of stdout.
@@ -168,7 +223,7 @@ struct GenerateArgs {
 
 #[derive(Args)]
 struct EvalArgs {
-    /// The robot description (TOML).
+    /// The robot description (TOML or URDF).
     robot: PathBuf,
     /// Joint positions, comma-separated: rad for revolute joints, m for prismatic ones.
     #[arg(long, value_delimiter = ',', value_parser = number, allow_hyphen_values = true, action = ArgAction::Set)]
@@ -261,15 +316,19 @@ fn joined_lists(args: impl IntoIterator<Item = OsString>) -> Vec<OsString> {
 fn main() -> ExitCode {
     let cli = Cli::parse_from(joined_lists(std::env::args_os()));
     let mut out = Stdout(io::stdout().lock());
-    let result = match &cli.command {
-        Command::Check { robot } => check(robot, &mut out),
-        Command::Eval(args) => eval(args, &mut out),
-        Command::Generate(args) => generate(args, &mut out),
-        Command::Equations { robot, latex, symbolic } => equations(robot, *latex, *symbolic, &mut out),
-        Command::Ops { robot } => ops(robot, &mut out),
-        Command::Identify(args) => identify(args, &mut out),
-        Command::Excite(args) => excite(args, &mut out),
-    };
+    let result = cli.urdf.options().and_then(|urdf| {
+        let urdf = &urdf;
+        match &cli.command {
+            Command::Check { robot } => check(robot, urdf, &mut out),
+            Command::Eval(args) => eval(args, urdf, &mut out),
+            Command::Generate(args) => generate(args, urdf, &mut out),
+            Command::Equations { robot, latex, symbolic } => equations(robot, urdf, *latex, *symbolic, &mut out),
+            Command::Ops { robot } => ops(robot, urdf, &mut out),
+            Command::Identify(args) => identify(args, urdf, &mut out),
+            Command::Excite(args) => excite(args, urdf, &mut out),
+            Command::Import { robot, output } => import(robot, urdf, output.as_deref(), &mut out),
+        }
+    });
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(failure) => {
@@ -324,8 +383,8 @@ impl fmt::Display for Failure {
 
 /// Loads the description `robot`, printing its warnings on standard error: what every
 /// subcommand that reads one description does first.
-fn load(robot: &Path) -> Result<Chain, Failure> {
-    let Loaded { chain, warnings } = eomgen_codegen::load_with_warnings(robot)?;
+fn load(robot: &Path, urdf: &UrdfOptions) -> Result<Chain, Failure> {
+    let Loaded { chain, warnings, .. } = eomgen_codegen::load_with_options(robot, urdf)?;
     print_warnings(&warnings);
     Ok(chain)
 }
@@ -339,15 +398,30 @@ fn print_warnings(warnings: &[Warning]) {
 
 /// `eomgen check ROBOT`: validate and summarise; what the description accepts knowingly
 /// (`inertia_check = "accept"`) is shown too, as notes among its warnings.
-fn check(robot: &Path, out: &mut Stdout) -> Result<(), Failure> {
-    let Loaded { chain, warnings } = Loaded::load_with_accepted(robot)?;
+fn check(robot: &Path, urdf: &UrdfOptions, out: &mut Stdout) -> Result<(), Failure> {
+    let Loaded { chain, warnings, urdf } = Loaded::load_with_accepted(robot, urdf)?;
     print_warnings(&warnings);
-    out.print(&internal::summary(&chain))
+    out.print(&internal::summary(&chain))?;
+    match urdf {
+        Some(reading) => out.print(&internal::urdf_summary(&reading, &chain)),
+        None => Ok(()),
+    }
+}
+
+/// `eomgen import ROBOT [-o FILE]`: the robot as a TOML description.
+fn import(robot: &Path, urdf: &UrdfOptions, output: Option<&Path>, out: &mut Stdout) -> Result<(), Failure> {
+    let chain = load(robot, urdf)?;
+    let source = robot.file_name().map(|name| name.to_string_lossy().into_owned()).unwrap_or_default();
+    let text = format!("# Imported by `eomgen import` from {source}.\n{}", eomgen_codegen::to_toml(&chain));
+    match output {
+        Some(file) => Ok(write_if_changed(file, &text)?),
+        None => out.print(&text),
+    }
 }
 
 /// `eomgen eval ROBOT (--q … [--qd …] [--qdd …] | --states FILE)`: one JSON line per state.
-fn eval(args: &EvalArgs, out: &mut Stdout) -> Result<(), Failure> {
-    let mut chain = load(&args.robot)?;
+fn eval(args: &EvalArgs, urdf: &UrdfOptions, out: &mut Stdout) -> Result<(), Failure> {
+    let mut chain = load(&args.robot, urdf)?;
     match (args.api, check_planar(&chain)) {
         (None, _) => {}
         (Some(Interface::Spatial), _) => chain.api = Api::Spatial,
@@ -525,7 +599,7 @@ fn tool_wrench(what: &str, values: Vec<f64>) -> Result<Vec<f64>, Failure> {
 
 /// `eomgen generate ROBOT… [-o FILE | --out-dir DIR] [--f32]`: to a folder through [`Config`],
 /// as a build script does; to a file or stdout through the same `generate_all`.
-fn generate(args: &GenerateArgs, out: &mut Stdout) -> Result<(), Failure> {
+fn generate(args: &GenerateArgs, urdf: &UrdfOptions, out: &mut Stdout) -> Result<(), Failure> {
     let scalar = if args.f32 { Scalar::F32 } else { Scalar::F64 };
     match (&args.output, &args.out_dir) {
         (Some(file), _) => {
@@ -535,7 +609,7 @@ fn generate(args: &GenerateArgs, out: &mut Stdout) -> Result<(), Failure> {
                     help: Some("use --out-dir DIR to write one file per robot".to_owned()),
                 });
             };
-            let chain = load(robot)?;
+            let chain = load(robot, urdf)?;
             write_if_changed(file, &eomgen_codegen::generate(&chain, robot, scalar))?;
         }
         (None, Some(dir)) => {
@@ -543,6 +617,7 @@ fn generate(args: &GenerateArgs, out: &mut Stdout) -> Result<(), Failure> {
             for robot in &args.robots {
                 config.robot(robot);
             }
+            config.urdf(urdf.clone());
             let written = config.out_dir(dir).scalar(scalar).rerun_if_changed(false).write()?;
             print_warnings(&written.warnings);
             for file in written.files {
@@ -550,7 +625,7 @@ fn generate(args: &GenerateArgs, out: &mut Stdout) -> Result<(), Failure> {
             }
         }
         (None, None) => {
-            let generated = eomgen_codegen::generate_all(&args.robots, scalar)?;
+            let generated = eomgen_codegen::generate_all(&args.robots, scalar, urdf)?;
             print_warnings(&generated.warnings);
             for module in generated.modules {
                 out.print(&module.code)?;
@@ -561,8 +636,8 @@ fn generate(args: &GenerateArgs, out: &mut Stdout) -> Result<(), Failure> {
 }
 
 /// `eomgen equations ROBOT [--latex]`.
-fn equations(robot: &Path, latex: bool, symbolic: bool, out: &mut Stdout) -> Result<(), Failure> {
-    let chain = load(robot)?;
+fn equations(robot: &Path, urdf: &UrdfOptions, latex: bool, symbolic: bool, out: &mut Stdout) -> Result<(), Failure> {
+    let chain = load(robot, urdf)?;
     let notation = if latex { Notation::Latex } else { Notation::Text };
     let model = Model::derive(&chain);
     let text = if symbolic {
@@ -577,8 +652,8 @@ fn equations(robot: &Path, latex: bool, symbolic: bool, out: &mut Stdout) -> Res
 }
 
 /// `eomgen identify ROBOT DATA`: the base parameters from the log, summarised on stdout.
-fn identify(args: &IdentifyArgs, out: &mut Stdout) -> Result<(), Failure> {
-    let chain = load(&args.robot)?;
+fn identify(args: &IdentifyArgs, urdf: &UrdfOptions, out: &mut Stdout) -> Result<(), Failure> {
+    let chain = load(&args.robot, urdf)?;
     let text = std::fs::read_to_string(&args.data).map_err(|error| Failure::Usage {
         message: format!("cannot read `{}`: {error}", args.data.display()),
         help: None,
@@ -605,8 +680,8 @@ fn identify(args: &IdentifyArgs, out: &mut Stdout) -> Result<(), Failure> {
 }
 
 /// `eomgen excite ROBOT`: an exciting motion as CSV.
-fn excite(args: &ExciteArgs, out: &mut Stdout) -> Result<(), Failure> {
-    let chain = load(&args.robot)?;
+fn excite(args: &ExciteArgs, urdf: &UrdfOptions, out: &mut Stdout) -> Result<(), Failure> {
+    let chain = load(&args.robot, urdf)?;
     let positive = |value: f64, flag: &str| {
         if value > 0.0 && value.is_finite() {
             Ok(())
@@ -635,8 +710,8 @@ fn excite(args: &ExciteArgs, out: &mut Stdout) -> Result<(), Failure> {
 }
 
 /// `eomgen ops ROBOT`: multiplications, additions, divisions and trig calls per function.
-fn ops(robot: &Path, out: &mut Stdout) -> Result<(), Failure> {
-    let chain = load(robot)?;
+fn ops(robot: &Path, urdf: &UrdfOptions, out: &mut Stdout) -> Result<(), Failure> {
+    let chain = load(robot, urdf)?;
     let model = Model::derive(&chain);
     let functions = internal::functions(&model);
     let width = functions.iter().map(|function| function.name().len()).max().unwrap_or(0);

@@ -7,7 +7,7 @@ use eomgen_runtime::chain::Chain;
 
 use crate::catalogue;
 use crate::catalogue::model::Model;
-use crate::description::{Loaded, load_with_warnings};
+use crate::description::{Loaded, UrdfOptions, load_with_options};
 use crate::emit::{self, Scalar};
 use crate::error::{Error, Warning};
 
@@ -18,12 +18,13 @@ use crate::error::{Error, Warning};
 /// Every file is read even after a bad one, so that one run names every bad file: the error
 /// is that file's own when only one is wrong, and [`Error::Several`] holding each one's error,
 /// in the order the files were given, when more are.
-pub fn load_all(paths: &[impl AsRef<Path>]) -> Result<Vec<Loaded>, Error> {
+/// A URDF's chain is chosen and named as `options` say.
+pub fn load_all(paths: &[impl AsRef<Path>], options: &UrdfOptions) -> Result<Vec<Loaded>, Error> {
     let mut loaded: Vec<(Loaded, &Path)> = Vec::with_capacity(paths.len());
     let mut errors = Vec::new();
     for path in paths {
         let path = path.as_ref();
-        match load_with_warnings(path) {
+        match load_with_options(path, options) {
             Err(error) => errors.push(error),
             Ok(one) => match loaded.iter().find(|(other, _)| other.chain.name == one.chain.name) {
                 Some((_, first)) => errors.push(Error::DuplicateName {
@@ -75,9 +76,13 @@ pub struct Generation {
 
 /// Loads and checks every description ([`load_all`]), then generates each: the step that
 /// [`Config::generate`](crate::Config::generate) and `eomgen generate` share. One bad description generates nothing.
-pub fn generate_all(paths: &[impl AsRef<Path>], scalar: Scalar) -> Result<Generation, Error> {
+pub fn generate_all(
+    paths: &[impl AsRef<Path>],
+    scalar: Scalar,
+    options: &UrdfOptions,
+) -> Result<Generation, Error> {
     let mut generated = Generation { modules: Vec::with_capacity(paths.len()), warnings: Vec::new() };
-    for (Loaded { chain, warnings }, path) in load_all(paths)?.into_iter().zip(paths) {
+    for (Loaded { chain, warnings, .. }, path) in load_all(paths, options)?.into_iter().zip(paths) {
         let code = generate(&chain, path.as_ref(), scalar);
         generated.modules.push(Module { name: chain.name, code });
         generated.warnings.extend(warnings);

@@ -3,7 +3,7 @@
 /// The word of `known` closest to `word`, if it is close enough to be a likely typo: within
 /// `max(len, 3) / 3` edits (optimal string alignment: a swap of two neighbouring letters is one
 /// edit; case is ignored), or a word that `word` (3 letters or more) begins.
-pub(crate) fn closest(word: &str, known: &[&'static str]) -> Option<&'static str> {
+pub(crate) fn closest<'k>(word: &str, known: &[&'k str]) -> Option<&'k str> {
     let word = word.to_lowercase();
     let length = word.chars().count();
     let limit = length.max(3) / 3;

@@ -1,79 +1,164 @@
-//! Every bad description in `tests/bad/` (at the workspace root) is rejected with exactly the
-//! rendered error in the `.expected` file beside it.
+//! Every bad description in `tests/bad/` (TOML) and `tests/bad_urdf/` (URDF), at the workspace
+//! root, is rejected with exactly the rendered error in the `.expected` file beside it.
 //!
 //! The file name in the rendered error is relative to the workspace root, as a user running
-//! `eomgen check tests/bad/x.toml` there would see it. To add a case, add `x.toml` and run
-//! with `EOMGEN_BLESS=1` to write `x.expected`; then read it.
-
-mod common;
+//! `eomgen check tests/bad/x.toml` there would see it. To add a case, add `x.toml` (or
+//! `x.urdf` to `tests/bad_urdf/`) and run with `EOMGEN_BLESS=1` to write `x.expected`; then
+//! read it.
 
 use std::fs;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use eomgen_codegen::{ChainProblem, Error, FieldProblem, FileProblem, Problem, ProblemKind, ValueProblem};
+use eomgen_codegen::{ChainProblem, Error, FieldProblem, FileProblem, Problem, ProblemKind, UrdfProblem, ValueProblem};
 
 fn workspace() -> &'static Path {
     Path::new(env!("CARGO_MANIFEST_DIR")).parent().expect("codegen sits in the workspace")
 }
 
-fn bad_dir() -> PathBuf {
-    workspace().join("tests/bad")
+/// A folder of bad descriptions: every `*.{extension}` in it is a case, beside its `.expected`.
+#[derive(Clone, Copy)]
+struct Corpus {
+    /// The folder, relative to the workspace root.
+    folder: &'static str,
+    /// The extension of its descriptions.
+    extension: &'static str,
 }
 
-/// The rendered error for `tests/bad/{name}.toml`, with the workspace prefix removed.
-fn render(name: &str) -> String {
-    let path = bad_dir().join(format!("{name}.toml"));
-    let error = match eomgen_codegen::load(&path) {
-        Ok(chain) => panic!("tests/bad/{name}.toml was accepted: {chain:?}"),
-        Err(error) => error,
-    };
-    let prefix = format!("{}/", workspace().display());
-    error.to_string().replace(&prefix, "")
-}
+/// The bad TOML descriptions.
+const TOML: Corpus = Corpus { folder: "tests/bad", extension: "toml" };
 
-/// Checks one case; returns a description of the mismatch, if any.
-fn check(name: &str) -> Result<(), String> {
-    let actual = render(name);
-    let expected_path = bad_dir().join(format!("{name}.expected"));
-    if std::env::var_os("EOMGEN_BLESS").is_some() {
-        fs::write(&expected_path, format!("{actual}\n")).unwrap();
-        return Ok(());
+/// The bad URDFs, each read with the default options (the root to its one leaf, z-up gravity).
+const URDF: Corpus = Corpus { folder: "tests/bad_urdf", extension: "urdf" };
+
+impl Corpus {
+    fn dir(self) -> PathBuf {
+        workspace().join(self.folder)
     }
-    let expected = fs::read_to_string(&expected_path)
-        .map_err(|e| format!("{name}: cannot read {}: {e}", expected_path.display()))?;
-    if actual == expected.strip_suffix('\n').unwrap_or(&expected) {
-        Ok(())
-    } else {
-        Err(format!("{name}:\n--- expected\n{expected}\n--- actual\n{actual}\n"))
+
+    /// The description of case `name`.
+    fn path(self, name: &str) -> PathBuf {
+        self.dir().join(format!("{name}.{}", self.extension))
     }
-}
 
-/// The names of the cases: every `tests/bad/*.toml`.
-fn cases() -> Vec<String> {
-    common::toml_stems(&bad_dir())
-}
+    /// The description of case `name` as a user in the workspace root names it.
+    fn relative(self, name: &str) -> String {
+        format!("{}/{name}.{}", self.folder, self.extension)
+    }
 
-#[test]
-fn every_bad_description_renders_its_expected_error() {
-    let cases = cases();
-    let failures: Vec<String> = cases.iter().filter_map(|name| check(name).err()).collect();
-    assert!(failures.is_empty(), "{} of {} cases differ:\n{}", failures.len(), cases.len(), failures.join("\n"));
-}
+    /// The error of case `name`.
+    fn error(self, name: &str) -> Error {
+        match eomgen_codegen::load(&self.path(name)) {
+            Ok(chain) => panic!("{} was accepted: {chain:?}", self.relative(name)),
+            Err(error) => error,
+        }
+    }
 
-#[test]
-fn every_expected_file_has_its_description() {
-    for entry in fs::read_dir(bad_dir()).unwrap() {
-        let path = entry.unwrap().path();
-        if path.extension().is_some_and(|e| e == "expected") {
-            assert!(path.with_extension("toml").exists(), "{} has no .toml beside it", path.display());
+    /// The rendered error of case `name`, with the workspace prefix removed.
+    fn render(self, name: &str) -> String {
+        let prefix = format!("{}/", workspace().display());
+        self.error(name).to_string().replace(&prefix, "")
+    }
+
+    /// The expected rendered error of case `name`, as the file holds it (ending in a newline).
+    fn expected(self, name: &str) -> String {
+        fs::read_to_string(self.dir().join(format!("{name}.expected"))).unwrap()
+    }
+
+    /// Checks one case; returns a description of the mismatch, if any.
+    fn check(self, name: &str) -> Result<(), String> {
+        let actual = self.render(name);
+        let expected_path = self.dir().join(format!("{name}.expected"));
+        if std::env::var_os("EOMGEN_BLESS").is_some() {
+            fs::write(&expected_path, format!("{actual}\n")).unwrap();
+            return Ok(());
+        }
+        let expected = fs::read_to_string(&expected_path)
+            .map_err(|e| format!("{name}: cannot read {}: {e}", expected_path.display()))?;
+        if actual == expected.strip_suffix('\n').unwrap_or(&expected) {
+            Ok(())
+        } else {
+            Err(format!("{name}:\n--- expected\n{expected}\n--- actual\n{actual}\n"))
+        }
+    }
+
+    /// The names of the cases: the stems of every `*.{extension}` in the folder, sorted.
+    fn cases(self) -> Vec<String> {
+        let mut names: Vec<String> = fs::read_dir(self.dir())
+            .unwrap()
+            .map(|entry| entry.unwrap().path())
+            .filter(|path| path.extension().is_some_and(|e| e == self.extension))
+            .map(|path| path.file_stem().unwrap().to_string_lossy().into_owned())
+            .collect();
+        names.sort();
+        names
+    }
+
+    /// Every case renders its expected error.
+    fn check_all(self) {
+        let cases = self.cases();
+        let failures: Vec<String> = cases.iter().filter_map(|name| self.check(name).err()).collect();
+        assert!(failures.is_empty(), "{} of {} cases differ:\n{}", failures.len(), cases.len(), failures.join("\n"));
+    }
+
+    /// Every `.expected` file has its description beside it.
+    fn check_no_stray_expected(self) {
+        for entry in fs::read_dir(self.dir()).unwrap() {
+            let path = entry.unwrap().path();
+            if path.extension().is_some_and(|e| e == "expected") {
+                let description = path.with_extension(self.extension);
+                assert!(description.exists(), "{} has no .{} beside it", path.display(), self.extension);
+            }
+        }
+    }
+
+    /// Every case of `required` is in the folder.
+    fn check_covers(self, required: &[&str]) {
+        let cases = self.cases();
+        for name in required {
+            assert!(cases.iter().any(|case| case == name), "{} is missing", self.relative(name));
+        }
+    }
+
+    /// The one problem of case `name`.
+    fn problem_of(self, name: &str) -> Problem {
+        match self.error(name) {
+            Error::Description { mut problems, more: 0, .. } if problems.len() == 1 => problems.remove(0),
+            error => panic!("{name}: not one problem: {error:?}"),
+        }
+    }
+
+    /// The problems of case `name`, which must be in file order, and how many more there were.
+    fn problems_in_file_order(self, name: &str) -> (Vec<Problem>, usize) {
+        match self.error(name) {
+            Error::Description { problems, more, .. } => {
+                let lines: Vec<usize> = problems.iter().filter_map(|p| p.location.as_ref()).map(|l| l.line).collect();
+                assert!(lines.is_sorted(), "{name}: not in file order: {lines:?}");
+                (problems, more)
+            }
+            error => panic!("{name}: {error:?}"),
         }
     }
 }
 
 #[test]
+fn every_bad_description_renders_its_expected_error() {
+    TOML.check_all();
+}
+
+#[test]
+fn every_bad_urdf_renders_its_expected_error() {
+    URDF.check_all();
+}
+
+#[test]
+fn every_expected_file_has_its_description() {
+    TOML.check_no_stray_expected();
+    URDF.check_no_stray_expected();
+}
+
+#[test]
 fn the_cases_cover_every_kind_of_mistake() {
-    let cases = cases();
     let required = [
         "syntax_error",
         "wrong_type",
@@ -113,17 +198,40 @@ fn the_cases_cover_every_kind_of_mistake() {
         "structure_and_values",
         "too_many_problems",
     ];
-    for name in required {
-        assert!(cases.iter().any(|case| case == name), "tests/bad/{name}.toml is missing");
-    }
+    TOML.check_covers(&required);
+}
+
+#[test]
+fn the_urdf_cases_cover_every_kind_of_mistake() {
+    URDF.check_covers(&[
+        "missing_parent",
+        "unknown_parent_link",
+        "cycle",
+        "two_roots",
+        "two_parents",
+        "unknown_joint_type",
+        "floating_on_chain",
+        "mimic_on_chain",
+        "not_finite",
+        "not_numbers",
+        "zero_axis",
+        "negative_mass",
+        "impossible_inertia",
+        "xacro",
+        "xacro_undeclared",
+        "not_xml",
+        "not_robot",
+        "duplicate_link",
+        "ambiguous_tip",
+        "no_moving_joint",
+        "moves_no_inertia",
+        "several_problems",
+    ]);
 }
 
 /// Loads `tests/bad/{name}.toml` and returns its one problem.
 fn problem_of(name: &str) -> Problem {
-    match eomgen_codegen::load(&bad_dir().join(format!("{name}.toml"))).unwrap_err() {
-        Error::Description { mut problems, more: 0, .. } if problems.len() == 1 => problems.remove(0),
-        error => panic!("{name}: not one problem: {error:?}"),
-    }
+    TOML.problem_of(name)
 }
 
 #[test]
@@ -158,14 +266,8 @@ fn problems_are_typed_with_row_and_field() {
 
 /// The problems of `tests/bad/{name}.toml`, as (row, field) pairs, and how many more there were.
 fn rows_and_fields(name: &str) -> (Vec<(Option<usize>, String)>, usize) {
-    match eomgen_codegen::load(&bad_dir().join(format!("{name}.toml"))).unwrap_err() {
-        Error::Description { problems, more, .. } => {
-            let lines: Vec<usize> = problems.iter().filter_map(|p| p.location.as_ref()).map(|l| l.line).collect();
-            assert!(lines.is_sorted(), "{name}: not in file order: {lines:?}");
-            (problems.into_iter().map(|p| (p.row, p.field)).collect(), more)
-        }
-        error => panic!("{name}: {error:?}"),
-    }
+    let (problems, more) = TOML.problems_in_file_order(name);
+    (problems.into_iter().map(|p| (p.row, p.field)).collect(), more)
 }
 
 #[test]
@@ -181,6 +283,135 @@ fn every_problem_of_a_description_is_reported_in_file_order() {
     assert_eq!(rows_and_fields("several_fields_one_row"), (pairs(&expected), 0));
     let expected = [(None, "convention"), (Some(1), "limits"), (Some(1), "friction.coulomb"), (Some(1), "armature")];
     assert_eq!(rows_and_fields("fixed_row_that_moves"), (pairs(&expected), 0));
+}
+
+/// Where a problem points: line, column and width of the caret.
+fn place(problem: &Problem) -> (usize, usize, usize) {
+    let location = problem.location.as_ref().expect("a located problem");
+    (location.line, location.column, location.width)
+}
+
+/// The one problem of `tests/bad_urdf/{name}.urdf` that `is` describes (others may be reported
+/// beside it), and where it points.
+fn urdf_problem(name: &str, is: impl Fn(&UrdfProblem) -> bool) -> (UrdfProblem, (usize, usize, usize)) {
+    let (problems, _) = URDF.problems_in_file_order(name);
+    let mut found = problems.iter().filter_map(|problem| match &problem.kind {
+        ProblemKind::Urdf(kind) if is(kind) => Some((kind.clone(), place(problem))),
+        _ => None,
+    });
+    let first = found.next().unwrap_or_else(|| panic!("{name}: no such problem among {problems:?}"));
+    assert!(found.next().is_none(), "{name}: reported twice: {problems:?}");
+    first
+}
+
+#[test]
+fn urdf_problems_are_typed_and_point_at_the_element() {
+    let (problem, at) = urdf_problem("unknown_parent_link", |p| matches!(p, UrdfProblem::UnknownLink { .. }));
+    let expected = UrdfProblem::UnknownLink {
+        joint: "elbow".to_owned(),
+        link: "uper_arm".to_owned(),
+        suggestion: Some("upper_arm".to_owned()),
+    };
+    assert_eq!((problem, at), (expected, (26, 19, 8)));
+
+    let (problem, at) = urdf_problem("missing_parent", |p| matches!(p, UrdfProblem::MissingElement { .. }));
+    let expected = UrdfProblem::MissingElement { element: "joint `elbow`".to_owned(), child: "parent" };
+    assert_eq!((problem, at), (expected, (25, 3, 6)));
+
+    let (problem, at) = urdf_problem("two_parents", |p| matches!(p, UrdfProblem::TwoParents { .. }));
+    let expected = UrdfProblem::TwoParents { link: "upper_arm".to_owned(), first: "shoulder".to_owned() };
+    assert_eq!((problem, at), (expected, (25, 3, 6)));
+
+    let (problem, _) = urdf_problem("cycle", |p| matches!(p, UrdfProblem::Cycle { .. }));
+    assert!(matches!(problem, UrdfProblem::Cycle { link } if ["upper_arm", "forearm"].contains(&link.as_str())));
+
+    let (problem, at) = urdf_problem("two_roots", |p| matches!(p, UrdfProblem::Roots { .. }));
+    let expected = UrdfProblem::Roots { roots: vec!["base_link".to_owned(), "tool_mount".to_owned()] };
+    assert_eq!((problem, at), (expected, (11, 3, 5)));
+
+    let (problem, at) = urdf_problem("unknown_joint_type", |p| matches!(p, UrdfProblem::UnknownJointType { .. }));
+    let expected = UrdfProblem::UnknownJointType { joint: "elbow".to_owned(), found: "hinge".to_owned() };
+    assert_eq!((problem, at), (expected, (25, 29, 5)));
+
+    for (name, kind) in [("floating_on_chain", "floating"), ("mimic_on_chain", "mimic")] {
+        let (problem, at) = urdf_problem(name, |p| matches!(p, UrdfProblem::Unsupported { .. }));
+        assert!(
+            matches!(&problem, UrdfProblem::Unsupported { joint, kind: what } if joint == "elbow" && what.contains(kind))
+        );
+        assert_eq!(at.0, 25, "{name}");
+    }
+
+    let is_value = |p: &UrdfProblem| matches!(p, UrdfProblem::Value { .. });
+    let (problem, at) = urdf_problem("not_finite", is_value);
+    assert!(matches!(problem, UrdfProblem::Value { problem: ValueProblem::NotFinite(v), .. } if v.is_nan()));
+    assert_eq!(at, (28, 18, 9));
+    let (problem, at) = urdf_problem("zero_axis", is_value);
+    assert!(matches!(problem, UrdfProblem::Value { problem: ValueProblem::ZeroAxis, .. }));
+    assert_eq!(at, (29, 16, 5));
+    let (problem, at) = urdf_problem("negative_mass", is_value);
+    assert!(matches!(problem, UrdfProblem::Value { problem: ValueProblem::NegativeMass(m), .. } if m == -1.0));
+    assert_eq!(at.0, 14);
+    let (problem, at) = urdf_problem("impossible_inertia", is_value);
+    assert!(matches!(problem, UrdfProblem::Value { problem: ValueProblem::InertiaTriangle { .. }, .. }));
+    assert_eq!(at.0, 15);
+
+    let (problem, at) = urdf_problem("not_numbers", |p| matches!(p, UrdfProblem::NotNumbers { .. }));
+    let expected = UrdfProblem::NotNumbers {
+        element: "`rpy` of joint `elbow`'s `<origin>`".to_owned(),
+        expected: 3,
+        found: "0 0".to_owned(),
+    };
+    assert_eq!((problem, at), (expected, (28, 32, 3)));
+
+    let (problem, at) = urdf_problem("duplicate_link", |p| matches!(p, UrdfProblem::DuplicateName { .. }));
+    assert_eq!((problem, at), (UrdfProblem::DuplicateName { what: "link", name: "upper_arm".to_owned() }, (11, 3, 5)));
+
+    let (problem, at) = urdf_problem("ambiguous_tip", |p| matches!(p, UrdfProblem::AmbiguousTip { .. }));
+    let expected = UrdfProblem::AmbiguousTip {
+        base: "base_link".to_owned(),
+        leaves: vec!["camera".to_owned(), "forearm".to_owned()],
+    };
+    assert_eq!((problem, at), (expected, (3, 3, 5)));
+
+    for (name, line) in [("xacro", 3), ("xacro_undeclared", 3), ("xacro_expression", 28)] {
+        let (_, at) = urdf_problem(name, |p| matches!(p, UrdfProblem::Xacro));
+        assert_eq!(at.0, line, "{name}");
+    }
+    let (problem, at) = urdf_problem("not_robot", |p| matches!(p, UrdfProblem::NotRobot { .. }));
+    assert_eq!((problem, at), (UrdfProblem::NotRobot { found: "model".to_owned() }, (2, 1, 6)));
+    for name in ["not_xml", "truncated", "mismatched_tag"] {
+        urdf_problem(name, |p| matches!(p, UrdfProblem::NotXml(_)));
+    }
+}
+
+#[test]
+fn a_urdf_chain_that_cannot_move_is_a_chain_problem() {
+    let problem = URDF.problem_of("no_moving_joint");
+    assert!(matches!(problem.kind, ProblemKind::Chain(ChainProblem::NoJointVariable)), "{problem:?}");
+    let problem = URDF.problem_of("moves_no_inertia");
+    assert!(matches!(problem.kind, ProblemKind::Chain(ChainProblem::MovesNoInertia)), "{problem:?}");
+    assert_eq!(place(&problem), (19, 3, 6));
+}
+
+#[test]
+fn every_problem_of_a_urdf_is_reported_in_file_order() {
+    let (problems, more) = URDF.problems_in_file_order("several_problems");
+    assert_eq!(more, 0);
+    let values: Vec<(usize, &str)> = problems
+        .iter()
+        .filter_map(|problem| match &problem.kind {
+            ProblemKind::Urdf(UrdfProblem::Value { element, .. } | UrdfProblem::NotNumbers { element, .. }) => {
+                Some((place(problem).0, element.as_str()))
+            }
+            _ => None,
+        })
+        .collect();
+    let expected = [
+        (14, "link `forearm`'s `<inertial>`'s `<mass>`"),
+        (21, "`xyz` of joint `shoulder`'s `<origin>`"),
+        (29, "joint `elbow`'s `<axis>`"),
+    ];
+    assert_eq!(values, expected);
 }
 
 #[test]
@@ -247,15 +478,24 @@ fn eomgen(args: &[&str]) -> std::process::Output {
     Command::new(env!("CARGO_BIN_EXE_eomgen")).args(args).current_dir(workspace()).output().unwrap()
 }
 
-#[test]
-fn the_cli_prints_the_rendered_error_and_exits_1() {
-    for name in ["misspelt_field", "not_planar_prismatic", "binary_file", "inertia_not_psd", "several_rows"] {
-        let output = eomgen(&["check", &format!("tests/bad/{name}.toml")]);
+/// `eomgen check` on each of `names` of `corpus` prints its expected error to stderr and exits 1.
+fn check_cli(corpus: Corpus, names: &[&str]) {
+    for name in names {
+        let output = eomgen(&["check", &corpus.relative(name)]);
         assert_eq!(output.status.code(), Some(1), "{name}: {output:?}");
         assert!(output.stdout.is_empty(), "{name}: printed to stdout: {output:?}");
-        let expected = fs::read_to_string(bad_dir().join(format!("{name}.expected"))).unwrap();
-        assert_eq!(String::from_utf8_lossy(&output.stderr), expected, "{name}");
+        assert_eq!(String::from_utf8_lossy(&output.stderr), corpus.expected(name), "{name}");
     }
+}
+
+#[test]
+fn the_cli_prints_the_rendered_error_and_exits_1() {
+    check_cli(TOML, &["misspelt_field", "not_planar_prismatic", "binary_file", "inertia_not_psd", "several_rows"]);
+}
+
+#[test]
+fn the_cli_prints_a_urdf_error_and_exits_1() {
+    check_cli(URDF, &["unknown_parent_link", "xacro", "moves_no_inertia", "several_problems"]);
 }
 
 #[test]

@@ -2,9 +2,10 @@
 """An independent model of eomgen's robot descriptions in CasADi, for cross-checking.
 
 It shares nothing with eomgen but the description file: it reads the TOML itself, builds the
-chain's frames from the DH rows as CasADi SX expressions, forms the Lagrangian from each body's
-centre-of-mass position and rotation (angular velocities come from automatic differentiation
-of the rotation matrices, not from joint axes) and differentiates it.
+chain's frames from its rows (DH parameters, or a URDF-style origin and axis) as CasADi SX
+expressions, forms the Lagrangian from each body's centre-of-mass position and rotation (angular
+velocities come from automatic differentiation of the rotation matrices, not from joint axes)
+and differentiates it.
 
 Input (stdin, JSON):
     {"cases": [{"description": "robots/arm.toml",
@@ -21,17 +22,19 @@ Output (stdout, JSON), one list per case, one entry per state:
                    "forward_dynamics_derivatives": [[...], ...], "regressor": [[...], ...]},
                   ...], ...]}
 where "coriolis" is C(q, qd) qd and "tau" = M qdd + C qd + g + friction. Any serial chain:
-planar or spatial, any gravity 3-vector, full inertia tensors, either DH convention, revolute,
-prismatic and fixed rows (bodies on any of them, given by mass, com and inertia or by a shape
-and its density or mass, whose inertia the script computes itself). "tool_transform" is 0T_tool (4x4 homogeneous,
-row-major, translation in m) and "jacobian6" the 6xN geometric Jacobian of the tool frame's
-origin in the base frame, rows vx, vy, vz (∂p/∂q of the tool origin), wx, wy, wz (∂ω/∂q̇, ω
-from Ṙ Rᵀ of the tool rotation). "tool_pose" (x, y and the angle of the tool's x axis about
+planar or spatial, any gravity 3-vector, full inertia tensors, either DH convention, rows placed
+by DH parameters or by a URDF-style origin and axis (see `Origin`), mixed as the file has them,
+revolute, prismatic and fixed rows (bodies on any of them, given by mass, com and inertia or by a
+shape and its density or mass, whose inertia the script computes itself). "tool_transform" is
+0T_tool (4x4 homogeneous, row-major, translation in m) and "jacobian6" the 6xN geometric
+Jacobian of the tool frame's origin in the base frame, rows vx, vy, vz (∂p/∂q of the tool
+origin), wx, wy, wz (∂ω/∂q̇, ω from Ṙ Rᵀ of the tool rotation). "tool_pose" (x, y and the angle of the tool's x axis about
 z) and the 3-row "jacobian" (vx, vy, wz) are the planar API's and mean something only for a
 chain in the x-y plane; they are computed for every chain. "joint_wrenches" comes from a
 recursive Newton–Euler force pass (below), not from the Lagrangian: each joint's reaction force
-and moment at the origin of the joint's frame (the row's frame before the factors after the
-joint's: z along the joint's axis), in its axes, friction and armature not included.
+and moment at the origin of the joint's frame (a DH row's frame before the factors after the
+joint's, z along the joint's axis; an origin row's own frame), in its axes, friction and armature
+not included.
 "jacobian_dot_qd" and "jacobian6_dot_qd" are J̇ q̇ of the two Jacobians, ∂(J q̇)/∂q q̇.
 "tool_wrench" (six numbers, optional: zero) is a load [fx, fy, fz, mx, my, mz] on the robot at
 its tool, in base axes about the tool frame's origin: "tau_loaded" is tau − jacobian6ᵀ
@@ -92,18 +95,129 @@ class Body:
 
 
 @dataclass
+class DH:
+    """A row placed by DH parameters in the file's convention, angles in radians: standard
+    T = Rz(θ) Tz(d) Tx(a) Rx(α), modified T = Rx(α) Tx(a) Rz(θ) Tz(d), the joint variable adding
+    to θ (revolute) or d (prismatic). The joint's frame is the row's frame before the factors
+    after the one the variable adds to; the joint's axis is that frame's z."""
+
+    convention: str  # "standard" | "modified"
+    a: float = 0.0
+    alpha: float = 0.0
+    d: float = 0.0
+    theta: float = 0.0
+
+    @property
+    def joint_axis(self):
+        """The joint's unit axis in the joint's frame: z."""
+        return ca.DM([0.0, 0.0, 1.0])
+
+    def transform(self, kind, q):
+        """The transform from the frame before the row to the frame after it, q its joint
+        variable (unused by a fixed row)."""
+        theta, d = self.theta, self.d
+        if kind == "revolute":
+            theta = theta + q
+        elif kind == "prismatic":
+            d = d + q
+        return row_transform(self.convention, self.a, self.alpha, d, theta)
+
+    def after_joint(self, kind):
+        """The factors after the one the joint variable adds to, as a 4x4 (the row's frame in
+        the joint's frame): standard DH Rz(θ) Tz(d) Tx(a) Rx(α), modified DH Rx(α) Tx(a) Rz(θ)
+        Tz(d), split after Rz for a revolute row, after Tz for a prismatic one."""
+        if self.convention == "standard":
+            tail = trans(self.a, 0.0, 0.0) @ rot_x(self.alpha)
+            return trans(0.0, 0.0, self.d) @ tail if kind == "revolute" else tail
+        return trans(0.0, 0.0, self.d) if kind == "revolute" else ca.DM.eye(4)
+
+
+@dataclass
+class Origin:
+    """A row placed URDF's way, whatever the file's convention: T = Trans(xyz) Rz(yaw) Ry(pitch)
+    Rx(roll) Motion(q), rpy = [roll, pitch, yaw] in radians (fixed-axis roll, pitch, yaw), and
+    Motion(q) a rotation by q about `axis` (revolute), a translation by q along it (prismatic),
+    the identity (fixed). `axis`, a unit vector, is in the frame after the origin, the row's own
+    frame. The joint's frame, where its wrench is reported, is the row's frame turned so that its
+    z axis is the joint axis, by the rotation eomgen documents (`Origin::alignment` in
+    runtime/src/chain.rs): Rodrigues' turn about z x a, in closed form, for a_z >= 0; for
+    a_z < 0 the turn onto -a followed by a half turn about x."""
+
+    xyz: list  # [x, y, z]
+    rpy: list  # [roll, pitch, yaw]
+    axis: list  # unit [x, y, z], in the row's frame
+
+    def transform(self, kind, q):
+        """The transform from the frame before the row to the frame after it, q its joint
+        variable (unused by a fixed row)."""
+        roll, pitch, yaw = self.rpy
+        origin = trans(*self.xyz) @ rot_z(yaw) @ rot_y(pitch) @ rot_x(roll)
+        if kind == "revolute":
+            return origin @ rot_axis(self.axis, q)
+        if kind == "prismatic":
+            return origin @ trans(*(u * q for u in self.axis))
+        return origin
+
+    @property
+    def alignment(self):
+        """The rotation (3x3) whose z axis is `axis`: the joint's frame in the row's frame."""
+        def turn(x, y, z):
+            k = 1.0 / (1.0 + z)
+            return ca.DM([[1.0 - x * x * k, -x * y * k, x], [-x * y * k, 1.0 - y * y * k, y], [-x, -y, z]])
+
+        x, y, z = self.axis
+        if z >= 0.0:
+            return turn(x, y, z)
+        return turn(-x, -y, -z) @ ca.diag(ca.DM([1.0, -1.0, -1.0]))
+
+    @property
+    def joint_axis(self):
+        """The joint's unit axis in the joint's frame: z."""
+        return ca.DM([0.0, 0.0, 1.0])
+
+    def after_joint(self, kind):
+        """The row's frame in the joint's frame: the alignment's inverse (the identity for a
+        fixed row, which has no joint frame)."""
+        tail = ca.DM.eye(4)
+        if kind != "fixed":
+            tail[0:3, 0:3] = self.alignment.T
+        return tail
+
+
+@dataclass
 class Row:
-    """One DH row, angles in radians."""
+    """One row of the chain: its joint, its placement and the body it carries."""
 
     kind: str  # "revolute" | "prismatic" | "fixed"
-    a: float
-    alpha: float
-    d: float
-    theta: float
+    placement: DH | Origin
     viscous: float = 0.0
     coulomb: float = 0.0
     armature: float = 0.0
     body: Body | None = None
+
+    def transform(self, q):
+        """The transform from the frame before the row to the frame after it, as SX in the row's
+        joint variable q (None for a fixed row)."""
+        return self.placement.transform(self.kind, q)
+
+    def after_joint(self):
+        """The row's frame in its joint's frame, a constant 4x4 (the joint's frame in the row's
+        is its inverse); the joint's frame is where its axis is given, through its origin."""
+        return self.placement.after_joint(self.kind)
+
+    def joint_twist(self):
+        """The unit joint twist (angular; linear at the origin) in the coordinates of the row's
+        frame (the frame after the row): the placement's axis through the joint frame's origin,
+        carried through `after_joint`. Constant."""
+        tail = ca.DM(self.after_joint())
+        inverse_rotation = tail[0:3, 0:3].T
+        axis = inverse_rotation @ self.placement.joint_axis
+        if self.kind == "revolute":
+            # The velocity at this frame's origin of a unit rotation about the axis through the
+            # joint frame's origin, which is at −Rᵀ p here.
+            origin_before = inverse_rotation @ -tail[0:3, 3]
+            return axis, ca.cross(origin_before, axis)
+        return ca.DM([0.0, 0.0, 0.0]), axis
 
 
 @dataclass
@@ -129,7 +243,8 @@ def shape_body(shape, link, convention):
     or `mass` (kg), as a Body: the textbook inertias of a uniform block, a hollow rectangular
     tube (the outer block less the hole, open ends), a cylinder or a thin rod about the
     centroid, which sits at `com` or mid-link (−length/2 on x in the standard convention, where
-    the frame is at the link's far end; +length/2 in the modified one)."""
+    the frame is at the link's far end; +length/2 in the modified one, and on an origin row,
+    whose frames are on their joints)."""
     (kind, size), = shape.items()
     if kind == "rod":
         length, volume = float(size), 0.0
@@ -164,6 +279,29 @@ def shape_body(shape, link, convention):
     return Body(mass, com, inertia_tensor(diagonal + [0.0, 0.0, 0.0]))
 
 
+DH_KEYS = ("a", "alpha", "d", "theta")
+
+
+def placement(joint, convention, to_rad, path):
+    """A `[[joints]]` row's placement: an `Origin` if it has `origin` or `axis` (`origin = {xyz,
+    rpy}`, each optional, zeros by default, rpy in the file's angle unit; `axis` any non-zero
+    vector, [0, 0, 1] by default, normalised here), else its DH parameters (zeros by default)."""
+    if "origin" not in joint and "axis" not in joint:
+        return DH(convention, a=float(joint.get("a", 0.0)), alpha=to_rad(joint.get("alpha", 0.0)),
+                  d=float(joint.get("d", 0.0)), theta=to_rad(joint.get("theta", 0.0)))
+    mixed = [key for key in DH_KEYS if key in joint]
+    if mixed:
+        raise ValueError(f"{path}: a row with origin/axis has DH parameters too: {mixed}")
+    origin = joint.get("origin", {})
+    axis = [float(u) for u in joint.get("axis", [0.0, 0.0, 1.0])]
+    norm = math.hypot(*axis)
+    if len(axis) != 3 or norm == 0.0:
+        raise ValueError(f"{path}: axis {axis} is not a non-zero 3-vector")
+    return Origin(xyz=[float(x) for x in origin.get("xyz", [0.0, 0.0, 0.0])],
+                  rpy=[to_rad(r) for r in origin.get("rpy", [0.0, 0.0, 0.0])],
+                  axis=[u / norm for u in axis])
+
+
 def read_description(path):
     """Parses a robot description file (the subset of fields the dynamics depend on)."""
     with open(path, "rb") as file:
@@ -182,19 +320,19 @@ def read_description(path):
         if kind not in ("revolute", "prismatic", "fixed"):
             raise ValueError(f"{path}: unknown joint type {kind!r}")
         friction = joint.get("friction", {})
+        place = placement(joint, convention, to_rad, path)
         link = joint.get("link")
         body = None
         if link is not None and "shape" in link:
-            body = shape_body(link["shape"], link, convention)
+            # An origin row's frame is on its joint, as a modified DH row's is.
+            body = shape_body(link["shape"], link,
+                              "modified" if isinstance(place, Origin) else convention)
         elif link is not None:
             body = Body(float(link["mass"]), [float(c) for c in link["com"]],
                         inertia_tensor([float(i) for i in link["inertia"]]))
         rows.append(Row(
             kind=kind,
-            a=float(joint.get("a", 0.0)),
-            alpha=to_rad(joint.get("alpha", 0.0)),
-            d=float(joint.get("d", 0.0)),
-            theta=to_rad(joint.get("theta", 0.0)),
+            placement=place,
             viscous=float(friction.get("viscous", 0.0)),
             coulomb=float(friction.get("coulomb", 0.0)),
             armature=float(joint.get("armature", 0.0)),
@@ -220,13 +358,30 @@ def rot_x(angle):
                       ca.horzcat(0, s, c, 0), ca.horzcat(0, 0, 0, 1))
 
 
+def rot_y(angle):
+    c, s = ca.cos(angle), ca.sin(angle)
+    return ca.vertcat(ca.horzcat(c, 0, s, 0), ca.horzcat(0, 1, 0, 0),
+                      ca.horzcat(-s, 0, c, 0), ca.horzcat(0, 0, 0, 1))
+
+
+def rot_axis(axis, angle):
+    """The rotation by `angle` about the unit `axis`, as a 4x4 (Rodrigues: u uᵀ + cos (I − u uᵀ)
+    + sin [u]×, which for a coordinate axis is exactly rot_x, rot_y or rot_z)."""
+    c, s = ca.cos(angle), ca.sin(angle)
+    u = ca.DM(axis)
+    outer = u @ u.T
+    cross = ca.DM([[0.0, -axis[2], axis[1]], [axis[2], 0.0, -axis[0]], [-axis[1], axis[0], 0.0]])
+    rotation = outer + c * (ca.DM.eye(3) - outer) + s * cross
+    return ca.vertcat(ca.horzcat(rotation, ca.DM.zeros(3, 1)), ca.DM([[0.0, 0.0, 0.0, 1.0]]))
+
+
 def trans(x, y, z):
     return ca.vertcat(ca.horzcat(1, 0, 0, x), ca.horzcat(0, 1, 0, y),
                       ca.horzcat(0, 0, 1, z), ca.horzcat(0, 0, 0, 1))
 
 
 def row_transform(convention, a, alpha, d, theta):
-    """The transform from the frame before a row to the frame after it."""
+    """The transform from the frame before a DH row to the frame after it."""
     if convention == "standard":
         return rot_z(theta) @ trans(0, 0, d) @ trans(a, 0, 0) @ rot_x(alpha)
     return rot_x(alpha) @ trans(a, 0, 0) @ rot_z(theta) @ trans(0, 0, d)
@@ -237,15 +392,10 @@ def row_transforms(description, q):
     from the frame before it, as SX in the joint variables q."""
     j = 0
     for row in description.rows:
-        theta, d = row.theta, row.d
         joint = None if row.kind == "fixed" else j
-        if row.kind == "revolute":
-            theta = theta + q[j]
-        elif row.kind == "prismatic":
-            d = d + q[j]
         if joint is not None:
             j += 1
-        yield row, joint, row_transform(description.convention, row.a, row.alpha, d, theta)
+        yield row, joint, row.transform(None if joint is None else q[joint])
 
 
 def frames(description, q):
@@ -299,9 +449,10 @@ def energies(description, q, qd):
 
 def regressor(description, q, qd, qdd):
     """Y = ∂τ/∂π (N x 13N) by automatic differentiation of a Lagrangian whose bodies are the
-    standard parameters π, symbolic: per joint, in its joint frame (the row's frame before the
-    factors after the joint's: z along the joint's axis), XX XY XZ YY YZ ZZ (the inertia about
-    the frame's origin), MX MY MZ (mass times centre of mass), M, then the joint's IA, FV, FC.
+    standard parameters π, symbolic: per joint, in its joint frame (`Row.after_joint`: a DH
+    row's frame before the factors after the joint's, z along the joint's axis; an origin row's
+    own frame), XX XY XZ YY YZ ZZ (the inertia about the frame's origin), MX MY MZ (mass times
+    centre of mass), M, then the joint's IA, FV, FC.
     The bodies' kinetic energy about the frame's origin o: ½ m v_o² + v_o · (ω × R h) +
     ½ ωᵀ R Ī Rᵀ ω; their potential −g · (m o + R h). τ is linear in π, so Y has none of it."""
     n = description.dof
@@ -313,7 +464,7 @@ def regressor(description, q, qd, qdd):
         if row.kind == "fixed":
             continue
         p = pi[13 * j:13 * j + 13]
-        tail = ca.DM(_after_joint(description, row))
+        tail = ca.DM(row.after_joint())
         joint_frame = transform @ ca.inv(tail)
         rotation, origin = joint_frame[0:3, 0:3], joint_frame[0:3, 3]
         inertia = ca.vertcat(ca.horzcat(p[0], p[1], p[2]), ca.horzcat(p[1], p[3], p[4]),
@@ -444,35 +595,6 @@ def _vec(values):
     return ca.vertcat(*values)
 
 
-def _joint_axis(description, row):
-    """The row's unit joint twist (angular; linear at the origin) in the coordinates of the frame
-    after the row. Standard DH: about/along z of the frame before the row, through its origin;
-    modified DH: z of the row's own frame, through its origin. Constant in both."""
-    if description.convention == "standard":
-        # Frame i = frame i-1 · Rz(θ) Tz(d) Tx(a) Rx(α): z_{i-1} and O_{i-1} seen from frame i.
-        inverse_tail = ca.DM(rot_x(row.alpha))[0:3, 0:3].T  # Rz(θ)ᵀ z = z, so only Rx(α) turns the axis
-        axis = inverse_tail @ ca.DM([0.0, 0.0, 1.0])
-        origin_before = inverse_tail @ ca.DM([-row.a, 0.0, -row.d])
-    else:
-        axis = ca.DM([0.0, 0.0, 1.0])
-        origin_before = ca.DM([0.0, 0.0, 0.0])
-    if row.kind == "revolute":
-        # The velocity at this frame's origin of a unit rotation about the axis through the point.
-        return axis, ca.cross(origin_before, axis)
-    return ca.DM([0.0, 0.0, 0.0]), axis
-
-
-def _after_joint(description, row):
-    """The row's factors after the one its variable adds to, as a 4x4 (the joint's frame in the
-    coordinates of the frame after the row is its inverse): standard DH Rz(θ) Tz(d) Tx(a) Rx(α),
-    modified DH Rx(α) Tx(a) Rz(θ) Tz(d), split after Rz for a revolute row, after Tz for a
-    prismatic one."""
-    if description.convention == "standard":
-        tail = trans(row.a, 0.0, 0.0) @ rot_x(row.alpha)
-        return trans(0.0, 0.0, row.d) @ tail if row.kind == "revolute" else tail
-    return trans(0.0, 0.0, row.d) if row.kind == "revolute" else ca.DM.eye(4)
-
-
 def _wrench_before(transform, wrench):
     """A wrench (n about the origin, f) in the coordinates of the frame `transform` leads to,
     in the coordinates of the frame it starts from, about that frame's origin:
@@ -486,10 +608,9 @@ def _newton_euler_passes(description, q, qd, qdd, with_gravity, load=None):
     """The recursive Newton–Euler algorithm (spatial vectors, Featherstone's convention, each
     body in the frame after its row) as SX in q, qd, qdd: the rigid-body joint torques, and each
     joint's wrench [fx, fy, fz, mx, my, mz] (what the body before it exerts on the body after
-    it) at the origin of the joint's frame (the row's frame before the factors after the
-    joint's), in its axes. `load`, `(tool, wrench)`, is a wrench on the robot at the tool (the
-    frame after the last row, `tool` its 4x4 in the base), base axes: the last body need not be
-    pushed by it."""
+    it) at the origin of the joint's frame (`Row.after_joint`), in its axes. `load`, `(tool,
+    wrench)`, is a wrench on the robot at the tool (the frame after the last row, `tool` its 4x4
+    in the base), base axes: the last body need not be pushed by it."""
     n = description.dof
     zero = ca.SX.zeros(3, 1)
     omega, velocity = zero, zero
@@ -505,7 +626,7 @@ def _newton_euler_passes(description, q, qd, qdd, with_gravity, load=None):
         alpha, accel = rotation_t @ alpha, rotation_t @ (accel - ca.cross(offset, alpha))
         joint = None
         if j is not None:
-            s_ang, s_lin = _joint_axis(description, row)
+            s_ang, s_lin = row.joint_twist()
             v_ang, v_lin = s_ang * qd[j], s_lin * qd[j]
             omega, velocity = omega + v_ang, velocity + v_lin
             # a += S q̈ + v ×ₘ (S q̇)
@@ -543,7 +664,7 @@ def _newton_euler_passes(description, q, qd, qdd, with_gravity, load=None):
         if joint is not None:
             k, s_ang, s_lin = joint
             tau[k] = ca.dot(s_ang, n_i) + ca.dot(s_lin, f_i)
-            n_joint, f_joint = _wrench_before(_after_joint(description, row), (n_i, f_i))
+            n_joint, f_joint = _wrench_before(row.after_joint(), (n_i, f_i))
             wrenches[k] = ca.horzcat(f_joint.T, n_joint.T)
         carried = _wrench_before(transform, (n_i, f_i))
     return _vec(tau), (ca.vertcat(*wrenches) if n else ca.SX.zeros(0, 6))

@@ -198,6 +198,12 @@ expected {expected:?}",
         }
     }
 
+    /// The worst error so far.
+    #[allow(dead_code)]
+    pub fn error(&self) -> f64 {
+        self.error
+    }
+
     /// Prints the worst error and panics, with its case, if it exceeds the tolerance.
     pub fn finish(self) {
         println!(
@@ -702,4 +708,30 @@ pub fn power_and_energy_rate(case: &Case, time_step: f64) -> (Vec<f64>, Vec<f64>
     let driving = inverse_dynamics(chain, q, qd, qdd) - friction(chain, qd);
     let power: f64 = qd.iter().zip(driving.iter()).map(|(v, tau)| v * tau).sum();
     (vec![power], derivative(energy, time_step))
+}
+
+/// The Python of `EOMGEN_PYTHON` if it can import `module`; otherwise `None` after one loud line
+/// naming `check`, or a failure under `CI=true`.
+#[allow(dead_code)]
+pub fn python_importing(module: &str, check: &str) -> Option<String> {
+    use std::io::Write;
+    use std::process::Command;
+    let problem = match std::env::var("EOMGEN_PYTHON") {
+        Err(_) => "EOMGEN_PYTHON is not set".to_owned(),
+        Ok(python) => match Command::new(&python).args(["-c", &format!("import {module}")]).output() {
+            Ok(output) if output.status.success() => return Some(python),
+            Ok(output) => format!(
+                "EOMGEN_PYTHON={python} cannot import {module}: {}",
+                String::from_utf8_lossy(&output.stderr).trim().lines().last().unwrap_or("")
+            ),
+            Err(error) => format!("EOMGEN_PYTHON={python} cannot be run: {error}"),
+        },
+    };
+    let setup = "run `export EOMGEN_PYTHON=$(scripts/casadi-env.sh | tail -n1)` first";
+    if std::env::var("CI").as_deref() == Ok("true") {
+        panic!("{check} CANNOT RUN under CI=true: {problem}; {setup}");
+    }
+    // Straight to the process's stderr: the test harness captures `eprintln!` of passing tests.
+    let _ = writeln!(std::io::stderr(), "{check} NOT RUN: {problem}; {setup}");
+    None
 }

@@ -1,0 +1,2 @@
+This is not a robot description.
+name = "arm"

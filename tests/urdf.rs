@@ -1,0 +1,201 @@
+//! Robots read from their URDF files, checked against Pinocchio's own URDF reader
+//! (`pinocchio.buildModelFromUrdf`, through `tests/pinocchio_urdf/reference.py`), which shares
+//! nothing with eomgen but the file: the derived functions (`Symbolic`, the graphs the emitter
+//! renders) of the UR5, the UR10, the Panda, the Kinova Jaco 2 (j2s6s200), the double pendulum
+//! and TALOS's left arm (chosen by base and tip in the humanoid), at 100 states each. The URDFs
+//! are example-robot-data 6.0.0's (`tests/data/urdf/README.md`).
+//!
+//! Also: the bundled `robots/panda.toml` (Franka's DH table) against the Panda URDF (the same
+//! flange pose), and `eomgen import`'s TOML reading back to the same chain and the same bytes.
+//!
+//! Needs a Python with Pinocchio in `EOMGEN_PYTHON` (the CasADi venv has it); without it the
+//! Pinocchio check prints one loud line and passes, except under `CI=true`, where it fails.
+
+#[macro_use]
+mod common;
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use common::Worst;
+use eomgen_codegen::internal::{Generated, Symbolic};
+use eomgen_codegen::{Scalar, URDF_SNAP_TOLERANCE, UrdfOptions};
+use eomgen_runtime::chain::Chain;
+use serde_json::Value;
+
+const STATES: usize = 100;
+/// Relative to the larger of 1 and the values' magnitudes.
+const TOLERANCE: f64 = 1e-12;
+
+/// A robot of `tests/data/urdf/`: its file, and the chain's base and tip links.
+struct Case {
+    file: &'static str,
+    base: &'static str,
+    tip: &'static str,
+}
+
+const CASES: [Case; 6] = [
+    Case { file: "ur5.urdf", base: "base_link", tip: "tool0" },
+    Case { file: "ur10.urdf", base: "base_link", tip: "tool0" },
+    Case { file: "panda.urdf", base: "panda_link0", tip: "panda_link8" },
+    Case { file: "kinova.urdf", base: "base", tip: "j2s6s200_end_effector" },
+    Case { file: "double_pendulum.urdf", base: "base_link", tip: "link2" },
+    Case { file: "talos.urdf", base: "torso_2_link", tip: "arm_left_7_link" },
+];
+
+fn workspace() -> &'static Path {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn urdf(file: &str) -> PathBuf {
+    workspace().join("tests/data/urdf").join(file)
+}
+
+fn options(case: &Case) -> UrdfOptions {
+    UrdfOptions { base: Some(case.base.into()), tip: Some(case.tip.into()), ..UrdfOptions::default() }
+}
+
+/// Pinocchio's reference for `case`: the script's JSON. With `right_angles`, Pinocchio reads the
+/// file's rounded right angles as eomgen does, as right angles ([`URDF_SNAP_TOLERANCE`]).
+fn pinocchio(python: &str, case: &Case, right_angles: bool) -> Value {
+    let script = workspace().join("tests/pinocchio_urdf/reference.py");
+    let mut command = Command::new(python);
+    command
+        .arg(&script)
+        .arg(urdf(case.file))
+        .args(["--base", case.base, "--tip", case.tip, "--states", &STATES.to_string(), "--seed", "7"]);
+    if right_angles {
+        command.args(["--right-angles", &URDF_SNAP_TOLERANCE.to_string()]);
+    }
+    let output = command
+        .output()
+        .expect("the reference script runs");
+    assert!(output.status.success(), "{}: {}", case.file, String::from_utf8_lossy(&output.stderr));
+    serde_json::from_slice(&output.stdout).expect("the script writes JSON")
+}
+
+/// A JSON array of numbers, or of arrays of numbers (row-major), flattened.
+fn numbers(value: &Value) -> Vec<f64> {
+    match value {
+        Value::Array(items) => items.iter().flat_map(numbers).collect(),
+        Value::Number(number) => vec![number.as_f64().expect("a finite number")],
+        other => panic!("not a number: {other}"),
+    }
+}
+
+/// `τ_f = viscous q̇ + coulomb sign(q̇)`: Pinocchio's RNEA and ABA leave joint friction out.
+fn friction(chain: &Chain, qd: &[f64]) -> Vec<f64> {
+    chain.joints().map(|joint| joint.row.friction.torque(qd[joint.index])).collect()
+}
+
+/// Against Pinocchio reading the right angles as eomgen does: to 1e-12.
+#[test]
+fn urdf_robots_agree_with_pinocchio() {
+    compare_with_pinocchio(true, TOLERANCE);
+}
+
+/// Against Pinocchio reading the file as written: `1.57079632679` is 4.9e-12 rad short of the
+/// π/2 eomgen takes it for (UR5, UR10, Kinova), and the functions differ by what that rounding
+/// moves, up to 2e-10 (the UR5's gravity torques).
+#[test]
+fn urdf_robots_agree_with_pinocchio_reading_the_file_as_written() {
+    compare_with_pinocchio(false, ROUNDED_TOLERANCE);
+}
+
+/// What a right angle rounded to 12 digits moves a function by, at most, over these robots.
+const ROUNDED_TOLERANCE: f64 = 1e-9;
+
+fn compare_with_pinocchio(right_angles: bool, tolerance: f64) {
+    let Some(python) = common::python_importing("pinocchio", "PINOCCHIO URDF CHECK") else { return };
+    let entries = [
+        Generated::ToolTransform,
+        Generated::Jacobian,
+        Generated::MassMatrix,
+        Generated::Gravity,
+        Generated::Coriolis,
+        Generated::InverseDynamics,
+        Generated::ForwardDynamics,
+    ];
+    let mut table = Vec::new();
+    for case in &CASES {
+        let reference = pinocchio(&python, case, right_angles);
+        let gravity: Vec<f64> = numbers(&reference["gravity_in_base"]);
+        let options = UrdfOptions { gravity: Some([gravity[0], gravity[1], gravity[2]]), ..options(case) };
+        let chain = eomgen_codegen::load_with_options(&urdf(case.file), &options).unwrap().chain;
+        assert_eq!(chain.dof(), reference["dof"].as_u64().unwrap() as usize, "{}", case.file);
+        let symbolic = Symbolic::of(&chain, entries);
+        let mut worst: Vec<Worst> = entries.iter().map(|generated| Worst::new(generated.name(), tolerance)).collect();
+        for (k, state) in reference["states"].as_array().unwrap().iter().enumerate() {
+            let [q, qd, qdd, tau_in] = ["q", "qd", "qdd", "tau_in"].map(|key| numbers(&state[key]));
+            let with_friction = |tau: Vec<f64>| -> Vec<f64> {
+                tau.iter().zip(friction(&chain, &qd)).map(|(tau, friction)| tau + friction).collect()
+            };
+            let pose = &state["tip_pose"];
+            let (rotation, translation) = (numbers(&pose["rotation"]), numbers(&pose["translation"]));
+            let transform: Vec<f64> = (0..4)
+                .flat_map(|i| (0..4).map(move |j| (i, j)))
+                .map(|(i, j)| match (i, j) {
+                    (3, 3) => 1.0,
+                    (3, _) => 0.0,
+                    (_, 3) => translation[i],
+                    _ => rotation[3 * i + j],
+                })
+                .collect();
+            let expected = [
+                (transform, qdd.clone()),
+                (numbers(&state["jacobian"]), qdd.clone()),
+                (numbers(&state["mass_matrix"]), qdd.clone()),
+                (numbers(&state["gravity"]), qdd.clone()),
+                (numbers(&state["coriolis"]), qdd.clone()),
+                (with_friction(numbers(&state["tau"])), qdd.clone()),
+                (numbers(&state["forward_dynamics"]), with_friction(tau_in.clone())),
+            ];
+            for ((generated, (expected, third)), worst) in entries.iter().zip(expected).zip(&mut worst) {
+                let actual = symbolic.call(*generated, &q, &qd, &third);
+                worst.record(&actual, &expected, || format!("{} state {k}: q = {q:?}", case.file));
+            }
+        }
+        let errors: Vec<String> = worst.iter().map(|worst| format!("{:.1e}", worst.error())).collect();
+        table.push(format!("{:<22} {}", case.file, errors.join("  ")));
+        worst.into_iter().for_each(Worst::finish);
+    }
+    let names: Vec<&str> = entries.iter().map(|generated| generated.name()).collect();
+    let reading = if right_angles { "right angles exact" } else { "the file as written" };
+    println!("worst relative error against Pinocchio ({reading}), {STATES} states each:\n{:<22} {}", "", names.join("  "));
+    println!("{}", table.join("\n"));
+}
+
+/// Franka's DH table (`robots/panda.toml`) and Franka's URDF put the flange (`panda_link8`) in
+/// the same place at the same joint angles. Their bodies differ: the TOML has Gaz et al.'s
+/// identified parameters, the URDF its own.
+#[test]
+fn the_panda_dh_table_and_urdf_agree_on_the_flange() {
+    let dh = eomgen_codegen::load(&workspace().join("robots/panda.toml")).unwrap();
+    let case = &CASES[2];
+    let from_urdf = eomgen_codegen::load_with_options(&urdf(case.file), &options(case)).unwrap().chain;
+    let mut worst = Worst::new("flange pose, DH against URDF", TOLERANCE);
+    let mut rng = <rand::rngs::SmallRng as rand::SeedableRng>::seed_from_u64(11);
+    for _ in 0..STATES {
+        let (q, _, _) = common::random_state(&mut rng, 7);
+        let [a, b] = [&dh, &from_urdf].map(|chain| eomgen_runtime::reference::tool_transform(chain, &q));
+        worst.record(a.as_slice(), b.as_slice(), || format!("q = {q:?}"));
+    }
+    worst.finish();
+}
+
+/// `eomgen import`'s TOML (`to_toml`) reads back to the chain the URDF gave, and so generates
+/// the same module, byte for byte.
+#[test]
+fn imported_toml_generates_the_same_module() {
+    for case in &CASES {
+        let chain = eomgen_codegen::load_with_options(&urdf(case.file), &options(case)).unwrap().chain;
+        let toml = eomgen_codegen::to_toml(&chain);
+        let label = Path::new("robot");
+        let read_back = eomgen_codegen::parse(&toml, label).unwrap();
+        assert_eq!(read_back, chain, "{}", case.file);
+        if case.file == "ur5.urdf" || case.file == "double_pendulum.urdf" {
+            let [a, b] = [&chain, &read_back].map(|chain| eomgen_codegen::generate(chain, label, Scalar::F64));
+            assert!(a == b, "{}: the imported TOML generates other bytes", case.file);
+        }
+    }
+}
