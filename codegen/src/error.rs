@@ -312,7 +312,8 @@ pub enum ProblemKind {
     Field(FieldProblem),
     /// A value is well-typed but not acceptable.
     Value(ValueProblem),
-    /// The chain as a whole is not acceptable.
+    /// The chain of a TOML description as a whole is not acceptable (a URDF's is a
+    /// [`UrdfProblem::Chain`], which names its links and joints).
     Chain(ChainProblem),
     /// What a URDF file says is not acceptable, or not a chain eomgen can take.
     Urdf(UrdfProblem),
@@ -324,6 +325,8 @@ pub enum ProblemKind {
 pub enum UrdfProblem {
     /// The text is not well-formed XML (the parser's message).
     NotXml(String),
+    /// The text ends before the top element is closed: the file is cut short.
+    Truncated,
     /// The file uses xacro (`xacro:` elements or `${…}` expressions), which must be expanded first.
     Xacro,
     /// The top element is not `<robot>`.
@@ -331,6 +334,8 @@ pub enum UrdfProblem {
         /// The top element's name.
         found: String,
     },
+    /// `<robot>` has no `<link>`.
+    NoLinks,
     /// An element lacks an attribute it needs.
     MissingAttribute {
         /// The element, in words.
@@ -383,15 +388,19 @@ pub enum UrdfProblem {
         link: String,
         /// The joint that names it first.
         first: String,
+        /// The joint that names it again.
+        second: String,
     },
     /// The joints form a cycle through this link.
     Cycle {
         /// A link on the cycle.
         link: String,
+        /// The joints of the cycle, in file order.
+        joints: Vec<String>,
     },
-    /// Not exactly one link is nobody's child.
+    /// More than one link is nobody's child.
     Roots {
-        /// The links that are nobody's child (none: every link is in a cycle).
+        /// The links that are nobody's child, in file order.
         roots: Vec<String>,
     },
     /// A joint type that is not URDF's.
@@ -431,6 +440,17 @@ pub enum UrdfProblem {
         base: String,
         /// The leaves below it.
         leaves: Vec<String>,
+    },
+    /// The chain from the base to the tip is not one eomgen takes: its joints are all `fixed`,
+    /// too many of them move, or one moves no inertia.
+    Chain {
+        /// What is wrong.
+        problem: ChainProblem,
+        /// The chain's base and tip links.
+        ends: (String, String),
+        /// The joint the problem points at, with the link it moves (its child): the first joint
+        /// of the chain when none moves, `None` when the chain has no joint.
+        joint: Option<(String, String)>,
     },
 }
 
@@ -706,14 +726,26 @@ impl Problem {
     /// Renders this problem of `file` as a diagnostic of `level`.
     fn render(&self, f: &mut fmt::Formatter<'_>, level: Level, file: &Path) -> fmt::Result {
         let Parts { message, label, mut help } = self.parts(file);
-        if let (Level::Error, ProblemKind::Value(problem)) = (level, &self.kind)
-            && problem.is_accepted_by_warn()
-        {
-            let accept = "to use a published model as printed, set `inertia_check = \"accept\"` in this `link`, or \
-                          `\"warn\"` to accept it with a warning on every build";
+        if let (Level::Error, Some(accept)) = (level, self.how_to_accept()) {
             help = Some(help.map_or(accept.to_owned(), |help| format!("{help}; {accept}")));
         }
         render(f, level, &message, label.as_deref(), help.as_deref(), Some((file, self.location.as_ref())))
+    }
+
+    /// How to take this problem's body as published, when it is one that a warning may accept
+    /// ([`ValueProblem::is_accepted_by_warn`]): in a TOML link or for a URDF.
+    fn how_to_accept(&self) -> Option<&'static str> {
+        match &self.kind {
+            ProblemKind::Value(problem) if problem.is_accepted_by_warn() => Some(
+                "to use a published model as printed, set `inertia_check = \"accept\"` in this `link`, or `\"warn\"` \
+                 to accept it with a warning on every build",
+            ),
+            ProblemKind::Urdf(UrdfProblem::Value { problem, .. }) if problem.is_accepted_by_warn() => Some(
+                "to use a vendor's model as published, `--inertia-warn` (`UrdfOptions::inertia_warn` in a build \
+                 script) accepts it with a warning",
+            ),
+            _ => None,
+        }
     }
 
     /// The message, the caret label and the help line of this problem of `file`.
@@ -736,64 +768,84 @@ impl Problem {
     }
 }
 
+/// URDF's joint types.
+const URDF_JOINT_TYPES: &[&str] = &["revolute", "continuous", "prismatic", "fixed", "floating", "planar"];
+
+/// The words of a URDF's problem: its elements, links and joints by name, its fixes in URDF.
 fn urdf_parts(problem: &UrdfProblem) -> Parts {
-    let listed = |names: &[String]| names.iter().map(|name| format!("`{name}`")).collect::<Vec<_>>().join(", ");
     match problem {
-        UrdfProblem::NotXml(message) => Parts::new("the file is not well-formed XML".to_owned()).label(message.clone()),
-        UrdfProblem::Xacro => Parts::new("the file is a xacro file, not a URDF".to_owned())
-            .label("xacro".to_owned())
-            .help("expand it first: `xacro robot.urdf.xacro > robot.urdf` (ROS's xacro), then give eomgen the URDF".to_owned()),
+        UrdfProblem::NotXml(message) => {
+            Parts::new("the file is not well-formed XML".to_owned()).label(message.clone()).help(
+                "a URDF is XML: each element is closed (`<link …/>`, or `<link …>` … `</link>`) within the one it \
+                 is in, and each attribute's value is quoted"
+                    .to_owned(),
+            )
+        }
+        UrdfProblem::Truncated => Parts::new("the file ends before `</robot>`".to_owned())
+            .label("the file ends here".to_owned())
+            .help("is it cut short? each element must be closed, and `</robot>` closes the file".to_owned()),
+        UrdfProblem::Xacro => {
+            Parts::new("the file is a xacro file, not a URDF".to_owned()).label("xacro".to_owned()).help(
+                "expand it first: `xacro robot.urdf.xacro > robot.urdf` (ROS's xacro), then give eomgen the URDF"
+                    .to_owned(),
+            )
+        }
         UrdfProblem::NotRobot { found } => Parts::new(format!("the top element is `<{found}>`, not `<robot>`"))
-            .label("expected `<robot name=\"…\">`".to_owned()),
+            .label("expected `<robot name=\"…\">`".to_owned())
+            .help(
+                "a URDF is one `<robot>` element holding the robot's `<link>`s and `<joint>`s; is this file in \
+                 another format (SDF, MJCF)?"
+                    .to_owned(),
+            ),
+        UrdfProblem::NoLinks => Parts::new("`<robot>` has no `<link>`".to_owned())
+            .label("no `<link>` in it".to_owned())
+            .help("a URDF describes a robot as `<link>`s joined by `<joint>`s, from its base to its tool".to_owned()),
         UrdfProblem::MissingAttribute { element, attribute } => {
-            Parts::new(format!("{element} has no `{attribute}` attribute")).label(format!("`{attribute}` missing"))
+            Parts::new(format!("{element} has no `{attribute}` attribute"))
+                .label(format!("`{attribute}` missing"))
+                .maybe_help(missing_attribute_help(attribute))
         }
-        UrdfProblem::MissingElement { element, child } => {
-            Parts::new(format!("{element} has no `<{child}>`")).label(format!("`<{child}>` missing"))
-        }
-        UrdfProblem::NotNumbers { element, expected, found } => {
-            let numbers = if *expected == 1 { "a number".to_owned() } else { format!("{expected} numbers") };
-            Parts::new(format!("{element} is `{found}`, not {numbers}"))
-                .label(format!("{numbers}, separated by spaces"))
-        }
+        UrdfProblem::MissingElement { element, child } => Parts::new(format!("{element} has no `<{child}>`"))
+            .label(format!("`<{child}>` missing"))
+            .maybe_help(missing_element_help(child).map(str::to_owned)),
+        UrdfProblem::NotNumbers { element, expected, found } => not_numbers_parts(element, *expected, found),
         UrdfProblem::Value { element, problem } => {
-            let parts = Parts::new(value_message(element, problem)).label(value_label(problem));
-            match value_help("", problem) {
-                Some(help) => parts.help(help),
-                None => parts,
-            }
+            Parts::new(value_message(element, problem)).label(value_label(problem)).maybe_help(urdf_value_help(problem))
         }
-        UrdfProblem::DuplicateName { what, name } => {
-            Parts::new(format!("two {what}s are named `{name}`")).label("the second".to_owned())
-        }
+        UrdfProblem::DuplicateName { what, name } => Parts::new(format!("two {what}s are named `{name}`"))
+            .label("the second".to_owned())
+            .help(format!("each {what} needs a name of its own: rename one of them")),
         UrdfProblem::UnknownLink { joint, link, suggestion } => {
-            let parts = Parts::new(format!("joint `{joint}` names link `{link}`, which the file does not have"))
-                .label("no such link".to_owned());
-            match suggestion {
-                Some(suggestion) => parts.help(format!("did you mean `{suggestion}`?")),
-                None => parts,
-            }
+            Parts::new(format!("joint `{joint}` names link `{link}`, which the file does not have"))
+                .label("no such link".to_owned())
+                .maybe_help(suggestion.as_ref().map(|suggestion| format!("did you mean `{suggestion}`?")))
         }
-        UrdfProblem::TwoParents { link, first } => {
-            Parts::new(format!("link `{link}` is the child of two joints; joint `{first}` names it first"))
-                .label("the second".to_owned())
+        UrdfProblem::TwoParents { link, first, second } => {
+            Parts::new(format!("link `{link}` is the child of two joints, `{first}` and `{second}`"))
+                .label(format!("`{second}` names it too"))
                 .help("a URDF is a tree: each link hangs from one joint".to_owned())
         }
-        UrdfProblem::Cycle { link } => Parts::new(format!("the joints form a cycle through link `{link}`"))
-            .help("a URDF is a tree: follow the `<parent>` links up from here".to_owned()),
-        UrdfProblem::Roots { roots } if roots.is_empty() => {
-            Parts::new("every link is some joint's child: the file has no root link".to_owned())
+        UrdfProblem::Cycle { link, joints } => {
+            let joints = match &joints[..] {
+                [joint] => format!("joint `{joint}` forms"),
+                [first @ .., last] => format!("joints {} and `{last}` form", listed(first)),
+                [] => "the joints form".to_owned(),
+            };
+            Parts::new(format!("{joints} a cycle through link `{link}`"))
+                .help("a URDF is a tree: follow the `<parent>` links up from here".to_owned())
         }
-        UrdfProblem::Roots { roots } => Parts::new(format!("the file has {} root links: {}", roots.len(), listed(roots)))
-            .help("a URDF is one tree: join the parts with a joint (a `fixed` one if they do not move)".to_owned()),
+        UrdfProblem::Roots { roots } => {
+            Parts::new(format!("the file has {} root links: {}", roots.len(), listed(roots)))
+                .help("a URDF is one tree: join the parts with a joint (a `fixed` one if they do not move)".to_owned())
+        }
         UrdfProblem::UnknownJointType { joint, found } => {
             Parts::new(format!("joint `{joint}` is of type `{found}`, which URDF does not define"))
                 .label("unknown type".to_owned())
-                .help("URDF's joint types: revolute, continuous, prismatic, fixed, floating, planar".to_owned())
+                .help(did_you_mean(found, "URDF's joint types", URDF_JOINT_TYPES))
         }
         UrdfProblem::Unsupported { joint, kind } => {
             Parts::new(format!("joint `{joint}` on the chain is {kind}, which eomgen does not model"))
-                .label("on the chain".to_owned())
+                .label("not supported on the chain".to_owned())
                 .help(
                     "eomgen takes serial chains of one-degree-of-freedom joints moved independently; choose a \
                      chain that avoids this joint (`--base`, `--tip`), or make it `fixed`"
@@ -801,11 +853,8 @@ fn urdf_parts(problem: &UrdfProblem) -> Parts {
                 )
         }
         UrdfProblem::NoSuchLink { end, name, suggestion } => {
-            let parts = Parts::new(format!("the {end} link `{name}` is not in the file"));
-            match suggestion {
-                Some(suggestion) => parts.help(format!("did you mean `{suggestion}`?")),
-                None => parts,
-            }
+            Parts::new(format!("the {end} link `{name}` is not in the file"))
+                .maybe_help(suggestion.as_ref().map(|suggestion| format!("did you mean `{suggestion}`?")))
         }
         UrdfProblem::NotBelow { base, tip } => {
             Parts::new(format!("link `{tip}` does not hang below link `{base}`, so they bound no chain"))
@@ -815,6 +864,147 @@ fn urdf_parts(problem: &UrdfProblem) -> Parts {
             Parts::new(format!("the tree below link `{base}` ends in {} links, so the tip is not clear", leaves.len()))
                 .help(format!("choose one with `--tip` (or `.tip(…)` in a build script): {}", listed(leaves)))
         }
+        UrdfProblem::Chain { problem, ends, joint } => urdf_chain_parts(problem, ends, joint.as_ref()),
+    }
+}
+
+/// Names in backticks, separated by commas: "`camera`, `forearm`".
+fn listed(names: &[String]) -> String {
+    names.iter().map(|name| format!("`{name}`")).collect::<Vec<_>>().join(", ")
+}
+
+/// The words of an attribute that is not the `expected` numbers, but `found`.
+fn not_numbers_parts(element: &str, expected: usize, found: &str) -> Parts {
+    let (numbers, label) = match expected {
+        1 => ("a number".to_owned(), "expected a number".to_owned()),
+        _ => (format!("{expected} numbers"), format!("expected {expected} numbers, separated by spaces")),
+    };
+    let message = if found.trim().is_empty() {
+        format!("{element} is empty")
+    } else {
+        format!("{element} is `{found}`, not {numbers}")
+    };
+    let misspelt = found.split_whitespace().any(|word| word.parse::<f64>().is_err());
+    Parts::new(message).label(label).maybe_help(
+        misspelt.then(|| "write numbers as `0.02` or `2e-2`, in SI units (m, kg, rad) and without the unit".to_owned()),
+    )
+}
+
+/// How to give the attribute `attribute` that a URDF element lacks.
+fn missing_attribute_help(attribute: &str) -> Option<String> {
+    Some(match attribute {
+        "name" => "add `name=\"…\"`: each link, and each joint, has a name of its own".to_owned(),
+        "type" => "add `type=\"…\"`: `revolute`, `continuous`, `prismatic` or `fixed`".to_owned(),
+        "link" => "add `link=\"…\"` naming one of the file's `<link>`s".to_owned(),
+        "value" => "add `value=\"…\"`, the link's mass in kg".to_owned(),
+        "ixx" | "iyy" | "izz" | "ixy" | "ixz" | "iyz" => format!(
+            "add `{attribute}=\"…\"`: `<inertia>` takes all six of `ixx`, `iyy`, `izz`, `ixy`, `ixz`, `iyz` (kg·m², \
+             about the centre of mass), a product of inertia that vanishes as `0`"
+        ),
+        _ => return None,
+    })
+}
+
+/// How to give the child element `child` that a URDF element lacks.
+fn missing_element_help(child: &str) -> Option<&'static str> {
+    Some(match child {
+        "parent" => "add `<parent link=\"…\"/>` naming the link this joint hangs from",
+        "child" => "add `<child link=\"…\"/>` naming the link this joint moves",
+        "mass" => "add `<mass value=\"…\"/>`, the link's mass in kg",
+        "inertia" => {
+            "add `<inertia ixx=\"…\" iyy=\"…\" izz=\"…\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/>` (kg·m², about the centre of \
+             mass), or remove the `<inertial>` of a massless link"
+        }
+        _ => return None,
+    })
+}
+
+/// How to fix a value problem of a URDF, when there is more to say than the message.
+fn urdf_value_help(problem: &ValueProblem) -> Option<String> {
+    let about = "about the centre of mass (the `<inertial>`'s `<origin>`), in kg·m²";
+    Some(match problem {
+        ValueProblem::NotFinite(_) => "give a finite number, in SI units (m, kg, rad); `nan` or `inf` is often an \
+                                       exporter's placeholder for a value it could not compute"
+            .to_owned(),
+        ValueProblem::TooLarge { .. } => {
+            "values this large are taken for mistakes; a URDF's units are m, kg, s and rad".to_owned()
+        }
+        ValueProblem::Negative(_) => {
+            "`damping` and `friction` are coefficients, 0 or more; leave one out, or write `0`, for none".to_owned()
+        }
+        ValueProblem::NegativeMass(_) => {
+            "a mass is in kg, 0 or more; a link without an `<inertial>` is massless".to_owned()
+        }
+        ValueProblem::ZeroMassWithInertia => {
+            "give the link's mass, or remove its `<inertial>` to make it massless".to_owned()
+        }
+        ValueProblem::InertiaNotPositive { .. } => {
+            format!("the moments are {about}; check the signs, and the products of inertia `ixy`, `ixz`, `iyz`")
+        }
+        ValueProblem::InertiaTriangle { .. } => {
+            format!("no principal moment of a rigid body exceeds the sum of the other two; the moments are {about}")
+        }
+        ValueProblem::LimitsReversed { .. } => {
+            "swap `lower` and `upper`; a joint that cannot move is `fixed`".to_owned()
+        }
+        ValueProblem::ZeroAxis => "give the direction the joint turns about or slides along, e.g. \
+                                   `<axis xyz=\"0 0 1\"/>`; it need not be of unit length"
+            .to_owned(),
+        ValueProblem::LooksLikeDegrees { value, radians } => {
+            format!("a URDF's angles are in radians: {}° is `{radians:?}`", number(*value))
+        }
+        // What a URDF cannot say.
+        ValueProblem::WrongLength { .. }
+        | ValueProblem::NotOnFixedRow
+        | ValueProblem::BadName { .. }
+        | ValueProblem::NotPositive(_)
+        | ValueProblem::WallTooThick { .. }
+        | ValueProblem::InertiaWithShape
+        | ValueProblem::MassAndDensity
+        | ValueProblem::DensityWithoutShape
+        | ValueProblem::RodHasNoVolume
+        | ValueProblem::DhWithOrigin
+        | ValueProblem::InertiaCheckWithShape
+        | ValueProblem::NearRightAngle { .. } => return None,
+    })
+}
+
+/// The words of a chain problem of a URDF: its joints and links by name, its fixes the file's.
+/// `joint` is the one it points at and the link that joint moves.
+fn urdf_chain_parts(problem: &ChainProblem, (base, tip): &(String, String), joint: Option<&(String, String)>) -> Parts {
+    let chain = format!("the chain from link `{base}` to link `{tip}`");
+    let moving = "`revolute`, `continuous` or `prismatic`";
+    match (problem, joint) {
+        (ChainProblem::NoJointVariable, None) => {
+            let help = format!(
+                "a chain needs a {moving} `<joint>` from its base to its tip; add one, or choose another tip (`--tip`)"
+            );
+            Parts::new(format!("the chain is link `{base}` alone: it has no joint"))
+                .label("one link".to_owned())
+                .help(help)
+        }
+        (ChainProblem::NoJointVariable, Some(_)) => {
+            Parts::new(format!("{chain} has no joint variable: its joints are all `fixed`"))
+                .label("the first of them".to_owned())
+                .help(format!("make one of them {moving}, or choose another tip (`--tip`)"))
+        }
+        (ChainProblem::TooManyJoints { joints, max }, _) => {
+            Parts::new(format!("{chain} has {joints} joint variables; eomgen derives closed forms for at most {max}"))
+                .label(format!("beyond the first {max} joints that move"))
+                .help(
+                    "the equations grow as the fourth power of the joint count; choose a shorter chain (`--base`, \
+                     `--tip`), or make joints that never move `fixed`"
+                        .to_owned(),
+                )
+        }
+        (ChainProblem::MovesNoInertia, Some((joint, link))) => Parts::new(format!(
+            "joint `{joint}` moves no mass or inertia that the joints before it do not already move, so the mass \
+             matrix is singular"
+        ))
+        .label("this joint".to_owned())
+        .help(format!("give link `{link}` or a link after it an `<inertial>` with mass, or make the joint `fixed`")),
+        // Not found in a URDF's chain, which has no API asked for.
+        (problem, _) => chain_parts(None, problem),
     }
 }
 
@@ -837,6 +1027,11 @@ impl Parts {
     fn help(self, help: String) -> Parts {
         Parts { help: Some(help), ..self }
     }
+
+    /// With the help line `help`, when there is one.
+    fn maybe_help(self, help: Option<String>) -> Parts {
+        Parts { help: help.or(self.help), ..self }
+    }
 }
 
 /// The OS error without Rust's "(os error N)" suffix.
@@ -849,20 +1044,25 @@ fn io_reason(error: &io::Error) -> String {
 }
 
 fn file_parts(file: &Path, problem: &FileProblem) -> Parts {
+    let urdf = file.extension().is_some_and(|extension| extension.eq_ignore_ascii_case("urdf"));
+    let format = if urdf { "URDF" } else { "TOML" };
     let file = file.display();
     match problem {
         FileProblem::Directory => Parts::new(format!("`{file}` is a directory"))
             .help("give the path of a robot description file, e.g. robots/arm.toml".to_owned()),
+        FileProblem::Empty if urdf => Parts::new(format!("`{file}` is empty")).help(
+            "a URDF needs a `<robot name=\"…\">` element holding the robot's `<link>`s and `<joint>`s".to_owned(),
+        ),
         FileProblem::Empty => Parts::new(format!("`{file}` is empty"))
             .help("a description needs at least `name`, `convention` and one [[joints]] row".to_owned()),
         FileProblem::Binary { offset, byte: 0, line, column } => {
             Parts::new(format!("`{file}` contains a NUL byte at line {line}, column {column} (byte offset {offset})"))
-                .help("a robot description is a TOML text file; is this a binary file?".to_owned())
+                .help(format!("a robot description is a {format} text file; is this a binary file?"))
         }
         FileProblem::Binary { offset, byte, line, column } => Parts::new(format!(
             "`{file}` is not UTF-8: byte 0x{byte:02x} at line {line}, column {column} (byte offset {offset})"
         ))
-        .help("a robot description is a TOML text file in UTF-8; save it as UTF-8 (or remove the byte)".to_owned()),
+        .help(format!("a robot description is a {format} text file in UTF-8; save it as UTF-8 (or remove the byte)")),
     }
 }
 
@@ -963,7 +1163,7 @@ fn value_message(subject: &str, problem: &ValueProblem) -> String {
             format!("{subject} must have {expected} entries, found {found}")
         }
         ValueProblem::Negative(value) => format!("{subject} must not be negative, found {}", number(*value)),
-        ValueProblem::NegativeMass(value) => format!("{subject} must be positive, found {} kg", number(*value)),
+        ValueProblem::NegativeMass(value) => format!("{subject} must not be negative, found {} kg", number(*value)),
         ValueProblem::ZeroMassWithInertia => format!("{subject} is zero but the inertia is not"),
         ValueProblem::InertiaNotPositive { moments } => {
             format!("{subject} is not positive semi-definite: principal moments {}", moments_text(moments))

@@ -10,7 +10,9 @@ use std::fs;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use eomgen_codegen::{ChainProblem, Error, FieldProblem, FileProblem, Problem, ProblemKind, UrdfProblem, ValueProblem};
+use eomgen_codegen::{
+    ChainProblem, Error, FieldProblem, FileProblem, Problem, ProblemKind, UrdfOptions, UrdfProblem, ValueProblem,
+};
 
 fn workspace() -> &'static Path {
     Path::new(env!("CARGO_MANIFEST_DIR")).parent().expect("codegen sits in the workspace")
@@ -224,7 +226,17 @@ fn the_urdf_cases_cover_every_kind_of_mistake() {
         "duplicate_link",
         "ambiguous_tip",
         "no_moving_joint",
+        "one_link",
         "moves_no_inertia",
+        "too_many_joints",
+        "huge_mass",
+        "huge_length",
+        "zero_mass_with_inertia",
+        "limits_reversed",
+        "no_links",
+        "truncated",
+        "truncated_in_tag",
+        "empty_file",
         "several_problems",
     ]);
 }
@@ -319,11 +331,17 @@ fn urdf_problems_are_typed_and_point_at_the_element() {
     assert_eq!((problem, at), (expected, (25, 3, 6)));
 
     let (problem, at) = urdf_problem("two_parents", |p| matches!(p, UrdfProblem::TwoParents { .. }));
-    let expected = UrdfProblem::TwoParents { link: "upper_arm".to_owned(), first: "shoulder".to_owned() };
-    assert_eq!((problem, at), (expected, (25, 3, 6)));
+    let expected = UrdfProblem::TwoParents {
+        link: "upper_arm".to_owned(),
+        first: "shoulder".to_owned(),
+        second: "elbow".to_owned(),
+    };
+    assert_eq!((problem, at), (expected, (27, 18, 9)));
 
     let (problem, _) = urdf_problem("cycle", |p| matches!(p, UrdfProblem::Cycle { .. }));
-    assert!(matches!(problem, UrdfProblem::Cycle { link } if ["upper_arm", "forearm"].contains(&link.as_str())));
+    let expected =
+        UrdfProblem::Cycle { link: "upper_arm".to_owned(), joints: vec!["shoulder".to_owned(), "elbow".to_owned()] };
+    assert_eq!(problem, expected);
 
     let (problem, at) = urdf_problem("two_roots", |p| matches!(p, UrdfProblem::Roots { .. }));
     let expected = UrdfProblem::Roots { roots: vec!["base_link".to_owned(), "tool_mount".to_owned()] };
@@ -333,24 +351,31 @@ fn urdf_problems_are_typed_and_point_at_the_element() {
     let expected = UrdfProblem::UnknownJointType { joint: "elbow".to_owned(), found: "hinge".to_owned() };
     assert_eq!((problem, at), (expected, (25, 29, 5)));
 
-    for (name, kind) in [("floating_on_chain", "floating"), ("mimic_on_chain", "mimic")] {
+    // At the type, or at the `<mimic>` element.
+    for (name, kind, at_expected) in
+        [("floating_on_chain", "floating", (25, 29, 8)), ("mimic_on_chain", "mimic", (31, 5, 6))]
+    {
         let (problem, at) = urdf_problem(name, |p| matches!(p, UrdfProblem::Unsupported { .. }));
         assert!(
             matches!(&problem, UrdfProblem::Unsupported { joint, kind: what } if joint == "elbow" && what.contains(kind))
         );
-        assert_eq!(at.0, 25, "{name}");
+        assert_eq!(at, at_expected, "{name}");
     }
 
     let is_value = |p: &UrdfProblem| matches!(p, UrdfProblem::Value { .. });
     let (problem, at) = urdf_problem("not_finite", is_value);
     assert!(matches!(problem, UrdfProblem::Value { problem: ValueProblem::NotFinite(v), .. } if v.is_nan()));
-    assert_eq!(at, (28, 18, 9));
+    assert_eq!(at, (28, 22, 3), "at the number that is not finite");
     let (problem, at) = urdf_problem("zero_axis", is_value);
     assert!(matches!(problem, UrdfProblem::Value { problem: ValueProblem::ZeroAxis, .. }));
     assert_eq!(at, (29, 16, 5));
     let (problem, at) = urdf_problem("negative_mass", is_value);
     assert!(matches!(problem, UrdfProblem::Value { problem: ValueProblem::NegativeMass(m), .. } if m == -1.0));
-    assert_eq!(at.0, 14);
+    assert_eq!(at, (14, 20, 4), "at the `value`");
+    for name in ["huge_mass", "huge_length"] {
+        let (problem, _) = urdf_problem(name, is_value);
+        assert!(matches!(problem, UrdfProblem::Value { problem: ValueProblem::TooLarge { .. }, .. }), "{name}");
+    }
     let (problem, at) = urdf_problem("impossible_inertia", is_value);
     assert!(matches!(problem, UrdfProblem::Value { problem: ValueProblem::InertiaTriangle { .. }, .. }));
     assert_eq!(at.0, 15);
@@ -379,18 +404,88 @@ fn urdf_problems_are_typed_and_point_at_the_element() {
     }
     let (problem, at) = urdf_problem("not_robot", |p| matches!(p, UrdfProblem::NotRobot { .. }));
     assert_eq!((problem, at), (UrdfProblem::NotRobot { found: "model".to_owned() }, (2, 1, 6)));
-    for name in ["not_xml", "truncated", "mismatched_tag"] {
+    for name in ["not_xml", "mismatched_tag"] {
         urdf_problem(name, |p| matches!(p, UrdfProblem::NotXml(_)));
+    }
+    // At the end of the text, though the parser says its start.
+    let (_, at) = urdf_problem("truncated", |p| matches!(p, UrdfProblem::Truncated));
+    assert_eq!(at, (28, 40, 1));
+    let (_, at) = urdf_problem("truncated_in_tag", |p| matches!(p, UrdfProblem::Truncated));
+    assert_eq!(at, (25, 33, 1));
+    let (_, at) = urdf_problem("no_links", |p| matches!(p, UrdfProblem::NoLinks));
+    assert_eq!(at, (2, 1, 6));
+}
+
+#[test]
+fn a_urdf_chain_that_cannot_move_is_a_chain_problem_naming_its_joint() {
+    let names = |(first, second): (&str, &str)| (first.to_owned(), second.to_owned());
+    let too_many = ChainProblem::TooManyJoints { joints: 25, max: 24 };
+    let cases = [
+        ("no_moving_joint", ChainProblem::NoJointVariable, "forearm", Some(("shoulder", "upper_arm")), (18, 3, 6)),
+        ("one_link", ChainProblem::NoJointVariable, "base_link", None, (2, 1, 6)),
+        ("moves_no_inertia", ChainProblem::MovesNoInertia, "forearm", Some(("elbow", "forearm")), (19, 3, 6)),
+        ("too_many_joints", too_many, "link25", Some(("joint25", "link25")), (53, 3, 6)),
+    ];
+    for (name, problem, tip, joint, at) in cases {
+        let found = URDF.problem_of(name);
+        let found_at = place(&found);
+        let ends = names(("base_link", tip));
+        let expected = ProblemKind::Urdf(UrdfProblem::Chain { problem, ends, joint: joint.map(names) });
+        assert_eq!((found.kind, found_at), (expected, at), "{name}");
+    }
+}
+
+/// `tests/bad_urdf/{name}.urdf` loaded with `--inertia-warn`: its warnings, or its error, rendered
+/// with the workspace prefix removed.
+fn with_inertia_warn(name: &str) -> Result<Vec<String>, String> {
+    let options = UrdfOptions { inertia_warn: true, ..UrdfOptions::default() };
+    let prefix = format!("{}/", workspace().display());
+    let relative = |text: String| text.replace(&prefix, "");
+    match eomgen_codegen::load_with_options(&URDF.path(name), &options) {
+        Ok(loaded) => Ok(loaded.warnings.iter().map(|warning| relative(warning.to_string())).collect()),
+        Err(error) => Err(relative(error.to_string())),
     }
 }
 
 #[test]
-fn a_urdf_chain_that_cannot_move_is_a_chain_problem() {
-    let problem = URDF.problem_of("no_moving_joint");
-    assert!(matches!(problem.kind, ProblemKind::Chain(ChainProblem::NoJointVariable)), "{problem:?}");
-    let problem = URDF.problem_of("moves_no_inertia");
-    assert!(matches!(problem.kind, ProblemKind::Chain(ChainProblem::MovesNoInertia)), "{problem:?}");
-    assert_eq!(place(&problem), (19, 3, 6));
+fn inertia_warn_accepts_what_inertia_check_warn_accepts() {
+    let warnings = with_inertia_warn("impossible_inertia").unwrap();
+    let expected = URDF.expected("impossible_inertia");
+    // The error's words as a warning, without the help's way to accept it.
+    let expected = expected.replacen("error:", "warning:", 1);
+    let expected = expected.split("; to use a vendor's model").next().unwrap();
+    assert_eq!(warnings, [expected]);
+    let warnings = with_inertia_warn("zero_mass_with_inertia").unwrap();
+    assert!(warnings.len() == 1 && warnings[0].starts_with("warning: `value` of link `forearm`"), "{warnings:?}");
+    // A negative principal moment is no body at all.
+    let error = with_inertia_warn("not_positive_inertia").unwrap_err();
+    assert_eq!(format!("{error}\n"), URDF.expected("not_positive_inertia"));
+}
+
+#[test]
+fn a_urdf_angle_that_reads_as_degrees_is_warned_about() {
+    let temp = TempDir::new("urdf-degrees");
+    let valid = fs::read_to_string(URDF.path("huge_mass")).unwrap().replace("1e30", "1.0");
+    let source = valid.replace(r#"<origin xyz="0.5 0 0" rpy="0 0 0"/>"#, r#"<origin xyz="0.5 0 0" rpy="0 0 90"/>"#);
+    let source = source.replace(r#"lower="-2.5" upper="2.5""#, r#"lower="-180" upper="180""#);
+    assert_ne!(source, valid);
+    let path = temp.0.join("degrees.urdf");
+    fs::write(&path, source).unwrap();
+    let loaded = eomgen_codegen::load_with_warnings(&path).unwrap();
+    let rendered: Vec<String> = loaded.warnings.iter().map(|warning| warning.to_string()).collect();
+    let seen: Vec<(&str, (usize, usize, usize))> = rendered
+        .iter()
+        .zip(&loaded.warnings)
+        .map(|(text, warning)| (text.lines().next().unwrap(), place(&warning.problem)))
+        .collect();
+    let expected = [
+        ("warning: `rpy` of joint `elbow`'s `<origin>` is read as 90 rad; did you mean 90°?", (28, 36, 2)),
+        ("warning: `lower` of joint `elbow`'s `<limit>` is read as -180 rad; did you mean -180°?", (30, 19, 4)),
+        ("warning: `upper` of joint `elbow`'s `<limit>` is read as 180 rad; did you mean 180°?", (30, 32, 3)),
+    ];
+    assert_eq!(seen, expected);
+    let help = "= help: a URDF's angles are in radians: 90° is `1.5707963267948966`";
+    assert!(rendered[0].ends_with(help), "{}", rendered[0]);
 }
 
 #[test]
@@ -407,7 +502,7 @@ fn every_problem_of_a_urdf_is_reported_in_file_order() {
         })
         .collect();
     let expected = [
-        (14, "link `forearm`'s `<inertial>`'s `<mass>`"),
+        (14, "`value` of link `forearm`'s `<inertial>`'s `<mass>`"),
         (21, "`xyz` of joint `shoulder`'s `<origin>`"),
         (29, "joint `elbow`'s `<axis>`"),
     ];

@@ -16,12 +16,14 @@
 //! [`Reading`] says which joints were locked. What lies above the base is fixed ground and is
 //! not read further. Angles within [`URDF_SNAP_TOLERANCE`] of a right angle are taken as one.
 //! A URDF has no gravity: `[0, 0, −9.81]`, ROS's z up (REP 103), unless one
-//! is given. Links' mass properties are checked as a TOML link's are;
-//! [`UrdfOptions::inertia_warn`] makes an impossible body a warning, as `inertia_check = "warn"`
-//! does in a TOML file.
+//! is given. Numbers are bounded as a TOML file's are (a length within 1e6 m, a mass within
+//! 1e9 kg, …), and an angle that reads as degrees is warned about as a TOML file's is, the first
+//! of each attribute (`rpy="0 0 90"`, a revolute joint's `lower="-180"`). Links' mass properties
+//! are checked as a TOML link's are; [`UrdfOptions::inertia_warn`] makes the bodies that
+//! `inertia_check = "warn"` takes in a TOML file warnings.
 //!
 //! Every problem of the file is recorded with the element's place and reading goes on, so one
-//! error lists them all.
+//! error lists them all. Elements, links and joints are named in it as the file names them.
 
 use std::collections::BTreeMap;
 use std::ops::Range;
@@ -31,7 +33,11 @@ use eomgen_runtime::geometry::MassProperties;
 use roxmltree::{Document, Node};
 
 use super::Findings;
-use super::validate::{inertia_problem, name_problem, snap_within, suggest_name, unit_axis, whole_chain_problem};
+use super::format::Angles;
+use super::validate::{
+    Measure, degrees_in_radians, inertia_problem, name_problem, snap_within, suggest_name, unit_axis,
+    whole_chain_problem,
+};
 use crate::error::{ProblemKind, UrdfProblem, ValueProblem};
 use crate::model::frames::Rigid;
 use crate::suggest::closest;
@@ -57,7 +63,9 @@ pub struct UrdfOptions {
     pub name: Option<String>,
     /// Gravity in the base link's frame, m/s² (default: [`URDF_GRAVITY`]).
     pub gravity: Option<[f64; 3]>,
-    /// Whether an inertial that no rigid body can have is a warning rather than an error.
+    /// Whether an inertial that is inconsistent as published (a zero mass with inertia, principal
+    /// moments that violate the triangle inequality) is a warning rather than an error, as
+    /// `inertia_check = "warn"` makes it in a TOML link. A negative principal moment stays an error.
     pub inertia_warn: bool,
 }
 
@@ -87,9 +95,9 @@ struct Joint<'a> {
     node: Node<'a, 'a>,
     /// `None` for a type eomgen does not take (recorded when on the chain).
     kind: Option<JointKind>,
-    /// What the type is, when eomgen does not model it: `"floating"`, `"planar"`, `"a mimic joint"`.
-    unsupported: Option<&'static str>,
-    continuous: bool,
+    /// What the joint is, when eomgen does not model it (`"a floating joint"`, `"a planar joint"`,
+    /// a mimic joint), and where the file says so.
+    unsupported: Option<(&'static str, Range<usize>)>,
     parent: Option<&'a str>,
     child: Option<&'a str>,
     origin: Origin,
@@ -103,14 +111,8 @@ pub(super) fn read(source: &str, options: &UrdfOptions, found: &Findings) -> Opt
     let document = match Document::parse_with_options(source, parsing) {
         Ok(document) => document,
         Err(error) => {
-            let xacro = matches!(&error, roxmltree::Error::UnknownNamespace(prefix, _) if prefix == "xacro");
-            let position = error.pos();
-            let offset = offset_of(source, position.row as usize, position.col as usize);
-            // The message without the position, which the rendering shows.
-            let message = error.to_string();
-            let message = message.rsplit_once(" at ").map_or(message.as_str(), |(message, _)| message).to_owned();
-            let problem = if xacro { UrdfProblem::Xacro } else { UrdfProblem::NotXml(message) };
-            found.add(Some(offset..offset + 1), None, "", ProblemKind::Urdf(problem));
+            let (span, problem) = not_xml(source, &error);
+            found.add(Some(span), None, "", ProblemKind::Urdf(problem));
             return None;
         }
     };
@@ -138,17 +140,14 @@ pub(super) fn read(source: &str, options: &UrdfOptions, found: &Findings) -> Opt
     let mut rows = Vec::with_capacity(path.len());
     for &j in &path {
         let joint = &joints[j];
-        if let Some(kind) = joint.unsupported {
-            let problem = UrdfProblem::Unsupported { joint: joint.name.to_owned(), kind };
-            found.add(Some(tag_span(joint.node)), None, "", ProblemKind::Urdf(problem));
+        if let Some((kind, span)) = &joint.unsupported {
+            reader.problem(span.clone(), UrdfProblem::Unsupported { joint: joint.name.to_owned(), kind });
         }
         let (Some(kind), Some(child)) = (joint.kind, joint.child.and_then(|name| tree.index.get(name))) else {
             continue;
         };
         let link = tree.lumped(*child, &path, &links, &joints, &mut reading);
-        let limits = if kind == JointKind::Fixed || joint.continuous { None } else { joint.limits };
-        let friction = if kind == JointKind::Fixed { Friction::default() } else { joint.friction };
-        let placement = Placement::Origin(joint.origin);
+        let (placement, limits, friction) = (Placement::Origin(joint.origin), joint.limits, joint.friction);
         rows.push(Row { kind, placement, limits, friction, armature: 0.0, link, shape: None });
     }
     if !found.is_empty() {
@@ -164,11 +163,36 @@ pub(super) fn read(source: &str, options: &UrdfOptions, found: &Findings) -> Opt
         api: Api::Planar,
     };
     if let Some((row, problem)) = whole_chain_problem(&mut chain, None) {
-        let span = row.and_then(|row| path.get(row)).map(|&j| tag_span(joints[j].node));
-        found.add(span, row, "", ProblemKind::Chain(problem));
+        // The rows are the path's joints, in order; no joint moves when the problem has no row.
+        let joint = path.get(row.unwrap_or(0)).map(|&j| &joints[j]);
+        let span = joint.map_or_else(|| tag_span(robot), |joint| tag_span(joint.node));
+        let joint = joint.map(|joint| (joint.name.to_owned(), joint.child.unwrap_or_default().to_owned()));
+        reader.problem(span, UrdfProblem::Chain { problem, ends: reading.ends, joint });
         return None;
     }
     Some((chain, reading))
+}
+
+/// Why `source` is not XML, and where: xacro's undeclared namespace (its name), a text cut
+/// short (its end, though the parser says its start), or the parser's message at its place.
+fn not_xml(source: &str, error: &roxmltree::Error) -> (Range<usize>, UrdfProblem) {
+    let position = error.pos();
+    let offset = offset_of(source, position.row as usize, position.col as usize);
+    match error {
+        roxmltree::Error::UnknownNamespace(prefix, _) if prefix == "xacro" => {
+            (offset..name_end(source, offset), UrdfProblem::Xacro)
+        }
+        roxmltree::Error::UnclosedRootNode | roxmltree::Error::UnexpectedEndOfStream => {
+            let end = source.trim_end().len();
+            (end..end, UrdfProblem::Truncated)
+        }
+        _ => {
+            // The message without the position, which the rendering shows.
+            let message = error.to_string();
+            let message = message.rsplit_once(" at ").map_or(message.as_str(), |(message, _)| message).to_owned();
+            (offset..offset + 1, UrdfProblem::NotXml(message))
+        }
+    }
 }
 
 /// A robot's `name` as a module name: as it is when it is one, else in snake case
@@ -195,10 +219,63 @@ fn is_xacro(node: &Node) -> bool {
             || node.attributes().any(|a| in_xacro(a.namespace()) || a.value().contains("${")))
 }
 
-/// The span of an element's start tag's name (`<joint` of `<joint name="…">`).
+/// The span of an element's start tag's name, with its prefix (`<joint` of `<joint name="…">`,
+/// `<xacro:macro`).
 fn tag_span(node: Node) -> Range<usize> {
     let start = node.range().start;
-    start..start + 1 + node.tag_name().name().len()
+    start..name_end(node.document().input_text(), start + 1)
+}
+
+/// The end of the XML name that starts at `start` of `source`.
+fn name_end(source: &str, start: usize) -> usize {
+    let name = source.get(start..).unwrap_or_default();
+    start + name.find(|c: char| c.is_whitespace() || matches!(c, '/' | '>' | '=')).unwrap_or(name.len())
+}
+
+/// The span of the value of `node`'s attribute `attribute`, or of its tag when it has none.
+fn value_span(node: Node, attribute: &str) -> Range<usize> {
+    node.attribute_node(attribute).map_or_else(|| tag_span(node), |attribute| attribute.range_value())
+}
+
+/// Where a joint's `<parent>` or `<child>` (`tag`) names its link; the joint's tag when it has
+/// no such element.
+fn link_span(joint: Node, tag: &str) -> Range<usize> {
+    child(joint, tag).map_or_else(|| tag_span(joint), |end| value_span(end, "link"))
+}
+
+/// The words of an attribute's value `text`, each with its span in `source`: its own when the
+/// value is as written at `span`, the whole value's when it is not (an entity or a line break in
+/// it was replaced).
+fn words<'a>(text: &'a str, source: &str, span: Range<usize>) -> Vec<(Range<usize>, &'a str)> {
+    let as_written = source.get(span.clone()) == Some(text);
+    let mut offset = span.start;
+    let mut words = Vec::new();
+    for piece in text.split_inclusive(char::is_whitespace) {
+        let word = piece.trim_end();
+        if !word.is_empty() {
+            words.push((if as_written { offset..offset + word.len() } else { span.clone() }, word));
+        }
+        offset += piece.len();
+    }
+    words
+}
+
+/// What is wrong with `value` as a `measure`, if anything: it is not finite, or beyond the
+/// measure's bound.
+fn number_problem(value: f64, measure: Measure) -> Option<ValueProblem> {
+    let (bound, unit) = measure.bound();
+    if !value.is_finite() {
+        Some(ValueProblem::NotFinite(value))
+    } else if value.abs() > bound {
+        Some(ValueProblem::TooLarge { value, bound, unit })
+    } else {
+        None
+    }
+}
+
+/// `attribute` of `element` (in words), in words: "`xyz` of joint `elbow`'s `<origin>`".
+fn attribute_of(attribute: &str, element: &str) -> String {
+    format!("`{attribute}` of {element}")
 }
 
 /// An element in words: "joint `elbow`", "link `forearm`".
@@ -313,49 +390,65 @@ impl<'f> Reader<'f> {
         self.found.add(Some(span), None, "", ProblemKind::Urdf(problem));
     }
 
+    /// Records a value problem of `element` (in words) at `span`.
+    fn reject(&self, span: Range<usize>, element: String, problem: ValueProblem) {
+        self.problem(span, UrdfProblem::Value { element, problem });
+    }
+
     /// An attribute of `node`, recorded as missing when absent.
     fn required<'a>(&self, node: Node<'a, 'a>, element: &str, attribute: &'static str) -> Option<&'a str> {
         let value = node.attribute(attribute);
         if value.is_none() {
-            self.problem(tag_span(node), UrdfProblem::MissingAttribute { element: element.to_owned(), attribute });
+            self.missing(node, element, attribute);
         }
         value
     }
 
-    /// `N` numbers separated by white space in attribute `attribute` of `node`, finite; `default`
-    /// when the attribute is absent (`None`: required).
+    /// Records that `node` (`element`, in words) lacks the attribute `attribute`.
+    fn missing(&self, node: Node, element: &str, attribute: &'static str) {
+        self.problem(tag_span(node), UrdfProblem::MissingAttribute { element: element.to_owned(), attribute });
+    }
+
+    /// `N` numbers separated by white space in attribute `attribute` of `node`, each finite and
+    /// within `measure`'s bound; `default` when the attribute is absent (`None`: required). An
+    /// angle in radians that reads as degrees ([`degrees_in_radians`]) is warned about, the
+    /// attribute's first.
     fn numbers<const N: usize>(
         &self,
         node: Node,
         element: &str,
         attribute: &'static str,
+        measure: Measure,
         default: Option<[f64; N]>,
     ) -> Option<[f64; N]> {
         let Some(attr) = node.attribute_node(attribute) else {
             if default.is_none() {
-                self.problem(tag_span(node), UrdfProblem::MissingAttribute { element: element.to_owned(), attribute });
+                self.missing(node, element, attribute);
             }
             return default;
         };
-        let text = attr.value();
-        let described = format!("`{attribute}` of {element}");
-        let parsed: Vec<Option<f64>> = text.split_whitespace().map(|word| word.parse().ok()).collect();
-        let values: Option<Vec<f64>> = parsed.iter().copied().collect();
-        match values {
-            Some(values) if values.len() == N => {
-                if let Some(&value) = values.iter().find(|value| !value.is_finite()) {
-                    let problem = UrdfProblem::Value { element: described, problem: ValueProblem::NotFinite(value) };
-                    self.problem(attr.range_value(), problem);
-                    return None;
-                }
-                values.try_into().ok()
-            }
-            _ => {
-                let problem = UrdfProblem::NotNumbers { element: described, expected: N, found: text.to_owned() };
-                self.problem(attr.range_value(), problem);
-                None
-            }
+        let described = attribute_of(attribute, element);
+        let words = words(attr.value(), node.document().input_text(), attr.range_value());
+        let parsed: Option<Vec<(f64, Range<usize>)>> =
+            words.into_iter().map(|(span, word)| Some((word.parse().ok()?, span))).collect();
+        let Some(numbers) = parsed.filter(|numbers| numbers.len() == N) else {
+            let problem = UrdfProblem::NotNumbers { element: described, expected: N, found: attr.value().to_owned() };
+            self.problem(attr.range_value(), problem);
+            return None;
+        };
+        let wrong = numbers.iter().find_map(|(value, span)| Some((span.clone(), number_problem(*value, measure)?)));
+        if let Some((span, problem)) = wrong {
+            self.reject(span, described, problem);
+            return None;
         }
+        if let Measure::Angle(Angles::Radians) = measure
+            && let Some((span, problem)) =
+                numbers.iter().find_map(|(value, span)| Some((span.clone(), degrees_in_radians(*value)?)))
+        {
+            let problem = UrdfProblem::Value { element: described, problem };
+            self.found.warn(Some(span), None, "", ProblemKind::Urdf(problem));
+        }
+        Some(std::array::from_fn(|i| numbers[i].0))
     }
 
     /// `<origin xyz rpy>` under `node` (zeros when absent), the angles snapped to multiples of π/2
@@ -363,14 +456,19 @@ impl<'f> Reader<'f> {
     fn origin(&self, node: Node, element: &str) -> Option<([f64; 3], [f64; 3])> {
         let Some(origin) = child(node, "origin") else { return Some(([0.0; 3], [0.0; 3])) };
         let element = format!("{element}'s `<origin>`");
-        let xyz = self.numbers::<3>(origin, &element, "xyz", Some([0.0; 3]));
-        let rpy = self.numbers::<3>(origin, &element, "rpy", Some([0.0; 3]));
+        let xyz = self.numbers::<3>(origin, &element, "xyz", Measure::Length, Some([0.0; 3]));
+        let rpy = self.numbers::<3>(origin, &element, "rpy", Measure::Angle(Angles::Radians), Some([0.0; 3]));
         Some((xyz?, rpy?.map(|angle| snap_within(angle, URDF_SNAP_TOLERANCE))))
     }
 
+    /// The `<link>`s that have a name, the first of each name; a `<robot>` without any is recorded.
     fn links<'a>(&self, robot: Node<'a, 'a>) -> Vec<Link<'a>> {
+        let nodes: Vec<Node<'a, 'a>> = robot.children().filter(|node| node.has_tag_name("link")).collect();
+        if nodes.is_empty() {
+            self.problem(tag_span(robot), UrdfProblem::NoLinks);
+        }
         let mut links: Vec<Link<'a>> = Vec::new();
-        for node in robot.children().filter(|node| node.has_tag_name("link")) {
+        for node in nodes {
             let Some(name) = self.required(node, "a link", "name") else { continue };
             if links.iter().any(|link| link.name == name) {
                 self.problem(tag_span(node), UrdfProblem::DuplicateName { what: "link", name: name.to_owned() });
@@ -383,7 +481,8 @@ impl<'f> Reader<'f> {
     }
 
     /// An `<inertial>` as a body in its link's frame: the tensor rotated by the origin's rpy, its
-    /// centre at the origin's xyz; `None` for a massless one or one that could not be read.
+    /// centre at the origin's xyz; `None` for a massless one or one that could not be read. It is
+    /// checked as a TOML link's body is.
     fn inertial(&self, inertial: Node, link: &str) -> Option<MassProperties> {
         let element = format!("{link}'s `<inertial>`");
         let (xyz, rpy) = self.origin(inertial, &element)?;
@@ -394,39 +493,46 @@ impl<'f> Reader<'f> {
                 self.problem(tag_span(inertial), UrdfProblem::MissingElement { element: element.clone(), child: tag });
             }
         }
+        let (mass_node, inertia_node) = (mass_node?, inertia_node?);
         let mass_element = format!("{element}'s `<mass>`");
-        let [mass] = self.numbers::<1>(mass_node?, &mass_element, "value", None)?;
-        let inertia_node = inertia_node?;
+        let mass = self.numbers::<1>(mass_node, &mass_element, "value", Measure::Mass, None);
         let inertia_element = format!("{element}'s `<inertia>`");
+        let moments = ["ixx", "iyy", "izz", "ixy", "ixz", "iyz"]
+            .map(|attribute| self.numbers::<1>(inertia_node, &inertia_element, attribute, Measure::Inertia, None));
+        let [mass] = mass?;
         let mut tensor = [0.0; 6];
-        for (value, attribute) in tensor.iter_mut().zip(["ixx", "iyy", "izz", "ixy", "ixz", "iyz"]) {
-            *value = self.numbers::<1>(inertia_node, &inertia_element, attribute, None)?[0];
+        for (entry, moment) in tensor.iter_mut().zip(moments) {
+            [*entry] = moment?;
         }
+        let (mass_span, mass_value) = (value_span(mass_node, "value"), attribute_of("value", &mass_element));
         if mass < 0.0 {
-            let problem = UrdfProblem::Value { element: mass_element, problem: ValueProblem::NegativeMass(mass) };
-            self.problem(tag_span(mass_node?), problem);
-            return None;
-        }
-        if let Some(problem) = inertia_problem(&tensor) {
-            let problem = UrdfProblem::Value { element: inertia_element.clone(), problem };
-            if self.inertia_warn {
-                self.found.warn(Some(tag_span(inertia_node)), None, "", ProblemKind::Urdf(problem));
-            } else {
-                self.problem(tag_span(inertia_node), problem);
-                return None;
-            }
-        }
-        if mass == 0.0 && tensor != [0.0; 6] {
-            let problem = UrdfProblem::Value { element: inertia_element, problem: ValueProblem::ZeroMassWithInertia };
-            self.problem(tag_span(inertia_node), problem);
+            self.reject(mass_span, mass_value, ValueProblem::NegativeMass(mass));
             return None;
         }
         if mass == 0.0 {
-            return None;
+            if tensor == [0.0; 6] {
+                return None;
+            }
+            self.inconsistent(mass_span, mass_value, ValueProblem::ZeroMassWithInertia)?;
+        }
+        if let Some(problem) = inertia_problem(&tensor) {
+            self.inconsistent(tag_span(inertia_node), inertia_element, problem)?;
         }
         let body = MassProperties { mass, com: [0.0; 3], inertia: tensor };
         let rotated = Rigid { rotation: Origin { rpy, ..Origin::default() }.rotation(), translation: xyz };
         Some(rotated.carry(&body))
+    }
+
+    /// A body inconsistent as published: a warning when [`UrdfOptions::inertia_warn`] takes it (as
+    /// `inertia_check = "warn"` would, [`ValueProblem::is_accepted_by_warn`]), an error otherwise
+    /// (`None`).
+    fn inconsistent(&self, span: Range<usize>, element: String, problem: ValueProblem) -> Option<()> {
+        if !(self.inertia_warn && problem.is_accepted_by_warn()) {
+            self.reject(span, element, problem);
+            return None;
+        }
+        self.found.warn(Some(span), None, "", ProblemKind::Urdf(UrdfProblem::Value { element, problem }));
+        Some(())
     }
 
     fn joints<'a>(&self, robot: Node<'a, 'a>) -> Vec<Joint<'a>> {
@@ -444,26 +550,28 @@ impl<'f> Reader<'f> {
     }
 
     /// A joint as far as it can be read: its problems recorded, what could not be read left at
-    /// its default (no chain is built from it then).
+    /// its default (no chain is built from it then). What a joint's type makes meaningless (a
+    /// fixed joint's axis, limits and friction, a continuous one's limits) is not read.
     fn joint<'a>(&self, node: Node<'a, 'a>, name: &'a str) -> Joint<'a> {
         let element = named("joint", node);
         let type_name = self.required(node, &element, "type").unwrap_or_default();
+        let type_span = value_span(node, "type");
         let (kind, mut unsupported, continuous) = match type_name {
             "revolute" => (Some(JointKind::Revolute), None, false),
             "continuous" => (Some(JointKind::Revolute), None, true),
             "prismatic" => (Some(JointKind::Prismatic), None, false),
             "fixed" => (Some(JointKind::Fixed), None, false),
-            "floating" => (None, Some("a floating joint"), false),
-            "planar" => (None, Some("a planar joint"), false),
+            "floating" => (None, Some(("a floating joint", type_span)), false),
+            "planar" => (None, Some(("a planar joint", type_span)), false),
             "" => (None, None, false),
             other => {
-                let span = node.attribute_node("type").map_or_else(|| tag_span(node), |a| a.range_value());
-                self.problem(span, UrdfProblem::UnknownJointType { joint: name.to_owned(), found: other.to_owned() });
+                let problem = UrdfProblem::UnknownJointType { joint: name.to_owned(), found: other.to_owned() };
+                self.problem(type_span, problem);
                 (None, None, false)
             }
         };
-        if child(node, "mimic").is_some() {
-            unsupported = Some("a mimic joint (its variable follows another joint's)");
+        if let Some(mimic) = child(node, "mimic") {
+            unsupported = Some(("a mimic joint (its variable follows another joint's)", tag_span(mimic)));
         }
         let link_of = |tag: &'static str| match child(node, tag) {
             Some(end) => self.required(end, &format!("{element}'s `<{tag}>`"), "link"),
@@ -474,63 +582,77 @@ impl<'f> Reader<'f> {
         };
         let (parent, child_link) = (link_of("parent"), link_of("child"));
         let (xyz, rpy) = self.origin(node, &element).unwrap_or_default();
-        let axis = match (kind, child(node, "axis")) {
-            // A fixed joint's axis means nothing (files write `0 0 0`): the rows' default stands.
-            (Some(JointKind::Fixed) | None, _) => Some(Origin::default().axis),
-            // URDF's default axis.
-            (Some(_), None) => Some([1.0, 0.0, 0.0]),
-            (Some(_), Some(axis)) => {
-                let described = format!("{element}'s `<axis>`");
-                let xyz = self.numbers::<3>(axis, &described, "xyz", Some([1.0, 0.0, 0.0]));
-                let unit = xyz.and_then(unit_axis);
-                if xyz.is_some() && unit.is_none() {
-                    let span = axis.attribute_node("xyz").map_or_else(|| tag_span(axis), |a| a.range_value());
-                    self.problem(span, UrdfProblem::Value { element: described, problem: ValueProblem::ZeroAxis });
-                }
-                unit
-            }
-        };
-        let limits = match child(node, "limit") {
-            Some(limit) => {
-                let described = format!("{element}'s `<limit>`");
-                let [lower] = self.numbers::<1>(limit, &described, "lower", Some([0.0])).unwrap_or_default();
-                let [upper] = self.numbers::<1>(limit, &described, "upper", Some([0.0])).unwrap_or_default();
-                if lower > upper && kind != Some(JointKind::Fixed) && !continuous {
-                    let problem = ValueProblem::LimitsReversed { lower, upper };
-                    self.problem(tag_span(limit), UrdfProblem::Value { element: described, problem });
-                }
-                // URDF's default limits are zero: an empty range means none was meant.
-                let snapped = |limit| match kind {
-                    Some(JointKind::Revolute) => snap_within(limit, URDF_SNAP_TOLERANCE),
-                    _ => limit,
-                };
-                (lower < upper).then_some([snapped(lower), snapped(upper)])
-            }
-            None => None,
-        };
-        let friction = match child(node, "dynamics") {
-            Some(dynamics) => {
-                let described = format!("{element}'s `<dynamics>`");
-                let [viscous] = self.numbers::<1>(dynamics, &described, "damping", Some([0.0])).unwrap_or_default();
-                let [coulomb] = self.numbers::<1>(dynamics, &described, "friction", Some([0.0])).unwrap_or_default();
-                for (value, attribute) in [(viscous, "damping"), (coulomb, "friction")] {
-                    if value < 0.0 {
-                        let span = dynamics.attribute_node(attribute).map_or_else(|| tag_span(dynamics), |a| a.range_value());
-                        let element = format!("`{attribute}` of {described}");
-                        self.problem(span, UrdfProblem::Value { element, problem: ValueProblem::Negative(value) });
-                    }
-                }
-                Friction { viscous, coulomb }
-            }
-            None => Friction::default(),
-        };
+        let moves = matches!(kind, Some(JointKind::Revolute | JointKind::Prismatic));
+        // A fixed joint's axis means nothing (files write `0 0 0`): the rows' default stands.
+        let axis = if moves { self.axis(node, &element) } else { Some(Origin::default().axis) };
+        let limit = child(node, "limit").filter(|_| moves && !continuous);
+        let limits = limit.and_then(|limit| self.limits(limit, &element, kind));
+        let dynamics = child(node, "dynamics").filter(|_| moves);
+        let friction = dynamics.map_or_else(Friction::default, |dynamics| self.friction(dynamics, &element));
         let origin = Origin { xyz, rpy, axis: axis.unwrap_or_default() };
-        Joint { name, node, kind, unsupported, continuous, parent, child: child_link, origin, limits, friction }
+        Joint { name, node, kind, unsupported, parent, child: child_link, origin, limits, friction }
+    }
+
+    /// A moving joint's `<axis>`, normalised (URDF's default, `1 0 0`, when absent); a zero one is
+    /// recorded.
+    fn axis(&self, joint: Node, element: &str) -> Option<[f64; 3]> {
+        let Some(axis) = child(joint, "axis") else { return Some([1.0, 0.0, 0.0]) };
+        let described = format!("{element}'s `<axis>`");
+        let xyz = self.numbers::<3>(axis, &described, "xyz", Measure::Coefficient, Some([1.0, 0.0, 0.0]))?;
+        let unit = unit_axis(xyz);
+        if unit.is_none() {
+            self.reject(value_span(axis, "xyz"), described, ValueProblem::ZeroAxis);
+        }
+        unit
+    }
+
+    /// A moving joint's `<limit lower upper>` (a revolute one's snapped to multiples of π/2);
+    /// `None` for an empty range (URDF's default limits are zero: none was meant) or one that
+    /// could not be read.
+    fn limits(&self, limit: Node, element: &str, kind: Option<JointKind>) -> Option<[f64; 2]> {
+        let described = format!("{element}'s `<limit>`");
+        let measure = match kind {
+            Some(JointKind::Prismatic) => Measure::Length,
+            _ => Measure::Angle(Angles::Radians),
+        };
+        let lower = self.numbers::<1>(limit, &described, "lower", measure, Some([0.0]));
+        let upper = self.numbers::<1>(limit, &described, "upper", measure, Some([0.0]));
+        let ([lower], [upper]) = (lower?, upper?);
+        if lower > upper {
+            self.reject(tag_span(limit), described, ValueProblem::LimitsReversed { lower, upper });
+        }
+        let snapped = |limit| match measure {
+            Measure::Angle(_) => snap_within(limit, URDF_SNAP_TOLERANCE),
+            _ => limit,
+        };
+        (lower < upper).then_some([snapped(lower), snapped(upper)])
+    }
+
+    /// A moving joint's `<dynamics damping friction>`: its viscous and Coulomb friction, neither
+    /// negative (a negative one is recorded).
+    fn friction(&self, dynamics: Node, element: &str) -> Friction {
+        let described = format!("{element}'s `<dynamics>`");
+        let coefficient = |attribute| {
+            let [value] = self.numbers::<1>(dynamics, &described, attribute, Measure::Coefficient, Some([0.0]))?;
+            if value < 0.0 {
+                let element = attribute_of(attribute, &described);
+                self.reject(value_span(dynamics, attribute), element, ValueProblem::Negative(value));
+            }
+            Some(value)
+        };
+        Friction {
+            viscous: coefficient("damping").unwrap_or_default(),
+            coulomb: coefficient("friction").unwrap_or_default(),
+        }
     }
 
     /// The tree the joints make of the links: each joint's links found, each link hung from at
     /// most one joint, no cycle, one root.
     fn tree<'a>(&self, links: &[Link<'a>], joints: &[Joint<'a>]) -> Option<Tree<'a>> {
+        // No link, or none with a name: recorded by `links`.
+        if links.is_empty() {
+            return None;
+        }
         let index: BTreeMap<&str, usize> = links.iter().enumerate().map(|(i, link)| (link.name, i)).collect();
         let names: Vec<&str> = links.iter().map(|link| link.name).collect();
         let mut parent: Vec<Option<usize>> = vec![None; links.len()];
@@ -544,13 +666,12 @@ impl<'f> Reader<'f> {
                 let found = index.get(name).copied();
                 if found.is_none() {
                     fine = false;
-                    let span = child(joint.node, tag).and_then(|n| n.attribute_node("link")).map(|a| a.range_value());
                     let problem = UrdfProblem::UnknownLink {
                         joint: joint.name.to_owned(),
                         link: name.to_owned(),
                         suggestion: closest(name, &names).map(str::to_owned),
                     };
-                    self.problem(span.unwrap_or_else(|| tag_span(joint.node)), problem);
+                    self.problem(link_span(joint.node, tag), problem);
                 }
                 found
             };
@@ -561,8 +682,12 @@ impl<'f> Reader<'f> {
             };
             if let Some(first) = parent[down] {
                 fine = false;
-                let problem = UrdfProblem::TwoParents { link: links[down].name.to_owned(), first: joints[first].name.to_owned() };
-                self.problem(tag_span(joint.node), problem);
+                let problem = UrdfProblem::TwoParents {
+                    link: links[down].name.to_owned(),
+                    first: joints[first].name.to_owned(),
+                    second: joint.name.to_owned(),
+                };
+                self.problem(link_span(joint.node, "child"), problem);
                 continue;
             }
             parent[down] = Some(j);
@@ -573,22 +698,16 @@ impl<'f> Reader<'f> {
         if !fine {
             return None;
         }
-        // A link whose chain of parents comes back to it lies on a cycle.
-        for start in 0..links.len() {
-            let mut at = start;
-            for _ in 0..links.len() {
-                match parent[at].and_then(|joint| parent_link[joint]) {
-                    Some(up) if up == start => {
-                        self.problem(tag_span(links[start].node), UrdfProblem::Cycle { link: links[start].name.to_owned() });
-                        return None;
-                    }
-                    Some(up) => at = up,
-                    None => break,
-                }
-            }
+        let on_cycle = (0..links.len()).find_map(|link| Some((link, cycle(link, &parent, &parent_link)?)));
+        if let Some((link, mut cycle)) = on_cycle {
+            cycle.sort_unstable();
+            let joints = cycle.iter().map(|&joint| joints[joint].name.to_owned()).collect();
+            self.problem(tag_span(links[link].node), UrdfProblem::Cycle { link: links[link].name.to_owned(), joints });
+            return None;
         }
         let roots: Vec<usize> = (0..links.len()).filter(|&link| parent[link].is_none()).collect();
         let [root] = roots[..] else {
+            // Without a cycle, some link is a root: there are several.
             let span = roots.get(1).map_or(0..0, |&second| tag_span(links[second].node));
             let roots = roots.iter().map(|&link| links[link].name.to_owned()).collect();
             self.problem(span, UrdfProblem::Roots { roots });
@@ -636,6 +755,22 @@ impl<'f> Reader<'f> {
         }
         Some((base, tip))
     }
+}
+
+/// The joints of the cycle through link `start`, if it lies on one: each link's parent joint,
+/// from `start` up until `start` comes back.
+fn cycle(start: usize, parent: &[Option<usize>], parent_link: &[Option<usize>]) -> Option<Vec<usize>> {
+    let mut joints = Vec::new();
+    let mut at = start;
+    for _ in 0..parent.len() {
+        let joint = parent[at]?;
+        joints.push(joint);
+        at = parent_link[joint]?;
+        if at == start {
+            return Some(joints);
+        }
+    }
+    None
 }
 
 /// The first child element of `node` with tag `tag`.

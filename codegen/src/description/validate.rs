@@ -70,7 +70,7 @@ const NEAR_RIGHT_ANGLE: f64 = 1e-3;
 
 /// What a number measures: its bound and its conversion to SI units.
 #[derive(Clone, Copy, Debug)]
-enum Measure {
+pub(super) enum Measure {
     Length,
     Angle(Angles),
     Acceleration,
@@ -83,7 +83,7 @@ enum Measure {
 
 impl Measure {
     /// The largest accepted magnitude, as written, and its unit.
-    fn bound(self) -> (f64, &'static str) {
+    pub(super) fn bound(self) -> (f64, &'static str) {
         match self {
             Measure::Length => (1e6, "m"),
             Measure::Angle(Angles::Radians) => (1e6, "rad"),
@@ -139,7 +139,7 @@ pub fn unit_axis(axis: [f64; 3]) -> Option<[f64; 3]> {
 /// The warning about an angle `value` written in radians that reads as degrees, if it does: its
 /// magnitude is larger than 2π (no angle of a row needs more than a turn, though a limit might),
 /// and it is a whole number of degrees that is a multiple of 15°, such as 90 or -180.
-fn degrees_in_radians(value: f64) -> Option<ValueProblem> {
+pub(super) fn degrees_in_radians(value: f64) -> Option<ValueProblem> {
     (value.abs() > 2.0 * PI && value % 15.0 == 0.0)
         .then(|| ValueProblem::LooksLikeDegrees { value, radians: Measure::Angle(Angles::Degrees).to_si(value) })
 }
