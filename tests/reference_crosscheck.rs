@@ -161,7 +161,9 @@ fn random_chains_cover_the_model() {
     count("rows with π alpha", rows().filter(|row| row.dh().unwrap().alpha == PI).count());
     count("rows with limits", rows().filter(|row| row.limits.is_some()).count());
     count("rows with armature", rows().filter(|row| row.armature > 0.0).count());
-    let zero_offsets = rows().filter(|row| row.dh().unwrap().a == 0.0 || row.dh().unwrap().d == 0.0 || row.dh().unwrap().theta == 0.0).count();
+    let zero_offsets = rows()
+        .filter(|row| row.dh().unwrap().a == 0.0 || row.dh().unwrap().d == 0.0 || row.dh().unwrap().theta == 0.0)
+        .count();
     assert_eq!(zero_offsets, 0, "rows with a zero a, d or θ");
     assert!(chains.iter().all(|chain| chain.dof() >= 1), "a chain without joint variables");
 }

@@ -6,7 +6,9 @@
 //! are example-robot-data 6.0.0's (`tests/data/urdf/README.md`).
 //!
 //! Also: the bundled `robots/panda.toml` (Franka's DH table) against the Panda URDF (the same
-//! flange pose), and `eomgen import`'s TOML reading back to the same chain and the same bytes.
+//! flange pose, and the same DH table derived from the URDF's axes), `eomgen import`'s TOML
+//! reading back to the same chain and the same bytes, `eomgen import --dh`'s tables describing
+//! the same robots, and what a module from a URDF costs against one from its DH table.
 //!
 //! Needs a Python with Pinocchio in `EOMGEN_PYTHON` (the CasADi venv has it); without it the
 //! Pinocchio check prints one loud line and passes, except under `CI=true`, where it fails.
@@ -18,9 +20,10 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use common::Worst;
-use eomgen_codegen::internal::{Generated, Symbolic};
+use eomgen_codegen::internal::{Generated, Model, Symbolic, dh_table, functions};
 use eomgen_codegen::{Scalar, URDF_SNAP_TOLERANCE, UrdfOptions};
 use eomgen_runtime::chain::Chain;
+use eomgen_runtime::reference;
 use serde_json::Value;
 
 const STATES: usize = 100;
@@ -60,16 +63,20 @@ fn options(case: &Case) -> UrdfOptions {
 fn pinocchio(python: &str, case: &Case, right_angles: bool) -> Value {
     let script = workspace().join("tests/pinocchio_urdf/reference.py");
     let mut command = Command::new(python);
-    command
-        .arg(&script)
-        .arg(urdf(case.file))
-        .args(["--base", case.base, "--tip", case.tip, "--states", &STATES.to_string(), "--seed", "7"]);
+    command.arg(&script).arg(urdf(case.file)).args([
+        "--base",
+        case.base,
+        "--tip",
+        case.tip,
+        "--states",
+        &STATES.to_string(),
+        "--seed",
+        "7",
+    ]);
     if right_angles {
         command.args(["--right-angles", &URDF_SNAP_TOLERANCE.to_string()]);
     }
-    let output = command
-        .output()
-        .expect("the reference script runs");
+    let output = command.output().expect("the reference script runs");
     assert!(output.status.success(), "{}: {}", case.file, String::from_utf8_lossy(&output.stderr));
     serde_json::from_slice(&output.stdout).expect("the script writes JSON")
 }
@@ -96,14 +103,15 @@ fn urdf_robots_agree_with_pinocchio() {
 
 /// Against Pinocchio reading the file as written: `1.57079632679` is 4.9e-12 rad short of the
 /// π/2 eomgen takes it for (UR5, UR10, Kinova), and the functions differ by what that rounding
-/// moves, up to 2e-10 (the UR5's gravity torques).
+/// moves: up to 2e-10 in the UR5's gravity torques, 1.3e-8 in the Kinova's forward dynamics,
+/// where the mass matrix's conditioning amplifies it.
 #[test]
 fn urdf_robots_agree_with_pinocchio_reading_the_file_as_written() {
     compare_with_pinocchio(false, ROUNDED_TOLERANCE);
 }
 
 /// What a right angle rounded to 12 digits moves a function by, at most, over these robots.
-const ROUNDED_TOLERANCE: f64 = 1e-9;
+const ROUNDED_TOLERANCE: f64 = 1e-7;
 
 fn compare_with_pinocchio(right_angles: bool, tolerance: f64) {
     let Some(python) = common::python_importing("pinocchio", "PINOCCHIO URDF CHECK") else { return };
@@ -161,7 +169,11 @@ fn compare_with_pinocchio(right_angles: bool, tolerance: f64) {
     }
     let names: Vec<&str> = entries.iter().map(|generated| generated.name()).collect();
     let reading = if right_angles { "right angles exact" } else { "the file as written" };
-    println!("worst relative error against Pinocchio ({reading}), {STATES} states each:\n{:<22} {}", "", names.join("  "));
+    println!(
+        "worst relative error against Pinocchio ({reading}), {STATES} states each:\n{:<22} {}",
+        "",
+        names.join("  ")
+    );
     println!("{}", table.join("\n"));
 }
 
@@ -196,6 +208,77 @@ fn imported_toml_generates_the_same_module() {
         if case.file == "ur5.urdf" || case.file == "double_pendulum.urdf" {
             let [a, b] = [&chain, &read_back].map(|chain| eomgen_codegen::generate(chain, label, Scalar::F64));
             assert!(a == b, "{}: the imported TOML generates other bytes", case.file);
+        }
+    }
+}
+
+/// `eomgen import --dh` (`dh_table`): the same robot in the frames the modified convention puts
+/// on its axes, so the same tool transform, mass matrix, torques and potential energy.
+#[test]
+fn dh_tables_describe_the_same_robot() {
+    let mut rng = <rand::rngs::SmallRng as rand::SeedableRng>::seed_from_u64(13);
+    for case in &CASES {
+        let chain = eomgen_codegen::load_with_options(&urdf(case.file), &options(case)).unwrap().chain;
+        let table = dh_table(&chain);
+        println!("{}: {} rows, no DH row: {:?}", case.file, table.chain.rows.len(), table.not_dh);
+        let mut worst = Worst::new("DH table against the URDF", TOLERANCE);
+        for _ in 0..20 {
+            let (q, qd, qdd) = common::random_state(&mut rng, chain.dof());
+            let values = |chain: &Chain| -> Vec<f64> {
+                let transform = reference::tool_transform(chain, &q);
+                let mass = reference::mass_matrix(chain, &q);
+                let tau = reference::inverse_dynamics(chain, &q, &qd, &qdd);
+                let energy = reference::potential_energy(chain, &q);
+                [transform.as_slice(), mass.as_slice(), tau.as_slice(), &[energy]].concat()
+            };
+            worst.record(&values(&table.chain), &values(&chain), || format!("{} at q = {q:?}", case.file));
+        }
+        worst.finish();
+    }
+}
+
+/// Franka's URDF, its joint frames being Craig's, gives Franka's published DH table back
+/// (`robots/panda.toml`'s rows: a, α, d, θ), the flange's `d = 0.107` included.
+#[test]
+fn the_panda_urdf_gives_frankas_dh_table() {
+    let case = &CASES[2];
+    let chain = eomgen_codegen::load_with_options(&urdf(case.file), &options(case)).unwrap().chain;
+    let table = dh_table(&chain);
+    assert!(table.not_dh.is_empty(), "rows without a DH form: {:?}", table.not_dh);
+    let franka = eomgen_codegen::load(&workspace().join("robots/panda.toml")).unwrap();
+    let parameters = |chain: &Chain| -> Vec<f64> {
+        chain.rows.iter().flat_map(|row| row.dh().map(|dh| [dh.a, dh.alpha, dh.d, dh.theta])).flatten().collect()
+    };
+    let mut worst = Worst::new("the Panda URDF's DH table against Franka's", TOLERANCE);
+    worst.record(&parameters(&table.chain), &parameters(&franka), || "a, alpha, d, theta per joint".to_owned());
+    worst.finish();
+}
+
+/// A module from a URDF costs about what the same robot's module from its DH table costs
+/// (`eomgen ops`): the constant placements fold as DH rows' do. The joint frames differ, though:
+/// a URDF's sit where its links' frames are, a DH table's at the feet of the common normals, and
+/// the composite inertias about those points are not equally sparse. Asserted for the Panda:
+/// the torques, forward dynamics, kinematics and joint wrenches within 5 %, everything within 10 %.
+#[test]
+fn urdf_modules_cost_what_their_dh_tables_cost() {
+    let costs = |chain: &Chain| -> Vec<(&'static str, usize)> {
+        let model = Model::derive(chain);
+        functions(&model).iter().map(|function| (function.name(), function.op_count().cost())).collect()
+    };
+    let within_five =
+        ["tool_transform", "jacobian", "gravity", "inverse_dynamics", "forward_dynamics", "joint_wrenches"];
+    for case in &CASES {
+        let chain = eomgen_codegen::load_with_options(&urdf(case.file), &options(case)).unwrap().chain;
+        let (from_urdf, from_dh) = (costs(&chain), costs(&dh_table(&chain).chain));
+        let ratios: Vec<(&str, f64)> =
+            from_urdf.iter().zip(&from_dh).map(|(u, d)| (u.0, u.1 as f64 / d.1.max(1) as f64)).collect();
+        let listed: Vec<String> = ratios.iter().map(|(name, ratio)| format!("{name} {ratio:.3}")).collect();
+        println!("{}: URDF / DH table operations: {}", case.file, listed.join(", "));
+        if case.file == "panda.urdf" {
+            for (name, ratio) in ratios {
+                let bound = if within_five.contains(&name) { 1.05 } else { 1.10 };
+                assert!(ratio <= bound, "the Panda's {name} from its URDF costs {ratio:.3}× its DH table's");
+            }
         }
     }
 }

@@ -31,6 +31,7 @@
 //! Nothing here prints; [`Error`]'s and [`Warning`]'s `Display` render the problems against the
 //! source text.
 
+mod dh_table;
 mod format;
 mod recover;
 mod urdf;
@@ -46,6 +47,7 @@ use eomgen_runtime::chain::Chain;
 
 use crate::error::{Error, FieldProblem, FileProblem, Location, MAX_PROBLEMS, Problem, ProblemKind, Warning};
 
+pub use dh_table::{DhTable, dh_table};
 pub use urdf::{Reading, URDF_GRAVITY, URDF_SNAP_TOLERANCE, UrdfOptions, module_name};
 pub use write::to_toml;
 
@@ -221,7 +223,9 @@ fn parse_all_findings(source: &str, file: &Path, options: &UrdfOptions) -> Resul
         }
     };
     match chain {
-        Some(chain) if found.is_empty() => Ok(Loaded { chain, warnings: found.into_warnings(source, file), urdf: None }),
+        Some(chain) if found.is_empty() => {
+            Ok(Loaded { chain, warnings: found.into_warnings(source, file), urdf: None })
+        }
         _ => Err(found.into_error(source, file)),
     }
 }

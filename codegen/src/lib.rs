@@ -28,13 +28,13 @@ mod suggest;
 
 pub use config::{Config, Written};
 pub use description::{
-    Loaded, Reading, URDF_GRAVITY, URDF_SNAP_TOLERANCE, UrdfOptions, load, load_with_options, load_with_warnings, module_name, parse,
-    parse_with_warnings, to_toml,
+    Loaded, Reading, URDF_GRAVITY, URDF_SNAP_TOLERANCE, UrdfOptions, load, load_with_options, load_with_warnings,
+    module_name, parse, parse_with_warnings, to_toml,
 };
 pub use emit::Scalar;
 pub use error::{
-    ChainProblem, Error, FieldProblem, FileProblem, Location, MAX_PROBLEMS, Problem, ProblemKind, UrdfProblem, ValueProblem,
-    Warning,
+    ChainProblem, Error, FieldProblem, FileProblem, Location, MAX_PROBLEMS, Problem, ProblemKind, UrdfProblem,
+    ValueProblem, Warning,
 };
 pub use pipeline::{Generation, Module, generate, generate_all, load_all};
 
@@ -47,6 +47,7 @@ pub mod internal {
     pub use crate::catalogue::model::Model;
     pub use crate::catalogue::{Form, Function, Generated, Inputs, Trait, functions};
     pub use crate::config::write_if_changed;
+    pub use crate::description::{DhTable, dh_table};
     pub use crate::emit::equations::{Notation, equations, symbolic_equations};
     pub use crate::emit::report::{joint_letters, short_number, summary, table, urdf_summary};
     pub use crate::error::write_plain;

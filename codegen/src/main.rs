@@ -111,10 +111,14 @@ enum Command {
     /// for `identify`: a Fourier series per joint chosen for the regressor's condition number.
     Excite(ExciteArgs),
     /// Write a robot (a URDF, say) as a TOML description that generates the same module, its
-    /// rows placed by `origin` and `axis`.
+    /// rows placed by `origin` and `axis`; or, with --dh, as a modified DH table.
     Import {
         /// The robot (URDF or TOML).
         robot: PathBuf,
+        /// Write a modified (Craig) DH table, its frames put on the joint axes; the rows that no
+        /// DH row can place (often the first and the tool's) are written by `origin` and named.
+        #[arg(long)]
+        dh: bool,
         /// Write to this file instead of stdout.
         #[arg(short, long)]
         output: Option<PathBuf>,
@@ -326,7 +330,7 @@ fn main() -> ExitCode {
             Command::Ops { robot } => ops(robot, urdf, &mut out),
             Command::Identify(args) => identify(args, urdf, &mut out),
             Command::Excite(args) => excite(args, urdf, &mut out),
-            Command::Import { robot, output } => import(robot, urdf, output.as_deref(), &mut out),
+            Command::Import { robot, dh, output } => import(robot, urdf, *dh, output.as_deref(), &mut out),
         }
     });
     match result {
@@ -408,11 +412,23 @@ fn check(robot: &Path, urdf: &UrdfOptions, out: &mut Stdout) -> Result<(), Failu
     }
 }
 
-/// `eomgen import ROBOT [-o FILE]`: the robot as a TOML description.
-fn import(robot: &Path, urdf: &UrdfOptions, output: Option<&Path>, out: &mut Stdout) -> Result<(), Failure> {
-    let chain = load(robot, urdf)?;
+/// `eomgen import ROBOT [--dh] [-o FILE]`: the robot as a TOML description.
+fn import(robot: &Path, urdf: &UrdfOptions, dh: bool, output: Option<&Path>, out: &mut Stdout) -> Result<(), Failure> {
+    let mut chain = load(robot, urdf)?;
     let source = robot.file_name().map(|name| name.to_string_lossy().into_owned()).unwrap_or_default();
-    let text = format!("# Imported by `eomgen import` from {source}.\n{}", eomgen_codegen::to_toml(&chain));
+    let mut header = format!("# Imported by `eomgen import` from {source}.\n");
+    if dh {
+        let table = internal::dh_table(&chain);
+        header += "# A modified (Craig) DH table, its frames put on the joint axes: each link's body is in\n\
+                   # its joint's DH frame, and link_poses gives those frames.\n";
+        for &row in &table.not_dh {
+            let line = format!("# Row {} is no DH row: it is placed by `origin`.\n", row + 1);
+            eprint!("eomgen import: {}", &line[2..]);
+            header += &line;
+        }
+        chain = table.chain;
+    }
+    let text = format!("{header}{}", eomgen_codegen::to_toml(&chain));
     match output {
         Some(file) => Ok(write_if_changed(file, &text)?),
         None => out.print(&text),

@@ -76,11 +76,7 @@ pub struct Generation {
 
 /// Loads and checks every description ([`load_all`]), then generates each: the step that
 /// [`Config::generate`](crate::Config::generate) and `eomgen generate` share. One bad description generates nothing.
-pub fn generate_all(
-    paths: &[impl AsRef<Path>],
-    scalar: Scalar,
-    options: &UrdfOptions,
-) -> Result<Generation, Error> {
+pub fn generate_all(paths: &[impl AsRef<Path>], scalar: Scalar, options: &UrdfOptions) -> Result<Generation, Error> {
     let mut generated = Generation { modules: Vec::with_capacity(paths.len()), warnings: Vec::new() };
     for (Loaded { chain, warnings, .. }, path) in load_all(paths, options)?.into_iter().zip(paths) {
         let code = generate(&chain, path.as_ref(), scalar);

@@ -22,7 +22,10 @@ fn same_chain(actual: &Chain, expected: &Chain, tolerance: f64) -> f64 {
     assert_eq!(actual.rows.len(), expected.rows.len());
     let mut worst: f64 = 0.0;
     for (i, (a, e)) in actual.rows.iter().zip(&expected.rows).enumerate() {
-        assert_eq!((a.kind, a.placement, a.limits, a.friction, a.armature), (e.kind, e.placement, e.limits, e.friction, e.armature));
+        assert_eq!(
+            (a.kind, a.placement, a.limits, a.friction, a.armature),
+            (e.kind, e.placement, e.limits, e.friction, e.armature)
+        );
         let (Some(a), Some(e)) = (a.link, e.link) else {
             assert_eq!(a.link, e.link, "row {}", i + 1);
             continue;

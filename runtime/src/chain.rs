@@ -359,7 +359,8 @@ impl Row {
     /// An origin row's factors (see [`Row::factors`]).
     fn origin_factors(&self, origin: &Origin) -> ([Factor; 4], Option<usize>) {
         let (rotation, alignment) = (origin.rotation(), origin.alignment());
-        let aligned = core::array::from_fn(|i| core::array::from_fn(|j| (0..3).map(|k| rotation[i][k] * alignment[k][j]).sum()));
+        let aligned =
+            core::array::from_fn(|i| core::array::from_fn(|j| (0..3).map(|k| rotation[i][k] * alignment[k][j]).sum()));
         let back = core::array::from_fn(|i| core::array::from_fn(|j| alignment[j][i]));
         let joint = match self.kind.variable() {
             Some(Variable::Displacement) => Factor::TransZ(0.0),

@@ -444,9 +444,8 @@ impl<'a> Reader<'a> {
     fn origin(&self, field: &Field) -> Result<Origin, Reported> {
         let table = self.table(field)?;
         self.unknown_keys(table, "origin", ORIGIN_FIELDS);
-        let numbers = |path| {
-            self.optional(table, path).and_then(|field| self.numbers(&field, "an array of 3 numbers").ok())
-        };
+        let numbers =
+            |path| self.optional(table, path).and_then(|field| self.numbers(&field, "an array of 3 numbers").ok());
         Ok(Origin { xyz: numbers("origin.xyz"), rpy: numbers("origin.rpy") })
     }
 

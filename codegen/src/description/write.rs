@@ -25,7 +25,8 @@ pub fn to_toml(chain: &Chain) -> String {
                 let _ = writeln!(text, "a = {a:?}\nalpha = {alpha:?}\nd = {d:?}\ntheta = {theta:?}");
             }
             Placement::Origin(Origin { xyz: [x, y, z], rpy: [roll, pitch, yaw], axis: [ax, ay, az] }) => {
-                let _ = writeln!(text, "origin = {{ xyz = [{x:?}, {y:?}, {z:?}], rpy = [{roll:?}, {pitch:?}, {yaw:?}] }}");
+                let _ =
+                    writeln!(text, "origin = {{ xyz = [{x:?}, {y:?}, {z:?}], rpy = [{roll:?}, {pitch:?}, {yaw:?}] }}");
                 // A fixed row has no axis to give.
                 if row.kind != JointKind::Fixed {
                     let _ = writeln!(text, "axis = [{ax:?}, {ay:?}, {az:?}]");

@@ -55,7 +55,9 @@ pub fn table(chain: &Chain) -> String {
         text.push_str(
             "Rows placed as URDF joints: T = Trans(xyz) Rz(yaw) Ry(pitch) Rx(roll), then the joint about or along axis.\n",
         );
-        text.push_str("row  type       xyz (m)                   rpy (rad)                 axis             mass (kg)\n");
+        text.push_str(
+            "row  type       xyz (m)                   rpy (rad)                 axis             mass (kg)\n",
+        );
         for (i, kind, origin, mass) in origin_rows {
             let triple = |v: [f64; 3]| v.map(short_number).join(" ");
             let (xyz, rpy, axis) = (triple(origin.xyz), triple(origin.rpy), triple(origin.axis));

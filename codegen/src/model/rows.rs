@@ -11,8 +11,15 @@ use eomgen_runtime::stress::RootSection;
 use super::frames::{Attached, JointFrame, JointFrames, Rigid};
 use super::joint::JointModel;
 
+impl From<Factor> for Rigid {
+    /// One factor of a row, at its constant, as a transform.
+    fn from(factor: Factor) -> Rigid {
+        row_factor(factor)
+    }
+}
+
 /// One constant factor of a row as a transform.
-fn factor(factor: Factor) -> Rigid {
+fn row_factor(factor: Factor) -> Rigid {
     let rotation = |axis_x: bool, angle: f64| {
         let (c, s) = cos_sin_snapped(angle);
         if axis_x { [[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]] } else { [[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]] }
@@ -60,7 +67,7 @@ impl JointFrames {
                     });
                     since_joint = Rigid::IDENTITY;
                 } else {
-                    since_joint = since_joint.then(&factor(f));
+                    since_joint = since_joint.then(&row_factor(f));
                 }
             }
             let on = joints.len().checked_sub(1);
