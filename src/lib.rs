@@ -68,4 +68,12 @@ pub mod robots {
     pub mod panda {
         eomgen_runtime::include_robot!("panda");
     }
+    /// The Panda read from Franka's URDF: rows placed as URDF joints, its own inertias.
+    pub mod panda_urdf {
+        eomgen_runtime::include_robot!("panda_urdf");
+    }
+    /// The Universal Robots UR5 read from its URDF: rows placed as URDF joints, axes along y.
+    pub mod ur5 {
+        eomgen_runtime::include_robot!("ur5");
+    }
 }

@@ -74,6 +74,8 @@ mod f64_robots {
     batch_test!(puma560_modified, f64, eomgen::robots::puma560_modified);
     batch_test!(stanford, f64, eomgen::robots::stanford);
     batch_test!(panda, f64, eomgen::robots::panda);
+    batch_test!(panda_urdf, f64, eomgen::robots::panda_urdf);
+    batch_test!(ur5, f64, eomgen::robots::ur5);
 }
 
 /// The `f32` modules `build.rs` writes for `tests/f32_accuracy.rs`.

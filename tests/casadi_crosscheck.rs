@@ -241,6 +241,8 @@ fn casadi_agrees() {
         bundled!(paper_3dof_spatial, Api::Spatial, &mut rng),
         bundled!(scara, Api::Spatial, &mut rng),
         bundled!(panda, Api::Spatial, &mut rng),
+        bundled!(panda_urdf, Api::Spatial, &mut rng),
+        bundled!(ur5, Api::Spatial, &mut rng),
         bundled!(puma560, Api::Spatial, &mut rng),
         bundled!(puma560_modified, Api::Spatial, &mut rng),
         bundled!(stanford, Api::Spatial, &mut rng),

@@ -126,3 +126,5 @@ f32_test!(puma560);
 f32_test!(puma560_modified);
 f32_test!(stanford);
 f32_test!(panda);
+f32_test!(panda_urdf);
+f32_test!(ur5);

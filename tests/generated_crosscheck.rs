@@ -72,6 +72,8 @@ robot_test!(paper_3dof_planar);
 robot_test!(paper_3dof_spatial);
 robot_test!(scara);
 robot_test!(panda);
+robot_test!(panda_urdf);
+robot_test!(ur5);
 robot_test!(puma560);
 robot_test!(puma560_modified);
 robot_test!(stanford);

@@ -86,7 +86,9 @@ fn generated_functions_do_not_allocate() {
         panda,
         puma560,
         puma560_modified,
-        stanford
+        stanford,
+        panda_urdf,
+        ur5
     );
     let after = allocations();
     assert_eq!(after - before, 0, "generated code allocated {} times", after - before);

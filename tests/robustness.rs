@@ -445,6 +445,8 @@ hostile_test!(paper_3dof_planar, hostile_joint_values_give_nan_paper_3dof_planar
 hostile_test!(paper_3dof_spatial, hostile_joint_values_give_nan_paper_3dof_spatial);
 hostile_test!(scara, hostile_joint_values_give_nan_scara);
 hostile_test!(panda, hostile_joint_values_give_nan_panda);
+hostile_test!(panda_urdf, hostile_joint_values_give_nan_panda_urdf);
+hostile_test!(ur5, hostile_joint_values_give_nan_ur5);
 hostile_test!(puma560, hostile_joint_values_give_nan_puma560);
 hostile_test!(puma560_modified, hostile_joint_values_give_nan_puma560_modified);
 hostile_test!(stanford, hostile_joint_values_give_nan_stanford);

@@ -1,7 +1,8 @@
 //! Robots read from their URDF files, checked against Pinocchio's own URDF reader
 //! (`pinocchio.buildModelFromUrdf`, through `tests/pinocchio_urdf/reference.py`), which shares
 //! nothing with eomgen but the file: the derived functions (`Symbolic`, the graphs the emitter
-//! renders) of the UR5, the UR10, the Panda, the Kinova Jaco 2 (j2s6s200), the double pendulum
+//! renders: the tool transform, the Jacobian and `J̇ q̇`, M, g, `C q̇`, τ, forward dynamics, the
+//! kinetic energy, and the derivatives of τ and of q̈) of the UR5, the UR10, the Panda, the Kinova Jaco 2 (j2s6s200), the double pendulum
 //! and TALOS's left arm (chosen by base and tip in the humanoid), at 100 states each. The URDFs
 //! are example-robot-data 6.0.0's (`tests/data/urdf/README.md`).
 //!
@@ -110,6 +111,9 @@ fn urdf_robots_agree_with_pinocchio_reading_the_file_as_written() {
     compare_with_pinocchio(false, ROUNDED_TOLERANCE);
 }
 
+/// The forward dynamics' derivatives against Pinocchio's, whose size M⁻¹'s conditioning sets.
+const FORWARD_DERIVATIVES_TOLERANCE: f64 = 1e-10;
+
 /// What a right angle rounded to 12 digits moves a function by, at most, over these robots.
 const ROUNDED_TOLERANCE: f64 = 1e-7;
 
@@ -118,11 +122,15 @@ fn compare_with_pinocchio(right_angles: bool, tolerance: f64) {
     let entries = [
         Generated::ToolTransform,
         Generated::Jacobian,
+        Generated::JacobianDotQd,
         Generated::MassMatrix,
         Generated::Gravity,
         Generated::Coriolis,
         Generated::InverseDynamics,
         Generated::ForwardDynamics,
+        Generated::KineticEnergy,
+        Generated::InverseDynamicsDerivatives,
+        Generated::ForwardDynamicsDerivatives,
     ];
     let mut table = Vec::new();
     for case in &CASES {
@@ -132,7 +140,14 @@ fn compare_with_pinocchio(right_angles: bool, tolerance: f64) {
         let chain = eomgen_codegen::load_with_options(&urdf(case.file), &options).unwrap().chain;
         assert_eq!(chain.dof(), reference["dof"].as_u64().unwrap() as usize, "{}", case.file);
         let symbolic = Symbolic::of(&chain, entries);
-        let mut worst: Vec<Worst> = entries.iter().map(|generated| Worst::new(generated.name(), tolerance)).collect();
+        // ∂q̈/∂(q, q̇) and M⁻¹ carry M's conditioning (the UR10's M⁻¹ reaches 2e3): both engines'
+        // rounding, amplified, reaches 1.4e-11 there.
+        let bound = |generated: &Generated| match generated {
+            Generated::ForwardDynamicsDerivatives => tolerance.max(FORWARD_DERIVATIVES_TOLERANCE),
+            _ => tolerance,
+        };
+        let mut worst: Vec<Worst> =
+            entries.iter().map(|generated| Worst::new(generated.name(), bound(generated))).collect();
         for (k, state) in reference["states"].as_array().unwrap().iter().enumerate() {
             let [q, qd, qdd, tau_in] = ["q", "qd", "qdd", "tau_in"].map(|key| numbers(&state[key]));
             let with_friction = |tau: Vec<f64>| -> Vec<f64> {
@@ -149,14 +164,27 @@ fn compare_with_pinocchio(right_angles: bool, tolerance: f64) {
                     _ => rotation[3 * i + j],
                 })
                 .collect();
+            // Friction's part of the derivatives: viscous on ∂τ/∂q̇'s diagonal, and −M⁻¹ diag(viscous)
+            // in ∂q̈/∂q̇ (Coulomb friction's sign has no derivative off q̇ = 0).
+            let viscous: Vec<f64> = chain.joints().map(|joint| joint.row.friction.viscous).collect();
+            let n = viscous.len();
+            let mut dtau_dqd = numbers(&state["dtau_dqd"]);
+            (0..n).for_each(|i| dtau_dqd[i * n + i] += viscous[i]);
+            let minv = numbers(&state["minv"]);
+            let mut dqdd_dqd = numbers(&state["dqdd_dqd"]);
+            (0..n * n).for_each(|k| dqdd_dqd[k] -= minv[k] * viscous[k % n]);
             let expected = [
                 (transform, qdd.clone()),
                 (numbers(&state["jacobian"]), qdd.clone()),
+                (numbers(&state["tip_bias_acceleration"]), qdd.clone()),
                 (numbers(&state["mass_matrix"]), qdd.clone()),
                 (numbers(&state["gravity"]), qdd.clone()),
                 (numbers(&state["coriolis"]), qdd.clone()),
                 (with_friction(numbers(&state["tau"])), qdd.clone()),
                 (numbers(&state["forward_dynamics"]), with_friction(tau_in.clone())),
+                (numbers(&state["kinetic_energy"]), qdd.clone()),
+                ([numbers(&state["dtau_dq"]), dtau_dqd].concat(), qdd.clone()),
+                ([numbers(&state["dqdd_dq"]), dqdd_dqd, minv].concat(), with_friction(tau_in.clone())),
             ];
             for ((generated, (expected, third)), worst) in entries.iter().zip(expected).zip(&mut worst) {
                 let actual = symbolic.call(*generated, &q, &qd, &third);
@@ -193,6 +221,18 @@ fn the_panda_dh_table_and_urdf_agree_on_the_flange() {
         worst.record(a.as_slice(), b.as_slice(), || format!("q = {q:?}"));
     }
     worst.finish();
+}
+
+/// The bundled `robots/ur5.toml` and `robots/panda_urdf.toml` are what `eomgen import` writes of
+/// their URDFs: the same chains.
+#[test]
+fn the_bundled_urdf_robots_are_their_imports() {
+    for (bundled, case, name) in [("ur5.toml", &CASES[0], None), ("panda_urdf.toml", &CASES[2], Some("panda_urdf"))] {
+        let options = UrdfOptions { name: name.map(str::to_owned), ..options(case) };
+        let imported = eomgen_codegen::load_with_options(&urdf(case.file), &options).unwrap().chain;
+        let file = eomgen_codegen::load(&workspace().join("robots").join(bundled)).unwrap();
+        assert_eq!(file, imported, "robots/{bundled} is not the import of {}", case.file);
+    }
 }
 
 /// `eomgen import`'s TOML (`to_toml`) reads back to the chain the URDF gave, and so generates

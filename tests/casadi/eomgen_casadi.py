@@ -306,7 +306,8 @@ def read_description(path):
     """Parses a robot description file (the subset of fields the dynamics depend on)."""
     with open(path, "rb") as file:
         doc = tomllib.load(file)
-    convention = doc["convention"]
+    # A file of origin rows alone gives no convention: it places DH rows only.
+    convention = doc.get("convention", "modified")
     if convention not in ("standard", "modified"):
         raise ValueError(f"{path}: unknown convention {convention!r}")
     angles = doc.get("angles", "radians")

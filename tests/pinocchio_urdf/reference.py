@@ -6,8 +6,10 @@
 Loads URDF with pinocchio.buildModelFromUrdf (fixed base, no root joint; <mimic> tags ignored, so a
 mimic joint is an independent joint), keeps the moving joints on the path BASE -> TIP and locks
 every other moving joint at 0 (pinocchio.buildReducedModel), then writes JSON to stdout with, for N
-random states, rnea / crba / aba results and the tip's pose and Jacobian in the BASE link's frame.
-See README.md next to this file for the fields and conventions.
+random states, rnea / crba / aba results, their derivatives, the kinetic energy, and the tip's
+pose, Jacobian and bias acceleration in the BASE link's frame. The first state's derivatives and
+bias acceleration are checked against central differences. See README.md next to this file for
+the fields and conventions.
 """
 import argparse
 import json
@@ -59,23 +61,46 @@ def reduced_model(model, chain):
     return reduced, [model.names[j] for j in locked]
 
 
+def configuration(model, angles):
+    """Pinocchio's q for one angle/position per dof: continuous joints (nq=2) get (cos t, sin t)."""
+    q = pin.neutral(model)
+    for joint, t in zip(model.joints[1:], angles):
+        i = joint.idx_q
+        if joint.nq == 2 and joint.nv == 1:
+            q[i:i + 2] = np.cos(t), np.sin(t)
+        else:
+            q[i] = t
+    return q
+
+
 def random_state(model, rng):
     """(q for Pinocchio, one angle/position per dof, qd, qdd, tau_in)."""
-    q, angles = pin.neutral(model), []
+    angles = []
     for joint in model.joints[1:]:
         i = joint.idx_q
-        if joint.nq == 2 and joint.nv == 1:  # continuous: q = (cos t, sin t), no limits
+        if joint.nq == 2 and joint.nv == 1:  # continuous: no limits
             t = rng.uniform(-np.pi, np.pi)
-            q[i:i + 2] = np.cos(t), np.sin(t)
         elif joint.nq == 1:  # revolute / prismatic: inside finite, non-empty limits, else [-pi, pi]
             lo, hi = model.lowerPositionLimit[i], model.upperPositionLimit[i]
             t = rng.uniform(lo, hi) if np.isfinite(lo) and np.isfinite(hi) and hi > lo else rng.uniform(-np.pi, np.pi)
-            q[i] = t
         else:
             fail(f"unsupported joint {joint.shortname()} on the chain (nq={joint.nq}, nv={joint.nv})")
         angles.append(t)
     qd, qdd, tau_in = (rng.uniform(-2.0, 2.0, model.nv) for _ in range(3))
-    return q, angles, qd, qdd, tau_in
+    return configuration(model, angles), angles, qd, qdd, tau_in
+
+
+def symmetric_from_upper(matrix):
+    """`matrix`'s upper triangle mirrored into its lower one (crba and aba's Minv fill only the upper)."""
+    return np.triu(matrix) + np.triu(matrix, 1).T
+
+
+def tip_jacobian(model, data, base, tip, q):
+    """The tip frame's geometric Jacobian at q, rows vx vy vz wx wy wz, in the BASE link's axes."""
+    pin.framesForwardKinematics(model, data, q)
+    r_base = data.oMf[base].rotation
+    jac = pin.computeFrameJacobian(model, data, q, tip, pin.LOCAL_WORLD_ALIGNED)  # world axes
+    return np.vstack([r_base.T @ jac[:3], r_base.T @ jac[3:]])
 
 
 def evaluate(model, data, base, tip, q, qd, qdd, tau_in):
@@ -84,25 +109,83 @@ def evaluate(model, data, base, tip, q, qd, qdd, tau_in):
     tau = pin.rnea(model, data, q, qd, qdd).copy()
     gravity = pin.rnea(model, data, q, zero, zero).copy()
     coriolis = pin.rnea(model, data, q, qd, zero) - gravity
-    mass = pin.crba(model, data, q)
-    mass = np.triu(mass) + np.triu(mass, 1).T  # crba fills the upper triangle
+    mass = symmetric_from_upper(pin.crba(model, data, q))
     forward = pin.aba(model, data, q, qd, tau_in).copy()
-    # Self-checks: rnea(q,0,qdd) - g = M qdd, and aba inverts rnea.
+    kinetic = float(pin.computeKineticEnergy(model, data, q, qd))
+
+    # Derivatives with respect to v: for a continuous joint (nq=2, nv=1), its angle.
+    pin.computeRNEADerivatives(model, data, q, qd, qdd)  # gravity included
+    dtau_dq, dtau_dqd = data.dtau_dq.copy(), data.dtau_dv.copy()
+    pin.computeABADerivatives(model, data, q, qd, tau_in)
+    dqdd_dq, dqdd_dqd = data.ddq_dq.copy(), data.ddq_dv.copy()
+    minv = symmetric_from_upper(data.Minv)
+
+    # Self-checks: rnea(q,0,qdd) - g = M qdd, aba inverts rnea, T = qd.M.qd/2, Minv M = I.
     scale = 1.0 + np.abs(tau).max()
     assert np.abs(pin.rnea(model, data, q, zero, qdd) - gravity - mass @ qdd).max() < 1e-10 * scale
     assert np.abs(pin.aba(model, data, q, qd, tau) - qdd).max() < 1e-8 * scale
+    assert abs(kinetic - 0.5 * qd @ mass @ qd) < 1e-10 * (1.0 + abs(kinetic))
+    assert np.abs(minv @ mass - np.eye(model.nv)).max() < 1e-8
 
     pin.framesForwardKinematics(model, data, q)
     r_base = data.oMf[base].rotation.copy()
     pose = data.oMf[base].actInv(data.oMf[tip])  # oMbase^-1 * oMtip
-    jac = pin.computeFrameJacobian(model, data, q, tip, pin.LOCAL_WORLD_ALIGNED)  # world axes
-    jac = np.vstack([r_base.T @ jac[:3], r_base.T @ jac[3:]])  # base axes, rows vx vy vz wx wy wz
+    jac = tip_jacobian(model, data, base, tip, q)
+
+    # The tip's acceleration at qdd = 0 (Jdot qd): classical linear acceleration of its origin
+    # (spatial acceleration + w x v) and angular acceleration, in world axes, then base axes.
+    pin.forwardKinematics(model, data, q, qd, zero)
+    pin.updateFramePlacements(model, data)
+    acc = pin.getFrameClassicalAcceleration(model, data, tip, pin.LOCAL_WORLD_ALIGNED)
+    bias = np.concatenate([r_base.T @ acc.linear, r_base.T @ acc.angular])
     return {
         "tau": tau.tolist(), "mass_matrix": mass.tolist(), "gravity": gravity.tolist(),
         "coriolis": coriolis.tolist(), "tau_in": tau_in.tolist(), "forward_dynamics": forward.tolist(),
         "tip_pose": {"rotation": pose.rotation.tolist(), "translation": pose.translation.tolist()},
-        "jacobian": jac.tolist(),
+        "jacobian": jac.tolist(), "kinetic_energy": kinetic, "tip_bias_acceleration": bias.tolist(),
+        "dtau_dq": dtau_dq.tolist(), "dtau_dqd": dtau_dqd.tolist(),
+        "dqdd_dq": dqdd_dq.tolist(), "dqdd_dqd": dqdd_dqd.tolist(), "minv": minv.tolist(),
     }
+
+
+def check_by_differences(model, data, base, tip, angles, qd, qdd, tau_in, state, h=1e-5):
+    """Asserts one state's derivatives and bias acceleration against central differences.
+
+    Perturbs the angles/positions themselves and rebuilds q with `configuration` (cos/sin for a
+    continuous joint), independently of Pinocchio's integrate:
+    - dtau_dq, dtau_dqd: of rnea(q, qd, qdd) in each angle and each velocity;
+    - dqdd_dq, dqdd_dqd: of aba(q, qd, tau_in) likewise;
+    - tip_bias_acceleration = d/dt J(q + t qd) qd at t = 0 (qd constant).
+    Each to 1e-6 relative to the largest entry of the matrix or vector checked (or 1).
+    """
+    angles = np.array(angles)
+
+    def central(function, x, direction):
+        return (function(x + h * direction) - function(x - h * direction)) / (2.0 * h)
+
+    def columns(function, x):
+        return np.column_stack([central(function, x, e) for e in np.eye(model.nv)])
+
+    def rnea(a, v):
+        return pin.rnea(model, data, configuration(model, a), v, qdd).copy()
+
+    def aba(a, v):
+        return pin.aba(model, data, configuration(model, a), v, tau_in).copy()
+
+    def jacobian(a):
+        return tip_jacobian(model, data, base, tip, configuration(model, a))
+
+    checks = {
+        "dtau_dq": columns(lambda a: rnea(a, qd), angles),
+        "dtau_dqd": columns(lambda v: rnea(angles, v), qd),
+        "dqdd_dq": columns(lambda a: aba(a, qd), angles),
+        "dqdd_dqd": columns(lambda v: aba(angles, v), qd),
+        "tip_bias_acceleration": central(jacobian, angles, qd) @ qd,
+    }
+    for key, numeric in checks.items():
+        value = np.array(state[key])
+        error = np.abs(value - numeric).max()
+        assert error <= 1e-6 * max(1.0, np.abs(value).max()), f"{key}: {error:.3g} from central differences"
 
 
 def right_angles_exact(urdf, tolerance):
@@ -162,10 +245,12 @@ def main():
 
     rng = np.random.default_rng(args.seed)
     states = []
-    for _ in range(args.states):
+    for k in range(args.states):
         q, angles, qd, qdd, tau_in = random_state(model, rng)
         state = {"q": angles, "qd": qd.tolist(), "qdd": qdd.tolist()}
         state.update(evaluate(model, data, base, tip, q, qd, qdd, tau_in))
+        if k == 0:  # once per run
+            check_by_differences(model, data, base, tip, angles, qd, qdd, tau_in, state)
         states.append(state)
 
     json.dump({

@@ -237,6 +237,7 @@ fn generated_derivatives_agree_with_pinocchios_on_every_bundled_robot() {
         cart_pole,
         lab_2dof,
         panda,
+        panda_urdf,
         paper_2dof,
         paper_3dof_planar,
         paper_3dof_spatial,
@@ -246,6 +247,7 @@ fn generated_derivatives_agree_with_pinocchios_on_every_bundled_robot() {
         puma560_modified,
         scara,
         stanford,
+        ur5,
     );
     let mut checks = [
         "∂τ/∂q: generated = Pinocchio's computeRNEADerivatives",

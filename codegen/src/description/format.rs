@@ -54,8 +54,9 @@ pub(super) struct Reported;
 pub(super) struct Description {
     /// `None` when missing or not a string.
     pub name: Option<Spanned<String>>,
-    /// `None` when missing or not an accepted word.
-    pub convention: Option<Convention>,
+    /// `Ok(None)` when absent (a file of origin rows needs none), `Err` when not an accepted word
+    /// or absent because a misspelt key meant it.
+    pub convention: Result<Option<Convention>, Reported>,
     pub gravity: Result<Option<Numbers>, Reported>,
     pub angles: Angles,
     /// `api = "planar" | "spatial"`; `None` when not given (the chain's planarity decides) or
@@ -198,10 +199,11 @@ pub(super) fn read(root: &Table, found: &Findings) -> Description {
     let apis = [Api::Planar, Api::Spatial].map(|api| (api.name(), api));
     Description {
         name: reader.required(root, None, "name", &meant).and_then(|field| reader.string(&field)).ok(),
-        convention: reader
-            .required(root, None, "convention", &meant)
-            .and_then(|field| reader.word(&field, &conventions))
-            .ok(),
+        convention: match reader.optional(root, "convention") {
+            Some(field) => reader.word(&field, &conventions).map(Some),
+            None if meant.contains(&"convention") => Err(Reported),
+            None => Ok(None),
+        },
         gravity: reader
             .optional(root, "gravity")
             .map(|field| reader.numbers(&field, "an array of 3 numbers"))

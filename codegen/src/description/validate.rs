@@ -41,7 +41,7 @@ use nalgebra::Matrix3;
 
 use super::Findings;
 use super::format::{self, Angles, Description, InertiaCheck, Joint, Number, Numbers, Reported, Solid, Spanned};
-use crate::error::{ChainProblem, ProblemKind, ValueProblem};
+use crate::error::{ChainProblem, FieldProblem, ProblemKind, ValueProblem};
 
 /// The most rows a chain may have.
 pub const MAX_ROWS: usize = 64;
@@ -173,7 +173,17 @@ pub(super) fn chain(description: &Description, found: &Findings) -> Option<Chain
     if let Some(Some(row)) = joints.get(MAX_ROWS) {
         check.chain_problem(row.span.clone(), ChainProblem::TooLong { rows: joints.len(), max: MAX_ROWS });
     }
-    let convention = description.convention;
+    // The convention places DH rows; a file of origin rows alone needs none.
+    let has_dh_rows = joints.iter().flatten().any(|joint| joint.origin.is_none() && joint.axis.is_none());
+    let convention = match description.convention {
+        Ok(Some(convention)) => Some(convention),
+        Ok(None) if !has_dh_rows => Some(Convention::Modified),
+        Ok(None) => {
+            found.add(None, None, "convention", ProblemKind::Field(FieldProblem::Missing));
+            None
+        }
+        Err(Reported) => None,
+    };
     let rows: Vec<Option<Row>> = joints
         .iter()
         .enumerate()

@@ -15,7 +15,11 @@ pub fn to_toml(chain: &Chain) -> String {
     let convention = convention_word(chain.convention);
     let [gx, gy, gz] = chain.gravity;
     // Writing to a String cannot fail.
-    let _ = writeln!(text, "name = {:?}\nconvention = \"{convention}\"", chain.name);
+    let _ = writeln!(text, "name = {:?}", chain.name);
+    // The convention places DH rows only: a chain of origin rows has none to give.
+    if chain.rows.iter().any(|row| row.dh().is_some()) {
+        let _ = writeln!(text, "convention = \"{convention}\"");
+    }
     let _ = writeln!(text, "gravity = [{gx:?}, {gy:?}, {gz:?}]");
     for row in &chain.rows {
         let kind = row.kind.name();
