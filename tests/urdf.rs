@@ -322,3 +322,73 @@ fn urdf_modules_cost_what_their_dh_tables_cost() {
         }
     }
 }
+
+/// A DH chain with every other row written as origin rows, each joint about a random axis (its
+/// origin turned by a random `Q`, its axis `Qᵀ z`, and `Q` undone by a fixed origin row after
+/// it, which also carries what the DH row put after its joint): the same robot. The derived
+/// functions of the mixed chain against the reference on the DH chain, on random spatial chains
+/// of both conventions.
+#[test]
+fn origin_rows_mix_with_dh_rows() {
+    use eomgen_runtime::chain::{Factor, JointKind, Origin, Placement, Row};
+    use nalgebra::{Isometry3, UnitQuaternion, Vector3};
+    use rand::Rng;
+    let mut rng = <rand::rngs::SmallRng as rand::SeedableRng>::seed_from_u64(17);
+    let origin = |pose: &Isometry3<f64>, axis: [f64; 3]| {
+        let (roll, pitch, yaw) = pose.rotation.euler_angles();
+        Origin { xyz: pose.translation.vector.into(), rpy: [roll, pitch, yaw], axis }
+    };
+    let product = |factors: &[Factor]| factors.iter().fold(Isometry3::identity(), |pose, f| pose * f.isometry());
+    let entries =
+        [Generated::ToolTransform, Generated::MassMatrix, Generated::InverseDynamics, Generated::ForwardDynamics];
+    let mut worst = entries.map(|generated| Worst::new(generated.name(), TOLERANCE));
+    for k in 0..30 {
+        let mut chain = common::random_spatial_chain(&mut rng);
+        chain.api = eomgen_runtime::chain::Api::Spatial;
+        let mut mixed = Vec::new();
+        for (i, row) in chain.rows.iter().enumerate() {
+            let (factors, moving) = row.factors(chain.convention);
+            let Some(m) = moving.filter(|_| i % 2 == 1) else {
+                mixed.push(row.clone());
+                continue;
+            };
+            // The row as `pre · joint · post`, the joint about z at its offset.
+            let (pre, post) = (product(&factors[..=m]), product(&factors[m + 1..]));
+            let turn =
+                UnitQuaternion::from_scaled_axis(Vector3::new(rng.gen_range(-3.0..3.0), rng.gen_range(-3.0..3.0), 1.0));
+            let axis = turn.inverse() * Vector3::z();
+            let joint = Row {
+                placement: Placement::Origin(origin(
+                    &(pre * Isometry3::from_parts(Default::default(), turn)),
+                    axis.into(),
+                )),
+                link: None,
+                shape: None,
+                ..row.clone()
+            };
+            let rest = Isometry3::from_parts(Default::default(), turn.inverse()) * post;
+            let fixed = Row { link: row.link, ..Row::new(JointKind::Fixed, origin(&rest, [0.0, 0.0, 1.0])) };
+            mixed.extend([joint, fixed]);
+        }
+        let mixed = Chain { rows: mixed, ..chain.clone() };
+        let symbolic = Symbolic::of(&mixed, entries);
+        for _ in 0..5 {
+            let (q, qd, qdd) = common::random_state(&mut rng, chain.dof());
+            let tau = reference::inverse_dynamics(&chain, &q, &qd, &qdd);
+            let expected = [
+                reference::tool_transform(&chain, &q).transpose().as_slice().to_vec(),
+                reference::mass_matrix(&chain, &q).as_slice().to_vec(),
+                tau.as_slice().to_vec(),
+                qdd.clone(),
+            ];
+            let thirds = [&qdd, &qdd, &qdd, &tau.as_slice().to_vec()];
+            for ((generated, (expected, third)), worst) in
+                entries.iter().zip(expected.iter().zip(thirds)).zip(&mut worst)
+            {
+                let actual = symbolic.call(*generated, &q, &qd, third);
+                worst.record(&actual, expected, || format!("chain {k} ({:?}) at q = {q:?}", chain.convention));
+            }
+        }
+    }
+    worst.into_iter().for_each(Worst::finish);
+}

@@ -129,7 +129,15 @@ impl Config {
         self
     }
 
-    /// Every URDF option at once ([`UrdfOptions`]), as the command line hands them on.
+    /// A URDF's link whose inertia no rigid body can have is accepted with a warning, as
+    /// `inertia_check = "warn"` accepts one in a TOML link.
+    pub fn inertia_warn(&mut self) -> &mut Config {
+        self.urdf.inertia_warn = true;
+        self
+    }
+
+    /// Every URDF option at once ([`UrdfOptions`]), as the command line hands them on; it
+    /// replaces what `base`, `tip`, `module_name`, `gravity` and `inertia_warn` set before.
     pub fn urdf(&mut self, options: UrdfOptions) -> &mut Config {
         self.urdf = options;
         self

@@ -953,10 +953,11 @@ fn urdf_value_help(problem: &ValueProblem) -> Option<String> {
         ValueProblem::LooksLikeDegrees { value, radians } => {
             format!("a URDF's angles are in radians: {}° is `{radians:?}`", number(*value))
         }
+        // The module name asked for: as a TOML `name`'s.
+        ValueProblem::BadName { .. } => return value_help("", problem),
         // What a URDF cannot say.
         ValueProblem::WrongLength { .. }
         | ValueProblem::NotOnFixedRow
-        | ValueProblem::BadName { .. }
         | ValueProblem::NotPositive(_)
         | ValueProblem::WallTooThick { .. }
         | ValueProblem::InertiaWithShape

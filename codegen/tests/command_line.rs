@@ -486,3 +486,23 @@ fn identify_reads_a_log_and_names_what_is_missing() {
     }
     std::fs::remove_dir_all(&dir).expect("cleaned up");
 }
+
+/// `eomgen import` of the UR5's URDF writes what `robots/ur5.toml` holds below its comments, and
+/// `eomgen check` of the URDF says how its chain was chosen, what it lumped and which gravity it took.
+#[test]
+fn a_urdf_is_imported_and_checked_from_the_command_line() {
+    let urdf = "tests/data/urdf/ur5.urdf";
+    let imported = quiet_success(&eomgen(&["import", urdf, "--base", "base_link", "--tip", "tool0"]));
+    let bundled = std::fs::read_to_string(workspace().join("robots/ur5.toml")).unwrap();
+    let body = |text: &str| text.lines().filter(|line| !line.starts_with('#')).collect::<Vec<_>>().join("\n");
+    assert_eq!(body(&imported), body(&bundled));
+    let summary = quiet_success(&eomgen(&["check", urdf, "--base", "base_link", "--tip", "tool0"]));
+    assert!(summary.contains("urdf chain  base_link → tool0"), "{summary}");
+    assert!(summary.contains("lumped      ee_link (on wrist_3_link)"), "{summary}");
+    assert!(summary.contains("gravity     [0, 0, -9.81] m/s² taken: a URDF gives none"), "{summary}");
+    // A tree with several leaves and no tip is an error listing them.
+    let ambiguous = eomgen(&["check", "tests/data/urdf/panda.urdf"]);
+    assert_eq!(ambiguous.status.code(), Some(1));
+    let error = stderr_of(&ambiguous);
+    assert!(error.contains("`panda_hand_tcp`, `panda_leftfinger`, `panda_rightfinger`"), "{error}");
+}

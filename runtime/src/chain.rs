@@ -435,6 +435,11 @@ impl Chain {
         self.rows_with_joints().filter_map(|(_, joint)| joint)
     }
 
+    /// Whether a row is placed by DH parameters (so that the convention means something).
+    pub fn has_dh_rows(&self) -> bool {
+        self.rows.iter().any(|row| row.dh().is_some())
+    }
+
     /// For each row, the index of its joint variable in `q`, or `None` for a fixed row.
     pub fn joint_indices(&self) -> Vec<Option<usize>> {
         self.rows_with_joints().map(|(_, joint)| joint.map(|joint| joint.index)).collect()

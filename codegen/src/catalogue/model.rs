@@ -155,9 +155,9 @@ mod tests {
     use crate::model::frames::{Attached, JointFrame, Rigid};
     use crate::model::joint::JointModel;
 
-    /// A second front-end, as a URDF reader would be: the two-link arm written as joint frames
-    /// directly (joint 2 a link length along x from joint 1, each body in its joint's frame), no
-    /// DH table. The model, and so everything the catalogue lowers, is the DH front-end's.
+    /// The two-link arm written as joint frames directly (joint 2 a link length along x from
+    /// joint 1, each body in its joint's frame), no rows at all: the model, and so everything
+    /// the catalogue lowers, is what the rows front-end makes of the DH table.
     #[test]
     fn a_front_end_gives_joint_frames_and_nothing_else() {
         let (l1, l2, m1, m2) = (0.13, 0.132, 0.018, 0.017);

@@ -158,7 +158,8 @@ fn dh_of(placement: &Rigid) -> Option<Dh> {
     let alpha = snap((-r[1][2]).atan2(r[2][2]));
     let theta = snap((-r[0][1]).atan2(r[0][0]));
     let (ca, sa) = eomgen_runtime::chain::cos_sin_snapped(alpha);
-    let dh = Dh { a: t[0], alpha, d: -sa * t[1] + ca * t[2], theta };
+    // `+ 0.0` turns −0 into +0.
+    let dh = Dh { a: t[0] + 0.0, alpha, d: -sa * t[1] + ca * t[2] + 0.0, theta };
     let rebuilt = [Factor::RotX(alpha), Factor::TransX(dh.a), Factor::RotZ(theta), Factor::TransZ(dh.d)]
         .into_iter()
         .fold(Rigid::IDENTITY, |product, f| product.then(&Rigid::from(f)));

@@ -35,10 +35,10 @@ use roxmltree::{Document, Node};
 use super::Findings;
 use super::format::Angles;
 use super::validate::{
-    Measure, degrees_in_radians, inertia_problem, name_problem, snap_within, suggest_name, unit_axis,
+    MAX_ROWS, Measure, degrees_in_radians, inertia_problem, name_problem, snap_within, suggest_name, unit_axis,
     whole_chain_problem,
 };
-use crate::error::{ProblemKind, UrdfProblem, ValueProblem};
+use crate::error::{ChainProblem, ProblemKind, UrdfProblem, ValueProblem};
 use crate::model::frames::Rigid;
 use crate::suggest::closest;
 
@@ -137,6 +137,12 @@ pub(super) fn read(source: &str, options: &UrdfOptions, found: &Findings) -> Opt
         default_gravity: options.gravity.is_none(),
         ..Reading::default()
     };
+    if let Some(&j) = path.get(MAX_ROWS) {
+        let (problem, joint) = (ChainProblem::TooLong { rows: path.len(), max: MAX_ROWS }, &joints[j]);
+        let named = (joint.name.to_owned(), joint.child.unwrap_or_default().to_owned());
+        reader.problem(tag_span(joint.node), UrdfProblem::Chain { problem, ends: reading.ends, joint: Some(named) });
+        return None;
+    }
     let mut rows = Vec::with_capacity(path.len());
     for &j in &path {
         let joint = &joints[j];
@@ -153,15 +159,16 @@ pub(super) fn read(source: &str, options: &UrdfOptions, found: &Findings) -> Opt
     if !found.is_empty() {
         return None;
     }
-    let name = options.name.clone().unwrap_or_else(|| module_name(robot.attribute("name").unwrap_or("robot")));
-    // The convention applies to DH rows only, and an imported chain has none.
-    let mut chain = Chain {
-        name,
-        convention: Convention::Modified,
-        gravity: options.gravity.unwrap_or(URDF_GRAVITY),
-        rows,
-        api: Api::Planar,
+    let name = match &options.name {
+        Some(name) => reader.module_name(name)?,
+        None => module_name(robot.attribute("name").unwrap_or("robot")),
     };
+    let gravity = match options.gravity {
+        Some(gravity) => reader.gravity(gravity)?,
+        None => URDF_GRAVITY,
+    };
+    // The convention applies to DH rows only, and an imported chain has none.
+    let mut chain = Chain { name, convention: Convention::Modified, gravity, rows, api: Api::Planar };
     if let Some((row, problem)) = whole_chain_problem(&mut chain, None) {
         // The rows are the path's joints, in order; no joint moves when the problem has no row.
         let joint = path.get(row.unwrap_or(0)).map(|&j| &joints[j]);
@@ -188,8 +195,7 @@ fn not_xml(source: &str, error: &roxmltree::Error) -> (Range<usize>, UrdfProblem
         }
         _ => {
             // The message without the position, which the rendering shows.
-            let message = error.to_string();
-            let message = message.rsplit_once(" at ").map_or(message.as_str(), |(message, _)| message).to_owned();
+            let message = error.to_string().replacen(&format!(" at {position}"), "", 1);
             (offset..offset + 1, UrdfProblem::NotXml(message))
         }
     }
@@ -329,15 +335,19 @@ impl Tree<'_> {
         }
     }
 
-    /// The leaves at or below `link`, in file order.
-    fn leaves(&self, link: usize, into: &mut Vec<usize>) {
-        let below: Vec<usize> = self.children[link].iter().filter_map(|&joint| self.child[joint]).collect();
-        if below.is_empty() {
-            into.push(link);
+    /// The leaves at or below `link`, in file order (a stack, not recursion: a file may nest
+    /// links deeper than a thread's stack).
+    fn leaves(&self, link: usize) -> Vec<usize> {
+        let mut leaves = Vec::new();
+        let mut stack = vec![link];
+        while let Some(at) = stack.pop() {
+            let below: Vec<usize> = self.children[at].iter().filter_map(|&joint| self.child[joint]).collect();
+            if below.is_empty() {
+                leaves.push(at);
+            }
+            stack.extend(below.into_iter().rev());
         }
-        for child in below {
-            self.leaves(child, into);
-        }
+        leaves
     }
 
     /// Chain link `link`'s body with every branch off the chain (`path`) lumped in: links on
@@ -388,6 +398,25 @@ struct Reader<'f> {
 impl<'f> Reader<'f> {
     fn problem(&self, span: Range<usize>, problem: UrdfProblem) {
         self.found.add(Some(span), None, "", ProblemKind::Urdf(problem));
+    }
+
+    /// The module name asked for (`--name`, [`UrdfOptions::name`]), if it is one.
+    fn module_name(&self, name: &str) -> Option<String> {
+        let Some(reason) = name_problem(name) else { return Some(name.to_owned()) };
+        let problem = ValueProblem::BadName { reason, suggestion: suggest_name(name) };
+        let element = "the module name asked for (`--name`)".to_owned();
+        self.found.add(None, None, "", ProblemKind::Urdf(UrdfProblem::Value { element, problem }));
+        None
+    }
+
+    /// The gravity asked for (`--gravity`, [`UrdfOptions::gravity`]), if every component is finite
+    /// and within the TOML reader's bound.
+    fn gravity(&self, gravity: [f64; 3]) -> Option<[f64; 3]> {
+        let problem = gravity.iter().find_map(|&component| number_problem(component, Measure::Acceleration));
+        let Some(problem) = problem else { return Some(gravity) };
+        let element = "the gravity asked for (`--gravity`)".to_owned();
+        self.found.add(None, None, "", ProblemKind::Urdf(UrdfProblem::Value { element, problem }));
+        None
     }
 
     /// Records a value problem of `element` (in words) at `span`.
@@ -468,9 +497,10 @@ impl<'f> Reader<'f> {
             self.problem(tag_span(robot), UrdfProblem::NoLinks);
         }
         let mut links: Vec<Link<'a>> = Vec::new();
+        let mut names = std::collections::BTreeSet::new();
         for node in nodes {
             let Some(name) = self.required(node, "a link", "name") else { continue };
-            if links.iter().any(|link| link.name == name) {
+            if !names.insert(name) {
                 self.problem(tag_span(node), UrdfProblem::DuplicateName { what: "link", name: name.to_owned() });
                 continue;
             }
@@ -537,11 +567,12 @@ impl<'f> Reader<'f> {
 
     fn joints<'a>(&self, robot: Node<'a, 'a>) -> Vec<Joint<'a>> {
         let mut joints: Vec<Joint<'a>> = Vec::new();
+        let mut names = std::collections::BTreeSet::new();
         for node in robot.children().filter(|node| node.has_tag_name("joint")) {
             // A joint that cannot be read whole still joins its links, so that the tree is checked
             // without an error of its own for the link it would leave without a parent.
             let name = self.required(node, "a joint", "name").unwrap_or_default();
-            if !name.is_empty() && joints.iter().any(|joint| joint.name == name) {
+            if !name.is_empty() && !names.insert(name) {
                 self.problem(tag_span(node), UrdfProblem::DuplicateName { what: "joint", name: name.to_owned() });
             }
             joints.push(self.joint(node, name));
@@ -698,8 +729,7 @@ impl<'f> Reader<'f> {
         if !fine {
             return None;
         }
-        let on_cycle = (0..links.len()).find_map(|link| Some((link, cycle(link, &parent, &parent_link)?)));
-        if let Some((link, mut cycle)) = on_cycle {
+        if let Some((link, mut cycle)) = cycle(&parent, &parent_link) {
             cycle.sort_unstable();
             let joints = cycle.iter().map(|&joint| joints[joint].name.to_owned()).collect();
             self.problem(tag_span(links[link].node), UrdfProblem::Cycle { link: links[link].name.to_owned(), joints });
@@ -728,26 +758,27 @@ impl<'f> Reader<'f> {
             }
             found
         };
+        // Both ends are looked up before either is missing, so that both are reported.
         let base = match &options.base {
-            Some(name) => find("base", name)?,
-            None => tree.root,
+            Some(name) => find("base", name),
+            None => Some(tree.root),
         };
         let tip = match &options.tip {
-            Some(name) => find("tip", name)?,
+            Some(name) => find("tip", name),
             None => {
-                let mut leaves = Vec::new();
-                tree.leaves(base, &mut leaves);
+                let leaves = tree.leaves(base?);
                 match leaves[..] {
-                    [leaf] => leaf,
+                    [leaf] => Some(leaf),
                     _ => {
                         let leaves = leaves.iter().map(|&leaf| links[leaf].name.to_owned()).collect();
-                        let problem = UrdfProblem::AmbiguousTip { base: links[base].name.to_owned(), leaves };
-                        self.problem(tag_span(links[base].node), problem);
-                        return None;
+                        let problem = UrdfProblem::AmbiguousTip { base: links[base?].name.to_owned(), leaves };
+                        self.problem(tag_span(links[base?].node), problem);
+                        None
                     }
                 }
             }
         };
+        let (base, tip) = (base?, tip?);
         if !tree.below(tip, base) {
             let problem = UrdfProblem::NotBelow { base: links[base].name.to_owned(), tip: links[tip].name.to_owned() };
             self.problem(tag_span(links[tip].node), problem);
@@ -757,18 +788,25 @@ impl<'f> Reader<'f> {
     }
 }
 
-/// The joints of the cycle through link `start`, if it lies on one: each link's parent joint,
-/// from `start` up until `start` comes back.
-fn cycle(start: usize, parent: &[Option<usize>], parent_link: &[Option<usize>]) -> Option<Vec<usize>> {
-    let mut joints = Vec::new();
-    let mut at = start;
-    for _ in 0..parent.len() {
-        let joint = parent[at]?;
-        joints.push(joint);
-        at = parent_link[joint]?;
-        if at == start {
-            return Some(joints);
+/// A link on a cycle and the cycle's joints (each link's parent joint, round the cycle), if the
+/// parent relation has one: every link walked up once, until a link already walked.
+fn cycle(parent: &[Option<usize>], parent_link: &[Option<usize>]) -> Option<(usize, Vec<usize>)> {
+    // 0: not walked; 1: on the current walk; 2: walked, and no cycle above it.
+    let mut state = vec![0u8; parent.len()];
+    for start in 0..parent.len() {
+        let mut walk = Vec::new();
+        let mut at = Some(start);
+        while let Some(link) = at.filter(|&link| state[link] != 2) {
+            if state[link] == 1 {
+                let first = walk.iter().position(|&on| on == link).unwrap_or(0);
+                let joints = walk[first..].iter().filter_map(|&on| parent[on]).collect();
+                return Some((link, joints));
+            }
+            state[link] = 1;
+            walk.push(link);
+            at = parent[link].and_then(|joint| parent_link[joint]);
         }
+        walk.into_iter().for_each(|link| state[link] = 2);
     }
     None
 }

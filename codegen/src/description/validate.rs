@@ -173,8 +173,12 @@ pub(super) fn chain(description: &Description, found: &Findings) -> Option<Chain
     if let Some(Some(row)) = joints.get(MAX_ROWS) {
         check.chain_problem(row.span.clone(), ChainProblem::TooLong { rows: joints.len(), max: MAX_ROWS });
     }
-    // The convention places DH rows; a file of origin rows alone needs none.
-    let has_dh_rows = joints.iter().flatten().any(|joint| joint.origin.is_none() && joint.axis.is_none());
+    // The convention places DH rows; a file whose rows give no DH parameter needs none (a row
+    // of zeros is the joint about z in either convention).
+    let has_dh_rows = joints
+        .iter()
+        .flatten()
+        .any(|joint| [&joint.a, &joint.alpha, &joint.d, &joint.theta].iter().any(|x| x.is_some()));
     let convention = match description.convention {
         Ok(Some(convention)) => Some(convention),
         Ok(None) if !has_dh_rows => Some(Convention::Modified),
@@ -459,7 +463,18 @@ impl Check<'_> {
         let xyz = origin.and_then(|origin| origin.xyz.as_ref());
         let rpy = origin.and_then(|origin| origin.rpy.as_ref());
         let xyz = xyz.map_or(Some([0.0; 3]), |xyz| self.array::<3>(xyz, "origin.xyz", Measure::Length));
-        let rpy = rpy.map_or(Some([0.0; 3]), |rpy| self.array::<3>(rpy, "origin.rpy", Measure::Angle(angles)));
+        let rpy = rpy.map_or(Some([0.0; 3]), |rpy| {
+            let values = self.array::<3>(rpy, "origin.rpy", Measure::Angle(angles))?;
+            // Warned of as `alpha` and `theta` are: radians that read as degrees, rounded right angles.
+            if angles == Angles::Radians {
+                for number in &rpy.value {
+                    if let Some(problem) = degrees_in_radians(number.value).or_else(|| near_right_angle(number.value)) {
+                        self.found.warn(number.span(), self.row, "origin.rpy", ProblemKind::Value(problem));
+                    }
+                }
+            }
+            Some(values)
+        });
         let axis = match (&joint.axis, joint.kind) {
             (None, _) => Some([0.0, 0.0, 1.0]),
             (Some(axis), Some(JointKind::Fixed)) => self.reject(axis.span(), "axis", ValueProblem::NotOnFixedRow),

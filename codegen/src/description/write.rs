@@ -7,6 +7,7 @@ use eomgen_runtime::chain::{Chain, Dh, Friction, JointKind, Origin, Placement};
 use eomgen_runtime::geometry::{Placed, Shape};
 
 use super::format::convention_word;
+use super::validate::inertia_problem;
 
 /// `chain` as a robot description (the format `parse` reads), every number written so that it
 /// reads back to the same bits: `parse(&to_toml(&chain), ..)` gives `chain` again.
@@ -17,7 +18,7 @@ pub fn to_toml(chain: &Chain) -> String {
     // Writing to a String cannot fail.
     let _ = writeln!(text, "name = {:?}", chain.name);
     // The convention places DH rows only: a chain of origin rows has none to give.
-    if chain.rows.iter().any(|row| row.dh().is_some()) {
+    if chain.has_dh_rows() {
         let _ = writeln!(text, "convention = \"{convention}\"");
     }
     let _ = writeln!(text, "gravity = [{gx:?}, {gy:?}, {gz:?}]");
@@ -60,6 +61,11 @@ pub fn to_toml(chain: &Chain) -> String {
                 let _ = writeln!(text, "\n[joints.link]\nmass = {:?}", link.mass);
                 let _ = writeln!(text, "com = [{cx:?}, {cy:?}, {cz:?}]");
                 let _ = writeln!(text, "inertia = [{ixx:?}, {iyy:?}, {izz:?}, {ixy:?}, {ixz:?}, {iyz:?}]");
+                // A body read only because it was accepted with a warning (a URDF's with
+                // `--inertia-warn`) is accepted so again.
+                if (link.mass == 0.0 && link.inertia != [0.0; 6]) || inertia_problem(&link.inertia).is_some() {
+                    let _ = writeln!(text, "inertia_check = \"warn\"");
+                }
             }
             (None, None) => {}
         }

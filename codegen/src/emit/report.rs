@@ -20,7 +20,7 @@ use eomgen_runtime::reference::check_planar;
 /// print them.
 pub fn table(chain: &Chain) -> String {
     let [gx, gy, gz] = chain.gravity;
-    let has_dh = chain.rows.iter().any(|row| row.dh().is_some());
+    let has_dh = chain.has_dh_rows();
     let placement = if has_dh {
         format!("{} DH: T = {}", chain.convention.name(), chain.convention.formula())
     } else {
@@ -72,7 +72,7 @@ pub fn table(chain: &Chain) -> String {
 pub fn summary(chain: &Chain) -> String {
     let total_mass: f64 = chain.rows.iter().filter_map(|row| row.link).map(|link| link.mass).sum();
     let [gx, gy, gz] = chain.gravity;
-    let convention = if chain.rows.iter().any(|row| row.dh().is_some()) {
+    let convention = if chain.has_dh_rows() {
         format!("{}: {}", chain.convention.name(), chain.convention.formula())
     } else {
         "none: every row is placed as a URDF joint, Trans(xyz) Rz(yaw) Ry(pitch) Rx(roll), then its axis".to_owned()

@@ -2,8 +2,8 @@
 //! library gives a serial chain. Joint frame `k` sits just after joint `k`'s motion, its z axis
 //! the joint axis; between two joint frames there is one constant placement (fixed rows and
 //! the constant parts of the rows fold into it), and every body is lumped, numerically, into the
-//! joint frame it rides on. A front-end ([`super::dh`] for DH tables) builds it; nothing after
-//! it reads the rows.
+//! joint frame it rides on. [`super::rows`] builds it from a chain's rows (DH rows and origin
+//! rows alike); nothing after it reads the rows.
 
 use eomgen_runtime::chain::Friction;
 use eomgen_runtime::geometry::MassProperties;

@@ -14,23 +14,22 @@ use super::joint::JointModel;
 impl From<Factor> for Rigid {
     /// One factor of a row, at its constant, as a transform.
     fn from(factor: Factor) -> Rigid {
-        row_factor(factor)
-    }
-}
-
-/// One constant factor of a row as a transform.
-fn row_factor(factor: Factor) -> Rigid {
-    let rotation = |axis_x: bool, angle: f64| {
-        let (c, s) = cos_sin_snapped(angle);
-        if axis_x { [[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]] } else { [[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]] }
-    };
-    match factor {
-        Factor::RotX(angle) => Rigid { rotation: rotation(true, angle), ..Rigid::IDENTITY },
-        Factor::RotZ(angle) => Rigid { rotation: rotation(false, angle), ..Rigid::IDENTITY },
-        Factor::TransX(a) => Rigid { translation: [a, 0.0, 0.0], ..Rigid::IDENTITY },
-        Factor::TransZ(d) => Rigid { translation: [0.0, 0.0, d], ..Rigid::IDENTITY },
-        Factor::Rotation(rotation) => Rigid { rotation, ..Rigid::IDENTITY },
-        Factor::Translation(translation) => Rigid { translation, ..Rigid::IDENTITY },
+        let rotation = |axis_x: bool, angle: f64| {
+            let (c, s) = cos_sin_snapped(angle);
+            if axis_x {
+                [[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]]
+            } else {
+                [[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]]
+            }
+        };
+        match factor {
+            Factor::RotX(angle) => Rigid { rotation: rotation(true, angle), ..Rigid::IDENTITY },
+            Factor::RotZ(angle) => Rigid { rotation: rotation(false, angle), ..Rigid::IDENTITY },
+            Factor::TransX(a) => Rigid { translation: [a, 0.0, 0.0], ..Rigid::IDENTITY },
+            Factor::TransZ(d) => Rigid { translation: [0.0, 0.0, d], ..Rigid::IDENTITY },
+            Factor::Rotation(rotation) => Rigid { rotation, ..Rigid::IDENTITY },
+            Factor::Translation(translation) => Rigid { translation, ..Rigid::IDENTITY },
+        }
     }
 }
 
@@ -67,7 +66,7 @@ impl JointFrames {
                     });
                     since_joint = Rigid::IDENTITY;
                 } else {
-                    since_joint = since_joint.then(&row_factor(f));
+                    since_joint = since_joint.then(&Rigid::from(f));
                 }
             }
             let on = joints.len().checked_sub(1);
