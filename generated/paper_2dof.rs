@@ -16,7 +16,7 @@ use eomgen_runtime::Real;
 /// Number of joint variables, the length of every per-joint argument: joint positions `q` in rad (revolute) or m (prismatic), velocities `qd` per s, accelerations `qdd` per s², and torques `tau` in N·m (forces in N for prismatic joints). Each function says the units of what it returns.
 pub const DOF: usize = 2;
 
-/// Number of DH rows, fixed rows included.
+/// Number of rows of the description, fixed rows included.
 pub const ROWS: usize = 2;
 
 /// A matrix over the joints, row `i` and column `j` for joints `i` and `j`, as the
@@ -30,10 +30,8 @@ pub type JointMatrix<T> = [[T; DOF]; DOF];
 /// than a `shape`.
 pub const SECTIONS: [Option<eomgen_runtime::stress::RootSection>; DOF] = [None, None];
 
-/// The number of standard dynamic parameters, thirteen per joint ([`standard_parameters`]).
+/// The number of standard dynamic parameters, thirteen per joint.
 pub const PARAMETERS: usize = 26;
-/// The number of base parameters ([`base_parameters`]).
-pub const BASE_PARAMETERS: usize = 11;
 /// The standard parameters' names, in their order: `ZZ2` is joint 2's `ZZ`.
 pub const PARAMETER_NAMES: [&str; PARAMETERS] = [
     "XX1",
@@ -63,8 +61,11 @@ pub const PARAMETER_NAMES: [&str; PARAMETERS] = [
     "FV2",
     "FC2",
 ];
+
+/// The number of base parameters.
+pub const BASE_PARAMETERS: usize = 11;
 /// Each base parameter's name: the standard parameter it keeps (the others grouped into it
-/// are in [`base_parameters`]' doc comment).
+/// are in `base_parameters`' doc comment).
 pub const BASE_PARAMETER_NAMES: [&str; BASE_PARAMETERS] = [
     "ZZ1",
     "MX1",
@@ -1056,7 +1057,7 @@ pub fn forward_dynamics_with(
     [qdd1, qdd2]
 }
 
-/// The `paper_2dof` robot as a [`Kinematics`], [`Dynamics`] and [`Derivatives`] implementation; every method calls this module's function.
+/// The `paper_2dof` robot as [`Kinematics`], [`Dynamics`] and [`Derivatives`] implementations; every method calls this module's function.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Paper2dof;
 

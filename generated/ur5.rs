@@ -22,7 +22,7 @@ use eomgen_runtime::Real;
 /// Number of joint variables, the length of every per-joint argument: joint positions `q` in rad (revolute) or m (prismatic), velocities `qd` per s, accelerations `qdd` per s², and torques `tau` in N·m (forces in N for prismatic joints). Each function says the units of what it returns.
 pub const DOF: usize = 6;
 
-/// Number of DH rows, fixed rows included.
+/// Number of rows of the description, fixed rows included.
 pub const ROWS: usize = 7;
 
 /// A matrix over the joints, row `i` and column `j` for joints `i` and `j`, as the
@@ -43,10 +43,8 @@ pub const SECTIONS: [Option<eomgen_runtime::stress::RootSection>; DOF] = [
     None,
 ];
 
-/// The number of standard dynamic parameters, thirteen per joint ([`standard_parameters`]).
+/// The number of standard dynamic parameters, thirteen per joint.
 pub const PARAMETERS: usize = 78;
-/// The number of base parameters ([`base_parameters`]).
-pub const BASE_PARAMETERS: usize = 52;
 /// The standard parameters' names, in their order: `ZZ2` is joint 2's `ZZ`.
 pub const PARAMETER_NAMES: [&str; PARAMETERS] = [
     "XX1",
@@ -128,8 +126,11 @@ pub const PARAMETER_NAMES: [&str; PARAMETERS] = [
     "FV6",
     "FC6",
 ];
+
+/// The number of base parameters.
+pub const BASE_PARAMETERS: usize = 52;
 /// Each base parameter's name: the standard parameter it keeps (the others grouped into it
-/// are in [`base_parameters`]' doc comment).
+/// are in `base_parameters`' doc comment).
 pub const BASE_PARAMETER_NAMES: [&str; BASE_PARAMETERS] = [
     "ZZ1",
     "FV1",
@@ -8788,7 +8789,7 @@ pub fn forward_dynamics_with(
     [qdd1, qdd2, qdd3, qdd4, qdd5, qdd6]
 }
 
-/// The `ur5` robot as a [`Kinematics`], [`Dynamics`] and [`Derivatives`] implementation; every method calls this module's function.
+/// The `ur5` robot as [`Kinematics`], [`Dynamics`] and [`Derivatives`] implementations; every method calls this module's function.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Ur5;
 

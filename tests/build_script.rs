@@ -1,6 +1,7 @@
 //! End to end, the way the README tells users: a temporary crate whose `build.rs` is three lines,
 //! `#![no_std]`, depending on `eomgen-runtime` without its `std` feature, generating a random
-//! planar chain and a random spatial one in `f64` and in `f32`; built with clippy denying warnings,
+//! planar chain and a random spatial one in `f64` and in `f32`, and modules of some functions only
+//! (`Config::functions`); built with clippy denying warnings,
 //! `pedantic` included, documented with rustdoc denying warnings, then run, and its numbers
 //! compared with the reference. And the same manifest's dependency tree: the generator without
 //! the command line's dependencies.
@@ -70,7 +71,9 @@ fn a_users_build_script_generates_no_std_code_that_runs() {
         dir.join("build.rs"),
         "fn main() {\n    eomgen_codegen::Config::new().robot(\"random.toml\").robot(\"spatial.toml\").generate_or_exit();\n    \
          let f32_dir = std::path::Path::new(&std::env::var(\"OUT_DIR\").unwrap()).join(\"f32\");\n    \
-         eomgen_codegen::Config::new().robot(\"random.toml\").robot(\"spatial.toml\").scalar(eomgen_codegen::Scalar::F32).out_dir(f32_dir).generate_or_exit();\n}\n",
+         eomgen_codegen::Config::new().robot(\"random.toml\").robot(\"spatial.toml\").scalar(eomgen_codegen::Scalar::F32).out_dir(&f32_dir).generate_or_exit();\n    \
+         eomgen_codegen::Config::new().robot(\"random.toml\").functions([\"core\"]).file_suffix(\"_core\").generate_or_exit();\n    \
+         eomgen_codegen::Config::new().robot(\"spatial.toml\").functions([\"gravity\", \"regressor\"]).scalar(eomgen_codegen::Scalar::F32).file_suffix(\"_some\").out_dir(&f32_dir).generate_or_exit();\n}\n",
     )
     .expect("build script written");
     std::fs::write(
@@ -78,7 +81,9 @@ fn a_users_build_script_generates_no_std_code_that_runs() {
         "#![no_std]\n#![warn(clippy::pedantic)]\n\npub mod random {\n    eomgen_runtime::include_robot!(\"random\");\n}\n\n\
          pub mod random_f32 {\n    include!(concat!(env!(\"OUT_DIR\"), \"/f32/random.rs\"));\n}\n\n\
          pub mod spatial {\n    eomgen_runtime::include_robot!(\"spatial\");\n}\n\n\
-         pub mod spatial_f32 {\n    include!(concat!(env!(\"OUT_DIR\"), \"/f32/spatial.rs\"));\n}\n",
+         pub mod spatial_f32 {\n    include!(concat!(env!(\"OUT_DIR\"), \"/f32/spatial.rs\"));\n}\n\n\
+         pub mod random_core {\n    eomgen_runtime::include_robot!(\"random_core\");\n}\n\n\
+         pub mod spatial_some {\n    include!(concat!(env!(\"OUT_DIR\"), \"/f32/spatial_some.rs\"));\n}\n",
     )
     .expect("library written");
     let calls: String = robots
@@ -95,6 +100,16 @@ fn a_users_build_script_generates_no_std_code_that_runs() {
             )
         })
         .collect();
+    // The modules of some functions: the core's through its `Dynamics` implementation, the
+    // other's gravity, which is all it has of the dynamics.
+    let [(random, (q, qd, qdd)), (spatial, (q_spatial, _, _))] = robots.as_slice() else { unreachable!() };
+    let q_f32: Vec<f32> = q_spatial.iter().map(|&x| x as f32).collect();
+    let calls = format!(
+        "{calls}    println!(\"{{:?}}\", <user::{random}_core::Random as eomgen_runtime::Dynamics<{{ user::{random}_core::DOF }}>>::inverse_dynamics(&{q:?}, &{qd:?}, &{qdd:?}));\n    \
+         println!(\"{{:?}}\", user::{spatial}_some::gravity(&{q_f32:?}));\n",
+        random = random.name,
+        spatial = spatial.name,
+    );
     std::fs::write(dir.join("examples/run.rs"), format!("fn main() {{\n{calls}}}\n")).expect("example written");
 
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
@@ -136,6 +151,23 @@ fn a_users_build_script_generates_no_std_code_that_runs() {
             chain.api.name()
         );
     }
+    // The core module computes what the whole one does, to the bit: the same graphs.
+    let tau_core = parse(lines.next().expect("core line"));
+    let (random_chain, (q, qd, qdd)) = &robots[0];
+    let expected = reference::inverse_dynamics(random_chain, q, qd, qdd);
+    for (core, expected) in tau_core.iter().zip(&expected) {
+        approx::assert_relative_eq!(*core, *expected, epsilon = 1e-10, max_relative = 1e-10);
+    }
+    let g32 = parse(lines.next().expect("gravity line"));
+    let (spatial_chain, (q, _, _)) = &robots[1];
+    let zeros = vec![0.0; spatial_chain.dof()];
+    let expected = reference::inverse_dynamics(spatial_chain, q, &zeros, &zeros);
+    let mut worst: f64 = 0.0;
+    for (g, expected) in g32.iter().zip(&expected) {
+        approx::assert_relative_eq!(*g, *expected, epsilon = 2e-3, max_relative = 2e-3);
+        worst = worst.max((g - expected).abs());
+    }
+    println!("user crate, modules of some functions: core τ and f32 gravity as the reference's (worst {worst:.2e})");
 }
 
 /// With the README's `default-features = false`, a build script user compiles the generator

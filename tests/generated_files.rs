@@ -16,7 +16,8 @@ fn generated_files_are_fresh() {
     let mut expected_files = Vec::new();
     for robot in &robots {
         let chain = eomgen_codegen::load(robot).unwrap_or_else(|e| panic!("{e}"));
-        let fresh = eomgen_codegen::generate(&chain, robot, eomgen_codegen::Scalar::F64);
+        let fresh =
+            eomgen_codegen::generate(&chain, robot, eomgen_codegen::Scalar::F64, eomgen_codegen::Selection::ALL);
         let file = format!("{}.rs", chain.name);
         let checked_in = std::fs::read_to_string(root.join("generated").join(&file)).unwrap_or_default();
         if checked_in != fresh {

@@ -81,9 +81,15 @@ fn eomgen_binary() -> &'static Path {
             .arg("--target-dir")
             .arg(target_dir)
             .current_dir(root());
-        if !cfg!(debug_assertions) {
-            command.arg("--release");
-        }
+        // The profile is the folder this test's executable is in (`target/<profile>/deps`):
+        // `debug` for cargo's dev profile, `suite` for scripts/test.sh's.
+        let exe = std::env::current_exe().expect("the test's executable");
+        let folder = exe.parent().and_then(Path::parent).and_then(Path::file_name).expect("target/<profile>/deps");
+        let profile = match folder.to_str().expect("a UTF-8 profile name") {
+            "debug" => "dev",
+            other => other,
+        };
+        command.args(["--profile", profile]);
         let output = command.output().expect("cargo runs");
         assert!(output.status.success(), "building eomgen failed:\n{}", String::from_utf8_lossy(&output.stderr));
         String::from_utf8_lossy(&output.stdout)
@@ -131,7 +137,7 @@ fn two_processes_print_the_checked_in_bytes() {
         );
         // The library, in this process, agrees with both.
         let chain = eomgen_codegen::load(&robot).unwrap_or_else(|e| panic!("{e}"));
-        let library = eomgen_codegen::generate(&chain, &robot, Scalar::F64);
+        let library = eomgen_codegen::generate(&chain, &robot, Scalar::F64, eomgen_codegen::Selection::ALL);
         assert!(library.as_bytes() == expected, "{}: the library differs from the command line", relative.display());
     }
 }
@@ -483,7 +489,7 @@ fn parse_derive_emit(text: &str, scalar: Scalar) -> Outcome {
         }
         Ok(chain) if chain.dof() > MAX_FUZZ_DOF => Outcome::TooLongToDerive,
         Ok(chain) => {
-            let code = eomgen_codegen::generate(&chain, Path::new("fuzz.toml"), scalar);
+            let code = eomgen_codegen::generate(&chain, Path::new("fuzz.toml"), scalar, eomgen_codegen::Selection::ALL);
             if let Err(error) = syn::parse_file(&code) {
                 panic!("generated code does not parse: {error}\ninput:\n{text}\ncode:\n{code}");
             }

@@ -22,7 +22,7 @@ use std::process::Command;
 
 use common::Worst;
 use eomgen_codegen::internal::{Generated, Model, Symbolic, dh_table, functions};
-use eomgen_codegen::{Scalar, URDF_SNAP_TOLERANCE, UrdfOptions};
+use eomgen_codegen::{Scalar, Selection, URDF_SNAP_TOLERANCE, UrdfOptions};
 use eomgen_runtime::chain::Chain;
 use eomgen_runtime::reference;
 use serde_json::Value;
@@ -246,7 +246,8 @@ fn imported_toml_generates_the_same_module() {
         let read_back = eomgen_codegen::parse(&toml, label).unwrap();
         assert_eq!(read_back, chain, "{}", case.file);
         if case.file == "ur5.urdf" || case.file == "double_pendulum.urdf" {
-            let [a, b] = [&chain, &read_back].map(|chain| eomgen_codegen::generate(chain, label, Scalar::F64));
+            let [a, b] =
+                [&chain, &read_back].map(|chain| eomgen_codegen::generate(chain, label, Scalar::F64, Selection::ALL));
             assert!(a == b, "{}: the imported TOML generates other bytes", case.file);
         }
     }
@@ -303,7 +304,7 @@ fn the_panda_urdf_gives_frankas_dh_table() {
 fn urdf_modules_cost_what_their_dh_tables_cost() {
     let costs = |chain: &Chain| -> Vec<(&'static str, usize)> {
         let model = Model::derive(chain);
-        functions(&model).iter().map(|function| (function.name(), function.op_count().cost())).collect()
+        functions(&model, Selection::ALL).iter().map(|function| (function.name(), function.op_count().cost())).collect()
     };
     let within_five =
         ["tool_transform", "jacobian", "gravity", "inverse_dynamics", "forward_dynamics", "joint_wrenches"];

@@ -11,6 +11,7 @@
 
 use std::path::{Path, PathBuf};
 
+use crate::catalogue::selection::Selection;
 use crate::description::UrdfOptions;
 use crate::emit::Scalar;
 use crate::error::{Error, Warning};
@@ -57,6 +58,8 @@ pub struct Config {
     file_suffix: String,
     rerun_if_changed: bool,
     urdf: UrdfOptions,
+    /// The names given to [`Config::functions`], checked at [`Config::write`]; `None` for all.
+    functions: Option<Vec<String>>,
 }
 
 /// What [`Config::write`] did: the files, in the order the robots were added, and the warnings
@@ -143,6 +146,27 @@ impl Config {
         self
     }
 
+    /// Emits only the functions named, in catalogue order whatever the order given: function
+    /// names (`mass_matrix`) or groups, `core` (the kinematics, the link poses and the equations
+    /// of motion: what the runtime's `Kinematics` and `Dynamics` traits need), `derivatives`,
+    /// `identification` (the parameters, the regressors and the `_with` functions), `wrenches`
+    /// (the joint wrenches and the torques under a tool load), or `all`. Without it a module has
+    /// every function.
+    ///
+    /// What only the functions left out needed goes with them: the constants of the parameters,
+    /// the batch forms' types, `SECTIONS`, and each trait's implementation unless every one of
+    /// its methods is emitted. An unknown name is an error at [`Config::write`], with the nearest
+    /// known name ([`Error::UnknownFunction`]); so is an empty list ([`Error::NoFunctions`]).
+    ///
+    /// ```no_run
+    /// // build.rs: a controller that needs the dynamics and their derivatives, nothing else
+    /// eomgen_codegen::Config::new().robot("robots/arm.toml").functions(["core", "derivatives"]).generate_or_exit();
+    /// ```
+    pub fn functions<S: AsRef<str>>(&mut self, names: impl IntoIterator<Item = S>) -> &mut Config {
+        self.functions = Some(names.into_iter().map(|name| name.as_ref().to_owned()).collect());
+        self
+    }
+
     /// Emits code in `f32` (or `f64`, the default).
     pub fn scalar(&mut self, scalar: Scalar) -> &mut Config {
         self.scalar = scalar;
@@ -199,8 +223,12 @@ impl Config {
             Some(dir) => dir.clone(),
             None => std::env::var_os("OUT_DIR").map(PathBuf::from).ok_or(Error::NoOutDir)?,
         };
+        let selection = match &self.functions {
+            Some(names) => crate::pipeline::selection(names)?,
+            None => Selection::ALL,
+        };
         let robots = self.descriptions()?;
-        let generated = crate::pipeline::generate_all(&robots, self.scalar, &self.urdf)?;
+        let generated = crate::pipeline::generate_all(&robots, self.scalar, selection, &self.urdf)?;
         std::fs::create_dir_all(&out_dir).map_err(|source| Error::Write { file: out_dir.clone(), source })?;
         let modules: Vec<(PathBuf, String)> = generated
             .modules

@@ -519,6 +519,16 @@ pub enum Error {
         /// The file.
         file: PathBuf,
     },
+    /// A function to generate was named that the catalogue does not have
+    /// ([`crate::Config::functions`], `eomgen generate --functions`).
+    UnknownFunction {
+        /// The name as given.
+        name: String,
+        /// The known name nearest to it, if one is near.
+        suggestion: Option<&'static str>,
+    },
+    /// The functions to generate were given as an empty list.
+    NoFunctions,
     /// Several of the descriptions given together ([`crate::load_all`]) are wrong: each one's
     /// error, in the order the files were given; always two or more.
     Several(Vec<Error>),
@@ -567,6 +577,8 @@ impl Error {
             | Error::NoOutDir
             | Error::DuplicateName { .. }
             | Error::WrittenTwice { .. }
+            | Error::UnknownFunction { .. }
+            | Error::NoFunctions
             | Error::Several(_) => &[],
         }
     }
@@ -609,6 +621,21 @@ impl fmt::Display for Error {
                 Some(
                     "give one of them its own file name with `.file_suffix(\"_f32\")` (and include it as \
                      `include_robot!(\"<name>_f32\")`), or its own `.out_dir(…)`",
+                ),
+            ),
+            Error::UnknownFunction { name, suggestion } => {
+                let known = "`eomgen generate --help` lists the functions and their groups";
+                let help = match suggestion {
+                    Some(suggestion) => format!("did you mean `{suggestion}`? {known}"),
+                    None => known.to_owned(),
+                };
+                write_plain(f, &format!("no function or group named `{name}` to generate"), Some(&help))
+            }
+            Error::NoFunctions => write_plain(
+                f,
+                "no function to generate: the list of functions is empty",
+                Some(
+                    "name functions or groups (`eomgen generate --help` lists them), or leave the list out for every function",
                 ),
             ),
             Error::NoOutDir => write_plain(

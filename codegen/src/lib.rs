@@ -26,6 +26,7 @@ mod model;
 mod pipeline;
 mod suggest;
 
+pub use catalogue::selection::{Group, Selection};
 pub use config::{Config, Written};
 pub use description::{
     Loaded, Reading, URDF_GRAVITY, URDF_SNAP_TOLERANCE, UrdfOptions, load, load_with_options, load_with_warnings,
@@ -36,7 +37,7 @@ pub use error::{
     ChainProblem, Error, FieldProblem, FileProblem, Location, MAX_PROBLEMS, Problem, ProblemKind, UrdfProblem,
     ValueProblem, Warning,
 };
-pub use pipeline::{Generation, Module, generate, generate_all, load_all};
+pub use pipeline::{Generation, Module, generate, generate_all, load_all, selection};
 
 /// The generator's inside, for the `eomgen` command line, the workspace's tests and its bench
 /// crate. **Not a stable API**: anything here may change or go in any release.

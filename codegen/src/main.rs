@@ -14,12 +14,13 @@ use clap::{ArgAction, Args, Parser, Subcommand, ValueEnum};
 use eomgen_codegen::internal::{
     self, Evaluator, Method, Model, Notation, State, joint_letters, short_number, write_if_changed, write_plain,
 };
-use eomgen_codegen::{Config, Loaded, Scalar, UrdfOptions, Warning};
+use eomgen_codegen::{Config, Group, Loaded, Scalar, Selection, UrdfOptions, Warning};
 use eomgen_runtime::chain::{Api, Chain, Variable};
 use eomgen_runtime::reference::check_planar;
 
-/// Kinematics and dynamics of serial chains, planar or spatial, described by DH tables: closed
-/// forms and unrolled recursions, generated as Rust.
+/// Kinematics and dynamics of serial chains, planar or spatial, described by a TOML file (DH rows
+/// in either convention, or rows placed by origin and axis) or read from a URDF: closed forms and
+/// unrolled recursions, generated as Rust.
 #[derive(Parser)]
 #[command(name = "eomgen", version)]
 struct Cli {
@@ -85,6 +86,7 @@ enum Command {
     #[command(after_help = eval_help())]
     Eval(EvalArgs),
     /// Generate the Rust module of one or more robots: to stdout, to a file, or into a folder.
+    #[command(after_help = functions_help())]
     Generate(GenerateArgs),
     /// Print the derived equations in closed form: tool FK, M, C, g, energies.
     Equations {
@@ -223,6 +225,22 @@ struct GenerateArgs {
     /// Emit f32 code instead of f64.
     #[arg(long)]
     f32: bool,
+    /// Emit only these functions: names or groups, comma-separated (every function by default;
+    /// the groups are listed below).
+    #[arg(long, value_delimiter = ',', value_name = "NAMES", num_args = 1)]
+    functions: Option<Vec<String>>,
+}
+
+/// What `eomgen generate --help` says of `--functions`: each group and its functions, from the
+/// catalogue.
+fn functions_help() -> String {
+    let mut text = String::from("Functions (--functions), by group; a module has every one unless told:\n");
+    for group in Group::ALL {
+        let names: Vec<&str> = group.selection().entries().map(|entry| entry.name()).collect();
+        text += &format!("  {:<15} {}\n", group.name(), names.join(", "));
+    }
+    text += "  all             every function above\n";
+    text
 }
 
 #[derive(Args)]
@@ -617,6 +635,10 @@ fn tool_wrench(what: &str, values: Vec<f64>) -> Result<Vec<f64>, Failure> {
 /// as a build script does; to a file or stdout through the same `generate_all`.
 fn generate(args: &GenerateArgs, urdf: &UrdfOptions, out: &mut Stdout) -> Result<(), Failure> {
     let scalar = if args.f32 { Scalar::F32 } else { Scalar::F64 };
+    let selection = match &args.functions {
+        Some(names) => eomgen_codegen::selection(names)?,
+        None => Selection::ALL,
+    };
     match (&args.output, &args.out_dir) {
         (Some(file), _) => {
             let [robot] = args.robots.as_slice() else {
@@ -626,7 +648,7 @@ fn generate(args: &GenerateArgs, urdf: &UrdfOptions, out: &mut Stdout) -> Result
                 });
             };
             let chain = load(robot, urdf)?;
-            write_if_changed(file, &eomgen_codegen::generate(&chain, robot, scalar))?;
+            write_if_changed(file, &eomgen_codegen::generate(&chain, robot, scalar, selection))?;
         }
         (None, Some(dir)) => {
             let mut config = Config::new();
@@ -634,6 +656,9 @@ fn generate(args: &GenerateArgs, urdf: &UrdfOptions, out: &mut Stdout) -> Result
                 config.robot(robot);
             }
             config.urdf(urdf.clone());
+            if let Some(names) = &args.functions {
+                config.functions(names);
+            }
             let written = config.out_dir(dir).scalar(scalar).rerun_if_changed(false).write()?;
             print_warnings(&written.warnings);
             for file in written.files {
@@ -641,7 +666,7 @@ fn generate(args: &GenerateArgs, urdf: &UrdfOptions, out: &mut Stdout) -> Result
             }
         }
         (None, None) => {
-            let generated = eomgen_codegen::generate_all(&args.robots, scalar, urdf)?;
+            let generated = eomgen_codegen::generate_all(&args.robots, scalar, selection, urdf)?;
             print_warnings(&generated.warnings);
             for module in generated.modules {
                 out.print(&module.code)?;
@@ -729,7 +754,7 @@ fn excite(args: &ExciteArgs, urdf: &UrdfOptions, out: &mut Stdout) -> Result<(),
 fn ops(robot: &Path, urdf: &UrdfOptions, out: &mut Stdout) -> Result<(), Failure> {
     let chain = load(robot, urdf)?;
     let model = Model::derive(&chain);
-    let functions = internal::functions(&model);
+    let functions = internal::functions(&model, Selection::ALL);
     let width = functions.iter().map(|function| function.name().len()).max().unwrap_or(0);
     let mut text = format!("{:<width$} {:>6} {:>6} {:>6} {:>6}  form\n", "function", "mul", "add", "div", "trig");
     for function in functions {

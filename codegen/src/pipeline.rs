@@ -7,9 +7,11 @@ use eomgen_runtime::chain::Chain;
 
 use crate::catalogue;
 use crate::catalogue::model::Model;
+use crate::catalogue::selection::Selection;
 use crate::description::{Loaded, UrdfOptions, load_with_options};
 use crate::emit::{self, Scalar};
 use crate::error::{Error, Warning};
+use crate::suggest::closest;
 
 /// Loads and validates every description, with its warnings, and checks that no two share a
 /// `name` (each becomes the module and file `<name>.rs`). Nothing is generated until all of them
@@ -45,12 +47,30 @@ pub fn load_all(paths: &[impl AsRef<Path>], options: &UrdfOptions) -> Result<Vec
     }
 }
 
-/// The generated Rust module of `chain`, formatted, as the bytes to write. `description` is the
-/// file it came from; only its file name goes into the header, so the output does not depend on
-/// where the checkout lives.
-pub fn generate(chain: &Chain, description: &Path, scalar: Scalar) -> String {
+/// The functions and groups named in `names` ([`Selection::named`]: a function's name, `core`,
+/// `derivatives`, `identification`, `wrenches` or `all`), together. An unknown name is
+/// [`Error::UnknownFunction`], with the nearest known one; none at all (blanks are skipped) is
+/// [`Error::NoFunctions`].
+pub fn selection(names: &[impl AsRef<str>]) -> Result<Selection, Error> {
+    let mut selection = Selection::NONE;
+    for name in names.iter().map(|name| name.as_ref().trim()).filter(|name| !name.is_empty()) {
+        let known = Selection::names();
+        let named = Selection::named(name)
+            .ok_or_else(|| Error::UnknownFunction { name: name.to_owned(), suggestion: closest(name, &known) })?;
+        selection = selection.with(named);
+    }
+    if selection.is_empty() {
+        return Err(Error::NoFunctions);
+    }
+    Ok(selection)
+}
+
+/// The generated Rust module of `chain` with the functions of `selection`, formatted, as the bytes
+/// to write. `description` is the file it came from; only its file name goes into the header, so
+/// the output does not depend on where the checkout lives.
+pub fn generate(chain: &Chain, description: &Path, scalar: Scalar, selection: Selection) -> String {
     let model = Model::derive(chain);
-    let functions = catalogue::functions(&model);
+    let functions = catalogue::functions(&model, selection);
     let source = description.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
     emit::module(&functions, &model, &chain.name, scalar, &source, &emit::report::table(chain))
 }
@@ -76,10 +96,15 @@ pub struct Generation {
 
 /// Loads and checks every description ([`load_all`]), then generates each: the step that
 /// [`Config::generate`](crate::Config::generate) and `eomgen generate` share. One bad description generates nothing.
-pub fn generate_all(paths: &[impl AsRef<Path>], scalar: Scalar, options: &UrdfOptions) -> Result<Generation, Error> {
+pub fn generate_all(
+    paths: &[impl AsRef<Path>],
+    scalar: Scalar,
+    selection: Selection,
+    options: &UrdfOptions,
+) -> Result<Generation, Error> {
     let mut generated = Generation { modules: Vec::with_capacity(paths.len()), warnings: Vec::new() };
     for (Loaded { chain, warnings, .. }, path) in load_all(paths, options)?.into_iter().zip(paths) {
-        let code = generate(&chain, path.as_ref(), scalar);
+        let code = generate(&chain, path.as_ref(), scalar, selection);
         generated.modules.push(Module { name: chain.name, code });
         generated.warnings.extend(warnings);
     }

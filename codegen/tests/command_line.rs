@@ -506,3 +506,39 @@ fn a_urdf_is_imported_and_checked_from_the_command_line() {
     let error = stderr_of(&ambiguous);
     assert!(error.contains("`panda_hand_tcp`, `panda_leftfinger`, `panda_rightfinger`"), "{error}");
 }
+
+/// `generate --functions` emits the functions and groups named, and a misspelt name is an error
+/// that names the nearest one and writes nothing.
+#[test]
+fn generate_emits_the_functions_named() {
+    let some = success(&eomgen(&["generate", "robots/paper_2dof.toml", "--functions", "derivatives,gravity"]));
+    let every = success(&eomgen(&["generate", "robots/paper_2dof.toml"]));
+    for function in ["gravity", "inverse_dynamics_derivatives", "forward_dynamics_derivatives"] {
+        assert!(some.contains(&format!("pub fn {function}(")), "{function}");
+    }
+    for function in ["mass_matrix", "inverse_dynamics", "regressor", "tool_pose"] {
+        assert!(every.contains(&format!("pub fn {function}(")) && !some.contains(&format!("pub fn {function}(")));
+    }
+    assert!(some.contains("impl Derivatives<DOF, f64> for Paper2dof"), "{some}");
+
+    let out = Path::new(env!("CARGO_TARGET_TMPDIR")).join("generate_functions");
+    let _ = fs::remove_dir_all(&out);
+    let output = eomgen(&[
+        "generate",
+        "robots/paper_2dof.toml",
+        "--out-dir",
+        out.to_str().unwrap(),
+        "--functions",
+        "core,mas_matrix",
+    ]);
+    assert_eq!(output.status.code(), Some(1), "{output:?}");
+    let stderr = stderr_of(&output);
+    assert_eq!(
+        stderr,
+        "error: no function or group named `mas_matrix` to generate\n  = help: did you mean `mass_matrix`? `eomgen \
+         generate --help` lists the functions and their groups\n"
+    );
+    assert!(!out.exists(), "a failed generate wrote {}", out.display());
+    let help = stdout_of(&eomgen(&["generate", "--help"]));
+    assert!(help.contains("  derivatives     inverse_dynamics_derivatives, forward_dynamics_derivatives\n"), "{help}");
+}

@@ -125,7 +125,13 @@ fn every_case_renders_its_expected_warnings() {
 fn every_case_generates_with_the_same_warnings() {
     for name in cases() {
         let loaded = load(&name);
-        let generated = eomgen_codegen::generate_all(&[path_of(&name)], Scalar::F64, &Default::default()).unwrap();
+        let generated = eomgen_codegen::generate_all(
+            &[path_of(&name)],
+            Scalar::F64,
+            eomgen_codegen::Selection::ALL,
+            &Default::default(),
+        )
+        .unwrap();
         assert_eq!(generated.modules.len(), 1);
         assert!(generated.modules[0].code.contains(&format!("from {name}.toml")), "{name}");
         assert_eq!(generated.warnings, loaded.warnings, "{name}");
@@ -330,7 +336,9 @@ fn accept_takes_what_warn_takes_without_a_warning() {
         let others: Vec<&Warning> = warned.warnings.iter().filter(|warning| !is_inertia_finding(warning)).collect();
         assert_eq!(quiet.warnings.iter().collect::<Vec<_>>(), others, "{name}");
         assert!(quiet.warnings.iter().all(|warning| !warning.accepted), "{name}");
-        let generated = eomgen_codegen::generate_all(&[&path], Scalar::F64, &Default::default()).unwrap();
+        let generated =
+            eomgen_codegen::generate_all(&[&path], Scalar::F64, eomgen_codegen::Selection::ALL, &Default::default())
+                .unwrap();
         assert_eq!(generated.warnings, quiet.warnings, "{name}");
         let out_dir = path.with_extension("out");
         let built = eomgen_codegen::Config::new().robot(&path).out_dir(&out_dir).rerun_if_changed(false).write();

@@ -31,7 +31,7 @@ fuzz_target!(|data: &[u8]| {
         Ok(chain) => {
             // Both scalar types, chosen by the input so that a crash reproduces.
             let scalar = if data.len().is_multiple_of(2) { Scalar::F64 } else { Scalar::F32 };
-            let code = eomgen_codegen::generate(&chain, file, scalar);
+            let code = eomgen_codegen::generate(&chain, file, scalar, eomgen_codegen::Selection::ALL);
             if let Err(error) = syn::parse_file(&code) {
                 panic!("the generated module is not Rust: {error}\n{code}");
             }

@@ -36,7 +36,12 @@ fn main() {
     for n in 1..=max {
         let chain = chains::planar_chain(n);
         let start = Instant::now();
-        let source = eomgen_codegen::generate(&chain, Path::new(&format!("{}.toml", chain.name)), Scalar::F64);
+        let source = eomgen_codegen::generate(
+            &chain,
+            Path::new(&format!("{}.toml", chain.name)),
+            Scalar::F64,
+            eomgen_codegen::Selection::ALL,
+        );
         let generate_ms = start.elapsed().as_secs_f64() * 1e3;
         let lines = source.lines().count();
 

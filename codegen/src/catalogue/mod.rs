@@ -11,6 +11,7 @@
 pub(crate) mod builder;
 pub mod identifiable;
 pub mod model;
+pub mod selection;
 
 use eomgen_runtime::chain::Api;
 
@@ -18,6 +19,7 @@ use crate::algebra::graph::{Arg, Graph, Id, OpCount};
 use crate::algebra::tape::Tape;
 use builder::Builder;
 use model::Model;
+use selection::Selection;
 
 /// A dimension of a returned array: the number of joints, the number of DH rows, of standard
 /// or base parameters, or fixed.
@@ -361,9 +363,25 @@ impl Inputs<'_> {
     }
 }
 
-/// Every generated function of `model`, in the order they are emitted.
-pub fn functions(model: &Model) -> Vec<Function> {
-    Generated::ALL.into_iter().map(|entry| entry.lower(model)).collect()
+/// The generated functions of `model` that `selection` has, in the order they are emitted. A doc
+/// comment's link to a function left out is written as its name alone, so that the module's
+/// documentation has no broken link.
+pub fn functions(model: &Model, selection: Selection) -> Vec<Function> {
+    let omitted: Vec<String> = Generated::ALL
+        .into_iter()
+        .filter(|&entry| !selection.contains(entry))
+        .map(|entry| format!("[`{entry}`]"))
+        .collect();
+    let unlink =
+        |line: &str| omitted.iter().fold(line.to_owned(), |line, link| line.replace(link, &link[1..link.len() - 1]));
+    selection
+        .entries()
+        .map(|entry| {
+            let mut function = entry.lower(model);
+            function.doc = function.doc.iter().map(|line| unlink(line)).collect();
+            function
+        })
+        .collect()
 }
 
 /// Of an entry's formulations, the one with the lowest [`OpCount::cost`] (the first listed, the

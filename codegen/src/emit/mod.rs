@@ -51,7 +51,8 @@ use eomgen_runtime::stress::Profile;
 
 use crate::algebra::graph::{Arg, Graph, Id, Node};
 use crate::catalogue::model::Model;
-use crate::catalogue::{Dim, Function, Output, Trait};
+use crate::catalogue::selection::Selection;
+use crate::catalogue::{Dim, Function, Generated, Output, Trait};
 use crate::model::parameters;
 
 pub mod equations;
@@ -748,24 +749,30 @@ fn format(tokens: TokenStream) -> String {
     prettyplease::unparse(&parse::<syn::File>(tokens))
 }
 
-/// `PARAMETERS`, `BASE_PARAMETERS` and their names, in the order of `standard_parameters` and
-/// `base_parameters`.
+/// `PARAMETERS` and the parameters' names, in the order of `standard_parameters`.
 fn parameter_items(model: &Model) -> String {
     let count = Arg::Parameters.len(model.dof());
-    let base = model.base();
     let count_literal = Literal::usize_unsuffixed(count);
-    let base_literal = Literal::usize_unsuffixed(base.count());
     let names = (0..count).map(parameters::name);
-    let base_names = base.kept().map(parameters::name);
     format(quote! {
-        /// The number of standard dynamic parameters, thirteen per joint ([`standard_parameters`]).
+        /// The number of standard dynamic parameters, thirteen per joint.
         pub const PARAMETERS: usize = #count_literal;
-        /// The number of base parameters ([`base_parameters`]).
-        pub const BASE_PARAMETERS: usize = #base_literal;
         /// The standard parameters' names, in their order: `ZZ2` is joint 2's `ZZ`.
         pub const PARAMETER_NAMES: [&str; PARAMETERS] = [#(#names),*];
+    })
+}
+
+/// `BASE_PARAMETERS` and the base parameters' names, in the order of `base_parameters`: the
+/// model's analysis of the base parameters, which only these need.
+fn base_parameter_items(model: &Model) -> String {
+    let base = model.base();
+    let base_literal = Literal::usize_unsuffixed(base.count());
+    let base_names = base.kept().map(parameters::name);
+    format(quote! {
+        /// The number of base parameters.
+        pub const BASE_PARAMETERS: usize = #base_literal;
         /// Each base parameter's name: the standard parameter it keeps (the others grouped into it
-        /// are in [`base_parameters`]' doc comment).
+        /// are in `base_parameters`' doc comment).
         pub const BASE_PARAMETER_NAMES: [&str; BASE_PARAMETERS] = [#(#base_names),*];
     })
 }
@@ -839,8 +846,57 @@ fn type_name(name: &str) -> String {
         .collect()
 }
 
+/// What a module's functions use of the items around them, so that a module of some functions
+/// has only what those need.
+struct Needs {
+    /// `PARAMETERS` and `PARAMETER_NAMES`: a function takes or returns the standard parameters.
+    parameters: bool,
+    /// `BASE_PARAMETERS` and `BASE_PARAMETER_NAMES` (and the base parameters' analysis).
+    base_parameters: bool,
+    /// The `JointMatrix` type of the derivatives.
+    joint_matrix: bool,
+    /// `SECTIONS`, beside the joint wrenches it turns into stresses.
+    sections: bool,
+    /// `LANES`, `Lanes` and `LengthMismatch`: a function has a batch form.
+    batch: bool,
+    /// The pose type: a function returns poses, or the module implements `Kinematics`.
+    pose: bool,
+    /// The runtime traits the module's unit struct implements: those whose every method it has.
+    traits: Vec<Trait>,
+}
+
+impl Needs {
+    fn of(functions: &[Function]) -> Needs {
+        let dims = |output: Output| match output {
+            Output::Vector(d) => vec![d],
+            Output::Matrix(r, c) | Output::Matrices(_, r, c) => vec![r, c],
+            Output::Scalar | Output::Pose2 | Output::Poses2(_) | Output::Pose3 | Output::Poses3(_) => Vec::new(),
+        };
+        let any_dim = |dim: Dim| functions.iter().any(|f| dims(f.output()).contains(&dim));
+        let selection = Selection::of(functions.iter().map(|f| f.generated));
+        let traits: Vec<Trait> = [Trait::Kinematics, Trait::Dynamics, Trait::Derivatives]
+            .into_iter()
+            .filter(|&of| selection.implements(of))
+            .collect();
+        let poses = functions
+            .iter()
+            .any(|f| matches!(f.output(), Output::Pose2 | Output::Poses2(_) | Output::Pose3 | Output::Poses3(_)));
+        Needs {
+            parameters: any_dim(Dim::Parameters) || functions.iter().any(|f| f.args().contains(&Arg::Parameters)),
+            base_parameters: any_dim(Dim::BaseParameters),
+            joint_matrix: functions.iter().any(|f| matches!(f.output(), Output::Matrices(..))),
+            sections: selection.contains(Generated::JointWrenches)
+                || selection.contains(Generated::JointWrenchesLoaded),
+            batch: functions.iter().any(|f| f.generated.spec(f.api).batch.is_some()),
+            pose: poses || traits.contains(&Trait::Kinematics),
+            traits,
+        }
+    }
+}
+
 /// The whole generated module for a model, formatted; `source` names the description file in
-/// the header.
+/// the header. It has the functions given, and of the items around them (constants, types, the
+/// traits' implementations) those the functions need ([`Needs`]).
 pub fn module(
     functions: &[Function],
     model: &Model,
@@ -850,6 +906,7 @@ pub fn module(
     summary: &str,
 ) -> String {
     let (dof, rows) = (model.dof(), model.frames.rows.len());
+    let needs = Needs::of(functions);
     let mut uses_real = false;
     let mut items: Vec<String> = Vec::new();
     for f in functions {
@@ -864,11 +921,10 @@ pub fn module(
         }
     }
     let ty = scalar.ty();
-    let lanes = Literal::usize_unsuffixed(scalar.lanes());
     let type_ident = format_ident!("{}", type_name(name));
     let dof_literal = Literal::usize_unsuffixed(dof);
     let rows_literal = Literal::usize_unsuffixed(rows);
-    let api = functions.first().map_or(Api::Planar, |f| f.api);
+    let api = model.api;
     let methods = |of: Trait| {
         let in_trait = functions.iter().filter(move |f| f.generated.spec(f.api).in_trait == Some(of));
         in_trait.map(|f| {
@@ -882,12 +938,53 @@ pub fn module(
             }
         })
     };
-    let (kinematics_methods, dynamics_methods, derivatives_methods) =
-        (methods(Trait::Kinematics), methods(Trait::Dynamics), methods(Trait::Derivatives));
     // The planar Jacobian's 3 rows are the trait's default task-space dimension.
     let (pose, kinematics_args) = match api {
         Api::Planar => (quote!(Pose2), quote!(DOF, #ty)),
         Api::Spatial => (quote!(Pose3), quote!(DOF, #ty, 6)),
+    };
+    let implementations: Vec<String> = needs
+        .traits
+        .iter()
+        .map(|&of| {
+            let methods = methods(of);
+            format(match of {
+                Trait::Kinematics => quote! {
+                    impl Kinematics<#kinematics_args> for #type_ident {
+                        type Pose = #pose<#ty>;
+
+                        #(#methods)*
+                    }
+                },
+                Trait::Dynamics => quote! {
+                    impl Dynamics<DOF, #ty> for #type_ident {
+                        #(#methods)*
+                    }
+                },
+                Trait::Derivatives => quote! {
+                    impl Derivatives<DOF, #ty> for #type_ident {
+                        #(#methods)*
+                    }
+                },
+            })
+        })
+        .collect();
+    let trait_names: Vec<String> = needs.traits.iter().map(|of| format!("{of:?}")).collect();
+    let mut runtime_names = trait_names.clone();
+    runtime_names.sort();
+    runtime_names.extend(needs.pose.then(|| pose.to_string()));
+    let runtime_idents: Vec<_> = runtime_names.iter().map(|name| format_ident!("{name}")).collect();
+    let runtime_use = match runtime_idents.as_slice() {
+        [] => quote!(),
+        [one] => quote!(use eomgen_runtime::#one;),
+        many => quote!(use eomgen_runtime::{#(#many),*};),
+    };
+    let lanes_use = if needs.batch {
+        quote!(
+            use eomgen_runtime::lanes::{self, LengthMismatch};
+        )
+    } else {
+        quote!()
     };
     let real = if uses_real {
         quote!(
@@ -896,14 +993,25 @@ pub fn module(
     } else {
         quote!()
     };
-    let struct_doc = format!(
-        " The `{name}` robot as a [`Kinematics`], [`Dynamics`] and [`Derivatives`] implementation; every method calls this module's function."
-    );
+    let struct_doc = match trait_names.as_slice() {
+        [] => format!(" The `{name}` robot, as a type (this module implements none of the runtime's traits)."),
+        names => {
+            let links: Vec<String> = names.iter().map(|name| format!("[`{name}`]")).collect();
+            let listed = match links.as_slice() {
+                [one] => one.clone(),
+                [init @ .., last] => format!("{} and {last}", init.join(", ")),
+                [] => unreachable!("the list has a trait"),
+            };
+            let plural = if links.len() == 1 { "implementation" } else { "implementations" };
+            format!(" The `{name}` robot as {listed} {plural}; every method calls this module's function.")
+        }
+    };
     let (stress_uses, sections_item) = root_sections(model);
-    let sections = [
+    let stress_uses = if needs.sections { stress_uses } else { quote!() };
+    let mut sections = vec![
         format(quote! {
-            use eomgen_runtime::lanes::{self, LengthMismatch};
-            use eomgen_runtime::{Derivatives, Dynamics, Kinematics, #pose};
+            #lanes_use
+            #runtime_use
             #stress_uses
             #real
         }),
@@ -912,52 +1020,45 @@ pub fn module(
             pub const DOF: usize = #dof_literal;
         }),
         format(quote! {
-            /// Number of DH rows, fixed rows included.
+            /// Number of rows of the description, fixed rows included.
             pub const ROWS: usize = #rows_literal;
         }),
-        format(quote! {
+    ];
+    if needs.joint_matrix {
+        sections.push(format(quote! {
             /// A matrix over the joints, row `i` and column `j` for joints `i` and `j`, as the
             /// derivative functions return them.
             pub type JointMatrix<T> = [[T; DOF]; DOF];
-        }),
-        sections_item,
-        parameter_items(model),
-        format(quote! {
+        }));
+    }
+    if needs.sections {
+        sections.push(sections_item);
+    }
+    if needs.parameters {
+        sections.push(parameter_items(model));
+    }
+    if needs.base_parameters {
+        sections.push(base_parameter_items(model));
+    }
+    if needs.batch {
+        let lanes = Literal::usize_unsuffixed(scalar.lanes());
+        sections.push(format(quote! {
             /// States per step of the batch functions (`*_batch`): the lanes of
             /// [`Lanes`](lanes::Lanes), as many as a 256-bit vector register holds.
             pub const LANES: usize = #lanes;
-        }),
-        format(quote! {
+        }));
+        sections.push(format(quote! {
             /// [`LANES`] values side by side, what the batch functions compute in.
             type Lanes = lanes::Lanes<#ty, LANES>;
-        }),
-    ]
-    .into_iter()
-    .chain(items)
-    .chain([
-        format(quote! {
-            #[doc = #struct_doc]
-            #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-            pub struct #type_ident;
-        }),
-        format(quote! {
-            impl Kinematics<#kinematics_args> for #type_ident {
-                type Pose = #pose<#ty>;
-
-                #(#kinematics_methods)*
-            }
-        }),
-        format(quote! {
-            impl Dynamics<DOF, #ty> for #type_ident {
-                #(#dynamics_methods)*
-            }
-        }),
-        format(quote! {
-            impl Derivatives<DOF, #ty> for #type_ident {
-                #(#derivatives_methods)*
-            }
-        }),
-    ]);
+        }));
+    }
+    sections.extend(items);
+    sections.push(format(quote! {
+        #[doc = #struct_doc]
+        #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+        pub struct #type_ident;
+    }));
+    sections.extend(implementations);
     let mut header =
         format!("// @generated by eomgen from {source}. Do not edit: change the description and regenerate.\n");
     let legend = naming_legend(dof);
@@ -965,7 +1066,7 @@ pub fn module(
         header.push_str(&format!("// {line}\n").replace("// \n", "//\n"));
     }
     header.push('\n');
-    header + &sections.collect::<Vec<String>>().join("\n")
+    header + &sections.join("\n")
 }
 
 /// `SECTIONS`: each joint's link's root section, from the model, in `f64` whatever the scalar
@@ -1031,9 +1132,57 @@ mod tests {
 
     /// The emitted module of a bundled robot.
     fn bundled(name: &str) -> String {
+        bundled_with(name, Selection::ALL)
+    }
+
+    /// The emitted module of a bundled robot with the functions of `selection`.
+    fn bundled_with(name: &str, selection: Selection) -> String {
         let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../robots").join(format!("{name}.toml"));
         let chain = crate::load(&path).unwrap_or_else(|e| panic!("{e}"));
-        crate::generate(&chain, &path, Scalar::F64)
+        crate::generate(&chain, &path, Scalar::F64, selection)
+    }
+
+    #[test]
+    fn a_module_of_some_functions_has_only_what_they_need() {
+        let everything = bundled("puma560");
+        let core = bundled_with("puma560", crate::selection(&["core"]).unwrap());
+        for item in ["pub fn regressor(", "pub fn inverse_dynamics_derivatives(", "pub fn joint_wrenches("] {
+            assert!(everything.contains(item) && !core.contains(item), "{item}");
+        }
+        for item in ["pub const PARAMETERS", "pub const BASE_PARAMETERS", "type JointMatrix", "pub const SECTIONS"] {
+            assert!(everything.contains(item) && !core.contains(item), "{item}");
+        }
+        for item in ["impl Kinematics<", "impl Dynamics<", "pub const LANES", "pub fn mass_matrix_batch("] {
+            assert!(core.contains(item), "{item}");
+        }
+        assert!(!core.contains("impl Derivatives<") && !core.contains("Derivatives,"));
+        // A doc comment's link to a function left out names it without a link.
+        assert!(everything.contains("[`regressor`]") && !core.contains("[`regressor`]"));
+        assert!(core.len() * 3 < everything.len(), "core {} bytes of {}", core.len(), everything.len());
+
+        let some = bundled_with("puma560", crate::selection(&["gravity", "regressor"]).unwrap());
+        assert!(some.contains("pub const PARAMETERS") && !some.contains("pub const BASE_PARAMETERS"));
+        for item in ["impl Kinematics<", "impl Dynamics<", "pub const LANES", "use eomgen_runtime::lanes", "Pose3"] {
+            assert!(!some.contains(item), "{item}");
+        }
+        assert!(some.contains("implements none of the runtime's traits"));
+        // The functions kept are the very ones the whole module has.
+        let gravity =
+            |module: &str| module[module.find("pub fn gravity(").unwrap()..].split("\n}\n").next().unwrap().to_owned();
+        assert_eq!(gravity(&some), gravity(&everything));
+    }
+
+    #[test]
+    fn an_unknown_function_is_an_error_with_the_nearest_name() {
+        let error = crate::selection(&["core", "mas_matrix"]).unwrap_err();
+        let text = error.to_string();
+        assert!(text.contains("no function or group named `mas_matrix`"), "{text}");
+        assert!(text.contains("did you mean `mass_matrix`?"), "{text}");
+        let error = crate::selection(&["derivative"]).unwrap_err().to_string();
+        assert!(error.contains("did you mean `derivatives`?"), "{error}");
+        let error = crate::selection(&["", " "]).unwrap_err();
+        assert!(matches!(error, crate::Error::NoFunctions), "{error}");
+        assert_eq!(crate::selection(&["all"]).unwrap(), Selection::ALL);
     }
 
     #[test]
