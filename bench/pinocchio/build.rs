@@ -2,9 +2,11 @@
 //! from `cmeel-eigen`) that `scripts/casadi-env.sh` installs into the venv of `EOMGEN_PYTHON`.
 //!
 //! One translation unit, `-O3 -DNDEBUG`, about three minutes of one core and 4 GB: it depends
-//! only on the harness and the venv, so cargo rebuilds it only when one of them changes.
+//! only on the harness and the venv, so it is compiled once for all profiles and for clippy, into
+//! a folder of the target directory named by a hash of its inputs ([`cached_build`]).
 
-use std::path::PathBuf;
+use std::hash::{DefaultHasher, Hash, Hasher};
+use std::path::{Path, PathBuf};
 use std::process::{Command, exit};
 
 fn main() {
@@ -32,11 +34,47 @@ fn main() {
             ));
         }
     }
-    println!("cargo:rerun-if-changed={}", include.join("pinocchio/config.hpp").display());
+    let config = include.join("pinocchio/config.hpp");
+    println!("cargo:rerun-if-changed={}", config.display());
+    let out_dir = PathBuf::from(std::env::var_os("OUT_DIR").unwrap_or_else(|| fail("OUT_DIR is not set")));
+    let cache = cached_build(&out_dir, &config);
+    if !cache.join("libeomgen_pinocchio.a").is_file() {
+        compile(&include, &cache);
+    }
+    println!("cargo:rustc-link-search=native={}", cache.display());
+    println!("cargo:rustc-link-lib=static=eomgen_pinocchio");
+    println!("cargo:rustc-link-lib=stdc++");
+}
+
+/// Where the harness's library is kept: `<target>/peers/pinocchio-<key>`, the key a hash of what
+/// the object depends on (the harness, this build script, the pinned wheels, Pinocchio's headers,
+/// the compiler).
+/// Every profile and every `cargo clippy`, whose wrapper gives this crate other fingerprints,
+/// finds the library there, so the three-minute compile happens once per change of its inputs.
+fn cached_build(out_dir: &Path, config: &Path) -> PathBuf {
+    let mut hasher = DefaultHasher::new();
+    let pinned = Path::new("../../tests/casadi/requirements.txt");
+    for file in [Path::new("harness.cpp"), Path::new("build.rs"), pinned, config] {
+        let bytes = std::fs::read(file).unwrap_or_else(|e| fail(&format!("cannot read {}: {e}", file.display())));
+        bytes.hash(&mut hasher);
+    }
+    std::env::var("CXX").ok().hash(&mut hasher);
+    // OUT_DIR is <target>/<profile>/build/<package>-<hash>/out.
+    let build = out_dir.ancestors().find(|dir| dir.file_name().is_some_and(|name| name == "build"));
+    let target = build.and_then(Path::parent).and_then(Path::parent).unwrap_or(out_dir);
+    target.join("peers").join(format!("pinocchio-{:016x}", hasher.finish()))
+}
+
+/// Compiles the harness into `cache`, through a staging folder renamed into place, so that an
+/// interrupted build leaves no library that looks complete.
+fn compile(include: &Path, cache: &Path) {
+    let staging = cache.with_extension(format!("staging-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&staging);
+    std::fs::create_dir_all(&staging).unwrap_or_else(|e| fail(&format!("cannot create {}: {e}", staging.display())));
     cc::Build::new()
         .cpp(true)
         .file("harness.cpp")
-        .include(&include)
+        .include(include)
         .include(include.join("eigen3"))
         .std("c++17")
         // Optimised and without assertions in every profile: it is a peer in the benchmarks.
@@ -51,7 +89,16 @@ fn main() {
         // Boost's and Eigen's headers warn a great deal; the harness is checked by its test.
         .warnings(false)
         .flag("-w")
+        .out_dir(&staging)
+        .cargo_metadata(false)
         .compile("eomgen_pinocchio");
+    // Another build may have finished the same library meanwhile: then its copy stands.
+    if std::fs::rename(&staging, cache).is_err() {
+        let _ = std::fs::remove_dir_all(&staging);
+        if !cache.join("libeomgen_pinocchio.a").is_file() {
+            fail(&format!("cannot move the compiled harness to {}", cache.display()));
+        }
+    }
 }
 
 fn fail(message: &str) -> ! {

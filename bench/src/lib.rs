@@ -15,7 +15,10 @@
 
 pub mod casadi;
 pub mod chains;
+pub mod compared;
 pub mod textbook;
+
+pub use compared::{DERIVATIVES, FUNCTIONS};
 
 use std::path::Path;
 
@@ -30,20 +33,6 @@ use rand::{Rng, SeedableRng};
 pub mod cases {
     include!(concat!(env!("OUT_DIR"), "/cases.rs"));
 }
-
-/// The functions compared, in table order.
-pub const FUNCTIONS: [Generated; 7] = [
-    Generated::ToolPose,
-    Generated::Jacobian,
-    Generated::MassMatrix,
-    Generated::Coriolis,
-    Generated::Gravity,
-    Generated::InverseDynamics,
-    Generated::ForwardDynamics,
-];
-
-/// The derivatives compared, in table order, on [`cases::DERIVATIVE_CASES`] only.
-pub const DERIVATIVES: [Generated; 2] = [Generated::InverseDynamicsDerivatives, Generated::ForwardDynamicsDerivatives];
 
 /// Every (function, case) compared, in table order: [`FUNCTIONS`] on every case, then
 /// [`DERIVATIVES`] on [`cases::DERIVATIVE_CASES`].
@@ -206,8 +195,8 @@ macro_rules! run_batch {
 /// Hands every implementation of `function` for `case` to `driver`; `false` if there is no
 /// such case, or `function` is a derivative and `case` not one of [`cases::DERIVATIVE_CASES`].
 pub fn visit<D: Driver>(case: &str, function: Generated, driver: &mut D) -> bool {
-    if DERIVATIVES.contains(&function) && !cases::DERIVATIVE_CASES.contains(&case) {
-        return false;
+    if DERIVATIVES.contains(&function) {
+        return visit_derivatives(case, function, driver);
     }
     macro_rules! visit_case {
         ($module:ident, $name:literal, $description:literal, $case:expr, $function:expr, $driver:expr) => {
@@ -219,12 +208,6 @@ pub fn visit<D: Driver>(case: &str, function: Generated, driver: &mut D) -> bool
                 let states = states::<{ m::DOF }>();
                 let chain = &chain;
                 match function {
-                    Generated::InverseDynamicsDerivatives => {
-                        driver.run("eomgen", &states, |s| m::inverse_dynamics_derivatives(&s.q, &s.qd, &s.qdd))
-                    }
-                    Generated::ForwardDynamicsDerivatives => {
-                        driver.run("eomgen", &states, |s| m::forward_dynamics_derivatives(&s.q, &s.qd, &s.tau))
-                    }
                     Generated::ToolPose => driver.run("eomgen", &states, |s| m::tool_pose(&s.q)),
                     Generated::Jacobian => driver.run("eomgen", &states, |s| m::jacobian(&s.q)),
                     Generated::MassMatrix => {
@@ -248,7 +231,7 @@ pub fn visit<D: Driver>(case: &str, function: Generated, driver: &mut D) -> bool
                             m::forward_dynamics_with(&s.q, &s.qd, &s.tau, &parameters)
                         });
                     }
-                    not_compared!() => {}
+                    derivatives!() | not_compared!() => {}
                 }
                 const { assert!(m::LANES == BATCH_LANES) };
                 run_batch!(m, driver, function, &states);
@@ -260,13 +243,13 @@ pub fn visit<D: Driver>(case: &str, function: Generated, driver: &mut D) -> bool
                         run_casadi(driver, $name, function, &states, |s| [&s.q[..]])
                     }
                     Generated::Coriolis => run_casadi(driver, $name, function, &states, |s| [&s.q[..], &s.qd[..]]),
-                    Generated::InverseDynamics | Generated::InverseDynamicsDerivatives => {
+                    Generated::InverseDynamics => {
                         run_casadi(driver, $name, function, &states, |s| [&s.q[..], &s.qd[..], &s.qdd[..]])
                     }
-                    Generated::ForwardDynamics | Generated::ForwardDynamicsDerivatives => {
+                    Generated::ForwardDynamics => {
                         run_casadi(driver, $name, function, &states, |s| [&s.q[..], &s.qd[..], &s.tau[..]])
                     }
-                    not_compared!() => {}
+                    derivatives!() | not_compared!() => {}
                 }
                 run_pinocchio(driver, chain, function, &states);
                 match function {
@@ -291,6 +274,43 @@ pub fn visit<D: Driver>(case: &str, function: Generated, driver: &mut D) -> bool
         };
     }
     for_each_case!(visit_case, case, function, driver);
+    false
+}
+
+/// [`visit`] for one of [`DERIVATIVES`]: only the modules of [`cases::DERIVATIVE_CASES`] have them.
+fn visit_derivatives<D: Driver>(case: &str, function: Generated, driver: &mut D) -> bool {
+    macro_rules! visit_case {
+        ($module:ident, $name:literal, $description:literal, $case:expr, $function:expr, $driver:expr) => {
+            if $case == $name {
+                use cases::$module as m;
+                let driver = $driver;
+                let function: Generated = $function;
+                let chain = chain($name).unwrap_or_else(|| unreachable!());
+                let states = states::<{ m::DOF }>();
+                match function {
+                    Generated::InverseDynamicsDerivatives => {
+                        driver.run("eomgen", &states, |s| m::inverse_dynamics_derivatives(&s.q, &s.qd, &s.qdd));
+                        run_casadi(driver, $name, function, &states, |s| [&s.q[..], &s.qd[..], &s.qdd[..]]);
+                    }
+                    Generated::ForwardDynamicsDerivatives => {
+                        driver.run("eomgen", &states, |s| m::forward_dynamics_derivatives(&s.q, &s.qd, &s.tau));
+                        run_casadi(driver, $name, function, &states, |s| [&s.q[..], &s.qd[..], &s.tau[..]]);
+                    }
+                    Generated::ToolPose
+                    | Generated::Jacobian
+                    | Generated::MassMatrix
+                    | Generated::Coriolis
+                    | Generated::Gravity
+                    | Generated::InverseDynamics
+                    | Generated::ForwardDynamics
+                    | not_compared!() => return false,
+                }
+                run_pinocchio(driver, &chain, function, &states);
+                return true;
+            }
+        };
+    }
+    for_each_derivative_case!(visit_case, case, function, driver);
     false
 }
 

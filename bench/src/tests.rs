@@ -94,7 +94,7 @@ fn generated_derivatives(case: &str, function: &str, q: &[f64], qd: &[f64], thir
             }
         };
     }
-    for_each_case!(derivatives_of, case);
+    for_each_derivative_case!(derivatives_of, case);
     panic!("no case {case}")
 }
 
