@@ -94,3 +94,44 @@ fn no_generated_sum_adds_and_subtracts_the_same_term() {
     assert!(sums > 1000, "the sums were not found: {sums}");
     assert!(cancelling.is_empty(), "terms that cancel:\n{}", cancelling.join("\n"));
 }
+
+/// BENCHMARKS.md §12's table (written by `scripts/module-cost.sh`) gives each 6- or 7-joint
+/// bundled robot's module size with every function and with the `core` group: every row's
+/// byte count is what the generator writes now, and every such robot has both rows.
+#[test]
+fn benchmarks_module_sizes_are_current() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(root.join("BENCHMARKS.md")).expect("BENCHMARKS.md");
+    let (_, table) = text.split_once("<!-- module-cost:begin -->\n").expect("the module-cost markers");
+    let (table, _) = table.split_once("<!-- module-cost:end -->").expect("the end marker");
+    let rows: Vec<Vec<&str>> = table
+        .lines()
+        .skip(2)
+        .map(|line| line.trim_matches('|').split('|').map(|cell| cell.trim().trim_matches('`')).collect())
+        .collect();
+    let mut stale = Vec::new();
+    let mut expected_rows = 0;
+    for robot in common::bundled_robots() {
+        let chain = eomgen_codegen::load(&robot).unwrap_or_else(|e| panic!("{e}"));
+        if !(6..=7).contains(&chain.dof()) {
+            continue;
+        }
+        for functions in ["all", "core"] {
+            expected_rows += 1;
+            let selection = eomgen_codegen::selection(&[functions]).expect("a group");
+            let bytes = eomgen_codegen::generate(&chain, &robot, eomgen_codegen::Scalar::F64, selection).len();
+            let row =
+                rows.iter().find(|row| row.first() == Some(&chain.name.as_str()) && row.get(2) == Some(&functions));
+            match row.and_then(|row| row.get(3)) {
+                Some(written) if *written == bytes.to_string() => {}
+                written => stale.push(format!("{} {functions}: {written:?} written, {bytes} now", chain.name)),
+            }
+        }
+    }
+    assert!(
+        stale.is_empty() && rows.len() == expected_rows,
+        "BENCHMARKS.md §12 is stale ({} rows for {expected_rows}): {}\nrefresh it with: bash scripts/module-cost.sh",
+        rows.len(),
+        stale.join("; ")
+    );
+}
