@@ -433,6 +433,9 @@ pub enum UrdfProblem {
         base: String,
         /// The tip link.
         tip: String,
+        /// The nearest link both hang below, where they are on different branches (siblings, or
+        /// cousins); `None` where the base hangs below the tip (the two are the other way round).
+        above_both: Option<String>,
     },
     /// No tip is given and the tree below the base has more than one leaf.
     AmbiguousTip {
@@ -790,16 +793,30 @@ impl Problem {
                 }
             }
             ProblemKind::Chain(problem) => chain_parts(*row, problem),
-            ProblemKind::Urdf(problem) => urdf_parts(problem),
+            ProblemKind::Urdf(problem) => urdf_parts(file, problem),
         }
     }
+}
+
+/// Where the help of a xacro file suggests writing it expanded, beside it: `arm.urdf.xacro` and
+/// `arm.xacro` to `arm.urdf`, a `.urdf` file holding xacro (which the expansion must not
+/// overwrite) to `arm.expanded.urdf`.
+fn expanded_xacro(file: &Path) -> PathBuf {
+    let name = file.file_name().map_or_else(|| "robot".into(), |name| name.to_string_lossy().into_owned());
+    let stem = name.strip_suffix(".xacro").map_or(name.as_str(), |stem| stem.strip_suffix(".urdf").unwrap_or(stem));
+    let expanded = match name.strip_suffix(".urdf") {
+        Some(stem) => format!("{stem}.expanded.urdf"),
+        None => format!("{stem}.urdf"),
+    };
+    file.with_file_name(expanded)
 }
 
 /// URDF's joint types.
 const URDF_JOINT_TYPES: &[&str] = &["revolute", "continuous", "prismatic", "fixed", "floating", "planar"];
 
-/// The words of a URDF's problem: its elements, links and joints by name, its fixes in URDF.
-fn urdf_parts(problem: &UrdfProblem) -> Parts {
+/// The words of a URDF's problem in `file`: its elements, links and joints by name, its fixes in
+/// URDF.
+fn urdf_parts(file: &Path, problem: &UrdfProblem) -> Parts {
     match problem {
         UrdfProblem::NotXml(message) => {
             Parts::new("the file is not well-formed XML".to_owned()).label(message.clone()).help(
@@ -812,10 +829,12 @@ fn urdf_parts(problem: &UrdfProblem) -> Parts {
             .label("the file ends here".to_owned())
             .help("is it cut short? each element must be closed, and `</robot>` closes the file".to_owned()),
         UrdfProblem::Xacro => {
-            Parts::new("the file is a xacro file, not a URDF".to_owned()).label("xacro".to_owned()).help(
-                "expand it first: `xacro robot.urdf.xacro > robot.urdf` (ROS's xacro), then give eomgen the URDF"
-                    .to_owned(),
-            )
+            let source = file.display();
+            let expanded = expanded_xacro(file);
+            let expanded = expanded.display();
+            Parts::new("the file is a xacro file, not a URDF".to_owned()).label("xacro".to_owned()).help(format!(
+                "expand it first: `xacro {source} > {expanded}` (ROS's xacro), then give eomgen `{expanded}`"
+            ))
         }
         UrdfProblem::NotRobot { found } => Parts::new(format!("the top element is `<{found}>`, not `<robot>`"))
             .label("expected `<robot name=\"…\">`".to_owned())
@@ -883,10 +902,16 @@ fn urdf_parts(problem: &UrdfProblem) -> Parts {
             Parts::new(format!("the {end} link `{name}` is not in the file"))
                 .maybe_help(suggestion.as_ref().map(|suggestion| format!("did you mean `{suggestion}`?")))
         }
-        UrdfProblem::NotBelow { base, tip } => {
+        UrdfProblem::NotBelow { base, tip, above_both: None } => {
             Parts::new(format!("link `{tip}` does not hang below link `{base}`, so they bound no chain"))
                 .help("the base is the fixed end, the tip the moving one: is it the other way round?".to_owned())
         }
+        UrdfProblem::NotBelow { base, tip, above_both: Some(common) } => Parts::new(format!(
+            "links `{base}` and `{tip}` are on different branches below link `{common}`, so they bound no chain"
+        ))
+        .help(format!(
+            "a chain runs from the base down to a link below it: give a base that `{tip}` hangs below, `{common}` or a link above it"
+        )),
         UrdfProblem::AmbiguousTip { base, leaves } => {
             Parts::new(format!("the tree below link `{base}` ends in {} links, so the tip is not clear", leaves.len()))
                 .help(format!("choose one with `--tip` (or `.tip(…)` in a build script): {}", listed(leaves)))

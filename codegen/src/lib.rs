@@ -50,7 +50,7 @@ pub mod internal {
     pub use crate::config::write_if_changed;
     pub use crate::description::{DhTable, dh_table};
     pub use crate::emit::equations::{Notation, equations, symbolic_equations};
-    pub use crate::emit::report::{joint_letters, short_number, summary, table, urdf_summary};
+    pub use crate::emit::report::{joint_letters, short_number, summary, table, urdf_gravity_note, urdf_summary};
     pub use crate::error::write_plain;
     pub use crate::evaluate::{Evaluation, Evaluator, Method, State, Symbolic, Value, eval_keys_help, evaluated};
     pub use crate::excite::{Excitation, Options as ExciteOptions, design as excite};

@@ -423,9 +423,10 @@ fn print_warnings(warnings: &[Warning]) {
 fn check(robot: &Path, urdf: &UrdfOptions, out: &mut Stdout) -> Result<(), Failure> {
     let Loaded { chain, warnings, urdf } = Loaded::load_with_accepted(robot, urdf)?;
     print_warnings(&warnings);
-    out.print(&internal::summary(&chain))?;
+    let note = urdf.as_ref().map_or("", internal::urdf_gravity_note);
+    out.print(&internal::summary(&chain, note))?;
     match urdf {
-        Some(reading) => out.print(&internal::urdf_summary(&reading, &chain)),
+        Some(reading) => out.print(&internal::urdf_summary(&reading)),
         None => Ok(()),
     }
 }

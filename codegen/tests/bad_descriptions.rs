@@ -606,3 +606,29 @@ fn the_cli_reports_a_missing_file_and_exits_1() {
     assert_eq!(output.status.code(), Some(1), "{output:?}");
     assert!(String::from_utf8_lossy(&output.stderr).starts_with("error: `alpha` of joint 2"));
 }
+
+/// A base and a tip that bound no chain: the other way round, or on two branches (the camera
+/// hangs from `base_link`, the forearm below the upper arm), each said as what it is.
+#[test]
+fn a_base_and_a_tip_on_two_branches_are_said_to_be() {
+    let path = workspace().join("tests/bad_urdf/ambiguous_tip.urdf");
+    let rendered = |base: &str, tip: &str| {
+        let options = UrdfOptions { base: Some(base.to_owned()), tip: Some(tip.to_owned()), ..UrdfOptions::default() };
+        let error = eomgen_codegen::load_with_options(&path, &options).expect_err("no chain");
+        let problem = match error.problems() {
+            [problem] => problem.kind.clone(),
+            problems => panic!("{base} → {tip}: {problems:?}"),
+        };
+        (problem, error.to_string())
+    };
+    let (problem, text) = rendered("camera", "forearm");
+    let above_both = Some("base_link".to_owned());
+    let expected = UrdfProblem::NotBelow { base: "camera".to_owned(), tip: "forearm".to_owned(), above_both };
+    assert_eq!(problem, ProblemKind::Urdf(expected));
+    assert!(text.contains("links `camera` and `forearm` are on different branches below link `base_link`"), "{text}");
+    assert!(text.contains("give a base that `forearm` hangs below, `base_link` or a link above it"), "{text}");
+    let (problem, text) = rendered("forearm", "upper_arm");
+    let expected = UrdfProblem::NotBelow { base: "forearm".to_owned(), tip: "upper_arm".to_owned(), above_both: None };
+    assert_eq!(problem, ProblemKind::Urdf(expected));
+    assert!(text.contains("is it the other way round?"), "{text}");
+}

@@ -500,6 +500,7 @@ fn a_urdf_is_imported_and_checked_from_the_command_line() {
     assert!(summary.contains("urdf chain  base_link → tool0"), "{summary}");
     assert!(summary.contains("lumped      ee_link (on wrist_3_link)"), "{summary}");
     assert!(summary.contains("gravity     [0, 0, -9.81] m/s² taken: a URDF gives none"), "{summary}");
+    assert_eq!(summary.lines().filter(|line| line.starts_with("gravity")).count(), 1, "{summary}");
     // A tree with several leaves and no tip is an error listing them.
     let ambiguous = eomgen(&["check", "tests/data/urdf/panda.urdf"]);
     assert_eq!(ambiguous.status.code(), Some(1));

@@ -337,6 +337,17 @@ impl Tree<'_> {
 
     /// The leaves at or below `link`, in file order (a stack, not recursion: a file may nest
     /// links deeper than a thread's stack).
+    /// The nearest link that both `a` and `b` hang below (or are), if they are in one tree.
+    fn common_ancestor(&self, a: usize, b: usize) -> Option<usize> {
+        let mut at = a;
+        loop {
+            if self.below(b, at) {
+                return Some(at);
+            }
+            at = self.parent[at].and_then(|joint| self.parent_link[joint])?;
+        }
+    }
+
     fn leaves(&self, link: usize) -> Vec<usize> {
         let mut leaves = Vec::new();
         let mut stack = vec![link];
@@ -780,7 +791,15 @@ impl<'f> Reader<'f> {
         };
         let (base, tip) = (base?, tip?);
         if !tree.below(tip, base) {
-            let problem = UrdfProblem::NotBelow { base: links[base].name.to_owned(), tip: links[tip].name.to_owned() };
+            let above_both = match tree.common_ancestor(base, tip) {
+                Some(common) if common != tip => Some(links[common].name.to_owned()),
+                _ => None,
+            };
+            let problem = UrdfProblem::NotBelow {
+                base: links[base].name.to_owned(),
+                tip: links[tip].name.to_owned(),
+                above_both,
+            };
             self.problem(tag_span(links[tip].node), problem);
             return None;
         }

@@ -67,9 +67,10 @@ pub fn table(chain: &Chain) -> String {
     text
 }
 
-/// What `eomgen check` prints: name, convention, joints, rows, total mass, gravity, whether the
-/// chain is planar (and if not, which row makes it spatial, [`check_planar`]) and its API.
-pub fn summary(chain: &Chain) -> String {
+/// What `eomgen check` prints: name, convention, joints, rows, total mass, gravity (followed by
+/// `gravity_note`, where the gravity was taken rather than read), whether the chain is planar
+/// (and if not, which row makes it spatial, [`check_planar`]) and its API.
+pub fn summary(chain: &Chain, gravity_note: &str) -> String {
     let total_mass: f64 = chain.rows.iter().filter_map(|row| row.link).map(|link| link.mass).sum();
     let [gx, gy, gz] = chain.gravity;
     let convention = if chain.has_dh_rows() {
@@ -83,7 +84,7 @@ pub fn summary(chain: &Chain) -> String {
     };
     format!(
         "robot       {}\nconvention  {convention}\ndof         {} ({})\nrows        {} ({})\n\
-         total mass  {} kg\ngravity     [{gx}, {gy}, {gz}] m/s²\nplanar      {planar}\napi         {}\n",
+         total mass  {} kg\ngravity     [{gx}, {gy}, {gz}] m/s²{gravity_note}\nplanar      {planar}\napi         {}\n",
         chain.name,
         chain.dof(),
         joint_letters(chain, false),
@@ -111,9 +112,9 @@ pub fn short_number(value: f64) -> String {
     rounded.to_string()
 }
 
-/// What `eomgen check` adds for a URDF: the chain chosen, the joints locked and the links lumped
-/// off it, and the gravity taken.
-pub fn urdf_summary(reading: &Reading, chain: &Chain) -> String {
+/// What `eomgen check` adds for a URDF: the chain chosen, and the joints locked and the links
+/// lumped off it.
+pub fn urdf_summary(reading: &Reading) -> String {
     let (base, tip) = &reading.ends;
     let mut text = format!("urdf chain  {base} → {tip}\n");
     let listed = |pairs: &[(String, String)]| {
@@ -125,12 +126,14 @@ pub fn urdf_summary(reading: &Reading, chain: &Chain) -> String {
     if !reading.lumped.is_empty() {
         let _ = writeln!(text, "lumped      {}", listed(&reading.lumped));
     }
-    if reading.default_gravity {
-        let [gx, gy, gz] = chain.gravity;
-        let _ = writeln!(
-            text,
-            "gravity     [{gx}, {gy}, {gz}] m/s² taken: a URDF gives none, and ROS's frames are z up (REP 103); --gravity sets it"
-        );
-    }
     text
+}
+
+/// What the gravity line of `eomgen check`'s [`summary`] adds for a URDF that gives none.
+pub fn urdf_gravity_note(reading: &Reading) -> &'static str {
+    if reading.default_gravity {
+        " taken: a URDF gives none, and ROS's frames are z up (REP 103); --gravity sets it"
+    } else {
+        ""
+    }
 }
