@@ -373,7 +373,7 @@ fn the_arm_pose_example_runs() {
 
 #[test]
 fn the_readme_control_loop_runs() {
-    // The loop of the README's "Seed experiments" section, as written there.
+    // The loop of docs/experiments.md, as written there.
     use eomgen::robots::lab_2dof::Lab2dof;
     use eomgen_runtime::control::PdGravity;
     use eomgen_runtime::integrate::{self, State};

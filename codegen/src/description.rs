@@ -1,6 +1,6 @@
 //! Robot descriptions: a TOML file naming a DH table, read into a validated [`Chain`].
 //!
-//! The format is documented in the README ("Robot description format"). Reading happens in
+//! The format is documented in `docs/description.md`. Reading happens in
 //! three steps, each in its own module:
 //! 1. `format`: the parsed TOML document is walked into the description's schema; unknown or
 //!    missing fields and wrong TOML types are recorded with the row and field they are in.

@@ -179,7 +179,7 @@ struct ExciteArgs {
 }
 
 /// What `eomgen eval --help` says about the states and the output: the keys of the catalogue's
-/// functions listed from it (the README has the same table, checked against this).
+/// functions listed from it (docs/cli.md has the same table, checked against this).
 fn eval_help() -> String {
     format!("{EVAL_STATES}\n{EVAL_RECORD}{}", internal::eval_keys_help())
 }

@@ -68,7 +68,7 @@ fn quiet_success(output: &Output) -> String {
     stdout_of(output)
 }
 
-/// The keys of `eval`'s output for a planar chain, in order, as `eval --help` and the README
+/// The keys of `eval`'s output for a planar chain, in order, as `eval --help` and docs/cli.md
 /// document them: the record's own, then the catalogue entries `eval` prints.
 fn documented_keys() -> Vec<&'static str> {
     let record = ["robot", "method", "planar", "dof", "q", "qd", "qdd", "tool_wrench"];
@@ -308,14 +308,14 @@ fn every_key_of_the_output_is_documented_in_help_and_readme() {
         .filter_map(|line| line.strip_prefix("  ")?.split("  ").next())
         .flat_map(|column| column.split(", "))
         .collect();
-    let readme = fs::read_to_string(workspace().join("README.md")).unwrap();
+    let readme = fs::read_to_string(workspace().join("docs/cli.md")).unwrap();
     let mut in_readme = Vec::new();
     for key in documented_keys() {
         assert!(listed.contains(&key), "--help does not list `{key}`: {listed:?}");
         let row = readme.find(&format!("| `{key}`")).or_else(|| readme.find(&format!(", `{key}`")));
-        in_readme.push(row.unwrap_or_else(|| panic!("the README does not list `{key}`")));
+        in_readme.push(row.unwrap_or_else(|| panic!("docs/cli.md does not list `{key}`")));
     }
-    assert!(in_readme.is_sorted(), "the README's table lists the keys in another order");
+    assert!(in_readme.is_sorted(), "docs/cli.md's table lists the keys in another order");
     assert!(help.contains("{x, y, phi}") && readme.contains("`{x, y, phi}`"), "`tool_pose` is not described");
 }
 
@@ -542,4 +542,18 @@ fn generate_emits_the_functions_named() {
     assert!(!out.exists(), "a failed generate wrote {}", out.display());
     let help = stdout_of(&eomgen(&["generate", "--help"]));
     assert!(help.contains("  derivatives     inverse_dynamics_derivatives, forward_dynamics_derivatives\n"), "{help}");
+}
+
+/// Every command the README shows as `cargo run -p eomgen-codegen -- …` runs and prints.
+#[test]
+fn the_readme_commands_run() {
+    let readme = fs::read_to_string(workspace().join("README.md")).unwrap();
+    let commands: Vec<&str> =
+        readme.lines().filter_map(|line| line.trim().strip_prefix("cargo run -p eomgen-codegen -- ")).collect();
+    assert!(!commands.is_empty(), "the README shows no command");
+    for command in commands {
+        let args: Vec<&str> = command.split('#').next().unwrap_or("").split_whitespace().collect();
+        let printed = quiet_success(&eomgen(&args));
+        assert!(!printed.trim().is_empty(), "`eomgen {command}` printed nothing");
+    }
 }
