@@ -27,6 +27,12 @@ pub const ROWS: usize = 6;
 /// derivative functions return them.
 pub type JointMatrix<T> = [[T; DOF]; DOF];
 
+/// The number of states of the linearisation, `x = [q; q̇]`: `2 DOF`.
+pub const STATES: usize = 2 * DOF;
+/// This robot's linearisation, as `eomgen_runtime::linearise::linearise` gives it from
+/// the module's unit struct: `A` of [`STATES`] × [`STATES`], `B` of [`STATES`] × [`DOF`].
+pub type Linear = eomgen_runtime::linearise::Linear<DOF, STATES, f64>;
+
 /// The root section of each joint's link, where the joint's wrench (its row of
 /// `joint_wrenches`) enters the link: the link's cross-section and its centroid and axes
 /// in the joint's frame, for [`RootSection::stress`](eomgen_runtime::stress::RootSection::stress)

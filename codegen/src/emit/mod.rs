@@ -1031,6 +1031,15 @@ pub fn module(
             pub type JointMatrix<T> = [[T; DOF]; DOF];
         }));
     }
+    if needs.traits.contains(&Trait::Derivatives) {
+        sections.push(format(quote! {
+            /// The number of states of the linearisation, `x = [q; q̇]`: `2 DOF`.
+            pub const STATES: usize = 2 * DOF;
+            /// This robot's linearisation, as `eomgen_runtime::linearise::linearise` gives it from
+            /// the module's unit struct: `A` of [`STATES`] × [`STATES`], `B` of [`STATES`] × [`DOF`].
+            pub type Linear = eomgen_runtime::linearise::Linear<DOF, STATES, #ty>;
+        }));
+    }
     if needs.sections {
         sections.push(sections_item);
     }
@@ -1149,7 +1158,13 @@ mod tests {
         for item in ["pub fn regressor(", "pub fn inverse_dynamics_derivatives(", "pub fn joint_wrenches("] {
             assert!(everything.contains(item) && !core.contains(item), "{item}");
         }
-        for item in ["pub const PARAMETERS", "pub const BASE_PARAMETERS", "type JointMatrix", "pub const SECTIONS"] {
+        for item in [
+            "pub const PARAMETERS",
+            "pub const BASE_PARAMETERS",
+            "type JointMatrix",
+            "pub const SECTIONS",
+            "pub type Linear",
+        ] {
             assert!(everything.contains(item) && !core.contains(item), "{item}");
         }
         for item in ["impl Kinematics<", "impl Dynamics<", "pub const LANES", "pub fn mass_matrix_batch("] {
