@@ -10,7 +10,8 @@ use crate::figures::{BLUE, Chart, GREEN, Legend, ORANGE, PURPLE, RED, Result, SK
 use eomgen::robots::{cart_pole, puma560};
 use eomgen_runtime::Dynamics;
 use eomgen_runtime::integrate::{self, State};
-use eomgen_runtime::linearise::{Linear, linearise};
+use eomgen_runtime::linearise::linearise;
+use eomgen_runtime::lqr;
 
 /// The control period, s: a 1 kHz loop, the torque sampled and held between samples.
 pub const PERIOD: f64 = 1e-3;
@@ -27,52 +28,23 @@ const PUMA_OFFSET: f64 = 0.05;
 const PUMA_DURATION: f64 = 2.0;
 
 /// A state-feedback gain for `u = −K x` on `x[k+1] = A x[k] + B u[k]` minimising
-/// `Σ xᵀ Q x + uᵀ R u`, and how well it solves the Riccati equation.
+/// `Σ xᵀ Q x + uᵀ R u`, from the runtime's `eomgen_runtime::lqr`, and how well it does.
 pub struct Lqr {
     pub gain: DMatrix<f64>,
-    /// `‖P − (Q + Aᵀ P A − Aᵀ P B (R + Bᵀ P B)⁻¹ Bᵀ P A)‖∞ / ‖P‖∞`.
+    /// `‖P − (Q + Aᵀ P A − Aᵀ P B (R + Bᵀ P B)⁻¹ Bᵀ P A)‖max / ‖P‖max`, as the runtime reports it.
     pub residual: f64,
     /// The largest modulus of the closed loop `A − B K`'s eigenvalues (below 1: stable).
     pub spectral_radius: f64,
 }
 
-/// The discrete LQR by the structure-preserving doubling algorithm (Chu, Fan, Lin and Wang,
-/// "Structure-preserving algorithms for periodic discrete-time algebraic Riccati equations",
-/// 2004; for a time-invariant system it is Anderson's doubling): `A₀ = A`, `G₀ = B R⁻¹ Bᵀ`,
-/// `H₀ = Q`, then `W = I + G H`, `A ← A W⁻¹ A`, `G ← G + A W⁻¹ G Aᵀ`, `H ← H + Aᵀ H W⁻¹ A`
-/// (the old `A`, `G`, `H` on the right), until `H` stops changing; `H` converges quadratically to
-/// the stabilising solution `P` when `(A, B)` is stabilisable and `(A, Q^½)` detectable. `None`
-/// if a step's matrix is singular or 60 doublings do not converge.
-pub fn lqr(a: &DMatrix<f64>, b: &DMatrix<f64>, q: &DMatrix<f64>, r: &DMatrix<f64>) -> Option<Lqr> {
-    let n = a.nrows();
-    let identity = DMatrix::<f64>::identity(n, n);
-    let (mut a_k, mut g_k, mut h_k) = (a.clone(), b * r.clone().try_inverse()? * b.transpose(), q.clone());
-    for _ in 0..60 {
-        let w_inverse = (&identity + &g_k * &h_k).try_inverse()?;
-        let next_a = &a_k * &w_inverse * &a_k;
-        let next_g = &g_k + &a_k * &w_inverse * &g_k * a_k.transpose();
-        let next_h = &h_k + a_k.transpose() * &h_k * &w_inverse * &a_k;
-        let change = (&next_h - &h_k).amax() / next_h.amax().max(f64::MIN_POSITIVE);
-        (a_k, g_k, h_k) = (next_a, next_g, next_h);
-        if change < 1e-15 {
-            let p = (&h_k + h_k.transpose()) * 0.5;
-            let inner = (r + b.transpose() * &p * b).try_inverse()?;
-            let gain = &inner * b.transpose() * &p * a;
-            let riccati = q + a.transpose() * &p * a - a.transpose() * &p * b * &inner * b.transpose() * &p * a;
-            let residual = (&riccati - &p).amax() / p.amax();
-            let closed = a - b * &gain;
-            let spectral_radius = closed.complex_eigenvalues().iter().map(|e| e.norm()).fold(0.0, f64::max);
-            return Some(Lqr { gain, residual, spectral_radius });
-        }
+impl Lqr {
+    /// The runtime's regulator of `(a, b)`, its closed loop's eigenvalues found by nalgebra.
+    fn of<const S: usize, const M: usize>(lqr: &lqr::Lqr<S, M>, a: &[[f64; S]; S], b: &[[f64; M]; S]) -> Lqr {
+        let gain = DMatrix::from_fn(M, S, |i, j| lqr.gain[i][j]);
+        let closed = DMatrix::from_fn(S, S, |i, j| a[i][j]) - DMatrix::from_fn(S, M, |i, j| b[i][j]) * &gain;
+        let spectral_radius = closed.complex_eigenvalues().iter().map(|e| e.norm()).fold(0.0, f64::max);
+        Lqr { gain, residual: lqr.residual, spectral_radius }
     }
-    None
-}
-
-/// A system's `A` (`S × S`) and `B` (`S × N`) as nalgebra matrices, `B`'s columns `inputs` only.
-fn matrices<const N: usize, const S: usize>(linear: &Linear<N, S>, inputs: &[usize]) -> (DMatrix<f64>, DMatrix<f64>) {
-    let a = DMatrix::from_fn(S, S, |i, j| linear.a[i][j]);
-    let b = DMatrix::from_fn(S, inputs.len(), |i, j| linear.b[i][inputs[j]]);
-    (a, b)
 }
 
 /// One sample of a closed-loop run: time (s), state and the torques applied until the next one.
@@ -116,7 +88,7 @@ fn deviation<const N: usize>(state: &State<N>, pose: &[f64; N]) -> DMatrix<f64> 
 pub struct Summary {
     /// The cart-pole's continuous-time `A` (4 × 4) and `B` (4 × 2) at the upright, from the
     /// generated `forward_dynamics_derivatives`.
-    pub cart_pole_linear: Linear<2, 4>,
+    pub cart_pole_linear: cart_pole::Linear,
     /// The largest difference of its `A` and its force column of `B` from the textbook's
     /// ([`textbook_cart_pole`] with the description's masses, length and gravity).
     pub textbook_difference: f64,
@@ -210,7 +182,7 @@ pub fn run(out_dir: &Path, short: bool) -> Result<Summary> {
 
     // The cart-pole: upright at rest needs no force; only the cart is driven.
     let upright = State::at_rest([0.0; 2]);
-    let cart_pole_linear: Linear<2, 4> = linearise(cart_pole::CartPole, &upright, &[0.0; 2]);
+    let cart_pole_linear: cart_pole::Linear = linearise(cart_pole::CartPole, &upright, &[0.0; 2]);
     // The description's cart 1 kg, pole 0.1 kg at 0.5 m, gravity 9.81 m/s².
     let (textbook_a, textbook_b) = textbook_cart_pole(1.0, 0.1, 0.5, 9.81);
     let textbook_difference = (0..4)
@@ -218,11 +190,12 @@ pub fn run(out_dir: &Path, short: bool) -> Result<Summary> {
         .map(|(i, j)| (cart_pole_linear.a[i][j] - textbook_a[(i, j)]).abs())
         .chain((0..4).map(|i| (cart_pole_linear.b[i][0] - textbook_b[i]).abs()))
         .fold(0.0, f64::max);
-    let (a, b) = matrices(&cart_pole_linear.discretise(PERIOD), &[0]);
+    let sampled = cart_pole_linear.discretise(PERIOD);
+    let cart_only: [[f64; 1]; 4] = sampled.b.map(|row| [row[0]]);
     // Weights: 10 per m² of cart travel and per rad² of lean, 1 on the rates, 0.01 per N².
-    let weights = DMatrix::from_diagonal(&nalgebra::DVector::from_vec(vec![10.0, 10.0, 1.0, 1.0]));
-    let cart_pole_lqr =
-        lqr(&a, &b, &weights, &DMatrix::from_element(1, 1, 0.01)).ok_or("the cart-pole's LQR failed")?;
+    let weights = [[10.0, 0.0, 0.0, 0.0], [0.0, 10.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 0.0, 1.0]];
+    let regulator = lqr::dare(&sampled.a, &cart_only, &weights, &[[0.01]])?;
+    let cart_pole_lqr = Lqr::of(&regulator, &sampled.a, &cart_only);
     let gain = cart_pole_lqr.gain.clone();
     let cart_pole = closed_loop(
         cart_pole::CartPole,
@@ -234,12 +207,12 @@ pub fn run(out_dir: &Path, short: bool) -> Result<Summary> {
 
     // The PUMA: held at its pose by g(q0); LQR on the deviation, every joint driven.
     let puma_hold = puma560::gravity(&PUMA_POSE);
+    let positions_then_rates: [f64; 12] = std::array::from_fn(|i| if i < 6 { 1e4 } else { 10.0 });
+    let regulator = lqr::hold(puma560::Puma560, &PUMA_POSE, &positions_then_rates, &[1.0; 6], PERIOD)?;
     let held = State::at_rest(PUMA_POSE);
-    let puma_linear: Linear<6, 12> = linearise(puma560::Puma560, &held, &puma_hold);
-    let (a, b) = matrices(&puma_linear.discretise(PERIOD), &[0, 1, 2, 3, 4, 5]);
-    let positions_then_rates: Vec<f64> = (0..12).map(|i| if i < 6 { 1e4 } else { 10.0 }).collect();
-    let weights = DMatrix::from_diagonal(&nalgebra::DVector::from_vec(positions_then_rates));
-    let puma_lqr = lqr(&a, &b, &weights, &DMatrix::identity(6, 6)).ok_or("the PUMA's LQR failed")?;
+    let puma_linear: puma560::Linear = linearise(puma560::Puma560, &held, &puma_hold);
+    let sampled = puma_linear.discretise(PERIOD);
+    let puma_lqr = Lqr::of(&regulator, &sampled.a, &sampled.b);
     let gain = puma_lqr.gain.clone();
     let start = State::at_rest(PUMA_POSE.map(|q| q + PUMA_OFFSET));
     let control = |state: &State<6>| {

@@ -15,6 +15,7 @@
 #![cfg_attr(not(feature = "std"), no_std)]
 #![warn(missing_docs)]
 
+mod matrix;
 mod pose;
 mod real;
 mod traits;
@@ -25,6 +26,7 @@ pub mod geometry;
 pub mod integrate;
 pub mod lanes;
 pub mod linearise;
+pub mod lqr;
 pub mod stress;
 pub mod trajectory;
 

@@ -39,6 +39,7 @@
 
 use crate::Derivatives;
 use crate::integrate::{Scalar, State};
+use crate::matrix::{add, identity, multiply};
 
 /// `δẋ = A δx + B δτ` (continuous time), or `δx[k+1] = A δx[k] + B δτ[k]` (sampled), for
 /// `x = [q; q̇]` with `N` joints and `S = 2 N` states.
@@ -121,20 +122,4 @@ impl<const N: usize, const S: usize, T: Scalar> Linear<N, S, T> {
         }
         Linear { a: exponential, b: multiply(&integral, &self.b) }
     }
-}
-
-fn identity<const S: usize, T: Scalar>() -> [[T; S]; S] {
-    core::array::from_fn(|i| core::array::from_fn(|j| T::from_f64(if i == j { 1.0 } else { 0.0 })))
-}
-
-fn add<const S: usize, T: Scalar>(x: &[[T; S]; S], y: &[[T; S]; S]) -> [[T; S]; S] {
-    core::array::from_fn(|i| core::array::from_fn(|j| x[i][j] + y[i][j]))
-}
-
-/// `x y` for `x` of `R × K` and `y` of `K × C`.
-fn multiply<const R: usize, const K: usize, const C: usize, T: Scalar>(
-    x: &[[T; K]; R],
-    y: &[[T; C]; K],
-) -> [[T; C]; R] {
-    core::array::from_fn(|i| core::array::from_fn(|j| (0..K).fold(T::from_f64(0.0), |sum, k| sum + x[i][k] * y[k][j])))
 }
