@@ -3,7 +3,8 @@
 //! and, for the two-link arm, the textbook formula.
 //!
 //! Every comparison is one *cell*: a function (`inverse_dynamics`, …), a case (a chain: the
-//! planar chains `chain_n1` … `chain_n12` of [`chains`], then the bundled robots) and an
+//! planar chains `chain_n1` … `chain_n12` and the generic `spatial_n7` of [`chains`], then the
+//! bundled robots) and an
 //! implementation. [`visit`] hands each implementation of one function of one case to a
 //! [`Driver`] as a monomorphic closure over the case's precomputed random [`State`]s; the
 //! criterion bench (`benches/dynamics.rs`) and the instruction counter (`src/bin/instructions.rs`)
