@@ -210,6 +210,17 @@ pub enum ValueProblem {
         /// The same number read as degrees, in radians (snapped like any angle).
         radians: f64,
     },
+    /// In a file of degrees (`angles = "degrees"`), a value that reads as radians: an angle
+    /// within 1e-4 of a non-zero multiple of π/2 read as radians (`alpha = 1.5708`, which is
+    /// 1.57°), or a revolute joint's limits both under 7 in magnitude (`limits = [-2.9, 2.9]`,
+    /// ±2.9° as written). Only ever a warning: the value is taken as written, in degrees.
+    LooksLikeRadians {
+        /// The value written, taken as degrees.
+        value: f64,
+        /// What it would be if it were radians, in degrees, rounded as a person writes them
+        /// (90 for 1.5708; two decimals where no whole number is near).
+        degrees: f64,
+    },
     /// An `alpha` or `theta` in radians within 1e-3 rad of a non-zero multiple of π/2, but not
     /// within the snap tolerance ([`eomgen_runtime::chain::SNAP_TOLERANCE`]) that would make it
     /// that multiple (`alpha = 1.5708`). Only ever a warning: the value is taken as written.
@@ -252,6 +263,7 @@ impl ValueProblem {
             | ValueProblem::ZeroAxis
             | ValueProblem::InertiaCheckWithShape
             | ValueProblem::LooksLikeDegrees { .. }
+            | ValueProblem::LooksLikeRadians { .. }
             | ValueProblem::NearRightAngle { .. } => false,
         }
     }
@@ -1018,6 +1030,7 @@ fn urdf_value_help(problem: &ValueProblem) -> Option<String> {
         | ValueProblem::RodHasNoVolume
         | ValueProblem::DhWithOrigin
         | ValueProblem::InertiaCheckWithShape
+        | ValueProblem::LooksLikeRadians { .. }
         | ValueProblem::NearRightAngle { .. } => return None,
     })
 }
@@ -1248,6 +1261,9 @@ fn value_message(subject: &str, problem: &ValueProblem) -> String {
         ValueProblem::LooksLikeDegrees { value, .. } => {
             format!("{subject} is read as {} rad; did you mean {}°?", number(*value), number(*value))
         }
+        ValueProblem::LooksLikeRadians { value, .. } => {
+            format!("{subject} is read as {}°; did you mean {} rad?", number(*value), number(*value))
+        }
         ValueProblem::NearRightAngle { value, quarter_turns, multiple } => {
             let name = right_angles(*quarter_turns);
             format!(
@@ -1284,6 +1300,9 @@ fn value_label(problem: &ValueProblem) -> String {
         ValueProblem::InertiaCheckWithShape => "a shape's inertia is always consistent",
         ValueProblem::LooksLikeDegrees { value, .. } => {
             return format!("{} rad is {:.1} turns", number(*value), value.abs() / std::f64::consts::TAU);
+        }
+        ValueProblem::LooksLikeRadians { value, degrees } => {
+            return format!("{} rad is about {}°", number(*value), number(*degrees));
         }
         ValueProblem::NearRightAngle { quarter_turns, .. } => {
             return format!("not exactly {}", right_angles(*quarter_turns));
@@ -1341,9 +1360,14 @@ fn value_help(field: &str, problem: &ValueProblem) -> Option<String> {
             .to_owned(),
         ValueProblem::InertiaCheckWithShape => "remove `inertia_check`".to_owned(),
         ValueProblem::LooksLikeDegrees { value, radians } => format!(
-            "write `angles = \"degrees\"` at the top level (then every `alpha`, `theta` and revolute `limits` \
-             is read in degrees), or the angle in radians: {}° is `{radians:?}`",
+            "write the angle in radians: {}° is `{radians:?}`; or, if every angle of the file is in degrees, \
+             `angles = \"degrees\"` at the top level (then every `alpha`, `theta` and revolute `limits` is read \
+             in degrees, those in radians too)",
             number(*value)
+        ),
+        ValueProblem::LooksLikeRadians { degrees, .. } => format!(
+            "the file's angles are in degrees (`angles = \"degrees\"`): write this one in degrees, `{}`",
+            number(*degrees)
         ),
         ValueProblem::NearRightAngle { quarter_turns, multiple, .. } => format!(
             "an angle is taken as a multiple of π/2 only within {SNAP_TOLERANCE:e} rad of it (its sines and cosines \

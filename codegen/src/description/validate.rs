@@ -144,6 +144,22 @@ pub(super) fn degrees_in_radians(value: f64) -> Option<ValueProblem> {
         .then(|| ValueProblem::LooksLikeDegrees { value, radians: Measure::Angle(Angles::Degrees).to_si(value) })
 }
 
+/// The warning about an angle `value` written in degrees that reads as radians, if it does: it is
+/// within 1e-4 of a non-zero multiple of π/2 read as radians (1.5708, 3.1416, −1.570796), as
+/// nobody writes 1.57° for a twist.
+fn radians_in_degrees(value: f64) -> Option<ValueProblem> {
+    let quarter_turns = (value / FRAC_PI_2).round();
+    let near = quarter_turns != 0.0 && (value - quarter_turns * FRAC_PI_2).abs() <= 1e-4;
+    near.then(|| ValueProblem::LooksLikeRadians { value, degrees: rounded_degrees(value) })
+}
+
+/// `radians` in degrees as a person writes them: a whole number when within 0.01° of one (the
+/// rounded π/2 of 1.5708 is 90), two decimals otherwise.
+fn rounded_degrees(radians: f64) -> f64 {
+    let degrees = radians.to_degrees();
+    if (degrees - degrees.round()).abs() < 0.01 { degrees.round() } else { (degrees * 100.0).round() / 100.0 }
+}
+
 /// The warning about an `alpha` or `theta` `value` written in radians that is a rounded non-zero
 /// multiple of π/2, if it is: within [`NEAR_RIGHT_ANGLE`] of it, but not within
 /// [`SNAP_TOLERANCE`] (which [`snap`] makes that multiple). A small angle near 0 is not one:
@@ -154,6 +170,17 @@ fn near_right_angle(value: f64) -> Option<ValueProblem> {
     let distance = (value - multiple).abs();
     (quarter_turns != 0.0 && distance > SNAP_TOLERANCE && distance <= NEAR_RIGHT_ANGLE)
         .then_some(ValueProblem::NearRightAngle { value, quarter_turns, multiple })
+}
+
+/// Limits in degrees both under this in magnitude read as radians ([`LooksLikeRadians`](ValueProblem::LooksLikeRadians)).
+const RADIAN_LIMITS: f64 = 7.0;
+
+/// The slip an `alpha`, `theta` or `rpy` angle written in `angles` looks like, if any.
+fn angle_slip(value: f64, angles: Angles) -> Option<ValueProblem> {
+    match angles {
+        Angles::Radians => degrees_in_radians(value).or_else(|| near_right_angle(value)),
+        Angles::Degrees => radians_in_degrees(value),
+    }
 }
 
 /// Checks a description and builds its chain; `None` when `found` holds a problem (those of
@@ -338,12 +365,13 @@ impl Check<'_> {
         }
     }
 
-    /// An `alpha` or `theta` in `angles`, zero when absent; one in radians that looks like a slip
-    /// ([`degrees_in_radians`], [`near_right_angle`]) is warned about, and taken as written.
+    /// An `alpha` or `theta` in `angles`, zero when absent; one that looks like a slip
+    /// ([`degrees_in_radians`], [`near_right_angle`] in radians, [`radians_in_degrees`] in
+    /// degrees) is warned about, and taken as written.
     fn angle(&self, number: &Option<Number>, field: &str, angles: Angles) -> Option<f64> {
         let value = self.optional(number, field, Measure::Angle(angles))?;
-        if let (Some(number), Angles::Radians) = (number, angles)
-            && let Some(problem) = degrees_in_radians(number.value).or_else(|| near_right_angle(number.value))
+        if let Some(number) = number
+            && let Some(problem) = angle_slip(number.value, angles)
         {
             self.found.warn(number.span(), self.row, field, ProblemKind::Value(problem));
         }
@@ -465,12 +493,10 @@ impl Check<'_> {
         let xyz = xyz.map_or(Some([0.0; 3]), |xyz| self.array::<3>(xyz, "origin.xyz", Measure::Length));
         let rpy = rpy.map_or(Some([0.0; 3]), |rpy| {
             let values = self.array::<3>(rpy, "origin.rpy", Measure::Angle(angles))?;
-            // Warned of as `alpha` and `theta` are: radians that read as degrees, rounded right angles.
-            if angles == Angles::Radians {
-                for number in &rpy.value {
-                    if let Some(problem) = degrees_in_radians(number.value).or_else(|| near_right_angle(number.value)) {
-                        self.found.warn(number.span(), self.row, "origin.rpy", ProblemKind::Value(problem));
-                    }
+            // Warned of as `alpha` and `theta` are.
+            for number in &rpy.value {
+                if let Some(problem) = angle_slip(number.value, angles) {
+                    self.found.warn(number.span(), self.row, "origin.rpy", ProblemKind::Value(problem));
                 }
             }
             Some(values)
@@ -491,7 +517,9 @@ impl Check<'_> {
     }
 
     /// `limits = [lower, upper]`, if given. Limits in radians (`measure`) are warned about once
-    /// when an entry reads as degrees ([`degrees_in_radians`]): the first such entry.
+    /// when an entry reads as degrees ([`degrees_in_radians`]): the first such entry; limits in
+    /// degrees when both are under 7 in magnitude, as a joint's range in radians is (±2π and
+    /// less) and one in degrees rarely is: the lower one.
     fn limits(&self, limits: &Option<Numbers>, measure: Measure) -> Option<Option<[f64; 2]>> {
         let Some(limits) = limits else { return Some(None) };
         let [lower, upper] = self.array::<2>(limits, "limits", measure)?;
@@ -503,6 +531,12 @@ impl Check<'_> {
                 limits.value.iter().find_map(|number| Some((number, degrees_in_radians(number.value)?)))
         {
             self.found.warn(number.span(), self.row, "limits", ProblemKind::Value(problem));
+        }
+        if let (Measure::Angle(Angles::Degrees), [first, second]) = (measure, limits.value.as_slice())
+            && [first, second].iter().all(|number| number.value.abs() < RADIAN_LIMITS)
+        {
+            let problem = ValueProblem::LooksLikeRadians { value: first.value, degrees: rounded_degrees(first.value) };
+            self.found.warn(first.span(), self.row, "limits", ProblemKind::Value(problem));
         }
         Some(Some([lower, upper]))
     }

@@ -22,6 +22,8 @@ pub fn to_toml(chain: &Chain) -> String {
         let _ = writeln!(text, "convention = \"{convention}\"");
     }
     let _ = writeln!(text, "gravity = [{gx:?}, {gy:?}, {gz:?}]");
+    // Said, not left to the default: a reader who turns the file to degrees sees what it holds.
+    let _ = writeln!(text, "angles = \"radians\"");
     for row in &chain.rows {
         let kind = row.kind.name();
         let _ = writeln!(text, "\n[[joints]]\ntype = \"{kind}\"");
