@@ -97,7 +97,8 @@ impl fmt::Display for DataError {
             DataProblem::MissingColumns { missing, found } => (
                 format!("`{file}` has no column {}", missing.join(", ")),
                 Some(format!(
-                    "its header has {}; the log needs t, q1 … qn and tau1 … taun (qd, qdd optional)",
+                    "its header has {}; the log needs t, q1 … qn and tau1 … taun, and qd1 … qdn and qdd1 … qddn \
+                     together or neither (without them, both are estimated from the positions)",
                     found.join(", ")
                 )),
             ),
@@ -474,7 +475,9 @@ impl Identification {
     /// description's value, then the fit.
     pub fn summary(&self) -> String {
         let mut out = format!(
-            "{} samples; condition number of the weighted regressor {:.3e}\n\n{:<6} {:>14} {:>12} {:>14}  combination\n",
+            "{} samples; condition number of the weighted regressor {:.3e} (its columns unscaled, in the \
+             parameters' units: `excite`'s, of scaled columns, measures the motion alone)\n\n{:<6} {:>14} {:>12} \
+             {:>14}  combination\n",
             self.samples, self.condition_number, "base", "identified", "std dev", "described"
         );
         for p in &self.parameters {

@@ -742,7 +742,9 @@ fn excite(args: &ExciteArgs, urdf: &UrdfOptions, out: &mut Stdout) -> Result<(),
     let options = internal::ExciteOptions { period: args.period, harmonics: args.harmonics, rate: args.rate };
     let motion = internal::excite(&model, &limits, options);
     eprintln!(
-        "condition number of the base regressor over the motion (columns scaled): {:.3e}",
+        "condition number of the base regressor over the motion (columns scaled): {:.3e}\n\
+         (scaled columns measure the motion alone; `identify` reports the weighted regressor's, which \
+         also carries the parameters' units and the joints' noise weights, and is larger)",
         motion.condition_number
     );
     match &args.output {
