@@ -25,6 +25,9 @@ mod chains;
 #[allow(dead_code)] // the library uses the rest
 mod compared;
 
+#[path = "peer_cache.rs"]
+mod peer_cache;
+
 /// The joints of the generic spatial chain (`chains::spatial_chain`).
 const SPATIAL_JOINTS: usize = 7;
 
@@ -52,6 +55,8 @@ fn main() {
     let script = root.join("tests/casadi/eomgen_casadi.py");
     println!("cargo:rerun-if-changed=build.rs");
     println!("cargo:rerun-if-changed=src/chains.rs");
+    println!("cargo:rerun-if-changed=src/compared.rs");
+    println!("cargo:rerun-if-changed=peer_cache.rs");
     println!("cargo:rerun-if-changed={}", script.display());
     println!("cargo:rerun-if-changed={}", root.join("robots").display());
     println!("cargo:rerun-if-env-changed=EOMGEN_PYTHON");
@@ -59,7 +64,7 @@ fn main() {
     let mut cases = formula_cases(&out_dir);
     cases.extend(bundled_cases(&root.join("robots"), &out_dir));
 
-    let functions = export_casadi(&script, &cases, &out_dir.join("casadi"));
+    let functions = export_casadi(&script, &cases, &out_dir);
     write(&out_dir.join("cases.rs"), &cases_module(&cases));
     write(&out_dir.join("casadi_ffi.rs"), &ffi_module(&functions));
 }
@@ -125,33 +130,34 @@ struct CasadiFunction {
     outputs: usize,
 }
 
-/// Runs the CasADi script on every description and compiles its C into a static library.
-fn export_casadi(script: &Path, cases: &[Case], dir: &Path) -> Vec<CasadiFunction> {
-    let python = std::env::var("EOMGEN_PYTHON").unwrap_or_else(|_| {
-        fail(
-            "EOMGEN_PYTHON is not set: the benchmarks compile CasADi's generated C, exported at build time.\n\
-             Run `export EOMGEN_PYTHON=$(bash scripts/casadi-env.sh | tail -n1)` from the repository root first.",
-        )
-    });
-    // Stale C from an earlier description must not survive into the library.
-    let _ = std::fs::remove_dir_all(dir);
-    let output = Command::new(&python)
-        .arg(script)
-        .arg("--export-bench")
-        .arg(dir)
-        .arg("--derivatives")
-        .arg(derivative_cases(cases).join(","))
-        .args(cases.iter().map(|case| &case.description))
-        .output()
-        .unwrap_or_else(|e| fail(&format!("EOMGEN_PYTHON={python} cannot be run: {e}")));
-    if !output.status.success() {
-        fail(&format!(
-            "{} --export-bench failed:\n{}\n(is EOMGEN_PYTHON={python} the venv of scripts/casadi-env.sh?)",
-            script.display(),
-            String::from_utf8_lossy(&output.stderr)
-        ));
+/// Runs the CasADi script on every description and compiles its C into a static library, both
+/// kept in a folder of the target directory named by a hash of what they depend on
+/// ([`peer_cache::folder`]: the script, this build script, the pinned wheels, each case's name and
+/// description, which derivatives, the optimisation), so that clippy's run of this script and
+/// the tests' export and compile them once; the functions, as the script listed them.
+fn export_casadi(script: &Path, cases: &[Case], out_dir: &Path) -> Vec<CasadiFunction> {
+    // Measured builds (`cargo bench`, `--release`): -O3, no -march=native, no fast-math, so that
+    // valgrind runs the same code. Other builds (tests, clippy) only check the values and would
+    // spend minutes optimising the Lagrangian form's largest functions: -O0.
+    let optimise = std::env::var("PROFILE").as_deref() == Ok("release");
+    let read =
+        |path: &Path| std::fs::read(path).unwrap_or_else(|e| fail(&format!("cannot read {}: {e}", path.display())));
+    let pinned = script.with_file_name("requirements.txt");
+    let mut inputs: Vec<Vec<u8>> = vec![read(script), read(Path::new("build.rs")), read(&pinned)];
+    for case in cases {
+        inputs.extend([case.name.as_bytes().to_vec(), read(&case.description), vec![u8::from(case.derivatives)]]);
     }
-    let listing = String::from_utf8_lossy(&output.stdout);
+    inputs.push(vec![u8::from(optimise)]);
+    inputs.push(std::env::var("CC").unwrap_or_default().into_bytes());
+    let cache = peer_cache::folder(out_dir, "casadi", &inputs.iter().map(Vec::as_slice).collect::<Vec<_>>());
+    let listing_file = cache.join("functions.txt");
+    if !listing_file.is_file() {
+        let built = peer_cache::build_into(&cache, |staging| export_and_compile(script, cases, optimise, staging));
+        built.unwrap_or_else(|message| fail(&message));
+    }
+    println!("cargo:rustc-link-search=native={}", cache.display());
+    println!("cargo:rustc-link-lib=static=eomgen_bench_casadi");
+    let listing = String::from_utf8_lossy(&read(&listing_file)).into_owned();
     let functions: Vec<CasadiFunction> = listing
         .lines()
         .map(|line| match line.split_whitespace().collect::<Vec<_>>()[..] {
@@ -171,17 +177,50 @@ fn export_casadi(script: &Path, cases: &[Case], dir: &Path) -> Vec<CasadiFunctio
             fail(&format!("{case}'s derivatives are compared, but the script exported none"));
         }
     }
-
-    let mut build = cc::Build::new();
-    for function in &functions {
-        build.file(dir.join(format!("{}.c", function.symbol)));
-    }
-    // Measured builds (`cargo bench`, `--release`): -O3, no -march=native, no fast-math, so that
-    // valgrind runs the same code. Other builds (tests, clippy) only check the values and would
-    // spend minutes optimising the Lagrangian form's largest functions: -O0.
-    let optimise = std::env::var("PROFILE").as_deref() == Ok("release");
-    build.opt_level(if optimise { 3 } else { 0 }).flag("-fno-fast-math").warnings(false).compile("eomgen_bench_casadi");
     functions
+}
+
+/// The script's C of every case into `staging/c`, compiled into `staging`'s library, and its
+/// listing written last, as `functions.txt`, the mark of a complete folder.
+fn export_and_compile(script: &Path, cases: &[Case], optimise: bool, staging: &Path) {
+    let python = std::env::var("EOMGEN_PYTHON").unwrap_or_else(|_| {
+        fail(
+            "EOMGEN_PYTHON is not set: the benchmarks compile CasADi's generated C, exported at build time.\n\
+             Run `export EOMGEN_PYTHON=$(bash scripts/casadi-env.sh | tail -n1)` from the repository root first.",
+        )
+    });
+    let dir = staging.join("c");
+    let output = Command::new(&python)
+        .arg(script)
+        .arg("--export-bench")
+        .arg(&dir)
+        .arg("--derivatives")
+        .arg(derivative_cases(cases).join(","))
+        .args(cases.iter().map(|case| &case.description))
+        .output()
+        .unwrap_or_else(|e| fail(&format!("EOMGEN_PYTHON={python} cannot be run: {e}")));
+    if !output.status.success() {
+        fail(&format!(
+            "{} --export-bench failed:\n{}\n(is EOMGEN_PYTHON={python} the venv of scripts/casadi-env.sh?)",
+            script.display(),
+            String::from_utf8_lossy(&output.stderr)
+        ));
+    }
+    let listing = String::from_utf8_lossy(&output.stdout).into_owned();
+    let mut build = cc::Build::new();
+    for line in listing.lines() {
+        let symbol =
+            line.split_whitespace().nth(3).unwrap_or_else(|| fail(&format!("bad line from the script: {line}")));
+        build.file(dir.join(format!("{symbol}.c")));
+    }
+    build
+        .opt_level(if optimise { 3 } else { 0 })
+        .flag("-fno-fast-math")
+        .warnings(false)
+        .out_dir(staging)
+        .cargo_metadata(false)
+        .compile("eomgen_bench_casadi");
+    write(&staging.join("functions.txt"), &listing);
 }
 
 /// `cases.rs`: a module per case and the macro that lists them.

@@ -3,15 +3,18 @@
 //!
 //! One translation unit, `-O3 -DNDEBUG`, about three minutes of one core and 4 GB: it depends
 //! only on the harness and the venv, so it is compiled once for all profiles and for clippy, into
-//! a folder of the target directory named by a hash of its inputs ([`cached_build`]).
+//! a folder of the target directory named by a hash of its inputs (`../peer_cache.rs`).
 
-use std::hash::{DefaultHasher, Hash, Hasher};
 use std::path::{Path, PathBuf};
 use std::process::{Command, exit};
+
+#[path = "../peer_cache.rs"]
+mod peer_cache;
 
 fn main() {
     println!("cargo:rerun-if-changed=build.rs");
     println!("cargo:rerun-if-changed=harness.cpp");
+    println!("cargo:rerun-if-changed=../peer_cache.rs");
     println!("cargo:rerun-if-env-changed=EOMGEN_PYTHON");
     let python = std::env::var("EOMGEN_PYTHON").unwrap_or_else(|_| {
         fail(
@@ -46,59 +49,46 @@ fn main() {
     println!("cargo:rustc-link-lib=stdc++");
 }
 
-/// Where the harness's library is kept: `<target>/peers/pinocchio-<key>`, the key a hash of what
-/// the object depends on (the harness, this build script, the pinned wheels, Pinocchio's headers,
-/// the compiler).
-/// Every profile and every `cargo clippy`, whose wrapper gives this crate other fingerprints,
-/// finds the library there, so the three-minute compile happens once per change of its inputs.
+/// Where the harness's library is kept ([`peer_cache::folder`]): keyed by the harness, this
+/// build script, the pinned wheels, Pinocchio's headers and the compiler.
 fn cached_build(out_dir: &Path, config: &Path) -> PathBuf {
-    let mut hasher = DefaultHasher::new();
     let pinned = Path::new("../../tests/casadi/requirements.txt");
-    for file in [Path::new("harness.cpp"), Path::new("build.rs"), pinned, config] {
-        let bytes = std::fs::read(file).unwrap_or_else(|e| fail(&format!("cannot read {}: {e}", file.display())));
-        bytes.hash(&mut hasher);
-    }
-    std::env::var("CXX").ok().hash(&mut hasher);
-    // OUT_DIR is <target>/<profile>/build/<package>-<hash>/out.
-    let build = out_dir.ancestors().find(|dir| dir.file_name().is_some_and(|name| name == "build"));
-    let target = build.and_then(Path::parent).and_then(Path::parent).unwrap_or(out_dir);
-    target.join("peers").join(format!("pinocchio-{:016x}", hasher.finish()))
+    let files: Vec<Vec<u8>> = [Path::new("harness.cpp"), Path::new("build.rs"), pinned, config]
+        .iter()
+        .map(|file| std::fs::read(file).unwrap_or_else(|e| fail(&format!("cannot read {}: {e}", file.display()))))
+        .collect();
+    let compiler = std::env::var("CXX").unwrap_or_default();
+    let mut inputs: Vec<&[u8]> = files.iter().map(Vec::as_slice).collect();
+    inputs.push(compiler.as_bytes());
+    peer_cache::folder(out_dir, "pinocchio", &inputs)
 }
 
-/// Compiles the harness into `cache`, through a staging folder renamed into place, so that an
-/// interrupted build leaves no library that looks complete.
+/// Compiles the harness into `cache` ([`peer_cache::build_into`]).
 fn compile(include: &Path, cache: &Path) {
-    let staging = cache.with_extension(format!("staging-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&staging);
-    std::fs::create_dir_all(&staging).unwrap_or_else(|e| fail(&format!("cannot create {}: {e}", staging.display())));
-    cc::Build::new()
-        .cpp(true)
-        .file("harness.cpp")
-        .include(include)
-        .include(include.join("eigen3"))
-        .std("c++17")
-        // Optimised and without assertions in every profile: it is a peer in the benchmarks.
-        .opt_level(3)
-        .debug(false)
-        .define("NDEBUG", None)
-        // As Pinocchio's own CMake configuration defines them for its headers.
-        .define("BOOST_MPL_LIMIT_LIST_SIZE", "30")
-        .define("BOOST_MPL_LIMIT_VECTOR_SIZE", "30")
-        .define("BOOST_MPL_CFG_NO_PREPROCESSED_HEADERS", None)
-        .define("BOOST_FUSION_INVOKE_MAX_ARITY", "12")
-        // Boost's and Eigen's headers warn a great deal; the harness is checked by its test.
-        .warnings(false)
-        .flag("-w")
-        .out_dir(&staging)
-        .cargo_metadata(false)
-        .compile("eomgen_pinocchio");
-    // Another build may have finished the same library meanwhile: then its copy stands.
-    if std::fs::rename(&staging, cache).is_err() {
-        let _ = std::fs::remove_dir_all(&staging);
-        if !cache.join("libeomgen_pinocchio.a").is_file() {
-            fail(&format!("cannot move the compiled harness to {}", cache.display()));
-        }
-    }
+    let built = peer_cache::build_into(cache, |staging| {
+        cc::Build::new()
+            .cpp(true)
+            .file("harness.cpp")
+            .include(include)
+            .include(include.join("eigen3"))
+            .std("c++17")
+            // Optimised and without assertions in every profile: it is a peer in the benchmarks.
+            .opt_level(3)
+            .debug(false)
+            .define("NDEBUG", None)
+            // As Pinocchio's own CMake configuration defines them for its headers.
+            .define("BOOST_MPL_LIMIT_LIST_SIZE", "30")
+            .define("BOOST_MPL_LIMIT_VECTOR_SIZE", "30")
+            .define("BOOST_MPL_CFG_NO_PREPROCESSED_HEADERS", None)
+            .define("BOOST_FUSION_INVOKE_MAX_ARITY", "12")
+            // Boost's and Eigen's headers warn a great deal; the harness is checked by its test.
+            .warnings(false)
+            .flag("-w")
+            .out_dir(staging)
+            .cargo_metadata(false)
+            .compile("eomgen_pinocchio");
+    });
+    built.unwrap_or_else(|message| fail(&message));
 }
 
 fn fail(message: &str) -> ! {

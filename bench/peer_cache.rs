@@ -1,0 +1,38 @@
+//! Where the build scripts of `bench/` and `bench/pinocchio/` keep what a peer costs minutes to
+//! build (Pinocchio's harness, CasADi's exported C and its library): a folder of the target
+//! directory named by a hash of everything the result depends on, so that every profile and
+//! every `cargo clippy` (whose wrapper gives the crates other fingerprints, and reruns their
+//! build scripts) finds it built, and it is built again only when an input changes.
+
+use std::hash::{DefaultHasher, Hasher};
+use std::path::{Path, PathBuf};
+
+/// `<target>/peers/<name>-<hash of inputs>`, from a build script's `OUT_DIR`
+/// (`<target>/<profile>/build/<package>-<hash>/out`).
+pub fn folder(out_dir: &Path, name: &str, inputs: &[&[u8]]) -> PathBuf {
+    let mut hasher = DefaultHasher::new();
+    for input in inputs {
+        hasher.write_usize(input.len());
+        hasher.write(input);
+    }
+    let build = out_dir.ancestors().find(|dir| dir.file_name().is_some_and(|name| name == "build"));
+    let target = build.and_then(Path::parent).and_then(Path::parent).unwrap_or(out_dir);
+    target.join("peers").join(format!("{name}-{:016x}", hasher.finish()))
+}
+
+/// Builds `folder`'s contents with `build` in a staging folder beside it, then renames it into
+/// place, so that an interrupted build leaves nothing that looks complete; another build that
+/// finished the same folder meanwhile stands. `Err` with a message when it cannot be placed.
+pub fn build_into(folder: &Path, build: impl FnOnce(&Path)) -> Result<(), String> {
+    let staging = folder.with_extension(format!("staging-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&staging);
+    std::fs::create_dir_all(&staging).map_err(|e| format!("cannot create {}: {e}", staging.display()))?;
+    build(&staging);
+    if std::fs::rename(&staging, folder).is_err() {
+        let _ = std::fs::remove_dir_all(&staging);
+        if !folder.is_dir() {
+            return Err(format!("cannot move {} to {}", staging.display(), folder.display()));
+        }
+    }
+    Ok(())
+}
