@@ -236,9 +236,20 @@ fn cases_module(cases: &[Case]) -> String {
         derivative_cases(cases).len(),
         derivative_cases(cases)
     );
-    text.push_str(
-        "\n/// Calls `$callback!(module, \"name\", \"description file\", extra…)` once per case, planar chains first.\n\
-         #[macro_export]\nmacro_rules! for_each_case {\n    ($callback:ident $(, $extra:expr)*) => {\n",
+    let every =
+        "Calls `$callback!(module, \"name\", \"description file\", extra…)` once per case, planar chains first.";
+    case_macro(&mut text, every, "for_each_case", cases.iter());
+    let derivatives = "`for_each_case!` over [`DERIVATIVE_CASES`] alone: the modules that have the derivatives.";
+    case_macro(&mut text, derivatives, "for_each_derivative_case", cases.iter().filter(|case| case.derivatives));
+    text
+}
+
+/// Appends the exported macro `name`, documented by `doc`, that calls its callback once per case
+/// of `cases` as `$callback!(module, "name", "description file", extra…)`.
+fn case_macro<'a>(text: &mut String, doc: &str, name: &str, cases: impl Iterator<Item = &'a Case>) {
+    let _ = writeln!(
+        text,
+        "\n/// {doc}\n#[macro_export]\nmacro_rules! {name} {{\n    ($callback:ident $(, $extra:expr)*) => {{"
     );
     for case in cases {
         let _ = writeln!(
@@ -250,21 +261,6 @@ fn cases_module(cases: &[Case]) -> String {
         );
     }
     text.push_str("    };\n}\n");
-    text.push_str(
-        "\n/// `for_each_case!` over [`DERIVATIVE_CASES`] alone: the modules that have the derivatives.\n\
-         #[macro_export]\nmacro_rules! for_each_derivative_case {\n    ($callback:ident $(, $extra:expr)*) => {\n",
-    );
-    for case in cases.iter().filter(|case| case.derivatives) {
-        let _ = writeln!(
-            text,
-            "        $callback!({}, {:?}, {:?} $(, $extra)*);",
-            case.name,
-            case.name,
-            case.description.display().to_string()
-        );
-    }
-    text.push_str("    };\n}\n");
-    text
 }
 
 /// `casadi_ffi.rs`: the C functions' declarations (CasADi's calling convention) and a table.
