@@ -392,6 +392,3 @@ fn run_pinocchio<D: Driver, const N: usize>(driver: &mut D, chain: &Chain, funct
         Generated::ToolPose | Generated::Jacobian | Generated::Coriolis | Generated::Gravity | not_compared!() => {}
     }
 }
-
-#[cfg(test)]
-mod tests;

@@ -3,7 +3,12 @@
 //! ones, themselves checked against CasADi's AD, Pinocchio and finite differences in the
 //! workspace's tests), the textbook formula against the generated `chain_n2`.
 
-use super::*;
+use eomgen_bench::for_each_derivative_case;
+use eomgen_bench::{DERIVATIVES, Driver, FUNCTIONS, State, casadi, cases, chain, compared, states, textbook, visit};
+use eomgen_codegen::internal::Generated;
+use eomgen_runtime::reference;
+use rand::rngs::SmallRng;
+use rand::{Rng, SeedableRng};
 
 /// `|a − e| / max(1, |a|, |e|)`, the measure of the workspace's cross-checks.
 fn error(actual: f64, expected: f64) -> f64 {
