@@ -2,10 +2,10 @@
 // Robot `lab_2dof`: 2 joint variables (R R F), standard (distal) DH: T = Rz(theta) Tz(d) Tx(a) Rx(alpha).
 // Gravity [0, -9.81, 0] m/s² in the base frame.
 //
-// row  type       a (m)      alpha (rad)  d (m)      theta (rad)  mass (kg)
-// 1    revolute   0.4        0            0          0            0.36
-// 2    revolute   0.2        0            0          0            0.18
-// 3    fixed      0          0            0          0            0.036
+// row  type       a (m)      alpha (rad)  d (m)      theta (rad)  mass (kg)  joint → link
+// 1    revolute   0.4        0            0          0            0.36       joint1 → link1
+// 2    revolute   0.2        0            0          0            0.18       joint2 → link2
+// 3    fixed      0          0            0          0            0.036      fixed3 → link3
 //
 // Names: `s1`, `c1` are sin q1, cos q1; `c12` is cos(q1 + q2), `s2m3` sin(q2 − q3), `c2x1` cos(2 q1),
 // `c12m3p4` cos(q1 + q2 − q3 + q4) (`m` minus, `p` plus); `t1`, `t2`, … are subexpressions used twice or more.
@@ -15,10 +15,19 @@ use eomgen_runtime::{Derivatives, Dynamics, Kinematics, Pose2};
 use eomgen_runtime::Real;
 
 /// Number of joint variables, the length of every per-joint argument: joint positions `q` in rad (revolute) or m (prismatic), velocities `qd` per s, accelerations `qdd` per s², and torques `tau` in N·m (forces in N for prismatic joints). Each function says the units of what it returns.
+///
+/// The joints, in `q` order ([`JOINT_NAMES`]): `joint1`, `joint2`.
 pub const DOF: usize = 2;
 
 /// Number of rows of the description, fixed rows included.
 pub const ROWS: usize = 3;
+
+/// The joints' names as the description gives them (or `joint` and the number of
+/// their variable), in `q` order: entry `i` is the joint of `q[i]`.
+pub const JOINT_NAMES: [&str; DOF] = ["joint1", "joint2"];
+/// The links' names as the description gives them (or `link` and the row's number):
+/// entry `k` is the link after row `k + 1`, whose frame is entry `k` of `link_poses`.
+pub const LINK_NAMES: [&str; ROWS] = ["link1", "link2", "link3"];
 
 /// A matrix over the joints, row `i` and column `j` for joints `i` and `j`, as the
 /// derivative functions return them.
@@ -112,9 +121,9 @@ pub fn tool_pose(q: &[f64; DOF]) -> Pose2<f64> {
     }
 }
 
-/// The planar pose of the frame after each DH row (fixed rows included), base frame: m and rad.
+/// The planar pose of each link's frame, the frame after each row of the description (fixed rows included), base frame: m and rad.
 ///
-/// Entry `k` is frame `k + 1`; the last one is the tool frame.
+/// Entry `k` is frame `k + 1`, the frame of link `LINK_NAMES[k]`; the last one is the tool frame.
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]

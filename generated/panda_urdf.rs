@@ -3,15 +3,15 @@
 // Gravity [0, 0, -9.81] m/s² in the base frame.
 //
 // Rows placed as URDF joints: T = Trans(xyz) Rz(yaw) Ry(pitch) Rx(roll), then the joint about or along axis.
-// row  type       xyz (m)                   rpy (rad)                 axis             mass (kg)
-// 1    revolute   0 0 0.333                 0 0 0                     0 0 1            4.97068
-// 2    revolute   0 0 0                     -1.5708 0 0               0 0 1            0.646926
-// 3    revolute   0 -0.316 0                1.5708 0 0                0 0 1            3.2286
-// 4    revolute   0.0825 0 0                1.5708 0 0                0 0 1            3.5879
-// 5    revolute   -0.0825 0.384 0           -1.5708 0 0               0 0 1            1.22595
-// 6    revolute   0 0 0                     1.5708 0 0                0 0 1            1.66656
-// 7    revolute   0.088 0 0                 1.5708 0 0                0 0 1            0.735522
-// 8    fixed      0 0 0.107                 0 0 0                     0 0 1            0.76
+// row  type       xyz (m)                   rpy (rad)                 axis             mass (kg)  joint → link
+// 1    revolute   0 0 0.333                 0 0 0                     0 0 1            4.97068    panda_joint1 → panda_link1
+// 2    revolute   0 0 0                     -1.5708 0 0               0 0 1            0.646926   panda_joint2 → panda_link2
+// 3    revolute   0 -0.316 0                1.5708 0 0                0 0 1            3.2286     panda_joint3 → panda_link3
+// 4    revolute   0.0825 0 0                1.5708 0 0                0 0 1            3.5879     panda_joint4 → panda_link4
+// 5    revolute   -0.0825 0.384 0           -1.5708 0 0               0 0 1            1.22595    panda_joint5 → panda_link5
+// 6    revolute   0 0 0                     1.5708 0 0                0 0 1            1.66656    panda_joint6 → panda_link6
+// 7    revolute   0.088 0 0                 1.5708 0 0                0 0 1            0.735522   panda_joint7 → panda_link7
+// 8    fixed      0 0 0.107                 0 0 0                     0 0 1            0.76       panda_joint8 → panda_link8
 //
 // Names: `s1`, `c1` are sin q1, cos q1; `c12` is cos(q1 + q2), `s2m3` sin(q2 − q3), `c2x1` cos(2 q1),
 // `c12m3p4` cos(q1 + q2 − q3 + q4) (`m` minus, `p` plus); `t1`, `t2`, … are subexpressions used twice or more.
@@ -21,10 +21,36 @@ use eomgen_runtime::{Derivatives, Dynamics, Kinematics, Pose3};
 use eomgen_runtime::Real;
 
 /// Number of joint variables, the length of every per-joint argument: joint positions `q` in rad (revolute) or m (prismatic), velocities `qd` per s, accelerations `qdd` per s², and torques `tau` in N·m (forces in N for prismatic joints). Each function says the units of what it returns.
+///
+/// The joints, in `q` order ([`JOINT_NAMES`]): `panda_joint1`, `panda_joint2`, `panda_joint3`, `panda_joint4`, `panda_joint5`, `panda_joint6`, `panda_joint7`.
 pub const DOF: usize = 7;
 
 /// Number of rows of the description, fixed rows included.
 pub const ROWS: usize = 8;
+
+/// The joints' names as the description gives them (or `joint` and the number of
+/// their variable), in `q` order: entry `i` is the joint of `q[i]`.
+pub const JOINT_NAMES: [&str; DOF] = [
+    "panda_joint1",
+    "panda_joint2",
+    "panda_joint3",
+    "panda_joint4",
+    "panda_joint5",
+    "panda_joint6",
+    "panda_joint7",
+];
+/// The links' names as the description gives them (or `link` and the row's number):
+/// entry `k` is the link after row `k + 1`, whose frame is entry `k` of `link_poses`.
+pub const LINK_NAMES: [&str; ROWS] = [
+    "panda_link1",
+    "panda_link2",
+    "panda_link3",
+    "panda_link4",
+    "panda_link5",
+    "panda_link6",
+    "panda_link7",
+    "panda_link8",
+];
 
 /// A matrix over the joints, row `i` and column `j` for joints `i` and `j`, as the
 /// derivative functions return them.
@@ -301,10 +327,10 @@ pub fn tool_pose(q: &[f64; DOF]) -> Pose3<f64> {
     }
 }
 
-/// The pose of the frame after each DH row (fixed rows included) in the base frame: position in m,
-/// rotation row-major.
+/// The pose of each link's frame, the frame after each row of the description (fixed rows
+/// included), in the base frame: position in m, rotation row-major.
 ///
-/// Entry `k` is frame `k + 1`; the last one is the tool frame.
+/// Entry `k` is frame `k + 1`, the frame of link `LINK_NAMES[k]`; the last one is the tool frame.
 ///
 /// Steps:
 /// 1. Each joint frame's pose, composed from the base out, its placement then its joint's motion (`rot3_12`, `o3x`: joint frame 3's rotation and origin).

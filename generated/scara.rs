@@ -2,11 +2,11 @@
 // Robot `scara`: 4 joint variables (R R P R), standard (distal) DH: T = Rz(theta) Tz(d) Tx(a) Rx(alpha).
 // Gravity [0, 0, -9.81] m/s² in the base frame.
 //
-// row  type       a (m)      alpha (rad)  d (m)      theta (rad)  mass (kg)
-// 1    revolute   0.325      0            0.387      0            7
-// 2    revolute   0.275      3.14159      0          0            5
-// 3    prismatic  0          0            0          0            1
-// 4    revolute   0          0            0          0            0.3
+// row  type       a (m)      alpha (rad)  d (m)      theta (rad)  mass (kg)  joint → link
+// 1    revolute   0.325      0            0.387      0            7          joint1 → link1
+// 2    revolute   0.275      3.14159      0          0            5          joint2 → link2
+// 3    prismatic  0          0            0          0            1          joint3 → link3
+// 4    revolute   0          0            0          0            0.3        joint4 → link4
 //
 // Names: `s1`, `c1` are sin q1, cos q1; `c12` is cos(q1 + q2), `s2m3` sin(q2 − q3), `c2x1` cos(2 q1),
 // `c12m3p4` cos(q1 + q2 − q3 + q4) (`m` minus, `p` plus); `t1`, `t2`, … are subexpressions used twice or more.
@@ -16,10 +16,19 @@ use eomgen_runtime::{Derivatives, Dynamics, Kinematics, Pose3};
 use eomgen_runtime::Real;
 
 /// Number of joint variables, the length of every per-joint argument: joint positions `q` in rad (revolute) or m (prismatic), velocities `qd` per s, accelerations `qdd` per s², and torques `tau` in N·m (forces in N for prismatic joints). Each function says the units of what it returns.
+///
+/// The joints, in `q` order ([`JOINT_NAMES`]): `joint1`, `joint2`, `joint3`, `joint4`.
 pub const DOF: usize = 4;
 
 /// Number of rows of the description, fixed rows included.
 pub const ROWS: usize = 4;
+
+/// The joints' names as the description gives them (or `joint` and the number of
+/// their variable), in `q` order: entry `i` is the joint of `q[i]`.
+pub const JOINT_NAMES: [&str; DOF] = ["joint1", "joint2", "joint3", "joint4"];
+/// The links' names as the description gives them (or `link` and the row's number):
+/// entry `k` is the link after row `k + 1`, whose frame is entry `k` of `link_poses`.
+pub const LINK_NAMES: [&str; ROWS] = ["link1", "link2", "link3", "link4"];
 
 /// A matrix over the joints, row `i` and column `j` for joints `i` and `j`, as the
 /// derivative functions return them.
@@ -169,10 +178,10 @@ pub fn tool_pose(q: &[f64; DOF]) -> Pose3<f64> {
     }
 }
 
-/// The pose of the frame after each DH row (fixed rows included) in the base frame: position in m,
-/// rotation row-major.
+/// The pose of each link's frame, the frame after each row of the description (fixed rows
+/// included), in the base frame: position in m, rotation row-major.
 ///
-/// Entry `k` is frame `k + 1`; the last one is the tool frame.
+/// Entry `k` is frame `k + 1`, the frame of link `LINK_NAMES[k]`; the last one is the tool frame.
 ///
 /// Steps:
 /// 1. Each joint frame's pose, composed from the base out, its placement then its joint's motion (`rot3_12`, `o3x`: joint frame 3's rotation and origin).

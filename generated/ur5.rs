@@ -3,14 +3,14 @@
 // Gravity [0, 0, -9.81] m/s² in the base frame.
 //
 // Rows placed as URDF joints: T = Trans(xyz) Rz(yaw) Ry(pitch) Rx(roll), then the joint about or along axis.
-// row  type       xyz (m)                   rpy (rad)                 axis             mass (kg)
-// 1    revolute   0 0 0.089159              0 0 0                     0 0 1            3.7
-// 2    revolute   0 0.13585 0               0 1.5708 0                0 1 0            8.393
-// 3    revolute   0 -0.1197 0.425           0 0 0                     0 1 0            2.275
-// 4    revolute   0 0 0.39225               0 1.5708 0                0 1 0            1.219
-// 5    revolute   0 0.093 0                 0 0 0                     0 0 1            1.219
-// 6    revolute   0 0 0.09465               0 0 0                     0 1 0            0.1879
-// 7    fixed      0 0.0823 0                -1.5708 0 0               0 0 1            -
+// row  type       xyz (m)                   rpy (rad)                 axis             mass (kg)  joint → link
+// 1    revolute   0 0 0.089159              0 0 0                     0 0 1            3.7        shoulder_pan_joint → shoulder_link
+// 2    revolute   0 0.13585 0               0 1.5708 0                0 1 0            8.393      shoulder_lift_joint → upper_arm_link
+// 3    revolute   0 -0.1197 0.425           0 0 0                     0 1 0            2.275      elbow_joint → forearm_link
+// 4    revolute   0 0 0.39225               0 1.5708 0                0 1 0            1.219      wrist_1_joint → wrist_1_link
+// 5    revolute   0 0.093 0                 0 0 0                     0 0 1            1.219      wrist_2_joint → wrist_2_link
+// 6    revolute   0 0 0.09465               0 0 0                     0 1 0            0.1879     wrist_3_joint → wrist_3_link
+// 7    fixed      0 0.0823 0                -1.5708 0 0               0 0 1            -          wrist_3_link-tool0_fixed_joint → tool0
 //
 // Names: `s1`, `c1` are sin q1, cos q1; `c12` is cos(q1 + q2), `s2m3` sin(q2 − q3), `c2x1` cos(2 q1),
 // `c12m3p4` cos(q1 + q2 − q3 + q4) (`m` minus, `p` plus); `t1`, `t2`, … are subexpressions used twice or more.
@@ -20,10 +20,34 @@ use eomgen_runtime::{Derivatives, Dynamics, Kinematics, Pose3};
 use eomgen_runtime::Real;
 
 /// Number of joint variables, the length of every per-joint argument: joint positions `q` in rad (revolute) or m (prismatic), velocities `qd` per s, accelerations `qdd` per s², and torques `tau` in N·m (forces in N for prismatic joints). Each function says the units of what it returns.
+///
+/// The joints, in `q` order ([`JOINT_NAMES`]): `shoulder_pan_joint`, `shoulder_lift_joint`, `elbow_joint`, `wrist_1_joint`, `wrist_2_joint`, `wrist_3_joint`.
 pub const DOF: usize = 6;
 
 /// Number of rows of the description, fixed rows included.
 pub const ROWS: usize = 7;
+
+/// The joints' names as the description gives them (or `joint` and the number of
+/// their variable), in `q` order: entry `i` is the joint of `q[i]`.
+pub const JOINT_NAMES: [&str; DOF] = [
+    "shoulder_pan_joint",
+    "shoulder_lift_joint",
+    "elbow_joint",
+    "wrist_1_joint",
+    "wrist_2_joint",
+    "wrist_3_joint",
+];
+/// The links' names as the description gives them (or `link` and the row's number):
+/// entry `k` is the link after row `k + 1`, whose frame is entry `k` of `link_poses`.
+pub const LINK_NAMES: [&str; ROWS] = [
+    "shoulder_link",
+    "upper_arm_link",
+    "forearm_link",
+    "wrist_1_link",
+    "wrist_2_link",
+    "wrist_3_link",
+    "tool0",
+];
 
 /// A matrix over the joints, row `i` and column `j` for joints `i` and `j`, as the
 /// derivative functions return them.
@@ -272,10 +296,10 @@ pub fn tool_pose(q: &[f64; DOF]) -> Pose3<f64> {
     }
 }
 
-/// The pose of the frame after each DH row (fixed rows included) in the base frame: position in m,
-/// rotation row-major.
+/// The pose of each link's frame, the frame after each row of the description (fixed rows
+/// included), in the base frame: position in m, rotation row-major.
 ///
-/// Entry `k` is frame `k + 1`; the last one is the tool frame.
+/// Entry `k` is frame `k + 1`, the frame of link `LINK_NAMES[k]`; the last one is the tool frame.
 ///
 /// Steps:
 /// 1. Each joint frame's pose, composed from the base out, its placement then its joint's motion (`rot3_12`, `o3x`: joint frame 3's rotation and origin).

@@ -176,6 +176,18 @@ pub enum ValueProblem {
         /// A name close to it that would do, if there is one.
         suggestion: Option<String>,
     },
+    /// A joint's or a link's `name` cannot name it.
+    BadLabel {
+        /// Why not, as written under the caret.
+        reason: &'static str,
+    },
+    /// A joint's or a link's `name` is the name of an earlier row's.
+    NameTaken {
+        /// `"joint"` or `"link"`.
+        of: &'static str,
+        /// The earlier row, 1-based.
+        row: usize,
+    },
     /// A shape's dimension or a density is zero or negative.
     NotPositive(f64),
     /// A tube's walls (m) meet: no hole is left in its `width` × `height` section.
@@ -253,6 +265,8 @@ impl ValueProblem {
             | ValueProblem::LimitsReversed { .. }
             | ValueProblem::NotOnFixedRow
             | ValueProblem::BadName { .. }
+            | ValueProblem::BadLabel { .. }
+            | ValueProblem::NameTaken { .. }
             | ValueProblem::NotPositive(_)
             | ValueProblem::WallTooThick { .. }
             | ValueProblem::InertiaWithShape
@@ -1017,8 +1031,10 @@ fn urdf_value_help(problem: &ValueProblem) -> Option<String> {
         ValueProblem::LooksLikeDegrees { value, radians } => {
             format!("a URDF's angles are in radians: {}° is `{radians:?}`", number(*value))
         }
-        // The module name asked for: as a TOML `name`'s.
-        ValueProblem::BadName { .. } => return value_help("", problem),
+        // The module name asked for, and joints' and links' names: as a TOML `name`'s.
+        ValueProblem::BadName { .. } | ValueProblem::BadLabel { .. } => return value_help("", problem),
+        // Names a URDF repeats are its own problem (`UrdfProblem::DuplicateName`).
+        ValueProblem::NameTaken { .. } => return None,
         // What a URDF cannot say.
         ValueProblem::WrongLength { .. }
         | ValueProblem::NotOnFixedRow
@@ -1244,6 +1260,11 @@ fn value_message(subject: &str, problem: &ValueProblem) -> String {
         ),
         ValueProblem::NotOnFixedRow => format!("{subject} is not allowed on a fixed row"),
         ValueProblem::BadName { .. } => format!("{subject} cannot be a Rust module name"),
+        ValueProblem::BadLabel { .. } => format!("{subject} cannot be used as a name"),
+        ValueProblem::NameTaken { of, row } => {
+            let owner = if *of == "joint" { format!("joint {row}") } else { format!("joint {row}'s {of}") };
+            format!("{subject} is already the name of {owner}")
+        }
         ValueProblem::NotPositive(value) => format!("{subject} must be positive, found {}", number(*value)),
         ValueProblem::WallTooThick { wall, width, height } => format!(
             "{subject} has walls {} m thick, which fill its {} × {} m section",
@@ -1288,7 +1309,8 @@ fn value_label(problem: &ValueProblem) -> String {
         ValueProblem::InertiaTriangle { .. } => "violates I1 + I2 ≥ I3",
         ValueProblem::LimitsReversed { .. } => "out of order",
         ValueProblem::NotOnFixedRow => "a fixed row has no joint variable",
-        ValueProblem::BadName { reason, .. } => reason,
+        ValueProblem::BadName { reason, .. } | ValueProblem::BadLabel { reason } => reason,
+        ValueProblem::NameTaken { of, .. } => return format!("a second {of} of this name"),
         ValueProblem::NotPositive(_) => "not positive",
         ValueProblem::WallTooThick { .. } => "no hole is left",
         ValueProblem::InertiaWithShape => "the shape gives the inertia",
@@ -1341,6 +1363,12 @@ fn value_help(field: &str, problem: &ValueProblem) -> Option<String> {
             format!("use snake_case starting with a letter, e.g. `{s}`")
         }
         ValueProblem::BadName { suggestion: None, .. } => "use snake_case starting with a letter".to_owned(),
+        ValueProblem::BadLabel { .. } => "a name is one line of text (`shoulder_pan`, `panda_joint4`); the generated \
+                                          module lists it in `JOINT_NAMES` or `LINK_NAMES` and in its doc comments"
+            .to_owned(),
+        ValueProblem::NameTaken { of, .. } => {
+            format!("each {of} has a name of its own; the generated module tells them apart by it")
+        }
         ValueProblem::WallTooThick { .. } => "the order is [length, width, height, wall]; a wall is thinner than \
                                               half the smaller side, and a solid bar is a `box`"
             .to_owned(),

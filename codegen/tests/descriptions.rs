@@ -20,6 +20,8 @@ fn a_full_description_becomes_its_chain() {
 
         [[joints]]
         type = "prismatic"
+        name = "lift"
+        link_name = "carriage"
         a = 0.1
         alpha = 1.5707963267948966
         d = 0.2
@@ -44,6 +46,8 @@ fn a_full_description_becomes_its_chain() {
         armature: 0.25,
         link: Some(MassProperties { mass: 2.0, com: [0.1, 0.0, 0.0], inertia: [1.0, 2.0, 2.0, 0.0, 0.0, 0.0] }),
         shape: None,
+        name: Some("lift".to_owned()),
+        link_name: Some("carriage".to_owned()),
     };
     let expected = Chain {
         name: "arm".to_owned(),

@@ -81,6 +81,7 @@ fn check_summarises_the_robot() {
         "robot       gantry_prr\n\
          convention  standard (distal): Rz(theta) Tz(d) Tx(a) Rx(alpha)\n\
          dof         3 (P R R)\n\
+         joints      joint1, joint2, joint3\n\
          rows        4 (F P R R)\n\
          total mass  4.8 kg\n\
          gravity     [0, -9.81, 0] m/s²\n\

@@ -313,13 +313,29 @@ pub struct Row {
     /// The solid the link is described by (`shape = …`), in the row's frame, massless or not;
     /// `None` for a link given by its mass properties, or none.
     pub shape: Option<Placed>,
+    /// The joint's name (`panda_joint4`); `None` for the default, `joint` and the number of its
+    /// variable (`joint4` for `q[3]`). See [`Chain::joint_name`].
+    pub name: Option<String>,
+    /// The name of the link after the joint (`panda_link4`); `None` for the default, `link` and
+    /// the row's number. See [`Chain::link_name`].
+    pub link_name: Option<String>,
 }
 
 impl Row {
     /// A row with no joint limits, friction, armature or body.
     pub fn new(kind: JointKind, placement: impl Into<Placement>) -> Row {
         let placement = placement.into();
-        Row { kind, placement, limits: None, friction: Friction::default(), armature: 0.0, link: None, shape: None }
+        Row {
+            kind,
+            placement,
+            limits: None,
+            friction: Friction::default(),
+            armature: 0.0,
+            link: None,
+            shape: None,
+            name: None,
+            link_name: None,
+        }
     }
 
     /// The row's DH parameters, `None` for an origin row.
@@ -443,5 +459,29 @@ impl Chain {
     /// For each row, the index of its joint variable in `q`, or `None` for a fixed row.
     pub fn joint_indices(&self) -> Vec<Option<usize>> {
         self.rows_with_joints().map(|(_, joint)| joint.map(|joint| joint.index)).collect()
+    }
+
+    /// The name of row `row`'s joint (0-based): the one it was given, or by default `joint` and
+    /// the number of its variable (`joint2` for `q[1]`, as `τ₂` and `q2` count) and, for a fixed
+    /// row, `fixed` and the row's number.
+    pub fn joint_name(&self, row: usize) -> String {
+        if let Some(name) = self.rows.get(row).and_then(|r| r.name.clone()) {
+            return name;
+        }
+        match self.joint_indices().get(row).copied().flatten() {
+            Some(index) => format!("joint{}", index + 1),
+            None => format!("fixed{}", row + 1),
+        }
+    }
+
+    /// The name of the link after row `row`'s joint (0-based): the one it was given, or `link`
+    /// and the row's number (`link4` for `row = 3`).
+    pub fn link_name(&self, row: usize) -> String {
+        self.rows.get(row).and_then(|r| r.link_name.clone()).unwrap_or_else(|| format!("link{}", row + 1))
+    }
+
+    /// The names of the joints that carry a variable, in `q` order ([`Chain::joint_name`]).
+    pub fn joint_names(&self) -> Vec<String> {
+        self.joints().map(|joint| self.joint_name(joint.row_index)).collect()
     }
 }

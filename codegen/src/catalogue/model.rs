@@ -152,7 +152,7 @@ mod tests {
     use eomgen_runtime::geometry::MassProperties;
 
     use super::*;
-    use crate::model::frames::{Attached, JointFrame, Rigid};
+    use crate::model::frames::{Attached, JointFrame, Names, Rigid};
     use crate::model::joint::JointModel;
 
     /// The two-link arm written as joint frames directly (joint 2 a link length along x from
@@ -185,6 +185,7 @@ mod tests {
             ],
             base_body: None,
             gravity: [0.0, -9.81, 0.0],
+            names: Names::default(),
         };
         let by_hand = Model::new(frames, Api::Planar).canonical.expect("planar");
         // The same arm in modified DH: frame i at joint i, the centres of mass along its x.

@@ -82,13 +82,19 @@ pub fn dh_table(chain: &Chain) -> DhTable {
             armature: joint.armature,
             link: joint.body.map(|body| offset.carry(&body)),
             shape: None,
+            name: row.name.clone(),
+            link_name: row.link_name.clone(),
         };
         push(dh_row, &mut rows, &inverse(&previous).then(&frame));
         previous = frame;
     }
     let tool_row = inverse(&previous).then(&tool_in_base);
     if tool_row != Rigid::IDENTITY {
-        push(Row::new(JointKind::Fixed, Dh::default()), &mut rows, &tool_row);
+        // The tool frame is the last row's: a fixed last row (a flange) keeps its names.
+        let last = chain.rows.last().filter(|row| row.kind == JointKind::Fixed);
+        let names = last.map(|row| (row.name.clone(), row.link_name.clone())).unwrap_or_default();
+        let tool = Row { name: names.0, link_name: names.1, ..Row::new(JointKind::Fixed, Dh::default()) };
+        push(tool, &mut rows, &tool_row);
     }
     let chain = Chain { rows, convention: Convention::Modified, ..chain.clone() };
     DhTable { chain, not_dh }

@@ -94,6 +94,10 @@ pub(super) struct Joint {
     pub friction: Option<Friction>,
     pub armature: Option<Number>,
     pub link: Option<Link>,
+    /// `name = "shoulder_pan"`, the joint's name; `None` when absent or not a string.
+    pub name: Option<Spanned<String>>,
+    /// `link_name = "upper_arm"`, the name of the link after the joint.
+    pub link_name: Option<Spanned<String>>,
 }
 
 /// `origin = { xyz, rpy }`, each optional.
@@ -168,8 +172,21 @@ pub(super) enum Solid {
 /// The fields of the top level, in documentation order.
 pub const TOP_FIELDS: &[&str] = &["name", "convention", "gravity", "angles", "api", "joints"];
 /// The fields of a `[[joints]]` row.
-pub const JOINT_FIELDS: &[&str] =
-    &["type", "a", "alpha", "d", "theta", "origin", "axis", "limits", "friction", "armature", "link"];
+pub const JOINT_FIELDS: &[&str] = &[
+    "type",
+    "name",
+    "a",
+    "alpha",
+    "d",
+    "theta",
+    "origin",
+    "axis",
+    "limits",
+    "friction",
+    "armature",
+    "link",
+    "link_name",
+];
 /// The fields of `origin`.
 pub const ORIGIN_FIELDS: &[&str] = &["xyz", "rpy"];
 /// The fields of `friction`.
@@ -439,6 +456,8 @@ impl<'a> Reader<'a> {
             friction: self.optional(table, "friction").and_then(|field| self.friction(&field).ok()),
             armature: self.optional_number(table, "armature"),
             link: self.optional(table, "link").and_then(|field| self.link(&field).ok()),
+            name: self.optional(table, "name").and_then(|field| self.string(&field).ok()),
+            link_name: self.optional(table, "link_name").and_then(|field| self.string(&field).ok()),
             span,
         })
     }

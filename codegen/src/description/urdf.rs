@@ -35,8 +35,8 @@ use roxmltree::{Document, Node};
 use super::Findings;
 use super::format::Angles;
 use super::validate::{
-    MAX_ROWS, Measure, degrees_in_radians, inertia_problem, name_problem, snap_within, suggest_name, unit_axis,
-    whole_chain_problem,
+    MAX_ROWS, Measure, degrees_in_radians, inertia_problem, label_problem, name_problem, snap_within, suggest_name,
+    unit_axis, whole_chain_problem,
 };
 use crate::error::{ChainProblem, ProblemKind, UrdfProblem, ValueProblem};
 use crate::model::frames::Rigid;
@@ -152,9 +152,12 @@ pub(super) fn read(source: &str, options: &UrdfOptions, found: &Findings) -> Opt
         let (Some(kind), Some(child)) = (joint.kind, joint.child.and_then(|name| tree.index.get(name))) else {
             continue;
         };
+        reader.label(joint.node, "joint");
+        reader.label(links[*child].node, "link");
         let link = tree.lumped(*child, &path, &links, &joints, &mut reading);
         let (placement, limits, friction) = (Placement::Origin(joint.origin), joint.limits, joint.friction);
-        rows.push(Row { kind, placement, limits, friction, armature: 0.0, link, shape: None });
+        let (name, link_name) = (Some(joint.name.to_owned()), joint.child.map(str::to_owned));
+        rows.push(Row { kind, placement, limits, friction, armature: 0.0, link, shape: None, name, link_name });
     }
     if !found.is_empty() {
         return None;
@@ -409,6 +412,19 @@ struct Reader<'f> {
 impl<'f> Reader<'f> {
     fn problem(&self, span: Range<usize>, problem: UrdfProblem) {
         self.found.add(Some(span), None, "", ProblemKind::Urdf(problem));
+    }
+
+    /// A `<joint>`'s or `<link>`'s `name` that becomes a row's, checked as every reader's names are.
+    fn label(&self, node: Node, tag: &str) {
+        let Some(reason) = node.attribute("name").and_then(label_problem) else { return };
+        // The name itself is what is wrong: the element is said without it.
+        let (element, problem) = (attribute_of("name", &format!("a {tag}")), ValueProblem::BadLabel { reason });
+        self.found.add(
+            Some(value_span(node, "name")),
+            None,
+            "",
+            ProblemKind::Urdf(UrdfProblem::Value { element, problem }),
+        );
     }
 
     /// The module name asked for (`--name`, [`UrdfOptions::name`]), if it is one.

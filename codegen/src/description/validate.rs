@@ -223,6 +223,22 @@ pub(super) fn chain(description: &Description, found: &Findings) -> Option<Chain
             joint.as_ref().and_then(|joint| check.row(joint, description.angles, convention))
         })
         .collect();
+    for (index, joint) in joints.iter().enumerate() {
+        let Some(joint) = joint else { continue };
+        for (name, field, of) in [(&joint.name, "name", "joint"), (&joint.link_name, "link_name", "link")] {
+            let Some(name) = name else { continue };
+            let same = |other: &Option<Joint>| {
+                other
+                    .as_ref()
+                    .and_then(|other| if of == "joint" { other.name.as_ref() } else { other.link_name.as_ref() })
+                    .is_some_and(|other| other.value == name.value)
+            };
+            if let Some(first) = joints[..index].iter().position(same) {
+                let check = Check { row: Some(index), ..check };
+                check.reject::<()>(name.span(), field, ValueProblem::NameTaken { of, row: first + 1 });
+            }
+        }
+    }
     // The chain as a whole is checked only when every row is readable and valid: the joint
     // count, planarity and the mass matrix need all of them.
     if !found.is_empty() {
@@ -429,6 +445,14 @@ impl Check<'_> {
         }
     }
 
+    /// A joint's or a link's name, if it is one ([`label_problem`]).
+    fn label(&self, name: &Spanned<String>, field: &str) -> Option<String> {
+        match label_problem(&name.value) {
+            None => Some(name.value.clone()),
+            Some(reason) => self.reject(name.span(), field, ValueProblem::BadLabel { reason }),
+        }
+    }
+
     /// The row `joint`; `convention` is needed only for a shaped link's default centre of mass.
     fn row(&self, joint: &Joint, angles: Angles, convention: Option<Convention>) -> Option<Row> {
         let angle = Measure::Angle(angles);
@@ -462,9 +486,24 @@ impl Check<'_> {
             None => Some((None, None)),
             Some(link) => self.link(link, convention),
         };
+        let names = [(&joint.name, "name"), (&joint.link_name, "link_name")].map(|(name, field)| match name {
+            Some(name) => self.label(name, field).map(Some),
+            None => Some(None),
+        });
+        let [name, link_name] = names;
         let (link, shape) = link?;
         let (kind, placement) = (joint.kind?, placement?);
-        Some(Row { kind, placement, limits: limits?, friction: friction?, armature: armature?, link, shape })
+        Some(Row {
+            kind,
+            placement,
+            limits: limits?,
+            friction: friction?,
+            armature: armature?,
+            link,
+            shape,
+            name: name?,
+            link_name: link_name?,
+        })
     }
 
     /// A row's DH parameters, each zero when absent.
@@ -739,6 +778,26 @@ const RESERVED: &[&str] = &[
     "become", "box", "do", "final", "macro", "override", "priv", "typeof", "unsized", "virtual", "yield", "std",
     "core", "alloc",
 ];
+
+/// The longest name a joint or a link may have, in characters.
+pub const MAX_LABEL_LEN: usize = 128;
+
+/// Why `name` cannot name a joint or a link, if it cannot: the generated module lists the names
+/// in string constants and writes them in doc comments and messages, so they are one line of
+/// printable text without backticks. Every reader checks its names here.
+pub(super) fn label_problem(name: &str) -> Option<&'static str> {
+    Some(if name.trim().is_empty() {
+        "a name is not empty or blank"
+    } else if name.chars().any(char::is_control) {
+        "a name holds no control characters (line breaks, tabs)"
+    } else if name.contains('`') {
+        "a name holds no backticks"
+    } else if name.chars().count() > MAX_LABEL_LEN {
+        "a name may have at most 128 characters"
+    } else {
+        return None;
+    })
+}
 
 /// Why `name` cannot be the generated module's name, if it cannot.
 pub(super) fn name_problem(name: &str) -> Option<&'static str> {

@@ -27,6 +27,12 @@ pub fn to_toml(chain: &Chain) -> String {
     for row in &chain.rows {
         let kind = row.kind.name();
         let _ = writeln!(text, "\n[[joints]]\ntype = \"{kind}\"");
+        if let Some(name) = &row.name {
+            let _ = writeln!(text, "name = {name:?}");
+        }
+        if let Some(name) = &row.link_name {
+            let _ = writeln!(text, "link_name = {name:?}");
+        }
         match row.placement {
             Placement::Dh(Dh { a, alpha, d, theta }) => {
                 let _ = writeln!(text, "a = {a:?}\nalpha = {alpha:?}\nd = {d:?}\ntheta = {theta:?}");

@@ -924,6 +924,12 @@ pub fn module(
     let type_ident = format_ident!("{}", type_name(name));
     let dof_literal = Literal::usize_unsuffixed(dof);
     let rows_literal = Literal::usize_unsuffixed(rows);
+    let names = &model.frames.names;
+    let (joint_names, link_names) = (&names.joints, &names.links);
+    let joints_doc = format!(
+        " The joints, in `q` order ([`JOINT_NAMES`]): {}.",
+        joint_names.iter().map(|name| format!("`{name}`")).collect::<Vec<_>>().join(", ")
+    );
     let api = model.api;
     let methods = |of: Trait| {
         let in_trait = functions.iter().filter(move |f| f.generated.spec(f.api).in_trait == Some(of));
@@ -1017,11 +1023,21 @@ pub fn module(
         }),
         format(quote! {
             #[doc = #DOF_DOC]
+            #[doc = ""]
+            #[doc = #joints_doc]
             pub const DOF: usize = #dof_literal;
         }),
         format(quote! {
             /// Number of rows of the description, fixed rows included.
             pub const ROWS: usize = #rows_literal;
+        }),
+        format(quote! {
+            /// The joints' names as the description gives them (or `joint` and the number of
+            /// their variable), in `q` order: entry `i` is the joint of `q[i]`.
+            pub const JOINT_NAMES: [&str; DOF] = [#(#joint_names),*];
+            /// The links' names as the description gives them (or `link` and the row's number):
+            /// entry `k` is the link after row `k + 1`, whose frame is entry `k` of `link_poses`.
+            pub const LINK_NAMES: [&str; ROWS] = [#(#link_names),*];
         }),
     ];
     if needs.joint_matrix {

@@ -33,19 +33,24 @@ pub fn table(chain: &Chain) -> String {
         joint_letters(chain, true),
     );
     if has_dh {
-        text.push_str("row  type       a (m)      alpha (rad)  d (m)      theta (rad)  mass (kg)\n");
+        text.push_str("row  type       a (m)      alpha (rad)  d (m)      theta (rad)  mass (kg)  joint → link\n");
     }
     let mut origin_rows = Vec::new();
     for (i, row) in chain.rows.iter().enumerate() {
         let kind = row.kind.name();
         let mass = row.link.map_or("-".to_string(), |link| short_number(link.mass));
+        let names = format!("{} → {}", chain.joint_name(i), chain.link_name(i));
         match row.placement {
             Placement::Dh(dh) => {
                 let [a, alpha, d, theta] = [dh.a, dh.alpha, dh.d, dh.theta].map(short_number);
                 // Writing into a String cannot fail.
-                let _ = writeln!(text, "{:<4} {kind:<10} {a:<10} {alpha:<12} {d:<10} {theta:<12} {mass}", i + 1);
+                let _ = writeln!(
+                    text,
+                    "{:<4} {kind:<10} {a:<10} {alpha:<12} {d:<10} {theta:<12} {mass:<10} {names}",
+                    i + 1
+                );
             }
-            Placement::Origin(origin) => origin_rows.push((i, kind, origin, mass)),
+            Placement::Origin(origin) => origin_rows.push((i, kind, origin, mass, names)),
         }
     }
     if !origin_rows.is_empty() {
@@ -56,18 +61,18 @@ pub fn table(chain: &Chain) -> String {
             "Rows placed as URDF joints: T = Trans(xyz) Rz(yaw) Ry(pitch) Rx(roll), then the joint about or along axis.\n",
         );
         text.push_str(
-            "row  type       xyz (m)                   rpy (rad)                 axis             mass (kg)\n",
+            "row  type       xyz (m)                   rpy (rad)                 axis             mass (kg)  joint → link\n",
         );
-        for (i, kind, origin, mass) in origin_rows {
+        for (i, kind, origin, mass, names) in origin_rows {
             let triple = |v: [f64; 3]| v.map(short_number).join(" ");
             let (xyz, rpy, axis) = (triple(origin.xyz), triple(origin.rpy), triple(origin.axis));
-            let _ = writeln!(text, "{:<4} {kind:<10} {xyz:<25} {rpy:<25} {axis:<16} {mass}", i + 1);
+            let _ = writeln!(text, "{:<4} {kind:<10} {xyz:<25} {rpy:<25} {axis:<16} {mass:<10} {names}", i + 1);
         }
     }
     text
 }
 
-/// What `eomgen check` prints: name, convention, joints, rows, total mass, gravity (followed by
+/// What `eomgen check` prints: name, convention, joints (and their names), rows, total mass, gravity (followed by
 /// `gravity_note`, where the gravity was taken rather than read), whether the chain is planar
 /// (and if not, which row makes it spatial, [`check_planar`]) and its API.
 pub fn summary(chain: &Chain, gravity_note: &str) -> String {
@@ -83,11 +88,12 @@ pub fn summary(chain: &Chain, gravity_note: &str) -> String {
         Err(not_planar) => format!("no ({not_planar})"),
     };
     format!(
-        "robot       {}\nconvention  {convention}\ndof         {} ({})\nrows        {} ({})\n\
+        "robot       {}\nconvention  {convention}\ndof         {} ({})\njoints      {}\nrows        {} ({})\n\
          total mass  {} kg\ngravity     [{gx}, {gy}, {gz}] m/s²{gravity_note}\nplanar      {planar}\napi         {}\n",
         chain.name,
         chain.dof(),
         joint_letters(chain, false),
+        chain.joint_names().join(", "),
         chain.rows.len(),
         joint_letters(chain, true),
         short_number(total_mass),

@@ -112,6 +112,19 @@ pub struct JointFrames {
     pub base_body: Option<MassProperties>,
     /// The gravity field in the base frame, m/s².
     pub gravity: [f64; 3],
+    /// What the description calls the joints and the links.
+    pub names: Names,
+}
+
+/// The names of a chain's joints and links, as the description gives them (`panda_joint4`,
+/// `panda_link4`) or by default (`joint4` for `q4`, `link4` after row 4; see
+/// [`Chain::joint_name`](eomgen_runtime::chain::Chain::joint_name)).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Names {
+    /// Each joint frame's joint, in `q` order.
+    pub joints: Vec<String>,
+    /// The link after each row, in row order (fixed rows included), as `rows` has their frames.
+    pub links: Vec<String>,
 }
 
 impl JointFrames {

@@ -8,7 +8,7 @@
 use eomgen_runtime::chain::{Chain, Factor, cos_sin_snapped};
 use eomgen_runtime::stress::RootSection;
 
-use super::frames::{Attached, JointFrame, JointFrames, Rigid};
+use super::frames::{Attached, JointFrame, JointFrames, Names, Rigid};
 use super::joint::JointModel;
 
 impl From<Factor> for Rigid {
@@ -85,6 +85,10 @@ impl JointFrames {
                 *slot = Some(slot.as_ref().map_or(body, |other| other.combine(&body)));
             }
         }
-        JointFrames { joints, rows, base_body, gravity: chain.gravity }
+        let names = Names {
+            joints: chain.joint_names(),
+            links: (0..chain.rows.len()).map(|row| chain.link_name(row)).collect(),
+        };
+        JointFrames { joints, rows, base_body, gravity: chain.gravity, names }
     }
 }
