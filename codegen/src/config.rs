@@ -15,6 +15,7 @@ use crate::catalogue::selection::Selection;
 use crate::description::UrdfOptions;
 use crate::emit::Scalar;
 use crate::error::{Error, Warning};
+use crate::pipeline::Robot;
 
 /// What to generate and where.
 ///
@@ -50,6 +51,24 @@ use crate::error::{Error, Warning};
 /// fs::remove_dir_all(&root)?;
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
+///
+/// The options of one robot (`base`, `tip`, `module_name`, `gravity`, `inertia_warn`, `urdf`,
+/// `functions`) follow its [`Config::robot`] or [`Config::robots_in`] and apply to it alone;
+/// written before any robot, they apply to every robot added after them:
+///
+/// ```no_run
+/// eomgen_codegen::Config::new()
+///     .functions(["core"]) // every robot below: the kinematics and the equations of motion
+///     .robot("robots/arm.toml")
+///     .robot("urdf/panda.urdf").tip("panda_hand_tcp").module_name("panda_hand")
+///     .robot("urdf/panda.urdf").tip("panda_link8").functions(["core", "derivatives"])
+///     .generate_or_exit();
+/// ```
+///
+/// A URDF's option on a TOML description is an error ([`FileProblem::UrdfOptions`]): a TOML file
+/// gives its own `name` and `gravity`, and has no tree to choose a chain from.
+///
+/// [`FileProblem::UrdfOptions`]: crate::FileProblem::UrdfOptions
 #[derive(Clone, Debug, Default)]
 pub struct Config {
     robots: Vec<Source>,
@@ -57,6 +76,13 @@ pub struct Config {
     scalar: Scalar,
     file_suffix: String,
     rerun_if_changed: bool,
+    /// The options of the robots added after them, set before the first one.
+    defaults: Options,
+}
+
+/// The options of one robot, or the defaults of the robots added after them.
+#[derive(Clone, Debug, Default)]
+struct Options {
     urdf: UrdfOptions,
     /// The names given to [`Config::functions`], checked at [`Config::write`]; `None` for all.
     functions: Option<Vec<String>>,
@@ -72,13 +98,13 @@ pub struct Written {
     pub warnings: Vec<Warning>,
 }
 
-/// Where descriptions come from, in the order they were added.
+/// Where descriptions come from, in the order they were added, with their options.
 #[derive(Clone, Debug)]
-enum Source {
-    /// One description file ([`Config::robot`]).
-    File(PathBuf),
-    /// Every `*.toml` of a folder, read by [`Config::generate`] ([`Config::robots_in`]).
-    Folder(PathBuf),
+struct Source {
+    path: PathBuf,
+    /// A folder of descriptions ([`Config::robots_in`]) rather than one file ([`Config::robot`]).
+    folder: bool,
+    options: Options,
 }
 
 impl Config {
@@ -88,17 +114,29 @@ impl Config {
         Config { rerun_if_changed: true, ..Config::default() }
     }
 
-    /// Adds a robot description; may be called several times.
+    /// Adds a robot description, TOML or URDF; may be called several times, for one file too
+    /// (the same URDF with two tips, say). The options written after it are its own.
     pub fn robot(&mut self, path: impl AsRef<Path>) -> &mut Config {
-        self.robots.push(Source::File(path.as_ref().to_path_buf()));
+        let options = self.defaults.clone();
+        self.robots.push(Source { path: path.as_ref().to_path_buf(), folder: false, options });
         self
     }
 
-    /// Adds every `*.toml` description in `dir`, in file-name order. The folder is read by
-    /// [`Config::generate`], which reports a folder it cannot read.
+    /// Adds every description in `dir`, `*.toml` and `*.urdf`, in file-name order; the options
+    /// written after it apply to each. The folder is read by [`Config::generate`], which reports
+    /// a folder it cannot read.
     pub fn robots_in(&mut self, dir: impl AsRef<Path>) -> &mut Config {
-        self.robots.push(Source::Folder(dir.as_ref().to_path_buf()));
+        let options = self.defaults.clone();
+        self.robots.push(Source { path: dir.as_ref().to_path_buf(), folder: true, options });
         self
+    }
+
+    /// The options being written: the last robot's, or before any robot the defaults.
+    fn options(&mut self) -> &mut Options {
+        match self.robots.last_mut() {
+            Some(source) => &mut source.options,
+            None => &mut self.defaults,
+        }
     }
 
     /// Writes into `dir` instead of `OUT_DIR`.
@@ -109,40 +147,41 @@ impl Config {
 
     /// A URDF's chain starts at link `base` (by default the file's root link).
     pub fn base(&mut self, base: &str) -> &mut Config {
-        self.urdf.base = Some(base.to_owned());
+        self.options().urdf.base = Some(base.to_owned());
         self
     }
 
     /// A URDF's chain ends at link `tip`, whose frame is the tool frame (by default the one leaf
     /// below the base; a tree with several, a robot with a gripper say, needs it).
     pub fn tip(&mut self, tip: &str) -> &mut Config {
-        self.urdf.tip = Some(tip.to_owned());
+        self.options().urdf.tip = Some(tip.to_owned());
         self
     }
 
     /// A URDF's module is named `name` rather than after the robot's `name`.
     pub fn module_name(&mut self, name: &str) -> &mut Config {
-        self.urdf.name = Some(name.to_owned());
+        self.options().urdf.name = Some(name.to_owned());
         self
     }
 
     /// A URDF's gravity, m/s² in its base link's frame, rather than `[0, 0, −9.81]` (ROS's z up).
     pub fn gravity(&mut self, gravity: [f64; 3]) -> &mut Config {
-        self.urdf.gravity = Some(gravity);
+        self.options().urdf.gravity = Some(gravity);
         self
     }
 
     /// A URDF's link whose inertia no rigid body can have is accepted with a warning, as
     /// `inertia_check = "warn"` accepts one in a TOML link.
     pub fn inertia_warn(&mut self) -> &mut Config {
-        self.urdf.inertia_warn = true;
+        self.options().urdf.inertia_warn = true;
         self
     }
 
-    /// Every URDF option at once ([`UrdfOptions`]), as the command line hands them on; it
-    /// replaces what `base`, `tip`, `module_name`, `gravity` and `inertia_warn` set before.
+    /// Every URDF option of the robot being written at once ([`UrdfOptions`]), as the command
+    /// line hands them on; it replaces what `base`, `tip`, `module_name`, `gravity` and
+    /// `inertia_warn` set for it before.
     pub fn urdf(&mut self, options: UrdfOptions) -> &mut Config {
-        self.urdf = options;
+        self.options().urdf = options;
         self
     }
 
@@ -163,7 +202,7 @@ impl Config {
     /// eomgen_codegen::Config::new().robot("robots/arm.toml").functions(["core", "derivatives"]).generate_or_exit();
     /// ```
     pub fn functions<S: AsRef<str>>(&mut self, names: impl IntoIterator<Item = S>) -> &mut Config {
-        self.functions = Some(names.into_iter().map(|name| name.as_ref().to_owned()).collect());
+        self.options().functions = Some(names.into_iter().map(|name| name.as_ref().to_owned()).collect());
         self
     }
 
@@ -223,12 +262,8 @@ impl Config {
             Some(dir) => dir.clone(),
             None => std::env::var_os("OUT_DIR").map(PathBuf::from).ok_or(Error::NoOutDir)?,
         };
-        let selection = match &self.functions {
-            Some(names) => crate::pipeline::selection(names)?,
-            None => Selection::ALL,
-        };
         let robots = self.descriptions()?;
-        let generated = crate::pipeline::generate_all(&robots, self.scalar, selection, &self.urdf)?;
+        let generated = crate::pipeline::generate_each(&robots, self.scalar)?;
         std::fs::create_dir_all(&out_dir).map_err(|source| Error::Write { file: out_dir.clone(), source })?;
         let modules: Vec<(PathBuf, String)> = generated
             .modules
@@ -242,21 +277,17 @@ impl Config {
         Ok(Written { files: modules.into_iter().map(|(path, _)| path).collect(), warnings: generated.warnings })
     }
 
-    /// The description files, folders expanded in file-name order; prints the
-    /// `cargo:rerun-if-changed` lines (a folder's too: a robot added to it regenerates).
-    fn descriptions(&self) -> Result<Vec<PathBuf>, Error> {
+    /// The description files with their options, folders expanded in file-name order; prints
+    /// the `cargo:rerun-if-changed` lines (a folder's too: a robot added to it regenerates).
+    fn descriptions(&self) -> Result<Vec<Robot>, Error> {
         let mut robots = Vec::new();
-        for source in &self.robots {
-            let path = match source {
-                Source::File(file) => {
-                    robots.push(file.clone());
-                    file
-                }
-                Source::Folder(dir) => {
-                    robots.extend(descriptions_in(dir)?);
-                    dir
-                }
+        for Source { path, folder, options } in &self.robots {
+            let selection = match &options.functions {
+                Some(names) => crate::pipeline::selection(names)?,
+                None => Selection::ALL,
             };
+            let files = if *folder { descriptions_in(path)? } else { vec![path.clone()] };
+            robots.extend(files.into_iter().map(|path| Robot { path, options: options.urdf.clone(), selection }));
             if self.rerun_if_changed {
                 println!("cargo:rerun-if-changed={}", path.display());
             }
@@ -289,13 +320,13 @@ fn claim(modules: &[(PathBuf, String)]) -> Result<(), Error> {
     Ok(())
 }
 
-/// The `*.toml` files of `dir`, sorted; an error names the folder.
+/// The `*.toml` and `*.urdf` files of `dir`, sorted; an error names the folder.
 fn descriptions_in(dir: &Path) -> Result<Vec<PathBuf>, Error> {
     let error = |source| Error::Io { file: dir.to_path_buf(), source };
     let mut found = Vec::new();
     for entry in std::fs::read_dir(dir).map_err(error)? {
         let path = entry.map_err(error)?.path();
-        if path.extension().is_some_and(|ext| ext == "toml") {
+        if path.extension().is_some_and(|ext| ext == "toml" || ext == "urdf") {
             found.push(path);
         }
     }

@@ -201,7 +201,12 @@ fn parse_all_findings(source: &str, file: &Path, options: &UrdfOptions) -> Resul
         return Err(file_error(file, FileProblem::Empty));
     }
     let found = Findings::default();
-    if is_urdf(source, file) {
+    let urdf = is_urdf(source, file);
+    let given = options.given();
+    if !urdf && !given.is_empty() {
+        return Err(file_error(file, FileProblem::UrdfOptions { given }));
+    }
+    if urdf {
         return match urdf::read(source, options, &found) {
             Some((chain, reading)) if found.is_empty() => {
                 Ok(Loaded { chain, warnings: found.into_warnings(source, file), urdf: Some(reading) })

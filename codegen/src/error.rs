@@ -87,6 +87,13 @@ pub enum FileProblem {
         /// Its 1-based column, in characters of the valid text before it.
         column: usize,
     },
+    /// Options of a URDF's reading ([`UrdfOptions`](crate::UrdfOptions)) given for a TOML
+    /// description, which has no tree to choose a chain from and says its own name and gravity.
+    UrdfOptions {
+        /// The options given, by their field names: `base`, `tip`, `name`, `gravity`,
+        /// `inertia_warn`.
+        given: Vec<&'static str>,
+    },
 }
 
 /// A problem with a field's presence or type.
@@ -1145,6 +1152,29 @@ fn file_parts(file: &Path, problem: &FileProblem) -> Parts {
             "`{file}` is not UTF-8: byte 0x{byte:02x} at line {line}, column {column} (byte offset {offset})"
         ))
         .help(format!("a robot description is a {format} text file in UTF-8; save it as UTF-8 (or remove the byte)")),
+        FileProblem::UrdfOptions { given } => {
+            let spelt: Vec<String> = given.iter().map(|&option| urdf_option(option)).collect();
+            let (options, are) = match spelt.as_slice() {
+                [one] => (one.clone(), "is an option"),
+                [init @ .., last] => (format!("{} and {last}", init.join(", ")), "are options"),
+                [] => (String::new(), "are options"),
+            };
+            Parts::new(format!("`{file}` is a TOML description, and {options} {are} of a URDF's reading")).help(
+                "a TOML description gives its own `name` and `gravity`, and its rows are the chain; on the command \
+                 line, give these flags with URDF files only, and in a build script write them after the URDF's \
+                 `.robot(…)`, where they apply to it alone"
+                    .to_owned(),
+            )
+        }
+    }
+}
+
+/// A URDF option as the command line and a build script spell it: "`--tip` (`.tip(…)`)".
+fn urdf_option(field: &str) -> String {
+    match field {
+        "name" => "`--name` (`.module_name(…)`)".to_owned(),
+        "inertia_warn" => "`--inertia-warn` (`.inertia_warn()`)".to_owned(),
+        other => format!("`--{other}` (`.{other}(…)`)"),
     }
 }
 

@@ -1,7 +1,7 @@
 //! The pipeline the build-script API and the command line share: every description loaded and
 //! checked, then each one's model built, its catalogue lowered and its module emitted.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use eomgen_runtime::chain::Chain;
 
@@ -22,10 +22,14 @@ use crate::suggest::closest;
 /// in the order the files were given, when more are.
 /// A URDF's chain is chosen and named as `options` say.
 pub fn load_all(paths: &[impl AsRef<Path>], options: &UrdfOptions) -> Result<Vec<Loaded>, Error> {
-    let mut loaded: Vec<(Loaded, &Path)> = Vec::with_capacity(paths.len());
+    load_each(paths.iter().map(|path| (path.as_ref(), options)))
+}
+
+/// [`load_all`] with each description's own options.
+fn load_each<'a>(robots: impl ExactSizeIterator<Item = (&'a Path, &'a UrdfOptions)>) -> Result<Vec<Loaded>, Error> {
+    let mut loaded: Vec<(Loaded, &Path)> = Vec::with_capacity(robots.len());
     let mut errors = Vec::new();
-    for path in paths {
-        let path = path.as_ref();
+    for (path, options) in robots {
         match load_with_options(path, options) {
             Err(error) => errors.push(error),
             Ok(one) => match loaded.iter().find(|(other, _)| other.chain.name == one.chain.name) {
@@ -102,9 +106,30 @@ pub fn generate_all(
     selection: Selection,
     options: &UrdfOptions,
 ) -> Result<Generation, Error> {
-    let mut generated = Generation { modules: Vec::with_capacity(paths.len()), warnings: Vec::new() };
-    for (Loaded { chain, warnings, .. }, path) in load_all(paths, options)?.into_iter().zip(paths) {
-        let code = generate(&chain, path.as_ref(), scalar, selection);
+    let robots: Vec<Robot> = paths
+        .iter()
+        .map(|path| Robot { path: path.as_ref().to_path_buf(), options: options.clone(), selection })
+        .collect();
+    generate_each(&robots, scalar)
+}
+
+/// One description to generate, with its own options: what [`Config`](crate::Config) holds
+/// for each robot it was given.
+#[derive(Clone, Debug)]
+pub(crate) struct Robot {
+    pub path: PathBuf,
+    /// How a URDF's chain is chosen and named (none may be set for a TOML description).
+    pub options: UrdfOptions,
+    /// The functions its module has.
+    pub selection: Selection,
+}
+
+/// [`generate_all`] with each robot's own options and functions.
+pub(crate) fn generate_each(robots: &[Robot], scalar: Scalar) -> Result<Generation, Error> {
+    let loaded = load_each(robots.iter().map(|robot| (robot.path.as_path(), &robot.options)))?;
+    let mut generated = Generation { modules: Vec::with_capacity(robots.len()), warnings: Vec::new() };
+    for (Loaded { chain, warnings, .. }, robot) in loaded.into_iter().zip(robots) {
+        let code = generate(&chain, &robot.path, scalar, robot.selection);
         generated.modules.push(Module { name: chain.name, code });
         generated.warnings.extend(warnings);
     }

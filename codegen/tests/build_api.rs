@@ -334,3 +334,68 @@ fn robots_in_a_missing_folder_fails_generate_naming_the_folder() {
     assert_eq!(error.to_string(), cannot_read(&folder, "No such file or directory"));
     assert!(!out.exists(), "the output folder was created");
 }
+
+/// Options follow the robot they are written after: one URDF twice, with two tips, two names
+/// and two sets of functions, beside a TOML robot that takes the defaults written before any
+/// robot (here `functions`), in one `Config`.
+#[test]
+fn each_robot_has_its_own_options() {
+    let temp = TempDir::new("per-robot");
+    let panda = workspace().join("tests/data/urdf/panda.urdf");
+    let written = Config::new()
+        .functions(["core"])
+        .robot(workspace().join("robots/planar_3r.toml"))
+        .robot(&panda)
+        .tip("panda_hand_tcp")
+        .module_name("panda_hand")
+        .robot(&panda)
+        .tip("panda_link8")
+        .functions(["gravity"])
+        .out_dir(temp.path())
+        .rerun_if_changed(false)
+        .generate()
+        .unwrap_or_else(|error| panic!("{error}"));
+    assert_eq!(written, ["planar_3r", "panda_hand", "panda"].map(|name| temp.path().join(format!("{name}.rs"))));
+    let [planar, hand, flange] = [0, 1, 2].map(|i| fs::read_to_string(&written[i]).unwrap());
+    for core in [&planar, &hand] {
+        assert!(core.contains("pub fn mass_matrix(") && !core.contains("pub fn regressor("), "not the core group");
+    }
+    assert!(hand.contains("panda_hand_tcp_joint"), "the hand's module does not reach the hand's tip");
+    assert!(flange.contains("pub fn gravity(") && !flange.contains("pub fn mass_matrix("), "not gravity alone");
+    assert!(!flange.contains("panda_hand_tcp_joint"), "the flange's module reaches past panda_link8");
+}
+
+/// `robots_in` reads a folder's URDFs too, each with the folder's options.
+#[test]
+fn robots_in_reads_urdfs() {
+    let temp = TempDir::new("robots-in-urdf");
+    let folder = temp.path().join("robots");
+    fs::create_dir(&folder).unwrap();
+    fs::copy(workspace().join("tests/data/urdf/ur5.urdf"), folder.join("ur5.urdf")).unwrap();
+    let out = temp.path().join("out");
+    let written = Config::new()
+        .robots_in(&folder)
+        .base("base_link")
+        .tip("tool0")
+        .out_dir(&out)
+        .rerun_if_changed(false)
+        .generate()
+        .unwrap_or_else(|error| panic!("{error}"));
+    assert_eq!(written, [out.join("ur5.rs")]);
+}
+
+/// A URDF's option on a TOML description is an error naming the file and the option, whether it
+/// is the robot's own or a default written before it; nothing is written.
+#[test]
+fn a_urdf_option_on_a_toml_description_is_an_error() {
+    let temp = TempDir::new("urdf-option-on-toml");
+    let toml = workspace().join("robots/paper_2dof.toml");
+    let own = Config::new().robot(&toml).tip("tool0").out_dir(temp.path()).rerun_if_changed(false).generate();
+    let default = Config::new().gravity([0.0, 0.0, -9.81]).robot(&toml).out_dir(temp.path()).generate();
+    for (error, option) in [(own, "`--tip` (`.tip(…)`)"), (default, "`--gravity` (`.gravity(…)`)")] {
+        let text = error.expect_err("a URDF option on a TOML file").to_string();
+        let expected = format!("is a TOML description, and {option} is an option of a URDF's reading");
+        assert!(text.contains(&expected) && text.contains("paper_2dof.toml"), "{text}");
+    }
+    assert!(temp.is_empty(), "something was written");
+}

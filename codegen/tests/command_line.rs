@@ -557,3 +557,17 @@ fn the_readme_commands_run() {
         assert!(!printed.trim().is_empty(), "`eomgen {command}` printed nothing");
     }
 }
+
+/// A URDF's flag given with a TOML description is an error naming the file and the flag, for
+/// every command that reads a robot; with a URDF it is read.
+#[test]
+fn a_urdf_flag_with_a_toml_description_is_an_error() {
+    for command in ["check", "generate", "equations", "ops"] {
+        let output = eomgen(&[command, "robots/paper_2dof.toml", "--tip", "tool0"]);
+        assert_eq!(output.status.code(), Some(1), "{command}: {output:?}");
+        let stderr = stderr_of(&output);
+        let expected = "error: `robots/paper_2dof.toml` is a TOML description, and `--tip` (`.tip(…)`) is an option";
+        assert!(stderr.starts_with(expected), "{command}: {stderr}");
+    }
+    success(&eomgen(&["check", "tests/data/urdf/ur5.urdf", "--base", "base_link", "--tip", "tool0"]));
+}

@@ -69,6 +69,20 @@ pub struct UrdfOptions {
     pub inertia_warn: bool,
 }
 
+impl UrdfOptions {
+    /// The options set, by their field names, in the order of the fields.
+    pub fn given(&self) -> Vec<&'static str> {
+        let set = [
+            ("base", self.base.is_some()),
+            ("tip", self.tip.is_some()),
+            ("name", self.name.is_some()),
+            ("gravity", self.gravity.is_some()),
+            ("inertia_warn", self.inertia_warn),
+        ];
+        set.into_iter().filter(|&(_, given)| given).map(|(field, _)| field).collect()
+    }
+}
+
 /// What the reading of a URDF decided that a person should know: shown by `eomgen check`.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Reading {
