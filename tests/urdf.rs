@@ -22,8 +22,8 @@ use std::process::Command;
 
 use common::Worst;
 use eomgen_codegen::internal::{Generated, Model, Symbolic, dh_table, functions};
-use eomgen_codegen::{Scalar, Selection, URDF_SNAP_TOLERANCE, UrdfOptions};
-use eomgen_runtime::chain::Chain;
+use eomgen_codegen::{Scalar, Selection, UrdfOptions};
+use eomgen_runtime::chain::{Chain, SNAP_TOLERANCE};
 use eomgen_runtime::reference;
 use serde_json::Value;
 
@@ -60,7 +60,7 @@ fn options(case: &Case) -> UrdfOptions {
 }
 
 /// Pinocchio's reference for `case`: the script's JSON. With `right_angles`, Pinocchio reads the
-/// file's rounded right angles as eomgen does, as right angles ([`URDF_SNAP_TOLERANCE`]).
+/// file's rounded right angles as eomgen does, as right angles ([`SNAP_TOLERANCE`]).
 fn pinocchio(python: &str, case: &Case, right_angles: bool) -> Value {
     let script = workspace().join("tests/pinocchio_urdf/reference.py");
     let mut command = Command::new(python);
@@ -75,7 +75,7 @@ fn pinocchio(python: &str, case: &Case, right_angles: bool) -> Value {
         "7",
     ]);
     if right_angles {
-        command.args(["--right-angles", &URDF_SNAP_TOLERANCE.to_string()]);
+        command.args(["--right-angles", &SNAP_TOLERANCE.to_string()]);
     }
     let output = command.output().expect("the reference script runs");
     assert!(output.status.success(), "{}: {}", case.file, String::from_utf8_lossy(&output.stderr));

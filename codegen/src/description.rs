@@ -48,7 +48,7 @@ use eomgen_runtime::chain::Chain;
 use crate::error::{Error, FieldProblem, FileProblem, Location, MAX_PROBLEMS, Problem, ProblemKind, Warning};
 
 pub use dh_table::{DhTable, dh_table};
-pub use urdf::{Reading, URDF_GRAVITY, URDF_SNAP_TOLERANCE, UrdfOptions, module_name};
+pub use urdf::{Reading, URDF_GRAVITY, UrdfOptions, module_name};
 pub use write::to_toml;
 
 /// Problems, each with its span in the text.

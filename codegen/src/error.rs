@@ -1029,6 +1029,9 @@ fn urdf_value_help(problem: &ValueProblem) -> Option<String> {
         ValueProblem::InertiaTriangle { .. } => {
             format!("no principal moment of a rigid body exceeds the sum of the other two; the moments are {about}")
         }
+        ValueProblem::LimitsReversed { lower, upper } if lower == upper => {
+            "a joint that cannot move is `fixed`; `lower=\"0\" upper=\"0\"`, URDF's default, means no limits".to_owned()
+        }
         ValueProblem::LimitsReversed { .. } => {
             "swap `lower` and `upper`; a joint that cannot move is `fixed`".to_owned()
         }
@@ -1337,6 +1340,7 @@ fn value_label(problem: &ValueProblem) -> String {
         ValueProblem::ZeroMassWithInertia => "a body without mass has no inertia",
         ValueProblem::InertiaNotPositive { .. } => "a negative principal moment",
         ValueProblem::InertiaTriangle { .. } => "violates I1 + I2 ≥ I3",
+        ValueProblem::LimitsReversed { lower, upper } if lower == upper => "an empty range",
         ValueProblem::LimitsReversed { .. } => "out of order",
         ValueProblem::NotOnFixedRow => "a fixed row has no joint variable",
         ValueProblem::BadName { reason, .. } | ValueProblem::BadLabel { reason } => reason,
@@ -1384,7 +1388,9 @@ fn value_help(field: &str, problem: &ValueProblem) -> Option<String> {
                                                  two; the order is [ixx, iyy, izz, ixy, ixz, iyz], about the \
                                                  centre of mass"
             .to_owned(),
-        ValueProblem::LimitsReversed { .. } => "a joint that cannot move is a `fixed` row".to_owned(),
+        ValueProblem::LimitsReversed { .. } => {
+            "a joint that cannot move is a `fixed` row; `[0, 0]` (or no `limits`) means no limits".to_owned()
+        }
         ValueProblem::NotOnFixedRow => format!(
             "remove `{}`, or make the row \"revolute\" or \"prismatic\"",
             field.split('.').next().unwrap_or(field)

@@ -29,8 +29,8 @@ mod suggest;
 pub use catalogue::selection::{Group, Selection};
 pub use config::{Config, Written};
 pub use description::{
-    Loaded, Reading, URDF_GRAVITY, URDF_SNAP_TOLERANCE, UrdfOptions, load, load_with_options, load_with_warnings,
-    module_name, parse, parse_with_warnings, to_toml,
+    Loaded, Reading, URDF_GRAVITY, UrdfOptions, load, load_with_options, load_with_warnings, module_name, parse,
+    parse_with_warnings, to_toml,
 };
 pub use emit::Scalar;
 pub use error::{

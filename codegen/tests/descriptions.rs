@@ -110,6 +110,22 @@ fn radians_near_a_right_angle_snap_too() {
     assert_eq!(chain.rows[1].dh().unwrap().alpha.to_bits(), 0.0f64.to_bits());
 }
 
+/// A URDF's rounded right angle (`1.57079632679`, 4.9e-12 short of π/2) is one in a TOML file
+/// too: every reader rounds right angles within the same tolerance.
+#[test]
+fn a_rounded_right_angle_snaps_as_in_a_urdf() {
+    let chain = parse_loaded(&format!("{HEADER}[[joints]]\ntype = \"revolute\"\na = 0.2\nalpha = 1.57079632679\n"));
+    assert_eq!(chain.rows[0].dh().unwrap().alpha.to_bits(), FRAC_PI_2.to_bits());
+}
+
+/// `limits = [0, 0]` is no limits, as a URDF's `lower="0" upper="0"` (its default) is; `[1, 1]`
+/// stays an error in both (`tests/bad/limits_equal.toml`, `tests/bad_urdf/limits_empty.urdf`).
+#[test]
+fn zero_limits_are_no_limits_as_in_a_urdf() {
+    let chain = parse_loaded(&format!("{HEADER}[[joints]]\ntype = \"revolute\"\na = 0.2\nlimits = [0, 0]\n"));
+    assert_eq!(chain.rows[0].limits, None);
+}
+
 #[test]
 fn tables_may_be_written_inline_dotted_or_with_headers() {
     let headers = parse(&format!(

@@ -170,10 +170,12 @@ pub struct Joint<'c> {
     pub row: &'c Row,
 }
 
-/// An angle this close (rad) to a multiple of π/2 is taken to be that multiple, so that a 90°
-/// twist leaves true zeros behind (not 6e-17) and `alpha = 90` in degrees and
-/// `alpha = 1.5707963267948966` mean the same.
-pub const SNAP_TOLERANCE: f64 = 1e-12;
+/// An angle this close (rad) to a multiple of π/2 is taken to be that multiple, by every reader
+/// of a description and here: so that a 90° twist leaves true zeros behind (not 6e-17), that
+/// `alpha = 90` in degrees and `alpha = 1.5707963267948966` mean the same, and that the right
+/// angles files write rounded (`1.57079632679`, 4.9e-12 short of π/2, ROS's habit) fold as
+/// exact zeros in the generated code instead of cosines of 5e-12.
+pub const SNAP_TOLERANCE: f64 = 1e-9;
 
 /// `(cos x, sin x)` of a constant angle, exact at multiples of π/2 (within [`SNAP_TOLERANCE`]).
 pub fn cos_sin_snapped(x: f64) -> (f64, f64) {

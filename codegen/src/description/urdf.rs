@@ -14,7 +14,7 @@
 //! as Pinocchio's `buildReducedModel` does with joints locked: links on `fixed` joints (a flange,
 //! `tool0`, sensor frames) as they are, moving ones (a gripper's fingers) locked at zero; the
 //! [`Reading`] says which joints were locked. What lies above the base is fixed ground and is
-//! not read further. Angles within [`URDF_SNAP_TOLERANCE`] of a right angle are taken as one.
+//! not read further. Angles within [`SNAP_TOLERANCE`](eomgen_runtime::chain::SNAP_TOLERANCE) of a right angle are taken as one.
 //! A URDF has no gravity: `[0, 0, −9.81]`, ROS's z up (REP 103), unless one
 //! is given. Numbers are bounded as a TOML file's are (a length within 1e6 m, a mass within
 //! 1e9 kg, …), and an angle that reads as degrees is warned about as a TOML file's is, the first
@@ -35,18 +35,12 @@ use roxmltree::{Document, Node};
 use super::Findings;
 use super::format::Angles;
 use super::validate::{
-    MAX_ROWS, Measure, degrees_in_radians, inertia_problem, label_problem, name_problem, snap_within, suggest_name,
-    unit_axis, whole_chain_problem,
+    MAX_ROWS, Measure, degrees_in_radians, inertia_problem, label_problem, limits_measure, name_problem, range, snap,
+    suggest_name, unit_axis, whole_chain_problem,
 };
 use crate::error::{ChainProblem, ProblemKind, UrdfProblem, ValueProblem};
 use crate::model::frames::Rigid;
 use crate::suggest::closest;
-
-/// An angle of a URDF (an `rpy`, a revolute joint's limit) this close (rad) to a multiple of π/2
-/// is taken to be that multiple. URDF files write right angles rounded, `1.57079632679` (4.9e-12
-/// short of π/2) being ROS's habit; taken as written, their placements would carry cosines of
-/// 5e-12 into the generated code, where exact zeros fold.
-pub const URDF_SNAP_TOLERANCE: f64 = 1e-9;
 
 /// ROS's gravity: z up (REP 103).
 pub const URDF_GRAVITY: [f64; 3] = [0.0, 0.0, -9.81];
@@ -522,13 +516,13 @@ impl<'f> Reader<'f> {
     }
 
     /// `<origin xyz rpy>` under `node` (zeros when absent), the angles snapped to multiples of π/2
-    /// ([`URDF_SNAP_TOLERANCE`]).
+    /// ([`SNAP_TOLERANCE`](eomgen_runtime::chain::SNAP_TOLERANCE), as every reader's).
     fn origin(&self, node: Node, element: &str) -> Option<([f64; 3], [f64; 3])> {
         let Some(origin) = child(node, "origin") else { return Some(([0.0; 3], [0.0; 3])) };
         let element = format!("{element}'s `<origin>`");
         let xyz = self.numbers::<3>(origin, &element, "xyz", Measure::Length, Some([0.0; 3]));
         let rpy = self.numbers::<3>(origin, &element, "rpy", Measure::Angle(Angles::Radians), Some([0.0; 3]));
-        Some((xyz?, rpy?.map(|angle| snap_within(angle, URDF_SNAP_TOLERANCE))))
+        Some((xyz?, rpy?.map(snap)))
     }
 
     /// The `<link>`s that have a name, the first of each name; a `<robot>` without any is recorded.
@@ -678,26 +672,27 @@ impl<'f> Reader<'f> {
         unit
     }
 
-    /// A moving joint's `<limit lower upper>` (a revolute one's snapped to multiples of π/2);
-    /// `None` for an empty range (URDF's default limits are zero: none was meant) or one that
-    /// could not be read.
+    /// A moving joint's `<limit lower upper>` (a revolute one's snapped to multiples of π/2), by
+    /// the rule of every reader ([`range`]): `None` for `[0, 0]` (URDF's default limits are zero:
+    /// none was meant), or for a range with no room to move (recorded) or one that could not be
+    /// read.
     fn limits(&self, limit: Node, element: &str, kind: Option<JointKind>) -> Option<[f64; 2]> {
         let described = format!("{element}'s `<limit>`");
-        let measure = match kind {
-            Some(JointKind::Prismatic) => Measure::Length,
-            _ => Measure::Angle(Angles::Radians),
-        };
+        let measure = limits_measure(kind, Angles::Radians);
         let lower = self.numbers::<1>(limit, &described, "lower", measure, Some([0.0]));
         let upper = self.numbers::<1>(limit, &described, "upper", measure, Some([0.0]));
         let ([lower], [upper]) = (lower?, upper?);
-        if lower > upper {
-            self.reject(tag_span(limit), described, ValueProblem::LimitsReversed { lower, upper });
-        }
         let snapped = |limit| match measure {
-            Measure::Angle(_) => snap_within(limit, URDF_SNAP_TOLERANCE),
+            Measure::Angle(_) => snap(limit),
             _ => limit,
         };
-        (lower < upper).then_some([snapped(lower), snapped(upper)])
+        match range(lower, upper) {
+            Ok(range) => range.map(|limits| limits.map(snapped)),
+            Err(problem) => {
+                self.reject(tag_span(limit), described, problem);
+                None
+            }
+        }
     }
 
     /// A moving joint's `<dynamics damping friction>`: its viscous and Coulomb friction, neither

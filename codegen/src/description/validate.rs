@@ -111,18 +111,36 @@ impl Measure {
     }
 }
 
-/// `angle`, or the multiple of π/2 within [`SNAP_TOLERANCE`] of it (computed as `k · π/2`), so
-/// that `alpha = 90` in degrees and `alpha = 1.5707963267948966` give the same bits.
-pub fn snap(angle: f64) -> f64 {
-    snap_within(angle, SNAP_TOLERANCE)
+/// The unit of a joint's limits, every reader's: metres for a prismatic joint, angles (in the
+/// file's unit) otherwise.
+pub(super) fn limits_measure(kind: Option<JointKind>, angles: Angles) -> Measure {
+    match kind {
+        Some(JointKind::Prismatic) => Measure::Length,
+        Some(JointKind::Revolute | JointKind::Fixed) | None => Measure::Angle(angles),
+    }
 }
 
-/// `angle` (rad), or the multiple of π/2 within `tolerance` of it.
-pub fn snap_within(angle: f64, tolerance: f64) -> f64 {
+/// A joint's range `[lower, upper]` (SI units) as every reader takes it: `[0, 0]` is none (URDF's
+/// default, both limits left at zero), any other `lower ≥ upper` is an error, a range with no
+/// room to move.
+pub(super) fn range(lower: f64, upper: f64) -> Result<Option<[f64; 2]>, ValueProblem> {
+    if lower == 0.0 && upper == 0.0 {
+        Ok(None)
+    } else if lower >= upper {
+        Err(ValueProblem::LimitsReversed { lower, upper })
+    } else {
+        Ok(Some([lower, upper]))
+    }
+}
+
+/// `angle` (rad), or the multiple of π/2 within [`SNAP_TOLERANCE`] of it (computed as `k · π/2`),
+/// so that `alpha = 90` in degrees and `alpha = 1.5707963267948966` give the same bits: the one
+/// rounding of right angles, every reader's.
+pub fn snap(angle: f64) -> f64 {
     let k = (angle / FRAC_PI_2).round();
     let multiple = k * FRAC_PI_2;
     // `+ 0.0` turns −0 into +0.
-    if (angle - multiple).abs() <= tolerance { multiple + 0.0 } else { angle }
+    if (angle - multiple).abs() <= SNAP_TOLERANCE { multiple + 0.0 } else { angle }
 }
 
 /// `axis` scaled to unit length, unchanged when it is one already (a coordinate axis stays
@@ -455,7 +473,6 @@ impl Check<'_> {
 
     /// The row `joint`; `convention` is needed only for a shaped link's default centre of mass.
     fn row(&self, joint: &Joint, angles: Angles, convention: Option<Convention>) -> Option<Row> {
-        let angle = Measure::Angle(angles);
         let placement = if joint.origin.is_some() || joint.axis.is_some() {
             self.origin(joint, angles)
         } else {
@@ -467,10 +484,7 @@ impl Check<'_> {
             Some(Placement::Origin(_)) => Some(Convention::Modified),
             Some(Placement::Dh(_)) | None => convention,
         };
-        let limits_measure = match joint.kind {
-            Some(JointKind::Prismatic) => Measure::Length,
-            Some(JointKind::Revolute | JointKind::Fixed) | None => angle,
-        };
+        let limits_measure = limits_measure(joint.kind, angles);
         // A fixed row's limits, friction and armature are wrong whatever their values.
         let (limits, friction, armature) = if joint.kind == Some(JointKind::Fixed) {
             let nothing = self.nothing_moves(joint);
@@ -562,9 +576,10 @@ impl Check<'_> {
     fn limits(&self, limits: &Option<Numbers>, measure: Measure) -> Option<Option<[f64; 2]>> {
         let Some(limits) = limits else { return Some(None) };
         let [lower, upper] = self.array::<2>(limits, "limits", measure)?;
-        if lower >= upper {
-            return self.reject(limits.span(), "limits", ValueProblem::LimitsReversed { lower, upper });
-        }
+        let range = match range(lower, upper) {
+            Ok(range) => range,
+            Err(problem) => return self.reject(limits.span(), "limits", problem),
+        };
         if let Measure::Angle(Angles::Radians) = measure
             && let Some((number, problem)) =
                 limits.value.iter().find_map(|number| Some((number, degrees_in_radians(number.value)?)))
@@ -577,7 +592,7 @@ impl Check<'_> {
             let problem = ValueProblem::LooksLikeRadians { value: first.value, degrees: rounded_degrees(first.value) };
             self.found.warn(first.span(), self.row, "limits", ProblemKind::Value(problem));
         }
-        Some(Some([lower, upper]))
+        Some(range)
     }
 
     fn friction(&self, friction: &Option<format::Friction>) -> Option<Friction> {
@@ -862,7 +877,8 @@ mod tests {
         assert_eq!(snap(270.0 * (PI / 180.0)).to_bits(), (3.0 * FRAC_PI_2).to_bits());
         assert_eq!(snap(-0.0).to_bits(), 0.0f64.to_bits());
         assert_eq!(snap(3.0), 3.0);
-        assert_eq!(snap(FRAC_PI_2 + 1e-9), FRAC_PI_2 + 1e-9);
+        assert_eq!(snap(FRAC_PI_2 + 1e-8), FRAC_PI_2 + 1e-8);
+        assert_eq!(snap(FRAC_PI_2 - 4.9e-12).to_bits(), FRAC_PI_2.to_bits());
     }
 
     #[test]
