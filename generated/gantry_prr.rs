@@ -350,8 +350,8 @@ pub fn inverse_dynamics(
     let m22: f64 = 0.0525 * c3 + 0.135_205;
     let m32: f64 = 0.02625 * c3 + 0.012_545;
     [
-        20.0 * qd[0] + 5.0 * Real::signum0(qd[0]) + cqd1 + 5.3 * qdd[0] + qdd[1] * m21
-            + qdd[2] * m31,
+        cqd1 + 5.3 * qdd[0] + qdd[1] * m21 + qdd[2] * m31 + 20.0 * qd[0]
+            + 5.0 * Real::signum0(qd[0]),
         cqd2 + g2 + qdd[0] * m21 + qdd[1] * m22 + qdd[2] * m32,
         cqd3 + g3 + qdd[0] * m31 + qdd[1] * m32 + 0.012_545 * qdd[2],
     ]
@@ -383,8 +383,8 @@ fn inverse_dynamics_lanes(
     let m22: Lanes = Lanes::splat(0.0525) * c3 + Lanes::splat(0.135_205);
     let m32: Lanes = Lanes::splat(0.02625) * c3 + Lanes::splat(0.012_545);
     [
-        Lanes::splat(20.0) * qd[0] + Lanes::splat(5.0) * Real::signum0(qd[0]) + cqd1
-            + Lanes::splat(5.3) * qdd[0] + qdd[1] * m21 + qdd[2] * m31,
+        cqd1 + Lanes::splat(5.3) * qdd[0] + qdd[1] * m21 + qdd[2] * m31
+            + Lanes::splat(20.0) * qd[0] + Lanes::splat(5.0) * Real::signum0(qd[0]),
         cqd2 + g2 + qdd[0] * m21 + qdd[1] * m22 + qdd[2] * m32,
         cqd3 + g3 + qdd[0] * m31 + qdd[1] * m32 + Lanes::splat(0.012_545) * qdd[2],
     ]
@@ -450,8 +450,8 @@ pub fn inverse_dynamics_loaded(
     let jtf2: f64 = tool_wrench[5] + tool_wrench[0] * j12 + tool_wrench[1] * j22;
     let jtf3: f64 = tool_wrench[5] + tool_wrench[0] * j13 + tool_wrench[1] * j23;
     [
-        20.0 * qd[0] + 5.0 * Real::signum0(qd[0]) + cqd1 + 5.3 * qdd[0] + qdd[1] * m21
-            + qdd[2] * m31 - tool_wrench[0],
+        cqd1 + 5.3 * qdd[0] + qdd[1] * m21 + qdd[2] * m31 - tool_wrench[0] + 20.0 * qd[0]
+            + 5.0 * Real::signum0(qd[0]),
         cqd2 + g2 + qdd[0] * m21 + qdd[1] * m22 + qdd[2] * m32 - jtf2,
         cqd3 + g3 + qdd[0] * m31 + qdd[1] * m32 + 0.012_545 * qdd[2] - jtf3,
     ]
@@ -558,7 +558,7 @@ pub fn forward_dynamics(
     let l32: f64 = inv_d2 * (m32 + 5.3 * l21 * t1);
     let d3: f64 = 0.012_545 - 5.3 * t1 * t1 - d2 * l32 * l32;
     let inv_d3: f64 = 1.0 / d3;
-    let z1: f64 = tau[0] - (20.0 * qd[0] + 5.0 * Real::signum0(qd[0]) + cqd1);
+    let z1: f64 = tau[0] - (cqd1 + 20.0 * qd[0] + 5.0 * Real::signum0(qd[0]));
     let z2: f64 = tau[1] - (cqd2 + g2) - l21 * z1;
     let z3: f64 = tau[2] - (cqd3 + g3) + t1 * z1 - l32 * z2;
     let qdd3: f64 = inv_d3 * z3;
@@ -601,7 +601,7 @@ fn forward_dynamics_lanes(
         - d2 * l32 * l32;
     let inv_d3: Lanes = Lanes::splat(1.0) / d3;
     let z1: Lanes = tau[0]
-        - (Lanes::splat(20.0) * qd[0] + Lanes::splat(5.0) * Real::signum0(qd[0]) + cqd1);
+        - (cqd1 + Lanes::splat(20.0) * qd[0] + Lanes::splat(5.0) * Real::signum0(qd[0]));
     let z2: Lanes = tau[1] - (cqd2 + g2) - l21 * z1;
     let z3: Lanes = tau[2] - (cqd3 + g3) + t1 * z1 - l32 * z2;
     let qdd3: Lanes = inv_d3 * z3;
@@ -687,7 +687,7 @@ pub fn forward_dynamics_derivatives(
     let l32: f64 = inv_d2 * (m32 + 5.3 * l21 * t10);
     let d3: f64 = 0.012_545 - 5.3 * t10 * t10 - d2 * l32 * l32;
     let dqdd3_dtau3: f64 = 1.0 / d3;
-    let z1: f64 = tau[0] - (20.0 * qd[0] + 5.0 * Real::signum0(qd[0]) + cqd1);
+    let z1: f64 = tau[0] - (cqd1 + 20.0 * qd[0] + 5.0 * Real::signum0(qd[0]));
     let z2: f64 = tau[1] - (cqd2 + g2) - l21 * z1;
     let z3: f64 = tau[2] - (cqd3 + g3) + t10 * z1 - l32 * z2;
     let qdd3: f64 = dqdd3_dtau3 * z3;

@@ -2971,13 +2971,13 @@ pub fn inverse_dynamics(
     let idw1z: f64 = 0.009_117 * qdd[0];
     let n1z: f64 = idw1z + 0.019_261_400_5 * ac1y - 0.010_343_993_404_000_001 * ac1x
         - (s2 * n2x + c2 * n2y);
-    let tau1: f64 = 0.003 * qd[0] + n1z;
-    let tau2: f64 = 0.003 * qd[1] + n2z;
-    let tau3: f64 = 0.003 * qd[2] + n3z;
-    let tau4: f64 = 0.003 * qd[3] + n4z;
-    let tau5: f64 = 0.003 * qd[4] + n5z;
-    let tau6: f64 = 0.003 * qd[5] + n6z;
-    let tau7: f64 = 0.003 * qd[6] + n7z;
+    let tau1: f64 = n1z + 0.003 * qd[0];
+    let tau2: f64 = n2z + 0.003 * qd[1];
+    let tau3: f64 = n3z + 0.003 * qd[2];
+    let tau4: f64 = n4z + 0.003 * qd[3];
+    let tau5: f64 = n5z + 0.003 * qd[4];
+    let tau6: f64 = n6z + 0.003 * qd[5];
+    let tau7: f64 = n7z + 0.003 * qd[6];
     [tau1, tau2, tau3, tau4, tau5, tau6, tau7]
 }
 
@@ -3330,13 +3330,13 @@ fn inverse_dynamics_lanes(
     let idw1z: Lanes = Lanes::splat(0.009_117) * qdd[0];
     let n1z: Lanes = idw1z + Lanes::splat(0.019_261_400_5) * ac1y
         - Lanes::splat(0.010_343_993_404_000_001) * ac1x - (s2 * n2x + c2 * n2y);
-    let tau1: Lanes = Lanes::splat(0.003) * qd[0] + n1z;
-    let tau2: Lanes = Lanes::splat(0.003) * qd[1] + n2z;
-    let tau3: Lanes = Lanes::splat(0.003) * qd[2] + n3z;
-    let tau4: Lanes = Lanes::splat(0.003) * qd[3] + n4z;
-    let tau5: Lanes = Lanes::splat(0.003) * qd[4] + n5z;
-    let tau6: Lanes = Lanes::splat(0.003) * qd[5] + n6z;
-    let tau7: Lanes = Lanes::splat(0.003) * qd[6] + n7z;
+    let tau1: Lanes = n1z + Lanes::splat(0.003) * qd[0];
+    let tau2: Lanes = n2z + Lanes::splat(0.003) * qd[1];
+    let tau3: Lanes = n3z + Lanes::splat(0.003) * qd[2];
+    let tau4: Lanes = n4z + Lanes::splat(0.003) * qd[3];
+    let tau5: Lanes = n5z + Lanes::splat(0.003) * qd[4];
+    let tau6: Lanes = n6z + Lanes::splat(0.003) * qd[5];
+    let tau7: Lanes = n7z + Lanes::splat(0.003) * qd[6];
     [tau1, tau2, tau3, tau4, tau5, tau6, tau7]
 }
 
@@ -3712,13 +3712,13 @@ pub fn inverse_dynamics_loaded(
     let idw1z: f64 = 0.009_117 * qdd[0];
     let n1z: f64 = idw1z + 0.019_261_400_5 * ac1y - 0.010_343_993_404_000_001 * ac1x
         - (s2 * n2x + c2 * n2y);
-    let tau1: f64 = 0.003 * qd[0] + n1z;
-    let tau2: f64 = 0.003 * qd[1] + n2z;
-    let tau3: f64 = 0.003 * qd[2] + n3z;
-    let tau4: f64 = 0.003 * qd[3] + n4z;
-    let tau5: f64 = 0.003 * qd[4] + n5z;
-    let tau6: f64 = 0.003 * qd[5] + n6z;
-    let tau7: f64 = 0.003 * qd[6] + n7z;
+    let tau1: f64 = n1z + 0.003 * qd[0];
+    let tau2: f64 = n2z + 0.003 * qd[1];
+    let tau3: f64 = n3z + 0.003 * qd[2];
+    let tau4: f64 = n4z + 0.003 * qd[3];
+    let tau5: f64 = n5z + 0.003 * qd[4];
+    let tau6: f64 = n6z + 0.003 * qd[5];
+    let tau7: f64 = n7z + 0.003 * qd[6];
     [tau1, tau2, tau3, tau4, tau5, tau6, tau7]
 }
 
@@ -7005,13 +7005,13 @@ pub fn forward_dynamics(
         + t64 * iw2x - t63 * iw2y + 0.018_579_714_719_999_998 * ac2x
         - 0.002_031_994_566 * ac2y;
     let n1z: f64 = -(s2 * n2x + c2 * n2y);
-    let tau1: f64 = 0.003 * qd[0] + n1z;
-    let tau2: f64 = 0.003 * qd[1] + n2z;
-    let tau3: f64 = 0.003 * qd[2] + n3z;
-    let tau4: f64 = 0.003 * qd[3] + n4z;
-    let tau5: f64 = 0.003 * qd[4] + n5z;
-    let tau6: f64 = 0.003 * qd[5] + n6z;
-    let tau7: f64 = 0.003 * qd[6] + n7z;
+    let tau1: f64 = n1z + 0.003 * qd[0];
+    let tau2: f64 = n2z + 0.003 * qd[1];
+    let tau3: f64 = n3z + 0.003 * qd[2];
+    let tau4: f64 = n4z + 0.003 * qd[3];
+    let tau5: f64 = n5z + 0.003 * qd[4];
+    let tau6: f64 = n6z + 0.003 * qd[5];
+    let tau7: f64 = n7z + 0.003 * qd[6];
     let inv_d1: f64 = 1.0 / m11;
     let l21: f64 = m12 * inv_d1;
     let l31: f64 = m13 * inv_d1;
@@ -7619,13 +7619,13 @@ fn forward_dynamics_lanes(
         + Lanes::splat(0.018_579_714_719_999_998) * ac2x
         - Lanes::splat(0.002_031_994_566) * ac2y;
     let n1z: Lanes = -(s2 * n2x + c2 * n2y);
-    let tau1: Lanes = Lanes::splat(0.003) * qd[0] + n1z;
-    let tau2: Lanes = Lanes::splat(0.003) * qd[1] + n2z;
-    let tau3: Lanes = Lanes::splat(0.003) * qd[2] + n3z;
-    let tau4: Lanes = Lanes::splat(0.003) * qd[3] + n4z;
-    let tau5: Lanes = Lanes::splat(0.003) * qd[4] + n5z;
-    let tau6: Lanes = Lanes::splat(0.003) * qd[5] + n6z;
-    let tau7: Lanes = Lanes::splat(0.003) * qd[6] + n7z;
+    let tau1: Lanes = n1z + Lanes::splat(0.003) * qd[0];
+    let tau2: Lanes = n2z + Lanes::splat(0.003) * qd[1];
+    let tau3: Lanes = n3z + Lanes::splat(0.003) * qd[2];
+    let tau4: Lanes = n4z + Lanes::splat(0.003) * qd[3];
+    let tau5: Lanes = n5z + Lanes::splat(0.003) * qd[4];
+    let tau6: Lanes = n6z + Lanes::splat(0.003) * qd[5];
+    let tau7: Lanes = n7z + Lanes::splat(0.003) * qd[6];
     let inv_d1: Lanes = Lanes::splat(1.0) / m11;
     let l21: Lanes = m12 * inv_d1;
     let l31: Lanes = m13 * inv_d1;
@@ -8763,13 +8763,13 @@ pub fn forward_dynamics_derivatives(
             + dddw2y_dq2_dqd2 * iw2x - ddw2y_dqd2 * iw2y
             + 0.018_579_714_719_999_998 * ac2x - 0.002_031_994_566 * ac2y;
         let n1z: f64 = -(s2 * n2x + c2 * n2y);
-        let tau1: f64 = 0.003 * qd[0] + n1z;
-        let tau2: f64 = 0.003 * qd[1] + n2z;
-        let tau3: f64 = 0.003 * qd[2] + n3z;
-        let tau4: f64 = 0.003 * qd[3] + n4z;
-        let tau5: f64 = 0.003 * qd[4] + n5z;
-        let tau6: f64 = 0.003 * qd[5] + n6z;
-        let tau7: f64 = 0.003 * qd[6] + n7z;
+        let tau1: f64 = n1z + 0.003 * qd[0];
+        let tau2: f64 = n2z + 0.003 * qd[1];
+        let tau3: f64 = n3z + 0.003 * qd[2];
+        let tau4: f64 = n4z + 0.003 * qd[3];
+        let tau5: f64 = n5z + 0.003 * qd[4];
+        let tau6: f64 = n6z + 0.003 * qd[5];
+        let tau7: f64 = n7z + 0.003 * qd[6];
         let inv_d1: f64 = 1.0 / m11;
         let l21: f64 = m12 * inv_d1;
         let l31: f64 = m13 * inv_d1;

@@ -441,9 +441,9 @@ pub fn inverse_dynamics(
     let ac1y: f64 = a1y + 0.25 * qdd[0];
     let idw1z: f64 = 0.042_083_3 * qdd[0];
     let n1z: f64 = n2z + 0.5 * (s2 * f2x + c2 * f2y) + idw1z + 0.5 * ac1y;
-    let tau1: f64 = 0.05 * qd[0] + 0.1 * Real::signum0(qd[0]) + n1z + 0.01 * qdd[0];
-    let tau2: f64 = 0.04 * qd[1] + 0.08 * Real::signum0(qd[1]) + n2z + 0.008 * qdd[1];
-    let tau3: f64 = 0.03 * qd[2] + 0.05 * Real::signum0(qd[2]) + n3z + 0.005 * qdd[2];
+    let tau1: f64 = n1z + 0.01 * qdd[0] + 0.05 * qd[0] + 0.1 * Real::signum0(qd[0]);
+    let tau2: f64 = n2z + 0.008 * qdd[1] + 0.04 * qd[1] + 0.08 * Real::signum0(qd[1]);
+    let tau3: f64 = n3z + 0.005 * qdd[2] + 0.03 * qd[2] + 0.05 * Real::signum0(qd[2]);
     [tau1, tau2, tau3]
 }
 
@@ -494,12 +494,12 @@ fn inverse_dynamics_lanes(
     let idw1z: Lanes = Lanes::splat(0.042_083_3) * qdd[0];
     let n1z: Lanes = n2z + Lanes::splat(0.5) * (s2 * f2x + c2 * f2y) + idw1z
         + Lanes::splat(0.5) * ac1y;
-    let tau1: Lanes = Lanes::splat(0.05) * qd[0]
-        + Lanes::splat(0.1) * Real::signum0(qd[0]) + n1z + Lanes::splat(0.01) * qdd[0];
-    let tau2: Lanes = Lanes::splat(0.04) * qd[1]
-        + Lanes::splat(0.08) * Real::signum0(qd[1]) + n2z + Lanes::splat(0.008) * qdd[1];
-    let tau3: Lanes = Lanes::splat(0.03) * qd[2]
-        + Lanes::splat(0.05) * Real::signum0(qd[2]) + n3z + Lanes::splat(0.005) * qdd[2];
+    let tau1: Lanes = n1z + Lanes::splat(0.01) * qdd[0] + Lanes::splat(0.05) * qd[0]
+        + Lanes::splat(0.1) * Real::signum0(qd[0]);
+    let tau2: Lanes = n2z + Lanes::splat(0.008) * qdd[1] + Lanes::splat(0.04) * qd[1]
+        + Lanes::splat(0.08) * Real::signum0(qd[1]);
+    let tau3: Lanes = n3z + Lanes::splat(0.005) * qdd[2] + Lanes::splat(0.03) * qd[2]
+        + Lanes::splat(0.05) * Real::signum0(qd[2]);
     [tau1, tau2, tau3]
 }
 
@@ -599,9 +599,9 @@ pub fn inverse_dynamics_loaded(
     let ac1y: f64 = a1y + 0.25 * qdd[0];
     let idw1z: f64 = 0.042_083_3 * qdd[0];
     let n1z: f64 = n2z + 0.5 * (s2 * f2x + c2 * f2y) + idw1z + 0.5 * ac1y;
-    let tau1: f64 = 0.05 * qd[0] + 0.1 * Real::signum0(qd[0]) + n1z + 0.01 * qdd[0];
-    let tau2: f64 = 0.04 * qd[1] + 0.08 * Real::signum0(qd[1]) + n2z + 0.008 * qdd[1];
-    let tau3: f64 = 0.03 * qd[2] + 0.05 * Real::signum0(qd[2]) + n3z + 0.005 * qdd[2];
+    let tau1: f64 = n1z + 0.01 * qdd[0] + 0.05 * qd[0] + 0.1 * Real::signum0(qd[0]);
+    let tau2: f64 = n2z + 0.008 * qdd[1] + 0.04 * qd[1] + 0.08 * Real::signum0(qd[1]);
+    let tau3: f64 = n3z + 0.005 * qdd[2] + 0.03 * qd[2] + 0.05 * Real::signum0(qd[2]);
     [tau1, tau2, tau3]
 }
 
@@ -767,9 +767,9 @@ pub fn forward_dynamics(
     let f2y: f64 = t7 + 1.5 * a2y;
     let n2z: f64 = n3z + 0.4 * t7 + 0.300_000_000_000_000_04 * a2y;
     let n1z: f64 = n2z + 0.5 * (s2 * f2x + c2 * f2y) + 4.905 * c1;
-    let tau1: f64 = 0.05 * qd[0] + 0.1 * Real::signum0(qd[0]) + n1z;
-    let tau2: f64 = 0.04 * qd[1] + 0.08 * Real::signum0(qd[1]) + n2z;
-    let tau3: f64 = 0.03 * qd[2] + 0.05 * Real::signum0(qd[2]) + n3z;
+    let tau1: f64 = n1z + 0.05 * qd[0] + 0.1 * Real::signum0(qd[0]);
+    let tau2: f64 = n2z + 0.04 * qd[1] + 0.08 * Real::signum0(qd[1]);
+    let tau3: f64 = n3z + 0.03 * qd[2] + 0.05 * Real::signum0(qd[2]);
     let inv_d1: f64 = 1.0 / m11;
     let l21: f64 = m21 * inv_d1;
     let l31: f64 = m31 * inv_d1;
@@ -836,12 +836,12 @@ fn forward_dynamics_lanes(
         + Lanes::splat(0.300_000_000_000_000_04) * a2y;
     let n1z: Lanes = n2z + Lanes::splat(0.5) * (s2 * f2x + c2 * f2y)
         + Lanes::splat(4.905) * c1;
-    let tau1: Lanes = Lanes::splat(0.05) * qd[0]
-        + Lanes::splat(0.1) * Real::signum0(qd[0]) + n1z;
-    let tau2: Lanes = Lanes::splat(0.04) * qd[1]
-        + Lanes::splat(0.08) * Real::signum0(qd[1]) + n2z;
-    let tau3: Lanes = Lanes::splat(0.03) * qd[2]
-        + Lanes::splat(0.05) * Real::signum0(qd[2]) + n3z;
+    let tau1: Lanes = n1z + Lanes::splat(0.05) * qd[0]
+        + Lanes::splat(0.1) * Real::signum0(qd[0]);
+    let tau2: Lanes = n2z + Lanes::splat(0.04) * qd[1]
+        + Lanes::splat(0.08) * Real::signum0(qd[1]);
+    let tau3: Lanes = n3z + Lanes::splat(0.03) * qd[2]
+        + Lanes::splat(0.05) * Real::signum0(qd[2]);
     let inv_d1: Lanes = Lanes::splat(1.0) / m11;
     let l21: Lanes = m21 * inv_d1;
     let l31: Lanes = m31 * inv_d1;
@@ -962,10 +962,10 @@ pub fn forward_dynamics_derivatives(
     let l32: f64 = inv_d2 * (m32 - m11 * l21 * l31);
     let d3: f64 = 0.068_008_329_999_999_99 - m11 * l31 * l31 - d2 * l32 * l32;
     let dqdd3_dtau3: f64 = 1.0 / d3;
-    let z1: f64 = tau[0] - (0.05 * qd[0] + 0.1 * Real::signum0(qd[0]) + cqd1 + g1);
-    let z2: f64 = tau[1] - (0.04 * qd[1] + 0.08 * Real::signum0(qd[1]) + cqd2 + g2)
+    let z1: f64 = tau[0] - (cqd1 + g1 + 0.05 * qd[0] + 0.1 * Real::signum0(qd[0]));
+    let z2: f64 = tau[1] - (cqd2 + g2 + 0.04 * qd[1] + 0.08 * Real::signum0(qd[1]))
         - l21 * z1;
-    let z3: f64 = tau[2] - (0.03 * qd[2] + 0.05 * Real::signum0(qd[2]) + cqd3 + g3)
+    let z3: f64 = tau[2] - (cqd3 + g3 + 0.03 * qd[2] + 0.05 * Real::signum0(qd[2]))
         - l31 * z1 - l32 * z2;
     let qdd3: f64 = dqdd3_dtau3 * z3;
     let qdd2: f64 = inv_d2 * z2 - l32 * qdd3;

@@ -271,8 +271,8 @@ pub fn inverse_dynamics(
     let g2: f64 = 13.686_029_1 * s1;
     let m11: f64 = q[1] * (t1 - 0.672_066) + 0.140_310_933_000_000_03;
     [
-        0.2 * qd[0] + 0.3 * Real::signum0(qd[0]) + cqd1 + g1 + qdd[0] * m11,
-        5.0 * qd[1] + 2.0 * Real::signum0(qd[1]) + cqd2 + g2 + 1.39511 * qdd[1],
+        cqd1 + g1 + qdd[0] * m11 + 0.2 * qd[0] + 0.3 * Real::signum0(qd[0]),
+        cqd2 + g2 + 1.39511 * qdd[1] + 5.0 * qd[1] + 2.0 * Real::signum0(qd[1]),
     ]
 }
 
@@ -296,10 +296,10 @@ fn inverse_dynamics_lanes(
     let m11: Lanes = q[1] * (t1 - Lanes::splat(0.672_066))
         + Lanes::splat(0.140_310_933_000_000_03);
     [
-        Lanes::splat(0.2) * qd[0] + Lanes::splat(0.3) * Real::signum0(qd[0]) + cqd1 + g1
-            + qdd[0] * m11,
-        Lanes::splat(5.0) * qd[1] + Lanes::splat(2.0) * Real::signum0(qd[1]) + cqd2 + g2
-            + Lanes::splat(1.39511) * qdd[1],
+        cqd1 + g1 + qdd[0] * m11 + Lanes::splat(0.2) * qd[0]
+            + Lanes::splat(0.3) * Real::signum0(qd[0]),
+        cqd2 + g2 + Lanes::splat(1.39511) * qdd[1] + Lanes::splat(5.0) * qd[1]
+            + Lanes::splat(2.0) * Real::signum0(qd[1]),
     ]
 }
 
@@ -353,8 +353,8 @@ pub fn inverse_dynamics_loaded(
     let jtf1: f64 = tool_wrench[5] - tool_wrench[0] * s1 * q[1] + tool_wrench[1] * j21;
     let jtf2: f64 = c1 * tool_wrench[0] + s1 * tool_wrench[1];
     [
-        0.2 * qd[0] + 0.3 * Real::signum0(qd[0]) + cqd1 + g1 + qdd[0] * m11 - jtf1,
-        5.0 * qd[1] + 2.0 * Real::signum0(qd[1]) + cqd2 + g2 + 1.39511 * qdd[1] - jtf2,
+        cqd1 + g1 + qdd[0] * m11 - jtf1 + 0.2 * qd[0] + 0.3 * Real::signum0(qd[0]),
+        cqd2 + g2 + 1.39511 * qdd[1] - jtf2 + 5.0 * qd[1] + 2.0 * Real::signum0(qd[1]),
     ]
 }
 
@@ -421,8 +421,8 @@ pub fn forward_dynamics(
     let g1: f64 = c1 * (13.686_029_1 * q[1] - 3.296_483_730_000_000_3);
     let g2: f64 = 13.686_029_1 * s1;
     let inv_d1: f64 = 1.0 / m11;
-    let z1: f64 = tau[0] - (0.2 * qd[0] + 0.3 * Real::signum0(qd[0]) + cqd1 + g1);
-    let z2: f64 = tau[1] - (5.0 * qd[1] + 2.0 * Real::signum0(qd[1]) + cqd2 + g2);
+    let z1: f64 = tau[0] - (cqd1 + g1 + 0.2 * qd[0] + 0.3 * Real::signum0(qd[0]));
+    let z2: f64 = tau[1] - (cqd2 + g2 + 5.0 * qd[1] + 2.0 * Real::signum0(qd[1]));
     let qdd2: f64 = 0.716_789_357_111_625_6 * z2;
     let qdd1: f64 = inv_d1 * z1;
     [qdd1, qdd2]
@@ -449,11 +449,11 @@ fn forward_dynamics_lanes(
     let g2: Lanes = Lanes::splat(13.686_029_1) * s1;
     let inv_d1: Lanes = Lanes::splat(1.0) / m11;
     let z1: Lanes = tau[0]
-        - (Lanes::splat(0.2) * qd[0] + Lanes::splat(0.3) * Real::signum0(qd[0]) + cqd1
-            + g1);
+        - (cqd1 + g1 + Lanes::splat(0.2) * qd[0]
+            + Lanes::splat(0.3) * Real::signum0(qd[0]));
     let z2: Lanes = tau[1]
-        - (Lanes::splat(5.0) * qd[1] + Lanes::splat(2.0) * Real::signum0(qd[1]) + cqd2
-            + g2);
+        - (cqd2 + g2 + Lanes::splat(5.0) * qd[1]
+            + Lanes::splat(2.0) * Real::signum0(qd[1]));
     let qdd2: Lanes = Lanes::splat(0.716_789_357_111_625_6) * z2;
     let qdd1: Lanes = inv_d1 * z1;
     [qdd1, qdd2]
@@ -516,7 +516,7 @@ pub fn forward_dynamics_derivatives(
     let t3: f64 = 13.686_029_1 * q[1] - 3.296_483_730_000_000_3;
     let g1: f64 = c1 * t3;
     let dqdd1_dtau1: f64 = 1.0 / m11;
-    let z1: f64 = tau[0] - (0.2 * qd[0] + 0.3 * Real::signum0(qd[0]) + cqd1 + g1);
+    let z1: f64 = tau[0] - (cqd1 + g1 + 0.2 * qd[0] + 0.3 * Real::signum0(qd[0]));
     let qdd1: f64 = dqdd1_dtau1 * z1;
     let dtau2_dq1: f64 = 13.686_029_1 * c1;
     let dm11_dq2: f64 = t1 + t2;

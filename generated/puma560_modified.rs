@@ -1796,19 +1796,18 @@ pub fn inverse_dynamics(
         + 1.1832 * ac2y - 0.104_399_999_999_999_99 * ac2x;
     let idw1z: f64 = 0.35 * qdd[0];
     let n1z: f64 = s2 * n2x + c2 * n2y + idw1z;
-    let tau1: f64 = 5.801_821_767_950_799 * qd[0]
-        + 25.983_606_500_000_004 * Real::signum0(qd[0]) + n1z
-        + 0.784_029_968_642 * qdd[0];
-    let tau2: f64 = 9.496_868_641_825 * qd[1] + 10.619_777_5 * Real::signum0(qd[1]) + n2z
-        + 2.324_814_845 * qdd[1];
-    let tau3: f64 = 3.980_425_990_372_199_7 * qd[2] + 6.364_196_55 * Real::signum0(qd[2])
-        + n3z + 0.576_873_331_938_000_1 * qdd[2];
-    let tau4: f64 = 0.411_645_229_697_152 * qd[3] + 1.068_311_42 * Real::signum0(qd[3])
-        + n4z + 0.190_790_626_123_68 * qdd[3];
-    let tau5: f64 = 0.427_283_020_935_4 * qd[4] + 0.854_445_24 * Real::signum0(qd[4])
-        + n5z + 0.170_706_291_657_000_02 * qdd[4];
-    let tau6: f64 = 0.215_823_253_273_2 * qd[5] + 0.554_439_78 * Real::signum0(qd[5])
-        + n6z + 0.194_064_505_668_000_04 * qdd[5];
+    let tau1: f64 = n1z + 0.784_029_968_642 * qdd[0] + 5.801_821_767_950_799 * qd[0]
+        + 25.983_606_500_000_004 * Real::signum0(qd[0]);
+    let tau2: f64 = n2z + 2.324_814_845 * qdd[1] + 9.496_868_641_825 * qd[1]
+        + 10.619_777_5 * Real::signum0(qd[1]);
+    let tau3: f64 = n3z + 0.576_873_331_938_000_1 * qdd[2]
+        + 3.980_425_990_372_199_7 * qd[2] + 6.364_196_55 * Real::signum0(qd[2]);
+    let tau4: f64 = n4z + 0.190_790_626_123_68 * qdd[3] + 0.411_645_229_697_152 * qd[3]
+        + 1.068_311_42 * Real::signum0(qd[3]);
+    let tau5: f64 = n5z + 0.170_706_291_657_000_02 * qdd[4] + 0.427_283_020_935_4 * qd[4]
+        + 0.854_445_24 * Real::signum0(qd[4]);
+    let tau6: f64 = n6z + 0.194_064_505_668_000_04 * qdd[5] + 0.215_823_253_273_2 * qd[5]
+        + 0.554_439_78 * Real::signum0(qd[5]);
     [tau1, tau2, tau3, tau4, tau5, tau6]
 }
 
@@ -2003,24 +2002,24 @@ fn inverse_dynamics_lanes(
         - Lanes::splat(0.104_399_999_999_999_99) * ac2x;
     let idw1z: Lanes = Lanes::splat(0.35) * qdd[0];
     let n1z: Lanes = s2 * n2x + c2 * n2y + idw1z;
-    let tau1: Lanes = Lanes::splat(5.801_821_767_950_799) * qd[0]
-        + Lanes::splat(25.983_606_500_000_004) * Real::signum0(qd[0]) + n1z
-        + Lanes::splat(0.784_029_968_642) * qdd[0];
-    let tau2: Lanes = Lanes::splat(9.496_868_641_825) * qd[1]
-        + Lanes::splat(10.619_777_5) * Real::signum0(qd[1]) + n2z
-        + Lanes::splat(2.324_814_845) * qdd[1];
-    let tau3: Lanes = Lanes::splat(3.980_425_990_372_199_7) * qd[2]
-        + Lanes::splat(6.364_196_55) * Real::signum0(qd[2]) + n3z
-        + Lanes::splat(0.576_873_331_938_000_1) * qdd[2];
-    let tau4: Lanes = Lanes::splat(0.411_645_229_697_152) * qd[3]
-        + Lanes::splat(1.068_311_42) * Real::signum0(qd[3]) + n4z
-        + Lanes::splat(0.190_790_626_123_68) * qdd[3];
-    let tau5: Lanes = Lanes::splat(0.427_283_020_935_4) * qd[4]
-        + Lanes::splat(0.854_445_24) * Real::signum0(qd[4]) + n5z
-        + Lanes::splat(0.170_706_291_657_000_02) * qdd[4];
-    let tau6: Lanes = Lanes::splat(0.215_823_253_273_2) * qd[5]
-        + Lanes::splat(0.554_439_78) * Real::signum0(qd[5]) + n6z
-        + Lanes::splat(0.194_064_505_668_000_04) * qdd[5];
+    let tau1: Lanes = n1z + Lanes::splat(0.784_029_968_642) * qdd[0]
+        + Lanes::splat(5.801_821_767_950_799) * qd[0]
+        + Lanes::splat(25.983_606_500_000_004) * Real::signum0(qd[0]);
+    let tau2: Lanes = n2z + Lanes::splat(2.324_814_845) * qdd[1]
+        + Lanes::splat(9.496_868_641_825) * qd[1]
+        + Lanes::splat(10.619_777_5) * Real::signum0(qd[1]);
+    let tau3: Lanes = n3z + Lanes::splat(0.576_873_331_938_000_1) * qdd[2]
+        + Lanes::splat(3.980_425_990_372_199_7) * qd[2]
+        + Lanes::splat(6.364_196_55) * Real::signum0(qd[2]);
+    let tau4: Lanes = n4z + Lanes::splat(0.190_790_626_123_68) * qdd[3]
+        + Lanes::splat(0.411_645_229_697_152) * qd[3]
+        + Lanes::splat(1.068_311_42) * Real::signum0(qd[3]);
+    let tau5: Lanes = n5z + Lanes::splat(0.170_706_291_657_000_02) * qdd[4]
+        + Lanes::splat(0.427_283_020_935_4) * qd[4]
+        + Lanes::splat(0.854_445_24) * Real::signum0(qd[4]);
+    let tau6: Lanes = n6z + Lanes::splat(0.194_064_505_668_000_04) * qdd[5]
+        + Lanes::splat(0.215_823_253_273_2) * qd[5]
+        + Lanes::splat(0.554_439_78) * Real::signum0(qd[5]);
     [tau1, tau2, tau3, tau4, tau5, tau6]
 }
 
@@ -2285,19 +2284,18 @@ pub fn inverse_dynamics_loaded(
         + 1.1832 * ac2y - 0.104_399_999_999_999_99 * ac2x;
     let idw1z: f64 = 0.35 * qdd[0];
     let n1z: f64 = s2 * n2x + c2 * n2y + idw1z;
-    let tau1: f64 = 5.801_821_767_950_799 * qd[0]
-        + 25.983_606_500_000_004 * Real::signum0(qd[0]) + n1z
-        + 0.784_029_968_642 * qdd[0];
-    let tau2: f64 = 9.496_868_641_825 * qd[1] + 10.619_777_5 * Real::signum0(qd[1]) + n2z
-        + 2.324_814_845 * qdd[1];
-    let tau3: f64 = 3.980_425_990_372_199_7 * qd[2] + 6.364_196_55 * Real::signum0(qd[2])
-        + n3z + 0.576_873_331_938_000_1 * qdd[2];
-    let tau4: f64 = 0.411_645_229_697_152 * qd[3] + 1.068_311_42 * Real::signum0(qd[3])
-        + n4z + 0.190_790_626_123_68 * qdd[3];
-    let tau5: f64 = 0.427_283_020_935_4 * qd[4] + 0.854_445_24 * Real::signum0(qd[4])
-        + n5z + 0.170_706_291_657_000_02 * qdd[4];
-    let tau6: f64 = 0.215_823_253_273_2 * qd[5] + 0.554_439_78 * Real::signum0(qd[5])
-        + n6z + 0.194_064_505_668_000_04 * qdd[5];
+    let tau1: f64 = n1z + 0.784_029_968_642 * qdd[0] + 5.801_821_767_950_799 * qd[0]
+        + 25.983_606_500_000_004 * Real::signum0(qd[0]);
+    let tau2: f64 = n2z + 2.324_814_845 * qdd[1] + 9.496_868_641_825 * qd[1]
+        + 10.619_777_5 * Real::signum0(qd[1]);
+    let tau3: f64 = n3z + 0.576_873_331_938_000_1 * qdd[2]
+        + 3.980_425_990_372_199_7 * qd[2] + 6.364_196_55 * Real::signum0(qd[2]);
+    let tau4: f64 = n4z + 0.190_790_626_123_68 * qdd[3] + 0.411_645_229_697_152 * qd[3]
+        + 1.068_311_42 * Real::signum0(qd[3]);
+    let tau5: f64 = n5z + 0.170_706_291_657_000_02 * qdd[4] + 0.427_283_020_935_4 * qd[4]
+        + 0.854_445_24 * Real::signum0(qd[4]);
+    let tau6: f64 = n6z + 0.194_064_505_668_000_04 * qdd[5] + 0.215_823_253_273_2 * qd[5]
+        + 0.554_439_78 * Real::signum0(qd[5]);
     [tau1, tau2, tau3, tau4, tau5, tau6]
 }
 
@@ -3745,18 +3743,18 @@ pub fn forward_dynamics(
     let n2z: f64 = n3z + 0.4318 * (s3 * f3x + c3 * f3y) + w2x * iw2y - w2y * iw2x
         + 1.1832 * ac2y - 0.104_399_999_999_999_99 * ac2x;
     let n1z: f64 = s2 * n2x + c2 * n2y;
-    let tau1: f64 = 5.801_821_767_950_799 * qd[0]
-        + 25.983_606_500_000_004 * Real::signum0(qd[0]) + n1z;
-    let tau2: f64 = 9.496_868_641_825 * qd[1] + 10.619_777_5 * Real::signum0(qd[1])
-        + n2z;
-    let tau3: f64 = 3.980_425_990_372_199_7 * qd[2] + 6.364_196_55 * Real::signum0(qd[2])
-        + n3z;
-    let tau4: f64 = 0.411_645_229_697_152 * qd[3] + 1.068_311_42 * Real::signum0(qd[3])
-        + n4z;
-    let tau5: f64 = 0.427_283_020_935_4 * qd[4] + 0.854_445_24 * Real::signum0(qd[4])
-        + n5z;
-    let tau6: f64 = 0.215_823_253_273_2 * qd[5] + 0.554_439_78 * Real::signum0(qd[5])
-        + n6z;
+    let tau1: f64 = n1z + 5.801_821_767_950_799 * qd[0]
+        + 25.983_606_500_000_004 * Real::signum0(qd[0]);
+    let tau2: f64 = n2z + 9.496_868_641_825 * qd[1]
+        + 10.619_777_5 * Real::signum0(qd[1]);
+    let tau3: f64 = n3z + 3.980_425_990_372_199_7 * qd[2]
+        + 6.364_196_55 * Real::signum0(qd[2]);
+    let tau4: f64 = n4z + 0.411_645_229_697_152 * qd[3]
+        + 1.068_311_42 * Real::signum0(qd[3]);
+    let tau5: f64 = n5z + 0.427_283_020_935_4 * qd[4]
+        + 0.854_445_24 * Real::signum0(qd[4]);
+    let tau6: f64 = n6z + 0.215_823_253_273_2 * qd[5]
+        + 0.554_439_78 * Real::signum0(qd[5]);
     let inv_d1: f64 = 1.0 / m11;
     let l21: f64 = m12 * inv_d1;
     let l31: f64 = m13 * inv_d1;
@@ -4090,18 +4088,18 @@ fn forward_dynamics_lanes(
         - w2y * iw2x + Lanes::splat(1.1832) * ac2y
         - Lanes::splat(0.104_399_999_999_999_99) * ac2x;
     let n1z: Lanes = s2 * n2x + c2 * n2y;
-    let tau1: Lanes = Lanes::splat(5.801_821_767_950_799) * qd[0]
-        + Lanes::splat(25.983_606_500_000_004) * Real::signum0(qd[0]) + n1z;
-    let tau2: Lanes = Lanes::splat(9.496_868_641_825) * qd[1]
-        + Lanes::splat(10.619_777_5) * Real::signum0(qd[1]) + n2z;
-    let tau3: Lanes = Lanes::splat(3.980_425_990_372_199_7) * qd[2]
-        + Lanes::splat(6.364_196_55) * Real::signum0(qd[2]) + n3z;
-    let tau4: Lanes = Lanes::splat(0.411_645_229_697_152) * qd[3]
-        + Lanes::splat(1.068_311_42) * Real::signum0(qd[3]) + n4z;
-    let tau5: Lanes = Lanes::splat(0.427_283_020_935_4) * qd[4]
-        + Lanes::splat(0.854_445_24) * Real::signum0(qd[4]) + n5z;
-    let tau6: Lanes = Lanes::splat(0.215_823_253_273_2) * qd[5]
-        + Lanes::splat(0.554_439_78) * Real::signum0(qd[5]) + n6z;
+    let tau1: Lanes = n1z + Lanes::splat(5.801_821_767_950_799) * qd[0]
+        + Lanes::splat(25.983_606_500_000_004) * Real::signum0(qd[0]);
+    let tau2: Lanes = n2z + Lanes::splat(9.496_868_641_825) * qd[1]
+        + Lanes::splat(10.619_777_5) * Real::signum0(qd[1]);
+    let tau3: Lanes = n3z + Lanes::splat(3.980_425_990_372_199_7) * qd[2]
+        + Lanes::splat(6.364_196_55) * Real::signum0(qd[2]);
+    let tau4: Lanes = n4z + Lanes::splat(0.411_645_229_697_152) * qd[3]
+        + Lanes::splat(1.068_311_42) * Real::signum0(qd[3]);
+    let tau5: Lanes = n5z + Lanes::splat(0.427_283_020_935_4) * qd[4]
+        + Lanes::splat(0.854_445_24) * Real::signum0(qd[4]);
+    let tau6: Lanes = n6z + Lanes::splat(0.215_823_253_273_2) * qd[5]
+        + Lanes::splat(0.554_439_78) * Real::signum0(qd[5]);
     let inv_d1: Lanes = Lanes::splat(1.0) / m11;
     let l21: Lanes = m12 * inv_d1;
     let l31: Lanes = m13 * inv_d1;
@@ -4512,18 +4510,18 @@ pub fn forward_dynamics_derivatives(
     let n2z: f64 = n3z + 0.4318 * (s3 * f3x + c3 * f3y) + w2x * iw2y - w2y * iw2x
         + 1.1832 * ac2y - 0.104_399_999_999_999_99 * ac2x;
     let n1z: f64 = s2 * n2x + c2 * n2y;
-    let tau1: f64 = 5.801_821_767_950_799 * qd[0]
-        + 25.983_606_500_000_004 * Real::signum0(qd[0]) + n1z;
-    let tau2: f64 = 9.496_868_641_825 * qd[1] + 10.619_777_5 * Real::signum0(qd[1])
-        + n2z;
-    let tau3: f64 = 3.980_425_990_372_199_7 * qd[2] + 6.364_196_55 * Real::signum0(qd[2])
-        + n3z;
-    let tau4: f64 = 0.411_645_229_697_152 * qd[3] + 1.068_311_42 * Real::signum0(qd[3])
-        + n4z;
-    let tau5: f64 = 0.427_283_020_935_4 * qd[4] + 0.854_445_24 * Real::signum0(qd[4])
-        + n5z;
-    let tau6: f64 = 0.215_823_253_273_2 * qd[5] + 0.554_439_78 * Real::signum0(qd[5])
-        + n6z;
+    let tau1: f64 = n1z + 5.801_821_767_950_799 * qd[0]
+        + 25.983_606_500_000_004 * Real::signum0(qd[0]);
+    let tau2: f64 = n2z + 9.496_868_641_825 * qd[1]
+        + 10.619_777_5 * Real::signum0(qd[1]);
+    let tau3: f64 = n3z + 3.980_425_990_372_199_7 * qd[2]
+        + 6.364_196_55 * Real::signum0(qd[2]);
+    let tau4: f64 = n4z + 0.411_645_229_697_152 * qd[3]
+        + 1.068_311_42 * Real::signum0(qd[3]);
+    let tau5: f64 = n5z + 0.427_283_020_935_4 * qd[4]
+        + 0.854_445_24 * Real::signum0(qd[4]);
+    let tau6: f64 = n6z + 0.215_823_253_273_2 * qd[5]
+        + 0.554_439_78 * Real::signum0(qd[5]);
     let inv_d1: f64 = 1.0 / m11;
     let l21: f64 = m12 * inv_d1;
     let l31: f64 = m13 * inv_d1;

@@ -532,10 +532,10 @@ pub fn inverse_dynamics(
     let n2z: f64 = -n3z - 0.275 * f3y + idw2z + 0.6875 * ac2y;
     let n1z: f64 = n2z + 0.325 * (s2 * f2x + c2 * f2y)
         + 0.254_858_333_333_333_35 * qdd[0];
-    let tau1: f64 = 0.5 * qd[0] + Real::signum0(qd[0]) + n1z + 0.05 * qdd[0];
-    let tau2: f64 = 0.3 * qd[1] + 0.5 * Real::signum0(qd[1]) + n2z + 0.02 * qdd[1];
-    let tau3: f64 = 20.0 * qd[2] + 5.0 * Real::signum0(qd[2]) + f3z + 0.5 * qdd[2];
-    let tau4: f64 = 0.02 * qd[3] + 0.05 * Real::signum0(qd[3]) + idw4z + 0.001 * qdd[3];
+    let tau1: f64 = n1z + 0.05 * qdd[0] + 0.5 * qd[0] + Real::signum0(qd[0]);
+    let tau2: f64 = n2z + 0.02 * qdd[1] + 0.3 * qd[1] + 0.5 * Real::signum0(qd[1]);
+    let tau3: f64 = f3z + 0.5 * qdd[2] + 20.0 * qd[2] + 5.0 * Real::signum0(qd[2]);
+    let tau4: f64 = idw4z + 0.001 * qdd[3] + 0.02 * qd[3] + 0.05 * Real::signum0(qd[3]);
     [tau1, tau2, tau3, tau4]
 }
 
@@ -583,15 +583,14 @@ fn inverse_dynamics_lanes(
         + Lanes::splat(0.6875) * ac2y;
     let n1z: Lanes = n2z + Lanes::splat(0.325) * (s2 * f2x + c2 * f2y)
         + Lanes::splat(0.254_858_333_333_333_35) * qdd[0];
-    let tau1: Lanes = Lanes::splat(0.5) * qd[0] + Real::signum0(qd[0]) + n1z
-        + Lanes::splat(0.05) * qdd[0];
-    let tau2: Lanes = Lanes::splat(0.3) * qd[1]
-        + Lanes::splat(0.5) * Real::signum0(qd[1]) + n2z + Lanes::splat(0.02) * qdd[1];
-    let tau3: Lanes = Lanes::splat(20.0) * qd[2]
-        + Lanes::splat(5.0) * Real::signum0(qd[2]) + f3z + Lanes::splat(0.5) * qdd[2];
-    let tau4: Lanes = Lanes::splat(0.02) * qd[3]
-        + Lanes::splat(0.05) * Real::signum0(qd[3]) + idw4z
-        + Lanes::splat(0.001) * qdd[3];
+    let tau1: Lanes = n1z + Lanes::splat(0.05) * qdd[0] + Lanes::splat(0.5) * qd[0]
+        + Real::signum0(qd[0]);
+    let tau2: Lanes = n2z + Lanes::splat(0.02) * qdd[1] + Lanes::splat(0.3) * qd[1]
+        + Lanes::splat(0.5) * Real::signum0(qd[1]);
+    let tau3: Lanes = f3z + Lanes::splat(0.5) * qdd[2] + Lanes::splat(20.0) * qd[2]
+        + Lanes::splat(5.0) * Real::signum0(qd[2]);
+    let tau4: Lanes = idw4z + Lanes::splat(0.001) * qdd[3] + Lanes::splat(0.02) * qd[3]
+        + Lanes::splat(0.05) * Real::signum0(qd[3]);
     [tau1, tau2, tau3, tau4]
 }
 
@@ -690,10 +689,10 @@ pub fn inverse_dynamics_loaded(
     let n2z: f64 = -n3z - 0.275 * f3y + idw2z + 0.6875 * ac2y;
     let n1z: f64 = n2z + 0.325 * (s2 * f2x + c2 * f2y)
         + 0.254_858_333_333_333_35 * qdd[0];
-    let tau1: f64 = 0.5 * qd[0] + Real::signum0(qd[0]) + n1z + 0.05 * qdd[0];
-    let tau2: f64 = 0.3 * qd[1] + 0.5 * Real::signum0(qd[1]) + n2z + 0.02 * qdd[1];
-    let tau3: f64 = 20.0 * qd[2] + 5.0 * Real::signum0(qd[2]) + f3z + 0.5 * qdd[2];
-    let tau4: f64 = 0.02 * qd[3] + 0.05 * Real::signum0(qd[3]) + n4z + 0.001 * qdd[3];
+    let tau1: f64 = n1z + 0.05 * qdd[0] + 0.5 * qd[0] + Real::signum0(qd[0]);
+    let tau2: f64 = n2z + 0.02 * qdd[1] + 0.3 * qd[1] + 0.5 * Real::signum0(qd[1]);
+    let tau3: f64 = f3z + 0.5 * qdd[2] + 20.0 * qd[2] + 5.0 * Real::signum0(qd[2]);
+    let tau4: f64 = n4z + 0.001 * qdd[3] + 0.02 * qd[3] + 0.05 * Real::signum0(qd[3]);
     [tau1, tau2, tau3, tau4]
 }
 
@@ -838,7 +837,6 @@ pub fn forward_dynamics(
     let ic1_33: f64 = 0.67925 * c2 + 1.149_001_666_666_666_7;
     let m12: f64 = 0.339_625 * c2 + 0.228_705_833_333_333_39;
     let m11: f64 = ic1_33 + 0.05;
-    let tau4: f64 = 0.02 * qd[3] + 0.05 * Real::signum0(qd[3]);
     let t1: f64 = 0.325 * qd[0] * qd[0];
     let a2x: f64 = -c2 * t1;
     let a2y: f64 = s2 * t1;
@@ -857,9 +855,10 @@ pub fn forward_dynamics(
     let n2z: f64 = 0.6875 * a2y - 0.275 * f3y;
     let f1y: f64 = s2 * f2x + c2 * f2y;
     let n1z: f64 = n2z + 0.325 * f1y;
-    let tau1: f64 = 0.5 * qd[0] + Real::signum0(qd[0]) + n1z;
-    let tau2: f64 = 0.3 * qd[1] + 0.5 * Real::signum0(qd[1]) + n2z;
+    let tau1: f64 = n1z + 0.5 * qd[0] + Real::signum0(qd[0]);
+    let tau2: f64 = n2z + 0.3 * qd[1] + 0.5 * Real::signum0(qd[1]);
     let tau3: f64 = 20.0 * qd[2] + 5.0 * Real::signum0(qd[2]) - 12.753;
+    let tau4: f64 = 0.02 * qd[3] + 0.05 * Real::signum0(qd[3]);
     let inv_d1: f64 = 1.0 / m11;
     let l21: f64 = m12 * inv_d1;
     let t3: f64 = 0.000_134_999_999_999_999_97 * inv_d1;
@@ -898,8 +897,6 @@ fn forward_dynamics_lanes(
     let m12: Lanes = Lanes::splat(0.339_625) * c2
         + Lanes::splat(0.228_705_833_333_333_39);
     let m11: Lanes = ic1_33 + Lanes::splat(0.05);
-    let tau4: Lanes = Lanes::splat(0.02) * qd[3]
-        + Lanes::splat(0.05) * Real::signum0(qd[3]);
     let t1: Lanes = Lanes::splat(0.325) * qd[0] * qd[0];
     let a2x: Lanes = -c2 * t1;
     let a2y: Lanes = s2 * t1;
@@ -918,11 +915,13 @@ fn forward_dynamics_lanes(
     let n2z: Lanes = Lanes::splat(0.6875) * a2y - Lanes::splat(0.275) * f3y;
     let f1y: Lanes = s2 * f2x + c2 * f2y;
     let n1z: Lanes = n2z + Lanes::splat(0.325) * f1y;
-    let tau1: Lanes = Lanes::splat(0.5) * qd[0] + Real::signum0(qd[0]) + n1z;
-    let tau2: Lanes = Lanes::splat(0.3) * qd[1]
-        + Lanes::splat(0.5) * Real::signum0(qd[1]) + n2z;
+    let tau1: Lanes = n1z + Lanes::splat(0.5) * qd[0] + Real::signum0(qd[0]);
+    let tau2: Lanes = n2z + Lanes::splat(0.3) * qd[1]
+        + Lanes::splat(0.5) * Real::signum0(qd[1]);
     let tau3: Lanes = Lanes::splat(20.0) * qd[2]
         + Lanes::splat(5.0) * Real::signum0(qd[2]) - Lanes::splat(12.753);
+    let tau4: Lanes = Lanes::splat(0.02) * qd[3]
+        + Lanes::splat(0.05) * Real::signum0(qd[3]);
     let inv_d1: Lanes = Lanes::splat(1.0) / m11;
     let l21: Lanes = m12 * inv_d1;
     let t3: Lanes = Lanes::splat(0.000_134_999_999_999_999_97) * inv_d1;
@@ -1001,7 +1000,6 @@ pub fn forward_dynamics_derivatives(
     let ic1_33: f64 = 0.67925 * c2 + 1.149_001_666_666_666_7;
     let m12: f64 = 0.339_625 * c2 + 0.228_705_833_333_333_39;
     let m11: f64 = ic1_33 + 0.05;
-    let tau4: f64 = 0.02 * qd[3] + 0.05 * Real::signum0(qd[3]);
     let t1: f64 = 0.325 * qd[0] * qd[0];
     let da2y_dq2: f64 = c2 * t1;
     let a2y: f64 = s2 * t1;
@@ -1022,8 +1020,9 @@ pub fn forward_dynamics_derivatives(
     let n2z: f64 = 0.6875 * a2y - 0.275 * f3y;
     let f1y: f64 = s2 * f2x + c2 * f2y;
     let n1z: f64 = n2z + 0.325 * f1y;
-    let tau1: f64 = 0.5 * qd[0] + Real::signum0(qd[0]) + n1z;
-    let tau2: f64 = 0.3 * qd[1] + 0.5 * Real::signum0(qd[1]) + n2z;
+    let tau1: f64 = n1z + 0.5 * qd[0] + Real::signum0(qd[0]);
+    let tau2: f64 = n2z + 0.3 * qd[1] + 0.5 * Real::signum0(qd[1]);
+    let tau4: f64 = 0.02 * qd[3] + 0.05 * Real::signum0(qd[3]);
     let inv_d1: f64 = 1.0 / m11;
     let l21: f64 = m12 * inv_d1;
     let t5: f64 = 0.000_134_999_999_999_999_97 * inv_d1;

@@ -119,23 +119,40 @@ impl<'m> Builder<'m> {
         }
     }
 
-    /// `friction_i = viscous q̇_i + coulomb sign(q̇_i)`.
-    pub(super) fn friction(&mut self) -> Vec<Id> {
-        let frames = &self.model.frames;
-        frames
-            .joints
-            .iter()
-            .map(|frame| (frame.index, &frame.friction))
-            .map(|(i, f)| {
-                let qd = self.graph.input(Arg::Qd, i);
-                let viscous = self.graph.constant(f.viscous);
-                let viscous = self.graph.mul(&[viscous, qd]);
-                let sign = self.graph.sign(qd);
-                let coulomb = self.graph.constant(f.coulomb);
-                let coulomb = if f.coulomb == 0.0 { coulomb } else { self.graph.mul(&[coulomb, sign]) };
-                self.graph.add(&[viscous, coulomb])
+    /// The one actuation step: each joint's rigid-body torque `rigid[i]` with its armature's,
+    /// viscous and Coulomb friction's added, `IA q̈ + FV q̇ + FC sign(q̇)`, the coefficients
+    /// `[IA, FV, FC]` of joint `i` given by `coefficients` (the description's constants, or
+    /// the standard parameters' inputs).
+    fn actuated(&mut self, rigid: &[Id], qdd: &[Id], coefficients: impl Fn(&mut Self, usize) -> [Id; 3]) -> Vec<Id> {
+        let qd = self.inputs(Arg::Qd);
+        (0..rigid.len())
+            .map(|i| {
+                let [armature, viscous, coulomb] = coefficients(self, i);
+                let reflected = self.graph.mul(&[armature, qdd[i]]);
+                let viscous = self.graph.mul(&[viscous, qd[i]]);
+                let coulomb = if self.graph.as_constant(coulomb) == Some(0.0) {
+                    coulomb
+                } else {
+                    let sign = self.graph.sign(qd[i]);
+                    self.graph.mul(&[coulomb, sign])
+                };
+                self.graph.add(&[rigid[i], reflected, viscous, coulomb])
             })
             .collect()
+    }
+
+    /// `torques` named `tau1`, ….
+    fn named_torques(&mut self, torques: Vec<Id>) -> Vec<Id> {
+        torques.into_iter().enumerate().map(|(i, tau)| self.named(tau, indexed("tau", &[i]))).collect()
+    }
+
+    /// Joint `i`'s `[IA, FV, FC]` as the description gives them; with `armature` false, `IA`
+    /// is 0 (for torques whose `M` has the armature already).
+    fn described_actuation(&mut self, i: usize, armature: bool) -> [Id; 3] {
+        let frame = &self.model.frames.joints[i];
+        let (ia, fv, fc) =
+            (if armature { frame.armature } else { 0.0 }, frame.friction.viscous, frame.friction.coulomb);
+        [ia, fv, fc].map(|value| self.graph.constant(value))
     }
 
     /// `M q̈ + C q̇ + g + friction` per joint at the accelerations `qdd` (the inputs, or nodes
@@ -144,7 +161,6 @@ impl<'m> Builder<'m> {
     pub(super) fn torques(&mut self, form: Form, qdd: Option<&[Id]>, loaded: bool) -> Vec<Id> {
         let model = self.model;
         let n = model.dof();
-        let friction = self.friction();
         let with_acceleration = qdd.is_some();
         let qdd: Vec<Id> = qdd.map_or_else(|| vec![self.graph.constant(0.0); n], <[Id]>::to_vec);
         match form {
@@ -154,9 +170,9 @@ impl<'m> Builder<'m> {
                 let gravity = self.vector("g", &canonical.gravity);
                 let m = if with_acceleration { self.matrix("m", &canonical.mass_matrix) } else { Vec::new() };
                 let resisted = if loaded { self.planar_tool_torques() } else { Vec::new() };
-                (0..n)
+                let rigid: Vec<Id> = (0..n)
                     .map(|i| {
-                        let mut terms = vec![coriolis[i], gravity[i], friction[i]];
+                        let mut terms = vec![coriolis[i], gravity[i]];
                         for (j, &qdd_j) in qdd.iter().enumerate().filter(|_| with_acceleration) {
                             terms.push(self.graph.mul(&[m[i][j], qdd_j]));
                         }
@@ -165,21 +181,17 @@ impl<'m> Builder<'m> {
                         }
                         self.graph.add(&terms)
                     })
-                    .collect()
+                    .collect();
+                // The closed form's `M` has the armature on its diagonal already.
+                self.actuated(&rigid, &qdd, |b, i| b.described_actuation(i, false))
             }
             Form::NewtonEuler | Form::Recursive => {
                 let qd = self.inputs(Arg::Qd);
                 let load = if loaded { self.tool_load() } else { None };
                 let rigid = self.newton_euler(&qd, &qdd, model.frames.gravity, load);
                 self.steps(&["Per joint, the friction and the armature's `k q̈` added (`tau1`, …)."]);
-                (0..n)
-                    .map(|i| {
-                        let k = self.graph.constant(model.frames.joints[i].armature);
-                        let reflected = self.graph.mul(&[k, qdd[i]]);
-                        let tau = self.graph.add(&[rigid[i], reflected, friction[i]]);
-                        self.named(tau, indexed("tau", &[i]))
-                    })
-                    .collect()
+                let torques = self.actuated(&rigid, &qdd, |b, i| b.described_actuation(i, true));
+                self.named_torques(torques)
             }
         }
     }
@@ -259,17 +271,10 @@ impl<'m> Builder<'m> {
             None,
             Bodies::Given(&bodies),
         );
-        (0..n)
-            .map(|i| {
-                let joint = |at: usize| pi[i * parameters::PER_JOINT + at];
-                let sign = self.graph.sign(qd[i]);
-                let reflected = self.graph.mul(&[joint(parameters::at::ARMATURE), qdd[i]]);
-                let viscous = self.graph.mul(&[joint(parameters::at::VISCOUS), qd[i]]);
-                let coulomb = self.graph.mul(&[joint(parameters::at::COULOMB), sign]);
-                let tau = self.graph.add(&[rigid[i], reflected, viscous, coulomb]);
-                self.named(tau, indexed("tau", &[i]))
-            })
-            .collect()
+        let joint = |i: usize, at: usize| pi[i * parameters::PER_JOINT + at];
+        let at = [parameters::at::ARMATURE, parameters::at::VISCOUS, parameters::at::COULOMB];
+        let torques = self.actuated(&rigid, &qdd, |_, i| at.map(|at| joint(i, at)));
+        self.named_torques(torques)
     }
 
     /// `M(q; π)` by the composite-rigid-body algorithm on the bodies the parameters `π` (inputs of
