@@ -235,57 +235,71 @@ fn flat<R: Dim2, C: Dim2, S: RawStorage<f64, R, C>>(matrix: &Matrix<f64, R, C, S
 }
 
 /// Entry `generated` by the runtime's reference algorithms at `(q, q̇, q̈)` and the tool wrench,
-/// flattened as its `Output`; `None` for an entry `eomgen eval` does not print.
-fn reference_value(
+/// flattened as its `Output` (matrices row after row, poses as `x, y, φ` or position then
+/// rotation row-major): the one lookup of the reference, for `eomgen eval` and the workspace's
+/// cross-checks. `None` for an entry the reference has no value of (the parameters and what
+/// takes them, and `C(q, q̇)`, of which it has only the product `C q̇`), and for forward
+/// dynamics, which is checked by undoing it. The forward-dynamics derivatives are taken under
+/// the torques that give `q̈` (`eval`'s third argument is `q̈`).
+pub fn reference_value(
     generated: Generated,
     chain: &Chain,
     (q, qd, qdd): (&[f64], &[f64], &[f64]),
     tool_wrench: &[f64; 6],
 ) -> Option<Vec<f64>> {
     let vector = |v: nalgebra::DVector<f64>| v.iter().copied().collect();
-    Some(match generated {
-        Generated::ToolPose => {
-            let pose = reference::tool_pose(chain, q);
-            vec![pose.x, pose.y, pose.phi]
+    let pose_3 = |frame: &eomgen_runtime::Pose3| {
+        frame.position.into_iter().chain(frame.rotation.into_iter().flatten()).collect::<Vec<f64>>()
+    };
+    let pose_2 = |pose: eomgen_runtime::Pose2| vec![pose.x, pose.y, pose.phi];
+    Some(match (generated, chain.api) {
+        (Generated::ToolPose, Api::Planar) => pose_2(reference::tool_pose(chain, q)),
+        (Generated::ToolPose, Api::Spatial) => pose_3(&reference::tool_frame(chain, q)),
+        (Generated::LinkPoses, Api::Planar) => {
+            reference::link_frames(chain, q).iter().flat_map(|frame| pose_2(reference::pose2(frame))).collect()
         }
-        Generated::ToolTransform => flat(&reference::tool_transform(chain, q)),
-        Generated::Jacobian => match chain.api {
-            Api::Planar => flat(&reference::jacobian(chain, q)),
-            Api::Spatial => flat(&reference::spatial_jacobian(chain, q)),
-        },
-        Generated::JacobianDotQd => match chain.api {
-            Api::Planar => reference::jacobian_dot_qd(chain, q, qd).as_slice().to_vec(),
-            Api::Spatial => reference::spatial_jacobian_dot_qd(chain, q, qd).as_slice().to_vec(),
-        },
-        Generated::MassMatrix => flat(&reference::mass_matrix(chain, q)),
-        Generated::Coriolis => vector(reference::coriolis(chain, q, qd)),
-        Generated::Gravity => vector(reference::gravity(chain, q)),
-        Generated::InverseDynamics => vector(reference::inverse_dynamics(chain, q, qd, qdd)),
-        Generated::InverseDynamicsLoaded => vector(reference::inverse_dynamics_loaded(chain, q, qd, qdd, tool_wrench)),
-        Generated::JointWrenches => reference::joint_wrenches(chain, q, qd, qdd).concat(),
-        Generated::JointWrenchesLoaded => reference::joint_wrenches_loaded(chain, q, qd, qdd, tool_wrench).concat(),
-        Generated::InverseDynamicsDerivatives => {
+        (Generated::LinkPoses, Api::Spatial) => reference::link_frames(chain, q).iter().flat_map(pose_3).collect(),
+        (Generated::ToolTransform, _) => flat(&reference::tool_transform(chain, q)),
+        (Generated::Jacobian, Api::Planar) => flat(&reference::jacobian(chain, q)),
+        (Generated::Jacobian, Api::Spatial) => flat(&reference::spatial_jacobian(chain, q)),
+        (Generated::JacobianDotQd, Api::Planar) => reference::jacobian_dot_qd(chain, q, qd).as_slice().to_vec(),
+        (Generated::JacobianDotQd, Api::Spatial) => {
+            reference::spatial_jacobian_dot_qd(chain, q, qd).as_slice().to_vec()
+        }
+        (Generated::MassMatrix, _) => flat(&reference::mass_matrix(chain, q)),
+        (Generated::Coriolis, _) => vector(reference::coriolis(chain, q, qd)),
+        (Generated::Gravity, _) => vector(reference::gravity(chain, q)),
+        (Generated::InverseDynamics, _) => vector(reference::inverse_dynamics(chain, q, qd, qdd)),
+        (Generated::InverseDynamicsLoaded, _) => {
+            vector(reference::inverse_dynamics_loaded(chain, q, qd, qdd, tool_wrench))
+        }
+        (Generated::JointWrenches, _) => reference::joint_wrenches(chain, q, qd, qdd).concat(),
+        (Generated::JointWrenchesLoaded, _) => {
+            reference::joint_wrenches_loaded(chain, q, qd, qdd, tool_wrench).concat()
+        }
+        (Generated::InverseDynamicsDerivatives, _) => {
             let (by_q, by_qd) = reference::inverse_dynamics_derivatives(chain, q, qd, qdd);
             [flat(&by_q), flat(&by_qd)].concat()
         }
-        // `eval`'s third argument is `q̈`: the derivatives under the torques that give it.
-        Generated::ForwardDynamicsDerivatives => {
+        (Generated::ForwardDynamicsDerivatives, _) => {
             let tau = reference::inverse_dynamics(chain, q, qd, qdd);
             let (by_q, by_qd, inverse_mass) = reference::forward_dynamics_derivatives(chain, q, qd, tau.as_slice())?;
             [flat(&by_q), flat(&by_qd), flat(&inverse_mass)].concat()
         }
-        Generated::LinkPoses
-        | Generated::CoriolisMatrix
-        | Generated::ForwardDynamics
-        | Generated::KineticEnergy
-        | Generated::PotentialEnergy
-        | Generated::StandardParameters
-        | Generated::Regressor
-        | Generated::BaseParameters
-        | Generated::BaseRegressor
-        | Generated::InverseDynamicsWith
-        | Generated::MassMatrixWith
-        | Generated::ForwardDynamicsWith => return None,
+        (Generated::KineticEnergy, _) => vec![reference::kinetic_energy(chain, q, qd)],
+        (Generated::PotentialEnergy, _) => vec![reference::potential_energy(chain, q)],
+        (
+            Generated::CoriolisMatrix
+            | Generated::ForwardDynamics
+            | Generated::StandardParameters
+            | Generated::Regressor
+            | Generated::BaseParameters
+            | Generated::BaseRegressor
+            | Generated::InverseDynamicsWith
+            | Generated::MassMatrixWith
+            | Generated::ForwardDynamicsWith,
+            _,
+        ) => return None,
     })
 }
 

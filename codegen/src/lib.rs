@@ -52,7 +52,9 @@ pub mod internal {
     pub use crate::emit::equations::{Notation, equations, symbolic_equations};
     pub use crate::emit::report::{joint_letters, short_number, summary, table, urdf_gravity_note, urdf_summary};
     pub use crate::error::write_plain;
-    pub use crate::evaluate::{Evaluation, Evaluator, Method, State, Symbolic, Value, eval_keys_help, evaluated};
+    pub use crate::evaluate::{
+        Evaluation, Evaluator, Method, State, Symbolic, Value, eval_keys_help, evaluated, reference_value,
+    };
     pub use crate::excite::{Excitation, Options as ExciteOptions, design as excite};
     pub use crate::identify::{DataError, DataProblem, Estimate, Identification, Log, identify};
 }

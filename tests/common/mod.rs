@@ -358,52 +358,33 @@ pub fn against_reference(
     (q, qd, qdd): (&[f64], &[f64], &[f64]),
     call: Call,
 ) -> (Vec<f64>, Vec<f64>, f64) {
-    use eomgen_codegen::internal::Generated;
-    use eomgen_runtime::reference;
-    let vector = |v: nalgebra::DVector<f64>| v.as_slice().to_vec();
+    use eomgen_codegen::internal::{Generated, reference_value};
     const TOLERANCE: f64 = 1e-10;
     let actual = || call(entry, q, qd, qdd);
-    let pose_3 = |frame: &eomgen_runtime::Pose3| frame.position.into_iter().chain(frame.rotation.into_iter().flatten());
+    // The reference's value of an entry, the one lookup `eomgen eval` uses too.
+    let reference = |of: Generated| {
+        reference_value(of, chain, (q, qd, qdd), &tool_wrench()).unwrap_or_else(|| panic!("no reference {of:?}"))
+    };
     match (entry, chain.api) {
-        (Generated::ToolPose, Api::Spatial) => {
-            (actual(), pose_3(&reference::tool_frame(chain, q)).collect(), TOLERANCE)
-        }
-        (Generated::LinkPoses, Api::Spatial) => {
-            (actual(), reference::link_frames(chain, q).iter().flat_map(pose_3).collect(), TOLERANCE)
-        }
-        (Generated::Jacobian, Api::Spatial) => (actual(), row_major(&reference::spatial_jacobian(chain, q)), TOLERANCE),
-        (Generated::JacobianDotQd, Api::Planar) => {
-            (actual(), reference::jacobian_dot_qd(chain, q, qd).as_slice().to_vec(), TOLERANCE)
-        }
-        (Generated::JacobianDotQd, Api::Spatial) => {
-            (actual(), reference::spatial_jacobian_dot_qd(chain, q, qd).as_slice().to_vec(), TOLERANCE)
-        }
         (Generated::ToolPose, Api::Planar) => {
-            let (pose, expected) = (actual(), reference::tool_pose(chain, q));
-            let phi_error = angle_difference(pose[2], expected.phi);
-            (vec![pose[0], pose[1], phi_error], vec![expected.x, expected.y, 0.0], TOLERANCE)
+            let (pose, expected) = (actual(), reference(entry));
+            let phi_error = angle_difference(pose[2], expected[2]);
+            (vec![pose[0], pose[1], phi_error], vec![expected[0], expected[1], 0.0], TOLERANCE)
         }
         (Generated::LinkPoses, Api::Planar) => {
             let (mut got, mut expected) = (Vec::new(), Vec::new());
-            for (pose, frame) in actual().chunks(3).zip(reference::link_frames(chain, q)) {
-                let p = reference::pose2(&frame);
+            let frames = eomgen_runtime::reference::link_frames(chain, q);
+            for ((pose, p), frame) in actual().chunks(3).zip(reference(entry).chunks(3)).zip(frames) {
                 // A frame whose x axis leaves the plane has no in-plane angle; compare x, y only.
                 let in_plane = frame.rotation[2][0].abs() < 1e-9;
-                let phi_error = if in_plane { angle_difference(pose[2], p.phi) } else { 0.0 };
+                let phi_error = if in_plane { angle_difference(pose[2], p[2]) } else { 0.0 };
                 got.extend([pose[0], pose[1], phi_error]);
-                expected.extend([p.x, p.y, 0.0]);
+                expected.extend([p[0], p[1], 0.0]);
             }
             (got, expected, TOLERANCE)
         }
-        (Generated::ToolTransform, _) => {
-            let transform = reference::tool_transform(chain, q);
-            let expected = (0..4).flat_map(|i| (0..4).map(move |j| (i, j))).map(|ij| transform[ij]).collect();
-            (actual(), expected, TOLERANCE)
-        }
-        (Generated::Jacobian, Api::Planar) => (actual(), row_major(&reference::jacobian(chain, q)), TOLERANCE),
-        (Generated::MassMatrix | Generated::MassMatrixWith, _) => {
-            (actual(), row_major(&reference::mass_matrix(chain, q)), TOLERANCE)
-        }
+        (Generated::MassMatrixWith, _) => (actual(), reference(Generated::MassMatrix), TOLERANCE),
+        (Generated::InverseDynamicsWith, _) => (actual(), reference(Generated::InverseDynamics), TOLERANCE),
         (Generated::CoriolisMatrix, _) => {
             // N = Ṁ − 2C (Ṁ along q̇ by central differences) is skew, and C q̇ is the reference's
             // Coriolis torques.
@@ -422,42 +403,19 @@ pub fn against_reference(
                 (0..n * n).map(|k| (skew_part(k / n, k % n) + skew_part(k % n, k / n)) / scale).collect();
             got.extend((0..n).map(|i| (0..n).map(|j| c[i * n + j] * qd[j]).sum::<f64>()));
             let mut expected = vec![0.0; n * n];
-            expected.extend(vector(reference::coriolis(chain, q, qd)));
+            expected.extend(reference(Generated::Coriolis));
             (got, expected, 1e-7)
-        }
-        (Generated::Coriolis, _) => (actual(), vector(reference::coriolis(chain, q, qd)), TOLERANCE),
-        (Generated::Gravity, _) => (actual(), vector(reference::gravity(chain, q)), TOLERANCE),
-        (Generated::InverseDynamics | Generated::InverseDynamicsWith, _) => {
-            (actual(), vector(reference::inverse_dynamics(chain, q, qd, qdd)), TOLERANCE)
-        }
-        (Generated::InverseDynamicsLoaded, _) => {
-            (actual(), vector(reference::inverse_dynamics_loaded(chain, q, qd, qdd, &tool_wrench())), TOLERANCE)
         }
         // Forward dynamics undoes the reference's inverse dynamics; the solve loses a few
         // digits on an ill-conditioned M.
         (Generated::ForwardDynamics | Generated::ForwardDynamicsWith, _) => {
-            let tau = reference::inverse_dynamics(chain, q, qd, qdd);
-            (call(entry, q, qd, tau.as_slice()), qdd.to_vec(), 1e-8)
+            (call(entry, q, qd, &reference(Generated::InverseDynamics)), qdd.to_vec(), 1e-8)
         }
         // The derivatives against the reference's own: its RNEA on dual numbers, and for forward
-        // dynamics −M⁻¹ ∂τ/∂x with M⁻¹ from its CRBA by Cholesky (the solve loses a few digits
-        // on an ill-conditioned M, as forward dynamics does).
-        (Generated::InverseDynamicsDerivatives, _) => {
-            let (by_q, by_qd) = reference::inverse_dynamics_derivatives(chain, q, qd, qdd);
-            (actual(), [row_major(&by_q), row_major(&by_qd)].concat(), TOLERANCE)
-        }
+        // dynamics −M⁻¹ ∂τ/∂x with M⁻¹ from its CRBA by Cholesky, under the torques that give
+        // q̈ (the solve loses a few digits on an ill-conditioned M, as forward dynamics does).
         (Generated::ForwardDynamicsDerivatives, _) => {
-            let tau = reference::inverse_dynamics(chain, q, qd, qdd);
-            let (by_q, by_qd, inverse_mass) =
-                reference::forward_dynamics_derivatives(chain, q, qd, tau.as_slice()).expect("M is positive definite");
-            let expected = [row_major(&by_q), row_major(&by_qd), row_major(&inverse_mass)].concat();
-            (call(entry, q, qd, tau.as_slice()), expected, 1e-8)
-        }
-        (Generated::KineticEnergy, _) => (actual(), vec![reference::kinetic_energy(chain, q, qd)], TOLERANCE),
-        (Generated::PotentialEnergy, _) => (actual(), vec![reference::potential_energy(chain, q)], TOLERANCE),
-        (Generated::JointWrenches, _) => (actual(), reference::joint_wrenches(chain, q, qd, qdd).concat(), TOLERANCE),
-        (Generated::JointWrenchesLoaded, _) => {
-            (actual(), reference::joint_wrenches_loaded(chain, q, qd, qdd, &tool_wrench()).concat(), TOLERANCE)
+            (call(entry, q, qd, &reference(Generated::InverseDynamics)), reference(entry), 1e-8)
         }
         // The parameters with their regressors give the reference's torques; the standard ones
         // hold, besides, the rows' moving mass, armature and friction.
@@ -472,20 +430,38 @@ pub fn against_reference(
                 expected.extend([row.armature, row.friction.viscous, row.friction.coulomb]);
             }
             got.extend(product(&call(Generated::Regressor, q, qd, qdd), &pi));
-            expected.extend(vector(reference::inverse_dynamics(chain, q, qd, qdd)));
+            expected.extend(reference(Generated::InverseDynamics));
             (got, expected, TOLERANCE)
         }
         (Generated::Regressor, _) => {
             let pi = call(Generated::StandardParameters, q, qd, qdd);
-            (product(&actual(), &pi), vector(reference::inverse_dynamics(chain, q, qd, qdd)), TOLERANCE)
+            (product(&actual(), &pi), reference(Generated::InverseDynamics), TOLERANCE)
         }
         // The base parameters' groupings are least-squares solutions at generation time, good to
         // the conditioning of the stacked regressor (a few digits fewer on a random chain).
         (Generated::BaseParameters | Generated::BaseRegressor, _) => {
             let beta = call(Generated::BaseParameters, q, qd, qdd);
             let y = call(Generated::BaseRegressor, q, qd, qdd);
-            (product(&y, &beta), vector(reference::inverse_dynamics(chain, q, qd, qdd)), 1e-8)
+            (product(&y, &beta), reference(Generated::InverseDynamics), 1e-8)
         }
+        (
+            Generated::ToolPose
+            | Generated::LinkPoses
+            | Generated::ToolTransform
+            | Generated::Jacobian
+            | Generated::JacobianDotQd
+            | Generated::MassMatrix
+            | Generated::Coriolis
+            | Generated::Gravity
+            | Generated::InverseDynamics
+            | Generated::InverseDynamicsLoaded
+            | Generated::InverseDynamicsDerivatives
+            | Generated::KineticEnergy
+            | Generated::PotentialEnergy
+            | Generated::JointWrenches
+            | Generated::JointWrenchesLoaded,
+            _,
+        ) => (actual(), reference(entry), TOLERANCE),
     }
 }
 
