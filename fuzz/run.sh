@@ -1,14 +1,46 @@
 #!/usr/bin/env bash
-# Seeds the corpus with every bundled robot and bad description, then fuzzes the target:
+# Seeds a target's corpus, then fuzzes it:
 #
-#   bash fuzz/run.sh                          # until stopped
-#   bash fuzz/run.sh -max_total_time=600      # ten minutes; any libFuzzer flag works
+#   bash fuzz/run.sh                                   # parse_derive_emit (TOML), until stopped
+#   bash fuzz/run.sh urdf -max_total_time=3600         # an hour of the URDF reader
+#   bash fuzz/run.sh identify_log -max_total_time=600  # ten minutes of identify's CSV log
+#   bash fuzz/run.sh all -max_total_time=3600          # each target in turn, an hour each
 #
-# cargo-fuzz needs nightly-only compiler flags (sanitizers, coverage instrumentation);
-# RUSTC_BOOTSTRAP=1 lets a stable toolchain accept them. Needs `cargo install cargo-fuzz`.
+# The targets: parse_derive_emit (a TOML description through the whole pipeline), urdf (a URDF
+# through the same), identify_log (a CSV log through `identify`); any libFuzzer flag after the
+# target's name works. cargo-fuzz needs nightly-only compiler flags (sanitizers, coverage
+# instrumentation); RUSTC_BOOTSTRAP=1 lets a stable toolchain accept them. Needs
+# `cargo install cargo-fuzz`.
 set -euo pipefail
 cd "$(dirname "$0")"
-corpus=corpus/parse_derive_emit
-mkdir -p "$corpus"
-cp ../robots/*.toml ../tests/bad/*.toml "$corpus"/
-RUSTC_BOOTSTRAP=1 exec cargo fuzz run parse_derive_emit "$corpus" -- -timeout=10 "$@"
+
+target=parse_derive_emit
+if [[ $# -gt 0 && $1 != -* ]]; then
+    target=$1
+    shift
+fi
+
+# Every bundled description, bad one and test log that the target reads, as its seeds.
+seed() {
+    local corpus=corpus/$1
+    mkdir -p "$corpus"
+    case $1 in
+        parse_derive_emit) cp ../robots/*.toml ../tests/bad/*.toml "$corpus"/ ;;
+        urdf) cp ../tests/data/urdf/*.urdf ../tests/bad_urdf/*.urdf "$corpus"/ ;;
+        identify_log) cp seeds/identify_log/*.csv "$corpus"/ ;;
+        *) echo "run.sh: no target $1 (parse_derive_emit, urdf, identify_log or all)" >&2; exit 2 ;;
+    esac
+}
+
+run() {
+    seed "$1"
+    RUSTC_BOOTSTRAP=1 cargo fuzz run "$1" "corpus/$1" -- -timeout=10 "${@:2}"
+}
+
+if [[ $target == all ]]; then
+    for one in parse_derive_emit urdf identify_log; do
+        run "$one" "$@"
+    done
+else
+    run "$target" "$@"
+fi

@@ -61,25 +61,46 @@ struct Findings {
     problems: Recorded,
     warnings: Recorded,
     accepted: Recorded,
+    /// Each row's joint's name, where the description gives a good one, for the problems about
+    /// the row to name it.
+    names: RefCell<Vec<Option<String>>>,
 }
 
 impl Findings {
     fn add(&self, span: Option<Range<usize>>, row: Option<usize>, field: &str, kind: ProblemKind) {
-        let problem = Problem { location: None, row, field: field.to_owned(), kind };
+        let problem = self.problem(row, field, kind);
         self.problems.borrow_mut().push((span, problem));
     }
 
     /// Records a problem that the description accepts: a warning, not an error.
     fn warn(&self, span: Option<Range<usize>>, row: Option<usize>, field: &str, kind: ProblemKind) {
-        let problem = Problem { location: None, row, field: field.to_owned(), kind };
+        let problem = self.problem(row, field, kind);
         self.warnings.borrow_mut().push((span, problem));
     }
 
     /// Records a problem that the description accepts knowingly (`inertia_check = "accept"`):
     /// neither an error nor a warning, but shown to a person reviewing it.
     fn accept(&self, span: Option<Range<usize>>, row: Option<usize>, field: &str, kind: ProblemKind) {
-        let problem = Problem { location: None, row, field: field.to_owned(), kind };
+        let problem = self.problem(row, field, kind);
         self.accepted.borrow_mut().push((span, problem));
+    }
+
+    /// A problem about `row` and `field`; the row's joint is named when the problems are taken
+    /// out ([`Findings::named`]).
+    fn problem(&self, row: Option<usize>, field: &str, kind: ProblemKind) -> Problem {
+        Problem { location: None, row, joint: None, field: field.to_owned(), kind }
+    }
+
+    /// The names of the rows' joints, for every problem about a row to name it, whenever it was
+    /// found.
+    fn name_rows(&self, names: Vec<Option<String>>) {
+        *self.names.borrow_mut() = names;
+    }
+
+    /// `problem` with its row's joint named, when the description names it.
+    fn named(&self, problem: Problem) -> Problem {
+        let joint = problem.row.and_then(|row| self.names.borrow().get(row).cloned().flatten());
+        Problem { joint, ..problem }
     }
 
     fn is_empty(&self) -> bool {
@@ -99,7 +120,8 @@ impl Findings {
     /// The error of `file` holding the problems in file order (those about no place in the text
     /// first); the first [`MAX_PROBLEMS`] are kept, located in `source`, and the rest counted.
     fn into_error(self, source: &str, file: &Path) -> Error {
-        let problems = self.problems.into_inner();
+        let problems: Vec<_> =
+            self.problems.take().into_iter().map(|(span, problem)| (span, self.named(problem))).collect();
         let count = problems.len();
         let problems: Vec<Problem> = located(problems, source, MAX_PROBLEMS)
             .into_iter()
@@ -111,8 +133,8 @@ impl Findings {
     /// The warnings of `file` and what it accepts knowingly (marked [`Warning::accepted`]),
     /// together in file order, located in `source`.
     fn into_warnings(self, source: &str, file: &Path) -> Vec<Warning> {
-        let warned = self.warnings.into_inner().into_iter().map(|(span, problem)| (span, (problem, false)));
-        let accepted = self.accepted.into_inner().into_iter().map(|(span, problem)| (span, (problem, true)));
+        let warned = self.warnings.take().into_iter().map(|(span, problem)| (span, (self.named(problem), false)));
+        let accepted = self.accepted.take().into_iter().map(|(span, problem)| (span, (self.named(problem), true)));
         let warnings = located(warned.chain(accepted).collect(), source, usize::MAX);
         warnings
             .into_iter()

@@ -212,6 +212,12 @@ pub(super) fn chain(description: &Description, found: &Findings) -> Option<Chain
         Err(Reported) => None,
     };
     let joints = description.joints.as_ref().ok()?;
+    // Problems about a row name its joint from here on, where its name is one.
+    let names = joints.iter().map(|joint| {
+        let name = joint.as_ref()?.name.as_ref()?;
+        label_problem(&name.value).is_none().then(|| name.value.clone())
+    });
+    found.name_rows(names.collect());
     if joints.is_empty() {
         check.chain_problem(None, ChainProblem::NoRows);
     }

@@ -504,6 +504,9 @@ pub struct Problem {
     pub location: Option<Location>,
     /// The 0-based `[[joints]]` row it is about, if any.
     pub row: Option<usize>,
+    /// The name of that row's joint, when the description gives one (shown beside its number:
+    /// "joint 3 (`elbow`)").
+    pub joint: Option<String>,
     /// The dotted field path inside the row (or the top level), e.g. `alpha`, `link.mass`;
     /// empty when the problem is about no one field.
     pub field: String,

@@ -5,7 +5,7 @@ use std::fmt;
 use std::io;
 use std::path::Path;
 
-use super::toml::{chain_parts, field_parts, subject, value_help};
+use super::toml::{Row, chain_parts, field_parts, subject, value_help};
 use super::urdf::{urdf_option, urdf_parts};
 use super::values::{value_label, value_message};
 use super::{Error, FileProblem, Location, Problem, ProblemKind, UrdfProblem, Warning};
@@ -211,18 +211,19 @@ impl Problem {
     /// The message, the caret label and the help line of this problem of `file`.
     fn parts(&self, file: &Path) -> Parts {
         let Problem { row, field, .. } = self;
+        let row = row.map(|index| Row { index, name: self.joint.as_deref() });
         match &self.kind {
             ProblemKind::File(problem) => file_parts(file, problem),
             ProblemKind::Syntax(message) => Parts::new("the file is not valid TOML".to_owned()).label(message.clone()),
-            ProblemKind::Field(problem) => field_parts(*row, field, problem),
+            ProblemKind::Field(problem) => field_parts(row, field, problem),
             ProblemKind::Value(problem) => {
-                let parts = Parts::new(value_message(&subject(*row, field), problem)).label(value_label(problem));
+                let parts = Parts::new(value_message(&subject(row, field), problem)).label(value_label(problem));
                 match value_help(field, problem) {
                     Some(help) => parts.help(help),
                     None => parts,
                 }
             }
-            ProblemKind::Chain(problem) => chain_parts(*row, problem),
+            ProblemKind::Chain(problem) => chain_parts(row, problem),
             ProblemKind::Urdf(problem) => urdf_parts(file, problem),
         }
     }

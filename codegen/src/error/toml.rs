@@ -1,6 +1,8 @@
 //! A TOML description's problems in its own words: its fields and rows (`alpha` of joint 3), its
 //! fixes in TOML.
 
+use std::fmt;
+
 use eomgen_runtime::chain::SNAP_TOLERANCE;
 
 use super::render::Parts;
@@ -8,22 +10,40 @@ use super::values::{number, right_angles};
 use super::{ChainProblem, FieldProblem, ValueProblem};
 use crate::suggest::closest;
 
+/// A row as a message names it: "joint 3", or "joint 3 (`elbow`)" when its joint has a name.
+#[derive(Clone, Copy)]
+pub(super) struct Row<'a> {
+    /// 0-based.
+    pub(super) index: usize,
+    /// The joint's name, when the description gives it.
+    pub(super) name: Option<&'a str>,
+}
+
+impl fmt::Display for Row<'_> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self.name {
+            Some(name) => write!(f, "joint {} (`{name}`)", self.index + 1),
+            None => write!(f, "joint {}", self.index + 1),
+        }
+    }
+}
+
 /// "joint 3", "joint 3's `link`" or "the description" for the table holding `field`.
-pub(super) fn scope(row: Option<usize>, field: &str) -> String {
+pub(super) fn scope(row: Option<Row>, field: &str) -> String {
     let parent = field.rsplit_once('.').map(|(parent, _)| parent);
     match (row, parent) {
-        (Some(row), None) => format!("joint {}", row + 1),
-        (Some(row), Some(parent)) => format!("joint {}'s `{parent}`", row + 1),
+        (Some(row), None) => format!("{row}"),
+        (Some(row), Some(parent)) => format!("{row}'s `{parent}`"),
         (None, None) => "the description".to_owned(),
         (None, Some(parent)) => format!("`{parent}`"),
     }
 }
 
 /// "`alpha` of joint 3" or "`gravity`".
-pub(super) fn subject(row: Option<usize>, field: &str) -> String {
+pub(super) fn subject(row: Option<Row>, field: &str) -> String {
     match (row, field) {
-        (Some(row), "") => format!("joint {}", row + 1),
-        (Some(row), field) => format!("`{field}` of joint {}", row + 1),
+        (Some(row), "") => format!("{row}"),
+        (Some(row), field) => format!("`{field}` of {row}"),
         (None, "") => "the description".to_owned(),
         (None, field) => format!("`{field}`"),
     }
@@ -43,7 +63,7 @@ pub(super) fn did_you_mean(typo: &str, what: &str, known: &[&'static str]) -> St
     }
 }
 
-pub(super) fn field_parts(row: Option<usize>, field: &str, problem: &FieldProblem) -> Parts {
+pub(super) fn field_parts(row: Option<Row>, field: &str, problem: &FieldProblem) -> Parts {
     match problem {
         FieldProblem::Unknown { known } => {
             Parts::new(format!("unknown field `{}` in {}", leaf(field), scope(row, field)))
@@ -199,9 +219,9 @@ pub(super) fn array_order(field: &str, found: usize) -> Option<String> {
     })
 }
 
-pub(super) fn chain_parts(row: Option<usize>, problem: &ChainProblem) -> Parts {
+pub(super) fn chain_parts(row: Option<Row>, problem: &ChainProblem) -> Parts {
     // The row's joint, for the problems that have one.
-    let joint = row.map_or(0, |row| row + 1);
+    let joint = row.map_or_else(|| "joint 1".to_owned(), |row| row.to_string());
     match problem {
         ChainProblem::NoRows => Parts::new("the chain has no rows".to_owned())
             .help("add a [[joints]] table for each row, from the base to the tool".to_owned()),
@@ -221,14 +241,14 @@ pub(super) fn chain_parts(row: Option<usize>, problem: &ChainProblem) -> Parts {
                 )
         }
         ChainProblem::MovesNoInertia => Parts::new(format!(
-            "joint {joint} moves no mass or inertia that the joints before it do not already move, so the mass matrix is singular"
+            "{joint} moves no mass or inertia that the joints before it do not already move, so the mass matrix is singular"
         ))
         .label("this joint".to_owned())
         .help("give a body after it some mass or inertia, or set this joint's `armature`".to_owned()),
         ChainProblem::NotPlanar { kind, axis, reason } => {
             let [x, y, z] = axis.map(|c| c + 0.0);
             Parts::new(format!(
-                "joint {joint} ({}) makes the chain spatial, but `api = \"planar\"` asks for the planar API",
+                "{joint} ({}) makes the chain spatial, but `api = \"planar\"` asks for the planar API",
                 kind.name()
             ))
             .label(format!("its axis is [{x:.3}, {y:.3}, {z:.3}] in the base frame"))
