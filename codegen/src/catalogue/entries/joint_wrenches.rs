@@ -14,7 +14,7 @@ const SPEC: Spec = Spec {
     doc: &[
         "The joint reaction wrenches of a motion: for each joint, `[fx, fy, fz, mx, my, mz]`, the force (N) and the moment (N·m) that the body before the joint exerts on the body after it, at the origin of the joint's frame and in its axes.",
         "",
-        "A joint's frame has its z axis along the joint's axis and moves with the body after the joint: in standard DH, frame `i − 1` turned by `θᵢ` (origin on axis `i`, x along `xᵢ`; a prismatic joint's frame also slides by `dᵢ`); in modified DH, frame `i` (a revolute joint's frame before its constant `dᵢ` along z). Friction and armature are the joint's own and are not in the wrench; its component about a revolute joint's z axis (along a prismatic joint's) is the torque `inverse_dynamics` gives less friction and armature, and the other five are what the bearing and the link's root carry.",
+        "A joint's frame has its z axis along the joint's axis and moves with the body after the joint: in standard DH, frame `i − 1` turned by `θᵢ` (origin on axis `i`, x along `xᵢ`; a prismatic joint's frame also slides by `dᵢ`); in modified DH, frame `i` (a revolute joint's frame before its constant `dᵢ` along z); for a row placed as a URDF joint, the frame after its `origin`, turned so that z is the joint's axis (the child link's frame itself for an axis along z). Friction and armature are the joint's own and are not in the wrench; its component about a revolute joint's z axis (along a prismatic joint's) is the torque `inverse_dynamics` gives less friction and armature, and the other five are what the bearing and the link's root carry.",
     ],
     in_trait: None,
     batch: None,
