@@ -33,10 +33,10 @@ use eomgen_runtime::geometry::MassProperties;
 use roxmltree::{Document, Node};
 
 use super::Findings;
-use super::format::Angles;
+use super::format::{Angles, InertiaCheck};
 use super::validate::{
-    MAX_ROWS, Measure, degrees_in_radians, inertia_problem, label_problem, limits_measure, name_problem, range, snap,
-    suggest_name, unit_axis, whole_chain_problem,
+    MAX_ROWS, Measure, Verdict, degrees_in_radians, inertia_problem, label_problem, limits_measure, name_problem,
+    range, snap, suggest_name, unit_axis, verdict, whole_chain_problem,
 };
 use crate::error::{ChainProblem, ProblemKind, UrdfProblem, ValueProblem};
 use crate::model::frames::Rigid;
@@ -588,16 +588,22 @@ impl<'f> Reader<'f> {
         Some(rotated.carry(&body))
     }
 
-    /// A body inconsistent as published: a warning when [`UrdfOptions::inertia_warn`] takes it (as
+    /// A body inconsistent as published, by the policy of every reader ([`verdict`]): a warning when
+    /// [`UrdfOptions::inertia_warn`] takes it (as
     /// `inertia_check = "warn"` would, [`ValueProblem::is_accepted_by_warn`]), an error otherwise
     /// (`None`).
     fn inconsistent(&self, span: Range<usize>, element: String, problem: ValueProblem) -> Option<()> {
-        if !(self.inertia_warn && problem.is_accepted_by_warn()) {
-            self.reject(span, element, problem);
-            return None;
+        let check = if self.inertia_warn { InertiaCheck::Warn } else { InertiaCheck::Check };
+        match verdict(check, &problem) {
+            Verdict::Warn => {
+                self.found.warn(Some(span), None, "", ProblemKind::Urdf(UrdfProblem::Value { element, problem }));
+                Some(())
+            }
+            Verdict::Reject | Verdict::Accept => {
+                self.reject(span, element, problem);
+                None
+            }
         }
-        self.found.warn(Some(span), None, "", ProblemKind::Urdf(UrdfProblem::Value { element, problem }));
-        Some(())
     }
 
     fn joints<'a>(&self, robot: Node<'a, 'a>) -> Vec<Joint<'a>> {

@@ -111,6 +111,29 @@ impl Measure {
     }
 }
 
+/// What becomes of a body's problem, for every reader.
+pub(super) enum Verdict {
+    /// An error.
+    Reject,
+    /// A warning; the body is taken.
+    Warn,
+    /// Taken knowingly: shown to a person reviewing the description, not to a build.
+    Accept,
+}
+
+/// The body policy of every reader: a problem that a body may have as published
+/// ([`ValueProblem::is_accepted_by_warn`]) is a warning under [`InertiaCheck::Warn`] (a TOML
+/// link's `inertia_check = "warn"`, a URDF read with `inertia_warn`) and accepted under
+/// [`InertiaCheck::Accept`]; every other one, and every one under [`InertiaCheck::Check`], is an
+/// error.
+pub(super) fn verdict(check: InertiaCheck, problem: &ValueProblem) -> Verdict {
+    match check {
+        InertiaCheck::Warn if problem.is_accepted_by_warn() => Verdict::Warn,
+        InertiaCheck::Accept if problem.is_accepted_by_warn() => Verdict::Accept,
+        InertiaCheck::Check | InertiaCheck::Warn | InertiaCheck::Accept => Verdict::Reject,
+    }
+}
+
 /// The unit of a joint's limits, every reader's: metres for a prismatic joint, angles (in the
 /// file's unit) otherwise.
 pub(super) fn limits_measure(kind: Option<JointKind>, angles: Angles) -> Measure {
@@ -375,16 +398,10 @@ impl Check<'_> {
         field: &str,
         problem: ValueProblem,
     ) -> Option<()> {
-        match check {
-            InertiaCheck::Warn if problem.is_accepted_by_warn() => {
-                self.found.warn(span, self.row, field, ProblemKind::Value(problem));
-            }
-            InertiaCheck::Accept if problem.is_accepted_by_warn() => {
-                self.found.accept(span, self.row, field, ProblemKind::Value(problem));
-            }
-            InertiaCheck::Check | InertiaCheck::Warn | InertiaCheck::Accept => {
-                return self.reject(span, field, problem);
-            }
+        match verdict(check, &problem) {
+            Verdict::Warn => self.found.warn(span, self.row, field, ProblemKind::Value(problem)),
+            Verdict::Accept => self.found.accept(span, self.row, field, ProblemKind::Value(problem)),
+            Verdict::Reject => return self.reject(span, field, problem),
         }
         Some(())
     }
