@@ -588,10 +588,9 @@ impl<'f> Reader<'f> {
         Some(rotated.carry(&body))
     }
 
-    /// A body inconsistent as published, by the policy of every reader ([`verdict`]): a warning when
-    /// [`UrdfOptions::inertia_warn`] takes it (as
-    /// `inertia_check = "warn"` would, [`ValueProblem::is_accepted_by_warn`]), an error otherwise
-    /// (`None`).
+    /// A body inconsistent as published, by the policy of every reader ([`verdict`]): a warning
+    /// when [`UrdfOptions::inertia_warn`] takes it (as `inertia_check = "warn"` would,
+    /// [`ValueProblem::is_accepted_by_warn`]), an error otherwise (`None`).
     fn inconsistent(&self, span: Range<usize>, element: String, problem: ValueProblem) -> Option<()> {
         let check = if self.inertia_warn { InertiaCheck::Warn } else { InertiaCheck::Check };
         match verdict(check, &problem) {
