@@ -7,9 +7,9 @@ use std::collections::BTreeMap;
 use proc_macro2::{Literal, TokenStream};
 use quote::{format_ident, quote};
 
-use super::function::parameter_local;
 use super::literal::Scalar;
 use crate::algebra::graph::{Arg, Graph, Id, Node};
+use crate::model::parameters;
 
 /// Operator precedence of a rendered expression, to place parentheses.
 #[derive(Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
@@ -220,4 +220,9 @@ pub(super) fn joint_trig_name(node: &Node) -> Option<String> {
         Node::Sin(j) => Some(format!("s{}", j + 1)),
         _ => None,
     }
+}
+
+/// The local a function binds standard parameter `i` to: `mx2` for joint 2's `MX`.
+pub(super) fn parameter_local(i: usize) -> String {
+    parameters::name(i).to_lowercase()
 }

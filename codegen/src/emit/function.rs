@@ -7,19 +7,11 @@ use proc_macro2::{Literal, TokenStream};
 use quote::{format_ident, quote};
 
 use super::bindings::{bindings, statements, used_args};
-use super::expression::Renderer;
+use super::expression::{Renderer, parameter_local};
 use super::literal::Scalar;
 use super::{format, parse, unparse};
 use crate::algebra::graph::{Arg, Node};
 use crate::catalogue::{Dim, Function, Output};
-use crate::model::parameters;
-
-/// The line of each function's doc that points at [`DOF_DOC`]; the second for a function that
-/// also takes the tool wrench, which its own doc describes.
-/// The local a function binds standard parameter `i` to: `mx2` for joint 2's `MX`.
-pub(super) fn parameter_local(i: usize) -> String {
-    parameters::name(i).to_lowercase()
-}
 
 /// The doc line on a function's arguments: which are per joint (`None` without arguments).
 pub(super) fn arguments_doc(args: &[Arg]) -> Option<String> {

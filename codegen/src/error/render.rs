@@ -7,7 +7,7 @@ use std::path::Path;
 
 use super::toml::{Row, chain_parts, field_parts, subject, value_help};
 use super::urdf::{urdf_option, urdf_parts};
-use super::values::{value_label, value_message};
+use super::values::{Parts, value_label, value_message};
 use super::{Error, FileProblem, Location, Problem, ProblemKind, UrdfProblem, Warning};
 
 impl fmt::Display for Warning {
@@ -226,32 +226,6 @@ impl Problem {
             ProblemKind::Chain(problem) => chain_parts(row, problem),
             ProblemKind::Urdf(problem) => urdf_parts(file, problem),
         }
-    }
-}
-
-/// The words of a rendered error.
-pub(super) struct Parts {
-    message: String,
-    label: Option<String>,
-    help: Option<String>,
-}
-
-impl Parts {
-    pub(super) fn new(message: String) -> Parts {
-        Parts { message, label: None, help: None }
-    }
-
-    pub(super) fn label(self, label: String) -> Parts {
-        Parts { label: Some(label), ..self }
-    }
-
-    pub(super) fn help(self, help: String) -> Parts {
-        Parts { help: Some(help), ..self }
-    }
-
-    /// With the help line `help`, when there is one.
-    pub(super) fn maybe_help(self, help: Option<String>) -> Parts {
-        Parts { help: help.or(self.help), ..self }
     }
 }
 

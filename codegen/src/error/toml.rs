@@ -5,8 +5,7 @@ use std::fmt;
 
 use eomgen_runtime::chain::SNAP_TOLERANCE;
 
-use super::render::Parts;
-use super::values::{number, right_angles};
+use super::values::{Parts, number, right_angles};
 use super::{ChainProblem, FieldProblem, ValueProblem};
 use crate::suggest::closest;
 

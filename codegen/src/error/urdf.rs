@@ -2,9 +2,8 @@
 
 use std::path::{Path, PathBuf};
 
-use super::render::Parts;
 use super::toml::{chain_parts, did_you_mean, value_help};
-use super::values::{number, value_label, value_message};
+use super::values::{Parts, number, value_label, value_message};
 use super::{ChainProblem, UrdfProblem, ValueProblem};
 
 /// Where the help of a xacro file suggests writing it expanded, beside it: `arm.urdf.xacro` and

@@ -1,4 +1,5 @@
-//! What every reader says of a value problem alike: its message and the words under the caret;
+//! The words of a diagnostic (`Parts`), and what every reader says of a value problem alike: its
+//! message and the words under the caret;
 //! only the help is worded per format (`toml`, `urdf`).
 
 use super::ValueProblem;
@@ -129,4 +130,30 @@ pub(super) fn moments_text(moments: &[f64; 3]) -> String {
     // Rounded to 5 significant digits, so that rounding noise does not show.
     let moments: Vec<String> = moments.iter().map(|m| number(format!("{m:.4e}").parse().unwrap_or(*m))).collect();
     moments.join(", ")
+}
+
+/// The words of a rendered error.
+pub(super) struct Parts {
+    pub(super) message: String,
+    pub(super) label: Option<String>,
+    pub(super) help: Option<String>,
+}
+
+impl Parts {
+    pub(super) fn new(message: String) -> Parts {
+        Parts { message, label: None, help: None }
+    }
+
+    pub(super) fn label(self, label: String) -> Parts {
+        Parts { label: Some(label), ..self }
+    }
+
+    pub(super) fn help(self, help: String) -> Parts {
+        Parts { help: Some(help), ..self }
+    }
+
+    /// With the help line `help`, when there is one.
+    pub(super) fn maybe_help(self, help: Option<String>) -> Parts {
+        Parts { help: help.or(self.help), ..self }
+    }
 }
