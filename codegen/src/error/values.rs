@@ -1,6 +1,5 @@
 //! The words of a diagnostic (`Parts`), and what every reader says of a value problem alike: its
-//! message and the words under the caret;
-//! only the help is worded per format (`toml`, `urdf`).
+//! message and the words under the caret; only the help is worded per format (`toml`, `urdf`).
 
 use super::ValueProblem;
 
