@@ -136,6 +136,31 @@ mod tests {
         assert_eq!(gravity(&some), gravity(&everything));
     }
 
+    /// Every module names its joints and links: the description's names (the UR5's, imported
+    /// from its URDF) or the defaults (`joint2` for `q2`, `link1` after row 1, whatever the
+    /// functions chosen), and the doc of `DOF` lists the joints.
+    #[test]
+    fn every_module_names_its_joints_and_links() {
+        let ur5 = bundled_with("ur5", crate::selection(&["gravity"]).unwrap());
+        assert!(ur5.contains(
+            "pub const JOINT_NAMES: [&str; DOF] = [\n    \"shoulder_pan_joint\",\n    \"shoulder_lift_joint\","
+        ));
+        assert!(
+            ur5.contains("pub const LINK_NAMES: [&str; ROWS] = [\n    \"shoulder_link\",\n    \"upper_arm_link\",")
+        );
+        assert!(
+            ur5.contains(
+                "/// The joints, in `q` order ([`JOINT_NAMES`]): `shoulder_pan_joint`, `shoulder_lift_joint`,"
+            )
+        );
+        let gantry = bundled("gantry_prr");
+        assert!(
+            gantry.contains("pub const JOINT_NAMES: [&str; DOF] = [\"joint1\", \"joint2\", \"joint3\"];"),
+            "{gantry}"
+        );
+        assert!(gantry.contains("pub const LINK_NAMES: [&str; ROWS] = [\"link1\", \"link2\", \"link3\", \"link4\"];"));
+    }
+
     #[test]
     fn an_unknown_function_is_an_error_with_the_nearest_name() {
         let error = crate::selection(&["core", "mas_matrix"]).unwrap_err();
