@@ -5,13 +5,13 @@ use std::path::Path;
 
 use eomgen_codegen::{Scalar, Selection};
 
-/// Accepted chains with more joint variables than this are not derived. Derivation time grows
-/// about as the fourth power of the joint count (milliseconds at 4 joints, seconds at the
-/// library's limit of 24), so deriving every long chain the fuzzer finds would drop its rate to
-/// a few inputs a second and report slow inputs as timeouts; reading and validation, where
-/// arbitrary input bites, are still fuzzed for those. The proptest twin in
-/// `tests/robustness.rs` uses the same bound.
-pub const MAX_DERIVED_DOF: usize = 8;
+/// Accepted chains with more joint variables than this are not derived; reading and validation,
+/// where arbitrary input bites, are still fuzzed for those. Generation grows steeply with the
+/// joint count, and a whole module of a spatial six-joint arm (the UR5 of `robots/ur5.toml`,
+/// 0.2 s in an optimised build) takes more than libFuzzer's 10 s under the address sanitizer and
+/// the coverage instrumentation, where it would be reported as a timeout and end the run. The
+/// proptest twin in `tests/robustness.rs`, not instrumented, derives chains of up to 8.
+pub const MAX_DERIVED_DOF: usize = 4;
 
 /// `data` as the description `file` (its extension chooses the reader): read and validated →
 /// derived → emitted in `scalar`, then `syn` must parse the emitted module; a rejected input
