@@ -652,13 +652,14 @@ fn generate(args: &GenerateArgs, urdf: &UrdfOptions, out: &mut Stdout) -> Result
             write_if_changed(file, &eomgen_codegen::generate(&chain, robot, scalar, selection))?;
         }
         (None, Some(dir)) => {
+            // The flags apply to every robot: written before the first, they are the defaults.
             let mut config = Config::new();
-            for robot in &args.robots {
-                config.robot(robot);
-            }
             config.urdf(urdf.clone());
             if let Some(names) = &args.functions {
                 config.functions(names);
+            }
+            for robot in &args.robots {
+                config.robot(robot);
             }
             let written = config.out_dir(dir).scalar(scalar).rerun_if_changed(false).write()?;
             print_warnings(&written.warnings);

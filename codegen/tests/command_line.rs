@@ -522,6 +522,20 @@ fn generate_emits_the_functions_named() {
     }
     assert!(some.contains("impl Derivatives<DOF, f64> for Paper2dof"), "{some}");
 
+    // With several robots into a folder, the flag is every robot's, not the last one's.
+    let out = Path::new(env!("CARGO_TARGET_TMPDIR")).join("generate_functions_each");
+    let _ = fs::remove_dir_all(&out);
+    let robots = ["robots/paper_2dof.toml", "robots/polar_rp.toml"];
+    success(&eomgen(&["generate", robots[0], robots[1], "--out-dir", out.to_str().unwrap(), "--functions", "gravity"]));
+    for name in ["paper_2dof", "polar_rp"] {
+        let module = fs::read_to_string(out.join(format!("{name}.rs"))).unwrap();
+        assert!(
+            module.contains("pub fn gravity(") && !module.contains("pub fn mass_matrix("),
+            "{name}: not gravity alone"
+        );
+    }
+    let _ = fs::remove_dir_all(&out);
+
     let out = Path::new(env!("CARGO_TARGET_TMPDIR")).join("generate_functions");
     let _ = fs::remove_dir_all(&out);
     let output = eomgen(&[
