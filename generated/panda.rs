@@ -63,7 +63,7 @@ pub type Linear = eomgen_runtime::linearise::Linear<DOF, STATES, f64>;
 
 /// The root section of each joint's link, where the joint's wrench (its row of
 /// `joint_wrenches`) enters the link: the link's cross-section and its centroid and axes
-/// in the joint's frame, for [`RootSection::stress`](eomgen_runtime::stress::RootSection::stress)
+/// in the joint's frame (the one `joint_wrenches` reports in), for [`RootSection::stress`](eomgen_runtime::stress::RootSection::stress)
 /// (Pa). `None` where the description gives the link by its mass properties rather
 /// than a `shape`.
 pub const SECTIONS: [Option<eomgen_runtime::stress::RootSection>; DOF] = [
@@ -11622,13 +11622,14 @@ pub fn forward_dynamics_derivatives(
 
 /// The joint reaction wrenches of a motion: for each joint, `[fx, fy, fz, mx, my, mz]`, the force (N) and the moment (N·m) that the body before the joint exerts on the body after it, at the origin of the joint's frame and in its axes.
 ///
-/// A joint's frame has its z axis along the joint's axis and moves with the body after the joint: in standard DH, frame `i − 1` turned by `θᵢ` (origin on axis `i`, x along `xᵢ`; a prismatic joint's frame also slides by `dᵢ`); in modified DH, frame `i` (a revolute joint's frame before its constant `dᵢ` along z); for a row placed as a URDF joint, the frame after its `origin`, turned so that z is the joint's axis (the child link's frame itself for an axis along z). Friction and armature are the joint's own and are not in the wrench; its component about a revolute joint's z axis (along a prismatic joint's) is the torque `inverse_dynamics` gives less friction and armature, and the other five are what the bearing and the link's root carry.
+/// A joint's frame is the frame of the body after the joint, at the joint: in modified DH, Craig's frame `i` itself (z along the joint's axis); in standard DH, whose frame `i` is at the link's far end, frame `i − 1` turned by `θᵢ` (origin on axis `i`, z along it, x along `xᵢ`; a prismatic joint's frame also slides by `dᵢ`, a helical joint's by its pitch times `qᵢ`); for a row placed as a URDF joint, the child link's frame (the joint's `axis` through its origin). Friction and armature are the joint's own and are not in the wrench; its component along the joint's motion (the moment about a revolute joint's axis, the force along a prismatic joint's; for a helical joint, the moment plus its pitch times the force, both along the axis) is the torque `inverse_dynamics` gives less friction and armature, and the other five are what the bearing and the link's root carry.
 ///
 /// Steps:
 /// 1. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
 /// 2. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), then the force and moment on everything beyond each joint (`f3x`, `n3x`), carried joint by joint to the base.
+/// 3. Each wrench then about the origin of the frame of the body after its joint and in its axes, where the description puts that frame: Craig's frame `i` (`dᵢ` along the axis from where the recursion runs), a URDF joint's child link frame (its axis turned back from z).
 ///
-/// Computed in the unrolled Newton–Euler (455 mul, 398 add, 0 div, 6 trig).
+/// Computed in the unrolled Newton–Euler (461 mul, 404 add, 0 div, 6 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -11924,11 +11925,11 @@ pub fn joint_wrenches(
     let n1z: f64 = idw1z + 0.019_261_400_5 * ac1y - 0.010_343_993_404_000_001 * ac1x
         - (s2 * n2x + c2 * n2y);
     [
-        [f1x, f1y, f1z, n1x, n1y, n1z],
+        [f1x, f1y, f1z, n1x + 0.333 * f1y, n1y - 0.333 * f1x, n1z],
         [f2x, f2y, f2z, n2x, n2y, n2z],
-        [f3x, f3y, f3z, n3x, n3y, n3z],
+        [f3x, f3y, f3z, n3x + 0.316 * f3y, n3y - 0.316 * f3x, n3z],
         [f4x, f4y, f4z, n4x, n4y, n4z],
-        [f5x, f5y, f5z, n5x, n5y, n5z],
+        [f5x, f5y, f5z, n5x + 0.384 * f5y, n5y - 0.384 * f5x, n5z],
         [f6x, f6y, f6z, n6x, n6y, n6z],
         [f7x, f7y, f7z, n7x, n7y, n7z],
     ]
@@ -11943,8 +11944,9 @@ pub fn joint_wrenches(
 /// 2. The tool wrench `tool_wrench` in the axes of the joint frame the tool rides on, about its origin (`ft3x`, `nt3x`: in joint frame 3's).
 /// 3. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
 /// 4. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), then the force and moment on everything beyond each joint (`f3x`, `n3x`), carried joint by joint to the base.
+/// 5. Each wrench then about the origin of the frame of the body after its joint and in its axes, where the description puts that frame: Craig's frame `i` (`dᵢ` along the axis from where the recursion runs), a URDF joint's child link frame (its axis turned back from z).
 ///
-/// Computed in the unrolled Newton–Euler (537 mul, 446 add, 0 div, 7 trig).
+/// Computed in the unrolled Newton–Euler (543 mul, 452 add, 0 div, 7 trig).
 ///
 /// Arguments but `tool_wrench` are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -12288,11 +12290,11 @@ pub fn joint_wrenches_loaded(
     let n1z: f64 = idw1z + 0.019_261_400_5 * ac1y - 0.010_343_993_404_000_001 * ac1x
         - (s2 * n2x + c2 * n2y);
     [
-        [f1x, f1y, f1z, n1x, n1y, n1z],
+        [f1x, f1y, f1z, n1x + 0.333 * f1y, n1y - 0.333 * f1x, n1z],
         [f2x, f2y, f2z, n2x, n2y, n2z],
-        [f3x, f3y, f3z, n3x, n3y, n3z],
+        [f3x, f3y, f3z, n3x + 0.316 * f3y, n3y - 0.316 * f3x, n3z],
         [f4x, f4y, f4z, n4x, n4y, n4z],
-        [f5x, f5y, f5z, n5x, n5y, n5z],
+        [f5x, f5y, f5z, n5x + 0.384 * f5y, n5y - 0.384 * f5x, n5z],
         [f6x, f6y, f6z, n6x, n6y, n6z],
         [f7x, f7y, f7z, n7x, n7y, n7z],
     ]
@@ -12575,21 +12577,21 @@ pub fn potential_energy(q: &[f64; DOF]) -> f64 {
         + 13.915_816_577_215_201
 }
 
-/// The standard dynamic parameters `π` of the description, thirteen per joint, joint after joint: the body riding on joint `k`'s frame (its origin and axes: `z` along the joint's axis) as its inertia tensor about that origin `XXk XYk XZk YYk YZk ZZk` (kg·m²), its first moments `MXk MYk MZk` (mass times centre of mass, kg·m) and its mass `Mk` (kg); then the joint's armature `IAk` (kg·m², kg for a prismatic joint), viscous `FVk` and Coulomb `FCk` friction.
+/// The standard dynamic parameters `π` of the description, thirteen per joint, joint after joint: the body riding on joint `k`'s frame (its origin and axes, the frame `joint_wrenches` reports in: Craig's frame `k` in modified DH, frame `k − 1` turned by `θₖ` in standard DH (slid by `dₖ` for a prismatic joint, by its pitch times `qₖ` for a helical one), the child link's frame of a URDF joint) as its inertia tensor about that origin `XXk XYk XZk YYk YZk ZZk` (kg·m²), its first moments `MXk MYk MZk` (mass times centre of mass, kg·m) and its mass `Mk` (kg); then the joint's armature `IAk` (kg·m², kg for a prismatic joint), viscous `FVk` and Coulomb `FCk` friction.
 ///
 /// `inverse_dynamics(q, qd, qdd)` is `regressor(q, qd, qdd) · standard_parameters()`; [`PARAMETER_NAMES`] names them.
 #[must_use]
 pub fn standard_parameters() -> [f64; PARAMETERS] {
     [
-        1.108_212_701_671_443_4,
+        0.714_663_369_000_723_4,
         -0.000_179_082_974_440_499_97,
-        0.001_275_181_525_309_999_7,
-        1.111_505_813_748_107_3,
-        0.016_217_031_162_366_478,
-        0.009_213_163_777_211_207,
+        0.007_689_227_891_81,
+        0.717_956_481_077_387_1,
+        0.019_661_580_965_898_477,
+        0.009_213_163_777_211_224,
         0.019_261_400_5,
         0.010_343_993_404_000_001,
-        1.418_533_799_920_000_3,
+        -0.236_703_972_08,
         4.970_684,
         0.0,
         0.0,
@@ -12607,15 +12609,15 @@ pub fn standard_parameters() -> [f64; PARAMETERS] {
         0.0,
         0.0,
         0.0,
-        0.243_194_557_170_614_83,
+        0.056_494_926_014_070_83,
         -0.008_248_333_140_675_744,
-        -0.033_562_581_166_114_255,
-        0.239_578_013_156_150_1,
-        -0.044_423_673_011_567_58,
-        0.018_249_202_292_520_125,
+        -0.005_487_648_106_562_256,
+        0.052_878_381_999_606_11,
+        -0.004_377_257_121_839_584,
+        0.018_249_202_292_520_11,
         0.088_844_724_872,
         0.126_729_164_208,
-        0.805_530_240_792,
+        -0.214_708_623_208,
         3.228_604,
         0.0,
         0.0,
@@ -12633,15 +12635,15 @@ pub fn standard_parameters() -> [f64; PARAMETERS] {
         0.0,
         0.0,
         0.0,
-        0.184_011_209_177_299_55,
+        0.039_427_570_958_035_52,
         -0.001_515_244_473_327_030_1,
-        0.001_026_787_777_028_893_8,
-        0.176_044_010_544_524_4,
-        -0.017_167_841_384_061_87,
-        0.010_869_510_762_828_565,
+        -0.004_600_245_517_563_105,
+        0.031_460_372_325_260_39,
+        0.002_164_052_052_098_129_7,
+        0.010_869_510_762_828_563,
         -0.014_653_732_538,
         0.050_343_472_49,
-        0.423_641_577_598_000_03,
+        -0.047_121_686_402,
         1.225_946,
         0.0,
         0.0,
@@ -12682,7 +12684,7 @@ pub fn standard_parameters() -> [f64; PARAMETERS] {
 /// 2. Newton–Euler inwards with the bodies' parameters about their joint frames' origins, `f = m a + U (m c)` and `n = I ω̇ + ω × I ω + (m c) × a` (`iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis; each joint's `IA q̈ + FV q̇ + FC sign(q̇)` added (`tau1`, …).
 /// 3. Each of those differentiated by each parameter, which it is linear in: `df3x_dmx2` is how much of `f3x` a unit of joint 2's `MX` gives, and column `p` of row `i` is `dtau{i}` by parameter `p`.
 ///
-/// Computed in the unrolled Newton–Euler (986 mul, 642 add, 0 div, 6 trig).
+/// Computed in the unrolled Newton–Euler (1075 mul, 702 add, 0 div, 6 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -12714,7 +12716,7 @@ pub fn regressor(
     let dw2y: f64 = dn2y_dzz2 - c2 * qdd[0];
     let w3x: f64 = s3 * qd[1] - c3 * t1;
     let w3y: f64 = s3 * t1 + c3 * qd[1];
-    let dn3z_dmy3: f64 = c3 * dn2z_dmy2;
+    let a3x: f64 = -c3 * dn2z_dmy2;
     let a3y: f64 = s3 * dn2z_dmy2;
     let w3z: f64 = qd[2] + t2;
     let dw3x: f64 = c3 * dw2x + s3 * qdd[1] + qd[2] * w3y;
@@ -12731,7 +12733,7 @@ pub fn regressor(
     let u3_23: f64 = dn3x_dzz3 - dw3x;
     let u3_31: f64 = dn3y_dxx3 - dw3y;
     let u3_32: f64 = dw3x + dn3x_dzz3;
-    let t6: f64 = 0.316 * u3_13 - dn3z_dmy3 - 0.0825 * (t4 + t5);
+    let t6: f64 = a3x + 0.316 * u3_13 - 0.0825 * (t4 + t5);
     let dn4y_dmx4: f64 = a3y + 0.0825 * u3_21 + 0.316 * u3_23;
     let t7: f64 = a3z + 0.0825 * u3_31 - 0.316 * (t3 + t4);
     let w4x: f64 = c4 * w3x + s4 * w3z;
@@ -12784,61 +12786,61 @@ pub fn regressor(
     let u5_31: f64 = dn5y_dxx5 - dw5y;
     let u5_32: f64 = dw5x + dn5x_dzz5;
     let t22: f64 = t17 + t18;
-    let t23: f64 = a5x + 0.384 * u5_13;
-    let dn6y_dmx6: f64 = a5y + 0.384 * u5_23;
-    let t24: f64 = a5z - 0.384 * t22;
+    let df5x_dm5: f64 = a5x + 0.384 * u5_13;
+    let df5y_dm5: f64 = a5y + 0.384 * u5_23;
+    let df5z_dm5: f64 = a5z - 0.384 * t22;
     let w6x: f64 = c6 * w5x + s6 * w5z;
     let w6y: f64 = c6 * w5z - s6 * w5x;
-    let a6x: f64 = c6 * t23 + s6 * t24;
-    let a6y: f64 = c6 * t24 - s6 * t23;
+    let a6x: f64 = c6 * df5x_dm5 + s6 * df5z_dm5;
+    let a6y: f64 = c6 * df5z_dm5 - s6 * df5x_dm5;
     let w6z: f64 = qd[5] - w5y;
     let dw6x: f64 = c6 * dw5x + s6 * dw5z + qd[5] * w6y;
     let dw6y: f64 = c6 * dw5z - s6 * dw5x - qd[5] * w6x;
     let dw6z: f64 = qdd[5] - dw5y;
-    let t25: f64 = w6x * w6x;
-    let t26: f64 = w6y * w6y;
-    let t27: f64 = w6z * w6z;
-    let t28: f64 = t26 + t27;
+    let t23: f64 = w6x * w6x;
+    let t24: f64 = w6y * w6y;
+    let t25: f64 = w6z * w6z;
+    let t26: f64 = t24 + t25;
     let dn5y_dxx6: f64 = w6x * w6y;
     let u6_12: f64 = dn5y_dxx6 - dw6z;
     let dn6y_dxx6: f64 = w6x * w6z;
     let u6_13: f64 = dw6y + dn6y_dxx6;
     let u6_21: f64 = dw6z + dn5y_dxx6;
-    let t29: f64 = t25 + t27;
+    let t27: f64 = t23 + t25;
     let dn6x_dzz6: f64 = w6y * w6z;
     let u6_23: f64 = dn6x_dzz6 - dw6x;
     let u6_31: f64 = dn6y_dxx6 - dw6y;
     let u6_32: f64 = dw6x + dn6x_dzz6;
-    let df5y_dmz6: f64 = t25 + t26;
-    let t30: f64 = a6x - 0.088 * t28;
+    let df5y_dmz6: f64 = t23 + t24;
+    let t28: f64 = a6x - 0.088 * t26;
     let dn7y_dmx7: f64 = a6y + 0.088 * u6_21;
-    let t31: f64 = 0.088 * u6_31 - dn6y_dmx6;
+    let t29: f64 = 0.088 * u6_31 - df5y_dm5;
     let w7x: f64 = c7 * w6x + s7 * w6z;
     let w7y: f64 = c7 * w6z - s7 * w6x;
-    let a7x: f64 = c7 * t30 + s7 * t31;
-    let a7y: f64 = c7 * t31 - s7 * t30;
+    let a7x: f64 = c7 * t28 + s7 * t29;
+    let a7y: f64 = c7 * t29 - s7 * t28;
     let w7z: f64 = qd[6] - w6y;
     let dw7x: f64 = c7 * dw6x + s7 * dw6z + qd[6] * w7y;
     let dw7y: f64 = c7 * dw6z - s7 * dw6x - qd[6] * w7x;
     let dw7z: f64 = qdd[6] - dw6y;
-    let t32: f64 = w7x * w7x;
-    let t33: f64 = w7y * w7y;
-    let t34: f64 = w7z * w7z;
-    let t35: f64 = t33 + t34;
+    let t30: f64 = w7x * w7x;
+    let t31: f64 = w7y * w7y;
+    let t32: f64 = w7z * w7z;
+    let t33: f64 = t31 + t32;
     let dn6y_dxx7: f64 = w7x * w7y;
     let df7x_dmy7: f64 = dn6y_dxx7 - dw7z;
     let dn7y_dxx7: f64 = w7x * w7z;
     let dn7z_dyz7: f64 = dw7y + dn7y_dxx7;
     let dn7x_dxz7: f64 = dw7z + dn6y_dxx7;
-    let t36: f64 = t32 + t34;
+    let t34: f64 = t30 + t32;
     let dn7x_dzz7: f64 = w7y * w7z;
     let df7y_dmz7: f64 = dn7x_dzz7 - dw7x;
     let df7z_dmx7: f64 = dn7y_dxx7 - dw7y;
     let dn7y_dxy7: f64 = dw7x + dn7x_dzz7;
-    let df6y_dmz7: f64 = t32 + t33;
-    let t37: f64 = t1 * t1;
-    let t38: f64 = t2 * t2;
-    let t39: f64 = qd[1] * qd[1];
+    let df6y_dmz7: f64 = t30 + t31;
+    let t35: f64 = t1 * t1;
+    let t36: f64 = t2 * t2;
+    let t37: f64 = qd[1] * qd[1];
     let dn2z_dyy2: f64 = t1 * t2;
     let dn2z_dyz2: f64 = dw2y - dn2y_dzz2;
     let dn2x_dxz2: f64 = qdd[1] + dn2z_dyy2;
@@ -12850,27 +12852,27 @@ pub fn regressor(
     let dtau5_dfc5: f64 = Real::signum0(qd[4]);
     let dtau6_dfc6: f64 = Real::signum0(qd[5]);
     let dtau7_dfc7: f64 = Real::signum0(qd[6]);
-    let t40: f64 = c2 * dn2y_dzz2;
-    let dn1z_dxx2: f64 = -(s2 * dw2x - t40);
-    let dn2z_dxy2: f64 = t37 - t38;
+    let t38: f64 = c2 * dn2y_dzz2;
+    let dn1z_dxx2: f64 = -(s2 * dw2x - t38);
+    let dn2z_dxy2: f64 = t35 - t36;
     let dn2x_dxy2: f64 = dn2y_dzz2 + dw2y;
     let dn1z_dxy2: f64 = -(s2 * dn2x_dxy2 + c2 * dn2y_dxy2);
-    let dn2y_dxz2: f64 = t39 - t37;
+    let dn2y_dxz2: f64 = t37 - t35;
     let dn2z_dxz2: f64 = dn2x_dyy2 + dw2x;
     let dn1z_dxz2: f64 = -(s2 * dn2x_dxz2 + c2 * dn2y_dxz2);
-    let t41: f64 = s2 * dn2x_dyy2;
-    let dn1z_dyy2: f64 = -(t41 + c2 * dw2y);
-    let dn2x_dyz2: f64 = t38 - t39;
+    let t39: f64 = s2 * dn2x_dyy2;
+    let dn1z_dyy2: f64 = -(t39 + c2 * dw2y);
+    let dn2x_dyz2: f64 = t36 - t37;
     let dn2y_dyz2: f64 = qdd[1] - dn2z_dyy2;
     let dn1z_dyz2: f64 = -(s2 * dn2x_dyz2 + c2 * dn2y_dyz2);
-    let dn1z_dzz2: f64 = -(t40 - t41);
+    let dn1z_dzz2: f64 = -(t38 - t39);
     let dn1z_dmz2: f64 = -(s2 * a3z - c2 * dn2z_dmy2);
-    let t42: f64 = s3 * dn3y_dxx3;
-    let dn2x_dxx3: f64 = c3 * dw3x - t42;
-    let t43: f64 = c3 * dn3y_dxx3;
-    let dn2z_dxx3: f64 = s3 * dw3x + t43;
-    let t44: f64 = c2 * dn2y_dxx3;
-    let dn1z_dxx3: f64 = -(s2 * dn2x_dxx3 + t44);
+    let t40: f64 = s3 * dn3y_dxx3;
+    let dn2x_dxx3: f64 = c3 * dw3x - t40;
+    let t41: f64 = c3 * dn3y_dxx3;
+    let dn2z_dxx3: f64 = s3 * dw3x + t41;
+    let t42: f64 = c2 * dn2y_dxx3;
+    let dn1z_dxx3: f64 = -(s2 * dn2x_dxx3 + t42);
     let dn3z_dxy3: f64 = t3 - t4;
     let dn3x_dxy3: f64 = dw3y - dn3y_dxx3;
     let dn2x_dxy3: f64 = c3 * dn3x_dxy3 - s3 * u3_32;
@@ -12881,34 +12883,66 @@ pub fn regressor(
     let dn2x_dxz3: f64 = c3 * u3_21 - s3 * dn3y_dxz3;
     let dn2z_dxz3: f64 = s3 * u3_21 + c3 * dn3y_dxz3;
     let dn1z_dxz3: f64 = -(s2 * dn2x_dxz3 - c2 * dn3z_dxz3);
-    let t45: f64 = c3 * dn3x_dzz3;
-    let dn2x_dyy3: f64 = -t45 - s3 * dw3y;
-    let t46: f64 = s3 * dn3x_dzz3;
-    let dn2z_dyy3: f64 = c3 * dw3y - t46;
-    let dn1z_dyy3: f64 = -(s2 * dn2x_dyy3 - t44);
+    let t43: f64 = c3 * dn3x_dzz3;
+    let dn2x_dyy3: f64 = -t43 - s3 * dw3y;
+    let t44: f64 = s3 * dn3x_dzz3;
+    let dn2z_dyy3: f64 = c3 * dw3y - t44;
+    let dn1z_dyy3: f64 = -(s2 * dn2x_dyy3 - t42);
     let dn3x_dyz3: f64 = t4 - t5;
     let dn3y_dyz3: f64 = dw3z - dn2y_dxx3;
     let dn2x_dyz3: f64 = c3 * dn3x_dyz3 - s3 * dn3y_dyz3;
     let dn2z_dyz3: f64 = s3 * dn3x_dyz3 + c3 * dn3y_dyz3;
     let dn1z_dyz3: f64 = -(s2 * dn2x_dyz3 - c2 * u3_13);
-    let dn2x_dzz3: f64 = t42 + t45;
-    let dn2z_dzz3: f64 = t46 - t43;
+    let dn2x_dzz3: f64 = t40 + t43;
+    let dn2z_dzz3: f64 = t44 - t41;
     let dn1z_dzz3: f64 = -(s2 * dn2x_dzz3 - c2 * dw3z);
-    let dn2x_dmx3: f64 = s3 * a3z;
-    let dn2x_dmy3: f64 = c3 * a3z;
-    let dn1z_dmx3: f64 = -(s2 * dn2x_dmx3 - c2 * a3y);
+    let didw3x_dmx3: f64 = -0.316 * dw3z;
+    let didw3z_dmx3: f64 = -0.316 * dw3x;
+    let t45: f64 = 0.316 * w3z;
+    let t46: f64 = 0.316 * w3x;
+    let t47: f64 = w3z * t45;
+    let dn3x_dmx3: f64 = didw3x_dmx3 - w3y * t46;
+    let dn3y_dmx3: f64 = w3x * t46 - t47 - a3z;
+    let dn3z_dmx3: f64 = a3y + didw3z_dmx3 + w3y * t45;
+    let dn2x_dmx3: f64 = c3 * dn3x_dmx3 - s3 * dn3y_dmx3;
+    let dn2z_dmx3: f64 = s3 * dn3x_dmx3 + c3 * dn3y_dmx3;
+    let dn1z_dmx3: f64 = -(s2 * dn2x_dmx3 - c2 * dn3z_dmx3);
+    let didw3z_dmy3: f64 = -0.316 * dw3y;
+    let t48: f64 = 0.316 * w3y;
+    let dn3y_dmy3: f64 = didw3x_dmx3 + w3x * t48;
+    let dn3x_dmy3: f64 = a3z + t47 - w3y * t48;
+    let dn3z_dmy3: f64 = -a3x + didw3z_dmy3 - w3x * t45;
+    let dn2x_dmy3: f64 = c3 * dn3x_dmy3 - s3 * dn3y_dmy3;
+    let dn2z_dmy3: f64 = s3 * dn3x_dmy3 + c3 * dn3y_dmy3;
     let dn1z_dmy3: f64 = -(s2 * dn2x_dmy3 - c2 * dn3z_dmy3);
-    let dn2x_dmz3: f64 = s3 * dn3z_dmy3 - c3 * a3y;
-    let dn2z_dmz3: f64 = -s3 * a3y - c3 * dn3z_dmy3;
-    let dn1z_dmz3: f64 = -s2 * dn2x_dmz3;
-    let t47: f64 = s4 * dn4y_dxx4;
-    let dn3x_dxx4: f64 = c4 * dw4x - t47;
-    let t48: f64 = c4 * dn4y_dxx4;
-    let dn3z_dxx4: f64 = s4 * dw4x + t48;
-    let t49: f64 = s3 * dn3y_dxx4;
-    let dn2x_dxx4: f64 = c3 * dn3x_dxx4 - t49;
-    let t50: f64 = c3 * dn3y_dxx4;
-    let dn2z_dxx4: f64 = s3 * dn3x_dxx4 + t50;
+    let didw3x_dmz3: f64 = 0.632 * dw3x;
+    let didw3y_dmz3: f64 = 0.632 * dw3y;
+    let diw3x_dmz3: f64 = 0.632 * w3x;
+    let diw3y_dmz3: f64 = 0.632 * w3y;
+    let dn3z_dmz3: f64 = w3x * diw3y_dmz3 - w3y * diw3x_dmz3;
+    let dn3x_dmz3: f64 = didw3x_dmz3 - w3z * diw3y_dmz3 - a3y;
+    let dn3y_dmz3: f64 = didw3y_dmz3 + w3z * diw3x_dmz3 + a3x;
+    let dn2x_dmz3: f64 = c3 * dn3x_dmz3 - s3 * dn3y_dmz3;
+    let dn2z_dmz3: f64 = s3 * dn3x_dmz3 + c3 * dn3y_dmz3;
+    let dn1z_dmz3: f64 = -(s2 * dn2x_dmz3 - c2 * dn3z_dmz3);
+    let didw3x_dm3: f64 = 0.099_856 * dw3x;
+    let didw3y_dm3: f64 = 0.099_856 * dw3y;
+    let diw3x_dm3: f64 = 0.099_856 * w3x;
+    let diw3y_dm3: f64 = 0.099_856 * w3y;
+    let dn3z_dm3: f64 = w3x * diw3y_dm3 - w3y * diw3x_dm3;
+    let dn3x_dm3: f64 = didw3x_dm3 - w3z * diw3y_dm3 - 0.316 * a3y;
+    let dn3y_dm3: f64 = didw3y_dm3 + w3z * diw3x_dm3 + 0.316 * a3x;
+    let dn2x_dm3: f64 = c3 * dn3x_dm3 - s3 * dn3y_dm3;
+    let dn2z_dm3: f64 = s3 * dn3x_dm3 + c3 * dn3y_dm3;
+    let dn1z_dm3: f64 = -(s2 * dn2x_dm3 - c2 * dn3z_dm3);
+    let t49: f64 = s4 * dn4y_dxx4;
+    let dn3x_dxx4: f64 = c4 * dw4x - t49;
+    let t50: f64 = c4 * dn4y_dxx4;
+    let dn3z_dxx4: f64 = s4 * dw4x + t50;
+    let t51: f64 = s3 * dn3y_dxx4;
+    let dn2x_dxx4: f64 = c3 * dn3x_dxx4 - t51;
+    let t52: f64 = c3 * dn3y_dxx4;
+    let dn2z_dxx4: f64 = s3 * dn3x_dxx4 + t52;
     let dn1z_dxx4: f64 = -(s2 * dn2x_dxx4 - c2 * dn3z_dxx4);
     let dn4z_dxy4: f64 = t8 - t9;
     let dn4x_dxy4: f64 = dw4y - dn4y_dxx4;
@@ -12919,19 +12953,19 @@ pub fn regressor(
     let dn1z_dxy4: f64 = -(s2 * dn2x_dxy4 - c2 * dn3z_dxy4);
     let dn4y_dxz4: f64 = t10 - t8;
     let dn4z_dxz4: f64 = dw4x - dn4x_dzz4;
-    let t51: f64 = c4 * u4_21;
-    let dn3x_dxz4: f64 = t51 - s4 * dn4y_dxz4;
-    let t52: f64 = s4 * u4_21;
-    let dn3z_dxz4: f64 = t52 + c4 * dn4y_dxz4;
+    let t53: f64 = c4 * u4_21;
+    let dn3x_dxz4: f64 = t53 - s4 * dn4y_dxz4;
+    let t54: f64 = s4 * u4_21;
+    let dn3z_dxz4: f64 = t54 + c4 * dn4y_dxz4;
     let dn2x_dxz4: f64 = c3 * dn3x_dxz4 + s3 * dn4z_dxz4;
     let dn2z_dxz4: f64 = s3 * dn3x_dxz4 - c3 * dn4z_dxz4;
     let dn1z_dxz4: f64 = -(s2 * dn2x_dxz4 - c2 * dn3z_dxz4);
-    let t53: f64 = c4 * dn4x_dzz4;
-    let dn3x_dyy4: f64 = -t53 - s4 * dw4y;
-    let t54: f64 = s4 * dn4x_dzz4;
-    let dn3z_dyy4: f64 = c4 * dw4y - t54;
-    let dn2x_dyy4: f64 = t49 + c3 * dn3x_dyy4;
-    let dn2z_dyy4: f64 = s3 * dn3x_dyy4 - t50;
+    let t55: f64 = c4 * dn4x_dzz4;
+    let dn3x_dyy4: f64 = -t55 - s4 * dw4y;
+    let t56: f64 = s4 * dn4x_dzz4;
+    let dn3z_dyy4: f64 = c4 * dw4y - t56;
+    let dn2x_dyy4: f64 = t51 + c3 * dn3x_dyy4;
+    let dn2z_dyy4: f64 = s3 * dn3x_dyy4 - t52;
     let dn1z_dyy4: f64 = -(s2 * dn2x_dyy4 - c2 * dn3z_dyy4);
     let dn4x_dyz4: f64 = t9 - t10;
     let dn4y_dyz4: f64 = dw4z - dn3y_dxx4;
@@ -12940,50 +12974,50 @@ pub fn regressor(
     let dn2x_dyz4: f64 = c3 * dn3x_dyz4 + s3 * u4_13;
     let dn2z_dyz4: f64 = s3 * dn3x_dyz4 - c3 * u4_13;
     let dn1z_dyz4: f64 = -(s2 * dn2x_dyz4 - c2 * dn3z_dyz4);
-    let dn3x_dzz4: f64 = t47 + t53;
-    let dn3z_dzz4: f64 = t54 - t48;
+    let dn3x_dzz4: f64 = t49 + t55;
+    let dn3z_dzz4: f64 = t56 - t50;
     let dn2x_dzz4: f64 = c3 * dn3x_dzz4 + s3 * dw4z;
     let dn2z_dzz4: f64 = s3 * dn3x_dzz4 - c3 * dw4z;
     let dn1z_dzz4: f64 = -(s2 * dn2x_dzz4 - c2 * dn3z_dzz4);
-    let t55: f64 = -s4 * dn4y_dmx4;
-    let t56: f64 = c4 * dn4y_dmx4;
-    let dn3x_dmx4: f64 = t55 + 0.316 * u4_31;
-    let dn3y_dmx4: f64 = 0.316 * (-t52 - c4 * t11) - 0.0825 * (t51 - s4 * t11) - a4y;
-    let dn3z_dmx4: f64 = t15 + t56;
+    let t57: f64 = -s4 * dn4y_dmx4;
+    let t58: f64 = c4 * dn4y_dmx4;
+    let dn3x_dmx4: f64 = t57 + 0.316 * u4_31;
+    let dn3y_dmx4: f64 = 0.316 * (-t54 - c4 * t11) - 0.0825 * (t53 - s4 * t11) - a4y;
+    let dn3z_dmx4: f64 = t15 + t58;
     let dn2x_dmx4: f64 = c3 * dn3x_dmx4 - s3 * dn3y_dmx4;
     let dn2z_dmx4: f64 = s3 * dn3x_dmx4 + c3 * dn3y_dmx4;
     let dn1z_dmx4: f64 = -(s2 * dn2x_dmx4 - c2 * dn3z_dmx4);
-    let dn3x_dmy4: f64 = 0.316 * u4_32 - t56;
+    let dn3x_dmy4: f64 = 0.316 * u4_32 - t58;
     let dn3y_dmy4: f64 = a4x + 0.316 * (c4 * u4_12 + s4 * t12)
         - 0.0825 * (s4 * u4_12 - c4 * t12);
-    let dn3z_dmy4: f64 = t55 - 0.0825 * u4_32;
+    let dn3z_dmy4: f64 = t57 - 0.0825 * u4_32;
     let dn2x_dmy4: f64 = c3 * dn3x_dmy4 - s3 * dn3y_dmy4;
     let dn2z_dmy4: f64 = s3 * dn3x_dmy4 + c3 * dn3y_dmy4;
     let dn1z_dmy4: f64 = -(s2 * dn2x_dmy4 - c2 * dn3z_dmy4);
-    let t57: f64 = c4 * a4y;
-    let t58: f64 = s4 * a4x;
-    let t59: f64 = c4 * a4x - s4 * a4y;
+    let t59: f64 = c4 * a4y;
+    let t60: f64 = s4 * a4x;
+    let t61: f64 = c4 * a4x - s4 * a4y;
     let dn3y_dmz4: f64 = 0.316 * (c4 * u4_13 - s4 * u4_23)
         - 0.0825 * (s4 * u4_13 + c4 * u4_23);
-    let dn3x_dmz4: f64 = -t57 - t58 - 0.316 * t13;
-    let dn3z_dmz4: f64 = t59 + 0.0825 * t13;
+    let dn3x_dmz4: f64 = -t59 - t60 - 0.316 * t13;
+    let dn3z_dmz4: f64 = t61 + 0.0825 * t13;
     let dn2x_dmz4: f64 = c3 * dn3x_dmz4 - s3 * dn3y_dmz4;
     let dn2z_dmz4: f64 = s3 * dn3x_dmz4 + c3 * dn3y_dmz4;
     let dn1z_dmz4: f64 = -(s2 * dn2x_dmz4 - c2 * dn3z_dmz4);
-    let t60: f64 = 0.316 * dn4y_dmx4;
-    let dn3y_dm4: f64 = 0.316 * t59 - 0.0825 * (t57 + t58);
+    let t62: f64 = 0.316 * dn4y_dmx4;
+    let dn3y_dm4: f64 = 0.316 * t61 - 0.0825 * (t59 + t60);
     let dn3z_dm4: f64 = 0.0825 * dn4y_dmx4;
-    let dn2x_dm4: f64 = -c3 * t60 - s3 * dn3y_dm4;
-    let dn2z_dm4: f64 = c3 * dn3y_dm4 - s3 * t60;
+    let dn2x_dm4: f64 = -c3 * t62 - s3 * dn3y_dm4;
+    let dn2z_dm4: f64 = c3 * dn3y_dm4 - s3 * t62;
     let dn1z_dm4: f64 = -(s2 * dn2x_dm4 - c2 * dn3z_dm4);
-    let t61: f64 = s5 * dn5y_dxx5;
-    let dn4x_dxx5: f64 = c5 * dw5x - t61;
-    let t62: f64 = c5 * dn5y_dxx5;
-    let dn3y_dxx5: f64 = s5 * dw5x + t62;
-    let t63: f64 = s4 * dn5z_dyy5;
-    let dn3x_dxx5: f64 = c4 * dn4x_dxx5 + t63;
-    let t64: f64 = c4 * dn5z_dyy5;
-    let dn3z_dxx5: f64 = s4 * dn4x_dxx5 - t64;
+    let t63: f64 = s5 * dn5y_dxx5;
+    let dn4x_dxx5: f64 = c5 * dw5x - t63;
+    let t64: f64 = c5 * dn5y_dxx5;
+    let dn3y_dxx5: f64 = s5 * dw5x + t64;
+    let t65: f64 = s4 * dn5z_dyy5;
+    let dn3x_dxx5: f64 = c4 * dn4x_dxx5 + t65;
+    let t66: f64 = c4 * dn5z_dyy5;
+    let dn3z_dxx5: f64 = s4 * dn4x_dxx5 - t66;
     let dn2x_dxx5: f64 = c3 * dn3x_dxx5 - s3 * dn3y_dxx5;
     let dn2z_dxx5: f64 = s3 * dn3x_dxx5 + c3 * dn3y_dxx5;
     let dn1z_dxx5: f64 = -(s2 * dn2x_dxx5 - c2 * dn3z_dxx5);
@@ -12998,21 +13032,21 @@ pub fn regressor(
     let dn1z_dxy5: f64 = -(s2 * dn2x_dxy5 - c2 * dn3z_dxy5);
     let dn5y_dxz5: f64 = t19 - t17;
     let dn5z_dxz5: f64 = dw5x - dn5x_dzz5;
-    let t65: f64 = c5 * u5_21;
-    let dn4x_dxz5: f64 = t65 - s5 * dn5y_dxz5;
-    let t66: f64 = s5 * u5_21;
-    let dn3y_dxz5: f64 = t66 + c5 * dn5y_dxz5;
+    let t67: f64 = c5 * u5_21;
+    let dn4x_dxz5: f64 = t67 - s5 * dn5y_dxz5;
+    let t68: f64 = s5 * u5_21;
+    let dn3y_dxz5: f64 = t68 + c5 * dn5y_dxz5;
     let dn3x_dxz5: f64 = c4 * dn4x_dxz5 - s4 * dn5z_dxz5;
     let dn3z_dxz5: f64 = s4 * dn4x_dxz5 + c4 * dn5z_dxz5;
     let dn2x_dxz5: f64 = c3 * dn3x_dxz5 - s3 * dn3y_dxz5;
     let dn2z_dxz5: f64 = s3 * dn3x_dxz5 + c3 * dn3y_dxz5;
     let dn1z_dxz5: f64 = -(s2 * dn2x_dxz5 - c2 * dn3z_dxz5);
-    let t67: f64 = c5 * dn5x_dzz5;
-    let dn4x_dyy5: f64 = -t67 - s5 * dw5y;
-    let t68: f64 = s5 * dn5x_dzz5;
-    let dn3y_dyy5: f64 = c5 * dw5y - t68;
-    let dn3x_dyy5: f64 = c4 * dn4x_dyy5 - t63;
-    let dn3z_dyy5: f64 = t64 + s4 * dn4x_dyy5;
+    let t69: f64 = c5 * dn5x_dzz5;
+    let dn4x_dyy5: f64 = -t69 - s5 * dw5y;
+    let t70: f64 = s5 * dn5x_dzz5;
+    let dn3y_dyy5: f64 = c5 * dw5y - t70;
+    let dn3x_dyy5: f64 = c4 * dn4x_dyy5 - t65;
+    let dn3z_dyy5: f64 = t66 + s4 * dn4x_dyy5;
     let dn2x_dyy5: f64 = c3 * dn3x_dyy5 - s3 * dn3y_dyy5;
     let dn2z_dyy5: f64 = s3 * dn3x_dyy5 + c3 * dn3y_dyy5;
     let dn1z_dyy5: f64 = -(s2 * dn2x_dyy5 - c2 * dn3z_dyy5);
@@ -13025,78 +13059,108 @@ pub fn regressor(
     let dn2x_dyz5: f64 = c3 * dn3x_dyz5 - s3 * dn3y_dyz5;
     let dn2z_dyz5: f64 = s3 * dn3x_dyz5 + c3 * dn3y_dyz5;
     let dn1z_dyz5: f64 = -(s2 * dn2x_dyz5 - c2 * dn3z_dyz5);
-    let dn4x_dzz5: f64 = t61 + t67;
-    let dn3y_dzz5: f64 = t68 - t62;
+    let dn4x_dzz5: f64 = t63 + t69;
+    let dn3y_dzz5: f64 = t70 - t64;
     let dn3x_dzz5: f64 = c4 * dn4x_dzz5 - s4 * dw5z;
     let dn3z_dzz5: f64 = s4 * dn4x_dzz5 + c4 * dw5z;
     let dn2x_dzz5: f64 = c3 * dn3x_dzz5 - s3 * dn3y_dzz5;
     let dn2z_dzz5: f64 = s3 * dn3x_dzz5 + c3 * dn3y_dzz5;
     let dn1z_dzz5: f64 = -(s2 * dn2x_dzz5 - c2 * dn3z_dzz5);
-    let df4x_dmx5: f64 = -t66 - c5 * t20;
-    let t69: f64 = t65 - s5 * t20;
-    let dn4x_dmx5: f64 = s5 * a5z;
-    let dn4x_dmy5: f64 = c5 * a5z;
-    let t70: f64 = 0.0825 * t69;
-    let dn4y_dmx5: f64 = a5y - t70;
-    let dn4z_dmx5: f64 = dn4x_dmy5 - 0.0825 * u5_31;
-    let dn3x_dmx5: f64 = c4 * dn4x_dmx5 - s4 * dn4y_dmx5 - 0.316 * t69;
+    let didw5x_dmx5: f64 = -0.384 * dw5z;
+    let didw5z_dmx5: f64 = -0.384 * dw5x;
+    let t71: f64 = 0.384 * w5z;
+    let t72: f64 = 0.384 * w5x;
+    let t73: f64 = w5z * t71;
+    let dn5x_dmx5: f64 = didw5x_dmx5 - w5y * t72;
+    let dn5y_dmx5: f64 = w5x * t72 - t73 - a5z;
+    let dn5z_dmx5: f64 = a5y + didw5z_dmx5 + w5y * t71;
+    let df4x_dmx5: f64 = -t68 - c5 * t20;
+    let t74: f64 = t67 - s5 * t20;
+    let dn4x_dmx5: f64 = c5 * dn5x_dmx5 - s5 * dn5y_dmx5;
+    let t75: f64 = 0.0825 * t74;
+    let dn4y_dmx5: f64 = dn5z_dmx5 - t75;
+    let dn4z_dmx5: f64 = -(s5 * dn5x_dmx5 + c5 * dn5y_dmx5) - 0.0825 * u5_31;
+    let dn3x_dmx5: f64 = c4 * dn4x_dmx5 - s4 * dn4y_dmx5 - 0.316 * t74;
     let dn3y_dmx5: f64 = 0.316 * (c4 * df4x_dmx5 - s4 * u5_31)
         - 0.0825 * (s4 * df4x_dmx5 + c4 * u5_31) - dn4z_dmx5;
-    let dn3z_dmx5: f64 = t70 + s4 * dn4x_dmx5 + c4 * dn4y_dmx5;
+    let dn3z_dmx5: f64 = t75 + s4 * dn4x_dmx5 + c4 * dn4y_dmx5;
     let dn2x_dmx5: f64 = c3 * dn3x_dmx5 - s3 * dn3y_dmx5;
     let dn2z_dmx5: f64 = s3 * dn3x_dmx5 + c3 * dn3y_dmx5;
     let dn1z_dmx5: f64 = -(s2 * dn2x_dmx5 - c2 * dn3z_dmx5);
+    let didw5z_dmy5: f64 = -0.384 * dw5y;
+    let t76: f64 = 0.384 * w5y;
+    let dn5y_dmy5: f64 = didw5x_dmx5 + w5x * t76;
+    let dn5x_dmy5: f64 = a5z + t73 - w5y * t76;
+    let dn5z_dmy5: f64 = didw5z_dmy5 - w5x * t71 - a5x;
     let df4x_dmy5: f64 = c5 * u5_12 + s5 * t21;
-    let t71: f64 = s5 * u5_12 - c5 * t21;
-    let t72: f64 = 0.0825 * t71;
-    let dn4y_dmy5: f64 = -a5x - t72;
-    let dn4z_dmy5: f64 = -dn4x_dmx5 - 0.0825 * u5_32;
-    let dn3x_dmy5: f64 = c4 * dn4x_dmy5 - s4 * dn4y_dmy5 - 0.316 * t71;
+    let t77: f64 = s5 * u5_12 - c5 * t21;
+    let dn4x_dmy5: f64 = c5 * dn5x_dmy5 - s5 * dn5y_dmy5;
+    let t78: f64 = 0.0825 * t77;
+    let dn4y_dmy5: f64 = dn5z_dmy5 - t78;
+    let dn4z_dmy5: f64 = -(s5 * dn5x_dmy5 + c5 * dn5y_dmy5) - 0.0825 * u5_32;
+    let dn3x_dmy5: f64 = c4 * dn4x_dmy5 - s4 * dn4y_dmy5 - 0.316 * t77;
     let dn3y_dmy5: f64 = 0.316 * (c4 * df4x_dmy5 - s4 * u5_32)
         - 0.0825 * (s4 * df4x_dmy5 + c4 * u5_32) - dn4z_dmy5;
-    let dn3z_dmy5: f64 = t72 + s4 * dn4x_dmy5 + c4 * dn4y_dmy5;
+    let dn3z_dmy5: f64 = t78 + s4 * dn4x_dmy5 + c4 * dn4y_dmy5;
     let dn2x_dmy5: f64 = c3 * dn3x_dmy5 - s3 * dn3y_dmy5;
     let dn2z_dmy5: f64 = s3 * dn3x_dmy5 + c3 * dn3y_dmy5;
     let dn1z_dmy5: f64 = -(s2 * dn2x_dmy5 - c2 * dn3z_dmy5);
+    let didw5x_dmz5: f64 = 0.768 * dw5x;
+    let didw5y_dmz5: f64 = 0.768 * dw5y;
+    let diw5x_dmz5: f64 = 0.768 * w5x;
+    let diw5y_dmz5: f64 = 0.768 * w5y;
+    let dn5z_dmz5: f64 = w5x * diw5y_dmz5 - w5y * diw5x_dmz5;
+    let dn5x_dmz5: f64 = didw5x_dmz5 - w5z * diw5y_dmz5 - a5y;
+    let dn5y_dmz5: f64 = a5x + didw5y_dmz5 + w5z * diw5x_dmz5;
     let df4x_dmz5: f64 = c5 * u5_13 - s5 * u5_23;
-    let t73: f64 = s5 * u5_13 + c5 * u5_23;
-    let t74: f64 = c5 * a5y;
-    let t75: f64 = s5 * a5x;
-    let dn4x_dmz5: f64 = -t74 - t75;
-    let df4x_dm5: f64 = c5 * a5x - s5 * a5y;
-    let t76: f64 = 0.0825 * t73;
-    let dn4z_dmz5: f64 = 0.0825 * t22 - df4x_dm5;
-    let dn3x_dmz5: f64 = c4 * dn4x_dmz5 + s4 * t76 - 0.316 * t73;
+    let t79: f64 = s5 * u5_13 + c5 * u5_23;
+    let dn4x_dmz5: f64 = c5 * dn5x_dmz5 - s5 * dn5y_dmz5;
+    let t80: f64 = 0.0825 * t79;
+    let dn4y_dmz5: f64 = dn5z_dmz5 - t80;
+    let dn4z_dmz5: f64 = 0.0825 * t22 - (s5 * dn5x_dmz5 + c5 * dn5y_dmz5);
+    let dn3x_dmz5: f64 = c4 * dn4x_dmz5 - s4 * dn4y_dmz5 - 0.316 * t79;
     let dn3y_dmz5: f64 = 0.316 * (c4 * df4x_dmz5 + s4 * t22)
         - 0.0825 * (s4 * df4x_dmz5 - c4 * t22) - dn4z_dmz5;
-    let dn3z_dmz5: f64 = t76 + s4 * dn4x_dmz5 - c4 * t76;
+    let dn3z_dmz5: f64 = t80 + s4 * dn4x_dmz5 + c4 * dn4y_dmz5;
     let dn2x_dmz5: f64 = c3 * dn3x_dmz5 - s3 * dn3y_dmz5;
     let dn2z_dmz5: f64 = s3 * dn3x_dmz5 + c3 * dn3y_dmz5;
     let dn1z_dmz5: f64 = -(s2 * dn2x_dmz5 - c2 * dn3z_dmz5);
-    let t77: f64 = t74 + t75;
-    let t78: f64 = 0.0825 * t77;
-    let dn4z_dm5: f64 = -0.0825 * a5z;
-    let dn3x_dm5: f64 = s4 * t78 - 0.316 * t77;
-    let dn3y_dm5: f64 = -dn4z_dm5 + 0.316 * (c4 * df4x_dm5 - s4 * a5z)
-        - 0.0825 * (s4 * df4x_dm5 + c4 * a5z);
-    let dn3z_dm5: f64 = t78 - c4 * t78;
+    let didw5x_dm5: f64 = 0.147_456 * dw5x;
+    let didw5y_dm5: f64 = 0.147_456 * dw5y;
+    let diw5x_dm5: f64 = 0.147_456 * w5x;
+    let diw5y_dm5: f64 = 0.147_456 * w5y;
+    let dn5z_dm5: f64 = w5x * diw5y_dm5 - w5y * diw5x_dm5;
+    let dn5x_dm5: f64 = didw5x_dm5 - w5z * diw5y_dm5 - 0.384 * a5y;
+    let dn5y_dm5: f64 = didw5y_dm5 + w5z * diw5x_dm5 + 0.384 * a5x;
+    let t81: f64 = -s5 * df5y_dm5;
+    let df4x_dm5: f64 = c5 * df5x_dm5 + t81;
+    let t82: f64 = c5 * df5y_dm5;
+    let t83: f64 = s5 * df5x_dm5 + t82;
+    let dn4x_dm5: f64 = c5 * dn5x_dm5 - s5 * dn5y_dm5;
+    let t84: f64 = 0.0825 * t83;
+    let dn4y_dm5: f64 = dn5z_dm5 - t84;
+    let dn4z_dm5: f64 = -(s5 * dn5x_dm5 + c5 * dn5y_dm5) - 0.0825 * df5z_dm5;
+    let dn3x_dm5: f64 = c4 * dn4x_dm5 - s4 * dn4y_dm5 - 0.316 * t83;
+    let dn3y_dm5: f64 = 0.316 * (c4 * df4x_dm5 - s4 * df5z_dm5)
+        - 0.0825 * (s4 * df4x_dm5 + c4 * df5z_dm5) - dn4z_dm5;
+    let dn3z_dm5: f64 = t84 + s4 * dn4x_dm5 + c4 * dn4y_dm5;
     let dn2x_dm5: f64 = c3 * dn3x_dm5 - s3 * dn3y_dm5;
     let dn2z_dm5: f64 = s3 * dn3x_dm5 + c3 * dn3y_dm5;
     let dn1z_dm5: f64 = -(s2 * dn2x_dm5 - c2 * dn3z_dm5);
-    let t79: f64 = s6 * dn6y_dxx6;
-    let dn5x_dxx6: f64 = c6 * dw6x - t79;
-    let t80: f64 = c6 * dn6y_dxx6;
-    let dn5z_dxx6: f64 = s6 * dw6x + t80;
-    let t81: f64 = s5 * dn5y_dxx6;
-    let dn4x_dxx6: f64 = c5 * dn5x_dxx6 - t81;
-    let t82: f64 = c5 * dn5y_dxx6;
-    let dn3y_dxx6: f64 = s5 * dn5x_dxx6 + t82;
+    let t85: f64 = s6 * dn6y_dxx6;
+    let dn5x_dxx6: f64 = c6 * dw6x - t85;
+    let t86: f64 = c6 * dn6y_dxx6;
+    let dn5z_dxx6: f64 = s6 * dw6x + t86;
+    let t87: f64 = s5 * dn5y_dxx6;
+    let dn4x_dxx6: f64 = c5 * dn5x_dxx6 - t87;
+    let t88: f64 = c5 * dn5y_dxx6;
+    let dn3y_dxx6: f64 = s5 * dn5x_dxx6 + t88;
     let dn3x_dxx6: f64 = c4 * dn4x_dxx6 - s4 * dn5z_dxx6;
     let dn3z_dxx6: f64 = s4 * dn4x_dxx6 + c4 * dn5z_dxx6;
     let dn2x_dxx6: f64 = c3 * dn3x_dxx6 - s3 * dn3y_dxx6;
     let dn2z_dxx6: f64 = s3 * dn3x_dxx6 + c3 * dn3y_dxx6;
     let dn1z_dxx6: f64 = -(s2 * dn2x_dxx6 - c2 * dn3z_dxx6);
-    let dn6z_dxy6: f64 = t25 - t26;
+    let dn6z_dxy6: f64 = t23 - t24;
     let dn6x_dxy6: f64 = dw6y - dn6y_dxx6;
     let dn5x_dxy6: f64 = c6 * dn6x_dxy6 - s6 * u6_32;
     let dn5z_dxy6: f64 = s6 * dn6x_dxy6 + c6 * u6_32;
@@ -13107,12 +13171,12 @@ pub fn regressor(
     let dn2x_dxy6: f64 = c3 * dn3x_dxy6 - s3 * dn3y_dxy6;
     let dn2z_dxy6: f64 = s3 * dn3x_dxy6 + c3 * dn3y_dxy6;
     let dn1z_dxy6: f64 = -(s2 * dn2x_dxy6 - c2 * dn3z_dxy6);
-    let dn6y_dxz6: f64 = t27 - t25;
+    let dn6y_dxz6: f64 = t25 - t23;
     let dn6z_dxz6: f64 = dw6x - dn6x_dzz6;
-    let t83: f64 = c6 * u6_21;
-    let dn5x_dxz6: f64 = t83 - s6 * dn6y_dxz6;
-    let t84: f64 = s6 * u6_21;
-    let dn5z_dxz6: f64 = t84 + c6 * dn6y_dxz6;
+    let t89: f64 = c6 * u6_21;
+    let dn5x_dxz6: f64 = t89 - s6 * dn6y_dxz6;
+    let t90: f64 = s6 * u6_21;
+    let dn5z_dxz6: f64 = t90 + c6 * dn6y_dxz6;
     let dn4x_dxz6: f64 = c5 * dn5x_dxz6 + s5 * dn6z_dxz6;
     let dn3y_dxz6: f64 = s5 * dn5x_dxz6 - c5 * dn6z_dxz6;
     let dn3x_dxz6: f64 = c4 * dn4x_dxz6 - s4 * dn5z_dxz6;
@@ -13120,18 +13184,18 @@ pub fn regressor(
     let dn2x_dxz6: f64 = c3 * dn3x_dxz6 - s3 * dn3y_dxz6;
     let dn2z_dxz6: f64 = s3 * dn3x_dxz6 + c3 * dn3y_dxz6;
     let dn1z_dxz6: f64 = -(s2 * dn2x_dxz6 - c2 * dn3z_dxz6);
-    let t85: f64 = c6 * dn6x_dzz6;
-    let dn5x_dyy6: f64 = -t85 - s6 * dw6y;
-    let t86: f64 = s6 * dn6x_dzz6;
-    let dn5z_dyy6: f64 = c6 * dw6y - t86;
-    let dn4x_dyy6: f64 = t81 + c5 * dn5x_dyy6;
-    let dn3y_dyy6: f64 = s5 * dn5x_dyy6 - t82;
+    let t91: f64 = c6 * dn6x_dzz6;
+    let dn5x_dyy6: f64 = -t91 - s6 * dw6y;
+    let t92: f64 = s6 * dn6x_dzz6;
+    let dn5z_dyy6: f64 = c6 * dw6y - t92;
+    let dn4x_dyy6: f64 = t87 + c5 * dn5x_dyy6;
+    let dn3y_dyy6: f64 = s5 * dn5x_dyy6 - t88;
     let dn3x_dyy6: f64 = c4 * dn4x_dyy6 - s4 * dn5z_dyy6;
     let dn3z_dyy6: f64 = s4 * dn4x_dyy6 + c4 * dn5z_dyy6;
     let dn2x_dyy6: f64 = c3 * dn3x_dyy6 - s3 * dn3y_dyy6;
     let dn2z_dyy6: f64 = s3 * dn3x_dyy6 + c3 * dn3y_dyy6;
     let dn1z_dyy6: f64 = -(s2 * dn2x_dyy6 - c2 * dn3z_dyy6);
-    let dn6x_dyz6: f64 = t26 - t27;
+    let dn6x_dyz6: f64 = t24 - t25;
     let dn6y_dyz6: f64 = dw6z - dn5y_dxx6;
     let dn5x_dyz6: f64 = c6 * dn6x_dyz6 - s6 * dn6y_dyz6;
     let dn5z_dyz6: f64 = s6 * dn6x_dyz6 + c6 * dn6y_dyz6;
@@ -13142,8 +13206,8 @@ pub fn regressor(
     let dn2x_dyz6: f64 = c3 * dn3x_dyz6 - s3 * dn3y_dyz6;
     let dn2z_dyz6: f64 = s3 * dn3x_dyz6 + c3 * dn3y_dyz6;
     let dn1z_dyz6: f64 = -(s2 * dn2x_dyz6 - c2 * dn3z_dyz6);
-    let dn5x_dzz6: f64 = t79 + t85;
-    let dn5z_dzz6: f64 = t86 - t80;
+    let dn5x_dzz6: f64 = t85 + t91;
+    let dn5z_dzz6: f64 = t92 - t86;
     let dn4x_dzz6: f64 = c5 * dn5x_dzz6 + s5 * dw6z;
     let dn3y_dzz6: f64 = s5 * dn5x_dzz6 - c5 * dw6z;
     let dn3x_dzz6: f64 = c4 * dn4x_dzz6 - s4 * dn5z_dzz6;
@@ -13151,85 +13215,85 @@ pub fn regressor(
     let dn2x_dzz6: f64 = c3 * dn3x_dzz6 - s3 * dn3y_dzz6;
     let dn2z_dzz6: f64 = s3 * dn3x_dzz6 + c3 * dn3y_dzz6;
     let dn1z_dzz6: f64 = -(s2 * dn2x_dzz6 - c2 * dn3z_dzz6);
-    let df5x_dmx6: f64 = -t84 - c6 * t28;
-    let df5z_dmx6: f64 = t83 - s6 * t28;
-    let dn5z_dmy6: f64 = -s6 * dn6y_dmx6;
-    let dn5z_dmx6: f64 = c6 * dn6y_dmx6;
+    let df5x_dmx6: f64 = -t90 - c6 * t26;
+    let df5z_dmx6: f64 = t89 - s6 * t26;
+    let dn5z_dmy6: f64 = -s6 * df5y_dm5;
+    let dn5z_dmx6: f64 = c6 * df5y_dm5;
     let dn5x_dmx6: f64 = dn5z_dmy6 + 0.384 * u6_31;
     let dn5y_dmx6: f64 = 0.384 * df5x_dmx6 - a6y;
     let df4x_dmx6: f64 = c5 * df5x_dmx6 + s5 * u6_31;
-    let t87: f64 = s5 * df5x_dmx6 - c5 * u6_31;
+    let t93: f64 = s5 * df5x_dmx6 - c5 * u6_31;
     let dn4x_dmx6: f64 = c5 * dn5x_dmx6 - s5 * dn5y_dmx6;
-    let t88: f64 = 0.0825 * t87;
-    let dn4y_dmx6: f64 = dn5z_dmx6 - t88;
+    let t94: f64 = 0.0825 * t93;
+    let dn4y_dmx6: f64 = dn5z_dmx6 - t94;
     let dn4z_dmx6: f64 = -(s5 * dn5x_dmx6 + c5 * dn5y_dmx6) - 0.0825 * df5z_dmx6;
-    let dn3x_dmx6: f64 = c4 * dn4x_dmx6 - s4 * dn4y_dmx6 - 0.316 * t87;
+    let dn3x_dmx6: f64 = c4 * dn4x_dmx6 - s4 * dn4y_dmx6 - 0.316 * t93;
     let dn3y_dmx6: f64 = 0.316 * (c4 * df4x_dmx6 - s4 * df5z_dmx6)
         - 0.0825 * (s4 * df4x_dmx6 + c4 * df5z_dmx6) - dn4z_dmx6;
-    let dn3z_dmx6: f64 = t88 + s4 * dn4x_dmx6 + c4 * dn4y_dmx6;
+    let dn3z_dmx6: f64 = t94 + s4 * dn4x_dmx6 + c4 * dn4y_dmx6;
     let dn2x_dmx6: f64 = c3 * dn3x_dmx6 - s3 * dn3y_dmx6;
     let dn2z_dmx6: f64 = s3 * dn3x_dmx6 + c3 * dn3y_dmx6;
     let dn1z_dmx6: f64 = -(s2 * dn2x_dmx6 - c2 * dn3z_dmx6);
-    let df5x_dmy6: f64 = c6 * u6_12 + s6 * t29;
-    let df5z_dmy6: f64 = s6 * u6_12 - c6 * t29;
+    let df5x_dmy6: f64 = c6 * u6_12 + s6 * t27;
+    let df5z_dmy6: f64 = s6 * u6_12 - c6 * t27;
     let dn5x_dmy6: f64 = 0.384 * u6_32 - dn5z_dmx6;
     let dn5y_dmy6: f64 = a6x + 0.384 * df5x_dmy6;
     let df4x_dmy6: f64 = c5 * df5x_dmy6 + s5 * u6_32;
-    let t89: f64 = s5 * df5x_dmy6 - c5 * u6_32;
+    let t95: f64 = s5 * df5x_dmy6 - c5 * u6_32;
     let dn4x_dmy6: f64 = c5 * dn5x_dmy6 - s5 * dn5y_dmy6;
-    let t90: f64 = 0.0825 * t89;
-    let dn4y_dmy6: f64 = dn5z_dmy6 - t90;
+    let t96: f64 = 0.0825 * t95;
+    let dn4y_dmy6: f64 = dn5z_dmy6 - t96;
     let dn4z_dmy6: f64 = -(s5 * dn5x_dmy6 + c5 * dn5y_dmy6) - 0.0825 * df5z_dmy6;
-    let dn3x_dmy6: f64 = c4 * dn4x_dmy6 - s4 * dn4y_dmy6 - 0.316 * t89;
+    let dn3x_dmy6: f64 = c4 * dn4x_dmy6 - s4 * dn4y_dmy6 - 0.316 * t95;
     let dn3y_dmy6: f64 = 0.316 * (c4 * df4x_dmy6 - s4 * df5z_dmy6)
         - 0.0825 * (s4 * df4x_dmy6 + c4 * df5z_dmy6) - dn4z_dmy6;
-    let dn3z_dmy6: f64 = t90 + s4 * dn4x_dmy6 + c4 * dn4y_dmy6;
+    let dn3z_dmy6: f64 = t96 + s4 * dn4x_dmy6 + c4 * dn4y_dmy6;
     let dn2x_dmy6: f64 = c3 * dn3x_dmy6 - s3 * dn3y_dmy6;
     let dn2z_dmy6: f64 = s3 * dn3x_dmy6 + c3 * dn3y_dmy6;
     let dn1z_dmy6: f64 = -(s2 * dn2x_dmy6 - c2 * dn3z_dmy6);
     let df5x_dmz6: f64 = c6 * u6_13 - s6 * u6_23;
     let df5z_dmz6: f64 = s6 * u6_13 + c6 * u6_23;
-    let t91: f64 = c6 * a6y;
-    let t92: f64 = s6 * a6x;
+    let t97: f64 = c6 * a6y;
+    let t98: f64 = s6 * a6x;
     let dn5z_dmz6: f64 = c6 * a6x - s6 * a6y;
     let dn5y_dmz6: f64 = 0.384 * df5x_dmz6;
-    let dn5x_dmz6: f64 = -t91 - t92 - 0.384 * df5y_dmz6;
+    let dn5x_dmz6: f64 = -t97 - t98 - 0.384 * df5y_dmz6;
     let df4x_dmz6: f64 = c5 * df5x_dmz6 - s5 * df5y_dmz6;
-    let t93: f64 = s5 * df5x_dmz6 + c5 * df5y_dmz6;
+    let t99: f64 = s5 * df5x_dmz6 + c5 * df5y_dmz6;
     let dn4x_dmz6: f64 = c5 * dn5x_dmz6 - s5 * dn5y_dmz6;
-    let t94: f64 = 0.0825 * t93;
-    let dn4y_dmz6: f64 = dn5z_dmz6 - t94;
+    let t100: f64 = 0.0825 * t99;
+    let dn4y_dmz6: f64 = dn5z_dmz6 - t100;
     let dn4z_dmz6: f64 = -(s5 * dn5x_dmz6 + c5 * dn5y_dmz6) - 0.0825 * df5z_dmz6;
-    let dn3x_dmz6: f64 = c4 * dn4x_dmz6 - s4 * dn4y_dmz6 - 0.316 * t93;
+    let dn3x_dmz6: f64 = c4 * dn4x_dmz6 - s4 * dn4y_dmz6 - 0.316 * t99;
     let dn3y_dmz6: f64 = 0.316 * (c4 * df4x_dmz6 - s4 * df5z_dmz6)
         - 0.0825 * (s4 * df4x_dmz6 + c4 * df5z_dmz6) - dn4z_dmz6;
-    let dn3z_dmz6: f64 = t94 + s4 * dn4x_dmz6 + c4 * dn4y_dmz6;
+    let dn3z_dmz6: f64 = t100 + s4 * dn4x_dmz6 + c4 * dn4y_dmz6;
     let dn2x_dmz6: f64 = c3 * dn3x_dmz6 - s3 * dn3y_dmz6;
     let dn2z_dmz6: f64 = s3 * dn3x_dmz6 + c3 * dn3y_dmz6;
     let dn1z_dmz6: f64 = -(s2 * dn2x_dmz6 - c2 * dn3z_dmz6);
-    let df5z_dm6: f64 = t91 + t92;
-    let t95: f64 = 0.384 * dn6y_dmx6;
+    let df5z_dm6: f64 = t97 + t98;
+    let t101: f64 = 0.384 * df5y_dm5;
     let dn5y_dm6: f64 = 0.384 * dn5z_dmz6;
-    let df4x_dm6: f64 = c5 * dn5z_dmz6 - s5 * dn6y_dmx6;
-    let t96: f64 = s5 * dn5z_dmz6 + c5 * dn6y_dmx6;
-    let dn4x_dm6: f64 = -c5 * t95 - s5 * dn5y_dm6;
-    let t97: f64 = 0.0825 * t96;
-    let dn4z_dm6: f64 = -(c5 * dn5y_dm6 - s5 * t95) - 0.0825 * df5z_dm6;
-    let dn3x_dm6: f64 = c4 * dn4x_dm6 + s4 * t97 - 0.316 * t96;
+    let df4x_dm6: f64 = t81 + c5 * dn5z_dmz6;
+    let t102: f64 = t82 + s5 * dn5z_dmz6;
+    let dn4x_dm6: f64 = -c5 * t101 - s5 * dn5y_dm6;
+    let t103: f64 = 0.0825 * t102;
+    let dn4z_dm6: f64 = -(c5 * dn5y_dm6 - s5 * t101) - 0.0825 * df5z_dm6;
+    let dn3x_dm6: f64 = c4 * dn4x_dm6 + s4 * t103 - 0.316 * t102;
     let dn3y_dm6: f64 = 0.316 * (c4 * df4x_dm6 - s4 * df5z_dm6)
         - 0.0825 * (s4 * df4x_dm6 + c4 * df5z_dm6) - dn4z_dm6;
-    let dn3z_dm6: f64 = t97 + s4 * dn4x_dm6 - c4 * t97;
+    let dn3z_dm6: f64 = t103 + s4 * dn4x_dm6 - c4 * t103;
     let dn2x_dm6: f64 = c3 * dn3x_dm6 - s3 * dn3y_dm6;
     let dn2z_dm6: f64 = s3 * dn3x_dm6 + c3 * dn3y_dm6;
     let dn1z_dm6: f64 = -(s2 * dn2x_dm6 - c2 * dn3z_dm6);
-    let t98: f64 = s7 * dn7y_dxx7;
-    let dn6x_dxx7: f64 = c7 * dw7x - t98;
-    let t99: f64 = c7 * dn7y_dxx7;
-    let dn6z_dxx7: f64 = s7 * dw7x + t99;
-    let t100: f64 = s6 * dn6y_dxx7;
-    let dn5x_dxx7: f64 = c6 * dn6x_dxx7 - t100;
-    let t101: f64 = c6 * dn6y_dxx7;
-    let dn5z_dxx7: f64 = s6 * dn6x_dxx7 + t101;
+    let t104: f64 = s7 * dn7y_dxx7;
+    let dn6x_dxx7: f64 = c7 * dw7x - t104;
+    let t105: f64 = c7 * dn7y_dxx7;
+    let dn6z_dxx7: f64 = s7 * dw7x + t105;
+    let t106: f64 = s6 * dn6y_dxx7;
+    let dn5x_dxx7: f64 = c6 * dn6x_dxx7 - t106;
+    let t107: f64 = c6 * dn6y_dxx7;
+    let dn5z_dxx7: f64 = s6 * dn6x_dxx7 + t107;
     let dn4x_dxx7: f64 = c5 * dn5x_dxx7 + s5 * dn6z_dxx7;
     let dn3y_dxx7: f64 = s5 * dn5x_dxx7 - c5 * dn6z_dxx7;
     let dn3x_dxx7: f64 = c4 * dn4x_dxx7 - s4 * dn5z_dxx7;
@@ -13237,7 +13301,7 @@ pub fn regressor(
     let dn2x_dxx7: f64 = c3 * dn3x_dxx7 - s3 * dn3y_dxx7;
     let dn2z_dxx7: f64 = s3 * dn3x_dxx7 + c3 * dn3y_dxx7;
     let dn1z_dxx7: f64 = -(s2 * dn2x_dxx7 - c2 * dn3z_dxx7);
-    let dn7z_dxy7: f64 = t32 - t33;
+    let dn7z_dxy7: f64 = t30 - t31;
     let dn7x_dxy7: f64 = dw7y - dn7y_dxx7;
     let dn6x_dxy7: f64 = c7 * dn7x_dxy7 - s7 * dn7y_dxy7;
     let dn6z_dxy7: f64 = s7 * dn7x_dxy7 + c7 * dn7y_dxy7;
@@ -13250,12 +13314,12 @@ pub fn regressor(
     let dn2x_dxy7: f64 = c3 * dn3x_dxy7 - s3 * dn3y_dxy7;
     let dn2z_dxy7: f64 = s3 * dn3x_dxy7 + c3 * dn3y_dxy7;
     let dn1z_dxy7: f64 = -(s2 * dn2x_dxy7 - c2 * dn3z_dxy7);
-    let dn7y_dxz7: f64 = t34 - t32;
+    let dn7y_dxz7: f64 = t32 - t30;
     let dn7z_dxz7: f64 = dw7x - dn7x_dzz7;
-    let t102: f64 = c7 * dn7x_dxz7;
-    let dn6x_dxz7: f64 = t102 - s7 * dn7y_dxz7;
-    let t103: f64 = s7 * dn7x_dxz7;
-    let dn6z_dxz7: f64 = t103 + c7 * dn7y_dxz7;
+    let t108: f64 = c7 * dn7x_dxz7;
+    let dn6x_dxz7: f64 = t108 - s7 * dn7y_dxz7;
+    let t109: f64 = s7 * dn7x_dxz7;
+    let dn6z_dxz7: f64 = t109 + c7 * dn7y_dxz7;
     let dn5x_dxz7: f64 = c6 * dn6x_dxz7 + s6 * dn7z_dxz7;
     let dn5z_dxz7: f64 = s6 * dn6x_dxz7 - c6 * dn7z_dxz7;
     let dn4x_dxz7: f64 = c5 * dn5x_dxz7 + s5 * dn6z_dxz7;
@@ -13265,12 +13329,12 @@ pub fn regressor(
     let dn2x_dxz7: f64 = c3 * dn3x_dxz7 - s3 * dn3y_dxz7;
     let dn2z_dxz7: f64 = s3 * dn3x_dxz7 + c3 * dn3y_dxz7;
     let dn1z_dxz7: f64 = -(s2 * dn2x_dxz7 - c2 * dn3z_dxz7);
-    let t104: f64 = c7 * dn7x_dzz7;
-    let dn6x_dyy7: f64 = -t104 - s7 * dw7y;
-    let t105: f64 = s7 * dn7x_dzz7;
-    let dn6z_dyy7: f64 = c7 * dw7y - t105;
-    let dn5x_dyy7: f64 = t100 + c6 * dn6x_dyy7;
-    let dn5z_dyy7: f64 = s6 * dn6x_dyy7 - t101;
+    let t110: f64 = c7 * dn7x_dzz7;
+    let dn6x_dyy7: f64 = -t110 - s7 * dw7y;
+    let t111: f64 = s7 * dn7x_dzz7;
+    let dn6z_dyy7: f64 = c7 * dw7y - t111;
+    let dn5x_dyy7: f64 = t106 + c6 * dn6x_dyy7;
+    let dn5z_dyy7: f64 = s6 * dn6x_dyy7 - t107;
     let dn4x_dyy7: f64 = c5 * dn5x_dyy7 + s5 * dn6z_dyy7;
     let dn3y_dyy7: f64 = s5 * dn5x_dyy7 - c5 * dn6z_dyy7;
     let dn3x_dyy7: f64 = c4 * dn4x_dyy7 - s4 * dn5z_dyy7;
@@ -13278,7 +13342,7 @@ pub fn regressor(
     let dn2x_dyy7: f64 = c3 * dn3x_dyy7 - s3 * dn3y_dyy7;
     let dn2z_dyy7: f64 = s3 * dn3x_dyy7 + c3 * dn3y_dyy7;
     let dn1z_dyy7: f64 = -(s2 * dn2x_dyy7 - c2 * dn3z_dyy7);
-    let dn7x_dyz7: f64 = t33 - t34;
+    let dn7x_dyz7: f64 = t31 - t32;
     let dn7y_dyz7: f64 = dw7z - dn6y_dxx7;
     let dn6x_dyz7: f64 = c7 * dn7x_dyz7 - s7 * dn7y_dyz7;
     let dn6z_dyz7: f64 = s7 * dn7x_dyz7 + c7 * dn7y_dyz7;
@@ -13291,8 +13355,8 @@ pub fn regressor(
     let dn2x_dyz7: f64 = c3 * dn3x_dyz7 - s3 * dn3y_dyz7;
     let dn2z_dyz7: f64 = s3 * dn3x_dyz7 + c3 * dn3y_dyz7;
     let dn1z_dyz7: f64 = -(s2 * dn2x_dyz7 - c2 * dn3z_dyz7);
-    let dn6x_dzz7: f64 = t98 + t104;
-    let dn6z_dzz7: f64 = t105 - t99;
+    let dn6x_dzz7: f64 = t104 + t110;
+    let dn6z_dzz7: f64 = t111 - t105;
     let dn5x_dzz7: f64 = c6 * dn6x_dzz7 + s6 * dw7z;
     let dn5z_dzz7: f64 = s6 * dn6x_dzz7 - c6 * dw7z;
     let dn4x_dzz7: f64 = c5 * dn5x_dzz7 + s5 * dn6z_dzz7;
@@ -13302,96 +13366,96 @@ pub fn regressor(
     let dn2x_dzz7: f64 = c3 * dn3x_dzz7 - s3 * dn3y_dzz7;
     let dn2z_dzz7: f64 = s3 * dn3x_dzz7 + c3 * dn3y_dzz7;
     let dn1z_dzz7: f64 = -(s2 * dn2x_dzz7 - c2 * dn3z_dzz7);
-    let df6x_dmx7: f64 = -t103 - c7 * t35;
-    let df6z_dmx7: f64 = t102 - s7 * t35;
+    let df6x_dmx7: f64 = -t109 - c7 * t33;
+    let df6z_dmx7: f64 = t108 - s7 * t33;
     let dn6x_dmx7: f64 = -s7 * dn7y_dmx7;
-    let t106: f64 = c7 * dn7y_dmx7;
+    let t112: f64 = c7 * dn7y_dmx7;
     let dn6y_dmx7: f64 = -a7y - 0.088 * df6z_dmx7;
-    let dn6z_dmx7: f64 = t106 - 0.088 * df7z_dmx7;
+    let dn6z_dmx7: f64 = t112 - 0.088 * df7z_dmx7;
     let df5x_dmx7: f64 = c6 * df6x_dmx7 + s6 * df7z_dmx7;
     let df5z_dmx7: f64 = s6 * df6x_dmx7 - c6 * df7z_dmx7;
     let dn5z_dmx7: f64 = s6 * dn6x_dmx7 + c6 * dn6y_dmx7;
     let dn5x_dmx7: f64 = c6 * dn6x_dmx7 - s6 * dn6y_dmx7 + 0.384 * df6z_dmx7;
     let dn5y_dmx7: f64 = 0.384 * df5x_dmx7 - dn6z_dmx7;
     let df4x_dmx7: f64 = c5 * df5x_dmx7 + s5 * df6z_dmx7;
-    let t107: f64 = s5 * df5x_dmx7 - c5 * df6z_dmx7;
+    let t113: f64 = s5 * df5x_dmx7 - c5 * df6z_dmx7;
     let dn4x_dmx7: f64 = c5 * dn5x_dmx7 - s5 * dn5y_dmx7;
-    let t108: f64 = 0.0825 * t107;
-    let dn4y_dmx7: f64 = dn5z_dmx7 - t108;
+    let t114: f64 = 0.0825 * t113;
+    let dn4y_dmx7: f64 = dn5z_dmx7 - t114;
     let dn4z_dmx7: f64 = -(s5 * dn5x_dmx7 + c5 * dn5y_dmx7) - 0.0825 * df5z_dmx7;
-    let dn3x_dmx7: f64 = c4 * dn4x_dmx7 - s4 * dn4y_dmx7 - 0.316 * t107;
+    let dn3x_dmx7: f64 = c4 * dn4x_dmx7 - s4 * dn4y_dmx7 - 0.316 * t113;
     let dn3y_dmx7: f64 = 0.316 * (c4 * df4x_dmx7 - s4 * df5z_dmx7)
         - 0.0825 * (s4 * df4x_dmx7 + c4 * df5z_dmx7) - dn4z_dmx7;
-    let dn3z_dmx7: f64 = t108 + s4 * dn4x_dmx7 + c4 * dn4y_dmx7;
+    let dn3z_dmx7: f64 = t114 + s4 * dn4x_dmx7 + c4 * dn4y_dmx7;
     let dn2x_dmx7: f64 = c3 * dn3x_dmx7 - s3 * dn3y_dmx7;
     let dn2z_dmx7: f64 = s3 * dn3x_dmx7 + c3 * dn3y_dmx7;
     let dn1z_dmx7: f64 = -(s2 * dn2x_dmx7 - c2 * dn3z_dmx7);
-    let df6x_dmy7: f64 = c7 * df7x_dmy7 + s7 * t36;
-    let df6z_dmy7: f64 = s7 * df7x_dmy7 - c7 * t36;
+    let df6x_dmy7: f64 = c7 * df7x_dmy7 + s7 * t34;
+    let df6z_dmy7: f64 = s7 * df7x_dmy7 - c7 * t34;
     let dn6y_dmy7: f64 = a7x - 0.088 * df6z_dmy7;
     let dn6z_dmy7: f64 = dn6x_dmx7 - 0.088 * dn7y_dxy7;
     let df5x_dmy7: f64 = c6 * df6x_dmy7 + s6 * dn7y_dxy7;
     let df5z_dmy7: f64 = s6 * df6x_dmy7 - c6 * dn7y_dxy7;
-    let dn5z_dmy7: f64 = c6 * dn6y_dmy7 - s6 * t106;
-    let dn5x_dmy7: f64 = -c6 * t106 - s6 * dn6y_dmy7 + 0.384 * df6z_dmy7;
+    let dn5z_dmy7: f64 = c6 * dn6y_dmy7 - s6 * t112;
+    let dn5x_dmy7: f64 = -c6 * t112 - s6 * dn6y_dmy7 + 0.384 * df6z_dmy7;
     let dn5y_dmy7: f64 = 0.384 * df5x_dmy7 - dn6z_dmy7;
     let df4x_dmy7: f64 = c5 * df5x_dmy7 + s5 * df6z_dmy7;
-    let t109: f64 = s5 * df5x_dmy7 - c5 * df6z_dmy7;
+    let t115: f64 = s5 * df5x_dmy7 - c5 * df6z_dmy7;
     let dn4x_dmy7: f64 = c5 * dn5x_dmy7 - s5 * dn5y_dmy7;
-    let t110: f64 = 0.0825 * t109;
-    let dn4y_dmy7: f64 = dn5z_dmy7 - t110;
+    let t116: f64 = 0.0825 * t115;
+    let dn4y_dmy7: f64 = dn5z_dmy7 - t116;
     let dn4z_dmy7: f64 = -(s5 * dn5x_dmy7 + c5 * dn5y_dmy7) - 0.0825 * df5z_dmy7;
-    let dn3x_dmy7: f64 = c4 * dn4x_dmy7 - s4 * dn4y_dmy7 - 0.316 * t109;
+    let dn3x_dmy7: f64 = c4 * dn4x_dmy7 - s4 * dn4y_dmy7 - 0.316 * t115;
     let dn3y_dmy7: f64 = 0.316 * (c4 * df4x_dmy7 - s4 * df5z_dmy7)
         - 0.0825 * (s4 * df4x_dmy7 + c4 * df5z_dmy7) - dn4z_dmy7;
-    let dn3z_dmy7: f64 = t110 + s4 * dn4x_dmy7 + c4 * dn4y_dmy7;
+    let dn3z_dmy7: f64 = t116 + s4 * dn4x_dmy7 + c4 * dn4y_dmy7;
     let dn2x_dmy7: f64 = c3 * dn3x_dmy7 - s3 * dn3y_dmy7;
     let dn2z_dmy7: f64 = s3 * dn3x_dmy7 + c3 * dn3y_dmy7;
     let dn1z_dmy7: f64 = -(s2 * dn2x_dmy7 - c2 * dn3z_dmy7);
     let df6x_dmz7: f64 = c7 * dn7z_dyz7 - s7 * df7y_dmz7;
     let df6z_dmz7: f64 = s7 * dn7z_dyz7 + c7 * df7y_dmz7;
-    let t111: f64 = c7 * a7y;
-    let t112: f64 = s7 * a7x;
-    let dn6x_dmz7: f64 = -t111 - t112;
+    let t117: f64 = c7 * a7y;
+    let t118: f64 = s7 * a7x;
+    let dn6x_dmz7: f64 = -t117 - t118;
     let df6x_dm7: f64 = c7 * a7x - s7 * a7y;
-    let t113: f64 = 0.088 * df6z_dmz7;
+    let t119: f64 = 0.088 * df6z_dmz7;
     let dn6z_dmz7: f64 = df6x_dm7 + 0.088 * df6y_dmz7;
     let df5x_dmz7: f64 = c6 * df6x_dmz7 - s6 * df6y_dmz7;
     let df5z_dmz7: f64 = s6 * df6x_dmz7 + c6 * df6y_dmz7;
-    let dn5z_dmz7: f64 = s6 * dn6x_dmz7 - c6 * t113;
-    let dn5x_dmz7: f64 = c6 * dn6x_dmz7 + s6 * t113 + 0.384 * df6z_dmz7;
+    let dn5z_dmz7: f64 = s6 * dn6x_dmz7 - c6 * t119;
+    let dn5x_dmz7: f64 = c6 * dn6x_dmz7 + s6 * t119 + 0.384 * df6z_dmz7;
     let dn5y_dmz7: f64 = 0.384 * df5x_dmz7 - dn6z_dmz7;
     let df4x_dmz7: f64 = c5 * df5x_dmz7 + s5 * df6z_dmz7;
-    let t114: f64 = s5 * df5x_dmz7 - c5 * df6z_dmz7;
+    let t120: f64 = s5 * df5x_dmz7 - c5 * df6z_dmz7;
     let dn4x_dmz7: f64 = c5 * dn5x_dmz7 - s5 * dn5y_dmz7;
-    let t115: f64 = 0.0825 * t114;
-    let dn4y_dmz7: f64 = dn5z_dmz7 - t115;
+    let t121: f64 = 0.0825 * t120;
+    let dn4y_dmz7: f64 = dn5z_dmz7 - t121;
     let dn4z_dmz7: f64 = -(s5 * dn5x_dmz7 + c5 * dn5y_dmz7) - 0.0825 * df5z_dmz7;
-    let dn3x_dmz7: f64 = c4 * dn4x_dmz7 - s4 * dn4y_dmz7 - 0.316 * t114;
+    let dn3x_dmz7: f64 = c4 * dn4x_dmz7 - s4 * dn4y_dmz7 - 0.316 * t120;
     let dn3y_dmz7: f64 = 0.316 * (c4 * df4x_dmz7 - s4 * df5z_dmz7)
         - 0.0825 * (s4 * df4x_dmz7 + c4 * df5z_dmz7) - dn4z_dmz7;
-    let dn3z_dmz7: f64 = t115 + s4 * dn4x_dmz7 + c4 * dn4y_dmz7;
+    let dn3z_dmz7: f64 = t121 + s4 * dn4x_dmz7 + c4 * dn4y_dmz7;
     let dn2x_dmz7: f64 = c3 * dn3x_dmz7 - s3 * dn3y_dmz7;
     let dn2z_dmz7: f64 = s3 * dn3x_dmz7 + c3 * dn3y_dmz7;
     let dn1z_dmz7: f64 = -(s2 * dn2x_dmz7 - c2 * dn3z_dmz7);
-    let df6z_dm7: f64 = t111 + t112;
-    let t116: f64 = 0.088 * df6z_dm7;
+    let df6z_dm7: f64 = t117 + t118;
+    let t122: f64 = 0.088 * df6z_dm7;
     let dn6z_dm7: f64 = 0.088 * dn7y_dmx7;
     let df5x_dm7: f64 = c6 * df6x_dm7 - s6 * dn7y_dmx7;
     let df5z_dm7: f64 = s6 * df6x_dm7 + c6 * dn7y_dmx7;
-    let dn5z_dm7: f64 = -c6 * t116;
-    let dn5x_dm7: f64 = s6 * t116 + 0.384 * df6z_dm7;
+    let dn5z_dm7: f64 = -c6 * t122;
+    let dn5x_dm7: f64 = s6 * t122 + 0.384 * df6z_dm7;
     let dn5y_dm7: f64 = 0.384 * df5x_dm7 - dn6z_dm7;
     let df4x_dm7: f64 = c5 * df5x_dm7 + s5 * df6z_dm7;
-    let t117: f64 = s5 * df5x_dm7 - c5 * df6z_dm7;
+    let t123: f64 = s5 * df5x_dm7 - c5 * df6z_dm7;
     let dn4x_dm7: f64 = c5 * dn5x_dm7 - s5 * dn5y_dm7;
-    let t118: f64 = 0.0825 * t117;
-    let dn4y_dm7: f64 = dn5z_dm7 - t118;
+    let t124: f64 = 0.0825 * t123;
+    let dn4y_dm7: f64 = dn5z_dm7 - t124;
     let dn4z_dm7: f64 = -(s5 * dn5x_dm7 + c5 * dn5y_dm7) - 0.0825 * df5z_dm7;
-    let dn3x_dm7: f64 = c4 * dn4x_dm7 - s4 * dn4y_dm7 - 0.316 * t117;
+    let dn3x_dm7: f64 = c4 * dn4x_dm7 - s4 * dn4y_dm7 - 0.316 * t123;
     let dn3y_dm7: f64 = 0.316 * (c4 * df4x_dm7 - s4 * df5z_dm7)
         - 0.0825 * (s4 * df4x_dm7 + c4 * df5z_dm7) - dn4z_dm7;
-    let dn3z_dm7: f64 = t118 + s4 * dn4x_dm7 + c4 * dn4y_dm7;
+    let dn3z_dm7: f64 = t124 + s4 * dn4x_dm7 + c4 * dn4y_dm7;
     let dn2x_dm7: f64 = c3 * dn3x_dm7 - s3 * dn3y_dm7;
     let dn2z_dm7: f64 = s3 * dn3x_dm7 + c3 * dn3y_dm7;
     let dn1z_dm7: f64 = -(s2 * dn2x_dm7 - c2 * dn3z_dm7);
@@ -13432,7 +13496,7 @@ pub fn regressor(
             dn1z_dmx3,
             dn1z_dmy3,
             dn1z_dmz3,
-            0.0,
+            dn1z_dm3,
             0.0,
             0.0,
             0.0,
@@ -13522,10 +13586,10 @@ pub fn regressor(
             dn2z_dyy3,
             dn2z_dyz3,
             dn2z_dzz3,
-            -dn2x_dmy3,
-            dn2x_dmx3,
+            dn2z_dmx3,
+            dn2z_dmy3,
             dn2z_dmz3,
-            0.0,
+            dn2z_dm3,
             0.0,
             0.0,
             0.0,
@@ -13615,10 +13679,10 @@ pub fn regressor(
             dn2y_dxx3,
             u3_13,
             dw3z,
-            a3y,
+            dn3z_dmx3,
             dn3z_dmy3,
-            0.0,
-            0.0,
+            dn3z_dmz3,
+            dn3z_dm3,
             qdd[2],
             qd[2],
             dtau3_dfc3,
@@ -13827,10 +13891,10 @@ pub fn regressor(
             dn5z_dyy5,
             u5_13,
             dw5z,
-            a5y,
-            -a5x,
-            0.0,
-            0.0,
+            dn5z_dmx5,
+            dn5z_dmy5,
+            dn5z_dmz5,
+            dn5z_dm5,
             qdd[4],
             qd[4],
             dtau5_dfc5,
@@ -14058,39 +14122,39 @@ pub fn regressor(
 /// - `ZZ1 + IA1 + YY2`
 /// - `FV1`
 /// - `FC1`
-/// - `XX2 − YY2 + YY3 + 0.10666225 M4 + 0.10666225 M5 + 0.10666225 M6 + 0.10666225 M7`
+/// - `XX2 − YY2 + YY3 + 0.632 MZ3 + 0.099856 M3 + 0.10666225 M4 + 0.10666225 M5 + 0.10666225 M6 + 0.10666225 M7`
 /// - `XY2`
 /// - `XZ2`
 /// - `YZ2`
-/// - `ZZ2 + IA2 + YY3 + 0.10666225 M4 + 0.10666225 M5 + 0.10666225 M6 + 0.10666225 M7`
+/// - `ZZ2 + IA2 + YY3 + 0.632 MZ3 + 0.099856 M3 + 0.10666225 M4 + 0.10666225 M5 + 0.10666225 M6 + 0.10666225 M7`
 /// - `MX2`
-/// - `MY2 − MZ3 − 0.316 M4 − 0.316 M5 − 0.316 M6 − 0.316 M7`
+/// - `MY2 − MZ3 − 0.316 M3 − 0.316 M4 − 0.316 M5 − 0.316 M6 − 0.316 M7`
 /// - `FV2`
 /// - `FC2`
 /// - `XX3 − YY3 + YY4 − 0.00680625 M4`
 /// - `XY3 + 0.0825 MZ4`
-/// - `XZ3 − 0.02607 M4 − 0.02607 M5 − 0.02607 M6 − 0.02607 M7`
-/// - `YZ3 + 0.316 MZ4`
+/// - `XZ3`
+/// - `YZ3`
 /// - `ZZ3 + YY4 + 0.00680625 M4 + 0.0136125 M5 + 0.0136125 M6 + 0.0136125 M7`
 /// - `MX3 + 0.0825 M4 + 0.0825 M5 + 0.0825 M6 + 0.0825 M7`
 /// - `MY3 − MZ4`
 /// - `IA3`
 /// - `FV3`
 /// - `FC3`
-/// - `XX4 − YY4 + YY5 − 0.00680625 M5 + 0.14064975 M6 + 0.14064975 M7`
-/// - `XY4 + 0.0825 MZ5 + 0.03168 M6 + 0.03168 M7`
+/// - `XX4 − YY4 + YY5 + 0.768 MZ5 + 0.14064975 M5 + 0.14064975 M6 + 0.14064975 M7`
+/// - `XY4 + 0.0825 MZ5 + 0.03168 M5 + 0.03168 M6 + 0.03168 M7`
 /// - `XZ4`
 /// - `YZ4`
-/// - `ZZ4 + YY5 + 0.00680625 M5 + 0.15426225 M6 + 0.15426225 M7`
+/// - `ZZ4 + YY5 + 0.768 MZ5 + 0.15426225 M5 + 0.15426225 M6 + 0.15426225 M7`
 /// - `MX4 − 0.0825 M5 − 0.0825 M6 − 0.0825 M7`
-/// - `MY4 + MZ5 + 0.384 M6 + 0.384 M7`
+/// - `MY4 + MZ5 + 0.384 M5 + 0.384 M6 + 0.384 M7`
 /// - `IA4`
 /// - `FV4`
 /// - `FC4`
 /// - `XX5 − YY5 + YY6 + 0.007744 M7`
 /// - `XY5`
 /// - `XZ5`
-/// - `YZ5 + 0.384 MZ6`
+/// - `YZ5`
 /// - `ZZ5 + YY6 + 0.007744 M7`
 /// - `MX5`
 /// - `MY5 − MZ6`
@@ -14120,7 +14184,7 @@ pub fn regressor(
 #[must_use]
 pub fn base_parameters() -> [f64; BASE_PARAMETERS] {
     [
-        0.037_337_448_489_406_164,
+        0.037_337_448_489_406_18,
         0.0,
         0.0,
         0.989_623_289_763_476_7,
@@ -14132,18 +14196,18 @@ pub fn base_parameters() -> [f64; BASE_PARAMETERS] {
         -3.104_340_043_512,
         0.0,
         0.0,
-        0.011_595_864_095_166_056,
+        0.011_595_864_095_166_043,
         -0.000_121_912_420_950_743_08,
-        -0.221_681_563_426_114_3,
-        -0.013_297_019_103_287_577,
-        0.124_455_206_148_221_45,
+        -0.005_487_648_106_562_256,
+        -0.004_377_257_121_839_584,
+        0.124_455_206_148_221_43,
         0.684_157_959_872,
         0.028_227_094_878_000_014,
         0.0,
         0.0,
         0.0,
         0.540_829_284_939_183,
-        0.138_764_072_685_460_87,
+        0.138_764_072_685_460_84,
         0.003_905_355_026_276_100_3,
         -0.001_644_487_577_369_270_5,
         0.632_524_057_252_814,
@@ -14152,11 +14216,11 @@ pub fn base_parameters() -> [f64; BASE_PARAMETERS] {
         0.0,
         0.0,
         0.0,
-        0.024_230_847_133_882_096,
+        0.024_230_847_133_882_082,
         -0.001_515_244_473_327_030_1,
-        0.001_026_787_777_028_893_8,
-        -0.023_898_270_415_101_87,
-        0.027_133_159_263_935_516,
+        -0.004_600_245_517_563_105,
+        0.002_164_052_052_098_129_7,
+        0.027_133_159_263_935_513,
         -0.014_653_732_538,
         0.067_870_631_425,
         0.0,
@@ -14192,7 +14256,7 @@ pub fn base_parameters() -> [f64; BASE_PARAMETERS] {
 /// 2. Newton–Euler inwards with the bodies' parameters about their joint frames' origins, `f = m a + U (m c)` and `n = I ω̇ + ω × I ω + (m c) × a` (`iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis; each joint's `IA q̈ + FV q̇ + FC sign(q̇)` added (`tau1`, …).
 /// 3. Each of those differentiated by each parameter, which it is linear in: `df3x_dmx2` is how much of `f3x` a unit of joint 2's `MX` gives, and column `p` of row `i` is `dtau{i}` by parameter `p`.
 ///
-/// Computed in the unrolled Newton–Euler (705 mul, 467 add, 0 div, 6 trig).
+/// Computed in the unrolled Newton–Euler (743 mul, 495 add, 0 div, 6 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -14224,7 +14288,7 @@ pub fn base_regressor(
     let dw2y: f64 = dn2y_dzz2 - c2 * qdd[0];
     let w3x: f64 = s3 * qd[1] - c3 * t1;
     let w3y: f64 = s3 * t1 + c3 * qd[1];
-    let dn3z_dmy3: f64 = c3 * dn2z_dmy2;
+    let a3x: f64 = -c3 * dn2z_dmy2;
     let a3y: f64 = s3 * dn2z_dmy2;
     let w3z: f64 = qd[2] + t2;
     let dw3x: f64 = c3 * dw2x + s3 * qdd[1] + qd[2] * w3y;
@@ -14241,7 +14305,7 @@ pub fn base_regressor(
     let u3_23: f64 = dn3x_dzz3 - dw3x;
     let u3_31: f64 = dn3y_dxx3 - dw3y;
     let u3_32: f64 = dw3x + dn3x_dzz3;
-    let t6: f64 = 0.316 * u3_13 - dn3z_dmy3 - 0.0825 * (t4 + t5);
+    let t6: f64 = a3x + 0.316 * u3_13 - 0.0825 * (t4 + t5);
     let dn4y_dmx4: f64 = a3y + 0.0825 * u3_21 + 0.316 * u3_23;
     let t7: f64 = a3z + 0.0825 * u3_31 - 0.316 * (t3 + t4);
     let w4x: f64 = c4 * w3x + s4 * w3z;
@@ -14291,57 +14355,57 @@ pub fn base_regressor(
     let u5_23: f64 = dn5x_dzz5 - dw5x;
     let u5_31: f64 = dn5y_dxx5 - dw5y;
     let u5_32: f64 = dw5x + dn5x_dzz5;
-    let t21: f64 = a5x + 0.384 * u5_13;
-    let dn6y_dmx6: f64 = a5y + 0.384 * u5_23;
-    let t22: f64 = a5z - 0.384 * (t16 + t17);
+    let df5x_dm5: f64 = a5x + 0.384 * u5_13;
+    let df5y_dm5: f64 = a5y + 0.384 * u5_23;
+    let df5z_dm5: f64 = a5z - 0.384 * (t16 + t17);
     let w6x: f64 = c6 * w5x + s6 * w5z;
     let w6y: f64 = c6 * w5z - s6 * w5x;
-    let a6x: f64 = c6 * t21 + s6 * t22;
-    let a6y: f64 = c6 * t22 - s6 * t21;
+    let a6x: f64 = c6 * df5x_dm5 + s6 * df5z_dm5;
+    let a6y: f64 = c6 * df5z_dm5 - s6 * df5x_dm5;
     let w6z: f64 = qd[5] - w5y;
     let dw6x: f64 = c6 * dw5x + s6 * dw5z + qd[5] * w6y;
     let dw6y: f64 = c6 * dw5z - s6 * dw5x - qd[5] * w6x;
     let dw6z: f64 = qdd[5] - dw5y;
-    let t23: f64 = w6x * w6x;
-    let t24: f64 = w6y * w6y;
-    let t25: f64 = w6z * w6z;
-    let t26: f64 = t24 + t25;
+    let t21: f64 = w6x * w6x;
+    let t22: f64 = w6y * w6y;
+    let t23: f64 = w6z * w6z;
+    let t24: f64 = t22 + t23;
     let dn5y_dxx6: f64 = w6x * w6y;
     let u6_12: f64 = dn5y_dxx6 - dw6z;
     let dn6y_dxx6: f64 = w6x * w6z;
     let u6_13: f64 = dw6y + dn6y_dxx6;
     let u6_21: f64 = dw6z + dn5y_dxx6;
-    let t27: f64 = t23 + t25;
+    let t25: f64 = t21 + t23;
     let dn6x_dzz6: f64 = w6y * w6z;
     let u6_31: f64 = dn6y_dxx6 - dw6y;
     let u6_32: f64 = dw6x + dn6x_dzz6;
-    let t28: f64 = a6x - 0.088 * t26;
+    let t26: f64 = a6x - 0.088 * t24;
     let dn7y_dmx7: f64 = a6y + 0.088 * u6_21;
-    let t29: f64 = 0.088 * u6_31 - dn6y_dmx6;
+    let t27: f64 = 0.088 * u6_31 - df5y_dm5;
     let w7x: f64 = c7 * w6x + s7 * w6z;
     let w7y: f64 = c7 * w6z - s7 * w6x;
-    let a7x: f64 = c7 * t28 + s7 * t29;
-    let a7y: f64 = c7 * t29 - s7 * t28;
+    let a7x: f64 = c7 * t26 + s7 * t27;
+    let a7y: f64 = c7 * t27 - s7 * t26;
     let w7z: f64 = qd[6] - w6y;
     let dw7x: f64 = c7 * dw6x + s7 * dw6z + qd[6] * w7y;
     let dw7y: f64 = c7 * dw6z - s7 * dw6x - qd[6] * w7x;
     let dw7z: f64 = qdd[6] - dw6y;
-    let t30: f64 = w7x * w7x;
-    let t31: f64 = w7y * w7y;
-    let t32: f64 = w7z * w7z;
-    let t33: f64 = t31 + t32;
+    let t28: f64 = w7x * w7x;
+    let t29: f64 = w7y * w7y;
+    let t30: f64 = w7z * w7z;
+    let t31: f64 = t29 + t30;
     let dn6y_dxx7: f64 = w7x * w7y;
     let df7x_dmy7: f64 = dn6y_dxx7 - dw7z;
     let dn7y_dxx7: f64 = w7x * w7z;
     let dn7z_dyz7: f64 = dw7y + dn7y_dxx7;
     let dn7x_dxz7: f64 = dw7z + dn6y_dxx7;
-    let t34: f64 = t30 + t32;
+    let t32: f64 = t28 + t30;
     let dn7x_dzz7: f64 = w7y * w7z;
     let df7z_dmx7: f64 = dn7y_dxx7 - dw7y;
     let dn7y_dxy7: f64 = dw7x + dn7x_dzz7;
-    let t35: f64 = t1 * t1;
-    let t36: f64 = t2 * t2;
-    let t37: f64 = qd[1] * qd[1];
+    let t33: f64 = t1 * t1;
+    let t34: f64 = t2 * t2;
+    let t35: f64 = qd[1] * qd[1];
     let dn2z_dyy2: f64 = t1 * t2;
     let dn2z_dyz2: f64 = dw2y - dn2y_dzz2;
     let dn2x_dxz2: f64 = qdd[1] + dn2z_dyy2;
@@ -14353,22 +14417,22 @@ pub fn base_regressor(
     let dtau5_dfc5: f64 = Real::signum0(qd[4]);
     let dtau6_dfc6: f64 = Real::signum0(qd[5]);
     let dtau7_dfc7: f64 = Real::signum0(qd[6]);
-    let t38: f64 = c2 * dn2y_dzz2;
-    let dn1z_dxx2: f64 = -(s2 * dw2x - t38);
-    let dn2z_dxy2: f64 = t35 - t36;
+    let t36: f64 = c2 * dn2y_dzz2;
+    let dn1z_dxx2: f64 = -(s2 * dw2x - t36);
+    let dn2z_dxy2: f64 = t33 - t34;
     let dn2x_dxy2: f64 = dn2y_dzz2 + dw2y;
     let dn1z_dxy2: f64 = -(s2 * dn2x_dxy2 + c2 * dn2y_dxy2);
-    let dn2y_dxz2: f64 = t37 - t35;
+    let dn2y_dxz2: f64 = t35 - t33;
     let dn2z_dxz2: f64 = dn2x_dyy2 + dw2x;
     let dn1z_dxz2: f64 = -(s2 * dn2x_dxz2 + c2 * dn2y_dxz2);
-    let dn2x_dyz2: f64 = t36 - t37;
+    let dn2x_dyz2: f64 = t34 - t35;
     let dn2y_dyz2: f64 = qdd[1] - dn2z_dyy2;
     let dn1z_dyz2: f64 = -(s2 * dn2x_dyz2 + c2 * dn2y_dyz2);
-    let dn1z_dzz2: f64 = -(t38 - s2 * dn2x_dyy2);
-    let t39: f64 = s3 * dn3y_dxx3;
-    let dn2x_dxx3: f64 = c3 * dw3x - t39;
-    let t40: f64 = c3 * dn3y_dxx3;
-    let dn2z_dxx3: f64 = s3 * dw3x + t40;
+    let dn1z_dzz2: f64 = -(t36 - s2 * dn2x_dyy2);
+    let t37: f64 = s3 * dn3y_dxx3;
+    let dn2x_dxx3: f64 = c3 * dw3x - t37;
+    let t38: f64 = c3 * dn3y_dxx3;
+    let dn2z_dxx3: f64 = s3 * dw3x + t38;
     let dn1z_dxx3: f64 = -(s2 * dn2x_dxx3 + c2 * dn2y_dxx3);
     let dn3z_dxy3: f64 = t3 - t4;
     let dn3x_dxy3: f64 = dw3y - dn3y_dxx3;
@@ -14385,17 +14449,32 @@ pub fn base_regressor(
     let dn2x_dyz3: f64 = c3 * dn3x_dyz3 - s3 * dn3y_dyz3;
     let dn2z_dyz3: f64 = s3 * dn3x_dyz3 + c3 * dn3y_dyz3;
     let dn1z_dyz3: f64 = -(s2 * dn2x_dyz3 - c2 * u3_13);
-    let dn2x_dzz3: f64 = t39 + c3 * dn3x_dzz3;
-    let dn2z_dzz3: f64 = s3 * dn3x_dzz3 - t40;
+    let dn2x_dzz3: f64 = t37 + c3 * dn3x_dzz3;
+    let dn2z_dzz3: f64 = s3 * dn3x_dzz3 - t38;
     let dn1z_dzz3: f64 = -(s2 * dn2x_dzz3 - c2 * dw3z);
-    let dn2x_dmx3: f64 = s3 * a3z;
-    let dn2x_dmy3: f64 = c3 * a3z;
-    let dn1z_dmx3: f64 = -(s2 * dn2x_dmx3 - c2 * a3y);
+    let didw3x_dmx3: f64 = -0.316 * dw3z;
+    let didw3z_dmx3: f64 = -0.316 * dw3x;
+    let t39: f64 = 0.316 * w3z;
+    let t40: f64 = 0.316 * w3x;
+    let t41: f64 = w3z * t39;
+    let dn3x_dmx3: f64 = didw3x_dmx3 - w3y * t40;
+    let dn3y_dmx3: f64 = w3x * t40 - t41 - a3z;
+    let dn3z_dmx3: f64 = a3y + didw3z_dmx3 + w3y * t39;
+    let dn2x_dmx3: f64 = c3 * dn3x_dmx3 - s3 * dn3y_dmx3;
+    let dn2z_dmx3: f64 = s3 * dn3x_dmx3 + c3 * dn3y_dmx3;
+    let dn1z_dmx3: f64 = -(s2 * dn2x_dmx3 - c2 * dn3z_dmx3);
+    let didw3z_dmy3: f64 = -0.316 * dw3y;
+    let t42: f64 = 0.316 * w3y;
+    let dn3y_dmy3: f64 = didw3x_dmx3 + w3x * t42;
+    let dn3x_dmy3: f64 = a3z + t41 - w3y * t42;
+    let dn3z_dmy3: f64 = -a3x + didw3z_dmy3 - w3x * t39;
+    let dn2x_dmy3: f64 = c3 * dn3x_dmy3 - s3 * dn3y_dmy3;
+    let dn2z_dmy3: f64 = s3 * dn3x_dmy3 + c3 * dn3y_dmy3;
     let dn1z_dmy3: f64 = -(s2 * dn2x_dmy3 - c2 * dn3z_dmy3);
-    let t41: f64 = s4 * dn4y_dxx4;
-    let dn3x_dxx4: f64 = c4 * dw4x - t41;
-    let t42: f64 = c4 * dn4y_dxx4;
-    let dn3z_dxx4: f64 = s4 * dw4x + t42;
+    let t43: f64 = s4 * dn4y_dxx4;
+    let dn3x_dxx4: f64 = c4 * dw4x - t43;
+    let t44: f64 = c4 * dn4y_dxx4;
+    let dn3z_dxx4: f64 = s4 * dw4x + t44;
     let dn2x_dxx4: f64 = c3 * dn3x_dxx4 - s3 * dn3y_dxx4;
     let dn2z_dxx4: f64 = s3 * dn3x_dxx4 + c3 * dn3y_dxx4;
     let dn1z_dxx4: f64 = -(s2 * dn2x_dxx4 - c2 * dn3z_dxx4);
@@ -14408,10 +14487,10 @@ pub fn base_regressor(
     let dn1z_dxy4: f64 = -(s2 * dn2x_dxy4 - c2 * dn3z_dxy4);
     let dn4y_dxz4: f64 = t10 - t8;
     let dn4z_dxz4: f64 = dw4x - dn4x_dzz4;
-    let t43: f64 = c4 * u4_21;
-    let dn3x_dxz4: f64 = t43 - s4 * dn4y_dxz4;
-    let t44: f64 = s4 * u4_21;
-    let dn3z_dxz4: f64 = t44 + c4 * dn4y_dxz4;
+    let t45: f64 = c4 * u4_21;
+    let dn3x_dxz4: f64 = t45 - s4 * dn4y_dxz4;
+    let t46: f64 = s4 * u4_21;
+    let dn3z_dxz4: f64 = t46 + c4 * dn4y_dxz4;
     let dn2x_dxz4: f64 = c3 * dn3x_dxz4 + s3 * dn4z_dxz4;
     let dn2z_dxz4: f64 = s3 * dn3x_dxz4 - c3 * dn4z_dxz4;
     let dn1z_dxz4: f64 = -(s2 * dn2x_dxz4 - c2 * dn3z_dxz4);
@@ -14422,30 +14501,30 @@ pub fn base_regressor(
     let dn2x_dyz4: f64 = c3 * dn3x_dyz4 + s3 * u4_13;
     let dn2z_dyz4: f64 = s3 * dn3x_dyz4 - c3 * u4_13;
     let dn1z_dyz4: f64 = -(s2 * dn2x_dyz4 - c2 * dn3z_dyz4);
-    let dn3x_dzz4: f64 = t41 + c4 * dn4x_dzz4;
-    let dn3z_dzz4: f64 = s4 * dn4x_dzz4 - t42;
+    let dn3x_dzz4: f64 = t43 + c4 * dn4x_dzz4;
+    let dn3z_dzz4: f64 = s4 * dn4x_dzz4 - t44;
     let dn2x_dzz4: f64 = c3 * dn3x_dzz4 + s3 * dw4z;
     let dn2z_dzz4: f64 = s3 * dn3x_dzz4 - c3 * dw4z;
     let dn1z_dzz4: f64 = -(s2 * dn2x_dzz4 - c2 * dn3z_dzz4);
-    let t45: f64 = -s4 * dn4y_dmx4;
-    let t46: f64 = c4 * dn4y_dmx4;
-    let dn3x_dmx4: f64 = t45 + 0.316 * u4_31;
-    let dn3y_dmx4: f64 = 0.316 * (-t44 - c4 * t11) - 0.0825 * (t43 - s4 * t11) - a4y;
-    let dn3z_dmx4: f64 = t14 + t46;
+    let t47: f64 = -s4 * dn4y_dmx4;
+    let t48: f64 = c4 * dn4y_dmx4;
+    let dn3x_dmx4: f64 = t47 + 0.316 * u4_31;
+    let dn3y_dmx4: f64 = 0.316 * (-t46 - c4 * t11) - 0.0825 * (t45 - s4 * t11) - a4y;
+    let dn3z_dmx4: f64 = t14 + t48;
     let dn2x_dmx4: f64 = c3 * dn3x_dmx4 - s3 * dn3y_dmx4;
     let dn2z_dmx4: f64 = s3 * dn3x_dmx4 + c3 * dn3y_dmx4;
     let dn1z_dmx4: f64 = -(s2 * dn2x_dmx4 - c2 * dn3z_dmx4);
-    let dn3x_dmy4: f64 = 0.316 * u4_32 - t46;
+    let dn3x_dmy4: f64 = 0.316 * u4_32 - t48;
     let dn3y_dmy4: f64 = a4x + 0.316 * (c4 * u4_12 + s4 * t12)
         - 0.0825 * (s4 * u4_12 - c4 * t12);
-    let dn3z_dmy4: f64 = t45 - 0.0825 * u4_32;
+    let dn3z_dmy4: f64 = t47 - 0.0825 * u4_32;
     let dn2x_dmy4: f64 = c3 * dn3x_dmy4 - s3 * dn3y_dmy4;
     let dn2z_dmy4: f64 = s3 * dn3x_dmy4 + c3 * dn3y_dmy4;
     let dn1z_dmy4: f64 = -(s2 * dn2x_dmy4 - c2 * dn3z_dmy4);
-    let t47: f64 = s5 * dn5y_dxx5;
-    let dn4x_dxx5: f64 = c5 * dw5x - t47;
-    let t48: f64 = c5 * dn5y_dxx5;
-    let dn3y_dxx5: f64 = s5 * dw5x + t48;
+    let t49: f64 = s5 * dn5y_dxx5;
+    let dn4x_dxx5: f64 = c5 * dw5x - t49;
+    let t50: f64 = c5 * dn5y_dxx5;
+    let dn3y_dxx5: f64 = s5 * dw5x + t50;
     let dn3x_dxx5: f64 = c4 * dn4x_dxx5 + s4 * dn5z_dyy5;
     let dn3z_dxx5: f64 = s4 * dn4x_dxx5 - c4 * dn5z_dyy5;
     let dn2x_dxx5: f64 = c3 * dn3x_dxx5 - s3 * dn3y_dxx5;
@@ -14462,10 +14541,10 @@ pub fn base_regressor(
     let dn1z_dxy5: f64 = -(s2 * dn2x_dxy5 - c2 * dn3z_dxy5);
     let dn5y_dxz5: f64 = t18 - t16;
     let dn5z_dxz5: f64 = dw5x - dn5x_dzz5;
-    let t49: f64 = c5 * u5_21;
-    let dn4x_dxz5: f64 = t49 - s5 * dn5y_dxz5;
-    let t50: f64 = s5 * u5_21;
-    let dn3y_dxz5: f64 = t50 + c5 * dn5y_dxz5;
+    let t51: f64 = c5 * u5_21;
+    let dn4x_dxz5: f64 = t51 - s5 * dn5y_dxz5;
+    let t52: f64 = s5 * u5_21;
+    let dn3y_dxz5: f64 = t52 + c5 * dn5y_dxz5;
     let dn3x_dxz5: f64 = c4 * dn4x_dxz5 - s4 * dn5z_dxz5;
     let dn3z_dxz5: f64 = s4 * dn4x_dxz5 + c4 * dn5z_dxz5;
     let dn2x_dxz5: f64 = c3 * dn3x_dxz5 - s3 * dn3y_dxz5;
@@ -14480,43 +14559,56 @@ pub fn base_regressor(
     let dn2x_dyz5: f64 = c3 * dn3x_dyz5 - s3 * dn3y_dyz5;
     let dn2z_dyz5: f64 = s3 * dn3x_dyz5 + c3 * dn3y_dyz5;
     let dn1z_dyz5: f64 = -(s2 * dn2x_dyz5 - c2 * dn3z_dyz5);
-    let dn4x_dzz5: f64 = t47 + c5 * dn5x_dzz5;
-    let dn3y_dzz5: f64 = s5 * dn5x_dzz5 - t48;
+    let dn4x_dzz5: f64 = t49 + c5 * dn5x_dzz5;
+    let dn3y_dzz5: f64 = s5 * dn5x_dzz5 - t50;
     let dn3x_dzz5: f64 = c4 * dn4x_dzz5 - s4 * dw5z;
     let dn3z_dzz5: f64 = s4 * dn4x_dzz5 + c4 * dw5z;
     let dn2x_dzz5: f64 = c3 * dn3x_dzz5 - s3 * dn3y_dzz5;
     let dn2z_dzz5: f64 = s3 * dn3x_dzz5 + c3 * dn3y_dzz5;
     let dn1z_dzz5: f64 = -(s2 * dn2x_dzz5 - c2 * dn3z_dzz5);
-    let df4x_dmx5: f64 = -t50 - c5 * t19;
-    let t51: f64 = t49 - s5 * t19;
-    let dn4x_dmx5: f64 = s5 * a5z;
-    let dn4x_dmy5: f64 = c5 * a5z;
-    let t52: f64 = 0.0825 * t51;
-    let dn4y_dmx5: f64 = a5y - t52;
-    let dn4z_dmx5: f64 = dn4x_dmy5 - 0.0825 * u5_31;
-    let dn3x_dmx5: f64 = c4 * dn4x_dmx5 - s4 * dn4y_dmx5 - 0.316 * t51;
+    let didw5x_dmx5: f64 = -0.384 * dw5z;
+    let didw5z_dmx5: f64 = -0.384 * dw5x;
+    let t53: f64 = 0.384 * w5z;
+    let t54: f64 = 0.384 * w5x;
+    let t55: f64 = w5z * t53;
+    let dn5x_dmx5: f64 = didw5x_dmx5 - w5y * t54;
+    let dn5y_dmx5: f64 = w5x * t54 - t55 - a5z;
+    let dn5z_dmx5: f64 = a5y + didw5z_dmx5 + w5y * t53;
+    let df4x_dmx5: f64 = -t52 - c5 * t19;
+    let t56: f64 = t51 - s5 * t19;
+    let dn4x_dmx5: f64 = c5 * dn5x_dmx5 - s5 * dn5y_dmx5;
+    let t57: f64 = 0.0825 * t56;
+    let dn4y_dmx5: f64 = dn5z_dmx5 - t57;
+    let dn4z_dmx5: f64 = -(s5 * dn5x_dmx5 + c5 * dn5y_dmx5) - 0.0825 * u5_31;
+    let dn3x_dmx5: f64 = c4 * dn4x_dmx5 - s4 * dn4y_dmx5 - 0.316 * t56;
     let dn3y_dmx5: f64 = 0.316 * (c4 * df4x_dmx5 - s4 * u5_31)
         - 0.0825 * (s4 * df4x_dmx5 + c4 * u5_31) - dn4z_dmx5;
-    let dn3z_dmx5: f64 = t52 + s4 * dn4x_dmx5 + c4 * dn4y_dmx5;
+    let dn3z_dmx5: f64 = t57 + s4 * dn4x_dmx5 + c4 * dn4y_dmx5;
     let dn2x_dmx5: f64 = c3 * dn3x_dmx5 - s3 * dn3y_dmx5;
     let dn2z_dmx5: f64 = s3 * dn3x_dmx5 + c3 * dn3y_dmx5;
     let dn1z_dmx5: f64 = -(s2 * dn2x_dmx5 - c2 * dn3z_dmx5);
+    let didw5z_dmy5: f64 = -0.384 * dw5y;
+    let t58: f64 = 0.384 * w5y;
+    let dn5y_dmy5: f64 = didw5x_dmx5 + w5x * t58;
+    let dn5x_dmy5: f64 = a5z + t55 - w5y * t58;
+    let dn5z_dmy5: f64 = didw5z_dmy5 - w5x * t53 - a5x;
     let df4x_dmy5: f64 = c5 * u5_12 + s5 * t20;
-    let t53: f64 = s5 * u5_12 - c5 * t20;
-    let t54: f64 = 0.0825 * t53;
-    let dn4y_dmy5: f64 = -a5x - t54;
-    let dn4z_dmy5: f64 = -dn4x_dmx5 - 0.0825 * u5_32;
-    let dn3x_dmy5: f64 = c4 * dn4x_dmy5 - s4 * dn4y_dmy5 - 0.316 * t53;
+    let t59: f64 = s5 * u5_12 - c5 * t20;
+    let dn4x_dmy5: f64 = c5 * dn5x_dmy5 - s5 * dn5y_dmy5;
+    let t60: f64 = 0.0825 * t59;
+    let dn4y_dmy5: f64 = dn5z_dmy5 - t60;
+    let dn4z_dmy5: f64 = -(s5 * dn5x_dmy5 + c5 * dn5y_dmy5) - 0.0825 * u5_32;
+    let dn3x_dmy5: f64 = c4 * dn4x_dmy5 - s4 * dn4y_dmy5 - 0.316 * t59;
     let dn3y_dmy5: f64 = 0.316 * (c4 * df4x_dmy5 - s4 * u5_32)
         - 0.0825 * (s4 * df4x_dmy5 + c4 * u5_32) - dn4z_dmy5;
-    let dn3z_dmy5: f64 = t54 + s4 * dn4x_dmy5 + c4 * dn4y_dmy5;
+    let dn3z_dmy5: f64 = t60 + s4 * dn4x_dmy5 + c4 * dn4y_dmy5;
     let dn2x_dmy5: f64 = c3 * dn3x_dmy5 - s3 * dn3y_dmy5;
     let dn2z_dmy5: f64 = s3 * dn3x_dmy5 + c3 * dn3y_dmy5;
     let dn1z_dmy5: f64 = -(s2 * dn2x_dmy5 - c2 * dn3z_dmy5);
-    let t55: f64 = s6 * dn6y_dxx6;
-    let dn5x_dxx6: f64 = c6 * dw6x - t55;
-    let t56: f64 = c6 * dn6y_dxx6;
-    let dn5z_dxx6: f64 = s6 * dw6x + t56;
+    let t61: f64 = s6 * dn6y_dxx6;
+    let dn5x_dxx6: f64 = c6 * dw6x - t61;
+    let t62: f64 = c6 * dn6y_dxx6;
+    let dn5z_dxx6: f64 = s6 * dw6x + t62;
     let dn4x_dxx6: f64 = c5 * dn5x_dxx6 - s5 * dn5y_dxx6;
     let dn3y_dxx6: f64 = s5 * dn5x_dxx6 + c5 * dn5y_dxx6;
     let dn3x_dxx6: f64 = c4 * dn4x_dxx6 - s4 * dn5z_dxx6;
@@ -14524,7 +14616,7 @@ pub fn base_regressor(
     let dn2x_dxx6: f64 = c3 * dn3x_dxx6 - s3 * dn3y_dxx6;
     let dn2z_dxx6: f64 = s3 * dn3x_dxx6 + c3 * dn3y_dxx6;
     let dn1z_dxx6: f64 = -(s2 * dn2x_dxx6 - c2 * dn3z_dxx6);
-    let dn6z_dxy6: f64 = t23 - t24;
+    let dn6z_dxy6: f64 = t21 - t22;
     let dn6x_dxy6: f64 = dw6y - dn6y_dxx6;
     let dn5x_dxy6: f64 = c6 * dn6x_dxy6 - s6 * u6_32;
     let dn5z_dxy6: f64 = s6 * dn6x_dxy6 + c6 * u6_32;
@@ -14535,12 +14627,12 @@ pub fn base_regressor(
     let dn2x_dxy6: f64 = c3 * dn3x_dxy6 - s3 * dn3y_dxy6;
     let dn2z_dxy6: f64 = s3 * dn3x_dxy6 + c3 * dn3y_dxy6;
     let dn1z_dxy6: f64 = -(s2 * dn2x_dxy6 - c2 * dn3z_dxy6);
-    let dn6y_dxz6: f64 = t25 - t23;
+    let dn6y_dxz6: f64 = t23 - t21;
     let dn6z_dxz6: f64 = dw6x - dn6x_dzz6;
-    let t57: f64 = c6 * u6_21;
-    let dn5x_dxz6: f64 = t57 - s6 * dn6y_dxz6;
-    let t58: f64 = s6 * u6_21;
-    let dn5z_dxz6: f64 = t58 + c6 * dn6y_dxz6;
+    let t63: f64 = c6 * u6_21;
+    let dn5x_dxz6: f64 = t63 - s6 * dn6y_dxz6;
+    let t64: f64 = s6 * u6_21;
+    let dn5z_dxz6: f64 = t64 + c6 * dn6y_dxz6;
     let dn4x_dxz6: f64 = c5 * dn5x_dxz6 + s5 * dn6z_dxz6;
     let dn3y_dxz6: f64 = s5 * dn5x_dxz6 - c5 * dn6z_dxz6;
     let dn3x_dxz6: f64 = c4 * dn4x_dxz6 - s4 * dn5z_dxz6;
@@ -14548,7 +14640,7 @@ pub fn base_regressor(
     let dn2x_dxz6: f64 = c3 * dn3x_dxz6 - s3 * dn3y_dxz6;
     let dn2z_dxz6: f64 = s3 * dn3x_dxz6 + c3 * dn3y_dxz6;
     let dn1z_dxz6: f64 = -(s2 * dn2x_dxz6 - c2 * dn3z_dxz6);
-    let dn6x_dyz6: f64 = t24 - t25;
+    let dn6x_dyz6: f64 = t22 - t23;
     let dn6y_dyz6: f64 = dw6z - dn5y_dxx6;
     let dn5x_dyz6: f64 = c6 * dn6x_dyz6 - s6 * dn6y_dyz6;
     let dn5z_dyz6: f64 = s6 * dn6x_dyz6 + c6 * dn6y_dyz6;
@@ -14559,8 +14651,8 @@ pub fn base_regressor(
     let dn2x_dyz6: f64 = c3 * dn3x_dyz6 - s3 * dn3y_dyz6;
     let dn2z_dyz6: f64 = s3 * dn3x_dyz6 + c3 * dn3y_dyz6;
     let dn1z_dyz6: f64 = -(s2 * dn2x_dyz6 - c2 * dn3z_dyz6);
-    let dn5x_dzz6: f64 = t55 + c6 * dn6x_dzz6;
-    let dn5z_dzz6: f64 = s6 * dn6x_dzz6 - t56;
+    let dn5x_dzz6: f64 = t61 + c6 * dn6x_dzz6;
+    let dn5z_dzz6: f64 = s6 * dn6x_dzz6 - t62;
     let dn4x_dzz6: f64 = c5 * dn5x_dzz6 + s5 * dw6z;
     let dn3y_dzz6: f64 = s5 * dn5x_dzz6 - c5 * dw6z;
     let dn3x_dzz6: f64 = c4 * dn4x_dzz6 - s4 * dn5z_dzz6;
@@ -14568,46 +14660,46 @@ pub fn base_regressor(
     let dn2x_dzz6: f64 = c3 * dn3x_dzz6 - s3 * dn3y_dzz6;
     let dn2z_dzz6: f64 = s3 * dn3x_dzz6 + c3 * dn3y_dzz6;
     let dn1z_dzz6: f64 = -(s2 * dn2x_dzz6 - c2 * dn3z_dzz6);
-    let df5x_dmx6: f64 = -t58 - c6 * t26;
-    let df5z_dmx6: f64 = t57 - s6 * t26;
-    let dn5z_dmy6: f64 = -s6 * dn6y_dmx6;
-    let dn5z_dmx6: f64 = c6 * dn6y_dmx6;
+    let df5x_dmx6: f64 = -t64 - c6 * t24;
+    let df5z_dmx6: f64 = t63 - s6 * t24;
+    let dn5z_dmy6: f64 = -s6 * df5y_dm5;
+    let dn5z_dmx6: f64 = c6 * df5y_dm5;
     let dn5x_dmx6: f64 = dn5z_dmy6 + 0.384 * u6_31;
     let dn5y_dmx6: f64 = 0.384 * df5x_dmx6 - a6y;
     let df4x_dmx6: f64 = c5 * df5x_dmx6 + s5 * u6_31;
-    let t59: f64 = s5 * df5x_dmx6 - c5 * u6_31;
+    let t65: f64 = s5 * df5x_dmx6 - c5 * u6_31;
     let dn4x_dmx6: f64 = c5 * dn5x_dmx6 - s5 * dn5y_dmx6;
-    let t60: f64 = 0.0825 * t59;
-    let dn4y_dmx6: f64 = dn5z_dmx6 - t60;
+    let t66: f64 = 0.0825 * t65;
+    let dn4y_dmx6: f64 = dn5z_dmx6 - t66;
     let dn4z_dmx6: f64 = -(s5 * dn5x_dmx6 + c5 * dn5y_dmx6) - 0.0825 * df5z_dmx6;
-    let dn3x_dmx6: f64 = c4 * dn4x_dmx6 - s4 * dn4y_dmx6 - 0.316 * t59;
+    let dn3x_dmx6: f64 = c4 * dn4x_dmx6 - s4 * dn4y_dmx6 - 0.316 * t65;
     let dn3y_dmx6: f64 = 0.316 * (c4 * df4x_dmx6 - s4 * df5z_dmx6)
         - 0.0825 * (s4 * df4x_dmx6 + c4 * df5z_dmx6) - dn4z_dmx6;
-    let dn3z_dmx6: f64 = t60 + s4 * dn4x_dmx6 + c4 * dn4y_dmx6;
+    let dn3z_dmx6: f64 = t66 + s4 * dn4x_dmx6 + c4 * dn4y_dmx6;
     let dn2x_dmx6: f64 = c3 * dn3x_dmx6 - s3 * dn3y_dmx6;
     let dn2z_dmx6: f64 = s3 * dn3x_dmx6 + c3 * dn3y_dmx6;
     let dn1z_dmx6: f64 = -(s2 * dn2x_dmx6 - c2 * dn3z_dmx6);
-    let df5x_dmy6: f64 = c6 * u6_12 + s6 * t27;
-    let df5z_dmy6: f64 = s6 * u6_12 - c6 * t27;
+    let df5x_dmy6: f64 = c6 * u6_12 + s6 * t25;
+    let df5z_dmy6: f64 = s6 * u6_12 - c6 * t25;
     let dn5x_dmy6: f64 = 0.384 * u6_32 - dn5z_dmx6;
     let dn5y_dmy6: f64 = a6x + 0.384 * df5x_dmy6;
     let df4x_dmy6: f64 = c5 * df5x_dmy6 + s5 * u6_32;
-    let t61: f64 = s5 * df5x_dmy6 - c5 * u6_32;
+    let t67: f64 = s5 * df5x_dmy6 - c5 * u6_32;
     let dn4x_dmy6: f64 = c5 * dn5x_dmy6 - s5 * dn5y_dmy6;
-    let t62: f64 = 0.0825 * t61;
-    let dn4y_dmy6: f64 = dn5z_dmy6 - t62;
+    let t68: f64 = 0.0825 * t67;
+    let dn4y_dmy6: f64 = dn5z_dmy6 - t68;
     let dn4z_dmy6: f64 = -(s5 * dn5x_dmy6 + c5 * dn5y_dmy6) - 0.0825 * df5z_dmy6;
-    let dn3x_dmy6: f64 = c4 * dn4x_dmy6 - s4 * dn4y_dmy6 - 0.316 * t61;
+    let dn3x_dmy6: f64 = c4 * dn4x_dmy6 - s4 * dn4y_dmy6 - 0.316 * t67;
     let dn3y_dmy6: f64 = 0.316 * (c4 * df4x_dmy6 - s4 * df5z_dmy6)
         - 0.0825 * (s4 * df4x_dmy6 + c4 * df5z_dmy6) - dn4z_dmy6;
-    let dn3z_dmy6: f64 = t62 + s4 * dn4x_dmy6 + c4 * dn4y_dmy6;
+    let dn3z_dmy6: f64 = t68 + s4 * dn4x_dmy6 + c4 * dn4y_dmy6;
     let dn2x_dmy6: f64 = c3 * dn3x_dmy6 - s3 * dn3y_dmy6;
     let dn2z_dmy6: f64 = s3 * dn3x_dmy6 + c3 * dn3y_dmy6;
     let dn1z_dmy6: f64 = -(s2 * dn2x_dmy6 - c2 * dn3z_dmy6);
-    let t63: f64 = s7 * dn7y_dxx7;
-    let dn6x_dxx7: f64 = c7 * dw7x - t63;
-    let t64: f64 = c7 * dn7y_dxx7;
-    let dn6z_dxx7: f64 = s7 * dw7x + t64;
+    let t69: f64 = s7 * dn7y_dxx7;
+    let dn6x_dxx7: f64 = c7 * dw7x - t69;
+    let t70: f64 = c7 * dn7y_dxx7;
+    let dn6z_dxx7: f64 = s7 * dw7x + t70;
     let dn5x_dxx7: f64 = c6 * dn6x_dxx7 - s6 * dn6y_dxx7;
     let dn5z_dxx7: f64 = s6 * dn6x_dxx7 + c6 * dn6y_dxx7;
     let dn4x_dxx7: f64 = c5 * dn5x_dxx7 + s5 * dn6z_dxx7;
@@ -14617,7 +14709,7 @@ pub fn base_regressor(
     let dn2x_dxx7: f64 = c3 * dn3x_dxx7 - s3 * dn3y_dxx7;
     let dn2z_dxx7: f64 = s3 * dn3x_dxx7 + c3 * dn3y_dxx7;
     let dn1z_dxx7: f64 = -(s2 * dn2x_dxx7 - c2 * dn3z_dxx7);
-    let dn7z_dxy7: f64 = t30 - t31;
+    let dn7z_dxy7: f64 = t28 - t29;
     let dn7x_dxy7: f64 = dw7y - dn7y_dxx7;
     let dn6x_dxy7: f64 = c7 * dn7x_dxy7 - s7 * dn7y_dxy7;
     let dn6z_dxy7: f64 = s7 * dn7x_dxy7 + c7 * dn7y_dxy7;
@@ -14630,12 +14722,12 @@ pub fn base_regressor(
     let dn2x_dxy7: f64 = c3 * dn3x_dxy7 - s3 * dn3y_dxy7;
     let dn2z_dxy7: f64 = s3 * dn3x_dxy7 + c3 * dn3y_dxy7;
     let dn1z_dxy7: f64 = -(s2 * dn2x_dxy7 - c2 * dn3z_dxy7);
-    let dn7y_dxz7: f64 = t32 - t30;
+    let dn7y_dxz7: f64 = t30 - t28;
     let dn7z_dxz7: f64 = dw7x - dn7x_dzz7;
-    let t65: f64 = c7 * dn7x_dxz7;
-    let dn6x_dxz7: f64 = t65 - s7 * dn7y_dxz7;
-    let t66: f64 = s7 * dn7x_dxz7;
-    let dn6z_dxz7: f64 = t66 + c7 * dn7y_dxz7;
+    let t71: f64 = c7 * dn7x_dxz7;
+    let dn6x_dxz7: f64 = t71 - s7 * dn7y_dxz7;
+    let t72: f64 = s7 * dn7x_dxz7;
+    let dn6z_dxz7: f64 = t72 + c7 * dn7y_dxz7;
     let dn5x_dxz7: f64 = c6 * dn6x_dxz7 + s6 * dn7z_dxz7;
     let dn5z_dxz7: f64 = s6 * dn6x_dxz7 - c6 * dn7z_dxz7;
     let dn4x_dxz7: f64 = c5 * dn5x_dxz7 + s5 * dn6z_dxz7;
@@ -14645,7 +14737,7 @@ pub fn base_regressor(
     let dn2x_dxz7: f64 = c3 * dn3x_dxz7 - s3 * dn3y_dxz7;
     let dn2z_dxz7: f64 = s3 * dn3x_dxz7 + c3 * dn3y_dxz7;
     let dn1z_dxz7: f64 = -(s2 * dn2x_dxz7 - c2 * dn3z_dxz7);
-    let dn7x_dyz7: f64 = t31 - t32;
+    let dn7x_dyz7: f64 = t29 - t30;
     let dn7y_dyz7: f64 = dw7z - dn6y_dxx7;
     let dn6x_dyz7: f64 = c7 * dn7x_dyz7 - s7 * dn7y_dyz7;
     let dn6z_dyz7: f64 = s7 * dn7x_dyz7 + c7 * dn7y_dyz7;
@@ -14658,8 +14750,8 @@ pub fn base_regressor(
     let dn2x_dyz7: f64 = c3 * dn3x_dyz7 - s3 * dn3y_dyz7;
     let dn2z_dyz7: f64 = s3 * dn3x_dyz7 + c3 * dn3y_dyz7;
     let dn1z_dyz7: f64 = -(s2 * dn2x_dyz7 - c2 * dn3z_dyz7);
-    let dn6x_dzz7: f64 = t63 + c7 * dn7x_dzz7;
-    let dn6z_dzz7: f64 = s7 * dn7x_dzz7 - t64;
+    let dn6x_dzz7: f64 = t69 + c7 * dn7x_dzz7;
+    let dn6z_dzz7: f64 = s7 * dn7x_dzz7 - t70;
     let dn5x_dzz7: f64 = c6 * dn6x_dzz7 + s6 * dw7z;
     let dn5z_dzz7: f64 = s6 * dn6x_dzz7 - c6 * dw7z;
     let dn4x_dzz7: f64 = c5 * dn5x_dzz7 + s5 * dn6z_dzz7;
@@ -14669,49 +14761,49 @@ pub fn base_regressor(
     let dn2x_dzz7: f64 = c3 * dn3x_dzz7 - s3 * dn3y_dzz7;
     let dn2z_dzz7: f64 = s3 * dn3x_dzz7 + c3 * dn3y_dzz7;
     let dn1z_dzz7: f64 = -(s2 * dn2x_dzz7 - c2 * dn3z_dzz7);
-    let df6x_dmx7: f64 = -t66 - c7 * t33;
-    let df6z_dmx7: f64 = t65 - s7 * t33;
+    let df6x_dmx7: f64 = -t72 - c7 * t31;
+    let df6z_dmx7: f64 = t71 - s7 * t31;
     let dn6x_dmx7: f64 = -s7 * dn7y_dmx7;
-    let t67: f64 = c7 * dn7y_dmx7;
+    let t73: f64 = c7 * dn7y_dmx7;
     let dn6y_dmx7: f64 = -a7y - 0.088 * df6z_dmx7;
-    let dn6z_dmx7: f64 = t67 - 0.088 * df7z_dmx7;
+    let dn6z_dmx7: f64 = t73 - 0.088 * df7z_dmx7;
     let df5x_dmx7: f64 = c6 * df6x_dmx7 + s6 * df7z_dmx7;
     let df5z_dmx7: f64 = s6 * df6x_dmx7 - c6 * df7z_dmx7;
     let dn5z_dmx7: f64 = s6 * dn6x_dmx7 + c6 * dn6y_dmx7;
     let dn5x_dmx7: f64 = c6 * dn6x_dmx7 - s6 * dn6y_dmx7 + 0.384 * df6z_dmx7;
     let dn5y_dmx7: f64 = 0.384 * df5x_dmx7 - dn6z_dmx7;
     let df4x_dmx7: f64 = c5 * df5x_dmx7 + s5 * df6z_dmx7;
-    let t68: f64 = s5 * df5x_dmx7 - c5 * df6z_dmx7;
+    let t74: f64 = s5 * df5x_dmx7 - c5 * df6z_dmx7;
     let dn4x_dmx7: f64 = c5 * dn5x_dmx7 - s5 * dn5y_dmx7;
-    let t69: f64 = 0.0825 * t68;
-    let dn4y_dmx7: f64 = dn5z_dmx7 - t69;
+    let t75: f64 = 0.0825 * t74;
+    let dn4y_dmx7: f64 = dn5z_dmx7 - t75;
     let dn4z_dmx7: f64 = -(s5 * dn5x_dmx7 + c5 * dn5y_dmx7) - 0.0825 * df5z_dmx7;
-    let dn3x_dmx7: f64 = c4 * dn4x_dmx7 - s4 * dn4y_dmx7 - 0.316 * t68;
+    let dn3x_dmx7: f64 = c4 * dn4x_dmx7 - s4 * dn4y_dmx7 - 0.316 * t74;
     let dn3y_dmx7: f64 = 0.316 * (c4 * df4x_dmx7 - s4 * df5z_dmx7)
         - 0.0825 * (s4 * df4x_dmx7 + c4 * df5z_dmx7) - dn4z_dmx7;
-    let dn3z_dmx7: f64 = t69 + s4 * dn4x_dmx7 + c4 * dn4y_dmx7;
+    let dn3z_dmx7: f64 = t75 + s4 * dn4x_dmx7 + c4 * dn4y_dmx7;
     let dn2x_dmx7: f64 = c3 * dn3x_dmx7 - s3 * dn3y_dmx7;
     let dn2z_dmx7: f64 = s3 * dn3x_dmx7 + c3 * dn3y_dmx7;
     let dn1z_dmx7: f64 = -(s2 * dn2x_dmx7 - c2 * dn3z_dmx7);
-    let df6x_dmy7: f64 = c7 * df7x_dmy7 + s7 * t34;
-    let df6z_dmy7: f64 = s7 * df7x_dmy7 - c7 * t34;
+    let df6x_dmy7: f64 = c7 * df7x_dmy7 + s7 * t32;
+    let df6z_dmy7: f64 = s7 * df7x_dmy7 - c7 * t32;
     let dn6y_dmy7: f64 = a7x - 0.088 * df6z_dmy7;
     let dn6z_dmy7: f64 = dn6x_dmx7 - 0.088 * dn7y_dxy7;
     let df5x_dmy7: f64 = c6 * df6x_dmy7 + s6 * dn7y_dxy7;
     let df5z_dmy7: f64 = s6 * df6x_dmy7 - c6 * dn7y_dxy7;
-    let dn5z_dmy7: f64 = c6 * dn6y_dmy7 - s6 * t67;
-    let dn5x_dmy7: f64 = -c6 * t67 - s6 * dn6y_dmy7 + 0.384 * df6z_dmy7;
+    let dn5z_dmy7: f64 = c6 * dn6y_dmy7 - s6 * t73;
+    let dn5x_dmy7: f64 = -c6 * t73 - s6 * dn6y_dmy7 + 0.384 * df6z_dmy7;
     let dn5y_dmy7: f64 = 0.384 * df5x_dmy7 - dn6z_dmy7;
     let df4x_dmy7: f64 = c5 * df5x_dmy7 + s5 * df6z_dmy7;
-    let t70: f64 = s5 * df5x_dmy7 - c5 * df6z_dmy7;
+    let t76: f64 = s5 * df5x_dmy7 - c5 * df6z_dmy7;
     let dn4x_dmy7: f64 = c5 * dn5x_dmy7 - s5 * dn5y_dmy7;
-    let t71: f64 = 0.0825 * t70;
-    let dn4y_dmy7: f64 = dn5z_dmy7 - t71;
+    let t77: f64 = 0.0825 * t76;
+    let dn4y_dmy7: f64 = dn5z_dmy7 - t77;
     let dn4z_dmy7: f64 = -(s5 * dn5x_dmy7 + c5 * dn5y_dmy7) - 0.0825 * df5z_dmy7;
-    let dn3x_dmy7: f64 = c4 * dn4x_dmy7 - s4 * dn4y_dmy7 - 0.316 * t70;
+    let dn3x_dmy7: f64 = c4 * dn4x_dmy7 - s4 * dn4y_dmy7 - 0.316 * t76;
     let dn3y_dmy7: f64 = 0.316 * (c4 * df4x_dmy7 - s4 * df5z_dmy7)
         - 0.0825 * (s4 * df4x_dmy7 + c4 * df5z_dmy7) - dn4z_dmy7;
-    let dn3z_dmy7: f64 = t71 + s4 * dn4x_dmy7 + c4 * dn4y_dmy7;
+    let dn3z_dmy7: f64 = t77 + s4 * dn4x_dmy7 + c4 * dn4y_dmy7;
     let dn2x_dmy7: f64 = c3 * dn3x_dmy7 - s3 * dn3y_dmy7;
     let dn2z_dmy7: f64 = s3 * dn3x_dmy7 + c3 * dn3y_dmy7;
     let dn1z_dmy7: f64 = -(s2 * dn2x_dmy7 - c2 * dn3z_dmy7);
@@ -14798,8 +14890,8 @@ pub fn base_regressor(
             dn2z_dxz3,
             dn2z_dyz3,
             dn2z_dzz3,
-            -dn2x_dmy3,
-            dn2x_dmx3,
+            dn2z_dmx3,
+            dn2z_dmy3,
             0.0,
             0.0,
             0.0,
@@ -14862,7 +14954,7 @@ pub fn base_regressor(
             dn3z_dxz3,
             u3_13,
             dw3z,
-            a3y,
+            dn3z_dmx3,
             dn3z_dmy3,
             qdd[2],
             qd[2],
@@ -15010,8 +15102,8 @@ pub fn base_regressor(
             dn5z_dxz5,
             u5_13,
             dw5z,
-            a5y,
-            -a5x,
+            dn5z_dmx5,
+            dn5z_dmy5,
             qdd[4],
             qd[4],
             dtau5_dfc5,
@@ -15173,7 +15265,7 @@ pub fn base_regressor(
 /// 1. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
 /// 2. Newton–Euler inwards with the bodies' parameters about their joint frames' origins, `f = m a + U (m c)` and `n = I ω̇ + ω × I ω + (m c) × a` (`iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis; each joint's `IA q̈ + FV q̇ + FC sign(q̇)` added (`tau1`, …).
 ///
-/// Computed in the unrolled Newton–Euler (417 mul, 360 add, 0 div, 6 trig).
+/// Computed in the unrolled Newton–Euler (427 mul, 372 add, 0 div, 6 trig).
 ///
 /// Arguments but `parameters` are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -15189,11 +15281,11 @@ pub fn inverse_dynamics_with(
     parameters: &[f64; PARAMETERS],
 ) -> [f64; DOF] {
     let [_, _, _, _, _, zz1, _, _, _, _, ia1, fv1, fc1, xx2, xy2, xz2, yy2, yz2, zz2,
-    mx2, my2, mz2, _, ia2, fv2, fc2, xx3, xy3, xz3, yy3, yz3, zz3, mx3, my3, mz3, _, ia3,
-    fv3, fc3, xx4, xy4, xz4, yy4, yz4, zz4, mx4, my4, mz4, m4, ia4, fv4, fc4, xx5, xy5,
-    xz5, yy5, yz5, zz5, mx5, my5, mz5, m5, ia5, fv5, fc5, xx6, xy6, xz6, yy6, yz6, zz6,
-    mx6, my6, mz6, m6, ia6, fv6, fc6, xx7, xy7, xz7, yy7, yz7, zz7, mx7, my7, mz7, m7,
-    ia7, fv7, fc7] = *parameters;
+    mx2, my2, mz2, _, ia2, fv2, fc2, xx3, xy3, xz3, yy3, yz3, zz3, mx3, my3, mz3, m3,
+    ia3, fv3, fc3, xx4, xy4, xz4, yy4, yz4, zz4, mx4, my4, mz4, m4, ia4, fv4, fc4, xx5,
+    xy5, xz5, yy5, yz5, zz5, mx5, my5, mz5, m5, ia5, fv5, fc5, xx6, xy6, xz6, yy6, yz6,
+    zz6, mx6, my6, mz6, m6, ia6, fv6, fc6, xx7, xy7, xz7, yy7, yz7, zz7, mx7, my7, mz7,
+    m7, ia7, fv7, fc7] = *parameters;
     let ([s2, s3, s4, s5, s6, s7], [c2, c3, c4, c5, c6, c7]) = Real::sin_cos_array([
         q[1],
         q[2],
@@ -15202,202 +15294,214 @@ pub fn inverse_dynamics_with(
         q[5],
         q[6],
     ]);
-    let t1: f64 = s2 * qd[0];
-    let t2: f64 = c2 * qd[0];
-    let t3: f64 = 9.81 * s2;
+    let t1: f64 = 0.632 * mz3 + 0.099_856 * m3;
+    let t2: f64 = xx3 + t1;
+    let t3: f64 = xz3 - 0.316 * mx3;
+    let t4: f64 = yy3 + t1;
+    let t5: f64 = yz3 - 0.316 * my3;
+    let t6: f64 = mz3 + 0.316 * m3;
+    let t7: f64 = 0.768 * mz5 + 0.147_456 * m5;
+    let t8: f64 = xx5 + t7;
+    let t9: f64 = xz5 - 0.384 * mx5;
+    let t10: f64 = yy5 + t7;
+    let t11: f64 = yz5 - 0.384 * my5;
+    let t12: f64 = mz5 + 0.384 * m5;
+    let t13: f64 = s2 * qd[0];
+    let t14: f64 = c2 * qd[0];
+    let t15: f64 = 9.81 * s2;
     let a3z: f64 = 9.81 * c2;
-    let dw2x: f64 = -s2 * qdd[0] - qd[1] * t2;
-    let dw2y: f64 = qd[1] * t1 - c2 * qdd[0];
-    let w3x: f64 = s3 * qd[1] - c3 * t1;
-    let w3y: f64 = s3 * t1 + c3 * qd[1];
-    let a3x: f64 = -c3 * t3;
-    let a3y: f64 = s3 * t3;
-    let w3z: f64 = qd[2] + t2;
+    let dw2x: f64 = -s2 * qdd[0] - qd[1] * t14;
+    let dw2y: f64 = qd[1] * t13 - c2 * qdd[0];
+    let w3x: f64 = s3 * qd[1] - c3 * t13;
+    let w3y: f64 = s3 * t13 + c3 * qd[1];
+    let a3x: f64 = -c3 * t15;
+    let a3y: f64 = s3 * t15;
+    let w3z: f64 = qd[2] + t14;
     let dw3x: f64 = c3 * dw2x + s3 * qdd[1] + qd[2] * w3y;
     let dw3y: f64 = c3 * qdd[1] - s3 * dw2x - qd[2] * w3x;
     let dw3z: f64 = qdd[2] - dw2y;
-    let t4: f64 = w3y * w3y;
-    let t5: f64 = w3x * w3z;
-    let u3_13: f64 = dw3y + t5;
+    let t16: f64 = w3y * w3y;
+    let t17: f64 = w3x * w3z;
+    let u3_13: f64 = dw3y + t17;
     let u3_21: f64 = dw3z + w3x * w3y;
     let u3_23: f64 = w3y * w3z - dw3x;
-    let u3_31: f64 = t5 - dw3y;
-    let t6: f64 = a3x + 0.316 * u3_13 - 0.0825 * (t4 + w3z * w3z);
+    let u3_31: f64 = t17 - dw3y;
+    let t18: f64 = a3x + 0.316 * u3_13 - 0.0825 * (t16 + w3z * w3z);
     let a4z: f64 = -(a3y + 0.0825 * u3_21 + 0.316 * u3_23);
-    let t7: f64 = a3z + 0.0825 * u3_31 - 0.316 * (w3x * w3x + t4);
+    let t19: f64 = a3z + 0.0825 * u3_31 - 0.316 * (w3x * w3x + t16);
     let w4x: f64 = c4 * w3x + s4 * w3z;
     let w4y: f64 = c4 * w3z - s4 * w3x;
-    let a4x: f64 = c4 * t6 + s4 * t7;
-    let a4y: f64 = c4 * t7 - s4 * t6;
+    let a4x: f64 = c4 * t18 + s4 * t19;
+    let a4y: f64 = c4 * t19 - s4 * t18;
     let w4z: f64 = qd[3] - w3y;
     let dw4x: f64 = c4 * dw3x + s4 * dw3z + qd[3] * w4y;
     let dw4y: f64 = c4 * dw3z - s4 * dw3x - qd[3] * w4x;
     let dw4z: f64 = qdd[3] - dw3y;
-    let t8: f64 = w4x * w4x;
-    let t9: f64 = w4y * w4y;
-    let t10: f64 = w4z * w4z;
-    let t11: f64 = t9 + t10;
-    let t12: f64 = w4x * w4y;
-    let u4_12: f64 = t12 - dw4z;
-    let t13: f64 = w4x * w4z;
-    let u4_13: f64 = dw4y + t13;
-    let u4_21: f64 = dw4z + t12;
-    let t14: f64 = w4y * w4z;
-    let u4_23: f64 = t14 - dw4x;
-    let u4_31: f64 = t13 - dw4y;
-    let u4_32: f64 = dw4x + t14;
-    let t15: f64 = a4x + 0.0825 * t11;
+    let t20: f64 = w4x * w4x;
+    let t21: f64 = w4y * w4y;
+    let t22: f64 = w4z * w4z;
+    let t23: f64 = t21 + t22;
+    let t24: f64 = w4x * w4y;
+    let u4_12: f64 = t24 - dw4z;
+    let t25: f64 = w4x * w4z;
+    let u4_13: f64 = dw4y + t25;
+    let u4_21: f64 = dw4z + t24;
+    let t26: f64 = w4y * w4z;
+    let u4_23: f64 = t26 - dw4x;
+    let u4_31: f64 = t25 - dw4y;
+    let u4_32: f64 = dw4x + t26;
+    let t27: f64 = a4x + 0.0825 * t23;
     let a5z: f64 = a4y - 0.0825 * u4_21;
-    let t16: f64 = a4z - 0.0825 * u4_31;
+    let t28: f64 = a4z - 0.0825 * u4_31;
     let w5x: f64 = c5 * w4x - s5 * w4z;
     let w5y: f64 = -s5 * w4x - c5 * w4z;
-    let a5x: f64 = c5 * t15 - s5 * t16;
-    let a5y: f64 = -s5 * t15 - c5 * t16;
+    let a5x: f64 = c5 * t27 - s5 * t28;
+    let a5y: f64 = -s5 * t27 - c5 * t28;
     let w5z: f64 = qd[4] + w4y;
     let dw5x: f64 = c5 * dw4x - s5 * dw4z + qd[4] * w5y;
     let dw5y: f64 = -s5 * dw4x - c5 * dw4z - qd[4] * w5x;
     let dw5z: f64 = qdd[4] + dw4y;
-    let t17: f64 = w5x * w5x;
-    let t18: f64 = w5y * w5y;
-    let t19: f64 = w5z * w5z;
-    let t20: f64 = w5x * w5y;
-    let u5_12: f64 = t20 - dw5z;
-    let t21: f64 = w5x * w5z;
-    let u5_13: f64 = dw5y + t21;
-    let u5_21: f64 = dw5z + t20;
-    let t22: f64 = w5y * w5z;
-    let u5_23: f64 = t22 - dw5x;
-    let u5_31: f64 = t21 - dw5y;
-    let u5_32: f64 = dw5x + t22;
-    let t23: f64 = t17 + t18;
-    let t24: f64 = a5x + 0.384 * u5_13;
+    let t29: f64 = w5x * w5x;
+    let t30: f64 = w5y * w5y;
+    let t31: f64 = w5z * w5z;
+    let t32: f64 = w5x * w5y;
+    let u5_12: f64 = t32 - dw5z;
+    let t33: f64 = w5x * w5z;
+    let u5_13: f64 = dw5y + t33;
+    let u5_21: f64 = dw5z + t32;
+    let t34: f64 = w5y * w5z;
+    let u5_23: f64 = t34 - dw5x;
+    let u5_31: f64 = t33 - dw5y;
+    let u5_32: f64 = dw5x + t34;
+    let t35: f64 = t29 + t30;
+    let t36: f64 = a5x + 0.384 * u5_13;
     let a6z: f64 = -(a5y + 0.384 * u5_23);
-    let t25: f64 = a5z - 0.384 * t23;
+    let t37: f64 = a5z - 0.384 * t35;
     let w6x: f64 = c6 * w5x + s6 * w5z;
     let w6y: f64 = c6 * w5z - s6 * w5x;
-    let a6x: f64 = c6 * t24 + s6 * t25;
-    let a6y: f64 = c6 * t25 - s6 * t24;
+    let a6x: f64 = c6 * t36 + s6 * t37;
+    let a6y: f64 = c6 * t37 - s6 * t36;
     let w6z: f64 = qd[5] - w5y;
     let dw6x: f64 = c6 * dw5x + s6 * dw5z + qd[5] * w6y;
     let dw6y: f64 = c6 * dw5z - s6 * dw5x - qd[5] * w6x;
     let dw6z: f64 = qdd[5] - dw5y;
-    let t26: f64 = w6x * w6x;
-    let t27: f64 = w6y * w6y;
-    let t28: f64 = w6z * w6z;
-    let t29: f64 = t27 + t28;
-    let t30: f64 = w6x * w6y;
-    let u6_12: f64 = t30 - dw6z;
-    let t31: f64 = w6x * w6z;
-    let u6_13: f64 = dw6y + t31;
-    let u6_21: f64 = dw6z + t30;
-    let t32: f64 = w6y * w6z;
-    let u6_23: f64 = t32 - dw6x;
-    let u6_31: f64 = t31 - dw6y;
-    let u6_32: f64 = dw6x + t32;
-    let t33: f64 = a6x - 0.088 * t29;
-    let t34: f64 = a6y + 0.088 * u6_21;
-    let t35: f64 = a6z + 0.088 * u6_31;
+    let t38: f64 = w6x * w6x;
+    let t39: f64 = w6y * w6y;
+    let t40: f64 = w6z * w6z;
+    let t41: f64 = t39 + t40;
+    let t42: f64 = w6x * w6y;
+    let u6_12: f64 = t42 - dw6z;
+    let t43: f64 = w6x * w6z;
+    let u6_13: f64 = dw6y + t43;
+    let u6_21: f64 = dw6z + t42;
+    let t44: f64 = w6y * w6z;
+    let u6_23: f64 = t44 - dw6x;
+    let u6_31: f64 = t43 - dw6y;
+    let u6_32: f64 = dw6x + t44;
+    let t45: f64 = a6x - 0.088 * t41;
+    let t46: f64 = a6y + 0.088 * u6_21;
+    let t47: f64 = a6z + 0.088 * u6_31;
     let w7x: f64 = c7 * w6x + s7 * w6z;
     let w7y: f64 = c7 * w6z - s7 * w6x;
-    let a7x: f64 = c7 * t33 + s7 * t35;
-    let a7y: f64 = c7 * t35 - s7 * t33;
+    let a7x: f64 = c7 * t45 + s7 * t47;
+    let a7y: f64 = c7 * t47 - s7 * t45;
     let w7z: f64 = qd[6] - w6y;
     let dw7x: f64 = c7 * dw6x + s7 * dw6z + qd[6] * w7y;
     let dw7y: f64 = c7 * dw6z - s7 * dw6x - qd[6] * w7x;
     let dw7z: f64 = qdd[6] - dw6y;
-    let t36: f64 = w7x * w7x;
-    let t37: f64 = w7y * w7y;
-    let t38: f64 = w7z * w7z;
-    let t39: f64 = w7x * w7y;
-    let t40: f64 = w7x * w7z;
-    let t41: f64 = w7y * w7z;
-    let f7x: f64 = my7 * (t39 - dw7z) - mx7 * (t37 + t38) + mz7 * (dw7y + t40)
+    let t48: f64 = w7x * w7x;
+    let t49: f64 = w7y * w7y;
+    let t50: f64 = w7z * w7z;
+    let t51: f64 = w7x * w7y;
+    let t52: f64 = w7x * w7z;
+    let t53: f64 = w7y * w7z;
+    let f7x: f64 = my7 * (t51 - dw7z) - mx7 * (t49 + t50) + mz7 * (dw7y + t52)
         + m7 * a7x;
-    let f7y: f64 = mx7 * (dw7z + t39) - my7 * (t36 + t38) + mz7 * (t41 - dw7x)
+    let f7y: f64 = mx7 * (dw7z + t51) - my7 * (t48 + t50) + mz7 * (t53 - dw7x)
         + m7 * a7y;
-    let f7z: f64 = mx7 * (t40 - dw7y) + my7 * (dw7x + t41) - mz7 * (t36 + t37)
-        - m7 * t34;
+    let f7z: f64 = mx7 * (t52 - dw7y) + my7 * (dw7x + t53) - mz7 * (t48 + t49)
+        - m7 * t46;
     let idw7x: f64 = xx7 * dw7x + xy7 * dw7y + xz7 * dw7z;
     let idw7y: f64 = xy7 * dw7x + yy7 * dw7y + yz7 * dw7z;
     let idw7z: f64 = xz7 * dw7x + yz7 * dw7y + zz7 * dw7z;
     let iw7x: f64 = xx7 * w7x + xy7 * w7y + xz7 * w7z;
     let iw7y: f64 = xy7 * w7x + yy7 * w7y + yz7 * w7z;
     let iw7z: f64 = xz7 * w7x + yz7 * w7y + zz7 * w7z;
-    let n7x: f64 = idw7x + w7y * iw7z - w7z * iw7y - my7 * t34 - mz7 * a7y;
-    let n7y: f64 = idw7y + w7z * iw7x - w7x * iw7z + mz7 * a7x + mx7 * t34;
+    let n7x: f64 = idw7x + w7y * iw7z - w7z * iw7y - my7 * t46 - mz7 * a7y;
+    let n7y: f64 = idw7y + w7z * iw7x - w7x * iw7z + mz7 * a7x + mx7 * t46;
     let n7z: f64 = idw7z + w7x * iw7y - w7y * iw7x + mx7 * a7y - my7 * a7x;
-    let t42: f64 = s7 * f7x + c7 * f7y;
+    let t54: f64 = s7 * f7x + c7 * f7y;
     let idw6x: f64 = xx6 * dw6x + xy6 * dw6y + xz6 * dw6z;
     let idw6y: f64 = xy6 * dw6x + yy6 * dw6y + yz6 * dw6z;
     let idw6z: f64 = xz6 * dw6x + yz6 * dw6y + zz6 * dw6z;
     let iw6x: f64 = xx6 * w6x + xy6 * w6y + xz6 * w6z;
     let iw6y: f64 = xy6 * w6x + yy6 * w6y + yz6 * w6z;
     let iw6z: f64 = xz6 * w6x + yz6 * w6y + zz6 * w6z;
-    let f6x: f64 = c7 * f7x - s7 * f7y + my6 * u6_12 - mx6 * t29 + mz6 * u6_13
+    let f6x: f64 = c7 * f7x - s7 * f7y + my6 * u6_12 - mx6 * t41 + mz6 * u6_13
         + m6 * a6x;
-    let f6y: f64 = mx6 * u6_21 - my6 * (t26 + t28) + mz6 * u6_23 + m6 * a6y - f7z;
-    let f6z: f64 = t42 + mx6 * u6_31 + my6 * u6_32 - mz6 * (t26 + t27) + m6 * a6z;
+    let f6y: f64 = mx6 * u6_21 - my6 * (t38 + t40) + mz6 * u6_23 + m6 * a6y - f7z;
+    let f6z: f64 = t54 + mx6 * u6_31 + my6 * u6_32 - mz6 * (t38 + t39) + m6 * a6z;
     let n6x: f64 = c7 * n7x - s7 * n7y + idw6x + w6y * iw6z - w6z * iw6y + my6 * a6z
         - mz6 * a6y;
-    let n6y: f64 = -n7z - 0.088 * t42 + idw6y + w6z * iw6x - w6x * iw6z + mz6 * a6x
+    let n6y: f64 = -n7z - 0.088 * t54 + idw6y + w6z * iw6x - w6x * iw6z + mz6 * a6x
         - mx6 * a6z;
     let n6z: f64 = s7 * n7x + c7 * n7y - 0.088 * f7z + idw6z + w6x * iw6y - w6y * iw6x
         + mx6 * a6y - my6 * a6x;
-    let t43: f64 = c6 * f6x - s6 * f6y;
-    let idw5x: f64 = xx5 * dw5x + xy5 * dw5y + xz5 * dw5z;
-    let idw5y: f64 = xy5 * dw5x + yy5 * dw5y + yz5 * dw5z;
-    let idw5z: f64 = xz5 * dw5x + yz5 * dw5y + zz5 * dw5z;
-    let iw5x: f64 = xx5 * w5x + xy5 * w5y + xz5 * w5z;
-    let iw5y: f64 = xy5 * w5x + yy5 * w5y + yz5 * w5z;
-    let iw5z: f64 = xz5 * w5x + yz5 * w5y + zz5 * w5z;
-    let f5x: f64 = t43 + my5 * u5_12 - mx5 * (t18 + t19) + mz5 * u5_13 + m5 * a5x;
-    let f5y: f64 = mx5 * u5_21 - my5 * (t17 + t19) + mz5 * u5_23 + m5 * a5y - f6z;
-    let f5z: f64 = s6 * f6x + c6 * f6y + mx5 * u5_31 + my5 * u5_32 - mz5 * t23
+    let t55: f64 = c6 * f6x - s6 * f6y;
+    let idw5x: f64 = t8 * dw5x + xy5 * dw5y + t9 * dw5z;
+    let idw5y: f64 = xy5 * dw5x + t10 * dw5y + t11 * dw5z;
+    let idw5z: f64 = t9 * dw5x + t11 * dw5y + zz5 * dw5z;
+    let iw5x: f64 = t8 * w5x + xy5 * w5y + t9 * w5z;
+    let iw5y: f64 = xy5 * w5x + t10 * w5y + t11 * w5z;
+    let iw5z: f64 = t9 * w5x + t11 * w5y + zz5 * w5z;
+    let f5x: f64 = t55 + my5 * u5_12 - mx5 * (t30 + t31) + t12 * u5_13 + m5 * a5x;
+    let f5y: f64 = mx5 * u5_21 - my5 * (t29 + t31) + t12 * u5_23 + m5 * a5y - f6z;
+    let f5z: f64 = s6 * f6x + c6 * f6y + mx5 * u5_31 + my5 * u5_32 - t12 * t35
         + m5 * a5z;
     let n5x: f64 = c6 * n6x - s6 * n6y + 0.384 * f6z + idw5x + w5y * iw5z - w5z * iw5y
-        + my5 * a5z - mz5 * a5y;
-    let n5y: f64 = 0.384 * t43 - n6z + idw5y + w5z * iw5x - w5x * iw5z + mz5 * a5x
+        + my5 * a5z - t12 * a5y;
+    let n5y: f64 = 0.384 * t55 - n6z + idw5y + w5z * iw5x - w5x * iw5z + t12 * a5x
         - mx5 * a5z;
     let n5z: f64 = s6 * n6x + c6 * n6y + idw5z + w5x * iw5y - w5y * iw5x + mx5 * a5y
         - my5 * a5x;
-    let t44: f64 = s5 * f5x + c5 * f5y;
+    let t56: f64 = s5 * f5x + c5 * f5y;
     let idw4x: f64 = xx4 * dw4x + xy4 * dw4y + xz4 * dw4z;
     let idw4y: f64 = xy4 * dw4x + yy4 * dw4y + yz4 * dw4z;
     let idw4z: f64 = xz4 * dw4x + yz4 * dw4y + zz4 * dw4z;
     let iw4x: f64 = xx4 * w4x + xy4 * w4y + xz4 * w4z;
     let iw4y: f64 = xy4 * w4x + yy4 * w4y + yz4 * w4z;
     let iw4z: f64 = xz4 * w4x + yz4 * w4y + zz4 * w4z;
-    let f4x: f64 = c5 * f5x - s5 * f5y + my4 * u4_12 - mx4 * t11 + mz4 * u4_13
+    let f4x: f64 = c5 * f5x - s5 * f5y + my4 * u4_12 - mx4 * t23 + mz4 * u4_13
         + m4 * a4x;
-    let f4y: f64 = f5z + mx4 * u4_21 - my4 * (t8 + t10) + mz4 * u4_23 + m4 * a4y;
-    let f4z: f64 = mx4 * u4_31 + my4 * u4_32 - mz4 * (t8 + t9) + m4 * a4z - t44;
+    let f4y: f64 = f5z + mx4 * u4_21 - my4 * (t20 + t22) + mz4 * u4_23 + m4 * a4y;
+    let f4z: f64 = mx4 * u4_31 + my4 * u4_32 - mz4 * (t20 + t21) + m4 * a4z - t56;
     let n4x: f64 = c5 * n5x - s5 * n5y + idw4x + w4y * iw4z - w4z * iw4y + my4 * a4z
         - mz4 * a4y;
-    let n4y: f64 = n5z - 0.0825 * t44 + idw4y + w4z * iw4x - w4x * iw4z + mz4 * a4x
+    let n4y: f64 = n5z - 0.0825 * t56 + idw4y + w4z * iw4x - w4x * iw4z + mz4 * a4x
         - mx4 * a4z;
     let n4z: f64 = -(s5 * n5x + c5 * n5y) - 0.0825 * f5z + idw4z + w4x * iw4y
         - w4y * iw4x + mx4 * a4y - my4 * a4x;
-    let idw3x: f64 = xx3 * dw3x + xy3 * dw3y + xz3 * dw3z;
-    let idw3y: f64 = xy3 * dw3x + yy3 * dw3y + yz3 * dw3z;
-    let idw3z: f64 = xz3 * dw3x + yz3 * dw3y + zz3 * dw3z;
-    let iw3x: f64 = xx3 * w3x + xy3 * w3y + xz3 * w3z;
-    let iw3y: f64 = xy3 * w3x + yy3 * w3y + yz3 * w3z;
-    let iw3z: f64 = xz3 * w3x + yz3 * w3y + zz3 * w3z;
+    let idw3x: f64 = t2 * dw3x + xy3 * dw3y + t3 * dw3z;
+    let idw3y: f64 = xy3 * dw3x + t4 * dw3y + t5 * dw3z;
+    let idw3z: f64 = t3 * dw3x + t5 * dw3y + zz3 * dw3z;
+    let iw3x: f64 = t2 * w3x + xy3 * w3y + t3 * w3z;
+    let iw3y: f64 = xy3 * w3x + t4 * w3y + t5 * w3z;
+    let iw3z: f64 = t3 * w3x + t5 * w3y + zz3 * w3z;
     let n3x: f64 = c4 * n4x - s4 * n4y + 0.316 * f4z + idw3x + w3y * iw3z - w3z * iw3y
-        + my3 * a3z - mz3 * a3y;
+        + my3 * a3z - t6 * a3y;
     let n3y: f64 = 0.316 * (c4 * f4x - s4 * f4y) - 0.0825 * (s4 * f4x + c4 * f4y) - n4z
-        + idw3y + w3z * iw3x - w3x * iw3z + mz3 * a3x - mx3 * a3z;
+        + idw3y + w3z * iw3x - w3x * iw3z + t6 * a3x - mx3 * a3z;
     let n3z: f64 = s4 * n4x + c4 * n4y - 0.0825 * f4z + idw3z + w3x * iw3y - w3y * iw3x
         + mx3 * a3y - my3 * a3x;
     let idw2x: f64 = xx2 * dw2x + xy2 * dw2y + qdd[1] * xz2;
     let idw2y: f64 = xy2 * dw2x + yy2 * dw2y + qdd[1] * yz2;
     let idw2z: f64 = xz2 * dw2x + yz2 * dw2y + qdd[1] * zz2;
-    let iw2x: f64 = qd[1] * xz2 - xx2 * t1 - xy2 * t2;
-    let iw2y: f64 = qd[1] * yz2 - xy2 * t1 - yy2 * t2;
-    let iw2z: f64 = qd[1] * zz2 - xz2 * t1 - yz2 * t2;
-    let n2x: f64 = c3 * n3x - s3 * n3y + idw2x - t2 * iw2z - qd[1] * iw2y + mz2 * a3z;
-    let n2y: f64 = idw2y + qd[1] * iw2x + t1 * iw2z - mz2 * t3 - n3z;
-    let n2z: f64 = s3 * n3x + c3 * n3y + idw2z + t2 * iw2x - t1 * iw2y + my2 * t3
+    let iw2x: f64 = qd[1] * xz2 - xx2 * t13 - xy2 * t14;
+    let iw2y: f64 = qd[1] * yz2 - xy2 * t13 - yy2 * t14;
+    let iw2z: f64 = qd[1] * zz2 - xz2 * t13 - yz2 * t14;
+    let n2x: f64 = c3 * n3x - s3 * n3y + idw2x - t14 * iw2z - qd[1] * iw2y + mz2 * a3z;
+    let n2y: f64 = idw2y + qd[1] * iw2x + t13 * iw2z - mz2 * t15 - n3z;
+    let n2z: f64 = s3 * n3x + c3 * n3y + idw2z + t14 * iw2x - t13 * iw2y + my2 * t15
         - mx2 * a3z;
     let idw1z: f64 = qdd[0] * zz1;
     let n1z: f64 = idw1z - (s2 * n2x + c2 * n2y);
@@ -15418,7 +15522,7 @@ pub fn inverse_dynamics_with(
 /// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
 /// 3. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
 ///
-/// Computed in the unrolled recursion (249 mul, 236 add, 0 div, 6 trig).
+/// Computed in the unrolled recursion (258 mul, 247 add, 0 div, 6 trig).
 ///
 /// Arguments but `parameters` are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -15432,10 +15536,10 @@ pub fn mass_matrix_with(
     parameters: &[f64; PARAMETERS],
 ) -> [[f64; DOF]; DOF] {
     let [_, _, _, _, _, zz1, _, _, _, _, ia1, _, _, xx2, xy2, xz2, yy2, yz2, zz2, _, _,
-    _, _, ia2, _, _, xx3, xy3, xz3, yy3, yz3, zz3, _, _, _, _, ia3, _, _, xx4, xy4, xz4,
-    yy4, yz4, zz4, mx4, my4, mz4, m4, ia4, _, _, xx5, xy5, xz5, yy5, yz5, zz5, mx5, my5,
-    mz5, m5, ia5, _, _, xx6, xy6, xz6, yy6, yz6, zz6, mx6, my6, mz6, m6, ia6, _, _, xx7,
-    xy7, xz7, yy7, yz7, zz7, mx7, my7, mz7, m7, ia7, _, _] = *parameters;
+    _, _, ia2, _, _, xx3, xy3, xz3, yy3, yz3, zz3, mx3, my3, mz3, m3, ia3, _, _, xx4,
+    xy4, xz4, yy4, yz4, zz4, mx4, my4, mz4, m4, ia4, _, _, xx5, xy5, xz5, yy5, yz5, zz5,
+    mx5, my5, mz5, m5, ia5, _, _, xx6, xy6, xz6, yy6, yz6, zz6, mx6, my6, mz6, m6, ia6,
+    _, _, xx7, xy7, xz7, yy7, yz7, zz7, mx7, my7, mz7, m7, ia7, _, _] = *parameters;
     let ([s2, s3, s4, s5, s6, s7], [c2, c3, c4, c5, c6, c7]) = Real::sin_cos_array([
         q[1],
         q[2],
@@ -15444,143 +15548,149 @@ pub fn mass_matrix_with(
         q[5],
         q[6],
     ]);
+    let t1: f64 = 0.632 * mz3 + 0.099_856 * m3;
+    let t2: f64 = xz3 - 0.316 * mx3;
+    let t3: f64 = yz3 - 0.316 * my3;
+    let t4: f64 = 0.768 * mz5 + 0.147_456 * m5;
+    let t5: f64 = xz5 - 0.384 * mx5;
+    let t6: f64 = yz5 - 0.384 * my5;
     let hr7x: f64 = c7 * mx7 - s7 * my7;
-    let t1: f64 = s7 * mx7;
-    let t2: f64 = c7 * my7;
-    let hr7z: f64 = t1 + t2;
-    let t3: f64 = s7 * xy7;
-    let t4: f64 = c7 * xx7 - t3;
-    let t5: f64 = c7 * xy7;
-    let t6: f64 = t5 - s7 * yy7;
-    let t7: f64 = c7 * xz7;
-    let t8: f64 = s7 * yz7;
-    let n7at6x: f64 = t7 - t8;
-    let t9: f64 = t5 + s7 * xx7;
-    let t10: f64 = t3 + c7 * yy7;
-    let t11: f64 = s7 * xz7;
-    let t12: f64 = c7 * yz7;
-    let m67: f64 = t11 + t12;
-    let ir7_11: f64 = c7 * t4 - s7 * t6;
-    let ir7_13: f64 = s7 * t4 + c7 * t6;
-    let ir7_23: f64 = -t11 - t12;
-    let ir7_33: f64 = s7 * t9 + c7 * t10;
-    let t13: f64 = 0.088 * mz7;
-    let t14: f64 = -0.088 * hr7z;
-    let t15: f64 = 0.007_743_999_999_999_999 * m7;
-    let t16: f64 = 0.176 * hr7x;
+    let t7: f64 = s7 * mx7;
+    let t8: f64 = c7 * my7;
+    let hr7z: f64 = t7 + t8;
+    let t9: f64 = s7 * xy7;
+    let t10: f64 = c7 * xx7 - t9;
+    let t11: f64 = c7 * xy7;
+    let t12: f64 = t11 - s7 * yy7;
+    let t13: f64 = c7 * xz7;
+    let t14: f64 = s7 * yz7;
+    let n7at6x: f64 = t13 - t14;
+    let t15: f64 = t11 + s7 * xx7;
+    let t16: f64 = t9 + c7 * yy7;
+    let t17: f64 = s7 * xz7;
+    let t18: f64 = c7 * yz7;
+    let m67: f64 = t17 + t18;
+    let ir7_11: f64 = c7 * t10 - s7 * t12;
+    let ir7_13: f64 = s7 * t10 + c7 * t12;
+    let ir7_23: f64 = -t17 - t18;
+    let ir7_33: f64 = s7 * t15 + c7 * t16;
+    let t19: f64 = 0.088 * mz7;
+    let t20: f64 = -0.088 * hr7z;
+    let t21: f64 = 0.007_743_999_999_999_999 * m7;
+    let t22: f64 = 0.176 * hr7x;
     let mc6: f64 = m6 + m7;
     let hc6x: f64 = mx6 + hr7x + 0.088 * m7;
     let hc6y: f64 = my6 - mz7;
     let hc6z: f64 = mz6 + hr7z;
     let ic6_11: f64 = xx6 + ir7_11;
-    let ic6_12: f64 = xy6 + t13 - n7at6x;
-    let ic6_13: f64 = xz6 + ir7_13 + t14;
-    let t17: f64 = xy6 + t8 - t7 + t13;
-    let ic6_22: f64 = yy6 + zz7 + t15 + t16;
+    let ic6_12: f64 = xy6 + t19 - n7at6x;
+    let ic6_13: f64 = xz6 + ir7_13 + t20;
+    let t23: f64 = xy6 + t14 - t13 + t19;
+    let ic6_22: f64 = yy6 + zz7 + t21 + t22;
     let ic6_23: f64 = yz6 + ir7_23;
-    let t18: f64 = xz6 + c7 * t9 - s7 * t10 + t14;
-    let t19: f64 = yz6 - m67;
-    let ic6_33: f64 = zz6 + ir7_33 + t15 + t16;
+    let t24: f64 = xz6 + c7 * t15 - s7 * t16 + t20;
+    let t25: f64 = yz6 - m67;
+    let ic6_33: f64 = zz6 + ir7_33 + t21 + t22;
     let hr6x: f64 = c6 * hc6x - s6 * hc6y;
-    let t20: f64 = s6 * hc6x;
-    let t21: f64 = c6 * hc6y;
-    let hr6z: f64 = t20 + t21;
-    let t22: f64 = c6 * ic6_11 - s6 * t17;
-    let t23: f64 = c6 * ic6_12 - s6 * ic6_22;
+    let t26: f64 = s6 * hc6x;
+    let t27: f64 = c6 * hc6y;
+    let hr6z: f64 = t26 + t27;
+    let t28: f64 = c6 * ic6_11 - s6 * t23;
+    let t29: f64 = c6 * ic6_12 - s6 * ic6_22;
     let n6at5x: f64 = c6 * ic6_13 - s6 * ic6_23;
-    let t24: f64 = s6 * ic6_11 + c6 * t17;
-    let t25: f64 = s6 * ic6_12 + c6 * ic6_22;
+    let t30: f64 = s6 * ic6_11 + c6 * t23;
+    let t31: f64 = s6 * ic6_12 + c6 * ic6_22;
     let m56: f64 = s6 * ic6_13 + c6 * ic6_23;
-    let ir6_11: f64 = c6 * t22 - s6 * t23;
-    let ir6_13: f64 = s6 * t22 + c6 * t23;
-    let ir6_23: f64 = -s6 * t18 - c6 * t19;
-    let ir6_33: f64 = s6 * t24 + c6 * t25;
-    let t26: f64 = 0.147_456 * mc6;
-    let t27: f64 = 0.768 * hr6z;
-    let t28: f64 = -0.384 * hr6x;
-    let t29: f64 = 0.384 * hc6z;
+    let ir6_11: f64 = c6 * t28 - s6 * t29;
+    let ir6_13: f64 = s6 * t28 + c6 * t29;
+    let ir6_23: f64 = -s6 * t24 - c6 * t25;
+    let ir6_33: f64 = s6 * t30 + c6 * t31;
+    let t32: f64 = 0.147_456 * mc6;
+    let t33: f64 = 0.768 * hr6z;
+    let t34: f64 = -0.384 * hr6x;
+    let t35: f64 = 0.384 * hc6z;
     let mc5: f64 = m5 + mc6;
     let hc5x: f64 = mx5 + hr6x;
     let hc5y: f64 = my5 - hc6z;
-    let hc5z: f64 = mz5 + hr6z + 0.384 * mc6;
-    let ic5_11: f64 = xx5 + ir6_11 + t26 + t27;
+    let hc5z: f64 = mz5 + 0.384 * m5 + hr6z + 0.384 * mc6;
+    let ic5_11: f64 = xx5 + t4 + ir6_11 + t32 + t33;
     let ic5_12: f64 = xy5 - n6at5x;
-    let ic5_13: f64 = xz5 + ir6_13 + t28;
-    let t30: f64 = xy5 + s6 * t19 - c6 * t18;
-    let ic5_22: f64 = yy5 + ic6_33 + t26 + t27;
-    let ic5_23: f64 = yz5 + ir6_23 + t29;
-    let t31: f64 = xz5 + c6 * t24 - s6 * t25 + t28;
-    let t32: f64 = yz5 + t29 - m56;
+    let ic5_13: f64 = t5 + ir6_13 + t34;
+    let t36: f64 = xy5 + s6 * t25 - c6 * t24;
+    let ic5_22: f64 = yy5 + t4 + ic6_33 + t32 + t33;
+    let ic5_23: f64 = t6 + ir6_23 + t35;
+    let t37: f64 = t5 + c6 * t30 - s6 * t31 + t34;
+    let t38: f64 = t6 + t35 - m56;
     let ic5_33: f64 = zz5 + ir6_33;
-    let t33: f64 = c5 * hc5x;
-    let t34: f64 = s5 * hc5y;
-    let hr5x: f64 = t33 - t34;
+    let t39: f64 = c5 * hc5x;
+    let t40: f64 = s5 * hc5y;
+    let hr5x: f64 = t39 - t40;
     let hr5z: f64 = -s5 * hc5x - c5 * hc5y;
-    let t35: f64 = c5 * ic5_11 - s5 * t30;
-    let t36: f64 = c5 * ic5_12 - s5 * ic5_22;
+    let t41: f64 = c5 * ic5_11 - s5 * t36;
+    let t42: f64 = c5 * ic5_12 - s5 * ic5_22;
     let ir5_12: f64 = c5 * ic5_13 - s5 * ic5_23;
-    let t37: f64 = -s5 * ic5_11 - c5 * t30;
-    let t38: f64 = -s5 * ic5_12 - c5 * ic5_22;
+    let t43: f64 = -s5 * ic5_11 - c5 * t36;
+    let t44: f64 = -s5 * ic5_12 - c5 * ic5_22;
     let m45: f64 = -s5 * ic5_13 - c5 * ic5_23;
-    let ir5_11: f64 = c5 * t35 - s5 * t36;
-    let ir5_13: f64 = -s5 * t35 - c5 * t36;
-    let ir5_23: f64 = -s5 * t31 - c5 * t32;
-    let ir5_33: f64 = -s5 * t37 - c5 * t38;
-    let t39: f64 = 0.0825 * hc5z;
-    let t40: f64 = 0.0825 * hr5z;
-    let t41: f64 = 0.006_806_250_000_000_001 * mc5;
-    let t42: f64 = -0.165 * hr5x;
+    let ir5_11: f64 = c5 * t41 - s5 * t42;
+    let ir5_13: f64 = -s5 * t41 - c5 * t42;
+    let ir5_23: f64 = -s5 * t37 - c5 * t38;
+    let ir5_33: f64 = -s5 * t43 - c5 * t44;
+    let t45: f64 = 0.0825 * hc5z;
+    let t46: f64 = 0.0825 * hr5z;
+    let t47: f64 = 0.006_806_250_000_000_001 * mc5;
+    let t48: f64 = -0.165 * hr5x;
     let mc4: f64 = m4 + mc5;
     let hc4x: f64 = mx4 + hr5x - 0.0825 * mc5;
     let hc4y: f64 = my4 + hc5z;
     let hc4z: f64 = mz4 + hr5z;
     let ic4_11: f64 = xx4 + ir5_11;
-    let ic4_12: f64 = xy4 + ir5_12 + t39;
-    let ic4_13: f64 = xz4 + ir5_13 + t40;
-    let t43: f64 = xy4 + c5 * t31 - s5 * t32 + t39;
-    let ic4_22: f64 = yy4 + ic5_33 + t41 + t42;
+    let ic4_12: f64 = xy4 + ir5_12 + t45;
+    let ic4_13: f64 = xz4 + ir5_13 + t46;
+    let t49: f64 = xy4 + c5 * t37 - s5 * t38 + t45;
+    let ic4_22: f64 = yy4 + ic5_33 + t47 + t48;
     let ic4_23: f64 = yz4 + ir5_23;
-    let t44: f64 = xz4 + c5 * t37 - s5 * t38 + t40;
-    let t45: f64 = yz4 + m45;
-    let ic4_33: f64 = zz4 + ir5_33 + t41 + t42;
+    let t50: f64 = xz4 + c5 * t43 - s5 * t44 + t46;
+    let t51: f64 = yz4 + m45;
+    let ic4_33: f64 = zz4 + ir5_33 + t47 + t48;
     let hr4x: f64 = c4 * hc4x - s4 * hc4y;
-    let t46: f64 = s4 * hc4x;
-    let t47: f64 = c4 * hc4y;
-    let hr4z: f64 = t46 + t47;
-    let t48: f64 = c4 * ic4_11 - s4 * t43;
-    let t49: f64 = c4 * ic4_12 - s4 * ic4_22;
+    let t52: f64 = s4 * hc4x;
+    let t53: f64 = c4 * hc4y;
+    let hr4z: f64 = t52 + t53;
+    let t54: f64 = c4 * ic4_11 - s4 * t49;
+    let t55: f64 = c4 * ic4_12 - s4 * ic4_22;
     let n4at3x: f64 = c4 * ic4_13 - s4 * ic4_23;
-    let t50: f64 = s4 * ic4_11 + c4 * t43;
-    let t51: f64 = s4 * ic4_12 + c4 * ic4_22;
+    let t56: f64 = s4 * ic4_11 + c4 * t49;
+    let t57: f64 = s4 * ic4_12 + c4 * ic4_22;
     let m34: f64 = s4 * ic4_13 + c4 * ic4_23;
-    let ir4_11: f64 = c4 * t48 - s4 * t49;
-    let ir4_13: f64 = s4 * t48 + c4 * t49;
-    let ir4_23: f64 = -s4 * t44 - c4 * t45;
-    let ir4_33: f64 = s4 * t50 + c4 * t51;
-    let t52: f64 = 0.632 * hr4z;
-    let t53: f64 = 0.0825 * hc4z;
-    let t54: f64 = -0.026_070_000_000_000_003 * mc4;
-    let t55: f64 = -0.316 * hr4x;
-    let t56: f64 = -0.0825 * hr4z;
-    let t57: f64 = 0.165 * hr4x;
-    let t58: f64 = 0.316 * hc4z;
-    let ic3_11: f64 = xx3 + ir4_11 + 0.099_856 * mc4 + t52;
-    let ic3_12: f64 = xy3 + t53 - n4at3x;
-    let ic3_13: f64 = xz3 + ir4_13 + t54 + t55 + t56;
-    let t59: f64 = xy3 + s4 * t45 - c4 * t44 + t53;
-    let ic3_22: f64 = yy3 + ic4_33 + t52 + t57 + 0.106_662_25 * mc4;
-    let ic3_23: f64 = yz3 + ir4_23 + t58;
-    let t60: f64 = xz3 + c4 * t50 - s4 * t51 + t54 + t55 + t56;
-    let t61: f64 = yz3 + t58 - m34;
-    let ic3_33: f64 = zz3 + ir4_33 + 0.006_806_250_000_000_001 * mc4 + t57;
-    let t62: f64 = c3 * ic3_11 - s3 * t59;
-    let t63: f64 = c3 * ic3_12 - s3 * ic3_22;
+    let ir4_11: f64 = c4 * t54 - s4 * t55;
+    let ir4_13: f64 = s4 * t54 + c4 * t55;
+    let ir4_23: f64 = -s4 * t50 - c4 * t51;
+    let ir4_33: f64 = s4 * t56 + c4 * t57;
+    let t58: f64 = 0.632 * hr4z;
+    let t59: f64 = 0.0825 * hc4z;
+    let t60: f64 = -0.026_070_000_000_000_003 * mc4;
+    let t61: f64 = -0.316 * hr4x;
+    let t62: f64 = -0.0825 * hr4z;
+    let t63: f64 = 0.165 * hr4x;
+    let t64: f64 = 0.316 * hc4z;
+    let ic3_11: f64 = xx3 + t1 + ir4_11 + 0.099_856 * mc4 + t58;
+    let ic3_12: f64 = xy3 + t59 - n4at3x;
+    let ic3_13: f64 = t2 + ir4_13 + t60 + t61 + t62;
+    let t65: f64 = xy3 + s4 * t51 - c4 * t50 + t59;
+    let ic3_22: f64 = yy3 + t1 + ic4_33 + t58 + t63 + 0.106_662_25 * mc4;
+    let ic3_23: f64 = t3 + ir4_23 + t64;
+    let t66: f64 = t2 + c4 * t56 - s4 * t57 + t60 + t61 + t62;
+    let t67: f64 = t3 + t64 - m34;
+    let ic3_33: f64 = zz3 + ir4_33 + 0.006_806_250_000_000_001 * mc4 + t63;
+    let t68: f64 = c3 * ic3_11 - s3 * t65;
+    let t69: f64 = c3 * ic3_12 - s3 * ic3_22;
     let n3at2x: f64 = c3 * ic3_13 - s3 * ic3_23;
     let m23: f64 = s3 * ic3_13 + c3 * ic3_23;
-    let ir3_11: f64 = c3 * t62 - s3 * t63;
-    let ir3_13: f64 = s3 * t62 + c3 * t63;
-    let ir3_23: f64 = -s3 * t60 - c3 * t61;
-    let ir3_33: f64 = s3 * (s3 * ic3_11 + c3 * t59) + c3 * (s3 * ic3_12 + c3 * ic3_22);
+    let ir3_11: f64 = c3 * t68 - s3 * t69;
+    let ir3_13: f64 = s3 * t68 + c3 * t69;
+    let ir3_23: f64 = -s3 * t66 - c3 * t67;
+    let ir3_33: f64 = s3 * (s3 * ic3_11 + c3 * t65) + c3 * (s3 * ic3_12 + c3 * ic3_22);
     let ic2_11: f64 = xx2 + ir3_11;
     let ic2_12: f64 = xy2 - n3at2x;
     let ic2_13: f64 = xz2 + ir3_13;
@@ -15588,43 +15698,43 @@ pub fn mass_matrix_with(
     let ic2_23: f64 = yz2 + ir3_23;
     let ic2_33: f64 = zz2 + ir3_33;
     let m12: f64 = -s2 * ic2_13 - c2 * ic2_23;
-    let ir2_33: f64 = -s2 * (-s2 * ic2_11 - c2 * (xy2 + s3 * t61 - c3 * t60))
+    let ir2_33: f64 = -s2 * (-s2 * ic2_11 - c2 * (xy2 + s3 * t67 - c3 * t66))
         - c2 * (-s2 * ic2_12 - c2 * ic2_22);
     let ic1_33: f64 = zz1 + ir2_33;
     let m13: f64 = c2 * ic3_33 - s2 * n3at2x;
-    let f4at3x: f64 = -t46 - t47;
+    let f4at3x: f64 = -t52 - t53;
     let n4at3y: f64 = 0.316 * f4at3x - 0.0825 * hr4x - ic4_33;
     let n4at2x: f64 = c3 * n4at3x - s3 * n4at3y;
     let m24: f64 = s3 * n4at3x + c3 * n4at3y;
     let m14: f64 = c2 * m34 - s2 * n4at2x;
-    let f5at4z: f64 = t34 - t33;
-    let t64: f64 = 0.0825 * f5at4z;
-    let n5at4y: f64 = ic5_33 + t64;
+    let f5at4z: f64 = t40 - t39;
+    let t70: f64 = 0.0825 * f5at4z;
+    let n5at4y: f64 = ic5_33 + t70;
     let f5at3x: f64 = c4 * hr5z;
     let f5at3z: f64 = s4 * hr5z;
     let n5at3x: f64 = c4 * ir5_12 - s4 * n5at4y + 0.316 * f5at4z;
     let n5at3y: f64 = 0.316 * f5at3x - 0.0825 * f5at3z - m45;
-    let m35: f64 = s4 * ir5_12 + c4 * n5at4y - t64;
+    let m35: f64 = s4 * ir5_12 + c4 * n5at4y - t70;
     let n5at2x: f64 = c3 * n5at3x - s3 * n5at3y;
     let m25: f64 = s3 * n5at3x + c3 * n5at3y;
     let m15: f64 = c2 * m35 - s2 * n5at2x;
-    let f6at5x: f64 = -t20 - t21;
+    let f6at5x: f64 = -t26 - t27;
     let n6at5y: f64 = 0.384 * f6at5x - ic6_33;
     let f6at4x: f64 = c5 * f6at5x;
     let f6at3y: f64 = s5 * f6at5x;
     let n6at4x: f64 = c5 * n6at5x - s5 * n6at5y;
-    let t65: f64 = 0.0825 * f6at3y;
-    let n6at4y: f64 = m56 - t65;
+    let t71: f64 = 0.0825 * f6at3y;
+    let n6at4y: f64 = m56 - t71;
     let m46: f64 = -s5 * n6at5x - c5 * n6at5y - 0.0825 * hr6x;
     let f6at3x: f64 = c4 * f6at4x - s4 * hr6x;
     let f6at3z: f64 = s4 * f6at4x + c4 * hr6x;
     let n6at3x: f64 = c4 * n6at4x - s4 * n6at4y - 0.316 * f6at3y;
     let n6at3y: f64 = 0.316 * f6at3x - 0.0825 * f6at3z - m46;
-    let m36: f64 = t65 + s4 * n6at4x + c4 * n6at4y;
+    let m36: f64 = t71 + s4 * n6at4x + c4 * n6at4y;
     let n6at2x: f64 = c3 * n6at3x - s3 * n6at3y;
     let m26: f64 = s3 * n6at3x + c3 * n6at3y;
     let m16: f64 = c2 * m36 - s2 * n6at2x;
-    let f7at6x: f64 = -t1 - t2;
+    let f7at6x: f64 = -t7 - t8;
     let n7at6y: f64 = -zz7 - 0.088 * hr7x;
     let f7at5x: f64 = c6 * f7at6x;
     let f7at5z: f64 = s6 * f7at6x;
@@ -15634,14 +15744,14 @@ pub fn mass_matrix_with(
     let f7at4x: f64 = c5 * f7at5x + s5 * hr7x;
     let f7at4z: f64 = c5 * hr7x - s5 * f7at5x;
     let n7at4x: f64 = c5 * n7at5x - s5 * n7at5y;
-    let t66: f64 = 0.0825 * f7at4z;
-    let n7at4y: f64 = m57 + t66;
+    let t72: f64 = 0.0825 * f7at4z;
+    let n7at4y: f64 = m57 + t72;
     let m47: f64 = -s5 * n7at5x - c5 * n7at5y - 0.0825 * f7at5z;
     let f7at3x: f64 = c4 * f7at4x - s4 * f7at5z;
     let f7at3z: f64 = s4 * f7at4x + c4 * f7at5z;
     let n7at3x: f64 = c4 * n7at4x - s4 * n7at4y + 0.316 * f7at4z;
     let n7at3y: f64 = 0.316 * f7at3x - 0.0825 * f7at3z - m47;
-    let m37: f64 = s4 * n7at4x + c4 * n7at4y - t66;
+    let m37: f64 = s4 * n7at4x + c4 * n7at4y - t72;
     let n7at2x: f64 = c3 * n7at3x - s3 * n7at3y;
     let m27: f64 = s3 * n7at3x + c3 * n7at3y;
     let m17: f64 = c2 * m37 - s2 * n7at2x;
@@ -15673,7 +15783,7 @@ pub fn mass_matrix_with(
 /// 5. Newton–Euler inwards with the bodies' parameters about their joint frames' origins, `f = m a + U (m c)` and `n = I ω̇ + ω × I ω + (m c) × a` (`iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis; each joint's `IA q̈ + FV q̇ + FC sign(q̇)` added (`tau1`, …).
 /// 6. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
 ///
-/// Computed in the unrolled Newton–Euler (833 mul, 681 add, 7 div, 6 trig).
+/// Computed in the unrolled Newton–Euler (843 mul, 693 add, 7 div, 6 trig).
 ///
 /// Arguments but `parameters` are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -15689,11 +15799,11 @@ pub fn forward_dynamics_with(
     parameters: &[f64; PARAMETERS],
 ) -> [f64; DOF] {
     let [_, _, _, _, _, zz1, _, _, _, _, ia1, fv1, fc1, xx2, xy2, xz2, yy2, yz2, zz2,
-    mx2, my2, mz2, _, ia2, fv2, fc2, xx3, xy3, xz3, yy3, yz3, zz3, mx3, my3, mz3, _, ia3,
-    fv3, fc3, xx4, xy4, xz4, yy4, yz4, zz4, mx4, my4, mz4, m4, ia4, fv4, fc4, xx5, xy5,
-    xz5, yy5, yz5, zz5, mx5, my5, mz5, m5, ia5, fv5, fc5, xx6, xy6, xz6, yy6, yz6, zz6,
-    mx6, my6, mz6, m6, ia6, fv6, fc6, xx7, xy7, xz7, yy7, yz7, zz7, mx7, my7, mz7, m7,
-    ia7, fv7, fc7] = *parameters;
+    mx2, my2, mz2, _, ia2, fv2, fc2, xx3, xy3, xz3, yy3, yz3, zz3, mx3, my3, mz3, m3,
+    ia3, fv3, fc3, xx4, xy4, xz4, yy4, yz4, zz4, mx4, my4, mz4, m4, ia4, fv4, fc4, xx5,
+    xy5, xz5, yy5, yz5, zz5, mx5, my5, mz5, m5, ia5, fv5, fc5, xx6, xy6, xz6, yy6, yz6,
+    zz6, mx6, my6, mz6, m6, ia6, fv6, fc6, xx7, xy7, xz7, yy7, yz7, zz7, mx7, my7, mz7,
+    m7, ia7, fv7, fc7] = *parameters;
     let ([s2, s3, s4, s5, s6, s7], [c2, c3, c4, c5, c6, c7]) = Real::sin_cos_array([
         q[1],
         q[2],
@@ -15702,143 +15812,155 @@ pub fn forward_dynamics_with(
         q[5],
         q[6],
     ]);
+    let t1: f64 = 0.632 * mz3 + 0.099_856 * m3;
+    let t2: f64 = xx3 + t1;
+    let t3: f64 = xz3 - 0.316 * mx3;
+    let t4: f64 = yy3 + t1;
+    let t5: f64 = yz3 - 0.316 * my3;
+    let t6: f64 = mz3 + 0.316 * m3;
+    let t7: f64 = 0.768 * mz5 + 0.147_456 * m5;
+    let t8: f64 = xx5 + t7;
+    let t9: f64 = xz5 - 0.384 * mx5;
+    let t10: f64 = yy5 + t7;
+    let t11: f64 = yz5 - 0.384 * my5;
+    let t12: f64 = mz5 + 0.384 * m5;
     let hr7x: f64 = c7 * mx7 - s7 * my7;
-    let t1: f64 = s7 * mx7;
-    let t2: f64 = c7 * my7;
-    let hr7z: f64 = t1 + t2;
-    let t3: f64 = s7 * xy7;
-    let t4: f64 = c7 * xx7 - t3;
-    let t5: f64 = c7 * xy7;
-    let t6: f64 = t5 - s7 * yy7;
-    let t7: f64 = c7 * xz7;
-    let t8: f64 = s7 * yz7;
-    let n7at6x: f64 = t7 - t8;
-    let t9: f64 = t5 + s7 * xx7;
-    let t10: f64 = t3 + c7 * yy7;
-    let t11: f64 = s7 * xz7;
-    let t12: f64 = c7 * yz7;
-    let m67: f64 = t11 + t12;
-    let ir7_11: f64 = c7 * t4 - s7 * t6;
-    let ir7_13: f64 = s7 * t4 + c7 * t6;
-    let ir7_23: f64 = -t11 - t12;
-    let ir7_33: f64 = s7 * t9 + c7 * t10;
-    let t13: f64 = 0.088 * mz7;
-    let t14: f64 = -0.088 * hr7z;
-    let t15: f64 = 0.007_743_999_999_999_999 * m7;
-    let t16: f64 = 0.176 * hr7x;
+    let t13: f64 = s7 * mx7;
+    let t14: f64 = c7 * my7;
+    let hr7z: f64 = t13 + t14;
+    let t15: f64 = s7 * xy7;
+    let t16: f64 = c7 * xx7 - t15;
+    let t17: f64 = c7 * xy7;
+    let t18: f64 = t17 - s7 * yy7;
+    let t19: f64 = c7 * xz7;
+    let t20: f64 = s7 * yz7;
+    let n7at6x: f64 = t19 - t20;
+    let t21: f64 = t17 + s7 * xx7;
+    let t22: f64 = t15 + c7 * yy7;
+    let t23: f64 = s7 * xz7;
+    let t24: f64 = c7 * yz7;
+    let m67: f64 = t23 + t24;
+    let ir7_11: f64 = c7 * t16 - s7 * t18;
+    let ir7_13: f64 = s7 * t16 + c7 * t18;
+    let ir7_23: f64 = -t23 - t24;
+    let ir7_33: f64 = s7 * t21 + c7 * t22;
+    let t25: f64 = 0.088 * mz7;
+    let t26: f64 = -0.088 * hr7z;
+    let t27: f64 = 0.007_743_999_999_999_999 * m7;
+    let t28: f64 = 0.176 * hr7x;
     let mc6: f64 = m6 + m7;
     let hc6x: f64 = mx6 + hr7x + 0.088 * m7;
     let hc6y: f64 = my6 - mz7;
     let hc6z: f64 = mz6 + hr7z;
     let ic6_11: f64 = xx6 + ir7_11;
-    let ic6_12: f64 = xy6 + t13 - n7at6x;
-    let ic6_13: f64 = xz6 + ir7_13 + t14;
-    let t17: f64 = xy6 + t8 - t7 + t13;
-    let ic6_22: f64 = yy6 + zz7 + t15 + t16;
+    let ic6_12: f64 = xy6 + t25 - n7at6x;
+    let ic6_13: f64 = xz6 + ir7_13 + t26;
+    let t29: f64 = xy6 + t20 - t19 + t25;
+    let ic6_22: f64 = yy6 + zz7 + t27 + t28;
     let ic6_23: f64 = yz6 + ir7_23;
-    let t18: f64 = xz6 + c7 * t9 - s7 * t10 + t14;
-    let t19: f64 = yz6 - m67;
-    let ic6_33: f64 = zz6 + ir7_33 + t15 + t16;
+    let t30: f64 = xz6 + c7 * t21 - s7 * t22 + t26;
+    let t31: f64 = yz6 - m67;
+    let ic6_33: f64 = zz6 + ir7_33 + t27 + t28;
     let hr6x: f64 = c6 * hc6x - s6 * hc6y;
-    let t20: f64 = s6 * hc6x;
-    let t21: f64 = c6 * hc6y;
-    let hr6z: f64 = t20 + t21;
-    let t22: f64 = c6 * ic6_11 - s6 * t17;
-    let t23: f64 = c6 * ic6_12 - s6 * ic6_22;
+    let t32: f64 = s6 * hc6x;
+    let t33: f64 = c6 * hc6y;
+    let hr6z: f64 = t32 + t33;
+    let t34: f64 = c6 * ic6_11 - s6 * t29;
+    let t35: f64 = c6 * ic6_12 - s6 * ic6_22;
     let n6at5x: f64 = c6 * ic6_13 - s6 * ic6_23;
-    let t24: f64 = s6 * ic6_11 + c6 * t17;
-    let t25: f64 = s6 * ic6_12 + c6 * ic6_22;
+    let t36: f64 = s6 * ic6_11 + c6 * t29;
+    let t37: f64 = s6 * ic6_12 + c6 * ic6_22;
     let m56: f64 = s6 * ic6_13 + c6 * ic6_23;
-    let ir6_11: f64 = c6 * t22 - s6 * t23;
-    let ir6_13: f64 = s6 * t22 + c6 * t23;
-    let ir6_23: f64 = -s6 * t18 - c6 * t19;
-    let ir6_33: f64 = s6 * t24 + c6 * t25;
-    let t26: f64 = 0.147_456 * mc6;
-    let t27: f64 = 0.768 * hr6z;
-    let t28: f64 = -0.384 * hr6x;
-    let t29: f64 = 0.384 * hc6z;
+    let ir6_11: f64 = c6 * t34 - s6 * t35;
+    let ir6_13: f64 = s6 * t34 + c6 * t35;
+    let ir6_23: f64 = -s6 * t30 - c6 * t31;
+    let ir6_33: f64 = s6 * t36 + c6 * t37;
+    let t38: f64 = 0.147_456 * mc6;
+    let t39: f64 = 0.768 * hr6z;
+    let t40: f64 = -0.384 * hr6x;
+    let t41: f64 = 0.384 * hc6z;
     let mc5: f64 = m5 + mc6;
     let hc5x: f64 = mx5 + hr6x;
     let hc5y: f64 = my5 - hc6z;
-    let hc5z: f64 = mz5 + hr6z + 0.384 * mc6;
-    let ic5_11: f64 = xx5 + ir6_11 + t26 + t27;
+    let hc5z: f64 = t12 + hr6z + 0.384 * mc6;
+    let ic5_11: f64 = t8 + ir6_11 + t38 + t39;
     let ic5_12: f64 = xy5 - n6at5x;
-    let ic5_13: f64 = xz5 + ir6_13 + t28;
-    let t30: f64 = xy5 + s6 * t19 - c6 * t18;
-    let ic5_22: f64 = yy5 + ic6_33 + t26 + t27;
-    let ic5_23: f64 = yz5 + ir6_23 + t29;
-    let t31: f64 = xz5 + c6 * t24 - s6 * t25 + t28;
-    let t32: f64 = yz5 + t29 - m56;
+    let ic5_13: f64 = t9 + ir6_13 + t40;
+    let t42: f64 = xy5 + s6 * t31 - c6 * t30;
+    let ic5_22: f64 = t10 + ic6_33 + t38 + t39;
+    let ic5_23: f64 = t11 + ir6_23 + t41;
+    let t43: f64 = t9 + c6 * t36 - s6 * t37 + t40;
+    let t44: f64 = t11 + t41 - m56;
     let ic5_33: f64 = zz5 + ir6_33;
-    let t33: f64 = c5 * hc5x;
-    let t34: f64 = s5 * hc5y;
-    let hr5x: f64 = t33 - t34;
+    let t45: f64 = c5 * hc5x;
+    let t46: f64 = s5 * hc5y;
+    let hr5x: f64 = t45 - t46;
     let hr5z: f64 = -s5 * hc5x - c5 * hc5y;
-    let t35: f64 = c5 * ic5_11 - s5 * t30;
-    let t36: f64 = c5 * ic5_12 - s5 * ic5_22;
+    let t47: f64 = c5 * ic5_11 - s5 * t42;
+    let t48: f64 = c5 * ic5_12 - s5 * ic5_22;
     let ir5_12: f64 = c5 * ic5_13 - s5 * ic5_23;
-    let t37: f64 = -s5 * ic5_11 - c5 * t30;
-    let t38: f64 = -s5 * ic5_12 - c5 * ic5_22;
+    let t49: f64 = -s5 * ic5_11 - c5 * t42;
+    let t50: f64 = -s5 * ic5_12 - c5 * ic5_22;
     let m45: f64 = -s5 * ic5_13 - c5 * ic5_23;
-    let ir5_11: f64 = c5 * t35 - s5 * t36;
-    let ir5_13: f64 = -s5 * t35 - c5 * t36;
-    let ir5_23: f64 = -s5 * t31 - c5 * t32;
-    let ir5_33: f64 = -s5 * t37 - c5 * t38;
-    let t39: f64 = 0.0825 * hc5z;
-    let t40: f64 = 0.0825 * hr5z;
-    let t41: f64 = 0.006_806_250_000_000_001 * mc5;
-    let t42: f64 = -0.165 * hr5x;
+    let ir5_11: f64 = c5 * t47 - s5 * t48;
+    let ir5_13: f64 = -s5 * t47 - c5 * t48;
+    let ir5_23: f64 = -s5 * t43 - c5 * t44;
+    let ir5_33: f64 = -s5 * t49 - c5 * t50;
+    let t51: f64 = 0.0825 * hc5z;
+    let t52: f64 = 0.0825 * hr5z;
+    let t53: f64 = 0.006_806_250_000_000_001 * mc5;
+    let t54: f64 = -0.165 * hr5x;
     let mc4: f64 = m4 + mc5;
     let hc4x: f64 = mx4 + hr5x - 0.0825 * mc5;
     let hc4y: f64 = my4 + hc5z;
     let hc4z: f64 = mz4 + hr5z;
     let ic4_11: f64 = xx4 + ir5_11;
-    let ic4_12: f64 = xy4 + ir5_12 + t39;
-    let ic4_13: f64 = xz4 + ir5_13 + t40;
-    let t43: f64 = xy4 + c5 * t31 - s5 * t32 + t39;
-    let ic4_22: f64 = yy4 + ic5_33 + t41 + t42;
+    let ic4_12: f64 = xy4 + ir5_12 + t51;
+    let ic4_13: f64 = xz4 + ir5_13 + t52;
+    let t55: f64 = xy4 + c5 * t43 - s5 * t44 + t51;
+    let ic4_22: f64 = yy4 + ic5_33 + t53 + t54;
     let ic4_23: f64 = yz4 + ir5_23;
-    let t44: f64 = xz4 + c5 * t37 - s5 * t38 + t40;
-    let t45: f64 = yz4 + m45;
-    let ic4_33: f64 = zz4 + ir5_33 + t41 + t42;
+    let t56: f64 = xz4 + c5 * t49 - s5 * t50 + t52;
+    let t57: f64 = yz4 + m45;
+    let ic4_33: f64 = zz4 + ir5_33 + t53 + t54;
     let hr4x: f64 = c4 * hc4x - s4 * hc4y;
-    let t46: f64 = s4 * hc4x;
-    let t47: f64 = c4 * hc4y;
-    let hr4z: f64 = t46 + t47;
-    let t48: f64 = c4 * ic4_11 - s4 * t43;
-    let t49: f64 = c4 * ic4_12 - s4 * ic4_22;
+    let t58: f64 = s4 * hc4x;
+    let t59: f64 = c4 * hc4y;
+    let hr4z: f64 = t58 + t59;
+    let t60: f64 = c4 * ic4_11 - s4 * t55;
+    let t61: f64 = c4 * ic4_12 - s4 * ic4_22;
     let n4at3x: f64 = c4 * ic4_13 - s4 * ic4_23;
-    let t50: f64 = s4 * ic4_11 + c4 * t43;
-    let t51: f64 = s4 * ic4_12 + c4 * ic4_22;
+    let t62: f64 = s4 * ic4_11 + c4 * t55;
+    let t63: f64 = s4 * ic4_12 + c4 * ic4_22;
     let m34: f64 = s4 * ic4_13 + c4 * ic4_23;
-    let ir4_11: f64 = c4 * t48 - s4 * t49;
-    let ir4_13: f64 = s4 * t48 + c4 * t49;
-    let ir4_23: f64 = -s4 * t44 - c4 * t45;
-    let ir4_33: f64 = s4 * t50 + c4 * t51;
-    let t52: f64 = 0.632 * hr4z;
-    let t53: f64 = 0.0825 * hc4z;
-    let t54: f64 = -0.026_070_000_000_000_003 * mc4;
-    let t55: f64 = -0.316 * hr4x;
-    let t56: f64 = -0.0825 * hr4z;
-    let t57: f64 = 0.165 * hr4x;
-    let t58: f64 = 0.316 * hc4z;
-    let ic3_11: f64 = xx3 + ir4_11 + 0.099_856 * mc4 + t52;
-    let ic3_12: f64 = xy3 + t53 - n4at3x;
-    let ic3_13: f64 = xz3 + ir4_13 + t54 + t55 + t56;
-    let t59: f64 = xy3 + s4 * t45 - c4 * t44 + t53;
-    let ic3_22: f64 = yy3 + ic4_33 + t52 + t57 + 0.106_662_25 * mc4;
-    let ic3_23: f64 = yz3 + ir4_23 + t58;
-    let t60: f64 = xz3 + c4 * t50 - s4 * t51 + t54 + t55 + t56;
-    let t61: f64 = yz3 + t58 - m34;
-    let ic3_33: f64 = zz3 + ir4_33 + 0.006_806_250_000_000_001 * mc4 + t57;
-    let t62: f64 = c3 * ic3_11 - s3 * t59;
-    let t63: f64 = c3 * ic3_12 - s3 * ic3_22;
+    let ir4_11: f64 = c4 * t60 - s4 * t61;
+    let ir4_13: f64 = s4 * t60 + c4 * t61;
+    let ir4_23: f64 = -s4 * t56 - c4 * t57;
+    let ir4_33: f64 = s4 * t62 + c4 * t63;
+    let t64: f64 = 0.632 * hr4z;
+    let t65: f64 = 0.0825 * hc4z;
+    let t66: f64 = -0.026_070_000_000_000_003 * mc4;
+    let t67: f64 = -0.316 * hr4x;
+    let t68: f64 = -0.0825 * hr4z;
+    let t69: f64 = 0.165 * hr4x;
+    let t70: f64 = 0.316 * hc4z;
+    let ic3_11: f64 = t2 + ir4_11 + 0.099_856 * mc4 + t64;
+    let ic3_12: f64 = xy3 + t65 - n4at3x;
+    let ic3_13: f64 = t3 + ir4_13 + t66 + t67 + t68;
+    let t71: f64 = xy3 + s4 * t57 - c4 * t56 + t65;
+    let ic3_22: f64 = t4 + ic4_33 + t64 + t69 + 0.106_662_25 * mc4;
+    let ic3_23: f64 = t5 + ir4_23 + t70;
+    let t72: f64 = t3 + c4 * t62 - s4 * t63 + t66 + t67 + t68;
+    let t73: f64 = t5 + t70 - m34;
+    let ic3_33: f64 = zz3 + ir4_33 + 0.006_806_250_000_000_001 * mc4 + t69;
+    let t74: f64 = c3 * ic3_11 - s3 * t71;
+    let t75: f64 = c3 * ic3_12 - s3 * ic3_22;
     let n3at2x: f64 = c3 * ic3_13 - s3 * ic3_23;
     let m23: f64 = s3 * ic3_13 + c3 * ic3_23;
-    let ir3_11: f64 = c3 * t62 - s3 * t63;
-    let ir3_13: f64 = s3 * t62 + c3 * t63;
-    let ir3_23: f64 = -s3 * t60 - c3 * t61;
-    let ir3_33: f64 = s3 * (s3 * ic3_11 + c3 * t59) + c3 * (s3 * ic3_12 + c3 * ic3_22);
+    let ir3_11: f64 = c3 * t74 - s3 * t75;
+    let ir3_13: f64 = s3 * t74 + c3 * t75;
+    let ir3_23: f64 = -s3 * t72 - c3 * t73;
+    let ir3_33: f64 = s3 * (s3 * ic3_11 + c3 * t71) + c3 * (s3 * ic3_12 + c3 * ic3_22);
     let ic2_11: f64 = xx2 + ir3_11;
     let ic2_12: f64 = xy2 - n3at2x;
     let ic2_13: f64 = xz2 + ir3_13;
@@ -15846,43 +15968,43 @@ pub fn forward_dynamics_with(
     let ic2_23: f64 = yz2 + ir3_23;
     let ic2_33: f64 = zz2 + ir3_33;
     let m12: f64 = -s2 * ic2_13 - c2 * ic2_23;
-    let ir2_33: f64 = -s2 * (-s2 * ic2_11 - c2 * (xy2 + s3 * t61 - c3 * t60))
+    let ir2_33: f64 = -s2 * (-s2 * ic2_11 - c2 * (xy2 + s3 * t73 - c3 * t72))
         - c2 * (-s2 * ic2_12 - c2 * ic2_22);
     let ic1_33: f64 = zz1 + ir2_33;
     let m13: f64 = c2 * ic3_33 - s2 * n3at2x;
-    let f4at3x: f64 = -t46 - t47;
+    let f4at3x: f64 = -t58 - t59;
     let n4at3y: f64 = 0.316 * f4at3x - 0.0825 * hr4x - ic4_33;
     let n4at2x: f64 = c3 * n4at3x - s3 * n4at3y;
     let m24: f64 = s3 * n4at3x + c3 * n4at3y;
     let m14: f64 = c2 * m34 - s2 * n4at2x;
-    let f5at4z: f64 = t34 - t33;
-    let t64: f64 = 0.0825 * f5at4z;
-    let n5at4y: f64 = ic5_33 + t64;
+    let f5at4z: f64 = t46 - t45;
+    let t76: f64 = 0.0825 * f5at4z;
+    let n5at4y: f64 = ic5_33 + t76;
     let f5at3x: f64 = c4 * hr5z;
     let f5at3z: f64 = s4 * hr5z;
     let n5at3x: f64 = c4 * ir5_12 - s4 * n5at4y + 0.316 * f5at4z;
     let n5at3y: f64 = 0.316 * f5at3x - 0.0825 * f5at3z - m45;
-    let m35: f64 = s4 * ir5_12 + c4 * n5at4y - t64;
+    let m35: f64 = s4 * ir5_12 + c4 * n5at4y - t76;
     let n5at2x: f64 = c3 * n5at3x - s3 * n5at3y;
     let m25: f64 = s3 * n5at3x + c3 * n5at3y;
     let m15: f64 = c2 * m35 - s2 * n5at2x;
-    let f6at5x: f64 = -t20 - t21;
+    let f6at5x: f64 = -t32 - t33;
     let n6at5y: f64 = 0.384 * f6at5x - ic6_33;
     let f6at4x: f64 = c5 * f6at5x;
     let f6at3y: f64 = s5 * f6at5x;
     let n6at4x: f64 = c5 * n6at5x - s5 * n6at5y;
-    let t65: f64 = 0.0825 * f6at3y;
-    let n6at4y: f64 = m56 - t65;
+    let t77: f64 = 0.0825 * f6at3y;
+    let n6at4y: f64 = m56 - t77;
     let m46: f64 = -s5 * n6at5x - c5 * n6at5y - 0.0825 * hr6x;
     let f6at3x: f64 = c4 * f6at4x - s4 * hr6x;
     let f6at3z: f64 = s4 * f6at4x + c4 * hr6x;
     let n6at3x: f64 = c4 * n6at4x - s4 * n6at4y - 0.316 * f6at3y;
     let n6at3y: f64 = 0.316 * f6at3x - 0.0825 * f6at3z - m46;
-    let m36: f64 = t65 + s4 * n6at4x + c4 * n6at4y;
+    let m36: f64 = t77 + s4 * n6at4x + c4 * n6at4y;
     let n6at2x: f64 = c3 * n6at3x - s3 * n6at3y;
     let m26: f64 = s3 * n6at3x + c3 * n6at3y;
     let m16: f64 = c2 * m36 - s2 * n6at2x;
-    let f7at6x: f64 = -t1 - t2;
+    let f7at6x: f64 = -t13 - t14;
     let n7at6y: f64 = -zz7 - 0.088 * hr7x;
     let f7at5x: f64 = c6 * f7at6x;
     let f7at5z: f64 = s6 * f7at6x;
@@ -15892,14 +16014,14 @@ pub fn forward_dynamics_with(
     let f7at4x: f64 = c5 * f7at5x + s5 * hr7x;
     let f7at4z: f64 = c5 * hr7x - s5 * f7at5x;
     let n7at4x: f64 = c5 * n7at5x - s5 * n7at5y;
-    let t66: f64 = 0.0825 * f7at4z;
-    let n7at4y: f64 = m57 + t66;
+    let t78: f64 = 0.0825 * f7at4z;
+    let n7at4y: f64 = m57 + t78;
     let m47: f64 = -s5 * n7at5x - c5 * n7at5y - 0.0825 * f7at5z;
     let f7at3x: f64 = c4 * f7at4x - s4 * f7at5z;
     let f7at3z: f64 = s4 * f7at4x + c4 * f7at5z;
     let n7at3x: f64 = c4 * n7at4x - s4 * n7at4y + 0.316 * f7at4z;
     let n7at3y: f64 = 0.316 * f7at3x - 0.0825 * f7at3z - m47;
-    let m37: f64 = s4 * n7at4x + c4 * n7at4y - t66;
+    let m37: f64 = s4 * n7at4x + c4 * n7at4y - t78;
     let n7at2x: f64 = c3 * n7at3x - s3 * n7at3y;
     let m27: f64 = s3 * n7at3x + c3 * n7at3y;
     let m17: f64 = c2 * m37 - s2 * n7at2x;
@@ -15910,197 +16032,197 @@ pub fn forward_dynamics_with(
     let m55: f64 = ia5 + ic5_33;
     let m66: f64 = ia6 + ic6_33;
     let m77: f64 = zz7 + ia7;
-    let t67: f64 = s2 * qd[0];
-    let t68: f64 = c2 * qd[0];
-    let t69: f64 = 9.81 * s2;
+    let t79: f64 = s2 * qd[0];
+    let t80: f64 = c2 * qd[0];
+    let t81: f64 = 9.81 * s2;
     let a3z: f64 = 9.81 * c2;
-    let t70: f64 = qd[1] * t68;
-    let dw2y: f64 = qd[1] * t67;
-    let w3x: f64 = s3 * qd[1] - c3 * t67;
-    let w3y: f64 = s3 * t67 + c3 * qd[1];
-    let a3x: f64 = -c3 * t69;
-    let a3y: f64 = s3 * t69;
-    let w3z: f64 = qd[2] + t68;
-    let dw3x: f64 = qd[2] * w3y - c3 * t70;
-    let dw3y: f64 = s3 * t70 - qd[2] * w3x;
-    let t71: f64 = w3y * w3y;
-    let t72: f64 = w3x * w3z;
-    let u3_13: f64 = dw3y + t72;
+    let t82: f64 = qd[1] * t80;
+    let dw2y: f64 = qd[1] * t79;
+    let w3x: f64 = s3 * qd[1] - c3 * t79;
+    let w3y: f64 = s3 * t79 + c3 * qd[1];
+    let a3x: f64 = -c3 * t81;
+    let a3y: f64 = s3 * t81;
+    let w3z: f64 = qd[2] + t80;
+    let dw3x: f64 = qd[2] * w3y - c3 * t82;
+    let dw3y: f64 = s3 * t82 - qd[2] * w3x;
+    let t83: f64 = w3y * w3y;
+    let t84: f64 = w3x * w3z;
+    let u3_13: f64 = dw3y + t84;
     let u3_21: f64 = w3x * w3y - dw2y;
     let u3_23: f64 = w3y * w3z - dw3x;
-    let u3_31: f64 = t72 - dw3y;
-    let t73: f64 = a3x + 0.316 * u3_13 - 0.0825 * (t71 + w3z * w3z);
+    let u3_31: f64 = t84 - dw3y;
+    let t85: f64 = a3x + 0.316 * u3_13 - 0.0825 * (t83 + w3z * w3z);
     let a4z: f64 = -(a3y + 0.0825 * u3_21 + 0.316 * u3_23);
-    let t74: f64 = a3z + 0.0825 * u3_31 - 0.316 * (w3x * w3x + t71);
+    let t86: f64 = a3z + 0.0825 * u3_31 - 0.316 * (w3x * w3x + t83);
     let w4x: f64 = c4 * w3x + s4 * w3z;
     let w4y: f64 = c4 * w3z - s4 * w3x;
-    let a4x: f64 = c4 * t73 + s4 * t74;
-    let a4y: f64 = c4 * t74 - s4 * t73;
+    let a4x: f64 = c4 * t85 + s4 * t86;
+    let a4y: f64 = c4 * t86 - s4 * t85;
     let w4z: f64 = qd[3] - w3y;
     let dw4x: f64 = c4 * dw3x - s4 * dw2y + qd[3] * w4y;
     let dw4y: f64 = -s4 * dw3x - c4 * dw2y - qd[3] * w4x;
-    let t75: f64 = w4x * w4x;
-    let t76: f64 = w4y * w4y;
-    let t77: f64 = w4z * w4z;
-    let t78: f64 = t76 + t77;
-    let t79: f64 = w4x * w4y;
-    let u4_12: f64 = dw3y + t79;
-    let t80: f64 = w4x * w4z;
-    let u4_13: f64 = dw4y + t80;
-    let u4_21: f64 = t79 - dw3y;
-    let t81: f64 = w4y * w4z;
-    let u4_23: f64 = t81 - dw4x;
-    let u4_31: f64 = t80 - dw4y;
-    let u4_32: f64 = dw4x + t81;
-    let t82: f64 = a4x + 0.0825 * t78;
+    let t87: f64 = w4x * w4x;
+    let t88: f64 = w4y * w4y;
+    let t89: f64 = w4z * w4z;
+    let t90: f64 = t88 + t89;
+    let t91: f64 = w4x * w4y;
+    let u4_12: f64 = dw3y + t91;
+    let t92: f64 = w4x * w4z;
+    let u4_13: f64 = dw4y + t92;
+    let u4_21: f64 = t91 - dw3y;
+    let t93: f64 = w4y * w4z;
+    let u4_23: f64 = t93 - dw4x;
+    let u4_31: f64 = t92 - dw4y;
+    let u4_32: f64 = dw4x + t93;
+    let t94: f64 = a4x + 0.0825 * t90;
     let a5z: f64 = a4y - 0.0825 * u4_21;
-    let t83: f64 = a4z - 0.0825 * u4_31;
+    let t95: f64 = a4z - 0.0825 * u4_31;
     let w5x: f64 = c5 * w4x - s5 * w4z;
     let w5y: f64 = -s5 * w4x - c5 * w4z;
-    let a5x: f64 = c5 * t82 - s5 * t83;
-    let a5y: f64 = -s5 * t82 - c5 * t83;
+    let a5x: f64 = c5 * t94 - s5 * t95;
+    let a5y: f64 = -s5 * t94 - c5 * t95;
     let w5z: f64 = qd[4] + w4y;
     let dw5x: f64 = c5 * dw4x + s5 * dw3y + qd[4] * w5y;
     let dw5y: f64 = c5 * dw3y - s5 * dw4x - qd[4] * w5x;
-    let t84: f64 = w5x * w5x;
-    let t85: f64 = w5y * w5y;
-    let t86: f64 = w5z * w5z;
-    let t87: f64 = w5x * w5y;
-    let u5_12: f64 = t87 - dw4y;
-    let t88: f64 = w5x * w5z;
-    let u5_13: f64 = dw5y + t88;
-    let u5_21: f64 = dw4y + t87;
-    let t89: f64 = w5y * w5z;
-    let u5_23: f64 = t89 - dw5x;
-    let u5_31: f64 = t88 - dw5y;
-    let u5_32: f64 = dw5x + t89;
-    let t90: f64 = t84 + t85;
-    let t91: f64 = a5x + 0.384 * u5_13;
+    let t96: f64 = w5x * w5x;
+    let t97: f64 = w5y * w5y;
+    let t98: f64 = w5z * w5z;
+    let t99: f64 = w5x * w5y;
+    let u5_12: f64 = t99 - dw4y;
+    let t100: f64 = w5x * w5z;
+    let u5_13: f64 = dw5y + t100;
+    let u5_21: f64 = dw4y + t99;
+    let t101: f64 = w5y * w5z;
+    let u5_23: f64 = t101 - dw5x;
+    let u5_31: f64 = t100 - dw5y;
+    let u5_32: f64 = dw5x + t101;
+    let t102: f64 = t96 + t97;
+    let t103: f64 = a5x + 0.384 * u5_13;
     let a6z: f64 = -(a5y + 0.384 * u5_23);
-    let t92: f64 = a5z - 0.384 * t90;
+    let t104: f64 = a5z - 0.384 * t102;
     let w6x: f64 = c6 * w5x + s6 * w5z;
     let w6y: f64 = c6 * w5z - s6 * w5x;
-    let a6x: f64 = c6 * t91 + s6 * t92;
-    let a6y: f64 = c6 * t92 - s6 * t91;
+    let a6x: f64 = c6 * t103 + s6 * t104;
+    let a6y: f64 = c6 * t104 - s6 * t103;
     let w6z: f64 = qd[5] - w5y;
     let dw6x: f64 = c6 * dw5x + s6 * dw4y + qd[5] * w6y;
     let dw6y: f64 = c6 * dw4y - s6 * dw5x - qd[5] * w6x;
-    let t93: f64 = w6x * w6x;
-    let t94: f64 = w6y * w6y;
-    let t95: f64 = w6z * w6z;
-    let t96: f64 = t94 + t95;
-    let t97: f64 = w6x * w6y;
-    let u6_12: f64 = dw5y + t97;
-    let t98: f64 = w6x * w6z;
-    let u6_13: f64 = dw6y + t98;
-    let u6_21: f64 = t97 - dw5y;
-    let t99: f64 = w6y * w6z;
-    let u6_23: f64 = t99 - dw6x;
-    let u6_31: f64 = t98 - dw6y;
-    let u6_32: f64 = dw6x + t99;
-    let t100: f64 = a6x - 0.088 * t96;
-    let t101: f64 = a6y + 0.088 * u6_21;
-    let t102: f64 = a6z + 0.088 * u6_31;
+    let t105: f64 = w6x * w6x;
+    let t106: f64 = w6y * w6y;
+    let t107: f64 = w6z * w6z;
+    let t108: f64 = t106 + t107;
+    let t109: f64 = w6x * w6y;
+    let u6_12: f64 = dw5y + t109;
+    let t110: f64 = w6x * w6z;
+    let u6_13: f64 = dw6y + t110;
+    let u6_21: f64 = t109 - dw5y;
+    let t111: f64 = w6y * w6z;
+    let u6_23: f64 = t111 - dw6x;
+    let u6_31: f64 = t110 - dw6y;
+    let u6_32: f64 = dw6x + t111;
+    let t112: f64 = a6x - 0.088 * t108;
+    let t113: f64 = a6y + 0.088 * u6_21;
+    let t114: f64 = a6z + 0.088 * u6_31;
     let w7x: f64 = c7 * w6x + s7 * w6z;
     let w7y: f64 = c7 * w6z - s7 * w6x;
-    let a7x: f64 = c7 * t100 + s7 * t102;
-    let a7y: f64 = c7 * t102 - s7 * t100;
+    let a7x: f64 = c7 * t112 + s7 * t114;
+    let a7y: f64 = c7 * t114 - s7 * t112;
     let w7z: f64 = qd[6] - w6y;
     let dw7x: f64 = c7 * dw6x - s7 * dw5y + qd[6] * w7y;
     let dw7y: f64 = -s7 * dw6x - c7 * dw5y - qd[6] * w7x;
-    let t103: f64 = w7x * w7x;
-    let t104: f64 = w7y * w7y;
-    let t105: f64 = w7z * w7z;
-    let t106: f64 = w7x * w7y;
-    let t107: f64 = w7x * w7z;
-    let t108: f64 = w7y * w7z;
-    let f7x: f64 = my7 * (dw6y + t106) - mx7 * (t104 + t105) + mz7 * (dw7y + t107)
+    let t115: f64 = w7x * w7x;
+    let t116: f64 = w7y * w7y;
+    let t117: f64 = w7z * w7z;
+    let t118: f64 = w7x * w7y;
+    let t119: f64 = w7x * w7z;
+    let t120: f64 = w7y * w7z;
+    let f7x: f64 = my7 * (dw6y + t118) - mx7 * (t116 + t117) + mz7 * (dw7y + t119)
         + m7 * a7x;
-    let f7y: f64 = mx7 * (t106 - dw6y) - my7 * (t103 + t105) + mz7 * (t108 - dw7x)
+    let f7y: f64 = mx7 * (t118 - dw6y) - my7 * (t115 + t117) + mz7 * (t120 - dw7x)
         + m7 * a7y;
-    let f7z: f64 = mx7 * (t107 - dw7y) + my7 * (dw7x + t108) - mz7 * (t103 + t104)
-        - m7 * t101;
+    let f7z: f64 = mx7 * (t119 - dw7y) + my7 * (dw7x + t120) - mz7 * (t115 + t116)
+        - m7 * t113;
     let idw7x: f64 = xx7 * dw7x + xy7 * dw7y - xz7 * dw6y;
     let idw7y: f64 = xy7 * dw7x + yy7 * dw7y - yz7 * dw6y;
     let idw7z: f64 = xz7 * dw7x + yz7 * dw7y - zz7 * dw6y;
     let iw7x: f64 = xx7 * w7x + xy7 * w7y + xz7 * w7z;
     let iw7y: f64 = xy7 * w7x + yy7 * w7y + yz7 * w7z;
     let iw7z: f64 = xz7 * w7x + yz7 * w7y + zz7 * w7z;
-    let n7x: f64 = idw7x + w7y * iw7z - w7z * iw7y - my7 * t101 - mz7 * a7y;
-    let n7y: f64 = idw7y + w7z * iw7x - w7x * iw7z + mz7 * a7x + mx7 * t101;
+    let n7x: f64 = idw7x + w7y * iw7z - w7z * iw7y - my7 * t113 - mz7 * a7y;
+    let n7y: f64 = idw7y + w7z * iw7x - w7x * iw7z + mz7 * a7x + mx7 * t113;
     let n7z: f64 = idw7z + w7x * iw7y - w7y * iw7x + mx7 * a7y - my7 * a7x;
-    let t109: f64 = s7 * f7x + c7 * f7y;
+    let t121: f64 = s7 * f7x + c7 * f7y;
     let idw6x: f64 = xx6 * dw6x + xy6 * dw6y - xz6 * dw5y;
     let idw6y: f64 = xy6 * dw6x + yy6 * dw6y - yz6 * dw5y;
     let idw6z: f64 = xz6 * dw6x + yz6 * dw6y - zz6 * dw5y;
     let iw6x: f64 = xx6 * w6x + xy6 * w6y + xz6 * w6z;
     let iw6y: f64 = xy6 * w6x + yy6 * w6y + yz6 * w6z;
     let iw6z: f64 = xz6 * w6x + yz6 * w6y + zz6 * w6z;
-    let f6x: f64 = c7 * f7x - s7 * f7y + my6 * u6_12 - mx6 * t96 + mz6 * u6_13
+    let f6x: f64 = c7 * f7x - s7 * f7y + my6 * u6_12 - mx6 * t108 + mz6 * u6_13
         + m6 * a6x;
-    let f6y: f64 = mx6 * u6_21 - my6 * (t93 + t95) + mz6 * u6_23 + m6 * a6y - f7z;
-    let f6z: f64 = t109 + mx6 * u6_31 + my6 * u6_32 - mz6 * (t93 + t94) + m6 * a6z;
+    let f6y: f64 = mx6 * u6_21 - my6 * (t105 + t107) + mz6 * u6_23 + m6 * a6y - f7z;
+    let f6z: f64 = t121 + mx6 * u6_31 + my6 * u6_32 - mz6 * (t105 + t106) + m6 * a6z;
     let n6x: f64 = c7 * n7x - s7 * n7y + idw6x + w6y * iw6z - w6z * iw6y + my6 * a6z
         - mz6 * a6y;
-    let n6y: f64 = -n7z - 0.088 * t109 + idw6y + w6z * iw6x - w6x * iw6z + mz6 * a6x
+    let n6y: f64 = -n7z - 0.088 * t121 + idw6y + w6z * iw6x - w6x * iw6z + mz6 * a6x
         - mx6 * a6z;
     let n6z: f64 = s7 * n7x + c7 * n7y - 0.088 * f7z + idw6z + w6x * iw6y - w6y * iw6x
         + mx6 * a6y - my6 * a6x;
-    let t110: f64 = c6 * f6x - s6 * f6y;
-    let idw5x: f64 = xx5 * dw5x + xy5 * dw5y + xz5 * dw4y;
-    let idw5y: f64 = xy5 * dw5x + yy5 * dw5y + yz5 * dw4y;
-    let idw5z: f64 = xz5 * dw5x + yz5 * dw5y + zz5 * dw4y;
-    let iw5x: f64 = xx5 * w5x + xy5 * w5y + xz5 * w5z;
-    let iw5y: f64 = xy5 * w5x + yy5 * w5y + yz5 * w5z;
-    let iw5z: f64 = xz5 * w5x + yz5 * w5y + zz5 * w5z;
-    let f5x: f64 = t110 + my5 * u5_12 - mx5 * (t85 + t86) + mz5 * u5_13 + m5 * a5x;
-    let f5y: f64 = mx5 * u5_21 - my5 * (t84 + t86) + mz5 * u5_23 + m5 * a5y - f6z;
-    let f5z: f64 = s6 * f6x + c6 * f6y + mx5 * u5_31 + my5 * u5_32 - mz5 * t90
+    let t122: f64 = c6 * f6x - s6 * f6y;
+    let idw5x: f64 = t8 * dw5x + xy5 * dw5y + t9 * dw4y;
+    let idw5y: f64 = xy5 * dw5x + t10 * dw5y + t11 * dw4y;
+    let idw5z: f64 = t9 * dw5x + t11 * dw5y + zz5 * dw4y;
+    let iw5x: f64 = t8 * w5x + xy5 * w5y + t9 * w5z;
+    let iw5y: f64 = xy5 * w5x + t10 * w5y + t11 * w5z;
+    let iw5z: f64 = t9 * w5x + t11 * w5y + zz5 * w5z;
+    let f5x: f64 = t122 + my5 * u5_12 - mx5 * (t97 + t98) + t12 * u5_13 + m5 * a5x;
+    let f5y: f64 = mx5 * u5_21 - my5 * (t96 + t98) + t12 * u5_23 + m5 * a5y - f6z;
+    let f5z: f64 = s6 * f6x + c6 * f6y + mx5 * u5_31 + my5 * u5_32 - t12 * t102
         + m5 * a5z;
     let n5x: f64 = c6 * n6x - s6 * n6y + 0.384 * f6z + idw5x + w5y * iw5z - w5z * iw5y
-        + my5 * a5z - mz5 * a5y;
-    let n5y: f64 = 0.384 * t110 - n6z + idw5y + w5z * iw5x - w5x * iw5z + mz5 * a5x
+        + my5 * a5z - t12 * a5y;
+    let n5y: f64 = 0.384 * t122 - n6z + idw5y + w5z * iw5x - w5x * iw5z + t12 * a5x
         - mx5 * a5z;
     let n5z: f64 = s6 * n6x + c6 * n6y + idw5z + w5x * iw5y - w5y * iw5x + mx5 * a5y
         - my5 * a5x;
-    let t111: f64 = s5 * f5x + c5 * f5y;
+    let t123: f64 = s5 * f5x + c5 * f5y;
     let idw4x: f64 = xx4 * dw4x + xy4 * dw4y - xz4 * dw3y;
     let idw4y: f64 = xy4 * dw4x + yy4 * dw4y - yz4 * dw3y;
     let idw4z: f64 = xz4 * dw4x + yz4 * dw4y - zz4 * dw3y;
     let iw4x: f64 = xx4 * w4x + xy4 * w4y + xz4 * w4z;
     let iw4y: f64 = xy4 * w4x + yy4 * w4y + yz4 * w4z;
     let iw4z: f64 = xz4 * w4x + yz4 * w4y + zz4 * w4z;
-    let f4x: f64 = c5 * f5x - s5 * f5y + my4 * u4_12 - mx4 * t78 + mz4 * u4_13
+    let f4x: f64 = c5 * f5x - s5 * f5y + my4 * u4_12 - mx4 * t90 + mz4 * u4_13
         + m4 * a4x;
-    let f4y: f64 = f5z + mx4 * u4_21 - my4 * (t75 + t77) + mz4 * u4_23 + m4 * a4y;
-    let f4z: f64 = mx4 * u4_31 + my4 * u4_32 - mz4 * (t75 + t76) + m4 * a4z - t111;
+    let f4y: f64 = f5z + mx4 * u4_21 - my4 * (t87 + t89) + mz4 * u4_23 + m4 * a4y;
+    let f4z: f64 = mx4 * u4_31 + my4 * u4_32 - mz4 * (t87 + t88) + m4 * a4z - t123;
     let n4x: f64 = c5 * n5x - s5 * n5y + idw4x + w4y * iw4z - w4z * iw4y + my4 * a4z
         - mz4 * a4y;
-    let n4y: f64 = n5z - 0.0825 * t111 + idw4y + w4z * iw4x - w4x * iw4z + mz4 * a4x
+    let n4y: f64 = n5z - 0.0825 * t123 + idw4y + w4z * iw4x - w4x * iw4z + mz4 * a4x
         - mx4 * a4z;
     let n4z: f64 = -(s5 * n5x + c5 * n5y) - 0.0825 * f5z + idw4z + w4x * iw4y
         - w4y * iw4x + mx4 * a4y - my4 * a4x;
-    let idw3x: f64 = xx3 * dw3x + xy3 * dw3y - xz3 * dw2y;
-    let idw3y: f64 = xy3 * dw3x + yy3 * dw3y - yz3 * dw2y;
-    let idw3z: f64 = xz3 * dw3x + yz3 * dw3y - zz3 * dw2y;
-    let iw3x: f64 = xx3 * w3x + xy3 * w3y + xz3 * w3z;
-    let iw3y: f64 = xy3 * w3x + yy3 * w3y + yz3 * w3z;
-    let iw3z: f64 = xz3 * w3x + yz3 * w3y + zz3 * w3z;
+    let idw3x: f64 = t2 * dw3x + xy3 * dw3y - t3 * dw2y;
+    let idw3y: f64 = xy3 * dw3x + t4 * dw3y - t5 * dw2y;
+    let idw3z: f64 = t3 * dw3x + t5 * dw3y - zz3 * dw2y;
+    let iw3x: f64 = t2 * w3x + xy3 * w3y + t3 * w3z;
+    let iw3y: f64 = xy3 * w3x + t4 * w3y + t5 * w3z;
+    let iw3z: f64 = t3 * w3x + t5 * w3y + zz3 * w3z;
     let n3x: f64 = c4 * n4x - s4 * n4y + 0.316 * f4z + idw3x + w3y * iw3z - w3z * iw3y
-        + my3 * a3z - mz3 * a3y;
+        + my3 * a3z - t6 * a3y;
     let n3y: f64 = 0.316 * (c4 * f4x - s4 * f4y) - 0.0825 * (s4 * f4x + c4 * f4y) - n4z
-        + idw3y + w3z * iw3x - w3x * iw3z + mz3 * a3x - mx3 * a3z;
+        + idw3y + w3z * iw3x - w3x * iw3z + t6 * a3x - mx3 * a3z;
     let n3z: f64 = s4 * n4x + c4 * n4y - 0.0825 * f4z + idw3z + w3x * iw3y - w3y * iw3x
         + mx3 * a3y - my3 * a3x;
-    let idw2x: f64 = xy2 * dw2y - xx2 * t70;
-    let idw2y: f64 = yy2 * dw2y - xy2 * t70;
-    let idw2z: f64 = yz2 * dw2y - xz2 * t70;
-    let iw2x: f64 = qd[1] * xz2 - xx2 * t67 - xy2 * t68;
-    let iw2y: f64 = qd[1] * yz2 - xy2 * t67 - yy2 * t68;
-    let iw2z: f64 = qd[1] * zz2 - xz2 * t67 - yz2 * t68;
-    let n2x: f64 = c3 * n3x - s3 * n3y + idw2x - t68 * iw2z - qd[1] * iw2y + mz2 * a3z;
-    let n2y: f64 = idw2y + qd[1] * iw2x + t67 * iw2z - mz2 * t69 - n3z;
-    let n2z: f64 = s3 * n3x + c3 * n3y + idw2z + t68 * iw2x - t67 * iw2y + my2 * t69
+    let idw2x: f64 = xy2 * dw2y - xx2 * t82;
+    let idw2y: f64 = yy2 * dw2y - xy2 * t82;
+    let idw2z: f64 = yz2 * dw2y - xz2 * t82;
+    let iw2x: f64 = qd[1] * xz2 - xx2 * t79 - xy2 * t80;
+    let iw2y: f64 = qd[1] * yz2 - xy2 * t79 - yy2 * t80;
+    let iw2z: f64 = qd[1] * zz2 - xz2 * t79 - yz2 * t80;
+    let n2x: f64 = c3 * n3x - s3 * n3y + idw2x - t80 * iw2z - qd[1] * iw2y + mz2 * a3z;
+    let n2y: f64 = idw2y + qd[1] * iw2x + t79 * iw2z - mz2 * t81 - n3z;
+    let n2z: f64 = s3 * n3x + c3 * n3y + idw2z + t80 * iw2x - t79 * iw2y + my2 * t81
         - mx2 * a3z;
     let n1z: f64 = -(s2 * n2x + c2 * n2y);
     let tau1: f64 = n1z + qd[0] * fv1 + fc1 * Real::signum0(qd[0]);

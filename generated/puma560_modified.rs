@@ -58,7 +58,7 @@ pub type Linear = eomgen_runtime::linearise::Linear<DOF, STATES, f64>;
 
 /// The root section of each joint's link, where the joint's wrench (its row of
 /// `joint_wrenches`) enters the link: the link's cross-section and its centroid and axes
-/// in the joint's frame, for [`RootSection::stress`](eomgen_runtime::stress::RootSection::stress)
+/// in the joint's frame (the one `joint_wrenches` reports in), for [`RootSection::stress`](eomgen_runtime::stress::RootSection::stress)
 /// (Pa). `None` where the description gives the link by its mass properties rather
 /// than a `shape`.
 pub const SECTIONS: [Option<eomgen_runtime::stress::RootSection>; DOF] = [
@@ -5698,13 +5698,14 @@ pub fn forward_dynamics_derivatives(
 
 /// The joint reaction wrenches of a motion: for each joint, `[fx, fy, fz, mx, my, mz]`, the force (N) and the moment (N·m) that the body before the joint exerts on the body after it, at the origin of the joint's frame and in its axes.
 ///
-/// A joint's frame has its z axis along the joint's axis and moves with the body after the joint: in standard DH, frame `i − 1` turned by `θᵢ` (origin on axis `i`, x along `xᵢ`; a prismatic joint's frame also slides by `dᵢ`); in modified DH, frame `i` (a revolute joint's frame before its constant `dᵢ` along z); for a row placed as a URDF joint, the frame after its `origin`, turned so that z is the joint's axis (the child link's frame itself for an axis along z). Friction and armature are the joint's own and are not in the wrench; its component about a revolute joint's z axis (along a prismatic joint's) is the torque `inverse_dynamics` gives less friction and armature, and the other five are what the bearing and the link's root carry.
+/// A joint's frame is the frame of the body after the joint, at the joint: in modified DH, Craig's frame `i` itself (z along the joint's axis); in standard DH, whose frame `i` is at the link's far end, frame `i − 1` turned by `θᵢ` (origin on axis `i`, z along it, x along `xᵢ`; a prismatic joint's frame also slides by `dᵢ`, a helical joint's by its pitch times `qᵢ`); for a row placed as a URDF joint, the child link's frame (the joint's `axis` through its origin). Friction and armature are the joint's own and are not in the wrench; its component along the joint's motion (the moment about a revolute joint's axis, the force along a prismatic joint's; for a helical joint, the moment plus its pitch times the force, both along the axis) is the torque `inverse_dynamics` gives less friction and armature, and the other five are what the bearing and the link's root carry.
 ///
 /// Steps:
 /// 1. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
 /// 2. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), then the force and moment on everything beyond each joint (`f3x`, `n3x`), carried joint by joint to the base.
+/// 3. Each wrench then about the origin of the frame of the body after its joint and in its axes, where the description puts that frame: Craig's frame `i` (`dᵢ` along the axis from where the recursion runs), a URDF joint's child link frame (its axis turned back from z).
 ///
-/// Computed in the unrolled Newton–Euler (255 mul, 196 add, 0 div, 5 trig).
+/// Computed in the unrolled Newton–Euler (259 mul, 202 add, 0 div, 5 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -5889,15 +5890,17 @@ pub fn joint_wrenches(
         - 0.104_399_999_999_999_99 * ac2x;
     let f1x: f64 = c2 * f2x - s2 * f2y;
     let f1z: f64 = s2 * f2x + c2 * f2y;
-    let n1x: f64 = c2 * n2x - s2 * n2y + 0.67183 * f2z;
-    let n1y: f64 = 0.67183 * f1x - n2z;
+    let t27: f64 = 0.67183 * f2z;
+    let t28: f64 = 0.67183 * f1x;
+    let n1x: f64 = c2 * n2x - s2 * n2y + t27;
+    let n1y: f64 = t28 - n2z;
     let idw1z: f64 = 0.35 * qdd[0];
     let n1z: f64 = s2 * n2x + c2 * n2y + idw1z;
     [
-        [f1x, -f2z, f1z, n1x, n1y, n1z],
+        [f1x, -f2z, f1z, n1x - t27, n1y - t28, n1z],
         [f2x, f2y, f2z, n2x, n2y, n2z],
-        [f3x, f3y, f3z, n3x, n3y, n3z],
-        [f4x, f4y, f4z, n4x, n4y, n4z],
+        [f3x, f3y, f3z, n3x + 0.15005 * f3y, n3y - 0.15005 * f3x, n3z],
+        [f4x, f4y, f4z, n4x + 0.4318 * f4y, n4y - 0.4318 * f4x, n4z],
         [f5x, f5y, f5z, n5x, n5y, n5z],
         [f6x, f6y, f6z, n6x, n6y, n6z],
     ]
@@ -5912,8 +5915,9 @@ pub fn joint_wrenches(
 /// 2. The tool wrench `tool_wrench` in the axes of the joint frame the tool rides on, about its origin (`ft3x`, `nt3x`: in joint frame 3's).
 /// 3. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
 /// 4. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), then the force and moment on everything beyond each joint (`f3x`, `n3x`), carried joint by joint to the base.
+/// 5. Each wrench then about the origin of the frame of the body after its joint and in its axes, where the description puts that frame: Craig's frame `i` (`dᵢ` along the axis from where the recursion runs), a URDF joint's child link frame (its axis turned back from z).
 ///
-/// Computed in the unrolled Newton–Euler (323 mul, 236 add, 0 div, 6 trig).
+/// Computed in the unrolled Newton–Euler (327 mul, 242 add, 0 div, 6 trig).
 ///
 /// Arguments but `tool_wrench` are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -6142,15 +6146,17 @@ pub fn joint_wrenches_loaded(
         - 0.104_399_999_999_999_99 * ac2x;
     let f1x: f64 = c2 * f2x - s2 * f2y;
     let f1z: f64 = s2 * f2x + c2 * f2y;
-    let n1x: f64 = c2 * n2x - s2 * n2y + 0.67183 * f2z;
-    let n1y: f64 = 0.67183 * f1x - n2z;
+    let t29: f64 = 0.67183 * f2z;
+    let t30: f64 = 0.67183 * f1x;
+    let n1x: f64 = c2 * n2x - s2 * n2y + t29;
+    let n1y: f64 = t30 - n2z;
     let idw1z: f64 = 0.35 * qdd[0];
     let n1z: f64 = s2 * n2x + c2 * n2y + idw1z;
     [
-        [f1x, -f2z, f1z, n1x, n1y, n1z],
+        [f1x, -f2z, f1z, n1x - t29, n1y - t30, n1z],
         [f2x, f2y, f2z, n2x, n2y, n2z],
-        [f3x, f3y, f3z, n3x, n3y, n3z],
-        [f4x, f4y, f4z, n4x, n4y, n4z],
+        [f3x, f3y, f3z, n3x + 0.15005 * f3y, n3y - 0.15005 * f3x, n3z],
+        [f4x, f4y, f4z, n4x + 0.4318 * f4y, n4y - 0.4318 * f4x, n4z],
         [f5x, f5y, f5z, n5x, n5y, n5z],
         [f6x, f6y, f6z, n6x, n6y, n6z],
     ]
@@ -6329,7 +6335,7 @@ pub fn potential_energy(q: &[f64; DOF]) -> f64 {
         + 3.335_400_000_000_000_4 * o5z + 0.8829 * (o5z + 0.032 * rot5_32)
 }
 
-/// The standard dynamic parameters `π` of the description, thirteen per joint, joint after joint: the body riding on joint `k`'s frame (its origin and axes: `z` along the joint's axis) as its inertia tensor about that origin `XXk XYk XZk YYk YZk ZZk` (kg·m²), its first moments `MXk MYk MZk` (mass times centre of mass, kg·m) and its mass `Mk` (kg); then the joint's armature `IAk` (kg·m², kg for a prismatic joint), viscous `FVk` and Coulomb `FCk` friction.
+/// The standard dynamic parameters `π` of the description, thirteen per joint, joint after joint: the body riding on joint `k`'s frame (its origin and axes, the frame `joint_wrenches` reports in: Craig's frame `k` in modified DH, frame `k − 1` turned by `θₖ` in standard DH (slid by `dₖ` for a prismatic joint, by its pitch times `qₖ` for a helical one), the child link's frame of a URDF joint) as its inertia tensor about that origin `XXk XYk XZk YYk YZk ZZk` (kg·m²), its first moments `MXk MYk MZk` (mass times centre of mass, kg·m) and its mass `Mk` (kg); then the joint's armature `IAk` (kg·m², kg for a prismatic joint), viscous `FVk` and Coulomb `FCk` friction.
 ///
 /// `inverse_dynamics(q, qd, qdd)` is `regressor(q, qd, qdd) · standard_parameters()`; [`PARAMETER_NAMES`] names them.
 #[must_use]
@@ -6361,28 +6367,28 @@ pub fn standard_parameters() -> [f64; PARAMETERS] {
         2.324_814_845,
         9.496_868_641_825,
         10.619_777_5,
-        0.218_857_068,
+        0.090_474_288,
         0.0,
         0.0,
-        0.141_837_067_999_999_98,
-        -0.055_154_4,
-        0.10952,
+        0.013_454_288,
+        -0.004_737_600_000_000_001,
+        0.109_519_999_999_999_99,
         0.0,
         0.336,
-        0.78792,
+        0.06768,
         4.8,
         0.576_873_331_938_000_1,
         3.980_425_990_372_199_7,
         6.364_196_55,
-        0.168_440_924_8,
+        0.002_096_020_000_000_000_5,
         0.0,
         0.0,
-        0.168_440_924_8,
+        0.002_096_020_000_000_000_5,
         0.0,
         0.0013,
         0.0,
         0.0,
-        0.369_656,
+        0.015_580_000_000_000_012,
         0.82,
         0.190_790_626_123_68,
         0.411_645_229_697_152,
@@ -6423,7 +6429,7 @@ pub fn standard_parameters() -> [f64; PARAMETERS] {
 /// 2. Newton–Euler inwards with the bodies' parameters about their joint frames' origins, `f = m a + U (m c)` and `n = I ω̇ + ω × I ω + (m c) × a` (`iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis; each joint's `IA q̈ + FV q̇ + FC sign(q̇)` added (`tau1`, …).
 /// 3. Each of those differentiated by each parameter, which it is linear in: `df3x_dmx2` is how much of `f3x` a unit of joint 2's `MX` gives, and column `p` of row `i` is `dtau{i}` by parameter `p`.
 ///
-/// Computed in the unrolled Newton–Euler (728 mul, 485 add, 0 div, 5 trig).
+/// Computed in the unrolled Newton–Euler (815 mul, 549 add, 0 div, 5 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -6485,106 +6491,109 @@ pub fn regressor(
     let u3_31: f64 = dn3y_dxx3 - dw3y;
     let u3_32: f64 = dw3x + dn3x_dzz3;
     let t10: f64 = t6 + t7;
-    let t11: f64 = a3x - 0.0203 * t9 + 0.15005 * u3_13;
-    let a4z: f64 = a3y + 0.0203 * u3_21 + 0.15005 * u3_23;
-    let t12: f64 = a3z + 0.0203 * u3_31 - 0.15005 * t10;
+    let t11: f64 = 0.15005 * u3_13;
+    let t12: f64 = a3x - 0.0203 * t9 + t11;
+    let t13: f64 = 0.15005 * u3_23;
+    let a4z: f64 = a3y + 0.0203 * u3_21 + t13;
+    let t14: f64 = -0.15005 * t10;
+    let t15: f64 = a3z + 0.0203 * u3_31 + t14;
     let w4x: f64 = c4 * w3x - s4 * w3z;
     let w4y: f64 = -s4 * w3x - c4 * w3z;
-    let a4x: f64 = c4 * t11 - s4 * t12;
-    let a4y: f64 = -s4 * t11 - c4 * t12;
+    let a4x: f64 = c4 * t12 - s4 * t15;
+    let a4y: f64 = -s4 * t12 - c4 * t15;
     let w4z: f64 = qd[3] + w3y;
     let dw4x: f64 = c4 * dw3x - s4 * dw3z + qd[3] * w4y;
     let dw4y: f64 = -s4 * dw3x - c4 * dw3z - qd[3] * w4x;
     let dw4z: f64 = qdd[3] + dw3y;
-    let t13: f64 = w4x * w4x;
-    let t14: f64 = w4y * w4y;
-    let t15: f64 = w4z * w4z;
-    let t16: f64 = t14 + t15;
+    let t16: f64 = w4x * w4x;
+    let t17: f64 = w4y * w4y;
+    let t18: f64 = w4z * w4z;
+    let t19: f64 = t17 + t18;
     let dn4z_dyy4: f64 = w4x * w4y;
     let u4_12: f64 = dn4z_dyy4 - dw4z;
     let dn4y_dxx4: f64 = w4x * w4z;
     let u4_13: f64 = dw4y + dn4y_dxx4;
     let u4_21: f64 = dw4z + dn4z_dyy4;
-    let t17: f64 = t13 + t15;
+    let t20: f64 = t16 + t18;
     let dn4x_dzz4: f64 = w4y * w4z;
     let u4_23: f64 = dn4x_dzz4 - dw4x;
     let u4_31: f64 = dn4y_dxx4 - dw4y;
     let u4_32: f64 = dw4x + dn4x_dzz4;
-    let t18: f64 = t13 + t14;
-    let t19: f64 = a4x + 0.4318 * u4_13;
-    let dn5y_dmx5: f64 = a4y + 0.4318 * u4_23;
-    let t20: f64 = a4z - 0.4318 * t18;
+    let t21: f64 = t16 + t17;
+    let df4x_dm4: f64 = a4x + 0.4318 * u4_13;
+    let df4y_dm4: f64 = a4y + 0.4318 * u4_23;
+    let df4z_dm4: f64 = a4z - 0.4318 * t21;
     let w5x: f64 = c5 * w4x + s5 * w4z;
     let w5y: f64 = c5 * w4z - s5 * w4x;
-    let a5x: f64 = c5 * t19 + s5 * t20;
-    let a5y: f64 = c5 * t20 - s5 * t19;
+    let a5x: f64 = c5 * df4x_dm4 + s5 * df4z_dm4;
+    let a5y: f64 = c5 * df4z_dm4 - s5 * df4x_dm4;
     let w5z: f64 = qd[4] - w4y;
     let dw5x: f64 = c5 * dw4x + s5 * dw4z + qd[4] * w5y;
     let dw5y: f64 = c5 * dw4z - s5 * dw4x - qd[4] * w5x;
     let dw5z: f64 = qdd[4] - dw4y;
     let w6x: f64 = c6 * w5x - s6 * w5z;
     let w6y: f64 = -s6 * w5x - c6 * w5z;
-    let a6x: f64 = c6 * a5x + s6 * dn5y_dmx5;
-    let a6y: f64 = c6 * dn5y_dmx5 - s6 * a5x;
+    let a6x: f64 = c6 * a5x + s6 * df4y_dm4;
+    let a6y: f64 = c6 * df4y_dm4 - s6 * a5x;
     let w6z: f64 = qd[5] + w5y;
     let dw6x: f64 = c6 * dw5x - s6 * dw5z + qd[5] * w6y;
     let dw6y: f64 = -s6 * dw5x - c6 * dw5z - qd[5] * w6x;
     let dw6z: f64 = qdd[5] + dw5y;
-    let t21: f64 = w6x * w6x;
-    let t22: f64 = w6y * w6y;
-    let t23: f64 = w6z * w6z;
-    let t24: f64 = t22 + t23;
+    let t22: f64 = w6x * w6x;
+    let t23: f64 = w6y * w6y;
+    let t24: f64 = w6z * w6z;
+    let t25: f64 = t23 + t24;
     let dn6z_dyy6: f64 = w6x * w6y;
     let df6x_dmy6: f64 = dn6z_dyy6 - dw6z;
     let dn6y_dxx6: f64 = w6x * w6z;
     let dn6z_dyz6: f64 = dw6y + dn6y_dxx6;
     let dn6x_dxz6: f64 = dw6z + dn6z_dyy6;
-    let t25: f64 = t21 + t23;
+    let t26: f64 = t22 + t24;
     let dn6x_dzz6: f64 = w6y * w6z;
     let df6y_dmz6: f64 = dn6x_dzz6 - dw6x;
     let df6z_dmx6: f64 = dn6y_dxx6 - dw6y;
     let dn6y_dxy6: f64 = dw6x + dn6x_dzz6;
-    let t26: f64 = t21 + t22;
-    let t27: f64 = w5x * w5x;
-    let t28: f64 = w5y * w5y;
-    let t29: f64 = w5z * w5z;
-    let t30: f64 = t28 + t29;
+    let t27: f64 = t22 + t23;
+    let t28: f64 = w5x * w5x;
+    let t29: f64 = w5y * w5y;
+    let t30: f64 = w5z * w5z;
+    let t31: f64 = t29 + t30;
     let dn4y_dxx5: f64 = w5x * w5y;
     let df5x_dmy5: f64 = dn4y_dxx5 - dw5z;
     let dn5y_dxx5: f64 = w5x * w5z;
     let dn5z_dyz5: f64 = dw5y + dn5y_dxx5;
     let dn5x_dxz5: f64 = dw5z + dn4y_dxx5;
-    let t31: f64 = t27 + t29;
+    let t32: f64 = t28 + t30;
     let dn5x_dzz5: f64 = w5y * w5z;
     let df5y_dmz5: f64 = dn5x_dzz5 - dw5x;
     let df5z_dmx5: f64 = dn5y_dxx5 - dw5y;
     let dn5y_dxy5: f64 = dw5x + dn5x_dzz5;
-    let df4y_dmz5: f64 = t27 + t28;
+    let df4y_dmz5: f64 = t28 + t29;
     let dtau1_dfc1: f64 = Real::signum0(qd[0]);
     let dtau2_dfc2: f64 = Real::signum0(qd[1]);
     let dtau3_dfc3: f64 = Real::signum0(qd[2]);
     let dtau4_dfc4: f64 = Real::signum0(qd[3]);
     let dtau5_dfc5: f64 = Real::signum0(qd[4]);
     let dtau6_dfc6: f64 = Real::signum0(qd[5]);
-    let t32: f64 = c2 * dn2y_dxx2;
-    let dn1z_dxx2: f64 = s2 * dw2x + t32;
+    let t33: f64 = c2 * dn2y_dxx2;
+    let dn1z_dxx2: f64 = s2 * dw2x + t33;
     let dn2z_dxy2: f64 = t1 - t2;
     let dn2x_dxy2: f64 = dw2y - dn2y_dxx2;
     let dn1z_dxy2: f64 = s2 * dn2x_dxy2 + c2 * u2_32;
     let dn2y_dxz2: f64 = t3 - t1;
     let dn2z_dxz2: f64 = dw2x - dn2x_dzz2;
     let dn1z_dxz2: f64 = s2 * u2_21 + c2 * dn2y_dxz2;
-    let t33: f64 = s2 * dn2x_dzz2;
-    let dn1z_dyy2: f64 = c2 * dw2y - t33;
+    let t34: f64 = s2 * dn2x_dzz2;
+    let dn1z_dyy2: f64 = c2 * dw2y - t34;
     let dn2x_dyz2: f64 = t2 - t3;
     let dn2y_dyz2: f64 = qdd[1] - dn2z_dyy2;
     let dn1z_dyz2: f64 = s2 * dn2x_dyz2 + c2 * dn2y_dyz2;
-    let dn1z_dzz2: f64 = t33 - t32;
+    let dn1z_dzz2: f64 = t34 - t33;
     let dn1z_dmz2: f64 = c2 * a2x - s2 * a2y;
-    let t34: f64 = s3 * dn3y_dxx3;
-    let dn2x_dxx3: f64 = c3 * dw3x - t34;
-    let t35: f64 = c3 * dn3y_dxx3;
-    let dn2y_dxx3: f64 = s3 * dw3x + t35;
+    let t35: f64 = s3 * dn3y_dxx3;
+    let dn2x_dxx3: f64 = c3 * dw3x - t35;
+    let t36: f64 = c3 * dn3y_dxx3;
+    let dn2y_dxx3: f64 = s3 * dw3x + t36;
     let dn1z_dxx3: f64 = s2 * dn2x_dxx3 + c2 * dn2y_dxx3;
     let dn3z_dxy3: f64 = t6 - t7;
     let dn3x_dxy3: f64 = dw3y - dn3y_dxx3;
@@ -6593,135 +6602,190 @@ pub fn regressor(
     let dn1z_dxy3: f64 = s2 * dn2x_dxy3 + c2 * dn2y_dxy3;
     let dn3y_dxz3: f64 = t8 - t6;
     let dn3z_dxz3: f64 = dw3x - dn3x_dzz3;
-    let t36: f64 = c3 * u3_21;
-    let dn2x_dxz3: f64 = t36 - s3 * dn3y_dxz3;
+    let t37: f64 = c3 * u3_21;
+    let dn2x_dxz3: f64 = t37 - s3 * dn3y_dxz3;
     let dn2y_dxz3: f64 = s3 * u3_21 + c3 * dn3y_dxz3;
     let dn1z_dxz3: f64 = s2 * dn2x_dxz3 + c2 * dn2y_dxz3;
-    let t37: f64 = c3 * dn3x_dzz3;
-    let dn2x_dyy3: f64 = -t37 - s3 * dw3y;
-    let t38: f64 = s3 * dn3x_dzz3;
-    let dn2y_dyy3: f64 = c3 * dw3y - t38;
+    let t38: f64 = c3 * dn3x_dzz3;
+    let dn2x_dyy3: f64 = -t38 - s3 * dw3y;
+    let t39: f64 = s3 * dn3x_dzz3;
+    let dn2y_dyy3: f64 = c3 * dw3y - t39;
     let dn1z_dyy3: f64 = s2 * dn2x_dyy3 + c2 * dn2y_dyy3;
     let dn3x_dyz3: f64 = t7 - t8;
     let dn3y_dyz3: f64 = dw3z - dn3z_dyy3;
     let dn2x_dyz3: f64 = c3 * dn3x_dyz3 - s3 * dn3y_dyz3;
     let dn2y_dyz3: f64 = s3 * dn3x_dyz3 + c3 * dn3y_dyz3;
     let dn1z_dyz3: f64 = s2 * dn2x_dyz3 + c2 * dn2y_dyz3;
-    let dn2x_dzz3: f64 = t34 + t37;
-    let dn2y_dzz3: f64 = t38 - t35;
+    let dn2x_dzz3: f64 = t35 + t38;
+    let dn2y_dzz3: f64 = t39 - t36;
     let dn1z_dzz3: f64 = s2 * dn2x_dzz3 + c2 * dn2y_dzz3;
-    let dn2x_dmx3: f64 = s3 * a3z;
-    let dn2x_dmy3: f64 = c3 * a3z;
-    let dn2y_dmx3: f64 = -dn2x_dmy3 - 0.4318 * u3_31;
-    let dn2z_dmx3: f64 = a3y + 0.4318 * (t36 - s3 * t9);
+    let didw3x_dmx3: f64 = -0.15005 * dw3z;
+    let didw3z_dmx3: f64 = -0.15005 * dw3x;
+    let t40: f64 = 0.15005 * w3z;
+    let t41: f64 = 0.15005 * w3x;
+    let t42: f64 = w3z * t40;
+    let dn3x_dmx3: f64 = didw3x_dmx3 - w3y * t41;
+    let dn3y_dmx3: f64 = w3x * t41 - t42 - a3z;
+    let dn3z_dmx3: f64 = a3y + didw3z_dmx3 + w3y * t40;
+    let dn2x_dmx3: f64 = c3 * dn3x_dmx3 - s3 * dn3y_dmx3;
+    let dn2y_dmx3: f64 = s3 * dn3x_dmx3 + c3 * dn3y_dmx3 - 0.4318 * u3_31;
+    let dn2z_dmx3: f64 = dn3z_dmx3 + 0.4318 * (t37 - s3 * t9);
     let dn1z_dmx3: f64 = s2 * dn2x_dmx3 + c2 * dn2y_dmx3;
-    let dn2y_dmy3: f64 = dn2x_dmx3 - 0.4318 * u3_32;
-    let dn2z_dmy3: f64 = 0.4318 * (s3 * u3_12 - c3 * (t6 + t8)) - a3x;
+    let didw3z_dmy3: f64 = -0.15005 * dw3y;
+    let t43: f64 = 0.15005 * w3y;
+    let dn3y_dmy3: f64 = didw3x_dmx3 + w3x * t43;
+    let dn3x_dmy3: f64 = a3z + t42 - w3y * t43;
+    let dn3z_dmy3: f64 = didw3z_dmy3 - w3x * t40 - a3x;
+    let dn2x_dmy3: f64 = c3 * dn3x_dmy3 - s3 * dn3y_dmy3;
+    let dn2y_dmy3: f64 = s3 * dn3x_dmy3 + c3 * dn3y_dmy3 - 0.4318 * u3_32;
+    let dn2z_dmy3: f64 = dn3z_dmy3 + 0.4318 * (s3 * u3_12 - c3 * (t6 + t8));
     let dn1z_dmy3: f64 = s2 * dn2x_dmy3 + c2 * dn2y_dmy3;
-    let t39: f64 = c3 * a3y;
-    let t40: f64 = s3 * a3x;
-    let dn2x_dmz3: f64 = -t39 - t40;
-    let dn2z_dmz3: f64 = 0.4318 * (s3 * u3_13 + c3 * u3_23);
-    let dn2y_dmz3: f64 = c3 * a3x - s3 * a3y + 0.4318 * t10;
+    let didw3x_dmz3: f64 = 0.3001 * dw3x;
+    let didw3y_dmz3: f64 = 0.3001 * dw3y;
+    let diw3x_dmz3: f64 = 0.3001 * w3x;
+    let diw3y_dmz3: f64 = 0.3001 * w3y;
+    let dn3z_dmz3: f64 = w3x * diw3y_dmz3 - w3y * diw3x_dmz3;
+    let dn3x_dmz3: f64 = didw3x_dmz3 - w3z * diw3y_dmz3 - a3y;
+    let dn3y_dmz3: f64 = a3x + didw3y_dmz3 + w3z * diw3x_dmz3;
+    let dn2x_dmz3: f64 = c3 * dn3x_dmz3 - s3 * dn3y_dmz3;
+    let dn2y_dmz3: f64 = s3 * dn3x_dmz3 + c3 * dn3y_dmz3 + 0.4318 * t10;
+    let dn2z_dmz3: f64 = dn3z_dmz3 + 0.4318 * (s3 * u3_13 + c3 * u3_23);
     let dn1z_dmz3: f64 = s2 * dn2x_dmz3 + c2 * dn2y_dmz3;
-    let dn2z_dm3: f64 = 0.4318 * (t39 + t40);
-    let dn1z_dm3: f64 = -c2 * 0.186_451_240_000_000_02 * u2_31;
-    let t41: f64 = s4 * dn4y_dxx4;
-    let dn3x_dxx4: f64 = c4 * dw4x - t41;
-    let t42: f64 = c4 * dn4y_dxx4;
-    let dn3z_dxx4: f64 = -(s4 * dw4x + t42);
-    let t43: f64 = s3 * dn4z_dyy4;
-    let dn2x_dxx4: f64 = c3 * dn3x_dxx4 + t43;
-    let t44: f64 = c3 * dn4z_dyy4;
-    let dn2y_dxx4: f64 = s3 * dn3x_dxx4 - t44;
+    let df3x_dm3: f64 = a3x + t11;
+    let df3y_dm3: f64 = a3y + t13;
+    let df3z_dm3: f64 = a3z + t14;
+    let didw3x_dm3: f64 = 0.022_515_002_499_999_996 * dw3x;
+    let didw3y_dm3: f64 = 0.022_515_002_499_999_996 * dw3y;
+    let diw3x_dm3: f64 = 0.022_515_002_499_999_996 * w3x;
+    let diw3y_dm3: f64 = 0.022_515_002_499_999_996 * w3y;
+    let dn3z_dm3: f64 = w3x * diw3y_dm3 - w3y * diw3x_dm3;
+    let dn3x_dm3: f64 = didw3x_dm3 - w3z * diw3y_dm3 - 0.15005 * a3y;
+    let dn3y_dm3: f64 = didw3y_dm3 + w3z * diw3x_dm3 + 0.15005 * a3x;
+    let dn2x_dm3: f64 = c3 * dn3x_dm3 - s3 * dn3y_dm3;
+    let dn2y_dm3: f64 = s3 * dn3x_dm3 + c3 * dn3y_dm3 - 0.4318 * df3z_dm3;
+    let dn2z_dm3: f64 = dn3z_dm3 + 0.4318 * (s3 * df3x_dm3 + c3 * df3y_dm3);
+    let dn1z_dm3: f64 = s2 * dn2x_dm3 + c2 * dn2y_dm3;
+    let t44: f64 = s4 * dn4y_dxx4;
+    let dn3x_dxx4: f64 = c4 * dw4x - t44;
+    let t45: f64 = c4 * dn4y_dxx4;
+    let dn3z_dxx4: f64 = -(s4 * dw4x + t45);
+    let t46: f64 = s3 * dn4z_dyy4;
+    let dn2x_dxx4: f64 = c3 * dn3x_dxx4 + t46;
+    let t47: f64 = c3 * dn4z_dyy4;
+    let dn2y_dxx4: f64 = s3 * dn3x_dxx4 - t47;
     let dn1z_dxx4: f64 = s2 * dn2x_dxx4 + c2 * dn2y_dxx4;
-    let dn4z_dxy4: f64 = t13 - t14;
+    let dn4z_dxy4: f64 = t16 - t17;
     let dn4x_dxy4: f64 = dw4y - dn4y_dxx4;
     let dn3x_dxy4: f64 = c4 * dn4x_dxy4 - s4 * u4_32;
     let dn3z_dxy4: f64 = -(s4 * dn4x_dxy4 + c4 * u4_32);
     let dn2x_dxy4: f64 = c3 * dn3x_dxy4 - s3 * dn4z_dxy4;
     let dn2y_dxy4: f64 = s3 * dn3x_dxy4 + c3 * dn4z_dxy4;
     let dn1z_dxy4: f64 = s2 * dn2x_dxy4 + c2 * dn2y_dxy4;
-    let dn4y_dxz4: f64 = t15 - t13;
+    let dn4y_dxz4: f64 = t18 - t16;
     let dn4z_dxz4: f64 = dw4x - dn4x_dzz4;
-    let t45: f64 = c4 * u4_21;
-    let dn3x_dxz4: f64 = t45 - s4 * dn4y_dxz4;
-    let t46: f64 = s4 * u4_21;
-    let dn3z_dxz4: f64 = -(t46 + c4 * dn4y_dxz4);
+    let t48: f64 = c4 * u4_21;
+    let dn3x_dxz4: f64 = t48 - s4 * dn4y_dxz4;
+    let t49: f64 = s4 * u4_21;
+    let dn3z_dxz4: f64 = -(t49 + c4 * dn4y_dxz4);
     let dn2x_dxz4: f64 = c3 * dn3x_dxz4 - s3 * dn4z_dxz4;
     let dn2y_dxz4: f64 = s3 * dn3x_dxz4 + c3 * dn4z_dxz4;
     let dn1z_dxz4: f64 = s2 * dn2x_dxz4 + c2 * dn2y_dxz4;
-    let t47: f64 = c4 * dn4x_dzz4;
-    let dn3x_dyy4: f64 = -t47 - s4 * dw4y;
-    let t48: f64 = s4 * dn4x_dzz4;
-    let dn3z_dyy4: f64 = -(c4 * dw4y - t48);
-    let dn2x_dyy4: f64 = c3 * dn3x_dyy4 - t43;
-    let dn2y_dyy4: f64 = t44 + s3 * dn3x_dyy4;
+    let t50: f64 = c4 * dn4x_dzz4;
+    let dn3x_dyy4: f64 = -t50 - s4 * dw4y;
+    let t51: f64 = s4 * dn4x_dzz4;
+    let dn3z_dyy4: f64 = -(c4 * dw4y - t51);
+    let dn2x_dyy4: f64 = c3 * dn3x_dyy4 - t46;
+    let dn2y_dyy4: f64 = t47 + s3 * dn3x_dyy4;
     let dn1z_dyy4: f64 = s2 * dn2x_dyy4 + c2 * dn2y_dyy4;
-    let dn4x_dyz4: f64 = t14 - t15;
+    let dn4x_dyz4: f64 = t17 - t18;
     let dn4y_dyz4: f64 = dw4z - dn4z_dyy4;
     let dn3x_dyz4: f64 = c4 * dn4x_dyz4 - s4 * dn4y_dyz4;
     let dn3z_dyz4: f64 = -(s4 * dn4x_dyz4 + c4 * dn4y_dyz4);
     let dn2x_dyz4: f64 = c3 * dn3x_dyz4 - s3 * u4_13;
     let dn2y_dyz4: f64 = s3 * dn3x_dyz4 + c3 * u4_13;
     let dn1z_dyz4: f64 = s2 * dn2x_dyz4 + c2 * dn2y_dyz4;
-    let dn3x_dzz4: f64 = t41 + t47;
-    let dn3z_dzz4: f64 = -(t48 - t42);
+    let dn3x_dzz4: f64 = t44 + t50;
+    let dn3z_dzz4: f64 = -(t51 - t45);
     let dn2x_dzz4: f64 = c3 * dn3x_dzz4 - s3 * dw4z;
     let dn2y_dzz4: f64 = s3 * dn3x_dzz4 + c3 * dw4z;
     let dn1z_dzz4: f64 = s2 * dn2x_dzz4 + c2 * dn2y_dzz4;
-    let df3x_dmx4: f64 = -t46 - c4 * t16;
-    let t49: f64 = t45 - s4 * t16;
-    let t50: f64 = s4 * a4z;
-    let t51: f64 = c4 * a4z;
-    let dn3x_dmx4: f64 = t50 - 0.15005 * u4_31;
-    let dn3y_dmx4: f64 = a4y + 0.15005 * df3x_dmx4 + 0.0203 * t49;
-    let dn3z_dmx4: f64 = t51 + 0.0203 * u4_31;
+    let didw4x_dmx4: f64 = -0.4318 * dw4z;
+    let didw4z_dmx4: f64 = -0.4318 * dw4x;
+    let t52: f64 = 0.4318 * w4z;
+    let t53: f64 = 0.4318 * w4x;
+    let t54: f64 = w4z * t52;
+    let dn4x_dmx4: f64 = didw4x_dmx4 - w4y * t53;
+    let dn4y_dmx4: f64 = w4x * t53 - t54 - a4z;
+    let dn4z_dmx4: f64 = a4y + didw4z_dmx4 + w4y * t52;
+    let df3x_dmx4: f64 = -t49 - c4 * t19;
+    let t55: f64 = t48 - s4 * t19;
+    let dn3x_dmx4: f64 = c4 * dn4x_dmx4 - s4 * dn4y_dmx4 - 0.15005 * u4_31;
+    let dn3y_dmx4: f64 = dn4z_dmx4 + 0.15005 * df3x_dmx4 + 0.0203 * t55;
+    let dn3z_dmx4: f64 = 0.0203 * u4_31 - (s4 * dn4x_dmx4 + c4 * dn4y_dmx4);
     let dn2x_dmx4: f64 = c3 * dn3x_dmx4 - s3 * dn3y_dmx4;
-    let dn2y_dmx4: f64 = s3 * dn3x_dmx4 + c3 * dn3y_dmx4 + 0.4318 * t49;
+    let dn2y_dmx4: f64 = s3 * dn3x_dmx4 + c3 * dn3y_dmx4 + 0.4318 * t55;
     let dn2z_dmx4: f64 = dn3z_dmx4 + 0.4318 * (s3 * df3x_dmx4 + c3 * u4_31);
     let dn1z_dmx4: f64 = s2 * dn2x_dmx4 + c2 * dn2y_dmx4;
-    let df3x_dmy4: f64 = c4 * u4_12 + s4 * t17;
-    let t52: f64 = s4 * u4_12 - c4 * t17;
-    let dn3x_dmy4: f64 = t51 - 0.15005 * u4_32;
-    let dn3y_dmy4: f64 = 0.15005 * df3x_dmy4 + 0.0203 * t52 - a4x;
-    let dn3z_dmy4: f64 = 0.0203 * u4_32 - t50;
+    let didw4z_dmy4: f64 = -0.4318 * dw4y;
+    let t56: f64 = 0.4318 * w4y;
+    let dn4y_dmy4: f64 = didw4x_dmx4 + w4x * t56;
+    let dn4x_dmy4: f64 = a4z + t54 - w4y * t56;
+    let dn4z_dmy4: f64 = didw4z_dmy4 - w4x * t52 - a4x;
+    let df3x_dmy4: f64 = c4 * u4_12 + s4 * t20;
+    let t57: f64 = s4 * u4_12 - c4 * t20;
+    let dn3x_dmy4: f64 = c4 * dn4x_dmy4 - s4 * dn4y_dmy4 - 0.15005 * u4_32;
+    let dn3y_dmy4: f64 = dn4z_dmy4 + 0.15005 * df3x_dmy4 + 0.0203 * t57;
+    let dn3z_dmy4: f64 = 0.0203 * u4_32 - (s4 * dn4x_dmy4 + c4 * dn4y_dmy4);
     let dn2x_dmy4: f64 = c3 * dn3x_dmy4 - s3 * dn3y_dmy4;
-    let dn2y_dmy4: f64 = s3 * dn3x_dmy4 + c3 * dn3y_dmy4 + 0.4318 * t52;
+    let dn2y_dmy4: f64 = s3 * dn3x_dmy4 + c3 * dn3y_dmy4 + 0.4318 * t57;
     let dn2z_dmy4: f64 = dn3z_dmy4 + 0.4318 * (s3 * df3x_dmy4 + c3 * u4_32);
     let dn1z_dmy4: f64 = s2 * dn2x_dmy4 + c2 * dn2y_dmy4;
+    let didw4x_dmz4: f64 = 0.8636 * dw4x;
+    let didw4y_dmz4: f64 = 0.8636 * dw4y;
+    let diw4x_dmz4: f64 = 0.8636 * w4x;
+    let diw4y_dmz4: f64 = 0.8636 * w4y;
+    let dn4z_dmz4: f64 = w4x * diw4y_dmz4 - w4y * diw4x_dmz4;
+    let dn4x_dmz4: f64 = didw4x_dmz4 - w4z * diw4y_dmz4 - a4y;
+    let dn4y_dmz4: f64 = a4x + didw4y_dmz4 + w4z * diw4x_dmz4;
     let df3x_dmz4: f64 = c4 * u4_13 - s4 * u4_23;
-    let t53: f64 = s4 * u4_13 + c4 * u4_23;
-    let t54: f64 = c4 * a4y;
-    let t55: f64 = s4 * a4x;
-    let df3x_dm4: f64 = c4 * a4x - s4 * a4y;
-    let dn3y_dmz4: f64 = 0.15005 * df3x_dmz4 + 0.0203 * t53;
-    let dn3x_dmz4: f64 = -t54 - t55 + 0.15005 * t18;
-    let dn3z_dmz4: f64 = -df3x_dm4 - 0.0203 * t18;
+    let t58: f64 = s4 * u4_13 + c4 * u4_23;
+    let dn3x_dmz4: f64 = c4 * dn4x_dmz4 - s4 * dn4y_dmz4 + 0.15005 * t21;
+    let dn3y_dmz4: f64 = dn4z_dmz4 + 0.15005 * df3x_dmz4 + 0.0203 * t58;
+    let dn3z_dmz4: f64 = -(s4 * dn4x_dmz4 + c4 * dn4y_dmz4) - 0.0203 * t21;
     let dn2x_dmz4: f64 = c3 * dn3x_dmz4 - s3 * dn3y_dmz4;
-    let dn2y_dmz4: f64 = s3 * dn3x_dmz4 + c3 * dn3y_dmz4 + 0.4318 * t53;
-    let dn2z_dmz4: f64 = dn3z_dmz4 + 0.4318 * (s3 * df3x_dmz4 - c3 * t18);
+    let dn2y_dmz4: f64 = s3 * dn3x_dmz4 + c3 * dn3y_dmz4 + 0.4318 * t58;
+    let dn2z_dmz4: f64 = dn3z_dmz4 + 0.4318 * (s3 * df3x_dmz4 - c3 * t21);
     let dn1z_dmz4: f64 = s2 * dn2x_dmz4 + c2 * dn2y_dmz4;
-    let t56: f64 = t54 + t55;
-    let t57: f64 = 0.15005 * a4z;
-    let dn3y_dm4: f64 = 0.15005 * df3x_dm4 + 0.0203 * t56;
-    let dn3z_dm4: f64 = 0.0203 * a4z;
-    let dn2x_dm4: f64 = -c3 * t57 - s3 * dn3y_dm4;
-    let dn2y_dm4: f64 = c3 * dn3y_dm4 - s3 * t57 + 0.4318 * t56;
-    let dn2z_dm4: f64 = dn3z_dm4 + 0.4318 * (s3 * df3x_dm4 + c3 * a4z);
+    let didw4x_dm4: f64 = 0.186_451_240_000_000_02 * dw4x;
+    let didw4y_dm4: f64 = 0.186_451_240_000_000_02 * dw4y;
+    let diw4x_dm4: f64 = 0.186_451_240_000_000_02 * w4x;
+    let diw4y_dm4: f64 = 0.186_451_240_000_000_02 * w4y;
+    let dn4z_dm4: f64 = w4x * diw4y_dm4 - w4y * diw4x_dm4;
+    let dn4x_dm4: f64 = didw4x_dm4 - w4z * diw4y_dm4 - 0.4318 * a4y;
+    let dn4y_dm4: f64 = didw4y_dm4 + w4z * diw4x_dm4 + 0.4318 * a4x;
+    let t59: f64 = -s4 * df4y_dm4;
+    let df3x_dm4: f64 = c4 * df4x_dm4 + t59;
+    let t60: f64 = c4 * df4y_dm4;
+    let t61: f64 = s4 * df4x_dm4 + t60;
+    let dn3x_dm4: f64 = c4 * dn4x_dm4 - s4 * dn4y_dm4 - 0.15005 * df4z_dm4;
+    let dn3y_dm4: f64 = dn4z_dm4 + 0.15005 * df3x_dm4 + 0.0203 * t61;
+    let dn3z_dm4: f64 = 0.0203 * df4z_dm4 - (s4 * dn4x_dm4 + c4 * dn4y_dm4);
+    let dn2x_dm4: f64 = c3 * dn3x_dm4 - s3 * dn3y_dm4;
+    let dn2y_dm4: f64 = s3 * dn3x_dm4 + c3 * dn3y_dm4 + 0.4318 * t61;
+    let dn2z_dm4: f64 = dn3z_dm4 + 0.4318 * (s3 * df3x_dm4 + c3 * df4z_dm4);
     let dn1z_dm4: f64 = s2 * dn2x_dm4 + c2 * dn2y_dm4;
-    let t58: f64 = s5 * dn5y_dxx5;
-    let dn4x_dxx5: f64 = c5 * dw5x - t58;
-    let t59: f64 = c5 * dn5y_dxx5;
-    let dn4z_dxx5: f64 = s5 * dw5x + t59;
-    let t60: f64 = s4 * dn4y_dxx5;
-    let dn3x_dxx5: f64 = c4 * dn4x_dxx5 - t60;
-    let t61: f64 = c4 * dn4y_dxx5;
-    let dn3z_dxx5: f64 = -(s4 * dn4x_dxx5 + t61);
+    let t62: f64 = s5 * dn5y_dxx5;
+    let dn4x_dxx5: f64 = c5 * dw5x - t62;
+    let t63: f64 = c5 * dn5y_dxx5;
+    let dn4z_dxx5: f64 = s5 * dw5x + t63;
+    let t64: f64 = s4 * dn4y_dxx5;
+    let dn3x_dxx5: f64 = c4 * dn4x_dxx5 - t64;
+    let t65: f64 = c4 * dn4y_dxx5;
+    let dn3z_dxx5: f64 = -(s4 * dn4x_dxx5 + t65);
     let dn2x_dxx5: f64 = c3 * dn3x_dxx5 - s3 * dn4z_dxx5;
     let dn2y_dxx5: f64 = s3 * dn3x_dxx5 + c3 * dn4z_dxx5;
     let dn1z_dxx5: f64 = s2 * dn2x_dxx5 + c2 * dn2y_dxx5;
-    let dn5z_dxy5: f64 = t27 - t28;
+    let dn5z_dxy5: f64 = t28 - t29;
     let dn5x_dxy5: f64 = dw5y - dn5y_dxx5;
     let dn4x_dxy5: f64 = c5 * dn5x_dxy5 - s5 * dn5y_dxy5;
     let dn4z_dxy5: f64 = s5 * dn5x_dxy5 + c5 * dn5y_dxy5;
@@ -6730,27 +6794,27 @@ pub fn regressor(
     let dn2x_dxy5: f64 = c3 * dn3x_dxy5 - s3 * dn4z_dxy5;
     let dn2y_dxy5: f64 = s3 * dn3x_dxy5 + c3 * dn4z_dxy5;
     let dn1z_dxy5: f64 = s2 * dn2x_dxy5 + c2 * dn2y_dxy5;
-    let dn5y_dxz5: f64 = t29 - t27;
+    let dn5y_dxz5: f64 = t30 - t28;
     let dn5z_dxz5: f64 = dw5x - dn5x_dzz5;
-    let t62: f64 = c5 * dn5x_dxz5;
-    let dn4x_dxz5: f64 = t62 - s5 * dn5y_dxz5;
-    let t63: f64 = s5 * dn5x_dxz5;
-    let dn4z_dxz5: f64 = t63 + c5 * dn5y_dxz5;
+    let t66: f64 = c5 * dn5x_dxz5;
+    let dn4x_dxz5: f64 = t66 - s5 * dn5y_dxz5;
+    let t67: f64 = s5 * dn5x_dxz5;
+    let dn4z_dxz5: f64 = t67 + c5 * dn5y_dxz5;
     let dn3x_dxz5: f64 = c4 * dn4x_dxz5 + s4 * dn5z_dxz5;
     let dn3z_dxz5: f64 = -(s4 * dn4x_dxz5 - c4 * dn5z_dxz5);
     let dn2x_dxz5: f64 = c3 * dn3x_dxz5 - s3 * dn4z_dxz5;
     let dn2y_dxz5: f64 = s3 * dn3x_dxz5 + c3 * dn4z_dxz5;
     let dn1z_dxz5: f64 = s2 * dn2x_dxz5 + c2 * dn2y_dxz5;
-    let t64: f64 = c5 * dn5x_dzz5;
-    let dn4x_dyy5: f64 = -t64 - s5 * dw5y;
-    let t65: f64 = s5 * dn5x_dzz5;
-    let dn4z_dyy5: f64 = c5 * dw5y - t65;
-    let dn3x_dyy5: f64 = t60 + c4 * dn4x_dyy5;
-    let dn3z_dyy5: f64 = -(s4 * dn4x_dyy5 - t61);
+    let t68: f64 = c5 * dn5x_dzz5;
+    let dn4x_dyy5: f64 = -t68 - s5 * dw5y;
+    let t69: f64 = s5 * dn5x_dzz5;
+    let dn4z_dyy5: f64 = c5 * dw5y - t69;
+    let dn3x_dyy5: f64 = t64 + c4 * dn4x_dyy5;
+    let dn3z_dyy5: f64 = -(s4 * dn4x_dyy5 - t65);
     let dn2x_dyy5: f64 = c3 * dn3x_dyy5 - s3 * dn4z_dyy5;
     let dn2y_dyy5: f64 = s3 * dn3x_dyy5 + c3 * dn4z_dyy5;
     let dn1z_dyy5: f64 = s2 * dn2x_dyy5 + c2 * dn2y_dyy5;
-    let dn5x_dyz5: f64 = t28 - t29;
+    let dn5x_dyz5: f64 = t29 - t30;
     let dn5y_dyz5: f64 = dw5z - dn4y_dxx5;
     let dn4x_dyz5: f64 = c5 * dn5x_dyz5 - s5 * dn5y_dyz5;
     let dn4z_dyz5: f64 = s5 * dn5x_dyz5 + c5 * dn5y_dyz5;
@@ -6759,84 +6823,84 @@ pub fn regressor(
     let dn2x_dyz5: f64 = c3 * dn3x_dyz5 - s3 * dn4z_dyz5;
     let dn2y_dyz5: f64 = s3 * dn3x_dyz5 + c3 * dn4z_dyz5;
     let dn1z_dyz5: f64 = s2 * dn2x_dyz5 + c2 * dn2y_dyz5;
-    let dn4x_dzz5: f64 = t58 + t64;
-    let dn4z_dzz5: f64 = t65 - t59;
+    let dn4x_dzz5: f64 = t62 + t68;
+    let dn4z_dzz5: f64 = t69 - t63;
     let dn3x_dzz5: f64 = c4 * dn4x_dzz5 + s4 * dw5z;
     let dn3z_dzz5: f64 = -(s4 * dn4x_dzz5 - c4 * dw5z);
     let dn2x_dzz5: f64 = c3 * dn3x_dzz5 - s3 * dn4z_dzz5;
     let dn2y_dzz5: f64 = s3 * dn3x_dzz5 + c3 * dn4z_dzz5;
     let dn1z_dzz5: f64 = s2 * dn2x_dzz5 + c2 * dn2y_dzz5;
-    let df4x_dmx5: f64 = -t63 - c5 * t30;
-    let df4z_dmx5: f64 = t62 - s5 * t30;
-    let dn4z_dmy5: f64 = -s5 * dn5y_dmx5;
-    let dn4z_dmx5: f64 = c5 * dn5y_dmx5;
+    let df4x_dmx5: f64 = -t67 - c5 * t31;
+    let df4z_dmx5: f64 = t66 - s5 * t31;
+    let dn4z_dmy5: f64 = -s5 * df4y_dm4;
+    let dn4z_dmx5: f64 = c5 * df4y_dm4;
     let dn4x_dmx5: f64 = dn4z_dmy5 + 0.4318 * df5z_dmx5;
     let dn4y_dmx5: f64 = 0.4318 * df4x_dmx5 - a5y;
     let df3x_dmx5: f64 = c4 * df4x_dmx5 + s4 * df5z_dmx5;
-    let t66: f64 = s4 * df4x_dmx5 - c4 * df5z_dmx5;
+    let t70: f64 = s4 * df4x_dmx5 - c4 * df5z_dmx5;
     let dn3x_dmx5: f64 = c4 * dn4x_dmx5 - s4 * dn4y_dmx5 - 0.15005 * df4z_dmx5;
-    let dn3y_dmx5: f64 = dn4z_dmx5 + 0.15005 * df3x_dmx5 + 0.0203 * t66;
+    let dn3y_dmx5: f64 = dn4z_dmx5 + 0.15005 * df3x_dmx5 + 0.0203 * t70;
     let dn3z_dmx5: f64 = 0.0203 * df4z_dmx5 - (s4 * dn4x_dmx5 + c4 * dn4y_dmx5);
     let dn2x_dmx5: f64 = c3 * dn3x_dmx5 - s3 * dn3y_dmx5;
-    let dn2y_dmx5: f64 = s3 * dn3x_dmx5 + c3 * dn3y_dmx5 + 0.4318 * t66;
+    let dn2y_dmx5: f64 = s3 * dn3x_dmx5 + c3 * dn3y_dmx5 + 0.4318 * t70;
     let dn2z_dmx5: f64 = dn3z_dmx5 + 0.4318 * (s3 * df3x_dmx5 + c3 * df4z_dmx5);
     let dn1z_dmx5: f64 = s2 * dn2x_dmx5 + c2 * dn2y_dmx5;
-    let df4x_dmy5: f64 = c5 * df5x_dmy5 + s5 * t31;
-    let df4z_dmy5: f64 = s5 * df5x_dmy5 - c5 * t31;
+    let df4x_dmy5: f64 = c5 * df5x_dmy5 + s5 * t32;
+    let df4z_dmy5: f64 = s5 * df5x_dmy5 - c5 * t32;
     let dn4x_dmy5: f64 = 0.4318 * dn5y_dxy5 - dn4z_dmx5;
     let dn4y_dmy5: f64 = a5x + 0.4318 * df4x_dmy5;
     let df3x_dmy5: f64 = c4 * df4x_dmy5 + s4 * dn5y_dxy5;
-    let t67: f64 = s4 * df4x_dmy5 - c4 * dn5y_dxy5;
+    let t71: f64 = s4 * df4x_dmy5 - c4 * dn5y_dxy5;
     let dn3x_dmy5: f64 = c4 * dn4x_dmy5 - s4 * dn4y_dmy5 - 0.15005 * df4z_dmy5;
-    let dn3y_dmy5: f64 = 0.15005 * df3x_dmy5 + 0.0203 * t67 + dn4z_dmy5;
+    let dn3y_dmy5: f64 = 0.15005 * df3x_dmy5 + 0.0203 * t71 + dn4z_dmy5;
     let dn3z_dmy5: f64 = 0.0203 * df4z_dmy5 - (s4 * dn4x_dmy5 + c4 * dn4y_dmy5);
     let dn2x_dmy5: f64 = c3 * dn3x_dmy5 - s3 * dn3y_dmy5;
-    let dn2y_dmy5: f64 = s3 * dn3x_dmy5 + c3 * dn3y_dmy5 + 0.4318 * t67;
+    let dn2y_dmy5: f64 = s3 * dn3x_dmy5 + c3 * dn3y_dmy5 + 0.4318 * t71;
     let dn2z_dmy5: f64 = dn3z_dmy5 + 0.4318 * (s3 * df3x_dmy5 + c3 * df4z_dmy5);
     let dn1z_dmy5: f64 = s2 * dn2x_dmy5 + c2 * dn2y_dmy5;
     let df4x_dmz5: f64 = c5 * dn5z_dyz5 - s5 * df5y_dmz5;
     let df4z_dmz5: f64 = s5 * dn5z_dyz5 + c5 * df5y_dmz5;
-    let t68: f64 = c5 * a5y;
-    let t69: f64 = s5 * a5x;
-    let t70: f64 = -s5 * a5y;
-    let dn4z_dmz5: f64 = t70 + c5 * a5x;
+    let t72: f64 = c5 * a5y;
+    let t73: f64 = s5 * a5x;
+    let t74: f64 = -s5 * a5y;
+    let dn4z_dmz5: f64 = t74 + c5 * a5x;
     let dn4y_dmz5: f64 = 0.4318 * df4x_dmz5;
-    let dn4x_dmz5: f64 = -t68 - t69 - 0.4318 * df4y_dmz5;
+    let dn4x_dmz5: f64 = -t72 - t73 - 0.4318 * df4y_dmz5;
     let df3x_dmz5: f64 = c4 * df4x_dmz5 - s4 * df4y_dmz5;
-    let t71: f64 = s4 * df4x_dmz5 + c4 * df4y_dmz5;
+    let t75: f64 = s4 * df4x_dmz5 + c4 * df4y_dmz5;
     let dn3x_dmz5: f64 = c4 * dn4x_dmz5 - s4 * dn4y_dmz5 - 0.15005 * df4z_dmz5;
-    let dn3y_dmz5: f64 = dn4z_dmz5 + 0.15005 * df3x_dmz5 + 0.0203 * t71;
+    let dn3y_dmz5: f64 = dn4z_dmz5 + 0.15005 * df3x_dmz5 + 0.0203 * t75;
     let dn3z_dmz5: f64 = 0.0203 * df4z_dmz5 - (s4 * dn4x_dmz5 + c4 * dn4y_dmz5);
     let dn2x_dmz5: f64 = c3 * dn3x_dmz5 - s3 * dn3y_dmz5;
-    let dn2y_dmz5: f64 = s3 * dn3x_dmz5 + c3 * dn3y_dmz5 + 0.4318 * t71;
+    let dn2y_dmz5: f64 = s3 * dn3x_dmz5 + c3 * dn3y_dmz5 + 0.4318 * t75;
     let dn2z_dmz5: f64 = dn3z_dmz5 + 0.4318 * (s3 * df3x_dmz5 + c3 * df4z_dmz5);
     let dn1z_dmz5: f64 = s2 * dn2x_dmz5 + c2 * dn2y_dmz5;
-    let df4z_dm5: f64 = t68 + t69;
-    let t72: f64 = 0.4318 * dn5y_dmx5;
+    let df4z_dm5: f64 = t72 + t73;
+    let t76: f64 = 0.4318 * df4y_dm4;
     let dn4y_dm5: f64 = 0.4318 * dn4z_dmz5;
-    let df3x_dm5: f64 = c4 * dn4z_dmz5 - s4 * dn5y_dmx5;
-    let t73: f64 = s4 * dn4z_dmz5 + c4 * dn5y_dmx5;
-    let dn3y_dm5: f64 = 0.15005 * df3x_dm5 + 0.0203 * t73;
-    let dn3x_dm5: f64 = -c4 * t72 - s4 * dn4y_dm5 - 0.15005 * df4z_dm5;
-    let dn3z_dm5: f64 = 0.0203 * df4z_dm5 - (c4 * dn4y_dm5 - s4 * t72);
+    let df3x_dm5: f64 = t59 + c4 * dn4z_dmz5;
+    let t77: f64 = t60 + s4 * dn4z_dmz5;
+    let dn3y_dm5: f64 = 0.15005 * df3x_dm5 + 0.0203 * t77;
+    let dn3x_dm5: f64 = -c4 * t76 - s4 * dn4y_dm5 - 0.15005 * df4z_dm5;
+    let dn3z_dm5: f64 = 0.0203 * df4z_dm5 - (c4 * dn4y_dm5 - s4 * t76);
     let dn2x_dm5: f64 = c3 * dn3x_dm5 - s3 * dn3y_dm5;
-    let dn2y_dm5: f64 = s3 * dn3x_dm5 + c3 * dn3y_dm5 + 0.4318 * t73;
+    let dn2y_dm5: f64 = s3 * dn3x_dm5 + c3 * dn3y_dm5 + 0.4318 * t77;
     let dn2z_dm5: f64 = dn3z_dm5 + 0.4318 * (s3 * df3x_dm5 + c3 * df4z_dm5);
     let dn1z_dm5: f64 = s2 * dn2x_dm5 + c2 * dn2y_dm5;
-    let t74: f64 = s6 * dn6y_dxx6;
-    let dn5x_dxx6: f64 = c6 * dw6x - t74;
-    let t75: f64 = c6 * dn6y_dxx6;
-    let dn4y_dxx6: f64 = s6 * dw6x + t75;
-    let t76: f64 = s5 * dn6z_dyy6;
-    let dn4x_dxx6: f64 = c5 * dn5x_dxx6 + t76;
-    let t77: f64 = c5 * dn6z_dyy6;
-    let dn4z_dxx6: f64 = s5 * dn5x_dxx6 - t77;
+    let t78: f64 = s6 * dn6y_dxx6;
+    let dn5x_dxx6: f64 = c6 * dw6x - t78;
+    let t79: f64 = c6 * dn6y_dxx6;
+    let dn4y_dxx6: f64 = s6 * dw6x + t79;
+    let t80: f64 = s5 * dn6z_dyy6;
+    let dn4x_dxx6: f64 = c5 * dn5x_dxx6 + t80;
+    let t81: f64 = c5 * dn6z_dyy6;
+    let dn4z_dxx6: f64 = s5 * dn5x_dxx6 - t81;
     let dn3x_dxx6: f64 = c4 * dn4x_dxx6 - s4 * dn4y_dxx6;
     let dn3z_dxx6: f64 = -(s4 * dn4x_dxx6 + c4 * dn4y_dxx6);
     let dn2x_dxx6: f64 = c3 * dn3x_dxx6 - s3 * dn4z_dxx6;
     let dn2y_dxx6: f64 = s3 * dn3x_dxx6 + c3 * dn4z_dxx6;
     let dn1z_dxx6: f64 = s2 * dn2x_dxx6 + c2 * dn2y_dxx6;
-    let dn6z_dxy6: f64 = t21 - t22;
+    let dn6z_dxy6: f64 = t22 - t23;
     let dn6x_dxy6: f64 = dw6y - dn6y_dxx6;
     let dn5x_dxy6: f64 = c6 * dn6x_dxy6 - s6 * dn6y_dxy6;
     let dn4y_dxy6: f64 = s6 * dn6x_dxy6 + c6 * dn6y_dxy6;
@@ -6847,12 +6911,12 @@ pub fn regressor(
     let dn2x_dxy6: f64 = c3 * dn3x_dxy6 - s3 * dn4z_dxy6;
     let dn2y_dxy6: f64 = s3 * dn3x_dxy6 + c3 * dn4z_dxy6;
     let dn1z_dxy6: f64 = s2 * dn2x_dxy6 + c2 * dn2y_dxy6;
-    let dn6y_dxz6: f64 = t23 - t21;
+    let dn6y_dxz6: f64 = t24 - t22;
     let dn6z_dxz6: f64 = dw6x - dn6x_dzz6;
-    let t78: f64 = c6 * dn6x_dxz6;
-    let dn5x_dxz6: f64 = t78 - s6 * dn6y_dxz6;
-    let t79: f64 = s6 * dn6x_dxz6;
-    let dn4y_dxz6: f64 = t79 + c6 * dn6y_dxz6;
+    let t82: f64 = c6 * dn6x_dxz6;
+    let dn5x_dxz6: f64 = t82 - s6 * dn6y_dxz6;
+    let t83: f64 = s6 * dn6x_dxz6;
+    let dn4y_dxz6: f64 = t83 + c6 * dn6y_dxz6;
     let dn4x_dxz6: f64 = c5 * dn5x_dxz6 - s5 * dn6z_dxz6;
     let dn4z_dxz6: f64 = s5 * dn5x_dxz6 + c5 * dn6z_dxz6;
     let dn3x_dxz6: f64 = c4 * dn4x_dxz6 - s4 * dn4y_dxz6;
@@ -6860,18 +6924,18 @@ pub fn regressor(
     let dn2x_dxz6: f64 = c3 * dn3x_dxz6 - s3 * dn4z_dxz6;
     let dn2y_dxz6: f64 = s3 * dn3x_dxz6 + c3 * dn4z_dxz6;
     let dn1z_dxz6: f64 = s2 * dn2x_dxz6 + c2 * dn2y_dxz6;
-    let t80: f64 = c6 * dn6x_dzz6;
-    let dn5x_dyy6: f64 = -t80 - s6 * dw6y;
-    let t81: f64 = s6 * dn6x_dzz6;
-    let dn4y_dyy6: f64 = c6 * dw6y - t81;
-    let dn4x_dyy6: f64 = c5 * dn5x_dyy6 - t76;
-    let dn4z_dyy6: f64 = t77 + s5 * dn5x_dyy6;
+    let t84: f64 = c6 * dn6x_dzz6;
+    let dn5x_dyy6: f64 = -t84 - s6 * dw6y;
+    let t85: f64 = s6 * dn6x_dzz6;
+    let dn4y_dyy6: f64 = c6 * dw6y - t85;
+    let dn4x_dyy6: f64 = c5 * dn5x_dyy6 - t80;
+    let dn4z_dyy6: f64 = t81 + s5 * dn5x_dyy6;
     let dn3x_dyy6: f64 = c4 * dn4x_dyy6 - s4 * dn4y_dyy6;
     let dn3z_dyy6: f64 = -(s4 * dn4x_dyy6 + c4 * dn4y_dyy6);
     let dn2x_dyy6: f64 = c3 * dn3x_dyy6 - s3 * dn4z_dyy6;
     let dn2y_dyy6: f64 = s3 * dn3x_dyy6 + c3 * dn4z_dyy6;
     let dn1z_dyy6: f64 = s2 * dn2x_dyy6 + c2 * dn2y_dyy6;
-    let dn6x_dyz6: f64 = t22 - t23;
+    let dn6x_dyz6: f64 = t23 - t24;
     let dn6y_dyz6: f64 = dw6z - dn6z_dyy6;
     let dn5x_dyz6: f64 = c6 * dn6x_dyz6 - s6 * dn6y_dyz6;
     let dn4y_dyz6: f64 = s6 * dn6x_dyz6 + c6 * dn6y_dyz6;
@@ -6882,8 +6946,8 @@ pub fn regressor(
     let dn2x_dyz6: f64 = c3 * dn3x_dyz6 - s3 * dn4z_dyz6;
     let dn2y_dyz6: f64 = s3 * dn3x_dyz6 + c3 * dn4z_dyz6;
     let dn1z_dyz6: f64 = s2 * dn2x_dyz6 + c2 * dn2y_dyz6;
-    let dn5x_dzz6: f64 = t74 + t80;
-    let dn4y_dzz6: f64 = t81 - t75;
+    let dn5x_dzz6: f64 = t78 + t84;
+    let dn4y_dzz6: f64 = t85 - t79;
     let dn4x_dzz6: f64 = c5 * dn5x_dzz6 - s5 * dw6z;
     let dn4z_dzz6: f64 = s5 * dn5x_dzz6 + c5 * dw6z;
     let dn3x_dzz6: f64 = c4 * dn4x_dzz6 - s4 * dn4y_dzz6;
@@ -6891,8 +6955,8 @@ pub fn regressor(
     let dn2x_dzz6: f64 = c3 * dn3x_dzz6 - s3 * dn4z_dzz6;
     let dn2y_dzz6: f64 = s3 * dn3x_dzz6 + c3 * dn4z_dzz6;
     let dn1z_dzz6: f64 = s2 * dn2x_dzz6 + c2 * dn2y_dzz6;
-    let df5x_dmx6: f64 = -t79 - c6 * t24;
-    let df4y_dmx6: f64 = t78 - s6 * t24;
+    let df5x_dmx6: f64 = -t83 - c6 * t25;
+    let df4y_dmx6: f64 = t82 - s6 * t25;
     let dn5x_dmx6: f64 = s6 * a5y;
     let dn5z_dmx6: f64 = c6 * a5y;
     let df4x_dmx6: f64 = c5 * df5x_dmx6 - s5 * df6z_dmx6;
@@ -6901,62 +6965,62 @@ pub fn regressor(
     let dn4x_dmx6: f64 = c5 * dn5x_dmx6 - s5 * a6y - 0.4318 * df4y_dmx6;
     let dn4y_dmx6: f64 = 0.4318 * df4x_dmx6 - dn5z_dmx6;
     let df3x_dmx6: f64 = c4 * df4x_dmx6 - s4 * df4y_dmx6;
-    let t82: f64 = s4 * df4x_dmx6 + c4 * df4y_dmx6;
+    let t86: f64 = s4 * df4x_dmx6 + c4 * df4y_dmx6;
     let dn3x_dmx6: f64 = c4 * dn4x_dmx6 - s4 * dn4y_dmx6 - 0.15005 * df4z_dmx6;
-    let dn3y_dmx6: f64 = dn4z_dmx6 + 0.15005 * df3x_dmx6 + 0.0203 * t82;
+    let dn3y_dmx6: f64 = dn4z_dmx6 + 0.15005 * df3x_dmx6 + 0.0203 * t86;
     let dn3z_dmx6: f64 = 0.0203 * df4z_dmx6 - (s4 * dn4x_dmx6 + c4 * dn4y_dmx6);
     let dn2x_dmx6: f64 = c3 * dn3x_dmx6 - s3 * dn3y_dmx6;
-    let dn2y_dmx6: f64 = s3 * dn3x_dmx6 + c3 * dn3y_dmx6 + 0.4318 * t82;
+    let dn2y_dmx6: f64 = s3 * dn3x_dmx6 + c3 * dn3y_dmx6 + 0.4318 * t86;
     let dn2z_dmx6: f64 = dn3z_dmx6 + 0.4318 * (s3 * df3x_dmx6 + c3 * df4z_dmx6);
     let dn1z_dmx6: f64 = s2 * dn2x_dmx6 + c2 * dn2y_dmx6;
-    let df5x_dmy6: f64 = c6 * df6x_dmy6 + s6 * t25;
-    let df4y_dmy6: f64 = s6 * df6x_dmy6 - c6 * t25;
+    let df5x_dmy6: f64 = c6 * df6x_dmy6 + s6 * t26;
+    let df4y_dmy6: f64 = s6 * df6x_dmy6 - c6 * t26;
     let df4x_dmy6: f64 = c5 * df5x_dmy6 - s5 * dn6y_dxy6;
     let df4z_dmy6: f64 = s5 * df5x_dmy6 + c5 * dn6y_dxy6;
     let dn4z_dmy6: f64 = s5 * dn5z_dmx6 - c5 * a6x;
     let dn4x_dmy6: f64 = c5 * dn5z_dmx6 + s5 * a6x - 0.4318 * df4y_dmy6;
     let dn4y_dmy6: f64 = dn5x_dmx6 + 0.4318 * df4x_dmy6;
     let df3x_dmy6: f64 = c4 * df4x_dmy6 - s4 * df4y_dmy6;
-    let t83: f64 = s4 * df4x_dmy6 + c4 * df4y_dmy6;
+    let t87: f64 = s4 * df4x_dmy6 + c4 * df4y_dmy6;
     let dn3x_dmy6: f64 = c4 * dn4x_dmy6 - s4 * dn4y_dmy6 - 0.15005 * df4z_dmy6;
-    let dn3y_dmy6: f64 = dn4z_dmy6 + 0.15005 * df3x_dmy6 + 0.0203 * t83;
+    let dn3y_dmy6: f64 = dn4z_dmy6 + 0.15005 * df3x_dmy6 + 0.0203 * t87;
     let dn3z_dmy6: f64 = 0.0203 * df4z_dmy6 - (s4 * dn4x_dmy6 + c4 * dn4y_dmy6);
     let dn2x_dmy6: f64 = c3 * dn3x_dmy6 - s3 * dn3y_dmy6;
-    let dn2y_dmy6: f64 = s3 * dn3x_dmy6 + c3 * dn3y_dmy6 + 0.4318 * t83;
+    let dn2y_dmy6: f64 = s3 * dn3x_dmy6 + c3 * dn3y_dmy6 + 0.4318 * t87;
     let dn2z_dmy6: f64 = dn3z_dmy6 + 0.4318 * (s3 * df3x_dmy6 + c3 * df4z_dmy6);
     let dn1z_dmy6: f64 = s2 * dn2x_dmy6 + c2 * dn2y_dmy6;
     let df5x_dmz6: f64 = c6 * dn6z_dyz6 - s6 * df6y_dmz6;
     let df4y_dmz6: f64 = s6 * dn6z_dyz6 + c6 * df6y_dmz6;
-    let t84: f64 = c6 * a6y;
-    let t85: f64 = s6 * a6x;
-    let dn5x_dmz6: f64 = -t84 - t85;
+    let t88: f64 = c6 * a6y;
+    let t89: f64 = s6 * a6x;
+    let dn5x_dmz6: f64 = -t88 - t89;
     let df5x_dm6: f64 = c6 * a6x - s6 * a6y;
-    let df4x_dmz6: f64 = c5 * df5x_dmz6 + s5 * t26;
-    let df4z_dmz6: f64 = s5 * df5x_dmz6 - c5 * t26;
+    let df4x_dmz6: f64 = c5 * df5x_dmz6 + s5 * t27;
+    let df4z_dmz6: f64 = s5 * df5x_dmz6 - c5 * t27;
     let dn4z_dmz6: f64 = s5 * dn5x_dmz6;
     let dn4x_dmz6: f64 = c5 * dn5x_dmz6 - 0.4318 * df4y_dmz6;
     let dn4y_dmz6: f64 = df5x_dm6 + 0.4318 * df4x_dmz6;
     let df3x_dmz6: f64 = c4 * df4x_dmz6 - s4 * df4y_dmz6;
-    let t86: f64 = s4 * df4x_dmz6 + c4 * df4y_dmz6;
+    let t90: f64 = s4 * df4x_dmz6 + c4 * df4y_dmz6;
     let dn3x_dmz6: f64 = c4 * dn4x_dmz6 - s4 * dn4y_dmz6 - 0.15005 * df4z_dmz6;
-    let dn3y_dmz6: f64 = dn4z_dmz6 + 0.15005 * df3x_dmz6 + 0.0203 * t86;
+    let dn3y_dmz6: f64 = dn4z_dmz6 + 0.15005 * df3x_dmz6 + 0.0203 * t90;
     let dn3z_dmz6: f64 = 0.0203 * df4z_dmz6 - (s4 * dn4x_dmz6 + c4 * dn4y_dmz6);
     let dn2x_dmz6: f64 = c3 * dn3x_dmz6 - s3 * dn3y_dmz6;
-    let dn2y_dmz6: f64 = s3 * dn3x_dmz6 + c3 * dn3y_dmz6 + 0.4318 * t86;
+    let dn2y_dmz6: f64 = s3 * dn3x_dmz6 + c3 * dn3y_dmz6 + 0.4318 * t90;
     let dn2z_dmz6: f64 = dn3z_dmz6 + 0.4318 * (s3 * df3x_dmz6 + c3 * df4z_dmz6);
     let dn1z_dmz6: f64 = s2 * dn2x_dmz6 + c2 * dn2y_dmz6;
-    let df4y_dm6: f64 = t84 + t85;
-    let df4x_dm6: f64 = t70 + c5 * df5x_dm6;
-    let df4z_dm6: f64 = t68 + s5 * df5x_dm6;
-    let t87: f64 = 0.4318 * df4y_dm6;
+    let df4y_dm6: f64 = t88 + t89;
+    let df4x_dm6: f64 = t74 + c5 * df5x_dm6;
+    let df4z_dm6: f64 = t72 + s5 * df5x_dm6;
+    let t91: f64 = 0.4318 * df4y_dm6;
     let dn4y_dm6: f64 = 0.4318 * df4x_dm6;
     let df3x_dm6: f64 = c4 * df4x_dm6 - s4 * df4y_dm6;
-    let t88: f64 = s4 * df4x_dm6 + c4 * df4y_dm6;
-    let dn3y_dm6: f64 = 0.15005 * df3x_dm6 + 0.0203 * t88;
-    let dn3x_dm6: f64 = -c4 * t87 - s4 * dn4y_dm6 - 0.15005 * df4z_dm6;
-    let dn3z_dm6: f64 = 0.0203 * df4z_dm6 - (c4 * dn4y_dm6 - s4 * t87);
+    let t92: f64 = s4 * df4x_dm6 + c4 * df4y_dm6;
+    let dn3y_dm6: f64 = 0.15005 * df3x_dm6 + 0.0203 * t92;
+    let dn3x_dm6: f64 = -c4 * t91 - s4 * dn4y_dm6 - 0.15005 * df4z_dm6;
+    let dn3z_dm6: f64 = 0.0203 * df4z_dm6 - (c4 * dn4y_dm6 - s4 * t91);
     let dn2x_dm6: f64 = c3 * dn3x_dm6 - s3 * dn3y_dm6;
-    let dn2y_dm6: f64 = s3 * dn3x_dm6 + c3 * dn3y_dm6 + 0.4318 * t88;
+    let dn2y_dm6: f64 = s3 * dn3x_dm6 + c3 * dn3y_dm6 + 0.4318 * t92;
     let dn2z_dm6: f64 = dn3z_dm6 + 0.4318 * (s3 * df3x_dm6 + c3 * df4z_dm6);
     let dn1z_dm6: f64 = s2 * dn2x_dm6 + c2 * dn2y_dm6;
     [
@@ -7153,10 +7217,10 @@ pub fn regressor(
             dn3z_dyy3,
             u3_13,
             dw3z,
-            a3y,
-            -a3x,
-            0.0,
-            0.0,
+            dn3z_dmx3,
+            dn3z_dmy3,
+            dn3z_dmz3,
+            dn3z_dm3,
             qdd[2],
             qd[2],
             dtau3_dfc3,
@@ -7246,10 +7310,10 @@ pub fn regressor(
             dn4z_dyy4,
             u4_13,
             dw4z,
-            a4y,
-            -a4x,
-            0.0,
-            0.0,
+            dn4z_dmx4,
+            dn4z_dmy4,
+            dn4z_dmz4,
+            dn4z_dm4,
             qdd[3],
             qd[3],
             dtau4_dfc4,
@@ -7448,32 +7512,32 @@ pub fn regressor(
 /// Found at generation time from the regressor stacked at random states, its columns taken in the standard parameters' order and each kept unless it is a combination of those kept before it (relative tolerance 1e-8); a column that is one is grouped into them. [`BASE_PARAMETER_NAMES`] names each by the parameter it keeps.
 ///
 /// Each base parameter, in the standard parameters' symbols (coefficients in SI units):
-/// - `ZZ1 + IA1 + YY2 + YY3 + 0.18645124 M3 + 0.2093783325 M4 + 0.2093783325 M5 + 0.2093783325 M6`
+/// - `ZZ1 + IA1 + YY2 + YY3 + 0.3001 MZ3 + 0.2089662425 M3 + 0.2093783325 M4 + 0.2093783325 M5 + 0.2093783325 M6`
 /// - `FV1`
 /// - `FC1`
 /// - `XX2 − YY2 − 0.18645124 M3 − 0.18645124 M4 − 0.18645124 M5 − 0.18645124 M6`
 /// - `XY2`
-/// - `XZ2 − 0.4318 MZ3 − 0.06479159 M4 − 0.06479159 M5 − 0.06479159 M6`
+/// - `XZ2 − 0.4318 MZ3 − 0.06479159 M3 − 0.06479159 M4 − 0.06479159 M5 − 0.06479159 M6`
 /// - `YZ2`
 /// - `ZZ2 + IA2 + 0.18645124 M3 + 0.18645124 M4 + 0.18645124 M5 + 0.18645124 M6`
 /// - `MX2 + 0.4318 M3 + 0.4318 M4 + 0.4318 M5 + 0.4318 M6`
 /// - `MY2`
 /// - `FV2`
 /// - `FC2`
-/// - `XX3 − YY3 + YY4 − 0.00041209 M4 + 0.18603915 M5 + 0.18603915 M6`
-/// - `XY3 − 0.0203 MZ4 − 0.00876554 M5 − 0.00876554 M6`
-/// - `XZ3 − 0.003046015 M4 − 0.003046015 M5 − 0.003046015 M6`
-/// - `YZ3 − 0.15005 MZ4 − 0.06479159 M5 − 0.06479159 M6`
-/// - `ZZ3 + YY4 + 0.00041209 M4 + 0.18686333 M5 + 0.18686333 M6`
+/// - `XX3 − YY3 + YY4 + 0.8636 MZ4 + 0.18603915 M4 + 0.18603915 M5 + 0.18603915 M6`
+/// - `XY3 − 0.0203 MZ4 − 0.00876554 M4 − 0.00876554 M5 − 0.00876554 M6`
+/// - `XZ3`
+/// - `YZ3`
+/// - `ZZ3 + YY4 + 0.8636 MZ4 + 0.18686333 M4 + 0.18686333 M5 + 0.18686333 M6`
 /// - `MX3 + 0.0203 M4 + 0.0203 M5 + 0.0203 M6`
-/// - `MY3 + MZ4 + 0.4318 M5 + 0.4318 M6`
+/// - `MY3 + MZ4 + 0.4318 M4 + 0.4318 M5 + 0.4318 M6`
 /// - `IA3`
 /// - `FV3`
 /// - `FC3`
 /// - `XX4 − YY4 + YY5`
 /// - `XY4`
 /// - `XZ4`
-/// - `YZ4 + 0.4318 MZ5`
+/// - `YZ4`
 /// - `ZZ4 + YY5`
 /// - `MX4`
 /// - `MY4 − MZ5`
@@ -7517,8 +7581,8 @@ pub fn base_parameters() -> [f64; BASE_PARAMETERS] {
         10.619_777_5,
         0.325_119_845_5,
         -0.011_273_199_000_000_001,
-        -0.003_807_518_75,
-        -0.138_481_666_5,
+        0.0,
+        -0.004_737_600_000_000_001,
         0.358_650_070_500_000_03,
         0.025_374_999_999_999_998,
         0.891_330_000_000_000_1,
@@ -7565,7 +7629,7 @@ pub fn base_parameters() -> [f64; BASE_PARAMETERS] {
 /// 2. Newton–Euler inwards with the bodies' parameters about their joint frames' origins, `f = m a + U (m c)` and `n = I ω̇ + ω × I ω + (m c) × a` (`iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis; each joint's `IA q̈ + FV q̇ + FC sign(q̇)` added (`tau1`, …).
 /// 3. Each of those differentiated by each parameter, which it is linear in: `df3x_dmx2` is how much of `f3x` a unit of joint 2's `MX` gives, and column `p` of row `i` is `dtau{i}` by parameter `p`.
 ///
-/// Computed in the unrolled Newton–Euler (522 mul, 357 add, 0 div, 5 trig).
+/// Computed in the unrolled Newton–Euler (560 mul, 385 add, 0 div, 5 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -7651,48 +7715,48 @@ pub fn base_regressor(
     let u4_23: f64 = dn4x_dzz4 - dw4x;
     let u4_31: f64 = dn4y_dxx4 - dw4y;
     let u4_32: f64 = dw4x + dn4x_dzz4;
-    let t17: f64 = a4x + 0.4318 * u4_13;
-    let dn5y_dmx5: f64 = a4y + 0.4318 * u4_23;
-    let t18: f64 = a4z - 0.4318 * (t12 + t13);
+    let df4x_dm4: f64 = a4x + 0.4318 * u4_13;
+    let df4y_dm4: f64 = a4y + 0.4318 * u4_23;
+    let df4z_dm4: f64 = a4z - 0.4318 * (t12 + t13);
     let w5x: f64 = c5 * w4x + s5 * w4z;
     let w5y: f64 = c5 * w4z - s5 * w4x;
-    let a5x: f64 = c5 * t17 + s5 * t18;
-    let a5y: f64 = c5 * t18 - s5 * t17;
+    let a5x: f64 = c5 * df4x_dm4 + s5 * df4z_dm4;
+    let a5y: f64 = c5 * df4z_dm4 - s5 * df4x_dm4;
     let w5z: f64 = qd[4] - w4y;
     let dw5x: f64 = c5 * dw4x + s5 * dw4z + qd[4] * w5y;
     let dw5y: f64 = c5 * dw4z - s5 * dw4x - qd[4] * w5x;
     let dw5z: f64 = qdd[4] - dw4y;
     let w6x: f64 = c6 * w5x - s6 * w5z;
     let w6y: f64 = -s6 * w5x - c6 * w5z;
-    let a6x: f64 = c6 * a5x + s6 * dn5y_dmx5;
-    let a6y: f64 = c6 * dn5y_dmx5 - s6 * a5x;
+    let a6x: f64 = c6 * a5x + s6 * df4y_dm4;
+    let a6y: f64 = c6 * df4y_dm4 - s6 * a5x;
     let w6z: f64 = qd[5] + w5y;
     let dw6x: f64 = c6 * dw5x - s6 * dw5z + qd[5] * w6y;
     let dw6y: f64 = -s6 * dw5x - c6 * dw5z - qd[5] * w6x;
     let dw6z: f64 = qdd[5] + dw5y;
-    let t19: f64 = w6x * w6x;
-    let t20: f64 = w6y * w6y;
-    let t21: f64 = w6z * w6z;
-    let t22: f64 = t20 + t21;
+    let t17: f64 = w6x * w6x;
+    let t18: f64 = w6y * w6y;
+    let t19: f64 = w6z * w6z;
+    let t20: f64 = t18 + t19;
     let dn6z_dyy6: f64 = w6x * w6y;
     let df6x_dmy6: f64 = dn6z_dyy6 - dw6z;
     let dn6y_dxx6: f64 = w6x * w6z;
     let dn6z_dyz6: f64 = dw6y + dn6y_dxx6;
     let dn6x_dxz6: f64 = dw6z + dn6z_dyy6;
-    let t23: f64 = t19 + t21;
+    let t21: f64 = t17 + t19;
     let dn6x_dzz6: f64 = w6y * w6z;
     let df6z_dmx6: f64 = dn6y_dxx6 - dw6y;
     let dn6y_dxy6: f64 = dw6x + dn6x_dzz6;
-    let t24: f64 = w5x * w5x;
-    let t25: f64 = w5y * w5y;
-    let t26: f64 = w5z * w5z;
-    let t27: f64 = t25 + t26;
+    let t22: f64 = w5x * w5x;
+    let t23: f64 = w5y * w5y;
+    let t24: f64 = w5z * w5z;
+    let t25: f64 = t23 + t24;
     let dn4y_dxx5: f64 = w5x * w5y;
     let df5x_dmy5: f64 = dn4y_dxx5 - dw5z;
     let dn5y_dxx5: f64 = w5x * w5z;
     let dn5z_dyz5: f64 = dw5y + dn5y_dxx5;
     let dn5x_dxz5: f64 = dw5z + dn4y_dxx5;
-    let t28: f64 = t24 + t26;
+    let t26: f64 = t22 + t24;
     let dn5x_dzz5: f64 = w5y * w5z;
     let df5z_dmx5: f64 = dn5y_dxx5 - dw5y;
     let dn5y_dxy5: f64 = dw5x + dn5x_dzz5;
@@ -7702,8 +7766,8 @@ pub fn base_regressor(
     let dtau4_dfc4: f64 = Real::signum0(qd[3]);
     let dtau5_dfc5: f64 = Real::signum0(qd[4]);
     let dtau6_dfc6: f64 = Real::signum0(qd[5]);
-    let t29: f64 = c2 * dn2y_dxx2;
-    let dn1z_dxx2: f64 = s2 * dw2x + t29;
+    let t27: f64 = c2 * dn2y_dxx2;
+    let dn1z_dxx2: f64 = s2 * dw2x + t27;
     let dn2z_dxy2: f64 = t1 - t2;
     let dn2x_dxy2: f64 = dw2y - dn2y_dxx2;
     let dn1z_dxy2: f64 = s2 * dn2x_dxy2 + c2 * u2_32;
@@ -7713,11 +7777,11 @@ pub fn base_regressor(
     let dn2x_dyz2: f64 = t2 - t3;
     let dn2y_dyz2: f64 = qdd[1] - dn2z_dyy2;
     let dn1z_dyz2: f64 = s2 * dn2x_dyz2 + c2 * dn2y_dyz2;
-    let dn1z_dzz2: f64 = s2 * dn2x_dzz2 - t29;
-    let t30: f64 = s3 * dn3y_dxx3;
-    let dn2x_dxx3: f64 = c3 * dw3x - t30;
-    let t31: f64 = c3 * dn3y_dxx3;
-    let dn2y_dxx3: f64 = s3 * dw3x + t31;
+    let dn1z_dzz2: f64 = s2 * dn2x_dzz2 - t27;
+    let t28: f64 = s3 * dn3y_dxx3;
+    let dn2x_dxx3: f64 = c3 * dw3x - t28;
+    let t29: f64 = c3 * dn3y_dxx3;
+    let dn2y_dxx3: f64 = s3 * dw3x + t29;
     let dn1z_dxx3: f64 = s2 * dn2x_dxx3 + c2 * dn2y_dxx3;
     let dn3z_dxy3: f64 = t6 - t7;
     let dn3x_dxy3: f64 = dw3y - dn3y_dxx3;
@@ -7726,8 +7790,8 @@ pub fn base_regressor(
     let dn1z_dxy3: f64 = s2 * dn2x_dxy3 + c2 * dn2y_dxy3;
     let dn3y_dxz3: f64 = t8 - t6;
     let dn3z_dxz3: f64 = dw3x - dn3x_dzz3;
-    let t32: f64 = c3 * u3_21;
-    let dn2x_dxz3: f64 = t32 - s3 * dn3y_dxz3;
+    let t30: f64 = c3 * u3_21;
+    let dn2x_dxz3: f64 = t30 - s3 * dn3y_dxz3;
     let dn2y_dxz3: f64 = s3 * u3_21 + c3 * dn3y_dxz3;
     let dn1z_dxz3: f64 = s2 * dn2x_dxz3 + c2 * dn2y_dxz3;
     let dn3x_dyz3: f64 = t7 - t8;
@@ -7735,21 +7799,34 @@ pub fn base_regressor(
     let dn2x_dyz3: f64 = c3 * dn3x_dyz3 - s3 * dn3y_dyz3;
     let dn2y_dyz3: f64 = s3 * dn3x_dyz3 + c3 * dn3y_dyz3;
     let dn1z_dyz3: f64 = s2 * dn2x_dyz3 + c2 * dn2y_dyz3;
-    let dn2x_dzz3: f64 = t30 + c3 * dn3x_dzz3;
-    let dn2y_dzz3: f64 = s3 * dn3x_dzz3 - t31;
+    let dn2x_dzz3: f64 = t28 + c3 * dn3x_dzz3;
+    let dn2y_dzz3: f64 = s3 * dn3x_dzz3 - t29;
     let dn1z_dzz3: f64 = s2 * dn2x_dzz3 + c2 * dn2y_dzz3;
-    let dn2x_dmx3: f64 = s3 * a3z;
-    let dn2x_dmy3: f64 = c3 * a3z;
-    let dn2y_dmx3: f64 = -dn2x_dmy3 - 0.4318 * u3_31;
-    let dn2z_dmx3: f64 = a3y + 0.4318 * (t32 - s3 * t9);
+    let didw3x_dmx3: f64 = -0.15005 * dw3z;
+    let didw3z_dmx3: f64 = -0.15005 * dw3x;
+    let t31: f64 = 0.15005 * w3z;
+    let t32: f64 = 0.15005 * w3x;
+    let t33: f64 = w3z * t31;
+    let dn3x_dmx3: f64 = didw3x_dmx3 - w3y * t32;
+    let dn3y_dmx3: f64 = w3x * t32 - t33 - a3z;
+    let dn3z_dmx3: f64 = a3y + didw3z_dmx3 + w3y * t31;
+    let dn2x_dmx3: f64 = c3 * dn3x_dmx3 - s3 * dn3y_dmx3;
+    let dn2y_dmx3: f64 = s3 * dn3x_dmx3 + c3 * dn3y_dmx3 - 0.4318 * u3_31;
+    let dn2z_dmx3: f64 = dn3z_dmx3 + 0.4318 * (t30 - s3 * t9);
     let dn1z_dmx3: f64 = s2 * dn2x_dmx3 + c2 * dn2y_dmx3;
-    let dn2y_dmy3: f64 = dn2x_dmx3 - 0.4318 * u3_32;
-    let dn2z_dmy3: f64 = 0.4318 * (s3 * u3_12 - c3 * (t6 + t8)) - a3x;
+    let didw3z_dmy3: f64 = -0.15005 * dw3y;
+    let t34: f64 = 0.15005 * w3y;
+    let dn3y_dmy3: f64 = didw3x_dmx3 + w3x * t34;
+    let dn3x_dmy3: f64 = a3z + t33 - w3y * t34;
+    let dn3z_dmy3: f64 = didw3z_dmy3 - w3x * t31 - a3x;
+    let dn2x_dmy3: f64 = c3 * dn3x_dmy3 - s3 * dn3y_dmy3;
+    let dn2y_dmy3: f64 = s3 * dn3x_dmy3 + c3 * dn3y_dmy3 - 0.4318 * u3_32;
+    let dn2z_dmy3: f64 = dn3z_dmy3 + 0.4318 * (s3 * u3_12 - c3 * (t6 + t8));
     let dn1z_dmy3: f64 = s2 * dn2x_dmy3 + c2 * dn2y_dmy3;
-    let t33: f64 = s4 * dn4y_dxx4;
-    let dn3x_dxx4: f64 = c4 * dw4x - t33;
-    let t34: f64 = c4 * dn4y_dxx4;
-    let dn3z_dxx4: f64 = -(s4 * dw4x + t34);
+    let t35: f64 = s4 * dn4y_dxx4;
+    let dn3x_dxx4: f64 = c4 * dw4x - t35;
+    let t36: f64 = c4 * dn4y_dxx4;
+    let dn3z_dxx4: f64 = -(s4 * dw4x + t36);
     let dn2x_dxx4: f64 = c3 * dn3x_dxx4 + s3 * dn4z_dyy4;
     let dn2y_dxx4: f64 = s3 * dn3x_dxx4 - c3 * dn4z_dyy4;
     let dn1z_dxx4: f64 = s2 * dn2x_dxx4 + c2 * dn2y_dxx4;
@@ -7762,10 +7839,10 @@ pub fn base_regressor(
     let dn1z_dxy4: f64 = s2 * dn2x_dxy4 + c2 * dn2y_dxy4;
     let dn4y_dxz4: f64 = t14 - t12;
     let dn4z_dxz4: f64 = dw4x - dn4x_dzz4;
-    let t35: f64 = c4 * u4_21;
-    let dn3x_dxz4: f64 = t35 - s4 * dn4y_dxz4;
-    let t36: f64 = s4 * u4_21;
-    let dn3z_dxz4: f64 = -(t36 + c4 * dn4y_dxz4);
+    let t37: f64 = c4 * u4_21;
+    let dn3x_dxz4: f64 = t37 - s4 * dn4y_dxz4;
+    let t38: f64 = s4 * u4_21;
+    let dn3z_dxz4: f64 = -(t38 + c4 * dn4y_dxz4);
     let dn2x_dxz4: f64 = c3 * dn3x_dxz4 - s3 * dn4z_dxz4;
     let dn2y_dxz4: f64 = s3 * dn3x_dxz4 + c3 * dn4z_dxz4;
     let dn1z_dxz4: f64 = s2 * dn2x_dxz4 + c2 * dn2y_dxz4;
@@ -7776,41 +7853,52 @@ pub fn base_regressor(
     let dn2x_dyz4: f64 = c3 * dn3x_dyz4 - s3 * u4_13;
     let dn2y_dyz4: f64 = s3 * dn3x_dyz4 + c3 * u4_13;
     let dn1z_dyz4: f64 = s2 * dn2x_dyz4 + c2 * dn2y_dyz4;
-    let dn3x_dzz4: f64 = t33 + c4 * dn4x_dzz4;
-    let dn3z_dzz4: f64 = -(s4 * dn4x_dzz4 - t34);
+    let dn3x_dzz4: f64 = t35 + c4 * dn4x_dzz4;
+    let dn3z_dzz4: f64 = -(s4 * dn4x_dzz4 - t36);
     let dn2x_dzz4: f64 = c3 * dn3x_dzz4 - s3 * dw4z;
     let dn2y_dzz4: f64 = s3 * dn3x_dzz4 + c3 * dw4z;
     let dn1z_dzz4: f64 = s2 * dn2x_dzz4 + c2 * dn2y_dzz4;
-    let df3x_dmx4: f64 = -t36 - c4 * t15;
-    let t37: f64 = t35 - s4 * t15;
-    let t38: f64 = s4 * a4z;
-    let t39: f64 = c4 * a4z;
-    let dn3x_dmx4: f64 = t38 - 0.15005 * u4_31;
-    let dn3y_dmx4: f64 = a4y + 0.15005 * df3x_dmx4 + 0.0203 * t37;
-    let dn3z_dmx4: f64 = t39 + 0.0203 * u4_31;
+    let didw4x_dmx4: f64 = -0.4318 * dw4z;
+    let didw4z_dmx4: f64 = -0.4318 * dw4x;
+    let t39: f64 = 0.4318 * w4z;
+    let t40: f64 = 0.4318 * w4x;
+    let t41: f64 = w4z * t39;
+    let dn4x_dmx4: f64 = didw4x_dmx4 - w4y * t40;
+    let dn4y_dmx4: f64 = w4x * t40 - t41 - a4z;
+    let dn4z_dmx4: f64 = a4y + didw4z_dmx4 + w4y * t39;
+    let df3x_dmx4: f64 = -t38 - c4 * t15;
+    let t42: f64 = t37 - s4 * t15;
+    let dn3x_dmx4: f64 = c4 * dn4x_dmx4 - s4 * dn4y_dmx4 - 0.15005 * u4_31;
+    let dn3y_dmx4: f64 = dn4z_dmx4 + 0.15005 * df3x_dmx4 + 0.0203 * t42;
+    let dn3z_dmx4: f64 = 0.0203 * u4_31 - (s4 * dn4x_dmx4 + c4 * dn4y_dmx4);
     let dn2x_dmx4: f64 = c3 * dn3x_dmx4 - s3 * dn3y_dmx4;
-    let dn2y_dmx4: f64 = s3 * dn3x_dmx4 + c3 * dn3y_dmx4 + 0.4318 * t37;
+    let dn2y_dmx4: f64 = s3 * dn3x_dmx4 + c3 * dn3y_dmx4 + 0.4318 * t42;
     let dn2z_dmx4: f64 = dn3z_dmx4 + 0.4318 * (s3 * df3x_dmx4 + c3 * u4_31);
     let dn1z_dmx4: f64 = s2 * dn2x_dmx4 + c2 * dn2y_dmx4;
+    let didw4z_dmy4: f64 = -0.4318 * dw4y;
+    let t43: f64 = 0.4318 * w4y;
+    let dn4y_dmy4: f64 = didw4x_dmx4 + w4x * t43;
+    let dn4x_dmy4: f64 = a4z + t41 - w4y * t43;
+    let dn4z_dmy4: f64 = didw4z_dmy4 - w4x * t39 - a4x;
     let df3x_dmy4: f64 = c4 * u4_12 + s4 * t16;
-    let t40: f64 = s4 * u4_12 - c4 * t16;
-    let dn3x_dmy4: f64 = t39 - 0.15005 * u4_32;
-    let dn3y_dmy4: f64 = 0.15005 * df3x_dmy4 + 0.0203 * t40 - a4x;
-    let dn3z_dmy4: f64 = 0.0203 * u4_32 - t38;
+    let t44: f64 = s4 * u4_12 - c4 * t16;
+    let dn3x_dmy4: f64 = c4 * dn4x_dmy4 - s4 * dn4y_dmy4 - 0.15005 * u4_32;
+    let dn3y_dmy4: f64 = dn4z_dmy4 + 0.15005 * df3x_dmy4 + 0.0203 * t44;
+    let dn3z_dmy4: f64 = 0.0203 * u4_32 - (s4 * dn4x_dmy4 + c4 * dn4y_dmy4);
     let dn2x_dmy4: f64 = c3 * dn3x_dmy4 - s3 * dn3y_dmy4;
-    let dn2y_dmy4: f64 = s3 * dn3x_dmy4 + c3 * dn3y_dmy4 + 0.4318 * t40;
+    let dn2y_dmy4: f64 = s3 * dn3x_dmy4 + c3 * dn3y_dmy4 + 0.4318 * t44;
     let dn2z_dmy4: f64 = dn3z_dmy4 + 0.4318 * (s3 * df3x_dmy4 + c3 * u4_32);
     let dn1z_dmy4: f64 = s2 * dn2x_dmy4 + c2 * dn2y_dmy4;
-    let t41: f64 = s5 * dn5y_dxx5;
-    let dn4x_dxx5: f64 = c5 * dw5x - t41;
-    let t42: f64 = c5 * dn5y_dxx5;
-    let dn4z_dxx5: f64 = s5 * dw5x + t42;
+    let t45: f64 = s5 * dn5y_dxx5;
+    let dn4x_dxx5: f64 = c5 * dw5x - t45;
+    let t46: f64 = c5 * dn5y_dxx5;
+    let dn4z_dxx5: f64 = s5 * dw5x + t46;
     let dn3x_dxx5: f64 = c4 * dn4x_dxx5 - s4 * dn4y_dxx5;
     let dn3z_dxx5: f64 = -(s4 * dn4x_dxx5 + c4 * dn4y_dxx5);
     let dn2x_dxx5: f64 = c3 * dn3x_dxx5 - s3 * dn4z_dxx5;
     let dn2y_dxx5: f64 = s3 * dn3x_dxx5 + c3 * dn4z_dxx5;
     let dn1z_dxx5: f64 = s2 * dn2x_dxx5 + c2 * dn2y_dxx5;
-    let dn5z_dxy5: f64 = t24 - t25;
+    let dn5z_dxy5: f64 = t22 - t23;
     let dn5x_dxy5: f64 = dw5y - dn5y_dxx5;
     let dn4x_dxy5: f64 = c5 * dn5x_dxy5 - s5 * dn5y_dxy5;
     let dn4z_dxy5: f64 = s5 * dn5x_dxy5 + c5 * dn5y_dxy5;
@@ -7819,18 +7907,18 @@ pub fn base_regressor(
     let dn2x_dxy5: f64 = c3 * dn3x_dxy5 - s3 * dn4z_dxy5;
     let dn2y_dxy5: f64 = s3 * dn3x_dxy5 + c3 * dn4z_dxy5;
     let dn1z_dxy5: f64 = s2 * dn2x_dxy5 + c2 * dn2y_dxy5;
-    let dn5y_dxz5: f64 = t26 - t24;
+    let dn5y_dxz5: f64 = t24 - t22;
     let dn5z_dxz5: f64 = dw5x - dn5x_dzz5;
-    let t43: f64 = c5 * dn5x_dxz5;
-    let dn4x_dxz5: f64 = t43 - s5 * dn5y_dxz5;
-    let t44: f64 = s5 * dn5x_dxz5;
-    let dn4z_dxz5: f64 = t44 + c5 * dn5y_dxz5;
+    let t47: f64 = c5 * dn5x_dxz5;
+    let dn4x_dxz5: f64 = t47 - s5 * dn5y_dxz5;
+    let t48: f64 = s5 * dn5x_dxz5;
+    let dn4z_dxz5: f64 = t48 + c5 * dn5y_dxz5;
     let dn3x_dxz5: f64 = c4 * dn4x_dxz5 + s4 * dn5z_dxz5;
     let dn3z_dxz5: f64 = -(s4 * dn4x_dxz5 - c4 * dn5z_dxz5);
     let dn2x_dxz5: f64 = c3 * dn3x_dxz5 - s3 * dn4z_dxz5;
     let dn2y_dxz5: f64 = s3 * dn3x_dxz5 + c3 * dn4z_dxz5;
     let dn1z_dxz5: f64 = s2 * dn2x_dxz5 + c2 * dn2y_dxz5;
-    let dn5x_dyz5: f64 = t25 - t26;
+    let dn5x_dyz5: f64 = t23 - t24;
     let dn5y_dyz5: f64 = dw5z - dn4y_dxx5;
     let dn4x_dyz5: f64 = c5 * dn5x_dyz5 - s5 * dn5y_dyz5;
     let dn4z_dyz5: f64 = s5 * dn5x_dyz5 + c5 * dn5y_dyz5;
@@ -7839,45 +7927,45 @@ pub fn base_regressor(
     let dn2x_dyz5: f64 = c3 * dn3x_dyz5 - s3 * dn4z_dyz5;
     let dn2y_dyz5: f64 = s3 * dn3x_dyz5 + c3 * dn4z_dyz5;
     let dn1z_dyz5: f64 = s2 * dn2x_dyz5 + c2 * dn2y_dyz5;
-    let dn4x_dzz5: f64 = t41 + c5 * dn5x_dzz5;
-    let dn4z_dzz5: f64 = s5 * dn5x_dzz5 - t42;
+    let dn4x_dzz5: f64 = t45 + c5 * dn5x_dzz5;
+    let dn4z_dzz5: f64 = s5 * dn5x_dzz5 - t46;
     let dn3x_dzz5: f64 = c4 * dn4x_dzz5 + s4 * dw5z;
     let dn3z_dzz5: f64 = -(s4 * dn4x_dzz5 - c4 * dw5z);
     let dn2x_dzz5: f64 = c3 * dn3x_dzz5 - s3 * dn4z_dzz5;
     let dn2y_dzz5: f64 = s3 * dn3x_dzz5 + c3 * dn4z_dzz5;
     let dn1z_dzz5: f64 = s2 * dn2x_dzz5 + c2 * dn2y_dzz5;
-    let df4x_dmx5: f64 = -t44 - c5 * t27;
-    let df4z_dmx5: f64 = t43 - s5 * t27;
-    let dn4z_dmy5: f64 = -s5 * dn5y_dmx5;
-    let dn4z_dmx5: f64 = c5 * dn5y_dmx5;
+    let df4x_dmx5: f64 = -t48 - c5 * t25;
+    let df4z_dmx5: f64 = t47 - s5 * t25;
+    let dn4z_dmy5: f64 = -s5 * df4y_dm4;
+    let dn4z_dmx5: f64 = c5 * df4y_dm4;
     let dn4x_dmx5: f64 = dn4z_dmy5 + 0.4318 * df5z_dmx5;
     let dn4y_dmx5: f64 = 0.4318 * df4x_dmx5 - a5y;
     let df3x_dmx5: f64 = c4 * df4x_dmx5 + s4 * df5z_dmx5;
-    let t45: f64 = s4 * df4x_dmx5 - c4 * df5z_dmx5;
+    let t49: f64 = s4 * df4x_dmx5 - c4 * df5z_dmx5;
     let dn3x_dmx5: f64 = c4 * dn4x_dmx5 - s4 * dn4y_dmx5 - 0.15005 * df4z_dmx5;
-    let dn3y_dmx5: f64 = dn4z_dmx5 + 0.15005 * df3x_dmx5 + 0.0203 * t45;
+    let dn3y_dmx5: f64 = dn4z_dmx5 + 0.15005 * df3x_dmx5 + 0.0203 * t49;
     let dn3z_dmx5: f64 = 0.0203 * df4z_dmx5 - (s4 * dn4x_dmx5 + c4 * dn4y_dmx5);
     let dn2x_dmx5: f64 = c3 * dn3x_dmx5 - s3 * dn3y_dmx5;
-    let dn2y_dmx5: f64 = s3 * dn3x_dmx5 + c3 * dn3y_dmx5 + 0.4318 * t45;
+    let dn2y_dmx5: f64 = s3 * dn3x_dmx5 + c3 * dn3y_dmx5 + 0.4318 * t49;
     let dn2z_dmx5: f64 = dn3z_dmx5 + 0.4318 * (s3 * df3x_dmx5 + c3 * df4z_dmx5);
     let dn1z_dmx5: f64 = s2 * dn2x_dmx5 + c2 * dn2y_dmx5;
-    let df4x_dmy5: f64 = c5 * df5x_dmy5 + s5 * t28;
-    let df4z_dmy5: f64 = s5 * df5x_dmy5 - c5 * t28;
+    let df4x_dmy5: f64 = c5 * df5x_dmy5 + s5 * t26;
+    let df4z_dmy5: f64 = s5 * df5x_dmy5 - c5 * t26;
     let dn4x_dmy5: f64 = 0.4318 * dn5y_dxy5 - dn4z_dmx5;
     let dn4y_dmy5: f64 = a5x + 0.4318 * df4x_dmy5;
     let df3x_dmy5: f64 = c4 * df4x_dmy5 + s4 * dn5y_dxy5;
-    let t46: f64 = s4 * df4x_dmy5 - c4 * dn5y_dxy5;
+    let t50: f64 = s4 * df4x_dmy5 - c4 * dn5y_dxy5;
     let dn3x_dmy5: f64 = c4 * dn4x_dmy5 - s4 * dn4y_dmy5 - 0.15005 * df4z_dmy5;
-    let dn3y_dmy5: f64 = 0.15005 * df3x_dmy5 + 0.0203 * t46 + dn4z_dmy5;
+    let dn3y_dmy5: f64 = 0.15005 * df3x_dmy5 + 0.0203 * t50 + dn4z_dmy5;
     let dn3z_dmy5: f64 = 0.0203 * df4z_dmy5 - (s4 * dn4x_dmy5 + c4 * dn4y_dmy5);
     let dn2x_dmy5: f64 = c3 * dn3x_dmy5 - s3 * dn3y_dmy5;
-    let dn2y_dmy5: f64 = s3 * dn3x_dmy5 + c3 * dn3y_dmy5 + 0.4318 * t46;
+    let dn2y_dmy5: f64 = s3 * dn3x_dmy5 + c3 * dn3y_dmy5 + 0.4318 * t50;
     let dn2z_dmy5: f64 = dn3z_dmy5 + 0.4318 * (s3 * df3x_dmy5 + c3 * df4z_dmy5);
     let dn1z_dmy5: f64 = s2 * dn2x_dmy5 + c2 * dn2y_dmy5;
-    let t47: f64 = s6 * dn6y_dxx6;
-    let dn5x_dxx6: f64 = c6 * dw6x - t47;
-    let t48: f64 = c6 * dn6y_dxx6;
-    let dn4y_dxx6: f64 = s6 * dw6x + t48;
+    let t51: f64 = s6 * dn6y_dxx6;
+    let dn5x_dxx6: f64 = c6 * dw6x - t51;
+    let t52: f64 = c6 * dn6y_dxx6;
+    let dn4y_dxx6: f64 = s6 * dw6x + t52;
     let dn4x_dxx6: f64 = c5 * dn5x_dxx6 + s5 * dn6z_dyy6;
     let dn4z_dxx6: f64 = s5 * dn5x_dxx6 - c5 * dn6z_dyy6;
     let dn3x_dxx6: f64 = c4 * dn4x_dxx6 - s4 * dn4y_dxx6;
@@ -7885,7 +7973,7 @@ pub fn base_regressor(
     let dn2x_dxx6: f64 = c3 * dn3x_dxx6 - s3 * dn4z_dxx6;
     let dn2y_dxx6: f64 = s3 * dn3x_dxx6 + c3 * dn4z_dxx6;
     let dn1z_dxx6: f64 = s2 * dn2x_dxx6 + c2 * dn2y_dxx6;
-    let dn6z_dxy6: f64 = t19 - t20;
+    let dn6z_dxy6: f64 = t17 - t18;
     let dn6x_dxy6: f64 = dw6y - dn6y_dxx6;
     let dn5x_dxy6: f64 = c6 * dn6x_dxy6 - s6 * dn6y_dxy6;
     let dn4y_dxy6: f64 = s6 * dn6x_dxy6 + c6 * dn6y_dxy6;
@@ -7896,12 +7984,12 @@ pub fn base_regressor(
     let dn2x_dxy6: f64 = c3 * dn3x_dxy6 - s3 * dn4z_dxy6;
     let dn2y_dxy6: f64 = s3 * dn3x_dxy6 + c3 * dn4z_dxy6;
     let dn1z_dxy6: f64 = s2 * dn2x_dxy6 + c2 * dn2y_dxy6;
-    let dn6y_dxz6: f64 = t21 - t19;
+    let dn6y_dxz6: f64 = t19 - t17;
     let dn6z_dxz6: f64 = dw6x - dn6x_dzz6;
-    let t49: f64 = c6 * dn6x_dxz6;
-    let dn5x_dxz6: f64 = t49 - s6 * dn6y_dxz6;
-    let t50: f64 = s6 * dn6x_dxz6;
-    let dn4y_dxz6: f64 = t50 + c6 * dn6y_dxz6;
+    let t53: f64 = c6 * dn6x_dxz6;
+    let dn5x_dxz6: f64 = t53 - s6 * dn6y_dxz6;
+    let t54: f64 = s6 * dn6x_dxz6;
+    let dn4y_dxz6: f64 = t54 + c6 * dn6y_dxz6;
     let dn4x_dxz6: f64 = c5 * dn5x_dxz6 - s5 * dn6z_dxz6;
     let dn4z_dxz6: f64 = s5 * dn5x_dxz6 + c5 * dn6z_dxz6;
     let dn3x_dxz6: f64 = c4 * dn4x_dxz6 - s4 * dn4y_dxz6;
@@ -7909,7 +7997,7 @@ pub fn base_regressor(
     let dn2x_dxz6: f64 = c3 * dn3x_dxz6 - s3 * dn4z_dxz6;
     let dn2y_dxz6: f64 = s3 * dn3x_dxz6 + c3 * dn4z_dxz6;
     let dn1z_dxz6: f64 = s2 * dn2x_dxz6 + c2 * dn2y_dxz6;
-    let dn6x_dyz6: f64 = t20 - t21;
+    let dn6x_dyz6: f64 = t18 - t19;
     let dn6y_dyz6: f64 = dw6z - dn6z_dyy6;
     let dn5x_dyz6: f64 = c6 * dn6x_dyz6 - s6 * dn6y_dyz6;
     let dn4y_dyz6: f64 = s6 * dn6x_dyz6 + c6 * dn6y_dyz6;
@@ -7920,8 +8008,8 @@ pub fn base_regressor(
     let dn2x_dyz6: f64 = c3 * dn3x_dyz6 - s3 * dn4z_dyz6;
     let dn2y_dyz6: f64 = s3 * dn3x_dyz6 + c3 * dn4z_dyz6;
     let dn1z_dyz6: f64 = s2 * dn2x_dyz6 + c2 * dn2y_dyz6;
-    let dn5x_dzz6: f64 = t47 + c6 * dn6x_dzz6;
-    let dn4y_dzz6: f64 = s6 * dn6x_dzz6 - t48;
+    let dn5x_dzz6: f64 = t51 + c6 * dn6x_dzz6;
+    let dn4y_dzz6: f64 = s6 * dn6x_dzz6 - t52;
     let dn4x_dzz6: f64 = c5 * dn5x_dzz6 - s5 * dw6z;
     let dn4z_dzz6: f64 = s5 * dn5x_dzz6 + c5 * dw6z;
     let dn3x_dzz6: f64 = c4 * dn4x_dzz6 - s4 * dn4y_dzz6;
@@ -7929,8 +8017,8 @@ pub fn base_regressor(
     let dn2x_dzz6: f64 = c3 * dn3x_dzz6 - s3 * dn4z_dzz6;
     let dn2y_dzz6: f64 = s3 * dn3x_dzz6 + c3 * dn4z_dzz6;
     let dn1z_dzz6: f64 = s2 * dn2x_dzz6 + c2 * dn2y_dzz6;
-    let df5x_dmx6: f64 = -t50 - c6 * t22;
-    let df4y_dmx6: f64 = t49 - s6 * t22;
+    let df5x_dmx6: f64 = -t54 - c6 * t20;
+    let df4y_dmx6: f64 = t53 - s6 * t20;
     let dn5x_dmx6: f64 = s6 * a5y;
     let dn5z_dmx6: f64 = c6 * a5y;
     let df4x_dmx6: f64 = c5 * df5x_dmx6 - s5 * df6z_dmx6;
@@ -7939,28 +8027,28 @@ pub fn base_regressor(
     let dn4x_dmx6: f64 = c5 * dn5x_dmx6 - s5 * a6y - 0.4318 * df4y_dmx6;
     let dn4y_dmx6: f64 = 0.4318 * df4x_dmx6 - dn5z_dmx6;
     let df3x_dmx6: f64 = c4 * df4x_dmx6 - s4 * df4y_dmx6;
-    let t51: f64 = s4 * df4x_dmx6 + c4 * df4y_dmx6;
+    let t55: f64 = s4 * df4x_dmx6 + c4 * df4y_dmx6;
     let dn3x_dmx6: f64 = c4 * dn4x_dmx6 - s4 * dn4y_dmx6 - 0.15005 * df4z_dmx6;
-    let dn3y_dmx6: f64 = dn4z_dmx6 + 0.15005 * df3x_dmx6 + 0.0203 * t51;
+    let dn3y_dmx6: f64 = dn4z_dmx6 + 0.15005 * df3x_dmx6 + 0.0203 * t55;
     let dn3z_dmx6: f64 = 0.0203 * df4z_dmx6 - (s4 * dn4x_dmx6 + c4 * dn4y_dmx6);
     let dn2x_dmx6: f64 = c3 * dn3x_dmx6 - s3 * dn3y_dmx6;
-    let dn2y_dmx6: f64 = s3 * dn3x_dmx6 + c3 * dn3y_dmx6 + 0.4318 * t51;
+    let dn2y_dmx6: f64 = s3 * dn3x_dmx6 + c3 * dn3y_dmx6 + 0.4318 * t55;
     let dn2z_dmx6: f64 = dn3z_dmx6 + 0.4318 * (s3 * df3x_dmx6 + c3 * df4z_dmx6);
     let dn1z_dmx6: f64 = s2 * dn2x_dmx6 + c2 * dn2y_dmx6;
-    let df5x_dmy6: f64 = c6 * df6x_dmy6 + s6 * t23;
-    let df4y_dmy6: f64 = s6 * df6x_dmy6 - c6 * t23;
+    let df5x_dmy6: f64 = c6 * df6x_dmy6 + s6 * t21;
+    let df4y_dmy6: f64 = s6 * df6x_dmy6 - c6 * t21;
     let df4x_dmy6: f64 = c5 * df5x_dmy6 - s5 * dn6y_dxy6;
     let df4z_dmy6: f64 = s5 * df5x_dmy6 + c5 * dn6y_dxy6;
     let dn4z_dmy6: f64 = s5 * dn5z_dmx6 - c5 * a6x;
     let dn4x_dmy6: f64 = c5 * dn5z_dmx6 + s5 * a6x - 0.4318 * df4y_dmy6;
     let dn4y_dmy6: f64 = dn5x_dmx6 + 0.4318 * df4x_dmy6;
     let df3x_dmy6: f64 = c4 * df4x_dmy6 - s4 * df4y_dmy6;
-    let t52: f64 = s4 * df4x_dmy6 + c4 * df4y_dmy6;
+    let t56: f64 = s4 * df4x_dmy6 + c4 * df4y_dmy6;
     let dn3x_dmy6: f64 = c4 * dn4x_dmy6 - s4 * dn4y_dmy6 - 0.15005 * df4z_dmy6;
-    let dn3y_dmy6: f64 = dn4z_dmy6 + 0.15005 * df3x_dmy6 + 0.0203 * t52;
+    let dn3y_dmy6: f64 = dn4z_dmy6 + 0.15005 * df3x_dmy6 + 0.0203 * t56;
     let dn3z_dmy6: f64 = 0.0203 * df4z_dmy6 - (s4 * dn4x_dmy6 + c4 * dn4y_dmy6);
     let dn2x_dmy6: f64 = c3 * dn3x_dmy6 - s3 * dn3y_dmy6;
-    let dn2y_dmy6: f64 = s3 * dn3x_dmy6 + c3 * dn3y_dmy6 + 0.4318 * t52;
+    let dn2y_dmy6: f64 = s3 * dn3x_dmy6 + c3 * dn3y_dmy6 + 0.4318 * t56;
     let dn2z_dmy6: f64 = dn3z_dmy6 + 0.4318 * (s3 * df3x_dmy6 + c3 * df4z_dmy6);
     let dn1z_dmy6: f64 = s2 * dn2x_dmy6 + c2 * dn2y_dmy6;
     [
@@ -8090,8 +8178,8 @@ pub fn base_regressor(
             dn3z_dxz3,
             u3_13,
             dw3z,
-            a3y,
-            -a3x,
+            dn3z_dmx3,
+            dn3z_dmy3,
             qdd[2],
             qd[2],
             dtau3_dfc3,
@@ -8154,8 +8242,8 @@ pub fn base_regressor(
             dn4z_dxz4,
             u4_13,
             dw4z,
-            a4y,
-            -a4x,
+            dn4z_dmx4,
+            dn4z_dmy4,
             qdd[3],
             qd[3],
             dtau4_dfc4,
@@ -8297,7 +8385,7 @@ pub fn base_regressor(
 /// 1. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
 /// 2. Newton–Euler inwards with the bodies' parameters about their joint frames' origins, `f = m a + U (m c)` and `n = I ω̇ + ω × I ω + (m c) × a` (`iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis; each joint's `IA q̈ + FV q̇ + FC sign(q̇)` added (`tau1`, …).
 ///
-/// Computed in the unrolled Newton–Euler (358 mul, 310 add, 0 div, 5 trig).
+/// Computed in the unrolled Newton–Euler (368 mul, 322 add, 0 div, 5 trig).
 ///
 /// Arguments but `parameters` are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -8324,94 +8412,106 @@ pub fn inverse_dynamics_with(
         q[4],
         q[5],
     ]);
+    let t1: f64 = 0.3001 * mz3 + 0.022_515_002_499_999_996 * m3;
+    let t2: f64 = xx3 + t1;
+    let t3: f64 = xz3 - 0.15005 * mx3;
+    let t4: f64 = yy3 + t1;
+    let t5: f64 = yz3 - 0.15005 * my3;
+    let t6: f64 = mz3 + 0.15005 * m3;
+    let t7: f64 = 0.8636 * mz4 + 0.186_451_240_000_000_02 * m4;
+    let t8: f64 = xx4 + t7;
+    let t9: f64 = xz4 - 0.4318 * mx4;
+    let t10: f64 = yy4 + t7;
+    let t11: f64 = yz4 - 0.4318 * my4;
+    let t12: f64 = mz4 + 0.4318 * m4;
     let w2x: f64 = s2 * qd[0];
     let w2y: f64 = c2 * qd[0];
     let a2x: f64 = 9.81 * s2;
     let a2y: f64 = 9.81 * c2;
-    let t1: f64 = qd[1] * w2x;
+    let t13: f64 = qd[1] * w2x;
     let dw2x: f64 = s2 * qdd[0] + qd[1] * w2y;
-    let dw2y: f64 = c2 * qdd[0] - t1;
+    let dw2y: f64 = c2 * qdd[0] - t13;
     let u2_21: f64 = qdd[1] + w2x * w2y;
-    let u2_31: f64 = t1 - dw2y;
-    let t2: f64 = a2x - 0.4318 * (w2y * w2y + qd[1] * qd[1]);
-    let t3: f64 = a2y + 0.4318 * u2_21;
+    let u2_31: f64 = t13 - dw2y;
+    let t14: f64 = a2x - 0.4318 * (w2y * w2y + qd[1] * qd[1]);
+    let t15: f64 = a2y + 0.4318 * u2_21;
     let a3z: f64 = 0.4318 * u2_31;
     let w3x: f64 = c3 * w2x + s3 * w2y;
     let w3y: f64 = c3 * w2y - s3 * w2x;
-    let a3x: f64 = c3 * t2 + s3 * t3;
-    let a3y: f64 = c3 * t3 - s3 * t2;
+    let a3x: f64 = c3 * t14 + s3 * t15;
+    let a3y: f64 = c3 * t15 - s3 * t14;
     let w3z: f64 = qd[1] + qd[2];
     let dw3x: f64 = c3 * dw2x + s3 * dw2y + qd[2] * w3y;
     let dw3y: f64 = c3 * dw2y - s3 * dw2x - qd[2] * w3x;
     let dw3z: f64 = qdd[1] + qdd[2];
-    let t4: f64 = w3x * w3x;
-    let t5: f64 = w3y * w3y;
-    let t6: f64 = w3z * w3z;
-    let t7: f64 = t5 + t6;
-    let t8: f64 = w3x * w3y;
-    let u3_12: f64 = t8 - dw3z;
-    let t9: f64 = w3x * w3z;
-    let u3_13: f64 = dw3y + t9;
-    let u3_21: f64 = dw3z + t8;
-    let t10: f64 = w3y * w3z;
-    let u3_23: f64 = t10 - dw3x;
-    let u3_31: f64 = t9 - dw3y;
-    let u3_32: f64 = dw3x + t10;
-    let t11: f64 = t4 + t5;
-    let t12: f64 = a3x - 0.0203 * t7 + 0.15005 * u3_13;
+    let t16: f64 = w3x * w3x;
+    let t17: f64 = w3y * w3y;
+    let t18: f64 = w3z * w3z;
+    let t19: f64 = t17 + t18;
+    let t20: f64 = w3x * w3y;
+    let u3_12: f64 = t20 - dw3z;
+    let t21: f64 = w3x * w3z;
+    let u3_13: f64 = dw3y + t21;
+    let u3_21: f64 = dw3z + t20;
+    let t22: f64 = w3y * w3z;
+    let u3_23: f64 = t22 - dw3x;
+    let u3_31: f64 = t21 - dw3y;
+    let u3_32: f64 = dw3x + t22;
+    let t23: f64 = t16 + t17;
+    let t24: f64 = a3x - 0.0203 * t19 + 0.15005 * u3_13;
     let a4z: f64 = a3y + 0.0203 * u3_21 + 0.15005 * u3_23;
-    let t13: f64 = a3z + 0.0203 * u3_31 - 0.15005 * t11;
+    let t25: f64 = a3z + 0.0203 * u3_31 - 0.15005 * t23;
     let w4x: f64 = c4 * w3x - s4 * w3z;
     let w4y: f64 = -s4 * w3x - c4 * w3z;
-    let a4x: f64 = c4 * t12 - s4 * t13;
-    let a4y: f64 = -s4 * t12 - c4 * t13;
+    let a4x: f64 = c4 * t24 - s4 * t25;
+    let a4y: f64 = -s4 * t24 - c4 * t25;
     let w4z: f64 = qd[3] + w3y;
     let dw4x: f64 = c4 * dw3x - s4 * dw3z + qd[3] * w4y;
     let dw4y: f64 = -s4 * dw3x - c4 * dw3z - qd[3] * w4x;
     let dw4z: f64 = qdd[3] + dw3y;
-    let t14: f64 = w4x * w4x;
-    let t15: f64 = w4y * w4y;
-    let t16: f64 = w4z * w4z;
-    let t17: f64 = w4x * w4y;
-    let u4_12: f64 = t17 - dw4z;
-    let t18: f64 = w4x * w4z;
-    let u4_13: f64 = dw4y + t18;
-    let u4_21: f64 = dw4z + t17;
-    let t19: f64 = w4y * w4z;
-    let u4_23: f64 = t19 - dw4x;
-    let u4_31: f64 = t18 - dw4y;
-    let u4_32: f64 = dw4x + t19;
-    let t20: f64 = t14 + t15;
-    let t21: f64 = a4x + 0.4318 * u4_13;
-    let t22: f64 = a4y + 0.4318 * u4_23;
-    let t23: f64 = a4z - 0.4318 * t20;
+    let t26: f64 = w4x * w4x;
+    let t27: f64 = w4y * w4y;
+    let t28: f64 = w4z * w4z;
+    let t29: f64 = w4x * w4y;
+    let u4_12: f64 = t29 - dw4z;
+    let t30: f64 = w4x * w4z;
+    let u4_13: f64 = dw4y + t30;
+    let u4_21: f64 = dw4z + t29;
+    let t31: f64 = w4y * w4z;
+    let u4_23: f64 = t31 - dw4x;
+    let u4_31: f64 = t30 - dw4y;
+    let u4_32: f64 = dw4x + t31;
+    let t32: f64 = t26 + t27;
+    let t33: f64 = a4x + 0.4318 * u4_13;
+    let t34: f64 = a4y + 0.4318 * u4_23;
+    let t35: f64 = a4z - 0.4318 * t32;
     let w5x: f64 = c5 * w4x + s5 * w4z;
     let w5y: f64 = c5 * w4z - s5 * w4x;
-    let a5x: f64 = c5 * t21 + s5 * t23;
-    let a5y: f64 = c5 * t23 - s5 * t21;
+    let a5x: f64 = c5 * t33 + s5 * t35;
+    let a5y: f64 = c5 * t35 - s5 * t33;
     let w5z: f64 = qd[4] - w4y;
     let dw5x: f64 = c5 * dw4x + s5 * dw4z + qd[4] * w5y;
     let dw5y: f64 = c5 * dw4z - s5 * dw4x - qd[4] * w5x;
     let dw5z: f64 = qdd[4] - dw4y;
     let w6x: f64 = c6 * w5x - s6 * w5z;
     let w6y: f64 = -s6 * w5x - c6 * w5z;
-    let a6x: f64 = c6 * a5x + s6 * t22;
-    let a6y: f64 = c6 * t22 - s6 * a5x;
+    let a6x: f64 = c6 * a5x + s6 * t34;
+    let a6y: f64 = c6 * t34 - s6 * a5x;
     let w6z: f64 = qd[5] + w5y;
     let dw6x: f64 = c6 * dw5x - s6 * dw5z + qd[5] * w6y;
     let dw6y: f64 = -s6 * dw5x - c6 * dw5z - qd[5] * w6x;
     let dw6z: f64 = qdd[5] + dw5y;
-    let t24: f64 = w6x * w6x;
-    let t25: f64 = w6y * w6y;
-    let t26: f64 = w6z * w6z;
-    let t27: f64 = w6x * w6y;
-    let t28: f64 = w6x * w6z;
-    let t29: f64 = w6y * w6z;
-    let f6x: f64 = my6 * (t27 - dw6z) - mx6 * (t25 + t26) + mz6 * (dw6y + t28)
+    let t36: f64 = w6x * w6x;
+    let t37: f64 = w6y * w6y;
+    let t38: f64 = w6z * w6z;
+    let t39: f64 = w6x * w6y;
+    let t40: f64 = w6x * w6z;
+    let t41: f64 = w6y * w6z;
+    let f6x: f64 = my6 * (t39 - dw6z) - mx6 * (t37 + t38) + mz6 * (dw6y + t40)
         + m6 * a6x;
-    let f6y: f64 = mx6 * (dw6z + t27) - my6 * (t24 + t26) + mz6 * (t29 - dw6x)
+    let f6y: f64 = mx6 * (dw6z + t39) - my6 * (t36 + t38) + mz6 * (t41 - dw6x)
         + m6 * a6y;
-    let f6z: f64 = mx6 * (t28 - dw6y) + my6 * (dw6x + t29) - mz6 * (t24 + t25)
+    let f6z: f64 = mx6 * (t40 - dw6y) + my6 * (dw6x + t41) - mz6 * (t36 + t37)
         + m6 * a5y;
     let idw6x: f64 = xx6 * dw6x + xy6 * dw6y + xz6 * dw6z;
     let idw6y: f64 = xy6 * dw6x + yy6 * dw6y + yz6 * dw6z;
@@ -8422,61 +8522,61 @@ pub fn inverse_dynamics_with(
     let n6x: f64 = idw6x + w6y * iw6z - w6z * iw6y + my6 * a5y - mz6 * a6y;
     let n6y: f64 = idw6y + w6z * iw6x - w6x * iw6z + mz6 * a6x - mx6 * a5y;
     let n6z: f64 = idw6z + w6x * iw6y - w6y * iw6x + mx6 * a6y - my6 * a6x;
-    let t30: f64 = w5x * w5x;
-    let t31: f64 = w5y * w5y;
-    let t32: f64 = w5z * w5z;
-    let t33: f64 = w5x * w5y;
-    let t34: f64 = w5x * w5z;
-    let t35: f64 = w5y * w5z;
+    let t42: f64 = w5x * w5x;
+    let t43: f64 = w5y * w5y;
+    let t44: f64 = w5z * w5z;
+    let t45: f64 = w5x * w5y;
+    let t46: f64 = w5x * w5z;
+    let t47: f64 = w5y * w5z;
     let idw5x: f64 = xx5 * dw5x + xy5 * dw5y + xz5 * dw5z;
     let idw5y: f64 = xy5 * dw5x + yy5 * dw5y + yz5 * dw5z;
     let idw5z: f64 = xz5 * dw5x + yz5 * dw5y + zz5 * dw5z;
     let iw5x: f64 = xx5 * w5x + xy5 * w5y + xz5 * w5z;
     let iw5y: f64 = xy5 * w5x + yy5 * w5y + yz5 * w5z;
     let iw5z: f64 = xz5 * w5x + yz5 * w5y + zz5 * w5z;
-    let f5x: f64 = c6 * f6x - s6 * f6y + my5 * (t33 - dw5z) - mx5 * (t31 + t32)
-        + mz5 * (dw5y + t34) + m5 * a5x;
-    let f5y: f64 = f6z + mx5 * (dw5z + t33) - my5 * (t30 + t32) + mz5 * (t35 - dw5x)
+    let f5x: f64 = c6 * f6x - s6 * f6y + my5 * (t45 - dw5z) - mx5 * (t43 + t44)
+        + mz5 * (dw5y + t46) + m5 * a5x;
+    let f5y: f64 = f6z + mx5 * (dw5z + t45) - my5 * (t42 + t44) + mz5 * (t47 - dw5x)
         + m5 * a5y;
-    let f5z: f64 = mx5 * (t34 - dw5y) + my5 * (dw5x + t35) - mz5 * (t30 + t31) - m5 * t22
+    let f5z: f64 = mx5 * (t46 - dw5y) + my5 * (dw5x + t47) - mz5 * (t42 + t43) - m5 * t34
         - (s6 * f6x + c6 * f6y);
-    let n5x: f64 = c6 * n6x - s6 * n6y + idw5x + w5y * iw5z - w5z * iw5y - my5 * t22
+    let n5x: f64 = c6 * n6x - s6 * n6y + idw5x + w5y * iw5z - w5z * iw5y - my5 * t34
         - mz5 * a5y;
-    let n5y: f64 = n6z + idw5y + w5z * iw5x - w5x * iw5z + mz5 * a5x + mx5 * t22;
+    let n5y: f64 = n6z + idw5y + w5z * iw5x - w5x * iw5z + mz5 * a5x + mx5 * t34;
     let n5z: f64 = idw5z + w5x * iw5y - w5y * iw5x + mx5 * a5y - my5 * a5x
         - (s6 * n6x + c6 * n6y);
-    let t36: f64 = c5 * f5x - s5 * f5y;
-    let idw4x: f64 = xx4 * dw4x + xy4 * dw4y + xz4 * dw4z;
-    let idw4y: f64 = xy4 * dw4x + yy4 * dw4y + yz4 * dw4z;
-    let idw4z: f64 = xz4 * dw4x + yz4 * dw4y + zz4 * dw4z;
-    let iw4x: f64 = xx4 * w4x + xy4 * w4y + xz4 * w4z;
-    let iw4y: f64 = xy4 * w4x + yy4 * w4y + yz4 * w4z;
-    let iw4z: f64 = xz4 * w4x + yz4 * w4y + zz4 * w4z;
-    let f4x: f64 = t36 + my4 * u4_12 - mx4 * (t15 + t16) + mz4 * u4_13 + m4 * a4x;
-    let f4y: f64 = mx4 * u4_21 - my4 * (t14 + t16) + mz4 * u4_23 + m4 * a4y - f5z;
-    let f4z: f64 = s5 * f5x + c5 * f5y + mx4 * u4_31 + my4 * u4_32 - mz4 * t20
+    let t48: f64 = c5 * f5x - s5 * f5y;
+    let idw4x: f64 = t8 * dw4x + xy4 * dw4y + t9 * dw4z;
+    let idw4y: f64 = xy4 * dw4x + t10 * dw4y + t11 * dw4z;
+    let idw4z: f64 = t9 * dw4x + t11 * dw4y + zz4 * dw4z;
+    let iw4x: f64 = t8 * w4x + xy4 * w4y + t9 * w4z;
+    let iw4y: f64 = xy4 * w4x + t10 * w4y + t11 * w4z;
+    let iw4z: f64 = t9 * w4x + t11 * w4y + zz4 * w4z;
+    let f4x: f64 = t48 + my4 * u4_12 - mx4 * (t27 + t28) + t12 * u4_13 + m4 * a4x;
+    let f4y: f64 = mx4 * u4_21 - my4 * (t26 + t28) + t12 * u4_23 + m4 * a4y - f5z;
+    let f4z: f64 = s5 * f5x + c5 * f5y + mx4 * u4_31 + my4 * u4_32 - t12 * t32
         + m4 * a4z;
     let n4x: f64 = c5 * n5x - s5 * n5y + 0.4318 * f5z + idw4x + w4y * iw4z - w4z * iw4y
-        + my4 * a4z - mz4 * a4y;
-    let n4y: f64 = 0.4318 * t36 - n5z + idw4y + w4z * iw4x - w4x * iw4z + mz4 * a4x
+        + my4 * a4z - t12 * a4y;
+    let n4y: f64 = 0.4318 * t48 - n5z + idw4y + w4z * iw4x - w4x * iw4z + t12 * a4x
         - mx4 * a4z;
     let n4z: f64 = s5 * n5x + c5 * n5y + idw4z + w4x * iw4y - w4y * iw4x + mx4 * a4y
         - my4 * a4x;
-    let t37: f64 = c4 * f4x - s4 * f4y;
-    let t38: f64 = s4 * f4x + c4 * f4y;
-    let idw3x: f64 = xx3 * dw3x + xy3 * dw3y + xz3 * dw3z;
-    let idw3y: f64 = xy3 * dw3x + yy3 * dw3y + yz3 * dw3z;
-    let idw3z: f64 = xz3 * dw3x + yz3 * dw3y + zz3 * dw3z;
-    let iw3x: f64 = xx3 * w3x + xy3 * w3y + xz3 * w3z;
-    let iw3y: f64 = xy3 * w3x + yy3 * w3y + yz3 * w3z;
-    let iw3z: f64 = xz3 * w3x + yz3 * w3y + zz3 * w3z;
-    let f3x: f64 = t37 + my3 * u3_12 - mx3 * t7 + mz3 * u3_13 + m3 * a3x;
-    let f3y: f64 = f4z + mx3 * u3_21 - my3 * (t4 + t6) + mz3 * u3_23 + m3 * a3y;
-    let f3z: f64 = mx3 * u3_31 + my3 * u3_32 - mz3 * t11 + m3 * a3z - t38;
+    let t49: f64 = c4 * f4x - s4 * f4y;
+    let t50: f64 = s4 * f4x + c4 * f4y;
+    let idw3x: f64 = t2 * dw3x + xy3 * dw3y + t3 * dw3z;
+    let idw3y: f64 = xy3 * dw3x + t4 * dw3y + t5 * dw3z;
+    let idw3z: f64 = t3 * dw3x + t5 * dw3y + zz3 * dw3z;
+    let iw3x: f64 = t2 * w3x + xy3 * w3y + t3 * w3z;
+    let iw3y: f64 = xy3 * w3x + t4 * w3y + t5 * w3z;
+    let iw3z: f64 = t3 * w3x + t5 * w3y + zz3 * w3z;
+    let f3x: f64 = t49 + my3 * u3_12 - mx3 * t19 + t6 * u3_13 + m3 * a3x;
+    let f3y: f64 = f4z + mx3 * u3_21 - my3 * (t16 + t18) + t6 * u3_23 + m3 * a3y;
+    let f3z: f64 = mx3 * u3_31 + my3 * u3_32 - t6 * t23 + m3 * a3z - t50;
     let n3x: f64 = c4 * n4x - s4 * n4y - 0.15005 * f4z + idw3x + w3y * iw3z - w3z * iw3y
-        + my3 * a3z - mz3 * a3y;
-    let n3y: f64 = n4z + 0.15005 * t37 + 0.0203 * t38 + idw3y + w3z * iw3x - w3x * iw3z
-        + mz3 * a3x - mx3 * a3z;
+        + my3 * a3z - t6 * a3y;
+    let n3y: f64 = n4z + 0.15005 * t49 + 0.0203 * t50 + idw3y + w3z * iw3x - w3x * iw3z
+        + t6 * a3x - mx3 * a3z;
     let n3z: f64 = 0.0203 * f4z - (s4 * n4x + c4 * n4y) + idw3z + w3x * iw3y - w3y * iw3x
         + mx3 * a3y - my3 * a3x;
     let idw2x: f64 = xx2 * dw2x + xy2 * dw2y + qdd[1] * xz2;
@@ -8508,7 +8608,7 @@ pub fn inverse_dynamics_with(
 /// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
 /// 3. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
 ///
-/// Computed in the unrolled recursion (190 mul, 178 add, 0 div, 5 trig).
+/// Computed in the unrolled recursion (200 mul, 190 add, 0 div, 5 trig).
 ///
 /// Arguments but `parameters` are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -8533,21 +8633,25 @@ pub fn mass_matrix_with(
         q[4],
         q[5],
     ]);
-    let t1: f64 = c6 * mx6;
-    let t2: f64 = s6 * my6;
-    let hr6x: f64 = t1 - t2;
+    let t1: f64 = 0.3001 * mz3 + 0.022_515_002_499_999_996 * m3;
+    let t2: f64 = 0.8636 * mz4 + 0.186_451_240_000_000_02 * m4;
+    let t3: f64 = xz4 - 0.4318 * mx4;
+    let t4: f64 = yz4 - 0.4318 * my4;
+    let t5: f64 = c6 * mx6;
+    let t6: f64 = s6 * my6;
+    let hr6x: f64 = t5 - t6;
     let hr6z: f64 = -s6 * mx6 - c6 * my6;
-    let t3: f64 = -s6 * xy6;
-    let t4: f64 = c6 * xx6 + t3;
-    let t5: f64 = c6 * xy6;
-    let t6: f64 = t5 - s6 * yy6;
+    let t7: f64 = -s6 * xy6;
+    let t8: f64 = c6 * xx6 + t7;
+    let t9: f64 = c6 * xy6;
+    let t10: f64 = t9 - s6 * yy6;
     let ir6_12: f64 = c6 * xz6 - s6 * yz6;
-    let t7: f64 = -t5 - s6 * xx6;
-    let t8: f64 = t3 - c6 * yy6;
+    let t11: f64 = -t9 - s6 * xx6;
+    let t12: f64 = t7 - c6 * yy6;
     let m56: f64 = -s6 * xz6 - c6 * yz6;
-    let ir6_11: f64 = c6 * t4 - s6 * t6;
-    let ir6_13: f64 = -s6 * t4 - c6 * t6;
-    let ir6_33: f64 = -s6 * t7 - c6 * t8;
+    let ir6_11: f64 = c6 * t8 - s6 * t10;
+    let ir6_13: f64 = -s6 * t8 - c6 * t10;
+    let ir6_33: f64 = -s6 * t11 - c6 * t12;
     let mc5: f64 = m5 + m6;
     let hc5x: f64 = mx5 + hr6x;
     let hc5y: f64 = my5 + mz6;
@@ -8557,105 +8661,105 @@ pub fn mass_matrix_with(
     let ic5_13: f64 = xz5 + ir6_13;
     let ic5_22: f64 = yy5 + zz6;
     let ic5_23: f64 = yz5 + m56;
-    let t9: f64 = xz5 + c6 * t7 - s6 * t8;
+    let t13: f64 = xz5 + c6 * t11 - s6 * t12;
     let ic5_33: f64 = zz5 + ir6_33;
     let hr5x: f64 = c5 * hc5x - s5 * hc5y;
-    let t10: f64 = s5 * hc5x;
-    let t11: f64 = c5 * hc5y;
-    let hr5z: f64 = t10 + t11;
-    let t12: f64 = s5 * ic5_12;
-    let t13: f64 = c5 * ic5_11 - t12;
-    let t14: f64 = c5 * ic5_12;
-    let t15: f64 = t14 - s5 * ic5_22;
-    let t16: f64 = s5 * ic5_23;
-    let n5at4x: f64 = c5 * ic5_13 - t16;
-    let t17: f64 = t14 + s5 * ic5_11;
-    let t18: f64 = t12 + c5 * ic5_22;
-    let t19: f64 = c5 * ic5_23;
-    let m45: f64 = s5 * ic5_13 + t19;
-    let ir5_11: f64 = c5 * t13 - s5 * t15;
-    let ir5_13: f64 = s5 * t13 + c5 * t15;
-    let ir5_23: f64 = -t19 - s5 * t9;
-    let ir5_33: f64 = s5 * t17 + c5 * t18;
-    let t20: f64 = 0.186_451_240_000_000_02 * mc5;
-    let t21: f64 = 0.8636 * hr5z;
-    let t22: f64 = -0.4318 * hr5x;
-    let t23: f64 = 0.4318 * hc5z;
+    let t14: f64 = s5 * hc5x;
+    let t15: f64 = c5 * hc5y;
+    let hr5z: f64 = t14 + t15;
+    let t16: f64 = s5 * ic5_12;
+    let t17: f64 = c5 * ic5_11 - t16;
+    let t18: f64 = c5 * ic5_12;
+    let t19: f64 = t18 - s5 * ic5_22;
+    let t20: f64 = s5 * ic5_23;
+    let n5at4x: f64 = c5 * ic5_13 - t20;
+    let t21: f64 = t18 + s5 * ic5_11;
+    let t22: f64 = t16 + c5 * ic5_22;
+    let t23: f64 = c5 * ic5_23;
+    let m45: f64 = s5 * ic5_13 + t23;
+    let ir5_11: f64 = c5 * t17 - s5 * t19;
+    let ir5_13: f64 = s5 * t17 + c5 * t19;
+    let ir5_23: f64 = -t23 - s5 * t13;
+    let ir5_33: f64 = s5 * t21 + c5 * t22;
+    let t24: f64 = 0.186_451_240_000_000_02 * mc5;
+    let t25: f64 = 0.8636 * hr5z;
+    let t26: f64 = -0.4318 * hr5x;
+    let t27: f64 = 0.4318 * hc5z;
     let mc4: f64 = m4 + mc5;
     let hc4x: f64 = mx4 + hr5x;
     let hc4y: f64 = my4 - hc5z;
-    let hc4z: f64 = mz4 + hr5z + 0.4318 * mc5;
-    let ic4_11: f64 = xx4 + ir5_11 + t20 + t21;
+    let hc4z: f64 = mz4 + 0.4318 * m4 + hr5z + 0.4318 * mc5;
+    let ic4_11: f64 = xx4 + t2 + ir5_11 + t24 + t25;
     let ic4_12: f64 = xy4 - n5at4x;
-    let ic4_13: f64 = xz4 + ir5_13 + t22;
-    let t24: f64 = xy4 + t16 - c5 * t9;
-    let ic4_22: f64 = yy4 + ic5_33 + t20 + t21;
-    let ic4_23: f64 = yz4 + ir5_23 + t23;
-    let t25: f64 = xz4 + c5 * t17 - s5 * t18 + t22;
-    let t26: f64 = yz4 + t23 - m45;
+    let ic4_13: f64 = t3 + ir5_13 + t26;
+    let t28: f64 = xy4 + t20 - c5 * t13;
+    let ic4_22: f64 = yy4 + t2 + ic5_33 + t24 + t25;
+    let ic4_23: f64 = t4 + ir5_23 + t27;
+    let t29: f64 = t3 + c5 * t21 - s5 * t22 + t26;
+    let t30: f64 = t4 + t27 - m45;
     let ic4_33: f64 = zz4 + ir5_33;
-    let t27: f64 = c4 * hc4x;
-    let t28: f64 = s4 * hc4y;
-    let hr4x: f64 = t27 - t28;
+    let t31: f64 = c4 * hc4x;
+    let t32: f64 = s4 * hc4y;
+    let hr4x: f64 = t31 - t32;
     let hr4z: f64 = -s4 * hc4x - c4 * hc4y;
-    let t29: f64 = c4 * ic4_11 - s4 * t24;
-    let t30: f64 = c4 * ic4_12 - s4 * ic4_22;
+    let t33: f64 = c4 * ic4_11 - s4 * t28;
+    let t34: f64 = c4 * ic4_12 - s4 * ic4_22;
     let ir4_12: f64 = c4 * ic4_13 - s4 * ic4_23;
     let m34: f64 = -s4 * ic4_13 - c4 * ic4_23;
-    let ir4_11: f64 = c4 * t29 - s4 * t30;
-    let ir4_13: f64 = -s4 * t29 - c4 * t30;
-    let ir4_23: f64 = -s4 * t25 - c4 * t26;
-    let ir4_33: f64 = -s4 * (-s4 * ic4_11 - c4 * t24)
+    let ir4_11: f64 = c4 * t33 - s4 * t34;
+    let ir4_13: f64 = -s4 * t33 - c4 * t34;
+    let ir4_23: f64 = -s4 * t29 - c4 * t30;
+    let ir4_33: f64 = -s4 * (-s4 * ic4_11 - c4 * t28)
         - c4 * (-s4 * ic4_12 - c4 * ic4_22);
-    let t31: f64 = 0.3001 * hr4z;
-    let t32: f64 = -0.0203 * hc4z;
-    let t33: f64 = 0.0406 * hr4x;
+    let t35: f64 = 0.3001 * hr4z;
+    let t36: f64 = -0.0203 * hc4z;
+    let t37: f64 = 0.0406 * hr4x;
     let mc3: f64 = m3 + mc4;
     let hc3x: f64 = mx3 + hr4x + 0.0203 * mc4;
     let hc3y: f64 = my3 + hc4z;
-    let hc3z: f64 = mz3 + hr4z + 0.15005 * mc4;
-    let ic3_11: f64 = xx3 + ir4_11 + 0.022_515_002_499_999_996 * mc4 + t31;
-    let ic3_12: f64 = xy3 + ir4_12 + t32;
-    let ic3_13: f64 = xz3 + ir4_13 - 0.003_046_014_999_999_999_6 * mc4 - 0.15005 * hr4x
-        - 0.0203 * hr4z;
-    let t34: f64 = xy3 + c4 * t25 - s4 * t26 + t32;
-    let ic3_22: f64 = yy3 + ic4_33 + t31 + t33 + 0.022_927_092_499_999_996 * mc4;
-    let ic3_23: f64 = yz3 + ir4_23 - 0.15005 * hc4z;
-    let ic3_33: f64 = zz3 + ir4_33 + 0.000_412_089_999_999_999_94 * mc4 + t33;
+    let hc3z: f64 = mz3 + 0.15005 * m3 + hr4z + 0.15005 * mc4;
+    let ic3_11: f64 = xx3 + t1 + ir4_11 + 0.022_515_002_499_999_996 * mc4 + t35;
+    let ic3_12: f64 = xy3 + ir4_12 + t36;
+    let ic3_13: f64 = xz3 - 0.15005 * mx3 + ir4_13 - 0.003_046_014_999_999_999_6 * mc4
+        - 0.15005 * hr4x - 0.0203 * hr4z;
+    let t38: f64 = xy3 + c4 * t29 - s4 * t30 + t36;
+    let ic3_22: f64 = yy3 + t1 + ic4_33 + t35 + t37 + 0.022_927_092_499_999_996 * mc4;
+    let ic3_23: f64 = yz3 - 0.15005 * my3 + ir4_23 - 0.15005 * hc4z;
+    let ic3_33: f64 = zz3 + ir4_33 + 0.000_412_089_999_999_999_94 * mc4 + t37;
     let hr3x: f64 = c3 * hc3x - s3 * hc3y;
     let hr3y: f64 = s3 * hc3x + c3 * hc3y;
-    let t35: f64 = c3 * ic3_11 - s3 * t34;
-    let t36: f64 = c3 * ic3_12 - s3 * ic3_22;
+    let t39: f64 = c3 * ic3_11 - s3 * t38;
+    let t40: f64 = c3 * ic3_12 - s3 * ic3_22;
     let ir3_13: f64 = c3 * ic3_13 - s3 * ic3_23;
-    let t37: f64 = s3 * ic3_11 + c3 * t34;
-    let t38: f64 = s3 * ic3_12 + c3 * ic3_22;
+    let t41: f64 = s3 * ic3_11 + c3 * t38;
+    let t42: f64 = s3 * ic3_12 + c3 * ic3_22;
     let ir3_23: f64 = s3 * ic3_13 + c3 * ic3_23;
-    let ir3_11: f64 = c3 * t35 - s3 * t36;
-    let ir3_12: f64 = s3 * t35 + c3 * t36;
-    let ir3_22: f64 = s3 * t37 + c3 * t38;
-    let t39: f64 = -0.4318 * hr3y;
-    let t40: f64 = 0.186_451_240_000_000_02 * mc3;
-    let t41: f64 = 0.8636 * hr3x;
+    let ir3_11: f64 = c3 * t39 - s3 * t40;
+    let ir3_12: f64 = s3 * t39 + c3 * t40;
+    let ir3_22: f64 = s3 * t41 + c3 * t42;
+    let t43: f64 = -0.4318 * hr3y;
+    let t44: f64 = 0.186_451_240_000_000_02 * mc3;
+    let t45: f64 = 0.8636 * hr3x;
     let ic2_11: f64 = xx2 + ir3_11;
-    let ic2_12: f64 = xy2 + ir3_12 + t39;
+    let ic2_12: f64 = xy2 + ir3_12 + t43;
     let ic2_13: f64 = xz2 + ir3_13 - 0.4318 * hc3z;
-    let ic2_22: f64 = yy2 + ir3_22 + t40 + t41;
+    let ic2_22: f64 = yy2 + ir3_22 + t44 + t45;
     let ic2_23: f64 = yz2 + ir3_23;
-    let ic2_33: f64 = zz2 + ic3_33 + t40 + t41;
+    let ic2_33: f64 = zz2 + ic3_33 + t44 + t45;
     let m12: f64 = s2 * ic2_13 + c2 * ic2_23;
-    let ir2_33: f64 = s2 * (s2 * ic2_11 + c2 * (xy2 + c3 * t37 - s3 * t38 + t39))
+    let ir2_33: f64 = s2 * (s2 * ic2_11 + c2 * (xy2 + c3 * t41 - s3 * t42 + t43))
         + c2 * (s2 * ic2_12 + c2 * ic2_22);
     let ic1_33: f64 = zz1 + ir2_33;
     let m23: f64 = ic3_33 + 0.4318 * hr3x;
     let m13: f64 = s2 * ir3_13 + c2 * ir3_23;
-    let f4at3z: f64 = t28 - t27;
+    let f4at3z: f64 = t32 - t31;
     let n4at3y: f64 = ic4_33 + 0.15005 * hr4z - 0.0203 * f4at3z;
     let f4at2y: f64 = s3 * hr4z;
     let n4at2x: f64 = c3 * ir4_12 - s3 * n4at3y;
     let n4at2y: f64 = s3 * ir4_12 + c3 * n4at3y - 0.4318 * f4at3z;
     let m24: f64 = m34 + 0.4318 * f4at2y;
     let m14: f64 = s2 * n4at2x + c2 * n4at2y;
-    let f5at4x: f64 = -t10 - t11;
+    let f5at4x: f64 = -t14 - t15;
     let n5at4y: f64 = 0.4318 * f5at4x - ic5_33;
     let f5at3x: f64 = c4 * f5at4x;
     let f5at1y: f64 = s4 * f5at4x;
@@ -8667,7 +8771,7 @@ pub fn mass_matrix_with(
     let n5at2y: f64 = s3 * n5at3x + c3 * n5at3y + 0.4318 * f5at1y;
     let m25: f64 = m35 + 0.4318 * f5at2y;
     let m15: f64 = s2 * n5at2x + c2 * n5at2y;
-    let f6at5z: f64 = t2 - t1;
+    let f6at5z: f64 = t6 - t5;
     let f6at4x: f64 = c5 * hr6z;
     let f6at4z: f64 = s5 * hr6z;
     let m46: f64 = s5 * ir6_12 + c5 * zz6;
@@ -8709,7 +8813,7 @@ pub fn mass_matrix_with(
 /// 5. Newton–Euler inwards with the bodies' parameters about their joint frames' origins, `f = m a + U (m c)` and `n = I ω̇ + ω × I ω + (m c) × a` (`iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis; each joint's `IA q̈ + FV q̇ + FC sign(q̇)` added (`tau1`, …).
 /// 6. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
 ///
-/// Computed in the unrolled Newton–Euler (652 mul, 534 add, 6 div, 5 trig).
+/// Computed in the unrolled Newton–Euler (662 mul, 546 add, 6 div, 5 trig).
 ///
 /// Arguments but `parameters` are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -8736,21 +8840,33 @@ pub fn forward_dynamics_with(
         q[4],
         q[5],
     ]);
-    let t1: f64 = c6 * mx6;
-    let t2: f64 = s6 * my6;
-    let hr6x: f64 = t1 - t2;
+    let t1: f64 = 0.3001 * mz3 + 0.022_515_002_499_999_996 * m3;
+    let t2: f64 = xx3 + t1;
+    let t3: f64 = xz3 - 0.15005 * mx3;
+    let t4: f64 = yy3 + t1;
+    let t5: f64 = yz3 - 0.15005 * my3;
+    let t6: f64 = mz3 + 0.15005 * m3;
+    let t7: f64 = 0.8636 * mz4 + 0.186_451_240_000_000_02 * m4;
+    let t8: f64 = xx4 + t7;
+    let t9: f64 = xz4 - 0.4318 * mx4;
+    let t10: f64 = yy4 + t7;
+    let t11: f64 = yz4 - 0.4318 * my4;
+    let t12: f64 = mz4 + 0.4318 * m4;
+    let t13: f64 = c6 * mx6;
+    let t14: f64 = s6 * my6;
+    let hr6x: f64 = t13 - t14;
     let hr6z: f64 = -s6 * mx6 - c6 * my6;
-    let t3: f64 = -s6 * xy6;
-    let t4: f64 = c6 * xx6 + t3;
-    let t5: f64 = c6 * xy6;
-    let t6: f64 = t5 - s6 * yy6;
+    let t15: f64 = -s6 * xy6;
+    let t16: f64 = c6 * xx6 + t15;
+    let t17: f64 = c6 * xy6;
+    let t18: f64 = t17 - s6 * yy6;
     let ir6_12: f64 = c6 * xz6 - s6 * yz6;
-    let t7: f64 = -t5 - s6 * xx6;
-    let t8: f64 = t3 - c6 * yy6;
+    let t19: f64 = -t17 - s6 * xx6;
+    let t20: f64 = t15 - c6 * yy6;
     let m56: f64 = -s6 * xz6 - c6 * yz6;
-    let ir6_11: f64 = c6 * t4 - s6 * t6;
-    let ir6_13: f64 = -s6 * t4 - c6 * t6;
-    let ir6_33: f64 = -s6 * t7 - c6 * t8;
+    let ir6_11: f64 = c6 * t16 - s6 * t18;
+    let ir6_13: f64 = -s6 * t16 - c6 * t18;
+    let ir6_33: f64 = -s6 * t19 - c6 * t20;
     let mc5: f64 = m5 + m6;
     let hc5x: f64 = mx5 + hr6x;
     let hc5y: f64 = my5 + mz6;
@@ -8760,105 +8876,105 @@ pub fn forward_dynamics_with(
     let ic5_13: f64 = xz5 + ir6_13;
     let ic5_22: f64 = yy5 + zz6;
     let ic5_23: f64 = yz5 + m56;
-    let t9: f64 = xz5 + c6 * t7 - s6 * t8;
+    let t21: f64 = xz5 + c6 * t19 - s6 * t20;
     let ic5_33: f64 = zz5 + ir6_33;
     let hr5x: f64 = c5 * hc5x - s5 * hc5y;
-    let t10: f64 = s5 * hc5x;
-    let t11: f64 = c5 * hc5y;
-    let hr5z: f64 = t10 + t11;
-    let t12: f64 = s5 * ic5_12;
-    let t13: f64 = c5 * ic5_11 - t12;
-    let t14: f64 = c5 * ic5_12;
-    let t15: f64 = t14 - s5 * ic5_22;
-    let t16: f64 = s5 * ic5_23;
-    let n5at4x: f64 = c5 * ic5_13 - t16;
-    let t17: f64 = t14 + s5 * ic5_11;
-    let t18: f64 = t12 + c5 * ic5_22;
-    let t19: f64 = c5 * ic5_23;
-    let m45: f64 = s5 * ic5_13 + t19;
-    let ir5_11: f64 = c5 * t13 - s5 * t15;
-    let ir5_13: f64 = s5 * t13 + c5 * t15;
-    let ir5_23: f64 = -t19 - s5 * t9;
-    let ir5_33: f64 = s5 * t17 + c5 * t18;
-    let t20: f64 = 0.186_451_240_000_000_02 * mc5;
-    let t21: f64 = 0.8636 * hr5z;
-    let t22: f64 = -0.4318 * hr5x;
-    let t23: f64 = 0.4318 * hc5z;
+    let t22: f64 = s5 * hc5x;
+    let t23: f64 = c5 * hc5y;
+    let hr5z: f64 = t22 + t23;
+    let t24: f64 = s5 * ic5_12;
+    let t25: f64 = c5 * ic5_11 - t24;
+    let t26: f64 = c5 * ic5_12;
+    let t27: f64 = t26 - s5 * ic5_22;
+    let t28: f64 = s5 * ic5_23;
+    let n5at4x: f64 = c5 * ic5_13 - t28;
+    let t29: f64 = t26 + s5 * ic5_11;
+    let t30: f64 = t24 + c5 * ic5_22;
+    let t31: f64 = c5 * ic5_23;
+    let m45: f64 = s5 * ic5_13 + t31;
+    let ir5_11: f64 = c5 * t25 - s5 * t27;
+    let ir5_13: f64 = s5 * t25 + c5 * t27;
+    let ir5_23: f64 = -t31 - s5 * t21;
+    let ir5_33: f64 = s5 * t29 + c5 * t30;
+    let t32: f64 = 0.186_451_240_000_000_02 * mc5;
+    let t33: f64 = 0.8636 * hr5z;
+    let t34: f64 = -0.4318 * hr5x;
+    let t35: f64 = 0.4318 * hc5z;
     let mc4: f64 = m4 + mc5;
     let hc4x: f64 = mx4 + hr5x;
     let hc4y: f64 = my4 - hc5z;
-    let hc4z: f64 = mz4 + hr5z + 0.4318 * mc5;
-    let ic4_11: f64 = xx4 + ir5_11 + t20 + t21;
+    let hc4z: f64 = t12 + hr5z + 0.4318 * mc5;
+    let ic4_11: f64 = t8 + ir5_11 + t32 + t33;
     let ic4_12: f64 = xy4 - n5at4x;
-    let ic4_13: f64 = xz4 + ir5_13 + t22;
-    let t24: f64 = xy4 + t16 - c5 * t9;
-    let ic4_22: f64 = yy4 + ic5_33 + t20 + t21;
-    let ic4_23: f64 = yz4 + ir5_23 + t23;
-    let t25: f64 = xz4 + c5 * t17 - s5 * t18 + t22;
-    let t26: f64 = yz4 + t23 - m45;
+    let ic4_13: f64 = t9 + ir5_13 + t34;
+    let t36: f64 = xy4 + t28 - c5 * t21;
+    let ic4_22: f64 = t10 + ic5_33 + t32 + t33;
+    let ic4_23: f64 = t11 + ir5_23 + t35;
+    let t37: f64 = t9 + c5 * t29 - s5 * t30 + t34;
+    let t38: f64 = t11 + t35 - m45;
     let ic4_33: f64 = zz4 + ir5_33;
-    let t27: f64 = c4 * hc4x;
-    let t28: f64 = s4 * hc4y;
-    let hr4x: f64 = t27 - t28;
+    let t39: f64 = c4 * hc4x;
+    let t40: f64 = s4 * hc4y;
+    let hr4x: f64 = t39 - t40;
     let hr4z: f64 = -s4 * hc4x - c4 * hc4y;
-    let t29: f64 = c4 * ic4_11 - s4 * t24;
-    let t30: f64 = c4 * ic4_12 - s4 * ic4_22;
+    let t41: f64 = c4 * ic4_11 - s4 * t36;
+    let t42: f64 = c4 * ic4_12 - s4 * ic4_22;
     let ir4_12: f64 = c4 * ic4_13 - s4 * ic4_23;
     let m34: f64 = -s4 * ic4_13 - c4 * ic4_23;
-    let ir4_11: f64 = c4 * t29 - s4 * t30;
-    let ir4_13: f64 = -s4 * t29 - c4 * t30;
-    let ir4_23: f64 = -s4 * t25 - c4 * t26;
-    let ir4_33: f64 = -s4 * (-s4 * ic4_11 - c4 * t24)
+    let ir4_11: f64 = c4 * t41 - s4 * t42;
+    let ir4_13: f64 = -s4 * t41 - c4 * t42;
+    let ir4_23: f64 = -s4 * t37 - c4 * t38;
+    let ir4_33: f64 = -s4 * (-s4 * ic4_11 - c4 * t36)
         - c4 * (-s4 * ic4_12 - c4 * ic4_22);
-    let t31: f64 = 0.3001 * hr4z;
-    let t32: f64 = -0.0203 * hc4z;
-    let t33: f64 = 0.0406 * hr4x;
+    let t43: f64 = 0.3001 * hr4z;
+    let t44: f64 = -0.0203 * hc4z;
+    let t45: f64 = 0.0406 * hr4x;
     let mc3: f64 = m3 + mc4;
     let hc3x: f64 = mx3 + hr4x + 0.0203 * mc4;
     let hc3y: f64 = my3 + hc4z;
-    let hc3z: f64 = mz3 + hr4z + 0.15005 * mc4;
-    let ic3_11: f64 = xx3 + ir4_11 + 0.022_515_002_499_999_996 * mc4 + t31;
-    let ic3_12: f64 = xy3 + ir4_12 + t32;
-    let ic3_13: f64 = xz3 + ir4_13 - 0.003_046_014_999_999_999_6 * mc4 - 0.15005 * hr4x
+    let hc3z: f64 = t6 + hr4z + 0.15005 * mc4;
+    let ic3_11: f64 = t2 + ir4_11 + 0.022_515_002_499_999_996 * mc4 + t43;
+    let ic3_12: f64 = xy3 + ir4_12 + t44;
+    let ic3_13: f64 = t3 + ir4_13 - 0.003_046_014_999_999_999_6 * mc4 - 0.15005 * hr4x
         - 0.0203 * hr4z;
-    let t34: f64 = xy3 + c4 * t25 - s4 * t26 + t32;
-    let ic3_22: f64 = yy3 + ic4_33 + t31 + t33 + 0.022_927_092_499_999_996 * mc4;
-    let ic3_23: f64 = yz3 + ir4_23 - 0.15005 * hc4z;
-    let ic3_33: f64 = zz3 + ir4_33 + 0.000_412_089_999_999_999_94 * mc4 + t33;
+    let t46: f64 = xy3 + c4 * t37 - s4 * t38 + t44;
+    let ic3_22: f64 = t4 + ic4_33 + t43 + t45 + 0.022_927_092_499_999_996 * mc4;
+    let ic3_23: f64 = t5 + ir4_23 - 0.15005 * hc4z;
+    let ic3_33: f64 = zz3 + ir4_33 + 0.000_412_089_999_999_999_94 * mc4 + t45;
     let hr3x: f64 = c3 * hc3x - s3 * hc3y;
     let hr3y: f64 = s3 * hc3x + c3 * hc3y;
-    let t35: f64 = c3 * ic3_11 - s3 * t34;
-    let t36: f64 = c3 * ic3_12 - s3 * ic3_22;
+    let t47: f64 = c3 * ic3_11 - s3 * t46;
+    let t48: f64 = c3 * ic3_12 - s3 * ic3_22;
     let ir3_13: f64 = c3 * ic3_13 - s3 * ic3_23;
-    let t37: f64 = s3 * ic3_11 + c3 * t34;
-    let t38: f64 = s3 * ic3_12 + c3 * ic3_22;
+    let t49: f64 = s3 * ic3_11 + c3 * t46;
+    let t50: f64 = s3 * ic3_12 + c3 * ic3_22;
     let ir3_23: f64 = s3 * ic3_13 + c3 * ic3_23;
-    let ir3_11: f64 = c3 * t35 - s3 * t36;
-    let ir3_12: f64 = s3 * t35 + c3 * t36;
-    let ir3_22: f64 = s3 * t37 + c3 * t38;
-    let t39: f64 = -0.4318 * hr3y;
-    let t40: f64 = 0.186_451_240_000_000_02 * mc3;
-    let t41: f64 = 0.8636 * hr3x;
+    let ir3_11: f64 = c3 * t47 - s3 * t48;
+    let ir3_12: f64 = s3 * t47 + c3 * t48;
+    let ir3_22: f64 = s3 * t49 + c3 * t50;
+    let t51: f64 = -0.4318 * hr3y;
+    let t52: f64 = 0.186_451_240_000_000_02 * mc3;
+    let t53: f64 = 0.8636 * hr3x;
     let ic2_11: f64 = xx2 + ir3_11;
-    let ic2_12: f64 = xy2 + ir3_12 + t39;
+    let ic2_12: f64 = xy2 + ir3_12 + t51;
     let ic2_13: f64 = xz2 + ir3_13 - 0.4318 * hc3z;
-    let ic2_22: f64 = yy2 + ir3_22 + t40 + t41;
+    let ic2_22: f64 = yy2 + ir3_22 + t52 + t53;
     let ic2_23: f64 = yz2 + ir3_23;
-    let ic2_33: f64 = zz2 + ic3_33 + t40 + t41;
+    let ic2_33: f64 = zz2 + ic3_33 + t52 + t53;
     let m12: f64 = s2 * ic2_13 + c2 * ic2_23;
-    let ir2_33: f64 = s2 * (s2 * ic2_11 + c2 * (xy2 + c3 * t37 - s3 * t38 + t39))
+    let ir2_33: f64 = s2 * (s2 * ic2_11 + c2 * (xy2 + c3 * t49 - s3 * t50 + t51))
         + c2 * (s2 * ic2_12 + c2 * ic2_22);
     let ic1_33: f64 = zz1 + ir2_33;
     let m23: f64 = ic3_33 + 0.4318 * hr3x;
     let m13: f64 = s2 * ir3_13 + c2 * ir3_23;
-    let f4at3z: f64 = t28 - t27;
+    let f4at3z: f64 = t40 - t39;
     let n4at3y: f64 = ic4_33 + 0.15005 * hr4z - 0.0203 * f4at3z;
     let f4at2y: f64 = s3 * hr4z;
     let n4at2x: f64 = c3 * ir4_12 - s3 * n4at3y;
     let n4at2y: f64 = s3 * ir4_12 + c3 * n4at3y - 0.4318 * f4at3z;
     let m24: f64 = m34 + 0.4318 * f4at2y;
     let m14: f64 = s2 * n4at2x + c2 * n4at2y;
-    let f5at4x: f64 = -t10 - t11;
+    let f5at4x: f64 = -t22 - t23;
     let n5at4y: f64 = 0.4318 * f5at4x - ic5_33;
     let f5at3x: f64 = c4 * f5at4x;
     let f5at1y: f64 = s4 * f5at4x;
@@ -8870,7 +8986,7 @@ pub fn forward_dynamics_with(
     let n5at2y: f64 = s3 * n5at3x + c3 * n5at3y + 0.4318 * f5at1y;
     let m25: f64 = m35 + 0.4318 * f5at2y;
     let m15: f64 = s2 * n5at2x + c2 * n5at2y;
-    let f6at5z: f64 = t2 - t1;
+    let f6at5z: f64 = t14 - t13;
     let f6at4x: f64 = c5 * hr6z;
     let f6at4z: f64 = s5 * hr6z;
     let m46: f64 = s5 * ir6_12 + c5 * zz6;
@@ -8897,81 +9013,81 @@ pub fn forward_dynamics_with(
     let a2x: f64 = 9.81 * s2;
     let a2y: f64 = 9.81 * c2;
     let dw2x: f64 = qd[1] * w2y;
-    let t42: f64 = qd[1] * w2x;
+    let t54: f64 = qd[1] * w2x;
     let u2_12: f64 = w2x * w2y;
-    let t43: f64 = a2x - 0.4318 * (w2y * w2y + qd[1] * qd[1]);
-    let t44: f64 = a2y + 0.4318 * u2_12;
-    let a3z: f64 = 0.8636 * t42;
+    let t55: f64 = a2x - 0.4318 * (w2y * w2y + qd[1] * qd[1]);
+    let t56: f64 = a2y + 0.4318 * u2_12;
+    let a3z: f64 = 0.8636 * t54;
     let w3x: f64 = c3 * w2x + s3 * w2y;
     let w3y: f64 = c3 * w2y - s3 * w2x;
-    let a3x: f64 = c3 * t43 + s3 * t44;
-    let a3y: f64 = c3 * t44 - s3 * t43;
+    let a3x: f64 = c3 * t55 + s3 * t56;
+    let a3y: f64 = c3 * t56 - s3 * t55;
     let w3z: f64 = qd[1] + qd[2];
-    let dw3x: f64 = c3 * dw2x - s3 * t42 + qd[2] * w3y;
-    let dw3y: f64 = -s3 * dw2x - c3 * t42 - qd[2] * w3x;
-    let t45: f64 = w3x * w3x;
-    let t46: f64 = w3y * w3y;
-    let t47: f64 = w3z * w3z;
-    let t48: f64 = t46 + t47;
+    let dw3x: f64 = c3 * dw2x - s3 * t54 + qd[2] * w3y;
+    let dw3y: f64 = -s3 * dw2x - c3 * t54 - qd[2] * w3x;
+    let t57: f64 = w3x * w3x;
+    let t58: f64 = w3y * w3y;
+    let t59: f64 = w3z * w3z;
+    let t60: f64 = t58 + t59;
     let u3_12: f64 = w3x * w3y;
-    let t49: f64 = w3x * w3z;
-    let u3_13: f64 = dw3y + t49;
-    let t50: f64 = w3y * w3z;
-    let u3_23: f64 = t50 - dw3x;
-    let u3_31: f64 = t49 - dw3y;
-    let u3_32: f64 = dw3x + t50;
-    let t51: f64 = t45 + t46;
-    let t52: f64 = a3x - 0.0203 * t48 + 0.15005 * u3_13;
+    let t61: f64 = w3x * w3z;
+    let u3_13: f64 = dw3y + t61;
+    let t62: f64 = w3y * w3z;
+    let u3_23: f64 = t62 - dw3x;
+    let u3_31: f64 = t61 - dw3y;
+    let u3_32: f64 = dw3x + t62;
+    let t63: f64 = t57 + t58;
+    let t64: f64 = a3x - 0.0203 * t60 + 0.15005 * u3_13;
     let a4z: f64 = a3y + 0.0203 * u3_12 + 0.15005 * u3_23;
-    let t53: f64 = a3z + 0.0203 * u3_31 - 0.15005 * t51;
+    let t65: f64 = a3z + 0.0203 * u3_31 - 0.15005 * t63;
     let w4x: f64 = c4 * w3x - s4 * w3z;
     let w4y: f64 = -s4 * w3x - c4 * w3z;
-    let a4x: f64 = c4 * t52 - s4 * t53;
-    let a4y: f64 = -s4 * t52 - c4 * t53;
+    let a4x: f64 = c4 * t64 - s4 * t65;
+    let a4y: f64 = -s4 * t64 - c4 * t65;
     let w4z: f64 = qd[3] + w3y;
     let dw4x: f64 = c4 * dw3x + qd[3] * w4y;
     let dw4y: f64 = -s4 * dw3x - qd[3] * w4x;
-    let t54: f64 = w4x * w4x;
-    let t55: f64 = w4y * w4y;
-    let t56: f64 = w4z * w4z;
-    let t57: f64 = w4x * w4y;
-    let u4_12: f64 = t57 - dw3y;
-    let t58: f64 = w4x * w4z;
-    let u4_13: f64 = dw4y + t58;
-    let u4_21: f64 = dw3y + t57;
-    let t59: f64 = w4y * w4z;
-    let u4_23: f64 = t59 - dw4x;
-    let u4_31: f64 = t58 - dw4y;
-    let u4_32: f64 = dw4x + t59;
-    let t60: f64 = t54 + t55;
-    let t61: f64 = a4x + 0.4318 * u4_13;
-    let t62: f64 = a4y + 0.4318 * u4_23;
-    let t63: f64 = a4z - 0.4318 * t60;
+    let t66: f64 = w4x * w4x;
+    let t67: f64 = w4y * w4y;
+    let t68: f64 = w4z * w4z;
+    let t69: f64 = w4x * w4y;
+    let u4_12: f64 = t69 - dw3y;
+    let t70: f64 = w4x * w4z;
+    let u4_13: f64 = dw4y + t70;
+    let u4_21: f64 = dw3y + t69;
+    let t71: f64 = w4y * w4z;
+    let u4_23: f64 = t71 - dw4x;
+    let u4_31: f64 = t70 - dw4y;
+    let u4_32: f64 = dw4x + t71;
+    let t72: f64 = t66 + t67;
+    let t73: f64 = a4x + 0.4318 * u4_13;
+    let t74: f64 = a4y + 0.4318 * u4_23;
+    let t75: f64 = a4z - 0.4318 * t72;
     let w5x: f64 = c5 * w4x + s5 * w4z;
     let w5y: f64 = c5 * w4z - s5 * w4x;
-    let a5x: f64 = c5 * t61 + s5 * t63;
-    let a5y: f64 = c5 * t63 - s5 * t61;
+    let a5x: f64 = c5 * t73 + s5 * t75;
+    let a5y: f64 = c5 * t75 - s5 * t73;
     let w5z: f64 = qd[4] - w4y;
     let dw5x: f64 = c5 * dw4x + s5 * dw3y + qd[4] * w5y;
     let dw5y: f64 = c5 * dw3y - s5 * dw4x - qd[4] * w5x;
     let w6x: f64 = c6 * w5x - s6 * w5z;
     let w6y: f64 = -s6 * w5x - c6 * w5z;
-    let a6x: f64 = c6 * a5x + s6 * t62;
-    let a6y: f64 = c6 * t62 - s6 * a5x;
+    let a6x: f64 = c6 * a5x + s6 * t74;
+    let a6y: f64 = c6 * t74 - s6 * a5x;
     let w6z: f64 = qd[5] + w5y;
     let dw6x: f64 = c6 * dw5x + s6 * dw4y + qd[5] * w6y;
     let dw6y: f64 = c6 * dw4y - s6 * dw5x - qd[5] * w6x;
-    let t64: f64 = w6x * w6x;
-    let t65: f64 = w6y * w6y;
-    let t66: f64 = w6z * w6z;
-    let t67: f64 = w6x * w6y;
-    let t68: f64 = w6x * w6z;
-    let t69: f64 = w6y * w6z;
-    let f6x: f64 = my6 * (t67 - dw5y) - mx6 * (t65 + t66) + mz6 * (dw6y + t68)
+    let t76: f64 = w6x * w6x;
+    let t77: f64 = w6y * w6y;
+    let t78: f64 = w6z * w6z;
+    let t79: f64 = w6x * w6y;
+    let t80: f64 = w6x * w6z;
+    let t81: f64 = w6y * w6z;
+    let f6x: f64 = my6 * (t79 - dw5y) - mx6 * (t77 + t78) + mz6 * (dw6y + t80)
         + m6 * a6x;
-    let f6y: f64 = mx6 * (dw5y + t67) - my6 * (t64 + t66) + mz6 * (t69 - dw6x)
+    let f6y: f64 = mx6 * (dw5y + t79) - my6 * (t76 + t78) + mz6 * (t81 - dw6x)
         + m6 * a6y;
-    let f6z: f64 = mx6 * (t68 - dw6y) + my6 * (dw6x + t69) - mz6 * (t64 + t65)
+    let f6z: f64 = mx6 * (t80 - dw6y) + my6 * (dw6x + t81) - mz6 * (t76 + t77)
         + m6 * a5y;
     let idw6x: f64 = xx6 * dw6x + xy6 * dw6y + xz6 * dw5y;
     let idw6y: f64 = xy6 * dw6x + yy6 * dw6y + yz6 * dw5y;
@@ -8982,66 +9098,66 @@ pub fn forward_dynamics_with(
     let n6x: f64 = idw6x + w6y * iw6z - w6z * iw6y + my6 * a5y - mz6 * a6y;
     let n6y: f64 = idw6y + w6z * iw6x - w6x * iw6z + mz6 * a6x - mx6 * a5y;
     let n6z: f64 = idw6z + w6x * iw6y - w6y * iw6x + mx6 * a6y - my6 * a6x;
-    let t70: f64 = w5x * w5x;
-    let t71: f64 = w5y * w5y;
-    let t72: f64 = w5z * w5z;
-    let t73: f64 = w5x * w5y;
-    let t74: f64 = w5x * w5z;
-    let t75: f64 = w5y * w5z;
+    let t82: f64 = w5x * w5x;
+    let t83: f64 = w5y * w5y;
+    let t84: f64 = w5z * w5z;
+    let t85: f64 = w5x * w5y;
+    let t86: f64 = w5x * w5z;
+    let t87: f64 = w5y * w5z;
     let idw5x: f64 = xx5 * dw5x + xy5 * dw5y - xz5 * dw4y;
     let idw5y: f64 = xy5 * dw5x + yy5 * dw5y - yz5 * dw4y;
     let idw5z: f64 = xz5 * dw5x + yz5 * dw5y - zz5 * dw4y;
     let iw5x: f64 = xx5 * w5x + xy5 * w5y + xz5 * w5z;
     let iw5y: f64 = xy5 * w5x + yy5 * w5y + yz5 * w5z;
     let iw5z: f64 = xz5 * w5x + yz5 * w5y + zz5 * w5z;
-    let f5x: f64 = c6 * f6x - s6 * f6y + my5 * (dw4y + t73) - mx5 * (t71 + t72)
-        + mz5 * (dw5y + t74) + m5 * a5x;
-    let f5y: f64 = f6z + mx5 * (t73 - dw4y) - my5 * (t70 + t72) + mz5 * (t75 - dw5x)
+    let f5x: f64 = c6 * f6x - s6 * f6y + my5 * (dw4y + t85) - mx5 * (t83 + t84)
+        + mz5 * (dw5y + t86) + m5 * a5x;
+    let f5y: f64 = f6z + mx5 * (t85 - dw4y) - my5 * (t82 + t84) + mz5 * (t87 - dw5x)
         + m5 * a5y;
-    let f5z: f64 = mx5 * (t74 - dw5y) + my5 * (dw5x + t75) - mz5 * (t70 + t71) - m5 * t62
+    let f5z: f64 = mx5 * (t86 - dw5y) + my5 * (dw5x + t87) - mz5 * (t82 + t83) - m5 * t74
         - (s6 * f6x + c6 * f6y);
-    let n5x: f64 = c6 * n6x - s6 * n6y + idw5x + w5y * iw5z - w5z * iw5y - my5 * t62
+    let n5x: f64 = c6 * n6x - s6 * n6y + idw5x + w5y * iw5z - w5z * iw5y - my5 * t74
         - mz5 * a5y;
-    let n5y: f64 = n6z + idw5y + w5z * iw5x - w5x * iw5z + mz5 * a5x + mx5 * t62;
+    let n5y: f64 = n6z + idw5y + w5z * iw5x - w5x * iw5z + mz5 * a5x + mx5 * t74;
     let n5z: f64 = idw5z + w5x * iw5y - w5y * iw5x + mx5 * a5y - my5 * a5x
         - (s6 * n6x + c6 * n6y);
-    let t76: f64 = c5 * f5x - s5 * f5y;
-    let idw4x: f64 = xx4 * dw4x + xy4 * dw4y + xz4 * dw3y;
-    let idw4y: f64 = xy4 * dw4x + yy4 * dw4y + yz4 * dw3y;
-    let idw4z: f64 = xz4 * dw4x + yz4 * dw4y + zz4 * dw3y;
-    let iw4x: f64 = xx4 * w4x + xy4 * w4y + xz4 * w4z;
-    let iw4y: f64 = xy4 * w4x + yy4 * w4y + yz4 * w4z;
-    let iw4z: f64 = xz4 * w4x + yz4 * w4y + zz4 * w4z;
-    let f4x: f64 = t76 + my4 * u4_12 - mx4 * (t55 + t56) + mz4 * u4_13 + m4 * a4x;
-    let f4y: f64 = mx4 * u4_21 - my4 * (t54 + t56) + mz4 * u4_23 + m4 * a4y - f5z;
-    let f4z: f64 = s5 * f5x + c5 * f5y + mx4 * u4_31 + my4 * u4_32 - mz4 * t60
+    let t88: f64 = c5 * f5x - s5 * f5y;
+    let idw4x: f64 = t8 * dw4x + xy4 * dw4y + t9 * dw3y;
+    let idw4y: f64 = xy4 * dw4x + t10 * dw4y + t11 * dw3y;
+    let idw4z: f64 = t9 * dw4x + t11 * dw4y + zz4 * dw3y;
+    let iw4x: f64 = t8 * w4x + xy4 * w4y + t9 * w4z;
+    let iw4y: f64 = xy4 * w4x + t10 * w4y + t11 * w4z;
+    let iw4z: f64 = t9 * w4x + t11 * w4y + zz4 * w4z;
+    let f4x: f64 = t88 + my4 * u4_12 - mx4 * (t67 + t68) + t12 * u4_13 + m4 * a4x;
+    let f4y: f64 = mx4 * u4_21 - my4 * (t66 + t68) + t12 * u4_23 + m4 * a4y - f5z;
+    let f4z: f64 = s5 * f5x + c5 * f5y + mx4 * u4_31 + my4 * u4_32 - t12 * t72
         + m4 * a4z;
     let n4x: f64 = c5 * n5x - s5 * n5y + 0.4318 * f5z + idw4x + w4y * iw4z - w4z * iw4y
-        + my4 * a4z - mz4 * a4y;
-    let n4y: f64 = 0.4318 * t76 - n5z + idw4y + w4z * iw4x - w4x * iw4z + mz4 * a4x
+        + my4 * a4z - t12 * a4y;
+    let n4y: f64 = 0.4318 * t88 - n5z + idw4y + w4z * iw4x - w4x * iw4z + t12 * a4x
         - mx4 * a4z;
     let n4z: f64 = s5 * n5x + c5 * n5y + idw4z + w4x * iw4y - w4y * iw4x + mx4 * a4y
         - my4 * a4x;
-    let t77: f64 = c4 * f4x - s4 * f4y;
-    let t78: f64 = s4 * f4x + c4 * f4y;
-    let idw3x: f64 = xx3 * dw3x + xy3 * dw3y;
-    let idw3y: f64 = xy3 * dw3x + yy3 * dw3y;
-    let idw3z: f64 = xz3 * dw3x + yz3 * dw3y;
-    let iw3x: f64 = xx3 * w3x + xy3 * w3y + xz3 * w3z;
-    let iw3y: f64 = xy3 * w3x + yy3 * w3y + yz3 * w3z;
-    let iw3z: f64 = xz3 * w3x + yz3 * w3y + zz3 * w3z;
-    let f3x: f64 = t77 + my3 * u3_12 - mx3 * t48 + mz3 * u3_13 + m3 * a3x;
-    let f3y: f64 = f4z + mx3 * u3_12 - my3 * (t45 + t47) + mz3 * u3_23 + m3 * a3y;
-    let f3z: f64 = mx3 * u3_31 + my3 * u3_32 - mz3 * t51 + m3 * a3z - t78;
+    let t89: f64 = c4 * f4x - s4 * f4y;
+    let t90: f64 = s4 * f4x + c4 * f4y;
+    let idw3x: f64 = t2 * dw3x + xy3 * dw3y;
+    let idw3y: f64 = xy3 * dw3x + t4 * dw3y;
+    let idw3z: f64 = t3 * dw3x + t5 * dw3y;
+    let iw3x: f64 = t2 * w3x + xy3 * w3y + t3 * w3z;
+    let iw3y: f64 = xy3 * w3x + t4 * w3y + t5 * w3z;
+    let iw3z: f64 = t3 * w3x + t5 * w3y + zz3 * w3z;
+    let f3x: f64 = t89 + my3 * u3_12 - mx3 * t60 + t6 * u3_13 + m3 * a3x;
+    let f3y: f64 = f4z + mx3 * u3_12 - my3 * (t57 + t59) + t6 * u3_23 + m3 * a3y;
+    let f3z: f64 = mx3 * u3_31 + my3 * u3_32 - t6 * t63 + m3 * a3z - t90;
     let n3x: f64 = c4 * n4x - s4 * n4y - 0.15005 * f4z + idw3x + w3y * iw3z - w3z * iw3y
-        + my3 * a3z - mz3 * a3y;
-    let n3y: f64 = n4z + 0.15005 * t77 + 0.0203 * t78 + idw3y + w3z * iw3x - w3x * iw3z
-        + mz3 * a3x - mx3 * a3z;
+        + my3 * a3z - t6 * a3y;
+    let n3y: f64 = n4z + 0.15005 * t89 + 0.0203 * t90 + idw3y + w3z * iw3x - w3x * iw3z
+        + t6 * a3x - mx3 * a3z;
     let n3z: f64 = 0.0203 * f4z - (s4 * n4x + c4 * n4y) + idw3z + w3x * iw3y - w3y * iw3x
         + mx3 * a3y - my3 * a3x;
-    let idw2x: f64 = xx2 * dw2x - xy2 * t42;
-    let idw2y: f64 = xy2 * dw2x - yy2 * t42;
-    let idw2z: f64 = xz2 * dw2x - yz2 * t42;
+    let idw2x: f64 = xx2 * dw2x - xy2 * t54;
+    let idw2y: f64 = xy2 * dw2x - yy2 * t54;
+    let idw2z: f64 = xz2 * dw2x - yz2 * t54;
     let iw2x: f64 = xx2 * w2x + xy2 * w2y + qd[1] * xz2;
     let iw2y: f64 = xy2 * w2x + yy2 * w2y + qd[1] * yz2;
     let iw2z: f64 = xz2 * w2x + yz2 * w2y + qd[1] * zz2;

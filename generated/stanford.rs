@@ -58,7 +58,7 @@ pub type Linear = eomgen_runtime::linearise::Linear<DOF, STATES, f64>;
 
 /// The root section of each joint's link, where the joint's wrench (its row of
 /// `joint_wrenches`) enters the link: the link's cross-section and its centroid and axes
-/// in the joint's frame, for [`RootSection::stress`](eomgen_runtime::stress::RootSection::stress)
+/// in the joint's frame (the one `joint_wrenches` reports in), for [`RootSection::stress`](eomgen_runtime::stress::RootSection::stress)
 /// (Pa). `None` where the description gives the link by its mass properties rather
 /// than a `shape`.
 pub const SECTIONS: [Option<eomgen_runtime::stress::RootSection>; DOF] = [
@@ -4830,7 +4830,7 @@ pub fn forward_dynamics_derivatives(
 
 /// The joint reaction wrenches of a motion: for each joint, `[fx, fy, fz, mx, my, mz]`, the force (N) and the moment (N·m) that the body before the joint exerts on the body after it, at the origin of the joint's frame and in its axes.
 ///
-/// A joint's frame has its z axis along the joint's axis and moves with the body after the joint: in standard DH, frame `i − 1` turned by `θᵢ` (origin on axis `i`, x along `xᵢ`; a prismatic joint's frame also slides by `dᵢ`); in modified DH, frame `i` (a revolute joint's frame before its constant `dᵢ` along z); for a row placed as a URDF joint, the frame after its `origin`, turned so that z is the joint's axis (the child link's frame itself for an axis along z). Friction and armature are the joint's own and are not in the wrench; its component about a revolute joint's z axis (along a prismatic joint's) is the torque `inverse_dynamics` gives less friction and armature, and the other five are what the bearing and the link's root carry.
+/// A joint's frame is the frame of the body after the joint, at the joint: in modified DH, Craig's frame `i` itself (z along the joint's axis); in standard DH, whose frame `i` is at the link's far end, frame `i − 1` turned by `θᵢ` (origin on axis `i`, z along it, x along `xᵢ`; a prismatic joint's frame also slides by `dᵢ`, a helical joint's by its pitch times `qᵢ`); for a row placed as a URDF joint, the child link's frame (the joint's `axis` through its origin). Friction and armature are the joint's own and are not in the wrench; its component along the joint's motion (the moment about a revolute joint's axis, the force along a prismatic joint's; for a helical joint, the moment plus its pitch times the force, both along the axis) is the torque `inverse_dynamics` gives less friction and armature, and the other five are what the bearing and the link's root carry.
 ///
 /// Steps:
 /// 1. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
@@ -5390,7 +5390,7 @@ pub fn potential_energy(q: &[f64; DOF]) -> f64 {
         + 5.003_100_000_000_001 * (o3z - 1.554 * rot5_32) + 56.201_735_249_999_99
 }
 
-/// The standard dynamic parameters `π` of the description, thirteen per joint, joint after joint: the body riding on joint `k`'s frame (its origin and axes: `z` along the joint's axis) as its inertia tensor about that origin `XXk XYk XZk YYk YZk ZZk` (kg·m²), its first moments `MXk MYk MZk` (mass times centre of mass, kg·m) and its mass `Mk` (kg); then the joint's armature `IAk` (kg·m², kg for a prismatic joint), viscous `FVk` and Coulomb `FCk` friction.
+/// The standard dynamic parameters `π` of the description, thirteen per joint, joint after joint: the body riding on joint `k`'s frame (its origin and axes, the frame `joint_wrenches` reports in: Craig's frame `k` in modified DH, frame `k − 1` turned by `θₖ` in standard DH (slid by `dₖ` for a prismatic joint, by its pitch times `qₖ` for a helical one), the child link's frame of a URDF joint) as its inertia tensor about that origin `XXk XYk XZk YYk YZk ZZk` (kg·m²), its first moments `MXk MYk MZk` (mass times centre of mass, kg·m) and its mass `Mk` (kg); then the joint's armature `IAk` (kg·m², kg for a prismatic joint), viscous `FVk` and Coulomb `FCk` friction.
 ///
 /// `inverse_dynamics(q, qd, qdd)` is `regressor(q, qd, qdd) · standard_parameters()`; [`PARAMETER_NAMES`] names them.
 #[must_use]

@@ -61,7 +61,7 @@ pub type Linear = eomgen_runtime::linearise::Linear<DOF, STATES, f64>;
 
 /// The root section of each joint's link, where the joint's wrench (its row of
 /// `joint_wrenches`) enters the link: the link's cross-section and its centroid and axes
-/// in the joint's frame, for [`RootSection::stress`](eomgen_runtime::stress::RootSection::stress)
+/// in the joint's frame (the one `joint_wrenches` reports in), for [`RootSection::stress`](eomgen_runtime::stress::RootSection::stress)
 /// (Pa). `None` where the description gives the link by its mass properties rather
 /// than a `shape`.
 pub const SECTIONS: [Option<eomgen_runtime::stress::RootSection>; DOF] = [
@@ -168,29 +168,29 @@ pub const BASE_PARAMETER_NAMES: [&str; BASE_PARAMETERS] = [
     "XX2",
     "XY2",
     "XZ2",
+    "YY2",
     "YZ2",
-    "ZZ2",
     "MX2",
-    "MY2",
+    "MZ2",
     "FV2",
     "FC2",
     "XX3",
     "XY3",
     "XZ3",
+    "YY3",
     "YZ3",
-    "ZZ3",
     "MX3",
-    "MY3",
+    "MZ3",
     "IA3",
     "FV3",
     "FC3",
     "XX4",
     "XY4",
     "XZ4",
+    "YY4",
     "YZ4",
-    "ZZ4",
     "MX4",
-    "MY4",
+    "MZ4",
     "IA4",
     "FV4",
     "FC4",
@@ -207,10 +207,10 @@ pub const BASE_PARAMETER_NAMES: [&str; BASE_PARAMETERS] = [
     "XX6",
     "XY6",
     "XZ6",
+    "YY6",
     "YZ6",
-    "ZZ6",
     "MX6",
-    "MY6",
+    "MZ6",
     "IA6",
     "FV6",
     "FC6",
@@ -5275,11 +5275,12 @@ pub fn forward_dynamics_derivatives(
 
 /// The joint reaction wrenches of a motion: for each joint, `[fx, fy, fz, mx, my, mz]`, the force (N) and the moment (N·m) that the body before the joint exerts on the body after it, at the origin of the joint's frame and in its axes.
 ///
-/// A joint's frame has its z axis along the joint's axis and moves with the body after the joint: in standard DH, frame `i − 1` turned by `θᵢ` (origin on axis `i`, x along `xᵢ`; a prismatic joint's frame also slides by `dᵢ`); in modified DH, frame `i` (a revolute joint's frame before its constant `dᵢ` along z); for a row placed as a URDF joint, the frame after its `origin`, turned so that z is the joint's axis (the child link's frame itself for an axis along z). Friction and armature are the joint's own and are not in the wrench; its component about a revolute joint's z axis (along a prismatic joint's) is the torque `inverse_dynamics` gives less friction and armature, and the other five are what the bearing and the link's root carry.
+/// A joint's frame is the frame of the body after the joint, at the joint: in modified DH, Craig's frame `i` itself (z along the joint's axis); in standard DH, whose frame `i` is at the link's far end, frame `i − 1` turned by `θᵢ` (origin on axis `i`, z along it, x along `xᵢ`; a prismatic joint's frame also slides by `dᵢ`, a helical joint's by its pitch times `qᵢ`); for a row placed as a URDF joint, the child link's frame (the joint's `axis` through its origin). Friction and armature are the joint's own and are not in the wrench; its component along the joint's motion (the moment about a revolute joint's axis, the force along a prismatic joint's; for a helical joint, the moment plus its pitch times the force, both along the axis) is the torque `inverse_dynamics` gives less friction and armature, and the other five are what the bearing and the link's root carry.
 ///
 /// Steps:
 /// 1. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
 /// 2. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), then the force and moment on everything beyond each joint (`f3x`, `n3x`), carried joint by joint to the base.
+/// 3. Each wrench then about the origin of the frame of the body after its joint and in its axes, where the description puts that frame: Craig's frame `i` (`dᵢ` along the axis from where the recursion runs), a URDF joint's child link frame (its axis turned back from z).
 ///
 /// Computed in the unrolled Newton–Euler (238 mul, 172 add, 0 div, 5 trig).
 ///
@@ -5453,11 +5454,11 @@ pub fn joint_wrenches(
     let n1z: f64 = -(c2 * n2x - s2 * n2y) - 0.13585 * f1x + idw1z;
     [
         [f1x, f2z, f1z, n1x, n2z, n1z],
-        [f2x, f2y, f2z, n2x, n2y, n2z],
-        [f3x, f3y, f3z, n3x, n3y, n3z],
-        [f4x, f4y, f4z, n4x, n4y, n4z],
+        [f2x, f2z, -f2y, n2x, n2z, -n2y],
+        [f3x, f3z, -f3y, n3x, n3z, -n3y],
+        [f4x, f4z, -f4y, n4x, n4z, -n4y],
         [f5x, f5y, f5z, n5x, n5y, n5z],
-        [f6x, f6y, f6z, n6x, n6y, n6z],
+        [f6x, f6z, -f6y, n6x, n6z, -n6y],
     ]
 }
 
@@ -5470,6 +5471,7 @@ pub fn joint_wrenches(
 /// 2. The tool wrench `tool_wrench` in the axes of the joint frame the tool rides on, about its origin (`ft3x`, `nt3x`: in joint frame 3's).
 /// 3. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
 /// 4. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), then the force and moment on everything beyond each joint (`f3x`, `n3x`), carried joint by joint to the base.
+/// 5. Each wrench then about the origin of the frame of the body after its joint and in its axes, where the description puts that frame: Craig's frame `i` (`dᵢ` along the axis from where the recursion runs), a URDF joint's child link frame (its axis turned back from z).
 ///
 /// Computed in the unrolled Newton–Euler (308 mul, 214 add, 0 div, 6 trig).
 ///
@@ -5684,11 +5686,11 @@ pub fn joint_wrenches_loaded(
     let n1z: f64 = -(c2 * n2x - s2 * n2y) - 0.13585 * f1x + idw1z;
     [
         [f1x, f2z, f1z, n1x, n2z, n1z],
-        [f2x, f2y, f2z, n2x, n2y, n2z],
-        [f3x, f3y, f3z, n3x, n3y, n3z],
-        [f4x, f4y, f4z, n4x, n4y, n4z],
+        [f2x, f2z, -f2y, n2x, n2z, -n2y],
+        [f3x, f3z, -f3y, n3x, n3z, -n3y],
+        [f4x, f4z, -f4y, n4x, n4z, -n4y],
         [f5x, f5y, f5z, n5x, n5y, n5z],
-        [f6x, f6y, f6z, n6x, n6y, n6z],
+        [f6x, f6z, -f6y, n6x, n6z, -n6y],
     ]
 }
 
@@ -5851,7 +5853,7 @@ pub fn potential_energy(q: &[f64; DOF]) -> f64 {
         + 3.236_204_223_000_000_5
 }
 
-/// The standard dynamic parameters `π` of the description, thirteen per joint, joint after joint: the body riding on joint `k`'s frame (its origin and axes: `z` along the joint's axis) as its inertia tensor about that origin `XXk XYk XZk YYk YZk ZZk` (kg·m²), its first moments `MXk MYk MZk` (mass times centre of mass, kg·m) and its mass `Mk` (kg); then the joint's armature `IAk` (kg·m², kg for a prismatic joint), viscous `FVk` and Coulomb `FCk` friction.
+/// The standard dynamic parameters `π` of the description, thirteen per joint, joint after joint: the body riding on joint `k`'s frame (its origin and axes, the frame `joint_wrenches` reports in: Craig's frame `k` in modified DH, frame `k − 1` turned by `θₖ` in standard DH (slid by `dₖ` for a prismatic joint, by its pitch times `qₖ` for a helical one), the child link's frame of a URDF joint) as its inertia tensor about that origin `XXk XYk XZk YYk YZk ZZk` (kg·m²), its first moments `MXk MYk MZk` (mass times centre of mass, kg·m) and its mass `Mk` (kg); then the joint's armature `IAk` (kg·m², kg for a prismatic joint), viscous `FVk` and Coulomb `FCk` friction.
 ///
 /// `inverse_dynamics(q, qd, qdd)` is `regressor(q, qd, qdd) · standard_parameters()`; [`PARAMETER_NAMES`] names them.
 #[must_use]
@@ -5873,12 +5875,12 @@ pub fn standard_parameters() -> [f64; PARAMETERS] {
         0.884_901_875_910_000_1,
         0.0,
         0.0,
-        0.015_107_4,
-        0.0,
         0.884_901_875_910_000_1,
         0.0,
-        -2.350_040_000_000_000_4,
+        0.015_107_4,
         0.0,
+        0.0,
+        2.350_040_000_000_000_4,
         8.393,
         0.0,
         0.0,
@@ -5886,12 +5888,12 @@ pub fn standard_parameters() -> [f64; PARAMETERS] {
         0.191_630_813_555_999_98,
         0.0,
         0.0,
-        0.004_095,
-        0.0,
         0.191_630_813_555_999_98,
         0.0,
-        -0.56875,
+        0.004_095,
         0.0,
+        0.0,
+        0.56875,
         2.275,
         0.0,
         0.0,
@@ -5899,9 +5901,9 @@ pub fn standard_parameters() -> [f64; PARAMETERS] {
         0.111_172_755_531,
         0.0,
         0.0,
-        0.21942,
-        0.0,
         0.111_172_755_531,
+        0.0,
+        0.21942,
         0.0,
         0.0,
         0.0,
@@ -5924,10 +5926,10 @@ pub fn standard_parameters() -> [f64; PARAMETERS] {
         0.0,
         0.017_136_473_145_4,
         0.0,
+        0.0,
+        0.017_136_473_145_4,
         0.0,
         0.033_822,
-        0.0,
-        0.017_136_473_145_4,
         0.0,
         0.0,
         0.0,
@@ -5945,7 +5947,7 @@ pub fn standard_parameters() -> [f64; PARAMETERS] {
 /// 2. Newton–Euler inwards with the bodies' parameters about their joint frames' origins, `f = m a + U (m c)` and `n = I ω̇ + ω × I ω + (m c) × a` (`iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis; each joint's `IA q̈ + FV q̇ + FC sign(q̇)` added (`tau1`, …).
 /// 3. Each of those differentiated by each parameter, which it is linear in: `df3x_dmx2` is how much of `f3x` a unit of joint 2's `MX` gives, and column `p` of row `i` is `dtau{i}` by parameter `p`.
 ///
-/// Computed in the unrolled Newton–Euler (849 mul, 566 add, 0 div, 5 trig).
+/// Computed in the unrolled Newton–Euler (842 mul, 567 add, 0 div, 5 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -5968,395 +5970,400 @@ pub fn regressor(
     ]);
     let t1: f64 = 0.13585 * qdd[0];
     let dn2y_dmx2: f64 = 0.13585 * qd[0] * qd[0];
-    let t2: f64 = c2 * qd[0];
+    let diw2y_dxz2: f64 = c2 * qd[0];
     let w2y: f64 = s2 * qd[0];
     let a2x: f64 = s2 * t1 - 9.81 * c2;
     let a2y: f64 = 9.81 * s2 + c2 * t1;
-    let dn2x_dzz2: f64 = qd[1] * w2y;
-    let dn2y_dzz2: f64 = qd[1] * t2;
-    let dw2x: f64 = dn2x_dzz2 - c2 * qdd[0];
-    let dw2y: f64 = s2 * qdd[0] + dn2y_dzz2;
-    let t3: f64 = t2 * t2;
-    let t4: f64 = w2y * w2y;
-    let t5: f64 = qd[1] * qd[1];
-    let dn2z_dxx2: f64 = t2 * w2y;
+    let dn2x_dyy2: f64 = qd[1] * w2y;
+    let dn2y_dyy2: f64 = qd[1] * diw2y_dxz2;
+    let dw2x: f64 = dn2x_dyy2 - c2 * qdd[0];
+    let dw2y: f64 = s2 * qdd[0] + dn2y_dyy2;
+    let t2: f64 = diw2y_dxz2 * diw2y_dxz2;
+    let t3: f64 = w2y * w2y;
+    let t4: f64 = qd[1] * qd[1];
+    let dn2z_dxx2: f64 = diw2y_dxz2 * w2y;
     let u2_12: f64 = -qdd[1] - dn2z_dxx2;
-    let u2_13: f64 = dw2y - dn2y_dzz2;
+    let u2_13: f64 = dw2y - dn2y_dyy2;
     let u2_21: f64 = qdd[1] - dn2z_dxx2;
-    let t6: f64 = t3 + t5;
-    let u2_23: f64 = dn2x_dzz2 - dw2x;
-    let u2_32: f64 = dn2x_dzz2 + dw2x;
-    let t7: f64 = a2x - 0.425 * u2_12 - 0.1197 * u2_13;
-    let t8: f64 = a2y + 0.425 * t6 - 0.1197 * u2_23;
-    let a3z: f64 = 0.1197 * (t3 + t4) - dn2y_dmx2 - 0.425 * u2_32;
-    let w3x: f64 = s3 * w2y - c3 * t2;
-    let w3y: f64 = s3 * t2 + c3 * w2y;
-    let a3x: f64 = c3 * t7 + s3 * t8;
-    let a3y: f64 = c3 * t8 - s3 * t7;
+    let df2y_dmz2: f64 = t2 + t4;
+    let u2_23: f64 = dn2x_dyy2 - dw2x;
+    let u2_31: f64 = -dn2y_dyy2 - dw2y;
+    let u2_32: f64 = dn2x_dyy2 + dw2x;
+    let t5: f64 = a2x - 0.425 * u2_12 - 0.1197 * u2_13;
+    let t6: f64 = a2y + 0.425 * df2y_dmz2 - 0.1197 * u2_23;
+    let a3z: f64 = 0.1197 * (t2 + t3) - dn2y_dmx2 - 0.425 * u2_32;
+    let w3x: f64 = s3 * w2y - c3 * diw2y_dxz2;
+    let w3y: f64 = s3 * diw2y_dxz2 + c3 * w2y;
+    let a3x: f64 = c3 * t5 + s3 * t6;
+    let a3y: f64 = c3 * t6 - s3 * t5;
     let w3z: f64 = qd[1] + qd[2];
     let dw3x: f64 = c3 * dw2x + s3 * dw2y + qd[2] * w3y;
     let dw3y: f64 = c3 * dw2y - s3 * dw2x - qd[2] * w3x;
     let dw3z: f64 = qdd[1] + qdd[2];
-    let t9: f64 = w3x * w3x;
-    let t10: f64 = w3y * w3y;
-    let t11: f64 = w3z * w3z;
-    let t12: f64 = t10 + t11;
-    let dn3z_dyy3: f64 = w3x * w3y;
-    let u3_12: f64 = dn3z_dyy3 - dw3z;
+    let t7: f64 = w3x * w3x;
+    let t8: f64 = w3y * w3y;
+    let t9: f64 = w3z * w3z;
+    let t10: f64 = t8 + t9;
+    let dn3z_dzz3: f64 = w3x * w3y;
+    let u3_12: f64 = dn3z_dzz3 - dw3z;
     let dn3y_dxx3: f64 = w3x * w3z;
     let u3_13: f64 = dw3y + dn3y_dxx3;
-    let u3_21: f64 = dw3z + dn3z_dyy3;
-    let t13: f64 = t9 + t11;
-    let dn3x_dzz3: f64 = w3y * w3z;
-    let u3_23: f64 = dn3x_dzz3 - dw3x;
+    let u3_21: f64 = dw3z + dn3z_dzz3;
+    let df3y_dmz3: f64 = t7 + t9;
+    let dn3x_dyy3: f64 = w3y * w3z;
+    let u3_23: f64 = dn3x_dyy3 - dw3x;
     let u3_31: f64 = dn3y_dxx3 - dw3y;
-    let u3_32: f64 = dw3x + dn3x_dzz3;
-    let t14: f64 = a3x - 0.39225 * u3_12;
-    let t15: f64 = a3y + 0.39225 * t13;
+    let u3_32: f64 = dw3x + dn3x_dyy3;
+    let t11: f64 = a3x - 0.39225 * u3_12;
+    let t12: f64 = a3y + 0.39225 * df3y_dmz3;
     let a4z: f64 = a3z - 0.39225 * u3_32;
     let w4x: f64 = c4 * w3y - s4 * w3x;
     let w4y: f64 = -s4 * w3y - c4 * w3x;
-    let a4x: f64 = c4 * t15 - s4 * t14;
-    let a4y: f64 = -s4 * t15 - c4 * t14;
+    let a4x: f64 = c4 * t12 - s4 * t11;
+    let a4y: f64 = -s4 * t12 - c4 * t11;
     let w4z: f64 = qd[3] + w3z;
     let dw4x: f64 = c4 * dw3y - s4 * dw3x + qd[3] * w4y;
     let dw4y: f64 = -s4 * dw3y - c4 * dw3x - qd[3] * w4x;
     let dw4z: f64 = qdd[3] + dw3z;
-    let t16: f64 = w4x * w4x;
-    let t17: f64 = w4y * w4y;
-    let t18: f64 = w4z * w4z;
-    let t19: f64 = t17 + t18;
-    let dn4z_dyy4: f64 = w4x * w4y;
-    let u4_12: f64 = dn4z_dyy4 - dw4z;
+    let t13: f64 = w4x * w4x;
+    let t14: f64 = w4y * w4y;
+    let t15: f64 = w4z * w4z;
+    let t16: f64 = t14 + t15;
+    let dn4z_dzz4: f64 = w4x * w4y;
+    let u4_12: f64 = dn4z_dzz4 - dw4z;
     let dn4y_dxx4: f64 = w4x * w4z;
     let u4_13: f64 = dw4y + dn4y_dxx4;
-    let u4_21: f64 = dw4z + dn4z_dyy4;
-    let t20: f64 = t16 + t18;
-    let dn4x_dzz4: f64 = w4y * w4z;
-    let u4_23: f64 = dn4x_dzz4 - dw4x;
+    let u4_21: f64 = dw4z + dn4z_dzz4;
+    let df4y_dmz4: f64 = t13 + t15;
+    let dn4x_dyy4: f64 = w4y * w4z;
+    let u4_23: f64 = dn4x_dyy4 - dw4x;
     let u4_31: f64 = dn4y_dxx4 - dw4y;
-    let u4_32: f64 = dw4x + dn4x_dzz4;
-    let t21: f64 = t16 + t17;
-    let t22: f64 = a4x + 0.093 * u4_13;
+    let u4_32: f64 = dw4x + dn4x_dyy4;
+    let t17: f64 = t13 + t14;
+    let t18: f64 = a4x + 0.093 * u4_13;
     let dn5y_dmx5: f64 = a4y + 0.093 * u4_23;
-    let t23: f64 = a4z - 0.093 * t21;
+    let t19: f64 = a4z - 0.093 * t17;
     let w5x: f64 = c5 * w4x + s5 * w4z;
     let w5y: f64 = c5 * w4z - s5 * w4x;
-    let a5x: f64 = c5 * t22 + s5 * t23;
-    let a5y: f64 = c5 * t23 - s5 * t22;
+    let a5x: f64 = c5 * t18 + s5 * t19;
+    let a5y: f64 = c5 * t19 - s5 * t18;
     let w5z: f64 = qd[4] - w4y;
     let dw5x: f64 = c5 * dw4x + s5 * dw4z + qd[4] * w5y;
     let dw5y: f64 = c5 * dw4z - s5 * dw4x - qd[4] * w5x;
     let dw5z: f64 = qdd[4] - dw4y;
-    let t24: f64 = w5x * w5x;
-    let t25: f64 = w5y * w5y;
-    let t26: f64 = w5z * w5z;
-    let t27: f64 = t25 + t26;
+    let t20: f64 = w5x * w5x;
+    let t21: f64 = w5y * w5y;
+    let t22: f64 = w5z * w5z;
+    let t23: f64 = t21 + t22;
     let dn4y_dxx5: f64 = w5x * w5y;
     let u5_12: f64 = dn4y_dxx5 - dw5z;
     let dn5y_dxx5: f64 = w5x * w5z;
     let u5_13: f64 = dw5y + dn5y_dxx5;
     let u5_21: f64 = dw5z + dn4y_dxx5;
-    let t28: f64 = t24 + t26;
+    let t24: f64 = t20 + t22;
     let dn5x_dzz5: f64 = w5y * w5z;
     let u5_23: f64 = dn5x_dzz5 - dw5x;
     let u5_31: f64 = dn5y_dxx5 - dw5y;
     let u5_32: f64 = dw5x + dn5x_dzz5;
-    let df4y_dmz5: f64 = t24 + t25;
-    let t29: f64 = a5x + 0.09465 * u5_13;
+    let df4y_dmz5: f64 = t20 + t21;
+    let t25: f64 = a5x + 0.09465 * u5_13;
     let a6z: f64 = a5y + 0.09465 * u5_23;
-    let t30: f64 = -dn5y_dmx5 - 0.09465 * df4y_dmz5;
+    let t26: f64 = -dn5y_dmx5 - 0.09465 * df4y_dmz5;
     let w6x: f64 = c6 * w5x - s6 * w5z;
     let w6y: f64 = -s6 * w5x - c6 * w5z;
-    let a6x: f64 = c6 * t29 - s6 * t30;
-    let a6y: f64 = -s6 * t29 - c6 * t30;
+    let a6x: f64 = c6 * t25 - s6 * t26;
+    let a6y: f64 = -s6 * t25 - c6 * t26;
     let w6z: f64 = qd[5] + w5y;
     let dw6x: f64 = c6 * dw5x - s6 * dw5z + qd[5] * w6y;
     let dw6y: f64 = -s6 * dw5x - c6 * dw5z - qd[5] * w6x;
     let dw6z: f64 = qdd[5] + dw5y;
-    let t31: f64 = w6x * w6x;
-    let t32: f64 = w6y * w6y;
-    let t33: f64 = w6z * w6z;
-    let t34: f64 = t32 + t33;
-    let dn6z_dyy6: f64 = w6x * w6y;
-    let df6x_dmy6: f64 = dn6z_dyy6 - dw6z;
+    let t27: f64 = w6x * w6x;
+    let t28: f64 = w6y * w6y;
+    let t29: f64 = w6z * w6z;
+    let t30: f64 = t28 + t29;
+    let dn6z_dzz6: f64 = w6x * w6y;
+    let dn6y_dyz6: f64 = dn6z_dzz6 - dw6z;
     let dn6y_dxx6: f64 = w6x * w6z;
-    let dn6z_dyz6: f64 = dw6y + dn6y_dxx6;
-    let dn6x_dxz6: f64 = dw6z + dn6z_dyy6;
-    let t35: f64 = t31 + t33;
-    let dn6x_dzz6: f64 = w6y * w6z;
-    let df6y_dmz6: f64 = dn6x_dzz6 - dw6x;
-    let df6z_dmx6: f64 = dn6y_dxx6 - dw6y;
-    let dn6y_dxy6: f64 = dw6x + dn6x_dzz6;
-    let t36: f64 = t31 + t32;
+    let df6x_dmy6: f64 = dw6y + dn6y_dxx6;
+    let dn6x_dxy6: f64 = dw6z + dn6z_dzz6;
+    let df6y_dmz6: f64 = t27 + t29;
+    let dn6x_dyy6: f64 = w6y * w6z;
+    let df6y_dmy6: f64 = dn6x_dyy6 - dw6x;
+    let dn6x_dxz6: f64 = dn6y_dxx6 - dw6y;
+    let t31: f64 = dw6x + dn6x_dyy6;
+    let t32: f64 = t27 + t28;
     let dtau1_dfc1: f64 = Real::signum0(qd[0]);
     let dtau2_dfc2: f64 = Real::signum0(qd[1]);
     let dtau3_dfc3: f64 = Real::signum0(qd[2]);
     let dtau4_dfc4: f64 = Real::signum0(qd[3]);
     let dtau5_dfc5: f64 = Real::signum0(qd[4]);
     let dtau6_dfc6: f64 = Real::signum0(qd[5]);
-    let t37: f64 = s2 * dn2y_dzz2;
-    let dn1z_dxx2: f64 = -(c2 * dw2x + t37);
-    let dn2z_dxy2: f64 = t3 - t4;
-    let dn2x_dxy2: f64 = dn2y_dzz2 + dw2y;
-    let dn1z_dxy2: f64 = -(c2 * dn2x_dxy2 - s2 * u2_32);
-    let dn2y_dxz2: f64 = t5 - t3;
-    let dn2z_dxz2: f64 = dw2x - dn2x_dzz2;
-    let t38: f64 = c2 * u2_21;
-    let dn1z_dxz2: f64 = -(t38 - s2 * dn2y_dxz2);
-    let t39: f64 = c2 * dn2x_dzz2;
-    let dn1z_dyy2: f64 = t39 + s2 * dw2y;
-    let dn2x_dyz2: f64 = t4 - t5;
-    let dn2y_dyz2: f64 = qdd[1] + dn2z_dxx2;
-    let dn1z_dyz2: f64 = -(c2 * dn2x_dyz2 - s2 * dn2y_dyz2);
-    let dn1z_dzz2: f64 = -(t39 - t37);
-    let dn1z_dmx2: f64 = s2 * dn2y_dmx2 + 0.13585 * (t38 - s2 * (t4 + t5));
-    let dn1z_dmy2: f64 = c2 * dn2y_dmx2 + 0.13585 * (s2 * u2_12 - c2 * t6);
-    let t40: f64 = c2 * a2y;
-    let t41: f64 = s2 * a2x;
-    let dn1z_dmz2: f64 = (t40 + t41) + 0.13585 * (s2 * u2_13 + c2 * u2_23);
-    let dn1z_dm2: f64 = 0.13585 * (t40 + t41);
-    let t42: f64 = s3 * dn3y_dxx3;
-    let dn2x_dxx3: f64 = c3 * dw3x - t42;
-    let t43: f64 = c3 * dn3y_dxx3;
-    let dn2y_dxx3: f64 = s3 * dw3x + t43;
+    let t33: f64 = s2 * dn2y_dyy2;
+    let dn1z_dxx2: f64 = -(c2 * dw2x + t33);
+    let dn2y_dxy2: f64 = t4 - t2;
+    let dn2z_dxy2: f64 = dw2x - dn2x_dyy2;
+    let t34: f64 = c2 * u2_21;
+    let dn1z_dxy2: f64 = -(t34 - s2 * dn2y_dxy2);
+    let dn2z_dxz2: f64 = t3 - t2;
+    let dn2y_dxz2: f64 = -dn2x_dyy2 - dw2x;
+    let dn1z_dxz2: f64 = -(c2 * u2_31 - s2 * dn2y_dxz2);
+    let t35: f64 = c2 * dn2x_dyy2;
+    let dn1z_dyy2: f64 = -(t35 - t33);
+    let dn2x_dyz2: f64 = t4 - t3;
+    let dn2z_dyz2: f64 = dn2y_dyy2 - dw2y;
+    let t36: f64 = -s2 * u2_12;
+    let dn1z_dyz2: f64 = -(c2 * dn2x_dyz2 + t36);
+    let dn1z_dzz2: f64 = t35 + s2 * dw2y;
+    let dn1z_dmx2: f64 = s2 * dn2y_dmx2 + 0.13585 * (t34 - s2 * (t3 + t4));
+    let t37: f64 = c2 * a2y;
+    let t38: f64 = s2 * a2x;
+    let dn1z_dmy2: f64 = (t37 + t38) + 0.13585 * (s2 * u2_13 + c2 * u2_23);
+    let dn1z_dmz2: f64 = 0.13585 * (t36 + c2 * df2y_dmz2) - c2 * dn2y_dmx2;
+    let dn1z_dm2: f64 = 0.13585 * (t37 + t38);
+    let t39: f64 = s3 * dn3y_dxx3;
+    let dn2x_dxx3: f64 = c3 * dw3x - t39;
+    let t40: f64 = c3 * dn3y_dxx3;
+    let dn2y_dxx3: f64 = s3 * dw3x + t40;
     let dn1z_dxx3: f64 = -(c2 * dn2x_dxx3 - s2 * dn2y_dxx3);
-    let dn3z_dxy3: f64 = t9 - t10;
-    let dn3x_dxy3: f64 = dw3y - dn3y_dxx3;
-    let dn2x_dxy3: f64 = c3 * dn3x_dxy3 - s3 * u3_32;
-    let dn2y_dxy3: f64 = s3 * dn3x_dxy3 + c3 * u3_32;
+    let dn3y_dxy3: f64 = t9 - t7;
+    let dn3z_dxy3: f64 = dw3x - dn3x_dyy3;
+    let t41: f64 = c3 * u3_21;
+    let dn2x_dxy3: f64 = t41 - s3 * dn3y_dxy3;
+    let t42: f64 = s3 * u3_21;
+    let dn2y_dxy3: f64 = t42 + c3 * dn3y_dxy3;
     let dn1z_dxy3: f64 = -(c2 * dn2x_dxy3 - s2 * dn2y_dxy3);
-    let dn3y_dxz3: f64 = t11 - t9;
-    let dn3z_dxz3: f64 = dw3x - dn3x_dzz3;
-    let t44: f64 = c3 * u3_21;
-    let dn2x_dxz3: f64 = t44 - s3 * dn3y_dxz3;
-    let t45: f64 = s3 * u3_21;
-    let dn2y_dxz3: f64 = t45 + c3 * dn3y_dxz3;
+    let dn3z_dxz3: f64 = t8 - t7;
+    let dn3y_dxz3: f64 = -dw3x - dn3x_dyy3;
+    let dn2x_dxz3: f64 = c3 * u3_31 - s3 * dn3y_dxz3;
+    let dn2y_dxz3: f64 = s3 * u3_31 + c3 * dn3y_dxz3;
     let dn1z_dxz3: f64 = -(c2 * dn2x_dxz3 - s2 * dn2y_dxz3);
-    let t46: f64 = c3 * dn3x_dzz3;
-    let dn2x_dyy3: f64 = -t46 - s3 * dw3y;
-    let t47: f64 = s3 * dn3x_dzz3;
-    let dn2y_dyy3: f64 = c3 * dw3y - t47;
+    let t43: f64 = c3 * dn3x_dyy3;
+    let dn2x_dyy3: f64 = t39 + t43;
+    let t44: f64 = s3 * dn3x_dyy3;
+    let dn2y_dyy3: f64 = t44 - t40;
     let dn1z_dyy3: f64 = -(c2 * dn2x_dyy3 - s2 * dn2y_dyy3);
-    let dn3x_dyz3: f64 = t10 - t11;
-    let dn3y_dyz3: f64 = dw3z - dn3z_dyy3;
-    let dn2x_dyz3: f64 = c3 * dn3x_dyz3 - s3 * dn3y_dyz3;
-    let dn2y_dyz3: f64 = s3 * dn3x_dyz3 + c3 * dn3y_dyz3;
+    let dn3x_dyz3: f64 = t9 - t8;
+    let dn3z_dyz3: f64 = -dw3y - dn3y_dxx3;
+    let t45: f64 = -s3 * u3_12;
+    let dn2x_dyz3: f64 = c3 * dn3x_dyz3 + t45;
+    let t46: f64 = c3 * u3_12;
+    let dn2y_dyz3: f64 = s3 * dn3x_dyz3 + t46;
     let dn1z_dyz3: f64 = -(c2 * dn2x_dyz3 - s2 * dn2y_dyz3);
-    let dn2x_dzz3: f64 = t42 + t46;
-    let dn2y_dzz3: f64 = t47 - t43;
+    let dn2x_dzz3: f64 = -t43 - s3 * dw3y;
+    let dn2y_dzz3: f64 = c3 * dw3y - t44;
     let dn1z_dzz3: f64 = -(c2 * dn2x_dzz3 - s2 * dn2y_dzz3);
-    let df2x_dmx3: f64 = -t45 - c3 * t12;
-    let df2y_dmx3: f64 = t44 - s3 * t12;
-    let t48: f64 = s3 * a3z;
-    let t49: f64 = c3 * a3z;
-    let dn2x_dmx3: f64 = t48 + 0.1197 * df2y_dmx3 - 0.425 * u3_31;
-    let dn2y_dmx3: f64 = -t49 - 0.1197 * df2x_dmx3;
+    let df2x_dmx3: f64 = -t42 - c3 * t10;
+    let df2y_dmx3: f64 = t41 - s3 * t10;
+    let t47: f64 = s3 * a3z;
+    let t48: f64 = -c3 * a3z;
+    let dn2x_dmx3: f64 = t47 + 0.1197 * df2y_dmx3 - 0.425 * u3_31;
+    let dn2y_dmx3: f64 = t48 - 0.1197 * df2x_dmx3;
     let dn2z_dmx3: f64 = a3y + 0.425 * df2x_dmx3;
     let dn1z_dmx3: f64 = 0.13585 * (s2 * df2x_dmx3 + c2 * df2y_dmx3)
         - (c2 * dn2x_dmx3 - s2 * dn2y_dmx3);
-    let df2x_dmy3: f64 = c3 * u3_12 + s3 * t13;
-    let df2y_dmy3: f64 = s3 * u3_12 - c3 * t13;
-    let dn2x_dmy3: f64 = t49 + 0.1197 * df2y_dmy3 - 0.425 * u3_32;
-    let dn2y_dmy3: f64 = t48 - 0.1197 * df2x_dmy3;
-    let dn2z_dmy3: f64 = 0.425 * df2x_dmy3 - a3x;
+    let df2x_dmy3: f64 = c3 * u3_13 - s3 * u3_23;
+    let df2y_dmy3: f64 = s3 * u3_13 + c3 * u3_23;
+    let t49: f64 = c3 * a3y;
+    let t50: f64 = s3 * a3x;
+    let df2x_dm3: f64 = c3 * a3x - s3 * a3y;
+    let dn2z_dmy3: f64 = 0.425 * df2x_dmy3;
+    let dn2x_dmy3: f64 = -t49 - t50 + 0.425 * (t7 + t8) + 0.1197 * df2y_dmy3;
+    let dn2y_dmy3: f64 = df2x_dm3 - 0.1197 * df2x_dmy3;
     let dn1z_dmy3: f64 = 0.13585 * (s2 * df2x_dmy3 + c2 * df2y_dmy3)
         - (c2 * dn2x_dmy3 - s2 * dn2y_dmy3);
-    let df2x_dmz3: f64 = c3 * u3_13 - s3 * u3_23;
-    let df2y_dmz3: f64 = s3 * u3_13 + c3 * u3_23;
-    let t50: f64 = c3 * a3y;
-    let t51: f64 = s3 * a3x;
-    let df2x_dm3: f64 = c3 * a3x - s3 * a3y;
-    let dn2z_dmz3: f64 = 0.425 * df2x_dmz3;
-    let dn2x_dmz3: f64 = -t50 - t51 + 0.425 * (t9 + t10) + 0.1197 * df2y_dmz3;
-    let dn2y_dmz3: f64 = df2x_dm3 - 0.1197 * df2x_dmz3;
+    let df2x_dmz3: f64 = -t46 - s3 * df3y_dmz3;
+    let df2y_dmz3: f64 = t45 + c3 * df3y_dmz3;
+    let dn2x_dmz3: f64 = t48 + 0.425 * u3_32 + 0.1197 * df2y_dmz3;
+    let dn2y_dmz3: f64 = -t47 - 0.1197 * df2x_dmz3;
+    let dn2z_dmz3: f64 = a3x + 0.425 * df2x_dmz3;
     let dn1z_dmz3: f64 = 0.13585 * (s2 * df2x_dmz3 + c2 * df2y_dmz3)
         - (c2 * dn2x_dmz3 - s2 * dn2y_dmz3);
-    let df2y_dm3: f64 = t50 + t51;
+    let df2y_dm3: f64 = t49 + t50;
     let dn2x_dm3: f64 = 0.1197 * df2y_dm3 - 0.425 * a3z;
     let dn2z_dm3: f64 = 0.425 * df2x_dm3;
     let dn1z_dm3: f64 = 0.13585 * (s2 * df2x_dm3 + c2 * df2y_dm3)
         - (c2 * dn2x_dm3 + s2 * 0.1197 * df2x_dm3);
-    let t52: f64 = s4 * dn4y_dxx4;
-    let dn3y_dxx4: f64 = c4 * dw4x - t52;
-    let t53: f64 = c4 * dn4y_dxx4;
-    let t54: f64 = s4 * dw4x + t53;
-    let dn2x_dxx4: f64 = -c3 * t54 - s3 * dn3y_dxx4;
-    let dn2y_dxx4: f64 = c3 * dn3y_dxx4 - s3 * t54;
+    let t51: f64 = s4 * dn4y_dxx4;
+    let dn3y_dxx4: f64 = c4 * dw4x - t51;
+    let t52: f64 = c4 * dn4y_dxx4;
+    let t53: f64 = s4 * dw4x + t52;
+    let dn2x_dxx4: f64 = -c3 * t53 - s3 * dn3y_dxx4;
+    let dn2y_dxx4: f64 = c3 * dn3y_dxx4 - s3 * t53;
     let dn1z_dxx4: f64 = -(c2 * dn2x_dxx4 - s2 * dn2y_dxx4);
-    let dn4z_dxy4: f64 = t16 - t17;
-    let dn4x_dxy4: f64 = dw4y - dn4y_dxx4;
-    let dn3y_dxy4: f64 = c4 * dn4x_dxy4 - s4 * u4_32;
-    let t55: f64 = s4 * dn4x_dxy4 + c4 * u4_32;
-    let dn2x_dxy4: f64 = -c3 * t55 - s3 * dn3y_dxy4;
-    let dn2y_dxy4: f64 = c3 * dn3y_dxy4 - s3 * t55;
+    let dn4y_dxy4: f64 = t15 - t13;
+    let dn4z_dxy4: f64 = dw4x - dn4x_dyy4;
+    let t54: f64 = c4 * u4_21;
+    let dn3y_dxy4: f64 = t54 - s4 * dn4y_dxy4;
+    let t55: f64 = s4 * u4_21;
+    let t56: f64 = t55 + c4 * dn4y_dxy4;
+    let dn2x_dxy4: f64 = -c3 * t56 - s3 * dn3y_dxy4;
+    let dn2y_dxy4: f64 = c3 * dn3y_dxy4 - s3 * t56;
     let dn1z_dxy4: f64 = -(c2 * dn2x_dxy4 - s2 * dn2y_dxy4);
-    let dn4y_dxz4: f64 = t18 - t16;
-    let dn4z_dxz4: f64 = dw4x - dn4x_dzz4;
-    let t56: f64 = c4 * u4_21;
-    let dn3y_dxz4: f64 = t56 - s4 * dn4y_dxz4;
-    let t57: f64 = s4 * u4_21;
-    let t58: f64 = t57 + c4 * dn4y_dxz4;
-    let dn2x_dxz4: f64 = -c3 * t58 - s3 * dn3y_dxz4;
-    let dn2y_dxz4: f64 = c3 * dn3y_dxz4 - s3 * t58;
+    let dn4z_dxz4: f64 = t14 - t13;
+    let dn4y_dxz4: f64 = -dw4x - dn4x_dyy4;
+    let dn3y_dxz4: f64 = c4 * u4_31 - s4 * dn4y_dxz4;
+    let t57: f64 = s4 * u4_31 + c4 * dn4y_dxz4;
+    let dn2x_dxz4: f64 = -c3 * t57 - s3 * dn3y_dxz4;
+    let dn2y_dxz4: f64 = c3 * dn3y_dxz4 - s3 * t57;
     let dn1z_dxz4: f64 = -(c2 * dn2x_dxz4 - s2 * dn2y_dxz4);
-    let t59: f64 = c4 * dn4x_dzz4;
-    let dn3y_dyy4: f64 = -t59 - s4 * dw4y;
-    let t60: f64 = s4 * dn4x_dzz4;
-    let t61: f64 = c4 * dw4y - t60;
-    let dn2x_dyy4: f64 = -c3 * t61 - s3 * dn3y_dyy4;
-    let dn2y_dyy4: f64 = c3 * dn3y_dyy4 - s3 * t61;
+    let t58: f64 = c4 * dn4x_dyy4;
+    let dn3y_dyy4: f64 = t51 + t58;
+    let t59: f64 = s4 * dn4x_dyy4;
+    let t60: f64 = t59 - t52;
+    let dn2x_dyy4: f64 = -c3 * t60 - s3 * dn3y_dyy4;
+    let dn2y_dyy4: f64 = c3 * dn3y_dyy4 - s3 * t60;
     let dn1z_dyy4: f64 = -(c2 * dn2x_dyy4 - s2 * dn2y_dyy4);
-    let dn4x_dyz4: f64 = t17 - t18;
-    let dn4y_dyz4: f64 = dw4z - dn4z_dyy4;
-    let dn3y_dyz4: f64 = c4 * dn4x_dyz4 - s4 * dn4y_dyz4;
-    let t62: f64 = s4 * dn4x_dyz4 + c4 * dn4y_dyz4;
-    let dn2x_dyz4: f64 = -c3 * t62 - s3 * dn3y_dyz4;
-    let dn2y_dyz4: f64 = c3 * dn3y_dyz4 - s3 * t62;
+    let dn4x_dyz4: f64 = t15 - t14;
+    let dn4z_dyz4: f64 = -dw4y - dn4y_dxx4;
+    let t61: f64 = -s4 * u4_12;
+    let dn3y_dyz4: f64 = c4 * dn4x_dyz4 + t61;
+    let t62: f64 = c4 * u4_12;
+    let t63: f64 = s4 * dn4x_dyz4 + t62;
+    let dn2x_dyz4: f64 = -c3 * t63 - s3 * dn3y_dyz4;
+    let dn2y_dyz4: f64 = c3 * dn3y_dyz4 - s3 * t63;
     let dn1z_dyz4: f64 = -(c2 * dn2x_dyz4 - s2 * dn2y_dyz4);
-    let dn3y_dzz4: f64 = t52 + t59;
-    let t63: f64 = t60 - t53;
-    let dn2x_dzz4: f64 = -c3 * t63 - s3 * dn3y_dzz4;
-    let dn2y_dzz4: f64 = c3 * dn3y_dzz4 - s3 * t63;
+    let dn3y_dzz4: f64 = -t58 - s4 * dw4y;
+    let t64: f64 = c4 * dw4y - t59;
+    let dn2x_dzz4: f64 = -c3 * t64 - s3 * dn3y_dzz4;
+    let dn2y_dzz4: f64 = c3 * dn3y_dzz4 - s3 * t64;
     let dn1z_dzz4: f64 = -(c2 * dn2x_dzz4 - s2 * dn2y_dzz4);
-    let df3y_dmx4: f64 = -t57 - c4 * t19;
-    let t64: f64 = t56 - s4 * t19;
+    let df3y_dmx4: f64 = -t55 - c4 * t16;
+    let t65: f64 = t54 - s4 * t16;
     let dn3y_dmx4: f64 = s4 * a4z;
-    let dn3y_dmy4: f64 = c4 * a4z;
-    let dn3x_dmx4: f64 = dn3y_dmy4 - 0.39225 * u4_31;
-    let dn3z_dmx4: f64 = a4y - 0.39225 * t64;
-    let df2x_dmx4: f64 = -c3 * t64 - s3 * df3y_dmx4;
-    let df2y_dmx4: f64 = c3 * df3y_dmx4 - s3 * t64;
+    let t66: f64 = c4 * a4z;
+    let dn3x_dmx4: f64 = t66 - 0.39225 * u4_31;
+    let dn3z_dmx4: f64 = a4y - 0.39225 * t65;
+    let df2x_dmx4: f64 = -c3 * t65 - s3 * df3y_dmx4;
+    let df2y_dmx4: f64 = c3 * df3y_dmx4 - s3 * t65;
     let dn2x_dmx4: f64 = c3 * dn3x_dmx4 - s3 * dn3y_dmx4 + 0.1197 * df2y_dmx4
         - 0.425 * u4_31;
     let dn2y_dmx4: f64 = s3 * dn3x_dmx4 + c3 * dn3y_dmx4 - 0.1197 * df2x_dmx4;
     let dn2z_dmx4: f64 = dn3z_dmx4 + 0.425 * df2x_dmx4;
     let dn1z_dmx4: f64 = 0.13585 * (s2 * df2x_dmx4 + c2 * df2y_dmx4)
         - (c2 * dn2x_dmx4 - s2 * dn2y_dmx4);
-    let df3y_dmy4: f64 = c4 * u4_12 + s4 * t20;
-    let t65: f64 = s4 * u4_12 - c4 * t20;
-    let dn3x_dmy4: f64 = -dn3y_dmx4 - 0.39225 * u4_32;
-    let dn3z_dmy4: f64 = -a4x - 0.39225 * t65;
-    let df2x_dmy4: f64 = -c3 * t65 - s3 * df3y_dmy4;
-    let df2y_dmy4: f64 = c3 * df3y_dmy4 - s3 * t65;
-    let dn2x_dmy4: f64 = c3 * dn3x_dmy4 - s3 * dn3y_dmy4 + 0.1197 * df2y_dmy4
-        - 0.425 * u4_32;
+    let df3y_dmy4: f64 = c4 * u4_13 - s4 * u4_23;
+    let t67: f64 = s4 * u4_13 + c4 * u4_23;
+    let t68: f64 = c4 * a4y;
+    let t69: f64 = s4 * a4x;
+    let dn3y_dmy4: f64 = -t68 - t69;
+    let df3y_dm4: f64 = c4 * a4x - s4 * a4y;
+    let dn3z_dmy4: f64 = -0.39225 * t67;
+    let dn3x_dmy4: f64 = 0.39225 * t17 - df3y_dm4;
+    let df2x_dmy4: f64 = -c3 * t67 - s3 * df3y_dmy4;
+    let df2y_dmy4: f64 = c3 * df3y_dmy4 - s3 * t67;
+    let dn2x_dmy4: f64 = c3 * dn3x_dmy4 - s3 * dn3y_dmy4 + 0.425 * t17
+        + 0.1197 * df2y_dmy4;
     let dn2y_dmy4: f64 = s3 * dn3x_dmy4 + c3 * dn3y_dmy4 - 0.1197 * df2x_dmy4;
     let dn2z_dmy4: f64 = dn3z_dmy4 + 0.425 * df2x_dmy4;
     let dn1z_dmy4: f64 = 0.13585 * (s2 * df2x_dmy4 + c2 * df2y_dmy4)
         - (c2 * dn2x_dmy4 - s2 * dn2y_dmy4);
-    let df3y_dmz4: f64 = c4 * u4_13 - s4 * u4_23;
-    let t66: f64 = s4 * u4_13 + c4 * u4_23;
-    let t67: f64 = c4 * a4y;
-    let t68: f64 = s4 * a4x;
-    let dn3y_dmz4: f64 = -t67 - t68;
-    let df3y_dm4: f64 = c4 * a4x - s4 * a4y;
-    let dn3z_dmz4: f64 = -0.39225 * t66;
-    let dn3x_dmz4: f64 = 0.39225 * t21 - df3y_dm4;
-    let df2x_dmz4: f64 = -c3 * t66 - s3 * df3y_dmz4;
-    let df2y_dmz4: f64 = c3 * df3y_dmz4 - s3 * t66;
-    let dn2x_dmz4: f64 = c3 * dn3x_dmz4 - s3 * dn3y_dmz4 + 0.425 * t21
-        + 0.1197 * df2y_dmz4;
-    let dn2y_dmz4: f64 = s3 * dn3x_dmz4 + c3 * dn3y_dmz4 - 0.1197 * df2x_dmz4;
+    let df3y_dmz4: f64 = -t62 - s4 * df4y_dmz4;
+    let t70: f64 = t61 + c4 * df4y_dmz4;
+    let dn3x_dmz4: f64 = dn3y_dmx4 + 0.39225 * u4_32;
+    let dn3z_dmz4: f64 = a4x - 0.39225 * t70;
+    let df2x_dmz4: f64 = -c3 * t70 - s3 * df3y_dmz4;
+    let df2y_dmz4: f64 = c3 * df3y_dmz4 - s3 * t70;
+    let dn2x_dmz4: f64 = c3 * dn3x_dmz4 + s3 * t66 + 0.425 * u4_32 + 0.1197 * df2y_dmz4;
+    let dn2y_dmz4: f64 = s3 * dn3x_dmz4 - c3 * t66 - 0.1197 * df2x_dmz4;
     let dn2z_dmz4: f64 = dn3z_dmz4 + 0.425 * df2x_dmz4;
     let dn1z_dmz4: f64 = 0.13585 * (s2 * df2x_dmz4 + c2 * df2y_dmz4)
         - (c2 * dn2x_dmz4 - s2 * dn2y_dmz4);
-    let t69: f64 = t67 + t68;
-    let t70: f64 = 0.39225 * a4z;
-    let dn3z_dm4: f64 = -0.39225 * t69;
-    let df2x_dm4: f64 = -c3 * t69 - s3 * df3y_dm4;
-    let df2y_dm4: f64 = c3 * df3y_dm4 - s3 * t69;
-    let dn2x_dm4: f64 = 0.1197 * df2y_dm4 - 0.425 * a4z - c3 * t70;
-    let dn2y_dm4: f64 = -s3 * t70 - 0.1197 * df2x_dm4;
+    let t71: f64 = t68 + t69;
+    let t72: f64 = 0.39225 * a4z;
+    let dn3z_dm4: f64 = -0.39225 * t71;
+    let df2x_dm4: f64 = -c3 * t71 - s3 * df3y_dm4;
+    let df2y_dm4: f64 = c3 * df3y_dm4 - s3 * t71;
+    let dn2x_dm4: f64 = 0.1197 * df2y_dm4 - 0.425 * a4z - c3 * t72;
+    let dn2y_dm4: f64 = -s3 * t72 - 0.1197 * df2x_dm4;
     let dn2z_dm4: f64 = dn3z_dm4 + 0.425 * df2x_dm4;
     let dn1z_dm4: f64 = 0.13585 * (s2 * df2x_dm4 + c2 * df2y_dm4)
         - (c2 * dn2x_dm4 - s2 * dn2y_dm4);
-    let t71: f64 = s5 * dn5y_dxx5;
-    let dn4x_dxx5: f64 = c5 * dw5x - t71;
-    let t72: f64 = c5 * dn5y_dxx5;
-    let dn4z_dxx5: f64 = s5 * dw5x + t72;
-    let t73: f64 = s4 * dn4y_dxx5;
-    let dn3y_dxx5: f64 = c4 * dn4x_dxx5 - t73;
-    let t74: f64 = c4 * dn4y_dxx5;
-    let t75: f64 = s4 * dn4x_dxx5 + t74;
-    let dn2x_dxx5: f64 = -c3 * t75 - s3 * dn3y_dxx5;
-    let dn2y_dxx5: f64 = c3 * dn3y_dxx5 - s3 * t75;
+    let t73: f64 = s5 * dn5y_dxx5;
+    let dn4x_dxx5: f64 = c5 * dw5x - t73;
+    let t74: f64 = c5 * dn5y_dxx5;
+    let dn4z_dxx5: f64 = s5 * dw5x + t74;
+    let t75: f64 = s4 * dn4y_dxx5;
+    let dn3y_dxx5: f64 = c4 * dn4x_dxx5 - t75;
+    let t76: f64 = c4 * dn4y_dxx5;
+    let t77: f64 = s4 * dn4x_dxx5 + t76;
+    let dn2x_dxx5: f64 = -c3 * t77 - s3 * dn3y_dxx5;
+    let dn2y_dxx5: f64 = c3 * dn3y_dxx5 - s3 * t77;
     let dn1z_dxx5: f64 = -(c2 * dn2x_dxx5 - s2 * dn2y_dxx5);
-    let dn5z_dxy5: f64 = t24 - t25;
+    let dn5z_dxy5: f64 = t20 - t21;
     let dn5x_dxy5: f64 = dw5y - dn5y_dxx5;
     let dn4x_dxy5: f64 = c5 * dn5x_dxy5 - s5 * u5_32;
     let dn4z_dxy5: f64 = s5 * dn5x_dxy5 + c5 * u5_32;
     let dn3y_dxy5: f64 = c4 * dn4x_dxy5 + s4 * dn5z_dxy5;
-    let t76: f64 = s4 * dn4x_dxy5 - c4 * dn5z_dxy5;
-    let dn2x_dxy5: f64 = -c3 * t76 - s3 * dn3y_dxy5;
-    let dn2y_dxy5: f64 = c3 * dn3y_dxy5 - s3 * t76;
+    let t78: f64 = s4 * dn4x_dxy5 - c4 * dn5z_dxy5;
+    let dn2x_dxy5: f64 = -c3 * t78 - s3 * dn3y_dxy5;
+    let dn2y_dxy5: f64 = c3 * dn3y_dxy5 - s3 * t78;
     let dn1z_dxy5: f64 = -(c2 * dn2x_dxy5 - s2 * dn2y_dxy5);
-    let dn5y_dxz5: f64 = t26 - t24;
+    let dn5y_dxz5: f64 = t22 - t20;
     let dn5z_dxz5: f64 = dw5x - dn5x_dzz5;
-    let t77: f64 = c5 * u5_21;
-    let dn4x_dxz5: f64 = t77 - s5 * dn5y_dxz5;
-    let t78: f64 = s5 * u5_21;
-    let dn4z_dxz5: f64 = t78 + c5 * dn5y_dxz5;
+    let t79: f64 = c5 * u5_21;
+    let dn4x_dxz5: f64 = t79 - s5 * dn5y_dxz5;
+    let t80: f64 = s5 * u5_21;
+    let dn4z_dxz5: f64 = t80 + c5 * dn5y_dxz5;
     let dn3y_dxz5: f64 = c4 * dn4x_dxz5 + s4 * dn5z_dxz5;
-    let t79: f64 = s4 * dn4x_dxz5 - c4 * dn5z_dxz5;
-    let dn2x_dxz5: f64 = -c3 * t79 - s3 * dn3y_dxz5;
-    let dn2y_dxz5: f64 = c3 * dn3y_dxz5 - s3 * t79;
+    let t81: f64 = s4 * dn4x_dxz5 - c4 * dn5z_dxz5;
+    let dn2x_dxz5: f64 = -c3 * t81 - s3 * dn3y_dxz5;
+    let dn2y_dxz5: f64 = c3 * dn3y_dxz5 - s3 * t81;
     let dn1z_dxz5: f64 = -(c2 * dn2x_dxz5 - s2 * dn2y_dxz5);
-    let t80: f64 = c5 * dn5x_dzz5;
-    let dn4x_dyy5: f64 = -t80 - s5 * dw5y;
-    let t81: f64 = s5 * dn5x_dzz5;
-    let dn4z_dyy5: f64 = c5 * dw5y - t81;
-    let dn3y_dyy5: f64 = t73 + c4 * dn4x_dyy5;
-    let t82: f64 = s4 * dn4x_dyy5 - t74;
-    let dn2x_dyy5: f64 = -c3 * t82 - s3 * dn3y_dyy5;
-    let dn2y_dyy5: f64 = c3 * dn3y_dyy5 - s3 * t82;
+    let t82: f64 = c5 * dn5x_dzz5;
+    let dn4x_dyy5: f64 = -t82 - s5 * dw5y;
+    let t83: f64 = s5 * dn5x_dzz5;
+    let dn4z_dyy5: f64 = c5 * dw5y - t83;
+    let dn3y_dyy5: f64 = t75 + c4 * dn4x_dyy5;
+    let t84: f64 = s4 * dn4x_dyy5 - t76;
+    let dn2x_dyy5: f64 = -c3 * t84 - s3 * dn3y_dyy5;
+    let dn2y_dyy5: f64 = c3 * dn3y_dyy5 - s3 * t84;
     let dn1z_dyy5: f64 = -(c2 * dn2x_dyy5 - s2 * dn2y_dyy5);
-    let dn5x_dyz5: f64 = t25 - t26;
+    let dn5x_dyz5: f64 = t21 - t22;
     let dn5y_dyz5: f64 = dw5z - dn4y_dxx5;
     let dn4x_dyz5: f64 = c5 * dn5x_dyz5 - s5 * dn5y_dyz5;
     let dn4z_dyz5: f64 = s5 * dn5x_dyz5 + c5 * dn5y_dyz5;
     let dn3y_dyz5: f64 = c4 * dn4x_dyz5 + s4 * u5_13;
-    let t83: f64 = s4 * dn4x_dyz5 - c4 * u5_13;
-    let dn2x_dyz5: f64 = -c3 * t83 - s3 * dn3y_dyz5;
-    let dn2y_dyz5: f64 = c3 * dn3y_dyz5 - s3 * t83;
+    let t85: f64 = s4 * dn4x_dyz5 - c4 * u5_13;
+    let dn2x_dyz5: f64 = -c3 * t85 - s3 * dn3y_dyz5;
+    let dn2y_dyz5: f64 = c3 * dn3y_dyz5 - s3 * t85;
     let dn1z_dyz5: f64 = -(c2 * dn2x_dyz5 - s2 * dn2y_dyz5);
-    let dn4x_dzz5: f64 = t71 + t80;
-    let dn4z_dzz5: f64 = t81 - t72;
+    let dn4x_dzz5: f64 = t73 + t82;
+    let dn4z_dzz5: f64 = t83 - t74;
     let dn3y_dzz5: f64 = c4 * dn4x_dzz5 + s4 * dw5z;
-    let t84: f64 = s4 * dn4x_dzz5 - c4 * dw5z;
-    let dn2x_dzz5: f64 = -c3 * t84 - s3 * dn3y_dzz5;
-    let dn2y_dzz5: f64 = c3 * dn3y_dzz5 - s3 * t84;
+    let t86: f64 = s4 * dn4x_dzz5 - c4 * dw5z;
+    let dn2x_dzz5: f64 = -c3 * t86 - s3 * dn3y_dzz5;
+    let dn2y_dzz5: f64 = c3 * dn3y_dzz5 - s3 * t86;
     let dn1z_dzz5: f64 = -(c2 * dn2x_dzz5 - s2 * dn2y_dzz5);
-    let df4x_dmx5: f64 = -t78 - c5 * t27;
-    let df4z_dmx5: f64 = t77 - s5 * t27;
+    let df4x_dmx5: f64 = -t80 - c5 * t23;
+    let df4z_dmx5: f64 = t79 - s5 * t23;
     let dn4z_dmy5: f64 = -s5 * dn5y_dmx5;
     let dn4z_dmx5: f64 = c5 * dn5y_dmx5;
     let dn4x_dmx5: f64 = dn4z_dmy5 + 0.093 * u5_31;
     let dn4y_dmx5: f64 = 0.093 * df4x_dmx5 - a5y;
     let df3y_dmx5: f64 = c4 * df4x_dmx5 + s4 * u5_31;
-    let t85: f64 = s4 * df4x_dmx5 - c4 * u5_31;
+    let t87: f64 = s4 * df4x_dmx5 - c4 * u5_31;
     let dn3y_dmx5: f64 = c4 * dn4x_dmx5 - s4 * dn4y_dmx5;
     let dn3x_dmx5: f64 = -(s4 * dn4x_dmx5 + c4 * dn4y_dmx5) - 0.39225 * df4z_dmx5;
-    let dn3z_dmx5: f64 = dn4z_dmx5 - 0.39225 * t85;
-    let df2x_dmx5: f64 = -c3 * t85 - s3 * df3y_dmx5;
-    let df2y_dmx5: f64 = c3 * df3y_dmx5 - s3 * t85;
+    let dn3z_dmx5: f64 = dn4z_dmx5 - 0.39225 * t87;
+    let df2x_dmx5: f64 = -c3 * t87 - s3 * df3y_dmx5;
+    let df2y_dmx5: f64 = c3 * df3y_dmx5 - s3 * t87;
     let dn2x_dmx5: f64 = c3 * dn3x_dmx5 - s3 * dn3y_dmx5 + 0.1197 * df2y_dmx5
         - 0.425 * df4z_dmx5;
     let dn2y_dmx5: f64 = s3 * dn3x_dmx5 + c3 * dn3y_dmx5 - 0.1197 * df2x_dmx5;
     let dn2z_dmx5: f64 = dn3z_dmx5 + 0.425 * df2x_dmx5;
     let dn1z_dmx5: f64 = 0.13585 * (s2 * df2x_dmx5 + c2 * df2y_dmx5)
         - (c2 * dn2x_dmx5 - s2 * dn2y_dmx5);
-    let df4x_dmy5: f64 = c5 * u5_12 + s5 * t28;
-    let df4z_dmy5: f64 = s5 * u5_12 - c5 * t28;
+    let df4x_dmy5: f64 = c5 * u5_12 + s5 * t24;
+    let df4z_dmy5: f64 = s5 * u5_12 - c5 * t24;
     let dn4x_dmy5: f64 = 0.093 * u5_32 - dn4z_dmx5;
     let dn4y_dmy5: f64 = a5x + 0.093 * df4x_dmy5;
     let df3y_dmy5: f64 = c4 * df4x_dmy5 + s4 * u5_32;
-    let t86: f64 = s4 * df4x_dmy5 - c4 * u5_32;
+    let t88: f64 = s4 * df4x_dmy5 - c4 * u5_32;
     let dn3y_dmy5: f64 = c4 * dn4x_dmy5 - s4 * dn4y_dmy5;
     let dn3x_dmy5: f64 = -(s4 * dn4x_dmy5 + c4 * dn4y_dmy5) - 0.39225 * df4z_dmy5;
-    let dn3z_dmy5: f64 = dn4z_dmy5 - 0.39225 * t86;
-    let df2x_dmy5: f64 = -c3 * t86 - s3 * df3y_dmy5;
-    let df2y_dmy5: f64 = c3 * df3y_dmy5 - s3 * t86;
+    let dn3z_dmy5: f64 = dn4z_dmy5 - 0.39225 * t88;
+    let df2x_dmy5: f64 = -c3 * t88 - s3 * df3y_dmy5;
+    let df2y_dmy5: f64 = c3 * df3y_dmy5 - s3 * t88;
     let dn2x_dmy5: f64 = c3 * dn3x_dmy5 - s3 * dn3y_dmy5 + 0.1197 * df2y_dmy5
         - 0.425 * df4z_dmy5;
     let dn2y_dmy5: f64 = s3 * dn3x_dmy5 + c3 * dn3y_dmy5 - 0.1197 * df2x_dmy5;
@@ -6365,194 +6372,196 @@ pub fn regressor(
         - (c2 * dn2x_dmy5 - s2 * dn2y_dmy5);
     let df4x_dmz5: f64 = c5 * u5_13 - s5 * u5_23;
     let df4z_dmz5: f64 = s5 * u5_13 + c5 * u5_23;
-    let t87: f64 = c5 * a5y;
-    let t88: f64 = s5 * a5x;
+    let t89: f64 = c5 * a5y;
+    let t90: f64 = s5 * a5x;
     let dn4z_dmz5: f64 = c5 * a5x - s5 * a5y;
     let dn4y_dmz5: f64 = 0.093 * df4x_dmz5;
-    let dn4x_dmz5: f64 = -t87 - t88 - 0.093 * df4y_dmz5;
+    let dn4x_dmz5: f64 = -t89 - t90 - 0.093 * df4y_dmz5;
     let df3y_dmz5: f64 = c4 * df4x_dmz5 - s4 * df4y_dmz5;
-    let t89: f64 = s4 * df4x_dmz5 + c4 * df4y_dmz5;
+    let t91: f64 = s4 * df4x_dmz5 + c4 * df4y_dmz5;
     let dn3y_dmz5: f64 = c4 * dn4x_dmz5 - s4 * dn4y_dmz5;
     let dn3x_dmz5: f64 = -(s4 * dn4x_dmz5 + c4 * dn4y_dmz5) - 0.39225 * df4z_dmz5;
-    let dn3z_dmz5: f64 = dn4z_dmz5 - 0.39225 * t89;
-    let df2x_dmz5: f64 = -c3 * t89 - s3 * df3y_dmz5;
-    let df2y_dmz5: f64 = c3 * df3y_dmz5 - s3 * t89;
+    let dn3z_dmz5: f64 = dn4z_dmz5 - 0.39225 * t91;
+    let df2x_dmz5: f64 = -c3 * t91 - s3 * df3y_dmz5;
+    let df2y_dmz5: f64 = c3 * df3y_dmz5 - s3 * t91;
     let dn2x_dmz5: f64 = c3 * dn3x_dmz5 - s3 * dn3y_dmz5 + 0.1197 * df2y_dmz5
         - 0.425 * df4z_dmz5;
     let dn2y_dmz5: f64 = s3 * dn3x_dmz5 + c3 * dn3y_dmz5 - 0.1197 * df2x_dmz5;
     let dn2z_dmz5: f64 = dn3z_dmz5 + 0.425 * df2x_dmz5;
     let dn1z_dmz5: f64 = 0.13585 * (s2 * df2x_dmz5 + c2 * df2y_dmz5)
         - (c2 * dn2x_dmz5 - s2 * dn2y_dmz5);
-    let df4z_dm5: f64 = t87 + t88;
-    let t90: f64 = 0.093 * dn5y_dmx5;
+    let df4z_dm5: f64 = t89 + t90;
+    let t92: f64 = 0.093 * dn5y_dmx5;
     let dn4y_dm5: f64 = 0.093 * dn4z_dmz5;
     let df3y_dm5: f64 = c4 * dn4z_dmz5 - s4 * dn5y_dmx5;
-    let t91: f64 = s4 * dn4z_dmz5 + c4 * dn5y_dmx5;
-    let dn3y_dm5: f64 = -c4 * t90 - s4 * dn4y_dm5;
-    let dn3z_dm5: f64 = -0.39225 * t91;
-    let dn3x_dm5: f64 = -(c4 * dn4y_dm5 - s4 * t90) - 0.39225 * df4z_dm5;
-    let df2x_dm5: f64 = -c3 * t91 - s3 * df3y_dm5;
-    let df2y_dm5: f64 = c3 * df3y_dm5 - s3 * t91;
+    let t93: f64 = s4 * dn4z_dmz5 + c4 * dn5y_dmx5;
+    let dn3y_dm5: f64 = -c4 * t92 - s4 * dn4y_dm5;
+    let dn3z_dm5: f64 = -0.39225 * t93;
+    let dn3x_dm5: f64 = -(c4 * dn4y_dm5 - s4 * t92) - 0.39225 * df4z_dm5;
+    let df2x_dm5: f64 = -c3 * t93 - s3 * df3y_dm5;
+    let df2y_dm5: f64 = c3 * df3y_dm5 - s3 * t93;
     let dn2x_dm5: f64 = c3 * dn3x_dm5 - s3 * dn3y_dm5 + 0.1197 * df2y_dm5
         - 0.425 * df4z_dm5;
     let dn2y_dm5: f64 = s3 * dn3x_dm5 + c3 * dn3y_dm5 - 0.1197 * df2x_dm5;
     let dn2z_dm5: f64 = dn3z_dm5 + 0.425 * df2x_dm5;
     let dn1z_dm5: f64 = 0.13585 * (s2 * df2x_dm5 + c2 * df2y_dm5)
         - (c2 * dn2x_dm5 - s2 * dn2y_dm5);
-    let t92: f64 = s6 * dn6y_dxx6;
-    let dn5x_dxx6: f64 = c6 * dw6x - t92;
-    let t93: f64 = c6 * dn6y_dxx6;
-    let dn4y_dxx6: f64 = s6 * dw6x + t93;
-    let t94: f64 = s5 * dn6z_dyy6;
-    let dn4x_dxx6: f64 = c5 * dn5x_dxx6 + t94;
-    let t95: f64 = c5 * dn6z_dyy6;
-    let dn4z_dxx6: f64 = s5 * dn5x_dxx6 - t95;
+    let t94: f64 = s6 * dn6y_dxx6;
+    let dn5x_dxx6: f64 = c6 * dw6x - t94;
+    let t95: f64 = c6 * dn6y_dxx6;
+    let dn4y_dxx6: f64 = s6 * dw6x + t95;
+    let t96: f64 = s5 * dn6z_dzz6;
+    let dn4x_dxx6: f64 = c5 * dn5x_dxx6 + t96;
+    let t97: f64 = c5 * dn6z_dzz6;
+    let dn4z_dxx6: f64 = s5 * dn5x_dxx6 - t97;
     let dn3y_dxx6: f64 = c4 * dn4x_dxx6 - s4 * dn4y_dxx6;
-    let t96: f64 = s4 * dn4x_dxx6 + c4 * dn4y_dxx6;
-    let dn2x_dxx6: f64 = -c3 * t96 - s3 * dn3y_dxx6;
-    let dn2y_dxx6: f64 = c3 * dn3y_dxx6 - s3 * t96;
+    let t98: f64 = s4 * dn4x_dxx6 + c4 * dn4y_dxx6;
+    let dn2x_dxx6: f64 = -c3 * t98 - s3 * dn3y_dxx6;
+    let dn2y_dxx6: f64 = c3 * dn3y_dxx6 - s3 * t98;
     let dn1z_dxx6: f64 = -(c2 * dn2x_dxx6 - s2 * dn2y_dxx6);
-    let dn6z_dxy6: f64 = t31 - t32;
-    let dn6x_dxy6: f64 = dw6y - dn6y_dxx6;
-    let dn5x_dxy6: f64 = c6 * dn6x_dxy6 - s6 * dn6y_dxy6;
-    let dn4y_dxy6: f64 = s6 * dn6x_dxy6 + c6 * dn6y_dxy6;
+    let dn6y_dxy6: f64 = t29 - t27;
+    let dn6z_dxy6: f64 = dw6x - dn6x_dyy6;
+    let t99: f64 = c6 * dn6x_dxy6;
+    let dn5x_dxy6: f64 = t99 - s6 * dn6y_dxy6;
+    let t100: f64 = s6 * dn6x_dxy6;
+    let dn4y_dxy6: f64 = t100 + c6 * dn6y_dxy6;
     let dn4x_dxy6: f64 = c5 * dn5x_dxy6 - s5 * dn6z_dxy6;
     let dn4z_dxy6: f64 = s5 * dn5x_dxy6 + c5 * dn6z_dxy6;
     let dn3y_dxy6: f64 = c4 * dn4x_dxy6 - s4 * dn4y_dxy6;
-    let t97: f64 = s4 * dn4x_dxy6 + c4 * dn4y_dxy6;
-    let dn2x_dxy6: f64 = -c3 * t97 - s3 * dn3y_dxy6;
-    let dn2y_dxy6: f64 = c3 * dn3y_dxy6 - s3 * t97;
+    let t101: f64 = s4 * dn4x_dxy6 + c4 * dn4y_dxy6;
+    let dn2x_dxy6: f64 = -c3 * t101 - s3 * dn3y_dxy6;
+    let dn2y_dxy6: f64 = c3 * dn3y_dxy6 - s3 * t101;
     let dn1z_dxy6: f64 = -(c2 * dn2x_dxy6 - s2 * dn2y_dxy6);
-    let dn6y_dxz6: f64 = t33 - t31;
-    let dn6z_dxz6: f64 = dw6x - dn6x_dzz6;
-    let t98: f64 = c6 * dn6x_dxz6;
-    let dn5x_dxz6: f64 = t98 - s6 * dn6y_dxz6;
-    let t99: f64 = s6 * dn6x_dxz6;
-    let dn4y_dxz6: f64 = t99 + c6 * dn6y_dxz6;
+    let dn6z_dxz6: f64 = t28 - t27;
+    let dn6y_dxz6: f64 = -dw6x - dn6x_dyy6;
+    let dn5x_dxz6: f64 = c6 * dn6x_dxz6 - s6 * dn6y_dxz6;
+    let dn4y_dxz6: f64 = s6 * dn6x_dxz6 + c6 * dn6y_dxz6;
     let dn4x_dxz6: f64 = c5 * dn5x_dxz6 - s5 * dn6z_dxz6;
     let dn4z_dxz6: f64 = s5 * dn5x_dxz6 + c5 * dn6z_dxz6;
     let dn3y_dxz6: f64 = c4 * dn4x_dxz6 - s4 * dn4y_dxz6;
-    let t100: f64 = s4 * dn4x_dxz6 + c4 * dn4y_dxz6;
-    let dn2x_dxz6: f64 = -c3 * t100 - s3 * dn3y_dxz6;
-    let dn2y_dxz6: f64 = c3 * dn3y_dxz6 - s3 * t100;
+    let t102: f64 = s4 * dn4x_dxz6 + c4 * dn4y_dxz6;
+    let dn2x_dxz6: f64 = -c3 * t102 - s3 * dn3y_dxz6;
+    let dn2y_dxz6: f64 = c3 * dn3y_dxz6 - s3 * t102;
     let dn1z_dxz6: f64 = -(c2 * dn2x_dxz6 - s2 * dn2y_dxz6);
-    let t101: f64 = c6 * dn6x_dzz6;
-    let dn5x_dyy6: f64 = -t101 - s6 * dw6y;
-    let t102: f64 = s6 * dn6x_dzz6;
-    let dn4y_dyy6: f64 = c6 * dw6y - t102;
-    let dn4x_dyy6: f64 = c5 * dn5x_dyy6 - t94;
-    let dn4z_dyy6: f64 = t95 + s5 * dn5x_dyy6;
+    let t103: f64 = c6 * dn6x_dyy6;
+    let dn5x_dyy6: f64 = t94 + t103;
+    let t104: f64 = s6 * dn6x_dyy6;
+    let dn4y_dyy6: f64 = t104 - t95;
+    let dn4x_dyy6: f64 = c5 * dn5x_dyy6 - s5 * dw6z;
+    let dn4z_dyy6: f64 = s5 * dn5x_dyy6 + c5 * dw6z;
     let dn3y_dyy6: f64 = c4 * dn4x_dyy6 - s4 * dn4y_dyy6;
-    let t103: f64 = s4 * dn4x_dyy6 + c4 * dn4y_dyy6;
-    let dn2x_dyy6: f64 = -c3 * t103 - s3 * dn3y_dyy6;
-    let dn2y_dyy6: f64 = c3 * dn3y_dyy6 - s3 * t103;
+    let t105: f64 = s4 * dn4x_dyy6 + c4 * dn4y_dyy6;
+    let dn2x_dyy6: f64 = -c3 * t105 - s3 * dn3y_dyy6;
+    let dn2y_dyy6: f64 = c3 * dn3y_dyy6 - s3 * t105;
     let dn1z_dyy6: f64 = -(c2 * dn2x_dyy6 - s2 * dn2y_dyy6);
-    let dn6x_dyz6: f64 = t32 - t33;
-    let dn6y_dyz6: f64 = dw6z - dn6z_dyy6;
-    let dn5x_dyz6: f64 = c6 * dn6x_dyz6 - s6 * dn6y_dyz6;
-    let dn4y_dyz6: f64 = s6 * dn6x_dyz6 + c6 * dn6y_dyz6;
+    let dn6x_dyz6: f64 = t29 - t28;
+    let dn6z_dyz6: f64 = -dw6y - dn6y_dxx6;
+    let t106: f64 = -s6 * dn6y_dyz6;
+    let dn5x_dyz6: f64 = c6 * dn6x_dyz6 + t106;
+    let t107: f64 = c6 * dn6y_dyz6;
+    let dn4y_dyz6: f64 = s6 * dn6x_dyz6 + t107;
     let dn4x_dyz6: f64 = c5 * dn5x_dyz6 - s5 * dn6z_dyz6;
     let dn4z_dyz6: f64 = s5 * dn5x_dyz6 + c5 * dn6z_dyz6;
     let dn3y_dyz6: f64 = c4 * dn4x_dyz6 - s4 * dn4y_dyz6;
-    let t104: f64 = s4 * dn4x_dyz6 + c4 * dn4y_dyz6;
-    let dn2x_dyz6: f64 = -c3 * t104 - s3 * dn3y_dyz6;
-    let dn2y_dyz6: f64 = c3 * dn3y_dyz6 - s3 * t104;
+    let t108: f64 = s4 * dn4x_dyz6 + c4 * dn4y_dyz6;
+    let dn2x_dyz6: f64 = -c3 * t108 - s3 * dn3y_dyz6;
+    let dn2y_dyz6: f64 = c3 * dn3y_dyz6 - s3 * t108;
     let dn1z_dyz6: f64 = -(c2 * dn2x_dyz6 - s2 * dn2y_dyz6);
-    let dn5x_dzz6: f64 = t92 + t101;
-    let dn4y_dzz6: f64 = t102 - t93;
-    let dn4x_dzz6: f64 = c5 * dn5x_dzz6 - s5 * dw6z;
-    let dn4z_dzz6: f64 = s5 * dn5x_dzz6 + c5 * dw6z;
+    let dn5x_dzz6: f64 = -t103 - s6 * dw6y;
+    let dn4y_dzz6: f64 = c6 * dw6y - t104;
+    let dn4x_dzz6: f64 = c5 * dn5x_dzz6 - t96;
+    let dn4z_dzz6: f64 = t97 + s5 * dn5x_dzz6;
     let dn3y_dzz6: f64 = c4 * dn4x_dzz6 - s4 * dn4y_dzz6;
-    let t105: f64 = s4 * dn4x_dzz6 + c4 * dn4y_dzz6;
-    let dn2x_dzz6: f64 = -c3 * t105 - s3 * dn3y_dzz6;
-    let dn2y_dzz6: f64 = c3 * dn3y_dzz6 - s3 * t105;
+    let t109: f64 = s4 * dn4x_dzz6 + c4 * dn4y_dzz6;
+    let dn2x_dzz6: f64 = -c3 * t109 - s3 * dn3y_dzz6;
+    let dn2y_dzz6: f64 = c3 * dn3y_dzz6 - s3 * t109;
     let dn1z_dzz6: f64 = -(c2 * dn2x_dzz6 - s2 * dn2y_dzz6);
-    let df5x_dmx6: f64 = -t99 - c6 * t34;
-    let df4y_dmx6: f64 = t98 - s6 * t34;
-    let dn5z_dmy6: f64 = -s6 * a6z;
+    let df5x_dmx6: f64 = -t100 - c6 * t30;
+    let df4y_dmx6: f64 = t99 - s6 * t30;
+    let dn5z_dmz6: f64 = s6 * a6z;
     let dn5z_dmx6: f64 = c6 * a6z;
-    let dn5x_dmx6: f64 = -dn5z_dmy6 - 0.09465 * df6z_dmx6;
+    let dn5x_dmx6: f64 = dn5z_dmz6 - 0.09465 * dn6x_dxz6;
     let dn5y_dmx6: f64 = a6y + 0.09465 * df5x_dmx6;
-    let df4x_dmx6: f64 = c5 * df5x_dmx6 - s5 * df6z_dmx6;
-    let df4z_dmx6: f64 = s5 * df5x_dmx6 + c5 * df6z_dmx6;
+    let df4x_dmx6: f64 = c5 * df5x_dmx6 - s5 * dn6x_dxz6;
+    let df4z_dmx6: f64 = s5 * df5x_dmx6 + c5 * dn6x_dxz6;
     let dn4z_dmx6: f64 = s5 * dn5x_dmx6 + c5 * dn5y_dmx6;
     let dn4x_dmx6: f64 = c5 * dn5x_dmx6 - s5 * dn5y_dmx6 - 0.093 * df4y_dmx6;
     let dn4y_dmx6: f64 = 0.093 * df4x_dmx6 - dn5z_dmx6;
     let df3y_dmx6: f64 = c4 * df4x_dmx6 - s4 * df4y_dmx6;
-    let t106: f64 = s4 * df4x_dmx6 + c4 * df4y_dmx6;
+    let t110: f64 = s4 * df4x_dmx6 + c4 * df4y_dmx6;
     let dn3y_dmx6: f64 = c4 * dn4x_dmx6 - s4 * dn4y_dmx6;
     let dn3x_dmx6: f64 = -(s4 * dn4x_dmx6 + c4 * dn4y_dmx6) - 0.39225 * df4z_dmx6;
-    let dn3z_dmx6: f64 = dn4z_dmx6 - 0.39225 * t106;
-    let df2x_dmx6: f64 = -c3 * t106 - s3 * df3y_dmx6;
-    let df2y_dmx6: f64 = c3 * df3y_dmx6 - s3 * t106;
+    let dn3z_dmx6: f64 = dn4z_dmx6 - 0.39225 * t110;
+    let df2x_dmx6: f64 = -c3 * t110 - s3 * df3y_dmx6;
+    let df2y_dmx6: f64 = c3 * df3y_dmx6 - s3 * t110;
     let dn2x_dmx6: f64 = c3 * dn3x_dmx6 - s3 * dn3y_dmx6 + 0.1197 * df2y_dmx6
         - 0.425 * df4z_dmx6;
     let dn2y_dmx6: f64 = s3 * dn3x_dmx6 + c3 * dn3y_dmx6 - 0.1197 * df2x_dmx6;
     let dn2z_dmx6: f64 = dn3z_dmx6 + 0.425 * df2x_dmx6;
     let dn1z_dmx6: f64 = 0.13585 * (s2 * df2x_dmx6 + c2 * df2y_dmx6)
         - (c2 * dn2x_dmx6 - s2 * dn2y_dmx6);
-    let df5x_dmy6: f64 = c6 * df6x_dmy6 + s6 * t35;
-    let df4y_dmy6: f64 = s6 * df6x_dmy6 - c6 * t35;
-    let dn5x_dmy6: f64 = dn5z_dmx6 - 0.09465 * dn6y_dxy6;
-    let dn5y_dmy6: f64 = 0.09465 * df5x_dmy6 - a6x;
-    let df4x_dmy6: f64 = c5 * df5x_dmy6 - s5 * dn6y_dxy6;
-    let df4z_dmy6: f64 = s5 * df5x_dmy6 + c5 * dn6y_dxy6;
+    let df5x_dmy6: f64 = c6 * df6x_dmy6 - s6 * df6y_dmy6;
+    let df4y_dmy6: f64 = s6 * df6x_dmy6 + c6 * df6y_dmy6;
+    let t111: f64 = c6 * a6y;
+    let t112: f64 = s6 * a6x;
+    let df5x_dm6: f64 = c6 * a6x - s6 * a6y;
+    let dn5y_dmy6: f64 = 0.09465 * df5x_dmy6;
+    let dn5x_dmy6: f64 = -t111 - t112 + 0.09465 * t32;
+    let df4x_dmy6: f64 = c5 * df5x_dmy6 + s5 * t32;
+    let df4z_dmy6: f64 = s5 * df5x_dmy6 - c5 * t32;
     let dn4z_dmy6: f64 = s5 * dn5x_dmy6 + c5 * dn5y_dmy6;
     let dn4x_dmy6: f64 = c5 * dn5x_dmy6 - s5 * dn5y_dmy6 - 0.093 * df4y_dmy6;
-    let dn4y_dmy6: f64 = 0.093 * df4x_dmy6 - dn5z_dmy6;
+    let dn4y_dmy6: f64 = df5x_dm6 + 0.093 * df4x_dmy6;
     let df3y_dmy6: f64 = c4 * df4x_dmy6 - s4 * df4y_dmy6;
-    let t107: f64 = s4 * df4x_dmy6 + c4 * df4y_dmy6;
+    let t113: f64 = s4 * df4x_dmy6 + c4 * df4y_dmy6;
     let dn3y_dmy6: f64 = c4 * dn4x_dmy6 - s4 * dn4y_dmy6;
     let dn3x_dmy6: f64 = -(s4 * dn4x_dmy6 + c4 * dn4y_dmy6) - 0.39225 * df4z_dmy6;
-    let dn3z_dmy6: f64 = dn4z_dmy6 - 0.39225 * t107;
-    let df2x_dmy6: f64 = -c3 * t107 - s3 * df3y_dmy6;
-    let df2y_dmy6: f64 = c3 * df3y_dmy6 - s3 * t107;
+    let dn3z_dmy6: f64 = dn4z_dmy6 - 0.39225 * t113;
+    let df2x_dmy6: f64 = -c3 * t113 - s3 * df3y_dmy6;
+    let df2y_dmy6: f64 = c3 * df3y_dmy6 - s3 * t113;
     let dn2x_dmy6: f64 = c3 * dn3x_dmy6 - s3 * dn3y_dmy6 + 0.1197 * df2y_dmy6
         - 0.425 * df4z_dmy6;
     let dn2y_dmy6: f64 = s3 * dn3x_dmy6 + c3 * dn3y_dmy6 - 0.1197 * df2x_dmy6;
     let dn2z_dmy6: f64 = dn3z_dmy6 + 0.425 * df2x_dmy6;
     let dn1z_dmy6: f64 = 0.13585 * (s2 * df2x_dmy6 + c2 * df2y_dmy6)
         - (c2 * dn2x_dmy6 - s2 * dn2y_dmy6);
-    let df5x_dmz6: f64 = c6 * dn6z_dyz6 - s6 * df6y_dmz6;
-    let df4y_dmz6: f64 = s6 * dn6z_dyz6 + c6 * df6y_dmz6;
-    let t108: f64 = c6 * a6y;
-    let t109: f64 = s6 * a6x;
-    let df5x_dm6: f64 = c6 * a6x - s6 * a6y;
-    let dn5y_dmz6: f64 = 0.09465 * df5x_dmz6;
-    let dn5x_dmz6: f64 = -t108 - t109 + 0.09465 * t36;
-    let df4x_dmz6: f64 = c5 * df5x_dmz6 + s5 * t36;
-    let df4z_dmz6: f64 = s5 * df5x_dmz6 - c5 * t36;
+    let df5x_dmz6: f64 = -t107 - s6 * df6y_dmz6;
+    let df4y_dmz6: f64 = t106 + c6 * df6y_dmz6;
+    let dn5x_dmz6: f64 = 0.09465 * t31 - dn5z_dmx6;
+    let dn5y_dmz6: f64 = a6x + 0.09465 * df5x_dmz6;
+    let df4x_dmz6: f64 = c5 * df5x_dmz6 + s5 * t31;
+    let df4z_dmz6: f64 = s5 * df5x_dmz6 - c5 * t31;
     let dn4z_dmz6: f64 = s5 * dn5x_dmz6 + c5 * dn5y_dmz6;
     let dn4x_dmz6: f64 = c5 * dn5x_dmz6 - s5 * dn5y_dmz6 - 0.093 * df4y_dmz6;
-    let dn4y_dmz6: f64 = df5x_dm6 + 0.093 * df4x_dmz6;
+    let dn4y_dmz6: f64 = 0.093 * df4x_dmz6 - dn5z_dmz6;
     let df3y_dmz6: f64 = c4 * df4x_dmz6 - s4 * df4y_dmz6;
-    let t110: f64 = s4 * df4x_dmz6 + c4 * df4y_dmz6;
+    let t114: f64 = s4 * df4x_dmz6 + c4 * df4y_dmz6;
     let dn3y_dmz6: f64 = c4 * dn4x_dmz6 - s4 * dn4y_dmz6;
     let dn3x_dmz6: f64 = -(s4 * dn4x_dmz6 + c4 * dn4y_dmz6) - 0.39225 * df4z_dmz6;
-    let dn3z_dmz6: f64 = dn4z_dmz6 - 0.39225 * t110;
-    let df2x_dmz6: f64 = -c3 * t110 - s3 * df3y_dmz6;
-    let df2y_dmz6: f64 = c3 * df3y_dmz6 - s3 * t110;
+    let dn3z_dmz6: f64 = dn4z_dmz6 - 0.39225 * t114;
+    let df2x_dmz6: f64 = -c3 * t114 - s3 * df3y_dmz6;
+    let df2y_dmz6: f64 = c3 * df3y_dmz6 - s3 * t114;
     let dn2x_dmz6: f64 = c3 * dn3x_dmz6 - s3 * dn3y_dmz6 + 0.1197 * df2y_dmz6
         - 0.425 * df4z_dmz6;
     let dn2y_dmz6: f64 = s3 * dn3x_dmz6 + c3 * dn3y_dmz6 - 0.1197 * df2x_dmz6;
     let dn2z_dmz6: f64 = dn3z_dmz6 + 0.425 * df2x_dmz6;
     let dn1z_dmz6: f64 = 0.13585 * (s2 * df2x_dmz6 + c2 * df2y_dmz6)
         - (c2 * dn2x_dmz6 - s2 * dn2y_dmz6);
-    let df4y_dm6: f64 = t108 + t109;
-    let t111: f64 = 0.09465 * a6z;
+    let df4y_dm6: f64 = t111 + t112;
+    let t115: f64 = 0.09465 * a6z;
     let dn5y_dm6: f64 = 0.09465 * df5x_dm6;
     let df4x_dm6: f64 = c5 * df5x_dm6 - s5 * a6z;
     let df4z_dm6: f64 = s5 * df5x_dm6 + c5 * a6z;
-    let dn4z_dm6: f64 = c5 * dn5y_dm6 - s5 * t111;
+    let dn4z_dm6: f64 = c5 * dn5y_dm6 - s5 * t115;
     let dn4y_dm6: f64 = 0.093 * df4x_dm6;
-    let dn4x_dm6: f64 = -c5 * t111 - s5 * dn5y_dm6 - 0.093 * df4y_dm6;
+    let dn4x_dm6: f64 = -c5 * t115 - s5 * dn5y_dm6 - 0.093 * df4y_dm6;
     let df3y_dm6: f64 = c4 * df4x_dm6 - s4 * df4y_dm6;
-    let t112: f64 = s4 * df4x_dm6 + c4 * df4y_dm6;
+    let t116: f64 = s4 * df4x_dm6 + c4 * df4y_dm6;
     let dn3y_dm6: f64 = c4 * dn4x_dm6 - s4 * dn4y_dm6;
     let dn3x_dm6: f64 = -(s4 * dn4x_dm6 + c4 * dn4y_dm6) - 0.39225 * df4z_dm6;
-    let dn3z_dm6: f64 = dn4z_dm6 - 0.39225 * t112;
-    let df2x_dm6: f64 = -c3 * t112 - s3 * df3y_dm6;
-    let df2y_dm6: f64 = c3 * df3y_dm6 - s3 * t112;
+    let dn3z_dm6: f64 = dn4z_dm6 - 0.39225 * t116;
+    let df2x_dm6: f64 = -c3 * t116 - s3 * df3y_dm6;
+    let df2y_dm6: f64 = c3 * df3y_dm6 - s3 * t116;
     let dn2x_dm6: f64 = c3 * dn3x_dm6 - s3 * dn3y_dm6 + 0.1197 * df2y_dm6
         - 0.425 * df4z_dm6;
     let dn2y_dm6: f64 = s3 * dn3x_dm6 + c3 * dn3y_dm6 - 0.1197 * df2x_dm6;
@@ -6657,22 +6666,22 @@ pub fn regressor(
             dn2z_dxx2,
             dn2z_dxy2,
             dn2z_dxz2,
-            -dn2z_dxx2,
-            u2_13,
             qdd[1],
+            dn2z_dyz2,
+            -dn2z_dxx2,
             a2y,
-            -a2x,
             0.0,
+            a2x,
             0.0,
             qdd[1],
             qd[1],
             dtau2_dfc2,
-            -dn3z_dyy3,
+            -dn3z_dzz3,
             dn3z_dxy3,
             dn3z_dxz3,
-            dn3z_dyy3,
-            u3_13,
             dw3z,
+            dn3z_dyz3,
+            dn3z_dzz3,
             dn2z_dmx3,
             dn2z_dmy3,
             dn2z_dmz3,
@@ -6680,12 +6689,12 @@ pub fn regressor(
             0.0,
             0.0,
             0.0,
-            -dn4z_dyy4,
+            -dn4z_dzz4,
             dn4z_dxy4,
             dn4z_dxz4,
-            dn4z_dyy4,
-            u4_13,
             dw4z,
+            dn4z_dyz4,
+            dn4z_dzz4,
             dn2z_dmx4,
             dn2z_dmy4,
             dn2z_dmz4,
@@ -6747,25 +6756,25 @@ pub fn regressor(
             0.0,
             0.0,
             0.0,
-            -dn3z_dyy3,
+            -dn3z_dzz3,
             dn3z_dxy3,
             dn3z_dxz3,
-            dn3z_dyy3,
-            u3_13,
             dw3z,
+            dn3z_dyz3,
+            dn3z_dzz3,
             a3y,
-            -a3x,
             0.0,
+            a3x,
             0.0,
             qdd[2],
             qd[2],
             dtau3_dfc3,
-            -dn4z_dyy4,
+            -dn4z_dzz4,
             dn4z_dxy4,
             dn4z_dxz4,
-            dn4z_dyy4,
-            u4_13,
             dw4z,
+            dn4z_dyz4,
+            dn4z_dzz4,
             dn3z_dmx4,
             dn3z_dmy4,
             dn3z_dmz4,
@@ -6840,15 +6849,15 @@ pub fn regressor(
             0.0,
             0.0,
             0.0,
-            -dn4z_dyy4,
+            -dn4z_dzz4,
             dn4z_dxy4,
             dn4z_dxz4,
-            dn4z_dyy4,
-            u4_13,
             dw4z,
+            dn4z_dyz4,
+            dn4z_dzz4,
             a4y,
-            -a4x,
             0.0,
+            a4x,
             0.0,
             qdd[3],
             qd[3],
@@ -6953,8 +6962,8 @@ pub fn regressor(
             -dn4y_dyz6,
             -dn4y_dzz6,
             dn5z_dmx6,
-            dn5z_dmy6,
             -df5x_dm6,
+            dn5z_dmz6,
             0.0,
             0.0,
             0.0,
@@ -7026,15 +7035,15 @@ pub fn regressor(
             0.0,
             0.0,
             0.0,
-            -dn6z_dyy6,
+            -dn6z_dzz6,
             dn6z_dxy6,
             dn6z_dxz6,
-            dn6z_dyy6,
-            dn6z_dyz6,
             dw6z,
+            dn6z_dyz6,
+            dn6z_dzz6,
             a6y,
-            -a6x,
             0.0,
+            a6x,
             0.0,
             qdd[5],
             qd[5],
@@ -7048,55 +7057,55 @@ pub fn regressor(
 /// Found at generation time from the regressor stacked at random states, its columns taken in the standard parameters' order and each kept unless it is a combination of those kept before it (relative tolerance 1e-8); a column that is one is grouped into them. [`BASE_PARAMETER_NAMES`] names each by the parameter it keeps.
 ///
 /// Each base parameter, in the standard parameters' symbols (coefficients in SI units):
-/// - `ZZ1 + IA1 + YY2 + 0.2717 MZ2 + 0.0184552225 M2 + YY3 + 0.0323 MZ3 + 0.0002608225 M3 + YY4 + 0.0323 MZ4 + 0.0002608225 M4 + 0.0119137225 M5 + 0.0119137225 M6`
+/// - `ZZ1 + IA1 + ZZ2 + 0.2717 MY2 + 0.0184552225 M2 + ZZ3 + 0.0323 MY3 + 0.0002608225 M3 + ZZ4 + 0.0323 MY4 + 0.0002608225 M4 + 0.0119137225 M5 + 0.0119137225 M6`
 /// - `FV1`
 /// - `FC1`
-/// - `XX2 − YY2 + 0.180625 M3 + 0.180625 M4 + 0.180625 M5 + 0.180625 M6`
+/// - `XX2 − ZZ2 + 0.180625 M3 + 0.180625 M4 + 0.180625 M5 + 0.180625 M6`
 /// - `XY2`
 /// - `XZ2`
-/// - `YZ2 + 0.425 MZ3 − 0.0508725 M3 + 0.425 MZ4 − 0.0508725 M4 − 0.0113475 M5 − 0.0113475 M6`
-/// - `ZZ2 + IA2 + 0.180625 M3 + 0.180625 M4 + 0.180625 M5 + 0.180625 M6`
+/// - `YY2 + IA2 + 0.180625 M3 + 0.180625 M4 + 0.180625 M5 + 0.180625 M6`
+/// - `YZ2 − 0.425 MY3 + 0.0508725 M3 − 0.425 MY4 + 0.0508725 M4 + 0.0113475 M5 + 0.0113475 M6`
 /// - `MX2`
-/// - `MY2 − 0.425 M3 − 0.425 M4 − 0.425 M5 − 0.425 M6`
+/// - `MZ2 + 0.425 M3 + 0.425 M4 + 0.425 M5 + 0.425 M6`
 /// - `FV2`
 /// - `FC2`
-/// - `XX3 − YY3 + 0.1538600625 M4 + 0.1538600625 M5 + 0.1538600625 M6`
+/// - `XX3 − ZZ3 + 0.1538600625 M4 + 0.1538600625 M5 + 0.1538600625 M6`
 /// - `XY3`
 /// - `XZ3`
-/// - `YZ3 + 0.39225 MZ4 + 0.03647925 M5 + 0.03647925 M6`
-/// - `ZZ3 + 0.1538600625 M4 + 0.1538600625 M5 + 0.1538600625 M6`
+/// - `YY3 + 0.1538600625 M4 + 0.1538600625 M5 + 0.1538600625 M6`
+/// - `YZ3 − 0.39225 MY4 − 0.03647925 M5 − 0.03647925 M6`
 /// - `MX3`
-/// - `MY3 − 0.39225 M4 − 0.39225 M5 − 0.39225 M6`
+/// - `MZ3 + 0.39225 M4 + 0.39225 M5 + 0.39225 M6`
 /// - `IA3`
 /// - `FV3`
 /// - `FC3`
-/// - `XX4 − YY4 + YY5 + 0.0089586225 M6`
+/// - `XX4 − ZZ4 + YY5 + 0.0089586225 M6`
 /// - `XY4`
 /// - `XZ4`
-/// - `YZ4 + 0.093 MZ5 + 0.00880245 M6`
-/// - `ZZ4 + YY5 + 0.0089586225 M6`
+/// - `YY4 + YY5 + 0.0089586225 M6`
+/// - `YZ4 − 0.093 MZ5 − 0.00880245 M6`
 /// - `MX4`
-/// - `MY4 − MZ5 − 0.09465 M6`
+/// - `MZ4 + MZ5 + 0.09465 M6`
 /// - `IA4`
 /// - `FV4`
 /// - `FC4`
-/// - `XX5 − YY5 + YY6`
+/// - `XX5 − YY5 + ZZ6`
 /// - `XY5`
 /// - `XZ5`
-/// - `YZ5 − 0.09465 MZ6`
-/// - `ZZ5 + YY6`
+/// - `YZ5 − 0.09465 MY6`
+/// - `ZZ5 + ZZ6`
 /// - `MX5`
-/// - `MY5 + MZ6`
+/// - `MY5 + MY6`
 /// - `IA5`
 /// - `FV5`
 /// - `FC5`
-/// - `XX6 − YY6`
+/// - `XX6 − ZZ6`
 /// - `XY6`
 /// - `XZ6`
+/// - `YY6`
 /// - `YZ6`
-/// - `ZZ6`
 /// - `MX6`
-/// - `MY6`
+/// - `MZ6`
 /// - `IA6`
 /// - `FV6`
 /// - `FC6`
@@ -7109,29 +7118,29 @@ pub fn base_parameters() -> [f64; BASE_PARAMETERS] {
         1.755_019_538_41,
         0.0,
         0.0,
-        -0.193_713_312_75,
         1.770_126_938_41,
+        0.193_713_312_75,
         0.0,
-        -4.432_922_500_000_001,
+        4.432_922_500_000_001,
         0.0,
         0.0,
         0.591_556_951_674_75,
         0.0,
         0.0,
-        0.051_322_656_825_000_01,
         0.595_651_951_674_75,
+        -0.051_322_656_825_000_01,
         0.0,
-        -1.598_759_275_000_000_1,
+        1.598_759_275_000_000_1,
         0.0,
         0.0,
         0.0,
         0.004_608_836_229_750_008,
         0.0,
         0.0,
-        0.001_653_980_355,
         0.224_028_836_229_75,
+        -0.001_653_980_355,
         0.0,
-        -0.017_784_735,
+        0.017_784_735,
         0.0,
         0.0,
         0.0,
@@ -7148,8 +7157,8 @@ pub fn base_parameters() -> [f64; BASE_PARAMETERS] {
         -0.016_685_526_854_599_998,
         0.0,
         0.0,
-        0.0,
         0.017_136_473_145_4,
+        0.0,
         0.0,
         0.0,
         0.0,
@@ -7165,7 +7174,7 @@ pub fn base_parameters() -> [f64; BASE_PARAMETERS] {
 /// 2. Newton–Euler inwards with the bodies' parameters about their joint frames' origins, `f = m a + U (m c)` and `n = I ω̇ + ω × I ω + (m c) × a` (`iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis; each joint's `IA q̈ + FV q̇ + FC sign(q̇)` added (`tau1`, …).
 /// 3. Each of those differentiated by each parameter, which it is linear in: `df3x_dmx2` is how much of `f3x` a unit of joint 2's `MX` gives, and column `p` of row `i` is `dtau{i}` by parameter `p`.
 ///
-/// Computed in the unrolled Newton–Euler (584 mul, 402 add, 0 div, 5 trig).
+/// Computed in the unrolled Newton–Euler (577 mul, 401 add, 0 div, 5 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -7188,428 +7197,433 @@ pub fn base_regressor(
     ]);
     let t1: f64 = 0.13585 * qdd[0];
     let dn2y_dmx2: f64 = 0.13585 * qd[0] * qd[0];
-    let t2: f64 = c2 * qd[0];
+    let diw2y_dxz2: f64 = c2 * qd[0];
     let w2y: f64 = s2 * qd[0];
     let a2x: f64 = s2 * t1 - 9.81 * c2;
     let a2y: f64 = 9.81 * s2 + c2 * t1;
-    let dn2x_dzz2: f64 = qd[1] * w2y;
-    let dn2y_dzz2: f64 = qd[1] * t2;
-    let dw2x: f64 = dn2x_dzz2 - c2 * qdd[0];
-    let dw2y: f64 = s2 * qdd[0] + dn2y_dzz2;
-    let t3: f64 = t2 * t2;
-    let t4: f64 = w2y * w2y;
-    let t5: f64 = qd[1] * qd[1];
-    let dn2z_dxx2: f64 = t2 * w2y;
+    let dn2x_dyy2: f64 = qd[1] * w2y;
+    let dn2y_dyy2: f64 = qd[1] * diw2y_dxz2;
+    let dw2x: f64 = dn2x_dyy2 - c2 * qdd[0];
+    let dw2y: f64 = s2 * qdd[0] + dn2y_dyy2;
+    let t2: f64 = diw2y_dxz2 * diw2y_dxz2;
+    let t3: f64 = w2y * w2y;
+    let t4: f64 = qd[1] * qd[1];
+    let dn2z_dxx2: f64 = diw2y_dxz2 * w2y;
     let u2_12: f64 = -qdd[1] - dn2z_dxx2;
-    let u2_13: f64 = dw2y - dn2y_dzz2;
+    let u2_13: f64 = dw2y - dn2y_dyy2;
     let u2_21: f64 = qdd[1] - dn2z_dxx2;
-    let t6: f64 = t3 + t5;
-    let u2_23: f64 = dn2x_dzz2 - dw2x;
-    let u2_32: f64 = dn2x_dzz2 + dw2x;
-    let t7: f64 = a2x - 0.425 * u2_12 - 0.1197 * u2_13;
-    let t8: f64 = a2y + 0.425 * t6 - 0.1197 * u2_23;
-    let a3z: f64 = 0.1197 * (t3 + t4) - dn2y_dmx2 - 0.425 * u2_32;
-    let w3x: f64 = s3 * w2y - c3 * t2;
-    let w3y: f64 = s3 * t2 + c3 * w2y;
-    let a3x: f64 = c3 * t7 + s3 * t8;
-    let a3y: f64 = c3 * t8 - s3 * t7;
+    let df2y_dmz2: f64 = t2 + t4;
+    let u2_23: f64 = dn2x_dyy2 - dw2x;
+    let u2_31: f64 = -dn2y_dyy2 - dw2y;
+    let u2_32: f64 = dn2x_dyy2 + dw2x;
+    let t5: f64 = a2x - 0.425 * u2_12 - 0.1197 * u2_13;
+    let t6: f64 = a2y + 0.425 * df2y_dmz2 - 0.1197 * u2_23;
+    let a3z: f64 = 0.1197 * (t2 + t3) - dn2y_dmx2 - 0.425 * u2_32;
+    let w3x: f64 = s3 * w2y - c3 * diw2y_dxz2;
+    let w3y: f64 = s3 * diw2y_dxz2 + c3 * w2y;
+    let a3x: f64 = c3 * t5 + s3 * t6;
+    let a3y: f64 = c3 * t6 - s3 * t5;
     let w3z: f64 = qd[1] + qd[2];
     let dw3x: f64 = c3 * dw2x + s3 * dw2y + qd[2] * w3y;
     let dw3y: f64 = c3 * dw2y - s3 * dw2x - qd[2] * w3x;
     let dw3z: f64 = qdd[1] + qdd[2];
-    let t9: f64 = w3x * w3x;
-    let t10: f64 = w3y * w3y;
-    let t11: f64 = w3z * w3z;
-    let t12: f64 = t10 + t11;
-    let dn3z_dyy3: f64 = w3x * w3y;
-    let u3_12: f64 = dn3z_dyy3 - dw3z;
+    let t7: f64 = w3x * w3x;
+    let t8: f64 = w3y * w3y;
+    let t9: f64 = w3z * w3z;
+    let t10: f64 = t8 + t9;
+    let dn3z_dzz3: f64 = w3x * w3y;
+    let u3_12: f64 = dn3z_dzz3 - dw3z;
     let dn3y_dxx3: f64 = w3x * w3z;
-    let u3_13: f64 = dw3y + dn3y_dxx3;
-    let u3_21: f64 = dw3z + dn3z_dyy3;
-    let t13: f64 = t9 + t11;
-    let dn3x_dzz3: f64 = w3y * w3z;
+    let u3_21: f64 = dw3z + dn3z_dzz3;
+    let df3y_dmz3: f64 = t7 + t9;
+    let dn3x_dyy3: f64 = w3y * w3z;
     let u3_31: f64 = dn3y_dxx3 - dw3y;
-    let u3_32: f64 = dw3x + dn3x_dzz3;
-    let t14: f64 = a3x - 0.39225 * u3_12;
-    let t15: f64 = a3y + 0.39225 * t13;
+    let u3_32: f64 = dw3x + dn3x_dyy3;
+    let t11: f64 = a3x - 0.39225 * u3_12;
+    let t12: f64 = a3y + 0.39225 * df3y_dmz3;
     let a4z: f64 = a3z - 0.39225 * u3_32;
     let w4x: f64 = c4 * w3y - s4 * w3x;
     let w4y: f64 = -s4 * w3y - c4 * w3x;
-    let a4x: f64 = c4 * t15 - s4 * t14;
-    let a4y: f64 = -s4 * t15 - c4 * t14;
+    let a4x: f64 = c4 * t12 - s4 * t11;
+    let a4y: f64 = -s4 * t12 - c4 * t11;
     let w4z: f64 = qd[3] + w3z;
     let dw4x: f64 = c4 * dw3y - s4 * dw3x + qd[3] * w4y;
     let dw4y: f64 = -s4 * dw3y - c4 * dw3x - qd[3] * w4x;
     let dw4z: f64 = qdd[3] + dw3z;
-    let t16: f64 = w4x * w4x;
-    let t17: f64 = w4y * w4y;
-    let t18: f64 = w4z * w4z;
-    let t19: f64 = t17 + t18;
-    let dn4z_dyy4: f64 = w4x * w4y;
-    let u4_12: f64 = dn4z_dyy4 - dw4z;
+    let t13: f64 = w4x * w4x;
+    let t14: f64 = w4y * w4y;
+    let t15: f64 = w4z * w4z;
+    let t16: f64 = t14 + t15;
+    let dn4z_dzz4: f64 = w4x * w4y;
+    let u4_12: f64 = dn4z_dzz4 - dw4z;
     let dn4y_dxx4: f64 = w4x * w4z;
     let u4_13: f64 = dw4y + dn4y_dxx4;
-    let u4_21: f64 = dw4z + dn4z_dyy4;
-    let t20: f64 = t16 + t18;
-    let dn4x_dzz4: f64 = w4y * w4z;
-    let u4_23: f64 = dn4x_dzz4 - dw4x;
+    let u4_21: f64 = dw4z + dn4z_dzz4;
+    let df4y_dmz4: f64 = t13 + t15;
+    let dn4x_dyy4: f64 = w4y * w4z;
+    let u4_23: f64 = dn4x_dyy4 - dw4x;
     let u4_31: f64 = dn4y_dxx4 - dw4y;
-    let u4_32: f64 = dw4x + dn4x_dzz4;
-    let t21: f64 = a4x + 0.093 * u4_13;
+    let u4_32: f64 = dw4x + dn4x_dyy4;
+    let t17: f64 = a4x + 0.093 * u4_13;
     let dn5y_dmx5: f64 = a4y + 0.093 * u4_23;
-    let t22: f64 = a4z - 0.093 * (t16 + t17);
+    let t18: f64 = a4z - 0.093 * (t13 + t14);
     let w5x: f64 = c5 * w4x + s5 * w4z;
     let w5y: f64 = c5 * w4z - s5 * w4x;
-    let a5x: f64 = c5 * t21 + s5 * t22;
-    let a5y: f64 = c5 * t22 - s5 * t21;
+    let a5x: f64 = c5 * t17 + s5 * t18;
+    let a5y: f64 = c5 * t18 - s5 * t17;
     let w5z: f64 = qd[4] - w4y;
     let dw5x: f64 = c5 * dw4x + s5 * dw4z + qd[4] * w5y;
     let dw5y: f64 = c5 * dw4z - s5 * dw4x - qd[4] * w5x;
     let dw5z: f64 = qdd[4] - dw4y;
-    let t23: f64 = w5x * w5x;
-    let t24: f64 = w5y * w5y;
-    let t25: f64 = w5z * w5z;
-    let t26: f64 = t24 + t25;
+    let t19: f64 = w5x * w5x;
+    let t20: f64 = w5y * w5y;
+    let t21: f64 = w5z * w5z;
+    let t22: f64 = t20 + t21;
     let dn4y_dxx5: f64 = w5x * w5y;
     let u5_12: f64 = dn4y_dxx5 - dw5z;
     let dn5y_dxx5: f64 = w5x * w5z;
     let u5_13: f64 = dw5y + dn5y_dxx5;
     let u5_21: f64 = dw5z + dn4y_dxx5;
-    let t27: f64 = t23 + t25;
+    let t23: f64 = t19 + t21;
     let dn5x_dzz5: f64 = w5y * w5z;
     let u5_23: f64 = dn5x_dzz5 - dw5x;
     let u5_31: f64 = dn5y_dxx5 - dw5y;
     let u5_32: f64 = dw5x + dn5x_dzz5;
-    let df4y_dmz5: f64 = t23 + t24;
-    let t28: f64 = a5x + 0.09465 * u5_13;
+    let df4y_dmz5: f64 = t19 + t20;
+    let t24: f64 = a5x + 0.09465 * u5_13;
     let a6z: f64 = a5y + 0.09465 * u5_23;
-    let t29: f64 = -dn5y_dmx5 - 0.09465 * df4y_dmz5;
+    let t25: f64 = -dn5y_dmx5 - 0.09465 * df4y_dmz5;
     let w6x: f64 = c6 * w5x - s6 * w5z;
     let w6y: f64 = -s6 * w5x - c6 * w5z;
-    let a6x: f64 = c6 * t28 - s6 * t29;
-    let a6y: f64 = -s6 * t28 - c6 * t29;
+    let a6x: f64 = c6 * t24 - s6 * t25;
+    let a6y: f64 = -s6 * t24 - c6 * t25;
     let w6z: f64 = qd[5] + w5y;
     let dw6x: f64 = c6 * dw5x - s6 * dw5z + qd[5] * w6y;
     let dw6y: f64 = -s6 * dw5x - c6 * dw5z - qd[5] * w6x;
     let dw6z: f64 = qdd[5] + dw5y;
-    let t30: f64 = w6x * w6x;
-    let t31: f64 = w6y * w6y;
-    let t32: f64 = w6z * w6z;
-    let t33: f64 = t31 + t32;
-    let dn6z_dyy6: f64 = w6x * w6y;
-    let df6x_dmy6: f64 = dn6z_dyy6 - dw6z;
+    let t26: f64 = w6x * w6x;
+    let t27: f64 = w6y * w6y;
+    let t28: f64 = w6z * w6z;
+    let t29: f64 = t27 + t28;
+    let dn6z_dzz6: f64 = w6x * w6y;
+    let dn6y_dyz6: f64 = dn6z_dzz6 - dw6z;
     let dn6y_dxx6: f64 = w6x * w6z;
-    let dn6z_dyz6: f64 = dw6y + dn6y_dxx6;
-    let dn6x_dxz6: f64 = dw6z + dn6z_dyy6;
-    let t34: f64 = t30 + t32;
-    let dn6x_dzz6: f64 = w6y * w6z;
-    let df6z_dmx6: f64 = dn6y_dxx6 - dw6y;
-    let dn6y_dxy6: f64 = dw6x + dn6x_dzz6;
+    let dn6x_dxy6: f64 = dw6z + dn6z_dzz6;
+    let df6y_dmz6: f64 = t26 + t28;
+    let dn6x_dyy6: f64 = w6y * w6z;
+    let dn6x_dxz6: f64 = dn6y_dxx6 - dw6y;
+    let t30: f64 = dw6x + dn6x_dyy6;
     let dtau1_dfc1: f64 = Real::signum0(qd[0]);
     let dtau2_dfc2: f64 = Real::signum0(qd[1]);
     let dtau3_dfc3: f64 = Real::signum0(qd[2]);
     let dtau4_dfc4: f64 = Real::signum0(qd[3]);
     let dtau5_dfc5: f64 = Real::signum0(qd[4]);
     let dtau6_dfc6: f64 = Real::signum0(qd[5]);
-    let t35: f64 = s2 * dn2y_dzz2;
-    let dn1z_dxx2: f64 = -(c2 * dw2x + t35);
-    let dn2z_dxy2: f64 = t3 - t4;
-    let dn2x_dxy2: f64 = dn2y_dzz2 + dw2y;
-    let dn1z_dxy2: f64 = -(c2 * dn2x_dxy2 - s2 * u2_32);
-    let dn2y_dxz2: f64 = t5 - t3;
-    let dn2z_dxz2: f64 = dw2x - dn2x_dzz2;
-    let t36: f64 = c2 * u2_21;
-    let dn1z_dxz2: f64 = -(t36 - s2 * dn2y_dxz2);
-    let dn2x_dyz2: f64 = t4 - t5;
-    let dn2y_dyz2: f64 = qdd[1] + dn2z_dxx2;
-    let dn1z_dyz2: f64 = -(c2 * dn2x_dyz2 - s2 * dn2y_dyz2);
-    let dn1z_dzz2: f64 = -(c2 * dn2x_dzz2 - t35);
-    let dn1z_dmx2: f64 = s2 * dn2y_dmx2 + 0.13585 * (t36 - s2 * (t4 + t5));
-    let dn1z_dmy2: f64 = c2 * dn2y_dmx2 + 0.13585 * (s2 * u2_12 - c2 * t6);
-    let t37: f64 = s3 * dn3y_dxx3;
-    let dn2x_dxx3: f64 = c3 * dw3x - t37;
-    let t38: f64 = c3 * dn3y_dxx3;
-    let dn2y_dxx3: f64 = s3 * dw3x + t38;
+    let t31: f64 = s2 * dn2y_dyy2;
+    let dn1z_dxx2: f64 = -(c2 * dw2x + t31);
+    let dn2y_dxy2: f64 = t4 - t2;
+    let dn2z_dxy2: f64 = dw2x - dn2x_dyy2;
+    let t32: f64 = c2 * u2_21;
+    let dn1z_dxy2: f64 = -(t32 - s2 * dn2y_dxy2);
+    let dn2z_dxz2: f64 = t3 - t2;
+    let dn2y_dxz2: f64 = -dn2x_dyy2 - dw2x;
+    let dn1z_dxz2: f64 = -(c2 * u2_31 - s2 * dn2y_dxz2);
+    let dn1z_dyy2: f64 = -(c2 * dn2x_dyy2 - t31);
+    let dn2x_dyz2: f64 = t4 - t3;
+    let dn2z_dyz2: f64 = dn2y_dyy2 - dw2y;
+    let t33: f64 = -s2 * u2_12;
+    let dn1z_dyz2: f64 = -(c2 * dn2x_dyz2 + t33);
+    let dn1z_dmx2: f64 = s2 * dn2y_dmx2 + 0.13585 * (t32 - s2 * (t3 + t4));
+    let dn1z_dmz2: f64 = 0.13585 * (t33 + c2 * df2y_dmz2) - c2 * dn2y_dmx2;
+    let t34: f64 = s3 * dn3y_dxx3;
+    let dn2x_dxx3: f64 = c3 * dw3x - t34;
+    let t35: f64 = c3 * dn3y_dxx3;
+    let dn2y_dxx3: f64 = s3 * dw3x + t35;
     let dn1z_dxx3: f64 = -(c2 * dn2x_dxx3 - s2 * dn2y_dxx3);
-    let dn3z_dxy3: f64 = t9 - t10;
-    let dn3x_dxy3: f64 = dw3y - dn3y_dxx3;
-    let dn2x_dxy3: f64 = c3 * dn3x_dxy3 - s3 * u3_32;
-    let dn2y_dxy3: f64 = s3 * dn3x_dxy3 + c3 * u3_32;
+    let dn3y_dxy3: f64 = t9 - t7;
+    let dn3z_dxy3: f64 = dw3x - dn3x_dyy3;
+    let t36: f64 = c3 * u3_21;
+    let dn2x_dxy3: f64 = t36 - s3 * dn3y_dxy3;
+    let t37: f64 = s3 * u3_21;
+    let dn2y_dxy3: f64 = t37 + c3 * dn3y_dxy3;
     let dn1z_dxy3: f64 = -(c2 * dn2x_dxy3 - s2 * dn2y_dxy3);
-    let dn3y_dxz3: f64 = t11 - t9;
-    let dn3z_dxz3: f64 = dw3x - dn3x_dzz3;
-    let t39: f64 = c3 * u3_21;
-    let dn2x_dxz3: f64 = t39 - s3 * dn3y_dxz3;
-    let t40: f64 = s3 * u3_21;
-    let dn2y_dxz3: f64 = t40 + c3 * dn3y_dxz3;
+    let dn3z_dxz3: f64 = t8 - t7;
+    let dn3y_dxz3: f64 = -dw3x - dn3x_dyy3;
+    let dn2x_dxz3: f64 = c3 * u3_31 - s3 * dn3y_dxz3;
+    let dn2y_dxz3: f64 = s3 * u3_31 + c3 * dn3y_dxz3;
     let dn1z_dxz3: f64 = -(c2 * dn2x_dxz3 - s2 * dn2y_dxz3);
-    let dn3x_dyz3: f64 = t10 - t11;
-    let dn3y_dyz3: f64 = dw3z - dn3z_dyy3;
-    let dn2x_dyz3: f64 = c3 * dn3x_dyz3 - s3 * dn3y_dyz3;
-    let dn2y_dyz3: f64 = s3 * dn3x_dyz3 + c3 * dn3y_dyz3;
+    let dn2x_dyy3: f64 = t34 + c3 * dn3x_dyy3;
+    let dn2y_dyy3: f64 = s3 * dn3x_dyy3 - t35;
+    let dn1z_dyy3: f64 = -(c2 * dn2x_dyy3 - s2 * dn2y_dyy3);
+    let dn3x_dyz3: f64 = t9 - t8;
+    let dn3z_dyz3: f64 = -dw3y - dn3y_dxx3;
+    let t38: f64 = -s3 * u3_12;
+    let dn2x_dyz3: f64 = c3 * dn3x_dyz3 + t38;
+    let t39: f64 = c3 * u3_12;
+    let dn2y_dyz3: f64 = s3 * dn3x_dyz3 + t39;
     let dn1z_dyz3: f64 = -(c2 * dn2x_dyz3 - s2 * dn2y_dyz3);
-    let dn2x_dzz3: f64 = t37 + c3 * dn3x_dzz3;
-    let dn2y_dzz3: f64 = s3 * dn3x_dzz3 - t38;
-    let dn1z_dzz3: f64 = -(c2 * dn2x_dzz3 - s2 * dn2y_dzz3);
-    let df2x_dmx3: f64 = -t40 - c3 * t12;
-    let df2y_dmx3: f64 = t39 - s3 * t12;
-    let t41: f64 = s3 * a3z;
-    let t42: f64 = c3 * a3z;
-    let dn2x_dmx3: f64 = t41 + 0.1197 * df2y_dmx3 - 0.425 * u3_31;
-    let dn2y_dmx3: f64 = -t42 - 0.1197 * df2x_dmx3;
+    let df2x_dmx3: f64 = -t37 - c3 * t10;
+    let df2y_dmx3: f64 = t36 - s3 * t10;
+    let t40: f64 = s3 * a3z;
+    let t41: f64 = -c3 * a3z;
+    let dn2x_dmx3: f64 = t40 + 0.1197 * df2y_dmx3 - 0.425 * u3_31;
+    let dn2y_dmx3: f64 = t41 - 0.1197 * df2x_dmx3;
     let dn2z_dmx3: f64 = a3y + 0.425 * df2x_dmx3;
     let dn1z_dmx3: f64 = 0.13585 * (s2 * df2x_dmx3 + c2 * df2y_dmx3)
         - (c2 * dn2x_dmx3 - s2 * dn2y_dmx3);
-    let df2x_dmy3: f64 = c3 * u3_12 + s3 * t13;
-    let df2y_dmy3: f64 = s3 * u3_12 - c3 * t13;
-    let dn2x_dmy3: f64 = t42 + 0.1197 * df2y_dmy3 - 0.425 * u3_32;
-    let dn2y_dmy3: f64 = t41 - 0.1197 * df2x_dmy3;
-    let dn2z_dmy3: f64 = 0.425 * df2x_dmy3 - a3x;
-    let dn1z_dmy3: f64 = 0.13585 * (s2 * df2x_dmy3 + c2 * df2y_dmy3)
-        - (c2 * dn2x_dmy3 - s2 * dn2y_dmy3);
-    let t43: f64 = s4 * dn4y_dxx4;
-    let dn3y_dxx4: f64 = c4 * dw4x - t43;
-    let t44: f64 = c4 * dn4y_dxx4;
-    let t45: f64 = s4 * dw4x + t44;
-    let dn2x_dxx4: f64 = -c3 * t45 - s3 * dn3y_dxx4;
-    let dn2y_dxx4: f64 = c3 * dn3y_dxx4 - s3 * t45;
+    let df2x_dmz3: f64 = -t39 - s3 * df3y_dmz3;
+    let df2y_dmz3: f64 = t38 + c3 * df3y_dmz3;
+    let dn2x_dmz3: f64 = t41 + 0.425 * u3_32 + 0.1197 * df2y_dmz3;
+    let dn2y_dmz3: f64 = -t40 - 0.1197 * df2x_dmz3;
+    let dn2z_dmz3: f64 = a3x + 0.425 * df2x_dmz3;
+    let dn1z_dmz3: f64 = 0.13585 * (s2 * df2x_dmz3 + c2 * df2y_dmz3)
+        - (c2 * dn2x_dmz3 - s2 * dn2y_dmz3);
+    let t42: f64 = s4 * dn4y_dxx4;
+    let dn3y_dxx4: f64 = c4 * dw4x - t42;
+    let t43: f64 = c4 * dn4y_dxx4;
+    let t44: f64 = s4 * dw4x + t43;
+    let dn2x_dxx4: f64 = -c3 * t44 - s3 * dn3y_dxx4;
+    let dn2y_dxx4: f64 = c3 * dn3y_dxx4 - s3 * t44;
     let dn1z_dxx4: f64 = -(c2 * dn2x_dxx4 - s2 * dn2y_dxx4);
-    let dn4z_dxy4: f64 = t16 - t17;
-    let dn4x_dxy4: f64 = dw4y - dn4y_dxx4;
-    let dn3y_dxy4: f64 = c4 * dn4x_dxy4 - s4 * u4_32;
-    let t46: f64 = s4 * dn4x_dxy4 + c4 * u4_32;
-    let dn2x_dxy4: f64 = -c3 * t46 - s3 * dn3y_dxy4;
-    let dn2y_dxy4: f64 = c3 * dn3y_dxy4 - s3 * t46;
+    let dn4y_dxy4: f64 = t15 - t13;
+    let dn4z_dxy4: f64 = dw4x - dn4x_dyy4;
+    let t45: f64 = c4 * u4_21;
+    let dn3y_dxy4: f64 = t45 - s4 * dn4y_dxy4;
+    let t46: f64 = s4 * u4_21;
+    let t47: f64 = t46 + c4 * dn4y_dxy4;
+    let dn2x_dxy4: f64 = -c3 * t47 - s3 * dn3y_dxy4;
+    let dn2y_dxy4: f64 = c3 * dn3y_dxy4 - s3 * t47;
     let dn1z_dxy4: f64 = -(c2 * dn2x_dxy4 - s2 * dn2y_dxy4);
-    let dn4y_dxz4: f64 = t18 - t16;
-    let dn4z_dxz4: f64 = dw4x - dn4x_dzz4;
-    let t47: f64 = c4 * u4_21;
-    let dn3y_dxz4: f64 = t47 - s4 * dn4y_dxz4;
-    let t48: f64 = s4 * u4_21;
-    let t49: f64 = t48 + c4 * dn4y_dxz4;
-    let dn2x_dxz4: f64 = -c3 * t49 - s3 * dn3y_dxz4;
-    let dn2y_dxz4: f64 = c3 * dn3y_dxz4 - s3 * t49;
+    let dn4z_dxz4: f64 = t14 - t13;
+    let dn4y_dxz4: f64 = -dw4x - dn4x_dyy4;
+    let dn3y_dxz4: f64 = c4 * u4_31 - s4 * dn4y_dxz4;
+    let t48: f64 = s4 * u4_31 + c4 * dn4y_dxz4;
+    let dn2x_dxz4: f64 = -c3 * t48 - s3 * dn3y_dxz4;
+    let dn2y_dxz4: f64 = c3 * dn3y_dxz4 - s3 * t48;
     let dn1z_dxz4: f64 = -(c2 * dn2x_dxz4 - s2 * dn2y_dxz4);
-    let dn4x_dyz4: f64 = t17 - t18;
-    let dn4y_dyz4: f64 = dw4z - dn4z_dyy4;
-    let dn3y_dyz4: f64 = c4 * dn4x_dyz4 - s4 * dn4y_dyz4;
-    let t50: f64 = s4 * dn4x_dyz4 + c4 * dn4y_dyz4;
-    let dn2x_dyz4: f64 = -c3 * t50 - s3 * dn3y_dyz4;
-    let dn2y_dyz4: f64 = c3 * dn3y_dyz4 - s3 * t50;
+    let dn3y_dyy4: f64 = t42 + c4 * dn4x_dyy4;
+    let t49: f64 = s4 * dn4x_dyy4 - t43;
+    let dn2x_dyy4: f64 = -c3 * t49 - s3 * dn3y_dyy4;
+    let dn2y_dyy4: f64 = c3 * dn3y_dyy4 - s3 * t49;
+    let dn1z_dyy4: f64 = -(c2 * dn2x_dyy4 - s2 * dn2y_dyy4);
+    let dn4x_dyz4: f64 = t15 - t14;
+    let dn4z_dyz4: f64 = -dw4y - dn4y_dxx4;
+    let t50: f64 = -s4 * u4_12;
+    let dn3y_dyz4: f64 = c4 * dn4x_dyz4 + t50;
+    let t51: f64 = c4 * u4_12;
+    let t52: f64 = s4 * dn4x_dyz4 + t51;
+    let dn2x_dyz4: f64 = -c3 * t52 - s3 * dn3y_dyz4;
+    let dn2y_dyz4: f64 = c3 * dn3y_dyz4 - s3 * t52;
     let dn1z_dyz4: f64 = -(c2 * dn2x_dyz4 - s2 * dn2y_dyz4);
-    let dn3y_dzz4: f64 = t43 + c4 * dn4x_dzz4;
-    let t51: f64 = s4 * dn4x_dzz4 - t44;
-    let dn2x_dzz4: f64 = -c3 * t51 - s3 * dn3y_dzz4;
-    let dn2y_dzz4: f64 = c3 * dn3y_dzz4 - s3 * t51;
-    let dn1z_dzz4: f64 = -(c2 * dn2x_dzz4 - s2 * dn2y_dzz4);
-    let df3y_dmx4: f64 = -t48 - c4 * t19;
-    let t52: f64 = t47 - s4 * t19;
+    let df3y_dmx4: f64 = -t46 - c4 * t16;
+    let t53: f64 = t45 - s4 * t16;
     let dn3y_dmx4: f64 = s4 * a4z;
-    let dn3y_dmy4: f64 = c4 * a4z;
-    let dn3x_dmx4: f64 = dn3y_dmy4 - 0.39225 * u4_31;
-    let dn3z_dmx4: f64 = a4y - 0.39225 * t52;
-    let df2x_dmx4: f64 = -c3 * t52 - s3 * df3y_dmx4;
-    let df2y_dmx4: f64 = c3 * df3y_dmx4 - s3 * t52;
+    let t54: f64 = c4 * a4z;
+    let dn3x_dmx4: f64 = t54 - 0.39225 * u4_31;
+    let dn3z_dmx4: f64 = a4y - 0.39225 * t53;
+    let df2x_dmx4: f64 = -c3 * t53 - s3 * df3y_dmx4;
+    let df2y_dmx4: f64 = c3 * df3y_dmx4 - s3 * t53;
     let dn2x_dmx4: f64 = c3 * dn3x_dmx4 - s3 * dn3y_dmx4 + 0.1197 * df2y_dmx4
         - 0.425 * u4_31;
     let dn2y_dmx4: f64 = s3 * dn3x_dmx4 + c3 * dn3y_dmx4 - 0.1197 * df2x_dmx4;
     let dn2z_dmx4: f64 = dn3z_dmx4 + 0.425 * df2x_dmx4;
     let dn1z_dmx4: f64 = 0.13585 * (s2 * df2x_dmx4 + c2 * df2y_dmx4)
         - (c2 * dn2x_dmx4 - s2 * dn2y_dmx4);
-    let df3y_dmy4: f64 = c4 * u4_12 + s4 * t20;
-    let t53: f64 = s4 * u4_12 - c4 * t20;
-    let dn3x_dmy4: f64 = -dn3y_dmx4 - 0.39225 * u4_32;
-    let dn3z_dmy4: f64 = -a4x - 0.39225 * t53;
-    let df2x_dmy4: f64 = -c3 * t53 - s3 * df3y_dmy4;
-    let df2y_dmy4: f64 = c3 * df3y_dmy4 - s3 * t53;
-    let dn2x_dmy4: f64 = c3 * dn3x_dmy4 - s3 * dn3y_dmy4 + 0.1197 * df2y_dmy4
-        - 0.425 * u4_32;
-    let dn2y_dmy4: f64 = s3 * dn3x_dmy4 + c3 * dn3y_dmy4 - 0.1197 * df2x_dmy4;
-    let dn2z_dmy4: f64 = dn3z_dmy4 + 0.425 * df2x_dmy4;
-    let dn1z_dmy4: f64 = 0.13585 * (s2 * df2x_dmy4 + c2 * df2y_dmy4)
-        - (c2 * dn2x_dmy4 - s2 * dn2y_dmy4);
-    let t54: f64 = s5 * dn5y_dxx5;
-    let dn4x_dxx5: f64 = c5 * dw5x - t54;
-    let t55: f64 = c5 * dn5y_dxx5;
-    let dn4z_dxx5: f64 = s5 * dw5x + t55;
+    let df3y_dmz4: f64 = -t51 - s4 * df4y_dmz4;
+    let t55: f64 = t50 + c4 * df4y_dmz4;
+    let dn3x_dmz4: f64 = dn3y_dmx4 + 0.39225 * u4_32;
+    let dn3z_dmz4: f64 = a4x - 0.39225 * t55;
+    let df2x_dmz4: f64 = -c3 * t55 - s3 * df3y_dmz4;
+    let df2y_dmz4: f64 = c3 * df3y_dmz4 - s3 * t55;
+    let dn2x_dmz4: f64 = c3 * dn3x_dmz4 + s3 * t54 + 0.425 * u4_32 + 0.1197 * df2y_dmz4;
+    let dn2y_dmz4: f64 = s3 * dn3x_dmz4 - c3 * t54 - 0.1197 * df2x_dmz4;
+    let dn2z_dmz4: f64 = dn3z_dmz4 + 0.425 * df2x_dmz4;
+    let dn1z_dmz4: f64 = 0.13585 * (s2 * df2x_dmz4 + c2 * df2y_dmz4)
+        - (c2 * dn2x_dmz4 - s2 * dn2y_dmz4);
+    let t56: f64 = s5 * dn5y_dxx5;
+    let dn4x_dxx5: f64 = c5 * dw5x - t56;
+    let t57: f64 = c5 * dn5y_dxx5;
+    let dn4z_dxx5: f64 = s5 * dw5x + t57;
     let dn3y_dxx5: f64 = c4 * dn4x_dxx5 - s4 * dn4y_dxx5;
-    let t56: f64 = s4 * dn4x_dxx5 + c4 * dn4y_dxx5;
-    let dn2x_dxx5: f64 = -c3 * t56 - s3 * dn3y_dxx5;
-    let dn2y_dxx5: f64 = c3 * dn3y_dxx5 - s3 * t56;
+    let t58: f64 = s4 * dn4x_dxx5 + c4 * dn4y_dxx5;
+    let dn2x_dxx5: f64 = -c3 * t58 - s3 * dn3y_dxx5;
+    let dn2y_dxx5: f64 = c3 * dn3y_dxx5 - s3 * t58;
     let dn1z_dxx5: f64 = -(c2 * dn2x_dxx5 - s2 * dn2y_dxx5);
-    let dn5z_dxy5: f64 = t23 - t24;
+    let dn5z_dxy5: f64 = t19 - t20;
     let dn5x_dxy5: f64 = dw5y - dn5y_dxx5;
     let dn4x_dxy5: f64 = c5 * dn5x_dxy5 - s5 * u5_32;
     let dn4z_dxy5: f64 = s5 * dn5x_dxy5 + c5 * u5_32;
     let dn3y_dxy5: f64 = c4 * dn4x_dxy5 + s4 * dn5z_dxy5;
-    let t57: f64 = s4 * dn4x_dxy5 - c4 * dn5z_dxy5;
-    let dn2x_dxy5: f64 = -c3 * t57 - s3 * dn3y_dxy5;
-    let dn2y_dxy5: f64 = c3 * dn3y_dxy5 - s3 * t57;
+    let t59: f64 = s4 * dn4x_dxy5 - c4 * dn5z_dxy5;
+    let dn2x_dxy5: f64 = -c3 * t59 - s3 * dn3y_dxy5;
+    let dn2y_dxy5: f64 = c3 * dn3y_dxy5 - s3 * t59;
     let dn1z_dxy5: f64 = -(c2 * dn2x_dxy5 - s2 * dn2y_dxy5);
-    let dn5y_dxz5: f64 = t25 - t23;
+    let dn5y_dxz5: f64 = t21 - t19;
     let dn5z_dxz5: f64 = dw5x - dn5x_dzz5;
-    let t58: f64 = c5 * u5_21;
-    let dn4x_dxz5: f64 = t58 - s5 * dn5y_dxz5;
-    let t59: f64 = s5 * u5_21;
-    let dn4z_dxz5: f64 = t59 + c5 * dn5y_dxz5;
+    let t60: f64 = c5 * u5_21;
+    let dn4x_dxz5: f64 = t60 - s5 * dn5y_dxz5;
+    let t61: f64 = s5 * u5_21;
+    let dn4z_dxz5: f64 = t61 + c5 * dn5y_dxz5;
     let dn3y_dxz5: f64 = c4 * dn4x_dxz5 + s4 * dn5z_dxz5;
-    let t60: f64 = s4 * dn4x_dxz5 - c4 * dn5z_dxz5;
-    let dn2x_dxz5: f64 = -c3 * t60 - s3 * dn3y_dxz5;
-    let dn2y_dxz5: f64 = c3 * dn3y_dxz5 - s3 * t60;
+    let t62: f64 = s4 * dn4x_dxz5 - c4 * dn5z_dxz5;
+    let dn2x_dxz5: f64 = -c3 * t62 - s3 * dn3y_dxz5;
+    let dn2y_dxz5: f64 = c3 * dn3y_dxz5 - s3 * t62;
     let dn1z_dxz5: f64 = -(c2 * dn2x_dxz5 - s2 * dn2y_dxz5);
-    let dn5x_dyz5: f64 = t24 - t25;
+    let dn5x_dyz5: f64 = t20 - t21;
     let dn5y_dyz5: f64 = dw5z - dn4y_dxx5;
     let dn4x_dyz5: f64 = c5 * dn5x_dyz5 - s5 * dn5y_dyz5;
     let dn4z_dyz5: f64 = s5 * dn5x_dyz5 + c5 * dn5y_dyz5;
     let dn3y_dyz5: f64 = c4 * dn4x_dyz5 + s4 * u5_13;
-    let t61: f64 = s4 * dn4x_dyz5 - c4 * u5_13;
-    let dn2x_dyz5: f64 = -c3 * t61 - s3 * dn3y_dyz5;
-    let dn2y_dyz5: f64 = c3 * dn3y_dyz5 - s3 * t61;
+    let t63: f64 = s4 * dn4x_dyz5 - c4 * u5_13;
+    let dn2x_dyz5: f64 = -c3 * t63 - s3 * dn3y_dyz5;
+    let dn2y_dyz5: f64 = c3 * dn3y_dyz5 - s3 * t63;
     let dn1z_dyz5: f64 = -(c2 * dn2x_dyz5 - s2 * dn2y_dyz5);
-    let dn4x_dzz5: f64 = t54 + c5 * dn5x_dzz5;
-    let dn4z_dzz5: f64 = s5 * dn5x_dzz5 - t55;
+    let dn4x_dzz5: f64 = t56 + c5 * dn5x_dzz5;
+    let dn4z_dzz5: f64 = s5 * dn5x_dzz5 - t57;
     let dn3y_dzz5: f64 = c4 * dn4x_dzz5 + s4 * dw5z;
-    let t62: f64 = s4 * dn4x_dzz5 - c4 * dw5z;
-    let dn2x_dzz5: f64 = -c3 * t62 - s3 * dn3y_dzz5;
-    let dn2y_dzz5: f64 = c3 * dn3y_dzz5 - s3 * t62;
+    let t64: f64 = s4 * dn4x_dzz5 - c4 * dw5z;
+    let dn2x_dzz5: f64 = -c3 * t64 - s3 * dn3y_dzz5;
+    let dn2y_dzz5: f64 = c3 * dn3y_dzz5 - s3 * t64;
     let dn1z_dzz5: f64 = -(c2 * dn2x_dzz5 - s2 * dn2y_dzz5);
-    let df4x_dmx5: f64 = -t59 - c5 * t26;
-    let df4z_dmx5: f64 = t58 - s5 * t26;
+    let df4x_dmx5: f64 = -t61 - c5 * t22;
+    let df4z_dmx5: f64 = t60 - s5 * t22;
     let dn4z_dmy5: f64 = -s5 * dn5y_dmx5;
     let dn4z_dmx5: f64 = c5 * dn5y_dmx5;
     let dn4x_dmx5: f64 = dn4z_dmy5 + 0.093 * u5_31;
     let dn4y_dmx5: f64 = 0.093 * df4x_dmx5 - a5y;
     let df3y_dmx5: f64 = c4 * df4x_dmx5 + s4 * u5_31;
-    let t63: f64 = s4 * df4x_dmx5 - c4 * u5_31;
+    let t65: f64 = s4 * df4x_dmx5 - c4 * u5_31;
     let dn3y_dmx5: f64 = c4 * dn4x_dmx5 - s4 * dn4y_dmx5;
     let dn3x_dmx5: f64 = -(s4 * dn4x_dmx5 + c4 * dn4y_dmx5) - 0.39225 * df4z_dmx5;
-    let dn3z_dmx5: f64 = dn4z_dmx5 - 0.39225 * t63;
-    let df2x_dmx5: f64 = -c3 * t63 - s3 * df3y_dmx5;
-    let df2y_dmx5: f64 = c3 * df3y_dmx5 - s3 * t63;
+    let dn3z_dmx5: f64 = dn4z_dmx5 - 0.39225 * t65;
+    let df2x_dmx5: f64 = -c3 * t65 - s3 * df3y_dmx5;
+    let df2y_dmx5: f64 = c3 * df3y_dmx5 - s3 * t65;
     let dn2x_dmx5: f64 = c3 * dn3x_dmx5 - s3 * dn3y_dmx5 + 0.1197 * df2y_dmx5
         - 0.425 * df4z_dmx5;
     let dn2y_dmx5: f64 = s3 * dn3x_dmx5 + c3 * dn3y_dmx5 - 0.1197 * df2x_dmx5;
     let dn2z_dmx5: f64 = dn3z_dmx5 + 0.425 * df2x_dmx5;
     let dn1z_dmx5: f64 = 0.13585 * (s2 * df2x_dmx5 + c2 * df2y_dmx5)
         - (c2 * dn2x_dmx5 - s2 * dn2y_dmx5);
-    let df4x_dmy5: f64 = c5 * u5_12 + s5 * t27;
-    let df4z_dmy5: f64 = s5 * u5_12 - c5 * t27;
+    let df4x_dmy5: f64 = c5 * u5_12 + s5 * t23;
+    let df4z_dmy5: f64 = s5 * u5_12 - c5 * t23;
     let dn4x_dmy5: f64 = 0.093 * u5_32 - dn4z_dmx5;
     let dn4y_dmy5: f64 = a5x + 0.093 * df4x_dmy5;
     let df3y_dmy5: f64 = c4 * df4x_dmy5 + s4 * u5_32;
-    let t64: f64 = s4 * df4x_dmy5 - c4 * u5_32;
+    let t66: f64 = s4 * df4x_dmy5 - c4 * u5_32;
     let dn3y_dmy5: f64 = c4 * dn4x_dmy5 - s4 * dn4y_dmy5;
     let dn3x_dmy5: f64 = -(s4 * dn4x_dmy5 + c4 * dn4y_dmy5) - 0.39225 * df4z_dmy5;
-    let dn3z_dmy5: f64 = dn4z_dmy5 - 0.39225 * t64;
-    let df2x_dmy5: f64 = -c3 * t64 - s3 * df3y_dmy5;
-    let df2y_dmy5: f64 = c3 * df3y_dmy5 - s3 * t64;
+    let dn3z_dmy5: f64 = dn4z_dmy5 - 0.39225 * t66;
+    let df2x_dmy5: f64 = -c3 * t66 - s3 * df3y_dmy5;
+    let df2y_dmy5: f64 = c3 * df3y_dmy5 - s3 * t66;
     let dn2x_dmy5: f64 = c3 * dn3x_dmy5 - s3 * dn3y_dmy5 + 0.1197 * df2y_dmy5
         - 0.425 * df4z_dmy5;
     let dn2y_dmy5: f64 = s3 * dn3x_dmy5 + c3 * dn3y_dmy5 - 0.1197 * df2x_dmy5;
     let dn2z_dmy5: f64 = dn3z_dmy5 + 0.425 * df2x_dmy5;
     let dn1z_dmy5: f64 = 0.13585 * (s2 * df2x_dmy5 + c2 * df2y_dmy5)
         - (c2 * dn2x_dmy5 - s2 * dn2y_dmy5);
-    let t65: f64 = s6 * dn6y_dxx6;
-    let dn5x_dxx6: f64 = c6 * dw6x - t65;
-    let t66: f64 = c6 * dn6y_dxx6;
-    let dn4y_dxx6: f64 = s6 * dw6x + t66;
-    let dn4x_dxx6: f64 = c5 * dn5x_dxx6 + s5 * dn6z_dyy6;
-    let dn4z_dxx6: f64 = s5 * dn5x_dxx6 - c5 * dn6z_dyy6;
+    let t67: f64 = s6 * dn6y_dxx6;
+    let dn5x_dxx6: f64 = c6 * dw6x - t67;
+    let t68: f64 = c6 * dn6y_dxx6;
+    let dn4y_dxx6: f64 = s6 * dw6x + t68;
+    let dn4x_dxx6: f64 = c5 * dn5x_dxx6 + s5 * dn6z_dzz6;
+    let dn4z_dxx6: f64 = s5 * dn5x_dxx6 - c5 * dn6z_dzz6;
     let dn3y_dxx6: f64 = c4 * dn4x_dxx6 - s4 * dn4y_dxx6;
-    let t67: f64 = s4 * dn4x_dxx6 + c4 * dn4y_dxx6;
-    let dn2x_dxx6: f64 = -c3 * t67 - s3 * dn3y_dxx6;
-    let dn2y_dxx6: f64 = c3 * dn3y_dxx6 - s3 * t67;
+    let t69: f64 = s4 * dn4x_dxx6 + c4 * dn4y_dxx6;
+    let dn2x_dxx6: f64 = -c3 * t69 - s3 * dn3y_dxx6;
+    let dn2y_dxx6: f64 = c3 * dn3y_dxx6 - s3 * t69;
     let dn1z_dxx6: f64 = -(c2 * dn2x_dxx6 - s2 * dn2y_dxx6);
-    let dn6z_dxy6: f64 = t30 - t31;
-    let dn6x_dxy6: f64 = dw6y - dn6y_dxx6;
-    let dn5x_dxy6: f64 = c6 * dn6x_dxy6 - s6 * dn6y_dxy6;
-    let dn4y_dxy6: f64 = s6 * dn6x_dxy6 + c6 * dn6y_dxy6;
+    let dn6y_dxy6: f64 = t28 - t26;
+    let dn6z_dxy6: f64 = dw6x - dn6x_dyy6;
+    let t70: f64 = c6 * dn6x_dxy6;
+    let dn5x_dxy6: f64 = t70 - s6 * dn6y_dxy6;
+    let t71: f64 = s6 * dn6x_dxy6;
+    let dn4y_dxy6: f64 = t71 + c6 * dn6y_dxy6;
     let dn4x_dxy6: f64 = c5 * dn5x_dxy6 - s5 * dn6z_dxy6;
     let dn4z_dxy6: f64 = s5 * dn5x_dxy6 + c5 * dn6z_dxy6;
     let dn3y_dxy6: f64 = c4 * dn4x_dxy6 - s4 * dn4y_dxy6;
-    let t68: f64 = s4 * dn4x_dxy6 + c4 * dn4y_dxy6;
-    let dn2x_dxy6: f64 = -c3 * t68 - s3 * dn3y_dxy6;
-    let dn2y_dxy6: f64 = c3 * dn3y_dxy6 - s3 * t68;
+    let t72: f64 = s4 * dn4x_dxy6 + c4 * dn4y_dxy6;
+    let dn2x_dxy6: f64 = -c3 * t72 - s3 * dn3y_dxy6;
+    let dn2y_dxy6: f64 = c3 * dn3y_dxy6 - s3 * t72;
     let dn1z_dxy6: f64 = -(c2 * dn2x_dxy6 - s2 * dn2y_dxy6);
-    let dn6y_dxz6: f64 = t32 - t30;
-    let dn6z_dxz6: f64 = dw6x - dn6x_dzz6;
-    let t69: f64 = c6 * dn6x_dxz6;
-    let dn5x_dxz6: f64 = t69 - s6 * dn6y_dxz6;
-    let t70: f64 = s6 * dn6x_dxz6;
-    let dn4y_dxz6: f64 = t70 + c6 * dn6y_dxz6;
+    let dn6z_dxz6: f64 = t27 - t26;
+    let dn6y_dxz6: f64 = -dw6x - dn6x_dyy6;
+    let dn5x_dxz6: f64 = c6 * dn6x_dxz6 - s6 * dn6y_dxz6;
+    let dn4y_dxz6: f64 = s6 * dn6x_dxz6 + c6 * dn6y_dxz6;
     let dn4x_dxz6: f64 = c5 * dn5x_dxz6 - s5 * dn6z_dxz6;
     let dn4z_dxz6: f64 = s5 * dn5x_dxz6 + c5 * dn6z_dxz6;
     let dn3y_dxz6: f64 = c4 * dn4x_dxz6 - s4 * dn4y_dxz6;
-    let t71: f64 = s4 * dn4x_dxz6 + c4 * dn4y_dxz6;
-    let dn2x_dxz6: f64 = -c3 * t71 - s3 * dn3y_dxz6;
-    let dn2y_dxz6: f64 = c3 * dn3y_dxz6 - s3 * t71;
+    let t73: f64 = s4 * dn4x_dxz6 + c4 * dn4y_dxz6;
+    let dn2x_dxz6: f64 = -c3 * t73 - s3 * dn3y_dxz6;
+    let dn2y_dxz6: f64 = c3 * dn3y_dxz6 - s3 * t73;
     let dn1z_dxz6: f64 = -(c2 * dn2x_dxz6 - s2 * dn2y_dxz6);
-    let dn6x_dyz6: f64 = t31 - t32;
-    let dn6y_dyz6: f64 = dw6z - dn6z_dyy6;
-    let dn5x_dyz6: f64 = c6 * dn6x_dyz6 - s6 * dn6y_dyz6;
-    let dn4y_dyz6: f64 = s6 * dn6x_dyz6 + c6 * dn6y_dyz6;
+    let dn5x_dyy6: f64 = t67 + c6 * dn6x_dyy6;
+    let dn4y_dyy6: f64 = s6 * dn6x_dyy6 - t68;
+    let dn4x_dyy6: f64 = c5 * dn5x_dyy6 - s5 * dw6z;
+    let dn4z_dyy6: f64 = s5 * dn5x_dyy6 + c5 * dw6z;
+    let dn3y_dyy6: f64 = c4 * dn4x_dyy6 - s4 * dn4y_dyy6;
+    let t74: f64 = s4 * dn4x_dyy6 + c4 * dn4y_dyy6;
+    let dn2x_dyy6: f64 = -c3 * t74 - s3 * dn3y_dyy6;
+    let dn2y_dyy6: f64 = c3 * dn3y_dyy6 - s3 * t74;
+    let dn1z_dyy6: f64 = -(c2 * dn2x_dyy6 - s2 * dn2y_dyy6);
+    let dn6x_dyz6: f64 = t28 - t27;
+    let dn6z_dyz6: f64 = -dw6y - dn6y_dxx6;
+    let t75: f64 = -s6 * dn6y_dyz6;
+    let dn5x_dyz6: f64 = c6 * dn6x_dyz6 + t75;
+    let t76: f64 = c6 * dn6y_dyz6;
+    let dn4y_dyz6: f64 = s6 * dn6x_dyz6 + t76;
     let dn4x_dyz6: f64 = c5 * dn5x_dyz6 - s5 * dn6z_dyz6;
     let dn4z_dyz6: f64 = s5 * dn5x_dyz6 + c5 * dn6z_dyz6;
     let dn3y_dyz6: f64 = c4 * dn4x_dyz6 - s4 * dn4y_dyz6;
-    let t72: f64 = s4 * dn4x_dyz6 + c4 * dn4y_dyz6;
-    let dn2x_dyz6: f64 = -c3 * t72 - s3 * dn3y_dyz6;
-    let dn2y_dyz6: f64 = c3 * dn3y_dyz6 - s3 * t72;
+    let t77: f64 = s4 * dn4x_dyz6 + c4 * dn4y_dyz6;
+    let dn2x_dyz6: f64 = -c3 * t77 - s3 * dn3y_dyz6;
+    let dn2y_dyz6: f64 = c3 * dn3y_dyz6 - s3 * t77;
     let dn1z_dyz6: f64 = -(c2 * dn2x_dyz6 - s2 * dn2y_dyz6);
-    let dn5x_dzz6: f64 = t65 + c6 * dn6x_dzz6;
-    let dn4y_dzz6: f64 = s6 * dn6x_dzz6 - t66;
-    let dn4x_dzz6: f64 = c5 * dn5x_dzz6 - s5 * dw6z;
-    let dn4z_dzz6: f64 = s5 * dn5x_dzz6 + c5 * dw6z;
-    let dn3y_dzz6: f64 = c4 * dn4x_dzz6 - s4 * dn4y_dzz6;
-    let t73: f64 = s4 * dn4x_dzz6 + c4 * dn4y_dzz6;
-    let dn2x_dzz6: f64 = -c3 * t73 - s3 * dn3y_dzz6;
-    let dn2y_dzz6: f64 = c3 * dn3y_dzz6 - s3 * t73;
-    let dn1z_dzz6: f64 = -(c2 * dn2x_dzz6 - s2 * dn2y_dzz6);
-    let df5x_dmx6: f64 = -t70 - c6 * t33;
-    let df4y_dmx6: f64 = t69 - s6 * t33;
-    let dn5z_dmy6: f64 = -s6 * a6z;
+    let df5x_dmx6: f64 = -t71 - c6 * t29;
+    let df4y_dmx6: f64 = t70 - s6 * t29;
+    let dn5z_dmz6: f64 = s6 * a6z;
     let dn5z_dmx6: f64 = c6 * a6z;
-    let dn5x_dmx6: f64 = -dn5z_dmy6 - 0.09465 * df6z_dmx6;
+    let dn5x_dmx6: f64 = dn5z_dmz6 - 0.09465 * dn6x_dxz6;
     let dn5y_dmx6: f64 = a6y + 0.09465 * df5x_dmx6;
-    let df4x_dmx6: f64 = c5 * df5x_dmx6 - s5 * df6z_dmx6;
-    let df4z_dmx6: f64 = s5 * df5x_dmx6 + c5 * df6z_dmx6;
+    let df4x_dmx6: f64 = c5 * df5x_dmx6 - s5 * dn6x_dxz6;
+    let df4z_dmx6: f64 = s5 * df5x_dmx6 + c5 * dn6x_dxz6;
     let dn4z_dmx6: f64 = s5 * dn5x_dmx6 + c5 * dn5y_dmx6;
     let dn4x_dmx6: f64 = c5 * dn5x_dmx6 - s5 * dn5y_dmx6 - 0.093 * df4y_dmx6;
     let dn4y_dmx6: f64 = 0.093 * df4x_dmx6 - dn5z_dmx6;
     let df3y_dmx6: f64 = c4 * df4x_dmx6 - s4 * df4y_dmx6;
-    let t74: f64 = s4 * df4x_dmx6 + c4 * df4y_dmx6;
+    let t78: f64 = s4 * df4x_dmx6 + c4 * df4y_dmx6;
     let dn3y_dmx6: f64 = c4 * dn4x_dmx6 - s4 * dn4y_dmx6;
     let dn3x_dmx6: f64 = -(s4 * dn4x_dmx6 + c4 * dn4y_dmx6) - 0.39225 * df4z_dmx6;
-    let dn3z_dmx6: f64 = dn4z_dmx6 - 0.39225 * t74;
-    let df2x_dmx6: f64 = -c3 * t74 - s3 * df3y_dmx6;
-    let df2y_dmx6: f64 = c3 * df3y_dmx6 - s3 * t74;
+    let dn3z_dmx6: f64 = dn4z_dmx6 - 0.39225 * t78;
+    let df2x_dmx6: f64 = -c3 * t78 - s3 * df3y_dmx6;
+    let df2y_dmx6: f64 = c3 * df3y_dmx6 - s3 * t78;
     let dn2x_dmx6: f64 = c3 * dn3x_dmx6 - s3 * dn3y_dmx6 + 0.1197 * df2y_dmx6
         - 0.425 * df4z_dmx6;
     let dn2y_dmx6: f64 = s3 * dn3x_dmx6 + c3 * dn3y_dmx6 - 0.1197 * df2x_dmx6;
     let dn2z_dmx6: f64 = dn3z_dmx6 + 0.425 * df2x_dmx6;
     let dn1z_dmx6: f64 = 0.13585 * (s2 * df2x_dmx6 + c2 * df2y_dmx6)
         - (c2 * dn2x_dmx6 - s2 * dn2y_dmx6);
-    let df5x_dmy6: f64 = c6 * df6x_dmy6 + s6 * t34;
-    let df4y_dmy6: f64 = s6 * df6x_dmy6 - c6 * t34;
-    let dn5x_dmy6: f64 = dn5z_dmx6 - 0.09465 * dn6y_dxy6;
-    let dn5y_dmy6: f64 = 0.09465 * df5x_dmy6 - a6x;
-    let df4x_dmy6: f64 = c5 * df5x_dmy6 - s5 * dn6y_dxy6;
-    let df4z_dmy6: f64 = s5 * df5x_dmy6 + c5 * dn6y_dxy6;
-    let dn4z_dmy6: f64 = s5 * dn5x_dmy6 + c5 * dn5y_dmy6;
-    let dn4x_dmy6: f64 = c5 * dn5x_dmy6 - s5 * dn5y_dmy6 - 0.093 * df4y_dmy6;
-    let dn4y_dmy6: f64 = 0.093 * df4x_dmy6 - dn5z_dmy6;
-    let df3y_dmy6: f64 = c4 * df4x_dmy6 - s4 * df4y_dmy6;
-    let t75: f64 = s4 * df4x_dmy6 + c4 * df4y_dmy6;
-    let dn3y_dmy6: f64 = c4 * dn4x_dmy6 - s4 * dn4y_dmy6;
-    let dn3x_dmy6: f64 = -(s4 * dn4x_dmy6 + c4 * dn4y_dmy6) - 0.39225 * df4z_dmy6;
-    let dn3z_dmy6: f64 = dn4z_dmy6 - 0.39225 * t75;
-    let df2x_dmy6: f64 = -c3 * t75 - s3 * df3y_dmy6;
-    let df2y_dmy6: f64 = c3 * df3y_dmy6 - s3 * t75;
-    let dn2x_dmy6: f64 = c3 * dn3x_dmy6 - s3 * dn3y_dmy6 + 0.1197 * df2y_dmy6
-        - 0.425 * df4z_dmy6;
-    let dn2y_dmy6: f64 = s3 * dn3x_dmy6 + c3 * dn3y_dmy6 - 0.1197 * df2x_dmy6;
-    let dn2z_dmy6: f64 = dn3z_dmy6 + 0.425 * df2x_dmy6;
-    let dn1z_dmy6: f64 = 0.13585 * (s2 * df2x_dmy6 + c2 * df2y_dmy6)
-        - (c2 * dn2x_dmy6 - s2 * dn2y_dmy6);
+    let df5x_dmz6: f64 = -t76 - s6 * df6y_dmz6;
+    let df4y_dmz6: f64 = t75 + c6 * df6y_dmz6;
+    let dn5x_dmz6: f64 = 0.09465 * t30 - dn5z_dmx6;
+    let dn5y_dmz6: f64 = a6x + 0.09465 * df5x_dmz6;
+    let df4x_dmz6: f64 = c5 * df5x_dmz6 + s5 * t30;
+    let df4z_dmz6: f64 = s5 * df5x_dmz6 - c5 * t30;
+    let dn4z_dmz6: f64 = s5 * dn5x_dmz6 + c5 * dn5y_dmz6;
+    let dn4x_dmz6: f64 = c5 * dn5x_dmz6 - s5 * dn5y_dmz6 - 0.093 * df4y_dmz6;
+    let dn4y_dmz6: f64 = 0.093 * df4x_dmz6 - dn5z_dmz6;
+    let df3y_dmz6: f64 = c4 * df4x_dmz6 - s4 * df4y_dmz6;
+    let t79: f64 = s4 * df4x_dmz6 + c4 * df4y_dmz6;
+    let dn3y_dmz6: f64 = c4 * dn4x_dmz6 - s4 * dn4y_dmz6;
+    let dn3x_dmz6: f64 = -(s4 * dn4x_dmz6 + c4 * dn4y_dmz6) - 0.39225 * df4z_dmz6;
+    let dn3z_dmz6: f64 = dn4z_dmz6 - 0.39225 * t79;
+    let df2x_dmz6: f64 = -c3 * t79 - s3 * df3y_dmz6;
+    let df2y_dmz6: f64 = c3 * df3y_dmz6 - s3 * t79;
+    let dn2x_dmz6: f64 = c3 * dn3x_dmz6 - s3 * dn3y_dmz6 + 0.1197 * df2y_dmz6
+        - 0.425 * df4z_dmz6;
+    let dn2y_dmz6: f64 = s3 * dn3x_dmz6 + c3 * dn3y_dmz6 - 0.1197 * df2x_dmz6;
+    let dn2z_dmz6: f64 = dn3z_dmz6 + 0.425 * df2x_dmz6;
+    let dn1z_dmz6: f64 = 0.13585 * (s2 * df2x_dmz6 + c2 * df2y_dmz6)
+        - (c2 * dn2x_dmz6 - s2 * dn2y_dmz6);
     [
         [
             qdd[0],
@@ -7618,29 +7632,29 @@ pub fn base_regressor(
             dn1z_dxx2,
             dn1z_dxy2,
             dn1z_dxz2,
+            dn1z_dyy2,
             dn1z_dyz2,
-            dn1z_dzz2,
             dn1z_dmx2,
-            dn1z_dmy2,
+            dn1z_dmz2,
             0.0,
             0.0,
             dn1z_dxx3,
             dn1z_dxy3,
             dn1z_dxz3,
+            dn1z_dyy3,
             dn1z_dyz3,
-            dn1z_dzz3,
             dn1z_dmx3,
-            dn1z_dmy3,
+            dn1z_dmz3,
             0.0,
             0.0,
             0.0,
             dn1z_dxx4,
             dn1z_dxy4,
             dn1z_dxz4,
+            dn1z_dyy4,
             dn1z_dyz4,
-            dn1z_dzz4,
             dn1z_dmx4,
-            dn1z_dmy4,
+            dn1z_dmz4,
             0.0,
             0.0,
             0.0,
@@ -7657,10 +7671,10 @@ pub fn base_regressor(
             dn1z_dxx6,
             dn1z_dxy6,
             dn1z_dxz6,
+            dn1z_dyy6,
             dn1z_dyz6,
-            dn1z_dzz6,
             dn1z_dmx6,
-            dn1z_dmy6,
+            dn1z_dmz6,
             0.0,
             0.0,
             0.0,
@@ -7672,29 +7686,29 @@ pub fn base_regressor(
             dn2z_dxx2,
             dn2z_dxy2,
             dn2z_dxz2,
-            u2_13,
             qdd[1],
+            dn2z_dyz2,
             a2y,
-            -a2x,
+            a2x,
             qd[1],
             dtau2_dfc2,
-            -dn3z_dyy3,
+            -dn3z_dzz3,
             dn3z_dxy3,
             dn3z_dxz3,
-            u3_13,
             dw3z,
+            dn3z_dyz3,
             dn2z_dmx3,
-            dn2z_dmy3,
+            dn2z_dmz3,
             0.0,
             0.0,
             0.0,
-            -dn4z_dyy4,
+            -dn4z_dzz4,
             dn4z_dxy4,
             dn4z_dxz4,
-            u4_13,
             dw4z,
+            dn4z_dyz4,
             dn2z_dmx4,
-            dn2z_dmy4,
+            dn2z_dmz4,
             0.0,
             0.0,
             0.0,
@@ -7711,10 +7725,10 @@ pub fn base_regressor(
             dn4z_dxx6,
             dn4z_dxy6,
             dn4z_dxz6,
+            dn4z_dyy6,
             dn4z_dyz6,
-            dn4z_dzz6,
             dn2z_dmx6,
-            dn2z_dmy6,
+            dn2z_dmz6,
             0.0,
             0.0,
             0.0,
@@ -7732,23 +7746,23 @@ pub fn base_regressor(
             0.0,
             0.0,
             0.0,
-            -dn3z_dyy3,
+            -dn3z_dzz3,
             dn3z_dxy3,
             dn3z_dxz3,
-            u3_13,
             dw3z,
+            dn3z_dyz3,
             a3y,
-            -a3x,
+            a3x,
             qdd[2],
             qd[2],
             dtau3_dfc3,
-            -dn4z_dyy4,
+            -dn4z_dzz4,
             dn4z_dxy4,
             dn4z_dxz4,
-            u4_13,
             dw4z,
+            dn4z_dyz4,
             dn3z_dmx4,
-            dn3z_dmy4,
+            dn3z_dmz4,
             0.0,
             0.0,
             0.0,
@@ -7765,10 +7779,10 @@ pub fn base_regressor(
             dn4z_dxx6,
             dn4z_dxy6,
             dn4z_dxz6,
+            dn4z_dyy6,
             dn4z_dyz6,
-            dn4z_dzz6,
             dn3z_dmx6,
-            dn3z_dmy6,
+            dn3z_dmz6,
             0.0,
             0.0,
             0.0,
@@ -7796,13 +7810,13 @@ pub fn base_regressor(
             0.0,
             0.0,
             0.0,
-            -dn4z_dyy4,
+            -dn4z_dzz4,
             dn4z_dxy4,
             dn4z_dxz4,
-            u4_13,
             dw4z,
+            dn4z_dyz4,
             a4y,
-            -a4x,
+            a4x,
             qdd[3],
             qd[3],
             dtau4_dfc4,
@@ -7819,10 +7833,10 @@ pub fn base_regressor(
             dn4z_dxx6,
             dn4z_dxy6,
             dn4z_dxz6,
+            dn4z_dyy6,
             dn4z_dyz6,
-            dn4z_dzz6,
             dn4z_dmx6,
-            dn4z_dmy6,
+            dn4z_dmz6,
             0.0,
             0.0,
             0.0,
@@ -7873,10 +7887,10 @@ pub fn base_regressor(
             -dn4y_dxx6,
             -dn4y_dxy6,
             -dn4y_dxz6,
+            -dn4y_dyy6,
             -dn4y_dyz6,
-            -dn4y_dzz6,
             dn5z_dmx6,
-            dn5z_dmy6,
+            dn5z_dmz6,
             0.0,
             0.0,
             0.0,
@@ -7924,13 +7938,13 @@ pub fn base_regressor(
             0.0,
             0.0,
             0.0,
-            -dn6z_dyy6,
+            -dn6z_dzz6,
             dn6z_dxy6,
             dn6z_dxz6,
-            dn6z_dyz6,
             dw6z,
+            dn6z_dyz6,
             a6y,
-            -a6x,
+            a6x,
             qdd[5],
             qd[5],
             dtau6_dfc6,
@@ -8080,21 +8094,21 @@ pub fn inverse_dynamics_with(
     let t42: f64 = w6x * w6y;
     let t43: f64 = w6x * w6z;
     let t44: f64 = w6y * w6z;
-    let f6x: f64 = my6 * (t42 - dw6z) - mx6 * (t40 + t41) + mz6 * (dw6y + t43)
+    let f6x: f64 = my6 * (dw6y + t43) - mx6 * (t40 + t41) - mz6 * (t42 - dw6z)
         + m6 * a6x;
-    let f6y: f64 = mx6 * (dw6z + t42) - my6 * (t39 + t41) + mz6 * (t44 - dw6x)
+    let f6y: f64 = mx6 * (dw6z + t42) + mz6 * (t39 + t41) + my6 * (t44 - dw6x)
         + m6 * a6y;
-    let f6z: f64 = mx6 * (t43 - dw6y) + my6 * (dw6x + t44) - mz6 * (t39 + t40)
+    let f6z: f64 = mx6 * (t43 - dw6y) - mz6 * (dw6x + t44) - my6 * (t39 + t40)
         + m6 * a6z;
-    let idw6x: f64 = xx6 * dw6x + xy6 * dw6y + xz6 * dw6z;
-    let idw6y: f64 = xy6 * dw6x + yy6 * dw6y + yz6 * dw6z;
-    let idw6z: f64 = xz6 * dw6x + yz6 * dw6y + zz6 * dw6z;
-    let iw6x: f64 = xx6 * w6x + xy6 * w6y + xz6 * w6z;
-    let iw6y: f64 = xy6 * w6x + yy6 * w6y + yz6 * w6z;
-    let iw6z: f64 = xz6 * w6x + yz6 * w6y + zz6 * w6z;
-    let n6x: f64 = idw6x + w6y * iw6z - w6z * iw6y + my6 * a6z - mz6 * a6y;
-    let n6y: f64 = idw6y + w6z * iw6x - w6x * iw6z + mz6 * a6x - mx6 * a6z;
-    let n6z: f64 = idw6z + w6x * iw6y - w6y * iw6x + mx6 * a6y - my6 * a6x;
+    let idw6x: f64 = xx6 * dw6x - xz6 * dw6y + xy6 * dw6z;
+    let idw6y: f64 = zz6 * dw6y - xz6 * dw6x - yz6 * dw6z;
+    let idw6z: f64 = xy6 * dw6x - yz6 * dw6y + yy6 * dw6z;
+    let iw6x: f64 = xx6 * w6x - xz6 * w6y + xy6 * w6z;
+    let iw6y: f64 = zz6 * w6y - xz6 * w6x - yz6 * w6z;
+    let iw6z: f64 = xy6 * w6x - yz6 * w6y + yy6 * w6z;
+    let n6x: f64 = idw6x + w6y * iw6z - w6z * iw6y - mz6 * a6z - my6 * a6y;
+    let n6y: f64 = idw6y + w6z * iw6x - w6x * iw6z + my6 * a6x - mx6 * a6z;
+    let n6z: f64 = idw6z + w6x * iw6y - w6y * iw6x + mx6 * a6y + mz6 * a6x;
     let t45: f64 = c6 * f6x - s6 * f6y;
     let idw5x: f64 = xx5 * dw5x + xy5 * dw5y + xz5 * dw5z;
     let idw5y: f64 = xy5 * dw5x + yy5 * dw5y + yz5 * dw5z;
@@ -8113,55 +8127,55 @@ pub fn inverse_dynamics_with(
     let n5z: f64 = idw5z + w5x * iw5y - w5y * iw5x + mx5 * a5y - my5 * a5x
         - (s6 * n6x + c6 * n6y);
     let t46: f64 = c5 * f5x - s5 * f5y;
-    let idw4x: f64 = xx4 * dw4x + xy4 * dw4y + xz4 * dw4z;
-    let idw4y: f64 = xy4 * dw4x + yy4 * dw4y + yz4 * dw4z;
-    let idw4z: f64 = xz4 * dw4x + yz4 * dw4y + zz4 * dw4z;
-    let iw4x: f64 = xx4 * w4x + xy4 * w4y + xz4 * w4z;
-    let iw4y: f64 = xy4 * w4x + yy4 * w4y + yz4 * w4z;
-    let iw4z: f64 = xz4 * w4x + yz4 * w4y + zz4 * w4z;
-    let f4x: f64 = t46 + my4 * u4_12 - mx4 * (t22 + t23) + mz4 * u4_13 + m4 * a4x;
-    let f4y: f64 = mx4 * u4_21 - my4 * (t21 + t23) + mz4 * u4_23 + m4 * a4y - f5z;
-    let f4z: f64 = s5 * f5x + c5 * f5y + mx4 * u4_31 + my4 * u4_32 - mz4 * t27
+    let idw4x: f64 = xx4 * dw4x - xz4 * dw4y + xy4 * dw4z;
+    let idw4y: f64 = zz4 * dw4y - xz4 * dw4x - yz4 * dw4z;
+    let idw4z: f64 = xy4 * dw4x - yz4 * dw4y + yy4 * dw4z;
+    let iw4x: f64 = xx4 * w4x - xz4 * w4y + xy4 * w4z;
+    let iw4y: f64 = zz4 * w4y - xz4 * w4x - yz4 * w4z;
+    let iw4z: f64 = xy4 * w4x - yz4 * w4y + yy4 * w4z;
+    let f4x: f64 = t46 + my4 * u4_13 - mx4 * (t22 + t23) - mz4 * u4_12 + m4 * a4x;
+    let f4y: f64 = mx4 * u4_21 + mz4 * (t21 + t23) + my4 * u4_23 + m4 * a4y - f5z;
+    let f4z: f64 = s5 * f5x + c5 * f5y + mx4 * u4_31 - mz4 * u4_32 - my4 * t27
         + m4 * a4z;
     let n4x: f64 = c5 * n5x - s5 * n5y + 0.093 * f5z + idw4x + w4y * iw4z - w4z * iw4y
-        + my4 * a4z - mz4 * a4y;
-    let n4y: f64 = 0.093 * t46 - n5z + idw4y + w4z * iw4x - w4x * iw4z + mz4 * a4x
+        - mz4 * a4z - my4 * a4y;
+    let n4y: f64 = 0.093 * t46 - n5z + idw4y + w4z * iw4x - w4x * iw4z + my4 * a4x
         - mx4 * a4z;
     let n4z: f64 = s5 * n5x + c5 * n5y + idw4z + w4x * iw4y - w4y * iw4x + mx4 * a4y
-        - my4 * a4x;
+        + mz4 * a4x;
     let t47: f64 = s4 * f4x + c4 * f4y;
-    let idw3x: f64 = xx3 * dw3x + xy3 * dw3y + xz3 * dw3z;
-    let idw3y: f64 = xy3 * dw3x + yy3 * dw3y + yz3 * dw3z;
-    let idw3z: f64 = xz3 * dw3x + yz3 * dw3y + zz3 * dw3z;
-    let iw3x: f64 = xx3 * w3x + xy3 * w3y + xz3 * w3z;
-    let iw3y: f64 = xy3 * w3x + yy3 * w3y + yz3 * w3z;
-    let iw3z: f64 = xz3 * w3x + yz3 * w3y + zz3 * w3z;
-    let f3x: f64 = my3 * u3_12 - mx3 * (t13 + t14) + mz3 * u3_13 + m3 * a3x - t47;
-    let f3y: f64 = c4 * f4x - s4 * f4y + mx3 * u3_21 - my3 * t17 + mz3 * u3_23
+    let idw3x: f64 = xx3 * dw3x - xz3 * dw3y + xy3 * dw3z;
+    let idw3y: f64 = zz3 * dw3y - xz3 * dw3x - yz3 * dw3z;
+    let idw3z: f64 = xy3 * dw3x - yz3 * dw3y + yy3 * dw3z;
+    let iw3x: f64 = xx3 * w3x - xz3 * w3y + xy3 * w3z;
+    let iw3y: f64 = zz3 * w3y - xz3 * w3x - yz3 * w3z;
+    let iw3z: f64 = xy3 * w3x - yz3 * w3y + yy3 * w3z;
+    let f3x: f64 = my3 * u3_13 - mx3 * (t13 + t14) - mz3 * u3_12 + m3 * a3x - t47;
+    let f3y: f64 = c4 * f4x - s4 * f4y + mx3 * u3_21 + mz3 * t17 + my3 * u3_23
         + m3 * a3y;
-    let f3z: f64 = f4z + mx3 * u3_31 + my3 * u3_32 - mz3 * (t12 + t13) + m3 * a3z;
+    let f3z: f64 = f4z + mx3 * u3_31 - mz3 * u3_32 - my3 * (t12 + t13) + m3 * a3z;
     let n3x: f64 = -(s4 * n4x + c4 * n4y) - 0.39225 * f4z + idw3x + w3y * iw3z
-        - w3z * iw3y + my3 * a3z - mz3 * a3y;
-    let n3y: f64 = c4 * n4x - s4 * n4y + idw3y + w3z * iw3x - w3x * iw3z + mz3 * a3x
+        - w3z * iw3y - mz3 * a3z - my3 * a3y;
+    let n3y: f64 = c4 * n4x - s4 * n4y + idw3y + w3z * iw3x - w3x * iw3z + my3 * a3x
         - mx3 * a3z;
     let n3z: f64 = n4z - 0.39225 * t47 + idw3z + w3x * iw3y - w3y * iw3x + mx3 * a3y
-        - my3 * a3x;
+        + mz3 * a3x;
     let t48: f64 = c3 * f3x - s3 * f3y;
     let t49: f64 = s3 * f3x + c3 * f3y;
-    let idw2x: f64 = xx2 * dw2x + xy2 * dw2y + qdd[1] * xz2;
-    let idw2y: f64 = xy2 * dw2x + yy2 * dw2y + qdd[1] * yz2;
-    let idw2z: f64 = xz2 * dw2x + yz2 * dw2y + qdd[1] * zz2;
-    let iw2x: f64 = xy2 * w2y - xx2 * t2 + qd[1] * xz2;
-    let iw2y: f64 = yy2 * w2y - xy2 * t2 + qd[1] * yz2;
-    let iw2z: f64 = yz2 * w2y - xz2 * t2 + qd[1] * zz2;
-    let f2x: f64 = t48 + my2 * u2_12 - mx2 * (t6 + t7) + mz2 * u2_13 + m2 * a2x;
-    let f2y: f64 = t49 + mx2 * u2_21 - my2 * t9 + mz2 * u2_23 + m2 * a2y;
+    let idw2x: f64 = xx2 * dw2x - xz2 * dw2y + qdd[1] * xy2;
+    let idw2y: f64 = zz2 * dw2y - xz2 * dw2x - qdd[1] * yz2;
+    let idw2z: f64 = xy2 * dw2x - yz2 * dw2y + qdd[1] * yy2;
+    let iw2x: f64 = qd[1] * xy2 - xx2 * t2 - xz2 * w2y;
+    let iw2y: f64 = xz2 * t2 + zz2 * w2y - qd[1] * yz2;
+    let iw2z: f64 = qd[1] * yy2 - xy2 * t2 - yz2 * w2y;
+    let f2x: f64 = t48 + my2 * u2_13 - mx2 * (t6 + t7) - mz2 * u2_12 + m2 * a2x;
+    let f2y: f64 = t49 + mx2 * u2_21 + mz2 * t9 + my2 * u2_23 + m2 * a2y;
     let n2x: f64 = c3 * n3x - s3 * n3y + 0.1197 * t49 - 0.425 * f3z + idw2x + w2y * iw2z
-        - qd[1] * iw2y + my2 * a2z - mz2 * a2y;
+        - qd[1] * iw2y - mz2 * a2z - my2 * a2y;
     let n2y: f64 = s3 * n3x + c3 * n3y - 0.1197 * t48 + idw2y + qd[1] * iw2x + t2 * iw2z
-        + mz2 * a2x - mx2 * a2z;
+        + my2 * a2x - mx2 * a2z;
     let n2z: f64 = n3z + 0.425 * t48 + idw2z - t2 * iw2y - w2y * iw2x + mx2 * a2y
-        - my2 * a2x;
+        + mz2 * a2x;
     let idw1z: f64 = qdd[0] * zz1;
     let n1z: f64 = 0.13585 * (s2 * f2x + c2 * f2y) - (c2 * n2x - s2 * n2y) + idw1z;
     let tau1: f64 = n1z + qdd[0] * ia1 + qd[0] * fv1 + fc1 * Real::signum0(qd[0]);
@@ -8206,17 +8220,17 @@ pub fn mass_matrix_with(
         q[5],
     ]);
     let t1: f64 = c6 * mx6;
-    let t2: f64 = s6 * my6;
-    let hr6x: f64 = t1 - t2;
-    let hr6z: f64 = -s6 * mx6 - c6 * my6;
-    let t3: f64 = -s6 * xy6;
+    let t2: f64 = s6 * mz6;
+    let hr6x: f64 = t1 + t2;
+    let hr6z: f64 = c6 * mz6 - s6 * mx6;
+    let t3: f64 = s6 * xz6;
     let t4: f64 = c6 * xx6 + t3;
-    let t5: f64 = c6 * xy6;
-    let t6: f64 = t5 - s6 * yy6;
-    let ir6_12: f64 = c6 * xz6 - s6 * yz6;
-    let t7: f64 = -t5 - s6 * xx6;
-    let t8: f64 = t3 - c6 * yy6;
-    let m56: f64 = -s6 * xz6 - c6 * yz6;
+    let t5: f64 = c6 * xz6;
+    let t6: f64 = -t5 - s6 * zz6;
+    let ir6_12: f64 = c6 * xy6 + s6 * yz6;
+    let t7: f64 = t5 - s6 * xx6;
+    let t8: f64 = t3 - c6 * zz6;
+    let m56: f64 = c6 * yz6 - s6 * xy6;
     let ir6_11: f64 = c6 * t4 - s6 * t6;
     let ir6_13: f64 = -s6 * t4 - c6 * t6;
     let ir6_33: f64 = -s6 * t7 - c6 * t8;
@@ -8225,13 +8239,13 @@ pub fn mass_matrix_with(
     let t11: f64 = -0.09465 * hr6x;
     let mc5: f64 = m5 + m6;
     let hc5x: f64 = mx5 + hr6x;
-    let hc5y: f64 = my5 + mz6;
+    let hc5y: f64 = my5 + my6;
     let hc5z: f64 = mz5 + hr6z + 0.09465 * m6;
     let ic5_11: f64 = xx5 + ir6_11 + t9 + t10;
     let ic5_12: f64 = xy5 + ir6_12;
     let ic5_13: f64 = xz5 + ir6_13 + t11;
-    let ic5_22: f64 = yy5 + zz6 + t9 + t10;
-    let ic5_23: f64 = yz5 + m56 - 0.09465 * mz6;
+    let ic5_22: f64 = yy5 + yy6 + t9 + t10;
+    let ic5_23: f64 = yz5 + m56 - 0.09465 * my6;
     let t12: f64 = xz5 + c6 * t7 - s6 * t8 + t11;
     let ic5_33: f64 = zz5 + ir6_33;
     let hr5x: f64 = c5 * hc5x - s5 * hc5y;
@@ -8254,15 +8268,15 @@ pub fn mass_matrix_with(
     let t22: f64 = 0.186 * hr5z;
     let mc4: f64 = m4 + mc5;
     let hc4x: f64 = mx4 + hr5x;
-    let hc4y: f64 = my4 - hc5z;
-    let hc4z: f64 = mz4 + hr5z + 0.093 * mc5;
+    let hc4y: f64 = -mz4 - hc5z;
+    let hc4z: f64 = my4 + hr5z + 0.093 * mc5;
     let ic4_11: f64 = xx4 + ir5_11 + t21 + t22;
-    let ic4_12: f64 = xy4 - n5at4x;
-    let ic4_13: f64 = xz4 + ir5_13 - 0.093 * hr5x;
-    let t23: f64 = xy4 + t19 - c5 * t12;
-    let ic4_22: f64 = yy4 + ic5_33 + t21 + t22;
-    let ic4_23: f64 = yz4 + ir5_23 + 0.093 * hc5z;
-    let ic4_33: f64 = zz4 + ir5_33;
+    let ic4_12: f64 = -xz4 - n5at4x;
+    let ic4_13: f64 = xy4 + ir5_13 - 0.093 * hr5x;
+    let t23: f64 = t19 - c5 * t12 - xz4;
+    let ic4_22: f64 = zz4 + ic5_33 + t21 + t22;
+    let ic4_23: f64 = ir5_23 + 0.093 * hc5z - yz4;
+    let ic4_33: f64 = yy4 + ir5_33;
     let hr4x: f64 = -s4 * hc4x - c4 * hc4y;
     let t24: f64 = c4 * hc4x;
     let t25: f64 = s4 * hc4y;
@@ -8281,15 +8295,15 @@ pub fn mass_matrix_with(
     let t32: f64 = 0.39225 * hr4x;
     let mc3: f64 = m3 + mc4;
     let hc3x: f64 = mx3 + hr4x;
-    let hc3y: f64 = my3 + hr4y - 0.39225 * mc4;
-    let hc3z: f64 = mz3 + hc4z;
+    let hc3y: f64 = hr4y - 0.39225 * mc4 - mz3;
+    let hc3z: f64 = my3 + hc4z;
     let ic3_11: f64 = xx3 + ir4_11 + t30 + t31;
-    let ic3_12: f64 = xy3 + ir4_12 + t32;
-    let ic3_13: f64 = xz3 + ir4_13;
-    let t33: f64 = xy3 - s4 * t28 - c4 * t29 + t32;
-    let ic3_22: f64 = yy3 + ir4_22;
-    let ic3_23: f64 = yz3 + ir4_23 + 0.39225 * hc4z;
-    let ic3_33: f64 = zz3 + ic4_33 + t30 + t31;
+    let ic3_12: f64 = ir4_12 + t32 - xz3;
+    let ic3_13: f64 = xy3 + ir4_13;
+    let t33: f64 = -s4 * t28 - c4 * t29 + t32 - xz3;
+    let ic3_22: f64 = zz3 + ir4_22;
+    let ic3_23: f64 = ir4_23 + 0.39225 * hc4z - yz3;
+    let ic3_33: f64 = yy3 + ic4_33 + t30 + t31;
     let hr3x: f64 = c3 * hc3x - s3 * hc3y;
     let t34: f64 = s3 * hc3x;
     let t35: f64 = c3 * hc3y;
@@ -8309,17 +8323,17 @@ pub fn mass_matrix_with(
     let n3at2x: f64 = ir3_13 + 0.1197 * hr3x;
     let mc2: f64 = m2 + mc3;
     let hc2x: f64 = mx2 + hr3x;
-    let hc2y: f64 = my2 + hr3y - 0.425 * mc3;
-    let hc2z: f64 = mz2 + hc3z - 0.1197 * mc3;
+    let hc2y: f64 = hr3y - 0.425 * mc3 - mz2;
+    let hc2z: f64 = my2 + hc3z - 0.1197 * mc3;
     let ic2_11: f64 = xx2 + ir3_11 + t40 + t41 + 0.194_953_089_999_999_97 * mc3;
-    let ic2_12: f64 = xy2 + ir3_12 + t42;
-    let ic2_13: f64 = xz2 + n3at2x;
-    let ic2_22: f64 = yy2 + ir3_22 + 0.014_328_09 * mc3 + t41;
-    let ic2_23: f64 = yz2 + ir3_23 + 0.1197 * hr3y + 0.425 * hc3z - 0.050_872_5 * mc3;
-    let ic2_33: f64 = zz2 + ic3_33 + 0.180_624_999_999_999_98 * mc3 + t40;
+    let ic2_12: f64 = ir3_12 + t42 - xz2;
+    let ic2_13: f64 = xy2 + n3at2x;
+    let ic2_22: f64 = zz2 + ir3_22 + 0.014_328_09 * mc3 + t41;
+    let ic2_23: f64 = ir3_23 + 0.1197 * hr3y + 0.425 * hc3z - 0.050_872_5 * mc3 - yz2;
+    let ic2_33: f64 = yy2 + ic3_33 + 0.180_624_999_999_999_98 * mc3 + t40;
     let hr2z: f64 = s2 * hc2y - c2 * hc2x;
     let ir2_33: f64 = s2 * (s2 * ic2_22 - c2 * ic2_12)
-        - c2 * (s2 * (xy2 + c3 * t38 - s3 * t39 + t42) - c2 * ic2_11);
+        - c2 * (s2 * (c3 * t38 - s3 * t39 + t42 - xz2) - c2 * ic2_11);
     let m12: f64 = s2 * ic2_23 - c2 * ic2_13 - 0.13585 * hr2z;
     let ic1_33: f64 = zz1 + ir2_33 + 0.018_455_222_5 * mc2 + 0.2717 * hc2z;
     let f3at2x: f64 = -t34 - t35;
@@ -8350,8 +8364,8 @@ pub fn mass_matrix_with(
     let m25: f64 = m35 + 0.425 * f5at2x;
     let f5at1x: f64 = -s2 * f5at2x - c2 * f5at2y;
     let m15: f64 = s2 * n5at2y - c2 * n5at2x - 0.13585 * f5at1x;
-    let f6at5z: f64 = t2 - t1;
-    let n6at5y: f64 = zz6 + 0.09465 * hr6z;
+    let f6at5z: f64 = -t1 - t2;
+    let n6at5y: f64 = yy6 + 0.09465 * hr6z;
     let f6at4x: f64 = c5 * hr6z;
     let f6at4z: f64 = s5 * hr6z;
     let m46: f64 = s5 * ir6_12 + c5 * n6at5y;
@@ -8374,7 +8388,7 @@ pub fn mass_matrix_with(
     let m33: f64 = ia3 + ic3_33;
     let m44: f64 = ia4 + ic4_33;
     let m55: f64 = ia5 + ic5_33;
-    let m66: f64 = zz6 + ia6;
+    let m66: f64 = yy6 + ia6;
     [
         [m11, m12, m13, m14, m15, m16],
         [m12, m22, m23, m24, m25, m26],
@@ -8423,17 +8437,17 @@ pub fn forward_dynamics_with(
         q[5],
     ]);
     let t1: f64 = c6 * mx6;
-    let t2: f64 = s6 * my6;
-    let hr6x: f64 = t1 - t2;
-    let hr6z: f64 = -s6 * mx6 - c6 * my6;
-    let t3: f64 = -s6 * xy6;
+    let t2: f64 = s6 * mz6;
+    let hr6x: f64 = t1 + t2;
+    let hr6z: f64 = c6 * mz6 - s6 * mx6;
+    let t3: f64 = s6 * xz6;
     let t4: f64 = c6 * xx6 + t3;
-    let t5: f64 = c6 * xy6;
-    let t6: f64 = t5 - s6 * yy6;
-    let ir6_12: f64 = c6 * xz6 - s6 * yz6;
-    let t7: f64 = -t5 - s6 * xx6;
-    let t8: f64 = t3 - c6 * yy6;
-    let m56: f64 = -s6 * xz6 - c6 * yz6;
+    let t5: f64 = c6 * xz6;
+    let t6: f64 = -t5 - s6 * zz6;
+    let ir6_12: f64 = c6 * xy6 + s6 * yz6;
+    let t7: f64 = t5 - s6 * xx6;
+    let t8: f64 = t3 - c6 * zz6;
+    let m56: f64 = c6 * yz6 - s6 * xy6;
     let ir6_11: f64 = c6 * t4 - s6 * t6;
     let ir6_13: f64 = -s6 * t4 - c6 * t6;
     let ir6_33: f64 = -s6 * t7 - c6 * t8;
@@ -8442,13 +8456,13 @@ pub fn forward_dynamics_with(
     let t11: f64 = -0.09465 * hr6x;
     let mc5: f64 = m5 + m6;
     let hc5x: f64 = mx5 + hr6x;
-    let hc5y: f64 = my5 + mz6;
+    let hc5y: f64 = my5 + my6;
     let hc5z: f64 = mz5 + hr6z + 0.09465 * m6;
     let ic5_11: f64 = xx5 + ir6_11 + t9 + t10;
     let ic5_12: f64 = xy5 + ir6_12;
     let ic5_13: f64 = xz5 + ir6_13 + t11;
-    let ic5_22: f64 = yy5 + zz6 + t9 + t10;
-    let ic5_23: f64 = yz5 + m56 - 0.09465 * mz6;
+    let ic5_22: f64 = yy5 + yy6 + t9 + t10;
+    let ic5_23: f64 = yz5 + m56 - 0.09465 * my6;
     let t12: f64 = xz5 + c6 * t7 - s6 * t8 + t11;
     let ic5_33: f64 = zz5 + ir6_33;
     let hr5x: f64 = c5 * hc5x - s5 * hc5y;
@@ -8471,15 +8485,15 @@ pub fn forward_dynamics_with(
     let t22: f64 = 0.186 * hr5z;
     let mc4: f64 = m4 + mc5;
     let hc4x: f64 = mx4 + hr5x;
-    let hc4y: f64 = my4 - hc5z;
-    let hc4z: f64 = mz4 + hr5z + 0.093 * mc5;
+    let hc4y: f64 = -mz4 - hc5z;
+    let hc4z: f64 = my4 + hr5z + 0.093 * mc5;
     let ic4_11: f64 = xx4 + ir5_11 + t21 + t22;
-    let ic4_12: f64 = xy4 - n5at4x;
-    let ic4_13: f64 = xz4 + ir5_13 - 0.093 * hr5x;
-    let t23: f64 = xy4 + t19 - c5 * t12;
-    let ic4_22: f64 = yy4 + ic5_33 + t21 + t22;
-    let ic4_23: f64 = yz4 + ir5_23 + 0.093 * hc5z;
-    let ic4_33: f64 = zz4 + ir5_33;
+    let ic4_12: f64 = -xz4 - n5at4x;
+    let ic4_13: f64 = xy4 + ir5_13 - 0.093 * hr5x;
+    let t23: f64 = t19 - c5 * t12 - xz4;
+    let ic4_22: f64 = zz4 + ic5_33 + t21 + t22;
+    let ic4_23: f64 = ir5_23 + 0.093 * hc5z - yz4;
+    let ic4_33: f64 = yy4 + ir5_33;
     let hr4x: f64 = -s4 * hc4x - c4 * hc4y;
     let t24: f64 = c4 * hc4x;
     let t25: f64 = s4 * hc4y;
@@ -8498,15 +8512,15 @@ pub fn forward_dynamics_with(
     let t32: f64 = 0.39225 * hr4x;
     let mc3: f64 = m3 + mc4;
     let hc3x: f64 = mx3 + hr4x;
-    let hc3y: f64 = my3 + hr4y - 0.39225 * mc4;
-    let hc3z: f64 = mz3 + hc4z;
+    let hc3y: f64 = hr4y - 0.39225 * mc4 - mz3;
+    let hc3z: f64 = my3 + hc4z;
     let ic3_11: f64 = xx3 + ir4_11 + t30 + t31;
-    let ic3_12: f64 = xy3 + ir4_12 + t32;
-    let ic3_13: f64 = xz3 + ir4_13;
-    let t33: f64 = xy3 - s4 * t28 - c4 * t29 + t32;
-    let ic3_22: f64 = yy3 + ir4_22;
-    let ic3_23: f64 = yz3 + ir4_23 + 0.39225 * hc4z;
-    let ic3_33: f64 = zz3 + ic4_33 + t30 + t31;
+    let ic3_12: f64 = ir4_12 + t32 - xz3;
+    let ic3_13: f64 = xy3 + ir4_13;
+    let t33: f64 = -s4 * t28 - c4 * t29 + t32 - xz3;
+    let ic3_22: f64 = zz3 + ir4_22;
+    let ic3_23: f64 = ir4_23 + 0.39225 * hc4z - yz3;
+    let ic3_33: f64 = yy3 + ic4_33 + t30 + t31;
     let hr3x: f64 = c3 * hc3x - s3 * hc3y;
     let t34: f64 = s3 * hc3x;
     let t35: f64 = c3 * hc3y;
@@ -8526,17 +8540,17 @@ pub fn forward_dynamics_with(
     let n3at2x: f64 = ir3_13 + 0.1197 * hr3x;
     let mc2: f64 = m2 + mc3;
     let hc2x: f64 = mx2 + hr3x;
-    let hc2y: f64 = my2 + hr3y - 0.425 * mc3;
-    let hc2z: f64 = mz2 + hc3z - 0.1197 * mc3;
+    let hc2y: f64 = hr3y - 0.425 * mc3 - mz2;
+    let hc2z: f64 = my2 + hc3z - 0.1197 * mc3;
     let ic2_11: f64 = xx2 + ir3_11 + t40 + t41 + 0.194_953_089_999_999_97 * mc3;
-    let ic2_12: f64 = xy2 + ir3_12 + t42;
-    let ic2_13: f64 = xz2 + n3at2x;
-    let ic2_22: f64 = yy2 + ir3_22 + 0.014_328_09 * mc3 + t41;
-    let ic2_23: f64 = yz2 + ir3_23 + 0.1197 * hr3y + 0.425 * hc3z - 0.050_872_5 * mc3;
-    let ic2_33: f64 = zz2 + ic3_33 + 0.180_624_999_999_999_98 * mc3 + t40;
+    let ic2_12: f64 = ir3_12 + t42 - xz2;
+    let ic2_13: f64 = xy2 + n3at2x;
+    let ic2_22: f64 = zz2 + ir3_22 + 0.014_328_09 * mc3 + t41;
+    let ic2_23: f64 = ir3_23 + 0.1197 * hr3y + 0.425 * hc3z - 0.050_872_5 * mc3 - yz2;
+    let ic2_33: f64 = yy2 + ic3_33 + 0.180_624_999_999_999_98 * mc3 + t40;
     let hr2z: f64 = s2 * hc2y - c2 * hc2x;
     let ir2_33: f64 = s2 * (s2 * ic2_22 - c2 * ic2_12)
-        - c2 * (s2 * (xy2 + c3 * t38 - s3 * t39 + t42) - c2 * ic2_11);
+        - c2 * (s2 * (c3 * t38 - s3 * t39 + t42 - xz2) - c2 * ic2_11);
     let m12: f64 = s2 * ic2_23 - c2 * ic2_13 - 0.13585 * hr2z;
     let ic1_33: f64 = zz1 + ir2_33 + 0.018_455_222_5 * mc2 + 0.2717 * hc2z;
     let f3at2x: f64 = -t34 - t35;
@@ -8567,8 +8581,8 @@ pub fn forward_dynamics_with(
     let m25: f64 = m35 + 0.425 * f5at2x;
     let f5at1x: f64 = -s2 * f5at2x - c2 * f5at2y;
     let m15: f64 = s2 * n5at2y - c2 * n5at2x - 0.13585 * f5at1x;
-    let f6at5z: f64 = t2 - t1;
-    let n6at5y: f64 = zz6 + 0.09465 * hr6z;
+    let f6at5z: f64 = -t1 - t2;
+    let n6at5y: f64 = yy6 + 0.09465 * hr6z;
     let f6at4x: f64 = c5 * hr6z;
     let f6at4z: f64 = s5 * hr6z;
     let m46: f64 = s5 * ir6_12 + c5 * n6at5y;
@@ -8591,7 +8605,7 @@ pub fn forward_dynamics_with(
     let m33: f64 = ia3 + ic3_33;
     let m44: f64 = ia4 + ic4_33;
     let m55: f64 = ia5 + ic5_33;
-    let m66: f64 = zz6 + ia6;
+    let m66: f64 = yy6 + ia6;
     let a2z: f64 = -0.13585 * qd[0] * qd[0];
     let t44: f64 = c2 * qd[0];
     let w2y: f64 = s2 * qd[0];
@@ -8685,21 +8699,21 @@ pub fn forward_dynamics_with(
     let t80: f64 = w6x * w6y;
     let t81: f64 = w6x * w6z;
     let t82: f64 = w6y * w6z;
-    let f6x: f64 = my6 * (t80 - dw5y) - mx6 * (t78 + t79) + mz6 * (dw6y + t81)
+    let f6x: f64 = my6 * (dw6y + t81) - mx6 * (t78 + t79) - mz6 * (t80 - dw5y)
         + m6 * a6x;
-    let f6y: f64 = mx6 * (dw5y + t80) - my6 * (t77 + t79) + mz6 * (t82 - dw6x)
+    let f6y: f64 = mx6 * (dw5y + t80) + mz6 * (t77 + t79) + my6 * (t82 - dw6x)
         + m6 * a6y;
-    let f6z: f64 = mx6 * (t81 - dw6y) + my6 * (dw6x + t82) - mz6 * (t77 + t78)
+    let f6z: f64 = mx6 * (t81 - dw6y) - mz6 * (dw6x + t82) - my6 * (t77 + t78)
         + m6 * a6z;
-    let idw6x: f64 = xx6 * dw6x + xy6 * dw6y + xz6 * dw5y;
-    let idw6y: f64 = xy6 * dw6x + yy6 * dw6y + yz6 * dw5y;
-    let idw6z: f64 = xz6 * dw6x + yz6 * dw6y + zz6 * dw5y;
-    let iw6x: f64 = xx6 * w6x + xy6 * w6y + xz6 * w6z;
-    let iw6y: f64 = xy6 * w6x + yy6 * w6y + yz6 * w6z;
-    let iw6z: f64 = xz6 * w6x + yz6 * w6y + zz6 * w6z;
-    let n6x: f64 = idw6x + w6y * iw6z - w6z * iw6y + my6 * a6z - mz6 * a6y;
-    let n6y: f64 = idw6y + w6z * iw6x - w6x * iw6z + mz6 * a6x - mx6 * a6z;
-    let n6z: f64 = idw6z + w6x * iw6y - w6y * iw6x + mx6 * a6y - my6 * a6x;
+    let idw6x: f64 = xx6 * dw6x - xz6 * dw6y + xy6 * dw5y;
+    let idw6y: f64 = zz6 * dw6y - xz6 * dw6x - yz6 * dw5y;
+    let idw6z: f64 = xy6 * dw6x - yz6 * dw6y + yy6 * dw5y;
+    let iw6x: f64 = xx6 * w6x - xz6 * w6y + xy6 * w6z;
+    let iw6y: f64 = zz6 * w6y - xz6 * w6x - yz6 * w6z;
+    let iw6z: f64 = xy6 * w6x - yz6 * w6y + yy6 * w6z;
+    let n6x: f64 = idw6x + w6y * iw6z - w6z * iw6y - mz6 * a6z - my6 * a6y;
+    let n6y: f64 = idw6y + w6z * iw6x - w6x * iw6z + my6 * a6x - mx6 * a6z;
+    let n6z: f64 = idw6z + w6x * iw6y - w6y * iw6x + mx6 * a6y + mz6 * a6x;
     let t83: f64 = c6 * f6x - s6 * f6y;
     let idw5x: f64 = xx5 * dw5x + xy5 * dw5y - xz5 * dw4y;
     let idw5y: f64 = xy5 * dw5x + yy5 * dw5y - yz5 * dw4y;
@@ -8718,55 +8732,55 @@ pub fn forward_dynamics_with(
     let n5z: f64 = idw5z + w5x * iw5y - w5y * iw5x + mx5 * a5y - my5 * a5x
         - (s6 * n6x + c6 * n6y);
     let t84: f64 = c5 * f5x - s5 * f5y;
-    let idw4x: f64 = xx4 * dw4x + xy4 * dw4y;
-    let idw4y: f64 = xy4 * dw4x + yy4 * dw4y;
-    let idw4z: f64 = xz4 * dw4x + yz4 * dw4y;
-    let iw4x: f64 = xx4 * w4x + xy4 * w4y + xz4 * w4z;
-    let iw4y: f64 = xy4 * w4x + yy4 * w4y + yz4 * w4z;
-    let iw4z: f64 = xz4 * w4x + yz4 * w4y + zz4 * w4z;
-    let f4x: f64 = t84 + my4 * u4_12 - mx4 * (t61 + t62) + mz4 * u4_13 + m4 * a4x;
-    let f4y: f64 = mx4 * u4_12 - my4 * (t60 + t62) + mz4 * u4_23 + m4 * a4y - f5z;
-    let f4z: f64 = s5 * f5x + c5 * f5y + mx4 * u4_31 + my4 * u4_32 - mz4 * t65
+    let idw4x: f64 = xx4 * dw4x - xz4 * dw4y;
+    let idw4y: f64 = zz4 * dw4y - xz4 * dw4x;
+    let idw4z: f64 = xy4 * dw4x - yz4 * dw4y;
+    let iw4x: f64 = xx4 * w4x - xz4 * w4y + xy4 * w4z;
+    let iw4y: f64 = zz4 * w4y - xz4 * w4x - yz4 * w4z;
+    let iw4z: f64 = xy4 * w4x - yz4 * w4y + yy4 * w4z;
+    let f4x: f64 = t84 + my4 * u4_13 - mx4 * (t61 + t62) - mz4 * u4_12 + m4 * a4x;
+    let f4y: f64 = mx4 * u4_12 + mz4 * (t60 + t62) + my4 * u4_23 + m4 * a4y - f5z;
+    let f4z: f64 = s5 * f5x + c5 * f5y + mx4 * u4_31 - mz4 * u4_32 - my4 * t65
         + m4 * a4z;
     let n4x: f64 = c5 * n5x - s5 * n5y + 0.093 * f5z + idw4x + w4y * iw4z - w4z * iw4y
-        + my4 * a4z - mz4 * a4y;
-    let n4y: f64 = 0.093 * t84 - n5z + idw4y + w4z * iw4x - w4x * iw4z + mz4 * a4x
+        - mz4 * a4z - my4 * a4y;
+    let n4y: f64 = 0.093 * t84 - n5z + idw4y + w4z * iw4x - w4x * iw4z + my4 * a4x
         - mx4 * a4z;
     let n4z: f64 = s5 * n5x + c5 * n5y + idw4z + w4x * iw4y - w4y * iw4x + mx4 * a4y
-        - my4 * a4x;
+        + mz4 * a4x;
     let t85: f64 = s4 * f4x + c4 * f4y;
-    let idw3x: f64 = xx3 * dw3x + xy3 * dw3y;
-    let idw3y: f64 = xy3 * dw3x + yy3 * dw3y;
-    let idw3z: f64 = xz3 * dw3x + yz3 * dw3y;
-    let iw3x: f64 = xx3 * w3x + xy3 * w3y + xz3 * w3z;
-    let iw3y: f64 = xy3 * w3x + yy3 * w3y + yz3 * w3z;
-    let iw3z: f64 = xz3 * w3x + yz3 * w3y + zz3 * w3z;
-    let f3x: f64 = my3 * u3_12 - mx3 * (t53 + t54) + mz3 * u3_13 + m3 * a3x - t85;
-    let f3y: f64 = c4 * f4x - s4 * f4y + mx3 * u3_12 - my3 * t56 + mz3 * u3_23
+    let idw3x: f64 = xx3 * dw3x - xz3 * dw3y;
+    let idw3y: f64 = zz3 * dw3y - xz3 * dw3x;
+    let idw3z: f64 = xy3 * dw3x - yz3 * dw3y;
+    let iw3x: f64 = xx3 * w3x - xz3 * w3y + xy3 * w3z;
+    let iw3y: f64 = zz3 * w3y - xz3 * w3x - yz3 * w3z;
+    let iw3z: f64 = xy3 * w3x - yz3 * w3y + yy3 * w3z;
+    let f3x: f64 = my3 * u3_13 - mx3 * (t53 + t54) - mz3 * u3_12 + m3 * a3x - t85;
+    let f3y: f64 = c4 * f4x - s4 * f4y + mx3 * u3_12 + mz3 * t56 + my3 * u3_23
         + m3 * a3y;
-    let f3z: f64 = f4z + mx3 * u3_31 + my3 * u3_32 - mz3 * (t52 + t53) + m3 * a3z;
+    let f3z: f64 = f4z + mx3 * u3_31 - mz3 * u3_32 - my3 * (t52 + t53) + m3 * a3z;
     let n3x: f64 = -(s4 * n4x + c4 * n4y) - 0.39225 * f4z + idw3x + w3y * iw3z
-        - w3z * iw3y + my3 * a3z - mz3 * a3y;
-    let n3y: f64 = c4 * n4x - s4 * n4y + idw3y + w3z * iw3x - w3x * iw3z + mz3 * a3x
+        - w3z * iw3y - mz3 * a3z - my3 * a3y;
+    let n3y: f64 = c4 * n4x - s4 * n4y + idw3y + w3z * iw3x - w3x * iw3z + my3 * a3x
         - mx3 * a3z;
     let n3z: f64 = n4z - 0.39225 * t85 + idw3z + w3x * iw3y - w3y * iw3x + mx3 * a3y
-        - my3 * a3x;
+        + mz3 * a3x;
     let t86: f64 = c3 * f3x - s3 * f3y;
     let t87: f64 = s3 * f3x + c3 * f3y;
-    let idw2x: f64 = xx2 * dw2x + xy2 * dw2y;
-    let idw2y: f64 = xy2 * dw2x + yy2 * dw2y;
-    let idw2z: f64 = xz2 * dw2x + yz2 * dw2y;
-    let iw2x: f64 = xy2 * w2y - xx2 * t44 + qd[1] * xz2;
-    let iw2y: f64 = yy2 * w2y - xy2 * t44 + qd[1] * yz2;
-    let iw2z: f64 = yz2 * w2y - xz2 * t44 + qd[1] * zz2;
-    let f2x: f64 = t86 - mx2 * (t46 + t47) - my2 * t48 + m2 * a2x;
-    let f2y: f64 = t87 - mx2 * t48 - my2 * t49 + m2 * a2y;
+    let idw2x: f64 = xx2 * dw2x - xz2 * dw2y;
+    let idw2y: f64 = zz2 * dw2y - xz2 * dw2x;
+    let idw2z: f64 = xy2 * dw2x - yz2 * dw2y;
+    let iw2x: f64 = qd[1] * xy2 - xx2 * t44 - xz2 * w2y;
+    let iw2y: f64 = xz2 * t44 + zz2 * w2y - qd[1] * yz2;
+    let iw2z: f64 = qd[1] * yy2 - xy2 * t44 - yz2 * w2y;
+    let f2x: f64 = t86 + mz2 * t48 - mx2 * (t46 + t47) + m2 * a2x;
+    let f2y: f64 = t87 + mz2 * t49 - mx2 * t48 + m2 * a2y;
     let n2x: f64 = c3 * n3x - s3 * n3y + 0.1197 * t87 - 0.425 * f3z + idw2x + w2y * iw2z
-        - qd[1] * iw2y + my2 * a2z - mz2 * a2y;
+        - qd[1] * iw2y - mz2 * a2z - my2 * a2y;
     let n2y: f64 = s3 * n3x + c3 * n3y - 0.1197 * t86 + idw2y + qd[1] * iw2x + t44 * iw2z
-        + mz2 * a2x - mx2 * a2z;
+        + my2 * a2x - mx2 * a2z;
     let n2z: f64 = n3z + 0.425 * t86 + idw2z - t44 * iw2y - w2y * iw2x + mx2 * a2y
-        - my2 * a2x;
+        + mz2 * a2x;
     let n1z: f64 = 0.13585 * (s2 * f2x + c2 * f2y) - (c2 * n2x - s2 * n2y);
     let tau1: f64 = n1z + qd[0] * fv1 + fc1 * Real::signum0(qd[0]);
     let tau2: f64 = n2z + qd[1] * fv2 + fc2 * Real::signum0(qd[1]);

@@ -52,6 +52,10 @@ pub mod robots {
     pub mod scara {
         eomgen_runtime::include_robot!("scara");
     }
+    /// A SCARA whose quill is a screw (R R H): its helical joint turns and lowers the quill.
+    pub mod scara_screw {
+        eomgen_runtime::include_robot!("scara_screw");
+    }
     /// The PUMA 560 in Corke's standard DH frames, Armstrong, Khatib and Burdick's 1986 inertias.
     pub mod puma560 {
         eomgen_runtime::include_robot!("puma560");

@@ -70,6 +70,7 @@ mod f64_robots {
     batch_test!(paper_3dof_planar, f64, eomgen::robots::paper_3dof_planar);
     batch_test!(paper_3dof_spatial, f64, eomgen::robots::paper_3dof_spatial);
     batch_test!(scara, f64, eomgen::robots::scara);
+    batch_test!(scara_screw, f64, eomgen::robots::scara_screw);
     batch_test!(puma560, f64, eomgen::robots::puma560);
     batch_test!(puma560_modified, f64, eomgen::robots::puma560_modified);
     batch_test!(stanford, f64, eomgen::robots::stanford);

@@ -122,6 +122,7 @@ f32_test!(chain_6r);
 f32_test!(paper_3dof_planar);
 f32_test!(paper_3dof_spatial);
 f32_test!(scara);
+f32_test!(scara_screw);
 f32_test!(puma560);
 f32_test!(puma560_modified);
 f32_test!(stanford);

@@ -71,6 +71,7 @@ robot_test!(chain_6r);
 robot_test!(paper_3dof_planar);
 robot_test!(paper_3dof_spatial);
 robot_test!(scara);
+robot_test!(scara_screw);
 robot_test!(panda);
 robot_test!(panda_urdf);
 robot_test!(ur5);

@@ -24,13 +24,16 @@ use rand::{Rng, SeedableRng};
 const SEED: u64 = 0x3d0f_1a5e;
 const CHAINS: usize = 40;
 
-/// Base → each joint's frame (z along its axis, moving with the body after it): the rows
-/// before it, then its own row's factors up to and including the one its variable adds to.
-fn joint_frames(chain: &Chain, q: &[f64]) -> Vec<Isometry3<f64>> {
+/// Base → each joint's frame, where its wrench is reported, and its axis in the base frame: the
+/// rows before it, then its own row's factors up to and including the one its variable adds to
+/// (the axis is that frame's z), and the rest of the row where the row's own frame is on the
+/// joint ([`Row::frame_at_joint`](eomgen_runtime::chain::Row::frame_at_joint): modified DH, URDF).
+fn joint_frames(chain: &Chain, q: &[f64]) -> Vec<(Isometry3<f64>, Vector3<f64>)> {
     let mut row_frame = Isometry3::identity();
     let mut frames = Vec::new();
     for (row, joint) in chain.rows_with_joints() {
         let (factors, moving) = row.factors(chain.convention);
+        let mut axis = None;
         for (k, &factor) in factors.iter().enumerate() {
             let moved = match (joint.as_ref().filter(|_| Some(k) == moving), factor) {
                 (Some(joint), Factor::RotZ(theta)) => Factor::RotZ(theta + q[joint.index]),
@@ -38,9 +41,19 @@ fn joint_frames(chain: &Chain, q: &[f64]) -> Vec<Isometry3<f64>> {
                 (_, factor) => factor,
             };
             row_frame *= moved.isometry();
-            if joint.is_some() && Some(k) == moving {
-                frames.push(row_frame);
+            if let Some(joint) = joint.as_ref().filter(|_| Some(k) == moving) {
+                // A screw advances along the axis it turns about.
+                if let Variable::Screw { pitch } = joint.variable {
+                    row_frame *= Factor::TransZ(pitch * q[joint.index]).isometry();
+                }
+                axis = Some(row_frame.rotation * Vector3::z());
+                if !row.frame_at_joint(chain.convention) {
+                    frames.push((row_frame, row_frame.rotation * Vector3::z()));
+                }
             }
+        }
+        if let Some(axis) = axis.filter(|_| row.frame_at_joint(chain.convention)) {
+            frames.push((row_frame, axis));
         }
     }
     frames
@@ -72,7 +85,7 @@ fn static_wrenches(chain: &Chain, q: &[f64]) -> Vec<[f64; 6]> {
     chain
         .joints()
         .zip(joint_frames(chain, q))
-        .map(|(joint, frame)| {
+        .map(|(joint, (frame, _))| {
             let origin = Point3::from(frame.translation.vector);
             let (mut force, mut moment) = (Vector3::zeros(), Vector3::zeros());
             for &(_, mass, com) in links.iter().filter(|(row, ..)| *row >= joint.row_index) {
@@ -123,11 +136,16 @@ fn along_its_joint_a_wrench_is_the_torque_without_friction_and_armature() {
         let wrenches = symbolic.call(Generated::JointWrenches, &q, &qd, &qdd);
         let tau = symbolic.call(Generated::InverseDynamics, &q, &qd, &qdd);
         let friction = reference::friction(&chain, &qd);
-        for joint in chain.joints() {
+        for (joint, (frame, axis)) in chain.joints().zip(joint_frames(&chain, &q)) {
             let wrench = &wrenches[6 * joint.index..6 * joint.index + 6];
+            // The axis in the joint's frame: z, or a URDF joint's `axis`.
+            let axis = frame.rotation.inverse() * axis;
+            let (force, moment) =
+                (Vector3::new(wrench[0], wrench[1], wrench[2]), Vector3::new(wrench[3], wrench[4], wrench[5]));
             let along = match joint.variable {
-                Variable::Angle => wrench[5],
-                Variable::Displacement => wrench[2],
+                Variable::Angle => moment.dot(&axis),
+                Variable::Displacement => force.dot(&axis),
+                Variable::Screw { pitch } => moment.dot(&axis) + pitch * force.dot(&axis),
             };
             let rigid = tau[joint.index] - friction[joint.index] - joint.row.armature * qdd[joint.index];
             assert_relative_eq!(along, rigid, epsilon = 1e-10, max_relative = 1e-10);
@@ -199,11 +217,13 @@ fn a_pure_force_at_the_tool_is_the_weight_of_a_point_mass_there() {
     println!("a 1 N force against a point mass of its weight: worst error {worst:.2e} of the torque (or 1)");
 }
 
-/// Joint `k`'s axis in the base frame, the origin of its frame, and whether it turns.
+/// Joint `k`'s axis in the base frame, the origin of its frame (on the axis), whether it turns, and how far it
+/// slides along the axis per unit of its variable (1 prismatic, the pitch helical, 0 revolute).
 struct Axis {
     z: Vector3<f64>,
     origin: Vector3<f64>,
     turns: bool,
+    advance: f64,
 }
 
 /// The joint axes at `q`, from the joint frames of forward kinematics.
@@ -211,10 +231,15 @@ fn axes(chain: &Chain, q: &[f64]) -> Vec<Axis> {
     chain
         .joints()
         .zip(joint_frames(chain, q))
-        .map(|(joint, frame)| Axis {
-            z: frame.rotation * Vector3::z(),
+        .map(|(joint, (frame, z))| Axis {
+            z,
             origin: frame.translation.vector,
-            turns: joint.variable == Variable::Angle,
+            turns: joint.variable.is_angle(),
+            advance: match joint.variable {
+                Variable::Angle => 0.0,
+                Variable::Displacement => 1.0,
+                Variable::Screw { pitch } => pitch,
+            },
         })
         .collect()
 }
@@ -255,7 +280,8 @@ impl BodyMotion<'_> {
         (0..=k)
             .map(|i| {
                 let axis = &self.axes[i];
-                if axis.turns { axis.z.cross(&(c - axis.origin)) * self.qd[i] } else { axis.z * self.qd[i] }
+                let swing = if axis.turns { axis.z.cross(&(c - axis.origin)) } else { Vector3::zeros() };
+                (swing + axis.z * axis.advance) * self.qd[i]
             })
             .sum()
     }
@@ -267,14 +293,17 @@ impl BodyMotion<'_> {
             .map(|i| {
                 let axis = &self.axes[i];
                 let z_rate = self.axis_rate(i);
+                let slide = (axis.z * self.qdd[i] + z_rate * self.qd[i]) * axis.advance;
                 if axis.turns {
-                    // The joint's origin rides on the body before it.
+                    // The point of the body before the joint at the joint's origin (which a
+                    // helical joint moves along z, so that it leaves `z × lever` as it is).
                     let origin_rate = self.velocity(i.checked_sub(1), axis.origin);
                     let lever = c - axis.origin;
                     axis.z.cross(&lever) * self.qdd[i]
                         + (z_rate.cross(&lever) + axis.z.cross(&(v - origin_rate))) * self.qd[i]
+                        + slide
                 } else {
-                    axis.z * self.qdd[i] + z_rate * self.qd[i]
+                    slide
                 }
             })
             .sum()
@@ -298,7 +327,7 @@ fn every_body_moves_as_newton_and_euler_say_under_its_joints_wrenches() {
         let in_base: Vec<(Vector3<f64>, Vector3<f64>)> = frames
             .iter()
             .enumerate()
-            .map(|(k, frame)| {
+            .map(|(k, (frame, _))| {
                 let w = &got[6 * k..6 * k + 6];
                 (frame.rotation * Vector3::new(w[0], w[1], w[2]), frame.rotation * Vector3::new(w[3], w[4], w[5]))
             })

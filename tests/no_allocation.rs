@@ -83,6 +83,7 @@ fn generated_functions_do_not_allocate() {
         paper_3dof_planar,
         paper_3dof_spatial,
         scara,
+        scara_screw,
         panda,
         puma560,
         puma560_modified,

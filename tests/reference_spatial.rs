@@ -88,6 +88,7 @@ fn random_spatial_chains_cover_the_model() {
     for kind in [JointKind::Revolute, JointKind::Prismatic, JointKind::Fixed] {
         count(&format!("{kind:?} rows"), rows().filter(|row| row.kind == kind).count());
     }
+    count("helical rows", rows().filter(|row| matches!(row.kind, JointKind::Helical { .. })).count());
     count("fixed rows with a payload", rows().filter(|row| row.kind == JointKind::Fixed && row.link.is_some()).count());
     count("massless joint rows", rows().filter(|row| row.link.is_none() && row.kind != JointKind::Fixed).count());
     count("rows with ±π/2 alpha", rows().filter(|row| row.dh().unwrap().alpha.abs() == FRAC_PI_2).count());

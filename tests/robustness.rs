@@ -450,6 +450,7 @@ hostile_test!(chain_6r, hostile_joint_values_give_nan_chain_6r);
 hostile_test!(paper_3dof_planar, hostile_joint_values_give_nan_paper_3dof_planar);
 hostile_test!(paper_3dof_spatial, hostile_joint_values_give_nan_paper_3dof_spatial);
 hostile_test!(scara, hostile_joint_values_give_nan_scara);
+hostile_test!(scara_screw, hostile_joint_values_give_nan_scara_screw);
 hostile_test!(panda, hostile_joint_values_give_nan_panda);
 hostile_test!(panda_urdf, hostile_joint_values_give_nan_panda_urdf);
 hostile_test!(ur5, hostile_joint_values_give_nan_ur5);

@@ -22,7 +22,7 @@ use std::process::Command;
 
 use common::Worst;
 use eomgen_codegen::internal::{Generated, Model, Symbolic, dh_table, functions};
-use eomgen_codegen::{Scalar, Selection, UrdfOptions};
+use eomgen_codegen::{ReadOptions, Scalar, Selection};
 use eomgen_runtime::chain::{Chain, SNAP_TOLERANCE};
 use eomgen_runtime::reference;
 use serde_json::Value;
@@ -55,8 +55,8 @@ fn urdf(file: &str) -> PathBuf {
     workspace().join("tests/data/urdf").join(file)
 }
 
-fn options(case: &Case) -> UrdfOptions {
-    UrdfOptions { base: Some(case.base.into()), tip: Some(case.tip.into()), ..UrdfOptions::default() }
+fn options(case: &Case) -> ReadOptions {
+    ReadOptions { base: Some(case.base.into()), tip: Some(case.tip.into()), ..ReadOptions::default() }
 }
 
 /// Pinocchio's reference for `case`: the script's JSON. With `right_angles`, Pinocchio reads the
@@ -131,13 +131,14 @@ fn compare_with_pinocchio(right_angles: bool, tolerance: f64) {
         Generated::KineticEnergy,
         Generated::InverseDynamicsDerivatives,
         Generated::ForwardDynamicsDerivatives,
+        Generated::JointWrenches,
     ];
     let mut table = Vec::new();
     for case in &CASES {
         let reference = pinocchio(&python, case, right_angles);
         let gravity: Vec<f64> = numbers(&reference["gravity_in_base"]);
-        let options = UrdfOptions { gravity: Some([gravity[0], gravity[1], gravity[2]]), ..options(case) };
-        let chain = eomgen_codegen::load_with_options(&urdf(case.file), &options).unwrap().chain;
+        let options = ReadOptions { gravity: Some([gravity[0], gravity[1], gravity[2]]), ..options(case) };
+        let chain = eomgen_codegen::read(&urdf(case.file), &options).unwrap().chain;
         assert_eq!(chain.dof(), reference["dof"].as_u64().unwrap() as usize, "{}", case.file);
         let symbolic = Symbolic::of(&chain, entries);
         // ∂q̈/∂(q, q̇) and M⁻¹ carry M's conditioning (the UR10's M⁻¹ reaches 2e3): both engines'
@@ -185,6 +186,8 @@ fn compare_with_pinocchio(right_angles: bool, tolerance: f64) {
                 (numbers(&state["kinetic_energy"]), qdd.clone()),
                 ([numbers(&state["dtau_dq"]), dtau_dqd].concat(), qdd.clone()),
                 ([numbers(&state["dqdd_dq"]), dqdd_dqd, minv].concat(), with_friction(tau_in.clone())),
+                // Component by component, in each joint's frame: the URDF child link's.
+                (numbers(&state["joint_wrenches"]), qdd.clone()),
             ];
             for ((generated, (expected, third)), worst) in entries.iter().zip(expected).zip(&mut worst) {
                 let actual = symbolic.call(*generated, &q, &qd, &third);
@@ -212,7 +215,7 @@ fn compare_with_pinocchio(right_angles: bool, tolerance: f64) {
 fn the_panda_dh_table_and_urdf_agree_on_the_flange() {
     let dh = eomgen_codegen::load(&workspace().join("robots/panda.toml")).unwrap();
     let case = &CASES[2];
-    let from_urdf = eomgen_codegen::load_with_options(&urdf(case.file), &options(case)).unwrap().chain;
+    let from_urdf = eomgen_codegen::read(&urdf(case.file), &options(case)).unwrap().chain;
     let mut worst = Worst::new("flange pose, DH against URDF", TOLERANCE);
     let mut rng = <rand::rngs::SmallRng as rand::SeedableRng>::seed_from_u64(11);
     for _ in 0..STATES {
@@ -228,8 +231,8 @@ fn the_panda_dh_table_and_urdf_agree_on_the_flange() {
 #[test]
 fn the_bundled_urdf_robots_are_their_imports() {
     for (bundled, case, name) in [("ur5.toml", &CASES[0], None), ("panda_urdf.toml", &CASES[2], Some("panda_urdf"))] {
-        let options = UrdfOptions { name: name.map(str::to_owned), ..options(case) };
-        let imported = eomgen_codegen::load_with_options(&urdf(case.file), &options).unwrap().chain;
+        let options = ReadOptions { name: name.map(str::to_owned), ..options(case) };
+        let imported = eomgen_codegen::read(&urdf(case.file), &options).unwrap().chain;
         let file = eomgen_codegen::load(&workspace().join("robots").join(bundled)).unwrap();
         assert_eq!(file, imported, "robots/{bundled} is not the import of {}", case.file);
     }
@@ -240,7 +243,7 @@ fn the_bundled_urdf_robots_are_their_imports() {
 #[test]
 fn imported_toml_generates_the_same_module() {
     for case in &CASES {
-        let chain = eomgen_codegen::load_with_options(&urdf(case.file), &options(case)).unwrap().chain;
+        let chain = eomgen_codegen::read(&urdf(case.file), &options(case)).unwrap().chain;
         let toml = eomgen_codegen::to_toml(&chain);
         let label = Path::new("robot");
         let read_back = eomgen_codegen::parse(&toml, label).unwrap();
@@ -259,7 +262,7 @@ fn imported_toml_generates_the_same_module() {
 fn dh_tables_describe_the_same_robot() {
     let mut rng = <rand::rngs::SmallRng as rand::SeedableRng>::seed_from_u64(13);
     for case in &CASES {
-        let chain = eomgen_codegen::load_with_options(&urdf(case.file), &options(case)).unwrap().chain;
+        let chain = eomgen_codegen::read(&urdf(case.file), &options(case)).unwrap().chain;
         let table = dh_table(&chain);
         println!("{}: {} rows, no DH row: {:?}", case.file, table.chain.rows.len(), table.not_dh);
         let mut worst = Worst::new("DH table against the URDF", TOLERANCE);
@@ -283,7 +286,7 @@ fn dh_tables_describe_the_same_robot() {
 #[test]
 fn the_panda_urdf_gives_frankas_dh_table() {
     let case = &CASES[2];
-    let chain = eomgen_codegen::load_with_options(&urdf(case.file), &options(case)).unwrap().chain;
+    let chain = eomgen_codegen::read(&urdf(case.file), &options(case)).unwrap().chain;
     let table = dh_table(&chain);
     assert!(table.not_dh.is_empty(), "rows without a DH form: {:?}", table.not_dh);
     let franka = eomgen_codegen::load(&workspace().join("robots/panda.toml")).unwrap();
@@ -309,7 +312,7 @@ fn urdf_modules_cost_what_their_dh_tables_cost() {
     let within_five =
         ["tool_transform", "jacobian", "gravity", "inverse_dynamics", "forward_dynamics", "joint_wrenches"];
     for case in &CASES {
-        let chain = eomgen_codegen::load_with_options(&urdf(case.file), &options(case)).unwrap().chain;
+        let chain = eomgen_codegen::read(&urdf(case.file), &options(case)).unwrap().chain;
         let (from_urdf, from_dh) = (costs(&chain), costs(&dh_table(&chain).chain));
         let ratios: Vec<(&str, f64)> =
             from_urdf.iter().zip(&from_dh).map(|(u, d)| (u.0, u.1 as f64 / d.1.max(1) as f64)).collect();
@@ -331,47 +334,14 @@ fn urdf_modules_cost_what_their_dh_tables_cost() {
 /// of both conventions.
 #[test]
 fn origin_rows_mix_with_dh_rows() {
-    use eomgen_runtime::chain::{Factor, JointKind, Origin, Placement, Row};
-    use nalgebra::{Isometry3, UnitQuaternion, Vector3};
-    use rand::Rng;
     let mut rng = <rand::rngs::SmallRng as rand::SeedableRng>::seed_from_u64(17);
-    let origin = |pose: &Isometry3<f64>, axis: [f64; 3]| {
-        let (roll, pitch, yaw) = pose.rotation.euler_angles();
-        Origin { xyz: pose.translation.vector.into(), rpy: [roll, pitch, yaw], axis }
-    };
-    let product = |factors: &[Factor]| factors.iter().fold(Isometry3::identity(), |pose, f| pose * f.isometry());
     let entries =
         [Generated::ToolTransform, Generated::MassMatrix, Generated::InverseDynamics, Generated::ForwardDynamics];
     let mut worst = entries.map(|generated| Worst::new(generated.name(), TOLERANCE));
     for k in 0..30 {
         let mut chain = common::random_spatial_chain(&mut rng);
         chain.api = eomgen_runtime::chain::Api::Spatial;
-        let mut mixed = Vec::new();
-        for (i, row) in chain.rows.iter().enumerate() {
-            let (factors, moving) = row.factors(chain.convention);
-            let Some(m) = moving.filter(|_| i % 2 == 1) else {
-                mixed.push(row.clone());
-                continue;
-            };
-            // The row as `pre · joint · post`, the joint about z at its offset.
-            let (pre, post) = (product(&factors[..=m]), product(&factors[m + 1..]));
-            let turn =
-                UnitQuaternion::from_scaled_axis(Vector3::new(rng.gen_range(-3.0..3.0), rng.gen_range(-3.0..3.0), 1.0));
-            let axis = turn.inverse() * Vector3::z();
-            let joint = Row {
-                placement: Placement::Origin(origin(
-                    &(pre * Isometry3::from_parts(Default::default(), turn)),
-                    axis.into(),
-                )),
-                link: None,
-                shape: None,
-                ..row.clone()
-            };
-            let rest = Isometry3::from_parts(Default::default(), turn.inverse()) * post;
-            let fixed = Row { link: row.link, ..Row::new(JointKind::Fixed, origin(&rest, [0.0, 0.0, 1.0])) };
-            mixed.extend([joint, fixed]);
-        }
-        let mixed = Chain { rows: mixed, ..chain.clone() };
+        let mixed = common::with_origin_rows(&chain, &mut rng);
         let symbolic = Symbolic::of(&mixed, entries);
         for _ in 0..5 {
             let (q, qd, qdd) = common::random_state(&mut rng, chain.dof());

@@ -1,14 +1,19 @@
 // Pinocchio's RNEA, CRBA and ABA and the analytical derivatives of RNEA and ABA behind a C
-// interface, for eomgen's benchmarks and its cross-check (src/lib.rs). The chain comes from Rust as joints (revolute about their z axis or
-// prismatic along it, each placed in its parent joint's frame) and bodies (placed in their joint's
-// frame); the algorithms are Pinocchio's own, header-only, on its generic joint-model variant.
+// interface, for eomgen's benchmarks and its cross-check (src/lib.rs), and the tool frame's pose
+// and Jacobian, and the joints' wrenches. The chain comes from Rust as joints (revolute about an
+// axis through their frame's origin, prismatic along it or helical, a screw about it; each placed
+// in its parent joint's frame), bodies (placed in their joint's frame) and the tool frame (placed
+// in the last joint's); the algorithms are Pinocchio's own, header-only, on its generic
+// joint-model variant.
 #include <cstddef>
 #include <exception>
+#include <stdexcept>
 #include <string>
 
 #include <pinocchio/algorithm/aba-derivatives.hpp>
 #include <pinocchio/algorithm/aba.hpp>
 #include <pinocchio/algorithm/crba.hpp>
+#include <pinocchio/algorithm/frames.hpp>
 #include <pinocchio/algorithm/rnea-derivatives.hpp>
 #include <pinocchio/algorithm/rnea.hpp>
 #include <pinocchio/multibody.hpp>
@@ -17,7 +22,9 @@ extern "C" {
 
 // The layout of `Joint` and `Body` in src/lib.rs.
 struct EomgenPinJoint {
-  int prismatic;
+  int kind;            // 0 revolute, 1 prismatic, 2 helical
+  double pitch;        // a helical joint's, m/rad
+  double axis[3];      // unit, in the joint's frame
   double rotation[9];  // row-major
   double translation[3];
   double armature;
@@ -61,13 +68,43 @@ void symmetric_from_upper(const Eigen::MatrixXd& upper, Eigen::Index n, double* 
   }
 }
 
+// The joint's model: about or along a coordinate axis, Pinocchio's specialised joints (RX, PY,
+// HZ, …); about any other axis, its unaligned ones.
+pinocchio::JointModel joint_model(const EomgenPinJoint& joint) {
+  const Eigen::Vector3d axis(joint.axis[0], joint.axis[1], joint.axis[2]);
+  const double pitch = joint.pitch;
+  for (int k = 0; k < 3; ++k) {
+    if (axis == Eigen::Vector3d::Unit(k)) {
+      switch (3 * joint.kind + k) {
+        case 0: return pinocchio::JointModelRX();
+        case 1: return pinocchio::JointModelRY();
+        case 2: return pinocchio::JointModelRZ();
+        case 3: return pinocchio::JointModelPX();
+        case 4: return pinocchio::JointModelPY();
+        case 5: return pinocchio::JointModelPZ();
+        case 6: return pinocchio::JointModelHX(pitch);
+        case 7: return pinocchio::JointModelHY(pitch);
+        case 8: return pinocchio::JointModelHZ(pitch);
+        default: break;
+      }
+    }
+  }
+  switch (joint.kind) {
+    case 0: return pinocchio::JointModelRevoluteUnaligned(axis);
+    case 1: return pinocchio::JointModelPrismaticUnaligned(axis);
+    case 2: return pinocchio::JointModelHelicalUnaligned(axis, pitch);
+    default: throw std::invalid_argument("unknown joint kind");
+  }
+}
+
 }  // namespace
 
 extern "C" {
 
 // A new chain, or null if Pinocchio rejects it.
 void* eomgen_pin_new(std::size_t n_joints, const EomgenPinJoint* joints, std::size_t n_bodies,
-                     const EomgenPinBody* bodies, const double gravity[3]) {
+                     const EomgenPinBody* bodies, const double gravity[3],
+                     const double tool_rotation[9], const double tool_translation[3]) {
   try {
     pinocchio::Model model;
     model.gravity.linear(Eigen::Vector3d(gravity[0], gravity[1], gravity[2]));
@@ -76,8 +113,7 @@ void* eomgen_pin_new(std::size_t n_joints, const EomgenPinJoint* joints, std::si
       const EomgenPinJoint& joint = joints[i];
       const pinocchio::SE3 where = placement(joint.rotation, joint.translation);
       const std::string name = "joint" + std::to_string(i + 1);
-      parent = joint.prismatic ? model.addJoint(parent, pinocchio::JointModelPZ(), where, name)
-                               : model.addJoint(parent, pinocchio::JointModelRZ(), where, name);
+      parent = model.addJoint(parent, joint_model(joint), where, name);
       model.armature[static_cast<Eigen::Index>(i)] = joint.armature;
     }
     for (std::size_t i = 0; i < n_bodies; ++i) {
@@ -89,6 +125,9 @@ void* eomgen_pin_new(std::size_t n_joints, const EomgenPinJoint* joints, std::si
                                  pinocchio::Symmetric3(inertia));
       model.appendBodyToJoint(body.joint, y, placement(body.rotation, body.translation));
     }
+    // The tool frame, the model's last: an operational frame on the last joint.
+    model.addFrame(pinocchio::Frame("tool", parent, placement(tool_rotation, tool_translation),
+                                    pinocchio::OP_FRAME));
     return new Chain(std::move(model));
   } catch (const std::exception&) {
     return nullptr;
@@ -145,6 +184,46 @@ void eomgen_pin_aba_derivatives(void* handle, const double* q, const double* v, 
   RowMajor(da_dq, n, n) = chain.data.ddq_dq;
   RowMajor(da_dv, n, n) = chain.data.ddq_dv;
   symmetric_from_upper(chain.data.Minv, n, minv);
+}
+
+// The tool frame's pose in the base frame (rotation row-major, translation in m) and its
+// geometric Jacobian, 6 × n row-major: rows vx, vy, vz of its origin, then ωx, ωy, ωz, in the
+// base frame's axes (Pinocchio's LOCAL_WORLD_ALIGNED).
+void eomgen_pin_tool(void* handle, const double* q, double* rotation, double* translation,
+                     double* jacobian) {
+  Chain& chain = *static_cast<Chain*>(handle);
+  const Eigen::Index n = chain.model.nv;
+  const auto tool = static_cast<pinocchio::FrameIndex>(chain.model.nframes - 1);
+  Eigen::Matrix<double, 6, Eigen::Dynamic> j = Eigen::Matrix<double, 6, Eigen::Dynamic>::Zero(6, n);
+  pinocchio::computeFrameJacobian(chain.model, chain.data, Vector(q, n), tool,
+                                  pinocchio::LOCAL_WORLD_ALIGNED, j);
+  pinocchio::updateFramePlacement(chain.model, chain.data, tool);
+  const pinocchio::SE3& pose = chain.data.oMf[tool];
+  for (int r = 0; r < 3; ++r) {
+    translation[r] = pose.translation()[r];
+    for (int c = 0; c < 3; ++c) {
+      rotation[3 * r + c] = pose.rotation()(r, c);
+    }
+  }
+  RowMajor(jacobian, 6, n) = j;
+}
+
+// The wrench each joint transmits after RNEA(q, v, a), 6 × n row-major: per joint, the force
+// [fx, fy, fz] (N) and the moment [mx, my, mz] (N·m) that the body before it exerts on the body
+// after it, about the origin of the joint's frame and in its axes (`data.f`), armature and
+// friction not included.
+void eomgen_pin_joint_wrenches(void* handle, const double* q, const double* v, const double* a,
+                               double* wrenches) {
+  Chain& chain = *static_cast<Chain*>(handle);
+  const Eigen::Index n = chain.model.nv;
+  pinocchio::rnea(chain.model, chain.data, Vector(q, n), Vector(v, n), Vector(a, n));
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const pinocchio::Force& f = chain.data.f[static_cast<std::size_t>(i + 1)];
+    for (int r = 0; r < 3; ++r) {
+      wrenches[6 * i + r] = f.linear()[r];
+      wrenches[6 * i + 3 + r] = f.angular()[r];
+    }
+  }
 }
 
 }  // extern "C"

@@ -12,7 +12,7 @@
 use std::path::{Path, PathBuf};
 
 use crate::catalogue::selection::Selection;
-use crate::description::UrdfOptions;
+use crate::description::ReadOptions;
 use crate::emit::Scalar;
 use crate::error::{Error, Warning};
 use crate::pipeline::Robot;
@@ -52,7 +52,7 @@ use crate::pipeline::Robot;
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 ///
-/// The options of one robot (`base`, `tip`, `module_name`, `gravity`, `inertia_warn`, `urdf`,
+/// The options of one robot (`base`, `tip`, `module_name`, `gravity`, `inertia_warn`, `read_options`,
 /// `functions`) follow its [`Config::robot`] or [`Config::robots_in`] and apply to it alone;
 /// written before any robot, they apply to every robot added after them:
 ///
@@ -83,7 +83,7 @@ pub struct Config {
 /// The options of one robot, or the defaults of the robots added after them.
 #[derive(Clone, Debug, Default)]
 struct Options {
-    urdf: UrdfOptions,
+    read: ReadOptions,
     /// The names given to [`Config::functions`], checked at [`Config::write`]; `None` for all.
     functions: Option<Vec<String>>,
 }
@@ -147,41 +147,41 @@ impl Config {
 
     /// A URDF's chain starts at link `base` (by default the file's root link).
     pub fn base(&mut self, base: &str) -> &mut Config {
-        self.options().urdf.base = Some(base.to_owned());
+        self.options().read.base = Some(base.to_owned());
         self
     }
 
     /// A URDF's chain ends at link `tip`, whose frame is the tool frame (by default the one leaf
     /// below the base; a tree with several, a robot with a gripper say, needs it).
     pub fn tip(&mut self, tip: &str) -> &mut Config {
-        self.options().urdf.tip = Some(tip.to_owned());
+        self.options().read.tip = Some(tip.to_owned());
         self
     }
 
     /// A URDF's module is named `name` rather than after the robot's `name`.
     pub fn module_name(&mut self, name: &str) -> &mut Config {
-        self.options().urdf.name = Some(name.to_owned());
+        self.options().read.name = Some(name.to_owned());
         self
     }
 
     /// A URDF's gravity, m/s² in its base link's frame, rather than `[0, 0, −9.81]` (ROS's z up).
     pub fn gravity(&mut self, gravity: [f64; 3]) -> &mut Config {
-        self.options().urdf.gravity = Some(gravity);
+        self.options().read.gravity = Some(gravity);
         self
     }
 
     /// A URDF's link whose inertia no rigid body can have is accepted with a warning, as
     /// `inertia_check = "warn"` accepts one in a TOML link.
     pub fn inertia_warn(&mut self) -> &mut Config {
-        self.options().urdf.inertia_warn = true;
+        self.options().read.inertia_warn = true;
         self
     }
 
-    /// Every URDF option of the robot being written at once ([`UrdfOptions`]), as the command
-    /// line hands them on; it replaces what `base`, `tip`, `module_name`, `gravity` and
+    /// Every option of reading the robot being written at once ([`ReadOptions`]), as the
+    /// command line hands them on; it replaces what `base`, `tip`, `module_name`, `gravity` and
     /// `inertia_warn` set for it before.
-    pub fn urdf(&mut self, options: UrdfOptions) -> &mut Config {
-        self.options().urdf = options;
+    pub fn read_options(&mut self, options: ReadOptions) -> &mut Config {
+        self.options().read = options;
         self
     }
 
@@ -287,7 +287,7 @@ impl Config {
                 None => Selection::ALL,
             };
             let files = if *folder { descriptions_in(path)? } else { vec![path.clone()] };
-            robots.extend(files.into_iter().map(|path| Robot { path, options: options.urdf.clone(), selection }));
+            robots.extend(files.into_iter().map(|path| Robot { path, options: options.read.clone(), selection }));
             if self.rerun_if_changed {
                 println!("cargo:rerun-if-changed={}", path.display());
             }

@@ -1,4 +1,6 @@
-//! Robot descriptions: a TOML file naming a DH table, read into a validated [`Chain`].
+//! Robot descriptions: a TOML file naming a DH table or origin rows, or a URDF, read into a
+//! validated [`Chain`]. [`read`] is the way in ([`read_text`] for a text in hand); [`load`] and
+//! [`parse`] are its shorthands for the chain alone.
 //!
 //! The format is documented in `docs/description.md`. Reading happens in
 //! three steps, each in its own module:
@@ -16,10 +18,10 @@
 //! readable and valid, so they run only when no other problem was found.
 //!
 //! A link with `inertia_check = "warn"` turns its inconsistent mass properties into warnings
-//! ([`Warning`]): the chain is built, and [`load_with_warnings`] returns them beside it. With
-//! `inertia_check = "accept"` the same bodies are taken without a warning: only
-//! [`Loaded::load_with_accepted`], for a person reviewing the description, returns them (as
-//! warnings marked [`Warning::accepted`]). What is valid but looks like a slip is a warning too,
+//! ([`Warning`]): the chain is built, and [`read`] returns them beside it. With
+//! `inertia_check = "accept"` the same bodies are taken knowingly: [`read`] returns them marked
+//! [`Warning::accepted`], for a person reviewing the description, and a build leaves them out
+//! ([`Loaded::without_accepted`]). What is valid but looks like a slip is a warning too,
 //! whatever the description says: an angle in radians that reads as degrees (`alpha = 90`), a
 //! rounded multiple of π/2 (`alpha = 1.5708`), and a spatial chain left on the default gravity
 //! (see `validate`).
@@ -34,6 +36,7 @@
 mod dh_table;
 mod format;
 mod recover;
+mod tree;
 mod urdf;
 mod validate;
 mod write;
@@ -48,7 +51,7 @@ use eomgen_runtime::chain::Chain;
 use crate::error::{Error, FieldProblem, FileProblem, Location, MAX_PROBLEMS, Problem, ProblemKind, Warning};
 
 pub use dh_table::{DhTable, dh_table};
-pub use urdf::{Reading, URDF_GRAVITY, UrdfOptions, module_name};
+pub use urdf::{ReadOptions, Reading, URDF_GRAVITY, module_name};
 pub use write::to_toml;
 
 /// Problems, each with its span in the text.
@@ -162,30 +165,19 @@ pub struct Loaded {
     pub chain: Chain,
     /// In file order: the inconsistent bodies that links accept with `inertia_check = "warn"`, and
     /// what looks like a slip (an angle that reads as degrees or as a rounded multiple of π/2, a
-    /// spatial chain on the default gravity). From [`Loaded::load_with_accepted`], also the
-    /// bodies accepted with `inertia_check = "accept"`, marked [`Warning::accepted`].
+    /// spatial chain on the default gravity); and the bodies accepted with `inertia_check =
+    /// "accept"`, marked [`Warning::accepted`].
     pub warnings: Vec<Warning>,
-    /// For a URDF, what its reading decided: the chain's ends, the joints locked, the links lumped.
-    pub urdf: Option<Reading>,
+    /// For a format that describes a tree (URDF), what its reading decided: the chain's ends, the
+    /// joints locked, the links lumped.
+    pub tree: Option<Reading>,
 }
 
 impl Loaded {
-    /// Reads, parses and validates the description file at `path` as [`load_with_warnings`]
-    /// does, and keeps among its `warnings`, in file order, what its links accept knowingly
-    /// (`inertia_check = "accept"`): the findings that `"warn"` would make warnings, each marked
-    /// [`Warning::accepted`] and shown as a `note:`. For a person reviewing the description
-    /// (`eomgen check`); a build ([`crate::Config`]) stays quiet about them.
-    pub fn load_with_accepted(path: &Path, options: &UrdfOptions) -> Result<Loaded, Error> {
-        load_all_findings(path, options)
-    }
-
-    /// [`Loaded::load_with_accepted`] for the description `source`; `file` names it.
-    pub fn parse_with_accepted(source: &str, file: &Path, options: &UrdfOptions) -> Result<Loaded, Error> {
-        parse_all_findings(source, file, options)
-    }
-
-    /// Without what the description accepts knowingly ([`Warning::accepted`]).
-    fn without_accepted(self) -> Loaded {
+    /// Without what the description accepts knowingly ([`Warning::accepted`]): the warnings a
+    /// build prints ([`crate::Config`]).
+    #[must_use]
+    pub fn without_accepted(self) -> Loaded {
         Loaded { warnings: self.warnings.into_iter().filter(|warning| !warning.accepted).collect(), ..self }
     }
 }
@@ -197,16 +189,16 @@ fn file_error(file: &Path, problem: FileProblem) -> Error {
     found.into_error("", file)
 }
 
-/// Parses and validates the description `source`; `file` names it in errors. Warnings are
-/// dropped: [`parse_with_warnings`] returns them.
+/// [`read_text`] with no options, the chain alone: the description `source`, which `file` names
+/// in errors.
 pub fn parse(source: &str, file: &Path) -> Result<Chain, Error> {
-    parse_with_warnings(source, file).map(|loaded| loaded.chain)
+    read_text(source, file, &ReadOptions::default()).map(|loaded| loaded.chain)
 }
 
-/// Parses and validates the description `source`, and returns its warnings beside the chain;
-/// `file` names it in errors and warnings.
-pub fn parse_with_warnings(source: &str, file: &Path) -> Result<Loaded, Error> {
-    parse_all_findings(source, file, &UrdfOptions::default()).map(Loaded::without_accepted)
+/// [`read`] for the description `source`, which `file` names in errors and warnings (and whose
+/// name ending in `.urdf`, or whose text starting as XML does, makes it a URDF).
+pub fn read_text(source: &str, file: &Path, options: &ReadOptions) -> Result<Loaded, Error> {
+    parse_all_findings(source, file, options)
 }
 
 /// Whether `source` (from `file`) is a URDF: its name ends in `.urdf`, or it starts as XML does
@@ -218,7 +210,7 @@ fn is_urdf(source: &str, file: &Path) -> bool {
 
 /// Parses and validates the description `source`: its chain, with its warnings and what it
 /// accepts knowingly; `file` names it. A URDF is read as `options` say.
-fn parse_all_findings(source: &str, file: &Path, options: &UrdfOptions) -> Result<Loaded, Error> {
+fn parse_all_findings(source: &str, file: &Path, options: &ReadOptions) -> Result<Loaded, Error> {
     if source.trim().is_empty() {
         return Err(file_error(file, FileProblem::Empty));
     }
@@ -231,13 +223,13 @@ fn parse_all_findings(source: &str, file: &Path, options: &UrdfOptions) -> Resul
     if urdf {
         return match urdf::read(source, options, &found) {
             Some((chain, reading)) if found.is_empty() => {
-                Ok(Loaded { chain, warnings: found.into_warnings(source, file), urdf: Some(reading) })
+                Ok(Loaded { chain, warnings: found.into_warnings(source, file), tree: Some(reading) })
             }
             _ => Err(found.into_error(source, file)),
         };
     }
     let chain = match toml_edit::ImDocument::parse(source) {
-        Ok(document) => read(document.as_table(), &found),
+        Ok(document) => read_toml(document.as_table(), &found),
         // A misspelt row header may be what made the TOML invalid: read the text as it was meant,
         // so that the misspelling is what is reported.
         Err(error) => {
@@ -251,14 +243,14 @@ fn parse_all_findings(source: &str, file: &Path, options: &UrdfOptions) -> Resul
     };
     match chain {
         Some(chain) if found.is_empty() => {
-            Ok(Loaded { chain, warnings: found.into_warnings(source, file), urdf: None })
+            Ok(Loaded { chain, warnings: found.into_warnings(source, file), tree: None })
         }
         _ => Err(found.into_error(source, file)),
     }
 }
 
-/// Reads the parsed document `root` and checks it.
-fn read(root: &toml_edit::Table, found: &Findings) -> Option<Chain> {
+/// Reads the parsed TOML document `root` and checks it.
+fn read_toml(root: &toml_edit::Table, found: &Findings) -> Option<Chain> {
     let description = format::read(root, found);
     validate::chain(&description, found)
 }
@@ -269,7 +261,7 @@ fn read_rewritten(rewritten: &recover::Rewritten, found: &Findings) -> Option<Ch
     let parsed = toml_edit::ImDocument::parse(rewritten.text.as_str());
     let chain = match &parsed {
         // The reading reports the misspelt key, as in a file that is valid TOML.
-        Ok(document) => read(document.as_table(), found),
+        Ok(document) => read_toml(document.as_table(), found),
         Err(error) => {
             syntax_error(error, found);
             None
@@ -290,27 +282,17 @@ fn syntax_error(error: &toml_edit::TomlError, found: &Findings) {
     found.add(error.span(), None, "", ProblemKind::Syntax(message));
 }
 
-/// Reads, parses and validates the description file at `path`. Warnings are dropped:
-/// [`load_with_warnings`] returns them, and what shows a description to a person uses it.
+/// [`read`] with no options, the chain alone.
 pub fn load(path: &Path) -> Result<Chain, Error> {
-    load_with_warnings(path).map(|loaded| loaded.chain)
+    read(path, &ReadOptions::default()).map(|loaded| loaded.chain)
 }
 
-/// Reads, parses and validates the description file at `path`, and returns its warnings
-/// beside the chain. What its links accept knowingly (`inertia_check = "accept"`) is not among
-/// them: [`Loaded::load_with_accepted`] returns that too.
-pub fn load_with_warnings(path: &Path) -> Result<Loaded, Error> {
-    load_with_options(path, &UrdfOptions::default())
-}
-
-/// [`load_with_warnings`], a URDF's chain chosen and named as `options` say.
-pub fn load_with_options(path: &Path, options: &UrdfOptions) -> Result<Loaded, Error> {
-    load_all_findings(path, options).map(Loaded::without_accepted)
-}
-
-/// Reads, parses and validates the description file at `path`: its chain, with its warnings and
-/// what it accepts knowingly.
-fn load_all_findings(path: &Path, options: &UrdfOptions) -> Result<Loaded, Error> {
+/// Reads, parses and validates the description file at `path` (TOML, or a URDF, by its name or
+/// its first character), a URDF's chain chosen and named as `options` say (an option a TOML
+/// description cannot take is an error): the chain, its warnings with what it accepts knowingly
+/// among them ([`Loaded::without_accepted`] leaves those out), and what reading a tree decided.
+/// Every problem found is in the error, rendered against the file.
+pub fn read(path: &Path, options: &ReadOptions) -> Result<Loaded, Error> {
     let io = |source| Error::Io { file: path.to_owned(), source };
     if fs::metadata(path).map_err(io)?.is_dir() {
         return Err(file_error(path, FileProblem::Directory));

@@ -28,10 +28,7 @@ mod suggest;
 
 pub use catalogue::selection::{Group, Selection};
 pub use config::{Config, Written};
-pub use description::{
-    Loaded, Reading, URDF_GRAVITY, UrdfOptions, load, load_with_options, load_with_warnings, module_name, parse,
-    parse_with_warnings, to_toml,
-};
+pub use description::{Loaded, ReadOptions, Reading, URDF_GRAVITY, load, module_name, parse, read, read_text, to_toml};
 pub use emit::Scalar;
 pub use error::{
     ChainProblem, Error, FieldProblem, FileProblem, Location, MAX_PROBLEMS, Problem, ProblemKind, UrdfProblem,

@@ -14,8 +14,8 @@ use clap::{ArgAction, Args, Parser, Subcommand, ValueEnum};
 use eomgen_codegen::internal::{
     self, Evaluator, Method, Model, Notation, State, joint_letters, short_number, write_if_changed, write_plain,
 };
-use eomgen_codegen::{Config, Group, Loaded, Scalar, Selection, UrdfOptions, Warning};
-use eomgen_runtime::chain::{Api, Chain, Variable};
+use eomgen_codegen::{Config, Group, Loaded, ReadOptions, Scalar, Selection, Warning};
+use eomgen_runtime::chain::{Api, Chain};
 use eomgen_runtime::reference::check_planar;
 
 /// Kinematics and dynamics of serial chains, planar or spatial, described by a TOML file (DH rows
@@ -53,7 +53,7 @@ struct UrdfArgs {
 }
 
 impl UrdfArgs {
-    fn options(&self) -> Result<UrdfOptions, Failure> {
+    fn options(&self) -> Result<ReadOptions, Failure> {
         let gravity = match self.gravity[..] {
             [] => None,
             [x, y, z] => Some([x, y, z]),
@@ -64,7 +64,7 @@ impl UrdfArgs {
                 });
             }
         };
-        Ok(UrdfOptions {
+        Ok(ReadOptions {
             base: self.base.clone(),
             tip: self.tip.clone(),
             name: self.name.clone(),
@@ -338,17 +338,17 @@ fn joined_lists(args: impl IntoIterator<Item = OsString>) -> Vec<OsString> {
 fn main() -> ExitCode {
     let cli = Cli::parse_from(joined_lists(std::env::args_os()));
     let mut out = Stdout(io::stdout().lock());
-    let result = cli.urdf.options().and_then(|urdf| {
-        let urdf = &urdf;
+    let result = cli.urdf.options().and_then(|options| {
+        let options = &options;
         match &cli.command {
-            Command::Check { robot } => check(robot, urdf, &mut out),
-            Command::Eval(args) => eval(args, urdf, &mut out),
-            Command::Generate(args) => generate(args, urdf, &mut out),
-            Command::Equations { robot, latex, symbolic } => equations(robot, urdf, *latex, *symbolic, &mut out),
-            Command::Ops { robot } => ops(robot, urdf, &mut out),
-            Command::Identify(args) => identify(args, urdf, &mut out),
-            Command::Excite(args) => excite(args, urdf, &mut out),
-            Command::Import { robot, dh, output } => import(robot, urdf, *dh, output.as_deref(), &mut out),
+            Command::Check { robot } => check(robot, options, &mut out),
+            Command::Eval(args) => eval(args, options, &mut out),
+            Command::Generate(args) => generate(args, options, &mut out),
+            Command::Equations { robot, latex, symbolic } => equations(robot, options, *latex, *symbolic, &mut out),
+            Command::Ops { robot } => ops(robot, options, &mut out),
+            Command::Identify(args) => identify(args, options, &mut out),
+            Command::Excite(args) => excite(args, options, &mut out),
+            Command::Import { robot, dh, output } => import(robot, options, *dh, output.as_deref(), &mut out),
         }
     });
     match result {
@@ -405,8 +405,8 @@ impl fmt::Display for Failure {
 
 /// Loads the description `robot`, printing its warnings on standard error: what every
 /// subcommand that reads one description does first.
-fn load(robot: &Path, urdf: &UrdfOptions) -> Result<Chain, Failure> {
-    let Loaded { chain, warnings, .. } = eomgen_codegen::load_with_options(robot, urdf)?;
+fn load(robot: &Path, options: &ReadOptions) -> Result<Chain, Failure> {
+    let Loaded { chain, warnings, .. } = eomgen_codegen::read(robot, options)?.without_accepted();
     print_warnings(&warnings);
     Ok(chain)
 }
@@ -420,20 +420,26 @@ fn print_warnings(warnings: &[Warning]) {
 
 /// `eomgen check ROBOT`: validate and summarise; what the description accepts knowingly
 /// (`inertia_check = "accept"`) is shown too, as notes among its warnings.
-fn check(robot: &Path, urdf: &UrdfOptions, out: &mut Stdout) -> Result<(), Failure> {
-    let Loaded { chain, warnings, urdf } = Loaded::load_with_accepted(robot, urdf)?;
+fn check(robot: &Path, options: &ReadOptions, out: &mut Stdout) -> Result<(), Failure> {
+    let Loaded { chain, warnings, tree } = eomgen_codegen::read(robot, options)?;
     print_warnings(&warnings);
-    let note = urdf.as_ref().map_or("", internal::urdf_gravity_note);
+    let note = tree.as_ref().map_or("", internal::urdf_gravity_note);
     out.print(&internal::summary(&chain, note))?;
-    match urdf {
+    match tree {
         Some(reading) => out.print(&internal::urdf_summary(&reading)),
         None => Ok(()),
     }
 }
 
 /// `eomgen import ROBOT [--dh] [-o FILE]`: the robot as a TOML description.
-fn import(robot: &Path, urdf: &UrdfOptions, dh: bool, output: Option<&Path>, out: &mut Stdout) -> Result<(), Failure> {
-    let mut chain = load(robot, urdf)?;
+fn import(
+    robot: &Path,
+    options: &ReadOptions,
+    dh: bool,
+    output: Option<&Path>,
+    out: &mut Stdout,
+) -> Result<(), Failure> {
+    let mut chain = load(robot, options)?;
     let source = robot.file_name().map(|name| name.to_string_lossy().into_owned()).unwrap_or_default();
     let mut header = format!("# Imported by `eomgen import` from {source}.\n");
     if dh {
@@ -455,8 +461,8 @@ fn import(robot: &Path, urdf: &UrdfOptions, dh: bool, output: Option<&Path>, out
 }
 
 /// `eomgen eval ROBOT (--q … [--qd …] [--qdd …] | --states FILE)`: one JSON line per state.
-fn eval(args: &EvalArgs, urdf: &UrdfOptions, out: &mut Stdout) -> Result<(), Failure> {
-    let mut chain = load(&args.robot, urdf)?;
+fn eval(args: &EvalArgs, options: &ReadOptions, out: &mut Stdout) -> Result<(), Failure> {
+    let mut chain = load(&args.robot, options)?;
     match (args.api, check_planar(&chain)) {
         (None, _) => {}
         (Some(Interface::Spatial), _) => chain.api = Api::Spatial,
@@ -576,10 +582,7 @@ fn checked_state(
         if let Some([lower, upper]) = joint.row.limits
             && !(lower..=upper).contains(&value)
         {
-            let unit = match joint.variable {
-                Variable::Angle => "rad",
-                Variable::Displacement => "m",
-            };
+            let unit = joint.variable.unit();
             limits.outside(joint.index, || {
                 format!(
                     "{}: q{} = {value} {unit} is outside the limits of joint {} ({}), [{}, {}] {unit}",
@@ -634,7 +637,7 @@ fn tool_wrench(what: &str, values: Vec<f64>) -> Result<Vec<f64>, Failure> {
 
 /// `eomgen generate ROBOT… [-o FILE | --out-dir DIR] [--f32]`: to a folder through [`Config`],
 /// as a build script does; to a file or stdout through the same `generate_all`.
-fn generate(args: &GenerateArgs, urdf: &UrdfOptions, out: &mut Stdout) -> Result<(), Failure> {
+fn generate(args: &GenerateArgs, options: &ReadOptions, out: &mut Stdout) -> Result<(), Failure> {
     let scalar = if args.f32 { Scalar::F32 } else { Scalar::F64 };
     let selection = match &args.functions {
         Some(names) => eomgen_codegen::selection(names)?,
@@ -648,13 +651,13 @@ fn generate(args: &GenerateArgs, urdf: &UrdfOptions, out: &mut Stdout) -> Result
                     help: Some("use --out-dir DIR to write one file per robot".to_owned()),
                 });
             };
-            let chain = load(robot, urdf)?;
+            let chain = load(robot, options)?;
             write_if_changed(file, &eomgen_codegen::generate(&chain, robot, scalar, selection))?;
         }
         (None, Some(dir)) => {
             // The flags apply to every robot: written before the first, they are the defaults.
             let mut config = Config::new();
-            config.urdf(urdf.clone());
+            config.read_options(options.clone());
             if let Some(names) = &args.functions {
                 config.functions(names);
             }
@@ -668,7 +671,7 @@ fn generate(args: &GenerateArgs, urdf: &UrdfOptions, out: &mut Stdout) -> Result
             }
         }
         (None, None) => {
-            let generated = eomgen_codegen::generate_all(&args.robots, scalar, selection, urdf)?;
+            let generated = eomgen_codegen::generate_all(&args.robots, scalar, selection, options)?;
             print_warnings(&generated.warnings);
             for module in generated.modules {
                 out.print(&module.code)?;
@@ -679,8 +682,14 @@ fn generate(args: &GenerateArgs, urdf: &UrdfOptions, out: &mut Stdout) -> Result
 }
 
 /// `eomgen equations ROBOT [--latex]`.
-fn equations(robot: &Path, urdf: &UrdfOptions, latex: bool, symbolic: bool, out: &mut Stdout) -> Result<(), Failure> {
-    let chain = load(robot, urdf)?;
+fn equations(
+    robot: &Path,
+    options: &ReadOptions,
+    latex: bool,
+    symbolic: bool,
+    out: &mut Stdout,
+) -> Result<(), Failure> {
+    let chain = load(robot, options)?;
     let notation = if latex { Notation::Latex } else { Notation::Text };
     let model = Model::derive(&chain);
     let text = if symbolic {
@@ -695,8 +704,8 @@ fn equations(robot: &Path, urdf: &UrdfOptions, latex: bool, symbolic: bool, out:
 }
 
 /// `eomgen identify ROBOT DATA`: the base parameters from the log, summarised on stdout.
-fn identify(args: &IdentifyArgs, urdf: &UrdfOptions, out: &mut Stdout) -> Result<(), Failure> {
-    let chain = load(&args.robot, urdf)?;
+fn identify(args: &IdentifyArgs, options: &ReadOptions, out: &mut Stdout) -> Result<(), Failure> {
+    let chain = load(&args.robot, options)?;
     let text = std::fs::read_to_string(&args.data).map_err(|error| Failure::Usage {
         message: format!("cannot read `{}`: {error}", args.data.display()),
         help: None,
@@ -723,8 +732,8 @@ fn identify(args: &IdentifyArgs, urdf: &UrdfOptions, out: &mut Stdout) -> Result
 }
 
 /// `eomgen excite ROBOT`: an exciting motion as CSV.
-fn excite(args: &ExciteArgs, urdf: &UrdfOptions, out: &mut Stdout) -> Result<(), Failure> {
-    let chain = load(&args.robot, urdf)?;
+fn excite(args: &ExciteArgs, options: &ReadOptions, out: &mut Stdout) -> Result<(), Failure> {
+    let chain = load(&args.robot, options)?;
     let positive = |value: f64, flag: &str| {
         if value > 0.0 && value.is_finite() {
             Ok(())
@@ -755,8 +764,8 @@ fn excite(args: &ExciteArgs, urdf: &UrdfOptions, out: &mut Stdout) -> Result<(),
 }
 
 /// `eomgen ops ROBOT`: multiplications, additions, divisions and trig calls per function.
-fn ops(robot: &Path, urdf: &UrdfOptions, out: &mut Stdout) -> Result<(), Failure> {
-    let chain = load(robot, urdf)?;
+fn ops(robot: &Path, options: &ReadOptions, out: &mut Stdout) -> Result<(), Failure> {
+    let chain = load(robot, options)?;
     let model = Model::derive(&chain);
     let functions = internal::functions(&model, Selection::ALL);
     let width = functions.iter().map(|function| function.name().len()).max().unwrap_or(0);

@@ -8,7 +8,7 @@ use eomgen_runtime::chain::Chain;
 use crate::catalogue;
 use crate::catalogue::model::Model;
 use crate::catalogue::selection::Selection;
-use crate::description::{Loaded, UrdfOptions, load_with_options};
+use crate::description::{Loaded, ReadOptions, read};
 use crate::emit::{self, Scalar};
 use crate::error::{Error, Warning};
 use crate::suggest::closest;
@@ -21,16 +21,16 @@ use crate::suggest::closest;
 /// is that file's own when only one is wrong, and [`Error::Several`] holding each one's error,
 /// in the order the files were given, when more are.
 /// A URDF's chain is chosen and named as `options` say.
-pub fn load_all(paths: &[impl AsRef<Path>], options: &UrdfOptions) -> Result<Vec<Loaded>, Error> {
+pub fn load_all(paths: &[impl AsRef<Path>], options: &ReadOptions) -> Result<Vec<Loaded>, Error> {
     load_each(paths.iter().map(|path| (path.as_ref(), options)))
 }
 
 /// [`load_all`] with each description's own options.
-fn load_each<'a>(robots: impl ExactSizeIterator<Item = (&'a Path, &'a UrdfOptions)>) -> Result<Vec<Loaded>, Error> {
+fn load_each<'a>(robots: impl ExactSizeIterator<Item = (&'a Path, &'a ReadOptions)>) -> Result<Vec<Loaded>, Error> {
     let mut loaded: Vec<(Loaded, &Path)> = Vec::with_capacity(robots.len());
     let mut errors = Vec::new();
     for (path, options) in robots {
-        match load_with_options(path, options) {
+        match read(path, options).map(Loaded::without_accepted) {
             Err(error) => errors.push(error),
             Ok(one) => match loaded.iter().find(|(other, _)| other.chain.name == one.chain.name) {
                 Some((_, first)) => errors.push(Error::DuplicateName {
@@ -104,7 +104,7 @@ pub fn generate_all(
     paths: &[impl AsRef<Path>],
     scalar: Scalar,
     selection: Selection,
-    options: &UrdfOptions,
+    options: &ReadOptions,
 ) -> Result<Generation, Error> {
     let robots: Vec<Robot> = paths
         .iter()
@@ -119,7 +119,7 @@ pub fn generate_all(
 pub(crate) struct Robot {
     pub path: PathBuf,
     /// How a URDF's chain is chosen and named (none may be set for a TOML description).
-    pub options: UrdfOptions,
+    pub options: ReadOptions,
     /// The functions its module has.
     pub selection: Selection,
 }

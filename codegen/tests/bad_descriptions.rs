@@ -11,7 +11,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use eomgen_codegen::{
-    ChainProblem, Error, FieldProblem, FileProblem, Problem, ProblemKind, UrdfOptions, UrdfProblem, ValueProblem,
+    ChainProblem, Error, FieldProblem, FileProblem, Problem, ProblemKind, ReadOptions, UrdfProblem, ValueProblem,
 };
 
 fn workspace() -> &'static Path {
@@ -438,10 +438,10 @@ fn a_urdf_chain_that_cannot_move_is_a_chain_problem_naming_its_joint() {
 /// `tests/bad_urdf/{name}.urdf` loaded with `--inertia-warn`: its warnings, or its error, rendered
 /// with the workspace prefix removed.
 fn with_inertia_warn(name: &str) -> Result<Vec<String>, String> {
-    let options = UrdfOptions { inertia_warn: true, ..UrdfOptions::default() };
+    let options = ReadOptions { inertia_warn: true, ..ReadOptions::default() };
     let prefix = format!("{}/", workspace().display());
     let relative = |text: String| text.replace(&prefix, "");
-    match eomgen_codegen::load_with_options(&URDF.path(name), &options) {
+    match eomgen_codegen::read(&URDF.path(name), &options) {
         Ok(loaded) => Ok(loaded.warnings.iter().map(|warning| relative(warning.to_string())).collect()),
         Err(error) => Err(relative(error.to_string())),
     }
@@ -471,7 +471,8 @@ fn a_urdf_angle_that_reads_as_degrees_is_warned_about() {
     assert_ne!(source, valid);
     let path = temp.0.join("degrees.urdf");
     fs::write(&path, source).unwrap();
-    let loaded = eomgen_codegen::load_with_warnings(&path).unwrap();
+    let loaded =
+        eomgen_codegen::read(&path, &Default::default()).map(eomgen_codegen::Loaded::without_accepted).unwrap();
     let rendered: Vec<String> = loaded.warnings.iter().map(|warning| warning.to_string()).collect();
     let seen: Vec<(&str, (usize, usize, usize))> = rendered
         .iter()
@@ -613,8 +614,8 @@ fn the_cli_reports_a_missing_file_and_exits_1() {
 fn a_base_and_a_tip_on_two_branches_are_said_to_be() {
     let path = workspace().join("tests/bad_urdf/ambiguous_tip.urdf");
     let rendered = |base: &str, tip: &str| {
-        let options = UrdfOptions { base: Some(base.to_owned()), tip: Some(tip.to_owned()), ..UrdfOptions::default() };
-        let error = eomgen_codegen::load_with_options(&path, &options).expect_err("no chain");
+        let options = ReadOptions { base: Some(base.to_owned()), tip: Some(tip.to_owned()), ..ReadOptions::default() };
+        let error = eomgen_codegen::read(&path, &options).expect_err("no chain");
         let problem = match error.problems() {
             [problem] => problem.kind.clone(),
             problems => panic!("{base} → {tip}: {problems:?}"),

@@ -56,7 +56,7 @@ fn every_robot_passes_check_on_the_command_line() {
         assert_eq!(output.status.code(), Some(0), "{}: {output:?}", relative.display());
         // Standard error holds the description's warnings (of the inconsistent bodies it
         // accepts), and nothing else.
-        let Loaded { chain, warnings, .. } = Loaded::load_with_accepted(&path, &Default::default()).unwrap();
+        let Loaded { chain, warnings, .. } = eomgen_codegen::read(&path, &Default::default()).unwrap();
         let warnings: String = warnings.iter().map(|warning| format!("{warning}\n\n")).collect();
         let warnings = warnings.replace(&format!("{}/", workspace().display()), "");
         assert_eq!(String::from_utf8_lossy(&output.stderr), warnings, "{}", relative.display());

@@ -4,7 +4,7 @@
 //! - an **inertia case** accepts an inconsistent body with `inertia_check = "warn"`; without the
 //!   field (the line commented out) the same file is rejected with those problems as errors, and
 //!   with `inertia_check = "accept"` it is taken without a warning, its findings given only to
-//!   who asks for them ([`Loaded::load_with_accepted`]), as notes;
+//!   who asks for them ([`eomgen_codegen::read`]), as notes;
 //! - a **plain case**, whose first line starts with [`PLAIN`], says something valid that looks
 //!   like a slip (an angle in radians that reads as degrees, a rounded π/2, a spatial chain on the
 //!   default gravity): no field accepts it and it is never an error, so it has no
@@ -74,7 +74,8 @@ fn cases_of(plain: bool) -> Vec<String> {
 
 /// The warnings of the description `source` (a test's own, not a case).
 fn warnings_of(source: &str) -> Vec<ProblemKind> {
-    let loaded = eomgen_codegen::parse_with_warnings(source, Path::new("robot.toml"))
+    let loaded = eomgen_codegen::read_text(source, Path::new("robot.toml"), &Default::default())
+        .map(eomgen_codegen::Loaded::without_accepted)
         .unwrap_or_else(|error| panic!("{error}\n{source}"));
     loaded.warnings.into_iter().map(|warning| warning.problem.kind).collect()
 }
@@ -98,7 +99,9 @@ fn rendered(warnings: &[Warning]) -> String {
 }
 
 fn load(name: &str) -> Loaded {
-    eomgen_codegen::load_with_warnings(&path_of(name)).unwrap_or_else(|error| panic!("{name}: {error}"))
+    eomgen_codegen::read(&path_of(name), &Default::default())
+        .map(eomgen_codegen::Loaded::without_accepted)
+        .unwrap_or_else(|error| panic!("{name}: {error}"))
 }
 
 #[test]
@@ -331,7 +334,9 @@ fn accept_takes_what_warn_takes_without_a_warning() {
         let source = source_of(&name).replace(ACCEPT, ACCEPT_QUIETLY);
         let path = written(&name, &source);
         // The same chain, and no warning: not from loading, generating or a build's `Config`.
-        let quiet = eomgen_codegen::load_with_warnings(&path).unwrap_or_else(|error| panic!("{name}: {error}"));
+        let quiet = eomgen_codegen::read(&path, &Default::default())
+            .map(eomgen_codegen::Loaded::without_accepted)
+            .unwrap_or_else(|error| panic!("{name}: {error}"));
         assert_eq!(quiet.chain, warned.chain, "{name}");
         let others: Vec<&Warning> = warned.warnings.iter().filter(|warning| !is_inertia_finding(warning)).collect();
         assert_eq!(quiet.warnings.iter().collect::<Vec<_>>(), others, "{name}");
@@ -344,7 +349,7 @@ fn accept_takes_what_warn_takes_without_a_warning() {
         let built = eomgen_codegen::Config::new().robot(&path).out_dir(&out_dir).rerun_if_changed(false).write();
         assert_eq!(built.unwrap().warnings, quiet.warnings, "{name}");
         // Asked for, the findings are those `"warn"` gives, in the same order, marked accepted.
-        let reviewed = Loaded::load_with_accepted(&path, &Default::default()).unwrap();
+        let reviewed = eomgen_codegen::read(&path, &Default::default()).unwrap();
         assert_eq!(reviewed.chain, warned.chain, "{name}");
         assert_eq!(reviewed.warnings.len(), warned.warnings.len(), "{name}");
         for (note, warning) in reviewed.warnings.iter().zip(&warned.warnings) {
@@ -363,7 +368,7 @@ fn accept_takes_what_warn_takes_without_a_warning() {
                 note.strip_prefix(&warning.replacen("warning: ", "note: ", 1)).unwrap_or_else(|| panic!("{note}"));
             assert!(tail.starts_with('\n') && tail.trim_start().starts_with(ACCEPTED_NOTE), "{note}");
         }
-        let reparsed = Loaded::parse_with_accepted(&source, &path, &Default::default()).unwrap();
+        let reparsed = eomgen_codegen::read_text(&source, &path, &Default::default()).unwrap();
         assert_eq!(reparsed.warnings, reviewed.warnings, "{name}");
         let _ = fs::remove_dir_all(&out_dir);
         let _ = fs::remove_file(&path);
@@ -381,9 +386,11 @@ fn the_bundled_published_models_are_accepted_without_warnings() {
     let mut accepting = Vec::new();
     for path in robots() {
         let name = path.file_stem().unwrap().to_string_lossy().into_owned();
-        let loaded = eomgen_codegen::load_with_warnings(&path).unwrap_or_else(|error| panic!("{error}"));
+        let loaded = eomgen_codegen::read(&path, &Default::default())
+            .map(eomgen_codegen::Loaded::without_accepted)
+            .unwrap_or_else(|error| panic!("{error}"));
         assert_eq!(loaded.warnings, [], "{name}: a build would print {} warnings", loaded.warnings.len());
-        let accepted = Loaded::load_with_accepted(&path, &Default::default()).unwrap().warnings;
+        let accepted = eomgen_codegen::read(&path, &Default::default()).unwrap().warnings;
         assert!(accepted.iter().all(|warning| warning.accepted && is_inertia_finding(warning)), "{name}");
         if !accepted.is_empty() {
             accepting.push((name, accepted.len()));
@@ -398,7 +405,7 @@ fn the_bundled_published_models_are_accepted_without_warnings() {
 #[test]
 fn an_accepted_body_is_shown_as_a_note() {
     let path = workspace().join("robots/stanford.toml");
-    let [note] = &Loaded::load_with_accepted(&path, &Default::default()).unwrap().warnings[..] else { panic!() };
+    let [note] = &eomgen_codegen::read(&path, &Default::default()).unwrap().warnings[..] else { panic!() };
     assert_eq!(
         rendered(std::slice::from_ref(note)),
         "note: `link.inertia` of joint 5 is not physically possible: principal moments 0, 0.0004, 0.003\n  \
@@ -418,10 +425,31 @@ fn an_accepted_body_is_shown_as_a_note() {
 #[test]
 fn the_cli_shows_accepted_bodies_in_check_alone() {
     let relative = "robots/stanford.toml";
-    let accepted = Loaded::load_with_accepted(&workspace().join(relative), &Default::default()).unwrap().warnings;
+    let accepted = eomgen_codegen::read(&workspace().join(relative), &Default::default()).unwrap().warnings;
     for (args, stderr) in [(&["check", relative][..], rendered(&accepted)), (&["ops", relative], String::new())] {
         let output = Command::new(env!("CARGO_BIN_EXE_eomgen")).args(args).current_dir(workspace()).output().unwrap();
         assert_eq!(output.status.code(), Some(0), "{args:?}: {output:?}");
         assert_eq!(String::from_utf8_lossy(&output.stderr), stderr, "{args:?}");
     }
+}
+
+/// A screw's range is many turns: 90 rad of a helical joint is not taken for 90° as a revolute
+/// joint's would be, in a file of radians; nor a range under 7 for radians in a file of degrees.
+#[test]
+fn a_helical_joints_turns_are_no_slip_of_units() {
+    let screw = |angles: &str, limits: &str| {
+        format!(
+            "name = \"press\"\nconvention = \"standard\"\nangles = \"{angles}\"\n\n[[joints]]\ntype = \"helical\"\n\
+             pitch = 0.002\nlimits = {limits}\n\n[joints.link]\nmass = 1.0\ncom = [0.0, 0.0, 0.1]\n\
+             inertia = [0.01, 0.01, 0.001, 0.0, 0.0, 0.0]\n"
+        )
+    };
+    for (angles, limits) in [("radians", "[0.0, 90.0]"), ("degrees", "[0.0, 6.0]")] {
+        let warnings = warnings_of(&screw(angles, limits));
+        // Only the spatial chain left on the default gravity.
+        assert!(warnings.iter().all(|kind| !matches!(kind, ProblemKind::Value(_))), "{angles} {limits}: {warnings:?}");
+    }
+    // The same numbers on a revolute joint are warned of.
+    let revolute = screw("radians", "[0.0, 90.0]").replace("type = \"helical\"\npitch = 0.002", "type = \"revolute\"");
+    assert!(warnings_of(&revolute).iter().any(|kind| matches!(kind, ProblemKind::Value(_))));
 }

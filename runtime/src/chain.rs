@@ -9,7 +9,8 @@
 //! - [`Convention::Modified`] (proximal; Craig):
 //!   `T = Rx(α) · Tx(a) · Rz(θ) · Tz(d)`. The joint moves along/about the z axis of frame `i`.
 //!
-//! A revolute joint variable adds to `θ`, a prismatic one to `d`; a fixed row has no variable.
+//! A revolute joint variable adds to `θ`, a prismatic one to `d`, a helical one to `θ` and,
+//! times its pitch, to `d` (a screw about z); a fixed row has no variable.
 //! A row may instead give its placement as a URDF joint does ([`Origin`]): `Trans(xyz) ·
 //! Rz(yaw) Ry(pitch) Rx(roll)`, then the joint about or along its `axis`; the convention does not
 //! apply to such a row, and the two kinds mix freely in one chain.
@@ -75,7 +76,7 @@ pub enum Factor {
     RotX(f64),
     /// Translation along x by `a`, m.
     TransX(f64),
-    /// Rotation about z by `θ`, rad (a revolute joint's variable adds to it).
+    /// Rotation about z by `θ`, rad (a revolute or helical joint's variable adds to it).
     RotZ(f64),
     /// Translation along z by `d`, m (a prismatic joint's variable adds to it).
     TransZ(f64),
@@ -108,31 +109,41 @@ impl Factor {
 }
 
 /// What moves in a row.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub enum JointKind {
     /// The joint variable (rad) adds to θ.
     Revolute,
     /// The joint variable (m) adds to d.
     Prismatic,
+    /// A screw: the joint variable (rad) adds to θ and `pitch` times it (m) to d, as a lead
+    /// screw or a ball-screw spline moves its nut (Pinocchio's `JointModelHelical`).
+    Helical {
+        /// The advance along the axis per unit turn, m/rad (non-zero; a right-handed screw's is
+        /// positive).
+        pitch: f64,
+    },
     /// No joint variable: a constant transform (base offset, tool, payload).
     Fixed,
 }
 
 impl JointKind {
-    /// The word of the description format: `"revolute"`, `"prismatic"` or `"fixed"`.
+    /// The word of the description format: `"revolute"`, `"prismatic"`, `"helical"` or
+    /// `"fixed"`.
     pub fn name(self) -> &'static str {
         match self {
             JointKind::Revolute => "revolute",
             JointKind::Prismatic => "prismatic",
+            JointKind::Helical { .. } => "helical",
             JointKind::Fixed => "fixed",
         }
     }
 
-    /// One letter for summaries: `'R'`, `'P'` or `'F'`.
+    /// One letter for summaries: `'R'`, `'P'`, `'H'` or `'F'`.
     pub fn letter(self) -> char {
         match self {
             JointKind::Revolute => 'R',
             JointKind::Prismatic => 'P',
+            JointKind::Helical { .. } => 'H',
             JointKind::Fixed => 'F',
         }
     }
@@ -142,19 +153,41 @@ impl JointKind {
         match self {
             JointKind::Revolute => Some(Variable::Angle),
             JointKind::Prismatic => Some(Variable::Displacement),
+            JointKind::Helical { pitch } => Some(Variable::Screw { pitch }),
             JointKind::Fixed => None,
         }
     }
 }
 
-/// What a joint variable is: match on it where revolute and prismatic joints differ, so that
-/// every kind of joint is handled by name.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+/// What a joint variable is: match on it where revolute, prismatic and helical joints differ,
+/// so that every kind of joint is handled by name.
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Variable {
     /// A revolute joint's angle, rad, added to `θ`.
     Angle,
     /// A prismatic joint's displacement, m, added to `d`.
     Displacement,
+    /// A helical joint's angle, rad, added to `θ`; `pitch` times it, m, is added to `d`.
+    Screw {
+        /// m/rad.
+        pitch: f64,
+    },
+}
+
+impl Variable {
+    /// Whether the variable is an angle (rad; its rate in rad/s, its effort a torque in N·m),
+    /// not a length (m, m/s, N): true for revolute and helical joints.
+    pub fn is_angle(self) -> bool {
+        match self {
+            Variable::Angle | Variable::Screw { .. } => true,
+            Variable::Displacement => false,
+        }
+    }
+
+    /// The unit of the variable: `"rad"` or `"m"`.
+    pub fn unit(self) -> &'static str {
+        if self.is_angle() { "rad" } else { "m" }
+    }
 }
 
 /// A row that carries a joint variable, as [`Chain::joints`] lists them.
@@ -200,15 +233,16 @@ pub struct Dh {
     pub a: f64,
     /// Link twist, rad: the rotation about x.
     pub alpha: f64,
-    /// Link offset, m: the translation along z (a prismatic joint's variable adds to it).
+    /// Link offset, m: the translation along z (a prismatic joint's variable adds to it, and a
+    /// helical one's times its pitch).
     pub d: f64,
-    /// Joint angle, rad: the rotation about z (a revolute joint's variable adds to it).
+    /// Joint angle, rad: the rotation about z (a revolute or helical joint's variable adds to it).
     pub theta: f64,
 }
 
 /// Joint friction: `τ_f = viscous · q̇ + coulomb · sign(q̇)`, with `sign(0) = 0`.
 ///
-/// Units N·m·s/rad and N·m for revolute joints, N·s/m and N for prismatic ones.
+/// Units N·m·s/rad and N·m for revolute and helical joints, N·s/m and N for prismatic ones.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Friction {
     /// The viscous coefficient, N·m·s/rad (N·s/m).
@@ -350,7 +384,8 @@ impl Row {
 
     /// The row's transform as four [`Factor`]s from the parent frame out, with the joint
     /// variable not yet added, and the position of the factor it adds to (`None` for a fixed
-    /// row), always a `RotZ` or a `TransZ`: `Rz(θ) Tz(d) Tx(a) Rx(α)` (standard) or
+    /// row), always a `RotZ` (revolute and helical: a helical joint's advance along z is a
+    /// translation right after it, which commutes with it) or a `TransZ` (prismatic): `Rz(θ) Tz(d) Tx(a) Rx(α)` (standard) or
     /// `Rx(α) Tx(a) Rz(θ) Tz(d)` (modified); for an origin row `Trans(xyz)`, `Rpy · A`, the
     /// joint about or along z, `Aᵀ`, where `A` turns z onto the axis ([`Origin::alignment`]).
     pub fn factors(&self, convention: Convention) -> ([Factor; 4], Option<usize>) {
@@ -367,11 +402,23 @@ impl Row {
                 ([Factor::RotX(alpha), Factor::TransX(a), Factor::RotZ(theta), Factor::TransZ(d)], 2, 3)
             }
         };
-        let moving = self.kind.variable().map(|variable| match variable {
-            Variable::Angle => rot_z,
-            Variable::Displacement => trans_z,
-        });
+        let moving = self.kind.variable().map(|variable| if variable.is_angle() { rot_z } else { trans_z });
         (factors, moving)
+    }
+
+    /// Whether the row's own frame sits on its joint's axis, so that the joint's frame, where
+    /// the body after the joint is described and its wrench is reported, is the row's frame:
+    /// Craig's frame `i` for a modified DH row, the URDF child link's frame for an origin row.
+    /// There the factors after the moving one ([`Row::factors`]) commute with the joint's motion
+    /// or only turn its axis, so the row's frame moves as the joint's own does. Otherwise (a
+    /// standard DH row, whose frame is at the far end of its link) the joint's frame is the one
+    /// just after the factor the joint moves: frame `i − 1` turned by `θᵢ` (and slid by `dᵢ` for
+    /// a prismatic joint, by `pitch · qᵢ` for a helical one).
+    pub fn frame_at_joint(&self, convention: Convention) -> bool {
+        match self.placement {
+            Placement::Dh(_) => convention == Convention::Modified,
+            Placement::Origin(_) => true,
+        }
     }
 
     /// An origin row's factors (see [`Row::factors`]).
@@ -382,7 +429,7 @@ impl Row {
         let back = core::array::from_fn(|i| core::array::from_fn(|j| alignment[j][i]));
         let joint = match self.kind.variable() {
             Some(Variable::Displacement) => Factor::TransZ(0.0),
-            Some(Variable::Angle) | None => Factor::RotZ(0.0),
+            Some(Variable::Angle | Variable::Screw { .. }) | None => Factor::RotZ(0.0),
         };
         let factors = [Factor::Translation(origin.xyz), Factor::Rotation(aligned), joint, Factor::Rotation(back)];
         (factors, self.kind.variable().map(|_| 2))
@@ -429,7 +476,7 @@ pub struct Chain {
 }
 
 impl Chain {
-    /// The number of joint variables (revolute and prismatic rows).
+    /// The number of joint variables (revolute, prismatic and helical rows).
     pub fn dof(&self) -> usize {
         self.joints().count()
     }

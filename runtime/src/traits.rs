@@ -11,7 +11,7 @@
 /// | 3   | `vx, vy, ωz`                  | planar  |
 /// | 6   | `vx, vy, vz, ωx, ωy, ωz`      | spatial |
 ///
-/// Joint positions in rad (revolute) or m (prismatic); lengths in m.
+/// Joint positions in rad (revolute, helical) or m (prismatic); lengths in m.
 ///
 /// # Example
 /// The 1-DOF pendulum of the [`Dynamics`] example is planar; see
@@ -36,7 +36,7 @@ pub trait Kinematics<const N: usize, T = f64, const M: usize = 3> {
 /// module provides them (its unit struct implements this trait by calling the module's
 /// functions). The integrators and controllers need only this trait.
 ///
-/// Units: joint positions in rad (revolute) or m (prismatic), velocities per second,
+/// Units: joint positions in rad (revolute, helical) or m (prismatic), velocities per second,
 /// accelerations per second squared; torques in N·m (forces in N for prismatic joints).
 /// Equations of motion: `M(q) q̈ + C(q, q̇) q̇ + g(q) + friction(q̇) = τ`.
 ///

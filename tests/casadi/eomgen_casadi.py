@@ -24,7 +24,7 @@ Output (stdout, JSON), one list per case, one entry per state:
 where "coriolis" is C(q, qd) qd and "tau" = M qdd + C qd + g + friction. Any serial chain:
 planar or spatial, any gravity 3-vector, full inertia tensors, either DH convention, rows placed
 by DH parameters or by a URDF-style origin and axis (see `Origin`), mixed as the file has them,
-revolute, prismatic and fixed rows (bodies on any of them, given by mass, com and inertia or by a
+revolute, prismatic, helical and fixed rows (bodies on any of them, given by mass, com and inertia or by a
 shape and its density or mass, whose inertia the script computes itself). "tool_transform" is
 0T_tool (4x4 homogeneous, row-major, translation in m) and "jacobian6" the 6xN geometric
 Jacobian of the tool frame's origin in the base frame, rows vx, vy, vz (∂p/∂q of the tool
@@ -32,9 +32,10 @@ origin), wx, wy, wz (∂ω/∂q̇, ω from Ṙ Rᵀ of the tool rotation). "tool
 z) and the 3-row "jacobian" (vx, vy, wz) are the planar API's and mean something only for a
 chain in the x-y plane; they are computed for every chain. "joint_wrenches" comes from a
 recursive Newton–Euler force pass (below), not from the Lagrangian: each joint's reaction force
-and moment at the origin of the joint's frame (a DH row's frame before the factors after the
-joint's, z along the joint's axis; an origin row's own frame), in its axes, friction and armature
-not included.
+and moment at the origin of the joint's frame (the frame of the body after the joint, at the
+joint: a modified DH row's and an origin row's own frame; a standard DH row's frame before the
+factors after the joint's, z along the joint's axis), in its axes, friction and armature not
+included.
 "jacobian_dot_qd" and "jacobian6_dot_qd" are J̇ q̇ of the two Jacobians, ∂(J q̇)/∂q q̇.
 "tool_wrench" (six numbers, optional: zero) is a load [fx, fy, fz, mx, my, mz] on the robot at
 its tool, in base axes about the tool frame's origin: "tau_loaded" is tau − jacobian6ᵀ
@@ -98,8 +99,11 @@ class Body:
 class DH:
     """A row placed by DH parameters in the file's convention, angles in radians: standard
     T = Rz(θ) Tz(d) Tx(a) Rx(α), modified T = Rx(α) Tx(a) Rz(θ) Tz(d), the joint variable adding
-    to θ (revolute) or d (prismatic). The joint's frame is the row's frame before the factors
-    after the one the variable adds to; the joint's axis is that frame's z."""
+    to θ (revolute) or d (prismatic), or to θ and, times the pitch, to d (helical, a screw about
+    z). The joint's frame, where the body after it is described and its wrench reported, is the
+    row's own frame in the modified convention (Craig's frame i, on the joint), and in the
+    standard one the row's frame before the factors after the one the variable adds to (θ's for
+    a helical joint); the joint's axis is that frame's z."""
 
     convention: str  # "standard" | "modified"
     a: float = 0.0
@@ -112,24 +116,27 @@ class DH:
         """The joint's unit axis in the joint's frame: z."""
         return ca.DM([0.0, 0.0, 1.0])
 
-    def transform(self, kind, q):
+    def transform(self, kind, q, pitch=0.0):
         """The transform from the frame before the row to the frame after it, q its joint
-        variable (unused by a fixed row)."""
+        variable (unused by a fixed row), `pitch` a helical joint's, m/rad."""
         theta, d = self.theta, self.d
-        if kind == "revolute":
+        if kind in ("revolute", "helical"):
             theta = theta + q
+        if kind == "helical":
+            d = d + pitch * q
         elif kind == "prismatic":
             d = d + q
         return row_transform(self.convention, self.a, self.alpha, d, theta)
 
     def after_joint(self, kind):
-        """The factors after the one the joint variable adds to, as a 4x4 (the row's frame in
-        the joint's frame): standard DH Rz(θ) Tz(d) Tx(a) Rx(α), modified DH Rx(α) Tx(a) Rz(θ)
-        Tz(d), split after Rz for a revolute row, after Tz for a prismatic one."""
-        if self.convention == "standard":
-            tail = trans(self.a, 0.0, 0.0) @ rot_x(self.alpha)
-            return trans(0.0, 0.0, self.d) @ tail if kind == "revolute" else tail
-        return trans(0.0, 0.0, self.d) if kind == "revolute" else ca.DM.eye(4)
+        """The row's frame in the joint's frame, a 4x4: in the standard convention the factors
+        of Rz(θ) Tz(d) Tx(a) Rx(α) after the one the joint variable adds to (after Rz for a
+        revolute or helical row, after Tz for a prismatic one); in the modified one the
+        identity."""
+        if self.convention == "modified":
+            return ca.DM.eye(4)
+        tail = trans(self.a, 0.0, 0.0) @ rot_x(self.alpha)
+        return trans(0.0, 0.0, self.d) @ tail if kind in ("revolute", "helical") else tail
 
 
 @dataclass
@@ -137,59 +144,44 @@ class Origin:
     """A row placed URDF's way, whatever the file's convention: T = Trans(xyz) Rz(yaw) Ry(pitch)
     Rx(roll) Motion(q), rpy = [roll, pitch, yaw] in radians (fixed-axis roll, pitch, yaw), and
     Motion(q) a rotation by q about `axis` (revolute), a translation by q along it (prismatic),
-    the identity (fixed). `axis`, a unit vector, is in the frame after the origin, the row's own
-    frame. The joint's frame, where its wrench is reported, is the row's frame turned so that its
-    z axis is the joint axis, by the rotation eomgen documents (`Origin::alignment` in
-    runtime/src/chain.rs): Rodrigues' turn about z x a, in closed form, for a_z >= 0; for
-    a_z < 0 the turn onto -a followed by a half turn about x."""
+    both, the translation by pitch · q (helical), the identity (fixed). `axis`, a unit vector, is
+    in the frame after the origin, the row's own frame, the URDF child link's, which is also the
+    joint's frame, where the body after the joint is described and its wrench reported."""
 
     xyz: list  # [x, y, z]
     rpy: list  # [roll, pitch, yaw]
     axis: list  # unit [x, y, z], in the row's frame
 
-    def transform(self, kind, q):
+    def transform(self, kind, q, lead=0.0):
         """The transform from the frame before the row to the frame after it, q its joint
-        variable (unused by a fixed row)."""
+        variable (unused by a fixed row), `lead` a helical joint's pitch, m/rad."""
         roll, pitch, yaw = self.rpy
         origin = trans(*self.xyz) @ rot_z(yaw) @ rot_y(pitch) @ rot_x(roll)
         if kind == "revolute":
             return origin @ rot_axis(self.axis, q)
+        if kind == "helical":
+            return origin @ rot_axis(self.axis, q) @ trans(*(u * lead * q for u in self.axis))
         if kind == "prismatic":
             return origin @ trans(*(u * q for u in self.axis))
         return origin
 
     @property
-    def alignment(self):
-        """The rotation (3x3) whose z axis is `axis`: the joint's frame in the row's frame."""
-        def turn(x, y, z):
-            k = 1.0 / (1.0 + z)
-            return ca.DM([[1.0 - x * x * k, -x * y * k, x], [-x * y * k, 1.0 - y * y * k, y], [-x, -y, z]])
-
-        x, y, z = self.axis
-        if z >= 0.0:
-            return turn(x, y, z)
-        return turn(-x, -y, -z) @ ca.diag(ca.DM([1.0, -1.0, -1.0]))
-
-    @property
     def joint_axis(self):
-        """The joint's unit axis in the joint's frame: z."""
-        return ca.DM([0.0, 0.0, 1.0])
+        """The joint's unit axis in the joint's frame, the row's own: `axis`."""
+        return ca.DM(self.axis)
 
     def after_joint(self, kind):
-        """The row's frame in the joint's frame: the alignment's inverse (the identity for a
-        fixed row, which has no joint frame)."""
-        tail = ca.DM.eye(4)
-        if kind != "fixed":
-            tail[0:3, 0:3] = self.alignment.T
-        return tail
+        """The row's frame in the joint's frame: the identity, the two are one."""
+        return ca.DM.eye(4)
 
 
 @dataclass
 class Row:
     """One row of the chain: its joint, its placement and the body it carries."""
 
-    kind: str  # "revolute" | "prismatic" | "fixed"
+    kind: str  # "revolute" | "prismatic" | "helical" | "fixed"
     placement: DH | Origin
+    pitch: float = 0.0  # a helical joint's, m/rad
     viscous: float = 0.0
     coulomb: float = 0.0
     armature: float = 0.0
@@ -198,7 +190,7 @@ class Row:
     def transform(self, q):
         """The transform from the frame before the row to the frame after it, as SX in the row's
         joint variable q (None for a fixed row)."""
-        return self.placement.transform(self.kind, q)
+        return self.placement.transform(self.kind, q, self.pitch)
 
     def after_joint(self):
         """The row's frame in its joint's frame, a constant 4x4 (the joint's frame in the row's
@@ -212,11 +204,11 @@ class Row:
         tail = ca.DM(self.after_joint())
         inverse_rotation = tail[0:3, 0:3].T
         axis = inverse_rotation @ self.placement.joint_axis
-        if self.kind == "revolute":
+        if self.kind in ("revolute", "helical"):
             # The velocity at this frame's origin of a unit rotation about the axis through the
-            # joint frame's origin, which is at −Rᵀ p here.
+            # joint frame's origin, which is at −Rᵀ p here; a screw also advances along it.
             origin_before = inverse_rotation @ -tail[0:3, 3]
-            return axis, ca.cross(origin_before, axis)
+            return axis, ca.cross(origin_before, axis) + self.pitch * axis
         return ca.DM([0.0, 0.0, 0.0]), axis
 
 
@@ -318,8 +310,10 @@ def read_description(path):
     rows = []
     for joint in doc.get("joints", []):
         kind = joint["type"]
-        if kind not in ("revolute", "prismatic", "fixed"):
+        if kind not in ("revolute", "prismatic", "helical", "fixed"):
             raise ValueError(f"{path}: unknown joint type {kind!r}")
+        # m/rad whatever `angles` says, as eomgen reads it.
+        pitch = float(joint["pitch"]) if kind == "helical" else 0.0
         friction = joint.get("friction", {})
         place = placement(joint, convention, to_rad, path)
         link = joint.get("link")
@@ -334,6 +328,7 @@ def read_description(path):
         rows.append(Row(
             kind=kind,
             placement=place,
+            pitch=pitch,
             viscous=float(friction.get("viscous", 0.0)),
             coulomb=float(friction.get("coulomb", 0.0)),
             armature=float(joint.get("armature", 0.0)),
@@ -450,9 +445,9 @@ def energies(description, q, qd):
 
 def regressor(description, q, qd, qdd):
     """Y = ∂τ/∂π (N x 13N) by automatic differentiation of a Lagrangian whose bodies are the
-    standard parameters π, symbolic: per joint, in its joint frame (`Row.after_joint`: a DH
-    row's frame before the factors after the joint's, z along the joint's axis; an origin row's
-    own frame), XX XY XZ YY YZ ZZ (the inertia about the frame's origin), MX MY MZ (mass times
+    standard parameters π, symbolic: per joint, in its joint frame (`Row.after_joint`: a
+    modified DH row's and an origin row's own frame; a standard DH row's frame before the factors
+    after the joint's, z along the joint's axis), XX XY XZ YY YZ ZZ (the inertia about the frame's origin), MX MY MZ (mass times
     centre of mass), M, then the joint's IA, FV, FC.
     The bodies' kinetic energy about the frame's origin o: ½ m v_o² + v_o · (ω × R h) +
     ½ ωᵀ R Ī Rᵀ ω; their potential −g · (m o + R h). τ is linear in π, so Y has none of it."""

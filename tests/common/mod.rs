@@ -536,8 +536,8 @@ impl ReferenceCheck {
 // Random spatial chains: every row kind, both conventions, any twist, payloads on fixed rows,
 // full inertia tensors and gravity in any direction.
 
-/// A random valid spatial chain: 1–7 rows, revolute (1/2), prismatic (1/4) or fixed (1/4), in
-/// either convention; α a multiple of π/2 in half the rows and any angle in the others; θ any
+/// A random valid spatial chain: 1–7 rows, revolute, helical (pitch ±[0.01, 0.2] m/rad),
+/// prismatic or fixed (1/4 each), in either convention; α a multiple of π/2 in half the rows and any angle in the others; θ any
 /// angle; a and d in ±[0.05, 0.8] m or zero (1/5 each); a body with a full, rotated inertia
 /// tensor on most rows (a payload on 4/5 of the fixed rows); friction, armature and limits as in
 /// [`random_chain`]; gravity of 5–12 m/s² in a random direction; at least one joint variable.
@@ -563,16 +563,79 @@ pub fn random_spatial_chain(rng: &mut impl Rng) -> Chain {
     }
 }
 
+/// `chain` with every other joint row placed as a URDF joint: the row as `pre · joint · post`
+/// becomes an origin row `pre · T` whose joint is about (along) the axis `T⁻¹ z`, then a fixed
+/// origin row `T⁻¹ · post` carrying the row's body, so that the chain is the same. `T` is a
+/// quarter turn about x or y (an axis along ±y or ±x) half the time and any turn otherwise.
+pub fn with_origin_rows(chain: &Chain, rng: &mut impl Rng) -> Chain {
+    use eomgen_runtime::chain::{Factor, Origin, Placement};
+    use nalgebra::{Isometry3, UnitQuaternion, Vector3};
+    // URDF's roll, pitch and yaw of a rotation `Rz(yaw) Ry(pitch) Rx(roll)`, well-conditioned
+    // at a pitch of ±π/2 (an x axis along z, which quarter turns make), where only roll ∓ yaw is
+    // determined: roll 0 there.
+    let origin = |pose: &Isometry3<f64>, axis: [f64; 3]| {
+        let r = pose.rotation.to_rotation_matrix().into_inner();
+        let across = r[(0, 0)].hypot(r[(1, 0)]);
+        let pitch = (-r[(2, 0)]).atan2(across);
+        let (roll, yaw) = if across < 1e-12 {
+            (0.0, (-r[(0, 1)]).atan2(r[(1, 1)]))
+        } else {
+            (r[(2, 1)].atan2(r[(2, 2)]), r[(1, 0)].atan2(r[(0, 0)]))
+        };
+        Origin { xyz: pose.translation.vector.into(), rpy: [roll, pitch, yaw], axis }
+    };
+    let product = |factors: &[Factor]| factors.iter().fold(Isometry3::identity(), |pose, f| pose * f.isometry());
+    let mut mixed = Vec::new();
+    for (i, row) in chain.rows.iter().enumerate() {
+        let (factors, moving) = row.factors(chain.convention);
+        let Some(m) = moving.filter(|_| i % 2 == 1) else {
+            mixed.push(row.clone());
+            continue;
+        };
+        // The row as `pre · joint · post`, the joint about z at its offset.
+        let (pre, post) = (product(&factors[..=m]), product(&factors[m + 1..]));
+        let turn = if rng.gen_bool(0.5) {
+            let quarter = [Vector3::x(), -Vector3::x(), Vector3::y(), -Vector3::y()][rng.gen_range(0..4)];
+            UnitQuaternion::from_scaled_axis(quarter * FRAC_PI_2)
+        } else {
+            UnitQuaternion::from_scaled_axis(Vector3::new(rng.gen_range(-3.0..3.0), rng.gen_range(-3.0..3.0), 1.0))
+        };
+        // Exact for a quarter turn: the axis along x or y, not 1e-17 off it.
+        let snap = |x: f64| {
+            if x.abs() < 1e-15 {
+                0.0
+            } else if (x.abs() - 1.0).abs() < 1e-15 {
+                x.signum()
+            } else {
+                x
+            }
+        };
+        let axis = (turn.inverse() * Vector3::z()).map(snap);
+        let joint = Row {
+            placement: Placement::Origin(origin(&(pre * Isometry3::from_parts(Default::default(), turn)), axis.into())),
+            link: None,
+            shape: None,
+            ..row.clone()
+        };
+        let rest = Isometry3::from_parts(Default::default(), turn.inverse()) * post;
+        let fixed = Row { link: row.link, ..Row::new(JointKind::Fixed, origin(&rest, [0.0, 0.0, 1.0])) };
+        mixed.extend([joint, fixed]);
+    }
+    Chain { rows: mixed, ..chain.clone() }
+}
+
 /// One row of [`random_spatial_chain`].
 fn random_spatial_row(rng: &mut impl Rng) -> Row {
-    let kind = [JointKind::Revolute, JointKind::Revolute, JointKind::Prismatic, JointKind::Fixed][rng.gen_range(0..4)];
+    let pitch = rng.gen_range(0.01..0.2) * if rng.gen_bool(0.5) { 1.0 } else { -1.0 };
+    let kinds = [JointKind::Revolute, JointKind::Helical { pitch }, JointKind::Prismatic, JointKind::Fixed];
+    let kind = kinds[rng.gen_range(0..4)];
     let alpha =
         if rng.gen_bool(0.5) { [0.0, FRAC_PI_2, -FRAC_PI_2, PI][rng.gen_range(0..4)] } else { rng.gen_range(-PI..PI) };
     let mut length = || if rng.gen_bool(0.2) { 0.0 } else { offset(rng) };
     let (a, d) = (length(), length());
     let mut row = Row::new(kind, Dh { a, alpha, d, theta: rng.gen_range(-PI..PI) });
     let carries_body = match kind {
-        JointKind::Revolute | JointKind::Prismatic => {
+        JointKind::Revolute | JointKind::Helical { .. } | JointKind::Prismatic => {
             if rng.gen_bool(0.3) {
                 row.limits = Some([-rng.gen_range(0.5..3.0), rng.gen_range(0.5..3.0)]);
             }

@@ -107,6 +107,9 @@ def evaluate(model, data, base, tip, q, qd, qdd, tau_in):
     """All outputs of one state (see README.md). Pinocchio's results live in `data`: copy them."""
     zero = np.zeros(model.nv)
     tau = pin.rnea(model, data, q, qd, qdd).copy()
+    # The wrench each joint transmits, [f, n] about the origin of its frame (the URDF child
+    # link's) in its axes, from the body before it on the body after it.
+    wrenches = [np.concatenate([f.linear, f.angular]).tolist() for f in data.f[1:]]
     gravity = pin.rnea(model, data, q, zero, zero).copy()
     coriolis = pin.rnea(model, data, q, qd, zero) - gravity
     mass = symmetric_from_upper(pin.crba(model, data, q))
@@ -145,6 +148,7 @@ def evaluate(model, data, base, tip, q, qd, qdd, tau_in):
         "jacobian": jac.tolist(), "kinetic_energy": kinetic, "tip_bias_acceleration": bias.tolist(),
         "dtau_dq": dtau_dq.tolist(), "dtau_dqd": dtau_dqd.tolist(),
         "dqdd_dq": dqdd_dq.tolist(), "dqdd_dqd": dqdd_dqd.tolist(), "minv": minv.tolist(),
+        "joint_wrenches": wrenches,
     }
 
 

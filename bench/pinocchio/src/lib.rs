@@ -4,13 +4,18 @@
 //! code, the reference and CasADi).
 //!
 //! [`Model::new`] turns the chain into Pinocchio's model: each joint variable is a joint
-//! (`JointModelRZ` for a revolute row, `JointModelPZ` for a prismatic one) placed in its parent
-//! joint's moving frame, and each row's body is appended to the last joint before it, placed
+//! (`JointModelRZ` for a revolute row, `JointModelPZ` for a prismatic one, `JointModelHZ`, of the
+//! row's pitch, for a helical one; about another axis, `RX`, `RY` or an unaligned joint) at the
+//! frame of the body after it ([`Row::frame_at_joint`](eomgen_runtime::chain::Row::frame_at_joint):
+//! the row's own for modified DH and origin rows, just after the joint's factor for standard
+//! DH), placed in its parent joint's moving frame, and each row's body is appended to the last joint before it, placed
 //! where the reference puts it. With the reference's split of a row, `pre · joint(q) · post`, a
 //! joint's placement is the product of everything constant since the previous joint (that
-//! joint's `post`, the fixed rows between, then this row's `pre` and the constant θ or d of its
-//! joint factor), and a body's placement is the product since its joint. Bodies before the first
-//! joint do not move and are left out.
+//! joint's `post` where its frame is not its row's, the fixed rows between, then this row's
+//! `pre` and the constant θ or d of its joint factor, and its `post` where its frame is its
+//! row's), and a body's placement is the product since its joint. Bodies before the first
+//! joint do not move and are left out. The tool frame is an operational frame on the last joint,
+//! placed by the product after it ([`Model::tool`]).
 //!
 //! Pinocchio's algorithms know no friction: [`Model::rnea`] and [`Model::aba`] and their
 //! derivatives are the rigid-body dynamics with armature, and the cross-check adds the
@@ -24,7 +29,12 @@ use nalgebra::Isometry3;
 /// A joint as `harness.cpp` reads it.
 #[repr(C)]
 struct Joint {
-    prismatic: i32,
+    /// 0 revolute, 1 prismatic, 2 helical.
+    kind: i32,
+    /// A helical joint's, m/rad.
+    pitch: f64,
+    /// The unit axis, in the joint's frame.
+    axis: [f64; 3],
     rotation: [f64; 9],
     translation: [f64; 3],
     armature: f64,
@@ -49,7 +59,17 @@ unsafe extern "C" {
         n_bodies: usize,
         bodies: *const Body,
         gravity: *const f64,
+        tool_rotation: *const f64,
+        tool_translation: *const f64,
     ) -> *mut c_void;
+    fn eomgen_pin_tool(
+        chain: *mut c_void,
+        q: *const f64,
+        rotation: *mut f64,
+        translation: *mut f64,
+        jacobian: *mut f64,
+    );
+    fn eomgen_pin_joint_wrenches(chain: *mut c_void, q: *const f64, v: *const f64, a: *const f64, wrenches: *mut f64);
     fn eomgen_pin_free(chain: *mut c_void);
     fn eomgen_pin_rnea(chain: *mut c_void, q: *const f64, v: *const f64, a: *const f64, tau: *mut f64);
     fn eomgen_pin_crba(chain: *mut c_void, q: *const f64, m: *mut f64);
@@ -102,10 +122,24 @@ impl Model {
             match moving {
                 Some(k) => {
                     let pre = factors[..=k].iter().fold(since, |pose, &f| pose * f.isometry());
-                    let (rotation, translation) = parts(&pre);
-                    let prismatic = i32::from(row.kind.variable() == Some(Variable::Displacement));
-                    joints.push(Joint { prismatic, rotation, translation, armature: row.armature });
-                    since = factors[k + 1..].iter().fold(Isometry3::identity(), |pose, &f| pose * f.isometry());
+                    let after = factors[k + 1..].iter().fold(Isometry3::identity(), |pose, &f| pose * f.isometry());
+                    // Where the row's frame is on its joint, it is the joint's frame, the axis
+                    // turned by what follows the joint's factor (`pre · J · after = pre · after ·
+                    // afterᵀ J after`); otherwise the joint's frame is just after its factor.
+                    let (placement, axis, rest) = if row.frame_at_joint(chain.convention) {
+                        let axis = after.rotation.inverse() * nalgebra::Vector3::z();
+                        (pre * after, axis.into(), Isometry3::identity())
+                    } else {
+                        (pre, [0.0, 0.0, 1.0], after)
+                    };
+                    let (rotation, translation) = parts(&placement);
+                    let (kind, pitch) = match row.kind.variable() {
+                        Some(Variable::Displacement) => (1, 0.0),
+                        Some(Variable::Screw { pitch }) => (2, pitch),
+                        Some(Variable::Angle) | None => (0, 0.0),
+                    };
+                    joints.push(Joint { kind, pitch, axis, rotation, translation, armature: row.armature });
+                    since = rest;
                 }
                 None => since = factors.iter().fold(since, |pose, &f| pose * f.isometry()),
             }
@@ -121,10 +155,20 @@ impl Model {
                 });
             }
         }
+        let (tool_rotation, tool_translation) = parts(&since);
         // SAFETY: the pointers are valid for the given counts of `repr(C)` records laid out as
-        // `harness.cpp` declares them, and for three gravity components; the harness copies them.
+        // `harness.cpp` declares them, for three gravity components, and for the tool's nine
+        // rotation and three translation entries; the harness copies them.
         let raw = unsafe {
-            eomgen_pin_new(joints.len(), joints.as_ptr(), bodies.len(), bodies.as_ptr(), chain.gravity.as_ptr())
+            eomgen_pin_new(
+                joints.len(),
+                joints.as_ptr(),
+                bodies.len(),
+                bodies.as_ptr(),
+                chain.gravity.as_ptr(),
+                tool_rotation.as_ptr(),
+                tool_translation.as_ptr(),
+            )
         };
         assert!(!raw.is_null(), "{}: Pinocchio rejects the model", chain.name);
         Model { raw, dof: joints.len() }
@@ -218,6 +262,46 @@ impl Model {
                 minv.as_mut_ptr(),
             )
         }
+    }
+
+    /// The tool frame at `q`: its rotation in the base frame (row-major), its origin (m), and its
+    /// geometric Jacobian, `6 × dof` row-major, rows vx, vy, vz (m/s) of its origin then ωx, ωy,
+    /// ωz (rad/s), in the base frame's axes (Pinocchio's `computeFrameJacobian`,
+    /// `LOCAL_WORLD_ALIGNED`).
+    ///
+    /// # Panics
+    /// If `q` has not `dof` entries or `jacobian` not `6 dof`.
+    pub fn tool(&mut self, q: &[f64], jacobian: &mut [f64]) -> ([f64; 9], [f64; 3]) {
+        self.check(&[q]);
+        assert_eq!(jacobian.len(), 6 * self.dof);
+        let (mut rotation, mut translation) = ([0.0; 9], [0.0; 3]);
+        // SAFETY: `q` has `dof` entries and `jacobian` `6 dof` (checked), the rotation 9 and the
+        // translation 3, as the harness reads and writes.
+        unsafe {
+            eomgen_pin_tool(
+                self.raw,
+                q.as_ptr(),
+                rotation.as_mut_ptr(),
+                translation.as_mut_ptr(),
+                jacobian.as_mut_ptr(),
+            );
+        }
+        (rotation, translation)
+    }
+
+    /// Each joint's wrench after [`Model::rnea`] at `(q, qd, qdd)`, `6 × dof` row-major: the
+    /// force (N) and the moment (N·m) that the body before the joint exerts on the body after
+    /// it, about the origin of the joint's frame and in its axes (Pinocchio's `data.f`), armature
+    /// and friction not included. The joint's frame is the one the module's documentation says.
+    ///
+    /// # Panics
+    /// If a vector has not `dof` entries or `wrenches` not `6 dof`.
+    pub fn joint_wrenches(&mut self, q: &[f64], qd: &[f64], qdd: &[f64], wrenches: &mut [f64]) {
+        self.check(&[q, qd, qdd]);
+        assert_eq!(wrenches.len(), 6 * self.dof);
+        // SAFETY: the vectors have `dof` entries and `wrenches` `6 dof` (checked), as the
+        // harness reads and writes.
+        unsafe { eomgen_pin_joint_wrenches(self.raw, q.as_ptr(), qd.as_ptr(), qdd.as_ptr(), wrenches.as_mut_ptr()) }
     }
 
     /// The number of joint variables.

@@ -1,5 +1,7 @@
-//! A fourth engine: Pinocchio's C++ RNEA, CRBA and ABA (the `pin` wheel's headers, through this
-//! crate) against the reference on every bundled robot and on random planar and spatial chains.
+//! A fourth engine: Pinocchio's C++ RNEA, CRBA and ABA, and its tool frame's pose and Jacobian
+//! (the `pin` wheel's headers, through this crate), against the reference on every bundled robot
+//! and on random planar and spatial chains, these with helical joints (Pinocchio's
+//! `JointModelHelical`).
 //! Pinocchio builds its model from joint placements and bodies, not from a DH table, so this also
 //! checks the reference's reading of both conventions. Its algorithms have no friction: the
 //! reference's friction is added to its torques and taken from the forward dynamics' torques.
@@ -30,11 +32,14 @@ const CHAINS: usize = 100;
 const STATES_PER_CHAIN: usize = 4;
 const DERIVATIVE_STATES_PER_ROBOT: usize = 20;
 
-/// The three checks, each with its worst error.
+/// The six checks, each with its worst error.
 struct Checks {
     rnea: Worst,
     crba: Worst,
     aba: Worst,
+    tool: Worst,
+    jacobian: Worst,
+    wrenches: Worst,
 }
 
 impl Checks {
@@ -43,6 +48,9 @@ impl Checks {
             rnea: Worst::new("Pinocchio's RNEA + friction = reference inverse dynamics", EXACT),
             crba: Worst::new("Pinocchio's CRBA = reference mass matrix", EXACT),
             aba: Worst::new("Pinocchio's ABA (τ − friction) = reference forward dynamics", EXACT),
+            tool: Worst::new("Pinocchio's tool frame = reference tool frame", EXACT),
+            jacobian: Worst::new("Pinocchio's tool frame Jacobian = reference spatial Jacobian", EXACT),
+            wrenches: Worst::new("Pinocchio's data.f = reference joint wrenches, component by component", EXACT),
         }
     }
 
@@ -67,12 +75,30 @@ impl Checks {
         model.aba(q, qd, &rigid, &mut acceleration);
         let expected = reference::forward_dynamics(chain, q, qd, expected.as_slice()).expect("M is invertible");
         self.aba.record(&acceleration, expected.as_slice(), || case.describe());
+
+        let mut jacobian = vec![0.0; 6 * n];
+        let (rotation, translation) = model.tool(q, &mut jacobian);
+        let frame = reference::tool_frame(chain, q);
+        let expected: Vec<f64> = frame.rotation.iter().flatten().chain(&frame.position).copied().collect();
+        let got: Vec<f64> = rotation.iter().chain(&translation).copied().collect();
+        self.tool.record(&got, &expected, || case.describe());
+        self.jacobian.record(&jacobian, &row_major(&reference::spatial_jacobian(chain, q)), || case.describe());
+
+        // In the frame of the body after each joint, at the joint, built into Pinocchio's model
+        // by `Model::new` as the reference documents it.
+        let mut wrenches = vec![0.0; 6 * n];
+        model.joint_wrenches(q, qd, qdd, &mut wrenches);
+        let expected = reference::joint_wrenches(chain, q, qd, qdd).concat();
+        self.wrenches.record(&wrenches, &expected, || case.describe());
     }
 
     fn finish(self) {
         self.rnea.finish();
         self.crba.finish();
         self.aba.finish();
+        self.tool.finish();
+        self.jacobian.finish();
+        self.wrenches.finish();
     }
 }
 
@@ -108,7 +134,9 @@ fn pinocchio_agrees_with_the_reference_on_every_bundled_robot() {
 #[test]
 fn pinocchio_agrees_with_the_reference_on_random_chains() {
     let mut checks = Checks::new();
-    let randoms: [fn(&mut rand::rngs::StdRng) -> Chain; 2] = [random_chain, random_spatial_chain];
+    // And spatial chains with every other joint placed as a URDF joint, about ±x, ±y or any axis.
+    let with_origin_rows = |rng: &mut rand::rngs::StdRng| common::with_origin_rows(&random_spatial_chain(rng), rng);
+    let randoms: [fn(&mut rand::rngs::StdRng) -> Chain; 3] = [random_chain, random_spatial_chain, with_origin_rows];
     for random in randoms {
         for case in random_cases(SEED, CHAINS, STATES_PER_CHAIN, random) {
             let mut model = Model::new(&case.chain);
@@ -246,6 +274,7 @@ fn generated_derivatives_agree_with_pinocchios_on_every_bundled_robot() {
         puma560,
         puma560_modified,
         scara,
+        scara_screw,
         stanford,
         ur5,
     );

@@ -2,7 +2,8 @@
 //! chain's equations as the closed forms a textbook prints.
 //!
 //! Joint variable `j` (0-based, row order, fixed rows skipped) appears as the angle `θⱼ` when
-//! its joint turns and as the polynomial variable `qⱼ` when it slides; `q̇ⱼ` and `q̈ⱼ` are
+//! its joint turns and as the polynomial variable `qⱼ` when it slides (a helical joint does
+//! both, so both appear); `q̇ⱼ` and `q̈ⱼ` are
 //! polynomial variables too (see [`Symbols`]).
 
 use eomgen_runtime::chain::{Variable, cos_sin_snapped};
@@ -21,7 +22,7 @@ pub enum Quantity {
 /// Where each joint's position, velocity and acceleration live in a [`TrigPoly`].
 ///
 /// Angles are indexed by joint (an angle of a prismatic joint never occurs); variables are
-/// `q` (prismatic positions) at `j`, `q̇` at `dof + j`, `q̈` at `2 dof + j`.
+/// `q` (prismatic and helical positions) at `j`, `q̇` at `dof + j`, `q̈` at `2 dof + j`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Symbols {
     /// What each joint variable is, in `q` order.
@@ -59,6 +60,7 @@ impl Symbols {
         match self.variables[joint] {
             Variable::Angle => f.d_angle(joint),
             Variable::Displacement => f.d_var(self.var(Quantity::Position, joint)),
+            Variable::Screw { .. } => f.d_angle(joint).add(&f.d_var(self.var(Quantity::Position, joint))),
         }
     }
 }

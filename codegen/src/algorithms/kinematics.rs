@@ -78,6 +78,23 @@ pub fn jacobian<R: Ring>(
         .collect()
 }
 
+/// `J̇ q̇ = Σⱼ Σₖ ∂Jᵢⱼ/∂qₖ q̇ₖ q̇ⱼ` for each row `i` of a Jacobian given row by row, by
+/// differentiation: a closed form's acceleration of what the Jacobian moves, at `q̈ = 0`.
+pub fn jacobian_dot_qd<R: Ring>(r: &mut R, rows: &[Vec<R::E>], qd: &[R::E]) -> Vec<R::E> {
+    rows.iter()
+        .map(|row| {
+            let mut terms = Vec::with_capacity(row.len() * qd.len());
+            for (&entry, &rate_j) in row.iter().zip(qd) {
+                for (k, &rate_k) in qd.iter().enumerate() {
+                    let slope = r.d_position(&[entry], k)[0];
+                    terms.push(r.mul(&[slope, rate_k, rate_j]));
+                }
+            }
+            r.add(&terms)
+        })
+        .collect()
+}
+
 /// `∂p/∂qⱼ` of a point `p` for each joint `j`, as `[x, y, z]`: the linear Jacobian by
 /// differentiation (what the Lagrange derivation uses, body by body).
 pub fn linear_jacobian<R: Ring>(r: &mut R, point: Vector<R::E>, dof: usize) -> Vec<Vector<R::E>> {

@@ -13,3 +13,14 @@ pub mod newton_euler;
 
 #[cfg(test)]
 pub(crate) mod fixtures;
+
+use crate::algebra::Ring;
+
+/// `m` with each joint's armature (its reflected rotor inertia, kg·m², kg for a prismatic joint;
+/// constants, or parameters) on its diagonal: what every form of the mass matrix adds to the
+/// bodies' own.
+pub fn add_armature<R: Ring>(r: &mut R, m: &mut [Vec<R::E>], armature: &[R::E]) {
+    for (k, &armature) in armature.iter().enumerate() {
+        m[k][k] = r.add(&[m[k][k], armature]);
+    }
+}

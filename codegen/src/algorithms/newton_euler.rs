@@ -11,7 +11,7 @@
 
 use crate::algebra::Ring;
 use crate::algebra::vector::{Linear, Matrix, Pose, Vector};
-use crate::model::frames::JointFrames;
+use crate::model::frames::{JointFrames, Rigid};
 use crate::model::parameters::{Bodies, Inertial};
 
 /// A force and a moment about a frame's origin, in its axes.
@@ -124,6 +124,7 @@ pub fn inverse_dynamics<R: Ring>(
 ///
 /// Each joint frame `k`'s quantities are named in emitted code: `w3z` (ω), `dw3z` (ω̇), `a3x`
 /// (origin acceleration), `f3x`, `n3z` (the wrench), each in joint frame `k`'s axes.
+/// [`reported`] turns a wrench into the frame a user reads it in.
 pub fn joint_wrenches<R: Ring>(
     r: &mut R,
     frames: &JointFrames,
@@ -312,6 +313,19 @@ fn body_wrench<R: Ring>(
     let moment = r.vadd(i_dw, gyroscopic);
     let c_f = r.cross(c, force);
     (force, r.vadd(moment, c_f))
+}
+
+/// A wrench `(f, n)` about a joint frame's origin, in its axes, about the origin of the frame
+/// `report` (placed in the joint frame: [`JointFrame::report`](crate::model::frames::JointFrame::report))
+/// and in its axes: `f' = Rᵀ f`, `n' = Rᵀ (n − p × f)`. Nothing to do for the identity.
+pub fn reported<R: Ring>(r: &mut R, report: &Rigid, (f, n): Wrench<R::E>) -> Wrench<R::E> {
+    if *report == Rigid::IDENTITY {
+        return (f, n);
+    }
+    let Pose { rotation, origin } = report.pose(r);
+    let moment = r.cross(origin, f);
+    let about = r.vsub(n, moment);
+    (r.apply_transpose(&rotation, f), r.apply_transpose(&rotation, about))
 }
 
 /// [`body_wrench`] for a body given by its parameters about the frame's origin, the form linear

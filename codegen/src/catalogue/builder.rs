@@ -10,7 +10,8 @@ use crate::algebra::graph::{Arg, Graph, Id, indexed};
 use crate::algebra::poly::{TrigPoly, Var};
 use crate::algebra::vector::Pose;
 use crate::algorithms::newton_euler::Wrench;
-use crate::algorithms::{crba, kinematics, ldlt, newton_euler};
+use crate::algorithms::{self, crba, kinematics, ldlt, newton_euler};
+use crate::model::frames::Rigid;
 use crate::model::parameters::{self, Bodies, Inertial};
 
 /// The outward pass of Newton–Euler as a function's doc says it, for every function built on it.
@@ -245,7 +246,8 @@ impl<'m> Builder<'m> {
     fn parameter_inputs(&mut self) -> (Vec<Id>, Vec<Inertial<Id>>) {
         let n = self.model.dof();
         let pi: Vec<Id> = (0..Arg::Parameters.len(n)).map(|p| self.graph.input(Arg::Parameters, p)).collect();
-        let bodies = (0..n).map(|k| Inertial::of_joint(&pi, k)).collect();
+        let frames = &self.model.frames;
+        let bodies = parameters::bodies(&mut self.ring(), frames, &pi);
         (pi, bodies)
     }
 
@@ -320,8 +322,20 @@ impl<'m> Builder<'m> {
             NEWTON_EULER_OUTWARDS,
             "Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), then the force and moment on everything beyond each joint (`f3x`, `n3x`), carried joint by joint to the base.",
         ]);
+        if self.model.frames.joints.iter().any(|frame| frame.report != Rigid::IDENTITY) {
+            self.steps(&[
+                "Each wrench then about the origin of the frame of the body after its joint and in its axes, where the description puts that frame: Craig's frame `i` (`dᵢ` along the axis from where the recursion runs), a URDF joint's child link frame (its axis turned back from z).",
+            ]);
+        }
         let frames = &self.model.frames;
-        newton_euler::joint_wrenches(&mut self.ring(), frames, (qd, qdd), gravity, load, Bodies::Described)
+        let mut r = self.ring();
+        let wrenches = newton_euler::joint_wrenches(&mut r, frames, (qd, qdd), gravity, load, Bodies::Described);
+        // Each in the frame of the body after its joint, at the joint.
+        wrenches
+            .into_iter()
+            .zip(&frames.joints)
+            .map(|(w, frame)| newton_euler::reported(&mut r, &frame.report, w))
+            .collect()
     }
 
     /// `M(q)` in the form the module's `mass_matrix` keeps (lowering that function once to
@@ -444,10 +458,9 @@ impl<'m> Builder<'m> {
             "Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).",
         ]);
         let frames = &self.model.frames;
-        let mut m = crba::mass_matrix(&mut self.ring(), frames, bodies);
-        for (k, &armature) in armature.iter().enumerate() {
-            m[k][k] = self.graph.add(&[m[k][k], armature]);
-        }
+        let mut r = self.ring();
+        let mut m = crba::mass_matrix(&mut r, frames, bodies);
+        algorithms::add_armature(&mut r, &mut m, armature);
         // The upper triangle names the entries both triangles share (`m12`, not `m21`).
         for (i, row) in m.iter().enumerate() {
             for (j, &entry) in row.iter().enumerate().skip(i) {

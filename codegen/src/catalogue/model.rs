@@ -9,10 +9,10 @@ use eomgen_runtime::chain::{Api, Chain};
 use super::identifiable::BaseParameters;
 
 use crate::algebra::Ring;
-use crate::algebra::canonical::{Phase, PolyRing, Symbols};
+use crate::algebra::canonical::{Phase, PolyRing, Quantity, Symbols};
 use crate::algebra::poly::TrigPoly;
 use crate::algebra::vector::Pose;
-use crate::algorithms::{energy, gravity, kinematics, lagrange};
+use crate::algorithms::{self, energy, gravity, kinematics, lagrange};
 use crate::model::frames::JointFrames;
 
 /// Everything the catalogue lowers for one chain.
@@ -49,6 +49,8 @@ pub struct Canonical {
     pub frames: Vec<Frame>,
     /// Tool-frame planar Jacobian: rows `vx`, `vy`, `ωz`, one column per joint.
     pub jacobian: [Vec<TrigPoly>; 3],
+    /// `J̇ q̇` of that Jacobian: the tool's `ax`, `ay`, `αz` when `q̈ = 0`.
+    pub jacobian_dot_qd: [TrigPoly; 3],
     /// `M(q)` by the Lagrange derivation, armature included; symmetric.
     pub mass_matrix: Vec<Vec<TrigPoly>>,
     /// `C(q, q̇)` from the Christoffel symbols of `M`.
@@ -79,8 +81,16 @@ impl Canonical {
         let tool = *rows.last().expect("a valid chain has at least one row");
         let linear = kinematics::linear_jacobian(&mut r, tool.origin, dof);
         let angular = kinematics::jacobian(&mut r, frames, &joints, tool.origin);
+        let planar_rows = [
+            linear.iter().map(|column| column[0]).collect(),
+            linear.iter().map(|column| column[1]).collect(),
+            angular.iter().map(|column| column[5]).collect(),
+        ];
+        let qd: Vec<_> = (0..dof).map(|j| r.input(Quantity::Velocity, j)).collect();
+        let jacobian_dot_qd = kinematics::jacobian_dot_qd(&mut r, &planar_rows, &qd);
         let mut m = lagrange::mass_matrix(&mut r, frames, &joints);
-        model.add_armature(&mut r, &mut m);
+        let armature: Vec<_> = frames.joints.iter().map(|frame| r.constant(frame.armature)).collect();
+        algorithms::add_armature(&mut r, &mut m, &armature);
         let c = lagrange::coriolis_matrix(&mut r, &m);
         let coriolis = lagrange::coriolis(&mut r, &c);
         let potential = energy::potential(&mut r, frames, &joints, model.frames.gravity);
@@ -94,11 +104,8 @@ impl Canonical {
         };
         Canonical {
             frames: rows.iter().map(frame).collect(),
-            jacobian: [
-                linear.iter().map(|column| get(column[0])).collect(),
-                linear.iter().map(|column| get(column[1])).collect(),
-                angular.iter().map(|column| get(column[5])).collect(),
-            ],
+            jacobian: planar_rows.map(|row: Vec<_>| row.iter().map(|&p| get(p)).collect()),
+            jacobian_dot_qd: std::array::from_fn(|i| get(jacobian_dot_qd[i])),
             mass_matrix: matrix(&m),
             coriolis_matrix: matrix(&c),
             coriolis: coriolis.iter().map(|&p| get(p)).collect(),
@@ -136,14 +143,6 @@ impl Model {
     pub fn dof(&self) -> usize {
         self.frames.dof()
     }
-
-    /// `M += diag(armature)`.
-    pub fn add_armature<R: Ring>(&self, r: &mut R, m: &mut [Vec<R::E>]) {
-        for (k, frame) in self.frames.joints.iter().enumerate() {
-            let armature = r.constant(frame.armature);
-            m[k][k] = r.add(&[m[k][k], armature]);
-        }
-    }
 }
 
 #[cfg(test)]
@@ -176,6 +175,7 @@ mod tests {
             friction: Friction::default(),
             armature: 0.0,
             root: None,
+            report: Rigid::IDENTITY,
         };
         let frames = JointFrames {
             joints: vec![joint(0, Rigid::IDENTITY, body(m1, 0.061)), joint(1, along_x(l1), body(m2, 0.07))],

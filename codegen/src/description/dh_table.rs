@@ -38,8 +38,9 @@ pub fn dh_table(chain: &Chain) -> DhTable {
     let mut joint_frames = Vec::with_capacity(frames.dof());
     let mut at = Rigid::IDENTITY;
     for joint in &frames.joints {
+        // A helical joint at `q = 0` has not advanced: only its angle's offset places it.
         let motion = match joint.joint.variable() {
-            Variable::Angle => Factor::RotZ(joint.offset),
+            Variable::Angle | Variable::Screw { .. } => Factor::RotZ(joint.offset),
             Variable::Displacement => Factor::TransZ(joint.offset),
         };
         at = at.then(&joint.placement).then(&Rigid::from(motion));
@@ -69,13 +70,9 @@ pub fn dh_table(chain: &Chain) -> DhTable {
         let next_axis = joint_frames.get(j + 1).map(axis_line);
         let frame = dh_frame(&joint_frames[j], &previous, next_axis, &tool_in_base);
         // The joint frame in the DH frame differs by a turn about z and a shift along it.
-        let offset = inverse(&frame).then(&joint_frames[j]);
-        let kind = match joint.joint.variable() {
-            Variable::Angle => JointKind::Revolute,
-            Variable::Displacement => JointKind::Prismatic,
-        };
+        let offset = frame.inverse().then(&joint_frames[j]);
         let dh_row = Row {
-            kind,
+            kind: row.kind,
             placement: Placement::Dh(Dh::default()),
             limits: row.limits,
             friction: joint.friction,
@@ -85,10 +82,10 @@ pub fn dh_table(chain: &Chain) -> DhTable {
             name: row.name.clone(),
             link_name: row.link_name.clone(),
         };
-        push(dh_row, &mut rows, &inverse(&previous).then(&frame));
+        push(dh_row, &mut rows, &previous.inverse().then(&frame));
         previous = frame;
     }
-    let tool_row = inverse(&previous).then(&tool_in_base);
+    let tool_row = previous.inverse().then(&tool_in_base);
     if tool_row != Rigid::IDENTITY {
         // The tool frame is the last row's: a fixed last row (a flange) keeps its names.
         let last = chain.rows.last().filter(|row| row.kind == JointKind::Fixed);
@@ -189,13 +186,6 @@ fn origin_of(placement: &Rigid) -> Origin {
         ((-r[1][2]).atan2(r[1][1]), 0.0)
     };
     Origin { xyz: placement.translation, rpy: [roll, pitch, yaw].map(snap), ..Origin::default() }
-}
-
-/// The inverse of a rigid transform.
-fn inverse(rigid: &Rigid) -> Rigid {
-    let rotation: [[f64; 3]; 3] = std::array::from_fn(|i| std::array::from_fn(|j| rigid.rotation[j][i]));
-    let translation = std::array::from_fn(|i| -dot(rotation[i], rigid.translation));
-    Rigid { rotation, translation }
 }
 
 /// Some unit vector across `z`.

@@ -80,8 +80,12 @@ pub(super) enum Angles {
 pub(super) struct Joint {
     /// The row's table: its `[[joints]]` header, or the inline table.
     pub span: Option<Range<usize>>,
-    /// `None` when missing or not an accepted word.
+    /// `None` when missing or not an accepted word. A helical kind's pitch is 0 here: the row's
+    /// `pitch` is read beside it and checked with the other values.
     pub kind: Option<JointKind>,
+    /// `pitch = 0.002`, a helical joint's advance, m/rad: required on a helical row, read on any
+    /// other only to be rejected.
+    pub pitch: Option<Number>,
     pub a: Option<Number>,
     pub alpha: Option<Number>,
     pub d: Option<Number>,
@@ -174,6 +178,7 @@ pub const TOP_FIELDS: &[&str] = &["name", "convention", "gravity", "angles", "ap
 /// The fields of a `[[joints]]` row.
 pub const JOINT_FIELDS: &[&str] = &[
     "type",
+    "pitch",
     "name",
     "a",
     "alpha",
@@ -443,9 +448,18 @@ impl<'a> Reader<'a> {
         let row = Field { node, path: String::new(), span: span.clone() };
         let table = self.table(&row).ok()?;
         let meant = self.unknown_keys(table, "", JOINT_FIELDS);
-        let kinds = [JointKind::Revolute, JointKind::Prismatic, JointKind::Fixed].map(|kind| (kind.name(), kind));
+        let kinds = [JointKind::Revolute, JointKind::Prismatic, JointKind::Helical { pitch: 0.0 }, JointKind::Fixed]
+            .map(|kind| (kind.name(), kind));
+        let kind = self.required(table, span.clone(), "type", &meant).and_then(|field| self.word(&field, &kinds)).ok();
+        let pitch = match kind {
+            Some(JointKind::Helical { .. }) => {
+                self.required(table, span.clone(), "pitch", &meant).and_then(|field| self.number(&field)).ok()
+            }
+            _ => self.optional_number(table, "pitch"),
+        };
         Some(Joint {
-            kind: self.required(table, span.clone(), "type", &meant).and_then(|field| self.word(&field, &kinds)).ok(),
+            kind,
+            pitch,
             a: self.optional_number(table, "a"),
             alpha: self.optional_number(table, "alpha"),
             d: self.optional_number(table, "d"),

@@ -10,7 +10,7 @@
 //! meshes and `package://` paths, `<transmission>`, `<gazebo>`, `<material>`) is ignored.
 //!
 //! The chain runs from a base link to a tip link (the file's root and its one leaf unless
-//! [`UrdfOptions`] says otherwise). A branch off it is lumped into the chain link it hangs from,
+//! [`ReadOptions`] says otherwise). A branch off it is lumped into the chain link it hangs from,
 //! as Pinocchio's `buildReducedModel` does with joints locked: links on `fixed` joints (a flange,
 //! `tool0`, sensor frames) as they are, moving ones (a gripper's fingers) locked at zero; the
 //! [`Reading`] says which joints were locked. What lies above the base is fixed ground and is
@@ -19,13 +19,12 @@
 //! is given. Numbers are bounded as a TOML file's are (a length within 1e6 m, a mass within
 //! 1e9 kg, …), and an angle that reads as degrees is warned about as a TOML file's is, the first
 //! of each attribute (`rpy="0 0 90"`, a revolute joint's `lower="-180"`). Links' mass properties
-//! are checked as a TOML link's are; [`UrdfOptions::inertia_warn`] makes the bodies that
+//! are checked as a TOML link's are; [`ReadOptions::inertia_warn`] makes the bodies that
 //! `inertia_check = "warn"` takes in a TOML file warnings.
 //!
 //! Every problem of the file is recorded with the element's place and reading goes on, so one
 //! error lists them all. Elements, links and joints are named in it as the file names them.
 
-use std::collections::BTreeMap;
 use std::ops::Range;
 
 use eomgen_runtime::chain::{Api, Chain, Convention, Friction, JointKind, Origin, Placement, Row};
@@ -34,13 +33,13 @@ use roxmltree::{Document, Node};
 
 use super::Findings;
 use super::format::{Angles, InertiaCheck};
+use super::tree::{self, End, Tree, TreeProblem};
 use super::validate::{
-    MAX_ROWS, Measure, Verdict, degrees_in_radians, inertia_problem, label_problem, limits_measure, name_problem,
-    range, snap, suggest_name, unit_axis, verdict, whole_chain_problem,
+    MAX_ROWS, Measure, Verdict, coefficient_problem, degrees_in_radians, inertia_problem, label_problem,
+    limits_measure, name_problem, range, snap, suggest_name, unit_axis, verdict, whole_chain_problem,
 };
 use crate::error::{ChainProblem, ProblemKind, UrdfProblem, ValueProblem};
 use crate::model::frames::Rigid;
-use crate::suggest::closest;
 
 /// ROS's gravity: z up (REP 103).
 pub const URDF_GRAVITY: [f64; 3] = [0.0, 0.0, -9.81];
@@ -48,7 +47,7 @@ pub const URDF_GRAVITY: [f64; 3] = [0.0, 0.0, -9.81];
 /// How a URDF's chain is chosen and named. All optional: the defaults suit a file that is one
 /// serial chain.
 #[derive(Clone, Debug, Default, PartialEq)]
-pub struct UrdfOptions {
+pub struct ReadOptions {
     /// The chain's fixed end (default: the file's root link).
     pub base: Option<String>,
     /// The chain's moving end, whose frame is the tool frame (default: the one leaf below the base).
@@ -63,7 +62,7 @@ pub struct UrdfOptions {
     pub inertia_warn: bool,
 }
 
-impl UrdfOptions {
+impl ReadOptions {
     /// The options set, by their field names, in the order of the fields.
     pub fn given(&self) -> Vec<&'static str> {
         let set = [
@@ -114,7 +113,7 @@ struct Joint<'a> {
 }
 
 /// Reads the URDF `source`; every problem goes to `found`. `None` when one was found.
-pub(super) fn read(source: &str, options: &UrdfOptions, found: &Findings) -> Option<(Chain, Reading)> {
+pub(super) fn read(source: &str, options: &ReadOptions, found: &Findings) -> Option<(Chain, Reading)> {
     let parsing = roxmltree::ParsingOptions { allow_dtd: true, ..roxmltree::ParsingOptions::default() };
     let document = match Document::parse_with_options(source, parsing) {
         Ok(document) => document,
@@ -137,8 +136,28 @@ pub(super) fn read(source: &str, options: &UrdfOptions, found: &Findings) -> Opt
     let reader = Reader { found, inertia_warn: options.inertia_warn };
     let links = reader.links(robot);
     let joints = reader.joints(robot);
-    let tree = reader.tree(&links, &joints)?;
-    let (base, tip) = reader.ends(&links, &tree, options)?;
+    let tree_links: Vec<tree::Link> =
+        links.iter().map(|link| tree::Link { name: link.name, body: link.body }).collect();
+    let tree_joints: Vec<tree::Joint> = joints
+        .iter()
+        .map(|joint| tree::Joint {
+            parent: joint.parent,
+            child: joint.child,
+            fixed: joint.kind == Some(JointKind::Fixed),
+            placement: placement(&joint.origin),
+        })
+        .collect();
+    let ends = Tree::new(&tree_links, &tree_joints).and_then(|tree| {
+        let ends = tree.ends(&tree_links, options.base.as_deref(), options.tip.as_deref())?;
+        Ok((tree, ends))
+    });
+    let (tree, (base, tip)) = match ends {
+        Ok(found) => found,
+        Err(problems) => {
+            problems.into_iter().for_each(|problem| reader.tree_problem(problem, &links, &joints));
+            return None;
+        }
+    };
     let path = tree.path(base, tip);
     let mut reading = Reading {
         ends: (links[base].name.to_owned(), links[tip].name.to_owned()),
@@ -157,12 +176,16 @@ pub(super) fn read(source: &str, options: &UrdfOptions, found: &Findings) -> Opt
         if let Some((kind, span)) = &joint.unsupported {
             reader.problem(span.clone(), UrdfProblem::Unsupported { joint: joint.name.to_owned(), kind });
         }
-        let (Some(kind), Some(child)) = (joint.kind, joint.child.and_then(|name| tree.index.get(name))) else {
+        let (Some(kind), Some(child)) = (joint.kind, joint.child.and_then(|name| tree.link(name))) else {
             continue;
         };
         reader.label(joint.node, "joint");
-        reader.label(links[*child].node, "link");
-        let link = tree.lumped(*child, &path, &links, &joints, &mut reading);
+        reader.label(links[child].node, "link");
+        let lumped = tree.lumped(child, &path, &tree_links, &tree_joints);
+        let on = links[child].name;
+        reading.locked.extend(lumped.locked.iter().map(|&j| (joints[j].name.to_owned(), on.to_owned())));
+        reading.lumped.extend(lumped.links.iter().map(|&l| (links[l].name.to_owned(), on.to_owned())));
+        let link = lumped.body;
         let (placement, limits, friction) = (Placement::Origin(joint.origin), joint.limits, joint.friction);
         let (name, link_name) = (Some(joint.name.to_owned()), joint.child.map(str::to_owned));
         rows.push(Row { kind, placement, limits, friction, armature: 0.0, link, shape: None, name, link_name });
@@ -303,109 +326,6 @@ fn named(tag: &str, node: Node) -> String {
     }
 }
 
-/// The links and joints by name and the tree they form.
-struct Tree<'a> {
-    /// Link name → index.
-    index: BTreeMap<&'a str, usize>,
-    /// Per link, the joint it hangs from.
-    parent: Vec<Option<usize>>,
-    /// Per link, the joints hanging from it, in file order.
-    children: Vec<Vec<usize>>,
-    root: usize,
-    /// Per joint, its child link.
-    child: Vec<Option<usize>>,
-    /// Per joint, its parent link.
-    parent_link: Vec<Option<usize>>,
-}
-
-impl Tree<'_> {
-    /// The joints from `base` down to `tip`, base first (`tip` hangs below `base`).
-    fn path(&self, base: usize, tip: usize) -> Vec<usize> {
-        let mut path = Vec::new();
-        let mut link = tip;
-        while link != base {
-            let Some(joint) = self.parent[link] else { break };
-            path.push(joint);
-            link = self.parent_link[joint].unwrap_or(base);
-        }
-        path.reverse();
-        path
-    }
-
-    /// Whether `link` hangs below `base` (or is it).
-    fn below(&self, link: usize, base: usize) -> bool {
-        let mut at = link;
-        loop {
-            if at == base {
-                return true;
-            }
-            match self.parent[at].and_then(|joint| self.parent_link[joint]) {
-                Some(up) => at = up,
-                None => return false,
-            }
-        }
-    }
-
-    /// The leaves at or below `link`, in file order (a stack, not recursion: a file may nest
-    /// links deeper than a thread's stack).
-    /// The nearest link that both `a` and `b` hang below (or are), if they are in one tree.
-    fn common_ancestor(&self, a: usize, b: usize) -> Option<usize> {
-        let mut at = a;
-        loop {
-            if self.below(b, at) {
-                return Some(at);
-            }
-            at = self.parent[at].and_then(|joint| self.parent_link[joint])?;
-        }
-    }
-
-    fn leaves(&self, link: usize) -> Vec<usize> {
-        let mut leaves = Vec::new();
-        let mut stack = vec![link];
-        while let Some(at) = stack.pop() {
-            let below: Vec<usize> = self.children[at].iter().filter_map(|&joint| self.child[joint]).collect();
-            if below.is_empty() {
-                leaves.push(at);
-            }
-            stack.extend(below.into_iter().rev());
-        }
-        leaves
-    }
-
-    /// Chain link `link`'s body with every branch off the chain (`path`) lumped in: links on
-    /// fixed joints as they are, moving ones locked at zero (recorded in `reading`).
-    fn lumped(
-        &self,
-        link: usize,
-        path: &[usize],
-        links: &[Link],
-        joints: &[Joint],
-        reading: &mut Reading,
-    ) -> Option<MassProperties> {
-        let mut body = links[link].body;
-        let mut stack: Vec<(usize, Rigid)> = self.children[link]
-            .iter()
-            .filter(|joint| !path.contains(joint))
-            .map(|&joint| (joint, Rigid::IDENTITY))
-            .collect();
-        while let Some((joint, above)) = stack.pop() {
-            let Some(child) = self.child[joint] else { continue };
-            let at = above.then(&placement(&joints[joint].origin));
-            let (chain_link, branch) = (links[link].name.to_owned(), links[child].name.to_owned());
-            if joints[joint].kind != Some(JointKind::Fixed) {
-                reading.locked.push((joints[joint].name.to_owned(), chain_link.clone()));
-            }
-            reading.lumped.push((branch, chain_link));
-            if let Some(branch_body) = &links[child].body {
-                let carried = at.carry(branch_body);
-                body = Some(body.map_or(carried, |body| body.combine(&carried)));
-            }
-            stack.extend(self.children[child].iter().rev().map(|&below| (below, at)));
-        }
-        body
-    }
-}
-
 /// A joint's origin as a transform: `Trans(xyz) · Rz(yaw) Ry(pitch) Rx(roll)`.
 fn placement(origin: &Origin) -> Rigid {
     Rigid { rotation: origin.rotation(), translation: origin.xyz }
@@ -435,7 +355,7 @@ impl<'f> Reader<'f> {
         );
     }
 
-    /// The module name asked for (`--name`, [`UrdfOptions::name`]), if it is one.
+    /// The module name asked for (`--name`, [`ReadOptions::name`]), if it is one.
     fn module_name(&self, name: &str) -> Option<String> {
         let Some(reason) = name_problem(name) else { return Some(name.to_owned()) };
         let problem = ValueProblem::BadName { reason, suggestion: suggest_name(name) };
@@ -444,7 +364,7 @@ impl<'f> Reader<'f> {
         None
     }
 
-    /// The gravity asked for (`--gravity`, [`UrdfOptions::gravity`]), if every component is finite
+    /// The gravity asked for (`--gravity`, [`ReadOptions::gravity`]), if every component is finite
     /// and within the TOML reader's bound.
     fn gravity(&self, gravity: [f64; 3]) -> Option<[f64; 3]> {
         let problem = gravity.iter().find_map(|&component| number_problem(component, Measure::Acceleration));
@@ -589,7 +509,7 @@ impl<'f> Reader<'f> {
     }
 
     /// A body inconsistent as published, by the policy of every reader ([`verdict`]): a warning
-    /// when [`UrdfOptions::inertia_warn`] takes it (as `inertia_check = "warn"` would,
+    /// when [`ReadOptions::inertia_warn`] takes it (as `inertia_check = "warn"` would,
     /// [`ValueProblem::is_accepted_by_warn`]), an error otherwise (`None`).
     fn inconsistent(&self, span: Range<usize>, element: String, problem: ValueProblem) -> Option<()> {
         let check = if self.inertia_warn { InertiaCheck::Warn } else { InertiaCheck::Check };
@@ -706,9 +626,8 @@ impl<'f> Reader<'f> {
         let described = format!("{element}'s `<dynamics>`");
         let coefficient = |attribute| {
             let [value] = self.numbers::<1>(dynamics, &described, attribute, Measure::Coefficient, Some([0.0]))?;
-            if value < 0.0 {
-                let element = attribute_of(attribute, &described);
-                self.reject(value_span(dynamics, attribute), element, ValueProblem::Negative(value));
+            if let Some(problem) = coefficient_problem(value) {
+                self.reject(value_span(dynamics, attribute), attribute_of(attribute, &described), problem);
             }
             Some(value)
         };
@@ -718,146 +637,50 @@ impl<'f> Reader<'f> {
         }
     }
 
-    /// The tree the joints make of the links: each joint's links found, each link hung from at
-    /// most one joint, no cycle, one root.
-    fn tree<'a>(&self, links: &[Link<'a>], joints: &[Joint<'a>]) -> Option<Tree<'a>> {
-        // No link, or none with a name: recorded by `links`.
-        if links.is_empty() {
-            return None;
-        }
-        let index: BTreeMap<&str, usize> = links.iter().enumerate().map(|(i, link)| (link.name, i)).collect();
-        let names: Vec<&str> = links.iter().map(|link| link.name).collect();
-        let mut parent: Vec<Option<usize>> = vec![None; links.len()];
-        let mut children = vec![Vec::new(); links.len()];
-        let mut child_of = vec![None; joints.len()];
-        let mut parent_link = vec![None; joints.len()];
-        let mut fine = true;
-        for (j, joint) in joints.iter().enumerate() {
-            let mut find = |name: Option<&str>, tag: &str| {
-                let name = name?;
-                let found = index.get(name).copied();
-                if found.is_none() {
-                    fine = false;
-                    let problem = UrdfProblem::UnknownLink {
-                        joint: joint.name.to_owned(),
-                        link: name.to_owned(),
-                        suggestion: closest(name, &names).map(str::to_owned),
-                    };
-                    self.problem(link_span(joint.node, tag), problem);
-                }
-                found
-            };
-            let (up, down) = (find(joint.parent, "parent"), find(joint.child, "child"));
-            let (Some(up), Some(down)) = (up, down) else {
-                fine = false;
-                continue;
-            };
-            if let Some(first) = parent[down] {
-                fine = false;
-                let problem = UrdfProblem::TwoParents {
-                    link: links[down].name.to_owned(),
-                    first: joints[first].name.to_owned(),
-                    second: joint.name.to_owned(),
+    /// Words a problem of the tree (`links` and `joints` the ones it was built from) at the
+    /// element it is about.
+    fn tree_problem(&self, problem: TreeProblem, links: &[Link], joints: &[Joint]) {
+        let link = |l: usize| links[l].name.to_owned();
+        let joint = |j: usize| joints[j].name.to_owned();
+        let (span, problem) = match problem {
+            TreeProblem::UnknownLink { joint: j, end, name, suggestion } => {
+                let tag = match end {
+                    End::Parent => "parent",
+                    End::Child => "child",
                 };
-                self.problem(link_span(joint.node, "child"), problem);
-                continue;
+                (
+                    Some(link_span(joints[j].node, tag)),
+                    UrdfProblem::UnknownLink { joint: joint(j), link: name, suggestion },
+                )
             }
-            parent[down] = Some(j);
-            children[up].push(j);
-            child_of[j] = Some(down);
-            parent_link[j] = Some(up);
-        }
-        if !fine {
-            return None;
-        }
-        if let Some((link, mut cycle)) = cycle(&parent, &parent_link) {
-            cycle.sort_unstable();
-            let joints = cycle.iter().map(|&joint| joints[joint].name.to_owned()).collect();
-            self.problem(tag_span(links[link].node), UrdfProblem::Cycle { link: links[link].name.to_owned(), joints });
-            return None;
-        }
-        let roots: Vec<usize> = (0..links.len()).filter(|&link| parent[link].is_none()).collect();
-        let [root] = roots[..] else {
-            // Without a cycle, some link is a root: there are several.
-            let span = roots.get(1).map_or(0..0, |&second| tag_span(links[second].node));
-            let roots = roots.iter().map(|&link| links[link].name.to_owned()).collect();
-            self.problem(span, UrdfProblem::Roots { roots });
-            return None;
+            TreeProblem::TwoParents { link: l, first, second } => {
+                let problem = UrdfProblem::TwoParents { link: link(l), first: joint(first), second: joint(second) };
+                (Some(link_span(joints[second].node, "child")), problem)
+            }
+            TreeProblem::Cycle { link: l, joints: cycle } => {
+                let problem = UrdfProblem::Cycle { link: link(l), joints: cycle.into_iter().map(joint).collect() };
+                (Some(tag_span(links[l].node)), problem)
+            }
+            TreeProblem::Roots { roots } => {
+                let span = roots.get(1).map_or(0..0, |&second| tag_span(links[second].node));
+                (Some(span), UrdfProblem::Roots { roots: roots.into_iter().map(link).collect() })
+            }
+            TreeProblem::NoSuchLink { end, name, suggestion } => {
+                (None, UrdfProblem::NoSuchLink { end, name, suggestion })
+            }
+            TreeProblem::AmbiguousTip { base, leaves } => {
+                let problem =
+                    UrdfProblem::AmbiguousTip { base: link(base), leaves: leaves.into_iter().map(link).collect() };
+                (Some(tag_span(links[base].node)), problem)
+            }
+            TreeProblem::NotBelow { base, tip, above_both } => {
+                let problem =
+                    UrdfProblem::NotBelow { base: link(base), tip: link(tip), above_both: above_both.map(link) };
+                (Some(tag_span(links[tip].node)), problem)
+            }
         };
-        Some(Tree { index, parent, children, root, child: child_of, parent_link })
+        self.found.add(span, None, "", ProblemKind::Urdf(problem));
     }
-
-    /// The chain's base and tip links, as asked or by default.
-    fn ends<'a>(&self, links: &[Link<'a>], tree: &Tree<'a>, options: &UrdfOptions) -> Option<(usize, usize)> {
-        let names: Vec<&str> = links.iter().map(|link| link.name).collect();
-        let find = |end: &'static str, name: &str| {
-            let found = tree.index.get(name).copied();
-            if found.is_none() {
-                let suggestion = closest(name, &names).map(str::to_owned);
-                let problem = UrdfProblem::NoSuchLink { end, name: name.to_owned(), suggestion };
-                self.found.add(None, None, "", ProblemKind::Urdf(problem));
-            }
-            found
-        };
-        // Both ends are looked up before either is missing, so that both are reported.
-        let base = match &options.base {
-            Some(name) => find("base", name),
-            None => Some(tree.root),
-        };
-        let tip = match &options.tip {
-            Some(name) => find("tip", name),
-            None => {
-                let leaves = tree.leaves(base?);
-                match leaves[..] {
-                    [leaf] => Some(leaf),
-                    _ => {
-                        let leaves = leaves.iter().map(|&leaf| links[leaf].name.to_owned()).collect();
-                        let problem = UrdfProblem::AmbiguousTip { base: links[base?].name.to_owned(), leaves };
-                        self.problem(tag_span(links[base?].node), problem);
-                        None
-                    }
-                }
-            }
-        };
-        let (base, tip) = (base?, tip?);
-        if !tree.below(tip, base) {
-            let above_both = match tree.common_ancestor(base, tip) {
-                Some(common) if common != tip => Some(links[common].name.to_owned()),
-                _ => None,
-            };
-            let problem = UrdfProblem::NotBelow {
-                base: links[base].name.to_owned(),
-                tip: links[tip].name.to_owned(),
-                above_both,
-            };
-            self.problem(tag_span(links[tip].node), problem);
-            return None;
-        }
-        Some((base, tip))
-    }
-}
-
-/// A link on a cycle and the cycle's joints (each link's parent joint, round the cycle), if the
-/// parent relation has one: every link walked up once, until a link already walked.
-fn cycle(parent: &[Option<usize>], parent_link: &[Option<usize>]) -> Option<(usize, Vec<usize>)> {
-    // 0: not walked; 1: on the current walk; 2: walked, and no cycle above it.
-    let mut state = vec![0u8; parent.len()];
-    for start in 0..parent.len() {
-        let mut walk = Vec::new();
-        let mut at = Some(start);
-        while let Some(link) = at.filter(|&link| state[link] != 2) {
-            if state[link] == 1 {
-                let first = walk.iter().position(|&on| on == link).unwrap_or(0);
-                let joints = walk[first..].iter().filter_map(|&on| parent[on]).collect();
-                return Some((link, joints));
-            }
-            state[link] = 1;
-            walk.push(link);
-            at = parent[link].and_then(|joint| parent_link[joint]);
-        }
-        walk.into_iter().for_each(|link| state[link] = 2);
-    }
-    None
 }
 
 /// The first child element of `node` with tag `tag`.

@@ -134,12 +134,18 @@ pub(super) fn verdict(check: InertiaCheck, problem: &ValueProblem) -> Verdict {
     }
 }
 
+/// What is wrong with a joint's friction coefficient (viscous or Coulomb) or its armature, every
+/// reader's rule: a negative one, which would feed energy in.
+pub(super) fn coefficient_problem(value: f64) -> Option<ValueProblem> {
+    (value < 0.0).then_some(ValueProblem::Negative(value))
+}
+
 /// The unit of a joint's limits, every reader's: metres for a prismatic joint, angles (in the
 /// file's unit) otherwise.
 pub(super) fn limits_measure(kind: Option<JointKind>, angles: Angles) -> Measure {
     match kind {
         Some(JointKind::Prismatic) => Measure::Length,
-        Some(JointKind::Revolute | JointKind::Fixed) | None => Measure::Angle(angles),
+        Some(JointKind::Revolute | JointKind::Helical { .. } | JointKind::Fixed) | None => Measure::Angle(angles),
     }
 }
 
@@ -456,8 +462,8 @@ impl Check<'_> {
     /// A number that must not be negative, zero when absent.
     fn non_negative(&self, number: &Option<Number>, field: &str) -> Option<f64> {
         let value = self.optional(number, field, Measure::Coefficient)?;
-        match number {
-            Some(number) if value < 0.0 => self.reject(number.span(), field, ValueProblem::Negative(value)),
+        match (number, coefficient_problem(value)) {
+            (Some(number), Some(problem)) => self.reject(number.span(), field, problem),
             _ => Some(value),
         }
     }
@@ -514,7 +520,7 @@ impl Check<'_> {
             (nothing.then_some(None), nothing.then(Friction::default), nothing.then_some(0.0))
         } else {
             (
-                self.limits(&joint.limits, limits_measure),
+                self.limits(&joint.limits, limits_measure, matches!(joint.kind, Some(JointKind::Helical { .. }))),
                 self.friction(&joint.friction),
                 self.non_negative(&joint.armature, "armature"),
             )
@@ -528,8 +534,9 @@ impl Check<'_> {
             None => Some(None),
         });
         let [name, link_name] = names;
+        let kind = self.kind(joint);
         let (link, shape) = link?;
-        let (kind, placement) = (joint.kind?, placement?);
+        let (kind, placement) = (kind?, placement?);
         Some(Row {
             kind,
             placement,
@@ -541,6 +548,24 @@ impl Check<'_> {
             name: name?,
             link_name: link_name?,
         })
+    }
+
+    /// The row's joint kind, a helical joint's with its `pitch` (m/rad, whatever `angles` says):
+    /// finite and not zero. A `pitch` on a row of another kind is rejected.
+    fn kind(&self, joint: &Joint) -> Option<JointKind> {
+        match (joint.kind?, &joint.pitch) {
+            (JointKind::Helical { .. }, pitch) => {
+                // A missing pitch was reported where the row was read.
+                let pitch = pitch.as_ref()?;
+                let value = self.number(pitch, "pitch", Measure::Length)?;
+                if value == 0.0 {
+                    return self.reject(pitch.span(), "pitch", ValueProblem::ZeroPitch);
+                }
+                Some(JointKind::Helical { pitch: value })
+            }
+            (_, Some(pitch)) => self.reject(pitch.span(), "pitch", ValueProblem::PitchWithoutScrew),
+            (kind, None) => Some(kind),
+        }
     }
 
     /// A row's DH parameters, each zero when absent.
@@ -595,14 +620,18 @@ impl Check<'_> {
     /// `limits = [lower, upper]`, if given. Limits in radians (`measure`) are warned about once
     /// when an entry reads as degrees ([`degrees_in_radians`]): the first such entry; limits in
     /// degrees when both are under 7 in magnitude, as a joint's range in radians is (±2π and
-    /// less) and one in degrees rarely is: the lower one.
-    fn limits(&self, limits: &Option<Numbers>, measure: Measure) -> Option<Option<[f64; 2]>> {
+    /// less) and one in degrees rarely is: the lower one. Neither for a helical joint
+    /// (`screw`), whose range is often many turns.
+    fn limits(&self, limits: &Option<Numbers>, measure: Measure, screw: bool) -> Option<Option<[f64; 2]>> {
         let Some(limits) = limits else { return Some(None) };
         let [lower, upper] = self.array::<2>(limits, "limits", measure)?;
         let range = match range(lower, upper) {
             Ok(range) => range,
             Err(problem) => return self.reject(limits.span(), "limits", problem),
         };
+        if screw {
+            return Some(range);
+        }
         if let Measure::Angle(Angles::Radians) = measure
             && let Some((number, problem)) =
                 limits.value.iter().find_map(|number| Some((number, degrees_in_radians(number.value)?)))

@@ -27,6 +27,9 @@ pub fn to_toml(chain: &Chain) -> String {
     for row in &chain.rows {
         let kind = row.kind.name();
         let _ = writeln!(text, "\n[[joints]]\ntype = \"{kind}\"");
+        if let JointKind::Helical { pitch } = row.kind {
+            let _ = writeln!(text, "pitch = {pitch:?}");
+        }
         if let Some(name) = &row.name {
             let _ = writeln!(text, "name = {name:?}");
         }

@@ -14,6 +14,7 @@ use crate::catalogue::identifiable::BaseParameters;
 use crate::catalogue::model::Model;
 use crate::emit::Binding;
 use crate::emit::report::short_number;
+use crate::model::frames::JointFrames;
 use crate::model::parameters::{self, Bodies, Inertial, at};
 
 /// Plain text or LaTeX.
@@ -206,11 +207,11 @@ fn base_name(base: &BaseParameters, b: usize) -> String {
 
 /// The bodies of `dof` joint frames, all zero but standard parameter `p`, which is 1: the
 /// column of the dynamics that parameter multiplies.
-fn unit_bodies(r: &mut PolyRing, dof: usize, p: usize) -> Vec<Inertial<crate::algebra::canonical::Poly>> {
-    let mut pi = vec![0.0; dof * parameters::PER_JOINT];
+fn unit_bodies(r: &mut PolyRing, frames: &JointFrames, p: usize) -> Vec<Inertial<crate::algebra::canonical::Poly>> {
+    let mut pi = vec![0.0; frames.dof() * parameters::PER_JOINT];
     pi[p] = 1.0;
     let pi: Vec<_> = pi.into_iter().map(|x| r.constant(x)).collect();
-    (0..dof).map(|k| Inertial::of_joint(&pi, k)).collect()
+    parameters::bodies(r, frames, &pi)
 }
 
 /// `(c₁) β₁ + (c₂) β₂ + …`: a sum of base parameters `terms` with their coefficient polynomials.
@@ -269,7 +270,7 @@ impl InBase {
                 at::VISCOUS => forms.friction.push((b, qd)),
                 at::COULOMB => forms.friction.push((b, format!("sign({qd})"))),
                 _ => {
-                    let unit = unit_bodies(&mut r, n, p);
+                    let unit = unit_bodies(&mut r, frames, p);
                     let m = crba::mass_matrix(&mut r, frames, Bodies::Given(&unit));
                     let c = lagrange::coriolis_matrix(&mut r, &m);
                     let given = Bodies::Given(&unit);

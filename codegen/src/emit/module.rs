@@ -343,7 +343,7 @@ pub(super) fn root_sections(model: &Model) -> (TokenStream, String) {
     let item = format(quote! {
         /// The root section of each joint's link, where the joint's wrench (its row of
         /// `joint_wrenches`) enters the link: the link's cross-section and its centroid and axes
-        /// in the joint's frame, for [`RootSection::stress`](eomgen_runtime::stress::RootSection::stress)
+        /// in the joint's frame (the one `joint_wrenches` reports in), for [`RootSection::stress`](eomgen_runtime::stress::RootSection::stress)
         /// (Pa). `None` where the description gives the link by its mass properties rather
         /// than a `shape`.
         pub const SECTIONS: [Option<#ty>; DOF] = [#(#sections),*];

@@ -11,7 +11,7 @@
 
 use std::fmt::Write;
 
-use eomgen_runtime::chain::{Chain, Placement};
+use eomgen_runtime::chain::{Chain, Placement, Variable};
 
 use crate::description::Reading;
 use eomgen_runtime::reference::check_planar;
@@ -68,6 +68,18 @@ pub fn table(chain: &Chain) -> String {
             let (xyz, rpy, axis) = (triple(origin.xyz), triple(origin.rpy), triple(origin.axis));
             let _ = writeln!(text, "{:<4} {kind:<10} {xyz:<25} {rpy:<25} {axis:<16} {mass:<10} {names}", i + 1);
         }
+    }
+    let screws: Vec<String> = chain
+        .joints()
+        .filter_map(|joint| match joint.variable {
+            Variable::Screw { pitch } => {
+                Some(format!("`{}` {} m/rad", chain.joint_name(joint.row_index), short_number(pitch)))
+            }
+            Variable::Angle | Variable::Displacement => None,
+        })
+        .collect();
+    if !screws.is_empty() {
+        let _ = writeln!(text, "\nHelical joints turn by q and advance pitch · q along z: {}.", screws.join(", "));
     }
     text
 }

@@ -94,7 +94,7 @@ pub enum FileProblem {
         /// Its 1-based column, in characters of the valid text before it.
         column: usize,
     },
-    /// Options of a URDF's reading ([`UrdfOptions`](crate::UrdfOptions)) given for a TOML
+    /// Options of a URDF's reading ([`ReadOptions`](crate::ReadOptions)) given for a TOML
     /// description, which has no tree to choose a chain from and says its own name and gravity.
     UrdfOptions {
         /// The options given, by their field names: `base`, `tip`, `name`, `gravity`,
@@ -225,6 +225,10 @@ pub enum ValueProblem {
     DhWithOrigin,
     /// A joint `axis` of zero length, which has no direction.
     ZeroAxis,
+    /// A helical joint's `pitch` is zero: it would not advance, a revolute joint.
+    ZeroPitch,
+    /// A `pitch` on a row whose joint is not helical.
+    PitchWithoutScrew,
     /// `inertia_check` on a link with a `shape`, whose inertia is always consistent.
     InertiaCheckWithShape,
     /// An angle in radians that is larger than 2π and, read as degrees, a whole multiple of 15°
@@ -289,6 +293,8 @@ impl ValueProblem {
             | ValueProblem::RodHasNoVolume
             | ValueProblem::DhWithOrigin
             | ValueProblem::ZeroAxis
+            | ValueProblem::ZeroPitch
+            | ValueProblem::PitchWithoutScrew
             | ValueProblem::InertiaCheckWithShape
             | ValueProblem::LooksLikeDegrees { .. }
             | ValueProblem::LooksLikeRadians { .. }
@@ -590,8 +596,8 @@ pub enum Error {
 /// multiple of π/2 ([`ValueProblem::NearRightAngle`]), and a spatial chain on the default gravity
 /// ([`ChainProblem::DefaultGravity`]).
 ///
-/// A body accepted knowingly (`inertia_check = "accept"`) is no warning: [`crate::load_with_warnings`]
-/// and [`crate::Config`] leave it out. [`crate::Loaded::load_with_accepted`] gives it, for a person
+/// A body accepted knowingly (`inertia_check = "accept"`) is no warning: [`crate::Config`] and
+/// [`crate::Loaded::without_accepted`] leave it out. [`crate::read`] gives it, for a person
 /// reviewing the description (`eomgen check`), as a `Warning` with [`Warning::accepted`] set,
 /// shown as `note:` with the words and the caret of the warning `"warn"` would give.
 #[derive(Clone, Debug, PartialEq)]
@@ -601,7 +607,7 @@ pub struct Warning {
     /// What is inconsistent, and where.
     pub problem: Problem,
     /// Whether the description accepts it knowingly (`inertia_check = "accept"`): then it is
-    /// shown as a `note:`, and only where asked for ([`crate::Loaded::load_with_accepted`]).
+    /// shown as a `note:`, and only where asked for ([`crate::read`] gives it).
     pub accepted: bool,
 }
 

@@ -201,8 +201,8 @@ impl Problem {
                  to accept it with a warning on every build",
             ),
             ProblemKind::Urdf(UrdfProblem::Value { problem, .. }) if problem.is_accepted_by_warn() => Some(
-                "to use a vendor's model as published, `--inertia-warn` (`UrdfOptions::inertia_warn` in a build \
-                 script) accepts it with a warning",
+                "to use a vendor's model as published, `--inertia-warn` (`.inertia_warn()` in a build script) \
+                 accepts it with a warning",
             ),
             _ => None,
         }

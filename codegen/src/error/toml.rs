@@ -100,7 +100,12 @@ pub(super) fn missing_help(in_row: bool, field: &str) -> Option<&'static str> {
         (false, "convention") => {
             "add `convention = \"standard\"` (distal: Spong, Corke) or `\"modified\"` (proximal: Craig)"
         }
-        (true, "type") => "add `type = \"revolute\"`, `\"prismatic\"` or `\"fixed\"`",
+        (true, "type") => "add `type = \"revolute\"`, `\"prismatic\"`, `\"helical\"` or `\"fixed\"`",
+        (true, "pitch") => {
+            "a helical joint advances `pitch` metres along its axis per radian it turns: add e.g. \
+             `pitch = 0.0031831` (a lead of 20 mm per turn is 0.02 / 2π m/rad; negative for a \
+             left-handed screw)"
+        }
         (true, "link.mass" | "link.com" | "link.inertia") => {
             "a link needs `mass` (kg), `com` ([x, y, z], m, in the row's frame) and `inertia` \
              ([ixx, iyy, izz, ixy, ixz, iyz], kg·m², about the centre of mass), or a `shape` \
@@ -169,6 +174,13 @@ pub(super) fn value_help(field: &str, problem: &ValueProblem) -> Option<String> 
                                    need not be of unit length"
             .to_owned(),
         ValueProblem::InertiaCheckWithShape => "remove `inertia_check`".to_owned(),
+        ValueProblem::ZeroPitch => "a helical joint of pitch 0 is a revolute joint: write `type = \"revolute\"`, \
+                                    or give the advance per radian, m/rad (a lead of 20 mm per turn is \
+                                    0.0031831)"
+            .to_owned(),
+        ValueProblem::PitchWithoutScrew => {
+            "remove `pitch`, or make the row `type = \"helical\"`, a screw that advances `pitch` m per rad".to_owned()
+        }
         ValueProblem::LooksLikeDegrees { value, radians } => format!(
             "write the angle in radians: {}° is `{radians:?}`; or, if every angle of the file is in degrees, \
              `angles = \"degrees\"` at the top level (then every `alpha`, `theta` and revolute `limits` is read \

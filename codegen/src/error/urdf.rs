@@ -230,6 +230,8 @@ pub(super) fn urdf_value_help(problem: &ValueProblem) -> Option<String> {
         | ValueProblem::DensityWithoutShape
         | ValueProblem::RodHasNoVolume
         | ValueProblem::DhWithOrigin
+        | ValueProblem::ZeroPitch
+        | ValueProblem::PitchWithoutScrew
         | ValueProblem::InertiaCheckWithShape
         | ValueProblem::LooksLikeRadians { .. }
         | ValueProblem::NearRightAngle { .. } => return None,

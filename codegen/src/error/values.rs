@@ -47,6 +47,8 @@ pub(super) fn value_message(subject: &str, problem: &ValueProblem) -> String {
         ValueProblem::RodHasNoVolume => format!("{subject} cannot fill a thin rod"),
         ValueProblem::DhWithOrigin => format!("{subject} cannot be given in a row placed by `origin` and `axis`"),
         ValueProblem::ZeroAxis => format!("{subject} has no direction"),
+        ValueProblem::ZeroPitch => format!("{subject} must not be zero"),
+        ValueProblem::PitchWithoutScrew => format!("{subject} is for a helical joint only"),
         ValueProblem::InertiaCheckWithShape => format!("{subject} has nothing to accept on a link with a `shape`"),
         ValueProblem::LooksLikeDegrees { value, .. } => {
             format!("{subject} is read as {} rad; did you mean {}°?", number(*value), number(*value))
@@ -89,6 +91,8 @@ pub(super) fn value_label(problem: &ValueProblem) -> String {
         ValueProblem::RodHasNoVolume => "a rod has no volume",
         ValueProblem::DhWithOrigin => "the row is placed by `origin` and `axis`",
         ValueProblem::ZeroAxis => "a zero vector",
+        ValueProblem::ZeroPitch => "a screw that does not advance",
+        ValueProblem::PitchWithoutScrew => "not a helical joint",
         ValueProblem::InertiaCheckWithShape => "a shape's inertia is always consistent",
         ValueProblem::LooksLikeDegrees { value, .. } => {
             return format!("{} rad is {:.1} turns", number(*value), value.abs() / std::f64::consts::TAU);

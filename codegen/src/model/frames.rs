@@ -1,8 +1,10 @@
 //! The model every algorithm reads: the chain as joint frames, the shape every rigid-body
 //! library gives a serial chain. Joint frame `k` sits just after joint `k`'s motion, its z axis
-//! the joint axis; between two joint frames there is one constant placement (fixed rows and
-//! the constant parts of the rows fold into it), and every body is lumped, numerically, into the
-//! joint frame it rides on. [`super::rows`] builds it from a chain's rows (DH rows and origin
+//! the joint axis; between two joint frames there is one constant placement (fixed rows and the
+//! constant parts of the rows fold into it), and every body is lumped, numerically, into the
+//! joint frame it rides on. Where a user reads a joint's wrench or its body's parameters is the
+//! frame of the body after the joint at the joint, which may differ from it by a constant
+//! transform ([`JointFrame::report`]). [`super::rows`] builds it from a chain's rows (DH rows and origin
 //! rows alike); nothing after it reads the rows.
 
 use eomgen_runtime::chain::Friction;
@@ -35,6 +37,13 @@ impl Rigid {
         Rigid { rotation, translation: self.apply(other.translation) }
     }
 
+    /// The inverse transform: the parent frame in the child frame (`Rᵀ`, `−Rᵀ t`).
+    pub fn inverse(&self) -> Rigid {
+        let rotation: [[f64; 3]; 3] = std::array::from_fn(|i| std::array::from_fn(|j| self.rotation[j][i]));
+        let translation = std::array::from_fn(|i| -(0..3).map(|k| rotation[i][k] * self.translation[k]).sum::<f64>());
+        Rigid { rotation, translation }
+    }
+
     /// A point of the child frame in the parent frame.
     fn apply(&self, p: [f64; 3]) -> [f64; 3] {
         std::array::from_fn(|i| self.translation[i] + (0..3).map(|k| self.rotation[i][k] * p[k]).sum::<f64>())
@@ -60,14 +69,14 @@ impl Rigid {
     }
 }
 
-/// One joint variable's frame, just after the joint's motion.
+/// One joint variable's frame, just after the joint's motion (z its axis).
 #[derive(Clone, Debug, PartialEq)]
 pub struct JointFrame {
     /// The variable's index in `q`.
     pub index: usize,
     /// How the variable moves this frame.
     pub joint: JointModel,
-    /// The constant the variable adds to (`θ` or `d` of its DH row).
+    /// The constant the variable adds to (`θ` or `d` of its DH row, 0 for an origin row).
     pub offset: f64,
     /// From the previous joint frame (or the base) to this frame before its motion.
     pub placement: Rigid,
@@ -77,9 +86,19 @@ pub struct JointFrame {
     pub friction: Friction,
     /// The rotor inertia reflected through the gearbox, on `M`'s diagonal: kg·m², kg when it slides.
     pub armature: f64,
-    /// The root section of the link the joint's row describes by a shape, in this frame's
-    /// coordinates: where the joint's wrench goes into the link ([`eomgen_runtime::stress`]).
+    /// The root section of the link the joint's row describes by a shape, in the coordinates of
+    /// [`JointFrame::report`]: where the joint's wrench goes into the link
+    /// ([`eomgen_runtime::stress`]).
     pub root: Option<RootSection>,
+    /// The frame of the body after the joint, at the joint, in this frame: where the joint's
+    /// wrench is reported and its body's standard parameters are given, the frame a user of the
+    /// description knows. The identity for a standard DH row (frame `i − 1` turned by `θᵢ`, this
+    /// frame); for a row whose own frame is on its joint
+    /// ([`Row::frame_at_joint`](eomgen_runtime::chain::Row::frame_at_joint)) that frame: `Tz(dᵢ)`
+    /// for a modified DH revolute row (Craig's frame `i`), the turn back from z to the axis for a
+    /// URDF joint (its child link's frame). The algorithms run in this frame, whose z is the
+    /// joint's axis, and turn their results into that one where a user reads them.
+    pub report: Rigid,
 }
 
 impl JointFrame {

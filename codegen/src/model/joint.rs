@@ -1,6 +1,6 @@
 //! Joint kinds as models: what a joint's variable means, how it moves the frame after it, and
 //! the direction it moves it in (its motion subspace). This is the one place that tells a
-//! revolute joint from a prismatic one; the algorithms ask the joint.
+//! revolute joint from a prismatic or a helical one; the algorithms ask the joint.
 
 use eomgen_runtime::chain::Variable;
 
@@ -31,7 +31,7 @@ impl Subspace {
 }
 
 /// A joint's model: its variable and how that variable moves the frame after it.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct JointModel {
     variable: Variable,
 }
@@ -47,13 +47,22 @@ impl JointModel {
         self.variable
     }
 
-    /// The motion `q[joint] + offset` makes: `Rz(q + θ₀)` or `Tz(q + d₀)`.
+    /// The motion `q[joint] + offset` makes: `Rz(q + θ₀)`, `Tz(q + d₀)` or, helical,
+    /// `Rz(q + θ₀) Tz(pitch · q)`.
     pub fn motion<R: Ring>(self, r: &mut R, joint: usize, offset: f64) -> Pose<R::E> {
         let identity = r.identity();
         match self.variable {
             Variable::Angle => {
                 let cs = r.joint_cos_sin(joint, offset);
                 Pose { rotation: r.rot_z(cs), origin: identity.origin }
+            }
+            Variable::Screw { pitch } => {
+                let cs = r.joint_cos_sin(joint, offset);
+                let q = r.input(Quantity::Position, joint);
+                let lead = r.constant(pitch);
+                let advance = r.mul(&[lead, q]);
+                let zero = r.constant(0.0);
+                Pose { rotation: r.rot_z(cs), origin: [zero, zero, advance] }
             }
             Variable::Displacement => {
                 let q = r.input(Quantity::Position, joint);
@@ -71,6 +80,7 @@ impl JointModel {
         match self.variable {
             Variable::Angle => Subspace { angular: Z, linear: [0.0; 3] },
             Variable::Displacement => Subspace { angular: [0.0; 3], linear: Z },
+            Variable::Screw { pitch } => Subspace { angular: Z, linear: Z.map(|z| z * pitch) },
         }
     }
 }

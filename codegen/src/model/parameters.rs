@@ -1,6 +1,7 @@
 //! The chain's standard dynamic parameters: what the dynamics are linear in. Per joint frame,
 //! in Khalil and Dombre's order (*Modeling, Identification and Control of Robots*, 2002, §9.3),
-//! thirteen numbers: the lumped body's inertia tensor about the joint frame's origin in its axes
+//! thirteen numbers: the lumped body's inertia tensor about the origin of the frame of the body
+//! after the joint ([`JointFrame::report`](super::frames::JointFrame::report)), in its axes
 //! (`XX XY XZ YY YZ ZZ`, kg·m²), its first moments `m c` (`MX MY MZ`, kg·m), its mass `M` (kg),
 //! and the joint's armature `IA`, viscous `FV` and Coulomb `FC` friction. The body on the base
 //! never moves and has none.
@@ -10,7 +11,7 @@
 
 use eomgen_runtime::geometry::MassProperties;
 
-use super::frames::JointFrames;
+use super::frames::{JointFrames, Rigid};
 use crate::algebra::Ring;
 use crate::algebra::vector::{Linear, Matrix, Vector};
 
@@ -39,7 +40,7 @@ pub mod at {
 /// A rigid body's spatial inertia about a frame's origin, in its axes, as ring elements: mass,
 /// first moment `h = m c` and rotational inertia `Ī = I_c + m (|c|² 1 − c cᵀ)`. Constants for a
 /// described body ([`Inertial::of`]), or inputs of a graph, the standard parameters
-/// ([`Inertial::of_joint`]), for the regressor and the functions of parameters given at run time.
+/// ([`bodies`]), for the regressor and the functions of parameters given at run time.
 #[derive(Clone, Copy, Debug)]
 pub struct Inertial<E> {
     /// kg.
@@ -80,8 +81,42 @@ impl<E: Copy> Inertial<E> {
         }
     }
 
-    /// The body of joint frame `joint` from its parameters in `pi` (the whole vector).
-    pub fn of_joint(pi: &[E], joint: usize) -> Inertial<E> {
+    /// The body given about the origin of the frame `to` places (in the frame it is wanted in)
+    /// and in its axes, about this frame's origin and in its axes: `m' = m`, `h' = R h + m p`,
+    /// `Ī' = R Ī Rᵀ − [p]×[R h]× − [R h]×[p]× − m [p]×²`, linear in the body's numbers.
+    pub fn carried<R: Ring<E = E>>(self, r: &mut R, to: &Rigid) -> Inertial<E> {
+        if *to == Rigid::IDENTITY {
+            return self;
+        }
+        let rotation = r.matrix(to.rotation);
+        let p = r.vector(to.translation);
+        let h = r.apply(&rotation, self.h);
+        let mp = r.scale(self.mass, p);
+        // R Ī Rᵀ, then `δᵢⱼ (2 p·g + m |p|²) − (gᵢ pⱼ + pᵢ gⱼ) − m pᵢ pⱼ` with `g = R h`.
+        let turned = r.product(&rotation, &self.ibar);
+        let turned: Matrix<E> = std::array::from_fn(|i| std::array::from_fn(|j| r.dot(turned[i], rotation[j])));
+        let pg = r.dot(p, h);
+        let two = r.constant(2.0);
+        let twice_pg = r.mul(&[two, pg]);
+        let p2 = r.constant(to.translation.iter().map(|x| x * x).sum());
+        let mp2 = r.mul(&[self.mass, p2]);
+        let diagonal = r.add(&[twice_pg, mp2]);
+        let ibar = std::array::from_fn(|i| {
+            std::array::from_fn(|j| {
+                let gp = r.mul(&[h[i], p[j]]);
+                let pg = r.mul(&[p[i], h[j]]);
+                let mpp = r.mul(&[mp[i], p[j]]);
+                let off = r.add(&[gp, pg, mpp]);
+                let on = if i == j { r.add(&[turned[i][j], diagonal]) } else { turned[i][j] };
+                r.sub(on, off)
+            })
+        });
+        Inertial { mass: self.mass, h: r.vadd(h, mp), ibar }
+    }
+
+    /// The body of joint frame `joint` from its parameters in `pi` (the whole vector), about the
+    /// origin of the frame they are given in and in its axes.
+    fn of_joint(pi: &[E], joint: usize) -> Inertial<E> {
         let p = &pi[joint * PER_JOINT..(joint + 1) * PER_JOINT];
         let [xx, xy, xz, yy, yz, zz] = std::array::from_fn(|i| p[at::INERTIA + i]);
         Inertial {
@@ -90,6 +125,14 @@ impl<E: Copy> Inertial<E> {
             ibar: [[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]],
         }
     }
+}
+
+/// The bodies the standard parameters `pi` (the whole vector, elements of `r`: inputs of a graph,
+/// or constants) give, one per joint frame, about its origin and in its axes, where the
+/// algorithms move them: each given in the frame of the body after its joint
+/// ([`JointFrame::report`](super::frames::JointFrame::report)) and carried from there.
+pub fn bodies<R: Ring>(r: &mut R, frames: &JointFrames, pi: &[R::E]) -> Vec<Inertial<R::E>> {
+    frames.joints.iter().enumerate().map(|(k, frame)| Inertial::of_joint(pi, k).carried(r, &frame.report)).collect()
 }
 
 /// The name of standard parameter `p`: `ZZ2` for joint 2's `ZZ`.
@@ -107,11 +150,13 @@ fn inertial(body: &MassProperties) -> [f64; 10] {
     [ibar(0, 0), ibar(0, 1), ibar(0, 2), ibar(1, 1), ibar(1, 2), ibar(2, 2), m * c[0], m * c[1], m * c[2], m]
 }
 
-/// The chain's standard parameters `π`, joint frame after joint frame, as described.
+/// The chain's standard parameters `π`, joint frame after joint frame, as described: each body
+/// in the frame of the body after its joint ([`JointFrame::report`](super::frames::JointFrame::report)).
 pub fn standard(frames: &JointFrames) -> Vec<f64> {
     let mut pi = Vec::with_capacity(frames.dof() * PER_JOINT);
     for frame in &frames.joints {
-        pi.extend(frame.body.as_ref().map_or([0.0; 10], inertial));
+        let body = frame.body.as_ref().map(|body| frame.report.inverse().carry(body));
+        pi.extend(body.as_ref().map_or([0.0; 10], inertial));
         pi.extend([frame.armature, frame.friction.viscous, frame.friction.coulomb]);
     }
     pi

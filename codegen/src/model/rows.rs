@@ -54,6 +54,12 @@ impl JointFrames {
                         _ => unreachable!("Row::factors moves a RotZ or a TransZ, not {f:?}"),
                     };
                     let joint = JointModel::new(variable);
+                    // The row's own frame, where it is on the joint: the factors after this one.
+                    let report = if row.frame_at_joint(chain.convention) {
+                        factors[k + 1..].iter().fold(Rigid::IDENTITY, |at, &f| at.then(&Rigid::from(f)))
+                    } else {
+                        Rigid::IDENTITY
+                    };
                     joints.push(JointFrame {
                         index,
                         joint,
@@ -63,6 +69,7 @@ impl JointFrames {
                         friction: row.friction,
                         armature: row.armature,
                         root: None,
+                        report,
                     });
                     since_joint = Rigid::IDENTITY;
                 } else {
@@ -74,7 +81,8 @@ impl JointFrames {
             // A joint's own row's link starts at the joint: its shape's root is the section the
             // joint's wrench enters.
             if let (Some(_), Some(j), Some(placed)) = (index, on, &row.shape) {
-                joints[j].root = RootSection::of(placed, since_joint.translation, since_joint.rotation);
+                let in_report = joints[j].report.inverse().then(&since_joint);
+                joints[j].root = RootSection::of(placed, in_report.translation, in_report.rotation);
             }
             if let Some(link) = &row.link {
                 let body = since_joint.carry(link);

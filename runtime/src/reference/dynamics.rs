@@ -188,9 +188,12 @@ fn loaded_rigid_body_torques<T: RealField + Copy>(
 
 /// The reaction wrench of each joint for the motion `q`, `qd`, `qdd`, `[fx, fy, fz, mx, my, mz]`
 /// (N, N·m): what the body before the joint exerts on the body after it, friction and armature
-/// not included, at the origin of the joint's frame and in its axes. The joint's frame is its
-/// row's frame `i − 1` carried through the row's factors up to the joint's own (`pre · joint`):
-/// its z axis is the joint axis, and the row's factors after it (`post`) lead to frame `i`.
+/// not included, at the origin of the joint's frame and in its axes. The joint's frame is the
+/// frame of the body after the joint, at the joint: the row's own frame `i` where that is on the
+/// joint ([`Row::frame_at_joint`](crate::chain::Row::frame_at_joint): Craig's frame `i`, a URDF
+/// child link's frame), otherwise (standard DH) frame `i − 1` carried through the row's factors
+/// up to the joint's own (`pre · joint`), whose z axis is the joint axis and whose factors after
+/// it (`post`) lead to frame `i`.
 pub fn joint_wrenches(chain: &Chain, q: &[f64], qd: &[f64], qdd: &[f64]) -> Vec<[f64; 6]> {
     joint_wrenches_loaded(chain, q, qd, qdd, &[0.0; 6])
 }
@@ -210,10 +213,15 @@ pub fn joint_wrenches_loaded(
     assert_dof(chain, "qdd", qdd);
     let (_, forces) = transmitted(chain, (q, qd, qdd), Vector3::from(chain.gravity), tool_wrench);
     let mut wrenches = vec![[0.0; 6]; chain.dof()];
-    for (((_, joint), parts), force) in chain.rows_with_joints().zip(RowParts::of_chain(chain, q)).zip(&forces) {
+    for (((row, joint), parts), force) in chain.rows_with_joints().zip(RowParts::of_chain(chain, q)).zip(&forces) {
         if let Some(joint) = joint {
-            // ᴶX*_B = (ᴮX_J)ᵀ: the force from body coordinates to the joint frame's.
-            let at_joint = motion_transform(&parts.post).transpose() * force;
+            // ᴶX*_B = (ᴮX_J)ᵀ: the force from body coordinates to the joint frame's, where that
+            // is not the body's own.
+            let at_joint = if row.frame_at_joint(chain.convention) {
+                *force
+            } else {
+                motion_transform(&parts.post).transpose() * force
+            };
             wrenches[joint.index] = [at_joint[3], at_joint[4], at_joint[5], at_joint[0], at_joint[1], at_joint[2]];
         }
     }

@@ -13,8 +13,8 @@ use crate::{Pose2, Pose3};
 pub(super) struct RowParts<T: RealField + Copy> {
     /// The constant factors before the joint's (all four for a fixed row).
     pub pre: Isometry3<T>,
-    /// The joint's factor, `Rz(θ + q)` or `Tz(d + q)` (the identity for a fixed row); its z axis
-    /// is the joint axis.
+    /// The joint's factor, `Rz(θ + q)`, `Tz(d + q)` or, helical, `Rz(θ + q) Tz(pitch · q)` (the
+    /// identity for a fixed row); its z axis is the joint axis.
     pub joint: Isometry3<T>,
     /// The constant factors after the joint's.
     pub post: Isometry3<T>,
@@ -27,13 +27,13 @@ impl<T: RealField + Copy> RowParts<T> {
         let product = |factors: &[Factor]| {
             scalar_isometry(&factors.iter().fold(Isometry3::identity(), |product, &f| product * f.isometry()))
         };
-        match moving {
-            Some(k) => RowParts {
+        match (moving, row.kind.variable()) {
+            (Some(k), Some(variable)) => RowParts {
                 pre: product(&factors[..k]),
-                joint: advanced(factors[k], q),
+                joint: advanced(factors[k], variable, q),
                 post: product(&factors[k + 1..]),
             },
-            None => RowParts { pre: product(&factors), joint: Isometry3::identity(), post: Isometry3::identity() },
+            _ => RowParts { pre: product(&factors), joint: Isometry3::identity(), post: Isometry3::identity() },
         }
     }
 
@@ -61,12 +61,17 @@ fn scalar_isometry<T: RealField + Copy>(isometry: &Isometry3<f64>) -> Isometry3<
     Isometry3::from_parts(Translation3::from(isometry.translation.vector.map(c)), rotation)
 }
 
-/// The joint's factor carried on by `q` about or along z: `Rz(θ)` becomes `Rz(θ + q)`.
-fn advanced<T: RealField + Copy>(factor: Factor, q: T) -> Isometry3<T> {
+/// The joint's factor carried on by `q` about or along z: `Rz(θ)` becomes `Rz(θ + q)`, and
+/// a helical joint's `Rz(θ + q) Tz(pitch · q)`.
+fn advanced<T: RealField + Copy>(factor: Factor, variable: Variable, q: T) -> Isometry3<T> {
     let (zero, c) = (T::zero(), |x: f64| -> T { nalgebra::convert(x) });
+    let advance = match variable {
+        Variable::Screw { pitch } => c(pitch) * q,
+        Variable::Angle | Variable::Displacement => zero,
+    };
     match factor {
         Factor::RotZ(theta) => Isometry3::from_parts(
-            Translation3::identity(),
+            Translation3::new(zero, zero, advance),
             UnitQuaternion::from_axis_angle(&Vector3::z_axis(), c(theta) + q),
         ),
         Factor::TransZ(d) => Isometry3::translation(zero, zero, c(d) + q),
@@ -137,12 +142,15 @@ pub fn pose2(frame: &Pose3) -> Pose2 {
 }
 
 /// The unit twist of a joint in the coordinates of the frame after its joint part: rotation
-/// about (an angle) or translation along (a displacement) that frame's z axis, per unit joint
-/// velocity.
+/// about (an angle) or translation along (a displacement) that frame's z axis, or both (a
+/// screw, `pitch` m along per rad about), per unit joint velocity.
 pub(super) fn joint_twist<T: RealField + Copy>(variable: Variable) -> Vector6<T> {
     match variable {
         Variable::Angle => spatial_vector(&Vector3::z(), &Vector3::zeros()),
         Variable::Displacement => spatial_vector(&Vector3::zeros(), &Vector3::z()),
+        Variable::Screw { pitch } => {
+            spatial_vector(&Vector3::z(), &(Vector3::z() * nalgebra::convert::<f64, T>(pitch)))
+        }
     }
 }
 

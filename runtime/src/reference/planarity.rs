@@ -24,7 +24,7 @@ const GENERIC_CONFIGURATIONS: usize = 8;
 pub struct NotPlanar {
     /// The row's 0-based index in [`Chain::rows`].
     pub row: usize,
-    /// Revolute or prismatic (a fixed row never breaks planarity).
+    /// Revolute, prismatic or helical (a fixed row never breaks planarity).
     pub kind: JointKind,
     /// Why the row's joint leaves the plane: a clause that reads on its own.
     pub reason: &'static str,
@@ -54,7 +54,8 @@ impl fmt::Display for NotPlanar {
 impl std::error::Error for NotPlanar {}
 
 /// `Ok` if `chain` moves in the base x–y plane: every revolute axis stays parallel to base z
-/// and every prismatic axis perpendicular to it, in every configuration. Otherwise the first
+/// and every prismatic axis perpendicular to it, in every configuration (so no helical joint
+/// can be on it). Otherwise the first
 /// row that breaks this, which makes the chain spatial.
 ///
 /// Checked numerically, to 1e-9, at `q = 0` and at eight fixed generic configurations.
@@ -74,6 +75,13 @@ pub fn check_planar(chain: &Chain) -> Result<(), NotPlanar> {
                 "to keep the chain planar, check the alphas up to this row (a ±π/2 alpha turns z \
                  into the plane)",
                 |axis| axis.z.abs() > TOLERANCE,
+            ),
+            Variable::Screw { .. } => (
+                "it turns about its axis and slides along it, and a planar chain's axes of \
+                 turning stay along base z while its axes of sliding stay across it",
+                "a helical joint cannot be planar: to keep the chain planar, make it revolute or \
+                 prismatic",
+                |_| true,
             ),
         };
         let mut axes = poses.iter().map(|at_q| at_q[joint.row_index].joint_frame.rotation * Vector3::z());

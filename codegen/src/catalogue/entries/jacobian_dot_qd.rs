@@ -2,9 +2,7 @@
 
 use eomgen_runtime::chain::Api;
 
-use crate::algebra::canonical::Quantity;
 use crate::algebra::graph::{Arg, Id, indexed};
-use crate::algebra::poly::TrigPoly;
 use crate::catalogue::builder::Builder;
 use crate::algorithms::newton_euler;
 use crate::catalogue::{Dim, Form, Output, Spec, Trait};
@@ -33,26 +31,10 @@ const SPATIAL: Spec = Spec {
     ..PLANAR
 };
 
-/// The closed form: `Σⱼ Σₖ ∂Jᵢⱼ/∂qₖ q̇ₖ q̇ⱼ` of the canonical Jacobian, per row.
+/// The closed form: `Σⱼ Σₖ ∂Jᵢⱼ/∂qₖ q̇ₖ q̇ⱼ` of the canonical Jacobian, per row
+/// ([`crate::algorithms::kinematics::jacobian_dot_qd`]).
 fn planar(b: &mut Builder, _: Form) -> Vec<Id> {
-    let canonical = b.canonical();
-    let symbols = &canonical.symbols;
-    let n = symbols.dof();
-    let rates: Vec<TrigPoly> =
-        (0..n).map(|j| TrigPoly::var(n, symbols.var(Quantity::Velocity, j))).collect();
-    let rows: Vec<TrigPoly> = canonical
-        .jacobian
-        .iter()
-        .map(|row| {
-            let mut sum = TrigPoly::zero(n);
-            for (entry, rate_j) in row.iter().zip(&rates) {
-                for (k, rate_k) in rates.iter().enumerate() {
-                    sum = sum.add(&symbols.d_position(entry, k).mul(rate_k).mul(rate_j));
-                }
-            }
-            sum
-        })
-        .collect();
+    let rows = b.canonical().jacobian_dot_qd.clone();
     b.vector("jdqd", &rows)
 }
 
