@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Every test of the project: CasADi set up in a virtual environment inside the build folder
 # (for the independent cross-check), formatting, clippy on everything (generated code
-# included, warnings denied), the whole workspace's tests, the docs, then the examples (without
-# the venv). Everything builds in the `suite` profile (Cargo.toml), so that clippy, the tests,
+# included, warnings denied), the whole workspace's tests (by cargo-nextest where it is
+# installed), the docs, then the examples (without the venv). Everything builds in the `suite` profile (Cargo.toml), so that clippy, the tests,
 # the docs and the examples share one build of the dependencies and the build scripts' outputs;
 # each step's wall-clock time goes to stderr.
 set -euo pipefail
@@ -19,7 +19,15 @@ EOMGEN_PYTHON="$(bash scripts/casadi-env.sh | tail -n 1)"
 export EOMGEN_PYTHON
 step cargo fmt --all --check
 step cargo clippy --profile suite --workspace --all-targets --locked -- -D warnings
-step cargo test --profile suite --workspace --locked
+# The tests of every crate in one pool (.config/nextest.toml), where cargo-nextest is installed
+# (it is on CI's machines), then the doc tests, which nextest does not run; without it,
+# `cargo test`, one test binary after another.
+if cargo nextest --version >/dev/null 2>&1; then
+    step cargo nextest run --cargo-profile suite --workspace --locked --no-tests fail
+    step cargo test --profile suite --workspace --locked --doc
+else
+    step cargo test --profile suite --workspace --locked
+fi
 # The trig kernel's FMA and AVX path (runtime/src/trig.rs), where this machine can run it.
 if grep -qw fma /proc/cpuinfo && grep -qw avx2 /proc/cpuinfo; then
     RUSTFLAGS="-C target-cpu=x86-64-v3" CARGO_TARGET_DIR=target/x86-64-v3 \

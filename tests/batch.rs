@@ -1,7 +1,7 @@
 //! The batch forms (`inverse_dynamics_batch`, `forward_dynamics_batch`, `mass_matrix_batch`) of
-//! every bundled robot, `f64` and `f32`, against their single-state functions: the same results
-//! to the last bit, at a count of states that leaves the last group of lanes part-filled, and a
-//! clear error, with nothing written, when the slices' lengths differ.
+//! every bundled robot in `f64`, and of three in `f32`, against their single-state functions:
+//! the same results to the last bit, at a count of states that leaves the last group of lanes
+//! part-filled, and a clear error, with nothing written, when the slices' lengths differ.
 
 mod common;
 
@@ -90,8 +90,11 @@ mod f32_robots {
             }
         )*};
     }
-    f32_module!(paper_2dof, puma560, panda);
+    // A planar chain and two spatial ones (standard DH; modified DH with a screw): the batch
+    // forms are the same loop around the single-state functions for every robot, and the six-
+    // and seven-joint modules (0.4–0.8 MB each) would make this test's build longer than the rest.
+    f32_module!(paper_2dof, paper_3dof_spatial, scara_screw);
     batch_test!(paper_2dof_f32, f32, self::paper_2dof);
-    batch_test!(puma560_f32, f32, self::puma560);
-    batch_test!(panda_f32, f32, self::panda);
+    batch_test!(paper_3dof_spatial_f32, f32, self::paper_3dof_spatial);
+    batch_test!(scara_screw_f32, f32, self::scara_screw);
 }

@@ -135,18 +135,26 @@ fn two_processes_print_the_checked_in_bytes() {
             relative.display(),
             first_difference(&first, &expected)
         );
-        // The library, in this process, agrees with both.
-        let chain = eomgen_codegen::load(&robot).unwrap_or_else(|e| panic!("{e}"));
-        let library = eomgen_codegen::generate(&chain, &robot, Scalar::F64, eomgen_codegen::Selection::ALL);
-        assert!(library.as_bytes() == expected, "{}: the library differs from the command line", relative.display());
+        // The library, in this process, writes the same bytes too: tests/generated_files.rs.
     }
+}
+
+/// The bundled robots whose checked-in module is under 150 kB (the planar chains and the
+/// spatial ones of up to four joints), for the sweeps that check how the command line writes
+/// rather than what: a six- or seven-joint module takes seconds to generate, and
+/// [`two_processes_print_the_checked_in_bytes`] has them all.
+fn small_robots() -> Vec<PathBuf> {
+    let robots: Vec<PathBuf> =
+        common::bundled_robots().into_iter().filter(|robot| checked_in(robot).len() < 150_000).collect();
+    assert!(robots.len() >= 8, "the small robots are most of robots/: {robots:?}");
+    robots
 }
 
 #[test]
 fn out_dir_generation_writes_the_checked_in_bytes() {
     let out = TempDir::new("out-dir");
     let mut args: Vec<&Path> = vec![Path::new("generate")];
-    let robots = common::bundled_robots();
+    let robots = small_robots();
     args.extend(robots.iter().map(PathBuf::as_path));
     args.extend([Path::new("--out-dir"), out.path()]);
     eomgen(&args, root());
@@ -165,7 +173,7 @@ fn out_dir_generation_writes_the_checked_in_bytes() {
 fn the_bytes_do_not_depend_on_where_the_checkout_lives() {
     let near = TempDir::new("checkout-a");
     let far = TempDir::new("checkout-b");
-    for robot in common::bundled_robots() {
+    for robot in small_robots() {
         let file_name = robot.file_name().expect("a file name");
         let a_dir = near.path().join("robots");
         let b_dir = far.path().join("a much/deeper checkout/with spaces/robots");
