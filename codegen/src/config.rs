@@ -65,10 +65,10 @@ use crate::pipeline::Robot;
 ///     .generate_or_exit();
 /// ```
 ///
-/// A URDF's option on a TOML description is an error ([`FileProblem::UrdfOptions`]): a TOML file
+/// A URDF's option on a TOML description is an error ([`FileProblem::TreeOptions`]): a TOML file
 /// gives its own `name` and `gravity`, and has no tree to choose a chain from.
 ///
-/// [`FileProblem::UrdfOptions`]: crate::FileProblem::UrdfOptions
+/// [`FileProblem::TreeOptions`]: crate::FileProblem::TreeOptions
 #[derive(Clone, Debug, Default)]
 pub struct Config {
     robots: Vec<Source>,

@@ -218,7 +218,7 @@ fn parse_all_findings(source: &str, file: &Path, options: &ReadOptions) -> Resul
     let urdf = is_urdf(source, file);
     let given = options.given();
     if !urdf && !given.is_empty() {
-        return Err(file_error(file, FileProblem::UrdfOptions { given }));
+        return Err(file_error(file, FileProblem::TreeOptions { given }));
     }
     if urdf {
         return match urdf::read(source, options, &found) {

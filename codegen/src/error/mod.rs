@@ -94,9 +94,10 @@ pub enum FileProblem {
         /// Its 1-based column, in characters of the valid text before it.
         column: usize,
     },
-    /// Options of a URDF's reading ([`ReadOptions`](crate::ReadOptions)) given for a TOML
-    /// description, which has no tree to choose a chain from and says its own name and gravity.
-    UrdfOptions {
+    /// Options of reading a tree ([`ReadOptions`](crate::ReadOptions): a URDF's, the format
+    /// that gives one today) given for a TOML description, which has no tree to choose a chain
+    /// from and says its own name and gravity.
+    TreeOptions {
         /// The options given, by their field names: `base`, `tip`, `name`, `gravity`,
         /// `inertia_warn`.
         given: Vec<&'static str>,

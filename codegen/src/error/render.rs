@@ -258,7 +258,7 @@ pub(super) fn file_parts(file: &Path, problem: &FileProblem) -> Parts {
             "`{file}` is not UTF-8: byte 0x{byte:02x} at line {line}, column {column} (byte offset {offset})"
         ))
         .help(format!("a robot description is a {format} text file in UTF-8; save it as UTF-8 (or remove the byte)")),
-        FileProblem::UrdfOptions { given } => {
+        FileProblem::TreeOptions { given } => {
             let spelt: Vec<String> = given.iter().map(|&option| urdf_option(option)).collect();
             let (options, are) = match spelt.as_slice() {
                 [one] => (one.clone(), "is an option"),
