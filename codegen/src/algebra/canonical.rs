@@ -86,6 +86,26 @@ impl PolyRing {
         &self.polys[p.0 as usize]
     }
 
+    /// A handle to `poly` (derived in another ring, say).
+    pub fn insert(&mut self, poly: &TrigPoly) -> Poly {
+        self.push(poly.clone())
+    }
+
+    /// Handles to the entries of the matrix `m`, row by row.
+    pub fn insert_matrix(&mut self, m: &[Vec<TrigPoly>]) -> Vec<Vec<Poly>> {
+        m.iter().map(|row| row.iter().map(|poly| self.insert(poly)).collect()).collect()
+    }
+
+    /// The polynomials the handles `v` stand for.
+    pub fn vector(&self, v: &[Poly]) -> Vec<TrigPoly> {
+        v.iter().map(|&p| self.get(p).clone()).collect()
+    }
+
+    /// The polynomials the handles of the matrix `m` stand for, row by row.
+    pub fn matrix(&self, m: &[Vec<Poly>]) -> Vec<Vec<TrigPoly>> {
+        m.iter().map(|row| self.vector(row)).collect()
+    }
+
     fn push(&mut self, poly: TrigPoly) -> Poly {
         let handle = Poly(u32::try_from(self.polys.len()).expect("derivations are bounded by validation"));
         self.polys.push(poly);

@@ -2,7 +2,8 @@
 //! argument inputs), or the algorithms run on the graph itself, with what several entries share
 //! (friction, the torques, the poses, the mass matrix).
 
-use super::model::{Canonical, Frame, Model};
+use super::entries::{coriolis, gravity, mass_matrix};
+use super::model::{Frame, Model};
 use super::{Form, Function, Generated};
 use crate::algebra::GraphRing;
 use crate::algebra::canonical::Quantity;
@@ -48,13 +49,9 @@ impl<'m> Builder<'m> {
         }
     }
 
-    /// The canonical forms, which every planar-API builder has.
-    pub(super) fn canonical(&self) -> &'m Canonical {
-        self.model.canonical.as_ref().expect("the planar API derives the canonical forms")
-    }
-
+    /// `poly`, a planar model's closed form, as a node of the graph.
     pub(super) fn poly(&mut self, poly: &TrigPoly) -> Id {
-        let symbols = &self.canonical().symbols;
+        let symbols = &self.model.canonical.as_ref().expect("a closed form is of a planar model").symbols;
         let var = |g: &mut Graph, v: Var| {
             let (quantity, joint) = symbols.quantity_of(v);
             let arg = match quantity {
@@ -166,10 +163,9 @@ impl<'m> Builder<'m> {
         let qdd: Vec<Id> = qdd.map_or_else(|| vec![self.graph.constant(0.0); n], <[Id]>::to_vec);
         match form {
             Form::Lagrange => {
-                let canonical = self.canonical();
-                let coriolis = self.vector("cqd", &canonical.coriolis);
-                let gravity = self.vector("g", &canonical.gravity);
-                let m = if with_acceleration { self.matrix("m", &canonical.mass_matrix) } else { Vec::new() };
+                let coriolis = self.vector("cqd", coriolis::closed_form(model));
+                let gravity = self.vector("g", gravity::closed_form(model));
+                let m = if with_acceleration { self.matrix("m", mass_matrix::closed_form(model)) } else { Vec::new() };
                 let resisted = if loaded { self.planar_tool_torques() } else { Vec::new() };
                 let rigid: Vec<Id> = (0..n)
                     .map(|i| {
@@ -201,7 +197,7 @@ impl<'m> Builder<'m> {
     /// tool wrench's in-plane components `fx`, `fy`, `mz` (the others turn no joint of a planar
     /// chain), named `jtf1`, ….
     fn planar_tool_torques(&mut self) -> Vec<Id> {
-        let jacobian = self.matrix("j", &self.canonical().jacobian);
+        let jacobian = self.matrix("j", &self.model.kinematics().jacobian);
         let wrench = [0, 1, 5].map(|k| self.graph.input(Arg::ToolWrench, k));
         (0..self.model.dof())
             .map(|i| {
@@ -441,8 +437,7 @@ impl<'m> Builder<'m> {
     /// algorithm; entries named `m11`, ….
     pub(super) fn mass_matrix(&mut self, form: Form) -> Vec<Vec<Id>> {
         if form == Form::Lagrange {
-            let canonical = self.canonical();
-            return self.matrix("m", &canonical.mass_matrix);
+            return self.matrix("m", mass_matrix::closed_form(self.model));
         }
         let model = self.model;
         let armature: Vec<Id> = model.frames.joints.iter().map(|frame| self.graph.constant(frame.armature)).collect();

@@ -141,9 +141,10 @@ macro_rules! catalogue {
         }
 
         /// The catalogue's entries, one file each: the entry's [`Spec`] and its builder, for every
-        /// formulation it lists.
-        mod entries {
-            $(pub(super) mod $file;)*
+        /// formulation it lists, and a planar model's closed form where it has one (its
+        /// `closed_form`, which the emitter's `equations` reads too).
+        pub(crate) mod entries {
+            $(pub(crate) mod $file;)*
         }
     };
 }

@@ -6,13 +6,13 @@ use std::sync::OnceLock;
 
 use eomgen_runtime::chain::{Api, Chain};
 
+use super::Generated;
 use super::identifiable::BaseParameters;
 
-use crate::algebra::Ring;
-use crate::algebra::canonical::{Phase, PolyRing, Quantity, Symbols};
+use crate::algebra::canonical::{Phase, PolyRing, Symbols};
 use crate::algebra::poly::TrigPoly;
 use crate::algebra::vector::Pose;
-use crate::algorithms::{self, energy, gravity, kinematics, lagrange};
+use crate::algorithms::kinematics;
 use crate::model::frames::JointFrames;
 
 /// Everything the catalogue lowers for one chain.
@@ -22,9 +22,9 @@ pub struct Model {
     pub api: Api,
     /// The chain as joint frames: all the algorithms read.
     pub frames: JointFrames,
-    /// The kinematics and the equations of motion in canonical form, derived for the planar
-    /// API: for a spatial chain the closed forms swell (a 7-joint arm's `C` would take minutes
-    /// and millions of terms), and the recursions over the graph are far cheaper.
+    /// The kinematics and the equations of motion in canonical form, for the planar API: for a
+    /// spatial chain the closed forms swell (a 7-joint arm's `C` would take minutes and
+    /// millions of terms), and the recursions over the graph are far cheaper.
     pub canonical: Option<Canonical>,
     /// The base parameters, analysed the first time they are asked for ([`Model::base`]).
     base: OnceLock<BaseParameters>,
@@ -39,80 +39,104 @@ pub struct Frame {
     pub phase: Option<Phase>,
 }
 
-/// The canonical forms of a planar chain: the algorithms of [`crate::algorithms`] run on the
-/// polynomials of [`crate::algebra::canonical`].
+/// The closed forms of a planar chain, each derived the first time it is asked for: the
+/// kinematics that several entries read, and every other closed form by the entry it belongs
+/// to (its file's `closed_form`, which runs the algorithms of [`crate::algorithms`] on the
+/// polynomials of [`crate::algebra::canonical`]). A module without `coriolis_matrix`, say,
+/// never derives `C`.
 #[derive(Clone, Debug)]
 pub struct Canonical {
     /// The meaning of the polynomials' variables.
     pub symbols: Symbols,
+    kinematics: OnceLock<Kinematics>,
+    /// Per entry, in the order of [`Generated::ALL`], its closed form once derived.
+    forms: [OnceLock<ClosedForm>; Generated::ALL.len()],
+}
+
+/// The kinematics of a planar chain in canonical form.
+#[derive(Clone, Debug)]
+pub struct Kinematics {
     /// The frame after each row, in the base frame.
     pub frames: Vec<Frame>,
     /// Tool-frame planar Jacobian: rows `vx`, `vy`, `ωz`, one column per joint.
     pub jacobian: [Vec<TrigPoly>; 3],
-    /// `J̇ q̇` of that Jacobian: the tool's `ax`, `ay`, `αz` when `q̈ = 0`.
-    pub jacobian_dot_qd: [TrigPoly; 3],
-    /// `M(q)` by the Lagrange derivation, armature included; symmetric.
-    pub mass_matrix: Vec<Vec<TrigPoly>>,
-    /// `C(q, q̇)` from the Christoffel symbols of `M`.
-    pub coriolis_matrix: Vec<Vec<TrigPoly>>,
-    /// `C(q, q̇) q̇`.
-    pub coriolis: Vec<TrigPoly>,
-    /// `g(q) = ∂V/∂q`.
-    pub gravity: Vec<TrigPoly>,
-    /// `T = ½ q̇ᵀ M q̇`, armature included.
-    pub kinetic_energy: TrigPoly,
-    /// `V = −Σ_b m_b gᵀ p_b`.
-    pub potential_energy: TrigPoly,
+}
+
+/// An entry's closed form, shaped as its output.
+#[derive(Clone, Debug)]
+pub enum ClosedForm {
+    Scalar(TrigPoly),
+    Vector(Vec<TrigPoly>),
+    Matrix(Vec<Vec<TrigPoly>>),
+}
+
+impl ClosedForm {
+    /// The scalar; the entry's derivation gave one.
+    pub fn scalar(&self) -> &TrigPoly {
+        match self {
+            ClosedForm::Scalar(poly) => poly,
+            _ => unreachable!("the entry's closed form is a scalar"),
+        }
+    }
+
+    /// The vector; the entry's derivation gave one.
+    pub fn vector(&self) -> &[TrigPoly] {
+        match self {
+            ClosedForm::Vector(polys) => polys,
+            _ => unreachable!("the entry's closed form is a vector"),
+        }
+    }
+
+    /// The matrix, row by row; the entry's derivation gave one.
+    pub fn matrix(&self) -> &[Vec<TrigPoly>] {
+        match self {
+            ClosedForm::Matrix(rows) => rows,
+            _ => unreachable!("the entry's closed form is a matrix"),
+        }
+    }
 }
 
 impl Canonical {
+    fn new(frames: &JointFrames) -> Canonical {
+        Canonical {
+            symbols: Symbols { variables: frames.joints.iter().map(|f| f.joint.variable()).collect() },
+            kinematics: OnceLock::new(),
+            forms: std::array::from_fn(|_| OnceLock::new()),
+        }
+    }
+
+    /// An empty ring of the chain's polynomials.
+    pub fn ring(&self) -> PolyRing {
+        PolyRing::new(self.symbols.clone())
+    }
+}
+
+impl Kinematics {
     /// The tool frame (the frame after the last row).
     pub fn tool(&self) -> &Frame {
         self.frames.last().expect("a valid chain has at least one row")
     }
 
-    /// Runs the Lagrange derivation on the canonical form.
-    fn derive(model: &Model) -> Canonical {
-        let frames = &model.frames;
-        let dof = frames.dof();
-        let mut r = PolyRing::new(Symbols { variables: frames.joints.iter().map(|f| f.joint.variable()).collect() });
-        let joints = kinematics::joint_poses(&mut r, frames);
-        let rows = kinematics::row_poses(&mut r, frames, &joints);
+    /// The frames after the rows and the tool's planar Jacobian, composed joint by joint.
+    fn derive(frames: &JointFrames, r: &mut PolyRing) -> Kinematics {
+        let joints = kinematics::joint_poses(r, frames);
+        let rows = kinematics::row_poses(r, frames, &joints);
         let tool = *rows.last().expect("a valid chain has at least one row");
-        let linear = kinematics::linear_jacobian(&mut r, tool.origin, dof);
-        let angular = kinematics::jacobian(&mut r, frames, &joints, tool.origin);
-        let planar_rows = [
+        let linear = kinematics::linear_jacobian(r, tool.origin, frames.dof());
+        let angular = kinematics::jacobian(r, frames, &joints, tool.origin);
+        let planar_rows: [Vec<_>; 3] = [
             linear.iter().map(|column| column[0]).collect(),
             linear.iter().map(|column| column[1]).collect(),
             angular.iter().map(|column| column[5]).collect(),
         ];
-        let qd: Vec<_> = (0..dof).map(|j| r.input(Quantity::Velocity, j)).collect();
-        let jacobian_dot_qd = kinematics::jacobian_dot_qd(&mut r, &planar_rows, &qd);
-        let mut m = lagrange::mass_matrix(&mut r, frames, &joints);
-        let armature: Vec<_> = frames.joints.iter().map(|frame| r.constant(frame.armature)).collect();
-        algorithms::add_armature(&mut r, &mut m, &armature);
-        let c = lagrange::coriolis_matrix(&mut r, &m);
-        let coriolis = lagrange::coriolis(&mut r, &c);
-        let potential = energy::potential(&mut r, frames, &joints, model.frames.gravity);
-        let gravity = gravity::from_potential(&mut r, potential, dof);
-        let kinetic = energy::kinetic(&mut r, &m);
         let get = |p| r.get(p).clone();
-        let matrix = |m: &[Vec<_>]| m.iter().map(|row| row.iter().map(|&p| get(p)).collect()).collect();
         let frame = |pose: &Pose<_>| {
             let rotation = pose.rotation.map(|row| row.map(get));
             Frame { phase: Phase::of(&rotation[0][0], &rotation[1][0]), rotation, origin: pose.origin.map(get) }
         };
-        Canonical {
+        Kinematics {
             frames: rows.iter().map(frame).collect(),
-            jacobian: planar_rows.map(|row: Vec<_>| row.iter().map(|&p| get(p)).collect()),
-            jacobian_dot_qd: std::array::from_fn(|i| get(jacobian_dot_qd[i])),
-            mass_matrix: matrix(&m),
-            coriolis_matrix: matrix(&c),
-            coriolis: coriolis.iter().map(|&p| get(p)).collect(),
-            gravity: gravity.iter().map(|&p| get(p)).collect(),
-            kinetic_energy: get(kinetic),
-            potential_energy: get(potential),
-            symbols: r.symbols.clone(),
+            jacobian: planar_rows.map(|row| row.iter().map(|&p| get(p)).collect()),
         }
     }
 }
@@ -125,13 +149,33 @@ impl Model {
     }
 
     /// The model of joint frames from any front-end, with the interface `api`; for the planar
-    /// API the canonical forms are derived.
+    /// API the canonical forms are derived as entries ask for them.
     pub fn new(frames: JointFrames, api: Api) -> Model {
-        let mut model = Model { api, frames, canonical: None, base: OnceLock::new() };
-        if api == Api::Planar {
-            model.canonical = Some(Canonical::derive(&model));
-        }
-        model
+        let canonical = (api == Api::Planar).then(|| Canonical::new(&frames));
+        Model { api, frames, canonical, base: OnceLock::new() }
+    }
+
+    /// The canonical forms, which a planar-API model has.
+    fn planar(&self) -> &Canonical {
+        self.canonical.as_ref().expect("the planar API has the canonical forms")
+    }
+
+    /// The kinematics in canonical form (derived once); the model must be planar.
+    pub fn kinematics(&self) -> &Kinematics {
+        let canonical = self.planar();
+        canonical.kinematics.get_or_init(|| Kinematics::derive(&self.frames, &mut canonical.ring()))
+    }
+
+    /// `entry`'s closed form, derived by `derive` (the entry's own, run in an empty ring of
+    /// the chain's polynomials) the first time it is asked for; the model must be planar.
+    pub(crate) fn closed_form(
+        &self,
+        entry: Generated,
+        derive: impl FnOnce(&Model, &mut PolyRing) -> ClosedForm,
+    ) -> &ClosedForm {
+        let canonical = self.planar();
+        let at = Generated::ALL.iter().position(|&e| e == entry).expect("every entry is in ALL");
+        canonical.forms[at].get_or_init(|| derive(self, &mut canonical.ring()))
     }
 
     /// The base parameters ([`BaseParameters::analyse`], once).
@@ -151,6 +195,7 @@ mod tests {
     use eomgen_runtime::geometry::MassProperties;
 
     use super::*;
+    use crate::catalogue::entries::{coriolis_matrix, gravity, mass_matrix};
     use crate::model::frames::{Attached, JointFrame, Names, Rigid};
     use crate::model::joint::JointModel;
 
@@ -187,7 +232,7 @@ mod tests {
             gravity: [0.0, -9.81, 0.0],
             names: Names::default(),
         };
-        let by_hand = Model::new(frames, Api::Planar).canonical.expect("planar");
+        let by_hand = Model::new(frames, Api::Planar);
         // The same arm in modified DH: frame i at joint i, the centres of mass along its x.
         let rows = |a: f64, mass: f64, x: f64| eomgen_runtime::chain::Row {
             link: Some(body(mass, x)),
@@ -203,9 +248,9 @@ mod tests {
             rows: vec![rows(0.0, m1, 0.061), rows(l1, m2, 0.07)],
             api: Api::Planar,
         };
-        let by_dh = Model::derive(&chain).canonical.expect("planar");
-        assert_eq!(by_hand.mass_matrix, by_dh.mass_matrix);
-        assert_eq!(by_hand.gravity, by_dh.gravity);
-        assert_eq!(by_hand.coriolis_matrix, by_dh.coriolis_matrix);
+        let by_dh = Model::derive(&chain);
+        assert_eq!(mass_matrix::closed_form(&by_hand), mass_matrix::closed_form(&by_dh));
+        assert_eq!(gravity::closed_form(&by_hand), gravity::closed_form(&by_dh));
+        assert_eq!(coriolis_matrix::closed_form(&by_hand), coriolis_matrix::closed_form(&by_dh));
     }
 }

@@ -10,6 +10,7 @@ use crate::algebra::graph::{Arg, Graph, Id, Node, indexed};
 use crate::algebra::poly::{Harmonic, TrigPoly, Wave};
 use crate::algorithms::{crba, lagrange, newton_euler};
 use crate::catalogue::Generated;
+use crate::catalogue::entries::{coriolis_matrix, gravity, kinetic_energy, mass_matrix, potential_energy};
 use crate::catalogue::identifiable::BaseParameters;
 use crate::catalogue::model::Model;
 use crate::emit::Binding;
@@ -157,30 +158,33 @@ pub fn equations(model: &Model, notation: Notation) -> String {
     if notation == Notation::Latex {
         out.push_str("\\begin{align*}\n");
     }
-    let tool = canonical.tool();
+    let tool = model.kinematics().tool();
+    let m = mass_matrix::closed_form(model);
+    let c = coriolis_matrix::closed_form(model);
+    let g = gravity::closed_form(model);
     section(&mut out, "Tool frame (base frame; m, rad):");
     w.line(&mut out, "x", w.poly(&tool.origin[0]));
     w.line(&mut out, "y", w.poly(&tool.origin[1]));
     w.line(&mut out, &name("phi", "\\varphi"), w.phi(&tool.phase));
     section(&mut out, "Mass matrix M(q) (symmetric; upper triangle):");
-    for i in 0..n {
-        for j in i..n {
-            w.line(&mut out, &index("M", i, Some(j)), w.poly(&canonical.mass_matrix[i][j]));
+    for (i, row) in m.iter().enumerate() {
+        for (j, entry) in row.iter().enumerate().skip(i) {
+            w.line(&mut out, &index("M", i, Some(j)), w.poly(entry));
         }
     }
     section(&mut out, "Coriolis matrix C(q, qd) (Christoffel symbols):");
-    for i in 0..n {
-        for j in 0..n {
-            w.line(&mut out, &index("C", i, Some(j)), w.poly(&canonical.coriolis_matrix[i][j]));
+    for (i, row) in c.iter().enumerate() {
+        for (j, entry) in row.iter().enumerate() {
+            w.line(&mut out, &index("C", i, Some(j)), w.poly(entry));
         }
     }
     section(&mut out, "Gravity g(q) = dV/dq:");
-    for i in 0..n {
-        w.line(&mut out, &index("g", i, None), w.poly(&canonical.gravity[i]));
+    for (i, entry) in g.iter().enumerate() {
+        w.line(&mut out, &index("g", i, None), w.poly(entry));
     }
     section(&mut out, "Energies (J):");
-    w.line(&mut out, "T", w.poly(&canonical.kinetic_energy));
-    w.line(&mut out, "V", w.poly(&canonical.potential_energy));
+    w.line(&mut out, "T", w.poly(kinetic_energy::closed_form(model)));
+    w.line(&mut out, "V", w.poly(potential_energy::closed_form(model)));
     let friction: Vec<String> = model
         .frames
         .joints
@@ -582,18 +586,14 @@ mod tests {
                 }
                 sum
             };
-            let n = model.dof();
+            let (m, g) = (mass_matrix::closed_form(&model), gravity::closed_form(&model));
             let mut worst: f64 = 0.0;
             let mut largest: f64 = 0.0;
-            for i in 0..n {
-                for j in 0..n {
-                    let difference = summed(&forms.mass[i][j]).sub(&canonical.mass_matrix[i][j]);
-                    worst = difference.terms().fold(worst, |w, (_, c)| w.max(c.abs()));
-                    largest = canonical.mass_matrix[i][j].terms().fold(largest, |l, (_, c)| l.max(c.abs()));
-                }
-                let difference = summed(&forms.gravity[i]).sub(&canonical.gravity[i]);
+            let pairs = forms.mass.iter().flatten().zip(m.iter().flatten());
+            for (form, closed) in pairs.chain(forms.gravity.iter().zip(g.iter())) {
+                let difference = summed(form).sub(closed);
                 worst = difference.terms().fold(worst, |w, (_, c)| w.max(c.abs()));
-                largest = canonical.gravity[i].terms().fold(largest, |l, (_, c)| l.max(c.abs()));
+                largest = closed.terms().fold(largest, |l, (_, c)| l.max(c.abs()));
             }
             println!("{name}: worst coefficient difference {worst:.1e} of {largest:.1e}");
             assert!(worst <= 1e-10 * largest, "{name}: {worst:e} against {largest:e}");

@@ -2,9 +2,13 @@
 
 use eomgen_runtime::chain::Api;
 
+use crate::algebra::canonical::PolyRing;
 use crate::algebra::graph::{Arg, Id, indexed};
+use crate::algebra::poly::TrigPoly;
+use crate::algorithms::lagrange;
 use crate::catalogue::builder::Builder;
-use crate::catalogue::{Dim, Form, Output, Spec, Trait};
+use crate::catalogue::model::{ClosedForm, Model};
+use crate::catalogue::{Dim, Form, Generated, Output, Spec, Trait};
 
 const SPEC: Spec = Spec {
     name: "coriolis",
@@ -23,7 +27,7 @@ const SPEC: Spec = Spec {
 fn coriolis(b: &mut Builder, form: Form) -> Vec<Id> {
     let model = b.model;
     match form {
-        Form::Lagrange => b.vector("cqd", &b.canonical().coriolis),
+        Form::Lagrange => b.vector("cqd", closed_form(model)),
         Form::NewtonEuler | Form::Recursive => {
             let zero = b.graph.constant(0.0);
             let qd = b.inputs(Arg::Qd);
@@ -32,6 +36,17 @@ fn coriolis(b: &mut Builder, form: Form) -> Vec<Id> {
             torques.into_iter().enumerate().map(|(i, t)| b.named(t, indexed("cqd", &[i]))).collect()
         }
     }
+}
+
+/// The closed form: the closed-form `C` ([`super::coriolis_matrix::closed_form`]) times `q̇`,
+/// of a planar model.
+pub(crate) fn closed_form(model: &Model) -> &[TrigPoly] {
+    let derive = |model: &Model, r: &mut PolyRing| {
+        let c = r.insert_matrix(super::coriolis_matrix::closed_form(model));
+        let coriolis = lagrange::coriolis(r, &c);
+        ClosedForm::Vector(r.vector(&coriolis))
+    };
+    model.closed_form(Generated::Coriolis, derive).vector()
 }
 
 /// The entry, the same for both APIs.

@@ -2,10 +2,13 @@
 
 use eomgen_runtime::chain::Api;
 
+use crate::algebra::canonical::PolyRing;
 use crate::algebra::graph::{Arg, Id, indexed};
+use crate::algebra::poly::TrigPoly;
 use crate::algorithms::lagrange;
 use crate::catalogue::builder::Builder;
-use crate::catalogue::{Dim, Form, Output, Spec, Trait};
+use crate::catalogue::model::{ClosedForm, Model};
+use crate::catalogue::{Dim, Form, Generated, Output, Spec, Trait};
 
 const SPEC: Spec = Spec {
     name: "coriolis_matrix",
@@ -21,8 +24,7 @@ const SPEC: Spec = Spec {
 
 fn coriolis_matrix(b: &mut Builder, form: Form) -> Vec<Id> {
     if form == Form::Lagrange {
-        let canonical = b.canonical();
-        return b.matrix("cm", &canonical.coriolis_matrix).concat();
+        return b.matrix("cm", closed_form(b.model)).concat();
     }
     let m = b.mass_matrix(form);
     b.steps(&[
@@ -32,6 +34,17 @@ fn coriolis_matrix(b: &mut Builder, form: Form) -> Vec<Id> {
     let c = lagrange::coriolis_matrix(&mut b.ring(), &m);
     let dof = c.len();
     (0..dof * dof).map(|k| b.named(c[k / dof][k % dof], indexed("cm", &[k / dof, k % dof]))).collect()
+}
+
+/// The closed form: the Christoffel symbols of the closed-form `M`
+/// ([`super::mass_matrix::closed_form`]) contracted with `q̇`, of a planar model.
+pub(crate) fn closed_form(model: &Model) -> &[Vec<TrigPoly>] {
+    let derive = |model: &Model, r: &mut PolyRing| {
+        let m = r.insert_matrix(super::mass_matrix::closed_form(model));
+        let c = lagrange::coriolis_matrix(r, &m);
+        ClosedForm::Matrix(r.matrix(&c))
+    };
+    model.closed_form(Generated::CoriolisMatrix, derive).matrix()
 }
 
 /// The entry, the same for both APIs.

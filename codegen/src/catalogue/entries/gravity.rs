@@ -2,10 +2,13 @@
 
 use eomgen_runtime::chain::Api;
 
+use crate::algebra::canonical::PolyRing;
 use crate::algebra::graph::{Arg, Id, indexed};
+use crate::algebra::poly::TrigPoly;
 use crate::algorithms::gravity;
 use crate::catalogue::builder::Builder;
-use crate::catalogue::{Dim, Form, Output, Spec, Trait};
+use crate::catalogue::model::{ClosedForm, Model};
+use crate::catalogue::{Dim, Form, Generated, Output, Spec, Trait};
 
 const SPEC: Spec = Spec {
     name: "gravity",
@@ -21,8 +24,7 @@ const SPEC: Spec = Spec {
 
 fn gravity(b: &mut Builder, form: Form) -> Vec<Id> {
     if form == Form::Lagrange {
-        let canonical = b.canonical();
-        return b.vector("g", &canonical.gravity);
+        return b.vector("g", closed_form(b.model));
     }
     // The field outwards, the composite bodies' first moments inwards.
     let model = b.model;
@@ -33,6 +35,17 @@ fn gravity(b: &mut Builder, form: Form) -> Vec<Id> {
     ]);
     let torques = gravity::by_composites(&mut b.ring(), &model.frames, model.frames.gravity);
     torques.into_iter().enumerate().map(|(i, t)| b.named(t, indexed("g", &[i]))).collect()
+}
+
+/// The closed form: `∂V/∂q` of the closed-form potential energy
+/// ([`super::potential_energy::closed_form`]), of a planar model.
+pub(crate) fn closed_form(model: &Model) -> &[TrigPoly] {
+    let derive = |model: &Model, r: &mut PolyRing| {
+        let potential = r.insert(super::potential_energy::closed_form(model));
+        let torques = gravity::from_potential(r, potential, model.dof());
+        ClosedForm::Vector(r.vector(&torques))
+    };
+    model.closed_form(Generated::Gravity, derive).vector()
 }
 
 /// The entry, the same for both APIs.

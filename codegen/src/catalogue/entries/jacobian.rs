@@ -23,7 +23,7 @@ const JACOBIAN: Spec = Spec {
 };
 
 fn jacobian(b: &mut Builder, _: Form) -> Vec<Id> {
-    let jacobian = &b.canonical().jacobian;
+    let jacobian = &b.model.kinematics().jacobian;
     b.matrix("j", jacobian).concat()
 }
 

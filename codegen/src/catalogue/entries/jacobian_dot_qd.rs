@@ -2,10 +2,14 @@
 
 use eomgen_runtime::chain::Api;
 
+use crate::algebra::Ring;
+use crate::algebra::canonical::{PolyRing, Quantity};
 use crate::algebra::graph::{Arg, Id, indexed};
+use crate::algebra::poly::TrigPoly;
+use crate::algorithms::{kinematics, newton_euler};
 use crate::catalogue::builder::Builder;
-use crate::algorithms::newton_euler;
-use crate::catalogue::{Dim, Form, Output, Spec, Trait};
+use crate::catalogue::model::{ClosedForm, Model};
+use crate::catalogue::{Dim, Form, Generated, Output, Spec, Trait};
 
 const PLANAR: Spec = Spec {
     name: "jacobian_dot_qd",
@@ -31,11 +35,20 @@ const SPATIAL: Spec = Spec {
     ..PLANAR
 };
 
-/// The closed form: `Σⱼ Σₖ ∂Jᵢⱼ/∂qₖ q̇ₖ q̇ⱼ` of the canonical Jacobian, per row
-/// ([`crate::algorithms::kinematics::jacobian_dot_qd`]).
 fn planar(b: &mut Builder, _: Form) -> Vec<Id> {
-    let rows = b.canonical().jacobian_dot_qd.clone();
-    b.vector("jdqd", &rows)
+    b.vector("jdqd", closed_form(b.model))
+}
+
+/// The closed form: `Σⱼ Σₖ ∂Jᵢⱼ/∂qₖ q̇ₖ q̇ⱼ` of the canonical Jacobian, per row
+/// ([`kinematics::jacobian_dot_qd`]), of a planar model.
+pub(crate) fn closed_form(model: &Model) -> &[TrigPoly] {
+    let derive = |model: &Model, r: &mut PolyRing| {
+        let rows = r.insert_matrix(&model.kinematics().jacobian);
+        let qd: Vec<_> = (0..model.dof()).map(|j| r.input(Quantity::Velocity, j)).collect();
+        let jdqd = kinematics::jacobian_dot_qd(r, &rows, &qd);
+        ClosedForm::Vector(r.vector(&jdqd))
+    };
+    model.closed_form(Generated::JacobianDotQd, derive).vector()
 }
 
 /// The outward Newton–Euler pass with `q̈ = 0` and no gravity: the tool's acceleration.

@@ -25,7 +25,7 @@ const LINK_POSES: Spec = Spec {
 
 fn link_poses(b: &mut Builder, _: Form) -> Vec<Id> {
     let mut outputs = Vec::new();
-    for (k, frame) in b.canonical().frames.iter().enumerate() {
+    for (k, frame) in b.model.kinematics().frames.iter().enumerate() {
         let x = b.poly(&frame.origin[0]);
         let x = b.named(x, indexed("x", &[k]));
         let y = b.poly(&frame.origin[1]);

@@ -2,10 +2,13 @@
 
 use eomgen_runtime::chain::Api;
 
+use crate::algebra::canonical::PolyRing;
 use crate::algebra::graph::{Arg, Id};
-use crate::algorithms::energy;
+use crate::algebra::poly::TrigPoly;
+use crate::algorithms::{energy, kinematics};
 use crate::catalogue::builder::Builder;
-use crate::catalogue::{Form, Output, Spec, Trait};
+use crate::catalogue::model::{ClosedForm, Model};
+use crate::catalogue::{Form, Generated, Output, Spec, Trait};
 
 const SPEC: Spec = Spec {
     name: "potential_energy",
@@ -23,13 +26,23 @@ const SPEC: Spec = Spec {
 
 fn potential_energy(b: &mut Builder, form: Form) -> Vec<Id> {
     if form == Form::Lagrange {
-        let canonical = b.canonical();
-        return vec![b.poly(&canonical.potential_energy)];
+        return vec![b.poly(closed_form(b.model))];
     }
     let model = b.model;
     let joints = b.joint_poses();
     b.steps(&["Each joint frame's lumped body at its centre of mass `o + R c`; `V = −Σ m gᵀ p`."]);
     vec![energy::potential(&mut b.ring(), &model.frames, &joints, model.frames.gravity)]
+}
+
+/// The closed form: `V = −Σ_b m_b gᵀ p_b` over the joint frames' lumped bodies, of a planar
+/// model.
+pub(crate) fn closed_form(model: &Model) -> &TrigPoly {
+    let derive = |model: &Model, r: &mut PolyRing| {
+        let joints = kinematics::joint_poses(r, &model.frames);
+        let potential = energy::potential(r, &model.frames, &joints, model.frames.gravity);
+        ClosedForm::Scalar(r.get(potential).clone())
+    };
+    model.closed_form(Generated::PotentialEnergy, derive).scalar()
 }
 
 /// The entry, the same for both APIs.

@@ -26,7 +26,7 @@ const TOOL_POSE: Spec = Spec {
 };
 
 fn tool_pose(b: &mut Builder, _: Form) -> Vec<Id> {
-    let tool = b.canonical().tool();
+    let tool = b.model.kinematics().tool();
     let (x, y) = (b.poly(&tool.origin[0]), b.poly(&tool.origin[1]));
     let phi = b.phi(tool);
     vec![x, y, phi]

@@ -21,7 +21,7 @@ const SPEC: Spec = Spec {
 fn tool_transform(b: &mut Builder, form: Form) -> Vec<Id> {
     let (rotation, origin): (Vec<Vec<Id>>, Vec<Id>) = match form {
         Form::Lagrange => {
-            let tool = b.canonical().tool();
+            let tool = b.model.kinematics().tool();
             let rotation = tool.rotation.iter().map(|row| row.iter().map(|r| b.poly(r)).collect()).collect();
             (rotation, tool.origin.iter().map(|p| b.poly(p)).collect())
         }
