@@ -5,9 +5,12 @@
 //! values about 95 % of the time (coverage, not a tuned tolerance). And every kind of bad log is
 //! an error that says what is wrong.
 
+use std::num::NonZeroUsize;
 use std::path::Path;
 
-use eomgen_codegen::internal::{DataProblem, ExciteOptions, Log, Model, excite, identify};
+use eomgen_codegen::internal::{
+    DataProblem, ExciteOptions, Fit, Identification, Log, Model, excite, identify, identify_with,
+};
 use eomgen_runtime::chain::Chain;
 use eomgen_runtime::reference;
 use rand::rngs::SmallRng;
@@ -128,32 +131,164 @@ fn positions_alone_are_enough() {
     for name in ["lab_2dof", "paper_3dof_spatial"] {
         let chain = chain(name);
         let model = Model::derive(&chain);
-        let exact = simulated(&chain, &model, ExciteOptions { period: 5.0, harmonics: 4, rate: 500.0 });
-        let csv = {
-            let dof = chain.dof();
-            let header: Vec<String> = std::iter::once("t".to_owned())
-                .chain(["q", "tau"].iter().flat_map(|p| (1..=dof).map(move |j| format!("{p}{j}"))))
-                .collect();
-            let mut text = header.join(",") + "\n";
-            for k in 0..exact.time.len() {
-                let fields = std::iter::once(exact.time[k])
-                    .chain(exact.q[k].iter().copied())
-                    .chain(exact.tau[k].iter().copied());
-                text += &(fields.map(|x| format!("{x:e}")).collect::<Vec<_>>().join(",") + "\n");
-            }
-            text
-        };
+        let exact = simulated(&chain, &model, FAST);
         let file = Path::new("positions.csv");
-        let log = Log::parse(&csv, file, chain.dof())
+        let log = Log::parse(&positions_csv(&exact), file, chain.dof())
             .and_then(|log| log.with_motion(file, 20.0))
             .unwrap_or_else(|e| panic!("{e}"));
         let identified = identify(&model, &log, file).unwrap_or_else(|e| panic!("{e}"));
-        for (j, rms) in identified.residual_rms.iter().enumerate() {
-            let scale = (exact.tau.iter().map(|t| t[j] * t[j]).sum::<f64>() / exact.tau.len() as f64).sqrt();
-            println!("{name} joint {}: residual RMS {rms:.3e} of RMS torque {scale:.3e}", j + 1);
-            assert!(*rms <= 1e-3 * scale, "{name} joint {}: residual {rms} against {scale}", j + 1);
+        assert_predicts(name, &identified, &exact);
+    }
+}
+
+/// The motion of [`positions_alone_are_enough`]: five seconds at 500 Hz.
+const FAST: ExciteOptions = ExciteOptions { period: 5.0, harmonics: 4, rate: 500.0 };
+
+/// Each joint's RMS torque over `log`.
+fn rms(log: &Log) -> Vec<f64> {
+    (0..log.tau[0].len())
+        .map(|j| (log.tau.iter().map(|t| t[j] * t[j]).sum::<f64>() / log.tau.len() as f64).sqrt())
+        .collect()
+}
+
+/// The fit predicts each joint's torques to within 0.1 % of its RMS torque over `exact`.
+fn assert_predicts(name: &str, identified: &Identification, exact: &Log) {
+    for (j, (residual, scale)) in identified.residual_rms.iter().zip(rms(exact)).enumerate() {
+        println!("{name} joint {}: residual RMS {residual:.3e} of RMS torque {scale:.3e}", j + 1);
+        assert!(*residual <= 1e-3 * scale, "{name} joint {}: residual {residual} against {scale}", j + 1);
+    }
+}
+
+/// `log` as a CSV log of positions and torques alone.
+fn positions_csv(log: &Log) -> String {
+    let dof = log.q[0].len();
+    let header: Vec<String> = std::iter::once("t".to_owned())
+        .chain(["q", "tau"].iter().flat_map(|p| (1..=dof).map(move |j| format!("{p}{j}"))))
+        .collect();
+    let mut text = header.join(",") + "\n";
+    for k in 0..log.time.len() {
+        let fields = std::iter::once(log.time[k]).chain(log.q[k].iter().copied()).chain(log.tau[k].iter().copied());
+        text += &(fields.map(|x| format!("{x:e}")).collect::<Vec<_>>().join(",") + "\n");
+    }
+    text
+}
+
+/// One period of a motion, `log`, run `times` over, one period of `period` s after another.
+fn repeated(log: &Log, period: f64, times: usize) -> Log {
+    let again = |series: &[Vec<f64>]| -> Vec<Vec<f64>> { (0..times).flat_map(|_| series.iter().cloned()).collect() };
+    Log {
+        time: (0..times).flat_map(|p| log.time.iter().map(move |t| t + p as f64 * period)).collect(),
+        q: again(&log.q),
+        qd: log.qd.as_deref().map(again),
+        qdd: log.qdd.as_deref().map(again),
+        tau: again(&log.tau),
+    }
+}
+
+/// The worst error of the identified base parameters relative to the described ones (to a
+/// thousandth of the largest, where one is near zero).
+fn worst_error(identified: &Identification) -> f64 {
+    let largest = identified.parameters.iter().fold(0f64, |m, p| m.max(p.described.abs()));
+    identified
+        .parameters
+        .iter()
+        .map(|p| (p.value - p.described).abs() / p.described.abs().max(largest * 1e-3))
+        .fold(0.0, f64::max)
+}
+
+/// Decimation by parallel filtering. Exact torques logged at 500 Hz, one sample in ten kept:
+/// the base parameters to 1e-9, which holds only if the regressor and the torques went through
+/// the same filter. Then a 100 Hz ripple of 5 % of each joint's RMS torque, which plain
+/// down-sampling to 50 Hz would alias onto 0 Hz, a constant offset on every torque: after the
+/// anti-alias filter (20 Hz, 9e-4 of the ripple's power left) the fit predicts the exact torques
+/// at the kept samples to 0.1 % of their RMS.
+#[test]
+fn decimation_filters_the_regressor_and_the_torques_alike() {
+    let fit = Fit { decimate: NonZeroUsize::new(10).expect("not zero") };
+    for name in ["lab_2dof", "paper_3dof_spatial"] {
+        let chain = chain(name);
+        let model = Model::derive(&chain);
+        let exact = simulated(&chain, &model, FAST);
+        let identified = identify_with(&model, &exact, Path::new(name), fit).unwrap_or_else(|e| panic!("{e}"));
+        // One in ten of the samples past the filter's first and last 32 (8 / (2π · 20 Hz) s).
+        assert_eq!(identified.samples, (exact.time.len() - 2 * 32).div_ceil(10));
+        let worst = worst_error(&identified);
+        println!(
+            "{name}: exact torques decimated by 10, {} samples, worst relative error {worst:.2e}",
+            identified.samples
+        );
+        assert!(worst <= 1e-9, "{name}: decimated exact torques give {worst:e}");
+        let mut ripple = exact.clone();
+        let scale = rms(&exact);
+        for (t, row) in ripple.time.iter().zip(&mut ripple.tau) {
+            for (j, tau) in row.iter_mut().enumerate() {
+                let phase = std::f64::consts::TAU * 100.0 * t + j as f64;
+                *tau += 0.05 * std::f64::consts::SQRT_2 * scale[j] * phase.sin();
+            }
+        }
+        let identified = identify_with(&model, &ripple, Path::new(name), fit).unwrap_or_else(|e| panic!("{e}"));
+        for j in 0..chain.dof() {
+            let errors: Vec<f64> = identified
+                .time
+                .iter()
+                .zip(&identified.predicted)
+                .map(|(t, predicted)| predicted[j] - exact.tau[(t * FAST.rate).round() as usize][j])
+                .collect();
+            let error = (errors.iter().map(|e| e * e).sum::<f64>() / errors.len() as f64).sqrt();
+            println!(
+                "{name} joint {}: a 100 Hz ripple of 5 % RMS, decimated: the exact torques predicted to {:.2e} of their RMS",
+                j + 1,
+                error / scale[j]
+            );
+            assert!(error <= 1e-3 * scale[j], "{name} joint {}: {error} against {}", j + 1, scale[j]);
         }
     }
+}
+
+/// Averaging over periods. Positions alone over three periods: every sample of the mean period
+/// is kept (the filter and the differences wrap round it) and the fit predicts the torques to
+/// 0.1 %. Torques with noise of 2 % of their RMS over four periods: the fit's residual deviation
+/// `σ` is half the noise's (1/√4), to 10 %.
+#[test]
+fn averaging_over_periods_keeps_every_sample_and_halves_the_noise_of_four() {
+    let mut rng = SmallRng::seed_from_u64(0xa7e_4a6e);
+    for name in ["lab_2dof", "paper_3dof_spatial"] {
+        let chain = chain(name);
+        let model = Model::derive(&chain);
+        let exact = simulated(&chain, &model, FAST);
+        let file = Path::new("periods.csv");
+        let three = repeated(&exact, FAST.period, 3);
+        let log = Log::parse(&positions_csv(&three), file, chain.dof())
+            .and_then(|log| log.period_mean(file, FAST.period, 20.0))
+            .unwrap_or_else(|e| panic!("{e}"));
+        let identified = identify(&model, &log, file).unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(identified.samples, exact.time.len(), "{name}: every sample of the period");
+        assert_predicts(name, &identified, &exact);
+
+        let scale = rms(&exact);
+        let mut noisy = repeated(&exact, FAST.period, 4);
+        for row in &mut noisy.tau {
+            for (j, tau) in row.iter_mut().enumerate() {
+                *tau += NOISE * scale[j] * normal(&mut rng);
+            }
+        }
+        let log = noisy.period_mean(file, FAST.period, 20.0).unwrap_or_else(|e| panic!("{e}"));
+        let identified = identify(&model, &log, file).unwrap_or_else(|e| panic!("{e}"));
+        for (j, sigma) in identified.sigma.iter().enumerate() {
+            let ratio = sigma / (NOISE * scale[j]);
+            println!("{name} joint {}: σ of the mean of four periods {ratio:.3} of the noise's", j + 1);
+            assert!((0.45..=0.55).contains(&ratio), "{name} joint {}: σ is {ratio} of the noise's", j + 1);
+        }
+    }
+    // A period that is no whole number of steps (2500.25 of 2 ms), and a log of one period.
+    let chain = chain("lab_2dof");
+    let exact = simulated(&chain, &Model::derive(&chain), FAST);
+    let file = Path::new("log.csv");
+    let error = repeated(&exact, FAST.period, 3).period_mean(file, 5.0005, 20.0).expect_err("not whole");
+    assert!(matches!(error.problem, DataProblem::PeriodNotWhole { .. }), "{error}");
+    let error = exact.period_mean(file, FAST.period, 20.0).expect_err("one period");
+    assert!(matches!(error.problem, DataProblem::TooFewPeriods { .. }), "{error}");
+    assert!(error.to_string().contains("less than two periods of 5 s"), "{error}");
 }
 
 /// Each kind of bad log, and the error it gets.

@@ -13,6 +13,14 @@
 //! when the samples begin; the reflection carries value and slope but not curvature, so the
 //! samples of the first and last eight time constants (`8 / (2π f_c)` s each) are left out.
 //!
+//! Two steps a log usually needs come before the fit, each on request. A log of a periodic
+//! motion over several periods is averaged over them, sample by sample ([`Log::period_mean`]),
+//! and its velocities estimated round the one mean period, so that none is left out. A log
+//! sampled faster than the motion needs is decimated by Gautier's parallel filtering
+//! ([`Fit::decimate`]): the regressor's columns and the torques go through one zero-phase
+//! low-pass, so the step of Coulomb friction is smoothed on both sides alike and `Y β = τ`
+//! still holds, and then one sample in so many is kept.
+//!
 //! The weights are those of the usual two-step method: ordinary least squares first, each
 //! joint's residual variance `σⱼ² = ‖ρⱼ‖² / (S − B)` from it (S samples, B base parameters),
 //! then each joint's rows divided by `σⱼ` and solved again. The standard deviations are the
@@ -21,6 +29,7 @@
 //! variance `‖ρ_w‖² / (S n − B)` (about 1).
 
 use std::fmt;
+use std::num::NonZeroUsize;
 use std::path::{Path, PathBuf};
 
 use nalgebra::{DMatrix, DVector};
@@ -70,12 +79,28 @@ pub enum DataProblem {
     TimeNotIncreasing { line: usize, previous: f64, time: f64 },
     /// Fewer samples than the parameters need.
     TooFewSamples { samples: usize, needed: usize },
-    /// Velocities to estimate from positions not sampled at a steady rate.
-    NotUniform { line: usize, step: f64, mean: f64 },
+    /// A log not sampled at a steady rate, where `needed_by` needs one.
+    NotUniform { line: usize, step: f64, mean: f64, needed_by: SteadyFor },
+    /// A period of the motion that is not a whole number of the log's sample steps.
+    PeriodNotWhole { period: f64, step: f64 },
+    /// A log shorter than the two periods averaging needs.
+    TooFewPeriods { period: f64, span: f64 },
     /// A cut-off at or above the Nyquist frequency.
     CutoffTooHigh { cutoff: f64, nyquist: f64 },
     /// The stacked base regressor has no full rank.
     RankDeficient { condition: f64, weakest: String },
+}
+
+/// What needs a log sampled at a steady rate.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SteadyFor {
+    /// Velocities and accelerations estimated from the positions ([`Log::with_motion`]).
+    Differences,
+    /// The anti-alias filter of decimation ([`Fit::decimate`]).
+    Decimation,
+    /// Averaging over periods ([`Log::period_mean`]), which matches samples by their place in
+    /// the period.
+    Periods,
 }
 
 /// A [`DataProblem`] of a file.
@@ -120,12 +145,33 @@ impl fmt::Display for DataError {
                 format!("`{file}` has {samples} samples; identifying the base parameters needs at least {needed}"),
                 Some("log a longer motion (`eomgen excite` writes one)".into()),
             ),
-            DataProblem::NotUniform { line, step, mean } => (
+            DataProblem::NotUniform { line, step, mean, needed_by } => (
                 format!("`{file}`, line {line}: a time step of {step} s where the mean is {mean} s"),
                 Some(
-                    "estimating velocities from positions needs a steady rate; give qd1 … and qdd1 … columns instead"
-                        .into(),
+                    match needed_by {
+                        SteadyFor::Differences => {
+                            "estimating velocities from positions needs a steady rate; give qd1 … and qdd1 … columns instead"
+                        }
+                        SteadyFor::Decimation => {
+                            "decimating filters the log at its sampling rate, which must be steady; resample it first, or leave out --decimate"
+                        }
+                        SteadyFor::Periods => {
+                            "averaging over periods matches samples by their place in the period, which needs a steady rate; resample it first, or leave out --period"
+                        }
+                    }
+                    .into(),
                 ),
+            ),
+            DataProblem::PeriodNotWhole { period, step } => (
+                format!(
+                    "a period of {period} s is {:.3} of `{file}`'s sample steps of {step} s, not a whole number",
+                    period / step
+                ),
+                Some("give the period the motion was designed with (`eomgen excite --period`), logged at a rate that divides it".into()),
+            ),
+            DataProblem::TooFewPeriods { period, span } => (
+                format!("`{file}` spans {span} s, less than two periods of {period} s"),
+                Some("averaging over periods needs at least two whole ones: log the motion repeated".into()),
             ),
             DataProblem::CutoffTooHigh { cutoff, nyquist } => (
                 format!("a cut-off of {cutoff} Hz is not below the log's Nyquist frequency, {nyquist} Hz"),
@@ -238,54 +284,111 @@ impl Log {
             return Ok(self);
         }
         let error = |problem| DataError { file: file.to_owned(), problem };
+        let step = steady_step(&self.time, file, SteadyFor::Differences)?;
+        let filter = Butterworth::below(cutoff, step).map_err(error)?;
         let samples = self.time.len();
-        if samples < 3 {
-            return Err(error(DataProblem::TooFewSamples { samples, needed: 3 }));
-        }
-        let mean = (self.time[samples - 1] - self.time[0]) / (samples - 1) as f64;
-        for (k, pair) in self.time.windows(2).enumerate() {
-            let step = pair[1] - pair[0];
-            if (step - mean).abs() > 0.01 * mean {
-                return Err(error(DataProblem::NotUniform { line: k + 3, step, mean }));
-            }
-        }
-        let nyquist = 0.5 / mean;
-        if cutoff >= nyquist {
-            return Err(error(DataProblem::CutoffTooHigh { cutoff, nyquist }));
-        }
-        let filter = Butterworth::low_pass(cutoff * mean);
         // Eight time constants of the filter (`1 / (2π f_c)` each), in samples.
-        let pad = (8.0 / (std::f64::consts::TAU * cutoff * mean)).ceil() as usize;
-        let filtered = |series: &[Vec<f64>]| -> Vec<Vec<f64>> {
-            let dof = series[0].len();
-            let columns: Vec<Vec<f64>> = (0..dof)
-                .map(|j| filter.zero_phase(&series.iter().map(|row| row[j]).collect::<Vec<_>>(), pad))
-                .collect();
-            (0..series.len()).map(|i| columns.iter().map(|c| c[i]).collect()).collect()
-        };
-        let q = filtered(&self.q);
+        let pad = (8.0 / (std::f64::consts::TAU * cutoff * step)).ceil() as usize;
         // The reflection carries value and slope over, not curvature: the accelerations settle
         // within the same eight time constants (to e⁻⁸), which are left out at each end.
         if samples < 2 * pad + 3 {
             return Err(error(DataProblem::TooFewSamples { samples, needed: 2 * pad + 3 }));
         }
+        let q = filter.columns(&self.q, pad, Ends::Reflected);
         let inner = pad + 1..samples - pad - 1;
-        let difference = |i: usize, order: usize| -> Vec<f64> {
-            (0..q[i].len())
-                .map(|j| match order {
-                    1 => (q[i + 1][j] - q[i - 1][j]) / (2.0 * mean),
-                    _ => (q[i + 1][j] - 2.0 * q[i][j] + q[i - 1][j]) / (mean * mean),
-                })
-                .collect()
-        };
+        let (qd, qdd) = differences(&q, step, inner.clone().map(|i| (i - 1, i, i + 1)));
         Ok(Log {
             time: self.time[inner.clone()].to_vec(),
-            qd: Some(inner.clone().map(|i| difference(i, 1)).collect()),
-            qdd: Some(inner.clone().map(|i| difference(i, 2)).collect()),
+            qd: Some(qd),
+            qdd: Some(qdd),
             q: q[inner.clone()].to_vec(),
             tau: self.tau[inner].to_vec(),
         })
     }
+
+    /// One period of a periodic motion logged over several, every series averaged over the
+    /// whole periods, sample by sample: the noise of positions and torques falls as `1/√P` for
+    /// `P` periods. Without the log's own velocities and accelerations they are estimated from
+    /// the mean positions as [`Log::with_motion`] does, the filter and the differences wrapping
+    /// round the period, so that no sample is left out. `period` (s) must be a whole number of
+    /// the log's steady sample steps; samples past the last whole period are not used.
+    pub fn period_mean(self, file: &Path, period: f64, cutoff: f64) -> Result<Log, DataError> {
+        let error = |problem| DataError { file: file.to_owned(), problem };
+        let step = steady_step(&self.time, file, SteadyFor::Periods)?;
+        let steps = period / step;
+        let length = steps.round();
+        if !(length >= 3.0 && (steps - length).abs() <= 0.01) {
+            return Err(error(DataProblem::PeriodNotWhole { period, step }));
+        }
+        let length = length as usize;
+        let periods = self.time.len() / length;
+        if periods < 2 {
+            let span = self.time[self.time.len() - 1] - self.time[0] + step;
+            return Err(error(DataProblem::TooFewPeriods { period, span }));
+        }
+        let mean = |series: &[Vec<f64>]| -> Vec<Vec<f64>> {
+            (0..length)
+                .map(|k| {
+                    (0..series[k].len())
+                        .map(|j| (0..periods).map(|p| series[p * length + k][j]).sum::<f64>() / periods as f64)
+                        .collect()
+                })
+                .collect()
+        };
+        let (q, tau, time) = (mean(&self.q), mean(&self.tau), self.time[..length].to_vec());
+        if let (Some(qd), Some(qdd)) = (&self.qd, &self.qdd) {
+            return Ok(Log { time, q, qd: Some(mean(qd)), qdd: Some(mean(qdd)), tau });
+        }
+        let filter = Butterworth::below(cutoff, step).map_err(error)?;
+        // Round the period at least once, and over four times the eight time constants
+        // `with_motion` lets the filter settle in before and after the samples it keeps.
+        let settle = (8.0 / (std::f64::consts::TAU * cutoff * step)).ceil() as usize;
+        let q = filter.columns(&q, length.max(4 * settle), Ends::Periodic);
+        let (qd, qdd) = differences(&q, step, (0..length).map(|i| ((i + length - 1) % length, i, (i + 1) % length)));
+        Ok(Log { time, q, qd: Some(qd), qdd: Some(qdd), tau })
+    }
+}
+
+/// The sample step of `time`, where every step is within 1 % of the mean.
+fn steady_step(time: &[f64], file: &Path, needed_by: SteadyFor) -> Result<f64, DataError> {
+    let samples = time.len();
+    if samples < 3 {
+        return Err(DataError { file: file.to_owned(), problem: DataProblem::TooFewSamples { samples, needed: 3 } });
+    }
+    let mean = (time[samples - 1] - time[0]) / (samples - 1) as f64;
+    for (k, pair) in time.windows(2).enumerate() {
+        let step = pair[1] - pair[0];
+        if (step - mean).abs() > 0.01 * mean {
+            let problem = DataProblem::NotUniform { line: k + 3, step, mean, needed_by };
+            return Err(DataError { file: file.to_owned(), problem });
+        }
+    }
+    Ok(mean)
+}
+
+/// Central differences of `q` at the samples `(before, at, after)`: velocities and
+/// accelerations.
+fn differences(
+    q: &[Vec<f64>],
+    step: f64,
+    at: impl Iterator<Item = (usize, usize, usize)>,
+) -> (Vec<Vec<f64>>, Vec<Vec<f64>>) {
+    at.map(|(before, i, after)| {
+        let joints = 0..q[i].len();
+        let qd = joints.clone().map(|j| (q[after][j] - q[before][j]) / (2.0 * step)).collect();
+        let qdd = joints.map(|j| (q[after][j] - 2.0 * q[i][j] + q[before][j]) / (step * step)).collect();
+        (qd, qdd)
+    })
+    .unzip()
+}
+
+/// How a series is carried on past its ends before it is filtered.
+#[derive(Clone, Copy)]
+enum Ends {
+    /// By its odd reflection about each end (`2 x₀ − xₖ`), which carries on value and slope.
+    Reflected,
+    /// Round again: the series is one period.
+    Periodic,
 }
 
 /// A second-order Butterworth low-pass section (bilinear transform, the cut-off prewarped).
@@ -306,6 +409,15 @@ impl Butterworth {
         }
     }
 
+    /// At `cutoff` Hz for samples `step` s apart, a cut-off below the Nyquist frequency.
+    fn below(cutoff: f64, step: f64) -> Result<Butterworth, DataProblem> {
+        let nyquist = 0.5 / step;
+        if cutoff >= nyquist {
+            return Err(DataProblem::CutoffTooHigh { cutoff, nyquist });
+        }
+        Ok(Butterworth::low_pass(cutoff * step))
+    }
+
     /// The section run over `x` from its first value at rest (unit gain at zero frequency).
     fn forwards(&self, x: &[f64]) -> Vec<f64> {
         let (mut x1, mut x2, mut y1, mut y2) = (x[0], x[0], x[0], x[0]);
@@ -318,21 +430,39 @@ impl Butterworth {
             .collect()
     }
 
-    /// Forwards, then backwards: no phase shift. The series is first extended at each end by
-    /// `pad` samples of its odd reflection (`2 x₀ − xₖ`), which carries on its value and slope,
-    /// so that the filter's start-up passes before the samples begin.
-    fn zero_phase(&self, x: &[f64], pad: usize) -> Vec<f64> {
+    /// Forwards, then backwards: no phase shift. The series is first carried on past each end
+    /// by `pad` samples, as `ends` says, so that the filter's start-up passes before the
+    /// samples begin.
+    fn zero_phase(&self, x: &[f64], pad: usize, ends: Ends) -> Vec<f64> {
         let n = x.len();
-        let pad = pad.min(n - 1);
-        let (first, last) = (x[0], x[n - 1]);
-        let mut extended: Vec<f64> = (1..=pad).rev().map(|k| 2.0 * first - x[k]).collect();
-        extended.extend_from_slice(x);
-        extended.extend((1..=pad).map(|k| 2.0 * last - x[n - 1 - k]));
+        let pad = match ends {
+            Ends::Reflected => pad.min(n - 1),
+            Ends::Periodic => pad,
+        };
+        let at = |i: isize| -> f64 {
+            let last = n as isize - 1;
+            match ends {
+                Ends::Reflected if i < 0 => 2.0 * x[0] - x[i.unsigned_abs()],
+                Ends::Reflected if i > last => 2.0 * x[n - 1] - x[(2 * last - i) as usize],
+                Ends::Reflected => x[i as usize],
+                Ends::Periodic => x[i.rem_euclid(n as isize) as usize],
+            }
+        };
+        let extended: Vec<f64> = (-(pad as isize)..(n + pad) as isize).map(at).collect();
         let mut y = self.forwards(&extended);
         y.reverse();
         let mut y = self.forwards(&y);
         y.reverse();
         y[pad..pad + n].to_vec()
+    }
+
+    /// [`Butterworth::zero_phase`] on each joint's column of `series` (one row per sample).
+    fn columns(&self, series: &[Vec<f64>], pad: usize, ends: Ends) -> Vec<Vec<f64>> {
+        let dof = series[0].len();
+        let columns: Vec<Vec<f64>> = (0..dof)
+            .map(|j| self.zero_phase(&series.iter().map(|row| row[j]).collect::<Vec<_>>(), pad, ends))
+            .collect();
+        (0..series.len()).map(|i| columns.iter().map(|c| c[i]).collect()).collect()
     }
 }
 
@@ -375,22 +505,52 @@ pub struct Identification {
     pub predicted: Vec<Vec<f64>>,
 }
 
+/// How [`identify_with`] fits a log.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Fit {
+    /// Keep one sample in this many (1: all), after the regressor and the torques alike have
+    /// gone through the same zero-phase low-pass at 0.8 of the kept samples' Nyquist frequency
+    /// (Gautier's parallel filtering): what lies above the kept rate, a drive's ripple or the
+    /// noise of a fast log, is taken out rather than aliased, and `Y β = τ` still holds, the
+    /// filter being linear and the same on both sides. The log must be sampled at a steady rate.
+    pub decimate: NonZeroUsize,
+}
+
+impl Default for Fit {
+    fn default() -> Fit {
+        Fit { decimate: NonZeroUsize::MIN }
+    }
+}
+
 /// The base parameters of `model` from `log` (with its motion, [`Log::with_motion`]), read from
-/// `file`.
+/// `file`, every sample fitted.
 pub fn identify(model: &Model, log: &Log, file: &Path) -> Result<Identification, DataError> {
+    identify_with(model, log, file, Fit::default())
+}
+
+/// [`identify`], the log fitted as `fit` says.
+pub fn identify_with(model: &Model, log: &Log, file: &Path, fit: Fit) -> Result<Identification, DataError> {
     let error = |problem| DataError { file: file.to_owned(), problem };
     let base = model.base();
     let (dof, b) = (model.dof(), base.count());
-    let samples = log.time.len();
-    // More samples than parameters, so that each joint's residual has a variance.
-    let needed = b + 1;
-    if samples < needed {
-        return Err(error(DataProblem::TooFewSamples { samples, needed }));
+    let factor = fit.decimate.get();
+    // More samples than parameters, so that each joint's residual has a variance (counted
+    // before decimation, which keeps one in `factor` and leaves the filter's ends out).
+    let needed = (b + 1) * factor + if factor == 1 { 0 } else { 2 * decimation_pad(factor) };
+    if log.time.len() < needed {
+        return Err(error(DataProblem::TooFewSamples { samples: log.time.len(), needed }));
     }
     let regressor = Generated::BaseRegressor.lower(model);
     let (qd, qdd) = (log.qd.as_ref().unwrap_or(&log.q), log.qdd.as_ref().unwrap_or(&log.q));
     let stacked = stack(&regressor, log, (qd, qdd), b);
-    let measured = DVector::from_iterator(samples * dof, log.tau.iter().flatten().copied());
+    let measured = DVector::from_iterator(log.time.len() * dof, log.tau.iter().flatten().copied());
+    let (stacked, measured, time) = if factor == 1 {
+        (stacked, measured, log.time.clone())
+    } else {
+        steady_step(&log.time, file, SteadyFor::Decimation)?;
+        decimated(&stacked, &measured, &log.time, dof, factor)
+    };
+    let samples = time.len();
     // Ordinary least squares, then each joint's rows weighted by its residuals' deviation.
     let ordinary = solve(&stacked, &measured);
     let residual = &measured - &stacked * &ordinary;
@@ -446,8 +606,8 @@ pub fn identify(model: &Model, log: &Log, file: &Path) -> Result<Identification,
             .collect(),
         sigma,
         samples,
-        time: log.time.clone(),
-        measured: log.tau.clone(),
+        time,
+        measured: measured.as_slice().chunks(dof).map(<[f64]>::to_vec).collect(),
         predicted: predicted.as_slice().chunks(dof).map(<[f64]>::to_vec).collect(),
     })
 }
@@ -461,6 +621,51 @@ fn stack(regressor: &Function, log: &Log, (qd, qdd): (&[Vec<f64>], &[Vec<f64>]),
         rows.extend(regressor.eval_in(inputs, &mut values));
     }
     DMatrix::from_row_slice(rows.len() / b, b, &rows)
+}
+
+/// Gautier's parallel filtering and decimation ([`Fit::decimate`]): each joint's torques and
+/// each column of its rows of `stacked` through the same zero-phase low-pass at 0.8 of the
+/// decimated Nyquist frequency, then one sample in `factor` kept, with its time. The samples of
+/// the first and last eight time constants of the filter are not kept: there the reflection
+/// the filter starts from is of the torques' noise too, which the regressor does not share.
+fn decimated(
+    stacked: &DMatrix<f64>,
+    measured: &DVector<f64>,
+    time: &[f64],
+    dof: usize,
+    factor: usize,
+) -> (DMatrix<f64>, DVector<f64>, Vec<f64>) {
+    let filter = Butterworth::low_pass(decimation_cutoff(factor));
+    let pad = decimation_pad(factor);
+    let kept: Vec<usize> = (pad..time.len() - pad).step_by(factor).collect();
+    let filtered = |series: &dyn Fn(usize) -> f64| -> Vec<f64> {
+        let all = filter.zero_phase(&(0..time.len()).map(series).collect::<Vec<_>>(), pad, Ends::Reflected);
+        kept.iter().map(|&s| all[s]).collect()
+    };
+    let mut rows = DMatrix::zeros(kept.len() * dof, stacked.ncols());
+    let mut torques = DVector::zeros(kept.len() * dof);
+    for j in 0..dof {
+        for (k, value) in filtered(&|s| measured[s * dof + j]).into_iter().enumerate() {
+            torques[k * dof + j] = value;
+        }
+        for column in 0..stacked.ncols() {
+            for (k, value) in filtered(&|s| stacked[(s * dof + j, column)]).into_iter().enumerate() {
+                rows[(k * dof + j, column)] = value;
+            }
+        }
+    }
+    (rows, torques, kept.iter().map(|&s| time[s]).collect())
+}
+
+/// The anti-alias filter's cut-off for keeping one sample in `factor`, in cycles per sample:
+/// 0.8 of the kept samples' Nyquist frequency.
+fn decimation_cutoff(factor: usize) -> f64 {
+    0.8 * 0.5 / factor as f64
+}
+
+/// Eight time constants (`1 / (2π f_c)` each) of the anti-alias filter, in samples.
+fn decimation_pad(factor: usize) -> usize {
+    (8.0 / (std::f64::consts::TAU * decimation_cutoff(factor))).ceil() as usize
 }
 
 /// The least-squares solution of `a x = y`, by the SVD.

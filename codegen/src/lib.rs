@@ -53,5 +53,7 @@ pub mod internal {
         Evaluation, Evaluator, Method, State, Symbolic, Value, eval_keys_help, evaluated, reference_value,
     };
     pub use crate::excite::{Excitation, Options as ExciteOptions, design as excite};
-    pub use crate::identify::{DataError, DataProblem, Estimate, Identification, Log, identify};
+    pub use crate::identify::{
+        DataError, DataProblem, Estimate, Fit, Identification, Log, SteadyFor, identify, identify_with,
+    };
 }

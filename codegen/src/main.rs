@@ -137,6 +137,14 @@ The log:
   first and last eight time constants, 8 / (2π cutoff) s, are left out. That needs a steady
   sampling rate. The torques are used as logged.
 
+Before the fit, on request:
+  --period T averages a log of a periodic motion over its whole periods, sample by sample (the
+  noise falls as 1/√periods), and estimates velocities round the one mean period, leaving none
+  out; T must be a whole number of sample steps. --decimate K keeps one sample in K, after the
+  regressor and the torques alike have gone through one zero-phase low-pass at 0.8 of the kept
+  rate's Nyquist frequency (parallel filtering), so that what the kept rate cannot carry, a
+  drive's ripple or a fast log's noise, is taken out rather than aliased.
+
 What it prints:
   Each base parameter (the standard parameter it keeps, and its combination of standard
   parameters) identified, its standard deviation and the description's value; the condition
@@ -152,6 +160,12 @@ struct IdentifyArgs {
     /// The low-pass filter's cut-off, Hz, where velocities are estimated from positions.
     #[arg(long, default_value_t = 20.0, value_parser = number)]
     cutoff: f64,
+    /// The period of the logged motion, s: average the log over its whole periods first.
+    #[arg(long, value_name = "SECONDS", value_parser = number)]
+    period: Option<f64>,
+    /// Keep one sample in this many, the regressor and the torques filtered alike first.
+    #[arg(long, value_name = "K", default_value = "1")]
+    decimate: std::num::NonZeroUsize,
     /// Write the result as JSON to this file.
     #[arg(long, value_name = "FILE")]
     json: Option<PathBuf>,
@@ -716,11 +730,20 @@ fn identify(args: &IdentifyArgs, options: &ReadOptions, out: &mut Stdout) -> Res
             help: None,
         });
     }
+    if let Some(period) = args.period
+        && !(period > 0.0 && period.is_finite())
+    {
+        return Err(Failure::Usage { message: format!("--period {period} is not a positive time"), help: None });
+    }
     let log = internal::Log::parse(&text, &args.data, chain.dof())
-        .and_then(|log| log.with_motion(&args.data, args.cutoff))
+        .and_then(|log| match args.period {
+            Some(period) => log.period_mean(&args.data, period, args.cutoff),
+            None => log.with_motion(&args.data, args.cutoff),
+        })
         .map_err(Failure::Data)?;
     let model = Model::derive(&chain);
-    let identified = internal::identify(&model, &log, &args.data).map_err(Failure::Data)?;
+    let fit = internal::Fit { decimate: args.decimate };
+    let identified = internal::identify_with(&model, &log, &args.data, fit).map_err(Failure::Data)?;
     if let Some(file) = &args.json {
         let json = serde_json::to_string_pretty(&identified).unwrap_or_default() + "\n";
         write_if_changed(file, &json)?;
