@@ -9,9 +9,10 @@ use std::num::NonZeroUsize;
 use std::path::Path;
 
 use eomgen_codegen::internal::{
-    DataProblem, ExciteOptions, Fit, Identification, Log, Model, excite, identify, identify_with,
+    DataProblem, ExciteOptions, Fit, Identification, Log, Model, excite, identify, identify_payload, identify_with,
 };
-use eomgen_runtime::chain::Chain;
+use eomgen_runtime::chain::{Chain, Dh, JointKind, Row};
+use eomgen_runtime::geometry::MassProperties;
 use eomgen_runtime::reference;
 use rand::rngs::SmallRng;
 use rand::{Rng, SeedableRng};
@@ -349,4 +350,74 @@ fn bad_logs_are_errors_that_say_what_is_wrong() {
     let error = identify(&model, &still, file).map(|_| ()).expect_err("joint 2 never moves");
     assert!(matches!(error.problem, DataProblem::RankDeficient { .. }), "{error}");
     println!("{error}");
+}
+
+/// The load of the payload tests, in the tool frame: 0.6 kg, its centre of mass off every axis,
+/// an inertia of a small box turned off its axes.
+const LOAD: MassProperties =
+    MassProperties { mass: 0.6, com: [0.03, -0.02, 0.04], inertia: [2.0e-3, 3.0e-3, 1.5e-3, 2.0e-4, -1.0e-4, 5.0e-5] };
+
+/// `chain` with `load` fixed at its tool frame: a fixed row of no offset carrying it.
+fn carrying(chain: &Chain, load: MassProperties) -> Chain {
+    let mut loaded = chain.clone();
+    loaded.rows.push(Row { link: Some(load), ..Row::new(JointKind::Fixed, Dh::default()) });
+    loaded
+}
+
+/// Payload identification, the arm known: a planar arm (the paper's two links) and a spatial
+/// one (its three), the load's torques from the reference RNEA of the arm carrying it. Exact
+/// torques give each combination the chain moves to 1e-9 of the load's (the planar arm sees
+/// four, `ZZ`, `MX`, `MY`, `M`; the spatial one all ten); with noise of 2 % of each joint's RMS torque, the 95 %
+/// intervals hold the true combinations 92–98 % of the time.
+#[test]
+fn a_payload_at_the_tool_is_identified_the_arm_known() {
+    let mut rng = SmallRng::seed_from_u64(0x10ad_0a7e);
+    let (mut inside, mut total) = (0usize, 0usize);
+    for (name, seen) in [("paper_2dof", 4), ("paper_3dof_spatial", 10)] {
+        let arm = chain(name);
+        let model = Model::derive(&arm);
+        let loaded = carrying(&arm, LOAD);
+        let motion = simulated(&arm, &model, OPTIONS);
+        let tau: Vec<Vec<f64>> = (0..motion.time.len())
+            .map(|k| {
+                let (q, qd, qdd) =
+                    (&motion.q[k], &motion.qd.as_ref().expect("given")[k], &motion.qdd.as_ref().expect("given")[k]);
+                reference::inverse_dynamics(&loaded, q, qd, qdd).as_slice().to_vec()
+            })
+            .collect();
+        let exact = Log { tau, ..motion };
+        let identified =
+            identify_payload(&model, &exact, Path::new(name), Fit::default(), &LOAD).unwrap_or_else(|e| panic!("{e}"));
+        let kept: Vec<&str> = identified.parameters.iter().map(|p| p.name.as_str()).collect();
+        let worst = worst_error(&identified);
+        println!(
+            "{name}: the load's {} combinations the chain moves ({}), worst relative error {worst:.2e}",
+            kept.len(),
+            kept.join(", ")
+        );
+        assert_eq!(kept.len(), seen, "{name}: {kept:?}");
+        assert!(worst <= 1e-9, "{name}: exact torques give the load to {worst:e}");
+        let scale = rms(&exact);
+        let (mut robot_inside, mut robot_total) = (0, 0);
+        for _ in 0..REALISATIONS {
+            let mut noisy = exact.clone();
+            for row in &mut noisy.tau {
+                for (j, tau) in row.iter_mut().enumerate() {
+                    *tau += NOISE * scale[j] * normal(&mut rng);
+                }
+            }
+            let identified = identify_payload(&model, &noisy, Path::new(name), Fit::default(), &LOAD)
+                .unwrap_or_else(|e| panic!("{e}"));
+            for p in &identified.parameters {
+                robot_inside += usize::from(((p.value - p.described) / p.std_dev).abs() <= 1.96);
+                robot_total += 1;
+            }
+        }
+        println!("{name}: {robot_inside} of {robot_total} 95 % intervals hold the load's combination");
+        inside += robot_inside;
+        total += robot_total;
+    }
+    let coverage = inside as f64 / total as f64;
+    println!("payload coverage {coverage:.3} over {total} intervals");
+    assert!((0.92..=0.98).contains(&coverage), "95 % intervals cover {coverage:.3} of the load's values");
 }

@@ -137,6 +137,11 @@ The log:
   first and last eight time constants, 8 / (2π cutoff) s, are left out. That needs a steady
   sampling rate. The torques are used as logged.
 
+With --payload, the arm is taken as described and what its torques leave is a load fixed to the
+tool: the combinations of its ten parameters (XX XY XZ YY YZ ZZ about the tool frame's origin, in
+its axes, MX MY MZ, M) that the chain's joints move are identified: a planar arm's four (ZZ, MX,
+MY, M); all ten for the seed paper's three-joint spatial arm.
+
 Before the fit, on request:
   --period T averages a log of a periodic motion over its whole periods, sample by sample (the
   noise falls as 1/√periods), and estimates velocities round the one mean period, leaving none
@@ -163,6 +168,10 @@ struct IdentifyArgs {
     /// The period of the logged motion, s: average the log over its whole periods first.
     #[arg(long, value_name = "SECONDS", value_parser = number)]
     period: Option<f64>,
+    /// Identify a payload fixed to the tool, the arm as described: the combinations of its ten
+    /// parameters (about the tool frame's origin, in its axes) that the chain's joints move.
+    #[arg(long)]
+    payload: bool,
     /// Keep one sample in this many, the regressor and the torques filtered alike first.
     #[arg(long, value_name = "K", default_value = "1")]
     decimate: std::num::NonZeroUsize,
@@ -743,13 +752,25 @@ fn identify(args: &IdentifyArgs, options: &ReadOptions, out: &mut Stdout) -> Res
         .map_err(Failure::Data)?;
     let model = Model::derive(&chain);
     let fit = internal::Fit { decimate: args.decimate };
-    let identified = internal::identify_with(&model, &log, &args.data, fit).map_err(Failure::Data)?;
+    let identified = if args.payload {
+        let none = eomgen_runtime::geometry::MassProperties::default();
+        internal::identify_payload(&model, &log, &args.data, fit, &none)
+    } else {
+        internal::identify_with(&model, &log, &args.data, fit)
+    }
+    .map_err(Failure::Data)?;
     if let Some(file) = &args.json {
         let json = serde_json::to_string_pretty(&identified).unwrap_or_default() + "\n";
         write_if_changed(file, &json)?;
     }
     if let Some(file) = &args.plot {
         write_if_changed(file, &identified.plot())?;
+    }
+    if args.payload {
+        out.print(
+            "The payload at the tool, the arm as described: its parameters about the tool frame's origin, in its \
+             axes (kg·m², kg·m, kg); `described` is no payload.\n",
+        )?;
     }
     out.print(&identified.summary())
 }

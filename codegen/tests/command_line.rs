@@ -424,7 +424,8 @@ fn symbolic_equations_read_as_the_textbook_and_a_spatial_chain_is_an_error() {
 }
 
 /// `excite` then `identify` on the motion with torques computed by `eval`: the command line's
-/// round trip; and a log without torques is an error naming the columns.
+/// round trip, and `--payload` on it finding none; and a log without torques is an error naming
+/// the columns.
 #[test]
 fn identify_reads_a_log_and_names_what_is_missing() {
     let dir = std::env::temp_dir().join(format!("eomgen-identify-{}", std::process::id()));
@@ -483,6 +484,29 @@ fn identify_reads_a_log_and_names_what_is_missing() {
     for p in identified["parameters"].as_array().expect("parameters") {
         let (value, described) = (p["value"].as_f64().expect("value"), p["described"].as_f64().expect("described"));
         assert!((value - described).abs() <= 1e-9 * described.abs().max(1e-3), "{p}");
+    }
+    // The arm's own torques leave no payload, decimated or not.
+    let payload = success(&eomgen(&[
+        "identify",
+        "robots/lab_2dof.toml",
+        data.to_str().expect("utf-8"),
+        "--payload",
+        "--decimate",
+        "2",
+        "--json",
+        json.to_str().expect("utf-8"),
+    ]));
+    assert!(payload.starts_with("The payload at the tool, the arm as described"), "{payload}");
+    let identified: Value = serde_json::from_str(&std::fs::read_to_string(&json).expect("written")).expect("JSON");
+    let names: Vec<&str> = identified["parameters"]
+        .as_array()
+        .expect("parameters")
+        .iter()
+        .map(|p| p["name"].as_str().expect("name"))
+        .collect();
+    assert_eq!(names, ["ZZ", "MX", "MY", "M"], "{payload}");
+    for p in identified["parameters"].as_array().expect("parameters") {
+        assert!(p["value"].as_f64().expect("value").abs() <= 1e-9, "{p}");
     }
     std::fs::remove_dir_all(&dir).expect("cleaned up");
 }

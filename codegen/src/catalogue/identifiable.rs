@@ -41,8 +41,12 @@ pub struct BaseParameters {
 impl BaseParameters {
     /// The analysis of `model`'s regressor.
     pub fn analyse(model: &Model) -> BaseParameters {
-        let regressor = Generated::Regressor.lower(model);
-        let columns = stacked(model, &regressor);
+        BaseParameters::group(&stacked(model, &Generated::Regressor.lower(model)))
+    }
+
+    /// The grouping of the parameters whose regressor's columns, stacked, are `columns`, in the
+    /// order they are taken ([the module](self)).
+    pub fn group(columns: &[Vec<f64>]) -> BaseParameters {
         let longest = columns.iter().map(|c| norm(c)).fold(0.0, f64::max);
         // Orthonormal basis of the kept columns, and R: each kept column in that basis.
         let (mut basis, mut kept, mut r): (Vec<Vec<f64>>, Vec<usize>, Vec<Vec<f64>>) =
@@ -98,9 +102,14 @@ impl BaseParameters {
 
     /// Base parameter `b` written out: `ZZ1 + IA1 + 0.0169 M2`.
     pub fn formula(&self, b: usize) -> String {
+        self.formula_named(b, parameters::name)
+    }
+
+    /// [`BaseParameters::formula`], parameter `j` named `name(j)`.
+    pub fn formula_named(&self, b: usize, name: impl Fn(usize) -> String) -> String {
         let mut text = String::new();
         for &(j, k) in &self.groups[b] {
-            let name = parameters::name(j);
+            let name = name(j);
             let term = match (text.is_empty(), k) {
                 (true, _) => name,
                 (false, 1.0) => format!(" + {name}"),
@@ -115,7 +124,7 @@ impl BaseParameters {
 }
 
 /// The regressor's columns, each its values at [`STATES`] states one after the other.
-fn stacked(model: &Model, regressor: &Function) -> Vec<Vec<f64>> {
+pub(crate) fn stacked(model: &Model, regressor: &Function) -> Vec<Vec<f64>> {
     let n = model.dof();
     let p = Arg::Parameters.len(n);
     let mut random = SplitMix(0x5eed_ba5e);

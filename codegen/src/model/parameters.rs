@@ -142,7 +142,7 @@ pub fn name(p: usize) -> String {
 
 /// A body's thirteen numbers but the joint's: inertia about the origin (`Ī = I_c + m (|c|² 1 −
 /// c cᵀ)`), first moments, mass.
-fn inertial(body: &MassProperties) -> [f64; 10] {
+pub fn inertial(body: &MassProperties) -> [f64; 10] {
     let (c, m) = (body.com, body.mass);
     let c2 = c[0] * c[0] + c[1] * c[1] + c[2] * c[2];
     let tensor = body.tensor();

@@ -40,6 +40,10 @@ use crate::catalogue::{Function, Generated, Inputs};
 use crate::error::write_plain;
 use crate::model::parameters;
 
+mod payload;
+
+pub use payload::identify_payload;
+
 /// A stacked regressor whose smallest singular value is below this fraction of its largest has
 /// no full rank: the motion leaves some base parameter unseen.
 pub const RANK_TOLERANCE: f64 = 1e-10;
@@ -85,6 +89,8 @@ pub enum DataProblem {
     PeriodNotWhole { period: f64, step: f64 },
     /// A log shorter than the two periods averaging needs.
     TooFewPeriods { period: f64, span: f64 },
+    /// A payload asked of a chain whose tool sits on the base, where no joint carries it.
+    PayloadOnBase,
     /// A cut-off at or above the Nyquist frequency.
     CutoffTooHigh { cutoff: f64, nyquist: f64 },
     /// The stacked base regressor has no full rank.
@@ -168,6 +174,10 @@ impl fmt::Display for DataError {
                     period / step
                 ),
                 Some("give the period the motion was designed with (`eomgen excite --period`), logged at a rate that divides it".into()),
+            ),
+            DataProblem::PayloadOnBase => (
+                "the tool sits on the base: no joint moves a payload there, and its torques show nothing of it".into(),
+                Some("describe the chain out to the tool the payload is fixed to".into()),
             ),
             DataProblem::TooFewPeriods { period, span } => (
                 format!("`{file}` spans {span} s, less than two periods of {period} s"),
@@ -530,25 +540,53 @@ pub fn identify(model: &Model, log: &Log, file: &Path) -> Result<Identification,
 
 /// [`identify`], the log fitted as `fit` says.
 pub fn identify_with(model: &Model, log: &Log, file: &Path, fit: Fit) -> Result<Identification, DataError> {
-    let error = |problem| DataError { file: file.to_owned(), problem };
     let base = model.base();
-    let (dof, b) = (model.dof(), base.count());
+    let regressor = Generated::BaseRegressor.lower(model);
+    let (qd, qdd) = (log.qd.as_ref().unwrap_or(&log.q), log.qdd.as_ref().unwrap_or(&log.q));
+    let stacked = stack(&regressor, log, (qd, qdd), base.count());
+    let measured = DVector::from_iterator(stacked.nrows(), log.tau.iter().flatten().copied());
+    let columns = Parameters {
+        names: base.kept().map(parameters::name).collect(),
+        formulas: (0..base.count()).map(|b| base.formula(b)).collect(),
+        described: base.values(&parameters::standard(&model.frames)),
+    };
+    fit_columns(stacked, measured, &log.time, model.dof(), fit, columns, file)
+}
+
+/// What the columns of a stacked regressor stand for: per column, the parameter it keeps, its
+/// combination of parameters, and what the description gives for it.
+struct Parameters {
+    names: Vec<String>,
+    formulas: Vec<String>,
+    described: Vec<f64>,
+}
+
+/// The weighted least-squares fit of [the module](self): the torques `measured` on the
+/// regressor `stacked` (one row per joint of each sample at `time`, `dof` to a sample, a column
+/// per parameter of `columns`), decimated first as `fit` says.
+fn fit_columns(
+    stacked: DMatrix<f64>,
+    measured: DVector<f64>,
+    time: &[f64],
+    dof: usize,
+    fit: Fit,
+    columns: Parameters,
+    file: &Path,
+) -> Result<Identification, DataError> {
+    let error = |problem| DataError { file: file.to_owned(), problem };
+    let b = stacked.ncols();
     let factor = fit.decimate.get();
     // More samples than parameters, so that each joint's residual has a variance (counted
     // before decimation, which keeps one in `factor` and leaves the filter's ends out).
     let needed = (b + 1) * factor + if factor == 1 { 0 } else { 2 * decimation_pad(factor) };
-    if log.time.len() < needed {
-        return Err(error(DataProblem::TooFewSamples { samples: log.time.len(), needed }));
+    if time.len() < needed {
+        return Err(error(DataProblem::TooFewSamples { samples: time.len(), needed }));
     }
-    let regressor = Generated::BaseRegressor.lower(model);
-    let (qd, qdd) = (log.qd.as_ref().unwrap_or(&log.q), log.qdd.as_ref().unwrap_or(&log.q));
-    let stacked = stack(&regressor, log, (qd, qdd), b);
-    let measured = DVector::from_iterator(log.time.len() * dof, log.tau.iter().flatten().copied());
     let (stacked, measured, time) = if factor == 1 {
-        (stacked, measured, log.time.clone())
+        (stacked, measured, time.to_vec())
     } else {
-        steady_step(&log.time, file, SteadyFor::Decimation)?;
-        decimated(&stacked, &measured, &log.time, dof, factor)
+        steady_step(time, file, SteadyFor::Decimation)?;
+        decimated(&stacked, &measured, time, dof, factor)
     };
     let samples = time.len();
     // Ordinary least squares, then each joint's rows weighted by its residuals' deviation.
@@ -574,7 +612,7 @@ pub fn identify_with(model: &Model, log: &Log, file: &Path, fit: Fit) -> Result<
         let weakest = weakest_direction
             .flatten()
             .and_then(|v| (0..b).max_by(|&i, &j| v[i].abs().total_cmp(&v[j].abs())))
-            .map_or_else(String::new, |k| base.formula(k));
+            .map_or_else(String::new, |k| columns.formulas[k].clone());
         return Err(error(DataProblem::RankDeficient { condition: condition_number, weakest }));
     }
     let beta = solve(&weighted, &weighted_tau);
@@ -584,16 +622,19 @@ pub fn identify_with(model: &Model, log: &Log, file: &Path, fit: Fit) -> Result<
     let covariance =
         (weighted.transpose() * &weighted).try_inverse().unwrap_or_else(|| DMatrix::zeros(b, b)) * variance;
     let predicted = &stacked * &beta;
-    let described = base.values(&parameters::standard(&model.frames));
-    let names: Vec<String> = base.kept().map(parameters::name).collect();
+    let Parameters { names, formulas, described } = columns;
     Ok(Identification {
-        parameters: (0..b)
-            .map(|k| Estimate {
-                name: names[k].clone(),
-                formula: base.formula(k),
+        parameters: names
+            .into_iter()
+            .zip(formulas)
+            .zip(described)
+            .enumerate()
+            .map(|(k, ((name, formula), described))| Estimate {
+                name,
+                formula,
                 value: beta[k],
                 std_dev: covariance[(k, k)].max(0.0).sqrt(),
-                described: described[k],
+                described,
             })
             .collect(),
         condition_number,
