@@ -10,6 +10,7 @@ use std::path::Path;
 
 use eomgen_codegen::internal::{
     DataProblem, ExciteOptions, Fit, Identification, Log, Model, excite, identify, identify_payload, identify_with,
+    margin, pseudo_inertia,
 };
 use eomgen_runtime::chain::{Chain, Dh, JointKind, Row};
 use eomgen_runtime::geometry::MassProperties;
@@ -205,7 +206,7 @@ fn worst_error(identified: &Identification) -> f64 {
 /// at the kept samples to 0.1 % of their RMS.
 #[test]
 fn decimation_filters_the_regressor_and_the_torques_alike() {
-    let fit = Fit { decimate: NonZeroUsize::new(10).expect("not zero") };
+    let fit = Fit { decimate: NonZeroUsize::new(10).expect("not zero"), ..Fit::default() };
     for name in ["lab_2dof", "paper_3dof_spatial"] {
         let chain = chain(name);
         let model = Model::derive(&chain);
@@ -420,4 +421,80 @@ fn a_payload_at_the_tool_is_identified_the_arm_known() {
     let coverage = inside as f64 / total as f64;
     println!("payload coverage {coverage:.3} over {total} intervals");
     assert!((0.92..=0.98).contains(&coverage), "95 % intervals cover {coverage:.3} of the load's values");
+}
+
+/// The consistent fit of the arm itself, from exact torques: every body's pseudo-inertia
+/// positive definite (the seed arms' thin rods and point masses lie on the set's edge, which the
+/// barrier keeps off), and the torques predicted as the least-squares fit predicts them, to
+/// 1e-5 of their RMS (the barrier's last weight bounds the loss to 4 · bodies · 10⁻¹² of the
+/// mean squared torque, a few 1e-6 in RMS).
+#[test]
+fn consistent_standard_parameters_reproduce_an_exact_fit() {
+    let fit = Fit { consistent: true, ..Fit::default() };
+    for name in ROBOTS {
+        let chain = chain(name);
+        let model = Model::derive(&chain);
+        let exact = simulated(&chain, &model, OPTIONS);
+        let identified = identify_with(&model, &exact, Path::new(name), fit).unwrap_or_else(|e| panic!("{e}"));
+        let consistent = identified.consistent.as_ref().expect("asked for");
+        let margins = consistent.margin.iter().map(|m| format!("{m:.1e}")).collect::<Vec<_>>().join(", ");
+        let scale = rms(&exact);
+        let worst = consistent.residual_rms.iter().zip(&scale).map(|(r, s)| r / s).fold(0.0, f64::max);
+        println!("{name}: consistent bodies (margins {margins}), torques predicted to {worst:.2e} of their RMS");
+        assert!(consistent.margin.iter().all(|&m| m > 0.0), "{name}: {margins}");
+        assert!(worst <= 1e-5, "{name}: the consistent fit predicts the torques to {worst:e}");
+    }
+}
+
+/// A light load (50 g) on the paper's spatial arm, whose motion shows all ten of its
+/// parameters, with torque noise of 2 %: the first realisation whose least-squares load is no
+/// body at all (its pseudo-inertia not positive semidefinite) gets a consistent one, which
+/// predicts the torques within 1 % of the least-squares residual.
+#[test]
+fn a_load_least_squares_makes_unphysical_comes_back_physical() {
+    const LIGHT: MassProperties =
+        MassProperties { mass: 0.05, com: [0.01, 0.0, 0.02], inertia: [2.0e-5, 2.5e-5, 1.5e-5, 0.0, 0.0, 0.0] };
+    let mut rng = SmallRng::seed_from_u64(0xc0_5157);
+    let arm = chain("paper_3dof_spatial");
+    let model = Model::derive(&arm);
+    let loaded = carrying(&arm, LIGHT);
+    let motion = simulated(&arm, &model, OPTIONS);
+    let tau: Vec<Vec<f64>> = (0..motion.time.len())
+        .map(|k| {
+            let (qd, qdd) = (motion.qd.as_ref().expect("given"), motion.qdd.as_ref().expect("given"));
+            reference::inverse_dynamics(&loaded, &motion.q[k], &qd[k], &qdd[k]).as_slice().to_vec()
+        })
+        .collect();
+    let exact = Log { tau, ..motion };
+    let scale = rms(&exact);
+    let fit = Fit { consistent: true, ..Fit::default() };
+    for attempt in 0..50 {
+        let mut noisy = exact.clone();
+        for row in &mut noisy.tau {
+            for (j, tau) in row.iter_mut().enumerate() {
+                *tau += NOISE * scale[j] * normal(&mut rng);
+            }
+        }
+        let identified =
+            identify_payload(&model, &noisy, Path::new("light"), fit, &LIGHT).unwrap_or_else(|e| panic!("{e}"));
+        let least_squares: Vec<f64> = identified.parameters.iter().map(|p| p.value).collect();
+        let plain = margin(&pseudo_inertia(&least_squares));
+        if plain >= 0.0 {
+            continue;
+        }
+        let consistent = identified.consistent.as_ref().expect("asked for");
+        let values: Vec<f64> = consistent.standard.iter().map(|p| p.value).collect();
+        let fixed = margin(&pseudo_inertia(&values));
+        println!(
+            "realisation {attempt}: least squares gives mass {:.4} kg and a pseudo-inertia margin {plain:.2e}; the consistent load mass {:.4} kg, margin {fixed:.2e}",
+            least_squares[9], values[9]
+        );
+        for (j, (consistent, plain)) in consistent.residual_rms.iter().zip(&identified.residual_rms).enumerate() {
+            println!("joint {}: residual RMS {consistent:.4e} consistent, {plain:.4e} least squares", j + 1);
+            assert!(*consistent <= 1.01 * plain, "joint {}: {consistent} against {plain}", j + 1);
+        }
+        assert!(fixed > 0.0, "the consistent load's margin is {fixed}");
+        return;
+    }
+    panic!("no realisation of 50 gave an unphysical least-squares load");
 }

@@ -54,7 +54,7 @@ pub mod internal {
     };
     pub use crate::excite::{Excitation, Options as ExciteOptions, design as excite};
     pub use crate::identify::{
-        DataError, DataProblem, Estimate, Fit, Identification, Log, SteadyFor, identify, identify_payload,
-        identify_with,
+        Consistent, DataError, DataProblem, Estimate, Fit, Identification, Log, Named, SteadyFor, identify,
+        identify_payload, identify_with, margin, pseudo_inertia,
     };
 }

@@ -172,6 +172,10 @@ struct IdentifyArgs {
     /// parameters (about the tool frame's origin, in its axes) that the chain's joints move.
     #[arg(long)]
     payload: bool,
+    /// Also find standard parameters every body of which can exist (its pseudo-inertia positive
+    /// definite) that reproduce the fit.
+    #[arg(long)]
+    consistent: bool,
     /// Keep one sample in this many, the regressor and the torques filtered alike first.
     #[arg(long, value_name = "K", default_value = "1")]
     decimate: std::num::NonZeroUsize,
@@ -751,7 +755,7 @@ fn identify(args: &IdentifyArgs, options: &ReadOptions, out: &mut Stdout) -> Res
         })
         .map_err(Failure::Data)?;
     let model = Model::derive(&chain);
-    let fit = internal::Fit { decimate: args.decimate };
+    let fit = internal::Fit { decimate: args.decimate, consistent: args.consistent };
     let identified = if args.payload {
         let none = eomgen_runtime::geometry::MassProperties::default();
         internal::identify_payload(&model, &log, &args.data, fit, &none)

@@ -491,12 +491,14 @@ fn identify_reads_a_log_and_names_what_is_missing() {
         "robots/lab_2dof.toml",
         data.to_str().expect("utf-8"),
         "--payload",
+        "--consistent",
         "--decimate",
         "2",
         "--json",
         json.to_str().expect("utf-8"),
     ]));
     assert!(payload.starts_with("The payload at the tool, the arm as described"), "{payload}");
+    assert!(payload.contains("Physically consistent standard parameters"), "{payload}");
     let identified: Value = serde_json::from_str(&std::fs::read_to_string(&json).expect("written")).expect("JSON");
     let names: Vec<&str> = identified["parameters"]
         .as_array()

@@ -95,6 +95,17 @@ impl BaseParameters {
         self.groups.iter().map(|group| group[0].0)
     }
 
+    /// `K`: row `b` the coefficients of base parameter `b` on each of `standard` parameters.
+    pub fn matrix(&self, standard: usize) -> nalgebra::DMatrix<f64> {
+        let mut k = nalgebra::DMatrix::zeros(self.count(), standard);
+        for (b, group) in self.groups.iter().enumerate() {
+            for &(j, coefficient) in group {
+                k[(b, j)] = coefficient;
+            }
+        }
+        k
+    }
+
     /// The base parameters' values for the standard parameters `pi`.
     pub fn values(&self, pi: &[f64]) -> Vec<f64> {
         self.groups.iter().map(|group| group.iter().map(|&(j, k)| k * pi[j]).sum()).collect()

@@ -40,8 +40,10 @@ use crate::catalogue::{Function, Generated, Inputs};
 use crate::error::write_plain;
 use crate::model::parameters;
 
+mod consistent;
 mod payload;
 
+pub use consistent::{Consistent, Named, margin, pseudo_inertia};
 pub use payload::identify_payload;
 
 /// A stacked regressor whose smallest singular value is below this fraction of its largest has
@@ -91,6 +93,8 @@ pub enum DataProblem {
     TooFewPeriods { period: f64, span: f64 },
     /// A payload asked of a chain whose tool sits on the base, where no joint carries it.
     PayloadOnBase,
+    /// The consistent fit's Newton iteration found no step.
+    ConsistencyFailed,
     /// A cut-off at or above the Nyquist frequency.
     CutoffTooHigh { cutoff: f64, nyquist: f64 },
     /// The stacked base regressor has no full rank.
@@ -174,6 +178,10 @@ impl fmt::Display for DataError {
                     period / step
                 ),
                 Some("give the period the motion was designed with (`eomgen excite --period`), logged at a rate that divides it".into()),
+            ),
+            DataProblem::ConsistencyFailed => (
+                format!("no physically consistent parameters were found for the fit of `{file}`: its Newton iteration met a singular system"),
+                Some("leave out --consistent for the least-squares fit alone, and check that the motion excites every base parameter".into()),
             ),
             DataProblem::PayloadOnBase => (
                 "the tool sits on the base: no joint moves a payload there, and its torques show nothing of it".into(),
@@ -513,6 +521,10 @@ pub struct Identification {
     /// Per sample, per joint: `Y_b β`.
     #[serde(skip)]
     pub predicted: Vec<Vec<f64>>,
+    /// With [`Fit::consistent`], the standard parameters of bodies that can exist nearest the
+    /// fit.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub consistent: Option<Consistent>,
 }
 
 /// How [`identify_with`] fits a log.
@@ -524,11 +536,15 @@ pub struct Fit {
     /// noise of a fast log, is taken out rather than aliased, and `Y β = τ` still holds, the
     /// filter being linear and the same on both sides. The log must be sampled at a steady rate.
     pub decimate: NonZeroUsize,
+    /// Find, beside the least-squares base parameters, standard parameters every body of which
+    /// is physically consistent and that reproduce the fit ([`Consistent`], the module
+    /// `consistent`'s method).
+    pub consistent: bool,
 }
 
 impl Default for Fit {
     fn default() -> Fit {
-        Fit { decimate: NonZeroUsize::MIN }
+        Fit { decimate: NonZeroUsize::MIN, consistent: false }
     }
 }
 
@@ -545,10 +561,16 @@ pub fn identify_with(model: &Model, log: &Log, file: &Path, fit: Fit) -> Result<
     let (qd, qdd) = (log.qd.as_ref().unwrap_or(&log.q), log.qdd.as_ref().unwrap_or(&log.q));
     let stacked = stack(&regressor, log, (qd, qdd), base.count());
     let measured = DVector::from_iterator(stacked.nrows(), log.tau.iter().flatten().copied());
+    let described = parameters::standard(&model.frames);
+    let standard = fit.consistent.then(|| {
+        let names = (0..described.len()).map(parameters::name).collect();
+        consistent::Standard::of_chain(base.matrix(described.len()), described.clone(), names)
+    });
     let columns = Parameters {
         names: base.kept().map(parameters::name).collect(),
         formulas: (0..base.count()).map(|b| base.formula(b)).collect(),
-        described: base.values(&parameters::standard(&model.frames)),
+        described: base.values(&described),
+        standard,
     };
     fit_columns(stacked, measured, &log.time, model.dof(), fit, columns, file)
 }
@@ -559,6 +581,8 @@ struct Parameters {
     names: Vec<String>,
     formulas: Vec<String>,
     described: Vec<f64>,
+    /// For the consistent fit, the standard parameters behind them.
+    standard: Option<consistent::Standard>,
 }
 
 /// The weighted least-squares fit of [the module](self): the torques `measured` on the
@@ -622,7 +646,14 @@ fn fit_columns(
     let covariance =
         (weighted.transpose() * &weighted).try_inverse().unwrap_or_else(|| DMatrix::zeros(b, b)) * variance;
     let predicted = &stacked * &beta;
-    let Parameters { names, formulas, described } = columns;
+    let consistent = match &columns.standard {
+        Some(standard) => Some(
+            consistent::consistent(&stacked, &measured, &beta, dof, standard)
+                .ok_or_else(|| error(DataProblem::ConsistencyFailed))?,
+        ),
+        None => None,
+    };
+    let Parameters { names, formulas, described, .. } = columns;
     Ok(Identification {
         parameters: names
             .into_iter()
@@ -650,6 +681,7 @@ fn fit_columns(
         time,
         measured: measured.as_slice().chunks(dof).map(<[f64]>::to_vec).collect(),
         predicted: predicted.as_slice().chunks(dof).map(<[f64]>::to_vec).collect(),
+        consistent,
     })
 }
 
@@ -735,6 +767,24 @@ impl Identification {
         out.push_str("\njoint  residual RMS  σ\n");
         for (j, (rms, sigma)) in self.residual_rms.iter().zip(&self.sigma).enumerate() {
             out.push_str(&format!("{:<6} {rms:>12.4e}  {sigma:.4e}\n", j + 1));
+        }
+        if let Some(consistent) = &self.consistent {
+            out.push_str(
+                "\nPhysically consistent standard parameters (each body's pseudo-inertia positive definite; \
+                 Wensing, Kim and Slotine 2017):\n",
+            );
+            for chunk in consistent.standard.chunks(5) {
+                let line: Vec<String> = chunk.iter().map(|p| format!("{:<5} {:>13.6e}", p.name, p.value)).collect();
+                out.push_str(&format!("  {}\n", line.join("   ")));
+            }
+            let margins: Vec<String> = consistent.margin.iter().map(|m| format!("{m:.2e}")).collect();
+            out.push_str(&format!(
+                "each body's smallest over largest pseudo-inertia eigenvalue: {}\njoint  residual RMS, consistent  (least squares)\n",
+                margins.join(", ")
+            ));
+            for (j, (rms, fitted)) in consistent.residual_rms.iter().zip(&self.residual_rms).enumerate() {
+                out.push_str(&format!("{:<6} {rms:>12.4e}  ({fitted:.4e})\n", j + 1));
+            }
         }
         out
     }

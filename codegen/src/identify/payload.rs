@@ -17,6 +17,7 @@ use std::path::Path;
 use eomgen_runtime::geometry::MassProperties;
 use nalgebra::{DMatrix, DVector};
 
+use super::consistent::Standard;
 use super::{DataError, DataProblem, Fit, Identification, Log, Parameters, fit_columns};
 use crate::algebra::graph::{Arg, Graph};
 use crate::algebra::vector::Linear;
@@ -29,6 +30,10 @@ use crate::model::parameters::{self, Inertial, PER_JOINT};
 
 /// A load's parameters: the ten of a body.
 pub const LOAD: usize = 10;
+
+/// Where the consistent fit of a load starts when no nominal one is given: a ball of 1 kg and
+/// 5 cm radius at the tool frame's origin (`I = 2/5 m r²`).
+const START: MassProperties = MassProperties { mass: 1.0, com: [0.0; 3], inertia: [1e-3, 1e-3, 1e-3, 0.0, 0.0, 0.0] };
 
 /// The combinations of a load's ten parameters that `model`'s joints move, fitted to the load's
 /// torques at `log`'s samples, each estimate named by the parameter it keeps. `nominal` is the
@@ -80,6 +85,13 @@ pub fn identify_payload(
         names: kept.iter().map(|&c| parameters::SYMBOLS[c].to_owned()).collect(),
         formulas: (0..groups.count()).map(|b| groups.formula_named(b, |c| parameters::SYMBOLS[c].to_owned())).collect(),
         described: groups.values(&parameters::inertial(nominal)),
+        standard: fit.consistent.then(|| Standard {
+            combination: groups.matrix(LOAD),
+            start: parameters::inertial(if nominal.mass > 0.0 { nominal } else { &START }).to_vec(),
+            bodies: vec![0],
+            joints: Vec::new(),
+            names: parameters::SYMBOLS[..LOAD].iter().map(|&name| name.to_owned()).collect(),
+        }),
     };
     fit_columns(stacked, DVector::from_vec(load), &log.time, dof, fit, columns, file)
 }
