@@ -29,6 +29,8 @@ fn a_full_description_becomes_its_chain() {
         limits = [-0.5, 0.5]
         friction = { viscous = 1.5, coulomb = 0.5 }
         armature = 0.25
+        max_velocity = 0.8
+        max_effort = 400
         [joints.link]
         mass = 2
         com = [0.1, 0, 0]
@@ -44,6 +46,8 @@ fn a_full_description_becomes_its_chain() {
         limits: Some([-0.5, 0.5]),
         friction: Friction { viscous: 1.5, coulomb: 0.5 },
         armature: 0.25,
+        max_velocity: Some(0.8),
+        max_effort: Some(400.0),
         link: Some(MassProperties { mass: 2.0, com: [0.1, 0.0, 0.0], inertia: [1.0, 2.0, 2.0, 0.0, 0.0, 0.0] }),
         shape: None,
         name: Some("lift".to_owned()),

@@ -344,6 +344,12 @@ pub struct Row {
     pub friction: Friction,
     /// Reflected rotor inertia, kg·m² (kg for prismatic); adds to the mass matrix diagonal.
     pub armature: f64,
+    /// The joint's largest speed, rad/s (m/s for prismatic): a URDF `<limit velocity>`, a
+    /// description's `max_velocity`; `None` for none given.
+    pub max_velocity: Option<f64>,
+    /// The joint's largest torque, N·m (force, N, for prismatic): a URDF `<limit effort>`, a
+    /// description's `max_effort`; `None` for none given.
+    pub max_effort: Option<f64>,
     /// The body this row carries, in the row's frame (frame `i`); `None` for a massless row.
     pub link: Option<MassProperties>,
     /// The solid the link is described by (`shape = …`), in the row's frame, massless or not;
@@ -367,6 +373,8 @@ impl Row {
             limits: None,
             friction: Friction::default(),
             armature: 0.0,
+            max_velocity: None,
+            max_effort: None,
             link: None,
             shape: None,
             name: None,

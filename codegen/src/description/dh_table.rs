@@ -77,6 +77,8 @@ pub fn dh_table(chain: &Chain) -> DhTable {
             limits: row.limits,
             friction: joint.friction,
             armature: joint.armature,
+            max_velocity: row.max_velocity,
+            max_effort: row.max_effort,
             link: joint.body.map(|body| offset.carry(&body)),
             shape: None,
             name: row.name.clone(),

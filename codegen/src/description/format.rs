@@ -97,6 +97,10 @@ pub(super) struct Joint {
     pub limits: Option<Numbers>,
     pub friction: Option<Friction>,
     pub armature: Option<Number>,
+    /// `max_velocity = 2.175`: the joint's largest speed, rad/s or m/s (what `excite` keeps to).
+    pub max_velocity: Option<Number>,
+    /// `max_effort = 87.0`: the joint's largest torque, N·m or N.
+    pub max_effort: Option<Number>,
     pub link: Option<Link>,
     /// `name = "shoulder_pan"`, the joint's name; `None` when absent or not a string.
     pub name: Option<Spanned<String>>,
@@ -189,6 +193,8 @@ pub const JOINT_FIELDS: &[&str] = &[
     "limits",
     "friction",
     "armature",
+    "max_velocity",
+    "max_effort",
     "link",
     "link_name",
 ];
@@ -469,6 +475,8 @@ impl<'a> Reader<'a> {
             limits: self.optional(table, "limits").and_then(|field| self.numbers(&field, "an array of 2 numbers").ok()),
             friction: self.optional(table, "friction").and_then(|field| self.friction(&field).ok()),
             armature: self.optional_number(table, "armature"),
+            max_velocity: self.optional_number(table, "max_velocity"),
+            max_effort: self.optional_number(table, "max_effort"),
             link: self.optional(table, "link").and_then(|field| self.link(&field).ok()),
             name: self.optional(table, "name").and_then(|field| self.string(&field).ok()),
             link_name: self.optional(table, "link_name").and_then(|field| self.string(&field).ok()),

@@ -109,6 +109,8 @@ struct Joint<'a> {
     child: Option<&'a str>,
     origin: Origin,
     limits: Option<[f64; 2]>,
+    /// `<limit velocity effort>`: the largest speed and torque (`None` for absent or 0).
+    rates: [Option<f64>; 2],
     friction: Friction,
 }
 
@@ -187,8 +189,21 @@ pub(super) fn read(source: &str, options: &ReadOptions, found: &Findings) -> Opt
         reading.lumped.extend(lumped.links.iter().map(|&l| (links[l].name.to_owned(), on.to_owned())));
         let link = lumped.body;
         let (placement, limits, friction) = (Placement::Origin(joint.origin), joint.limits, joint.friction);
+        let [max_velocity, max_effort] = joint.rates;
         let (name, link_name) = (Some(joint.name.to_owned()), joint.child.map(str::to_owned));
-        rows.push(Row { kind, placement, limits, friction, armature: 0.0, link, shape: None, name, link_name });
+        rows.push(Row {
+            kind,
+            placement,
+            limits,
+            friction,
+            armature: 0.0,
+            max_velocity,
+            max_effort,
+            link,
+            shape: None,
+            name,
+            link_name,
+        });
     }
     if !found.is_empty() {
         return None;
@@ -576,12 +591,13 @@ impl<'f> Reader<'f> {
         let moves = matches!(kind, Some(JointKind::Revolute | JointKind::Prismatic));
         // A fixed joint's axis means nothing (files write `0 0 0`): the rows' default stands.
         let axis = if moves { self.axis(node, &element) } else { Some(Origin::default().axis) };
-        let limit = child(node, "limit").filter(|_| moves && !continuous);
-        let limits = limit.and_then(|limit| self.limits(limit, &element, kind));
+        let limit = child(node, "limit").filter(|_| moves);
+        let limits = limit.filter(|_| !continuous).and_then(|limit| self.limits(limit, &element, kind));
+        let rates = limit.map_or([None; 2], |limit| self.rates(limit, &element));
         let dynamics = child(node, "dynamics").filter(|_| moves);
         let friction = dynamics.map_or_else(Friction::default, |dynamics| self.friction(dynamics, &element));
         let origin = Origin { xyz, rpy, axis: axis.unwrap_or_default() };
-        Joint { name, node, kind, unsupported, parent, child: child_link, origin, limits, friction }
+        Joint { name, node, kind, unsupported, parent, child: child_link, origin, limits, rates, friction }
     }
 
     /// A moving joint's `<axis>`, normalised (URDF's default, `1 0 0`, when absent); a zero one is
@@ -618,6 +634,20 @@ impl<'f> Reader<'f> {
                 None
             }
         }
+    }
+
+    /// A moving joint's `<limit velocity effort>` (a continuous joint's too): each `None` when
+    /// absent or 0, a negative one recorded.
+    fn rates(&self, limit: Node, element: &str) -> [Option<f64>; 2] {
+        let described = format!("{element}'s `<limit>`");
+        ["velocity", "effort"].map(|attribute| {
+            let [value] = self.numbers::<1>(limit, &described, attribute, Measure::Coefficient, Some([0.0]))?;
+            if let Some(problem) = coefficient_problem(value) {
+                self.reject(value_span(limit, attribute), attribute_of(attribute, &described), problem);
+                return None;
+            }
+            (value > 0.0).then_some(value)
+        })
     }
 
     /// A moving joint's `<dynamics damping friction>`: its viscous and Coulomb friction, neither

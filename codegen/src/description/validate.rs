@@ -515,14 +515,22 @@ impl Check<'_> {
         };
         let limits_measure = limits_measure(joint.kind, angles);
         // A fixed row's limits, friction and armature are wrong whatever their values.
-        let (limits, friction, armature) = if joint.kind == Some(JointKind::Fixed) {
+        let (limits, friction, armature, max_velocity, max_effort) = if joint.kind == Some(JointKind::Fixed) {
             let nothing = self.nothing_moves(joint);
-            (nothing.then_some(None), nothing.then(Friction::default), nothing.then_some(0.0))
+            (
+                nothing.then_some(None),
+                nothing.then(Friction::default),
+                nothing.then_some(0.0),
+                nothing.then_some(None),
+                nothing.then_some(None),
+            )
         } else {
             (
                 self.limits(&joint.limits, limits_measure, matches!(joint.kind, Some(JointKind::Helical { .. }))),
                 self.friction(&joint.friction),
                 self.non_negative(&joint.armature, "armature"),
+                self.rate_limit(&joint.max_velocity, "max_velocity"),
+                self.rate_limit(&joint.max_effort, "max_effort"),
             )
         };
         let link = match &joint.link {
@@ -543,11 +551,26 @@ impl Check<'_> {
             limits: limits?,
             friction: friction?,
             armature: armature?,
+            max_velocity: max_velocity?,
+            max_effort: max_effort?,
             link,
             shape,
             name: name?,
             link_name: link_name?,
         })
+    }
+
+    /// `max_velocity` or `max_effort`, if given: a positive number.
+    fn rate_limit(&self, number: &Option<Number>, field: &str) -> Option<Option<f64>> {
+        if number.is_none() {
+            return Some(None);
+        }
+        match (number, self.non_negative(number, field)?) {
+            (Some(number), value) if value == 0.0 => {
+                self.reject(number.span(), field, ValueProblem::NotPositive(value))
+            }
+            (_, value) => Some(Some(value)),
+        }
     }
 
     /// The row's joint kind, a helical joint's with its `pitch` (m/rad, whatever `angles` says):
@@ -671,7 +694,16 @@ impl Check<'_> {
         if let Some(armature) = &joint.armature {
             on_fixed(armature.span(), "armature");
         }
-        joint.limits.is_none() && joint.friction.is_none() && joint.armature.is_none()
+        for (number, field) in [(&joint.max_velocity, "max_velocity"), (&joint.max_effort, "max_effort")] {
+            if let Some(number) = number {
+                on_fixed(number.span(), field);
+            }
+        }
+        joint.limits.is_none()
+            && joint.friction.is_none()
+            && joint.armature.is_none()
+            && joint.max_velocity.is_none()
+            && joint.max_effort.is_none()
     }
 
     /// The body of a row (`None` for a zero mass with zero inertia) and the solid it is made of,

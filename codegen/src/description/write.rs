@@ -58,6 +58,11 @@ pub fn to_toml(chain: &Chain) -> String {
             let _ = writeln!(text, "friction = {{ viscous = {viscous:?}, coulomb = {coulomb:?} }}");
             let _ = writeln!(text, "armature = {:?}", row.armature);
         }
+        for (field, limit) in [("max_velocity", row.max_velocity), ("max_effort", row.max_effort)] {
+            if let Some(limit) = limit {
+                let _ = writeln!(text, "{field} = {limit:?}");
+            }
+        }
         match (&row.link, &row.shape) {
             // A shaped link: its solid, its mass and its centroid; the inertia follows from them
             // as it did when the chain was read.

@@ -182,7 +182,8 @@ pub enum ValueProblem {
         /// The second entry, in SI units.
         upper: f64,
     },
-    /// `limits`, `friction` or `armature` on a `fixed` row, which has no joint variable.
+    /// `limits`, `friction`, `armature`, `max_velocity` or `max_effort` on a `fixed` row, which
+    /// has no joint variable.
     NotOnFixedRow,
     /// `name` cannot become a Rust module name.
     BadName {
