@@ -8,9 +8,10 @@
 use std::num::NonZeroUsize;
 use std::path::Path;
 
+use eomgen_codegen::ReadOptions;
 use eomgen_codegen::internal::{
-    DataProblem, ExciteOptions, Fit, Identification, Log, Model, excite, identify, identify_payload, identify_with,
-    margin, pseudo_inertia,
+    DataProblem, ExciteOptions, Fit, Identification, JointLimits, Log, Model, excite, identify, identify_payload,
+    identify_with, margin, pseudo_inertia,
 };
 use eomgen_runtime::chain::{Chain, Dh, JointKind, Row};
 use eomgen_runtime::geometry::MassProperties;
@@ -32,13 +33,18 @@ fn chain(name: &str) -> Chain {
     eomgen_codegen::load(Path::new(&format!("robots/{name}.toml"))).unwrap_or_else(|e| panic!("{e}"))
 }
 
-fn limits(chain: &Chain) -> Vec<Option<[f64; 2]>> {
-    chain.rows.iter().filter(|row| row.kind.variable().is_some()).map(|row| row.limits).collect()
+fn limits(chain: &Chain) -> Vec<JointLimits> {
+    chain
+        .rows
+        .iter()
+        .filter(|row| row.kind.variable().is_some())
+        .map(|row| JointLimits { position: row.limits, ..JointLimits::default() })
+        .collect()
 }
 
 /// One period of the designed motion with its reference torques.
 fn simulated(chain: &Chain, model: &Model, options: ExciteOptions) -> Log {
-    let motion = excite(model, &limits(chain), options);
+    let motion = excite(model, &limits(chain), None, options).unwrap_or_else(|e| panic!("{e}"));
     let tau = (0..motion.time.len())
         .map(|k| reference::inverse_dynamics(chain, &motion.q[k], &motion.qd[k], &motion.qdd[k]).as_slice().to_vec())
         .collect();
@@ -249,8 +255,9 @@ fn decimation_filters_the_regressor_and_the_torques_alike() {
 
 /// Averaging over periods. Positions alone over three periods: every sample of the mean period
 /// is kept (the filter and the differences wrap round it) and the fit predicts the torques to
-/// 0.1 %. Torques with noise of 2 % of their RMS over four periods: the fit's residual deviation
-/// `σ` is half the noise's (1/√4), to 10 %.
+/// 0.1 %. Torques with noise of 2 % of their RMS over four periods: the fit's residual RMS is
+/// half the noise's deviation (1/√4), to 10 % (the first step's `σ` is not: where one joint's
+/// torques are small, the others' noise leaks into its ordinary least-squares residual).
 #[test]
 fn averaging_over_periods_keeps_every_sample_and_halves_the_noise_of_four() {
     let mut rng = SmallRng::seed_from_u64(0xa7e_4a6e);
@@ -276,10 +283,10 @@ fn averaging_over_periods_keeps_every_sample_and_halves_the_noise_of_four() {
         }
         let log = noisy.period_mean(file, FAST.period, 20.0).unwrap_or_else(|e| panic!("{e}"));
         let identified = identify(&model, &log, file).unwrap_or_else(|e| panic!("{e}"));
-        for (j, sigma) in identified.sigma.iter().enumerate() {
-            let ratio = sigma / (NOISE * scale[j]);
-            println!("{name} joint {}: σ of the mean of four periods {ratio:.3} of the noise's", j + 1);
-            assert!((0.45..=0.55).contains(&ratio), "{name} joint {}: σ is {ratio} of the noise's", j + 1);
+        for (j, residual) in identified.residual_rms.iter().enumerate() {
+            let ratio = residual / (NOISE * scale[j]);
+            println!("{name} joint {}: residual RMS of the mean of four periods {ratio:.3} of the noise's", j + 1);
+            assert!((0.45..=0.55).contains(&ratio), "{name} joint {}: the residual is {ratio} of the noise's", j + 1);
         }
     }
     // A period that is no whole number of steps (2500.25 of 2 ms), and a log of one period.
@@ -497,4 +504,118 @@ fn a_load_least_squares_makes_unphysical_comes_back_physical() {
         return;
     }
     panic!("no realisation of 50 gave an unphysical least-squares load");
+}
+
+/// `excite` on vendors' URDFs (the UR5's and the Panda's, `tests/data/urdf`), each joint held to
+/// the file's `<limit lower upper velocity effort>` and, the files giving none, to 8 rad/s² of
+/// acceleration: every written sample within every limit, the torques by the reference RNEA
+/// along the motion (not the generator's inverse dynamics, which `excite` used); the motion at
+/// rest at its start, at the middle of each range, and at its end.
+#[test]
+fn excitation_keeps_to_a_vendors_limits_and_starts_and_ends_at_rest() {
+    let robots = [("ur5.urdf", Some("base_link"), "tool0"), ("panda.urdf", None, "panda_link8")];
+    for (file, base, tip) in robots {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/urdf").join(file);
+        let options = ReadOptions { base: base.map(Into::into), tip: Some(tip.into()), ..ReadOptions::default() };
+        let chain = eomgen_codegen::read(&path, &options).unwrap_or_else(|e| panic!("{e}")).chain;
+        let model = Model::derive(&chain);
+        let limits: Vec<JointLimits> = chain
+            .rows
+            .iter()
+            .filter(|row| row.kind.variable().is_some())
+            .map(|row| JointLimits {
+                position: row.limits,
+                velocity: row.max_velocity,
+                acceleration: Some(8.0),
+                effort: row.max_effort,
+            })
+            .collect();
+        assert!(limits.iter().all(|l| l.velocity.is_some() && l.effort.is_some()), "{file}: {limits:?}");
+        let motion = excite(&model, &limits, None, ExciteOptions { period: 8.0, harmonics: 4, rate: 100.0 })
+            .unwrap_or_else(|e| panic!("{e}"));
+        let mut worst = [0f64; 4];
+        for k in 0..motion.time.len() {
+            let (q, qd, qdd) = (&motion.q[k], &motion.qd[k], &motion.qdd[k]);
+            let tau = reference::inverse_dynamics(&chain, q, qd, qdd);
+            for (j, limit) in limits.iter().enumerate() {
+                let [low, high] = limit.position.unwrap_or([f64::NEG_INFINITY, f64::INFINITY]);
+                let ratios = [
+                    if q[j] > 0.5 * (low + high) {
+                        (q[j] - 0.5 * (low + high)) / (0.5 * (high - low))
+                    } else {
+                        (0.5 * (low + high) - q[j]) / (0.5 * (high - low))
+                    },
+                    qd[j].abs() / limit.velocity.unwrap_or(f64::INFINITY),
+                    qdd[j].abs() / limit.acceleration.unwrap_or(f64::INFINITY),
+                    tau[j].abs() / limit.effort.unwrap_or(f64::INFINITY),
+                ];
+                for (w, r) in worst.iter_mut().zip(ratios) {
+                    *w = w.max(if r.is_nan() { 0.0 } else { r });
+                }
+            }
+        }
+        println!(
+            "{file}: {} samples, condition number {:.2}; the largest share of a limit used: range {:.3}, speed {:.3}, acceleration {:.3}, torque {:.3}",
+            motion.time.len(),
+            motion.condition_number,
+            worst[0],
+            worst[1],
+            worst[2],
+            worst[3]
+        );
+        // The reference's torques and the generator's agree to rounding; 1e-9 of slack for it.
+        assert!(worst.iter().all(|&w| w <= 1.0 + 1e-9), "{file}: a limit exceeded: {worst:?}");
+        for k in [0, motion.time.len() - 1] {
+            let (qd, qdd) = (&motion.qd[k], &motion.qdd[k]);
+            // The last sample is one step before the period's end, where it is at rest again.
+            let step = if k == 0 { 0.0 } else { 1.0 / 100.0 };
+            for j in 0..chain.dof() {
+                let bound = step * limits[j].acceleration.unwrap_or(0.0) * 1.01;
+                assert!(qd[j].abs() <= 1e-12 + bound, "{file}: joint {} moves at {} at sample {k}", j + 1, qd[j]);
+                if k == 0 {
+                    assert!(qdd[j].abs() <= 1e-12, "{file}: joint {} accelerates at {} at t = 0", j + 1, qdd[j]);
+                    let [low, high] = limits[j].position.unwrap_or([-1.0, 1.0]);
+                    assert!(
+                        (motion.q[0][j] - 0.5 * (low + high)).abs() <= 1e-9,
+                        "{file}: joint {} starts at {}",
+                        j + 1,
+                        motion.q[0][j]
+                    );
+                }
+            }
+        }
+    }
+}
+
+/// Torque limits below what the designed motion takes: the motion is shrunk until the largest
+/// torque, by the reference RNEA at every sample, is within them, and no further (the binding
+/// joint at over 99 % of its limit); limits below what holding the start pose takes are an error
+/// naming the joint.
+#[test]
+fn torque_limits_shrink_the_motion_to_them() {
+    let chain = chain("paper_3dof_spatial");
+    let model = Model::derive(&chain);
+    let free = excite(&model, &limits(&chain), None, OPTIONS).unwrap_or_else(|e| panic!("{e}"));
+    let held: Vec<f64> = reference::inverse_dynamics(&chain, &free.q[0], &[0.0; 3], &[0.0; 3]).as_slice().to_vec();
+    // Halfway between what holding the start takes and what the free motion's peak takes.
+    let capped: Vec<JointLimits> = limits(&chain)
+        .into_iter()
+        .zip(free.peaks.iter().zip(&held))
+        .map(|(limit, (peak, held))| JointLimits { effort: Some(0.5 * (peak.effort + held.abs())), ..limit })
+        .collect();
+    let motion = excite(&model, &capped, None, OPTIONS).unwrap_or_else(|e| panic!("{e}"));
+    let mut share = vec![0f64; 3];
+    for k in 0..motion.time.len() {
+        let tau = reference::inverse_dynamics(&chain, &motion.q[k], &motion.qd[k], &motion.qdd[k]);
+        for (j, s) in share.iter_mut().enumerate() {
+            *s = s.max(tau[j].abs() / capped[j].effort.expect("given"));
+        }
+    }
+    println!("paper_3dof_spatial: each joint's largest share of its torque limit {share:.4?}");
+    assert!(share.iter().all(|&s| s <= 1.0 + 1e-9), "{share:?}");
+    assert!(share.iter().any(|&s| s >= 0.99), "the motion was shrunk further than the limits ask: {share:?}");
+    let mut below = capped.clone();
+    below[1].effort = Some(0.5 * held[1].abs());
+    let error = excite(&model, &below, None, OPTIONS).expect_err("joint 2 cannot hold the pose");
+    assert!(error.to_string().starts_with("at rest at the start pose joint 2 already takes"), "{error}");
 }

@@ -5,13 +5,22 @@
 //!
 //! `qⱼ(t) = qⱼ₀ + Σₗ aⱼₗ / (ω l) sin(ω l t) − bⱼₗ / (ω l) cos(ω l t)`,
 //!
-//! periodic, so that the robot can run it over and over and the periods be averaged. The
-//! coefficients are chosen to make the condition number of the base regressor stacked over one
-//! period small (its columns scaled to unit length first, so that the units of the parameters do
-//! not count): a fixed number of random draws, then a pattern search from the best, all from a
-//! fixed seed (the same robot gives the same motion). Every candidate is fitted into the joint
-//! limits: the offset centres the motion in them and the amplitudes shrink to 90 % of their
-//! span; a joint without limits swings within ±[`DEFAULT_SWING`] (rad, m for a slider).
+//! periodic, so that the robot can run it over and over and the periods be averaged. It starts
+//! and ends at rest at a given pose (the middle of each joint's range by default): `q̇ = q̈ = 0`
+//! at `t = 0`, which holds when `Σₗ aⱼₗ = 0` and `Σₗ l bⱼₗ = 0`, so every candidate's
+//! coefficients are projected onto those planes (at least two harmonics are needed), and the
+//! offset puts `qⱼ(0)` at the pose.
+//!
+//! The coefficients are chosen to make the condition number of the base regressor stacked over
+//! one period small (its columns scaled to unit length first, so that the units of the
+//! parameters do not count): a fixed number of random draws, then a pattern search (compass
+//! search) from the best, all from a fixed seed (the same robot gives the same motion). Every
+//! candidate is fitted into each joint's limits ([`JointLimits`]) by shrinking its amplitudes:
+//! its range less 5 % of its span at each end (a joint without limits swings within
+//! ±[`DEFAULT_SWING`] of its pose, rad, m for a slider), its speed and its acceleration. The
+//! torque limits, which couple the joints through the dynamics, are met last: the chosen motion's
+//! amplitudes, every joint's alike, are shrunk by bisection until the inverse dynamics at every
+//! written sample stays within them (its condition number is then the written motion's).
 
 use nalgebra::DMatrix;
 
@@ -23,12 +32,92 @@ use crate::catalogue::{Function, Generated, Inputs};
 /// The half-range of a joint without limits.
 pub const DEFAULT_SWING: f64 = 1.0;
 
+/// What one joint's motion must stay within; `None` for no limit.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct JointLimits {
+    /// `[lower, upper]`: rad, m for a slider.
+    pub position: Option<[f64; 2]>,
+    /// The largest `|q̇|`: rad/s, m/s.
+    pub velocity: Option<f64>,
+    /// The largest `|q̈|`: rad/s², m/s².
+    pub acceleration: Option<f64>,
+    /// The largest `|τ|` by the inverse dynamics along the motion: N·m, N.
+    pub effort: Option<f64>,
+}
+
+impl JointLimits {
+    /// These limits narrowed to `fraction` (in `(0, 1]`): the range about its middle, the
+    /// others times it.
+    pub fn narrowed(self, fraction: f64) -> JointLimits {
+        JointLimits {
+            position: self.position.map(|[low, high]| {
+                let (middle, half) = (0.5 * (low + high), 0.5 * (high - low) * fraction);
+                [middle - half, middle + half]
+            }),
+            velocity: self.velocity.map(|v| v * fraction),
+            acceleration: self.acceleration.map(|a| a * fraction),
+            effort: self.effort.map(|e| e * fraction),
+        }
+    }
+}
+
+/// Why no motion can be made; `joint` counts from 0.
+#[derive(Clone, Debug, PartialEq)]
+#[allow(missing_docs, reason = "each variant says what its fields are")]
+pub enum ExciteError {
+    /// A motion at rest at its start needs two harmonics (one has no freedom left).
+    TooFewHarmonics,
+    /// The start pose is outside a joint's range (less its margins).
+    StartOutside { joint: usize, start: f64, range: [f64; 2] },
+    /// At rest at the start pose, a joint's torque (gravity's, friction's) already exceeds its
+    /// limit.
+    EffortAtRest { joint: usize, torque: f64, limit: f64 },
+}
+
+impl std::fmt::Display for ExciteError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            ExciteError::TooFewHarmonics => {
+                write!(f, "a motion that starts and ends at rest needs at least two harmonics (--harmonics 2 or more)")
+            }
+            ExciteError::StartOutside { joint, start, range } => write!(
+                f,
+                "the start pose puts joint {} at {start}, outside [{}, {}], its range less 5 % of its span at each end; give a --start inside it",
+                joint + 1,
+                range[0],
+                range[1]
+            ),
+            ExciteError::EffortAtRest { joint, torque, limit } => write!(
+                f,
+                "at rest at the start pose joint {} already takes {torque:.4} (N·m or N), beyond its effort limit {limit}; give another --start, or a larger limit",
+                joint + 1
+            ),
+        }
+    }
+}
+
+impl std::error::Error for ExciteError {}
+
+/// Each joint's largest excursions along the written motion.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Peaks {
+    /// The least and the largest `q`.
+    pub position: [f64; 2],
+    /// The largest `|q̇|`.
+    pub velocity: f64,
+    /// The largest `|q̈|`.
+    pub acceleration: f64,
+    /// The largest `|τ|` of the inverse dynamics along it.
+    pub effort: f64,
+}
+
 /// How the motion is made.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Options {
     /// The period `T`, s.
     pub period: f64,
-    /// The harmonics per joint, `L`.
+    /// The harmonics per joint, `L`: at least 2 (a motion at rest at its start leaves one no
+    /// freedom).
     pub harmonics: usize,
     /// Samples per second of the written trajectory.
     pub rate: f64,
@@ -53,6 +142,8 @@ pub struct Excitation {
     pub qdd: Vec<Vec<f64>>,
     /// The condition number of the column-scaled stacked base regressor over the samples.
     pub condition_number: f64,
+    /// Per joint, the motion's peaks, to hold against its limits.
+    pub peaks: Vec<Peaks>,
 }
 
 /// Each joint's series: offset and the `a`, `b` of each harmonic.
@@ -80,30 +171,103 @@ impl Series {
         (q, qd, qdd)
     }
 
-    /// Offsets and amplitudes fitted into `ranges` over the sample times `times`.
-    fn fitted(mut self, omega: f64, times: &[f64], ranges: &[[f64; 2]]) -> Series {
-        self.offset.fill(0.0);
-        let samples: Vec<Vec<f64>> = times.iter().map(|&t| self.at(omega, t).0).collect();
-        for (j, &[low, high]) in ranges.iter().enumerate() {
-            let (min, max) =
-                samples.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), q| (l.min(q[j]), h.max(q[j])));
-            let scale = (0.9 * (high - low) / (max - min).max(f64::MIN_POSITIVE)).min(1.0);
+    /// Every coefficient times `factor`, the offsets keeping `q(0)` where it is.
+    fn scaled(mut self, omega: f64, factor: f64) -> Series {
+        for j in 0..self.offset.len() {
+            let at_zero = self.at_zero(omega, j);
             for (a, b) in self.a[j].iter_mut().zip(&mut self.b[j]) {
-                *a *= scale;
-                *b *= scale;
+                *a *= factor;
+                *b *= factor;
             }
-            self.offset[j] = 0.5 * (low + high) - 0.5 * scale * (min + max);
+            self.offset[j] += at_zero * (1.0 - factor);
+        }
+        self
+    }
+
+    /// Joint `j`'s `q(0)` less its offset: `−Σₗ bₗ / (ω l)`.
+    fn at_zero(&self, omega: f64, j: usize) -> f64 {
+        -self.b[j].iter().enumerate().map(|(l, b)| b / (omega * (l + 1) as f64)).sum::<f64>()
+    }
+
+    /// At rest at `start` at `t = 0`, then the amplitudes shrunk into `bounds` over the sample
+    /// times `times` ([the module](self)).
+    fn fitted(mut self, omega: f64, times: &[f64], bounds: &[Bounds]) -> Series {
+        for (j, bound) in bounds.iter().enumerate() {
+            // q̇(0) = Σ a = 0 and q̈(0) = ω Σ l b = 0: the projections onto those planes.
+            let count = self.a[j].len() as f64;
+            let mean = self.a[j].iter().sum::<f64>() / count;
+            self.a[j].iter_mut().for_each(|a| *a -= mean);
+            let (moment, squares) = self.b[j]
+                .iter()
+                .enumerate()
+                .fold((0.0, 0.0), |(m, q), (l, b)| (m + (l + 1) as f64 * b, q + ((l + 1) * (l + 1)) as f64));
+            for (l, b) in self.b[j].iter_mut().enumerate() {
+                *b -= moment / squares * (l + 1) as f64;
+            }
+            self.offset[j] = bound.start - self.at_zero(omega, j);
+        }
+        let samples: Vec<_> = times.iter().map(|&t| self.at(omega, t)).collect();
+        for (j, bound) in bounds.iter().enumerate() {
+            let mut factor: f64 = 1.0;
+            for (q, qd, qdd) in &samples {
+                let swing = q[j] - bound.start;
+                if swing > 0.0 {
+                    factor = factor.min((bound.range[1] - bound.start) / swing);
+                } else if swing < 0.0 {
+                    factor = factor.min((bound.start - bound.range[0]) / -swing);
+                }
+                factor = factor.min(bound.velocity / qd[j].abs()).min(bound.acceleration / qdd[j].abs());
+            }
+            for (a, b) in self.a[j].iter_mut().zip(&mut self.b[j]) {
+                *a *= factor;
+                *b *= factor;
+            }
+            self.offset[j] = bound.start - self.at_zero(omega, j);
         }
         self
     }
 }
 
-/// A motion for `model` within `limits` (each joint's, in `q` order; `None` for none).
-pub fn design(model: &Model, limits: &[Option<[f64; 2]>], options: Options) -> Excitation {
+/// One joint's bounds for the kinematic fit: the range less its margins, the start inside it,
+/// the largest speed and acceleration (infinite for none).
+#[derive(Clone, Copy, Debug)]
+struct Bounds {
+    range: [f64; 2],
+    start: f64,
+    velocity: f64,
+    acceleration: f64,
+}
+
+/// A motion for `model` within `limits` (each joint's, in `q` order) that starts and ends at
+/// rest at `start` (`None`: the middle of each joint's range, 0 without one).
+pub fn design(
+    model: &Model,
+    limits: &[JointLimits],
+    start: Option<&[f64]>,
+    options: Options,
+) -> Result<Excitation, ExciteError> {
     let n = model.dof();
+    if options.harmonics < 2 {
+        return Err(ExciteError::TooFewHarmonics);
+    }
     let regressor = Generated::BaseRegressor.lower(model);
     let omega = std::f64::consts::TAU / options.period;
-    let ranges: Vec<[f64; 2]> = limits.iter().map(|l| l.unwrap_or([-DEFAULT_SWING, DEFAULT_SWING])).collect();
+    let mut bounds = Vec::with_capacity(n);
+    for (j, limit) in limits.iter().enumerate() {
+        let range = match limit.position {
+            Some([low, high]) => [low + 0.05 * (high - low), high - 0.05 * (high - low)],
+            None => {
+                let centre = start.map_or(0.0, |start| start[j]);
+                [centre - DEFAULT_SWING, centre + DEFAULT_SWING]
+            }
+        };
+        let at = start.map_or(0.5 * (range[0] + range[1]), |start| start[j]);
+        if !(range[0]..=range[1]).contains(&at) {
+            return Err(ExciteError::StartOutside { joint: j, start: at, range });
+        }
+        let velocity = limit.velocity.unwrap_or(f64::INFINITY);
+        bounds.push(Bounds { range, start: at, velocity, acceleration: limit.acceleration.unwrap_or(f64::INFINITY) });
+    }
     // The condition number is judged at a few samples per harmonic; the result is written denser.
     let judged: Vec<f64> = {
         let count = (8 * options.harmonics * n).max(4 * model.base().count() / n.max(1) + 8);
@@ -116,7 +280,7 @@ pub fn design(model: &Model, limits: &[Option<[f64; 2]>], options: Options) -> E
     let cost = |series: &Series| condition(&regressor, series, omega, &judged);
     let mut best: Option<(f64, Series)> = None;
     for _ in 0..24 {
-        let candidate = Series { offset: vec![0.0; n], a: draw(), b: draw() }.fitted(omega, &judged, &ranges);
+        let candidate = Series { offset: vec![0.0; n], a: draw(), b: draw() }.fitted(omega, &judged, &bounds);
         let c = cost(&candidate);
         if best.as_ref().is_none_or(|(b, _)| c < *b) {
             best = Some((c, candidate));
@@ -133,7 +297,7 @@ pub fn design(model: &Model, limits: &[Option<[f64; 2]>], options: Options) -> E
                     let mut candidate = best.clone();
                     let coefficient = if which == 0 { &mut candidate.a[j][l] } else { &mut candidate.b[j][l] };
                     *coefficient += sign * step;
-                    let candidate = candidate.fitted(omega, &judged, &ranges);
+                    let candidate = candidate.fitted(omega, &judged, &bounds);
                     let c = cost(&candidate);
                     if c < best_cost {
                         (best_cost, best, improved) = (c, candidate, true);
@@ -147,16 +311,74 @@ pub fn design(model: &Model, limits: &[Option<[f64; 2]>], options: Options) -> E
     }
     let count = (options.period * options.rate).round().max(1.0) as usize;
     let time: Vec<f64> = (0..count).map(|k| k as f64 / options.rate).collect();
-    let best = best.fitted(omega, &time, &ranges);
+    let dynamics = Generated::InverseDynamics.lower(model);
+    let best = within_efforts(&dynamics, best.fitted(omega, &time, &bounds), omega, &time, limits)?;
     let states: Vec<_> = time.iter().map(|&t| best.at(omega, t)).collect();
     let condition_number = condition(&regressor, &best, omega, &time);
-    Excitation {
+    let torques = efforts(&dynamics, &best, omega, &time);
+    let peaks = (0..n)
+        .map(|j| Peaks {
+            position: states
+                .iter()
+                .fold([f64::INFINITY, f64::NEG_INFINITY], |[l, h], s| [l.min(s.0[j]), h.max(s.0[j])]),
+            velocity: states.iter().fold(0.0, |m, s| m.max(s.1[j].abs())),
+            acceleration: states.iter().fold(0.0, |m, s| m.max(s.2[j].abs())),
+            effort: torques.iter().fold(0.0, |m, tau| m.max(tau[j].abs())),
+        })
+        .collect();
+    Ok(Excitation {
         q: states.iter().map(|s| s.0.clone()).collect(),
         qd: states.iter().map(|s| s.1.clone()).collect(),
         qdd: states.iter().map(|s| s.2.clone()).collect(),
         time,
         condition_number,
+        peaks,
+    })
+}
+
+/// The inverse dynamics (`dynamics`, friction and armature included) at each of `times` along
+/// `series`.
+fn efforts(dynamics: &Function, series: &Series, omega: f64, times: &[f64]) -> Vec<Vec<f64>> {
+    let mut values = Vec::new();
+    times
+        .iter()
+        .map(|&t| {
+            let (q, qd, qdd) = series.at(omega, t);
+            dynamics.eval_in(Inputs(&[(Arg::Q, &q), (Arg::Qd, &qd), (Arg::Qdd, &qdd)]), &mut values)
+        })
+        .collect()
+}
+
+/// `series` with every joint's amplitudes shrunk alike, by bisection to 1e-3 of the factor,
+/// until its torques at `times` are within the `limits`' efforts; itself when they are.
+fn within_efforts(
+    dynamics: &Function,
+    series: Series,
+    omega: f64,
+    times: &[f64],
+    limits: &[JointLimits],
+) -> Result<Series, ExciteError> {
+    let over = |torques: &[Vec<f64>]| -> Option<(usize, f64, f64)> {
+        torques.iter().flat_map(|tau| tau.iter().copied().enumerate()).find_map(|(j, torque)| {
+            limits[j].effort.filter(|&limit| torque.abs() > limit).map(|limit| (j, torque, limit))
+        })
+    };
+    if limits.iter().all(|limit| limit.effort.is_none()) || over(&efforts(dynamics, &series, omega, times)).is_none() {
+        return Ok(series);
     }
+    if let Some((joint, torque, limit)) = over(&efforts(dynamics, &series.clone().scaled(omega, 0.0), omega, &[0.0])) {
+        return Err(ExciteError::EffortAtRest { joint, torque, limit });
+    }
+    let (mut low, mut high) = (0.0, 1.0);
+    while high - low > 1e-3 {
+        let middle = 0.5 * (low + high);
+        if over(&efforts(dynamics, &series.clone().scaled(omega, middle), omega, times)).is_some() {
+            high = middle;
+        } else {
+            low = middle;
+        }
+    }
+    Ok(series.scaled(omega, low))
 }
 
 /// The condition number of the base regressor stacked at `times`, its columns scaled to unit

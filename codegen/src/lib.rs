@@ -52,7 +52,7 @@ pub mod internal {
     pub use crate::evaluate::{
         Evaluation, Evaluator, Method, State, Symbolic, Value, eval_keys_help, evaluated, reference_value,
     };
-    pub use crate::excite::{Excitation, Options as ExciteOptions, design as excite};
+    pub use crate::excite::{Excitation, ExciteError, JointLimits, Options as ExciteOptions, Peaks, design as excite};
     pub use crate::identify::{
         Consistent, DataError, DataProblem, Estimate, Fit, Identification, Log, Named, SteadyFor, identify,
         identify_payload, identify_with, margin, pseudo_inertia,

@@ -109,8 +109,9 @@ enum Command {
     /// the base regressor; prints each estimate with its standard deviation and the fit.
     #[command(after_help = IDENTIFY_HELP)]
     Identify(IdentifyArgs),
-    /// Write a periodic motion (CSV) that excites every base parameter, within the joint limits,
-    /// for `identify`: a Fourier series per joint chosen for the regressor's condition number.
+    /// Write a periodic motion (CSV) that excites every base parameter, for `identify`: a Fourier
+    /// series per joint chosen for the regressor's condition number, starting and ending at rest,
+    /// within each joint's range, speed, acceleration and torque limits.
     Excite(ExciteArgs),
     /// Write a robot (a URDF, say) as a TOML description that generates the same module, its
     /// rows placed by `origin` and `axis`; or, with --dh, as a modified DH table.
@@ -200,6 +201,28 @@ struct ExciteArgs {
     /// Samples per second.
     #[arg(long, default_value_t = 100.0, value_parser = number)]
     rate: f64,
+    /// The pose the motion starts and ends at, at rest, comma-separated (rad, m); the middle of
+    /// each joint's range by default.
+    #[arg(long, value_delimiter = ',', value_parser = number, allow_hyphen_values = true, action = ArgAction::Set)]
+    start: Vec<f64>,
+    /// Each joint's largest speed, comma-separated (rad/s, m/s); 0 for none. Without it, the
+    /// description's (`max_velocity`, a URDF's `<limit velocity>`).
+    #[arg(long, value_delimiter = ',', value_parser = number, action = ArgAction::Set)]
+    velocity: Vec<f64>,
+    /// Each joint's largest acceleration, comma-separated (rad/s², m/s²); 0 for none.
+    #[arg(long, value_delimiter = ',', value_parser = number, action = ArgAction::Set)]
+    acceleration: Vec<f64>,
+    /// Each joint's largest torque (force) by the inverse dynamics, comma-separated (N·m, N); 0
+    /// for none. Without it, the description's (`max_effort`, a URDF's `<limit effort>`).
+    #[arg(long, value_delimiter = ',', value_parser = number, action = ArgAction::Set)]
+    effort: Vec<f64>,
+    /// A narrower range for one joint, `J=LOWER:UPPER` (J from 1; rad, m); may be repeated.
+    #[arg(long, value_name = "J=LOWER:UPPER")]
+    range: Vec<String>,
+    /// Use this fraction (0 to 1) of every limit: ranges narrowed about their middles, speeds,
+    /// accelerations and torques scaled.
+    #[arg(long, default_value_t = 1.0, value_parser = number)]
+    fraction: f64,
     /// Write the motion to this file instead of stdout.
     #[arg(short, long)]
     output: Option<PathBuf>,
@@ -791,14 +814,16 @@ fn excite(args: &ExciteArgs, options: &ReadOptions, out: &mut Stdout) -> Result<
     };
     positive(args.period, "--period")?;
     positive(args.rate, "--rate")?;
-    if args.harmonics == 0 {
-        return Err(Failure::Usage { message: "--harmonics 0: the motion needs at least one".into(), help: None });
+    if !(args.fraction > 0.0 && args.fraction <= 1.0) {
+        return Err(Failure::Usage { message: format!("--fraction {} is not in (0, 1]", args.fraction), help: None });
     }
     let model = Model::derive(&chain);
-    let limits: Vec<Option<[f64; 2]>> =
-        chain.rows.iter().filter(|row| row.kind.variable().is_some()).map(|row| row.limits).collect();
+    let limits = excite_limits(&chain, args)?;
+    let start = if args.start.is_empty() { None } else { Some(joint_vector(&chain, "--start", args.start.clone())?) };
     let options = internal::ExciteOptions { period: args.period, harmonics: args.harmonics, rate: args.rate };
-    let motion = internal::excite(&model, &limits, options);
+    let motion = internal::excite(&model, &limits, start.as_deref(), options)
+        .map_err(|error| Failure::Usage { message: error.to_string(), help: None })?;
+    eprintln!("{}", excite_peaks(&motion, &limits));
     eprintln!(
         "condition number of the base regressor over the motion (columns scaled): {:.3e}\n\
          (scaled columns measure the motion alone; `identify` reports the weighted regressor's, which \
@@ -809,6 +834,90 @@ fn excite(args: &ExciteArgs, options: &ReadOptions, out: &mut Stdout) -> Result<
         Some(file) => Ok(write_if_changed(file, &motion.csv())?),
         None => out.print(&motion.csv()),
     }
+}
+
+/// Each joint's limits for `excite`: the description's (its range, `max_velocity` and
+/// `max_effort`, a URDF's `<limit>`), those the options give in their place (a number per joint;
+/// 0 for none), the narrower ranges, and the fraction.
+fn excite_limits(chain: &Chain, args: &ExciteArgs) -> Result<Vec<internal::JointLimits>, Failure> {
+    let dof = chain.dof();
+    let per_joint = |what: &str, values: &[f64]| -> Result<Vec<Option<f64>>, Failure> {
+        if values.is_empty() {
+            return Ok(vec![None; dof]);
+        }
+        let values = joint_vector(chain, what, values.to_vec())?;
+        if let Some(bad) = values.iter().find(|&&v| v < 0.0) {
+            return Err(Failure::Usage {
+                message: format!("{what} has {bad}: a limit is positive, or 0 for none"),
+                help: None,
+            });
+        }
+        Ok(values.into_iter().map(|v| (v > 0.0).then_some(v)).collect())
+    };
+    let (velocity, acceleration, effort) = (
+        per_joint("--velocity", &args.velocity)?,
+        per_joint("--acceleration", &args.acceleration)?,
+        per_joint("--effort", &args.effort)?,
+    );
+    let mut limits: Vec<internal::JointLimits> = chain
+        .rows
+        .iter()
+        .filter(|row| row.kind.variable().is_some())
+        .enumerate()
+        .map(|(j, row)| internal::JointLimits {
+            position: row.limits,
+            velocity: if args.velocity.is_empty() { row.max_velocity } else { velocity[j] },
+            acceleration: acceleration[j],
+            effort: if args.effort.is_empty() { row.max_effort } else { effort[j] },
+        })
+        .collect();
+    for text in &args.range {
+        let bad = || Failure::Usage {
+            message: format!("--range {text} is not J=LOWER:UPPER"),
+            help: Some(format!("J is a joint from 1 to {dof}, and LOWER < UPPER: --range 2=-0.5:1.2")),
+        };
+        let (joint, bounds) = text.split_once('=').ok_or_else(bad)?;
+        let (lower, upper) = bounds.split_once(':').ok_or_else(bad)?;
+        let joint: usize = joint.trim().parse().map_err(|_| bad())?;
+        let (lower, upper) = (number(lower).map_err(|_| bad())?, number(upper).map_err(|_| bad())?);
+        if joint == 0 || joint > dof || lower >= upper {
+            return Err(bad());
+        }
+        limits[joint - 1].position = Some(match limits[joint - 1].position {
+            Some([low, high]) if lower < low || upper > high => {
+                return Err(Failure::Usage {
+                    message: format!("--range {text} is wider than joint {joint}'s limits [{low}, {high}]"),
+                    help: Some("a range narrows the description's limits; it cannot widen them".into()),
+                });
+            }
+            _ => [lower, upper],
+        });
+    }
+    Ok(limits.into_iter().map(|limit| limit.narrowed(args.fraction)).collect())
+}
+
+/// Each joint's peaks along the motion against its limits, for stderr.
+fn excite_peaks(motion: &internal::Excitation, limits: &[internal::JointLimits]) -> String {
+    let limit = |value: Option<f64>| value.map_or_else(|| "none".to_owned(), |v| format!("{v:.4}"));
+    let mut text = format!(
+        "the motion starts and ends at rest; each joint's peaks against its limits (rad, m; /s; /s²; N·m, N):\n{:<6} {:>22} {:>22} {:>10} {:>10} {:>10} {:>10} {:>10} {:>10}\n",
+        "joint", "q from … to", "limits", "|qd|", "limit", "|qdd|", "limit", "|tau|", "limit"
+    );
+    for (j, (peak, limits)) in motion.peaks.iter().zip(limits).enumerate() {
+        let range = format!("{:.4} … {:.4}", peak.position[0], peak.position[1]);
+        let allowed = limits.position.map_or_else(|| "none".to_owned(), |[l, h]| format!("{l:.4} … {h:.4}"));
+        text += &format!(
+            "{:<6} {range:>22} {allowed:>22} {:>10.4} {:>10} {:>10.4} {:>10} {:>10.4} {:>10}\n",
+            j + 1,
+            peak.velocity,
+            limit(limits.velocity),
+            peak.acceleration,
+            limit(limits.acceleration),
+            peak.effort,
+            limit(limits.effort)
+        );
+    }
+    text
 }
 
 /// `eomgen ops ROBOT`: multiplications, additions, divisions and trig calls per function.
