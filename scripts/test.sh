@@ -28,10 +28,14 @@ if cargo nextest --version >/dev/null 2>&1; then
 else
     step cargo test --profile suite --workspace --locked
 fi
-# The trig kernel's FMA and AVX path (runtime/src/trig.rs), where this machine can run it.
+# The trig kernel's FMA and AVX path (runtime/src/trig.rs), where this machine can run it: in
+# its own target folder, beside the docs and the examples (each leaves a core idle at times),
+# its result awaited at the end.
+trig=""
 if grep -qw fma /proc/cpuinfo && grep -qw avx2 /proc/cpuinfo; then
     RUSTFLAGS="-C target-cpu=x86-64-v3" CARGO_TARGET_DIR=target/x86-64-v3 \
-        step cargo test --profile suite --locked -q -p eomgen-runtime --lib trig
+        step cargo test --profile suite --locked -q -p eomgen-runtime --lib trig &
+    trig=$!
 fi
 # The libraries' docs, broken links and missing docs denied.
 RUSTDOCFLAGS="-D warnings" step cargo doc --profile suite --no-deps --locked -p eomgen-codegen -p eomgen-runtime
@@ -44,4 +48,7 @@ RUSTDOCFLAGS="-D warnings" step cargo doc --profile suite --no-deps --locked -p 
 for example in paper_torques lab_fk arm_pose paper_3dof balance; do
     step env -u EOMGEN_PYTHON cargo run --profile suite --locked --quiet --example "$example" -- --short target/experiments
 done
+if [ -n "$trig" ]; then
+    wait "$trig"
+fi
 echo "test.sh: every step passed in $(( SECONDS - started )) s" >&2
