@@ -10,8 +10,8 @@ use std::path::Path;
 
 use eomgen_codegen::ReadOptions;
 use eomgen_codegen::internal::{
-    DataProblem, ExciteOptions, Fit, Identification, JointLimits, Log, Model, excite, identify, identify_payload,
-    identify_with, margin, pseudo_inertia,
+    DataProblem, ExciteError, ExciteOptions, Fit, Identification, JointLimits, Log, Model, excite, identify,
+    identify_payload, identify_with, margin, pseudo_inertia,
 };
 use eomgen_runtime::chain::{Chain, Dh, JointKind, Row};
 use eomgen_runtime::geometry::MassProperties;
@@ -339,6 +339,10 @@ fn bad_logs_are_errors_that_say_what_is_wrong() {
     // Too few samples, and a motion that leaves a parameter unseen (joint 2 held still).
     let chain = chain("lab_2dof");
     let model = Model::derive(&chain);
+    // A log of velocities and accelerations with no sample: an error, not a panic.
+    let empty = Log::parse("t,q1,q2,qd1,qd2,qdd1,qdd2,tau1,tau2\n", file, 2).expect("parses");
+    let error = identify(&model, &empty, file).map(|_| ()).expect_err("no sample");
+    assert!(matches!(error.problem, DataProblem::TooFewSamples { samples: 0, .. }), "{error}");
     let short = Log {
         time: vec![0.0, 1.0],
         q: vec![vec![0.0; 2]; 2],
@@ -618,4 +622,13 @@ fn torque_limits_shrink_the_motion_to_them() {
     below[1].effort = Some(0.5 * held[1].abs());
     let error = excite(&model, &below, None, OPTIONS).expect_err("joint 2 cannot hold the pose");
     assert!(error.to_string().starts_with("at rest at the start pose joint 2 already takes"), "{error}");
+    // A start on the edge of a range (0.05 of [0, 1], less its 5 % margins) leaves no room; a
+    // period of 255.5 samples is none a log could be averaged over.
+    let mut edge = limits(&chain);
+    edge[0].position = Some([0.0, 1.0]);
+    let error = excite(&model, &edge, Some(&[0.05, 0.0, 0.0]), OPTIONS).expect_err("no room");
+    assert!(matches!(error, ExciteError::NoRoom { joint: 0 }), "{error}");
+    let odd = ExciteOptions { period: 2.555, ..OPTIONS };
+    let error = excite(&model, &limits(&chain), None, odd).expect_err("not whole");
+    assert!(matches!(error, ExciteError::PeriodNotWhole { .. }), "{error}");
 }

@@ -72,6 +72,12 @@ pub enum ExciteError {
     /// At rest at the start pose, a joint's torque (gravity's, friction's) already exceeds its
     /// limit.
     EffortAtRest { joint: usize, torque: f64, limit: f64 },
+    /// The limits leave a joint no room to move: a start on the edge of its range, or torque
+    /// limits that only holding still keeps to.
+    NoRoom { joint: usize },
+    /// A period that is no whole number of samples at the rate, which a log of the written
+    /// samples could not be averaged over.
+    PeriodNotWhole { period: f64, rate: f64 },
 }
 
 impl std::fmt::Display for ExciteError {
@@ -91,6 +97,16 @@ impl std::fmt::Display for ExciteError {
                 f,
                 "at rest at the start pose joint {} already takes {torque:.4} (N·m or N), beyond its effort limit {limit}; give another --start, or a larger limit",
                 joint + 1
+            ),
+            ExciteError::NoRoom { joint } => write!(
+                f,
+                "the limits leave joint {} no room to move from its start (a start at the edge of its range, or torque limits only holding still keeps to); give a --start inside its range, or wider limits",
+                joint + 1
+            ),
+            ExciteError::PeriodNotWhole { period, rate } => write!(
+                f,
+                "a period of {period} s at {rate} samples per second is {} samples, not a whole number; give a period and a rate whose product is one",
+                period * rate
             ),
         }
     }
@@ -250,6 +266,10 @@ pub fn design(
     if options.harmonics < 2 {
         return Err(ExciteError::TooFewHarmonics);
     }
+    let samples = options.period * options.rate;
+    if (samples - samples.round()).abs() > 1e-9 * samples.max(1.0) || samples.round() < 1.0 {
+        return Err(ExciteError::PeriodNotWhole { period: options.period, rate: options.rate });
+    }
     let regressor = Generated::BaseRegressor.lower(model);
     let omega = std::f64::consts::TAU / options.period;
     let mut bounds = Vec::with_capacity(n);
@@ -309,7 +329,7 @@ pub fn design(
             step *= 0.5;
         }
     }
-    let count = (options.period * options.rate).round().max(1.0) as usize;
+    let count = samples.round() as usize;
     let time: Vec<f64> = (0..count).map(|k| k as f64 / options.rate).collect();
     let dynamics = Generated::InverseDynamics.lower(model);
     let best = within_efforts(&dynamics, best.fitted(omega, &time, &bounds), omega, &time, limits)?;
@@ -325,7 +345,10 @@ pub fn design(
             acceleration: states.iter().fold(0.0, |m, s| m.max(s.2[j].abs())),
             effort: torques.iter().fold(0.0, |m, tau| m.max(tau[j].abs())),
         })
-        .collect();
+        .collect::<Vec<Peaks>>();
+    if let Some(joint) = peaks.iter().position(|peak| peak.velocity == 0.0) {
+        return Err(ExciteError::NoRoom { joint });
+    }
     Ok(Excitation {
         q: states.iter().map(|s| s.0.clone()).collect(),
         qd: states.iter().map(|s| s.1.clone()).collect(),

@@ -883,7 +883,9 @@ fn excite_limits(chain: &Chain, args: &ExciteArgs) -> Result<Vec<internal::Joint
         if joint == 0 || joint > dof || lower >= upper {
             return Err(bad());
         }
-        limits[joint - 1].position = Some(match limits[joint - 1].position {
+        let described =
+            chain.rows.iter().filter(|row| row.kind.variable().is_some()).nth(joint - 1).and_then(|row| row.limits);
+        limits[joint - 1].position = Some(match described {
             Some([low, high]) if lower < low || upper > high => {
                 return Err(Failure::Usage {
                     message: format!("--range {text} is wider than joint {joint}'s limits [{low}, {high}]"),

@@ -174,7 +174,7 @@ impl fmt::Display for DataError {
             ),
             DataProblem::PeriodNotWhole { period, step } => (
                 format!(
-                    "a period of {period} s is {:.3} of `{file}`'s sample steps of {step} s, not a whole number",
+                    "a period of {period} s is {:.4} of `{file}`'s sample steps of {step} s: averaging over periods needs a whole number of them, at least 3, the last period's samples within a tenth of a step of the first's",
                     period / step
                 ),
                 Some("give the period the motion was designed with (`eomgen excite --period`), logged at a rate that divides it".into()),
@@ -309,8 +309,9 @@ impl Log {
         let pad = (8.0 / (std::f64::consts::TAU * cutoff * step)).ceil() as usize;
         // The reflection carries value and slope over, not curvature: the accelerations settle
         // within the same eight time constants (to e⁻⁸), which are left out at each end.
-        if samples < 2 * pad + 3 {
-            return Err(error(DataProblem::TooFewSamples { samples, needed: 2 * pad + 3 }));
+        let needed = pad.saturating_mul(2).saturating_add(3);
+        if samples < needed {
+            return Err(error(DataProblem::TooFewSamples { samples, needed }));
         }
         let q = filter.columns(&self.q, pad, Ends::Reflected);
         let inner = pad + 1..samples - pad - 1;
@@ -335,7 +336,9 @@ impl Log {
         let step = steady_step(&self.time, file, SteadyFor::Periods)?;
         let steps = period / step;
         let length = steps.round();
-        if !(length >= 3.0 && (steps - length).abs() <= 0.01) {
+        // The last period's samples within a tenth of a step of the first's.
+        let drift = (steps - length).abs() * (self.time.len() as f64 / length.max(1.0));
+        if !(length >= 3.0 && drift <= 0.1) {
             return Err(error(DataProblem::PeriodNotWhole { period, step }));
         }
         let length = length as usize;
@@ -361,7 +364,8 @@ impl Log {
         // Round the period at least once, and over four times the eight time constants
         // `with_motion` lets the filter settle in before and after the samples it keeps.
         let settle = (8.0 / (std::f64::consts::TAU * cutoff * step)).ceil() as usize;
-        let q = filter.columns(&q, length.max(4 * settle), Ends::Periodic);
+        // (Past 64 periods a filter that has not settled has taken the motion out anyway.)
+        let q = filter.columns(&q, settle.saturating_mul(4).clamp(length, 64 * length), Ends::Periodic);
         let (qd, qdd) = differences(&q, step, (0..length).map(|i| ((i + length - 1) % length, i, (i + 1) % length)));
         Ok(Log { time, q, qd: Some(qd), qdd: Some(qdd), tau })
     }
@@ -602,7 +606,11 @@ fn fit_columns(
     let factor = fit.decimate.get();
     // More samples than parameters, so that each joint's residual has a variance (counted
     // before decimation, which keeps one in `factor` and leaves the filter's ends out).
-    let needed = (b + 1) * factor + if factor == 1 { 0 } else { 2 * decimation_pad(factor) };
+    let needed = (b + 1).saturating_mul(factor).saturating_add(if factor == 1 {
+        0
+    } else {
+        decimation_pad(factor).saturating_mul(2)
+    });
     if time.len() < needed {
         return Err(error(DataProblem::TooFewSamples { samples: time.len(), needed }));
     }
@@ -688,7 +696,7 @@ fn fit_columns(
 /// The base regressor at every sample, stacked: `S · DOF` rows of `b`.
 fn stack(regressor: &Function, log: &Log, (qd, qdd): (&[Vec<f64>], &[Vec<f64>]), b: usize) -> DMatrix<f64> {
     let mut values = Vec::new();
-    let mut rows: Vec<f64> = Vec::with_capacity(log.time.len() * log.q[0].len() * b);
+    let mut rows: Vec<f64> = Vec::new();
     for s in 0..log.time.len() {
         let inputs = Inputs(&[(Arg::Q, &log.q[s]), (Arg::Qd, &qd[s]), (Arg::Qdd, &qdd[s])]);
         rows.extend(regressor.eval_in(inputs, &mut values));
