@@ -320,13 +320,13 @@ fn claim(modules: &[(PathBuf, String)]) -> Result<(), Error> {
     Ok(())
 }
 
-/// The `*.toml` and `*.urdf` files of `dir`, sorted; an error names the folder.
+/// The `*.toml`, `*.urdf` and `*.xml` (MJCF) files of `dir`, sorted; an error names the folder.
 fn descriptions_in(dir: &Path) -> Result<Vec<PathBuf>, Error> {
     let error = |source| Error::Io { file: dir.to_path_buf(), source };
     let mut found = Vec::new();
     for entry in std::fs::read_dir(dir).map_err(error)? {
         let path = entry.map_err(error)?.path();
-        if path.extension().is_some_and(|ext| ext == "toml" || ext == "urdf") {
+        if path.extension().is_some_and(|ext| ext == "toml" || ext == "urdf" || ext == "xml") {
             found.push(path);
         }
     }

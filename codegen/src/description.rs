@@ -35,11 +35,13 @@
 
 mod dh_table;
 mod format;
+mod mjcf;
 mod recover;
 mod tree;
 mod urdf;
 mod validate;
 mod write;
+mod xml;
 
 use std::cell::RefCell;
 use std::fs;
@@ -201,11 +203,28 @@ pub fn read_text(source: &str, file: &Path, options: &ReadOptions) -> Result<Loa
     parse_all_findings(source, file, options)
 }
 
-/// Whether `source` (from `file`) is a URDF: its name ends in `.urdf`, or it starts as XML does
-/// (no TOML file starts with `<`).
-fn is_urdf(source: &str, file: &Path) -> bool {
-    file.extension().is_some_and(|extension| extension.eq_ignore_ascii_case("urdf"))
-        || source.trim_start().starts_with('<')
+/// The formats a description may be in.
+#[derive(Clone, Copy, PartialEq)]
+enum Format {
+    Toml,
+    Urdf,
+    Mjcf,
+}
+
+/// The format of `source` (from `file`): MJCF for a name ending in `.xml` or `.mjcf`, or XML text
+/// whose top element is `<mujoco>`; URDF for a name ending in `.urdf`, or other text that starts
+/// as XML does (no TOML file starts with `<`); TOML otherwise.
+fn format_of(source: &str, file: &Path) -> Format {
+    let extension = file.extension().map(|extension| extension.to_string_lossy().to_ascii_lowercase());
+    match extension.as_deref() {
+        Some("xml" | "mjcf") => Format::Mjcf,
+        Some("urdf") => Format::Urdf,
+        _ if !source.trim_start().starts_with('<') => Format::Toml,
+        _ => match roxmltree::Document::parse(source) {
+            Ok(document) if document.root_element().has_tag_name("mujoco") => Format::Mjcf,
+            _ => Format::Urdf,
+        },
+    }
 }
 
 /// Parses and validates the description `source`: its chain, with its warnings and what it
@@ -215,13 +234,17 @@ fn parse_all_findings(source: &str, file: &Path, options: &ReadOptions) -> Resul
         return Err(file_error(file, FileProblem::Empty));
     }
     let found = Findings::default();
-    let urdf = is_urdf(source, file);
+    let format = format_of(source, file);
     let given = options.given();
-    if !urdf && !given.is_empty() {
+    if format == Format::Toml && !given.is_empty() {
         return Err(file_error(file, FileProblem::TreeOptions { given }));
     }
-    if urdf {
-        return match urdf::read(source, options, &found) {
+    if format != Format::Toml {
+        let read = match format {
+            Format::Mjcf => mjcf::read(source, file, options, &found),
+            _ => urdf::read(source, options, &found),
+        };
+        return match read {
             Some((chain, reading)) if found.is_empty() => {
                 Ok(Loaded { chain, warnings: found.into_warnings(source, file), tree: Some(reading) })
             }

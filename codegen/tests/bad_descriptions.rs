@@ -1,5 +1,5 @@
-//! Every bad description in `tests/bad/` (TOML) and `tests/bad_urdf/` (URDF), at the workspace
-//! root, is rejected with exactly the rendered error in the `.expected` file beside it.
+//! Every bad description in `tests/bad/` (TOML), `tests/bad_urdf/` (URDF) and `tests/bad_mjcf/`
+//! (MJCF), at the workspace root, is rejected with exactly the rendered error in the `.expected` file beside it.
 //!
 //! The file name in the rendered error is relative to the workspace root, as a user running
 //! `eomgen check tests/bad/x.toml` there would see it. To add a case, add `x.toml` (or
@@ -32,6 +32,9 @@ const TOML: Corpus = Corpus { folder: "tests/bad", extension: "toml" };
 
 /// The bad URDFs, each read with the default options (the root to its one leaf, z-up gravity).
 const URDF: Corpus = Corpus { folder: "tests/bad_urdf", extension: "urdf" };
+
+/// The bad MJCF models, each read with the default options.
+const MJCF: Corpus = Corpus { folder: "tests/bad_mjcf", extension: "xml" };
 
 impl Corpus {
     fn dir(self) -> PathBuf {
@@ -154,9 +157,15 @@ fn every_bad_urdf_renders_its_expected_error() {
 }
 
 #[test]
+fn every_bad_mjcf_renders_its_expected_error() {
+    MJCF.check_all();
+}
+
+#[test]
 fn every_expected_file_has_its_description() {
     TOML.check_no_stray_expected();
     URDF.check_no_stray_expected();
+    MJCF.check_no_stray_expected();
 }
 
 #[test]

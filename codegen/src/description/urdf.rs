@@ -38,6 +38,7 @@ use super::validate::{
     MAX_ROWS, Measure, Verdict, coefficient_problem, degrees_in_radians, inertia_problem, label_problem,
     limits_measure, name_problem, range, snap, suggest_name, unit_axis, verdict, whole_chain_problem,
 };
+use super::xml::{self, NotXml, attribute_of, number_problem, tag_span, value_span, words};
 use crate::error::{ChainProblem, ProblemKind, UrdfProblem, ValueProblem};
 use crate::model::frames::Rigid;
 
@@ -76,9 +77,12 @@ impl ReadOptions {
     }
 }
 
-/// What the reading of a URDF decided that a person should know: shown by `eomgen check`.
+/// What the reading of a tree (a URDF, an MJCF model) decided that a person should know: shown by
+/// `eomgen check`.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Reading {
+    /// The format read: `"urdf"` or `"mjcf"`.
+    pub format: &'static str,
     /// The chain's base and tip links.
     pub ends: (String, String),
     /// The moving joints off the chain, locked at zero, each with the chain link it rides on.
@@ -87,6 +91,9 @@ pub struct Reading {
     pub lumped: Vec<(String, String)>,
     /// Whether gravity was taken as [`URDF_GRAVITY`] because none was given.
     pub default_gravity: bool,
+    /// The file's sections that hold nothing of the rigid-body dynamics and were not read
+    /// (an MJCF model's `<actuator>`, `<tendon>`, `<sensor>`, `<equality>`, `<contact>`).
+    pub ignored: Vec<String>,
 }
 
 /// One `<link>`.
@@ -162,6 +169,7 @@ pub(super) fn read(source: &str, options: &ReadOptions, found: &Findings) -> Opt
     };
     let path = tree.path(base, tip);
     let mut reading = Reading {
+        format: "urdf",
         ends: (links[base].name.to_owned(), links[tip].name.to_owned()),
         default_gravity: options.gravity.is_none(),
         ..Reading::default()
@@ -229,25 +237,15 @@ pub(super) fn read(source: &str, options: &ReadOptions, found: &Findings) -> Opt
     Some((chain, reading))
 }
 
-/// Why `source` is not XML, and where: xacro's undeclared namespace (its name), a text cut
-/// short (its end, though the parser says its start), or the parser's message at its place.
+/// Why `source` is not XML, and where, in a URDF's terms: xacro's undeclared namespace is xacro.
 fn not_xml(source: &str, error: &roxmltree::Error) -> (Range<usize>, UrdfProblem) {
-    let position = error.pos();
-    let offset = offset_of(source, position.row as usize, position.col as usize);
-    match error {
-        roxmltree::Error::UnknownNamespace(prefix, _) if prefix == "xacro" => {
-            (offset..name_end(source, offset), UrdfProblem::Xacro)
-        }
-        roxmltree::Error::UnclosedRootNode | roxmltree::Error::UnexpectedEndOfStream => {
-            let end = source.trim_end().len();
-            (end..end, UrdfProblem::Truncated)
-        }
-        _ => {
-            // The message without the position, which the rendering shows.
-            let message = error.to_string().replacen(&format!(" at {position}"), "", 1);
-            (offset..offset + 1, UrdfProblem::NotXml(message))
-        }
-    }
+    let (span, fault) = xml::not_xml(source, error, Some("xacro"));
+    let problem = match fault {
+        NotXml::Namespace => UrdfProblem::Xacro,
+        NotXml::Truncated => UrdfProblem::Truncated,
+        NotXml::Message(message) => UrdfProblem::NotXml(message),
+    };
+    (span, problem)
 }
 
 /// A robot's `name` as a module name: as it is when it is one, else in snake case
@@ -259,13 +257,6 @@ pub fn module_name(name: &str) -> String {
     }
 }
 
-/// The byte offset of 1-based `row` and `column` (in characters) of `source`.
-fn offset_of(source: &str, row: usize, column: usize) -> usize {
-    let line_start: usize = source.split_inclusive('\n').take(row.saturating_sub(1)).map(str::len).sum();
-    let line = &source[line_start.min(source.len())..];
-    line_start + line.char_indices().nth(column.saturating_sub(1)).map_or(line.len(), |(i, _)| i)
-}
-
 /// Whether a node is xacro's: an element or attribute in xacro's namespace, or a `${…}` expression.
 fn is_xacro(node: &Node) -> bool {
     let in_xacro = |namespace: Option<&str>| namespace.is_some_and(|uri| uri.contains("xacro"));
@@ -274,63 +265,10 @@ fn is_xacro(node: &Node) -> bool {
             || node.attributes().any(|a| in_xacro(a.namespace()) || a.value().contains("${")))
 }
 
-/// The span of an element's start tag's name, with its prefix (`<joint` of `<joint name="…">`,
-/// `<xacro:macro`).
-fn tag_span(node: Node) -> Range<usize> {
-    let start = node.range().start;
-    start..name_end(node.document().input_text(), start + 1)
-}
-
-/// The end of the XML name that starts at `start` of `source`.
-fn name_end(source: &str, start: usize) -> usize {
-    let name = source.get(start..).unwrap_or_default();
-    start + name.find(|c: char| c.is_whitespace() || matches!(c, '/' | '>' | '=')).unwrap_or(name.len())
-}
-
-/// The span of the value of `node`'s attribute `attribute`, or of its tag when it has none.
-fn value_span(node: Node, attribute: &str) -> Range<usize> {
-    node.attribute_node(attribute).map_or_else(|| tag_span(node), |attribute| attribute.range_value())
-}
-
 /// Where a joint's `<parent>` or `<child>` (`tag`) names its link; the joint's tag when it has
 /// no such element.
 fn link_span(joint: Node, tag: &str) -> Range<usize> {
     child(joint, tag).map_or_else(|| tag_span(joint), |end| value_span(end, "link"))
-}
-
-/// The words of an attribute's value `text`, each with its span in `source`: its own when the
-/// value is as written at `span`, the whole value's when it is not (an entity or a line break in
-/// it was replaced).
-fn words<'a>(text: &'a str, source: &str, span: Range<usize>) -> Vec<(Range<usize>, &'a str)> {
-    let as_written = source.get(span.clone()) == Some(text);
-    let mut offset = span.start;
-    let mut words = Vec::new();
-    for piece in text.split_inclusive(char::is_whitespace) {
-        let word = piece.trim_end();
-        if !word.is_empty() {
-            words.push((if as_written { offset..offset + word.len() } else { span.clone() }, word));
-        }
-        offset += piece.len();
-    }
-    words
-}
-
-/// What is wrong with `value` as a `measure`, if anything: it is not finite, or beyond the
-/// measure's bound.
-fn number_problem(value: f64, measure: Measure) -> Option<ValueProblem> {
-    let (bound, unit) = measure.bound();
-    if !value.is_finite() {
-        Some(ValueProblem::NotFinite(value))
-    } else if value.abs() > bound {
-        Some(ValueProblem::TooLarge { value, bound, unit })
-    } else {
-        None
-    }
-}
-
-/// `attribute` of `element` (in words), in words: "`xyz` of joint `elbow`'s `<origin>`".
-fn attribute_of(attribute: &str, element: &str) -> String {
-    format!("`{attribute}` of {element}")
 }
 
 /// An element in words: "joint `elbow`", "link `forearm`".

@@ -97,7 +97,7 @@ impl Measure {
     }
 
     /// The value in SI units (radians for angles).
-    fn to_si(self, value: f64) -> f64 {
+    pub(super) fn to_si(self, value: f64) -> f64 {
         match self {
             Measure::Angle(Angles::Degrees) => snap(value * (PI / 180.0)),
             Measure::Angle(Angles::Radians) => snap(value),
@@ -202,7 +202,7 @@ fn radians_in_degrees(value: f64) -> Option<ValueProblem> {
 
 /// `radians` in degrees as a person writes them: a whole number when within 0.01° of one (the
 /// rounded π/2 of 1.5708 is 90), two decimals otherwise.
-fn rounded_degrees(radians: f64) -> f64 {
+pub(super) fn rounded_degrees(radians: f64) -> f64 {
     let degrees = radians.to_degrees();
     if (degrees - degrees.round()).abs() < 0.01 { degrees.round() } else { (degrees * 100.0).round() / 100.0 }
 }

@@ -134,7 +134,7 @@ pub fn short_number(value: f64) -> String {
 /// lumped off it.
 pub fn urdf_summary(reading: &Reading) -> String {
     let (base, tip) = &reading.ends;
-    let mut text = format!("urdf chain  {base} → {tip}\n");
+    let mut text = format!("{} chain  {base} → {tip}\n", reading.format);
     let listed = |pairs: &[(String, String)]| {
         pairs.iter().map(|(name, on)| format!("{name} (on {on})")).collect::<Vec<_>>().join(", ")
     };
@@ -143,6 +143,9 @@ pub fn urdf_summary(reading: &Reading) -> String {
     }
     if !reading.lumped.is_empty() {
         let _ = writeln!(text, "lumped      {}", listed(&reading.lumped));
+    }
+    if !reading.ignored.is_empty() {
+        let _ = writeln!(text, "not read    {} (no part of the rigid-body dynamics)", reading.ignored.join(", "));
     }
     text
 }

@@ -27,11 +27,13 @@ use std::path::PathBuf;
 
 use eomgen_runtime::chain::JointKind;
 
+mod mjcf;
 mod render;
 mod toml;
 mod urdf;
 mod values;
 
+pub(crate) use render::io_reason;
 pub use render::write_plain;
 
 /// A place in a description's text.
@@ -365,6 +367,130 @@ pub enum ProblemKind {
     Chain(ChainProblem),
     /// What a URDF file says is not acceptable, or not a chain eomgen can take.
     Urdf(UrdfProblem),
+    /// What an MJCF (MuJoCo) file says is not acceptable, or not a chain eomgen can take.
+    Mjcf(MjcfProblem),
+}
+
+/// A problem with an MJCF file. Elements are named as MuJoCo's documentation names them, with
+/// the file's names: "joint `elbow`", "body `forearm`'s `<inertial>`".
+#[derive(Clone, Debug, PartialEq)]
+pub enum MjcfProblem {
+    /// The text is not well-formed XML (the parser's message).
+    NotXml(String),
+    /// The text ends before the top element is closed: the file is cut short.
+    Truncated,
+    /// The top element is not `<mujoco>`.
+    NotMujoco {
+        /// The top element's name.
+        found: String,
+    },
+    /// An `<include>`d file cannot be read as MJCF.
+    Include {
+        /// The file as the `file` attribute names it.
+        file: String,
+        /// Why: the OS's reason, or what is wrong with its text.
+        reason: String,
+    },
+    /// An element lacks an attribute it needs.
+    MissingAttribute {
+        /// The element, in words.
+        element: String,
+        /// The attribute.
+        attribute: &'static str,
+    },
+    /// An attribute is not the numbers it should hold.
+    NotNumbers {
+        /// The element and attribute, in words.
+        element: String,
+        /// How many numbers it takes: `expected.0` to `expected.1`.
+        expected: (usize, usize),
+        /// The text found.
+        found: String,
+    },
+    /// An attribute holds a word that is not one of its keywords (`angle="deg"`,
+    /// `type="hingee"`).
+    Keyword {
+        /// The element and attribute, in words.
+        element: String,
+        /// The word found.
+        found: String,
+        /// The keywords it takes.
+        known: &'static [&'static str],
+    },
+    /// A value is well-formed but not acceptable (not finite, a zero axis, a body that cannot be).
+    Value {
+        /// The element, in words.
+        element: String,
+        /// What is wrong.
+        problem: ValueProblem,
+    },
+    /// An element gives more than one orientation.
+    TwoOrientations {
+        /// The element, in words.
+        element: String,
+        /// The orientation attributes it gives, in MJCF's order.
+        given: Vec<&'static str>,
+    },
+    /// Two bodies, joints or default classes share a name.
+    DuplicateName {
+        /// `"body"`, `"joint"`, `"site"` or `"default class"`.
+        what: &'static str,
+        /// The shared name.
+        name: String,
+    },
+    /// An element names a default class there is none of.
+    UnknownClass {
+        /// The element, in words.
+        element: String,
+        /// The class named.
+        class: String,
+        /// A close existing class's name, if any.
+        suggestion: Option<String>,
+    },
+    /// What the file says, eomgen does not model (a ball joint on the chain, a spring, a mesh
+    /// body without an `<inertial>`).
+    Unsupported {
+        /// The element, in words.
+        element: String,
+        /// What it is, in words: "a `ball` joint", "a spring (`stiffness`)".
+        what: String,
+        /// How to go on.
+        help: &'static str,
+    },
+    /// The base or tip asked for is no body (or, for the tip, site) of the file.
+    NoSuchBody {
+        /// `"base"` or `"tip"`.
+        end: &'static str,
+        /// The name asked for.
+        name: String,
+        /// A close existing body's name, if any.
+        suggestion: Option<String>,
+    },
+    /// The tip asked for does not hang below the base.
+    NotBelow {
+        /// The base body.
+        base: String,
+        /// The tip body.
+        tip: String,
+        /// The nearest body both hang below, where they are on different branches.
+        above_both: Option<String>,
+    },
+    /// No tip is given and the tree below the base has more than one leaf.
+    AmbiguousTip {
+        /// The base body.
+        base: String,
+        /// The leaves below it.
+        leaves: Vec<String>,
+    },
+    /// The chain from the base to the tip is not one eomgen takes.
+    Chain {
+        /// What is wrong.
+        problem: ChainProblem,
+        /// The chain's base and tip bodies.
+        ends: (String, String),
+        /// The joint the problem points at, with the body it moves.
+        joint: Option<(String, String)>,
+    },
 }
 
 /// A problem with a URDF file. Elements are named as a person finds them: "joint `elbow`",

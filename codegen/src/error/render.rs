@@ -5,10 +5,11 @@ use std::fmt;
 use std::io;
 use std::path::Path;
 
+use super::mjcf::mjcf_parts;
 use super::toml::{Row, chain_parts, field_parts, subject, value_help};
 use super::urdf::{urdf_option, urdf_parts};
 use super::values::{Parts, value_label, value_message};
-use super::{Error, FileProblem, Location, Problem, ProblemKind, UrdfProblem, Warning};
+use super::{Error, FileProblem, Location, MjcfProblem, Problem, ProblemKind, UrdfProblem, Warning};
 
 impl fmt::Display for Warning {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
@@ -200,10 +201,15 @@ impl Problem {
                 "to use a published model as printed, set `inertia_check = \"accept\"` in this `link`, or `\"warn\"` \
                  to accept it with a warning on every build",
             ),
-            ProblemKind::Urdf(UrdfProblem::Value { problem, .. }) if problem.is_accepted_by_warn() => Some(
-                "to use a vendor's model as published, `--inertia-warn` (`.inertia_warn()` in a build script) \
-                 accepts it with a warning",
-            ),
+            ProblemKind::Urdf(UrdfProblem::Value { problem, .. })
+            | ProblemKind::Mjcf(MjcfProblem::Value { problem, .. })
+                if problem.is_accepted_by_warn() =>
+            {
+                Some(
+                    "to use a vendor's model as published, `--inertia-warn` (`.inertia_warn()` in a build script) \
+                     accepts it with a warning",
+                )
+            }
             _ => None,
         }
     }
@@ -225,12 +231,13 @@ impl Problem {
             }
             ProblemKind::Chain(problem) => chain_parts(row, problem),
             ProblemKind::Urdf(problem) => urdf_parts(file, problem),
+            ProblemKind::Mjcf(problem) => mjcf_parts(problem),
         }
     }
 }
 
 /// The OS error without Rust's "(os error N)" suffix.
-pub(super) fn io_reason(error: &io::Error) -> String {
+pub(crate) fn io_reason(error: &io::Error) -> String {
     let text = error.to_string();
     match text.find(" (os error") {
         Some(i) => text[..i].to_owned(),

@@ -1,0 +1,3 @@
+<robot name="arm">
+  <link name="base"/>
+</robot>

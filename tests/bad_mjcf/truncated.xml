@@ -1,0 +1,4 @@
+<mujoco model="arm">
+  <worldbody>
+    <body name="upper">
+      <joint name="shoulder"/>
