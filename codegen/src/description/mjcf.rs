@@ -36,8 +36,8 @@ use super::format::{Angles, InertiaCheck};
 use super::tree::{self, Tree, TreeProblem};
 use super::urdf::{ReadOptions, Reading, module_name};
 use super::validate::{
-    MAX_ROWS, Measure, Verdict, coefficient_problem, degrees_in_radians, inertia_problem, label_problem, name_problem,
-    range, rounded_degrees, snap, suggest_name, unit_axis, verdict, whole_chain_problem,
+    MAX_ROWS, Measure, Verdict, coefficient_problem, degrees_in_radians, inertia_problem, label_problem, range,
+    rounded_degrees, snap, unit_axis, verdict, whole_chain_problem,
 };
 use super::xml::{self, NotXml, attribute_of, number_problem, tag_span, value_span, words};
 use crate::error::{ChainProblem, MjcfProblem, ProblemKind, ValueProblem, io_reason};
@@ -478,18 +478,10 @@ impl<'a> Model<'a> {
     /// The class of an element: its own `class`, checked, else `inherited` (the `childclass` of
     /// the body it is in or above it).
     fn class_of(&self, node: Node, inherited: Option<&str>, classes: &BTreeMap<String, Class>) -> Option<String> {
-        let Some(class) = node.attribute("class") else { return inherited.map(str::to_owned) };
-        if classes.contains_key(class) {
-            return Some(class.to_owned());
+        match node.attribute("class") {
+            Some(_) => self.class_of_attribute(node, "class", classes),
+            None => inherited.map(str::to_owned),
         }
-        let names: Vec<&str> = classes.keys().map(String::as_str).collect();
-        let problem = MjcfProblem::UnknownClass {
-            element: element_named(node),
-            class: class.to_owned(),
-            suggestion: closest(class, &names).map(str::to_owned),
-        };
-        self.problem(self.span(node, Some("class")), problem);
-        None
     }
 
     /// The value of `attribute` of `node` (a `tag` element of class `class`): its own, else its
@@ -541,15 +533,21 @@ impl<'a> Model<'a> {
         }
     }
 
-    /// A body's `childclass`, checked as a `class` is.
+    /// The class an element's `attribute` (`class`, or a body's `childclass`) names, if the file
+    /// has it (recorded if not).
     fn class_of_attribute(&self, node: Node, attribute: &str, classes: &BTreeMap<String, Class>) -> Option<String> {
         let class = node.attribute(attribute)?;
         if classes.contains_key(class) {
             return Some(class.to_owned());
         }
         let names: Vec<&str> = classes.keys().map(String::as_str).collect();
+        let element = if node.has_tag_name("body") || node.has_tag_name("worldbody") {
+            body_named(node)
+        } else {
+            element_named(node)
+        };
         let problem = MjcfProblem::UnknownClass {
-            element: body_named(node),
+            element,
             class: class.to_owned(),
             suggestion: closest(class, &names).map(str::to_owned),
         };
@@ -1142,11 +1140,11 @@ impl<'a> Model<'a> {
             return None;
         }
         let name = match &options.name {
-            Some(name) => self.module_name(name)?,
+            Some(name) => self.asked(xml::asked_name(name))?,
             None => module_name(self.main.root_element().attribute("model").unwrap_or("robot")),
         };
         let gravity = match options.gravity {
-            Some(asked) => self.gravity_asked(asked)?,
+            Some(asked) => self.asked(xml::asked_gravity(asked))?,
             None => gravity,
         };
         let mut chain = Chain { name, convention: Convention::Modified, gravity, rows, api: Api::Planar };
@@ -1160,24 +1158,13 @@ impl<'a> Model<'a> {
         Some((chain, reading))
     }
 
-    /// The module name asked for (`--name`, [`ReadOptions::name`]), if it is one.
-    fn module_name(&self, name: &str) -> Option<String> {
-        let Some(reason) = name_problem(name) else { return Some(name.to_owned()) };
-        let problem = ValueProblem::BadName { reason, suggestion: suggest_name(name) };
-        let element = "the module name asked for (`--name`)".to_owned();
-        self.found.add(None, None, "", ProblemKind::Mjcf(MjcfProblem::Value { element, problem }));
-        None
-    }
-
-    /// The gravity asked for (`--gravity`, [`ReadOptions::gravity`]), if every component is finite
-    /// and within the bound of every reader.
-    fn gravity_asked(&self, gravity: [f64; 3]) -> Option<[f64; 3]> {
-        let Some(problem) = gravity.iter().find_map(|&g| number_problem(g, Measure::Acceleration)) else {
-            return Some(gravity);
-        };
-        let element = "the gravity asked for (`--gravity`)".to_owned();
-        self.found.add(None, None, "", ProblemKind::Mjcf(MjcfProblem::Value { element, problem }));
-        None
+    /// What the options ask for (`--name`, `--gravity`), if it is acceptable; else recorded.
+    fn asked<T>(&self, asked: Result<T, (String, ValueProblem)>) -> Option<T> {
+        asked
+            .map_err(|(element, problem)| {
+                self.found.add(None, None, "", ProblemKind::Mjcf(MjcfProblem::Value { element, problem }));
+            })
+            .ok()
     }
 
     /// Words a problem of the tree at the body it is about. The bodies' nesting makes one tree of

@@ -217,11 +217,11 @@ pub(super) fn read(source: &str, options: &ReadOptions, found: &Findings) -> Opt
         return None;
     }
     let name = match &options.name {
-        Some(name) => reader.module_name(name)?,
+        Some(name) => reader.asked(xml::asked_name(name))?,
         None => module_name(robot.attribute("name").unwrap_or("robot")),
     };
     let gravity = match options.gravity {
-        Some(gravity) => reader.gravity(gravity)?,
+        Some(gravity) => reader.asked(xml::asked_gravity(gravity))?,
         None => URDF_GRAVITY,
     };
     // The convention applies to DH rows only, and an imported chain has none.
@@ -308,23 +308,13 @@ impl<'f> Reader<'f> {
         );
     }
 
-    /// The module name asked for (`--name`, [`ReadOptions::name`]), if it is one.
-    fn module_name(&self, name: &str) -> Option<String> {
-        let Some(reason) = name_problem(name) else { return Some(name.to_owned()) };
-        let problem = ValueProblem::BadName { reason, suggestion: suggest_name(name) };
-        let element = "the module name asked for (`--name`)".to_owned();
-        self.found.add(None, None, "", ProblemKind::Urdf(UrdfProblem::Value { element, problem }));
-        None
-    }
-
-    /// The gravity asked for (`--gravity`, [`ReadOptions::gravity`]), if every component is finite
-    /// and within the TOML reader's bound.
-    fn gravity(&self, gravity: [f64; 3]) -> Option<[f64; 3]> {
-        let problem = gravity.iter().find_map(|&component| number_problem(component, Measure::Acceleration));
-        let Some(problem) = problem else { return Some(gravity) };
-        let element = "the gravity asked for (`--gravity`)".to_owned();
-        self.found.add(None, None, "", ProblemKind::Urdf(UrdfProblem::Value { element, problem }));
-        None
+    /// What the options ask for (`--name`, `--gravity`), if it is acceptable; else recorded.
+    fn asked<T>(&self, asked: Result<T, (String, ValueProblem)>) -> Option<T> {
+        asked
+            .map_err(|(element, problem)| {
+                self.found.add(None, None, "", ProblemKind::Urdf(UrdfProblem::Value { element, problem }));
+            })
+            .ok()
     }
 
     /// Records a value problem of `element` (in words) at `span`.

@@ -5,7 +5,7 @@ use std::ops::Range;
 
 use roxmltree::Node;
 
-use super::validate::Measure;
+use super::validate::{Measure, name_problem, suggest_name};
 use crate::error::ValueProblem;
 
 /// Why a text is not XML.
@@ -97,4 +97,21 @@ pub(super) fn number_problem(value: f64, measure: Measure) -> Option<ValueProble
 /// `attribute` of `element` (in words), in words: "`xyz` of joint `elbow`'s `<origin>`".
 pub(super) fn attribute_of(attribute: &str, element: &str) -> String {
     format!("`{attribute}` of {element}")
+}
+
+/// The module name a tree's options ask for (`--name`), or what is wrong with it: the element in
+/// words and the problem, for the reader to record in its terms.
+pub(super) fn asked_name(name: &str) -> Result<String, (String, ValueProblem)> {
+    let Some(reason) = name_problem(name) else { return Ok(name.to_owned()) };
+    let problem = ValueProblem::BadName { reason, suggestion: suggest_name(name) };
+    Err(("the module name asked for (`--name`)".to_owned(), problem))
+}
+
+/// The gravity a tree's options ask for (`--gravity`), if every component is finite and within
+/// the bound of every reader; else the element in words and the problem.
+pub(super) fn asked_gravity(gravity: [f64; 3]) -> Result<[f64; 3], (String, ValueProblem)> {
+    match gravity.iter().find_map(|&component| number_problem(component, Measure::Acceleration)) {
+        None => Ok(gravity),
+        Some(problem) => Err(("the gravity asked for (`--gravity`)".to_owned(), problem)),
+    }
 }
