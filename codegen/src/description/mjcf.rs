@@ -54,6 +54,9 @@ const DENSITY: f64 = 1000.0;
 /// stops here.
 const MAX_INCLUDES: usize = 64;
 
+/// The attributes that orient an element, in MJCF's order; an element takes one.
+const ORIENTATIONS: [&str; 5] = ["quat", "axisangle", "euler", "xyaxes", "zaxis"];
+
 /// Top-level sections that hold nothing of the rigid-body dynamics.
 const IGNORED_SECTIONS: [&str; 5] = ["actuator", "tendon", "sensor", "equality", "contact"];
 
@@ -220,6 +223,9 @@ struct Model<'a> {
     found: &'a Findings,
     inertia_warn: bool,
 }
+
+/// Where a geom's or a site's defaults are: its tag, its class, and the classes.
+type Defaults<'a, 'm> = (&'m str, &'m str, &'m BTreeMap<String, Class<'a>>);
 
 /// A `<default>` class: its element and the class it is nested in.
 struct Class<'a> {
@@ -517,7 +523,7 @@ impl<'a> Model<'a> {
                 self.children(node).into_iter().filter(|child| child.has_tag_name("body")).collect();
             stack.extend(bodies.into_iter().rev().map(|body| (body, parent, class.to_owned())));
         };
-        self.sites(node, parent, Rigid::IDENTITY, walk);
+        self.sites(node, parent, class, Rigid::IDENTITY, walk);
         self.unsupported_elements(node);
         push(&mut stack, node, parent, class);
         while let Some((body, parent, class)) = stack.pop() {
@@ -585,7 +591,7 @@ impl<'a> Model<'a> {
             self.reject(node, "name", "a body", ValueProblem::BadLabel { reason });
         }
         let element = body_named(node);
-        let placement = self.frame(node, &element, walk.compiler).unwrap_or(Rigid::IDENTITY);
+        let placement = self.frame(node, &element, walk.compiler, None).unwrap_or(Rigid::IDENTITY);
         let mut previous = parent;
         // The transform from the last link made to where the next joint's frame is placed.
         let mut step = placement;
@@ -619,17 +625,21 @@ impl<'a> Model<'a> {
         let link = walk.links.len() - 1;
         walk.links[link].node = node;
         walk.links[link].body = self.mass(node, &element, class, walk);
-        self.sites(node, link, Rigid::IDENTITY, walk);
+        self.sites(node, link, class, Rigid::IDENTITY, walk);
         self.unsupported_elements(node);
         link
     }
 
     /// The sites in `node`, on link `link` whose frame is `frame` in the body's.
-    fn sites(&self, node: Node<'a, 'a>, link: usize, frame: Rigid, walk: &mut Walk<'a, '_>) {
+    fn sites(&self, node: Node<'a, 'a>, link: usize, class: &str, frame: Rigid, walk: &mut Walk<'a, '_>) {
         for site in self.children(node).into_iter().filter(|child| child.has_tag_name("site")) {
+            let class = self.class_of(site, Some(class), walk.classes).unwrap_or_else(|| class.to_owned());
             let Some(name) = site.attribute("name") else { continue };
             let element = format!("site `{name}`");
-            let Some(placement) = self.frame(site, &element, walk.compiler) else { continue };
+            let Some(placement) = self.frame(site, &element, walk.compiler, Some(("site", &class, walk.classes)))
+            else {
+                continue;
+            };
             if walk.sites.insert(name.to_owned(), (link, frame.then(&placement), site)).is_some() {
                 self.problem(
                     self.span(site, Some("name")),
@@ -774,25 +784,41 @@ impl<'a> Model<'a> {
 
     /// The frame an element's `pos` and orientation (one of `quat`, `axisangle`, `euler`,
     /// `xyaxes`, `zaxis`) put it at, in its parent's.
-    fn frame(&self, node: Node, element: &str, compiler: Compiler) -> Option<Rigid> {
-        let translation = match node.attribute("pos") {
-            Some(_) => self.array::<3>(node, element, "pos", Measure::Length)?,
+    fn frame(
+        &self,
+        node: Node<'a, 'a>,
+        element: &str,
+        compiler: Compiler,
+        defaults: Option<Defaults<'a, '_>>,
+    ) -> Option<Rigid> {
+        // An attribute of the element's own, else (for a geom or a site) of its class.
+        let holder = |attribute: &str| -> Option<Node<'a, 'a>> {
+            if node.attribute(attribute).is_some() {
+                return Some(node);
+            }
+            let (tag, class, classes) = defaults?;
+            self.attribute(node, tag, attribute, class, classes).map(|(_, holder)| holder)
+        };
+        let translation = match holder("pos") {
+            Some(at) => self.array::<3>(at, element, "pos", Measure::Length)?,
             None => [0.0; 3],
         };
-        let rotation = self.orientation(node, element, compiler)?;
+        // An orientation the element gives replaces its class's, whichever attribute each uses.
+        let own: Vec<(&'static str, Node<'a, 'a>)> =
+            ORIENTATIONS.into_iter().filter(|a| node.attribute(*a).is_some()).map(|a| (a, node)).collect();
+        let given =
+            if own.is_empty() { ORIENTATIONS.into_iter().filter_map(|a| Some((a, holder(a)?))).collect() } else { own };
+        let rotation = self.orientation(&given, element, compiler)?;
         Some(Rigid { rotation, translation })
     }
 
-    /// An element's orientation: the one of `quat`, `axisangle`, `euler`, `xyaxes`, `zaxis` it gives,
-    /// the identity for none.
-    fn orientation(&self, node: Node, element: &str, compiler: Compiler) -> Option<[[f64; 3]; 3]> {
-        let given: Vec<&'static str> = ["quat", "axisangle", "euler", "xyaxes", "zaxis"]
-            .into_iter()
-            .filter(|a| node.attribute(*a).is_some())
-            .collect();
+    /// An element's orientation: the one of [`ORIENTATIONS`] it gives (`given`, each with the
+    /// element that says it), the identity for none.
+    fn orientation(&self, given: &[(&'static str, Node)], element: &str, compiler: Compiler) -> Option<[[f64; 3]; 3]> {
         let angle = Measure::Angle(compiler.angles);
-        match given[..] {
-            [] => Some(Rigid::IDENTITY.rotation),
+        let Some(&(_, node)) = given.first() else { return Some(Rigid::IDENTITY.rotation) };
+        let names: Vec<&'static str> = given.iter().map(|&(name, _)| name).collect();
+        match names[..] {
             ["quat"] => {
                 let [w, x, y, z] = self.array::<4>(node, element, "quat", Measure::Coefficient)?;
                 let norm = (w * w + x * x + y * y + z * z).sqrt();
@@ -848,8 +874,9 @@ impl<'a> Model<'a> {
                 Some(z_onto(axis))
             }
             _ => {
-                let problem = MjcfProblem::TwoOrientations { element: element.to_owned(), given: given.clone() };
-                self.problem(self.span(node, Some(given[1])), problem);
+                let (second, at) = given[1];
+                let problem = MjcfProblem::TwoOrientations { element: element.to_owned(), given: names.clone() };
+                self.problem(self.span(at, Some(second)), problem);
                 None
             }
         }
@@ -890,7 +917,7 @@ impl<'a> Model<'a> {
                 return None;
             }
         }
-        let frame = self.frame(node, &element, compiler)?;
+        let frame = self.frame(node, &element, compiler, None)?;
         let [mass] = self.array::<1>(node, &element, "mass", Measure::Mass)?;
         let tensor = match (node.attribute("diaginertia"), node.attribute("fullinertia")) {
             (Some(_), None) => {
@@ -1032,7 +1059,7 @@ impl<'a> Model<'a> {
                 let middle = std::array::from_fn(|i| (ends[i] + ends[i + 3]) / 2.0);
                 (Rigid { rotation: z_onto(axis), translation: middle }, Some(length / 2.0))
             }
-            None => (self.frame(node, &element, walk.compiler)?, None),
+            None => (self.frame(node, &element, walk.compiler, Some(("geom", class, walk.classes)))?, None),
         };
         let [a, b, c] = match (shape, half) {
             ("sphere", _) => [size[0]; 3],

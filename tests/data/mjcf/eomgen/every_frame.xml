@@ -9,6 +9,10 @@
     <default class="limb">
       <joint axis="0 1 0" frictionloss="0.3"/>
       <geom type="capsule" size="0.04"/>
+      <default class="knob">
+        <geom type="box" size="0.01 0.02 0.015" pos="0.02 0 0.01" euler="0 30 0"/>
+        <site pos="0.01 0.02 0.03" quat="0.9 0 0.3 0.1"/>
+      </default>
       <default class="wrist">
         <joint axis="1 0 0" range="-120 120"/>
       </default>
@@ -28,11 +32,13 @@
         <body name="slider" pos="0.3 0 0" xyaxes="0 1 0 -1 0 0.2">
           <joint name="reach" type="slide" axis="1 0.2 0" range="-0.1 0.2" ref="0.05"/>
           <geom type="ellipsoid" size="0.03 0.05 0.08" zaxis="0.2 -0.3 1"/>
+          <geom class="knob"/>
+          <geom class="knob" pos="-0.02 0.01 0" axisangle="0 0 1 20"/>
           <body name="hand" pos="0.1 0 0" zaxis="0 -1 -0.1">
             <joint name="wrist" class="wrist"/>
             <inertial pos="0.02 0.01 0.03" quat="0.7 0.7 0 0.1" mass="0.6" diaginertia="0.004 0.003 0.002"/>
             <geom type="sphere" size="0.03" pos="0.05 0 0"/>
-            <site name="tool" pos="0.06 0.01 0.02" euler="0 90 45"/>
+            <site name="tool" class="knob" euler="0 90 45"/>
           </body>
         </body>
       </body>
