@@ -692,7 +692,7 @@ impl<'a> Model<'a> {
         };
         let point = read("pos", Measure::Length, 3).map_or([0.0; 3], |p| [p[0], p[1], p[2]]);
         let axis = match read("axis", Measure::Coefficient, 3) {
-            Some(axis) => settled_unit([axis[0], axis[1], axis[2]]).unwrap_or_else(|| {
+            Some(axis) => unit_axis([axis[0], axis[1], axis[2]]).unwrap_or_else(|| {
                 if let Some((_, holder)) = get("axis") {
                     self.reject(holder, "axis", &element, ValueProblem::ZeroAxis);
                 }
@@ -1238,20 +1238,6 @@ fn weld<'a>(node: Node<'a, 'a>, parent: usize, child: usize, placement: Rigid) -
         friction: Friction::default(),
         armature: 0.0,
     }
-}
-
-/// `axis` made a unit vector that stays the same when made one again, as the TOML reader does
-/// with what `eomgen import` writes of it (one division by the length can leave a length one ulp
-/// off 1, which a second division moves), so that the import reads back to the same chain.
-fn settled_unit(axis: [f64; 3]) -> Option<[f64; 3]> {
-    let mut unit = unit_axis(axis)?;
-    for _ in 0..4 {
-        match unit_axis(unit) {
-            Some(again) if again != unit => unit = again,
-            _ => break,
-        }
-    }
-    Some(unit)
 }
 
 /// A joint, geom or site in words: "joint `elbow`", "a geom".

@@ -173,14 +173,26 @@ pub fn snap(angle: f64) -> f64 {
 }
 
 /// `axis` scaled to unit length, unchanged when it is one already (a coordinate axis stays
-/// exact); `None` for a zero vector.
+/// exact); `None` for a zero vector. The result is its own unit axis: one division can leave a
+/// length an ulp off 1, which a second would move, so it is scaled again until it stays, and an
+/// axis written as a reader read it (`eomgen import`'s) reads back to the same bits.
 pub fn unit_axis(axis: [f64; 3]) -> Option<[f64; 3]> {
-    let length = axis.iter().map(|x| x * x).sum::<f64>().sqrt();
-    match length {
-        0.0 => None,
-        1.0 => Some(axis),
-        _ => Some(axis.map(|x| x / length)),
+    let scaled = |axis: [f64; 3]| {
+        let length = axis.iter().map(|x| x * x).sum::<f64>().sqrt();
+        match length {
+            0.0 => None,
+            1.0 => Some(axis),
+            _ => Some(axis.map(|x| x / length)),
+        }
+    };
+    let mut unit = scaled(axis)?;
+    for _ in 0..4 {
+        match scaled(unit) {
+            Some(again) if again != unit => unit = again,
+            _ => break,
+        }
     }
+    Some(unit)
 }
 
 /// The warning about an angle `value` written in radians that reads as degrees, if it does: its
