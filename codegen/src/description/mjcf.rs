@@ -518,14 +518,14 @@ impl<'a> Model<'a> {
     /// say otherwise. Depth first in file order, as MuJoCo numbers bodies; a stack, not recursion.
     fn bodies(&self, node: Node<'a, 'a>, parent: usize, class: &str, walk: &mut Walk<'a, '_>) {
         let mut stack: Vec<(Node<'a, 'a>, usize, String)> = Vec::new();
-        let push = |stack: &mut Vec<_>, node: Node<'a, 'a>, parent: usize, class: &str| {
-            let bodies: Vec<Node<'a, 'a>> =
-                self.children(node).into_iter().filter(|child| child.has_tag_name("body")).collect();
-            stack.extend(bodies.into_iter().rev().map(|body| (body, parent, class.to_owned())));
+        let push = |stack: &mut Vec<_>, elements: &[Node<'a, 'a>], parent: usize, class: &str| {
+            let bodies = elements.iter().filter(|child| child.has_tag_name("body"));
+            stack.extend(bodies.rev().map(|&body| (body, parent, class.to_owned())));
         };
-        self.sites(node, parent, class, Rigid::IDENTITY, walk);
-        self.unsupported_elements(node);
-        push(&mut stack, node, parent, class);
+        let elements = self.children(node);
+        self.sites(&elements, parent, class, walk);
+        self.unsupported_elements(node, &elements);
+        push(&mut stack, &elements, parent, class);
         while let Some((body, parent, class)) = stack.pop() {
             let class = match body.attribute("childclass") {
                 Some(_) => {
@@ -534,8 +534,9 @@ impl<'a> Model<'a> {
                 }
                 None => class,
             };
-            let link = self.body(body, parent, &class, walk);
-            push(&mut stack, body, link, &class);
+            let elements = self.children(body);
+            let link = self.body(body, &elements, parent, &class, walk);
+            push(&mut stack, &elements, link, &class);
         }
     }
 
@@ -562,8 +563,8 @@ impl<'a> Model<'a> {
     }
 
     /// Elements MuJoCo has in a body that eomgen does not read and that would change the bodies.
-    fn unsupported_elements(&self, node: Node<'a, 'a>) {
-        for child in self.children(node) {
+    fn unsupported_elements(&self, node: Node<'a, 'a>, elements: &[Node<'a, 'a>]) {
+        for &child in elements {
             let tag = child.tag_name().name();
             if matches!(tag, "frame" | "composite" | "flexcomp" | "replicate" | "attach") {
                 let problem = MjcfProblem::Unsupported {
@@ -576,9 +577,16 @@ impl<'a> Model<'a> {
         }
     }
 
-    /// One body below link `parent`: its link (the last of its links, whose frame is the body's),
-    /// its joints, its mass and its sites.
-    fn body(&self, node: Node<'a, 'a>, parent: usize, class: &str, walk: &mut Walk<'a, '_>) -> usize {
+    /// One body below link `parent`, with the elements in it: its link (the last of its links,
+    /// whose frame is the body's), its joints, its mass and its sites.
+    fn body(
+        &self,
+        node: Node<'a, 'a>,
+        elements: &[Node<'a, 'a>],
+        parent: usize,
+        class: &str,
+        walk: &mut Walk<'a, '_>,
+    ) -> usize {
         let index = walk.links.len();
         let name = node.attribute("name").map_or_else(|| format!("body{index}"), str::to_owned);
         if node.attribute("name").is_some_and(|name| walk.links.iter().any(|link| link.name == name)) {
@@ -595,9 +603,9 @@ impl<'a> Model<'a> {
         let mut previous = parent;
         // The transform from the last link made to where the next joint's frame is placed.
         let mut step = placement;
-        let joint_nodes: Vec<Node<'a, 'a>> = self
-            .children(node)
-            .into_iter()
+        let joint_nodes: Vec<Node<'a, 'a>> = elements
+            .iter()
+            .copied()
             .filter(|child| child.has_tag_name("joint") || child.has_tag_name("freejoint"))
             .collect();
         for (k, joint_node) in joint_nodes.iter().enumerate() {
@@ -624,15 +632,15 @@ impl<'a> Model<'a> {
         }
         let link = walk.links.len() - 1;
         walk.links[link].node = node;
-        walk.links[link].body = self.mass(node, &element, class, walk);
-        self.sites(node, link, class, Rigid::IDENTITY, walk);
-        self.unsupported_elements(node);
+        walk.links[link].body = self.mass(elements, &element, class, walk);
+        self.sites(elements, link, class, walk);
+        self.unsupported_elements(node, elements);
         link
     }
 
-    /// The sites in `node`, on link `link` whose frame is `frame` in the body's.
-    fn sites(&self, node: Node<'a, 'a>, link: usize, class: &str, frame: Rigid, walk: &mut Walk<'a, '_>) {
-        for site in self.children(node).into_iter().filter(|child| child.has_tag_name("site")) {
+    /// The sites among a body's `elements`, on link `link`, whose frame is the body's.
+    fn sites(&self, elements: &[Node<'a, 'a>], link: usize, class: &str, walk: &mut Walk<'a, '_>) {
+        for &site in elements.iter().filter(|child| child.has_tag_name("site")) {
             let class = self.class_of(site, Some(class), walk.classes).unwrap_or_else(|| class.to_owned());
             let Some(name) = site.attribute("name") else { continue };
             let element = format!("site `{name}`");
@@ -640,7 +648,7 @@ impl<'a> Model<'a> {
             else {
                 continue;
             };
-            if walk.sites.insert(name.to_owned(), (link, frame.then(&placement), site)).is_some() {
+            if walk.sites.insert(name.to_owned(), (link, placement, site)).is_some() {
                 self.problem(
                     self.span(site, Some("name")),
                     MjcfProblem::DuplicateName { what: "site", name: name.to_owned() },
@@ -882,10 +890,16 @@ impl<'a> Model<'a> {
         }
     }
 
-    /// A body's mass properties in its frame: its `<inertial>`, or its geoms', as
-    /// `inertiafromgeom` says; `None` for a massless body.
-    fn mass(&self, node: Node<'a, 'a>, element: &str, class: &str, walk: &Walk<'a, '_>) -> Option<MassProperties> {
-        let inertial = self.children(node).into_iter().find(|child| child.has_tag_name("inertial"));
+    /// A body's mass properties in its frame, from the `elements` in it: its `<inertial>`, or its
+    /// geoms', as `inertiafromgeom` says; `None` for a massless body.
+    fn mass(
+        &self,
+        elements: &[Node<'a, 'a>],
+        element: &str,
+        class: &str,
+        walk: &Walk<'a, '_>,
+    ) -> Option<MassProperties> {
+        let inertial = elements.iter().copied().find(|child| child.has_tag_name("inertial"));
         let from_geoms = match walk.compiler.inertia_from_geoms {
             FromGeoms::Always => true,
             FromGeoms::Never => false,
@@ -895,7 +909,7 @@ impl<'a> Model<'a> {
             return inertial.and_then(|inertial| self.inertial(inertial, element, walk.compiler));
         }
         let mut body: Option<MassProperties> = None;
-        for geom in self.children(node).into_iter().filter(|child| child.has_tag_name("geom")) {
+        for &geom in elements.iter().filter(|child| child.has_tag_name("geom")) {
             let geom_class = self.class_of(geom, Some(class), walk.classes).unwrap_or_else(|| class.to_owned());
             if let Some(part) = self.geom(geom, element, &geom_class, walk) {
                 body = Some(body.map_or(part, |body| body.combine(&part)));
