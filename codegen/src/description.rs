@@ -1,6 +1,6 @@
-//! Robot descriptions: a TOML file naming a DH table or origin rows, or a URDF, read into a
-//! validated [`Chain`]. [`read`] is the way in ([`read_text`] for a text in hand); [`load`] and
-//! [`parse`] are its shorthands for the chain alone.
+//! Robot descriptions: a TOML file naming a DH table or origin rows, a URDF or an MJCF model,
+//! read into a validated [`Chain`]. [`read`] is the way in ([`read_text`] for a text in hand);
+//! [`load`] and [`parse`] are its shorthands for the chain alone.
 //!
 //! The format is documented in `docs/description.md`. Reading happens in
 //! three steps, each in its own module:
@@ -170,7 +170,7 @@ pub struct Loaded {
     /// spatial chain on the default gravity); and the bodies accepted with `inertia_check =
     /// "accept"`, marked [`Warning::accepted`].
     pub warnings: Vec<Warning>,
-    /// For a format that describes a tree (URDF), what its reading decided: the chain's ends, the
+    /// For a format that describes a tree (URDF, MJCF), what its reading decided: the chain's ends, the
     /// joints locked, the links lumped.
     pub tree: Option<Reading>,
 }
@@ -198,7 +198,8 @@ pub fn parse(source: &str, file: &Path) -> Result<Chain, Error> {
 }
 
 /// [`read`] for the description `source`, which `file` names in errors and warnings (and whose
-/// name ending in `.urdf`, or whose text starting as XML does, makes it a URDF).
+/// name or top element chooses its format: `.xml` or `<mujoco>` MJCF, `.urdf` or other XML a
+/// URDF, TOML otherwise).
 pub fn read_text(source: &str, file: &Path, options: &ReadOptions) -> Result<Loaded, Error> {
     parse_all_findings(source, file, options)
 }
@@ -228,7 +229,7 @@ fn format_of(source: &str, file: &Path) -> Format {
 }
 
 /// Parses and validates the description `source`: its chain, with its warnings and what it
-/// accepts knowingly; `file` names it. A URDF is read as `options` say.
+/// accepts knowingly; `file` names it. A tree (URDF, MJCF) is read as `options` say.
 fn parse_all_findings(source: &str, file: &Path, options: &ReadOptions) -> Result<Loaded, Error> {
     if source.trim().is_empty() {
         return Err(file_error(file, FileProblem::Empty));
@@ -310,9 +311,9 @@ pub fn load(path: &Path) -> Result<Chain, Error> {
     read(path, &ReadOptions::default()).map(|loaded| loaded.chain)
 }
 
-/// Reads, parses and validates the description file at `path` (TOML, or a URDF, by its name or
-/// its first character), a URDF's chain chosen and named as `options` say (an option a TOML
-/// description cannot take is an error): the chain, its warnings with what it accepts knowingly
+/// Reads, parses and validates the description file at `path` (TOML, a URDF or an MJCF model,
+/// by its name or its text, as [`read_text`] says), a tree's chain chosen and named as `options`
+/// say (an option a TOML description cannot take is an error): the chain, its warnings with what it accepts knowingly
 /// among them ([`Loaded::without_accepted`] leaves those out), and what reading a tree decided.
 /// Every problem found is in the error, rendered against the file.
 pub fn read(path: &Path, options: &ReadOptions) -> Result<Loaded, Error> {

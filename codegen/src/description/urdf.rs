@@ -45,17 +45,20 @@ use crate::model::frames::Rigid;
 /// ROS's gravity: z up (REP 103).
 pub const URDF_GRAVITY: [f64; 3] = [0.0, 0.0, -9.81];
 
-/// How a URDF's chain is chosen and named. All optional: the defaults suit a file that is one
-/// serial chain.
+/// How the chain of a tree (a URDF, an MJCF model) is chosen and named. All optional: the
+/// defaults suit a file that is one serial chain.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct ReadOptions {
-    /// The chain's fixed end (default: the file's root link).
+    /// The chain's fixed end (default: the file's root link; an MJCF model's world).
     pub base: Option<String>,
-    /// The chain's moving end, whose frame is the tool frame (default: the one leaf below the base).
+    /// The chain's moving end, whose frame is the tool frame (default: the one leaf below the
+    /// base); in an MJCF model a body or a site.
     pub tip: Option<String>,
-    /// The module's name (default: the robot's `name`, made a valid module name).
+    /// The module's name (default: the robot's `name`, an MJCF model's `model`, made a valid module
+    /// name).
     pub name: Option<String>,
-    /// Gravity in the base link's frame, m/s² (default: [`URDF_GRAVITY`]).
+    /// Gravity in the base link's frame, m/s² (default: a URDF's [`URDF_GRAVITY`], an MJCF model's
+    /// `<option gravity>`).
     pub gravity: Option<[f64; 3]>,
     /// Whether an inertial that is inconsistent as published (a zero mass with inertia, principal
     /// moments that violate the triangle inequality) is a warning rather than an error, as
