@@ -24,6 +24,7 @@
 use std::collections::BTreeMap;
 use std::f64::consts::PI;
 use std::fs;
+use std::io;
 use std::ops::Range;
 use std::path::Path;
 
@@ -130,7 +131,11 @@ fn included(main: &Document, folder: &Path, found: &Findings) -> Option<Vec<Incl
             problem(format!("the model includes more than {MAX_INCLUDES} files (does a file include itself?)"));
             return None;
         }
-        let text = match fs::read_to_string(folder.join(&name)) {
+        // A file, not a folder or a device (`/dev/zero` would never end).
+        let path = folder.join(&name);
+        let text = match fs::metadata(&path).and_then(|metadata| {
+            if metadata.is_file() { fs::read_to_string(&path) } else { Err(io::Error::other("it is not a file")) }
+        }) {
             Ok(text) => text,
             Err(error) => {
                 problem(io_reason(&error));
