@@ -2,8 +2,8 @@
 //! the description file with eomgen: the script reads the TOML itself, builds the frames and the
 //! Lagrangian in CasADi and differentiates it, and takes the joint wrenches from a Newton–Euler
 //! force pass of its own. Compared: every bundled robot's generated code,
-//! and the derived equations (`Symbolic`) of random chains and of URDF robots (as origin rows)
-//! written out as description files.
+//! and the derived equations (`Symbolic`) of random chains and of URDF robots and MJCF models (as
+//! origin rows) written out as description files.
 //!
 //! Needs a Python with CasADi in `EOMGEN_PYTHON`:
 //!
@@ -134,21 +134,26 @@ fn random_cases(rng: &mut SmallRng) -> Vec<Case> {
     described_cases(planar.into_iter().chain(spatial).collect(), rng)
 }
 
-/// Robots read from URDF files (`tests/data/urdf/`), written as description files of origin
-/// rows (what `eomgen import` writes), checked against the derived equations.
-fn urdf_cases(rng: &mut SmallRng) -> Vec<Case> {
+/// Robots read from URDF files (`tests/data/urdf/`) and MJCF models (`tests/data/mjcf/`), written
+/// as description files of origin rows (what `eomgen import` writes), checked against the derived
+/// equations.
+fn tree_cases(rng: &mut SmallRng) -> Vec<Case> {
     let robots = [
-        ("ur5.urdf", "base_link", "tool0"),
-        ("kinova.urdf", "base", "j2s6s200_end_effector"),
-        ("double_pendulum.urdf", "base_link", "link2"),
-        ("talos.urdf", "torso_2_link", "arm_left_7_link"),
+        ("urdf/ur5.urdf", Some("base_link"), "tool0"),
+        ("urdf/kinova.urdf", Some("base"), "j2s6s200_end_effector"),
+        ("urdf/double_pendulum.urdf", Some("base_link"), "link2"),
+        ("urdf/talos.urdf", Some("torso_2_link"), "arm_left_7_link"),
+        ("mjcf/dm_control/acrobot.xml", None, "tip"),
+        ("mjcf/dm_control/cartpole.xml", None, "pole_1"),
+        ("mjcf/eomgen/every_frame.xml", None, "tool"),
     ];
     let chains = robots.map(|(file, base, tip)| {
-        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/urdf").join(file);
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data").join(file);
         let options =
-            eomgen_codegen::ReadOptions { base: Some(base.into()), tip: Some(tip.into()), ..Default::default() };
+            eomgen_codegen::ReadOptions { base: base.map(str::to_owned), tip: Some(tip.into()), ..Default::default() };
         let chain = eomgen_codegen::read(&path, &options).unwrap().chain;
-        (format!("urdf_{}", chain.name), chain)
+        let format = file.split('/').next().unwrap_or_default();
+        (format!("{format}_{}", chain.name), chain)
     });
     described_cases(chains.into(), rng)
 }
@@ -253,7 +258,7 @@ fn casadi_agrees() {
         bundled!(stanford, Api::Spatial, &mut rng),
     ];
     cases.extend(random_cases(&mut rng));
-    cases.extend(urdf_cases(&mut rng));
+    cases.extend(tree_cases(&mut rng));
 
     let results = run_casadi(&python, &cases);
     let mut worst = COMPARED.map(|(entry, _)| {
