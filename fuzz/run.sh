@@ -3,11 +3,12 @@
 #
 #   bash fuzz/run.sh                                   # parse_derive_emit (TOML), until stopped
 #   bash fuzz/run.sh urdf -max_total_time=3600         # an hour of the URDF reader
+#   bash fuzz/run.sh mjcf -max_total_time=3600         # an hour of the MJCF reader
 #   bash fuzz/run.sh identify_log -max_total_time=600  # ten minutes of identify's CSV log
 #   bash fuzz/run.sh all -max_total_time=3600          # each target in turn, an hour each
 #
 # The targets: parse_derive_emit (a TOML description through the whole pipeline), urdf (a URDF
-# through the same), identify_log (a CSV log through `identify`); any libFuzzer flag after the
+# through the same), mjcf (an MJCF model through the same), identify_log (a CSV log through `identify`); any libFuzzer flag after the
 # target's name works. cargo-fuzz needs nightly-only compiler flags (sanitizers, coverage
 # instrumentation); RUSTC_BOOTSTRAP=1 lets a stable toolchain accept them. Needs
 # `cargo install cargo-fuzz`.
@@ -27,8 +28,13 @@ seed() {
     case $1 in
         parse_derive_emit) cp ../robots/*.toml ../tests/bad/*.toml "$corpus"/ ;;
         urdf) cp ../tests/data/urdf/*.urdf ../tests/bad_urdf/*.urdf "$corpus"/ ;;
+        mjcf)
+            cp ../tests/data/mjcf/*/*.xml ../tests/bad_mjcf/*.xml "$corpus"/
+            # Includes are found beside the model the target names, fuzz/seeds/mjcf/.
+            mkdir -p seeds/mjcf && cp -r ../tests/data/mjcf/dm_control/common seeds/mjcf/
+            ;;
         identify_log) cp seeds/identify_log/*.csv "$corpus"/ ;;
-        *) echo "run.sh: no target $1 (parse_derive_emit, urdf, identify_log or all)" >&2; exit 2 ;;
+        *) echo "run.sh: no target $1 (parse_derive_emit, urdf, mjcf, identify_log or all)" >&2; exit 2 ;;
     esac
 }
 
@@ -38,7 +44,7 @@ run() {
 }
 
 if [[ $target == all ]]; then
-    for one in parse_derive_emit urdf identify_log; do
+    for one in parse_derive_emit urdf mjcf identify_log; do
         run "$one" "$@"
     done
 else
