@@ -29,7 +29,11 @@ seed() {
         parse_derive_emit) cp ../robots/*.toml ../tests/bad/*.toml "$corpus"/ ;;
         urdf) cp ../tests/data/urdf/*.urdf ../tests/bad_urdf/*.urdf "$corpus"/ ;;
         mjcf)
-            cp ../tests/data/mjcf/*/*.xml ../tests/bad_mjcf/*.xml "$corpus"/
+            # Named by their folder too: dm_control and Gymnasium both have a reacher.xml.
+            for model in ../tests/data/mjcf/*/*.xml; do
+                cp "$model" "$corpus/$(basename "$(dirname "$model")")_$(basename "$model")"
+            done
+            cp ../tests/bad_mjcf/*.xml "$corpus"/
             # Includes are found beside the model the target names, fuzz/seeds/mjcf/.
             mkdir -p seeds/mjcf && cp -r ../tests/data/mjcf/dm_control/common seeds/mjcf/
             ;;
