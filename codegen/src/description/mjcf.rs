@@ -21,7 +21,7 @@
 //! eomgen does not model (a spring, a ball or free joint on the chain, a mesh body without an
 //! `<inertial>`, compiler options that rescale inertia) is an error naming the element.
 
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, BTreeSet};
 use std::f64::consts::PI;
 use std::fs;
 use std::io;
@@ -198,6 +198,9 @@ enum FromGeoms {
 /// One link of the tree: a body, or a massless link between two joints of one body, or a site.
 struct Link<'a> {
     name: String,
+    /// Whether the file gives the name (a body's, a site's, the world's), or the reader made it (an
+    /// unnamed body's `body3`, a link between joints' `body/joint`).
+    given: bool,
     node: Node<'a, 'a>,
     body: Option<MassProperties>,
 }
@@ -246,6 +249,8 @@ struct Walk<'a, 'm> {
     joints: Vec<Joint<'a>>,
     /// Sites by name: the link of their body and their frame in it.
     sites: BTreeMap<String, (usize, Rigid, Node<'a, 'a>)>,
+    /// The bodies walked so far, the world not counted.
+    bodies: usize,
 }
 
 impl<'a> Model<'a> {
@@ -360,11 +365,17 @@ impl<'a> Model<'a> {
         let compiler = self.compiler(&top);
         let gravity = self.gravity(&top)?;
         let classes = self.classes(&top);
-        let mut walk =
-            Walk { compiler, classes: &classes, links: Vec::new(), joints: Vec::new(), sites: BTreeMap::new() };
+        let mut walk = Walk {
+            compiler,
+            classes: &classes,
+            links: Vec::new(),
+            joints: Vec::new(),
+            sites: BTreeMap::new(),
+            bodies: 0,
+        };
         // The world is the root, whichever `<worldbody>` (there may be several, merged) is first.
         let world = top.iter().copied().find(|node| node.has_tag_name("worldbody")).unwrap_or(root);
-        walk.links.push(Link { name: "world".to_owned(), node: world, body: None });
+        walk.links.push(Link { name: "world".to_owned(), given: true, node: world, body: None });
         for worldbody in top.iter().filter(|node| node.has_tag_name("worldbody")) {
             let class =
                 self.class_of_attribute(*worldbody, "childclass", &classes).unwrap_or_else(|| "main".to_owned());
@@ -374,12 +385,21 @@ impl<'a> Model<'a> {
             return None;
         }
         let Walk { mut links, mut joints, sites, .. } = walk;
+        // A name the reader made gives way to the file's, so that the tree's names are its links.
+        let mut taken: BTreeSet<String> =
+            links.iter().filter(|link| link.given).map(|link| link.name.clone()).collect();
+        for link in links.iter_mut().filter(|link| !link.given) {
+            while taken.contains(&link.name) {
+                link.name.push('\'');
+            }
+            taken.insert(link.name.clone());
+        }
         // A site asked for as the tip is a link of its own, on a weld to its body's.
         if let Some(tip) = &options.tip
             && !links.iter().any(|link| &link.name == tip)
             && let Some(&(on, placement, node)) = sites.get(tip)
         {
-            links.push(Link { name: tip.clone(), node, body: None });
+            links.push(Link { name: tip.clone(), given: true, node, body: None });
             joints.push(weld(node, on, links.len() - 1, placement));
         }
         self.chain(&top, links, joints, gravity, options)
@@ -592,9 +612,10 @@ impl<'a> Model<'a> {
         class: &str,
         walk: &mut Walk<'a, '_>,
     ) -> usize {
-        let index = walk.links.len();
-        let name = node.attribute("name").map_or_else(|| format!("body{index}"), str::to_owned);
-        if node.attribute("name").is_some_and(|name| walk.links.iter().any(|link| link.name == name)) {
+        // MuJoCo's number of the body: the world is 0, the others in file order, depth first.
+        walk.bodies += 1;
+        let name = node.attribute("name").map_or_else(|| format!("body{}", walk.bodies), str::to_owned);
+        if node.attribute("name").is_some_and(|name| walk.links.iter().any(|link| link.given && link.name == name)) {
             self.problem(
                 self.span(node, Some("name")),
                 MjcfProblem::DuplicateName { what: "body", name: name.clone() },
@@ -619,12 +640,13 @@ impl<'a> Model<'a> {
             joint.placement = step.then(&joint.placement);
             let last = k + 1 == joint_nodes.len();
             let at_body = point == [0.0; 3];
-            let link_name = if last && at_body {
-                name.clone()
+            let (link_name, given) = if last && at_body {
+                (name.clone(), node.attribute("name").is_some())
             } else {
-                format!("{name}/{}", joint.name.clone().unwrap_or_else(|| format!("joint{}", walk.joints.len())))
+                let joint_name = joint.name.clone().unwrap_or_else(|| format!("joint{}", walk.joints.len()));
+                (format!("{name}/{joint_name}"), false)
             };
-            walk.links.push(Link { name: link_name, node: *joint_node, body: None });
+            walk.links.push(Link { name: link_name, given, node: *joint_node, body: None });
             joint.parent = previous;
             joint.child = walk.links.len() - 1;
             previous = joint.child;
@@ -632,7 +654,7 @@ impl<'a> Model<'a> {
             step = Rigid { translation: point.map(|x| -x), ..Rigid::IDENTITY };
         }
         if joint_nodes.is_empty() || step.translation != [0.0; 3] {
-            walk.links.push(Link { name: name.clone(), node, body: None });
+            walk.links.push(Link { name: name.clone(), given: node.attribute("name").is_some(), node, body: None });
             walk.joints.push(weld(node, previous, walk.links.len() - 1, step));
         }
         let link = walk.links.len() - 1;
@@ -1229,14 +1251,13 @@ impl<'a> Model<'a> {
                 Some(self.span(links[tip].node, None)),
                 MjcfProblem::NotBelow { base: link(base), tip: link(tip), above_both: above_both.map(link) },
             ),
+            // The bodies' nesting is one tree, and their names are unique (the file's checked, the
+            // reader's made to give way): only a name given twice could make these, reported where
+            // the second is read, so nothing is left to say.
             TreeProblem::UnknownLink { .. }
             | TreeProblem::TwoParents { .. }
             | TreeProblem::Cycle { .. }
-            | TreeProblem::Roots { .. } => {
-                // Two bodies of one name make the tree's names ambiguous; that is reported where
-                // the second is read.
-                return;
-            }
+            | TreeProblem::Roots { .. } => return,
         };
         self.found.add(span, None, "", ProblemKind::Mjcf(problem));
     }
@@ -1428,5 +1449,19 @@ mod tests {
         for (actual, expected) in [(origin(&at_ref), [0.0, 0.0, 1.0]), (origin(&turned), [0.5, -0.5, 1.0])] {
             assert!(actual.iter().zip(expected).all(|(a, e)| (a - e).abs() < 1e-15), "{actual:?} {expected:?}");
         }
+    }
+
+    /// The names the reader makes (an unnamed body's, a link between two joints of a body) give way
+    /// to the file's own, which they could spell.
+    #[test]
+    fn a_name_the_reader_makes_gives_way_to_the_files() {
+        let source = "<mujoco><worldbody><body name=\"arm\"><joint name=\"hinge\"/><joint name=\"twist\" axis=\"1 0 0\"/>\
+                      <geom size=\"0.1\"/><body pos=\"0 0 1\"><joint axis=\"0 1 0\"/><geom size=\"0.1\"/>\
+                      <body name=\"arm/hinge\" pos=\"0 0 1\"><joint axis=\"0 1 0\"/><geom size=\"0.1\"/>\
+                      <body name=\"body2\" pos=\"0 0 1\"><joint axis=\"0 1 0\"/><geom size=\"0.1\"/>\
+                      </body></body></body></body></worldbody></mujoco>";
+        let chain = read_text(source, Path::new("arm.xml"), &ReadOptions::default()).unwrap().chain;
+        let links: Vec<String> = (0..chain.rows.len()).map(|row| chain.link_name(row)).collect();
+        assert_eq!(links, ["arm/hinge'", "arm", "body2'", "arm/hinge", "body2"]);
     }
 }
