@@ -37,8 +37,8 @@ use super::format::{Angles, InertiaCheck};
 use super::tree::{self, Tree, TreeProblem};
 use super::urdf::{ReadOptions, Reading, module_name};
 use super::validate::{
-    MAX_ROWS, Measure, Verdict, coefficient_problem, degrees_in_radians, inertia_problem, label_problem, range,
-    rounded_degrees, snap, unit_axis, verdict, whole_chain_problem,
+    MAX_ROWS, Measure, Verdict, coefficient_problem, inertia_problem, label_problem, range, range_slip, snap,
+    unit_axis, verdict, whole_chain_problem,
 };
 use super::xml::{self, NotXml, attribute_of, number_problem, tag_span, value_span, words};
 use crate::error::{ChainProblem, MjcfProblem, ProblemKind, ValueProblem, io_reason};
@@ -788,25 +788,10 @@ impl<'a> Model<'a> {
     /// reads as the other unit is warned about.
     fn limits(&self, holder: Node, element: &str, measure: Measure) -> Option<[f64; 2]> {
         let [lower, upper] = self.array::<2>(holder, element, "range", measure)?;
-        match measure {
-            // A range in degrees both of whose ends are under 7 reads as radians, as a TOML file's.
-            Measure::Angle(Angles::Degrees)
-                if lower.abs() < 7.0 && upper.abs() < 7.0 && (lower, upper) != (0.0, 0.0) =>
-            {
-                let value = if lower == 0.0 { upper } else { lower };
-                self.warn(
-                    holder,
-                    "range",
-                    element,
-                    ValueProblem::LooksLikeRadians { value, degrees: rounded_degrees(value) },
-                );
-            }
-            Measure::Angle(Angles::Radians) => {
-                if let Some(problem) = degrees_in_radians(lower).or_else(|| degrees_in_radians(upper)) {
-                    self.warn(holder, "range", element, problem);
-                }
-            }
-            _ => {}
+        if let Measure::Angle(angles) = measure
+            && let Some((_, problem)) = range_slip([lower, upper], angles)
+        {
+            self.warn(holder, "range", element, problem);
         }
         match range(measure.to_si(lower), measure.to_si(upper)) {
             Ok(limits) => limits,

@@ -214,7 +214,7 @@ fn radians_in_degrees(value: f64) -> Option<ValueProblem> {
 
 /// `radians` in degrees as a person writes them: a whole number when within 0.01° of one (the
 /// rounded π/2 of 1.5708 is 90), two decimals otherwise.
-pub(super) fn rounded_degrees(radians: f64) -> f64 {
+fn rounded_degrees(radians: f64) -> f64 {
     let degrees = radians.to_degrees();
     if (degrees - degrees.round()).abs() < 0.01 { degrees.round() } else { (degrees * 100.0).round() / 100.0 }
 }
@@ -233,6 +233,23 @@ fn near_right_angle(value: f64) -> Option<ValueProblem> {
 
 /// Limits in degrees both under this in magnitude read as radians ([`LooksLikeRadians`](ValueProblem::LooksLikeRadians)).
 const RADIAN_LIMITS: f64 = 7.0;
+
+/// The slip a joint's range `limits`, as written in `angles`, looks like, if any, and the end it
+/// is about: in radians, the first end that reads as degrees ([`degrees_in_radians`]); in
+/// degrees, both ends under [`RADIAN_LIMITS`] in magnitude, as a range in radians is (±2π and
+/// less) and one in degrees rarely is, about the first end that is not 0 (`[0, 0]`, no limits,
+/// reads as neither).
+pub(super) fn range_slip(limits: [f64; 2], angles: Angles) -> Option<(usize, ValueProblem)> {
+    match angles {
+        Angles::Radians => limits.iter().enumerate().find_map(|(end, &value)| Some((end, degrees_in_radians(value)?))),
+        Angles::Degrees => {
+            let end = limits.iter().position(|&value| value != 0.0)?;
+            let value = limits[end];
+            let radians = limits.iter().all(|value| value.abs() < RADIAN_LIMITS);
+            radians.then(|| (end, ValueProblem::LooksLikeRadians { value, degrees: rounded_degrees(value) }))
+        }
+    }
+}
 
 /// The slip an `alpha`, `theta` or `rpy` angle written in `angles` looks like, if any.
 fn angle_slip(value: f64, angles: Angles) -> Option<ValueProblem> {
@@ -652,11 +669,9 @@ impl Check<'_> {
         unit_axis(vector).or_else(|| self.reject(axis.span(), "axis", ValueProblem::ZeroAxis))
     }
 
-    /// `limits = [lower, upper]`, if given. Limits in radians (`measure`) are warned about once
-    /// when an entry reads as degrees ([`degrees_in_radians`]): the first such entry; limits in
-    /// degrees when both are under 7 in magnitude, as a joint's range in radians is (±2π and
-    /// less) and one in degrees rarely is: the lower one. Neither for a helical joint
-    /// (`screw`), whose range is often many turns.
+    /// `limits = [lower, upper]`, if given; an angle range that reads as the other unit is warned
+    /// about ([`range_slip`]), but not a helical joint's (`screw`), whose range is often many
+    /// turns.
     fn limits(&self, limits: &Option<Numbers>, measure: Measure, screw: bool) -> Option<Option<[f64; 2]>> {
         let Some(limits) = limits else { return Some(None) };
         let [lower, upper] = self.array::<2>(limits, "limits", measure)?;
@@ -667,17 +682,10 @@ impl Check<'_> {
         if screw {
             return Some(range);
         }
-        if let Measure::Angle(Angles::Radians) = measure
-            && let Some((number, problem)) =
-                limits.value.iter().find_map(|number| Some((number, degrees_in_radians(number.value)?)))
+        if let (Measure::Angle(angles), [first, second]) = (measure, limits.value.as_slice())
+            && let Some((end, problem)) = range_slip([first.value, second.value], angles)
         {
-            self.found.warn(number.span(), self.row, "limits", ProblemKind::Value(problem));
-        }
-        if let (Measure::Angle(Angles::Degrees), [first, second]) = (measure, limits.value.as_slice())
-            && [first, second].iter().all(|number| number.value.abs() < RADIAN_LIMITS)
-        {
-            let problem = ValueProblem::LooksLikeRadians { value: first.value, degrees: rounded_degrees(first.value) };
-            self.found.warn(first.span(), self.row, "limits", ProblemKind::Value(problem));
+            self.found.warn([first, second][end].span(), self.row, "limits", ProblemKind::Value(problem));
         }
         Some(range)
     }
