@@ -31,8 +31,8 @@ pub use config::{Config, Written};
 pub use description::{Loaded, ReadOptions, Reading, URDF_GRAVITY, load, module_name, parse, read, read_text, to_toml};
 pub use emit::Scalar;
 pub use error::{
-    ChainProblem, Error, FieldProblem, FileProblem, Location, MAX_PROBLEMS, Problem, ProblemKind, UrdfProblem,
-    ValueProblem, Warning,
+    ChainProblem, EndsProblem, Error, FieldProblem, FileProblem, Location, MAX_PROBLEMS, MjcfProblem, Problem,
+    ProblemKind, UrdfProblem, ValueProblem, Warning,
 };
 pub use pipeline::{Generation, Module, generate, generate_all, load_all, selection};
 

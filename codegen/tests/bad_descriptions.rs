@@ -11,7 +11,8 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use eomgen_codegen::{
-    ChainProblem, Error, FieldProblem, FileProblem, Problem, ProblemKind, ReadOptions, UrdfProblem, ValueProblem,
+    ChainProblem, EndsProblem, Error, FieldProblem, FileProblem, Problem, ProblemKind, ReadOptions, UrdfProblem,
+    ValueProblem,
 };
 
 fn workspace() -> &'static Path {
@@ -400,11 +401,12 @@ fn urdf_problems_are_typed_and_point_at_the_element() {
     let (problem, at) = urdf_problem("duplicate_link", |p| matches!(p, UrdfProblem::DuplicateName { .. }));
     assert_eq!((problem, at), (UrdfProblem::DuplicateName { what: "link", name: "upper_arm".to_owned() }, (11, 3, 5)));
 
-    let (problem, at) = urdf_problem("ambiguous_tip", |p| matches!(p, UrdfProblem::AmbiguousTip { .. }));
-    let expected = UrdfProblem::AmbiguousTip {
+    let (problem, at) =
+        urdf_problem("ambiguous_tip", |p| matches!(p, UrdfProblem::Ends(EndsProblem::AmbiguousTip { .. })));
+    let expected = UrdfProblem::Ends(EndsProblem::AmbiguousTip {
         base: "base_link".to_owned(),
         leaves: vec!["camera".to_owned(), "forearm".to_owned()],
-    };
+    });
     assert_eq!((problem, at), (expected, (3, 3, 5)));
 
     for (name, line) in [("xacro", 3), ("xacro_undeclared", 3), ("xacro_expression", 28)] {
@@ -633,12 +635,17 @@ fn a_base_and_a_tip_on_two_branches_are_said_to_be() {
     };
     let (problem, text) = rendered("camera", "forearm");
     let above_both = Some("base_link".to_owned());
-    let expected = UrdfProblem::NotBelow { base: "camera".to_owned(), tip: "forearm".to_owned(), above_both };
+    let expected =
+        UrdfProblem::Ends(EndsProblem::NotBelow { base: "camera".to_owned(), tip: "forearm".to_owned(), above_both });
     assert_eq!(problem, ProblemKind::Urdf(expected));
     assert!(text.contains("links `camera` and `forearm` are on different branches below link `base_link`"), "{text}");
     assert!(text.contains("give a base that `forearm` hangs below, `base_link` or a link above it"), "{text}");
     let (problem, text) = rendered("forearm", "upper_arm");
-    let expected = UrdfProblem::NotBelow { base: "forearm".to_owned(), tip: "upper_arm".to_owned(), above_both: None };
+    let expected = UrdfProblem::Ends(EndsProblem::NotBelow {
+        base: "forearm".to_owned(),
+        tip: "upper_arm".to_owned(),
+        above_both: None,
+    });
     assert_eq!(problem, ProblemKind::Urdf(expected));
     assert!(text.contains("is it the other way round?"), "{text}");
 }

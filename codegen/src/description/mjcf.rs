@@ -1223,19 +1223,10 @@ impl<'a> Model<'a> {
     /// Words a problem of the tree at the body it is about. The bodies' nesting makes one tree of
     /// them, so only the chain's ends can be wrong.
     fn tree_problem(&self, problem: TreeProblem, links: &[Link]) {
-        let link = |l: usize| links[l].name.clone();
         let (span, problem) = match problem {
-            TreeProblem::NoSuchLink { end, name, suggestion } => {
-                (None, MjcfProblem::NoSuchBody { end, name, suggestion })
+            TreeProblem::Ends { problem, at } => {
+                (at.map(|l| self.span(links[l].node, None)), MjcfProblem::Ends(problem))
             }
-            TreeProblem::AmbiguousTip { base, leaves } => (
-                Some(self.span(links[base].node, None)),
-                MjcfProblem::AmbiguousTip { base: link(base), leaves: leaves.into_iter().map(link).collect() },
-            ),
-            TreeProblem::NotBelow { base, tip, above_both } => (
-                Some(self.span(links[tip].node, None)),
-                MjcfProblem::NotBelow { base: link(base), tip: link(tip), above_both: above_both.map(link) },
-            ),
             // The bodies' nesting is one tree, and their names are unique (the file's checked, the
             // reader's made to give way): only a name given twice could make these, reported where
             // the second is read, so nothing is left to say.

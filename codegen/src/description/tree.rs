@@ -11,6 +11,7 @@ use std::collections::BTreeMap;
 
 use eomgen_runtime::geometry::MassProperties;
 
+use crate::error::EndsProblem;
 use crate::model::frames::Rigid;
 use crate::suggest::closest;
 
@@ -50,13 +51,9 @@ pub(super) enum TreeProblem {
     Cycle { link: usize, joints: Vec<usize> },
     /// More than one link is nobody's child (in index order).
     Roots { roots: Vec<usize> },
-    /// The base or the tip asked for (`end`: `"base"` or `"tip"`) is no link's name.
-    NoSuchLink { end: &'static str, name: String, suggestion: Option<String> },
-    /// No tip was asked for, and the base has several leaves below it.
-    AmbiguousTip { base: usize, leaves: Vec<usize> },
-    /// The tip does not hang below the base; `above_both`, the nearest link both hang below,
-    /// if it is not the tip itself.
-    NotBelow { base: usize, tip: usize, above_both: Option<usize> },
+    /// The chain cannot end where it was asked to (or would by default), the links named; `at`,
+    /// the link the problem is about, where there is one to point at.
+    Ends { problem: EndsProblem, at: Option<usize> },
 }
 
 /// The links and joints as one tree.
@@ -160,7 +157,8 @@ impl<'a> Tree<'a> {
             let found = self.link(name);
             if found.is_none() {
                 let suggestion = closest(name, &names).map(str::to_owned);
-                problems.push(TreeProblem::NoSuchLink { end, name: name.to_owned(), suggestion });
+                let problem = EndsProblem::NoSuch { end, name: name.to_owned(), suggestion };
+                problems.push(TreeProblem::Ends { problem, at: None });
             }
             found
         };
@@ -170,7 +168,9 @@ impl<'a> Tree<'a> {
             (None, Some(base)) => match self.leaves(base)[..] {
                 [leaf] => Some(leaf),
                 ref leaves => {
-                    problems.push(TreeProblem::AmbiguousTip { base, leaves: leaves.to_vec() });
+                    let leaves = leaves.iter().map(|&leaf| names[leaf].to_owned()).collect();
+                    let problem = EndsProblem::AmbiguousTip { base: names[base].to_owned(), leaves };
+                    problems.push(TreeProblem::Ends { problem, at: Some(base) });
                     None
                 }
             },
@@ -179,7 +179,10 @@ impl<'a> Tree<'a> {
         let (Some(base), Some(tip)) = (base, tip) else { return Err(problems) };
         if !self.below(tip, base) {
             let above_both = self.common_ancestor(base, tip).filter(|&common| common != tip);
-            return Err(vec![TreeProblem::NotBelow { base, tip, above_both }]);
+            let (base_name, tip_name) = (names[base].to_owned(), names[tip].to_owned());
+            let above_both = above_both.map(|common| names[common].to_owned());
+            let problem = EndsProblem::NotBelow { base: base_name, tip: tip_name, above_both };
+            return Err(vec![TreeProblem::Ends { problem, at: Some(tip) }]);
         }
         Ok((base, tip))
     }
@@ -314,7 +317,8 @@ mod tests {
         let tree = Tree::new(&links, &joints).unwrap();
         // Two leaves below the base: no tip by default.
         let leaves = tree.ends(&links, None, None).unwrap_err();
-        assert_eq!(leaves, [TreeProblem::AmbiguousTip { base: 0, leaves: vec![2, 4] }]);
+        let problem = EndsProblem::AmbiguousTip { base: "base".into(), leaves: vec!["hand".into(), "camera".into()] };
+        assert_eq!(leaves, [TreeProblem::Ends { problem, at: Some(0) }]);
         let (base, tip) = tree.ends(&links, None, Some("hand")).unwrap();
         let path = tree.path(base, tip);
         assert_eq!(path, [0, 1]);

@@ -626,19 +626,7 @@ impl<'f> Reader<'f> {
                 let span = roots.get(1).map_or(0..0, |&second| tag_span(links[second].node));
                 (Some(span), UrdfProblem::Roots { roots: roots.into_iter().map(link).collect() })
             }
-            TreeProblem::NoSuchLink { end, name, suggestion } => {
-                (None, UrdfProblem::NoSuchLink { end, name, suggestion })
-            }
-            TreeProblem::AmbiguousTip { base, leaves } => {
-                let problem =
-                    UrdfProblem::AmbiguousTip { base: link(base), leaves: leaves.into_iter().map(link).collect() };
-                (Some(tag_span(links[base].node)), problem)
-            }
-            TreeProblem::NotBelow { base, tip, above_both } => {
-                let problem =
-                    UrdfProblem::NotBelow { base: link(base), tip: link(tip), above_both: above_both.map(link) };
-                (Some(tag_span(links[tip].node)), problem)
-            }
+            TreeProblem::Ends { problem, at } => (at.map(|l| tag_span(links[l].node)), UrdfProblem::Ends(problem)),
         };
         self.found.add(span, None, "", ProblemKind::Urdf(problem));
     }

@@ -2,8 +2,8 @@
 //! reference names them, its bodies and joints by name, its fixes in MJCF.
 
 use super::toml::{did_you_mean, value_help};
-use super::urdf::{listed, urdf_chain_parts};
-use super::values::{Parts, number, value_label, value_message};
+use super::urdf::urdf_chain_parts;
+use super::values::{Parts, ends_parts, number, value_label, value_message};
 use super::{ChainProblem, MjcfProblem, ValueProblem};
 
 /// The words of an MJCF file's problem.
@@ -78,22 +78,7 @@ pub(super) fn mjcf_parts(problem: &MjcfProblem) -> Parts {
                 .label("here".to_owned())
                 .help((*help).to_owned())
         }
-        MjcfProblem::NoSuchBody { end, name, suggestion } => {
-            Parts::new(format!("the {end} body `{name}` is not in the file"))
-                .maybe_help(suggestion.as_ref().map(|suggestion| format!("did you mean `{suggestion}`?")))
-        }
-        MjcfProblem::NotBelow { base, tip, above_both: None } => {
-            Parts::new(format!("body `{tip}` does not hang below body `{base}`, so they bound no chain"))
-                .help("the base is the fixed end, the tip the moving one: is it the other way round?".to_owned())
-        }
-        MjcfProblem::NotBelow { base, tip, above_both: Some(common) } => Parts::new(format!(
-            "bodies `{base}` and `{tip}` are on different branches below body `{common}`, so they bound no chain"
-        ))
-        .help(format!("a chain runs from the base down to a body below it: give a base that `{tip}` hangs below")),
-        MjcfProblem::AmbiguousTip { base, leaves } => {
-            Parts::new(format!("the tree below body `{base}` ends in {} bodies, so the tip is not clear", leaves.len()))
-                .help(format!("choose one with `--tip` (or `.tip(…)` in a build script): {}", listed(leaves)))
-        }
+        MjcfProblem::Ends(problem) => ends_parts(problem, ("body", "bodies")),
         MjcfProblem::Chain { problem: ChainProblem::MovesNoInertia, joint: Some((joint, body)), .. } => {
             Parts::new(format!(
                 "joint `{joint}` moves no mass or inertia that the joints before it do not already move, so the \

@@ -371,6 +371,39 @@ pub enum ProblemKind {
     Mjcf(MjcfProblem),
 }
 
+/// Why a tree's chain cannot end where it was asked to, or where it would by default: the
+/// tree's links named as the file names them (a URDF's links, an MJCF model's bodies), each reader
+/// giving the word for them.
+#[derive(Clone, Debug, PartialEq)]
+pub enum EndsProblem {
+    /// The base or tip asked for is not in the file.
+    NoSuch {
+        /// `"base"` or `"tip"`.
+        end: &'static str,
+        /// The name asked for.
+        name: String,
+        /// A close existing link's name, if any.
+        suggestion: Option<String>,
+    },
+    /// The tip does not hang below the base.
+    NotBelow {
+        /// The base link.
+        base: String,
+        /// The tip link.
+        tip: String,
+        /// The nearest link both hang below, where they are on different branches (siblings, or
+        /// cousins); `None` where the base hangs below the tip (the two are the other way round).
+        above_both: Option<String>,
+    },
+    /// No tip is given and the tree below the base has more than one leaf.
+    AmbiguousTip {
+        /// The base link.
+        base: String,
+        /// The leaves below it.
+        leaves: Vec<String>,
+    },
+}
+
 /// A problem with an MJCF file. Elements are named as MuJoCo's documentation names them, with
 /// the file's names: "joint `elbow`", "body `forearm`'s `<inertial>`".
 #[derive(Clone, Debug, PartialEq)]
@@ -457,31 +490,8 @@ pub enum MjcfProblem {
         /// How to go on.
         help: &'static str,
     },
-    /// The base or tip asked for is no body (or, for the tip, site) of the file.
-    NoSuchBody {
-        /// `"base"` or `"tip"`.
-        end: &'static str,
-        /// The name asked for.
-        name: String,
-        /// A close existing body's name, if any.
-        suggestion: Option<String>,
-    },
-    /// The tip asked for does not hang below the base.
-    NotBelow {
-        /// The base body.
-        base: String,
-        /// The tip body.
-        tip: String,
-        /// The nearest body both hang below, where they are on different branches.
-        above_both: Option<String>,
-    },
-    /// No tip is given and the tree below the base has more than one leaf.
-    AmbiguousTip {
-        /// The base body.
-        base: String,
-        /// The leaves below it.
-        leaves: Vec<String>,
-    },
+    /// The chain's base or tip is not one there can be.
+    Ends(EndsProblem),
     /// The chain from the base to the tip is not one eomgen takes.
     Chain {
         /// What is wrong.
@@ -592,32 +602,8 @@ pub enum UrdfProblem {
         /// What it is.
         kind: &'static str,
     },
-    /// The base or tip asked for is no link of the file.
-    NoSuchLink {
-        /// `"base"` or `"tip"`.
-        end: &'static str,
-        /// The name asked for.
-        name: String,
-        /// A close existing link's name, if any.
-        suggestion: Option<String>,
-    },
-    /// The tip asked for does not hang below the base.
-    NotBelow {
-        /// The base link.
-        base: String,
-        /// The tip link.
-        tip: String,
-        /// The nearest link both hang below, where they are on different branches (siblings, or
-        /// cousins); `None` where the base hangs below the tip (the two are the other way round).
-        above_both: Option<String>,
-    },
-    /// No tip is given and the tree below the base has more than one leaf.
-    AmbiguousTip {
-        /// The base link.
-        base: String,
-        /// The leaves below it.
-        leaves: Vec<String>,
-    },
+    /// The chain's base or tip is not one there can be.
+    Ends(EndsProblem),
     /// The chain from the base to the tip is not one eomgen takes: its joints are all `fixed`,
     /// too many of them move, or one moves no inertia.
     Chain {

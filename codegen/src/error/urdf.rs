@@ -3,7 +3,7 @@
 use std::path::{Path, PathBuf};
 
 use super::toml::{chain_parts, did_you_mean, value_help};
-use super::values::{Parts, number, value_label, value_message};
+use super::values::{Parts, ends_parts, listed, number, value_label, value_message};
 use super::{ChainProblem, UrdfProblem, ValueProblem};
 
 /// Where the help of a xacro file suggests writing it expanded, beside it: `arm.urdf.xacro` and
@@ -106,31 +106,9 @@ pub(super) fn urdf_parts(file: &Path, problem: &UrdfProblem) -> Parts {
                         .to_owned(),
                 )
         }
-        UrdfProblem::NoSuchLink { end, name, suggestion } => {
-            Parts::new(format!("the {end} link `{name}` is not in the file"))
-                .maybe_help(suggestion.as_ref().map(|suggestion| format!("did you mean `{suggestion}`?")))
-        }
-        UrdfProblem::NotBelow { base, tip, above_both: None } => {
-            Parts::new(format!("link `{tip}` does not hang below link `{base}`, so they bound no chain"))
-                .help("the base is the fixed end, the tip the moving one: is it the other way round?".to_owned())
-        }
-        UrdfProblem::NotBelow { base, tip, above_both: Some(common) } => Parts::new(format!(
-            "links `{base}` and `{tip}` are on different branches below link `{common}`, so they bound no chain"
-        ))
-        .help(format!(
-            "a chain runs from the base down to a link below it: give a base that `{tip}` hangs below, `{common}` or a link above it"
-        )),
-        UrdfProblem::AmbiguousTip { base, leaves } => {
-            Parts::new(format!("the tree below link `{base}` ends in {} links, so the tip is not clear", leaves.len()))
-                .help(format!("choose one with `--tip` (or `.tip(…)` in a build script): {}", listed(leaves)))
-        }
+        UrdfProblem::Ends(problem) => ends_parts(problem, ("link", "links")),
         UrdfProblem::Chain { problem, ends, joint } => urdf_chain_parts(problem, ends, joint.as_ref()),
     }
-}
-
-/// Names in backticks, separated by commas: "`camera`, `forearm`".
-pub(super) fn listed(names: &[String]) -> String {
-    names.iter().map(|name| format!("`{name}`")).collect::<Vec<_>>().join(", ")
 }
 
 /// The words of an attribute that is not the `expected` numbers, but `found`.

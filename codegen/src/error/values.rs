@@ -1,7 +1,7 @@
 //! The words of a diagnostic (`Parts`), and what every reader says of a value problem alike: its
 //! message and the words under the caret; only the help is worded per format (`toml`, `urdf`).
 
-use super::ValueProblem;
+use super::{EndsProblem, ValueProblem};
 
 /// The message of a value problem about `subject` ("`alpha` of joint 3").
 pub(super) fn value_message(subject: &str, problem: &ValueProblem) -> String {
@@ -159,4 +159,36 @@ impl Parts {
     pub(super) fn maybe_help(self, help: Option<String>) -> Parts {
         Parts { help: help.or(self.help), ..self }
     }
+}
+
+/// The words of a tree's chain that cannot end where asked, its links called `one` (and `many`):
+/// a URDF's links, an MJCF model's bodies.
+pub(super) fn ends_parts(problem: &EndsProblem, (one, many): (&str, &str)) -> Parts {
+    match problem {
+        EndsProblem::NoSuch { end, name, suggestion } => {
+            Parts::new(format!("the {end} {one} `{name}` is not in the file"))
+                .maybe_help(suggestion.as_ref().map(|suggestion| format!("did you mean `{suggestion}`?")))
+        }
+        EndsProblem::NotBelow { base, tip, above_both: None } => {
+            Parts::new(format!("{one} `{tip}` does not hang below {one} `{base}`, so they bound no chain"))
+                .help("the base is the fixed end, the tip the moving one: is it the other way round?".to_owned())
+        }
+        EndsProblem::NotBelow { base, tip, above_both: Some(common) } => Parts::new(format!(
+            "{many} `{base}` and `{tip}` are on different branches below {one} `{common}`, so they bound no chain"
+        ))
+        .help(format!(
+            "a chain runs from the base down to a {one} below it: give a base that `{tip}` hangs below, `{common}` or \
+             a {one} above it"
+        )),
+        EndsProblem::AmbiguousTip { base, leaves } => Parts::new(format!(
+            "the tree below {one} `{base}` ends in {} {many}, so the tip is not clear",
+            leaves.len()
+        ))
+        .help(format!("choose one with `--tip` (or `.tip(…)` in a build script): {}", listed(leaves))),
+    }
+}
+
+/// Names in backticks, separated by commas: "`camera`, `forearm`".
+pub(super) fn listed(names: &[String]) -> String {
+    names.iter().map(|name| format!("`{name}`")).collect::<Vec<_>>().join(", ")
 }
