@@ -1124,10 +1124,7 @@ impl<'a> Model<'a> {
                 placement: joint.placement,
             })
             .collect();
-        let ends = Tree::new(&tree_links, &tree_joints).and_then(|tree| {
-            let ends = tree.ends(&tree_links, options.base.as_deref(), options.tip.as_deref())?;
-            Ok((tree, ends))
-        });
+        let ends = Tree::with_ends(&tree_links, &tree_joints, options.base.as_deref(), options.tip.as_deref());
         let (tree, (base, tip)) = match ends {
             Ok(found) => found,
             Err(problems) => {

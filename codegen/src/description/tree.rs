@@ -137,6 +137,18 @@ impl<'a> Tree<'a> {
         Ok(Tree { index, parent, children, root, child: child_of, parent_link })
     }
 
+    /// The tree `joints` make of `links` ([`Tree::new`]) and its chain's base and tip ([`Tree::ends`]).
+    pub fn with_ends(
+        links: &[Link<'a>],
+        joints: &[Joint<'a>],
+        base: Option<&str>,
+        tip: Option<&str>,
+    ) -> Result<(Tree<'a>, (usize, usize)), Vec<TreeProblem>> {
+        let tree = Tree::new(links, joints)?;
+        let ends = tree.ends(links, base, tip)?;
+        Ok((tree, ends))
+    }
+
     /// The link named `name`.
     pub fn link(&self, name: &str) -> Option<usize> {
         self.index.get(name).copied()
