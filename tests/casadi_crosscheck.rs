@@ -222,15 +222,6 @@ fn run_casadi(python: &str, cases: &[Case]) -> Vec<Vec<Value>> {
     results
 }
 
-/// A JSON array of numbers, or of rows of numbers, flattened.
-fn numbers(value: &Value) -> Vec<f64> {
-    match value {
-        Value::Array(items) => items.iter().flat_map(numbers).collect(),
-        Value::Number(n) => vec![n.as_f64().unwrap()],
-        other => panic!("not a number: {other}"),
-    }
-}
-
 #[test]
 fn casadi_agrees() {
     let Some(python) = common::python_importing("casadi", "CASADI CROSS-CHECK") else {
@@ -270,8 +261,8 @@ fn casadi_agrees() {
         assert_eq!(results.len(), case.states.len(), "{}: one result per state", case.label);
         for ((q, qd, qdd), result) in case.states.iter().zip(results) {
             let Quantities(mut ours) = (case.eomgen)(q, qd, qdd);
-            let mut theirs =
-                COMPARED.map(|(_, key)| key.of(case.api).map_or_else(Vec::new, |key| numbers(&result[key])));
+            let mut theirs = COMPARED
+                .map(|(_, key)| key.of(case.api).map_or_else(Vec::new, |key| common::json_numbers(&result[key])));
             if case.api == Api::Planar {
                 // φ modulo 2π.
                 ours[0][2] = angle_difference(ours[0][2], theirs[0][2]);

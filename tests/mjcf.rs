@@ -48,15 +48,6 @@ fn model(file: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/mjcf").join(file)
 }
 
-/// A JSON array of numbers, or of arrays of numbers (row-major), flattened.
-fn numbers(value: &Value) -> Vec<f64> {
-    match value {
-        Value::Array(items) => items.iter().flat_map(numbers).collect(),
-        Value::Number(number) => vec![number.as_f64().expect("a finite number")],
-        other => panic!("not a number: {other}"),
-    }
-}
-
 #[test]
 fn mjcf_models_agree_with_mujoco() {
     let Some(python) = common::python_importing("mujoco", "MUJOCO MJCF CHECK") else { return };
@@ -83,13 +74,14 @@ fn mjcf_models_agree_with_mujoco() {
         assert!(output.status.success(), "{}: {}", case.file, String::from_utf8_lossy(&output.stderr));
         let reference: Value = serde_json::from_slice(&output.stdout).expect("the script writes JSON");
         assert_eq!(chain.dof(), reference["dof"].as_u64().unwrap() as usize, "{}", case.file);
-        assert_eq!(chain.gravity.to_vec(), numbers(&reference["gravity"]), "{}: gravity", case.file);
+        assert_eq!(chain.gravity.to_vec(), common::json_numbers(&reference["gravity"]), "{}: gravity", case.file);
         let symbolic = Symbolic::of(&chain, entries);
         let mut worst: Vec<Worst> = entries.iter().map(|generated| Worst::new(generated.name(), TOLERANCE)).collect();
         for (k, state) in reference["states"].as_array().unwrap().iter().enumerate() {
-            let [q, qd, qdd] = ["q", "qd", "qdd"].map(|key| numbers(&state[key]));
+            let [q, qd, qdd] = ["q", "qd", "qdd"].map(|key| common::json_numbers(&state[key]));
             let pose = &state["tip_pose"];
-            let (rotation, translation) = (numbers(&pose["rotation"]), numbers(&pose["translation"]));
+            let (rotation, translation) =
+                (common::json_numbers(&pose["rotation"]), common::json_numbers(&pose["translation"]));
             let transform: Vec<f64> = (0..16)
                 .map(|at| match (at / 4, at % 4) {
                     (3, 3) => 1.0,
@@ -101,13 +93,14 @@ fn mjcf_models_agree_with_mujoco() {
             // MuJoCo's frictionloss is a constraint, disabled in the script: its Coulomb torque here.
             let coulomb: Vec<f64> =
                 chain.joints().map(|joint| joint.row.friction.coulomb * qd[joint.index].signum()).collect();
-            let tau: Vec<f64> = numbers(&state["tau"]).iter().zip(&coulomb).map(|(tau, c)| tau + c).collect();
+            let tau: Vec<f64> =
+                common::json_numbers(&state["tau"]).iter().zip(&coulomb).map(|(tau, c)| tau + c).collect();
             let expected = [
                 transform,
-                numbers(&state["jacobian"]),
-                numbers(&state["mass_matrix"]),
-                numbers(&state["gravity"]),
-                numbers(&state["coriolis"]),
+                common::json_numbers(&state["jacobian"]),
+                common::json_numbers(&state["mass_matrix"]),
+                common::json_numbers(&state["gravity"]),
+                common::json_numbers(&state["coriolis"]),
                 tau,
             ];
             for ((generated, expected), worst) in entries.iter().zip(expected).zip(&mut worst) {

@@ -28,17 +28,8 @@ fn data(file: &str) -> Value {
     serde_json::from_str(&text).expect("the data is JSON")
 }
 
-/// A JSON number, array or array of arrays, flattened.
-fn numbers(value: &Value) -> Vec<f64> {
-    match value {
-        Value::Array(items) => items.iter().flat_map(numbers).collect(),
-        Value::Number(n) => vec![n.as_f64().expect("a number")],
-        other => panic!("not a number: {other}"),
-    }
-}
-
 fn joints(value: &Value) -> [f64; puma560::DOF] {
-    let values = numbers(value);
+    let values = common::json_numbers(value);
     std::array::from_fn(|i| values[i])
 }
 
@@ -54,7 +45,8 @@ fn gravity_and_mass_matrix_at_the_nominal_pose_match_the_printed_values() {
     assert_eq!(joints(&inertia["q"]), qn);
 
     let mut worst_fraction: f64 = 0.0;
-    for (j, (got, printed)) in puma560::gravity(&qn).iter().zip(numbers(&gravload["printed"])).enumerate() {
+    for (j, (got, printed)) in puma560::gravity(&qn).iter().zip(common::json_numbers(&gravload["printed"])).enumerate()
+    {
         // Seven significant digits (or 7 decimals for a printed 0): half a unit of the last.
         let half_unit = if printed == 0.0 { 5e-8 } else { 0.5 * 10f64.powi(printed.abs().log10().floor() as i32 - 6) };
         let fraction = (got - printed).abs() / half_unit;
@@ -65,7 +57,9 @@ fn gravity_and_mass_matrix_at_the_nominal_pose_match_the_printed_values() {
 
     let mut mass = Worst::new("M(qn) vs RTSX inertia (7 decimals)", 5e-8);
     let m = puma560::mass_matrix(&qn);
-    mass.record(&m.iter().flatten().copied().collect::<Vec<_>>(), &numbers(&inertia["printed"]), || "M(qn)".into());
+    mass.record(&m.iter().flatten().copied().collect::<Vec<_>>(), &common::json_numbers(&inertia["printed"]), || {
+        "M(qn)".into()
+    });
     mass.finish();
 }
 
@@ -85,12 +79,12 @@ fn generated_code_matches_corkes_toolbox_at_five_states() {
         let (q, qd, qdd) = (joints(&state["q"]), joints(&state["qd"]), joints(&state["qdd"]));
         let case = || format!("{} at q = {q:?}", state["label"]);
         let flat = |rows: &[[f64; puma560::DOF]]| rows.iter().flatten().copied().collect::<Vec<_>>();
-        worst[0].record(&puma560::tool_transform(&q).concat(), &numbers(&state["fkine"]), case);
-        worst[1].record(&flat(&puma560::jacobian(&q)), &numbers(&state["jacob0"]), case);
-        worst[2].record(&flat(&puma560::mass_matrix(&q)), &numbers(&state["inertia"]), case);
-        worst[3].record(&puma560::coriolis(&q, &qd), &numbers(&state["coriolis"]), case);
-        worst[4].record(&puma560::gravity(&q), &numbers(&state["gravload"]), case);
-        worst[5].record(&puma560::inverse_dynamics(&q, &qd, &qdd), &numbers(&state["rne"]), case);
+        worst[0].record(&puma560::tool_transform(&q).concat(), &common::json_numbers(&state["fkine"]), case);
+        worst[1].record(&flat(&puma560::jacobian(&q)), &common::json_numbers(&state["jacob0"]), case);
+        worst[2].record(&flat(&puma560::mass_matrix(&q)), &common::json_numbers(&state["inertia"]), case);
+        worst[3].record(&puma560::coriolis(&q, &qd), &common::json_numbers(&state["coriolis"]), case);
+        worst[4].record(&puma560::gravity(&q), &common::json_numbers(&state["gravload"]), case);
+        worst[5].record(&puma560::inverse_dynamics(&q, &qd, &qdd), &common::json_numbers(&state["rne"]), case);
     }
     for w in worst {
         w.finish();

@@ -82,15 +82,6 @@ fn pinocchio(python: &str, case: &Case, right_angles: bool) -> Value {
     serde_json::from_slice(&output.stdout).expect("the script writes JSON")
 }
 
-/// A JSON array of numbers, or of arrays of numbers (row-major), flattened.
-fn numbers(value: &Value) -> Vec<f64> {
-    match value {
-        Value::Array(items) => items.iter().flat_map(numbers).collect(),
-        Value::Number(number) => vec![number.as_f64().expect("a finite number")],
-        other => panic!("not a number: {other}"),
-    }
-}
-
 /// `τ_f = viscous q̇ + coulomb sign(q̇)`: Pinocchio's RNEA and ABA leave joint friction out.
 fn friction(chain: &Chain, qd: &[f64]) -> Vec<f64> {
     chain.joints().map(|joint| joint.row.friction.torque(qd[joint.index])).collect()
@@ -136,7 +127,7 @@ fn compare_with_pinocchio(right_angles: bool, tolerance: f64) {
     let mut table = Vec::new();
     for case in &CASES {
         let reference = pinocchio(&python, case, right_angles);
-        let gravity: Vec<f64> = numbers(&reference["gravity_in_base"]);
+        let gravity: Vec<f64> = common::json_numbers(&reference["gravity_in_base"]);
         let options = ReadOptions { gravity: Some([gravity[0], gravity[1], gravity[2]]), ..options(case) };
         let chain = eomgen_codegen::read(&urdf(case.file), &options).unwrap().chain;
         assert_eq!(chain.dof(), reference["dof"].as_u64().unwrap() as usize, "{}", case.file);
@@ -150,12 +141,13 @@ fn compare_with_pinocchio(right_angles: bool, tolerance: f64) {
         let mut worst: Vec<Worst> =
             entries.iter().map(|generated| Worst::new(generated.name(), bound(generated))).collect();
         for (k, state) in reference["states"].as_array().unwrap().iter().enumerate() {
-            let [q, qd, qdd, tau_in] = ["q", "qd", "qdd", "tau_in"].map(|key| numbers(&state[key]));
+            let [q, qd, qdd, tau_in] = ["q", "qd", "qdd", "tau_in"].map(|key| common::json_numbers(&state[key]));
             let with_friction = |tau: Vec<f64>| -> Vec<f64> {
                 tau.iter().zip(friction(&chain, &qd)).map(|(tau, friction)| tau + friction).collect()
             };
             let pose = &state["tip_pose"];
-            let (rotation, translation) = (numbers(&pose["rotation"]), numbers(&pose["translation"]));
+            let (rotation, translation) =
+                (common::json_numbers(&pose["rotation"]), common::json_numbers(&pose["translation"]));
             let transform: Vec<f64> = (0..4)
                 .flat_map(|i| (0..4).map(move |j| (i, j)))
                 .map(|(i, j)| match (i, j) {
@@ -169,25 +161,25 @@ fn compare_with_pinocchio(right_angles: bool, tolerance: f64) {
             // in ∂q̈/∂q̇ (Coulomb friction's sign has no derivative off q̇ = 0).
             let viscous: Vec<f64> = chain.joints().map(|joint| joint.row.friction.viscous).collect();
             let n = viscous.len();
-            let mut dtau_dqd = numbers(&state["dtau_dqd"]);
+            let mut dtau_dqd = common::json_numbers(&state["dtau_dqd"]);
             (0..n).for_each(|i| dtau_dqd[i * n + i] += viscous[i]);
-            let minv = numbers(&state["minv"]);
-            let mut dqdd_dqd = numbers(&state["dqdd_dqd"]);
+            let minv = common::json_numbers(&state["minv"]);
+            let mut dqdd_dqd = common::json_numbers(&state["dqdd_dqd"]);
             (0..n * n).for_each(|k| dqdd_dqd[k] -= minv[k] * viscous[k % n]);
             let expected = [
                 (transform, qdd.clone()),
-                (numbers(&state["jacobian"]), qdd.clone()),
-                (numbers(&state["tip_bias_acceleration"]), qdd.clone()),
-                (numbers(&state["mass_matrix"]), qdd.clone()),
-                (numbers(&state["gravity"]), qdd.clone()),
-                (numbers(&state["coriolis"]), qdd.clone()),
-                (with_friction(numbers(&state["tau"])), qdd.clone()),
-                (numbers(&state["forward_dynamics"]), with_friction(tau_in.clone())),
-                (numbers(&state["kinetic_energy"]), qdd.clone()),
-                ([numbers(&state["dtau_dq"]), dtau_dqd].concat(), qdd.clone()),
-                ([numbers(&state["dqdd_dq"]), dqdd_dqd, minv].concat(), with_friction(tau_in.clone())),
+                (common::json_numbers(&state["jacobian"]), qdd.clone()),
+                (common::json_numbers(&state["tip_bias_acceleration"]), qdd.clone()),
+                (common::json_numbers(&state["mass_matrix"]), qdd.clone()),
+                (common::json_numbers(&state["gravity"]), qdd.clone()),
+                (common::json_numbers(&state["coriolis"]), qdd.clone()),
+                (with_friction(common::json_numbers(&state["tau"])), qdd.clone()),
+                (common::json_numbers(&state["forward_dynamics"]), with_friction(tau_in.clone())),
+                (common::json_numbers(&state["kinetic_energy"]), qdd.clone()),
+                ([common::json_numbers(&state["dtau_dq"]), dtau_dqd].concat(), qdd.clone()),
+                ([common::json_numbers(&state["dqdd_dq"]), dqdd_dqd, minv].concat(), with_friction(tau_in.clone())),
                 // Component by component, in each joint's frame: the URDF child link's.
-                (numbers(&state["joint_wrenches"]), qdd.clone()),
+                (common::json_numbers(&state["joint_wrenches"]), qdd.clone()),
             ];
             for ((generated, (expected, third)), worst) in entries.iter().zip(expected).zip(&mut worst) {
                 let actual = symbolic.call(*generated, &q, &qd, &third);

@@ -774,3 +774,13 @@ pub fn python_importing(module: &str, check: &str) -> Option<String> {
     let _ = writeln!(std::io::stderr(), "{check} NOT RUN: {problem}; {setup}");
     None
 }
+
+/// A JSON number, or an array of them, or of arrays of them (row-major), flattened: what the
+/// peers' scripts (CasADi, Pinocchio, MuJoCo) write.
+pub fn json_numbers(value: &serde_json::Value) -> Vec<f64> {
+    match value {
+        serde_json::Value::Array(items) => items.iter().flat_map(json_numbers).collect(),
+        serde_json::Value::Number(number) => vec![number.as_f64().expect("a finite number")],
+        other => panic!("not a number: {other}"),
+    }
+}
