@@ -1,11 +1,13 @@
-//! The kinematic tree of a format that describes one (URDF today, MJCF next): links and the
+//! The kinematic tree of a format that describes one (URDF, MJCF): links and the
 //! joints between them, checked to be one tree, the serial chain from a base link to a tip link
 //! chosen in it, and every branch off the chain lumped into the chain link it hangs from, as
 //! Pinocchio's `buildReducedModel` does with its joints locked at zero.
 //!
 //! Format-neutral: a reader hands over its links and joints by name, in its file's order, and
 //! gets back the tree or [`TreeProblem`]s that name links and joints by their index in what it
-//! handed over, for it to word in its own terms at its own places.
+//! handed over, for it to word in its own terms at its own places; a problem of the chain's ends
+//! is already worded the same for every format ([`EndsProblem`], the reader giving its word for a
+//! link), with the link to point at.
 
 use std::collections::BTreeMap;
 
