@@ -40,7 +40,9 @@ impl Scalar {
             Scalar::F64 => quote!(core::f64::consts),
             Scalar::F32 => quote!(core::f32::consts),
         };
-        // Constants a reader (and clippy's `approx_constant`) knows by name.
+        // Constants a reader (and clippy's `approx_constant`) knows by name, compared in the
+        // module's scalar: a value an ulp off π in `f64` is π in `f32`, whose literal
+        // `3.141_592_7` clippy denies.
         use std::f64::consts as c;
         let named = [
             (c::PI, "PI"),
@@ -60,7 +62,11 @@ impl Scalar {
             (c::LOG2_E, "LOG2_E"),
             (c::LOG10_E, "LOG10_E"),
         ];
-        if let Some((_, name)) = named.iter().find(|(v, _)| *v == value) {
+        let same = |constant: f64| match self {
+            Scalar::F64 => constant == value,
+            Scalar::F32 => constant as f32 == value as f32,
+        };
+        if let Some((_, name)) = named.iter().find(|(constant, _)| same(*constant)) {
             let name = format_ident!("{}", name);
             return quote!(#consts::#name);
         }
@@ -84,4 +90,20 @@ pub(super) fn grouped(literal: &str) -> String {
     let join = |groups: Vec<&[u8]>| groups.into_iter().map(String::from_utf8_lossy).collect::<Vec<_>>().join("_");
     let integer = join(integer.as_bytes().rchunks(3).rev().collect());
     if fraction.is_empty() { integer } else { format!("{integer}.{}", join(fraction.as_bytes().chunks(3).collect())) }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Scalar;
+
+    /// A mass of `π + 1 ulp` (the Gymnasium pusher's second link, from its geoms at 300 kg/m³) is a
+    /// literal in `f64` and `PI` in `f32`, where the two are one number.
+    #[test]
+    fn named_constants_are_matched_in_the_modules_scalar() {
+        let off_pi = f64::from_bits(std::f64::consts::PI.to_bits() + 1);
+        assert_eq!(Scalar::F64.literal(off_pi).to_string(), "3.141_592_653_589_793_6");
+        assert_eq!(Scalar::F32.literal(off_pi).to_string(), "core :: f32 :: consts :: PI");
+        assert_eq!(Scalar::F64.literal(std::f64::consts::PI).to_string(), "core :: f64 :: consts :: PI");
+        assert_eq!(Scalar::F32.literal(3.0).to_string(), "3.0");
+    }
 }
