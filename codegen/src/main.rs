@@ -19,40 +19,45 @@ use eomgen_runtime::chain::{Api, Chain};
 use eomgen_runtime::reference::check_planar;
 
 /// Kinematics and dynamics of serial chains, planar or spatial, described by a TOML file (DH rows
-/// in either convention, or rows placed by origin and axis) or read from a URDF: closed forms and
-/// unrolled recursions, generated as Rust.
+/// in either convention, or rows placed by origin and axis) or read from a URDF or an MJCF model:
+/// closed forms and unrolled recursions, generated as Rust.
 #[derive(Parser)]
 #[command(name = "eomgen", version)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
     #[command(flatten)]
-    urdf: UrdfArgs,
+    tree: TreeArgs,
 }
 
-/// How a URDF's chain is chosen: options every subcommand takes, used only for a `.urdf` robot.
+/// How a chain is chosen from a URDF's or an MJCF model's tree: options every subcommand takes,
+/// used only for a `.urdf` or `.xml` robot.
 #[derive(Args)]
-#[command(next_help_heading = "URDF")]
-struct UrdfArgs {
-    /// A URDF's base link, the chain's fixed end (default: the file's root link).
+#[command(next_help_heading = "URDF and MJCF")]
+struct TreeArgs {
+    /// The base link (an MJCF body), the chain's fixed end (default: the URDF's root link, MJCF's
+    /// world body).
     #[arg(long, global = true, value_name = "LINK")]
     base: Option<String>,
-    /// A URDF's tip link, whose frame is the tool frame (default: the one leaf below the base).
+    /// The tip link (an MJCF body or site), whose frame is the tool frame (default: the one leaf
+    /// below the base).
     #[arg(long, global = true, value_name = "LINK")]
     tip: Option<String>,
-    /// A URDF's module name (default: the robot's name, made a valid module name).
+    /// The module name (default: the URDF's robot name or the MJCF `model`, made a valid module
+    /// name).
     #[arg(long, global = true, value_name = "NAME")]
     name: Option<String>,
-    /// A URDF's gravity in the base link's frame, m/s², comma-separated (default: 0,0,-9.81).
+    /// Gravity in the base link's frame, m/s², comma-separated (default: a URDF's 0,0,-9.81, an
+    /// MJCF model's `<option gravity>`).
     #[arg(long, global = true, value_delimiter = ',', value_parser = number, allow_hyphen_values = true, num_args = 1)]
     gravity: Vec<f64>,
-    /// Accept a URDF link whose inertia no rigid body can have, with a warning (as
+    /// Accept a link whose inertia no rigid body can have, with a warning (as
     /// `inertia_check = "warn"` does in a TOML link).
     #[arg(long, global = true)]
     inertia_warn: bool,
 }
 
-impl UrdfArgs {
+impl TreeArgs {
     fn options(&self) -> Result<ReadOptions, Failure> {
         let gravity = match self.gravity[..] {
             [] => None,
@@ -78,7 +83,7 @@ impl UrdfArgs {
 enum Command {
     /// Validate a robot description and print a short summary of it.
     Check {
-        /// The robot description (TOML or URDF), e.g. robots/paper_2dof.toml.
+        /// The robot description (TOML, URDF or MJCF), e.g. robots/paper_2dof.toml.
         robot: PathBuf,
     },
     /// Evaluate the kinematics and dynamics at one state, or at many (--states); print one line
@@ -90,7 +95,7 @@ enum Command {
     Generate(GenerateArgs),
     /// Print the derived equations in closed form: tool FK, M, C, g, energies.
     Equations {
-        /// The robot description (TOML or URDF).
+        /// The robot description (TOML, URDF or MJCF).
         robot: PathBuf,
         /// LaTeX (an align* block) instead of plain text.
         #[arg(long)]
@@ -102,7 +107,7 @@ enum Command {
     },
     /// Print the operation count of every generated function.
     Ops {
-        /// The robot description (TOML or URDF).
+        /// The robot description (TOML, URDF or MJCF).
         robot: PathBuf,
     },
     /// Identify the base parameters from a log of motion and torques: weighted least squares on
@@ -113,10 +118,10 @@ enum Command {
     /// series per joint chosen for the regressor's condition number, starting and ending at rest,
     /// within each joint's range, speed, acceleration and torque limits.
     Excite(ExciteArgs),
-    /// Write a robot (a URDF, say) as a TOML description that generates the same module, its
+    /// Write a robot (a URDF or an MJCF model, say) as a TOML description that generates the same module, its
     /// rows placed by `origin` and `axis`; or, with --dh, as a modified DH table.
     Import {
-        /// The robot (URDF or TOML).
+        /// The robot (URDF, MJCF or TOML).
         robot: PathBuf,
         /// Write a modified (Craig) DH table, its frames put on the joint axes; the rows that no
         /// DH row can place (often the first and the tool's) are written by `origin` and named.
@@ -159,7 +164,7 @@ What it prints:
 
 #[derive(Args)]
 struct IdentifyArgs {
-    /// The robot description (TOML or URDF).
+    /// The robot description (TOML, URDF or MJCF).
     robot: PathBuf,
     /// The log (CSV).
     data: PathBuf,
@@ -190,7 +195,7 @@ struct IdentifyArgs {
 
 #[derive(Args)]
 struct ExciteArgs {
-    /// The robot description (TOML or URDF).
+    /// The robot description (TOML, URDF or MJCF).
     robot: PathBuf,
     /// The period of the motion, s.
     #[arg(long, default_value_t = 10.0, value_parser = number)]
@@ -263,7 +268,7 @@ Output: one JSON object per state, on one line, with these keys in this order
 
 #[derive(Args)]
 struct GenerateArgs {
-    /// Robot descriptions (TOML or URDF).
+    /// Robot descriptions (TOML, URDF or MJCF).
     #[arg(required = true)]
     robots: Vec<PathBuf>,
     /// Write the one robot's module to this file instead of stdout.
@@ -295,7 +300,7 @@ fn functions_help() -> String {
 
 #[derive(Args)]
 struct EvalArgs {
-    /// The robot description (TOML or URDF).
+    /// The robot description (TOML, URDF or MJCF).
     robot: PathBuf,
     /// Joint positions, comma-separated: rad for revolute joints, m for prismatic ones.
     #[arg(long, value_delimiter = ',', value_parser = number, allow_hyphen_values = true, action = ArgAction::Set)]
@@ -388,7 +393,7 @@ fn joined_lists(args: impl IntoIterator<Item = OsString>) -> Vec<OsString> {
 fn main() -> ExitCode {
     let cli = Cli::parse_from(joined_lists(std::env::args_os()));
     let mut out = Stdout(io::stdout().lock());
-    let result = cli.urdf.options().and_then(|options| {
+    let result = cli.tree.options().and_then(|options| {
         let options = &options;
         match &cli.command {
             Command::Check { robot } => check(robot, options, &mut out),
