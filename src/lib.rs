@@ -80,4 +80,12 @@ pub mod robots {
     pub mod ur5 {
         eomgen_runtime::include_robot!("ur5");
     }
+    /// The acrobot of the `dm_control` suite read from its MJCF: two hinges about y.
+    pub mod acrobot {
+        eomgen_runtime::include_robot!("acrobot");
+    }
+    /// The seven-hinge arm of Gymnasium's `Pusher` read from its MJCF: inertias from its geoms.
+    pub mod pusher {
+        eomgen_runtime::include_robot!("pusher");
+    }
 }

@@ -77,6 +77,8 @@ mod f64_robots {
     batch_test!(panda, f64, eomgen::robots::panda);
     batch_test!(panda_urdf, f64, eomgen::robots::panda_urdf);
     batch_test!(ur5, f64, eomgen::robots::ur5);
+    batch_test!(acrobot, f64, eomgen::robots::acrobot);
+    batch_test!(pusher, f64, eomgen::robots::pusher);
 }
 
 /// The `f32` modules `build.rs` writes for `tests/f32_accuracy.rs`.

@@ -244,6 +244,8 @@ fn casadi_agrees() {
         bundled!(panda, Api::Spatial, &mut rng),
         bundled!(panda_urdf, Api::Spatial, &mut rng),
         bundled!(ur5, Api::Spatial, &mut rng),
+        bundled!(acrobot, Api::Spatial, &mut rng),
+        bundled!(pusher, Api::Spatial, &mut rng),
         bundled!(puma560, Api::Spatial, &mut rng),
         bundled!(puma560_modified, Api::Spatial, &mut rng),
         bundled!(stanford, Api::Spatial, &mut rng),

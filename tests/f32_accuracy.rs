@@ -129,3 +129,5 @@ f32_test!(stanford);
 f32_test!(panda);
 f32_test!(panda_urdf);
 f32_test!(ur5);
+f32_test!(acrobot);
+f32_test!(pusher);

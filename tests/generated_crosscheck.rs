@@ -75,6 +75,8 @@ robot_test!(scara_screw);
 robot_test!(panda);
 robot_test!(panda_urdf);
 robot_test!(ur5);
+robot_test!(acrobot);
+robot_test!(pusher);
 robot_test!(puma560);
 robot_test!(puma560_modified);
 robot_test!(stanford);

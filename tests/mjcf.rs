@@ -117,6 +117,25 @@ fn mjcf_models_agree_with_mujoco() {
     println!("{}", table.join("\n"));
 }
 
+/// The bundled `robots/acrobot.toml` and `robots/pusher.toml` are what `eomgen import` writes of
+/// their MJCF models (the commands in their headers): the same chains, so the cross-checks and
+/// the benchmarks of the bundled robots take two robots read from MJCF.
+#[test]
+fn the_bundled_mjcf_robots_are_their_imports() {
+    for (bundled, case, name) in [("acrobot.toml", &CASES[0], None), ("pusher.toml", &CASES[2], Some("pusher"))] {
+        let options = ReadOptions {
+            tip: Some(case.tip.into()),
+            gravity: case.gravity,
+            name: name.map(str::to_owned),
+            ..ReadOptions::default()
+        };
+        let imported = eomgen_codegen::read(&model(case.file), &options).unwrap().chain;
+        let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+        let file = eomgen_codegen::load(&root.join("robots").join(bundled)).unwrap();
+        assert_eq!(file, imported, "robots/{bundled} is not the import of {}", case.file);
+    }
+}
+
 /// `eomgen import`'s TOML (`to_toml`) of an MJCF model reads back to the chain the model gave,
 /// and so generates the same module, byte for byte.
 #[test]

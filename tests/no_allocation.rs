@@ -89,7 +89,9 @@ fn generated_functions_do_not_allocate() {
         puma560_modified,
         stanford,
         panda_urdf,
-        ur5
+        ur5,
+        acrobot,
+        pusher
     );
     let after = allocations();
     assert_eq!(after - before, 0, "generated code allocated {} times", after - before);

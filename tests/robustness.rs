@@ -462,6 +462,8 @@ hostile_test!(scara_screw, hostile_joint_values_give_nan_scara_screw);
 hostile_test!(panda, hostile_joint_values_give_nan_panda);
 hostile_test!(panda_urdf, hostile_joint_values_give_nan_panda_urdf);
 hostile_test!(ur5, hostile_joint_values_give_nan_ur5);
+hostile_test!(acrobot, hostile_joint_values_give_nan_acrobot);
+hostile_test!(pusher, hostile_joint_values_give_nan_pusher);
 hostile_test!(puma560, hostile_joint_values_give_nan_puma560);
 hostile_test!(puma560_modified, hostile_joint_values_give_nan_puma560_modified);
 hostile_test!(stanford, hostile_joint_values_give_nan_stanford);

@@ -277,6 +277,8 @@ fn generated_derivatives_agree_with_pinocchios_on_every_bundled_robot() {
         scara_screw,
         stanford,
         ur5,
+        acrobot,
+        pusher,
     );
     let mut checks = [
         "∂τ/∂q: generated = Pinocchio's computeRNEADerivatives",
