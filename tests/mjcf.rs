@@ -1,8 +1,9 @@
 //! Robots read from their MJCF models, checked against MuJoCo itself (the `mujoco` wheel, through
 //! `tests/mujoco/reference.py`), which shares nothing with eomgen but the file: the tool pose
 //! (`xpos`, `xmat`), the tip Jacobian (`mj_jacBody`, `mj_jacSite`), M (`mj_fullM`), g and C q̇
-//! (`qfrc_bias`) and τ (`mj_inverse`, its damping and armature included, the Coulomb friction
-//! `frictionloss` added here), at 50 random states each.
+//! (`qfrc_bias`), τ (`mj_inverse`, its damping and armature included, the Coulomb friction
+//! `frictionloss` added here) and q̈ under a random torque (`mj_forward`, the same friction taken
+//! off the torque), at 50 random states each.
 //!
 //! The models (`tests/data/mjcf/README.md`): dm_control's acrobot (`<default>` classes, capsules
 //! by `fromto`, `<include>`s, its tip a site) and cart-pole (a slide and a hinge, `childclass`),
@@ -58,6 +59,7 @@ fn mjcf_models_agree_with_mujoco() {
         Generated::Gravity,
         Generated::Coriolis,
         Generated::InverseDynamics,
+        Generated::ForwardDynamics,
     ];
     let mut table = Vec::new();
     for case in &CASES {
@@ -95,6 +97,9 @@ fn mjcf_models_agree_with_mujoco() {
                 chain.joints().map(|joint| joint.row.friction.coulomb * qd[joint.index].signum()).collect();
             let tau: Vec<f64> =
                 common::json_numbers(&state["tau"]).iter().zip(&coulomb).map(|(tau, c)| tau + c).collect();
+            // MuJoCo's q̈ under `torque` is eomgen's under `torque` plus the Coulomb friction.
+            let torque: Vec<f64> =
+                common::json_numbers(&state["torque"]).iter().zip(&coulomb).map(|(tau, c)| tau + c).collect();
             let expected = [
                 transform,
                 common::json_numbers(&state["jacobian"]),
@@ -102,9 +107,11 @@ fn mjcf_models_agree_with_mujoco() {
                 common::json_numbers(&state["gravity"]),
                 common::json_numbers(&state["coriolis"]),
                 tau,
+                common::json_numbers(&state["qacc"]),
             ];
             for ((generated, expected), worst) in entries.iter().zip(expected).zip(&mut worst) {
-                let actual = symbolic.call(*generated, &q, &qd, &qdd);
+                let input = if *generated == Generated::ForwardDynamics { &torque } else { &qdd };
+                let actual = symbolic.call(*generated, &q, &qd, input);
                 worst.record(&actual, &expected, || format!("{} state {k}: q = {q:?}", case.file));
             }
         }

@@ -15,7 +15,11 @@ writes JSON to stdout, each state with:
 - gravity: qfrc_bias at qvel = 0; coriolis: qfrc_bias at qd minus gravity (C q̇);
 - tau: mj_inverse's qfrc_inverse (damping included, frictionloss left out);
 - tip_pose: xpos and xmat of the tip body (or site_xpos, site_xmat of the tip site), world frame;
-- jacobian: mj_jacBody (or mj_jacSite) of the tip, linear rows over angular rows, world axes.
+- jacobian: mj_jacBody (or mj_jacSite) of the tip, linear rows over angular rows, world axes;
+- torque, qacc: a random generalised force on the chain (qfrc_applied) and the acceleration
+  mj_forward gives under it at (q, qd), damping included, frictionloss left out. The model's other
+  joints are free there, so the script refuses a model whose mass matrix couples them to the
+  chain's: eomgen locks them, and the two accelerations would differ.
 """
 import argparse
 import json
@@ -66,6 +70,7 @@ def main():
     states = []
     for _ in range(args.states):
         q, qd, qdd = rng.uniform(-np.pi, np.pi, n), rng.uniform(-2, 2, n), rng.uniform(-3, 3, n)
+        torque = rng.uniform(-5, 5, n)
         data.qpos[:] = 0.0
         data.qvel[:] = 0.0
         data.qacc[:] = 0.0
@@ -86,6 +91,9 @@ def main():
         else:
             mujoco.mj_jacSite(model, data, jacp, jacr, site)
         jacobian = np.vstack([jacp[:, dof], jacr[:, dof]])
+        others = [k for k in range(model.nv) if k not in dof]
+        if np.any(full[np.ix_(dof, others)] != 0.0):
+            fail("the chain's joints are coupled to the model's other joints in M: mj_forward would not lock them")
 
         data.qvel[dof] = qd
         mujoco.mj_forward(model, data)
@@ -94,12 +102,19 @@ def main():
         mujoco.mj_inverse(model, data)
         tau = data.qfrc_inverse[dof].copy()
 
+        data.qfrc_applied[:] = 0.0
+        data.qfrc_applied[dof] = torque
+        mujoco.mj_forward(model, data)
+        qacc = data.qacc[dof].copy()
+        data.qfrc_applied[:] = 0.0
+
         states.append({
             "q": q.tolist(), "qd": qd.tolist(), "qdd": qdd.tolist(),
             "mass_matrix": mass.tolist(), "gravity": gravity.tolist(), "coriolis": coriolis.tolist(),
             "tau": tau.tolist(),
             "tip_pose": {"rotation": rotation.tolist(), "translation": translation.tolist()},
             "jacobian": jacobian.tolist(),
+            "torque": torque.tolist(), "qacc": qacc.tolist(),
         })
     json.dump({"dof": n, "mujoco": mujoco.__version__, "gravity": model.opt.gravity.tolist(), "states": states}, sys.stdout)
 
