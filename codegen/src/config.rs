@@ -65,8 +65,9 @@ use crate::pipeline::Robot;
 ///     .generate_or_exit();
 /// ```
 ///
-/// A URDF's option on a TOML description is an error ([`FileProblem::TreeOptions`]): a TOML file
-/// gives its own `name` and `gravity`, and has no tree to choose a chain from.
+/// An option of a URDF's or an MJCF model's reading on a TOML description is an error
+/// ([`FileProblem::TreeOptions`]): a TOML file gives its own `name` and `gravity`, and has no tree
+/// to choose a chain from.
 ///
 /// [`FileProblem::TreeOptions`]: crate::FileProblem::TreeOptions
 #[derive(Clone, Debug, Default)]
@@ -114,15 +115,15 @@ impl Config {
         Config { rerun_if_changed: true, ..Config::default() }
     }
 
-    /// Adds a robot description, TOML or URDF; may be called several times, for one file too
-    /// (the same URDF with two tips, say). The options written after it are its own.
+    /// Adds a robot description, TOML, URDF or MJCF; may be called several times, for one file
+    /// too (the same URDF with two tips, say). The options written after it are its own.
     pub fn robot(&mut self, path: impl AsRef<Path>) -> &mut Config {
         let options = self.defaults.clone();
         self.robots.push(Source { path: path.as_ref().to_path_buf(), folder: false, options });
         self
     }
 
-    /// Adds every description in `dir`, `*.toml` and `*.urdf`, in file-name order; the options
+    /// Adds every description in `dir`, `*.toml`, `*.urdf` and `*.xml` (MJCF), in file-name order; the options
     /// written after it apply to each. The folder is read by [`Config::generate`], which reports
     /// a folder it cannot read.
     pub fn robots_in(&mut self, dir: impl AsRef<Path>) -> &mut Config {
@@ -145,33 +146,37 @@ impl Config {
         self
     }
 
-    /// A URDF's chain starts at link `base` (by default the file's root link).
+    /// A URDF's or an MJCF model's chain starts at link (MJCF body) `base` (by default the URDF's
+    /// root link, MJCF's world).
     pub fn base(&mut self, base: &str) -> &mut Config {
         self.options().read.base = Some(base.to_owned());
         self
     }
 
-    /// A URDF's chain ends at link `tip`, whose frame is the tool frame (by default the one leaf
-    /// below the base; a tree with several, a robot with a gripper say, needs it).
+    /// A URDF's or an MJCF model's chain ends at link (MJCF body or site) `tip`, whose frame is the
+    /// tool frame (by default the one leaf below the base; a tree with several, a robot with a
+    /// gripper say, needs it).
     pub fn tip(&mut self, tip: &str) -> &mut Config {
         self.options().read.tip = Some(tip.to_owned());
         self
     }
 
-    /// A URDF's module is named `name` rather than after the robot's `name`.
+    /// A URDF's or an MJCF model's module is named `name` rather than after the robot's `name`
+    /// (MJCF's `model`).
     pub fn module_name(&mut self, name: &str) -> &mut Config {
         self.options().read.name = Some(name.to_owned());
         self
     }
 
-    /// A URDF's gravity, m/s² in its base link's frame, rather than `[0, 0, −9.81]` (ROS's z up).
+    /// A URDF's or an MJCF model's gravity, m/s² in its base link's frame, rather than a URDF's
+    /// `[0, 0, −9.81]` (ROS's z up) or the model's `<option gravity>`.
     pub fn gravity(&mut self, gravity: [f64; 3]) -> &mut Config {
         self.options().read.gravity = Some(gravity);
         self
     }
 
-    /// A URDF's link whose inertia no rigid body can have is accepted with a warning, as
-    /// `inertia_check = "warn"` accepts one in a TOML link.
+    /// A URDF's link or an MJCF body whose inertia no rigid body can have is accepted with a
+    /// warning, as `inertia_check = "warn"` accepts one in a TOML link.
     pub fn inertia_warn(&mut self) -> &mut Config {
         self.options().read.inertia_warn = true;
         self

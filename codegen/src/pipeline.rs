@@ -20,7 +20,7 @@ use crate::suggest::closest;
 /// Every file is read even after a bad one, so that one run names every bad file: the error
 /// is that file's own when only one is wrong, and [`Error::Several`] holding each one's error,
 /// in the order the files were given, when more are.
-/// A URDF's chain is chosen and named as `options` say.
+/// A URDF's or an MJCF model's chain is chosen and named as `options` say.
 pub fn load_all(paths: &[impl AsRef<Path>], options: &ReadOptions) -> Result<Vec<Loaded>, Error> {
     load_each(paths.iter().map(|path| (path.as_ref(), options)))
 }
@@ -118,7 +118,7 @@ pub fn generate_all(
 #[derive(Clone, Debug)]
 pub(crate) struct Robot {
     pub path: PathBuf,
-    /// How a URDF's chain is chosen and named (none may be set for a TOML description).
+    /// How a URDF's or an MJCF model's chain is chosen and named (none may be set for a TOML description).
     pub options: ReadOptions,
     /// The functions its module has.
     pub selection: Selection,

@@ -384,6 +384,26 @@ fn robots_in_reads_urdfs() {
     assert_eq!(written, [out.join("ur5.rs")]);
 }
 
+/// A build script reads an MJCF model as it reads a URDF, with its own tip, name and functions.
+#[test]
+fn a_build_script_reads_an_mjcf_model() {
+    let temp = TempDir::new("mjcf");
+    let model = workspace().join("tests/data/mjcf/dm_control/acrobot.xml");
+    let written = Config::new()
+        .robot(&model)
+        .tip("tip")
+        .module_name("swing")
+        .functions(["core"])
+        .out_dir(temp.path())
+        .rerun_if_changed(false)
+        .generate()
+        .unwrap_or_else(|error| panic!("{error}"));
+    assert_eq!(written, [temp.path().join("swing.rs")]);
+    let module = fs::read_to_string(&written[0]).unwrap();
+    assert!(module.contains("pub fn mass_matrix(") && !module.contains("pub fn regressor("), "not the core group");
+    assert!(module.contains("elbow"), "the module does not reach the acrobot's elbow");
+}
+
 /// A URDF's option on a TOML description is an error naming the file and the option, whether it
 /// is the robot's own or a default written before it; nothing is written.
 #[test]
@@ -394,7 +414,8 @@ fn a_urdf_option_on_a_toml_description_is_an_error() {
     let default = Config::new().gravity([0.0, 0.0, -9.81]).robot(&toml).out_dir(temp.path()).generate();
     for (error, option) in [(own, "`--tip` (`.tip(…)`)"), (default, "`--gravity` (`.gravity(…)`)")] {
         let text = error.expect_err("a URDF option on a TOML file").to_string();
-        let expected = format!("is a TOML description, and {option} is an option of a URDF's reading");
+        let expected =
+            format!("is a TOML description, and {option} is an option of the reading of a URDF or an MJCF model");
         assert!(text.contains(&expected) && text.contains("paper_2dof.toml"), "{text}");
     }
     assert!(temp.is_empty(), "something was written");

@@ -448,27 +448,7 @@ fn identify_reads_a_log_and_names_what_is_missing() {
     assert_eq!(missing.status.code(), Some(1));
     let message = stderr_of(&missing);
     assert!(message.contains("has no column tau1, tau2"), "{message}");
-    // The torques of each state by `eval --states`, appended as columns.
-    let text = std::fs::read_to_string(&motion).expect("written");
-    let rows: Vec<Vec<&str>> = text.lines().skip(1).map(|line| line.split(',').collect()).collect();
-    let states: String = rows
-        .iter()
-        .map(|x| {
-            format!(
-                "{{\"q\": [{}], \"qd\": [{}], \"qdd\": [{}]}}\n",
-                x[1..3].join(","),
-                x[3..5].join(","),
-                x[5..7].join(",")
-            )
-        })
-        .collect();
-    let records = success(&eomgen_with_input(&["eval", "robots/lab_2dof.toml", "--states", "-"], &states));
-    let mut log = format!("{},tau1,tau2\n", text.lines().next().expect("header"));
-    for (x, record) in rows.iter().zip(records.lines()) {
-        let value: Value = serde_json::from_str(record).expect("JSON");
-        let tau = value["tau"].as_array().expect("tau");
-        log += &format!("{},{},{}\n", x.join(","), tau[0], tau[1]);
-    }
+    let log = torque_log(&["robots/lab_2dof.toml"], &motion);
     let data = dir.join("log.csv");
     std::fs::write(&data, log).expect("written");
     let json = dir.join("identified.json");
@@ -511,6 +491,80 @@ fn identify_reads_a_log_and_names_what_is_missing() {
         assert!(p["value"].as_f64().expect("value").abs() <= 1e-9, "{p}");
     }
     std::fs::remove_dir_all(&dir).expect("cleaned up");
+}
+
+/// A log for `identify`: the motion `excite` wrote to `motion` (columns t, q1…, qd1…, qdd1…),
+/// each sample with its torques by `eval --states` on `robot` (its file, then any reading
+/// options) appended as columns tau1….
+fn torque_log(robot: &[&str], motion: &Path) -> String {
+    let text = std::fs::read_to_string(motion).expect("written");
+    let header = text.lines().next().expect("header");
+    let dof = (header.split(',').count() - 1) / 3;
+    let rows: Vec<Vec<&str>> = text.lines().skip(1).map(|line| line.split(',').collect()).collect();
+    let states: String = rows
+        .iter()
+        .map(|x| {
+            let [q, qd, qdd] = [1, 1 + dof, 1 + 2 * dof].map(|from| x[from..from + dof].join(","));
+            format!("{{\"q\": [{q}], \"qd\": [{qd}], \"qdd\": [{qdd}]}}\n")
+        })
+        .collect();
+    let args = [&["eval"], robot, &["--states", "-"]].concat();
+    let records = success(&eomgen_with_input(&args, &states));
+    let taus: Vec<String> = (1..=dof).map(|joint| format!("tau{joint}")).collect();
+    let mut log = format!("{header},{}\n", taus.join(","));
+    for (x, record) in rows.iter().zip(records.lines()) {
+        let value: Value = serde_json::from_str(record).expect("JSON");
+        let tau: Vec<String> = value["tau"].as_array().expect("tau").iter().map(ToString::to_string).collect();
+        log += &format!("{},{}\n", x.join(","), tau.join(","));
+    }
+    log
+}
+
+/// An MJCF model goes wherever a robot goes: dm_control's acrobot, its tip the site `tip`, through
+/// `check`, `eval`, `equations`, `ops`, `generate` (the module of `robots/acrobot.toml`, its
+/// import), `import` (its rows, and `--dh`), `excite` and `identify` (which gives back the
+/// model's base parameters from its own torques).
+#[test]
+fn an_mjcf_model_goes_through_every_subcommand() {
+    let model: &[&str] = &["tests/data/mjcf/dm_control/acrobot.xml", "--tip", "tip"];
+    let run = |command: &[&str]| success(&eomgen(&[command, model].concat()));
+    let summary = run(&["check"]);
+    assert!(summary.contains("mjcf chain  world → tip") && summary.contains("dof         2 (R R)"), "{summary}");
+    let state: Value = serde_json::from_str(&run(&["eval", "--q", "0.1,0.2"])).expect("JSON");
+    assert_eq!(state["tau"].as_array().map(Vec::len), Some(2), "{state}");
+    assert!(run(&["equations"]).contains("shoulder → upper_arm"));
+    assert!(run(&["ops"]).contains("inverse_dynamics_derivatives"));
+    let body = |text: &str| text.lines().skip(1).collect::<Vec<_>>().join("\n");
+    let bundled = success(&eomgen(&["generate", "robots/acrobot.toml"]));
+    assert!(body(&run(&["generate"])) == body(&bundled), "the model and its import generate other modules");
+    let comments = |text: &str| text.lines().filter(|line| !line.starts_with('#')).collect::<Vec<_>>().join("\n");
+    let imported = run(&["import"]);
+    assert_eq!(comments(&imported), comments(&fs::read_to_string(workspace().join("robots/acrobot.toml")).unwrap()));
+    // The first row turns the hinges' y axes into DH's z: no DH row places it, as the note says.
+    let dh = eomgen(&[&["import", "--dh"], model].concat());
+    assert_eq!(dh.status.code(), Some(0), "{dh:?}");
+    assert!(stdout_of(&dh).contains("convention = \"modified\""), "{dh:?}");
+    assert_eq!(stderr_of(&dh), "eomgen import: Row 1 is no DH row: it is placed by `origin`.\n");
+
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("mjcf_subcommands");
+    fs::create_dir_all(&dir).expect("temporary folder");
+    let [motion, data, json] = ["motion.csv", "log.csv", "identified.json"].map(|file| dir.join(file));
+    let [motion_path, data_path, json_path] = [&motion, &data, &json].map(|path| path.to_str().expect("utf-8"));
+    let range = ["--range", "1=-1:1", "--range", "2=-1:1"];
+    // `excite` reports the motion's peaks and its condition number on stderr.
+    let excited = eomgen(
+        &[&["excite", "--period", "2", "--harmonics", "3", "--rate", "50", "-o", motion_path], model, &range].concat(),
+    );
+    assert_eq!(excited.status.code(), Some(0), "{excited:?}");
+    fs::write(&data, torque_log(model, &motion)).expect("written");
+    success(&eomgen(&[&["identify"], model, &[data_path, "--json", json_path]].concat()));
+    let identified: Value = serde_json::from_str(&fs::read_to_string(&json).expect("written")).expect("JSON");
+    let parameters = identified["parameters"].as_array().expect("parameters");
+    assert!(parameters.len() >= 5, "{identified}");
+    for p in parameters {
+        let (value, described) = (p["value"].as_f64().expect("value"), p["described"].as_f64().expect("described"));
+        assert!((value - described).abs() <= 1e-9 * described.abs().max(1e-3), "{p}");
+    }
 }
 
 /// `eomgen import` of the UR5's URDF writes what `robots/ur5.toml` holds below its comments, and

@@ -7,7 +7,7 @@ use std::path::Path;
 
 use super::mjcf::mjcf_parts;
 use super::toml::{Row, chain_parts, field_parts, subject, value_help};
-use super::urdf::{urdf_option, urdf_parts};
+use super::urdf::urdf_parts;
 use super::values::{Parts, value_label, value_message};
 use super::{Error, FileProblem, Location, MjcfProblem, Problem, ProblemKind, UrdfProblem, Warning};
 
@@ -266,18 +266,31 @@ pub(super) fn file_parts(file: &Path, problem: &FileProblem) -> Parts {
         ))
         .help(format!("a robot description is a {format} text file in UTF-8; save it as UTF-8 (or remove the byte)")),
         FileProblem::TreeOptions { given } => {
-            let spelt: Vec<String> = given.iter().map(|&option| urdf_option(option)).collect();
+            let spelt: Vec<String> = given.iter().map(|&option| tree_option(option)).collect();
             let (options, are) = match spelt.as_slice() {
                 [one] => (one.clone(), "is an option"),
                 [init @ .., last] => (format!("{} and {last}", init.join(", ")), "are options"),
                 [] => (String::new(), "are options"),
             };
-            Parts::new(format!("`{file}` is a TOML description, and {options} {are} of a URDF's reading")).help(
+            Parts::new(format!(
+                "`{file}` is a TOML description, and {options} {are} of the reading of a URDF or an MJCF model"
+            ))
+            .help(
                 "a TOML description gives its own `name` and `gravity`, and its rows are the chain; on the command \
-                 line, give these flags with URDF files only, and in a build script write them after the URDF's \
-                 `.robot(…)`, where they apply to it alone"
+                 line, give these flags with URDF and MJCF files only, and in a build script write them after that \
+                 file's `.robot(…)`, where they apply to it alone"
                     .to_owned(),
             )
         }
+    }
+}
+
+/// An option of a tree's reading as the command line and a build script spell it: "`--tip`
+/// (`.tip(…)`)".
+fn tree_option(field: &str) -> String {
+    match field {
+        "name" => "`--name` (`.module_name(…)`)".to_owned(),
+        "inertia_warn" => "`--inertia-warn` (`.inertia_warn()`)".to_owned(),
+        other => format!("`--{other}` (`.{other}(…)`)"),
     }
 }

@@ -258,12 +258,3 @@ pub(super) fn urdf_chain_parts(
         (problem, _) => chain_parts(None, problem),
     }
 }
-
-/// A URDF option as the command line and a build script spell it: "`--tip` (`.tip(…)`)".
-pub(super) fn urdf_option(field: &str) -> String {
-    match field {
-        "name" => "`--name` (`.module_name(…)`)".to_owned(),
-        "inertia_warn" => "`--inertia-warn` (`.inertia_warn()`)".to_owned(),
-        other => format!("`--{other}` (`.{other}(…)`)"),
-    }
-}
