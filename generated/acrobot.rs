@@ -533,15 +533,19 @@ pub fn inverse_dynamics_loaded(
 
 /// The derivatives of `inverse_dynamics` at a motion: `(∂τ/∂q, ∂τ/∂q̇)`, row `i`, column `j` the derivative of `τᵢ` by `qⱼ` (by `q̇ⱼ`): N·m/rad and N·m·s/rad (N/m, N·s/m for prismatic joints).
 ///
-/// `∂τ/∂q̈` is `M(q)` (`mass_matrix`). Viscous friction is in `∂τ/∂q̇`; Coulomb friction, `coulomb · sign(q̇)`, is constant away from `q̇ = 0` and adds nothing, at `q̇ = 0` too, where `τ` jumps and has no derivative. Exact: the torques' own expression graph, differentiated.
+/// `∂τ/∂q̈` is `M(q)` (`mass_matrix`). Viscous friction is in `∂τ/∂q̇`; Coulomb friction, `coulomb · sign(q̇)`, is constant away from `q̇ = 0` and adds nothing, at `q̇ = 0` too, where `τ` jumps and has no derivative. Exact: the torques' own expression graph differentiated, or, where it takes fewer operations, `∂τ/∂q̇ = 2C(q, q̇) + diag(viscous)` from the Christoffel symbols of `M`.
 ///
 /// Steps:
 /// 1. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
 /// 2. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
 /// 3. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
-/// 4. `∂τ/∂qⱼ` and `∂τ/∂q̇ⱼ` by differentiating the torques' graph, each derivative named after what it differentiates (`dtau1_dq2`, `dw3z_dqd1`).
+/// 4. `∂τ/∂qⱼ` by differentiating the torques' graph, each derivative named after what it differentiates (`dtau1_dq2`, `dw3z_dq1`).
+/// 5. Each joint frame in the one before it: its placement, then its joint's motion.
+/// 6. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
+/// 7. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
+/// 8. `∂τ/∂q̇ = 2C + diag(viscous)`: `∂M/∂qₖ` by differentiating the graph of `M`, the Christoffel symbols `∂M_ij/∂q_k + ∂M_ik/∂q_j − ∂M_jk/∂q_i` contracted with `q̇`, and the viscous friction on the diagonal (`dtau1_dqd2`).
 ///
-/// Computed in the unrolled Newton–Euler (30 mul, 22 add, 0 div, 2 trig).
+/// Computed in the unrolled recursion (25 mul, 20 add, 0 div, 2 trig; the unrolled Newton–Euler would take 30 mul, 22 add, 0 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -574,14 +578,10 @@ pub fn inverse_dynamics_derivatives(
     let da2y_dq2: f64 = -t3 - t4;
     let dtau2_dq2: f64 = 0.5 * a2y;
     let dtau1_dq2: f64 = dtau2_dq2 + c2 * a2y - s2 * ac2x - (c2 * ac2y + s2 * da2y_dq2);
-    let t5: f64 = 2.0 * qd[0];
-    let da2x_dqd1: f64 = s2 * t5;
-    let da2y_dqd1: f64 = c2 * t5;
-    let dac2y_dqd1: f64 = w2z + da2y_dqd1;
-    let dtau2_dqd1: f64 = 0.5 * da2x_dqd1;
-    let dn1z_dqd1: f64 = dtau2_dqd1 + c2 * da2x_dqd1 - s2 * dac2y_dqd1;
-    let dtau1_dqd1: f64 = dn1z_dqd1 + 0.05;
-    let dtau1_dqd2: f64 = -s2 * w2z;
+    let t5: f64 = -s2 * qd[1];
+    let dtau2_dqd1: f64 = s2 * qd[0];
+    let dtau1_dqd2: f64 = t5 - dtau2_dqd1;
+    let dtau1_dqd1: f64 = t5 + 0.05;
     (
         [[dtau1_dq1, dtau1_dq2], [dtau2_dq1, dtau2_dq2]],
         [[dtau1_dqd1, dtau1_dqd2], [dtau2_dqd1, 0.05]],
@@ -706,7 +706,7 @@ pub fn forward_dynamics_batch(
 
 /// The derivatives of `forward_dynamics` under torques `τ`: `(∂q̈/∂q, ∂q̈/∂q̇, M⁻¹)`, row `i`, column `j` the derivative of `q̈ᵢ` by `qⱼ` (by `q̇ⱼ`, by `τⱼ`): 1/s², 1/s and 1/(kg·m²) for revolute joints.
 ///
-/// What a linearisation of `ẋ = f(x, τ)`, `x = [q; q̇]`, needs: `A = [[0, I], [∂q̈/∂q, ∂q̈/∂q̇]]`, `B = [[0], [M⁻¹]]`. Coulomb friction adds nothing, as for `inverse_dynamics_derivatives`. Exact: `∂q̈/∂x = −M⁻¹ ∂τ/∂x` at `q̈ = forward_dynamics(q, q̇, τ)` (`τ(q, q̇, q̈(q, q̇, τ))` is `τ` itself), with `∂τ/∂x` the torques' graph differentiated at those accelerations held fixed, and `M⁻¹` applied by the factors `M = L D Lᵀ` that forward dynamics computes.
+/// What a linearisation of `ẋ = f(x, τ)`, `x = [q; q̇]`, needs: `A = [[0, I], [∂q̈/∂q, ∂q̈/∂q̇]]`, `B = [[0], [M⁻¹]]`. Coulomb friction adds nothing, as for `inverse_dynamics_derivatives`. Exact: `∂q̈/∂x = −M⁻¹ ∂τ/∂x` at `q̈ = forward_dynamics(q, q̇, τ)` (`τ(q, q̇, q̈(q, q̇, τ))` is `τ` itself), with `∂τ/∂x` the torques' graph differentiated at those accelerations held fixed (or, where it takes fewer operations, `∂τ/∂q̇ = 2C + diag(viscous)` from the Christoffel symbols of `M`), and `M⁻¹` applied by the factors `M = L D Lᵀ` that forward dynamics computes.
 ///
 /// Steps:
 /// 1. Each joint frame in the one before it: its placement, then its joint's motion.
@@ -716,10 +716,10 @@ pub fn forward_dynamics_batch(
 /// 5. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
 /// 6. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
 /// 7. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
-/// 8. `∂τ/∂qⱼ`, `∂τ/∂q̇ⱼ` of the torques at those accelerations (`dtau1_dq2`, `dtau1_dqd2`).
+/// 8. `∂τ/∂qⱼ` of the torques at those accelerations (`dtau1_dq2`), and `∂τ/∂q̇ = 2C + diag(viscous)` from the Christoffel symbols of `M` (`dtau1_dqd2`).
 /// 9. Each column of `∂q̈/∂q`, `∂q̈/∂q̇` and `M⁻¹` by the same factors: `M x = −∂τ/∂xⱼ`, `M x = eⱼ` (`dqdd1_dq2`, `dqdd1_dtau2`).
 ///
-/// Computed in the unrolled Newton–Euler (62 mul, 46 add, 2 div, 2 trig).
+/// Computed in the unrolled recursion (57 mul, 44 add, 2 div, 2 trig; the unrolled Newton–Euler would take 62 mul, 46 add, 2 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -764,20 +764,17 @@ pub fn forward_dynamics_derivatives(
     let df2y_dq1: f64 = t2 - s2 * a1y;
     let dtau2_dq1: f64 = 0.5 * dac2x_dq1;
     let dtau1_dq1: f64 = dtau2_dq1 + c2 * dac2x_dq1 - s2 * df2y_dq1 - 4.905 * c1;
-    let t7: f64 = 2.0 * qd[0];
-    let dac2x_dqd1: f64 = s2 * t7;
-    let ddac2x_dq2_dqd1: f64 = c2 * t7;
-    let df2y_dqd1: f64 = w2z + ddac2x_dq2_dqd1;
-    let dtau2_dqd1: f64 = 0.5 * dac2x_dqd1;
-    let dtau1_dqd1: f64 = dtau2_dqd1 + c2 * dac2x_dqd1 - s2 * df2y_dqd1 + 0.05;
-    let t8: f64 = s2 * w2z;
-    let t9: f64 = qdd1 - da1y_dq1;
-    let t10: f64 = c2 * t9;
-    let dac2x_dq2: f64 = t5 - s2 * t9;
+    let t7: f64 = -s2 * qd[1];
+    let dtau2_dqd1: f64 = s2 * qd[0];
+    let dtau1_dqd2: f64 = t7 - dtau2_dqd1;
+    let dtau1_dqd1: f64 = t7 + 0.05;
+    let t8: f64 = qdd1 - da1y_dq1;
+    let t9: f64 = c2 * t8;
+    let dac2x_dq2: f64 = t5 - s2 * t8;
     let dw2z: f64 = qdd2 + qdd1;
-    let ac2x: f64 = t3 + t10 + 0.5 * dw2z;
+    let ac2x: f64 = t3 + t9 + 0.5 * dw2z;
     let f2y: f64 = t6 + dac2x_dq2;
-    let df2y_dq2: f64 = -t3 - t10;
+    let df2y_dq2: f64 = -t3 - t9;
     let dtau2_dq2: f64 = 0.5 * dac2x_dq2;
     let dtau1_dq2: f64 = dtau2_dq2 + c2 * dac2x_dq2 - s2 * ac2x
         - (c2 * f2y + s2 * df2y_dq2);
@@ -787,8 +784,8 @@ pub fn forward_dynamics_derivatives(
     let dqdd1_dq2: f64 = -inv_d1 * dtau1_dq2 - l21 * dqdd2_dq2;
     let dqdd2_dqd1: f64 = dqdd2_dtau2 * (l21 * dtau1_dqd1 - dtau2_dqd1);
     let dqdd1_dqd1: f64 = -inv_d1 * dtau1_dqd1 - l21 * dqdd2_dqd1;
-    let dqdd2_dqd2: f64 = dqdd2_dtau2 * (-l21 * t8 - 0.05);
-    let dqdd1_dqd2: f64 = inv_d1 * t8 - l21 * dqdd2_dqd2;
+    let dqdd2_dqd2: f64 = dqdd2_dtau2 * (l21 * dtau1_dqd2 - 0.05);
+    let dqdd1_dqd2: f64 = -inv_d1 * dtau1_dqd2 - l21 * dqdd2_dqd2;
     let dqdd1_dtau2: f64 = -l21 * dqdd2_dtau2;
     let dqdd1_dtau1: f64 = inv_d1 - l21 * dqdd1_dtau2;
     (

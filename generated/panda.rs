@@ -3560,15 +3560,19 @@ pub fn inverse_dynamics_loaded(
 
 /// The derivatives of `inverse_dynamics` at a motion: `(∂τ/∂q, ∂τ/∂q̇)`, row `i`, column `j` the derivative of `τᵢ` by `qⱼ` (by `q̇ⱼ`): N·m/rad and N·m·s/rad (N/m, N·s/m for prismatic joints).
 ///
-/// `∂τ/∂q̈` is `M(q)` (`mass_matrix`). Viscous friction is in `∂τ/∂q̇`; Coulomb friction, `coulomb · sign(q̇)`, is constant away from `q̇ = 0` and adds nothing, at `q̇ = 0` too, where `τ` jumps and has no derivative. Exact: the torques' own expression graph, differentiated.
+/// `∂τ/∂q̈` is `M(q)` (`mass_matrix`). Viscous friction is in `∂τ/∂q̇`; Coulomb friction, `coulomb · sign(q̇)`, is constant away from `q̇ = 0` and adds nothing, at `q̇ = 0` too, where `τ` jumps and has no derivative. Exact: the torques' own expression graph differentiated, or, where it takes fewer operations, `∂τ/∂q̇ = 2C(q, q̇) + diag(viscous)` from the Christoffel symbols of `M`.
 ///
 /// Steps:
 /// 1. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
 /// 2. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
 /// 3. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
-/// 4. `∂τ/∂qⱼ` and `∂τ/∂q̇ⱼ` by differentiating the torques' graph, each derivative named after what it differentiates (`dtau1_dq2`, `dw3z_dqd1`).
+/// 4. `∂τ/∂qⱼ` by differentiating the torques' graph, each derivative named after what it differentiates (`dtau1_dq2`, `dw3z_dq1`).
+/// 5. Each joint frame in the one before it: its placement, then its joint's motion.
+/// 6. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
+/// 7. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
+/// 8. `∂τ/∂q̇ = 2C + diag(viscous)`: `∂M/∂qₖ` by differentiating the graph of `M`, the Christoffel symbols `∂M_ij/∂q_k + ∂M_ik/∂q_j − ∂M_jk/∂q_i` contracted with `q̇`, and the viscous friction on the diagonal (`dtau1_dqd2`).
 ///
-/// Computed in the unrolled Newton–Euler (3938 mul, 3350 add, 0 div, 6 trig).
+/// Computed in the unrolled recursion (3129 mul, 2792 add, 0 div, 6 trig; the unrolled Newton–Euler would take 3938 mul, 3350 add, 0 div, 6 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -3590,474 +3594,756 @@ pub fn inverse_dynamics_derivatives(
         q[5],
         q[6],
     ]);
-    let ddw2y_dqd2: f64 = s2 * qd[0];
-    let t1: f64 = c2 * qd[0];
-    let t2: f64 = s2 * qdd[0];
+    let t1: f64 = s2 * qd[0];
+    let t2: f64 = c2 * qd[0];
+    let t3: f64 = s2 * qdd[0];
     let da2y_dq2: f64 = 9.81 * s2;
     let a3z: f64 = 9.81 * c2;
-    let t3: f64 = qd[1] * t1;
-    let t4: f64 = qd[1] * ddw2y_dqd2;
-    let dw2x: f64 = -t2 - t3;
-    let dw2y: f64 = t4 - c2 * qdd[0];
-    let t5: f64 = c3 * ddw2y_dqd2;
-    let t6: f64 = s3 * qd[1];
-    let w3x: f64 = t6 - t5;
-    let w3y: f64 = s3 * ddw2y_dqd2 + c3 * qd[1];
-    let t7: f64 = c3 * dw2x;
-    let t8: f64 = s3 * qdd[1];
-    let t9: f64 = c3 * qdd[1] - s3 * dw2x;
+    let t4: f64 = qd[1] * t2;
+    let t5: f64 = qd[1] * t1;
+    let dw2x: f64 = -t3 - t4;
+    let dw2y: f64 = t5 - c2 * qdd[0];
+    let t6: f64 = c3 * t1;
+    let t7: f64 = s3 * qd[1];
+    let w3x: f64 = t7 - t6;
+    let w3y: f64 = s3 * t1 + c3 * qd[1];
+    let t8: f64 = c3 * dw2x;
+    let t9: f64 = s3 * qdd[1];
+    let t10: f64 = c3 * qdd[1] - s3 * dw2x;
     let da3y_dq3: f64 = c3 * da2y_dq2;
     let a3y: f64 = s3 * da2y_dq2;
-    let t10: f64 = qd[2] * w3y;
-    let w3z: f64 = qd[2] + t1;
-    let dw3x: f64 = t7 + t8 + t10;
-    let dw3y: f64 = t9 - qd[2] * w3x;
+    let t11: f64 = qd[2] * w3y;
+    let w3z: f64 = qd[2] + t2;
+    let dw3x: f64 = t8 + t9 + t11;
+    let dw3y: f64 = t10 - qd[2] * w3x;
     let dw3z: f64 = qdd[2] - dw2y;
-    let t11: f64 = w3x * w3x;
-    let t12: f64 = w3y * w3y;
-    let t13: f64 = w3z * w3z;
-    let t14: f64 = t12 + t13;
-    let t15: f64 = w3x * w3y;
-    let u3_12: f64 = t15 - dw3z;
-    let t16: f64 = w3x * w3z;
-    let u3_13: f64 = dw3y + t16;
-    let u3_21: f64 = dw3z + t15;
-    let t17: f64 = w3y * w3z;
-    let u3_23: f64 = t17 - dw3x;
-    let u3_31: f64 = t16 - dw3y;
-    let u3_32: f64 = dw3x + t17;
-    let t18: f64 = t11 + t12;
-    let t19: f64 = 0.316 * u3_13 - da3y_dq3 - 0.0825 * t14;
+    let t12: f64 = w3x * w3x;
+    let t13: f64 = w3y * w3y;
+    let t14: f64 = w3z * w3z;
+    let t15: f64 = t13 + t14;
+    let t16: f64 = w3x * w3y;
+    let u3_12: f64 = t16 - dw3z;
+    let t17: f64 = w3x * w3z;
+    let u3_13: f64 = dw3y + t17;
+    let u3_21: f64 = dw3z + t16;
+    let t18: f64 = w3y * w3z;
+    let u3_23: f64 = t18 - dw3x;
+    let u3_31: f64 = t17 - dw3y;
+    let u3_32: f64 = dw3x + t18;
+    let t19: f64 = t12 + t13;
+    let t20: f64 = 0.316 * u3_13 - da3y_dq3 - 0.0825 * t15;
     let a4z: f64 = -(a3y + 0.0825 * u3_21 + 0.316 * u3_23);
-    let t20: f64 = a3z + 0.0825 * u3_31 - 0.316 * t18;
-    let t21: f64 = c4 * w3x;
-    let t22: f64 = s4 * w3z;
-    let w4x: f64 = t21 + t22;
+    let t21: f64 = a3z + 0.0825 * u3_31 - 0.316 * t19;
+    let t22: f64 = c4 * w3x;
+    let t23: f64 = s4 * w3z;
+    let w4x: f64 = t22 + t23;
     let w4y: f64 = c4 * w3z - s4 * w3x;
-    let t23: f64 = c4 * dw3x;
-    let t24: f64 = s4 * dw3z;
-    let t25: f64 = c4 * dw3z - s4 * dw3x;
-    let t26: f64 = c4 * t19;
-    let t27: f64 = s4 * t20;
-    let a4x: f64 = t26 + t27;
-    let a4y: f64 = c4 * t20 - s4 * t19;
-    let t28: f64 = qd[3] * w4y;
+    let t24: f64 = c4 * dw3x;
+    let t25: f64 = s4 * dw3z;
+    let t26: f64 = c4 * dw3z - s4 * dw3x;
+    let t27: f64 = c4 * t20;
+    let t28: f64 = s4 * t21;
+    let a4x: f64 = t27 + t28;
+    let a4y: f64 = c4 * t21 - s4 * t20;
+    let t29: f64 = qd[3] * w4y;
     let w4z: f64 = qd[3] - w3y;
-    let dw4x: f64 = t23 + t24 + t28;
-    let dw4y: f64 = t25 - qd[3] * w4x;
+    let dw4x: f64 = t24 + t25 + t29;
+    let dw4y: f64 = t26 - qd[3] * w4x;
     let dw4z: f64 = qdd[3] - dw3y;
-    let t29: f64 = w4x * w4x;
-    let t30: f64 = w4y * w4y;
-    let t31: f64 = w4z * w4z;
-    let t32: f64 = t30 + t31;
-    let t33: f64 = w4x * w4y;
-    let u4_12: f64 = t33 - dw4z;
-    let t34: f64 = w4x * w4z;
-    let u4_13: f64 = dw4y + t34;
-    let u4_21: f64 = dw4z + t33;
-    let t35: f64 = w4y * w4z;
-    let u4_23: f64 = t35 - dw4x;
-    let u4_31: f64 = t34 - dw4y;
-    let u4_32: f64 = dw4x + t35;
-    let t36: f64 = a4x + 0.0825 * t32;
+    let t30: f64 = w4x * w4x;
+    let t31: f64 = w4y * w4y;
+    let t32: f64 = w4z * w4z;
+    let t33: f64 = t31 + t32;
+    let t34: f64 = w4x * w4y;
+    let u4_12: f64 = t34 - dw4z;
+    let t35: f64 = w4x * w4z;
+    let u4_13: f64 = dw4y + t35;
+    let u4_21: f64 = dw4z + t34;
+    let t36: f64 = w4y * w4z;
+    let u4_23: f64 = t36 - dw4x;
+    let u4_31: f64 = t35 - dw4y;
+    let u4_32: f64 = dw4x + t36;
+    let t37: f64 = a4x + 0.0825 * t33;
     let a5z: f64 = a4y - 0.0825 * u4_21;
-    let t37: f64 = a4z - 0.0825 * u4_31;
-    let t38: f64 = c5 * w4x;
-    let t39: f64 = s5 * w4z;
-    let w5x: f64 = t38 - t39;
+    let t38: f64 = a4z - 0.0825 * u4_31;
+    let t39: f64 = c5 * w4x;
+    let t40: f64 = s5 * w4z;
+    let w5x: f64 = t39 - t40;
     let w5y: f64 = -s5 * w4x - c5 * w4z;
-    let t40: f64 = c5 * dw4x;
-    let t41: f64 = s5 * dw4z;
-    let t42: f64 = -s5 * dw4x - c5 * dw4z;
-    let t43: f64 = c5 * t36;
-    let t44: f64 = s5 * t37;
-    let a5x: f64 = t43 - t44;
-    let a5y: f64 = -s5 * t36 - c5 * t37;
-    let t45: f64 = qd[4] * w5y;
+    let t41: f64 = c5 * dw4x;
+    let t42: f64 = s5 * dw4z;
+    let t43: f64 = -s5 * dw4x - c5 * dw4z;
+    let t44: f64 = c5 * t37;
+    let t45: f64 = s5 * t38;
+    let a5x: f64 = t44 - t45;
+    let a5y: f64 = -s5 * t37 - c5 * t38;
+    let t46: f64 = qd[4] * w5y;
     let w5z: f64 = qd[4] + w4y;
-    let dw5x: f64 = t40 - t41 + t45;
-    let dw5y: f64 = t42 - qd[4] * w5x;
+    let dw5x: f64 = t41 - t42 + t46;
+    let dw5y: f64 = t43 - qd[4] * w5x;
     let dw5z: f64 = qdd[4] + dw4y;
-    let t46: f64 = w5x * w5x;
-    let t47: f64 = w5y * w5y;
-    let t48: f64 = w5z * w5z;
-    let t49: f64 = w5x * w5y;
-    let u5_12: f64 = t49 - dw5z;
-    let t50: f64 = w5x * w5z;
-    let u5_13: f64 = dw5y + t50;
-    let u5_21: f64 = dw5z + t49;
-    let t51: f64 = w5y * w5z;
-    let u5_23: f64 = t51 - dw5x;
-    let u5_31: f64 = t50 - dw5y;
-    let u5_32: f64 = dw5x + t51;
-    let t52: f64 = t46 + t47;
-    let t53: f64 = a5x + 0.384 * u5_13;
+    let t47: f64 = w5x * w5x;
+    let t48: f64 = w5y * w5y;
+    let t49: f64 = w5z * w5z;
+    let t50: f64 = w5x * w5y;
+    let u5_12: f64 = t50 - dw5z;
+    let t51: f64 = w5x * w5z;
+    let u5_13: f64 = dw5y + t51;
+    let u5_21: f64 = dw5z + t50;
+    let t52: f64 = w5y * w5z;
+    let u5_23: f64 = t52 - dw5x;
+    let u5_31: f64 = t51 - dw5y;
+    let u5_32: f64 = dw5x + t52;
+    let t53: f64 = t47 + t48;
+    let t54: f64 = a5x + 0.384 * u5_13;
     let a6z: f64 = -(a5y + 0.384 * u5_23);
-    let t54: f64 = a5z - 0.384 * t52;
-    let t55: f64 = c6 * w5x;
-    let t56: f64 = s6 * w5z;
-    let w6x: f64 = t55 + t56;
+    let t55: f64 = a5z - 0.384 * t53;
+    let t56: f64 = c6 * w5x;
+    let t57: f64 = s6 * w5z;
+    let w6x: f64 = t56 + t57;
     let w6y: f64 = c6 * w5z - s6 * w5x;
-    let t57: f64 = c6 * dw5x;
-    let t58: f64 = s6 * dw5z;
-    let t59: f64 = c6 * dw5z - s6 * dw5x;
-    let t60: f64 = c6 * t53;
-    let t61: f64 = s6 * t54;
-    let a6x: f64 = t60 + t61;
-    let a6y: f64 = c6 * t54 - s6 * t53;
-    let t62: f64 = qd[5] * w6y;
+    let t58: f64 = c6 * dw5x;
+    let t59: f64 = s6 * dw5z;
+    let t60: f64 = c6 * dw5z - s6 * dw5x;
+    let t61: f64 = c6 * t54;
+    let t62: f64 = s6 * t55;
+    let a6x: f64 = t61 + t62;
+    let a6y: f64 = c6 * t55 - s6 * t54;
+    let t63: f64 = qd[5] * w6y;
     let w6z: f64 = qd[5] - w5y;
-    let dw6x: f64 = t57 + t58 + t62;
-    let dw6y: f64 = t59 - qd[5] * w6x;
+    let dw6x: f64 = t58 + t59 + t63;
+    let dw6y: f64 = t60 - qd[5] * w6x;
     let dw6z: f64 = qdd[5] - dw5y;
-    let t63: f64 = w6x * w6x;
-    let t64: f64 = w6y * w6y;
-    let t65: f64 = w6z * w6z;
-    let t66: f64 = t64 + t65;
-    let t67: f64 = w6x * w6y;
-    let u6_12: f64 = t67 - dw6z;
-    let t68: f64 = w6x * w6z;
-    let u6_13: f64 = dw6y + t68;
-    let u6_21: f64 = dw6z + t67;
-    let t69: f64 = w6y * w6z;
-    let u6_23: f64 = t69 - dw6x;
-    let u6_31: f64 = t68 - dw6y;
-    let u6_32: f64 = dw6x + t69;
-    let t70: f64 = a6x - 0.088 * t66;
+    let t64: f64 = w6x * w6x;
+    let t65: f64 = w6y * w6y;
+    let t66: f64 = w6z * w6z;
+    let t67: f64 = t65 + t66;
+    let t68: f64 = w6x * w6y;
+    let u6_12: f64 = t68 - dw6z;
+    let t69: f64 = w6x * w6z;
+    let u6_13: f64 = dw6y + t69;
+    let u6_21: f64 = dw6z + t68;
+    let t70: f64 = w6y * w6z;
+    let u6_23: f64 = t70 - dw6x;
+    let u6_31: f64 = t69 - dw6y;
+    let u6_32: f64 = dw6x + t70;
+    let t71: f64 = a6x - 0.088 * t67;
     let a7z: f64 = -(a6y + 0.088 * u6_21);
-    let t71: f64 = a6z + 0.088 * u6_31;
-    let t72: f64 = c7 * w6x;
-    let t73: f64 = s7 * w6z;
-    let w7x: f64 = t72 + t73;
+    let t72: f64 = a6z + 0.088 * u6_31;
+    let t73: f64 = c7 * w6x;
+    let t74: f64 = s7 * w6z;
+    let w7x: f64 = t73 + t74;
     let w7y: f64 = c7 * w6z - s7 * w6x;
-    let t74: f64 = c7 * dw6x;
-    let t75: f64 = s7 * dw6z;
-    let t76: f64 = c7 * dw6z - s7 * dw6x;
-    let t77: f64 = c7 * t70;
-    let t78: f64 = s7 * t71;
-    let a7x: f64 = t77 + t78;
-    let a7y: f64 = c7 * t71 - s7 * t70;
-    let t79: f64 = qd[6] * w7y;
+    let t75: f64 = c7 * dw6x;
+    let t76: f64 = s7 * dw6z;
+    let t77: f64 = c7 * dw6z - s7 * dw6x;
+    let t78: f64 = c7 * t71;
+    let t79: f64 = s7 * t72;
+    let a7x: f64 = t78 + t79;
+    let a7y: f64 = c7 * t72 - s7 * t71;
+    let t80: f64 = qd[6] * w7y;
     let w7z: f64 = qd[6] - w6y;
-    let dw7x: f64 = t74 + t75 + t79;
-    let dw7y: f64 = t76 - qd[6] * w7x;
+    let dw7x: f64 = t75 + t76 + t80;
+    let dw7y: f64 = t77 - qd[6] * w7x;
     let dw7z: f64 = qdd[6] - dw6y;
-    let t80: f64 = w7x * w7x;
-    let t81: f64 = w7y * w7y;
-    let t82: f64 = w7z * w7z;
-    let t83: f64 = w7x * w7y;
-    let u7_12: f64 = t83 - dw7z;
-    let t84: f64 = w7x * w7z;
-    let u7_13: f64 = dw7y + t84;
-    let u7_21: f64 = dw7z + t83;
-    let t85: f64 = w7y * w7z;
-    let u7_23: f64 = t85 - dw7x;
-    let u7_31: f64 = t84 - dw7y;
-    let u7_32: f64 = dw7x + t85;
-    let ac7x: f64 = a7x - 0.010_517 * (t81 + t82) - 0.004_252 * u7_12
+    let t81: f64 = w7x * w7x;
+    let t82: f64 = w7y * w7y;
+    let t83: f64 = w7z * w7z;
+    let t84: f64 = w7x * w7y;
+    let u7_12: f64 = t84 - dw7z;
+    let t85: f64 = w7x * w7z;
+    let u7_13: f64 = dw7y + t85;
+    let u7_21: f64 = dw7z + t84;
+    let t86: f64 = w7y * w7z;
+    let u7_23: f64 = t86 - dw7x;
+    let u7_31: f64 = t85 - dw7y;
+    let u7_32: f64 = dw7x + t86;
+    let ac7x: f64 = a7x - 0.010_517 * (t82 + t83) - 0.004_252 * u7_12
         + 0.061_597 * u7_13;
-    let ac7y: f64 = a7y + 0.010_517 * u7_21 + 0.004_252 * (t80 + t82)
+    let ac7y: f64 = a7y + 0.010_517 * u7_21 + 0.004_252 * (t81 + t83)
         + 0.061_597 * u7_23;
     let ac7z: f64 = a7z + 0.010_517 * u7_31 - 0.004_252 * u7_32
-        - 0.061_597 * (t80 + t81);
+        - 0.061_597 * (t81 + t82);
     let f7x: f64 = 0.735_522 * ac7x;
     let f7y: f64 = 0.735_522 * ac7y;
     let f7z: f64 = 0.735_522 * ac7z;
     let idw7x: f64 = 0.012_516 * dw7x - 0.000_428 * dw7y - 0.001_196 * dw7z;
     let idw7y: f64 = 0.010_027 * dw7y - 0.000_428 * dw7x - 0.000_741 * dw7z;
     let idw7z: f64 = 0.004_815 * dw7z - 0.001_196 * dw7x - 0.000_741 * dw7y;
-    let t86: f64 = -0.000_428 * w7y;
-    let t87: f64 = -0.001_196 * w7z;
-    let iw7x: f64 = 0.012_516 * w7x + t86 + t87;
-    let t88: f64 = 0.000_428 * w7x;
-    let t89: f64 = -0.000_741 * w7z;
-    let iw7y: f64 = 0.010_027 * w7y - t88 + t89;
+    let t87: f64 = -0.000_428 * w7y;
+    let iw7x: f64 = 0.012_516 * w7x + t87 - 0.001_196 * w7z;
+    let iw7y: f64 = 0.010_027 * w7y - 0.000_428 * w7x - 0.000_741 * w7z;
     let iw7z: f64 = 0.004_815 * w7z - 0.001_196 * w7x - 0.000_741 * w7y;
-    let t90: f64 = w7y * iw7z;
-    let n7x: f64 = idw7x + t90 - w7z * iw7y - 0.003_127_439_543_999_999_6 * ac7z
+    let t88: f64 = w7y * iw7z;
+    let n7x: f64 = idw7x + t88 - w7z * iw7y - 0.003_127_439_543_999_999_6 * ac7z
         - 0.045_305_948_634 * ac7y;
     let n7y: f64 = idw7y + w7z * iw7x - w7x * iw7z + 0.045_305_948_634 * ac7x
         - 0.007_735_484_874 * ac7z;
     let tau7: f64 = idw7z + w7x * iw7y - w7y * iw7x + 0.007_735_484_874 * ac7y
         + 0.003_127_439_543_999_999_6 * ac7x;
-    let t91: f64 = c7 * f7x;
-    let t92: f64 = -s7 * f7y;
-    let t93: f64 = s7 * f7x;
-    let t94: f64 = c7 * f7y;
-    let t95: f64 = t93 + t94;
-    let t96: f64 = c7 * n7x;
-    let t97: f64 = -s7 * n7y;
-    let t98: f64 = s7 * n7x;
-    let t99: f64 = c7 * n7y;
-    let ac6x: f64 = a6x - 0.060_149 * t66 - 0.014_117 * u6_12 - 0.010_517 * u6_13;
-    let ac6y: f64 = a6y + 0.060_149 * u6_21 + 0.014_117 * (t63 + t65)
+    let t89: f64 = c7 * f7x;
+    let t90: f64 = -s7 * f7y;
+    let t91: f64 = s7 * f7x;
+    let t92: f64 = c7 * f7y;
+    let t93: f64 = t91 + t92;
+    let t94: f64 = c7 * n7x;
+    let t95: f64 = -s7 * n7y;
+    let t96: f64 = s7 * n7x;
+    let t97: f64 = c7 * n7y;
+    let ac6x: f64 = a6x - 0.060_149 * t67 - 0.014_117 * u6_12 - 0.010_517 * u6_13;
+    let ac6y: f64 = a6y + 0.060_149 * u6_21 + 0.014_117 * (t64 + t66)
         - 0.010_517 * u6_23;
     let ac6z: f64 = a6z + 0.060_149 * u6_31 - 0.014_117 * u6_32
-        + 0.010_517 * (t63 + t64);
+        + 0.010_517 * (t64 + t65);
     let idw6x: f64 = 0.001_964 * dw6x + 0.000_109 * dw6y - 0.001_158 * dw6z;
     let idw6y: f64 = 0.000_109 * dw6x + 0.004_354 * dw6y + 0.000_341 * dw6z;
     let idw6z: f64 = 0.000_341 * dw6y - 0.001_158 * dw6x + 0.005_433 * dw6z;
-    let t100: f64 = 0.000_109 * w6y;
-    let t101: f64 = -0.001_158 * w6z;
-    let iw6x: f64 = 0.001_964 * w6x + t100 + t101;
-    let t102: f64 = 0.000_109 * w6x;
-    let t103: f64 = 0.000_341 * w6z;
-    let iw6y: f64 = t102 + 0.004_354 * w6y + t103;
+    let t98: f64 = 0.000_109 * w6y;
+    let iw6x: f64 = 0.001_964 * w6x + t98 - 0.001_158 * w6z;
+    let iw6y: f64 = 0.000_109 * w6x + 0.004_354 * w6y + 0.000_341 * w6z;
     let iw6z: f64 = 0.000_341 * w6y - 0.001_158 * w6x + 0.005_433 * w6z;
-    let t104: f64 = w6y * iw6z;
-    let f6x: f64 = t91 + t92 + 1.666_555 * ac6x;
+    let t99: f64 = w6y * iw6z;
+    let f6x: f64 = t89 + t90 + 1.666_555 * ac6x;
     let f6y: f64 = 1.666_555 * ac6y - f7z;
-    let f6z: f64 = t95 + 1.666_555 * ac6z;
-    let n6x: f64 = t96 + t97 + idw6x + t104 - w6z * iw6y
+    let f6z: f64 = t93 + 1.666_555 * ac6z;
+    let n6x: f64 = t94 + t95 + idw6x + t99 - w6z * iw6y
         + 0.017_527_158_935_000_002 * ac6y - 0.023_526_756_935 * ac6z;
-    let n6y: f64 = -tau7 - 0.088 * t95 + idw6y + w6z * iw6x - w6x * iw6z
+    let n6y: f64 = -tau7 - 0.088 * t93 + idw6y + w6z * iw6x - w6x * iw6z
         - 0.017_527_158_935_000_002 * ac6x - 0.100_241_616_695_000_01 * ac6z;
-    let tau6: f64 = t98 + t99 - 0.064_725_936 * ac7z + idw6z + w6x * iw6y - w6y * iw6x
+    let tau6: f64 = t96 + t97 - 0.064_725_936 * ac7z + idw6z + w6x * iw6y - w6y * iw6x
         + 0.100_241_616_695_000_01 * ac6y + 0.023_526_756_935 * ac6x;
-    let t105: f64 = c6 * f6x;
-    let t106: f64 = -s6 * f6y;
-    let t107: f64 = t105 + t106;
-    let t108: f64 = s6 * f6x;
-    let t109: f64 = c6 * f6y;
-    let t110: f64 = c6 * n6x;
-    let t111: f64 = -s6 * n6y;
-    let t112: f64 = s6 * n6x;
-    let t113: f64 = c6 * n6y;
-    let ac5x: f64 = a5x + 0.011_953 * (t47 + t48) + 0.041_065 * u5_12
+    let t100: f64 = c6 * f6x;
+    let t101: f64 = -s6 * f6y;
+    let t102: f64 = t100 + t101;
+    let t103: f64 = s6 * f6x;
+    let t104: f64 = c6 * f6y;
+    let t105: f64 = c6 * n6x;
+    let t106: f64 = -s6 * n6y;
+    let t107: f64 = s6 * n6x;
+    let t108: f64 = c6 * n6y;
+    let ac5x: f64 = a5x + 0.011_953 * (t48 + t49) + 0.041_065 * u5_12
         + 0.345_563 * u5_13;
-    let ac5y: f64 = a5y - 0.011_953 * u5_21 - 0.041_065 * (t46 + t48)
+    let ac5y: f64 = a5y - 0.011_953 * u5_21 - 0.041_065 * (t47 + t49)
         + 0.345_563 * u5_23;
-    let ac5z: f64 = a5z - 0.011_953 * u5_31 + 0.041_065 * u5_32 - 0.345_563 * t52;
+    let ac5z: f64 = a5z - 0.011_953 * u5_31 + 0.041_065 * u5_32 - 0.345_563 * t53;
     let idw5x: f64 = 0.035_549 * dw5x - 0.002_117 * dw5y - 0.004_037 * dw5z;
     let idw5y: f64 = 0.029_474 * dw5y - 0.002_117 * dw5x + 0.000_229 * dw5z;
     let idw5z: f64 = 0.000_229 * dw5y - 0.004_037 * dw5x + 0.008_627 * dw5z;
-    let t114: f64 = -0.002_117 * w5y;
-    let t115: f64 = -0.004_037 * w5z;
-    let iw5x: f64 = 0.035_549 * w5x + t114 + t115;
-    let t116: f64 = 0.002_117 * w5x;
-    let t117: f64 = 0.000_229 * w5z;
-    let iw5y: f64 = 0.029_474 * w5y - t116 + t117;
+    let t109: f64 = -0.002_117 * w5y;
+    let iw5x: f64 = 0.035_549 * w5x + t109 - 0.004_037 * w5z;
+    let iw5y: f64 = 0.029_474 * w5y - 0.002_117 * w5x + 0.000_229 * w5z;
     let iw5z: f64 = 0.000_229 * w5y - 0.004_037 * w5x + 0.008_627 * w5z;
-    let t118: f64 = w5y * iw5z;
-    let f5x: f64 = t107 + 1.225_946 * ac5x;
+    let t110: f64 = w5y * iw5z;
+    let f5x: f64 = t102 + 1.225_946 * ac5x;
     let f5y: f64 = 1.225_946 * ac5y - f6z;
-    let f5z: f64 = t108 + t109 + 1.225_946 * ac5z;
-    let n5x: f64 = t110 + t111 + 0.384 * f6z + idw5x + t118 - w5z * iw5y
+    let f5z: f64 = t103 + t104 + 1.225_946 * ac5z;
+    let n5x: f64 = t105 + t106 + 0.384 * f6z + idw5x + t110 - w5z * iw5y
         + 0.050_343_472_49 * ac5z - 0.423_641_577_598_000_03 * ac5y;
-    let n5y: f64 = 0.384 * t107 - tau6 + idw5y + w5z * iw5x - w5x * iw5z
+    let n5y: f64 = 0.384 * t102 - tau6 + idw5y + w5z * iw5x - w5x * iw5z
         + 0.423_641_577_598_000_03 * ac5x + 0.014_653_732_538 * ac5z;
-    let tau5: f64 = t112 + t113 + idw5z + w5x * iw5y - w5y * iw5x
+    let tau5: f64 = t107 + t108 + idw5z + w5x * iw5y - w5y * iw5x
         - 0.014_653_732_538 * ac5y - 0.050_343_472_49 * ac5x;
-    let t119: f64 = c5 * f5x;
-    let t120: f64 = -s5 * f5y;
-    let t121: f64 = s5 * f5x;
-    let t122: f64 = c5 * f5y;
-    let t123: f64 = t121 + t122;
-    let t124: f64 = c5 * n5x;
-    let t125: f64 = -s5 * n5y;
-    let t126: f64 = s5 * n5x;
-    let t127: f64 = c5 * n5y;
-    let ac4x: f64 = a4x + 0.05317 * t32 + 0.104_419 * u4_12 + 0.027_454 * u4_13;
-    let ac4y: f64 = a4y - 0.05317 * u4_21 - 0.104_419 * (t29 + t31) + 0.027_454 * u4_23;
-    let ac4z: f64 = a4z + 0.104_419 * u4_32 - 0.05317 * u4_31 - 0.027_454 * (t29 + t30);
+    let t111: f64 = c5 * f5x;
+    let t112: f64 = -s5 * f5y;
+    let t113: f64 = s5 * f5x;
+    let t114: f64 = c5 * f5y;
+    let t115: f64 = t113 + t114;
+    let t116: f64 = c5 * n5x;
+    let t117: f64 = -s5 * n5y;
+    let t118: f64 = s5 * n5x;
+    let t119: f64 = c5 * n5y;
+    let ac4x: f64 = a4x + 0.05317 * t33 + 0.104_419 * u4_12 + 0.027_454 * u4_13;
+    let ac4y: f64 = a4y - 0.05317 * u4_21 - 0.104_419 * (t30 + t32) + 0.027_454 * u4_23;
+    let ac4z: f64 = a4z + 0.104_419 * u4_32 - 0.05317 * u4_31 - 0.027_454 * (t30 + t31);
     let idw4x: f64 = 0.025_853 * dw4x + 0.007_796 * dw4y - 0.001_332 * dw4z;
     let idw4y: f64 = 0.007_796 * dw4x + 0.019_552 * dw4y + 0.008_641 * dw4z;
     let idw4z: f64 = 0.008_641 * dw4y - 0.001_332 * dw4x + 0.028_323 * dw4z;
-    let t128: f64 = 0.007_796 * w4y;
-    let t129: f64 = -0.001_332 * w4z;
-    let iw4x: f64 = 0.025_853 * w4x + t128 + t129;
-    let t130: f64 = 0.007_796 * w4x;
-    let t131: f64 = 0.008_641 * w4z;
-    let iw4y: f64 = t130 + 0.019_552 * w4y + t131;
+    let t120: f64 = 0.007_796 * w4y;
+    let iw4x: f64 = 0.025_853 * w4x + t120 - 0.001_332 * w4z;
+    let iw4y: f64 = 0.007_796 * w4x + 0.019_552 * w4y + 0.008_641 * w4z;
     let iw4z: f64 = 0.008_641 * w4y - 0.001_332 * w4x + 0.028_323 * w4z;
-    let t132: f64 = w4y * iw4z;
-    let f4x: f64 = t119 + t120 + 3.587_895 * ac4x;
+    let t121: f64 = w4y * iw4z;
+    let f4x: f64 = t111 + t112 + 3.587_895 * ac4x;
     let f4y: f64 = f5z + 3.587_895 * ac4y;
-    let f4z: f64 = 3.587_895 * ac4z - t123;
-    let n4x: f64 = t124 + t125 + idw4x + t132 - w4z * iw4y + 0.374_644_408_005 * ac4z
+    let f4z: f64 = 3.587_895 * ac4z - t115;
+    let n4x: f64 = t116 + t117 + idw4x + t121 - w4z * iw4y + 0.374_644_408_005 * ac4z
         - 0.098_502_069_33 * ac4y;
-    let n4y: f64 = tau5 - 0.0825 * t123 + idw4y + w4z * iw4x - w4x * iw4z
+    let n4y: f64 = tau5 - 0.0825 * t115 + idw4y + w4z * iw4x - w4x * iw4z
         + 0.098_502_069_33 * ac4x + 0.190_768_377_15 * ac4z;
-    let tau4: f64 = -(t126 + t127) - 0.0825 * f5z + idw4z + w4x * iw4y - w4y * iw4x
+    let tau4: f64 = -(t118 + t119) - 0.0825 * f5z + idw4z + w4x * iw4y - w4y * iw4x
         - 0.190_768_377_15 * ac4y - 0.374_644_408_005 * ac4x;
-    let t133: f64 = c4 * f4x;
-    let t134: f64 = -s4 * f4y;
-    let t135: f64 = s4 * f4x;
-    let t136: f64 = c4 * f4y;
-    let t137: f64 = c4 * n4x;
-    let t138: f64 = -s4 * n4y;
-    let t139: f64 = s4 * n4x;
-    let t140: f64 = c4 * n4y;
-    let ac3x: f64 = 0.039_252 * u3_12 - da3y_dq3 - 0.027_518 * t14 + 0.249_498 * u3_13;
-    let ac3y: f64 = a3y + 0.027_518 * u3_21 - 0.039_252 * (t11 + t13)
+    let t122: f64 = c4 * f4x;
+    let t123: f64 = -s4 * f4y;
+    let t124: f64 = s4 * f4x;
+    let t125: f64 = c4 * f4y;
+    let t126: f64 = c4 * n4x;
+    let t127: f64 = -s4 * n4y;
+    let t128: f64 = s4 * n4x;
+    let t129: f64 = c4 * n4y;
+    let ac3x: f64 = 0.039_252 * u3_12 - da3y_dq3 - 0.027_518 * t15 + 0.249_498 * u3_13;
+    let ac3y: f64 = a3y + 0.027_518 * u3_21 - 0.039_252 * (t12 + t14)
         + 0.249_498 * u3_23;
-    let ac3z: f64 = a3z + 0.027_518 * u3_31 + 0.039_252 * u3_32 - 0.249_498 * t18;
+    let ac3z: f64 = a3z + 0.027_518 * u3_31 + 0.039_252 * u3_32 - 0.249_498 * t19;
     let idw3x: f64 = 0.037_242 * dw3x - 0.004_761 * dw3y - 0.011_396 * dw3z;
     let idw3y: f64 = 0.036_155 * dw3y - 0.004_761 * dw3x - 0.012_805 * dw3z;
     let idw3z: f64 = 0.01083 * dw3z - 0.011_396 * dw3x - 0.012_805 * dw3y;
-    let t141: f64 = -0.004_761 * w3y;
-    let t142: f64 = -0.011_396 * w3z;
-    let iw3x: f64 = 0.037_242 * w3x + t141 + t142;
-    let t143: f64 = 0.004_761 * w3x;
-    let t144: f64 = -0.012_805 * w3z;
-    let iw3y: f64 = 0.036_155 * w3y - t143 + t144;
+    let t130: f64 = -0.004_761 * w3y;
+    let iw3x: f64 = 0.037_242 * w3x + t130 - 0.011_396 * w3z;
+    let iw3y: f64 = 0.036_155 * w3y - 0.004_761 * w3x - 0.012_805 * w3z;
     let iw3z: f64 = 0.01083 * w3z - 0.011_396 * w3x - 0.012_805 * w3y;
-    let t145: f64 = w3y * iw3z;
-    let n3x: f64 = t137 + t138 + 0.316 * f4z + idw3x + t145 - w3z * iw3y
+    let t131: f64 = w3y * iw3z;
+    let n3x: f64 = t126 + t127 + 0.316 * f4z + idw3x + t131 - w3z * iw3y
         + 0.126_729_164_208 * ac3z - 0.805_530_240_792 * ac3y;
-    let n3y: f64 = 0.316 * (t133 + t134) - 0.0825 * (t135 + t136) - tau4 + idw3y
+    let n3y: f64 = 0.316 * (t122 + t123) - 0.0825 * (t124 + t125) - tau4 + idw3y
         + w3z * iw3x - w3x * iw3z + 0.805_530_240_792 * ac3x - 0.088_844_724_872 * ac3z;
-    let tau3: f64 = t139 + t140 - 0.0825 * f4z + idw3z + w3x * iw3y - w3y * iw3x
+    let tau3: f64 = t128 + t129 - 0.0825 * f4z + idw3z + w3x * iw3y - w3y * iw3x
         + 0.088_844_724_872 * ac3y - 0.126_729_164_208 * ac3x;
-    let t146: f64 = c3 * n3x;
-    let t147: f64 = -s3 * n3y;
-    let t148: f64 = ddw2y_dqd2 * ddw2y_dqd2;
-    let t149: f64 = t1 * t1;
-    let t150: f64 = qd[1] * qd[1];
-    let t151: f64 = ddw2y_dqd2 * t1;
-    let u2_12: f64 = t151 - qdd[1];
-    let u2_13: f64 = dw2y - t4;
-    let u2_21: f64 = qdd[1] + t151;
-    let u2_23: f64 = -t3 - dw2x;
-    let u2_31: f64 = -t4 - dw2y;
-    let u2_32: f64 = dw2x - t3;
-    let ac2x: f64 = 0.003_141 * (t149 + t150) - da2y_dq2 - 0.02872 * u2_12
+    let t132: f64 = c3 * n3x;
+    let t133: f64 = -s3 * n3y;
+    let t134: f64 = t1 * t1;
+    let t135: f64 = t2 * t2;
+    let t136: f64 = qd[1] * qd[1];
+    let t137: f64 = t1 * t2;
+    let u2_12: f64 = t137 - qdd[1];
+    let u2_13: f64 = dw2y - t5;
+    let u2_21: f64 = qdd[1] + t137;
+    let u2_23: f64 = -t4 - dw2x;
+    let u2_31: f64 = -t5 - dw2y;
+    let u2_32: f64 = dw2x - t4;
+    let ac2x: f64 = 0.003_141 * (t135 + t136) - da2y_dq2 - 0.02872 * u2_12
         + 0.003_495 * u2_13;
-    let ac2y: f64 = 0.02872 * (t148 + t150) - a3z - 0.003_141 * u2_21
+    let ac2y: f64 = 0.02872 * (t134 + t136) - a3z - 0.003_141 * u2_21
         + 0.003_495 * u2_23;
-    let ac2z: f64 = -0.003_141 * u2_31 - 0.02872 * u2_32 - 0.003_495 * (t148 + t149);
-    let t152: f64 = -0.003_925 * dw2y;
-    let idw2x: f64 = 0.007_962 * dw2x + t152 + 0.010_254 * qdd[1];
+    let ac2z: f64 = -0.003_141 * u2_31 - 0.02872 * u2_32 - 0.003_495 * (t134 + t135);
+    let t138: f64 = -0.003_925 * dw2y;
+    let idw2x: f64 = 0.007_962 * dw2x + t138 + 0.010_254 * qdd[1];
     let idw2y: f64 = 0.02811 * dw2y - 0.003_925 * dw2x + 0.000_704 * qdd[1];
-    let t153: f64 = 0.003_925 * t1;
-    let t154: f64 = 0.010_254 * qd[1];
-    let iw2x: f64 = t153 - 0.007_962 * ddw2y_dqd2 + t154;
-    let t155: f64 = 0.003_925 * ddw2y_dqd2;
-    let t156: f64 = 0.000_704 * qd[1];
-    let iw2y: f64 = t155 - 0.02811 * t1 + t156;
-    let iw2z: f64 = 0.025_995 * qd[1] - 0.010_254 * ddw2y_dqd2 - 0.000_704 * t1;
-    let t157: f64 = t1 * iw2z;
-    let t158: f64 = ddw2y_dqd2 * iw2z;
-    let n2x: f64 = t146 + t147 + idw2x - t157 - qd[1] * iw2y
+    let t139: f64 = 0.003_925 * t2;
+    let iw2x: f64 = t139 - 0.007_962 * t1 + 0.010_254 * qd[1];
+    let t140: f64 = 0.003_925 * t1;
+    let iw2y: f64 = t140 - 0.02811 * t2 + 0.000_704 * qd[1];
+    let iw2z: f64 = 0.025_995 * qd[1] - 0.010_254 * t1 - 0.000_704 * t2;
+    let t141: f64 = t2 * iw2z;
+    let t142: f64 = t1 * iw2z;
+    let n2x: f64 = t132 + t133 + idw2x - t141 - qd[1] * iw2y
         - 0.018_579_714_719_999_998 * ac2z - 0.002_261_006_369_999_999_7 * ac2y;
-    let n2y: f64 = idw2y + qd[1] * iw2x + t158 + 0.002_261_006_369_999_999_7 * ac2x
+    let n2y: f64 = idw2y + qd[1] * iw2x + t142 + 0.002_261_006_369_999_999_7 * ac2x
         + 0.002_031_994_566 * ac2z - tau3;
-    let ddw2y_dq2: f64 = t2 + t3;
-    let dw3x_dq2: f64 = -c3 * t1;
-    let dw3y_dq2: f64 = s3 * t1;
+    let t143: f64 = 0.007_735_484_874 * c7;
+    let t144: f64 = 0.003_127_439_543_999_999_6 * s7;
+    let hr7x: f64 = t143 + t144;
+    let t145: f64 = 0.007_735_484_874 * s7;
+    let t146: f64 = 0.003_127_439_543_999_999_6 * c7;
+    let hr7z: f64 = t145 - t146;
+    let t147: f64 = 0.000_395_108_718_315_752 * s7;
+    let t148: f64 = 0.015_320_008_390_949_585 * c7 + t147;
+    let t149: f64 = 0.000_395_108_718_315_752 * c7;
+    let t150: f64 = -t149 - 0.012_899_064_612_428_356 * s7;
+    let t151: f64 = 0.001_672_482_661_783_778 * c7;
+    let t152: f64 = 0.000_548_359_106_408_232 * s7;
+    let n7at6x: f64 = t152 - t151;
+    let t153: f64 = 0.015_320_008_390_949_585 * s7;
+    let t154: f64 = t153 - t149;
+    let t155: f64 = 0.012_899_064_612_428_356 * c7;
+    let t156: f64 = t155 - t147;
+    let t157: f64 = 0.001_672_482_661_783_778 * s7;
+    let t158: f64 = 0.000_548_359_106_408_232 * c7;
+    let m67: f64 = -t157 - t158;
+    let t159: f64 = c7 * t148;
+    let t160: f64 = s7 * t150;
+    let ir7_11: f64 = t159 - t160;
+    let t161: f64 = s7 * t148;
+    let t162: f64 = c7 * t150;
+    let ir7_13: f64 = t161 + t162;
+    let dir7_23_dq7: f64 = t151 - t152;
+    let ir7_23: f64 = t157 + t158;
+    let t163: f64 = c7 * t154;
+    let t164: f64 = -s7 * t156;
+    let t165: f64 = s7 * t154;
+    let t166: f64 = c7 * t156;
+    let ir7_33: f64 = t165 + t166;
+    let t167: f64 = -0.088 * hr7z;
+    let t168: f64 = 0.176 * hr7x;
+    let hc6x: f64 = hr7x + 0.164_967_552_695_000_02;
+    let hc6z: f64 = hr7z - 0.017_527_158_935_000_002;
+    let ic6_11: f64 = ir7_11 + 0.002_480_460_358_170_789_3;
+    let ic6_12: f64 = 0.005_511_034_382_675_315 - n7at6x;
+    let ic6_13: f64 = ir7_13 + t167 - 0.000_103_758_917_218_684_92;
+    let t169: f64 = dir7_23_dq7 + 0.005_511_034_382_675_315;
+    let ic6_22: f64 = t168 + 0.021_173_300_468_467_895;
+    let ic6_23: f64 = ir7_23 + 0.000_093_569_097_314_605;
+    let t170: f64 = t163 + t164 + t167 - 0.000_103_758_917_218_684_92;
+    let t171: f64 = 0.000_093_569_097_314_605 - m67;
+    let m66: f64 = ir7_33 + t168 + 0.017_490_442_598_238_946;
+    let t172: f64 = c6 * hc6x;
+    let t173: f64 = 0.068_832_705_569 * s6;
+    let hr6x: f64 = t172 + t173;
+    let t174: f64 = s6 * hc6x;
+    let t175: f64 = 0.068_832_705_569 * c6;
+    let hr6z: f64 = t174 - t175;
+    let t176: f64 = c6 * ic6_11 - s6 * t169;
+    let t177: f64 = c6 * ic6_12 - s6 * ic6_22;
+    let n6at5x: f64 = c6 * ic6_13 - s6 * ic6_23;
+    let t178: f64 = s6 * ic6_11;
+    let t179: f64 = c6 * t169;
+    let t180: f64 = t178 + t179;
+    let t181: f64 = s6 * ic6_12;
+    let t182: f64 = c6 * ic6_22;
+    let t183: f64 = t181 + t182;
+    let t184: f64 = s6 * ic6_13;
+    let t185: f64 = c6 * ic6_23;
+    let m56: f64 = t184 + t185;
+    let t186: f64 = c6 * t176;
+    let t187: f64 = s6 * t177;
+    let ir6_11: f64 = t186 - t187;
+    let t188: f64 = s6 * t176;
+    let t189: f64 = c6 * t177;
+    let ir6_13: f64 = t188 + t189;
+    let dir6_23_dq6: f64 = s6 * t171 - c6 * t170;
+    let t190: f64 = s6 * t170;
+    let t191: f64 = c6 * t171;
+    let ir6_23: f64 = -t190 - t191;
+    let t192: f64 = c6 * t180;
+    let t193: f64 = -s6 * t183;
+    let t194: f64 = s6 * t180;
+    let t195: f64 = c6 * t183;
+    let ir6_33: f64 = t194 + t195;
+    let t196: f64 = 0.768 * hr6z;
+    let t197: f64 = -0.384 * hr6x;
+    let t198: f64 = 0.384 * hc6z;
+    let hc5x: f64 = hr6x - 0.014_653_732_538;
+    let hc5y: f64 = 0.050_343_472_49 - hc6z;
+    let hc5z: f64 = hr6z + 1.346_039_145_598;
+    let ic5_11: f64 = ir6_11 + t196 + 0.538_211_875_289_299_6;
+    let ic5_12: f64 = -n6at5x - 0.001_515_244_473_327_030_1;
+    let ic5_13: f64 = ir6_13 + t197 + 0.001_026_787_777_028_893_8;
+    let t199: f64 = dir6_23_dq6 - 0.001_515_244_473_327_030_1;
+    let ic5_22: f64 = m66 + t196 + 0.530_244_676_656_524_4;
+    let ic5_23: f64 = ir6_23 + t198 - 0.017_167_841_384_061_87;
+    let t200: f64 = t192 + t193 + t197 + 0.001_026_787_777_028_893_8;
+    let t201: f64 = t198 - m56 - 0.017_167_841_384_061_87;
+    let m55: f64 = ir6_33 + 0.010_869_510_762_828_565;
+    let t202: f64 = c5 * hc5x;
+    let t203: f64 = s5 * hc5y;
+    let hr5x: f64 = t202 - t203;
+    let t204: f64 = s5 * hc5x;
+    let t205: f64 = c5 * hc5y;
+    let hr5z: f64 = -t204 - t205;
+    let t206: f64 = c5 * ic5_11;
+    let t207: f64 = s5 * t199;
+    let t208: f64 = t206 - t207;
+    let t209: f64 = c5 * ic5_12;
+    let t210: f64 = s5 * ic5_22;
+    let t211: f64 = t209 - t210;
+    let t212: f64 = c5 * ic5_13;
+    let t213: f64 = s5 * ic5_23;
+    let ir5_12: f64 = t212 - t213;
+    let t214: f64 = -s5 * ic5_11 - c5 * t199;
+    let t215: f64 = -s5 * ic5_12 - c5 * ic5_22;
+    let m45: f64 = -s5 * ic5_13 - c5 * ic5_23;
+    let t216: f64 = c5 * t208;
+    let t217: f64 = -s5 * t211;
+    let ir5_11: f64 = t216 + t217;
+    let t218: f64 = -s5 * t208;
+    let t219: f64 = c5 * t211;
+    let ir5_13: f64 = t218 - t219;
+    let t220: f64 = c5 * t200;
+    let t221: f64 = s5 * t201;
+    let ir5_23: f64 = -s5 * t200 - c5 * t201;
+    let t222: f64 = c5 * t214;
+    let t223: f64 = s5 * t215;
+    let t224: f64 = s5 * t214;
+    let t225: f64 = c5 * t215;
+    let ir5_33: f64 = -t224 - t225;
+    let t226: f64 = 0.0825 * hc5z;
+    let t227: f64 = 0.0825 * hr5z;
+    let t228: f64 = -0.165 * hr5x;
+    let hc4x: f64 = hr5x - 0.490_080_274_650_000_04;
+    let hc4y: f64 = hc5z + 0.374_644_408_005;
+    let hc4z: f64 = hr5z + 0.098_502_069_33;
+    let ic4_11: f64 = ir5_11 + 0.067_677_270_250_859_91;
+    let ic4_12: f64 = ir5_12 + t226 + 0.027_715_843_173_625_85;
+    let ic4_13: f64 = ir5_13 + t227 + 0.003_905_355_026_276_100_3;
+    let t229: f64 = t220 - t221 + t226 + 0.027_715_843_173_625_85;
+    let ic4_22: f64 = m55 + t228 + 0.057_092_661_968_201_33;
+    let ic4_23: f64 = ir5_23 - 0.001_644_487_577_369_270_5;
+    let t230: f64 = t222 - t223 + t227 + 0.003_905_355_026_276_100_3;
+    let t231: f64 = m45 - 0.001_644_487_577_369_270_5;
+    let m44: f64 = ir5_33 + t228 + 0.102_279_380_596_289_6;
+    let t232: f64 = c4 * hc4x;
+    let t233: f64 = s4 * hc4y;
+    let hr4x: f64 = t232 - t233;
+    let t234: f64 = s4 * hc4x;
+    let t235: f64 = c4 * hc4y;
+    let hr4z: f64 = t234 + t235;
+    let t236: f64 = c4 * ic4_11 - s4 * t229;
+    let t237: f64 = c4 * ic4_12 - s4 * ic4_22;
+    let n4at3x: f64 = c4 * ic4_13 - s4 * ic4_23;
+    let t238: f64 = s4 * ic4_11;
+    let t239: f64 = c4 * t229;
+    let t240: f64 = t238 + t239;
+    let t241: f64 = s4 * ic4_12;
+    let t242: f64 = c4 * ic4_22;
+    let t243: f64 = t241 + t242;
+    let t244: f64 = s4 * ic4_13;
+    let t245: f64 = c4 * ic4_23;
+    let m34: f64 = t244 + t245;
+    let t246: f64 = c4 * t236;
+    let t247: f64 = s4 * t237;
+    let ir4_11: f64 = t246 - t247;
+    let t248: f64 = s4 * t236;
+    let t249: f64 = c4 * t237;
+    let ir4_13: f64 = t248 + t249;
+    let dir4_23_dq4: f64 = s4 * t231 - c4 * t230;
+    let t250: f64 = s4 * t230;
+    let t251: f64 = c4 * t231;
+    let ir4_23: f64 = -t250 - t251;
+    let t252: f64 = c4 * t240;
+    let t253: f64 = -s4 * t243;
+    let t254: f64 = s4 * t240;
+    let t255: f64 = c4 * t243;
+    let ir4_33: f64 = t254 + t255;
+    let t256: f64 = 0.632 * hr4z;
+    let t257: f64 = 0.0825 * hc4z;
+    let t258: f64 = -0.316 * hr4x;
+    let t259: f64 = -0.0825 * hr4z;
+    let t260: f64 = 0.165 * hr4x;
+    let t261: f64 = 0.316 * hc4z;
+    let ic3_11: f64 = ir4_11 + t256 + 0.963_747_264_978_615;
+    let ic3_12: f64 = t257 - n4at3x - 0.008_248_333_140_675_744;
+    let ic3_13: f64 = ir4_13 + t258 + t259 - 0.221_681_563_426_114_28;
+    let t262: f64 = dir4_23_dq4 + t257 - 0.008_248_333_140_675_744;
+    let ic3_22: f64 = m44 + t256 + t260 + 1.009_244_062_851_650_1;
+    let ic3_23: f64 = ir4_23 + t261 - 0.044_423_673_011_567_58;
+    let t263: f64 = t252 + t253 + t258 + t259 - 0.221_681_563_426_114_28;
+    let t264: f64 = t261 - m34 - 0.044_423_673_011_567_58;
+    let m33: f64 = ir4_33 + t260 + 0.067_362_544_180_020_13;
+    let t265: f64 = c3 * ic3_11 - s3 * t262;
+    let t266: f64 = c3 * ic3_12 - s3 * ic3_22;
+    let n3at2x: f64 = c3 * ic3_13 - s3 * ic3_23;
+    let t267: f64 = s3 * ic3_11;
+    let t268: f64 = c3 * t262;
+    let t269: f64 = s3 * ic3_12;
+    let t270: f64 = c3 * ic3_22;
+    let t271: f64 = c3 * t265;
+    let t272: f64 = -s3 * t266;
+    let ir3_11: f64 = t271 + t272;
+    let t273: f64 = s3 * t265;
+    let t274: f64 = c3 * t266;
+    let ir3_13: f64 = t273 + t274;
+    let dir3_23_dq3: f64 = s3 * t264 - c3 * t263;
+    let t275: f64 = s3 * t263;
+    let t276: f64 = c3 * t264;
+    let ir3_23: f64 = -t275 - t276;
+    let ic2_11: f64 = ir3_11 + 0.008_503_511_624_021_55;
+    let ic2_12: f64 = -n3at2x - 0.003_983_358_883_935_52;
+    let ic2_13: f64 = ir3_13 + 0.010_261_101_821_008_17;
+    let t277: f64 = dir3_23_dq3 - 0.003_983_358_883_935_52;
+    let ic2_22: f64 = m33 + 0.028_124_284_712_194_955;
+    let ic2_23: f64 = ir3_23 + 0.000_768_936_102_946_4;
+    let f4at3x: f64 = -t234 - t235;
+    let t278: f64 = 0.316 * f4at3x;
+    let t279: f64 = -0.0825 * hr4x;
+    let n4at3y: f64 = t278 + t279 - m44;
+    let t280: f64 = c3 * n4at3x;
+    let n4at2x: f64 = t280 - s3 * n4at3y;
+    let f5at4z: f64 = t203 - t202;
+    let t281: f64 = 0.0825 * f5at4z;
+    let n5at4y: f64 = m55 + t281;
+    let f5at3x: f64 = c4 * hr5z;
+    let f5at3z: f64 = s4 * hr5z;
+    let dm35_dq4: f64 = c4 * ir5_12 - s4 * n5at4y;
+    let t282: f64 = s4 * ir5_12;
+    let t283: f64 = c4 * n5at4y;
+    let t284: f64 = 0.316 * f5at4z;
+    let t285: f64 = 0.316 * f5at3x;
+    let t286: f64 = -0.0825 * f5at3z;
+    let n5at3x: f64 = dm35_dq4 + t284;
+    let n5at3y: f64 = t285 + t286 - m45;
+    let m35: f64 = t282 + t283 - t281;
+    let n5at2x: f64 = c3 * n5at3x - s3 * n5at3y;
+    let f6at5x: f64 = t175 - t174;
+    let t287: f64 = 0.384 * f6at5x;
+    let n6at5y: f64 = t287 - m66;
+    let f6at4x: f64 = c5 * f6at5x;
+    let f6at3y: f64 = s5 * f6at5x;
+    let t288: f64 = c5 * n6at5x;
+    let t289: f64 = s5 * n6at5y;
+    let n6at4x: f64 = t288 - t289;
+    let t290: f64 = s5 * n6at5x;
+    let dn6at4x_dq5: f64 = -t290 - c5 * n6at5y;
+    let t291: f64 = 0.0825 * f6at3y;
+    let t292: f64 = 0.0825 * hr6x;
+    let n6at4y: f64 = m56 - t291;
+    let m46: f64 = dn6at4x_dq5 - t292;
+    let f6at3x: f64 = c4 * f6at4x - s4 * hr6x;
+    let t293: f64 = s4 * f6at4x;
+    let t294: f64 = c4 * hr6x;
+    let f6at3z: f64 = t293 + t294;
+    let dm36_dq4: f64 = c4 * n6at4x - s4 * n6at4y;
+    let t295: f64 = s4 * n6at4x;
+    let t296: f64 = c4 * n6at4y;
+    let t297: f64 = -0.316 * f6at3y;
+    let t298: f64 = 0.316 * f6at3x;
+    let t299: f64 = -0.0825 * f6at3z;
+    let n6at3x: f64 = dm36_dq4 + t297;
+    let n6at3y: f64 = t298 + t299 - m46;
+    let m36: f64 = t291 + t295 + t296;
+    let n6at2x: f64 = c3 * n6at3x - s3 * n6at3y;
+    let f7at6x: f64 = t146 - t145;
+    let t300: f64 = -0.088 * hr7x;
+    let n7at6y: f64 = t300 - 0.004_909_651_967_360_946;
+    let f7at5x: f64 = c6 * f7at6x;
+    let f7at5z: f64 = s6 * f7at6x;
+    let t301: f64 = c6 * n7at6x;
+    let dm57_dq6: f64 = t301 - s6 * n7at6y;
+    let t302: f64 = s6 * n7at6x;
+    let t303: f64 = c6 * n7at6y;
+    let m57: f64 = t302 + t303;
+    let t304: f64 = 0.384 * hr7x;
+    let t305: f64 = 0.384 * f7at5x;
+    let n7at5x: f64 = dm57_dq6 + t304;
+    let n7at5y: f64 = t305 - m67;
+    let t306: f64 = c5 * f7at5x;
+    let t307: f64 = s5 * hr7x;
+    let f7at4x: f64 = t306 + t307;
+    let f7at4z: f64 = c5 * hr7x - s5 * f7at5x;
+    let t308: f64 = c5 * n7at5x;
+    let t309: f64 = s5 * n7at5y;
+    let n7at4x: f64 = t308 - t309;
+    let dn7at4x_dq5: f64 = -s5 * n7at5x - c5 * n7at5y;
+    let t310: f64 = 0.0825 * f7at4z;
+    let t311: f64 = 0.0825 * f7at5z;
+    let n7at4y: f64 = m57 + t310;
+    let m47: f64 = dn7at4x_dq5 - t311;
+    let f7at3x: f64 = c4 * f7at4x - s4 * f7at5z;
+    let t312: f64 = s4 * f7at4x;
+    let t313: f64 = c4 * f7at5z;
+    let f7at3z: f64 = t312 + t313;
+    let dm37_dq4: f64 = c4 * n7at4x - s4 * n7at4y;
+    let t314: f64 = s4 * n7at4x;
+    let t315: f64 = c4 * n7at4y;
+    let t316: f64 = 0.316 * f7at4z;
+    let t317: f64 = 0.316 * f7at3x;
+    let t318: f64 = -0.0825 * f7at3z;
+    let n7at3x: f64 = dm37_dq4 + t316;
+    let n7at3y: f64 = t317 + t318 - m47;
+    let m37: f64 = t314 + t315 - t310;
+    let n7at2x: f64 = c3 * n7at3x - s3 * n7at3y;
+    let ddw2y_dq2: f64 = t3 + t4;
+    let t319: f64 = c3 * t2;
+    let dw3y_dq2: f64 = s3 * t2;
     let da3x_dq2: f64 = -c3 * a3z;
     let da3y_dq2: f64 = s3 * a3z;
     let ddw3x_dq2: f64 = c3 * dw2y + qd[2] * dw3y_dq2;
-    let ddw3y_dq2: f64 = -s3 * dw2y - qd[2] * dw3x_dq2;
-    let t159: f64 = 2.0 * w3x * dw3x_dq2;
-    let t160: f64 = 2.0 * w3y * dw3y_dq2;
-    let t161: f64 = -2.0 * ddw2y_dqd2 * w3z;
-    let t162: f64 = t160 + t161;
-    let t163: f64 = w3y * dw3x_dq2 + w3x * dw3y_dq2;
-    let du3_12_dq2: f64 = ddw2y_dq2 + t163;
-    let t164: f64 = w3z * dw3x_dq2 - ddw2y_dqd2 * w3x;
-    let du3_13_dq2: f64 = ddw3y_dq2 + t164;
-    let du3_21_dq2: f64 = t163 - ddw2y_dq2;
-    let t165: f64 = w3z * dw3y_dq2 - ddw2y_dqd2 * w3y;
-    let du3_23_dq2: f64 = t165 - ddw3x_dq2;
-    let du3_31_dq2: f64 = t164 - ddw3y_dq2;
-    let du3_32_dq2: f64 = ddw3x_dq2 + t165;
-    let t166: f64 = t159 + t160;
-    let t167: f64 = da3x_dq2 + 0.316 * du3_13_dq2 - 0.0825 * t162;
+    let ddw3y_dq2: f64 = qd[2] * t319 - s3 * dw2y;
+    let t320: f64 = -2.0 * w3x * t319;
+    let t321: f64 = 2.0 * w3y * dw3y_dq2;
+    let t322: f64 = -2.0 * t1 * w3z;
+    let t323: f64 = t321 + t322;
+    let t324: f64 = w3x * dw3y_dq2 - w3y * t319;
+    let du3_12_dq2: f64 = ddw2y_dq2 + t324;
+    let t325: f64 = -w3z * t319 - t1 * w3x;
+    let du3_13_dq2: f64 = ddw3y_dq2 + t325;
+    let du3_21_dq2: f64 = t324 - ddw2y_dq2;
+    let t326: f64 = w3z * dw3y_dq2 - t1 * w3y;
+    let du3_23_dq2: f64 = t326 - ddw3x_dq2;
+    let du3_31_dq2: f64 = t325 - ddw3y_dq2;
+    let du3_32_dq2: f64 = ddw3x_dq2 + t326;
+    let t327: f64 = t320 + t321;
+    let t328: f64 = da3x_dq2 + 0.316 * du3_13_dq2 - 0.0825 * t323;
     let da4z_dq2: f64 = -(da3y_dq2 + 0.0825 * du3_21_dq2 + 0.316 * du3_23_dq2);
-    let t168: f64 = 0.0825 * du3_31_dq2 - da2y_dq2 - 0.316 * t166;
-    let t169: f64 = -s4 * ddw2y_dqd2;
-    let dw4x_dq2: f64 = c4 * dw3x_dq2 + t169;
-    let t170: f64 = -c4 * ddw2y_dqd2;
-    let dw4y_dq2: f64 = t170 - s4 * dw3x_dq2;
-    let da4x_dq2: f64 = c4 * t167 + s4 * t168;
-    let da4y_dq2: f64 = c4 * t168 - s4 * t167;
+    let t329: f64 = 0.0825 * du3_31_dq2 - da2y_dq2 - 0.316 * t327;
+    let dw4x_dq2: f64 = -c4 * t319 - s4 * t1;
+    let dw4y_dq2: f64 = s4 * t319 - c4 * t1;
+    let da4x_dq2: f64 = c4 * t328 + s4 * t329;
+    let da4y_dq2: f64 = c4 * t329 - s4 * t328;
     let ddw4x_dq2: f64 = c4 * ddw3x_dq2 - s4 * ddw2y_dq2 + qd[3] * dw4y_dq2;
     let ddw4y_dq2: f64 = -s4 * ddw3x_dq2 - c4 * ddw2y_dq2 - qd[3] * dw4x_dq2;
-    let t171: f64 = 2.0 * w4x * dw4x_dq2;
-    let t172: f64 = 2.0 * w4y * dw4y_dq2;
-    let t173: f64 = -2.0 * w4z * dw3y_dq2;
-    let t174: f64 = t172 + t173;
-    let t175: f64 = w4y * dw4x_dq2 + w4x * dw4y_dq2;
-    let du4_12_dq2: f64 = ddw3y_dq2 + t175;
-    let t176: f64 = w4z * dw4x_dq2 - w4x * dw3y_dq2;
-    let du4_13_dq2: f64 = ddw4y_dq2 + t176;
-    let du4_21_dq2: f64 = t175 - ddw3y_dq2;
-    let t177: f64 = w4z * dw4y_dq2 - w4y * dw3y_dq2;
-    let du4_23_dq2: f64 = t177 - ddw4x_dq2;
-    let du4_31_dq2: f64 = t176 - ddw4y_dq2;
-    let du4_32_dq2: f64 = ddw4x_dq2 + t177;
-    let t178: f64 = da4x_dq2 + 0.0825 * t174;
+    let t330: f64 = 2.0 * w4x * dw4x_dq2;
+    let t331: f64 = 2.0 * w4y * dw4y_dq2;
+    let t332: f64 = -2.0 * w4z * dw3y_dq2;
+    let t333: f64 = t331 + t332;
+    let t334: f64 = w4y * dw4x_dq2 + w4x * dw4y_dq2;
+    let du4_12_dq2: f64 = ddw3y_dq2 + t334;
+    let t335: f64 = w4z * dw4x_dq2 - w4x * dw3y_dq2;
+    let du4_13_dq2: f64 = ddw4y_dq2 + t335;
+    let du4_21_dq2: f64 = t334 - ddw3y_dq2;
+    let t336: f64 = w4z * dw4y_dq2 - w4y * dw3y_dq2;
+    let du4_23_dq2: f64 = t336 - ddw4x_dq2;
+    let du4_31_dq2: f64 = t335 - ddw4y_dq2;
+    let du4_32_dq2: f64 = ddw4x_dq2 + t336;
+    let t337: f64 = da4x_dq2 + 0.0825 * t333;
     let da5z_dq2: f64 = da4y_dq2 - 0.0825 * du4_21_dq2;
-    let t179: f64 = da4z_dq2 - 0.0825 * du4_31_dq2;
+    let t338: f64 = da4z_dq2 - 0.0825 * du4_31_dq2;
     let dw5x_dq2: f64 = c5 * dw4x_dq2 + s5 * dw3y_dq2;
     let dw5y_dq2: f64 = c5 * dw3y_dq2 - s5 * dw4x_dq2;
-    let da5x_dq2: f64 = c5 * t178 - s5 * t179;
-    let da5y_dq2: f64 = -s5 * t178 - c5 * t179;
+    let da5x_dq2: f64 = c5 * t337 - s5 * t338;
+    let da5y_dq2: f64 = -s5 * t337 - c5 * t338;
     let ddw5x_dq2: f64 = c5 * ddw4x_dq2 + s5 * ddw3y_dq2 + qd[4] * dw5y_dq2;
     let ddw5y_dq2: f64 = c5 * ddw3y_dq2 - s5 * ddw4x_dq2 - qd[4] * dw5x_dq2;
-    let t180: f64 = 2.0 * w5x * dw5x_dq2;
-    let t181: f64 = 2.0 * w5y * dw5y_dq2;
-    let t182: f64 = 2.0 * w5z * dw4y_dq2;
-    let t183: f64 = w5y * dw5x_dq2 + w5x * dw5y_dq2;
-    let du5_12_dq2: f64 = t183 - ddw4y_dq2;
-    let t184: f64 = w5z * dw5x_dq2 + w5x * dw4y_dq2;
-    let du5_13_dq2: f64 = ddw5y_dq2 + t184;
-    let du5_21_dq2: f64 = ddw4y_dq2 + t183;
-    let t185: f64 = w5z * dw5y_dq2 + w5y * dw4y_dq2;
-    let du5_23_dq2: f64 = t185 - ddw5x_dq2;
-    let du5_31_dq2: f64 = t184 - ddw5y_dq2;
-    let du5_32_dq2: f64 = ddw5x_dq2 + t185;
-    let t186: f64 = t180 + t181;
-    let t187: f64 = da5x_dq2 + 0.384 * du5_13_dq2;
+    let t339: f64 = 2.0 * w5x * dw5x_dq2;
+    let t340: f64 = 2.0 * w5y * dw5y_dq2;
+    let t341: f64 = 2.0 * w5z * dw4y_dq2;
+    let t342: f64 = w5y * dw5x_dq2 + w5x * dw5y_dq2;
+    let du5_12_dq2: f64 = t342 - ddw4y_dq2;
+    let t343: f64 = w5z * dw5x_dq2 + w5x * dw4y_dq2;
+    let du5_13_dq2: f64 = ddw5y_dq2 + t343;
+    let du5_21_dq2: f64 = ddw4y_dq2 + t342;
+    let t344: f64 = w5z * dw5y_dq2 + w5y * dw4y_dq2;
+    let du5_23_dq2: f64 = t344 - ddw5x_dq2;
+    let du5_31_dq2: f64 = t343 - ddw5y_dq2;
+    let du5_32_dq2: f64 = ddw5x_dq2 + t344;
+    let t345: f64 = t339 + t340;
+    let t346: f64 = da5x_dq2 + 0.384 * du5_13_dq2;
     let da6z_dq2: f64 = -(da5y_dq2 + 0.384 * du5_23_dq2);
-    let t188: f64 = da5z_dq2 - 0.384 * t186;
+    let t347: f64 = da5z_dq2 - 0.384 * t345;
     let dw6x_dq2: f64 = c6 * dw5x_dq2 + s6 * dw4y_dq2;
     let dw6y_dq2: f64 = c6 * dw4y_dq2 - s6 * dw5x_dq2;
-    let da6x_dq2: f64 = c6 * t187 + s6 * t188;
-    let da6y_dq2: f64 = c6 * t188 - s6 * t187;
+    let da6x_dq2: f64 = c6 * t346 + s6 * t347;
+    let da6y_dq2: f64 = c6 * t347 - s6 * t346;
     let ddw6x_dq2: f64 = c6 * ddw5x_dq2 + s6 * ddw4y_dq2 + qd[5] * dw6y_dq2;
     let ddw6y_dq2: f64 = c6 * ddw4y_dq2 - s6 * ddw5x_dq2 - qd[5] * dw6x_dq2;
-    let t189: f64 = 2.0 * w6x * dw6x_dq2;
-    let t190: f64 = 2.0 * w6y * dw6y_dq2;
-    let t191: f64 = -2.0 * w6z * dw5y_dq2;
-    let t192: f64 = t190 + t191;
-    let t193: f64 = w6y * dw6x_dq2 + w6x * dw6y_dq2;
-    let du6_12_dq2: f64 = ddw5y_dq2 + t193;
-    let t194: f64 = w6z * dw6x_dq2 - w6x * dw5y_dq2;
-    let du6_13_dq2: f64 = ddw6y_dq2 + t194;
-    let du6_21_dq2: f64 = t193 - ddw5y_dq2;
-    let t195: f64 = w6z * dw6y_dq2 - w6y * dw5y_dq2;
-    let du6_23_dq2: f64 = t195 - ddw6x_dq2;
-    let du6_31_dq2: f64 = t194 - ddw6y_dq2;
-    let du6_32_dq2: f64 = ddw6x_dq2 + t195;
-    let t196: f64 = da6x_dq2 - 0.088 * t192;
+    let t348: f64 = 2.0 * w6x * dw6x_dq2;
+    let t349: f64 = 2.0 * w6y * dw6y_dq2;
+    let t350: f64 = -2.0 * w6z * dw5y_dq2;
+    let t351: f64 = t349 + t350;
+    let t352: f64 = w6y * dw6x_dq2 + w6x * dw6y_dq2;
+    let du6_12_dq2: f64 = ddw5y_dq2 + t352;
+    let t353: f64 = w6z * dw6x_dq2 - w6x * dw5y_dq2;
+    let du6_13_dq2: f64 = ddw6y_dq2 + t353;
+    let du6_21_dq2: f64 = t352 - ddw5y_dq2;
+    let t354: f64 = w6z * dw6y_dq2 - w6y * dw5y_dq2;
+    let du6_23_dq2: f64 = t354 - ddw6x_dq2;
+    let du6_31_dq2: f64 = t353 - ddw6y_dq2;
+    let du6_32_dq2: f64 = ddw6x_dq2 + t354;
+    let t355: f64 = da6x_dq2 - 0.088 * t351;
     let da7z_dq2: f64 = -(da6y_dq2 + 0.088 * du6_21_dq2);
-    let t197: f64 = da6z_dq2 + 0.088 * du6_31_dq2;
+    let t356: f64 = da6z_dq2 + 0.088 * du6_31_dq2;
     let dw7x_dq2: f64 = c7 * dw6x_dq2 - s7 * dw5y_dq2;
     let dw7y_dq2: f64 = -s7 * dw6x_dq2 - c7 * dw5y_dq2;
-    let da7x_dq2: f64 = c7 * t196 + s7 * t197;
-    let da7y_dq2: f64 = c7 * t197 - s7 * t196;
+    let da7x_dq2: f64 = c7 * t355 + s7 * t356;
+    let da7y_dq2: f64 = c7 * t356 - s7 * t355;
     let ddw7x_dq2: f64 = c7 * ddw6x_dq2 - s7 * ddw5y_dq2 + qd[6] * dw7y_dq2;
     let ddw7y_dq2: f64 = -s7 * ddw6x_dq2 - c7 * ddw5y_dq2 - qd[6] * dw7x_dq2;
-    let t198: f64 = 2.0 * w7x * dw7x_dq2;
-    let t199: f64 = 2.0 * w7y * dw7y_dq2;
-    let t200: f64 = -2.0 * w7z * dw6y_dq2;
-    let t201: f64 = w7y * dw7x_dq2 + w7x * dw7y_dq2;
-    let du7_12_dq2: f64 = ddw6y_dq2 + t201;
-    let t202: f64 = w7z * dw7x_dq2 - w7x * dw6y_dq2;
-    let du7_13_dq2: f64 = ddw7y_dq2 + t202;
-    let du7_21_dq2: f64 = t201 - ddw6y_dq2;
-    let t203: f64 = w7z * dw7y_dq2 - w7y * dw6y_dq2;
-    let du7_23_dq2: f64 = t203 - ddw7x_dq2;
-    let du7_31_dq2: f64 = t202 - ddw7y_dq2;
-    let du7_32_dq2: f64 = ddw7x_dq2 + t203;
-    let dac7x_dq2: f64 = da7x_dq2 - 0.010_517 * (t199 + t200) - 0.004_252 * du7_12_dq2
+    let t357: f64 = 2.0 * w7x * dw7x_dq2;
+    let t358: f64 = 2.0 * w7y * dw7y_dq2;
+    let t359: f64 = -2.0 * w7z * dw6y_dq2;
+    let t360: f64 = w7y * dw7x_dq2 + w7x * dw7y_dq2;
+    let du7_12_dq2: f64 = ddw6y_dq2 + t360;
+    let t361: f64 = w7z * dw7x_dq2 - w7x * dw6y_dq2;
+    let du7_13_dq2: f64 = ddw7y_dq2 + t361;
+    let du7_21_dq2: f64 = t360 - ddw6y_dq2;
+    let t362: f64 = w7z * dw7y_dq2 - w7y * dw6y_dq2;
+    let du7_23_dq2: f64 = t362 - ddw7x_dq2;
+    let du7_31_dq2: f64 = t361 - ddw7y_dq2;
+    let du7_32_dq2: f64 = ddw7x_dq2 + t362;
+    let dac7x_dq2: f64 = da7x_dq2 - 0.010_517 * (t358 + t359) - 0.004_252 * du7_12_dq2
         + 0.061_597 * du7_13_dq2;
-    let dac7y_dq2: f64 = da7y_dq2 + 0.010_517 * du7_21_dq2 + 0.004_252 * (t198 + t200)
+    let dac7y_dq2: f64 = da7y_dq2 + 0.010_517 * du7_21_dq2 + 0.004_252 * (t357 + t359)
         + 0.061_597 * du7_23_dq2;
     let dac7z_dq2: f64 = da7z_dq2 + 0.010_517 * du7_31_dq2 - 0.004_252 * du7_32_dq2
-        - 0.061_597 * (t198 + t199);
+        - 0.061_597 * (t357 + t358);
     let df7x_dq2: f64 = 0.735_522 * dac7x_dq2;
     let df7y_dq2: f64 = 0.735_522 * dac7y_dq2;
     let df7z_dq2: f64 = 0.735_522 * dac7z_dq2;
@@ -4082,13 +4368,13 @@ pub fn inverse_dynamics_derivatives(
     let dtau7_dq2: f64 = didw7z_dq2 + iw7y * dw7x_dq2 + w7x * diw7y_dq2
         - (iw7x * dw7y_dq2 + w7y * diw7x_dq2) + 0.007_735_484_874 * dac7y_dq2
         + 0.003_127_439_543_999_999_6 * dac7x_dq2;
-    let t204: f64 = s7 * df7x_dq2 + c7 * df7y_dq2;
-    let dac6x_dq2: f64 = da6x_dq2 - 0.060_149 * t192 - 0.014_117 * du6_12_dq2
+    let t363: f64 = s7 * df7x_dq2 + c7 * df7y_dq2;
+    let dac6x_dq2: f64 = da6x_dq2 - 0.060_149 * t351 - 0.014_117 * du6_12_dq2
         - 0.010_517 * du6_13_dq2;
-    let dac6y_dq2: f64 = da6y_dq2 + 0.060_149 * du6_21_dq2 + 0.014_117 * (t189 + t191)
+    let dac6y_dq2: f64 = da6y_dq2 + 0.060_149 * du6_21_dq2 + 0.014_117 * (t348 + t350)
         - 0.010_517 * du6_23_dq2;
     let dac6z_dq2: f64 = da6z_dq2 + 0.060_149 * du6_31_dq2 - 0.014_117 * du6_32_dq2
-        + 0.010_517 * (t189 + t190);
+        + 0.010_517 * (t348 + t349);
     let didw6x_dq2: f64 = 0.001_964 * ddw6x_dq2 + 0.000_109 * ddw6y_dq2
         + 0.001_158 * ddw5y_dq2;
     let didw6y_dq2: f64 = 0.000_109 * ddw6x_dq2 + 0.004_354 * ddw6y_dq2
@@ -4103,24 +4389,24 @@ pub fn inverse_dynamics_derivatives(
         - 0.005_433 * dw5y_dq2;
     let df6x_dq2: f64 = c7 * df7x_dq2 - s7 * df7y_dq2 + 1.666_555 * dac6x_dq2;
     let df6y_dq2: f64 = 1.666_555 * dac6y_dq2 - df7z_dq2;
-    let df6z_dq2: f64 = t204 + 1.666_555 * dac6z_dq2;
+    let df6z_dq2: f64 = t363 + 1.666_555 * dac6z_dq2;
     let dn6x_dq2: f64 = c7 * dn7x_dq2 - s7 * dn7y_dq2 + didw6x_dq2 + iw6z * dw6y_dq2
         + w6y * diw6z_dq2 - (w6z * diw6y_dq2 - iw6y * dw5y_dq2)
         + 0.017_527_158_935_000_002 * dac6y_dq2 - 0.023_526_756_935 * dac6z_dq2;
-    let dn6y_dq2: f64 = -dtau7_dq2 - 0.088 * t204 + didw6y_dq2 + w6z * diw6x_dq2
+    let dn6y_dq2: f64 = -dtau7_dq2 - 0.088 * t363 + didw6y_dq2 + w6z * diw6x_dq2
         - iw6x * dw5y_dq2 - (iw6z * dw6x_dq2 + w6x * diw6z_dq2)
         - 0.017_527_158_935_000_002 * dac6x_dq2 - 0.100_241_616_695_000_01 * dac6z_dq2;
     let dtau6_dq2: f64 = s7 * dn7x_dq2 + c7 * dn7y_dq2 - 0.064_725_936 * dac7z_dq2
         + didw6z_dq2 + iw6y * dw6x_dq2 + w6x * diw6y_dq2
         - (iw6x * dw6y_dq2 + w6y * diw6x_dq2) + 0.100_241_616_695_000_01 * dac6y_dq2
         + 0.023_526_756_935 * dac6x_dq2;
-    let t205: f64 = c6 * df6x_dq2 - s6 * df6y_dq2;
-    let dac5x_dq2: f64 = da5x_dq2 + 0.011_953 * (t181 + t182) + 0.041_065 * du5_12_dq2
+    let t364: f64 = c6 * df6x_dq2 - s6 * df6y_dq2;
+    let dac5x_dq2: f64 = da5x_dq2 + 0.011_953 * (t340 + t341) + 0.041_065 * du5_12_dq2
         + 0.345_563 * du5_13_dq2;
-    let dac5y_dq2: f64 = da5y_dq2 - 0.011_953 * du5_21_dq2 - 0.041_065 * (t180 + t182)
+    let dac5y_dq2: f64 = da5y_dq2 - 0.011_953 * du5_21_dq2 - 0.041_065 * (t339 + t341)
         + 0.345_563 * du5_23_dq2;
     let dac5z_dq2: f64 = da5z_dq2 - 0.011_953 * du5_31_dq2 + 0.041_065 * du5_32_dq2
-        - 0.345_563 * t186;
+        - 0.345_563 * t345;
     let didw5x_dq2: f64 = 0.035_549 * ddw5x_dq2 - 0.002_117 * ddw5y_dq2
         - 0.004_037 * ddw4y_dq2;
     let didw5y_dq2: f64 = 0.029_474 * ddw5y_dq2 - 0.002_117 * ddw5x_dq2
@@ -4133,25 +4419,25 @@ pub fn inverse_dynamics_derivatives(
         + 0.000_229 * dw4y_dq2;
     let diw5z_dq2: f64 = 0.000_229 * dw5y_dq2 - 0.004_037 * dw5x_dq2
         + 0.008_627 * dw4y_dq2;
-    let df5x_dq2: f64 = t205 + 1.225_946 * dac5x_dq2;
+    let df5x_dq2: f64 = t364 + 1.225_946 * dac5x_dq2;
     let df5y_dq2: f64 = 1.225_946 * dac5y_dq2 - df6z_dq2;
     let df5z_dq2: f64 = s6 * df6x_dq2 + c6 * df6y_dq2 + 1.225_946 * dac5z_dq2;
     let dn5x_dq2: f64 = c6 * dn6x_dq2 - s6 * dn6y_dq2 + 0.384 * df6z_dq2 + didw5x_dq2
         + iw5z * dw5y_dq2 + w5y * diw5z_dq2 - (iw5y * dw4y_dq2 + w5z * diw5y_dq2)
         + 0.050_343_472_49 * dac5z_dq2 - 0.423_641_577_598_000_03 * dac5y_dq2;
-    let dn5y_dq2: f64 = 0.384 * t205 - dtau6_dq2 + didw5y_dq2 + iw5x * dw4y_dq2
+    let dn5y_dq2: f64 = 0.384 * t364 - dtau6_dq2 + didw5y_dq2 + iw5x * dw4y_dq2
         + w5z * diw5x_dq2 - (iw5z * dw5x_dq2 + w5x * diw5z_dq2)
         + 0.423_641_577_598_000_03 * dac5x_dq2 + 0.014_653_732_538 * dac5z_dq2;
     let dtau5_dq2: f64 = s6 * dn6x_dq2 + c6 * dn6y_dq2 + didw5z_dq2 + iw5y * dw5x_dq2
         + w5x * diw5y_dq2 - (iw5x * dw5y_dq2 + w5y * diw5x_dq2)
         - 0.014_653_732_538 * dac5y_dq2 - 0.050_343_472_49 * dac5x_dq2;
-    let t206: f64 = s5 * df5x_dq2 + c5 * df5y_dq2;
-    let dac4x_dq2: f64 = da4x_dq2 + 0.05317 * t174 + 0.104_419 * du4_12_dq2
+    let t365: f64 = s5 * df5x_dq2 + c5 * df5y_dq2;
+    let dac4x_dq2: f64 = da4x_dq2 + 0.05317 * t333 + 0.104_419 * du4_12_dq2
         + 0.027_454 * du4_13_dq2;
-    let dac4y_dq2: f64 = da4y_dq2 - 0.05317 * du4_21_dq2 - 0.104_419 * (t171 + t173)
+    let dac4y_dq2: f64 = da4y_dq2 - 0.05317 * du4_21_dq2 - 0.104_419 * (t330 + t332)
         + 0.027_454 * du4_23_dq2;
     let dac4z_dq2: f64 = da4z_dq2 + 0.104_419 * du4_32_dq2 - 0.05317 * du4_31_dq2
-        - 0.027_454 * (t171 + t172);
+        - 0.027_454 * (t330 + t331);
     let didw4x_dq2: f64 = 0.025_853 * ddw4x_dq2 + 0.007_796 * ddw4y_dq2
         + 0.001_332 * ddw3y_dq2;
     let didw4y_dq2: f64 = 0.007_796 * ddw4x_dq2 + 0.019_552 * ddw4y_dq2
@@ -4166,178 +4452,173 @@ pub fn inverse_dynamics_derivatives(
         - 0.028_323 * dw3y_dq2;
     let df4x_dq2: f64 = c5 * df5x_dq2 - s5 * df5y_dq2 + 3.587_895 * dac4x_dq2;
     let df4y_dq2: f64 = df5z_dq2 + 3.587_895 * dac4y_dq2;
-    let df4z_dq2: f64 = 3.587_895 * dac4z_dq2 - t206;
+    let df4z_dq2: f64 = 3.587_895 * dac4z_dq2 - t365;
     let dn4x_dq2: f64 = c5 * dn5x_dq2 - s5 * dn5y_dq2 + didw4x_dq2 + iw4z * dw4y_dq2
         + w4y * diw4z_dq2 - (w4z * diw4y_dq2 - iw4y * dw3y_dq2)
         + 0.374_644_408_005 * dac4z_dq2 - 0.098_502_069_33 * dac4y_dq2;
-    let dn4y_dq2: f64 = dtau5_dq2 - 0.0825 * t206 + didw4y_dq2 + w4z * diw4x_dq2
+    let dn4y_dq2: f64 = dtau5_dq2 - 0.0825 * t365 + didw4y_dq2 + w4z * diw4x_dq2
         - iw4x * dw3y_dq2 - (iw4z * dw4x_dq2 + w4x * diw4z_dq2)
         + 0.098_502_069_33 * dac4x_dq2 + 0.190_768_377_15 * dac4z_dq2;
     let dtau4_dq2: f64 = -(s5 * dn5x_dq2 + c5 * dn5y_dq2) - 0.0825 * df5z_dq2
         + didw4z_dq2 + iw4y * dw4x_dq2 + w4x * diw4y_dq2
         - (iw4x * dw4y_dq2 + w4y * diw4x_dq2) - 0.190_768_377_15 * dac4y_dq2
         - 0.374_644_408_005 * dac4x_dq2;
-    let dac3x_dq2: f64 = da3x_dq2 + 0.039_252 * du3_12_dq2 - 0.027_518 * t162
+    let dac3x_dq2: f64 = da3x_dq2 + 0.039_252 * du3_12_dq2 - 0.027_518 * t323
         + 0.249_498 * du3_13_dq2;
-    let dac3y_dq2: f64 = da3y_dq2 + 0.027_518 * du3_21_dq2 - 0.039_252 * (t159 + t161)
+    let dac3y_dq2: f64 = da3y_dq2 + 0.027_518 * du3_21_dq2 - 0.039_252 * (t320 + t322)
         + 0.249_498 * du3_23_dq2;
     let dac3z_dq2: f64 = 0.027_518 * du3_31_dq2 - da2y_dq2 + 0.039_252 * du3_32_dq2
-        - 0.249_498 * t166;
+        - 0.249_498 * t327;
     let didw3x_dq2: f64 = 0.037_242 * ddw3x_dq2 - 0.004_761 * ddw3y_dq2
         + 0.011_396 * ddw2y_dq2;
     let didw3y_dq2: f64 = 0.036_155 * ddw3y_dq2 - 0.004_761 * ddw3x_dq2
         + 0.012_805 * ddw2y_dq2;
     let didw3z_dq2: f64 = -0.011_396 * ddw3x_dq2 - 0.012_805 * ddw3y_dq2
         - 0.01083 * ddw2y_dq2;
-    let t207: f64 = 0.011_396 * ddw2y_dqd2;
-    let diw3x_dq2: f64 = 0.037_242 * dw3x_dq2 + t207 - 0.004_761 * dw3y_dq2;
-    let t208: f64 = 0.012_805 * ddw2y_dqd2;
-    let diw3y_dq2: f64 = 0.036_155 * dw3y_dq2 - 0.004_761 * dw3x_dq2 + t208;
-    let t209: f64 = -0.01083 * ddw2y_dqd2;
-    let diw3z_dq2: f64 = -0.011_396 * dw3x_dq2 - 0.012_805 * dw3y_dq2 + t209;
+    let diw3x_dq2: f64 = 0.011_396 * t1 - 0.037_242 * t319 - 0.004_761 * dw3y_dq2;
+    let diw3y_dq2: f64 = 0.004_761 * t319 + 0.036_155 * dw3y_dq2 + 0.012_805 * t1;
+    let diw3z_dq2: f64 = 0.011_396 * t319 - 0.012_805 * dw3y_dq2 - 0.01083 * t1;
     let dn3x_dq2: f64 = c4 * dn4x_dq2 - s4 * dn4y_dq2 + 0.316 * df4z_dq2 + didw3x_dq2
-        + iw3z * dw3y_dq2 + w3y * diw3z_dq2 - (w3z * diw3y_dq2 - ddw2y_dqd2 * iw3y)
+        + iw3z * dw3y_dq2 + w3y * diw3z_dq2 - (w3z * diw3y_dq2 - t1 * iw3y)
         + 0.126_729_164_208 * dac3z_dq2 - 0.805_530_240_792 * dac3y_dq2;
     let dn3y_dq2: f64 = 0.316 * (c4 * df4x_dq2 - s4 * df4y_dq2)
         - 0.0825 * (s4 * df4x_dq2 + c4 * df4y_dq2) - dtau4_dq2 + didw3y_dq2
-        + w3z * diw3x_dq2 - ddw2y_dqd2 * iw3x - (iw3z * dw3x_dq2 + w3x * diw3z_dq2)
+        + w3z * diw3x_dq2 - t1 * iw3x - (w3x * diw3z_dq2 - iw3z * t319)
         + 0.805_530_240_792 * dac3x_dq2 - 0.088_844_724_872 * dac3z_dq2;
     let dtau3_dq2: f64 = s4 * dn4x_dq2 + c4 * dn4y_dq2 - 0.0825 * df4z_dq2 + didw3z_dq2
-        + iw3y * dw3x_dq2 + w3x * diw3y_dq2 - (iw3x * dw3y_dq2 + w3y * diw3x_dq2)
+        + w3x * diw3y_dq2 - iw3y * t319 - (iw3x * dw3y_dq2 + w3y * diw3x_dq2)
         + 0.088_844_724_872 * dac3y_dq2 - 0.126_729_164_208 * dac3x_dq2;
-    let du2_12_dq2: f64 = t149 - t148;
-    let du2_13_dq2: f64 = ddw2y_dq2 - t3;
-    let du2_23_dq2: f64 = t4 - dw2y;
-    let du2_31_dq2: f64 = -t3 - ddw2y_dq2;
-    let du2_32_dq2: f64 = t4 + dw2y;
-    let dac2x_dq2: f64 = 0.003_495 * du2_13_dq2 - a3z - 0.006_282 * t151
+    let du2_12_dq2: f64 = t135 - t134;
+    let du2_13_dq2: f64 = ddw2y_dq2 - t4;
+    let du2_23_dq2: f64 = t5 - dw2y;
+    let du2_31_dq2: f64 = -t4 - ddw2y_dq2;
+    let du2_32_dq2: f64 = t5 + dw2y;
+    let dac2x_dq2: f64 = 0.003_495 * du2_13_dq2 - a3z - 0.006_282 * t137
         - 0.02872 * du2_12_dq2;
-    let dac2y_dq2: f64 = da2y_dq2 - 0.003_141 * du2_12_dq2 + 0.05744 * t151
+    let dac2y_dq2: f64 = da2y_dq2 - 0.003_141 * du2_12_dq2 + 0.05744 * t137
         + 0.003_495 * du2_23_dq2;
     let dac2z_dq2: f64 = -0.003_141 * du2_31_dq2 - 0.02872 * du2_32_dq2;
     let didw2x_dq2: f64 = 0.007_962 * dw2y - 0.003_925 * ddw2y_dq2;
-    let didw2y_dq2: f64 = t152 + 0.02811 * ddw2y_dq2;
+    let didw2y_dq2: f64 = t138 + 0.02811 * ddw2y_dq2;
     let didw2z_dq2: f64 = 0.010_254 * dw2y + 0.000_704 * ddw2y_dq2;
-    let diw2x_dq2: f64 = -t155 - 0.007_962 * t1;
-    let diw2y_dq2: f64 = t153 + 0.02811 * ddw2y_dqd2;
-    let t210: f64 = 0.010_254 * t1;
-    let t211: f64 = 0.000_704 * ddw2y_dqd2;
-    let diw2z_dq2: f64 = t211 - t210;
+    let diw2x_dq2: f64 = -t140 - 0.007_962 * t2;
+    let diw2y_dq2: f64 = t139 + 0.02811 * t1;
+    let diw2z_dq2: f64 = 0.000_704 * t1 - 0.010_254 * t2;
     let dn2x_dq2: f64 = c3 * dn3x_dq2 - s3 * dn3y_dq2 + didw2x_dq2
-        - (t1 * diw2z_dq2 - t158) - qd[1] * diw2y_dq2
+        - (t2 * diw2z_dq2 - t142) - qd[1] * diw2y_dq2
         - 0.018_579_714_719_999_998 * dac2z_dq2
         - 0.002_261_006_369_999_999_7 * dac2y_dq2;
-    let dn2y_dq2: f64 = didw2y_dq2 + qd[1] * diw2x_dq2 + t157 + ddw2y_dqd2 * diw2z_dq2
+    let dn2y_dq2: f64 = didw2y_dq2 + qd[1] * diw2x_dq2 + t141 + t1 * diw2z_dq2
         + 0.002_261_006_369_999_999_7 * dac2x_dq2 + 0.002_031_994_566 * dac2z_dq2
         - dtau3_dq2;
-    let dtau2_dq2: f64 = s3 * dn3x_dq2 + c3 * dn3y_dq2 + didw2z_dq2 + t1 * diw2x_dq2
-        - ddw2y_dqd2 * iw2x - (t1 * iw2y + ddw2y_dqd2 * diw2y_dq2)
+    let dtau2_dq2: f64 = s3 * dn3x_dq2 + c3 * dn3y_dq2 + didw2z_dq2 + t2 * diw2x_dq2
+        - t1 * iw2x - (t2 * iw2y + t1 * diw2y_dq2)
         + 0.018_579_714_719_999_998 * dac2x_dq2 - 0.002_031_994_566 * dac2y_dq2;
     let dtau1_dq2: f64 = -(c2 * n2x + s2 * dn2x_dq2 + c2 * dn2y_dq2 - s2 * n2y);
-    let dw3y_dq3: f64 = t5 - t6;
-    let ddw3x_dq3: f64 = t9 + qd[2] * dw3y_dq3;
-    let ddw3y_dq3: f64 = -t7 - t8 - t10;
-    let t212: f64 = w3y * dw3y_dq3;
-    let du3_12_dq3: f64 = t12 + w3x * dw3y_dq3;
-    let du3_13_dq3: f64 = t17 + ddw3y_dq3;
-    let t213: f64 = w3z * dw3y_dq3;
-    let du3_23_dq3: f64 = t213 - ddw3x_dq3;
-    let du3_31_dq3: f64 = t17 - ddw3y_dq3;
-    let du3_32_dq3: f64 = ddw3x_dq3 + t213;
-    let t214: f64 = 2.0 * t15 + 2.0 * t212;
-    let t215: f64 = a3y - 0.165 * t212 + 0.316 * du3_13_dq3;
+    let dw3y_dq3: f64 = t6 - t7;
+    let ddw3x_dq3: f64 = t10 + qd[2] * dw3y_dq3;
+    let ddw3y_dq3: f64 = -t8 - t9 - t11;
+    let t366: f64 = w3y * dw3y_dq3;
+    let du3_12_dq3: f64 = t13 + w3x * dw3y_dq3;
+    let du3_13_dq3: f64 = t18 + ddw3y_dq3;
+    let t367: f64 = w3z * dw3y_dq3;
+    let du3_23_dq3: f64 = t367 - ddw3x_dq3;
+    let du3_31_dq3: f64 = t18 - ddw3y_dq3;
+    let du3_32_dq3: f64 = ddw3x_dq3 + t367;
+    let t368: f64 = 2.0 * t16 + 2.0 * t366;
+    let t369: f64 = a3y - 0.165 * t366 + 0.316 * du3_13_dq3;
     let da4z_dq3: f64 = -(da3y_dq3 + 0.0825 * du3_12_dq3 + 0.316 * du3_23_dq3);
-    let t216: f64 = 0.0825 * du3_31_dq3 - 0.316 * t214;
+    let t370: f64 = 0.0825 * du3_31_dq3 - 0.316 * t368;
     let dw4x_dq3: f64 = c4 * w3y;
-    let dw4y_dq3: f64 = -s4 * w3y;
-    let da4x_dq3: f64 = c4 * t215 + s4 * t216;
-    let da4y_dq3: f64 = c4 * t216 - s4 * t215;
-    let ddw4x_dq3: f64 = c4 * ddw3x_dq3 + qd[3] * dw4y_dq3;
+    let t371: f64 = s4 * w3y;
+    let da4x_dq3: f64 = c4 * t369 + s4 * t370;
+    let da4y_dq3: f64 = c4 * t370 - s4 * t369;
+    let ddw4x_dq3: f64 = c4 * ddw3x_dq3 - qd[3] * t371;
     let ddw4y_dq3: f64 = -s4 * ddw3x_dq3 - qd[3] * dw4x_dq3;
-    let t217: f64 = 2.0 * w4x * dw4x_dq3;
-    let t218: f64 = 2.0 * w4y * dw4y_dq3;
-    let t219: f64 = -2.0 * w4z * dw3y_dq3;
-    let t220: f64 = t218 + t219;
-    let t221: f64 = w4y * dw4x_dq3 + w4x * dw4y_dq3;
-    let du4_12_dq3: f64 = ddw3y_dq3 + t221;
-    let t222: f64 = w4z * dw4x_dq3 - w4x * dw3y_dq3;
-    let du4_13_dq3: f64 = ddw4y_dq3 + t222;
-    let du4_21_dq3: f64 = t221 - ddw3y_dq3;
-    let t223: f64 = w4z * dw4y_dq3 - w4y * dw3y_dq3;
-    let du4_23_dq3: f64 = t223 - ddw4x_dq3;
-    let du4_31_dq3: f64 = t222 - ddw4y_dq3;
-    let du4_32_dq3: f64 = ddw4x_dq3 + t223;
-    let t224: f64 = da4x_dq3 + 0.0825 * t220;
+    let t372: f64 = 2.0 * w4x * dw4x_dq3;
+    let t373: f64 = -2.0 * w4y * t371;
+    let t374: f64 = -2.0 * w4z * dw3y_dq3;
+    let t375: f64 = t373 + t374;
+    let t376: f64 = w4y * dw4x_dq3 - w4x * t371;
+    let du4_12_dq3: f64 = ddw3y_dq3 + t376;
+    let t377: f64 = w4z * dw4x_dq3 - w4x * dw3y_dq3;
+    let du4_13_dq3: f64 = ddw4y_dq3 + t377;
+    let du4_21_dq3: f64 = t376 - ddw3y_dq3;
+    let t378: f64 = -w4z * t371 - w4y * dw3y_dq3;
+    let du4_23_dq3: f64 = t378 - ddw4x_dq3;
+    let du4_31_dq3: f64 = t377 - ddw4y_dq3;
+    let du4_32_dq3: f64 = ddw4x_dq3 + t378;
+    let t379: f64 = da4x_dq3 + 0.0825 * t375;
     let da5z_dq3: f64 = da4y_dq3 - 0.0825 * du4_21_dq3;
-    let t225: f64 = da4z_dq3 - 0.0825 * du4_31_dq3;
+    let t380: f64 = da4z_dq3 - 0.0825 * du4_31_dq3;
     let dw5x_dq3: f64 = c5 * dw4x_dq3 + s5 * dw3y_dq3;
     let dw5y_dq3: f64 = c5 * dw3y_dq3 - s5 * dw4x_dq3;
-    let da5x_dq3: f64 = c5 * t224 - s5 * t225;
-    let da5y_dq3: f64 = -s5 * t224 - c5 * t225;
+    let da5x_dq3: f64 = c5 * t379 - s5 * t380;
+    let da5y_dq3: f64 = -s5 * t379 - c5 * t380;
     let ddw5x_dq3: f64 = c5 * ddw4x_dq3 + s5 * ddw3y_dq3 + qd[4] * dw5y_dq3;
     let ddw5y_dq3: f64 = c5 * ddw3y_dq3 - s5 * ddw4x_dq3 - qd[4] * dw5x_dq3;
-    let t226: f64 = 2.0 * w5x * dw5x_dq3;
-    let t227: f64 = 2.0 * w5y * dw5y_dq3;
-    let t228: f64 = 2.0 * w5z * dw4y_dq3;
-    let t229: f64 = w5y * dw5x_dq3 + w5x * dw5y_dq3;
-    let du5_12_dq3: f64 = t229 - ddw4y_dq3;
-    let t230: f64 = w5z * dw5x_dq3 + w5x * dw4y_dq3;
-    let du5_13_dq3: f64 = ddw5y_dq3 + t230;
-    let du5_21_dq3: f64 = ddw4y_dq3 + t229;
-    let t231: f64 = w5z * dw5y_dq3 + w5y * dw4y_dq3;
-    let du5_23_dq3: f64 = t231 - ddw5x_dq3;
-    let du5_31_dq3: f64 = t230 - ddw5y_dq3;
-    let du5_32_dq3: f64 = ddw5x_dq3 + t231;
-    let t232: f64 = t226 + t227;
-    let t233: f64 = da5x_dq3 + 0.384 * du5_13_dq3;
+    let t381: f64 = 2.0 * w5x * dw5x_dq3;
+    let t382: f64 = 2.0 * w5y * dw5y_dq3;
+    let t383: f64 = -2.0 * w5z * t371;
+    let t384: f64 = w5y * dw5x_dq3 + w5x * dw5y_dq3;
+    let du5_12_dq3: f64 = t384 - ddw4y_dq3;
+    let t385: f64 = w5z * dw5x_dq3 - w5x * t371;
+    let du5_13_dq3: f64 = ddw5y_dq3 + t385;
+    let du5_21_dq3: f64 = ddw4y_dq3 + t384;
+    let t386: f64 = w5z * dw5y_dq3 - w5y * t371;
+    let du5_23_dq3: f64 = t386 - ddw5x_dq3;
+    let du5_31_dq3: f64 = t385 - ddw5y_dq3;
+    let du5_32_dq3: f64 = ddw5x_dq3 + t386;
+    let t387: f64 = t381 + t382;
+    let t388: f64 = da5x_dq3 + 0.384 * du5_13_dq3;
     let da6z_dq3: f64 = -(da5y_dq3 + 0.384 * du5_23_dq3);
-    let t234: f64 = da5z_dq3 - 0.384 * t232;
-    let dw6x_dq3: f64 = c6 * dw5x_dq3 + s6 * dw4y_dq3;
-    let dw6y_dq3: f64 = c6 * dw4y_dq3 - s6 * dw5x_dq3;
-    let da6x_dq3: f64 = c6 * t233 + s6 * t234;
-    let da6y_dq3: f64 = c6 * t234 - s6 * t233;
+    let t389: f64 = da5z_dq3 - 0.384 * t387;
+    let dw6x_dq3: f64 = c6 * dw5x_dq3 - s6 * t371;
+    let dw6y_dq3: f64 = -s6 * dw5x_dq3 - c6 * t371;
+    let da6x_dq3: f64 = c6 * t388 + s6 * t389;
+    let da6y_dq3: f64 = c6 * t389 - s6 * t388;
     let ddw6x_dq3: f64 = c6 * ddw5x_dq3 + s6 * ddw4y_dq3 + qd[5] * dw6y_dq3;
     let ddw6y_dq3: f64 = c6 * ddw4y_dq3 - s6 * ddw5x_dq3 - qd[5] * dw6x_dq3;
-    let t235: f64 = 2.0 * w6x * dw6x_dq3;
-    let t236: f64 = 2.0 * w6y * dw6y_dq3;
-    let t237: f64 = -2.0 * w6z * dw5y_dq3;
-    let t238: f64 = t236 + t237;
-    let t239: f64 = w6y * dw6x_dq3 + w6x * dw6y_dq3;
-    let du6_12_dq3: f64 = ddw5y_dq3 + t239;
-    let t240: f64 = w6z * dw6x_dq3 - w6x * dw5y_dq3;
-    let du6_13_dq3: f64 = ddw6y_dq3 + t240;
-    let du6_21_dq3: f64 = t239 - ddw5y_dq3;
-    let t241: f64 = w6z * dw6y_dq3 - w6y * dw5y_dq3;
-    let du6_23_dq3: f64 = t241 - ddw6x_dq3;
-    let du6_31_dq3: f64 = t240 - ddw6y_dq3;
-    let du6_32_dq3: f64 = ddw6x_dq3 + t241;
-    let t242: f64 = da6x_dq3 - 0.088 * t238;
+    let t390: f64 = 2.0 * w6x * dw6x_dq3;
+    let t391: f64 = 2.0 * w6y * dw6y_dq3;
+    let t392: f64 = -2.0 * w6z * dw5y_dq3;
+    let t393: f64 = t391 + t392;
+    let t394: f64 = w6y * dw6x_dq3 + w6x * dw6y_dq3;
+    let du6_12_dq3: f64 = ddw5y_dq3 + t394;
+    let t395: f64 = w6z * dw6x_dq3 - w6x * dw5y_dq3;
+    let du6_13_dq3: f64 = ddw6y_dq3 + t395;
+    let du6_21_dq3: f64 = t394 - ddw5y_dq3;
+    let t396: f64 = w6z * dw6y_dq3 - w6y * dw5y_dq3;
+    let du6_23_dq3: f64 = t396 - ddw6x_dq3;
+    let du6_31_dq3: f64 = t395 - ddw6y_dq3;
+    let du6_32_dq3: f64 = ddw6x_dq3 + t396;
+    let t397: f64 = da6x_dq3 - 0.088 * t393;
     let da7z_dq3: f64 = -(da6y_dq3 + 0.088 * du6_21_dq3);
-    let t243: f64 = da6z_dq3 + 0.088 * du6_31_dq3;
+    let t398: f64 = da6z_dq3 + 0.088 * du6_31_dq3;
     let dw7x_dq3: f64 = c7 * dw6x_dq3 - s7 * dw5y_dq3;
     let dw7y_dq3: f64 = -s7 * dw6x_dq3 - c7 * dw5y_dq3;
-    let da7x_dq3: f64 = c7 * t242 + s7 * t243;
-    let da7y_dq3: f64 = c7 * t243 - s7 * t242;
+    let da7x_dq3: f64 = c7 * t397 + s7 * t398;
+    let da7y_dq3: f64 = c7 * t398 - s7 * t397;
     let ddw7x_dq3: f64 = c7 * ddw6x_dq3 - s7 * ddw5y_dq3 + qd[6] * dw7y_dq3;
     let ddw7y_dq3: f64 = -s7 * ddw6x_dq3 - c7 * ddw5y_dq3 - qd[6] * dw7x_dq3;
-    let t244: f64 = 2.0 * w7x * dw7x_dq3;
-    let t245: f64 = 2.0 * w7y * dw7y_dq3;
-    let t246: f64 = -2.0 * w7z * dw6y_dq3;
-    let t247: f64 = w7y * dw7x_dq3 + w7x * dw7y_dq3;
-    let du7_12_dq3: f64 = ddw6y_dq3 + t247;
-    let t248: f64 = w7z * dw7x_dq3 - w7x * dw6y_dq3;
-    let du7_13_dq3: f64 = ddw7y_dq3 + t248;
-    let du7_21_dq3: f64 = t247 - ddw6y_dq3;
-    let t249: f64 = w7z * dw7y_dq3 - w7y * dw6y_dq3;
-    let du7_23_dq3: f64 = t249 - ddw7x_dq3;
-    let du7_31_dq3: f64 = t248 - ddw7y_dq3;
-    let du7_32_dq3: f64 = ddw7x_dq3 + t249;
-    let dac7x_dq3: f64 = da7x_dq3 - 0.010_517 * (t245 + t246) - 0.004_252 * du7_12_dq3
+    let t399: f64 = 2.0 * w7x * dw7x_dq3;
+    let t400: f64 = 2.0 * w7y * dw7y_dq3;
+    let t401: f64 = -2.0 * w7z * dw6y_dq3;
+    let t402: f64 = w7y * dw7x_dq3 + w7x * dw7y_dq3;
+    let du7_12_dq3: f64 = ddw6y_dq3 + t402;
+    let t403: f64 = w7z * dw7x_dq3 - w7x * dw6y_dq3;
+    let du7_13_dq3: f64 = ddw7y_dq3 + t403;
+    let du7_21_dq3: f64 = t402 - ddw6y_dq3;
+    let t404: f64 = w7z * dw7y_dq3 - w7y * dw6y_dq3;
+    let du7_23_dq3: f64 = t404 - ddw7x_dq3;
+    let du7_31_dq3: f64 = t403 - ddw7y_dq3;
+    let du7_32_dq3: f64 = ddw7x_dq3 + t404;
+    let dac7x_dq3: f64 = da7x_dq3 - 0.010_517 * (t400 + t401) - 0.004_252 * du7_12_dq3
         + 0.061_597 * du7_13_dq3;
-    let dac7y_dq3: f64 = da7y_dq3 + 0.010_517 * du7_21_dq3 + 0.004_252 * (t244 + t246)
+    let dac7y_dq3: f64 = da7y_dq3 + 0.010_517 * du7_21_dq3 + 0.004_252 * (t399 + t401)
         + 0.061_597 * du7_23_dq3;
     let dac7z_dq3: f64 = da7z_dq3 + 0.010_517 * du7_31_dq3 - 0.004_252 * du7_32_dq3
-        - 0.061_597 * (t244 + t245);
+        - 0.061_597 * (t399 + t400);
     let df7x_dq3: f64 = 0.735_522 * dac7x_dq3;
     let df7y_dq3: f64 = 0.735_522 * dac7y_dq3;
     let df7z_dq3: f64 = 0.735_522 * dac7z_dq3;
@@ -4362,13 +4643,13 @@ pub fn inverse_dynamics_derivatives(
     let dtau7_dq3: f64 = didw7z_dq3 + iw7y * dw7x_dq3 + w7x * diw7y_dq3
         - (iw7x * dw7y_dq3 + w7y * diw7x_dq3) + 0.007_735_484_874 * dac7y_dq3
         + 0.003_127_439_543_999_999_6 * dac7x_dq3;
-    let t250: f64 = s7 * df7x_dq3 + c7 * df7y_dq3;
-    let dac6x_dq3: f64 = da6x_dq3 - 0.060_149 * t238 - 0.014_117 * du6_12_dq3
+    let t405: f64 = s7 * df7x_dq3 + c7 * df7y_dq3;
+    let dac6x_dq3: f64 = da6x_dq3 - 0.060_149 * t393 - 0.014_117 * du6_12_dq3
         - 0.010_517 * du6_13_dq3;
-    let dac6y_dq3: f64 = da6y_dq3 + 0.060_149 * du6_21_dq3 + 0.014_117 * (t235 + t237)
+    let dac6y_dq3: f64 = da6y_dq3 + 0.060_149 * du6_21_dq3 + 0.014_117 * (t390 + t392)
         - 0.010_517 * du6_23_dq3;
     let dac6z_dq3: f64 = da6z_dq3 + 0.060_149 * du6_31_dq3 - 0.014_117 * du6_32_dq3
-        + 0.010_517 * (t235 + t236);
+        + 0.010_517 * (t390 + t391);
     let didw6x_dq3: f64 = 0.001_964 * ddw6x_dq3 + 0.000_109 * ddw6y_dq3
         + 0.001_158 * ddw5y_dq3;
     let didw6y_dq3: f64 = 0.000_109 * ddw6x_dq3 + 0.004_354 * ddw6y_dq3
@@ -4383,189 +4664,181 @@ pub fn inverse_dynamics_derivatives(
         - 0.005_433 * dw5y_dq3;
     let df6x_dq3: f64 = c7 * df7x_dq3 - s7 * df7y_dq3 + 1.666_555 * dac6x_dq3;
     let df6y_dq3: f64 = 1.666_555 * dac6y_dq3 - df7z_dq3;
-    let df6z_dq3: f64 = t250 + 1.666_555 * dac6z_dq3;
+    let df6z_dq3: f64 = t405 + 1.666_555 * dac6z_dq3;
     let dn6x_dq3: f64 = c7 * dn7x_dq3 - s7 * dn7y_dq3 + didw6x_dq3 + iw6z * dw6y_dq3
         + w6y * diw6z_dq3 - (w6z * diw6y_dq3 - iw6y * dw5y_dq3)
         + 0.017_527_158_935_000_002 * dac6y_dq3 - 0.023_526_756_935 * dac6z_dq3;
-    let dn6y_dq3: f64 = -dtau7_dq3 - 0.088 * t250 + didw6y_dq3 + w6z * diw6x_dq3
+    let dn6y_dq3: f64 = -dtau7_dq3 - 0.088 * t405 + didw6y_dq3 + w6z * diw6x_dq3
         - iw6x * dw5y_dq3 - (iw6z * dw6x_dq3 + w6x * diw6z_dq3)
         - 0.017_527_158_935_000_002 * dac6x_dq3 - 0.100_241_616_695_000_01 * dac6z_dq3;
     let dtau6_dq3: f64 = s7 * dn7x_dq3 + c7 * dn7y_dq3 - 0.064_725_936 * dac7z_dq3
         + didw6z_dq3 + iw6y * dw6x_dq3 + w6x * diw6y_dq3
         - (iw6x * dw6y_dq3 + w6y * diw6x_dq3) + 0.100_241_616_695_000_01 * dac6y_dq3
         + 0.023_526_756_935 * dac6x_dq3;
-    let t251: f64 = c6 * df6x_dq3 - s6 * df6y_dq3;
-    let dac5x_dq3: f64 = da5x_dq3 + 0.011_953 * (t227 + t228) + 0.041_065 * du5_12_dq3
+    let t406: f64 = c6 * df6x_dq3 - s6 * df6y_dq3;
+    let dac5x_dq3: f64 = da5x_dq3 + 0.011_953 * (t382 + t383) + 0.041_065 * du5_12_dq3
         + 0.345_563 * du5_13_dq3;
-    let dac5y_dq3: f64 = da5y_dq3 - 0.011_953 * du5_21_dq3 - 0.041_065 * (t226 + t228)
+    let dac5y_dq3: f64 = da5y_dq3 - 0.011_953 * du5_21_dq3 - 0.041_065 * (t381 + t383)
         + 0.345_563 * du5_23_dq3;
     let dac5z_dq3: f64 = da5z_dq3 - 0.011_953 * du5_31_dq3 + 0.041_065 * du5_32_dq3
-        - 0.345_563 * t232;
+        - 0.345_563 * t387;
     let didw5x_dq3: f64 = 0.035_549 * ddw5x_dq3 - 0.002_117 * ddw5y_dq3
         - 0.004_037 * ddw4y_dq3;
     let didw5y_dq3: f64 = 0.029_474 * ddw5y_dq3 - 0.002_117 * ddw5x_dq3
         + 0.000_229 * ddw4y_dq3;
     let didw5z_dq3: f64 = 0.000_229 * ddw5y_dq3 - 0.004_037 * ddw5x_dq3
         + 0.008_627 * ddw4y_dq3;
-    let diw5x_dq3: f64 = 0.035_549 * dw5x_dq3 - 0.002_117 * dw5y_dq3
-        - 0.004_037 * dw4y_dq3;
-    let diw5y_dq3: f64 = 0.029_474 * dw5y_dq3 - 0.002_117 * dw5x_dq3
-        + 0.000_229 * dw4y_dq3;
-    let diw5z_dq3: f64 = 0.000_229 * dw5y_dq3 - 0.004_037 * dw5x_dq3
-        + 0.008_627 * dw4y_dq3;
-    let df5x_dq3: f64 = t251 + 1.225_946 * dac5x_dq3;
+    let diw5x_dq3: f64 = 0.035_549 * dw5x_dq3 - 0.002_117 * dw5y_dq3 + 0.004_037 * t371;
+    let diw5y_dq3: f64 = 0.029_474 * dw5y_dq3 - 0.002_117 * dw5x_dq3 - 0.000_229 * t371;
+    let diw5z_dq3: f64 = 0.000_229 * dw5y_dq3 - 0.004_037 * dw5x_dq3 - 0.008_627 * t371;
+    let df5x_dq3: f64 = t406 + 1.225_946 * dac5x_dq3;
     let df5y_dq3: f64 = 1.225_946 * dac5y_dq3 - df6z_dq3;
     let df5z_dq3: f64 = s6 * df6x_dq3 + c6 * df6y_dq3 + 1.225_946 * dac5z_dq3;
     let dn5x_dq3: f64 = c6 * dn6x_dq3 - s6 * dn6y_dq3 + 0.384 * df6z_dq3 + didw5x_dq3
-        + iw5z * dw5y_dq3 + w5y * diw5z_dq3 - (iw5y * dw4y_dq3 + w5z * diw5y_dq3)
+        + iw5z * dw5y_dq3 + w5y * diw5z_dq3 - (w5z * diw5y_dq3 - iw5y * t371)
         + 0.050_343_472_49 * dac5z_dq3 - 0.423_641_577_598_000_03 * dac5y_dq3;
-    let dn5y_dq3: f64 = 0.384 * t251 - dtau6_dq3 + didw5y_dq3 + iw5x * dw4y_dq3
-        + w5z * diw5x_dq3 - (iw5z * dw5x_dq3 + w5x * diw5z_dq3)
+    let dn5y_dq3: f64 = 0.384 * t406 - dtau6_dq3 + didw5y_dq3 + w5z * diw5x_dq3
+        - iw5x * t371 - (iw5z * dw5x_dq3 + w5x * diw5z_dq3)
         + 0.423_641_577_598_000_03 * dac5x_dq3 + 0.014_653_732_538 * dac5z_dq3;
     let dtau5_dq3: f64 = s6 * dn6x_dq3 + c6 * dn6y_dq3 + didw5z_dq3 + iw5y * dw5x_dq3
         + w5x * diw5y_dq3 - (iw5x * dw5y_dq3 + w5y * diw5x_dq3)
         - 0.014_653_732_538 * dac5y_dq3 - 0.050_343_472_49 * dac5x_dq3;
-    let t252: f64 = s5 * df5x_dq3 + c5 * df5y_dq3;
-    let dac4x_dq3: f64 = da4x_dq3 + 0.05317 * t220 + 0.104_419 * du4_12_dq3
+    let t407: f64 = s5 * df5x_dq3 + c5 * df5y_dq3;
+    let dac4x_dq3: f64 = da4x_dq3 + 0.05317 * t375 + 0.104_419 * du4_12_dq3
         + 0.027_454 * du4_13_dq3;
-    let dac4y_dq3: f64 = da4y_dq3 - 0.05317 * du4_21_dq3 - 0.104_419 * (t217 + t219)
+    let dac4y_dq3: f64 = da4y_dq3 - 0.05317 * du4_21_dq3 - 0.104_419 * (t372 + t374)
         + 0.027_454 * du4_23_dq3;
     let dac4z_dq3: f64 = da4z_dq3 + 0.104_419 * du4_32_dq3 - 0.05317 * du4_31_dq3
-        - 0.027_454 * (t217 + t218);
+        - 0.027_454 * (t372 + t373);
     let didw4x_dq3: f64 = 0.025_853 * ddw4x_dq3 + 0.007_796 * ddw4y_dq3
         + 0.001_332 * ddw3y_dq3;
     let didw4y_dq3: f64 = 0.007_796 * ddw4x_dq3 + 0.019_552 * ddw4y_dq3
         - 0.008_641 * ddw3y_dq3;
     let didw4z_dq3: f64 = 0.008_641 * ddw4y_dq3 - 0.001_332 * ddw4x_dq3
         - 0.028_323 * ddw3y_dq3;
-    let diw4x_dq3: f64 = 0.025_853 * dw4x_dq3 + 0.007_796 * dw4y_dq3
-        + 0.001_332 * dw3y_dq3;
-    let diw4y_dq3: f64 = 0.007_796 * dw4x_dq3 + 0.019_552 * dw4y_dq3
-        - 0.008_641 * dw3y_dq3;
-    let diw4z_dq3: f64 = 0.008_641 * dw4y_dq3 - 0.001_332 * dw4x_dq3
-        - 0.028_323 * dw3y_dq3;
+    let diw4x_dq3: f64 = 0.025_853 * dw4x_dq3 - 0.007_796 * t371 + 0.001_332 * dw3y_dq3;
+    let diw4y_dq3: f64 = 0.007_796 * dw4x_dq3 - 0.019_552 * t371 - 0.008_641 * dw3y_dq3;
+    let diw4z_dq3: f64 = -0.001_332 * dw4x_dq3 - 0.008_641 * t371 - 0.028_323 * dw3y_dq3;
     let df4x_dq3: f64 = c5 * df5x_dq3 - s5 * df5y_dq3 + 3.587_895 * dac4x_dq3;
     let df4y_dq3: f64 = df5z_dq3 + 3.587_895 * dac4y_dq3;
-    let df4z_dq3: f64 = 3.587_895 * dac4z_dq3 - t252;
-    let dn4x_dq3: f64 = c5 * dn5x_dq3 - s5 * dn5y_dq3 + didw4x_dq3 + iw4z * dw4y_dq3
-        + w4y * diw4z_dq3 - (w4z * diw4y_dq3 - iw4y * dw3y_dq3)
+    let df4z_dq3: f64 = 3.587_895 * dac4z_dq3 - t407;
+    let dn4x_dq3: f64 = c5 * dn5x_dq3 - s5 * dn5y_dq3 + didw4x_dq3 + w4y * diw4z_dq3
+        - iw4z * t371 - (w4z * diw4y_dq3 - iw4y * dw3y_dq3)
         + 0.374_644_408_005 * dac4z_dq3 - 0.098_502_069_33 * dac4y_dq3;
-    let dn4y_dq3: f64 = dtau5_dq3 - 0.0825 * t252 + didw4y_dq3 + w4z * diw4x_dq3
+    let dn4y_dq3: f64 = dtau5_dq3 - 0.0825 * t407 + didw4y_dq3 + w4z * diw4x_dq3
         - iw4x * dw3y_dq3 - (iw4z * dw4x_dq3 + w4x * diw4z_dq3)
         + 0.098_502_069_33 * dac4x_dq3 + 0.190_768_377_15 * dac4z_dq3;
     let dtau4_dq3: f64 = -(s5 * dn5x_dq3 + c5 * dn5y_dq3) - 0.0825 * df5z_dq3
         + didw4z_dq3 + iw4y * dw4x_dq3 + w4x * diw4y_dq3
-        - (iw4x * dw4y_dq3 + w4y * diw4x_dq3) - 0.190_768_377_15 * dac4y_dq3
+        - (w4y * diw4x_dq3 - iw4x * t371) - 0.190_768_377_15 * dac4y_dq3
         - 0.374_644_408_005 * dac4x_dq3;
-    let dac3x_dq3: f64 = a3y - 0.055_036 * t212 + 0.039_252 * du3_12_dq3
+    let dac3x_dq3: f64 = a3y - 0.055_036 * t366 + 0.039_252 * du3_12_dq3
         + 0.249_498 * du3_13_dq3;
-    let dac3y_dq3: f64 = da3y_dq3 + 0.027_518 * du3_12_dq3 - 0.078_504 * t15
+    let dac3y_dq3: f64 = da3y_dq3 + 0.027_518 * du3_12_dq3 - 0.078_504 * t16
         + 0.249_498 * du3_23_dq3;
     let dac3z_dq3: f64 = 0.027_518 * du3_31_dq3 + 0.039_252 * du3_32_dq3
-        - 0.249_498 * t214;
+        - 0.249_498 * t368;
     let didw3x_dq3: f64 = 0.037_242 * ddw3x_dq3 - 0.004_761 * ddw3y_dq3;
     let didw3y_dq3: f64 = 0.036_155 * ddw3y_dq3 - 0.004_761 * ddw3x_dq3;
     let didw3z_dq3: f64 = -0.011_396 * ddw3x_dq3 - 0.012_805 * ddw3y_dq3;
-    let t253: f64 = 0.037_242 * w3y;
-    let diw3x_dq3: f64 = t253 - 0.004_761 * dw3y_dq3;
-    let diw3y_dq3: f64 = t141 + 0.036_155 * dw3y_dq3;
-    let t254: f64 = 0.011_396 * w3y;
-    let diw3z_dq3: f64 = -t254 - 0.012_805 * dw3y_dq3;
+    let diw3x_dq3: f64 = 0.037_242 * w3y - 0.004_761 * dw3y_dq3;
+    let diw3y_dq3: f64 = t130 + 0.036_155 * dw3y_dq3;
+    let diw3z_dq3: f64 = -0.011_396 * w3y - 0.012_805 * dw3y_dq3;
     let dn3x_dq3: f64 = c4 * dn4x_dq3 - s4 * dn4y_dq3 + 0.316 * df4z_dq3 + didw3x_dq3
         + iw3z * dw3y_dq3 + w3y * diw3z_dq3 - w3z * diw3y_dq3
         + 0.126_729_164_208 * dac3z_dq3 - 0.805_530_240_792 * dac3y_dq3;
     let dn3y_dq3: f64 = 0.316 * (c4 * df4x_dq3 - s4 * df4y_dq3)
         - 0.0825 * (s4 * df4x_dq3 + c4 * df4y_dq3) - dtau4_dq3 + didw3y_dq3
-        + w3z * diw3x_dq3 - (t145 + w3x * diw3z_dq3) + 0.805_530_240_792 * dac3x_dq3
+        + w3z * diw3x_dq3 - (t131 + w3x * diw3z_dq3) + 0.805_530_240_792 * dac3x_dq3
         - 0.088_844_724_872 * dac3z_dq3;
     let dtau3_dq3: f64 = s4 * dn4x_dq3 + c4 * dn4y_dq3 - 0.0825 * df4z_dq3 + didw3z_dq3
         + w3y * iw3y + w3x * diw3y_dq3 - (iw3x * dw3y_dq3 + w3y * diw3x_dq3)
         + 0.088_844_724_872 * dac3y_dq3 - 0.126_729_164_208 * dac3x_dq3;
     let dn2x_dq3: f64 = c3 * dn3x_dq3 - s3 * n3x - (c3 * n3y + s3 * dn3y_dq3);
-    let dtau2_dq3: f64 = t146 + s3 * dn3x_dq3 + t147 + c3 * dn3y_dq3;
+    let dtau2_dq3: f64 = t132 + s3 * dn3x_dq3 + t133 + c3 * dn3y_dq3;
     let dtau1_dq3: f64 = -(s2 * dn2x_dq3 - c2 * dtau3_dq3);
-    let dw4y_dq4: f64 = -t21 - t22;
-    let da4y_dq4: f64 = -t26 - t27;
-    let ddw4x_dq4: f64 = t25 + qd[3] * dw4y_dq4;
-    let ddw4y_dq4: f64 = -t23 - t24 - t28;
-    let t255: f64 = w4y * dw4y_dq4;
-    let du4_12_dq4: f64 = t30 + w4x * dw4y_dq4;
-    let du4_13_dq4: f64 = t35 + ddw4y_dq4;
-    let t256: f64 = w4z * dw4y_dq4;
-    let du4_23_dq4: f64 = t256 - ddw4x_dq4;
-    let du4_31_dq4: f64 = t35 - ddw4y_dq4;
-    let du4_32_dq4: f64 = ddw4x_dq4 + t256;
-    let t257: f64 = a4y + 0.165 * t255;
+    let dw4y_dq4: f64 = -t22 - t23;
+    let da4y_dq4: f64 = -t27 - t28;
+    let ddw4x_dq4: f64 = t26 + qd[3] * dw4y_dq4;
+    let ddw4y_dq4: f64 = -t24 - t25 - t29;
+    let t408: f64 = w4y * dw4y_dq4;
+    let du4_12_dq4: f64 = t31 + w4x * dw4y_dq4;
+    let du4_13_dq4: f64 = t36 + ddw4y_dq4;
+    let t409: f64 = w4z * dw4y_dq4;
+    let du4_23_dq4: f64 = t409 - ddw4x_dq4;
+    let du4_31_dq4: f64 = t36 - ddw4y_dq4;
+    let du4_32_dq4: f64 = ddw4x_dq4 + t409;
+    let t410: f64 = a4y + 0.165 * t408;
     let da5z_dq4: f64 = da4y_dq4 - 0.0825 * du4_12_dq4;
-    let t258: f64 = 0.0825 * du4_31_dq4;
+    let t411: f64 = 0.0825 * du4_31_dq4;
     let dw5x_dq4: f64 = c5 * w4y;
     let dw6z_dq4: f64 = s5 * w4y;
-    let da5x_dq4: f64 = c5 * t257 + s5 * t258;
-    let da5y_dq4: f64 = c5 * t258 - s5 * t257;
+    let da5x_dq4: f64 = c5 * t410 + s5 * t411;
+    let da5y_dq4: f64 = c5 * t411 - s5 * t410;
     let ddw5x_dq4: f64 = c5 * ddw4x_dq4 - qd[4] * dw6z_dq4;
     let ddw5y_dq4: f64 = -s5 * ddw4x_dq4 - qd[4] * dw5x_dq4;
-    let t259: f64 = 2.0 * w5x * dw5x_dq4;
-    let t260: f64 = -2.0 * w5y * dw6z_dq4;
-    let t261: f64 = 2.0 * w5z * dw4y_dq4;
-    let t262: f64 = w5y * dw5x_dq4 - w5x * dw6z_dq4;
-    let du5_12_dq4: f64 = t262 - ddw4y_dq4;
-    let t263: f64 = w5z * dw5x_dq4 + w5x * dw4y_dq4;
-    let du5_13_dq4: f64 = ddw5y_dq4 + t263;
-    let du5_21_dq4: f64 = ddw4y_dq4 + t262;
-    let t264: f64 = w5y * dw4y_dq4 - w5z * dw6z_dq4;
-    let du5_23_dq4: f64 = t264 - ddw5x_dq4;
-    let du5_31_dq4: f64 = t263 - ddw5y_dq4;
-    let du5_32_dq4: f64 = ddw5x_dq4 + t264;
-    let t265: f64 = t259 + t260;
-    let t266: f64 = da5x_dq4 + 0.384 * du5_13_dq4;
+    let t412: f64 = 2.0 * w5x * dw5x_dq4;
+    let t413: f64 = -2.0 * w5y * dw6z_dq4;
+    let t414: f64 = 2.0 * w5z * dw4y_dq4;
+    let t415: f64 = w5y * dw5x_dq4 - w5x * dw6z_dq4;
+    let du5_12_dq4: f64 = t415 - ddw4y_dq4;
+    let t416: f64 = w5z * dw5x_dq4 + w5x * dw4y_dq4;
+    let du5_13_dq4: f64 = ddw5y_dq4 + t416;
+    let du5_21_dq4: f64 = ddw4y_dq4 + t415;
+    let t417: f64 = w5y * dw4y_dq4 - w5z * dw6z_dq4;
+    let du5_23_dq4: f64 = t417 - ddw5x_dq4;
+    let du5_31_dq4: f64 = t416 - ddw5y_dq4;
+    let du5_32_dq4: f64 = ddw5x_dq4 + t417;
+    let t418: f64 = t412 + t413;
+    let t419: f64 = da5x_dq4 + 0.384 * du5_13_dq4;
     let da6z_dq4: f64 = -(da5y_dq4 + 0.384 * du5_23_dq4);
-    let t267: f64 = da5z_dq4 - 0.384 * t265;
+    let t420: f64 = da5z_dq4 - 0.384 * t418;
     let dw6x_dq4: f64 = c6 * dw5x_dq4 + s6 * dw4y_dq4;
     let dw6y_dq4: f64 = c6 * dw4y_dq4 - s6 * dw5x_dq4;
-    let da6x_dq4: f64 = c6 * t266 + s6 * t267;
-    let da6y_dq4: f64 = c6 * t267 - s6 * t266;
+    let da6x_dq4: f64 = c6 * t419 + s6 * t420;
+    let da6y_dq4: f64 = c6 * t420 - s6 * t419;
     let ddw6x_dq4: f64 = c6 * ddw5x_dq4 + s6 * ddw4y_dq4 + qd[5] * dw6y_dq4;
     let ddw6y_dq4: f64 = c6 * ddw4y_dq4 - s6 * ddw5x_dq4 - qd[5] * dw6x_dq4;
-    let t268: f64 = 2.0 * w6x * dw6x_dq4;
-    let t269: f64 = 2.0 * w6y * dw6y_dq4;
-    let t270: f64 = 2.0 * w6z * dw6z_dq4;
-    let t271: f64 = t269 + t270;
-    let t272: f64 = w6y * dw6x_dq4 + w6x * dw6y_dq4;
-    let du6_12_dq4: f64 = ddw5y_dq4 + t272;
-    let t273: f64 = w6z * dw6x_dq4 + w6x * dw6z_dq4;
-    let du6_13_dq4: f64 = ddw6y_dq4 + t273;
-    let du6_21_dq4: f64 = t272 - ddw5y_dq4;
-    let t274: f64 = w6z * dw6y_dq4 + w6y * dw6z_dq4;
-    let du6_23_dq4: f64 = t274 - ddw6x_dq4;
-    let du6_31_dq4: f64 = t273 - ddw6y_dq4;
-    let du6_32_dq4: f64 = ddw6x_dq4 + t274;
-    let t275: f64 = da6x_dq4 - 0.088 * t271;
+    let t421: f64 = 2.0 * w6x * dw6x_dq4;
+    let t422: f64 = 2.0 * w6y * dw6y_dq4;
+    let t423: f64 = 2.0 * w6z * dw6z_dq4;
+    let t424: f64 = t422 + t423;
+    let t425: f64 = w6y * dw6x_dq4 + w6x * dw6y_dq4;
+    let du6_12_dq4: f64 = ddw5y_dq4 + t425;
+    let t426: f64 = w6z * dw6x_dq4 + w6x * dw6z_dq4;
+    let du6_13_dq4: f64 = ddw6y_dq4 + t426;
+    let du6_21_dq4: f64 = t425 - ddw5y_dq4;
+    let t427: f64 = w6z * dw6y_dq4 + w6y * dw6z_dq4;
+    let du6_23_dq4: f64 = t427 - ddw6x_dq4;
+    let du6_31_dq4: f64 = t426 - ddw6y_dq4;
+    let du6_32_dq4: f64 = ddw6x_dq4 + t427;
+    let t428: f64 = da6x_dq4 - 0.088 * t424;
     let da7z_dq4: f64 = -(da6y_dq4 + 0.088 * du6_21_dq4);
-    let t276: f64 = da6z_dq4 + 0.088 * du6_31_dq4;
+    let t429: f64 = da6z_dq4 + 0.088 * du6_31_dq4;
     let dw7x_dq4: f64 = c7 * dw6x_dq4 + s7 * dw6z_dq4;
     let dw7y_dq4: f64 = c7 * dw6z_dq4 - s7 * dw6x_dq4;
-    let da7x_dq4: f64 = c7 * t275 + s7 * t276;
-    let da7y_dq4: f64 = c7 * t276 - s7 * t275;
+    let da7x_dq4: f64 = c7 * t428 + s7 * t429;
+    let da7y_dq4: f64 = c7 * t429 - s7 * t428;
     let ddw7x_dq4: f64 = c7 * ddw6x_dq4 - s7 * ddw5y_dq4 + qd[6] * dw7y_dq4;
     let ddw7y_dq4: f64 = -s7 * ddw6x_dq4 - c7 * ddw5y_dq4 - qd[6] * dw7x_dq4;
-    let t277: f64 = 2.0 * w7x * dw7x_dq4;
-    let t278: f64 = 2.0 * w7y * dw7y_dq4;
-    let t279: f64 = -2.0 * w7z * dw6y_dq4;
-    let t280: f64 = w7y * dw7x_dq4 + w7x * dw7y_dq4;
-    let du7_12_dq4: f64 = ddw6y_dq4 + t280;
-    let t281: f64 = w7z * dw7x_dq4 - w7x * dw6y_dq4;
-    let du7_13_dq4: f64 = ddw7y_dq4 + t281;
-    let du7_21_dq4: f64 = t280 - ddw6y_dq4;
-    let t282: f64 = w7z * dw7y_dq4 - w7y * dw6y_dq4;
-    let du7_23_dq4: f64 = t282 - ddw7x_dq4;
-    let du7_31_dq4: f64 = t281 - ddw7y_dq4;
-    let du7_32_dq4: f64 = ddw7x_dq4 + t282;
-    let dac7x_dq4: f64 = da7x_dq4 - 0.010_517 * (t278 + t279) - 0.004_252 * du7_12_dq4
+    let t430: f64 = 2.0 * w7x * dw7x_dq4;
+    let t431: f64 = 2.0 * w7y * dw7y_dq4;
+    let t432: f64 = -2.0 * w7z * dw6y_dq4;
+    let t433: f64 = w7y * dw7x_dq4 + w7x * dw7y_dq4;
+    let du7_12_dq4: f64 = ddw6y_dq4 + t433;
+    let t434: f64 = w7z * dw7x_dq4 - w7x * dw6y_dq4;
+    let du7_13_dq4: f64 = ddw7y_dq4 + t434;
+    let du7_21_dq4: f64 = t433 - ddw6y_dq4;
+    let t435: f64 = w7z * dw7y_dq4 - w7y * dw6y_dq4;
+    let du7_23_dq4: f64 = t435 - ddw7x_dq4;
+    let du7_31_dq4: f64 = t434 - ddw7y_dq4;
+    let du7_32_dq4: f64 = ddw7x_dq4 + t435;
+    let dac7x_dq4: f64 = da7x_dq4 - 0.010_517 * (t431 + t432) - 0.004_252 * du7_12_dq4
         + 0.061_597 * du7_13_dq4;
-    let dac7y_dq4: f64 = da7y_dq4 + 0.010_517 * du7_21_dq4 + 0.004_252 * (t277 + t279)
+    let dac7y_dq4: f64 = da7y_dq4 + 0.010_517 * du7_21_dq4 + 0.004_252 * (t430 + t432)
         + 0.061_597 * du7_23_dq4;
     let dac7z_dq4: f64 = da7z_dq4 + 0.010_517 * du7_31_dq4 - 0.004_252 * du7_32_dq4
-        - 0.061_597 * (t277 + t278);
+        - 0.061_597 * (t430 + t431);
     let df7x_dq4: f64 = 0.735_522 * dac7x_dq4;
     let df7y_dq4: f64 = 0.735_522 * dac7y_dq4;
     let df7z_dq4: f64 = 0.735_522 * dac7z_dq4;
@@ -4590,13 +4863,13 @@ pub fn inverse_dynamics_derivatives(
     let dtau7_dq4: f64 = didw7z_dq4 + iw7y * dw7x_dq4 + w7x * diw7y_dq4
         - (iw7x * dw7y_dq4 + w7y * diw7x_dq4) + 0.007_735_484_874 * dac7y_dq4
         + 0.003_127_439_543_999_999_6 * dac7x_dq4;
-    let t283: f64 = s7 * df7x_dq4 + c7 * df7y_dq4;
-    let dac6x_dq4: f64 = da6x_dq4 - 0.060_149 * t271 - 0.014_117 * du6_12_dq4
+    let t436: f64 = s7 * df7x_dq4 + c7 * df7y_dq4;
+    let dac6x_dq4: f64 = da6x_dq4 - 0.060_149 * t424 - 0.014_117 * du6_12_dq4
         - 0.010_517 * du6_13_dq4;
-    let dac6y_dq4: f64 = da6y_dq4 + 0.060_149 * du6_21_dq4 + 0.014_117 * (t268 + t270)
+    let dac6y_dq4: f64 = da6y_dq4 + 0.060_149 * du6_21_dq4 + 0.014_117 * (t421 + t423)
         - 0.010_517 * du6_23_dq4;
     let dac6z_dq4: f64 = da6z_dq4 + 0.060_149 * du6_31_dq4 - 0.014_117 * du6_32_dq4
-        + 0.010_517 * (t268 + t269);
+        + 0.010_517 * (t421 + t422);
     let didw6x_dq4: f64 = 0.001_964 * ddw6x_dq4 + 0.000_109 * ddw6y_dq4
         + 0.001_158 * ddw5y_dq4;
     let didw6y_dq4: f64 = 0.000_109 * ddw6x_dq4 + 0.004_354 * ddw6y_dq4
@@ -4611,24 +4884,24 @@ pub fn inverse_dynamics_derivatives(
         + 0.005_433 * dw6z_dq4;
     let df6x_dq4: f64 = c7 * df7x_dq4 - s7 * df7y_dq4 + 1.666_555 * dac6x_dq4;
     let df6y_dq4: f64 = 1.666_555 * dac6y_dq4 - df7z_dq4;
-    let df6z_dq4: f64 = t283 + 1.666_555 * dac6z_dq4;
+    let df6z_dq4: f64 = t436 + 1.666_555 * dac6z_dq4;
     let dn6x_dq4: f64 = c7 * dn7x_dq4 - s7 * dn7y_dq4 + didw6x_dq4 + iw6z * dw6y_dq4
         + w6y * diw6z_dq4 - (iw6y * dw6z_dq4 + w6z * diw6y_dq4)
         + 0.017_527_158_935_000_002 * dac6y_dq4 - 0.023_526_756_935 * dac6z_dq4;
-    let dn6y_dq4: f64 = -dtau7_dq4 - 0.088 * t283 + didw6y_dq4 + iw6x * dw6z_dq4
+    let dn6y_dq4: f64 = -dtau7_dq4 - 0.088 * t436 + didw6y_dq4 + iw6x * dw6z_dq4
         + w6z * diw6x_dq4 - (iw6z * dw6x_dq4 + w6x * diw6z_dq4)
         - 0.017_527_158_935_000_002 * dac6x_dq4 - 0.100_241_616_695_000_01 * dac6z_dq4;
     let dtau6_dq4: f64 = s7 * dn7x_dq4 + c7 * dn7y_dq4 - 0.064_725_936 * dac7z_dq4
         + didw6z_dq4 + iw6y * dw6x_dq4 + w6x * diw6y_dq4
         - (iw6x * dw6y_dq4 + w6y * diw6x_dq4) + 0.100_241_616_695_000_01 * dac6y_dq4
         + 0.023_526_756_935 * dac6x_dq4;
-    let t284: f64 = c6 * df6x_dq4 - s6 * df6y_dq4;
-    let dac5x_dq4: f64 = da5x_dq4 + 0.011_953 * (t260 + t261) + 0.041_065 * du5_12_dq4
+    let t437: f64 = c6 * df6x_dq4 - s6 * df6y_dq4;
+    let dac5x_dq4: f64 = da5x_dq4 + 0.011_953 * (t413 + t414) + 0.041_065 * du5_12_dq4
         + 0.345_563 * du5_13_dq4;
-    let dac5y_dq4: f64 = da5y_dq4 - 0.011_953 * du5_21_dq4 - 0.041_065 * (t259 + t261)
+    let dac5y_dq4: f64 = da5y_dq4 - 0.011_953 * du5_21_dq4 - 0.041_065 * (t412 + t414)
         + 0.345_563 * du5_23_dq4;
     let dac5z_dq4: f64 = da5z_dq4 - 0.011_953 * du5_31_dq4 + 0.041_065 * du5_32_dq4
-        - 0.345_563 * t265;
+        - 0.345_563 * t418;
     let didw5x_dq4: f64 = 0.035_549 * ddw5x_dq4 - 0.002_117 * ddw5y_dq4
         - 0.004_037 * ddw4y_dq4;
     let didw5y_dq4: f64 = 0.029_474 * ddw5y_dq4 - 0.002_117 * ddw5x_dq4
@@ -4641,113 +4914,111 @@ pub fn inverse_dynamics_derivatives(
         - 0.029_474 * dw6z_dq4;
     let diw5z_dq4: f64 = 0.008_627 * dw4y_dq4 - 0.004_037 * dw5x_dq4
         - 0.000_229 * dw6z_dq4;
-    let df5x_dq4: f64 = t284 + 1.225_946 * dac5x_dq4;
+    let df5x_dq4: f64 = t437 + 1.225_946 * dac5x_dq4;
     let df5y_dq4: f64 = 1.225_946 * dac5y_dq4 - df6z_dq4;
     let df5z_dq4: f64 = s6 * df6x_dq4 + c6 * df6y_dq4 + 1.225_946 * dac5z_dq4;
     let dn5x_dq4: f64 = c6 * dn6x_dq4 - s6 * dn6y_dq4 + 0.384 * df6z_dq4 + didw5x_dq4
         + w5y * diw5z_dq4 - iw5z * dw6z_dq4 - (iw5y * dw4y_dq4 + w5z * diw5y_dq4)
         + 0.050_343_472_49 * dac5z_dq4 - 0.423_641_577_598_000_03 * dac5y_dq4;
-    let dn5y_dq4: f64 = 0.384 * t284 - dtau6_dq4 + didw5y_dq4 + iw5x * dw4y_dq4
+    let dn5y_dq4: f64 = 0.384 * t437 - dtau6_dq4 + didw5y_dq4 + iw5x * dw4y_dq4
         + w5z * diw5x_dq4 - (iw5z * dw5x_dq4 + w5x * diw5z_dq4)
         + 0.423_641_577_598_000_03 * dac5x_dq4 + 0.014_653_732_538 * dac5z_dq4;
     let dtau5_dq4: f64 = s6 * dn6x_dq4 + c6 * dn6y_dq4 + didw5z_dq4 + iw5y * dw5x_dq4
         + w5x * diw5y_dq4 - (w5y * diw5x_dq4 - iw5x * dw6z_dq4)
         - 0.014_653_732_538 * dac5y_dq4 - 0.050_343_472_49 * dac5x_dq4;
-    let t285: f64 = s5 * df5x_dq4 + c5 * df5y_dq4;
-    let dac4x_dq4: f64 = a4y + 0.10634 * t255 + 0.104_419 * du4_12_dq4
+    let t438: f64 = s5 * df5x_dq4 + c5 * df5y_dq4;
+    let dac4x_dq4: f64 = a4y + 0.10634 * t408 + 0.104_419 * du4_12_dq4
         + 0.027_454 * du4_13_dq4;
-    let dac4y_dq4: f64 = da4y_dq4 - 0.05317 * du4_12_dq4 - 0.208_838 * t33
+    let dac4y_dq4: f64 = da4y_dq4 - 0.05317 * du4_12_dq4 - 0.208_838 * t34
         + 0.027_454 * du4_23_dq4;
     let dac4z_dq4: f64 = 0.104_419 * du4_32_dq4 - 0.05317 * du4_31_dq4
-        - 0.027_454 * (2.0 * t33 + 2.0 * t255);
+        - 0.027_454 * (2.0 * t34 + 2.0 * t408);
     let didw4x_dq4: f64 = 0.025_853 * ddw4x_dq4 + 0.007_796 * ddw4y_dq4;
     let didw4y_dq4: f64 = 0.007_796 * ddw4x_dq4 + 0.019_552 * ddw4y_dq4;
     let didw4z_dq4: f64 = 0.008_641 * ddw4y_dq4 - 0.001_332 * ddw4x_dq4;
-    let t286: f64 = 0.025_853 * w4y;
-    let diw4x_dq4: f64 = t286 + 0.007_796 * dw4y_dq4;
-    let diw4y_dq4: f64 = t128 + 0.019_552 * dw4y_dq4;
-    let t287: f64 = 0.001_332 * w4y;
-    let diw4z_dq4: f64 = 0.008_641 * dw4y_dq4 - t287;
+    let diw4x_dq4: f64 = 0.025_853 * w4y + 0.007_796 * dw4y_dq4;
+    let diw4y_dq4: f64 = t120 + 0.019_552 * dw4y_dq4;
+    let diw4z_dq4: f64 = 0.008_641 * dw4y_dq4 - 0.001_332 * w4y;
     let df4x_dq4: f64 = c5 * df5x_dq4 - s5 * df5y_dq4 + 3.587_895 * dac4x_dq4;
     let df4y_dq4: f64 = df5z_dq4 + 3.587_895 * dac4y_dq4;
-    let df4z_dq4: f64 = 3.587_895 * dac4z_dq4 - t285;
+    let df4z_dq4: f64 = 3.587_895 * dac4z_dq4 - t438;
     let dn4x_dq4: f64 = c5 * dn5x_dq4 - s5 * dn5y_dq4 + didw4x_dq4 + iw4z * dw4y_dq4
         + w4y * diw4z_dq4 - w4z * diw4y_dq4 + 0.374_644_408_005 * dac4z_dq4
         - 0.098_502_069_33 * dac4y_dq4;
-    let dn4y_dq4: f64 = dtau5_dq4 - 0.0825 * t285 + didw4y_dq4 + w4z * diw4x_dq4
-        - (t132 + w4x * diw4z_dq4) + 0.098_502_069_33 * dac4x_dq4
+    let dn4y_dq4: f64 = dtau5_dq4 - 0.0825 * t438 + didw4y_dq4 + w4z * diw4x_dq4
+        - (t121 + w4x * diw4z_dq4) + 0.098_502_069_33 * dac4x_dq4
         + 0.190_768_377_15 * dac4z_dq4;
     let dtau4_dq4: f64 = -(s5 * dn5x_dq4 + c5 * dn5y_dq4) - 0.0825 * df5z_dq4
         + didw4z_dq4 + w4y * iw4y + w4x * diw4y_dq4 - (iw4x * dw4y_dq4 + w4y * diw4x_dq4)
         - 0.190_768_377_15 * dac4y_dq4 - 0.374_644_408_005 * dac4x_dq4;
-    let dn3x_dq4: f64 = c4 * dn4x_dq4 - t139 - (t140 + s4 * dn4y_dq4) + 0.316 * df4z_dq4;
-    let dn3y_dq4: f64 = 0.316 * (c4 * df4x_dq4 - t135 - (t136 + s4 * df4y_dq4))
-        - 0.0825 * (t133 + s4 * df4x_dq4 + t134 + c4 * df4y_dq4) - dtau4_dq4;
-    let dtau3_dq4: f64 = t137 + s4 * dn4x_dq4 + t138 + c4 * dn4y_dq4 - 0.0825 * df4z_dq4;
+    let dn3x_dq4: f64 = c4 * dn4x_dq4 - t128 - (t129 + s4 * dn4y_dq4) + 0.316 * df4z_dq4;
+    let dn3y_dq4: f64 = 0.316 * (c4 * df4x_dq4 - t124 - (t125 + s4 * df4y_dq4))
+        - 0.0825 * (t122 + s4 * df4x_dq4 + t123 + c4 * df4y_dq4) - dtau4_dq4;
+    let dtau3_dq4: f64 = t126 + s4 * dn4x_dq4 + t127 + c4 * dn4y_dq4 - 0.0825 * df4z_dq4;
     let dn2x_dq4: f64 = c3 * dn3x_dq4 - s3 * dn3y_dq4;
     let dtau2_dq4: f64 = s3 * dn3x_dq4 + c3 * dn3y_dq4;
     let dtau1_dq4: f64 = -(s2 * dn2x_dq4 - c2 * dtau3_dq4);
-    let dw5y_dq5: f64 = t39 - t38;
-    let da5y_dq5: f64 = t44 - t43;
-    let ddw5x_dq5: f64 = t42 + qd[4] * dw5y_dq5;
-    let ddw5y_dq5: f64 = t41 - t40 - t45;
-    let t288: f64 = w5y * dw5y_dq5;
-    let du5_12_dq5: f64 = t47 + w5x * dw5y_dq5;
-    let du5_13_dq5: f64 = t51 + ddw5y_dq5;
-    let t289: f64 = w5z * dw5y_dq5;
-    let du5_23_dq5: f64 = t289 - ddw5x_dq5;
-    let du5_31_dq5: f64 = t51 - ddw5y_dq5;
-    let du5_32_dq5: f64 = ddw5x_dq5 + t289;
-    let t290: f64 = 2.0 * t49 + 2.0 * t288;
-    let t291: f64 = a5y + 0.384 * du5_13_dq5;
+    let dw5y_dq5: f64 = t40 - t39;
+    let da5y_dq5: f64 = t45 - t44;
+    let ddw5x_dq5: f64 = t43 + qd[4] * dw5y_dq5;
+    let ddw5y_dq5: f64 = t42 - t41 - t46;
+    let t439: f64 = w5y * dw5y_dq5;
+    let du5_12_dq5: f64 = t48 + w5x * dw5y_dq5;
+    let du5_13_dq5: f64 = t52 + ddw5y_dq5;
+    let t440: f64 = w5z * dw5y_dq5;
+    let du5_23_dq5: f64 = t440 - ddw5x_dq5;
+    let du5_31_dq5: f64 = t52 - ddw5y_dq5;
+    let du5_32_dq5: f64 = ddw5x_dq5 + t440;
+    let t441: f64 = 2.0 * t50 + 2.0 * t439;
+    let t442: f64 = a5y + 0.384 * du5_13_dq5;
     let da6z_dq5: f64 = -(da5y_dq5 + 0.384 * du5_23_dq5);
-    let t292: f64 = 0.384 * t290;
+    let t443: f64 = 0.384 * t441;
     let dw6x_dq5: f64 = c6 * w5y;
     let dw7z_dq5: f64 = s6 * w5y;
-    let da6x_dq5: f64 = c6 * t291 - s6 * t292;
-    let da6y_dq5: f64 = -s6 * t291 - c6 * t292;
+    let da6x_dq5: f64 = c6 * t442 - s6 * t443;
+    let da6y_dq5: f64 = -s6 * t442 - c6 * t443;
     let ddw6x_dq5: f64 = c6 * ddw5x_dq5 - qd[5] * dw7z_dq5;
     let ddw6y_dq5: f64 = -s6 * ddw5x_dq5 - qd[5] * dw6x_dq5;
-    let t293: f64 = 2.0 * w6x * dw6x_dq5;
-    let t294: f64 = -2.0 * w6y * dw7z_dq5;
-    let t295: f64 = -2.0 * w6z * dw5y_dq5;
-    let t296: f64 = t294 + t295;
-    let t297: f64 = w6y * dw6x_dq5 - w6x * dw7z_dq5;
-    let du6_12_dq5: f64 = ddw5y_dq5 + t297;
-    let t298: f64 = w6z * dw6x_dq5 - w6x * dw5y_dq5;
-    let du6_13_dq5: f64 = ddw6y_dq5 + t298;
-    let du6_21_dq5: f64 = t297 - ddw5y_dq5;
-    let t299: f64 = -w6z * dw7z_dq5 - w6y * dw5y_dq5;
-    let du6_23_dq5: f64 = t299 - ddw6x_dq5;
-    let du6_31_dq5: f64 = t298 - ddw6y_dq5;
-    let du6_32_dq5: f64 = ddw6x_dq5 + t299;
-    let t300: f64 = da6x_dq5 - 0.088 * t296;
+    let t444: f64 = 2.0 * w6x * dw6x_dq5;
+    let t445: f64 = -2.0 * w6y * dw7z_dq5;
+    let t446: f64 = -2.0 * w6z * dw5y_dq5;
+    let t447: f64 = t445 + t446;
+    let t448: f64 = w6y * dw6x_dq5 - w6x * dw7z_dq5;
+    let du6_12_dq5: f64 = ddw5y_dq5 + t448;
+    let t449: f64 = w6z * dw6x_dq5 - w6x * dw5y_dq5;
+    let du6_13_dq5: f64 = ddw6y_dq5 + t449;
+    let du6_21_dq5: f64 = t448 - ddw5y_dq5;
+    let t450: f64 = -w6z * dw7z_dq5 - w6y * dw5y_dq5;
+    let du6_23_dq5: f64 = t450 - ddw6x_dq5;
+    let du6_31_dq5: f64 = t449 - ddw6y_dq5;
+    let du6_32_dq5: f64 = ddw6x_dq5 + t450;
+    let t451: f64 = da6x_dq5 - 0.088 * t447;
     let da7z_dq5: f64 = -(da6y_dq5 + 0.088 * du6_21_dq5);
-    let t301: f64 = da6z_dq5 + 0.088 * du6_31_dq5;
+    let t452: f64 = da6z_dq5 + 0.088 * du6_31_dq5;
     let dw7x_dq5: f64 = c7 * dw6x_dq5 - s7 * dw5y_dq5;
     let dw7y_dq5: f64 = -s7 * dw6x_dq5 - c7 * dw5y_dq5;
-    let da7x_dq5: f64 = c7 * t300 + s7 * t301;
-    let da7y_dq5: f64 = c7 * t301 - s7 * t300;
+    let da7x_dq5: f64 = c7 * t451 + s7 * t452;
+    let da7y_dq5: f64 = c7 * t452 - s7 * t451;
     let ddw7x_dq5: f64 = c7 * ddw6x_dq5 - s7 * ddw5y_dq5 + qd[6] * dw7y_dq5;
     let ddw7y_dq5: f64 = -s7 * ddw6x_dq5 - c7 * ddw5y_dq5 - qd[6] * dw7x_dq5;
-    let t302: f64 = 2.0 * w7x * dw7x_dq5;
-    let t303: f64 = 2.0 * w7y * dw7y_dq5;
-    let t304: f64 = 2.0 * w7z * dw7z_dq5;
-    let t305: f64 = w7y * dw7x_dq5 + w7x * dw7y_dq5;
-    let du7_12_dq5: f64 = ddw6y_dq5 + t305;
-    let t306: f64 = w7z * dw7x_dq5 + w7x * dw7z_dq5;
-    let du7_13_dq5: f64 = ddw7y_dq5 + t306;
-    let du7_21_dq5: f64 = t305 - ddw6y_dq5;
-    let t307: f64 = w7z * dw7y_dq5 + w7y * dw7z_dq5;
-    let du7_23_dq5: f64 = t307 - ddw7x_dq5;
-    let du7_31_dq5: f64 = t306 - ddw7y_dq5;
-    let du7_32_dq5: f64 = ddw7x_dq5 + t307;
-    let dac7x_dq5: f64 = da7x_dq5 - 0.010_517 * (t303 + t304) - 0.004_252 * du7_12_dq5
+    let t453: f64 = 2.0 * w7x * dw7x_dq5;
+    let t454: f64 = 2.0 * w7y * dw7y_dq5;
+    let t455: f64 = 2.0 * w7z * dw7z_dq5;
+    let t456: f64 = w7y * dw7x_dq5 + w7x * dw7y_dq5;
+    let du7_12_dq5: f64 = ddw6y_dq5 + t456;
+    let t457: f64 = w7z * dw7x_dq5 + w7x * dw7z_dq5;
+    let du7_13_dq5: f64 = ddw7y_dq5 + t457;
+    let du7_21_dq5: f64 = t456 - ddw6y_dq5;
+    let t458: f64 = w7z * dw7y_dq5 + w7y * dw7z_dq5;
+    let du7_23_dq5: f64 = t458 - ddw7x_dq5;
+    let du7_31_dq5: f64 = t457 - ddw7y_dq5;
+    let du7_32_dq5: f64 = ddw7x_dq5 + t458;
+    let dac7x_dq5: f64 = da7x_dq5 - 0.010_517 * (t454 + t455) - 0.004_252 * du7_12_dq5
         + 0.061_597 * du7_13_dq5;
-    let dac7y_dq5: f64 = da7y_dq5 + 0.010_517 * du7_21_dq5 + 0.004_252 * (t302 + t304)
+    let dac7y_dq5: f64 = da7y_dq5 + 0.010_517 * du7_21_dq5 + 0.004_252 * (t453 + t455)
         + 0.061_597 * du7_23_dq5;
     let dac7z_dq5: f64 = da7z_dq5 + 0.010_517 * du7_31_dq5 - 0.004_252 * du7_32_dq5
-        - 0.061_597 * (t302 + t303);
+        - 0.061_597 * (t453 + t454);
     let df7x_dq5: f64 = 0.735_522 * dac7x_dq5;
     let df7y_dq5: f64 = 0.735_522 * dac7y_dq5;
     let df7z_dq5: f64 = 0.735_522 * dac7z_dq5;
@@ -4772,13 +5043,13 @@ pub fn inverse_dynamics_derivatives(
     let dtau7_dq5: f64 = didw7z_dq5 + iw7y * dw7x_dq5 + w7x * diw7y_dq5
         - (iw7x * dw7y_dq5 + w7y * diw7x_dq5) + 0.007_735_484_874 * dac7y_dq5
         + 0.003_127_439_543_999_999_6 * dac7x_dq5;
-    let t308: f64 = s7 * df7x_dq5 + c7 * df7y_dq5;
-    let dac6x_dq5: f64 = da6x_dq5 - 0.060_149 * t296 - 0.014_117 * du6_12_dq5
+    let t459: f64 = s7 * df7x_dq5 + c7 * df7y_dq5;
+    let dac6x_dq5: f64 = da6x_dq5 - 0.060_149 * t447 - 0.014_117 * du6_12_dq5
         - 0.010_517 * du6_13_dq5;
-    let dac6y_dq5: f64 = da6y_dq5 + 0.060_149 * du6_21_dq5 + 0.014_117 * (t293 + t295)
+    let dac6y_dq5: f64 = da6y_dq5 + 0.060_149 * du6_21_dq5 + 0.014_117 * (t444 + t446)
         - 0.010_517 * du6_23_dq5;
     let dac6z_dq5: f64 = da6z_dq5 + 0.060_149 * du6_31_dq5 - 0.014_117 * du6_32_dq5
-        + 0.010_517 * (t293 + t294);
+        + 0.010_517 * (t444 + t445);
     let didw6x_dq5: f64 = 0.001_964 * ddw6x_dq5 + 0.000_109 * ddw6y_dq5
         + 0.001_158 * ddw5y_dq5;
     let didw6y_dq5: f64 = 0.000_109 * ddw6x_dq5 + 0.004_354 * ddw6y_dq5
@@ -4793,96 +5064,94 @@ pub fn inverse_dynamics_derivatives(
         - 0.005_433 * dw5y_dq5;
     let df6x_dq5: f64 = c7 * df7x_dq5 - s7 * df7y_dq5 + 1.666_555 * dac6x_dq5;
     let df6y_dq5: f64 = 1.666_555 * dac6y_dq5 - df7z_dq5;
-    let df6z_dq5: f64 = t308 + 1.666_555 * dac6z_dq5;
+    let df6z_dq5: f64 = t459 + 1.666_555 * dac6z_dq5;
     let dn6x_dq5: f64 = c7 * dn7x_dq5 - s7 * dn7y_dq5 + didw6x_dq5 + w6y * diw6z_dq5
         - iw6z * dw7z_dq5 - (w6z * diw6y_dq5 - iw6y * dw5y_dq5)
         + 0.017_527_158_935_000_002 * dac6y_dq5 - 0.023_526_756_935 * dac6z_dq5;
-    let dn6y_dq5: f64 = -dtau7_dq5 - 0.088 * t308 + didw6y_dq5 + w6z * diw6x_dq5
+    let dn6y_dq5: f64 = -dtau7_dq5 - 0.088 * t459 + didw6y_dq5 + w6z * diw6x_dq5
         - iw6x * dw5y_dq5 - (iw6z * dw6x_dq5 + w6x * diw6z_dq5)
         - 0.017_527_158_935_000_002 * dac6x_dq5 - 0.100_241_616_695_000_01 * dac6z_dq5;
     let dtau6_dq5: f64 = s7 * dn7x_dq5 + c7 * dn7y_dq5 - 0.064_725_936 * dac7z_dq5
         + didw6z_dq5 + iw6y * dw6x_dq5 + w6x * diw6y_dq5
         - (w6y * diw6x_dq5 - iw6x * dw7z_dq5) + 0.100_241_616_695_000_01 * dac6y_dq5
         + 0.023_526_756_935 * dac6x_dq5;
-    let t309: f64 = c6 * df6x_dq5 - s6 * df6y_dq5;
-    let dac5x_dq5: f64 = a5y + 0.023_906 * t288 + 0.041_065 * du5_12_dq5
+    let t460: f64 = c6 * df6x_dq5 - s6 * df6y_dq5;
+    let dac5x_dq5: f64 = a5y + 0.023_906 * t439 + 0.041_065 * du5_12_dq5
         + 0.345_563 * du5_13_dq5;
-    let dac5y_dq5: f64 = da5y_dq5 - 0.011_953 * du5_12_dq5 - 0.08213 * t49
+    let dac5y_dq5: f64 = da5y_dq5 - 0.011_953 * du5_12_dq5 - 0.08213 * t50
         + 0.345_563 * du5_23_dq5;
     let dac5z_dq5: f64 = 0.041_065 * du5_32_dq5 - 0.011_953 * du5_31_dq5
-        - 0.345_563 * t290;
+        - 0.345_563 * t441;
     let didw5x_dq5: f64 = 0.035_549 * ddw5x_dq5 - 0.002_117 * ddw5y_dq5;
     let didw5y_dq5: f64 = 0.029_474 * ddw5y_dq5 - 0.002_117 * ddw5x_dq5;
     let didw5z_dq5: f64 = 0.000_229 * ddw5y_dq5 - 0.004_037 * ddw5x_dq5;
-    let t310: f64 = 0.035_549 * w5y;
-    let diw5x_dq5: f64 = t310 - 0.002_117 * dw5y_dq5;
-    let diw5y_dq5: f64 = t114 + 0.029_474 * dw5y_dq5;
-    let t311: f64 = 0.004_037 * w5y;
-    let diw5z_dq5: f64 = 0.000_229 * dw5y_dq5 - t311;
-    let df5x_dq5: f64 = t309 + 1.225_946 * dac5x_dq5;
+    let diw5x_dq5: f64 = 0.035_549 * w5y - 0.002_117 * dw5y_dq5;
+    let diw5y_dq5: f64 = t109 + 0.029_474 * dw5y_dq5;
+    let diw5z_dq5: f64 = 0.000_229 * dw5y_dq5 - 0.004_037 * w5y;
+    let df5x_dq5: f64 = t460 + 1.225_946 * dac5x_dq5;
     let df5y_dq5: f64 = 1.225_946 * dac5y_dq5 - df6z_dq5;
     let df5z_dq5: f64 = s6 * df6x_dq5 + c6 * df6y_dq5 + 1.225_946 * dac5z_dq5;
     let dn5x_dq5: f64 = c6 * dn6x_dq5 - s6 * dn6y_dq5 + 0.384 * df6z_dq5 + didw5x_dq5
         + iw5z * dw5y_dq5 + w5y * diw5z_dq5 - w5z * diw5y_dq5
         + 0.050_343_472_49 * dac5z_dq5 - 0.423_641_577_598_000_03 * dac5y_dq5;
-    let dn5y_dq5: f64 = 0.384 * t309 - dtau6_dq5 + didw5y_dq5 + w5z * diw5x_dq5
-        - (t118 + w5x * diw5z_dq5) + 0.423_641_577_598_000_03 * dac5x_dq5
+    let dn5y_dq5: f64 = 0.384 * t460 - dtau6_dq5 + didw5y_dq5 + w5z * diw5x_dq5
+        - (t110 + w5x * diw5z_dq5) + 0.423_641_577_598_000_03 * dac5x_dq5
         + 0.014_653_732_538 * dac5z_dq5;
     let dtau5_dq5: f64 = s6 * dn6x_dq5 + c6 * dn6y_dq5 + didw5z_dq5 + w5y * iw5y
         + w5x * diw5y_dq5 - (iw5x * dw5y_dq5 + w5y * diw5x_dq5)
         - 0.014_653_732_538 * dac5y_dq5 - 0.050_343_472_49 * dac5x_dq5;
-    let df4x_dq5: f64 = c5 * df5x_dq5 - t121 - (t122 + s5 * df5y_dq5);
-    let t312: f64 = t119 + s5 * df5x_dq5 + t120 + c5 * df5y_dq5;
-    let dn4x_dq5: f64 = c5 * dn5x_dq5 - t126 - (t127 + s5 * dn5y_dq5);
-    let t313: f64 = 0.0825 * t312;
-    let dn4y_dq5: f64 = dtau5_dq5 - t313;
-    let dtau4_dq5: f64 = -(t124 + s5 * dn5x_dq5 + t125 + c5 * dn5y_dq5)
+    let df4x_dq5: f64 = c5 * df5x_dq5 - t113 - (t114 + s5 * df5y_dq5);
+    let t461: f64 = t111 + s5 * df5x_dq5 + t112 + c5 * df5y_dq5;
+    let dn4x_dq5: f64 = c5 * dn5x_dq5 - t118 - (t119 + s5 * dn5y_dq5);
+    let t462: f64 = 0.0825 * t461;
+    let dn4y_dq5: f64 = dtau5_dq5 - t462;
+    let dtau4_dq5: f64 = -(t116 + s5 * dn5x_dq5 + t117 + c5 * dn5y_dq5)
         - 0.0825 * df5z_dq5;
-    let dn3x_dq5: f64 = c4 * dn4x_dq5 - s4 * dn4y_dq5 - 0.316 * t312;
+    let dn3x_dq5: f64 = c4 * dn4x_dq5 - s4 * dn4y_dq5 - 0.316 * t461;
     let dn3y_dq5: f64 = 0.316 * (c4 * df4x_dq5 - s4 * df5z_dq5)
         - 0.0825 * (s4 * df4x_dq5 + c4 * df5z_dq5) - dtau4_dq5;
-    let dtau3_dq5: f64 = t313 + s4 * dn4x_dq5 + c4 * dn4y_dq5;
+    let dtau3_dq5: f64 = t462 + s4 * dn4x_dq5 + c4 * dn4y_dq5;
     let dn2x_dq5: f64 = c3 * dn3x_dq5 - s3 * dn3y_dq5;
     let dtau2_dq5: f64 = s3 * dn3x_dq5 + c3 * dn3y_dq5;
     let dtau1_dq5: f64 = -(s2 * dn2x_dq5 - c2 * dtau3_dq5);
-    let dw6y_dq6: f64 = -t55 - t56;
-    let da6y_dq6: f64 = -t60 - t61;
-    let ddw6x_dq6: f64 = t59 + qd[5] * dw6y_dq6;
-    let ddw6y_dq6: f64 = -t57 - t58 - t62;
-    let t314: f64 = w6y * dw6y_dq6;
-    let du6_12_dq6: f64 = t64 + w6x * dw6y_dq6;
-    let du6_13_dq6: f64 = t69 + ddw6y_dq6;
-    let t315: f64 = w6z * dw6y_dq6;
-    let du6_23_dq6: f64 = t315 - ddw6x_dq6;
-    let du6_31_dq6: f64 = t69 - ddw6y_dq6;
-    let du6_32_dq6: f64 = ddw6x_dq6 + t315;
-    let t316: f64 = a6y - 0.176 * t314;
+    let dw6y_dq6: f64 = -t56 - t57;
+    let da6y_dq6: f64 = -t61 - t62;
+    let ddw6x_dq6: f64 = t60 + qd[5] * dw6y_dq6;
+    let ddw6y_dq6: f64 = -t58 - t59 - t63;
+    let t463: f64 = w6y * dw6y_dq6;
+    let du6_12_dq6: f64 = t65 + w6x * dw6y_dq6;
+    let du6_13_dq6: f64 = t70 + ddw6y_dq6;
+    let t464: f64 = w6z * dw6y_dq6;
+    let du6_23_dq6: f64 = t464 - ddw6x_dq6;
+    let du6_31_dq6: f64 = t70 - ddw6y_dq6;
+    let du6_32_dq6: f64 = ddw6x_dq6 + t464;
+    let t465: f64 = a6y - 0.176 * t463;
     let da7z_dq6: f64 = -(da6y_dq6 + 0.088 * du6_12_dq6);
-    let t317: f64 = 0.088 * du6_31_dq6;
+    let t466: f64 = 0.088 * du6_31_dq6;
     let dw7x_dq6: f64 = c7 * w6y;
-    let dw7y_dq6: f64 = -s7 * w6y;
-    let da7x_dq6: f64 = c7 * t316 + s7 * t317;
-    let da7y_dq6: f64 = c7 * t317 - s7 * t316;
-    let ddw7x_dq6: f64 = c7 * ddw6x_dq6 + qd[6] * dw7y_dq6;
+    let t467: f64 = s7 * w6y;
+    let da7x_dq6: f64 = c7 * t465 + s7 * t466;
+    let da7y_dq6: f64 = c7 * t466 - s7 * t465;
+    let ddw7x_dq6: f64 = c7 * ddw6x_dq6 - qd[6] * t467;
     let ddw7y_dq6: f64 = -s7 * ddw6x_dq6 - qd[6] * dw7x_dq6;
-    let t318: f64 = 2.0 * w7x * dw7x_dq6;
-    let t319: f64 = 2.0 * w7y * dw7y_dq6;
-    let t320: f64 = -2.0 * w7z * dw6y_dq6;
-    let t321: f64 = w7y * dw7x_dq6 + w7x * dw7y_dq6;
-    let du7_12_dq6: f64 = ddw6y_dq6 + t321;
-    let t322: f64 = w7z * dw7x_dq6 - w7x * dw6y_dq6;
-    let du7_13_dq6: f64 = ddw7y_dq6 + t322;
-    let du7_21_dq6: f64 = t321 - ddw6y_dq6;
-    let t323: f64 = w7z * dw7y_dq6 - w7y * dw6y_dq6;
-    let du7_23_dq6: f64 = t323 - ddw7x_dq6;
-    let du7_31_dq6: f64 = t322 - ddw7y_dq6;
-    let du7_32_dq6: f64 = ddw7x_dq6 + t323;
-    let dac7x_dq6: f64 = da7x_dq6 - 0.010_517 * (t319 + t320) - 0.004_252 * du7_12_dq6
+    let t468: f64 = 2.0 * w7x * dw7x_dq6;
+    let t469: f64 = -2.0 * w7y * t467;
+    let t470: f64 = -2.0 * w7z * dw6y_dq6;
+    let t471: f64 = w7y * dw7x_dq6 - w7x * t467;
+    let du7_12_dq6: f64 = ddw6y_dq6 + t471;
+    let t472: f64 = w7z * dw7x_dq6 - w7x * dw6y_dq6;
+    let du7_13_dq6: f64 = ddw7y_dq6 + t472;
+    let du7_21_dq6: f64 = t471 - ddw6y_dq6;
+    let t473: f64 = -w7z * t467 - w7y * dw6y_dq6;
+    let du7_23_dq6: f64 = t473 - ddw7x_dq6;
+    let du7_31_dq6: f64 = t472 - ddw7y_dq6;
+    let du7_32_dq6: f64 = ddw7x_dq6 + t473;
+    let dac7x_dq6: f64 = da7x_dq6 - 0.010_517 * (t469 + t470) - 0.004_252 * du7_12_dq6
         + 0.061_597 * du7_13_dq6;
-    let dac7y_dq6: f64 = da7y_dq6 + 0.010_517 * du7_21_dq6 + 0.004_252 * (t318 + t320)
+    let dac7y_dq6: f64 = da7y_dq6 + 0.010_517 * du7_21_dq6 + 0.004_252 * (t468 + t470)
         + 0.061_597 * du7_23_dq6;
     let dac7z_dq6: f64 = da7z_dq6 + 0.010_517 * du7_31_dq6 - 0.004_252 * du7_32_dq6
-        - 0.061_597 * (t318 + t319);
+        - 0.061_597 * (t468 + t469);
     let df7x_dq6: f64 = 0.735_522 * dac7x_dq6;
     let df7y_dq6: f64 = 0.735_522 * dac7y_dq6;
     let df7z_dq6: f64 = 0.735_522 * dac7z_dq6;
@@ -4892,106 +5161,99 @@ pub fn inverse_dynamics_derivatives(
         + 0.000_741 * ddw6y_dq6;
     let didw7z_dq6: f64 = -0.001_196 * ddw7x_dq6 - 0.000_741 * ddw7y_dq6
         - 0.004_815 * ddw6y_dq6;
-    let diw7x_dq6: f64 = 0.012_516 * dw7x_dq6 - 0.000_428 * dw7y_dq6
-        + 0.001_196 * dw6y_dq6;
-    let diw7y_dq6: f64 = 0.000_741 * dw6y_dq6 - 0.000_428 * dw7x_dq6
-        + 0.010_027 * dw7y_dq6;
-    let diw7z_dq6: f64 = -0.001_196 * dw7x_dq6 - 0.000_741 * dw7y_dq6
-        - 0.004_815 * dw6y_dq6;
-    let dn7x_dq6: f64 = didw7x_dq6 + iw7z * dw7y_dq6 + w7y * diw7z_dq6
+    let diw7x_dq6: f64 = 0.012_516 * dw7x_dq6 + 0.000_428 * t467 + 0.001_196 * dw6y_dq6;
+    let diw7y_dq6: f64 = 0.000_741 * dw6y_dq6 - 0.000_428 * dw7x_dq6 - 0.010_027 * t467;
+    let diw7z_dq6: f64 = 0.000_741 * t467 - 0.001_196 * dw7x_dq6 - 0.004_815 * dw6y_dq6;
+    let dn7x_dq6: f64 = didw7x_dq6 + w7y * diw7z_dq6 - iw7z * t467
         - (w7z * diw7y_dq6 - iw7y * dw6y_dq6) - 0.003_127_439_543_999_999_6 * dac7z_dq6
         - 0.045_305_948_634 * dac7y_dq6;
     let dn7y_dq6: f64 = didw7y_dq6 + w7z * diw7x_dq6 - iw7x * dw6y_dq6
         - (iw7z * dw7x_dq6 + w7x * diw7z_dq6) + 0.045_305_948_634 * dac7x_dq6
         - 0.007_735_484_874 * dac7z_dq6;
     let dtau7_dq6: f64 = didw7z_dq6 + iw7y * dw7x_dq6 + w7x * diw7y_dq6
-        - (iw7x * dw7y_dq6 + w7y * diw7x_dq6) + 0.007_735_484_874 * dac7y_dq6
+        - (w7y * diw7x_dq6 - iw7x * t467) + 0.007_735_484_874 * dac7y_dq6
         + 0.003_127_439_543_999_999_6 * dac7x_dq6;
-    let t324: f64 = s7 * df7x_dq6 + c7 * df7y_dq6;
-    let dac6x_dq6: f64 = a6y - 0.120_298 * t314 - 0.014_117 * du6_12_dq6
+    let t474: f64 = s7 * df7x_dq6 + c7 * df7y_dq6;
+    let dac6x_dq6: f64 = a6y - 0.120_298 * t463 - 0.014_117 * du6_12_dq6
         - 0.010_517 * du6_13_dq6;
-    let dac6y_dq6: f64 = da6y_dq6 + 0.060_149 * du6_12_dq6 + 0.028_234 * t67
+    let dac6y_dq6: f64 = da6y_dq6 + 0.060_149 * du6_12_dq6 + 0.028_234 * t68
         - 0.010_517 * du6_23_dq6;
     let dac6z_dq6: f64 = 0.060_149 * du6_31_dq6 - 0.014_117 * du6_32_dq6
-        + 0.010_517 * (2.0 * t67 + 2.0 * t314);
+        + 0.010_517 * (2.0 * t68 + 2.0 * t463);
     let didw6x_dq6: f64 = 0.001_964 * ddw6x_dq6 + 0.000_109 * ddw6y_dq6;
     let didw6y_dq6: f64 = 0.000_109 * ddw6x_dq6 + 0.004_354 * ddw6y_dq6;
     let didw6z_dq6: f64 = 0.000_341 * ddw6y_dq6 - 0.001_158 * ddw6x_dq6;
-    let t325: f64 = 0.001_964 * w6y;
-    let diw6x_dq6: f64 = t325 + 0.000_109 * dw6y_dq6;
-    let diw6y_dq6: f64 = t100 + 0.004_354 * dw6y_dq6;
-    let t326: f64 = 0.001_158 * w6y;
-    let diw6z_dq6: f64 = 0.000_341 * dw6y_dq6 - t326;
+    let diw6x_dq6: f64 = 0.001_964 * w6y + 0.000_109 * dw6y_dq6;
+    let diw6y_dq6: f64 = t98 + 0.004_354 * dw6y_dq6;
+    let diw6z_dq6: f64 = 0.000_341 * dw6y_dq6 - 0.001_158 * w6y;
     let df6x_dq6: f64 = c7 * df7x_dq6 - s7 * df7y_dq6 + 1.666_555 * dac6x_dq6;
     let df6y_dq6: f64 = 1.666_555 * dac6y_dq6 - df7z_dq6;
-    let df6z_dq6: f64 = t324 + 1.666_555 * dac6z_dq6;
+    let df6z_dq6: f64 = t474 + 1.666_555 * dac6z_dq6;
     let dn6x_dq6: f64 = c7 * dn7x_dq6 - s7 * dn7y_dq6 + didw6x_dq6 + iw6z * dw6y_dq6
         + w6y * diw6z_dq6 - w6z * diw6y_dq6 + 0.017_527_158_935_000_002 * dac6y_dq6
         - 0.023_526_756_935 * dac6z_dq6;
-    let dn6y_dq6: f64 = -dtau7_dq6 - 0.088 * t324 + didw6y_dq6 + w6z * diw6x_dq6
-        - (t104 + w6x * diw6z_dq6) - 0.017_527_158_935_000_002 * dac6x_dq6
+    let dn6y_dq6: f64 = -dtau7_dq6 - 0.088 * t474 + didw6y_dq6 + w6z * diw6x_dq6
+        - (t99 + w6x * diw6z_dq6) - 0.017_527_158_935_000_002 * dac6x_dq6
         - 0.100_241_616_695_000_01 * dac6z_dq6;
     let dtau6_dq6: f64 = s7 * dn7x_dq6 + c7 * dn7y_dq6 - 0.064_725_936 * dac7z_dq6
         + didw6z_dq6 + w6y * iw6y + w6x * diw6y_dq6 - (iw6x * dw6y_dq6 + w6y * diw6x_dq6)
         + 0.100_241_616_695_000_01 * dac6y_dq6 + 0.023_526_756_935 * dac6x_dq6;
-    let df5x_dq6: f64 = c6 * df6x_dq6 - t108 - (t109 + s6 * df6y_dq6);
-    let df5z_dq6: f64 = t105 + s6 * df6x_dq6 + t106 + c6 * df6y_dq6;
-    let dtau5_dq6: f64 = t110 + s6 * dn6x_dq6 + t111 + c6 * dn6y_dq6;
-    let dn5x_dq6: f64 = c6 * dn6x_dq6 - t112 - (t113 + s6 * dn6y_dq6) + 0.384 * df6z_dq6;
+    let df5x_dq6: f64 = c6 * df6x_dq6 - t103 - (t104 + s6 * df6y_dq6);
+    let df5z_dq6: f64 = t100 + s6 * df6x_dq6 + t101 + c6 * df6y_dq6;
+    let dtau5_dq6: f64 = t105 + s6 * dn6x_dq6 + t106 + c6 * dn6y_dq6;
+    let dn5x_dq6: f64 = c6 * dn6x_dq6 - t107 - (t108 + s6 * dn6y_dq6) + 0.384 * df6z_dq6;
     let dn5y_dq6: f64 = 0.384 * df5x_dq6 - dtau6_dq6;
     let df4x_dq6: f64 = c5 * df5x_dq6 + s5 * df6z_dq6;
-    let t327: f64 = s5 * df5x_dq6 - c5 * df6z_dq6;
+    let t475: f64 = s5 * df5x_dq6 - c5 * df6z_dq6;
     let dn4x_dq6: f64 = c5 * dn5x_dq6 - s5 * dn5y_dq6;
-    let t328: f64 = 0.0825 * t327;
-    let dn4y_dq6: f64 = dtau5_dq6 - t328;
+    let t476: f64 = 0.0825 * t475;
+    let dn4y_dq6: f64 = dtau5_dq6 - t476;
     let dtau4_dq6: f64 = -(s5 * dn5x_dq6 + c5 * dn5y_dq6) - 0.0825 * df5z_dq6;
-    let dn3x_dq6: f64 = c4 * dn4x_dq6 - s4 * dn4y_dq6 - 0.316 * t327;
+    let dn3x_dq6: f64 = c4 * dn4x_dq6 - s4 * dn4y_dq6 - 0.316 * t475;
     let dn3y_dq6: f64 = 0.316 * (c4 * df4x_dq6 - s4 * df5z_dq6)
         - 0.0825 * (s4 * df4x_dq6 + c4 * df5z_dq6) - dtau4_dq6;
-    let dtau3_dq6: f64 = t328 + s4 * dn4x_dq6 + c4 * dn4y_dq6;
+    let dtau3_dq6: f64 = t476 + s4 * dn4x_dq6 + c4 * dn4y_dq6;
     let dn2x_dq6: f64 = c3 * dn3x_dq6 - s3 * dn3y_dq6;
     let dtau2_dq6: f64 = s3 * dn3x_dq6 + c3 * dn3y_dq6;
     let dtau1_dq6: f64 = -(s2 * dn2x_dq6 - c2 * dtau3_dq6);
-    let dw7y_dq7: f64 = -t72 - t73;
-    let da7y_dq7: f64 = -t77 - t78;
-    let ddw7x_dq7: f64 = t76 + qd[6] * dw7y_dq7;
-    let ddw7y_dq7: f64 = -t74 - t75 - t79;
-    let t329: f64 = w7y * dw7y_dq7;
-    let du7_12_dq7: f64 = t81 + w7x * dw7y_dq7;
-    let du7_13_dq7: f64 = t85 + ddw7y_dq7;
-    let t330: f64 = w7z * dw7y_dq7;
-    let du7_23_dq7: f64 = t330 - ddw7x_dq7;
-    let du7_31_dq7: f64 = t85 - ddw7y_dq7;
-    let du7_32_dq7: f64 = ddw7x_dq7 + t330;
-    let dac7x_dq7: f64 = a7y - 0.021_034 * t329 - 0.004_252 * du7_12_dq7
+    let dw7y_dq7: f64 = -t73 - t74;
+    let da7y_dq7: f64 = -t78 - t79;
+    let ddw7x_dq7: f64 = t77 + qd[6] * dw7y_dq7;
+    let ddw7y_dq7: f64 = -t75 - t76 - t80;
+    let t477: f64 = w7y * dw7y_dq7;
+    let du7_12_dq7: f64 = t82 + w7x * dw7y_dq7;
+    let du7_13_dq7: f64 = t86 + ddw7y_dq7;
+    let t478: f64 = w7z * dw7y_dq7;
+    let du7_23_dq7: f64 = t478 - ddw7x_dq7;
+    let du7_31_dq7: f64 = t86 - ddw7y_dq7;
+    let du7_32_dq7: f64 = ddw7x_dq7 + t478;
+    let dac7x_dq7: f64 = a7y - 0.021_034 * t477 - 0.004_252 * du7_12_dq7
         + 0.061_597 * du7_13_dq7;
-    let dac7y_dq7: f64 = da7y_dq7 + 0.010_517 * du7_12_dq7 + 0.008_504 * t83
+    let dac7y_dq7: f64 = da7y_dq7 + 0.010_517 * du7_12_dq7 + 0.008_504 * t84
         + 0.061_597 * du7_23_dq7;
     let dac7z_dq7: f64 = 0.010_517 * du7_31_dq7 - 0.004_252 * du7_32_dq7
-        - 0.061_597 * (2.0 * t83 + 2.0 * t329);
+        - 0.061_597 * (2.0 * t84 + 2.0 * t477);
     let df7x_dq7: f64 = 0.735_522 * dac7x_dq7;
     let df7y_dq7: f64 = 0.735_522 * dac7y_dq7;
     let df7z_dq7: f64 = 0.735_522 * dac7z_dq7;
     let didw7x_dq7: f64 = 0.012_516 * ddw7x_dq7 - 0.000_428 * ddw7y_dq7;
     let didw7y_dq7: f64 = 0.010_027 * ddw7y_dq7 - 0.000_428 * ddw7x_dq7;
     let didw7z_dq7: f64 = -0.001_196 * ddw7x_dq7 - 0.000_741 * ddw7y_dq7;
-    let t331: f64 = 0.012_516 * w7y;
-    let diw7x_dq7: f64 = t331 - 0.000_428 * dw7y_dq7;
-    let diw7y_dq7: f64 = t86 + 0.010_027 * dw7y_dq7;
-    let t332: f64 = 0.001_196 * w7y;
-    let diw7z_dq7: f64 = -t332 - 0.000_741 * dw7y_dq7;
+    let diw7x_dq7: f64 = 0.012_516 * w7y - 0.000_428 * dw7y_dq7;
+    let diw7y_dq7: f64 = t87 + 0.010_027 * dw7y_dq7;
+    let diw7z_dq7: f64 = -0.001_196 * w7y - 0.000_741 * dw7y_dq7;
     let dn7x_dq7: f64 = didw7x_dq7 + iw7z * dw7y_dq7 + w7y * diw7z_dq7 - w7z * diw7y_dq7
         - 0.003_127_439_543_999_999_6 * dac7z_dq7 - 0.045_305_948_634 * dac7y_dq7;
-    let dn7y_dq7: f64 = didw7y_dq7 + w7z * diw7x_dq7 - (t90 + w7x * diw7z_dq7)
+    let dn7y_dq7: f64 = didw7y_dq7 + w7z * diw7x_dq7 - (t88 + w7x * diw7z_dq7)
         + 0.045_305_948_634 * dac7x_dq7 - 0.007_735_484_874 * dac7z_dq7;
     let dtau7_dq7: f64 = didw7z_dq7 + w7y * iw7y + w7x * diw7y_dq7
         - (iw7x * dw7y_dq7 + w7y * diw7x_dq7) + 0.007_735_484_874 * dac7y_dq7
         + 0.003_127_439_543_999_999_6 * dac7x_dq7;
-    let df6x_dq7: f64 = c7 * df7x_dq7 - t93 - (t94 + s7 * df7y_dq7);
-    let df6z_dq7: f64 = t91 + s7 * df7x_dq7 + t92 + c7 * df7y_dq7;
-    let dn6x_dq7: f64 = c7 * dn7x_dq7 - t98 - (t99 + s7 * dn7y_dq7);
+    let df6x_dq7: f64 = c7 * df7x_dq7 - t91 - (t92 + s7 * df7y_dq7);
+    let df6z_dq7: f64 = t89 + s7 * df7x_dq7 + t90 + c7 * df7y_dq7;
+    let dn6x_dq7: f64 = c7 * dn7x_dq7 - t96 - (t97 + s7 * dn7y_dq7);
     let dn6y_dq7: f64 = -dtau7_dq7 - 0.088 * df6z_dq7;
-    let dtau6_dq7: f64 = t96 + s7 * dn7x_dq7 + t97 + c7 * dn7y_dq7
+    let dtau6_dq7: f64 = t94 + s7 * dn7x_dq7 + t95 + c7 * dn7y_dq7
         - 0.064_725_936 * dac7z_dq7;
     let df5x_dq7: f64 = c6 * df6x_dq7 + s6 * df7z_dq7;
     let df5z_dq7: f64 = s6 * df6x_dq7 - c6 * df7z_dq7;
@@ -4999,1179 +5261,662 @@ pub fn inverse_dynamics_derivatives(
     let dn5x_dq7: f64 = c6 * dn6x_dq7 - s6 * dn6y_dq7 + 0.384 * df6z_dq7;
     let dn5y_dq7: f64 = 0.384 * df5x_dq7 - dtau6_dq7;
     let df4x_dq7: f64 = c5 * df5x_dq7 + s5 * df6z_dq7;
-    let t333: f64 = s5 * df5x_dq7 - c5 * df6z_dq7;
+    let t479: f64 = s5 * df5x_dq7 - c5 * df6z_dq7;
     let dn4x_dq7: f64 = c5 * dn5x_dq7 - s5 * dn5y_dq7;
-    let t334: f64 = 0.0825 * t333;
-    let dn4y_dq7: f64 = dtau5_dq7 - t334;
+    let t480: f64 = 0.0825 * t479;
+    let dn4y_dq7: f64 = dtau5_dq7 - t480;
     let dtau4_dq7: f64 = -(s5 * dn5x_dq7 + c5 * dn5y_dq7) - 0.0825 * df5z_dq7;
-    let dn3x_dq7: f64 = c4 * dn4x_dq7 - s4 * dn4y_dq7 - 0.316 * t333;
+    let dn3x_dq7: f64 = c4 * dn4x_dq7 - s4 * dn4y_dq7 - 0.316 * t479;
     let dn3y_dq7: f64 = 0.316 * (c4 * df4x_dq7 - s4 * df5z_dq7)
         - 0.0825 * (s4 * df4x_dq7 + c4 * df5z_dq7) - dtau4_dq7;
-    let dtau3_dq7: f64 = t334 + s4 * dn4x_dq7 + c4 * dn4y_dq7;
+    let dtau3_dq7: f64 = t480 + s4 * dn4x_dq7 + c4 * dn4y_dq7;
     let dn2x_dq7: f64 = c3 * dn3x_dq7 - s3 * dn3y_dq7;
     let dtau2_dq7: f64 = s3 * dn3x_dq7 + c3 * dn3y_dq7;
     let dtau1_dq7: f64 = -(s2 * dn2x_dq7 - c2 * dtau3_dq7);
-    let t335: f64 = c2 * qd[1];
-    let ddw2y_dqd1: f64 = s2 * qd[1];
-    let t336: f64 = s2 * c3;
-    let dw3y_dqd1: f64 = s2 * s3;
-    let ddw3x_dqd1: f64 = qd[2] * dw3y_dqd1 - c3 * t335;
-    let ddw3y_dqd1: f64 = s3 * t335 + qd[2] * t336;
-    let t337: f64 = -2.0 * w3x * t336;
-    let t338: f64 = 2.0 * w3y * dw3y_dqd1;
-    let t339: f64 = 2.0 * c2 * w3z;
-    let t340: f64 = t338 + t339;
-    let t341: f64 = w3x * dw3y_dqd1 - w3y * t336;
-    let du3_12_dqd1: f64 = ddw2y_dqd1 + t341;
-    let t342: f64 = c2 * w3x - w3z * t336;
-    let du3_13_dqd1: f64 = ddw3y_dqd1 + t342;
-    let du3_21_dqd1: f64 = t341 - ddw2y_dqd1;
-    let t343: f64 = w3z * dw3y_dqd1 + c2 * w3y;
-    let du3_23_dqd1: f64 = t343 - ddw3x_dqd1;
-    let du3_31_dqd1: f64 = t342 - ddw3y_dqd1;
-    let du3_32_dqd1: f64 = ddw3x_dqd1 + t343;
-    let t344: f64 = t337 + t338;
-    let t345: f64 = 0.316 * du3_13_dqd1 - 0.0825 * t340;
-    let da4z_dqd1: f64 = -(0.0825 * du3_21_dqd1 + 0.316 * du3_23_dqd1);
-    let t346: f64 = 0.0825 * du3_31_dqd1 - 0.316 * t344;
-    let dw4x_dqd1: f64 = c2 * s4 - c4 * t336;
-    let dw4y_dqd1: f64 = s4 * t336 + c2 * c4;
-    let da4x_dqd1: f64 = c4 * t345 + s4 * t346;
-    let da4y_dqd1: f64 = c4 * t346 - s4 * t345;
-    let ddw4x_dqd1: f64 = c4 * ddw3x_dqd1 - s4 * ddw2y_dqd1 + qd[3] * dw4y_dqd1;
-    let ddw4y_dqd1: f64 = -s4 * ddw3x_dqd1 - c4 * ddw2y_dqd1 - qd[3] * dw4x_dqd1;
-    let t347: f64 = 2.0 * w4x * dw4x_dqd1;
-    let t348: f64 = 2.0 * w4y * dw4y_dqd1;
-    let t349: f64 = -2.0 * w4z * dw3y_dqd1;
-    let t350: f64 = t348 + t349;
-    let t351: f64 = w4y * dw4x_dqd1 + w4x * dw4y_dqd1;
-    let du4_12_dqd1: f64 = ddw3y_dqd1 + t351;
-    let t352: f64 = w4z * dw4x_dqd1 - w4x * dw3y_dqd1;
-    let du4_13_dqd1: f64 = ddw4y_dqd1 + t352;
-    let du4_21_dqd1: f64 = t351 - ddw3y_dqd1;
-    let t353: f64 = w4z * dw4y_dqd1 - w4y * dw3y_dqd1;
-    let du4_23_dqd1: f64 = t353 - ddw4x_dqd1;
-    let du4_31_dqd1: f64 = t352 - ddw4y_dqd1;
-    let du4_32_dqd1: f64 = ddw4x_dqd1 + t353;
-    let t354: f64 = da4x_dqd1 + 0.0825 * t350;
-    let da5z_dqd1: f64 = da4y_dqd1 - 0.0825 * du4_21_dqd1;
-    let t355: f64 = da4z_dqd1 - 0.0825 * du4_31_dqd1;
-    let dw5x_dqd1: f64 = c5 * dw4x_dqd1 + s5 * dw3y_dqd1;
-    let dw5y_dqd1: f64 = c5 * dw3y_dqd1 - s5 * dw4x_dqd1;
-    let da5x_dqd1: f64 = c5 * t354 - s5 * t355;
-    let da5y_dqd1: f64 = -s5 * t354 - c5 * t355;
-    let ddw5x_dqd1: f64 = c5 * ddw4x_dqd1 + s5 * ddw3y_dqd1 + qd[4] * dw5y_dqd1;
-    let ddw5y_dqd1: f64 = c5 * ddw3y_dqd1 - s5 * ddw4x_dqd1 - qd[4] * dw5x_dqd1;
-    let t356: f64 = 2.0 * w5x * dw5x_dqd1;
-    let t357: f64 = 2.0 * w5y * dw5y_dqd1;
-    let t358: f64 = 2.0 * w5z * dw4y_dqd1;
-    let t359: f64 = w5y * dw5x_dqd1 + w5x * dw5y_dqd1;
-    let du5_12_dqd1: f64 = t359 - ddw4y_dqd1;
-    let t360: f64 = w5z * dw5x_dqd1 + w5x * dw4y_dqd1;
-    let du5_13_dqd1: f64 = ddw5y_dqd1 + t360;
-    let du5_21_dqd1: f64 = ddw4y_dqd1 + t359;
-    let t361: f64 = w5z * dw5y_dqd1 + w5y * dw4y_dqd1;
-    let du5_23_dqd1: f64 = t361 - ddw5x_dqd1;
-    let du5_31_dqd1: f64 = t360 - ddw5y_dqd1;
-    let du5_32_dqd1: f64 = ddw5x_dqd1 + t361;
-    let t362: f64 = t356 + t357;
-    let t363: f64 = da5x_dqd1 + 0.384 * du5_13_dqd1;
-    let da6z_dqd1: f64 = -(da5y_dqd1 + 0.384 * du5_23_dqd1);
-    let t364: f64 = da5z_dqd1 - 0.384 * t362;
-    let dw6x_dqd1: f64 = c6 * dw5x_dqd1 + s6 * dw4y_dqd1;
-    let dw6y_dqd1: f64 = c6 * dw4y_dqd1 - s6 * dw5x_dqd1;
-    let da6x_dqd1: f64 = c6 * t363 + s6 * t364;
-    let da6y_dqd1: f64 = c6 * t364 - s6 * t363;
-    let ddw6x_dqd1: f64 = c6 * ddw5x_dqd1 + s6 * ddw4y_dqd1 + qd[5] * dw6y_dqd1;
-    let ddw6y_dqd1: f64 = c6 * ddw4y_dqd1 - s6 * ddw5x_dqd1 - qd[5] * dw6x_dqd1;
-    let t365: f64 = 2.0 * w6x * dw6x_dqd1;
-    let t366: f64 = 2.0 * w6y * dw6y_dqd1;
-    let t367: f64 = -2.0 * w6z * dw5y_dqd1;
-    let t368: f64 = t366 + t367;
-    let t369: f64 = w6y * dw6x_dqd1 + w6x * dw6y_dqd1;
-    let du6_12_dqd1: f64 = ddw5y_dqd1 + t369;
-    let t370: f64 = w6z * dw6x_dqd1 - w6x * dw5y_dqd1;
-    let du6_13_dqd1: f64 = ddw6y_dqd1 + t370;
-    let du6_21_dqd1: f64 = t369 - ddw5y_dqd1;
-    let t371: f64 = w6z * dw6y_dqd1 - w6y * dw5y_dqd1;
-    let du6_23_dqd1: f64 = t371 - ddw6x_dqd1;
-    let du6_31_dqd1: f64 = t370 - ddw6y_dqd1;
-    let du6_32_dqd1: f64 = ddw6x_dqd1 + t371;
-    let t372: f64 = da6x_dqd1 - 0.088 * t368;
-    let da7z_dqd1: f64 = -(da6y_dqd1 + 0.088 * du6_21_dqd1);
-    let t373: f64 = da6z_dqd1 + 0.088 * du6_31_dqd1;
-    let dw7x_dqd1: f64 = c7 * dw6x_dqd1 - s7 * dw5y_dqd1;
-    let dw7y_dqd1: f64 = -s7 * dw6x_dqd1 - c7 * dw5y_dqd1;
-    let da7x_dqd1: f64 = c7 * t372 + s7 * t373;
-    let da7y_dqd1: f64 = c7 * t373 - s7 * t372;
-    let ddw7x_dqd1: f64 = c7 * ddw6x_dqd1 - s7 * ddw5y_dqd1 + qd[6] * dw7y_dqd1;
-    let ddw7y_dqd1: f64 = -s7 * ddw6x_dqd1 - c7 * ddw5y_dqd1 - qd[6] * dw7x_dqd1;
-    let t374: f64 = 2.0 * w7x * dw7x_dqd1;
-    let t375: f64 = 2.0 * w7y * dw7y_dqd1;
-    let t376: f64 = -2.0 * w7z * dw6y_dqd1;
-    let t377: f64 = w7y * dw7x_dqd1 + w7x * dw7y_dqd1;
-    let du7_12_dqd1: f64 = ddw6y_dqd1 + t377;
-    let t378: f64 = w7z * dw7x_dqd1 - w7x * dw6y_dqd1;
-    let du7_13_dqd1: f64 = ddw7y_dqd1 + t378;
-    let du7_21_dqd1: f64 = t377 - ddw6y_dqd1;
-    let t379: f64 = w7z * dw7y_dqd1 - w7y * dw6y_dqd1;
-    let du7_23_dqd1: f64 = t379 - ddw7x_dqd1;
-    let du7_31_dqd1: f64 = t378 - ddw7y_dqd1;
-    let du7_32_dqd1: f64 = ddw7x_dqd1 + t379;
-    let dac7x_dqd1: f64 = da7x_dqd1 - 0.010_517 * (t375 + t376) - 0.004_252 * du7_12_dqd1
-        + 0.061_597 * du7_13_dqd1;
-    let dac7y_dqd1: f64 = da7y_dqd1 + 0.010_517 * du7_21_dqd1 + 0.004_252 * (t374 + t376)
-        + 0.061_597 * du7_23_dqd1;
-    let dac7z_dqd1: f64 = da7z_dqd1 + 0.010_517 * du7_31_dqd1 - 0.004_252 * du7_32_dqd1
-        - 0.061_597 * (t374 + t375);
-    let df7x_dqd1: f64 = 0.735_522 * dac7x_dqd1;
-    let df7y_dqd1: f64 = 0.735_522 * dac7y_dqd1;
-    let df7z_dqd1: f64 = 0.735_522 * dac7z_dqd1;
-    let didw7x_dqd1: f64 = 0.012_516 * ddw7x_dqd1 - 0.000_428 * ddw7y_dqd1
-        + 0.001_196 * ddw6y_dqd1;
-    let didw7y_dqd1: f64 = 0.010_027 * ddw7y_dqd1 - 0.000_428 * ddw7x_dqd1
-        + 0.000_741 * ddw6y_dqd1;
-    let didw7z_dqd1: f64 = -0.001_196 * ddw7x_dqd1 - 0.000_741 * ddw7y_dqd1
-        - 0.004_815 * ddw6y_dqd1;
-    let diw7x_dqd1: f64 = 0.012_516 * dw7x_dqd1 - 0.000_428 * dw7y_dqd1
-        + 0.001_196 * dw6y_dqd1;
-    let diw7y_dqd1: f64 = 0.010_027 * dw7y_dqd1 - 0.000_428 * dw7x_dqd1
-        + 0.000_741 * dw6y_dqd1;
-    let diw7z_dqd1: f64 = -0.001_196 * dw7x_dqd1 - 0.000_741 * dw7y_dqd1
-        - 0.004_815 * dw6y_dqd1;
-    let dn7x_dqd1: f64 = didw7x_dqd1 + iw7z * dw7y_dqd1 + w7y * diw7z_dqd1
-        - (w7z * diw7y_dqd1 - iw7y * dw6y_dqd1)
-        - 0.003_127_439_543_999_999_6 * dac7z_dqd1 - 0.045_305_948_634 * dac7y_dqd1;
-    let dn7y_dqd1: f64 = didw7y_dqd1 + w7z * diw7x_dqd1 - iw7x * dw6y_dqd1
-        - (iw7z * dw7x_dqd1 + w7x * diw7z_dqd1) + 0.045_305_948_634 * dac7x_dqd1
-        - 0.007_735_484_874 * dac7z_dqd1;
-    let dtau7_dqd1: f64 = didw7z_dqd1 + iw7y * dw7x_dqd1 + w7x * diw7y_dqd1
-        - (iw7x * dw7y_dqd1 + w7y * diw7x_dqd1) + 0.007_735_484_874 * dac7y_dqd1
-        + 0.003_127_439_543_999_999_6 * dac7x_dqd1;
-    let t380: f64 = s7 * df7x_dqd1 + c7 * df7y_dqd1;
-    let dac6x_dqd1: f64 = da6x_dqd1 - 0.060_149 * t368 - 0.014_117 * du6_12_dqd1
-        - 0.010_517 * du6_13_dqd1;
-    let dac6y_dqd1: f64 = da6y_dqd1 + 0.060_149 * du6_21_dqd1 + 0.014_117 * (t365 + t367)
-        - 0.010_517 * du6_23_dqd1;
-    let dac6z_dqd1: f64 = da6z_dqd1 + 0.060_149 * du6_31_dqd1 - 0.014_117 * du6_32_dqd1
-        + 0.010_517 * (t365 + t366);
-    let didw6x_dqd1: f64 = 0.001_964 * ddw6x_dqd1 + 0.000_109 * ddw6y_dqd1
-        + 0.001_158 * ddw5y_dqd1;
-    let didw6y_dqd1: f64 = 0.000_109 * ddw6x_dqd1 + 0.004_354 * ddw6y_dqd1
-        - 0.000_341 * ddw5y_dqd1;
-    let didw6z_dqd1: f64 = 0.000_341 * ddw6y_dqd1 - 0.001_158 * ddw6x_dqd1
-        - 0.005_433 * ddw5y_dqd1;
-    let diw6x_dqd1: f64 = 0.001_964 * dw6x_dqd1 + 0.000_109 * dw6y_dqd1
-        + 0.001_158 * dw5y_dqd1;
-    let diw6y_dqd1: f64 = 0.000_109 * dw6x_dqd1 + 0.004_354 * dw6y_dqd1
-        - 0.000_341 * dw5y_dqd1;
-    let diw6z_dqd1: f64 = 0.000_341 * dw6y_dqd1 - 0.001_158 * dw6x_dqd1
-        - 0.005_433 * dw5y_dqd1;
-    let df6x_dqd1: f64 = c7 * df7x_dqd1 - s7 * df7y_dqd1 + 1.666_555 * dac6x_dqd1;
-    let df6y_dqd1: f64 = 1.666_555 * dac6y_dqd1 - df7z_dqd1;
-    let df6z_dqd1: f64 = t380 + 1.666_555 * dac6z_dqd1;
-    let dn6x_dqd1: f64 = c7 * dn7x_dqd1 - s7 * dn7y_dqd1 + didw6x_dqd1 + iw6z * dw6y_dqd1
-        + w6y * diw6z_dqd1 - (w6z * diw6y_dqd1 - iw6y * dw5y_dqd1)
-        + 0.017_527_158_935_000_002 * dac6y_dqd1 - 0.023_526_756_935 * dac6z_dqd1;
-    let dn6y_dqd1: f64 = -dtau7_dqd1 - 0.088 * t380 + didw6y_dqd1 + w6z * diw6x_dqd1
-        - iw6x * dw5y_dqd1 - (iw6z * dw6x_dqd1 + w6x * diw6z_dqd1)
-        - 0.017_527_158_935_000_002 * dac6x_dqd1 - 0.100_241_616_695_000_01 * dac6z_dqd1;
-    let dtau6_dqd1: f64 = s7 * dn7x_dqd1 + c7 * dn7y_dqd1 - 0.064_725_936 * dac7z_dqd1
-        + didw6z_dqd1 + iw6y * dw6x_dqd1 + w6x * diw6y_dqd1
-        - (iw6x * dw6y_dqd1 + w6y * diw6x_dqd1) + 0.100_241_616_695_000_01 * dac6y_dqd1
-        + 0.023_526_756_935 * dac6x_dqd1;
-    let t381: f64 = c6 * df6x_dqd1 - s6 * df6y_dqd1;
-    let dac5x_dqd1: f64 = da5x_dqd1 + 0.011_953 * (t357 + t358) + 0.041_065 * du5_12_dqd1
-        + 0.345_563 * du5_13_dqd1;
-    let dac5y_dqd1: f64 = da5y_dqd1 - 0.011_953 * du5_21_dqd1 - 0.041_065 * (t356 + t358)
-        + 0.345_563 * du5_23_dqd1;
-    let dac5z_dqd1: f64 = da5z_dqd1 - 0.011_953 * du5_31_dqd1 + 0.041_065 * du5_32_dqd1
-        - 0.345_563 * t362;
-    let didw5x_dqd1: f64 = 0.035_549 * ddw5x_dqd1 - 0.002_117 * ddw5y_dqd1
-        - 0.004_037 * ddw4y_dqd1;
-    let didw5y_dqd1: f64 = 0.029_474 * ddw5y_dqd1 - 0.002_117 * ddw5x_dqd1
-        + 0.000_229 * ddw4y_dqd1;
-    let didw5z_dqd1: f64 = 0.000_229 * ddw5y_dqd1 - 0.004_037 * ddw5x_dqd1
-        + 0.008_627 * ddw4y_dqd1;
-    let diw5x_dqd1: f64 = 0.035_549 * dw5x_dqd1 - 0.002_117 * dw5y_dqd1
-        - 0.004_037 * dw4y_dqd1;
-    let diw5y_dqd1: f64 = 0.029_474 * dw5y_dqd1 - 0.002_117 * dw5x_dqd1
-        + 0.000_229 * dw4y_dqd1;
-    let diw5z_dqd1: f64 = 0.000_229 * dw5y_dqd1 - 0.004_037 * dw5x_dqd1
-        + 0.008_627 * dw4y_dqd1;
-    let df5x_dqd1: f64 = t381 + 1.225_946 * dac5x_dqd1;
-    let df5y_dqd1: f64 = 1.225_946 * dac5y_dqd1 - df6z_dqd1;
-    let df5z_dqd1: f64 = s6 * df6x_dqd1 + c6 * df6y_dqd1 + 1.225_946 * dac5z_dqd1;
-    let dn5x_dqd1: f64 = c6 * dn6x_dqd1 - s6 * dn6y_dqd1 + 0.384 * df6z_dqd1
-        + didw5x_dqd1 + iw5z * dw5y_dqd1 + w5y * diw5z_dqd1
-        - (iw5y * dw4y_dqd1 + w5z * diw5y_dqd1) + 0.050_343_472_49 * dac5z_dqd1
-        - 0.423_641_577_598_000_03 * dac5y_dqd1;
-    let dn5y_dqd1: f64 = 0.384 * t381 - dtau6_dqd1 + didw5y_dqd1 + iw5x * dw4y_dqd1
-        + w5z * diw5x_dqd1 - (iw5z * dw5x_dqd1 + w5x * diw5z_dqd1)
-        + 0.423_641_577_598_000_03 * dac5x_dqd1 + 0.014_653_732_538 * dac5z_dqd1;
-    let dtau5_dqd1: f64 = s6 * dn6x_dqd1 + c6 * dn6y_dqd1 + didw5z_dqd1
-        + iw5y * dw5x_dqd1 + w5x * diw5y_dqd1 - (iw5x * dw5y_dqd1 + w5y * diw5x_dqd1)
-        - 0.014_653_732_538 * dac5y_dqd1 - 0.050_343_472_49 * dac5x_dqd1;
-    let t382: f64 = s5 * df5x_dqd1 + c5 * df5y_dqd1;
-    let dac4x_dqd1: f64 = da4x_dqd1 + 0.05317 * t350 + 0.104_419 * du4_12_dqd1
-        + 0.027_454 * du4_13_dqd1;
-    let dac4y_dqd1: f64 = da4y_dqd1 - 0.05317 * du4_21_dqd1 - 0.104_419 * (t347 + t349)
-        + 0.027_454 * du4_23_dqd1;
-    let dac4z_dqd1: f64 = da4z_dqd1 + 0.104_419 * du4_32_dqd1 - 0.05317 * du4_31_dqd1
-        - 0.027_454 * (t347 + t348);
-    let didw4x_dqd1: f64 = 0.025_853 * ddw4x_dqd1 + 0.007_796 * ddw4y_dqd1
-        + 0.001_332 * ddw3y_dqd1;
-    let didw4y_dqd1: f64 = 0.007_796 * ddw4x_dqd1 + 0.019_552 * ddw4y_dqd1
-        - 0.008_641 * ddw3y_dqd1;
-    let didw4z_dqd1: f64 = 0.008_641 * ddw4y_dqd1 - 0.001_332 * ddw4x_dqd1
-        - 0.028_323 * ddw3y_dqd1;
-    let diw4x_dqd1: f64 = 0.025_853 * dw4x_dqd1 + 0.007_796 * dw4y_dqd1
-        + 0.001_332 * dw3y_dqd1;
-    let diw4y_dqd1: f64 = 0.007_796 * dw4x_dqd1 + 0.019_552 * dw4y_dqd1
-        - 0.008_641 * dw3y_dqd1;
-    let diw4z_dqd1: f64 = 0.008_641 * dw4y_dqd1 - 0.001_332 * dw4x_dqd1
-        - 0.028_323 * dw3y_dqd1;
-    let df4x_dqd1: f64 = c5 * df5x_dqd1 - s5 * df5y_dqd1 + 3.587_895 * dac4x_dqd1;
-    let df4y_dqd1: f64 = df5z_dqd1 + 3.587_895 * dac4y_dqd1;
-    let df4z_dqd1: f64 = 3.587_895 * dac4z_dqd1 - t382;
-    let dn4x_dqd1: f64 = c5 * dn5x_dqd1 - s5 * dn5y_dqd1 + didw4x_dqd1 + iw4z * dw4y_dqd1
-        + w4y * diw4z_dqd1 - (w4z * diw4y_dqd1 - iw4y * dw3y_dqd1)
-        + 0.374_644_408_005 * dac4z_dqd1 - 0.098_502_069_33 * dac4y_dqd1;
-    let dn4y_dqd1: f64 = dtau5_dqd1 - 0.0825 * t382 + didw4y_dqd1 + w4z * diw4x_dqd1
-        - iw4x * dw3y_dqd1 - (iw4z * dw4x_dqd1 + w4x * diw4z_dqd1)
-        + 0.098_502_069_33 * dac4x_dqd1 + 0.190_768_377_15 * dac4z_dqd1;
-    let dtau4_dqd1: f64 = -(s5 * dn5x_dqd1 + c5 * dn5y_dqd1) - 0.0825 * df5z_dqd1
-        + didw4z_dqd1 + iw4y * dw4x_dqd1 + w4x * diw4y_dqd1
-        - (iw4x * dw4y_dqd1 + w4y * diw4x_dqd1) - 0.190_768_377_15 * dac4y_dqd1
-        - 0.374_644_408_005 * dac4x_dqd1;
-    let dac3x_dqd1: f64 = 0.039_252 * du3_12_dqd1 - 0.027_518 * t340
-        + 0.249_498 * du3_13_dqd1;
-    let dac3y_dqd1: f64 = 0.027_518 * du3_21_dqd1 - 0.039_252 * (t337 + t339)
-        + 0.249_498 * du3_23_dqd1;
-    let dac3z_dqd1: f64 = 0.027_518 * du3_31_dqd1 + 0.039_252 * du3_32_dqd1
-        - 0.249_498 * t344;
-    let didw3x_dqd1: f64 = 0.037_242 * ddw3x_dqd1 - 0.004_761 * ddw3y_dqd1
-        + 0.011_396 * ddw2y_dqd1;
-    let didw3y_dqd1: f64 = 0.036_155 * ddw3y_dqd1 - 0.004_761 * ddw3x_dqd1
-        + 0.012_805 * ddw2y_dqd1;
-    let didw3z_dqd1: f64 = -0.011_396 * ddw3x_dqd1 - 0.012_805 * ddw3y_dqd1
-        - 0.01083 * ddw2y_dqd1;
-    let diw3x_dqd1: f64 = -0.037_242 * t336 - 0.004_761 * dw3y_dqd1 - 0.011_396 * c2;
-    let diw3y_dqd1: f64 = 0.004_761 * t336 + 0.036_155 * dw3y_dqd1 - 0.012_805 * c2;
-    let diw3z_dqd1: f64 = 0.011_396 * t336 - 0.012_805 * dw3y_dqd1 + 0.01083 * c2;
-    let dn3x_dqd1: f64 = c4 * dn4x_dqd1 - s4 * dn4y_dqd1 + 0.316 * df4z_dqd1
-        + didw3x_dqd1 + iw3z * dw3y_dqd1 + w3y * diw3z_dqd1
-        - (c2 * iw3y + w3z * diw3y_dqd1) + 0.126_729_164_208 * dac3z_dqd1
-        - 0.805_530_240_792 * dac3y_dqd1;
-    let dn3y_dqd1: f64 = 0.316 * (c4 * df4x_dqd1 - s4 * df4y_dqd1)
-        - 0.0825 * (s4 * df4x_dqd1 + c4 * df4y_dqd1) - dtau4_dqd1 + didw3y_dqd1
-        + c2 * iw3x + w3z * diw3x_dqd1 - (w3x * diw3z_dqd1 - iw3z * t336)
-        + 0.805_530_240_792 * dac3x_dqd1 - 0.088_844_724_872 * dac3z_dqd1;
-    let dtau3_dqd1: f64 = s4 * dn4x_dqd1 + c4 * dn4y_dqd1 - 0.0825 * df4z_dqd1
-        + didw3z_dqd1 + w3x * diw3y_dqd1 - iw3y * t336
-        - (iw3x * dw3y_dqd1 + w3y * diw3x_dqd1) + 0.088_844_724_872 * dac3y_dqd1
-        - 0.126_729_164_208 * dac3x_dqd1;
-    let t383: f64 = s2 * ddw2y_dqd2;
-    let t384: f64 = c2 * t1;
-    let du2_12_dqd1: f64 = s2 * t1 + c2 * ddw2y_dqd2;
-    let dac2x_dqd1: f64 = 0.006_282 * t384 - 0.02872 * du2_12_dqd1;
-    let dac2y_dqd1: f64 = 0.05744 * t383 - 0.003_141 * du2_12_dqd1;
-    let dac2z_dqd1: f64 = 0.006_282 * ddw2y_dqd1 + 0.05744 * t335
-        - 0.003_495 * (2.0 * t383 + 2.0 * t384);
-    let didw2x_dqd1: f64 = -0.007_962 * t335 - 0.003_925 * ddw2y_dqd1;
-    let didw2y_dqd1: f64 = 0.003_925 * t335 + 0.02811 * ddw2y_dqd1;
-    let didw2z_dqd1: f64 = 0.000_704 * ddw2y_dqd1 - 0.010_254 * t335;
-    let diw2x_dqd1: f64 = 0.003_925 * c2 - 0.007_962 * s2;
-    let diw2y_dqd1: f64 = 0.003_925 * s2 - 0.02811 * c2;
-    let diw2z_dqd1: f64 = -0.010_254 * s2 - 0.000_704 * c2;
-    let dn2x_dqd1: f64 = c3 * dn3x_dqd1 - s3 * dn3y_dqd1 + didw2x_dqd1
-        - (c2 * iw2z + t1 * diw2z_dqd1) - qd[1] * diw2y_dqd1
-        - 0.018_579_714_719_999_998 * dac2z_dqd1
-        - 0.002_261_006_369_999_999_7 * dac2y_dqd1;
-    let dn2y_dqd1: f64 = didw2y_dqd1 + qd[1] * diw2x_dqd1 + s2 * iw2z
-        + ddw2y_dqd2 * diw2z_dqd1 + 0.002_261_006_369_999_999_7 * dac2x_dqd1
-        + 0.002_031_994_566 * dac2z_dqd1 - dtau3_dqd1;
-    let dtau2_dqd1: f64 = s3 * dn3x_dqd1 + c3 * dn3y_dqd1 + didw2z_dqd1 + c2 * iw2x
-        + t1 * diw2x_dqd1 - (s2 * iw2y + ddw2y_dqd2 * diw2y_dqd1)
-        + 0.018_579_714_719_999_998 * dac2x_dqd1 - 0.002_031_994_566 * dac2y_dqd1;
-    let dtau1_dqd1: f64 = -(s2 * dn2x_dqd1 + c2 * dn2y_dqd1);
-    let ddw3x_dqd2: f64 = dw3x_dq2 + c3 * qd[2];
-    let ddw3y_dqd2: f64 = dw3y_dq2 - s3 * qd[2];
-    let t385: f64 = s3 * w3x;
-    let t386: f64 = c3 * w3y;
-    let t387: f64 = s3 * w3y + c3 * w3x;
-    let du3_12_dqd2: f64 = ddw2y_dqd2 + t387;
-    let t388: f64 = s3 * w3z;
-    let du3_13_dqd2: f64 = ddw3y_dqd2 + t388;
-    let du3_21_dqd2: f64 = t387 - ddw2y_dqd2;
-    let t389: f64 = c3 * w3z;
-    let du3_23_dqd2: f64 = t389 - ddw3x_dqd2;
-    let du3_31_dqd2: f64 = t388 - ddw3y_dqd2;
-    let du3_32_dqd2: f64 = ddw3x_dqd2 + t389;
-    let t390: f64 = 2.0 * t385 + 2.0 * t386;
-    let t391: f64 = 0.316 * du3_13_dqd2 - 0.165 * t386;
-    let da4z_dqd2: f64 = -(0.0825 * du3_21_dqd2 + 0.316 * du3_23_dqd2);
-    let t392: f64 = 0.0825 * du3_31_dqd2 - 0.316 * t390;
-    let dw4x_dqd2: f64 = s3 * c4;
-    let t393: f64 = s3 * s4;
-    let da4x_dqd2: f64 = c4 * t391 + s4 * t392;
-    let da4y_dqd2: f64 = c4 * t392 - s4 * t391;
-    let ddw4x_dqd2: f64 = t169 + c4 * ddw3x_dqd2 - qd[3] * t393;
-    let ddw4y_dqd2: f64 = t170 - s4 * ddw3x_dqd2 - qd[3] * dw4x_dqd2;
-    let t394: f64 = 2.0 * w4x * dw4x_dqd2;
-    let t395: f64 = -2.0 * w4y * t393;
-    let t396: f64 = -2.0 * c3 * w4z;
-    let t397: f64 = t395 + t396;
-    let t398: f64 = w4y * dw4x_dqd2 - w4x * t393;
-    let du4_12_dqd2: f64 = ddw3y_dqd2 + t398;
-    let t399: f64 = w4z * dw4x_dqd2 - c3 * w4x;
-    let du4_13_dqd2: f64 = ddw4y_dqd2 + t399;
-    let du4_21_dqd2: f64 = t398 - ddw3y_dqd2;
-    let t400: f64 = -w4z * t393 - c3 * w4y;
-    let du4_23_dqd2: f64 = t400 - ddw4x_dqd2;
-    let du4_31_dqd2: f64 = t399 - ddw4y_dqd2;
-    let du4_32_dqd2: f64 = ddw4x_dqd2 + t400;
-    let t401: f64 = da4x_dqd2 + 0.0825 * t397;
-    let da5z_dqd2: f64 = da4y_dqd2 - 0.0825 * du4_21_dqd2;
-    let t402: f64 = da4z_dqd2 - 0.0825 * du4_31_dqd2;
-    let dw5x_dqd2: f64 = c5 * dw4x_dqd2 + c3 * s5;
-    let dw5y_dqd2: f64 = c3 * c5 - s5 * dw4x_dqd2;
-    let da5x_dqd2: f64 = c5 * t401 - s5 * t402;
-    let da5y_dqd2: f64 = -s5 * t401 - c5 * t402;
-    let ddw5x_dqd2: f64 = c5 * ddw4x_dqd2 + s5 * ddw3y_dqd2 + qd[4] * dw5y_dqd2;
-    let ddw5y_dqd2: f64 = c5 * ddw3y_dqd2 - s5 * ddw4x_dqd2 - qd[4] * dw5x_dqd2;
-    let t403: f64 = 2.0 * w5x * dw5x_dqd2;
-    let t404: f64 = 2.0 * w5y * dw5y_dqd2;
-    let t405: f64 = -2.0 * w5z * t393;
-    let t406: f64 = w5y * dw5x_dqd2 + w5x * dw5y_dqd2;
-    let du5_12_dqd2: f64 = t406 - ddw4y_dqd2;
-    let t407: f64 = w5z * dw5x_dqd2 - w5x * t393;
-    let du5_13_dqd2: f64 = ddw5y_dqd2 + t407;
-    let du5_21_dqd2: f64 = ddw4y_dqd2 + t406;
-    let t408: f64 = w5z * dw5y_dqd2 - w5y * t393;
-    let du5_23_dqd2: f64 = t408 - ddw5x_dqd2;
-    let du5_31_dqd2: f64 = t407 - ddw5y_dqd2;
-    let du5_32_dqd2: f64 = ddw5x_dqd2 + t408;
-    let t409: f64 = t403 + t404;
-    let t410: f64 = da5x_dqd2 + 0.384 * du5_13_dqd2;
-    let da6z_dqd2: f64 = -(da5y_dqd2 + 0.384 * du5_23_dqd2);
-    let t411: f64 = da5z_dqd2 - 0.384 * t409;
-    let dw6x_dqd2: f64 = c6 * dw5x_dqd2 - s6 * t393;
-    let dw6y_dqd2: f64 = -s6 * dw5x_dqd2 - c6 * t393;
-    let da6x_dqd2: f64 = c6 * t410 + s6 * t411;
-    let da6y_dqd2: f64 = c6 * t411 - s6 * t410;
-    let ddw6x_dqd2: f64 = c6 * ddw5x_dqd2 + s6 * ddw4y_dqd2 + qd[5] * dw6y_dqd2;
-    let ddw6y_dqd2: f64 = c6 * ddw4y_dqd2 - s6 * ddw5x_dqd2 - qd[5] * dw6x_dqd2;
-    let t412: f64 = 2.0 * w6x * dw6x_dqd2;
-    let t413: f64 = 2.0 * w6y * dw6y_dqd2;
-    let t414: f64 = -2.0 * w6z * dw5y_dqd2;
-    let t415: f64 = t413 + t414;
-    let t416: f64 = w6y * dw6x_dqd2 + w6x * dw6y_dqd2;
-    let du6_12_dqd2: f64 = ddw5y_dqd2 + t416;
-    let t417: f64 = w6z * dw6x_dqd2 - w6x * dw5y_dqd2;
-    let du6_13_dqd2: f64 = ddw6y_dqd2 + t417;
-    let du6_21_dqd2: f64 = t416 - ddw5y_dqd2;
-    let t418: f64 = w6z * dw6y_dqd2 - w6y * dw5y_dqd2;
-    let du6_23_dqd2: f64 = t418 - ddw6x_dqd2;
-    let du6_31_dqd2: f64 = t417 - ddw6y_dqd2;
-    let du6_32_dqd2: f64 = ddw6x_dqd2 + t418;
-    let t419: f64 = da6x_dqd2 - 0.088 * t415;
-    let da7z_dqd2: f64 = -(da6y_dqd2 + 0.088 * du6_21_dqd2);
-    let t420: f64 = da6z_dqd2 + 0.088 * du6_31_dqd2;
-    let dw7x_dqd2: f64 = c7 * dw6x_dqd2 - s7 * dw5y_dqd2;
-    let dw7y_dqd2: f64 = -s7 * dw6x_dqd2 - c7 * dw5y_dqd2;
-    let da7x_dqd2: f64 = c7 * t419 + s7 * t420;
-    let da7y_dqd2: f64 = c7 * t420 - s7 * t419;
-    let ddw7x_dqd2: f64 = c7 * ddw6x_dqd2 - s7 * ddw5y_dqd2 + qd[6] * dw7y_dqd2;
-    let ddw7y_dqd2: f64 = -s7 * ddw6x_dqd2 - c7 * ddw5y_dqd2 - qd[6] * dw7x_dqd2;
-    let t421: f64 = 2.0 * w7x * dw7x_dqd2;
-    let t422: f64 = 2.0 * w7y * dw7y_dqd2;
-    let t423: f64 = -2.0 * w7z * dw6y_dqd2;
-    let t424: f64 = w7y * dw7x_dqd2 + w7x * dw7y_dqd2;
-    let du7_12_dqd2: f64 = ddw6y_dqd2 + t424;
-    let t425: f64 = w7z * dw7x_dqd2 - w7x * dw6y_dqd2;
-    let du7_13_dqd2: f64 = ddw7y_dqd2 + t425;
-    let du7_21_dqd2: f64 = t424 - ddw6y_dqd2;
-    let t426: f64 = w7z * dw7y_dqd2 - w7y * dw6y_dqd2;
-    let du7_23_dqd2: f64 = t426 - ddw7x_dqd2;
-    let du7_31_dqd2: f64 = t425 - ddw7y_dqd2;
-    let du7_32_dqd2: f64 = ddw7x_dqd2 + t426;
-    let dac7x_dqd2: f64 = da7x_dqd2 - 0.010_517 * (t422 + t423) - 0.004_252 * du7_12_dqd2
-        + 0.061_597 * du7_13_dqd2;
-    let dac7y_dqd2: f64 = da7y_dqd2 + 0.010_517 * du7_21_dqd2 + 0.004_252 * (t421 + t423)
-        + 0.061_597 * du7_23_dqd2;
-    let dac7z_dqd2: f64 = da7z_dqd2 + 0.010_517 * du7_31_dqd2 - 0.004_252 * du7_32_dqd2
-        - 0.061_597 * (t421 + t422);
-    let df7x_dqd2: f64 = 0.735_522 * dac7x_dqd2;
-    let df7y_dqd2: f64 = 0.735_522 * dac7y_dqd2;
-    let df7z_dqd2: f64 = 0.735_522 * dac7z_dqd2;
-    let didw7x_dqd2: f64 = 0.012_516 * ddw7x_dqd2 - 0.000_428 * ddw7y_dqd2
-        + 0.001_196 * ddw6y_dqd2;
-    let didw7y_dqd2: f64 = 0.010_027 * ddw7y_dqd2 - 0.000_428 * ddw7x_dqd2
-        + 0.000_741 * ddw6y_dqd2;
-    let didw7z_dqd2: f64 = -0.001_196 * ddw7x_dqd2 - 0.000_741 * ddw7y_dqd2
-        - 0.004_815 * ddw6y_dqd2;
-    let diw7x_dqd2: f64 = 0.012_516 * dw7x_dqd2 - 0.000_428 * dw7y_dqd2
-        + 0.001_196 * dw6y_dqd2;
-    let diw7y_dqd2: f64 = 0.010_027 * dw7y_dqd2 - 0.000_428 * dw7x_dqd2
-        + 0.000_741 * dw6y_dqd2;
-    let diw7z_dqd2: f64 = -0.001_196 * dw7x_dqd2 - 0.000_741 * dw7y_dqd2
-        - 0.004_815 * dw6y_dqd2;
-    let dn7x_dqd2: f64 = didw7x_dqd2 + iw7z * dw7y_dqd2 + w7y * diw7z_dqd2
-        - (w7z * diw7y_dqd2 - iw7y * dw6y_dqd2)
-        - 0.003_127_439_543_999_999_6 * dac7z_dqd2 - 0.045_305_948_634 * dac7y_dqd2;
-    let dn7y_dqd2: f64 = didw7y_dqd2 + w7z * diw7x_dqd2 - iw7x * dw6y_dqd2
-        - (iw7z * dw7x_dqd2 + w7x * diw7z_dqd2) + 0.045_305_948_634 * dac7x_dqd2
-        - 0.007_735_484_874 * dac7z_dqd2;
-    let dtau7_dqd2: f64 = didw7z_dqd2 + iw7y * dw7x_dqd2 + w7x * diw7y_dqd2
-        - (iw7x * dw7y_dqd2 + w7y * diw7x_dqd2) + 0.007_735_484_874 * dac7y_dqd2
-        + 0.003_127_439_543_999_999_6 * dac7x_dqd2;
-    let t427: f64 = s7 * df7x_dqd2 + c7 * df7y_dqd2;
-    let dac6x_dqd2: f64 = da6x_dqd2 - 0.060_149 * t415 - 0.014_117 * du6_12_dqd2
-        - 0.010_517 * du6_13_dqd2;
-    let dac6y_dqd2: f64 = da6y_dqd2 + 0.060_149 * du6_21_dqd2 + 0.014_117 * (t412 + t414)
-        - 0.010_517 * du6_23_dqd2;
-    let dac6z_dqd2: f64 = da6z_dqd2 + 0.060_149 * du6_31_dqd2 - 0.014_117 * du6_32_dqd2
-        + 0.010_517 * (t412 + t413);
-    let didw6x_dqd2: f64 = 0.001_964 * ddw6x_dqd2 + 0.000_109 * ddw6y_dqd2
-        + 0.001_158 * ddw5y_dqd2;
-    let didw6y_dqd2: f64 = 0.000_109 * ddw6x_dqd2 + 0.004_354 * ddw6y_dqd2
-        - 0.000_341 * ddw5y_dqd2;
-    let didw6z_dqd2: f64 = 0.000_341 * ddw6y_dqd2 - 0.001_158 * ddw6x_dqd2
-        - 0.005_433 * ddw5y_dqd2;
-    let diw6x_dqd2: f64 = 0.001_964 * dw6x_dqd2 + 0.000_109 * dw6y_dqd2
-        + 0.001_158 * dw5y_dqd2;
-    let diw6y_dqd2: f64 = 0.000_109 * dw6x_dqd2 + 0.004_354 * dw6y_dqd2
-        - 0.000_341 * dw5y_dqd2;
-    let diw6z_dqd2: f64 = 0.000_341 * dw6y_dqd2 - 0.001_158 * dw6x_dqd2
-        - 0.005_433 * dw5y_dqd2;
-    let df6x_dqd2: f64 = c7 * df7x_dqd2 - s7 * df7y_dqd2 + 1.666_555 * dac6x_dqd2;
-    let df6y_dqd2: f64 = 1.666_555 * dac6y_dqd2 - df7z_dqd2;
-    let df6z_dqd2: f64 = t427 + 1.666_555 * dac6z_dqd2;
-    let dn6x_dqd2: f64 = c7 * dn7x_dqd2 - s7 * dn7y_dqd2 + didw6x_dqd2 + iw6z * dw6y_dqd2
-        + w6y * diw6z_dqd2 - (w6z * diw6y_dqd2 - iw6y * dw5y_dqd2)
-        + 0.017_527_158_935_000_002 * dac6y_dqd2 - 0.023_526_756_935 * dac6z_dqd2;
-    let dn6y_dqd2: f64 = -dtau7_dqd2 - 0.088 * t427 + didw6y_dqd2 + w6z * diw6x_dqd2
-        - iw6x * dw5y_dqd2 - (iw6z * dw6x_dqd2 + w6x * diw6z_dqd2)
-        - 0.017_527_158_935_000_002 * dac6x_dqd2 - 0.100_241_616_695_000_01 * dac6z_dqd2;
-    let dtau6_dqd2: f64 = s7 * dn7x_dqd2 + c7 * dn7y_dqd2 - 0.064_725_936 * dac7z_dqd2
-        + didw6z_dqd2 + iw6y * dw6x_dqd2 + w6x * diw6y_dqd2
-        - (iw6x * dw6y_dqd2 + w6y * diw6x_dqd2) + 0.100_241_616_695_000_01 * dac6y_dqd2
-        + 0.023_526_756_935 * dac6x_dqd2;
-    let t428: f64 = c6 * df6x_dqd2 - s6 * df6y_dqd2;
-    let dac5x_dqd2: f64 = da5x_dqd2 + 0.011_953 * (t404 + t405) + 0.041_065 * du5_12_dqd2
-        + 0.345_563 * du5_13_dqd2;
-    let dac5y_dqd2: f64 = da5y_dqd2 - 0.011_953 * du5_21_dqd2 - 0.041_065 * (t403 + t405)
-        + 0.345_563 * du5_23_dqd2;
-    let dac5z_dqd2: f64 = da5z_dqd2 - 0.011_953 * du5_31_dqd2 + 0.041_065 * du5_32_dqd2
-        - 0.345_563 * t409;
-    let didw5x_dqd2: f64 = 0.035_549 * ddw5x_dqd2 - 0.002_117 * ddw5y_dqd2
-        - 0.004_037 * ddw4y_dqd2;
-    let didw5y_dqd2: f64 = 0.029_474 * ddw5y_dqd2 - 0.002_117 * ddw5x_dqd2
-        + 0.000_229 * ddw4y_dqd2;
-    let didw5z_dqd2: f64 = 0.000_229 * ddw5y_dqd2 - 0.004_037 * ddw5x_dqd2
-        + 0.008_627 * ddw4y_dqd2;
-    let diw5x_dqd2: f64 = 0.035_549 * dw5x_dqd2 - 0.002_117 * dw5y_dqd2
-        + 0.004_037 * t393;
-    let diw5y_dqd2: f64 = 0.029_474 * dw5y_dqd2 - 0.002_117 * dw5x_dqd2
-        - 0.000_229 * t393;
-    let diw5z_dqd2: f64 = 0.000_229 * dw5y_dqd2 - 0.004_037 * dw5x_dqd2
-        - 0.008_627 * t393;
-    let df5x_dqd2: f64 = t428 + 1.225_946 * dac5x_dqd2;
-    let df5y_dqd2: f64 = 1.225_946 * dac5y_dqd2 - df6z_dqd2;
-    let df5z_dqd2: f64 = s6 * df6x_dqd2 + c6 * df6y_dqd2 + 1.225_946 * dac5z_dqd2;
-    let dn5x_dqd2: f64 = c6 * dn6x_dqd2 - s6 * dn6y_dqd2 + 0.384 * df6z_dqd2
-        + didw5x_dqd2 + iw5z * dw5y_dqd2 + w5y * diw5z_dqd2
-        - (w5z * diw5y_dqd2 - iw5y * t393) + 0.050_343_472_49 * dac5z_dqd2
-        - 0.423_641_577_598_000_03 * dac5y_dqd2;
-    let dn5y_dqd2: f64 = 0.384 * t428 - dtau6_dqd2 + didw5y_dqd2 + w5z * diw5x_dqd2
-        - iw5x * t393 - (iw5z * dw5x_dqd2 + w5x * diw5z_dqd2)
-        + 0.423_641_577_598_000_03 * dac5x_dqd2 + 0.014_653_732_538 * dac5z_dqd2;
-    let dtau5_dqd2: f64 = s6 * dn6x_dqd2 + c6 * dn6y_dqd2 + didw5z_dqd2
-        + iw5y * dw5x_dqd2 + w5x * diw5y_dqd2 - (iw5x * dw5y_dqd2 + w5y * diw5x_dqd2)
-        - 0.014_653_732_538 * dac5y_dqd2 - 0.050_343_472_49 * dac5x_dqd2;
-    let t429: f64 = s5 * df5x_dqd2 + c5 * df5y_dqd2;
-    let dac4x_dqd2: f64 = da4x_dqd2 + 0.05317 * t397 + 0.104_419 * du4_12_dqd2
-        + 0.027_454 * du4_13_dqd2;
-    let dac4y_dqd2: f64 = da4y_dqd2 - 0.05317 * du4_21_dqd2 - 0.104_419 * (t394 + t396)
-        + 0.027_454 * du4_23_dqd2;
-    let dac4z_dqd2: f64 = da4z_dqd2 + 0.104_419 * du4_32_dqd2 - 0.05317 * du4_31_dqd2
-        - 0.027_454 * (t394 + t395);
-    let didw4x_dqd2: f64 = 0.025_853 * ddw4x_dqd2 + 0.007_796 * ddw4y_dqd2
-        + 0.001_332 * ddw3y_dqd2;
-    let didw4y_dqd2: f64 = 0.007_796 * ddw4x_dqd2 + 0.019_552 * ddw4y_dqd2
-        - 0.008_641 * ddw3y_dqd2;
-    let didw4z_dqd2: f64 = 0.008_641 * ddw4y_dqd2 - 0.001_332 * ddw4x_dqd2
-        - 0.028_323 * ddw3y_dqd2;
-    let diw4x_dqd2: f64 = 0.025_853 * dw4x_dqd2 - 0.007_796 * t393 + 0.001_332 * c3;
-    let diw4y_dqd2: f64 = 0.007_796 * dw4x_dqd2 - 0.019_552 * t393 - 0.008_641 * c3;
-    let diw4z_dqd2: f64 = -0.001_332 * dw4x_dqd2 - 0.008_641 * t393 - 0.028_323 * c3;
-    let df4x_dqd2: f64 = c5 * df5x_dqd2 - s5 * df5y_dqd2 + 3.587_895 * dac4x_dqd2;
-    let df4y_dqd2: f64 = df5z_dqd2 + 3.587_895 * dac4y_dqd2;
-    let df4z_dqd2: f64 = 3.587_895 * dac4z_dqd2 - t429;
-    let dn4x_dqd2: f64 = c5 * dn5x_dqd2 - s5 * dn5y_dqd2 + didw4x_dqd2 + w4y * diw4z_dqd2
-        - iw4z * t393 - (w4z * diw4y_dqd2 - c3 * iw4y) + 0.374_644_408_005 * dac4z_dqd2
-        - 0.098_502_069_33 * dac4y_dqd2;
-    let dn4y_dqd2: f64 = dtau5_dqd2 - 0.0825 * t429 + didw4y_dqd2 + w4z * diw4x_dqd2
-        - c3 * iw4x - (iw4z * dw4x_dqd2 + w4x * diw4z_dqd2)
-        + 0.098_502_069_33 * dac4x_dqd2 + 0.190_768_377_15 * dac4z_dqd2;
-    let dtau4_dqd2: f64 = -(s5 * dn5x_dqd2 + c5 * dn5y_dqd2) - 0.0825 * df5z_dqd2
-        + didw4z_dqd2 + iw4y * dw4x_dqd2 + w4x * diw4y_dqd2
-        - (w4y * diw4x_dqd2 - iw4x * t393) - 0.190_768_377_15 * dac4y_dqd2
-        - 0.374_644_408_005 * dac4x_dqd2;
-    let dac3x_dqd2: f64 = 0.039_252 * du3_12_dqd2 - 0.055_036 * t386
-        + 0.249_498 * du3_13_dqd2;
-    let dac3y_dqd2: f64 = 0.027_518 * du3_21_dqd2 - 0.078_504 * t385
-        + 0.249_498 * du3_23_dqd2;
-    let dac3z_dqd2: f64 = 0.027_518 * du3_31_dqd2 + 0.039_252 * du3_32_dqd2
-        - 0.249_498 * t390;
-    let didw3x_dqd2: f64 = t207 + 0.037_242 * ddw3x_dqd2 - 0.004_761 * ddw3y_dqd2;
-    let didw3y_dqd2: f64 = t208 - 0.004_761 * ddw3x_dqd2 + 0.036_155 * ddw3y_dqd2;
-    let didw3z_dqd2: f64 = t209 - 0.011_396 * ddw3x_dqd2 - 0.012_805 * ddw3y_dqd2;
-    let diw3x_dqd2: f64 = 0.037_242 * s3 - 0.004_761 * c3;
-    let diw3y_dqd2: f64 = 0.036_155 * c3 - 0.004_761 * s3;
-    let diw3z_dqd2: f64 = -0.011_396 * s3 - 0.012_805 * c3;
-    let dn3x_dqd2: f64 = c4 * dn4x_dqd2 - s4 * dn4y_dqd2 + 0.316 * df4z_dqd2
-        + didw3x_dqd2 + c3 * iw3z + w3y * diw3z_dqd2 - w3z * diw3y_dqd2
-        + 0.126_729_164_208 * dac3z_dqd2 - 0.805_530_240_792 * dac3y_dqd2;
-    let dn3y_dqd2: f64 = 0.316 * (c4 * df4x_dqd2 - s4 * df4y_dqd2)
-        - 0.0825 * (s4 * df4x_dqd2 + c4 * df4y_dqd2) - dtau4_dqd2 + didw3y_dqd2
-        + w3z * diw3x_dqd2 - (s3 * iw3z + w3x * diw3z_dqd2)
-        + 0.805_530_240_792 * dac3x_dqd2 - 0.088_844_724_872 * dac3z_dqd2;
-    let dtau3_dqd2: f64 = s4 * dn4x_dqd2 + c4 * dn4y_dqd2 - 0.0825 * df4z_dqd2
-        + didw3z_dqd2 + s3 * iw3y + w3x * diw3y_dqd2 - (c3 * iw3x + w3y * diw3x_dqd2)
-        + 0.088_844_724_872 * dac3y_dqd2 - 0.126_729_164_208 * dac3x_dqd2;
-    let dac2z_dqd2: f64 = 0.006_282 * ddw2y_dqd2 + 0.05744 * t1;
-    let dn2x_dqd2: f64 = c3 * dn3x_dqd2 - s3 * dn3y_dqd2 + diw2x_dq2 - 0.025_995 * t1
-        - (t156 + iw2y) - 0.018_579_714_719_999_998 * dac2z_dqd2
-        - 0.000_129_872_205_892_799_97 * qd[1];
-    let dn2y_dqd2: f64 = diw2y_dq2 + t154 + iw2x + 0.025_995 * ddw2y_dqd2
-        + 0.000_014_203_642_016_339_998 * qd[1] + 0.002_031_994_566 * dac2z_dqd2
-        - dtau3_dqd2;
-    let dtau2_dqd2: f64 = s3 * dn3x_dqd2 + c3 * dn3y_dqd2 + diw2z_dq2 + t210 - t211;
-    let dtau1_dqd2: f64 = -(s2 * dn2x_dqd2 + c2 * dn2y_dqd2);
-    let t430: f64 = 0.165 * w3z;
-    let t431: f64 = 0.165 * w3x;
-    let da4x_dqd3: f64 = s4 * t431 - c4 * t430;
-    let da4y_dqd3: f64 = s4 * t430 + c4 * t431;
-    let ddw4x_dqd3: f64 = dw4x_dq3 + c4 * qd[3];
-    let ddw4y_dqd3: f64 = dw4y_dq3 - s4 * qd[3];
-    let t432: f64 = s4 * w4x;
-    let t433: f64 = c4 * w4y;
-    let t434: f64 = s4 * w4y + c4 * w4x;
-    let du4_12_dqd3: f64 = t434 - w3x;
-    let t435: f64 = s4 * w4z;
-    let du4_13_dqd3: f64 = ddw4y_dqd3 + t435;
-    let du4_21_dqd3: f64 = w3x + t434;
-    let t436: f64 = c4 * w4z;
-    let du4_23_dqd3: f64 = t436 - ddw4x_dqd3;
-    let du4_31_dqd3: f64 = t435 - ddw4y_dqd3;
-    let du4_32_dqd3: f64 = ddw4x_dqd3 + t436;
-    let t437: f64 = da4x_dqd3 + 0.165 * t433;
-    let da5z_dqd3: f64 = da4y_dqd3 - 0.0825 * du4_21_dqd3;
-    let t438: f64 = 0.0825 * du4_31_dqd3;
-    let dw5x_dqd3: f64 = s4 * c5;
-    let dw6z_dqd3: f64 = s4 * s5;
-    let da5x_dqd3: f64 = c5 * t437 + s5 * t438;
-    let da5y_dqd3: f64 = c5 * t438 - s5 * t437;
-    let ddw5x_dqd3: f64 = c5 * ddw4x_dqd3 - s5 * w3x - qd[4] * dw6z_dqd3;
-    let ddw5y_dqd3: f64 = -s5 * ddw4x_dqd3 - c5 * w3x - qd[4] * dw5x_dqd3;
-    let t439: f64 = 2.0 * w5x * dw5x_dqd3;
-    let t440: f64 = -2.0 * w5y * dw6z_dqd3;
-    let t441: f64 = 2.0 * c4 * w5z;
-    let t442: f64 = w5y * dw5x_dqd3 - w5x * dw6z_dqd3;
-    let du5_12_dqd3: f64 = t442 - ddw4y_dqd3;
-    let t443: f64 = w5z * dw5x_dqd3 + c4 * w5x;
-    let du5_13_dqd3: f64 = ddw5y_dqd3 + t443;
-    let du5_21_dqd3: f64 = ddw4y_dqd3 + t442;
-    let t444: f64 = c4 * w5y - w5z * dw6z_dqd3;
-    let du5_23_dqd3: f64 = t444 - ddw5x_dqd3;
-    let du5_31_dqd3: f64 = t443 - ddw5y_dqd3;
-    let du5_32_dqd3: f64 = ddw5x_dqd3 + t444;
-    let t445: f64 = t439 + t440;
-    let t446: f64 = da5x_dqd3 + 0.384 * du5_13_dqd3;
-    let da6z_dqd3: f64 = -(da5y_dqd3 + 0.384 * du5_23_dqd3);
-    let t447: f64 = da5z_dqd3 - 0.384 * t445;
-    let dw6x_dqd3: f64 = c6 * dw5x_dqd3 + c4 * s6;
-    let dw6y_dqd3: f64 = c4 * c6 - s6 * dw5x_dqd3;
-    let da6x_dqd3: f64 = c6 * t446 + s6 * t447;
-    let da6y_dqd3: f64 = c6 * t447 - s6 * t446;
-    let ddw6x_dqd3: f64 = c6 * ddw5x_dqd3 + s6 * ddw4y_dqd3 + qd[5] * dw6y_dqd3;
-    let ddw6y_dqd3: f64 = c6 * ddw4y_dqd3 - s6 * ddw5x_dqd3 - qd[5] * dw6x_dqd3;
-    let t448: f64 = 2.0 * w6x * dw6x_dqd3;
-    let t449: f64 = 2.0 * w6y * dw6y_dqd3;
-    let t450: f64 = 2.0 * w6z * dw6z_dqd3;
-    let t451: f64 = t449 + t450;
-    let t452: f64 = w6y * dw6x_dqd3 + w6x * dw6y_dqd3;
-    let du6_12_dqd3: f64 = ddw5y_dqd3 + t452;
-    let t453: f64 = w6z * dw6x_dqd3 + w6x * dw6z_dqd3;
-    let du6_13_dqd3: f64 = ddw6y_dqd3 + t453;
-    let du6_21_dqd3: f64 = t452 - ddw5y_dqd3;
-    let t454: f64 = w6z * dw6y_dqd3 + w6y * dw6z_dqd3;
-    let du6_23_dqd3: f64 = t454 - ddw6x_dqd3;
-    let du6_31_dqd3: f64 = t453 - ddw6y_dqd3;
-    let du6_32_dqd3: f64 = ddw6x_dqd3 + t454;
-    let t455: f64 = da6x_dqd3 - 0.088 * t451;
-    let da7z_dqd3: f64 = -(da6y_dqd3 + 0.088 * du6_21_dqd3);
-    let t456: f64 = da6z_dqd3 + 0.088 * du6_31_dqd3;
-    let dw7x_dqd3: f64 = c7 * dw6x_dqd3 + s7 * dw6z_dqd3;
-    let dw7y_dqd3: f64 = c7 * dw6z_dqd3 - s7 * dw6x_dqd3;
-    let da7x_dqd3: f64 = c7 * t455 + s7 * t456;
-    let da7y_dqd3: f64 = c7 * t456 - s7 * t455;
-    let ddw7x_dqd3: f64 = c7 * ddw6x_dqd3 - s7 * ddw5y_dqd3 + qd[6] * dw7y_dqd3;
-    let ddw7y_dqd3: f64 = -s7 * ddw6x_dqd3 - c7 * ddw5y_dqd3 - qd[6] * dw7x_dqd3;
-    let t457: f64 = 2.0 * w7x * dw7x_dqd3;
-    let t458: f64 = 2.0 * w7y * dw7y_dqd3;
-    let t459: f64 = -2.0 * w7z * dw6y_dqd3;
-    let t460: f64 = w7y * dw7x_dqd3 + w7x * dw7y_dqd3;
-    let du7_12_dqd3: f64 = ddw6y_dqd3 + t460;
-    let t461: f64 = w7z * dw7x_dqd3 - w7x * dw6y_dqd3;
-    let du7_13_dqd3: f64 = ddw7y_dqd3 + t461;
-    let du7_21_dqd3: f64 = t460 - ddw6y_dqd3;
-    let t462: f64 = w7z * dw7y_dqd3 - w7y * dw6y_dqd3;
-    let du7_23_dqd3: f64 = t462 - ddw7x_dqd3;
-    let du7_31_dqd3: f64 = t461 - ddw7y_dqd3;
-    let du7_32_dqd3: f64 = ddw7x_dqd3 + t462;
-    let dac7x_dqd3: f64 = da7x_dqd3 - 0.010_517 * (t458 + t459) - 0.004_252 * du7_12_dqd3
-        + 0.061_597 * du7_13_dqd3;
-    let dac7y_dqd3: f64 = da7y_dqd3 + 0.010_517 * du7_21_dqd3 + 0.004_252 * (t457 + t459)
-        + 0.061_597 * du7_23_dqd3;
-    let dac7z_dqd3: f64 = da7z_dqd3 + 0.010_517 * du7_31_dqd3 - 0.004_252 * du7_32_dqd3
-        - 0.061_597 * (t457 + t458);
-    let df7x_dqd3: f64 = 0.735_522 * dac7x_dqd3;
-    let df7y_dqd3: f64 = 0.735_522 * dac7y_dqd3;
-    let df7z_dqd3: f64 = 0.735_522 * dac7z_dqd3;
-    let didw7x_dqd3: f64 = 0.012_516 * ddw7x_dqd3 - 0.000_428 * ddw7y_dqd3
-        + 0.001_196 * ddw6y_dqd3;
-    let didw7y_dqd3: f64 = 0.010_027 * ddw7y_dqd3 - 0.000_428 * ddw7x_dqd3
-        + 0.000_741 * ddw6y_dqd3;
-    let didw7z_dqd3: f64 = -0.001_196 * ddw7x_dqd3 - 0.000_741 * ddw7y_dqd3
-        - 0.004_815 * ddw6y_dqd3;
-    let diw7x_dqd3: f64 = 0.012_516 * dw7x_dqd3 - 0.000_428 * dw7y_dqd3
-        + 0.001_196 * dw6y_dqd3;
-    let diw7y_dqd3: f64 = 0.010_027 * dw7y_dqd3 - 0.000_428 * dw7x_dqd3
-        + 0.000_741 * dw6y_dqd3;
-    let diw7z_dqd3: f64 = -0.001_196 * dw7x_dqd3 - 0.000_741 * dw7y_dqd3
-        - 0.004_815 * dw6y_dqd3;
-    let dn7x_dqd3: f64 = didw7x_dqd3 + iw7z * dw7y_dqd3 + w7y * diw7z_dqd3
-        - (w7z * diw7y_dqd3 - iw7y * dw6y_dqd3)
-        - 0.003_127_439_543_999_999_6 * dac7z_dqd3 - 0.045_305_948_634 * dac7y_dqd3;
-    let dn7y_dqd3: f64 = didw7y_dqd3 + w7z * diw7x_dqd3 - iw7x * dw6y_dqd3
-        - (iw7z * dw7x_dqd3 + w7x * diw7z_dqd3) + 0.045_305_948_634 * dac7x_dqd3
-        - 0.007_735_484_874 * dac7z_dqd3;
-    let dtau7_dqd3: f64 = didw7z_dqd3 + iw7y * dw7x_dqd3 + w7x * diw7y_dqd3
-        - (iw7x * dw7y_dqd3 + w7y * diw7x_dqd3) + 0.007_735_484_874 * dac7y_dqd3
-        + 0.003_127_439_543_999_999_6 * dac7x_dqd3;
-    let t463: f64 = s7 * df7x_dqd3 + c7 * df7y_dqd3;
-    let dac6x_dqd3: f64 = da6x_dqd3 - 0.060_149 * t451 - 0.014_117 * du6_12_dqd3
-        - 0.010_517 * du6_13_dqd3;
-    let dac6y_dqd3: f64 = da6y_dqd3 + 0.060_149 * du6_21_dqd3 + 0.014_117 * (t448 + t450)
-        - 0.010_517 * du6_23_dqd3;
-    let dac6z_dqd3: f64 = da6z_dqd3 + 0.060_149 * du6_31_dqd3 - 0.014_117 * du6_32_dqd3
-        + 0.010_517 * (t448 + t449);
-    let didw6x_dqd3: f64 = 0.001_964 * ddw6x_dqd3 + 0.000_109 * ddw6y_dqd3
-        + 0.001_158 * ddw5y_dqd3;
-    let didw6y_dqd3: f64 = 0.000_109 * ddw6x_dqd3 + 0.004_354 * ddw6y_dqd3
-        - 0.000_341 * ddw5y_dqd3;
-    let didw6z_dqd3: f64 = 0.000_341 * ddw6y_dqd3 - 0.001_158 * ddw6x_dqd3
-        - 0.005_433 * ddw5y_dqd3;
-    let diw6x_dqd3: f64 = 0.001_964 * dw6x_dqd3 + 0.000_109 * dw6y_dqd3
-        - 0.001_158 * dw6z_dqd3;
-    let diw6y_dqd3: f64 = 0.000_109 * dw6x_dqd3 + 0.004_354 * dw6y_dqd3
-        + 0.000_341 * dw6z_dqd3;
-    let diw6z_dqd3: f64 = 0.000_341 * dw6y_dqd3 - 0.001_158 * dw6x_dqd3
-        + 0.005_433 * dw6z_dqd3;
-    let df6x_dqd3: f64 = c7 * df7x_dqd3 - s7 * df7y_dqd3 + 1.666_555 * dac6x_dqd3;
-    let df6y_dqd3: f64 = 1.666_555 * dac6y_dqd3 - df7z_dqd3;
-    let df6z_dqd3: f64 = t463 + 1.666_555 * dac6z_dqd3;
-    let dn6x_dqd3: f64 = c7 * dn7x_dqd3 - s7 * dn7y_dqd3 + didw6x_dqd3 + iw6z * dw6y_dqd3
-        + w6y * diw6z_dqd3 - (iw6y * dw6z_dqd3 + w6z * diw6y_dqd3)
-        + 0.017_527_158_935_000_002 * dac6y_dqd3 - 0.023_526_756_935 * dac6z_dqd3;
-    let dn6y_dqd3: f64 = -dtau7_dqd3 - 0.088 * t463 + didw6y_dqd3 + iw6x * dw6z_dqd3
-        + w6z * diw6x_dqd3 - (iw6z * dw6x_dqd3 + w6x * diw6z_dqd3)
-        - 0.017_527_158_935_000_002 * dac6x_dqd3 - 0.100_241_616_695_000_01 * dac6z_dqd3;
-    let dtau6_dqd3: f64 = s7 * dn7x_dqd3 + c7 * dn7y_dqd3 - 0.064_725_936 * dac7z_dqd3
-        + didw6z_dqd3 + iw6y * dw6x_dqd3 + w6x * diw6y_dqd3
-        - (iw6x * dw6y_dqd3 + w6y * diw6x_dqd3) + 0.100_241_616_695_000_01 * dac6y_dqd3
-        + 0.023_526_756_935 * dac6x_dqd3;
-    let t464: f64 = c6 * df6x_dqd3 - s6 * df6y_dqd3;
-    let dac5x_dqd3: f64 = da5x_dqd3 + 0.011_953 * (t440 + t441) + 0.041_065 * du5_12_dqd3
-        + 0.345_563 * du5_13_dqd3;
-    let dac5y_dqd3: f64 = da5y_dqd3 - 0.011_953 * du5_21_dqd3 - 0.041_065 * (t439 + t441)
-        + 0.345_563 * du5_23_dqd3;
-    let dac5z_dqd3: f64 = da5z_dqd3 - 0.011_953 * du5_31_dqd3 + 0.041_065 * du5_32_dqd3
-        - 0.345_563 * t445;
-    let didw5x_dqd3: f64 = 0.035_549 * ddw5x_dqd3 - 0.002_117 * ddw5y_dqd3
-        - 0.004_037 * ddw4y_dqd3;
-    let didw5y_dqd3: f64 = 0.029_474 * ddw5y_dqd3 - 0.002_117 * ddw5x_dqd3
-        + 0.000_229 * ddw4y_dqd3;
-    let didw5z_dqd3: f64 = 0.000_229 * ddw5y_dqd3 - 0.004_037 * ddw5x_dqd3
-        + 0.008_627 * ddw4y_dqd3;
-    let diw5x_dqd3: f64 = 0.035_549 * dw5x_dqd3 + 0.002_117 * dw6z_dqd3 - 0.004_037 * c4;
-    let diw5y_dqd3: f64 = 0.000_229 * c4 - 0.002_117 * dw5x_dqd3 - 0.029_474 * dw6z_dqd3;
-    let diw5z_dqd3: f64 = 0.008_627 * c4 - 0.004_037 * dw5x_dqd3 - 0.000_229 * dw6z_dqd3;
-    let df5x_dqd3: f64 = t464 + 1.225_946 * dac5x_dqd3;
-    let df5y_dqd3: f64 = 1.225_946 * dac5y_dqd3 - df6z_dqd3;
-    let df5z_dqd3: f64 = s6 * df6x_dqd3 + c6 * df6y_dqd3 + 1.225_946 * dac5z_dqd3;
-    let dn5x_dqd3: f64 = c6 * dn6x_dqd3 - s6 * dn6y_dqd3 + 0.384 * df6z_dqd3
-        + didw5x_dqd3 + w5y * diw5z_dqd3 - iw5z * dw6z_dqd3
-        - (c4 * iw5y + w5z * diw5y_dqd3) + 0.050_343_472_49 * dac5z_dqd3
-        - 0.423_641_577_598_000_03 * dac5y_dqd3;
-    let dn5y_dqd3: f64 = 0.384 * t464 - dtau6_dqd3 + didw5y_dqd3 + c4 * iw5x
-        + w5z * diw5x_dqd3 - (iw5z * dw5x_dqd3 + w5x * diw5z_dqd3)
-        + 0.423_641_577_598_000_03 * dac5x_dqd3 + 0.014_653_732_538 * dac5z_dqd3;
-    let dtau5_dqd3: f64 = s6 * dn6x_dqd3 + c6 * dn6y_dqd3 + didw5z_dqd3
-        + iw5y * dw5x_dqd3 + w5x * diw5y_dqd3 - (w5y * diw5x_dqd3 - iw5x * dw6z_dqd3)
-        - 0.014_653_732_538 * dac5y_dqd3 - 0.050_343_472_49 * dac5x_dqd3;
-    let t465: f64 = s5 * df5x_dqd3 + c5 * df5y_dqd3;
-    let dac4x_dqd3: f64 = da4x_dqd3 + 0.10634 * t433 + 0.104_419 * du4_12_dqd3
-        + 0.027_454 * du4_13_dqd3;
-    let dac4y_dqd3: f64 = da4y_dqd3 - 0.05317 * du4_21_dqd3 - 0.208_838 * t432
-        + 0.027_454 * du4_23_dqd3;
-    let dac4z_dqd3: f64 = 0.104_419 * du4_32_dqd3 - 0.05317 * du4_31_dqd3
-        - 0.027_454 * (2.0 * t432 + 2.0 * t433);
-    let didw4x_dqd3: f64 = 0.025_853 * ddw4x_dqd3 + 0.007_796 * ddw4y_dqd3
-        - 0.001_332 * w3x;
-    let didw4y_dqd3: f64 = 0.007_796 * ddw4x_dqd3 + 0.019_552 * ddw4y_dqd3
-        + 0.008_641 * w3x;
-    let didw4z_dqd3: f64 = 0.008_641 * ddw4y_dqd3 - 0.001_332 * ddw4x_dqd3
-        + 0.028_323 * w3x;
-    let diw4x_dqd3: f64 = 0.025_853 * s4 + 0.007_796 * c4;
-    let diw4y_dqd3: f64 = 0.007_796 * s4 + 0.019_552 * c4;
-    let diw4z_dqd3: f64 = 0.008_641 * c4 - 0.001_332 * s4;
-    let df4x_dqd3: f64 = c5 * df5x_dqd3 - s5 * df5y_dqd3 + 3.587_895 * dac4x_dqd3;
-    let df4y_dqd3: f64 = df5z_dqd3 + 3.587_895 * dac4y_dqd3;
-    let df4z_dqd3: f64 = 3.587_895 * dac4z_dqd3 - t465;
-    let dn4x_dqd3: f64 = c5 * dn5x_dqd3 - s5 * dn5y_dqd3 + didw4x_dqd3 + c4 * iw4z
-        + w4y * diw4z_dqd3 - w4z * diw4y_dqd3 + 0.374_644_408_005 * dac4z_dqd3
-        - 0.098_502_069_33 * dac4y_dqd3;
-    let dn4y_dqd3: f64 = dtau5_dqd3 - 0.0825 * t465 + didw4y_dqd3 + w4z * diw4x_dqd3
-        - (s4 * iw4z + w4x * diw4z_dqd3) + 0.098_502_069_33 * dac4x_dqd3
-        + 0.190_768_377_15 * dac4z_dqd3;
-    let dtau4_dqd3: f64 = -(s5 * dn5x_dqd3 + c5 * dn5y_dqd3) - 0.0825 * df5z_dqd3
-        + didw4z_dqd3 + s4 * iw4y + w4x * diw4y_dqd3 - (c4 * iw4x + w4y * diw4x_dqd3)
-        - 0.190_768_377_15 * dac4y_dqd3 - 0.374_644_408_005 * dac4x_dqd3;
-    let dac3z_dqd3: f64 = 0.055_036 * w3x + 0.078_504 * w3y;
-    let didw3x_dqd3: f64 = t143 + t253;
-    let didw3y_dqd3: f64 = t141 - 0.036_155 * w3x;
-    let t466: f64 = 0.012_805 * w3x;
-    let didw3z_dqd3: f64 = t466 - t254;
-    let dn3x_dqd3: f64 = c4 * dn4x_dqd3 - s4 * dn4y_dqd3 + 0.316 * df4z_dqd3
-        + didw3x_dqd3 + 0.01083 * w3y - (t144 + iw3y) + 0.126_729_164_208 * dac3z_dqd3
-        + 0.063_237_346_023_135_17 * w3z;
-    let dn3y_dqd3: f64 = 0.316 * (c4 * df4x_dqd3 - s4 * df4y_dqd3)
-        - 0.0825 * (s4 * df4x_dqd3 + c4 * df4y_dqd3) - dtau4_dqd3 + didw3y_dqd3 + t142
-        + iw3x - 0.01083 * w3x - 0.044_333_162_332_228_51 * w3z
-        - 0.088_844_724_872 * dac3z_dqd3;
-    let dtau3_dqd3: f64 = s4 * dn4x_dqd3 + c4 * dn4y_dqd3 - 0.0825 * df4z_dqd3
-        + didw3z_dqd3 + t254 - t466;
-    let dn2x_dqd3: f64 = c3 * dn3x_dqd3 - s3 * dn3y_dqd3;
-    let dtau2_dqd3: f64 = s3 * dn3x_dqd3 + c3 * dn3y_dqd3;
-    let dtau1_dqd3: f64 = -(s2 * dn2x_dqd3 - c2 * dtau3_dqd3);
-    let t467: f64 = 0.165 * w4z;
-    let t468: f64 = 0.165 * w4x;
-    let da5x_dqd4: f64 = c5 * t467 + s5 * t468;
-    let da5y_dqd4: f64 = c5 * t468 - s5 * t467;
-    let ddw5x_dqd4: f64 = dw5x_dq4 - c5 * qd[4];
-    let ddw5y_dqd4: f64 = s5 * qd[4] - dw6z_dq4;
-    let t469: f64 = s5 * w5x;
-    let t470: f64 = c5 * w5y;
-    let t471: f64 = -s5 * w5y - c5 * w5x;
-    let du5_12_dqd4: f64 = w4x + t471;
-    let t472: f64 = -s5 * w5z;
-    let du5_13_dqd4: f64 = ddw5y_dqd4 + t472;
-    let du5_21_dqd4: f64 = t471 - w4x;
-    let t473: f64 = -c5 * w5z;
-    let du5_23_dqd4: f64 = t473 - ddw5x_dqd4;
-    let du5_31_dqd4: f64 = t472 - ddw5y_dqd4;
-    let du5_32_dqd4: f64 = ddw5x_dqd4 + t473;
-    let t474: f64 = -2.0 * t469 - 2.0 * t470;
-    let t475: f64 = da5x_dqd4 + 0.384 * du5_13_dqd4;
-    let da6z_dqd4: f64 = -(da5y_dqd4 + 0.384 * du5_23_dqd4);
-    let t476: f64 = 0.384 * t474;
-    let t477: f64 = s5 * c6;
-    let dw6y_dqd4: f64 = s5 * s6;
-    let da6x_dqd4: f64 = c6 * t475 - s6 * t476;
-    let da6y_dqd4: f64 = -s6 * t475 - c6 * t476;
-    let ddw6x_dqd4: f64 = c6 * ddw5x_dqd4 - s6 * w4x + qd[5] * dw6y_dqd4;
-    let ddw6y_dqd4: f64 = -s6 * ddw5x_dqd4 - c6 * w4x + qd[5] * t477;
-    let t478: f64 = -2.0 * w6x * t477;
-    let t479: f64 = 2.0 * w6y * dw6y_dqd4;
-    let t480: f64 = 2.0 * c5 * w6z;
-    let t481: f64 = t479 + t480;
-    let t482: f64 = w6x * dw6y_dqd4 - w6y * t477;
-    let du6_12_dqd4: f64 = ddw5y_dqd4 + t482;
-    let t483: f64 = c5 * w6x - w6z * t477;
-    let du6_13_dqd4: f64 = ddw6y_dqd4 + t483;
-    let du6_21_dqd4: f64 = t482 - ddw5y_dqd4;
-    let t484: f64 = w6z * dw6y_dqd4 + c5 * w6y;
-    let du6_23_dqd4: f64 = t484 - ddw6x_dqd4;
-    let du6_31_dqd4: f64 = t483 - ddw6y_dqd4;
-    let du6_32_dqd4: f64 = ddw6x_dqd4 + t484;
-    let t485: f64 = da6x_dqd4 - 0.088 * t481;
-    let da7z_dqd4: f64 = -(da6y_dqd4 + 0.088 * du6_21_dqd4);
-    let t486: f64 = da6z_dqd4 + 0.088 * du6_31_dqd4;
-    let dw7x_dqd4: f64 = c5 * s7 - c7 * t477;
-    let dw7y_dqd4: f64 = s7 * t477 + c5 * c7;
-    let da7x_dqd4: f64 = c7 * t485 + s7 * t486;
-    let da7y_dqd4: f64 = c7 * t486 - s7 * t485;
-    let ddw7x_dqd4: f64 = c7 * ddw6x_dqd4 - s7 * ddw5y_dqd4 + qd[6] * dw7y_dqd4;
-    let ddw7y_dqd4: f64 = -s7 * ddw6x_dqd4 - c7 * ddw5y_dqd4 - qd[6] * dw7x_dqd4;
-    let t487: f64 = 2.0 * w7x * dw7x_dqd4;
-    let t488: f64 = 2.0 * w7y * dw7y_dqd4;
-    let t489: f64 = -2.0 * w7z * dw6y_dqd4;
-    let t490: f64 = w7y * dw7x_dqd4 + w7x * dw7y_dqd4;
-    let du7_12_dqd4: f64 = ddw6y_dqd4 + t490;
-    let t491: f64 = w7z * dw7x_dqd4 - w7x * dw6y_dqd4;
-    let du7_13_dqd4: f64 = ddw7y_dqd4 + t491;
-    let du7_21_dqd4: f64 = t490 - ddw6y_dqd4;
-    let t492: f64 = w7z * dw7y_dqd4 - w7y * dw6y_dqd4;
-    let du7_23_dqd4: f64 = t492 - ddw7x_dqd4;
-    let du7_31_dqd4: f64 = t491 - ddw7y_dqd4;
-    let du7_32_dqd4: f64 = ddw7x_dqd4 + t492;
-    let dac7x_dqd4: f64 = da7x_dqd4 - 0.010_517 * (t488 + t489) - 0.004_252 * du7_12_dqd4
-        + 0.061_597 * du7_13_dqd4;
-    let dac7y_dqd4: f64 = da7y_dqd4 + 0.010_517 * du7_21_dqd4 + 0.004_252 * (t487 + t489)
-        + 0.061_597 * du7_23_dqd4;
-    let dac7z_dqd4: f64 = da7z_dqd4 + 0.010_517 * du7_31_dqd4 - 0.004_252 * du7_32_dqd4
-        - 0.061_597 * (t487 + t488);
-    let df7x_dqd4: f64 = 0.735_522 * dac7x_dqd4;
-    let df7y_dqd4: f64 = 0.735_522 * dac7y_dqd4;
-    let df7z_dqd4: f64 = 0.735_522 * dac7z_dqd4;
-    let didw7x_dqd4: f64 = 0.012_516 * ddw7x_dqd4 - 0.000_428 * ddw7y_dqd4
-        + 0.001_196 * ddw6y_dqd4;
-    let didw7y_dqd4: f64 = 0.010_027 * ddw7y_dqd4 - 0.000_428 * ddw7x_dqd4
-        + 0.000_741 * ddw6y_dqd4;
-    let didw7z_dqd4: f64 = -0.001_196 * ddw7x_dqd4 - 0.000_741 * ddw7y_dqd4
-        - 0.004_815 * ddw6y_dqd4;
-    let diw7x_dqd4: f64 = 0.012_516 * dw7x_dqd4 - 0.000_428 * dw7y_dqd4
-        + 0.001_196 * dw6y_dqd4;
-    let diw7y_dqd4: f64 = 0.010_027 * dw7y_dqd4 - 0.000_428 * dw7x_dqd4
-        + 0.000_741 * dw6y_dqd4;
-    let diw7z_dqd4: f64 = -0.001_196 * dw7x_dqd4 - 0.000_741 * dw7y_dqd4
-        - 0.004_815 * dw6y_dqd4;
-    let dn7x_dqd4: f64 = didw7x_dqd4 + iw7z * dw7y_dqd4 + w7y * diw7z_dqd4
-        - (w7z * diw7y_dqd4 - iw7y * dw6y_dqd4)
-        - 0.003_127_439_543_999_999_6 * dac7z_dqd4 - 0.045_305_948_634 * dac7y_dqd4;
-    let dn7y_dqd4: f64 = didw7y_dqd4 + w7z * diw7x_dqd4 - iw7x * dw6y_dqd4
-        - (iw7z * dw7x_dqd4 + w7x * diw7z_dqd4) + 0.045_305_948_634 * dac7x_dqd4
-        - 0.007_735_484_874 * dac7z_dqd4;
-    let dtau7_dqd4: f64 = didw7z_dqd4 + iw7y * dw7x_dqd4 + w7x * diw7y_dqd4
-        - (iw7x * dw7y_dqd4 + w7y * diw7x_dqd4) + 0.007_735_484_874 * dac7y_dqd4
-        + 0.003_127_439_543_999_999_6 * dac7x_dqd4;
-    let t493: f64 = s7 * df7x_dqd4 + c7 * df7y_dqd4;
-    let dac6x_dqd4: f64 = da6x_dqd4 - 0.060_149 * t481 - 0.014_117 * du6_12_dqd4
-        - 0.010_517 * du6_13_dqd4;
-    let dac6y_dqd4: f64 = da6y_dqd4 + 0.060_149 * du6_21_dqd4 + 0.014_117 * (t478 + t480)
-        - 0.010_517 * du6_23_dqd4;
-    let dac6z_dqd4: f64 = da6z_dqd4 + 0.060_149 * du6_31_dqd4 - 0.014_117 * du6_32_dqd4
-        + 0.010_517 * (t478 + t479);
-    let didw6x_dqd4: f64 = 0.001_964 * ddw6x_dqd4 + 0.000_109 * ddw6y_dqd4
-        + 0.001_158 * ddw5y_dqd4;
-    let didw6y_dqd4: f64 = 0.000_109 * ddw6x_dqd4 + 0.004_354 * ddw6y_dqd4
-        - 0.000_341 * ddw5y_dqd4;
-    let didw6z_dqd4: f64 = 0.000_341 * ddw6y_dqd4 - 0.001_158 * ddw6x_dqd4
-        - 0.005_433 * ddw5y_dqd4;
-    let diw6x_dqd4: f64 = 0.000_109 * dw6y_dqd4 - 0.001_964 * t477 - 0.001_158 * c5;
-    let diw6y_dqd4: f64 = 0.004_354 * dw6y_dqd4 - 0.000_109 * t477 + 0.000_341 * c5;
-    let diw6z_dqd4: f64 = 0.001_158 * t477 + 0.000_341 * dw6y_dqd4 + 0.005_433 * c5;
-    let df6x_dqd4: f64 = c7 * df7x_dqd4 - s7 * df7y_dqd4 + 1.666_555 * dac6x_dqd4;
-    let df6y_dqd4: f64 = 1.666_555 * dac6y_dqd4 - df7z_dqd4;
-    let df6z_dqd4: f64 = t493 + 1.666_555 * dac6z_dqd4;
-    let dn6x_dqd4: f64 = c7 * dn7x_dqd4 - s7 * dn7y_dqd4 + didw6x_dqd4 + iw6z * dw6y_dqd4
-        + w6y * diw6z_dqd4 - (c5 * iw6y + w6z * diw6y_dqd4)
-        + 0.017_527_158_935_000_002 * dac6y_dqd4 - 0.023_526_756_935 * dac6z_dqd4;
-    let dn6y_dqd4: f64 = -dtau7_dqd4 - 0.088 * t493 + didw6y_dqd4 + c5 * iw6x
-        + w6z * diw6x_dqd4 - (w6x * diw6z_dqd4 - iw6z * t477)
-        - 0.017_527_158_935_000_002 * dac6x_dqd4 - 0.100_241_616_695_000_01 * dac6z_dqd4;
-    let dtau6_dqd4: f64 = s7 * dn7x_dqd4 + c7 * dn7y_dqd4 - 0.064_725_936 * dac7z_dqd4
-        + didw6z_dqd4 + w6x * diw6y_dqd4 - iw6y * t477
-        - (iw6x * dw6y_dqd4 + w6y * diw6x_dqd4) + 0.100_241_616_695_000_01 * dac6y_dqd4
-        + 0.023_526_756_935 * dac6x_dqd4;
-    let t494: f64 = c6 * df6x_dqd4 - s6 * df6y_dqd4;
-    let dac5x_dqd4: f64 = da5x_dqd4 - 0.023_906 * t470 + 0.041_065 * du5_12_dqd4
-        + 0.345_563 * du5_13_dqd4;
-    let dac5y_dqd4: f64 = da5y_dqd4 - 0.011_953 * du5_21_dqd4 + 0.08213 * t469
-        + 0.345_563 * du5_23_dqd4;
-    let dac5z_dqd4: f64 = 0.041_065 * du5_32_dqd4 - 0.011_953 * du5_31_dqd4
-        - 0.345_563 * t474;
-    let didw5x_dqd4: f64 = 0.035_549 * ddw5x_dqd4 - 0.002_117 * ddw5y_dqd4
-        + 0.004_037 * w4x;
-    let didw5y_dqd4: f64 = 0.029_474 * ddw5y_dqd4 - 0.002_117 * ddw5x_dqd4
-        - 0.000_229 * w4x;
-    let didw5z_dqd4: f64 = 0.000_229 * ddw5y_dqd4 - 0.004_037 * ddw5x_dqd4
-        - 0.008_627 * w4x;
-    let diw5x_dqd4: f64 = 0.002_117 * c5 - 0.035_549 * s5;
-    let diw5y_dqd4: f64 = 0.002_117 * s5 - 0.029_474 * c5;
-    let diw5z_dqd4: f64 = 0.004_037 * s5 - 0.000_229 * c5;
-    let df5x_dqd4: f64 = t494 + 1.225_946 * dac5x_dqd4;
-    let df5y_dqd4: f64 = 1.225_946 * dac5y_dqd4 - df6z_dqd4;
-    let df5z_dqd4: f64 = s6 * df6x_dqd4 + c6 * df6y_dqd4 + 1.225_946 * dac5z_dqd4;
-    let dn5x_dqd4: f64 = c6 * dn6x_dqd4 - s6 * dn6y_dqd4 + 0.384 * df6z_dqd4
-        + didw5x_dqd4 + w5y * diw5z_dqd4 - c5 * iw5z - w5z * diw5y_dqd4
-        + 0.050_343_472_49 * dac5z_dqd4 - 0.423_641_577_598_000_03 * dac5y_dqd4;
-    let dn5y_dqd4: f64 = 0.384 * t494 - dtau6_dqd4 + didw5y_dqd4 + w5z * diw5x_dqd4
-        - (w5x * diw5z_dqd4 - s5 * iw5z) + 0.423_641_577_598_000_03 * dac5x_dqd4
-        + 0.014_653_732_538 * dac5z_dqd4;
-    let dtau5_dqd4: f64 = s6 * dn6x_dqd4 + c6 * dn6y_dqd4 + didw5z_dqd4
-        + w5x * diw5y_dqd4 - s5 * iw5y - (w5y * diw5x_dqd4 - c5 * iw5x)
-        - 0.014_653_732_538 * dac5y_dqd4 - 0.050_343_472_49 * dac5x_dqd4;
-    let t495: f64 = s5 * df5x_dqd4 + c5 * df5y_dqd4;
-    let dac4z_dqd4: f64 = 0.208_838 * w4y - 0.10634 * w4x;
-    let didw4x_dqd4: f64 = t286 - t130;
-    let didw4y_dqd4: f64 = t128 - 0.019_552 * w4x;
-    let t496: f64 = 0.008_641 * w4x;
-    let didw4z_dqd4: f64 = -t287 - t496;
-    let df4x_dqd4: f64 = c5 * df5x_dqd4 - s5 * df5y_dqd4 + 0.381_536_754_3 * w4z;
-    let df4y_dqd4: f64 = df5z_dqd4 - 0.749_288_816_01 * w4z;
-    let df4z_dqd4: f64 = 3.587_895 * dac4z_dqd4 - t495;
-    let dn4x_dqd4: f64 = c5 * dn5x_dqd4 - s5 * dn5y_dqd4 + didw4x_dqd4 + 0.028_323 * w4y
-        - (t131 + iw4y) + 0.374_644_408_005 * dac4z_dqd4
-        + 0.020_570_975_154_738_54 * w4z;
-    let dn4y_dqd4: f64 = dtau5_dqd4 - 0.0825 * t495 + didw4y_dqd4 + t129 + iw4x
-        - 0.028_323 * w4x + 0.010_474_710_052_552_2 * w4z
-        + 0.190_768_377_15 * dac4z_dqd4;
-    let dtau4_dqd4: f64 = -(s5 * dn5x_dqd4 + c5 * dn5y_dqd4) - 0.0825 * df5z_dqd4
-        + didw4z_dqd4 + t287 + t496;
-    let dn3x_dqd4: f64 = c4 * dn4x_dqd4 - s4 * dn4y_dqd4 + 0.316 * df4z_dqd4;
-    let dn3y_dqd4: f64 = 0.316 * (c4 * df4x_dqd4 - s4 * df4y_dqd4)
-        - 0.0825 * (s4 * df4x_dqd4 + c4 * df4y_dqd4) - dtau4_dqd4;
-    let dtau3_dqd4: f64 = s4 * dn4x_dqd4 + c4 * dn4y_dqd4 - 0.0825 * df4z_dqd4;
-    let dn2x_dqd4: f64 = c3 * dn3x_dqd4 - s3 * dn3y_dqd4;
-    let dtau2_dqd4: f64 = s3 * dn3x_dqd4 + c3 * dn3y_dqd4;
-    let dtau1_dqd4: f64 = -(s2 * dn2x_dqd4 - c2 * dtau3_dqd4);
-    let ddw6x_dqd5: f64 = dw6x_dq5 + c6 * qd[5];
-    let ddw6y_dqd5: f64 = -dw7z_dq5 - s6 * qd[5];
-    let t497: f64 = s6 * w6x;
-    let t498: f64 = c6 * w6y;
-    let t499: f64 = s6 * w6y + c6 * w6x;
-    let du6_12_dqd5: f64 = t499 - w5x;
-    let t500: f64 = s6 * w6z;
-    let du6_13_dqd5: f64 = ddw6y_dqd5 + t500;
-    let du6_21_dqd5: f64 = w5x + t499;
-    let t501: f64 = c6 * w6z;
-    let du6_23_dqd5: f64 = t501 - ddw6x_dqd5;
-    let du6_31_dqd5: f64 = t500 - ddw6y_dqd5;
-    let du6_32_dqd5: f64 = ddw6x_dqd5 + t501;
-    let t502: f64 = 0.176 * t498;
-    let da7z_dqd5: f64 = -0.088 * du6_21_dqd5;
-    let t503: f64 = 0.088 * du6_31_dqd5;
-    let dw7x_dqd5: f64 = s6 * c7;
-    let t504: f64 = s6 * s7;
-    let da7x_dqd5: f64 = s7 * t503 - c7 * t502;
-    let da7y_dqd5: f64 = s7 * t502 + c7 * t503;
-    let ddw7x_dqd5: f64 = c7 * ddw6x_dqd5 + s7 * w5x - qd[6] * t504;
-    let ddw7y_dqd5: f64 = c7 * w5x - s7 * ddw6x_dqd5 - qd[6] * dw7x_dqd5;
-    let t505: f64 = 2.0 * w7x * dw7x_dqd5;
-    let t506: f64 = -2.0 * w7y * t504;
-    let t507: f64 = -2.0 * c6 * w7z;
-    let t508: f64 = w7y * dw7x_dqd5 - w7x * t504;
-    let du7_12_dqd5: f64 = ddw6y_dqd5 + t508;
-    let t509: f64 = w7z * dw7x_dqd5 - c6 * w7x;
-    let du7_13_dqd5: f64 = ddw7y_dqd5 + t509;
-    let du7_21_dqd5: f64 = t508 - ddw6y_dqd5;
-    let t510: f64 = -w7z * t504 - c6 * w7y;
-    let du7_23_dqd5: f64 = t510 - ddw7x_dqd5;
-    let du7_31_dqd5: f64 = t509 - ddw7y_dqd5;
-    let du7_32_dqd5: f64 = ddw7x_dqd5 + t510;
-    let dac7x_dqd5: f64 = da7x_dqd5 - 0.010_517 * (t506 + t507) - 0.004_252 * du7_12_dqd5
-        + 0.061_597 * du7_13_dqd5;
-    let dac7y_dqd5: f64 = da7y_dqd5 + 0.010_517 * du7_21_dqd5 + 0.004_252 * (t505 + t507)
-        + 0.061_597 * du7_23_dqd5;
-    let dac7z_dqd5: f64 = da7z_dqd5 + 0.010_517 * du7_31_dqd5 - 0.004_252 * du7_32_dqd5
-        - 0.061_597 * (t505 + t506);
-    let df7x_dqd5: f64 = 0.735_522 * dac7x_dqd5;
-    let df7y_dqd5: f64 = 0.735_522 * dac7y_dqd5;
-    let df7z_dqd5: f64 = 0.735_522 * dac7z_dqd5;
-    let didw7x_dqd5: f64 = 0.012_516 * ddw7x_dqd5 - 0.000_428 * ddw7y_dqd5
-        + 0.001_196 * ddw6y_dqd5;
-    let didw7y_dqd5: f64 = 0.010_027 * ddw7y_dqd5 - 0.000_428 * ddw7x_dqd5
-        + 0.000_741 * ddw6y_dqd5;
-    let didw7z_dqd5: f64 = -0.001_196 * ddw7x_dqd5 - 0.000_741 * ddw7y_dqd5
-        - 0.004_815 * ddw6y_dqd5;
-    let diw7x_dqd5: f64 = 0.012_516 * dw7x_dqd5 + 0.000_428 * t504 + 0.001_196 * c6;
-    let diw7y_dqd5: f64 = 0.000_741 * c6 - 0.000_428 * dw7x_dqd5 - 0.010_027 * t504;
-    let diw7z_dqd5: f64 = 0.000_741 * t504 - 0.001_196 * dw7x_dqd5 - 0.004_815 * c6;
-    let dn7x_dqd5: f64 = didw7x_dqd5 + w7y * diw7z_dqd5 - iw7z * t504
-        - (w7z * diw7y_dqd5 - c6 * iw7y) - 0.003_127_439_543_999_999_6 * dac7z_dqd5
-        - 0.045_305_948_634 * dac7y_dqd5;
-    let dn7y_dqd5: f64 = didw7y_dqd5 + w7z * diw7x_dqd5 - c6 * iw7x
-        - (iw7z * dw7x_dqd5 + w7x * diw7z_dqd5) + 0.045_305_948_634 * dac7x_dqd5
-        - 0.007_735_484_874 * dac7z_dqd5;
-    let dtau7_dqd5: f64 = didw7z_dqd5 + iw7y * dw7x_dqd5 + w7x * diw7y_dqd5
-        - (w7y * diw7x_dqd5 - iw7x * t504) + 0.007_735_484_874 * dac7y_dqd5
-        + 0.003_127_439_543_999_999_6 * dac7x_dqd5;
-    let t511: f64 = s7 * df7x_dqd5 + c7 * df7y_dqd5;
-    let dac6x_dqd5: f64 = -0.120_298 * t498 - 0.014_117 * du6_12_dqd5
-        - 0.010_517 * du6_13_dqd5;
-    let dac6y_dqd5: f64 = 0.060_149 * du6_21_dqd5 + 0.028_234 * t497
-        - 0.010_517 * du6_23_dqd5;
-    let dac6z_dqd5: f64 = 0.060_149 * du6_31_dqd5 - 0.014_117 * du6_32_dqd5
-        + 0.010_517 * (2.0 * t497 + 2.0 * t498);
-    let didw6x_dqd5: f64 = 0.001_964 * ddw6x_dqd5 + 0.000_109 * ddw6y_dqd5
-        - 0.001_158 * w5x;
-    let didw6y_dqd5: f64 = 0.000_109 * ddw6x_dqd5 + 0.004_354 * ddw6y_dqd5
-        + 0.000_341 * w5x;
-    let didw6z_dqd5: f64 = 0.000_341 * ddw6y_dqd5 - 0.001_158 * ddw6x_dqd5
-        + 0.005_433 * w5x;
-    let diw6x_dqd5: f64 = 0.001_964 * s6 + 0.000_109 * c6;
-    let diw6y_dqd5: f64 = 0.000_109 * s6 + 0.004_354 * c6;
-    let diw6z_dqd5: f64 = 0.000_341 * c6 - 0.001_158 * s6;
-    let df6x_dqd5: f64 = c7 * df7x_dqd5 - s7 * df7y_dqd5 + 1.666_555 * dac6x_dqd5;
-    let df6y_dqd5: f64 = 1.666_555 * dac6y_dqd5 - df7z_dqd5;
-    let df6z_dqd5: f64 = t511 + 1.666_555 * dac6z_dqd5;
-    let dn6x_dqd5: f64 = c7 * dn7x_dqd5 - s7 * dn7y_dqd5 + didw6x_dqd5 + c6 * iw6z
-        + w6y * diw6z_dqd5 - w6z * diw6y_dqd5 + 0.017_527_158_935_000_002 * dac6y_dqd5
-        - 0.023_526_756_935 * dac6z_dqd5;
-    let dn6y_dqd5: f64 = -dtau7_dqd5 - 0.088 * t511 + didw6y_dqd5 + w6z * diw6x_dqd5
-        - (s6 * iw6z + w6x * diw6z_dqd5) - 0.017_527_158_935_000_002 * dac6x_dqd5
-        - 0.100_241_616_695_000_01 * dac6z_dqd5;
-    let dtau6_dqd5: f64 = s7 * dn7x_dqd5 + c7 * dn7y_dqd5 - 0.064_725_936 * dac7z_dqd5
-        + didw6z_dqd5 + s6 * iw6y + w6x * diw6y_dqd5 - (c6 * iw6x + w6y * diw6x_dqd5)
-        + 0.100_241_616_695_000_01 * dac6y_dqd5 + 0.023_526_756_935 * dac6x_dqd5;
-    let t512: f64 = c6 * df6x_dqd5 - s6 * df6y_dqd5;
-    let dac5z_dqd5: f64 = 0.08213 * w5y - 0.023_906 * w5x;
-    let didw5x_dqd5: f64 = t116 + t310;
-    let didw5y_dqd5: f64 = t114 - 0.029_474 * w5x;
-    let t513: f64 = 0.000_229 * w5x;
-    let didw5z_dqd5: f64 = -t311 - t513;
-    let df5x_dqd5: f64 = t512 + 0.029_307_465_076 * w5z;
-    let df5y_dqd5: f64 = -df6z_dqd5 - 0.100_686_944_98 * w5z;
-    let df5z_dqd5: f64 = s6 * df6x_dqd5 + c6 * df6y_dqd5 + 1.225_946 * dac5z_dqd5;
-    let dn5x_dqd5: f64 = c6 * dn6x_dqd5 - s6 * dn6y_dqd5 + 0.384 * df6z_dqd5
-        + didw5x_dqd5 + 0.008_627 * w5y - (t117 + iw5y) + 0.050_343_472_49 * dac5z_dqd5
-        + 0.034_793_682_768_123_74 * w5z;
-    let dn5y_dqd5: f64 = 0.384 * t512 - dtau6_dqd5 + didw5y_dqd5 + t115 + iw5x
-        - 0.008_627 * w5x + 0.010_127_575_554_057_789 * w5z
-        + 0.014_653_732_538 * dac5z_dqd5;
-    let dtau5_dqd5: f64 = s6 * dn6x_dqd5 + c6 * dn6y_dqd5 + didw5z_dqd5 + t311 + t513;
-    let df4x_dqd5: f64 = c5 * df5x_dqd5 - s5 * df5y_dqd5;
-    let t514: f64 = s5 * df5x_dqd5 + c5 * df5y_dqd5;
-    let dn4x_dqd5: f64 = c5 * dn5x_dqd5 - s5 * dn5y_dqd5;
-    let t515: f64 = 0.0825 * t514;
-    let dn4y_dqd5: f64 = dtau5_dqd5 - t515;
-    let dtau4_dqd5: f64 = -(s5 * dn5x_dqd5 + c5 * dn5y_dqd5) - 0.0825 * df5z_dqd5;
-    let dn3x_dqd5: f64 = c4 * dn4x_dqd5 - s4 * dn4y_dqd5 - 0.316 * t514;
-    let dn3y_dqd5: f64 = 0.316 * (c4 * df4x_dqd5 - s4 * df5z_dqd5)
-        - 0.0825 * (s4 * df4x_dqd5 + c4 * df5z_dqd5) - dtau4_dqd5;
-    let dtau3_dqd5: f64 = t515 + s4 * dn4x_dqd5 + c4 * dn4y_dqd5;
-    let dn2x_dqd5: f64 = c3 * dn3x_dqd5 - s3 * dn3y_dqd5;
-    let dtau2_dqd5: f64 = s3 * dn3x_dqd5 + c3 * dn3y_dqd5;
-    let dtau1_dqd5: f64 = -(s2 * dn2x_dqd5 - c2 * dtau3_dqd5);
-    let t516: f64 = 0.176 * w6z;
-    let t517: f64 = 0.176 * w6x;
-    let da7x_dqd6: f64 = s7 * t517 - c7 * t516;
-    let da7y_dqd6: f64 = s7 * t516 + c7 * t517;
-    let ddw7x_dqd6: f64 = dw7x_dq6 + c7 * qd[6];
-    let ddw7y_dqd6: f64 = dw7y_dq6 - s7 * qd[6];
-    let t518: f64 = s7 * w7x;
-    let t519: f64 = c7 * w7y;
-    let t520: f64 = s7 * w7y + c7 * w7x;
-    let du7_12_dqd6: f64 = t520 - w6x;
-    let t521: f64 = s7 * w7z;
-    let du7_13_dqd6: f64 = ddw7y_dqd6 + t521;
-    let du7_21_dqd6: f64 = w6x + t520;
-    let t522: f64 = c7 * w7z;
-    let du7_23_dqd6: f64 = t522 - ddw7x_dqd6;
-    let du7_31_dqd6: f64 = t521 - ddw7y_dqd6;
-    let du7_32_dqd6: f64 = ddw7x_dqd6 + t522;
-    let dac7x_dqd6: f64 = da7x_dqd6 - 0.021_034 * t519 - 0.004_252 * du7_12_dqd6
-        + 0.061_597 * du7_13_dqd6;
-    let dac7y_dqd6: f64 = da7y_dqd6 + 0.010_517 * du7_21_dqd6 + 0.008_504 * t518
-        + 0.061_597 * du7_23_dqd6;
-    let dac7z_dqd6: f64 = 0.010_517 * du7_31_dqd6 - 0.004_252 * du7_32_dqd6
-        - 0.061_597 * (2.0 * t518 + 2.0 * t519);
-    let df7x_dqd6: f64 = 0.735_522 * dac7x_dqd6;
-    let df7y_dqd6: f64 = 0.735_522 * dac7y_dqd6;
-    let df7z_dqd6: f64 = 0.735_522 * dac7z_dqd6;
-    let didw7x_dqd6: f64 = 0.012_516 * ddw7x_dqd6 - 0.000_428 * ddw7y_dqd6
-        - 0.001_196 * w6x;
-    let didw7y_dqd6: f64 = 0.010_027 * ddw7y_dqd6 - 0.000_428 * ddw7x_dqd6
-        - 0.000_741 * w6x;
-    let didw7z_dqd6: f64 = 0.004_815 * w6x - 0.001_196 * ddw7x_dqd6
-        - 0.000_741 * ddw7y_dqd6;
-    let diw7x_dqd6: f64 = 0.012_516 * s7 - 0.000_428 * c7;
-    let diw7y_dqd6: f64 = 0.010_027 * c7 - 0.000_428 * s7;
-    let diw7z_dqd6: f64 = -0.001_196 * s7 - 0.000_741 * c7;
-    let dn7x_dqd6: f64 = didw7x_dqd6 + c7 * iw7z + w7y * diw7z_dqd6 - w7z * diw7y_dqd6
-        - 0.003_127_439_543_999_999_6 * dac7z_dqd6 - 0.045_305_948_634 * dac7y_dqd6;
-    let dn7y_dqd6: f64 = didw7y_dqd6 + w7z * diw7x_dqd6 - (s7 * iw7z + w7x * diw7z_dqd6)
-        + 0.045_305_948_634 * dac7x_dqd6 - 0.007_735_484_874 * dac7z_dqd6;
-    let dtau7_dqd6: f64 = didw7z_dqd6 + s7 * iw7y + w7x * diw7y_dqd6
-        - (c7 * iw7x + w7y * diw7x_dqd6) + 0.007_735_484_874 * dac7y_dqd6
-        + 0.003_127_439_543_999_999_6 * dac7x_dqd6;
-    let t523: f64 = s7 * df7x_dqd6 + c7 * df7y_dqd6;
-    let dac6z_dqd6: f64 = 0.120_298 * w6x - 0.028_234 * w6y;
-    let didw6x_dqd6: f64 = t325 - t102;
-    let didw6y_dqd6: f64 = t100 - 0.004_354 * w6x;
-    let t524: f64 = 0.000_341 * w6x;
-    let didw6z_dqd6: f64 = -t326 - t524;
-    let df6x_dqd6: f64 = c7 * df7x_dqd6 - s7 * df7y_dqd6
-        - 0.200_483_233_390_000_02 * w6z;
-    let df6y_dqd6: f64 = 0.047_053_513_87 * w6z - df7z_dqd6;
-    let df6z_dqd6: f64 = t523 + 1.666_555 * dac6z_dqd6;
-    let dn6x_dqd6: f64 = c7 * dn7x_dqd6 - s7 * dn7y_dqd6 + didw6x_dqd6 + 0.005_433 * w6y
-        - (t103 + iw6y) + 0.000_494_861_805_370_79 * w6z
-        - 0.023_526_756_935 * dac6z_dqd6;
-    let dn6y_dqd6: f64 = -dtau7_dqd6 - 0.088 * t523 + didw6y_dqd6 + t101 + iw6x
-        - 0.005_433 * w6x + 0.002_108_482_165_562_63 * w6z
-        - 0.100_241_616_695_000_01 * dac6z_dqd6;
-    let dtau6_dqd6: f64 = s7 * dn7x_dqd6 + c7 * dn7y_dqd6 - 0.064_725_936 * dac7z_dqd6
-        + didw6z_dqd6 + t326 + t524;
-    let df5x_dqd6: f64 = c6 * df6x_dqd6 - s6 * df6y_dqd6;
-    let df5z_dqd6: f64 = s6 * df6x_dqd6 + c6 * df6y_dqd6;
-    let dtau5_dqd6: f64 = s6 * dn6x_dqd6 + c6 * dn6y_dqd6;
-    let dn5x_dqd6: f64 = c6 * dn6x_dqd6 - s6 * dn6y_dqd6 + 0.384 * df6z_dqd6;
-    let dn5y_dqd6: f64 = 0.384 * df5x_dqd6 - dtau6_dqd6;
-    let df4x_dqd6: f64 = c5 * df5x_dqd6 + s5 * df6z_dqd6;
-    let t525: f64 = s5 * df5x_dqd6 - c5 * df6z_dqd6;
-    let dn4x_dqd6: f64 = c5 * dn5x_dqd6 - s5 * dn5y_dqd6;
-    let t526: f64 = 0.0825 * t525;
-    let dn4y_dqd6: f64 = dtau5_dqd6 - t526;
-    let dtau4_dqd6: f64 = -(s5 * dn5x_dqd6 + c5 * dn5y_dqd6) - 0.0825 * df5z_dqd6;
-    let dn3x_dqd6: f64 = c4 * dn4x_dqd6 - s4 * dn4y_dqd6 - 0.316 * t525;
-    let dn3y_dqd6: f64 = 0.316 * (c4 * df4x_dqd6 - s4 * df5z_dqd6)
-        - 0.0825 * (s4 * df4x_dqd6 + c4 * df5z_dqd6) - dtau4_dqd6;
-    let dtau3_dqd6: f64 = t526 + s4 * dn4x_dqd6 + c4 * dn4y_dqd6;
-    let dn2x_dqd6: f64 = c3 * dn3x_dqd6 - s3 * dn3y_dqd6;
-    let dtau2_dqd6: f64 = s3 * dn3x_dqd6 + c3 * dn3y_dqd6;
-    let dtau1_dqd6: f64 = -(s2 * dn2x_dqd6 - c2 * dtau3_dqd6);
-    let dac7z_dqd7: f64 = 0.021_034 * w7x - 0.008_504 * w7y;
-    let t527: f64 = 0.015_470_969_748 * w7z;
-    let df7y_dqd7: f64 = 0.006_254_879_087_999_999 * w7z;
-    let df7z_dqd7: f64 = 0.735_522 * dac7z_dqd7;
-    let didw7x_dqd7: f64 = t88 + t331;
-    let didw7y_dqd7: f64 = t86 - 0.010_027 * w7x;
-    let t528: f64 = 0.000_741 * w7x;
-    let didw7z_dqd7: f64 = t528 - t332;
-    let dtau7_dqd7: f64 = didw7z_dqd7 + t332 - t528;
-    let dn7x_dqd7: f64 = didw7x_dqd7 + 0.004_815 * w7y - (t89 + iw7y)
-        - 0.003_127_439_543_999_999_6 * dac7z_dqd7 - 0.000_385_281_787_183_535_9 * w7z;
-    let dn7y_dqd7: f64 = didw7y_dqd7 + t87 + iw7x - 0.004_815 * w7x
-        - 0.000_952_965_323_567_556 * w7z - 0.007_735_484_874 * dac7z_dqd7;
-    let df6x_dqd7: f64 = -c7 * t527 - s7 * df7y_dqd7;
-    let df6z_dqd7: f64 = c7 * df7y_dqd7 - s7 * t527;
-    let dn6x_dqd7: f64 = c7 * dn7x_dqd7 - s7 * dn7y_dqd7;
-    let dn6y_dqd7: f64 = -dtau7_dqd7 - 0.088 * df6z_dqd7;
-    let dtau6_dqd7: f64 = s7 * dn7x_dqd7 + c7 * dn7y_dqd7 - 0.064_725_936 * dac7z_dqd7;
-    let df5x_dqd7: f64 = c6 * df6x_dqd7 + s6 * df7z_dqd7;
-    let df5z_dqd7: f64 = s6 * df6x_dqd7 - c6 * df7z_dqd7;
-    let dtau5_dqd7: f64 = s6 * dn6x_dqd7 + c6 * dn6y_dqd7;
-    let dn5x_dqd7: f64 = c6 * dn6x_dqd7 - s6 * dn6y_dqd7 + 0.384 * df6z_dqd7;
-    let dn5y_dqd7: f64 = 0.384 * df5x_dqd7 - dtau6_dqd7;
-    let df4x_dqd7: f64 = c5 * df5x_dqd7 + s5 * df6z_dqd7;
-    let t529: f64 = s5 * df5x_dqd7 - c5 * df6z_dqd7;
-    let dn4x_dqd7: f64 = c5 * dn5x_dqd7 - s5 * dn5y_dqd7;
-    let t530: f64 = 0.0825 * t529;
-    let dn4y_dqd7: f64 = dtau5_dqd7 - t530;
-    let dtau4_dqd7: f64 = -(s5 * dn5x_dqd7 + c5 * dn5y_dqd7) - 0.0825 * df5z_dqd7;
-    let dn3x_dqd7: f64 = c4 * dn4x_dqd7 - s4 * dn4y_dqd7 - 0.316 * t529;
-    let dn3y_dqd7: f64 = 0.316 * (c4 * df4x_dqd7 - s4 * df5z_dqd7)
-        - 0.0825 * (s4 * df4x_dqd7 + c4 * df5z_dqd7) - dtau4_dqd7;
-    let dtau3_dqd7: f64 = t530 + s4 * dn4x_dqd7 + c4 * dn4y_dqd7;
-    let dn2x_dqd7: f64 = c3 * dn3x_dqd7 - s3 * dn3y_dqd7;
-    let dtau2_dqd7: f64 = s3 * dn3x_dqd7 + c3 * dn3y_dqd7;
-    let dtau1_dqd7: f64 = -(s2 * dn2x_dqd7 - c2 * dtau3_dqd7);
+    let dm12_dq2: f64 = s2 * ic2_23 - c2 * ic2_13;
+    let dir2_33_dq2: f64 = -(c2 * (-s2 * ic2_11 - c2 * t277)
+        + s2 * (s2 * t277 - c2 * ic2_11))
+        - (c2 * (s2 * ic2_22 - c2 * ic2_12) - s2 * (-s2 * ic2_12 - c2 * ic2_22));
+    let dm13_dq2: f64 = -c2 * n3at2x - s2 * m33;
+    let dm14_dq2: f64 = -c2 * n4at2x - s2 * m34;
+    let dm15_dq2: f64 = -c2 * n5at2x - s2 * m35;
+    let dm16_dq2: f64 = -c2 * n6at2x - s2 * m36;
+    let dm17_dq2: f64 = -c2 * n7at2x - s2 * m37;
+    let t481: f64 = -t267 - t268;
+    let t482: f64 = -t269 - t270;
+    let dn3at2x_dq3: f64 = -s3 * ic3_13 - c3 * ic3_23;
+    let dir3_11_dq3: f64 = c3 * t481 - t273 - (t274 + s3 * t482);
+    let dir3_13_dq3: f64 = t271 + s3 * t481 + t272 + c3 * t482;
+    let dir3_33_dq3: f64 = t273 + c3 * (t267 + t268) + t274 - s3 * (t269 + t270);
+    let t483: f64 = s2 * dn3at2x_dq3;
+    let dm12_dq3: f64 = -s2 * dir3_13_dq3 - c2 * dir3_23_dq3;
+    let dir2_33_dq3: f64 = -s2 * (-s2 * dir3_11_dq3 - c2 * (t275 + t276)) - c2 * t483;
+    let t484: f64 = -s3 * n4at3x;
+    let dn4at2x_dq3: f64 = t484 - c3 * n4at3y;
+    let dm14_dq3: f64 = -s2 * dn4at2x_dq3;
+    let dn5at2x_dq3: f64 = -s3 * n5at3x - c3 * n5at3y;
+    let dm15_dq3: f64 = -s2 * dn5at2x_dq3;
+    let dn6at2x_dq3: f64 = -s3 * n6at3x - c3 * n6at3y;
+    let dm16_dq3: f64 = -s2 * dn6at2x_dq3;
+    let dn7at2x_dq3: f64 = -s3 * n7at3x - c3 * n7at3y;
+    let dm17_dq3: f64 = -s2 * dn7at2x_dq3;
+    let t485: f64 = -t238 - t239;
+    let t486: f64 = -t241 - t242;
+    let dn4at3x_dq4: f64 = -t244 - t245;
+    let dir4_11_dq4: f64 = c4 * t485 - t248 - (t249 + s4 * t486);
+    let dir4_13_dq4: f64 = t246 + s4 * t485 + c4 * t486 - t247;
+    let t487: f64 = t250 + t251;
+    let dir4_33_dq4: f64 = t248 + t252 + t249 + t253;
+    let t488: f64 = 0.632 * hr4x;
+    let dic3_11_dq4: f64 = dir4_11_dq4 + t488;
+    let dic3_13_dq4: f64 = t279 + dir4_13_dq4 - t278;
+    let t489: f64 = 0.165 * f4at3x;
+    let dic3_22_dq4: f64 = t488 + t489;
+    let t490: f64 = t279 + t246 - t254 - (t247 + t255) - t278;
+    let dm33_dq4: f64 = dir4_33_dq4 + t489;
+    let t491: f64 = c3 * dic3_11_dq4 - s3 * t487;
+    let t492: f64 = c3 * dn4at3x_dq4;
+    let t493: f64 = -t492 - s3 * dic3_22_dq4;
+    let dn3at2x_dq4: f64 = c3 * dic3_13_dq4 - s3 * dir4_23_dq4;
+    let t494: f64 = s3 * dn4at3x_dq4;
+    let dm23_dq4: f64 = s3 * dic3_13_dq4 + c3 * dir4_23_dq4;
+    let dir3_11_dq4: f64 = c3 * t491 - s3 * t493;
+    let dir3_13_dq4: f64 = s3 * t491 + c3 * t493;
+    let ddir3_23_dq3_dq4: f64 = t484 - c3 * t490;
+    let dir3_23_dq4: f64 = t280 - s3 * t490;
+    let dir3_33_dq4: f64 = s3 * (s3 * dic3_11_dq4 + c3 * t487)
+        + c3 * (c3 * dic3_22_dq4 - t494);
+    let t495: f64 = s2 * dn3at2x_dq4;
+    let t496: f64 = c2 * dm33_dq4;
+    let dm12_dq4: f64 = -s2 * dir3_13_dq4 - c2 * dir3_23_dq4;
+    let dir2_33_dq4: f64 = -s2 * (-s2 * dir3_11_dq4 - c2 * ddir3_23_dq3_dq4)
+        - c2 * (t495 - t496);
+    let dm13_dq4: f64 = t496 - t495;
+    let df4at3x_dq4: f64 = t233 - t232;
+    let dn4at3y_dq4: f64 = 0.316 * df4at3x_dq4 - 0.0825 * f4at3x;
+    let dn4at2x_dq4: f64 = t492 - s3 * dn4at3y_dq4;
+    let dm24_dq4: f64 = t494 + c3 * dn4at3y_dq4;
+    let dm14_dq4: f64 = c2 * n4at3x - s2 * dn4at2x_dq4;
+    let dn5at3x_dq4: f64 = -t282 - t283;
+    let dn5at3y_dq4: f64 = -0.316 * f5at3z - 0.0825 * f5at3x;
+    let dn5at2x_dq4: f64 = c3 * dn5at3x_dq4 - s3 * dn5at3y_dq4;
+    let dm25_dq4: f64 = s3 * dn5at3x_dq4 + c3 * dn5at3y_dq4;
+    let dm15_dq4: f64 = c2 * dm35_dq4 - s2 * dn5at2x_dq4;
+    let df6at3x_dq4: f64 = -t293 - t294;
+    let dn6at3x_dq4: f64 = -t295 - t296;
+    let dn6at3y_dq4: f64 = 0.316 * df6at3x_dq4 - 0.0825 * f6at3x;
+    let dn6at2x_dq4: f64 = c3 * dn6at3x_dq4 - s3 * dn6at3y_dq4;
+    let dm26_dq4: f64 = s3 * dn6at3x_dq4 + c3 * dn6at3y_dq4;
+    let dm16_dq4: f64 = c2 * dm36_dq4 - s2 * dn6at2x_dq4;
+    let df7at3x_dq4: f64 = -t312 - t313;
+    let dn7at3x_dq4: f64 = -t314 - t315;
+    let dn7at3y_dq4: f64 = 0.316 * df7at3x_dq4 - 0.0825 * f7at3x;
+    let dn7at2x_dq4: f64 = c3 * dn7at3x_dq4 - s3 * dn7at3y_dq4;
+    let dm27_dq4: f64 = s3 * dn7at3x_dq4 + c3 * dn7at3y_dq4;
+    let dm17_dq4: f64 = c2 * dm37_dq4 - s2 * dn7at2x_dq4;
+    let t497: f64 = t207 - t206;
+    let t498: f64 = t210 - t209;
+    let dm45_dq5: f64 = t213 - t212;
+    let dir5_11_dq5: f64 = t218 + t222 - (t219 + t223);
+    let dir5_13_dq5: f64 = -(t216 + t224) - (t217 + t225);
+    let dir5_23_dq5: f64 = t221 - t220;
+    let dir5_33_dq5: f64 = -(t222 + s5 * t497) - (c5 * t498 - t223);
+    let dic4_13_dq5: f64 = t281 + dir5_13_dq5;
+    let dic4_22_dq5: f64 = -0.165 * hr5z;
+    let t499: f64 = t281 + c5 * t497 - t224 - (t225 + s5 * t498);
+    let dm44_dq5: f64 = dir5_33_dq5 + dic4_22_dq5;
+    let t500: f64 = c4 * dir5_11_dq5 - s4 * ir5_23;
+    let t501: f64 = c4 * m45;
+    let t502: f64 = t501 - s4 * dic4_22_dq5;
+    let dn4at3x_dq5: f64 = c4 * dic4_13_dq5 - s4 * dir5_23_dq5;
+    let t503: f64 = s4 * dir5_11_dq5 + c4 * ir5_23;
+    let t504: f64 = s4 * m45;
+    let t505: f64 = t504 + c4 * dic4_22_dq5;
+    let dm34_dq5: f64 = s4 * dic4_13_dq5 + c4 * dir5_23_dq5;
+    let dir4_11_dq5: f64 = c4 * t500 - s4 * t502;
+    let dir4_13_dq5: f64 = s4 * t500 + c4 * t502;
+    let ddir4_23_dq4_dq5: f64 = s4 * dm45_dq5 - c4 * t499;
+    let dir4_23_dq5: f64 = -s4 * t499 - c4 * dm45_dq5;
+    let dir4_33_dq5: f64 = s4 * t503 + c4 * t505;
+    let t506: f64 = 0.632 * f5at3z;
+    let dic3_11_dq5: f64 = dir4_11_dq5 + t506;
+    let dic3_12_dq5: f64 = t281 - dn4at3x_dq5;
+    let dic3_13_dq5: f64 = t286 + dir4_13_dq5 - t285;
+    let t507: f64 = t281 + ddir4_23_dq4_dq5;
+    let t508: f64 = 0.165 * f5at3x;
+    let dic3_22_dq5: f64 = dm44_dq5 + t506 + t508;
+    let dic3_23_dq5: f64 = t284 + dir4_23_dq5;
+    let t509: f64 = t286 + c4 * t503 - s4 * t505 - t285;
+    let t510: f64 = t284 - dm34_dq5;
+    let dm33_dq5: f64 = dir4_33_dq5 + t508;
+    let t511: f64 = c3 * dic3_11_dq5 - s3 * t507;
+    let t512: f64 = c3 * dic3_12_dq5 - s3 * dic3_22_dq5;
+    let dn3at2x_dq5: f64 = c3 * dic3_13_dq5 - s3 * dic3_23_dq5;
+    let dm23_dq5: f64 = s3 * dic3_13_dq5 + c3 * dic3_23_dq5;
+    let dir3_11_dq5: f64 = c3 * t511 - s3 * t512;
+    let dir3_13_dq5: f64 = s3 * t511 + c3 * t512;
+    let ddir3_23_dq3_dq5: f64 = s3 * t510 - c3 * t509;
+    let dir3_23_dq5: f64 = -s3 * t509 - c3 * t510;
+    let dir3_33_dq5: f64 = s3 * (s3 * dic3_11_dq5 + c3 * t507)
+        + c3 * (s3 * dic3_12_dq5 + c3 * dic3_22_dq5);
+    let t513: f64 = s2 * dn3at2x_dq5;
+    let t514: f64 = c2 * dm33_dq5;
+    let dm12_dq5: f64 = -s2 * dir3_13_dq5 - c2 * dir3_23_dq5;
+    let dir2_33_dq5: f64 = -s2 * (-s2 * dir3_11_dq5 - c2 * ddir3_23_dq3_dq5)
+        - c2 * (t513 - t514);
+    let dm13_dq5: f64 = t514 - t513;
+    let dn4at3y_dq5: f64 = dn5at3y_dq4 - dm44_dq5;
+    let dn4at2x_dq5: f64 = c3 * dn4at3x_dq5 - s3 * dn4at3y_dq5;
+    let dm24_dq5: f64 = s3 * dn4at3x_dq5 + c3 * dn4at3y_dq5;
+    let dm14_dq5: f64 = c2 * dm34_dq5 - s2 * dn4at2x_dq5;
+    let df5at4z_dq5: f64 = t204 + t205;
+    let dn5at4y_dq5: f64 = 0.0825 * df5at4z_dq5;
+    let df5at3x_dq5: f64 = c4 * f5at4z;
+    let df5at3z_dq5: f64 = s4 * f5at4z;
+    let ddm35_dq4_dq5: f64 = t501 - s4 * dn5at4y_dq5;
+    let dn5at3x_dq5: f64 = ddm35_dq4_dq5 + 0.316 * df5at4z_dq5;
+    let dn5at3y_dq5: f64 = 0.316 * df5at3x_dq5 - 0.0825 * df5at3z_dq5 - dm45_dq5;
+    let dm35_dq5: f64 = t504 + c4 * dn5at4y_dq5 - dn5at4y_dq5;
+    let dn5at2x_dq5: f64 = c3 * dn5at3x_dq5 - s3 * dn5at3y_dq5;
+    let dm25_dq5: f64 = s3 * dn5at3x_dq5 + c3 * dn5at3y_dq5;
+    let dm15_dq5: f64 = c2 * dm35_dq5 - s2 * dn5at2x_dq5;
+    let ddn6at4x_dq5_dq5: f64 = t289 - t288;
+    let dn6at4y_dq5: f64 = -0.0825 * f6at4x;
+    let ddm36_dq4_dq5: f64 = c4 * dn6at4x_dq5 - s4 * dn6at4y_dq5;
+    let t515: f64 = -0.316 * f6at4x;
+    let t516: f64 = 0.0825 * s4 * f6at3y - 0.316 * c4 * f6at3y;
+    let dn6at3x_dq5: f64 = ddm36_dq4_dq5 + t515;
+    let dn6at3y_dq5: f64 = t516 - ddn6at4x_dq5_dq5;
+    let dm36_dq5: f64 = -dn6at4y_dq5 + s4 * dn6at4x_dq5 + c4 * dn6at4y_dq5;
+    let dn6at2x_dq5: f64 = c3 * dn6at3x_dq5 - s3 * dn6at3y_dq5;
+    let dm26_dq5: f64 = s3 * dn6at3x_dq5 + c3 * dn6at3y_dq5;
+    let dm16_dq5: f64 = c2 * dm36_dq5 - s2 * dn6at2x_dq5;
+    let df7at4z_dq5: f64 = -t306 - t307;
+    let ddn7at4x_dq5_dq5: f64 = t309 - t308;
+    let dn7at4y_dq5: f64 = 0.0825 * df7at4z_dq5;
+    let df7at3x_dq5: f64 = c4 * f7at4z;
+    let df7at3z_dq5: f64 = s4 * f7at4z;
+    let ddm37_dq4_dq5: f64 = c4 * dn7at4x_dq5 - s4 * dn7at4y_dq5;
+    let t517: f64 = 0.316 * df7at4z_dq5;
+    let t518: f64 = 0.316 * df7at3x_dq5 - 0.0825 * df7at3z_dq5;
+    let dn7at3x_dq5: f64 = ddm37_dq4_dq5 + t517;
+    let dn7at3y_dq5: f64 = t518 - ddn7at4x_dq5_dq5;
+    let dm37_dq5: f64 = s4 * dn7at4x_dq5 + c4 * dn7at4y_dq5 - dn7at4y_dq5;
+    let dn7at2x_dq5: f64 = c3 * dn7at3x_dq5 - s3 * dn7at3y_dq5;
+    let dm27_dq5: f64 = s3 * dn7at3x_dq5 + c3 * dn7at3y_dq5;
+    let dm17_dq5: f64 = c2 * dm37_dq5 - s2 * dn7at2x_dq5;
+    let t519: f64 = -t178 - t179;
+    let t520: f64 = -t181 - t182;
+    let dn6at5x_dq6: f64 = -t184 - t185;
+    let dir6_11_dq6: f64 = c6 * t519 - t188 - (t189 + s6 * t520);
+    let dir6_13_dq6: f64 = t186 + s6 * t519 + c6 * t520 - t187;
+    let t521: f64 = t190 + t191;
+    let dir6_33_dq6: f64 = t188 + t192 + t189 + t193;
+    let dic5_22_dq6: f64 = 0.768 * hr6x;
+    let dic5_11_dq6: f64 = dir6_11_dq6 + dic5_22_dq6;
+    let dic5_13_dq6: f64 = dir6_13_dq6 - t287;
+    let t522: f64 = t186 - t194 - (t187 + t195) - t287;
+    let t523: f64 = c5 * dic5_11_dq6 - s5 * t521;
+    let t524: f64 = c5 * dn6at5x_dq6;
+    let t525: f64 = -t524 - s5 * dic5_22_dq6;
+    let dir5_12_dq6: f64 = c5 * dic5_13_dq6 - s5 * dir6_23_dq6;
+    let t526: f64 = -s5 * dic5_11_dq6 - c5 * t521;
+    let t527: f64 = s5 * dn6at5x_dq6;
+    let t528: f64 = t527 - c5 * dic5_22_dq6;
+    let dm45_dq6: f64 = -s5 * dic5_13_dq6 - c5 * dir6_23_dq6;
+    let dir5_11_dq6: f64 = c5 * t523 - s5 * t525;
+    let dir5_13_dq6: f64 = -s5 * t523 - c5 * t525;
+    let dir5_23_dq6: f64 = t288 - s5 * t522;
+    let dir5_33_dq6: f64 = -s5 * t526 - c5 * t528;
+    let dic4_12_dq6: f64 = t292 + dir5_12_dq6;
+    let dic4_13_dq6: f64 = dir5_13_dq6 - t291;
+    let t529: f64 = t292 + t290 + c5 * t522;
+    let t530: f64 = -0.165 * f6at4x;
+    let dic4_22_dq6: f64 = dir6_33_dq6 + t530;
+    let t531: f64 = c5 * t526 - s5 * t528 - t291;
+    let dm44_dq6: f64 = dir5_33_dq6 + t530;
+    let t532: f64 = c4 * dir5_11_dq6 - s4 * t529;
+    let t533: f64 = c4 * dic4_12_dq6 - s4 * dic4_22_dq6;
+    let dn4at3x_dq6: f64 = c4 * dic4_13_dq6 - s4 * dir5_23_dq6;
+    let t534: f64 = s4 * dir5_11_dq6 + c4 * t529;
+    let t535: f64 = s4 * dic4_12_dq6 + c4 * dic4_22_dq6;
+    let dm34_dq6: f64 = s4 * dic4_13_dq6 + c4 * dir5_23_dq6;
+    let dir4_11_dq6: f64 = c4 * t532 - s4 * t533;
+    let dir4_13_dq6: f64 = s4 * t532 + c4 * t533;
+    let ddir4_23_dq4_dq6: f64 = s4 * dm45_dq6 - c4 * t531;
+    let dir4_23_dq6: f64 = -s4 * t531 - c4 * dm45_dq6;
+    let dir4_33_dq6: f64 = s4 * t534 + c4 * t535;
+    let t536: f64 = 0.632 * f6at3z;
+    let dic3_11_dq6: f64 = dir4_11_dq6 + t536;
+    let dic3_12_dq6: f64 = -t291 - dn4at3x_dq6;
+    let dic3_13_dq6: f64 = t299 + dir4_13_dq6 - t298;
+    let t537: f64 = ddir4_23_dq4_dq6 - t291;
+    let t538: f64 = 0.165 * f6at3x;
+    let dic3_22_dq6: f64 = dm44_dq6 + t536 + t538;
+    let dic3_23_dq6: f64 = t297 + dir4_23_dq6;
+    let t539: f64 = t299 + c4 * t534 - s4 * t535 - t298;
+    let t540: f64 = t297 - dm34_dq6;
+    let dm33_dq6: f64 = dir4_33_dq6 + t538;
+    let t541: f64 = c3 * dic3_11_dq6 - s3 * t537;
+    let t542: f64 = c3 * dic3_12_dq6 - s3 * dic3_22_dq6;
+    let dn3at2x_dq6: f64 = c3 * dic3_13_dq6 - s3 * dic3_23_dq6;
+    let dm23_dq6: f64 = s3 * dic3_13_dq6 + c3 * dic3_23_dq6;
+    let dir3_11_dq6: f64 = c3 * t541 - s3 * t542;
+    let dir3_13_dq6: f64 = s3 * t541 + c3 * t542;
+    let ddir3_23_dq3_dq6: f64 = s3 * t540 - c3 * t539;
+    let dir3_23_dq6: f64 = -s3 * t539 - c3 * t540;
+    let dir3_33_dq6: f64 = s3 * (s3 * dic3_11_dq6 + c3 * t537)
+        + c3 * (s3 * dic3_12_dq6 + c3 * dic3_22_dq6);
+    let t543: f64 = s2 * dn3at2x_dq6;
+    let t544: f64 = c2 * dm33_dq6;
+    let dm12_dq6: f64 = -s2 * dir3_13_dq6 - c2 * dir3_23_dq6;
+    let dir2_33_dq6: f64 = -s2 * (-s2 * dir3_11_dq6 - c2 * ddir3_23_dq3_dq6)
+        - c2 * (t543 - t544);
+    let dm13_dq6: f64 = t544 - t543;
+    let dn4at3y_dq6: f64 = dn6at3y_dq4 - dm44_dq6;
+    let dn4at2x_dq6: f64 = c3 * dn4at3x_dq6 - s3 * dn4at3y_dq6;
+    let dm24_dq6: f64 = s3 * dn4at3x_dq6 + c3 * dn4at3y_dq6;
+    let dm14_dq6: f64 = c2 * dm34_dq6 - s2 * dn4at2x_dq6;
+    let dn5at4y_dq6: f64 = dn6at4y_dq5 + dir6_33_dq6;
+    let ddm35_dq4_dq6: f64 = c4 * dir5_12_dq6 - s4 * dn5at4y_dq6;
+    let dn5at3x_dq6: f64 = t515 + ddm35_dq4_dq6;
+    let dn5at3y_dq6: f64 = t516 - dm45_dq6;
+    let dm35_dq6: f64 = -dn6at4y_dq5 + s4 * dir5_12_dq6 + c4 * dn5at4y_dq6;
+    let dn5at2x_dq6: f64 = c3 * dn5at3x_dq6 - s3 * dn5at3y_dq6;
+    let dm25_dq6: f64 = s3 * dn5at3x_dq6 + c3 * dn5at3y_dq6;
+    let dm15_dq6: f64 = c2 * dm35_dq6 - s2 * dn5at2x_dq6;
+    let df6at5x_dq6: f64 = -t172 - t173;
+    let dn6at5y_dq6: f64 = 0.384 * df6at5x_dq6;
+    let df6at4x_dq6: f64 = c5 * df6at5x_dq6;
+    let df6at3y_dq6: f64 = s5 * df6at5x_dq6;
+    let dn6at4x_dq6: f64 = t524 - s5 * dn6at5y_dq6;
+    let ddn6at4x_dq5_dq6: f64 = -t527 - c5 * dn6at5y_dq6;
+    let t545: f64 = 0.0825 * df6at3y_dq6;
+    let dn6at4y_dq6: f64 = n6at5x - t545;
+    let dm46_dq6: f64 = ddn6at4x_dq5_dq6 - 0.0825 * f6at5x;
+    let df6at3x_dq6: f64 = c4 * df6at4x_dq6 - s4 * f6at5x;
+    let df6at3z_dq6: f64 = s4 * df6at4x_dq6 + c4 * f6at5x;
+    let ddm36_dq4_dq6: f64 = c4 * dn6at4x_dq6 - s4 * dn6at4y_dq6;
+    let dn6at3x_dq6: f64 = ddm36_dq4_dq6 - 0.316 * df6at3y_dq6;
+    let dn6at3y_dq6: f64 = 0.316 * df6at3x_dq6 - 0.0825 * df6at3z_dq6 - dm46_dq6;
+    let dm36_dq6: f64 = t545 + s4 * dn6at4x_dq6 + c4 * dn6at4y_dq6;
+    let dn6at2x_dq6: f64 = c3 * dn6at3x_dq6 - s3 * dn6at3y_dq6;
+    let dm26_dq6: f64 = s3 * dn6at3x_dq6 + c3 * dn6at3y_dq6;
+    let dm16_dq6: f64 = c2 * dm36_dq6 - s2 * dn6at2x_dq6;
+    let dn7at5x_dq6: f64 = -t302 - t303;
+    let dn7at5y_dq6: f64 = -0.384 * f7at5z;
+    let t546: f64 = c5 * f7at5z;
+    let df7at4z_dq6: f64 = s5 * f7at5z;
+    let dn7at4x_dq6: f64 = c5 * dn7at5x_dq6 - s5 * dn7at5y_dq6;
+    let ddn7at4x_dq5_dq6: f64 = -s5 * dn7at5x_dq6 - c5 * dn7at5y_dq6;
+    let t547: f64 = 0.0825 * df7at4z_dq6;
+    let t548: f64 = -0.0825 * f7at5x;
+    let dn7at4y_dq6: f64 = dm57_dq6 + t547;
+    let dm47_dq6: f64 = ddn7at4x_dq5_dq6 + t548;
+    let df7at3x_dq6: f64 = -c4 * t546 - s4 * f7at5x;
+    let df7at3z_dq6: f64 = c4 * f7at5x - s4 * t546;
+    let ddm37_dq4_dq6: f64 = c4 * dn7at4x_dq6 - s4 * dn7at4y_dq6;
+    let t549: f64 = 0.316 * df7at4z_dq6;
+    let t550: f64 = 0.316 * df7at3x_dq6 - 0.0825 * df7at3z_dq6;
+    let dn7at3x_dq6: f64 = ddm37_dq4_dq6 + t549;
+    let dn7at3y_dq6: f64 = t550 - dm47_dq6;
+    let dm37_dq6: f64 = s4 * dn7at4x_dq6 + c4 * dn7at4y_dq6 - t547;
+    let dn7at2x_dq6: f64 = c3 * dn7at3x_dq6 - s3 * dn7at3y_dq6;
+    let dm27_dq6: f64 = s3 * dn7at3x_dq6 + c3 * dn7at3y_dq6;
+    let dm17_dq6: f64 = c2 * dm37_dq6 - s2 * dn7at2x_dq6;
+    let t551: f64 = t149 - t153;
+    let t552: f64 = t147 - t155;
+    let dir7_11_dq7: f64 = c7 * t551 - t161 - (t162 + s7 * t552);
+    let dir7_13_dq7: f64 = t159 + s7 * t551 + c7 * t552 - t160;
+    let dir7_33_dq7: f64 = t161 + t163 + t162 + t164;
+    let dic6_13_dq7: f64 = t300 + dir7_13_dq7;
+    let dic6_22_dq7: f64 = 0.176 * f7at6x;
+    let t553: f64 = t300 + t159 - t165 - (t160 + t166);
+    let dm66_dq7: f64 = dir7_33_dq7 + dic6_22_dq7;
+    let t554: f64 = c6 * dir7_11_dq7 - s6 * m67;
+    let t555: f64 = c6 * ir7_23;
+    let t556: f64 = -t555 - s6 * dic6_22_dq7;
+    let dn6at5x_dq7: f64 = c6 * dic6_13_dq7 - s6 * dir7_23_dq7;
+    let t557: f64 = s6 * dir7_11_dq7 + c6 * m67;
+    let t558: f64 = s6 * ir7_23;
+    let t559: f64 = c6 * dic6_22_dq7 - t558;
+    let dm56_dq7: f64 = s6 * dic6_13_dq7 + c6 * dir7_23_dq7;
+    let dir6_11_dq7: f64 = c6 * t554 - s6 * t556;
+    let dir6_13_dq7: f64 = s6 * t554 + c6 * t556;
+    let ddir6_23_dq6_dq7: f64 = -t302 - c6 * t553;
+    let dir6_23_dq7: f64 = t301 - s6 * t553;
+    let dir6_33_dq7: f64 = s6 * t557 + c6 * t559;
+    let t560: f64 = 0.768 * f7at5z;
+    let dic5_11_dq7: f64 = dir6_11_dq7 + t560;
+    let dic5_13_dq7: f64 = dir6_13_dq7 - t305;
+    let dic5_22_dq7: f64 = dm66_dq7 + t560;
+    let dic5_23_dq7: f64 = t304 + dir6_23_dq7;
+    let t561: f64 = c6 * t557 - s6 * t559 - t305;
+    let t562: f64 = t304 - dm56_dq7;
+    let t563: f64 = c5 * dic5_11_dq7 - s5 * ddir6_23_dq6_dq7;
+    let t564: f64 = c5 * dn6at5x_dq7;
+    let t565: f64 = -t564 - s5 * dic5_22_dq7;
+    let dir5_12_dq7: f64 = c5 * dic5_13_dq7 - s5 * dic5_23_dq7;
+    let t566: f64 = -s5 * dic5_11_dq7 - c5 * ddir6_23_dq6_dq7;
+    let t567: f64 = s5 * dn6at5x_dq7;
+    let t568: f64 = t567 - c5 * dic5_22_dq7;
+    let dm45_dq7: f64 = -s5 * dic5_13_dq7 - c5 * dic5_23_dq7;
+    let dir5_11_dq7: f64 = c5 * t563 - s5 * t565;
+    let dir5_13_dq7: f64 = -s5 * t563 - c5 * t565;
+    let dir5_23_dq7: f64 = -s5 * t561 - c5 * t562;
+    let dir5_33_dq7: f64 = -s5 * t566 - c5 * t568;
+    let dic4_12_dq7: f64 = t311 + dir5_12_dq7;
+    let dic4_13_dq7: f64 = t310 + dir5_13_dq7;
+    let t569: f64 = t311 + c5 * t561 - s5 * t562;
+    let t570: f64 = -0.165 * f7at4x;
+    let dic4_22_dq7: f64 = dir6_33_dq7 + t570;
+    let t571: f64 = t310 + c5 * t566 - s5 * t568;
+    let dm44_dq7: f64 = dir5_33_dq7 + t570;
+    let t572: f64 = c4 * dir5_11_dq7 - s4 * t569;
+    let t573: f64 = c4 * dic4_12_dq7 - s4 * dic4_22_dq7;
+    let dn4at3x_dq7: f64 = c4 * dic4_13_dq7 - s4 * dir5_23_dq7;
+    let t574: f64 = s4 * dir5_11_dq7 + c4 * t569;
+    let t575: f64 = s4 * dic4_12_dq7 + c4 * dic4_22_dq7;
+    let dm34_dq7: f64 = s4 * dic4_13_dq7 + c4 * dir5_23_dq7;
+    let dir4_11_dq7: f64 = c4 * t572 - s4 * t573;
+    let dir4_13_dq7: f64 = s4 * t572 + c4 * t573;
+    let ddir4_23_dq4_dq7: f64 = s4 * dm45_dq7 - c4 * t571;
+    let dir4_23_dq7: f64 = -s4 * t571 - c4 * dm45_dq7;
+    let dir4_33_dq7: f64 = s4 * t574 + c4 * t575;
+    let t576: f64 = 0.632 * f7at3z;
+    let dic3_11_dq7: f64 = dir4_11_dq7 + t576;
+    let dic3_12_dq7: f64 = t310 - dn4at3x_dq7;
+    let dic3_13_dq7: f64 = t318 + dir4_13_dq7 - t317;
+    let t577: f64 = t310 + ddir4_23_dq4_dq7;
+    let t578: f64 = 0.165 * f7at3x;
+    let dic3_22_dq7: f64 = dm44_dq7 + t576 + t578;
+    let dic3_23_dq7: f64 = t316 + dir4_23_dq7;
+    let t579: f64 = t318 + c4 * t574 - s4 * t575 - t317;
+    let t580: f64 = t316 - dm34_dq7;
+    let dm33_dq7: f64 = dir4_33_dq7 + t578;
+    let t581: f64 = c3 * dic3_11_dq7 - s3 * t577;
+    let t582: f64 = c3 * dic3_12_dq7 - s3 * dic3_22_dq7;
+    let dn3at2x_dq7: f64 = c3 * dic3_13_dq7 - s3 * dic3_23_dq7;
+    let dm23_dq7: f64 = s3 * dic3_13_dq7 + c3 * dic3_23_dq7;
+    let dir3_11_dq7: f64 = c3 * t581 - s3 * t582;
+    let dir3_13_dq7: f64 = s3 * t581 + c3 * t582;
+    let ddir3_23_dq3_dq7: f64 = s3 * t580 - c3 * t579;
+    let dir3_23_dq7: f64 = -s3 * t579 - c3 * t580;
+    let dir3_33_dq7: f64 = s3 * (s3 * dic3_11_dq7 + c3 * t577)
+        + c3 * (s3 * dic3_12_dq7 + c3 * dic3_22_dq7);
+    let t583: f64 = s2 * dn3at2x_dq7;
+    let t584: f64 = c2 * dm33_dq7;
+    let dm12_dq7: f64 = -s2 * dir3_13_dq7 - c2 * dir3_23_dq7;
+    let dir2_33_dq7: f64 = -s2 * (-s2 * dir3_11_dq7 - c2 * ddir3_23_dq3_dq7)
+        - c2 * (t583 - t584);
+    let dm13_dq7: f64 = t584 - t583;
+    let dn4at3y_dq7: f64 = dn7at3y_dq4 - dm44_dq7;
+    let dn4at2x_dq7: f64 = c3 * dn4at3x_dq7 - s3 * dn4at3y_dq7;
+    let dm24_dq7: f64 = s3 * dn4at3x_dq7 + c3 * dn4at3y_dq7;
+    let dm14_dq7: f64 = c2 * dm34_dq7 - s2 * dn4at2x_dq7;
+    let dn5at4y_dq7: f64 = dn7at4y_dq5 + dir6_33_dq7;
+    let ddm35_dq4_dq7: f64 = c4 * dir5_12_dq7 - s4 * dn5at4y_dq7;
+    let dn5at3x_dq7: f64 = t517 + ddm35_dq4_dq7;
+    let dn5at3y_dq7: f64 = t518 - dm45_dq7;
+    let dm35_dq7: f64 = s4 * dir5_12_dq7 + c4 * dn5at4y_dq7 - dn7at4y_dq5;
+    let dn5at2x_dq7: f64 = c3 * dn5at3x_dq7 - s3 * dn5at3y_dq7;
+    let dm25_dq7: f64 = s3 * dn5at3x_dq7 + c3 * dn5at3y_dq7;
+    let dm15_dq7: f64 = c2 * dm35_dq7 - s2 * dn5at2x_dq7;
+    let dn6at5y_dq7: f64 = dn7at5y_dq6 - dm66_dq7;
+    let dn6at4x_dq7: f64 = t564 - s5 * dn6at5y_dq7;
+    let ddn6at4x_dq5_dq7: f64 = -t567 - c5 * dn6at5y_dq7;
+    let dn6at4y_dq7: f64 = t547 + dm56_dq7;
+    let dm46_dq7: f64 = t548 + ddn6at4x_dq5_dq7;
+    let ddm36_dq4_dq7: f64 = c4 * dn6at4x_dq7 - s4 * dn6at4y_dq7;
+    let dn6at3x_dq7: f64 = t549 + ddm36_dq4_dq7;
+    let dn6at3y_dq7: f64 = t550 - dm46_dq7;
+    let dm36_dq7: f64 = s4 * dn6at4x_dq7 + c4 * dn6at4y_dq7 - t547;
+    let dn6at2x_dq7: f64 = c3 * dn6at3x_dq7 - s3 * dn6at3y_dq7;
+    let dm26_dq7: f64 = s3 * dn6at3x_dq7 + c3 * dn6at3y_dq7;
+    let dm16_dq7: f64 = c2 * dm36_dq7 - s2 * dn6at2x_dq7;
+    let df7at6x_dq7: f64 = -t143 - t144;
+    let t585: f64 = 0.088 * f7at6x;
+    let df7at5x_dq7: f64 = c6 * df7at6x_dq7;
+    let df7at5z_dq7: f64 = s6 * df7at6x_dq7;
+    let ddm57_dq6_dq7: f64 = t555 + s6 * t585;
+    let dm57_dq7: f64 = t558 - c6 * t585;
+    let dn7at5x_dq7: f64 = ddm57_dq6_dq7 + 0.384 * f7at6x;
+    let dn7at5y_dq7: f64 = 0.384 * df7at5x_dq7 - n7at6x;
+    let df7at4x_dq7: f64 = c5 * df7at5x_dq7 + s5 * f7at6x;
+    let df7at4z_dq7: f64 = c5 * f7at6x - s5 * df7at5x_dq7;
+    let dn7at4x_dq7: f64 = c5 * dn7at5x_dq7 - s5 * dn7at5y_dq7;
+    let ddn7at4x_dq5_dq7: f64 = -s5 * dn7at5x_dq7 - c5 * dn7at5y_dq7;
+    let t586: f64 = 0.0825 * df7at4z_dq7;
+    let dn7at4y_dq7: f64 = dm57_dq7 + t586;
+    let dm47_dq7: f64 = ddn7at4x_dq5_dq7 - 0.0825 * df7at5z_dq7;
+    let df7at3x_dq7: f64 = c4 * df7at4x_dq7 - s4 * df7at5z_dq7;
+    let df7at3z_dq7: f64 = s4 * df7at4x_dq7 + c4 * df7at5z_dq7;
+    let ddm37_dq4_dq7: f64 = c4 * dn7at4x_dq7 - s4 * dn7at4y_dq7;
+    let dn7at3x_dq7: f64 = ddm37_dq4_dq7 + 0.316 * df7at4z_dq7;
+    let dn7at3y_dq7: f64 = 0.316 * df7at3x_dq7 - 0.0825 * df7at3z_dq7 - dm47_dq7;
+    let dm37_dq7: f64 = s4 * dn7at4x_dq7 + c4 * dn7at4y_dq7 - t586;
+    let dn7at2x_dq7: f64 = c3 * dn7at3x_dq7 - s3 * dn7at3y_dq7;
+    let dm27_dq7: f64 = s3 * dn7at3x_dq7 + c3 * dn7at3y_dq7;
+    let dm17_dq7: f64 = c2 * dm37_dq7 - s2 * dn7at2x_dq7;
+    let dtau1_dqd1: f64 = qd[1] * dir2_33_dq2 + qd[2] * dir2_33_dq3 + qd[3] * dir2_33_dq4
+        + qd[4] * dir2_33_dq5 + qd[5] * dir2_33_dq6 + qd[6] * dir2_33_dq7;
+    let t587: f64 = qd[0] * dir2_33_dq2;
+    let t588: f64 = dm13_dq2 + dm12_dq3;
+    let t589: f64 = dm14_dq2 + dm12_dq4;
+    let t590: f64 = dm15_dq2 + dm12_dq5;
+    let t591: f64 = dm16_dq2 + dm12_dq6;
+    let t592: f64 = dm17_dq2 + dm12_dq7;
+    let dtau1_dqd2: f64 = t587 + qd[1] * 2.0 * dm12_dq2 + qd[2] * t588 + qd[3] * t589
+        + qd[4] * t590 + qd[5] * t591 + qd[6] * t592;
+    let t593: f64 = qd[0] * dir2_33_dq3;
+    let t594: f64 = dm14_dq3 + dm13_dq4;
+    let t595: f64 = dm15_dq3 + dm13_dq5;
+    let t596: f64 = dm16_dq3 + dm13_dq6;
+    let t597: f64 = dm17_dq3 + dm13_dq7;
+    let dtau1_dqd3: f64 = t593 + qd[1] * t588 - qd[2] * 2.0 * t483 + qd[3] * t594
+        + qd[4] * t595 + qd[5] * t596 + qd[6] * t597;
+    let t598: f64 = qd[0] * dir2_33_dq4;
+    let t599: f64 = dm15_dq4 + dm14_dq5;
+    let t600: f64 = dm16_dq4 + dm14_dq6;
+    let t601: f64 = dm17_dq4 + dm14_dq7;
+    let dtau1_dqd4: f64 = t598 + qd[1] * t589 + qd[2] * t594 + qd[3] * 2.0 * dm14_dq4
+        + qd[4] * t599 + qd[5] * t600 + qd[6] * t601;
+    let t602: f64 = qd[0] * dir2_33_dq5;
+    let t603: f64 = dm16_dq5 + dm15_dq6;
+    let t604: f64 = dm17_dq5 + dm15_dq7;
+    let dtau1_dqd5: f64 = t602 + qd[1] * t590 + qd[2] * t595 + qd[3] * t599
+        + qd[4] * 2.0 * dm15_dq5 + qd[5] * t603 + qd[6] * t604;
+    let t605: f64 = qd[0] * dir2_33_dq6;
+    let t606: f64 = dm17_dq6 + dm16_dq7;
+    let dtau1_dqd6: f64 = t605 + qd[1] * t591 + qd[2] * t596 + qd[3] * t600
+        + qd[4] * t603 + qd[5] * 2.0 * dm16_dq6 + qd[6] * t606;
+    let t607: f64 = qd[0] * dir2_33_dq7;
+    let dtau1_dqd7: f64 = t607 + qd[1] * t592 + qd[2] * t597 + qd[3] * t601
+        + qd[4] * t604 + qd[5] * t606 + qd[6] * 2.0 * dm17_dq7;
+    let t608: f64 = dm12_dq3 - dm13_dq2;
+    let t609: f64 = dm12_dq4 - dm14_dq2;
+    let t610: f64 = dm12_dq5 - dm15_dq2;
+    let t611: f64 = dm12_dq6 - dm16_dq2;
+    let t612: f64 = dm12_dq7 - dm17_dq2;
+    let dtau2_dqd1: f64 = qd[2] * t608 - t587 + qd[3] * t609 + qd[4] * t610
+        + qd[5] * t611 + qd[6] * t612;
+    let dtau2_dqd2: f64 = qd[2] * dir3_33_dq3 + qd[3] * dir3_33_dq4 + qd[4] * dir3_33_dq5
+        + qd[5] * dir3_33_dq6 + qd[6] * dir3_33_dq7;
+    let t613: f64 = qd[1] * dir3_33_dq3;
+    let t614: f64 = n4at2x + dm23_dq4;
+    let t615: f64 = n5at2x + dm23_dq5;
+    let t616: f64 = n6at2x + dm23_dq6;
+    let t617: f64 = n7at2x + dm23_dq7;
+    let dtau2_dqd3: f64 = qd[0] * t608 + t613 + qd[2] * 2.0 * n3at2x + qd[3] * t614
+        + qd[4] * t615 + qd[5] * t616 + qd[6] * t617;
+    let t618: f64 = qd[1] * dir3_33_dq4;
+    let t619: f64 = dm25_dq4 + dm24_dq5;
+    let t620: f64 = dm26_dq4 + dm24_dq6;
+    let t621: f64 = dm27_dq4 + dm24_dq7;
+    let dtau2_dqd4: f64 = qd[0] * t609 + t618 + qd[2] * t614 + qd[3] * 2.0 * dm24_dq4
+        + qd[4] * t619 + qd[5] * t620 + qd[6] * t621;
+    let t622: f64 = qd[1] * dir3_33_dq5;
+    let t623: f64 = dm26_dq5 + dm25_dq6;
+    let t624: f64 = dm27_dq5 + dm25_dq7;
+    let dtau2_dqd5: f64 = qd[0] * t610 + t622 + qd[2] * t615 + qd[3] * t619
+        + qd[4] * 2.0 * dm25_dq5 + qd[5] * t623 + qd[6] * t624;
+    let t625: f64 = qd[1] * dir3_33_dq6;
+    let t626: f64 = dm27_dq6 + dm26_dq7;
+    let dtau2_dqd6: f64 = qd[0] * t611 + t625 + qd[2] * t616 + qd[3] * t620
+        + qd[4] * t623 + qd[5] * 2.0 * dm26_dq6 + qd[6] * t626;
+    let t627: f64 = qd[1] * dir3_33_dq7;
+    let dtau2_dqd7: f64 = qd[0] * t612 + t627 + qd[2] * t617 + qd[3] * t621
+        + qd[4] * t624 + qd[5] * t626 + qd[6] * 2.0 * dm27_dq7;
+    let t628: f64 = dm13_dq2 - dm12_dq3;
+    let t629: f64 = dm13_dq4 - dm14_dq3;
+    let t630: f64 = dm13_dq5 - dm15_dq3;
+    let t631: f64 = dm13_dq6 - dm16_dq3;
+    let t632: f64 = dm13_dq7 - dm17_dq3;
+    let dtau3_dqd1: f64 = qd[1] * t628 - t593 + qd[3] * t629 + qd[4] * t630
+        + qd[5] * t631 + qd[6] * t632;
+    let t633: f64 = dm23_dq4 - n4at2x;
+    let t634: f64 = dm23_dq5 - n5at2x;
+    let t635: f64 = dm23_dq6 - n6at2x;
+    let t636: f64 = dm23_dq7 - n7at2x;
+    let dtau3_dqd2: f64 = qd[0] * t628 - t613 + qd[3] * t633 + qd[4] * t634
+        + qd[5] * t635 + qd[6] * t636;
+    let dtau3_dqd3: f64 = qd[3] * dm33_dq4 + qd[4] * dm33_dq5 + qd[5] * dm33_dq6
+        + qd[6] * dm33_dq7;
+    let t637: f64 = qd[2] * dm33_dq4;
+    let t638: f64 = dm35_dq4 + dm34_dq5;
+    let t639: f64 = dm36_dq4 + dm34_dq6;
+    let t640: f64 = dm37_dq4 + dm34_dq7;
+    let dtau3_dqd4: f64 = qd[0] * t629 + qd[1] * t633 + t637 + qd[3] * 2.0 * n4at3x
+        + qd[4] * t638 + qd[5] * t639 + qd[6] * t640;
+    let t641: f64 = qd[2] * dm33_dq5;
+    let t642: f64 = dm36_dq5 + dm35_dq6;
+    let t643: f64 = dm37_dq5 + dm35_dq7;
+    let dtau3_dqd5: f64 = qd[0] * t630 + qd[1] * t634 + t641 + qd[3] * t638
+        + qd[4] * 2.0 * dm35_dq5 + qd[5] * t642 + qd[6] * t643;
+    let t644: f64 = qd[2] * dm33_dq6;
+    let t645: f64 = dm37_dq6 + dm36_dq7;
+    let dtau3_dqd6: f64 = qd[0] * t631 + qd[1] * t635 + t644 + qd[3] * t639
+        + qd[4] * t642 + qd[5] * 2.0 * dm36_dq6 + qd[6] * t645;
+    let t646: f64 = qd[2] * dm33_dq7;
+    let dtau3_dqd7: f64 = qd[0] * t632 + qd[1] * t636 + t646 + qd[3] * t640
+        + qd[4] * t643 + qd[5] * t645 + qd[6] * 2.0 * dm37_dq7;
+    let t647: f64 = dm14_dq2 - dm12_dq4;
+    let t648: f64 = dm14_dq3 - dm13_dq4;
+    let t649: f64 = dm14_dq5 - dm15_dq4;
+    let t650: f64 = dm14_dq6 - dm16_dq4;
+    let t651: f64 = dm14_dq7 - dm17_dq4;
+    let dtau4_dqd1: f64 = qd[1] * t647 - t598 + qd[2] * t648 + qd[4] * t649
+        + qd[5] * t650 + qd[6] * t651;
+    let t652: f64 = n4at2x - dm23_dq4;
+    let t653: f64 = dm24_dq5 - dm25_dq4;
+    let t654: f64 = dm24_dq6 - dm26_dq4;
+    let t655: f64 = dm24_dq7 - dm27_dq4;
+    let dtau4_dqd2: f64 = qd[0] * t647 - t618 + qd[2] * t652 + qd[4] * t653
+        + qd[5] * t654 + qd[6] * t655;
+    let t656: f64 = dm34_dq5 - dm35_dq4;
+    let t657: f64 = dm34_dq6 - dm36_dq4;
+    let t658: f64 = dm34_dq7 - dm37_dq4;
+    let dtau4_dqd3: f64 = qd[0] * t648 + qd[1] * t652 - t637 + qd[4] * t656
+        + qd[5] * t657 + qd[6] * t658;
+    let dtau4_dqd4: f64 = qd[4] * dm44_dq5 + qd[5] * dm44_dq6 + qd[6] * dm44_dq7;
+    let t659: f64 = qd[3] * dm44_dq5;
+    let t660: f64 = ddn6at4x_dq5_dq5 + dm45_dq6;
+    let t661: f64 = ddn7at4x_dq5_dq5 + dm45_dq7;
+    let dtau4_dqd5: f64 = qd[0] * t649 + qd[1] * t653 + qd[2] * t656 + t659
+        + qd[4] * 2.0 * dm45_dq5 + qd[5] * t660 + qd[6] * t661;
+    let t662: f64 = qd[3] * dm44_dq6;
+    let t663: f64 = dm47_dq6 + dm46_dq7;
+    let dtau4_dqd6: f64 = qd[0] * t650 + qd[1] * t654 + qd[2] * t657 + t662
+        + qd[4] * t660 + qd[5] * 2.0 * dm46_dq6 + qd[6] * t663;
+    let t664: f64 = qd[3] * dm44_dq7;
+    let dtau4_dqd7: f64 = qd[0] * t651 + qd[1] * t655 + qd[2] * t658 + t664
+        + qd[4] * t661 + qd[5] * t663 + qd[6] * 2.0 * dm47_dq7;
+    let t665: f64 = dm15_dq2 - dm12_dq5;
+    let t666: f64 = dm15_dq3 - dm13_dq5;
+    let t667: f64 = dm15_dq4 - dm14_dq5;
+    let t668: f64 = dm15_dq6 - dm16_dq5;
+    let t669: f64 = dm15_dq7 - dm17_dq5;
+    let dtau5_dqd1: f64 = qd[1] * t665 - t602 + qd[2] * t666 + qd[3] * t667
+        + qd[5] * t668 + qd[6] * t669;
+    let t670: f64 = n5at2x - dm23_dq5;
+    let t671: f64 = dm25_dq4 - dm24_dq5;
+    let t672: f64 = dm25_dq6 - dm26_dq5;
+    let t673: f64 = dm25_dq7 - dm27_dq5;
+    let dtau5_dqd2: f64 = qd[0] * t665 - t622 + qd[2] * t670 + qd[3] * t671
+        + qd[5] * t672 + qd[6] * t673;
+    let t674: f64 = dm35_dq4 - dm34_dq5;
+    let t675: f64 = dm35_dq6 - dm36_dq5;
+    let t676: f64 = dm35_dq7 - dm37_dq5;
+    let dtau5_dqd3: f64 = qd[0] * t666 + qd[1] * t670 - t641 + qd[3] * t674
+        + qd[5] * t675 + qd[6] * t676;
+    let t677: f64 = dm45_dq6 - ddn6at4x_dq5_dq5;
+    let t678: f64 = dm45_dq7 - ddn7at4x_dq5_dq5;
+    let dtau5_dqd4: f64 = qd[0] * t667 + qd[1] * t671 + qd[2] * t674 - t659
+        + qd[5] * t677 + qd[6] * t678;
+    let dtau5_dqd5: f64 = qd[5] * dir6_33_dq6 + qd[6] * dir6_33_dq7;
+    let t679: f64 = qd[4] * dir6_33_dq6;
+    let t680: f64 = dm57_dq6 + dm56_dq7;
+    let dtau5_dqd6: f64 = qd[0] * t668 + qd[1] * t672 + qd[2] * t675 + qd[3] * t677
+        + t679 + qd[5] * 2.0 * n6at5x + qd[6] * t680;
+    let t681: f64 = qd[4] * dir6_33_dq7;
+    let dtau5_dqd7: f64 = qd[0] * t669 + qd[1] * t673 + qd[2] * t676 + qd[3] * t678
+        + t681 + qd[5] * t680 + qd[6] * 2.0 * dm57_dq7;
+    let t682: f64 = dm16_dq2 - dm12_dq6;
+    let t683: f64 = dm16_dq3 - dm13_dq6;
+    let t684: f64 = dm16_dq4 - dm14_dq6;
+    let t685: f64 = dm16_dq5 - dm15_dq6;
+    let t686: f64 = dm16_dq7 - dm17_dq6;
+    let dtau6_dqd1: f64 = qd[1] * t682 - t605 + qd[2] * t683 + qd[3] * t684
+        + qd[4] * t685 + qd[6] * t686;
+    let t687: f64 = n6at2x - dm23_dq6;
+    let t688: f64 = dm26_dq4 - dm24_dq6;
+    let t689: f64 = dm26_dq5 - dm25_dq6;
+    let t690: f64 = dm26_dq7 - dm27_dq6;
+    let dtau6_dqd2: f64 = qd[0] * t682 - t625 + qd[2] * t687 + qd[3] * t688
+        + qd[4] * t689 + qd[6] * t690;
+    let t691: f64 = dm36_dq4 - dm34_dq6;
+    let t692: f64 = dm36_dq5 - dm35_dq6;
+    let t693: f64 = dm36_dq7 - dm37_dq6;
+    let dtau6_dqd3: f64 = qd[0] * t683 + qd[1] * t687 - t644 + qd[3] * t691
+        + qd[4] * t692 + qd[6] * t693;
+    let t694: f64 = ddn6at4x_dq5_dq5 - dm45_dq6;
+    let t695: f64 = dm46_dq7 - dm47_dq6;
+    let dtau6_dqd4: f64 = qd[0] * t684 + qd[1] * t688 + qd[2] * t691 - t662
+        + qd[4] * t694 + qd[6] * t695;
+    let t696: f64 = dm56_dq7 - dm57_dq6;
+    let dtau6_dqd5: f64 = qd[0] * t685 + qd[1] * t689 + qd[2] * t692 + qd[3] * t694
+        - t679 + qd[6] * t696;
+    let dtau6_dqd6: f64 = qd[6] * dm66_dq7;
+    let t697: f64 = qd[5] * dm66_dq7;
+    let dtau6_dqd7: f64 = qd[0] * t686 + qd[1] * t690 + qd[2] * t693 + qd[3] * t695
+        + qd[4] * t696 + t697 + qd[6] * 2.0 * n7at6x;
+    let t698: f64 = dm17_dq2 - dm12_dq7;
+    let t699: f64 = dm17_dq3 - dm13_dq7;
+    let t700: f64 = dm17_dq4 - dm14_dq7;
+    let t701: f64 = dm17_dq5 - dm15_dq7;
+    let t702: f64 = dm17_dq6 - dm16_dq7;
+    let dtau7_dqd1: f64 = qd[1] * t698 - t607 + qd[2] * t699 + qd[3] * t700
+        + qd[4] * t701 + qd[5] * t702;
+    let t703: f64 = n7at2x - dm23_dq7;
+    let t704: f64 = dm27_dq4 - dm24_dq7;
+    let t705: f64 = dm27_dq5 - dm25_dq7;
+    let t706: f64 = dm27_dq6 - dm26_dq7;
+    let dtau7_dqd2: f64 = qd[0] * t698 - t627 + qd[2] * t703 + qd[3] * t704
+        + qd[4] * t705 + qd[5] * t706;
+    let t707: f64 = dm37_dq4 - dm34_dq7;
+    let t708: f64 = dm37_dq5 - dm35_dq7;
+    let t709: f64 = dm37_dq6 - dm36_dq7;
+    let dtau7_dqd3: f64 = qd[0] * t699 + qd[1] * t703 - t646 + qd[3] * t707
+        + qd[4] * t708 + qd[5] * t709;
+    let t710: f64 = ddn7at4x_dq5_dq5 - dm45_dq7;
+    let t711: f64 = dm47_dq6 - dm46_dq7;
+    let dtau7_dqd4: f64 = qd[0] * t700 + qd[1] * t704 + qd[2] * t707 - t664
+        + qd[4] * t710 + qd[5] * t711;
+    let t712: f64 = dm57_dq6 - dm56_dq7;
+    let dtau7_dqd5: f64 = qd[0] * t701 + qd[1] * t705 + qd[2] * t708 + qd[3] * t710
+        - t681 + qd[5] * t712;
+    let dtau7_dqd6: f64 = qd[0] * t702 + qd[1] * t706 + qd[2] * t709 + qd[3] * t711
+        + qd[4] * t712 - t697;
     (
         [
             [0.0, dtau1_dq2, dtau1_dq3, dtau1_dq4, dtau1_dq5, dtau1_dq6, dtau1_dq7],
@@ -6237,15 +5982,7 @@ pub fn inverse_dynamics_derivatives(
                 dtau6_dqd6,
                 dtau6_dqd7,
             ],
-            [
-                dtau7_dqd1,
-                dtau7_dqd2,
-                dtau7_dqd3,
-                dtau7_dqd4,
-                dtau7_dqd5,
-                dtau7_dqd6,
-                dtau7_dqd7,
-            ],
+            [dtau7_dqd1, dtau7_dqd2, dtau7_dqd3, dtau7_dqd4, dtau7_dqd5, dtau7_dqd6, 0.0],
         ],
     )
 }
@@ -7383,7 +7120,7 @@ pub fn forward_dynamics_batch(
 
 /// The derivatives of `forward_dynamics` under torques `τ`: `(∂q̈/∂q, ∂q̈/∂q̇, M⁻¹)`, row `i`, column `j` the derivative of `q̈ᵢ` by `qⱼ` (by `q̇ⱼ`, by `τⱼ`): 1/s², 1/s and 1/(kg·m²) for revolute joints.
 ///
-/// What a linearisation of `ẋ = f(x, τ)`, `x = [q; q̇]`, needs: `A = [[0, I], [∂q̈/∂q, ∂q̈/∂q̇]]`, `B = [[0], [M⁻¹]]`. Coulomb friction adds nothing, as for `inverse_dynamics_derivatives`. Exact: `∂q̈/∂x = −M⁻¹ ∂τ/∂x` at `q̈ = forward_dynamics(q, q̇, τ)` (`τ(q, q̇, q̈(q, q̇, τ))` is `τ` itself), with `∂τ/∂x` the torques' graph differentiated at those accelerations held fixed, and `M⁻¹` applied by the factors `M = L D Lᵀ` that forward dynamics computes.
+/// What a linearisation of `ẋ = f(x, τ)`, `x = [q; q̇]`, needs: `A = [[0, I], [∂q̈/∂q, ∂q̈/∂q̇]]`, `B = [[0], [M⁻¹]]`. Coulomb friction adds nothing, as for `inverse_dynamics_derivatives`. Exact: `∂q̈/∂x = −M⁻¹ ∂τ/∂x` at `q̈ = forward_dynamics(q, q̇, τ)` (`τ(q, q̇, q̈(q, q̇, τ))` is `τ` itself), with `∂τ/∂x` the torques' graph differentiated at those accelerations held fixed (or, where it takes fewer operations, `∂τ/∂q̇ = 2C + diag(viscous)` from the Christoffel symbols of `M`), and `M⁻¹` applied by the factors `M = L D Lᵀ` that forward dynamics computes.
 ///
 /// Steps:
 /// 1. Each joint frame in the one before it: its placement, then its joint's motion.
@@ -7393,10 +7130,10 @@ pub fn forward_dynamics_batch(
 /// 5. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
 /// 6. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
 /// 7. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
-/// 8. `∂τ/∂qⱼ`, `∂τ/∂q̇ⱼ` of the torques at those accelerations (`dtau1_dq2`, `dtau1_dqd2`).
+/// 8. `∂τ/∂qⱼ` of the torques at those accelerations (`dtau1_dq2`), and `∂τ/∂q̇ = 2C + diag(viscous)` from the Christoffel symbols of `M` (`dtau1_dqd2`).
 /// 9. Each column of `∂q̈/∂q`, `∂q̈/∂q̇` and `M⁻¹` by the same factors: `M x = −∂τ/∂xⱼ`, `M x = eⱼ` (`dqdd1_dq2`, `dqdd1_dtau2`).
 ///
-/// Computed in the unrolled Newton–Euler (5414 mul, 4602 add, 7 div, 6 trig).
+/// Computed in the unrolled recursion (4393 mul, 3881 add, 7 div, 6 trig; the unrolled Newton–Euler would take 5414 mul, 4602 add, 7 div, 6 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -7419,8 +7156,94 @@ pub fn forward_dynamics_derivatives(
         q[6],
     ]);
     let (
-        ddw2y_dqd2,
-        dddw2y_dq2_dqd2,
+        t1,
+        t2,
+        t5,
+        t7,
+        n7at6x,
+        t11,
+        t13,
+        m67,
+        t17,
+        t18,
+        t19,
+        t20,
+        dir7_23_dq7,
+        ir7_23,
+        t21,
+        t22,
+        t23,
+        t24,
+        t30,
+        t31,
+        hr6x,
+        n6at5x,
+        t36,
+        t37,
+        t39,
+        t40,
+        t42,
+        t43,
+        t44,
+        t45,
+        t46,
+        t47,
+        dir6_23_dq6,
+        t48,
+        t49,
+        t50,
+        t51,
+        t52,
+        t53,
+        n4at3x,
+        n3at2x,
+        n4at2x,
+        dm35_dq4,
+        n5at2x,
+        f6at5x,
+        t155,
+        f6at4x,
+        f6at3y,
+        t156,
+        t158,
+        dn6at4x_dq5,
+        t159,
+        t160,
+        f6at3x,
+        f6at3z,
+        dm36_dq4,
+        t165,
+        t166,
+        t167,
+        n6at2x,
+        f7at6x,
+        t170,
+        f7at5x,
+        f7at5z,
+        t171,
+        dm57_dq6,
+        t172,
+        t173,
+        t174,
+        t175,
+        t176,
+        t177,
+        f7at4x,
+        f7at4z,
+        t178,
+        t179,
+        dn7at4x_dq5,
+        t180,
+        t181,
+        f7at3x,
+        f7at3z,
+        dm37_dq4,
+        t186,
+        t187,
+        t188,
+        n7at2x,
+        t191,
+        t192,
         da2y_dq2,
         a3z,
         ddw2y_dq2,
@@ -7429,131 +7252,109 @@ pub fn forward_dynamics_derivatives(
         w3y,
         da3y_dq3,
         a3y,
-        t64,
-        t65,
+        t195,
+        t196,
         w3z,
-        t70,
-        t71,
-        t72,
-        t74,
-        t76,
+        t201,
+        t202,
+        t203,
+        t205,
+        t207,
         w4x,
         w4y,
-        t80,
-        t81,
+        t211,
+        t212,
         w4z,
-        t86,
-        t87,
-        t88,
-        t89,
+        t217,
+        t218,
+        t219,
+        t220,
         w5x,
         w5y,
-        t94,
-        t95,
+        t225,
+        t226,
         w5z,
-        t99,
-        t100,
-        t101,
-        t104,
+        t230,
+        t231,
+        t232,
+        t235,
         w6x,
         w6y,
-        t108,
-        t109,
+        t239,
+        t240,
         w6z,
-        t114,
-        t115,
-        t116,
-        t117,
+        t245,
+        t246,
+        t247,
+        t248,
         w7x,
         w7y,
-        t122,
-        t123,
+        t253,
+        t254,
         w7z,
-        t127,
-        t128,
-        t129,
-        t130,
-        t131,
-        t132,
-        t133,
-        t134,
+        t258,
+        t259,
+        t260,
+        t261,
+        t262,
+        t263,
         iw7x,
-        t135,
-        t136,
         iw7y,
         iw7z,
-        t137,
-        t138,
-        t139,
-        t140,
-        t142,
-        t143,
-        t144,
-        t145,
-        t146,
+        t265,
+        t266,
+        t267,
+        t268,
+        t270,
+        t271,
+        t272,
         iw6x,
-        t147,
-        t148,
         iw6y,
         iw6z,
-        t149,
-        t150,
-        t151,
-        t152,
-        t154,
-        t155,
-        t156,
-        t157,
-        t158,
+        t274,
+        t275,
+        t276,
+        t277,
+        t279,
+        t280,
+        t281,
         iw5x,
-        t159,
-        t160,
         iw5y,
         iw5z,
-        t161,
-        t162,
-        t163,
-        t164,
-        t166,
-        t167,
-        t168,
-        t169,
-        t170,
+        t283,
+        t284,
+        t285,
+        t286,
+        t288,
+        t289,
+        t290,
         iw4x,
-        t171,
-        t172,
         iw4y,
         iw4z,
-        t173,
-        t174,
-        t175,
-        t176,
-        t177,
-        t178,
-        t179,
-        t180,
-        t181,
+        t292,
+        t293,
+        t294,
+        t295,
+        t296,
+        t297,
+        t298,
         iw3x,
-        t182,
-        t183,
         iw3y,
         iw3z,
-        t184,
-        t185,
-        t186,
-        t187,
+        t300,
+        t301,
+        t302,
+        t303,
         u2_12,
-        t191,
-        t192,
-        t193,
-        t195,
+        t307,
+        t308,
+        t309,
         iw2x,
-        t197,
         iw2y,
-        t198,
-        t199,
-        t200,
-        t201,
+        t312,
+        t313,
+        t314,
+        t315,
         inv_d1,
         l21,
         l31,
@@ -7589,52 +7390,52 @@ pub fn forward_dynamics_derivatives(
         qdd3,
         qdd2,
         qdd1,
-        dw3x_dq2,
+        t316,
         dw3y_dq2,
         da3x_dq2,
         da3y_dq2,
-        t202,
-        t204,
-        t205,
-        t206,
-        t207,
-        t208,
-        t209,
+        t317,
+        t319,
+        t320,
+        t321,
+        t322,
+        t323,
+        t324,
         dw4x_dq2,
         dw4y_dq2,
-        t212,
-        t213,
-        t214,
-        t215,
-        t216,
-        t217,
-        t218,
+        t325,
+        t326,
+        t327,
+        t328,
+        t329,
+        t330,
+        t331,
         dw5x_dq2,
         dw5y_dq2,
-        t219,
-        t220,
-        t221,
-        t222,
-        t223,
-        t224,
-        t225,
+        t332,
+        t333,
+        t334,
+        t335,
+        t336,
+        t337,
+        t338,
         dw6x_dq2,
         dw6y_dq2,
-        t226,
-        t227,
-        t228,
-        t229,
-        t230,
-        t231,
-        t232,
+        t339,
+        t340,
+        t341,
+        t342,
+        t343,
+        t344,
+        t345,
         dw7x_dq2,
         dw7y_dq2,
-        t233,
-        t234,
-        t235,
-        t236,
-        t237,
-        t238,
+        t346,
+        t347,
+        t348,
+        t349,
+        t350,
+        t351,
         diw7x_dq2,
         diw7y_dq2,
         diw7z_dq2,
@@ -7647,58 +7448,53 @@ pub fn forward_dynamics_derivatives(
         diw4x_dq2,
         diw4y_dq2,
         diw4z_dq2,
-        t239,
         diw3x_dq2,
-        t240,
         diw3y_dq2,
-        t241,
         diw3z_dq2,
         du2_12_dq2,
         diw2x_dq2,
         diw2y_dq2,
-        t242,
-        t243,
         diw2z_dq2,
         dw3y_dq3,
-        t244,
-        t245,
-        t246,
-        t247,
+        t352,
+        t353,
+        t354,
+        t355,
         dw4x_dq3,
-        dw4y_dq3,
-        t248,
-        t249,
-        t250,
-        t251,
-        t252,
-        t253,
-        t254,
+        t356,
+        t357,
+        t358,
+        t359,
+        t360,
+        t361,
+        t362,
+        t363,
         dw5x_dq3,
         dw5y_dq3,
-        t255,
-        t256,
-        t257,
-        t258,
-        t259,
-        t260,
-        t261,
+        t364,
+        t365,
+        t366,
+        t367,
+        t368,
+        t369,
+        t370,
         dw6x_dq3,
         dw6y_dq3,
-        t262,
-        t263,
-        t264,
-        t265,
-        t266,
-        t267,
-        t268,
+        t371,
+        t372,
+        t373,
+        t374,
+        t375,
+        t376,
+        t377,
         dw7x_dq3,
         dw7y_dq3,
-        t269,
-        t270,
-        t271,
-        t272,
-        t273,
-        t274,
+        t378,
+        t379,
+        t380,
+        t381,
+        t382,
+        t383,
         diw7x_dq3,
         diw7y_dq3,
         diw7z_dq3,
@@ -7715,35 +7511,35 @@ pub fn forward_dynamics_derivatives(
         diw3y_dq3,
         diw3z_dq3,
         dw4y_dq4,
-        t275,
-        t276,
-        t277,
+        t384,
+        t385,
+        t386,
         dw5x_dq4,
         dw6z_dq4,
-        t278,
-        t279,
-        t280,
-        t281,
-        t282,
-        t283,
-        t284,
+        t387,
+        t388,
+        t389,
+        t390,
+        t391,
+        t392,
+        t393,
         dw6x_dq4,
         dw6y_dq4,
-        t285,
-        t286,
-        t287,
-        t288,
-        t289,
-        t290,
-        t291,
+        t394,
+        t395,
+        t396,
+        t397,
+        t398,
+        t399,
+        t400,
         dw7x_dq4,
         dw7y_dq4,
-        t292,
-        t293,
-        t294,
-        t295,
-        t296,
-        t297,
+        t401,
+        t402,
+        t403,
+        t404,
+        t405,
+        t406,
         diw7x_dq4,
         diw7y_dq4,
         diw7z_dq4,
@@ -7757,28 +7553,28 @@ pub fn forward_dynamics_derivatives(
         diw4y_dq4,
         diw4z_dq4,
         dw5y_dq5,
-        t298,
-        t299,
-        t300,
-        t301,
-        t302,
+        t407,
+        t408,
+        t409,
+        t410,
+        t411,
         dw6x_dq5,
         dw7z_dq5,
-        t303,
-        t304,
-        t305,
-        t306,
-        t307,
-        t308,
-        t309,
+        t412,
+        t413,
+        t414,
+        t415,
+        t416,
+        t417,
+        t418,
         dw7x_dq5,
         dw7y_dq5,
-        t310,
-        t311,
-        t312,
-        t313,
-        t314,
-        t315,
+        t419,
+        t420,
+        t421,
+        t422,
+        t423,
+        t424,
         diw7x_dq5,
         diw7y_dq5,
         diw7z_dq5,
@@ -7789,17 +7585,17 @@ pub fn forward_dynamics_derivatives(
         diw5y_dq5,
         diw5z_dq5,
         dw6y_dq6,
-        t316,
-        t317,
-        t318,
+        t425,
+        t426,
+        t427,
         dw7x_dq6,
-        dw7y_dq6,
-        t319,
-        t320,
-        t321,
-        t322,
-        t323,
-        t324,
+        t428,
+        t429,
+        t430,
+        t431,
+        t432,
+        t433,
+        t434,
         diw7x_dq6,
         diw7y_dq6,
         diw7z_dq6,
@@ -7807,607 +7603,692 @@ pub fn forward_dynamics_derivatives(
         diw6y_dq6,
         diw6z_dq6,
         dw7y_dq7,
-        t325,
-        t326,
-        t327,
+        t435,
+        t436,
+        t437,
         diw7x_dq7,
         diw7y_dq7,
         diw7z_dq7,
-        dtau7_dqd1,
-        dtau6_dqd1,
-        dtau5_dqd1,
-        dtau4_dqd1,
-        dtau3_dqd1,
-        dtau2_dqd1,
-        t444,
-        t445,
-        t446,
-        t447,
-        t449,
-        t450,
-        dw4x_dqd2,
-        t451,
-        t452,
-        t453,
-        t454,
-        t455,
-        t456,
-        t457,
-        t458,
-        dw5x_dqd2,
-        dw5y_dqd2,
-        t459,
-        t460,
-        t461,
-        t462,
-        t463,
-        t464,
-        t465,
-        dw6x_dqd2,
-        dw6y_dqd2,
-        t466,
-        t467,
-        t472,
-        diw6x_dqd2,
-        diw6y_dqd2,
-        diw6z_dqd2,
-        diw5x_dqd2,
-        diw5y_dqd2,
-        diw5z_dqd2,
-        diw4x_dqd2,
-        diw4y_dqd2,
-        diw4z_dqd2,
-        diw3x_dqd2,
-        diw3y_dqd2,
-        diw3z_dqd2,
-        t479,
-        t480,
-        t481,
-        t482,
-        t483,
-        t484,
-        t487,
-        t488,
-        t489,
-        t490,
-        ddw5z_dqd2,
-        t491,
-        t492,
-        t494,
-        t496,
-        t497,
-        t498,
-        t499,
-        t500,
-        t501,
-        t504,
-        t507,
-        t508,
-        t510,
-        t517,
-        t518,
-        t519,
-        t520,
-        t521,
-        dtau7_dqd2,
-        t522,
-        t523,
-        t524,
+        dm12_dq2,
+        dir2_33_dq2,
+        dm13_dq2,
+        dm14_dq2,
+        dm15_dq2,
+        dm16_dq2,
+        dm17_dq2,
+        dir3_33_dq3,
+        t440,
+        dm12_dq3,
+        dir2_33_dq3,
+        dm14_dq3,
+        dm15_dq3,
+        dm16_dq3,
+        dm17_dq3,
+        dm33_dq4,
+        dm23_dq4,
+        dir3_33_dq4,
+        dm12_dq4,
+        dir2_33_dq4,
+        dm13_dq4,
+        dm24_dq4,
+        dm14_dq4,
+        dm25_dq4,
+        dm15_dq4,
+        dn6at3y_dq4,
+        dm26_dq4,
+        dm16_dq4,
+        dn7at3y_dq4,
+        dm27_dq4,
+        dm17_dq4,
+        dm45_dq5,
+        dm44_dq5,
+        dm34_dq5,
+        dm33_dq5,
+        dm23_dq5,
+        dir3_33_dq5,
+        dm12_dq5,
+        dir2_33_dq5,
+        dm13_dq5,
+        dm24_dq5,
+        dm14_dq5,
+        dm35_dq5,
+        dm25_dq5,
+        dm15_dq5,
+        ddn6at4x_dq5_dq5,
+        dn6at4y_dq5,
+        ddm36_dq4_dq5,
     ) = {
-        let hr7x: f64 = 0.007_735_484_874 * c7 + 0.003_127_439_543_999_999_6 * s7;
-        let t1: f64 = 0.007_735_484_874 * s7;
-        let t2: f64 = 0.003_127_439_543_999_999_6 * c7;
-        let hr7z: f64 = t1 - t2;
-        let t3: f64 = 0.000_395_108_718_315_752 * s7;
-        let t4: f64 = 0.015_320_008_390_949_585 * c7 + t3;
-        let t5: f64 = -0.000_395_108_718_315_752 * c7;
-        let t6: f64 = t5 - 0.012_899_064_612_428_356 * s7;
-        let t7: f64 = 0.001_672_482_661_783_778 * c7;
-        let t8: f64 = 0.000_548_359_106_408_232 * s7;
-        let n7at6x: f64 = t8 - t7;
-        let t9: f64 = t5 + 0.015_320_008_390_949_585 * s7;
-        let t10: f64 = 0.012_899_064_612_428_356 * c7 - t3;
-        let t11: f64 = 0.001_672_482_661_783_778 * s7;
-        let t12: f64 = 0.000_548_359_106_408_232 * c7;
-        let m67: f64 = -t11 - t12;
-        let ir7_11: f64 = c7 * t4 - s7 * t6;
-        let ir7_13: f64 = s7 * t4 + c7 * t6;
-        let ir7_23: f64 = t11 + t12;
-        let ir7_33: f64 = s7 * t9 + c7 * t10;
-        let t13: f64 = -0.088 * hr7z;
-        let t14: f64 = 0.176 * hr7x;
+        let t1: f64 = 0.007_735_484_874 * c7;
+        let t2: f64 = 0.003_127_439_543_999_999_6 * s7;
+        let hr7x: f64 = t1 + t2;
+        let t3: f64 = 0.007_735_484_874 * s7;
+        let t4: f64 = 0.003_127_439_543_999_999_6 * c7;
+        let hr7z: f64 = t3 - t4;
+        let t5: f64 = 0.000_395_108_718_315_752 * s7;
+        let t6: f64 = 0.015_320_008_390_949_585 * c7 + t5;
+        let t7: f64 = 0.000_395_108_718_315_752 * c7;
+        let t8: f64 = -t7 - 0.012_899_064_612_428_356 * s7;
+        let t9: f64 = 0.001_672_482_661_783_778 * c7;
+        let t10: f64 = 0.000_548_359_106_408_232 * s7;
+        let n7at6x: f64 = t10 - t9;
+        let t11: f64 = 0.015_320_008_390_949_585 * s7;
+        let t12: f64 = t11 - t7;
+        let t13: f64 = 0.012_899_064_612_428_356 * c7;
+        let t14: f64 = t13 - t5;
+        let t15: f64 = 0.001_672_482_661_783_778 * s7;
+        let t16: f64 = 0.000_548_359_106_408_232 * c7;
+        let m67: f64 = -t15 - t16;
+        let t17: f64 = c7 * t6;
+        let t18: f64 = s7 * t8;
+        let ir7_11: f64 = t17 - t18;
+        let t19: f64 = s7 * t6;
+        let t20: f64 = c7 * t8;
+        let ir7_13: f64 = t19 + t20;
+        let dir7_23_dq7: f64 = t9 - t10;
+        let ir7_23: f64 = t15 + t16;
+        let t21: f64 = c7 * t12;
+        let t22: f64 = -s7 * t14;
+        let t23: f64 = s7 * t12;
+        let t24: f64 = c7 * t14;
+        let ir7_33: f64 = t23 + t24;
+        let t25: f64 = -0.088 * hr7z;
+        let t26: f64 = 0.176 * hr7x;
         let hc6x: f64 = hr7x + 0.164_967_552_695_000_02;
         let hc6z: f64 = hr7z - 0.017_527_158_935_000_002;
         let ic6_11: f64 = ir7_11 + 0.002_480_460_358_170_789_3;
         let ic6_12: f64 = 0.005_511_034_382_675_315 - n7at6x;
-        let ic6_13: f64 = ir7_13 + t13 - 0.000_103_758_917_218_684_92;
-        let t15: f64 = t7 - t8 + 0.005_511_034_382_675_315;
-        let ic6_22: f64 = t14 + 0.021_173_300_468_467_895;
+        let ic6_13: f64 = ir7_13 + t25 - 0.000_103_758_917_218_684_92;
+        let t27: f64 = dir7_23_dq7 + 0.005_511_034_382_675_315;
+        let ic6_22: f64 = t26 + 0.021_173_300_468_467_895;
         let ic6_23: f64 = ir7_23 + 0.000_093_569_097_314_605;
-        let t16: f64 = c7 * t9 - s7 * t10 + t13 - 0.000_103_758_917_218_684_92;
-        let t17: f64 = 0.000_093_569_097_314_605 - m67;
-        let m66: f64 = ir7_33 + t14 + 0.017_490_442_598_238_946;
-        let hr6x: f64 = c6 * hc6x + 0.068_832_705_569 * s6;
-        let t18: f64 = s6 * hc6x;
-        let t19: f64 = 0.068_832_705_569 * c6;
-        let hr6z: f64 = t18 - t19;
-        let t20: f64 = c6 * ic6_11 - s6 * t15;
-        let t21: f64 = c6 * ic6_12 - s6 * ic6_22;
+        let t28: f64 = t21 + t22 + t25 - 0.000_103_758_917_218_684_92;
+        let t29: f64 = 0.000_093_569_097_314_605 - m67;
+        let m66: f64 = ir7_33 + t26 + 0.017_490_442_598_238_946;
+        let t30: f64 = c6 * hc6x;
+        let t31: f64 = 0.068_832_705_569 * s6;
+        let hr6x: f64 = t30 + t31;
+        let t32: f64 = s6 * hc6x;
+        let t33: f64 = 0.068_832_705_569 * c6;
+        let hr6z: f64 = t32 - t33;
+        let t34: f64 = c6 * ic6_11 - s6 * t27;
+        let t35: f64 = c6 * ic6_12 - s6 * ic6_22;
         let n6at5x: f64 = c6 * ic6_13 - s6 * ic6_23;
-        let t22: f64 = s6 * ic6_11 + c6 * t15;
-        let t23: f64 = s6 * ic6_12 + c6 * ic6_22;
-        let m56: f64 = s6 * ic6_13 + c6 * ic6_23;
-        let ir6_11: f64 = c6 * t20 - s6 * t21;
-        let ir6_13: f64 = s6 * t20 + c6 * t21;
-        let ir6_23: f64 = -s6 * t16 - c6 * t17;
-        let ir6_33: f64 = s6 * t22 + c6 * t23;
-        let t24: f64 = 0.768 * hr6z;
-        let t25: f64 = -0.384 * hr6x;
-        let t26: f64 = 0.384 * hc6z;
+        let t36: f64 = s6 * ic6_11;
+        let t37: f64 = c6 * t27;
+        let t38: f64 = t36 + t37;
+        let t39: f64 = s6 * ic6_12;
+        let t40: f64 = c6 * ic6_22;
+        let t41: f64 = t39 + t40;
+        let t42: f64 = s6 * ic6_13;
+        let t43: f64 = c6 * ic6_23;
+        let m56: f64 = t42 + t43;
+        let t44: f64 = c6 * t34;
+        let t45: f64 = s6 * t35;
+        let ir6_11: f64 = t44 - t45;
+        let t46: f64 = s6 * t34;
+        let t47: f64 = c6 * t35;
+        let ir6_13: f64 = t46 + t47;
+        let dir6_23_dq6: f64 = s6 * t29 - c6 * t28;
+        let t48: f64 = s6 * t28;
+        let t49: f64 = c6 * t29;
+        let ir6_23: f64 = -t48 - t49;
+        let t50: f64 = c6 * t38;
+        let t51: f64 = -s6 * t41;
+        let t52: f64 = s6 * t38;
+        let t53: f64 = c6 * t41;
+        let ir6_33: f64 = t52 + t53;
+        let t54: f64 = 0.768 * hr6z;
+        let t55: f64 = -0.384 * hr6x;
+        let t56: f64 = 0.384 * hc6z;
         let hc5x: f64 = hr6x - 0.014_653_732_538;
         let hc5y: f64 = 0.050_343_472_49 - hc6z;
         let hc5z: f64 = hr6z + 1.346_039_145_598;
-        let ic5_11: f64 = ir6_11 + t24 + 0.538_211_875_289_299_6;
+        let ic5_11: f64 = ir6_11 + t54 + 0.538_211_875_289_299_6;
         let ic5_12: f64 = -n6at5x - 0.001_515_244_473_327_030_1;
-        let ic5_13: f64 = ir6_13 + t25 + 0.001_026_787_777_028_893_8;
-        let t27: f64 = s6 * t17 - c6 * t16 - 0.001_515_244_473_327_030_1;
-        let ic5_22: f64 = m66 + t24 + 0.530_244_676_656_524_4;
-        let ic5_23: f64 = ir6_23 + t26 - 0.017_167_841_384_061_87;
-        let t28: f64 = c6 * t22 - s6 * t23 + t25 + 0.001_026_787_777_028_893_8;
-        let t29: f64 = t26 - m56 - 0.017_167_841_384_061_87;
+        let ic5_13: f64 = ir6_13 + t55 + 0.001_026_787_777_028_893_8;
+        let t57: f64 = dir6_23_dq6 - 0.001_515_244_473_327_030_1;
+        let ic5_22: f64 = m66 + t54 + 0.530_244_676_656_524_4;
+        let ic5_23: f64 = ir6_23 + t56 - 0.017_167_841_384_061_87;
+        let t58: f64 = t50 + t51 + t55 + 0.001_026_787_777_028_893_8;
+        let t59: f64 = t56 - m56 - 0.017_167_841_384_061_87;
         let m55: f64 = ir6_33 + 0.010_869_510_762_828_565;
-        let t30: f64 = c5 * hc5x;
-        let t31: f64 = s5 * hc5y;
-        let hr5x: f64 = t30 - t31;
-        let hr5z: f64 = -s5 * hc5x - c5 * hc5y;
-        let t32: f64 = c5 * ic5_11 - s5 * t27;
-        let t33: f64 = c5 * ic5_12 - s5 * ic5_22;
-        let ir5_12: f64 = c5 * ic5_13 - s5 * ic5_23;
-        let t34: f64 = -s5 * ic5_11 - c5 * t27;
-        let t35: f64 = -s5 * ic5_12 - c5 * ic5_22;
+        let t60: f64 = c5 * hc5x;
+        let t61: f64 = s5 * hc5y;
+        let hr5x: f64 = t60 - t61;
+        let t62: f64 = s5 * hc5x;
+        let t63: f64 = c5 * hc5y;
+        let hr5z: f64 = -t62 - t63;
+        let t64: f64 = c5 * ic5_11;
+        let t65: f64 = s5 * t57;
+        let t66: f64 = t64 - t65;
+        let t67: f64 = c5 * ic5_12;
+        let t68: f64 = s5 * ic5_22;
+        let t69: f64 = t67 - t68;
+        let t70: f64 = c5 * ic5_13;
+        let t71: f64 = s5 * ic5_23;
+        let ir5_12: f64 = t70 - t71;
+        let t72: f64 = -s5 * ic5_11 - c5 * t57;
+        let t73: f64 = -s5 * ic5_12 - c5 * ic5_22;
         let m45: f64 = -s5 * ic5_13 - c5 * ic5_23;
-        let ir5_11: f64 = c5 * t32 - s5 * t33;
-        let ir5_13: f64 = -s5 * t32 - c5 * t33;
-        let ir5_23: f64 = -s5 * t28 - c5 * t29;
-        let ir5_33: f64 = -s5 * t34 - c5 * t35;
-        let t36: f64 = 0.0825 * hc5z;
-        let t37: f64 = 0.0825 * hr5z;
-        let t38: f64 = -0.165 * hr5x;
+        let t74: f64 = c5 * t66;
+        let t75: f64 = -s5 * t69;
+        let ir5_11: f64 = t74 + t75;
+        let t76: f64 = -s5 * t66;
+        let t77: f64 = c5 * t69;
+        let ir5_13: f64 = t76 - t77;
+        let t78: f64 = c5 * t58;
+        let t79: f64 = s5 * t59;
+        let ir5_23: f64 = -s5 * t58 - c5 * t59;
+        let t80: f64 = c5 * t72;
+        let t81: f64 = s5 * t73;
+        let t82: f64 = s5 * t72;
+        let t83: f64 = c5 * t73;
+        let ir5_33: f64 = -t82 - t83;
+        let t84: f64 = 0.0825 * hc5z;
+        let t85: f64 = 0.0825 * hr5z;
+        let t86: f64 = -0.165 * hr5x;
         let hc4x: f64 = hr5x - 0.490_080_274_650_000_04;
         let hc4y: f64 = hc5z + 0.374_644_408_005;
         let hc4z: f64 = hr5z + 0.098_502_069_33;
         let ic4_11: f64 = ir5_11 + 0.067_677_270_250_859_91;
-        let ic4_12: f64 = ir5_12 + t36 + 0.027_715_843_173_625_85;
-        let ic4_13: f64 = ir5_13 + t37 + 0.003_905_355_026_276_100_3;
-        let t39: f64 = c5 * t28 - s5 * t29 + t36 + 0.027_715_843_173_625_85;
-        let ic4_22: f64 = m55 + t38 + 0.057_092_661_968_201_33;
+        let ic4_12: f64 = ir5_12 + t84 + 0.027_715_843_173_625_85;
+        let ic4_13: f64 = ir5_13 + t85 + 0.003_905_355_026_276_100_3;
+        let t87: f64 = t78 - t79 + t84 + 0.027_715_843_173_625_85;
+        let ic4_22: f64 = m55 + t86 + 0.057_092_661_968_201_33;
         let ic4_23: f64 = ir5_23 - 0.001_644_487_577_369_270_5;
-        let t40: f64 = c5 * t34 - s5 * t35 + t37 + 0.003_905_355_026_276_100_3;
-        let t41: f64 = m45 - 0.001_644_487_577_369_270_5;
-        let m44: f64 = ir5_33 + t38 + 0.102_279_380_596_289_6;
-        let hr4x: f64 = c4 * hc4x - s4 * hc4y;
-        let t42: f64 = s4 * hc4x;
-        let t43: f64 = c4 * hc4y;
-        let hr4z: f64 = t42 + t43;
-        let t44: f64 = c4 * ic4_11 - s4 * t39;
-        let t45: f64 = c4 * ic4_12 - s4 * ic4_22;
+        let t88: f64 = t80 - t81 + t85 + 0.003_905_355_026_276_100_3;
+        let t89: f64 = m45 - 0.001_644_487_577_369_270_5;
+        let m44: f64 = ir5_33 + t86 + 0.102_279_380_596_289_6;
+        let t90: f64 = c4 * hc4x;
+        let t91: f64 = s4 * hc4y;
+        let hr4x: f64 = t90 - t91;
+        let t92: f64 = s4 * hc4x;
+        let t93: f64 = c4 * hc4y;
+        let hr4z: f64 = t92 + t93;
+        let t94: f64 = c4 * ic4_11 - s4 * t87;
+        let t95: f64 = c4 * ic4_12 - s4 * ic4_22;
         let n4at3x: f64 = c4 * ic4_13 - s4 * ic4_23;
-        let t46: f64 = s4 * ic4_11 + c4 * t39;
-        let t47: f64 = s4 * ic4_12 + c4 * ic4_22;
-        let m34: f64 = s4 * ic4_13 + c4 * ic4_23;
-        let ir4_11: f64 = c4 * t44 - s4 * t45;
-        let ir4_13: f64 = s4 * t44 + c4 * t45;
-        let ir4_23: f64 = -s4 * t40 - c4 * t41;
-        let ir4_33: f64 = s4 * t46 + c4 * t47;
-        let t48: f64 = 0.632 * hr4z;
-        let t49: f64 = 0.0825 * hc4z;
-        let t50: f64 = -0.316 * hr4x;
-        let t51: f64 = -0.0825 * hr4z;
-        let t52: f64 = 0.165 * hr4x;
-        let t53: f64 = 0.316 * hc4z;
-        let ic3_11: f64 = ir4_11 + t48 + 0.963_747_264_978_615;
-        let ic3_12: f64 = t49 - n4at3x - 0.008_248_333_140_675_744;
-        let ic3_13: f64 = ir4_13 + t50 + t51 - 0.221_681_563_426_114_28;
-        let t54: f64 = s4 * t41 - c4 * t40 + t49 - 0.008_248_333_140_675_744;
-        let ic3_22: f64 = m44 + t48 + t52 + 1.009_244_062_851_650_1;
-        let ic3_23: f64 = ir4_23 + t53 - 0.044_423_673_011_567_58;
-        let t55: f64 = c4 * t46 - s4 * t47 + t50 + t51 - 0.221_681_563_426_114_28;
-        let t56: f64 = t53 - m34 - 0.044_423_673_011_567_58;
-        let m33: f64 = ir4_33 + t52 + 0.067_362_544_180_020_13;
-        let t57: f64 = c3 * ic3_11 - s3 * t54;
-        let t58: f64 = c3 * ic3_12 - s3 * ic3_22;
+        let t96: f64 = s4 * ic4_11;
+        let t97: f64 = c4 * t87;
+        let t98: f64 = t96 + t97;
+        let t99: f64 = s4 * ic4_12;
+        let t100: f64 = c4 * ic4_22;
+        let t101: f64 = t99 + t100;
+        let t102: f64 = s4 * ic4_13;
+        let t103: f64 = c4 * ic4_23;
+        let m34: f64 = t102 + t103;
+        let t104: f64 = c4 * t94;
+        let t105: f64 = s4 * t95;
+        let ir4_11: f64 = t104 - t105;
+        let t106: f64 = s4 * t94;
+        let t107: f64 = c4 * t95;
+        let ir4_13: f64 = t106 + t107;
+        let dir4_23_dq4: f64 = s4 * t89 - c4 * t88;
+        let t108: f64 = s4 * t88;
+        let t109: f64 = c4 * t89;
+        let ir4_23: f64 = -t108 - t109;
+        let t110: f64 = c4 * t98;
+        let t111: f64 = -s4 * t101;
+        let t112: f64 = s4 * t98;
+        let t113: f64 = c4 * t101;
+        let ir4_33: f64 = t112 + t113;
+        let t114: f64 = 0.632 * hr4z;
+        let t115: f64 = 0.0825 * hc4z;
+        let t116: f64 = -0.316 * hr4x;
+        let t117: f64 = -0.0825 * hr4z;
+        let t118: f64 = 0.165 * hr4x;
+        let t119: f64 = 0.316 * hc4z;
+        let ic3_11: f64 = ir4_11 + t114 + 0.963_747_264_978_615;
+        let ic3_12: f64 = t115 - n4at3x - 0.008_248_333_140_675_744;
+        let ic3_13: f64 = ir4_13 + t116 + t117 - 0.221_681_563_426_114_28;
+        let t120: f64 = dir4_23_dq4 + t115 - 0.008_248_333_140_675_744;
+        let ic3_22: f64 = m44 + t114 + t118 + 1.009_244_062_851_650_1;
+        let ic3_23: f64 = ir4_23 + t119 - 0.044_423_673_011_567_58;
+        let t121: f64 = t110 + t111 + t116 + t117 - 0.221_681_563_426_114_28;
+        let t122: f64 = t119 - m34 - 0.044_423_673_011_567_58;
+        let m33: f64 = ir4_33 + t118 + 0.067_362_544_180_020_13;
+        let t123: f64 = c3 * ic3_11 - s3 * t120;
+        let t124: f64 = c3 * ic3_12 - s3 * ic3_22;
         let n3at2x: f64 = c3 * ic3_13 - s3 * ic3_23;
-        let m23: f64 = s3 * ic3_13 + c3 * ic3_23;
-        let ir3_11: f64 = c3 * t57 - s3 * t58;
-        let ir3_13: f64 = s3 * t57 + c3 * t58;
-        let ir3_23: f64 = -s3 * t55 - c3 * t56;
-        let ir3_33: f64 = s3 * (s3 * ic3_11 + c3 * t54)
-            + c3 * (s3 * ic3_12 + c3 * ic3_22);
+        let t125: f64 = s3 * ic3_11;
+        let t126: f64 = c3 * t120;
+        let t127: f64 = t125 + t126;
+        let t128: f64 = s3 * ic3_12;
+        let t129: f64 = c3 * ic3_22;
+        let t130: f64 = t128 + t129;
+        let t131: f64 = s3 * ic3_13;
+        let t132: f64 = c3 * ic3_23;
+        let m23: f64 = t131 + t132;
+        let t133: f64 = c3 * t123;
+        let t134: f64 = -s3 * t124;
+        let ir3_11: f64 = t133 + t134;
+        let t135: f64 = s3 * t123;
+        let t136: f64 = c3 * t124;
+        let ir3_13: f64 = t135 + t136;
+        let dir3_23_dq3: f64 = s3 * t122 - c3 * t121;
+        let t137: f64 = s3 * t121;
+        let t138: f64 = c3 * t122;
+        let ir3_23: f64 = -t137 - t138;
+        let ir3_33: f64 = s3 * t127 + c3 * t130;
         let ic2_11: f64 = ir3_11 + 0.008_503_511_624_021_55;
         let ic2_12: f64 = -n3at2x - 0.003_983_358_883_935_52;
         let ic2_13: f64 = ir3_13 + 0.010_261_101_821_008_17;
+        let t139: f64 = dir3_23_dq3 - 0.003_983_358_883_935_52;
         let ic2_22: f64 = m33 + 0.028_124_284_712_194_955;
         let ic2_23: f64 = ir3_23 + 0.000_768_936_102_946_4;
         let m22: f64 = ir3_33 + 0.026_534_991_901_690_206;
+        let t140: f64 = -s2 * ic2_11 - c2 * t139;
+        let t141: f64 = -s2 * ic2_12 - c2 * ic2_22;
         let m12: f64 = -s2 * ic2_13 - c2 * ic2_23;
-        let ir2_33: f64 = -s2
-            * (-s2 * ic2_11 - c2 * (s3 * t56 - c3 * t55 - 0.003_983_358_883_935_52))
-            - c2 * (-s2 * ic2_12 - c2 * ic2_22);
+        let ir2_33: f64 = -s2 * t140 - c2 * t141;
         let m11: f64 = ir2_33 + 0.009_213_163_777_211_207;
         let m13: f64 = c2 * m33 - s2 * n3at2x;
-        let f4at3x: f64 = -t42 - t43;
-        let n4at3y: f64 = 0.316 * f4at3x - 0.0825 * hr4x - m44;
-        let n4at2x: f64 = c3 * n4at3x - s3 * n4at3y;
-        let m24: f64 = s3 * n4at3x + c3 * n4at3y;
+        let f4at3x: f64 = -t92 - t93;
+        let t142: f64 = 0.316 * f4at3x;
+        let t143: f64 = -0.0825 * hr4x;
+        let n4at3y: f64 = t142 + t143 - m44;
+        let t144: f64 = c3 * n4at3x;
+        let n4at2x: f64 = t144 - s3 * n4at3y;
+        let t145: f64 = s3 * n4at3x;
+        let t146: f64 = c3 * n4at3y;
+        let m24: f64 = t145 + t146;
         let m14: f64 = c2 * m34 - s2 * n4at2x;
-        let f5at4z: f64 = t31 - t30;
-        let t59: f64 = 0.0825 * f5at4z;
-        let n5at4y: f64 = m55 + t59;
+        let f5at4z: f64 = t61 - t60;
+        let t147: f64 = 0.0825 * f5at4z;
+        let n5at4y: f64 = m55 + t147;
         let f5at3x: f64 = c4 * hr5z;
         let f5at3z: f64 = s4 * hr5z;
-        let n5at3x: f64 = c4 * ir5_12 - s4 * n5at4y + 0.316 * f5at4z;
-        let n5at3y: f64 = 0.316 * f5at3x - 0.0825 * f5at3z - m45;
-        let m35: f64 = s4 * ir5_12 + c4 * n5at4y - t59;
+        let dm35_dq4: f64 = c4 * ir5_12 - s4 * n5at4y;
+        let t148: f64 = s4 * ir5_12;
+        let t149: f64 = c4 * n5at4y;
+        let t150: f64 = 0.316 * f5at4z;
+        let t151: f64 = 0.316 * f5at3x;
+        let t152: f64 = -0.0825 * f5at3z;
+        let n5at3x: f64 = dm35_dq4 + t150;
+        let n5at3y: f64 = t151 + t152 - m45;
+        let m35: f64 = t148 + t149 - t147;
         let n5at2x: f64 = c3 * n5at3x - s3 * n5at3y;
-        let m25: f64 = s3 * n5at3x + c3 * n5at3y;
+        let t153: f64 = s3 * n5at3x;
+        let t154: f64 = c3 * n5at3y;
+        let m25: f64 = t153 + t154;
         let m15: f64 = c2 * m35 - s2 * n5at2x;
-        let f6at5x: f64 = t19 - t18;
-        let n6at5y: f64 = 0.384 * f6at5x - m66;
+        let f6at5x: f64 = t33 - t32;
+        let t155: f64 = 0.384 * f6at5x;
+        let n6at5y: f64 = t155 - m66;
         let f6at4x: f64 = c5 * f6at5x;
         let f6at3y: f64 = s5 * f6at5x;
-        let n6at4x: f64 = c5 * n6at5x - s5 * n6at5y;
-        let t60: f64 = 0.0825 * f6at3y;
-        let n6at4y: f64 = m56 - t60;
-        let m46: f64 = -s5 * n6at5x - c5 * n6at5y - 0.0825 * hr6x;
+        let t156: f64 = c5 * n6at5x;
+        let t157: f64 = s5 * n6at5y;
+        let n6at4x: f64 = t156 - t157;
+        let t158: f64 = s5 * n6at5x;
+        let dn6at4x_dq5: f64 = -t158 - c5 * n6at5y;
+        let t159: f64 = 0.0825 * f6at3y;
+        let t160: f64 = 0.0825 * hr6x;
+        let n6at4y: f64 = m56 - t159;
+        let m46: f64 = dn6at4x_dq5 - t160;
         let f6at3x: f64 = c4 * f6at4x - s4 * hr6x;
-        let f6at3z: f64 = s4 * f6at4x + c4 * hr6x;
-        let n6at3x: f64 = c4 * n6at4x - s4 * n6at4y - 0.316 * f6at3y;
-        let n6at3y: f64 = 0.316 * f6at3x - 0.0825 * f6at3z - m46;
-        let m36: f64 = t60 + s4 * n6at4x + c4 * n6at4y;
+        let t161: f64 = s4 * f6at4x;
+        let t162: f64 = c4 * hr6x;
+        let f6at3z: f64 = t161 + t162;
+        let dm36_dq4: f64 = c4 * n6at4x - s4 * n6at4y;
+        let t163: f64 = s4 * n6at4x;
+        let t164: f64 = c4 * n6at4y;
+        let t165: f64 = -0.316 * f6at3y;
+        let t166: f64 = 0.316 * f6at3x;
+        let t167: f64 = -0.0825 * f6at3z;
+        let n6at3x: f64 = dm36_dq4 + t165;
+        let n6at3y: f64 = t166 + t167 - m46;
+        let m36: f64 = t159 + t163 + t164;
         let n6at2x: f64 = c3 * n6at3x - s3 * n6at3y;
-        let m26: f64 = s3 * n6at3x + c3 * n6at3y;
+        let t168: f64 = s3 * n6at3x;
+        let t169: f64 = c3 * n6at3y;
+        let m26: f64 = t168 + t169;
         let m16: f64 = c2 * m36 - s2 * n6at2x;
-        let f7at6x: f64 = t2 - t1;
-        let n7at6y: f64 = -0.088 * hr7x - 0.004_909_651_967_360_946;
+        let f7at6x: f64 = t4 - t3;
+        let t170: f64 = -0.088 * hr7x;
+        let n7at6y: f64 = t170 - 0.004_909_651_967_360_946;
         let f7at5x: f64 = c6 * f7at6x;
         let f7at5z: f64 = s6 * f7at6x;
-        let m57: f64 = s6 * n7at6x + c6 * n7at6y;
-        let n7at5x: f64 = c6 * n7at6x - s6 * n7at6y + 0.384 * hr7x;
-        let n7at5y: f64 = 0.384 * f7at5x - m67;
-        let f7at4x: f64 = c5 * f7at5x + s5 * hr7x;
+        let t171: f64 = c6 * n7at6x;
+        let dm57_dq6: f64 = t171 - s6 * n7at6y;
+        let t172: f64 = s6 * n7at6x;
+        let t173: f64 = c6 * n7at6y;
+        let m57: f64 = t172 + t173;
+        let t174: f64 = 0.384 * hr7x;
+        let t175: f64 = 0.384 * f7at5x;
+        let n7at5x: f64 = dm57_dq6 + t174;
+        let n7at5y: f64 = t175 - m67;
+        let t176: f64 = c5 * f7at5x;
+        let t177: f64 = s5 * hr7x;
+        let f7at4x: f64 = t176 + t177;
         let f7at4z: f64 = c5 * hr7x - s5 * f7at5x;
-        let n7at4x: f64 = c5 * n7at5x - s5 * n7at5y;
-        let t61: f64 = 0.0825 * f7at4z;
-        let n7at4y: f64 = m57 + t61;
-        let m47: f64 = -s5 * n7at5x - c5 * n7at5y - 0.0825 * f7at5z;
+        let t178: f64 = c5 * n7at5x;
+        let t179: f64 = s5 * n7at5y;
+        let n7at4x: f64 = t178 - t179;
+        let dn7at4x_dq5: f64 = -s5 * n7at5x - c5 * n7at5y;
+        let t180: f64 = 0.0825 * f7at4z;
+        let t181: f64 = 0.0825 * f7at5z;
+        let n7at4y: f64 = m57 + t180;
+        let m47: f64 = dn7at4x_dq5 - t181;
         let f7at3x: f64 = c4 * f7at4x - s4 * f7at5z;
-        let f7at3z: f64 = s4 * f7at4x + c4 * f7at5z;
-        let n7at3x: f64 = c4 * n7at4x - s4 * n7at4y + 0.316 * f7at4z;
-        let n7at3y: f64 = 0.316 * f7at3x - 0.0825 * f7at3z - m47;
-        let m37: f64 = s4 * n7at4x + c4 * n7at4y - t61;
+        let t182: f64 = s4 * f7at4x;
+        let t183: f64 = c4 * f7at5z;
+        let f7at3z: f64 = t182 + t183;
+        let dm37_dq4: f64 = c4 * n7at4x - s4 * n7at4y;
+        let t184: f64 = s4 * n7at4x;
+        let t185: f64 = c4 * n7at4y;
+        let t186: f64 = 0.316 * f7at4z;
+        let t187: f64 = 0.316 * f7at3x;
+        let t188: f64 = -0.0825 * f7at3z;
+        let n7at3x: f64 = dm37_dq4 + t186;
+        let n7at3y: f64 = t187 + t188 - m47;
+        let m37: f64 = t184 + t185 - t180;
         let n7at2x: f64 = c3 * n7at3x - s3 * n7at3y;
-        let m27: f64 = s3 * n7at3x + c3 * n7at3y;
+        let t189: f64 = s3 * n7at3x;
+        let t190: f64 = c3 * n7at3y;
+        let m27: f64 = t189 + t190;
         let m17: f64 = c2 * m37 - s2 * n7at2x;
-        let ddw2y_dqd2: f64 = s2 * qd[0];
-        let dddw2y_dq2_dqd2: f64 = c2 * qd[0];
+        let t191: f64 = s2 * qd[0];
+        let t192: f64 = c2 * qd[0];
         let da2y_dq2: f64 = 9.81 * s2;
         let a3z: f64 = 9.81 * c2;
-        let ddw2y_dq2: f64 = qd[1] * dddw2y_dq2_dqd2;
-        let dw2y: f64 = qd[1] * ddw2y_dqd2;
-        let t62: f64 = c3 * ddw2y_dqd2;
-        let t63: f64 = s3 * qd[1];
-        let w3x: f64 = t63 - t62;
-        let w3y: f64 = s3 * ddw2y_dqd2 + c3 * qd[1];
+        let ddw2y_dq2: f64 = qd[1] * t192;
+        let dw2y: f64 = qd[1] * t191;
+        let t193: f64 = c3 * t191;
+        let t194: f64 = s3 * qd[1];
+        let w3x: f64 = t194 - t193;
+        let w3y: f64 = s3 * t191 + c3 * qd[1];
         let da3y_dq3: f64 = c3 * da2y_dq2;
         let a3y: f64 = s3 * da2y_dq2;
-        let t64: f64 = qd[2] * w3y;
-        let t65: f64 = -qd[2] * w3x;
-        let w3z: f64 = qd[2] + dddw2y_dq2_dqd2;
-        let dw3x: f64 = t64 - c3 * ddw2y_dq2;
-        let dw3y: f64 = s3 * ddw2y_dq2 + t65;
-        let t66: f64 = w3x * w3x;
-        let t67: f64 = w3y * w3y;
-        let t68: f64 = w3z * w3z;
-        let t69: f64 = t67 + t68;
-        let t70: f64 = w3x * w3y;
-        let u3_12: f64 = dw2y + t70;
-        let t71: f64 = w3x * w3z;
-        let u3_13: f64 = dw3y + t71;
-        let u3_21: f64 = t70 - dw2y;
-        let t72: f64 = w3y * w3z;
-        let u3_23: f64 = t72 - dw3x;
-        let u3_31: f64 = t71 - dw3y;
-        let u3_32: f64 = dw3x + t72;
-        let t73: f64 = t66 + t67;
-        let t74: f64 = -0.0825 * t69;
-        let t75: f64 = t74 - da3y_dq3 + 0.316 * u3_13;
+        let t195: f64 = qd[2] * w3y;
+        let t196: f64 = -qd[2] * w3x;
+        let w3z: f64 = qd[2] + t192;
+        let dw3x: f64 = t195 - c3 * ddw2y_dq2;
+        let dw3y: f64 = s3 * ddw2y_dq2 + t196;
+        let t197: f64 = w3x * w3x;
+        let t198: f64 = w3y * w3y;
+        let t199: f64 = w3z * w3z;
+        let t200: f64 = t198 + t199;
+        let t201: f64 = w3x * w3y;
+        let u3_12: f64 = dw2y + t201;
+        let t202: f64 = w3x * w3z;
+        let u3_13: f64 = dw3y + t202;
+        let u3_21: f64 = t201 - dw2y;
+        let t203: f64 = w3y * w3z;
+        let u3_23: f64 = t203 - dw3x;
+        let u3_31: f64 = t202 - dw3y;
+        let u3_32: f64 = dw3x + t203;
+        let t204: f64 = t197 + t198;
+        let t205: f64 = -0.0825 * t200;
+        let t206: f64 = t205 - da3y_dq3 + 0.316 * u3_13;
         let a4z: f64 = -(a3y + 0.0825 * u3_21 + 0.316 * u3_23);
-        let t76: f64 = -0.316 * t73;
-        let t77: f64 = a3z + 0.0825 * u3_31 + t76;
-        let t78: f64 = c4 * w3x;
-        let t79: f64 = s4 * w3z;
-        let w4x: f64 = t78 + t79;
+        let t207: f64 = -0.316 * t204;
+        let t208: f64 = a3z + 0.0825 * u3_31 + t207;
+        let t209: f64 = c4 * w3x;
+        let t210: f64 = s4 * w3z;
+        let w4x: f64 = t209 + t210;
         let w4y: f64 = c4 * w3z - s4 * w3x;
-        let a4x: f64 = c4 * t75 + s4 * t77;
-        let a4y: f64 = c4 * t77 - s4 * t75;
-        let t80: f64 = qd[3] * w4y;
-        let t81: f64 = -qd[3] * w4x;
+        let a4x: f64 = c4 * t206 + s4 * t208;
+        let a4y: f64 = c4 * t208 - s4 * t206;
+        let t211: f64 = qd[3] * w4y;
+        let t212: f64 = -qd[3] * w4x;
         let w4z: f64 = qd[3] - w3y;
-        let dw4x: f64 = c4 * dw3x - s4 * dw2y + t80;
-        let dw4y: f64 = -s4 * dw3x - c4 * dw2y + t81;
-        let t82: f64 = w4x * w4x;
-        let t83: f64 = w4y * w4y;
-        let t84: f64 = w4z * w4z;
-        let t85: f64 = t83 + t84;
-        let t86: f64 = w4x * w4y;
-        let u4_12: f64 = dw3y + t86;
-        let t87: f64 = w4x * w4z;
-        let u4_13: f64 = dw4y + t87;
-        let u4_21: f64 = t86 - dw3y;
-        let t88: f64 = w4y * w4z;
-        let u4_23: f64 = t88 - dw4x;
-        let u4_31: f64 = t87 - dw4y;
-        let u4_32: f64 = dw4x + t88;
-        let t89: f64 = 0.0825 * t85;
-        let t90: f64 = a4x + t89;
+        let dw4x: f64 = c4 * dw3x - s4 * dw2y + t211;
+        let dw4y: f64 = -s4 * dw3x - c4 * dw2y + t212;
+        let t213: f64 = w4x * w4x;
+        let t214: f64 = w4y * w4y;
+        let t215: f64 = w4z * w4z;
+        let t216: f64 = t214 + t215;
+        let t217: f64 = w4x * w4y;
+        let u4_12: f64 = dw3y + t217;
+        let t218: f64 = w4x * w4z;
+        let u4_13: f64 = dw4y + t218;
+        let u4_21: f64 = t217 - dw3y;
+        let t219: f64 = w4y * w4z;
+        let u4_23: f64 = t219 - dw4x;
+        let u4_31: f64 = t218 - dw4y;
+        let u4_32: f64 = dw4x + t219;
+        let t220: f64 = 0.0825 * t216;
+        let t221: f64 = a4x + t220;
         let a5z: f64 = a4y - 0.0825 * u4_21;
-        let t91: f64 = a4z - 0.0825 * u4_31;
-        let t92: f64 = c5 * w4x;
-        let t93: f64 = s5 * w4z;
-        let w5x: f64 = t92 - t93;
+        let t222: f64 = a4z - 0.0825 * u4_31;
+        let t223: f64 = c5 * w4x;
+        let t224: f64 = s5 * w4z;
+        let w5x: f64 = t223 - t224;
         let w5y: f64 = -s5 * w4x - c5 * w4z;
-        let a5x: f64 = c5 * t90 - s5 * t91;
-        let a5y: f64 = -s5 * t90 - c5 * t91;
-        let t94: f64 = qd[4] * w5y;
-        let t95: f64 = -qd[4] * w5x;
+        let a5x: f64 = c5 * t221 - s5 * t222;
+        let a5y: f64 = -s5 * t221 - c5 * t222;
+        let t225: f64 = qd[4] * w5y;
+        let t226: f64 = -qd[4] * w5x;
         let w5z: f64 = qd[4] + w4y;
-        let dw5x: f64 = c5 * dw4x + s5 * dw3y + t94;
-        let dw5y: f64 = c5 * dw3y - s5 * dw4x + t95;
-        let t96: f64 = w5x * w5x;
-        let t97: f64 = w5y * w5y;
-        let t98: f64 = w5z * w5z;
-        let t99: f64 = w5x * w5y;
-        let u5_12: f64 = t99 - dw4y;
-        let t100: f64 = w5x * w5z;
-        let u5_13: f64 = dw5y + t100;
-        let u5_21: f64 = dw4y + t99;
-        let t101: f64 = w5y * w5z;
-        let u5_23: f64 = t101 - dw5x;
-        let u5_31: f64 = t100 - dw5y;
-        let u5_32: f64 = dw5x + t101;
-        let t102: f64 = t96 + t97;
-        let t103: f64 = a5x + 0.384 * u5_13;
+        let dw5x: f64 = c5 * dw4x + s5 * dw3y + t225;
+        let dw5y: f64 = c5 * dw3y - s5 * dw4x + t226;
+        let t227: f64 = w5x * w5x;
+        let t228: f64 = w5y * w5y;
+        let t229: f64 = w5z * w5z;
+        let t230: f64 = w5x * w5y;
+        let u5_12: f64 = t230 - dw4y;
+        let t231: f64 = w5x * w5z;
+        let u5_13: f64 = dw5y + t231;
+        let u5_21: f64 = dw4y + t230;
+        let t232: f64 = w5y * w5z;
+        let u5_23: f64 = t232 - dw5x;
+        let u5_31: f64 = t231 - dw5y;
+        let u5_32: f64 = dw5x + t232;
+        let t233: f64 = t227 + t228;
+        let t234: f64 = a5x + 0.384 * u5_13;
         let a6z: f64 = -(a5y + 0.384 * u5_23);
-        let t104: f64 = -0.384 * t102;
-        let t105: f64 = a5z + t104;
-        let t106: f64 = c6 * w5x;
-        let t107: f64 = s6 * w5z;
-        let w6x: f64 = t106 + t107;
+        let t235: f64 = -0.384 * t233;
+        let t236: f64 = a5z + t235;
+        let t237: f64 = c6 * w5x;
+        let t238: f64 = s6 * w5z;
+        let w6x: f64 = t237 + t238;
         let w6y: f64 = c6 * w5z - s6 * w5x;
-        let a6x: f64 = c6 * t103 + s6 * t105;
-        let a6y: f64 = c6 * t105 - s6 * t103;
-        let t108: f64 = qd[5] * w6y;
-        let t109: f64 = -qd[5] * w6x;
+        let a6x: f64 = c6 * t234 + s6 * t236;
+        let a6y: f64 = c6 * t236 - s6 * t234;
+        let t239: f64 = qd[5] * w6y;
+        let t240: f64 = -qd[5] * w6x;
         let w6z: f64 = qd[5] - w5y;
-        let dw6x: f64 = c6 * dw5x + s6 * dw4y + t108;
-        let dw6y: f64 = c6 * dw4y - s6 * dw5x + t109;
-        let t110: f64 = w6x * w6x;
-        let t111: f64 = w6y * w6y;
-        let t112: f64 = w6z * w6z;
-        let t113: f64 = t111 + t112;
-        let t114: f64 = w6x * w6y;
-        let u6_12: f64 = dw5y + t114;
-        let t115: f64 = w6x * w6z;
-        let u6_13: f64 = dw6y + t115;
-        let u6_21: f64 = t114 - dw5y;
-        let t116: f64 = w6y * w6z;
-        let u6_23: f64 = t116 - dw6x;
-        let u6_31: f64 = t115 - dw6y;
-        let u6_32: f64 = dw6x + t116;
-        let t117: f64 = -0.088 * t113;
-        let t118: f64 = a6x + t117;
+        let dw6x: f64 = c6 * dw5x + s6 * dw4y + t239;
+        let dw6y: f64 = c6 * dw4y - s6 * dw5x + t240;
+        let t241: f64 = w6x * w6x;
+        let t242: f64 = w6y * w6y;
+        let t243: f64 = w6z * w6z;
+        let t244: f64 = t242 + t243;
+        let t245: f64 = w6x * w6y;
+        let u6_12: f64 = dw5y + t245;
+        let t246: f64 = w6x * w6z;
+        let u6_13: f64 = dw6y + t246;
+        let u6_21: f64 = t245 - dw5y;
+        let t247: f64 = w6y * w6z;
+        let u6_23: f64 = t247 - dw6x;
+        let u6_31: f64 = t246 - dw6y;
+        let u6_32: f64 = dw6x + t247;
+        let t248: f64 = -0.088 * t244;
+        let t249: f64 = a6x + t248;
         let a7z: f64 = -(a6y + 0.088 * u6_21);
-        let t119: f64 = a6z + 0.088 * u6_31;
-        let t120: f64 = c7 * w6x;
-        let t121: f64 = s7 * w6z;
-        let w7x: f64 = t120 + t121;
+        let t250: f64 = a6z + 0.088 * u6_31;
+        let t251: f64 = c7 * w6x;
+        let t252: f64 = s7 * w6z;
+        let w7x: f64 = t251 + t252;
         let w7y: f64 = c7 * w6z - s7 * w6x;
-        let a7x: f64 = c7 * t118 + s7 * t119;
-        let a7y: f64 = c7 * t119 - s7 * t118;
-        let t122: f64 = qd[6] * w7y;
-        let t123: f64 = -qd[6] * w7x;
+        let a7x: f64 = c7 * t249 + s7 * t250;
+        let a7y: f64 = c7 * t250 - s7 * t249;
+        let t253: f64 = qd[6] * w7y;
+        let t254: f64 = -qd[6] * w7x;
         let w7z: f64 = qd[6] - w6y;
-        let dw7x: f64 = c7 * dw6x - s7 * dw5y + t122;
-        let dw7y: f64 = -s7 * dw6x - c7 * dw5y + t123;
-        let t124: f64 = w7x * w7x;
-        let t125: f64 = w7y * w7y;
-        let t126: f64 = w7z * w7z;
-        let t127: f64 = w7x * w7y;
-        let u7_12: f64 = dw6y + t127;
-        let t128: f64 = w7x * w7z;
-        let u7_13: f64 = dw7y + t128;
-        let u7_21: f64 = t127 - dw6y;
-        let t129: f64 = w7y * w7z;
-        let u7_23: f64 = t129 - dw7x;
-        let u7_31: f64 = t128 - dw7y;
-        let u7_32: f64 = dw7x + t129;
-        let t130: f64 = -0.010_517 * (t125 + t126);
-        let ac7x: f64 = a7x + t130 - 0.004_252 * u7_12 + 0.061_597 * u7_13;
-        let t131: f64 = 0.004_252 * (t124 + t126);
-        let ac7y: f64 = a7y + 0.010_517 * u7_21 + t131 + 0.061_597 * u7_23;
-        let t132: f64 = -0.061_597 * (t124 + t125);
-        let ac7z: f64 = a7z + 0.010_517 * u7_31 - 0.004_252 * u7_32 + t132;
+        let dw7x: f64 = c7 * dw6x - s7 * dw5y + t253;
+        let dw7y: f64 = -s7 * dw6x - c7 * dw5y + t254;
+        let t255: f64 = w7x * w7x;
+        let t256: f64 = w7y * w7y;
+        let t257: f64 = w7z * w7z;
+        let t258: f64 = w7x * w7y;
+        let u7_12: f64 = dw6y + t258;
+        let t259: f64 = w7x * w7z;
+        let u7_13: f64 = dw7y + t259;
+        let u7_21: f64 = t258 - dw6y;
+        let t260: f64 = w7y * w7z;
+        let u7_23: f64 = t260 - dw7x;
+        let u7_31: f64 = t259 - dw7y;
+        let u7_32: f64 = dw7x + t260;
+        let t261: f64 = -0.010_517 * (t256 + t257);
+        let ac7x: f64 = a7x + t261 - 0.004_252 * u7_12 + 0.061_597 * u7_13;
+        let t262: f64 = 0.004_252 * (t255 + t257);
+        let ac7y: f64 = a7y + 0.010_517 * u7_21 + t262 + 0.061_597 * u7_23;
+        let t263: f64 = -0.061_597 * (t255 + t256);
+        let ac7z: f64 = a7z + 0.010_517 * u7_31 - 0.004_252 * u7_32 + t263;
         let f7x: f64 = 0.735_522 * ac7x;
         let f7y: f64 = 0.735_522 * ac7y;
         let f7z: f64 = 0.735_522 * ac7z;
         let idw7x: f64 = 0.012_516 * dw7x - 0.000_428 * dw7y + 0.001_196 * dw6y;
         let idw7y: f64 = 0.010_027 * dw7y - 0.000_428 * dw7x + 0.000_741 * dw6y;
         let idw7z: f64 = -0.001_196 * dw7x - 0.000_741 * dw7y - 0.004_815 * dw6y;
-        let t133: f64 = -0.000_428 * w7y;
-        let t134: f64 = -0.001_196 * w7z;
-        let iw7x: f64 = 0.012_516 * w7x + t133 + t134;
-        let t135: f64 = 0.000_428 * w7x;
-        let t136: f64 = -0.000_741 * w7z;
-        let iw7y: f64 = 0.010_027 * w7y - t135 + t136;
+        let t264: f64 = -0.000_428 * w7y;
+        let iw7x: f64 = 0.012_516 * w7x + t264 - 0.001_196 * w7z;
+        let iw7y: f64 = 0.010_027 * w7y - 0.000_428 * w7x - 0.000_741 * w7z;
         let iw7z: f64 = 0.004_815 * w7z - 0.001_196 * w7x - 0.000_741 * w7y;
-        let t137: f64 = w7y * iw7z;
-        let t138: f64 = t137 - w7z * iw7y;
-        let t139: f64 = w7z * iw7x - w7x * iw7z;
-        let t140: f64 = w7x * iw7y - w7y * iw7x;
-        let n7x: f64 = idw7x + t138 - 0.003_127_439_543_999_999_6 * ac7z
+        let t265: f64 = w7y * iw7z;
+        let t266: f64 = t265 - w7z * iw7y;
+        let t267: f64 = w7z * iw7x - w7x * iw7z;
+        let t268: f64 = w7x * iw7y - w7y * iw7x;
+        let n7x: f64 = idw7x + t266 - 0.003_127_439_543_999_999_6 * ac7z
             - 0.045_305_948_634 * ac7y;
-        let n7y: f64 = idw7y + t139 + 0.045_305_948_634 * ac7x
+        let n7y: f64 = idw7y + t267 + 0.045_305_948_634 * ac7x
             - 0.007_735_484_874 * ac7z;
-        let tau7: f64 = idw7z + t140 + 0.007_735_484_874 * ac7y
+        let tau7: f64 = idw7z + t268 + 0.007_735_484_874 * ac7y
             + 0.003_127_439_543_999_999_6 * ac7x;
-        let t141: f64 = s7 * f7x + c7 * f7y;
-        let t142: f64 = -0.060_149 * t113;
-        let ac6x: f64 = a6x + t142 - 0.014_117 * u6_12 - 0.010_517 * u6_13;
-        let t143: f64 = 0.014_117 * (t110 + t112);
-        let ac6y: f64 = a6y + 0.060_149 * u6_21 + t143 - 0.010_517 * u6_23;
-        let t144: f64 = 0.010_517 * (t110 + t111);
-        let ac6z: f64 = a6z + 0.060_149 * u6_31 - 0.014_117 * u6_32 + t144;
+        let t269: f64 = s7 * f7x + c7 * f7y;
+        let t270: f64 = -0.060_149 * t244;
+        let ac6x: f64 = a6x + t270 - 0.014_117 * u6_12 - 0.010_517 * u6_13;
+        let t271: f64 = 0.014_117 * (t241 + t243);
+        let ac6y: f64 = a6y + 0.060_149 * u6_21 + t271 - 0.010_517 * u6_23;
+        let t272: f64 = 0.010_517 * (t241 + t242);
+        let ac6z: f64 = a6z + 0.060_149 * u6_31 - 0.014_117 * u6_32 + t272;
         let idw6x: f64 = 0.001_964 * dw6x + 0.000_109 * dw6y + 0.001_158 * dw5y;
         let idw6y: f64 = 0.000_109 * dw6x + 0.004_354 * dw6y - 0.000_341 * dw5y;
         let idw6z: f64 = 0.000_341 * dw6y - 0.001_158 * dw6x - 0.005_433 * dw5y;
-        let t145: f64 = 0.000_109 * w6y;
-        let t146: f64 = -0.001_158 * w6z;
-        let iw6x: f64 = 0.001_964 * w6x + t145 + t146;
-        let t147: f64 = 0.000_109 * w6x;
-        let t148: f64 = 0.000_341 * w6z;
-        let iw6y: f64 = t147 + 0.004_354 * w6y + t148;
+        let t273: f64 = 0.000_109 * w6y;
+        let iw6x: f64 = 0.001_964 * w6x + t273 - 0.001_158 * w6z;
+        let iw6y: f64 = 0.000_109 * w6x + 0.004_354 * w6y + 0.000_341 * w6z;
         let iw6z: f64 = 0.000_341 * w6y - 0.001_158 * w6x + 0.005_433 * w6z;
-        let t149: f64 = w6y * iw6z;
-        let t150: f64 = t149 - w6z * iw6y;
-        let t151: f64 = w6z * iw6x - w6x * iw6z;
-        let t152: f64 = w6x * iw6y - w6y * iw6x;
+        let t274: f64 = w6y * iw6z;
+        let t275: f64 = t274 - w6z * iw6y;
+        let t276: f64 = w6z * iw6x - w6x * iw6z;
+        let t277: f64 = w6x * iw6y - w6y * iw6x;
         let f6x: f64 = c7 * f7x - s7 * f7y + 1.666_555 * ac6x;
         let f6y: f64 = 1.666_555 * ac6y - f7z;
-        let f6z: f64 = t141 + 1.666_555 * ac6z;
-        let n6x: f64 = c7 * n7x - s7 * n7y + idw6x + t150
+        let f6z: f64 = t269 + 1.666_555 * ac6z;
+        let n6x: f64 = c7 * n7x - s7 * n7y + idw6x + t275
             + 0.017_527_158_935_000_002 * ac6y - 0.023_526_756_935 * ac6z;
-        let n6y: f64 = -tau7 - 0.088 * t141 + idw6y + t151
+        let n6y: f64 = -tau7 - 0.088 * t269 + idw6y + t276
             - 0.017_527_158_935_000_002 * ac6x - 0.100_241_616_695_000_01 * ac6z;
-        let tau6: f64 = s7 * n7x + c7 * n7y - 0.064_725_936 * ac7z + idw6z + t152
+        let tau6: f64 = s7 * n7x + c7 * n7y - 0.064_725_936 * ac7z + idw6z + t277
             + 0.100_241_616_695_000_01 * ac6y + 0.023_526_756_935 * ac6x;
-        let t153: f64 = c6 * f6x - s6 * f6y;
-        let t154: f64 = 0.011_953 * (t97 + t98);
-        let ac5x: f64 = a5x + t154 + 0.041_065 * u5_12 + 0.345_563 * u5_13;
-        let t155: f64 = -0.041_065 * (t96 + t98);
-        let ac5y: f64 = a5y - 0.011_953 * u5_21 + t155 + 0.345_563 * u5_23;
-        let t156: f64 = -0.345_563 * t102;
-        let ac5z: f64 = a5z - 0.011_953 * u5_31 + 0.041_065 * u5_32 + t156;
+        let t278: f64 = c6 * f6x - s6 * f6y;
+        let t279: f64 = 0.011_953 * (t228 + t229);
+        let ac5x: f64 = a5x + t279 + 0.041_065 * u5_12 + 0.345_563 * u5_13;
+        let t280: f64 = -0.041_065 * (t227 + t229);
+        let ac5y: f64 = a5y - 0.011_953 * u5_21 + t280 + 0.345_563 * u5_23;
+        let t281: f64 = -0.345_563 * t233;
+        let ac5z: f64 = a5z - 0.011_953 * u5_31 + 0.041_065 * u5_32 + t281;
         let idw5x: f64 = 0.035_549 * dw5x - 0.002_117 * dw5y - 0.004_037 * dw4y;
         let idw5y: f64 = 0.029_474 * dw5y - 0.002_117 * dw5x + 0.000_229 * dw4y;
         let idw5z: f64 = 0.000_229 * dw5y - 0.004_037 * dw5x + 0.008_627 * dw4y;
-        let t157: f64 = -0.002_117 * w5y;
-        let t158: f64 = -0.004_037 * w5z;
-        let iw5x: f64 = 0.035_549 * w5x + t157 + t158;
-        let t159: f64 = 0.002_117 * w5x;
-        let t160: f64 = 0.000_229 * w5z;
-        let iw5y: f64 = 0.029_474 * w5y - t159 + t160;
+        let t282: f64 = -0.002_117 * w5y;
+        let iw5x: f64 = 0.035_549 * w5x + t282 - 0.004_037 * w5z;
+        let iw5y: f64 = 0.029_474 * w5y - 0.002_117 * w5x + 0.000_229 * w5z;
         let iw5z: f64 = 0.000_229 * w5y - 0.004_037 * w5x + 0.008_627 * w5z;
-        let t161: f64 = w5y * iw5z;
-        let t162: f64 = t161 - w5z * iw5y;
-        let t163: f64 = w5z * iw5x - w5x * iw5z;
-        let t164: f64 = w5x * iw5y - w5y * iw5x;
-        let f5x: f64 = t153 + 1.225_946 * ac5x;
+        let t283: f64 = w5y * iw5z;
+        let t284: f64 = t283 - w5z * iw5y;
+        let t285: f64 = w5z * iw5x - w5x * iw5z;
+        let t286: f64 = w5x * iw5y - w5y * iw5x;
+        let f5x: f64 = t278 + 1.225_946 * ac5x;
         let f5y: f64 = 1.225_946 * ac5y - f6z;
         let f5z: f64 = s6 * f6x + c6 * f6y + 1.225_946 * ac5z;
-        let n5x: f64 = c6 * n6x - s6 * n6y + 0.384 * f6z + idw5x + t162
+        let n5x: f64 = c6 * n6x - s6 * n6y + 0.384 * f6z + idw5x + t284
             + 0.050_343_472_49 * ac5z - 0.423_641_577_598_000_03 * ac5y;
-        let n5y: f64 = 0.384 * t153 - tau6 + idw5y + t163
+        let n5y: f64 = 0.384 * t278 - tau6 + idw5y + t285
             + 0.423_641_577_598_000_03 * ac5x + 0.014_653_732_538 * ac5z;
-        let tau5: f64 = s6 * n6x + c6 * n6y + idw5z + t164 - 0.014_653_732_538 * ac5y
+        let tau5: f64 = s6 * n6x + c6 * n6y + idw5z + t286 - 0.014_653_732_538 * ac5y
             - 0.050_343_472_49 * ac5x;
-        let t165: f64 = s5 * f5x + c5 * f5y;
-        let t166: f64 = 0.05317 * t85;
-        let ac4x: f64 = a4x + t166 + 0.104_419 * u4_12 + 0.027_454 * u4_13;
-        let t167: f64 = -0.104_419 * (t82 + t84);
-        let ac4y: f64 = a4y - 0.05317 * u4_21 + t167 + 0.027_454 * u4_23;
-        let t168: f64 = -0.027_454 * (t82 + t83);
-        let ac4z: f64 = a4z + 0.104_419 * u4_32 - 0.05317 * u4_31 + t168;
+        let t287: f64 = s5 * f5x + c5 * f5y;
+        let t288: f64 = 0.05317 * t216;
+        let ac4x: f64 = a4x + t288 + 0.104_419 * u4_12 + 0.027_454 * u4_13;
+        let t289: f64 = -0.104_419 * (t213 + t215);
+        let ac4y: f64 = a4y - 0.05317 * u4_21 + t289 + 0.027_454 * u4_23;
+        let t290: f64 = -0.027_454 * (t213 + t214);
+        let ac4z: f64 = a4z + 0.104_419 * u4_32 - 0.05317 * u4_31 + t290;
         let idw4x: f64 = 0.025_853 * dw4x + 0.007_796 * dw4y + 0.001_332 * dw3y;
         let idw4y: f64 = 0.007_796 * dw4x + 0.019_552 * dw4y - 0.008_641 * dw3y;
         let idw4z: f64 = 0.008_641 * dw4y - 0.001_332 * dw4x - 0.028_323 * dw3y;
-        let t169: f64 = 0.007_796 * w4y;
-        let t170: f64 = -0.001_332 * w4z;
-        let iw4x: f64 = 0.025_853 * w4x + t169 + t170;
-        let t171: f64 = 0.007_796 * w4x;
-        let t172: f64 = 0.008_641 * w4z;
-        let iw4y: f64 = t171 + 0.019_552 * w4y + t172;
+        let t291: f64 = 0.007_796 * w4y;
+        let iw4x: f64 = 0.025_853 * w4x + t291 - 0.001_332 * w4z;
+        let iw4y: f64 = 0.007_796 * w4x + 0.019_552 * w4y + 0.008_641 * w4z;
         let iw4z: f64 = 0.008_641 * w4y - 0.001_332 * w4x + 0.028_323 * w4z;
-        let t173: f64 = w4y * iw4z;
-        let t174: f64 = t173 - w4z * iw4y;
-        let t175: f64 = w4z * iw4x - w4x * iw4z;
-        let t176: f64 = w4x * iw4y - w4y * iw4x;
+        let t292: f64 = w4y * iw4z;
+        let t293: f64 = t292 - w4z * iw4y;
+        let t294: f64 = w4z * iw4x - w4x * iw4z;
+        let t295: f64 = w4x * iw4y - w4y * iw4x;
         let f4x: f64 = c5 * f5x - s5 * f5y + 3.587_895 * ac4x;
         let f4y: f64 = f5z + 3.587_895 * ac4y;
-        let f4z: f64 = 3.587_895 * ac4z - t165;
-        let n4x: f64 = c5 * n5x - s5 * n5y + idw4x + t174 + 0.374_644_408_005 * ac4z
+        let f4z: f64 = 3.587_895 * ac4z - t287;
+        let n4x: f64 = c5 * n5x - s5 * n5y + idw4x + t293 + 0.374_644_408_005 * ac4z
             - 0.098_502_069_33 * ac4y;
-        let n4y: f64 = tau5 - 0.0825 * t165 + idw4y + t175 + 0.098_502_069_33 * ac4x
+        let n4y: f64 = tau5 - 0.0825 * t287 + idw4y + t294 + 0.098_502_069_33 * ac4x
             + 0.190_768_377_15 * ac4z;
-        let tau4: f64 = -(s5 * n5x + c5 * n5y) - 0.0825 * f5z + idw4z + t176
+        let tau4: f64 = -(s5 * n5x + c5 * n5y) - 0.0825 * f5z + idw4z + t295
             - 0.190_768_377_15 * ac4y - 0.374_644_408_005 * ac4x;
-        let t177: f64 = -0.027_518 * t69;
-        let ac3x: f64 = t177 - da3y_dq3 + 0.039_252 * u3_12 + 0.249_498 * u3_13;
-        let t178: f64 = -0.039_252 * (t66 + t68);
-        let ac3y: f64 = a3y + 0.027_518 * u3_21 + t178 + 0.249_498 * u3_23;
-        let t179: f64 = -0.249_498 * t73;
-        let ac3z: f64 = a3z + 0.027_518 * u3_31 + 0.039_252 * u3_32 + t179;
+        let t296: f64 = -0.027_518 * t200;
+        let ac3x: f64 = t296 - da3y_dq3 + 0.039_252 * u3_12 + 0.249_498 * u3_13;
+        let t297: f64 = -0.039_252 * (t197 + t199);
+        let ac3y: f64 = a3y + 0.027_518 * u3_21 + t297 + 0.249_498 * u3_23;
+        let t298: f64 = -0.249_498 * t204;
+        let ac3z: f64 = a3z + 0.027_518 * u3_31 + 0.039_252 * u3_32 + t298;
         let idw3x: f64 = 0.037_242 * dw3x - 0.004_761 * dw3y + 0.011_396 * dw2y;
         let idw3y: f64 = 0.036_155 * dw3y - 0.004_761 * dw3x + 0.012_805 * dw2y;
         let idw3z: f64 = -0.011_396 * dw3x - 0.012_805 * dw3y - 0.01083 * dw2y;
-        let t180: f64 = -0.004_761 * w3y;
-        let t181: f64 = -0.011_396 * w3z;
-        let iw3x: f64 = 0.037_242 * w3x + t180 + t181;
-        let t182: f64 = 0.004_761 * w3x;
-        let t183: f64 = -0.012_805 * w3z;
-        let iw3y: f64 = 0.036_155 * w3y - t182 + t183;
+        let t299: f64 = -0.004_761 * w3y;
+        let iw3x: f64 = 0.037_242 * w3x + t299 - 0.011_396 * w3z;
+        let iw3y: f64 = 0.036_155 * w3y - 0.004_761 * w3x - 0.012_805 * w3z;
         let iw3z: f64 = 0.01083 * w3z - 0.011_396 * w3x - 0.012_805 * w3y;
-        let t184: f64 = w3y * iw3z;
-        let t185: f64 = t184 - w3z * iw3y;
-        let t186: f64 = w3z * iw3x - w3x * iw3z;
-        let t187: f64 = w3x * iw3y - w3y * iw3x;
-        let n3x: f64 = c4 * n4x - s4 * n4y + 0.316 * f4z + idw3x + t185
+        let t300: f64 = w3y * iw3z;
+        let t301: f64 = t300 - w3z * iw3y;
+        let t302: f64 = w3z * iw3x - w3x * iw3z;
+        let t303: f64 = w3x * iw3y - w3y * iw3x;
+        let n3x: f64 = c4 * n4x - s4 * n4y + 0.316 * f4z + idw3x + t301
             + 0.126_729_164_208 * ac3z - 0.805_530_240_792 * ac3y;
         let n3y: f64 = 0.316 * (c4 * f4x - s4 * f4y) - 0.0825 * (s4 * f4x + c4 * f4y)
-            - tau4 + idw3y + t186 + 0.805_530_240_792 * ac3x - 0.088_844_724_872 * ac3z;
-        let tau3: f64 = s4 * n4x + c4 * n4y - 0.0825 * f4z + idw3z + t187
+            - tau4 + idw3y + t302 + 0.805_530_240_792 * ac3x - 0.088_844_724_872 * ac3z;
+        let tau3: f64 = s4 * n4x + c4 * n4y - 0.0825 * f4z + idw3z + t303
             + 0.088_844_724_872 * ac3y - 0.126_729_164_208 * ac3x;
-        let t188: f64 = ddw2y_dqd2 * ddw2y_dqd2;
-        let t189: f64 = dddw2y_dq2_dqd2 * dddw2y_dq2_dqd2;
-        let t190: f64 = qd[1] * qd[1];
-        let u2_12: f64 = ddw2y_dqd2 * dddw2y_dq2_dqd2;
-        let t191: f64 = 0.003_141 * (t189 + t190);
-        let ac2x: f64 = t191 - da2y_dq2 - 0.02872 * u2_12;
-        let t192: f64 = 0.02872 * (t188 + t190);
-        let ac2y: f64 = t192 - a3z - 0.003_141 * u2_12;
-        let t193: f64 = -0.003_495 * (t188 + t189);
-        let ac2z: f64 = 0.006_282 * dw2y + 0.05744 * ddw2y_dq2 + t193;
+        let t304: f64 = t191 * t191;
+        let t305: f64 = t192 * t192;
+        let t306: f64 = qd[1] * qd[1];
+        let u2_12: f64 = t191 * t192;
+        let t307: f64 = 0.003_141 * (t305 + t306);
+        let ac2x: f64 = t307 - da2y_dq2 - 0.02872 * u2_12;
+        let t308: f64 = 0.02872 * (t304 + t306);
+        let ac2y: f64 = t308 - a3z - 0.003_141 * u2_12;
+        let t309: f64 = -0.003_495 * (t304 + t305);
+        let ac2z: f64 = 0.006_282 * dw2y + 0.05744 * ddw2y_dq2 + t309;
         let idw2x: f64 = -0.007_962 * ddw2y_dq2 - 0.003_925 * dw2y;
         let idw2y: f64 = 0.003_925 * ddw2y_dq2 + 0.02811 * dw2y;
         let idw2z: f64 = 0.000_704 * dw2y - 0.010_254 * ddw2y_dq2;
-        let t194: f64 = 0.003_925 * dddw2y_dq2_dqd2;
-        let t195: f64 = 0.010_254 * qd[1];
-        let iw2x: f64 = t194 - 0.007_962 * ddw2y_dqd2 + t195;
-        let t196: f64 = 0.003_925 * ddw2y_dqd2;
-        let t197: f64 = 0.000_704 * qd[1];
-        let iw2y: f64 = t196 - 0.02811 * dddw2y_dq2_dqd2 + t197;
-        let iw2z: f64 = 0.025_995 * qd[1] - 0.010_254 * ddw2y_dqd2
-            - 0.000_704 * dddw2y_dq2_dqd2;
-        let t198: f64 = dddw2y_dq2_dqd2 * iw2z;
-        let t199: f64 = -t198 - qd[1] * iw2y;
-        let t200: f64 = ddw2y_dqd2 * iw2z;
-        let t201: f64 = qd[1] * iw2x + t200;
-        let n2x: f64 = c3 * n3x - s3 * n3y + idw2x + t199
+        let t310: f64 = 0.003_925 * t192;
+        let iw2x: f64 = t310 - 0.007_962 * t191 + 0.010_254 * qd[1];
+        let t311: f64 = 0.003_925 * t191;
+        let iw2y: f64 = t311 - 0.02811 * t192 + 0.000_704 * qd[1];
+        let iw2z: f64 = 0.025_995 * qd[1] - 0.010_254 * t191 - 0.000_704 * t192;
+        let t312: f64 = t192 * iw2z;
+        let t313: f64 = -t312 - qd[1] * iw2y;
+        let t314: f64 = t191 * iw2z;
+        let t315: f64 = qd[1] * iw2x + t314;
+        let n2x: f64 = c3 * n3x - s3 * n3y + idw2x + t313
             - 0.018_579_714_719_999_998 * ac2z - 0.002_261_006_369_999_999_7 * ac2y;
-        let n2y: f64 = idw2y + t201 + 0.002_261_006_369_999_999_7 * ac2x
+        let n2y: f64 = idw2y + t315 + 0.002_261_006_369_999_999_7 * ac2x
             + 0.002_031_994_566 * ac2z - tau3;
-        let tau2: f64 = s3 * n3x + c3 * n3y + idw2z + dddw2y_dq2_dqd2 * iw2x
-            - ddw2y_dqd2 * iw2y + 0.018_579_714_719_999_998 * ac2x
-            - 0.002_031_994_566 * ac2y;
+        let tau2: f64 = s3 * n3x + c3 * n3y + idw2z + t192 * iw2x - t191 * iw2y
+            + 0.018_579_714_719_999_998 * ac2x - 0.002_031_994_566 * ac2y;
         let inv_d1: f64 = 1.0 / m11;
         let l21: f64 = m12 * inv_d1;
         let l31: f64 = m13 * inv_d1;
@@ -8470,55 +8351,53 @@ pub fn forward_dynamics_derivatives(
             - l72 * qdd7;
         let qdd1: f64 = inv_d1 * z1 - l21 * qdd2 - l31 * qdd3 - l41 * qdd4 - l51 * qdd5
             - l61 * qdd6 - l71 * qdd7;
-        let dw3x_dq2: f64 = -c3 * dddw2y_dq2_dqd2;
-        let dw3y_dq2: f64 = s3 * dddw2y_dq2_dqd2;
+        let t316: f64 = c3 * t192;
+        let dw3y_dq2: f64 = s3 * t192;
         let da3x_dq2: f64 = -c3 * a3z;
         let da3y_dq2: f64 = s3 * a3z;
-        let t202: f64 = 2.0 * w3x * dw3x_dq2;
-        let t203: f64 = 2.0 * w3y * dw3y_dq2;
-        let t204: f64 = -2.0 * ddw2y_dqd2 * w3z;
-        let t205: f64 = t203 + t204;
-        let t206: f64 = w3y * dw3x_dq2 + w3x * dw3y_dq2;
-        let t207: f64 = w3z * dw3x_dq2 - ddw2y_dqd2 * w3x;
-        let t208: f64 = w3z * dw3y_dq2 - ddw2y_dqd2 * w3y;
-        let t209: f64 = t202 + t203;
-        let t210: f64 = -s4 * ddw2y_dqd2;
-        let dw4x_dq2: f64 = c4 * dw3x_dq2 + t210;
-        let t211: f64 = -c4 * ddw2y_dqd2;
-        let dw4y_dq2: f64 = t211 - s4 * dw3x_dq2;
-        let t212: f64 = 2.0 * w4x * dw4x_dq2;
-        let t213: f64 = 2.0 * w4y * dw4y_dq2;
-        let t214: f64 = -2.0 * w4z * dw3y_dq2;
-        let t215: f64 = t213 + t214;
-        let t216: f64 = w4y * dw4x_dq2 + w4x * dw4y_dq2;
-        let t217: f64 = w4z * dw4x_dq2 - w4x * dw3y_dq2;
-        let t218: f64 = w4z * dw4y_dq2 - w4y * dw3y_dq2;
+        let t317: f64 = -2.0 * w3x * t316;
+        let t318: f64 = 2.0 * w3y * dw3y_dq2;
+        let t319: f64 = -2.0 * t191 * w3z;
+        let t320: f64 = t318 + t319;
+        let t321: f64 = w3x * dw3y_dq2 - w3y * t316;
+        let t322: f64 = -w3z * t316 - t191 * w3x;
+        let t323: f64 = w3z * dw3y_dq2 - t191 * w3y;
+        let t324: f64 = t317 + t318;
+        let dw4x_dq2: f64 = -c4 * t316 - s4 * t191;
+        let dw4y_dq2: f64 = s4 * t316 - c4 * t191;
+        let t325: f64 = 2.0 * w4x * dw4x_dq2;
+        let t326: f64 = 2.0 * w4y * dw4y_dq2;
+        let t327: f64 = -2.0 * w4z * dw3y_dq2;
+        let t328: f64 = t326 + t327;
+        let t329: f64 = w4y * dw4x_dq2 + w4x * dw4y_dq2;
+        let t330: f64 = w4z * dw4x_dq2 - w4x * dw3y_dq2;
+        let t331: f64 = w4z * dw4y_dq2 - w4y * dw3y_dq2;
         let dw5x_dq2: f64 = c5 * dw4x_dq2 + s5 * dw3y_dq2;
         let dw5y_dq2: f64 = c5 * dw3y_dq2 - s5 * dw4x_dq2;
-        let t219: f64 = 2.0 * w5x * dw5x_dq2;
-        let t220: f64 = 2.0 * w5y * dw5y_dq2;
-        let t221: f64 = 2.0 * w5z * dw4y_dq2;
-        let t222: f64 = w5y * dw5x_dq2 + w5x * dw5y_dq2;
-        let t223: f64 = w5z * dw5x_dq2 + w5x * dw4y_dq2;
-        let t224: f64 = w5z * dw5y_dq2 + w5y * dw4y_dq2;
-        let t225: f64 = t219 + t220;
+        let t332: f64 = 2.0 * w5x * dw5x_dq2;
+        let t333: f64 = 2.0 * w5y * dw5y_dq2;
+        let t334: f64 = 2.0 * w5z * dw4y_dq2;
+        let t335: f64 = w5y * dw5x_dq2 + w5x * dw5y_dq2;
+        let t336: f64 = w5z * dw5x_dq2 + w5x * dw4y_dq2;
+        let t337: f64 = w5z * dw5y_dq2 + w5y * dw4y_dq2;
+        let t338: f64 = t332 + t333;
         let dw6x_dq2: f64 = c6 * dw5x_dq2 + s6 * dw4y_dq2;
         let dw6y_dq2: f64 = c6 * dw4y_dq2 - s6 * dw5x_dq2;
-        let t226: f64 = 2.0 * w6x * dw6x_dq2;
-        let t227: f64 = 2.0 * w6y * dw6y_dq2;
-        let t228: f64 = -2.0 * w6z * dw5y_dq2;
-        let t229: f64 = t227 + t228;
-        let t230: f64 = w6y * dw6x_dq2 + w6x * dw6y_dq2;
-        let t231: f64 = w6z * dw6x_dq2 - w6x * dw5y_dq2;
-        let t232: f64 = w6z * dw6y_dq2 - w6y * dw5y_dq2;
+        let t339: f64 = 2.0 * w6x * dw6x_dq2;
+        let t340: f64 = 2.0 * w6y * dw6y_dq2;
+        let t341: f64 = -2.0 * w6z * dw5y_dq2;
+        let t342: f64 = t340 + t341;
+        let t343: f64 = w6y * dw6x_dq2 + w6x * dw6y_dq2;
+        let t344: f64 = w6z * dw6x_dq2 - w6x * dw5y_dq2;
+        let t345: f64 = w6z * dw6y_dq2 - w6y * dw5y_dq2;
         let dw7x_dq2: f64 = c7 * dw6x_dq2 - s7 * dw5y_dq2;
         let dw7y_dq2: f64 = -s7 * dw6x_dq2 - c7 * dw5y_dq2;
-        let t233: f64 = 2.0 * w7x * dw7x_dq2;
-        let t234: f64 = 2.0 * w7y * dw7y_dq2;
-        let t235: f64 = -2.0 * w7z * dw6y_dq2;
-        let t236: f64 = w7y * dw7x_dq2 + w7x * dw7y_dq2;
-        let t237: f64 = w7z * dw7x_dq2 - w7x * dw6y_dq2;
-        let t238: f64 = w7z * dw7y_dq2 - w7y * dw6y_dq2;
+        let t346: f64 = 2.0 * w7x * dw7x_dq2;
+        let t347: f64 = 2.0 * w7y * dw7y_dq2;
+        let t348: f64 = -2.0 * w7z * dw6y_dq2;
+        let t349: f64 = w7y * dw7x_dq2 + w7x * dw7y_dq2;
+        let t350: f64 = w7z * dw7x_dq2 - w7x * dw6y_dq2;
+        let t351: f64 = w7z * dw7y_dq2 - w7y * dw6y_dq2;
         let diw7x_dq2: f64 = 0.012_516 * dw7x_dq2 - 0.000_428 * dw7y_dq2
             + 0.001_196 * dw6y_dq2;
         let diw7y_dq2: f64 = 0.010_027 * dw7y_dq2 - 0.000_428 * dw7x_dq2
@@ -8543,58 +8422,53 @@ pub fn forward_dynamics_derivatives(
             - 0.008_641 * dw3y_dq2;
         let diw4z_dq2: f64 = 0.008_641 * dw4y_dq2 - 0.001_332 * dw4x_dq2
             - 0.028_323 * dw3y_dq2;
-        let t239: f64 = 0.011_396 * ddw2y_dqd2;
-        let diw3x_dq2: f64 = 0.037_242 * dw3x_dq2 + t239 - 0.004_761 * dw3y_dq2;
-        let t240: f64 = 0.012_805 * ddw2y_dqd2;
-        let diw3y_dq2: f64 = 0.036_155 * dw3y_dq2 - 0.004_761 * dw3x_dq2 + t240;
-        let t241: f64 = -0.01083 * ddw2y_dqd2;
-        let diw3z_dq2: f64 = -0.011_396 * dw3x_dq2 - 0.012_805 * dw3y_dq2 + t241;
-        let du2_12_dq2: f64 = t189 - t188;
-        let diw2x_dq2: f64 = -t196 - 0.007_962 * dddw2y_dq2_dqd2;
-        let diw2y_dq2: f64 = t194 + 0.02811 * ddw2y_dqd2;
-        let t242: f64 = 0.010_254 * dddw2y_dq2_dqd2;
-        let t243: f64 = 0.000_704 * ddw2y_dqd2;
-        let diw2z_dq2: f64 = t243 - t242;
-        let dw3y_dq3: f64 = t62 - t63;
-        let t244: f64 = w3y * dw3y_dq3;
-        let t245: f64 = t67 + w3x * dw3y_dq3;
-        let t246: f64 = w3z * dw3y_dq3;
-        let t247: f64 = 2.0 * t70 + 2.0 * t244;
+        let diw3x_dq2: f64 = 0.011_396 * t191 - 0.037_242 * t316 - 0.004_761 * dw3y_dq2;
+        let diw3y_dq2: f64 = 0.004_761 * t316 + 0.036_155 * dw3y_dq2 + 0.012_805 * t191;
+        let diw3z_dq2: f64 = 0.011_396 * t316 - 0.012_805 * dw3y_dq2 - 0.01083 * t191;
+        let du2_12_dq2: f64 = t305 - t304;
+        let diw2x_dq2: f64 = -t311 - 0.007_962 * t192;
+        let diw2y_dq2: f64 = t310 + 0.02811 * t191;
+        let diw2z_dq2: f64 = 0.000_704 * t191 - 0.010_254 * t192;
+        let dw3y_dq3: f64 = t193 - t194;
+        let t352: f64 = w3y * dw3y_dq3;
+        let t353: f64 = t198 + w3x * dw3y_dq3;
+        let t354: f64 = w3z * dw3y_dq3;
+        let t355: f64 = 2.0 * t201 + 2.0 * t352;
         let dw4x_dq3: f64 = c4 * w3y;
-        let dw4y_dq3: f64 = -s4 * w3y;
-        let t248: f64 = 2.0 * w4x * dw4x_dq3;
-        let t249: f64 = 2.0 * w4y * dw4y_dq3;
-        let t250: f64 = -2.0 * w4z * dw3y_dq3;
-        let t251: f64 = t249 + t250;
-        let t252: f64 = w4y * dw4x_dq3 + w4x * dw4y_dq3;
-        let t253: f64 = w4z * dw4x_dq3 - w4x * dw3y_dq3;
-        let t254: f64 = w4z * dw4y_dq3 - w4y * dw3y_dq3;
+        let t356: f64 = s4 * w3y;
+        let t357: f64 = 2.0 * w4x * dw4x_dq3;
+        let t358: f64 = -2.0 * w4y * t356;
+        let t359: f64 = -2.0 * w4z * dw3y_dq3;
+        let t360: f64 = t358 + t359;
+        let t361: f64 = w4y * dw4x_dq3 - w4x * t356;
+        let t362: f64 = w4z * dw4x_dq3 - w4x * dw3y_dq3;
+        let t363: f64 = -w4z * t356 - w4y * dw3y_dq3;
         let dw5x_dq3: f64 = c5 * dw4x_dq3 + s5 * dw3y_dq3;
         let dw5y_dq3: f64 = c5 * dw3y_dq3 - s5 * dw4x_dq3;
-        let t255: f64 = 2.0 * w5x * dw5x_dq3;
-        let t256: f64 = 2.0 * w5y * dw5y_dq3;
-        let t257: f64 = 2.0 * w5z * dw4y_dq3;
-        let t258: f64 = w5y * dw5x_dq3 + w5x * dw5y_dq3;
-        let t259: f64 = w5z * dw5x_dq3 + w5x * dw4y_dq3;
-        let t260: f64 = w5z * dw5y_dq3 + w5y * dw4y_dq3;
-        let t261: f64 = t255 + t256;
-        let dw6x_dq3: f64 = c6 * dw5x_dq3 + s6 * dw4y_dq3;
-        let dw6y_dq3: f64 = c6 * dw4y_dq3 - s6 * dw5x_dq3;
-        let t262: f64 = 2.0 * w6x * dw6x_dq3;
-        let t263: f64 = 2.0 * w6y * dw6y_dq3;
-        let t264: f64 = -2.0 * w6z * dw5y_dq3;
-        let t265: f64 = t263 + t264;
-        let t266: f64 = w6y * dw6x_dq3 + w6x * dw6y_dq3;
-        let t267: f64 = w6z * dw6x_dq3 - w6x * dw5y_dq3;
-        let t268: f64 = w6z * dw6y_dq3 - w6y * dw5y_dq3;
+        let t364: f64 = 2.0 * w5x * dw5x_dq3;
+        let t365: f64 = 2.0 * w5y * dw5y_dq3;
+        let t366: f64 = -2.0 * w5z * t356;
+        let t367: f64 = w5y * dw5x_dq3 + w5x * dw5y_dq3;
+        let t368: f64 = w5z * dw5x_dq3 - w5x * t356;
+        let t369: f64 = w5z * dw5y_dq3 - w5y * t356;
+        let t370: f64 = t364 + t365;
+        let dw6x_dq3: f64 = c6 * dw5x_dq3 - s6 * t356;
+        let dw6y_dq3: f64 = -s6 * dw5x_dq3 - c6 * t356;
+        let t371: f64 = 2.0 * w6x * dw6x_dq3;
+        let t372: f64 = 2.0 * w6y * dw6y_dq3;
+        let t373: f64 = -2.0 * w6z * dw5y_dq3;
+        let t374: f64 = t372 + t373;
+        let t375: f64 = w6y * dw6x_dq3 + w6x * dw6y_dq3;
+        let t376: f64 = w6z * dw6x_dq3 - w6x * dw5y_dq3;
+        let t377: f64 = w6z * dw6y_dq3 - w6y * dw5y_dq3;
         let dw7x_dq3: f64 = c7 * dw6x_dq3 - s7 * dw5y_dq3;
         let dw7y_dq3: f64 = -s7 * dw6x_dq3 - c7 * dw5y_dq3;
-        let t269: f64 = 2.0 * w7x * dw7x_dq3;
-        let t270: f64 = 2.0 * w7y * dw7y_dq3;
-        let t271: f64 = -2.0 * w7z * dw6y_dq3;
-        let t272: f64 = w7y * dw7x_dq3 + w7x * dw7y_dq3;
-        let t273: f64 = w7z * dw7x_dq3 - w7x * dw6y_dq3;
-        let t274: f64 = w7z * dw7y_dq3 - w7y * dw6y_dq3;
+        let t378: f64 = 2.0 * w7x * dw7x_dq3;
+        let t379: f64 = 2.0 * w7y * dw7y_dq3;
+        let t380: f64 = -2.0 * w7z * dw6y_dq3;
+        let t381: f64 = w7y * dw7x_dq3 + w7x * dw7y_dq3;
+        let t382: f64 = w7z * dw7x_dq3 - w7x * dw6y_dq3;
+        let t383: f64 = w7z * dw7y_dq3 - w7y * dw6y_dq3;
         let diw7x_dq3: f64 = 0.012_516 * dw7x_dq3 - 0.000_428 * dw7y_dq3
             + 0.001_196 * dw6y_dq3;
         let diw7y_dq3: f64 = 0.010_027 * dw7y_dq3 - 0.000_428 * dw7x_dq3
@@ -8608,50 +8482,50 @@ pub fn forward_dynamics_derivatives(
         let diw6z_dq3: f64 = 0.000_341 * dw6y_dq3 - 0.001_158 * dw6x_dq3
             - 0.005_433 * dw5y_dq3;
         let diw5x_dq3: f64 = 0.035_549 * dw5x_dq3 - 0.002_117 * dw5y_dq3
-            - 0.004_037 * dw4y_dq3;
+            + 0.004_037 * t356;
         let diw5y_dq3: f64 = 0.029_474 * dw5y_dq3 - 0.002_117 * dw5x_dq3
-            + 0.000_229 * dw4y_dq3;
+            - 0.000_229 * t356;
         let diw5z_dq3: f64 = 0.000_229 * dw5y_dq3 - 0.004_037 * dw5x_dq3
-            + 0.008_627 * dw4y_dq3;
-        let diw4x_dq3: f64 = 0.025_853 * dw4x_dq3 + 0.007_796 * dw4y_dq3
+            - 0.008_627 * t356;
+        let diw4x_dq3: f64 = 0.025_853 * dw4x_dq3 - 0.007_796 * t356
             + 0.001_332 * dw3y_dq3;
-        let diw4y_dq3: f64 = 0.007_796 * dw4x_dq3 + 0.019_552 * dw4y_dq3
+        let diw4y_dq3: f64 = 0.007_796 * dw4x_dq3 - 0.019_552 * t356
             - 0.008_641 * dw3y_dq3;
-        let diw4z_dq3: f64 = 0.008_641 * dw4y_dq3 - 0.001_332 * dw4x_dq3
+        let diw4z_dq3: f64 = -0.001_332 * dw4x_dq3 - 0.008_641 * t356
             - 0.028_323 * dw3y_dq3;
         let diw3x_dq3: f64 = 0.037_242 * w3y - 0.004_761 * dw3y_dq3;
-        let diw3y_dq3: f64 = t180 + 0.036_155 * dw3y_dq3;
+        let diw3y_dq3: f64 = t299 + 0.036_155 * dw3y_dq3;
         let diw3z_dq3: f64 = -0.011_396 * w3y - 0.012_805 * dw3y_dq3;
-        let dw4y_dq4: f64 = -t78 - t79;
-        let t275: f64 = w4y * dw4y_dq4;
-        let t276: f64 = t83 + w4x * dw4y_dq4;
-        let t277: f64 = w4z * dw4y_dq4;
+        let dw4y_dq4: f64 = -t209 - t210;
+        let t384: f64 = w4y * dw4y_dq4;
+        let t385: f64 = t214 + w4x * dw4y_dq4;
+        let t386: f64 = w4z * dw4y_dq4;
         let dw5x_dq4: f64 = c5 * w4y;
         let dw6z_dq4: f64 = s5 * w4y;
-        let t278: f64 = 2.0 * w5x * dw5x_dq4;
-        let t279: f64 = -2.0 * w5y * dw6z_dq4;
-        let t280: f64 = 2.0 * w5z * dw4y_dq4;
-        let t281: f64 = w5y * dw5x_dq4 - w5x * dw6z_dq4;
-        let t282: f64 = w5z * dw5x_dq4 + w5x * dw4y_dq4;
-        let t283: f64 = w5y * dw4y_dq4 - w5z * dw6z_dq4;
-        let t284: f64 = t278 + t279;
+        let t387: f64 = 2.0 * w5x * dw5x_dq4;
+        let t388: f64 = -2.0 * w5y * dw6z_dq4;
+        let t389: f64 = 2.0 * w5z * dw4y_dq4;
+        let t390: f64 = w5y * dw5x_dq4 - w5x * dw6z_dq4;
+        let t391: f64 = w5z * dw5x_dq4 + w5x * dw4y_dq4;
+        let t392: f64 = w5y * dw4y_dq4 - w5z * dw6z_dq4;
+        let t393: f64 = t387 + t388;
         let dw6x_dq4: f64 = c6 * dw5x_dq4 + s6 * dw4y_dq4;
         let dw6y_dq4: f64 = c6 * dw4y_dq4 - s6 * dw5x_dq4;
-        let t285: f64 = 2.0 * w6x * dw6x_dq4;
-        let t286: f64 = 2.0 * w6y * dw6y_dq4;
-        let t287: f64 = 2.0 * w6z * dw6z_dq4;
-        let t288: f64 = t286 + t287;
-        let t289: f64 = w6y * dw6x_dq4 + w6x * dw6y_dq4;
-        let t290: f64 = w6z * dw6x_dq4 + w6x * dw6z_dq4;
-        let t291: f64 = w6z * dw6y_dq4 + w6y * dw6z_dq4;
+        let t394: f64 = 2.0 * w6x * dw6x_dq4;
+        let t395: f64 = 2.0 * w6y * dw6y_dq4;
+        let t396: f64 = 2.0 * w6z * dw6z_dq4;
+        let t397: f64 = t395 + t396;
+        let t398: f64 = w6y * dw6x_dq4 + w6x * dw6y_dq4;
+        let t399: f64 = w6z * dw6x_dq4 + w6x * dw6z_dq4;
+        let t400: f64 = w6z * dw6y_dq4 + w6y * dw6z_dq4;
         let dw7x_dq4: f64 = c7 * dw6x_dq4 + s7 * dw6z_dq4;
         let dw7y_dq4: f64 = c7 * dw6z_dq4 - s7 * dw6x_dq4;
-        let t292: f64 = 2.0 * w7x * dw7x_dq4;
-        let t293: f64 = 2.0 * w7y * dw7y_dq4;
-        let t294: f64 = -2.0 * w7z * dw6y_dq4;
-        let t295: f64 = w7y * dw7x_dq4 + w7x * dw7y_dq4;
-        let t296: f64 = w7z * dw7x_dq4 - w7x * dw6y_dq4;
-        let t297: f64 = w7z * dw7y_dq4 - w7y * dw6y_dq4;
+        let t401: f64 = 2.0 * w7x * dw7x_dq4;
+        let t402: f64 = 2.0 * w7y * dw7y_dq4;
+        let t403: f64 = -2.0 * w7z * dw6y_dq4;
+        let t404: f64 = w7y * dw7x_dq4 + w7x * dw7y_dq4;
+        let t405: f64 = w7z * dw7x_dq4 - w7x * dw6y_dq4;
+        let t406: f64 = w7z * dw7y_dq4 - w7y * dw6y_dq4;
         let diw7x_dq4: f64 = 0.012_516 * dw7x_dq4 - 0.000_428 * dw7y_dq4
             + 0.001_196 * dw6y_dq4;
         let diw7y_dq4: f64 = 0.010_027 * dw7y_dq4 - 0.000_428 * dw7x_dq4
@@ -8671,31 +8545,31 @@ pub fn forward_dynamics_derivatives(
         let diw5z_dq4: f64 = 0.008_627 * dw4y_dq4 - 0.004_037 * dw5x_dq4
             - 0.000_229 * dw6z_dq4;
         let diw4x_dq4: f64 = 0.025_853 * w4y + 0.007_796 * dw4y_dq4;
-        let diw4y_dq4: f64 = t169 + 0.019_552 * dw4y_dq4;
+        let diw4y_dq4: f64 = t291 + 0.019_552 * dw4y_dq4;
         let diw4z_dq4: f64 = 0.008_641 * dw4y_dq4 - 0.001_332 * w4y;
-        let dw5y_dq5: f64 = t93 - t92;
-        let t298: f64 = w5y * dw5y_dq5;
-        let t299: f64 = t97 + w5x * dw5y_dq5;
-        let t300: f64 = w5z * dw5y_dq5;
-        let t301: f64 = 2.0 * t99 + 2.0 * t298;
-        let t302: f64 = 0.384 * t301;
+        let dw5y_dq5: f64 = t224 - t223;
+        let t407: f64 = w5y * dw5y_dq5;
+        let t408: f64 = t228 + w5x * dw5y_dq5;
+        let t409: f64 = w5z * dw5y_dq5;
+        let t410: f64 = 2.0 * t230 + 2.0 * t407;
+        let t411: f64 = 0.384 * t410;
         let dw6x_dq5: f64 = c6 * w5y;
         let dw7z_dq5: f64 = s6 * w5y;
-        let t303: f64 = 2.0 * w6x * dw6x_dq5;
-        let t304: f64 = -2.0 * w6y * dw7z_dq5;
-        let t305: f64 = -2.0 * w6z * dw5y_dq5;
-        let t306: f64 = t304 + t305;
-        let t307: f64 = w6y * dw6x_dq5 - w6x * dw7z_dq5;
-        let t308: f64 = w6z * dw6x_dq5 - w6x * dw5y_dq5;
-        let t309: f64 = -w6z * dw7z_dq5 - w6y * dw5y_dq5;
+        let t412: f64 = 2.0 * w6x * dw6x_dq5;
+        let t413: f64 = -2.0 * w6y * dw7z_dq5;
+        let t414: f64 = -2.0 * w6z * dw5y_dq5;
+        let t415: f64 = t413 + t414;
+        let t416: f64 = w6y * dw6x_dq5 - w6x * dw7z_dq5;
+        let t417: f64 = w6z * dw6x_dq5 - w6x * dw5y_dq5;
+        let t418: f64 = -w6z * dw7z_dq5 - w6y * dw5y_dq5;
         let dw7x_dq5: f64 = c7 * dw6x_dq5 - s7 * dw5y_dq5;
         let dw7y_dq5: f64 = -s7 * dw6x_dq5 - c7 * dw5y_dq5;
-        let t310: f64 = 2.0 * w7x * dw7x_dq5;
-        let t311: f64 = 2.0 * w7y * dw7y_dq5;
-        let t312: f64 = 2.0 * w7z * dw7z_dq5;
-        let t313: f64 = w7y * dw7x_dq5 + w7x * dw7y_dq5;
-        let t314: f64 = w7z * dw7x_dq5 + w7x * dw7z_dq5;
-        let t315: f64 = w7z * dw7y_dq5 + w7y * dw7z_dq5;
+        let t419: f64 = 2.0 * w7x * dw7x_dq5;
+        let t420: f64 = 2.0 * w7y * dw7y_dq5;
+        let t421: f64 = 2.0 * w7z * dw7z_dq5;
+        let t422: f64 = w7y * dw7x_dq5 + w7x * dw7y_dq5;
+        let t423: f64 = w7z * dw7x_dq5 + w7x * dw7z_dq5;
+        let t424: f64 = w7z * dw7y_dq5 + w7y * dw7z_dq5;
         let diw7x_dq5: f64 = 0.012_516 * dw7x_dq5 - 0.000_428 * dw7y_dq5
             - 0.001_196 * dw7z_dq5;
         let diw7y_dq5: f64 = 0.010_027 * dw7y_dq5 - 0.000_428 * dw7x_dq5
@@ -8709,402 +8583,274 @@ pub fn forward_dynamics_derivatives(
         let diw6z_dq5: f64 = -0.001_158 * dw6x_dq5 - 0.000_341 * dw7z_dq5
             - 0.005_433 * dw5y_dq5;
         let diw5x_dq5: f64 = 0.035_549 * w5y - 0.002_117 * dw5y_dq5;
-        let diw5y_dq5: f64 = t157 + 0.029_474 * dw5y_dq5;
+        let diw5y_dq5: f64 = t282 + 0.029_474 * dw5y_dq5;
         let diw5z_dq5: f64 = 0.000_229 * dw5y_dq5 - 0.004_037 * w5y;
-        let dw6y_dq6: f64 = -t106 - t107;
-        let t316: f64 = w6y * dw6y_dq6;
-        let t317: f64 = t111 + w6x * dw6y_dq6;
-        let t318: f64 = w6z * dw6y_dq6;
+        let dw6y_dq6: f64 = -t237 - t238;
+        let t425: f64 = w6y * dw6y_dq6;
+        let t426: f64 = t242 + w6x * dw6y_dq6;
+        let t427: f64 = w6z * dw6y_dq6;
         let dw7x_dq6: f64 = c7 * w6y;
-        let dw7y_dq6: f64 = -s7 * w6y;
-        let t319: f64 = 2.0 * w7x * dw7x_dq6;
-        let t320: f64 = 2.0 * w7y * dw7y_dq6;
-        let t321: f64 = -2.0 * w7z * dw6y_dq6;
-        let t322: f64 = w7y * dw7x_dq6 + w7x * dw7y_dq6;
-        let t323: f64 = w7z * dw7x_dq6 - w7x * dw6y_dq6;
-        let t324: f64 = w7z * dw7y_dq6 - w7y * dw6y_dq6;
-        let diw7x_dq6: f64 = 0.012_516 * dw7x_dq6 - 0.000_428 * dw7y_dq6
+        let t428: f64 = s7 * w6y;
+        let t429: f64 = 2.0 * w7x * dw7x_dq6;
+        let t430: f64 = -2.0 * w7y * t428;
+        let t431: f64 = -2.0 * w7z * dw6y_dq6;
+        let t432: f64 = w7y * dw7x_dq6 - w7x * t428;
+        let t433: f64 = w7z * dw7x_dq6 - w7x * dw6y_dq6;
+        let t434: f64 = -w7z * t428 - w7y * dw6y_dq6;
+        let diw7x_dq6: f64 = 0.012_516 * dw7x_dq6 + 0.000_428 * t428
             + 0.001_196 * dw6y_dq6;
         let diw7y_dq6: f64 = 0.000_741 * dw6y_dq6 - 0.000_428 * dw7x_dq6
-            + 0.010_027 * dw7y_dq6;
-        let diw7z_dq6: f64 = -0.001_196 * dw7x_dq6 - 0.000_741 * dw7y_dq6
+            - 0.010_027 * t428;
+        let diw7z_dq6: f64 = 0.000_741 * t428 - 0.001_196 * dw7x_dq6
             - 0.004_815 * dw6y_dq6;
         let diw6x_dq6: f64 = 0.001_964 * w6y + 0.000_109 * dw6y_dq6;
-        let diw6y_dq6: f64 = t145 + 0.004_354 * dw6y_dq6;
+        let diw6y_dq6: f64 = t273 + 0.004_354 * dw6y_dq6;
         let diw6z_dq6: f64 = 0.000_341 * dw6y_dq6 - 0.001_158 * w6y;
-        let dw7y_dq7: f64 = -t120 - t121;
-        let t325: f64 = w7y * dw7y_dq7;
-        let t326: f64 = t125 + w7x * dw7y_dq7;
-        let t327: f64 = w7z * dw7y_dq7;
+        let dw7y_dq7: f64 = -t251 - t252;
+        let t435: f64 = w7y * dw7y_dq7;
+        let t436: f64 = t256 + w7x * dw7y_dq7;
+        let t437: f64 = w7z * dw7y_dq7;
         let diw7x_dq7: f64 = 0.012_516 * w7y - 0.000_428 * dw7y_dq7;
-        let diw7y_dq7: f64 = t133 + 0.010_027 * dw7y_dq7;
+        let diw7y_dq7: f64 = t264 + 0.010_027 * dw7y_dq7;
         let diw7z_dq7: f64 = -0.001_196 * w7y - 0.000_741 * dw7y_dq7;
-        let dddw2y_dq2_dqd1: f64 = c2 * qd[1];
-        let ddw2y_dqd1: f64 = s2 * qd[1];
-        let t328: f64 = s2 * c3;
-        let dw3y_dqd1: f64 = s2 * s3;
-        let t329: f64 = -2.0 * w3x * t328;
-        let t330: f64 = 2.0 * w3y * dw3y_dqd1;
-        let t331: f64 = 2.0 * c2 * w3z;
-        let t332: f64 = t330 + t331;
-        let t333: f64 = w3x * dw3y_dqd1 - w3y * t328;
-        let t334: f64 = c2 * w3x - w3z * t328;
-        let t335: f64 = w3z * dw3y_dqd1 + c2 * w3y;
-        let t336: f64 = t329 + t330;
-        let dw4x_dqd1: f64 = c2 * s4 - c4 * t328;
-        let dw4y_dqd1: f64 = s4 * t328 + c2 * c4;
-        let t337: f64 = 2.0 * w4x * dw4x_dqd1;
-        let t338: f64 = 2.0 * w4y * dw4y_dqd1;
-        let t339: f64 = -2.0 * w4z * dw3y_dqd1;
-        let t340: f64 = t338 + t339;
-        let t341: f64 = w4y * dw4x_dqd1 + w4x * dw4y_dqd1;
-        let t342: f64 = w4z * dw4x_dqd1 - w4x * dw3y_dqd1;
-        let t343: f64 = w4z * dw4y_dqd1 - w4y * dw3y_dqd1;
-        let dw5x_dqd1: f64 = c5 * dw4x_dqd1 + s5 * dw3y_dqd1;
-        let dw5y_dqd1: f64 = c5 * dw3y_dqd1 - s5 * dw4x_dqd1;
-        let t344: f64 = 2.0 * w5x * dw5x_dqd1;
-        let t345: f64 = 2.0 * w5y * dw5y_dqd1;
-        let t346: f64 = 2.0 * w5z * dw4y_dqd1;
-        let t347: f64 = w5y * dw5x_dqd1 + w5x * dw5y_dqd1;
-        let t348: f64 = w5z * dw5x_dqd1 + w5x * dw4y_dqd1;
-        let t349: f64 = w5z * dw5y_dqd1 + w5y * dw4y_dqd1;
-        let t350: f64 = t344 + t345;
-        let dw6x_dqd1: f64 = c6 * dw5x_dqd1 + s6 * dw4y_dqd1;
-        let dw6y_dqd1: f64 = c6 * dw4y_dqd1 - s6 * dw5x_dqd1;
-        let t351: f64 = 2.0 * w6x * dw6x_dqd1;
-        let t352: f64 = 2.0 * w6y * dw6y_dqd1;
-        let t353: f64 = -2.0 * w6z * dw5y_dqd1;
-        let t354: f64 = t352 + t353;
-        let t355: f64 = w6y * dw6x_dqd1 + w6x * dw6y_dqd1;
-        let t356: f64 = w6z * dw6x_dqd1 - w6x * dw5y_dqd1;
-        let t357: f64 = w6z * dw6y_dqd1 - w6y * dw5y_dqd1;
-        let dw7x_dqd1: f64 = c7 * dw6x_dqd1 - s7 * dw5y_dqd1;
-        let dw7y_dqd1: f64 = -s7 * dw6x_dqd1 - c7 * dw5y_dqd1;
-        let t358: f64 = 2.0 * w7x * dw7x_dqd1;
-        let t359: f64 = 2.0 * w7y * dw7y_dqd1;
-        let t360: f64 = -2.0 * w7z * dw6y_dqd1;
-        let t361: f64 = w7y * dw7x_dqd1 + w7x * dw7y_dqd1;
-        let t362: f64 = w7z * dw7x_dqd1 - w7x * dw6y_dqd1;
-        let t363: f64 = w7z * dw7y_dqd1 - w7y * dw6y_dqd1;
-        let diw7x_dqd1: f64 = 0.012_516 * dw7x_dqd1 - 0.000_428 * dw7y_dqd1
-            + 0.001_196 * dw6y_dqd1;
-        let diw7y_dqd1: f64 = 0.010_027 * dw7y_dqd1 - 0.000_428 * dw7x_dqd1
-            + 0.000_741 * dw6y_dqd1;
-        let diw7z_dqd1: f64 = -0.001_196 * dw7x_dqd1 - 0.000_741 * dw7y_dqd1
-            - 0.004_815 * dw6y_dqd1;
-        let diw6x_dqd1: f64 = 0.001_964 * dw6x_dqd1 + 0.000_109 * dw6y_dqd1
-            + 0.001_158 * dw5y_dqd1;
-        let diw6y_dqd1: f64 = 0.000_109 * dw6x_dqd1 + 0.004_354 * dw6y_dqd1
-            - 0.000_341 * dw5y_dqd1;
-        let diw6z_dqd1: f64 = 0.000_341 * dw6y_dqd1 - 0.001_158 * dw6x_dqd1
-            - 0.005_433 * dw5y_dqd1;
-        let diw5x_dqd1: f64 = 0.035_549 * dw5x_dqd1 - 0.002_117 * dw5y_dqd1
-            - 0.004_037 * dw4y_dqd1;
-        let diw5y_dqd1: f64 = 0.029_474 * dw5y_dqd1 - 0.002_117 * dw5x_dqd1
-            + 0.000_229 * dw4y_dqd1;
-        let diw5z_dqd1: f64 = 0.000_229 * dw5y_dqd1 - 0.004_037 * dw5x_dqd1
-            + 0.008_627 * dw4y_dqd1;
-        let diw4x_dqd1: f64 = 0.025_853 * dw4x_dqd1 + 0.007_796 * dw4y_dqd1
-            + 0.001_332 * dw3y_dqd1;
-        let diw4y_dqd1: f64 = 0.007_796 * dw4x_dqd1 + 0.019_552 * dw4y_dqd1
-            - 0.008_641 * dw3y_dqd1;
-        let diw4z_dqd1: f64 = 0.008_641 * dw4y_dqd1 - 0.001_332 * dw4x_dqd1
-            - 0.028_323 * dw3y_dqd1;
-        let diw3x_dqd1: f64 = -0.037_242 * t328 - 0.004_761 * dw3y_dqd1 - 0.011_396 * c2;
-        let diw3y_dqd1: f64 = 0.004_761 * t328 + 0.036_155 * dw3y_dqd1 - 0.012_805 * c2;
-        let diw3z_dqd1: f64 = 0.011_396 * t328 - 0.012_805 * dw3y_dqd1 + 0.01083 * c2;
-        let t364: f64 = s2 * ddw2y_dqd2;
-        let t365: f64 = c2 * dddw2y_dq2_dqd2;
-        let du2_12_dqd1: f64 = s2 * dddw2y_dq2_dqd2 + c2 * ddw2y_dqd2;
-        let diw2x_dqd1: f64 = 0.003_925 * c2 - 0.007_962 * s2;
-        let diw2y_dqd1: f64 = 0.003_925 * s2 - 0.02811 * c2;
-        let diw2z_dqd1: f64 = -0.010_254 * s2 - 0.000_704 * c2;
-        let t366: f64 = qd[2] * dw3y_dqd1 - c3 * dddw2y_dq2_dqd1;
-        let t367: f64 = qd[2] * t328 + s3 * dddw2y_dq2_dqd1;
-        let t368: f64 = t334 + t367;
-        let t369: f64 = t333 - ddw2y_dqd1;
-        let t370: f64 = t335 - t366;
-        let t371: f64 = t334 - t367;
-        let t372: f64 = 0.316 * t368 - 0.0825 * t332;
-        let t373: f64 = 0.0825 * t371 - 0.316 * t336;
-        let t374: f64 = -(0.0825 * t369 + 0.316 * t370);
-        let t375: f64 = c4 * t372 + s4 * t373;
-        let t376: f64 = c4 * t373 - s4 * t372;
-        let t377: f64 = qd[3] * dw4y_dqd1 + c4 * t366 - s4 * ddw2y_dqd1;
-        let ddw5z_dqd1: f64 = -s4 * t366 - c4 * ddw2y_dqd1 - qd[3] * dw4x_dqd1;
-        let t378: f64 = t341 - t367;
-        let t379: f64 = t342 - ddw5z_dqd1;
-        let t380: f64 = 0.0825 * t340 + t375;
-        let t381: f64 = t376 - 0.0825 * t378;
-        let t382: f64 = t374 - 0.0825 * t379;
-        let t383: f64 = c5 * t380 - s5 * t382;
-        let t384: f64 = -s5 * t380 - c5 * t382;
-        let t385: f64 = qd[4] * dw5y_dqd1 + c5 * t377 + s5 * t367;
-        let t386: f64 = c5 * t367 - s5 * t377 - qd[4] * dw5x_dqd1;
-        let t387: f64 = t348 + t386;
-        let t388: f64 = t349 - t385;
-        let t389: f64 = t383 + 0.384 * t387;
-        let t390: f64 = t381 - 0.384 * t350;
-        let t391: f64 = -(t384 + 0.384 * t388);
-        let t392: f64 = c6 * t389 + s6 * t390;
-        let t393: f64 = c6 * t390 - s6 * t389;
-        let t394: f64 = qd[5] * dw6y_dqd1 + c6 * t385 + s6 * ddw5z_dqd1;
-        let t395: f64 = c6 * ddw5z_dqd1 - s6 * t385 - qd[5] * dw6x_dqd1;
-        let t396: f64 = t355 - t386;
-        let t397: f64 = t356 - t395;
-        let t398: f64 = t392 - 0.088 * t354;
-        let t399: f64 = t391 + 0.088 * t397;
-        let t400: f64 = qd[6] * dw7y_dqd1 + c7 * t394 - s7 * t386;
-        let t401: f64 = -s7 * t394 - c7 * t386 - qd[6] * dw7x_dqd1;
-        let t402: f64 = c7 * t398 + s7 * t399 - 0.010_517 * (t359 + t360)
-            - 0.004_252 * (t361 + t395) + 0.061_597 * (t362 + t401);
-        let t403: f64 = 0.004_252 * (t358 + t360) + c7 * t399 - s7 * t398
-            + 0.010_517 * (t361 - t395) + 0.061_597 * (t363 - t400);
-        let t404: f64 = 0.010_517 * (t362 - t401) - 0.061_597 * (t358 + t359)
-            - (t393 + 0.088 * t396) - 0.004_252 * (t363 + t400);
-        let t405: f64 = 0.735_522 * t402;
-        let t406: f64 = 0.735_522 * t403;
-        let t407: f64 = iw7z * dw7y_dqd1 + w7y * diw7z_dqd1
-            - (w7z * diw7y_dqd1 - iw7y * dw6y_dqd1) + 0.012_516 * t400 - 0.000_428 * t401
-            + 0.001_196 * t395 - 0.003_127_439_543_999_999_6 * t404
-            - 0.045_305_948_634 * t403;
-        let t408: f64 = w7z * diw7x_dqd1 - iw7x * dw6y_dqd1
-            - (iw7z * dw7x_dqd1 + w7x * diw7z_dqd1) + 0.010_027 * t401 - 0.000_428 * t400
-            + 0.000_741 * t395 + 0.045_305_948_634 * t402 - 0.007_735_484_874 * t404;
-        let dtau7_dqd1: f64 = iw7y * dw7x_dqd1 + w7x * diw7y_dqd1
-            - (iw7x * dw7y_dqd1 + w7y * diw7x_dqd1) - 0.001_196 * t400 - 0.000_741 * t401
-            - 0.004_815 * t395 + 0.007_735_484_874 * t403
-            + 0.003_127_439_543_999_999_6 * t402;
-        let t409: f64 = s7 * t405 + c7 * t406;
-        let t410: f64 = t392 - 0.060_149 * t354 - 0.014_117 * (t355 + t386)
-            - 0.010_517 * (t356 + t395);
-        let t411: f64 = 0.014_117 * (t351 + t353) + t393 + 0.060_149 * t396
-            - 0.010_517 * (t357 - t394);
-        let t412: f64 = 0.010_517 * (t351 + t352) + t391 + 0.060_149 * t397
-            - 0.014_117 * (t357 + t394);
-        let t413: f64 = c7 * t405 - s7 * t406 + 1.666_555 * t410;
-        let t414: f64 = 1.666_555 * t411 - 0.735_522 * t404;
-        let t415: f64 = t409 + 1.666_555 * t412;
-        let t416: f64 = c7 * t407 - s7 * t408 + iw6z * dw6y_dqd1 + w6y * diw6z_dqd1
-            - (w6z * diw6y_dqd1 - iw6y * dw5y_dqd1) + 0.001_964 * t394 + 0.000_109 * t395
-            + 0.001_158 * t386 + 0.017_527_158_935_000_002 * t411
-            - 0.023_526_756_935 * t412;
-        let t417: f64 = -dtau7_dqd1 - 0.088 * t409 + w6z * diw6x_dqd1 - iw6x * dw5y_dqd1
-            - (iw6z * dw6x_dqd1 + w6x * diw6z_dqd1) + 0.000_109 * t394 + 0.004_354 * t395
-            - 0.000_341 * t386 - 0.017_527_158_935_000_002 * t410
-            - 0.100_241_616_695_000_01 * t412;
-        let dtau6_dqd1: f64 = s7 * t407 + c7 * t408 - 0.064_725_936 * t404
-            + iw6y * dw6x_dqd1 + w6x * diw6y_dqd1 - (iw6x * dw6y_dqd1 + w6y * diw6x_dqd1)
-            + 0.000_341 * t395 - 0.001_158 * t394 - 0.005_433 * t386
-            + 0.100_241_616_695_000_01 * t411 + 0.023_526_756_935 * t410;
-        let t418: f64 = c6 * t413 - s6 * t414;
-        let t419: f64 = 0.011_953 * (t345 + t346) + t383
-            + 0.041_065 * (t347 - ddw5z_dqd1) + 0.345_563 * t387;
-        let t420: f64 = t384 - 0.041_065 * (t344 + t346)
-            - 0.011_953 * (t347 + ddw5z_dqd1) + 0.345_563 * t388;
-        let t421: f64 = t381 - 0.345_563 * t350 - 0.011_953 * (t348 - t386)
-            + 0.041_065 * (t349 + t385);
-        let t422: f64 = t418 + 1.225_946 * t419;
-        let t423: f64 = 1.225_946 * t420 - t415;
-        let t424: f64 = s6 * t413 + c6 * t414 + 1.225_946 * t421;
-        let t425: f64 = c6 * t416 - s6 * t417 + 0.384 * t415 + iw5z * dw5y_dqd1
-            + w5y * diw5z_dqd1 - (iw5y * dw4y_dqd1 + w5z * diw5y_dqd1) + 0.035_549 * t385
-            - 0.002_117 * t386 - 0.004_037 * ddw5z_dqd1 + 0.050_343_472_49 * t421
-            - 0.423_641_577_598_000_03 * t420;
-        let t426: f64 = 0.384 * t418 - dtau6_dqd1 + iw5x * dw4y_dqd1 + w5z * diw5x_dqd1
-            - (iw5z * dw5x_dqd1 + w5x * diw5z_dqd1) + 0.029_474 * t386 - 0.002_117 * t385
-            + 0.000_229 * ddw5z_dqd1 + 0.423_641_577_598_000_03 * t419
-            + 0.014_653_732_538 * t421;
-        let dtau5_dqd1: f64 = s6 * t416 + c6 * t417 + iw5y * dw5x_dqd1 + w5x * diw5y_dqd1
-            - (iw5x * dw5y_dqd1 + w5y * diw5x_dqd1) + 0.000_229 * t386 - 0.004_037 * t385
-            + 0.008_627 * ddw5z_dqd1 - 0.014_653_732_538 * t420
-            - 0.050_343_472_49 * t419;
-        let t427: f64 = s5 * t422 + c5 * t423;
-        let t428: f64 = 0.05317 * t340 + t375 + 0.104_419 * (t341 + t367)
-            + 0.027_454 * (t342 + ddw5z_dqd1);
-        let t429: f64 = t376 - 0.104_419 * (t337 + t339) - 0.05317 * t378
-            + 0.027_454 * (t343 - t377);
-        let t430: f64 = t374 - 0.027_454 * (t337 + t338) - 0.05317 * t379
-            + 0.104_419 * (t343 + t377);
-        let t431: f64 = c5 * t422 - s5 * t423 + 3.587_895 * t428;
-        let t432: f64 = t424 + 3.587_895 * t429;
-        let t433: f64 = 3.587_895 * t430 - t427;
-        let t434: f64 = c5 * t425 - s5 * t426 + iw4z * dw4y_dqd1 + w4y * diw4z_dqd1
-            - (w4z * diw4y_dqd1 - iw4y * dw3y_dqd1) + 0.025_853 * t377
-            + 0.007_796 * ddw5z_dqd1 + 0.001_332 * t367 + 0.374_644_408_005 * t430
-            - 0.098_502_069_33 * t429;
-        let t435: f64 = dtau5_dqd1 - 0.0825 * t427 + w4z * diw4x_dqd1 - iw4x * dw3y_dqd1
-            - (iw4z * dw4x_dqd1 + w4x * diw4z_dqd1) + 0.007_796 * t377
-            + 0.019_552 * ddw5z_dqd1 - 0.008_641 * t367 + 0.098_502_069_33 * t428
-            + 0.190_768_377_15 * t430;
-        let dtau4_dqd1: f64 = -(s5 * t425 + c5 * t426) - 0.0825 * t424 + iw4y * dw4x_dqd1
-            + w4x * diw4y_dqd1 - (iw4x * dw4y_dqd1 + w4y * diw4x_dqd1)
-            + 0.008_641 * ddw5z_dqd1 - 0.001_332 * t377 - 0.028_323 * t367
-            - 0.190_768_377_15 * t429 - 0.374_644_408_005 * t428;
-        let t436: f64 = 0.039_252 * (ddw2y_dqd1 + t333) - 0.027_518 * t332
-            + 0.249_498 * t368;
-        let t437: f64 = 0.027_518 * t369 - 0.039_252 * (t329 + t331) + 0.249_498 * t370;
-        let t438: f64 = 0.027_518 * t371 - 0.249_498 * t336 + 0.039_252 * (t335 + t366);
-        let t439: f64 = c4 * t434 - s4 * t435 + 0.316 * t433 + iw3z * dw3y_dqd1
-            + w3y * diw3z_dqd1 - (c2 * iw3y + w3z * diw3y_dqd1) + 0.037_242 * t366
-            - 0.004_761 * t367 + 0.011_396 * ddw2y_dqd1 + 0.126_729_164_208 * t438
-            - 0.805_530_240_792 * t437;
-        let t440: f64 = 0.316 * (c4 * t431 - s4 * t432)
-            - 0.0825 * (s4 * t431 + c4 * t432) - dtau4_dqd1 + c2 * iw3x
-            + w3z * diw3x_dqd1 - (w3x * diw3z_dqd1 - iw3z * t328) + 0.036_155 * t367
-            - 0.004_761 * t366 + 0.012_805 * ddw2y_dqd1 + 0.805_530_240_792 * t436
-            - 0.088_844_724_872 * t438;
-        let dtau3_dqd1: f64 = s4 * t434 + c4 * t435 - 0.0825 * t433 + w3x * diw3y_dqd1
-            - iw3y * t328 - (iw3x * dw3y_dqd1 + w3y * diw3x_dqd1) - 0.011_396 * t366
-            - 0.012_805 * t367 - 0.01083 * ddw2y_dqd1 + 0.088_844_724_872 * t437
-            - 0.126_729_164_208 * t436;
-        let t441: f64 = 0.006_282 * t365 - 0.02872 * du2_12_dqd1;
-        let t442: f64 = 0.05744 * t364 - 0.003_141 * du2_12_dqd1;
-        let t443: f64 = 0.006_282 * ddw2y_dqd1 - 0.003_495 * (2.0 * t364 + 2.0 * t365)
-            + 0.05744 * dddw2y_dq2_dqd1;
-        let dtau2_dqd1: f64 = s3 * t439 + c3 * t440 + c2 * iw2x
-            + dddw2y_dq2_dqd2 * diw2x_dqd1 - (s2 * iw2y + ddw2y_dqd2 * diw2y_dqd1)
-            + 0.000_704 * ddw2y_dqd1 - 0.010_254 * dddw2y_dq2_dqd1
-            + 0.018_579_714_719_999_998 * t441 - 0.002_031_994_566 * t442;
-        let t444: f64 = s2
-            * (c3 * t439 - s3 * t440 - (c2 * iw2z + dddw2y_dq2_dqd2 * diw2z_dqd1)
-                - qd[1] * diw2y_dqd1 - 0.007_962 * dddw2y_dq2_dqd1
-                - 0.003_925 * ddw2y_dqd1 - 0.018_579_714_719_999_998 * t443
-                - 0.002_261_006_369_999_999_7 * t442)
-            + c2
-                * (qd[1] * diw2x_dqd1 + s2 * iw2z + ddw2y_dqd2 * diw2z_dqd1
-                    + 0.003_925 * dddw2y_dq2_dqd1 + 0.02811 * ddw2y_dqd1
-                    + 0.002_261_006_369_999_999_7 * t441 + 0.002_031_994_566 * t443
-                    - dtau3_dqd1);
-        let t445: f64 = s3 * w3x;
-        let t446: f64 = c3 * w3y;
-        let t447: f64 = s3 * w3y + c3 * w3x;
-        let t448: f64 = s3 * w3z;
-        let t449: f64 = c3 * w3z;
-        let t450: f64 = 2.0 * t445 + 2.0 * t446;
-        let dw4x_dqd2: f64 = s3 * c4;
-        let t451: f64 = s3 * s4;
-        let t452: f64 = 2.0 * w4x * dw4x_dqd2;
-        let t453: f64 = -2.0 * w4y * t451;
-        let t454: f64 = -2.0 * c3 * w4z;
-        let t455: f64 = t453 + t454;
-        let t456: f64 = w4y * dw4x_dqd2 - w4x * t451;
-        let t457: f64 = w4z * dw4x_dqd2 - c3 * w4x;
-        let t458: f64 = -w4z * t451 - c3 * w4y;
-        let dw5x_dqd2: f64 = c5 * dw4x_dqd2 + c3 * s5;
-        let dw5y_dqd2: f64 = c3 * c5 - s5 * dw4x_dqd2;
-        let t459: f64 = 2.0 * w5x * dw5x_dqd2;
-        let t460: f64 = 2.0 * w5y * dw5y_dqd2;
-        let t461: f64 = -2.0 * w5z * t451;
-        let t462: f64 = w5y * dw5x_dqd2 + w5x * dw5y_dqd2;
-        let t463: f64 = w5z * dw5x_dqd2 - w5x * t451;
-        let t464: f64 = w5z * dw5y_dqd2 - w5y * t451;
-        let t465: f64 = t459 + t460;
-        let dw6x_dqd2: f64 = c6 * dw5x_dqd2 - s6 * t451;
-        let dw6y_dqd2: f64 = -s6 * dw5x_dqd2 - c6 * t451;
-        let t466: f64 = 2.0 * w6x * dw6x_dqd2;
-        let t467: f64 = 2.0 * w6y * dw6y_dqd2;
-        let t468: f64 = -2.0 * w6z * dw5y_dqd2;
-        let t469: f64 = t467 + t468;
-        let t470: f64 = w6y * dw6x_dqd2 + w6x * dw6y_dqd2;
-        let t471: f64 = w6z * dw6x_dqd2 - w6x * dw5y_dqd2;
-        let t472: f64 = w6z * dw6y_dqd2 - w6y * dw5y_dqd2;
-        let dw7x_dqd2: f64 = c7 * dw6x_dqd2 - s7 * dw5y_dqd2;
-        let dw7y_dqd2: f64 = -s7 * dw6x_dqd2 - c7 * dw5y_dqd2;
-        let t473: f64 = 2.0 * w7x * dw7x_dqd2;
-        let t474: f64 = 2.0 * w7y * dw7y_dqd2;
-        let t475: f64 = -2.0 * w7z * dw6y_dqd2;
-        let t476: f64 = w7y * dw7x_dqd2 + w7x * dw7y_dqd2;
-        let t477: f64 = w7z * dw7x_dqd2 - w7x * dw6y_dqd2;
-        let t478: f64 = w7z * dw7y_dqd2 - w7y * dw6y_dqd2;
-        let diw7x_dqd2: f64 = 0.012_516 * dw7x_dqd2 - 0.000_428 * dw7y_dqd2
-            + 0.001_196 * dw6y_dqd2;
-        let diw7y_dqd2: f64 = 0.010_027 * dw7y_dqd2 - 0.000_428 * dw7x_dqd2
-            + 0.000_741 * dw6y_dqd2;
-        let diw7z_dqd2: f64 = -0.001_196 * dw7x_dqd2 - 0.000_741 * dw7y_dqd2
-            - 0.004_815 * dw6y_dqd2;
-        let diw6x_dqd2: f64 = 0.001_964 * dw6x_dqd2 + 0.000_109 * dw6y_dqd2
-            + 0.001_158 * dw5y_dqd2;
-        let diw6y_dqd2: f64 = 0.000_109 * dw6x_dqd2 + 0.004_354 * dw6y_dqd2
-            - 0.000_341 * dw5y_dqd2;
-        let diw6z_dqd2: f64 = 0.000_341 * dw6y_dqd2 - 0.001_158 * dw6x_dqd2
-            - 0.005_433 * dw5y_dqd2;
-        let diw5x_dqd2: f64 = 0.035_549 * dw5x_dqd2 - 0.002_117 * dw5y_dqd2
-            + 0.004_037 * t451;
-        let diw5y_dqd2: f64 = 0.029_474 * dw5y_dqd2 - 0.002_117 * dw5x_dqd2
-            - 0.000_229 * t451;
-        let diw5z_dqd2: f64 = 0.000_229 * dw5y_dqd2 - 0.004_037 * dw5x_dqd2
-            - 0.008_627 * t451;
-        let diw4x_dqd2: f64 = 0.025_853 * dw4x_dqd2 - 0.007_796 * t451 + 0.001_332 * c3;
-        let diw4y_dqd2: f64 = 0.007_796 * dw4x_dqd2 - 0.019_552 * t451 - 0.008_641 * c3;
-        let diw4z_dqd2: f64 = -0.001_332 * dw4x_dqd2 - 0.008_641 * t451 - 0.028_323 * c3;
-        let diw3x_dqd2: f64 = 0.037_242 * s3 - 0.004_761 * c3;
-        let diw3y_dqd2: f64 = 0.036_155 * c3 - 0.004_761 * s3;
-        let diw3z_dqd2: f64 = -0.011_396 * s3 - 0.012_805 * c3;
-        let t479: f64 = dw3x_dq2 + c3 * qd[2];
-        let t480: f64 = dw3y_dq2 - s3 * qd[2];
-        let t481: f64 = t448 + t480;
-        let t482: f64 = t447 - ddw2y_dqd2;
-        let t483: f64 = t449 - t479;
-        let t484: f64 = t448 - t480;
-        let t485: f64 = 0.316 * t481 - 0.165 * t446;
-        let t486: f64 = 0.0825 * t484 - 0.316 * t450;
-        let t487: f64 = -(0.0825 * t482 + 0.316 * t483);
-        let t488: f64 = c4 * t485 + s4 * t486;
-        let t489: f64 = c4 * t486 - s4 * t485;
-        let t490: f64 = t210 + c4 * t479 - qd[3] * t451;
-        let ddw5z_dqd2: f64 = t211 - s4 * t479 - qd[3] * dw4x_dqd2;
-        let t491: f64 = t456 - t480;
-        let t492: f64 = t457 - ddw5z_dqd2;
-        let t493: f64 = 0.0825 * t455 + t488;
-        let t494: f64 = t489 - 0.0825 * t491;
-        let t495: f64 = t487 - 0.0825 * t492;
-        let t496: f64 = c5 * t493 - s5 * t495;
-        let t497: f64 = -s5 * t493 - c5 * t495;
-        let t498: f64 = qd[4] * dw5y_dqd2 + c5 * t490 + s5 * t480;
-        let t499: f64 = c5 * t480 - s5 * t490 - qd[4] * dw5x_dqd2;
-        let t500: f64 = t463 + t499;
-        let t501: f64 = t464 - t498;
-        let t502: f64 = t496 + 0.384 * t500;
-        let t503: f64 = t494 - 0.384 * t465;
-        let t504: f64 = -(t497 + 0.384 * t501);
-        let t505: f64 = c6 * t502 + s6 * t503;
-        let t506: f64 = c6 * t503 - s6 * t502;
-        let t507: f64 = qd[5] * dw6y_dqd2 + c6 * t498 + s6 * ddw5z_dqd2;
-        let t508: f64 = c6 * ddw5z_dqd2 - s6 * t498 - qd[5] * dw6x_dqd2;
-        let t509: f64 = t470 - t499;
-        let t510: f64 = t471 - t508;
-        let t511: f64 = t505 - 0.088 * t469;
-        let t512: f64 = t504 + 0.088 * t510;
-        let t513: f64 = qd[6] * dw7y_dqd2 + c7 * t507 - s7 * t499;
-        let t514: f64 = -s7 * t507 - c7 * t499 - qd[6] * dw7x_dqd2;
-        let t515: f64 = c7 * t511 + s7 * t512 - 0.010_517 * (t474 + t475)
-            - 0.004_252 * (t476 + t508) + 0.061_597 * (t477 + t514);
-        let t516: f64 = 0.004_252 * (t473 + t475) + c7 * t512 - s7 * t511
-            + 0.010_517 * (t476 - t508) + 0.061_597 * (t478 - t513);
-        let t517: f64 = 0.010_517 * (t477 - t514) - 0.061_597 * (t473 + t474)
-            - (t506 + 0.088 * t509) - 0.004_252 * (t478 + t513);
-        let t518: f64 = 0.735_522 * t515;
-        let t519: f64 = 0.735_522 * t516;
-        let t520: f64 = iw7z * dw7y_dqd2 + w7y * diw7z_dqd2
-            - (w7z * diw7y_dqd2 - iw7y * dw6y_dqd2) + 0.012_516 * t513 - 0.000_428 * t514
-            + 0.001_196 * t508 - 0.003_127_439_543_999_999_6 * t517
-            - 0.045_305_948_634 * t516;
-        let t521: f64 = w7z * diw7x_dqd2 - iw7x * dw6y_dqd2
-            - (iw7z * dw7x_dqd2 + w7x * diw7z_dqd2) + 0.010_027 * t514 - 0.000_428 * t513
-            + 0.000_741 * t508 + 0.045_305_948_634 * t515 - 0.007_735_484_874 * t517;
-        let dtau7_dqd2: f64 = iw7y * dw7x_dqd2 + w7x * diw7y_dqd2
-            - (iw7x * dw7y_dqd2 + w7y * diw7x_dqd2) - 0.001_196 * t513 - 0.000_741 * t514
-            - 0.004_815 * t508 + 0.007_735_484_874 * t516
-            + 0.003_127_439_543_999_999_6 * t515;
-        let t522: f64 = s7 * t518 + c7 * t519;
-        let t523: f64 = t505 - 0.060_149 * t469 - 0.014_117 * (t470 + t499)
-            - 0.010_517 * (t471 + t508);
-        let t524: f64 = 0.014_117 * (t466 + t468) + t506 + 0.060_149 * t509
-            - 0.010_517 * (t472 - t507);
+        let dm12_dq2: f64 = s2 * ic2_23 - c2 * ic2_13;
+        let dir2_33_dq2: f64 = -(c2 * t140 + s2 * (s2 * t139 - c2 * ic2_11))
+            - (c2 * (s2 * ic2_22 - c2 * ic2_12) - s2 * t141);
+        let dm13_dq2: f64 = -c2 * n3at2x - s2 * m33;
+        let dm14_dq2: f64 = -c2 * n4at2x - s2 * m34;
+        let dm15_dq2: f64 = -c2 * n5at2x - s2 * m35;
+        let dm16_dq2: f64 = -c2 * n6at2x - s2 * m36;
+        let dm17_dq2: f64 = -c2 * n7at2x - s2 * m37;
+        let t438: f64 = -t125 - t126;
+        let t439: f64 = -t128 - t129;
+        let dn3at2x_dq3: f64 = -t131 - t132;
+        let dir3_11_dq3: f64 = c3 * t438 - t135 - (t136 + s3 * t439);
+        let dir3_13_dq3: f64 = t133 + s3 * t438 + t134 + c3 * t439;
+        let dir3_33_dq3: f64 = t135 + c3 * t127 + t136 - s3 * t130;
+        let t440: f64 = s2 * dn3at2x_dq3;
+        let dm12_dq3: f64 = -s2 * dir3_13_dq3 - c2 * dir3_23_dq3;
+        let dir2_33_dq3: f64 = -s2 * (-s2 * dir3_11_dq3 - c2 * (t137 + t138))
+            - c2 * t440;
+        let dn4at2x_dq3: f64 = -t145 - t146;
+        let dm14_dq3: f64 = -s2 * dn4at2x_dq3;
+        let dn5at2x_dq3: f64 = -t153 - t154;
+        let dm15_dq3: f64 = -s2 * dn5at2x_dq3;
+        let dn6at2x_dq3: f64 = -t168 - t169;
+        let dm16_dq3: f64 = -s2 * dn6at2x_dq3;
+        let dn7at2x_dq3: f64 = -t189 - t190;
+        let dm17_dq3: f64 = -s2 * dn7at2x_dq3;
+        let t441: f64 = -t96 - t97;
+        let t442: f64 = -t99 - t100;
+        let dn4at3x_dq4: f64 = -t102 - t103;
+        let dir4_11_dq4: f64 = c4 * t441 - t106 - (t107 + s4 * t442);
+        let dir4_13_dq4: f64 = t104 + s4 * t441 + c4 * t442 - t105;
+        let t443: f64 = t108 + t109;
+        let dir4_33_dq4: f64 = t106 + t110 + t107 + t111;
+        let t444: f64 = 0.632 * hr4x;
+        let dic3_11_dq4: f64 = dir4_11_dq4 + t444;
+        let dic3_13_dq4: f64 = t143 + dir4_13_dq4 - t142;
+        let t445: f64 = 0.165 * f4at3x;
+        let dic3_22_dq4: f64 = t444 + t445;
+        let t446: f64 = t143 + t104 - t112 - (t105 + t113) - t142;
+        let dm33_dq4: f64 = dir4_33_dq4 + t445;
+        let t447: f64 = c3 * dic3_11_dq4 - s3 * t443;
+        let t448: f64 = c3 * dn4at3x_dq4;
+        let t449: f64 = -t448 - s3 * dic3_22_dq4;
+        let dn3at2x_dq4: f64 = c3 * dic3_13_dq4 - s3 * dir4_23_dq4;
+        let t450: f64 = s3 * dn4at3x_dq4;
+        let dm23_dq4: f64 = s3 * dic3_13_dq4 + c3 * dir4_23_dq4;
+        let dir3_11_dq4: f64 = c3 * t447 - s3 * t449;
+        let dir3_13_dq4: f64 = s3 * t447 + c3 * t449;
+        let ddir3_23_dq3_dq4: f64 = -t145 - c3 * t446;
+        let dir3_23_dq4: f64 = t144 - s3 * t446;
+        let dir3_33_dq4: f64 = s3 * (s3 * dic3_11_dq4 + c3 * t443)
+            + c3 * (c3 * dic3_22_dq4 - t450);
+        let t451: f64 = s2 * dn3at2x_dq4;
+        let t452: f64 = c2 * dm33_dq4;
+        let dm12_dq4: f64 = -s2 * dir3_13_dq4 - c2 * dir3_23_dq4;
+        let dir2_33_dq4: f64 = -s2 * (-s2 * dir3_11_dq4 - c2 * ddir3_23_dq3_dq4)
+            - c2 * (t451 - t452);
+        let dm13_dq4: f64 = t452 - t451;
+        let df4at3x_dq4: f64 = t91 - t90;
+        let dn4at3y_dq4: f64 = 0.316 * df4at3x_dq4 - 0.0825 * f4at3x;
+        let dn4at2x_dq4: f64 = t448 - s3 * dn4at3y_dq4;
+        let dm24_dq4: f64 = t450 + c3 * dn4at3y_dq4;
+        let dm14_dq4: f64 = c2 * n4at3x - s2 * dn4at2x_dq4;
+        let dn5at3x_dq4: f64 = -t148 - t149;
+        let dn5at3y_dq4: f64 = -0.316 * f5at3z - 0.0825 * f5at3x;
+        let dn5at2x_dq4: f64 = c3 * dn5at3x_dq4 - s3 * dn5at3y_dq4;
+        let dm25_dq4: f64 = s3 * dn5at3x_dq4 + c3 * dn5at3y_dq4;
+        let dm15_dq4: f64 = c2 * dm35_dq4 - s2 * dn5at2x_dq4;
+        let df6at3x_dq4: f64 = -t161 - t162;
+        let dn6at3x_dq4: f64 = -t163 - t164;
+        let dn6at3y_dq4: f64 = 0.316 * df6at3x_dq4 - 0.0825 * f6at3x;
+        let dn6at2x_dq4: f64 = c3 * dn6at3x_dq4 - s3 * dn6at3y_dq4;
+        let dm26_dq4: f64 = s3 * dn6at3x_dq4 + c3 * dn6at3y_dq4;
+        let dm16_dq4: f64 = c2 * dm36_dq4 - s2 * dn6at2x_dq4;
+        let df7at3x_dq4: f64 = -t182 - t183;
+        let dn7at3x_dq4: f64 = -t184 - t185;
+        let dn7at3y_dq4: f64 = 0.316 * df7at3x_dq4 - 0.0825 * f7at3x;
+        let dn7at2x_dq4: f64 = c3 * dn7at3x_dq4 - s3 * dn7at3y_dq4;
+        let dm27_dq4: f64 = s3 * dn7at3x_dq4 + c3 * dn7at3y_dq4;
+        let dm17_dq4: f64 = c2 * dm37_dq4 - s2 * dn7at2x_dq4;
+        let t453: f64 = t65 - t64;
+        let t454: f64 = t68 - t67;
+        let dm45_dq5: f64 = t71 - t70;
+        let dir5_11_dq5: f64 = t76 + t80 - (t77 + t81);
+        let dir5_13_dq5: f64 = -(t74 + t82) - (t75 + t83);
+        let dir5_23_dq5: f64 = t79 - t78;
+        let dir5_33_dq5: f64 = -(t80 + s5 * t453) - (c5 * t454 - t81);
+        let dic4_13_dq5: f64 = t147 + dir5_13_dq5;
+        let dic4_22_dq5: f64 = -0.165 * hr5z;
+        let t455: f64 = t147 + c5 * t453 - t82 - (t83 + s5 * t454);
+        let dm44_dq5: f64 = dir5_33_dq5 + dic4_22_dq5;
+        let t456: f64 = c4 * dir5_11_dq5 - s4 * ir5_23;
+        let t457: f64 = c4 * m45;
+        let t458: f64 = t457 - s4 * dic4_22_dq5;
+        let dn4at3x_dq5: f64 = c4 * dic4_13_dq5 - s4 * dir5_23_dq5;
+        let t459: f64 = s4 * dir5_11_dq5 + c4 * ir5_23;
+        let t460: f64 = s4 * m45;
+        let t461: f64 = t460 + c4 * dic4_22_dq5;
+        let dm34_dq5: f64 = s4 * dic4_13_dq5 + c4 * dir5_23_dq5;
+        let dir4_11_dq5: f64 = c4 * t456 - s4 * t458;
+        let dir4_13_dq5: f64 = s4 * t456 + c4 * t458;
+        let ddir4_23_dq4_dq5: f64 = s4 * dm45_dq5 - c4 * t455;
+        let dir4_23_dq5: f64 = -s4 * t455 - c4 * dm45_dq5;
+        let dir4_33_dq5: f64 = s4 * t459 + c4 * t461;
+        let t462: f64 = 0.632 * f5at3z;
+        let dic3_11_dq5: f64 = dir4_11_dq5 + t462;
+        let dic3_12_dq5: f64 = t147 - dn4at3x_dq5;
+        let dic3_13_dq5: f64 = t152 + dir4_13_dq5 - t151;
+        let t463: f64 = t147 + ddir4_23_dq4_dq5;
+        let t464: f64 = 0.165 * f5at3x;
+        let dic3_22_dq5: f64 = dm44_dq5 + t462 + t464;
+        let dic3_23_dq5: f64 = t150 + dir4_23_dq5;
+        let t465: f64 = t152 + c4 * t459 - s4 * t461 - t151;
+        let t466: f64 = t150 - dm34_dq5;
+        let dm33_dq5: f64 = dir4_33_dq5 + t464;
+        let t467: f64 = c3 * dic3_11_dq5 - s3 * t463;
+        let t468: f64 = c3 * dic3_12_dq5 - s3 * dic3_22_dq5;
+        let dn3at2x_dq5: f64 = c3 * dic3_13_dq5 - s3 * dic3_23_dq5;
+        let dm23_dq5: f64 = s3 * dic3_13_dq5 + c3 * dic3_23_dq5;
+        let dir3_11_dq5: f64 = c3 * t467 - s3 * t468;
+        let dir3_13_dq5: f64 = s3 * t467 + c3 * t468;
+        let ddir3_23_dq3_dq5: f64 = s3 * t466 - c3 * t465;
+        let dir3_23_dq5: f64 = -s3 * t465 - c3 * t466;
+        let dir3_33_dq5: f64 = s3 * (s3 * dic3_11_dq5 + c3 * t463)
+            + c3 * (s3 * dic3_12_dq5 + c3 * dic3_22_dq5);
+        let t469: f64 = s2 * dn3at2x_dq5;
+        let t470: f64 = c2 * dm33_dq5;
+        let dm12_dq5: f64 = -s2 * dir3_13_dq5 - c2 * dir3_23_dq5;
+        let dir2_33_dq5: f64 = -s2 * (-s2 * dir3_11_dq5 - c2 * ddir3_23_dq3_dq5)
+            - c2 * (t469 - t470);
+        let dm13_dq5: f64 = t470 - t469;
+        let dn4at3y_dq5: f64 = dn5at3y_dq4 - dm44_dq5;
+        let dn4at2x_dq5: f64 = c3 * dn4at3x_dq5 - s3 * dn4at3y_dq5;
+        let dm24_dq5: f64 = s3 * dn4at3x_dq5 + c3 * dn4at3y_dq5;
+        let dm14_dq5: f64 = c2 * dm34_dq5 - s2 * dn4at2x_dq5;
+        let df5at4z_dq5: f64 = t62 + t63;
+        let dn5at4y_dq5: f64 = 0.0825 * df5at4z_dq5;
+        let df5at3x_dq5: f64 = c4 * f5at4z;
+        let df5at3z_dq5: f64 = s4 * f5at4z;
+        let ddm35_dq4_dq5: f64 = t457 - s4 * dn5at4y_dq5;
+        let dn5at3x_dq5: f64 = ddm35_dq4_dq5 + 0.316 * df5at4z_dq5;
+        let dn5at3y_dq5: f64 = 0.316 * df5at3x_dq5 - 0.0825 * df5at3z_dq5 - dm45_dq5;
+        let dm35_dq5: f64 = t460 + c4 * dn5at4y_dq5 - dn5at4y_dq5;
+        let dn5at2x_dq5: f64 = c3 * dn5at3x_dq5 - s3 * dn5at3y_dq5;
+        let dm25_dq5: f64 = s3 * dn5at3x_dq5 + c3 * dn5at3y_dq5;
+        let dm15_dq5: f64 = c2 * dm35_dq5 - s2 * dn5at2x_dq5;
+        let ddn6at4x_dq5_dq5: f64 = t157 - t156;
+        let dn6at4y_dq5: f64 = -0.0825 * f6at4x;
+        let ddm36_dq4_dq5: f64 = c4 * dn6at4x_dq5 - s4 * dn6at4y_dq5;
         (
-            ddw2y_dqd2,
-            dddw2y_dq2_dqd2,
+            t1,
+            t2,
+            t5,
+            t7,
+            n7at6x,
+            t11,
+            t13,
+            m67,
+            t17,
+            t18,
+            t19,
+            t20,
+            dir7_23_dq7,
+            ir7_23,
+            t21,
+            t22,
+            t23,
+            t24,
+            t30,
+            t31,
+            hr6x,
+            n6at5x,
+            t36,
+            t37,
+            t39,
+            t40,
+            t42,
+            t43,
+            t44,
+            t45,
+            t46,
+            t47,
+            dir6_23_dq6,
+            t48,
+            t49,
+            t50,
+            t51,
+            t52,
+            t53,
+            n4at3x,
+            n3at2x,
+            n4at2x,
+            dm35_dq4,
+            n5at2x,
+            f6at5x,
+            t155,
+            f6at4x,
+            f6at3y,
+            t156,
+            t158,
+            dn6at4x_dq5,
+            t159,
+            t160,
+            f6at3x,
+            f6at3z,
+            dm36_dq4,
+            t165,
+            t166,
+            t167,
+            n6at2x,
+            f7at6x,
+            t170,
+            f7at5x,
+            f7at5z,
+            t171,
+            dm57_dq6,
+            t172,
+            t173,
+            t174,
+            t175,
+            t176,
+            t177,
+            f7at4x,
+            f7at4z,
+            t178,
+            t179,
+            dn7at4x_dq5,
+            t180,
+            t181,
+            f7at3x,
+            f7at3z,
+            dm37_dq4,
+            t186,
+            t187,
+            t188,
+            n7at2x,
+            t191,
+            t192,
             da2y_dq2,
             a3z,
             ddw2y_dq2,
@@ -9113,131 +8859,109 @@ pub fn forward_dynamics_derivatives(
             w3y,
             da3y_dq3,
             a3y,
-            t64,
-            t65,
+            t195,
+            t196,
             w3z,
-            t70,
-            t71,
-            t72,
-            t74,
-            t76,
+            t201,
+            t202,
+            t203,
+            t205,
+            t207,
             w4x,
             w4y,
-            t80,
-            t81,
+            t211,
+            t212,
             w4z,
-            t86,
-            t87,
-            t88,
-            t89,
+            t217,
+            t218,
+            t219,
+            t220,
             w5x,
             w5y,
-            t94,
-            t95,
+            t225,
+            t226,
             w5z,
-            t99,
-            t100,
-            t101,
-            t104,
+            t230,
+            t231,
+            t232,
+            t235,
             w6x,
             w6y,
-            t108,
-            t109,
+            t239,
+            t240,
             w6z,
-            t114,
-            t115,
-            t116,
-            t117,
+            t245,
+            t246,
+            t247,
+            t248,
             w7x,
             w7y,
-            t122,
-            t123,
+            t253,
+            t254,
             w7z,
-            t127,
-            t128,
-            t129,
-            t130,
-            t131,
-            t132,
-            t133,
-            t134,
+            t258,
+            t259,
+            t260,
+            t261,
+            t262,
+            t263,
             iw7x,
-            t135,
-            t136,
             iw7y,
             iw7z,
-            t137,
-            t138,
-            t139,
-            t140,
-            t142,
-            t143,
-            t144,
-            t145,
-            t146,
+            t265,
+            t266,
+            t267,
+            t268,
+            t270,
+            t271,
+            t272,
             iw6x,
-            t147,
-            t148,
             iw6y,
             iw6z,
-            t149,
-            t150,
-            t151,
-            t152,
-            t154,
-            t155,
-            t156,
-            t157,
-            t158,
+            t274,
+            t275,
+            t276,
+            t277,
+            t279,
+            t280,
+            t281,
             iw5x,
-            t159,
-            t160,
             iw5y,
             iw5z,
-            t161,
-            t162,
-            t163,
-            t164,
-            t166,
-            t167,
-            t168,
-            t169,
-            t170,
+            t283,
+            t284,
+            t285,
+            t286,
+            t288,
+            t289,
+            t290,
             iw4x,
-            t171,
-            t172,
             iw4y,
             iw4z,
-            t173,
-            t174,
-            t175,
-            t176,
-            t177,
-            t178,
-            t179,
-            t180,
-            t181,
+            t292,
+            t293,
+            t294,
+            t295,
+            t296,
+            t297,
+            t298,
             iw3x,
-            t182,
-            t183,
             iw3y,
             iw3z,
-            t184,
-            t185,
-            t186,
-            t187,
+            t300,
+            t301,
+            t302,
+            t303,
             u2_12,
-            t191,
-            t192,
-            t193,
-            t195,
+            t307,
+            t308,
+            t309,
             iw2x,
-            t197,
             iw2y,
-            t198,
-            t199,
-            t200,
-            t201,
+            t312,
+            t313,
+            t314,
+            t315,
             inv_d1,
             l21,
             l31,
@@ -9273,52 +8997,52 @@ pub fn forward_dynamics_derivatives(
             qdd3,
             qdd2,
             qdd1,
-            dw3x_dq2,
+            t316,
             dw3y_dq2,
             da3x_dq2,
             da3y_dq2,
-            t202,
-            t204,
-            t205,
-            t206,
-            t207,
-            t208,
-            t209,
+            t317,
+            t319,
+            t320,
+            t321,
+            t322,
+            t323,
+            t324,
             dw4x_dq2,
             dw4y_dq2,
-            t212,
-            t213,
-            t214,
-            t215,
-            t216,
-            t217,
-            t218,
+            t325,
+            t326,
+            t327,
+            t328,
+            t329,
+            t330,
+            t331,
             dw5x_dq2,
             dw5y_dq2,
-            t219,
-            t220,
-            t221,
-            t222,
-            t223,
-            t224,
-            t225,
+            t332,
+            t333,
+            t334,
+            t335,
+            t336,
+            t337,
+            t338,
             dw6x_dq2,
             dw6y_dq2,
-            t226,
-            t227,
-            t228,
-            t229,
-            t230,
-            t231,
-            t232,
+            t339,
+            t340,
+            t341,
+            t342,
+            t343,
+            t344,
+            t345,
             dw7x_dq2,
             dw7y_dq2,
-            t233,
-            t234,
-            t235,
-            t236,
-            t237,
-            t238,
+            t346,
+            t347,
+            t348,
+            t349,
+            t350,
+            t351,
             diw7x_dq2,
             diw7y_dq2,
             diw7z_dq2,
@@ -9331,58 +9055,53 @@ pub fn forward_dynamics_derivatives(
             diw4x_dq2,
             diw4y_dq2,
             diw4z_dq2,
-            t239,
             diw3x_dq2,
-            t240,
             diw3y_dq2,
-            t241,
             diw3z_dq2,
             du2_12_dq2,
             diw2x_dq2,
             diw2y_dq2,
-            t242,
-            t243,
             diw2z_dq2,
             dw3y_dq3,
-            t244,
-            t245,
-            t246,
-            t247,
+            t352,
+            t353,
+            t354,
+            t355,
             dw4x_dq3,
-            dw4y_dq3,
-            t248,
-            t249,
-            t250,
-            t251,
-            t252,
-            t253,
-            t254,
+            t356,
+            t357,
+            t358,
+            t359,
+            t360,
+            t361,
+            t362,
+            t363,
             dw5x_dq3,
             dw5y_dq3,
-            t255,
-            t256,
-            t257,
-            t258,
-            t259,
-            t260,
-            t261,
+            t364,
+            t365,
+            t366,
+            t367,
+            t368,
+            t369,
+            t370,
             dw6x_dq3,
             dw6y_dq3,
-            t262,
-            t263,
-            t264,
-            t265,
-            t266,
-            t267,
-            t268,
+            t371,
+            t372,
+            t373,
+            t374,
+            t375,
+            t376,
+            t377,
             dw7x_dq3,
             dw7y_dq3,
-            t269,
-            t270,
-            t271,
-            t272,
-            t273,
-            t274,
+            t378,
+            t379,
+            t380,
+            t381,
+            t382,
+            t383,
             diw7x_dq3,
             diw7y_dq3,
             diw7z_dq3,
@@ -9399,35 +9118,35 @@ pub fn forward_dynamics_derivatives(
             diw3y_dq3,
             diw3z_dq3,
             dw4y_dq4,
-            t275,
-            t276,
-            t277,
+            t384,
+            t385,
+            t386,
             dw5x_dq4,
             dw6z_dq4,
-            t278,
-            t279,
-            t280,
-            t281,
-            t282,
-            t283,
-            t284,
+            t387,
+            t388,
+            t389,
+            t390,
+            t391,
+            t392,
+            t393,
             dw6x_dq4,
             dw6y_dq4,
-            t285,
-            t286,
-            t287,
-            t288,
-            t289,
-            t290,
-            t291,
+            t394,
+            t395,
+            t396,
+            t397,
+            t398,
+            t399,
+            t400,
             dw7x_dq4,
             dw7y_dq4,
-            t292,
-            t293,
-            t294,
-            t295,
-            t296,
-            t297,
+            t401,
+            t402,
+            t403,
+            t404,
+            t405,
+            t406,
             diw7x_dq4,
             diw7y_dq4,
             diw7z_dq4,
@@ -9441,28 +9160,28 @@ pub fn forward_dynamics_derivatives(
             diw4y_dq4,
             diw4z_dq4,
             dw5y_dq5,
-            t298,
-            t299,
-            t300,
-            t301,
-            t302,
+            t407,
+            t408,
+            t409,
+            t410,
+            t411,
             dw6x_dq5,
             dw7z_dq5,
-            t303,
-            t304,
-            t305,
-            t306,
-            t307,
-            t308,
-            t309,
+            t412,
+            t413,
+            t414,
+            t415,
+            t416,
+            t417,
+            t418,
             dw7x_dq5,
             dw7y_dq5,
-            t310,
-            t311,
-            t312,
-            t313,
-            t314,
-            t315,
+            t419,
+            t420,
+            t421,
+            t422,
+            t423,
+            t424,
             diw7x_dq5,
             diw7y_dq5,
             diw7z_dq5,
@@ -9473,17 +9192,17 @@ pub fn forward_dynamics_derivatives(
             diw5y_dq5,
             diw5z_dq5,
             dw6y_dq6,
-            t316,
-            t317,
-            t318,
+            t425,
+            t426,
+            t427,
             dw7x_dq6,
-            dw7y_dq6,
-            t319,
-            t320,
-            t321,
-            t322,
-            t323,
-            t324,
+            t428,
+            t429,
+            t430,
+            t431,
+            t432,
+            t433,
+            t434,
             diw7x_dq6,
             diw7y_dq6,
             diw7z_dq6,
@@ -9491,115 +9210,119 @@ pub fn forward_dynamics_derivatives(
             diw6y_dq6,
             diw6z_dq6,
             dw7y_dq7,
-            t325,
-            t326,
-            t327,
+            t435,
+            t436,
+            t437,
             diw7x_dq7,
             diw7y_dq7,
             diw7z_dq7,
-            dtau7_dqd1,
-            dtau6_dqd1,
-            dtau5_dqd1,
-            dtau4_dqd1,
-            dtau3_dqd1,
-            dtau2_dqd1,
-            t444,
-            t445,
-            t446,
-            t447,
-            t449,
-            t450,
-            dw4x_dqd2,
-            t451,
-            t452,
-            t453,
-            t454,
-            t455,
-            t456,
-            t457,
-            t458,
-            dw5x_dqd2,
-            dw5y_dqd2,
-            t459,
-            t460,
-            t461,
-            t462,
-            t463,
-            t464,
-            t465,
-            dw6x_dqd2,
-            dw6y_dqd2,
-            t466,
-            t467,
-            t472,
-            diw6x_dqd2,
-            diw6y_dqd2,
-            diw6z_dqd2,
-            diw5x_dqd2,
-            diw5y_dqd2,
-            diw5z_dqd2,
-            diw4x_dqd2,
-            diw4y_dqd2,
-            diw4z_dqd2,
-            diw3x_dqd2,
-            diw3y_dqd2,
-            diw3z_dqd2,
-            t479,
-            t480,
-            t481,
-            t482,
-            t483,
-            t484,
-            t487,
-            t488,
-            t489,
-            t490,
-            ddw5z_dqd2,
-            t491,
-            t492,
-            t494,
-            t496,
-            t497,
-            t498,
-            t499,
-            t500,
-            t501,
-            t504,
-            t507,
-            t508,
-            t510,
-            t517,
-            t518,
-            t519,
-            t520,
-            t521,
-            dtau7_dqd2,
-            t522,
-            t523,
-            t524,
+            dm12_dq2,
+            dir2_33_dq2,
+            dm13_dq2,
+            dm14_dq2,
+            dm15_dq2,
+            dm16_dq2,
+            dm17_dq2,
+            dir3_33_dq3,
+            t440,
+            dm12_dq3,
+            dir2_33_dq3,
+            dm14_dq3,
+            dm15_dq3,
+            dm16_dq3,
+            dm17_dq3,
+            dm33_dq4,
+            dm23_dq4,
+            dir3_33_dq4,
+            dm12_dq4,
+            dir2_33_dq4,
+            dm13_dq4,
+            dm24_dq4,
+            dm14_dq4,
+            dm25_dq4,
+            dm15_dq4,
+            dn6at3y_dq4,
+            dm26_dq4,
+            dm16_dq4,
+            dn7at3y_dq4,
+            dm27_dq4,
+            dm17_dq4,
+            dm45_dq5,
+            dm44_dq5,
+            dm34_dq5,
+            dm33_dq5,
+            dm23_dq5,
+            dir3_33_dq5,
+            dm12_dq5,
+            dir2_33_dq5,
+            dm13_dq5,
+            dm24_dq5,
+            dm14_dq5,
+            dm35_dq5,
+            dm25_dq5,
+            dm15_dq5,
+            ddn6at4x_dq5_dq5,
+            dn6at4y_dq5,
+            ddm36_dq4_dq5,
         )
     };
     let (
-        dtau7_dqd5,
-        dtau6_dqd5,
-        dtau5_dqd5,
-        dtau4_dqd5,
-        dtau3_dqd5,
+        dtau1_dqd1,
+        dtau1_dqd2,
+        dtau1_dqd3,
+        dtau1_dqd4,
+        dtau1_dqd5,
+        dtau1_dqd6,
+        dtau1_dqd7,
+        dtau2_dqd1,
+        dtau2_dqd2,
+        dtau2_dqd3,
+        dtau2_dqd4,
         dtau2_dqd5,
-        t774,
-        dtau7_dqd6,
-        dtau6_dqd6,
-        dtau5_dqd6,
-        dtau4_dqd6,
-        dtau3_dqd6,
         dtau2_dqd6,
-        t809,
-        dtau6_dqd7,
-        dtau5_dqd7,
-        dtau4_dqd7,
-        dtau3_dqd7,
         dtau2_dqd7,
-        t831,
+        dtau3_dqd1,
+        dtau3_dqd2,
+        dtau3_dqd3,
+        dtau3_dqd4,
+        dtau3_dqd5,
+        dtau3_dqd6,
+        dtau3_dqd7,
+        dtau4_dqd1,
+        dtau4_dqd2,
+        dtau4_dqd3,
+        dtau4_dqd4,
+        dtau4_dqd5,
+        dtau4_dqd6,
+        dtau4_dqd7,
+        dtau5_dqd1,
+        dtau5_dqd2,
+        dtau5_dqd3,
+        dtau5_dqd4,
+        dtau5_dqd5,
+        dtau5_dqd6,
+        dtau5_dqd7,
+        dtau6_dqd1,
+        dtau6_dqd2,
+        dtau6_dqd3,
+        dtau6_dqd4,
+        dtau6_dqd5,
+        dtau6_dqd6,
+        dtau6_dqd7,
+        dtau7_dqd1,
+        dtau7_dqd2,
+        dtau7_dqd3,
+        dtau7_dqd4,
+        dtau7_dqd5,
+        dtau7_dqd6,
+        t1114,
+        dtau7_dq7,
+        dtau6_dq7,
+        dtau5_dq7,
+        dtau4_dq7,
+        dtau3_dq7,
+        dtau2_dq7,
+        t1140,
         dqdd7_dq2,
         dqdd6_dq2,
         dqdd5_dq2,
@@ -9628,1642 +9351,1456 @@ pub fn forward_dynamics_derivatives(
         dqdd3_dq5,
         dqdd2_dq5,
         dqdd1_dq5,
+        t1161,
+        t1162,
         dqdd7_dq6,
         dqdd6_dq6,
         dqdd5_dq6,
         dqdd4_dq6,
-        dqdd3_dq6,
-        dqdd2_dq6,
-        dqdd1_dq6,
-        dqdd7_dq7,
-        dqdd6_dq7,
-        dqdd5_dq7,
-        dqdd4_dq7,
-        dqdd3_dq7,
-        dqdd2_dq7,
-        dqdd1_dq7,
-        dqdd7_dqd1,
-        dqdd6_dqd1,
-        dqdd5_dqd1,
-        dqdd4_dqd1,
-        dqdd3_dqd1,
-        dqdd2_dqd1,
-        dqdd1_dqd1,
-        dqdd7_dqd2,
-        dqdd6_dqd2,
-        dqdd5_dqd2,
-        dqdd4_dqd2,
-        dqdd3_dqd2,
-        dqdd2_dqd2,
-        dqdd1_dqd2,
-        dqdd7_dqd3,
-        dqdd6_dqd3,
-        dqdd5_dqd3,
-        dqdd4_dqd3,
-        dqdd3_dqd3,
-        dqdd2_dqd3,
-        dqdd1_dqd3,
-        dqdd7_dqd4,
-        dqdd6_dqd4,
-        dqdd5_dqd4,
-        dqdd4_dqd4,
-        dqdd3_dqd4,
-        dqdd2_dqd4,
-        dqdd1_dqd4,
     ) = {
-        let t525: f64 = 0.010_517 * (t466 + t467) + t504 + 0.060_149 * t510
-            - 0.014_117 * (t472 + t507);
-        let t526: f64 = c7 * t518 - s7 * t519 + 1.666_555 * t523;
-        let t527: f64 = 1.666_555 * t524 - 0.735_522 * t517;
-        let t528: f64 = t522 + 1.666_555 * t525;
-        let t529: f64 = c7 * t520 - s7 * t521 + iw6z * dw6y_dqd2 + w6y * diw6z_dqd2
-            - (w6z * diw6y_dqd2 - iw6y * dw5y_dqd2) + 0.001_964 * t507 + 0.000_109 * t508
-            + 0.001_158 * t499 + 0.017_527_158_935_000_002 * t524
-            - 0.023_526_756_935 * t525;
-        let t530: f64 = -dtau7_dqd2 - 0.088 * t522 + w6z * diw6x_dqd2 - iw6x * dw5y_dqd2
-            - (iw6z * dw6x_dqd2 + w6x * diw6z_dqd2) + 0.000_109 * t507 + 0.004_354 * t508
-            - 0.000_341 * t499 - 0.017_527_158_935_000_002 * t523
-            - 0.100_241_616_695_000_01 * t525;
-        let dtau6_dqd2: f64 = s7 * t520 + c7 * t521 - 0.064_725_936 * t517
-            + iw6y * dw6x_dqd2 + w6x * diw6y_dqd2 - (iw6x * dw6y_dqd2 + w6y * diw6x_dqd2)
-            + 0.000_341 * t508 - 0.001_158 * t507 - 0.005_433 * t499
-            + 0.100_241_616_695_000_01 * t524 + 0.023_526_756_935 * t523;
-        let t531: f64 = c6 * t526 - s6 * t527;
-        let t532: f64 = 0.011_953 * (t460 + t461) + t496
-            + 0.041_065 * (t462 - ddw5z_dqd2) + 0.345_563 * t500;
-        let t533: f64 = t497 - 0.041_065 * (t459 + t461)
-            - 0.011_953 * (t462 + ddw5z_dqd2) + 0.345_563 * t501;
-        let t534: f64 = t494 - 0.345_563 * t465 - 0.011_953 * (t463 - t499)
-            + 0.041_065 * (t464 + t498);
-        let t535: f64 = t531 + 1.225_946 * t532;
-        let t536: f64 = 1.225_946 * t533 - t528;
-        let t537: f64 = s6 * t526 + c6 * t527 + 1.225_946 * t534;
-        let t538: f64 = c6 * t529 - s6 * t530 + 0.384 * t528 + iw5z * dw5y_dqd2
-            + w5y * diw5z_dqd2 - (w5z * diw5y_dqd2 - iw5y * t451) + 0.035_549 * t498
-            - 0.002_117 * t499 - 0.004_037 * ddw5z_dqd2 + 0.050_343_472_49 * t534
-            - 0.423_641_577_598_000_03 * t533;
-        let t539: f64 = 0.384 * t531 - dtau6_dqd2 + w5z * diw5x_dqd2 - iw5x * t451
-            - (iw5z * dw5x_dqd2 + w5x * diw5z_dqd2) + 0.029_474 * t499 - 0.002_117 * t498
-            + 0.000_229 * ddw5z_dqd2 + 0.423_641_577_598_000_03 * t532
-            + 0.014_653_732_538 * t534;
-        let dtau5_dqd2: f64 = s6 * t529 + c6 * t530 + iw5y * dw5x_dqd2 + w5x * diw5y_dqd2
-            - (iw5x * dw5y_dqd2 + w5y * diw5x_dqd2) + 0.000_229 * t499 - 0.004_037 * t498
-            + 0.008_627 * ddw5z_dqd2 - 0.014_653_732_538 * t533
-            - 0.050_343_472_49 * t532;
-        let t540: f64 = s5 * t535 + c5 * t536;
-        let t541: f64 = 0.05317 * t455 + t488 + 0.104_419 * (t456 + t480)
-            + 0.027_454 * (t457 + ddw5z_dqd2);
-        let t542: f64 = t489 - 0.104_419 * (t452 + t454) - 0.05317 * t491
-            + 0.027_454 * (t458 - t490);
-        let t543: f64 = t487 - 0.027_454 * (t452 + t453) - 0.05317 * t492
-            + 0.104_419 * (t458 + t490);
-        let t544: f64 = c5 * t535 - s5 * t536 + 3.587_895 * t541;
-        let t545: f64 = t537 + 3.587_895 * t542;
-        let t546: f64 = 3.587_895 * t543 - t540;
-        let t547: f64 = c5 * t538 - s5 * t539 + w4y * diw4z_dqd2 - iw4z * t451
-            - (w4z * diw4y_dqd2 - c3 * iw4y) + 0.025_853 * t490 + 0.007_796 * ddw5z_dqd2
-            + 0.001_332 * t480 + 0.374_644_408_005 * t543 - 0.098_502_069_33 * t542;
-        let t548: f64 = dtau5_dqd2 - 0.0825 * t540 + w4z * diw4x_dqd2 - c3 * iw4x
-            - (iw4z * dw4x_dqd2 + w4x * diw4z_dqd2) + 0.007_796 * t490
-            + 0.019_552 * ddw5z_dqd2 - 0.008_641 * t480 + 0.098_502_069_33 * t541
-            + 0.190_768_377_15 * t543;
-        let dtau4_dqd2: f64 = -(s5 * t538 + c5 * t539) - 0.0825 * t537 + iw4y * dw4x_dqd2
-            + w4x * diw4y_dqd2 - (w4y * diw4x_dqd2 - iw4x * t451)
-            + 0.008_641 * ddw5z_dqd2 - 0.001_332 * t490 - 0.028_323 * t480
-            - 0.190_768_377_15 * t542 - 0.374_644_408_005 * t541;
-        let t549: f64 = 0.039_252 * (ddw2y_dqd2 + t447) - 0.055_036 * t446
-            + 0.249_498 * t481;
-        let t550: f64 = 0.027_518 * t482 - 0.078_504 * t445 + 0.249_498 * t483;
-        let t551: f64 = 0.027_518 * t484 - 0.249_498 * t450 + 0.039_252 * (t449 + t479);
-        let t552: f64 = c4 * t547 - s4 * t548 + 0.316 * t546 + c3 * iw3z
-            + w3y * diw3z_dqd2 - w3z * diw3y_dqd2 + t239 + 0.037_242 * t479
-            - 0.004_761 * t480 + 0.126_729_164_208 * t551 - 0.805_530_240_792 * t550;
-        let t553: f64 = 0.316 * (c4 * t544 - s4 * t545)
-            - 0.0825 * (s4 * t544 + c4 * t545) - dtau4_dqd2 + w3z * diw3x_dqd2
-            - (s3 * iw3z + w3x * diw3z_dqd2) + t240 - 0.004_761 * t479 + 0.036_155 * t480
-            + 0.805_530_240_792 * t549 - 0.088_844_724_872 * t551;
-        let dtau3_dqd2: f64 = s4 * t547 + c4 * t548 - 0.0825 * t546 + s3 * iw3y
-            + w3x * diw3y_dqd2 - (c3 * iw3x + w3y * diw3x_dqd2) + t241 - 0.011_396 * t479
-            - 0.012_805 * t480 + 0.088_844_724_872 * t550 - 0.126_729_164_208 * t549;
-        let t554: f64 = 0.006_282 * ddw2y_dqd2 + 0.05744 * dddw2y_dq2_dqd2;
-        let dtau2_dqd2: f64 = s3 * t552 + c3 * t553 + diw2z_dq2 + t242 - t243;
-        let t555: f64 = s2
-            * (c3 * t552 - s3 * t553 + diw2x_dq2 - 0.025_995 * dddw2y_dq2_dqd2
-                - (t197 + iw2y) - 0.018_579_714_719_999_998 * t554
-                - 0.000_129_872_205_892_799_97 * qd[1])
-            + c2
-                * (diw2y_dq2 + t195 + iw2x + 0.025_995 * ddw2y_dqd2
-                    + 0.000_014_203_642_016_339_998 * qd[1] + 0.002_031_994_566 * t554
-                    - dtau3_dqd2);
-        let t556: f64 = 0.165 * w3z;
-        let t557: f64 = s4 * w4x;
-        let t558: f64 = c4 * w4y;
-        let t559: f64 = s4 * w4y + c4 * w4x;
-        let t560: f64 = s4 * w4z;
-        let t561: f64 = c4 * w4z;
-        let dw5x_dqd3: f64 = s4 * c5;
-        let dw6z_dqd3: f64 = s4 * s5;
-        let t562: f64 = 2.0 * w5x * dw5x_dqd3;
-        let t563: f64 = -2.0 * w5y * dw6z_dqd3;
-        let t564: f64 = 2.0 * c4 * w5z;
-        let t565: f64 = w5y * dw5x_dqd3 - w5x * dw6z_dqd3;
-        let t566: f64 = w5z * dw5x_dqd3 + c4 * w5x;
-        let t567: f64 = c4 * w5y - w5z * dw6z_dqd3;
-        let t568: f64 = t562 + t563;
-        let dw6x_dqd3: f64 = c6 * dw5x_dqd3 + c4 * s6;
-        let dw6y_dqd3: f64 = c4 * c6 - s6 * dw5x_dqd3;
-        let t569: f64 = 2.0 * w6x * dw6x_dqd3;
-        let t570: f64 = 2.0 * w6y * dw6y_dqd3;
-        let t571: f64 = 2.0 * w6z * dw6z_dqd3;
-        let t572: f64 = t570 + t571;
-        let t573: f64 = w6y * dw6x_dqd3 + w6x * dw6y_dqd3;
-        let t574: f64 = w6z * dw6x_dqd3 + w6x * dw6z_dqd3;
-        let t575: f64 = w6z * dw6y_dqd3 + w6y * dw6z_dqd3;
-        let dw7x_dqd3: f64 = c7 * dw6x_dqd3 + s7 * dw6z_dqd3;
-        let dw7y_dqd3: f64 = c7 * dw6z_dqd3 - s7 * dw6x_dqd3;
-        let t576: f64 = 2.0 * w7x * dw7x_dqd3;
-        let t577: f64 = 2.0 * w7y * dw7y_dqd3;
-        let t578: f64 = -2.0 * w7z * dw6y_dqd3;
-        let t579: f64 = w7y * dw7x_dqd3 + w7x * dw7y_dqd3;
-        let t580: f64 = w7z * dw7x_dqd3 - w7x * dw6y_dqd3;
-        let t581: f64 = w7z * dw7y_dqd3 - w7y * dw6y_dqd3;
-        let diw7x_dqd3: f64 = 0.012_516 * dw7x_dqd3 - 0.000_428 * dw7y_dqd3
-            + 0.001_196 * dw6y_dqd3;
-        let diw7y_dqd3: f64 = 0.010_027 * dw7y_dqd3 - 0.000_428 * dw7x_dqd3
-            + 0.000_741 * dw6y_dqd3;
-        let diw7z_dqd3: f64 = -0.001_196 * dw7x_dqd3 - 0.000_741 * dw7y_dqd3
-            - 0.004_815 * dw6y_dqd3;
-        let diw6x_dqd3: f64 = 0.001_964 * dw6x_dqd3 + 0.000_109 * dw6y_dqd3
-            - 0.001_158 * dw6z_dqd3;
-        let diw6y_dqd3: f64 = 0.000_109 * dw6x_dqd3 + 0.004_354 * dw6y_dqd3
-            + 0.000_341 * dw6z_dqd3;
-        let diw6z_dqd3: f64 = 0.000_341 * dw6y_dqd3 - 0.001_158 * dw6x_dqd3
-            + 0.005_433 * dw6z_dqd3;
-        let diw5x_dqd3: f64 = 0.035_549 * dw5x_dqd3 + 0.002_117 * dw6z_dqd3
-            - 0.004_037 * c4;
-        let diw5y_dqd3: f64 = 0.000_229 * c4 - 0.002_117 * dw5x_dqd3
-            - 0.029_474 * dw6z_dqd3;
-        let diw5z_dqd3: f64 = 0.008_627 * c4 - 0.004_037 * dw5x_dqd3
-            - 0.000_229 * dw6z_dqd3;
-        let diw4x_dqd3: f64 = 0.025_853 * s4 + 0.007_796 * c4;
-        let diw4y_dqd3: f64 = 0.007_796 * s4 + 0.019_552 * c4;
-        let diw4z_dqd3: f64 = 0.008_641 * c4 - 0.001_332 * s4;
-        let t582: f64 = 0.165 * w3x;
-        let t583: f64 = s4 * t582 - c4 * t556;
-        let t584: f64 = s4 * t556 + c4 * t582;
-        let t585: f64 = dw4x_dq3 + c4 * qd[3];
-        let ddw5z_dqd3: f64 = dw4y_dq3 - s4 * qd[3];
-        let t586: f64 = w3x + t559;
-        let t587: f64 = t560 - ddw5z_dqd3;
-        let t588: f64 = 0.165 * t558 + t583;
-        let t589: f64 = t584 - 0.0825 * t586;
-        let t590: f64 = 0.0825 * t587;
-        let t591: f64 = c5 * t588 + s5 * t590;
-        let t592: f64 = c5 * t590 - s5 * t588;
-        let t593: f64 = c5 * t585 - s5 * w3x - qd[4] * dw6z_dqd3;
-        let t594: f64 = -s5 * t585 - c5 * w3x - qd[4] * dw5x_dqd3;
-        let t595: f64 = t566 + t594;
-        let t596: f64 = t567 - t593;
-        let t597: f64 = t591 + 0.384 * t595;
-        let t598: f64 = t589 - 0.384 * t568;
-        let t599: f64 = -(t592 + 0.384 * t596);
-        let t600: f64 = c6 * t597 + s6 * t598;
-        let t601: f64 = c6 * t598 - s6 * t597;
-        let t602: f64 = qd[5] * dw6y_dqd3 + c6 * t593 + s6 * ddw5z_dqd3;
-        let t603: f64 = c6 * ddw5z_dqd3 - s6 * t593 - qd[5] * dw6x_dqd3;
-        let t604: f64 = t573 - t594;
-        let t605: f64 = t574 - t603;
-        let t606: f64 = t600 - 0.088 * t572;
-        let t607: f64 = t599 + 0.088 * t605;
-        let t608: f64 = qd[6] * dw7y_dqd3 + c7 * t602 - s7 * t594;
-        let t609: f64 = -s7 * t602 - c7 * t594 - qd[6] * dw7x_dqd3;
-        let t610: f64 = c7 * t606 + s7 * t607 - 0.010_517 * (t577 + t578)
-            - 0.004_252 * (t579 + t603) + 0.061_597 * (t580 + t609);
-        let t611: f64 = 0.004_252 * (t576 + t578) + c7 * t607 - s7 * t606
-            + 0.010_517 * (t579 - t603) + 0.061_597 * (t581 - t608);
-        let t612: f64 = 0.010_517 * (t580 - t609) - 0.061_597 * (t576 + t577)
-            - (t601 + 0.088 * t604) - 0.004_252 * (t581 + t608);
-        let t613: f64 = 0.735_522 * t610;
-        let t614: f64 = 0.735_522 * t611;
-        let t615: f64 = iw7z * dw7y_dqd3 + w7y * diw7z_dqd3
-            - (w7z * diw7y_dqd3 - iw7y * dw6y_dqd3) + 0.012_516 * t608 - 0.000_428 * t609
-            + 0.001_196 * t603 - 0.003_127_439_543_999_999_6 * t612
-            - 0.045_305_948_634 * t611;
-        let t616: f64 = w7z * diw7x_dqd3 - iw7x * dw6y_dqd3
-            - (iw7z * dw7x_dqd3 + w7x * diw7z_dqd3) + 0.010_027 * t609 - 0.000_428 * t608
-            + 0.000_741 * t603 + 0.045_305_948_634 * t610 - 0.007_735_484_874 * t612;
-        let dtau7_dqd3: f64 = iw7y * dw7x_dqd3 + w7x * diw7y_dqd3
-            - (iw7x * dw7y_dqd3 + w7y * diw7x_dqd3) - 0.001_196 * t608 - 0.000_741 * t609
-            - 0.004_815 * t603 + 0.007_735_484_874 * t611
-            + 0.003_127_439_543_999_999_6 * t610;
-        let t617: f64 = s7 * t613 + c7 * t614;
-        let t618: f64 = t600 - 0.060_149 * t572 - 0.014_117 * (t573 + t594)
-            - 0.010_517 * (t574 + t603);
-        let t619: f64 = 0.014_117 * (t569 + t571) + t601 + 0.060_149 * t604
-            - 0.010_517 * (t575 - t602);
-        let t620: f64 = 0.010_517 * (t569 + t570) + t599 + 0.060_149 * t605
-            - 0.014_117 * (t575 + t602);
-        let t621: f64 = c7 * t613 - s7 * t614 + 1.666_555 * t618;
-        let t622: f64 = 1.666_555 * t619 - 0.735_522 * t612;
-        let t623: f64 = t617 + 1.666_555 * t620;
-        let t624: f64 = c7 * t615 - s7 * t616 + iw6z * dw6y_dqd3 + w6y * diw6z_dqd3
-            - (iw6y * dw6z_dqd3 + w6z * diw6y_dqd3) + 0.001_964 * t602 + 0.000_109 * t603
-            + 0.001_158 * t594 + 0.017_527_158_935_000_002 * t619
-            - 0.023_526_756_935 * t620;
-        let t625: f64 = -dtau7_dqd3 - 0.088 * t617 + iw6x * dw6z_dqd3 + w6z * diw6x_dqd3
-            - (iw6z * dw6x_dqd3 + w6x * diw6z_dqd3) + 0.000_109 * t602 + 0.004_354 * t603
-            - 0.000_341 * t594 - 0.017_527_158_935_000_002 * t618
-            - 0.100_241_616_695_000_01 * t620;
-        let dtau6_dqd3: f64 = s7 * t615 + c7 * t616 - 0.064_725_936 * t612
-            + iw6y * dw6x_dqd3 + w6x * diw6y_dqd3 - (iw6x * dw6y_dqd3 + w6y * diw6x_dqd3)
-            + 0.000_341 * t603 - 0.001_158 * t602 - 0.005_433 * t594
-            + 0.100_241_616_695_000_01 * t619 + 0.023_526_756_935 * t618;
-        let t626: f64 = c6 * t621 - s6 * t622;
-        let t627: f64 = 0.011_953 * (t563 + t564) + t591
-            + 0.041_065 * (t565 - ddw5z_dqd3) + 0.345_563 * t595;
-        let t628: f64 = t592 - 0.041_065 * (t562 + t564)
-            - 0.011_953 * (t565 + ddw5z_dqd3) + 0.345_563 * t596;
-        let t629: f64 = t589 - 0.345_563 * t568 - 0.011_953 * (t566 - t594)
-            + 0.041_065 * (t567 + t593);
-        let t630: f64 = t626 + 1.225_946 * t627;
-        let t631: f64 = 1.225_946 * t628 - t623;
-        let t632: f64 = s6 * t621 + c6 * t622 + 1.225_946 * t629;
-        let t633: f64 = c6 * t624 - s6 * t625 + 0.384 * t623 + w5y * diw5z_dqd3
-            - iw5z * dw6z_dqd3 - (c4 * iw5y + w5z * diw5y_dqd3) + 0.035_549 * t593
-            - 0.002_117 * t594 - 0.004_037 * ddw5z_dqd3 + 0.050_343_472_49 * t629
-            - 0.423_641_577_598_000_03 * t628;
-        let t634: f64 = 0.384 * t626 - dtau6_dqd3 + c4 * iw5x + w5z * diw5x_dqd3
-            - (iw5z * dw5x_dqd3 + w5x * diw5z_dqd3) + 0.029_474 * t594 - 0.002_117 * t593
-            + 0.000_229 * ddw5z_dqd3 + 0.423_641_577_598_000_03 * t627
-            + 0.014_653_732_538 * t629;
-        let dtau5_dqd3: f64 = s6 * t624 + c6 * t625 + iw5y * dw5x_dqd3 + w5x * diw5y_dqd3
-            - (w5y * diw5x_dqd3 - iw5x * dw6z_dqd3) + 0.000_229 * t594 - 0.004_037 * t593
-            + 0.008_627 * ddw5z_dqd3 - 0.014_653_732_538 * t628
-            - 0.050_343_472_49 * t627;
-        let t635: f64 = s5 * t630 + c5 * t631;
-        let t636: f64 = 0.10634 * t558 + t583 + 0.104_419 * (t559 - w3x)
-            + 0.027_454 * (t560 + ddw5z_dqd3);
-        let t637: f64 = t584 - 0.208_838 * t557 - 0.05317 * t586
-            + 0.027_454 * (t561 - t585);
-        let t638: f64 = 0.104_419 * (t561 + t585) - 0.027_454 * (2.0 * t557 + 2.0 * t558)
-            - 0.05317 * t587;
-        let t639: f64 = c5 * t630 - s5 * t631 + 3.587_895 * t636;
-        let t640: f64 = t632 + 3.587_895 * t637;
-        let t641: f64 = 3.587_895 * t638 - t635;
-        let t642: f64 = c5 * t633 - s5 * t634 + c4 * iw4z + w4y * diw4z_dqd3
-            - w4z * diw4y_dqd3 + 0.025_853 * t585 + 0.007_796 * ddw5z_dqd3
-            - 0.001_332 * w3x + 0.374_644_408_005 * t638 - 0.098_502_069_33 * t637;
-        let t643: f64 = dtau5_dqd3 - 0.0825 * t635 + w4z * diw4x_dqd3
-            - (s4 * iw4z + w4x * diw4z_dqd3) + 0.007_796 * t585 + 0.019_552 * ddw5z_dqd3
-            + 0.008_641 * w3x + 0.098_502_069_33 * t636 + 0.190_768_377_15 * t638;
-        let dtau4_dqd3: f64 = -(s5 * t633 + c5 * t634) - 0.0825 * t632 + s4 * iw4y
-            + w4x * diw4y_dqd3 - (c4 * iw4x + w4y * diw4x_dqd3) + 0.008_641 * ddw5z_dqd3
-            - 0.001_332 * t585 + 0.028_323 * w3x - 0.190_768_377_15 * t637
-            - 0.374_644_408_005 * t636;
-        let dtau3_dqd3: f64 = s4 * t642 + c4 * t643 - 0.0825 * t641;
-        let t644: f64 = 0.055_036 * w3x + 0.078_504 * w3y;
-        let t645: f64 = c4 * t642 - s4 * t643 + 0.316 * t641 + t182 - (t183 + iw3y)
-            + 0.048_072 * w3y + 0.126_729_164_208 * t644
-            + 0.063_237_346_023_135_17 * w3z;
-        let t646: f64 = 0.316 * (c4 * t639 - s4 * t640)
-            - 0.0825 * (s4 * t639 + c4 * t640) - dtau4_dqd3 + t180 + t181 + iw3x
-            - 0.046_985 * w3x - 0.044_333_162_332_228_51 * w3z
-            - 0.088_844_724_872 * t644;
-        let dtau2_dqd3: f64 = s3 * t645 + c3 * t646;
-        let t647: f64 = s2 * (c3 * t645 - s3 * t646) - c2 * dtau3_dqd3;
-        let t648: f64 = 0.165 * w4z;
-        let t649: f64 = s5 * w5x;
-        let t650: f64 = c5 * w5y;
-        let t651: f64 = -s5 * w5y - c5 * w5x;
-        let t652: f64 = -s5 * w5z;
-        let t653: f64 = -c5 * w5z;
-        let t654: f64 = -2.0 * t649 - 2.0 * t650;
-        let t655: f64 = 0.384 * t654;
-        let t656: f64 = s5 * c6;
-        let dw6y_dqd4: f64 = s5 * s6;
-        let t657: f64 = -2.0 * w6x * t656;
-        let t658: f64 = 2.0 * w6y * dw6y_dqd4;
-        let t659: f64 = 2.0 * c5 * w6z;
-        let t660: f64 = t658 + t659;
-        let t661: f64 = w6x * dw6y_dqd4 - w6y * t656;
-        let t662: f64 = c5 * w6x - w6z * t656;
-        let t663: f64 = w6z * dw6y_dqd4 + c5 * w6y;
-        let dw7x_dqd4: f64 = c5 * s7 - c7 * t656;
-        let dw7y_dqd4: f64 = s7 * t656 + c5 * c7;
-        let t664: f64 = 2.0 * w7x * dw7x_dqd4;
-        let t665: f64 = 2.0 * w7y * dw7y_dqd4;
-        let t666: f64 = -2.0 * w7z * dw6y_dqd4;
-        let t667: f64 = w7y * dw7x_dqd4 + w7x * dw7y_dqd4;
-        let t668: f64 = w7z * dw7x_dqd4 - w7x * dw6y_dqd4;
-        let t669: f64 = w7z * dw7y_dqd4 - w7y * dw6y_dqd4;
-        let diw7x_dqd4: f64 = 0.012_516 * dw7x_dqd4 - 0.000_428 * dw7y_dqd4
-            + 0.001_196 * dw6y_dqd4;
-        let diw7y_dqd4: f64 = 0.010_027 * dw7y_dqd4 - 0.000_428 * dw7x_dqd4
-            + 0.000_741 * dw6y_dqd4;
-        let diw7z_dqd4: f64 = -0.001_196 * dw7x_dqd4 - 0.000_741 * dw7y_dqd4
-            - 0.004_815 * dw6y_dqd4;
-        let diw6x_dqd4: f64 = 0.000_109 * dw6y_dqd4 - 0.001_964 * t656 - 0.001_158 * c5;
-        let diw6y_dqd4: f64 = 0.004_354 * dw6y_dqd4 - 0.000_109 * t656 + 0.000_341 * c5;
-        let diw6z_dqd4: f64 = 0.001_158 * t656 + 0.000_341 * dw6y_dqd4 + 0.005_433 * c5;
-        let diw5x_dqd4: f64 = 0.002_117 * c5 - 0.035_549 * s5;
-        let diw5y_dqd4: f64 = 0.002_117 * s5 - 0.029_474 * c5;
-        let diw5z_dqd4: f64 = 0.004_037 * s5 - 0.000_229 * c5;
-        let t670: f64 = 0.165 * w4x;
-        let t671: f64 = c5 * t648 + s5 * t670;
-        let t672: f64 = c5 * t670 - s5 * t648;
-        let t673: f64 = dw5x_dq4 - c5 * qd[4];
-        let t674: f64 = s5 * qd[4] - dw6z_dq4;
-        let t675: f64 = t652 + t674;
-        let t676: f64 = t653 - t673;
-        let t677: f64 = t671 + 0.384 * t675;
-        let t678: f64 = -(t672 + 0.384 * t676);
-        let t679: f64 = c6 * t677 - s6 * t655;
-        let t680: f64 = -s6 * t677 - c6 * t655;
-        let t681: f64 = qd[5] * dw6y_dqd4 + c6 * t673 - s6 * w4x;
-        let t682: f64 = qd[5] * t656 - s6 * t673 - c6 * w4x;
-        let t683: f64 = t661 - t674;
-        let t684: f64 = t662 - t682;
-        let t685: f64 = t679 - 0.088 * t660;
-        let t686: f64 = t678 + 0.088 * t684;
-        let t687: f64 = qd[6] * dw7y_dqd4 + c7 * t681 - s7 * t674;
-        let t688: f64 = -s7 * t681 - c7 * t674 - qd[6] * dw7x_dqd4;
-        let t689: f64 = c7 * t685 + s7 * t686 - 0.010_517 * (t665 + t666)
-            - 0.004_252 * (t667 + t682) + 0.061_597 * (t668 + t688);
-        let t690: f64 = 0.004_252 * (t664 + t666) + c7 * t686 - s7 * t685
-            + 0.010_517 * (t667 - t682) + 0.061_597 * (t669 - t687);
-        let t691: f64 = 0.010_517 * (t668 - t688) - 0.061_597 * (t664 + t665)
-            - (t680 + 0.088 * t683) - 0.004_252 * (t669 + t687);
-        let t692: f64 = 0.735_522 * t689;
-        let t693: f64 = 0.735_522 * t690;
-        let t694: f64 = iw7z * dw7y_dqd4 + w7y * diw7z_dqd4
-            - (w7z * diw7y_dqd4 - iw7y * dw6y_dqd4) + 0.012_516 * t687 - 0.000_428 * t688
-            + 0.001_196 * t682 - 0.003_127_439_543_999_999_6 * t691
-            - 0.045_305_948_634 * t690;
-        let t695: f64 = w7z * diw7x_dqd4 - iw7x * dw6y_dqd4
-            - (iw7z * dw7x_dqd4 + w7x * diw7z_dqd4) + 0.010_027 * t688 - 0.000_428 * t687
-            + 0.000_741 * t682 + 0.045_305_948_634 * t689 - 0.007_735_484_874 * t691;
-        let dtau7_dqd4: f64 = iw7y * dw7x_dqd4 + w7x * diw7y_dqd4
-            - (iw7x * dw7y_dqd4 + w7y * diw7x_dqd4) - 0.001_196 * t687 - 0.000_741 * t688
-            - 0.004_815 * t682 + 0.007_735_484_874 * t690
-            + 0.003_127_439_543_999_999_6 * t689;
-        let t696: f64 = s7 * t692 + c7 * t693;
-        let t697: f64 = t679 - 0.060_149 * t660 - 0.014_117 * (t661 + t674)
-            - 0.010_517 * (t662 + t682);
-        let t698: f64 = 0.014_117 * (t657 + t659) + t680 + 0.060_149 * t683
-            - 0.010_517 * (t663 - t681);
-        let t699: f64 = 0.010_517 * (t657 + t658) + t678 + 0.060_149 * t684
-            - 0.014_117 * (t663 + t681);
-        let t700: f64 = c7 * t692 - s7 * t693 + 1.666_555 * t697;
-        let t701: f64 = 1.666_555 * t698 - 0.735_522 * t691;
-        let t702: f64 = t696 + 1.666_555 * t699;
-        let t703: f64 = c7 * t694 - s7 * t695 + iw6z * dw6y_dqd4 + w6y * diw6z_dqd4
-            - (c5 * iw6y + w6z * diw6y_dqd4) + 0.001_964 * t681 + 0.000_109 * t682
-            + 0.001_158 * t674 + 0.017_527_158_935_000_002 * t698
-            - 0.023_526_756_935 * t699;
-        let t704: f64 = -dtau7_dqd4 - 0.088 * t696 + c5 * iw6x + w6z * diw6x_dqd4
-            - (w6x * diw6z_dqd4 - iw6z * t656) + 0.000_109 * t681 + 0.004_354 * t682
-            - 0.000_341 * t674 - 0.017_527_158_935_000_002 * t697
-            - 0.100_241_616_695_000_01 * t699;
-        let dtau6_dqd4: f64 = s7 * t694 + c7 * t695 - 0.064_725_936 * t691
-            + w6x * diw6y_dqd4 - iw6y * t656 - (iw6x * dw6y_dqd4 + w6y * diw6x_dqd4)
-            + 0.000_341 * t682 - 0.001_158 * t681 - 0.005_433 * t674
-            + 0.100_241_616_695_000_01 * t698 + 0.023_526_756_935 * t697;
-        let t705: f64 = c6 * t700 - s6 * t701;
-        let t706: f64 = t671 - 0.023_906 * t650 + 0.041_065 * (w4x + t651)
-            + 0.345_563 * t675;
-        let t707: f64 = 0.08213 * t649 + t672 - 0.011_953 * (t651 - w4x)
-            + 0.345_563 * t676;
-        let t708: f64 = 0.041_065 * (t653 + t673) - 0.345_563 * t654
-            - 0.011_953 * (t652 - t674);
-        let t709: f64 = t705 + 1.225_946 * t706;
-        let t710: f64 = 1.225_946 * t707 - t702;
-        let t711: f64 = s6 * t700 + c6 * t701 + 1.225_946 * t708;
-        let t712: f64 = c6 * t703 - s6 * t704 + 0.384 * t702 + w5y * diw5z_dqd4
-            - c5 * iw5z - w5z * diw5y_dqd4 + 0.035_549 * t673 - 0.002_117 * t674
-            + 0.004_037 * w4x + 0.050_343_472_49 * t708
-            - 0.423_641_577_598_000_03 * t707;
-        let t713: f64 = 0.384 * t705 - dtau6_dqd4 + w5z * diw5x_dqd4
-            - (w5x * diw5z_dqd4 - s5 * iw5z) + 0.029_474 * t674 - 0.002_117 * t673
-            - 0.000_229 * w4x + 0.423_641_577_598_000_03 * t706
-            + 0.014_653_732_538 * t708;
-        let dtau5_dqd4: f64 = s6 * t703 + c6 * t704 + w5x * diw5y_dqd4 - s5 * iw5y
-            - (w5y * diw5x_dqd4 - c5 * iw5x) + 0.000_229 * t674 - 0.004_037 * t673
-            - 0.008_627 * w4x - 0.014_653_732_538 * t707 - 0.050_343_472_49 * t706;
-        let t714: f64 = s5 * t709 + c5 * t710;
-        let dtau4_dqd4: f64 = -(s5 * t712 + c5 * t713) - 0.0825 * t711;
-        let t715: f64 = 0.208_838 * w4y - 0.10634 * w4x;
-        let t716: f64 = c5 * t709 - s5 * t710 + 0.381_536_754_3 * w4z;
-        let t717: f64 = t711 - 0.749_288_816_01 * w4z;
-        let t718: f64 = 3.587_895 * t715 - t714;
-        let t719: f64 = c5 * t712 - s5 * t713 + 0.054_176 * w4y - (t172 + iw4y) - t171
-            + 0.374_644_408_005 * t715 + 0.020_570_975_154_738_54 * w4z;
-        let t720: f64 = dtau5_dqd4 - 0.0825 * t714 + t169 + t170 + iw4x - 0.047_875 * w4x
-            + 0.010_474_710_052_552_2 * w4z + 0.190_768_377_15 * t715;
-        let t721: f64 = c4 * t719 - s4 * t720 + 0.316 * t718;
-        let t722: f64 = 0.316 * (c4 * t716 - s4 * t717)
-            - 0.0825 * (s4 * t716 + c4 * t717) - dtau4_dqd4;
-        let dtau3_dqd4: f64 = s4 * t719 + c4 * t720 - 0.0825 * t718;
-        let dtau2_dqd4: f64 = s3 * t721 + c3 * t722;
-        let t723: f64 = s2 * (c3 * t721 - s3 * t722) - c2 * dtau3_dqd4;
-        let t724: f64 = s6 * w6x;
-        let t725: f64 = c6 * w6y;
-        let t726: f64 = s6 * w6y + c6 * w6x;
-        let t727: f64 = s6 * w6z;
-        let t728: f64 = c6 * w6z;
-        let t729: f64 = 0.176 * t725;
-        let dw7x_dqd5: f64 = s6 * c7;
-        let t730: f64 = s6 * s7;
-        let t731: f64 = 2.0 * w7x * dw7x_dqd5;
-        let t732: f64 = -2.0 * w7y * t730;
-        let t733: f64 = -2.0 * c6 * w7z;
-        let t734: f64 = w7y * dw7x_dqd5 - w7x * t730;
-        let t735: f64 = w7z * dw7x_dqd5 - c6 * w7x;
-        let t736: f64 = -w7z * t730 - c6 * w7y;
-        let diw7x_dqd5: f64 = 0.012_516 * dw7x_dqd5 + 0.000_428 * t730 + 0.001_196 * c6;
-        let diw7y_dqd5: f64 = 0.000_741 * c6 - 0.000_428 * dw7x_dqd5 - 0.010_027 * t730;
-        let diw7z_dqd5: f64 = 0.000_741 * t730 - 0.001_196 * dw7x_dqd5 - 0.004_815 * c6;
-        let diw6x_dqd5: f64 = 0.001_964 * s6 + 0.000_109 * c6;
-        let diw6y_dqd5: f64 = 0.000_109 * s6 + 0.004_354 * c6;
-        let diw6z_dqd5: f64 = 0.000_341 * c6 - 0.001_158 * s6;
-        let t737: f64 = dw6x_dq5 + c6 * qd[5];
-        let t738: f64 = -dw7z_dq5 - s6 * qd[5];
-        let t739: f64 = w5x + t726;
-        let t740: f64 = t727 - t738;
-        let t741: f64 = 0.088 * t740;
-        let t742: f64 = c7 * t737 + s7 * w5x - qd[6] * t730;
-        let t743: f64 = c7 * w5x - s7 * t737 - qd[6] * dw7x_dqd5;
-        let t744: f64 = s7 * t741 - c7 * t729 - 0.010_517 * (t732 + t733)
-            - 0.004_252 * (t734 + t738) + 0.061_597 * (t735 + t743);
-        let t745: f64 = 0.004_252 * (t731 + t733) + s7 * t729 + c7 * t741
-            + 0.010_517 * (t734 - t738) + 0.061_597 * (t736 - t742);
-        let t746: f64 = 0.010_517 * (t735 - t743) - 0.061_597 * (t731 + t732)
-            - 0.088 * t739 - 0.004_252 * (t736 + t742);
-        let t747: f64 = 0.735_522 * t744;
-        let t748: f64 = 0.735_522 * t745;
-        let t749: f64 = w7y * diw7z_dqd5 - iw7z * t730 - (w7z * diw7y_dqd5 - c6 * iw7y)
-            + 0.012_516 * t742 - 0.000_428 * t743 + 0.001_196 * t738
-            - 0.003_127_439_543_999_999_6 * t746 - 0.045_305_948_634 * t745;
-        let t750: f64 = w7z * diw7x_dqd5 - c6 * iw7x
-            - (iw7z * dw7x_dqd5 + w7x * diw7z_dqd5) + 0.010_027 * t743 - 0.000_428 * t742
-            + 0.000_741 * t738 + 0.045_305_948_634 * t744 - 0.007_735_484_874 * t746;
-        let dtau7_dqd5: f64 = iw7y * dw7x_dqd5 + w7x * diw7y_dqd5
-            - (w7y * diw7x_dqd5 - iw7x * t730) - 0.001_196 * t742 - 0.000_741 * t743
-            - 0.004_815 * t738 + 0.007_735_484_874 * t745
-            + 0.003_127_439_543_999_999_6 * t744;
-        let t751: f64 = s7 * t747 + c7 * t748;
-        let t752: f64 = -0.120_298 * t725 - 0.014_117 * (t726 - w5x)
-            - 0.010_517 * (t727 + t738);
-        let t753: f64 = 0.028_234 * t724 + 0.060_149 * t739 - 0.010_517 * (t728 - t737);
-        let t754: f64 = 0.010_517 * (2.0 * t724 + 2.0 * t725) + 0.060_149 * t740
-            - 0.014_117 * (t728 + t737);
-        let t755: f64 = c7 * t747 - s7 * t748 + 1.666_555 * t752;
-        let t756: f64 = 1.666_555 * t753 - 0.735_522 * t746;
-        let t757: f64 = t751 + 1.666_555 * t754;
-        let t758: f64 = c7 * t749 - s7 * t750 + c6 * iw6z + w6y * diw6z_dqd5
-            - w6z * diw6y_dqd5 + 0.001_964 * t737 + 0.000_109 * t738 - 0.001_158 * w5x
-            + 0.017_527_158_935_000_002 * t753 - 0.023_526_756_935 * t754;
-        let t759: f64 = -dtau7_dqd5 - 0.088 * t751 + w6z * diw6x_dqd5
-            - (s6 * iw6z + w6x * diw6z_dqd5) + 0.000_109 * t737 + 0.004_354 * t738
-            + 0.000_341 * w5x - 0.017_527_158_935_000_002 * t752
-            - 0.100_241_616_695_000_01 * t754;
-        let dtau6_dqd5: f64 = s7 * t749 + c7 * t750 - 0.064_725_936 * t746 + s6 * iw6y
-            + w6x * diw6y_dqd5 - (c6 * iw6x + w6y * diw6x_dqd5) + 0.000_341 * t738
-            - 0.001_158 * t737 + 0.005_433 * w5x + 0.100_241_616_695_000_01 * t753
-            + 0.023_526_756_935 * t752;
-        let t760: f64 = c6 * t755 - s6 * t756;
-        let dtau5_dqd5: f64 = s6 * t758 + c6 * t759;
-        let t761: f64 = 0.08213 * w5y - 0.023_906 * w5x;
-        let t762: f64 = t760 + 0.029_307_465_076 * w5z;
-        let t763: f64 = -t757 - 0.100_686_944_98 * w5z;
-        let t764: f64 = s6 * t755 + c6 * t756 + 1.225_946 * t761;
-        let t765: f64 = c6 * t758 - s6 * t759 + 0.384 * t757 + t159 - (t160 + iw5y)
-            + 0.044_175_999_999_999_99 * w5y + 0.050_343_472_49 * t761
-            + 0.034_793_682_768_123_74 * w5z;
-        let t766: f64 = 0.384 * t760 - dtau6_dqd5 + t157 + t158 + iw5x
-            - 0.038_100_999_999_999_996 * w5x + 0.010_127_575_554_057_789 * w5z
-            + 0.014_653_732_538 * t761;
-        let t767: f64 = c5 * t762 - s5 * t763;
-        let t768: f64 = s5 * t762 + c5 * t763;
-        let t769: f64 = c5 * t765 - s5 * t766;
-        let t770: f64 = 0.0825 * t768;
-        let t771: f64 = dtau5_dqd5 - t770;
-        let dtau4_dqd5: f64 = -(s5 * t765 + c5 * t766) - 0.0825 * t764;
-        let t772: f64 = c4 * t769 - s4 * t771 - 0.316 * t768;
-        let t773: f64 = 0.316 * (c4 * t767 - s4 * t764)
-            - 0.0825 * (s4 * t767 + c4 * t764) - dtau4_dqd5;
-        let dtau3_dqd5: f64 = t770 + s4 * t769 + c4 * t771;
-        let dtau2_dqd5: f64 = s3 * t772 + c3 * t773;
-        let t774: f64 = s2 * (c3 * t772 - s3 * t773) - c2 * dtau3_dqd5;
-        let t775: f64 = 0.176 * w6z;
-        let t776: f64 = s7 * w7x;
-        let t777: f64 = c7 * w7y;
-        let t778: f64 = s7 * w7y + c7 * w7x;
-        let t779: f64 = s7 * w7z;
-        let t780: f64 = c7 * w7z;
-        let diw7x_dqd6: f64 = 0.012_516 * s7 - 0.000_428 * c7;
-        let diw7y_dqd6: f64 = 0.010_027 * c7 - 0.000_428 * s7;
-        let diw7z_dqd6: f64 = -0.001_196 * s7 - 0.000_741 * c7;
-        let t781: f64 = 0.176 * w6x;
-        let t782: f64 = dw7x_dq6 + c7 * qd[6];
-        let t783: f64 = dw7y_dq6 - s7 * qd[6];
-        let t784: f64 = s7 * t781 - c7 * t775 - 0.021_034 * t777
-            - 0.004_252 * (t778 - w6x) + 0.061_597 * (t779 + t783);
-        let t785: f64 = 0.008_504 * t776 + s7 * t775 + c7 * t781
-            + 0.010_517 * (w6x + t778) + 0.061_597 * (t780 - t782);
-        let t786: f64 = 0.010_517 * (t779 - t783) - 0.061_597 * (2.0 * t776 + 2.0 * t777)
-            - 0.004_252 * (t780 + t782);
-        let t787: f64 = 0.735_522 * t784;
-        let t788: f64 = 0.735_522 * t785;
-        let t789: f64 = c7 * iw7z + w7y * diw7z_dqd6 - w7z * diw7y_dqd6
-            + 0.012_516 * t782 - 0.000_428 * t783 - 0.001_196 * w6x
-            - 0.003_127_439_543_999_999_6 * t786 - 0.045_305_948_634 * t785;
-        let t790: f64 = w7z * diw7x_dqd6 - (s7 * iw7z + w7x * diw7z_dqd6)
-            + 0.010_027 * t783 - 0.000_428 * t782 - 0.000_741 * w6x
-            + 0.045_305_948_634 * t784 - 0.007_735_484_874 * t786;
-        let dtau7_dqd6: f64 = s7 * iw7y + w7x * diw7y_dqd6
-            - (c7 * iw7x + w7y * diw7x_dqd6) + 0.004_815 * w6x - 0.001_196 * t782
-            - 0.000_741 * t783 + 0.007_735_484_874 * t785
-            + 0.003_127_439_543_999_999_6 * t784;
-        let t791: f64 = s7 * t787 + c7 * t788;
-        let dtau6_dqd6: f64 = s7 * t789 + c7 * t790 - 0.064_725_936 * t786;
-        let t792: f64 = 0.120_298 * w6x - 0.028_234 * w6y;
-        let t793: f64 = c7 * t787 - s7 * t788 - 0.200_483_233_390_000_02 * w6z;
-        let t794: f64 = 0.047_053_513_87 * w6z - 0.735_522 * t786;
-        let t795: f64 = t791 + 1.666_555 * t792;
-        let t796: f64 = c7 * t789 - s7 * t790 + 0.007_397_000_000_000_001 * w6y
-            - (t148 + iw6y) - t147 + 0.000_494_861_805_370_79 * w6z
-            - 0.023_526_756_935 * t792;
-        let t797: f64 = -dtau7_dqd6 - 0.088 * t791 + t145 + t146 + iw6x - 0.009_787 * w6x
-            + 0.002_108_482_165_562_63 * w6z - 0.100_241_616_695_000_01 * t792;
-        let t798: f64 = c6 * t793 - s6 * t794;
-        let t799: f64 = s6 * t793 + c6 * t794;
-        let dtau5_dqd6: f64 = s6 * t796 + c6 * t797;
-        let t800: f64 = c6 * t796 - s6 * t797 + 0.384 * t795;
-        let t801: f64 = 0.384 * t798 - dtau6_dqd6;
-        let t802: f64 = c5 * t798 + s5 * t795;
-        let t803: f64 = s5 * t798 - c5 * t795;
-        let t804: f64 = c5 * t800 - s5 * t801;
-        let t805: f64 = 0.0825 * t803;
-        let t806: f64 = dtau5_dqd6 - t805;
-        let dtau4_dqd6: f64 = -(s5 * t800 + c5 * t801) - 0.0825 * t799;
-        let t807: f64 = c4 * t804 - s4 * t806 - 0.316 * t803;
-        let t808: f64 = 0.316 * (c4 * t802 - s4 * t799)
-            - 0.0825 * (s4 * t802 + c4 * t799) - dtau4_dqd6;
-        let dtau3_dqd6: f64 = t805 + s4 * t804 + c4 * t806;
-        let dtau2_dqd6: f64 = s3 * t807 + c3 * t808;
-        let t809: f64 = s2 * (c3 * t807 - s3 * t808) - c2 * dtau3_dqd6;
-        let t810: f64 = 0.021_034 * w7x - 0.008_504 * w7y;
-        let t811: f64 = 0.015_470_969_748 * w7z;
-        let t812: f64 = 0.006_254_879_087_999_999 * w7z;
-        let t813: f64 = 0.735_522 * t810;
-        let t814: f64 = t135 - (t136 + iw7y) + 0.017_331 * w7y
-            - 0.003_127_439_543_999_999_6 * t810 - 0.000_385_281_787_183_535_9 * w7z;
-        let t815: f64 = t133 + t134 + iw7x - 0.014_842 * w7x
-            - 0.000_952_965_323_567_556 * w7z - 0.007_735_484_874 * t810;
-        let t816: f64 = -c7 * t811 - s7 * t812;
-        let t817: f64 = c7 * t812 - s7 * t811;
-        let t818: f64 = c7 * t814 - s7 * t815;
-        let t819: f64 = 0.088 * t817;
-        let dtau6_dqd7: f64 = s7 * t814 + c7 * t815 - 0.064_725_936 * t810;
-        let t820: f64 = c6 * t816 + s6 * t813;
-        let t821: f64 = s6 * t816 - c6 * t813;
-        let dtau5_dqd7: f64 = s6 * t818 - c6 * t819;
-        let t822: f64 = c6 * t818 + s6 * t819 + 0.384 * t817;
-        let t823: f64 = 0.384 * t820 - dtau6_dqd7;
-        let t824: f64 = c5 * t820 + s5 * t817;
-        let t825: f64 = s5 * t820 - c5 * t817;
-        let t826: f64 = c5 * t822 - s5 * t823;
-        let t827: f64 = 0.0825 * t825;
-        let t828: f64 = dtau5_dqd7 - t827;
-        let dtau4_dqd7: f64 = -(s5 * t822 + c5 * t823) - 0.0825 * t821;
-        let t829: f64 = c4 * t826 - s4 * t828 - 0.316 * t825;
-        let t830: f64 = 0.316 * (c4 * t824 - s4 * t821)
-            - 0.0825 * (s4 * t824 + c4 * t821) - dtau4_dqd7;
-        let dtau3_dqd7: f64 = t827 + s4 * t826 + c4 * t828;
-        let dtau2_dqd7: f64 = s3 * t829 + c3 * t830;
-        let t831: f64 = s2 * (c3 * t829 - s3 * t830) - c2 * dtau3_dqd7;
-        let t832: f64 = s2 * qdd1;
-        let t833: f64 = -ddw2y_dq2 - t832;
-        let t834: f64 = dw2y - c2 * qdd1;
-        let t835: f64 = c3 * t833;
-        let t836: f64 = s3 * qdd2;
-        let t837: f64 = c3 * qdd2 - s3 * t833;
-        let t838: f64 = t64 + t835 + t836;
-        let t839: f64 = t65 + t837;
-        let t840: f64 = qdd3 - t834;
-        let t841: f64 = t71 + t839;
-        let t842: f64 = t70 + t840;
-        let t843: f64 = t72 - t838;
-        let t844: f64 = t71 - t839;
-        let t845: f64 = t74 - da3y_dq3 + 0.316 * t841;
-        let t846: f64 = a3z + t76 + 0.0825 * t844;
-        let t847: f64 = -(a3y + 0.0825 * t842 + 0.316 * t843);
-        let t848: f64 = c4 * t838;
-        let t849: f64 = s4 * t840;
-        let t850: f64 = c4 * t840 - s4 * t838;
-        let t851: f64 = c4 * t845;
-        let t852: f64 = s4 * t846;
-        let t853: f64 = t851 + t852;
-        let t854: f64 = c4 * t846 - s4 * t845;
-        let t855: f64 = t80 + t848 + t849;
-        let t856: f64 = t81 + t850;
-        let t857: f64 = qdd4 - t839;
-        let t858: f64 = t86 + t857;
-        let t859: f64 = t87 - t856;
-        let t860: f64 = t89 + t853;
-        let t861: f64 = t854 - 0.0825 * t858;
-        let t862: f64 = t847 - 0.0825 * t859;
-        let t863: f64 = c5 * t855;
-        let t864: f64 = s5 * t857;
-        let t865: f64 = -s5 * t855 - c5 * t857;
-        let t866: f64 = c5 * t860;
-        let t867: f64 = s5 * t862;
-        let t868: f64 = t866 - t867;
-        let t869: f64 = -s5 * t860 - c5 * t862;
-        let t870: f64 = t94 + t863 - t864;
-        let t871: f64 = t95 + t865;
-        let dw5z: f64 = qdd5 + t856;
-        let t872: f64 = t100 + t871;
-        let t873: f64 = t101 - t870;
-        let t874: f64 = t868 + 0.384 * t872;
-        let t875: f64 = t104 + t861;
-        let t876: f64 = -(t869 + 0.384 * t873);
-        let t877: f64 = c6 * t870;
-        let t878: f64 = s6 * dw5z;
-        let t879: f64 = c6 * dw5z - s6 * t870;
-        let t880: f64 = c6 * t874;
-        let t881: f64 = s6 * t875;
-        let t882: f64 = t880 + t881;
-        let t883: f64 = c6 * t875 - s6 * t874;
-        let t884: f64 = t108 + t877 + t878;
-        let t885: f64 = t109 + t879;
-        let t886: f64 = qdd6 - t871;
-        let t887: f64 = t114 + t886;
-        let t888: f64 = t115 - t885;
-        let t889: f64 = t117 + t882;
-        let t890: f64 = t876 + 0.088 * t888;
-        let t891: f64 = c7 * t884;
-        let t892: f64 = s7 * t886;
-        let t893: f64 = c7 * t886 - s7 * t884;
-        let t894: f64 = c7 * t889;
-        let t895: f64 = s7 * t890;
-        let t896: f64 = c7 * t890 - s7 * t889;
-        let t897: f64 = t122 + t891 + t892;
-        let t898: f64 = t123 + t893;
-        let t899: f64 = qdd7 - t885;
-        let t900: f64 = t130 + t894 + t895 - 0.004_252 * (t127 - t899)
-            + 0.061_597 * (t128 + t898);
-        let t901: f64 = t131 + t896 + 0.010_517 * (t127 + t899)
-            + 0.061_597 * (t129 - t897);
-        let t902: f64 = t132 - (t883 + 0.088 * t887) + 0.010_517 * (t128 - t898)
-            - 0.004_252 * (t129 + t897);
-        let t903: f64 = 0.735_522 * t900;
-        let t904: f64 = 0.735_522 * t901;
-        let t905: f64 = t138 + 0.012_516 * t897 - 0.000_428 * t898 - 0.001_196 * t899
-            - 0.003_127_439_543_999_999_6 * t902 - 0.045_305_948_634 * t901;
-        let t906: f64 = t139 + 0.010_027 * t898 - 0.000_428 * t897 - 0.000_741 * t899
-            + 0.045_305_948_634 * t900 - 0.007_735_484_874 * t902;
-        let n7z: f64 = t140 + 0.004_815 * t899 - 0.001_196 * t897 - 0.000_741 * t898
-            + 0.007_735_484_874 * t901 + 0.003_127_439_543_999_999_6 * t900;
-        let t907: f64 = c7 * t903;
-        let t908: f64 = -s7 * t904;
-        let t909: f64 = s7 * t903;
-        let t910: f64 = c7 * t904;
-        let t911: f64 = t909 + t910;
-        let t912: f64 = c7 * t905;
-        let t913: f64 = -s7 * t906;
-        let t914: f64 = s7 * t905;
-        let t915: f64 = c7 * t906;
-        let t916: f64 = t142 + t882 - 0.014_117 * (t114 - t886)
-            - 0.010_517 * (t115 + t885);
-        let t917: f64 = t143 + t883 + 0.060_149 * t887 - 0.010_517 * (t116 - t884);
-        let t918: f64 = t144 + t876 + 0.060_149 * t888 - 0.014_117 * (t116 + t884);
-        let t919: f64 = t907 + t908 + 1.666_555 * t916;
-        let t920: f64 = 1.666_555 * t917 - 0.735_522 * t902;
-        let t921: f64 = t911 + 1.666_555 * t918;
-        let t922: f64 = t912 + t913 + t150 + 0.001_964 * t884 + 0.000_109 * t885
-            - 0.001_158 * t886 + 0.017_527_158_935_000_002 * t917
-            - 0.023_526_756_935 * t918;
-        let t923: f64 = -n7z - 0.088 * t911 + t151 + 0.000_109 * t884 + 0.004_354 * t885
-            + 0.000_341 * t886 - 0.017_527_158_935_000_002 * t916
-            - 0.100_241_616_695_000_01 * t918;
-        let n6z: f64 = t914 + t915 - 0.064_725_936 * t902 + t152 + 0.000_341 * t885
-            - 0.001_158 * t884 + 0.005_433 * t886 + 0.100_241_616_695_000_01 * t917
-            + 0.023_526_756_935 * t916;
-        let t924: f64 = c6 * t919;
-        let t925: f64 = -s6 * t920;
-        let t926: f64 = t924 + t925;
-        let t927: f64 = s6 * t919;
-        let t928: f64 = c6 * t920;
-        let t929: f64 = c6 * t922;
-        let t930: f64 = -s6 * t923;
-        let t931: f64 = s6 * t922;
-        let t932: f64 = c6 * t923;
-        let t933: f64 = t154 + t868 + 0.041_065 * (t99 - dw5z) + 0.345_563 * t872;
-        let t934: f64 = t155 + t869 - 0.011_953 * (t99 + dw5z) + 0.345_563 * t873;
-        let t935: f64 = t156 + t861 - 0.011_953 * (t100 - t871)
-            + 0.041_065 * (t101 + t870);
-        let t936: f64 = t926 + 1.225_946 * t933;
-        let t937: f64 = 1.225_946 * t934 - t921;
-        let t938: f64 = t927 + t928 + 1.225_946 * t935;
-        let t939: f64 = t929 + t930 + 0.384 * t921 + t162 + 0.035_549 * t870
-            - 0.002_117 * t871 - 0.004_037 * dw5z + 0.050_343_472_49 * t935
-            - 0.423_641_577_598_000_03 * t934;
-        let t940: f64 = 0.384 * t926 - n6z + t163 + 0.029_474 * t871 - 0.002_117 * t870
-            + 0.000_229 * dw5z + 0.423_641_577_598_000_03 * t933
-            + 0.014_653_732_538 * t935;
-        let n5z: f64 = t931 + t932 + t164 + 0.000_229 * t871 - 0.004_037 * t870
-            + 0.008_627 * dw5z - 0.014_653_732_538 * t934 - 0.050_343_472_49 * t933;
-        let t941: f64 = c5 * t936;
-        let t942: f64 = -s5 * t937;
-        let t943: f64 = s5 * t936;
-        let t944: f64 = c5 * t937;
-        let t945: f64 = t943 + t944;
-        let t946: f64 = c5 * t939;
-        let t947: f64 = -s5 * t940;
-        let t948: f64 = s5 * t939;
-        let t949: f64 = c5 * t940;
-        let t950: f64 = t166 + t853 + 0.104_419 * (t86 - t857)
-            + 0.027_454 * (t87 + t856);
-        let t951: f64 = t167 + t854 - 0.05317 * t858 + 0.027_454 * (t88 - t855);
-        let t952: f64 = t168 + t847 - 0.05317 * t859 + 0.104_419 * (t88 + t855);
-        let t953: f64 = t941 + t942 + 3.587_895 * t950;
-        let t954: f64 = t938 + 3.587_895 * t951;
-        let t955: f64 = 3.587_895 * t952 - t945;
-        let t956: f64 = t946 + t947 + t174 + 0.025_853 * t855 + 0.007_796 * t856
-            - 0.001_332 * t857 + 0.374_644_408_005 * t952 - 0.098_502_069_33 * t951;
-        let t957: f64 = n5z - 0.0825 * t945 + t175 + 0.007_796 * t855 + 0.019_552 * t856
-            + 0.008_641 * t857 + 0.098_502_069_33 * t950 + 0.190_768_377_15 * t952;
-        let n4z: f64 = -(t948 + t949) - 0.0825 * t938 + t176 + 0.008_641 * t856
-            - 0.001_332 * t855 + 0.028_323 * t857 - 0.190_768_377_15 * t951
-            - 0.374_644_408_005 * t950;
-        let t958: f64 = c4 * t953;
-        let t959: f64 = -s4 * t954;
-        let t960: f64 = s4 * t953;
-        let t961: f64 = c4 * t954;
-        let t962: f64 = c4 * t956;
-        let t963: f64 = -s4 * t957;
-        let t964: f64 = s4 * t956;
-        let t965: f64 = c4 * t957;
-        let t966: f64 = t177 - da3y_dq3 + 0.039_252 * (t70 - t840) + 0.249_498 * t841;
-        let t967: f64 = a3y + t178 + 0.027_518 * t842 + 0.249_498 * t843;
-        let t968: f64 = a3z + t179 + 0.027_518 * t844 + 0.039_252 * (t72 + t838);
-        let t969: f64 = t962 + t963 + 0.316 * t955 + t185 + 0.037_242 * t838
-            - 0.004_761 * t839 - 0.011_396 * t840 + 0.126_729_164_208 * t968
-            - 0.805_530_240_792 * t967;
-        let t970: f64 = 0.316 * (t958 + t959) - 0.0825 * (t960 + t961) - n4z + t186
-            + 0.036_155 * t839 - 0.004_761 * t838 - 0.012_805 * t840
-            + 0.805_530_240_792 * t966 - 0.088_844_724_872 * t968;
-        let n3z: f64 = t964 + t965 - 0.0825 * t955 + t187 + 0.01083 * t840
-            - 0.011_396 * t838 - 0.012_805 * t839 + 0.088_844_724_872 * t967
-            - 0.126_729_164_208 * t966;
-        let t971: f64 = c3 * t969;
-        let t972: f64 = -s3 * t970;
-        let u2_13: f64 = t834 - dw2y;
+        let t471: f64 = -0.316 * f6at4x;
+        let t472: f64 = 0.0825 * s4 * f6at3y - 0.316 * c4 * f6at3y;
+        let dn6at3x_dq5: f64 = ddm36_dq4_dq5 + t471;
+        let dn6at3y_dq5: f64 = t472 - ddn6at4x_dq5_dq5;
+        let dm36_dq5: f64 = -dn6at4y_dq5 + s4 * dn6at4x_dq5 + c4 * dn6at4y_dq5;
+        let dn6at2x_dq5: f64 = c3 * dn6at3x_dq5 - s3 * dn6at3y_dq5;
+        let dm26_dq5: f64 = s3 * dn6at3x_dq5 + c3 * dn6at3y_dq5;
+        let dm16_dq5: f64 = c2 * dm36_dq5 - s2 * dn6at2x_dq5;
+        let df7at4z_dq5: f64 = -t176 - t177;
+        let ddn7at4x_dq5_dq5: f64 = t179 - t178;
+        let dn7at4y_dq5: f64 = 0.0825 * df7at4z_dq5;
+        let df7at3x_dq5: f64 = c4 * f7at4z;
+        let df7at3z_dq5: f64 = s4 * f7at4z;
+        let ddm37_dq4_dq5: f64 = c4 * dn7at4x_dq5 - s4 * dn7at4y_dq5;
+        let t473: f64 = 0.316 * df7at4z_dq5;
+        let t474: f64 = 0.316 * df7at3x_dq5 - 0.0825 * df7at3z_dq5;
+        let dn7at3x_dq5: f64 = ddm37_dq4_dq5 + t473;
+        let dn7at3y_dq5: f64 = t474 - ddn7at4x_dq5_dq5;
+        let dm37_dq5: f64 = s4 * dn7at4x_dq5 + c4 * dn7at4y_dq5 - dn7at4y_dq5;
+        let dn7at2x_dq5: f64 = c3 * dn7at3x_dq5 - s3 * dn7at3y_dq5;
+        let dm27_dq5: f64 = s3 * dn7at3x_dq5 + c3 * dn7at3y_dq5;
+        let dm17_dq5: f64 = c2 * dm37_dq5 - s2 * dn7at2x_dq5;
+        let t475: f64 = -t36 - t37;
+        let t476: f64 = -t39 - t40;
+        let dn6at5x_dq6: f64 = -t42 - t43;
+        let dir6_11_dq6: f64 = c6 * t475 - t46 - (t47 + s6 * t476);
+        let dir6_13_dq6: f64 = t44 + s6 * t475 + c6 * t476 - t45;
+        let t477: f64 = t48 + t49;
+        let dir6_33_dq6: f64 = t46 + t50 + t47 + t51;
+        let dic5_22_dq6: f64 = 0.768 * hr6x;
+        let dic5_11_dq6: f64 = dir6_11_dq6 + dic5_22_dq6;
+        let dic5_13_dq6: f64 = dir6_13_dq6 - t155;
+        let t478: f64 = t44 - t52 - (t45 + t53) - t155;
+        let t479: f64 = c5 * dic5_11_dq6 - s5 * t477;
+        let t480: f64 = c5 * dn6at5x_dq6;
+        let t481: f64 = -t480 - s5 * dic5_22_dq6;
+        let dir5_12_dq6: f64 = c5 * dic5_13_dq6 - s5 * dir6_23_dq6;
+        let t482: f64 = -s5 * dic5_11_dq6 - c5 * t477;
+        let t483: f64 = s5 * dn6at5x_dq6;
+        let t484: f64 = t483 - c5 * dic5_22_dq6;
+        let dm45_dq6: f64 = -s5 * dic5_13_dq6 - c5 * dir6_23_dq6;
+        let dir5_11_dq6: f64 = c5 * t479 - s5 * t481;
+        let dir5_13_dq6: f64 = -s5 * t479 - c5 * t481;
+        let dir5_23_dq6: f64 = t156 - s5 * t478;
+        let dir5_33_dq6: f64 = -s5 * t482 - c5 * t484;
+        let dic4_12_dq6: f64 = t160 + dir5_12_dq6;
+        let dic4_13_dq6: f64 = dir5_13_dq6 - t159;
+        let t485: f64 = t160 + t158 + c5 * t478;
+        let t486: f64 = -0.165 * f6at4x;
+        let dic4_22_dq6: f64 = dir6_33_dq6 + t486;
+        let t487: f64 = c5 * t482 - s5 * t484 - t159;
+        let dm44_dq6: f64 = dir5_33_dq6 + t486;
+        let t488: f64 = c4 * dir5_11_dq6 - s4 * t485;
+        let t489: f64 = c4 * dic4_12_dq6 - s4 * dic4_22_dq6;
+        let dn4at3x_dq6: f64 = c4 * dic4_13_dq6 - s4 * dir5_23_dq6;
+        let t490: f64 = s4 * dir5_11_dq6 + c4 * t485;
+        let t491: f64 = s4 * dic4_12_dq6 + c4 * dic4_22_dq6;
+        let dm34_dq6: f64 = s4 * dic4_13_dq6 + c4 * dir5_23_dq6;
+        let dir4_11_dq6: f64 = c4 * t488 - s4 * t489;
+        let dir4_13_dq6: f64 = s4 * t488 + c4 * t489;
+        let ddir4_23_dq4_dq6: f64 = s4 * dm45_dq6 - c4 * t487;
+        let dir4_23_dq6: f64 = -s4 * t487 - c4 * dm45_dq6;
+        let dir4_33_dq6: f64 = s4 * t490 + c4 * t491;
+        let t492: f64 = 0.632 * f6at3z;
+        let dic3_11_dq6: f64 = dir4_11_dq6 + t492;
+        let dic3_12_dq6: f64 = -t159 - dn4at3x_dq6;
+        let dic3_13_dq6: f64 = t167 + dir4_13_dq6 - t166;
+        let t493: f64 = ddir4_23_dq4_dq6 - t159;
+        let t494: f64 = 0.165 * f6at3x;
+        let dic3_22_dq6: f64 = dm44_dq6 + t492 + t494;
+        let dic3_23_dq6: f64 = t165 + dir4_23_dq6;
+        let t495: f64 = t167 + c4 * t490 - s4 * t491 - t166;
+        let t496: f64 = t165 - dm34_dq6;
+        let dm33_dq6: f64 = dir4_33_dq6 + t494;
+        let t497: f64 = c3 * dic3_11_dq6 - s3 * t493;
+        let t498: f64 = c3 * dic3_12_dq6 - s3 * dic3_22_dq6;
+        let dn3at2x_dq6: f64 = c3 * dic3_13_dq6 - s3 * dic3_23_dq6;
+        let dm23_dq6: f64 = s3 * dic3_13_dq6 + c3 * dic3_23_dq6;
+        let dir3_11_dq6: f64 = c3 * t497 - s3 * t498;
+        let dir3_13_dq6: f64 = s3 * t497 + c3 * t498;
+        let ddir3_23_dq3_dq6: f64 = s3 * t496 - c3 * t495;
+        let dir3_23_dq6: f64 = -s3 * t495 - c3 * t496;
+        let dir3_33_dq6: f64 = s3 * (s3 * dic3_11_dq6 + c3 * t493)
+            + c3 * (s3 * dic3_12_dq6 + c3 * dic3_22_dq6);
+        let t499: f64 = s2 * dn3at2x_dq6;
+        let t500: f64 = c2 * dm33_dq6;
+        let dm12_dq6: f64 = -s2 * dir3_13_dq6 - c2 * dir3_23_dq6;
+        let dir2_33_dq6: f64 = -s2 * (-s2 * dir3_11_dq6 - c2 * ddir3_23_dq3_dq6)
+            - c2 * (t499 - t500);
+        let dm13_dq6: f64 = t500 - t499;
+        let dn4at3y_dq6: f64 = dn6at3y_dq4 - dm44_dq6;
+        let dn4at2x_dq6: f64 = c3 * dn4at3x_dq6 - s3 * dn4at3y_dq6;
+        let dm24_dq6: f64 = s3 * dn4at3x_dq6 + c3 * dn4at3y_dq6;
+        let dm14_dq6: f64 = c2 * dm34_dq6 - s2 * dn4at2x_dq6;
+        let dn5at4y_dq6: f64 = dn6at4y_dq5 + dir6_33_dq6;
+        let ddm35_dq4_dq6: f64 = c4 * dir5_12_dq6 - s4 * dn5at4y_dq6;
+        let dn5at3x_dq6: f64 = t471 + ddm35_dq4_dq6;
+        let dn5at3y_dq6: f64 = t472 - dm45_dq6;
+        let dm35_dq6: f64 = -dn6at4y_dq5 + s4 * dir5_12_dq6 + c4 * dn5at4y_dq6;
+        let dn5at2x_dq6: f64 = c3 * dn5at3x_dq6 - s3 * dn5at3y_dq6;
+        let dm25_dq6: f64 = s3 * dn5at3x_dq6 + c3 * dn5at3y_dq6;
+        let dm15_dq6: f64 = c2 * dm35_dq6 - s2 * dn5at2x_dq6;
+        let df6at5x_dq6: f64 = -t30 - t31;
+        let dn6at5y_dq6: f64 = 0.384 * df6at5x_dq6;
+        let df6at4x_dq6: f64 = c5 * df6at5x_dq6;
+        let df6at3y_dq6: f64 = s5 * df6at5x_dq6;
+        let dn6at4x_dq6: f64 = t480 - s5 * dn6at5y_dq6;
+        let ddn6at4x_dq5_dq6: f64 = -t483 - c5 * dn6at5y_dq6;
+        let t501: f64 = 0.0825 * df6at3y_dq6;
+        let dn6at4y_dq6: f64 = n6at5x - t501;
+        let dm46_dq6: f64 = ddn6at4x_dq5_dq6 - 0.0825 * f6at5x;
+        let df6at3x_dq6: f64 = c4 * df6at4x_dq6 - s4 * f6at5x;
+        let df6at3z_dq6: f64 = s4 * df6at4x_dq6 + c4 * f6at5x;
+        let ddm36_dq4_dq6: f64 = c4 * dn6at4x_dq6 - s4 * dn6at4y_dq6;
+        let dn6at3x_dq6: f64 = ddm36_dq4_dq6 - 0.316 * df6at3y_dq6;
+        let dn6at3y_dq6: f64 = 0.316 * df6at3x_dq6 - 0.0825 * df6at3z_dq6 - dm46_dq6;
+        let dm36_dq6: f64 = t501 + s4 * dn6at4x_dq6 + c4 * dn6at4y_dq6;
+        let dn6at2x_dq6: f64 = c3 * dn6at3x_dq6 - s3 * dn6at3y_dq6;
+        let dm26_dq6: f64 = s3 * dn6at3x_dq6 + c3 * dn6at3y_dq6;
+        let dm16_dq6: f64 = c2 * dm36_dq6 - s2 * dn6at2x_dq6;
+        let dn7at5x_dq6: f64 = -t172 - t173;
+        let dn7at5y_dq6: f64 = -0.384 * f7at5z;
+        let t502: f64 = c5 * f7at5z;
+        let df7at4z_dq6: f64 = s5 * f7at5z;
+        let dn7at4x_dq6: f64 = c5 * dn7at5x_dq6 - s5 * dn7at5y_dq6;
+        let ddn7at4x_dq5_dq6: f64 = -s5 * dn7at5x_dq6 - c5 * dn7at5y_dq6;
+        let t503: f64 = 0.0825 * df7at4z_dq6;
+        let t504: f64 = -0.0825 * f7at5x;
+        let dn7at4y_dq6: f64 = dm57_dq6 + t503;
+        let dm47_dq6: f64 = ddn7at4x_dq5_dq6 + t504;
+        let df7at3x_dq6: f64 = -c4 * t502 - s4 * f7at5x;
+        let df7at3z_dq6: f64 = c4 * f7at5x - s4 * t502;
+        let ddm37_dq4_dq6: f64 = c4 * dn7at4x_dq6 - s4 * dn7at4y_dq6;
+        let t505: f64 = 0.316 * df7at4z_dq6;
+        let t506: f64 = 0.316 * df7at3x_dq6 - 0.0825 * df7at3z_dq6;
+        let dn7at3x_dq6: f64 = ddm37_dq4_dq6 + t505;
+        let dn7at3y_dq6: f64 = t506 - dm47_dq6;
+        let dm37_dq6: f64 = s4 * dn7at4x_dq6 + c4 * dn7at4y_dq6 - t503;
+        let dn7at2x_dq6: f64 = c3 * dn7at3x_dq6 - s3 * dn7at3y_dq6;
+        let dm27_dq6: f64 = s3 * dn7at3x_dq6 + c3 * dn7at3y_dq6;
+        let dm17_dq6: f64 = c2 * dm37_dq6 - s2 * dn7at2x_dq6;
+        let t507: f64 = t7 - t11;
+        let t508: f64 = t5 - t13;
+        let dir7_11_dq7: f64 = c7 * t507 - t19 - (t20 + s7 * t508);
+        let dir7_13_dq7: f64 = t17 + s7 * t507 + c7 * t508 - t18;
+        let dir7_33_dq7: f64 = t19 + t21 + t20 + t22;
+        let dic6_13_dq7: f64 = t170 + dir7_13_dq7;
+        let dic6_22_dq7: f64 = 0.176 * f7at6x;
+        let t509: f64 = t170 + t17 - t23 - (t18 + t24);
+        let dm66_dq7: f64 = dir7_33_dq7 + dic6_22_dq7;
+        let t510: f64 = c6 * dir7_11_dq7 - s6 * m67;
+        let t511: f64 = c6 * ir7_23;
+        let t512: f64 = -t511 - s6 * dic6_22_dq7;
+        let dn6at5x_dq7: f64 = c6 * dic6_13_dq7 - s6 * dir7_23_dq7;
+        let t513: f64 = s6 * dir7_11_dq7 + c6 * m67;
+        let t514: f64 = s6 * ir7_23;
+        let t515: f64 = c6 * dic6_22_dq7 - t514;
+        let dm56_dq7: f64 = s6 * dic6_13_dq7 + c6 * dir7_23_dq7;
+        let dir6_11_dq7: f64 = c6 * t510 - s6 * t512;
+        let dir6_13_dq7: f64 = s6 * t510 + c6 * t512;
+        let ddir6_23_dq6_dq7: f64 = -t172 - c6 * t509;
+        let dir6_23_dq7: f64 = t171 - s6 * t509;
+        let dir6_33_dq7: f64 = s6 * t513 + c6 * t515;
+        let t516: f64 = 0.768 * f7at5z;
+        let dic5_11_dq7: f64 = dir6_11_dq7 + t516;
+        let dic5_13_dq7: f64 = dir6_13_dq7 - t175;
+        let dic5_22_dq7: f64 = dm66_dq7 + t516;
+        let dic5_23_dq7: f64 = t174 + dir6_23_dq7;
+        let t517: f64 = c6 * t513 - s6 * t515 - t175;
+        let t518: f64 = t174 - dm56_dq7;
+        let t519: f64 = c5 * dic5_11_dq7 - s5 * ddir6_23_dq6_dq7;
+        let t520: f64 = c5 * dn6at5x_dq7;
+        let t521: f64 = -t520 - s5 * dic5_22_dq7;
+        let dir5_12_dq7: f64 = c5 * dic5_13_dq7 - s5 * dic5_23_dq7;
+        let t522: f64 = -s5 * dic5_11_dq7 - c5 * ddir6_23_dq6_dq7;
+        let t523: f64 = s5 * dn6at5x_dq7;
+        let t524: f64 = t523 - c5 * dic5_22_dq7;
+        let dm45_dq7: f64 = -s5 * dic5_13_dq7 - c5 * dic5_23_dq7;
+        let dir5_11_dq7: f64 = c5 * t519 - s5 * t521;
+        let dir5_13_dq7: f64 = -s5 * t519 - c5 * t521;
+        let dir5_23_dq7: f64 = -s5 * t517 - c5 * t518;
+        let dir5_33_dq7: f64 = -s5 * t522 - c5 * t524;
+        let dic4_12_dq7: f64 = t181 + dir5_12_dq7;
+        let dic4_13_dq7: f64 = t180 + dir5_13_dq7;
+        let t525: f64 = t181 + c5 * t517 - s5 * t518;
+        let t526: f64 = -0.165 * f7at4x;
+        let dic4_22_dq7: f64 = dir6_33_dq7 + t526;
+        let t527: f64 = t180 + c5 * t522 - s5 * t524;
+        let dm44_dq7: f64 = dir5_33_dq7 + t526;
+        let t528: f64 = c4 * dir5_11_dq7 - s4 * t525;
+        let t529: f64 = c4 * dic4_12_dq7 - s4 * dic4_22_dq7;
+        let dn4at3x_dq7: f64 = c4 * dic4_13_dq7 - s4 * dir5_23_dq7;
+        let t530: f64 = s4 * dir5_11_dq7 + c4 * t525;
+        let t531: f64 = s4 * dic4_12_dq7 + c4 * dic4_22_dq7;
+        let dm34_dq7: f64 = s4 * dic4_13_dq7 + c4 * dir5_23_dq7;
+        let dir4_11_dq7: f64 = c4 * t528 - s4 * t529;
+        let dir4_13_dq7: f64 = s4 * t528 + c4 * t529;
+        let ddir4_23_dq4_dq7: f64 = s4 * dm45_dq7 - c4 * t527;
+        let dir4_23_dq7: f64 = -s4 * t527 - c4 * dm45_dq7;
+        let dir4_33_dq7: f64 = s4 * t530 + c4 * t531;
+        let t532: f64 = 0.632 * f7at3z;
+        let dic3_11_dq7: f64 = dir4_11_dq7 + t532;
+        let dic3_12_dq7: f64 = t180 - dn4at3x_dq7;
+        let dic3_13_dq7: f64 = t188 + dir4_13_dq7 - t187;
+        let t533: f64 = t180 + ddir4_23_dq4_dq7;
+        let t534: f64 = 0.165 * f7at3x;
+        let dic3_22_dq7: f64 = dm44_dq7 + t532 + t534;
+        let dic3_23_dq7: f64 = t186 + dir4_23_dq7;
+        let t535: f64 = t188 + c4 * t530 - s4 * t531 - t187;
+        let t536: f64 = t186 - dm34_dq7;
+        let dm33_dq7: f64 = dir4_33_dq7 + t534;
+        let t537: f64 = c3 * dic3_11_dq7 - s3 * t533;
+        let t538: f64 = c3 * dic3_12_dq7 - s3 * dic3_22_dq7;
+        let dn3at2x_dq7: f64 = c3 * dic3_13_dq7 - s3 * dic3_23_dq7;
+        let dm23_dq7: f64 = s3 * dic3_13_dq7 + c3 * dic3_23_dq7;
+        let dir3_11_dq7: f64 = c3 * t537 - s3 * t538;
+        let dir3_13_dq7: f64 = s3 * t537 + c3 * t538;
+        let ddir3_23_dq3_dq7: f64 = s3 * t536 - c3 * t535;
+        let dir3_23_dq7: f64 = -s3 * t535 - c3 * t536;
+        let dir3_33_dq7: f64 = s3 * (s3 * dic3_11_dq7 + c3 * t533)
+            + c3 * (s3 * dic3_12_dq7 + c3 * dic3_22_dq7);
+        let t539: f64 = s2 * dn3at2x_dq7;
+        let t540: f64 = c2 * dm33_dq7;
+        let dm12_dq7: f64 = -s2 * dir3_13_dq7 - c2 * dir3_23_dq7;
+        let dir2_33_dq7: f64 = -s2 * (-s2 * dir3_11_dq7 - c2 * ddir3_23_dq3_dq7)
+            - c2 * (t539 - t540);
+        let dm13_dq7: f64 = t540 - t539;
+        let dn4at3y_dq7: f64 = dn7at3y_dq4 - dm44_dq7;
+        let dn4at2x_dq7: f64 = c3 * dn4at3x_dq7 - s3 * dn4at3y_dq7;
+        let dm24_dq7: f64 = s3 * dn4at3x_dq7 + c3 * dn4at3y_dq7;
+        let dm14_dq7: f64 = c2 * dm34_dq7 - s2 * dn4at2x_dq7;
+        let dn5at4y_dq7: f64 = dn7at4y_dq5 + dir6_33_dq7;
+        let ddm35_dq4_dq7: f64 = c4 * dir5_12_dq7 - s4 * dn5at4y_dq7;
+        let dn5at3x_dq7: f64 = t473 + ddm35_dq4_dq7;
+        let dn5at3y_dq7: f64 = t474 - dm45_dq7;
+        let dm35_dq7: f64 = s4 * dir5_12_dq7 + c4 * dn5at4y_dq7 - dn7at4y_dq5;
+        let dn5at2x_dq7: f64 = c3 * dn5at3x_dq7 - s3 * dn5at3y_dq7;
+        let dm25_dq7: f64 = s3 * dn5at3x_dq7 + c3 * dn5at3y_dq7;
+        let dm15_dq7: f64 = c2 * dm35_dq7 - s2 * dn5at2x_dq7;
+        let dn6at5y_dq7: f64 = dn7at5y_dq6 - dm66_dq7;
+        let dn6at4x_dq7: f64 = t520 - s5 * dn6at5y_dq7;
+        let ddn6at4x_dq5_dq7: f64 = -t523 - c5 * dn6at5y_dq7;
+        let dn6at4y_dq7: f64 = t503 + dm56_dq7;
+        let dm46_dq7: f64 = t504 + ddn6at4x_dq5_dq7;
+        let ddm36_dq4_dq7: f64 = c4 * dn6at4x_dq7 - s4 * dn6at4y_dq7;
+        let dn6at3x_dq7: f64 = t505 + ddm36_dq4_dq7;
+        let dn6at3y_dq7: f64 = t506 - dm46_dq7;
+        let dm36_dq7: f64 = s4 * dn6at4x_dq7 + c4 * dn6at4y_dq7 - t503;
+        let dn6at2x_dq7: f64 = c3 * dn6at3x_dq7 - s3 * dn6at3y_dq7;
+        let dm26_dq7: f64 = s3 * dn6at3x_dq7 + c3 * dn6at3y_dq7;
+        let dm16_dq7: f64 = c2 * dm36_dq7 - s2 * dn6at2x_dq7;
+        let df7at6x_dq7: f64 = -t1 - t2;
+        let t541: f64 = 0.088 * f7at6x;
+        let df7at5x_dq7: f64 = c6 * df7at6x_dq7;
+        let df7at5z_dq7: f64 = s6 * df7at6x_dq7;
+        let ddm57_dq6_dq7: f64 = t511 + s6 * t541;
+        let dm57_dq7: f64 = t514 - c6 * t541;
+        let dn7at5x_dq7: f64 = ddm57_dq6_dq7 + 0.384 * f7at6x;
+        let dn7at5y_dq7: f64 = 0.384 * df7at5x_dq7 - n7at6x;
+        let df7at4x_dq7: f64 = c5 * df7at5x_dq7 + s5 * f7at6x;
+        let df7at4z_dq7: f64 = c5 * f7at6x - s5 * df7at5x_dq7;
+        let dn7at4x_dq7: f64 = c5 * dn7at5x_dq7 - s5 * dn7at5y_dq7;
+        let ddn7at4x_dq5_dq7: f64 = -s5 * dn7at5x_dq7 - c5 * dn7at5y_dq7;
+        let t542: f64 = 0.0825 * df7at4z_dq7;
+        let dn7at4y_dq7: f64 = dm57_dq7 + t542;
+        let dm47_dq7: f64 = ddn7at4x_dq5_dq7 - 0.0825 * df7at5z_dq7;
+        let df7at3x_dq7: f64 = c4 * df7at4x_dq7 - s4 * df7at5z_dq7;
+        let df7at3z_dq7: f64 = s4 * df7at4x_dq7 + c4 * df7at5z_dq7;
+        let ddm37_dq4_dq7: f64 = c4 * dn7at4x_dq7 - s4 * dn7at4y_dq7;
+        let dn7at3x_dq7: f64 = ddm37_dq4_dq7 + 0.316 * df7at4z_dq7;
+        let dn7at3y_dq7: f64 = 0.316 * df7at3x_dq7 - 0.0825 * df7at3z_dq7 - dm47_dq7;
+        let dm37_dq7: f64 = s4 * dn7at4x_dq7 + c4 * dn7at4y_dq7 - t542;
+        let dn7at2x_dq7: f64 = c3 * dn7at3x_dq7 - s3 * dn7at3y_dq7;
+        let dm27_dq7: f64 = s3 * dn7at3x_dq7 + c3 * dn7at3y_dq7;
+        let dm17_dq7: f64 = c2 * dm37_dq7 - s2 * dn7at2x_dq7;
+        let dtau1_dqd1: f64 = qd[1] * dir2_33_dq2 + qd[2] * dir2_33_dq3
+            + qd[3] * dir2_33_dq4 + qd[4] * dir2_33_dq5 + qd[5] * dir2_33_dq6
+            + qd[6] * dir2_33_dq7;
+        let t543: f64 = qd[0] * dir2_33_dq2;
+        let t544: f64 = dm13_dq2 + dm12_dq3;
+        let t545: f64 = dm14_dq2 + dm12_dq4;
+        let t546: f64 = dm15_dq2 + dm12_dq5;
+        let t547: f64 = dm16_dq2 + dm12_dq6;
+        let t548: f64 = dm17_dq2 + dm12_dq7;
+        let dtau1_dqd2: f64 = t543 + qd[1] * 2.0 * dm12_dq2 + qd[2] * t544 + qd[3] * t545
+            + qd[4] * t546 + qd[5] * t547 + qd[6] * t548;
+        let t549: f64 = qd[0] * dir2_33_dq3;
+        let t550: f64 = dm14_dq3 + dm13_dq4;
+        let t551: f64 = dm15_dq3 + dm13_dq5;
+        let t552: f64 = dm16_dq3 + dm13_dq6;
+        let t553: f64 = dm17_dq3 + dm13_dq7;
+        let dtau1_dqd3: f64 = t549 + qd[1] * t544 - qd[2] * 2.0 * t440 + qd[3] * t550
+            + qd[4] * t551 + qd[5] * t552 + qd[6] * t553;
+        let t554: f64 = qd[0] * dir2_33_dq4;
+        let t555: f64 = dm15_dq4 + dm14_dq5;
+        let t556: f64 = dm16_dq4 + dm14_dq6;
+        let t557: f64 = dm17_dq4 + dm14_dq7;
+        let dtau1_dqd4: f64 = t554 + qd[1] * t545 + qd[2] * t550 + qd[3] * 2.0 * dm14_dq4
+            + qd[4] * t555 + qd[5] * t556 + qd[6] * t557;
+        let t558: f64 = qd[0] * dir2_33_dq5;
+        let t559: f64 = dm16_dq5 + dm15_dq6;
+        let t560: f64 = dm17_dq5 + dm15_dq7;
+        let dtau1_dqd5: f64 = t558 + qd[1] * t546 + qd[2] * t551 + qd[3] * t555
+            + qd[4] * 2.0 * dm15_dq5 + qd[5] * t559 + qd[6] * t560;
+        let t561: f64 = qd[0] * dir2_33_dq6;
+        let t562: f64 = dm17_dq6 + dm16_dq7;
+        let dtau1_dqd6: f64 = t561 + qd[1] * t547 + qd[2] * t552 + qd[3] * t556
+            + qd[4] * t559 + qd[5] * 2.0 * dm16_dq6 + qd[6] * t562;
+        let t563: f64 = qd[0] * dir2_33_dq7;
+        let dtau1_dqd7: f64 = t563 + qd[1] * t548 + qd[2] * t553 + qd[3] * t557
+            + qd[4] * t560 + qd[5] * t562 + qd[6] * 2.0 * dm17_dq7;
+        let t564: f64 = dm12_dq3 - dm13_dq2;
+        let t565: f64 = dm12_dq4 - dm14_dq2;
+        let t566: f64 = dm12_dq5 - dm15_dq2;
+        let t567: f64 = dm12_dq6 - dm16_dq2;
+        let t568: f64 = dm12_dq7 - dm17_dq2;
+        let dtau2_dqd1: f64 = qd[2] * t564 - t543 + qd[3] * t565 + qd[4] * t566
+            + qd[5] * t567 + qd[6] * t568;
+        let dtau2_dqd2: f64 = qd[2] * dir3_33_dq3 + qd[3] * dir3_33_dq4
+            + qd[4] * dir3_33_dq5 + qd[5] * dir3_33_dq6 + qd[6] * dir3_33_dq7;
+        let t569: f64 = qd[1] * dir3_33_dq3;
+        let t570: f64 = n4at2x + dm23_dq4;
+        let t571: f64 = n5at2x + dm23_dq5;
+        let t572: f64 = n6at2x + dm23_dq6;
+        let t573: f64 = n7at2x + dm23_dq7;
+        let dtau2_dqd3: f64 = qd[0] * t564 + t569 + qd[2] * 2.0 * n3at2x + qd[3] * t570
+            + qd[4] * t571 + qd[5] * t572 + qd[6] * t573;
+        let t574: f64 = qd[1] * dir3_33_dq4;
+        let t575: f64 = dm25_dq4 + dm24_dq5;
+        let t576: f64 = dm26_dq4 + dm24_dq6;
+        let t577: f64 = dm27_dq4 + dm24_dq7;
+        let dtau2_dqd4: f64 = qd[0] * t565 + t574 + qd[2] * t570 + qd[3] * 2.0 * dm24_dq4
+            + qd[4] * t575 + qd[5] * t576 + qd[6] * t577;
+        let t578: f64 = qd[1] * dir3_33_dq5;
+        let t579: f64 = dm26_dq5 + dm25_dq6;
+        let t580: f64 = dm27_dq5 + dm25_dq7;
+        let dtau2_dqd5: f64 = qd[0] * t566 + t578 + qd[2] * t571 + qd[3] * t575
+            + qd[4] * 2.0 * dm25_dq5 + qd[5] * t579 + qd[6] * t580;
+        let t581: f64 = qd[1] * dir3_33_dq6;
+        let t582: f64 = dm27_dq6 + dm26_dq7;
+        let dtau2_dqd6: f64 = qd[0] * t567 + t581 + qd[2] * t572 + qd[3] * t576
+            + qd[4] * t579 + qd[5] * 2.0 * dm26_dq6 + qd[6] * t582;
+        let t583: f64 = qd[1] * dir3_33_dq7;
+        let dtau2_dqd7: f64 = qd[0] * t568 + t583 + qd[2] * t573 + qd[3] * t577
+            + qd[4] * t580 + qd[5] * t582 + qd[6] * 2.0 * dm27_dq7;
+        let t584: f64 = dm13_dq2 - dm12_dq3;
+        let t585: f64 = dm13_dq4 - dm14_dq3;
+        let t586: f64 = dm13_dq5 - dm15_dq3;
+        let t587: f64 = dm13_dq6 - dm16_dq3;
+        let t588: f64 = dm13_dq7 - dm17_dq3;
+        let dtau3_dqd1: f64 = qd[1] * t584 - t549 + qd[3] * t585 + qd[4] * t586
+            + qd[5] * t587 + qd[6] * t588;
+        let t589: f64 = dm23_dq4 - n4at2x;
+        let t590: f64 = dm23_dq5 - n5at2x;
+        let t591: f64 = dm23_dq6 - n6at2x;
+        let t592: f64 = dm23_dq7 - n7at2x;
+        let dtau3_dqd2: f64 = qd[0] * t584 - t569 + qd[3] * t589 + qd[4] * t590
+            + qd[5] * t591 + qd[6] * t592;
+        let dtau3_dqd3: f64 = qd[3] * dm33_dq4 + qd[4] * dm33_dq5 + qd[5] * dm33_dq6
+            + qd[6] * dm33_dq7;
+        let t593: f64 = qd[2] * dm33_dq4;
+        let t594: f64 = dm35_dq4 + dm34_dq5;
+        let t595: f64 = dm36_dq4 + dm34_dq6;
+        let t596: f64 = dm37_dq4 + dm34_dq7;
+        let dtau3_dqd4: f64 = qd[0] * t585 + qd[1] * t589 + t593 + qd[3] * 2.0 * n4at3x
+            + qd[4] * t594 + qd[5] * t595 + qd[6] * t596;
+        let t597: f64 = qd[2] * dm33_dq5;
+        let t598: f64 = dm36_dq5 + dm35_dq6;
+        let t599: f64 = dm37_dq5 + dm35_dq7;
+        let dtau3_dqd5: f64 = qd[0] * t586 + qd[1] * t590 + t597 + qd[3] * t594
+            + qd[4] * 2.0 * dm35_dq5 + qd[5] * t598 + qd[6] * t599;
+        let t600: f64 = qd[2] * dm33_dq6;
+        let t601: f64 = dm37_dq6 + dm36_dq7;
+        let dtau3_dqd6: f64 = qd[0] * t587 + qd[1] * t591 + t600 + qd[3] * t595
+            + qd[4] * t598 + qd[5] * 2.0 * dm36_dq6 + qd[6] * t601;
+        let t602: f64 = qd[2] * dm33_dq7;
+        let dtau3_dqd7: f64 = qd[0] * t588 + qd[1] * t592 + t602 + qd[3] * t596
+            + qd[4] * t599 + qd[5] * t601 + qd[6] * 2.0 * dm37_dq7;
+        let t603: f64 = dm14_dq2 - dm12_dq4;
+        let t604: f64 = dm14_dq3 - dm13_dq4;
+        let t605: f64 = dm14_dq5 - dm15_dq4;
+        let t606: f64 = dm14_dq6 - dm16_dq4;
+        let t607: f64 = dm14_dq7 - dm17_dq4;
+        let dtau4_dqd1: f64 = qd[1] * t603 - t554 + qd[2] * t604 + qd[4] * t605
+            + qd[5] * t606 + qd[6] * t607;
+        let t608: f64 = n4at2x - dm23_dq4;
+        let t609: f64 = dm24_dq5 - dm25_dq4;
+        let t610: f64 = dm24_dq6 - dm26_dq4;
+        let t611: f64 = dm24_dq7 - dm27_dq4;
+        let dtau4_dqd2: f64 = qd[0] * t603 - t574 + qd[2] * t608 + qd[4] * t609
+            + qd[5] * t610 + qd[6] * t611;
+        let t612: f64 = dm34_dq5 - dm35_dq4;
+        let t613: f64 = dm34_dq6 - dm36_dq4;
+        let t614: f64 = dm34_dq7 - dm37_dq4;
+        let dtau4_dqd3: f64 = qd[0] * t604 + qd[1] * t608 - t593 + qd[4] * t612
+            + qd[5] * t613 + qd[6] * t614;
+        let dtau4_dqd4: f64 = qd[4] * dm44_dq5 + qd[5] * dm44_dq6 + qd[6] * dm44_dq7;
+        let t615: f64 = qd[3] * dm44_dq5;
+        let t616: f64 = ddn6at4x_dq5_dq5 + dm45_dq6;
+        let t617: f64 = ddn7at4x_dq5_dq5 + dm45_dq7;
+        let dtau4_dqd5: f64 = qd[0] * t605 + qd[1] * t609 + qd[2] * t612 + t615
+            + qd[4] * 2.0 * dm45_dq5 + qd[5] * t616 + qd[6] * t617;
+        let t618: f64 = qd[3] * dm44_dq6;
+        let t619: f64 = dm47_dq6 + dm46_dq7;
+        let dtau4_dqd6: f64 = qd[0] * t606 + qd[1] * t610 + qd[2] * t613 + t618
+            + qd[4] * t616 + qd[5] * 2.0 * dm46_dq6 + qd[6] * t619;
+        let t620: f64 = qd[3] * dm44_dq7;
+        let dtau4_dqd7: f64 = qd[0] * t607 + qd[1] * t611 + qd[2] * t614 + t620
+            + qd[4] * t617 + qd[5] * t619 + qd[6] * 2.0 * dm47_dq7;
+        let t621: f64 = dm15_dq2 - dm12_dq5;
+        let t622: f64 = dm15_dq3 - dm13_dq5;
+        let t623: f64 = dm15_dq4 - dm14_dq5;
+        let t624: f64 = dm15_dq6 - dm16_dq5;
+        let t625: f64 = dm15_dq7 - dm17_dq5;
+        let dtau5_dqd1: f64 = qd[1] * t621 - t558 + qd[2] * t622 + qd[3] * t623
+            + qd[5] * t624 + qd[6] * t625;
+        let t626: f64 = n5at2x - dm23_dq5;
+        let t627: f64 = dm25_dq4 - dm24_dq5;
+        let t628: f64 = dm25_dq6 - dm26_dq5;
+        let t629: f64 = dm25_dq7 - dm27_dq5;
+        let dtau5_dqd2: f64 = qd[0] * t621 - t578 + qd[2] * t626 + qd[3] * t627
+            + qd[5] * t628 + qd[6] * t629;
+        let t630: f64 = dm35_dq4 - dm34_dq5;
+        let t631: f64 = dm35_dq6 - dm36_dq5;
+        let t632: f64 = dm35_dq7 - dm37_dq5;
+        let dtau5_dqd3: f64 = qd[0] * t622 + qd[1] * t626 - t597 + qd[3] * t630
+            + qd[5] * t631 + qd[6] * t632;
+        let t633: f64 = dm45_dq6 - ddn6at4x_dq5_dq5;
+        let t634: f64 = dm45_dq7 - ddn7at4x_dq5_dq5;
+        let dtau5_dqd4: f64 = qd[0] * t623 + qd[1] * t627 + qd[2] * t630 - t615
+            + qd[5] * t633 + qd[6] * t634;
+        let dtau5_dqd5: f64 = qd[5] * dir6_33_dq6 + qd[6] * dir6_33_dq7;
+        let t635: f64 = qd[4] * dir6_33_dq6;
+        let t636: f64 = dm57_dq6 + dm56_dq7;
+        let dtau5_dqd6: f64 = qd[0] * t624 + qd[1] * t628 + qd[2] * t631 + qd[3] * t633
+            + t635 + qd[5] * 2.0 * n6at5x + qd[6] * t636;
+        let t637: f64 = qd[4] * dir6_33_dq7;
+        let dtau5_dqd7: f64 = qd[0] * t625 + qd[1] * t629 + qd[2] * t632 + qd[3] * t634
+            + t637 + qd[5] * t636 + qd[6] * 2.0 * dm57_dq7;
+        let t638: f64 = dm16_dq2 - dm12_dq6;
+        let t639: f64 = dm16_dq3 - dm13_dq6;
+        let t640: f64 = dm16_dq4 - dm14_dq6;
+        let t641: f64 = dm16_dq5 - dm15_dq6;
+        let t642: f64 = dm16_dq7 - dm17_dq6;
+        let dtau6_dqd1: f64 = qd[1] * t638 - t561 + qd[2] * t639 + qd[3] * t640
+            + qd[4] * t641 + qd[6] * t642;
+        let t643: f64 = n6at2x - dm23_dq6;
+        let t644: f64 = dm26_dq4 - dm24_dq6;
+        let t645: f64 = dm26_dq5 - dm25_dq6;
+        let t646: f64 = dm26_dq7 - dm27_dq6;
+        let dtau6_dqd2: f64 = qd[0] * t638 - t581 + qd[2] * t643 + qd[3] * t644
+            + qd[4] * t645 + qd[6] * t646;
+        let t647: f64 = dm36_dq4 - dm34_dq6;
+        let t648: f64 = dm36_dq5 - dm35_dq6;
+        let t649: f64 = dm36_dq7 - dm37_dq6;
+        let dtau6_dqd3: f64 = qd[0] * t639 + qd[1] * t643 - t600 + qd[3] * t647
+            + qd[4] * t648 + qd[6] * t649;
+        let t650: f64 = ddn6at4x_dq5_dq5 - dm45_dq6;
+        let t651: f64 = dm46_dq7 - dm47_dq6;
+        let dtau6_dqd4: f64 = qd[0] * t640 + qd[1] * t644 + qd[2] * t647 - t618
+            + qd[4] * t650 + qd[6] * t651;
+        let t652: f64 = dm56_dq7 - dm57_dq6;
+        let dtau6_dqd5: f64 = qd[0] * t641 + qd[1] * t645 + qd[2] * t648 + qd[3] * t650
+            - t635 + qd[6] * t652;
+        let dtau6_dqd6: f64 = qd[6] * dm66_dq7;
+        let t653: f64 = qd[5] * dm66_dq7;
+        let dtau6_dqd7: f64 = qd[0] * t642 + qd[1] * t646 + qd[2] * t649 + qd[3] * t651
+            + qd[4] * t652 + t653 + qd[6] * 2.0 * n7at6x;
+        let t654: f64 = dm17_dq2 - dm12_dq7;
+        let t655: f64 = dm17_dq3 - dm13_dq7;
+        let t656: f64 = dm17_dq4 - dm14_dq7;
+        let t657: f64 = dm17_dq5 - dm15_dq7;
+        let t658: f64 = dm17_dq6 - dm16_dq7;
+        let dtau7_dqd1: f64 = qd[1] * t654 - t563 + qd[2] * t655 + qd[3] * t656
+            + qd[4] * t657 + qd[5] * t658;
+        let t659: f64 = n7at2x - dm23_dq7;
+        let t660: f64 = dm27_dq4 - dm24_dq7;
+        let t661: f64 = dm27_dq5 - dm25_dq7;
+        let t662: f64 = dm27_dq6 - dm26_dq7;
+        let dtau7_dqd2: f64 = qd[0] * t654 - t583 + qd[2] * t659 + qd[3] * t660
+            + qd[4] * t661 + qd[5] * t662;
+        let t663: f64 = dm37_dq4 - dm34_dq7;
+        let t664: f64 = dm37_dq5 - dm35_dq7;
+        let t665: f64 = dm37_dq6 - dm36_dq7;
+        let dtau7_dqd3: f64 = qd[0] * t655 + qd[1] * t659 - t602 + qd[3] * t663
+            + qd[4] * t664 + qd[5] * t665;
+        let t666: f64 = ddn7at4x_dq5_dq5 - dm45_dq7;
+        let t667: f64 = dm47_dq6 - dm46_dq7;
+        let dtau7_dqd4: f64 = qd[0] * t656 + qd[1] * t660 + qd[2] * t663 - t620
+            + qd[4] * t666 + qd[5] * t667;
+        let t668: f64 = dm57_dq6 - dm56_dq7;
+        let dtau7_dqd5: f64 = qd[0] * t657 + qd[1] * t661 + qd[2] * t664 + qd[3] * t666
+            - t637 + qd[5] * t668;
+        let dtau7_dqd6: f64 = qd[0] * t658 + qd[1] * t662 + qd[2] * t665 + qd[3] * t667
+            + qd[4] * t668 - t653;
+        let t669: f64 = s2 * qdd1;
+        let t670: f64 = -ddw2y_dq2 - t669;
+        let t671: f64 = dw2y - c2 * qdd1;
+        let t672: f64 = c3 * t670;
+        let t673: f64 = s3 * qdd2;
+        let t674: f64 = c3 * qdd2 - s3 * t670;
+        let t675: f64 = t195 + t672 + t673;
+        let t676: f64 = t196 + t674;
+        let t677: f64 = qdd3 - t671;
+        let t678: f64 = t202 + t676;
+        let t679: f64 = t201 + t677;
+        let t680: f64 = t203 - t675;
+        let t681: f64 = t202 - t676;
+        let t682: f64 = t205 - da3y_dq3 + 0.316 * t678;
+        let t683: f64 = a3z + t207 + 0.0825 * t681;
+        let t684: f64 = -(a3y + 0.0825 * t679 + 0.316 * t680);
+        let t685: f64 = c4 * t675;
+        let t686: f64 = s4 * t677;
+        let t687: f64 = c4 * t677 - s4 * t675;
+        let t688: f64 = c4 * t682;
+        let t689: f64 = s4 * t683;
+        let t690: f64 = t688 + t689;
+        let t691: f64 = c4 * t683 - s4 * t682;
+        let t692: f64 = t211 + t685 + t686;
+        let t693: f64 = t212 + t687;
+        let t694: f64 = qdd4 - t676;
+        let t695: f64 = t217 + t694;
+        let t696: f64 = t218 - t693;
+        let t697: f64 = t220 + t690;
+        let t698: f64 = t691 - 0.0825 * t695;
+        let t699: f64 = t684 - 0.0825 * t696;
+        let t700: f64 = c5 * t692;
+        let t701: f64 = s5 * t694;
+        let t702: f64 = -s5 * t692 - c5 * t694;
+        let t703: f64 = c5 * t697;
+        let t704: f64 = s5 * t699;
+        let t705: f64 = t703 - t704;
+        let t706: f64 = -s5 * t697 - c5 * t699;
+        let t707: f64 = t225 + t700 - t701;
+        let t708: f64 = t226 + t702;
+        let dw5z: f64 = qdd5 + t693;
+        let t709: f64 = t231 + t708;
+        let t710: f64 = t232 - t707;
+        let t711: f64 = t705 + 0.384 * t709;
+        let t712: f64 = t235 + t698;
+        let t713: f64 = -(t706 + 0.384 * t710);
+        let t714: f64 = c6 * t707;
+        let t715: f64 = s6 * dw5z;
+        let t716: f64 = c6 * dw5z - s6 * t707;
+        let t717: f64 = c6 * t711;
+        let t718: f64 = s6 * t712;
+        let t719: f64 = t717 + t718;
+        let t720: f64 = c6 * t712 - s6 * t711;
+        let t721: f64 = t239 + t714 + t715;
+        let t722: f64 = t240 + t716;
+        let t723: f64 = qdd6 - t708;
+        let t724: f64 = t245 + t723;
+        let t725: f64 = t246 - t722;
+        let t726: f64 = t248 + t719;
+        let t727: f64 = t713 + 0.088 * t725;
+        let t728: f64 = c7 * t721;
+        let t729: f64 = s7 * t723;
+        let t730: f64 = c7 * t723 - s7 * t721;
+        let t731: f64 = c7 * t726;
+        let t732: f64 = s7 * t727;
+        let t733: f64 = c7 * t727 - s7 * t726;
+        let t734: f64 = t253 + t728 + t729;
+        let t735: f64 = t254 + t730;
+        let t736: f64 = qdd7 - t722;
+        let t737: f64 = t261 + t731 + t732 - 0.004_252 * (t258 - t736)
+            + 0.061_597 * (t259 + t735);
+        let t738: f64 = t262 + t733 + 0.010_517 * (t258 + t736)
+            + 0.061_597 * (t260 - t734);
+        let t739: f64 = t263 - (t720 + 0.088 * t724) + 0.010_517 * (t259 - t735)
+            - 0.004_252 * (t260 + t734);
+        let t740: f64 = 0.735_522 * t737;
+        let t741: f64 = 0.735_522 * t738;
+        let t742: f64 = t266 + 0.012_516 * t734 - 0.000_428 * t735 - 0.001_196 * t736
+            - 0.003_127_439_543_999_999_6 * t739 - 0.045_305_948_634 * t738;
+        let t743: f64 = t267 + 0.010_027 * t735 - 0.000_428 * t734 - 0.000_741 * t736
+            + 0.045_305_948_634 * t737 - 0.007_735_484_874 * t739;
+        let n7z: f64 = t268 + 0.004_815 * t736 - 0.001_196 * t734 - 0.000_741 * t735
+            + 0.007_735_484_874 * t738 + 0.003_127_439_543_999_999_6 * t737;
+        let t744: f64 = c7 * t740;
+        let t745: f64 = -s7 * t741;
+        let t746: f64 = s7 * t740;
+        let t747: f64 = c7 * t741;
+        let t748: f64 = t746 + t747;
+        let t749: f64 = c7 * t742;
+        let t750: f64 = -s7 * t743;
+        let t751: f64 = s7 * t742;
+        let t752: f64 = c7 * t743;
+        let t753: f64 = t270 + t719 - 0.014_117 * (t245 - t723)
+            - 0.010_517 * (t246 + t722);
+        let t754: f64 = t271 + t720 + 0.060_149 * t724 - 0.010_517 * (t247 - t721);
+        let t755: f64 = t272 + t713 + 0.060_149 * t725 - 0.014_117 * (t247 + t721);
+        let t756: f64 = t744 + t745 + 1.666_555 * t753;
+        let t757: f64 = 1.666_555 * t754 - 0.735_522 * t739;
+        let t758: f64 = t748 + 1.666_555 * t755;
+        let t759: f64 = t749 + t750 + t275 + 0.001_964 * t721 + 0.000_109 * t722
+            - 0.001_158 * t723 + 0.017_527_158_935_000_002 * t754
+            - 0.023_526_756_935 * t755;
+        let t760: f64 = -n7z - 0.088 * t748 + t276 + 0.000_109 * t721 + 0.004_354 * t722
+            + 0.000_341 * t723 - 0.017_527_158_935_000_002 * t753
+            - 0.100_241_616_695_000_01 * t755;
+        let n6z: f64 = t751 + t752 - 0.064_725_936 * t739 + t277 + 0.000_341 * t722
+            - 0.001_158 * t721 + 0.005_433 * t723 + 0.100_241_616_695_000_01 * t754
+            + 0.023_526_756_935 * t753;
+        let t761: f64 = c6 * t756;
+        let t762: f64 = -s6 * t757;
+        let t763: f64 = t761 + t762;
+        let t764: f64 = s6 * t756;
+        let t765: f64 = c6 * t757;
+        let t766: f64 = c6 * t759;
+        let t767: f64 = -s6 * t760;
+        let t768: f64 = s6 * t759;
+        let t769: f64 = c6 * t760;
+        let t770: f64 = t279 + t705 + 0.041_065 * (t230 - dw5z) + 0.345_563 * t709;
+        let t771: f64 = t280 + t706 - 0.011_953 * (t230 + dw5z) + 0.345_563 * t710;
+        let t772: f64 = t281 + t698 - 0.011_953 * (t231 - t708)
+            + 0.041_065 * (t232 + t707);
+        let t773: f64 = t763 + 1.225_946 * t770;
+        let t774: f64 = 1.225_946 * t771 - t758;
+        let t775: f64 = t764 + t765 + 1.225_946 * t772;
+        let t776: f64 = t766 + t767 + 0.384 * t758 + t284 + 0.035_549 * t707
+            - 0.002_117 * t708 - 0.004_037 * dw5z + 0.050_343_472_49 * t772
+            - 0.423_641_577_598_000_03 * t771;
+        let t777: f64 = 0.384 * t763 - n6z + t285 + 0.029_474 * t708 - 0.002_117 * t707
+            + 0.000_229 * dw5z + 0.423_641_577_598_000_03 * t770
+            + 0.014_653_732_538 * t772;
+        let n5z: f64 = t768 + t769 + t286 + 0.000_229 * t708 - 0.004_037 * t707
+            + 0.008_627 * dw5z - 0.014_653_732_538 * t771 - 0.050_343_472_49 * t770;
+        let t778: f64 = c5 * t773;
+        let t779: f64 = -s5 * t774;
+        let t780: f64 = s5 * t773;
+        let t781: f64 = c5 * t774;
+        let t782: f64 = t780 + t781;
+        let t783: f64 = c5 * t776;
+        let t784: f64 = -s5 * t777;
+        let t785: f64 = s5 * t776;
+        let t786: f64 = c5 * t777;
+        let t787: f64 = t288 + t690 + 0.104_419 * (t217 - t694)
+            + 0.027_454 * (t218 + t693);
+        let t788: f64 = t289 + t691 - 0.05317 * t695 + 0.027_454 * (t219 - t692);
+        let t789: f64 = t290 + t684 - 0.05317 * t696 + 0.104_419 * (t219 + t692);
+        let t790: f64 = t778 + t779 + 3.587_895 * t787;
+        let t791: f64 = t775 + 3.587_895 * t788;
+        let t792: f64 = 3.587_895 * t789 - t782;
+        let t793: f64 = t783 + t784 + t293 + 0.025_853 * t692 + 0.007_796 * t693
+            - 0.001_332 * t694 + 0.374_644_408_005 * t789 - 0.098_502_069_33 * t788;
+        let t794: f64 = n5z - 0.0825 * t782 + t294 + 0.007_796 * t692 + 0.019_552 * t693
+            + 0.008_641 * t694 + 0.098_502_069_33 * t787 + 0.190_768_377_15 * t789;
+        let n4z: f64 = -(t785 + t786) - 0.0825 * t775 + t295 + 0.008_641 * t693
+            - 0.001_332 * t692 + 0.028_323 * t694 - 0.190_768_377_15 * t788
+            - 0.374_644_408_005 * t787;
+        let t795: f64 = c4 * t790;
+        let t796: f64 = -s4 * t791;
+        let t797: f64 = s4 * t790;
+        let t798: f64 = c4 * t791;
+        let t799: f64 = c4 * t793;
+        let t800: f64 = -s4 * t794;
+        let t801: f64 = s4 * t793;
+        let t802: f64 = c4 * t794;
+        let t803: f64 = t296 - da3y_dq3 + 0.039_252 * (t201 - t677) + 0.249_498 * t678;
+        let t804: f64 = a3y + t297 + 0.027_518 * t679 + 0.249_498 * t680;
+        let t805: f64 = a3z + t298 + 0.027_518 * t681 + 0.039_252 * (t203 + t675);
+        let t806: f64 = t799 + t800 + 0.316 * t792 + t301 + 0.037_242 * t675
+            - 0.004_761 * t676 - 0.011_396 * t677 + 0.126_729_164_208 * t805
+            - 0.805_530_240_792 * t804;
+        let t807: f64 = 0.316 * (t795 + t796) - 0.0825 * (t797 + t798) - n4z + t302
+            + 0.036_155 * t676 - 0.004_761 * t675 - 0.012_805 * t677
+            + 0.805_530_240_792 * t803 - 0.088_844_724_872 * t805;
+        let n3z: f64 = t801 + t802 - 0.0825 * t792 + t303 + 0.01083 * t677
+            - 0.011_396 * t675 - 0.012_805 * t676 + 0.088_844_724_872 * t804
+            - 0.126_729_164_208 * t803;
+        let t808: f64 = c3 * t806;
+        let t809: f64 = -s3 * t807;
+        let u2_13: f64 = t671 - dw2y;
         let u2_21: f64 = u2_12 + qdd2;
-        let u2_23: f64 = -ddw2y_dq2 - t833;
-        let t973: f64 = t193 - 0.003_141 * (-dw2y - t834) - 0.02872 * (t833 - ddw2y_dq2);
-        let t974: f64 = -0.003_925 * t834;
-        let t975: f64 = ddw2y_dq2 + t832;
-        let t976: f64 = qd[2] * dw3y_dq2 + c3 * t834;
-        let t977: f64 = -qd[2] * dw3x_dq2 - s3 * t834;
-        let t978: f64 = t207 + t977;
-        let t979: f64 = t206 - t975;
-        let t980: f64 = t208 - t976;
-        let t981: f64 = t207 - t977;
-        let t982: f64 = da3x_dq2 + 0.316 * t978 - 0.0825 * t205;
-        let t983: f64 = 0.0825 * t981 - da2y_dq2 - 0.316 * t209;
-        let t984: f64 = -(da3y_dq2 + 0.0825 * t979 + 0.316 * t980);
-        let t985: f64 = c4 * t982 + s4 * t983;
-        let t986: f64 = c4 * t983 - s4 * t982;
-        let t987: f64 = qd[3] * dw4y_dq2 + c4 * t976 - s4 * t975;
-        let ddw5z_dq2: f64 = -s4 * t976 - c4 * t975 - qd[3] * dw4x_dq2;
-        let t988: f64 = t216 - t977;
-        let t989: f64 = t217 - ddw5z_dq2;
-        let t990: f64 = 0.0825 * t215 + t985;
-        let t991: f64 = t986 - 0.0825 * t988;
-        let t992: f64 = t984 - 0.0825 * t989;
-        let t993: f64 = c5 * t990 - s5 * t992;
-        let t994: f64 = -s5 * t990 - c5 * t992;
-        let t995: f64 = qd[4] * dw5y_dq2 + c5 * t987 + s5 * t977;
-        let t996: f64 = c5 * t977 - s5 * t987 - qd[4] * dw5x_dq2;
-        let t997: f64 = t223 + t996;
-        let t998: f64 = t224 - t995;
-        let t999: f64 = t993 + 0.384 * t997;
-        let t1000: f64 = t991 - 0.384 * t225;
-        let t1001: f64 = -(t994 + 0.384 * t998);
-        let t1002: f64 = c6 * t999 + s6 * t1000;
-        let t1003: f64 = c6 * t1000 - s6 * t999;
-        let t1004: f64 = qd[5] * dw6y_dq2 + c6 * t995 + s6 * ddw5z_dq2;
-        let t1005: f64 = c6 * ddw5z_dq2 - s6 * t995 - qd[5] * dw6x_dq2;
-        let t1006: f64 = t230 - t996;
-        let t1007: f64 = t231 - t1005;
-        let t1008: f64 = t1002 - 0.088 * t229;
-        let t1009: f64 = t1001 + 0.088 * t1007;
-        let t1010: f64 = qd[6] * dw7y_dq2 + c7 * t1004 - s7 * t996;
-        let t1011: f64 = -s7 * t1004 - c7 * t996 - qd[6] * dw7x_dq2;
-        let t1012: f64 = c7 * t1008 + s7 * t1009 - 0.010_517 * (t234 + t235)
-            - 0.004_252 * (t236 + t1005) + 0.061_597 * (t237 + t1011);
-        let t1013: f64 = 0.004_252 * (t233 + t235) + c7 * t1009 - s7 * t1008
-            + 0.010_517 * (t236 - t1005) + 0.061_597 * (t238 - t1010);
-        let t1014: f64 = 0.010_517 * (t237 - t1011) - 0.061_597 * (t233 + t234)
-            - (t1003 + 0.088 * t1006) - 0.004_252 * (t238 + t1010);
-        let t1015: f64 = 0.735_522 * t1012;
-        let t1016: f64 = 0.735_522 * t1013;
-        let t1017: f64 = iw7z * dw7y_dq2 + w7y * diw7z_dq2
-            - (w7z * diw7y_dq2 - iw7y * dw6y_dq2) + 0.012_516 * t1010 - 0.000_428 * t1011
-            + 0.001_196 * t1005 - 0.003_127_439_543_999_999_6 * t1014
-            - 0.045_305_948_634 * t1013;
-        let t1018: f64 = w7z * diw7x_dq2 - iw7x * dw6y_dq2
-            - (iw7z * dw7x_dq2 + w7x * diw7z_dq2) + 0.010_027 * t1011 - 0.000_428 * t1010
-            + 0.000_741 * t1005 + 0.045_305_948_634 * t1012 - 0.007_735_484_874 * t1014;
+        let u2_23: f64 = -ddw2y_dq2 - t670;
+        let t810: f64 = t309 - 0.003_141 * (-dw2y - t671) - 0.02872 * (t670 - ddw2y_dq2);
+        let t811: f64 = -0.003_925 * t671;
+        let t812: f64 = ddw2y_dq2 + t669;
+        let t813: f64 = qd[2] * dw3y_dq2 + c3 * t671;
+        let t814: f64 = qd[2] * t316 - s3 * t671;
+        let t815: f64 = t322 + t814;
+        let t816: f64 = t321 - t812;
+        let t817: f64 = t323 - t813;
+        let t818: f64 = t322 - t814;
+        let t819: f64 = da3x_dq2 + 0.316 * t815 - 0.0825 * t320;
+        let t820: f64 = 0.0825 * t818 - da2y_dq2 - 0.316 * t324;
+        let t821: f64 = -(da3y_dq2 + 0.0825 * t816 + 0.316 * t817);
+        let t822: f64 = c4 * t819 + s4 * t820;
+        let t823: f64 = c4 * t820 - s4 * t819;
+        let t824: f64 = qd[3] * dw4y_dq2 + c4 * t813 - s4 * t812;
+        let ddw5z_dq2: f64 = -s4 * t813 - c4 * t812 - qd[3] * dw4x_dq2;
+        let t825: f64 = t329 - t814;
+        let t826: f64 = t330 - ddw5z_dq2;
+        let t827: f64 = 0.0825 * t328 + t822;
+        let t828: f64 = t823 - 0.0825 * t825;
+        let t829: f64 = t821 - 0.0825 * t826;
+        let t830: f64 = c5 * t827 - s5 * t829;
+        let t831: f64 = -s5 * t827 - c5 * t829;
+        let t832: f64 = qd[4] * dw5y_dq2 + c5 * t824 + s5 * t814;
+        let t833: f64 = c5 * t814 - s5 * t824 - qd[4] * dw5x_dq2;
+        let t834: f64 = t336 + t833;
+        let t835: f64 = t337 - t832;
+        let t836: f64 = t830 + 0.384 * t834;
+        let t837: f64 = t828 - 0.384 * t338;
+        let t838: f64 = -(t831 + 0.384 * t835);
+        let t839: f64 = c6 * t836 + s6 * t837;
+        let t840: f64 = c6 * t837 - s6 * t836;
+        let t841: f64 = qd[5] * dw6y_dq2 + c6 * t832 + s6 * ddw5z_dq2;
+        let t842: f64 = c6 * ddw5z_dq2 - s6 * t832 - qd[5] * dw6x_dq2;
+        let t843: f64 = t343 - t833;
+        let t844: f64 = t344 - t842;
+        let t845: f64 = t839 - 0.088 * t342;
+        let t846: f64 = t838 + 0.088 * t844;
+        let t847: f64 = qd[6] * dw7y_dq2 + c7 * t841 - s7 * t833;
+        let t848: f64 = -s7 * t841 - c7 * t833 - qd[6] * dw7x_dq2;
+        let t849: f64 = c7 * t845 + s7 * t846 - 0.010_517 * (t347 + t348)
+            - 0.004_252 * (t349 + t842) + 0.061_597 * (t350 + t848);
+        let t850: f64 = 0.004_252 * (t346 + t348) + c7 * t846 - s7 * t845
+            + 0.010_517 * (t349 - t842) + 0.061_597 * (t351 - t847);
+        let t851: f64 = 0.010_517 * (t350 - t848) - 0.061_597 * (t346 + t347)
+            - (t840 + 0.088 * t843) - 0.004_252 * (t351 + t847);
+        let t852: f64 = 0.735_522 * t849;
+        let t853: f64 = 0.735_522 * t850;
+        let t854: f64 = iw7z * dw7y_dq2 + w7y * diw7z_dq2
+            - (w7z * diw7y_dq2 - iw7y * dw6y_dq2) + 0.012_516 * t847 - 0.000_428 * t848
+            + 0.001_196 * t842 - 0.003_127_439_543_999_999_6 * t851
+            - 0.045_305_948_634 * t850;
+        let t855: f64 = w7z * diw7x_dq2 - iw7x * dw6y_dq2
+            - (iw7z * dw7x_dq2 + w7x * diw7z_dq2) + 0.010_027 * t848 - 0.000_428 * t847
+            + 0.000_741 * t842 + 0.045_305_948_634 * t849 - 0.007_735_484_874 * t851;
         let dtau7_dq2: f64 = iw7y * dw7x_dq2 + w7x * diw7y_dq2
-            - (iw7x * dw7y_dq2 + w7y * diw7x_dq2) - 0.001_196 * t1010 - 0.000_741 * t1011
-            - 0.004_815 * t1005 + 0.007_735_484_874 * t1013
-            + 0.003_127_439_543_999_999_6 * t1012;
-        let t1019: f64 = s7 * t1015 + c7 * t1016;
-        let t1020: f64 = t1002 - 0.060_149 * t229 - 0.014_117 * (t230 + t996)
-            - 0.010_517 * (t231 + t1005);
-        let t1021: f64 = 0.014_117 * (t226 + t228) + t1003 + 0.060_149 * t1006
-            - 0.010_517 * (t232 - t1004);
-        let t1022: f64 = 0.010_517 * (t226 + t227) + t1001 + 0.060_149 * t1007
-            - 0.014_117 * (t232 + t1004);
-        let t1023: f64 = c7 * t1015 - s7 * t1016 + 1.666_555 * t1020;
-        let t1024: f64 = 1.666_555 * t1021 - 0.735_522 * t1014;
-        let t1025: f64 = t1019 + 1.666_555 * t1022;
-        let t1026: f64 = c7 * t1017 - s7 * t1018 + iw6z * dw6y_dq2 + w6y * diw6z_dq2
-            - (w6z * diw6y_dq2 - iw6y * dw5y_dq2) + 0.001_964 * t1004 + 0.000_109 * t1005
-            + 0.001_158 * t996 + 0.017_527_158_935_000_002 * t1021
-            - 0.023_526_756_935 * t1022;
-        let t1027: f64 = -dtau7_dq2 - 0.088 * t1019 + w6z * diw6x_dq2 - iw6x * dw5y_dq2
-            - (iw6z * dw6x_dq2 + w6x * diw6z_dq2) + 0.000_109 * t1004 + 0.004_354 * t1005
-            - 0.000_341 * t996 - 0.017_527_158_935_000_002 * t1020
-            - 0.100_241_616_695_000_01 * t1022;
-        let dtau6_dq2: f64 = s7 * t1017 + c7 * t1018 - 0.064_725_936 * t1014
+            - (iw7x * dw7y_dq2 + w7y * diw7x_dq2) - 0.001_196 * t847 - 0.000_741 * t848
+            - 0.004_815 * t842 + 0.007_735_484_874 * t850
+            + 0.003_127_439_543_999_999_6 * t849;
+        let t856: f64 = s7 * t852 + c7 * t853;
+        let t857: f64 = t839 - 0.060_149 * t342 - 0.014_117 * (t343 + t833)
+            - 0.010_517 * (t344 + t842);
+        let t858: f64 = 0.014_117 * (t339 + t341) + t840 + 0.060_149 * t843
+            - 0.010_517 * (t345 - t841);
+        let t859: f64 = 0.010_517 * (t339 + t340) + t838 + 0.060_149 * t844
+            - 0.014_117 * (t345 + t841);
+        let t860: f64 = c7 * t852 - s7 * t853 + 1.666_555 * t857;
+        let t861: f64 = 1.666_555 * t858 - 0.735_522 * t851;
+        let t862: f64 = t856 + 1.666_555 * t859;
+        let t863: f64 = c7 * t854 - s7 * t855 + iw6z * dw6y_dq2 + w6y * diw6z_dq2
+            - (w6z * diw6y_dq2 - iw6y * dw5y_dq2) + 0.001_964 * t841 + 0.000_109 * t842
+            + 0.001_158 * t833 + 0.017_527_158_935_000_002 * t858
+            - 0.023_526_756_935 * t859;
+        let t864: f64 = -dtau7_dq2 - 0.088 * t856 + w6z * diw6x_dq2 - iw6x * dw5y_dq2
+            - (iw6z * dw6x_dq2 + w6x * diw6z_dq2) + 0.000_109 * t841 + 0.004_354 * t842
+            - 0.000_341 * t833 - 0.017_527_158_935_000_002 * t857
+            - 0.100_241_616_695_000_01 * t859;
+        let dtau6_dq2: f64 = s7 * t854 + c7 * t855 - 0.064_725_936 * t851
             + iw6y * dw6x_dq2 + w6x * diw6y_dq2 - (iw6x * dw6y_dq2 + w6y * diw6x_dq2)
-            + 0.000_341 * t1005 - 0.001_158 * t1004 - 0.005_433 * t996
-            + 0.100_241_616_695_000_01 * t1021 + 0.023_526_756_935 * t1020;
-        let t1028: f64 = c6 * t1023 - s6 * t1024;
-        let t1029: f64 = 0.011_953 * (t220 + t221) + t993
-            + 0.041_065 * (t222 - ddw5z_dq2) + 0.345_563 * t997;
-        let t1030: f64 = t994 - 0.041_065 * (t219 + t221)
-            - 0.011_953 * (t222 + ddw5z_dq2) + 0.345_563 * t998;
-        let t1031: f64 = t991 - 0.345_563 * t225 - 0.011_953 * (t223 - t996)
-            + 0.041_065 * (t224 + t995);
-        let t1032: f64 = t1028 + 1.225_946 * t1029;
-        let t1033: f64 = 1.225_946 * t1030 - t1025;
-        let t1034: f64 = s6 * t1023 + c6 * t1024 + 1.225_946 * t1031;
-        let t1035: f64 = c6 * t1026 - s6 * t1027 + 0.384 * t1025 + iw5z * dw5y_dq2
-            + w5y * diw5z_dq2 - (iw5y * dw4y_dq2 + w5z * diw5y_dq2) + 0.035_549 * t995
-            - 0.002_117 * t996 - 0.004_037 * ddw5z_dq2 + 0.050_343_472_49 * t1031
-            - 0.423_641_577_598_000_03 * t1030;
-        let t1036: f64 = 0.384 * t1028 - dtau6_dq2 + iw5x * dw4y_dq2 + w5z * diw5x_dq2
-            - (iw5z * dw5x_dq2 + w5x * diw5z_dq2) + 0.029_474 * t996 - 0.002_117 * t995
-            + 0.000_229 * ddw5z_dq2 + 0.423_641_577_598_000_03 * t1029
-            + 0.014_653_732_538 * t1031;
-        let dtau5_dq2: f64 = s6 * t1026 + c6 * t1027 + iw5y * dw5x_dq2 + w5x * diw5y_dq2
-            - (iw5x * dw5y_dq2 + w5y * diw5x_dq2) + 0.000_229 * t996 - 0.004_037 * t995
-            + 0.008_627 * ddw5z_dq2 - 0.014_653_732_538 * t1030
-            - 0.050_343_472_49 * t1029;
-        let t1037: f64 = s5 * t1032 + c5 * t1033;
-        let t1038: f64 = 0.05317 * t215 + t985 + 0.104_419 * (t216 + t977)
-            + 0.027_454 * (t217 + ddw5z_dq2);
-        let t1039: f64 = t986 - 0.104_419 * (t212 + t214) - 0.05317 * t988
-            + 0.027_454 * (t218 - t987);
-        let t1040: f64 = t984 - 0.027_454 * (t212 + t213) - 0.05317 * t989
-            + 0.104_419 * (t218 + t987);
-        let t1041: f64 = c5 * t1032 - s5 * t1033 + 3.587_895 * t1038;
-        let t1042: f64 = t1034 + 3.587_895 * t1039;
-        let t1043: f64 = 3.587_895 * t1040 - t1037;
-        let t1044: f64 = c5 * t1035 - s5 * t1036 + iw4z * dw4y_dq2 + w4y * diw4z_dq2
-            - (w4z * diw4y_dq2 - iw4y * dw3y_dq2) + 0.025_853 * t987
-            + 0.007_796 * ddw5z_dq2 + 0.001_332 * t977 + 0.374_644_408_005 * t1040
-            - 0.098_502_069_33 * t1039;
-        let t1045: f64 = dtau5_dq2 - 0.0825 * t1037 + w4z * diw4x_dq2 - iw4x * dw3y_dq2
-            - (iw4z * dw4x_dq2 + w4x * diw4z_dq2) + 0.007_796 * t987
-            + 0.019_552 * ddw5z_dq2 - 0.008_641 * t977 + 0.098_502_069_33 * t1038
-            + 0.190_768_377_15 * t1040;
-        let dtau4_dq2: f64 = -(s5 * t1035 + c5 * t1036) - 0.0825 * t1034
-            + iw4y * dw4x_dq2 + w4x * diw4y_dq2 - (iw4x * dw4y_dq2 + w4y * diw4x_dq2)
-            + 0.008_641 * ddw5z_dq2 - 0.001_332 * t987 - 0.028_323 * t977
-            - 0.190_768_377_15 * t1039 - 0.374_644_408_005 * t1038;
-        let t1046: f64 = da3x_dq2 + 0.039_252 * (t206 + t975) - 0.027_518 * t205
-            + 0.249_498 * t978;
-        let t1047: f64 = da3y_dq2 - 0.039_252 * (t202 + t204) + 0.027_518 * t979
-            + 0.249_498 * t980;
-        let t1048: f64 = 0.027_518 * t981 - da2y_dq2 - 0.249_498 * t209
-            + 0.039_252 * (t208 + t976);
-        let t1049: f64 = c4 * t1044 - s4 * t1045 + 0.316 * t1043 + iw3z * dw3y_dq2
-            + w3y * diw3z_dq2 - (w3z * diw3y_dq2 - ddw2y_dqd2 * iw3y) + 0.037_242 * t976
-            - 0.004_761 * t977 + 0.011_396 * t975 + 0.126_729_164_208 * t1048
-            - 0.805_530_240_792 * t1047;
-        let t1050: f64 = 0.316 * (c4 * t1041 - s4 * t1042)
-            - 0.0825 * (s4 * t1041 + c4 * t1042) - dtau4_dq2 + w3z * diw3x_dq2
-            - ddw2y_dqd2 * iw3x - (iw3z * dw3x_dq2 + w3x * diw3z_dq2) + 0.036_155 * t977
-            - 0.004_761 * t976 + 0.012_805 * t975 + 0.805_530_240_792 * t1046
-            - 0.088_844_724_872 * t1048;
-        let dtau3_dq2: f64 = s4 * t1044 + c4 * t1045 - 0.0825 * t1043 + iw3y * dw3x_dq2
-            + w3x * diw3y_dq2 - (iw3x * dw3y_dq2 + w3y * diw3x_dq2) - 0.011_396 * t976
-            - 0.012_805 * t977 - 0.01083 * t975 + 0.088_844_724_872 * t1047
-            - 0.126_729_164_208 * t1046;
-        let du2_13_dq2: f64 = t975 - ddw2y_dq2;
-        let du2_23_dq2: f64 = dw2y - t834;
-        let t1051: f64 = 0.003_495 * du2_13_dq2 - a3z - 0.006_282 * u2_12
+            + 0.000_341 * t842 - 0.001_158 * t841 - 0.005_433 * t833
+            + 0.100_241_616_695_000_01 * t858 + 0.023_526_756_935 * t857;
+        let t865: f64 = c6 * t860 - s6 * t861;
+        let t866: f64 = 0.011_953 * (t333 + t334) + t830 + 0.041_065 * (t335 - ddw5z_dq2)
+            + 0.345_563 * t834;
+        let t867: f64 = t831 - 0.041_065 * (t332 + t334) - 0.011_953 * (t335 + ddw5z_dq2)
+            + 0.345_563 * t835;
+        let t868: f64 = t828 - 0.345_563 * t338 - 0.011_953 * (t336 - t833)
+            + 0.041_065 * (t337 + t832);
+        let t869: f64 = t865 + 1.225_946 * t866;
+        let t870: f64 = 1.225_946 * t867 - t862;
+        let t871: f64 = s6 * t860 + c6 * t861 + 1.225_946 * t868;
+        let t872: f64 = c6 * t863 - s6 * t864 + 0.384 * t862 + iw5z * dw5y_dq2
+            + w5y * diw5z_dq2 - (iw5y * dw4y_dq2 + w5z * diw5y_dq2) + 0.035_549 * t832
+            - 0.002_117 * t833 - 0.004_037 * ddw5z_dq2 + 0.050_343_472_49 * t868
+            - 0.423_641_577_598_000_03 * t867;
+        let t873: f64 = 0.384 * t865 - dtau6_dq2 + iw5x * dw4y_dq2 + w5z * diw5x_dq2
+            - (iw5z * dw5x_dq2 + w5x * diw5z_dq2) + 0.029_474 * t833 - 0.002_117 * t832
+            + 0.000_229 * ddw5z_dq2 + 0.423_641_577_598_000_03 * t866
+            + 0.014_653_732_538 * t868;
+        let dtau5_dq2: f64 = s6 * t863 + c6 * t864 + iw5y * dw5x_dq2 + w5x * diw5y_dq2
+            - (iw5x * dw5y_dq2 + w5y * diw5x_dq2) + 0.000_229 * t833 - 0.004_037 * t832
+            + 0.008_627 * ddw5z_dq2 - 0.014_653_732_538 * t867 - 0.050_343_472_49 * t866;
+        let t874: f64 = s5 * t869 + c5 * t870;
+        let t875: f64 = 0.05317 * t328 + t822 + 0.104_419 * (t329 + t814)
+            + 0.027_454 * (t330 + ddw5z_dq2);
+        let t876: f64 = t823 - 0.104_419 * (t325 + t327) - 0.05317 * t825
+            + 0.027_454 * (t331 - t824);
+        let t877: f64 = t821 - 0.027_454 * (t325 + t326) - 0.05317 * t826
+            + 0.104_419 * (t331 + t824);
+        let t878: f64 = c5 * t869 - s5 * t870 + 3.587_895 * t875;
+        let t879: f64 = t871 + 3.587_895 * t876;
+        let t880: f64 = 3.587_895 * t877 - t874;
+        let t881: f64 = c5 * t872 - s5 * t873 + iw4z * dw4y_dq2 + w4y * diw4z_dq2
+            - (w4z * diw4y_dq2 - iw4y * dw3y_dq2) + 0.025_853 * t824
+            + 0.007_796 * ddw5z_dq2 + 0.001_332 * t814 + 0.374_644_408_005 * t877
+            - 0.098_502_069_33 * t876;
+        let t882: f64 = dtau5_dq2 - 0.0825 * t874 + w4z * diw4x_dq2 - iw4x * dw3y_dq2
+            - (iw4z * dw4x_dq2 + w4x * diw4z_dq2) + 0.007_796 * t824
+            + 0.019_552 * ddw5z_dq2 - 0.008_641 * t814 + 0.098_502_069_33 * t875
+            + 0.190_768_377_15 * t877;
+        let dtau4_dq2: f64 = -(s5 * t872 + c5 * t873) - 0.0825 * t871 + iw4y * dw4x_dq2
+            + w4x * diw4y_dq2 - (iw4x * dw4y_dq2 + w4y * diw4x_dq2)
+            + 0.008_641 * ddw5z_dq2 - 0.001_332 * t824 - 0.028_323 * t814
+            - 0.190_768_377_15 * t876 - 0.374_644_408_005 * t875;
+        let t883: f64 = da3x_dq2 + 0.039_252 * (t321 + t812) - 0.027_518 * t320
+            + 0.249_498 * t815;
+        let t884: f64 = da3y_dq2 - 0.039_252 * (t317 + t319) + 0.027_518 * t816
+            + 0.249_498 * t817;
+        let t885: f64 = 0.027_518 * t818 - da2y_dq2 - 0.249_498 * t324
+            + 0.039_252 * (t323 + t813);
+        let t886: f64 = c4 * t881 - s4 * t882 + 0.316 * t880 + iw3z * dw3y_dq2
+            + w3y * diw3z_dq2 - (w3z * diw3y_dq2 - t191 * iw3y) + 0.037_242 * t813
+            - 0.004_761 * t814 + 0.011_396 * t812 + 0.126_729_164_208 * t885
+            - 0.805_530_240_792 * t884;
+        let t887: f64 = 0.316 * (c4 * t878 - s4 * t879)
+            - 0.0825 * (s4 * t878 + c4 * t879) - dtau4_dq2 + w3z * diw3x_dq2
+            - t191 * iw3x - (w3x * diw3z_dq2 - iw3z * t316) + 0.036_155 * t814
+            - 0.004_761 * t813 + 0.012_805 * t812 + 0.805_530_240_792 * t883
+            - 0.088_844_724_872 * t885;
+        let dtau3_dq2: f64 = s4 * t881 + c4 * t882 - 0.0825 * t880 + w3x * diw3y_dq2
+            - iw3y * t316 - (iw3x * dw3y_dq2 + w3y * diw3x_dq2) - 0.011_396 * t813
+            - 0.012_805 * t814 - 0.01083 * t812 + 0.088_844_724_872 * t884
+            - 0.126_729_164_208 * t883;
+        let du2_13_dq2: f64 = t812 - ddw2y_dq2;
+        let du2_23_dq2: f64 = dw2y - t671;
+        let t888: f64 = 0.003_495 * du2_13_dq2 - a3z - 0.006_282 * u2_12
             - 0.02872 * du2_12_dq2;
-        let t1052: f64 = da2y_dq2 + 0.05744 * u2_12 - 0.003_141 * du2_12_dq2
+        let t889: f64 = da2y_dq2 + 0.05744 * u2_12 - 0.003_141 * du2_12_dq2
             + 0.003_495 * du2_23_dq2;
-        let t1053: f64 = -0.003_141 * (-ddw2y_dq2 - t975) - 0.02872 * (dw2y + t834);
-        let dtau2_dq2: f64 = s3 * t1049 + c3 * t1050 + dddw2y_dq2_dqd2 * diw2x_dq2
-            - ddw2y_dqd2 * iw2x - (dddw2y_dq2_dqd2 * iw2y + ddw2y_dqd2 * diw2y_dq2)
-            + 0.010_254 * t834 + 0.000_704 * t975 + 0.018_579_714_719_999_998 * t1051
-            - 0.002_031_994_566 * t1052;
-        let t1054: f64 = c2
-            * (t971 + t972 + t199 + 0.007_962 * t833 + t974 + 0.010_254 * qdd2
-                - 0.018_579_714_719_999_998 * t973
+        let t890: f64 = -0.003_141 * (-ddw2y_dq2 - t812) - 0.02872 * (dw2y + t671);
+        let dtau2_dq2: f64 = s3 * t886 + c3 * t887 + t192 * diw2x_dq2 - t191 * iw2x
+            - (t192 * iw2y + t191 * diw2y_dq2) + 0.010_254 * t671 + 0.000_704 * t812
+            + 0.018_579_714_719_999_998 * t888 - 0.002_031_994_566 * t889;
+        let t891: f64 = c2
+            * (t808 + t809 + t313 + 0.007_962 * t670 + t811 + 0.010_254 * qdd2
+                - 0.018_579_714_719_999_998 * t810
                 - 0.002_261_006_369_999_999_7
-                    * (t192 - a3z - 0.003_141 * u2_21 + 0.003_495 * u2_23))
+                    * (t308 - a3z - 0.003_141 * u2_21 + 0.003_495 * u2_23))
             + s2
-                * (c3 * t1049 - s3 * t1050 - (dddw2y_dq2_dqd2 * diw2z_dq2 - t200)
-                    - qd[1] * diw2y_dq2 + 0.007_962 * t834 - 0.003_925 * t975
-                    - 0.018_579_714_719_999_998 * t1053
-                    - 0.002_261_006_369_999_999_7 * t1052)
+                * (c3 * t886 - s3 * t887 - (t192 * diw2z_dq2 - t314) - qd[1] * diw2y_dq2
+                    + 0.007_962 * t671 - 0.003_925 * t812
+                    - 0.018_579_714_719_999_998 * t890
+                    - 0.002_261_006_369_999_999_7 * t889)
             + c2
-                * (qd[1] * diw2x_dq2 + t198 + ddw2y_dqd2 * diw2z_dq2 + t974
-                    + 0.02811 * t975 + 0.002_261_006_369_999_999_7 * t1051
-                    + 0.002_031_994_566 * t1053 - dtau3_dq2)
+                * (qd[1] * diw2x_dq2 + t312 + t191 * diw2z_dq2 + t811 + 0.02811 * t812
+                    + 0.002_261_006_369_999_999_7 * t888 + 0.002_031_994_566 * t890
+                    - dtau3_dq2)
             - s2
-                * (t201 + 0.02811 * t834 - 0.003_925 * t833 + 0.000_704 * qdd2
+                * (t315 + 0.02811 * t671 - 0.003_925 * t670 + 0.000_704 * qdd2
                     + 0.002_261_006_369_999_999_7
-                        * (t191 - da2y_dq2 - 0.02872 * (u2_12 - qdd2)
-                            + 0.003_495 * u2_13) + 0.002_031_994_566 * t973 - n3z);
-        let t1055: f64 = qd[2] * dw3y_dq3 + t837;
-        let t1056: f64 = -t835 - t836 - t64;
-        let t1057: f64 = t72 + t1056;
-        let t1058: f64 = t246 - t1055;
-        let t1059: f64 = t72 - t1056;
-        let t1060: f64 = a3y - 0.165 * t244 + 0.316 * t1057;
-        let t1061: f64 = 0.0825 * t1059 - 0.316 * t247;
-        let t1062: f64 = -(da3y_dq3 + 0.0825 * t245 + 0.316 * t1058);
-        let t1063: f64 = c4 * t1060 + s4 * t1061;
-        let t1064: f64 = c4 * t1061 - s4 * t1060;
-        let t1065: f64 = qd[3] * dw4y_dq3 + c4 * t1055;
-        let ddw5z_dq3: f64 = -qd[3] * dw4x_dq3 - s4 * t1055;
-        let t1066: f64 = t252 - t1056;
-        let t1067: f64 = t253 - ddw5z_dq3;
-        let t1068: f64 = 0.0825 * t251 + t1063;
-        let t1069: f64 = t1064 - 0.0825 * t1066;
-        let t1070: f64 = t1062 - 0.0825 * t1067;
-        let t1071: f64 = c5 * t1068 - s5 * t1070;
-        let t1072: f64 = -s5 * t1068 - c5 * t1070;
-        let t1073: f64 = qd[4] * dw5y_dq3 + c5 * t1065 + s5 * t1056;
-        let t1074: f64 = c5 * t1056 - s5 * t1065 - qd[4] * dw5x_dq3;
-        let t1075: f64 = t259 + t1074;
-        let t1076: f64 = t260 - t1073;
-        let t1077: f64 = t1071 + 0.384 * t1075;
-        let t1078: f64 = t1069 - 0.384 * t261;
-        let t1079: f64 = -(t1072 + 0.384 * t1076);
-        let t1080: f64 = c6 * t1077 + s6 * t1078;
-        let t1081: f64 = c6 * t1078 - s6 * t1077;
-        let t1082: f64 = qd[5] * dw6y_dq3 + c6 * t1073 + s6 * ddw5z_dq3;
-        let t1083: f64 = c6 * ddw5z_dq3 - s6 * t1073 - qd[5] * dw6x_dq3;
-        let t1084: f64 = t266 - t1074;
-        let t1085: f64 = t267 - t1083;
-        let t1086: f64 = t1080 - 0.088 * t265;
-        let t1087: f64 = t1079 + 0.088 * t1085;
-        let t1088: f64 = qd[6] * dw7y_dq3 + c7 * t1082 - s7 * t1074;
-        let t1089: f64 = -s7 * t1082 - c7 * t1074 - qd[6] * dw7x_dq3;
-        let t1090: f64 = c7 * t1086 + s7 * t1087 - 0.010_517 * (t270 + t271)
-            - 0.004_252 * (t272 + t1083) + 0.061_597 * (t273 + t1089);
-        let t1091: f64 = 0.004_252 * (t269 + t271) + c7 * t1087 - s7 * t1086
-            + 0.010_517 * (t272 - t1083) + 0.061_597 * (t274 - t1088);
-        let t1092: f64 = 0.010_517 * (t273 - t1089) - 0.061_597 * (t269 + t270)
-            - (t1081 + 0.088 * t1084) - 0.004_252 * (t274 + t1088);
-        let t1093: f64 = 0.735_522 * t1090;
-        let t1094: f64 = 0.735_522 * t1091;
-        let t1095: f64 = iw7z * dw7y_dq3 + w7y * diw7z_dq3
-            - (w7z * diw7y_dq3 - iw7y * dw6y_dq3) + 0.012_516 * t1088 - 0.000_428 * t1089
-            + 0.001_196 * t1083 - 0.003_127_439_543_999_999_6 * t1092
-            - 0.045_305_948_634 * t1091;
-        let t1096: f64 = w7z * diw7x_dq3 - iw7x * dw6y_dq3
-            - (iw7z * dw7x_dq3 + w7x * diw7z_dq3) + 0.010_027 * t1089 - 0.000_428 * t1088
-            + 0.000_741 * t1083 + 0.045_305_948_634 * t1090 - 0.007_735_484_874 * t1092;
+                        * (t307 - da2y_dq2 - 0.02872 * (u2_12 - qdd2)
+                            + 0.003_495 * u2_13) + 0.002_031_994_566 * t810 - n3z);
+        let t892: f64 = qd[2] * dw3y_dq3 + t674;
+        let t893: f64 = -t672 - t673 - t195;
+        let t894: f64 = t203 + t893;
+        let t895: f64 = t354 - t892;
+        let t896: f64 = t203 - t893;
+        let t897: f64 = a3y - 0.165 * t352 + 0.316 * t894;
+        let t898: f64 = 0.0825 * t896 - 0.316 * t355;
+        let t899: f64 = -(da3y_dq3 + 0.0825 * t353 + 0.316 * t895);
+        let t900: f64 = c4 * t897 + s4 * t898;
+        let t901: f64 = c4 * t898 - s4 * t897;
+        let t902: f64 = c4 * t892 - qd[3] * t356;
+        let ddw5z_dq3: f64 = -qd[3] * dw4x_dq3 - s4 * t892;
+        let t903: f64 = t361 - t893;
+        let t904: f64 = t362 - ddw5z_dq3;
+        let t905: f64 = 0.0825 * t360 + t900;
+        let t906: f64 = t901 - 0.0825 * t903;
+        let t907: f64 = t899 - 0.0825 * t904;
+        let t908: f64 = c5 * t905 - s5 * t907;
+        let t909: f64 = -s5 * t905 - c5 * t907;
+        let t910: f64 = qd[4] * dw5y_dq3 + c5 * t902 + s5 * t893;
+        let t911: f64 = c5 * t893 - s5 * t902 - qd[4] * dw5x_dq3;
+        let t912: f64 = t368 + t911;
+        let t913: f64 = t369 - t910;
+        let t914: f64 = t908 + 0.384 * t912;
+        let t915: f64 = t906 - 0.384 * t370;
+        let t916: f64 = -(t909 + 0.384 * t913);
+        let t917: f64 = c6 * t914 + s6 * t915;
+        let t918: f64 = c6 * t915 - s6 * t914;
+        let t919: f64 = qd[5] * dw6y_dq3 + c6 * t910 + s6 * ddw5z_dq3;
+        let t920: f64 = c6 * ddw5z_dq3 - s6 * t910 - qd[5] * dw6x_dq3;
+        let t921: f64 = t375 - t911;
+        let t922: f64 = t376 - t920;
+        let t923: f64 = t917 - 0.088 * t374;
+        let t924: f64 = t916 + 0.088 * t922;
+        let t925: f64 = qd[6] * dw7y_dq3 + c7 * t919 - s7 * t911;
+        let t926: f64 = -s7 * t919 - c7 * t911 - qd[6] * dw7x_dq3;
+        let t927: f64 = c7 * t923 + s7 * t924 - 0.010_517 * (t379 + t380)
+            - 0.004_252 * (t381 + t920) + 0.061_597 * (t382 + t926);
+        let t928: f64 = 0.004_252 * (t378 + t380) + c7 * t924 - s7 * t923
+            + 0.010_517 * (t381 - t920) + 0.061_597 * (t383 - t925);
+        let t929: f64 = 0.010_517 * (t382 - t926) - 0.061_597 * (t378 + t379)
+            - (t918 + 0.088 * t921) - 0.004_252 * (t383 + t925);
+        let t930: f64 = 0.735_522 * t927;
+        let t931: f64 = 0.735_522 * t928;
+        let t932: f64 = iw7z * dw7y_dq3 + w7y * diw7z_dq3
+            - (w7z * diw7y_dq3 - iw7y * dw6y_dq3) + 0.012_516 * t925 - 0.000_428 * t926
+            + 0.001_196 * t920 - 0.003_127_439_543_999_999_6 * t929
+            - 0.045_305_948_634 * t928;
+        let t933: f64 = w7z * diw7x_dq3 - iw7x * dw6y_dq3
+            - (iw7z * dw7x_dq3 + w7x * diw7z_dq3) + 0.010_027 * t926 - 0.000_428 * t925
+            + 0.000_741 * t920 + 0.045_305_948_634 * t927 - 0.007_735_484_874 * t929;
         let dtau7_dq3: f64 = iw7y * dw7x_dq3 + w7x * diw7y_dq3
-            - (iw7x * dw7y_dq3 + w7y * diw7x_dq3) - 0.001_196 * t1088 - 0.000_741 * t1089
-            - 0.004_815 * t1083 + 0.007_735_484_874 * t1091
-            + 0.003_127_439_543_999_999_6 * t1090;
-        let t1097: f64 = s7 * t1093 + c7 * t1094;
-        let t1098: f64 = t1080 - 0.060_149 * t265 - 0.014_117 * (t266 + t1074)
-            - 0.010_517 * (t267 + t1083);
-        let t1099: f64 = 0.014_117 * (t262 + t264) + t1081 + 0.060_149 * t1084
-            - 0.010_517 * (t268 - t1082);
-        let t1100: f64 = 0.010_517 * (t262 + t263) + t1079 + 0.060_149 * t1085
-            - 0.014_117 * (t268 + t1082);
-        let t1101: f64 = c7 * t1093 - s7 * t1094 + 1.666_555 * t1098;
-        let t1102: f64 = 1.666_555 * t1099 - 0.735_522 * t1092;
-        let t1103: f64 = t1097 + 1.666_555 * t1100;
-        let t1104: f64 = c7 * t1095 - s7 * t1096 + iw6z * dw6y_dq3 + w6y * diw6z_dq3
-            - (w6z * diw6y_dq3 - iw6y * dw5y_dq3) + 0.001_964 * t1082 + 0.000_109 * t1083
-            + 0.001_158 * t1074 + 0.017_527_158_935_000_002 * t1099
-            - 0.023_526_756_935 * t1100;
-        let t1105: f64 = -dtau7_dq3 - 0.088 * t1097 + w6z * diw6x_dq3 - iw6x * dw5y_dq3
-            - (iw6z * dw6x_dq3 + w6x * diw6z_dq3) + 0.000_109 * t1082 + 0.004_354 * t1083
-            - 0.000_341 * t1074 - 0.017_527_158_935_000_002 * t1098
-            - 0.100_241_616_695_000_01 * t1100;
-        let dtau6_dq3: f64 = s7 * t1095 + c7 * t1096 - 0.064_725_936 * t1092
+            - (iw7x * dw7y_dq3 + w7y * diw7x_dq3) - 0.001_196 * t925 - 0.000_741 * t926
+            - 0.004_815 * t920 + 0.007_735_484_874 * t928
+            + 0.003_127_439_543_999_999_6 * t927;
+        let t934: f64 = s7 * t930 + c7 * t931;
+        let t935: f64 = t917 - 0.060_149 * t374 - 0.014_117 * (t375 + t911)
+            - 0.010_517 * (t376 + t920);
+        let t936: f64 = 0.014_117 * (t371 + t373) + t918 + 0.060_149 * t921
+            - 0.010_517 * (t377 - t919);
+        let t937: f64 = 0.010_517 * (t371 + t372) + t916 + 0.060_149 * t922
+            - 0.014_117 * (t377 + t919);
+        let t938: f64 = c7 * t930 - s7 * t931 + 1.666_555 * t935;
+        let t939: f64 = 1.666_555 * t936 - 0.735_522 * t929;
+        let t940: f64 = t934 + 1.666_555 * t937;
+        let t941: f64 = c7 * t932 - s7 * t933 + iw6z * dw6y_dq3 + w6y * diw6z_dq3
+            - (w6z * diw6y_dq3 - iw6y * dw5y_dq3) + 0.001_964 * t919 + 0.000_109 * t920
+            + 0.001_158 * t911 + 0.017_527_158_935_000_002 * t936
+            - 0.023_526_756_935 * t937;
+        let t942: f64 = -dtau7_dq3 - 0.088 * t934 + w6z * diw6x_dq3 - iw6x * dw5y_dq3
+            - (iw6z * dw6x_dq3 + w6x * diw6z_dq3) + 0.000_109 * t919 + 0.004_354 * t920
+            - 0.000_341 * t911 - 0.017_527_158_935_000_002 * t935
+            - 0.100_241_616_695_000_01 * t937;
+        let dtau6_dq3: f64 = s7 * t932 + c7 * t933 - 0.064_725_936 * t929
             + iw6y * dw6x_dq3 + w6x * diw6y_dq3 - (iw6x * dw6y_dq3 + w6y * diw6x_dq3)
-            + 0.000_341 * t1083 - 0.001_158 * t1082 - 0.005_433 * t1074
-            + 0.100_241_616_695_000_01 * t1099 + 0.023_526_756_935 * t1098;
-        let t1106: f64 = c6 * t1101 - s6 * t1102;
-        let t1107: f64 = 0.011_953 * (t256 + t257) + t1071
-            + 0.041_065 * (t258 - ddw5z_dq3) + 0.345_563 * t1075;
-        let t1108: f64 = t1072 - 0.041_065 * (t255 + t257)
-            - 0.011_953 * (t258 + ddw5z_dq3) + 0.345_563 * t1076;
-        let t1109: f64 = t1069 - 0.345_563 * t261 - 0.011_953 * (t259 - t1074)
-            + 0.041_065 * (t260 + t1073);
-        let t1110: f64 = t1106 + 1.225_946 * t1107;
-        let t1111: f64 = 1.225_946 * t1108 - t1103;
-        let t1112: f64 = s6 * t1101 + c6 * t1102 + 1.225_946 * t1109;
-        let t1113: f64 = c6 * t1104 - s6 * t1105 + 0.384 * t1103 + iw5z * dw5y_dq3
-            + w5y * diw5z_dq3 - (iw5y * dw4y_dq3 + w5z * diw5y_dq3) + 0.035_549 * t1073
-            - 0.002_117 * t1074 - 0.004_037 * ddw5z_dq3 + 0.050_343_472_49 * t1109
-            - 0.423_641_577_598_000_03 * t1108;
-        let t1114: f64 = 0.384 * t1106 - dtau6_dq3 + iw5x * dw4y_dq3 + w5z * diw5x_dq3
-            - (iw5z * dw5x_dq3 + w5x * diw5z_dq3) + 0.029_474 * t1074 - 0.002_117 * t1073
-            + 0.000_229 * ddw5z_dq3 + 0.423_641_577_598_000_03 * t1107
-            + 0.014_653_732_538 * t1109;
-        let dtau5_dq3: f64 = s6 * t1104 + c6 * t1105 + iw5y * dw5x_dq3 + w5x * diw5y_dq3
-            - (iw5x * dw5y_dq3 + w5y * diw5x_dq3) + 0.000_229 * t1074 - 0.004_037 * t1073
-            + 0.008_627 * ddw5z_dq3 - 0.014_653_732_538 * t1108
-            - 0.050_343_472_49 * t1107;
-        let t1115: f64 = s5 * t1110 + c5 * t1111;
-        let t1116: f64 = 0.05317 * t251 + t1063 + 0.104_419 * (t252 + t1056)
-            + 0.027_454 * (t253 + ddw5z_dq3);
-        let t1117: f64 = t1064 - 0.104_419 * (t248 + t250) - 0.05317 * t1066
-            + 0.027_454 * (t254 - t1065);
-        let t1118: f64 = t1062 - 0.027_454 * (t248 + t249) - 0.05317 * t1067
-            + 0.104_419 * (t254 + t1065);
-        let t1119: f64 = c5 * t1110 - s5 * t1111 + 3.587_895 * t1116;
-        let t1120: f64 = t1112 + 3.587_895 * t1117;
-        let t1121: f64 = 3.587_895 * t1118 - t1115;
-        let t1122: f64 = c5 * t1113 - s5 * t1114 + iw4z * dw4y_dq3 + w4y * diw4z_dq3
-            - (w4z * diw4y_dq3 - iw4y * dw3y_dq3) + 0.025_853 * t1065
-            + 0.007_796 * ddw5z_dq3 + 0.001_332 * t1056 + 0.374_644_408_005 * t1118
-            - 0.098_502_069_33 * t1117;
-        let t1123: f64 = dtau5_dq3 - 0.0825 * t1115 + w4z * diw4x_dq3 - iw4x * dw3y_dq3
-            - (iw4z * dw4x_dq3 + w4x * diw4z_dq3) + 0.007_796 * t1065
-            + 0.019_552 * ddw5z_dq3 - 0.008_641 * t1056 + 0.098_502_069_33 * t1116
-            + 0.190_768_377_15 * t1118;
-        let dtau4_dq3: f64 = -(s5 * t1113 + c5 * t1114) - 0.0825 * t1112
-            + iw4y * dw4x_dq3 + w4x * diw4y_dq3 - (iw4x * dw4y_dq3 + w4y * diw4x_dq3)
-            + 0.008_641 * ddw5z_dq3 - 0.001_332 * t1065 - 0.028_323 * t1056
-            - 0.190_768_377_15 * t1117 - 0.374_644_408_005 * t1116;
-        let t1124: f64 = a3y - 0.055_036 * t244 + 0.039_252 * t245 + 0.249_498 * t1057;
-        let t1125: f64 = da3y_dq3 - 0.078_504 * t70 + 0.027_518 * t245
-            + 0.249_498 * t1058;
-        let t1126: f64 = 0.027_518 * t1059 - 0.249_498 * t247
-            + 0.039_252 * (t246 + t1055);
-        let t1127: f64 = c4 * t1122 - s4 * t1123 + 0.316 * t1121 + iw3z * dw3y_dq3
-            + w3y * diw3z_dq3 - w3z * diw3y_dq3 + 0.037_242 * t1055 - 0.004_761 * t1056
-            + 0.126_729_164_208 * t1126 - 0.805_530_240_792 * t1125;
-        let t1128: f64 = 0.316 * (c4 * t1119 - s4 * t1120)
-            - 0.0825 * (s4 * t1119 + c4 * t1120) - dtau4_dq3 + w3z * diw3x_dq3
-            - (t184 + w3x * diw3z_dq3) + 0.036_155 * t1056 - 0.004_761 * t1055
-            + 0.805_530_240_792 * t1124 - 0.088_844_724_872 * t1126;
-        let dtau3_dq3: f64 = s4 * t1122 + c4 * t1123 - 0.0825 * t1121 + w3y * iw3y
-            + w3x * diw3y_dq3 - (iw3x * dw3y_dq3 + w3y * diw3x_dq3) - 0.011_396 * t1055
-            - 0.012_805 * t1056 + 0.088_844_724_872 * t1125 - 0.126_729_164_208 * t1124;
-        let dtau2_dq3: f64 = t971 + s3 * t1127 + t972 + c3 * t1128;
-        let t1129: f64 = s2 * (c3 * t1127 - s3 * t969 - (c3 * t970 + s3 * t1128))
+            + 0.000_341 * t920 - 0.001_158 * t919 - 0.005_433 * t911
+            + 0.100_241_616_695_000_01 * t936 + 0.023_526_756_935 * t935;
+        let t943: f64 = c6 * t938 - s6 * t939;
+        let t944: f64 = 0.011_953 * (t365 + t366) + t908 + 0.041_065 * (t367 - ddw5z_dq3)
+            + 0.345_563 * t912;
+        let t945: f64 = t909 - 0.041_065 * (t364 + t366) - 0.011_953 * (t367 + ddw5z_dq3)
+            + 0.345_563 * t913;
+        let t946: f64 = t906 - 0.345_563 * t370 - 0.011_953 * (t368 - t911)
+            + 0.041_065 * (t369 + t910);
+        let t947: f64 = t943 + 1.225_946 * t944;
+        let t948: f64 = 1.225_946 * t945 - t940;
+        let t949: f64 = s6 * t938 + c6 * t939 + 1.225_946 * t946;
+        let t950: f64 = c6 * t941 - s6 * t942 + 0.384 * t940 + iw5z * dw5y_dq3
+            + w5y * diw5z_dq3 - (w5z * diw5y_dq3 - iw5y * t356) + 0.035_549 * t910
+            - 0.002_117 * t911 - 0.004_037 * ddw5z_dq3 + 0.050_343_472_49 * t946
+            - 0.423_641_577_598_000_03 * t945;
+        let t951: f64 = 0.384 * t943 - dtau6_dq3 + w5z * diw5x_dq3 - iw5x * t356
+            - (iw5z * dw5x_dq3 + w5x * diw5z_dq3) + 0.029_474 * t911 - 0.002_117 * t910
+            + 0.000_229 * ddw5z_dq3 + 0.423_641_577_598_000_03 * t944
+            + 0.014_653_732_538 * t946;
+        let dtau5_dq3: f64 = s6 * t941 + c6 * t942 + iw5y * dw5x_dq3 + w5x * diw5y_dq3
+            - (iw5x * dw5y_dq3 + w5y * diw5x_dq3) + 0.000_229 * t911 - 0.004_037 * t910
+            + 0.008_627 * ddw5z_dq3 - 0.014_653_732_538 * t945 - 0.050_343_472_49 * t944;
+        let t952: f64 = s5 * t947 + c5 * t948;
+        let t953: f64 = 0.05317 * t360 + t900 + 0.104_419 * (t361 + t893)
+            + 0.027_454 * (t362 + ddw5z_dq3);
+        let t954: f64 = t901 - 0.104_419 * (t357 + t359) - 0.05317 * t903
+            + 0.027_454 * (t363 - t902);
+        let t955: f64 = t899 - 0.027_454 * (t357 + t358) - 0.05317 * t904
+            + 0.104_419 * (t363 + t902);
+        let t956: f64 = c5 * t947 - s5 * t948 + 3.587_895 * t953;
+        let t957: f64 = t949 + 3.587_895 * t954;
+        let t958: f64 = 3.587_895 * t955 - t952;
+        let t959: f64 = c5 * t950 - s5 * t951 + w4y * diw4z_dq3 - iw4z * t356
+            - (w4z * diw4y_dq3 - iw4y * dw3y_dq3) + 0.025_853 * t902
+            + 0.007_796 * ddw5z_dq3 + 0.001_332 * t893 + 0.374_644_408_005 * t955
+            - 0.098_502_069_33 * t954;
+        let t960: f64 = dtau5_dq3 - 0.0825 * t952 + w4z * diw4x_dq3 - iw4x * dw3y_dq3
+            - (iw4z * dw4x_dq3 + w4x * diw4z_dq3) + 0.007_796 * t902
+            + 0.019_552 * ddw5z_dq3 - 0.008_641 * t893 + 0.098_502_069_33 * t953
+            + 0.190_768_377_15 * t955;
+        let dtau4_dq3: f64 = -(s5 * t950 + c5 * t951) - 0.0825 * t949 + iw4y * dw4x_dq3
+            + w4x * diw4y_dq3 - (w4y * diw4x_dq3 - iw4x * t356) + 0.008_641 * ddw5z_dq3
+            - 0.001_332 * t902 - 0.028_323 * t893 - 0.190_768_377_15 * t954
+            - 0.374_644_408_005 * t953;
+        let t961: f64 = a3y - 0.055_036 * t352 + 0.039_252 * t353 + 0.249_498 * t894;
+        let t962: f64 = da3y_dq3 - 0.078_504 * t201 + 0.027_518 * t353
+            + 0.249_498 * t895;
+        let t963: f64 = 0.027_518 * t896 - 0.249_498 * t355 + 0.039_252 * (t354 + t892);
+        let t964: f64 = c4 * t959 - s4 * t960 + 0.316 * t958 + iw3z * dw3y_dq3
+            + w3y * diw3z_dq3 - w3z * diw3y_dq3 + 0.037_242 * t892 - 0.004_761 * t893
+            + 0.126_729_164_208 * t963 - 0.805_530_240_792 * t962;
+        let t965: f64 = 0.316 * (c4 * t956 - s4 * t957)
+            - 0.0825 * (s4 * t956 + c4 * t957) - dtau4_dq3 + w3z * diw3x_dq3
+            - (t300 + w3x * diw3z_dq3) + 0.036_155 * t893 - 0.004_761 * t892
+            + 0.805_530_240_792 * t961 - 0.088_844_724_872 * t963;
+        let dtau3_dq3: f64 = s4 * t959 + c4 * t960 - 0.0825 * t958 + w3y * iw3y
+            + w3x * diw3y_dq3 - (iw3x * dw3y_dq3 + w3y * diw3x_dq3) - 0.011_396 * t892
+            - 0.012_805 * t893 + 0.088_844_724_872 * t962 - 0.126_729_164_208 * t961;
+        let dtau2_dq3: f64 = t808 + s3 * t964 + t809 + c3 * t965;
+        let t966: f64 = s2 * (c3 * t964 - s3 * t806 - (c3 * t807 + s3 * t965))
             - c2 * dtau3_dq3;
-        let t1130: f64 = -t851 - t852;
-        let t1131: f64 = qd[3] * dw4y_dq4 + t850;
-        let ddw5z_dq4: f64 = -t848 - t849 - t80;
-        let t1132: f64 = t88 - ddw5z_dq4;
-        let t1133: f64 = 0.165 * t275 + t854;
-        let t1134: f64 = t1130 - 0.0825 * t276;
-        let t1135: f64 = 0.0825 * t1132;
-        let t1136: f64 = c5 * t1133 + s5 * t1135;
-        let t1137: f64 = c5 * t1135 - s5 * t1133;
-        let t1138: f64 = c5 * t1131 - qd[4] * dw6z_dq4;
-        let t1139: f64 = -qd[4] * dw5x_dq4 - s5 * t1131;
-        let t1140: f64 = t282 + t1139;
-        let t1141: f64 = t283 - t1138;
-        let t1142: f64 = t1136 + 0.384 * t1140;
-        let t1143: f64 = t1134 - 0.384 * t284;
-        let t1144: f64 = -(t1137 + 0.384 * t1141);
-        let t1145: f64 = c6 * t1142 + s6 * t1143;
-        let t1146: f64 = c6 * t1143 - s6 * t1142;
-        let t1147: f64 = qd[5] * dw6y_dq4 + c6 * t1138 + s6 * ddw5z_dq4;
-        let t1148: f64 = c6 * ddw5z_dq4 - s6 * t1138 - qd[5] * dw6x_dq4;
-        let t1149: f64 = t289 - t1139;
-        let t1150: f64 = t290 - t1148;
-        let t1151: f64 = t1145 - 0.088 * t288;
-        let t1152: f64 = t1144 + 0.088 * t1150;
-        let t1153: f64 = qd[6] * dw7y_dq4 + c7 * t1147 - s7 * t1139;
-        let t1154: f64 = -s7 * t1147 - c7 * t1139 - qd[6] * dw7x_dq4;
-        let t1155: f64 = c7 * t1151 + s7 * t1152 - 0.010_517 * (t293 + t294)
-            - 0.004_252 * (t295 + t1148) + 0.061_597 * (t296 + t1154);
-        let t1156: f64 = 0.004_252 * (t292 + t294) + c7 * t1152 - s7 * t1151
-            + 0.010_517 * (t295 - t1148) + 0.061_597 * (t297 - t1153);
-        let t1157: f64 = 0.010_517 * (t296 - t1154) - 0.061_597 * (t292 + t293)
-            - (t1146 + 0.088 * t1149) - 0.004_252 * (t297 + t1153);
-        let t1158: f64 = 0.735_522 * t1155;
-        let t1159: f64 = 0.735_522 * t1156;
-        let t1160: f64 = iw7z * dw7y_dq4 + w7y * diw7z_dq4
-            - (w7z * diw7y_dq4 - iw7y * dw6y_dq4) + 0.012_516 * t1153 - 0.000_428 * t1154
-            + 0.001_196 * t1148 - 0.003_127_439_543_999_999_6 * t1157
-            - 0.045_305_948_634 * t1156;
-        let t1161: f64 = w7z * diw7x_dq4 - iw7x * dw6y_dq4
-            - (iw7z * dw7x_dq4 + w7x * diw7z_dq4) + 0.010_027 * t1154 - 0.000_428 * t1153
-            + 0.000_741 * t1148 + 0.045_305_948_634 * t1155 - 0.007_735_484_874 * t1157;
+        let t967: f64 = -t688 - t689;
+        let t968: f64 = qd[3] * dw4y_dq4 + t687;
+        let ddw5z_dq4: f64 = -t685 - t686 - t211;
+        let t969: f64 = t219 - ddw5z_dq4;
+        let t970: f64 = 0.165 * t384 + t691;
+        let t971: f64 = t967 - 0.0825 * t385;
+        let t972: f64 = 0.0825 * t969;
+        let t973: f64 = c5 * t970 + s5 * t972;
+        let t974: f64 = c5 * t972 - s5 * t970;
+        let t975: f64 = c5 * t968 - qd[4] * dw6z_dq4;
+        let t976: f64 = -qd[4] * dw5x_dq4 - s5 * t968;
+        let t977: f64 = t391 + t976;
+        let t978: f64 = t392 - t975;
+        let t979: f64 = t973 + 0.384 * t977;
+        let t980: f64 = t971 - 0.384 * t393;
+        let t981: f64 = -(t974 + 0.384 * t978);
+        let t982: f64 = c6 * t979 + s6 * t980;
+        let t983: f64 = c6 * t980 - s6 * t979;
+        let t984: f64 = qd[5] * dw6y_dq4 + c6 * t975 + s6 * ddw5z_dq4;
+        let t985: f64 = c6 * ddw5z_dq4 - s6 * t975 - qd[5] * dw6x_dq4;
+        let t986: f64 = t398 - t976;
+        let t987: f64 = t399 - t985;
+        let t988: f64 = t982 - 0.088 * t397;
+        let t989: f64 = t981 + 0.088 * t987;
+        let t990: f64 = qd[6] * dw7y_dq4 + c7 * t984 - s7 * t976;
+        let t991: f64 = -s7 * t984 - c7 * t976 - qd[6] * dw7x_dq4;
+        let t992: f64 = c7 * t988 + s7 * t989 - 0.010_517 * (t402 + t403)
+            - 0.004_252 * (t404 + t985) + 0.061_597 * (t405 + t991);
+        let t993: f64 = 0.004_252 * (t401 + t403) + c7 * t989 - s7 * t988
+            + 0.010_517 * (t404 - t985) + 0.061_597 * (t406 - t990);
+        let t994: f64 = 0.010_517 * (t405 - t991) - 0.061_597 * (t401 + t402)
+            - (t983 + 0.088 * t986) - 0.004_252 * (t406 + t990);
+        let t995: f64 = 0.735_522 * t992;
+        let t996: f64 = 0.735_522 * t993;
+        let t997: f64 = iw7z * dw7y_dq4 + w7y * diw7z_dq4
+            - (w7z * diw7y_dq4 - iw7y * dw6y_dq4) + 0.012_516 * t990 - 0.000_428 * t991
+            + 0.001_196 * t985 - 0.003_127_439_543_999_999_6 * t994
+            - 0.045_305_948_634 * t993;
+        let t998: f64 = w7z * diw7x_dq4 - iw7x * dw6y_dq4
+            - (iw7z * dw7x_dq4 + w7x * diw7z_dq4) + 0.010_027 * t991 - 0.000_428 * t990
+            + 0.000_741 * t985 + 0.045_305_948_634 * t992 - 0.007_735_484_874 * t994;
         let dtau7_dq4: f64 = iw7y * dw7x_dq4 + w7x * diw7y_dq4
-            - (iw7x * dw7y_dq4 + w7y * diw7x_dq4) - 0.001_196 * t1153 - 0.000_741 * t1154
-            - 0.004_815 * t1148 + 0.007_735_484_874 * t1156
-            + 0.003_127_439_543_999_999_6 * t1155;
-        let t1162: f64 = s7 * t1158 + c7 * t1159;
-        let t1163: f64 = t1145 - 0.060_149 * t288 - 0.014_117 * (t289 + t1139)
-            - 0.010_517 * (t290 + t1148);
-        let t1164: f64 = 0.014_117 * (t285 + t287) + t1146 + 0.060_149 * t1149
-            - 0.010_517 * (t291 - t1147);
-        let t1165: f64 = 0.010_517 * (t285 + t286) + t1144 + 0.060_149 * t1150
-            - 0.014_117 * (t291 + t1147);
-        let t1166: f64 = c7 * t1158 - s7 * t1159 + 1.666_555 * t1163;
-        let t1167: f64 = 1.666_555 * t1164 - 0.735_522 * t1157;
-        let t1168: f64 = t1162 + 1.666_555 * t1165;
-        let t1169: f64 = c7 * t1160 - s7 * t1161 + iw6z * dw6y_dq4 + w6y * diw6z_dq4
-            - (iw6y * dw6z_dq4 + w6z * diw6y_dq4) + 0.001_964 * t1147 + 0.000_109 * t1148
-            + 0.001_158 * t1139 + 0.017_527_158_935_000_002 * t1164
-            - 0.023_526_756_935 * t1165;
-        let t1170: f64 = -dtau7_dq4 - 0.088 * t1162 + iw6x * dw6z_dq4 + w6z * diw6x_dq4
-            - (iw6z * dw6x_dq4 + w6x * diw6z_dq4) + 0.000_109 * t1147 + 0.004_354 * t1148
-            - 0.000_341 * t1139 - 0.017_527_158_935_000_002 * t1163
-            - 0.100_241_616_695_000_01 * t1165;
-        let dtau6_dq4: f64 = s7 * t1160 + c7 * t1161 - 0.064_725_936 * t1157
+            - (iw7x * dw7y_dq4 + w7y * diw7x_dq4) - 0.001_196 * t990 - 0.000_741 * t991
+            - 0.004_815 * t985 + 0.007_735_484_874 * t993
+            + 0.003_127_439_543_999_999_6 * t992;
+        let t999: f64 = s7 * t995 + c7 * t996;
+        let t1000: f64 = t982 - 0.060_149 * t397 - 0.014_117 * (t398 + t976)
+            - 0.010_517 * (t399 + t985);
+        let t1001: f64 = 0.014_117 * (t394 + t396) + t983 + 0.060_149 * t986
+            - 0.010_517 * (t400 - t984);
+        let t1002: f64 = 0.010_517 * (t394 + t395) + t981 + 0.060_149 * t987
+            - 0.014_117 * (t400 + t984);
+        let t1003: f64 = c7 * t995 - s7 * t996 + 1.666_555 * t1000;
+        let t1004: f64 = 1.666_555 * t1001 - 0.735_522 * t994;
+        let t1005: f64 = t999 + 1.666_555 * t1002;
+        let t1006: f64 = c7 * t997 - s7 * t998 + iw6z * dw6y_dq4 + w6y * diw6z_dq4
+            - (iw6y * dw6z_dq4 + w6z * diw6y_dq4) + 0.001_964 * t984 + 0.000_109 * t985
+            + 0.001_158 * t976 + 0.017_527_158_935_000_002 * t1001
+            - 0.023_526_756_935 * t1002;
+        let t1007: f64 = -dtau7_dq4 - 0.088 * t999 + iw6x * dw6z_dq4 + w6z * diw6x_dq4
+            - (iw6z * dw6x_dq4 + w6x * diw6z_dq4) + 0.000_109 * t984 + 0.004_354 * t985
+            - 0.000_341 * t976 - 0.017_527_158_935_000_002 * t1000
+            - 0.100_241_616_695_000_01 * t1002;
+        let dtau6_dq4: f64 = s7 * t997 + c7 * t998 - 0.064_725_936 * t994
             + iw6y * dw6x_dq4 + w6x * diw6y_dq4 - (iw6x * dw6y_dq4 + w6y * diw6x_dq4)
-            + 0.000_341 * t1148 - 0.001_158 * t1147 - 0.005_433 * t1139
-            + 0.100_241_616_695_000_01 * t1164 + 0.023_526_756_935 * t1163;
-        let t1171: f64 = c6 * t1166 - s6 * t1167;
-        let t1172: f64 = 0.011_953 * (t279 + t280) + t1136
-            + 0.041_065 * (t281 - ddw5z_dq4) + 0.345_563 * t1140;
-        let t1173: f64 = t1137 - 0.041_065 * (t278 + t280)
-            - 0.011_953 * (t281 + ddw5z_dq4) + 0.345_563 * t1141;
-        let t1174: f64 = t1134 - 0.345_563 * t284 - 0.011_953 * (t282 - t1139)
-            + 0.041_065 * (t283 + t1138);
-        let t1175: f64 = t1171 + 1.225_946 * t1172;
-        let t1176: f64 = 1.225_946 * t1173 - t1168;
-        let t1177: f64 = s6 * t1166 + c6 * t1167 + 1.225_946 * t1174;
-        let t1178: f64 = c6 * t1169 - s6 * t1170 + 0.384 * t1168 + w5y * diw5z_dq4
-            - iw5z * dw6z_dq4 - (iw5y * dw4y_dq4 + w5z * diw5y_dq4) + 0.035_549 * t1138
-            - 0.002_117 * t1139 - 0.004_037 * ddw5z_dq4 + 0.050_343_472_49 * t1174
-            - 0.423_641_577_598_000_03 * t1173;
-        let t1179: f64 = 0.384 * t1171 - dtau6_dq4 + iw5x * dw4y_dq4 + w5z * diw5x_dq4
-            - (iw5z * dw5x_dq4 + w5x * diw5z_dq4) + 0.029_474 * t1139 - 0.002_117 * t1138
-            + 0.000_229 * ddw5z_dq4 + 0.423_641_577_598_000_03 * t1172
-            + 0.014_653_732_538 * t1174;
-        let dtau5_dq4: f64 = s6 * t1169 + c6 * t1170 + iw5y * dw5x_dq4 + w5x * diw5y_dq4
-            - (w5y * diw5x_dq4 - iw5x * dw6z_dq4) + 0.000_229 * t1139 - 0.004_037 * t1138
-            + 0.008_627 * ddw5z_dq4 - 0.014_653_732_538 * t1173
-            - 0.050_343_472_49 * t1172;
-        let t1180: f64 = s5 * t1175 + c5 * t1176;
-        let t1181: f64 = 0.10634 * t275 + 0.104_419 * t276 + t854
-            + 0.027_454 * (t88 + ddw5z_dq4);
-        let t1182: f64 = t1130 - 0.208_838 * t86 - 0.05317 * t276
-            + 0.027_454 * (t277 - t1131);
-        let t1183: f64 = 0.104_419 * (t277 + t1131)
-            - 0.027_454 * (2.0 * t86 + 2.0 * t275) - 0.05317 * t1132;
-        let t1184: f64 = c5 * t1175 - s5 * t1176 + 3.587_895 * t1181;
-        let t1185: f64 = t1177 + 3.587_895 * t1182;
-        let t1186: f64 = 3.587_895 * t1183 - t1180;
-        let t1187: f64 = c5 * t1178 - s5 * t1179 + iw4z * dw4y_dq4 + w4y * diw4z_dq4
-            - w4z * diw4y_dq4 + 0.025_853 * t1131 + 0.007_796 * ddw5z_dq4
-            + 0.374_644_408_005 * t1183 - 0.098_502_069_33 * t1182;
-        let t1188: f64 = dtau5_dq4 - 0.0825 * t1180 + w4z * diw4x_dq4
-            - (t173 + w4x * diw4z_dq4) + 0.007_796 * t1131 + 0.019_552 * ddw5z_dq4
-            + 0.098_502_069_33 * t1181 + 0.190_768_377_15 * t1183;
-        let dtau4_dq4: f64 = -(s5 * t1178 + c5 * t1179) - 0.0825 * t1177 + w4y * iw4y
+            + 0.000_341 * t985 - 0.001_158 * t984 - 0.005_433 * t976
+            + 0.100_241_616_695_000_01 * t1001 + 0.023_526_756_935 * t1000;
+        let t1008: f64 = c6 * t1003 - s6 * t1004;
+        let t1009: f64 = 0.011_953 * (t388 + t389) + t973
+            + 0.041_065 * (t390 - ddw5z_dq4) + 0.345_563 * t977;
+        let t1010: f64 = t974 - 0.041_065 * (t387 + t389)
+            - 0.011_953 * (t390 + ddw5z_dq4) + 0.345_563 * t978;
+        let t1011: f64 = t971 - 0.345_563 * t393 - 0.011_953 * (t391 - t976)
+            + 0.041_065 * (t392 + t975);
+        let t1012: f64 = t1008 + 1.225_946 * t1009;
+        let t1013: f64 = 1.225_946 * t1010 - t1005;
+        let t1014: f64 = s6 * t1003 + c6 * t1004 + 1.225_946 * t1011;
+        let t1015: f64 = c6 * t1006 - s6 * t1007 + 0.384 * t1005 + w5y * diw5z_dq4
+            - iw5z * dw6z_dq4 - (iw5y * dw4y_dq4 + w5z * diw5y_dq4) + 0.035_549 * t975
+            - 0.002_117 * t976 - 0.004_037 * ddw5z_dq4 + 0.050_343_472_49 * t1011
+            - 0.423_641_577_598_000_03 * t1010;
+        let t1016: f64 = 0.384 * t1008 - dtau6_dq4 + iw5x * dw4y_dq4 + w5z * diw5x_dq4
+            - (iw5z * dw5x_dq4 + w5x * diw5z_dq4) + 0.029_474 * t976 - 0.002_117 * t975
+            + 0.000_229 * ddw5z_dq4 + 0.423_641_577_598_000_03 * t1009
+            + 0.014_653_732_538 * t1011;
+        let dtau5_dq4: f64 = s6 * t1006 + c6 * t1007 + iw5y * dw5x_dq4 + w5x * diw5y_dq4
+            - (w5y * diw5x_dq4 - iw5x * dw6z_dq4) + 0.000_229 * t976 - 0.004_037 * t975
+            + 0.008_627 * ddw5z_dq4 - 0.014_653_732_538 * t1010
+            - 0.050_343_472_49 * t1009;
+        let t1017: f64 = s5 * t1012 + c5 * t1013;
+        let t1018: f64 = 0.10634 * t384 + 0.104_419 * t385 + t691
+            + 0.027_454 * (t219 + ddw5z_dq4);
+        let t1019: f64 = t967 - 0.208_838 * t217 - 0.05317 * t385
+            + 0.027_454 * (t386 - t968);
+        let t1020: f64 = 0.104_419 * (t386 + t968)
+            - 0.027_454 * (2.0 * t217 + 2.0 * t384) - 0.05317 * t969;
+        let t1021: f64 = c5 * t1012 - s5 * t1013 + 3.587_895 * t1018;
+        let t1022: f64 = t1014 + 3.587_895 * t1019;
+        let t1023: f64 = 3.587_895 * t1020 - t1017;
+        let t1024: f64 = c5 * t1015 - s5 * t1016 + iw4z * dw4y_dq4 + w4y * diw4z_dq4
+            - w4z * diw4y_dq4 + 0.025_853 * t968 + 0.007_796 * ddw5z_dq4
+            + 0.374_644_408_005 * t1020 - 0.098_502_069_33 * t1019;
+        let t1025: f64 = dtau5_dq4 - 0.0825 * t1017 + w4z * diw4x_dq4
+            - (t292 + w4x * diw4z_dq4) + 0.007_796 * t968 + 0.019_552 * ddw5z_dq4
+            + 0.098_502_069_33 * t1018 + 0.190_768_377_15 * t1020;
+        let dtau4_dq4: f64 = -(s5 * t1015 + c5 * t1016) - 0.0825 * t1014 + w4y * iw4y
             + w4x * diw4y_dq4 - (iw4x * dw4y_dq4 + w4y * diw4x_dq4)
-            + 0.008_641 * ddw5z_dq4 - 0.001_332 * t1131 - 0.190_768_377_15 * t1182
-            - 0.374_644_408_005 * t1181;
-        let t1189: f64 = c4 * t1187 - t964 - (t965 + s4 * t1188) + 0.316 * t1186;
-        let t1190: f64 = 0.316 * (c4 * t1184 - t960 - (t961 + s4 * t1185))
-            - 0.0825 * (t958 + s4 * t1184 + t959 + c4 * t1185) - dtau4_dq4;
-        let dtau3_dq4: f64 = t962 + s4 * t1187 + t963 + c4 * t1188 - 0.0825 * t1186;
-        let dtau2_dq4: f64 = s3 * t1189 + c3 * t1190;
-        let t1191: f64 = s2 * (c3 * t1189 - s3 * t1190) - c2 * dtau3_dq4;
-        let t1192: f64 = t867 - t866;
-        let t1193: f64 = qd[4] * dw5y_dq5 + t865;
-        let t1194: f64 = t864 - t863 - t94;
-        let t1195: f64 = t101 + t1194;
-        let t1196: f64 = t300 - t1193;
-        let t1197: f64 = t869 + 0.384 * t1195;
-        let t1198: f64 = -(t1192 + 0.384 * t1196);
-        let t1199: f64 = c6 * t1197 - s6 * t302;
-        let t1200: f64 = -c6 * t302 - s6 * t1197;
-        let t1201: f64 = c6 * t1193 - qd[5] * dw7z_dq5;
-        let t1202: f64 = -qd[5] * dw6x_dq5 - s6 * t1193;
-        let t1203: f64 = t307 - t1194;
-        let t1204: f64 = t308 - t1202;
-        let t1205: f64 = t1199 - 0.088 * t306;
-        let t1206: f64 = t1198 + 0.088 * t1204;
-        let t1207: f64 = qd[6] * dw7y_dq5 + c7 * t1201 - s7 * t1194;
-        let t1208: f64 = -s7 * t1201 - c7 * t1194 - qd[6] * dw7x_dq5;
-        let t1209: f64 = c7 * t1205 + s7 * t1206 - 0.010_517 * (t311 + t312)
-            - 0.004_252 * (t313 + t1202) + 0.061_597 * (t314 + t1208);
-        let t1210: f64 = 0.004_252 * (t310 + t312) + c7 * t1206 - s7 * t1205
-            + 0.010_517 * (t313 - t1202) + 0.061_597 * (t315 - t1207);
-        let t1211: f64 = 0.010_517 * (t314 - t1208) - 0.061_597 * (t310 + t311)
-            - (t1200 + 0.088 * t1203) - 0.004_252 * (t315 + t1207);
-        let t1212: f64 = 0.735_522 * t1209;
-        let t1213: f64 = 0.735_522 * t1210;
-        let t1214: f64 = iw7z * dw7y_dq5 + w7y * diw7z_dq5
-            - (iw7y * dw7z_dq5 + w7z * diw7y_dq5) + 0.012_516 * t1207 - 0.000_428 * t1208
-            + 0.001_196 * t1202 - 0.003_127_439_543_999_999_6 * t1211
-            - 0.045_305_948_634 * t1210;
-        let t1215: f64 = iw7x * dw7z_dq5 + w7z * diw7x_dq5
-            - (iw7z * dw7x_dq5 + w7x * diw7z_dq5) + 0.010_027 * t1208 - 0.000_428 * t1207
-            + 0.000_741 * t1202 + 0.045_305_948_634 * t1209 - 0.007_735_484_874 * t1211;
+            + 0.008_641 * ddw5z_dq4 - 0.001_332 * t968 - 0.190_768_377_15 * t1019
+            - 0.374_644_408_005 * t1018;
+        let t1026: f64 = c4 * t1024 - t801 - (t802 + s4 * t1025) + 0.316 * t1023;
+        let t1027: f64 = 0.316 * (c4 * t1021 - t797 - (t798 + s4 * t1022))
+            - 0.0825 * (t795 + s4 * t1021 + t796 + c4 * t1022) - dtau4_dq4;
+        let dtau3_dq4: f64 = t799 + s4 * t1024 + t800 + c4 * t1025 - 0.0825 * t1023;
+        let dtau2_dq4: f64 = s3 * t1026 + c3 * t1027;
+        let t1028: f64 = s2 * (c3 * t1026 - s3 * t1027) - c2 * dtau3_dq4;
+        let t1029: f64 = t704 - t703;
+        let t1030: f64 = qd[4] * dw5y_dq5 + t702;
+        let t1031: f64 = t701 - t700 - t225;
+        let t1032: f64 = t232 + t1031;
+        let t1033: f64 = t409 - t1030;
+        let t1034: f64 = t706 + 0.384 * t1032;
+        let t1035: f64 = -(t1029 + 0.384 * t1033);
+        let t1036: f64 = c6 * t1034 - s6 * t411;
+        let t1037: f64 = -c6 * t411 - s6 * t1034;
+        let t1038: f64 = c6 * t1030 - qd[5] * dw7z_dq5;
+        let t1039: f64 = -qd[5] * dw6x_dq5 - s6 * t1030;
+        let t1040: f64 = t416 - t1031;
+        let t1041: f64 = t417 - t1039;
+        let t1042: f64 = t1036 - 0.088 * t415;
+        let t1043: f64 = t1035 + 0.088 * t1041;
+        let t1044: f64 = qd[6] * dw7y_dq5 + c7 * t1038 - s7 * t1031;
+        let t1045: f64 = -s7 * t1038 - c7 * t1031 - qd[6] * dw7x_dq5;
+        let t1046: f64 = c7 * t1042 + s7 * t1043 - 0.010_517 * (t420 + t421)
+            - 0.004_252 * (t422 + t1039) + 0.061_597 * (t423 + t1045);
+        let t1047: f64 = 0.004_252 * (t419 + t421) + c7 * t1043 - s7 * t1042
+            + 0.010_517 * (t422 - t1039) + 0.061_597 * (t424 - t1044);
+        let t1048: f64 = 0.010_517 * (t423 - t1045) - 0.061_597 * (t419 + t420)
+            - (t1037 + 0.088 * t1040) - 0.004_252 * (t424 + t1044);
+        let t1049: f64 = 0.735_522 * t1046;
+        let t1050: f64 = 0.735_522 * t1047;
+        let t1051: f64 = iw7z * dw7y_dq5 + w7y * diw7z_dq5
+            - (iw7y * dw7z_dq5 + w7z * diw7y_dq5) + 0.012_516 * t1044 - 0.000_428 * t1045
+            + 0.001_196 * t1039 - 0.003_127_439_543_999_999_6 * t1048
+            - 0.045_305_948_634 * t1047;
+        let t1052: f64 = iw7x * dw7z_dq5 + w7z * diw7x_dq5
+            - (iw7z * dw7x_dq5 + w7x * diw7z_dq5) + 0.010_027 * t1045 - 0.000_428 * t1044
+            + 0.000_741 * t1039 + 0.045_305_948_634 * t1046 - 0.007_735_484_874 * t1048;
         let dtau7_dq5: f64 = iw7y * dw7x_dq5 + w7x * diw7y_dq5
-            - (iw7x * dw7y_dq5 + w7y * diw7x_dq5) - 0.001_196 * t1207 - 0.000_741 * t1208
-            - 0.004_815 * t1202 + 0.007_735_484_874 * t1210
-            + 0.003_127_439_543_999_999_6 * t1209;
-        let t1216: f64 = s7 * t1212 + c7 * t1213;
-        let t1217: f64 = t1199 - 0.060_149 * t306 - 0.014_117 * (t307 + t1194)
-            - 0.010_517 * (t308 + t1202);
-        let t1218: f64 = 0.014_117 * (t303 + t305) + t1200 + 0.060_149 * t1203
-            - 0.010_517 * (t309 - t1201);
-        let t1219: f64 = 0.010_517 * (t303 + t304) + t1198 + 0.060_149 * t1204
-            - 0.014_117 * (t309 + t1201);
-        let t1220: f64 = c7 * t1212 - s7 * t1213 + 1.666_555 * t1217;
-        let t1221: f64 = 1.666_555 * t1218 - 0.735_522 * t1211;
-        let t1222: f64 = t1216 + 1.666_555 * t1219;
-        let t1223: f64 = c7 * t1214 - s7 * t1215 + w6y * diw6z_dq5 - iw6z * dw7z_dq5
-            - (w6z * diw6y_dq5 - iw6y * dw5y_dq5) + 0.001_964 * t1201 + 0.000_109 * t1202
-            + 0.001_158 * t1194 + 0.017_527_158_935_000_002 * t1218
-            - 0.023_526_756_935 * t1219;
-        let t1224: f64 = -dtau7_dq5 - 0.088 * t1216 + w6z * diw6x_dq5 - iw6x * dw5y_dq5
-            - (iw6z * dw6x_dq5 + w6x * diw6z_dq5) + 0.000_109 * t1201 + 0.004_354 * t1202
-            - 0.000_341 * t1194 - 0.017_527_158_935_000_002 * t1217
-            - 0.100_241_616_695_000_01 * t1219;
-        let dtau6_dq5: f64 = s7 * t1214 + c7 * t1215 - 0.064_725_936 * t1211
+            - (iw7x * dw7y_dq5 + w7y * diw7x_dq5) - 0.001_196 * t1044 - 0.000_741 * t1045
+            - 0.004_815 * t1039 + 0.007_735_484_874 * t1047
+            + 0.003_127_439_543_999_999_6 * t1046;
+        let t1053: f64 = s7 * t1049 + c7 * t1050;
+        let t1054: f64 = t1036 - 0.060_149 * t415 - 0.014_117 * (t416 + t1031)
+            - 0.010_517 * (t417 + t1039);
+        let t1055: f64 = 0.014_117 * (t412 + t414) + t1037 + 0.060_149 * t1040
+            - 0.010_517 * (t418 - t1038);
+        let t1056: f64 = 0.010_517 * (t412 + t413) + t1035 + 0.060_149 * t1041
+            - 0.014_117 * (t418 + t1038);
+        let t1057: f64 = c7 * t1049 - s7 * t1050 + 1.666_555 * t1054;
+        let t1058: f64 = 1.666_555 * t1055 - 0.735_522 * t1048;
+        let t1059: f64 = t1053 + 1.666_555 * t1056;
+        let t1060: f64 = c7 * t1051 - s7 * t1052 + w6y * diw6z_dq5 - iw6z * dw7z_dq5
+            - (w6z * diw6y_dq5 - iw6y * dw5y_dq5) + 0.001_964 * t1038 + 0.000_109 * t1039
+            + 0.001_158 * t1031 + 0.017_527_158_935_000_002 * t1055
+            - 0.023_526_756_935 * t1056;
+        let t1061: f64 = -dtau7_dq5 - 0.088 * t1053 + w6z * diw6x_dq5 - iw6x * dw5y_dq5
+            - (iw6z * dw6x_dq5 + w6x * diw6z_dq5) + 0.000_109 * t1038 + 0.004_354 * t1039
+            - 0.000_341 * t1031 - 0.017_527_158_935_000_002 * t1054
+            - 0.100_241_616_695_000_01 * t1056;
+        let dtau6_dq5: f64 = s7 * t1051 + c7 * t1052 - 0.064_725_936 * t1048
             + iw6y * dw6x_dq5 + w6x * diw6y_dq5 - (w6y * diw6x_dq5 - iw6x * dw7z_dq5)
-            + 0.000_341 * t1202 - 0.001_158 * t1201 - 0.005_433 * t1194
-            + 0.100_241_616_695_000_01 * t1218 + 0.023_526_756_935 * t1217;
-        let t1225: f64 = c6 * t1220 - s6 * t1221;
-        let t1226: f64 = 0.023_906 * t298 + 0.041_065 * t299 + t869 + 0.345_563 * t1195;
-        let t1227: f64 = t1192 - 0.08213 * t99 - 0.011_953 * t299 + 0.345_563 * t1196;
-        let t1228: f64 = 0.041_065 * (t300 + t1193) - 0.345_563 * t301
-            - 0.011_953 * (t101 - t1194);
-        let t1229: f64 = t1225 + 1.225_946 * t1226;
-        let t1230: f64 = 1.225_946 * t1227 - t1222;
-        let t1231: f64 = s6 * t1220 + c6 * t1221 + 1.225_946 * t1228;
-        let t1232: f64 = c6 * t1223 - s6 * t1224 + 0.384 * t1222 + iw5z * dw5y_dq5
-            + w5y * diw5z_dq5 - w5z * diw5y_dq5 + 0.035_549 * t1193 - 0.002_117 * t1194
-            + 0.050_343_472_49 * t1228 - 0.423_641_577_598_000_03 * t1227;
-        let t1233: f64 = 0.384 * t1225 - dtau6_dq5 + w5z * diw5x_dq5
-            - (t161 + w5x * diw5z_dq5) + 0.029_474 * t1194 - 0.002_117 * t1193
-            + 0.423_641_577_598_000_03 * t1226 + 0.014_653_732_538 * t1228;
-        let dtau5_dq5: f64 = s6 * t1223 + c6 * t1224 + w5y * iw5y + w5x * diw5y_dq5
-            - (iw5x * dw5y_dq5 + w5y * diw5x_dq5) + 0.000_229 * t1194 - 0.004_037 * t1193
-            - 0.014_653_732_538 * t1227 - 0.050_343_472_49 * t1226;
-        let t1234: f64 = c5 * t1229 - t943 - (t944 + s5 * t1230);
-        let t1235: f64 = t941 + s5 * t1229 + t942 + c5 * t1230;
-        let t1236: f64 = c5 * t1232 - t948 - (t949 + s5 * t1233);
-        let t1237: f64 = 0.0825 * t1235;
-        let t1238: f64 = dtau5_dq5 - t1237;
-        let dtau4_dq5: f64 = -(t946 + s5 * t1232 + t947 + c5 * t1233) - 0.0825 * t1231;
-        let t1239: f64 = c4 * t1236 - s4 * t1238 - 0.316 * t1235;
-        let t1240: f64 = 0.316 * (c4 * t1234 - s4 * t1231)
-            - 0.0825 * (s4 * t1234 + c4 * t1231) - dtau4_dq5;
-        let dtau3_dq5: f64 = t1237 + s4 * t1236 + c4 * t1238;
-        let dtau2_dq5: f64 = s3 * t1239 + c3 * t1240;
-        let t1241: f64 = s2 * (c3 * t1239 - s3 * t1240) - c2 * dtau3_dq5;
-        let t1242: f64 = -t880 - t881;
-        let t1243: f64 = qd[5] * dw6y_dq6 + t879;
-        let t1244: f64 = -t877 - t878 - t108;
-        let t1245: f64 = t116 - t1244;
-        let t1246: f64 = t883 - 0.176 * t316;
-        let t1247: f64 = 0.088 * t1245;
-        let t1248: f64 = qd[6] * dw7y_dq6 + c7 * t1243;
-        let t1249: f64 = -qd[6] * dw7x_dq6 - s7 * t1243;
-        let t1250: f64 = c7 * t1246 + s7 * t1247 - 0.010_517 * (t320 + t321)
-            - 0.004_252 * (t322 + t1244) + 0.061_597 * (t323 + t1249);
-        let t1251: f64 = 0.004_252 * (t319 + t321) + c7 * t1247 - s7 * t1246
-            + 0.010_517 * (t322 - t1244) + 0.061_597 * (t324 - t1248);
-        let t1252: f64 = 0.010_517 * (t323 - t1249) - 0.061_597 * (t319 + t320)
-            - (0.088 * t317 + t1242) - 0.004_252 * (t324 + t1248);
-        let t1253: f64 = 0.735_522 * t1250;
-        let t1254: f64 = 0.735_522 * t1251;
-        let t1255: f64 = iw7z * dw7y_dq6 + w7y * diw7z_dq6
-            - (w7z * diw7y_dq6 - iw7y * dw6y_dq6) + 0.012_516 * t1248 - 0.000_428 * t1249
-            + 0.001_196 * t1244 - 0.003_127_439_543_999_999_6 * t1252
-            - 0.045_305_948_634 * t1251;
-        let t1256: f64 = w7z * diw7x_dq6 - iw7x * dw6y_dq6
-            - (iw7z * dw7x_dq6 + w7x * diw7z_dq6) + 0.010_027 * t1249 - 0.000_428 * t1248
-            + 0.000_741 * t1244 + 0.045_305_948_634 * t1250 - 0.007_735_484_874 * t1252;
+            + 0.000_341 * t1039 - 0.001_158 * t1038 - 0.005_433 * t1031
+            + 0.100_241_616_695_000_01 * t1055 + 0.023_526_756_935 * t1054;
+        let t1062: f64 = c6 * t1057 - s6 * t1058;
+        let t1063: f64 = 0.023_906 * t407 + 0.041_065 * t408 + t706 + 0.345_563 * t1032;
+        let t1064: f64 = t1029 - 0.08213 * t230 - 0.011_953 * t408 + 0.345_563 * t1033;
+        let t1065: f64 = 0.041_065 * (t409 + t1030) - 0.345_563 * t410
+            - 0.011_953 * (t232 - t1031);
+        let t1066: f64 = t1062 + 1.225_946 * t1063;
+        let t1067: f64 = 1.225_946 * t1064 - t1059;
+        let t1068: f64 = s6 * t1057 + c6 * t1058 + 1.225_946 * t1065;
+        let t1069: f64 = c6 * t1060 - s6 * t1061 + 0.384 * t1059 + iw5z * dw5y_dq5
+            + w5y * diw5z_dq5 - w5z * diw5y_dq5 + 0.035_549 * t1030 - 0.002_117 * t1031
+            + 0.050_343_472_49 * t1065 - 0.423_641_577_598_000_03 * t1064;
+        let t1070: f64 = 0.384 * t1062 - dtau6_dq5 + w5z * diw5x_dq5
+            - (t283 + w5x * diw5z_dq5) + 0.029_474 * t1031 - 0.002_117 * t1030
+            + 0.423_641_577_598_000_03 * t1063 + 0.014_653_732_538 * t1065;
+        let dtau5_dq5: f64 = s6 * t1060 + c6 * t1061 + w5y * iw5y + w5x * diw5y_dq5
+            - (iw5x * dw5y_dq5 + w5y * diw5x_dq5) + 0.000_229 * t1031 - 0.004_037 * t1030
+            - 0.014_653_732_538 * t1064 - 0.050_343_472_49 * t1063;
+        let t1071: f64 = c5 * t1066 - t780 - (t781 + s5 * t1067);
+        let t1072: f64 = t778 + s5 * t1066 + t779 + c5 * t1067;
+        let t1073: f64 = c5 * t1069 - t785 - (t786 + s5 * t1070);
+        let t1074: f64 = 0.0825 * t1072;
+        let t1075: f64 = dtau5_dq5 - t1074;
+        let dtau4_dq5: f64 = -(t783 + s5 * t1069 + t784 + c5 * t1070) - 0.0825 * t1068;
+        let t1076: f64 = c4 * t1073 - s4 * t1075 - 0.316 * t1072;
+        let t1077: f64 = 0.316 * (c4 * t1071 - s4 * t1068)
+            - 0.0825 * (s4 * t1071 + c4 * t1068) - dtau4_dq5;
+        let dtau3_dq5: f64 = t1074 + s4 * t1073 + c4 * t1075;
+        let dtau2_dq5: f64 = s3 * t1076 + c3 * t1077;
+        let t1078: f64 = s2 * (c3 * t1076 - s3 * t1077) - c2 * dtau3_dq5;
+        let t1079: f64 = -t717 - t718;
+        let t1080: f64 = qd[5] * dw6y_dq6 + t716;
+        let t1081: f64 = -t714 - t715 - t239;
+        let t1082: f64 = t247 - t1081;
+        let t1083: f64 = t720 - 0.176 * t425;
+        let t1084: f64 = 0.088 * t1082;
+        let t1085: f64 = c7 * t1080 - qd[6] * t428;
+        let t1086: f64 = -qd[6] * dw7x_dq6 - s7 * t1080;
+        let t1087: f64 = c7 * t1083 + s7 * t1084 - 0.010_517 * (t430 + t431)
+            - 0.004_252 * (t432 + t1081) + 0.061_597 * (t433 + t1086);
+        let t1088: f64 = 0.004_252 * (t429 + t431) + c7 * t1084 - s7 * t1083
+            + 0.010_517 * (t432 - t1081) + 0.061_597 * (t434 - t1085);
+        let t1089: f64 = 0.010_517 * (t433 - t1086) - 0.061_597 * (t429 + t430)
+            - (0.088 * t426 + t1079) - 0.004_252 * (t434 + t1085);
+        let t1090: f64 = 0.735_522 * t1087;
+        let t1091: f64 = 0.735_522 * t1088;
+        let t1092: f64 = w7y * diw7z_dq6 - iw7z * t428
+            - (w7z * diw7y_dq6 - iw7y * dw6y_dq6) + 0.012_516 * t1085 - 0.000_428 * t1086
+            + 0.001_196 * t1081 - 0.003_127_439_543_999_999_6 * t1089
+            - 0.045_305_948_634 * t1088;
+        let t1093: f64 = w7z * diw7x_dq6 - iw7x * dw6y_dq6
+            - (iw7z * dw7x_dq6 + w7x * diw7z_dq6) + 0.010_027 * t1086 - 0.000_428 * t1085
+            + 0.000_741 * t1081 + 0.045_305_948_634 * t1087 - 0.007_735_484_874 * t1089;
         let dtau7_dq6: f64 = iw7y * dw7x_dq6 + w7x * diw7y_dq6
-            - (iw7x * dw7y_dq6 + w7y * diw7x_dq6) - 0.001_196 * t1248 - 0.000_741 * t1249
-            - 0.004_815 * t1244 + 0.007_735_484_874 * t1251
-            + 0.003_127_439_543_999_999_6 * t1250;
-        let t1257: f64 = s7 * t1253 + c7 * t1254;
-        let t1258: f64 = t883 - 0.120_298 * t316 - 0.014_117 * t317
-            - 0.010_517 * (t116 + t1244);
-        let t1259: f64 = 0.028_234 * t114 + 0.060_149 * t317 + t1242
-            - 0.010_517 * (t318 - t1243);
-        let t1260: f64 = 0.010_517 * (2.0 * t114 + 2.0 * t316) + 0.060_149 * t1245
-            - 0.014_117 * (t318 + t1243);
-        let t1261: f64 = c7 * t1253 - s7 * t1254 + 1.666_555 * t1258;
-        let t1262: f64 = 1.666_555 * t1259 - 0.735_522 * t1252;
-        let t1263: f64 = t1257 + 1.666_555 * t1260;
-        let t1264: f64 = c7 * t1255 - s7 * t1256 + iw6z * dw6y_dq6 + w6y * diw6z_dq6
-            - w6z * diw6y_dq6 + 0.001_964 * t1243 + 0.000_109 * t1244
-            + 0.017_527_158_935_000_002 * t1259 - 0.023_526_756_935 * t1260;
-        let t1265: f64 = -dtau7_dq6 - 0.088 * t1257 + w6z * diw6x_dq6
-            - (t149 + w6x * diw6z_dq6) + 0.000_109 * t1243 + 0.004_354 * t1244
-            - 0.017_527_158_935_000_002 * t1258 - 0.100_241_616_695_000_01 * t1260;
-        let dtau6_dq6: f64 = s7 * t1255 + c7 * t1256 - 0.064_725_936 * t1252 + w6y * iw6y
-            + w6x * diw6y_dq6 - (iw6x * dw6y_dq6 + w6y * diw6x_dq6) + 0.000_341 * t1244
-            - 0.001_158 * t1243 + 0.100_241_616_695_000_01 * t1259
-            + 0.023_526_756_935 * t1258;
-        let t1266: f64 = c6 * t1261 - t927 - (t928 + s6 * t1262);
-        let t1267: f64 = t924 + s6 * t1261 + t925 + c6 * t1262;
-        let dtau5_dq6: f64 = t929 + s6 * t1264 + t930 + c6 * t1265;
-        let t1268: f64 = c6 * t1264 - t931 - (t932 + s6 * t1265) + 0.384 * t1263;
-        let t1269: f64 = 0.384 * t1266 - dtau6_dq6;
-        let t1270: f64 = c5 * t1266 + s5 * t1263;
-        let t1271: f64 = s5 * t1266 - c5 * t1263;
-        let t1272: f64 = c5 * t1268 - s5 * t1269;
-        let t1273: f64 = 0.0825 * t1271;
-        let t1274: f64 = dtau5_dq6 - t1273;
-        let dtau4_dq6: f64 = -(s5 * t1268 + c5 * t1269) - 0.0825 * t1267;
-        let t1275: f64 = c4 * t1272 - s4 * t1274 - 0.316 * t1271;
-        let t1276: f64 = 0.316 * (c4 * t1270 - s4 * t1267)
-            - 0.0825 * (s4 * t1270 + c4 * t1267) - dtau4_dq6;
-        let dtau3_dq6: f64 = t1273 + s4 * t1272 + c4 * t1274;
-        let dtau2_dq6: f64 = s3 * t1275 + c3 * t1276;
-        let t1277: f64 = s2 * (c3 * t1275 - s3 * t1276) - c2 * dtau3_dq6;
-        let t1278: f64 = qd[6] * dw7y_dq7 + t893;
-        let t1279: f64 = -t891 - t892 - t122;
-        let t1280: f64 = t896 - 0.021_034 * t325 - 0.004_252 * t326
-            + 0.061_597 * (t129 + t1279);
-        let t1281: f64 = 0.008_504 * t127 + 0.010_517 * t326 - t894 - t895
-            + 0.061_597 * (t327 - t1278);
-        let t1282: f64 = 0.010_517 * (t129 - t1279)
-            - 0.061_597 * (2.0 * t127 + 2.0 * t325) - 0.004_252 * (t327 + t1278);
-        let t1283: f64 = 0.735_522 * t1280;
-        let t1284: f64 = 0.735_522 * t1281;
-        let t1285: f64 = 0.735_522 * t1282;
-        let t1286: f64 = iw7z * dw7y_dq7 + w7y * diw7z_dq7 - w7z * diw7y_dq7
-            + 0.012_516 * t1278 - 0.000_428 * t1279 - 0.003_127_439_543_999_999_6 * t1282
-            - 0.045_305_948_634 * t1281;
-        let t1287: f64 = w7z * diw7x_dq7 - (t137 + w7x * diw7z_dq7) + 0.010_027 * t1279
-            - 0.000_428 * t1278 + 0.045_305_948_634 * t1280 - 0.007_735_484_874 * t1282;
+            - (w7y * diw7x_dq6 - iw7x * t428) - 0.001_196 * t1085 - 0.000_741 * t1086
+            - 0.004_815 * t1081 + 0.007_735_484_874 * t1088
+            + 0.003_127_439_543_999_999_6 * t1087;
+        let t1094: f64 = s7 * t1090 + c7 * t1091;
+        let t1095: f64 = t720 - 0.120_298 * t425 - 0.014_117 * t426
+            - 0.010_517 * (t247 + t1081);
+        let t1096: f64 = 0.028_234 * t245 + 0.060_149 * t426 + t1079
+            - 0.010_517 * (t427 - t1080);
+        let t1097: f64 = 0.010_517 * (2.0 * t245 + 2.0 * t425) + 0.060_149 * t1082
+            - 0.014_117 * (t427 + t1080);
+        let t1098: f64 = c7 * t1090 - s7 * t1091 + 1.666_555 * t1095;
+        let t1099: f64 = 1.666_555 * t1096 - 0.735_522 * t1089;
+        let t1100: f64 = t1094 + 1.666_555 * t1097;
+        let t1101: f64 = c7 * t1092 - s7 * t1093 + iw6z * dw6y_dq6 + w6y * diw6z_dq6
+            - w6z * diw6y_dq6 + 0.001_964 * t1080 + 0.000_109 * t1081
+            + 0.017_527_158_935_000_002 * t1096 - 0.023_526_756_935 * t1097;
+        let t1102: f64 = -dtau7_dq6 - 0.088 * t1094 + w6z * diw6x_dq6
+            - (t274 + w6x * diw6z_dq6) + 0.000_109 * t1080 + 0.004_354 * t1081
+            - 0.017_527_158_935_000_002 * t1095 - 0.100_241_616_695_000_01 * t1097;
+        let dtau6_dq6: f64 = s7 * t1092 + c7 * t1093 - 0.064_725_936 * t1089 + w6y * iw6y
+            + w6x * diw6y_dq6 - (iw6x * dw6y_dq6 + w6y * diw6x_dq6) + 0.000_341 * t1081
+            - 0.001_158 * t1080 + 0.100_241_616_695_000_01 * t1096
+            + 0.023_526_756_935 * t1095;
+        let t1103: f64 = c6 * t1098 - t764 - (t765 + s6 * t1099);
+        let t1104: f64 = t761 + s6 * t1098 + t762 + c6 * t1099;
+        let dtau5_dq6: f64 = t766 + s6 * t1101 + t767 + c6 * t1102;
+        let t1105: f64 = c6 * t1101 - t768 - (t769 + s6 * t1102) + 0.384 * t1100;
+        let t1106: f64 = 0.384 * t1103 - dtau6_dq6;
+        let t1107: f64 = c5 * t1103 + s5 * t1100;
+        let t1108: f64 = s5 * t1103 - c5 * t1100;
+        let t1109: f64 = c5 * t1105 - s5 * t1106;
+        let t1110: f64 = 0.0825 * t1108;
+        let t1111: f64 = dtau5_dq6 - t1110;
+        let dtau4_dq6: f64 = -(s5 * t1105 + c5 * t1106) - 0.0825 * t1104;
+        let t1112: f64 = c4 * t1109 - s4 * t1111 - 0.316 * t1108;
+        let t1113: f64 = 0.316 * (c4 * t1107 - s4 * t1104)
+            - 0.0825 * (s4 * t1107 + c4 * t1104) - dtau4_dq6;
+        let dtau3_dq6: f64 = t1110 + s4 * t1109 + c4 * t1111;
+        let dtau2_dq6: f64 = s3 * t1112 + c3 * t1113;
+        let t1114: f64 = s2 * (c3 * t1112 - s3 * t1113) - c2 * dtau3_dq6;
+        let t1115: f64 = qd[6] * dw7y_dq7 + t730;
+        let t1116: f64 = -t728 - t729 - t253;
+        let t1117: f64 = t733 - 0.021_034 * t435 - 0.004_252 * t436
+            + 0.061_597 * (t260 + t1116);
+        let t1118: f64 = 0.008_504 * t258 + 0.010_517 * t436 - t731 - t732
+            + 0.061_597 * (t437 - t1115);
+        let t1119: f64 = 0.010_517 * (t260 - t1116)
+            - 0.061_597 * (2.0 * t258 + 2.0 * t435) - 0.004_252 * (t437 + t1115);
+        let t1120: f64 = 0.735_522 * t1117;
+        let t1121: f64 = 0.735_522 * t1118;
+        let t1122: f64 = 0.735_522 * t1119;
+        let t1123: f64 = iw7z * dw7y_dq7 + w7y * diw7z_dq7 - w7z * diw7y_dq7
+            + 0.012_516 * t1115 - 0.000_428 * t1116 - 0.003_127_439_543_999_999_6 * t1119
+            - 0.045_305_948_634 * t1118;
+        let t1124: f64 = w7z * diw7x_dq7 - (t265 + w7x * diw7z_dq7) + 0.010_027 * t1116
+            - 0.000_428 * t1115 + 0.045_305_948_634 * t1117 - 0.007_735_484_874 * t1119;
         let dtau7_dq7: f64 = w7y * iw7y + w7x * diw7y_dq7
-            - (iw7x * dw7y_dq7 + w7y * diw7x_dq7) - 0.001_196 * t1278 - 0.000_741 * t1279
-            + 0.007_735_484_874 * t1281 + 0.003_127_439_543_999_999_6 * t1280;
-        let t1288: f64 = c7 * t1283 - t909 - (t910 + s7 * t1284);
-        let t1289: f64 = t907 + s7 * t1283 + t908 + c7 * t1284;
-        let t1290: f64 = c7 * t1286 - t914 - (t915 + s7 * t1287);
-        let t1291: f64 = -dtau7_dq7 - 0.088 * t1289;
-        let dtau6_dq7: f64 = t912 + s7 * t1286 + t913 + c7 * t1287
-            - 0.064_725_936 * t1282;
-        let t1292: f64 = c6 * t1288 + s6 * t1285;
-        let t1293: f64 = s6 * t1288 - c6 * t1285;
-        let dtau5_dq7: f64 = s6 * t1290 + c6 * t1291;
-        let t1294: f64 = c6 * t1290 - s6 * t1291 + 0.384 * t1289;
-        let t1295: f64 = 0.384 * t1292 - dtau6_dq7;
-        let t1296: f64 = c5 * t1292 + s5 * t1289;
-        let t1297: f64 = s5 * t1292 - c5 * t1289;
-        let t1298: f64 = c5 * t1294 - s5 * t1295;
-        let t1299: f64 = 0.0825 * t1297;
-        let t1300: f64 = dtau5_dq7 - t1299;
-        let dtau4_dq7: f64 = -(s5 * t1294 + c5 * t1295) - 0.0825 * t1293;
-        let t1301: f64 = c4 * t1298 - s4 * t1300 - 0.316 * t1297;
-        let t1302: f64 = 0.316 * (c4 * t1296 - s4 * t1293)
-            - 0.0825 * (s4 * t1296 + c4 * t1293) - dtau4_dq7;
-        let dtau3_dq7: f64 = t1299 + s4 * t1298 + c4 * t1300;
-        let dtau2_dq7: f64 = s3 * t1301 + c3 * t1302;
-        let t1303: f64 = s2 * (c3 * t1301 - s3 * t1302) - c2 * dtau3_dq7;
-        let t1304: f64 = -dtau2_dq2 - l21 * t1054;
-        let t1305: f64 = -dtau3_dq2 - l31 * t1054 - l32 * t1304;
-        let t1306: f64 = -dtau4_dq2 - l41 * t1054 - l42 * t1304 - l43 * t1305;
-        let t1307: f64 = -dtau5_dq2 - l51 * t1054 - l52 * t1304 - l53 * t1305
-            - l54 * t1306;
-        let t1308: f64 = -dtau6_dq2 - l61 * t1054 - l62 * t1304 - l63 * t1305
-            - l64 * t1306 - l65 * t1307;
+            - (iw7x * dw7y_dq7 + w7y * diw7x_dq7) - 0.001_196 * t1115 - 0.000_741 * t1116
+            + 0.007_735_484_874 * t1118 + 0.003_127_439_543_999_999_6 * t1117;
+        let t1125: f64 = c7 * t1120 - t746 - (t747 + s7 * t1121);
+        let t1126: f64 = t744 + s7 * t1120 + t745 + c7 * t1121;
+        let t1127: f64 = c7 * t1123 - t751 - (t752 + s7 * t1124);
+        let t1128: f64 = -dtau7_dq7 - 0.088 * t1126;
+        let dtau6_dq7: f64 = t749 + s7 * t1123 + t750 + c7 * t1124
+            - 0.064_725_936 * t1119;
+        let t1129: f64 = c6 * t1125 + s6 * t1122;
+        let t1130: f64 = s6 * t1125 - c6 * t1122;
+        let dtau5_dq7: f64 = s6 * t1127 + c6 * t1128;
+        let t1131: f64 = c6 * t1127 - s6 * t1128 + 0.384 * t1126;
+        let t1132: f64 = 0.384 * t1129 - dtau6_dq7;
+        let t1133: f64 = c5 * t1129 + s5 * t1126;
+        let t1134: f64 = s5 * t1129 - c5 * t1126;
+        let t1135: f64 = c5 * t1131 - s5 * t1132;
+        let t1136: f64 = 0.0825 * t1134;
+        let t1137: f64 = dtau5_dq7 - t1136;
+        let dtau4_dq7: f64 = -(s5 * t1131 + c5 * t1132) - 0.0825 * t1130;
+        let t1138: f64 = c4 * t1135 - s4 * t1137 - 0.316 * t1134;
+        let t1139: f64 = 0.316 * (c4 * t1133 - s4 * t1130)
+            - 0.0825 * (s4 * t1133 + c4 * t1130) - dtau4_dq7;
+        let dtau3_dq7: f64 = t1136 + s4 * t1135 + c4 * t1137;
+        let dtau2_dq7: f64 = s3 * t1138 + c3 * t1139;
+        let t1140: f64 = s2 * (c3 * t1138 - s3 * t1139) - c2 * dtau3_dq7;
+        let t1141: f64 = -dtau2_dq2 - l21 * t891;
+        let t1142: f64 = -dtau3_dq2 - l31 * t891 - l32 * t1141;
+        let t1143: f64 = -dtau4_dq2 - l41 * t891 - l42 * t1141 - l43 * t1142;
+        let t1144: f64 = -dtau5_dq2 - l51 * t891 - l52 * t1141 - l53 * t1142
+            - l54 * t1143;
+        let t1145: f64 = -dtau6_dq2 - l61 * t891 - l62 * t1141 - l63 * t1142
+            - l64 * t1143 - l65 * t1144;
         let dqdd7_dq2: f64 = dqdd7_dtau7
-            * (-dtau7_dq2 - l71 * t1054 - l72 * t1304 - l73 * t1305 - l74 * t1306
-                - l75 * t1307 - l76 * t1308);
-        let dqdd6_dq2: f64 = inv_d6 * t1308 - l76 * dqdd7_dq2;
-        let dqdd5_dq2: f64 = inv_d5 * t1307 - l65 * dqdd6_dq2 - l75 * dqdd7_dq2;
-        let dqdd4_dq2: f64 = inv_d4 * t1306 - l54 * dqdd5_dq2 - l64 * dqdd6_dq2
+            * (-dtau7_dq2 - l71 * t891 - l72 * t1141 - l73 * t1142 - l74 * t1143
+                - l75 * t1144 - l76 * t1145);
+        let dqdd6_dq2: f64 = inv_d6 * t1145 - l76 * dqdd7_dq2;
+        let dqdd5_dq2: f64 = inv_d5 * t1144 - l65 * dqdd6_dq2 - l75 * dqdd7_dq2;
+        let dqdd4_dq2: f64 = inv_d4 * t1143 - l54 * dqdd5_dq2 - l64 * dqdd6_dq2
             - l74 * dqdd7_dq2;
-        let dqdd3_dq2: f64 = inv_d3 * t1305 - l43 * dqdd4_dq2 - l53 * dqdd5_dq2
+        let dqdd3_dq2: f64 = inv_d3 * t1142 - l43 * dqdd4_dq2 - l53 * dqdd5_dq2
             - l63 * dqdd6_dq2 - l73 * dqdd7_dq2;
-        let dqdd2_dq2: f64 = inv_d2 * t1304 - l32 * dqdd3_dq2 - l42 * dqdd4_dq2
+        let dqdd2_dq2: f64 = inv_d2 * t1141 - l32 * dqdd3_dq2 - l42 * dqdd4_dq2
             - l52 * dqdd5_dq2 - l62 * dqdd6_dq2 - l72 * dqdd7_dq2;
-        let dqdd1_dq2: f64 = inv_d1 * t1054 - l21 * dqdd2_dq2 - l31 * dqdd3_dq2
+        let dqdd1_dq2: f64 = inv_d1 * t891 - l21 * dqdd2_dq2 - l31 * dqdd3_dq2
             - l41 * dqdd4_dq2 - l51 * dqdd5_dq2 - l61 * dqdd6_dq2 - l71 * dqdd7_dq2;
-        let t1309: f64 = -dtau2_dq3 - l21 * t1129;
-        let t1310: f64 = -dtau3_dq3 - l31 * t1129 - l32 * t1309;
-        let t1311: f64 = -dtau4_dq3 - l41 * t1129 - l42 * t1309 - l43 * t1310;
-        let t1312: f64 = -dtau5_dq3 - l51 * t1129 - l52 * t1309 - l53 * t1310
-            - l54 * t1311;
-        let t1313: f64 = -dtau6_dq3 - l61 * t1129 - l62 * t1309 - l63 * t1310
-            - l64 * t1311 - l65 * t1312;
+        let t1146: f64 = -dtau2_dq3 - l21 * t966;
+        let t1147: f64 = -dtau3_dq3 - l31 * t966 - l32 * t1146;
+        let t1148: f64 = -dtau4_dq3 - l41 * t966 - l42 * t1146 - l43 * t1147;
+        let t1149: f64 = -dtau5_dq3 - l51 * t966 - l52 * t1146 - l53 * t1147
+            - l54 * t1148;
+        let t1150: f64 = -dtau6_dq3 - l61 * t966 - l62 * t1146 - l63 * t1147
+            - l64 * t1148 - l65 * t1149;
         let dqdd7_dq3: f64 = dqdd7_dtau7
-            * (-dtau7_dq3 - l71 * t1129 - l72 * t1309 - l73 * t1310 - l74 * t1311
-                - l75 * t1312 - l76 * t1313);
-        let dqdd6_dq3: f64 = inv_d6 * t1313 - l76 * dqdd7_dq3;
-        let dqdd5_dq3: f64 = inv_d5 * t1312 - l65 * dqdd6_dq3 - l75 * dqdd7_dq3;
-        let dqdd4_dq3: f64 = inv_d4 * t1311 - l54 * dqdd5_dq3 - l64 * dqdd6_dq3
+            * (-dtau7_dq3 - l71 * t966 - l72 * t1146 - l73 * t1147 - l74 * t1148
+                - l75 * t1149 - l76 * t1150);
+        let dqdd6_dq3: f64 = inv_d6 * t1150 - l76 * dqdd7_dq3;
+        let dqdd5_dq3: f64 = inv_d5 * t1149 - l65 * dqdd6_dq3 - l75 * dqdd7_dq3;
+        let dqdd4_dq3: f64 = inv_d4 * t1148 - l54 * dqdd5_dq3 - l64 * dqdd6_dq3
             - l74 * dqdd7_dq3;
-        let dqdd3_dq3: f64 = inv_d3 * t1310 - l43 * dqdd4_dq3 - l53 * dqdd5_dq3
+        let dqdd3_dq3: f64 = inv_d3 * t1147 - l43 * dqdd4_dq3 - l53 * dqdd5_dq3
             - l63 * dqdd6_dq3 - l73 * dqdd7_dq3;
-        let dqdd2_dq3: f64 = inv_d2 * t1309 - l32 * dqdd3_dq3 - l42 * dqdd4_dq3
+        let dqdd2_dq3: f64 = inv_d2 * t1146 - l32 * dqdd3_dq3 - l42 * dqdd4_dq3
             - l52 * dqdd5_dq3 - l62 * dqdd6_dq3 - l72 * dqdd7_dq3;
-        let dqdd1_dq3: f64 = inv_d1 * t1129 - l21 * dqdd2_dq3 - l31 * dqdd3_dq3
+        let dqdd1_dq3: f64 = inv_d1 * t966 - l21 * dqdd2_dq3 - l31 * dqdd3_dq3
             - l41 * dqdd4_dq3 - l51 * dqdd5_dq3 - l61 * dqdd6_dq3 - l71 * dqdd7_dq3;
-        let t1314: f64 = -dtau2_dq4 - l21 * t1191;
-        let t1315: f64 = -dtau3_dq4 - l31 * t1191 - l32 * t1314;
-        let t1316: f64 = -dtau4_dq4 - l41 * t1191 - l42 * t1314 - l43 * t1315;
-        let t1317: f64 = -dtau5_dq4 - l51 * t1191 - l52 * t1314 - l53 * t1315
-            - l54 * t1316;
-        let t1318: f64 = -dtau6_dq4 - l61 * t1191 - l62 * t1314 - l63 * t1315
-            - l64 * t1316 - l65 * t1317;
+        let t1151: f64 = -dtau2_dq4 - l21 * t1028;
+        let t1152: f64 = -dtau3_dq4 - l31 * t1028 - l32 * t1151;
+        let t1153: f64 = -dtau4_dq4 - l41 * t1028 - l42 * t1151 - l43 * t1152;
+        let t1154: f64 = -dtau5_dq4 - l51 * t1028 - l52 * t1151 - l53 * t1152
+            - l54 * t1153;
+        let t1155: f64 = -dtau6_dq4 - l61 * t1028 - l62 * t1151 - l63 * t1152
+            - l64 * t1153 - l65 * t1154;
         let dqdd7_dq4: f64 = dqdd7_dtau7
-            * (-dtau7_dq4 - l71 * t1191 - l72 * t1314 - l73 * t1315 - l74 * t1316
-                - l75 * t1317 - l76 * t1318);
-        let dqdd6_dq4: f64 = inv_d6 * t1318 - l76 * dqdd7_dq4;
-        let dqdd5_dq4: f64 = inv_d5 * t1317 - l65 * dqdd6_dq4 - l75 * dqdd7_dq4;
-        let dqdd4_dq4: f64 = inv_d4 * t1316 - l54 * dqdd5_dq4 - l64 * dqdd6_dq4
+            * (-dtau7_dq4 - l71 * t1028 - l72 * t1151 - l73 * t1152 - l74 * t1153
+                - l75 * t1154 - l76 * t1155);
+        let dqdd6_dq4: f64 = inv_d6 * t1155 - l76 * dqdd7_dq4;
+        let dqdd5_dq4: f64 = inv_d5 * t1154 - l65 * dqdd6_dq4 - l75 * dqdd7_dq4;
+        let dqdd4_dq4: f64 = inv_d4 * t1153 - l54 * dqdd5_dq4 - l64 * dqdd6_dq4
             - l74 * dqdd7_dq4;
-        let dqdd3_dq4: f64 = inv_d3 * t1315 - l43 * dqdd4_dq4 - l53 * dqdd5_dq4
+        let dqdd3_dq4: f64 = inv_d3 * t1152 - l43 * dqdd4_dq4 - l53 * dqdd5_dq4
             - l63 * dqdd6_dq4 - l73 * dqdd7_dq4;
-        let dqdd2_dq4: f64 = inv_d2 * t1314 - l32 * dqdd3_dq4 - l42 * dqdd4_dq4
+        let dqdd2_dq4: f64 = inv_d2 * t1151 - l32 * dqdd3_dq4 - l42 * dqdd4_dq4
             - l52 * dqdd5_dq4 - l62 * dqdd6_dq4 - l72 * dqdd7_dq4;
-        let dqdd1_dq4: f64 = inv_d1 * t1191 - l21 * dqdd2_dq4 - l31 * dqdd3_dq4
+        let dqdd1_dq4: f64 = inv_d1 * t1028 - l21 * dqdd2_dq4 - l31 * dqdd3_dq4
             - l41 * dqdd4_dq4 - l51 * dqdd5_dq4 - l61 * dqdd6_dq4 - l71 * dqdd7_dq4;
-        let t1319: f64 = -dtau2_dq5 - l21 * t1241;
-        let t1320: f64 = -dtau3_dq5 - l31 * t1241 - l32 * t1319;
-        let t1321: f64 = -dtau4_dq5 - l41 * t1241 - l42 * t1319 - l43 * t1320;
-        let t1322: f64 = -dtau5_dq5 - l51 * t1241 - l52 * t1319 - l53 * t1320
-            - l54 * t1321;
-        let t1323: f64 = -dtau6_dq5 - l61 * t1241 - l62 * t1319 - l63 * t1320
-            - l64 * t1321 - l65 * t1322;
+        let t1156: f64 = -dtau2_dq5 - l21 * t1078;
+        let t1157: f64 = -dtau3_dq5 - l31 * t1078 - l32 * t1156;
+        let t1158: f64 = -dtau4_dq5 - l41 * t1078 - l42 * t1156 - l43 * t1157;
+        let t1159: f64 = -dtau5_dq5 - l51 * t1078 - l52 * t1156 - l53 * t1157
+            - l54 * t1158;
+        let t1160: f64 = -dtau6_dq5 - l61 * t1078 - l62 * t1156 - l63 * t1157
+            - l64 * t1158 - l65 * t1159;
         let dqdd7_dq5: f64 = dqdd7_dtau7
-            * (-dtau7_dq5 - l71 * t1241 - l72 * t1319 - l73 * t1320 - l74 * t1321
-                - l75 * t1322 - l76 * t1323);
-        let dqdd6_dq5: f64 = inv_d6 * t1323 - l76 * dqdd7_dq5;
-        let dqdd5_dq5: f64 = inv_d5 * t1322 - l65 * dqdd6_dq5 - l75 * dqdd7_dq5;
-        let dqdd4_dq5: f64 = inv_d4 * t1321 - l54 * dqdd5_dq5 - l64 * dqdd6_dq5
+            * (-dtau7_dq5 - l71 * t1078 - l72 * t1156 - l73 * t1157 - l74 * t1158
+                - l75 * t1159 - l76 * t1160);
+        let dqdd6_dq5: f64 = inv_d6 * t1160 - l76 * dqdd7_dq5;
+        let dqdd5_dq5: f64 = inv_d5 * t1159 - l65 * dqdd6_dq5 - l75 * dqdd7_dq5;
+        let dqdd4_dq5: f64 = inv_d4 * t1158 - l54 * dqdd5_dq5 - l64 * dqdd6_dq5
             - l74 * dqdd7_dq5;
-        let dqdd3_dq5: f64 = inv_d3 * t1320 - l43 * dqdd4_dq5 - l53 * dqdd5_dq5
+        let dqdd3_dq5: f64 = inv_d3 * t1157 - l43 * dqdd4_dq5 - l53 * dqdd5_dq5
             - l63 * dqdd6_dq5 - l73 * dqdd7_dq5;
-        let dqdd2_dq5: f64 = inv_d2 * t1319 - l32 * dqdd3_dq5 - l42 * dqdd4_dq5
+        let dqdd2_dq5: f64 = inv_d2 * t1156 - l32 * dqdd3_dq5 - l42 * dqdd4_dq5
             - l52 * dqdd5_dq5 - l62 * dqdd6_dq5 - l72 * dqdd7_dq5;
-        let dqdd1_dq5: f64 = inv_d1 * t1241 - l21 * dqdd2_dq5 - l31 * dqdd3_dq5
+        let dqdd1_dq5: f64 = inv_d1 * t1078 - l21 * dqdd2_dq5 - l31 * dqdd3_dq5
             - l41 * dqdd4_dq5 - l51 * dqdd5_dq5 - l61 * dqdd6_dq5 - l71 * dqdd7_dq5;
-        let t1324: f64 = -dtau2_dq6 - l21 * t1277;
-        let t1325: f64 = -dtau3_dq6 - l31 * t1277 - l32 * t1324;
-        let t1326: f64 = -dtau4_dq6 - l41 * t1277 - l42 * t1324 - l43 * t1325;
-        let t1327: f64 = -dtau5_dq6 - l51 * t1277 - l52 * t1324 - l53 * t1325
-            - l54 * t1326;
-        let t1328: f64 = -dtau6_dq6 - l61 * t1277 - l62 * t1324 - l63 * t1325
-            - l64 * t1326 - l65 * t1327;
+        let t1161: f64 = -dtau2_dq6 - l21 * t1114;
+        let t1162: f64 = -dtau3_dq6 - l31 * t1114 - l32 * t1161;
+        let t1163: f64 = -dtau4_dq6 - l41 * t1114 - l42 * t1161 - l43 * t1162;
+        let t1164: f64 = -dtau5_dq6 - l51 * t1114 - l52 * t1161 - l53 * t1162
+            - l54 * t1163;
+        let t1165: f64 = -dtau6_dq6 - l61 * t1114 - l62 * t1161 - l63 * t1162
+            - l64 * t1163 - l65 * t1164;
         let dqdd7_dq6: f64 = dqdd7_dtau7
-            * (-dtau7_dq6 - l71 * t1277 - l72 * t1324 - l73 * t1325 - l74 * t1326
-                - l75 * t1327 - l76 * t1328);
-        let dqdd6_dq6: f64 = inv_d6 * t1328 - l76 * dqdd7_dq6;
-        let dqdd5_dq6: f64 = inv_d5 * t1327 - l65 * dqdd6_dq6 - l75 * dqdd7_dq6;
-        let dqdd4_dq6: f64 = inv_d4 * t1326 - l54 * dqdd5_dq6 - l64 * dqdd6_dq6
+            * (-dtau7_dq6 - l71 * t1114 - l72 * t1161 - l73 * t1162 - l74 * t1163
+                - l75 * t1164 - l76 * t1165);
+        let dqdd6_dq6: f64 = inv_d6 * t1165 - l76 * dqdd7_dq6;
+        let dqdd5_dq6: f64 = inv_d5 * t1164 - l65 * dqdd6_dq6 - l75 * dqdd7_dq6;
+        let dqdd4_dq6: f64 = inv_d4 * t1163 - l54 * dqdd5_dq6 - l64 * dqdd6_dq6
             - l74 * dqdd7_dq6;
-        let dqdd3_dq6: f64 = inv_d3 * t1325 - l43 * dqdd4_dq6 - l53 * dqdd5_dq6
-            - l63 * dqdd6_dq6 - l73 * dqdd7_dq6;
-        let dqdd2_dq6: f64 = inv_d2 * t1324 - l32 * dqdd3_dq6 - l42 * dqdd4_dq6
-            - l52 * dqdd5_dq6 - l62 * dqdd6_dq6 - l72 * dqdd7_dq6;
-        let dqdd1_dq6: f64 = inv_d1 * t1277 - l21 * dqdd2_dq6 - l31 * dqdd3_dq6
-            - l41 * dqdd4_dq6 - l51 * dqdd5_dq6 - l61 * dqdd6_dq6 - l71 * dqdd7_dq6;
-        let t1329: f64 = -dtau2_dq7 - l21 * t1303;
-        let t1330: f64 = -dtau3_dq7 - l31 * t1303 - l32 * t1329;
-        let t1331: f64 = -dtau4_dq7 - l41 * t1303 - l42 * t1329 - l43 * t1330;
-        let t1332: f64 = -dtau5_dq7 - l51 * t1303 - l52 * t1329 - l53 * t1330
-            - l54 * t1331;
-        let t1333: f64 = -dtau6_dq7 - l61 * t1303 - l62 * t1329 - l63 * t1330
-            - l64 * t1331 - l65 * t1332;
-        let dqdd7_dq7: f64 = dqdd7_dtau7
-            * (-dtau7_dq7 - l71 * t1303 - l72 * t1329 - l73 * t1330 - l74 * t1331
-                - l75 * t1332 - l76 * t1333);
-        let dqdd6_dq7: f64 = inv_d6 * t1333 - l76 * dqdd7_dq7;
-        let dqdd5_dq7: f64 = inv_d5 * t1332 - l65 * dqdd6_dq7 - l75 * dqdd7_dq7;
-        let dqdd4_dq7: f64 = inv_d4 * t1331 - l54 * dqdd5_dq7 - l64 * dqdd6_dq7
-            - l74 * dqdd7_dq7;
-        let dqdd3_dq7: f64 = inv_d3 * t1330 - l43 * dqdd4_dq7 - l53 * dqdd5_dq7
-            - l63 * dqdd6_dq7 - l73 * dqdd7_dq7;
-        let dqdd2_dq7: f64 = inv_d2 * t1329 - l32 * dqdd3_dq7 - l42 * dqdd4_dq7
-            - l52 * dqdd5_dq7 - l62 * dqdd6_dq7 - l72 * dqdd7_dq7;
-        let dqdd1_dq7: f64 = inv_d1 * t1303 - l21 * dqdd2_dq7 - l31 * dqdd3_dq7
-            - l41 * dqdd4_dq7 - l51 * dqdd5_dq7 - l61 * dqdd6_dq7 - l71 * dqdd7_dq7;
-        let t1334: f64 = -dtau2_dqd1 - l21 * t444;
-        let t1335: f64 = -dtau3_dqd1 - l31 * t444 - l32 * t1334;
-        let t1336: f64 = -dtau4_dqd1 - l41 * t444 - l42 * t1334 - l43 * t1335;
-        let t1337: f64 = -dtau5_dqd1 - l51 * t444 - l52 * t1334 - l53 * t1335
-            - l54 * t1336;
-        let t1338: f64 = -dtau6_dqd1 - l61 * t444 - l62 * t1334 - l63 * t1335
-            - l64 * t1336 - l65 * t1337;
-        let dqdd7_dqd1: f64 = dqdd7_dtau7
-            * (-dtau7_dqd1 - l71 * t444 - l72 * t1334 - l73 * t1335 - l74 * t1336
-                - l75 * t1337 - l76 * t1338);
-        let dqdd6_dqd1: f64 = inv_d6 * t1338 - l76 * dqdd7_dqd1;
-        let dqdd5_dqd1: f64 = inv_d5 * t1337 - l65 * dqdd6_dqd1 - l75 * dqdd7_dqd1;
-        let dqdd4_dqd1: f64 = inv_d4 * t1336 - l54 * dqdd5_dqd1 - l64 * dqdd6_dqd1
-            - l74 * dqdd7_dqd1;
-        let dqdd3_dqd1: f64 = inv_d3 * t1335 - l43 * dqdd4_dqd1 - l53 * dqdd5_dqd1
-            - l63 * dqdd6_dqd1 - l73 * dqdd7_dqd1;
-        let dqdd2_dqd1: f64 = inv_d2 * t1334 - l32 * dqdd3_dqd1 - l42 * dqdd4_dqd1
-            - l52 * dqdd5_dqd1 - l62 * dqdd6_dqd1 - l72 * dqdd7_dqd1;
-        let dqdd1_dqd1: f64 = inv_d1 * t444 - l21 * dqdd2_dqd1 - l31 * dqdd3_dqd1
-            - l41 * dqdd4_dqd1 - l51 * dqdd5_dqd1 - l61 * dqdd6_dqd1 - l71 * dqdd7_dqd1;
-        let t1339: f64 = -dtau2_dqd2 - l21 * t555;
-        let t1340: f64 = -dtau3_dqd2 - l31 * t555 - l32 * t1339;
-        let t1341: f64 = -dtau4_dqd2 - l41 * t555 - l42 * t1339 - l43 * t1340;
-        let t1342: f64 = -dtau5_dqd2 - l51 * t555 - l52 * t1339 - l53 * t1340
-            - l54 * t1341;
-        let t1343: f64 = -dtau6_dqd2 - l61 * t555 - l62 * t1339 - l63 * t1340
-            - l64 * t1341 - l65 * t1342;
-        let dqdd7_dqd2: f64 = dqdd7_dtau7
-            * (-dtau7_dqd2 - l71 * t555 - l72 * t1339 - l73 * t1340 - l74 * t1341
-                - l75 * t1342 - l76 * t1343);
-        let dqdd6_dqd2: f64 = inv_d6 * t1343 - l76 * dqdd7_dqd2;
-        let dqdd5_dqd2: f64 = inv_d5 * t1342 - l65 * dqdd6_dqd2 - l75 * dqdd7_dqd2;
-        let dqdd4_dqd2: f64 = inv_d4 * t1341 - l54 * dqdd5_dqd2 - l64 * dqdd6_dqd2
-            - l74 * dqdd7_dqd2;
-        let dqdd3_dqd2: f64 = inv_d3 * t1340 - l43 * dqdd4_dqd2 - l53 * dqdd5_dqd2
-            - l63 * dqdd6_dqd2 - l73 * dqdd7_dqd2;
-        let dqdd2_dqd2: f64 = inv_d2 * t1339 - l32 * dqdd3_dqd2 - l42 * dqdd4_dqd2
-            - l52 * dqdd5_dqd2 - l62 * dqdd6_dqd2 - l72 * dqdd7_dqd2;
-        let dqdd1_dqd2: f64 = inv_d1 * t555 - l21 * dqdd2_dqd2 - l31 * dqdd3_dqd2
-            - l41 * dqdd4_dqd2 - l51 * dqdd5_dqd2 - l61 * dqdd6_dqd2 - l71 * dqdd7_dqd2;
-        let t1344: f64 = -dtau2_dqd3 - l21 * t647;
-        let t1345: f64 = -dtau3_dqd3 - l31 * t647 - l32 * t1344;
-        let t1346: f64 = -dtau4_dqd3 - l41 * t647 - l42 * t1344 - l43 * t1345;
-        let t1347: f64 = -dtau5_dqd3 - l51 * t647 - l52 * t1344 - l53 * t1345
-            - l54 * t1346;
-        let t1348: f64 = -dtau6_dqd3 - l61 * t647 - l62 * t1344 - l63 * t1345
-            - l64 * t1346 - l65 * t1347;
-        let dqdd7_dqd3: f64 = dqdd7_dtau7
-            * (-dtau7_dqd3 - l71 * t647 - l72 * t1344 - l73 * t1345 - l74 * t1346
-                - l75 * t1347 - l76 * t1348);
-        let dqdd6_dqd3: f64 = inv_d6 * t1348 - l76 * dqdd7_dqd3;
-        let dqdd5_dqd3: f64 = inv_d5 * t1347 - l65 * dqdd6_dqd3 - l75 * dqdd7_dqd3;
-        let dqdd4_dqd3: f64 = inv_d4 * t1346 - l54 * dqdd5_dqd3 - l64 * dqdd6_dqd3
-            - l74 * dqdd7_dqd3;
-        let dqdd3_dqd3: f64 = inv_d3 * t1345 - l43 * dqdd4_dqd3 - l53 * dqdd5_dqd3
-            - l63 * dqdd6_dqd3 - l73 * dqdd7_dqd3;
-        let dqdd2_dqd3: f64 = inv_d2 * t1344 - l32 * dqdd3_dqd3 - l42 * dqdd4_dqd3
-            - l52 * dqdd5_dqd3 - l62 * dqdd6_dqd3 - l72 * dqdd7_dqd3;
-        let dqdd1_dqd3: f64 = inv_d1 * t647 - l21 * dqdd2_dqd3 - l31 * dqdd3_dqd3
-            - l41 * dqdd4_dqd3 - l51 * dqdd5_dqd3 - l61 * dqdd6_dqd3 - l71 * dqdd7_dqd3;
-        let t1349: f64 = -dtau2_dqd4 - l21 * t723;
-        let t1350: f64 = -dtau3_dqd4 - l31 * t723 - l32 * t1349;
-        let t1351: f64 = -dtau4_dqd4 - l41 * t723 - l42 * t1349 - l43 * t1350;
-        let t1352: f64 = -dtau5_dqd4 - l51 * t723 - l52 * t1349 - l53 * t1350
-            - l54 * t1351;
-        let t1353: f64 = -dtau6_dqd4 - l61 * t723 - l62 * t1349 - l63 * t1350
-            - l64 * t1351 - l65 * t1352;
-        let dqdd7_dqd4: f64 = dqdd7_dtau7
-            * (-dtau7_dqd4 - l71 * t723 - l72 * t1349 - l73 * t1350 - l74 * t1351
-                - l75 * t1352 - l76 * t1353);
-        let dqdd6_dqd4: f64 = inv_d6 * t1353 - l76 * dqdd7_dqd4;
-        let dqdd5_dqd4: f64 = inv_d5 * t1352 - l65 * dqdd6_dqd4 - l75 * dqdd7_dqd4;
-        let dqdd4_dqd4: f64 = inv_d4 * t1351 - l54 * dqdd5_dqd4 - l64 * dqdd6_dqd4
-            - l74 * dqdd7_dqd4;
-        let dqdd3_dqd4: f64 = inv_d3 * t1350 - l43 * dqdd4_dqd4 - l53 * dqdd5_dqd4
-            - l63 * dqdd6_dqd4 - l73 * dqdd7_dqd4;
-        let dqdd2_dqd4: f64 = inv_d2 * t1349 - l32 * dqdd3_dqd4 - l42 * dqdd4_dqd4
-            - l52 * dqdd5_dqd4 - l62 * dqdd6_dqd4 - l72 * dqdd7_dqd4;
-        let dqdd1_dqd4: f64 = inv_d1 * t723 - l21 * dqdd2_dqd4 - l31 * dqdd3_dqd4
-            - l41 * dqdd4_dqd4 - l51 * dqdd5_dqd4 - l61 * dqdd6_dqd4 - l71 * dqdd7_dqd4;
         (
-            dtau7_dqd5,
-            dtau6_dqd5,
-            dtau5_dqd5,
-            dtau4_dqd5,
-            dtau3_dqd5,
+            dtau1_dqd1,
+            dtau1_dqd2,
+            dtau1_dqd3,
+            dtau1_dqd4,
+            dtau1_dqd5,
+            dtau1_dqd6,
+            dtau1_dqd7,
+            dtau2_dqd1,
+            dtau2_dqd2,
+            dtau2_dqd3,
+            dtau2_dqd4,
             dtau2_dqd5,
-            t774,
-            dtau7_dqd6,
-            dtau6_dqd6,
-            dtau5_dqd6,
-            dtau4_dqd6,
-            dtau3_dqd6,
             dtau2_dqd6,
-            t809,
-            dtau6_dqd7,
-            dtau5_dqd7,
-            dtau4_dqd7,
-            dtau3_dqd7,
             dtau2_dqd7,
-            t831,
+            dtau3_dqd1,
+            dtau3_dqd2,
+            dtau3_dqd3,
+            dtau3_dqd4,
+            dtau3_dqd5,
+            dtau3_dqd6,
+            dtau3_dqd7,
+            dtau4_dqd1,
+            dtau4_dqd2,
+            dtau4_dqd3,
+            dtau4_dqd4,
+            dtau4_dqd5,
+            dtau4_dqd6,
+            dtau4_dqd7,
+            dtau5_dqd1,
+            dtau5_dqd2,
+            dtau5_dqd3,
+            dtau5_dqd4,
+            dtau5_dqd5,
+            dtau5_dqd6,
+            dtau5_dqd7,
+            dtau6_dqd1,
+            dtau6_dqd2,
+            dtau6_dqd3,
+            dtau6_dqd4,
+            dtau6_dqd5,
+            dtau6_dqd6,
+            dtau6_dqd7,
+            dtau7_dqd1,
+            dtau7_dqd2,
+            dtau7_dqd3,
+            dtau7_dqd4,
+            dtau7_dqd5,
+            dtau7_dqd6,
+            t1114,
+            dtau7_dq7,
+            dtau6_dq7,
+            dtau5_dq7,
+            dtau4_dq7,
+            dtau3_dq7,
+            dtau2_dq7,
+            t1140,
             dqdd7_dq2,
             dqdd6_dq2,
             dqdd5_dq2,
@@ -11292,131 +10829,203 @@ pub fn forward_dynamics_derivatives(
             dqdd3_dq5,
             dqdd2_dq5,
             dqdd1_dq5,
+            t1161,
+            t1162,
             dqdd7_dq6,
             dqdd6_dq6,
             dqdd5_dq6,
             dqdd4_dq6,
-            dqdd3_dq6,
-            dqdd2_dq6,
-            dqdd1_dq6,
-            dqdd7_dq7,
-            dqdd6_dq7,
-            dqdd5_dq7,
-            dqdd4_dq7,
-            dqdd3_dq7,
-            dqdd2_dq7,
-            dqdd1_dq7,
-            dqdd7_dqd1,
-            dqdd6_dqd1,
-            dqdd5_dqd1,
-            dqdd4_dqd1,
-            dqdd3_dqd1,
-            dqdd2_dqd1,
-            dqdd1_dqd1,
-            dqdd7_dqd2,
-            dqdd6_dqd2,
-            dqdd5_dqd2,
-            dqdd4_dqd2,
-            dqdd3_dqd2,
-            dqdd2_dqd2,
-            dqdd1_dqd2,
-            dqdd7_dqd3,
-            dqdd6_dqd3,
-            dqdd5_dqd3,
-            dqdd4_dqd3,
-            dqdd3_dqd3,
-            dqdd2_dqd3,
-            dqdd1_dqd3,
-            dqdd7_dqd4,
-            dqdd6_dqd4,
-            dqdd5_dqd4,
-            dqdd4_dqd4,
-            dqdd3_dqd4,
-            dqdd2_dqd4,
-            dqdd1_dqd4,
         )
     };
-    let t1354: f64 = -dtau2_dqd5 - l21 * t774;
-    let t1355: f64 = -dtau3_dqd5 - l31 * t774 - l32 * t1354;
-    let t1356: f64 = -dtau4_dqd5 - l41 * t774 - l42 * t1354 - l43 * t1355;
-    let t1357: f64 = -dtau5_dqd5 - l51 * t774 - l52 * t1354 - l53 * t1355 - l54 * t1356;
-    let t1358: f64 = -dtau6_dqd5 - l61 * t774 - l62 * t1354 - l63 * t1355 - l64 * t1356
-        - l65 * t1357;
+    let dqdd3_dq6: f64 = inv_d3 * t1162 - l43 * dqdd4_dq6 - l53 * dqdd5_dq6
+        - l63 * dqdd6_dq6 - l73 * dqdd7_dq6;
+    let dqdd2_dq6: f64 = inv_d2 * t1161 - l32 * dqdd3_dq6 - l42 * dqdd4_dq6
+        - l52 * dqdd5_dq6 - l62 * dqdd6_dq6 - l72 * dqdd7_dq6;
+    let dqdd1_dq6: f64 = inv_d1 * t1114 - l21 * dqdd2_dq6 - l31 * dqdd3_dq6
+        - l41 * dqdd4_dq6 - l51 * dqdd5_dq6 - l61 * dqdd6_dq6 - l71 * dqdd7_dq6;
+    let t1166: f64 = -dtau2_dq7 - l21 * t1140;
+    let t1167: f64 = -dtau3_dq7 - l31 * t1140 - l32 * t1166;
+    let t1168: f64 = -dtau4_dq7 - l41 * t1140 - l42 * t1166 - l43 * t1167;
+    let t1169: f64 = -dtau5_dq7 - l51 * t1140 - l52 * t1166 - l53 * t1167 - l54 * t1168;
+    let t1170: f64 = -dtau6_dq7 - l61 * t1140 - l62 * t1166 - l63 * t1167 - l64 * t1168
+        - l65 * t1169;
+    let dqdd7_dq7: f64 = dqdd7_dtau7
+        * (-dtau7_dq7 - l71 * t1140 - l72 * t1166 - l73 * t1167 - l74 * t1168
+            - l75 * t1169 - l76 * t1170);
+    let dqdd6_dq7: f64 = inv_d6 * t1170 - l76 * dqdd7_dq7;
+    let dqdd5_dq7: f64 = inv_d5 * t1169 - l65 * dqdd6_dq7 - l75 * dqdd7_dq7;
+    let dqdd4_dq7: f64 = inv_d4 * t1168 - l54 * dqdd5_dq7 - l64 * dqdd6_dq7
+        - l74 * dqdd7_dq7;
+    let dqdd3_dq7: f64 = inv_d3 * t1167 - l43 * dqdd4_dq7 - l53 * dqdd5_dq7
+        - l63 * dqdd6_dq7 - l73 * dqdd7_dq7;
+    let dqdd2_dq7: f64 = inv_d2 * t1166 - l32 * dqdd3_dq7 - l42 * dqdd4_dq7
+        - l52 * dqdd5_dq7 - l62 * dqdd6_dq7 - l72 * dqdd7_dq7;
+    let dqdd1_dq7: f64 = inv_d1 * t1140 - l21 * dqdd2_dq7 - l31 * dqdd3_dq7
+        - l41 * dqdd4_dq7 - l51 * dqdd5_dq7 - l61 * dqdd6_dq7 - l71 * dqdd7_dq7;
+    let t1171: f64 = l21 * dtau1_dqd1 - dtau2_dqd1;
+    let t1172: f64 = l31 * dtau1_dqd1 - dtau3_dqd1 - l32 * t1171;
+    let t1173: f64 = l41 * dtau1_dqd1 - dtau4_dqd1 - l42 * t1171 - l43 * t1172;
+    let t1174: f64 = l51 * dtau1_dqd1 - dtau5_dqd1 - l52 * t1171 - l53 * t1172
+        - l54 * t1173;
+    let t1175: f64 = l61 * dtau1_dqd1 - dtau6_dqd1 - l62 * t1171 - l63 * t1172
+        - l64 * t1173 - l65 * t1174;
+    let dqdd7_dqd1: f64 = dqdd7_dtau7
+        * (l71 * dtau1_dqd1 - dtau7_dqd1 - l72 * t1171 - l73 * t1172 - l74 * t1173
+            - l75 * t1174 - l76 * t1175);
+    let dqdd6_dqd1: f64 = inv_d6 * t1175 - l76 * dqdd7_dqd1;
+    let dqdd5_dqd1: f64 = inv_d5 * t1174 - l65 * dqdd6_dqd1 - l75 * dqdd7_dqd1;
+    let dqdd4_dqd1: f64 = inv_d4 * t1173 - l54 * dqdd5_dqd1 - l64 * dqdd6_dqd1
+        - l74 * dqdd7_dqd1;
+    let dqdd3_dqd1: f64 = inv_d3 * t1172 - l43 * dqdd4_dqd1 - l53 * dqdd5_dqd1
+        - l63 * dqdd6_dqd1 - l73 * dqdd7_dqd1;
+    let dqdd2_dqd1: f64 = inv_d2 * t1171 - l32 * dqdd3_dqd1 - l42 * dqdd4_dqd1
+        - l52 * dqdd5_dqd1 - l62 * dqdd6_dqd1 - l72 * dqdd7_dqd1;
+    let dqdd1_dqd1: f64 = -inv_d1 * dtau1_dqd1 - l21 * dqdd2_dqd1 - l31 * dqdd3_dqd1
+        - l41 * dqdd4_dqd1 - l51 * dqdd5_dqd1 - l61 * dqdd6_dqd1 - l71 * dqdd7_dqd1;
+    let t1176: f64 = l21 * dtau1_dqd2 - dtau2_dqd2;
+    let t1177: f64 = l31 * dtau1_dqd2 - dtau3_dqd2 - l32 * t1176;
+    let t1178: f64 = l41 * dtau1_dqd2 - dtau4_dqd2 - l42 * t1176 - l43 * t1177;
+    let t1179: f64 = l51 * dtau1_dqd2 - dtau5_dqd2 - l52 * t1176 - l53 * t1177
+        - l54 * t1178;
+    let t1180: f64 = l61 * dtau1_dqd2 - dtau6_dqd2 - l62 * t1176 - l63 * t1177
+        - l64 * t1178 - l65 * t1179;
+    let dqdd7_dqd2: f64 = dqdd7_dtau7
+        * (l71 * dtau1_dqd2 - dtau7_dqd2 - l72 * t1176 - l73 * t1177 - l74 * t1178
+            - l75 * t1179 - l76 * t1180);
+    let dqdd6_dqd2: f64 = inv_d6 * t1180 - l76 * dqdd7_dqd2;
+    let dqdd5_dqd2: f64 = inv_d5 * t1179 - l65 * dqdd6_dqd2 - l75 * dqdd7_dqd2;
+    let dqdd4_dqd2: f64 = inv_d4 * t1178 - l54 * dqdd5_dqd2 - l64 * dqdd6_dqd2
+        - l74 * dqdd7_dqd2;
+    let dqdd3_dqd2: f64 = inv_d3 * t1177 - l43 * dqdd4_dqd2 - l53 * dqdd5_dqd2
+        - l63 * dqdd6_dqd2 - l73 * dqdd7_dqd2;
+    let dqdd2_dqd2: f64 = inv_d2 * t1176 - l32 * dqdd3_dqd2 - l42 * dqdd4_dqd2
+        - l52 * dqdd5_dqd2 - l62 * dqdd6_dqd2 - l72 * dqdd7_dqd2;
+    let dqdd1_dqd2: f64 = -inv_d1 * dtau1_dqd2 - l21 * dqdd2_dqd2 - l31 * dqdd3_dqd2
+        - l41 * dqdd4_dqd2 - l51 * dqdd5_dqd2 - l61 * dqdd6_dqd2 - l71 * dqdd7_dqd2;
+    let t1181: f64 = l21 * dtau1_dqd3 - dtau2_dqd3;
+    let t1182: f64 = l31 * dtau1_dqd3 - dtau3_dqd3 - l32 * t1181;
+    let t1183: f64 = l41 * dtau1_dqd3 - dtau4_dqd3 - l42 * t1181 - l43 * t1182;
+    let t1184: f64 = l51 * dtau1_dqd3 - dtau5_dqd3 - l52 * t1181 - l53 * t1182
+        - l54 * t1183;
+    let t1185: f64 = l61 * dtau1_dqd3 - dtau6_dqd3 - l62 * t1181 - l63 * t1182
+        - l64 * t1183 - l65 * t1184;
+    let dqdd7_dqd3: f64 = dqdd7_dtau7
+        * (l71 * dtau1_dqd3 - dtau7_dqd3 - l72 * t1181 - l73 * t1182 - l74 * t1183
+            - l75 * t1184 - l76 * t1185);
+    let dqdd6_dqd3: f64 = inv_d6 * t1185 - l76 * dqdd7_dqd3;
+    let dqdd5_dqd3: f64 = inv_d5 * t1184 - l65 * dqdd6_dqd3 - l75 * dqdd7_dqd3;
+    let dqdd4_dqd3: f64 = inv_d4 * t1183 - l54 * dqdd5_dqd3 - l64 * dqdd6_dqd3
+        - l74 * dqdd7_dqd3;
+    let dqdd3_dqd3: f64 = inv_d3 * t1182 - l43 * dqdd4_dqd3 - l53 * dqdd5_dqd3
+        - l63 * dqdd6_dqd3 - l73 * dqdd7_dqd3;
+    let dqdd2_dqd3: f64 = inv_d2 * t1181 - l32 * dqdd3_dqd3 - l42 * dqdd4_dqd3
+        - l52 * dqdd5_dqd3 - l62 * dqdd6_dqd3 - l72 * dqdd7_dqd3;
+    let dqdd1_dqd3: f64 = -inv_d1 * dtau1_dqd3 - l21 * dqdd2_dqd3 - l31 * dqdd3_dqd3
+        - l41 * dqdd4_dqd3 - l51 * dqdd5_dqd3 - l61 * dqdd6_dqd3 - l71 * dqdd7_dqd3;
+    let t1186: f64 = l21 * dtau1_dqd4 - dtau2_dqd4;
+    let t1187: f64 = l31 * dtau1_dqd4 - dtau3_dqd4 - l32 * t1186;
+    let t1188: f64 = l41 * dtau1_dqd4 - dtau4_dqd4 - l42 * t1186 - l43 * t1187;
+    let t1189: f64 = l51 * dtau1_dqd4 - dtau5_dqd4 - l52 * t1186 - l53 * t1187
+        - l54 * t1188;
+    let t1190: f64 = l61 * dtau1_dqd4 - dtau6_dqd4 - l62 * t1186 - l63 * t1187
+        - l64 * t1188 - l65 * t1189;
+    let dqdd7_dqd4: f64 = dqdd7_dtau7
+        * (l71 * dtau1_dqd4 - dtau7_dqd4 - l72 * t1186 - l73 * t1187 - l74 * t1188
+            - l75 * t1189 - l76 * t1190);
+    let dqdd6_dqd4: f64 = inv_d6 * t1190 - l76 * dqdd7_dqd4;
+    let dqdd5_dqd4: f64 = inv_d5 * t1189 - l65 * dqdd6_dqd4 - l75 * dqdd7_dqd4;
+    let dqdd4_dqd4: f64 = inv_d4 * t1188 - l54 * dqdd5_dqd4 - l64 * dqdd6_dqd4
+        - l74 * dqdd7_dqd4;
+    let dqdd3_dqd4: f64 = inv_d3 * t1187 - l43 * dqdd4_dqd4 - l53 * dqdd5_dqd4
+        - l63 * dqdd6_dqd4 - l73 * dqdd7_dqd4;
+    let dqdd2_dqd4: f64 = inv_d2 * t1186 - l32 * dqdd3_dqd4 - l42 * dqdd4_dqd4
+        - l52 * dqdd5_dqd4 - l62 * dqdd6_dqd4 - l72 * dqdd7_dqd4;
+    let dqdd1_dqd4: f64 = -inv_d1 * dtau1_dqd4 - l21 * dqdd2_dqd4 - l31 * dqdd3_dqd4
+        - l41 * dqdd4_dqd4 - l51 * dqdd5_dqd4 - l61 * dqdd6_dqd4 - l71 * dqdd7_dqd4;
+    let t1191: f64 = l21 * dtau1_dqd5 - dtau2_dqd5;
+    let t1192: f64 = l31 * dtau1_dqd5 - dtau3_dqd5 - l32 * t1191;
+    let t1193: f64 = l41 * dtau1_dqd5 - dtau4_dqd5 - l42 * t1191 - l43 * t1192;
+    let t1194: f64 = l51 * dtau1_dqd5 - dtau5_dqd5 - l52 * t1191 - l53 * t1192
+        - l54 * t1193;
+    let t1195: f64 = l61 * dtau1_dqd5 - dtau6_dqd5 - l62 * t1191 - l63 * t1192
+        - l64 * t1193 - l65 * t1194;
     let dqdd7_dqd5: f64 = dqdd7_dtau7
-        * (-dtau7_dqd5 - l71 * t774 - l72 * t1354 - l73 * t1355 - l74 * t1356
-            - l75 * t1357 - l76 * t1358);
-    let dqdd6_dqd5: f64 = inv_d6 * t1358 - l76 * dqdd7_dqd5;
-    let dqdd5_dqd5: f64 = inv_d5 * t1357 - l65 * dqdd6_dqd5 - l75 * dqdd7_dqd5;
-    let dqdd4_dqd5: f64 = inv_d4 * t1356 - l54 * dqdd5_dqd5 - l64 * dqdd6_dqd5
+        * (l71 * dtau1_dqd5 - dtau7_dqd5 - l72 * t1191 - l73 * t1192 - l74 * t1193
+            - l75 * t1194 - l76 * t1195);
+    let dqdd6_dqd5: f64 = inv_d6 * t1195 - l76 * dqdd7_dqd5;
+    let dqdd5_dqd5: f64 = inv_d5 * t1194 - l65 * dqdd6_dqd5 - l75 * dqdd7_dqd5;
+    let dqdd4_dqd5: f64 = inv_d4 * t1193 - l54 * dqdd5_dqd5 - l64 * dqdd6_dqd5
         - l74 * dqdd7_dqd5;
-    let dqdd3_dqd5: f64 = inv_d3 * t1355 - l43 * dqdd4_dqd5 - l53 * dqdd5_dqd5
+    let dqdd3_dqd5: f64 = inv_d3 * t1192 - l43 * dqdd4_dqd5 - l53 * dqdd5_dqd5
         - l63 * dqdd6_dqd5 - l73 * dqdd7_dqd5;
-    let dqdd2_dqd5: f64 = inv_d2 * t1354 - l32 * dqdd3_dqd5 - l42 * dqdd4_dqd5
+    let dqdd2_dqd5: f64 = inv_d2 * t1191 - l32 * dqdd3_dqd5 - l42 * dqdd4_dqd5
         - l52 * dqdd5_dqd5 - l62 * dqdd6_dqd5 - l72 * dqdd7_dqd5;
-    let dqdd1_dqd5: f64 = inv_d1 * t774 - l21 * dqdd2_dqd5 - l31 * dqdd3_dqd5
+    let dqdd1_dqd5: f64 = -inv_d1 * dtau1_dqd5 - l21 * dqdd2_dqd5 - l31 * dqdd3_dqd5
         - l41 * dqdd4_dqd5 - l51 * dqdd5_dqd5 - l61 * dqdd6_dqd5 - l71 * dqdd7_dqd5;
-    let t1359: f64 = -dtau2_dqd6 - l21 * t809;
-    let t1360: f64 = -dtau3_dqd6 - l31 * t809 - l32 * t1359;
-    let t1361: f64 = -dtau4_dqd6 - l41 * t809 - l42 * t1359 - l43 * t1360;
-    let t1362: f64 = -dtau5_dqd6 - l51 * t809 - l52 * t1359 - l53 * t1360 - l54 * t1361;
-    let t1363: f64 = -dtau6_dqd6 - l61 * t809 - l62 * t1359 - l63 * t1360 - l64 * t1361
-        - l65 * t1362;
+    let t1196: f64 = l21 * dtau1_dqd6 - dtau2_dqd6;
+    let t1197: f64 = l31 * dtau1_dqd6 - dtau3_dqd6 - l32 * t1196;
+    let t1198: f64 = l41 * dtau1_dqd6 - dtau4_dqd6 - l42 * t1196 - l43 * t1197;
+    let t1199: f64 = l51 * dtau1_dqd6 - dtau5_dqd6 - l52 * t1196 - l53 * t1197
+        - l54 * t1198;
+    let t1200: f64 = l61 * dtau1_dqd6 - dtau6_dqd6 - l62 * t1196 - l63 * t1197
+        - l64 * t1198 - l65 * t1199;
     let dqdd7_dqd6: f64 = dqdd7_dtau7
-        * (-dtau7_dqd6 - l71 * t809 - l72 * t1359 - l73 * t1360 - l74 * t1361
-            - l75 * t1362 - l76 * t1363);
-    let dqdd6_dqd6: f64 = inv_d6 * t1363 - l76 * dqdd7_dqd6;
-    let dqdd5_dqd6: f64 = inv_d5 * t1362 - l65 * dqdd6_dqd6 - l75 * dqdd7_dqd6;
-    let dqdd4_dqd6: f64 = inv_d4 * t1361 - l54 * dqdd5_dqd6 - l64 * dqdd6_dqd6
+        * (l71 * dtau1_dqd6 - dtau7_dqd6 - l72 * t1196 - l73 * t1197 - l74 * t1198
+            - l75 * t1199 - l76 * t1200);
+    let dqdd6_dqd6: f64 = inv_d6 * t1200 - l76 * dqdd7_dqd6;
+    let dqdd5_dqd6: f64 = inv_d5 * t1199 - l65 * dqdd6_dqd6 - l75 * dqdd7_dqd6;
+    let dqdd4_dqd6: f64 = inv_d4 * t1198 - l54 * dqdd5_dqd6 - l64 * dqdd6_dqd6
         - l74 * dqdd7_dqd6;
-    let dqdd3_dqd6: f64 = inv_d3 * t1360 - l43 * dqdd4_dqd6 - l53 * dqdd5_dqd6
+    let dqdd3_dqd6: f64 = inv_d3 * t1197 - l43 * dqdd4_dqd6 - l53 * dqdd5_dqd6
         - l63 * dqdd6_dqd6 - l73 * dqdd7_dqd6;
-    let dqdd2_dqd6: f64 = inv_d2 * t1359 - l32 * dqdd3_dqd6 - l42 * dqdd4_dqd6
+    let dqdd2_dqd6: f64 = inv_d2 * t1196 - l32 * dqdd3_dqd6 - l42 * dqdd4_dqd6
         - l52 * dqdd5_dqd6 - l62 * dqdd6_dqd6 - l72 * dqdd7_dqd6;
-    let dqdd1_dqd6: f64 = inv_d1 * t809 - l21 * dqdd2_dqd6 - l31 * dqdd3_dqd6
+    let dqdd1_dqd6: f64 = -inv_d1 * dtau1_dqd6 - l21 * dqdd2_dqd6 - l31 * dqdd3_dqd6
         - l41 * dqdd4_dqd6 - l51 * dqdd5_dqd6 - l61 * dqdd6_dqd6 - l71 * dqdd7_dqd6;
-    let t1364: f64 = -dtau2_dqd7 - l21 * t831;
-    let t1365: f64 = -dtau3_dqd7 - l31 * t831 - l32 * t1364;
-    let t1366: f64 = -dtau4_dqd7 - l41 * t831 - l42 * t1364 - l43 * t1365;
-    let t1367: f64 = -dtau5_dqd7 - l51 * t831 - l52 * t1364 - l53 * t1365 - l54 * t1366;
-    let t1368: f64 = -dtau6_dqd7 - l61 * t831 - l62 * t1364 - l63 * t1365 - l64 * t1366
-        - l65 * t1367;
+    let t1201: f64 = l21 * dtau1_dqd7 - dtau2_dqd7;
+    let t1202: f64 = l31 * dtau1_dqd7 - dtau3_dqd7 - l32 * t1201;
+    let t1203: f64 = l41 * dtau1_dqd7 - dtau4_dqd7 - l42 * t1201 - l43 * t1202;
+    let t1204: f64 = l51 * dtau1_dqd7 - dtau5_dqd7 - l52 * t1201 - l53 * t1202
+        - l54 * t1203;
+    let t1205: f64 = l61 * dtau1_dqd7 - dtau6_dqd7 - l62 * t1201 - l63 * t1202
+        - l64 * t1203 - l65 * t1204;
     let dqdd7_dqd7: f64 = dqdd7_dtau7
-        * (-l71 * t831 - l72 * t1364 - l73 * t1365 - l74 * t1366 - l75 * t1367
-            - l76 * t1368);
-    let dqdd6_dqd7: f64 = inv_d6 * t1368 - l76 * dqdd7_dqd7;
-    let dqdd5_dqd7: f64 = inv_d5 * t1367 - l65 * dqdd6_dqd7 - l75 * dqdd7_dqd7;
-    let dqdd4_dqd7: f64 = inv_d4 * t1366 - l54 * dqdd5_dqd7 - l64 * dqdd6_dqd7
+        * (l71 * dtau1_dqd7 - l72 * t1201 - l73 * t1202 - l74 * t1203 - l75 * t1204
+            - l76 * t1205);
+    let dqdd6_dqd7: f64 = inv_d6 * t1205 - l76 * dqdd7_dqd7;
+    let dqdd5_dqd7: f64 = inv_d5 * t1204 - l65 * dqdd6_dqd7 - l75 * dqdd7_dqd7;
+    let dqdd4_dqd7: f64 = inv_d4 * t1203 - l54 * dqdd5_dqd7 - l64 * dqdd6_dqd7
         - l74 * dqdd7_dqd7;
-    let dqdd3_dqd7: f64 = inv_d3 * t1365 - l43 * dqdd4_dqd7 - l53 * dqdd5_dqd7
+    let dqdd3_dqd7: f64 = inv_d3 * t1202 - l43 * dqdd4_dqd7 - l53 * dqdd5_dqd7
         - l63 * dqdd6_dqd7 - l73 * dqdd7_dqd7;
-    let dqdd2_dqd7: f64 = inv_d2 * t1364 - l32 * dqdd3_dqd7 - l42 * dqdd4_dqd7
+    let dqdd2_dqd7: f64 = inv_d2 * t1201 - l32 * dqdd3_dqd7 - l42 * dqdd4_dqd7
         - l52 * dqdd5_dqd7 - l62 * dqdd6_dqd7 - l72 * dqdd7_dqd7;
-    let dqdd1_dqd7: f64 = inv_d1 * t831 - l21 * dqdd2_dqd7 - l31 * dqdd3_dqd7
+    let dqdd1_dqd7: f64 = -inv_d1 * dtau1_dqd7 - l21 * dqdd2_dqd7 - l31 * dqdd3_dqd7
         - l41 * dqdd4_dqd7 - l51 * dqdd5_dqd7 - l61 * dqdd6_dqd7 - l71 * dqdd7_dqd7;
-    let t1369: f64 = l21 * l32 - l31;
-    let t1370: f64 = l21 * l42 - l41 - l43 * t1369;
-    let t1371: f64 = l21 * l52 - l51 - l53 * t1369 - l54 * t1370;
-    let t1372: f64 = l21 * l62 - l61 - l63 * t1369 - l64 * t1370 - l65 * t1371;
+    let t1206: f64 = l21 * l32 - l31;
+    let t1207: f64 = l21 * l42 - l41 - l43 * t1206;
+    let t1208: f64 = l21 * l52 - l51 - l53 * t1206 - l54 * t1207;
+    let t1209: f64 = l21 * l62 - l61 - l63 * t1206 - l64 * t1207 - l65 * t1208;
     let dqdd7_dtau1: f64 = dqdd7_dtau7
-        * (l21 * l72 - l71 - l73 * t1369 - l74 * t1370 - l75 * t1371 - l76 * t1372);
-    let dqdd6_dtau1: f64 = inv_d6 * t1372 - l76 * dqdd7_dtau1;
-    let dqdd5_dtau1: f64 = inv_d5 * t1371 - l65 * dqdd6_dtau1 - l75 * dqdd7_dtau1;
-    let dqdd4_dtau1: f64 = inv_d4 * t1370 - l54 * dqdd5_dtau1 - l64 * dqdd6_dtau1
+        * (l21 * l72 - l71 - l73 * t1206 - l74 * t1207 - l75 * t1208 - l76 * t1209);
+    let dqdd6_dtau1: f64 = inv_d6 * t1209 - l76 * dqdd7_dtau1;
+    let dqdd5_dtau1: f64 = inv_d5 * t1208 - l65 * dqdd6_dtau1 - l75 * dqdd7_dtau1;
+    let dqdd4_dtau1: f64 = inv_d4 * t1207 - l54 * dqdd5_dtau1 - l64 * dqdd6_dtau1
         - l74 * dqdd7_dtau1;
-    let dqdd3_dtau1: f64 = inv_d3 * t1369 - l43 * dqdd4_dtau1 - l53 * dqdd5_dtau1
+    let dqdd3_dtau1: f64 = inv_d3 * t1206 - l43 * dqdd4_dtau1 - l53 * dqdd5_dtau1
         - l63 * dqdd6_dtau1 - l73 * dqdd7_dtau1;
     let dqdd2_dtau1: f64 = -l21 * inv_d2 - l32 * dqdd3_dtau1 - l42 * dqdd4_dtau1
         - l52 * dqdd5_dtau1 - l62 * dqdd6_dtau1 - l72 * dqdd7_dtau1;
     let dqdd1_dtau1: f64 = inv_d1 - l21 * dqdd2_dtau1 - l31 * dqdd3_dtau1
         - l41 * dqdd4_dtau1 - l51 * dqdd5_dtau1 - l61 * dqdd6_dtau1 - l71 * dqdd7_dtau1;
-    let t1373: f64 = l32 * l43 - l42;
-    let t1374: f64 = l32 * l53 - l52 - l54 * t1373;
-    let t1375: f64 = l32 * l63 - l62 - l64 * t1373 - l65 * t1374;
+    let t1210: f64 = l32 * l43 - l42;
+    let t1211: f64 = l32 * l53 - l52 - l54 * t1210;
+    let t1212: f64 = l32 * l63 - l62 - l64 * t1210 - l65 * t1211;
     let dqdd7_dtau2: f64 = dqdd7_dtau7
-        * (l32 * l73 - l72 - l74 * t1373 - l75 * t1374 - l76 * t1375);
-    let dqdd6_dtau2: f64 = inv_d6 * t1375 - l76 * dqdd7_dtau2;
-    let dqdd5_dtau2: f64 = inv_d5 * t1374 - l65 * dqdd6_dtau2 - l75 * dqdd7_dtau2;
-    let dqdd4_dtau2: f64 = inv_d4 * t1373 - l54 * dqdd5_dtau2 - l64 * dqdd6_dtau2
+        * (l32 * l73 - l72 - l74 * t1210 - l75 * t1211 - l76 * t1212);
+    let dqdd6_dtau2: f64 = inv_d6 * t1212 - l76 * dqdd7_dtau2;
+    let dqdd5_dtau2: f64 = inv_d5 * t1211 - l65 * dqdd6_dtau2 - l75 * dqdd7_dtau2;
+    let dqdd4_dtau2: f64 = inv_d4 * t1210 - l54 * dqdd5_dtau2 - l64 * dqdd6_dtau2
         - l74 * dqdd7_dtau2;
     let dqdd3_dtau2: f64 = -l32 * inv_d3 - l43 * dqdd4_dtau2 - l53 * dqdd5_dtau2
         - l63 * dqdd6_dtau2 - l73 * dqdd7_dtau2;
@@ -11424,11 +11033,11 @@ pub fn forward_dynamics_derivatives(
         - l52 * dqdd5_dtau2 - l62 * dqdd6_dtau2 - l72 * dqdd7_dtau2;
     let dqdd1_dtau2: f64 = -l21 * dqdd2_dtau2 - l31 * dqdd3_dtau2 - l41 * dqdd4_dtau2
         - l51 * dqdd5_dtau2 - l61 * dqdd6_dtau2 - l71 * dqdd7_dtau2;
-    let t1376: f64 = l43 * l54 - l53;
-    let t1377: f64 = l43 * l64 - l63 - l65 * t1376;
-    let dqdd7_dtau3: f64 = dqdd7_dtau7 * (l43 * l74 - l73 - l75 * t1376 - l76 * t1377);
-    let dqdd6_dtau3: f64 = inv_d6 * t1377 - l76 * dqdd7_dtau3;
-    let dqdd5_dtau3: f64 = inv_d5 * t1376 - l65 * dqdd6_dtau3 - l75 * dqdd7_dtau3;
+    let t1213: f64 = l43 * l54 - l53;
+    let t1214: f64 = l43 * l64 - l63 - l65 * t1213;
+    let dqdd7_dtau3: f64 = dqdd7_dtau7 * (l43 * l74 - l73 - l75 * t1213 - l76 * t1214);
+    let dqdd6_dtau3: f64 = inv_d6 * t1214 - l76 * dqdd7_dtau3;
+    let dqdd5_dtau3: f64 = inv_d5 * t1213 - l65 * dqdd6_dtau3 - l75 * dqdd7_dtau3;
     let dqdd4_dtau3: f64 = -l43 * inv_d4 - l54 * dqdd5_dtau3 - l64 * dqdd6_dtau3
         - l74 * dqdd7_dtau3;
     let dqdd3_dtau3: f64 = inv_d3 - l43 * dqdd4_dtau3 - l53 * dqdd5_dtau3
@@ -11437,9 +11046,9 @@ pub fn forward_dynamics_derivatives(
         - l62 * dqdd6_dtau3 - l72 * dqdd7_dtau3;
     let dqdd1_dtau3: f64 = -l21 * dqdd2_dtau3 - l31 * dqdd3_dtau3 - l41 * dqdd4_dtau3
         - l51 * dqdd5_dtau3 - l61 * dqdd6_dtau3 - l71 * dqdd7_dtau3;
-    let t1378: f64 = l54 * l65 - l64;
-    let dqdd7_dtau4: f64 = dqdd7_dtau7 * (l54 * l75 - l74 - l76 * t1378);
-    let dqdd6_dtau4: f64 = inv_d6 * t1378 - l76 * dqdd7_dtau4;
+    let t1215: f64 = l54 * l65 - l64;
+    let dqdd7_dtau4: f64 = dqdd7_dtau7 * (l54 * l75 - l74 - l76 * t1215);
+    let dqdd6_dtau4: f64 = inv_d6 * t1215 - l76 * dqdd7_dtau4;
     let dqdd5_dtau4: f64 = -l54 * inv_d5 - l65 * dqdd6_dtau4 - l75 * dqdd7_dtau4;
     let dqdd4_dtau4: f64 = inv_d4 - l54 * dqdd5_dtau4 - l64 * dqdd6_dtau4
         - l74 * dqdd7_dtau4;

@@ -866,15 +866,19 @@ pub fn inverse_dynamics_loaded(
 
 /// The derivatives of `inverse_dynamics` at a motion: `(∂τ/∂q, ∂τ/∂q̇)`, row `i`, column `j` the derivative of `τᵢ` by `qⱼ` (by `q̇ⱼ`): N·m/rad and N·m·s/rad (N/m, N·s/m for prismatic joints).
 ///
-/// `∂τ/∂q̈` is `M(q)` (`mass_matrix`). Viscous friction is in `∂τ/∂q̇`; Coulomb friction, `coulomb · sign(q̇)`, is constant away from `q̇ = 0` and adds nothing, at `q̇ = 0` too, where `τ` jumps and has no derivative. Exact: the torques' own expression graph, differentiated.
+/// `∂τ/∂q̈` is `M(q)` (`mass_matrix`). Viscous friction is in `∂τ/∂q̇`; Coulomb friction, `coulomb · sign(q̇)`, is constant away from `q̇ = 0` and adds nothing, at `q̇ = 0` too, where `τ` jumps and has no derivative. Exact: the torques' own expression graph differentiated, or, where it takes fewer operations, `∂τ/∂q̇ = 2C(q, q̇) + diag(viscous)` from the Christoffel symbols of `M`.
 ///
 /// Steps:
 /// 1. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
 /// 2. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
 /// 3. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
-/// 4. `∂τ/∂qⱼ` and `∂τ/∂q̇ⱼ` by differentiating the torques' graph, each derivative named after what it differentiates (`dtau1_dq2`, `dw3z_dqd1`).
+/// 4. `∂τ/∂qⱼ` by differentiating the torques' graph, each derivative named after what it differentiates (`dtau1_dq2`, `dw3z_dq1`).
+/// 5. Each joint frame in the one before it: its placement, then its joint's motion.
+/// 6. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
+/// 7. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
+/// 8. `∂τ/∂q̇ = 2C + diag(viscous)`: `∂M/∂qₖ` by differentiating the graph of `M`, the Christoffel symbols `∂M_ij/∂q_k + ∂M_ik/∂q_j − ∂M_jk/∂q_i` contracted with `q̇`, and the viscous friction on the diagonal (`dtau1_dqd2`).
 ///
-/// Computed in the unrolled Newton–Euler (236 mul, 165 add, 0 div, 2 trig).
+/// Computed in the unrolled recursion (177 mul, 140 add, 0 div, 2 trig; the unrolled Newton–Euler would take 236 mul, 165 add, 0 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -953,24 +957,45 @@ pub fn inverse_dynamics_derivatives(
     let n2x: f64 = t20 + t21 + idw2x + t24 - qd[1] * iw2y;
     let n2y: f64 = t22 + t23 - 0.002_200_9 * ac3z + idw2y + qd[1] * iw2x + t25
         - 0.000_076_388 * u2_31;
+    let t26: f64 = 0.000_000_818_283_333_333_333_3 * c3;
+    let t27: f64 = 0.000_098_738_581_666_666_7 * s3;
+    let t28: f64 = 0.000_000_818_283_333_333_333_3 * s3;
+    let t29: f64 = 0.000_098_738_581_666_666_7 * c3;
+    let t30: f64 = c3 * t26;
+    let t31: f64 = s3 * t27;
+    let ir3_11: f64 = t30 + t31;
+    let t32: f64 = s3 * t26;
+    let t33: f64 = c3 * t27;
+    let ir3_12: f64 = t32 - t33;
+    let t34: f64 = c3 * t28;
+    let t35: f64 = s3 * t29;
+    let t36: f64 = s3 * t28;
+    let t37: f64 = c3 * t29;
+    let ir3_22: f64 = t36 + t37;
+    let dm23_dq3: f64 = -0.000_145_259_400_000_000_01 * s3;
+    let ic2_12: f64 = ir3_12 + dm23_dq3;
+    let t38: f64 = t34 - t35 + dm23_dq3;
+    let ic2_11: f64 = ir3_11 + 0.000_001_187_253_333_333_333_2;
+    let ic2_22: f64 = ir3_22 + 0.000_290_518_800_000_000_03 * c3
+        + 0.000_388_561_293_333_333_37;
     let ddw2y_dq2: f64 = -t1 - t2;
     let du2_21_dq2: f64 = t4 - w2x * w2x;
     let du2_31_dq2: f64 = t2 - ddw2y_dq2;
-    let t26: f64 = a2y + 0.26 * t5;
-    let t27: f64 = 0.13 * du2_21_dq2 - a2x;
+    let t39: f64 = a2y + 0.26 * t5;
+    let t40: f64 = 0.13 * du2_21_dq2 - a2x;
     let da3z_dq2: f64 = 0.13 * du2_31_dq2;
     let dw3y_dq2: f64 = -t8 - t9;
-    let da3x_dq2: f64 = c3 * t26 + s3 * t27;
-    let da3y_dq2: f64 = c3 * t27 - s3 * t26;
-    let t28: f64 = qd[2] * dw3y_dq2;
-    let ddw3x_dq2: f64 = t12 + s3 * ddw2y_dq2 + t28;
+    let da3x_dq2: f64 = c3 * t39 + s3 * t40;
+    let da3y_dq2: f64 = c3 * t40 - s3 * t39;
+    let t41: f64 = qd[2] * dw3y_dq2;
+    let ddw3x_dq2: f64 = t12 + s3 * ddw2y_dq2 + t41;
     let ddw3y_dq2: f64 = c3 * ddw2y_dq2 - t11 - t16;
     let du3_21_dq2: f64 = t17 + w3x * dw3y_dq2;
     let du3_31_dq2: f64 = t18 - ddw3y_dq2;
-    let t29: f64 = -0.132 * w3y * dw3y_dq2;
-    let dac3x_dq2: f64 = da3x_dq2 + t29;
-    let t30: f64 = 0.066 * du3_21_dq2;
-    let dac3y_dq2: f64 = da3y_dq2 + t30;
+    let t42: f64 = -0.132 * w3y * dw3y_dq2;
+    let dac3x_dq2: f64 = da3x_dq2 + t42;
+    let t43: f64 = 0.066 * du3_21_dq2;
+    let dac3y_dq2: f64 = da3y_dq2 + t43;
     let dac3z_dq2: f64 = da3z_dq2 + 0.066 * du3_31_dq2;
     let df3x_dq2: f64 = 0.01693 * dac3x_dq2;
     let df3y_dq2: f64 = 0.01693 * dac3y_dq2;
@@ -978,106 +1003,58 @@ pub fn inverse_dynamics_derivatives(
     let didw3y_dq2: f64 = 0.000_024_991_501_666_666_682 * ddw3y_dq2;
     let diw3x_dq2: f64 = 0.000_000_818_283_333_333_333_3 * w3y;
     let diw3y_dq2: f64 = 0.000_024_991_501_666_666_682 * dw3y_dq2;
-    let t31: f64 = iw3z * dw3y_dq2 - w3z * diw3y_dq2;
-    let t32: f64 = w3z * diw3x_dq2 - t19;
-    let t33: f64 = w3y * iw3y + w3x * diw3y_dq2 - (iw3x * dw3y_dq2 + w3y * diw3x_dq2);
-    let dn3x_dq2: f64 = didw3x_dq2 + t31;
-    let dn3y_dq2: f64 = didw3y_dq2 + t32 - 0.001_117_38 * dac3z_dq2;
-    let dtau3_dq2: f64 = t33 + 0.001_117_38 * dac3y_dq2;
+    let t44: f64 = iw3z * dw3y_dq2 - w3z * diw3y_dq2;
+    let t45: f64 = w3z * diw3x_dq2 - t19;
+    let t46: f64 = w3y * iw3y + w3x * diw3y_dq2 - (iw3x * dw3y_dq2 + w3y * diw3x_dq2);
+    let dn3x_dq2: f64 = didw3x_dq2 + t44;
+    let dn3y_dq2: f64 = didw3y_dq2 + t45 - 0.001_117_38 * dac3z_dq2;
+    let dtau3_dq2: f64 = t46 + 0.001_117_38 * dac3y_dq2;
     let dac2y_dq2: f64 = 0.065 * du2_21_dq2 - a2x;
     let didw2x_dq2: f64 = 0.000_001_187_253_333_333_333_2 * dw2y;
     let didw2y_dq2: f64 = 0.000_026_056_293_333_333_34 * ddw2y_dq2;
     let diw2x_dq2: f64 = 0.000_001_187_253_333_333_333_2 * w2y;
-    let t34: f64 = 0.000_026_056_293_333_333_34 * w2x;
-    let dn2x_dq2: f64 = c3 * dn3x_dq2 - s3 * dn3y_dq2 + didw2x_dq2 + t25 + qd[1] * t34;
+    let t47: f64 = 0.000_026_056_293_333_333_34 * w2x;
+    let dn2x_dq2: f64 = c3 * dn3x_dq2 - s3 * dn3y_dq2 + didw2x_dq2 + t25 + qd[1] * t47;
     let dn2y_dq2: f64 = s3 * dn3x_dq2 + c3 * dn3y_dq2 - 0.002_200_9 * dac3z_dq2
         + didw2y_dq2 + qd[1] * diw2x_dq2 - t24 - 0.000_076_388 * du2_31_dq2;
     let dtau2_dq2: f64 = dtau3_dq2 + 0.13 * (s3 * df3x_dq2 + c3 * df3y_dq2) + w2y * iw2y
-        - w2x * t34 - (w2y * diw2x_dq2 - w2x * iw2x) + 0.001_175_2 * dac2y_dq2;
+        - w2x * t47 - (w2y * diw2x_dq2 - w2x * iw2x) + 0.001_175_2 * dac2y_dq2;
     let dtau1_dq2: f64 = c2 * n2x + s2 * dn2x_dq2 + c2 * dn2y_dq2 - s2 * n2y;
     let da3y_dq3: f64 = -t14 - t15;
-    let ddw3x_dq3: f64 = t13 + t28;
+    let ddw3x_dq3: f64 = t13 + t41;
     let ddw3y_dq3: f64 = -t10 - t11 - t16;
     let du3_31_dq3: f64 = t18 - ddw3y_dq3;
-    let dac3x_dq3: f64 = a3y + t29;
-    let dac3y_dq3: f64 = t30 + da3y_dq3;
+    let dac3x_dq3: f64 = a3y + t42;
+    let dac3y_dq3: f64 = t43 + da3y_dq3;
     let df3x_dq3: f64 = 0.01693 * dac3x_dq3;
     let df3y_dq3: f64 = 0.01693 * dac3y_dq3;
     let didw3x_dq3: f64 = 0.000_000_818_283_333_333_333_3 * ddw3x_dq3;
     let didw3y_dq3: f64 = 0.000_024_991_501_666_666_682 * ddw3y_dq3;
-    let dn3x_dq3: f64 = t31 + didw3x_dq3;
-    let dn3y_dq3: f64 = t32 + didw3y_dq3 - 0.000_073_747_08 * du3_31_dq3;
-    let dtau3_dq3: f64 = t33 + 0.001_117_38 * dac3y_dq3;
+    let dn3x_dq3: f64 = t44 + didw3x_dq3;
+    let dn3y_dq3: f64 = t45 + didw3y_dq3 - 0.000_073_747_08 * du3_31_dq3;
+    let dtau3_dq3: f64 = t46 + 0.001_117_38 * dac3y_dq3;
     let dn2x_dq3: f64 = c3 * dn3x_dq3 - t22 - (t23 + s3 * dn3y_dq3);
     let dn2y_dq3: f64 = t20 + s3 * dn3x_dq3 + t21 + c3 * dn3y_dq3
         - 0.000_145_259_400_000_000_01 * du3_31_dq3;
     let dtau2_dq3: f64 = dtau3_dq3
         + 0.13 * (c3 * f3x + s3 * df3x_dq3 + c3 * df3y_dq3 - s3 * f3y);
     let dtau1_dq3: f64 = s2 * dn2x_dq3 + c2 * dn2y_dq3;
-    let ddw2x_dqd1: f64 = c2 * qd[1];
-    let t35: f64 = s2 * qd[1];
-    let du2_21_dqd1: f64 = s2 * w2y + c2 * w2x;
-    let t36: f64 = 0.26 * c2 * w2y;
-    let t37: f64 = 0.13 * du2_21_dqd1;
-    let da3z_dqd1: f64 = 0.26 * t35;
-    let dw3x_dqd1: f64 = s2 * c3 + c2 * s3;
-    let dw3y_dqd1: f64 = c2 * c3 - s2 * s3;
-    let da3x_dqd1: f64 = s3 * t37 - c3 * t36;
-    let da3y_dqd1: f64 = s3 * t36 + c3 * t37;
-    let ddw3x_dqd1: f64 = c3 * ddw2x_dqd1 - s3 * t35 + qd[2] * dw3y_dqd1;
-    let ddw3y_dqd1: f64 = -s3 * ddw2x_dqd1 - c3 * t35 - qd[2] * dw3x_dqd1;
-    let du3_21_dqd1: f64 = w3y * dw3x_dqd1 + w3x * dw3y_dqd1;
-    let du3_31_dqd1: f64 = w3z * dw3x_dqd1 - ddw3y_dqd1;
-    let dac3x_dqd1: f64 = da3x_dqd1 - 0.132 * w3y * dw3y_dqd1;
-    let dac3y_dqd1: f64 = da3y_dqd1 + 0.066 * du3_21_dqd1;
-    let dac3z_dqd1: f64 = da3z_dqd1 + 0.066 * du3_31_dqd1;
-    let df3x_dqd1: f64 = 0.01693 * dac3x_dqd1;
-    let df3y_dqd1: f64 = 0.01693 * dac3y_dqd1;
-    let didw3x_dqd1: f64 = 0.000_000_818_283_333_333_333_3 * ddw3x_dqd1;
-    let didw3y_dqd1: f64 = 0.000_024_991_501_666_666_682 * ddw3y_dqd1;
-    let diw3x_dqd1: f64 = 0.000_000_818_283_333_333_333_3 * dw3x_dqd1;
-    let diw3y_dqd1: f64 = 0.000_024_991_501_666_666_682 * dw3y_dqd1;
-    let dn3x_dqd1: f64 = didw3x_dqd1 + iw3z * dw3y_dqd1 - w3z * diw3y_dqd1;
-    let dn3y_dqd1: f64 = didw3y_dqd1 + w3z * diw3x_dqd1 - iw3z * dw3x_dqd1
-        - 0.001_117_38 * dac3z_dqd1;
-    let dtau3_dqd1: f64 = iw3y * dw3x_dqd1 + w3x * diw3y_dqd1
-        - (iw3x * dw3y_dqd1 + w3y * diw3x_dqd1) + 0.001_117_38 * dac3y_dqd1;
-    let didw2x_dqd1: f64 = 0.000_001_187_253_333_333_333_2 * ddw2x_dqd1;
-    let diw2x_dqd1: f64 = 0.000_001_187_253_333_333_333_2 * s2;
-    let diw2y_dqd1: f64 = 0.000_026_056_293_333_333_34 * c2;
-    let dn2x_dqd1: f64 = c3 * dn3x_dqd1 - s3 * dn3y_dqd1 + didw2x_dqd1 + c2 * iw2z
-        - qd[1] * diw2y_dqd1;
-    let dn2y_dqd1: f64 = s3 * dn3x_dqd1 + c3 * dn3y_dqd1 - 0.002_200_9 * dac3z_dqd1
-        + qd[1] * diw2x_dqd1 - s2 * iw2z - 0.000_178_832_293_333_333_34 * t35;
-    let dtau2_dqd1: f64 = dtau3_dqd1 + 0.13 * (s3 * df3x_dqd1 + c3 * df3y_dqd1)
-        + s2 * iw2y + w2x * diw2y_dqd1 - (c2 * iw2x + w2y * diw2x_dqd1)
-        + 0.000_076_388 * du2_21_dqd1;
-    let dtau1_dqd1: f64 = s2 * dn2x_dqd1 + c2 * dn2y_dqd1;
-    let t38: f64 = 0.26 * qd[1];
-    let da3z_dqd2: f64 = 0.26 * w2x;
-    let da3x_dqd2: f64 = -c3 * t38;
-    let da3y_dqd2: f64 = s3 * t38;
-    let du3_31_dqd2: f64 = w3x - dw3y_dq2;
-    let dac3x_dqd3: f64 = -0.132 * w3z;
-    let dac3x_dqd2: f64 = da3x_dqd2 + dac3x_dqd3;
-    let dac3z_dqd2: f64 = da3z_dqd2 + 0.066 * du3_31_dqd2;
-    let df3x_dqd2: f64 = 0.01693 * dac3x_dqd2;
-    let df3y_dqd2: f64 = 0.01693 * da3y_dqd2;
-    let dtau3_dqd2: f64 = 0.001_117_38 * da3y_dqd2;
-    let dn3y_dqd2: f64 = diw3y_dq2 - 0.000_024_173_218_333_333_35 * w3x
-        - 0.001_117_38 * dac3z_dqd2;
-    let t39: f64 = c3 * diw3x_dq2;
-    let t40: f64 = s3 * diw3x_dq2;
-    let dtau2_dqd2: f64 = dtau3_dqd2 + 0.13 * (s3 * df3x_dqd2 + c3 * df3y_dqd2);
-    let dn2x_dqd2: f64 = diw2x_dq2 + t39 - s3 * dn3y_dqd2;
-    let dn2y_dqd2: f64 = t40 + c3 * dn3y_dqd2 - 0.002_200_9 * dac3z_dqd2
-        - 0.000_203_701_333_333_333_35 * w2x;
-    let dtau1_dqd2: f64 = s2 * dn2x_dqd2 + c2 * dn2y_dqd2;
-    let t41: f64 = 0.000_196_658_880_000_000_03 * w3x;
-    let dn2x_dqd3: f64 = t39 + s3 * t41;
-    let dtau2_dqd3: f64 = -0.13 * s3 * 0.002_234_76 * w3z;
-    let dn2y_dqd3: f64 = t40 - c3 * t41 - 0.000_290_518_800_000_000_03 * w3x;
-    let dtau1_dqd3: f64 = s2 * dn2x_dqd3 + c2 * dn2y_dqd3;
+    let dm11_dq2: f64 = s2 * (c2 * ic2_11 - s2 * t38) + c2 * (s2 * ic2_11 + c2 * t38)
+        + c2 * (c2 * ic2_12 - s2 * ic2_22) - s2 * (s2 * ic2_12 + c2 * ic2_22);
+    let dir3_11_dq3: f64 = -t32 - t34 + t33 + t35;
+    let dir3_12_dq3: f64 = t30 - t36 - (t37 - t31);
+    let dir3_22_dq3: f64 = t32 + t34 - t33 - t35;
+    let dic2_12_dq3: f64 = dir3_12_dq3 - 0.000_145_259_400_000_000_01 * c3;
+    let dm22_dq3: f64 = -0.000_290_518_800_000_000_03 * s3;
+    let dic2_22_dq3: f64 = dir3_22_dq3 + dm22_dq3;
+    let dm11_dq3: f64 = s2 * (s2 * dir3_11_dq3 + c2 * dic2_12_dq3)
+        + c2 * (s2 * dic2_12_dq3 + c2 * dic2_22_dq3);
+    let dtau1_dqd1: f64 = qd[1] * dm11_dq2 + qd[2] * dm11_dq3;
+    let dtau1_dqd2: f64 = qd[0] * dm11_dq2;
+    let dtau1_dqd3: f64 = qd[0] * dm11_dq3;
+    let dtau2_dqd2: f64 = qd[2] * dm22_dq3;
+    let dtau3_dqd2: f64 = -qd[1] * dm22_dq3;
+    let dtau2_dqd3: f64 = dtau2_dqd2 - dtau3_dqd2;
     (
         [
             [0.0, dtau1_dq2, dtau1_dq3],
@@ -1086,8 +1063,8 @@ pub fn inverse_dynamics_derivatives(
         ],
         [
             [dtau1_dqd1, dtau1_dqd2, dtau1_dqd3],
-            [dtau2_dqd1, dtau2_dqd2, dtau2_dqd3],
-            [dtau3_dqd1, dtau3_dqd2, 0.0],
+            [-dtau1_dqd2, dtau2_dqd2, dtau2_dqd3],
+            [-dtau1_dqd3, dtau3_dqd2, 0.0],
         ],
     )
 }
@@ -1307,7 +1284,7 @@ pub fn forward_dynamics_batch(
 
 /// The derivatives of `forward_dynamics` under torques `τ`: `(∂q̈/∂q, ∂q̈/∂q̇, M⁻¹)`, row `i`, column `j` the derivative of `q̈ᵢ` by `qⱼ` (by `q̇ⱼ`, by `τⱼ`): 1/s², 1/s and 1/(kg·m²) for revolute joints.
 ///
-/// What a linearisation of `ẋ = f(x, τ)`, `x = [q; q̇]`, needs: `A = [[0, I], [∂q̈/∂q, ∂q̈/∂q̇]]`, `B = [[0], [M⁻¹]]`. Coulomb friction adds nothing, as for `inverse_dynamics_derivatives`. Exact: `∂q̈/∂x = −M⁻¹ ∂τ/∂x` at `q̈ = forward_dynamics(q, q̇, τ)` (`τ(q, q̇, q̈(q, q̇, τ))` is `τ` itself), with `∂τ/∂x` the torques' graph differentiated at those accelerations held fixed, and `M⁻¹` applied by the factors `M = L D Lᵀ` that forward dynamics computes.
+/// What a linearisation of `ẋ = f(x, τ)`, `x = [q; q̇]`, needs: `A = [[0, I], [∂q̈/∂q, ∂q̈/∂q̇]]`, `B = [[0], [M⁻¹]]`. Coulomb friction adds nothing, as for `inverse_dynamics_derivatives`. Exact: `∂q̈/∂x = −M⁻¹ ∂τ/∂x` at `q̈ = forward_dynamics(q, q̇, τ)` (`τ(q, q̇, q̈(q, q̇, τ))` is `τ` itself), with `∂τ/∂x` the torques' graph differentiated at those accelerations held fixed (or, where it takes fewer operations, `∂τ/∂q̇ = 2C + diag(viscous)` from the Christoffel symbols of `M`), and `M⁻¹` applied by the factors `M = L D Lᵀ` that forward dynamics computes.
 ///
 /// Steps:
 /// 1. Each joint frame in the one before it: its placement, then its joint's motion.
@@ -1317,10 +1294,10 @@ pub fn forward_dynamics_batch(
 /// 5. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
 /// 6. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
 /// 7. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
-/// 8. `∂τ/∂qⱼ`, `∂τ/∂q̇ⱼ` of the torques at those accelerations (`dtau1_dq2`, `dtau1_dqd2`).
+/// 8. `∂τ/∂qⱼ` of the torques at those accelerations (`dtau1_dq2`), and `∂τ/∂q̇ = 2C + diag(viscous)` from the Christoffel symbols of `M` (`dtau1_dqd2`).
 /// 9. Each column of `∂q̈/∂q`, `∂q̈/∂q̇` and `M⁻¹` by the same factors: `M x = −∂τ/∂xⱼ`, `M x = eⱼ` (`dqdd1_dq2`, `dqdd1_dtau2`).
 ///
-/// Computed in the unrolled Newton–Euler (326 mul, 225 add, 3 div, 2 trig).
+/// Computed in the unrolled recursion (248 mul, 189 add, 3 div, 2 trig; the unrolled Newton–Euler would take 326 mul, 225 add, 3 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -1339,49 +1316,60 @@ pub fn forward_dynamics_derivatives(
     let t2: f64 = 0.000_098_738_581_666_666_7 * s3;
     let t3: f64 = 0.000_000_818_283_333_333_333_3 * s3;
     let t4: f64 = 0.000_098_738_581_666_666_7 * c3;
-    let ir3_11: f64 = c3 * t1 + s3 * t2;
-    let ir3_12: f64 = s3 * t1 - c3 * t2;
-    let ir3_22: f64 = s3 * t3 + c3 * t4;
-    let t5: f64 = -0.000_145_259_400_000_000_01 * s3;
-    let ic2_12: f64 = ir3_12 + t5;
-    let t6: f64 = 0.000_290_518_800_000_000_03 * c3;
+    let t5: f64 = c3 * t1;
+    let t6: f64 = s3 * t2;
+    let ir3_11: f64 = t5 + t6;
+    let t7: f64 = s3 * t1;
+    let t8: f64 = c3 * t2;
+    let ir3_12: f64 = t7 - t8;
+    let t9: f64 = c3 * t3;
+    let t10: f64 = s3 * t4;
+    let t11: f64 = s3 * t3;
+    let t12: f64 = c3 * t4;
+    let ir3_22: f64 = t11 + t12;
+    let dm23_dq3: f64 = -0.000_145_259_400_000_000_01 * s3;
+    let ic2_12: f64 = ir3_12 + dm23_dq3;
+    let t13: f64 = t9 - t10 + dm23_dq3;
+    let t14: f64 = 0.000_290_518_800_000_000_03 * c3;
     let ic2_11: f64 = ir3_11 + 0.000_001_187_253_333_333_333_2;
-    let ic2_22: f64 = ir3_22 + t6 + 0.000_388_561_293_333_333_37;
-    let m22: f64 = t6 + 0.000_487_299_875_000_000_04;
-    let m11: f64 = s2 * (s2 * ic2_11 + c2 * (c3 * t3 - s3 * t4 + t5))
-        + c2 * (s2 * ic2_12 + c2 * ic2_22);
-    let m23: f64 = 0.000_145_259_400_000_000_01 * c3 + 0.000_098_738_581_666_666_7;
+    let ic2_22: f64 = ir3_22 + t14 + 0.000_388_561_293_333_333_37;
+    let m22: f64 = t14 + 0.000_487_299_875_000_000_04;
+    let t15: f64 = s2 * ic2_11 + c2 * t13;
+    let t16: f64 = s2 * ic2_12 + c2 * ic2_22;
+    let m11: f64 = s2 * t15 + c2 * t16;
+    let t17: f64 = 0.000_145_259_400_000_000_01 * c3;
+    let m23: f64 = t17 + 0.000_098_738_581_666_666_7;
     let w2x: f64 = s2 * qd[0];
     let w2y: f64 = c2 * qd[0];
     let a2x: f64 = 9.81 * s2;
     let a2y: f64 = 9.81 * c2;
     let dw2x: f64 = qd[1] * w2y;
     let dw2y: f64 = -qd[1] * w2x;
-    let t7: f64 = w2y * w2y;
+    let t18: f64 = w2y * w2y;
     let u2_12: f64 = w2x * w2y;
-    let t8: f64 = a2x - 0.13 * (t7 + qd[1] * qd[1]);
-    let t9: f64 = a2y + 0.13 * u2_12;
+    let t19: f64 = a2x - 0.13 * (t18 + qd[1] * qd[1]);
+    let t20: f64 = a2y + 0.13 * u2_12;
     let a3z: f64 = -0.26 * dw2y;
-    let t10: f64 = c3 * w2x;
-    let t11: f64 = s3 * w2y;
-    let w3x: f64 = t10 + t11;
+    let t21: f64 = c3 * w2x;
+    let t22: f64 = s3 * w2y;
+    let w3x: f64 = t21 + t22;
     let w3y: f64 = c3 * w2y - s3 * w2x;
-    let t12: f64 = c3 * t8;
-    let a3x: f64 = t12 + s3 * t9;
-    let t13: f64 = -s3 * t8;
-    let a3y: f64 = t13 + c3 * t9;
-    let t14: f64 = qd[2] * w3y;
-    let t15: f64 = -qd[2] * w3x;
+    let t23: f64 = c3 * t19;
+    let a3x: f64 = t23 + s3 * t20;
+    let t24: f64 = -s3 * t19;
+    let a3y: f64 = t24 + c3 * t20;
+    let t25: f64 = qd[2] * w3y;
+    let t26: f64 = -qd[2] * w3x;
     let w3z: f64 = qd[1] + qd[2];
-    let dw3x: f64 = c3 * dw2x + s3 * dw2y + t14;
-    let dw3y: f64 = c3 * dw2y - s3 * dw2x + t15;
-    let t16: f64 = w3y * w3y;
+    let dw3x: f64 = c3 * dw2x + s3 * dw2y + t25;
+    let dw3y: f64 = c3 * dw2y - s3 * dw2x + t26;
+    let t27: f64 = w3y * w3y;
     let u3_12: f64 = w3x * w3y;
-    let t17: f64 = w3x * w3z;
-    let t18: f64 = w3y * w3z;
-    let u3_31: f64 = t17 - dw3y;
-    let t19: f64 = -0.066 * (t16 + w3z * w3z);
-    let ac3x: f64 = a3x + t19;
+    let t28: f64 = w3x * w3z;
+    let t29: f64 = w3y * w3z;
+    let u3_31: f64 = t28 - dw3y;
+    let t30: f64 = -0.066 * (t27 + w3z * w3z);
+    let ac3x: f64 = a3x + t30;
     let ac3y: f64 = a3y + 0.066 * u3_12;
     let ac3z: f64 = a3z + 0.066 * u3_31;
     let f3x: f64 = 0.01693 * ac3x;
@@ -1391,23 +1379,23 @@ pub fn forward_dynamics_derivatives(
     let iw3x: f64 = 0.000_000_818_283_333_333_333_3 * w3x;
     let iw3y: f64 = 0.000_024_991_501_666_666_682 * w3y;
     let iw3z: f64 = 0.000_024_991_501_666_666_682 * w3z;
-    let t20: f64 = w3y * iw3z;
-    let t21: f64 = t20 - w3z * iw3y;
-    let t22: f64 = w3z * iw3x - w3x * iw3z;
-    let n3x: f64 = idw3x + t21;
-    let n3y: f64 = idw3y + t22 - 0.001_117_38 * ac3z;
+    let t31: f64 = w3y * iw3z;
+    let t32: f64 = t31 - w3z * iw3y;
+    let t33: f64 = w3z * iw3x - w3x * iw3z;
+    let n3x: f64 = idw3x + t32;
+    let n3y: f64 = idw3y + t33 - 0.001_117_38 * ac3z;
     let tau3: f64 = w3x * iw3y - w3y * iw3x + 0.001_117_38 * ac3y;
     let ac2y: f64 = a2y + 0.065 * u2_12;
     let idw2x: f64 = 0.000_001_187_253_333_333_333_2 * dw2x;
     let iw2x: f64 = 0.000_001_187_253_333_333_333_2 * w2x;
     let iw2y: f64 = 0.000_026_056_293_333_333_34 * w2y;
     let iw2z: f64 = 0.000_026_056_293_333_333_34 * qd[1];
-    let t23: f64 = w2y * iw2z;
-    let t24: f64 = t23 - qd[1] * iw2y;
-    let t25: f64 = -w2x * iw2z;
-    let t26: f64 = qd[1] * iw2x + t25;
-    let n2x: f64 = c3 * n3x - s3 * n3y + idw2x + t24;
-    let n2y: f64 = s3 * n3x + c3 * n3y - 0.002_200_9 * ac3z + t26
+    let t34: f64 = w2y * iw2z;
+    let t35: f64 = t34 - qd[1] * iw2y;
+    let t36: f64 = -w2x * iw2z;
+    let t37: f64 = qd[1] * iw2x + t36;
+    let n2x: f64 = c3 * n3x - s3 * n3y + idw2x + t35;
+    let n2y: f64 = s3 * n3x + c3 * n3y - 0.002_200_9 * ac3z + t37
         + 0.000_178_832_293_333_333_34 * dw2y;
     let tau2: f64 = tau3 + 0.13 * (s3 * f3x + c3 * f3y) + w2x * iw2y - w2y * iw2x
         + 0.001_175_2 * ac2y;
@@ -1423,139 +1411,107 @@ pub fn forward_dynamics_derivatives(
     let qdd3: f64 = dqdd3_dtau3 * z3;
     let qdd2: f64 = inv_d2 * z2 - l32 * qdd3;
     let qdd1: f64 = dqdd1_dtau1 * z1;
-    let du2_12_dq2: f64 = t7 - w2x * w2x;
-    let t27: f64 = a2y + 0.26 * u2_12;
-    let dw3y_dq2: f64 = -t10 - t11;
-    let t28: f64 = qd[2] * dw3y_dq2;
-    let du3_12_dq2: f64 = t16 + w3x * dw3y_dq2;
-    let t29: f64 = -0.132 * w3y * dw3y_dq2;
+    let du2_12_dq2: f64 = t18 - w2x * w2x;
+    let t38: f64 = a2y + 0.26 * u2_12;
+    let dw3y_dq2: f64 = -t21 - t22;
+    let t39: f64 = qd[2] * dw3y_dq2;
+    let du3_12_dq2: f64 = t27 + w3x * dw3y_dq2;
+    let t40: f64 = -0.132 * w3y * dw3y_dq2;
     let diw3x_dq2: f64 = 0.000_000_818_283_333_333_333_3 * w3y;
     let diw3y_dq2: f64 = 0.000_024_991_501_666_666_682 * dw3y_dq2;
-    let t30: f64 = iw3z * dw3y_dq2 - w3z * diw3y_dq2;
-    let t31: f64 = w3z * diw3x_dq2 - t20;
-    let t32: f64 = w3y * iw3y + w3x * diw3y_dq2 - (iw3x * dw3y_dq2 + w3y * diw3x_dq2);
+    let t41: f64 = iw3z * dw3y_dq2 - w3z * diw3y_dq2;
+    let t42: f64 = w3z * diw3x_dq2 - t31;
+    let t43: f64 = w3y * iw3y + w3x * diw3y_dq2 - (iw3x * dw3y_dq2 + w3y * diw3x_dq2);
     let diw2x_dq2: f64 = 0.000_001_187_253_333_333_333_2 * w2y;
-    let t33: f64 = 0.000_026_056_293_333_333_34 * w2x;
-    let t34: f64 = 0.13 * du2_12_dq2 - a2x;
-    let t35: f64 = 0.066 * du3_12_dq2;
-    let t36: f64 = c3 * t34 - s3 * t27 + t35;
-    let dtau3_dq2: f64 = t32 + 0.001_117_38 * t36;
+    let t44: f64 = 0.000_026_056_293_333_333_34 * w2x;
+    let t45: f64 = 0.13 * du2_12_dq2 - a2x;
+    let t46: f64 = 0.066 * du3_12_dq2;
+    let t47: f64 = c3 * t45 - s3 * t38 + t46;
+    let dtau3_dq2: f64 = t43 + 0.001_117_38 * t47;
     let dtau2_dq2: f64 = dtau3_dq2
-        + 0.13 * (s3 * 0.01693 * (t29 + c3 * t27 + s3 * t34) + c3 * 0.01693 * t36)
-        + w2y * iw2y - w2x * t33 - (w2y * diw2x_dq2 - w2x * iw2x)
+        + 0.13 * (s3 * 0.01693 * (t40 + c3 * t38 + s3 * t45) + c3 * 0.01693 * t47)
+        + w2y * iw2y - w2x * t44 - (w2y * diw2x_dq2 - w2x * iw2x)
         + 0.001_175_2 * (0.065 * du2_12_dq2 - a2x);
-    let ddw2x_dqd1: f64 = c2 * qd[1];
-    let t37: f64 = s2 * qd[1];
-    let du2_12_dqd1: f64 = s2 * w2y + c2 * w2x;
-    let t38: f64 = 0.26 * c2 * w2y;
-    let dw3x_dqd1: f64 = s2 * c3 + c2 * s3;
-    let dw3y_dqd1: f64 = c2 * c3 - s2 * s3;
-    let du3_12_dqd1: f64 = w3y * dw3x_dqd1 + w3x * dw3y_dqd1;
-    let diw3x_dqd1: f64 = 0.000_000_818_283_333_333_333_3 * dw3x_dqd1;
-    let diw3y_dqd1: f64 = 0.000_024_991_501_666_666_682 * dw3y_dqd1;
-    let diw2x_dqd1: f64 = 0.000_001_187_253_333_333_333_2 * s2;
-    let diw2y_dqd1: f64 = 0.000_026_056_293_333_333_34 * c2;
-    let t39: f64 = 0.13 * du2_12_dqd1;
-    let t40: f64 = -s3 * ddw2x_dqd1 - c3 * t37 - qd[2] * dw3x_dqd1;
-    let t41: f64 = s3 * t38 + c3 * t39 + 0.066 * du3_12_dqd1;
-    let t42: f64 = 0.26 * t37 + 0.066 * (w3z * dw3x_dqd1 - t40);
-    let t43: f64 = iw3z * dw3y_dqd1 - w3z * diw3y_dqd1
-        + 0.000_000_818_283_333_333_333_3
-            * (qd[2] * dw3y_dqd1 + c3 * ddw2x_dqd1 - s3 * t37);
-    let t44: f64 = w3z * diw3x_dqd1 - iw3z * dw3x_dqd1
-        + 0.000_024_991_501_666_666_682 * t40 - 0.001_117_38 * t42;
-    let dtau3_dqd1: f64 = iw3y * dw3x_dqd1 + w3x * diw3y_dqd1
-        - (iw3x * dw3y_dqd1 + w3y * diw3x_dqd1) + 0.001_117_38 * t41;
-    let dtau2_dqd1: f64 = dtau3_dqd1
-        + 0.13
-            * (s3 * 0.01693 * (s3 * t39 - c3 * t38 - 0.132 * w3y * dw3y_dqd1)
-                + c3 * 0.01693 * t41) + s2 * iw2y + w2x * diw2y_dqd1
-        - (c2 * iw2x + w2y * diw2x_dqd1) + 0.000_076_388 * du2_12_dqd1;
-    let dtau1_dqd1: f64 = s2
-        * (c3 * t43 - s3 * t44 + c2 * iw2z - qd[1] * diw2y_dqd1
-            + 0.000_001_187_253_333_333_333_2 * ddw2x_dqd1)
-        + c2
-            * (s3 * t43 + c3 * t44 - 0.002_200_9 * t42 + qd[1] * diw2x_dqd1 - s2 * iw2z
-                - 0.000_178_832_293_333_333_34 * t37);
-    let t45: f64 = 0.26 * qd[1];
-    let t46: f64 = s3 * t45;
-    let t47: f64 = 0.26 * w2x + 0.066 * (w3x - dw3y_dq2);
-    let dtau3_dqd2: f64 = 0.001_117_38 * t46;
-    let t48: f64 = diw3y_dq2 - 0.000_024_173_218_333_333_35 * w3x - 0.001_117_38 * t47;
-    let t49: f64 = c3 * diw3x_dq2;
-    let t50: f64 = s3 * diw3x_dq2;
-    let dtau2_dqd2: f64 = dtau3_dqd2
-        + 0.13 * (s3 * 0.01693 * (-c3 * t45 - 0.132 * w3z) + c3 * 0.01693 * t46);
-    let dtau1_dqd2: f64 = s2 * (diw2x_dq2 + t49 - s3 * t48)
-        + c2 * (t50 + c3 * t48 - 0.002_200_9 * t47 - 0.000_203_701_333_333_333_35 * w2x);
-    let t51: f64 = 0.000_196_658_880_000_000_03 * w3x;
-    let t52: f64 = 0.13 * s3 * 0.002_234_76 * w3z;
-    let dtau1_dqd3: f64 = s2 * (t49 + s3 * t51)
-        + c2 * (t50 - c3 * t51 - 0.000_290_518_800_000_000_03 * w3x);
-    let t53: f64 = s2 * qdd1;
-    let t54: f64 = dw2x + t53;
-    let t55: f64 = dw2y + c2 * qdd1;
+    let dm11_dq2: f64 = s2 * (c2 * ic2_11 - s2 * t13) + c2 * t15
+        + c2 * (c2 * ic2_12 - s2 * ic2_22) - s2 * t16;
+    let dir3_11_dq3: f64 = -t7 - t9 + t8 + t10;
+    let dir3_12_dq3: f64 = t5 - t11 - (t12 - t6);
+    let dir3_22_dq3: f64 = t7 + t9 - t8 - t10;
+    let dic2_12_dq3: f64 = dir3_12_dq3 - t17;
+    let dm22_dq3: f64 = -0.000_290_518_800_000_000_03 * s3;
+    let dic2_22_dq3: f64 = dir3_22_dq3 + dm22_dq3;
+    let dm11_dq3: f64 = s2 * (s2 * dir3_11_dq3 + c2 * dic2_12_dq3)
+        + c2 * (s2 * dic2_12_dq3 + c2 * dic2_22_dq3);
+    let dtau1_dqd1: f64 = qd[1] * dm11_dq2 + qd[2] * dm11_dq3;
+    let dtau1_dqd2: f64 = qd[0] * dm11_dq2;
+    let dtau1_dqd3: f64 = qd[0] * dm11_dq3;
+    let dtau2_dqd2: f64 = qd[2] * dm22_dq3;
+    let dtau3_dqd2: f64 = -qd[1] * dm22_dq3;
+    let dtau2_dqd3: f64 = dtau2_dqd2 - dtau3_dqd2;
+    let t48: f64 = s2 * qdd1;
+    let t49: f64 = dw2x + t48;
+    let t50: f64 = dw2y + c2 * qdd1;
     let u2_21: f64 = u2_12 + qdd2;
-    let t56: f64 = -dw2y - t55;
-    let t57: f64 = a2y + 0.13 * u2_21;
-    let t58: f64 = c3 * t54;
-    let t59: f64 = s3 * t55;
-    let t60: f64 = c3 * t55;
-    let t61: f64 = t60 - s3 * t54;
-    let t62: f64 = s3 * t57;
-    let t63: f64 = t13 + c3 * t57;
-    let t64: f64 = t15 + t61;
+    let t51: f64 = -dw2y - t50;
+    let t52: f64 = a2y + 0.13 * u2_21;
+    let t53: f64 = c3 * t49;
+    let t54: f64 = s3 * t50;
+    let t55: f64 = c3 * t50;
+    let t56: f64 = t55 - s3 * t49;
+    let t57: f64 = s3 * t52;
+    let t58: f64 = t24 + c3 * t52;
+    let t59: f64 = t26 + t56;
     let dw3z: f64 = qdd3 + qdd2;
     let u3_21: f64 = u3_12 + dw3z;
-    let t65: f64 = 0.13 * t56 + 0.066 * (t17 - t64);
-    let t66: f64 = t21 + 0.000_000_818_283_333_333_333_3 * (t14 + t58 + t59);
-    let t67: f64 = t22 + 0.000_024_991_501_666_666_682 * t64 - 0.001_117_38 * t65;
-    let t68: f64 = c3 * t66;
-    let t69: f64 = -s3 * t67;
-    let t70: f64 = s3 * t66;
-    let t71: f64 = c3 * t67;
-    let t72: f64 = -dw2x - t53;
-    let t73: f64 = dw2x - t72;
-    let t74: f64 = c3 * t72 - t59 - t14;
-    let t75: f64 = 0.13 * t73 + 0.066 * (t18 - t74);
-    let t76: f64 = t30 + 0.000_000_818_283_333_333_333_3 * (t28 + t60 + s3 * t72);
-    let t77: f64 = t31 + 0.000_024_991_501_666_666_682 * t74 - 0.001_117_38 * t75;
-    let dtau1_dq2: f64 = c2 * (t68 + t69 + t24 + 0.000_001_187_253_333_333_333_2 * t54)
+    let t60: f64 = 0.13 * t51 + 0.066 * (t28 - t59);
+    let t61: f64 = t32 + 0.000_000_818_283_333_333_333_3 * (t25 + t53 + t54);
+    let t62: f64 = t33 + 0.000_024_991_501_666_666_682 * t59 - 0.001_117_38 * t60;
+    let t63: f64 = c3 * t61;
+    let t64: f64 = -s3 * t62;
+    let t65: f64 = s3 * t61;
+    let t66: f64 = c3 * t62;
+    let t67: f64 = -dw2x - t48;
+    let t68: f64 = dw2x - t67;
+    let t69: f64 = c3 * t67 - t54 - t25;
+    let t70: f64 = 0.13 * t68 + 0.066 * (t29 - t69);
+    let t71: f64 = t41 + 0.000_000_818_283_333_333_333_3 * (t39 + t55 + s3 * t67);
+    let t72: f64 = t42 + 0.000_024_991_501_666_666_682 * t69 - 0.001_117_38 * t70;
+    let dtau1_dq2: f64 = c2 * (t63 + t64 + t35 + 0.000_001_187_253_333_333_333_2 * t49)
         + s2
-            * (c3 * t76 - s3 * t77 + t25 + qd[1] * t33
-                + 0.000_001_187_253_333_333_333_2 * t55)
+            * (c3 * t71 - s3 * t72 + t36 + qd[1] * t44
+                + 0.000_001_187_253_333_333_333_2 * t50)
         + c2
-            * (s3 * t76 + c3 * t77 - 0.002_200_9 * t75 + qd[1] * diw2x_dq2 - t23
-                + 0.000_026_056_293_333_333_34 * t72 - 0.000_076_388 * t73)
+            * (s3 * t71 + c3 * t72 - 0.002_200_9 * t70 + qd[1] * diw2x_dq2 - t34
+                + 0.000_026_056_293_333_333_34 * t67 - 0.000_076_388 * t68)
         - s2
-            * (t70 + t71 - 0.002_200_9 * t65 + t26 + 0.000_026_056_293_333_333_34 * t55
-                - 0.000_076_388 * t56);
-    let t78: f64 = -t58 - t59 - t14;
-    let t79: f64 = t18 - t78;
-    let t80: f64 = t35 - t12 - t62;
-    let t81: f64 = t30 + 0.000_000_818_283_333_333_333_3 * (t28 + t61);
-    let t82: f64 = t31 + 0.000_024_991_501_666_666_682 * t78 - 0.000_073_747_08 * t79;
-    let dtau3_dq3: f64 = t32 + 0.001_117_38 * t80;
+            * (t65 + t66 - 0.002_200_9 * t60 + t37 + 0.000_026_056_293_333_333_34 * t50
+                - 0.000_076_388 * t51);
+    let t73: f64 = -t53 - t54 - t25;
+    let t74: f64 = t29 - t73;
+    let t75: f64 = t46 - t23 - t57;
+    let t76: f64 = t41 + 0.000_000_818_283_333_333_333_3 * (t39 + t56);
+    let t77: f64 = t42 + 0.000_024_991_501_666_666_682 * t73 - 0.000_073_747_08 * t74;
+    let dtau3_dq3: f64 = t43 + 0.001_117_38 * t75;
     let dtau2_dq3: f64 = dtau3_dq3
         + 0.13
-            * (c3 * 0.01693 * (t19 + t12 + t62) + s3 * 0.01693 * (t29 + t63)
-                + c3 * 0.01693 * t80 - s3 * 0.01693 * (t63 + 0.066 * u3_21));
-    let dtau1_dq3: f64 = s2 * (c3 * t81 - t70 - (t71 + s3 * t82))
-        + c2 * (t68 + s3 * t81 + t69 + c3 * t82 - 0.000_145_259_400_000_000_01 * t79);
+            * (c3 * 0.01693 * (t30 + t23 + t57) + s3 * 0.01693 * (t40 + t58)
+                + c3 * 0.01693 * t75 - s3 * 0.01693 * (t58 + 0.066 * u3_21));
+    let dtau1_dq3: f64 = s2 * (c3 * t76 - t65 - (t66 + s3 * t77))
+        + c2 * (t63 + s3 * t76 + t64 + c3 * t77 - 0.000_145_259_400_000_000_01 * t74);
     let dqdd3_dq2: f64 = dqdd3_dtau3 * (l32 * dtau2_dq2 - dtau3_dq2);
     let dqdd2_dq2: f64 = -inv_d2 * dtau2_dq2 - l32 * dqdd3_dq2;
     let dqdd1_dq2: f64 = -dqdd1_dtau1 * dtau1_dq2;
     let dqdd3_dq3: f64 = dqdd3_dtau3 * (l32 * dtau2_dq3 - dtau3_dq3);
     let dqdd2_dq3: f64 = -inv_d2 * dtau2_dq3 - l32 * dqdd3_dq3;
     let dqdd1_dq3: f64 = -dqdd1_dtau1 * dtau1_dq3;
-    let dqdd3_dqd1: f64 = dqdd3_dtau3 * (l32 * dtau2_dqd1 - dtau3_dqd1);
-    let dqdd2_dqd1: f64 = -inv_d2 * dtau2_dqd1 - l32 * dqdd3_dqd1;
+    let dqdd3_dqd1: f64 = dqdd3_dtau3 * (dtau1_dqd3 - l32 * dtau1_dqd2);
+    let dqdd2_dqd1: f64 = inv_d2 * dtau1_dqd2 - l32 * dqdd3_dqd1;
     let dqdd1_dqd1: f64 = -dqdd1_dtau1 * dtau1_dqd1;
     let dqdd3_dqd2: f64 = dqdd3_dtau3 * (l32 * dtau2_dqd2 - dtau3_dqd2);
     let dqdd2_dqd2: f64 = -inv_d2 * dtau2_dqd2 - l32 * dqdd3_dqd2;
     let dqdd1_dqd2: f64 = -dqdd1_dtau1 * dtau1_dqd2;
-    let dqdd3_dqd3: f64 = -dqdd3_dtau3 * l32 * t52;
-    let dqdd2_dqd3: f64 = inv_d2 * t52 - l32 * dqdd3_dqd3;
+    let dqdd3_dqd3: f64 = dqdd3_dtau3 * l32 * dtau2_dqd3;
+    let dqdd2_dqd3: f64 = -inv_d2 * dtau2_dqd3 - l32 * dqdd3_dqd3;
     let dqdd1_dqd3: f64 = -dqdd1_dtau1 * dtau1_dqd3;
     let dqdd2_dtau3: f64 = -l32 * dqdd3_dtau3;
     let dqdd2_dtau2: f64 = inv_d2 - l32 * dqdd2_dtau3;

@@ -2297,15 +2297,19 @@ pub fn inverse_dynamics_loaded(
 
 /// The derivatives of `inverse_dynamics` at a motion: `(∂τ/∂q, ∂τ/∂q̇)`, row `i`, column `j` the derivative of `τᵢ` by `qⱼ` (by `q̇ⱼ`): N·m/rad and N·m·s/rad (N/m, N·s/m for prismatic joints).
 ///
-/// `∂τ/∂q̈` is `M(q)` (`mass_matrix`). Viscous friction is in `∂τ/∂q̇`; Coulomb friction, `coulomb · sign(q̇)`, is constant away from `q̇ = 0` and adds nothing, at `q̇ = 0` too, where `τ` jumps and has no derivative. Exact: the torques' own expression graph, differentiated.
+/// `∂τ/∂q̈` is `M(q)` (`mass_matrix`). Viscous friction is in `∂τ/∂q̇`; Coulomb friction, `coulomb · sign(q̇)`, is constant away from `q̇ = 0` and adds nothing, at `q̇ = 0` too, where `τ` jumps and has no derivative. Exact: the torques' own expression graph differentiated, or, where it takes fewer operations, `∂τ/∂q̇ = 2C(q, q̇) + diag(viscous)` from the Christoffel symbols of `M`.
 ///
 /// Steps:
 /// 1. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
 /// 2. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
 /// 3. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
-/// 4. `∂τ/∂qⱼ` and `∂τ/∂q̇ⱼ` by differentiating the torques' graph, each derivative named after what it differentiates (`dtau1_dq2`, `dw3z_dqd1`).
+/// 4. `∂τ/∂qⱼ` by differentiating the torques' graph, each derivative named after what it differentiates (`dtau1_dq2`, `dw3z_dq1`).
+/// 5. Each joint frame in the one before it: its placement, then its joint's motion.
+/// 6. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
+/// 7. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
+/// 8. `∂τ/∂q̇ = 2C + diag(viscous)`: `∂M/∂qₖ` by differentiating the graph of `M`, the Christoffel symbols `∂M_ij/∂q_k + ∂M_ik/∂q_j − ∂M_jk/∂q_i` contracted with `q̇`, and the viscous friction on the diagonal (`dtau1_dqd2`).
 ///
-/// Computed in the unrolled Newton–Euler (1575 mul, 1212 add, 0 div, 5 trig).
+/// Computed in the unrolled recursion (1280 mul, 1110 add, 0 div, 5 trig; the unrolled Newton–Euler would take 1575 mul, 1212 add, 0 div, 5 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -2549,78 +2553,237 @@ pub fn inverse_dynamics_derivatives(
         + 0.104_399_999_999_999_99 * ac2z - 3.9585 * ac2y;
     let n2y: f64 = t94 + t95 - 0.4318 * f3z + idw2y + qd[1] * iw2x + t97 + 3.9585 * ac2x
         - 1.1832 * ac2z;
+    let t98: f64 = 0.000_242_16 * c6;
+    let t99: f64 = 0.000_242_16 * s6;
+    let ir6_11: f64 = c6 * t98 + s6 * t99;
+    let t100: f64 = s6 * t98;
+    let t101: f64 = c6 * t99;
+    let ir6_13: f64 = t101 - t100;
+    let t102: f64 = t100 - t101;
+    let ic5_11: f64 = ir6_11 + 0.0003;
+    let ic5_33: f64 = ir6_11 + 0.0004;
+    let t103: f64 = 0.002_879_999_999_999_999_7 * s5;
+    let hr5z: f64 = 0.002_879_999_999_999_999_7 * c5;
+    let t104: f64 = c5 * ic5_11;
+    let t105: f64 = 0.000_339_999_999_999_999_97 * s5;
+    let n5at4x: f64 = c5 * ir6_13;
+    let t106: f64 = s5 * ic5_11;
+    let t107: f64 = 0.000_339_999_999_999_999_97 * c5;
+    let m45: f64 = s5 * ir6_13;
+    let t108: f64 = c5 * t104;
+    let t109: f64 = s5 * t105;
+    let ir5_11: f64 = t108 + t109;
+    let t110: f64 = s5 * t104;
+    let t111: f64 = c5 * t105;
+    let ir5_13: f64 = t110 - t111;
+    let t112: f64 = c5 * t102;
+    let t113: f64 = s5 * t102;
+    let t114: f64 = c5 * t106;
+    let t115: f64 = s5 * t107;
+    let t116: f64 = s5 * t106;
+    let t117: f64 = c5 * t107;
+    let ir5_33: f64 = t116 + t117;
+    let t118: f64 = 0.002_487_167_999_999_999_7 * c5;
+    let dn5at4y_dq5: f64 = 0.001_243_583_999_999_999_8 * s5;
+    let ic4_13: f64 = ir5_13 + dn5at4y_dq5;
+    let t119: f64 = t114 - t115 + dn5at4y_dq5;
+    let hc4z: f64 = hr5z + 0.55533;
+    let ic4_11: f64 = ir5_11 + t118 + 0.248_614_958_000_000_02;
+    let ic4_22: f64 = ic5_33 + t118 + 0.248_614_958_000_000_02;
+    let ic4_33: f64 = ir5_33 + 0.0013;
+    let f4at3z: f64 = c4 * t103;
+    let hr4z: f64 = s4 * t103;
+    let hc3x: f64 = 0.025_374_999_999_999_998 - f4at3z;
+    let t120: f64 = c4 * ic4_11;
+    let t121: f64 = s4 * t112;
+    let t122: f64 = t120 + t121;
+    let t123: f64 = c4 * n5at4x;
+    let t124: f64 = s4 * ic4_22;
+    let t125: f64 = -t123 - t124;
+    let t126: f64 = c4 * ic4_13;
+    let t127: f64 = s4 * t113;
+    let ir4_12: f64 = t126 + t127;
+    let t128: f64 = c4 * t112;
+    let t129: f64 = t128 - s4 * ic4_11;
+    let t130: f64 = s4 * n5at4x;
+    let t131: f64 = t130 - c4 * ic4_22;
+    let t132: f64 = c4 * t113;
+    let m34: f64 = t132 - s4 * ic4_13;
+    let t133: f64 = c4 * t122;
+    let t134: f64 = -s4 * t125;
+    let ir4_11: f64 = t133 + t134;
+    let t135: f64 = -s4 * t122;
+    let t136: f64 = c4 * t125;
+    let ir4_13: f64 = t135 - t136;
+    let t137: f64 = c4 * t119;
+    let t138: f64 = s4 * m45;
+    let t139: f64 = c4 * m45;
+    let ir4_23: f64 = t139 - s4 * t119;
+    let t140: f64 = c4 * t129;
+    let t141: f64 = s4 * t131;
+    let t142: f64 = 0.3001 * hr4z;
+    let t143: f64 = -0.0203 * hc4z;
+    let ic3_12: f64 = ir4_12 + t143;
+    let t144: f64 = 0.15005 * f4at3z;
+    let t145: f64 = 0.0203 * hr4z;
+    let ic3_13: f64 = ir4_13 + t144 - t145 - 0.003_807_518_749_999_999_4;
+    let t146: f64 = t137 + t138 + t143;
+    let hc3y: f64 = hc4z + 0.336;
+    let hc3z: f64 = hr4z + 0.975_482_499_999_999_9;
+    let ic3_11: f64 = ir4_11 + t142 + 0.247_000_821_125;
+    let ic3_22: f64 = ic4_33 + t142 - 0.0406 * f4at3z + 0.170_495_933_624_999_98;
+    let ic3_23: f64 = ir4_23 - 0.15005 * hc4z - 0.055_154_4;
+    let hr3x: f64 = c3 * hc3x - s3 * hc3y;
+    let t147: f64 = s3 * hc3x;
+    let t148: f64 = c3 * hc3y;
+    let hr3y: f64 = t147 + t148;
+    let t149: f64 = c3 * ic3_11 - s3 * t146;
+    let t150: f64 = c3 * ic3_12 - s3 * ic3_22;
+    let ir3_13: f64 = c3 * ic3_13 - s3 * ic3_23;
+    let t151: f64 = s3 * ic3_11;
+    let t152: f64 = c3 * t146;
+    let t153: f64 = t151 + t152;
+    let t154: f64 = s3 * ic3_12;
+    let t155: f64 = c3 * ic3_22;
+    let t156: f64 = t154 + t155;
+    let t157: f64 = s3 * ic3_13;
+    let t158: f64 = c3 * ic3_23;
+    let ir3_23: f64 = t157 + t158;
+    let t159: f64 = c3 * t149;
+    let t160: f64 = s3 * t150;
+    let ir3_11: f64 = t159 - t160;
+    let t161: f64 = s3 * t149;
+    let t162: f64 = c3 * t150;
+    let ir3_12: f64 = t161 + t162;
+    let t163: f64 = c3 * t153;
+    let t164: f64 = -s3 * t156;
+    let t165: f64 = s3 * t153;
+    let t166: f64 = c3 * t156;
+    let ir3_22: f64 = t165 + t166;
+    let t167: f64 = -0.4318 * hr3y;
+    let ic2_11: f64 = ir3_11 + 1.031_185_149_999_999_8;
+    let ic2_12: f64 = ir3_12 + t167 - 0.007_099_2;
+    let ic2_13: f64 = ir3_13 - 0.4318 * hc3z - 0.269_178;
+    let t168: f64 = t163 + t164 + t167 - 0.007_099_2;
+    let ic2_22: f64 = ir3_22 + 0.8636 * hr3x + 2.633_046_352;
+    let ic2_23: f64 = ir3_23 - 0.023_751;
+    let n2at1x: f64 = c2 * ic2_13 - s2 * ic2_23;
+    let f3at2x: f64 = -t147 - t148;
+    let t169: f64 = c2 * ir3_13;
+    let n3at1x: f64 = t169 - s2 * ir3_23;
+    let t170: f64 = 0.15005 * hr4z;
+    let t171: f64 = -0.0203 * f4at3z;
+    let n4at3y: f64 = ic4_33 + t170 + t171;
+    let f4at2x: f64 = c3 * hr4z;
+    let f4at2y: f64 = s3 * hr4z;
+    let n4at2x: f64 = c3 * ir4_12 - s3 * n4at3y;
+    let t172: f64 = s3 * ir4_12;
+    let t173: f64 = c3 * n4at3y;
+    let t174: f64 = -0.4318 * f4at3z;
+    let n4at2y: f64 = t172 + t173 + t174;
+    let t175: f64 = c2 * n4at2x;
+    let dm14_dq2: f64 = t175 - s2 * n4at2y;
+    let t176: f64 = 0.001_243_583_999_999_999_8 * c5;
+    let n5at4y: f64 = -ic5_33 - t176;
+    let df5at3z_dq4: f64 = c4 * hr5z;
+    let f5at3z: f64 = s4 * hr5z;
+    let t177: f64 = s4 * n5at4y;
+    let dn5at3x_dq4: f64 = -t130 - c4 * n5at4y;
+    let t178: f64 = 0.000_432_143_999_999_999_9 * s5;
+    let t179: f64 = 0.15005 * df5at3z_dq4;
+    let t180: f64 = -0.0203 * f5at3z;
+    let t181: f64 = 0.000_058_463_999_999_999_99 * s5;
+    let n5at3x: f64 = t123 - t177 + t178;
+    let n5at3y: f64 = m45 + t180 - t179;
+    let f5at2x: f64 = s3 * t103 - c3 * df5at3z_dq4;
+    let f5at2y: f64 = -s3 * df5at3z_dq4 - c3 * t103;
+    let n5at2x: f64 = c3 * n5at3x - s3 * n5at3y;
+    let t182: f64 = s3 * n5at3x;
+    let t183: f64 = c3 * n5at3y;
+    let t184: f64 = -0.4318 * f5at3z;
+    let n5at2y: f64 = t182 + t183 + t184;
+    let t185: f64 = c2 * n5at2x;
+    let dm15_dq2: f64 = t185 - s2 * n5at2y;
+    let t186: f64 = 0.00004 * s5;
+    let m46: f64 = 0.00004 * c5;
+    let dm36_dq4: f64 = c4 * t186;
+    let m36: f64 = s4 * t186;
+    let n6at2x: f64 = -c3 * dm36_dq4 - s3 * m46;
+    let t187: f64 = s3 * dm36_dq4;
+    let t188: f64 = c3 * m46;
+    let n6at2y: f64 = t188 - t187;
+    let t189: f64 = c2 * n6at2x;
+    let n6at1x: f64 = t189 - s2 * n6at2y;
     let ddw2y_dq2: f64 = -t1 - t2;
     let du2_12_dq2: f64 = t5 - t4;
     let du2_13_dq2: f64 = t2 + ddw2y_dq2;
     let du2_23_dq2: f64 = -t3 - dw2y;
     let du2_31_dq2: f64 = t2 - ddw2y_dq2;
     let du2_32_dq2: f64 = dw2y - t3;
-    let t98: f64 = a2y + 0.8636 * t8;
-    let t99: f64 = 0.4318 * du2_12_dq2 - a2x;
+    let t190: f64 = a2y + 0.8636 * t8;
+    let t191: f64 = 0.4318 * du2_12_dq2 - a2x;
     let da3z_dq2: f64 = 0.4318 * du2_31_dq2;
     let dw3y_dq2: f64 = -t11 - t12;
-    let da3x_dq2: f64 = c3 * t98 + s3 * t99;
-    let da3y_dq2: f64 = c3 * t99 - s3 * t98;
-    let t100: f64 = qd[2] * dw3y_dq2;
-    let ddw3x_dq2: f64 = t15 + s3 * ddw2y_dq2 + t100;
+    let da3x_dq2: f64 = c3 * t190 + s3 * t191;
+    let da3y_dq2: f64 = c3 * t191 - s3 * t190;
+    let t192: f64 = qd[2] * dw3y_dq2;
+    let ddw3x_dq2: f64 = t15 + s3 * ddw2y_dq2 + t192;
     let ddw3y_dq2: f64 = c3 * ddw2y_dq2 - t14 - t19;
-    let t101: f64 = w3y * dw3y_dq2;
+    let t193: f64 = w3y * dw3y_dq2;
     let du3_12_dq2: f64 = t21 + w3x * dw3y_dq2;
     let du3_13_dq2: f64 = t25 + ddw3y_dq2;
-    let t102: f64 = w3z * dw3y_dq2;
-    let du3_23_dq2: f64 = t102 - ddw3x_dq2;
+    let t194: f64 = w3z * dw3y_dq2;
+    let du3_23_dq2: f64 = t194 - ddw3x_dq2;
     let du3_31_dq2: f64 = t25 - ddw3y_dq2;
-    let du3_32_dq2: f64 = ddw3x_dq2 + t102;
-    let t103: f64 = 2.0 * t23 + 2.0 * t101;
-    let t104: f64 = -0.0406 * t101;
-    let t105: f64 = da3x_dq2 + t104 + 0.15005 * du3_13_dq2;
-    let t106: f64 = 0.0203 * du3_12_dq2;
-    let da4z_dq2: f64 = da3y_dq2 + t106 + 0.15005 * du3_23_dq2;
-    let t107: f64 = -0.15005 * t103;
-    let t108: f64 = da3z_dq2 + 0.0203 * du3_31_dq2 + t107;
+    let du3_32_dq2: f64 = ddw3x_dq2 + t194;
+    let t195: f64 = 2.0 * t23 + 2.0 * t193;
+    let t196: f64 = -0.0406 * t193;
+    let t197: f64 = da3x_dq2 + t196 + 0.15005 * du3_13_dq2;
+    let t198: f64 = 0.0203 * du3_12_dq2;
+    let da4z_dq2: f64 = da3y_dq2 + t198 + 0.15005 * du3_23_dq2;
+    let t199: f64 = -0.15005 * t195;
+    let t200: f64 = da3z_dq2 + 0.0203 * du3_31_dq2 + t199;
     let dw4x_dq2: f64 = c4 * w3y;
     let dw5z_dq2: f64 = s4 * w3y;
-    let da4x_dq2: f64 = c4 * t105 - s4 * t108;
-    let da4y_dq2: f64 = -s4 * t105 - c4 * t108;
-    let t109: f64 = -qd[3] * dw5z_dq2;
-    let t110: f64 = -qd[3] * dw4x_dq2;
-    let ddw4x_dq2: f64 = c4 * ddw3x_dq2 + t109;
-    let ddw4y_dq2: f64 = t110 - s4 * ddw3x_dq2;
-    let t111: f64 = w4z * dw4x_dq2 + w4x * dw3y_dq2;
-    let du4_13_dq2: f64 = ddw4y_dq2 + t111;
-    let t112: f64 = w4y * dw3y_dq2 - w4z * dw5z_dq2;
-    let du4_23_dq2: f64 = t112 - ddw4x_dq2;
-    let t113: f64 = 2.0 * w4x * dw4x_dq2 - 2.0 * w4y * dw5z_dq2;
-    let t114: f64 = da4x_dq2 + 0.4318 * du4_13_dq2;
-    let t115: f64 = da4y_dq2 + 0.4318 * du4_23_dq2;
-    let t116: f64 = -0.4318 * t113;
-    let t117: f64 = da4z_dq2 + t116;
-    let t118: f64 = s5 * dw3y_dq2;
-    let dw5x_dq2: f64 = c5 * dw4x_dq2 + t118;
-    let t119: f64 = c5 * dw3y_dq2;
-    let dw5y_dq2: f64 = t119 - s5 * dw4x_dq2;
-    let da5x_dq2: f64 = c5 * t114 + s5 * t117;
-    let da5y_dq2: f64 = c5 * t117 - s5 * t114;
-    let t120: f64 = qd[4] * dw5y_dq2;
-    let t121: f64 = -qd[4] * dw5x_dq2;
-    let ddw5x_dq2: f64 = c5 * ddw4x_dq2 + s5 * ddw3y_dq2 + t120;
-    let ddw5y_dq2: f64 = c5 * ddw3y_dq2 - s5 * ddw4x_dq2 + t121;
+    let da4x_dq2: f64 = c4 * t197 - s4 * t200;
+    let da4y_dq2: f64 = -s4 * t197 - c4 * t200;
+    let t201: f64 = -qd[3] * dw5z_dq2;
+    let t202: f64 = -qd[3] * dw4x_dq2;
+    let ddw4x_dq2: f64 = c4 * ddw3x_dq2 + t201;
+    let ddw4y_dq2: f64 = t202 - s4 * ddw3x_dq2;
+    let t203: f64 = w4z * dw4x_dq2 + w4x * dw3y_dq2;
+    let du4_13_dq2: f64 = ddw4y_dq2 + t203;
+    let t204: f64 = w4y * dw3y_dq2 - w4z * dw5z_dq2;
+    let du4_23_dq2: f64 = t204 - ddw4x_dq2;
+    let t205: f64 = 2.0 * w4x * dw4x_dq2 - 2.0 * w4y * dw5z_dq2;
+    let t206: f64 = da4x_dq2 + 0.4318 * du4_13_dq2;
+    let t207: f64 = da4y_dq2 + 0.4318 * du4_23_dq2;
+    let t208: f64 = -0.4318 * t205;
+    let t209: f64 = da4z_dq2 + t208;
+    let dw5x_dq2: f64 = c5 * dw4x_dq2 + s5 * dw3y_dq2;
+    let dw5y_dq2: f64 = c5 * dw3y_dq2 - s5 * dw4x_dq2;
+    let da5x_dq2: f64 = c5 * t206 + s5 * t209;
+    let da5y_dq2: f64 = c5 * t209 - s5 * t206;
+    let t210: f64 = qd[4] * dw5y_dq2;
+    let t211: f64 = -qd[4] * dw5x_dq2;
+    let ddw5x_dq2: f64 = c5 * ddw4x_dq2 + s5 * ddw3y_dq2 + t210;
+    let ddw5y_dq2: f64 = c5 * ddw3y_dq2 - s5 * ddw4x_dq2 + t211;
     let dw6x_dq2: f64 = c6 * dw5x_dq2 - s6 * dw5z_dq2;
     let dw6y_dq2: f64 = -s6 * dw5x_dq2 - c6 * dw5z_dq2;
-    let da6x_dq2: f64 = c6 * da5x_dq2 + s6 * t115;
-    let da6y_dq2: f64 = c6 * t115 - s6 * da5x_dq2;
-    let t122: f64 = qd[5] * dw6y_dq2;
-    let t123: f64 = -qd[5] * dw6x_dq2;
-    let ddw6x_dq2: f64 = c6 * ddw5x_dq2 + s6 * ddw4y_dq2 + t122;
-    let ddw6y_dq2: f64 = c6 * ddw4y_dq2 - s6 * ddw5x_dq2 + t123;
-    let t124: f64 = w6z * dw6x_dq2 + w6x * dw5y_dq2;
-    let du6_13_dq2: f64 = ddw6y_dq2 + t124;
-    let t125: f64 = w6z * dw6y_dq2 + w6y * dw5y_dq2;
-    let du6_23_dq2: f64 = t125 - ddw6x_dq2;
+    let da6x_dq2: f64 = c6 * da5x_dq2 + s6 * t207;
+    let da6y_dq2: f64 = c6 * t207 - s6 * da5x_dq2;
+    let t212: f64 = qd[5] * dw6y_dq2;
+    let t213: f64 = -qd[5] * dw6x_dq2;
+    let ddw6x_dq2: f64 = c6 * ddw5x_dq2 + s6 * ddw4y_dq2 + t212;
+    let ddw6y_dq2: f64 = c6 * ddw4y_dq2 - s6 * ddw5x_dq2 + t213;
+    let t214: f64 = w6z * dw6x_dq2 + w6x * dw5y_dq2;
+    let du6_13_dq2: f64 = ddw6y_dq2 + t214;
+    let t215: f64 = w6z * dw6y_dq2 + w6y * dw5y_dq2;
+    let du6_23_dq2: f64 = t215 - ddw6x_dq2;
     let dac6x_dq2: f64 = da6x_dq2 + 0.032 * du6_13_dq2;
     let dac6y_dq2: f64 = da6y_dq2 + 0.032 * du6_23_dq2;
-    let t126: f64 = -0.032 * (2.0 * w6x * dw6x_dq2 + 2.0 * w6y * dw6y_dq2);
-    let dac6z_dq2: f64 = da5y_dq2 + t126;
+    let t216: f64 = -0.032 * (2.0 * w6x * dw6x_dq2 + 2.0 * w6y * dw6y_dq2);
+    let dac6z_dq2: f64 = da5y_dq2 + t216;
     let df6x_dq2: f64 = 0.09 * dac6x_dq2;
     let df6y_dq2: f64 = 0.09 * dac6y_dq2;
     let df6z_dq2: f64 = 0.09 * dac6z_dq2;
@@ -2630,79 +2793,79 @@ pub fn inverse_dynamics_derivatives(
     let diw6x_dq2: f64 = 0.00015 * dw6x_dq2;
     let diw6y_dq2: f64 = 0.00015 * dw6y_dq2;
     let diw6z_dq2: f64 = 0.00004 * dw5y_dq2;
-    let t127: f64 = iw6z * dw6y_dq2 + w6y * diw6z_dq2
+    let t217: f64 = iw6z * dw6y_dq2 + w6y * diw6z_dq2
         - (iw6y * dw5y_dq2 + w6z * diw6y_dq2);
-    let t128: f64 = iw6x * dw5y_dq2 + w6z * diw6x_dq2
+    let t218: f64 = iw6x * dw5y_dq2 + w6z * diw6x_dq2
         - (iw6z * dw6x_dq2 + w6x * diw6z_dq2);
-    let t129: f64 = iw6y * dw6x_dq2 + w6x * diw6y_dq2
+    let t219: f64 = iw6y * dw6x_dq2 + w6x * diw6y_dq2
         - (iw6x * dw6y_dq2 + w6y * diw6x_dq2);
-    let dtau6_dq2: f64 = didw6z_dq2 + t129;
-    let dn6x_dq2: f64 = didw6x_dq2 + t127 - 0.002_879_999_999_999_999_7 * dac6y_dq2;
-    let dn6y_dq2: f64 = didw6y_dq2 + t128 + 0.002_879_999_999_999_999_7 * dac6x_dq2;
+    let dtau6_dq2: f64 = didw6z_dq2 + t219;
+    let dn6x_dq2: f64 = didw6x_dq2 + t217 - 0.002_879_999_999_999_999_7 * dac6y_dq2;
+    let dn6y_dq2: f64 = didw6y_dq2 + t218 + 0.002_879_999_999_999_999_7 * dac6x_dq2;
     let didw5x_dq2: f64 = 0.0003 * ddw5x_dq2;
     let didw5y_dq2: f64 = 0.0003 * ddw5y_dq2;
     let didw5z_dq2: f64 = -0.0004 * ddw4y_dq2;
     let diw5x_dq2: f64 = 0.0003 * dw5x_dq2;
     let diw5y_dq2: f64 = 0.0003 * dw5y_dq2;
     let diw5z_dq2: f64 = 0.0004 * dw5z_dq2;
-    let t130: f64 = iw5z * dw5y_dq2 + w5y * diw5z_dq2
+    let t220: f64 = iw5z * dw5y_dq2 + w5y * diw5z_dq2
         - (iw5y * dw5z_dq2 + w5z * diw5y_dq2);
-    let t131: f64 = iw5x * dw5z_dq2 + w5z * diw5x_dq2
+    let t221: f64 = iw5x * dw5z_dq2 + w5z * diw5x_dq2
         - (iw5z * dw5x_dq2 + w5x * diw5z_dq2);
-    let t132: f64 = iw5y * dw5x_dq2 + w5x * diw5y_dq2
+    let t222: f64 = iw5y * dw5x_dq2 + w5x * diw5y_dq2
         - (iw5x * dw5y_dq2 + w5y * diw5x_dq2);
     let df5x_dq2: f64 = c6 * df6x_dq2 - s6 * df6y_dq2 + 0.34 * da5x_dq2;
     let df5y_dq2: f64 = df6z_dq2 + 0.34 * da5y_dq2;
-    let df5z_dq2: f64 = -(s6 * df6x_dq2 + c6 * df6y_dq2) - 0.34 * t115;
-    let dn5x_dq2: f64 = c6 * dn6x_dq2 - s6 * dn6y_dq2 + didw5x_dq2 + t130;
-    let dn5y_dq2: f64 = dtau6_dq2 + didw5y_dq2 + t131;
-    let dtau5_dq2: f64 = didw5z_dq2 + t132 - (s6 * dn6x_dq2 + c6 * dn6y_dq2);
-    let t133: f64 = c5 * df5x_dq2 - s5 * df5y_dq2;
+    let df5z_dq2: f64 = -(s6 * df6x_dq2 + c6 * df6y_dq2) - 0.34 * t207;
+    let dn5x_dq2: f64 = c6 * dn6x_dq2 - s6 * dn6y_dq2 + didw5x_dq2 + t220;
+    let dn5y_dq2: f64 = dtau6_dq2 + didw5y_dq2 + t221;
+    let dtau5_dq2: f64 = didw5z_dq2 + t222 - (s6 * dn6x_dq2 + c6 * dn6y_dq2);
+    let t223: f64 = c5 * df5x_dq2 - s5 * df5y_dq2;
     let dac4x_dq2: f64 = da4x_dq2 + 0.450_800_000_000_000_03 * du4_13_dq2;
     let dac4y_dq2: f64 = da4y_dq2 + 0.450_800_000_000_000_03 * du4_23_dq2;
-    let t134: f64 = -0.450_800_000_000_000_03 * t113;
-    let dac4z_dq2: f64 = da4z_dq2 + t134;
+    let t224: f64 = -0.450_800_000_000_000_03 * t205;
+    let dac4z_dq2: f64 = da4z_dq2 + t224;
     let didw4x_dq2: f64 = 0.0018 * ddw4x_dq2;
     let didw4y_dq2: f64 = 0.0018 * ddw4y_dq2;
     let didw4z_dq2: f64 = 0.0013 * ddw3y_dq2;
     let diw4x_dq2: f64 = 0.0018 * dw4x_dq2;
-    let t135: f64 = 0.0018 * dw5z_dq2;
+    let t225: f64 = 0.0018 * dw5z_dq2;
     let diw4z_dq2: f64 = 0.0013 * dw3y_dq2;
-    let t136: f64 = w4y * diw4z_dq2 - iw4z * dw5z_dq2 - (iw4y * dw3y_dq2 - w4z * t135);
-    let t137: f64 = iw4x * dw3y_dq2 + w4z * diw4x_dq2
+    let t226: f64 = w4y * diw4z_dq2 - iw4z * dw5z_dq2 - (iw4y * dw3y_dq2 - w4z * t225);
+    let t227: f64 = iw4x * dw3y_dq2 + w4z * diw4x_dq2
         - (iw4z * dw4x_dq2 + w4x * diw4z_dq2);
-    let t138: f64 = iw4y * dw4x_dq2 - w4x * t135 - (w4y * diw4x_dq2 - iw4x * dw5z_dq2);
-    let df4x_dq2: f64 = t133 + 0.82 * dac4x_dq2;
+    let t228: f64 = iw4y * dw4x_dq2 - w4x * t225 - (w4y * diw4x_dq2 - iw4x * dw5z_dq2);
+    let df4x_dq2: f64 = t223 + 0.82 * dac4x_dq2;
     let df4y_dq2: f64 = 0.82 * dac4y_dq2 - df5z_dq2;
     let df4z_dq2: f64 = s5 * df5x_dq2 + c5 * df5y_dq2 + 0.82 * dac4z_dq2;
     let dn4x_dq2: f64 = c5 * dn5x_dq2 - s5 * dn5y_dq2 + 0.4318 * df5z_dq2 + didw4x_dq2
-        + t136 - 0.369_656 * dac4y_dq2;
-    let dn4y_dq2: f64 = 0.4318 * t133 - dtau5_dq2 + didw4y_dq2 + t137
+        + t226 - 0.369_656 * dac4y_dq2;
+    let dn4y_dq2: f64 = 0.4318 * t223 - dtau5_dq2 + didw4y_dq2 + t227
         + 0.369_656 * dac4x_dq2;
-    let dtau4_dq2: f64 = s5 * dn5x_dq2 + c5 * dn5y_dq2 + didw4z_dq2 + t138;
-    let t139: f64 = c4 * df4x_dq2 - s4 * df4y_dq2;
-    let t140: f64 = s4 * df4x_dq2 + c4 * df4y_dq2;
-    let t141: f64 = 0.07 * du3_12_dq2;
-    let dac3x_dq2: f64 = da3x_dq2 + t141 + 0.16415 * du3_13_dq2;
-    let t142: f64 = -0.14 * t23;
-    let dac3y_dq2: f64 = da3y_dq2 + t142 + 0.16415 * du3_23_dq2;
-    let t143: f64 = -0.16415 * t103;
-    let dac3z_dq2: f64 = da3z_dq2 + 0.07 * du3_32_dq2 + t143;
+    let dtau4_dq2: f64 = s5 * dn5x_dq2 + c5 * dn5y_dq2 + didw4z_dq2 + t228;
+    let t229: f64 = c4 * df4x_dq2 - s4 * df4y_dq2;
+    let t230: f64 = s4 * df4x_dq2 + c4 * df4y_dq2;
+    let t231: f64 = 0.07 * du3_12_dq2;
+    let dac3x_dq2: f64 = da3x_dq2 + t231 + 0.16415 * du3_13_dq2;
+    let t232: f64 = -0.14 * t23;
+    let dac3y_dq2: f64 = da3y_dq2 + t232 + 0.16415 * du3_23_dq2;
+    let t233: f64 = -0.16415 * t195;
+    let dac3z_dq2: f64 = da3z_dq2 + 0.07 * du3_32_dq2 + t233;
     let didw3x_dq2: f64 = 0.066 * ddw3x_dq2;
     let didw3y_dq2: f64 = 0.0125 * ddw3y_dq2;
     let diw3x_dq2: f64 = 0.066 * w3y;
     let diw3y_dq2: f64 = 0.0125 * dw3y_dq2;
-    let t144: f64 = iw3z * dw3y_dq2 - w3z * diw3y_dq2;
-    let t145: f64 = w3z * diw3x_dq2 - t91;
-    let t146: f64 = w3y * iw3y + w3x * diw3y_dq2 - (iw3x * dw3y_dq2 + w3y * diw3x_dq2);
-    let df3x_dq2: f64 = t139 + 4.8 * dac3x_dq2;
+    let t234: f64 = iw3z * dw3y_dq2 - w3z * diw3y_dq2;
+    let t235: f64 = w3z * diw3x_dq2 - t91;
+    let t236: f64 = w3y * iw3y + w3x * diw3y_dq2 - (iw3x * dw3y_dq2 + w3y * diw3x_dq2);
+    let df3x_dq2: f64 = t229 + 4.8 * dac3x_dq2;
     let df3y_dq2: f64 = df4z_dq2 + 4.8 * dac3y_dq2;
-    let df3z_dq2: f64 = 4.8 * dac3z_dq2 - t140;
+    let df3z_dq2: f64 = 4.8 * dac3z_dq2 - t230;
     let dn3x_dq2: f64 = c4 * dn4x_dq2 - s4 * dn4y_dq2 - 0.15005 * df4z_dq2 + didw3x_dq2
-        + t144 + 0.336 * dac3z_dq2 - 0.78792 * dac3y_dq2;
-    let dn3y_dq2: f64 = dtau4_dq2 + 0.15005 * t139 + 0.0203 * t140 + didw3y_dq2 + t145
+        + t234 + 0.336 * dac3z_dq2 - 0.78792 * dac3y_dq2;
+    let dn3y_dq2: f64 = dtau4_dq2 + 0.15005 * t229 + 0.0203 * t230 + didw3y_dq2 + t235
         + 0.78792 * dac3x_dq2;
-    let dtau3_dq2: f64 = 0.0203 * df4z_dq2 - (s4 * dn4x_dq2 + c4 * dn4y_dq2) + t146
+    let dtau3_dq2: f64 = 0.0203 * df4z_dq2 - (s4 * dn4x_dq2 + c4 * dn4y_dq2) + t236
         - 0.336 * dac3x_dq2;
     let dac2x_dq2: f64 = a2y + 0.136 * t8 + 0.006 * du2_12_dq2 + 0.2275 * du2_13_dq2;
     let dac2y_dq2: f64 = 0.068 * du2_12_dq2 - a2x - 0.012 * t8 + 0.2275 * du2_23_dq2;
@@ -2710,95 +2873,95 @@ pub fn inverse_dynamics_derivatives(
     let didw2x_dq2: f64 = 0.13 * dw2y;
     let didw2y_dq2: f64 = 0.524 * ddw2y_dq2;
     let diw2x_dq2: f64 = 0.13 * w2y;
-    let t147: f64 = 0.524 * w2x;
-    let dn2x_dq2: f64 = c3 * dn3x_dq2 - s3 * dn3y_dq2 + didw2x_dq2 + t97 + qd[1] * t147
+    let t237: f64 = 0.524 * w2x;
+    let dn2x_dq2: f64 = c3 * dn3x_dq2 - s3 * dn3y_dq2 + didw2x_dq2 + t97 + qd[1] * t237
         + 0.104_399_999_999_999_99 * dac2z_dq2 - 3.9585 * dac2y_dq2;
     let dn2y_dq2: f64 = s3 * dn3x_dq2 + c3 * dn3y_dq2 - 0.4318 * df3z_dq2 + didw2y_dq2
         + qd[1] * diw2x_dq2 - t96 + 3.9585 * dac2x_dq2 - 1.1832 * dac2z_dq2;
     let dtau2_dq2: f64 = dtau3_dq2 + 0.4318 * (s3 * df3x_dq2 + c3 * df3y_dq2)
-        + w2y * iw2y - w2x * t147 - (w2y * diw2x_dq2 - w2x * iw2x) + 1.1832 * dac2y_dq2
+        + w2y * iw2y - w2x * t237 - (w2y * diw2x_dq2 - w2x * iw2x) + 1.1832 * dac2y_dq2
         - 0.104_399_999_999_999_99 * dac2x_dq2;
     let dtau1_dq2: f64 = c2 * n2x + s2 * dn2x_dq2 + c2 * dn2y_dq2 - s2 * n2y;
     let da3y_dq3: f64 = -t17 - t18;
-    let ddw3x_dq3: f64 = t16 + t100;
+    let ddw3x_dq3: f64 = t16 + t192;
     let ddw3y_dq3: f64 = -t13 - t14 - t19;
     let du3_13_dq3: f64 = t25 + ddw3y_dq3;
-    let du3_23_dq3: f64 = t102 - ddw3x_dq3;
+    let du3_23_dq3: f64 = t194 - ddw3x_dq3;
     let du3_31_dq3: f64 = t25 - ddw3y_dq3;
-    let du3_32_dq3: f64 = t102 + ddw3x_dq3;
-    let t148: f64 = a3y + t104 + 0.15005 * du3_13_dq3;
-    let da4z_dq3: f64 = t106 + da3y_dq3 + 0.15005 * du3_23_dq3;
-    let t149: f64 = t107 + 0.0203 * du3_31_dq3;
-    let da4x_dq3: f64 = c4 * t148 - s4 * t149;
-    let da4y_dq3: f64 = -s4 * t148 - c4 * t149;
-    let ddw4x_dq3: f64 = t109 + c4 * ddw3x_dq3;
-    let ddw4y_dq3: f64 = t110 - s4 * ddw3x_dq3;
-    let du4_13_dq3: f64 = t111 + ddw4y_dq3;
-    let du4_23_dq3: f64 = t112 - ddw4x_dq3;
-    let t150: f64 = da4x_dq3 + 0.4318 * du4_13_dq3;
-    let t151: f64 = da4y_dq3 + 0.4318 * du4_23_dq3;
-    let t152: f64 = t116 + da4z_dq3;
-    let da5x_dq3: f64 = c5 * t150 + s5 * t152;
-    let da5y_dq3: f64 = c5 * t152 - s5 * t150;
-    let ddw5x_dq3: f64 = t120 + c5 * ddw4x_dq3 + s5 * ddw3y_dq3;
-    let ddw5y_dq3: f64 = t121 + c5 * ddw3y_dq3 - s5 * ddw4x_dq3;
-    let da6x_dq3: f64 = c6 * da5x_dq3 + s6 * t151;
-    let da6y_dq3: f64 = c6 * t151 - s6 * da5x_dq3;
-    let ddw6x_dq3: f64 = t122 + c6 * ddw5x_dq3 + s6 * ddw4y_dq3;
-    let ddw6y_dq3: f64 = t123 + c6 * ddw4y_dq3 - s6 * ddw5x_dq3;
-    let du6_13_dq3: f64 = t124 + ddw6y_dq3;
-    let du6_23_dq3: f64 = t125 - ddw6x_dq3;
+    let du3_32_dq3: f64 = t194 + ddw3x_dq3;
+    let t238: f64 = a3y + t196 + 0.15005 * du3_13_dq3;
+    let da4z_dq3: f64 = t198 + da3y_dq3 + 0.15005 * du3_23_dq3;
+    let t239: f64 = t199 + 0.0203 * du3_31_dq3;
+    let da4x_dq3: f64 = c4 * t238 - s4 * t239;
+    let da4y_dq3: f64 = -s4 * t238 - c4 * t239;
+    let ddw4x_dq3: f64 = t201 + c4 * ddw3x_dq3;
+    let ddw4y_dq3: f64 = t202 - s4 * ddw3x_dq3;
+    let du4_13_dq3: f64 = t203 + ddw4y_dq3;
+    let du4_23_dq3: f64 = t204 - ddw4x_dq3;
+    let t240: f64 = da4x_dq3 + 0.4318 * du4_13_dq3;
+    let t241: f64 = da4y_dq3 + 0.4318 * du4_23_dq3;
+    let t242: f64 = t208 + da4z_dq3;
+    let da5x_dq3: f64 = c5 * t240 + s5 * t242;
+    let da5y_dq3: f64 = c5 * t242 - s5 * t240;
+    let ddw5x_dq3: f64 = t210 + c5 * ddw4x_dq3 + s5 * ddw3y_dq3;
+    let ddw5y_dq3: f64 = t211 + c5 * ddw3y_dq3 - s5 * ddw4x_dq3;
+    let da6x_dq3: f64 = c6 * da5x_dq3 + s6 * t241;
+    let da6y_dq3: f64 = c6 * t241 - s6 * da5x_dq3;
+    let ddw6x_dq3: f64 = t212 + c6 * ddw5x_dq3 + s6 * ddw4y_dq3;
+    let ddw6y_dq3: f64 = t213 + c6 * ddw4y_dq3 - s6 * ddw5x_dq3;
+    let du6_13_dq3: f64 = t214 + ddw6y_dq3;
+    let du6_23_dq3: f64 = t215 - ddw6x_dq3;
     let dac6x_dq3: f64 = da6x_dq3 + 0.032 * du6_13_dq3;
     let dac6y_dq3: f64 = da6y_dq3 + 0.032 * du6_23_dq3;
-    let dac6z_dq3: f64 = t126 + da5y_dq3;
+    let dac6z_dq3: f64 = t216 + da5y_dq3;
     let df6x_dq3: f64 = 0.09 * dac6x_dq3;
     let df6y_dq3: f64 = 0.09 * dac6y_dq3;
     let df6z_dq3: f64 = 0.09 * dac6z_dq3;
     let didw6x_dq3: f64 = 0.00015 * ddw6x_dq3;
     let didw6y_dq3: f64 = 0.00015 * ddw6y_dq3;
     let didw6z_dq3: f64 = 0.00004 * ddw5y_dq3;
-    let dtau6_dq3: f64 = t129 + didw6z_dq3;
-    let dn6x_dq3: f64 = t127 + didw6x_dq3 - 0.002_879_999_999_999_999_7 * dac6y_dq3;
-    let dn6y_dq3: f64 = t128 + didw6y_dq3 + 0.002_879_999_999_999_999_7 * dac6x_dq3;
+    let dtau6_dq3: f64 = t219 + didw6z_dq3;
+    let dn6x_dq3: f64 = t217 + didw6x_dq3 - 0.002_879_999_999_999_999_7 * dac6y_dq3;
+    let dn6y_dq3: f64 = t218 + didw6y_dq3 + 0.002_879_999_999_999_999_7 * dac6x_dq3;
     let didw5x_dq3: f64 = 0.0003 * ddw5x_dq3;
     let didw5y_dq3: f64 = 0.0003 * ddw5y_dq3;
     let didw5z_dq3: f64 = -0.0004 * ddw4y_dq3;
     let df5x_dq3: f64 = c6 * df6x_dq3 - s6 * df6y_dq3 + 0.34 * da5x_dq3;
     let df5y_dq3: f64 = df6z_dq3 + 0.34 * da5y_dq3;
-    let df5z_dq3: f64 = -(s6 * df6x_dq3 + c6 * df6y_dq3) - 0.34 * t151;
-    let dn5x_dq3: f64 = c6 * dn6x_dq3 - s6 * dn6y_dq3 + t130 + didw5x_dq3;
-    let dn5y_dq3: f64 = dtau6_dq3 + t131 + didw5y_dq3;
-    let dtau5_dq3: f64 = t132 + didw5z_dq3 - (s6 * dn6x_dq3 + c6 * dn6y_dq3);
-    let t153: f64 = c5 * df5x_dq3 - s5 * df5y_dq3;
+    let df5z_dq3: f64 = -(s6 * df6x_dq3 + c6 * df6y_dq3) - 0.34 * t241;
+    let dn5x_dq3: f64 = c6 * dn6x_dq3 - s6 * dn6y_dq3 + t220 + didw5x_dq3;
+    let dn5y_dq3: f64 = dtau6_dq3 + t221 + didw5y_dq3;
+    let dtau5_dq3: f64 = t222 + didw5z_dq3 - (s6 * dn6x_dq3 + c6 * dn6y_dq3);
+    let t243: f64 = c5 * df5x_dq3 - s5 * df5y_dq3;
     let dac4x_dq3: f64 = da4x_dq3 + 0.450_800_000_000_000_03 * du4_13_dq3;
     let dac4y_dq3: f64 = da4y_dq3 + 0.450_800_000_000_000_03 * du4_23_dq3;
-    let dac4z_dq3: f64 = t134 + da4z_dq3;
+    let dac4z_dq3: f64 = t224 + da4z_dq3;
     let didw4x_dq3: f64 = 0.0018 * ddw4x_dq3;
     let didw4y_dq3: f64 = 0.0018 * ddw4y_dq3;
     let didw4z_dq3: f64 = 0.0013 * ddw3y_dq3;
-    let df4x_dq3: f64 = t153 + 0.82 * dac4x_dq3;
+    let df4x_dq3: f64 = t243 + 0.82 * dac4x_dq3;
     let df4y_dq3: f64 = 0.82 * dac4y_dq3 - df5z_dq3;
     let df4z_dq3: f64 = s5 * df5x_dq3 + c5 * df5y_dq3 + 0.82 * dac4z_dq3;
-    let dn4x_dq3: f64 = c5 * dn5x_dq3 - s5 * dn5y_dq3 + 0.4318 * df5z_dq3 + t136
+    let dn4x_dq3: f64 = c5 * dn5x_dq3 - s5 * dn5y_dq3 + 0.4318 * df5z_dq3 + t226
         + didw4x_dq3 - 0.369_656 * dac4y_dq3;
-    let dn4y_dq3: f64 = 0.4318 * t153 - dtau5_dq3 + t137 + didw4y_dq3
+    let dn4y_dq3: f64 = 0.4318 * t243 - dtau5_dq3 + t227 + didw4y_dq3
         + 0.369_656 * dac4x_dq3;
-    let dtau4_dq3: f64 = s5 * dn5x_dq3 + c5 * dn5y_dq3 + t138 + didw4z_dq3;
-    let t154: f64 = c4 * df4x_dq3 - s4 * df4y_dq3;
-    let t155: f64 = s4 * df4x_dq3 + c4 * df4y_dq3;
-    let dac3x_dq3: f64 = a3y + t141 + 0.16415 * du3_13_dq3;
-    let dac3y_dq3: f64 = t142 + da3y_dq3 + 0.16415 * du3_23_dq3;
-    let dac3z_dq3: f64 = t143 + 0.07 * du3_32_dq3;
+    let dtau4_dq3: f64 = s5 * dn5x_dq3 + c5 * dn5y_dq3 + t228 + didw4z_dq3;
+    let t244: f64 = c4 * df4x_dq3 - s4 * df4y_dq3;
+    let t245: f64 = s4 * df4x_dq3 + c4 * df4y_dq3;
+    let dac3x_dq3: f64 = a3y + t231 + 0.16415 * du3_13_dq3;
+    let dac3y_dq3: f64 = t232 + da3y_dq3 + 0.16415 * du3_23_dq3;
+    let dac3z_dq3: f64 = t233 + 0.07 * du3_32_dq3;
     let didw3x_dq3: f64 = 0.066 * ddw3x_dq3;
     let didw3y_dq3: f64 = 0.0125 * ddw3y_dq3;
-    let df3x_dq3: f64 = t154 + 4.8 * dac3x_dq3;
+    let df3x_dq3: f64 = t244 + 4.8 * dac3x_dq3;
     let df3y_dq3: f64 = df4z_dq3 + 4.8 * dac3y_dq3;
-    let df3z_dq3: f64 = 4.8 * dac3z_dq3 - t155;
-    let dn3x_dq3: f64 = c4 * dn4x_dq3 - s4 * dn4y_dq3 - 0.15005 * df4z_dq3 + t144
+    let df3z_dq3: f64 = 4.8 * dac3z_dq3 - t245;
+    let dn3x_dq3: f64 = c4 * dn4x_dq3 - s4 * dn4y_dq3 - 0.15005 * df4z_dq3 + t234
         + didw3x_dq3 + 0.336 * dac3z_dq3 - 0.78792 * dac3y_dq3;
-    let dn3y_dq3: f64 = dtau4_dq3 + 0.15005 * t154 + 0.0203 * t155 + t145 + didw3y_dq3
+    let dn3y_dq3: f64 = dtau4_dq3 + 0.15005 * t244 + 0.0203 * t245 + t235 + didw3y_dq3
         + 0.78792 * dac3x_dq3;
-    let dtau3_dq3: f64 = 0.0203 * df4z_dq3 - (s4 * dn4x_dq3 + c4 * dn4y_dq3) + t146
+    let dtau3_dq3: f64 = 0.0203 * df4z_dq3 - (s4 * dn4x_dq3 + c4 * dn4y_dq3) + t236
         - 0.336 * dac3x_dq3;
     let dn2x_dq3: f64 = c3 * dn3x_dq3 - t94 - (t95 + s3 * dn3y_dq3);
     let dn2y_dq3: f64 = t92 + s3 * dn3x_dq3 + t93 + c3 * dn3y_dq3 - 0.4318 * df3z_dq3;
@@ -2811,24 +2974,24 @@ pub fn inverse_dynamics_derivatives(
     let ddw4y_dq4: f64 = t32 - t31 - t36;
     let du4_13_dq4: f64 = t37 + ddw4y_dq4;
     let du4_23_dq4: f64 = w4z * dw4y_dq4 - ddw4x_dq4;
-    let t156: f64 = 2.0 * w4x * w4y + 2.0 * w4y * dw4y_dq4;
-    let t157: f64 = a4y + 0.4318 * du4_13_dq4;
-    let t158: f64 = da4y_dq4 + 0.4318 * du4_23_dq4;
-    let t159: f64 = 0.4318 * t156;
+    let t246: f64 = 2.0 * w4x * w4y + 2.0 * w4y * dw4y_dq4;
+    let t247: f64 = a4y + 0.4318 * du4_13_dq4;
+    let t248: f64 = da4y_dq4 + 0.4318 * du4_23_dq4;
+    let t249: f64 = 0.4318 * t246;
     let dw5x_dq4: f64 = c5 * w4y;
-    let dw5y_dq4: f64 = -s5 * w4y;
-    let da5x_dq4: f64 = c5 * t157 - s5 * t159;
-    let da5y_dq4: f64 = -s5 * t157 - c5 * t159;
-    let ddw5x_dq4: f64 = c5 * ddw4x_dq4 + qd[4] * dw5y_dq4;
+    let t250: f64 = s5 * w4y;
+    let da5x_dq4: f64 = c5 * t247 - s5 * t249;
+    let da5y_dq4: f64 = -s5 * t247 - c5 * t249;
+    let ddw5x_dq4: f64 = c5 * ddw4x_dq4 - qd[4] * t250;
     let ddw5y_dq4: f64 = -s5 * ddw4x_dq4 - qd[4] * dw5x_dq4;
     let dw6x_dq4: f64 = c6 * dw5x_dq4 + s6 * dw4y_dq4;
     let dw6y_dq4: f64 = c6 * dw4y_dq4 - s6 * dw5x_dq4;
-    let da6x_dq4: f64 = c6 * da5x_dq4 + s6 * t158;
-    let da6y_dq4: f64 = c6 * t158 - s6 * da5x_dq4;
+    let da6x_dq4: f64 = c6 * da5x_dq4 + s6 * t248;
+    let da6y_dq4: f64 = c6 * t248 - s6 * da5x_dq4;
     let ddw6x_dq4: f64 = c6 * ddw5x_dq4 + s6 * ddw4y_dq4 + qd[5] * dw6y_dq4;
     let ddw6y_dq4: f64 = c6 * ddw4y_dq4 - s6 * ddw5x_dq4 - qd[5] * dw6x_dq4;
-    let du6_13_dq4: f64 = ddw6y_dq4 + w6z * dw6x_dq4 + w6x * dw5y_dq4;
-    let du6_23_dq4: f64 = w6z * dw6y_dq4 + w6y * dw5y_dq4 - ddw6x_dq4;
+    let du6_13_dq4: f64 = ddw6y_dq4 + w6z * dw6x_dq4 - w6x * t250;
+    let du6_23_dq4: f64 = w6z * dw6y_dq4 - w6y * t250 - ddw6x_dq4;
     let dac6x_dq4: f64 = da6x_dq4 + 0.032 * du6_13_dq4;
     let dac6y_dq4: f64 = da6y_dq4 + 0.032 * du6_23_dq4;
     let dac6z_dq4: f64 = da5y_dq4
@@ -2841,53 +3004,52 @@ pub fn inverse_dynamics_derivatives(
     let didw6z_dq4: f64 = 0.00004 * ddw5y_dq4;
     let diw6x_dq4: f64 = 0.00015 * dw6x_dq4;
     let diw6y_dq4: f64 = 0.00015 * dw6y_dq4;
-    let t160: f64 = -0.00004 * dw5y_dq4;
+    let t251: f64 = 0.00004 * t250;
     let dtau6_dq4: f64 = didw6z_dq4 + iw6y * dw6x_dq4 + w6x * diw6y_dq4
         - (iw6x * dw6y_dq4 + w6y * diw6x_dq4);
-    let dn6x_dq4: f64 = didw6x_dq4 + iw6z * dw6y_dq4 - w6y * t160
-        - (iw6y * dw5y_dq4 + w6z * diw6y_dq4) - 0.002_879_999_999_999_999_7 * dac6y_dq4;
-    let dn6y_dq4: f64 = didw6y_dq4 + iw6x * dw5y_dq4 + w6z * diw6x_dq4
-        - (iw6z * dw6x_dq4 - w6x * t160) + 0.002_879_999_999_999_999_7 * dac6x_dq4;
+    let dn6x_dq4: f64 = didw6x_dq4 + iw6z * dw6y_dq4 - w6y * t251
+        - (w6z * diw6y_dq4 - iw6y * t250) - 0.002_879_999_999_999_999_7 * dac6y_dq4;
+    let dn6y_dq4: f64 = didw6y_dq4 + w6z * diw6x_dq4 - iw6x * t250
+        - (iw6z * dw6x_dq4 - w6x * t251) + 0.002_879_999_999_999_999_7 * dac6x_dq4;
     let didw5x_dq4: f64 = 0.0003 * ddw5x_dq4;
     let didw5y_dq4: f64 = 0.0003 * ddw5y_dq4;
     let didw5z_dq4: f64 = -0.0004 * ddw4y_dq4;
     let diw5x_dq4: f64 = 0.0003 * dw5x_dq4;
-    let t161: f64 = -0.0003 * dw5y_dq4;
-    let t162: f64 = 0.0004 * dw4y_dq4;
+    let t252: f64 = 0.0003 * t250;
+    let t253: f64 = 0.0004 * dw4y_dq4;
     let df5x_dq4: f64 = c6 * df6x_dq4 - s6 * df6y_dq4 + 0.34 * da5x_dq4;
     let df5y_dq4: f64 = df6z_dq4 + 0.34 * da5y_dq4;
-    let df5z_dq4: f64 = -(s6 * df6x_dq4 + c6 * df6y_dq4) - 0.34 * t158;
-    let dn5x_dq4: f64 = c6 * dn6x_dq4 - s6 * dn6y_dq4 + didw5x_dq4 + iw5z * dw5y_dq4
-        - w5y * t162 + (iw5y * dw4y_dq4 + w5z * t161);
+    let df5z_dq4: f64 = -(s6 * df6x_dq4 + c6 * df6y_dq4) - 0.34 * t248;
+    let dn5x_dq4: f64 = c6 * dn6x_dq4 - s6 * dn6y_dq4 + didw5x_dq4 - iw5z * t250
+        - w5y * t253 + (iw5y * dw4y_dq4 + w5z * t252);
     let dn5y_dq4: f64 = dtau6_dq4 + didw5y_dq4 + w5z * diw5x_dq4 - iw5x * dw4y_dq4
-        - (iw5z * dw5x_dq4 - w5x * t162);
-    let dtau5_dq4: f64 = iw5y * dw5x_dq4 - w5x * t161
-        - (iw5x * dw5y_dq4 + w5y * diw5x_dq4) + didw5z_dq4
-        - (s6 * dn6x_dq4 + c6 * dn6y_dq4);
-    let t163: f64 = c5 * df5x_dq4 - s5 * df5y_dq4;
+        - (iw5z * dw5x_dq4 - w5x * t253);
+    let dtau5_dq4: f64 = iw5y * dw5x_dq4 - w5x * t252 - (w5y * diw5x_dq4 - iw5x * t250)
+        + didw5z_dq4 - (s6 * dn6x_dq4 + c6 * dn6y_dq4);
+    let t254: f64 = c5 * df5x_dq4 - s5 * df5y_dq4;
     let dac4x_dq4: f64 = a4y + 0.450_800_000_000_000_03 * du4_13_dq4;
     let dac4y_dq4: f64 = da4y_dq4 + 0.450_800_000_000_000_03 * du4_23_dq4;
     let didw4x_dq4: f64 = 0.0018 * ddw4x_dq4;
     let didw4y_dq4: f64 = 0.0018 * ddw4y_dq4;
     let diw4y_dq4: f64 = 0.0018 * dw4y_dq4;
-    let t164: f64 = w4y * iw4y;
-    let df4x_dq4: f64 = t163 + 0.82 * dac4x_dq4;
+    let t255: f64 = w4y * iw4y;
+    let df4x_dq4: f64 = t254 + 0.82 * dac4x_dq4;
     let df4y_dq4: f64 = 0.82 * dac4y_dq4 - df5z_dq4;
-    let df4z_dq4: f64 = s5 * df5x_dq4 + c5 * df5y_dq4 - 0.369_656 * t156;
+    let df4z_dq4: f64 = s5 * df5x_dq4 + c5 * df5y_dq4 - 0.369_656 * t246;
     let dn4x_dq4: f64 = c5 * dn5x_dq4 - s5 * dn5y_dq4 + 0.4318 * df5z_dq4 + didw4x_dq4
         + iw4z * dw4y_dq4 - w4z * diw4y_dq4 - 0.369_656 * dac4y_dq4;
-    let dn4y_dq4: f64 = 0.4318 * t163 - dtau5_dq4 + didw4y_dq4 + t82 - t81
+    let dn4y_dq4: f64 = 0.4318 * t254 - dtau5_dq4 + didw4y_dq4 + t82 - t81
         + 0.369_656 * dac4x_dq4;
-    let dtau4_dq4: f64 = s5 * dn5x_dq4 + c5 * dn5y_dq4 + t164 + w4x * diw4y_dq4
-        - (t164 + iw4x * dw4y_dq4);
+    let dtau4_dq4: f64 = s5 * dn5x_dq4 + c5 * dn5y_dq4 + t255 + w4x * diw4y_dq4
+        - (t255 + iw4x * dw4y_dq4);
     let df3x_dq4: f64 = c4 * df4x_dq4 - t86 - (t87 + s4 * df4y_dq4);
-    let t165: f64 = t83 + s4 * df4x_dq4 + t84 + c4 * df4y_dq4;
+    let t256: f64 = t83 + s4 * df4x_dq4 + t84 + c4 * df4y_dq4;
     let dn3x_dq4: f64 = c4 * dn4x_dq4 - s4 * n4x - (c4 * n4y + s4 * dn4y_dq4)
         - 0.15005 * df4z_dq4;
-    let dn3y_dq4: f64 = dtau4_dq4 + 0.15005 * df3x_dq4 + 0.0203 * t165;
+    let dn3y_dq4: f64 = dtau4_dq4 + 0.15005 * df3x_dq4 + 0.0203 * t256;
     let dtau3_dq4: f64 = 0.0203 * df4z_dq4 - (t89 + s4 * dn4x_dq4 + t90 + c4 * dn4y_dq4);
     let dn2x_dq4: f64 = c3 * dn3x_dq4 - s3 * dn3y_dq4;
-    let dn2y_dq4: f64 = s3 * dn3x_dq4 + c3 * dn3y_dq4 + 0.4318 * t165;
+    let dn2y_dq4: f64 = s3 * dn3x_dq4 + c3 * dn3y_dq4 + 0.4318 * t256;
     let dtau2_dq4: f64 = dtau3_dq4 + 0.4318 * (s3 * df3x_dq4 + c3 * df4z_dq4);
     let dtau1_dq4: f64 = s2 * dn2x_dq4 + c2 * dn2y_dq4;
     let dw5y_dq5: f64 = -t42 - t43;
@@ -2895,17 +3057,16 @@ pub fn inverse_dynamics_derivatives(
     let ddw5x_dq5: f64 = t46 + qd[4] * dw5y_dq5;
     let ddw5y_dq5: f64 = -t44 - t45 - t49;
     let dw6x_dq5: f64 = c6 * w5y;
-    let dw6y_dq5: f64 = -s6 * w5y;
+    let t257: f64 = s6 * w5y;
     let da6x_dq5: f64 = c6 * a5y;
     let da6y_dq5: f64 = -s6 * a5y;
-    let ddw6x_dq5: f64 = c6 * ddw5x_dq5 + qd[5] * dw6y_dq5;
+    let ddw6x_dq5: f64 = c6 * ddw5x_dq5 - qd[5] * t257;
     let ddw6y_dq5: f64 = -s6 * ddw5x_dq5 - qd[5] * dw6x_dq5;
     let du6_13_dq5: f64 = ddw6y_dq5 + w6z * dw6x_dq5 + w6x * dw5y_dq5;
-    let du6_23_dq5: f64 = w6z * dw6y_dq5 + w6y * dw5y_dq5 - ddw6x_dq5;
+    let du6_23_dq5: f64 = w6y * dw5y_dq5 - w6z * t257 - ddw6x_dq5;
     let dac6x_dq5: f64 = da6x_dq5 + 0.032 * du6_13_dq5;
     let dac6y_dq5: f64 = da6y_dq5 + 0.032 * du6_23_dq5;
-    let dac6z_dq5: f64 = da5y_dq5
-        - 0.032 * (2.0 * w6x * dw6x_dq5 + 2.0 * w6y * dw6y_dq5);
+    let dac6z_dq5: f64 = da5y_dq5 - 0.032 * (2.0 * w6x * dw6x_dq5 - 2.0 * w6y * t257);
     let df6x_dq5: f64 = 0.09 * dac6x_dq5;
     let df6y_dq5: f64 = 0.09 * dac6y_dq5;
     let df6z_dq5: f64 = 0.09 * dac6z_dq5;
@@ -2913,25 +3074,25 @@ pub fn inverse_dynamics_derivatives(
     let didw6y_dq5: f64 = 0.00015 * ddw6y_dq5;
     let didw6z_dq5: f64 = 0.00004 * ddw5y_dq5;
     let diw6x_dq5: f64 = 0.00015 * dw6x_dq5;
-    let t166: f64 = -0.00015 * dw6y_dq5;
+    let t258: f64 = 0.00015 * t257;
     let diw6z_dq5: f64 = 0.00004 * dw5y_dq5;
-    let dtau6_dq5: f64 = didw6z_dq5 + iw6y * dw6x_dq5 - w6x * t166
-        - (iw6x * dw6y_dq5 + w6y * diw6x_dq5);
-    let dn6x_dq5: f64 = didw6x_dq5 + iw6z * dw6y_dq5 + w6y * diw6z_dq5
-        - (iw6y * dw5y_dq5 - w6z * t166) - 0.002_879_999_999_999_999_7 * dac6y_dq5;
+    let dtau6_dq5: f64 = didw6z_dq5 + iw6y * dw6x_dq5 - w6x * t258
+        - (w6y * diw6x_dq5 - iw6x * t257);
+    let dn6x_dq5: f64 = didw6x_dq5 + w6y * diw6z_dq5 - iw6z * t257
+        - (iw6y * dw5y_dq5 - w6z * t258) - 0.002_879_999_999_999_999_7 * dac6y_dq5;
     let dn6y_dq5: f64 = didw6y_dq5 + iw6x * dw5y_dq5 + w6z * diw6x_dq5
         - (iw6z * dw6x_dq5 + w6x * diw6z_dq5) + 0.002_879_999_999_999_999_7 * dac6x_dq5;
     let df4y_dq5: f64 = s6 * df6x_dq5 + c6 * df6y_dq5;
     let didw5x_dq5: f64 = 0.0003 * ddw5x_dq5;
     let didw5y_dq5: f64 = 0.0003 * ddw5y_dq5;
     let diw5y_dq5: f64 = 0.0003 * dw5y_dq5;
-    let t167: f64 = w5y * iw5y;
+    let t259: f64 = w5y * iw5y;
     let df5x_dq5: f64 = t69 + c6 * df6x_dq5 - s6 * df6y_dq5;
     let df5y_dq5: f64 = df6z_dq5 + 0.34 * da5y_dq5;
     let dn5x_dq5: f64 = c6 * dn6x_dq5 - s6 * dn6y_dq5 + didw5x_dq5 + iw5z * dw5y_dq5
         - w5z * diw5y_dq5;
     let dn5y_dq5: f64 = dtau6_dq5 + didw5y_dq5 + t71 - t70;
-    let dtau5_dq5: f64 = t167 + w5x * diw5y_dq5 - (t167 + iw5x * dw5y_dq5)
+    let dtau5_dq5: f64 = t259 + w5x * diw5y_dq5 - (t259 + iw5x * dw5y_dq5)
         - (s6 * dn6x_dq5 + c6 * dn6y_dq5);
     let df4x_dq5: f64 = c5 * df5x_dq5 - t75 - (t76 + s5 * df5y_dq5);
     let df4z_dq5: f64 = t72 + s5 * df5x_dq5 + t73 + c5 * df5y_dq5;
@@ -2939,12 +3100,12 @@ pub fn inverse_dynamics_derivatives(
     let dn4x_dq5: f64 = c5 * dn5x_dq5 - t79 - (t80 + s5 * dn5y_dq5) - 0.4318 * df4y_dq5;
     let dn4y_dq5: f64 = 0.4318 * df4x_dq5 - dtau5_dq5;
     let df3x_dq5: f64 = c4 * df4x_dq5 - s4 * df4y_dq5;
-    let t168: f64 = s4 * df4x_dq5 + c4 * df4y_dq5;
+    let t260: f64 = s4 * df4x_dq5 + c4 * df4y_dq5;
     let dn3x_dq5: f64 = c4 * dn4x_dq5 - s4 * dn4y_dq5 - 0.15005 * df4z_dq5;
-    let dn3y_dq5: f64 = dtau4_dq5 + 0.15005 * df3x_dq5 + 0.0203 * t168;
+    let dn3y_dq5: f64 = dtau4_dq5 + 0.15005 * df3x_dq5 + 0.0203 * t260;
     let dtau3_dq5: f64 = 0.0203 * df4z_dq5 - (s4 * dn4x_dq5 + c4 * dn4y_dq5);
     let dn2x_dq5: f64 = c3 * dn3x_dq5 - s3 * dn3y_dq5;
-    let dn2y_dq5: f64 = s3 * dn3x_dq5 + c3 * dn3y_dq5 + 0.4318 * t168;
+    let dn2y_dq5: f64 = s3 * dn3x_dq5 + c3 * dn3y_dq5 + 0.4318 * t260;
     let dtau2_dq5: f64 = dtau3_dq5 + 0.4318 * (s3 * df3x_dq5 + c3 * df4z_dq5);
     let dtau1_dq5: f64 = s2 * dn2x_dq5 + c2 * dn2y_dq5;
     let dw6y_dq6: f64 = t51 - t50;
@@ -2957,13 +3118,13 @@ pub fn inverse_dynamics_derivatives(
     let dac6y_dq6: f64 = da6y_dq6 + 0.032 * du6_23_dq6;
     let df6x_dq6: f64 = 0.09 * dac6x_dq6;
     let df6y_dq6: f64 = 0.09 * dac6y_dq6;
-    let t169: f64 = 0.002_879_999_999_999_999_7
+    let t261: f64 = 0.002_879_999_999_999_999_7
         * (2.0 * w6x * w6y + 2.0 * w6y * dw6y_dq6);
     let didw6x_dq6: f64 = 0.00015 * ddw6x_dq6;
     let didw6y_dq6: f64 = 0.00015 * ddw6y_dq6;
     let diw6y_dq6: f64 = 0.00015 * dw6y_dq6;
-    let t170: f64 = w6y * iw6y;
-    let dtau6_dq6: f64 = t170 + w6x * diw6y_dq6 - (t170 + iw6x * dw6y_dq6);
+    let t262: f64 = w6y * iw6y;
+    let dtau6_dq6: f64 = t262 + w6x * diw6y_dq6 - (t262 + iw6x * dw6y_dq6);
     let dn6x_dq6: f64 = didw6x_dq6 + iw6z * dw6y_dq6 - w6z * diw6y_dq6
         - 0.002_879_999_999_999_999_7 * dac6y_dq6;
     let dn6y_dq6: f64 = didw6y_dq6 + t60 - t59 + 0.002_879_999_999_999_999_7 * dac6x_dq6;
@@ -2971,460 +3132,270 @@ pub fn inverse_dynamics_derivatives(
     let df4y_dq6: f64 = t61 + s6 * df6x_dq6 + t62 + c6 * df6y_dq6;
     let dn5x_dq6: f64 = c6 * dn6x_dq6 - t67 - (t68 + s6 * dn6y_dq6);
     let dtau5_dq6: f64 = -(t65 + s6 * dn6x_dq6 + t66 + c6 * dn6y_dq6);
-    let df4x_dq6: f64 = c5 * df5x_dq6 + s5 * t169;
-    let df4z_dq6: f64 = s5 * df5x_dq6 - c5 * t169;
+    let df4x_dq6: f64 = c5 * df5x_dq6 + s5 * t261;
+    let df4z_dq6: f64 = s5 * df5x_dq6 - c5 * t261;
     let dtau4_dq6: f64 = s5 * dn5x_dq6 + c5 * dtau6_dq6;
     let dn4x_dq6: f64 = c5 * dn5x_dq6 - s5 * dtau6_dq6 - 0.4318 * df4y_dq6;
     let dn4y_dq6: f64 = 0.4318 * df4x_dq6 - dtau5_dq6;
     let df3x_dq6: f64 = c4 * df4x_dq6 - s4 * df4y_dq6;
-    let t171: f64 = s4 * df4x_dq6 + c4 * df4y_dq6;
+    let t263: f64 = s4 * df4x_dq6 + c4 * df4y_dq6;
     let dn3x_dq6: f64 = c4 * dn4x_dq6 - s4 * dn4y_dq6 - 0.15005 * df4z_dq6;
-    let dn3y_dq6: f64 = dtau4_dq6 + 0.15005 * df3x_dq6 + 0.0203 * t171;
+    let dn3y_dq6: f64 = dtau4_dq6 + 0.15005 * df3x_dq6 + 0.0203 * t263;
     let dtau3_dq6: f64 = 0.0203 * df4z_dq6 - (s4 * dn4x_dq6 + c4 * dn4y_dq6);
     let dn2x_dq6: f64 = c3 * dn3x_dq6 - s3 * dn3y_dq6;
-    let dn2y_dq6: f64 = s3 * dn3x_dq6 + c3 * dn3y_dq6 + 0.4318 * t171;
+    let dn2y_dq6: f64 = s3 * dn3x_dq6 + c3 * dn3y_dq6 + 0.4318 * t263;
     let dtau2_dq6: f64 = dtau3_dq6 + 0.4318 * (s3 * df3x_dq6 + c3 * df4z_dq6);
     let dtau1_dq6: f64 = s2 * dn2x_dq6 + c2 * dn2y_dq6;
-    let ddw2x_dqd1: f64 = c2 * qd[1];
-    let t172: f64 = s2 * qd[1];
-    let t173: f64 = s2 * w2x;
-    let t174: f64 = c2 * w2y;
-    let du2_12_dqd1: f64 = s2 * w2y + c2 * w2x;
-    let t175: f64 = 0.8636 * t174;
-    let t176: f64 = 0.4318 * du2_12_dqd1;
-    let da3z_dqd1: f64 = 0.8636 * t172;
-    let dw3x_dqd1: f64 = s2 * c3 + c2 * s3;
-    let dw3y_dqd1: f64 = c2 * c3 - s2 * s3;
-    let da3x_dqd1: f64 = s3 * t176 - c3 * t175;
-    let da3y_dqd1: f64 = s3 * t175 + c3 * t176;
-    let ddw3x_dqd1: f64 = c3 * ddw2x_dqd1 - s3 * t172 + qd[2] * dw3y_dqd1;
-    let ddw3y_dqd1: f64 = -s3 * ddw2x_dqd1 - c3 * t172 - qd[2] * dw3x_dqd1;
-    let t177: f64 = w3x * dw3x_dqd1;
-    let t178: f64 = w3y * dw3y_dqd1;
-    let du3_12_dqd1: f64 = w3y * dw3x_dqd1 + w3x * dw3y_dqd1;
-    let t179: f64 = w3z * dw3x_dqd1;
-    let du3_13_dqd1: f64 = ddw3y_dqd1 + t179;
-    let t180: f64 = w3z * dw3y_dqd1;
-    let du3_23_dqd1: f64 = t180 - ddw3x_dqd1;
-    let du3_31_dqd1: f64 = t179 - ddw3y_dqd1;
-    let du3_32_dqd1: f64 = ddw3x_dqd1 + t180;
-    let t181: f64 = 2.0 * t177 + 2.0 * t178;
-    let t182: f64 = da3x_dqd1 - 0.0406 * t178 + 0.15005 * du3_13_dqd1;
-    let da4z_dqd1: f64 = da3y_dqd1 + 0.0203 * du3_12_dqd1 + 0.15005 * du3_23_dqd1;
-    let t183: f64 = da3z_dqd1 + 0.0203 * du3_31_dqd1 - 0.15005 * t181;
-    let dw4x_dqd1: f64 = c4 * dw3x_dqd1;
-    let dw5z_dqd1: f64 = s4 * dw3x_dqd1;
-    let da4x_dqd1: f64 = c4 * t182 - s4 * t183;
-    let da4y_dqd1: f64 = -s4 * t182 - c4 * t183;
-    let ddw4x_dqd1: f64 = c4 * ddw3x_dqd1 - qd[3] * dw5z_dqd1;
-    let ddw4y_dqd1: f64 = -s4 * ddw3x_dqd1 - qd[3] * dw4x_dqd1;
-    let du4_13_dqd1: f64 = ddw4y_dqd1 + w4z * dw4x_dqd1 + w4x * dw3y_dqd1;
-    let du4_23_dqd1: f64 = w4y * dw3y_dqd1 - w4z * dw5z_dqd1 - ddw4x_dqd1;
-    let t184: f64 = 2.0 * w4x * dw4x_dqd1 - 2.0 * w4y * dw5z_dqd1;
-    let t185: f64 = da4x_dqd1 + 0.4318 * du4_13_dqd1;
-    let t186: f64 = da4y_dqd1 + 0.4318 * du4_23_dqd1;
-    let t187: f64 = da4z_dqd1 - 0.4318 * t184;
-    let dw5x_dqd1: f64 = c5 * dw4x_dqd1 + s5 * dw3y_dqd1;
-    let dw5y_dqd1: f64 = c5 * dw3y_dqd1 - s5 * dw4x_dqd1;
-    let da5x_dqd1: f64 = c5 * t185 + s5 * t187;
-    let da5y_dqd1: f64 = c5 * t187 - s5 * t185;
-    let ddw5x_dqd1: f64 = c5 * ddw4x_dqd1 + s5 * ddw3y_dqd1 + qd[4] * dw5y_dqd1;
-    let ddw5y_dqd1: f64 = c5 * ddw3y_dqd1 - s5 * ddw4x_dqd1 - qd[4] * dw5x_dqd1;
-    let dw6x_dqd1: f64 = c6 * dw5x_dqd1 - s6 * dw5z_dqd1;
-    let dw6y_dqd1: f64 = -s6 * dw5x_dqd1 - c6 * dw5z_dqd1;
-    let da6x_dqd1: f64 = c6 * da5x_dqd1 + s6 * t186;
-    let da6y_dqd1: f64 = c6 * t186 - s6 * da5x_dqd1;
-    let ddw6x_dqd1: f64 = c6 * ddw5x_dqd1 + s6 * ddw4y_dqd1 + qd[5] * dw6y_dqd1;
-    let ddw6y_dqd1: f64 = c6 * ddw4y_dqd1 - s6 * ddw5x_dqd1 - qd[5] * dw6x_dqd1;
-    let du6_13_dqd1: f64 = ddw6y_dqd1 + w6z * dw6x_dqd1 + w6x * dw5y_dqd1;
-    let du6_23_dqd1: f64 = w6z * dw6y_dqd1 + w6y * dw5y_dqd1 - ddw6x_dqd1;
-    let dac6x_dqd1: f64 = da6x_dqd1 + 0.032 * du6_13_dqd1;
-    let dac6y_dqd1: f64 = da6y_dqd1 + 0.032 * du6_23_dqd1;
-    let dac6z_dqd1: f64 = da5y_dqd1
-        - 0.032 * (2.0 * w6x * dw6x_dqd1 + 2.0 * w6y * dw6y_dqd1);
-    let df6x_dqd1: f64 = 0.09 * dac6x_dqd1;
-    let df6y_dqd1: f64 = 0.09 * dac6y_dqd1;
-    let df6z_dqd1: f64 = 0.09 * dac6z_dqd1;
-    let didw6x_dqd1: f64 = 0.00015 * ddw6x_dqd1;
-    let didw6y_dqd1: f64 = 0.00015 * ddw6y_dqd1;
-    let didw6z_dqd1: f64 = 0.00004 * ddw5y_dqd1;
-    let diw6x_dqd1: f64 = 0.00015 * dw6x_dqd1;
-    let diw6y_dqd1: f64 = 0.00015 * dw6y_dqd1;
-    let diw6z_dqd1: f64 = 0.00004 * dw5y_dqd1;
-    let dtau6_dqd1: f64 = didw6z_dqd1 + iw6y * dw6x_dqd1 + w6x * diw6y_dqd1
-        - (iw6x * dw6y_dqd1 + w6y * diw6x_dqd1);
-    let dn6x_dqd1: f64 = didw6x_dqd1 + iw6z * dw6y_dqd1 + w6y * diw6z_dqd1
-        - (iw6y * dw5y_dqd1 + w6z * diw6y_dqd1)
-        - 0.002_879_999_999_999_999_7 * dac6y_dqd1;
-    let dn6y_dqd1: f64 = didw6y_dqd1 + iw6x * dw5y_dqd1 + w6z * diw6x_dqd1
-        - (iw6z * dw6x_dqd1 + w6x * diw6z_dqd1)
-        + 0.002_879_999_999_999_999_7 * dac6x_dqd1;
-    let didw5x_dqd1: f64 = 0.0003 * ddw5x_dqd1;
-    let didw5y_dqd1: f64 = 0.0003 * ddw5y_dqd1;
-    let didw5z_dqd1: f64 = -0.0004 * ddw4y_dqd1;
-    let diw5x_dqd1: f64 = 0.0003 * dw5x_dqd1;
-    let diw5y_dqd1: f64 = 0.0003 * dw5y_dqd1;
-    let diw5z_dqd1: f64 = 0.0004 * dw5z_dqd1;
-    let df5x_dqd1: f64 = c6 * df6x_dqd1 - s6 * df6y_dqd1 + 0.34 * da5x_dqd1;
-    let df5y_dqd1: f64 = df6z_dqd1 + 0.34 * da5y_dqd1;
-    let df5z_dqd1: f64 = -(s6 * df6x_dqd1 + c6 * df6y_dqd1) - 0.34 * t186;
-    let dn5x_dqd1: f64 = c6 * dn6x_dqd1 - s6 * dn6y_dqd1 + didw5x_dqd1 + iw5z * dw5y_dqd1
-        + w5y * diw5z_dqd1 - (iw5y * dw5z_dqd1 + w5z * diw5y_dqd1);
-    let dn5y_dqd1: f64 = dtau6_dqd1 + didw5y_dqd1 + iw5x * dw5z_dqd1 + w5z * diw5x_dqd1
-        - (iw5z * dw5x_dqd1 + w5x * diw5z_dqd1);
-    let dtau5_dqd1: f64 = iw5y * dw5x_dqd1 + w5x * diw5y_dqd1
-        - (iw5x * dw5y_dqd1 + w5y * diw5x_dqd1) + didw5z_dqd1
-        - (s6 * dn6x_dqd1 + c6 * dn6y_dqd1);
-    let t188: f64 = c5 * df5x_dqd1 - s5 * df5y_dqd1;
-    let dac4x_dqd1: f64 = da4x_dqd1 + 0.450_800_000_000_000_03 * du4_13_dqd1;
-    let dac4y_dqd1: f64 = da4y_dqd1 + 0.450_800_000_000_000_03 * du4_23_dqd1;
-    let dac4z_dqd1: f64 = da4z_dqd1 - 0.450_800_000_000_000_03 * t184;
-    let didw4x_dqd1: f64 = 0.0018 * ddw4x_dqd1;
-    let didw4y_dqd1: f64 = 0.0018 * ddw4y_dqd1;
-    let didw4z_dqd1: f64 = 0.0013 * ddw3y_dqd1;
-    let diw4x_dqd1: f64 = 0.0018 * dw4x_dqd1;
-    let t189: f64 = 0.0018 * dw5z_dqd1;
-    let diw4z_dqd1: f64 = 0.0013 * dw3y_dqd1;
-    let df4x_dqd1: f64 = t188 + 0.82 * dac4x_dqd1;
-    let df4y_dqd1: f64 = 0.82 * dac4y_dqd1 - df5z_dqd1;
-    let df4z_dqd1: f64 = s5 * df5x_dqd1 + c5 * df5y_dqd1 + 0.82 * dac4z_dqd1;
-    let dn4x_dqd1: f64 = c5 * dn5x_dqd1 - s5 * dn5y_dqd1 + 0.4318 * df5z_dqd1
-        + didw4x_dqd1 + w4y * diw4z_dqd1 - iw4z * dw5z_dqd1
-        - (iw4y * dw3y_dqd1 - w4z * t189) - 0.369_656 * dac4y_dqd1;
-    let dn4y_dqd1: f64 = 0.4318 * t188 - dtau5_dqd1 + didw4y_dqd1 + iw4x * dw3y_dqd1
-        + w4z * diw4x_dqd1 - (iw4z * dw4x_dqd1 + w4x * diw4z_dqd1)
-        + 0.369_656 * dac4x_dqd1;
-    let dtau4_dqd1: f64 = s5 * dn5x_dqd1 + c5 * dn5y_dqd1 + didw4z_dqd1
-        + iw4y * dw4x_dqd1 - w4x * t189 - (w4y * diw4x_dqd1 - iw4x * dw5z_dqd1);
-    let t190: f64 = c4 * df4x_dqd1 - s4 * df4y_dqd1;
-    let t191: f64 = s4 * df4x_dqd1 + c4 * df4y_dqd1;
-    let dac3x_dqd1: f64 = da3x_dqd1 + 0.07 * du3_12_dqd1 + 0.16415 * du3_13_dqd1;
-    let dac3y_dqd1: f64 = da3y_dqd1 - 0.14 * t177 + 0.16415 * du3_23_dqd1;
-    let dac3z_dqd1: f64 = da3z_dqd1 + 0.07 * du3_32_dqd1 - 0.16415 * t181;
-    let didw3x_dqd1: f64 = 0.066 * ddw3x_dqd1;
-    let didw3y_dqd1: f64 = 0.0125 * ddw3y_dqd1;
-    let diw3x_dqd1: f64 = 0.066 * dw3x_dqd1;
-    let diw3y_dqd1: f64 = 0.0125 * dw3y_dqd1;
-    let df3x_dqd1: f64 = t190 + 4.8 * dac3x_dqd1;
-    let df3y_dqd1: f64 = df4z_dqd1 + 4.8 * dac3y_dqd1;
-    let df3z_dqd1: f64 = 4.8 * dac3z_dqd1 - t191;
-    let dn3x_dqd1: f64 = c4 * dn4x_dqd1 - s4 * dn4y_dqd1 - 0.15005 * df4z_dqd1
-        + didw3x_dqd1 + iw3z * dw3y_dqd1 - w3z * diw3y_dqd1 + 0.336 * dac3z_dqd1
-        - 0.78792 * dac3y_dqd1;
-    let dn3y_dqd1: f64 = dtau4_dqd1 + 0.15005 * t190 + 0.0203 * t191 + didw3y_dqd1
-        + w3z * diw3x_dqd1 - iw3z * dw3x_dqd1 + 0.78792 * dac3x_dqd1;
-    let dtau3_dqd1: f64 = 0.0203 * df4z_dqd1 - (s4 * dn4x_dqd1 + c4 * dn4y_dqd1)
-        + iw3y * dw3x_dqd1 + w3x * diw3y_dqd1 - (iw3x * dw3y_dqd1 + w3y * diw3x_dqd1)
-        - 0.336 * dac3x_dqd1;
-    let dac2x_dqd1: f64 = 0.006 * du2_12_dqd1 - 0.136 * t174;
-    let dac2y_dqd1: f64 = 0.068 * du2_12_dqd1 - 0.012 * t173;
-    let dac2z_dqd1: f64 = 0.136 * t172 + 0.012 * ddw2x_dqd1
-        - 0.2275 * (2.0 * t173 + 2.0 * t174);
-    let didw2x_dqd1: f64 = 0.13 * ddw2x_dqd1;
-    let didw2y_dqd1: f64 = -0.524 * t172;
-    let diw2x_dqd1: f64 = 0.13 * s2;
-    let diw2y_dqd1: f64 = 0.524 * c2;
-    let dn2x_dqd1: f64 = c3 * dn3x_dqd1 - s3 * dn3y_dqd1 + didw2x_dqd1 + c2 * iw2z
-        - qd[1] * diw2y_dqd1 + 0.104_399_999_999_999_99 * dac2z_dqd1
-        - 3.9585 * dac2y_dqd1;
-    let dn2y_dqd1: f64 = s3 * dn3x_dqd1 + c3 * dn3y_dqd1 - 0.4318 * df3z_dqd1
-        + qd[1] * diw2x_dqd1 - s2 * iw2z + didw2y_dqd1 + 3.9585 * dac2x_dqd1
-        - 1.1832 * dac2z_dqd1;
-    let dtau2_dqd1: f64 = dtau3_dqd1 + 0.4318 * (s3 * df3x_dqd1 + c3 * df3y_dqd1)
-        + s2 * iw2y + w2x * diw2y_dqd1 - (c2 * iw2x + w2y * diw2x_dqd1)
-        + 1.1832 * dac2y_dqd1 - 0.104_399_999_999_999_99 * dac2x_dqd1;
-    let dn1z_dqd1: f64 = s2 * dn2x_dqd1 + c2 * dn2y_dqd1;
-    let dtau1_dqd1: f64 = dn1z_dqd1 + 5.801_821_767_950_799;
-    let t192: f64 = 0.8636 * qd[1];
-    let da3z_dqd2: f64 = 0.8636 * w2x;
-    let da3x_dqd2: f64 = -c3 * t192;
-    let da3y_dqd2: f64 = s3 * t192;
-    let du3_13_dqd2: f64 = w3x + dw3y_dq2;
-    let du3_31_dqd2: f64 = w3x - dw3y_dq2;
-    let t193: f64 = 0.0406 * w3z;
-    let t194: f64 = da3x_dqd2 + 0.15005 * du3_13_dqd2 - t193;
-    let t195: f64 = da3z_dqd2 + 0.0203 * du3_31_dqd2;
-    let da4x_dqd2: f64 = c4 * t194 - s4 * t195;
-    let da4y_dqd2: f64 = -s4 * t194 - c4 * t195;
-    let ddw4x_dqd2: f64 = dw4x_dq2 - c4 * qd[3];
-    let ddw4y_dqd2: f64 = s4 * qd[3] - dw5z_dq2;
-    let du4_13_dqd2: f64 = ddw4y_dqd2 - s4 * w4z;
-    let du4_23_dqd2: f64 = -ddw4x_dqd2 - c4 * w4z;
-    let t196: f64 = -2.0 * s4 * w4x - 2.0 * c4 * w4y;
-    let t197: f64 = 0.4318 * du4_13_dqd2;
-    let t198: f64 = da4x_dqd2 + t197;
-    let t199: f64 = 0.4318 * du4_23_dqd2;
-    let t200: f64 = da4y_dqd2 + t199;
-    let t201: f64 = 0.4318 * t196;
-    let t202: f64 = da3y_dqd2 - t201;
-    let t203: f64 = s4 * c5;
-    let dw5y_dqd2: f64 = s4 * s5;
-    let t204: f64 = c5 * ddw4x_dqd2;
-    let t205: f64 = -s5 * ddw4x_dqd2;
-    let da5x_dqd2: f64 = c5 * t198 + s5 * t202;
-    let da5y_dqd2: f64 = c5 * t202 - s5 * t198;
-    let t206: f64 = qd[4] * dw5y_dqd2;
-    let t207: f64 = qd[4] * t203;
-    let ddw5x_dqd2: f64 = t118 + t204 + t206;
-    let ddw5y_dqd2: f64 = t119 + t205 + t207;
-    let dw6x_dqd2: f64 = -c6 * t203 - c4 * s6;
-    let dw6y_dqd2: f64 = s6 * t203 - c4 * c6;
-    let t208: f64 = s6 * ddw4y_dqd2;
-    let t209: f64 = c6 * ddw4y_dqd2;
-    let da6x_dqd2: f64 = c6 * da5x_dqd2 + s6 * t200;
-    let da6y_dqd2: f64 = c6 * t200 - s6 * da5x_dqd2;
-    let t210: f64 = qd[5] * dw6y_dqd2;
-    let t211: f64 = -qd[5] * dw6x_dqd2;
-    let ddw6x_dqd2: f64 = c6 * ddw5x_dqd2 + t208 + t210;
-    let ddw6y_dqd2: f64 = t209 - s6 * ddw5x_dqd2 + t211;
-    let t212: f64 = w6z * dw6x_dqd2 + w6x * dw5y_dqd2;
-    let du6_13_dqd2: f64 = ddw6y_dqd2 + t212;
-    let t213: f64 = w6z * dw6y_dqd2 + w6y * dw5y_dqd2;
-    let du6_23_dqd2: f64 = t213 - ddw6x_dqd2;
-    let dac6x_dqd2: f64 = da6x_dqd2 + 0.032 * du6_13_dqd2;
-    let dac6y_dqd2: f64 = da6y_dqd2 + 0.032 * du6_23_dqd2;
-    let t214: f64 = -0.032 * (2.0 * w6x * dw6x_dqd2 + 2.0 * w6y * dw6y_dqd2);
-    let dac6z_dqd2: f64 = da5y_dqd2 + t214;
-    let df6x_dqd2: f64 = 0.09 * dac6x_dqd2;
-    let df6y_dqd2: f64 = 0.09 * dac6y_dqd2;
-    let df6z_dqd2: f64 = 0.09 * dac6z_dqd2;
-    let didw6x_dqd2: f64 = 0.00015 * ddw6x_dqd2;
-    let didw6y_dqd2: f64 = 0.00015 * ddw6y_dqd2;
-    let didw6z_dqd2: f64 = 0.00004 * ddw5y_dqd2;
-    let diw6x_dqd2: f64 = 0.00015 * dw6x_dqd2;
-    let diw6y_dqd2: f64 = 0.00015 * dw6y_dqd2;
-    let diw6z_dqd2: f64 = 0.00004 * dw5y_dqd2;
-    let t215: f64 = iw6z * dw6y_dqd2 + w6y * diw6z_dqd2
-        - (iw6y * dw5y_dqd2 + w6z * diw6y_dqd2);
-    let t216: f64 = iw6x * dw5y_dqd2 + w6z * diw6x_dqd2
-        - (iw6z * dw6x_dqd2 + w6x * diw6z_dqd2);
-    let t217: f64 = iw6y * dw6x_dqd2 + w6x * diw6y_dqd2
-        - (iw6x * dw6y_dqd2 + w6y * diw6x_dqd2);
-    let dtau6_dqd2: f64 = didw6z_dqd2 + t217;
-    let dn6x_dqd2: f64 = didw6x_dqd2 + t215 - 0.002_879_999_999_999_999_7 * dac6y_dqd2;
-    let dn6y_dqd2: f64 = didw6y_dqd2 + t216 + 0.002_879_999_999_999_999_7 * dac6x_dqd2;
-    let didw5x_dqd2: f64 = 0.0003 * ddw5x_dqd2;
-    let didw5y_dqd2: f64 = 0.0003 * ddw5y_dqd2;
-    let didw5z_dqd2: f64 = -0.0004 * ddw4y_dqd2;
-    let t218: f64 = 0.0003 * t203;
-    let diw5y_dqd2: f64 = 0.0003 * dw5y_dqd2;
-    let diw5z_dqd2: f64 = 0.0004 * c4;
-    let t219: f64 = iw5z * dw5y_dqd2 + w5y * diw5z_dqd2 - (c4 * iw5y + w5z * diw5y_dqd2);
-    let t220: f64 = c4 * iw5x - w5z * t218 - (w5x * diw5z_dqd2 - iw5z * t203);
-    let t221: f64 = w5x * diw5y_dqd2 - iw5y * t203 - (iw5x * dw5y_dqd2 - w5y * t218)
-        + didw5z_dqd2;
-    let df5x_dqd2: f64 = c6 * df6x_dqd2 - s6 * df6y_dqd2 + 0.34 * da5x_dqd2;
-    let df5y_dqd2: f64 = df6z_dqd2 + 0.34 * da5y_dqd2;
-    let df5z_dqd2: f64 = -(s6 * df6x_dqd2 + c6 * df6y_dqd2) - 0.34 * t200;
-    let dn5x_dqd2: f64 = c6 * dn6x_dqd2 - s6 * dn6y_dqd2 + didw5x_dqd2 + t219;
-    let dn5y_dqd2: f64 = dtau6_dqd2 + didw5y_dqd2 + t220;
-    let dtau5_dqd2: f64 = t221 - (s6 * dn6x_dqd2 + c6 * dn6y_dqd2);
-    let t222: f64 = c5 * df5x_dqd2 - s5 * df5y_dqd2;
-    let t223: f64 = 0.450_800_000_000_000_03 * du4_13_dqd2;
-    let dac4x_dqd2: f64 = da4x_dqd2 + t223;
-    let t224: f64 = 0.450_800_000_000_000_03 * du4_23_dqd2;
-    let dac4y_dqd2: f64 = da4y_dqd2 + t224;
-    let dac4z_dqd3: f64 = -0.450_800_000_000_000_03 * t196;
-    let dac4z_dqd2: f64 = da3y_dqd2 + dac4z_dqd3;
-    let didw4x_dqd2: f64 = 0.0018 * ddw4x_dqd2;
-    let didw4y_dqd2: f64 = 0.0018 * ddw4y_dqd2;
-    let t225: f64 = 0.0018 * s4;
-    let t226: f64 = 0.0018 * c4;
-    let t227: f64 = -s4 * iw4y - w4x * t226 + (c4 * iw4x + w4y * t225);
-    let t228: f64 = didw4x_dqd2 + w4z * t226 - c4 * iw4z;
-    let t229: f64 = didw4y_dqd2 + s4 * iw4z - w4z * t225;
-    let df4x_dqd2: f64 = t222 + 0.82 * dac4x_dqd2;
-    let df4y_dqd2: f64 = 0.82 * dac4y_dqd2 - df5z_dqd2;
-    let df4z_dqd2: f64 = s5 * df5x_dqd2 + c5 * df5y_dqd2 + 0.82 * dac4z_dqd2;
-    let dn4x_dqd2: f64 = c5 * dn5x_dqd2 - s5 * dn5y_dqd2 + 0.4318 * df5z_dqd2 + t228
-        - 0.369_656 * dac4y_dqd2;
-    let dn4y_dqd2: f64 = 0.4318 * t222 - dtau5_dqd2 + t229 + 0.369_656 * dac4x_dqd2;
-    let dtau4_dqd2: f64 = s5 * dn5x_dqd2 + c5 * dn5y_dqd2 + diw4z_dq2 + t227;
-    let t230: f64 = c4 * df4x_dqd2 - s4 * df4y_dqd2;
-    let t231: f64 = s4 * df4x_dqd2 + c4 * df4y_dqd2;
-    let dac3x_dqd2: f64 = da3x_dqd2 + 0.16415 * du3_13_dqd2;
-    let dac3y_dqd3: f64 = -0.14 * w3z;
-    let dac3y_dqd2: f64 = da3y_dqd2 + dac3y_dqd3;
-    let dac3z_dqd3: f64 = 0.14 * w3y;
-    let dac3z_dqd2: f64 = da3z_dqd2 + dac3z_dqd3;
-    let df3x_dqd2: f64 = t230 + 4.8 * dac3x_dqd2;
-    let df3y_dqd2: f64 = df4z_dqd2 + 4.8 * dac3y_dqd2;
-    let df3z_dqd2: f64 = 4.8 * dac3z_dqd2 - t231;
-    let dn3x_dqd2: f64 = c4 * dn4x_dqd2 - s4 * dn4y_dqd2 - 0.15005 * df4z_dqd2
-        + 0.1395 * w3y + 0.336 * dac3z_dqd2 - 0.78792 * dac3y_dqd2;
-    let dn3y_dqd2: f64 = dtau4_dqd2 + 0.15005 * t230 + 0.0203 * t231 + diw3y_dq2
-        - 0.019_999_999_999_999_99 * w3x + 0.78792 * dac3x_dqd2;
-    let dtau3_dqd2: f64 = 0.0203 * df4z_dqd2 - (s4 * dn4x_dqd2 + c4 * dn4y_dqd2)
-        - 0.336 * dac3x_dqd2;
-    let dn2z_dqd2: f64 = dtau3_dqd2 + 0.4318 * (s3 * df3x_dqd2 + c3 * df3y_dqd2);
-    let dac2z_dqd2: f64 = 0.136 * w2x + 0.012 * w2y;
-    let dn2x_dqd2: f64 = c3 * dn3x_dqd2 - s3 * dn3y_dqd2 + 0.145_000_000_000_000_02 * w2y
-        + 0.104_399_999_999_999_99 * dac2z_dqd2 + 0.047_502 * qd[1];
-    let dn2y_dqd2: f64 = s3 * dn3x_dqd2 + c3 * dn3y_dqd2 - 0.4318 * df3z_dqd2
-        - 0.538_356_000_000_000_1 * qd[1] - 1.1832 * dac2z_dqd2 - 0.933 * w2x;
-    let dtau1_dqd2: f64 = s2 * dn2x_dqd2 + c2 * dn2y_dqd2;
-    let dtau2_dqd2: f64 = dn2z_dqd2 + 9.496_868_641_825;
-    let t232: f64 = 0.0406 * w3x;
-    let da4x_dqd3: f64 = -c4 * t193 - s4 * t232;
-    let da4y_dqd3: f64 = s4 * t193 - c4 * t232;
-    let t233: f64 = t197 + da4x_dqd3;
-    let t234: f64 = t199 + da4y_dqd3;
-    let da5x_dqd3: f64 = c5 * t233 - s5 * t201;
-    let da5y_dqd3: f64 = -s5 * t233 - c5 * t201;
-    let ddw5x_dqd3: f64 = t206 + t204 - s5 * w3x;
-    let ddw5y_dqd3: f64 = t207 + t205 - c5 * w3x;
-    let da6x_dqd3: f64 = c6 * da5x_dqd3 + s6 * t234;
-    let da6y_dqd3: f64 = c6 * t234 - s6 * da5x_dqd3;
-    let ddw6x_dqd3: f64 = t210 + t208 + c6 * ddw5x_dqd3;
-    let ddw6y_dqd3: f64 = t211 + t209 - s6 * ddw5x_dqd3;
-    let du6_13_dqd3: f64 = t212 + ddw6y_dqd3;
-    let du6_23_dqd3: f64 = t213 - ddw6x_dqd3;
-    let dac6x_dqd3: f64 = da6x_dqd3 + 0.032 * du6_13_dqd3;
-    let dac6y_dqd3: f64 = da6y_dqd3 + 0.032 * du6_23_dqd3;
-    let dac6z_dqd3: f64 = t214 + da5y_dqd3;
-    let df6x_dqd3: f64 = 0.09 * dac6x_dqd3;
-    let df6y_dqd3: f64 = 0.09 * dac6y_dqd3;
-    let df6z_dqd3: f64 = 0.09 * dac6z_dqd3;
-    let didw6x_dqd3: f64 = 0.00015 * ddw6x_dqd3;
-    let didw6y_dqd3: f64 = 0.00015 * ddw6y_dqd3;
-    let didw6z_dqd3: f64 = 0.00004 * ddw5y_dqd3;
-    let dtau6_dqd3: f64 = t217 + didw6z_dqd3;
-    let dn6x_dqd3: f64 = t215 + didw6x_dqd3 - 0.002_879_999_999_999_999_7 * dac6y_dqd3;
-    let dn6y_dqd3: f64 = t216 + didw6y_dqd3 + 0.002_879_999_999_999_999_7 * dac6x_dqd3;
-    let didw5x_dqd3: f64 = 0.0003 * ddw5x_dqd3;
-    let didw5y_dqd3: f64 = 0.0003 * ddw5y_dqd3;
-    let df5x_dqd3: f64 = c6 * df6x_dqd3 - s6 * df6y_dqd3 + 0.34 * da5x_dqd3;
-    let df5y_dqd3: f64 = df6z_dqd3 + 0.34 * da5y_dqd3;
-    let df5z_dqd3: f64 = -(s6 * df6x_dqd3 + c6 * df6y_dqd3) - 0.34 * t234;
-    let dn5x_dqd3: f64 = c6 * dn6x_dqd3 - s6 * dn6y_dqd3 + t219 + didw5x_dqd3;
-    let dn5y_dqd3: f64 = dtau6_dqd3 + t220 + didw5y_dqd3;
-    let dtau5_dqd3: f64 = t221 - (s6 * dn6x_dqd3 + c6 * dn6y_dqd3);
-    let t235: f64 = c5 * df5x_dqd3 - s5 * df5y_dqd3;
-    let dac4x_dqd3: f64 = t223 + da4x_dqd3;
-    let dac4y_dqd3: f64 = t224 + da4y_dqd3;
-    let didw4z_dqd3: f64 = -0.0013 * w3x;
-    let df4x_dqd3: f64 = t235 + 0.82 * dac4x_dqd3;
-    let df4y_dqd3: f64 = 0.82 * dac4y_dqd3 - df5z_dqd3;
-    let df4z_dqd3: f64 = s5 * df5x_dqd3 + c5 * df5y_dqd3 - 0.369_656 * t196;
-    let dn4x_dqd3: f64 = c5 * dn5x_dqd3 - s5 * dn5y_dqd3 + 0.4318 * df5z_dqd3 + t228
-        - 0.369_656 * dac4y_dqd3;
-    let dn4y_dqd3: f64 = 0.4318 * t235 - dtau5_dqd3 + t229 + 0.369_656 * dac4x_dqd3;
-    let dtau4_dqd3: f64 = s5 * dn5x_dqd3 + c5 * dn5y_dqd3 + t227 + didw4z_dqd3;
-    let df3x_dqd3: f64 = c4 * df4x_dqd3 - s4 * df4y_dqd3;
-    let t236: f64 = s4 * df4x_dqd3 + c4 * df4y_dqd3;
-    let dn3z_dqd3: f64 = 0.0203 * df4z_dqd3 - (s4 * dn4x_dqd3 + c4 * dn4y_dqd3);
-    let df3y_dqd3: f64 = df4z_dqd3 - 0.672 * w3z;
-    let df3z_dqd3: f64 = 0.672 * w3y - t236;
-    let dn3x_dqd3: f64 = c4 * dn4x_dqd3 - s4 * dn4y_dqd3 - 0.15005 * df4z_dqd3
-        + 0.110_308_8 * w3z + 0.18654 * w3y;
-    let dn3y_dqd3: f64 = dtau4_dqd3 + 0.15005 * df3x_dqd3 + 0.0203 * t236
-        - 0.032_499_999_999_999_99 * w3x;
-    let dn2x_dqd3: f64 = c3 * dn3x_dqd3 - s3 * dn3y_dqd3;
-    let dn2y_dqd3: f64 = s3 * dn3x_dqd3 + c3 * dn3y_dqd3 - 0.4318 * df3z_dqd3;
-    let dtau2_dqd3: f64 = dn3z_dqd3 + 0.4318 * (s3 * df3x_dqd3 + c3 * df3y_dqd3);
-    let dtau1_dqd3: f64 = s2 * dn2x_dqd3 + c2 * dn2y_dqd3;
-    let dtau3_dqd3: f64 = dn3z_dqd3 + 3.980_425_990_372_199_7;
-    let ddw5x_dqd4: f64 = dw5x_dq4 + c5 * qd[4];
-    let ddw5y_dqd4: f64 = dw5y_dq4 - s5 * qd[4];
-    let dw6x_dqd4: f64 = s5 * c6;
-    let t237: f64 = s5 * s6;
-    let ddw6x_dqd4: f64 = c6 * ddw5x_dqd4 - s6 * w4x - qd[5] * t237;
-    let ddw6y_dqd4: f64 = -s6 * ddw5x_dqd4 - c6 * w4x - qd[5] * dw6x_dqd4;
-    let du6_13_dqd4: f64 = ddw6y_dqd4 + w6z * dw6x_dqd4 + c5 * w6x;
-    let du6_23_dqd4: f64 = c5 * w6y - w6z * t237 - ddw6x_dqd4;
-    let df6x_dqd4: f64 = 0.002_879_999_999_999_999_7 * du6_13_dqd4;
-    let df6y_dqd4: f64 = 0.002_879_999_999_999_999_7 * du6_23_dqd4;
-    let t238: f64 = 0.002_879_999_999_999_999_7
-        * (2.0 * w6x * dw6x_dqd4 - 2.0 * w6y * t237);
-    let didw6x_dqd4: f64 = 0.00015 * ddw6x_dqd4;
-    let didw6y_dqd4: f64 = 0.00015 * ddw6y_dqd4;
-    let didw6z_dqd4: f64 = 0.00004 * ddw5y_dqd4;
-    let diw6x_dqd4: f64 = 0.00015 * dw6x_dqd4;
-    let t239: f64 = 0.00015 * t237;
-    let diw6z_dqd4: f64 = 0.00004 * c5;
-    let dtau6_dqd4: f64 = didw6z_dqd4 + iw6y * dw6x_dqd4 - w6x * t239
-        - (w6y * diw6x_dqd4 - iw6x * t237);
-    let dn6x_dqd4: f64 = didw6x_dqd4 + w6y * diw6z_dqd4 - iw6z * t237
-        - (c5 * iw6y - w6z * t239) - 0.000_092_16 * du6_23_dqd4;
-    let dn6y_dqd4: f64 = didw6y_dqd4 + c5 * iw6x + w6z * diw6x_dqd4
-        - (iw6z * dw6x_dqd4 + w6x * diw6z_dqd4) + 0.000_092_16 * du6_13_dqd4;
-    let df5x_dqd4: f64 = c6 * df6x_dqd4 - s6 * df6y_dqd4;
-    let df4y_dqd4: f64 = s6 * df6x_dqd4 + c6 * df6y_dqd4;
-    let didw5x_dqd4: f64 = 0.0003 * ddw5x_dqd4;
-    let didw5y_dqd4: f64 = 0.0003 * ddw5y_dqd4;
-    let didw5z_dqd4: f64 = 0.0004 * w4x;
-    let diw5x_dqd4: f64 = 0.0003 * s5;
-    let diw5y_dqd4: f64 = 0.0003 * c5;
-    let dn5x_dqd4: f64 = c6 * dn6x_dqd4 - s6 * dn6y_dqd4 + didw5x_dqd4 + c5 * iw5z
-        - w5z * diw5y_dqd4;
-    let dn5y_dqd4: f64 = dtau6_dqd4 + didw5y_dqd4 + w5z * diw5x_dqd4 - s5 * iw5z;
-    let dtau5_dqd4: f64 = didw5z_dqd4 + s5 * iw5y + w5x * diw5y_dqd4
-        - (c5 * iw5x + w5y * diw5x_dqd4) - (s6 * dn6x_dqd4 + c6 * dn6y_dqd4);
-    let df4x_dqd4: f64 = c5 * df5x_dqd4 + s5 * t238;
-    let df4z_dqd4: f64 = s5 * df5x_dqd4 - c5 * t238;
-    let dn4z_dqd4: f64 = s5 * dn5x_dqd4 + c5 * dn5y_dqd4;
-    let dn4x_dqd4: f64 = c5 * dn5x_dqd4 - s5 * dn5y_dqd4 - 0.4318 * df4y_dqd4
-        + 0.0013 * w4y;
-    let dn4y_dqd4: f64 = 0.4318 * df4x_dqd4 - dtau5_dqd4 - 0.0013 * w4x;
-    let df3x_dqd4: f64 = c4 * df4x_dqd4 - s4 * df4y_dqd4;
-    let t240: f64 = s4 * df4x_dqd4 + c4 * df4y_dqd4;
-    let dn3x_dqd4: f64 = c4 * dn4x_dqd4 - s4 * dn4y_dqd4 - 0.15005 * df4z_dqd4;
-    let dn3y_dqd4: f64 = dn4z_dqd4 + 0.15005 * df3x_dqd4 + 0.0203 * t240;
-    let dtau3_dqd4: f64 = 0.0203 * df4z_dqd4 - (s4 * dn4x_dqd4 + c4 * dn4y_dqd4);
-    let dn2x_dqd4: f64 = c3 * dn3x_dqd4 - s3 * dn3y_dqd4;
-    let dn2y_dqd4: f64 = s3 * dn3x_dqd4 + c3 * dn3y_dqd4 + 0.4318 * t240;
-    let dtau2_dqd4: f64 = dtau3_dqd4 + 0.4318 * (s3 * df3x_dqd4 + c3 * df4z_dqd4);
-    let dtau1_dqd4: f64 = s2 * dn2x_dqd4 + c2 * dn2y_dqd4;
-    let dtau4_dqd4: f64 = dn4z_dqd4 + 0.411_645_229_697_152;
-    let ddw6x_dqd5: f64 = dw6x_dq5 - c6 * qd[5];
-    let ddw6y_dqd5: f64 = dw6y_dq5 + s6 * qd[5];
-    let du6_13_dqd5: f64 = ddw6y_dqd5 - s6 * w6z;
-    let du6_23_dqd5: f64 = -ddw6x_dqd5 - c6 * w6z;
-    let df6x_dqd5: f64 = 0.002_879_999_999_999_999_7 * du6_13_dqd5;
-    let df6y_dqd5: f64 = 0.002_879_999_999_999_999_7 * du6_23_dqd5;
-    let t241: f64 = 0.002_879_999_999_999_999_7 * (-2.0 * s6 * w6x - 2.0 * c6 * w6y);
-    let didw6x_dqd5: f64 = 0.00015 * ddw6x_dqd5;
-    let didw6y_dqd5: f64 = 0.00015 * ddw6y_dqd5;
-    let didw6z_dqd5: f64 = -0.00004 * w5x;
-    let t242: f64 = 0.00015 * s6;
-    let t243: f64 = 0.00015 * c6;
-    let dtau6_dqd5: f64 = -s6 * iw6y - w6x * t243 + (c6 * iw6x + w6y * t242)
-        + didw6z_dqd5;
-    let dn6x_dqd5: f64 = didw6x_dqd5 + w6z * t243 - c6 * iw6z
-        - 0.000_092_16 * du6_23_dqd5;
-    let dn6y_dqd5: f64 = didw6y_dqd5 + s6 * iw6z - w6z * t242
-        + 0.000_092_16 * du6_13_dqd5;
-    let df5x_dqd5: f64 = c6 * df6x_dqd5 - s6 * df6y_dqd5;
-    let df4y_dqd5: f64 = s6 * df6x_dqd5 + c6 * df6y_dqd5;
-    let dn5z_dqd5: f64 = -(s6 * dn6x_dqd5 + c6 * dn6y_dqd5);
-    let dn5x_dqd5: f64 = c6 * dn6x_dqd5 - s6 * dn6y_dqd5 + 0.0004 * w5y;
-    let dn5y_dqd5: f64 = dtau6_dqd5 - 0.0004 * w5x;
-    let df4x_dqd5: f64 = c5 * df5x_dqd5 + s5 * t241;
-    let df4z_dqd5: f64 = s5 * df5x_dqd5 - c5 * t241;
-    let dtau4_dqd5: f64 = s5 * dn5x_dqd5 + c5 * dn5y_dqd5;
-    let dn4x_dqd5: f64 = c5 * dn5x_dqd5 - s5 * dn5y_dqd5 - 0.4318 * df4y_dqd5;
-    let dn4y_dqd5: f64 = 0.4318 * df4x_dqd5 - dn5z_dqd5;
-    let df3x_dqd5: f64 = c4 * df4x_dqd5 - s4 * df4y_dqd5;
-    let t244: f64 = s4 * df4x_dqd5 + c4 * df4y_dqd5;
-    let dn3x_dqd5: f64 = c4 * dn4x_dqd5 - s4 * dn4y_dqd5 - 0.15005 * df4z_dqd5;
-    let dn3y_dqd5: f64 = dtau4_dqd5 + 0.15005 * df3x_dqd5 + 0.0203 * t244;
-    let dtau3_dqd5: f64 = 0.0203 * df4z_dqd5 - (s4 * dn4x_dqd5 + c4 * dn4y_dqd5);
-    let dn2x_dqd5: f64 = c3 * dn3x_dqd5 - s3 * dn3y_dqd5;
-    let dn2y_dqd5: f64 = s3 * dn3x_dqd5 + c3 * dn3y_dqd5 + 0.4318 * t244;
-    let dtau2_dqd5: f64 = dtau3_dqd5 + 0.4318 * (s3 * df3x_dqd5 + c3 * df4z_dqd5);
-    let dtau1_dqd5: f64 = s2 * dn2x_dqd5 + c2 * dn2y_dqd5;
-    let dtau5_dqd5: f64 = 0.427_283_020_935_4 + dn5z_dqd5;
-    let dn6x_dqd6: f64 = 0.000_039_999_999_999_999_996 * w6y;
-    let t245: f64 = 0.000_039_999_999_999_999_996 * w6x;
-    let dn5x_dqd6: f64 = c6 * dn6x_dqd6 + s6 * t245;
-    let dn4y_dqd6: f64 = s6 * dn6x_dqd6 - c6 * t245;
-    let dn4x_dqd6: f64 = c5 * dn5x_dqd6;
-    let dtau4_dqd6: f64 = s5 * dn5x_dqd6;
-    let dn3x_dqd6: f64 = c4 * dn4x_dqd6 - s4 * dn4y_dqd6;
-    let dtau3_dqd6: f64 = -(s4 * dn4x_dqd6 + c4 * dn4y_dqd6);
-    let dn2x_dqd6: f64 = c3 * dn3x_dqd6 - s3 * dtau4_dqd6;
-    let dn2y_dqd6: f64 = s3 * dn3x_dqd6 + c3 * dtau4_dqd6;
-    let dtau1_dqd6: f64 = s2 * dn2x_dqd6 + c2 * dn2y_dqd6;
+    let dir2_33_dq2: f64 = s2 * (c2 * ic2_11 - s2 * t168)
+        + c2 * (s2 * ic2_11 + c2 * t168) + c2 * (c2 * ic2_12 - s2 * ic2_22)
+        - s2 * (s2 * ic2_12 + c2 * ic2_22);
+    let t264: f64 = -t151 - t152;
+    let t265: f64 = -t154 - t155;
+    let dir3_13_dq3: f64 = -t157 - t158;
+    let dir3_11_dq3: f64 = c3 * t264 - t161 - (t162 + s3 * t265);
+    let dir3_12_dq3: f64 = t159 + s3 * t264 + c3 * t265 - t160;
+    let dir3_22_dq3: f64 = t161 + t163 + t162 + t164;
+    let t266: f64 = -0.4318 * hr3x;
+    let dic2_12_dq3: f64 = t266 + dir3_12_dq3;
+    let dic2_33_dq3: f64 = 0.8636 * f3at2x;
+    let dic2_22_dq3: f64 = dir3_22_dq3 + dic2_33_dq3;
+    let dm12_dq3: f64 = t169 + s2 * dir3_13_dq3;
+    let dir2_33_dq3: f64 = s2
+        * (s2 * dir3_11_dq3 + c2 * (t159 - t165 - (t160 + t166) + t266))
+        + c2 * (s2 * dic2_12_dq3 + c2 * dic2_22_dq3);
+    let dn4at2x_dq3: f64 = -t172 - t173;
+    let dm24_dq3: f64 = 0.4318 * f4at2x;
+    let dm14_dq3: f64 = t175 + s2 * dn4at2x_dq3;
+    let dn5at2x_dq3: f64 = -t182 - t183;
+    let dm25_dq3: f64 = 0.4318 * f5at2x;
+    let dm15_dq3: f64 = t185 + s2 * dn5at2x_dq3;
+    let dn6at2x_dq3: f64 = t187 - t188;
+    let dm16_dq3: f64 = t189 + s2 * dn6at2x_dq3;
+    let dm34_dq4: f64 = -t126 - t127;
+    let dir4_11_dq4: f64 = t135 + t140 - (t136 + t141);
+    let dir4_13_dq4: f64 = -(t133 + s4 * t129) - (t134 + c4 * t131);
+    let dir4_23_dq4: f64 = -t137 - t138;
+    let dir4_33_dq4: f64 = -(t140 + s4 * (-t120 - t121)) - (c4 * (t123 + t124) - t141);
+    let t267: f64 = 0.3001 * f4at3z;
+    let dic3_11_dq4: f64 = dir4_11_dq4 + t267;
+    let dic3_13_dq4: f64 = t171 + dir4_13_dq4 - t170;
+    let t268: f64 = 0.0406 * hr4z;
+    let dic3_22_dq4: f64 = t267 + t268;
+    let dic3_33_dq4: f64 = dir4_33_dq4 + t268;
+    let t269: f64 = c3 * dic3_11_dq4 - s3 * ir4_23;
+    let t270: f64 = c3 * m34;
+    let t271: f64 = t270 - s3 * dic3_22_dq4;
+    let dir3_13_dq4: f64 = c3 * dic3_13_dq4 - s3 * dir4_23_dq4;
+    let t272: f64 = s3 * dic3_11_dq4 + c3 * ir4_23;
+    let t273: f64 = s3 * m34;
+    let t274: f64 = t273 + c3 * dic3_22_dq4;
+    let dir3_23_dq4: f64 = s3 * dic3_13_dq4 + c3 * dir4_23_dq4;
+    let dir3_11_dq4: f64 = c3 * t269 - s3 * t271;
+    let dir3_12_dq4: f64 = s3 * t269 + c3 * t271;
+    let dir3_22_dq4: f64 = s3 * t272 + c3 * t274;
+    let t275: f64 = -0.4318 * f4at2y;
+    let dic2_12_dq4: f64 = t275 + dir3_12_dq4;
+    let dic2_13_dq4: f64 = t174 + dir3_13_dq4;
+    let t276: f64 = 0.8636 * f4at2x;
+    let dic2_22_dq4: f64 = dir3_22_dq4 + t276;
+    let dic2_33_dq4: f64 = dic3_33_dq4 + t276;
+    let t277: f64 = c2 * dir3_23_dq4;
+    let dm12_dq4: f64 = s2 * dic2_13_dq4 + t277;
+    let dir2_33_dq4: f64 = s2 * (s2 * dir3_11_dq4 + c2 * (c3 * t272 - s3 * t274 + t275))
+        + c2 * (s2 * dic2_12_dq4 + c2 * dic2_22_dq4);
+    let dm23_dq4: f64 = dm24_dq3 + dic3_33_dq4;
+    let dm13_dq4: f64 = t277 + s2 * dir3_13_dq4;
+    let dn4at3y_dq4: f64 = t144 + t145;
+    let df4at2y_dq4: f64 = s3 * f4at3z;
+    let dn4at2x_dq4: f64 = t270 - s3 * dn4at3y_dq4;
+    let t278: f64 = 0.4318 * hr4z;
+    let dn4at2y_dq4: f64 = t273 + c3 * dn4at3y_dq4 + t278;
+    let dm24_dq4: f64 = dm34_dq4 + 0.4318 * df4at2y_dq4;
+    let dm14_dq4: f64 = s2 * dn4at2x_dq4 + c2 * dn4at2y_dq4;
+    let dm35_dq4: f64 = t177 - t123;
+    let dn5at3y_dq4: f64 = 0.15005 * f5at3z - 0.0203 * df5at3z_dq4;
+    let df5at2y_dq4: f64 = s3 * f5at3z;
+    let dn5at2x_dq4: f64 = c3 * dn5at3x_dq4 - s3 * dn5at3y_dq4;
+    let t279: f64 = -0.4318 * df5at3z_dq4;
+    let t280: f64 = 0.4318 * df5at2y_dq4;
+    let dn5at2y_dq4: f64 = s3 * dn5at3x_dq4 + c3 * dn5at3y_dq4 + t279;
+    let dm25_dq4: f64 = dm35_dq4 + t280;
+    let dm15_dq4: f64 = s2 * dn5at2x_dq4 + c2 * dn5at2y_dq4;
+    let dn6at2x_dq4: f64 = c3 * m36;
+    let dn6at2y_dq4: f64 = s3 * m36;
+    let dm16_dq4: f64 = s2 * dn6at2x_dq4 + c2 * dn6at2y_dq4;
+    let dir5_11_dq5: f64 = -t110 - t114 + t111 + t115;
+    let dir5_13_dq5: f64 = t108 - t116 - (t117 - t109);
+    let dir5_33_dq5: f64 = t110 + t114 - t111 - t115;
+    let dic4_22_dq5: f64 = -0.002_487_167_999_999_999_7 * s5;
+    let dic4_11_dq5: f64 = dir5_11_dq5 + dic4_22_dq5;
+    let dic4_13_dq5: f64 = t176 + dir5_13_dq5;
+    let t281: f64 = c4 * dic4_11_dq5 - t127;
+    let t282: f64 = t139 - s4 * dic4_22_dq5;
+    let t283: f64 = c4 * dic4_13_dq5;
+    let dir4_12_dq5: f64 = t121 + t283;
+    let t284: f64 = -s4 * dic4_13_dq5;
+    let dm34_dq5: f64 = t128 + t284;
+    let dir4_11_dq5: f64 = c4 * t281 - s4 * t282;
+    let dir4_13_dq5: f64 = -s4 * t281 - c4 * t282;
+    let dir4_23_dq5: f64 = t123 + t284;
+    let dir4_33_dq5: f64 = -s4 * (-t132 - s4 * dic4_11_dq5)
+        - c4 * (-t138 - c4 * dic4_22_dq5);
+    let t285: f64 = 0.3001 * f5at3z;
+    let dic3_11_dq5: f64 = dir4_11_dq5 + t285;
+    let dic3_12_dq5: f64 = t181 + dir4_12_dq5;
+    let dic3_13_dq5: f64 = t179 + t180 + dir4_13_dq5;
+    let t286: f64 = t181 + t130 + t283;
+    let t287: f64 = -0.0406 * df5at3z_dq4;
+    let dic3_22_dq5: f64 = dir5_33_dq5 + t285 + t287;
+    let dic3_23_dq5: f64 = t178 + dir4_23_dq5;
+    let dic3_33_dq5: f64 = dir4_33_dq5 + t287;
+    let t288: f64 = c3 * dic3_11_dq5 - s3 * t286;
+    let t289: f64 = c3 * dic3_12_dq5 - s3 * dic3_22_dq5;
+    let dir3_13_dq5: f64 = c3 * dic3_13_dq5 - s3 * dic3_23_dq5;
+    let t290: f64 = s3 * dic3_11_dq5 + c3 * t286;
+    let t291: f64 = s3 * dic3_12_dq5 + c3 * dic3_22_dq5;
+    let dir3_23_dq5: f64 = s3 * dic3_13_dq5 + c3 * dic3_23_dq5;
+    let dir3_11_dq5: f64 = c3 * t288 - s3 * t289;
+    let dir3_12_dq5: f64 = s3 * t288 + c3 * t289;
+    let dir3_22_dq5: f64 = s3 * t290 + c3 * t291;
+    let t292: f64 = -0.4318 * f5at2y;
+    let dic2_12_dq5: f64 = t292 + dir3_12_dq5;
+    let dic2_13_dq5: f64 = t184 + dir3_13_dq5;
+    let t293: f64 = 0.8636 * f5at2x;
+    let dic2_22_dq5: f64 = dir3_22_dq5 + t293;
+    let dic2_33_dq5: f64 = dic3_33_dq5 + t293;
+    let t294: f64 = c2 * dir3_23_dq5;
+    let dm12_dq5: f64 = s2 * dic2_13_dq5 + t294;
+    let dir2_33_dq5: f64 = s2 * (s2 * dir3_11_dq5 + c2 * (c3 * t290 - s3 * t291 + t292))
+        + c2 * (s2 * dic2_12_dq5 + c2 * dic2_22_dq5);
+    let dm23_dq5: f64 = dm25_dq3 + dic3_33_dq5;
+    let dm13_dq5: f64 = t294 + s2 * dir3_13_dq5;
+    let dn4at3y_dq5: f64 = dn5at3y_dq4 + dir5_33_dq5;
+    let dn4at2x_dq5: f64 = c3 * dir4_12_dq5 - s3 * dn4at3y_dq5;
+    let dn4at2y_dq5: f64 = t279 + s3 * dir4_12_dq5 + c3 * dn4at3y_dq5;
+    let dm24_dq5: f64 = t280 + dm34_dq5;
+    let dm14_dq5: f64 = s2 * dn4at2x_dq5 + c2 * dn4at2y_dq5;
+    let ddn5at3x_dq4_dq5: f64 = t138 - c4 * dn5at4y_dq5;
+    let dn5at3x_dq5: f64 = -t139 - s4 * dn5at4y_dq5 + 0.000_432_143_999_999_999_9 * c5;
+    let dn5at3y_dq5: f64 = n5at4x + dn4at3y_dq4;
+    let dm35_dq5: f64 = ddn5at3x_dq4_dq5 - 0.000_058_463_999_999_999_99 * c5;
+    let df5at2y_dq5: f64 = df4at2y_dq4 - c3 * hr5z;
+    let dn5at2x_dq5: f64 = c3 * dn5at3x_dq5 - s3 * dn5at3y_dq5;
+    let dn5at2y_dq5: f64 = t278 + s3 * dn5at3x_dq5 + c3 * dn5at3y_dq5;
+    let dm25_dq5: f64 = dm35_dq5 + 0.4318 * df5at2y_dq5;
+    let dm15_dq5: f64 = s2 * dn5at2x_dq5 + c2 * dn5at2y_dq5;
+    let ddm36_dq4_dq5: f64 = c4 * m46;
+    let dm36_dq5: f64 = s4 * m46;
+    let dn6at2x_dq5: f64 = s3 * t186 - c3 * ddm36_dq4_dq5;
+    let dn6at2y_dq5: f64 = -s3 * ddm36_dq4_dq5 - c3 * t186;
+    let dm16_dq5: f64 = s2 * dn6at2x_dq5 + c2 * dn6at2y_dq5;
+    let t295: f64 = qd[0] * dir2_33_dq2;
+    let t296: f64 = n3at1x + dm12_dq3;
+    let t297: f64 = dm14_dq2 + dm12_dq4;
+    let t298: f64 = dm15_dq2 + dm12_dq5;
+    let t299: f64 = qd[5] * n6at1x;
+    let dtau1_dqd2: f64 = t295 + qd[1] * 2.0 * n2at1x + qd[2] * t296 + qd[3] * t297
+        + qd[4] * t298 + t299;
+    let t300: f64 = qd[0] * dir2_33_dq3;
+    let t301: f64 = dm14_dq3 + dm13_dq4;
+    let t302: f64 = dm15_dq3 + dm13_dq5;
+    let t303: f64 = qd[5] * dm16_dq3;
+    let dtau1_dqd3: f64 = t300 + qd[1] * t296 + qd[2] * 2.0 * dm12_dq3 + qd[3] * t301
+        + qd[4] * t302 + t303;
+    let t304: f64 = qd[0] * dir2_33_dq4;
+    let t305: f64 = dm15_dq4 + dm14_dq5;
+    let t306: f64 = qd[5] * dm16_dq4;
+    let dtau1_dqd4: f64 = t304 + qd[1] * t297 + qd[2] * t301 + qd[3] * 2.0 * dm14_dq4
+        + qd[4] * t305 + t306;
+    let t307: f64 = qd[0] * dir2_33_dq5;
+    let t308: f64 = qd[5] * dm16_dq5;
+    let dtau1_dqd5: f64 = t307 + qd[1] * t298 + qd[2] * t302 + qd[3] * t305
+        + qd[4] * 2.0 * dm15_dq5 + t308;
+    let dtau1_dqd6: f64 = qd[1] * n6at1x + qd[2] * dm16_dq3 + qd[3] * dm16_dq4
+        + qd[4] * dm16_dq5;
+    let t309: f64 = dm12_dq3 - n3at1x;
+    let t310: f64 = dm12_dq4 - dm14_dq2;
+    let t311: f64 = dm12_dq5 - dm15_dq2;
+    let dtau2_dqd1: f64 = qd[2] * t309 - t295 + qd[3] * t310 + qd[4] * t311 - t299;
+    let t312: f64 = qd[2] * dic2_33_dq3;
+    let t313: f64 = qd[1] * dic2_33_dq3;
+    let t314: f64 = dm24_dq3 + dm23_dq4;
+    let t315: f64 = dm25_dq3 + dm23_dq5;
+    let dtau2_dqd3: f64 = t312 + qd[0] * t309 + t313 + qd[3] * t314 + qd[4] * t315;
+    let t316: f64 = qd[1] * dic2_33_dq4;
+    let t317: f64 = dm25_dq4 + dm24_dq5;
+    let t318: f64 = qd[5] * dm36_dq4;
+    let dtau2_dqd4: f64 = qd[0] * t310 + t316 + qd[2] * t314 + qd[3] * 2.0 * dm24_dq4
+        + qd[4] * t317 + t318;
+    let t319: f64 = qd[1] * dic2_33_dq5;
+    let t320: f64 = qd[5] * dm36_dq5;
+    let dtau2_dqd5: f64 = qd[0] * t311 + t319 + qd[2] * t315 + qd[3] * t317
+        + qd[4] * 2.0 * dm25_dq5 + t320;
+    let t321: f64 = qd[0] * n6at1x;
+    let t322: f64 = qd[3] * dm36_dq4;
+    let t323: f64 = qd[4] * dm36_dq5;
+    let dtau2_dqd6: f64 = t322 - t321 + t323;
+    let t324: f64 = n3at1x - dm12_dq3;
+    let t325: f64 = dm13_dq4 - dm14_dq3;
+    let t326: f64 = dm13_dq5 - dm15_dq3;
+    let dtau3_dqd1: f64 = qd[1] * t324 - t300 + qd[3] * t325 + qd[4] * t326 - t303;
+    let t327: f64 = dm23_dq4 - dm24_dq3;
+    let t328: f64 = dm23_dq5 - dm25_dq3;
+    let dtau3_dqd2: f64 = qd[0] * t324 - t313 + qd[3] * t327 + qd[4] * t328;
+    let t329: f64 = qd[2] * dic3_33_dq4;
+    let t330: f64 = dm35_dq4 + dm34_dq5;
+    let dtau3_dqd4: f64 = t318 + qd[0] * t325 + qd[1] * t327 + t329
+        + qd[3] * 2.0 * dm34_dq4 + qd[4] * t330;
+    let t331: f64 = qd[2] * dic3_33_dq5;
+    let dtau3_dqd5: f64 = t320 + qd[0] * t326 + qd[1] * t328 + t331 + qd[3] * t330
+        + qd[4] * 2.0 * dm35_dq5;
+    let t332: f64 = qd[0] * dm16_dq3;
+    let dtau3_dqd6: f64 = t322 + t323 - t332;
+    let t333: f64 = dm14_dq2 - dm12_dq4;
+    let t334: f64 = dm14_dq3 - dm13_dq4;
+    let t335: f64 = dm14_dq5 - dm15_dq4;
+    let dtau4_dqd1: f64 = qd[1] * t333 - t304 + qd[2] * t334 + qd[4] * t335 - t306;
+    let t336: f64 = dm24_dq3 - dm23_dq4;
+    let t337: f64 = dm24_dq5 - dm25_dq4;
+    let dtau4_dqd2: f64 = qd[0] * t333 - t316 + qd[2] * t336 + qd[4] * t337 - t318;
+    let t338: f64 = dm34_dq5 - dm35_dq4;
+    let dtau4_dqd3: f64 = qd[0] * t334 - t318 + qd[1] * t336 - t329 + qd[4] * t338;
+    let t339: f64 = qd[3] * dir5_33_dq5;
+    let t340: f64 = qd[5] * t186;
+    let dtau4_dqd5: f64 = qd[0] * t335 + qd[1] * t337 + qd[2] * t338 + t339
+        + qd[4] * 2.0 * n5at4x - t340;
+    let t341: f64 = qd[0] * dm16_dq4;
+    let t342: f64 = qd[1] * dm36_dq4;
+    let t343: f64 = qd[2] * dm36_dq4;
+    let t344: f64 = -qd[4] * t186;
+    let dtau4_dqd6: f64 = t344 - t341 - t342 - t343;
+    let t345: f64 = dm15_dq2 - dm12_dq5;
+    let t346: f64 = dm15_dq3 - dm13_dq5;
+    let t347: f64 = dm15_dq4 - dm14_dq5;
+    let dtau5_dqd1: f64 = qd[1] * t345 - t307 + qd[2] * t346 + qd[3] * t347 - t308;
+    let t348: f64 = dm25_dq3 - dm23_dq5;
+    let t349: f64 = dm25_dq4 - dm24_dq5;
+    let dtau5_dqd2: f64 = qd[0] * t345 - t319 + qd[2] * t348 + qd[3] * t349 - t320;
+    let t350: f64 = dm35_dq4 - dm34_dq5;
+    let dtau5_dqd3: f64 = qd[0] * t346 - t320 + qd[1] * t348 - t331 + qd[3] * t350;
+    let dtau5_dqd4: f64 = t340 + qd[0] * t347 + qd[1] * t349 + qd[2] * t350 - t339;
+    let t351: f64 = qd[0] * dm16_dq5;
+    let t352: f64 = qd[1] * dm36_dq5;
+    let t353: f64 = qd[2] * dm36_dq5;
+    let t354: f64 = qd[3] * t186;
+    let dtau5_dqd6: f64 = t354 - t351 - t352 - t353;
+    let dtau6_dqd2: f64 = t321 + t322 + t323;
+    let dtau6_dqd3: f64 = t322 + t323 + t332;
+    let dtau6_dqd4: f64 = t341 + t342 + t343 + t344;
+    let dtau6_dqd5: f64 = t351 + t352 + t353 - t354;
+    let dtau1_dqd1: f64 = qd[1] * dir2_33_dq2 + qd[2] * dir2_33_dq3 + qd[3] * dir2_33_dq4
+        + qd[4] * dir2_33_dq5 + 5.801_821_767_950_799;
+    let dtau2_dqd2: f64 = t312 + qd[3] * dic2_33_dq4 + qd[4] * dic2_33_dq5
+        + 9.496_868_641_825;
+    let dtau3_dqd3: f64 = qd[3] * dic3_33_dq4 + qd[4] * dic3_33_dq5
+        + 3.980_425_990_372_199_7;
+    let dtau4_dqd4: f64 = qd[4] * dir5_33_dq5 + 0.411_645_229_697_152;
     (
         [
             [0.0, dtau1_dq2, dtau1_dq3, dtau1_dq4, dtau1_dq5, dtau1_dq6],
@@ -3436,12 +3407,19 @@ pub fn inverse_dynamics_derivatives(
         ],
         [
             [dtau1_dqd1, dtau1_dqd2, dtau1_dqd3, dtau1_dqd4, dtau1_dqd5, dtau1_dqd6],
-            [dtau2_dqd1, dtau2_dqd2, dtau2_dqd3, dtau2_dqd4, dtau2_dqd5, dtau3_dqd6],
+            [dtau2_dqd1, dtau2_dqd2, dtau2_dqd3, dtau2_dqd4, dtau2_dqd5, dtau2_dqd6],
             [dtau3_dqd1, dtau3_dqd2, dtau3_dqd3, dtau3_dqd4, dtau3_dqd5, dtau3_dqd6],
             [dtau4_dqd1, dtau4_dqd2, dtau4_dqd3, dtau4_dqd4, dtau4_dqd5, dtau4_dqd6],
-            [dtau5_dqd1, dtau5_dqd2, dtau5_dqd3, dtau5_dqd4, dtau5_dqd5, -dn4y_dqd6],
             [
-                dtau6_dqd1,
+                dtau5_dqd1,
+                dtau5_dqd2,
+                dtau5_dqd3,
+                dtau5_dqd4,
+                0.427_283_020_935_4,
+                dtau5_dqd6,
+            ],
+            [
+                dtau1_dqd6,
                 dtau6_dqd2,
                 dtau6_dqd3,
                 dtau6_dqd4,
@@ -4168,7 +4146,7 @@ pub fn forward_dynamics_batch(
 
 /// The derivatives of `forward_dynamics` under torques `τ`: `(∂q̈/∂q, ∂q̈/∂q̇, M⁻¹)`, row `i`, column `j` the derivative of `q̈ᵢ` by `qⱼ` (by `q̇ⱼ`, by `τⱼ`): 1/s², 1/s and 1/(kg·m²) for revolute joints.
 ///
-/// What a linearisation of `ẋ = f(x, τ)`, `x = [q; q̇]`, needs: `A = [[0, I], [∂q̈/∂q, ∂q̈/∂q̇]]`, `B = [[0], [M⁻¹]]`. Coulomb friction adds nothing, as for `inverse_dynamics_derivatives`. Exact: `∂q̈/∂x = −M⁻¹ ∂τ/∂x` at `q̈ = forward_dynamics(q, q̇, τ)` (`τ(q, q̇, q̈(q, q̇, τ))` is `τ` itself), with `∂τ/∂x` the torques' graph differentiated at those accelerations held fixed, and `M⁻¹` applied by the factors `M = L D Lᵀ` that forward dynamics computes.
+/// What a linearisation of `ẋ = f(x, τ)`, `x = [q; q̇]`, needs: `A = [[0, I], [∂q̈/∂q, ∂q̈/∂q̇]]`, `B = [[0], [M⁻¹]]`. Coulomb friction adds nothing, as for `inverse_dynamics_derivatives`. Exact: `∂q̈/∂x = −M⁻¹ ∂τ/∂x` at `q̈ = forward_dynamics(q, q̇, τ)` (`τ(q, q̇, q̈(q, q̇, τ))` is `τ` itself), with `∂τ/∂x` the torques' graph differentiated at those accelerations held fixed (or, where it takes fewer operations, `∂τ/∂q̇ = 2C + diag(viscous)` from the Christoffel symbols of `M`), and `M⁻¹` applied by the factors `M = L D Lᵀ` that forward dynamics computes.
 ///
 /// Steps:
 /// 1. Each joint frame in the one before it: its placement, then its joint's motion.
@@ -4178,10 +4156,10 @@ pub fn forward_dynamics_batch(
 /// 5. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
 /// 6. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
 /// 7. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
-/// 8. `∂τ/∂qⱼ`, `∂τ/∂q̇ⱼ` of the torques at those accelerations (`dtau1_dq2`, `dtau1_dqd2`).
+/// 8. `∂τ/∂qⱼ` of the torques at those accelerations (`dtau1_dq2`), and `∂τ/∂q̇ = 2C + diag(viscous)` from the Christoffel symbols of `M` (`dtau1_dqd2`).
 /// 9. Each column of `∂q̈/∂q`, `∂q̈/∂q̇` and `M⁻¹` by the same factors: `M x = −∂τ/∂xⱼ`, `M x = eⱼ` (`dqdd1_dq2`, `dqdd1_dtau2`).
 ///
-/// Computed in the unrolled Newton–Euler (2492 mul, 1955 add, 6 div, 5 trig).
+/// Computed in the unrolled recursion (2076 mul, 1770 add, 6 div, 5 trig; the unrolled Newton–Euler would take 2492 mul, 1955 add, 6 div, 5 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -4219,93 +4197,172 @@ pub fn forward_dynamics_derivatives(
     let t9: f64 = s5 * ic5_11;
     let t10: f64 = 0.000_339_999_999_999_999_97 * c5;
     let m45: f64 = s5 * ir6_13;
-    let ir5_11: f64 = c5 * t7 + s5 * t8;
-    let ir5_13: f64 = s5 * t7 - c5 * t8;
-    let t11: f64 = c5 * t5;
-    let t12: f64 = s5 * t5;
-    let ir5_33: f64 = s5 * t9 + c5 * t10;
-    let t13: f64 = 0.002_487_167_999_999_999_7 * c5;
-    let t14: f64 = 0.001_243_583_999_999_999_8 * s5;
-    let ic4_13: f64 = ir5_13 + t14;
-    let t15: f64 = c5 * t9 - s5 * t10 + t14;
+    let t11: f64 = c5 * t7;
+    let t12: f64 = s5 * t8;
+    let ir5_11: f64 = t11 + t12;
+    let t13: f64 = s5 * t7;
+    let t14: f64 = c5 * t8;
+    let ir5_13: f64 = t13 - t14;
+    let t15: f64 = c5 * t5;
+    let t16: f64 = s5 * t5;
+    let t17: f64 = c5 * t9;
+    let t18: f64 = s5 * t10;
+    let t19: f64 = s5 * t9;
+    let t20: f64 = c5 * t10;
+    let ir5_33: f64 = t19 + t20;
+    let t21: f64 = 0.002_487_167_999_999_999_7 * c5;
+    let dn5at4y_dq5: f64 = 0.001_243_583_999_999_999_8 * s5;
+    let ic4_13: f64 = ir5_13 + dn5at4y_dq5;
+    let t22: f64 = t17 - t18 + dn5at4y_dq5;
     let hc4z: f64 = hr5z + 0.55533;
-    let ic4_11: f64 = ir5_11 + t13 + 0.248_614_958_000_000_02;
-    let ic4_22: f64 = ic5_33 + t13 + 0.248_614_958_000_000_02;
+    let ic4_11: f64 = ir5_11 + t21 + 0.248_614_958_000_000_02;
+    let ic4_22: f64 = ic5_33 + t21 + 0.248_614_958_000_000_02;
     let ic4_33: f64 = ir5_33 + 0.0013;
     let f4at3z: f64 = c4 * t6;
     let hr4z: f64 = s4 * t6;
     let hc3x: f64 = 0.025_374_999_999_999_998 - f4at3z;
-    let t16: f64 = c4 * ic4_11 + s4 * t11;
-    let t17: f64 = c4 * n5at4x;
-    let t18: f64 = -t17 - s4 * ic4_22;
-    let ir4_12: f64 = c4 * ic4_13 + s4 * t12;
-    let t19: f64 = s4 * n5at4x;
-    let m34: f64 = c4 * t12 - s4 * ic4_13;
-    let ir4_11: f64 = c4 * t16 - s4 * t18;
-    let ir4_13: f64 = -s4 * t16 - c4 * t18;
-    let ir4_23: f64 = c4 * m45 - s4 * t15;
-    let ir4_33: f64 = -s4 * (c4 * t11 - s4 * ic4_11) - c4 * (t19 - c4 * ic4_22);
-    let t20: f64 = 0.3001 * hr4z;
-    let t21: f64 = -0.0203 * hc4z;
-    let ic3_12: f64 = ir4_12 + t21;
-    let ic3_13: f64 = ir4_13 + 0.15005 * f4at3z - 0.0203 * hr4z
-        - 0.003_807_518_749_999_999_4;
-    let t22: f64 = c4 * t15 + s4 * m45 + t21;
-    let t23: f64 = -0.0406 * f4at3z;
+    let t23: f64 = c4 * ic4_11;
+    let t24: f64 = s4 * t15;
+    let t25: f64 = t23 + t24;
+    let t26: f64 = c4 * n5at4x;
+    let t27: f64 = s4 * ic4_22;
+    let t28: f64 = -t26 - t27;
+    let t29: f64 = c4 * ic4_13;
+    let t30: f64 = s4 * t16;
+    let ir4_12: f64 = t29 + t30;
+    let t31: f64 = c4 * t15;
+    let t32: f64 = t31 - s4 * ic4_11;
+    let t33: f64 = s4 * n5at4x;
+    let t34: f64 = t33 - c4 * ic4_22;
+    let t35: f64 = c4 * t16;
+    let m34: f64 = t35 - s4 * ic4_13;
+    let t36: f64 = c4 * t25;
+    let t37: f64 = -s4 * t28;
+    let ir4_11: f64 = t36 + t37;
+    let t38: f64 = -s4 * t25;
+    let t39: f64 = c4 * t28;
+    let ir4_13: f64 = t38 - t39;
+    let t40: f64 = c4 * t22;
+    let t41: f64 = s4 * m45;
+    let t42: f64 = c4 * m45;
+    let ir4_23: f64 = t42 - s4 * t22;
+    let t43: f64 = c4 * t32;
+    let t44: f64 = s4 * t34;
+    let t45: f64 = s4 * t32;
+    let t46: f64 = c4 * t34;
+    let ir4_33: f64 = -t45 - t46;
+    let t47: f64 = 0.3001 * hr4z;
+    let t48: f64 = -0.0203 * hc4z;
+    let ic3_12: f64 = ir4_12 + t48;
+    let t49: f64 = 0.15005 * f4at3z;
+    let t50: f64 = 0.0203 * hr4z;
+    let ic3_13: f64 = ir4_13 + t49 - t50 - 0.003_807_518_749_999_999_4;
+    let t51: f64 = t40 + t41 + t48;
+    let t52: f64 = -0.0406 * f4at3z;
     let hc3y: f64 = hc4z + 0.336;
     let hc3z: f64 = hr4z + 0.975_482_499_999_999_9;
-    let ic3_11: f64 = ir4_11 + t20 + 0.247_000_821_125;
-    let ic3_22: f64 = ic4_33 + t20 + t23 + 0.170_495_933_624_999_98;
+    let ic3_11: f64 = ir4_11 + t47 + 0.247_000_821_125;
+    let ic3_22: f64 = ic4_33 + t47 + t52 + 0.170_495_933_624_999_98;
     let ic3_23: f64 = ir4_23 - 0.15005 * hc4z - 0.055_154_4;
-    let ic3_33: f64 = ir4_33 + t23 + 0.110_035_112_5;
+    let ic3_33: f64 = ir4_33 + t52 + 0.110_035_112_5;
     let hr3x: f64 = c3 * hc3x - s3 * hc3y;
-    let hr3y: f64 = s3 * hc3x + c3 * hc3y;
-    let t24: f64 = c3 * ic3_11 - s3 * t22;
-    let t25: f64 = c3 * ic3_12 - s3 * ic3_22;
+    let t53: f64 = s3 * hc3x;
+    let t54: f64 = c3 * hc3y;
+    let hr3y: f64 = t53 + t54;
+    let t55: f64 = c3 * ic3_11 - s3 * t51;
+    let t56: f64 = c3 * ic3_12 - s3 * ic3_22;
     let ir3_13: f64 = c3 * ic3_13 - s3 * ic3_23;
-    let t26: f64 = s3 * ic3_11 + c3 * t22;
-    let t27: f64 = s3 * ic3_12 + c3 * ic3_22;
-    let ir3_23: f64 = s3 * ic3_13 + c3 * ic3_23;
-    let ir3_11: f64 = c3 * t24 - s3 * t25;
-    let ir3_12: f64 = s3 * t24 + c3 * t25;
-    let ir3_22: f64 = s3 * t26 + c3 * t27;
-    let t28: f64 = -0.4318 * hr3y;
-    let t29: f64 = 0.8636 * hr3x;
+    let t57: f64 = s3 * ic3_11;
+    let t58: f64 = c3 * t51;
+    let t59: f64 = t57 + t58;
+    let t60: f64 = s3 * ic3_12;
+    let t61: f64 = c3 * ic3_22;
+    let t62: f64 = t60 + t61;
+    let t63: f64 = s3 * ic3_13;
+    let t64: f64 = c3 * ic3_23;
+    let ir3_23: f64 = t63 + t64;
+    let t65: f64 = c3 * t55;
+    let t66: f64 = s3 * t56;
+    let ir3_11: f64 = t65 - t66;
+    let t67: f64 = s3 * t55;
+    let t68: f64 = c3 * t56;
+    let ir3_12: f64 = t67 + t68;
+    let t69: f64 = c3 * t59;
+    let t70: f64 = -s3 * t62;
+    let t71: f64 = s3 * t59;
+    let t72: f64 = c3 * t62;
+    let ir3_22: f64 = t71 + t72;
+    let t73: f64 = -0.4318 * hr3y;
+    let t74: f64 = 0.8636 * hr3x;
     let ic2_11: f64 = ir3_11 + 1.031_185_149_999_999_8;
-    let ic2_12: f64 = ir3_12 + t28 - 0.007_099_2;
+    let ic2_12: f64 = ir3_12 + t73 - 0.007_099_2;
     let ic2_13: f64 = ir3_13 - 0.4318 * hc3z - 0.269_178;
-    let ic2_22: f64 = ir3_22 + t29 + 2.633_046_352;
+    let t75: f64 = t69 + t70 + t73 - 0.007_099_2;
+    let ic2_22: f64 = ir3_22 + t74 + 2.633_046_352;
     let ic2_23: f64 = ir3_23 - 0.023_751;
-    let ic2_33: f64 = ic3_33 + t29 + 1.748_114_002;
+    let ic2_33: f64 = ic3_33 + t74 + 1.748_114_002;
+    let n2at1x: f64 = c2 * ic2_13 - s2 * ic2_23;
+    let t76: f64 = s2 * ic2_11 + c2 * t75;
+    let t77: f64 = s2 * ic2_12 + c2 * ic2_22;
     let m12: f64 = s2 * ic2_13 + c2 * ic2_23;
-    let ir2_33: f64 = s2 * (s2 * ic2_11 + c2 * (c3 * t26 - s3 * t27 + t28 - 0.007_099_2))
-        + c2 * (s2 * ic2_12 + c2 * ic2_22);
+    let ir2_33: f64 = s2 * t76 + c2 * t77;
     let ic1_33: f64 = ir2_33 + 0.35;
-    let m23: f64 = ic3_33 + 0.4318 * hr3x;
+    let f3at2x: f64 = -t53 - t54;
+    let t78: f64 = 0.4318 * hr3x;
+    let m23: f64 = ic3_33 + t78;
+    let t79: f64 = c2 * ir3_13;
+    let n3at1x: f64 = t79 - s2 * ir3_23;
     let m13: f64 = s2 * ir3_13 + c2 * ir3_23;
-    let n4at3y: f64 = ic4_33 + 0.15005 * hr4z - 0.0203 * f4at3z;
+    let t80: f64 = 0.15005 * hr4z;
+    let t81: f64 = -0.0203 * f4at3z;
+    let n4at3y: f64 = ic4_33 + t80 + t81;
+    let f4at2x: f64 = c3 * hr4z;
     let f4at2y: f64 = s3 * hr4z;
     let n4at2x: f64 = c3 * ir4_12 - s3 * n4at3y;
-    let n4at2y: f64 = s3 * ir4_12 + c3 * n4at3y - 0.4318 * f4at3z;
-    let m24: f64 = m34 + 0.4318 * f4at2y;
+    let t82: f64 = s3 * ir4_12;
+    let t83: f64 = c3 * n4at3y;
+    let t84: f64 = -0.4318 * f4at3z;
+    let t85: f64 = 0.4318 * f4at2y;
+    let n4at2y: f64 = t82 + t83 + t84;
+    let m24: f64 = m34 + t85;
+    let t86: f64 = c2 * n4at2x;
+    let dm14_dq2: f64 = t86 - s2 * n4at2y;
     let m14: f64 = s2 * n4at2x + c2 * n4at2y;
-    let n5at4y: f64 = -ic5_33 - 0.001_243_583_999_999_999_8 * c5;
-    let t30: f64 = c4 * hr5z;
+    let t87: f64 = 0.001_243_583_999_999_999_8 * c5;
+    let n5at4y: f64 = -ic5_33 - t87;
+    let df5at3z_dq4: f64 = c4 * hr5z;
     let f5at3z: f64 = s4 * hr5z;
-    let n5at3x: f64 = t17 - s4 * n5at4y + 0.000_432_143_999_999_999_9 * s5;
-    let n5at3y: f64 = m45 - 0.15005 * t30 - 0.0203 * f5at3z;
-    let m35: f64 = -t19 - c4 * n5at4y - 0.000_058_463_999_999_999_99 * s5;
-    let f5at2y: f64 = -s3 * t30 - c3 * t6;
+    let t88: f64 = s4 * n5at4y;
+    let dn5at3x_dq4: f64 = -t33 - c4 * n5at4y;
+    let t89: f64 = 0.000_432_143_999_999_999_9 * s5;
+    let t90: f64 = 0.15005 * df5at3z_dq4;
+    let t91: f64 = -0.0203 * f5at3z;
+    let t92: f64 = 0.000_058_463_999_999_999_99 * s5;
+    let n5at3x: f64 = t26 - t88 + t89;
+    let n5at3y: f64 = m45 + t91 - t90;
+    let m35: f64 = dn5at3x_dq4 - t92;
+    let f5at2x: f64 = s3 * t6 - c3 * df5at3z_dq4;
+    let f5at2y: f64 = -s3 * df5at3z_dq4 - c3 * t6;
     let n5at2x: f64 = c3 * n5at3x - s3 * n5at3y;
-    let n5at2y: f64 = s3 * n5at3x + c3 * n5at3y - 0.4318 * f5at3z;
-    let m25: f64 = m35 + 0.4318 * f5at2y;
+    let t93: f64 = s3 * n5at3x;
+    let t94: f64 = c3 * n5at3y;
+    let t95: f64 = -0.4318 * f5at3z;
+    let t96: f64 = 0.4318 * f5at2y;
+    let n5at2y: f64 = t93 + t94 + t95;
+    let m25: f64 = m35 + t96;
+    let t97: f64 = c2 * n5at2x;
+    let dm15_dq2: f64 = t97 - s2 * n5at2y;
     let m15: f64 = s2 * n5at2x + c2 * n5at2y;
-    let t31: f64 = 0.00004 * s5;
+    let t98: f64 = 0.00004 * s5;
     let m46: f64 = 0.00004 * c5;
-    let t32: f64 = c4 * t31;
-    let m36: f64 = s4 * t31;
-    let n6at2x: f64 = -c3 * t32 - s3 * m46;
-    let n6at2y: f64 = c3 * m46 - s3 * t32;
+    let dm36_dq4: f64 = c4 * t98;
+    let m36: f64 = s4 * t98;
+    let n6at2x: f64 = -c3 * dm36_dq4 - s3 * m46;
+    let t99: f64 = s3 * dm36_dq4;
+    let t100: f64 = c3 * m46;
+    let n6at2y: f64 = t100 - t99;
+    let t101: f64 = c2 * n6at2x;
+    let n6at1x: f64 = t101 - s2 * n6at2y;
     let m16: f64 = s2 * n6at2x + c2 * n6at2y;
     let m11: f64 = ic1_33 + 0.784_029_968_642;
     let m22: f64 = ic2_33 + 2.324_814_845;
@@ -4318,93 +4375,93 @@ pub fn forward_dynamics_derivatives(
     let a2y: f64 = 9.81 * c2;
     let dw2x: f64 = qd[1] * w2y;
     let dw2y: f64 = -qd[1] * w2x;
-    let t33: f64 = w2x * w2x;
-    let t34: f64 = w2y * w2y;
-    let t35: f64 = qd[1] * qd[1];
-    let t36: f64 = t34 + t35;
+    let t102: f64 = w2x * w2x;
+    let t103: f64 = w2y * w2y;
+    let t104: f64 = qd[1] * qd[1];
+    let t105: f64 = t103 + t104;
     let u2_12: f64 = w2x * w2y;
-    let t37: f64 = a2x - 0.4318 * t36;
-    let t38: f64 = a2y + 0.4318 * u2_12;
+    let t106: f64 = a2x - 0.4318 * t105;
+    let t107: f64 = a2y + 0.4318 * u2_12;
     let a3z: f64 = -0.8636 * dw2y;
-    let t39: f64 = c3 * w2x;
-    let t40: f64 = s3 * w2y;
-    let w3x: f64 = t39 + t40;
+    let t108: f64 = c3 * w2x;
+    let t109: f64 = s3 * w2y;
+    let w3x: f64 = t108 + t109;
     let w3y: f64 = c3 * w2y - s3 * w2x;
-    let t41: f64 = c3 * t37;
-    let a3x: f64 = t41 + s3 * t38;
-    let t42: f64 = -s3 * t37;
-    let a3y: f64 = t42 + c3 * t38;
-    let t43: f64 = qd[2] * w3y;
-    let t44: f64 = -qd[2] * w3x;
+    let t110: f64 = c3 * t106;
+    let a3x: f64 = t110 + s3 * t107;
+    let t111: f64 = -s3 * t106;
+    let a3y: f64 = t111 + c3 * t107;
+    let t112: f64 = qd[2] * w3y;
+    let t113: f64 = -qd[2] * w3x;
     let w3z: f64 = qd[1] + qd[2];
-    let dw3x: f64 = c3 * dw2x + s3 * dw2y + t43;
-    let dw3y: f64 = c3 * dw2y - s3 * dw2x + t44;
-    let t45: f64 = w3x * w3x;
-    let t46: f64 = w3y * w3y;
-    let t47: f64 = w3z * w3z;
+    let dw3x: f64 = c3 * dw2x + s3 * dw2y + t112;
+    let dw3y: f64 = c3 * dw2y - s3 * dw2x + t113;
+    let t114: f64 = w3x * w3x;
+    let t115: f64 = w3y * w3y;
+    let t116: f64 = w3z * w3z;
     let u3_12: f64 = w3x * w3y;
-    let t48: f64 = w3x * w3z;
-    let u3_13: f64 = dw3y + t48;
-    let t49: f64 = w3y * w3z;
-    let u3_23: f64 = t49 - dw3x;
-    let u3_31: f64 = t48 - dw3y;
-    let u3_32: f64 = dw3x + t49;
-    let t50: f64 = t45 + t46;
-    let t51: f64 = -0.0203 * (t46 + t47);
-    let t52: f64 = a3x + t51 + 0.15005 * u3_13;
+    let t117: f64 = w3x * w3z;
+    let u3_13: f64 = dw3y + t117;
+    let t118: f64 = w3y * w3z;
+    let u3_23: f64 = t118 - dw3x;
+    let u3_31: f64 = t117 - dw3y;
+    let u3_32: f64 = dw3x + t118;
+    let t119: f64 = t114 + t115;
+    let t120: f64 = -0.0203 * (t115 + t116);
+    let t121: f64 = a3x + t120 + 0.15005 * u3_13;
     let a4z: f64 = a3y + 0.0203 * u3_12 + 0.15005 * u3_23;
-    let t53: f64 = -0.15005 * t50;
-    let t54: f64 = a3z + 0.0203 * u3_31 + t53;
-    let t55: f64 = c4 * w3x;
-    let t56: f64 = s4 * w3z;
-    let w4x: f64 = t55 - t56;
+    let t122: f64 = -0.15005 * t119;
+    let t123: f64 = a3z + 0.0203 * u3_31 + t122;
+    let t124: f64 = c4 * w3x;
+    let t125: f64 = s4 * w3z;
+    let w4x: f64 = t124 - t125;
     let w4y: f64 = -s4 * w3x - c4 * w3z;
-    let a4x: f64 = c4 * t52 - s4 * t54;
-    let a4y: f64 = -s4 * t52 - c4 * t54;
-    let t57: f64 = qd[3] * w4y;
-    let t58: f64 = -qd[3] * w4x;
+    let a4x: f64 = c4 * t121 - s4 * t123;
+    let a4y: f64 = -s4 * t121 - c4 * t123;
+    let t126: f64 = qd[3] * w4y;
+    let t127: f64 = -qd[3] * w4x;
     let w4z: f64 = qd[3] + w3y;
-    let dw4x: f64 = c4 * dw3x + t57;
-    let dw4y: f64 = t58 - s4 * dw3x;
-    let t59: f64 = w4x * w4z;
-    let u4_13: f64 = dw4y + t59;
-    let t60: f64 = w4y * w4z;
-    let u4_23: f64 = t60 - dw4x;
-    let t61: f64 = w4x * w4x + w4y * w4y;
-    let t62: f64 = a4x + 0.4318 * u4_13;
-    let t63: f64 = a4y + 0.4318 * u4_23;
-    let t64: f64 = -0.4318 * t61;
-    let t65: f64 = a4z + t64;
-    let t66: f64 = c5 * w4x;
-    let t67: f64 = s5 * w4z;
-    let w5x: f64 = t66 + t67;
+    let dw4x: f64 = c4 * dw3x + t126;
+    let dw4y: f64 = t127 - s4 * dw3x;
+    let t128: f64 = w4x * w4z;
+    let u4_13: f64 = dw4y + t128;
+    let t129: f64 = w4y * w4z;
+    let u4_23: f64 = t129 - dw4x;
+    let t130: f64 = w4x * w4x + w4y * w4y;
+    let t131: f64 = a4x + 0.4318 * u4_13;
+    let t132: f64 = a4y + 0.4318 * u4_23;
+    let t133: f64 = -0.4318 * t130;
+    let t134: f64 = a4z + t133;
+    let t135: f64 = c5 * w4x;
+    let t136: f64 = s5 * w4z;
+    let w5x: f64 = t135 + t136;
     let w5y: f64 = c5 * w4z - s5 * w4x;
-    let a5x: f64 = c5 * t62 + s5 * t65;
-    let a5y: f64 = c5 * t65 - s5 * t62;
-    let t68: f64 = qd[4] * w5y;
-    let t69: f64 = -qd[4] * w5x;
+    let a5x: f64 = c5 * t131 + s5 * t134;
+    let a5y: f64 = c5 * t134 - s5 * t131;
+    let t137: f64 = qd[4] * w5y;
+    let t138: f64 = -qd[4] * w5x;
     let w5z: f64 = qd[4] - w4y;
-    let dw5x: f64 = c5 * dw4x + s5 * dw3y + t68;
-    let dw5y: f64 = c5 * dw3y - s5 * dw4x + t69;
-    let t70: f64 = c6 * w5x;
-    let t71: f64 = s6 * w5z;
-    let w6x: f64 = t70 - t71;
+    let dw5x: f64 = c5 * dw4x + s5 * dw3y + t137;
+    let dw5y: f64 = c5 * dw3y - s5 * dw4x + t138;
+    let t139: f64 = c6 * w5x;
+    let t140: f64 = s6 * w5z;
+    let w6x: f64 = t139 - t140;
     let w6y: f64 = -s6 * w5x - c6 * w5z;
-    let a6x: f64 = c6 * a5x + s6 * t63;
-    let a6y: f64 = c6 * t63 - s6 * a5x;
-    let t72: f64 = qd[5] * w6y;
-    let t73: f64 = -qd[5] * w6x;
+    let a6x: f64 = c6 * a5x + s6 * t132;
+    let a6y: f64 = c6 * t132 - s6 * a5x;
+    let t141: f64 = qd[5] * w6y;
+    let t142: f64 = -qd[5] * w6x;
     let w6z: f64 = qd[5] + w5y;
-    let dw6x: f64 = c6 * dw5x + s6 * dw4y + t72;
-    let dw6y: f64 = c6 * dw4y - s6 * dw5x + t73;
-    let t74: f64 = w6x * w6z;
-    let u6_13: f64 = dw6y + t74;
-    let t75: f64 = w6y * w6z;
-    let u6_23: f64 = t75 - dw6x;
+    let dw6x: f64 = c6 * dw5x + s6 * dw4y + t141;
+    let dw6y: f64 = c6 * dw4y - s6 * dw5x + t142;
+    let t143: f64 = w6x * w6z;
+    let u6_13: f64 = dw6y + t143;
+    let t144: f64 = w6y * w6z;
+    let u6_23: f64 = t144 - dw6x;
     let ac6x: f64 = a6x + 0.032 * u6_13;
     let ac6y: f64 = a6y + 0.032 * u6_23;
-    let t76: f64 = -0.032 * (w6x * w6x + w6y * w6y);
-    let ac6z: f64 = a5y + t76;
+    let t145: f64 = -0.032 * (w6x * w6x + w6y * w6y);
+    let ac6z: f64 = a5y + t145;
     let f6x: f64 = 0.09 * ac6x;
     let f6y: f64 = 0.09 * ac6y;
     let f6z: f64 = 0.09 * ac6z;
@@ -4414,94 +4471,94 @@ pub fn forward_dynamics_derivatives(
     let iw6x: f64 = 0.00015 * w6x;
     let iw6y: f64 = 0.00015 * w6y;
     let iw6z: f64 = 0.00004 * w6z;
-    let t77: f64 = w6y * iw6z;
-    let t78: f64 = w6z * iw6y;
-    let t79: f64 = t77 - t78;
-    let t80: f64 = w6z * iw6x - w6x * iw6z;
-    let t81: f64 = w6x * iw6y - w6y * iw6x;
-    let n6z: f64 = idw6z + t81;
-    let n6x: f64 = idw6x + t79 - 0.002_879_999_999_999_999_7 * ac6y;
-    let n6y: f64 = idw6y + t80 + 0.002_879_999_999_999_999_7 * ac6x;
+    let t146: f64 = w6y * iw6z;
+    let t147: f64 = w6z * iw6y;
+    let t148: f64 = t146 - t147;
+    let t149: f64 = w6z * iw6x - w6x * iw6z;
+    let t150: f64 = w6x * iw6y - w6y * iw6x;
+    let n6z: f64 = idw6z + t150;
+    let n6x: f64 = idw6x + t148 - 0.002_879_999_999_999_999_7 * ac6y;
+    let n6y: f64 = idw6y + t149 + 0.002_879_999_999_999_999_7 * ac6x;
     let idw5x: f64 = 0.0003 * dw5x;
     let idw5y: f64 = 0.0003 * dw5y;
     let idw5z: f64 = -0.0004 * dw4y;
     let iw5x: f64 = 0.0003 * w5x;
     let iw5y: f64 = 0.0003 * w5y;
     let iw5z: f64 = 0.0004 * w5z;
-    let t82: f64 = w5y * iw5z;
-    let t83: f64 = w5z * iw5y;
-    let t84: f64 = t82 - t83;
-    let t85: f64 = w5z * iw5x - w5x * iw5z;
-    let t86: f64 = w5x * iw5y - w5y * iw5x;
+    let t151: f64 = w5y * iw5z;
+    let t152: f64 = w5z * iw5y;
+    let t153: f64 = t151 - t152;
+    let t154: f64 = w5z * iw5x - w5x * iw5z;
+    let t155: f64 = w5x * iw5y - w5y * iw5x;
     let f5x: f64 = c6 * f6x - s6 * f6y + 0.34 * a5x;
     let f5y: f64 = f6z + 0.34 * a5y;
-    let f5z: f64 = -(s6 * f6x + c6 * f6y) - 0.34 * t63;
-    let n5x: f64 = c6 * n6x - s6 * n6y + idw5x + t84;
-    let n5y: f64 = n6z + idw5y + t85;
-    let n5z: f64 = idw5z + t86 - (s6 * n6x + c6 * n6y);
-    let t87: f64 = c5 * f5x - s5 * f5y;
+    let f5z: f64 = -(s6 * f6x + c6 * f6y) - 0.34 * t132;
+    let n5x: f64 = c6 * n6x - s6 * n6y + idw5x + t153;
+    let n5y: f64 = n6z + idw5y + t154;
+    let n5z: f64 = idw5z + t155 - (s6 * n6x + c6 * n6y);
+    let t156: f64 = c5 * f5x - s5 * f5y;
     let ac4x: f64 = a4x + 0.450_800_000_000_000_03 * u4_13;
     let ac4y: f64 = a4y + 0.450_800_000_000_000_03 * u4_23;
-    let t88: f64 = -0.450_800_000_000_000_03 * t61;
-    let ac4z: f64 = a4z + t88;
+    let t157: f64 = -0.450_800_000_000_000_03 * t130;
+    let ac4z: f64 = a4z + t157;
     let idw4x: f64 = 0.0018 * dw4x;
     let idw4y: f64 = 0.0018 * dw4y;
     let idw4z: f64 = 0.0013 * dw3y;
     let iw4x: f64 = 0.0018 * w4x;
     let iw4y: f64 = 0.0018 * w4y;
     let iw4z: f64 = 0.0013 * w4z;
-    let t89: f64 = w4y * iw4z;
-    let t90: f64 = w4z * iw4y;
-    let t91: f64 = t89 - t90;
-    let t92: f64 = w4z * iw4x - w4x * iw4z;
-    let t93: f64 = w4x * iw4y - w4y * iw4x;
-    let f4x: f64 = t87 + 0.82 * ac4x;
+    let t158: f64 = w4y * iw4z;
+    let t159: f64 = w4z * iw4y;
+    let t160: f64 = t158 - t159;
+    let t161: f64 = w4z * iw4x - w4x * iw4z;
+    let t162: f64 = w4x * iw4y - w4y * iw4x;
+    let f4x: f64 = t156 + 0.82 * ac4x;
     let f4y: f64 = 0.82 * ac4y - f5z;
     let f4z: f64 = s5 * f5x + c5 * f5y + 0.82 * ac4z;
-    let n4x: f64 = c5 * n5x - s5 * n5y + 0.4318 * f5z + idw4x + t91 - 0.369_656 * ac4y;
-    let n4y: f64 = 0.4318 * t87 - n5z + idw4y + t92 + 0.369_656 * ac4x;
-    let n4z: f64 = s5 * n5x + c5 * n5y + idw4z + t93;
-    let t94: f64 = c4 * f4x - s4 * f4y;
-    let t95: f64 = s4 * f4x + c4 * f4y;
+    let n4x: f64 = c5 * n5x - s5 * n5y + 0.4318 * f5z + idw4x + t160 - 0.369_656 * ac4y;
+    let n4y: f64 = 0.4318 * t156 - n5z + idw4y + t161 + 0.369_656 * ac4x;
+    let n4z: f64 = s5 * n5x + c5 * n5y + idw4z + t162;
+    let t163: f64 = c4 * f4x - s4 * f4y;
+    let t164: f64 = s4 * f4x + c4 * f4y;
     let ac3x: f64 = a3x + 0.07 * u3_12 + 0.16415 * u3_13;
-    let t96: f64 = -0.07 * (t45 + t47);
-    let ac3y: f64 = a3y + t96 + 0.16415 * u3_23;
-    let t97: f64 = -0.16415 * t50;
-    let ac3z: f64 = a3z + 0.07 * u3_32 + t97;
+    let t165: f64 = -0.07 * (t114 + t116);
+    let ac3y: f64 = a3y + t165 + 0.16415 * u3_23;
+    let t166: f64 = -0.16415 * t119;
+    let ac3z: f64 = a3z + 0.07 * u3_32 + t166;
     let idw3x: f64 = 0.066 * dw3x;
     let idw3y: f64 = 0.0125 * dw3y;
     let iw3x: f64 = 0.066 * w3x;
     let iw3y: f64 = 0.0125 * w3y;
     let iw3z: f64 = 0.086 * w3z;
-    let t98: f64 = w3y * iw3z;
-    let t99: f64 = t98 - w3z * iw3y;
-    let t100: f64 = w3z * iw3x - w3x * iw3z;
-    let f3x: f64 = t94 + 4.8 * ac3x;
+    let t167: f64 = w3y * iw3z;
+    let t168: f64 = t167 - w3z * iw3y;
+    let t169: f64 = w3z * iw3x - w3x * iw3z;
+    let f3x: f64 = t163 + 4.8 * ac3x;
     let f3y: f64 = f4z + 4.8 * ac3y;
-    let f3z: f64 = 4.8 * ac3z - t95;
-    let n3x: f64 = c4 * n4x - s4 * n4y - 0.15005 * f4z + idw3x + t99 + 0.336 * ac3z
+    let f3z: f64 = 4.8 * ac3z - t164;
+    let n3x: f64 = c4 * n4x - s4 * n4y - 0.15005 * f4z + idw3x + t168 + 0.336 * ac3z
         - 0.78792 * ac3y;
-    let n3y: f64 = n4z + 0.15005 * t94 + 0.0203 * t95 + idw3y + t100 + 0.78792 * ac3x;
+    let n3y: f64 = n4z + 0.15005 * t163 + 0.0203 * t164 + idw3y + t169 + 0.78792 * ac3x;
     let n3z: f64 = 0.0203 * f4z - (s4 * n4x + c4 * n4y) + w3x * iw3y - w3y * iw3x
         - 0.336 * ac3x;
-    let t101: f64 = -0.068 * t36;
-    let ac2x: f64 = a2x + t101 + 0.006 * u2_12;
-    let t102: f64 = -0.006 * (t33 + t35);
-    let ac2y: f64 = a2y + 0.068 * u2_12 + t102;
-    let t103: f64 = -0.2275 * (t33 + t34);
-    let ac2z: f64 = 0.012 * dw2x - 0.136 * dw2y + t103;
+    let t170: f64 = -0.068 * t105;
+    let ac2x: f64 = a2x + t170 + 0.006 * u2_12;
+    let t171: f64 = -0.006 * (t102 + t104);
+    let ac2y: f64 = a2y + 0.068 * u2_12 + t171;
+    let t172: f64 = -0.2275 * (t102 + t103);
+    let ac2z: f64 = 0.012 * dw2x - 0.136 * dw2y + t172;
     let idw2x: f64 = 0.13 * dw2x;
     let idw2y: f64 = 0.524 * dw2y;
     let iw2x: f64 = 0.13 * w2x;
     let iw2y: f64 = 0.524 * w2y;
     let iw2z: f64 = 0.539 * qd[1];
-    let t104: f64 = w2y * iw2z;
-    let t105: f64 = t104 - qd[1] * iw2y;
-    let t106: f64 = -w2x * iw2z;
-    let t107: f64 = qd[1] * iw2x + t106;
-    let n2x: f64 = c3 * n3x - s3 * n3y + idw2x + t105 + 0.104_399_999_999_999_99 * ac2z
+    let t173: f64 = w2y * iw2z;
+    let t174: f64 = t173 - qd[1] * iw2y;
+    let t175: f64 = -w2x * iw2z;
+    let t176: f64 = qd[1] * iw2x + t175;
+    let n2x: f64 = c3 * n3x - s3 * n3y + idw2x + t174 + 0.104_399_999_999_999_99 * ac2z
         - 3.9585 * ac2y;
-    let n2y: f64 = s3 * n3x + c3 * n3y - 0.4318 * f3z + idw2y + t107 + 3.9585 * ac2x
+    let n2y: f64 = s3 * n3x + c3 * n3y - 0.4318 * f3z + idw2y + t176 + 3.9585 * ac2x
         - 1.1832 * ac2z;
     let n2z: f64 = n3z + 0.4318 * (s3 * f3x + c3 * f3y) + w2x * iw2y - w2y * iw2x
         + 1.1832 * ac2y - 0.104_399_999_999_999_99 * ac2x;
@@ -4560,1039 +4617,921 @@ pub fn forward_dynamics_derivatives(
     let qdd2: f64 = inv_d2 * z2 - l32 * qdd3 - l42 * qdd4 - l52 * qdd5 - l62 * qdd6;
     let qdd1: f64 = inv_d1 * z1 - l21 * qdd2 - l31 * qdd3 - l41 * qdd4 - l51 * qdd5
         - l61 * qdd6;
-    let du2_12_dq2: f64 = t34 - t33;
-    let t108: f64 = a2y + 0.8636 * u2_12;
-    let dw3y_dq2: f64 = -t39 - t40;
-    let t109: f64 = qd[2] * dw3y_dq2;
-    let t110: f64 = w3y * dw3y_dq2;
-    let du3_12_dq2: f64 = t46 + w3x * dw3y_dq2;
-    let t111: f64 = w3z * dw3y_dq2;
-    let t112: f64 = 2.0 * u3_12 + 2.0 * t110;
-    let t113: f64 = -0.0406 * t110;
-    let t114: f64 = -0.15005 * t112;
+    let du2_12_dq2: f64 = t103 - t102;
+    let t177: f64 = a2y + 0.8636 * u2_12;
+    let dw3y_dq2: f64 = -t108 - t109;
+    let t178: f64 = qd[2] * dw3y_dq2;
+    let t179: f64 = w3y * dw3y_dq2;
+    let du3_12_dq2: f64 = t115 + w3x * dw3y_dq2;
+    let t180: f64 = w3z * dw3y_dq2;
+    let t181: f64 = 2.0 * u3_12 + 2.0 * t179;
+    let t182: f64 = -0.0406 * t179;
+    let t183: f64 = -0.15005 * t181;
     let dw4x_dq2: f64 = c4 * w3y;
     let dw5z_dq2: f64 = s4 * w3y;
-    let t115: f64 = -qd[3] * dw5z_dq2;
-    let t116: f64 = -qd[3] * dw4x_dq2;
-    let t117: f64 = w4z * dw4x_dq2 + w4x * dw3y_dq2;
-    let t118: f64 = w4y * dw3y_dq2 - w4z * dw5z_dq2;
-    let t119: f64 = 2.0 * w4x * dw4x_dq2 - 2.0 * w4y * dw5z_dq2;
-    let t120: f64 = -0.4318 * t119;
-    let t121: f64 = s5 * dw3y_dq2;
-    let dw5x_dq2: f64 = c5 * dw4x_dq2 + t121;
-    let t122: f64 = c5 * dw3y_dq2;
-    let dw5y_dq2: f64 = t122 - s5 * dw4x_dq2;
-    let t123: f64 = qd[4] * dw5y_dq2;
-    let t124: f64 = -qd[4] * dw5x_dq2;
+    let t184: f64 = -qd[3] * dw5z_dq2;
+    let t185: f64 = -qd[3] * dw4x_dq2;
+    let t186: f64 = w4z * dw4x_dq2 + w4x * dw3y_dq2;
+    let t187: f64 = w4y * dw3y_dq2 - w4z * dw5z_dq2;
+    let t188: f64 = 2.0 * w4x * dw4x_dq2 - 2.0 * w4y * dw5z_dq2;
+    let t189: f64 = -0.4318 * t188;
+    let dw5x_dq2: f64 = c5 * dw4x_dq2 + s5 * dw3y_dq2;
+    let dw5y_dq2: f64 = c5 * dw3y_dq2 - s5 * dw4x_dq2;
+    let t190: f64 = qd[4] * dw5y_dq2;
+    let t191: f64 = -qd[4] * dw5x_dq2;
     let dw6x_dq2: f64 = c6 * dw5x_dq2 - s6 * dw5z_dq2;
     let dw6y_dq2: f64 = -s6 * dw5x_dq2 - c6 * dw5z_dq2;
-    let t125: f64 = qd[5] * dw6y_dq2;
-    let t126: f64 = -qd[5] * dw6x_dq2;
-    let t127: f64 = w6z * dw6x_dq2 + w6x * dw5y_dq2;
-    let t128: f64 = w6z * dw6y_dq2 + w6y * dw5y_dq2;
-    let t129: f64 = -0.032 * (2.0 * w6x * dw6x_dq2 + 2.0 * w6y * dw6y_dq2);
+    let t192: f64 = qd[5] * dw6y_dq2;
+    let t193: f64 = -qd[5] * dw6x_dq2;
+    let t194: f64 = w6z * dw6x_dq2 + w6x * dw5y_dq2;
+    let t195: f64 = w6z * dw6y_dq2 + w6y * dw5y_dq2;
+    let t196: f64 = -0.032 * (2.0 * w6x * dw6x_dq2 + 2.0 * w6y * dw6y_dq2);
     let diw6x_dq2: f64 = 0.00015 * dw6x_dq2;
     let diw6y_dq2: f64 = 0.00015 * dw6y_dq2;
     let diw6z_dq2: f64 = 0.00004 * dw5y_dq2;
-    let t130: f64 = iw6z * dw6y_dq2 + w6y * diw6z_dq2
+    let t197: f64 = iw6z * dw6y_dq2 + w6y * diw6z_dq2
         - (iw6y * dw5y_dq2 + w6z * diw6y_dq2);
-    let t131: f64 = iw6x * dw5y_dq2 + w6z * diw6x_dq2
+    let t198: f64 = iw6x * dw5y_dq2 + w6z * diw6x_dq2
         - (iw6z * dw6x_dq2 + w6x * diw6z_dq2);
-    let t132: f64 = iw6y * dw6x_dq2 + w6x * diw6y_dq2
+    let t199: f64 = iw6y * dw6x_dq2 + w6x * diw6y_dq2
         - (iw6x * dw6y_dq2 + w6y * diw6x_dq2);
     let diw5x_dq2: f64 = 0.0003 * dw5x_dq2;
     let diw5y_dq2: f64 = 0.0003 * dw5y_dq2;
     let diw5z_dq2: f64 = 0.0004 * dw5z_dq2;
-    let t133: f64 = iw5z * dw5y_dq2 + w5y * diw5z_dq2
+    let t200: f64 = iw5z * dw5y_dq2 + w5y * diw5z_dq2
         - (iw5y * dw5z_dq2 + w5z * diw5y_dq2);
-    let t134: f64 = iw5x * dw5z_dq2 + w5z * diw5x_dq2
+    let t201: f64 = iw5x * dw5z_dq2 + w5z * diw5x_dq2
         - (iw5z * dw5x_dq2 + w5x * diw5z_dq2);
-    let t135: f64 = iw5y * dw5x_dq2 + w5x * diw5y_dq2
+    let t202: f64 = iw5y * dw5x_dq2 + w5x * diw5y_dq2
         - (iw5x * dw5y_dq2 + w5y * diw5x_dq2);
-    let t136: f64 = -0.450_800_000_000_000_03 * t119;
+    let t203: f64 = -0.450_800_000_000_000_03 * t188;
     let diw4x_dq2: f64 = 0.0018 * dw4x_dq2;
-    let t137: f64 = 0.0018 * dw5z_dq2;
+    let t204: f64 = 0.0018 * dw5z_dq2;
     let diw4z_dq2: f64 = 0.0013 * dw3y_dq2;
-    let t138: f64 = w4y * diw4z_dq2 - iw4z * dw5z_dq2 - (iw4y * dw3y_dq2 - w4z * t137);
-    let t139: f64 = iw4x * dw3y_dq2 + w4z * diw4x_dq2
+    let t205: f64 = w4y * diw4z_dq2 - iw4z * dw5z_dq2 - (iw4y * dw3y_dq2 - w4z * t204);
+    let t206: f64 = iw4x * dw3y_dq2 + w4z * diw4x_dq2
         - (iw4z * dw4x_dq2 + w4x * diw4z_dq2);
-    let t140: f64 = iw4y * dw4x_dq2 - w4x * t137 - (w4y * diw4x_dq2 - iw4x * dw5z_dq2);
-    let t141: f64 = -0.14 * u3_12;
-    let t142: f64 = -0.16415 * t112;
+    let t207: f64 = iw4y * dw4x_dq2 - w4x * t204 - (w4y * diw4x_dq2 - iw4x * dw5z_dq2);
+    let t208: f64 = -0.14 * u3_12;
+    let t209: f64 = -0.16415 * t181;
     let diw3x_dq2: f64 = 0.066 * w3y;
     let diw3y_dq2: f64 = 0.0125 * dw3y_dq2;
-    let t143: f64 = iw3z * dw3y_dq2 - w3z * diw3y_dq2;
-    let t144: f64 = w3z * diw3x_dq2 - t98;
-    let t145: f64 = w3y * iw3y + w3x * diw3y_dq2 - (iw3x * dw3y_dq2 + w3y * diw3x_dq2);
+    let t210: f64 = iw3z * dw3y_dq2 - w3z * diw3y_dq2;
+    let t211: f64 = w3z * diw3x_dq2 - t167;
+    let t212: f64 = w3y * iw3y + w3x * diw3y_dq2 - (iw3x * dw3y_dq2 + w3y * diw3x_dq2);
     let diw2x_dq2: f64 = 0.13 * w2y;
-    let t146: f64 = 0.524 * w2x;
-    let t147: f64 = 0.4318 * du2_12_dq2 - a2x;
-    let t148: f64 = c3 * t108 + s3 * t147;
-    let t149: f64 = c3 * t147 - s3 * t108;
-    let t150: f64 = 0.0203 * du3_12_dq2;
-    let t151: f64 = 0.07 * du3_12_dq2;
-    let dw4y_dq4: f64 = t56 - t55;
-    let t152: f64 = 2.0 * w4x * w4y + 2.0 * w4y * dw4y_dq4;
-    let t153: f64 = 0.4318 * t152;
+    let t213: f64 = 0.524 * w2x;
+    let t214: f64 = 0.4318 * du2_12_dq2 - a2x;
+    let t215: f64 = c3 * t177 + s3 * t214;
+    let t216: f64 = c3 * t214 - s3 * t177;
+    let t217: f64 = 0.0203 * du3_12_dq2;
+    let t218: f64 = 0.07 * du3_12_dq2;
+    let dw4y_dq4: f64 = t125 - t124;
+    let t219: f64 = 2.0 * w4x * w4y + 2.0 * w4y * dw4y_dq4;
+    let t220: f64 = 0.4318 * t219;
     let dw5x_dq4: f64 = c5 * w4y;
-    let dw5y_dq4: f64 = -s5 * w4y;
+    let t221: f64 = s5 * w4y;
     let dw6x_dq4: f64 = c6 * dw5x_dq4 + s6 * dw4y_dq4;
     let dw6y_dq4: f64 = c6 * dw4y_dq4 - s6 * dw5x_dq4;
     let diw6x_dq4: f64 = 0.00015 * dw6x_dq4;
     let diw6y_dq4: f64 = 0.00015 * dw6y_dq4;
-    let t154: f64 = -0.00004 * dw5y_dq4;
+    let t222: f64 = 0.00004 * t221;
     let diw5x_dq4: f64 = 0.0003 * dw5x_dq4;
-    let t155: f64 = -0.0003 * dw5y_dq4;
-    let t156: f64 = 0.0004 * dw4y_dq4;
+    let t223: f64 = 0.0003 * t221;
+    let t224: f64 = 0.0004 * dw4y_dq4;
     let diw4y_dq4: f64 = 0.0018 * dw4y_dq4;
-    let t157: f64 = w4y * iw4y;
-    let dw5y_dq5: f64 = -t66 - t67;
+    let t225: f64 = w4y * iw4y;
+    let dw5y_dq5: f64 = -t135 - t136;
     let dw6x_dq5: f64 = c6 * w5y;
-    let dw6y_dq5: f64 = -s6 * w5y;
+    let t226: f64 = s6 * w5y;
     let diw6x_dq5: f64 = 0.00015 * dw6x_dq5;
-    let t158: f64 = -0.00015 * dw6y_dq5;
+    let t227: f64 = 0.00015 * t226;
     let diw6z_dq5: f64 = 0.00004 * dw5y_dq5;
     let diw5y_dq5: f64 = 0.0003 * dw5y_dq5;
-    let t159: f64 = w5y * iw5y;
-    let dw6y_dq6: f64 = t71 - t70;
+    let t228: f64 = w5y * iw5y;
+    let dw6y_dq6: f64 = t140 - t139;
     let diw6y_dq6: f64 = 0.00015 * dw6y_dq6;
-    let t160: f64 = w6y * iw6y;
-    let dtau6_dq6: f64 = t160 + w6x * diw6y_dq6 - (t160 + iw6x * dw6y_dq6);
-    let t161: f64 = 0.002_879_999_999_999_999_7
+    let t229: f64 = w6y * iw6y;
+    let dtau6_dq6: f64 = t229 + w6x * diw6y_dq6 - (t229 + iw6x * dw6y_dq6);
+    let t230: f64 = 0.002_879_999_999_999_999_7
         * (2.0 * w6x * w6y + 2.0 * w6y * dw6y_dq6);
-    let ddw2x_dqd1: f64 = c2 * qd[1];
-    let t162: f64 = s2 * qd[1];
-    let t163: f64 = s2 * w2x;
-    let t164: f64 = c2 * w2y;
-    let du2_12_dqd1: f64 = s2 * w2y + c2 * w2x;
-    let t165: f64 = 0.8636 * t164;
-    let dw3x_dqd1: f64 = s2 * c3 + c2 * s3;
-    let dw3y_dqd1: f64 = c2 * c3 - s2 * s3;
-    let t166: f64 = w3x * dw3x_dqd1;
-    let t167: f64 = w3y * dw3y_dqd1;
-    let du3_12_dqd1: f64 = w3y * dw3x_dqd1 + w3x * dw3y_dqd1;
-    let t168: f64 = w3z * dw3x_dqd1;
-    let t169: f64 = w3z * dw3y_dqd1;
-    let t170: f64 = 2.0 * t166 + 2.0 * t167;
-    let dw4x_dqd1: f64 = c4 * dw3x_dqd1;
-    let dw5z_dqd1: f64 = s4 * dw3x_dqd1;
-    let t171: f64 = 2.0 * w4x * dw4x_dqd1 - 2.0 * w4y * dw5z_dqd1;
-    let dw5x_dqd1: f64 = c5 * dw4x_dqd1 + s5 * dw3y_dqd1;
-    let dw5y_dqd1: f64 = c5 * dw3y_dqd1 - s5 * dw4x_dqd1;
-    let dw6x_dqd1: f64 = c6 * dw5x_dqd1 - s6 * dw5z_dqd1;
-    let dw6y_dqd1: f64 = -s6 * dw5x_dqd1 - c6 * dw5z_dqd1;
-    let diw6x_dqd1: f64 = 0.00015 * dw6x_dqd1;
-    let diw6y_dqd1: f64 = 0.00015 * dw6y_dqd1;
-    let diw6z_dqd1: f64 = 0.00004 * dw5y_dqd1;
-    let diw5x_dqd1: f64 = 0.0003 * dw5x_dqd1;
-    let diw5y_dqd1: f64 = 0.0003 * dw5y_dqd1;
-    let diw5z_dqd1: f64 = 0.0004 * dw5z_dqd1;
-    let diw4x_dqd1: f64 = 0.0018 * dw4x_dqd1;
-    let t172: f64 = 0.0018 * dw5z_dqd1;
-    let diw4z_dqd1: f64 = 0.0013 * dw3y_dqd1;
-    let diw3x_dqd1: f64 = 0.066 * dw3x_dqd1;
-    let diw3y_dqd1: f64 = 0.0125 * dw3y_dqd1;
-    let diw2x_dqd1: f64 = 0.13 * s2;
-    let diw2y_dqd1: f64 = 0.524 * c2;
-    let t173: f64 = 0.4318 * du2_12_dqd1;
-    let t174: f64 = 0.8636 * t162;
-    let t175: f64 = s3 * t173 - c3 * t165;
-    let t176: f64 = s3 * t165 + c3 * t173;
-    let t177: f64 = qd[2] * dw3y_dqd1 + c3 * ddw2x_dqd1 - s3 * t162;
-    let ddw4z_dqd1: f64 = -s3 * ddw2x_dqd1 - c3 * t162 - qd[2] * dw3x_dqd1;
-    let t178: f64 = t168 + ddw4z_dqd1;
-    let t179: f64 = t169 - t177;
-    let t180: f64 = t175 - 0.0406 * t167 + 0.15005 * t178;
-    let t181: f64 = t176 + 0.0203 * du3_12_dqd1 + 0.15005 * t179;
-    let t182: f64 = t174 - 0.15005 * t170 + 0.0203 * (t168 - ddw4z_dqd1);
-    let t183: f64 = c4 * t180 - s4 * t182;
-    let t184: f64 = -s4 * t180 - c4 * t182;
-    let t185: f64 = c4 * t177 - qd[3] * dw5z_dqd1;
-    let t186: f64 = -qd[3] * dw4x_dqd1 - s4 * t177;
-    let t187: f64 = w4z * dw4x_dqd1 + w4x * dw3y_dqd1 + t186;
-    let t188: f64 = w4y * dw3y_dqd1 - w4z * dw5z_dqd1 - t185;
-    let t189: f64 = t183 + 0.4318 * t187;
-    let t190: f64 = t184 + 0.4318 * t188;
-    let t191: f64 = t181 - 0.4318 * t171;
-    let dac5x_dqd1: f64 = c5 * t189 + s5 * t191;
-    let da6z_dqd1: f64 = c5 * t191 - s5 * t189;
-    let t192: f64 = qd[4] * dw5y_dqd1 + c5 * t185 + s5 * ddw4z_dqd1;
-    let ddw6z_dqd1: f64 = c5 * ddw4z_dqd1 - s5 * t185 - qd[4] * dw5x_dqd1;
-    let t193: f64 = qd[5] * dw6y_dqd1 + c6 * t192 + s6 * t186;
-    let t194: f64 = c6 * t186 - s6 * t192 - qd[5] * dw6x_dqd1;
-    let t195: f64 = c6 * dac5x_dqd1 + s6 * t190
-        + 0.032 * (w6z * dw6x_dqd1 + w6x * dw5y_dqd1 + t194);
-    let t196: f64 = c6 * t190 - s6 * dac5x_dqd1
-        + 0.032 * (w6z * dw6y_dqd1 + w6y * dw5y_dqd1 - t193);
-    let t197: f64 = 0.09 * t195;
-    let t198: f64 = 0.09 * t196;
-    let dtau6_dqd1: f64 = iw6y * dw6x_dqd1 + w6x * diw6y_dqd1
-        - (iw6x * dw6y_dqd1 + w6y * diw6x_dqd1) + 0.00004 * ddw6z_dqd1;
-    let t199: f64 = iw6z * dw6y_dqd1 + w6y * diw6z_dqd1
-        - (iw6y * dw5y_dqd1 + w6z * diw6y_dqd1) + 0.00015 * t193
-        - 0.002_879_999_999_999_999_7 * t196;
-    let t200: f64 = iw6x * dw5y_dqd1 + w6z * diw6x_dqd1
-        - (iw6z * dw6x_dqd1 + w6x * diw6z_dqd1) + 0.00015 * t194
-        + 0.002_879_999_999_999_999_7 * t195;
-    let t201: f64 = c6 * t197 - s6 * t198 + 0.34 * dac5x_dqd1;
-    let t202: f64 = 0.09
-        * (da6z_dqd1 - 0.032 * (2.0 * w6x * dw6x_dqd1 + 2.0 * w6y * dw6y_dqd1))
-        + 0.34 * da6z_dqd1;
-    let t203: f64 = -(s6 * t197 + c6 * t198) - 0.34 * t190;
-    let t204: f64 = c6 * t199 - s6 * t200 + iw5z * dw5y_dqd1 + w5y * diw5z_dqd1
-        - (iw5y * dw5z_dqd1 + w5z * diw5y_dqd1) + 0.0003 * t192;
-    let t205: f64 = dtau6_dqd1 + iw5x * dw5z_dqd1 + w5z * diw5x_dqd1
-        - (iw5z * dw5x_dqd1 + w5x * diw5z_dqd1) + 0.0003 * ddw6z_dqd1;
-    let dtau5_dqd1: f64 = iw5y * dw5x_dqd1 + w5x * diw5y_dqd1
-        - (iw5x * dw5y_dqd1 + w5y * diw5x_dqd1) - 0.0004 * t186
-        - (s6 * t199 + c6 * t200);
-    let t206: f64 = c5 * t201 - s5 * t202;
-    let t207: f64 = t183 + 0.450_800_000_000_000_03 * t187;
-    let t208: f64 = t184 + 0.450_800_000_000_000_03 * t188;
-    let t209: f64 = t206 + 0.82 * t207;
-    let t210: f64 = 0.82 * t208 - t203;
-    let t211: f64 = s5 * t201 + c5 * t202
-        + 0.82 * (t181 - 0.450_800_000_000_000_03 * t171);
-    let t212: f64 = c5 * t204 - s5 * t205 + 0.4318 * t203 + w4y * diw4z_dqd1
-        - iw4z * dw5z_dqd1 - (iw4y * dw3y_dqd1 - w4z * t172) + 0.0018 * t185
-        - 0.369_656 * t208;
-    let t213: f64 = 0.4318 * t206 - dtau5_dqd1 + iw4x * dw3y_dqd1 + w4z * diw4x_dqd1
-        - (iw4z * dw4x_dqd1 + w4x * diw4z_dqd1) + 0.0018 * t186 + 0.369_656 * t207;
-    let dtau4_dqd1: f64 = s5 * t204 + c5 * t205 + iw4y * dw4x_dqd1 - w4x * t172
-        - (w4y * diw4x_dqd1 - iw4x * dw5z_dqd1) + 0.0013 * ddw4z_dqd1;
-    let t214: f64 = c4 * t209 - s4 * t210;
-    let t215: f64 = s4 * t209 + c4 * t210;
-    let t216: f64 = t175 + 0.07 * du3_12_dqd1 + 0.16415 * t178;
-    let t217: f64 = t176 - 0.14 * t166 + 0.16415 * t179;
-    let t218: f64 = t174 - 0.16415 * t170 + 0.07 * (t169 + t177);
-    let t219: f64 = c4 * t212 - s4 * t213 - 0.15005 * t211 + iw3z * dw3y_dqd1
-        - w3z * diw3y_dqd1 + 0.066 * t177 + 0.336 * t218 - 0.78792 * t217;
-    let t220: f64 = dtau4_dqd1 + 0.15005 * t214 + 0.0203 * t215 + w3z * diw3x_dqd1
-        - iw3z * dw3x_dqd1 + 0.0125 * ddw4z_dqd1 + 0.78792 * t216;
-    let dtau3_dqd1: f64 = 0.0203 * t211 - (s4 * t212 + c4 * t213) + iw3y * dw3x_dqd1
-        + w3x * diw3y_dqd1 - (iw3x * dw3y_dqd1 + w3y * diw3x_dqd1) - 0.336 * t216;
-    let t221: f64 = 0.006 * du2_12_dqd1 - 0.136 * t164;
-    let t222: f64 = 0.068 * du2_12_dqd1 - 0.012 * t163;
-    let t223: f64 = 0.136 * t162 - 0.2275 * (2.0 * t163 + 2.0 * t164)
-        + 0.012 * ddw2x_dqd1;
-    let dtau2_dqd1: f64 = dtau3_dqd1
-        + 0.4318 * (s3 * (t214 + 4.8 * t216) + c3 * (t211 + 4.8 * t217)) + s2 * iw2y
-        + w2x * diw2y_dqd1 - (c2 * iw2x + w2y * diw2x_dqd1) + 1.1832 * t222
-        - 0.104_399_999_999_999_99 * t221;
-    let dtau1_dqd1: f64 = s2
-        * (c3 * t219 - s3 * t220 + c2 * iw2z - qd[1] * diw2y_dqd1 + 0.13 * ddw2x_dqd1
-            + 0.104_399_999_999_999_99 * t223 - 3.9585 * t222)
-        + c2
-            * (s3 * t219 + c3 * t220 - 0.4318 * (4.8 * t218 - t215) + qd[1] * diw2x_dqd1
-                - s2 * iw2z - 0.524 * t162 + 3.9585 * t221 - 1.1832 * t223)
-        + 5.801_821_767_950_799;
-    let t224: f64 = 0.8636 * qd[1];
-    let t225: f64 = -c3 * t224;
-    let t226: f64 = s3 * t224;
-    let t227: f64 = 0.0406 * w3z;
-    let t228: f64 = -2.0 * s4 * w4x - 2.0 * c4 * w4y;
-    let t229: f64 = 0.4318 * t228;
-    let t230: f64 = s4 * c5;
-    let dw5y_dqd2: f64 = s4 * s5;
-    let t231: f64 = qd[4] * dw5y_dqd2;
-    let t232: f64 = qd[4] * t230;
-    let dw6x_dqd2: f64 = -c6 * t230 - c4 * s6;
-    let dw6y_dqd2: f64 = s6 * t230 - c4 * c6;
-    let t233: f64 = qd[5] * dw6y_dqd2;
-    let t234: f64 = -qd[5] * dw6x_dqd2;
-    let t235: f64 = w6z * dw6x_dqd2 + w6x * dw5y_dqd2;
-    let t236: f64 = w6z * dw6y_dqd2 + w6y * dw5y_dqd2;
-    let t237: f64 = -0.032 * (2.0 * w6x * dw6x_dqd2 + 2.0 * w6y * dw6y_dqd2);
-    let diw6x_dqd2: f64 = 0.00015 * dw6x_dqd2;
-    let diw6y_dqd2: f64 = 0.00015 * dw6y_dqd2;
-    let diw6z_dqd2: f64 = 0.00004 * dw5y_dqd2;
-    let t238: f64 = iw6z * dw6y_dqd2 + w6y * diw6z_dqd2
-        - (iw6y * dw5y_dqd2 + w6z * diw6y_dqd2);
-    let t239: f64 = iw6x * dw5y_dqd2 + w6z * diw6x_dqd2
-        - (iw6z * dw6x_dqd2 + w6x * diw6z_dqd2);
-    let t240: f64 = iw6y * dw6x_dqd2 + w6x * diw6y_dqd2
-        - (iw6x * dw6y_dqd2 + w6y * diw6x_dqd2);
-    let t241: f64 = 0.0003 * t230;
-    let diw5y_dqd2: f64 = 0.0003 * dw5y_dqd2;
-    let diw5z_dqd2: f64 = 0.0004 * c4;
-    let t242: f64 = iw5z * dw5y_dqd2 + w5y * diw5z_dqd2 - (c4 * iw5y + w5z * diw5y_dqd2);
-    let t243: f64 = c4 * iw5x - w5z * t241 - (w5x * diw5z_dqd2 - iw5z * t230);
-    let t244: f64 = 0.0018 * s4;
-    let t245: f64 = 0.0018 * c4;
-    let t246: f64 = -s4 * iw4y - w4x * t245 + (c4 * iw4x + w4y * t244);
-    let t247: f64 = 0.8636 * w2x;
-    let t248: f64 = w3x + dw3y_dq2;
-    let t249: f64 = t225 - t227 + 0.15005 * t248;
-    let t250: f64 = t247 + 0.0203 * (w3x - dw3y_dq2);
-    let t251: f64 = c4 * t249 - s4 * t250;
-    let t252: f64 = -s4 * t249 - c4 * t250;
-    let t253: f64 = dw4x_dq2 - c4 * qd[3];
-    let t254: f64 = s4 * qd[3] - dw5z_dq2;
-    let t255: f64 = t254 - s4 * w4z;
-    let t256: f64 = -c4 * w4z - t253;
-    let t257: f64 = 0.4318 * t255;
-    let t258: f64 = t251 + t257;
-    let t259: f64 = 0.4318 * t256;
-    let t260: f64 = t252 + t259;
-    let t261: f64 = t226 - t229;
-    let t262: f64 = c5 * t253;
-    let t263: f64 = -s5 * t253;
-    let dac5x_dqd2: f64 = c5 * t258 + s5 * t261;
-    let da6z_dqd2: f64 = c5 * t261 - s5 * t258;
-    let t264: f64 = t231 + t121 + t262;
-    let ddw6z_dqd2: f64 = t232 + t122 + t263;
-    let t265: f64 = s6 * t254;
-    let t266: f64 = c6 * t254;
-    let t267: f64 = t233 + c6 * t264 + t265;
-    let t268: f64 = t234 + t266 - s6 * t264;
-    let t269: f64 = c6 * dac5x_dqd2 + s6 * t260 + 0.032 * (t235 + t268);
-    let t270: f64 = c6 * t260 - s6 * dac5x_dqd2 + 0.032 * (t236 - t267);
-    let t271: f64 = 0.09 * t269;
-    let t272: f64 = 0.09 * t270;
-    let dtau6_dqd2: f64 = t240 + 0.00004 * ddw6z_dqd2;
-    let t273: f64 = t238 + 0.00015 * t267 - 0.002_879_999_999_999_999_7 * t270;
-    let t274: f64 = t239 + 0.00015 * t268 + 0.002_879_999_999_999_999_7 * t269;
-    let t275: f64 = w5x * diw5y_dqd2 - iw5y * t230 - (iw5x * dw5y_dqd2 - w5y * t241)
-        - 0.0004 * t254;
-    let t276: f64 = c6 * t271 - s6 * t272 + 0.34 * dac5x_dqd2;
-    let t277: f64 = 0.09 * (t237 + da6z_dqd2) + 0.34 * da6z_dqd2;
-    let t278: f64 = -(s6 * t271 + c6 * t272) - 0.34 * t260;
-    let t279: f64 = c6 * t273 - s6 * t274 + t242 + 0.0003 * t264;
-    let t280: f64 = dtau6_dqd2 + t243 + 0.0003 * ddw6z_dqd2;
-    let dtau5_dqd2: f64 = t275 - (s6 * t273 + c6 * t274);
-    let t281: f64 = c5 * t276 - s5 * t277;
-    let t282: f64 = 0.450_800_000_000_000_03 * t255;
-    let t283: f64 = t251 + t282;
-    let t284: f64 = 0.450_800_000_000_000_03 * t256;
-    let t285: f64 = t252 + t284;
-    let t286: f64 = w4z * t245 - c4 * iw4z + 0.0018 * t253;
-    let t287: f64 = s4 * iw4z - w4z * t244 + 0.0018 * t254;
-    let t288: f64 = t281 + 0.82 * t283;
-    let t289: f64 = 0.82 * t285 - t278;
-    let t290: f64 = s5 * t276 + c5 * t277
-        + 0.82 * (t226 - 0.450_800_000_000_000_03 * t228);
-    let t291: f64 = c5 * t279 - s5 * t280 + 0.4318 * t278 + t286 - 0.369_656 * t285;
-    let t292: f64 = 0.4318 * t281 - dtau5_dqd2 + t287 + 0.369_656 * t283;
-    let dtau4_dqd2: f64 = s5 * t279 + c5 * t280 + diw4z_dq2 + t246;
-    let t293: f64 = c4 * t288 - s4 * t289;
-    let t294: f64 = s4 * t288 + c4 * t289;
-    let t295: f64 = t225 + 0.16415 * t248;
-    let t296: f64 = t226 - 0.14 * w3z;
-    let t297: f64 = t247 + 0.14 * w3y;
-    let t298: f64 = c4 * t291 - s4 * t292 - 0.15005 * t290 + 0.1395 * w3y + 0.336 * t297
-        - 0.78792 * t296;
-    let t299: f64 = dtau4_dqd2 + 0.15005 * t293 + 0.0203 * t294 + diw3y_dq2
-        - 0.019_999_999_999_999_99 * w3x + 0.78792 * t295;
-    let dtau3_dqd2: f64 = 0.0203 * t290 - (s4 * t291 + c4 * t292) - 0.336 * t295;
-    let t300: f64 = 0.136 * w2x + 0.012 * w2y;
-    let dtau1_dqd2: f64 = s2
-        * (c3 * t298 - s3 * t299 + 0.145_000_000_000_000_02 * w2y
-            + 0.104_399_999_999_999_99 * t300 + 0.047_502 * qd[1])
-        + c2
-            * (s3 * t298 + c3 * t299 - 0.4318 * (4.8 * t297 - t294)
-                - 0.538_356_000_000_000_1 * qd[1] - 1.1832 * t300 - 0.933 * w2x);
-    let dtau2_dqd2: f64 = dtau3_dqd2
-        + 0.4318 * (s3 * (t293 + 4.8 * t295) + c3 * (t290 + 4.8 * t296))
+    let dir2_33_dq2: f64 = s2 * (c2 * ic2_11 - s2 * t75) + c2 * t76
+        + c2 * (c2 * ic2_12 - s2 * ic2_22) - s2 * t77;
+    let t231: f64 = -t57 - t58;
+    let t232: f64 = -t60 - t61;
+    let dir3_13_dq3: f64 = -t63 - t64;
+    let dir3_11_dq3: f64 = c3 * t231 - t67 - (t68 + s3 * t232);
+    let dir3_12_dq3: f64 = t65 + s3 * t231 + c3 * t232 - t66;
+    let dir3_22_dq3: f64 = t67 + t69 + t68 + t70;
+    let dic2_12_dq3: f64 = dir3_12_dq3 - t78;
+    let dic2_33_dq3: f64 = 0.8636 * f3at2x;
+    let dic2_22_dq3: f64 = dir3_22_dq3 + dic2_33_dq3;
+    let dm12_dq3: f64 = t79 + s2 * dir3_13_dq3;
+    let dir2_33_dq3: f64 = s2 * (s2 * dir3_11_dq3 + c2 * (t65 - t71 - (t66 + t72) - t78))
+        + c2 * (s2 * dic2_12_dq3 + c2 * dic2_22_dq3);
+    let dn4at2x_dq3: f64 = -t82 - t83;
+    let dm24_dq3: f64 = 0.4318 * f4at2x;
+    let dm14_dq3: f64 = t86 + s2 * dn4at2x_dq3;
+    let dn5at2x_dq3: f64 = -t93 - t94;
+    let dm25_dq3: f64 = 0.4318 * f5at2x;
+    let dm15_dq3: f64 = t97 + s2 * dn5at2x_dq3;
+    let dn6at2x_dq3: f64 = t99 - t100;
+    let dm16_dq3: f64 = t101 + s2 * dn6at2x_dq3;
+    let dm34_dq4: f64 = -t29 - t30;
+    let dir4_11_dq4: f64 = t38 + t43 - (t39 + t44);
+    let dir4_13_dq4: f64 = -(t36 + t45) - (t37 + t46);
+    let dir4_23_dq4: f64 = -t40 - t41;
+    let dir4_33_dq4: f64 = -(t43 + s4 * (-t23 - t24)) - (c4 * (t26 + t27) - t44);
+    let t233: f64 = 0.3001 * f4at3z;
+    let dic3_11_dq4: f64 = dir4_11_dq4 + t233;
+    let dic3_13_dq4: f64 = t81 + dir4_13_dq4 - t80;
+    let t234: f64 = 0.0406 * hr4z;
+    let dic3_22_dq4: f64 = t233 + t234;
+    let dic3_33_dq4: f64 = dir4_33_dq4 + t234;
+    let t235: f64 = c3 * dic3_11_dq4 - s3 * ir4_23;
+    let t236: f64 = c3 * m34;
+    let t237: f64 = t236 - s3 * dic3_22_dq4;
+    let dir3_13_dq4: f64 = c3 * dic3_13_dq4 - s3 * dir4_23_dq4;
+    let t238: f64 = s3 * dic3_11_dq4 + c3 * ir4_23;
+    let t239: f64 = s3 * m34;
+    let t240: f64 = t239 + c3 * dic3_22_dq4;
+    let dir3_23_dq4: f64 = s3 * dic3_13_dq4 + c3 * dir4_23_dq4;
+    let dir3_11_dq4: f64 = c3 * t235 - s3 * t237;
+    let dir3_12_dq4: f64 = s3 * t235 + c3 * t237;
+    let dir3_22_dq4: f64 = s3 * t238 + c3 * t240;
+    let dic2_12_dq4: f64 = dir3_12_dq4 - t85;
+    let dic2_13_dq4: f64 = t84 + dir3_13_dq4;
+    let t241: f64 = 0.8636 * f4at2x;
+    let dic2_22_dq4: f64 = dir3_22_dq4 + t241;
+    let dic2_33_dq4: f64 = dic3_33_dq4 + t241;
+    let t242: f64 = c2 * dir3_23_dq4;
+    let dm12_dq4: f64 = s2 * dic2_13_dq4 + t242;
+    let dir2_33_dq4: f64 = s2 * (s2 * dir3_11_dq4 + c2 * (c3 * t238 - s3 * t240 - t85))
+        + c2 * (s2 * dic2_12_dq4 + c2 * dic2_22_dq4);
+    let dm23_dq4: f64 = dm24_dq3 + dic3_33_dq4;
+    let dm13_dq4: f64 = t242 + s2 * dir3_13_dq4;
+    let dn4at3y_dq4: f64 = t49 + t50;
+    let df4at2y_dq4: f64 = s3 * f4at3z;
+    let dn4at2x_dq4: f64 = t236 - s3 * dn4at3y_dq4;
+    let t243: f64 = 0.4318 * hr4z;
+    let dn4at2y_dq4: f64 = t239 + c3 * dn4at3y_dq4 + t243;
+    let dm24_dq4: f64 = dm34_dq4 + 0.4318 * df4at2y_dq4;
+    let dm14_dq4: f64 = s2 * dn4at2x_dq4 + c2 * dn4at2y_dq4;
+    let dm35_dq4: f64 = t88 - t26;
+    let dn5at3y_dq4: f64 = 0.15005 * f5at3z - 0.0203 * df5at3z_dq4;
+    let df5at2y_dq4: f64 = s3 * f5at3z;
+    let dn5at2x_dq4: f64 = c3 * dn5at3x_dq4 - s3 * dn5at3y_dq4;
+    let t244: f64 = -0.4318 * df5at3z_dq4;
+    let t245: f64 = 0.4318 * df5at2y_dq4;
+    let dn5at2y_dq4: f64 = s3 * dn5at3x_dq4 + c3 * dn5at3y_dq4 + t244;
+    let dm25_dq4: f64 = dm35_dq4 + t245;
+    let dm15_dq4: f64 = s2 * dn5at2x_dq4 + c2 * dn5at2y_dq4;
+    let dn6at2x_dq4: f64 = c3 * m36;
+    let dn6at2y_dq4: f64 = s3 * m36;
+    let dm16_dq4: f64 = s2 * dn6at2x_dq4 + c2 * dn6at2y_dq4;
+    let dir5_11_dq5: f64 = -t13 - t17 + t14 + t18;
+    let dir5_13_dq5: f64 = t11 - t19 - (t20 - t12);
+    let dir5_33_dq5: f64 = t13 + t17 - t14 - t18;
+    let dic4_22_dq5: f64 = -0.002_487_167_999_999_999_7 * s5;
+    let dic4_11_dq5: f64 = dir5_11_dq5 + dic4_22_dq5;
+    let dic4_13_dq5: f64 = t87 + dir5_13_dq5;
+    let t246: f64 = c4 * dic4_11_dq5 - t30;
+    let t247: f64 = t42 - s4 * dic4_22_dq5;
+    let t248: f64 = c4 * dic4_13_dq5;
+    let dir4_12_dq5: f64 = t24 + t248;
+    let t249: f64 = -s4 * dic4_13_dq5;
+    let dm34_dq5: f64 = t31 + t249;
+    let dir4_11_dq5: f64 = c4 * t246 - s4 * t247;
+    let dir4_13_dq5: f64 = -s4 * t246 - c4 * t247;
+    let dir4_23_dq5: f64 = t26 + t249;
+    let dir4_33_dq5: f64 = -s4 * (-t35 - s4 * dic4_11_dq5)
+        - c4 * (-t41 - c4 * dic4_22_dq5);
+    let t250: f64 = 0.3001 * f5at3z;
+    let dic3_11_dq5: f64 = dir4_11_dq5 + t250;
+    let dic3_12_dq5: f64 = t92 + dir4_12_dq5;
+    let dic3_13_dq5: f64 = t90 + t91 + dir4_13_dq5;
+    let t251: f64 = t92 + t33 + t248;
+    let t252: f64 = -0.0406 * df5at3z_dq4;
+    let dic3_22_dq5: f64 = dir5_33_dq5 + t250 + t252;
+    let dic3_23_dq5: f64 = t89 + dir4_23_dq5;
+    let dic3_33_dq5: f64 = dir4_33_dq5 + t252;
+    let t253: f64 = c3 * dic3_11_dq5 - s3 * t251;
+    let t254: f64 = c3 * dic3_12_dq5 - s3 * dic3_22_dq5;
+    let dir3_13_dq5: f64 = c3 * dic3_13_dq5 - s3 * dic3_23_dq5;
+    let t255: f64 = s3 * dic3_11_dq5 + c3 * t251;
+    let t256: f64 = s3 * dic3_12_dq5 + c3 * dic3_22_dq5;
+    let dir3_23_dq5: f64 = s3 * dic3_13_dq5 + c3 * dic3_23_dq5;
+    let dir3_11_dq5: f64 = c3 * t253 - s3 * t254;
+    let dir3_12_dq5: f64 = s3 * t253 + c3 * t254;
+    let dir3_22_dq5: f64 = s3 * t255 + c3 * t256;
+    let dic2_12_dq5: f64 = dir3_12_dq5 - t96;
+    let dic2_13_dq5: f64 = t95 + dir3_13_dq5;
+    let t257: f64 = 0.8636 * f5at2x;
+    let dic2_22_dq5: f64 = dir3_22_dq5 + t257;
+    let dic2_33_dq5: f64 = dic3_33_dq5 + t257;
+    let t258: f64 = c2 * dir3_23_dq5;
+    let dm12_dq5: f64 = s2 * dic2_13_dq5 + t258;
+    let dir2_33_dq5: f64 = s2 * (s2 * dir3_11_dq5 + c2 * (c3 * t255 - s3 * t256 - t96))
+        + c2 * (s2 * dic2_12_dq5 + c2 * dic2_22_dq5);
+    let dm23_dq5: f64 = dm25_dq3 + dic3_33_dq5;
+    let dm13_dq5: f64 = t258 + s2 * dir3_13_dq5;
+    let dn4at3y_dq5: f64 = dn5at3y_dq4 + dir5_33_dq5;
+    let dn4at2x_dq5: f64 = c3 * dir4_12_dq5 - s3 * dn4at3y_dq5;
+    let dn4at2y_dq5: f64 = t244 + s3 * dir4_12_dq5 + c3 * dn4at3y_dq5;
+    let dm24_dq5: f64 = t245 + dm34_dq5;
+    let dm14_dq5: f64 = s2 * dn4at2x_dq5 + c2 * dn4at2y_dq5;
+    let ddn5at3x_dq4_dq5: f64 = t41 - c4 * dn5at4y_dq5;
+    let dn5at3x_dq5: f64 = -t42 - s4 * dn5at4y_dq5 + 0.000_432_143_999_999_999_9 * c5;
+    let dn5at3y_dq5: f64 = n5at4x + dn4at3y_dq4;
+    let dm35_dq5: f64 = ddn5at3x_dq4_dq5 - 0.000_058_463_999_999_999_99 * c5;
+    let df5at2y_dq5: f64 = df4at2y_dq4 - c3 * hr5z;
+    let dn5at2x_dq5: f64 = c3 * dn5at3x_dq5 - s3 * dn5at3y_dq5;
+    let dn5at2y_dq5: f64 = t243 + s3 * dn5at3x_dq5 + c3 * dn5at3y_dq5;
+    let dm25_dq5: f64 = dm35_dq5 + 0.4318 * df5at2y_dq5;
+    let dm15_dq5: f64 = s2 * dn5at2x_dq5 + c2 * dn5at2y_dq5;
+    let ddm36_dq4_dq5: f64 = c4 * m46;
+    let dm36_dq5: f64 = s4 * m46;
+    let dn6at2x_dq5: f64 = s3 * t98 - c3 * ddm36_dq4_dq5;
+    let dn6at2y_dq5: f64 = -s3 * ddm36_dq4_dq5 - c3 * t98;
+    let dm16_dq5: f64 = s2 * dn6at2x_dq5 + c2 * dn6at2y_dq5;
+    let t259: f64 = qd[0] * dir2_33_dq2;
+    let t260: f64 = n3at1x + dm12_dq3;
+    let t261: f64 = dm14_dq2 + dm12_dq4;
+    let t262: f64 = dm15_dq2 + dm12_dq5;
+    let t263: f64 = qd[5] * n6at1x;
+    let dtau1_dqd2: f64 = t259 + qd[1] * 2.0 * n2at1x + qd[2] * t260 + qd[3] * t261
+        + qd[4] * t262 + t263;
+    let t264: f64 = qd[0] * dir2_33_dq3;
+    let t265: f64 = dm14_dq3 + dm13_dq4;
+    let t266: f64 = dm15_dq3 + dm13_dq5;
+    let t267: f64 = qd[5] * dm16_dq3;
+    let dtau1_dqd3: f64 = t264 + qd[1] * t260 + qd[2] * 2.0 * dm12_dq3 + qd[3] * t265
+        + qd[4] * t266 + t267;
+    let t268: f64 = qd[0] * dir2_33_dq4;
+    let t269: f64 = dm15_dq4 + dm14_dq5;
+    let t270: f64 = qd[5] * dm16_dq4;
+    let dtau1_dqd4: f64 = t268 + qd[1] * t261 + qd[2] * t265 + qd[3] * 2.0 * dm14_dq4
+        + qd[4] * t269 + t270;
+    let t271: f64 = qd[0] * dir2_33_dq5;
+    let t272: f64 = qd[5] * dm16_dq5;
+    let dtau1_dqd5: f64 = t271 + qd[1] * t262 + qd[2] * t266 + qd[3] * t269
+        + qd[4] * 2.0 * dm15_dq5 + t272;
+    let dtau1_dqd6: f64 = qd[1] * n6at1x + qd[2] * dm16_dq3 + qd[3] * dm16_dq4
+        + qd[4] * dm16_dq5;
+    let t273: f64 = dm12_dq3 - n3at1x;
+    let t274: f64 = dm12_dq4 - dm14_dq2;
+    let t275: f64 = dm12_dq5 - dm15_dq2;
+    let dtau2_dqd1: f64 = qd[2] * t273 - t259 + qd[3] * t274 + qd[4] * t275 - t263;
+    let t276: f64 = qd[2] * dic2_33_dq3;
+    let t277: f64 = qd[1] * dic2_33_dq3;
+    let t278: f64 = dm24_dq3 + dm23_dq4;
+    let t279: f64 = dm25_dq3 + dm23_dq5;
+    let dtau2_dqd3: f64 = t276 + qd[0] * t273 + t277 + qd[3] * t278 + qd[4] * t279;
+    let t280: f64 = qd[1] * dic2_33_dq4;
+    let t281: f64 = dm25_dq4 + dm24_dq5;
+    let t282: f64 = qd[5] * dm36_dq4;
+    let dtau2_dqd4: f64 = qd[0] * t274 + t280 + qd[2] * t278 + qd[3] * 2.0 * dm24_dq4
+        + qd[4] * t281 + t282;
+    let t283: f64 = qd[1] * dic2_33_dq5;
+    let t284: f64 = qd[5] * dm36_dq5;
+    let dtau2_dqd5: f64 = qd[0] * t275 + t283 + qd[2] * t279 + qd[3] * t281
+        + qd[4] * 2.0 * dm25_dq5 + t284;
+    let t285: f64 = qd[0] * n6at1x;
+    let t286: f64 = qd[3] * dm36_dq4;
+    let t287: f64 = qd[4] * dm36_dq5;
+    let dtau2_dqd6: f64 = t286 - t285 + t287;
+    let t288: f64 = n3at1x - dm12_dq3;
+    let t289: f64 = dm13_dq4 - dm14_dq3;
+    let t290: f64 = dm13_dq5 - dm15_dq3;
+    let dtau3_dqd1: f64 = qd[1] * t288 - t264 + qd[3] * t289 + qd[4] * t290 - t267;
+    let t291: f64 = dm23_dq4 - dm24_dq3;
+    let t292: f64 = dm23_dq5 - dm25_dq3;
+    let dtau3_dqd2: f64 = qd[0] * t288 - t277 + qd[3] * t291 + qd[4] * t292;
+    let t293: f64 = qd[2] * dic3_33_dq4;
+    let t294: f64 = dm35_dq4 + dm34_dq5;
+    let dtau3_dqd4: f64 = t282 + qd[0] * t289 + qd[1] * t291 + t293
+        + qd[3] * 2.0 * dm34_dq4 + qd[4] * t294;
+    let t295: f64 = qd[2] * dic3_33_dq5;
+    let dtau3_dqd5: f64 = t284 + qd[0] * t290 + qd[1] * t292 + t295 + qd[3] * t294
+        + qd[4] * 2.0 * dm35_dq5;
+    let t296: f64 = qd[0] * dm16_dq3;
+    let dtau3_dqd6: f64 = t286 + t287 - t296;
+    let t297: f64 = dm14_dq2 - dm12_dq4;
+    let t298: f64 = dm14_dq3 - dm13_dq4;
+    let t299: f64 = dm14_dq5 - dm15_dq4;
+    let dtau4_dqd1: f64 = qd[1] * t297 - t268 + qd[2] * t298 + qd[4] * t299 - t270;
+    let t300: f64 = dm24_dq3 - dm23_dq4;
+    let t301: f64 = dm24_dq5 - dm25_dq4;
+    let dtau4_dqd2: f64 = qd[0] * t297 - t280 + qd[2] * t300 + qd[4] * t301 - t282;
+    let t302: f64 = dm34_dq5 - dm35_dq4;
+    let dtau4_dqd3: f64 = qd[0] * t298 - t282 + qd[1] * t300 - t293 + qd[4] * t302;
+    let t303: f64 = qd[3] * dir5_33_dq5;
+    let t304: f64 = qd[5] * t98;
+    let dtau4_dqd5: f64 = qd[0] * t299 + qd[1] * t301 + qd[2] * t302 + t303
+        + qd[4] * 2.0 * n5at4x - t304;
+    let t305: f64 = qd[0] * dm16_dq4;
+    let t306: f64 = qd[1] * dm36_dq4;
+    let t307: f64 = qd[2] * dm36_dq4;
+    let t308: f64 = -qd[4] * t98;
+    let dtau4_dqd6: f64 = t308 - t305 - t306 - t307;
+    let t309: f64 = dm15_dq2 - dm12_dq5;
+    let t310: f64 = dm15_dq3 - dm13_dq5;
+    let t311: f64 = dm15_dq4 - dm14_dq5;
+    let dtau5_dqd1: f64 = qd[1] * t309 - t271 + qd[2] * t310 + qd[3] * t311 - t272;
+    let t312: f64 = dm25_dq3 - dm23_dq5;
+    let t313: f64 = dm25_dq4 - dm24_dq5;
+    let dtau5_dqd2: f64 = qd[0] * t309 - t283 + qd[2] * t312 + qd[3] * t313 - t284;
+    let t314: f64 = dm35_dq4 - dm34_dq5;
+    let dtau5_dqd3: f64 = qd[0] * t310 - t284 + qd[1] * t312 - t295 + qd[3] * t314;
+    let dtau5_dqd4: f64 = t304 + qd[0] * t311 + qd[1] * t313 + qd[2] * t314 - t303;
+    let t315: f64 = qd[0] * dm16_dq5;
+    let t316: f64 = qd[1] * dm36_dq5;
+    let t317: f64 = qd[2] * dm36_dq5;
+    let t318: f64 = qd[3] * t98;
+    let dtau5_dqd6: f64 = t318 - t315 - t316 - t317;
+    let dtau6_dqd2: f64 = t285 + t286 + t287;
+    let dtau6_dqd3: f64 = t286 + t287 + t296;
+    let dtau6_dqd4: f64 = t305 + t306 + t307 + t308;
+    let dtau6_dqd5: f64 = t315 + t316 + t317 - t318;
+    let dtau1_dqd1: f64 = qd[1] * dir2_33_dq2 + qd[2] * dir2_33_dq3 + qd[3] * dir2_33_dq4
+        + qd[4] * dir2_33_dq5 + 5.801_821_767_950_799;
+    let dtau2_dqd2: f64 = t276 + qd[3] * dic2_33_dq4 + qd[4] * dic2_33_dq5
         + 9.496_868_641_825;
-    let t301: f64 = 0.0406 * w3x;
-    let t302: f64 = -c4 * t227 - s4 * t301;
-    let t303: f64 = s4 * t227 - c4 * t301;
-    let t304: f64 = t257 + t302;
-    let t305: f64 = t259 + t303;
-    let dac5x_dqd3: f64 = c5 * t304 - s5 * t229;
-    let da6z_dqd3: f64 = -s5 * t304 - c5 * t229;
-    let t306: f64 = t231 + t262 - s5 * w3x;
-    let ddw6z_dqd3: f64 = t232 + t263 - c5 * w3x;
-    let t307: f64 = t233 + t265 + c6 * t306;
-    let t308: f64 = t234 + t266 - s6 * t306;
-    let t309: f64 = c6 * dac5x_dqd3 + s6 * t305 + 0.032 * (t235 + t308);
-    let t310: f64 = c6 * t305 - s6 * dac5x_dqd3 + 0.032 * (t236 - t307);
-    let t311: f64 = 0.09 * t309;
-    let t312: f64 = 0.09 * t310;
-    let dtau6_dqd3: f64 = t240 + 0.00004 * ddw6z_dqd3;
-    let t313: f64 = t238 + 0.00015 * t307 - 0.002_879_999_999_999_999_7 * t310;
-    let t314: f64 = t239 + 0.00015 * t308 + 0.002_879_999_999_999_999_7 * t309;
-    let t315: f64 = c6 * t311 - s6 * t312 + 0.34 * dac5x_dqd3;
-    let t316: f64 = 0.09 * (t237 + da6z_dqd3) + 0.34 * da6z_dqd3;
-    let t317: f64 = -(s6 * t311 + c6 * t312) - 0.34 * t305;
-    let t318: f64 = c6 * t313 - s6 * t314 + t242 + 0.0003 * t306;
-    let t319: f64 = dtau6_dqd3 + t243 + 0.0003 * ddw6z_dqd3;
-    let dtau5_dqd3: f64 = t275 - (s6 * t313 + c6 * t314);
-    let t320: f64 = c5 * t315 - s5 * t316;
-    let t321: f64 = t282 + t302;
-    let t322: f64 = t284 + t303;
-    let t323: f64 = t320 + 0.82 * t321;
-    let t324: f64 = 0.82 * t322 - t317;
-    let t325: f64 = s5 * t315 + c5 * t316 - 0.369_656 * t228;
-    let t326: f64 = c5 * t318 - s5 * t319 + 0.4318 * t317 + t286 - 0.369_656 * t322;
-    let t327: f64 = 0.4318 * t320 - dtau5_dqd3 + t287 + 0.369_656 * t321;
-    let dtau4_dqd3: f64 = s5 * t318 + c5 * t319 + t246 - 0.0013 * w3x;
-    let t328: f64 = c4 * t323 - s4 * t324;
-    let t329: f64 = s4 * t323 + c4 * t324;
-    let t330: f64 = 0.0203 * t325 - (s4 * t326 + c4 * t327);
-    let t331: f64 = c4 * t326 - s4 * t327 - 0.15005 * t325 + 0.110_308_8 * w3z
-        + 0.18654 * w3y;
-    let t332: f64 = dtau4_dqd3 + 0.15005 * t328 + 0.0203 * t329
-        - 0.032_499_999_999_999_99 * w3x;
-    let dtau2_dqd3: f64 = t330 + 0.4318 * (s3 * t328 + c3 * (t325 - 0.672 * w3z));
-    let dtau1_dqd3: f64 = s2 * (c3 * t331 - s3 * t332)
-        + c2 * (s3 * t331 + c3 * t332 - 0.4318 * (0.672 * w3y - t329));
-    let dtau3_dqd3: f64 = t330 + 3.980_425_990_372_199_7;
-    let dw6x_dqd4: f64 = s5 * c6;
-    let t333: f64 = s5 * s6;
-    let diw6x_dqd4: f64 = 0.00015 * dw6x_dqd4;
-    let t334: f64 = 0.00015 * t333;
-    let diw5x_dqd4: f64 = 0.0003 * s5;
-    let diw5y_dqd4: f64 = 0.0003 * c5;
-    let t335: f64 = dw5x_dq4 + c5 * qd[4];
-    let ddw6z_dqd4: f64 = dw5y_dq4 - s5 * qd[4];
-    let t336: f64 = c6 * t335 - s6 * w4x - qd[5] * t333;
-    let t337: f64 = -s6 * t335 - c6 * w4x - qd[5] * dw6x_dqd4;
-    let t338: f64 = w6z * dw6x_dqd4 + c5 * w6x + t337;
-    let t339: f64 = c5 * w6y - w6z * t333 - t336;
-    let t340: f64 = 0.002_879_999_999_999_999_7 * t338;
-    let t341: f64 = 0.002_879_999_999_999_999_7 * t339;
-    let t342: f64 = 0.002_879_999_999_999_999_7
-        * (2.0 * w6x * dw6x_dqd4 - 2.0 * w6y * t333);
-    let dtau6_dqd4: f64 = iw6y * dw6x_dqd4 - w6x * t334
-        - (w6y * diw6x_dqd4 - iw6x * t333) + 0.00004 * ddw6z_dqd4;
-    let t343: f64 = m46 * w6y - iw6z * t333 - (c5 * iw6y - w6z * t334) + 0.00015 * t336
-        - 0.000_092_16 * t339;
-    let t344: f64 = c5 * iw6x + w6z * diw6x_dqd4 - (iw6z * dw6x_dqd4 + m46 * w6x)
-        + 0.00015 * t337 + 0.000_092_16 * t338;
-    let t345: f64 = c6 * t340 - s6 * t341;
-    let t346: f64 = s6 * t340 + c6 * t341;
-    let t347: f64 = c6 * t343 - s6 * t344 + c5 * iw5z - w5z * diw5y_dqd4 + 0.0003 * t335;
-    let t348: f64 = dtau6_dqd4 + w5z * diw5x_dqd4 - s5 * iw5z + 0.0003 * ddw6z_dqd4;
-    let dtau5_dqd4: f64 = s5 * iw5y + w5x * diw5y_dqd4 - (c5 * iw5x + w5y * diw5x_dqd4)
-        + 0.0004 * w4x - (s6 * t343 + c6 * t344);
-    let t349: f64 = c5 * t345 + s5 * t342;
-    let t350: f64 = s5 * t345 - c5 * t342;
-    let t351: f64 = s5 * t347 + c5 * t348;
-    let t352: f64 = 0.0013 * w4y + c5 * t347 - s5 * t348 - 0.4318 * t346;
-    let t353: f64 = 0.4318 * t349 - dtau5_dqd4 - 0.0013 * w4x;
-    let t354: f64 = c4 * t349 - s4 * t346;
-    let t355: f64 = s4 * t349 + c4 * t346;
-    let t356: f64 = c4 * t352 - s4 * t353 - 0.15005 * t350;
-    let t357: f64 = t351 + 0.15005 * t354 + 0.0203 * t355;
-    let dtau3_dqd4: f64 = 0.0203 * t350 - (s4 * t352 + c4 * t353);
-    let dtau2_dqd4: f64 = dtau3_dqd4 + 0.4318 * (s3 * t354 + c3 * t350);
-    let dtau1_dqd4: f64 = s2 * (c3 * t356 - s3 * t357)
-        + c2 * (s3 * t356 + c3 * t357 + 0.4318 * t355);
-    let dtau4_dqd4: f64 = t351 + 0.411_645_229_697_152;
-    let t358: f64 = 0.00015 * s6;
-    let t359: f64 = 0.00015 * c6;
-    let t360: f64 = dw6x_dq5 - c6 * qd[5];
-    let t361: f64 = dw6y_dq5 + s6 * qd[5];
-    let t362: f64 = t361 - s6 * w6z;
-    let t363: f64 = -c6 * w6z - t360;
-    let t364: f64 = 0.002_879_999_999_999_999_7 * t362;
-    let t365: f64 = 0.002_879_999_999_999_999_7 * t363;
-    let t366: f64 = 0.002_879_999_999_999_999_7 * (-2.0 * s6 * w6x - 2.0 * c6 * w6y);
-    let dtau6_dqd5: f64 = -s6 * iw6y - w6x * t359 + (c6 * iw6x + w6y * t358)
-        - 0.00004 * w5x;
-    let t367: f64 = w6z * t359 - c6 * iw6z + 0.00015 * t360 - 0.000_092_16 * t363;
-    let t368: f64 = s6 * iw6z - w6z * t358 + 0.00015 * t361 + 0.000_092_16 * t362;
-    let t369: f64 = c6 * t364 - s6 * t365;
-    let t370: f64 = s6 * t364 + c6 * t365;
-    let t371: f64 = s6 * t367 + c6 * t368;
-    let t372: f64 = 0.0004 * w5y + c6 * t367 - s6 * t368;
-    let t373: f64 = dtau6_dqd5 - 0.0004 * w5x;
-    let t374: f64 = c5 * t369 + s5 * t366;
-    let t375: f64 = s5 * t369 - c5 * t366;
-    let dtau4_dqd5: f64 = s5 * t372 + c5 * t373;
-    let t376: f64 = c5 * t372 - s5 * t373 - 0.4318 * t370;
-    let t377: f64 = t371 + 0.4318 * t374;
-    let t378: f64 = c4 * t374 - s4 * t370;
-    let t379: f64 = s4 * t374 + c4 * t370;
-    let t380: f64 = c4 * t376 - s4 * t377 - 0.15005 * t375;
-    let t381: f64 = dtau4_dqd5 + 0.15005 * t378 + 0.0203 * t379;
-    let dtau3_dqd5: f64 = 0.0203 * t375 - (s4 * t376 + c4 * t377);
-    let dtau2_dqd5: f64 = dtau3_dqd5 + 0.4318 * (s3 * t378 + c3 * t375);
-    let dtau1_dqd5: f64 = s2 * (c3 * t380 - s3 * t381)
-        + c2 * (s3 * t380 + c3 * t381 + 0.4318 * t379);
-    let dtau5_dqd5: f64 = 0.427_283_020_935_4 - t371;
-    let t382: f64 = 0.000_039_999_999_999_999_996 * w6y;
-    let t383: f64 = 0.000_039_999_999_999_999_996 * w6x;
-    let t384: f64 = c6 * t382 + s6 * t383;
-    let t385: f64 = s6 * t382 - c6 * t383;
-    let t386: f64 = c5 * t384;
-    let dtau4_dqd6: f64 = s5 * t384;
-    let t387: f64 = c4 * t386 - s4 * t385;
-    let t388: f64 = s4 * t386 + c4 * t385;
-    let dtau1_dqd6: f64 = s2 * (c3 * t387 - s3 * dtau4_dqd6)
-        + c2 * (s3 * t387 + c3 * dtau4_dqd6);
-    let t389: f64 = s2 * qdd1;
-    let t390: f64 = dw2x + t389;
-    let t391: f64 = dw2y + c2 * qdd1;
-    let u2_13: f64 = t391 - dw2y;
+    let dtau3_dqd3: f64 = qd[3] * dic3_33_dq4 + qd[4] * dic3_33_dq5
+        + 3.980_425_990_372_199_7;
+    let dtau4_dqd4: f64 = qd[4] * dir5_33_dq5 + 0.411_645_229_697_152;
+    let t319: f64 = s2 * qdd1;
+    let t320: f64 = dw2x + t319;
+    let t321: f64 = dw2y + c2 * qdd1;
+    let u2_13: f64 = t321 - dw2y;
     let u2_21: f64 = u2_12 + qdd2;
-    let u2_23: f64 = dw2x - t390;
-    let t392: f64 = -dw2y - t391;
-    let t393: f64 = a2y + 0.4318 * u2_21;
-    let t394: f64 = 0.4318 * t392;
-    let t395: f64 = c3 * t390;
-    let t396: f64 = s3 * t391;
-    let t397: f64 = c3 * t391;
-    let t398: f64 = t397 - s3 * t390;
-    let t399: f64 = s3 * t393;
-    let t400: f64 = t41 + t399;
-    let t401: f64 = t42 + c3 * t393;
-    let t402: f64 = t43 + t395 + t396;
-    let t403: f64 = t44 + t398;
+    let u2_23: f64 = dw2x - t320;
+    let t322: f64 = -dw2y - t321;
+    let t323: f64 = a2y + 0.4318 * u2_21;
+    let t324: f64 = 0.4318 * t322;
+    let t325: f64 = c3 * t320;
+    let t326: f64 = s3 * t321;
+    let t327: f64 = c3 * t321;
+    let t328: f64 = t327 - s3 * t320;
+    let t329: f64 = s3 * t323;
+    let t330: f64 = t110 + t329;
+    let t331: f64 = t111 + c3 * t323;
+    let t332: f64 = t112 + t325 + t326;
+    let t333: f64 = t113 + t328;
     let dw3z: f64 = qdd3 + qdd2;
-    let t404: f64 = t48 + t403;
+    let t334: f64 = t117 + t333;
     let u3_21: f64 = u3_12 + dw3z;
-    let t405: f64 = t49 - t402;
-    let t406: f64 = t51 + t400 + 0.15005 * t404;
-    let t407: f64 = t401 + 0.0203 * u3_21 + 0.15005 * t405;
-    let t408: f64 = t53 + t394 + 0.0203 * (t48 - t403);
-    let t409: f64 = c4 * t402;
-    let t410: f64 = s4 * dw3z;
-    let t411: f64 = -s4 * t402 - c4 * dw3z;
-    let t412: f64 = c4 * t406;
-    let t413: f64 = s4 * t408;
-    let t414: f64 = t412 - t413;
-    let t415: f64 = -s4 * t406 - c4 * t408;
-    let t416: f64 = t57 + t409 - t410;
-    let t417: f64 = t58 + t411;
-    let dw4z: f64 = qdd4 + t403;
-    let t418: f64 = t59 + t417;
-    let t419: f64 = t60 - t416;
-    let t420: f64 = t414 + 0.4318 * t418;
-    let t421: f64 = t415 + 0.4318 * t419;
-    let t422: f64 = t64 + t407;
-    let t423: f64 = c5 * t416;
-    let t424: f64 = s5 * dw4z;
-    let t425: f64 = c5 * dw4z - s5 * t416;
-    let t426: f64 = c5 * t420;
-    let t427: f64 = s5 * t422;
-    let ac5x: f64 = t426 + t427;
-    let a6z: f64 = c5 * t422 - s5 * t420;
-    let t428: f64 = t68 + t423 + t424;
-    let t429: f64 = t69 + t425;
-    let t430: f64 = qdd5 - t417;
-    let t431: f64 = c6 * t428;
-    let t432: f64 = s6 * t430;
-    let t433: f64 = -s6 * t428 - c6 * t430;
-    let t434: f64 = c6 * ac5x;
-    let t435: f64 = s6 * t421;
-    let t436: f64 = c6 * t421 - s6 * ac5x;
-    let t437: f64 = t72 + t431 - t432;
-    let t438: f64 = t73 + t433;
-    let dw6z: f64 = qdd6 + t429;
-    let t439: f64 = t434 + t435 + 0.032 * (t74 + t438);
-    let t440: f64 = t436 + 0.032 * (t75 - t437);
-    let t441: f64 = 0.09 * t439;
-    let t442: f64 = 0.09 * t440;
-    let t443: f64 = t79 + 0.00015 * t437 - 0.002_879_999_999_999_999_7 * t440;
-    let t444: f64 = t80 + 0.00015 * t438 + 0.002_879_999_999_999_999_7 * t439;
-    let t445: f64 = c6 * t441;
-    let t446: f64 = -s6 * t442;
-    let t447: f64 = s6 * t441;
-    let t448: f64 = c6 * t442;
-    let t449: f64 = c6 * t443;
-    let t450: f64 = -s6 * t444;
-    let t451: f64 = s6 * t443;
-    let t452: f64 = c6 * t444;
-    let t453: f64 = 0.34 * a6z;
-    let t454: f64 = t445 + t446 + 0.34 * ac5x;
-    let t455: f64 = 0.09 * (t76 + a6z) + t453;
-    let t456: f64 = -(t447 + t448) - 0.34 * t421;
-    let t457: f64 = t449 + t450 + t84 + 0.0003 * t428;
-    let t458: f64 = t81 + 0.00004 * dw6z + t85 + 0.0003 * t429;
-    let t459: f64 = c5 * t454;
-    let t460: f64 = -s5 * t455;
-    let t461: f64 = t459 + t460;
-    let t462: f64 = s5 * t454;
-    let t463: f64 = c5 * t455;
-    let t464: f64 = c5 * t457;
-    let t465: f64 = -s5 * t458;
-    let t466: f64 = s5 * t457;
-    let t467: f64 = c5 * t458;
-    let t468: f64 = t414 + 0.450_800_000_000_000_03 * t418;
-    let t469: f64 = t415 + 0.450_800_000_000_000_03 * t419;
-    let t470: f64 = t461 + 0.82 * t468;
-    let t471: f64 = 0.82 * t469 - t456;
-    let t472: f64 = t462 + t463 + 0.82 * (t88 + t407);
-    let t473: f64 = t464 + t465 + 0.4318 * t456 + t91 + 0.0018 * t416 - 0.369_656 * t469;
-    let t474: f64 = 0.4318 * t461 - (t86 + 0.0004 * t430 - (t451 + t452)) + t92
-        + 0.0018 * t417 + 0.369_656 * t468;
-    let t475: f64 = c4 * t470;
-    let t476: f64 = -s4 * t471;
-    let t477: f64 = t475 + t476;
-    let t478: f64 = s4 * t470;
-    let t479: f64 = c4 * t471;
-    let t480: f64 = t478 + t479;
-    let t481: f64 = c4 * t473;
-    let t482: f64 = -s4 * t474;
-    let t483: f64 = t400 + 0.07 * (u3_12 - dw3z) + 0.16415 * t404;
-    let t484: f64 = t96 + t401 + 0.16415 * t405;
-    let t485: f64 = t97 + t394 + 0.07 * (t49 + t402);
-    let t486: f64 = t481 + t482 - 0.15005 * t472 + t99 + 0.066 * t402 + 0.336 * t485
-        - 0.78792 * t484;
-    let t487: f64 = t466 + t467 + t93 + 0.0013 * dw4z + 0.15005 * t477 + 0.0203 * t480
-        + t100 + 0.0125 * t403 + 0.78792 * t483;
-    let t488: f64 = c3 * t486;
-    let t489: f64 = -s3 * t487;
-    let t490: f64 = s3 * t486;
-    let t491: f64 = c3 * t487;
-    let t492: f64 = t103 + 0.068 * t392 + 0.006 * (dw2x + t390);
-    let t493: f64 = -dw2x - t389;
-    let du2_13_dq2: f64 = dw2x + t493;
-    let du2_23_dq2: f64 = dw2y - t391;
-    let t494: f64 = dw2x - t493;
-    let t495: f64 = 0.4318 * t494;
-    let t496: f64 = t109 + t397 + s3 * t493;
-    let ddw4z_dq2: f64 = c3 * t493 - t396 - t43;
-    let t497: f64 = t49 + ddw4z_dq2;
-    let t498: f64 = t111 - t496;
-    let t499: f64 = t113 + t148 + 0.15005 * t497;
-    let t500: f64 = t149 + t150 + 0.15005 * t498;
-    let t501: f64 = t114 + t495 + 0.0203 * (t49 - ddw4z_dq2);
-    let t502: f64 = c4 * t499 - s4 * t501;
-    let t503: f64 = -s4 * t499 - c4 * t501;
-    let t504: f64 = t115 + c4 * t496;
-    let t505: f64 = t116 - s4 * t496;
-    let t506: f64 = t117 + t505;
-    let t507: f64 = t118 - t504;
-    let t508: f64 = t502 + 0.4318 * t506;
-    let t509: f64 = t503 + 0.4318 * t507;
-    let t510: f64 = t120 + t500;
-    let dac5x_dq2: f64 = c5 * t508 + s5 * t510;
-    let da6z_dq2: f64 = c5 * t510 - s5 * t508;
-    let t511: f64 = t123 + c5 * t504 + s5 * ddw4z_dq2;
-    let ddw6z_dq2: f64 = t124 + c5 * ddw4z_dq2 - s5 * t504;
-    let t512: f64 = t125 + c6 * t511 + s6 * t505;
-    let t513: f64 = t126 + c6 * t505 - s6 * t511;
-    let t514: f64 = c6 * dac5x_dq2 + s6 * t509 + 0.032 * (t127 + t513);
-    let t515: f64 = c6 * t509 - s6 * dac5x_dq2 + 0.032 * (t128 - t512);
-    let t516: f64 = 0.09 * t514;
-    let t517: f64 = 0.09 * t515;
-    let dtau6_dq2: f64 = t132 + 0.00004 * ddw6z_dq2;
-    let t518: f64 = t130 + 0.00015 * t512 - 0.002_879_999_999_999_999_7 * t515;
-    let t519: f64 = t131 + 0.00015 * t513 + 0.002_879_999_999_999_999_7 * t514;
-    let t520: f64 = c6 * t516 - s6 * t517 + 0.34 * dac5x_dq2;
-    let t521: f64 = 0.09 * (t129 + da6z_dq2) + 0.34 * da6z_dq2;
-    let t522: f64 = -(s6 * t516 + c6 * t517) - 0.34 * t509;
-    let t523: f64 = c6 * t518 - s6 * t519 + t133 + 0.0003 * t511;
-    let t524: f64 = dtau6_dq2 + t134 + 0.0003 * ddw6z_dq2;
-    let dtau5_dq2: f64 = t135 - 0.0004 * t505 - (s6 * t518 + c6 * t519);
-    let t525: f64 = c5 * t520 - s5 * t521;
-    let t526: f64 = t502 + 0.450_800_000_000_000_03 * t506;
-    let t527: f64 = t503 + 0.450_800_000_000_000_03 * t507;
-    let t528: f64 = t525 + 0.82 * t526;
-    let t529: f64 = 0.82 * t527 - t522;
-    let t530: f64 = s5 * t520 + c5 * t521 + 0.82 * (t136 + t500);
-    let t531: f64 = c5 * t523 - s5 * t524 + 0.4318 * t522 + t138 + 0.0018 * t504
-        - 0.369_656 * t527;
-    let t532: f64 = 0.4318 * t525 - dtau5_dq2 + t139 + 0.0018 * t505 + 0.369_656 * t526;
-    let dtau4_dq2: f64 = s5 * t523 + c5 * t524 + t140 + 0.0013 * ddw4z_dq2;
-    let t533: f64 = c4 * t528 - s4 * t529;
-    let t534: f64 = s4 * t528 + c4 * t529;
-    let t535: f64 = t148 + t151 + 0.16415 * t497;
-    let t536: f64 = t141 + t149 + 0.16415 * t498;
-    let t537: f64 = t142 + t495 + 0.07 * (t111 + t496);
-    let t538: f64 = c4 * t531 - s4 * t532 - 0.15005 * t530 + t143 + 0.066 * t496
-        + 0.336 * t537 - 0.78792 * t536;
-    let t539: f64 = dtau4_dq2 + 0.15005 * t533 + 0.0203 * t534 + t144
-        + 0.0125 * ddw4z_dq2 + 0.78792 * t535;
-    let dtau3_dq2: f64 = 0.0203 * t530 - (s4 * t531 + c4 * t532) + t145 - 0.336 * t535;
-    let t540: f64 = a2y + 0.136 * u2_12 + 0.006 * du2_12_dq2 + 0.2275 * du2_13_dq2;
-    let t541: f64 = 0.068 * du2_12_dq2 - a2x - 0.012 * u2_12 + 0.2275 * du2_23_dq2;
-    let t542: f64 = 0.068 * t494 + 0.006 * (dw2y + t391);
+    let t335: f64 = t118 - t332;
+    let t336: f64 = t120 + t330 + 0.15005 * t334;
+    let t337: f64 = t331 + 0.0203 * u3_21 + 0.15005 * t335;
+    let t338: f64 = t122 + t324 + 0.0203 * (t117 - t333);
+    let t339: f64 = c4 * t332;
+    let t340: f64 = s4 * dw3z;
+    let t341: f64 = -s4 * t332 - c4 * dw3z;
+    let t342: f64 = c4 * t336;
+    let t343: f64 = s4 * t338;
+    let t344: f64 = t342 - t343;
+    let t345: f64 = -s4 * t336 - c4 * t338;
+    let t346: f64 = t126 + t339 - t340;
+    let t347: f64 = t127 + t341;
+    let dw4z: f64 = qdd4 + t333;
+    let t348: f64 = t128 + t347;
+    let t349: f64 = t129 - t346;
+    let t350: f64 = t344 + 0.4318 * t348;
+    let t351: f64 = t345 + 0.4318 * t349;
+    let t352: f64 = t133 + t337;
+    let t353: f64 = c5 * t346;
+    let t354: f64 = s5 * dw4z;
+    let t355: f64 = c5 * dw4z - s5 * t346;
+    let t356: f64 = c5 * t350;
+    let t357: f64 = s5 * t352;
+    let ac5x: f64 = t356 + t357;
+    let a6z: f64 = c5 * t352 - s5 * t350;
+    let t358: f64 = t137 + t353 + t354;
+    let t359: f64 = t138 + t355;
+    let t360: f64 = qdd5 - t347;
+    let t361: f64 = c6 * t358;
+    let t362: f64 = s6 * t360;
+    let t363: f64 = -s6 * t358 - c6 * t360;
+    let t364: f64 = c6 * ac5x;
+    let t365: f64 = s6 * t351;
+    let t366: f64 = c6 * t351 - s6 * ac5x;
+    let t367: f64 = t141 + t361 - t362;
+    let t368: f64 = t142 + t363;
+    let dw6z: f64 = qdd6 + t359;
+    let t369: f64 = t364 + t365 + 0.032 * (t143 + t368);
+    let t370: f64 = t366 + 0.032 * (t144 - t367);
+    let t371: f64 = 0.09 * t369;
+    let t372: f64 = 0.09 * t370;
+    let t373: f64 = t148 + 0.00015 * t367 - 0.002_879_999_999_999_999_7 * t370;
+    let t374: f64 = t149 + 0.00015 * t368 + 0.002_879_999_999_999_999_7 * t369;
+    let t375: f64 = c6 * t371;
+    let t376: f64 = -s6 * t372;
+    let t377: f64 = s6 * t371;
+    let t378: f64 = c6 * t372;
+    let t379: f64 = c6 * t373;
+    let t380: f64 = -s6 * t374;
+    let t381: f64 = s6 * t373;
+    let t382: f64 = c6 * t374;
+    let t383: f64 = 0.34 * a6z;
+    let t384: f64 = t375 + t376 + 0.34 * ac5x;
+    let t385: f64 = 0.09 * (t145 + a6z) + t383;
+    let t386: f64 = -(t377 + t378) - 0.34 * t351;
+    let t387: f64 = t379 + t380 + t153 + 0.0003 * t358;
+    let t388: f64 = t150 + 0.00004 * dw6z + t154 + 0.0003 * t359;
+    let t389: f64 = c5 * t384;
+    let t390: f64 = -s5 * t385;
+    let t391: f64 = t389 + t390;
+    let t392: f64 = s5 * t384;
+    let t393: f64 = c5 * t385;
+    let t394: f64 = c5 * t387;
+    let t395: f64 = -s5 * t388;
+    let t396: f64 = s5 * t387;
+    let t397: f64 = c5 * t388;
+    let t398: f64 = t344 + 0.450_800_000_000_000_03 * t348;
+    let t399: f64 = t345 + 0.450_800_000_000_000_03 * t349;
+    let t400: f64 = t391 + 0.82 * t398;
+    let t401: f64 = 0.82 * t399 - t386;
+    let t402: f64 = t392 + t393 + 0.82 * (t157 + t337);
+    let t403: f64 = t394 + t395 + 0.4318 * t386 + t160 + 0.0018 * t346
+        - 0.369_656 * t399;
+    let t404: f64 = 0.4318 * t391 - (t155 + 0.0004 * t360 - (t381 + t382)) + t161
+        + 0.0018 * t347 + 0.369_656 * t398;
+    let t405: f64 = c4 * t400;
+    let t406: f64 = -s4 * t401;
+    let t407: f64 = t405 + t406;
+    let t408: f64 = s4 * t400;
+    let t409: f64 = c4 * t401;
+    let t410: f64 = t408 + t409;
+    let t411: f64 = c4 * t403;
+    let t412: f64 = -s4 * t404;
+    let t413: f64 = t330 + 0.07 * (u3_12 - dw3z) + 0.16415 * t334;
+    let t414: f64 = t165 + t331 + 0.16415 * t335;
+    let t415: f64 = t166 + t324 + 0.07 * (t118 + t332);
+    let t416: f64 = t411 + t412 - 0.15005 * t402 + t168 + 0.066 * t332 + 0.336 * t415
+        - 0.78792 * t414;
+    let t417: f64 = t396 + t397 + t162 + 0.0013 * dw4z + 0.15005 * t407 + 0.0203 * t410
+        + t169 + 0.0125 * t333 + 0.78792 * t413;
+    let t418: f64 = c3 * t416;
+    let t419: f64 = -s3 * t417;
+    let t420: f64 = s3 * t416;
+    let t421: f64 = c3 * t417;
+    let t422: f64 = t172 + 0.068 * t322 + 0.006 * (dw2x + t320);
+    let t423: f64 = -dw2x - t319;
+    let du2_13_dq2: f64 = dw2x + t423;
+    let du2_23_dq2: f64 = dw2y - t321;
+    let t424: f64 = dw2x - t423;
+    let t425: f64 = 0.4318 * t424;
+    let t426: f64 = t178 + t327 + s3 * t423;
+    let ddw4z_dq2: f64 = c3 * t423 - t326 - t112;
+    let t427: f64 = t118 + ddw4z_dq2;
+    let t428: f64 = t180 - t426;
+    let t429: f64 = t182 + t215 + 0.15005 * t427;
+    let t430: f64 = t216 + t217 + 0.15005 * t428;
+    let t431: f64 = t183 + t425 + 0.0203 * (t118 - ddw4z_dq2);
+    let t432: f64 = c4 * t429 - s4 * t431;
+    let t433: f64 = -s4 * t429 - c4 * t431;
+    let t434: f64 = t184 + c4 * t426;
+    let t435: f64 = t185 - s4 * t426;
+    let t436: f64 = t186 + t435;
+    let t437: f64 = t187 - t434;
+    let t438: f64 = t432 + 0.4318 * t436;
+    let t439: f64 = t433 + 0.4318 * t437;
+    let t440: f64 = t189 + t430;
+    let dac5x_dq2: f64 = c5 * t438 + s5 * t440;
+    let da6z_dq2: f64 = c5 * t440 - s5 * t438;
+    let t441: f64 = t190 + c5 * t434 + s5 * ddw4z_dq2;
+    let ddw6z_dq2: f64 = t191 + c5 * ddw4z_dq2 - s5 * t434;
+    let t442: f64 = t192 + c6 * t441 + s6 * t435;
+    let t443: f64 = t193 + c6 * t435 - s6 * t441;
+    let t444: f64 = c6 * dac5x_dq2 + s6 * t439 + 0.032 * (t194 + t443);
+    let t445: f64 = c6 * t439 - s6 * dac5x_dq2 + 0.032 * (t195 - t442);
+    let t446: f64 = 0.09 * t444;
+    let t447: f64 = 0.09 * t445;
+    let dtau6_dq2: f64 = t199 + 0.00004 * ddw6z_dq2;
+    let t448: f64 = t197 + 0.00015 * t442 - 0.002_879_999_999_999_999_7 * t445;
+    let t449: f64 = t198 + 0.00015 * t443 + 0.002_879_999_999_999_999_7 * t444;
+    let t450: f64 = c6 * t446 - s6 * t447 + 0.34 * dac5x_dq2;
+    let t451: f64 = 0.09 * (t196 + da6z_dq2) + 0.34 * da6z_dq2;
+    let t452: f64 = -(s6 * t446 + c6 * t447) - 0.34 * t439;
+    let t453: f64 = c6 * t448 - s6 * t449 + t200 + 0.0003 * t441;
+    let t454: f64 = dtau6_dq2 + t201 + 0.0003 * ddw6z_dq2;
+    let dtau5_dq2: f64 = t202 - 0.0004 * t435 - (s6 * t448 + c6 * t449);
+    let t455: f64 = c5 * t450 - s5 * t451;
+    let t456: f64 = t432 + 0.450_800_000_000_000_03 * t436;
+    let t457: f64 = t433 + 0.450_800_000_000_000_03 * t437;
+    let t458: f64 = t455 + 0.82 * t456;
+    let t459: f64 = 0.82 * t457 - t452;
+    let t460: f64 = s5 * t450 + c5 * t451 + 0.82 * (t203 + t430);
+    let t461: f64 = c5 * t453 - s5 * t454 + 0.4318 * t452 + t205 + 0.0018 * t434
+        - 0.369_656 * t457;
+    let t462: f64 = 0.4318 * t455 - dtau5_dq2 + t206 + 0.0018 * t435 + 0.369_656 * t456;
+    let dtau4_dq2: f64 = s5 * t453 + c5 * t454 + t207 + 0.0013 * ddw4z_dq2;
+    let t463: f64 = c4 * t458 - s4 * t459;
+    let t464: f64 = s4 * t458 + c4 * t459;
+    let t465: f64 = t215 + t218 + 0.16415 * t427;
+    let t466: f64 = t208 + t216 + 0.16415 * t428;
+    let t467: f64 = t209 + t425 + 0.07 * (t180 + t426);
+    let t468: f64 = c4 * t461 - s4 * t462 - 0.15005 * t460 + t210 + 0.066 * t426
+        + 0.336 * t467 - 0.78792 * t466;
+    let t469: f64 = dtau4_dq2 + 0.15005 * t463 + 0.0203 * t464 + t211
+        + 0.0125 * ddw4z_dq2 + 0.78792 * t465;
+    let dtau3_dq2: f64 = 0.0203 * t460 - (s4 * t461 + c4 * t462) + t212 - 0.336 * t465;
+    let t470: f64 = a2y + 0.136 * u2_12 + 0.006 * du2_12_dq2 + 0.2275 * du2_13_dq2;
+    let t471: f64 = 0.068 * du2_12_dq2 - a2x - 0.012 * u2_12 + 0.2275 * du2_23_dq2;
+    let t472: f64 = 0.068 * t424 + 0.006 * (dw2y + t321);
     let dtau2_dq2: f64 = dtau3_dq2
-        + 0.4318 * (s3 * (t533 + 4.8 * t535) + c3 * (t530 + 4.8 * t536)) + w2y * iw2y
-        - w2x * t146 - (w2y * diw2x_dq2 - w2x * iw2x) + 1.1832 * t541
-        - 0.104_399_999_999_999_99 * t540;
+        + 0.4318 * (s3 * (t463 + 4.8 * t465) + c3 * (t460 + 4.8 * t466)) + w2y * iw2y
+        - w2x * t213 - (w2y * diw2x_dq2 - w2x * iw2x) + 1.1832 * t471
+        - 0.104_399_999_999_999_99 * t470;
     let dtau1_dq2: f64 = c2
-        * (t488 + t489 + t105 + 0.13 * t390 + 0.104_399_999_999_999_99 * t492
-            - 3.9585 * (a2y + t102 + 0.068 * u2_21 + 0.2275 * u2_23))
+        * (t418 + t419 + t174 + 0.13 * t320 + 0.104_399_999_999_999_99 * t422
+            - 3.9585 * (a2y + t171 + 0.068 * u2_21 + 0.2275 * u2_23))
         + s2
-            * (c3 * t538 - s3 * t539 + t106 + qd[1] * t146 + 0.13 * t391
-                + 0.104_399_999_999_999_99 * t542 - 3.9585 * t541)
+            * (c3 * t468 - s3 * t469 + t175 + qd[1] * t213 + 0.13 * t321
+                + 0.104_399_999_999_999_99 * t472 - 3.9585 * t471)
         + c2
-            * (s3 * t538 + c3 * t539 - 0.4318 * (4.8 * t537 - t534) + qd[1] * diw2x_dq2
-                - t104 + 0.524 * t493 + 3.9585 * t540 - 1.1832 * t542)
+            * (s3 * t468 + c3 * t469 - 0.4318 * (4.8 * t467 - t464) + qd[1] * diw2x_dq2
+                - t173 + 0.524 * t423 + 3.9585 * t470 - 1.1832 * t472)
         - s2
-            * (t490 + t491 - 0.4318 * (4.8 * t485 - t480) + t107 + 0.524 * t391
-                + 3.9585 * (a2x + t101 + 0.006 * (u2_12 - qdd2) + 0.2275 * u2_13)
-                - 1.1832 * t492);
-    let t543: f64 = -t41 - t399;
-    let t544: f64 = t109 + t398;
-    let ddw4z_dq3: f64 = -t395 - t396 - t43;
-    let t545: f64 = t49 + ddw4z_dq3;
-    let t546: f64 = t111 - t544;
-    let t547: f64 = t113 + t401 + 0.15005 * t545;
-    let t548: f64 = t150 + t543 + 0.15005 * t546;
-    let t549: f64 = t114 + 0.0203 * (t49 - ddw4z_dq3);
-    let t550: f64 = c4 * t547 - s4 * t549;
-    let t551: f64 = -s4 * t547 - c4 * t549;
-    let t552: f64 = t115 + c4 * t544;
-    let t553: f64 = t116 - s4 * t544;
-    let t554: f64 = t117 + t553;
-    let t555: f64 = t118 - t552;
-    let t556: f64 = t550 + 0.4318 * t554;
-    let t557: f64 = t551 + 0.4318 * t555;
-    let t558: f64 = t120 + t548;
-    let dac5x_dq3: f64 = c5 * t556 + s5 * t558;
-    let da6z_dq3: f64 = c5 * t558 - s5 * t556;
-    let t559: f64 = t123 + c5 * t552 + s5 * ddw4z_dq3;
-    let ddw6z_dq3: f64 = t124 + c5 * ddw4z_dq3 - s5 * t552;
-    let t560: f64 = t125 + c6 * t559 + s6 * t553;
-    let t561: f64 = t126 + c6 * t553 - s6 * t559;
-    let t562: f64 = c6 * dac5x_dq3 + s6 * t557 + 0.032 * (t127 + t561);
-    let t563: f64 = c6 * t557 - s6 * dac5x_dq3 + 0.032 * (t128 - t560);
-    let t564: f64 = 0.09 * t562;
-    let t565: f64 = 0.09 * t563;
-    let dtau6_dq3: f64 = t132 + 0.00004 * ddw6z_dq3;
-    let t566: f64 = t130 + 0.00015 * t560 - 0.002_879_999_999_999_999_7 * t563;
-    let t567: f64 = t131 + 0.00015 * t561 + 0.002_879_999_999_999_999_7 * t562;
-    let t568: f64 = c6 * t564 - s6 * t565 + 0.34 * dac5x_dq3;
-    let t569: f64 = 0.09 * (t129 + da6z_dq3) + 0.34 * da6z_dq3;
-    let t570: f64 = -(s6 * t564 + c6 * t565) - 0.34 * t557;
-    let t571: f64 = c6 * t566 - s6 * t567 + t133 + 0.0003 * t559;
-    let t572: f64 = dtau6_dq3 + t134 + 0.0003 * ddw6z_dq3;
-    let dtau5_dq3: f64 = t135 - 0.0004 * t553 - (s6 * t566 + c6 * t567);
-    let t573: f64 = c5 * t568 - s5 * t569;
-    let t574: f64 = t550 + 0.450_800_000_000_000_03 * t554;
-    let t575: f64 = t551 + 0.450_800_000_000_000_03 * t555;
-    let t576: f64 = t573 + 0.82 * t574;
-    let t577: f64 = 0.82 * t575 - t570;
-    let t578: f64 = s5 * t568 + c5 * t569 + 0.82 * (t136 + t548);
-    let t579: f64 = c5 * t571 - s5 * t572 + 0.4318 * t570 + t138 + 0.0018 * t552
-        - 0.369_656 * t575;
-    let t580: f64 = 0.4318 * t573 - dtau5_dq3 + t139 + 0.0018 * t553 + 0.369_656 * t574;
-    let dtau4_dq3: f64 = s5 * t571 + c5 * t572 + t140 + 0.0013 * ddw4z_dq3;
-    let t581: f64 = c4 * t576 - s4 * t577;
-    let t582: f64 = s4 * t576 + c4 * t577;
-    let t583: f64 = t151 + t401 + 0.16415 * t545;
-    let t584: f64 = t141 + t543 + 0.16415 * t546;
-    let t585: f64 = t142 + 0.07 * (t111 + t544);
-    let t586: f64 = c4 * t579 - s4 * t580 - 0.15005 * t578 + t143 + 0.066 * t544
-        + 0.336 * t585 - 0.78792 * t584;
-    let t587: f64 = dtau4_dq3 + 0.15005 * t581 + 0.0203 * t582 + t144
-        + 0.0125 * ddw4z_dq3 + 0.78792 * t583;
-    let dtau3_dq3: f64 = 0.0203 * t578 - (s4 * t579 + c4 * t580) + t145 - 0.336 * t583;
+            * (t420 + t421 - 0.4318 * (4.8 * t415 - t410) + t176 + 0.524 * t321
+                + 3.9585 * (a2x + t170 + 0.006 * (u2_12 - qdd2) + 0.2275 * u2_13)
+                - 1.1832 * t422);
+    let t473: f64 = -t110 - t329;
+    let t474: f64 = t178 + t328;
+    let ddw4z_dq3: f64 = -t325 - t326 - t112;
+    let t475: f64 = t118 + ddw4z_dq3;
+    let t476: f64 = t180 - t474;
+    let t477: f64 = t182 + t331 + 0.15005 * t475;
+    let t478: f64 = t217 + t473 + 0.15005 * t476;
+    let t479: f64 = t183 + 0.0203 * (t118 - ddw4z_dq3);
+    let t480: f64 = c4 * t477 - s4 * t479;
+    let t481: f64 = -s4 * t477 - c4 * t479;
+    let t482: f64 = t184 + c4 * t474;
+    let t483: f64 = t185 - s4 * t474;
+    let t484: f64 = t186 + t483;
+    let t485: f64 = t187 - t482;
+    let t486: f64 = t480 + 0.4318 * t484;
+    let t487: f64 = t481 + 0.4318 * t485;
+    let t488: f64 = t189 + t478;
+    let dac5x_dq3: f64 = c5 * t486 + s5 * t488;
+    let da6z_dq3: f64 = c5 * t488 - s5 * t486;
+    let t489: f64 = t190 + c5 * t482 + s5 * ddw4z_dq3;
+    let ddw6z_dq3: f64 = t191 + c5 * ddw4z_dq3 - s5 * t482;
+    let t490: f64 = t192 + c6 * t489 + s6 * t483;
+    let t491: f64 = t193 + c6 * t483 - s6 * t489;
+    let t492: f64 = c6 * dac5x_dq3 + s6 * t487 + 0.032 * (t194 + t491);
+    let t493: f64 = c6 * t487 - s6 * dac5x_dq3 + 0.032 * (t195 - t490);
+    let t494: f64 = 0.09 * t492;
+    let t495: f64 = 0.09 * t493;
+    let dtau6_dq3: f64 = t199 + 0.00004 * ddw6z_dq3;
+    let t496: f64 = t197 + 0.00015 * t490 - 0.002_879_999_999_999_999_7 * t493;
+    let t497: f64 = t198 + 0.00015 * t491 + 0.002_879_999_999_999_999_7 * t492;
+    let t498: f64 = c6 * t494 - s6 * t495 + 0.34 * dac5x_dq3;
+    let t499: f64 = 0.09 * (t196 + da6z_dq3) + 0.34 * da6z_dq3;
+    let t500: f64 = -(s6 * t494 + c6 * t495) - 0.34 * t487;
+    let t501: f64 = c6 * t496 - s6 * t497 + t200 + 0.0003 * t489;
+    let t502: f64 = dtau6_dq3 + t201 + 0.0003 * ddw6z_dq3;
+    let dtau5_dq3: f64 = t202 - 0.0004 * t483 - (s6 * t496 + c6 * t497);
+    let t503: f64 = c5 * t498 - s5 * t499;
+    let t504: f64 = t480 + 0.450_800_000_000_000_03 * t484;
+    let t505: f64 = t481 + 0.450_800_000_000_000_03 * t485;
+    let t506: f64 = t503 + 0.82 * t504;
+    let t507: f64 = 0.82 * t505 - t500;
+    let t508: f64 = s5 * t498 + c5 * t499 + 0.82 * (t203 + t478);
+    let t509: f64 = c5 * t501 - s5 * t502 + 0.4318 * t500 + t205 + 0.0018 * t482
+        - 0.369_656 * t505;
+    let t510: f64 = 0.4318 * t503 - dtau5_dq3 + t206 + 0.0018 * t483 + 0.369_656 * t504;
+    let dtau4_dq3: f64 = s5 * t501 + c5 * t502 + t207 + 0.0013 * ddw4z_dq3;
+    let t511: f64 = c4 * t506 - s4 * t507;
+    let t512: f64 = s4 * t506 + c4 * t507;
+    let t513: f64 = t218 + t331 + 0.16415 * t475;
+    let t514: f64 = t208 + t473 + 0.16415 * t476;
+    let t515: f64 = t209 + 0.07 * (t180 + t474);
+    let t516: f64 = c4 * t509 - s4 * t510 - 0.15005 * t508 + t210 + 0.066 * t474
+        + 0.336 * t515 - 0.78792 * t514;
+    let t517: f64 = dtau4_dq3 + 0.15005 * t511 + 0.0203 * t512 + t211
+        + 0.0125 * ddw4z_dq3 + 0.78792 * t513;
+    let dtau3_dq3: f64 = 0.0203 * t508 - (s4 * t509 + c4 * t510) + t212 - 0.336 * t513;
     let dtau2_dq3: f64 = dtau3_dq3
         + 0.4318
-            * (c3 * (t477 + 4.8 * t483) + s3 * (t581 + 4.8 * t583)
-                + c3 * (t578 + 4.8 * t584) - s3 * (t472 + 4.8 * t484));
-    let dtau1_dq3: f64 = s2 * (c3 * t586 - t490 - (t491 + s3 * t587))
-        + c2 * (t488 + s3 * t586 + t489 + c3 * t587 - 0.4318 * (4.8 * t585 - t582));
-    let t588: f64 = t413 - t412;
-    let t589: f64 = qd[3] * dw4y_dq4 + t411;
-    let t590: f64 = t410 - t409 - t57;
-    let t591: f64 = t60 + t590;
-    let t592: f64 = w4z * dw4y_dq4 - t589;
-    let t593: f64 = t415 + 0.4318 * t591;
-    let t594: f64 = t588 + 0.4318 * t592;
-    let dac5x_dq4: f64 = c5 * t593 - s5 * t153;
-    let da6z_dq4: f64 = -c5 * t153 - s5 * t593;
-    let t595: f64 = qd[4] * dw5y_dq4 + c5 * t589;
-    let ddw6z_dq4: f64 = -qd[4] * dw5x_dq4 - s5 * t589;
-    let t596: f64 = qd[5] * dw6y_dq4 + c6 * t595 + s6 * t590;
-    let t597: f64 = c6 * t590 - s6 * t595 - qd[5] * dw6x_dq4;
-    let t598: f64 = c6 * dac5x_dq4 + s6 * t594
-        + 0.032 * (w6z * dw6x_dq4 + w6x * dw5y_dq4 + t597);
-    let t599: f64 = c6 * t594 - s6 * dac5x_dq4
-        + 0.032 * (w6z * dw6y_dq4 + w6y * dw5y_dq4 - t596);
-    let t600: f64 = 0.09 * t598;
-    let t601: f64 = 0.09 * t599;
+            * (c3 * (t407 + 4.8 * t413) + s3 * (t511 + 4.8 * t513)
+                + c3 * (t508 + 4.8 * t514) - s3 * (t402 + 4.8 * t414));
+    let dtau1_dq3: f64 = s2 * (c3 * t516 - t420 - (t421 + s3 * t517))
+        + c2 * (t418 + s3 * t516 + t419 + c3 * t517 - 0.4318 * (4.8 * t515 - t512));
+    let t518: f64 = t343 - t342;
+    let t519: f64 = qd[3] * dw4y_dq4 + t341;
+    let t520: f64 = t340 - t339 - t126;
+    let t521: f64 = t129 + t520;
+    let t522: f64 = w4z * dw4y_dq4 - t519;
+    let t523: f64 = t345 + 0.4318 * t521;
+    let t524: f64 = t518 + 0.4318 * t522;
+    let dac5x_dq4: f64 = c5 * t523 - s5 * t220;
+    let da6z_dq4: f64 = -c5 * t220 - s5 * t523;
+    let t525: f64 = c5 * t519 - qd[4] * t221;
+    let ddw6z_dq4: f64 = -qd[4] * dw5x_dq4 - s5 * t519;
+    let t526: f64 = qd[5] * dw6y_dq4 + c6 * t525 + s6 * t520;
+    let t527: f64 = c6 * t520 - s6 * t525 - qd[5] * dw6x_dq4;
+    let t528: f64 = c6 * dac5x_dq4 + s6 * t524
+        + 0.032 * (w6z * dw6x_dq4 - w6x * t221 + t527);
+    let t529: f64 = c6 * t524 - s6 * dac5x_dq4
+        + 0.032 * (w6z * dw6y_dq4 - w6y * t221 - t526);
+    let t530: f64 = 0.09 * t528;
+    let t531: f64 = 0.09 * t529;
     let dtau6_dq4: f64 = iw6y * dw6x_dq4 + w6x * diw6y_dq4
         - (iw6x * dw6y_dq4 + w6y * diw6x_dq4) + 0.00004 * ddw6z_dq4;
-    let t602: f64 = iw6z * dw6y_dq4 - w6y * t154 - (iw6y * dw5y_dq4 + w6z * diw6y_dq4)
-        + 0.00015 * t596 - 0.002_879_999_999_999_999_7 * t599;
-    let t603: f64 = iw6x * dw5y_dq4 + w6z * diw6x_dq4 - (iw6z * dw6x_dq4 - w6x * t154)
-        + 0.00015 * t597 + 0.002_879_999_999_999_999_7 * t598;
-    let t604: f64 = c6 * t600 - s6 * t601 + 0.34 * dac5x_dq4;
-    let t605: f64 = 0.09
+    let t532: f64 = iw6z * dw6y_dq4 - w6y * t222 - (w6z * diw6y_dq4 - iw6y * t221)
+        + 0.00015 * t526 - 0.002_879_999_999_999_999_7 * t529;
+    let t533: f64 = w6z * diw6x_dq4 - iw6x * t221 - (iw6z * dw6x_dq4 - w6x * t222)
+        + 0.00015 * t527 + 0.002_879_999_999_999_999_7 * t528;
+    let t534: f64 = c6 * t530 - s6 * t531 + 0.34 * dac5x_dq4;
+    let t535: f64 = 0.09
         * (da6z_dq4 - 0.032 * (2.0 * w6x * dw6x_dq4 + 2.0 * w6y * dw6y_dq4))
         + 0.34 * da6z_dq4;
-    let t606: f64 = -(s6 * t600 + c6 * t601) - 0.34 * t594;
-    let t607: f64 = c6 * t602 - s6 * t603 + iw5z * dw5y_dq4 - w5y * t156
-        + (iw5y * dw4y_dq4 + w5z * t155) + 0.0003 * t595;
-    let t608: f64 = dtau6_dq4 + w5z * diw5x_dq4 - iw5x * dw4y_dq4
-        - (iw5z * dw5x_dq4 - w5x * t156) + 0.0003 * ddw6z_dq4;
-    let dtau5_dq4: f64 = iw5y * dw5x_dq4 - w5x * t155
-        - (iw5x * dw5y_dq4 + w5y * diw5x_dq4) - 0.0004 * t590 - (s6 * t602 + c6 * t603);
-    let t609: f64 = c5 * t604 - s5 * t605;
-    let t610: f64 = t415 + 0.450_800_000_000_000_03 * t591;
-    let t611: f64 = t588 + 0.450_800_000_000_000_03 * t592;
-    let t612: f64 = t609 + 0.82 * t610;
-    let t613: f64 = 0.82 * t611 - t606;
-    let t614: f64 = s5 * t604 + c5 * t605 - 0.369_656 * t152;
-    let t615: f64 = c5 * t607 - s5 * t608 + 0.4318 * t606 + iw4z * dw4y_dq4
-        - w4z * diw4y_dq4 + 0.0018 * t589 - 0.369_656 * t611;
-    let t616: f64 = 0.4318 * t609 - dtau5_dq4 + t90 - t89 + 0.0018 * t590
-        + 0.369_656 * t610;
-    let dtau4_dq4: f64 = t157 + w4x * diw4y_dq4 - (t157 + iw4x * dw4y_dq4) + s5 * t607
-        + c5 * t608;
-    let t617: f64 = c4 * t612 - t478 - (t479 + s4 * t613);
-    let t618: f64 = t475 + s4 * t612 + t476 + c4 * t613;
-    let t619: f64 = c4 * t615 - s4 * t473 - (c4 * t474 + s4 * t616) - 0.15005 * t614;
-    let t620: f64 = dtau4_dq4 + 0.15005 * t617 + 0.0203 * t618;
-    let dtau3_dq4: f64 = 0.0203 * t614 - (t481 + s4 * t615 + t482 + c4 * t616);
-    let dtau2_dq4: f64 = dtau3_dq4 + 0.4318 * (s3 * t617 + c3 * t614);
-    let dtau1_dq4: f64 = s2 * (c3 * t619 - s3 * t620)
-        + c2 * (s3 * t619 + c3 * t620 + 0.4318 * t618);
-    let da6z_dq5: f64 = -t426 - t427;
-    let t621: f64 = qd[4] * dw5y_dq5 + t425;
-    let ddw6z_dq5: f64 = -t423 - t424 - t68;
-    let t622: f64 = qd[5] * dw6y_dq5 + c6 * t621;
-    let t623: f64 = -qd[5] * dw6x_dq5 - s6 * t621;
-    let t624: f64 = c6 * a6z + 0.032 * (w6z * dw6x_dq5 + w6x * dw5y_dq5 + t623);
-    let t625: f64 = 0.032 * (w6z * dw6y_dq5 + w6y * dw5y_dq5 - t622) - s6 * a6z;
-    let t626: f64 = 0.09 * t624;
-    let t627: f64 = 0.09 * t625;
-    let dtau6_dq5: f64 = iw6y * dw6x_dq5 - w6x * t158
-        - (iw6x * dw6y_dq5 + w6y * diw6x_dq5) + 0.00004 * ddw6z_dq5;
-    let t628: f64 = iw6z * dw6y_dq5 + w6y * diw6z_dq5 - (iw6y * dw5y_dq5 - w6z * t158)
-        + 0.00015 * t622 - 0.002_879_999_999_999_999_7 * t625;
-    let t629: f64 = iw6x * dw5y_dq5 + w6z * diw6x_dq5
-        - (iw6z * dw6x_dq5 + w6x * diw6z_dq5) + 0.00015 * t623
-        + 0.002_879_999_999_999_999_7 * t624;
-    let t630: f64 = s6 * t626 + c6 * t627;
-    let t631: f64 = t453 + c6 * t626 - s6 * t627;
-    let t632: f64 = 0.09
-        * (da6z_dq5 - 0.032 * (2.0 * w6x * dw6x_dq5 + 2.0 * w6y * dw6y_dq5))
+    let t536: f64 = -(s6 * t530 + c6 * t531) - 0.34 * t524;
+    let t537: f64 = c6 * t532 - s6 * t533 - iw5z * t221 - w5y * t224
+        + (iw5y * dw4y_dq4 + w5z * t223) + 0.0003 * t525;
+    let t538: f64 = dtau6_dq4 + w5z * diw5x_dq4 - iw5x * dw4y_dq4
+        - (iw5z * dw5x_dq4 - w5x * t224) + 0.0003 * ddw6z_dq4;
+    let dtau5_dq4: f64 = iw5y * dw5x_dq4 - w5x * t223 - (w5y * diw5x_dq4 - iw5x * t221)
+        - 0.0004 * t520 - (s6 * t532 + c6 * t533);
+    let t539: f64 = c5 * t534 - s5 * t535;
+    let t540: f64 = t345 + 0.450_800_000_000_000_03 * t521;
+    let t541: f64 = t518 + 0.450_800_000_000_000_03 * t522;
+    let t542: f64 = t539 + 0.82 * t540;
+    let t543: f64 = 0.82 * t541 - t536;
+    let t544: f64 = s5 * t534 + c5 * t535 - 0.369_656 * t219;
+    let t545: f64 = c5 * t537 - s5 * t538 + 0.4318 * t536 + iw4z * dw4y_dq4
+        - w4z * diw4y_dq4 + 0.0018 * t519 - 0.369_656 * t541;
+    let t546: f64 = 0.4318 * t539 - dtau5_dq4 + t159 - t158 + 0.0018 * t520
+        + 0.369_656 * t540;
+    let dtau4_dq4: f64 = t225 + w4x * diw4y_dq4 - (t225 + iw4x * dw4y_dq4) + s5 * t537
+        + c5 * t538;
+    let t547: f64 = c4 * t542 - t408 - (t409 + s4 * t543);
+    let t548: f64 = t405 + s4 * t542 + t406 + c4 * t543;
+    let t549: f64 = c4 * t545 - s4 * t403 - (c4 * t404 + s4 * t546) - 0.15005 * t544;
+    let t550: f64 = dtau4_dq4 + 0.15005 * t547 + 0.0203 * t548;
+    let dtau3_dq4: f64 = 0.0203 * t544 - (t411 + s4 * t545 + t412 + c4 * t546);
+    let dtau2_dq4: f64 = dtau3_dq4 + 0.4318 * (s3 * t547 + c3 * t544);
+    let dtau1_dq4: f64 = s2 * (c3 * t549 - s3 * t550)
+        + c2 * (s3 * t549 + c3 * t550 + 0.4318 * t548);
+    let da6z_dq5: f64 = -t356 - t357;
+    let t551: f64 = qd[4] * dw5y_dq5 + t355;
+    let ddw6z_dq5: f64 = -t353 - t354 - t137;
+    let t552: f64 = c6 * t551 - qd[5] * t226;
+    let t553: f64 = -qd[5] * dw6x_dq5 - s6 * t551;
+    let t554: f64 = c6 * a6z + 0.032 * (w6z * dw6x_dq5 + w6x * dw5y_dq5 + t553);
+    let t555: f64 = 0.032 * (w6y * dw5y_dq5 - w6z * t226 - t552) - s6 * a6z;
+    let t556: f64 = 0.09 * t554;
+    let t557: f64 = 0.09 * t555;
+    let dtau6_dq5: f64 = iw6y * dw6x_dq5 - w6x * t227 - (w6y * diw6x_dq5 - iw6x * t226)
+        + 0.00004 * ddw6z_dq5;
+    let t558: f64 = w6y * diw6z_dq5 - iw6z * t226 - (iw6y * dw5y_dq5 - w6z * t227)
+        + 0.00015 * t552 - 0.002_879_999_999_999_999_7 * t555;
+    let t559: f64 = iw6x * dw5y_dq5 + w6z * diw6x_dq5
+        - (iw6z * dw6x_dq5 + w6x * diw6z_dq5) + 0.00015 * t553
+        + 0.002_879_999_999_999_999_7 * t554;
+    let t560: f64 = s6 * t556 + c6 * t557;
+    let t561: f64 = t383 + c6 * t556 - s6 * t557;
+    let t562: f64 = 0.09 * (da6z_dq5 - 0.032 * (2.0 * w6x * dw6x_dq5 - 2.0 * w6y * t226))
         + 0.34 * da6z_dq5;
-    let t633: f64 = c6 * t628 - s6 * t629 + iw5z * dw5y_dq5 - w5z * diw5y_dq5
-        + 0.0003 * t621;
-    let t634: f64 = dtau6_dq5 + t83 - t82 + 0.0003 * ddw6z_dq5;
-    let dtau5_dq5: f64 = t159 + w5x * diw5y_dq5 - (t159 + iw5x * dw5y_dq5)
-        - (s6 * t628 + c6 * t629);
-    let t635: f64 = c5 * t631 - t462 - (t463 + s5 * t632);
-    let t636: f64 = t459 + s5 * t631 + t460 + c5 * t632;
-    let dtau4_dq5: f64 = t464 + s5 * t633 + t465 + c5 * t634;
-    let t637: f64 = c5 * t633 - t466 - (t467 + s5 * t634) - 0.4318 * t630;
-    let t638: f64 = 0.4318 * t635 - dtau5_dq5;
-    let t639: f64 = c4 * t635 - s4 * t630;
-    let t640: f64 = s4 * t635 + c4 * t630;
-    let t641: f64 = c4 * t637 - s4 * t638 - 0.15005 * t636;
-    let t642: f64 = dtau4_dq5 + 0.15005 * t639 + 0.0203 * t640;
-    let dtau3_dq5: f64 = 0.0203 * t636 - (s4 * t637 + c4 * t638);
-    let dtau2_dq5: f64 = dtau3_dq5 + 0.4318 * (s3 * t639 + c3 * t636);
-    let dtau1_dq5: f64 = s2 * (c3 * t641 - s3 * t642)
-        + c2 * (s3 * t641 + c3 * t642 + 0.4318 * t640);
-    let t643: f64 = qd[5] * dw6y_dq6 + t433;
-    let t644: f64 = t432 - t431 - t72;
-    let t645: f64 = t436 + 0.032 * (t75 + t644);
-    let t646: f64 = -t434 - t435 + 0.032 * (w6z * dw6y_dq6 - t643);
-    let t647: f64 = 0.09 * t645;
-    let t648: f64 = 0.09 * t646;
-    let t649: f64 = iw6z * dw6y_dq6 - w6z * diw6y_dq6 + 0.00015 * t643
-        - 0.002_879_999_999_999_999_7 * t646;
-    let t650: f64 = t78 - t77 + 0.00015 * t644 + 0.002_879_999_999_999_999_7 * t645;
-    let t651: f64 = c6 * t647 - t447 - (t448 + s6 * t648);
-    let t652: f64 = t445 + s6 * t647 + t446 + c6 * t648;
-    let t653: f64 = c6 * t649 - t451 - (t452 + s6 * t650);
-    let t654: f64 = t449 + s6 * t649 + t450 + c6 * t650;
-    let t655: f64 = s5 * t161 + c5 * t651;
-    let t656: f64 = s5 * t651 - c5 * t161;
-    let dtau4_dq6: f64 = c5 * dtau6_dq6 + s5 * t653;
-    let t657: f64 = c5 * t653 - s5 * dtau6_dq6 - 0.4318 * t652;
-    let t658: f64 = t654 + 0.4318 * t655;
-    let t659: f64 = c4 * t655 - s4 * t652;
-    let t660: f64 = s4 * t655 + c4 * t652;
-    let t661: f64 = c4 * t657 - s4 * t658 - 0.15005 * t656;
-    let t662: f64 = dtau4_dq6 + 0.15005 * t659 + 0.0203 * t660;
-    let dtau3_dq6: f64 = 0.0203 * t656 - (s4 * t657 + c4 * t658);
-    let dtau2_dq6: f64 = dtau3_dq6 + 0.4318 * (s3 * t659 + c3 * t656);
-    let dtau1_dq6: f64 = s2 * (c3 * t661 - s3 * t662)
-        + c2 * (s3 * t661 + c3 * t662 + 0.4318 * t660);
-    let t663: f64 = l21 * dtau1_dq2 - dtau2_dq2;
-    let t664: f64 = l31 * dtau1_dq2 - dtau3_dq2 - l32 * t663;
-    let t665: f64 = l41 * dtau1_dq2 - dtau4_dq2 - l42 * t663 - l43 * t664;
-    let t666: f64 = l51 * dtau1_dq2 - dtau5_dq2 - l52 * t663 - l53 * t664 - l54 * t665;
+    let t563: f64 = c6 * t558 - s6 * t559 + iw5z * dw5y_dq5 - w5z * diw5y_dq5
+        + 0.0003 * t551;
+    let t564: f64 = dtau6_dq5 + t152 - t151 + 0.0003 * ddw6z_dq5;
+    let dtau5_dq5: f64 = t228 + w5x * diw5y_dq5 - (t228 + iw5x * dw5y_dq5)
+        - (s6 * t558 + c6 * t559);
+    let t565: f64 = c5 * t561 - t392 - (t393 + s5 * t562);
+    let t566: f64 = t389 + s5 * t561 + t390 + c5 * t562;
+    let dtau4_dq5: f64 = t394 + s5 * t563 + t395 + c5 * t564;
+    let t567: f64 = c5 * t563 - t396 - (t397 + s5 * t564) - 0.4318 * t560;
+    let t568: f64 = 0.4318 * t565 - dtau5_dq5;
+    let t569: f64 = c4 * t565 - s4 * t560;
+    let t570: f64 = s4 * t565 + c4 * t560;
+    let t571: f64 = c4 * t567 - s4 * t568 - 0.15005 * t566;
+    let t572: f64 = dtau4_dq5 + 0.15005 * t569 + 0.0203 * t570;
+    let dtau3_dq5: f64 = 0.0203 * t566 - (s4 * t567 + c4 * t568);
+    let dtau2_dq5: f64 = dtau3_dq5 + 0.4318 * (s3 * t569 + c3 * t566);
+    let dtau1_dq5: f64 = s2 * (c3 * t571 - s3 * t572)
+        + c2 * (s3 * t571 + c3 * t572 + 0.4318 * t570);
+    let t573: f64 = qd[5] * dw6y_dq6 + t363;
+    let t574: f64 = t362 - t361 - t141;
+    let t575: f64 = t366 + 0.032 * (t144 + t574);
+    let t576: f64 = -t364 - t365 + 0.032 * (w6z * dw6y_dq6 - t573);
+    let t577: f64 = 0.09 * t575;
+    let t578: f64 = 0.09 * t576;
+    let t579: f64 = iw6z * dw6y_dq6 - w6z * diw6y_dq6 + 0.00015 * t573
+        - 0.002_879_999_999_999_999_7 * t576;
+    let t580: f64 = t147 - t146 + 0.00015 * t574 + 0.002_879_999_999_999_999_7 * t575;
+    let t581: f64 = c6 * t577 - t377 - (t378 + s6 * t578);
+    let t582: f64 = t375 + s6 * t577 + t376 + c6 * t578;
+    let t583: f64 = c6 * t579 - t381 - (t382 + s6 * t580);
+    let t584: f64 = t379 + s6 * t579 + t380 + c6 * t580;
+    let t585: f64 = s5 * t230 + c5 * t581;
+    let t586: f64 = s5 * t581 - c5 * t230;
+    let dtau4_dq6: f64 = c5 * dtau6_dq6 + s5 * t583;
+    let t587: f64 = c5 * t583 - s5 * dtau6_dq6 - 0.4318 * t582;
+    let t588: f64 = t584 + 0.4318 * t585;
+    let t589: f64 = c4 * t585 - s4 * t582;
+    let t590: f64 = s4 * t585 + c4 * t582;
+    let t591: f64 = c4 * t587 - s4 * t588 - 0.15005 * t586;
+    let t592: f64 = dtau4_dq6 + 0.15005 * t589 + 0.0203 * t590;
+    let dtau3_dq6: f64 = 0.0203 * t586 - (s4 * t587 + c4 * t588);
+    let dtau2_dq6: f64 = dtau3_dq6 + 0.4318 * (s3 * t589 + c3 * t586);
+    let dtau1_dq6: f64 = s2 * (c3 * t591 - s3 * t592)
+        + c2 * (s3 * t591 + c3 * t592 + 0.4318 * t590);
+    let t593: f64 = l21 * dtau1_dq2 - dtau2_dq2;
+    let t594: f64 = l31 * dtau1_dq2 - dtau3_dq2 - l32 * t593;
+    let t595: f64 = l41 * dtau1_dq2 - dtau4_dq2 - l42 * t593 - l43 * t594;
+    let t596: f64 = l51 * dtau1_dq2 - dtau5_dq2 - l52 * t593 - l53 * t594 - l54 * t595;
     let dqdd6_dq2: f64 = dqdd6_dtau6
-        * (l61 * dtau1_dq2 - dtau6_dq2 - l62 * t663 - l63 * t664 - l64 * t665
-            - l65 * t666);
-    let dqdd5_dq2: f64 = inv_d5 * t666 - l65 * dqdd6_dq2;
-    let dqdd4_dq2: f64 = inv_d4 * t665 - l54 * dqdd5_dq2 - l64 * dqdd6_dq2;
-    let dqdd3_dq2: f64 = inv_d3 * t664 - l43 * dqdd4_dq2 - l53 * dqdd5_dq2
+        * (l61 * dtau1_dq2 - dtau6_dq2 - l62 * t593 - l63 * t594 - l64 * t595
+            - l65 * t596);
+    let dqdd5_dq2: f64 = inv_d5 * t596 - l65 * dqdd6_dq2;
+    let dqdd4_dq2: f64 = inv_d4 * t595 - l54 * dqdd5_dq2 - l64 * dqdd6_dq2;
+    let dqdd3_dq2: f64 = inv_d3 * t594 - l43 * dqdd4_dq2 - l53 * dqdd5_dq2
         - l63 * dqdd6_dq2;
-    let dqdd2_dq2: f64 = inv_d2 * t663 - l32 * dqdd3_dq2 - l42 * dqdd4_dq2
+    let dqdd2_dq2: f64 = inv_d2 * t593 - l32 * dqdd3_dq2 - l42 * dqdd4_dq2
         - l52 * dqdd5_dq2 - l62 * dqdd6_dq2;
     let dqdd1_dq2: f64 = -inv_d1 * dtau1_dq2 - l21 * dqdd2_dq2 - l31 * dqdd3_dq2
         - l41 * dqdd4_dq2 - l51 * dqdd5_dq2 - l61 * dqdd6_dq2;
-    let t667: f64 = l21 * dtau1_dq3 - dtau2_dq3;
-    let t668: f64 = l31 * dtau1_dq3 - dtau3_dq3 - l32 * t667;
-    let t669: f64 = l41 * dtau1_dq3 - dtau4_dq3 - l42 * t667 - l43 * t668;
-    let t670: f64 = l51 * dtau1_dq3 - dtau5_dq3 - l52 * t667 - l53 * t668 - l54 * t669;
+    let t597: f64 = l21 * dtau1_dq3 - dtau2_dq3;
+    let t598: f64 = l31 * dtau1_dq3 - dtau3_dq3 - l32 * t597;
+    let t599: f64 = l41 * dtau1_dq3 - dtau4_dq3 - l42 * t597 - l43 * t598;
+    let t600: f64 = l51 * dtau1_dq3 - dtau5_dq3 - l52 * t597 - l53 * t598 - l54 * t599;
     let dqdd6_dq3: f64 = dqdd6_dtau6
-        * (l61 * dtau1_dq3 - dtau6_dq3 - l62 * t667 - l63 * t668 - l64 * t669
-            - l65 * t670);
-    let dqdd5_dq3: f64 = inv_d5 * t670 - l65 * dqdd6_dq3;
-    let dqdd4_dq3: f64 = inv_d4 * t669 - l54 * dqdd5_dq3 - l64 * dqdd6_dq3;
-    let dqdd3_dq3: f64 = inv_d3 * t668 - l43 * dqdd4_dq3 - l53 * dqdd5_dq3
+        * (l61 * dtau1_dq3 - dtau6_dq3 - l62 * t597 - l63 * t598 - l64 * t599
+            - l65 * t600);
+    let dqdd5_dq3: f64 = inv_d5 * t600 - l65 * dqdd6_dq3;
+    let dqdd4_dq3: f64 = inv_d4 * t599 - l54 * dqdd5_dq3 - l64 * dqdd6_dq3;
+    let dqdd3_dq3: f64 = inv_d3 * t598 - l43 * dqdd4_dq3 - l53 * dqdd5_dq3
         - l63 * dqdd6_dq3;
-    let dqdd2_dq3: f64 = inv_d2 * t667 - l32 * dqdd3_dq3 - l42 * dqdd4_dq3
+    let dqdd2_dq3: f64 = inv_d2 * t597 - l32 * dqdd3_dq3 - l42 * dqdd4_dq3
         - l52 * dqdd5_dq3 - l62 * dqdd6_dq3;
     let dqdd1_dq3: f64 = -inv_d1 * dtau1_dq3 - l21 * dqdd2_dq3 - l31 * dqdd3_dq3
         - l41 * dqdd4_dq3 - l51 * dqdd5_dq3 - l61 * dqdd6_dq3;
-    let t671: f64 = l21 * dtau1_dq4 - dtau2_dq4;
-    let t672: f64 = l31 * dtau1_dq4 - dtau3_dq4 - l32 * t671;
-    let t673: f64 = l41 * dtau1_dq4 - dtau4_dq4 - l42 * t671 - l43 * t672;
-    let t674: f64 = l51 * dtau1_dq4 - dtau5_dq4 - l52 * t671 - l53 * t672 - l54 * t673;
+    let t601: f64 = l21 * dtau1_dq4 - dtau2_dq4;
+    let t602: f64 = l31 * dtau1_dq4 - dtau3_dq4 - l32 * t601;
+    let t603: f64 = l41 * dtau1_dq4 - dtau4_dq4 - l42 * t601 - l43 * t602;
+    let t604: f64 = l51 * dtau1_dq4 - dtau5_dq4 - l52 * t601 - l53 * t602 - l54 * t603;
     let dqdd6_dq4: f64 = dqdd6_dtau6
-        * (l61 * dtau1_dq4 - dtau6_dq4 - l62 * t671 - l63 * t672 - l64 * t673
-            - l65 * t674);
-    let dqdd5_dq4: f64 = inv_d5 * t674 - l65 * dqdd6_dq4;
-    let dqdd4_dq4: f64 = inv_d4 * t673 - l54 * dqdd5_dq4 - l64 * dqdd6_dq4;
-    let dqdd3_dq4: f64 = inv_d3 * t672 - l43 * dqdd4_dq4 - l53 * dqdd5_dq4
+        * (l61 * dtau1_dq4 - dtau6_dq4 - l62 * t601 - l63 * t602 - l64 * t603
+            - l65 * t604);
+    let dqdd5_dq4: f64 = inv_d5 * t604 - l65 * dqdd6_dq4;
+    let dqdd4_dq4: f64 = inv_d4 * t603 - l54 * dqdd5_dq4 - l64 * dqdd6_dq4;
+    let dqdd3_dq4: f64 = inv_d3 * t602 - l43 * dqdd4_dq4 - l53 * dqdd5_dq4
         - l63 * dqdd6_dq4;
-    let dqdd2_dq4: f64 = inv_d2 * t671 - l32 * dqdd3_dq4 - l42 * dqdd4_dq4
+    let dqdd2_dq4: f64 = inv_d2 * t601 - l32 * dqdd3_dq4 - l42 * dqdd4_dq4
         - l52 * dqdd5_dq4 - l62 * dqdd6_dq4;
     let dqdd1_dq4: f64 = -inv_d1 * dtau1_dq4 - l21 * dqdd2_dq4 - l31 * dqdd3_dq4
         - l41 * dqdd4_dq4 - l51 * dqdd5_dq4 - l61 * dqdd6_dq4;
-    let t675: f64 = l21 * dtau1_dq5 - dtau2_dq5;
-    let t676: f64 = l31 * dtau1_dq5 - dtau3_dq5 - l32 * t675;
-    let t677: f64 = l41 * dtau1_dq5 - dtau4_dq5 - l42 * t675 - l43 * t676;
-    let t678: f64 = l51 * dtau1_dq5 - dtau5_dq5 - l52 * t675 - l53 * t676 - l54 * t677;
+    let t605: f64 = l21 * dtau1_dq5 - dtau2_dq5;
+    let t606: f64 = l31 * dtau1_dq5 - dtau3_dq5 - l32 * t605;
+    let t607: f64 = l41 * dtau1_dq5 - dtau4_dq5 - l42 * t605 - l43 * t606;
+    let t608: f64 = l51 * dtau1_dq5 - dtau5_dq5 - l52 * t605 - l53 * t606 - l54 * t607;
     let dqdd6_dq5: f64 = dqdd6_dtau6
-        * (l61 * dtau1_dq5 - dtau6_dq5 - l62 * t675 - l63 * t676 - l64 * t677
-            - l65 * t678);
-    let dqdd5_dq5: f64 = inv_d5 * t678 - l65 * dqdd6_dq5;
-    let dqdd4_dq5: f64 = inv_d4 * t677 - l54 * dqdd5_dq5 - l64 * dqdd6_dq5;
-    let dqdd3_dq5: f64 = inv_d3 * t676 - l43 * dqdd4_dq5 - l53 * dqdd5_dq5
+        * (l61 * dtau1_dq5 - dtau6_dq5 - l62 * t605 - l63 * t606 - l64 * t607
+            - l65 * t608);
+    let dqdd5_dq5: f64 = inv_d5 * t608 - l65 * dqdd6_dq5;
+    let dqdd4_dq5: f64 = inv_d4 * t607 - l54 * dqdd5_dq5 - l64 * dqdd6_dq5;
+    let dqdd3_dq5: f64 = inv_d3 * t606 - l43 * dqdd4_dq5 - l53 * dqdd5_dq5
         - l63 * dqdd6_dq5;
-    let dqdd2_dq5: f64 = inv_d2 * t675 - l32 * dqdd3_dq5 - l42 * dqdd4_dq5
+    let dqdd2_dq5: f64 = inv_d2 * t605 - l32 * dqdd3_dq5 - l42 * dqdd4_dq5
         - l52 * dqdd5_dq5 - l62 * dqdd6_dq5;
     let dqdd1_dq5: f64 = -inv_d1 * dtau1_dq5 - l21 * dqdd2_dq5 - l31 * dqdd3_dq5
         - l41 * dqdd4_dq5 - l51 * dqdd5_dq5 - l61 * dqdd6_dq5;
-    let t679: f64 = l21 * dtau1_dq6 - dtau2_dq6;
-    let t680: f64 = l31 * dtau1_dq6 - dtau3_dq6 - l32 * t679;
-    let t681: f64 = l41 * dtau1_dq6 - dtau4_dq6 - l42 * t679 - l43 * t680;
-    let t682: f64 = t654 + l51 * dtau1_dq6 - l52 * t679 - l53 * t680 - l54 * t681;
+    let t609: f64 = l21 * dtau1_dq6 - dtau2_dq6;
+    let t610: f64 = l31 * dtau1_dq6 - dtau3_dq6 - l32 * t609;
+    let t611: f64 = l41 * dtau1_dq6 - dtau4_dq6 - l42 * t609 - l43 * t610;
+    let t612: f64 = t584 + l51 * dtau1_dq6 - l52 * t609 - l53 * t610 - l54 * t611;
     let dqdd6_dq6: f64 = dqdd6_dtau6
-        * (l61 * dtau1_dq6 - dtau6_dq6 - l62 * t679 - l63 * t680 - l64 * t681
-            - l65 * t682);
-    let dqdd5_dq6: f64 = inv_d5 * t682 - l65 * dqdd6_dq6;
-    let dqdd4_dq6: f64 = inv_d4 * t681 - l54 * dqdd5_dq6 - l64 * dqdd6_dq6;
-    let dqdd3_dq6: f64 = inv_d3 * t680 - l43 * dqdd4_dq6 - l53 * dqdd5_dq6
+        * (l61 * dtau1_dq6 - dtau6_dq6 - l62 * t609 - l63 * t610 - l64 * t611
+            - l65 * t612);
+    let dqdd5_dq6: f64 = inv_d5 * t612 - l65 * dqdd6_dq6;
+    let dqdd4_dq6: f64 = inv_d4 * t611 - l54 * dqdd5_dq6 - l64 * dqdd6_dq6;
+    let dqdd3_dq6: f64 = inv_d3 * t610 - l43 * dqdd4_dq6 - l53 * dqdd5_dq6
         - l63 * dqdd6_dq6;
-    let dqdd2_dq6: f64 = inv_d2 * t679 - l32 * dqdd3_dq6 - l42 * dqdd4_dq6
+    let dqdd2_dq6: f64 = inv_d2 * t609 - l32 * dqdd3_dq6 - l42 * dqdd4_dq6
         - l52 * dqdd5_dq6 - l62 * dqdd6_dq6;
     let dqdd1_dq6: f64 = -inv_d1 * dtau1_dq6 - l21 * dqdd2_dq6 - l31 * dqdd3_dq6
         - l41 * dqdd4_dq6 - l51 * dqdd5_dq6 - l61 * dqdd6_dq6;
-    let t683: f64 = l21 * dtau1_dqd1 - dtau2_dqd1;
-    let t684: f64 = l31 * dtau1_dqd1 - dtau3_dqd1 - l32 * t683;
-    let t685: f64 = l41 * dtau1_dqd1 - dtau4_dqd1 - l42 * t683 - l43 * t684;
-    let t686: f64 = l51 * dtau1_dqd1 - dtau5_dqd1 - l52 * t683 - l53 * t684 - l54 * t685;
+    let t613: f64 = l21 * dtau1_dqd1 - dtau2_dqd1;
+    let t614: f64 = l31 * dtau1_dqd1 - dtau3_dqd1 - l32 * t613;
+    let t615: f64 = l41 * dtau1_dqd1 - dtau4_dqd1 - l42 * t613 - l43 * t614;
+    let t616: f64 = l51 * dtau1_dqd1 - dtau5_dqd1 - l52 * t613 - l53 * t614 - l54 * t615;
     let dqdd6_dqd1: f64 = dqdd6_dtau6
-        * (l61 * dtau1_dqd1 - dtau6_dqd1 - l62 * t683 - l63 * t684 - l64 * t685
-            - l65 * t686);
-    let dqdd5_dqd1: f64 = inv_d5 * t686 - l65 * dqdd6_dqd1;
-    let dqdd4_dqd1: f64 = inv_d4 * t685 - l54 * dqdd5_dqd1 - l64 * dqdd6_dqd1;
-    let dqdd3_dqd1: f64 = inv_d3 * t684 - l43 * dqdd4_dqd1 - l53 * dqdd5_dqd1
+        * (l61 * dtau1_dqd1 - dtau1_dqd6 - l62 * t613 - l63 * t614 - l64 * t615
+            - l65 * t616);
+    let dqdd5_dqd1: f64 = inv_d5 * t616 - l65 * dqdd6_dqd1;
+    let dqdd4_dqd1: f64 = inv_d4 * t615 - l54 * dqdd5_dqd1 - l64 * dqdd6_dqd1;
+    let dqdd3_dqd1: f64 = inv_d3 * t614 - l43 * dqdd4_dqd1 - l53 * dqdd5_dqd1
         - l63 * dqdd6_dqd1;
-    let dqdd2_dqd1: f64 = inv_d2 * t683 - l32 * dqdd3_dqd1 - l42 * dqdd4_dqd1
+    let dqdd2_dqd1: f64 = inv_d2 * t613 - l32 * dqdd3_dqd1 - l42 * dqdd4_dqd1
         - l52 * dqdd5_dqd1 - l62 * dqdd6_dqd1;
     let dqdd1_dqd1: f64 = -inv_d1 * dtau1_dqd1 - l21 * dqdd2_dqd1 - l31 * dqdd3_dqd1
         - l41 * dqdd4_dqd1 - l51 * dqdd5_dqd1 - l61 * dqdd6_dqd1;
-    let t687: f64 = l21 * dtau1_dqd2 - dtau2_dqd2;
-    let t688: f64 = l31 * dtau1_dqd2 - dtau3_dqd2 - l32 * t687;
-    let t689: f64 = l41 * dtau1_dqd2 - dtau4_dqd2 - l42 * t687 - l43 * t688;
-    let t690: f64 = l51 * dtau1_dqd2 - dtau5_dqd2 - l52 * t687 - l53 * t688 - l54 * t689;
+    let t617: f64 = l21 * dtau1_dqd2 - dtau2_dqd2;
+    let t618: f64 = l31 * dtau1_dqd2 - dtau3_dqd2 - l32 * t617;
+    let t619: f64 = l41 * dtau1_dqd2 - dtau4_dqd2 - l42 * t617 - l43 * t618;
+    let t620: f64 = l51 * dtau1_dqd2 - dtau5_dqd2 - l52 * t617 - l53 * t618 - l54 * t619;
     let dqdd6_dqd2: f64 = dqdd6_dtau6
-        * (l61 * dtau1_dqd2 - dtau6_dqd2 - l62 * t687 - l63 * t688 - l64 * t689
-            - l65 * t690);
-    let dqdd5_dqd2: f64 = inv_d5 * t690 - l65 * dqdd6_dqd2;
-    let dqdd4_dqd2: f64 = inv_d4 * t689 - l54 * dqdd5_dqd2 - l64 * dqdd6_dqd2;
-    let dqdd3_dqd2: f64 = inv_d3 * t688 - l43 * dqdd4_dqd2 - l53 * dqdd5_dqd2
+        * (l61 * dtau1_dqd2 - dtau6_dqd2 - l62 * t617 - l63 * t618 - l64 * t619
+            - l65 * t620);
+    let dqdd5_dqd2: f64 = inv_d5 * t620 - l65 * dqdd6_dqd2;
+    let dqdd4_dqd2: f64 = inv_d4 * t619 - l54 * dqdd5_dqd2 - l64 * dqdd6_dqd2;
+    let dqdd3_dqd2: f64 = inv_d3 * t618 - l43 * dqdd4_dqd2 - l53 * dqdd5_dqd2
         - l63 * dqdd6_dqd2;
-    let dqdd2_dqd2: f64 = inv_d2 * t687 - l32 * dqdd3_dqd2 - l42 * dqdd4_dqd2
+    let dqdd2_dqd2: f64 = inv_d2 * t617 - l32 * dqdd3_dqd2 - l42 * dqdd4_dqd2
         - l52 * dqdd5_dqd2 - l62 * dqdd6_dqd2;
     let dqdd1_dqd2: f64 = -inv_d1 * dtau1_dqd2 - l21 * dqdd2_dqd2 - l31 * dqdd3_dqd2
         - l41 * dqdd4_dqd2 - l51 * dqdd5_dqd2 - l61 * dqdd6_dqd2;
-    let t691: f64 = l21 * dtau1_dqd3 - dtau2_dqd3;
-    let t692: f64 = l31 * dtau1_dqd3 - dtau3_dqd3 - l32 * t691;
-    let t693: f64 = l41 * dtau1_dqd3 - dtau4_dqd3 - l42 * t691 - l43 * t692;
-    let t694: f64 = l51 * dtau1_dqd3 - dtau5_dqd3 - l52 * t691 - l53 * t692 - l54 * t693;
+    let t621: f64 = l21 * dtau1_dqd3 - dtau2_dqd3;
+    let t622: f64 = l31 * dtau1_dqd3 - dtau3_dqd3 - l32 * t621;
+    let t623: f64 = l41 * dtau1_dqd3 - dtau4_dqd3 - l42 * t621 - l43 * t622;
+    let t624: f64 = l51 * dtau1_dqd3 - dtau5_dqd3 - l52 * t621 - l53 * t622 - l54 * t623;
     let dqdd6_dqd3: f64 = dqdd6_dtau6
-        * (l61 * dtau1_dqd3 - dtau6_dqd3 - l62 * t691 - l63 * t692 - l64 * t693
-            - l65 * t694);
-    let dqdd5_dqd3: f64 = inv_d5 * t694 - l65 * dqdd6_dqd3;
-    let dqdd4_dqd3: f64 = inv_d4 * t693 - l54 * dqdd5_dqd3 - l64 * dqdd6_dqd3;
-    let dqdd3_dqd3: f64 = inv_d3 * t692 - l43 * dqdd4_dqd3 - l53 * dqdd5_dqd3
+        * (l61 * dtau1_dqd3 - dtau6_dqd3 - l62 * t621 - l63 * t622 - l64 * t623
+            - l65 * t624);
+    let dqdd5_dqd3: f64 = inv_d5 * t624 - l65 * dqdd6_dqd3;
+    let dqdd4_dqd3: f64 = inv_d4 * t623 - l54 * dqdd5_dqd3 - l64 * dqdd6_dqd3;
+    let dqdd3_dqd3: f64 = inv_d3 * t622 - l43 * dqdd4_dqd3 - l53 * dqdd5_dqd3
         - l63 * dqdd6_dqd3;
-    let dqdd2_dqd3: f64 = inv_d2 * t691 - l32 * dqdd3_dqd3 - l42 * dqdd4_dqd3
+    let dqdd2_dqd3: f64 = inv_d2 * t621 - l32 * dqdd3_dqd3 - l42 * dqdd4_dqd3
         - l52 * dqdd5_dqd3 - l62 * dqdd6_dqd3;
     let dqdd1_dqd3: f64 = -inv_d1 * dtau1_dqd3 - l21 * dqdd2_dqd3 - l31 * dqdd3_dqd3
         - l41 * dqdd4_dqd3 - l51 * dqdd5_dqd3 - l61 * dqdd6_dqd3;
-    let t695: f64 = l21 * dtau1_dqd4 - dtau2_dqd4;
-    let t696: f64 = l31 * dtau1_dqd4 - dtau3_dqd4 - l32 * t695;
-    let t697: f64 = l41 * dtau1_dqd4 - dtau4_dqd4 - l42 * t695 - l43 * t696;
-    let t698: f64 = l51 * dtau1_dqd4 - dtau5_dqd4 - l52 * t695 - l53 * t696 - l54 * t697;
+    let t625: f64 = l21 * dtau1_dqd4 - dtau2_dqd4;
+    let t626: f64 = l31 * dtau1_dqd4 - dtau3_dqd4 - l32 * t625;
+    let t627: f64 = l41 * dtau1_dqd4 - dtau4_dqd4 - l42 * t625 - l43 * t626;
+    let t628: f64 = l51 * dtau1_dqd4 - dtau5_dqd4 - l52 * t625 - l53 * t626 - l54 * t627;
     let dqdd6_dqd4: f64 = dqdd6_dtau6
-        * (l61 * dtau1_dqd4 - dtau6_dqd4 - l62 * t695 - l63 * t696 - l64 * t697
-            - l65 * t698);
-    let dqdd5_dqd4: f64 = inv_d5 * t698 - l65 * dqdd6_dqd4;
-    let dqdd4_dqd4: f64 = inv_d4 * t697 - l54 * dqdd5_dqd4 - l64 * dqdd6_dqd4;
-    let dqdd3_dqd4: f64 = inv_d3 * t696 - l43 * dqdd4_dqd4 - l53 * dqdd5_dqd4
+        * (l61 * dtau1_dqd4 - dtau6_dqd4 - l62 * t625 - l63 * t626 - l64 * t627
+            - l65 * t628);
+    let dqdd5_dqd4: f64 = inv_d5 * t628 - l65 * dqdd6_dqd4;
+    let dqdd4_dqd4: f64 = inv_d4 * t627 - l54 * dqdd5_dqd4 - l64 * dqdd6_dqd4;
+    let dqdd3_dqd4: f64 = inv_d3 * t626 - l43 * dqdd4_dqd4 - l53 * dqdd5_dqd4
         - l63 * dqdd6_dqd4;
-    let dqdd2_dqd4: f64 = inv_d2 * t695 - l32 * dqdd3_dqd4 - l42 * dqdd4_dqd4
+    let dqdd2_dqd4: f64 = inv_d2 * t625 - l32 * dqdd3_dqd4 - l42 * dqdd4_dqd4
         - l52 * dqdd5_dqd4 - l62 * dqdd6_dqd4;
     let dqdd1_dqd4: f64 = -inv_d1 * dtau1_dqd4 - l21 * dqdd2_dqd4 - l31 * dqdd3_dqd4
         - l41 * dqdd4_dqd4 - l51 * dqdd5_dqd4 - l61 * dqdd6_dqd4;
-    let t699: f64 = l21 * dtau1_dqd5 - dtau2_dqd5;
-    let t700: f64 = l31 * dtau1_dqd5 - dtau3_dqd5 - l32 * t699;
-    let t701: f64 = l41 * dtau1_dqd5 - dtau4_dqd5 - l42 * t699 - l43 * t700;
-    let t702: f64 = l51 * dtau1_dqd5 - dtau5_dqd5 - l52 * t699 - l53 * t700 - l54 * t701;
+    let t629: f64 = l21 * dtau1_dqd5 - dtau2_dqd5;
+    let t630: f64 = l31 * dtau1_dqd5 - dtau3_dqd5 - l32 * t629;
+    let t631: f64 = l41 * dtau1_dqd5 - dtau4_dqd5 - l42 * t629 - l43 * t630;
+    let t632: f64 = l51 * dtau1_dqd5 - l52 * t629 - l53 * t630 - l54 * t631
+        - 0.427_283_020_935_4;
     let dqdd6_dqd5: f64 = dqdd6_dtau6
-        * (l61 * dtau1_dqd5 - dtau6_dqd5 - l62 * t699 - l63 * t700 - l64 * t701
-            - l65 * t702);
-    let dqdd5_dqd5: f64 = inv_d5 * t702 - l65 * dqdd6_dqd5;
-    let dqdd4_dqd5: f64 = inv_d4 * t701 - l54 * dqdd5_dqd5 - l64 * dqdd6_dqd5;
-    let dqdd3_dqd5: f64 = inv_d3 * t700 - l43 * dqdd4_dqd5 - l53 * dqdd5_dqd5
+        * (l61 * dtau1_dqd5 - dtau6_dqd5 - l62 * t629 - l63 * t630 - l64 * t631
+            - l65 * t632);
+    let dqdd5_dqd5: f64 = inv_d5 * t632 - l65 * dqdd6_dqd5;
+    let dqdd4_dqd5: f64 = inv_d4 * t631 - l54 * dqdd5_dqd5 - l64 * dqdd6_dqd5;
+    let dqdd3_dqd5: f64 = inv_d3 * t630 - l43 * dqdd4_dqd5 - l53 * dqdd5_dqd5
         - l63 * dqdd6_dqd5;
-    let dqdd2_dqd5: f64 = inv_d2 * t699 - l32 * dqdd3_dqd5 - l42 * dqdd4_dqd5
+    let dqdd2_dqd5: f64 = inv_d2 * t629 - l32 * dqdd3_dqd5 - l42 * dqdd4_dqd5
         - l52 * dqdd5_dqd5 - l62 * dqdd6_dqd5;
     let dqdd1_dqd5: f64 = -inv_d1 * dtau1_dqd5 - l21 * dqdd2_dqd5 - l31 * dqdd3_dqd5
         - l41 * dqdd4_dqd5 - l51 * dqdd5_dqd5 - l61 * dqdd6_dqd5;
-    let t703: f64 = t388 + l21 * dtau1_dqd6;
-    let t704: f64 = t388 + l31 * dtau1_dqd6 - l32 * t703;
-    let t705: f64 = l41 * dtau1_dqd6 - dtau4_dqd6 - l42 * t703 - l43 * t704;
-    let t706: f64 = t385 + l51 * dtau1_dqd6 - l52 * t703 - l53 * t704 - l54 * t705;
+    let t633: f64 = l21 * dtau1_dqd6 - dtau2_dqd6;
+    let t634: f64 = l31 * dtau1_dqd6 - dtau3_dqd6 - l32 * t633;
+    let t635: f64 = l41 * dtau1_dqd6 - dtau4_dqd6 - l42 * t633 - l43 * t634;
+    let t636: f64 = l51 * dtau1_dqd6 - dtau5_dqd6 - l52 * t633 - l53 * t634 - l54 * t635;
     let dqdd6_dqd6: f64 = dqdd6_dtau6
-        * (l61 * dtau1_dqd6 - l62 * t703 - l63 * t704 - l64 * t705 - l65 * t706
+        * (l61 * dtau1_dqd6 - l62 * t633 - l63 * t634 - l64 * t635 - l65 * t636
             - 0.215_823_253_273_2);
-    let dqdd5_dqd6: f64 = inv_d5 * t706 - l65 * dqdd6_dqd6;
-    let dqdd4_dqd6: f64 = inv_d4 * t705 - l54 * dqdd5_dqd6 - l64 * dqdd6_dqd6;
-    let dqdd3_dqd6: f64 = inv_d3 * t704 - l43 * dqdd4_dqd6 - l53 * dqdd5_dqd6
+    let dqdd5_dqd6: f64 = inv_d5 * t636 - l65 * dqdd6_dqd6;
+    let dqdd4_dqd6: f64 = inv_d4 * t635 - l54 * dqdd5_dqd6 - l64 * dqdd6_dqd6;
+    let dqdd3_dqd6: f64 = inv_d3 * t634 - l43 * dqdd4_dqd6 - l53 * dqdd5_dqd6
         - l63 * dqdd6_dqd6;
-    let dqdd2_dqd6: f64 = inv_d2 * t703 - l32 * dqdd3_dqd6 - l42 * dqdd4_dqd6
+    let dqdd2_dqd6: f64 = inv_d2 * t633 - l32 * dqdd3_dqd6 - l42 * dqdd4_dqd6
         - l52 * dqdd5_dqd6 - l62 * dqdd6_dqd6;
     let dqdd1_dqd6: f64 = -inv_d1 * dtau1_dqd6 - l21 * dqdd2_dqd6 - l31 * dqdd3_dqd6
         - l41 * dqdd4_dqd6 - l51 * dqdd5_dqd6 - l61 * dqdd6_dqd6;
-    let t707: f64 = l21 * l32 - l31;
-    let t708: f64 = l21 * l42 - l41 - l43 * t707;
-    let t709: f64 = l21 * l52 - l51 - l53 * t707 - l54 * t708;
+    let t637: f64 = l21 * l32 - l31;
+    let t638: f64 = l21 * l42 - l41 - l43 * t637;
+    let t639: f64 = l21 * l52 - l51 - l53 * t637 - l54 * t638;
     let dqdd6_dtau1: f64 = dqdd6_dtau6
-        * (l21 * l62 - l61 - l63 * t707 - l64 * t708 - l65 * t709);
-    let dqdd5_dtau1: f64 = inv_d5 * t709 - l65 * dqdd6_dtau1;
-    let dqdd4_dtau1: f64 = inv_d4 * t708 - l54 * dqdd5_dtau1 - l64 * dqdd6_dtau1;
-    let dqdd3_dtau1: f64 = inv_d3 * t707 - l43 * dqdd4_dtau1 - l53 * dqdd5_dtau1
+        * (l21 * l62 - l61 - l63 * t637 - l64 * t638 - l65 * t639);
+    let dqdd5_dtau1: f64 = inv_d5 * t639 - l65 * dqdd6_dtau1;
+    let dqdd4_dtau1: f64 = inv_d4 * t638 - l54 * dqdd5_dtau1 - l64 * dqdd6_dtau1;
+    let dqdd3_dtau1: f64 = inv_d3 * t637 - l43 * dqdd4_dtau1 - l53 * dqdd5_dtau1
         - l63 * dqdd6_dtau1;
     let dqdd2_dtau1: f64 = -l21 * inv_d2 - l32 * dqdd3_dtau1 - l42 * dqdd4_dtau1
         - l52 * dqdd5_dtau1 - l62 * dqdd6_dtau1;
     let dqdd1_dtau1: f64 = inv_d1 - l21 * dqdd2_dtau1 - l31 * dqdd3_dtau1
         - l41 * dqdd4_dtau1 - l51 * dqdd5_dtau1 - l61 * dqdd6_dtau1;
-    let t710: f64 = l32 * l43 - l42;
-    let t711: f64 = l32 * l53 - l52 - l54 * t710;
-    let dqdd6_dtau2: f64 = dqdd6_dtau6 * (l32 * l63 - l62 - l64 * t710 - l65 * t711);
-    let dqdd5_dtau2: f64 = inv_d5 * t711 - l65 * dqdd6_dtau2;
-    let dqdd4_dtau2: f64 = inv_d4 * t710 - l54 * dqdd5_dtau2 - l64 * dqdd6_dtau2;
+    let t640: f64 = l32 * l43 - l42;
+    let t641: f64 = l32 * l53 - l52 - l54 * t640;
+    let dqdd6_dtau2: f64 = dqdd6_dtau6 * (l32 * l63 - l62 - l64 * t640 - l65 * t641);
+    let dqdd5_dtau2: f64 = inv_d5 * t641 - l65 * dqdd6_dtau2;
+    let dqdd4_dtau2: f64 = inv_d4 * t640 - l54 * dqdd5_dtau2 - l64 * dqdd6_dtau2;
     let dqdd3_dtau2: f64 = -l32 * inv_d3 - l43 * dqdd4_dtau2 - l53 * dqdd5_dtau2
         - l63 * dqdd6_dtau2;
     let dqdd2_dtau2: f64 = inv_d2 - l32 * dqdd3_dtau2 - l42 * dqdd4_dtau2
         - l52 * dqdd5_dtau2 - l62 * dqdd6_dtau2;
     let dqdd1_dtau2: f64 = -l21 * dqdd2_dtau2 - l31 * dqdd3_dtau2 - l41 * dqdd4_dtau2
         - l51 * dqdd5_dtau2 - l61 * dqdd6_dtau2;
-    let t712: f64 = l43 * l54 - l53;
-    let dqdd6_dtau3: f64 = dqdd6_dtau6 * (l43 * l64 - l63 - l65 * t712);
-    let dqdd5_dtau3: f64 = inv_d5 * t712 - l65 * dqdd6_dtau3;
+    let t642: f64 = l43 * l54 - l53;
+    let dqdd6_dtau3: f64 = dqdd6_dtau6 * (l43 * l64 - l63 - l65 * t642);
+    let dqdd5_dtau3: f64 = inv_d5 * t642 - l65 * dqdd6_dtau3;
     let dqdd4_dtau3: f64 = -l43 * inv_d4 - l54 * dqdd5_dtau3 - l64 * dqdd6_dtau3;
     let dqdd3_dtau3: f64 = inv_d3 - l43 * dqdd4_dtau3 - l53 * dqdd5_dtau3
         - l63 * dqdd6_dtau3;

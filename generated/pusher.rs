@@ -2756,15 +2756,19 @@ pub fn inverse_dynamics_loaded(
 
 /// The derivatives of `inverse_dynamics` at a motion: `(∂τ/∂q, ∂τ/∂q̇)`, row `i`, column `j` the derivative of `τᵢ` by `qⱼ` (by `q̇ⱼ`): N·m/rad and N·m·s/rad (N/m, N·s/m for prismatic joints).
 ///
-/// `∂τ/∂q̈` is `M(q)` (`mass_matrix`). Viscous friction is in `∂τ/∂q̇`; Coulomb friction, `coulomb · sign(q̇)`, is constant away from `q̇ = 0` and adds nothing, at `q̇ = 0` too, where `τ` jumps and has no derivative. Exact: the torques' own expression graph, differentiated.
+/// `∂τ/∂q̈` is `M(q)` (`mass_matrix`). Viscous friction is in `∂τ/∂q̇`; Coulomb friction, `coulomb · sign(q̇)`, is constant away from `q̇ = 0` and adds nothing, at `q̇ = 0` too, where `τ` jumps and has no derivative. Exact: the torques' own expression graph differentiated, or, where it takes fewer operations, `∂τ/∂q̇ = 2C(q, q̇) + diag(viscous)` from the Christoffel symbols of `M`.
 ///
 /// Steps:
 /// 1. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
 /// 2. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
 /// 3. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
-/// 4. `∂τ/∂qⱼ` and `∂τ/∂q̇ⱼ` by differentiating the torques' graph, each derivative named after what it differentiates (`dtau1_dq2`, `dw3z_dqd1`).
+/// 4. `∂τ/∂qⱼ` by differentiating the torques' graph, each derivative named after what it differentiates (`dtau1_dq2`, `dw3z_dq1`).
+/// 5. Each joint frame in the one before it: its placement, then its joint's motion.
+/// 6. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
+/// 7. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
+/// 8. `∂τ/∂q̇ = 2C + diag(viscous)`: `∂M/∂qₖ` by differentiating the graph of `M`, the Christoffel symbols `∂M_ij/∂q_k + ∂M_ik/∂q_j − ∂M_jk/∂q_i` contracted with `q̇`, and the viscous friction on the diagonal (`dtau1_dqd2`).
 ///
-/// Computed in the unrolled Newton–Euler (2311 mul, 1637 add, 0 div, 6 trig).
+/// Computed in the unrolled recursion (2155 mul, 1714 add, 0 div, 6 trig; the unrolled Newton–Euler would take 2311 mul, 1637 add, 0 div, 6 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -2788,7 +2792,7 @@ pub fn inverse_dynamics_derivatives(
     ]);
     let t1: f64 = 0.1 * qd[0] * qd[0];
     let a2z: f64 = 0.1 * qdd[0];
-    let ddw2y_dqd2: f64 = s2 * qd[0];
+    let w2x: f64 = -s2 * qd[0];
     let t2: f64 = c2 * qd[0];
     let t3: f64 = s2 * qdd[0];
     let t4: f64 = c2 * t1;
@@ -2797,7 +2801,7 @@ pub fn inverse_dynamics_derivatives(
     let a2y: f64 = s2 * t1 - 9.81 * c2;
     let t6: f64 = qd[1] * t2;
     let dw2x: f64 = -t3 - t6;
-    let dw2y: f64 = qd[1] * ddw2y_dqd2 - c2 * qdd[0];
+    let dw2y: f64 = -c2 * qdd[0] - qd[1] * w2x;
     let t7: f64 = c3 * t2;
     let t8: f64 = s3 * qd[1];
     let w3x: f64 = t8 - t7;
@@ -2810,7 +2814,7 @@ pub fn inverse_dynamics_derivatives(
     let a3x: f64 = t12 + t13;
     let a3y: f64 = c3 * a2z - s3 * a2y;
     let t14: f64 = qd[2] * w3y;
-    let w3z: f64 = qd[2] - ddw2y_dqd2;
+    let w3z: f64 = qd[2] + w2x;
     let dw3x: f64 = t9 + t10 + t14;
     let dw3y: f64 = t11 - qd[2] * w3x;
     let dw3z: f64 = qdd[2] + dw2x;
@@ -2906,46 +2910,46 @@ pub fn inverse_dynamics_derivatives(
     let idw7z: f64 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * dw7y
         + 0.001_374_660_414_245_979 * dw7z;
     let iw7x: f64 = 0.001_621_477_704_477_050_3 * w7x;
-    let t55: f64 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * w7z;
-    let iw7y: f64 = 0.000_281_902_596_986_361_9 * w7y + t55;
+    let iw7y: f64 = 0.000_281_902_596_986_361_9 * w7y
+        + 0.000_000_000_000_000_000_013_552_527_156_068_805 * w7z;
     let iw7z: f64 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * w7y
         + 0.001_374_660_414_245_979 * w7z;
-    let t56: f64 = w7y * iw7z;
+    let t55: f64 = w7y * iw7z;
     let n7z: f64 = idw7z + w7x * iw7y - w7y * iw7x;
-    let n7x: f64 = idw7x + t56 - w7z * iw7y - 0.005_026_548_245_743_671 * ac7y;
+    let n7x: f64 = idw7x + t55 - w7z * iw7y - 0.005_026_548_245_743_671 * ac7y;
     let n7y: f64 = idw7y + w7z * iw7x - w7x * iw7z + 0.005_026_548_245_743_671 * ac7x;
-    let t57: f64 = c7 * f7x;
-    let t58: f64 = -s7 * f7y;
-    let t59: f64 = s7 * f7x;
-    let t60: f64 = c7 * f7y;
-    let t61: f64 = c7 * n7x;
-    let t62: f64 = -s7 * n7y;
-    let t63: f64 = s7 * n7x;
-    let t64: f64 = c7 * n7y;
-    let t65: f64 = 0.005_026_548_245_743_67 * a6y;
+    let t56: f64 = c7 * f7x;
+    let t57: f64 = -s7 * f7y;
+    let t58: f64 = s7 * f7x;
+    let t59: f64 = c7 * f7y;
+    let t60: f64 = c7 * n7x;
+    let t61: f64 = -s7 * n7y;
+    let t62: f64 = s7 * n7x;
+    let t63: f64 = c7 * n7y;
+    let t64: f64 = 0.005_026_548_245_743_67 * a6y;
     let idw6x: f64 = 0.000_001_338_318_470_429_252 * dw6x;
     let idw6y: f64 = 0.000_001_338_318_470_429_252 * dw6y;
     let idw6z: f64 = 0.000_000_238_761_041_672_824_3 * dw6z;
     let iw6x: f64 = 0.000_001_338_318_470_429_252 * w6x;
     let iw6y: f64 = 0.000_001_338_318_470_429_252 * w6y;
     let iw6z: f64 = 0.000_000_238_761_041_672_824_3 * w6z;
-    let t66: f64 = w6y * iw6z;
-    let t67: f64 = w6z * iw6y;
+    let t65: f64 = w6y * iw6z;
+    let t66: f64 = w6z * iw6y;
     let f6x: f64 = f7z + 0.005_026_548_245_743_67 * a6x;
-    let f6y: f64 = t57 + t58 + t65;
-    let f6z: f64 = t59 + t60 + 0.005_026_548_245_743_67 * a6z;
-    let n6x: f64 = n7z + idw6x + t66 - t67;
-    let n6y: f64 = t61 + t62 + idw6y + w6z * iw6x - w6x * iw6z;
-    let n6z: f64 = t63 + t64 + idw6z + w6x * iw6y - w6y * iw6x;
-    let t68: f64 = c6 * f6x;
-    let t69: f64 = -s6 * f6y;
-    let t70: f64 = s6 * f6x;
-    let t71: f64 = c6 * f6y;
-    let t72: f64 = t70 + t71;
-    let t73: f64 = c6 * n6x;
-    let t74: f64 = -s6 * n6y;
-    let t75: f64 = s6 * n6x;
-    let t76: f64 = c6 * n6y;
+    let f6y: f64 = t56 + t57 + t64;
+    let f6z: f64 = t58 + t59 + 0.005_026_548_245_743_67 * a6z;
+    let n6x: f64 = n7z + idw6x + t65 - t66;
+    let n6y: f64 = t60 + t61 + idw6y + w6z * iw6x - w6x * iw6z;
+    let n6z: f64 = t62 + t63 + idw6z + w6x * iw6y - w6y * iw6x;
+    let t67: f64 = c6 * f6x;
+    let t68: f64 = -s6 * f6y;
+    let t69: f64 = s6 * f6x;
+    let t70: f64 = c6 * f6y;
+    let t71: f64 = t69 + t70;
+    let t72: f64 = c6 * n6x;
+    let t73: f64 = -s6 * n6y;
+    let t74: f64 = s6 * n6x;
+    let t75: f64 = c6 * n6y;
     let ac5x: f64 = a5x + 0.132_104_840_074_462_7 * u5_13;
     let ac5y: f64 = a5y + 0.132_104_840_074_462_7 * u5_23;
     let ac5z: f64 = a4x - 0.132_104_840_074_462_7 * t35;
@@ -2955,44 +2959,44 @@ pub fn inverse_dynamics_derivatives(
     let iw5x: f64 = 0.011_625_140_195_746_547 * w5x;
     let iw5y: f64 = 0.011_625_140_195_746_547 * w5y;
     let iw5z: f64 = 0.001_030_833_518_662_824_2 * w5z;
-    let t77: f64 = w5y * iw5z;
-    let t78: f64 = w5z * iw5y;
-    let f5x: f64 = t72 + 0.928_183_549_503_104_3 * ac5x;
+    let t76: f64 = w5y * iw5z;
+    let t77: f64 = w5z * iw5y;
+    let f5x: f64 = t71 + 0.928_183_549_503_104_3 * ac5x;
     let f5y: f64 = f6z + 0.928_183_549_503_104_3 * ac5y;
-    let f5z: f64 = t68 + t69 + 0.928_183_549_503_104_3 * ac5z;
-    let n5x: f64 = t75 + t76 - 0.321 * f6z + idw5x + t77 - t78
+    let f5z: f64 = t67 + t68 + 0.928_183_549_503_104_3 * ac5z;
+    let n5x: f64 = t74 + t75 - 0.321 * f6z + idw5x + t76 - t77
         - 0.122_617_539_366_854_72 * ac5y;
-    let n5y: f64 = n6z + 0.321 * t72 + idw5y + w5z * iw5x - w5x * iw5z
+    let n5y: f64 = n6z + 0.321 * t71 + idw5y + w5z * iw5x - w5x * iw5z
         + 0.122_617_539_366_854_72 * ac5x;
-    let n5z: f64 = t73 + t74 + idw5z + w5x * iw5y - w5y * iw5x;
-    let t79: f64 = c5 * f5x;
-    let t80: f64 = -s5 * f5y;
-    let t81: f64 = s5 * f5x;
-    let t82: f64 = c5 * f5y;
-    let t83: f64 = c5 * n5x;
-    let t84: f64 = -s5 * n5y;
-    let t85: f64 = s5 * n5x;
-    let t86: f64 = c5 * n5y;
-    let t87: f64 = 0.407_150_407_905_237_15 * a4y;
+    let n5z: f64 = t72 + t73 + idw5z + w5x * iw5y - w5y * iw5x;
+    let t78: f64 = c5 * f5x;
+    let t79: f64 = -s5 * f5y;
+    let t80: f64 = s5 * f5x;
+    let t81: f64 = c5 * f5y;
+    let t82: f64 = c5 * n5x;
+    let t83: f64 = -s5 * n5y;
+    let t84: f64 = s5 * n5x;
+    let t85: f64 = c5 * n5y;
+    let t86: f64 = 0.407_150_407_905_237_15 * a4y;
     let idw4x: f64 = 0.000_883_968_774_496_481_5 * dw4x;
     let idw4y: f64 = 0.000_883_968_774_496_481_5 * dw4y;
     let idw4z: f64 = 0.000_635_154_636_332_17 * dw4z;
     let iw4x: f64 = 0.000_883_968_774_496_481_5 * w4x;
     let iw4y: f64 = 0.000_883_968_774_496_481_5 * w4y;
     let iw4z: f64 = 0.000_635_154_636_332_17 * w4z;
-    let t88: f64 = w4y * iw4z;
-    let t89: f64 = w4z * iw4y;
+    let t87: f64 = w4y * iw4z;
+    let t88: f64 = w4z * iw4y;
     let f4x: f64 = f5z + 0.407_150_407_905_237_15 * a4x;
-    let f4y: f64 = t79 + t80 + t87;
-    let f4z: f64 = t81 + t82 + 0.407_150_407_905_237_15 * a4z;
-    let n4x: f64 = n5z + idw4x + t88 - t89;
-    let n4y: f64 = t83 + t84 + idw4y + w4z * iw4x - w4x * iw4z;
-    let n4z: f64 = t85 + t86 + idw4z + w4x * iw4y - w4y * iw4x;
-    let t90: f64 = s4 * f4x + c4 * f4y;
-    let t91: f64 = c4 * n4x;
-    let t92: f64 = -s4 * n4y;
-    let t93: f64 = s4 * n4x;
-    let t94: f64 = c4 * n4y;
+    let f4y: f64 = t78 + t79 + t86;
+    let f4z: f64 = t80 + t81 + 0.407_150_407_905_237_15 * a4z;
+    let n4x: f64 = n5z + idw4x + t87 - t88;
+    let n4y: f64 = t82 + t83 + idw4y + w4z * iw4x - w4x * iw4z;
+    let n4z: f64 = t84 + t85 + idw4z + w4x * iw4y - w4y * iw4x;
+    let t89: f64 = s4 * f4x + c4 * f4y;
+    let t90: f64 = c4 * n4x;
+    let t91: f64 = -s4 * n4y;
+    let t92: f64 = s4 * n4x;
+    let t93: f64 = c4 * n4y;
     let ac3x: f64 = a3x + 0.190_029_325_513_196_48 * u3_13;
     let ac3y: f64 = a3y + 0.190_029_325_513_196_48 * u3_23;
     let idw3x: f64 = 0.036_631_873_645_480_16 * dw3x;
@@ -3001,64 +3005,271 @@ pub fn inverse_dynamics_derivatives(
     let iw3x: f64 = 0.036_631_873_645_480_16 * w3x;
     let iw3y: f64 = 0.036_631_873_645_480_16 * w3y;
     let iw3z: f64 = 0.002_850_454_979_196_319_6 * w3z;
-    let t95: f64 = w3y * iw3z;
-    let t96: f64 = w3z * iw3y;
-    let f3x: f64 = t90 + 1.714_052_951_798_591_2 * ac3x;
+    let t94: f64 = w3y * iw3z;
+    let t95: f64 = w3z * iw3y;
+    let f3x: f64 = t89 + 1.714_052_951_798_591_2 * ac3x;
     let f3y: f64 = f4z + 1.714_052_951_798_591_2 * ac3y;
-    let n3x: f64 = t93 + t94 - 0.4 * f4z + idw3x + t95 - t96
+    let n3x: f64 = t92 + t93 - 0.4 * f4z + idw3x + t94 - t95
         - 0.325_720_326_324_189_8 * ac3y;
-    let n3y: f64 = n4z + 0.4 * t90 + idw3y + w3z * iw3x - w3x * iw3z
+    let n3y: f64 = n4z + 0.4 * t89 + idw3y + w3z * iw3x - w3x * iw3z
         + 0.325_720_326_324_189_8 * ac3x;
-    let n3z: f64 = t91 + t92 + idw3z + w3x * iw3y - w3y * iw3x;
-    let t97: f64 = c3 * n3x;
-    let t98: f64 = -s3 * n3y;
+    let n3z: f64 = t90 + t91 + idw3z + w3x * iw3y - w3y * iw3x;
+    let t96: f64 = c3 * n3x;
+    let t97: f64 = -s3 * n3y;
     let idw2x: f64 = 0.038_013_271_108_436_51 * dw2x;
     let idw2y: f64 = 0.038_013_271_108_436_51 * dw2y;
-    let didw2y_dqd2: f64 = 0.038_013_271_108_436_51 * ddw2y_dqd2;
-    let t99: f64 = 0.038_013_271_108_436_51 * t2;
     let iw2z: f64 = 0.014_451_326_206_513_055 * qd[1];
-    let t100: f64 = t2 * iw2z;
-    let t101: f64 = qd[1] * t99;
-    let t102: f64 = idw2y + ddw2y_dqd2 * iw2z - qd[1] * didw2y_dqd2;
-    let n2x: f64 = n3z + idw2x + t101 - t100;
-    let n2y: f64 = t97 + t98 + t102;
+    let t98: f64 = t2 * iw2z;
+    let t99: f64 = qd[1] * 0.038_013_271_108_436_51 * t2;
+    let t100: f64 = idw2y + qd[1] * 0.038_013_271_108_436_51 * w2x - w2x * iw2z;
+    let n2x: f64 = n3z + idw2x + t99 - t98;
+    let n2y: f64 = t96 + t97 + t100;
+    let t101: f64 = 0.001_759_191_355_045_37 * c7;
+    let t102: f64 = 0.000_419_616_247_554_681_66 * s7;
+    let t103: f64 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * s7;
+    let t104: f64 = 0.001_759_191_355_045_37 * s7;
+    let t105: f64 = 0.000_419_616_247_554_681_66 * c7;
+    let m67: f64 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * c7;
+    let t106: f64 = c7 * t101;
+    let t107: f64 = s7 * t102;
+    let ir7_22: f64 = t106 + t107;
+    let t108: f64 = s7 * t101;
+    let t109: f64 = c7 * t102;
+    let ir7_23: f64 = t108 - t109;
+    let t110: f64 = c7 * t104;
+    let t111: f64 = s7 * t105;
+    let t112: f64 = t110 - t111;
+    let t113: f64 = s7 * t104;
+    let t114: f64 = c7 * t105;
+    let ir7_33: f64 = t113 + t114;
+    let ic6_22: f64 = ir7_22 + 0.000_001_338_318_470_429_252;
+    let ic6_33: f64 = ir7_33 + 0.000_000_238_761_041_672_824_3;
+    let hr6x: f64 = 0.005_026_548_245_743_671 * s6;
+    let hr6z: f64 = 0.005_026_548_245_743_671 * c6;
+    let t115: f64 = 0.001_375_998_732_716_408_4 * s6;
+    let t116: f64 = c6 * t103;
+    let t117: f64 = t115 - t116;
+    let t118: f64 = s6 * t103;
+    let t119: f64 = c6 * ic6_22;
+    let t120: f64 = t119 - t118;
+    let dm57_dq7: f64 = s6 * m67;
+    let t121: f64 = c6 * ir7_23;
+    let ir6_12: f64 = dm57_dq7 + t121;
+    let t122: f64 = t118 + 0.001_375_998_732_716_408_4 * c6;
+    let t123: f64 = -t116 - s6 * ic6_22;
+    let dn7at5x_dq7: f64 = -c6 * m67;
+    let m56: f64 = -dn7at5x_dq7 - s6 * ir7_23;
+    let t124: f64 = s6 * t117;
+    let t125: f64 = c6 * t120;
+    let ir6_11: f64 = t124 + t125;
+    let t126: f64 = c6 * t117;
+    let t127: f64 = -s6 * t120;
+    let ir6_13: f64 = t126 + t127;
+    let t128: f64 = c6 * t112;
+    let t129: f64 = dm57_dq7 + t128;
+    let ir6_23: f64 = -dn7at5x_dq7 - s6 * t112;
+    let t130: f64 = s6 * t122;
+    let t131: f64 = c6 * t123;
+    let t132: f64 = c6 * t122;
+    let t133: f64 = s6 * t123;
+    let ir6_33: f64 = t132 - t133;
+    let t134: f64 = 0.003_227_043_973_767_436_7 * c6;
+    let dn6at5y_dq6: f64 = -0.001_613_521_986_883_718_3 * s6;
+    let ic5_13: f64 = ir6_13 + dn6at5y_dq6;
+    let t135: f64 = t130 + t131 + dn6at5y_dq6;
+    let hc5z: f64 = hr6z + 0.183_124_613_874_994_15;
+    let ic5_11: f64 = ir6_11 + t134 + 0.047_246_281_541_241_775;
+    let ic5_22: f64 = ic6_33 + t134 + 0.047_246_281_541_241_775;
+    let ic5_33: f64 = ir6_33 + 0.001_030_833_518_662_824_2;
+    let hr5y: f64 = c5 * hr6x;
+    let hr5z: f64 = s5 * hr6x;
+    let t136: f64 = c5 * ic5_11 - s5 * t129;
+    let t137: f64 = c5 * ir6_12;
+    let t138: f64 = t137 - s5 * ic5_22;
+    let t139: f64 = -s5 * ir6_23;
+    let n5at4y: f64 = c5 * ic5_13 + t139;
+    let t140: f64 = s5 * ic5_11;
+    let t141: f64 = c5 * t129;
+    let t142: f64 = t140 + t141;
+    let t143: f64 = s5 * ir6_12;
+    let t144: f64 = c5 * ic5_22;
+    let t145: f64 = t143 + t144;
+    let t146: f64 = s5 * ic5_13;
+    let t147: f64 = c5 * ir6_23;
+    let m45: f64 = t146 + t147;
+    let t148: f64 = s5 * m56;
+    let ir5_12: f64 = c5 * t135 - t148;
+    let t149: f64 = s5 * t135;
+    let t150: f64 = c5 * m56;
+    let ir5_13: f64 = t149 + t150;
+    let t151: f64 = c5 * t136;
+    let t152: f64 = s5 * t138;
+    let ir5_22: f64 = t151 - t152;
+    let t153: f64 = s5 * t136;
+    let t154: f64 = c5 * t138;
+    let ir5_23: f64 = t153 + t154;
+    let t155: f64 = c5 * t142;
+    let t156: f64 = -s5 * t145;
+    let t157: f64 = t155 + t156;
+    let t158: f64 = s5 * t142;
+    let t159: f64 = c5 * t145;
+    let ir5_33: f64 = t158 + t159;
+    let ic4_11: f64 = ic5_33 + 0.000_883_968_774_496_481_5;
+    let ic4_22: f64 = ir5_22 + 0.000_883_968_774_496_481_5;
+    let ic4_33: f64 = ir5_33 + 0.000_635_154_636_332_17;
+    let t160: f64 = s4 * hc5z;
+    let t161: f64 = c4 * hr5y;
+    let hr4x: f64 = t160 + t161;
+    let hr4z: f64 = c4 * hc5z - s4 * hr5y;
+    let t162: f64 = s4 * ic4_11;
+    let t163: f64 = c4 * n5at4y;
+    let t164: f64 = t162 + t163;
+    let t165: f64 = s4 * ir5_12;
+    let t166: f64 = c4 * ic4_22;
+    let t167: f64 = t165 + t166;
+    let t168: f64 = s4 * ir5_13;
+    let t169: f64 = c4 * ir5_23;
+    let ir4_12: f64 = t168 + t169;
+    let t170: f64 = s4 * n5at4y;
+    let t171: f64 = c4 * ic4_11 - t170;
+    let t172: f64 = c4 * ir5_12;
+    let t173: f64 = t172 - s4 * ic4_22;
+    let m34: f64 = c4 * ir5_13 - s4 * ir5_23;
+    let t174: f64 = s4 * t164;
+    let t175: f64 = c4 * t167;
+    let ir4_11: f64 = t174 + t175;
+    let t176: f64 = c4 * t164;
+    let t177: f64 = -s4 * t167;
+    let ir4_13: f64 = t176 + t177;
+    let t178: f64 = s4 * m45;
+    let t179: f64 = c4 * t157;
+    let t180: f64 = t178 + t179;
+    let ir4_23: f64 = c4 * m45 - s4 * t157;
+    let t181: f64 = s4 * t171;
+    let t182: f64 = c4 * t173;
+    let t183: f64 = c4 * t171;
+    let t184: f64 = s4 * t173;
+    let ir4_33: f64 = t183 - t184;
+    let t185: f64 = 0.8 * hr4z;
+    let t186: f64 = -0.4 * hr4x;
+    let ic3_13: f64 = ir4_13 + t186;
+    let t187: f64 = 0.4 * hr5z;
+    let ic3_23: f64 = ir4_23 - t187;
+    let t188: f64 = t181 + t182 + t186;
+    let t189: f64 = m34 - t187;
+    let hc3z: f64 = hr4z + 0.935_252_132_973_681_5;
+    let ic3_11: f64 = ir4_11 + t185 + 0.342_341_010_222_600_9;
+    let ic3_22: f64 = ic4_33 + t185 + 0.342_341_010_222_600_9;
+    let ic3_33: f64 = ir4_33 + 0.002_850_454_979_196_319_6;
+    let hr3y: f64 = c3 * hr4x - s3 * hr5z;
+    let t190: f64 = c3 * ic3_11 - s3 * t180;
+    let t191: f64 = c3 * ir4_12;
+    let t192: f64 = t191 - s3 * ic3_22;
+    let n3at2y: f64 = c3 * ic3_13 - s3 * ic3_23;
+    let t193: f64 = s3 * ic3_11;
+    let t194: f64 = c3 * t180;
+    let t195: f64 = s3 * ir4_12;
+    let t196: f64 = c3 * ic3_22;
+    let ir3_12: f64 = c3 * t188 - s3 * t189;
+    let t197: f64 = s3 * t188;
+    let t198: f64 = c3 * t189;
+    let ir3_13: f64 = t197 + t198;
+    let t199: f64 = c3 * t190;
+    let t200: f64 = -s3 * t192;
+    let ir3_22: f64 = t199 + t200;
+    let t201: f64 = s3 * t190;
+    let t202: f64 = c3 * t192;
+    let ir3_23: f64 = t201 + t202;
+    let ic2_11: f64 = ic3_33 + 0.038_013_271_108_436_51;
+    let ic2_22: f64 = ir3_22 + 0.038_013_271_108_436_51;
+    let hr2z: f64 = -s2 * hc3z - c2 * hr3y;
+    let t203: f64 = s2 * n3at2y;
+    let t204: f64 = -s2 * ir3_12;
+    let t205: f64 = -c3 * hr5z;
+    let f3at2y: f64 = t205 - s3 * hr4x;
+    let f4at3z: f64 = -t160 - t161;
+    let t206: f64 = 0.4 * hr4z;
+    let n4at3y: f64 = ic4_33 + t206;
+    let f4at2y: f64 = c3 * hr4z;
+    let n4at2y: f64 = t191 - s3 * n4at3y;
+    let f4at1x: f64 = c2 * f4at3z - s2 * f4at2y;
+    let t207: f64 = c4 * hr5z;
+    let f5at3z: f64 = s4 * hr5z;
+    let t208: f64 = s4 * ic5_33;
+    let m35: f64 = c4 * ic5_33 - t170;
+    let t209: f64 = -0.4 * hr5y;
+    let t210: f64 = 0.4 * t207;
+    let n5at3x: f64 = t163 + t208 + t209;
+    let n5at3y: f64 = m45 - t210;
+    let f5at2y: f64 = -c3 * t207 - s3 * hr5y;
+    let n5at2y: f64 = c3 * n5at3x - s3 * n5at3y;
+    let f5at1x: f64 = c2 * f5at3z - s2 * f5at2y;
+    let t211: f64 = 0.001_613_521_986_883_718_3 * c6;
+    let n6at5y: f64 = ic6_33 + t211;
+    let f6at4y: f64 = c5 * hr6z;
+    let f6at4z: f64 = s5 * hr6z;
+    let n6at4y: f64 = t137 - s5 * n6at5y;
+    let t212: f64 = c5 * n6at5y;
+    let m46: f64 = t143 + t212;
+    let f6at3x: f64 = c4 * f6at4y - s4 * hr6x;
+    let f6at3z: f64 = -c4 * hr6x - s4 * f6at4y;
+    let t213: f64 = s4 * m56;
+    let t214: f64 = c4 * n6at4y;
+    let m36: f64 = c4 * m56 - s4 * n6at4y;
+    let t215: f64 = -0.4 * f6at4z;
+    let t216: f64 = 0.4 * f6at3x;
+    let n6at3x: f64 = t213 + t214 + t215;
+    let n6at3y: f64 = m46 + t216;
+    let f6at2y: f64 = c3 * f6at3x - s3 * f6at4z;
+    let n6at2y: f64 = c3 * n6at3x - s3 * n6at3y;
+    let f6at1x: f64 = c2 * f6at3z - s2 * f6at2y;
+    let t217: f64 = 0.001_374_660_414_245_979 * s6;
+    let n7at5x: f64 = t217 - t116;
+    let m57: f64 = t118 + 0.001_374_660_414_245_979 * c6;
+    let n7at4y: f64 = c5 * n7at5x - s5 * m67;
+    let t218: f64 = s5 * n7at5x;
+    let t219: f64 = c5 * m67;
+    let m47: f64 = t218 + t219;
+    let t220: f64 = s4 * m57;
+    let t221: f64 = c4 * n7at4y;
+    let n7at3x: f64 = t220 + t221;
+    let m37: f64 = c4 * m57 - s4 * n7at4y;
+    let n7at2y: f64 = c3 * n7at3x - s3 * m47;
     let da2y_dq2: f64 = t4 + t5;
     let ddw2y_dq2: f64 = t3 + t6;
-    let dw3x_dq2: f64 = c3 * ddw2y_dqd2;
-    let dw3y_dq2: f64 = -s3 * ddw2y_dqd2;
+    let dw3x_dq2: f64 = -c3 * w2x;
+    let t222: f64 = -s3 * w2x;
     let da3x_dq2: f64 = c3 * da2y_dq2;
     let da3y_dq2: f64 = -s3 * da2y_dq2;
-    let ddw3x_dq2: f64 = c3 * ddw2y_dq2 + qd[2] * dw3y_dq2;
+    let ddw3x_dq2: f64 = c3 * ddw2y_dq2 - qd[2] * t222;
     let ddw3y_dq2: f64 = -s3 * ddw2y_dq2 - qd[2] * dw3x_dq2;
     let du3_13_dq2: f64 = ddw3y_dq2 + w3z * dw3x_dq2 - t2 * w3x;
-    let du3_23_dq2: f64 = w3z * dw3y_dq2 - t2 * w3y - ddw3x_dq2;
-    let t103: f64 = da3x_dq2 + 0.4 * du3_13_dq2;
+    let du3_23_dq2: f64 = -w3z * t222 - t2 * w3y - ddw3x_dq2;
+    let t223: f64 = da3x_dq2 + 0.4 * du3_13_dq2;
     let da4z_dq2: f64 = da3y_dq2 + 0.4 * du3_23_dq2;
-    let t104: f64 = a2y - 0.4 * (2.0 * w3x * dw3x_dq2 + 2.0 * w3y * dw3y_dq2);
-    let t105: f64 = -c4 * t2;
-    let dw4x_dq2: f64 = t105 + s4 * dw3x_dq2;
-    let t106: f64 = s4 * t2;
-    let dw4y_dq2: f64 = t106 + c4 * dw3x_dq2;
-    let da4x_dq2: f64 = c4 * t104 + s4 * t103;
-    let da4y_dq2: f64 = c4 * t103 - s4 * t104;
+    let t224: f64 = a2y - 0.4 * (2.0 * w3x * dw3x_dq2 - 2.0 * w3y * t222);
+    let dw4x_dq2: f64 = s4 * dw3x_dq2 - c4 * t2;
+    let dw4y_dq2: f64 = s4 * t2 + c4 * dw3x_dq2;
+    let da4x_dq2: f64 = c4 * t224 + s4 * t223;
+    let da4y_dq2: f64 = c4 * t223 - s4 * t224;
     let ddw4x_dq2: f64 = c4 * dw2y + s4 * ddw3x_dq2 + qd[3] * dw4y_dq2;
     let ddw4y_dq2: f64 = c4 * ddw3x_dq2 - s4 * dw2y - qd[3] * dw4x_dq2;
-    let dw5x_dq2: f64 = c5 * dw4y_dq2 + s5 * dw3y_dq2;
-    let dw5y_dq2: f64 = c5 * dw3y_dq2 - s5 * dw4y_dq2;
+    let dw5x_dq2: f64 = c5 * dw4y_dq2 - s5 * t222;
+    let dw5y_dq2: f64 = -s5 * dw4y_dq2 - c5 * t222;
     let da5x_dq2: f64 = c5 * da4y_dq2 + s5 * da4z_dq2;
     let da5y_dq2: f64 = c5 * da4z_dq2 - s5 * da4y_dq2;
     let ddw5x_dq2: f64 = c5 * ddw4y_dq2 + s5 * ddw3y_dq2 + qd[4] * dw5y_dq2;
     let ddw5y_dq2: f64 = c5 * ddw3y_dq2 - s5 * ddw4y_dq2 - qd[4] * dw5x_dq2;
     let du5_13_dq2: f64 = ddw5y_dq2 + w5z * dw5x_dq2 + w5x * dw4x_dq2;
     let du5_23_dq2: f64 = w5z * dw5y_dq2 + w5y * dw4x_dq2 - ddw5x_dq2;
-    let t107: f64 = 2.0 * w5x * dw5x_dq2 + 2.0 * w5y * dw5y_dq2;
-    let t108: f64 = da5x_dq2 + 0.321 * du5_13_dq2;
+    let t225: f64 = 2.0 * w5x * dw5x_dq2 + 2.0 * w5y * dw5y_dq2;
+    let t226: f64 = da5x_dq2 + 0.321 * du5_13_dq2;
     let da6z_dq2: f64 = da5y_dq2 + 0.321 * du5_23_dq2;
-    let t109: f64 = da4x_dq2 - 0.321 * t107;
+    let t227: f64 = da4x_dq2 - 0.321 * t225;
     let dw6x_dq2: f64 = c6 * dw4x_dq2 + s6 * dw5x_dq2;
     let dw6y_dq2: f64 = c6 * dw5x_dq2 - s6 * dw4x_dq2;
-    let da6x_dq2: f64 = c6 * t109 + s6 * t108;
-    let da6y_dq2: f64 = c6 * t108 - s6 * t109;
+    let da6x_dq2: f64 = c6 * t227 + s6 * t226;
+    let da6y_dq2: f64 = c6 * t226 - s6 * t227;
     let ddw6x_dq2: f64 = c6 * ddw4x_dq2 + s6 * ddw5x_dq2 + qd[5] * dw6y_dq2;
     let ddw6y_dq2: f64 = c6 * ddw5x_dq2 - s6 * ddw4x_dq2 - qd[5] * dw6x_dq2;
     let dw7x_dq2: f64 = c7 * dw6y_dq2 + s7 * dw5y_dq2;
@@ -3109,24 +3320,24 @@ pub fn inverse_dynamics_derivatives(
         + w6z * diw6x_dq2 - (iw6z * dw6x_dq2 + w6x * diw6z_dq2);
     let dtau6_dq2: f64 = s7 * dn7x_dq2 + c7 * dn7y_dq2 + didw6z_dq2 + iw6y * dw6x_dq2
         + w6x * diw6y_dq2 - (iw6x * dw6y_dq2 + w6y * diw6x_dq2);
-    let t110: f64 = s6 * df6x_dq2 + c6 * df6y_dq2;
+    let t228: f64 = s6 * df6x_dq2 + c6 * df6y_dq2;
     let dac5x_dq2: f64 = da5x_dq2 + 0.132_104_840_074_462_7 * du5_13_dq2;
     let dac5y_dq2: f64 = da5y_dq2 + 0.132_104_840_074_462_7 * du5_23_dq2;
-    let dac5z_dq2: f64 = da4x_dq2 - 0.132_104_840_074_462_7 * t107;
+    let dac5z_dq2: f64 = da4x_dq2 - 0.132_104_840_074_462_7 * t225;
     let didw5x_dq2: f64 = 0.011_625_140_195_746_547 * ddw5x_dq2;
     let didw5y_dq2: f64 = 0.011_625_140_195_746_547 * ddw5y_dq2;
     let didw5z_dq2: f64 = 0.001_030_833_518_662_824_2 * ddw4x_dq2;
     let diw5x_dq2: f64 = 0.011_625_140_195_746_547 * dw5x_dq2;
     let diw5y_dq2: f64 = 0.011_625_140_195_746_547 * dw5y_dq2;
     let diw5z_dq2: f64 = 0.001_030_833_518_662_824_2 * dw4x_dq2;
-    let df5x_dq2: f64 = t110 + 0.928_183_549_503_104_3 * dac5x_dq2;
+    let df5x_dq2: f64 = t228 + 0.928_183_549_503_104_3 * dac5x_dq2;
     let df5y_dq2: f64 = df6z_dq2 + 0.928_183_549_503_104_3 * dac5y_dq2;
     let df5z_dq2: f64 = c6 * df6x_dq2 - s6 * df6y_dq2
         + 0.928_183_549_503_104_3 * dac5z_dq2;
     let dn5x_dq2: f64 = s6 * dn6x_dq2 + c6 * dn6y_dq2 - 0.321 * df6z_dq2 + didw5x_dq2
         + iw5z * dw5y_dq2 + w5y * diw5z_dq2 - (iw5y * dw4x_dq2 + w5z * diw5y_dq2)
         - 0.122_617_539_366_854_72 * dac5y_dq2;
-    let dn5y_dq2: f64 = dtau6_dq2 + 0.321 * t110 + didw5y_dq2 + iw5x * dw4x_dq2
+    let dn5y_dq2: f64 = dtau6_dq2 + 0.321 * t228 + didw5y_dq2 + iw5x * dw4x_dq2
         + w5z * diw5x_dq2 - (iw5z * dw5x_dq2 + w5x * diw5z_dq2)
         + 0.122_617_539_366_854_72 * dac5x_dq2;
     let dtau5_dq2: f64 = c6 * dn6x_dq2 - s6 * dn6y_dq2 + didw5z_dq2 + iw5y * dw5x_dq2
@@ -3136,41 +3347,41 @@ pub fn inverse_dynamics_derivatives(
     let didw4z_dq2: f64 = 0.000_635_154_636_332_17 * ddw3y_dq2;
     let diw4x_dq2: f64 = 0.000_883_968_774_496_481_5 * dw4x_dq2;
     let diw4y_dq2: f64 = 0.000_883_968_774_496_481_5 * dw4y_dq2;
-    let t111: f64 = -0.000_635_154_636_332_17 * dw3y_dq2;
+    let t229: f64 = 0.000_635_154_636_332_17 * t222;
     let df4x_dq2: f64 = df5z_dq2 + 0.407_150_407_905_237_15 * da4x_dq2;
     let df4y_dq2: f64 = c5 * df5x_dq2 - s5 * df5y_dq2
         + 0.407_150_407_905_237_15 * da4y_dq2;
     let df4z_dq2: f64 = s5 * df5x_dq2 + c5 * df5y_dq2
         + 0.407_150_407_905_237_15 * da4z_dq2;
-    let dn4x_dq2: f64 = dtau5_dq2 + didw4x_dq2 + iw4z * dw4y_dq2 - w4y * t111
-        - (iw4y * dw3y_dq2 + w4z * diw4y_dq2);
-    let dn4y_dq2: f64 = c5 * dn5x_dq2 - s5 * dn5y_dq2 + didw4y_dq2 + iw4x * dw3y_dq2
-        + w4z * diw4x_dq2 - (iw4z * dw4x_dq2 - w4x * t111);
+    let dn4x_dq2: f64 = dtau5_dq2 + didw4x_dq2 + iw4z * dw4y_dq2 - w4y * t229
+        - (w4z * diw4y_dq2 - iw4y * t222);
+    let dn4y_dq2: f64 = c5 * dn5x_dq2 - s5 * dn5y_dq2 + didw4y_dq2 + w4z * diw4x_dq2
+        - iw4x * t222 - (iw4z * dw4x_dq2 - w4x * t229);
     let dtau4_dq2: f64 = s5 * dn5x_dq2 + c5 * dn5y_dq2 + didw4z_dq2 + iw4y * dw4x_dq2
         + w4x * diw4y_dq2 - (iw4x * dw4y_dq2 + w4y * diw4x_dq2);
-    let t112: f64 = s4 * df4x_dq2 + c4 * df4y_dq2;
+    let t230: f64 = s4 * df4x_dq2 + c4 * df4y_dq2;
     let dac3x_dq2: f64 = da3x_dq2 + 0.190_029_325_513_196_48 * du3_13_dq2;
     let dac3y_dq2: f64 = da3y_dq2 + 0.190_029_325_513_196_48 * du3_23_dq2;
     let didw3x_dq2: f64 = 0.036_631_873_645_480_16 * ddw3x_dq2;
     let didw3y_dq2: f64 = 0.036_631_873_645_480_16 * ddw3y_dq2;
     let didw3z_dq2: f64 = 0.002_850_454_979_196_319_6 * dw2y;
     let diw3x_dq2: f64 = 0.036_631_873_645_480_16 * dw3x_dq2;
-    let t113: f64 = -0.036_631_873_645_480_16 * dw3y_dq2;
-    let diw3z_dq2: f64 = -0.002_850_454_979_196_319_6 * t2;
-    let df3x_dq2: f64 = t112 + 1.714_052_951_798_591_2 * dac3x_dq2;
+    let t231: f64 = 0.036_631_873_645_480_16 * t222;
+    let t232: f64 = 0.002_850_454_979_196_319_6 * t2;
+    let df3x_dq2: f64 = t230 + 1.714_052_951_798_591_2 * dac3x_dq2;
     let df3y_dq2: f64 = df4z_dq2 + 1.714_052_951_798_591_2 * dac3y_dq2;
     let dn3x_dq2: f64 = s4 * dn4x_dq2 + c4 * dn4y_dq2 - 0.4 * df4z_dq2 + didw3x_dq2
-        + iw3z * dw3y_dq2 + w3y * diw3z_dq2 + (t2 * iw3y + w3z * t113)
+        - iw3z * t222 - w3y * t232 + (t2 * iw3y + w3z * t231)
         - 0.325_720_326_324_189_8 * dac3y_dq2;
-    let dn3y_dq2: f64 = dtau4_dq2 + 0.4 * t112 + didw3y_dq2 + w3z * diw3x_dq2 - t2 * iw3x
-        - (iw3z * dw3x_dq2 + w3x * diw3z_dq2) + 0.325_720_326_324_189_8 * dac3x_dq2;
+    let dn3y_dq2: f64 = dtau4_dq2 + 0.4 * t230 + didw3y_dq2 + w3z * diw3x_dq2 - t2 * iw3x
+        - (iw3z * dw3x_dq2 - w3x * t232) + 0.325_720_326_324_189_8 * dac3x_dq2;
     let dtau3_dq2: f64 = c4 * dn4x_dq2 - s4 * dn4y_dq2 + didw3z_dq2 + iw3y * dw3x_dq2
-        - w3x * t113 - (iw3x * dw3y_dq2 + w3y * diw3x_dq2);
+        - w3x * t231 - (w3y * diw3x_dq2 - iw3x * t222);
     let df2z_dq2: f64 = s3 * df3x_dq2 + c3 * df3y_dq2;
     let dtau2_dq2: f64 = s3 * dn3x_dq2 + c3 * dn3y_dq2;
     let didw2y_dq2: f64 = 0.038_013_271_108_436_51 * ddw2y_dq2;
-    let dn2x_dq2: f64 = t102 + dtau3_dq2;
-    let dn2y_dq2: f64 = c3 * dn3x_dq2 - s3 * dn3y_dq2 + didw2y_dq2 + t100 - t101;
+    let dn2x_dq2: f64 = t100 + dtau3_dq2;
+    let dn2y_dq2: f64 = c3 * dn3x_dq2 - s3 * dn3y_dq2 + didw2y_dq2 + t98 - t99;
     let dtau1_dq2: f64 = 0.1 * df2z_dq2
         - (c2 * n2x + s2 * dn2x_dq2 + c2 * dn2y_dq2 - s2 * n2y);
     let dw3y_dq3: f64 = t7 - t8;
@@ -3179,13 +3390,13 @@ pub fn inverse_dynamics_derivatives(
     let ddw3y_dq3: f64 = -t9 - t10 - t14;
     let du3_13_dq3: f64 = t15 + ddw3y_dq3;
     let du3_23_dq3: f64 = w3z * dw3y_dq3 - ddw3x_dq3;
-    let t114: f64 = a3y + 0.4 * du3_13_dq3;
+    let t233: f64 = a3y + 0.4 * du3_13_dq3;
     let da4z_dq3: f64 = da3y_dq3 + 0.4 * du3_23_dq3;
-    let t115: f64 = 0.4 * (2.0 * w3x * w3y + 2.0 * w3y * dw3y_dq3);
+    let t234: f64 = 0.4 * (2.0 * w3x * w3y + 2.0 * w3y * dw3y_dq3);
     let dw4x_dq3: f64 = s4 * w3y;
     let dw4y_dq3: f64 = c4 * w3y;
-    let da4x_dq3: f64 = s4 * t114 - c4 * t115;
-    let da4y_dq3: f64 = s4 * t115 + c4 * t114;
+    let da4x_dq3: f64 = s4 * t233 - c4 * t234;
+    let da4y_dq3: f64 = s4 * t234 + c4 * t233;
     let ddw4x_dq3: f64 = s4 * ddw3x_dq3 + qd[3] * dw4y_dq3;
     let ddw4y_dq3: f64 = c4 * ddw3x_dq3 - qd[3] * dw4x_dq3;
     let dw5x_dq3: f64 = c5 * dw4y_dq3 + s5 * dw3y_dq3;
@@ -3196,14 +3407,14 @@ pub fn inverse_dynamics_derivatives(
     let ddw5y_dq3: f64 = c5 * ddw3y_dq3 - s5 * ddw4y_dq3 - qd[4] * dw5x_dq3;
     let du5_13_dq3: f64 = ddw5y_dq3 + w5z * dw5x_dq3 + w5x * dw4x_dq3;
     let du5_23_dq3: f64 = w5z * dw5y_dq3 + w5y * dw4x_dq3 - ddw5x_dq3;
-    let t116: f64 = 2.0 * w5x * dw5x_dq3 + 2.0 * w5y * dw5y_dq3;
-    let t117: f64 = da5x_dq3 + 0.321 * du5_13_dq3;
+    let t235: f64 = 2.0 * w5x * dw5x_dq3 + 2.0 * w5y * dw5y_dq3;
+    let t236: f64 = da5x_dq3 + 0.321 * du5_13_dq3;
     let da6z_dq3: f64 = da5y_dq3 + 0.321 * du5_23_dq3;
-    let t118: f64 = da4x_dq3 - 0.321 * t116;
+    let t237: f64 = da4x_dq3 - 0.321 * t235;
     let dw6x_dq3: f64 = c6 * dw4x_dq3 + s6 * dw5x_dq3;
     let dw6y_dq3: f64 = c6 * dw5x_dq3 - s6 * dw4x_dq3;
-    let da6x_dq3: f64 = c6 * t118 + s6 * t117;
-    let da6y_dq3: f64 = c6 * t117 - s6 * t118;
+    let da6x_dq3: f64 = c6 * t237 + s6 * t236;
+    let da6y_dq3: f64 = c6 * t236 - s6 * t237;
     let ddw6x_dq3: f64 = c6 * ddw4x_dq3 + s6 * ddw5x_dq3 + qd[5] * dw6y_dq3;
     let ddw6y_dq3: f64 = c6 * ddw5x_dq3 - s6 * ddw4x_dq3 - qd[5] * dw6x_dq3;
     let dw7x_dq3: f64 = c7 * dw6y_dq3 + s7 * dw5y_dq3;
@@ -3254,24 +3465,24 @@ pub fn inverse_dynamics_derivatives(
         + w6z * diw6x_dq3 - (iw6z * dw6x_dq3 + w6x * diw6z_dq3);
     let dtau6_dq3: f64 = s7 * dn7x_dq3 + c7 * dn7y_dq3 + didw6z_dq3 + iw6y * dw6x_dq3
         + w6x * diw6y_dq3 - (iw6x * dw6y_dq3 + w6y * diw6x_dq3);
-    let t119: f64 = s6 * df6x_dq3 + c6 * df6y_dq3;
+    let t238: f64 = s6 * df6x_dq3 + c6 * df6y_dq3;
     let dac5x_dq3: f64 = da5x_dq3 + 0.132_104_840_074_462_7 * du5_13_dq3;
     let dac5y_dq3: f64 = da5y_dq3 + 0.132_104_840_074_462_7 * du5_23_dq3;
-    let dac5z_dq3: f64 = da4x_dq3 - 0.132_104_840_074_462_7 * t116;
+    let dac5z_dq3: f64 = da4x_dq3 - 0.132_104_840_074_462_7 * t235;
     let didw5x_dq3: f64 = 0.011_625_140_195_746_547 * ddw5x_dq3;
     let didw5y_dq3: f64 = 0.011_625_140_195_746_547 * ddw5y_dq3;
     let didw5z_dq3: f64 = 0.001_030_833_518_662_824_2 * ddw4x_dq3;
     let diw5x_dq3: f64 = 0.011_625_140_195_746_547 * dw5x_dq3;
     let diw5y_dq3: f64 = 0.011_625_140_195_746_547 * dw5y_dq3;
     let diw5z_dq3: f64 = 0.001_030_833_518_662_824_2 * dw4x_dq3;
-    let df5x_dq3: f64 = t119 + 0.928_183_549_503_104_3 * dac5x_dq3;
+    let df5x_dq3: f64 = t238 + 0.928_183_549_503_104_3 * dac5x_dq3;
     let df5y_dq3: f64 = df6z_dq3 + 0.928_183_549_503_104_3 * dac5y_dq3;
     let df5z_dq3: f64 = c6 * df6x_dq3 - s6 * df6y_dq3
         + 0.928_183_549_503_104_3 * dac5z_dq3;
     let dn5x_dq3: f64 = s6 * dn6x_dq3 + c6 * dn6y_dq3 - 0.321 * df6z_dq3 + didw5x_dq3
         + iw5z * dw5y_dq3 + w5y * diw5z_dq3 - (iw5y * dw4x_dq3 + w5z * diw5y_dq3)
         - 0.122_617_539_366_854_72 * dac5y_dq3;
-    let dn5y_dq3: f64 = dtau6_dq3 + 0.321 * t119 + didw5y_dq3 + iw5x * dw4x_dq3
+    let dn5y_dq3: f64 = dtau6_dq3 + 0.321 * t238 + didw5y_dq3 + iw5x * dw4x_dq3
         + w5z * diw5x_dq3 - (iw5z * dw5x_dq3 + w5x * diw5z_dq3)
         + 0.122_617_539_366_854_72 * dac5x_dq3;
     let dtau5_dq3: f64 = c6 * dn6x_dq3 - s6 * dn6y_dq3 + didw5z_dq3 + iw5y * dw5x_dq3
@@ -3293,51 +3504,49 @@ pub fn inverse_dynamics_derivatives(
         + w4z * diw4x_dq3 - (iw4z * dw4x_dq3 + w4x * diw4z_dq3);
     let dtau4_dq3: f64 = s5 * dn5x_dq3 + c5 * dn5y_dq3 + didw4z_dq3 + iw4y * dw4x_dq3
         + w4x * diw4y_dq3 - (iw4x * dw4y_dq3 + w4y * diw4x_dq3);
-    let t120: f64 = s4 * df4x_dq3 + c4 * df4y_dq3;
+    let t239: f64 = s4 * df4x_dq3 + c4 * df4y_dq3;
     let dac3x_dq3: f64 = a3y + 0.190_029_325_513_196_48 * du3_13_dq3;
     let dac3y_dq3: f64 = da3y_dq3 + 0.190_029_325_513_196_48 * du3_23_dq3;
     let didw3x_dq3: f64 = 0.036_631_873_645_480_16 * ddw3x_dq3;
     let didw3y_dq3: f64 = 0.036_631_873_645_480_16 * ddw3y_dq3;
     let diw3y_dq3: f64 = 0.036_631_873_645_480_16 * dw3y_dq3;
-    let t121: f64 = w3y * iw3y;
-    let df3x_dq3: f64 = t120 + 1.714_052_951_798_591_2 * dac3x_dq3;
+    let t240: f64 = w3y * iw3y;
+    let df3x_dq3: f64 = t239 + 1.714_052_951_798_591_2 * dac3x_dq3;
     let df3y_dq3: f64 = df4z_dq3 + 1.714_052_951_798_591_2 * dac3y_dq3;
     let dn3x_dq3: f64 = s4 * dn4x_dq3 + c4 * dn4y_dq3 - 0.4 * df4z_dq3 + didw3x_dq3
         + iw3z * dw3y_dq3 - w3z * diw3y_dq3 - 0.325_720_326_324_189_8 * dac3y_dq3;
-    let dn3y_dq3: f64 = dtau4_dq3 + 0.4 * t120 + didw3y_dq3 + t96 - t95
+    let dn3y_dq3: f64 = dtau4_dq3 + 0.4 * t239 + didw3y_dq3 + t95 - t94
         + 0.325_720_326_324_189_8 * dac3x_dq3;
-    let dtau3_dq3: f64 = c4 * dn4x_dq3 - s4 * dn4y_dq3 + t121 + w3x * diw3y_dq3
-        - (t121 + iw3x * dw3y_dq3);
+    let dtau3_dq3: f64 = c4 * dn4x_dq3 - s4 * dn4y_dq3 + t240 + w3x * diw3y_dq3
+        - (t240 + iw3x * dw3y_dq3);
     let df2z_dq3: f64 = c3 * f3x + s3 * df3x_dq3 + c3 * df3y_dq3 - s3 * f3y;
     let dn2y_dq3: f64 = c3 * dn3x_dq3 - s3 * n3x - (c3 * n3y + s3 * dn3y_dq3);
-    let dtau2_dq3: f64 = t97 + s3 * dn3x_dq3 + t98 + c3 * dn3y_dq3;
+    let dtau2_dq3: f64 = t96 + s3 * dn3x_dq3 + t97 + c3 * dn3y_dq3;
     let dtau1_dq3: f64 = 0.1 * df2z_dq3 - (s2 * dtau3_dq3 + c2 * dn2y_dq3);
     let dw4y_dq4: f64 = -t18 - t19;
     let da4y_dq4: f64 = -t23 - t24;
     let ddw4x_dq4: f64 = t22 + qd[3] * dw4y_dq4;
     let ddw4y_dq4: f64 = -t20 - t21 - t25;
     let dw5x_dq4: f64 = c5 * dw4y_dq4;
-    let t122: f64 = s5 * dw4y_dq4;
+    let t241: f64 = s5 * dw4y_dq4;
     let da5x_dq4: f64 = c5 * da4y_dq4;
     let da5y_dq4: f64 = -s5 * da4y_dq4;
-    let ddw5x_dq4: f64 = c5 * ddw4y_dq4 - qd[4] * t122;
+    let ddw5x_dq4: f64 = c5 * ddw4y_dq4 - qd[4] * t241;
     let ddw5y_dq4: f64 = -s5 * ddw4y_dq4 - qd[4] * dw5x_dq4;
     let du5_13_dq4: f64 = ddw5y_dq4 + w5z * dw5x_dq4 + w4y * w5x;
-    let du5_23_dq4: f64 = w4y * w5y - w5z * t122 - ddw5x_dq4;
-    let t123: f64 = 2.0 * w5x * dw5x_dq4 - 2.0 * w5y * t122;
-    let t124: f64 = da5x_dq4 + 0.321 * du5_13_dq4;
+    let du5_23_dq4: f64 = w4y * w5y - w5z * t241 - ddw5x_dq4;
+    let t242: f64 = 2.0 * w5x * dw5x_dq4 - 2.0 * w5y * t241;
+    let t243: f64 = da5x_dq4 + 0.321 * du5_13_dq4;
     let da6z_dq4: f64 = da5y_dq4 + 0.321 * du5_23_dq4;
-    let t125: f64 = a4y - 0.321 * t123;
-    let t126: f64 = c6 * w4y;
-    let dw6x_dq4: f64 = t126 + s6 * dw5x_dq4;
-    let t127: f64 = -s6 * w4y;
-    let dw6y_dq4: f64 = t127 + c6 * dw5x_dq4;
-    let da6x_dq4: f64 = c6 * t125 + s6 * t124;
-    let da6y_dq4: f64 = c6 * t124 - s6 * t125;
+    let t244: f64 = a4y - 0.321 * t242;
+    let dw6x_dq4: f64 = c6 * w4y + s6 * dw5x_dq4;
+    let dw6y_dq4: f64 = c6 * dw5x_dq4 - s6 * w4y;
+    let da6x_dq4: f64 = c6 * t244 + s6 * t243;
+    let da6y_dq4: f64 = c6 * t243 - s6 * t244;
     let ddw6x_dq4: f64 = c6 * ddw4x_dq4 + s6 * ddw5x_dq4 + qd[5] * dw6y_dq4;
     let ddw6y_dq4: f64 = c6 * ddw5x_dq4 - s6 * ddw4x_dq4 - qd[5] * dw6x_dq4;
-    let dw7x_dq4: f64 = c7 * dw6y_dq4 - s7 * t122;
-    let dw7y_dq4: f64 = -s7 * dw6y_dq4 - c7 * t122;
+    let dw7x_dq4: f64 = c7 * dw6y_dq4 - s7 * t241;
+    let dw7y_dq4: f64 = -s7 * dw6y_dq4 - c7 * t241;
     let da7x_dq4: f64 = c7 * da6y_dq4 + s7 * da6z_dq4;
     let da7y_dq4: f64 = c7 * da6z_dq4 - s7 * da6y_dq4;
     let ddw7x_dq4: f64 = c7 * ddw6y_dq4 + s7 * ddw5y_dq4 + qd[6] * dw7y_dq4;
@@ -3372,55 +3581,55 @@ pub fn inverse_dynamics_derivatives(
     let didw6z_dq4: f64 = 0.000_000_238_761_041_672_824_3 * ddw5y_dq4;
     let diw6x_dq4: f64 = 0.000_001_338_318_470_429_252 * dw6x_dq4;
     let diw6y_dq4: f64 = 0.000_001_338_318_470_429_252 * dw6y_dq4;
-    let t128: f64 = 0.000_000_238_761_041_672_824_3 * t122;
+    let t245: f64 = 0.000_000_238_761_041_672_824_3 * t241;
     let df6x_dq4: f64 = df7z_dq4 + 0.005_026_548_245_743_67 * da6x_dq4;
     let df6y_dq4: f64 = c7 * df7x_dq4 - s7 * df7y_dq4
         + 0.005_026_548_245_743_67 * da6y_dq4;
     let df6z_dq4: f64 = s7 * df7x_dq4 + c7 * df7y_dq4
         + 0.005_026_548_245_743_67 * da6z_dq4;
-    let dn6x_dq4: f64 = dtau7_dq4 + didw6x_dq4 + iw6z * dw6y_dq4 - w6y * t128
-        - (w6z * diw6y_dq4 - iw6y * t122);
+    let dn6x_dq4: f64 = dtau7_dq4 + didw6x_dq4 + iw6z * dw6y_dq4 - w6y * t245
+        - (w6z * diw6y_dq4 - iw6y * t241);
     let dn6y_dq4: f64 = c7 * dn7x_dq4 - s7 * dn7y_dq4 + didw6y_dq4 + w6z * diw6x_dq4
-        - iw6x * t122 - (iw6z * dw6x_dq4 - w6x * t128);
+        - iw6x * t241 - (iw6z * dw6x_dq4 - w6x * t245);
     let dtau6_dq4: f64 = s7 * dn7x_dq4 + c7 * dn7y_dq4 + didw6z_dq4 + iw6y * dw6x_dq4
         + w6x * diw6y_dq4 - (iw6x * dw6y_dq4 + w6y * diw6x_dq4);
-    let t129: f64 = s6 * df6x_dq4 + c6 * df6y_dq4;
+    let t246: f64 = s6 * df6x_dq4 + c6 * df6y_dq4;
     let dac5x_dq4: f64 = da5x_dq4 + 0.132_104_840_074_462_7 * du5_13_dq4;
     let dac5y_dq4: f64 = da5y_dq4 + 0.132_104_840_074_462_7 * du5_23_dq4;
-    let dac5z_dq4: f64 = a4y - 0.132_104_840_074_462_7 * t123;
+    let dac5z_dq4: f64 = a4y - 0.132_104_840_074_462_7 * t242;
     let didw5x_dq4: f64 = 0.011_625_140_195_746_547 * ddw5x_dq4;
     let didw5y_dq4: f64 = 0.011_625_140_195_746_547 * ddw5y_dq4;
     let didw5z_dq4: f64 = 0.001_030_833_518_662_824_2 * ddw4x_dq4;
     let diw5x_dq4: f64 = 0.011_625_140_195_746_547 * dw5x_dq4;
-    let t130: f64 = 0.011_625_140_195_746_547 * t122;
+    let t247: f64 = 0.011_625_140_195_746_547 * t241;
     let diw5z_dq4: f64 = 0.001_030_833_518_662_824_2 * w4y;
-    let df5x_dq4: f64 = t129 + 0.928_183_549_503_104_3 * dac5x_dq4;
+    let df5x_dq4: f64 = t246 + 0.928_183_549_503_104_3 * dac5x_dq4;
     let df5y_dq4: f64 = df6z_dq4 + 0.928_183_549_503_104_3 * dac5y_dq4;
     let df5z_dq4: f64 = c6 * df6x_dq4 - s6 * df6y_dq4
         + 0.928_183_549_503_104_3 * dac5z_dq4;
     let dn5x_dq4: f64 = s6 * dn6x_dq4 + c6 * dn6y_dq4 - 0.321 * df6z_dq4 + didw5x_dq4
-        + w5y * diw5z_dq4 - iw5z * t122 - (w4y * iw5y - w5z * t130)
+        + w5y * diw5z_dq4 - iw5z * t241 - (w4y * iw5y - w5z * t247)
         - 0.122_617_539_366_854_72 * dac5y_dq4;
-    let dn5y_dq4: f64 = dtau6_dq4 + 0.321 * t129 + didw5y_dq4 + w4y * iw5x
+    let dn5y_dq4: f64 = dtau6_dq4 + 0.321 * t246 + didw5y_dq4 + w4y * iw5x
         + w5z * diw5x_dq4 - (iw5z * dw5x_dq4 + w5x * diw5z_dq4)
         + 0.122_617_539_366_854_72 * dac5x_dq4;
     let dtau5_dq4: f64 = c6 * dn6x_dq4 - s6 * dn6y_dq4 + didw5z_dq4 + iw5y * dw5x_dq4
-        - w5x * t130 - (w5y * diw5x_dq4 - iw5x * t122);
+        - w5x * t247 - (w5y * diw5x_dq4 - iw5x * t241);
     let df4z_dq4: f64 = s5 * df5x_dq4 + c5 * df5y_dq4;
     let didw4x_dq4: f64 = 0.000_883_968_774_496_481_5 * ddw4x_dq4;
     let didw4y_dq4: f64 = 0.000_883_968_774_496_481_5 * ddw4y_dq4;
     let diw4y_dq4: f64 = 0.000_883_968_774_496_481_5 * dw4y_dq4;
-    let t131: f64 = w4y * iw4y;
-    let df4x_dq4: f64 = t87 + df5z_dq4;
+    let t248: f64 = w4y * iw4y;
+    let df4x_dq4: f64 = t86 + df5z_dq4;
     let df4y_dq4: f64 = c5 * df5x_dq4 - s5 * df5y_dq4
         + 0.407_150_407_905_237_15 * da4y_dq4;
     let dn4x_dq4: f64 = dtau5_dq4 + didw4x_dq4 + iw4z * dw4y_dq4 - w4z * diw4y_dq4;
-    let dn4y_dq4: f64 = c5 * dn5x_dq4 - s5 * dn5y_dq4 + didw4y_dq4 + t89 - t88;
-    let dtau4_dq4: f64 = s5 * dn5x_dq4 + c5 * dn5y_dq4 + t131 + w4x * diw4y_dq4
-        - (t131 + iw4x * dw4y_dq4);
+    let dn4y_dq4: f64 = c5 * dn5x_dq4 - s5 * dn5y_dq4 + didw4y_dq4 + t88 - t87;
+    let dtau4_dq4: f64 = s5 * dn5x_dq4 + c5 * dn5y_dq4 + t248 + w4x * diw4y_dq4
+        - (t248 + iw4x * dw4y_dq4);
     let df3x_dq4: f64 = c4 * f4x + s4 * df4x_dq4 + c4 * df4y_dq4 - s4 * f4y;
-    let dtau3_dq4: f64 = c4 * dn4x_dq4 - t93 - (t94 + s4 * dn4y_dq4);
-    let dn3x_dq4: f64 = t91 + s4 * dn4x_dq4 + t92 + c4 * dn4y_dq4 - 0.4 * df4z_dq4;
+    let dtau3_dq4: f64 = c4 * dn4x_dq4 - t92 - (t93 + s4 * dn4y_dq4);
+    let dn3x_dq4: f64 = t90 + s4 * dn4x_dq4 + t91 + c4 * dn4y_dq4 - 0.4 * df4z_dq4;
     let dn3y_dq4: f64 = dtau4_dq4 + 0.4 * df3x_dq4;
     let df2z_dq4: f64 = s3 * df3x_dq4 + c3 * df4z_dq4;
     let dn2y_dq4: f64 = c3 * dn3x_dq4 - s3 * dn3y_dq4;
@@ -3432,14 +3641,14 @@ pub fn inverse_dynamics_derivatives(
     let ddw5y_dq5: f64 = -t28 - t29 - t33;
     let du5_13_dq5: f64 = t34 + ddw5y_dq5;
     let du5_23_dq5: f64 = w5z * dw5y_dq5 - ddw5x_dq5;
-    let t132: f64 = 2.0 * w5x * w5y + 2.0 * w5y * dw5y_dq5;
-    let t133: f64 = a5y + 0.321 * du5_13_dq5;
+    let t249: f64 = 2.0 * w5x * w5y + 2.0 * w5y * dw5y_dq5;
+    let t250: f64 = a5y + 0.321 * du5_13_dq5;
     let da6z_dq5: f64 = da5y_dq5 + 0.321 * du5_23_dq5;
-    let t134: f64 = 0.321 * t132;
+    let t251: f64 = 0.321 * t249;
     let dw6x_dq5: f64 = s6 * w5y;
     let dw6y_dq5: f64 = c6 * w5y;
-    let da6x_dq5: f64 = s6 * t133 - c6 * t134;
-    let da6y_dq5: f64 = s6 * t134 + c6 * t133;
+    let da6x_dq5: f64 = s6 * t250 - c6 * t251;
+    let da6y_dq5: f64 = s6 * t251 + c6 * t250;
     let ddw6x_dq5: f64 = s6 * ddw5x_dq5 + qd[5] * dw6y_dq5;
     let ddw6y_dq5: f64 = c6 * ddw5x_dq5 - qd[5] * dw6x_dq5;
     let dw7x_dq5: f64 = c7 * dw6y_dq5 + s7 * dw5y_dq5;
@@ -3490,26 +3699,26 @@ pub fn inverse_dynamics_derivatives(
         + w6z * diw6x_dq5 - (iw6z * dw6x_dq5 + w6x * diw6z_dq5);
     let dtau6_dq5: f64 = s7 * dn7x_dq5 + c7 * dn7y_dq5 + didw6z_dq5 + iw6y * dw6x_dq5
         + w6x * diw6y_dq5 - (iw6x * dw6y_dq5 + w6y * diw6x_dq5);
-    let t135: f64 = s6 * df6x_dq5 + c6 * df6y_dq5;
+    let t252: f64 = s6 * df6x_dq5 + c6 * df6y_dq5;
     let dac5x_dq5: f64 = a5y + 0.132_104_840_074_462_7 * du5_13_dq5;
     let dac5y_dq5: f64 = da5y_dq5 + 0.132_104_840_074_462_7 * du5_23_dq5;
     let didw5x_dq5: f64 = 0.011_625_140_195_746_547 * ddw5x_dq5;
     let didw5y_dq5: f64 = 0.011_625_140_195_746_547 * ddw5y_dq5;
     let diw5y_dq5: f64 = 0.011_625_140_195_746_547 * dw5y_dq5;
-    let t136: f64 = w5y * iw5y;
-    let df5x_dq5: f64 = t135 + 0.928_183_549_503_104_3 * dac5x_dq5;
+    let t253: f64 = w5y * iw5y;
+    let df5x_dq5: f64 = t252 + 0.928_183_549_503_104_3 * dac5x_dq5;
     let df5y_dq5: f64 = df6z_dq5 + 0.928_183_549_503_104_3 * dac5y_dq5;
-    let df5z_dq5: f64 = c6 * df6x_dq5 - s6 * df6y_dq5 - 0.122_617_539_366_854_72 * t132;
+    let df5z_dq5: f64 = c6 * df6x_dq5 - s6 * df6y_dq5 - 0.122_617_539_366_854_72 * t249;
     let dn5x_dq5: f64 = s6 * dn6x_dq5 + c6 * dn6y_dq5 - 0.321 * df6z_dq5 + didw5x_dq5
         + iw5z * dw5y_dq5 - w5z * diw5y_dq5 - 0.122_617_539_366_854_72 * dac5y_dq5;
-    let dn5y_dq5: f64 = dtau6_dq5 + 0.321 * t135 + didw5y_dq5 + t78 - t77
+    let dn5y_dq5: f64 = dtau6_dq5 + 0.321 * t252 + didw5y_dq5 + t77 - t76
         + 0.122_617_539_366_854_72 * dac5x_dq5;
-    let dtau5_dq5: f64 = c6 * dn6x_dq5 - s6 * dn6y_dq5 + t136 + w5x * diw5y_dq5
-        - (t136 + iw5x * dw5y_dq5);
-    let df4y_dq5: f64 = c5 * df5x_dq5 - t81 - (t82 + s5 * df5y_dq5);
-    let df4z_dq5: f64 = t79 + s5 * df5x_dq5 + t80 + c5 * df5y_dq5;
-    let dn4y_dq5: f64 = c5 * dn5x_dq5 - t85 - (t86 + s5 * dn5y_dq5);
-    let dtau4_dq5: f64 = t83 + s5 * dn5x_dq5 + t84 + c5 * dn5y_dq5;
+    let dtau5_dq5: f64 = c6 * dn6x_dq5 - s6 * dn6y_dq5 + t253 + w5x * diw5y_dq5
+        - (t253 + iw5x * dw5y_dq5);
+    let df4y_dq5: f64 = c5 * df5x_dq5 - t80 - (t81 + s5 * df5y_dq5);
+    let df4z_dq5: f64 = t78 + s5 * df5x_dq5 + t79 + c5 * df5y_dq5;
+    let dn4y_dq5: f64 = c5 * dn5x_dq5 - t84 - (t85 + s5 * dn5y_dq5);
+    let dtau4_dq5: f64 = t82 + s5 * dn5x_dq5 + t83 + c5 * dn5y_dq5;
     let df3x_dq5: f64 = s4 * df5z_dq5 + c4 * df4y_dq5;
     let dtau3_dq5: f64 = c4 * dtau5_dq5 - s4 * dn4y_dq5;
     let dn3x_dq5: f64 = s4 * dtau5_dq5 + c4 * dn4y_dq5 - 0.4 * df4z_dq5;
@@ -3523,17 +3732,17 @@ pub fn inverse_dynamics_derivatives(
     let ddw6x_dq6: f64 = t42 + qd[5] * dw6y_dq6;
     let ddw6y_dq6: f64 = -t40 - t41 - t45;
     let dw7x_dq6: f64 = c7 * dw6y_dq6;
-    let t137: f64 = s7 * dw6y_dq6;
+    let t254: f64 = s7 * dw6y_dq6;
     let da7x_dq6: f64 = c7 * da6y_dq6;
     let da7y_dq6: f64 = -s7 * da6y_dq6;
-    let ddw7x_dq6: f64 = c7 * ddw6y_dq6 - qd[6] * t137;
+    let ddw7x_dq6: f64 = c7 * ddw6y_dq6 - qd[6] * t254;
     let ddw7y_dq6: f64 = -s7 * ddw6y_dq6 - qd[6] * dw7x_dq6;
     let du7_13_dq6: f64 = ddw7y_dq6 + w7z * dw7x_dq6 + w6y * w7x;
-    let du7_23_dq6: f64 = w6y * w7y - w7z * t137 - ddw7x_dq6;
+    let du7_23_dq6: f64 = w6y * w7y - w7z * t254 - ddw7x_dq6;
     let dac7x_dq6: f64 = da7x_dq6 + 0.027_397_260_273_972_608 * du7_13_dq6;
     let dac7y_dq6: f64 = da7y_dq6 + 0.027_397_260_273_972_608 * du7_23_dq6;
     let dac7z_dq6: f64 = a6y
-        - 0.027_397_260_273_972_608 * (2.0 * w7x * dw7x_dq6 - 2.0 * w7y * t137);
+        - 0.027_397_260_273_972_608 * (2.0 * w7x * dw7x_dq6 - 2.0 * w7y * t254);
     let df7x_dq6: f64 = 0.183_469_010_969_643_94 * dac7x_dq6;
     let df7y_dq6: f64 = 0.183_469_010_969_643_94 * dac7y_dq6;
     let df7z_dq6: f64 = 0.183_469_010_969_643_94 * dac7z_dq6;
@@ -3543,13 +3752,13 @@ pub fn inverse_dynamics_derivatives(
     let didw7z_dq6: f64 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * ddw7y_dq6
         + 0.001_374_660_414_245_979 * ddw6x_dq6;
     let diw7x_dq6: f64 = 0.001_621_477_704_477_050_3 * dw7x_dq6;
-    let t138: f64 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * w6y;
-    let diw7y_dq6: f64 = t138 - 0.000_281_902_596_986_361_9 * t137;
-    let t139: f64 = 0.001_374_660_414_245_979 * w6y;
-    let diw7z_dq6: f64 = t139 - 0.000_000_000_000_000_000_013_552_527_156_068_805 * t137;
+    let diw7y_dq6: f64 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * w6y
+        - 0.000_281_902_596_986_361_9 * t254;
+    let diw7z_dq6: f64 = 0.001_374_660_414_245_979 * w6y
+        - 0.000_000_000_000_000_000_013_552_527_156_068_805 * t254;
     let dtau7_dq6: f64 = didw7z_dq6 + iw7y * dw7x_dq6 + w7x * diw7y_dq6
-        - (w7y * diw7x_dq6 - iw7x * t137);
-    let dn7x_dq6: f64 = didw7x_dq6 + w7y * diw7z_dq6 - iw7z * t137
+        - (w7y * diw7x_dq6 - iw7x * t254);
+    let dn7x_dq6: f64 = didw7x_dq6 + w7y * diw7z_dq6 - iw7z * t254
         - (w6y * iw7y + w7z * diw7y_dq6) - 0.005_026_548_245_743_671 * dac7y_dq6;
     let dn7y_dq6: f64 = didw7y_dq6 + w6y * iw7x + w7z * diw7x_dq6
         - (iw7z * dw7x_dq6 + w7x * diw7z_dq6) + 0.005_026_548_245_743_671 * dac7x_dq6;
@@ -3557,18 +3766,18 @@ pub fn inverse_dynamics_derivatives(
     let didw6x_dq6: f64 = 0.000_001_338_318_470_429_252 * ddw6x_dq6;
     let didw6y_dq6: f64 = 0.000_001_338_318_470_429_252 * ddw6y_dq6;
     let diw6y_dq6: f64 = 0.000_001_338_318_470_429_252 * dw6y_dq6;
-    let t140: f64 = w6y * iw6y;
-    let df6x_dq6: f64 = t65 + df7z_dq6;
+    let t255: f64 = w6y * iw6y;
+    let df6x_dq6: f64 = t64 + df7z_dq6;
     let df6y_dq6: f64 = c7 * df7x_dq6 - s7 * df7y_dq6
         + 0.005_026_548_245_743_67 * da6y_dq6;
     let dn6x_dq6: f64 = dtau7_dq6 + didw6x_dq6 + iw6z * dw6y_dq6 - w6z * diw6y_dq6;
-    let dn6y_dq6: f64 = c7 * dn7x_dq6 - s7 * dn7y_dq6 + didw6y_dq6 + t67 - t66;
-    let dtau6_dq6: f64 = s7 * dn7x_dq6 + c7 * dn7y_dq6 + t140 + w6x * diw6y_dq6
-        - (t140 + iw6x * dw6y_dq6);
-    let df5z_dq6: f64 = c6 * df6x_dq6 - t70 - (t71 + s6 * df6y_dq6);
-    let df5x_dq6: f64 = t68 + s6 * df6x_dq6 + t69 + c6 * df6y_dq6;
-    let dtau5_dq6: f64 = c6 * dn6x_dq6 - t75 - (t76 + s6 * dn6y_dq6);
-    let dn5x_dq6: f64 = t73 + s6 * dn6x_dq6 + t74 + c6 * dn6y_dq6 - 0.321 * df6z_dq6;
+    let dn6y_dq6: f64 = c7 * dn7x_dq6 - s7 * dn7y_dq6 + didw6y_dq6 + t66 - t65;
+    let dtau6_dq6: f64 = s7 * dn7x_dq6 + c7 * dn7y_dq6 + t255 + w6x * diw6y_dq6
+        - (t255 + iw6x * dw6y_dq6);
+    let df5z_dq6: f64 = c6 * df6x_dq6 - t69 - (t70 + s6 * df6y_dq6);
+    let df5x_dq6: f64 = t67 + s6 * df6x_dq6 + t68 + c6 * df6y_dq6;
+    let dtau5_dq6: f64 = c6 * dn6x_dq6 - t74 - (t75 + s6 * dn6y_dq6);
+    let dn5x_dq6: f64 = t72 + s6 * dn6x_dq6 + t73 + c6 * dn6y_dq6 - 0.321 * df6z_dq6;
     let dn5y_dq6: f64 = dtau6_dq6 + 0.321 * df5x_dq6;
     let df4y_dq6: f64 = c5 * df5x_dq6 - s5 * df6z_dq6;
     let df4z_dq6: f64 = s5 * df5x_dq6 + c5 * df6z_dq6;
@@ -3592,7 +3801,7 @@ pub fn inverse_dynamics_derivatives(
     let dac7y_dq7: f64 = da7y_dq7 + 0.027_397_260_273_972_608 * du7_23_dq7;
     let df7x_dq7: f64 = 0.183_469_010_969_643_94 * dac7x_dq7;
     let df7y_dq7: f64 = 0.183_469_010_969_643_94 * dac7y_dq7;
-    let t141: f64 = 0.005_026_548_245_743_671 * (2.0 * w7x * w7y + 2.0 * w7y * dw7y_dq7);
+    let t256: f64 = 0.005_026_548_245_743_671 * (2.0 * w7x * w7y + 2.0 * w7y * dw7y_dq7);
     let didw7x_dq7: f64 = 0.001_621_477_704_477_050_3 * ddw7x_dq7;
     let didw7y_dq7: f64 = 0.000_281_902_596_986_361_9 * ddw7y_dq7;
     let didw7z_dq7: f64 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * ddw7y_dq7;
@@ -3603,14 +3812,14 @@ pub fn inverse_dynamics_derivatives(
         - (iw7x * dw7y_dq7 + w7y * diw7x_dq7);
     let dn7x_dq7: f64 = didw7x_dq7 + iw7z * dw7y_dq7 + w7y * diw7z_dq7 - w7z * diw7y_dq7
         - 0.005_026_548_245_743_671 * dac7y_dq7;
-    let dn7y_dq7: f64 = didw7y_dq7 + w7z * diw7x_dq7 - (t56 + w7x * diw7z_dq7)
+    let dn7y_dq7: f64 = didw7y_dq7 + w7z * diw7x_dq7 - (t55 + w7x * diw7z_dq7)
         + 0.005_026_548_245_743_671 * dac7x_dq7;
-    let df6y_dq7: f64 = c7 * df7x_dq7 - t59 - (t60 + s7 * df7y_dq7);
-    let df6z_dq7: f64 = t57 + s7 * df7x_dq7 + t58 + c7 * df7y_dq7;
-    let dn6y_dq7: f64 = c7 * dn7x_dq7 - t63 - (t64 + s7 * dn7y_dq7);
-    let dtau6_dq7: f64 = t61 + s7 * dn7x_dq7 + t62 + c7 * dn7y_dq7;
-    let df5z_dq7: f64 = -c6 * t141 - s6 * df6y_dq7;
-    let df5x_dq7: f64 = c6 * df6y_dq7 - s6 * t141;
+    let df6y_dq7: f64 = c7 * df7x_dq7 - t58 - (t59 + s7 * df7y_dq7);
+    let df6z_dq7: f64 = t56 + s7 * df7x_dq7 + t57 + c7 * df7y_dq7;
+    let dn6y_dq7: f64 = c7 * dn7x_dq7 - t62 - (t63 + s7 * dn7y_dq7);
+    let dtau6_dq7: f64 = t60 + s7 * dn7x_dq7 + t61 + c7 * dn7y_dq7;
+    let df5z_dq7: f64 = -c6 * t256 - s6 * df6y_dq7;
+    let df5x_dq7: f64 = c6 * df6y_dq7 - s6 * t256;
     let dtau5_dq7: f64 = c6 * dtau7_dq7 - s6 * dn6y_dq7;
     let dn5x_dq7: f64 = s6 * dtau7_dq7 + c6 * dn6y_dq7 - 0.321 * df6z_dq7;
     let dn5y_dq7: f64 = dtau6_dq7 + 0.321 * df5x_dq7;
@@ -3626,618 +3835,535 @@ pub fn inverse_dynamics_derivatives(
     let dn2y_dq7: f64 = c3 * dn3x_dq7 - s3 * dn3y_dq7;
     let dtau2_dq7: f64 = s3 * dn3x_dq7 + c3 * dn3y_dq7;
     let dtau1_dq7: f64 = 0.1 * df2z_dq7 - (s2 * dtau3_dq7 + c2 * dn2y_dq7);
-    let t142: f64 = 0.2 * qd[0];
-    let da2x_dqd1: f64 = -c2 * t142;
-    let da2y_dqd1: f64 = s2 * t142;
-    let t143: f64 = c2 * qd[1];
-    let ddw2y_dqd1: f64 = s2 * qd[1];
-    let t144: f64 = c2 * c3;
-    let dw3y_dqd1: f64 = c2 * s3;
-    let da3x_dqd1: f64 = c3 * da2y_dqd1;
-    let da3y_dqd1: f64 = -s3 * da2y_dqd1;
-    let ddw3x_dqd1: f64 = c3 * ddw2y_dqd1 + qd[2] * dw3y_dqd1;
-    let ddw3y_dqd1: f64 = qd[2] * t144 - s3 * ddw2y_dqd1;
-    let du3_13_dqd1: f64 = ddw3y_dqd1 - w3z * t144 - s2 * w3x;
-    let du3_23_dqd1: f64 = w3z * dw3y_dqd1 - s2 * w3y - ddw3x_dqd1;
-    let t145: f64 = da3x_dqd1 + 0.4 * du3_13_dqd1;
-    let da4z_dqd1: f64 = da3y_dqd1 + 0.4 * du3_23_dqd1;
-    let t146: f64 = da2x_dqd1 - 0.4 * (2.0 * w3y * dw3y_dqd1 - 2.0 * w3x * t144);
-    let dw4x_dqd1: f64 = -s2 * c4 - s4 * t144;
-    let dw4y_dqd1: f64 = s2 * s4 - c4 * t144;
-    let da4x_dqd1: f64 = c4 * t146 + s4 * t145;
-    let da4y_dqd1: f64 = c4 * t145 - s4 * t146;
-    let ddw4x_dqd1: f64 = s4 * ddw3x_dqd1 - c4 * t143 + qd[3] * dw4y_dqd1;
-    let ddw4y_dqd1: f64 = s4 * t143 + c4 * ddw3x_dqd1 - qd[3] * dw4x_dqd1;
-    let dw5x_dqd1: f64 = c5 * dw4y_dqd1 + s5 * dw3y_dqd1;
-    let dw5y_dqd1: f64 = c5 * dw3y_dqd1 - s5 * dw4y_dqd1;
-    let da5x_dqd1: f64 = c5 * da4y_dqd1 + s5 * da4z_dqd1;
-    let da5y_dqd1: f64 = c5 * da4z_dqd1 - s5 * da4y_dqd1;
-    let ddw5x_dqd1: f64 = c5 * ddw4y_dqd1 + s5 * ddw3y_dqd1 + qd[4] * dw5y_dqd1;
-    let ddw5y_dqd1: f64 = c5 * ddw3y_dqd1 - s5 * ddw4y_dqd1 - qd[4] * dw5x_dqd1;
-    let du5_13_dqd1: f64 = ddw5y_dqd1 + w5z * dw5x_dqd1 + w5x * dw4x_dqd1;
-    let du5_23_dqd1: f64 = w5z * dw5y_dqd1 + w5y * dw4x_dqd1 - ddw5x_dqd1;
-    let t147: f64 = 2.0 * w5x * dw5x_dqd1 + 2.0 * w5y * dw5y_dqd1;
-    let t148: f64 = da5x_dqd1 + 0.321 * du5_13_dqd1;
-    let da6z_dqd1: f64 = da5y_dqd1 + 0.321 * du5_23_dqd1;
-    let t149: f64 = da4x_dqd1 - 0.321 * t147;
-    let dw6x_dqd1: f64 = c6 * dw4x_dqd1 + s6 * dw5x_dqd1;
-    let dw6y_dqd1: f64 = c6 * dw5x_dqd1 - s6 * dw4x_dqd1;
-    let da6x_dqd1: f64 = c6 * t149 + s6 * t148;
-    let da6y_dqd1: f64 = c6 * t148 - s6 * t149;
-    let ddw6x_dqd1: f64 = c6 * ddw4x_dqd1 + s6 * ddw5x_dqd1 + qd[5] * dw6y_dqd1;
-    let ddw6y_dqd1: f64 = c6 * ddw5x_dqd1 - s6 * ddw4x_dqd1 - qd[5] * dw6x_dqd1;
-    let dw7x_dqd1: f64 = c7 * dw6y_dqd1 + s7 * dw5y_dqd1;
-    let dw7y_dqd1: f64 = c7 * dw5y_dqd1 - s7 * dw6y_dqd1;
-    let da7x_dqd1: f64 = c7 * da6y_dqd1 + s7 * da6z_dqd1;
-    let da7y_dqd1: f64 = c7 * da6z_dqd1 - s7 * da6y_dqd1;
-    let ddw7x_dqd1: f64 = c7 * ddw6y_dqd1 + s7 * ddw5y_dqd1 + qd[6] * dw7y_dqd1;
-    let ddw7y_dqd1: f64 = c7 * ddw5y_dqd1 - s7 * ddw6y_dqd1 - qd[6] * dw7x_dqd1;
-    let du7_13_dqd1: f64 = ddw7y_dqd1 + w7z * dw7x_dqd1 + w7x * dw6x_dqd1;
-    let du7_23_dqd1: f64 = w7z * dw7y_dqd1 + w7y * dw6x_dqd1 - ddw7x_dqd1;
-    let dac7x_dqd1: f64 = da7x_dqd1 + 0.027_397_260_273_972_608 * du7_13_dqd1;
-    let dac7y_dqd1: f64 = da7y_dqd1 + 0.027_397_260_273_972_608 * du7_23_dqd1;
-    let dac7z_dqd1: f64 = da6x_dqd1
-        - 0.027_397_260_273_972_608 * (2.0 * w7x * dw7x_dqd1 + 2.0 * w7y * dw7y_dqd1);
-    let df7x_dqd1: f64 = 0.183_469_010_969_643_94 * dac7x_dqd1;
-    let df7y_dqd1: f64 = 0.183_469_010_969_643_94 * dac7y_dqd1;
-    let df7z_dqd1: f64 = 0.183_469_010_969_643_94 * dac7z_dqd1;
-    let didw7x_dqd1: f64 = 0.001_621_477_704_477_050_3 * ddw7x_dqd1;
-    let didw7y_dqd1: f64 = 0.000_281_902_596_986_361_9 * ddw7y_dqd1
-        + 0.000_000_000_000_000_000_013_552_527_156_068_805 * ddw6x_dqd1;
-    let didw7z_dqd1: f64 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * ddw7y_dqd1
-        + 0.001_374_660_414_245_979 * ddw6x_dqd1;
-    let diw7x_dqd1: f64 = 0.001_621_477_704_477_050_3 * dw7x_dqd1;
-    let diw7y_dqd1: f64 = 0.000_281_902_596_986_361_9 * dw7y_dqd1
-        + 0.000_000_000_000_000_000_013_552_527_156_068_805 * dw6x_dqd1;
-    let diw7z_dqd1: f64 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * dw7y_dqd1
-        + 0.001_374_660_414_245_979 * dw6x_dqd1;
-    let dtau7_dqd1: f64 = didw7z_dqd1 + iw7y * dw7x_dqd1 + w7x * diw7y_dqd1
-        - (iw7x * dw7y_dqd1 + w7y * diw7x_dqd1);
-    let dn7x_dqd1: f64 = didw7x_dqd1 + iw7z * dw7y_dqd1 + w7y * diw7z_dqd1
-        - (iw7y * dw6x_dqd1 + w7z * diw7y_dqd1) - 0.005_026_548_245_743_671 * dac7y_dqd1;
-    let dn7y_dqd1: f64 = didw7y_dqd1 + iw7x * dw6x_dqd1 + w7z * diw7x_dqd1
-        - (iw7z * dw7x_dqd1 + w7x * diw7z_dqd1) + 0.005_026_548_245_743_671 * dac7x_dqd1;
-    let didw6x_dqd1: f64 = 0.000_001_338_318_470_429_252 * ddw6x_dqd1;
-    let didw6y_dqd1: f64 = 0.000_001_338_318_470_429_252 * ddw6y_dqd1;
-    let didw6z_dqd1: f64 = 0.000_000_238_761_041_672_824_3 * ddw5y_dqd1;
-    let diw6x_dqd1: f64 = 0.000_001_338_318_470_429_252 * dw6x_dqd1;
-    let diw6y_dqd1: f64 = 0.000_001_338_318_470_429_252 * dw6y_dqd1;
-    let diw6z_dqd1: f64 = 0.000_000_238_761_041_672_824_3 * dw5y_dqd1;
-    let df6x_dqd1: f64 = df7z_dqd1 + 0.005_026_548_245_743_67 * da6x_dqd1;
-    let df6y_dqd1: f64 = c7 * df7x_dqd1 - s7 * df7y_dqd1
-        + 0.005_026_548_245_743_67 * da6y_dqd1;
-    let df6z_dqd1: f64 = s7 * df7x_dqd1 + c7 * df7y_dqd1
-        + 0.005_026_548_245_743_67 * da6z_dqd1;
-    let dn6x_dqd1: f64 = dtau7_dqd1 + didw6x_dqd1 + iw6z * dw6y_dqd1 + w6y * diw6z_dqd1
-        - (iw6y * dw5y_dqd1 + w6z * diw6y_dqd1);
-    let dn6y_dqd1: f64 = c7 * dn7x_dqd1 - s7 * dn7y_dqd1 + didw6y_dqd1 + iw6x * dw5y_dqd1
-        + w6z * diw6x_dqd1 - (iw6z * dw6x_dqd1 + w6x * diw6z_dqd1);
-    let dtau6_dqd1: f64 = s7 * dn7x_dqd1 + c7 * dn7y_dqd1 + didw6z_dqd1
-        + iw6y * dw6x_dqd1 + w6x * diw6y_dqd1 - (iw6x * dw6y_dqd1 + w6y * diw6x_dqd1);
-    let t150: f64 = s6 * df6x_dqd1 + c6 * df6y_dqd1;
-    let dac5x_dqd1: f64 = da5x_dqd1 + 0.132_104_840_074_462_7 * du5_13_dqd1;
-    let dac5y_dqd1: f64 = da5y_dqd1 + 0.132_104_840_074_462_7 * du5_23_dqd1;
-    let dac5z_dqd1: f64 = da4x_dqd1 - 0.132_104_840_074_462_7 * t147;
-    let didw5x_dqd1: f64 = 0.011_625_140_195_746_547 * ddw5x_dqd1;
-    let didw5y_dqd1: f64 = 0.011_625_140_195_746_547 * ddw5y_dqd1;
-    let didw5z_dqd1: f64 = 0.001_030_833_518_662_824_2 * ddw4x_dqd1;
-    let diw5x_dqd1: f64 = 0.011_625_140_195_746_547 * dw5x_dqd1;
-    let diw5y_dqd1: f64 = 0.011_625_140_195_746_547 * dw5y_dqd1;
-    let diw5z_dqd1: f64 = 0.001_030_833_518_662_824_2 * dw4x_dqd1;
-    let df5x_dqd1: f64 = t150 + 0.928_183_549_503_104_3 * dac5x_dqd1;
-    let df5y_dqd1: f64 = df6z_dqd1 + 0.928_183_549_503_104_3 * dac5y_dqd1;
-    let df5z_dqd1: f64 = c6 * df6x_dqd1 - s6 * df6y_dqd1
-        + 0.928_183_549_503_104_3 * dac5z_dqd1;
-    let dn5x_dqd1: f64 = s6 * dn6x_dqd1 + c6 * dn6y_dqd1 - 0.321 * df6z_dqd1
-        + didw5x_dqd1 + iw5z * dw5y_dqd1 + w5y * diw5z_dqd1
-        - (iw5y * dw4x_dqd1 + w5z * diw5y_dqd1) - 0.122_617_539_366_854_72 * dac5y_dqd1;
-    let dn5y_dqd1: f64 = dtau6_dqd1 + 0.321 * t150 + didw5y_dqd1 + iw5x * dw4x_dqd1
-        + w5z * diw5x_dqd1 - (iw5z * dw5x_dqd1 + w5x * diw5z_dqd1)
-        + 0.122_617_539_366_854_72 * dac5x_dqd1;
-    let dtau5_dqd1: f64 = c6 * dn6x_dqd1 - s6 * dn6y_dqd1 + didw5z_dqd1
-        + iw5y * dw5x_dqd1 + w5x * diw5y_dqd1 - (iw5x * dw5y_dqd1 + w5y * diw5x_dqd1);
-    let didw4x_dqd1: f64 = 0.000_883_968_774_496_481_5 * ddw4x_dqd1;
-    let didw4y_dqd1: f64 = 0.000_883_968_774_496_481_5 * ddw4y_dqd1;
-    let didw4z_dqd1: f64 = 0.000_635_154_636_332_17 * ddw3y_dqd1;
-    let diw4x_dqd1: f64 = 0.000_883_968_774_496_481_5 * dw4x_dqd1;
-    let diw4y_dqd1: f64 = 0.000_883_968_774_496_481_5 * dw4y_dqd1;
-    let diw4z_dqd1: f64 = 0.000_635_154_636_332_17 * dw3y_dqd1;
-    let df4x_dqd1: f64 = df5z_dqd1 + 0.407_150_407_905_237_15 * da4x_dqd1;
-    let df4y_dqd1: f64 = c5 * df5x_dqd1 - s5 * df5y_dqd1
-        + 0.407_150_407_905_237_15 * da4y_dqd1;
-    let df4z_dqd1: f64 = s5 * df5x_dqd1 + c5 * df5y_dqd1
-        + 0.407_150_407_905_237_15 * da4z_dqd1;
-    let dn4x_dqd1: f64 = dtau5_dqd1 + didw4x_dqd1 + iw4z * dw4y_dqd1 + w4y * diw4z_dqd1
-        - (iw4y * dw3y_dqd1 + w4z * diw4y_dqd1);
-    let dn4y_dqd1: f64 = c5 * dn5x_dqd1 - s5 * dn5y_dqd1 + didw4y_dqd1 + iw4x * dw3y_dqd1
-        + w4z * diw4x_dqd1 - (iw4z * dw4x_dqd1 + w4x * diw4z_dqd1);
-    let dtau4_dqd1: f64 = s5 * dn5x_dqd1 + c5 * dn5y_dqd1 + didw4z_dqd1
-        + iw4y * dw4x_dqd1 + w4x * diw4y_dqd1 - (iw4x * dw4y_dqd1 + w4y * diw4x_dqd1);
-    let t151: f64 = s4 * df4x_dqd1 + c4 * df4y_dqd1;
-    let dac3x_dqd1: f64 = da3x_dqd1 + 0.190_029_325_513_196_48 * du3_13_dqd1;
-    let dac3y_dqd1: f64 = da3y_dqd1 + 0.190_029_325_513_196_48 * du3_23_dqd1;
-    let didw3x_dqd1: f64 = 0.036_631_873_645_480_16 * ddw3x_dqd1;
-    let didw3y_dqd1: f64 = 0.036_631_873_645_480_16 * ddw3y_dqd1;
-    let didw3z_dqd1: f64 = -0.002_850_454_979_196_319_6 * t143;
-    let t152: f64 = 0.036_631_873_645_480_16 * t144;
-    let diw3y_dqd1: f64 = 0.036_631_873_645_480_16 * dw3y_dqd1;
-    let t153: f64 = 0.002_850_454_979_196_319_6 * s2;
-    let df3x_dqd1: f64 = t151 + 1.714_052_951_798_591_2 * dac3x_dqd1;
-    let df3y_dqd1: f64 = df4z_dqd1 + 1.714_052_951_798_591_2 * dac3y_dqd1;
-    let dn3x_dqd1: f64 = s4 * dn4x_dqd1 + c4 * dn4y_dqd1 - 0.4 * df4z_dqd1 + didw3x_dqd1
-        + iw3z * dw3y_dqd1 - w3y * t153 - (w3z * diw3y_dqd1 - s2 * iw3y)
-        - 0.325_720_326_324_189_8 * dac3y_dqd1;
-    let dn3y_dqd1: f64 = dtau4_dqd1 + 0.4 * t151 + didw3y_dqd1 - s2 * iw3x - w3z * t152
-        + (iw3z * t144 + w3x * t153) + 0.325_720_326_324_189_8 * dac3x_dqd1;
-    let dtau3_dqd1: f64 = c4 * dn4x_dqd1 - s4 * dn4y_dqd1 + w3x * diw3y_dqd1
-        - iw3y * t144 - (iw3x * dw3y_dqd1 - w3y * t152) + didw3z_dqd1;
-    let df2z_dqd1: f64 = s3 * df3x_dqd1 + c3 * df3y_dqd1;
-    let didw2x_dqd1: f64 = -0.038_013_271_108_436_51 * t143;
-    let didw2y_dqd1: f64 = 0.038_013_271_108_436_51 * ddw2y_dqd1;
-    let t154: f64 = 0.038_013_271_108_436_51 * s2;
-    let t155: f64 = 0.038_013_271_108_436_51 * c2;
-    let dn2x_dqd1: f64 = dtau3_dqd1 + qd[1] * t155 - c2 * iw2z + didw2x_dqd1;
-    let dn2y_dqd1: f64 = c3 * dn3x_dqd1 - s3 * dn3y_dqd1 + didw2y_dqd1 + s2 * iw2z
-        - qd[1] * t154;
-    let dtau2_dqd1: f64 = s3 * dn3x_dqd1 + c3 * dn3y_dqd1 + s2 * t99 + ddw2y_dqd2 * t155
-        - (c2 * didw2y_dqd2 + t2 * t154);
-    let dn1z_dqd1: f64 = 0.1 * df2z_dqd1 - (s2 * dn2x_dqd1 + c2 * dn2y_dqd1);
-    let dtau1_dqd1: f64 = dn1z_dqd1 + 1.0;
-    let ddw3x_dqd2: f64 = dw3x_dq2 + c3 * qd[2];
-    let ddw3y_dqd2: f64 = dw3y_dq2 - s3 * qd[2];
-    let du3_13_dqd2: f64 = ddw3y_dqd2 + s3 * w3z;
-    let du3_23_dqd2: f64 = c3 * w3z - ddw3x_dqd2;
-    let t156: f64 = 0.4 * du3_13_dqd2;
-    let da4z_dqd2: f64 = 0.4 * du3_23_dqd2;
-    let t157: f64 = 0.4 * (2.0 * s3 * w3x + 2.0 * c3 * w3y);
-    let dw4x_dqd2: f64 = s3 * s4;
-    let dw4y_dqd2: f64 = s3 * c4;
-    let da4x_dqd2: f64 = s4 * t156 - c4 * t157;
-    let da4y_dqd2: f64 = s4 * t157 + c4 * t156;
-    let ddw4x_dqd2: f64 = t105 + s4 * ddw3x_dqd2 + qd[3] * dw4y_dqd2;
-    let ddw4y_dqd2: f64 = t106 + c4 * ddw3x_dqd2 - qd[3] * dw4x_dqd2;
-    let dw5x_dqd2: f64 = c5 * dw4y_dqd2 + c3 * s5;
-    let dw5y_dqd2: f64 = c3 * c5 - s5 * dw4y_dqd2;
-    let da5x_dqd2: f64 = c5 * da4y_dqd2 + s5 * da4z_dqd2;
-    let da5y_dqd2: f64 = c5 * da4z_dqd2 - s5 * da4y_dqd2;
-    let ddw5x_dqd2: f64 = c5 * ddw4y_dqd2 + s5 * ddw3y_dqd2 + qd[4] * dw5y_dqd2;
-    let ddw5y_dqd2: f64 = c5 * ddw3y_dqd2 - s5 * ddw4y_dqd2 - qd[4] * dw5x_dqd2;
-    let du5_13_dqd2: f64 = ddw5y_dqd2 + w5z * dw5x_dqd2 + w5x * dw4x_dqd2;
-    let du5_23_dqd2: f64 = w5z * dw5y_dqd2 + w5y * dw4x_dqd2 - ddw5x_dqd2;
-    let t158: f64 = 2.0 * w5x * dw5x_dqd2 + 2.0 * w5y * dw5y_dqd2;
-    let t159: f64 = da5x_dqd2 + 0.321 * du5_13_dqd2;
-    let da6z_dqd2: f64 = da5y_dqd2 + 0.321 * du5_23_dqd2;
-    let t160: f64 = da4x_dqd2 - 0.321 * t158;
-    let dw6x_dqd2: f64 = c6 * dw4x_dqd2 + s6 * dw5x_dqd2;
-    let dw6y_dqd2: f64 = c6 * dw5x_dqd2 - s6 * dw4x_dqd2;
-    let da6x_dqd2: f64 = c6 * t160 + s6 * t159;
-    let da6y_dqd2: f64 = c6 * t159 - s6 * t160;
-    let ddw6x_dqd2: f64 = c6 * ddw4x_dqd2 + s6 * ddw5x_dqd2 + qd[5] * dw6y_dqd2;
-    let ddw6y_dqd2: f64 = c6 * ddw5x_dqd2 - s6 * ddw4x_dqd2 - qd[5] * dw6x_dqd2;
-    let dw7x_dqd2: f64 = c7 * dw6y_dqd2 + s7 * dw5y_dqd2;
-    let dw7y_dqd2: f64 = c7 * dw5y_dqd2 - s7 * dw6y_dqd2;
-    let da7x_dqd2: f64 = c7 * da6y_dqd2 + s7 * da6z_dqd2;
-    let da7y_dqd2: f64 = c7 * da6z_dqd2 - s7 * da6y_dqd2;
-    let ddw7x_dqd2: f64 = c7 * ddw6y_dqd2 + s7 * ddw5y_dqd2 + qd[6] * dw7y_dqd2;
-    let ddw7y_dqd2: f64 = c7 * ddw5y_dqd2 - s7 * ddw6y_dqd2 - qd[6] * dw7x_dqd2;
-    let du7_13_dqd2: f64 = ddw7y_dqd2 + w7z * dw7x_dqd2 + w7x * dw6x_dqd2;
-    let du7_23_dqd2: f64 = w7z * dw7y_dqd2 + w7y * dw6x_dqd2 - ddw7x_dqd2;
-    let dac7x_dqd2: f64 = da7x_dqd2 + 0.027_397_260_273_972_608 * du7_13_dqd2;
-    let dac7y_dqd2: f64 = da7y_dqd2 + 0.027_397_260_273_972_608 * du7_23_dqd2;
-    let dac7z_dqd2: f64 = da6x_dqd2
-        - 0.027_397_260_273_972_608 * (2.0 * w7x * dw7x_dqd2 + 2.0 * w7y * dw7y_dqd2);
-    let df7x_dqd2: f64 = 0.183_469_010_969_643_94 * dac7x_dqd2;
-    let df7y_dqd2: f64 = 0.183_469_010_969_643_94 * dac7y_dqd2;
-    let df7z_dqd2: f64 = 0.183_469_010_969_643_94 * dac7z_dqd2;
-    let didw7x_dqd2: f64 = 0.001_621_477_704_477_050_3 * ddw7x_dqd2;
-    let didw7y_dqd2: f64 = 0.000_281_902_596_986_361_9 * ddw7y_dqd2
-        + 0.000_000_000_000_000_000_013_552_527_156_068_805 * ddw6x_dqd2;
-    let didw7z_dqd2: f64 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * ddw7y_dqd2
-        + 0.001_374_660_414_245_979 * ddw6x_dqd2;
-    let diw7x_dqd2: f64 = 0.001_621_477_704_477_050_3 * dw7x_dqd2;
-    let diw7y_dqd2: f64 = 0.000_281_902_596_986_361_9 * dw7y_dqd2
-        + 0.000_000_000_000_000_000_013_552_527_156_068_805 * dw6x_dqd2;
-    let diw7z_dqd2: f64 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * dw7y_dqd2
-        + 0.001_374_660_414_245_979 * dw6x_dqd2;
-    let dtau7_dqd2: f64 = didw7z_dqd2 + iw7y * dw7x_dqd2 + w7x * diw7y_dqd2
-        - (iw7x * dw7y_dqd2 + w7y * diw7x_dqd2);
-    let dn7x_dqd2: f64 = didw7x_dqd2 + iw7z * dw7y_dqd2 + w7y * diw7z_dqd2
-        - (iw7y * dw6x_dqd2 + w7z * diw7y_dqd2) - 0.005_026_548_245_743_671 * dac7y_dqd2;
-    let dn7y_dqd2: f64 = didw7y_dqd2 + iw7x * dw6x_dqd2 + w7z * diw7x_dqd2
-        - (iw7z * dw7x_dqd2 + w7x * diw7z_dqd2) + 0.005_026_548_245_743_671 * dac7x_dqd2;
-    let didw6x_dqd2: f64 = 0.000_001_338_318_470_429_252 * ddw6x_dqd2;
-    let didw6y_dqd2: f64 = 0.000_001_338_318_470_429_252 * ddw6y_dqd2;
-    let didw6z_dqd2: f64 = 0.000_000_238_761_041_672_824_3 * ddw5y_dqd2;
-    let diw6x_dqd2: f64 = 0.000_001_338_318_470_429_252 * dw6x_dqd2;
-    let diw6y_dqd2: f64 = 0.000_001_338_318_470_429_252 * dw6y_dqd2;
-    let diw6z_dqd2: f64 = 0.000_000_238_761_041_672_824_3 * dw5y_dqd2;
-    let df6x_dqd2: f64 = df7z_dqd2 + 0.005_026_548_245_743_67 * da6x_dqd2;
-    let df6y_dqd2: f64 = c7 * df7x_dqd2 - s7 * df7y_dqd2
-        + 0.005_026_548_245_743_67 * da6y_dqd2;
-    let df6z_dqd2: f64 = s7 * df7x_dqd2 + c7 * df7y_dqd2
-        + 0.005_026_548_245_743_67 * da6z_dqd2;
-    let dn6x_dqd2: f64 = dtau7_dqd2 + didw6x_dqd2 + iw6z * dw6y_dqd2 + w6y * diw6z_dqd2
-        - (iw6y * dw5y_dqd2 + w6z * diw6y_dqd2);
-    let dn6y_dqd2: f64 = c7 * dn7x_dqd2 - s7 * dn7y_dqd2 + didw6y_dqd2 + iw6x * dw5y_dqd2
-        + w6z * diw6x_dqd2 - (iw6z * dw6x_dqd2 + w6x * diw6z_dqd2);
-    let dtau6_dqd2: f64 = s7 * dn7x_dqd2 + c7 * dn7y_dqd2 + didw6z_dqd2
-        + iw6y * dw6x_dqd2 + w6x * diw6y_dqd2 - (iw6x * dw6y_dqd2 + w6y * diw6x_dqd2);
-    let t161: f64 = s6 * df6x_dqd2 + c6 * df6y_dqd2;
-    let dac5x_dqd2: f64 = da5x_dqd2 + 0.132_104_840_074_462_7 * du5_13_dqd2;
-    let dac5y_dqd2: f64 = da5y_dqd2 + 0.132_104_840_074_462_7 * du5_23_dqd2;
-    let dac5z_dqd2: f64 = da4x_dqd2 - 0.132_104_840_074_462_7 * t158;
-    let didw5x_dqd2: f64 = 0.011_625_140_195_746_547 * ddw5x_dqd2;
-    let didw5y_dqd2: f64 = 0.011_625_140_195_746_547 * ddw5y_dqd2;
-    let didw5z_dqd2: f64 = 0.001_030_833_518_662_824_2 * ddw4x_dqd2;
-    let diw5x_dqd2: f64 = 0.011_625_140_195_746_547 * dw5x_dqd2;
-    let diw5y_dqd2: f64 = 0.011_625_140_195_746_547 * dw5y_dqd2;
-    let diw5z_dqd2: f64 = 0.001_030_833_518_662_824_2 * dw4x_dqd2;
-    let df5x_dqd2: f64 = t161 + 0.928_183_549_503_104_3 * dac5x_dqd2;
-    let df5y_dqd2: f64 = df6z_dqd2 + 0.928_183_549_503_104_3 * dac5y_dqd2;
-    let df5z_dqd2: f64 = c6 * df6x_dqd2 - s6 * df6y_dqd2
-        + 0.928_183_549_503_104_3 * dac5z_dqd2;
-    let dn5x_dqd2: f64 = s6 * dn6x_dqd2 + c6 * dn6y_dqd2 - 0.321 * df6z_dqd2
-        + didw5x_dqd2 + iw5z * dw5y_dqd2 + w5y * diw5z_dqd2
-        - (iw5y * dw4x_dqd2 + w5z * diw5y_dqd2) - 0.122_617_539_366_854_72 * dac5y_dqd2;
-    let dn5y_dqd2: f64 = dtau6_dqd2 + 0.321 * t161 + didw5y_dqd2 + iw5x * dw4x_dqd2
-        + w5z * diw5x_dqd2 - (iw5z * dw5x_dqd2 + w5x * diw5z_dqd2)
-        + 0.122_617_539_366_854_72 * dac5x_dqd2;
-    let dtau5_dqd2: f64 = c6 * dn6x_dqd2 - s6 * dn6y_dqd2 + didw5z_dqd2
-        + iw5y * dw5x_dqd2 + w5x * diw5y_dqd2 - (iw5x * dw5y_dqd2 + w5y * diw5x_dqd2);
-    let didw4x_dqd2: f64 = 0.000_883_968_774_496_481_5 * ddw4x_dqd2;
-    let didw4y_dqd2: f64 = 0.000_883_968_774_496_481_5 * ddw4y_dqd2;
-    let didw4z_dqd2: f64 = 0.000_635_154_636_332_17 * ddw3y_dqd2;
-    let diw4x_dqd2: f64 = 0.000_883_968_774_496_481_5 * dw4x_dqd2;
-    let diw4y_dqd2: f64 = 0.000_883_968_774_496_481_5 * dw4y_dqd2;
-    let diw4z_dqd2: f64 = 0.000_635_154_636_332_17 * c3;
-    let df4x_dqd2: f64 = df5z_dqd2 + 0.407_150_407_905_237_15 * da4x_dqd2;
-    let df4y_dqd2: f64 = c5 * df5x_dqd2 - s5 * df5y_dqd2
-        + 0.407_150_407_905_237_15 * da4y_dqd2;
-    let df4z_dqd2: f64 = s5 * df5x_dqd2 + c5 * df5y_dqd2
-        + 0.162_860_163_162_094_87 * du3_23_dqd2;
-    let dn4x_dqd2: f64 = dtau5_dqd2 + didw4x_dqd2 + iw4z * dw4y_dqd2 + w4y * diw4z_dqd2
-        - (c3 * iw4y + w4z * diw4y_dqd2);
-    let dn4y_dqd2: f64 = c5 * dn5x_dqd2 - s5 * dn5y_dqd2 + didw4y_dqd2 + c3 * iw4x
-        + w4z * diw4x_dqd2 - (iw4z * dw4x_dqd2 + w4x * diw4z_dqd2);
-    let dtau4_dqd2: f64 = s5 * dn5x_dqd2 + c5 * dn5y_dqd2 + didw4z_dqd2
-        + iw4y * dw4x_dqd2 + w4x * diw4y_dqd2 - (iw4x * dw4y_dqd2 + w4y * diw4x_dqd2);
-    let t162: f64 = s4 * df4x_dqd2 + c4 * df4y_dqd2;
-    let didw3x_dqd2: f64 = 0.036_631_873_645_480_16 * ddw3x_dqd2;
-    let didw3y_dqd2: f64 = 0.036_631_873_645_480_16 * ddw3y_dqd2;
-    let diw3x_dqd2: f64 = 0.036_631_873_645_480_16 * s3;
-    let diw3y_dqd2: f64 = 0.036_631_873_645_480_16 * c3;
-    let df3x_dqd2: f64 = t162 + 0.325_720_326_324_189_8 * du3_13_dqd2;
-    let df3y_dqd2: f64 = df4z_dqd2 + 0.325_720_326_324_189_8 * du3_23_dqd2;
-    let dn3x_dqd2: f64 = s4 * dn4x_dqd2 + c4 * dn4y_dqd2 - 0.4 * df4z_dqd2 + didw3x_dqd2
-        + c3 * iw3z - w3z * diw3y_dqd2 - 0.061_896_413_917_324_04 * du3_23_dqd2;
-    let dn3y_dqd2: f64 = dtau4_dqd2 + 0.4 * t162 + didw3y_dqd2 + w3z * diw3x_dqd2
-        - s3 * iw3z + 0.061_896_413_917_324_04 * du3_13_dqd2;
-    let dtau3_dqd2: f64 = c4 * dn4x_dqd2 - s4 * dn4y_dqd2 + s3 * iw3y + w3x * diw3y_dqd2
-        - (c3 * iw3x + w3y * diw3x_dqd2) + diw3z_dq2;
-    let df2z_dqd2: f64 = s3 * df3x_dqd2 + c3 * df3y_dqd2;
-    let dn2z_dqd2: f64 = s3 * dn3x_dqd2 + c3 * dn3y_dqd2;
-    let dn2x_dqd2: f64 = dtau3_dqd2 - 0.014_451_326_206_513_057 * t2;
-    let dn2y_dqd2: f64 = c3 * dn3x_dqd2 - s3 * dn3y_dqd2
-        + 0.014_451_326_206_513_057 * ddw2y_dqd2;
-    let dtau1_dqd2: f64 = 0.1 * df2z_dqd2 - (s2 * dn2x_dqd2 + c2 * dn2y_dqd2);
-    let dtau2_dqd2: f64 = dn2z_dqd2 + 1.0;
-    let ddw4x_dqd3: f64 = dw4x_dq3 - s4 * qd[3];
-    let ddw4y_dqd3: f64 = dw4y_dq3 - c4 * qd[3];
-    let t163: f64 = s4 * c5;
-    let dw5y_dqd3: f64 = s4 * s5;
-    let ddw5x_dqd3: f64 = c5 * ddw4y_dqd3 - s5 * w3x + qd[4] * dw5y_dqd3;
-    let ddw5y_dqd3: f64 = -s5 * ddw4y_dqd3 - c5 * w3x + qd[4] * t163;
-    let du5_13_dqd3: f64 = ddw5y_dqd3 + c4 * w5x - w5z * t163;
-    let du5_23_dqd3: f64 = w5z * dw5y_dqd3 + c4 * w5y - ddw5x_dqd3;
-    let t164: f64 = 2.0 * w5y * dw5y_dqd3 - 2.0 * w5x * t163;
-    let t165: f64 = 0.321 * du5_13_dqd3;
-    let da6z_dqd3: f64 = 0.321 * du5_23_dqd3;
-    let t166: f64 = 0.321 * t164;
-    let dw6x_dqd3: f64 = c4 * c6 - s6 * t163;
-    let dw6y_dqd3: f64 = -c4 * s6 - c6 * t163;
-    let da6x_dqd3: f64 = s6 * t165 - c6 * t166;
-    let da6y_dqd3: f64 = s6 * t166 + c6 * t165;
-    let ddw6x_dqd3: f64 = c6 * ddw4x_dqd3 + s6 * ddw5x_dqd3 + qd[5] * dw6y_dqd3;
-    let ddw6y_dqd3: f64 = c6 * ddw5x_dqd3 - s6 * ddw4x_dqd3 - qd[5] * dw6x_dqd3;
-    let dw7x_dqd3: f64 = c7 * dw6y_dqd3 + s7 * dw5y_dqd3;
-    let dw7y_dqd3: f64 = c7 * dw5y_dqd3 - s7 * dw6y_dqd3;
-    let da7x_dqd3: f64 = c7 * da6y_dqd3 + s7 * da6z_dqd3;
-    let da7y_dqd3: f64 = c7 * da6z_dqd3 - s7 * da6y_dqd3;
-    let ddw7x_dqd3: f64 = c7 * ddw6y_dqd3 + s7 * ddw5y_dqd3 + qd[6] * dw7y_dqd3;
-    let ddw7y_dqd3: f64 = c7 * ddw5y_dqd3 - s7 * ddw6y_dqd3 - qd[6] * dw7x_dqd3;
-    let du7_13_dqd3: f64 = ddw7y_dqd3 + w7z * dw7x_dqd3 + w7x * dw6x_dqd3;
-    let du7_23_dqd3: f64 = w7z * dw7y_dqd3 + w7y * dw6x_dqd3 - ddw7x_dqd3;
-    let dac7x_dqd3: f64 = da7x_dqd3 + 0.027_397_260_273_972_608 * du7_13_dqd3;
-    let dac7y_dqd3: f64 = da7y_dqd3 + 0.027_397_260_273_972_608 * du7_23_dqd3;
-    let dac7z_dqd3: f64 = da6x_dqd3
-        - 0.027_397_260_273_972_608 * (2.0 * w7x * dw7x_dqd3 + 2.0 * w7y * dw7y_dqd3);
-    let df7x_dqd3: f64 = 0.183_469_010_969_643_94 * dac7x_dqd3;
-    let df7y_dqd3: f64 = 0.183_469_010_969_643_94 * dac7y_dqd3;
-    let df7z_dqd3: f64 = 0.183_469_010_969_643_94 * dac7z_dqd3;
-    let didw7x_dqd3: f64 = 0.001_621_477_704_477_050_3 * ddw7x_dqd3;
-    let didw7y_dqd3: f64 = 0.000_281_902_596_986_361_9 * ddw7y_dqd3
-        + 0.000_000_000_000_000_000_013_552_527_156_068_805 * ddw6x_dqd3;
-    let didw7z_dqd3: f64 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * ddw7y_dqd3
-        + 0.001_374_660_414_245_979 * ddw6x_dqd3;
-    let diw7x_dqd3: f64 = 0.001_621_477_704_477_050_3 * dw7x_dqd3;
-    let diw7y_dqd3: f64 = 0.000_281_902_596_986_361_9 * dw7y_dqd3
-        + 0.000_000_000_000_000_000_013_552_527_156_068_805 * dw6x_dqd3;
-    let diw7z_dqd3: f64 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * dw7y_dqd3
-        + 0.001_374_660_414_245_979 * dw6x_dqd3;
-    let dtau7_dqd3: f64 = didw7z_dqd3 + iw7y * dw7x_dqd3 + w7x * diw7y_dqd3
-        - (iw7x * dw7y_dqd3 + w7y * diw7x_dqd3);
-    let dn7x_dqd3: f64 = didw7x_dqd3 + iw7z * dw7y_dqd3 + w7y * diw7z_dqd3
-        - (iw7y * dw6x_dqd3 + w7z * diw7y_dqd3) - 0.005_026_548_245_743_671 * dac7y_dqd3;
-    let dn7y_dqd3: f64 = didw7y_dqd3 + iw7x * dw6x_dqd3 + w7z * diw7x_dqd3
-        - (iw7z * dw7x_dqd3 + w7x * diw7z_dqd3) + 0.005_026_548_245_743_671 * dac7x_dqd3;
-    let didw6x_dqd3: f64 = 0.000_001_338_318_470_429_252 * ddw6x_dqd3;
-    let didw6y_dqd3: f64 = 0.000_001_338_318_470_429_252 * ddw6y_dqd3;
-    let didw6z_dqd3: f64 = 0.000_000_238_761_041_672_824_3 * ddw5y_dqd3;
-    let diw6x_dqd3: f64 = 0.000_001_338_318_470_429_252 * dw6x_dqd3;
-    let diw6y_dqd3: f64 = 0.000_001_338_318_470_429_252 * dw6y_dqd3;
-    let diw6z_dqd3: f64 = 0.000_000_238_761_041_672_824_3 * dw5y_dqd3;
-    let df6x_dqd3: f64 = df7z_dqd3 + 0.005_026_548_245_743_67 * da6x_dqd3;
-    let df6y_dqd3: f64 = c7 * df7x_dqd3 - s7 * df7y_dqd3
-        + 0.005_026_548_245_743_67 * da6y_dqd3;
-    let df6z_dqd3: f64 = s7 * df7x_dqd3 + c7 * df7y_dqd3
-        + 0.001_613_521_986_883_718_1 * du5_23_dqd3;
-    let dn6x_dqd3: f64 = dtau7_dqd3 + didw6x_dqd3 + iw6z * dw6y_dqd3 + w6y * diw6z_dqd3
-        - (iw6y * dw5y_dqd3 + w6z * diw6y_dqd3);
-    let dn6y_dqd3: f64 = c7 * dn7x_dqd3 - s7 * dn7y_dqd3 + didw6y_dqd3 + iw6x * dw5y_dqd3
-        + w6z * diw6x_dqd3 - (iw6z * dw6x_dqd3 + w6x * diw6z_dqd3);
-    let dtau6_dqd3: f64 = s7 * dn7x_dqd3 + c7 * dn7y_dqd3 + didw6z_dqd3
-        + iw6y * dw6x_dqd3 + w6x * diw6y_dqd3 - (iw6x * dw6y_dqd3 + w6y * diw6x_dqd3);
-    let t167: f64 = s6 * df6x_dqd3 + c6 * df6y_dqd3;
-    let didw5x_dqd3: f64 = 0.011_625_140_195_746_547 * ddw5x_dqd3;
-    let didw5y_dqd3: f64 = 0.011_625_140_195_746_547 * ddw5y_dqd3;
-    let didw5z_dqd3: f64 = 0.001_030_833_518_662_824_2 * ddw4x_dqd3;
-    let t168: f64 = 0.011_625_140_195_746_547 * t163;
-    let diw5y_dqd3: f64 = 0.011_625_140_195_746_547 * dw5y_dqd3;
-    let diw5z_dqd3: f64 = 0.001_030_833_518_662_824_2 * c4;
-    let df5x_dqd3: f64 = t167 + 0.122_617_539_366_854_72 * du5_13_dqd3;
-    let df5y_dqd3: f64 = df6z_dqd3 + 0.122_617_539_366_854_72 * du5_23_dqd3;
-    let df5z_dqd3: f64 = c6 * df6x_dqd3 - s6 * df6y_dqd3
-        - 0.122_617_539_366_854_72 * t164;
-    let dn5x_dqd3: f64 = s6 * dn6x_dqd3 + c6 * dn6y_dqd3 - 0.321 * df6z_dqd3
-        + didw5x_dqd3 + iw5z * dw5y_dqd3 + w5y * diw5z_dqd3
-        - (c4 * iw5y + w5z * diw5y_dqd3) - 0.016_198_370_428_382_475 * du5_23_dqd3;
-    let dn5y_dqd3: f64 = dtau6_dqd3 + 0.321 * t167 + didw5y_dqd3 + c4 * iw5x - w5z * t168
-        - (w5x * diw5z_dqd3 - iw5z * t163) + 0.016_198_370_428_382_475 * du5_13_dqd3;
-    let dtau5_dqd3: f64 = c6 * dn6x_dqd3 - s6 * dn6y_dqd3 + didw5z_dqd3
-        + w5x * diw5y_dqd3 - iw5y * t163 - (iw5x * dw5y_dqd3 - w5y * t168);
-    let df4y_dqd3: f64 = c5 * df5x_dqd3 - s5 * df5y_dqd3;
-    let df4z_dqd3: f64 = s5 * df5x_dqd3 + c5 * df5y_dqd3;
-    let didw4x_dqd3: f64 = 0.000_883_968_774_496_481_5 * ddw4x_dqd3;
-    let didw4y_dqd3: f64 = 0.000_883_968_774_496_481_5 * ddw4y_dqd3;
-    let didw4z_dqd3: f64 = -0.000_635_154_636_332_17 * w3x;
-    let diw4x_dqd3: f64 = 0.000_883_968_774_496_481_5 * c4;
-    let t169: f64 = 0.000_883_968_774_496_481_5 * s4;
-    let dn4x_dqd3: f64 = dtau5_dqd3 + didw4x_dqd3 + w4z * t169 - s4 * iw4z;
-    let dn4y_dqd3: f64 = c5 * dn5x_dqd3 - s5 * dn5y_dqd3 + didw4y_dqd3 + w4z * diw4x_dqd3
-        - c4 * iw4z;
-    let dtau4_dqd3: f64 = s5 * dn5x_dqd3 + c5 * dn5y_dqd3 + c4 * iw4y - w4x * t169
-        - (w4y * diw4x_dqd3 - s4 * iw4x) + didw4z_dqd3;
-    let df3x_dqd3: f64 = s4 * df5z_dqd3 + c4 * df4y_dqd3;
-    let dn3z_dqd3: f64 = c4 * dn4x_dqd3 - s4 * dn4y_dqd3;
-    let dn3x_dqd3: f64 = s4 * dn4x_dqd3 + c4 * dn4y_dqd3 - 0.4 * df4z_dqd3
-        + 0.002_850_454_979_196_316_6 * w3y;
-    let dn3y_dqd3: f64 = dtau4_dqd3 + 0.4 * df3x_dqd3
-        - 0.002_850_454_979_196_316_6 * w3x;
-    let df2z_dqd3: f64 = s3 * df3x_dqd3 + c3 * df4z_dqd3;
-    let dn2y_dqd3: f64 = c3 * dn3x_dqd3 - s3 * dn3y_dqd3;
-    let dtau2_dqd3: f64 = s3 * dn3x_dqd3 + c3 * dn3y_dqd3;
-    let dtau1_dqd3: f64 = 0.1 * df2z_dqd3 - (s2 * dn3z_dqd3 + c2 * dn2y_dqd3);
-    let dtau3_dqd3: f64 = dn3z_dqd3 + 0.1;
-    let ddw5x_dqd4: f64 = c5 * qd[4] - c5 * w4x;
-    let ddw5y_dqd4: f64 = s5 * w4x - s5 * qd[4];
-    let du5_13_dqd4: f64 = ddw5y_dqd4 + s5 * w5z;
-    let du5_23_dqd4: f64 = c5 * w5z - ddw5x_dqd4;
-    let t170: f64 = 2.0 * s5 * w5x + 2.0 * c5 * w5y;
-    let t171: f64 = 0.321 * du5_13_dqd4;
-    let da6z_dqd4: f64 = 0.321 * du5_23_dqd4;
-    let t172: f64 = 0.321 * t170;
-    let dw6x_dqd4: f64 = s5 * s6;
-    let dw6y_dqd4: f64 = s5 * c6;
-    let da6x_dqd4: f64 = s6 * t171 - c6 * t172;
-    let da6y_dqd4: f64 = s6 * t172 + c6 * t171;
-    let ddw6x_dqd4: f64 = t126 + s6 * ddw5x_dqd4 + qd[5] * dw6y_dqd4;
-    let ddw6y_dqd4: f64 = t127 + c6 * ddw5x_dqd4 - qd[5] * dw6x_dqd4;
-    let dw7x_dqd4: f64 = c7 * dw6y_dqd4 + c5 * s7;
-    let dw7y_dqd4: f64 = c5 * c7 - s7 * dw6y_dqd4;
-    let da7x_dqd4: f64 = c7 * da6y_dqd4 + s7 * da6z_dqd4;
-    let da7y_dqd4: f64 = c7 * da6z_dqd4 - s7 * da6y_dqd4;
-    let ddw7x_dqd4: f64 = c7 * ddw6y_dqd4 + s7 * ddw5y_dqd4 + qd[6] * dw7y_dqd4;
-    let ddw7y_dqd4: f64 = c7 * ddw5y_dqd4 - s7 * ddw6y_dqd4 - qd[6] * dw7x_dqd4;
-    let du7_13_dqd4: f64 = ddw7y_dqd4 + w7z * dw7x_dqd4 + w7x * dw6x_dqd4;
-    let du7_23_dqd4: f64 = w7z * dw7y_dqd4 + w7y * dw6x_dqd4 - ddw7x_dqd4;
-    let dac7x_dqd4: f64 = da7x_dqd4 + 0.027_397_260_273_972_608 * du7_13_dqd4;
-    let dac7y_dqd4: f64 = da7y_dqd4 + 0.027_397_260_273_972_608 * du7_23_dqd4;
-    let dac7z_dqd4: f64 = da6x_dqd4
-        - 0.027_397_260_273_972_608 * (2.0 * w7x * dw7x_dqd4 + 2.0 * w7y * dw7y_dqd4);
-    let df7x_dqd4: f64 = 0.183_469_010_969_643_94 * dac7x_dqd4;
-    let df7y_dqd4: f64 = 0.183_469_010_969_643_94 * dac7y_dqd4;
-    let df7z_dqd4: f64 = 0.183_469_010_969_643_94 * dac7z_dqd4;
-    let didw7x_dqd4: f64 = 0.001_621_477_704_477_050_3 * ddw7x_dqd4;
-    let didw7y_dqd4: f64 = 0.000_281_902_596_986_361_9 * ddw7y_dqd4
-        + 0.000_000_000_000_000_000_013_552_527_156_068_805 * ddw6x_dqd4;
-    let didw7z_dqd4: f64 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * ddw7y_dqd4
-        + 0.001_374_660_414_245_979 * ddw6x_dqd4;
-    let diw7x_dqd4: f64 = 0.001_621_477_704_477_050_3 * dw7x_dqd4;
-    let diw7y_dqd4: f64 = 0.000_281_902_596_986_361_9 * dw7y_dqd4
-        + 0.000_000_000_000_000_000_013_552_527_156_068_805 * dw6x_dqd4;
-    let diw7z_dqd4: f64 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * dw7y_dqd4
-        + 0.001_374_660_414_245_979 * dw6x_dqd4;
-    let dtau7_dqd4: f64 = didw7z_dqd4 + iw7y * dw7x_dqd4 + w7x * diw7y_dqd4
-        - (iw7x * dw7y_dqd4 + w7y * diw7x_dqd4);
-    let dn7x_dqd4: f64 = didw7x_dqd4 + iw7z * dw7y_dqd4 + w7y * diw7z_dqd4
-        - (iw7y * dw6x_dqd4 + w7z * diw7y_dqd4) - 0.005_026_548_245_743_671 * dac7y_dqd4;
-    let dn7y_dqd4: f64 = didw7y_dqd4 + iw7x * dw6x_dqd4 + w7z * diw7x_dqd4
-        - (iw7z * dw7x_dqd4 + w7x * diw7z_dqd4) + 0.005_026_548_245_743_671 * dac7x_dqd4;
-    let didw6x_dqd4: f64 = 0.000_001_338_318_470_429_252 * ddw6x_dqd4;
-    let didw6y_dqd4: f64 = 0.000_001_338_318_470_429_252 * ddw6y_dqd4;
-    let didw6z_dqd4: f64 = 0.000_000_238_761_041_672_824_3 * ddw5y_dqd4;
-    let diw6x_dqd4: f64 = 0.000_001_338_318_470_429_252 * dw6x_dqd4;
-    let diw6y_dqd4: f64 = 0.000_001_338_318_470_429_252 * dw6y_dqd4;
-    let diw6z_dqd4: f64 = 0.000_000_238_761_041_672_824_3 * c5;
-    let df6x_dqd4: f64 = df7z_dqd4 + 0.005_026_548_245_743_67 * da6x_dqd4;
-    let df6y_dqd4: f64 = c7 * df7x_dqd4 - s7 * df7y_dqd4
-        + 0.005_026_548_245_743_67 * da6y_dqd4;
-    let df6z_dqd4: f64 = s7 * df7x_dqd4 + c7 * df7y_dqd4
-        + 0.001_613_521_986_883_718_1 * du5_23_dqd4;
-    let dn6x_dqd4: f64 = dtau7_dqd4 + didw6x_dqd4 + iw6z * dw6y_dqd4 + w6y * diw6z_dqd4
-        - (c5 * iw6y + w6z * diw6y_dqd4);
-    let dn6y_dqd4: f64 = c7 * dn7x_dqd4 - s7 * dn7y_dqd4 + didw6y_dqd4 + c5 * iw6x
-        + w6z * diw6x_dqd4 - (iw6z * dw6x_dqd4 + w6x * diw6z_dqd4);
-    let dtau6_dqd4: f64 = s7 * dn7x_dqd4 + c7 * dn7y_dqd4 + didw6z_dqd4
-        + iw6y * dw6x_dqd4 + w6x * diw6y_dqd4 - (iw6x * dw6y_dqd4 + w6y * diw6x_dqd4);
-    let t173: f64 = s6 * df6x_dqd4 + c6 * df6y_dqd4;
-    let didw5x_dqd4: f64 = 0.011_625_140_195_746_547 * ddw5x_dqd4;
-    let didw5y_dqd4: f64 = 0.011_625_140_195_746_547 * ddw5y_dqd4;
-    let diw5x_dqd4: f64 = 0.011_625_140_195_746_547 * s5;
-    let diw5y_dqd4: f64 = 0.011_625_140_195_746_547 * c5;
-    let df5x_dqd4: f64 = t173 + 0.122_617_539_366_854_72 * du5_13_dqd4;
-    let df5y_dqd4: f64 = df6z_dqd4 + 0.122_617_539_366_854_72 * du5_23_dqd4;
-    let df5z_dqd4: f64 = c6 * df6x_dqd4 - s6 * df6y_dqd4
-        - 0.122_617_539_366_854_72 * t170;
-    let dn5x_dqd4: f64 = s6 * dn6x_dqd4 + c6 * dn6y_dqd4 - 0.321 * df6z_dqd4
-        + didw5x_dqd4 + c5 * iw5z - w5z * diw5y_dqd4
-        - 0.016_198_370_428_382_475 * du5_23_dqd4;
-    let dn5y_dqd4: f64 = dtau6_dqd4 + 0.321 * t173 + didw5y_dqd4 + w5z * diw5x_dqd4
-        - s5 * iw5z + 0.016_198_370_428_382_475 * du5_13_dqd4;
-    let dtau5_dqd4: f64 = c6 * dn6x_dqd4 - s6 * dn6y_dqd4 + diw5z_dq4 + s5 * iw5y
-        + w5x * diw5y_dqd4 - (c5 * iw5x + w5y * diw5x_dqd4);
-    let df4y_dqd4: f64 = c5 * df5x_dqd4 - s5 * df5y_dqd4;
-    let df4z_dqd4: f64 = s5 * df5x_dqd4 + c5 * df5y_dqd4;
-    let dn4z_dqd4: f64 = s5 * dn5x_dqd4 + c5 * dn5y_dqd4;
-    let dn4x_dqd4: f64 = dtau5_dqd4 + 0.000_635_154_636_332_17 * w4y;
-    let dn4y_dqd4: f64 = c5 * dn5x_dqd4 - s5 * dn5y_dqd4
-        - 0.000_635_154_636_332_17 * w4x;
-    let df3x_dqd4: f64 = s4 * df5z_dqd4 + c4 * df4y_dqd4;
-    let dtau3_dqd4: f64 = c4 * dn4x_dqd4 - s4 * dn4y_dqd4;
-    let dn3x_dqd4: f64 = s4 * dn4x_dqd4 + c4 * dn4y_dqd4 - 0.4 * df4z_dqd4;
-    let dn3y_dqd4: f64 = dn4z_dqd4 + 0.4 * df3x_dqd4;
-    let df2z_dqd4: f64 = s3 * df3x_dqd4 + c3 * df4z_dqd4;
-    let dn2y_dqd4: f64 = c3 * dn3x_dqd4 - s3 * dn3y_dqd4;
-    let dtau2_dqd4: f64 = s3 * dn3x_dqd4 + c3 * dn3y_dqd4;
-    let dtau1_dqd4: f64 = 0.1 * df2z_dqd4 - (s2 * dtau3_dqd4 + c2 * dn2y_dqd4);
-    let dtau4_dqd4: f64 = dn4z_dqd4 + 0.1;
-    let ddw6x_dqd5: f64 = dw6x_dq5 - s6 * qd[5];
-    let ddw6y_dqd5: f64 = dw6y_dq5 - c6 * qd[5];
-    let t174: f64 = s6 * c7;
-    let dw7y_dqd5: f64 = s6 * s7;
-    let ddw7x_dqd5: f64 = c7 * ddw6y_dqd5 - s7 * w5x + qd[6] * dw7y_dqd5;
-    let ddw7y_dqd5: f64 = -s7 * ddw6y_dqd5 - c7 * w5x + qd[6] * t174;
-    let du7_13_dqd5: f64 = ddw7y_dqd5 + c6 * w7x - w7z * t174;
-    let du7_23_dqd5: f64 = w7z * dw7y_dqd5 + c6 * w7y - ddw7x_dqd5;
-    let df7x_dqd5: f64 = 0.005_026_548_245_743_671 * du7_13_dqd5;
-    let df7y_dqd5: f64 = 0.005_026_548_245_743_671 * du7_23_dqd5;
-    let t175: f64 = 0.005_026_548_245_743_671
-        * (2.0 * w7y * dw7y_dqd5 - 2.0 * w7x * t174);
-    let didw7x_dqd5: f64 = 0.001_621_477_704_477_050_3 * ddw7x_dqd5;
-    let didw7y_dqd5: f64 = 0.000_281_902_596_986_361_9 * ddw7y_dqd5
-        + 0.000_000_000_000_000_000_013_552_527_156_068_805 * ddw6x_dqd5;
-    let didw7z_dqd5: f64 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * ddw7y_dqd5
-        + 0.001_374_660_414_245_979 * ddw6x_dqd5;
-    let t176: f64 = 0.001_621_477_704_477_050_3 * t174;
-    let diw7y_dqd5: f64 = 0.000_281_902_596_986_361_9 * dw7y_dqd5
-        + 0.000_000_000_000_000_000_013_552_527_156_068_805 * c6;
-    let diw7z_dqd5: f64 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * dw7y_dqd5
-        + 0.001_374_660_414_245_979 * c6;
-    let dtau7_dqd5: f64 = didw7z_dqd5 + w7x * diw7y_dqd5 - iw7y * t174
-        - (iw7x * dw7y_dqd5 - w7y * t176);
-    let dn7x_dqd5: f64 = didw7x_dqd5 + iw7z * dw7y_dqd5 + w7y * diw7z_dqd5
-        - (c6 * iw7y + w7z * diw7y_dqd5) - 0.000_137_713_650_568_319_78 * du7_23_dqd5;
-    let dn7y_dqd5: f64 = didw7y_dqd5 + c6 * iw7x - w7z * t176
-        - (w7x * diw7z_dqd5 - iw7z * t174) + 0.000_137_713_650_568_319_78 * du7_13_dqd5;
-    let df6y_dqd5: f64 = c7 * df7x_dqd5 - s7 * df7y_dqd5;
-    let df6z_dqd5: f64 = s7 * df7x_dqd5 + c7 * df7y_dqd5;
-    let didw6x_dqd5: f64 = 0.000_001_338_318_470_429_252 * ddw6x_dqd5;
-    let didw6y_dqd5: f64 = 0.000_001_338_318_470_429_252 * ddw6y_dqd5;
-    let didw6z_dqd5: f64 = -0.000_000_238_761_041_672_824_3 * w5x;
-    let diw6x_dqd5: f64 = 0.000_001_338_318_470_429_252 * c6;
-    let t177: f64 = 0.000_001_338_318_470_429_252 * s6;
-    let dn6x_dqd5: f64 = dtau7_dqd5 + didw6x_dqd5 + w6z * t177 - s6 * iw6z;
-    let dn6y_dqd5: f64 = c7 * dn7x_dqd5 - s7 * dn7y_dqd5 + didw6y_dqd5 + w6z * diw6x_dqd5
-        - c6 * iw6z;
-    let dtau6_dqd5: f64 = s7 * dn7x_dqd5 + c7 * dn7y_dqd5 + c6 * iw6y - w6x * t177
-        - (w6y * diw6x_dqd5 - s6 * iw6x) + didw6z_dqd5;
-    let df5z_dqd5: f64 = -c6 * t175 - s6 * df6y_dqd5;
-    let df5x_dqd5: f64 = c6 * df6y_dqd5 - s6 * t175;
-    let dn5z_dqd5: f64 = c6 * dn6x_dqd5 - s6 * dn6y_dqd5;
-    let dn5x_dqd5: f64 = s6 * dn6x_dqd5 + c6 * dn6y_dqd5 - 0.321 * df6z_dqd5
-        + 0.001_030_833_518_662_824_6 * w5y;
-    let dn5y_dqd5: f64 = dtau6_dqd5 + 0.321 * df5x_dqd5
-        - 0.001_030_833_518_662_824_6 * w5x;
-    let df4y_dqd5: f64 = c5 * df5x_dqd5 - s5 * df6z_dqd5;
-    let df4z_dqd5: f64 = s5 * df5x_dqd5 + c5 * df6z_dqd5;
-    let dn4y_dqd5: f64 = c5 * dn5x_dqd5 - s5 * dn5y_dqd5;
-    let dtau4_dqd5: f64 = s5 * dn5x_dqd5 + c5 * dn5y_dqd5;
-    let df3x_dqd5: f64 = s4 * df5z_dqd5 + c4 * df4y_dqd5;
-    let dtau3_dqd5: f64 = c4 * dn5z_dqd5 - s4 * dn4y_dqd5;
-    let dn3x_dqd5: f64 = s4 * dn5z_dqd5 + c4 * dn4y_dqd5 - 0.4 * df4z_dqd5;
-    let dn3y_dqd5: f64 = dtau4_dqd5 + 0.4 * df3x_dqd5;
-    let df2z_dqd5: f64 = s3 * df3x_dqd5 + c3 * df4z_dqd5;
-    let dn2y_dqd5: f64 = c3 * dn3x_dqd5 - s3 * dn3y_dqd5;
-    let dtau2_dqd5: f64 = s3 * dn3x_dqd5 + c3 * dn3y_dqd5;
-    let dtau1_dqd5: f64 = 0.1 * df2z_dqd5 - (s2 * dtau3_dqd5 + c2 * dn2y_dqd5);
-    let dtau5_dqd5: f64 = dn5z_dqd5 + 0.1;
-    let ddw7x_dqd6: f64 = c7 * qd[6] - c7 * w6x;
-    let ddw7y_dqd6: f64 = s7 * w6x - s7 * qd[6];
-    let du7_13_dqd6: f64 = ddw7y_dqd6 + s7 * w7z;
-    let du7_23_dqd6: f64 = c7 * w7z - ddw7x_dqd6;
-    let df7x_dqd6: f64 = 0.005_026_548_245_743_671 * du7_13_dqd6;
-    let df7y_dqd6: f64 = 0.005_026_548_245_743_671 * du7_23_dqd6;
-    let t178: f64 = 0.005_026_548_245_743_671 * (2.0 * s7 * w7x + 2.0 * c7 * w7y);
-    let didw7x_dqd6: f64 = 0.001_621_477_704_477_050_3 * ddw7x_dqd6;
-    let didw7y_dqd6: f64 = t138 + 0.000_281_902_596_986_361_9 * ddw7y_dqd6;
-    let didw7z_dqd6: f64 = t139
-        + 0.000_000_000_000_000_000_013_552_527_156_068_805 * ddw7y_dqd6;
-    let diw7x_dqd6: f64 = 0.001_621_477_704_477_050_3 * s7;
-    let diw7y_dqd6: f64 = 0.000_281_902_596_986_361_9 * c7;
-    let diw7z_dqd6: f64 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * c7;
-    let dtau7_dqd6: f64 = didw7z_dqd6 + s7 * iw7y + w7x * diw7y_dqd6
-        - (c7 * iw7x + w7y * diw7x_dqd6);
-    let dn7x_dqd6: f64 = didw7x_dqd6 + c7 * iw7z + w7y * diw7z_dqd6 - w7z * diw7y_dqd6
-        - 0.000_137_713_650_568_319_78 * du7_23_dqd6;
-    let dn7y_dqd6: f64 = didw7y_dqd6 + w7z * diw7x_dqd6 - (s7 * iw7z + w7x * diw7z_dqd6)
-        + 0.000_137_713_650_568_319_78 * du7_13_dqd6;
-    let df6y_dqd6: f64 = c7 * df7x_dqd6 - s7 * df7y_dqd6;
-    let df6z_dqd6: f64 = s7 * df7x_dqd6 + c7 * df7y_dqd6;
-    let dn6z_dqd6: f64 = s7 * dn7x_dqd6 + c7 * dn7y_dqd6;
-    let dn6x_dqd6: f64 = dtau7_dqd6 + 0.000_000_238_761_041_672_824_3 * w6y;
-    let dn6y_dqd6: f64 = c7 * dn7x_dqd6 - s7 * dn7y_dqd6
-        - 0.000_000_238_761_041_672_824_3 * w6x;
-    let df5z_dqd6: f64 = -c6 * t178 - s6 * df6y_dqd6;
-    let df5x_dqd6: f64 = c6 * df6y_dqd6 - s6 * t178;
-    let dtau5_dqd6: f64 = c6 * dn6x_dqd6 - s6 * dn6y_dqd6;
-    let dn5x_dqd6: f64 = s6 * dn6x_dqd6 + c6 * dn6y_dqd6 - 0.321 * df6z_dqd6;
-    let dn5y_dqd6: f64 = dn6z_dqd6 + 0.321 * df5x_dqd6;
-    let df4y_dqd6: f64 = c5 * df5x_dqd6 - s5 * df6z_dqd6;
-    let df4z_dqd6: f64 = s5 * df5x_dqd6 + c5 * df6z_dqd6;
-    let dn4y_dqd6: f64 = c5 * dn5x_dqd6 - s5 * dn5y_dqd6;
-    let dtau4_dqd6: f64 = s5 * dn5x_dqd6 + c5 * dn5y_dqd6;
-    let df3x_dqd6: f64 = s4 * df5z_dqd6 + c4 * df4y_dqd6;
-    let dtau3_dqd6: f64 = c4 * dtau5_dqd6 - s4 * dn4y_dqd6;
-    let dn3x_dqd6: f64 = s4 * dtau5_dqd6 + c4 * dn4y_dqd6 - 0.4 * df4z_dqd6;
-    let dn3y_dqd6: f64 = dtau4_dqd6 + 0.4 * df3x_dqd6;
-    let df2z_dqd6: f64 = s3 * df3x_dqd6 + c3 * df4z_dqd6;
-    let dn2y_dqd6: f64 = c3 * dn3x_dqd6 - s3 * dn3y_dqd6;
-    let dtau2_dqd6: f64 = s3 * dn3x_dqd6 + c3 * dn3y_dqd6;
-    let dtau1_dqd6: f64 = 0.1 * df2z_dqd6 - (s2 * dtau3_dqd6 + c2 * dn2y_dqd6);
-    let dtau6_dqd6: f64 = dn6z_dqd6 + 0.1;
-    let dn7x_dqd7: f64 = 0.002_996_138_118_723_029_4 * w7y - (t55 + iw7y);
-    let t179: f64 = 0.000_035_085_306_755_290_62 * w7x;
-    let dn6y_dqd7: f64 = c7 * dn7x_dqd7 + s7 * t179;
-    let dtau6_dqd7: f64 = s7 * dn7x_dqd7 - c7 * t179;
-    let dtau5_dqd7: f64 = -s6 * dn6y_dqd7;
-    let dn5x_dqd7: f64 = c6 * dn6y_dqd7;
-    let dn4y_dqd7: f64 = c5 * dn5x_dqd7 - s5 * dtau6_dqd7;
-    let dtau4_dqd7: f64 = s5 * dn5x_dqd7 + c5 * dtau6_dqd7;
-    let dtau3_dqd7: f64 = c4 * dtau5_dqd7 - s4 * dn4y_dqd7;
-    let dn3x_dqd7: f64 = s4 * dtau5_dqd7 + c4 * dn4y_dqd7;
-    let dn2y_dqd7: f64 = c3 * dn3x_dqd7 - s3 * dtau4_dqd7;
-    let dtau2_dqd7: f64 = s3 * dn3x_dqd7 + c3 * dtau4_dqd7;
-    let dtau1_dqd7: f64 = -(s2 * dtau3_dqd7 + c2 * dn2y_dqd7);
+    let dm12_dq2: f64 = s2 * ir3_23 - c2 * ir3_13;
+    let dir2_33_dq2: f64 = -(c2 * (-s2 * ic2_11 - c2 * n3at2y)
+        + s2 * (t203 - c2 * ic2_11))
+        - (c2 * (s2 * ic2_22 - c2 * ir3_12) - s2 * (t204 - c2 * ic2_22));
+    let dic1_33_dq2: f64 = dir2_33_dq2 + 0.2 * hr2z;
+    let dm13_dq2: f64 = t203 - c2 * ic3_33;
+    let dm14_dq2: f64 = s2 * n4at2y - c2 * m34;
+    let dm15_dq2: f64 = s2 * n5at2y - c2 * m35;
+    let dm16_dq2: f64 = s2 * n6at2y - c2 * m36;
+    let dm17_dq2: f64 = s2 * n7at2y - c2 * m37;
+    let t257: f64 = -t193 - t194;
+    let t258: f64 = -t195 - t196;
+    let dn3at2y_dq3: f64 = -s3 * ic3_13 - c3 * ic3_23;
+    let dir3_12_dq3: f64 = -t197 - t198;
+    let dir3_22_dq3: f64 = c3 * t257 - t201 - (t202 + s3 * t258);
+    let dir3_23_dq3: f64 = t199 + s3 * t257 + t200 + c3 * t258;
+    let dir3_33_dq3: f64 = t201 + c3 * (t193 + t194) + t202 - s3 * (t195 + t196);
+    let t259: f64 = c2 * dn3at2y_dq3;
+    let dm12_dq3: f64 = t204 - c2 * dir3_23_dq3;
+    let dir2_33_dq3: f64 = s2 * t259 - c2 * (-s2 * dir3_12_dq3 - c2 * dir3_22_dq3);
+    let dic1_33_dq3: f64 = dir2_33_dq3 - 0.2 * s2 * f3at2y;
+    let dm13_dq3: f64 = 0.1 * f3at2y - t259;
+    let dn4at2y_dq3: f64 = -t195 - c3 * n4at3y;
+    let t260: f64 = 0.1 * f4at2y;
+    let dm14_dq3: f64 = t260 - c2 * dn4at2y_dq3;
+    let dn5at2y_dq3: f64 = -s3 * n5at3x - c3 * n5at3y;
+    let t261: f64 = 0.1 * f5at2y;
+    let dm15_dq3: f64 = t261 - c2 * dn5at2y_dq3;
+    let dn6at2y_dq3: f64 = -s3 * n6at3x - c3 * n6at3y;
+    let t262: f64 = 0.1 * f6at2y;
+    let dm16_dq3: f64 = t262 - c2 * dn6at2y_dq3;
+    let dn7at2y_dq3: f64 = -s3 * n7at3x - c3 * m47;
+    let dm17_dq3: f64 = -c2 * dn7at2y_dq3;
+    let t263: f64 = -t162 - t163;
+    let t264: f64 = -t165 - t166;
+    let dm34_dq4: f64 = -t168 - t169;
+    let dir4_11_dq4: f64 = t176 + t181 + t177 + t182;
+    let dir4_13_dq4: f64 = t183 - t174 - (t175 + t184);
+    let dir4_23_dq4: f64 = -t178 - t179;
+    let dir4_33_dq4: f64 = c4 * t263 - t181 - (t182 + s4 * t264);
+    let dic3_22_dq4: f64 = 0.8 * f4at3z;
+    let dic3_11_dq4: f64 = dir4_11_dq4 + dic3_22_dq4;
+    let dic3_13_dq4: f64 = dir4_13_dq4 - t206;
+    let t265: f64 = t183 + s4 * t263 + c4 * t264 - t184 - t206;
+    let t266: f64 = c3 * dic3_11_dq4 - s3 * ir4_23;
+    let t267: f64 = c3 * m34;
+    let t268: f64 = t267 - s3 * dic3_22_dq4;
+    let dn3at2y_dq4: f64 = c3 * dic3_13_dq4 - s3 * dir4_23_dq4;
+    let t269: f64 = s3 * m34;
+    let dm23_dq4: f64 = s3 * dic3_13_dq4 + c3 * dir4_23_dq4;
+    let dir3_12_dq4: f64 = c3 * t265 - s3 * dm34_dq4;
+    let dir3_13_dq4: f64 = s3 * t265 + c3 * dm34_dq4;
+    let dir3_22_dq4: f64 = c3 * t266 - s3 * t268;
+    let dir3_23_dq4: f64 = s3 * t266 + c3 * t268;
+    let dir3_33_dq4: f64 = s3 * (s3 * dic3_11_dq4 + c3 * ir4_23)
+        + c3 * (t269 + c3 * dic3_22_dq4);
+    let t270: f64 = -s2 * dir4_33_dq4 - c2 * dn3at2y_dq4;
+    let dm12_dq4: f64 = -s2 * dir3_13_dq4 - c2 * dir3_23_dq4;
+    let dir2_33_dq4: f64 = -s2 * t270 - c2 * (-s2 * dir3_12_dq4 - c2 * dir3_22_dq4);
+    let dic1_33_dq4: f64 = dir2_33_dq4 + 0.2 * f4at1x;
+    let dm13_dq4: f64 = t260 + t270;
+    let dn4at3y_dq4: f64 = 0.4 * f4at3z;
+    let df4at2z_dq4: f64 = s3 * f4at3z;
+    let dn4at2y_dq4: f64 = t267 - s3 * dn4at3y_dq4;
+    let dm24_dq4: f64 = t269 + c3 * dn4at3y_dq4;
+    let dm14_dq4: f64 = -s2 * dm34_dq4 - c2 * dn4at2y_dq4 + 0.1 * df4at2z_dq4;
+    let dm35_dq4: f64 = -t163 - t208;
+    let dn5at3y_dq4: f64 = 0.4 * f5at3z;
+    let df5at2z_dq4: f64 = s3 * f5at3z;
+    let dn5at2y_dq4: f64 = c3 * m35 - s3 * dn5at3y_dq4;
+    let dm25_dq4: f64 = s3 * m35 + c3 * dn5at3y_dq4;
+    let t271: f64 = 0.1 * df5at2z_dq4;
+    let dm15_dq4: f64 = -s2 * dm35_dq4 - c2 * dn5at2y_dq4 + t271;
+    let dm36_dq4: f64 = -t213 - t214;
+    let dn6at3y_dq4: f64 = 0.4 * f6at3z;
+    let df6at2z_dq4: f64 = s3 * f6at3z;
+    let dn6at2y_dq4: f64 = c3 * m36 - s3 * dn6at3y_dq4;
+    let dm26_dq4: f64 = s3 * m36 + c3 * dn6at3y_dq4;
+    let t272: f64 = 0.1 * df6at2z_dq4;
+    let dm16_dq4: f64 = -s2 * dm36_dq4 - c2 * dn6at2y_dq4 + t272;
+    let dm37_dq4: f64 = -t220 - t221;
+    let dn7at2y_dq4: f64 = c3 * m37;
+    let dm27_dq4: f64 = s3 * m37;
+    let dm17_dq4: f64 = -s2 * dm37_dq4 - c2 * dn7at2y_dq4;
+    let t273: f64 = -t140 - t141;
+    let t274: f64 = -t143 - t144;
+    let dn5at4y_dq5: f64 = -t146 - t147;
+    let dir5_12_dq5: f64 = -t149 - t150;
+    let dir5_22_dq5: f64 = c5 * t273 - t153 - (t154 + s5 * t274);
+    let dir5_23_dq5: f64 = t151 + s5 * t273 + c5 * t274 - t152;
+    let t275: f64 = t151 - t158 - (t152 + t159);
+    let dir5_33_dq5: f64 = t153 + t155 + t154 + t156;
+    let t276: f64 = c4 * dn5at4y_dq5;
+    let t277: f64 = s4 * dir5_12_dq5 + c4 * dir5_22_dq5;
+    let dir4_12_dq5: f64 = t165 + c4 * dir5_23_dq5;
+    let t278: f64 = s4 * dn5at4y_dq5;
+    let t279: f64 = c4 * dir5_12_dq5 - s4 * dir5_22_dq5;
+    let dm34_dq5: f64 = t172 - s4 * dir5_23_dq5;
+    let dir4_11_dq5: f64 = s4 * t276 + c4 * t277;
+    let dir4_13_dq5: f64 = c4 * t276 - s4 * t277;
+    let t280: f64 = t170 + c4 * t275;
+    let dir4_23_dq5: f64 = t163 - s4 * t275;
+    let dir4_33_dq5: f64 = -c4 * t278 - s4 * t279;
+    let t281: f64 = 0.8 * f5at3z;
+    let dic3_11_dq5: f64 = dir4_11_dq5 + t281;
+    let dic3_13_dq5: f64 = t210 + dir4_13_dq5;
+    let dic3_22_dq5: f64 = dir5_33_dq5 + t281;
+    let dic3_23_dq5: f64 = t209 + dir4_23_dq5;
+    let t282: f64 = t210 + c4 * t279 - s4 * t278;
+    let t283: f64 = t209 + dm34_dq5;
+    let t284: f64 = c3 * dic3_11_dq5 - s3 * t280;
+    let t285: f64 = c3 * dir4_12_dq5;
+    let t286: f64 = t285 - s3 * dic3_22_dq5;
+    let dn3at2y_dq5: f64 = c3 * dic3_13_dq5 - s3 * dic3_23_dq5;
+    let t287: f64 = s3 * dir4_12_dq5;
+    let dm23_dq5: f64 = s3 * dic3_13_dq5 + c3 * dic3_23_dq5;
+    let dir3_12_dq5: f64 = c3 * t282 - s3 * t283;
+    let dir3_13_dq5: f64 = s3 * t282 + c3 * t283;
+    let dir3_22_dq5: f64 = c3 * t284 - s3 * t286;
+    let dir3_23_dq5: f64 = s3 * t284 + c3 * t286;
+    let dir3_33_dq5: f64 = s3 * (s3 * dic3_11_dq5 + c3 * t280)
+        + c3 * (t287 + c3 * dic3_22_dq5);
+    let t288: f64 = -s2 * dir4_33_dq5 - c2 * dn3at2y_dq5;
+    let dm12_dq5: f64 = -s2 * dir3_13_dq5 - c2 * dir3_23_dq5;
+    let dir2_33_dq5: f64 = -s2 * t288 - c2 * (-s2 * dir3_12_dq5 - c2 * dir3_22_dq5);
+    let dic1_33_dq5: f64 = dir2_33_dq5 + 0.2 * f5at1x;
+    let dm13_dq5: f64 = t261 + t288;
+    let dn4at3y_dq5: f64 = dn5at3y_dq4 + dir5_33_dq5;
+    let dn4at2y_dq5: f64 = t285 - s3 * dn4at3y_dq5;
+    let dm24_dq5: f64 = t287 + c3 * dn4at3y_dq5;
+    let dm14_dq5: f64 = t271 - s2 * dm34_dq5 - c2 * dn4at2y_dq5;
+    let dn5at3x_dq5: f64 = t187 + t276;
+    let dn5at3y_dq5: f64 = n5at4y - 0.4 * t161;
+    let df5at2z_dq5: f64 = t205 - s3 * t161;
+    let dn5at2y_dq5: f64 = c3 * dn5at3x_dq5 - s3 * dn5at3y_dq5;
+    let dm25_dq5: f64 = s3 * dn5at3x_dq5 + c3 * dn5at3y_dq5;
+    let dm15_dq5: f64 = s2 * t278 - c2 * dn5at2y_dq5 + 0.1 * df5at2z_dq5;
+    let dn6at4y_dq5: f64 = -t143 - t212;
+    let t289: f64 = c4 * f6at4z;
+    let dm36_dq5: f64 = -s4 * dn6at4y_dq5;
+    let t290: f64 = -0.4 * f6at4y;
+    let t291: f64 = -0.4 * t289;
+    let dn6at3x_dq5: f64 = c4 * dn6at4y_dq5 + t290;
+    let dn6at3y_dq5: f64 = n6at4y + t291;
+    let df6at2z_dq5: f64 = c3 * f6at4y - s3 * t289;
+    let dn6at2y_dq5: f64 = c3 * dn6at3x_dq5 - s3 * dn6at3y_dq5;
+    let dm26_dq5: f64 = s3 * dn6at3x_dq5 + c3 * dn6at3y_dq5;
+    let t292: f64 = 0.1 * df6at2z_dq5;
+    let dm16_dq5: f64 = -s2 * dm36_dq5 - c2 * dn6at2y_dq5 + t292;
+    let dn7at4y_dq5: f64 = -t218 - t219;
+    let dn7at3x_dq5: f64 = c4 * dn7at4y_dq5;
+    let dm37_dq5: f64 = -s4 * dn7at4y_dq5;
+    let dn7at2y_dq5: f64 = c3 * dn7at3x_dq5 - s3 * n7at4y;
+    let dm27_dq5: f64 = s3 * dn7at3x_dq5 + c3 * n7at4y;
+    let dm17_dq5: f64 = -s2 * dm37_dq5 - c2 * dn7at2y_dq5;
+    let t293: f64 = t116 - t115;
+    let t294: f64 = t118 - t119;
+    let dm56_dq6: f64 = -dm57_dq7 - t121;
+    let dir6_11_dq6: f64 = t126 + t130 + t127 + t131;
+    let dir6_13_dq6: f64 = t132 - t124 - (t125 + t133);
+    let dir6_23_dq6: f64 = -dm57_dq7 - t128;
+    let dir6_33_dq6: f64 = c6 * t293 - t130 - (t131 + s6 * t294);
+    let dic5_22_dq6: f64 = -0.003_227_043_973_767_436_7 * s6;
+    let dic5_11_dq6: f64 = dir6_11_dq6 + dic5_22_dq6;
+    let dic5_13_dq6: f64 = dir6_13_dq6 - t211;
+    let t295: f64 = t132 + s6 * t293 + c6 * t294 - t133 - t211;
+    let t296: f64 = t139 + c5 * dic5_11_dq6;
+    let t297: f64 = t150 - s5 * dic5_22_dq6;
+    let dn5at4y_dq6: f64 = c5 * dic5_13_dq6 - s5 * dir6_23_dq6;
+    let t298: f64 = t147 + s5 * dic5_11_dq6;
+    let t299: f64 = t148 + c5 * dic5_22_dq6;
+    let dm45_dq6: f64 = s5 * dic5_13_dq6 + c5 * dir6_23_dq6;
+    let dir5_12_dq6: f64 = c5 * t295 - s5 * dm56_dq6;
+    let dir5_13_dq6: f64 = s5 * t295 + c5 * dm56_dq6;
+    let dir5_22_dq6: f64 = c5 * t296 - s5 * t297;
+    let dir5_23_dq6: f64 = s5 * t296 + c5 * t297;
+    let t300: f64 = c5 * t298 - s5 * t299;
+    let dir5_33_dq6: f64 = s5 * t298 + c5 * t299;
+    let t301: f64 = s4 * dir6_33_dq6 + c4 * dn5at4y_dq6;
+    let t302: f64 = s4 * dir5_12_dq6 + c4 * dir5_22_dq6;
+    let dir4_12_dq6: f64 = s4 * dir5_13_dq6 + c4 * dir5_23_dq6;
+    let dm35_dq6: f64 = c4 * dir6_33_dq6 - s4 * dn5at4y_dq6;
+    let t303: f64 = c4 * dir5_12_dq6 - s4 * dir5_22_dq6;
+    let dm34_dq6: f64 = c4 * dir5_13_dq6 - s4 * dir5_23_dq6;
+    let dir4_11_dq6: f64 = s4 * t301 + c4 * t302;
+    let dir4_13_dq6: f64 = c4 * t301 - s4 * t302;
+    let t304: f64 = s4 * dm45_dq6 + c4 * t300;
+    let dir4_23_dq6: f64 = c4 * dm45_dq6 - s4 * t300;
+    let dir4_33_dq6: f64 = c4 * dm35_dq6 - s4 * t303;
+    let t305: f64 = 0.8 * f6at3z;
+    let dic3_11_dq6: f64 = dir4_11_dq6 + t305;
+    let dic3_13_dq6: f64 = dir4_13_dq6 - t216;
+    let dic3_22_dq6: f64 = dir5_33_dq6 + t305;
+    let dic3_23_dq6: f64 = t215 + dir4_23_dq6;
+    let t306: f64 = s4 * dm35_dq6 + c4 * t303 - t216;
+    let t307: f64 = t215 + dm34_dq6;
+    let t308: f64 = c3 * dic3_11_dq6 - s3 * t304;
+    let t309: f64 = c3 * dir4_12_dq6;
+    let t310: f64 = t309 - s3 * dic3_22_dq6;
+    let dn3at2y_dq6: f64 = c3 * dic3_13_dq6 - s3 * dic3_23_dq6;
+    let t311: f64 = s3 * dir4_12_dq6;
+    let dm23_dq6: f64 = s3 * dic3_13_dq6 + c3 * dic3_23_dq6;
+    let dir3_12_dq6: f64 = c3 * t306 - s3 * t307;
+    let dir3_13_dq6: f64 = s3 * t306 + c3 * t307;
+    let dir3_22_dq6: f64 = c3 * t308 - s3 * t310;
+    let dir3_23_dq6: f64 = s3 * t308 + c3 * t310;
+    let dir3_33_dq6: f64 = s3 * (s3 * dic3_11_dq6 + c3 * t304)
+        + c3 * (t311 + c3 * dic3_22_dq6);
+    let t312: f64 = -s2 * dir4_33_dq6 - c2 * dn3at2y_dq6;
+    let dm12_dq6: f64 = -s2 * dir3_13_dq6 - c2 * dir3_23_dq6;
+    let dir2_33_dq6: f64 = -s2 * t312 - c2 * (-s2 * dir3_12_dq6 - c2 * dir3_22_dq6);
+    let dic1_33_dq6: f64 = dir2_33_dq6 + 0.2 * f6at1x;
+    let dm13_dq6: f64 = t262 + t312;
+    let dn4at3y_dq6: f64 = dn6at3y_dq4 + dir5_33_dq6;
+    let dn4at2y_dq6: f64 = t309 - s3 * dn4at3y_dq6;
+    let dm24_dq6: f64 = t311 + c3 * dn4at3y_dq6;
+    let dm14_dq6: f64 = t272 - s2 * dm34_dq6 - c2 * dn4at2y_dq6;
+    let dn5at3x_dq6: f64 = t290 + t301;
+    let dn5at3y_dq6: f64 = t291 + dm45_dq6;
+    let dn5at2y_dq6: f64 = c3 * dn5at3x_dq6 - s3 * dn5at3y_dq6;
+    let dm25_dq6: f64 = s3 * dn5at3x_dq6 + c3 * dn5at3y_dq6;
+    let dm15_dq6: f64 = t292 - s2 * dm35_dq6 - c2 * dn5at2y_dq6;
+    let dn6at4y_dq6: f64 = t150 - s5 * dn6at5y_dq6;
+    let dm46_dq6: f64 = t148 + c5 * dn6at5y_dq6;
+    let df6at3x_dq6: f64 = -t161 - s4 * hr6z;
+    let dm36_dq6: f64 = c4 * dm56_dq6 - s4 * dn6at4y_dq6;
+    let dn6at3x_dq6: f64 = t187 + s4 * dm56_dq6 + c4 * dn6at4y_dq6;
+    let dn6at3y_dq6: f64 = dm46_dq6 + 0.4 * df6at3x_dq6;
+    let df6at2z_dq6: f64 = t205 + s3 * df6at3x_dq6;
+    let dn6at2y_dq6: f64 = c3 * dn6at3x_dq6 - s3 * dn6at3y_dq6;
+    let dm26_dq6: f64 = s3 * dn6at3x_dq6 + c3 * dn6at3y_dq6;
+    let dm16_dq6: f64 = -s2 * dm36_dq6 - c2 * dn6at2y_dq6 + 0.1 * df6at2z_dq6;
+    let dm57_dq6: f64 = t116 - t217;
+    let dn7at4y_dq6: f64 = c5 * m57;
+    let dm47_dq6: f64 = s5 * m57;
+    let dn7at3x_dq6: f64 = s4 * dm57_dq6 + c4 * dn7at4y_dq6;
+    let dm37_dq6: f64 = c4 * dm57_dq6 - s4 * dn7at4y_dq6;
+    let dn7at2y_dq6: f64 = c3 * dn7at3x_dq6 - s3 * dm47_dq6;
+    let dm27_dq6: f64 = s3 * dn7at3x_dq6 + c3 * dm47_dq6;
+    let dm17_dq6: f64 = -s2 * dm37_dq6 - c2 * dn7at2y_dq6;
+    let dir7_22_dq7: f64 = -t108 - t110 + t109 + t111;
+    let dir7_23_dq7: f64 = t106 - t113 - (t114 - t107);
+    let dir7_33_dq7: f64 = t108 + t110 - t109 - t111;
+    let t313: f64 = c6 * dir7_22_dq7 - dm57_dq7;
+    let dir6_12_dq7: f64 = c6 * dir7_23_dq7 - t118;
+    let t314: f64 = dn7at5x_dq7 - s6 * dir7_22_dq7;
+    let dm56_dq7: f64 = -t116 - s6 * dir7_23_dq7;
+    let dir6_11_dq7: f64 = s6 * dn7at5x_dq7 + c6 * t313;
+    let dir6_13_dq7: f64 = c6 * dn7at5x_dq7 - s6 * t313;
+    let t315: f64 = s6 * dm57_dq7 + c6 * t314;
+    let dir6_33_dq7: f64 = c6 * dm57_dq7 - s6 * t314;
+    let t316: f64 = s5 * dir6_12_dq7;
+    let t317: f64 = c5 * dir6_11_dq7 - t316;
+    let t318: f64 = c5 * dir6_12_dq7;
+    let dn6at4y_dq7: f64 = t318 - s5 * dir7_33_dq7;
+    let t319: f64 = -s5 * dm56_dq7;
+    let dn5at4y_dq7: f64 = c5 * dir6_13_dq7 + t319;
+    let t320: f64 = t318 + s5 * dir6_11_dq7;
+    let dm46_dq7: f64 = t316 + c5 * dir7_33_dq7;
+    let t321: f64 = c5 * dm56_dq7;
+    let dm45_dq7: f64 = s5 * dir6_13_dq7 + t321;
+    let dir5_12_dq7: f64 = t319 + c5 * t315;
+    let dir5_13_dq7: f64 = t321 + s5 * t315;
+    let dir5_22_dq7: f64 = c5 * t317 - s5 * dn6at4y_dq7;
+    let dir5_23_dq7: f64 = s5 * t317 + c5 * dn6at4y_dq7;
+    let t322: f64 = c5 * t320 - s5 * dm46_dq7;
+    let dir5_33_dq7: f64 = s5 * t320 + c5 * dm46_dq7;
+    let dn5at3x_dq7: f64 = s4 * dir6_33_dq7 + c4 * dn5at4y_dq7;
+    let t323: f64 = s4 * dir5_12_dq7 + c4 * dir5_22_dq7;
+    let dir4_12_dq7: f64 = s4 * dir5_13_dq7 + c4 * dir5_23_dq7;
+    let dm35_dq7: f64 = c4 * dir6_33_dq7 - s4 * dn5at4y_dq7;
+    let t324: f64 = c4 * dir5_12_dq7 - s4 * dir5_22_dq7;
+    let dm34_dq7: f64 = c4 * dir5_13_dq7 - s4 * dir5_23_dq7;
+    let dir4_11_dq7: f64 = s4 * dn5at3x_dq7 + c4 * t323;
+    let dir4_13_dq7: f64 = c4 * dn5at3x_dq7 - s4 * t323;
+    let t325: f64 = s4 * dm45_dq7 + c4 * t322;
+    let dir4_23_dq7: f64 = c4 * dm45_dq7 - s4 * t322;
+    let t326: f64 = s4 * dm35_dq7 + c4 * t324;
+    let dir4_33_dq7: f64 = c4 * dm35_dq7 - s4 * t324;
+    let t327: f64 = c3 * dir4_11_dq7 - s3 * t325;
+    let dn4at2y_dq7: f64 = c3 * dir4_12_dq7 - s3 * dir5_33_dq7;
+    let dn3at2y_dq7: f64 = c3 * dir4_13_dq7 - s3 * dir4_23_dq7;
+    let dm24_dq7: f64 = s3 * dir4_12_dq7 + c3 * dir5_33_dq7;
+    let dm23_dq7: f64 = s3 * dir4_13_dq7 + c3 * dir4_23_dq7;
+    let dir3_12_dq7: f64 = c3 * t326 - s3 * dm34_dq7;
+    let dir3_13_dq7: f64 = s3 * t326 + c3 * dm34_dq7;
+    let dir3_22_dq7: f64 = c3 * t327 - s3 * dn4at2y_dq7;
+    let dir3_23_dq7: f64 = s3 * t327 + c3 * dn4at2y_dq7;
+    let dir3_33_dq7: f64 = s3 * (s3 * dir4_11_dq7 + c3 * t325) + c3 * dm24_dq7;
+    let dm13_dq7: f64 = -s2 * dir4_33_dq7 - c2 * dn3at2y_dq7;
+    let dm12_dq7: f64 = -s2 * dir3_13_dq7 - c2 * dir3_23_dq7;
+    let dir2_33_dq7: f64 = -s2 * dm13_dq7 - c2 * (-s2 * dir3_12_dq7 - c2 * dir3_22_dq7);
+    let dm14_dq7: f64 = -s2 * dm34_dq7 - c2 * dn4at2y_dq7;
+    let dn5at2y_dq7: f64 = c3 * dn5at3x_dq7 - s3 * dm45_dq7;
+    let dm25_dq7: f64 = s3 * dn5at3x_dq7 + c3 * dm45_dq7;
+    let dm15_dq7: f64 = -s2 * dm35_dq7 - c2 * dn5at2y_dq7;
+    let dn6at3x_dq7: f64 = s4 * dm56_dq7 + c4 * dn6at4y_dq7;
+    let dm36_dq7: f64 = c4 * dm56_dq7 - s4 * dn6at4y_dq7;
+    let dn6at2y_dq7: f64 = c3 * dn6at3x_dq7 - s3 * dm46_dq7;
+    let dm26_dq7: f64 = s3 * dn6at3x_dq7 + c3 * dm46_dq7;
+    let dm16_dq7: f64 = -s2 * dm36_dq7 - c2 * dn6at2y_dq7;
+    let dn7at4y_dq7: f64 = c5 * dn7at5x_dq7 + s5 * t103;
+    let dm47_dq7: f64 = s5 * dn7at5x_dq7 - c5 * t103;
+    let dn7at3x_dq7: f64 = s4 * dm57_dq7 + c4 * dn7at4y_dq7;
+    let dm37_dq7: f64 = c4 * dm57_dq7 - s4 * dn7at4y_dq7;
+    let dn7at2y_dq7: f64 = c3 * dn7at3x_dq7 - s3 * dm47_dq7;
+    let dm27_dq7: f64 = s3 * dn7at3x_dq7 + c3 * dm47_dq7;
+    let dm17_dq7: f64 = -s2 * dm37_dq7 - c2 * dn7at2y_dq7;
+    let t328: f64 = qd[0] * dic1_33_dq2;
+    let t329: f64 = dm13_dq2 + dm12_dq3;
+    let t330: f64 = dm14_dq2 + dm12_dq4;
+    let t331: f64 = dm15_dq2 + dm12_dq5;
+    let t332: f64 = dm16_dq2 + dm12_dq6;
+    let t333: f64 = dm17_dq2 + dm12_dq7;
+    let dtau1_dqd2: f64 = t328 + qd[1] * 2.0 * dm12_dq2 + qd[2] * t329 + qd[3] * t330
+        + qd[4] * t331 + qd[5] * t332 + qd[6] * t333;
+    let t334: f64 = qd[0] * dic1_33_dq3;
+    let t335: f64 = dm14_dq3 + dm13_dq4;
+    let t336: f64 = dm15_dq3 + dm13_dq5;
+    let t337: f64 = dm16_dq3 + dm13_dq6;
+    let t338: f64 = dm17_dq3 + dm13_dq7;
+    let dtau1_dqd3: f64 = t334 + qd[1] * t329 + qd[2] * 2.0 * dm13_dq3 + qd[3] * t335
+        + qd[4] * t336 + qd[5] * t337 + qd[6] * t338;
+    let t339: f64 = qd[0] * dic1_33_dq4;
+    let t340: f64 = dm15_dq4 + dm14_dq5;
+    let t341: f64 = dm16_dq4 + dm14_dq6;
+    let t342: f64 = dm17_dq4 + dm14_dq7;
+    let dtau1_dqd4: f64 = t339 + qd[1] * t330 + qd[2] * t335 + qd[3] * 2.0 * dm14_dq4
+        + qd[4] * t340 + qd[5] * t341 + qd[6] * t342;
+    let t343: f64 = qd[0] * dic1_33_dq5;
+    let t344: f64 = dm16_dq5 + dm15_dq6;
+    let t345: f64 = dm17_dq5 + dm15_dq7;
+    let dtau1_dqd5: f64 = t343 + qd[1] * t331 + qd[2] * t336 + qd[3] * t340
+        + qd[4] * 2.0 * dm15_dq5 + qd[5] * t344 + qd[6] * t345;
+    let t346: f64 = qd[0] * dic1_33_dq6;
+    let t347: f64 = dm17_dq6 + dm16_dq7;
+    let dtau1_dqd6: f64 = t346 + qd[1] * t332 + qd[2] * t337 + qd[3] * t341
+        + qd[4] * t344 + qd[5] * 2.0 * dm16_dq6 + qd[6] * t347;
+    let t348: f64 = qd[0] * dir2_33_dq7;
+    let dtau1_dqd7: f64 = t348 + qd[1] * t333 + qd[2] * t338 + qd[3] * t342
+        + qd[4] * t345 + qd[5] * t347 + qd[6] * 2.0 * dm17_dq7;
+    let t349: f64 = dm12_dq3 - dm13_dq2;
+    let t350: f64 = dm12_dq4 - dm14_dq2;
+    let t351: f64 = dm12_dq5 - dm15_dq2;
+    let t352: f64 = dm12_dq6 - dm16_dq2;
+    let t353: f64 = dm12_dq7 - dm17_dq2;
+    let dtau2_dqd1: f64 = qd[2] * t349 - t328 + qd[3] * t350 + qd[4] * t351
+        + qd[5] * t352 + qd[6] * t353;
+    let t354: f64 = qd[1] * dir3_33_dq3;
+    let t355: f64 = n4at2y + dm23_dq4;
+    let t356: f64 = n5at2y + dm23_dq5;
+    let t357: f64 = n6at2y + dm23_dq6;
+    let t358: f64 = n7at2y + dm23_dq7;
+    let dtau2_dqd3: f64 = qd[0] * t349 + t354 + qd[2] * 2.0 * n3at2y + qd[3] * t355
+        + qd[4] * t356 + qd[5] * t357 + qd[6] * t358;
+    let t359: f64 = qd[1] * dir3_33_dq4;
+    let t360: f64 = dm25_dq4 + dm24_dq5;
+    let t361: f64 = dm26_dq4 + dm24_dq6;
+    let t362: f64 = dm27_dq4 + dm24_dq7;
+    let dtau2_dqd4: f64 = qd[0] * t350 + t359 + qd[2] * t355 + qd[3] * 2.0 * dm24_dq4
+        + qd[4] * t360 + qd[5] * t361 + qd[6] * t362;
+    let t363: f64 = qd[1] * dir3_33_dq5;
+    let t364: f64 = dm26_dq5 + dm25_dq6;
+    let t365: f64 = dm27_dq5 + dm25_dq7;
+    let dtau2_dqd5: f64 = qd[0] * t351 + t363 + qd[2] * t356 + qd[3] * t360
+        + qd[4] * 2.0 * dm25_dq5 + qd[5] * t364 + qd[6] * t365;
+    let t366: f64 = qd[1] * dir3_33_dq6;
+    let t367: f64 = dm27_dq6 + dm26_dq7;
+    let dtau2_dqd6: f64 = qd[0] * t352 + t366 + qd[2] * t357 + qd[3] * t361
+        + qd[4] * t364 + qd[5] * 2.0 * dm26_dq6 + qd[6] * t367;
+    let t368: f64 = qd[1] * dir3_33_dq7;
+    let dtau2_dqd7: f64 = qd[0] * t353 + t368 + qd[2] * t358 + qd[3] * t362
+        + qd[4] * t365 + qd[5] * t367 + qd[6] * 2.0 * dm27_dq7;
+    let t369: f64 = dm13_dq2 - dm12_dq3;
+    let t370: f64 = dm13_dq4 - dm14_dq3;
+    let t371: f64 = dm13_dq5 - dm15_dq3;
+    let t372: f64 = dm13_dq6 - dm16_dq3;
+    let t373: f64 = dm13_dq7 - dm17_dq3;
+    let dtau3_dqd1: f64 = qd[1] * t369 - t334 + qd[3] * t370 + qd[4] * t371
+        + qd[5] * t372 + qd[6] * t373;
+    let t374: f64 = dm23_dq4 - n4at2y;
+    let t375: f64 = dm23_dq5 - n5at2y;
+    let t376: f64 = dm23_dq6 - n6at2y;
+    let t377: f64 = dm23_dq7 - n7at2y;
+    let dtau3_dqd2: f64 = qd[0] * t369 - t354 + qd[3] * t374 + qd[4] * t375
+        + qd[5] * t376 + qd[6] * t377;
+    let t378: f64 = qd[2] * dir4_33_dq4;
+    let t379: f64 = dm35_dq4 + dm34_dq5;
+    let t380: f64 = dm36_dq4 + dm34_dq6;
+    let t381: f64 = dm37_dq4 + dm34_dq7;
+    let dtau3_dqd4: f64 = qd[0] * t370 + qd[1] * t374 + t378 + qd[3] * 2.0 * dm34_dq4
+        + qd[4] * t379 + qd[5] * t380 + qd[6] * t381;
+    let t382: f64 = qd[2] * dir4_33_dq5;
+    let t383: f64 = dm36_dq5 + dm35_dq6;
+    let t384: f64 = dm37_dq5 + dm35_dq7;
+    let dtau3_dqd5: f64 = qd[0] * t371 + qd[1] * t375 + t382 + qd[3] * t379
+        - qd[4] * 2.0 * t278 + qd[5] * t383 + qd[6] * t384;
+    let t385: f64 = qd[2] * dir4_33_dq6;
+    let t386: f64 = dm37_dq6 + dm36_dq7;
+    let dtau3_dqd6: f64 = qd[0] * t372 + qd[1] * t376 + t385 + qd[3] * t380
+        + qd[4] * t383 + qd[5] * 2.0 * dm36_dq6 + qd[6] * t386;
+    let t387: f64 = qd[2] * dir4_33_dq7;
+    let dtau3_dqd7: f64 = qd[0] * t373 + qd[1] * t377 + t387 + qd[3] * t381
+        + qd[4] * t384 + qd[5] * t386 + qd[6] * 2.0 * dm37_dq7;
+    let t388: f64 = dm14_dq2 - dm12_dq4;
+    let t389: f64 = dm14_dq3 - dm13_dq4;
+    let t390: f64 = dm14_dq5 - dm15_dq4;
+    let t391: f64 = dm14_dq6 - dm16_dq4;
+    let t392: f64 = dm14_dq7 - dm17_dq4;
+    let dtau4_dqd1: f64 = qd[1] * t388 - t339 + qd[2] * t389 + qd[4] * t390
+        + qd[5] * t391 + qd[6] * t392;
+    let t393: f64 = n4at2y - dm23_dq4;
+    let t394: f64 = dm24_dq5 - dm25_dq4;
+    let t395: f64 = dm24_dq6 - dm26_dq4;
+    let t396: f64 = dm24_dq7 - dm27_dq4;
+    let dtau4_dqd2: f64 = qd[0] * t388 - t359 + qd[2] * t393 + qd[4] * t394
+        + qd[5] * t395 + qd[6] * t396;
+    let t397: f64 = dm34_dq5 - dm35_dq4;
+    let t398: f64 = dm34_dq6 - dm36_dq4;
+    let t399: f64 = dm34_dq7 - dm37_dq4;
+    let dtau4_dqd3: f64 = qd[0] * t389 + qd[1] * t393 - t378 + qd[4] * t397
+        + qd[5] * t398 + qd[6] * t399;
+    let t400: f64 = qd[3] * dir5_33_dq5;
+    let t401: f64 = n6at4y + dm45_dq6;
+    let t402: f64 = n7at4y + dm45_dq7;
+    let dtau4_dqd5: f64 = qd[0] * t390 + qd[1] * t394 + qd[2] * t397 + t400
+        + qd[4] * 2.0 * n5at4y + qd[5] * t401 + qd[6] * t402;
+    let t403: f64 = qd[3] * dir5_33_dq6;
+    let t404: f64 = dm47_dq6 + dm46_dq7;
+    let dtau4_dqd6: f64 = qd[0] * t391 + qd[1] * t395 + qd[2] * t398 + t403
+        + qd[4] * t401 + qd[5] * 2.0 * dm46_dq6 + qd[6] * t404;
+    let t405: f64 = qd[3] * dir5_33_dq7;
+    let dtau4_dqd7: f64 = qd[0] * t392 + qd[1] * t396 + qd[2] * t399 + t405
+        + qd[4] * t402 + qd[5] * t404 + qd[6] * 2.0 * dm47_dq7;
+    let t406: f64 = dm15_dq2 - dm12_dq5;
+    let t407: f64 = dm15_dq3 - dm13_dq5;
+    let t408: f64 = dm15_dq4 - dm14_dq5;
+    let t409: f64 = dm15_dq6 - dm16_dq5;
+    let t410: f64 = dm15_dq7 - dm17_dq5;
+    let dtau5_dqd1: f64 = qd[1] * t406 - t343 + qd[2] * t407 + qd[3] * t408
+        + qd[5] * t409 + qd[6] * t410;
+    let t411: f64 = n5at2y - dm23_dq5;
+    let t412: f64 = dm25_dq4 - dm24_dq5;
+    let t413: f64 = dm25_dq6 - dm26_dq5;
+    let t414: f64 = dm25_dq7 - dm27_dq5;
+    let dtau5_dqd2: f64 = qd[0] * t406 - t363 + qd[2] * t411 + qd[3] * t412
+        + qd[5] * t413 + qd[6] * t414;
+    let t415: f64 = dm35_dq4 - dm34_dq5;
+    let t416: f64 = dm35_dq6 - dm36_dq5;
+    let t417: f64 = dm35_dq7 - dm37_dq5;
+    let dtau5_dqd3: f64 = qd[0] * t407 + qd[1] * t411 - t382 + qd[3] * t415
+        + qd[5] * t416 + qd[6] * t417;
+    let t418: f64 = dm45_dq6 - n6at4y;
+    let t419: f64 = dm45_dq7 - n7at4y;
+    let dtau5_dqd4: f64 = qd[0] * t408 + qd[1] * t412 + qd[2] * t415 - t400
+        + qd[5] * t418 + qd[6] * t419;
+    let t420: f64 = qd[4] * dir6_33_dq6;
+    let t421: f64 = dm57_dq6 + dm56_dq7;
+    let dtau5_dqd6: f64 = qd[0] * t409 + qd[1] * t413 + qd[2] * t416 + qd[3] * t418
+        + t420 + qd[5] * 2.0 * dm56_dq6 + qd[6] * t421;
+    let t422: f64 = qd[4] * dir6_33_dq7;
+    let dtau5_dqd7: f64 = qd[0] * t410 + qd[1] * t414 + qd[2] * t417 + qd[3] * t419
+        + t422 + qd[5] * t421 + qd[6] * 2.0 * dm57_dq7;
+    let t423: f64 = dm16_dq2 - dm12_dq6;
+    let t424: f64 = dm16_dq3 - dm13_dq6;
+    let t425: f64 = dm16_dq4 - dm14_dq6;
+    let t426: f64 = dm16_dq5 - dm15_dq6;
+    let t427: f64 = dm16_dq7 - dm17_dq6;
+    let dtau6_dqd1: f64 = qd[1] * t423 - t346 + qd[2] * t424 + qd[3] * t425
+        + qd[4] * t426 + qd[6] * t427;
+    let t428: f64 = n6at2y - dm23_dq6;
+    let t429: f64 = dm26_dq4 - dm24_dq6;
+    let t430: f64 = dm26_dq5 - dm25_dq6;
+    let t431: f64 = dm26_dq7 - dm27_dq6;
+    let dtau6_dqd2: f64 = qd[0] * t423 - t366 + qd[2] * t428 + qd[3] * t429
+        + qd[4] * t430 + qd[6] * t431;
+    let t432: f64 = dm36_dq4 - dm34_dq6;
+    let t433: f64 = dm36_dq5 - dm35_dq6;
+    let t434: f64 = dm36_dq7 - dm37_dq6;
+    let dtau6_dqd3: f64 = qd[0] * t424 + qd[1] * t428 - t385 + qd[3] * t432
+        + qd[4] * t433 + qd[6] * t434;
+    let t435: f64 = n6at4y - dm45_dq6;
+    let t436: f64 = dm46_dq7 - dm47_dq6;
+    let dtau6_dqd4: f64 = qd[0] * t425 + qd[1] * t429 + qd[2] * t432 - t403
+        + qd[4] * t435 + qd[6] * t436;
+    let t437: f64 = dm56_dq7 - dm57_dq6;
+    let dtau6_dqd5: f64 = qd[0] * t426 + qd[1] * t430 + qd[2] * t433 + qd[3] * t435
+        - t420 + qd[6] * t437;
+    let t438: f64 = qd[5] * dir7_33_dq7;
+    let dtau6_dqd7: f64 = qd[0] * t427 + qd[1] * t431 + qd[2] * t434 + qd[3] * t436
+        + qd[4] * t437 + t438
+        - qd[6] * 0.000_000_000_000_000_000_027_105_054_312_137_61 * s7;
+    let t439: f64 = dm17_dq2 - dm12_dq7;
+    let t440: f64 = dm17_dq3 - dm13_dq7;
+    let t441: f64 = dm17_dq4 - dm14_dq7;
+    let t442: f64 = dm17_dq5 - dm15_dq7;
+    let t443: f64 = dm17_dq6 - dm16_dq7;
+    let dtau7_dqd1: f64 = qd[1] * t439 - t348 + qd[2] * t440 + qd[3] * t441
+        + qd[4] * t442 + qd[5] * t443;
+    let t444: f64 = n7at2y - dm23_dq7;
+    let t445: f64 = dm27_dq4 - dm24_dq7;
+    let t446: f64 = dm27_dq5 - dm25_dq7;
+    let t447: f64 = dm27_dq6 - dm26_dq7;
+    let dtau7_dqd2: f64 = qd[0] * t439 - t368 + qd[2] * t444 + qd[3] * t445
+        + qd[4] * t446 + qd[5] * t447;
+    let t448: f64 = dm37_dq4 - dm34_dq7;
+    let t449: f64 = dm37_dq5 - dm35_dq7;
+    let t450: f64 = dm37_dq6 - dm36_dq7;
+    let dtau7_dqd3: f64 = qd[0] * t440 + qd[1] * t444 - t387 + qd[3] * t448
+        + qd[4] * t449 + qd[5] * t450;
+    let t451: f64 = n7at4y - dm45_dq7;
+    let t452: f64 = dm47_dq6 - dm46_dq7;
+    let dtau7_dqd4: f64 = qd[0] * t441 + qd[1] * t445 + qd[2] * t448 - t405
+        + qd[4] * t451 + qd[5] * t452;
+    let t453: f64 = dm57_dq6 - dm56_dq7;
+    let dtau7_dqd5: f64 = qd[0] * t442 + qd[1] * t446 + qd[2] * t449 + qd[3] * t451
+        - t422 + qd[5] * t453;
+    let dtau7_dqd6: f64 = qd[0] * t443 + qd[1] * t447 + qd[2] * t450 + qd[3] * t452
+        + qd[4] * t453 - t438;
+    let dtau1_dqd1: f64 = qd[1] * dic1_33_dq2 + qd[2] * dic1_33_dq3 + qd[3] * dic1_33_dq4
+        + qd[4] * dic1_33_dq5 + qd[5] * dic1_33_dq6 + qd[6] * dir2_33_dq7 + 1.0;
+    let dtau2_dqd2: f64 = qd[2] * dir3_33_dq3 + qd[3] * dir3_33_dq4 + qd[4] * dir3_33_dq5
+        + qd[5] * dir3_33_dq6 + qd[6] * dir3_33_dq7 + 1.0;
+    let dtau3_dqd3: f64 = qd[3] * dir4_33_dq4 + qd[4] * dir4_33_dq5 + qd[5] * dir4_33_dq6
+        + qd[6] * dir4_33_dq7 + 0.1;
+    let dtau4_dqd4: f64 = qd[4] * dir5_33_dq5 + qd[5] * dir5_33_dq6 + qd[6] * dir5_33_dq7
+        + 0.1;
+    let dtau5_dqd5: f64 = qd[5] * dir6_33_dq6 + qd[6] * dir6_33_dq7 + 0.1;
+    let dtau6_dqd6: f64 = qd[6] * dir7_33_dq7 + 0.1;
     (
         [
             [0.0, dtau1_dq2, dtau1_dq3, dtau1_dq4, dtau1_dq5, dtau1_dq6, dtau1_dq7],
@@ -5106,7 +5232,7 @@ pub fn forward_dynamics_batch(
 
 /// The derivatives of `forward_dynamics` under torques `τ`: `(∂q̈/∂q, ∂q̈/∂q̇, M⁻¹)`, row `i`, column `j` the derivative of `q̈ᵢ` by `qⱼ` (by `q̇ⱼ`, by `τⱼ`): 1/s², 1/s and 1/(kg·m²) for revolute joints.
 ///
-/// What a linearisation of `ẋ = f(x, τ)`, `x = [q; q̇]`, needs: `A = [[0, I], [∂q̈/∂q, ∂q̈/∂q̇]]`, `B = [[0], [M⁻¹]]`. Coulomb friction adds nothing, as for `inverse_dynamics_derivatives`. Exact: `∂q̈/∂x = −M⁻¹ ∂τ/∂x` at `q̈ = forward_dynamics(q, q̇, τ)` (`τ(q, q̇, q̈(q, q̇, τ))` is `τ` itself), with `∂τ/∂x` the torques' graph differentiated at those accelerations held fixed, and `M⁻¹` applied by the factors `M = L D Lᵀ` that forward dynamics computes.
+/// What a linearisation of `ẋ = f(x, τ)`, `x = [q; q̇]`, needs: `A = [[0, I], [∂q̈/∂q, ∂q̈/∂q̇]]`, `B = [[0], [M⁻¹]]`. Coulomb friction adds nothing, as for `inverse_dynamics_derivatives`. Exact: `∂q̈/∂x = −M⁻¹ ∂τ/∂x` at `q̈ = forward_dynamics(q, q̇, τ)` (`τ(q, q̇, q̈(q, q̇, τ))` is `τ` itself), with `∂τ/∂x` the torques' graph differentiated at those accelerations held fixed (or, where it takes fewer operations, `∂τ/∂q̇ = 2C + diag(viscous)` from the Christoffel symbols of `M`), and `M⁻¹` applied by the factors `M = L D Lᵀ` that forward dynamics computes.
 ///
 /// Steps:
 /// 1. Each joint frame in the one before it: its placement, then its joint's motion.
@@ -5116,10 +5242,10 @@ pub fn forward_dynamics_batch(
 /// 5. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
 /// 6. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
 /// 7. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
-/// 8. `∂τ/∂qⱼ`, `∂τ/∂q̇ⱼ` of the torques at those accelerations (`dtau1_dq2`, `dtau1_dqd2`).
+/// 8. `∂τ/∂qⱼ` of the torques at those accelerations (`dtau1_dq2`), and `∂τ/∂q̇ = 2C + diag(viscous)` from the Christoffel symbols of `M` (`dtau1_dqd2`).
 /// 9. Each column of `∂q̈/∂q`, `∂q̈/∂q̇` and `M⁻¹` by the same factors: `M x = −∂τ/∂xⱼ`, `M x = eⱼ` (`dqdd1_dq2`, `dqdd1_dtau2`).
 ///
-/// Computed in the unrolled Newton–Euler (3652 mul, 2708 add, 7 div, 6 trig).
+/// Computed in the unrolled recursion (3334 mul, 2683 add, 7 div, 6 trig; the unrolled Newton–Euler would take 3652 mul, 2708 add, 7 div, 6 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -5147,138 +5273,243 @@ pub fn forward_dynamics_derivatives(
     let t4: f64 = 0.001_759_191_355_045_37 * s7;
     let t5: f64 = 0.000_419_616_247_554_681_66 * c7;
     let m67: f64 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * c7;
-    let ir7_22: f64 = c7 * t1 + s7 * t2;
-    let ir7_23: f64 = s7 * t1 - c7 * t2;
-    let t6: f64 = c7 * t4 - s7 * t5;
-    let ir7_33: f64 = s7 * t4 + c7 * t5;
+    let t6: f64 = c7 * t1;
+    let t7: f64 = s7 * t2;
+    let ir7_22: f64 = t6 + t7;
+    let t8: f64 = s7 * t1;
+    let t9: f64 = c7 * t2;
+    let ir7_23: f64 = t8 - t9;
+    let t10: f64 = c7 * t4;
+    let t11: f64 = s7 * t5;
+    let t12: f64 = t10 - t11;
+    let t13: f64 = s7 * t4;
+    let t14: f64 = c7 * t5;
+    let ir7_33: f64 = t13 + t14;
     let ic6_22: f64 = ir7_22 + 0.000_001_338_318_470_429_252;
     let ic6_33: f64 = ir7_33 + 0.000_000_238_761_041_672_824_3;
     let hr6x: f64 = 0.005_026_548_245_743_671 * s6;
     let hr6z: f64 = 0.005_026_548_245_743_671 * c6;
-    let t7: f64 = -c6 * t3;
-    let t8: f64 = 0.001_375_998_732_716_408_4 * s6 + t7;
-    let t9: f64 = s6 * t3;
-    let t10: f64 = c6 * ic6_22 - t9;
-    let t11: f64 = s6 * m67;
-    let ir6_12: f64 = t11 + c6 * ir7_23;
-    let t12: f64 = t9 + 0.001_375_998_732_716_408_4 * c6;
-    let t13: f64 = t7 - s6 * ic6_22;
-    let t14: f64 = c6 * m67;
-    let m56: f64 = t14 - s6 * ir7_23;
-    let ir6_11: f64 = s6 * t8 + c6 * t10;
-    let ir6_13: f64 = c6 * t8 - s6 * t10;
-    let t15: f64 = t11 + c6 * t6;
-    let ir6_23: f64 = t14 - s6 * t6;
-    let ir6_33: f64 = c6 * t12 - s6 * t13;
-    let t16: f64 = 0.003_227_043_973_767_436_7 * c6;
-    let t17: f64 = -0.001_613_521_986_883_718_3 * s6;
-    let ic5_13: f64 = ir6_13 + t17;
-    let t18: f64 = s6 * t12 + c6 * t13 + t17;
+    let t15: f64 = 0.001_375_998_732_716_408_4 * s6;
+    let t16: f64 = c6 * t3;
+    let t17: f64 = t15 - t16;
+    let t18: f64 = s6 * t3;
+    let t19: f64 = c6 * ic6_22;
+    let t20: f64 = t19 - t18;
+    let dm57_dq7: f64 = s6 * m67;
+    let t21: f64 = c6 * ir7_23;
+    let ir6_12: f64 = dm57_dq7 + t21;
+    let t22: f64 = t18 + 0.001_375_998_732_716_408_4 * c6;
+    let t23: f64 = -t16 - s6 * ic6_22;
+    let dn7at5x_dq7: f64 = -c6 * m67;
+    let m56: f64 = -dn7at5x_dq7 - s6 * ir7_23;
+    let t24: f64 = s6 * t17;
+    let t25: f64 = c6 * t20;
+    let ir6_11: f64 = t24 + t25;
+    let t26: f64 = c6 * t17;
+    let t27: f64 = -s6 * t20;
+    let ir6_13: f64 = t26 + t27;
+    let t28: f64 = c6 * t12;
+    let t29: f64 = dm57_dq7 + t28;
+    let ir6_23: f64 = -dn7at5x_dq7 - s6 * t12;
+    let t30: f64 = s6 * t22;
+    let t31: f64 = c6 * t23;
+    let t32: f64 = c6 * t22;
+    let t33: f64 = s6 * t23;
+    let ir6_33: f64 = t32 - t33;
+    let t34: f64 = 0.003_227_043_973_767_436_7 * c6;
+    let dn6at5y_dq6: f64 = -0.001_613_521_986_883_718_3 * s6;
+    let ic5_13: f64 = ir6_13 + dn6at5y_dq6;
+    let t35: f64 = t30 + t31 + dn6at5y_dq6;
     let hc5z: f64 = hr6z + 0.183_124_613_874_994_15;
-    let ic5_11: f64 = ir6_11 + t16 + 0.047_246_281_541_241_775;
-    let ic5_22: f64 = ic6_33 + t16 + 0.047_246_281_541_241_775;
+    let ic5_11: f64 = ir6_11 + t34 + 0.047_246_281_541_241_775;
+    let ic5_22: f64 = ic6_33 + t34 + 0.047_246_281_541_241_775;
     let ic5_33: f64 = ir6_33 + 0.001_030_833_518_662_824_2;
     let hr5y: f64 = c5 * hr6x;
     let hr5z: f64 = s5 * hr6x;
-    let t19: f64 = c5 * ic5_11 - s5 * t15;
-    let t20: f64 = c5 * ir6_12;
-    let t21: f64 = t20 - s5 * ic5_22;
-    let n5at4y: f64 = c5 * ic5_13 - s5 * ir6_23;
-    let t22: f64 = s5 * ic5_11 + c5 * t15;
-    let t23: f64 = s5 * ir6_12;
-    let t24: f64 = t23 + c5 * ic5_22;
-    let m45: f64 = s5 * ic5_13 + c5 * ir6_23;
-    let ir5_12: f64 = c5 * t18 - s5 * m56;
-    let ir5_13: f64 = s5 * t18 + c5 * m56;
-    let ir5_22: f64 = c5 * t19 - s5 * t21;
-    let ir5_23: f64 = s5 * t19 + c5 * t21;
-    let t25: f64 = c5 * t22 - s5 * t24;
-    let ir5_33: f64 = s5 * t22 + c5 * t24;
+    let t36: f64 = c5 * ic5_11 - s5 * t29;
+    let t37: f64 = c5 * ir6_12;
+    let t38: f64 = t37 - s5 * ic5_22;
+    let t39: f64 = -s5 * ir6_23;
+    let n5at4y: f64 = c5 * ic5_13 + t39;
+    let t40: f64 = s5 * ic5_11;
+    let t41: f64 = c5 * t29;
+    let t42: f64 = t40 + t41;
+    let t43: f64 = s5 * ir6_12;
+    let t44: f64 = c5 * ic5_22;
+    let t45: f64 = t43 + t44;
+    let t46: f64 = s5 * ic5_13;
+    let t47: f64 = c5 * ir6_23;
+    let m45: f64 = t46 + t47;
+    let t48: f64 = s5 * m56;
+    let ir5_12: f64 = c5 * t35 - t48;
+    let t49: f64 = s5 * t35;
+    let t50: f64 = c5 * m56;
+    let ir5_13: f64 = t49 + t50;
+    let t51: f64 = c5 * t36;
+    let t52: f64 = s5 * t38;
+    let ir5_22: f64 = t51 - t52;
+    let t53: f64 = s5 * t36;
+    let t54: f64 = c5 * t38;
+    let ir5_23: f64 = t53 + t54;
+    let t55: f64 = c5 * t42;
+    let t56: f64 = -s5 * t45;
+    let t57: f64 = t55 + t56;
+    let t58: f64 = s5 * t42;
+    let t59: f64 = c5 * t45;
+    let ir5_33: f64 = t58 + t59;
     let ic4_11: f64 = ic5_33 + 0.000_883_968_774_496_481_5;
     let ic4_22: f64 = ir5_22 + 0.000_883_968_774_496_481_5;
     let ic4_33: f64 = ir5_33 + 0.000_635_154_636_332_17;
-    let hr4x: f64 = s4 * hc5z + c4 * hr5y;
+    let t60: f64 = s4 * hc5z;
+    let t61: f64 = c4 * hr5y;
+    let hr4x: f64 = t60 + t61;
     let hr4z: f64 = c4 * hc5z - s4 * hr5y;
-    let t26: f64 = c4 * n5at4y;
-    let t27: f64 = s4 * ic4_11 + t26;
-    let t28: f64 = s4 * ir5_12 + c4 * ic4_22;
-    let ir4_12: f64 = s4 * ir5_13 + c4 * ir5_23;
-    let t29: f64 = -s4 * n5at4y;
-    let t30: f64 = c4 * ic4_11 + t29;
-    let t31: f64 = c4 * ir5_12 - s4 * ic4_22;
+    let t62: f64 = s4 * ic4_11;
+    let t63: f64 = c4 * n5at4y;
+    let t64: f64 = t62 + t63;
+    let t65: f64 = s4 * ir5_12;
+    let t66: f64 = c4 * ic4_22;
+    let t67: f64 = t65 + t66;
+    let t68: f64 = s4 * ir5_13;
+    let t69: f64 = c4 * ir5_23;
+    let ir4_12: f64 = t68 + t69;
+    let t70: f64 = s4 * n5at4y;
+    let t71: f64 = c4 * ic4_11 - t70;
+    let t72: f64 = c4 * ir5_12;
+    let t73: f64 = t72 - s4 * ic4_22;
     let m34: f64 = c4 * ir5_13 - s4 * ir5_23;
-    let ir4_11: f64 = s4 * t27 + c4 * t28;
-    let ir4_13: f64 = c4 * t27 - s4 * t28;
-    let t32: f64 = s4 * m45 + c4 * t25;
-    let ir4_23: f64 = c4 * m45 - s4 * t25;
-    let ir4_33: f64 = c4 * t30 - s4 * t31;
-    let t33: f64 = 0.8 * hr4z;
-    let t34: f64 = -0.4 * hr4x;
-    let ic3_13: f64 = ir4_13 + t34;
-    let t35: f64 = -0.4 * hr5z;
-    let ic3_23: f64 = ir4_23 + t35;
-    let t36: f64 = s4 * t30 + c4 * t31 + t34;
-    let t37: f64 = m34 + t35;
+    let t74: f64 = s4 * t64;
+    let t75: f64 = c4 * t67;
+    let ir4_11: f64 = t74 + t75;
+    let t76: f64 = c4 * t64;
+    let t77: f64 = -s4 * t67;
+    let ir4_13: f64 = t76 + t77;
+    let t78: f64 = s4 * m45;
+    let t79: f64 = c4 * t57;
+    let t80: f64 = t78 + t79;
+    let ir4_23: f64 = c4 * m45 - s4 * t57;
+    let t81: f64 = s4 * t71;
+    let t82: f64 = c4 * t73;
+    let t83: f64 = c4 * t71;
+    let t84: f64 = s4 * t73;
+    let ir4_33: f64 = t83 - t84;
+    let t85: f64 = 0.8 * hr4z;
+    let t86: f64 = -0.4 * hr4x;
+    let ic3_13: f64 = ir4_13 + t86;
+    let t87: f64 = 0.4 * hr5z;
+    let ic3_23: f64 = ir4_23 - t87;
+    let t88: f64 = t81 + t82 + t86;
+    let t89: f64 = m34 - t87;
     let hc3z: f64 = hr4z + 0.935_252_132_973_681_5;
-    let ic3_11: f64 = ir4_11 + t33 + 0.342_341_010_222_600_9;
-    let ic3_22: f64 = ic4_33 + t33 + 0.342_341_010_222_600_9;
+    let ic3_11: f64 = ir4_11 + t85 + 0.342_341_010_222_600_9;
+    let ic3_22: f64 = ic4_33 + t85 + 0.342_341_010_222_600_9;
     let ic3_33: f64 = ir4_33 + 0.002_850_454_979_196_319_6;
     let hr3y: f64 = c3 * hr4x - s3 * hr5z;
-    let t38: f64 = c3 * ic3_11 - s3 * t32;
-    let t39: f64 = c3 * ir4_12;
-    let t40: f64 = t39 - s3 * ic3_22;
+    let t90: f64 = c3 * ic3_11 - s3 * t80;
+    let t91: f64 = c3 * ir4_12;
+    let t92: f64 = t91 - s3 * ic3_22;
     let n3at2y: f64 = c3 * ic3_13 - s3 * ic3_23;
-    let t41: f64 = s3 * ir4_12;
-    let m23: f64 = s3 * ic3_13 + c3 * ic3_23;
-    let ir3_12: f64 = c3 * t36 - s3 * t37;
-    let ir3_13: f64 = s3 * t36 + c3 * t37;
-    let ir3_22: f64 = c3 * t38 - s3 * t40;
-    let ir3_23: f64 = s3 * t38 + c3 * t40;
-    let ir3_33: f64 = s3 * (s3 * ic3_11 + c3 * t32) + c3 * (t41 + c3 * ic3_22);
+    let t93: f64 = s3 * ic3_11;
+    let t94: f64 = c3 * t80;
+    let t95: f64 = t93 + t94;
+    let t96: f64 = s3 * ir4_12;
+    let t97: f64 = c3 * ic3_22;
+    let t98: f64 = t96 + t97;
+    let t99: f64 = s3 * ic3_13;
+    let t100: f64 = c3 * ic3_23;
+    let m23: f64 = t99 + t100;
+    let ir3_12: f64 = c3 * t88 - s3 * t89;
+    let t101: f64 = s3 * t88;
+    let t102: f64 = c3 * t89;
+    let ir3_13: f64 = t101 + t102;
+    let t103: f64 = c3 * t90;
+    let t104: f64 = -s3 * t92;
+    let ir3_22: f64 = t103 + t104;
+    let t105: f64 = s3 * t90;
+    let t106: f64 = c3 * t92;
+    let ir3_23: f64 = t105 + t106;
+    let ir3_33: f64 = s3 * t95 + c3 * t98;
     let ic2_11: f64 = ic3_33 + 0.038_013_271_108_436_51;
     let ic2_22: f64 = ir3_22 + 0.038_013_271_108_436_51;
     let ic2_33: f64 = ir3_33 + 0.014_451_326_206_513_055;
     let hr2x: f64 = c2 * hc3z - s2 * hr3y;
-    let t42: f64 = -c2 * n3at2y;
+    let hr2z: f64 = -s2 * hc3z - c2 * hr3y;
+    let t107: f64 = s2 * n3at2y;
+    let t108: f64 = -c2 * n3at2y;
+    let t109: f64 = t108 - s2 * ic2_11;
+    let t110: f64 = -s2 * ir3_12;
+    let t111: f64 = t110 - c2 * ic2_22;
     let m12: f64 = -s2 * ir3_13 - c2 * ir3_23;
-    let ir2_33: f64 = -s2 * (t42 - s2 * ic2_11) - c2 * (-s2 * ir3_12 - c2 * ic2_22);
+    let ir2_33: f64 = -s2 * t109 - c2 * t111;
     let ic1_33: f64 = ir2_33 + 0.2 * hr2x + 0.100_144_536_452_111_24;
-    let m13: f64 = t42 - s2 * ic3_33 + 0.1 * hr3y;
-    let n4at3y: f64 = ic4_33 + 0.4 * hr4z;
+    let t112: f64 = -c3 * hr5z;
+    let f3at2y: f64 = t112 - s3 * hr4x;
+    let m13: f64 = t108 - s2 * ic3_33 + 0.1 * hr3y;
+    let f4at3z: f64 = -t60 - t61;
+    let t113: f64 = 0.4 * hr4z;
+    let n4at3y: f64 = ic4_33 + t113;
+    let f4at2y: f64 = c3 * hr4z;
     let f4at2z: f64 = s3 * hr4z;
-    let n4at2y: f64 = t39 - s3 * n4at3y;
-    let m24: f64 = t41 + c3 * n4at3y;
+    let n4at2y: f64 = t91 - s3 * n4at3y;
+    let t114: f64 = c3 * n4at3y;
+    let m24: f64 = t96 + t114;
+    let f4at1x: f64 = c2 * f4at3z - s2 * f4at2y;
     let m14: f64 = -s2 * m34 - c2 * n4at2y + 0.1 * f4at2z;
-    let t43: f64 = c4 * hr5z;
-    let m35: f64 = t29 + c4 * ic5_33;
-    let n5at3x: f64 = t26 + s4 * ic5_33 - 0.4 * hr5y;
-    let n5at3y: f64 = m45 - 0.4 * t43;
-    let f5at2z: f64 = c3 * hr5y - s3 * t43;
+    let t115: f64 = c4 * hr5z;
+    let f5at3z: f64 = s4 * hr5z;
+    let t116: f64 = s4 * ic5_33;
+    let m35: f64 = c4 * ic5_33 - t70;
+    let t117: f64 = -0.4 * hr5y;
+    let t118: f64 = 0.4 * t115;
+    let n5at3x: f64 = t63 + t116 + t117;
+    let n5at3y: f64 = m45 - t118;
+    let f5at2y: f64 = -c3 * t115 - s3 * hr5y;
+    let f5at2z: f64 = c3 * hr5y - s3 * t115;
     let n5at2y: f64 = c3 * n5at3x - s3 * n5at3y;
-    let m25: f64 = s3 * n5at3x + c3 * n5at3y;
+    let t119: f64 = s3 * n5at3x;
+    let t120: f64 = c3 * n5at3y;
+    let m25: f64 = t119 + t120;
+    let f5at1x: f64 = c2 * f5at3z - s2 * f5at2y;
     let m15: f64 = -s2 * m35 - c2 * n5at2y + 0.1 * f5at2z;
-    let n6at5y: f64 = ic6_33 + 0.001_613_521_986_883_718_3 * c6;
+    let t121: f64 = 0.001_613_521_986_883_718_3 * c6;
+    let n6at5y: f64 = ic6_33 + t121;
     let f6at4y: f64 = c5 * hr6z;
     let f6at4z: f64 = s5 * hr6z;
-    let n6at4y: f64 = t20 - s5 * n6at5y;
-    let m46: f64 = t23 + c5 * n6at5y;
+    let n6at4y: f64 = t37 - s5 * n6at5y;
+    let t122: f64 = c5 * n6at5y;
+    let m46: f64 = t43 + t122;
     let f6at3x: f64 = c4 * f6at4y - s4 * hr6x;
+    let f6at3z: f64 = -c4 * hr6x - s4 * f6at4y;
+    let t123: f64 = s4 * m56;
+    let t124: f64 = c4 * n6at4y;
     let m36: f64 = c4 * m56 - s4 * n6at4y;
-    let n6at3x: f64 = s4 * m56 + c4 * n6at4y - 0.4 * f6at4z;
-    let n6at3y: f64 = m46 + 0.4 * f6at3x;
+    let t125: f64 = -0.4 * f6at4z;
+    let t126: f64 = 0.4 * f6at3x;
+    let n6at3x: f64 = t123 + t124 + t125;
+    let n6at3y: f64 = m46 + t126;
+    let f6at2y: f64 = c3 * f6at3x - s3 * f6at4z;
     let f6at2z: f64 = s3 * f6at3x + c3 * f6at4z;
     let n6at2y: f64 = c3 * n6at3x - s3 * n6at3y;
-    let m26: f64 = s3 * n6at3x + c3 * n6at3y;
+    let t127: f64 = s3 * n6at3x;
+    let t128: f64 = c3 * n6at3y;
+    let m26: f64 = t127 + t128;
+    let f6at1x: f64 = c2 * f6at3z - s2 * f6at2y;
     let m16: f64 = -s2 * m36 - c2 * n6at2y + 0.1 * f6at2z;
-    let n7at5x: f64 = t7 + 0.001_374_660_414_245_979 * s6;
-    let t44: f64 = 0.001_374_660_414_245_979 * c6;
-    let m57: f64 = t9 + t44;
+    let t129: f64 = 0.001_374_660_414_245_979 * s6;
+    let n7at5x: f64 = t129 - t16;
+    let m57: f64 = t18 + 0.001_374_660_414_245_979 * c6;
     let n7at4y: f64 = c5 * n7at5x - s5 * m67;
-    let m47: f64 = s5 * n7at5x + c5 * m67;
-    let n7at3x: f64 = s4 * m57 + c4 * n7at4y;
+    let t130: f64 = s5 * n7at5x;
+    let t131: f64 = c5 * m67;
+    let m47: f64 = t130 + t131;
+    let t132: f64 = s4 * m57;
+    let t133: f64 = c4 * n7at4y;
+    let n7at3x: f64 = t132 + t133;
     let m37: f64 = c4 * m57 - s4 * n7at4y;
     let n7at2y: f64 = c3 * n7at3x - s3 * m47;
-    let m27: f64 = s3 * n7at3x + c3 * m47;
+    let t134: f64 = s3 * n7at3x;
+    let t135: f64 = c3 * m47;
+    let m27: f64 = t134 + t135;
     let m17: f64 = -s2 * m37 - c2 * n7at2y;
     let m11: f64 = ic1_33 + 0.04;
     let m22: f64 = ic2_33 + 0.04;
@@ -5286,96 +5517,96 @@ pub fn forward_dynamics_derivatives(
     let m44: f64 = ic4_33 + 0.04;
     let m55: f64 = ic5_33 + 0.04;
     let m66: f64 = ic6_33 + 0.04;
-    let t45: f64 = 0.1 * qd[0] * qd[0];
-    let ddw2y_dqd2: f64 = s2 * qd[0];
-    let dddw2y_dq2_dqd2: f64 = c2 * qd[0];
-    let t46: f64 = c2 * t45;
-    let t47: f64 = 9.81 * s2;
-    let a2x: f64 = -t46 - t47;
-    let a2y: f64 = s2 * t45 - 9.81 * c2;
-    let ddw2y_dq2: f64 = qd[1] * dddw2y_dq2_dqd2;
-    let dw2y: f64 = qd[1] * ddw2y_dqd2;
-    let t48: f64 = c3 * dddw2y_dq2_dqd2;
-    let t49: f64 = s3 * qd[1];
-    let w3x: f64 = t49 - t48;
-    let w3y: f64 = s3 * dddw2y_dq2_dqd2 + c3 * qd[1];
+    let t136: f64 = 0.1 * qd[0] * qd[0];
+    let w2x: f64 = -s2 * qd[0];
+    let t137: f64 = c2 * qd[0];
+    let t138: f64 = c2 * t136;
+    let t139: f64 = 9.81 * s2;
+    let a2x: f64 = -t138 - t139;
+    let a2y: f64 = s2 * t136 - 9.81 * c2;
+    let ddw2y_dq2: f64 = qd[1] * t137;
+    let dw2y: f64 = -qd[1] * w2x;
+    let t140: f64 = c3 * t137;
+    let t141: f64 = s3 * qd[1];
+    let w3x: f64 = t141 - t140;
+    let w3y: f64 = s3 * t137 + c3 * qd[1];
     let a3x: f64 = c3 * a2y;
     let a3y: f64 = -s3 * a2y;
-    let t50: f64 = qd[2] * w3y;
-    let t51: f64 = -qd[2] * w3x;
-    let w3z: f64 = qd[2] - ddw2y_dqd2;
-    let dw3x: f64 = c3 * dw2y + t50;
-    let dw3y: f64 = t51 - s3 * dw2y;
-    let t52: f64 = w3x * w3z;
-    let u3_13: f64 = dw3y + t52;
-    let t53: f64 = w3y * w3z;
-    let u3_23: f64 = t53 - dw3x;
-    let t54: f64 = a3x + 0.4 * u3_13;
+    let t142: f64 = qd[2] * w3y;
+    let t143: f64 = -qd[2] * w3x;
+    let w3z: f64 = qd[2] + w2x;
+    let dw3x: f64 = c3 * dw2y + t142;
+    let dw3y: f64 = t143 - s3 * dw2y;
+    let t144: f64 = w3x * w3z;
+    let u3_13: f64 = dw3y + t144;
+    let t145: f64 = w3y * w3z;
+    let u3_23: f64 = t145 - dw3x;
+    let t146: f64 = a3x + 0.4 * u3_13;
     let a4z: f64 = a3y + 0.4 * u3_23;
-    let t55: f64 = a2x - 0.4 * (w3x * w3x + w3y * w3y);
-    let t56: f64 = c4 * w3z;
-    let t57: f64 = s4 * w3x;
-    let w4x: f64 = t56 + t57;
+    let t147: f64 = a2x - 0.4 * (w3x * w3x + w3y * w3y);
+    let t148: f64 = c4 * w3z;
+    let t149: f64 = s4 * w3x;
+    let w4x: f64 = t148 + t149;
     let w4y: f64 = c4 * w3x - s4 * w3z;
-    let t58: f64 = c4 * t55;
-    let a4x: f64 = t58 + s4 * t54;
-    let t59: f64 = -s4 * t55;
-    let a4y: f64 = t59 + c4 * t54;
-    let t60: f64 = qd[3] * w4y;
-    let t61: f64 = -qd[3] * w4x;
+    let t150: f64 = c4 * t147;
+    let a4x: f64 = t150 + s4 * t146;
+    let t151: f64 = -s4 * t147;
+    let a4y: f64 = t151 + c4 * t146;
+    let t152: f64 = qd[3] * w4y;
+    let t153: f64 = -qd[3] * w4x;
     let w4z: f64 = qd[3] + w3y;
-    let dw4x: f64 = s4 * dw3x - c4 * ddw2y_dq2 + t60;
-    let dw4y: f64 = s4 * ddw2y_dq2 + c4 * dw3x + t61;
-    let t62: f64 = c5 * w4y;
-    let t63: f64 = s5 * w4z;
-    let w5x: f64 = t62 + t63;
+    let dw4x: f64 = s4 * dw3x - c4 * ddw2y_dq2 + t152;
+    let dw4y: f64 = s4 * ddw2y_dq2 + c4 * dw3x + t153;
+    let t154: f64 = c5 * w4y;
+    let t155: f64 = s5 * w4z;
+    let w5x: f64 = t154 + t155;
     let w5y: f64 = c5 * w4z - s5 * w4y;
     let a5x: f64 = c5 * a4y + s5 * a4z;
     let a5y: f64 = c5 * a4z - s5 * a4y;
-    let t64: f64 = qd[4] * w5y;
-    let t65: f64 = -qd[4] * w5x;
+    let t156: f64 = qd[4] * w5y;
+    let t157: f64 = -qd[4] * w5x;
     let w5z: f64 = qd[4] + w4x;
-    let dw5x: f64 = c5 * dw4y + s5 * dw3y + t64;
-    let dw5y: f64 = c5 * dw3y - s5 * dw4y + t65;
-    let t66: f64 = w5x * w5z;
-    let u5_13: f64 = dw5y + t66;
-    let t67: f64 = w5y * w5z;
-    let u5_23: f64 = t67 - dw5x;
-    let t68: f64 = w5x * w5x + w5y * w5y;
-    let t69: f64 = a5x + 0.321 * u5_13;
+    let dw5x: f64 = c5 * dw4y + s5 * dw3y + t156;
+    let dw5y: f64 = c5 * dw3y - s5 * dw4y + t157;
+    let t158: f64 = w5x * w5z;
+    let u5_13: f64 = dw5y + t158;
+    let t159: f64 = w5y * w5z;
+    let u5_23: f64 = t159 - dw5x;
+    let t160: f64 = w5x * w5x + w5y * w5y;
+    let t161: f64 = a5x + 0.321 * u5_13;
     let a6z: f64 = a5y + 0.321 * u5_23;
-    let t70: f64 = -0.321 * t68;
-    let t71: f64 = a4x + t70;
-    let t72: f64 = c6 * w5z;
-    let t73: f64 = s6 * w5x;
-    let w6x: f64 = t72 + t73;
+    let t162: f64 = -0.321 * t160;
+    let t163: f64 = a4x + t162;
+    let t164: f64 = c6 * w5z;
+    let t165: f64 = s6 * w5x;
+    let w6x: f64 = t164 + t165;
     let w6y: f64 = c6 * w5x - s6 * w5z;
-    let a6x: f64 = c6 * t71 + s6 * t69;
-    let a6y: f64 = c6 * t69 - s6 * t71;
-    let t74: f64 = qd[5] * w6y;
-    let t75: f64 = -qd[5] * w6x;
+    let a6x: f64 = c6 * t163 + s6 * t161;
+    let a6y: f64 = c6 * t161 - s6 * t163;
+    let t166: f64 = qd[5] * w6y;
+    let t167: f64 = -qd[5] * w6x;
     let w6z: f64 = qd[5] + w5y;
-    let dw6x: f64 = c6 * dw4x + s6 * dw5x + t74;
-    let dw6y: f64 = c6 * dw5x - s6 * dw4x + t75;
-    let t76: f64 = c7 * w6y;
-    let t77: f64 = s7 * w6z;
-    let w7x: f64 = t76 + t77;
+    let dw6x: f64 = c6 * dw4x + s6 * dw5x + t166;
+    let dw6y: f64 = c6 * dw5x - s6 * dw4x + t167;
+    let t168: f64 = c7 * w6y;
+    let t169: f64 = s7 * w6z;
+    let w7x: f64 = t168 + t169;
     let w7y: f64 = c7 * w6z - s7 * w6y;
     let a7x: f64 = c7 * a6y + s7 * a6z;
     let a7y: f64 = c7 * a6z - s7 * a6y;
-    let t78: f64 = qd[6] * w7y;
-    let t79: f64 = -qd[6] * w7x;
+    let t170: f64 = qd[6] * w7y;
+    let t171: f64 = -qd[6] * w7x;
     let w7z: f64 = qd[6] + w6x;
-    let dw7x: f64 = c7 * dw6y + s7 * dw5y + t78;
-    let dw7y: f64 = c7 * dw5y - s7 * dw6y + t79;
-    let t80: f64 = w7x * w7z;
-    let u7_13: f64 = dw7y + t80;
-    let t81: f64 = w7y * w7z;
-    let u7_23: f64 = t81 - dw7x;
+    let dw7x: f64 = c7 * dw6y + s7 * dw5y + t170;
+    let dw7y: f64 = c7 * dw5y - s7 * dw6y + t171;
+    let t172: f64 = w7x * w7z;
+    let u7_13: f64 = dw7y + t172;
+    let t173: f64 = w7y * w7z;
+    let u7_23: f64 = t173 - dw7x;
     let ac7x: f64 = a7x + 0.027_397_260_273_972_608 * u7_13;
     let ac7y: f64 = a7y + 0.027_397_260_273_972_608 * u7_23;
-    let t82: f64 = -0.027_397_260_273_972_608 * (w7x * w7x + w7y * w7y);
-    let ac7z: f64 = a6x + t82;
+    let t174: f64 = -0.027_397_260_273_972_608 * (w7x * w7x + w7y * w7y);
+    let ac7z: f64 = a6x + t174;
     let f7x: f64 = 0.183_469_010_969_643_94 * ac7x;
     let f7y: f64 = 0.183_469_010_969_643_94 * ac7y;
     let f7z: f64 = 0.183_469_010_969_643_94 * ac7z;
@@ -5385,75 +5616,75 @@ pub fn forward_dynamics_derivatives(
     let idw7z: f64 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * dw7y
         + 0.001_374_660_414_245_979 * dw6x;
     let iw7x: f64 = 0.001_621_477_704_477_050_3 * w7x;
-    let t83: f64 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * w7z;
-    let iw7y: f64 = 0.000_281_902_596_986_361_9 * w7y + t83;
+    let iw7y: f64 = 0.000_281_902_596_986_361_9 * w7y
+        + 0.000_000_000_000_000_000_013_552_527_156_068_805 * w7z;
     let iw7z: f64 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * w7y
         + 0.001_374_660_414_245_979 * w7z;
-    let t84: f64 = w7y * iw7z;
-    let t85: f64 = t84 - w7z * iw7y;
-    let t86: f64 = w7z * iw7x - w7x * iw7z;
-    let t87: f64 = w7x * iw7y - w7y * iw7x;
-    let n7z: f64 = idw7z + t87;
-    let n7x: f64 = idw7x + t85 - 0.005_026_548_245_743_671 * ac7y;
-    let n7y: f64 = idw7y + t86 + 0.005_026_548_245_743_671 * ac7x;
+    let t175: f64 = w7y * iw7z;
+    let t176: f64 = t175 - w7z * iw7y;
+    let t177: f64 = w7z * iw7x - w7x * iw7z;
+    let t178: f64 = w7x * iw7y - w7y * iw7x;
+    let n7z: f64 = idw7z + t178;
+    let n7x: f64 = idw7x + t176 - 0.005_026_548_245_743_671 * ac7y;
+    let n7y: f64 = idw7y + t177 + 0.005_026_548_245_743_671 * ac7x;
     let idw6x: f64 = 0.000_001_338_318_470_429_252 * dw6x;
     let idw6y: f64 = 0.000_001_338_318_470_429_252 * dw6y;
     let idw6z: f64 = 0.000_000_238_761_041_672_824_3 * dw5y;
     let iw6x: f64 = 0.000_001_338_318_470_429_252 * w6x;
     let iw6y: f64 = 0.000_001_338_318_470_429_252 * w6y;
     let iw6z: f64 = 0.000_000_238_761_041_672_824_3 * w6z;
-    let t88: f64 = w6y * iw6z;
-    let t89: f64 = w6z * iw6y;
-    let t90: f64 = t88 - t89;
-    let t91: f64 = w6z * iw6x - w6x * iw6z;
-    let t92: f64 = w6x * iw6y - w6y * iw6x;
+    let t179: f64 = w6y * iw6z;
+    let t180: f64 = w6z * iw6y;
+    let t181: f64 = t179 - t180;
+    let t182: f64 = w6z * iw6x - w6x * iw6z;
+    let t183: f64 = w6x * iw6y - w6y * iw6x;
     let f6x: f64 = f7z + 0.005_026_548_245_743_67 * a6x;
     let f6y: f64 = c7 * f7x - s7 * f7y + 0.005_026_548_245_743_67 * a6y;
     let f6z: f64 = s7 * f7x + c7 * f7y + 0.005_026_548_245_743_67 * a6z;
-    let n6x: f64 = n7z + idw6x + t90;
-    let n6y: f64 = c7 * n7x - s7 * n7y + idw6y + t91;
-    let n6z: f64 = s7 * n7x + c7 * n7y + idw6z + t92;
-    let t93: f64 = s6 * f6x + c6 * f6y;
+    let n6x: f64 = n7z + idw6x + t181;
+    let n6y: f64 = c7 * n7x - s7 * n7y + idw6y + t182;
+    let n6z: f64 = s7 * n7x + c7 * n7y + idw6z + t183;
+    let t184: f64 = s6 * f6x + c6 * f6y;
     let ac5x: f64 = a5x + 0.132_104_840_074_462_7 * u5_13;
     let ac5y: f64 = a5y + 0.132_104_840_074_462_7 * u5_23;
-    let t94: f64 = -0.132_104_840_074_462_7 * t68;
-    let ac5z: f64 = a4x + t94;
+    let t185: f64 = -0.132_104_840_074_462_7 * t160;
+    let ac5z: f64 = a4x + t185;
     let idw5x: f64 = 0.011_625_140_195_746_547 * dw5x;
     let idw5y: f64 = 0.011_625_140_195_746_547 * dw5y;
     let idw5z: f64 = 0.001_030_833_518_662_824_2 * dw4x;
     let iw5x: f64 = 0.011_625_140_195_746_547 * w5x;
     let iw5y: f64 = 0.011_625_140_195_746_547 * w5y;
     let iw5z: f64 = 0.001_030_833_518_662_824_2 * w5z;
-    let t95: f64 = w5y * iw5z;
-    let t96: f64 = w5z * iw5y;
-    let t97: f64 = t95 - t96;
-    let t98: f64 = w5z * iw5x - w5x * iw5z;
-    let t99: f64 = w5x * iw5y - w5y * iw5x;
-    let f5x: f64 = t93 + 0.928_183_549_503_104_3 * ac5x;
+    let t186: f64 = w5y * iw5z;
+    let t187: f64 = w5z * iw5y;
+    let t188: f64 = t186 - t187;
+    let t189: f64 = w5z * iw5x - w5x * iw5z;
+    let t190: f64 = w5x * iw5y - w5y * iw5x;
+    let f5x: f64 = t184 + 0.928_183_549_503_104_3 * ac5x;
     let f5y: f64 = f6z + 0.928_183_549_503_104_3 * ac5y;
     let f5z: f64 = c6 * f6x - s6 * f6y + 0.928_183_549_503_104_3 * ac5z;
-    let n5x: f64 = s6 * n6x + c6 * n6y - 0.321 * f6z + idw5x + t97
+    let n5x: f64 = s6 * n6x + c6 * n6y - 0.321 * f6z + idw5x + t188
         - 0.122_617_539_366_854_72 * ac5y;
-    let n5y: f64 = n6z + 0.321 * t93 + idw5y + t98 + 0.122_617_539_366_854_72 * ac5x;
-    let n5z: f64 = c6 * n6x - s6 * n6y + idw5z + t99;
+    let n5y: f64 = n6z + 0.321 * t184 + idw5y + t189 + 0.122_617_539_366_854_72 * ac5x;
+    let n5z: f64 = c6 * n6x - s6 * n6y + idw5z + t190;
     let idw4x: f64 = 0.000_883_968_774_496_481_5 * dw4x;
     let idw4y: f64 = 0.000_883_968_774_496_481_5 * dw4y;
     let idw4z: f64 = 0.000_635_154_636_332_17 * dw3y;
     let iw4x: f64 = 0.000_883_968_774_496_481_5 * w4x;
     let iw4y: f64 = 0.000_883_968_774_496_481_5 * w4y;
     let iw4z: f64 = 0.000_635_154_636_332_17 * w4z;
-    let t100: f64 = w4y * iw4z;
-    let t101: f64 = w4z * iw4y;
-    let t102: f64 = t100 - t101;
-    let t103: f64 = w4z * iw4x - w4x * iw4z;
-    let t104: f64 = w4x * iw4y - w4y * iw4x;
+    let t191: f64 = w4y * iw4z;
+    let t192: f64 = w4z * iw4y;
+    let t193: f64 = t191 - t192;
+    let t194: f64 = w4z * iw4x - w4x * iw4z;
+    let t195: f64 = w4x * iw4y - w4y * iw4x;
     let f4x: f64 = f5z + 0.407_150_407_905_237_15 * a4x;
     let f4y: f64 = c5 * f5x - s5 * f5y + 0.407_150_407_905_237_15 * a4y;
     let f4z: f64 = s5 * f5x + c5 * f5y + 0.407_150_407_905_237_15 * a4z;
-    let n4x: f64 = n5z + idw4x + t102;
-    let n4y: f64 = c5 * n5x - s5 * n5y + idw4y + t103;
-    let n4z: f64 = s5 * n5x + c5 * n5y + idw4z + t104;
-    let t105: f64 = s4 * f4x + c4 * f4y;
+    let n4x: f64 = n5z + idw4x + t193;
+    let n4y: f64 = c5 * n5x - s5 * n5y + idw4y + t194;
+    let n4z: f64 = s5 * n5x + c5 * n5y + idw4z + t195;
+    let t196: f64 = s4 * f4x + c4 * f4y;
     let ac3x: f64 = a3x + 0.190_029_325_513_196_48 * u3_13;
     let ac3y: f64 = a3y + 0.190_029_325_513_196_48 * u3_23;
     let idw3x: f64 = 0.036_631_873_645_480_16 * dw3x;
@@ -5462,30 +5693,30 @@ pub fn forward_dynamics_derivatives(
     let iw3x: f64 = 0.036_631_873_645_480_16 * w3x;
     let iw3y: f64 = 0.036_631_873_645_480_16 * w3y;
     let iw3z: f64 = 0.002_850_454_979_196_319_6 * w3z;
-    let t106: f64 = w3y * iw3z;
-    let t107: f64 = w3z * iw3y;
-    let t108: f64 = t106 - t107;
-    let t109: f64 = w3z * iw3x - w3x * iw3z;
-    let t110: f64 = w3x * iw3y - w3y * iw3x;
-    let f3x: f64 = t105 + 1.714_052_951_798_591_2 * ac3x;
+    let t197: f64 = w3y * iw3z;
+    let t198: f64 = w3z * iw3y;
+    let t199: f64 = t197 - t198;
+    let t200: f64 = w3z * iw3x - w3x * iw3z;
+    let t201: f64 = w3x * iw3y - w3y * iw3x;
+    let f3x: f64 = t196 + 1.714_052_951_798_591_2 * ac3x;
     let f3y: f64 = f4z + 1.714_052_951_798_591_2 * ac3y;
-    let n3x: f64 = s4 * n4x + c4 * n4y - 0.4 * f4z + idw3x + t108
+    let n3x: f64 = s4 * n4x + c4 * n4y - 0.4 * f4z + idw3x + t199
         - 0.325_720_326_324_189_8 * ac3y;
-    let n3y: f64 = n4z + 0.4 * t105 + idw3y + t109 + 0.325_720_326_324_189_8 * ac3x;
-    let n3z: f64 = c4 * n4x - s4 * n4y + idw3z + t110;
+    let n3y: f64 = n4z + 0.4 * t196 + idw3y + t200 + 0.325_720_326_324_189_8 * ac3x;
+    let n3z: f64 = c4 * n4x - s4 * n4y + idw3z + t201;
     let f2z: f64 = s3 * f3x + c3 * f3y;
     let idw2x: f64 = -0.038_013_271_108_436_51 * ddw2y_dq2;
     let idw2y: f64 = 0.038_013_271_108_436_51 * dw2y;
-    let t111: f64 = 0.038_013_271_108_436_51 * ddw2y_dqd2;
-    let t112: f64 = 0.038_013_271_108_436_51 * dddw2y_dq2_dqd2;
+    let t202: f64 = -0.038_013_271_108_436_51 * w2x;
+    let t203: f64 = 0.038_013_271_108_436_51 * t137;
     let iw2z: f64 = 0.014_451_326_206_513_055 * qd[1];
-    let t113: f64 = dddw2y_dq2_dqd2 * iw2z;
-    let t114: f64 = qd[1] * t112;
-    let t115: f64 = t114 - t113;
-    let t116: f64 = ddw2y_dqd2 * iw2z - qd[1] * t111;
-    let n2x: f64 = n3z + idw2x + t115;
-    let n2y: f64 = c3 * n3x - s3 * n3y + idw2y + t116;
-    let n2z: f64 = s3 * n3x + c3 * n3y + ddw2y_dqd2 * t112 - dddw2y_dq2_dqd2 * t111;
+    let t204: f64 = t137 * iw2z;
+    let t205: f64 = qd[1] * t203;
+    let t206: f64 = t205 - t204;
+    let t207: f64 = -qd[1] * t202 - w2x * iw2z;
+    let n2x: f64 = n3z + idw2x + t206;
+    let n2y: f64 = c3 * n3x - s3 * n3y + idw2y + t207;
+    let n2z: f64 = s3 * n3x + c3 * n3y - w2x * t203 - t137 * t202;
     let n1z: f64 = 0.1 * f2z - (s2 * n2x + c2 * n2y);
     let tau1: f64 = qd[0] + n1z;
     let tau2: f64 = qd[1] + n2z;
@@ -5552,19 +5783,17 @@ pub fn forward_dynamics_derivatives(
         - l72 * qdd7;
     let qdd1: f64 = inv_d1 * z1 - l21 * qdd2 - l31 * qdd3 - l41 * qdd4 - l51 * qdd5
         - l61 * qdd6 - l71 * qdd7;
-    let da2y_dq2: f64 = t46 + t47;
-    let dw3x_dq2: f64 = c3 * ddw2y_dqd2;
-    let dw3y_dq2: f64 = -s3 * ddw2y_dqd2;
+    let da2y_dq2: f64 = t138 + t139;
+    let dw3x_dq2: f64 = -c3 * w2x;
+    let t208: f64 = -s3 * w2x;
     let da3x_dq2: f64 = c3 * da2y_dq2;
     let da3y_dq2: f64 = -s3 * da2y_dq2;
-    let t117: f64 = a2y - 0.4 * (2.0 * w3x * dw3x_dq2 + 2.0 * w3y * dw3y_dq2);
-    let t118: f64 = -c4 * dddw2y_dq2_dqd2;
-    let dw4x_dq2: f64 = t118 + s4 * dw3x_dq2;
-    let t119: f64 = s4 * dddw2y_dq2_dqd2;
-    let dw4y_dq2: f64 = t119 + c4 * dw3x_dq2;
-    let dw5x_dq2: f64 = c5 * dw4y_dq2 + s5 * dw3y_dq2;
-    let dw5y_dq2: f64 = c5 * dw3y_dq2 - s5 * dw4y_dq2;
-    let t120: f64 = 2.0 * w5x * dw5x_dq2 + 2.0 * w5y * dw5y_dq2;
+    let t209: f64 = a2y - 0.4 * (2.0 * w3x * dw3x_dq2 - 2.0 * w3y * t208);
+    let dw4x_dq2: f64 = s4 * dw3x_dq2 - c4 * t137;
+    let dw4y_dq2: f64 = s4 * t137 + c4 * dw3x_dq2;
+    let dw5x_dq2: f64 = c5 * dw4y_dq2 - s5 * t208;
+    let dw5y_dq2: f64 = -s5 * dw4y_dq2 - c5 * t208;
+    let t210: f64 = 2.0 * w5x * dw5x_dq2 + 2.0 * w5y * dw5y_dq2;
     let dw6x_dq2: f64 = c6 * dw4x_dq2 + s6 * dw5x_dq2;
     let dw6y_dq2: f64 = c6 * dw5x_dq2 - s6 * dw4x_dq2;
     let dw7x_dq2: f64 = c7 * dw6y_dq2 + s7 * dw5y_dq2;
@@ -5582,17 +5811,17 @@ pub fn forward_dynamics_derivatives(
     let diw5z_dq2: f64 = 0.001_030_833_518_662_824_2 * dw4x_dq2;
     let diw4x_dq2: f64 = 0.000_883_968_774_496_481_5 * dw4x_dq2;
     let diw4y_dq2: f64 = 0.000_883_968_774_496_481_5 * dw4y_dq2;
-    let t121: f64 = -0.000_635_154_636_332_17 * dw3y_dq2;
+    let t211: f64 = 0.000_635_154_636_332_17 * t208;
     let diw3x_dq2: f64 = 0.036_631_873_645_480_16 * dw3x_dq2;
-    let t122: f64 = -0.036_631_873_645_480_16 * dw3y_dq2;
-    let diw3z_dq2: f64 = -0.002_850_454_979_196_319_6 * dddw2y_dq2_dqd2;
-    let dw3y_dq3: f64 = t48 - t49;
-    let t123: f64 = 0.4 * (2.0 * w3x * w3y + 2.0 * w3y * dw3y_dq3);
+    let t212: f64 = 0.036_631_873_645_480_16 * t208;
+    let t213: f64 = 0.002_850_454_979_196_319_6 * t137;
+    let dw3y_dq3: f64 = t140 - t141;
+    let t214: f64 = 0.4 * (2.0 * w3x * w3y + 2.0 * w3y * dw3y_dq3);
     let dw4x_dq3: f64 = s4 * w3y;
     let dw4y_dq3: f64 = c4 * w3y;
     let dw5x_dq3: f64 = c5 * dw4y_dq3 + s5 * dw3y_dq3;
     let dw5y_dq3: f64 = c5 * dw3y_dq3 - s5 * dw4y_dq3;
-    let t124: f64 = 2.0 * w5x * dw5x_dq3 + 2.0 * w5y * dw5y_dq3;
+    let t215: f64 = 2.0 * w5x * dw5x_dq3 + 2.0 * w5y * dw5y_dq3;
     let dw6x_dq3: f64 = c6 * dw4x_dq3 + s6 * dw5x_dq3;
     let dw6y_dq3: f64 = c6 * dw5x_dq3 - s6 * dw4x_dq3;
     let dw7x_dq3: f64 = c7 * dw6y_dq3 + s7 * dw5y_dq3;
@@ -5612,17 +5841,15 @@ pub fn forward_dynamics_derivatives(
     let diw4y_dq3: f64 = 0.000_883_968_774_496_481_5 * dw4y_dq3;
     let diw4z_dq3: f64 = 0.000_635_154_636_332_17 * dw3y_dq3;
     let diw3y_dq3: f64 = 0.036_631_873_645_480_16 * dw3y_dq3;
-    let t125: f64 = w3y * iw3y;
-    let dw4y_dq4: f64 = -t56 - t57;
+    let t216: f64 = w3y * iw3y;
+    let dw4y_dq4: f64 = -t148 - t149;
     let dw5x_dq4: f64 = c5 * dw4y_dq4;
-    let t126: f64 = s5 * dw4y_dq4;
-    let t127: f64 = 2.0 * w5x * dw5x_dq4 - 2.0 * w5y * t126;
-    let t128: f64 = c6 * w4y;
-    let dw6x_dq4: f64 = t128 + s6 * dw5x_dq4;
-    let t129: f64 = -s6 * w4y;
-    let dw6y_dq4: f64 = t129 + c6 * dw5x_dq4;
-    let dw7x_dq4: f64 = c7 * dw6y_dq4 - s7 * t126;
-    let dw7y_dq4: f64 = -s7 * dw6y_dq4 - c7 * t126;
+    let t217: f64 = s5 * dw4y_dq4;
+    let t218: f64 = 2.0 * w5x * dw5x_dq4 - 2.0 * w5y * t217;
+    let dw6x_dq4: f64 = c6 * w4y + s6 * dw5x_dq4;
+    let dw6y_dq4: f64 = c6 * dw5x_dq4 - s6 * w4y;
+    let dw7x_dq4: f64 = c7 * dw6y_dq4 - s7 * t217;
+    let dw7y_dq4: f64 = -s7 * dw6y_dq4 - c7 * t217;
     let diw7x_dq4: f64 = 0.001_621_477_704_477_050_3 * dw7x_dq4;
     let diw7y_dq4: f64 = 0.000_281_902_596_986_361_9 * dw7y_dq4
         + 0.000_000_000_000_000_000_013_552_527_156_068_805 * dw6x_dq4;
@@ -5630,15 +5857,15 @@ pub fn forward_dynamics_derivatives(
         + 0.001_374_660_414_245_979 * dw6x_dq4;
     let diw6x_dq4: f64 = 0.000_001_338_318_470_429_252 * dw6x_dq4;
     let diw6y_dq4: f64 = 0.000_001_338_318_470_429_252 * dw6y_dq4;
-    let t130: f64 = 0.000_000_238_761_041_672_824_3 * t126;
+    let t219: f64 = 0.000_000_238_761_041_672_824_3 * t217;
     let diw5x_dq4: f64 = 0.011_625_140_195_746_547 * dw5x_dq4;
-    let t131: f64 = 0.011_625_140_195_746_547 * t126;
+    let t220: f64 = 0.011_625_140_195_746_547 * t217;
     let diw5z_dq4: f64 = 0.001_030_833_518_662_824_2 * w4y;
     let diw4y_dq4: f64 = 0.000_883_968_774_496_481_5 * dw4y_dq4;
-    let t132: f64 = w4y * iw4y;
-    let dw5y_dq5: f64 = -t62 - t63;
-    let t133: f64 = 2.0 * w5x * w5y + 2.0 * w5y * dw5y_dq5;
-    let t134: f64 = 0.321 * t133;
+    let t221: f64 = w4y * iw4y;
+    let dw5y_dq5: f64 = -t154 - t155;
+    let t222: f64 = 2.0 * w5x * w5y + 2.0 * w5y * dw5y_dq5;
+    let t223: f64 = 0.321 * t222;
     let dw6x_dq5: f64 = s6 * w5y;
     let dw6y_dq5: f64 = c6 * w5y;
     let dw7x_dq5: f64 = c7 * dw6y_dq5 + s7 * dw5y_dq5;
@@ -5652,1393 +5879,1380 @@ pub fn forward_dynamics_derivatives(
     let diw6y_dq5: f64 = 0.000_001_338_318_470_429_252 * dw6y_dq5;
     let diw6z_dq5: f64 = 0.000_000_238_761_041_672_824_3 * dw5y_dq5;
     let diw5y_dq5: f64 = 0.011_625_140_195_746_547 * dw5y_dq5;
-    let t135: f64 = w5y * iw5y;
-    let dw6y_dq6: f64 = -t72 - t73;
+    let t224: f64 = w5y * iw5y;
+    let dw6y_dq6: f64 = -t164 - t165;
     let dw7x_dq6: f64 = c7 * dw6y_dq6;
-    let t136: f64 = s7 * dw6y_dq6;
+    let t225: f64 = s7 * dw6y_dq6;
     let diw7x_dq6: f64 = 0.001_621_477_704_477_050_3 * dw7x_dq6;
-    let t137: f64 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * w6y;
-    let diw7y_dq6: f64 = t137 - 0.000_281_902_596_986_361_9 * t136;
-    let t138: f64 = 0.001_374_660_414_245_979 * w6y;
-    let diw7z_dq6: f64 = t138 - 0.000_000_000_000_000_000_013_552_527_156_068_805 * t136;
+    let diw7y_dq6: f64 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * w6y
+        - 0.000_281_902_596_986_361_9 * t225;
+    let diw7z_dq6: f64 = 0.001_374_660_414_245_979 * w6y
+        - 0.000_000_000_000_000_000_013_552_527_156_068_805 * t225;
     let diw6y_dq6: f64 = 0.000_001_338_318_470_429_252 * dw6y_dq6;
-    let t139: f64 = w6y * iw6y;
-    let dw7y_dq7: f64 = -t76 - t77;
+    let t226: f64 = w6y * iw6y;
+    let dw7y_dq7: f64 = -t168 - t169;
     let diw7x_dq7: f64 = 0.001_621_477_704_477_050_3 * w7y;
     let diw7y_dq7: f64 = 0.000_281_902_596_986_361_9 * dw7y_dq7;
     let diw7z_dq7: f64 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * dw7y_dq7;
-    let t140: f64 = 0.005_026_548_245_743_671 * (2.0 * w7x * w7y + 2.0 * w7y * dw7y_dq7);
-    let t141: f64 = 0.2 * qd[0];
-    let da2x_dqd1: f64 = -c2 * t141;
-    let da2y_dqd1: f64 = s2 * t141;
-    let dddw2y_dq2_dqd1: f64 = c2 * qd[1];
-    let ddw2y_dqd1: f64 = s2 * qd[1];
-    let t142: f64 = c2 * c3;
-    let dw3y_dqd1: f64 = c2 * s3;
-    let da3x_dqd1: f64 = c3 * da2y_dqd1;
-    let da3y_dqd1: f64 = -s3 * da2y_dqd1;
-    let t143: f64 = da2x_dqd1 - 0.4 * (2.0 * w3y * dw3y_dqd1 - 2.0 * w3x * t142);
-    let dw4x_dqd1: f64 = -s2 * c4 - s4 * t142;
-    let dw4y_dqd1: f64 = s2 * s4 - c4 * t142;
-    let dw5x_dqd1: f64 = c5 * dw4y_dqd1 + s5 * dw3y_dqd1;
-    let dw5y_dqd1: f64 = c5 * dw3y_dqd1 - s5 * dw4y_dqd1;
-    let t144: f64 = 2.0 * w5x * dw5x_dqd1 + 2.0 * w5y * dw5y_dqd1;
-    let dw6x_dqd1: f64 = c6 * dw4x_dqd1 + s6 * dw5x_dqd1;
-    let dw6y_dqd1: f64 = c6 * dw5x_dqd1 - s6 * dw4x_dqd1;
-    let dw7x_dqd1: f64 = c7 * dw6y_dqd1 + s7 * dw5y_dqd1;
-    let dw7y_dqd1: f64 = c7 * dw5y_dqd1 - s7 * dw6y_dqd1;
-    let diw7x_dqd1: f64 = 0.001_621_477_704_477_050_3 * dw7x_dqd1;
-    let diw7y_dqd1: f64 = 0.000_281_902_596_986_361_9 * dw7y_dqd1
-        + 0.000_000_000_000_000_000_013_552_527_156_068_805 * dw6x_dqd1;
-    let diw7z_dqd1: f64 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * dw7y_dqd1
-        + 0.001_374_660_414_245_979 * dw6x_dqd1;
-    let diw6x_dqd1: f64 = 0.000_001_338_318_470_429_252 * dw6x_dqd1;
-    let diw6y_dqd1: f64 = 0.000_001_338_318_470_429_252 * dw6y_dqd1;
-    let diw6z_dqd1: f64 = 0.000_000_238_761_041_672_824_3 * dw5y_dqd1;
-    let diw5x_dqd1: f64 = 0.011_625_140_195_746_547 * dw5x_dqd1;
-    let diw5y_dqd1: f64 = 0.011_625_140_195_746_547 * dw5y_dqd1;
-    let diw5z_dqd1: f64 = 0.001_030_833_518_662_824_2 * dw4x_dqd1;
-    let diw4x_dqd1: f64 = 0.000_883_968_774_496_481_5 * dw4x_dqd1;
-    let diw4y_dqd1: f64 = 0.000_883_968_774_496_481_5 * dw4y_dqd1;
-    let diw4z_dqd1: f64 = 0.000_635_154_636_332_17 * dw3y_dqd1;
-    let t145: f64 = 0.036_631_873_645_480_16 * t142;
-    let diw3y_dqd1: f64 = 0.036_631_873_645_480_16 * dw3y_dqd1;
-    let t146: f64 = 0.002_850_454_979_196_319_6 * s2;
-    let t147: f64 = 0.038_013_271_108_436_51 * s2;
-    let t148: f64 = 0.038_013_271_108_436_51 * c2;
-    let t149: f64 = qd[2] * dw3y_dqd1 + c3 * ddw2y_dqd1;
-    let ddw4z_dqd1: f64 = qd[2] * t142 - s3 * ddw2y_dqd1;
-    let t150: f64 = -w3z * t142 - s2 * w3x + ddw4z_dqd1;
-    let t151: f64 = w3z * dw3y_dqd1 - s2 * w3y - t149;
-    let t152: f64 = da3x_dqd1 + 0.4 * t150;
-    let dac4z_dqd1: f64 = da3y_dqd1 + 0.4 * t151;
-    let da5z_dqd1: f64 = c4 * t143 + s4 * t152;
-    let dac4y_dqd1: f64 = c4 * t152 - s4 * t143;
-    let ddw5z_dqd1: f64 = qd[3] * dw4y_dqd1 + s4 * t149 - c4 * dddw2y_dq2_dqd1;
-    let t153: f64 = s4 * dddw2y_dq2_dqd1 + c4 * t149 - qd[3] * dw4x_dqd1;
-    let t154: f64 = c5 * dac4y_dqd1 + s5 * dac4z_dqd1;
-    let t155: f64 = c5 * dac4z_dqd1 - s5 * dac4y_dqd1;
-    let t156: f64 = qd[4] * dw5y_dqd1 + c5 * t153 + s5 * ddw4z_dqd1;
-    let ddw6z_dqd1: f64 = c5 * ddw4z_dqd1 - s5 * t153 - qd[4] * dw5x_dqd1;
-    let t157: f64 = w5z * dw5x_dqd1 + w5x * dw4x_dqd1 + ddw6z_dqd1;
-    let t158: f64 = w5z * dw5y_dqd1 + w5y * dw4x_dqd1 - t156;
-    let t159: f64 = t154 + 0.321 * t157;
-    let dac6z_dqd1: f64 = t155 + 0.321 * t158;
-    let t160: f64 = da5z_dqd1 - 0.321 * t144;
-    let da7z_dqd1: f64 = c6 * t160 + s6 * t159;
-    let dac6y_dqd1: f64 = c6 * t159 - s6 * t160;
-    let ddw7z_dqd1: f64 = qd[5] * dw6y_dqd1 + c6 * ddw5z_dqd1 + s6 * t156;
-    let t161: f64 = c6 * t156 - s6 * ddw5z_dqd1 - qd[5] * dw6x_dqd1;
-    let t162: f64 = qd[6] * dw7y_dqd1 + c7 * t161 + s7 * ddw6z_dqd1;
-    let t163: f64 = c7 * ddw6z_dqd1 - s7 * t161 - qd[6] * dw7x_dqd1;
-    let t164: f64 = c7 * dac6y_dqd1 + s7 * dac6z_dqd1
-        + 0.027_397_260_273_972_608 * (w7z * dw7x_dqd1 + w7x * dw6x_dqd1 + t163);
-    let t165: f64 = c7 * dac6z_dqd1 - s7 * dac6y_dqd1
-        + 0.027_397_260_273_972_608 * (w7z * dw7y_dqd1 + w7y * dw6x_dqd1 - t162);
-    let t166: f64 = 0.183_469_010_969_643_94 * t164;
-    let t167: f64 = 0.183_469_010_969_643_94 * t165;
-    let dtau7_dqd1: f64 = iw7y * dw7x_dqd1 + w7x * diw7y_dqd1
-        - (iw7x * dw7y_dqd1 + w7y * diw7x_dqd1)
-        + 0.000_000_000_000_000_000_013_552_527_156_068_805 * t163
-        + 0.001_374_660_414_245_979 * ddw7z_dqd1;
-    let t168: f64 = iw7z * dw7y_dqd1 + w7y * diw7z_dqd1
-        - (iw7y * dw6x_dqd1 + w7z * diw7y_dqd1) + 0.001_621_477_704_477_050_3 * t162
-        - 0.005_026_548_245_743_671 * t165;
-    let t169: f64 = iw7x * dw6x_dqd1 + w7z * diw7x_dqd1
-        - (iw7z * dw7x_dqd1 + w7x * diw7z_dqd1) + 0.000_281_902_596_986_361_9 * t163
-        + 0.000_000_000_000_000_000_013_552_527_156_068_805 * ddw7z_dqd1
-        + 0.005_026_548_245_743_671 * t164;
-    let t170: f64 = 0.183_469_010_969_643_94
-        * (da7z_dqd1
-            - 0.027_397_260_273_972_608
-                * (2.0 * w7x * dw7x_dqd1 + 2.0 * w7y * dw7y_dqd1))
-        + 0.005_026_548_245_743_67 * da7z_dqd1;
-    let t171: f64 = c7 * t166 - s7 * t167 + 0.005_026_548_245_743_67 * dac6y_dqd1;
-    let t172: f64 = s7 * t166 + c7 * t167 + 0.005_026_548_245_743_67 * dac6z_dqd1;
-    let t173: f64 = dtau7_dqd1 + iw6z * dw6y_dqd1 + w6y * diw6z_dqd1
-        - (iw6y * dw5y_dqd1 + w6z * diw6y_dqd1)
-        + 0.000_001_338_318_470_429_252 * ddw7z_dqd1;
-    let t174: f64 = c7 * t168 - s7 * t169 + iw6x * dw5y_dqd1 + w6z * diw6x_dqd1
-        - (iw6z * dw6x_dqd1 + w6x * diw6z_dqd1) + 0.000_001_338_318_470_429_252 * t161;
-    let dtau6_dqd1: f64 = s7 * t168 + c7 * t169 + iw6y * dw6x_dqd1 + w6x * diw6y_dqd1
-        - (iw6x * dw6y_dqd1 + w6y * diw6x_dqd1)
-        + 0.000_000_238_761_041_672_824_3 * ddw6z_dqd1;
-    let t175: f64 = s6 * t170 + c6 * t171;
-    let t176: f64 = t154 + 0.132_104_840_074_462_7 * t157;
-    let t177: f64 = t155 + 0.132_104_840_074_462_7 * t158;
-    let t178: f64 = t175 + 0.928_183_549_503_104_3 * t176;
-    let t179: f64 = t172 + 0.928_183_549_503_104_3 * t177;
-    let t180: f64 = s6 * t173 + c6 * t174 - 0.321 * t172 + iw5z * dw5y_dqd1
-        + w5y * diw5z_dqd1 - (iw5y * dw4x_dqd1 + w5z * diw5y_dqd1)
-        + 0.011_625_140_195_746_547 * t156 - 0.122_617_539_366_854_72 * t177;
-    let t181: f64 = dtau6_dqd1 + 0.321 * t175 + iw5x * dw4x_dqd1 + w5z * diw5x_dqd1
-        - (iw5z * dw5x_dqd1 + w5x * diw5z_dqd1) + 0.011_625_140_195_746_547 * ddw6z_dqd1
-        + 0.122_617_539_366_854_72 * t176;
-    let dtau5_dqd1: f64 = c6 * t173 - s6 * t174 + iw5y * dw5x_dqd1 + w5x * diw5y_dqd1
-        - (iw5x * dw5y_dqd1 + w5y * diw5x_dqd1)
-        + 0.001_030_833_518_662_824_2 * ddw5z_dqd1;
-    let t182: f64 = s5 * t178 + c5 * t179 + 0.407_150_407_905_237_15 * dac4z_dqd1;
-    let t183: f64 = dtau5_dqd1 + iw4z * dw4y_dqd1 + w4y * diw4z_dqd1
-        - (iw4y * dw3y_dqd1 + w4z * diw4y_dqd1)
-        + 0.000_883_968_774_496_481_5 * ddw5z_dqd1;
-    let t184: f64 = c5 * t180 - s5 * t181 + iw4x * dw3y_dqd1 + w4z * diw4x_dqd1
-        - (iw4z * dw4x_dqd1 + w4x * diw4z_dqd1) + 0.000_883_968_774_496_481_5 * t153;
-    let dtau4_dqd1: f64 = s5 * t180 + c5 * t181 + iw4y * dw4x_dqd1 + w4x * diw4y_dqd1
-        - (iw4x * dw4y_dqd1 + w4y * diw4x_dqd1) + 0.000_635_154_636_332_17 * ddw4z_dqd1;
-    let t185: f64 = s4
-        * (c6 * t170 - s6 * t171
-            + 0.928_183_549_503_104_3 * (da5z_dqd1 - 0.132_104_840_074_462_7 * t144)
-            + 0.407_150_407_905_237_15 * da5z_dqd1)
-        + c4 * (c5 * t178 - s5 * t179 + 0.407_150_407_905_237_15 * dac4y_dqd1);
-    let t186: f64 = da3x_dqd1 + 0.190_029_325_513_196_48 * t150;
-    let t187: f64 = da3y_dqd1 + 0.190_029_325_513_196_48 * t151;
-    let t188: f64 = s4 * t183 + c4 * t184 - 0.4 * t182 + iw3z * dw3y_dqd1 - w3y * t146
-        - (w3z * diw3y_dqd1 - s2 * iw3y) + 0.036_631_873_645_480_16 * t149
-        - 0.325_720_326_324_189_8 * t187;
-    let t189: f64 = dtau4_dqd1 + 0.4 * t185 - s2 * iw3x - w3z * t145
-        + (iw3z * t142 + w3x * t146) + 0.036_631_873_645_480_16 * ddw4z_dqd1
-        + 0.325_720_326_324_189_8 * t186;
-    let dtau3_dqd1: f64 = c4 * t183 - s4 * t184 + w3x * diw3y_dqd1 - iw3y * t142
-        - (iw3x * dw3y_dqd1 - w3y * t145)
-        - 0.002_850_454_979_196_319_6 * dddw2y_dq2_dqd1;
-    let dtau2_dqd1: f64 = s2 * t112 + ddw2y_dqd2 * t148
-        - (c2 * t111 + dddw2y_dq2_dqd2 * t147) + s3 * t188 + c3 * t189;
-    let dtau1_dqd1: f64 = 0.1
-        * (s3 * (t185 + 1.714_052_951_798_591_2 * t186)
-            + c3 * (t182 + 1.714_052_951_798_591_2 * t187))
-        - (s2
-            * (dtau3_dqd1 + qd[1] * t148 - c2 * iw2z
-                - 0.038_013_271_108_436_51 * dddw2y_dq2_dqd1)
-            + c2
-                * (c3 * t188 - s3 * t189 + s2 * iw2z - qd[1] * t147
-                    + 0.038_013_271_108_436_51 * ddw2y_dqd1)) + 1.0;
-    let t190: f64 = 0.4 * (2.0 * s3 * w3x + 2.0 * c3 * w3y);
-    let dw4x_dqd2: f64 = s3 * s4;
-    let dw4y_dqd2: f64 = s3 * c4;
-    let dw5x_dqd2: f64 = c5 * dw4y_dqd2 + c3 * s5;
-    let dw5y_dqd2: f64 = c3 * c5 - s5 * dw4y_dqd2;
-    let t191: f64 = 2.0 * w5x * dw5x_dqd2 + 2.0 * w5y * dw5y_dqd2;
-    let dw6x_dqd2: f64 = c6 * dw4x_dqd2 + s6 * dw5x_dqd2;
-    let dw6y_dqd2: f64 = c6 * dw5x_dqd2 - s6 * dw4x_dqd2;
-    let dw7x_dqd2: f64 = c7 * dw6y_dqd2 + s7 * dw5y_dqd2;
-    let dw7y_dqd2: f64 = c7 * dw5y_dqd2 - s7 * dw6y_dqd2;
-    let diw7x_dqd2: f64 = 0.001_621_477_704_477_050_3 * dw7x_dqd2;
-    let diw7y_dqd2: f64 = 0.000_281_902_596_986_361_9 * dw7y_dqd2
-        + 0.000_000_000_000_000_000_013_552_527_156_068_805 * dw6x_dqd2;
-    let diw7z_dqd2: f64 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * dw7y_dqd2
-        + 0.001_374_660_414_245_979 * dw6x_dqd2;
-    let diw6x_dqd2: f64 = 0.000_001_338_318_470_429_252 * dw6x_dqd2;
-    let diw6y_dqd2: f64 = 0.000_001_338_318_470_429_252 * dw6y_dqd2;
-    let diw6z_dqd2: f64 = 0.000_000_238_761_041_672_824_3 * dw5y_dqd2;
-    let diw5x_dqd2: f64 = 0.011_625_140_195_746_547 * dw5x_dqd2;
-    let diw5y_dqd2: f64 = 0.011_625_140_195_746_547 * dw5y_dqd2;
-    let diw5z_dqd2: f64 = 0.001_030_833_518_662_824_2 * dw4x_dqd2;
-    let diw4x_dqd2: f64 = 0.000_883_968_774_496_481_5 * dw4x_dqd2;
-    let diw4y_dqd2: f64 = 0.000_883_968_774_496_481_5 * dw4y_dqd2;
-    let diw4z_dqd2: f64 = 0.000_635_154_636_332_17 * c3;
-    let diw3x_dqd2: f64 = 0.036_631_873_645_480_16 * s3;
-    let diw3y_dqd2: f64 = 0.036_631_873_645_480_16 * c3;
-    let t192: f64 = dw3x_dq2 + c3 * qd[2];
-    let ddw4z_dqd2: f64 = dw3y_dq2 - s3 * qd[2];
-    let t193: f64 = s3 * w3z + ddw4z_dqd2;
-    let t194: f64 = c3 * w3z - t192;
-    let t195: f64 = 0.4 * t193;
-    let dac4z_dqd2: f64 = 0.4 * t194;
-    let da5z_dqd2: f64 = s4 * t195 - c4 * t190;
-    let dac4y_dqd2: f64 = s4 * t190 + c4 * t195;
-    let ddw5z_dqd2: f64 = qd[3] * dw4y_dqd2 + t118 + s4 * t192;
-    let t196: f64 = t119 + c4 * t192 - qd[3] * dw4x_dqd2;
-    let t197: f64 = c5 * dac4y_dqd2 + s5 * dac4z_dqd2;
-    let t198: f64 = c5 * dac4z_dqd2 - s5 * dac4y_dqd2;
-    let t199: f64 = qd[4] * dw5y_dqd2 + c5 * t196 + s5 * ddw4z_dqd2;
-    let ddw6z_dqd2: f64 = c5 * ddw4z_dqd2 - s5 * t196 - qd[4] * dw5x_dqd2;
-    let t200: f64 = w5z * dw5x_dqd2 + w5x * dw4x_dqd2 + ddw6z_dqd2;
-    let t201: f64 = w5z * dw5y_dqd2 + w5y * dw4x_dqd2 - t199;
-    let t202: f64 = t197 + 0.321 * t200;
-    let dac6z_dqd2: f64 = t198 + 0.321 * t201;
-    let t203: f64 = da5z_dqd2 - 0.321 * t191;
-    let da7z_dqd2: f64 = c6 * t203 + s6 * t202;
-    let dac6y_dqd2: f64 = c6 * t202 - s6 * t203;
-    let ddw7z_dqd2: f64 = qd[5] * dw6y_dqd2 + c6 * ddw5z_dqd2 + s6 * t199;
-    let t204: f64 = c6 * t199 - s6 * ddw5z_dqd2 - qd[5] * dw6x_dqd2;
-    let t205: f64 = qd[6] * dw7y_dqd2 + c7 * t204 + s7 * ddw6z_dqd2;
-    let t206: f64 = c7 * ddw6z_dqd2 - s7 * t204 - qd[6] * dw7x_dqd2;
-    let t207: f64 = c7 * dac6y_dqd2 + s7 * dac6z_dqd2
-        + 0.027_397_260_273_972_608 * (w7z * dw7x_dqd2 + w7x * dw6x_dqd2 + t206);
-    let t208: f64 = c7 * dac6z_dqd2 - s7 * dac6y_dqd2
-        + 0.027_397_260_273_972_608 * (w7z * dw7y_dqd2 + w7y * dw6x_dqd2 - t205);
-    let t209: f64 = 0.183_469_010_969_643_94 * t207;
-    let t210: f64 = 0.183_469_010_969_643_94 * t208;
-    let dtau7_dqd2: f64 = iw7y * dw7x_dqd2 + w7x * diw7y_dqd2
-        - (iw7x * dw7y_dqd2 + w7y * diw7x_dqd2)
-        + 0.000_000_000_000_000_000_013_552_527_156_068_805 * t206
-        + 0.001_374_660_414_245_979 * ddw7z_dqd2;
-    let t211: f64 = iw7z * dw7y_dqd2 + w7y * diw7z_dqd2
-        - (iw7y * dw6x_dqd2 + w7z * diw7y_dqd2) + 0.001_621_477_704_477_050_3 * t205
-        - 0.005_026_548_245_743_671 * t208;
-    let t212: f64 = iw7x * dw6x_dqd2 + w7z * diw7x_dqd2
-        - (iw7z * dw7x_dqd2 + w7x * diw7z_dqd2) + 0.000_281_902_596_986_361_9 * t206
-        + 0.000_000_000_000_000_000_013_552_527_156_068_805 * ddw7z_dqd2
-        + 0.005_026_548_245_743_671 * t207;
-    let t213: f64 = 0.183_469_010_969_643_94
-        * (da7z_dqd2
-            - 0.027_397_260_273_972_608
-                * (2.0 * w7x * dw7x_dqd2 + 2.0 * w7y * dw7y_dqd2))
-        + 0.005_026_548_245_743_67 * da7z_dqd2;
-    let t214: f64 = c7 * t209 - s7 * t210 + 0.005_026_548_245_743_67 * dac6y_dqd2;
-    let t215: f64 = s7 * t209 + c7 * t210 + 0.005_026_548_245_743_67 * dac6z_dqd2;
-    let t216: f64 = dtau7_dqd2 + iw6z * dw6y_dqd2 + w6y * diw6z_dqd2
-        - (iw6y * dw5y_dqd2 + w6z * diw6y_dqd2)
-        + 0.000_001_338_318_470_429_252 * ddw7z_dqd2;
-    let t217: f64 = c7 * t211 - s7 * t212 + iw6x * dw5y_dqd2 + w6z * diw6x_dqd2
-        - (iw6z * dw6x_dqd2 + w6x * diw6z_dqd2) + 0.000_001_338_318_470_429_252 * t204;
-    let dtau6_dqd2: f64 = s7 * t211 + c7 * t212 + iw6y * dw6x_dqd2 + w6x * diw6y_dqd2
-        - (iw6x * dw6y_dqd2 + w6y * diw6x_dqd2)
-        + 0.000_000_238_761_041_672_824_3 * ddw6z_dqd2;
-    let t218: f64 = s6 * t213 + c6 * t214;
-    let t219: f64 = t197 + 0.132_104_840_074_462_7 * t200;
-    let t220: f64 = t198 + 0.132_104_840_074_462_7 * t201;
-    let t221: f64 = t218 + 0.928_183_549_503_104_3 * t219;
-    let t222: f64 = t215 + 0.928_183_549_503_104_3 * t220;
-    let t223: f64 = s6 * t216 + c6 * t217 - 0.321 * t215 + iw5z * dw5y_dqd2
-        + w5y * diw5z_dqd2 - (iw5y * dw4x_dqd2 + w5z * diw5y_dqd2)
-        + 0.011_625_140_195_746_547 * t199 - 0.122_617_539_366_854_72 * t220;
-    let t224: f64 = dtau6_dqd2 + 0.321 * t218 + iw5x * dw4x_dqd2 + w5z * diw5x_dqd2
-        - (iw5z * dw5x_dqd2 + w5x * diw5z_dqd2) + 0.011_625_140_195_746_547 * ddw6z_dqd2
-        + 0.122_617_539_366_854_72 * t219;
-    let dtau5_dqd2: f64 = c6 * t216 - s6 * t217 + iw5y * dw5x_dqd2 + w5x * diw5y_dqd2
-        - (iw5x * dw5y_dqd2 + w5y * diw5x_dqd2)
-        + 0.001_030_833_518_662_824_2 * ddw5z_dqd2;
-    let t225: f64 = s5 * t221 + c5 * t222 + 0.162_860_163_162_094_87 * t194;
-    let t226: f64 = dtau5_dqd2 + iw4z * dw4y_dqd2 + w4y * diw4z_dqd2
-        - (c3 * iw4y + w4z * diw4y_dqd2) + 0.000_883_968_774_496_481_5 * ddw5z_dqd2;
-    let t227: f64 = c5 * t223 - s5 * t224 + c3 * iw4x + w4z * diw4x_dqd2
-        - (iw4z * dw4x_dqd2 + w4x * diw4z_dqd2) + 0.000_883_968_774_496_481_5 * t196;
-    let dtau4_dqd2: f64 = s5 * t223 + c5 * t224 + iw4y * dw4x_dqd2 + w4x * diw4y_dqd2
-        - (iw4x * dw4y_dqd2 + w4y * diw4x_dqd2) + 0.000_635_154_636_332_17 * ddw4z_dqd2;
-    let t228: f64 = s4
-        * (c6 * t213 - s6 * t214
-            + 0.928_183_549_503_104_3 * (da5z_dqd2 - 0.132_104_840_074_462_7 * t191)
-            + 0.407_150_407_905_237_15 * da5z_dqd2)
-        + c4 * (c5 * t221 - s5 * t222 + 0.407_150_407_905_237_15 * dac4y_dqd2);
-    let t229: f64 = s4 * t226 + c4 * t227 - 0.4 * t225 + c3 * iw3z - w3z * diw3y_dqd2
-        + 0.036_631_873_645_480_16 * t192 - 0.061_896_413_917_324_04 * t194;
-    let t230: f64 = dtau4_dqd2 + 0.4 * t228 + w3z * diw3x_dqd2 - s3 * iw3z
-        + 0.036_631_873_645_480_16 * ddw4z_dqd2 + 0.061_896_413_917_324_04 * t193;
-    let dtau3_dqd2: f64 = c4 * t226 - s4 * t227 + s3 * iw3y + w3x * diw3y_dqd2
-        - (c3 * iw3x + w3y * diw3x_dqd2) + diw3z_dq2;
-    let dtau1_dqd2: f64 = 0.1
-        * (s3 * (t228 + 0.325_720_326_324_189_8 * t193)
-            + c3 * (t225 + 0.325_720_326_324_189_8 * t194))
-        - (s2 * (dtau3_dqd2 - 0.014_451_326_206_513_057 * dddw2y_dq2_dqd2)
-            + c2 * (c3 * t229 - s3 * t230 + 0.014_451_326_206_513_057 * ddw2y_dqd2));
-    let dtau2_dqd2: f64 = s3 * t229 + c3 * t230 + 1.0;
-    let t231: f64 = s4 * c5;
-    let dw5y_dqd3: f64 = s4 * s5;
-    let t232: f64 = 2.0 * w5y * dw5y_dqd3 - 2.0 * w5x * t231;
-    let t233: f64 = 0.321 * t232;
-    let dw6x_dqd3: f64 = c4 * c6 - s6 * t231;
-    let dw6y_dqd3: f64 = -c4 * s6 - c6 * t231;
-    let dw7x_dqd3: f64 = c7 * dw6y_dqd3 + s7 * dw5y_dqd3;
-    let dw7y_dqd3: f64 = c7 * dw5y_dqd3 - s7 * dw6y_dqd3;
-    let diw7x_dqd3: f64 = 0.001_621_477_704_477_050_3 * dw7x_dqd3;
-    let diw7y_dqd3: f64 = 0.000_281_902_596_986_361_9 * dw7y_dqd3
-        + 0.000_000_000_000_000_000_013_552_527_156_068_805 * dw6x_dqd3;
-    let diw7z_dqd3: f64 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * dw7y_dqd3
-        + 0.001_374_660_414_245_979 * dw6x_dqd3;
-    let diw6x_dqd3: f64 = 0.000_001_338_318_470_429_252 * dw6x_dqd3;
-    let diw6y_dqd3: f64 = 0.000_001_338_318_470_429_252 * dw6y_dqd3;
-    let diw6z_dqd3: f64 = 0.000_000_238_761_041_672_824_3 * dw5y_dqd3;
-    let t234: f64 = 0.011_625_140_195_746_547 * t231;
-    let diw5y_dqd3: f64 = 0.011_625_140_195_746_547 * dw5y_dqd3;
-    let diw5z_dqd3: f64 = 0.001_030_833_518_662_824_2 * c4;
-    let diw4x_dqd3: f64 = 0.000_883_968_774_496_481_5 * c4;
-    let t235: f64 = 0.000_883_968_774_496_481_5 * s4;
-    let ddw5z_dqd3: f64 = dw4x_dq3 - s4 * qd[3];
-    let t236: f64 = dw4y_dq3 - c4 * qd[3];
-    let t237: f64 = qd[4] * dw5y_dqd3 + c5 * t236 - s5 * w3x;
-    let ddw6z_dqd3: f64 = qd[4] * t231 - s5 * t236 - c5 * w3x;
-    let t238: f64 = c4 * w5x - w5z * t231 + ddw6z_dqd3;
-    let t239: f64 = w5z * dw5y_dqd3 + c4 * w5y - t237;
-    let t240: f64 = 0.321 * t238;
-    let dac6z_dqd3: f64 = 0.321 * t239;
-    let da7z_dqd3: f64 = s6 * t240 - c6 * t233;
-    let dac6y_dqd3: f64 = s6 * t233 + c6 * t240;
-    let ddw7z_dqd3: f64 = qd[5] * dw6y_dqd3 + c6 * ddw5z_dqd3 + s6 * t237;
-    let t241: f64 = c6 * t237 - s6 * ddw5z_dqd3 - qd[5] * dw6x_dqd3;
-    let t242: f64 = qd[6] * dw7y_dqd3 + c7 * t241 + s7 * ddw6z_dqd3;
-    let t243: f64 = c7 * ddw6z_dqd3 - s7 * t241 - qd[6] * dw7x_dqd3;
-    let t244: f64 = c7 * dac6y_dqd3 + s7 * dac6z_dqd3
-        + 0.027_397_260_273_972_608 * (w7z * dw7x_dqd3 + w7x * dw6x_dqd3 + t243);
-    let t245: f64 = c7 * dac6z_dqd3 - s7 * dac6y_dqd3
-        + 0.027_397_260_273_972_608 * (w7z * dw7y_dqd3 + w7y * dw6x_dqd3 - t242);
-    let t246: f64 = 0.183_469_010_969_643_94 * t244;
-    let t247: f64 = 0.183_469_010_969_643_94 * t245;
-    let dtau7_dqd3: f64 = iw7y * dw7x_dqd3 + w7x * diw7y_dqd3
-        - (iw7x * dw7y_dqd3 + w7y * diw7x_dqd3)
-        + 0.000_000_000_000_000_000_013_552_527_156_068_805 * t243
-        + 0.001_374_660_414_245_979 * ddw7z_dqd3;
-    let t248: f64 = iw7z * dw7y_dqd3 + w7y * diw7z_dqd3
-        - (iw7y * dw6x_dqd3 + w7z * diw7y_dqd3) + 0.001_621_477_704_477_050_3 * t242
-        - 0.005_026_548_245_743_671 * t245;
-    let t249: f64 = iw7x * dw6x_dqd3 + w7z * diw7x_dqd3
-        - (iw7z * dw7x_dqd3 + w7x * diw7z_dqd3) + 0.000_281_902_596_986_361_9 * t243
-        + 0.000_000_000_000_000_000_013_552_527_156_068_805 * ddw7z_dqd3
-        + 0.005_026_548_245_743_671 * t244;
-    let t250: f64 = 0.183_469_010_969_643_94
-        * (da7z_dqd3
-            - 0.027_397_260_273_972_608
-                * (2.0 * w7x * dw7x_dqd3 + 2.0 * w7y * dw7y_dqd3))
-        + 0.005_026_548_245_743_67 * da7z_dqd3;
-    let t251: f64 = c7 * t246 - s7 * t247 + 0.005_026_548_245_743_67 * dac6y_dqd3;
-    let t252: f64 = s7 * t246 + c7 * t247 + 0.001_613_521_986_883_718_1 * t239;
-    let t253: f64 = dtau7_dqd3 + iw6z * dw6y_dqd3 + w6y * diw6z_dqd3
-        - (iw6y * dw5y_dqd3 + w6z * diw6y_dqd3)
-        + 0.000_001_338_318_470_429_252 * ddw7z_dqd3;
-    let t254: f64 = c7 * t248 - s7 * t249 + iw6x * dw5y_dqd3 + w6z * diw6x_dqd3
-        - (iw6z * dw6x_dqd3 + w6x * diw6z_dqd3) + 0.000_001_338_318_470_429_252 * t241;
-    let dtau6_dqd3: f64 = s7 * t248 + c7 * t249 + iw6y * dw6x_dqd3 + w6x * diw6y_dqd3
-        - (iw6x * dw6y_dqd3 + w6y * diw6x_dqd3)
-        + 0.000_000_238_761_041_672_824_3 * ddw6z_dqd3;
-    let t255: f64 = s6 * t250 + c6 * t251;
-    let t256: f64 = t255 + 0.122_617_539_366_854_72 * t238;
-    let t257: f64 = t252 + 0.122_617_539_366_854_72 * t239;
-    let t258: f64 = s6 * t253 + c6 * t254 - 0.321 * t252 + iw5z * dw5y_dqd3
-        + w5y * diw5z_dqd3 - (c4 * iw5y + w5z * diw5y_dqd3)
-        + 0.011_625_140_195_746_547 * t237 - 0.016_198_370_428_382_475 * t239;
-    let t259: f64 = dtau6_dqd3 + 0.321 * t255 + c4 * iw5x - w5z * t234
-        - (w5x * diw5z_dqd3 - iw5z * t231) + 0.011_625_140_195_746_547 * ddw6z_dqd3
-        + 0.016_198_370_428_382_475 * t238;
-    let dtau5_dqd3: f64 = c6 * t253 - s6 * t254 + w5x * diw5y_dqd3 - iw5y * t231
-        - (iw5x * dw5y_dqd3 - w5y * t234) + 0.001_030_833_518_662_824_2 * ddw5z_dqd3;
-    let t260: f64 = s5 * t256 + c5 * t257;
-    let t261: f64 = dtau5_dqd3 + w4z * t235 - s4 * iw4z
-        + 0.000_883_968_774_496_481_5 * ddw5z_dqd3;
-    let t262: f64 = c5 * t258 - s5 * t259 + w4z * diw4x_dqd3 - c4 * iw4z
-        + 0.000_883_968_774_496_481_5 * t236;
-    let dtau4_dqd3: f64 = s5 * t258 + c5 * t259 + c4 * iw4y - w4x * t235
-        - (w4y * diw4x_dqd3 - s4 * iw4x) - 0.000_635_154_636_332_17 * w3x;
-    let t263: f64 = s4 * (c6 * t250 - s6 * t251 - 0.122_617_539_366_854_72 * t232)
-        + c4 * (c5 * t256 - s5 * t257);
-    let t264: f64 = c4 * t261 - s4 * t262;
-    let t265: f64 = s4 * t261 + c4 * t262 - 0.4 * t260
-        + 0.002_850_454_979_196_316_6 * w3y;
-    let t266: f64 = dtau4_dqd3 + 0.4 * t263 - 0.002_850_454_979_196_316_6 * w3x;
-    let dtau2_dqd3: f64 = s3 * t265 + c3 * t266;
-    let dtau1_dqd3: f64 = 0.1 * (s3 * t263 + c3 * t260)
-        - (s2 * t264 + c2 * (c3 * t265 - s3 * t266));
-    let dtau3_dqd3: f64 = t264 + 0.1;
-    let t267: f64 = 2.0 * s5 * w5x + 2.0 * c5 * w5y;
-    let t268: f64 = 0.321 * t267;
-    let dw6x_dqd4: f64 = s5 * s6;
-    let dw6y_dqd4: f64 = s5 * c6;
-    let dw7x_dqd4: f64 = c7 * dw6y_dqd4 + c5 * s7;
-    let dw7y_dqd4: f64 = c5 * c7 - s7 * dw6y_dqd4;
-    let diw7x_dqd4: f64 = 0.001_621_477_704_477_050_3 * dw7x_dqd4;
-    let diw7y_dqd4: f64 = 0.000_281_902_596_986_361_9 * dw7y_dqd4
-        + 0.000_000_000_000_000_000_013_552_527_156_068_805 * dw6x_dqd4;
-    let diw7z_dqd4: f64 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * dw7y_dqd4
-        + 0.001_374_660_414_245_979 * dw6x_dqd4;
-    let diw6x_dqd4: f64 = 0.000_001_338_318_470_429_252 * dw6x_dqd4;
-    let diw6y_dqd4: f64 = 0.000_001_338_318_470_429_252 * dw6y_dqd4;
-    let diw6z_dqd4: f64 = 0.000_000_238_761_041_672_824_3 * c5;
-    let diw5x_dqd4: f64 = 0.011_625_140_195_746_547 * s5;
-    let diw5y_dqd4: f64 = 0.011_625_140_195_746_547 * c5;
-    let t269: f64 = c5 * qd[4] - c5 * w4x;
-    let ddw6z_dqd4: f64 = s5 * w4x - s5 * qd[4];
-    let t270: f64 = s5 * w5z + ddw6z_dqd4;
-    let t271: f64 = c5 * w5z - t269;
-    let t272: f64 = 0.321 * t270;
-    let dac6z_dqd4: f64 = 0.321 * t271;
-    let da7z_dqd4: f64 = s6 * t272 - c6 * t268;
-    let dac6y_dqd4: f64 = s6 * t268 + c6 * t272;
-    let ddw7z_dqd4: f64 = qd[5] * dw6y_dqd4 + t128 + s6 * t269;
-    let t273: f64 = t129 + c6 * t269 - qd[5] * dw6x_dqd4;
-    let t274: f64 = qd[6] * dw7y_dqd4 + c7 * t273 + s7 * ddw6z_dqd4;
-    let t275: f64 = c7 * ddw6z_dqd4 - s7 * t273 - qd[6] * dw7x_dqd4;
-    let t276: f64 = c7 * dac6y_dqd4 + s7 * dac6z_dqd4
-        + 0.027_397_260_273_972_608 * (w7z * dw7x_dqd4 + w7x * dw6x_dqd4 + t275);
-    let t277: f64 = c7 * dac6z_dqd4 - s7 * dac6y_dqd4
-        + 0.027_397_260_273_972_608 * (w7z * dw7y_dqd4 + w7y * dw6x_dqd4 - t274);
-    let t278: f64 = 0.183_469_010_969_643_94 * t276;
-    let t279: f64 = 0.183_469_010_969_643_94 * t277;
-    let dtau7_dqd4: f64 = iw7y * dw7x_dqd4 + w7x * diw7y_dqd4
-        - (iw7x * dw7y_dqd4 + w7y * diw7x_dqd4)
-        + 0.000_000_000_000_000_000_013_552_527_156_068_805 * t275
-        + 0.001_374_660_414_245_979 * ddw7z_dqd4;
-    let t280: f64 = iw7z * dw7y_dqd4 + w7y * diw7z_dqd4
-        - (iw7y * dw6x_dqd4 + w7z * diw7y_dqd4) + 0.001_621_477_704_477_050_3 * t274
-        - 0.005_026_548_245_743_671 * t277;
-    let t281: f64 = iw7x * dw6x_dqd4 + w7z * diw7x_dqd4
-        - (iw7z * dw7x_dqd4 + w7x * diw7z_dqd4) + 0.000_281_902_596_986_361_9 * t275
-        + 0.000_000_000_000_000_000_013_552_527_156_068_805 * ddw7z_dqd4
-        + 0.005_026_548_245_743_671 * t276;
-    let t282: f64 = 0.183_469_010_969_643_94
-        * (da7z_dqd4
-            - 0.027_397_260_273_972_608
-                * (2.0 * w7x * dw7x_dqd4 + 2.0 * w7y * dw7y_dqd4))
-        + 0.005_026_548_245_743_67 * da7z_dqd4;
-    let t283: f64 = c7 * t278 - s7 * t279 + 0.005_026_548_245_743_67 * dac6y_dqd4;
-    let t284: f64 = s7 * t278 + c7 * t279 + 0.001_613_521_986_883_718_1 * t271;
-    let t285: f64 = dtau7_dqd4 + iw6z * dw6y_dqd4 + w6y * diw6z_dqd4
-        - (c5 * iw6y + w6z * diw6y_dqd4) + 0.000_001_338_318_470_429_252 * ddw7z_dqd4;
-    let t286: f64 = c7 * t280 - s7 * t281 + c5 * iw6x + w6z * diw6x_dqd4
-        - (iw6z * dw6x_dqd4 + w6x * diw6z_dqd4) + 0.000_001_338_318_470_429_252 * t273;
-    let dtau6_dqd4: f64 = s7 * t280 + c7 * t281 + iw6y * dw6x_dqd4 + w6x * diw6y_dqd4
-        - (iw6x * dw6y_dqd4 + w6y * diw6x_dqd4)
-        + 0.000_000_238_761_041_672_824_3 * ddw6z_dqd4;
-    let t287: f64 = s6 * t282 + c6 * t283;
-    let t288: f64 = t287 + 0.122_617_539_366_854_72 * t270;
-    let t289: f64 = t284 + 0.122_617_539_366_854_72 * t271;
-    let t290: f64 = s6 * t285 + c6 * t286 - 0.321 * t284 + c5 * iw5z - w5z * diw5y_dqd4
-        + 0.011_625_140_195_746_547 * t269 - 0.016_198_370_428_382_475 * t271;
-    let t291: f64 = dtau6_dqd4 + 0.321 * t287 + w5z * diw5x_dqd4 - s5 * iw5z
-        + 0.011_625_140_195_746_547 * ddw6z_dqd4 + 0.016_198_370_428_382_475 * t270;
-    let dtau5_dqd4: f64 = c6 * t285 - s6 * t286 + diw5z_dq4 + s5 * iw5y
-        + w5x * diw5y_dqd4 - (c5 * iw5x + w5y * diw5x_dqd4);
-    let t292: f64 = s5 * t288 + c5 * t289;
-    let t293: f64 = s5 * t290 + c5 * t291;
-    let t294: f64 = 0.000_635_154_636_332_17 * w4y + dtau5_dqd4;
-    let t295: f64 = c5 * t290 - s5 * t291 - 0.000_635_154_636_332_17 * w4x;
-    let t296: f64 = s4 * (c6 * t282 - s6 * t283 - 0.122_617_539_366_854_72 * t267)
-        + c4 * (c5 * t288 - s5 * t289);
-    let dtau3_dqd4: f64 = c4 * t294 - s4 * t295;
-    let t297: f64 = s4 * t294 + c4 * t295 - 0.4 * t292;
-    let t298: f64 = t293 + 0.4 * t296;
-    let dtau2_dqd4: f64 = s3 * t297 + c3 * t298;
-    let dtau1_dqd4: f64 = 0.1 * (s3 * t296 + c3 * t292)
-        - (s2 * dtau3_dqd4 + c2 * (c3 * t297 - s3 * t298));
-    let dtau4_dqd4: f64 = t293 + 0.1;
-    let t299: f64 = s6 * c7;
-    let dw7y_dqd5: f64 = s6 * s7;
-    let t300: f64 = 0.001_621_477_704_477_050_3 * t299;
-    let diw7y_dqd5: f64 = 0.000_281_902_596_986_361_9 * dw7y_dqd5
-        + 0.000_000_000_000_000_000_013_552_527_156_068_805 * c6;
-    let diw7z_dqd5: f64 = t44
-        + 0.000_000_000_000_000_000_013_552_527_156_068_805 * dw7y_dqd5;
-    let diw6x_dqd5: f64 = 0.000_001_338_318_470_429_252 * c6;
-    let t301: f64 = 0.000_001_338_318_470_429_252 * s6;
-    let ddw7z_dqd5: f64 = dw6x_dq5 - s6 * qd[5];
-    let t302: f64 = dw6y_dq5 - c6 * qd[5];
-    let t303: f64 = qd[6] * dw7y_dqd5 + c7 * t302 - s7 * w5x;
-    let t304: f64 = qd[6] * t299 - s7 * t302 - c7 * w5x;
-    let t305: f64 = c6 * w7x - w7z * t299 + t304;
-    let t306: f64 = w7z * dw7y_dqd5 + c6 * w7y - t303;
-    let t307: f64 = 0.005_026_548_245_743_671 * t305;
-    let t308: f64 = 0.005_026_548_245_743_671 * t306;
-    let t309: f64 = 0.005_026_548_245_743_671
-        * (2.0 * w7y * dw7y_dqd5 - 2.0 * w7x * t299);
-    let dtau7_dqd5: f64 = w7x * diw7y_dqd5 - iw7y * t299
-        - (iw7x * dw7y_dqd5 - w7y * t300)
-        + 0.000_000_000_000_000_000_013_552_527_156_068_805 * t304
-        + 0.001_374_660_414_245_979 * ddw7z_dqd5;
-    let t310: f64 = iw7z * dw7y_dqd5 + w7y * diw7z_dqd5 - (c6 * iw7y + w7z * diw7y_dqd5)
-        + 0.001_621_477_704_477_050_3 * t303 - 0.000_137_713_650_568_319_78 * t306;
-    let t311: f64 = c6 * iw7x - w7z * t300 - (w7x * diw7z_dqd5 - iw7z * t299)
-        + 0.000_281_902_596_986_361_9 * t304
-        + 0.000_000_000_000_000_000_013_552_527_156_068_805 * ddw7z_dqd5
-        + 0.000_137_713_650_568_319_78 * t305;
-    let t312: f64 = c7 * t307 - s7 * t308;
-    let t313: f64 = s7 * t307 + c7 * t308;
-    let t314: f64 = dtau7_dqd5 + w6z * t301 - s6 * iw6z
-        + 0.000_001_338_318_470_429_252 * ddw7z_dqd5;
-    let t315: f64 = c7 * t310 - s7 * t311 + w6z * diw6x_dqd5 - c6 * iw6z
-        + 0.000_001_338_318_470_429_252 * t302;
-    let dtau6_dqd5: f64 = s7 * t310 + c7 * t311 + c6 * iw6y - w6x * t301
-        - (w6y * diw6x_dqd5 - s6 * iw6x) - 0.000_000_238_761_041_672_824_3 * w5x;
-    let t316: f64 = c6 * t312 - s6 * t309;
-    let t317: f64 = c6 * t314 - s6 * t315;
-    let t318: f64 = s6 * t314 + c6 * t315 - 0.321 * t313
-        + 0.001_030_833_518_662_824_6 * w5y;
-    let t319: f64 = dtau6_dqd5 + 0.321 * t316 - 0.001_030_833_518_662_824_6 * w5x;
-    let t320: f64 = s5 * t316 + c5 * t313;
-    let t321: f64 = c5 * t318 - s5 * t319;
-    let dtau4_dqd5: f64 = s5 * t318 + c5 * t319;
-    let t322: f64 = s4 * (-c6 * t309 - s6 * t312) + c4 * (c5 * t316 - s5 * t313);
-    let dtau3_dqd5: f64 = c4 * t317 - s4 * t321;
-    let t323: f64 = s4 * t317 + c4 * t321 - 0.4 * t320;
-    let t324: f64 = dtau4_dqd5 + 0.4 * t322;
-    let dtau2_dqd5: f64 = s3 * t323 + c3 * t324;
-    let dtau1_dqd5: f64 = 0.1 * (s3 * t322 + c3 * t320)
-        - (s2 * dtau3_dqd5 + c2 * (c3 * t323 - s3 * t324));
-    let dtau5_dqd5: f64 = t317 + 0.1;
-    let diw7x_dqd6: f64 = 0.001_621_477_704_477_050_3 * s7;
-    let diw7y_dqd6: f64 = 0.000_281_902_596_986_361_9 * c7;
-    let t325: f64 = c7 * qd[6] - c7 * w6x;
-    let t326: f64 = s7 * w6x - s7 * qd[6];
-    let t327: f64 = s7 * w7z + t326;
-    let t328: f64 = c7 * w7z - t325;
-    let t329: f64 = 0.005_026_548_245_743_671 * t327;
-    let t330: f64 = 0.005_026_548_245_743_671 * t328;
-    let t331: f64 = 0.005_026_548_245_743_671 * (2.0 * s7 * w7x + 2.0 * c7 * w7y);
-    let dtau7_dqd6: f64 = s7 * iw7y + w7x * diw7y_dqd6 - (c7 * iw7x + w7y * diw7x_dqd6)
-        + t138 + 0.000_000_000_000_000_000_013_552_527_156_068_805 * t326;
-    let t332: f64 = c7 * iw7z + m67 * w7y - w7z * diw7y_dqd6
-        + 0.001_621_477_704_477_050_3 * t325 - 0.000_137_713_650_568_319_78 * t328;
-    let t333: f64 = w7z * diw7x_dqd6 - (s7 * iw7z + m67 * w7x) + t137
-        + 0.000_281_902_596_986_361_9 * t326 + 0.000_137_713_650_568_319_78 * t327;
-    let t334: f64 = c7 * t329 - s7 * t330;
-    let t335: f64 = s7 * t329 + c7 * t330;
-    let t336: f64 = s7 * t332 + c7 * t333;
-    let t337: f64 = 0.000_000_238_761_041_672_824_3 * w6y + dtau7_dqd6;
-    let t338: f64 = c7 * t332 - s7 * t333 - 0.000_000_238_761_041_672_824_3 * w6x;
-    let t339: f64 = c6 * t334 - s6 * t331;
-    let dtau5_dqd6: f64 = c6 * t337 - s6 * t338;
-    let t340: f64 = s6 * t337 + c6 * t338 - 0.321 * t335;
-    let t341: f64 = t336 + 0.321 * t339;
-    let t342: f64 = s5 * t339 + c5 * t335;
-    let t343: f64 = c5 * t340 - s5 * t341;
-    let dtau4_dqd6: f64 = s5 * t340 + c5 * t341;
-    let t344: f64 = s4 * (-c6 * t331 - s6 * t334) + c4 * (c5 * t339 - s5 * t335);
-    let dtau3_dqd6: f64 = c4 * dtau5_dqd6 - s4 * t343;
-    let t345: f64 = s4 * dtau5_dqd6 + c4 * t343 - 0.4 * t342;
-    let t346: f64 = dtau4_dqd6 + 0.4 * t344;
-    let dtau2_dqd6: f64 = s3 * t345 + c3 * t346;
-    let dtau1_dqd6: f64 = 0.1 * (s3 * t344 + c3 * t342)
-        - (s2 * dtau3_dqd6 + c2 * (c3 * t345 - s3 * t346));
-    let dtau6_dqd6: f64 = t336 + 0.1;
-    let t347: f64 = 0.002_996_138_118_723_029_4 * w7y - (t83 + iw7y);
-    let t348: f64 = 0.000_035_085_306_755_290_62 * w7x;
-    let t349: f64 = c7 * t347 + s7 * t348;
-    let dtau6_dqd7: f64 = s7 * t347 - c7 * t348;
-    let t350: f64 = s6 * t349;
-    let t351: f64 = c6 * t349;
-    let t352: f64 = c5 * t351 - s5 * dtau6_dqd7;
-    let dtau4_dqd7: f64 = s5 * t351 + c5 * dtau6_dqd7;
-    let dtau3_dqd7: f64 = -c4 * t350 - s4 * t352;
-    let t353: f64 = c4 * t352 - s4 * t350;
-    let dtau2_dqd7: f64 = s3 * t353 + c3 * dtau4_dqd7;
-    let t354: f64 = s2 * dtau3_dqd7 + c2 * (c3 * t353 - s3 * dtau4_dqd7);
+    let t227: f64 = 0.005_026_548_245_743_671 * (2.0 * w7x * w7y + 2.0 * w7y * dw7y_dq7);
+    let dm12_dq2: f64 = s2 * ir3_23 - c2 * ir3_13;
+    let dir2_33_dq2: f64 = -(c2 * t109 + s2 * (t107 - c2 * ic2_11))
+        - (c2 * (s2 * ic2_22 - c2 * ir3_12) - s2 * t111);
+    let dic1_33_dq2: f64 = dir2_33_dq2 + 0.2 * hr2z;
+    let dm13_dq2: f64 = t107 - c2 * ic3_33;
+    let dm14_dq2: f64 = s2 * n4at2y - c2 * m34;
+    let dm15_dq2: f64 = s2 * n5at2y - c2 * m35;
+    let dm16_dq2: f64 = s2 * n6at2y - c2 * m36;
+    let dm17_dq2: f64 = s2 * n7at2y - c2 * m37;
+    let t228: f64 = -t93 - t94;
+    let t229: f64 = -t96 - t97;
+    let dn3at2y_dq3: f64 = -t99 - t100;
+    let dir3_12_dq3: f64 = -t101 - t102;
+    let dir3_22_dq3: f64 = c3 * t228 - t105 - (t106 + s3 * t229);
+    let dir3_23_dq3: f64 = t103 + s3 * t228 + t104 + c3 * t229;
+    let dir3_33_dq3: f64 = t105 + c3 * t95 + t106 - s3 * t98;
+    let t230: f64 = c2 * dn3at2y_dq3;
+    let dm12_dq3: f64 = t110 - c2 * dir3_23_dq3;
+    let dir2_33_dq3: f64 = s2 * t230 - c2 * (-s2 * dir3_12_dq3 - c2 * dir3_22_dq3);
+    let dic1_33_dq3: f64 = dir2_33_dq3 - 0.2 * s2 * f3at2y;
+    let dm13_dq3: f64 = 0.1 * f3at2y - t230;
+    let dn4at2y_dq3: f64 = -t96 - t114;
+    let t231: f64 = 0.1 * f4at2y;
+    let dm14_dq3: f64 = t231 - c2 * dn4at2y_dq3;
+    let dn5at2y_dq3: f64 = -t119 - t120;
+    let t232: f64 = 0.1 * f5at2y;
+    let dm15_dq3: f64 = t232 - c2 * dn5at2y_dq3;
+    let dn6at2y_dq3: f64 = -t127 - t128;
+    let t233: f64 = 0.1 * f6at2y;
+    let dm16_dq3: f64 = t233 - c2 * dn6at2y_dq3;
+    let dn7at2y_dq3: f64 = -t134 - t135;
+    let dm17_dq3: f64 = -c2 * dn7at2y_dq3;
+    let t234: f64 = -t62 - t63;
+    let t235: f64 = -t65 - t66;
+    let dm34_dq4: f64 = -t68 - t69;
+    let dir4_11_dq4: f64 = t76 + t81 + t77 + t82;
+    let dir4_13_dq4: f64 = t83 - t74 - (t75 + t84);
+    let dir4_23_dq4: f64 = -t78 - t79;
+    let dir4_33_dq4: f64 = c4 * t234 - t81 - (t82 + s4 * t235);
+    let dic3_22_dq4: f64 = 0.8 * f4at3z;
+    let dic3_11_dq4: f64 = dir4_11_dq4 + dic3_22_dq4;
+    let dic3_13_dq4: f64 = dir4_13_dq4 - t113;
+    let t236: f64 = t83 + s4 * t234 + c4 * t235 - t84 - t113;
+    let t237: f64 = c3 * dic3_11_dq4 - s3 * ir4_23;
+    let t238: f64 = c3 * m34;
+    let t239: f64 = t238 - s3 * dic3_22_dq4;
+    let dn3at2y_dq4: f64 = c3 * dic3_13_dq4 - s3 * dir4_23_dq4;
+    let t240: f64 = s3 * m34;
+    let dm23_dq4: f64 = s3 * dic3_13_dq4 + c3 * dir4_23_dq4;
+    let dir3_12_dq4: f64 = c3 * t236 - s3 * dm34_dq4;
+    let dir3_13_dq4: f64 = s3 * t236 + c3 * dm34_dq4;
+    let dir3_22_dq4: f64 = c3 * t237 - s3 * t239;
+    let dir3_23_dq4: f64 = s3 * t237 + c3 * t239;
+    let dir3_33_dq4: f64 = s3 * (s3 * dic3_11_dq4 + c3 * ir4_23)
+        + c3 * (t240 + c3 * dic3_22_dq4);
+    let t241: f64 = -s2 * dir4_33_dq4 - c2 * dn3at2y_dq4;
+    let dm12_dq4: f64 = -s2 * dir3_13_dq4 - c2 * dir3_23_dq4;
+    let dir2_33_dq4: f64 = -s2 * t241 - c2 * (-s2 * dir3_12_dq4 - c2 * dir3_22_dq4);
+    let dic1_33_dq4: f64 = dir2_33_dq4 + 0.2 * f4at1x;
+    let dm13_dq4: f64 = t231 + t241;
+    let dn4at3y_dq4: f64 = 0.4 * f4at3z;
+    let df4at2z_dq4: f64 = s3 * f4at3z;
+    let dn4at2y_dq4: f64 = t238 - s3 * dn4at3y_dq4;
+    let dm24_dq4: f64 = t240 + c3 * dn4at3y_dq4;
+    let dm14_dq4: f64 = -s2 * dm34_dq4 - c2 * dn4at2y_dq4 + 0.1 * df4at2z_dq4;
+    let dm35_dq4: f64 = -t63 - t116;
+    let dn5at3y_dq4: f64 = 0.4 * f5at3z;
+    let df5at2z_dq4: f64 = s3 * f5at3z;
+    let dn5at2y_dq4: f64 = c3 * m35 - s3 * dn5at3y_dq4;
+    let dm25_dq4: f64 = s3 * m35 + c3 * dn5at3y_dq4;
+    let t242: f64 = 0.1 * df5at2z_dq4;
+    let dm15_dq4: f64 = -s2 * dm35_dq4 - c2 * dn5at2y_dq4 + t242;
+    let dm36_dq4: f64 = -t123 - t124;
+    let dn6at3y_dq4: f64 = 0.4 * f6at3z;
+    let df6at2z_dq4: f64 = s3 * f6at3z;
+    let dn6at2y_dq4: f64 = c3 * m36 - s3 * dn6at3y_dq4;
+    let dm26_dq4: f64 = s3 * m36 + c3 * dn6at3y_dq4;
+    let t243: f64 = 0.1 * df6at2z_dq4;
+    let dm16_dq4: f64 = -s2 * dm36_dq4 - c2 * dn6at2y_dq4 + t243;
+    let dm37_dq4: f64 = -t132 - t133;
+    let dn7at2y_dq4: f64 = c3 * m37;
+    let dm27_dq4: f64 = s3 * m37;
+    let dm17_dq4: f64 = -s2 * dm37_dq4 - c2 * dn7at2y_dq4;
+    let t244: f64 = -t40 - t41;
+    let t245: f64 = -t43 - t44;
+    let dn5at4y_dq5: f64 = -t46 - t47;
+    let dir5_12_dq5: f64 = -t49 - t50;
+    let dir5_22_dq5: f64 = c5 * t244 - t53 - (t54 + s5 * t245);
+    let dir5_23_dq5: f64 = t51 + s5 * t244 + c5 * t245 - t52;
+    let t246: f64 = t51 - t58 - (t52 + t59);
+    let dir5_33_dq5: f64 = t53 + t55 + t54 + t56;
+    let t247: f64 = c4 * dn5at4y_dq5;
+    let t248: f64 = s4 * dir5_12_dq5 + c4 * dir5_22_dq5;
+    let dir4_12_dq5: f64 = t65 + c4 * dir5_23_dq5;
+    let t249: f64 = s4 * dn5at4y_dq5;
+    let t250: f64 = c4 * dir5_12_dq5 - s4 * dir5_22_dq5;
+    let dm34_dq5: f64 = t72 - s4 * dir5_23_dq5;
+    let dir4_11_dq5: f64 = s4 * t247 + c4 * t248;
+    let dir4_13_dq5: f64 = c4 * t247 - s4 * t248;
+    let t251: f64 = t70 + c4 * t246;
+    let dir4_23_dq5: f64 = t63 - s4 * t246;
+    let dir4_33_dq5: f64 = -c4 * t249 - s4 * t250;
+    let t252: f64 = 0.8 * f5at3z;
+    let dic3_11_dq5: f64 = dir4_11_dq5 + t252;
+    let dic3_13_dq5: f64 = t118 + dir4_13_dq5;
+    let dic3_22_dq5: f64 = dir5_33_dq5 + t252;
+    let dic3_23_dq5: f64 = t117 + dir4_23_dq5;
+    let t253: f64 = t118 + c4 * t250 - s4 * t249;
+    let t254: f64 = t117 + dm34_dq5;
+    let t255: f64 = c3 * dic3_11_dq5 - s3 * t251;
+    let t256: f64 = c3 * dir4_12_dq5;
+    let t257: f64 = t256 - s3 * dic3_22_dq5;
+    let dn3at2y_dq5: f64 = c3 * dic3_13_dq5 - s3 * dic3_23_dq5;
+    let t258: f64 = s3 * dir4_12_dq5;
+    let dm23_dq5: f64 = s3 * dic3_13_dq5 + c3 * dic3_23_dq5;
+    let dir3_12_dq5: f64 = c3 * t253 - s3 * t254;
+    let dir3_13_dq5: f64 = s3 * t253 + c3 * t254;
+    let dir3_22_dq5: f64 = c3 * t255 - s3 * t257;
+    let dir3_23_dq5: f64 = s3 * t255 + c3 * t257;
+    let dir3_33_dq5: f64 = s3 * (s3 * dic3_11_dq5 + c3 * t251)
+        + c3 * (t258 + c3 * dic3_22_dq5);
+    let t259: f64 = -s2 * dir4_33_dq5 - c2 * dn3at2y_dq5;
+    let dm12_dq5: f64 = -s2 * dir3_13_dq5 - c2 * dir3_23_dq5;
+    let dir2_33_dq5: f64 = -s2 * t259 - c2 * (-s2 * dir3_12_dq5 - c2 * dir3_22_dq5);
+    let dic1_33_dq5: f64 = dir2_33_dq5 + 0.2 * f5at1x;
+    let dm13_dq5: f64 = t232 + t259;
+    let dn4at3y_dq5: f64 = dn5at3y_dq4 + dir5_33_dq5;
+    let dn4at2y_dq5: f64 = t256 - s3 * dn4at3y_dq5;
+    let dm24_dq5: f64 = t258 + c3 * dn4at3y_dq5;
+    let dm14_dq5: f64 = t242 - s2 * dm34_dq5 - c2 * dn4at2y_dq5;
+    let dn5at3x_dq5: f64 = t87 + t247;
+    let dn5at3y_dq5: f64 = n5at4y - 0.4 * t61;
+    let df5at2z_dq5: f64 = t112 - s3 * t61;
+    let dn5at2y_dq5: f64 = c3 * dn5at3x_dq5 - s3 * dn5at3y_dq5;
+    let dm25_dq5: f64 = s3 * dn5at3x_dq5 + c3 * dn5at3y_dq5;
+    let dm15_dq5: f64 = s2 * t249 - c2 * dn5at2y_dq5 + 0.1 * df5at2z_dq5;
+    let dn6at4y_dq5: f64 = -t43 - t122;
+    let t260: f64 = c4 * f6at4z;
+    let dm36_dq5: f64 = -s4 * dn6at4y_dq5;
+    let t261: f64 = -0.4 * f6at4y;
+    let t262: f64 = -0.4 * t260;
+    let dn6at3x_dq5: f64 = c4 * dn6at4y_dq5 + t261;
+    let dn6at3y_dq5: f64 = n6at4y + t262;
+    let df6at2z_dq5: f64 = c3 * f6at4y - s3 * t260;
+    let dn6at2y_dq5: f64 = c3 * dn6at3x_dq5 - s3 * dn6at3y_dq5;
+    let dm26_dq5: f64 = s3 * dn6at3x_dq5 + c3 * dn6at3y_dq5;
+    let t263: f64 = 0.1 * df6at2z_dq5;
+    let dm16_dq5: f64 = -s2 * dm36_dq5 - c2 * dn6at2y_dq5 + t263;
+    let dn7at4y_dq5: f64 = -t130 - t131;
+    let dn7at3x_dq5: f64 = c4 * dn7at4y_dq5;
+    let dm37_dq5: f64 = -s4 * dn7at4y_dq5;
+    let dn7at2y_dq5: f64 = c3 * dn7at3x_dq5 - s3 * n7at4y;
+    let dm27_dq5: f64 = s3 * dn7at3x_dq5 + c3 * n7at4y;
+    let dm17_dq5: f64 = -s2 * dm37_dq5 - c2 * dn7at2y_dq5;
+    let t264: f64 = t16 - t15;
+    let t265: f64 = t18 - t19;
+    let dm56_dq6: f64 = -dm57_dq7 - t21;
+    let dir6_11_dq6: f64 = t26 + t30 + t27 + t31;
+    let dir6_13_dq6: f64 = t32 - t24 - (t25 + t33);
+    let dir6_23_dq6: f64 = -dm57_dq7 - t28;
+    let dir6_33_dq6: f64 = c6 * t264 - t30 - (t31 + s6 * t265);
+    let dic5_22_dq6: f64 = -0.003_227_043_973_767_436_7 * s6;
+    let dic5_11_dq6: f64 = dir6_11_dq6 + dic5_22_dq6;
+    let dic5_13_dq6: f64 = dir6_13_dq6 - t121;
+    let t266: f64 = t32 + s6 * t264 + c6 * t265 - t33 - t121;
+    let t267: f64 = t39 + c5 * dic5_11_dq6;
+    let t268: f64 = t50 - s5 * dic5_22_dq6;
+    let dn5at4y_dq6: f64 = c5 * dic5_13_dq6 - s5 * dir6_23_dq6;
+    let t269: f64 = t47 + s5 * dic5_11_dq6;
+    let t270: f64 = t48 + c5 * dic5_22_dq6;
+    let dm45_dq6: f64 = s5 * dic5_13_dq6 + c5 * dir6_23_dq6;
+    let dir5_12_dq6: f64 = c5 * t266 - s5 * dm56_dq6;
+    let dir5_13_dq6: f64 = s5 * t266 + c5 * dm56_dq6;
+    let dir5_22_dq6: f64 = c5 * t267 - s5 * t268;
+    let dir5_23_dq6: f64 = s5 * t267 + c5 * t268;
+    let t271: f64 = c5 * t269 - s5 * t270;
+    let dir5_33_dq6: f64 = s5 * t269 + c5 * t270;
+    let t272: f64 = s4 * dir6_33_dq6 + c4 * dn5at4y_dq6;
+    let t273: f64 = s4 * dir5_12_dq6 + c4 * dir5_22_dq6;
+    let dir4_12_dq6: f64 = s4 * dir5_13_dq6 + c4 * dir5_23_dq6;
+    let dm35_dq6: f64 = c4 * dir6_33_dq6 - s4 * dn5at4y_dq6;
+    let t274: f64 = c4 * dir5_12_dq6 - s4 * dir5_22_dq6;
+    let dm34_dq6: f64 = c4 * dir5_13_dq6 - s4 * dir5_23_dq6;
+    let dir4_11_dq6: f64 = s4 * t272 + c4 * t273;
+    let dir4_13_dq6: f64 = c4 * t272 - s4 * t273;
+    let t275: f64 = s4 * dm45_dq6 + c4 * t271;
+    let dir4_23_dq6: f64 = c4 * dm45_dq6 - s4 * t271;
+    let dir4_33_dq6: f64 = c4 * dm35_dq6 - s4 * t274;
+    let t276: f64 = 0.8 * f6at3z;
+    let dic3_11_dq6: f64 = dir4_11_dq6 + t276;
+    let dic3_13_dq6: f64 = dir4_13_dq6 - t126;
+    let dic3_22_dq6: f64 = dir5_33_dq6 + t276;
+    let dic3_23_dq6: f64 = t125 + dir4_23_dq6;
+    let t277: f64 = s4 * dm35_dq6 + c4 * t274 - t126;
+    let t278: f64 = t125 + dm34_dq6;
+    let t279: f64 = c3 * dic3_11_dq6 - s3 * t275;
+    let t280: f64 = c3 * dir4_12_dq6;
+    let t281: f64 = t280 - s3 * dic3_22_dq6;
+    let dn3at2y_dq6: f64 = c3 * dic3_13_dq6 - s3 * dic3_23_dq6;
+    let t282: f64 = s3 * dir4_12_dq6;
+    let dm23_dq6: f64 = s3 * dic3_13_dq6 + c3 * dic3_23_dq6;
+    let dir3_12_dq6: f64 = c3 * t277 - s3 * t278;
+    let dir3_13_dq6: f64 = s3 * t277 + c3 * t278;
+    let dir3_22_dq6: f64 = c3 * t279 - s3 * t281;
+    let dir3_23_dq6: f64 = s3 * t279 + c3 * t281;
+    let dir3_33_dq6: f64 = s3 * (s3 * dic3_11_dq6 + c3 * t275)
+        + c3 * (t282 + c3 * dic3_22_dq6);
+    let t283: f64 = -s2 * dir4_33_dq6 - c2 * dn3at2y_dq6;
+    let dm12_dq6: f64 = -s2 * dir3_13_dq6 - c2 * dir3_23_dq6;
+    let dir2_33_dq6: f64 = -s2 * t283 - c2 * (-s2 * dir3_12_dq6 - c2 * dir3_22_dq6);
+    let dic1_33_dq6: f64 = dir2_33_dq6 + 0.2 * f6at1x;
+    let dm13_dq6: f64 = t233 + t283;
+    let dn4at3y_dq6: f64 = dn6at3y_dq4 + dir5_33_dq6;
+    let dn4at2y_dq6: f64 = t280 - s3 * dn4at3y_dq6;
+    let dm24_dq6: f64 = t282 + c3 * dn4at3y_dq6;
+    let dm14_dq6: f64 = t243 - s2 * dm34_dq6 - c2 * dn4at2y_dq6;
+    let dn5at3x_dq6: f64 = t261 + t272;
+    let dn5at3y_dq6: f64 = t262 + dm45_dq6;
+    let dn5at2y_dq6: f64 = c3 * dn5at3x_dq6 - s3 * dn5at3y_dq6;
+    let dm25_dq6: f64 = s3 * dn5at3x_dq6 + c3 * dn5at3y_dq6;
+    let dm15_dq6: f64 = t263 - s2 * dm35_dq6 - c2 * dn5at2y_dq6;
+    let dn6at4y_dq6: f64 = t50 - s5 * dn6at5y_dq6;
+    let dm46_dq6: f64 = t48 + c5 * dn6at5y_dq6;
+    let df6at3x_dq6: f64 = -t61 - s4 * hr6z;
+    let dm36_dq6: f64 = c4 * dm56_dq6 - s4 * dn6at4y_dq6;
+    let dn6at3x_dq6: f64 = t87 + s4 * dm56_dq6 + c4 * dn6at4y_dq6;
+    let dn6at3y_dq6: f64 = dm46_dq6 + 0.4 * df6at3x_dq6;
+    let df6at2z_dq6: f64 = t112 + s3 * df6at3x_dq6;
+    let dn6at2y_dq6: f64 = c3 * dn6at3x_dq6 - s3 * dn6at3y_dq6;
+    let dm26_dq6: f64 = s3 * dn6at3x_dq6 + c3 * dn6at3y_dq6;
+    let dm16_dq6: f64 = -s2 * dm36_dq6 - c2 * dn6at2y_dq6 + 0.1 * df6at2z_dq6;
+    let dm57_dq6: f64 = t16 - t129;
+    let dn7at4y_dq6: f64 = c5 * m57;
+    let dm47_dq6: f64 = s5 * m57;
+    let dn7at3x_dq6: f64 = s4 * dm57_dq6 + c4 * dn7at4y_dq6;
+    let dm37_dq6: f64 = c4 * dm57_dq6 - s4 * dn7at4y_dq6;
+    let dn7at2y_dq6: f64 = c3 * dn7at3x_dq6 - s3 * dm47_dq6;
+    let dm27_dq6: f64 = s3 * dn7at3x_dq6 + c3 * dm47_dq6;
+    let dm17_dq6: f64 = -s2 * dm37_dq6 - c2 * dn7at2y_dq6;
+    let dir7_22_dq7: f64 = -t8 - t10 + t9 + t11;
+    let dir7_23_dq7: f64 = t6 - t13 - (t14 - t7);
+    let dir7_33_dq7: f64 = t8 + t10 - t9 - t11;
+    let t284: f64 = c6 * dir7_22_dq7 - dm57_dq7;
+    let dir6_12_dq7: f64 = c6 * dir7_23_dq7 - t18;
+    let t285: f64 = dn7at5x_dq7 - s6 * dir7_22_dq7;
+    let dm56_dq7: f64 = -t16 - s6 * dir7_23_dq7;
+    let dir6_11_dq7: f64 = s6 * dn7at5x_dq7 + c6 * t284;
+    let dir6_13_dq7: f64 = c6 * dn7at5x_dq7 - s6 * t284;
+    let t286: f64 = s6 * dm57_dq7 + c6 * t285;
+    let dir6_33_dq7: f64 = c6 * dm57_dq7 - s6 * t285;
+    let t287: f64 = s5 * dir6_12_dq7;
+    let t288: f64 = c5 * dir6_11_dq7 - t287;
+    let t289: f64 = c5 * dir6_12_dq7;
+    let dn6at4y_dq7: f64 = t289 - s5 * dir7_33_dq7;
+    let t290: f64 = -s5 * dm56_dq7;
+    let dn5at4y_dq7: f64 = c5 * dir6_13_dq7 + t290;
+    let t291: f64 = t289 + s5 * dir6_11_dq7;
+    let dm46_dq7: f64 = t287 + c5 * dir7_33_dq7;
+    let t292: f64 = c5 * dm56_dq7;
+    let dm45_dq7: f64 = s5 * dir6_13_dq7 + t292;
+    let dir5_12_dq7: f64 = t290 + c5 * t286;
+    let dir5_13_dq7: f64 = t292 + s5 * t286;
+    let dir5_22_dq7: f64 = c5 * t288 - s5 * dn6at4y_dq7;
+    let dir5_23_dq7: f64 = s5 * t288 + c5 * dn6at4y_dq7;
+    let t293: f64 = c5 * t291 - s5 * dm46_dq7;
+    let dir5_33_dq7: f64 = s5 * t291 + c5 * dm46_dq7;
+    let dn5at3x_dq7: f64 = s4 * dir6_33_dq7 + c4 * dn5at4y_dq7;
+    let t294: f64 = s4 * dir5_12_dq7 + c4 * dir5_22_dq7;
+    let dir4_12_dq7: f64 = s4 * dir5_13_dq7 + c4 * dir5_23_dq7;
+    let dm35_dq7: f64 = c4 * dir6_33_dq7 - s4 * dn5at4y_dq7;
+    let t295: f64 = c4 * dir5_12_dq7 - s4 * dir5_22_dq7;
+    let dm34_dq7: f64 = c4 * dir5_13_dq7 - s4 * dir5_23_dq7;
+    let dir4_11_dq7: f64 = s4 * dn5at3x_dq7 + c4 * t294;
+    let dir4_13_dq7: f64 = c4 * dn5at3x_dq7 - s4 * t294;
+    let t296: f64 = s4 * dm45_dq7 + c4 * t293;
+    let dir4_23_dq7: f64 = c4 * dm45_dq7 - s4 * t293;
+    let t297: f64 = s4 * dm35_dq7 + c4 * t295;
+    let dir4_33_dq7: f64 = c4 * dm35_dq7 - s4 * t295;
+    let t298: f64 = c3 * dir4_11_dq7 - s3 * t296;
+    let dn4at2y_dq7: f64 = c3 * dir4_12_dq7 - s3 * dir5_33_dq7;
+    let dn3at2y_dq7: f64 = c3 * dir4_13_dq7 - s3 * dir4_23_dq7;
+    let dm24_dq7: f64 = s3 * dir4_12_dq7 + c3 * dir5_33_dq7;
+    let dm23_dq7: f64 = s3 * dir4_13_dq7 + c3 * dir4_23_dq7;
+    let dir3_12_dq7: f64 = c3 * t297 - s3 * dm34_dq7;
+    let dir3_13_dq7: f64 = s3 * t297 + c3 * dm34_dq7;
+    let dir3_22_dq7: f64 = c3 * t298 - s3 * dn4at2y_dq7;
+    let dir3_23_dq7: f64 = s3 * t298 + c3 * dn4at2y_dq7;
+    let dir3_33_dq7: f64 = s3 * (s3 * dir4_11_dq7 + c3 * t296) + c3 * dm24_dq7;
+    let dm13_dq7: f64 = -s2 * dir4_33_dq7 - c2 * dn3at2y_dq7;
+    let dm12_dq7: f64 = -s2 * dir3_13_dq7 - c2 * dir3_23_dq7;
+    let dir2_33_dq7: f64 = -s2 * dm13_dq7 - c2 * (-s2 * dir3_12_dq7 - c2 * dir3_22_dq7);
+    let dm14_dq7: f64 = -s2 * dm34_dq7 - c2 * dn4at2y_dq7;
+    let dn5at2y_dq7: f64 = c3 * dn5at3x_dq7 - s3 * dm45_dq7;
+    let dm25_dq7: f64 = s3 * dn5at3x_dq7 + c3 * dm45_dq7;
+    let dm15_dq7: f64 = -s2 * dm35_dq7 - c2 * dn5at2y_dq7;
+    let dn6at3x_dq7: f64 = s4 * dm56_dq7 + c4 * dn6at4y_dq7;
+    let dm36_dq7: f64 = c4 * dm56_dq7 - s4 * dn6at4y_dq7;
+    let dn6at2y_dq7: f64 = c3 * dn6at3x_dq7 - s3 * dm46_dq7;
+    let dm26_dq7: f64 = s3 * dn6at3x_dq7 + c3 * dm46_dq7;
+    let dm16_dq7: f64 = -s2 * dm36_dq7 - c2 * dn6at2y_dq7;
+    let dn7at4y_dq7: f64 = c5 * dn7at5x_dq7 + s5 * t3;
+    let dm47_dq7: f64 = s5 * dn7at5x_dq7 - c5 * t3;
+    let dn7at3x_dq7: f64 = s4 * dm57_dq7 + c4 * dn7at4y_dq7;
+    let dm37_dq7: f64 = c4 * dm57_dq7 - s4 * dn7at4y_dq7;
+    let dn7at2y_dq7: f64 = c3 * dn7at3x_dq7 - s3 * dm47_dq7;
+    let dm27_dq7: f64 = s3 * dn7at3x_dq7 + c3 * dm47_dq7;
+    let dm17_dq7: f64 = -s2 * dm37_dq7 - c2 * dn7at2y_dq7;
+    let t299: f64 = qd[0] * dic1_33_dq2;
+    let t300: f64 = dm13_dq2 + dm12_dq3;
+    let t301: f64 = dm14_dq2 + dm12_dq4;
+    let t302: f64 = dm15_dq2 + dm12_dq5;
+    let t303: f64 = dm16_dq2 + dm12_dq6;
+    let t304: f64 = dm17_dq2 + dm12_dq7;
+    let dtau1_dqd2: f64 = t299 + qd[1] * 2.0 * dm12_dq2 + qd[2] * t300 + qd[3] * t301
+        + qd[4] * t302 + qd[5] * t303 + qd[6] * t304;
+    let t305: f64 = qd[0] * dic1_33_dq3;
+    let t306: f64 = dm14_dq3 + dm13_dq4;
+    let t307: f64 = dm15_dq3 + dm13_dq5;
+    let t308: f64 = dm16_dq3 + dm13_dq6;
+    let t309: f64 = dm17_dq3 + dm13_dq7;
+    let dtau1_dqd3: f64 = t305 + qd[1] * t300 + qd[2] * 2.0 * dm13_dq3 + qd[3] * t306
+        + qd[4] * t307 + qd[5] * t308 + qd[6] * t309;
+    let t310: f64 = qd[0] * dic1_33_dq4;
+    let t311: f64 = dm15_dq4 + dm14_dq5;
+    let t312: f64 = dm16_dq4 + dm14_dq6;
+    let t313: f64 = dm17_dq4 + dm14_dq7;
+    let dtau1_dqd4: f64 = t310 + qd[1] * t301 + qd[2] * t306 + qd[3] * 2.0 * dm14_dq4
+        + qd[4] * t311 + qd[5] * t312 + qd[6] * t313;
+    let t314: f64 = qd[0] * dic1_33_dq5;
+    let t315: f64 = dm16_dq5 + dm15_dq6;
+    let t316: f64 = dm17_dq5 + dm15_dq7;
+    let dtau1_dqd5: f64 = t314 + qd[1] * t302 + qd[2] * t307 + qd[3] * t311
+        + qd[4] * 2.0 * dm15_dq5 + qd[5] * t315 + qd[6] * t316;
+    let t317: f64 = qd[0] * dic1_33_dq6;
+    let t318: f64 = dm17_dq6 + dm16_dq7;
+    let dtau1_dqd6: f64 = t317 + qd[1] * t303 + qd[2] * t308 + qd[3] * t312
+        + qd[4] * t315 + qd[5] * 2.0 * dm16_dq6 + qd[6] * t318;
+    let t319: f64 = qd[0] * dir2_33_dq7;
+    let dtau1_dqd7: f64 = t319 + qd[1] * t304 + qd[2] * t309 + qd[3] * t313
+        + qd[4] * t316 + qd[5] * t318 + qd[6] * 2.0 * dm17_dq7;
+    let t320: f64 = dm12_dq3 - dm13_dq2;
+    let t321: f64 = dm12_dq4 - dm14_dq2;
+    let t322: f64 = dm12_dq5 - dm15_dq2;
+    let t323: f64 = dm12_dq6 - dm16_dq2;
+    let t324: f64 = dm12_dq7 - dm17_dq2;
+    let dtau2_dqd1: f64 = qd[2] * t320 - t299 + qd[3] * t321 + qd[4] * t322
+        + qd[5] * t323 + qd[6] * t324;
+    let t325: f64 = qd[1] * dir3_33_dq3;
+    let t326: f64 = n4at2y + dm23_dq4;
+    let t327: f64 = n5at2y + dm23_dq5;
+    let t328: f64 = n6at2y + dm23_dq6;
+    let t329: f64 = n7at2y + dm23_dq7;
+    let dtau2_dqd3: f64 = qd[0] * t320 + t325 + qd[2] * 2.0 * n3at2y + qd[3] * t326
+        + qd[4] * t327 + qd[5] * t328 + qd[6] * t329;
+    let t330: f64 = qd[1] * dir3_33_dq4;
+    let t331: f64 = dm25_dq4 + dm24_dq5;
+    let t332: f64 = dm26_dq4 + dm24_dq6;
+    let t333: f64 = dm27_dq4 + dm24_dq7;
+    let dtau2_dqd4: f64 = qd[0] * t321 + t330 + qd[2] * t326 + qd[3] * 2.0 * dm24_dq4
+        + qd[4] * t331 + qd[5] * t332 + qd[6] * t333;
+    let t334: f64 = qd[1] * dir3_33_dq5;
+    let t335: f64 = dm26_dq5 + dm25_dq6;
+    let t336: f64 = dm27_dq5 + dm25_dq7;
+    let dtau2_dqd5: f64 = qd[0] * t322 + t334 + qd[2] * t327 + qd[3] * t331
+        + qd[4] * 2.0 * dm25_dq5 + qd[5] * t335 + qd[6] * t336;
+    let t337: f64 = qd[1] * dir3_33_dq6;
+    let t338: f64 = dm27_dq6 + dm26_dq7;
+    let dtau2_dqd6: f64 = qd[0] * t323 + t337 + qd[2] * t328 + qd[3] * t332
+        + qd[4] * t335 + qd[5] * 2.0 * dm26_dq6 + qd[6] * t338;
+    let t339: f64 = qd[1] * dir3_33_dq7;
+    let dtau2_dqd7: f64 = qd[0] * t324 + t339 + qd[2] * t329 + qd[3] * t333
+        + qd[4] * t336 + qd[5] * t338 + qd[6] * 2.0 * dm27_dq7;
+    let t340: f64 = dm13_dq2 - dm12_dq3;
+    let t341: f64 = dm13_dq4 - dm14_dq3;
+    let t342: f64 = dm13_dq5 - dm15_dq3;
+    let t343: f64 = dm13_dq6 - dm16_dq3;
+    let t344: f64 = dm13_dq7 - dm17_dq3;
+    let dtau3_dqd1: f64 = qd[1] * t340 - t305 + qd[3] * t341 + qd[4] * t342
+        + qd[5] * t343 + qd[6] * t344;
+    let t345: f64 = dm23_dq4 - n4at2y;
+    let t346: f64 = dm23_dq5 - n5at2y;
+    let t347: f64 = dm23_dq6 - n6at2y;
+    let t348: f64 = dm23_dq7 - n7at2y;
+    let dtau3_dqd2: f64 = qd[0] * t340 - t325 + qd[3] * t345 + qd[4] * t346
+        + qd[5] * t347 + qd[6] * t348;
+    let t349: f64 = qd[2] * dir4_33_dq4;
+    let t350: f64 = dm35_dq4 + dm34_dq5;
+    let t351: f64 = dm36_dq4 + dm34_dq6;
+    let t352: f64 = dm37_dq4 + dm34_dq7;
+    let dtau3_dqd4: f64 = qd[0] * t341 + qd[1] * t345 + t349 + qd[3] * 2.0 * dm34_dq4
+        + qd[4] * t350 + qd[5] * t351 + qd[6] * t352;
+    let t353: f64 = qd[2] * dir4_33_dq5;
+    let t354: f64 = dm36_dq5 + dm35_dq6;
+    let t355: f64 = dm37_dq5 + dm35_dq7;
+    let dtau3_dqd5: f64 = qd[0] * t342 + qd[1] * t346 + t353 + qd[3] * t350
+        - qd[4] * 2.0 * t249 + qd[5] * t354 + qd[6] * t355;
+    let t356: f64 = qd[2] * dir4_33_dq6;
+    let t357: f64 = dm37_dq6 + dm36_dq7;
+    let dtau3_dqd6: f64 = qd[0] * t343 + qd[1] * t347 + t356 + qd[3] * t351
+        + qd[4] * t354 + qd[5] * 2.0 * dm36_dq6 + qd[6] * t357;
+    let t358: f64 = qd[2] * dir4_33_dq7;
+    let dtau3_dqd7: f64 = qd[0] * t344 + qd[1] * t348 + t358 + qd[3] * t352
+        + qd[4] * t355 + qd[5] * t357 + qd[6] * 2.0 * dm37_dq7;
+    let t359: f64 = dm14_dq2 - dm12_dq4;
+    let t360: f64 = dm14_dq3 - dm13_dq4;
+    let t361: f64 = dm14_dq5 - dm15_dq4;
+    let t362: f64 = dm14_dq6 - dm16_dq4;
+    let t363: f64 = dm14_dq7 - dm17_dq4;
+    let dtau4_dqd1: f64 = qd[1] * t359 - t310 + qd[2] * t360 + qd[4] * t361
+        + qd[5] * t362 + qd[6] * t363;
+    let t364: f64 = n4at2y - dm23_dq4;
+    let t365: f64 = dm24_dq5 - dm25_dq4;
+    let t366: f64 = dm24_dq6 - dm26_dq4;
+    let t367: f64 = dm24_dq7 - dm27_dq4;
+    let dtau4_dqd2: f64 = qd[0] * t359 - t330 + qd[2] * t364 + qd[4] * t365
+        + qd[5] * t366 + qd[6] * t367;
+    let t368: f64 = dm34_dq5 - dm35_dq4;
+    let t369: f64 = dm34_dq6 - dm36_dq4;
+    let t370: f64 = dm34_dq7 - dm37_dq4;
+    let dtau4_dqd3: f64 = qd[0] * t360 + qd[1] * t364 - t349 + qd[4] * t368
+        + qd[5] * t369 + qd[6] * t370;
+    let t371: f64 = qd[3] * dir5_33_dq5;
+    let t372: f64 = n6at4y + dm45_dq6;
+    let t373: f64 = n7at4y + dm45_dq7;
+    let dtau4_dqd5: f64 = qd[0] * t361 + qd[1] * t365 + qd[2] * t368 + t371
+        + qd[4] * 2.0 * n5at4y + qd[5] * t372 + qd[6] * t373;
+    let t374: f64 = qd[3] * dir5_33_dq6;
+    let t375: f64 = dm47_dq6 + dm46_dq7;
+    let dtau4_dqd6: f64 = qd[0] * t362 + qd[1] * t366 + qd[2] * t369 + t374
+        + qd[4] * t372 + qd[5] * 2.0 * dm46_dq6 + qd[6] * t375;
+    let t376: f64 = qd[3] * dir5_33_dq7;
+    let dtau4_dqd7: f64 = qd[0] * t363 + qd[1] * t367 + qd[2] * t370 + t376
+        + qd[4] * t373 + qd[5] * t375 + qd[6] * 2.0 * dm47_dq7;
+    let t377: f64 = dm15_dq2 - dm12_dq5;
+    let t378: f64 = dm15_dq3 - dm13_dq5;
+    let t379: f64 = dm15_dq4 - dm14_dq5;
+    let t380: f64 = dm15_dq6 - dm16_dq5;
+    let t381: f64 = dm15_dq7 - dm17_dq5;
+    let dtau5_dqd1: f64 = qd[1] * t377 - t314 + qd[2] * t378 + qd[3] * t379
+        + qd[5] * t380 + qd[6] * t381;
+    let t382: f64 = n5at2y - dm23_dq5;
+    let t383: f64 = dm25_dq4 - dm24_dq5;
+    let t384: f64 = dm25_dq6 - dm26_dq5;
+    let t385: f64 = dm25_dq7 - dm27_dq5;
+    let dtau5_dqd2: f64 = qd[0] * t377 - t334 + qd[2] * t382 + qd[3] * t383
+        + qd[5] * t384 + qd[6] * t385;
+    let t386: f64 = dm35_dq4 - dm34_dq5;
+    let t387: f64 = dm35_dq6 - dm36_dq5;
+    let t388: f64 = dm35_dq7 - dm37_dq5;
+    let dtau5_dqd3: f64 = qd[0] * t378 + qd[1] * t382 - t353 + qd[3] * t386
+        + qd[5] * t387 + qd[6] * t388;
+    let t389: f64 = dm45_dq6 - n6at4y;
+    let t390: f64 = dm45_dq7 - n7at4y;
+    let dtau5_dqd4: f64 = qd[0] * t379 + qd[1] * t383 + qd[2] * t386 - t371
+        + qd[5] * t389 + qd[6] * t390;
+    let t391: f64 = qd[4] * dir6_33_dq6;
+    let t392: f64 = dm57_dq6 + dm56_dq7;
+    let dtau5_dqd6: f64 = qd[0] * t380 + qd[1] * t384 + qd[2] * t387 + qd[3] * t389
+        + t391 + qd[5] * 2.0 * dm56_dq6 + qd[6] * t392;
+    let t393: f64 = qd[4] * dir6_33_dq7;
+    let dtau5_dqd7: f64 = qd[0] * t381 + qd[1] * t385 + qd[2] * t388 + qd[3] * t390
+        + t393 + qd[5] * t392 + qd[6] * 2.0 * dm57_dq7;
+    let t394: f64 = dm16_dq2 - dm12_dq6;
+    let t395: f64 = dm16_dq3 - dm13_dq6;
+    let t396: f64 = dm16_dq4 - dm14_dq6;
+    let t397: f64 = dm16_dq5 - dm15_dq6;
+    let t398: f64 = dm16_dq7 - dm17_dq6;
+    let dtau6_dqd1: f64 = qd[1] * t394 - t317 + qd[2] * t395 + qd[3] * t396
+        + qd[4] * t397 + qd[6] * t398;
+    let t399: f64 = n6at2y - dm23_dq6;
+    let t400: f64 = dm26_dq4 - dm24_dq6;
+    let t401: f64 = dm26_dq5 - dm25_dq6;
+    let t402: f64 = dm26_dq7 - dm27_dq6;
+    let dtau6_dqd2: f64 = qd[0] * t394 - t337 + qd[2] * t399 + qd[3] * t400
+        + qd[4] * t401 + qd[6] * t402;
+    let t403: f64 = dm36_dq4 - dm34_dq6;
+    let t404: f64 = dm36_dq5 - dm35_dq6;
+    let t405: f64 = dm36_dq7 - dm37_dq6;
+    let dtau6_dqd3: f64 = qd[0] * t395 + qd[1] * t399 - t356 + qd[3] * t403
+        + qd[4] * t404 + qd[6] * t405;
+    let t406: f64 = n6at4y - dm45_dq6;
+    let t407: f64 = dm46_dq7 - dm47_dq6;
+    let dtau6_dqd4: f64 = qd[0] * t396 + qd[1] * t400 + qd[2] * t403 - t374
+        + qd[4] * t406 + qd[6] * t407;
+    let t408: f64 = dm56_dq7 - dm57_dq6;
+    let dtau6_dqd5: f64 = qd[0] * t397 + qd[1] * t401 + qd[2] * t404 + qd[3] * t406
+        - t391 + qd[6] * t408;
+    let t409: f64 = qd[5] * dir7_33_dq7;
+    let dtau6_dqd7: f64 = qd[0] * t398 + qd[1] * t402 + qd[2] * t405 + qd[3] * t407
+        + qd[4] * t408 + t409
+        - qd[6] * 0.000_000_000_000_000_000_027_105_054_312_137_61 * s7;
+    let t410: f64 = dm17_dq2 - dm12_dq7;
+    let t411: f64 = dm17_dq3 - dm13_dq7;
+    let t412: f64 = dm17_dq4 - dm14_dq7;
+    let t413: f64 = dm17_dq5 - dm15_dq7;
+    let t414: f64 = dm17_dq6 - dm16_dq7;
+    let dtau7_dqd1: f64 = qd[1] * t410 - t319 + qd[2] * t411 + qd[3] * t412
+        + qd[4] * t413 + qd[5] * t414;
+    let t415: f64 = n7at2y - dm23_dq7;
+    let t416: f64 = dm27_dq4 - dm24_dq7;
+    let t417: f64 = dm27_dq5 - dm25_dq7;
+    let t418: f64 = dm27_dq6 - dm26_dq7;
+    let dtau7_dqd2: f64 = qd[0] * t410 - t339 + qd[2] * t415 + qd[3] * t416
+        + qd[4] * t417 + qd[5] * t418;
+    let t419: f64 = dm37_dq4 - dm34_dq7;
+    let t420: f64 = dm37_dq5 - dm35_dq7;
+    let t421: f64 = dm37_dq6 - dm36_dq7;
+    let dtau7_dqd3: f64 = qd[0] * t411 + qd[1] * t415 - t358 + qd[3] * t419
+        + qd[4] * t420 + qd[5] * t421;
+    let t422: f64 = n7at4y - dm45_dq7;
+    let t423: f64 = dm47_dq6 - dm46_dq7;
+    let dtau7_dqd4: f64 = qd[0] * t412 + qd[1] * t416 + qd[2] * t419 - t376
+        + qd[4] * t422 + qd[5] * t423;
+    let t424: f64 = dm57_dq6 - dm56_dq7;
+    let dtau7_dqd5: f64 = qd[0] * t413 + qd[1] * t417 + qd[2] * t420 + qd[3] * t422
+        - t393 + qd[5] * t424;
+    let dtau7_dqd6: f64 = qd[0] * t414 + qd[1] * t418 + qd[2] * t421 + qd[3] * t423
+        + qd[4] * t424 - t409;
+    let dtau1_dqd1: f64 = qd[1] * dic1_33_dq2 + qd[2] * dic1_33_dq3 + qd[3] * dic1_33_dq4
+        + qd[4] * dic1_33_dq5 + qd[5] * dic1_33_dq6 + qd[6] * dir2_33_dq7 + 1.0;
+    let dtau2_dqd2: f64 = qd[2] * dir3_33_dq3 + qd[3] * dir3_33_dq4 + qd[4] * dir3_33_dq5
+        + qd[5] * dir3_33_dq6 + qd[6] * dir3_33_dq7 + 1.0;
+    let dtau3_dqd3: f64 = qd[3] * dir4_33_dq4 + qd[4] * dir4_33_dq5 + qd[5] * dir4_33_dq6
+        + qd[6] * dir4_33_dq7 + 0.1;
+    let dtau4_dqd4: f64 = qd[4] * dir5_33_dq5 + qd[5] * dir5_33_dq6 + qd[6] * dir5_33_dq7
+        + 0.1;
+    let dtau5_dqd5: f64 = qd[5] * dir6_33_dq6 + qd[6] * dir6_33_dq7 + 0.1;
+    let dtau6_dqd6: f64 = qd[6] * dir7_33_dq7 + 0.1;
     let a2z: f64 = 0.1 * qdd1;
-    let t355: f64 = s2 * qdd1;
-    let t356: f64 = -ddw2y_dq2 - t355;
+    let t425: f64 = s2 * qdd1;
+    let t426: f64 = -ddw2y_dq2 - t425;
     let ddw3z_dq2: f64 = dw2y - c2 * qdd1;
-    let t357: f64 = c3 * ddw3z_dq2;
-    let t358: f64 = s3 * qdd2;
-    let t359: f64 = c3 * qdd2 - s3 * ddw3z_dq2;
-    let t360: f64 = s3 * a2z;
-    let t361: f64 = a3x + t360;
-    let t362: f64 = a3y + c3 * a2z;
-    let t363: f64 = t50 + t357 + t358;
-    let t364: f64 = t51 + t359;
-    let dw3z: f64 = qdd3 + t356;
-    let t365: f64 = t52 + t364;
-    let t366: f64 = t53 - t363;
-    let t367: f64 = t361 + 0.4 * t365;
-    let ac4z: f64 = t362 + 0.4 * t366;
-    let t368: f64 = c4 * dw3z;
-    let t369: f64 = s4 * t363;
-    let t370: f64 = c4 * t363 - s4 * dw3z;
-    let t371: f64 = s4 * t367;
-    let a5z: f64 = t58 + t371;
-    let ac4y: f64 = t59 + c4 * t367;
-    let t372: f64 = t60 + t368 + t369;
-    let t373: f64 = t61 + t370;
-    let dw4z: f64 = qdd4 + t364;
-    let t374: f64 = c5 * t373;
-    let t375: f64 = s5 * dw4z;
-    let t376: f64 = c5 * dw4z - s5 * t373;
-    let t377: f64 = c5 * ac4y;
-    let t378: f64 = s5 * ac4z;
-    let t379: f64 = t377 + t378;
-    let t380: f64 = c5 * ac4z - s5 * ac4y;
-    let t381: f64 = t64 + t374 + t375;
-    let t382: f64 = t65 + t376;
-    let dw5z: f64 = qdd5 + t372;
-    let t383: f64 = t66 + t382;
-    let t384: f64 = t67 - t381;
-    let t385: f64 = t379 + 0.321 * t383;
-    let ac6z: f64 = t380 + 0.321 * t384;
-    let t386: f64 = t70 + a5z;
-    let t387: f64 = c6 * dw5z;
-    let t388: f64 = s6 * t381;
-    let t389: f64 = c6 * t381 - s6 * dw5z;
-    let t390: f64 = c6 * t386;
-    let t391: f64 = s6 * t385;
-    let a7z: f64 = t390 + t391;
-    let ac6y: f64 = c6 * t385 - s6 * t386;
-    let t392: f64 = t74 + t387 + t388;
-    let t393: f64 = t75 + t389;
-    let dw6z: f64 = qdd6 + t382;
-    let t394: f64 = c7 * t393;
-    let t395: f64 = s7 * dw6z;
-    let t396: f64 = c7 * dw6z - s7 * t393;
-    let t397: f64 = c7 * ac6y;
-    let t398: f64 = s7 * ac6z;
-    let t399: f64 = c7 * ac6z - s7 * ac6y;
-    let t400: f64 = t78 + t394 + t395;
-    let t401: f64 = t79 + t396;
-    let dw7z: f64 = qdd7 + t392;
-    let t402: f64 = t397 + t398 + 0.027_397_260_273_972_608 * (t80 + t401);
-    let t403: f64 = t399 + 0.027_397_260_273_972_608 * (t81 - t400);
-    let t404: f64 = 0.183_469_010_969_643_94 * t402;
-    let t405: f64 = 0.183_469_010_969_643_94 * t403;
-    let t406: f64 = t85 + 0.001_621_477_704_477_050_3 * t400
-        - 0.005_026_548_245_743_671 * t403;
-    let t407: f64 = t86 + 0.000_281_902_596_986_361_9 * t401
+    let t427: f64 = c3 * ddw3z_dq2;
+    let t428: f64 = s3 * qdd2;
+    let t429: f64 = c3 * qdd2 - s3 * ddw3z_dq2;
+    let t430: f64 = s3 * a2z;
+    let t431: f64 = a3x + t430;
+    let t432: f64 = a3y + c3 * a2z;
+    let t433: f64 = t142 + t427 + t428;
+    let t434: f64 = t143 + t429;
+    let dw3z: f64 = qdd3 + t426;
+    let t435: f64 = t144 + t434;
+    let t436: f64 = t145 - t433;
+    let t437: f64 = t431 + 0.4 * t435;
+    let ac4z: f64 = t432 + 0.4 * t436;
+    let t438: f64 = c4 * dw3z;
+    let t439: f64 = s4 * t433;
+    let t440: f64 = c4 * t433 - s4 * dw3z;
+    let t441: f64 = s4 * t437;
+    let a5z: f64 = t150 + t441;
+    let ac4y: f64 = t151 + c4 * t437;
+    let t442: f64 = t152 + t438 + t439;
+    let t443: f64 = t153 + t440;
+    let dw4z: f64 = qdd4 + t434;
+    let t444: f64 = c5 * t443;
+    let t445: f64 = s5 * dw4z;
+    let t446: f64 = c5 * dw4z - s5 * t443;
+    let t447: f64 = c5 * ac4y;
+    let t448: f64 = s5 * ac4z;
+    let t449: f64 = t447 + t448;
+    let t450: f64 = c5 * ac4z - s5 * ac4y;
+    let t451: f64 = t156 + t444 + t445;
+    let t452: f64 = t157 + t446;
+    let dw5z: f64 = qdd5 + t442;
+    let t453: f64 = t158 + t452;
+    let t454: f64 = t159 - t451;
+    let t455: f64 = t449 + 0.321 * t453;
+    let ac6z: f64 = t450 + 0.321 * t454;
+    let t456: f64 = t162 + a5z;
+    let t457: f64 = c6 * dw5z;
+    let t458: f64 = s6 * t451;
+    let t459: f64 = c6 * t451 - s6 * dw5z;
+    let t460: f64 = c6 * t456;
+    let t461: f64 = s6 * t455;
+    let a7z: f64 = t460 + t461;
+    let ac6y: f64 = c6 * t455 - s6 * t456;
+    let t462: f64 = t166 + t457 + t458;
+    let t463: f64 = t167 + t459;
+    let dw6z: f64 = qdd6 + t452;
+    let t464: f64 = c7 * t463;
+    let t465: f64 = s7 * dw6z;
+    let t466: f64 = c7 * dw6z - s7 * t463;
+    let t467: f64 = c7 * ac6y;
+    let t468: f64 = s7 * ac6z;
+    let t469: f64 = c7 * ac6z - s7 * ac6y;
+    let t470: f64 = t170 + t464 + t465;
+    let t471: f64 = t171 + t466;
+    let dw7z: f64 = qdd7 + t462;
+    let t472: f64 = t467 + t468 + 0.027_397_260_273_972_608 * (t172 + t471);
+    let t473: f64 = t469 + 0.027_397_260_273_972_608 * (t173 - t470);
+    let t474: f64 = 0.183_469_010_969_643_94 * t472;
+    let t475: f64 = 0.183_469_010_969_643_94 * t473;
+    let t476: f64 = t176 + 0.001_621_477_704_477_050_3 * t470
+        - 0.005_026_548_245_743_671 * t473;
+    let t477: f64 = t177 + 0.000_281_902_596_986_361_9 * t471
         + 0.000_000_000_000_000_000_013_552_527_156_068_805 * dw7z
-        + 0.005_026_548_245_743_671 * t402;
-    let t408: f64 = c7 * t404;
-    let t409: f64 = -s7 * t405;
-    let t410: f64 = s7 * t404;
-    let t411: f64 = c7 * t405;
-    let t412: f64 = c7 * t406;
-    let t413: f64 = -s7 * t407;
-    let t414: f64 = s7 * t406;
-    let t415: f64 = c7 * t407;
-    let t416: f64 = 0.005_026_548_245_743_67 * ac6y;
-    let t417: f64 = 0.183_469_010_969_643_94 * (t82 + a7z)
+        + 0.005_026_548_245_743_671 * t472;
+    let t478: f64 = c7 * t474;
+    let t479: f64 = -s7 * t475;
+    let t480: f64 = s7 * t474;
+    let t481: f64 = c7 * t475;
+    let t482: f64 = c7 * t476;
+    let t483: f64 = -s7 * t477;
+    let t484: f64 = s7 * t476;
+    let t485: f64 = c7 * t477;
+    let t486: f64 = 0.005_026_548_245_743_67 * ac6y;
+    let t487: f64 = 0.183_469_010_969_643_94 * (t174 + a7z)
         + 0.005_026_548_245_743_67 * a7z;
-    let t418: f64 = t408 + t409 + t416;
-    let t419: f64 = t410 + t411 + 0.005_026_548_245_743_67 * ac6z;
-    let t420: f64 = t87 + 0.000_000_000_000_000_000_013_552_527_156_068_805 * t401
-        + 0.001_374_660_414_245_979 * dw7z + t90 + 0.000_001_338_318_470_429_252 * t392;
-    let t421: f64 = t412 + t413 + t91 + 0.000_001_338_318_470_429_252 * t393;
-    let t422: f64 = c6 * t417;
-    let t423: f64 = -s6 * t418;
-    let t424: f64 = s6 * t417;
-    let t425: f64 = c6 * t418;
-    let t426: f64 = t424 + t425;
-    let t427: f64 = c6 * t420;
-    let t428: f64 = -s6 * t421;
-    let t429: f64 = s6 * t420;
-    let t430: f64 = c6 * t421;
-    let t431: f64 = t379 + 0.132_104_840_074_462_7 * t383;
-    let t432: f64 = t380 + 0.132_104_840_074_462_7 * t384;
-    let t433: f64 = t426 + 0.928_183_549_503_104_3 * t431;
-    let t434: f64 = t419 + 0.928_183_549_503_104_3 * t432;
-    let t435: f64 = t429 + t430 - 0.321 * t419 + t97 + 0.011_625_140_195_746_547 * t381
-        - 0.122_617_539_366_854_72 * t432;
-    let t436: f64 = t414 + t415 + t92 + 0.000_000_238_761_041_672_824_3 * dw6z
-        + 0.321 * t426 + t98 + 0.011_625_140_195_746_547 * t382
-        + 0.122_617_539_366_854_72 * t431;
-    let t437: f64 = c5 * t433;
-    let t438: f64 = -s5 * t434;
-    let t439: f64 = s5 * t433;
-    let t440: f64 = c5 * t434;
-    let t441: f64 = c5 * t435;
-    let t442: f64 = -s5 * t436;
-    let t443: f64 = s5 * t435;
-    let t444: f64 = c5 * t436;
-    let t445: f64 = 0.407_150_407_905_237_15 * ac4y;
-    let t446: f64 = t422 + t423 + 0.928_183_549_503_104_3 * (t94 + a5z)
+    let t488: f64 = t478 + t479 + t486;
+    let t489: f64 = t480 + t481 + 0.005_026_548_245_743_67 * ac6z;
+    let t490: f64 = t178 + 0.000_000_000_000_000_000_013_552_527_156_068_805 * t471
+        + 0.001_374_660_414_245_979 * dw7z + t181 + 0.000_001_338_318_470_429_252 * t462;
+    let t491: f64 = t482 + t483 + t182 + 0.000_001_338_318_470_429_252 * t463;
+    let t492: f64 = c6 * t487;
+    let t493: f64 = -s6 * t488;
+    let t494: f64 = s6 * t487;
+    let t495: f64 = c6 * t488;
+    let t496: f64 = t494 + t495;
+    let t497: f64 = c6 * t490;
+    let t498: f64 = -s6 * t491;
+    let t499: f64 = s6 * t490;
+    let t500: f64 = c6 * t491;
+    let t501: f64 = t449 + 0.132_104_840_074_462_7 * t453;
+    let t502: f64 = t450 + 0.132_104_840_074_462_7 * t454;
+    let t503: f64 = t496 + 0.928_183_549_503_104_3 * t501;
+    let t504: f64 = t489 + 0.928_183_549_503_104_3 * t502;
+    let t505: f64 = t499 + t500 - 0.321 * t489 + t188 + 0.011_625_140_195_746_547 * t451
+        - 0.122_617_539_366_854_72 * t502;
+    let t506: f64 = t484 + t485 + t183 + 0.000_000_238_761_041_672_824_3 * dw6z
+        + 0.321 * t496 + t189 + 0.011_625_140_195_746_547 * t452
+        + 0.122_617_539_366_854_72 * t501;
+    let t507: f64 = c5 * t503;
+    let t508: f64 = -s5 * t504;
+    let t509: f64 = s5 * t503;
+    let t510: f64 = c5 * t504;
+    let t511: f64 = c5 * t505;
+    let t512: f64 = -s5 * t506;
+    let t513: f64 = s5 * t505;
+    let t514: f64 = c5 * t506;
+    let t515: f64 = 0.407_150_407_905_237_15 * ac4y;
+    let t516: f64 = t492 + t493 + 0.928_183_549_503_104_3 * (t185 + a5z)
         + 0.407_150_407_905_237_15 * a5z;
-    let t447: f64 = t437 + t438 + t445;
-    let t448: f64 = t439 + t440 + 0.407_150_407_905_237_15 * ac4z;
-    let t449: f64 = t427 + t428 + t99 + 0.001_030_833_518_662_824_2 * dw5z + t102
-        + 0.000_883_968_774_496_481_5 * t372;
-    let t450: f64 = t441 + t442 + t103 + 0.000_883_968_774_496_481_5 * t373;
-    let t451: f64 = s4 * t446 + c4 * t447;
-    let t452: f64 = c4 * t449;
-    let t453: f64 = -s4 * t450;
-    let t454: f64 = s4 * t449;
-    let t455: f64 = c4 * t450;
-    let t456: f64 = t361 + 0.190_029_325_513_196_48 * t365;
-    let t457: f64 = t362 + 0.190_029_325_513_196_48 * t366;
-    let t458: f64 = t454 + t455 - 0.4 * t448 + t108 + 0.036_631_873_645_480_16 * t363
-        - 0.325_720_326_324_189_8 * t457;
-    let t459: f64 = t443 + t444 + t104 + 0.000_635_154_636_332_17 * dw4z + 0.4 * t451
-        + t109 + 0.036_631_873_645_480_16 * t364 + 0.325_720_326_324_189_8 * t456;
-    let t460: f64 = c3 * t458;
-    let t461: f64 = -s3 * t459;
-    let t462: f64 = t116 + 0.038_013_271_108_436_51 * ddw3z_dq2;
-    let t463: f64 = ddw2y_dq2 + t355;
-    let t464: f64 = qd[2] * dw3y_dq2 + c3 * t463;
-    let ddw4z_dq2: f64 = -qd[2] * dw3x_dq2 - s3 * t463;
-    let t465: f64 = w3z * dw3x_dq2 - dddw2y_dq2_dqd2 * w3x + ddw4z_dq2;
-    let t466: f64 = w3z * dw3y_dq2 - dddw2y_dq2_dqd2 * w3y - t464;
-    let t467: f64 = da3x_dq2 + 0.4 * t465;
-    let dac4z_dq2: f64 = da3y_dq2 + 0.4 * t466;
-    let da5z_dq2: f64 = c4 * t117 + s4 * t467;
-    let dac4y_dq2: f64 = c4 * t467 - s4 * t117;
-    let ddw5z_dq2: f64 = qd[3] * dw4y_dq2 + c4 * ddw3z_dq2 + s4 * t464;
-    let t468: f64 = c4 * t464 - s4 * ddw3z_dq2 - qd[3] * dw4x_dq2;
-    let t469: f64 = c5 * dac4y_dq2 + s5 * dac4z_dq2;
-    let t470: f64 = c5 * dac4z_dq2 - s5 * dac4y_dq2;
-    let t471: f64 = qd[4] * dw5y_dq2 + c5 * t468 + s5 * ddw4z_dq2;
-    let ddw6z_dq2: f64 = c5 * ddw4z_dq2 - s5 * t468 - qd[4] * dw5x_dq2;
-    let t472: f64 = w5z * dw5x_dq2 + w5x * dw4x_dq2 + ddw6z_dq2;
-    let t473: f64 = w5z * dw5y_dq2 + w5y * dw4x_dq2 - t471;
-    let t474: f64 = t469 + 0.321 * t472;
-    let dac6z_dq2: f64 = t470 + 0.321 * t473;
-    let t475: f64 = da5z_dq2 - 0.321 * t120;
-    let da7z_dq2: f64 = c6 * t475 + s6 * t474;
-    let dac6y_dq2: f64 = c6 * t474 - s6 * t475;
-    let ddw7z_dq2: f64 = qd[5] * dw6y_dq2 + c6 * ddw5z_dq2 + s6 * t471;
-    let t476: f64 = c6 * t471 - s6 * ddw5z_dq2 - qd[5] * dw6x_dq2;
-    let t477: f64 = qd[6] * dw7y_dq2 + c7 * t476 + s7 * ddw6z_dq2;
-    let t478: f64 = c7 * ddw6z_dq2 - s7 * t476 - qd[6] * dw7x_dq2;
-    let t479: f64 = c7 * dac6y_dq2 + s7 * dac6z_dq2
-        + 0.027_397_260_273_972_608 * (w7z * dw7x_dq2 + w7x * dw6x_dq2 + t478);
-    let t480: f64 = c7 * dac6z_dq2 - s7 * dac6y_dq2
-        + 0.027_397_260_273_972_608 * (w7z * dw7y_dq2 + w7y * dw6x_dq2 - t477);
-    let t481: f64 = 0.183_469_010_969_643_94 * t479;
-    let t482: f64 = 0.183_469_010_969_643_94 * t480;
+    let t517: f64 = t507 + t508 + t515;
+    let t518: f64 = t509 + t510 + 0.407_150_407_905_237_15 * ac4z;
+    let t519: f64 = t497 + t498 + t190 + 0.001_030_833_518_662_824_2 * dw5z + t193
+        + 0.000_883_968_774_496_481_5 * t442;
+    let t520: f64 = t511 + t512 + t194 + 0.000_883_968_774_496_481_5 * t443;
+    let t521: f64 = s4 * t516 + c4 * t517;
+    let t522: f64 = c4 * t519;
+    let t523: f64 = -s4 * t520;
+    let t524: f64 = s4 * t519;
+    let t525: f64 = c4 * t520;
+    let t526: f64 = t431 + 0.190_029_325_513_196_48 * t435;
+    let t527: f64 = t432 + 0.190_029_325_513_196_48 * t436;
+    let t528: f64 = t524 + t525 - 0.4 * t518 + t199 + 0.036_631_873_645_480_16 * t433
+        - 0.325_720_326_324_189_8 * t527;
+    let t529: f64 = t513 + t514 + t195 + 0.000_635_154_636_332_17 * dw4z + 0.4 * t521
+        + t200 + 0.036_631_873_645_480_16 * t434 + 0.325_720_326_324_189_8 * t526;
+    let t530: f64 = c3 * t528;
+    let t531: f64 = -s3 * t529;
+    let t532: f64 = t207 + 0.038_013_271_108_436_51 * ddw3z_dq2;
+    let t533: f64 = ddw2y_dq2 + t425;
+    let t534: f64 = c3 * t533 - qd[2] * t208;
+    let ddw4z_dq2: f64 = -qd[2] * dw3x_dq2 - s3 * t533;
+    let t535: f64 = w3z * dw3x_dq2 - t137 * w3x + ddw4z_dq2;
+    let t536: f64 = -w3z * t208 - t137 * w3y - t534;
+    let t537: f64 = da3x_dq2 + 0.4 * t535;
+    let dac4z_dq2: f64 = da3y_dq2 + 0.4 * t536;
+    let da5z_dq2: f64 = c4 * t209 + s4 * t537;
+    let dac4y_dq2: f64 = c4 * t537 - s4 * t209;
+    let ddw5z_dq2: f64 = qd[3] * dw4y_dq2 + c4 * ddw3z_dq2 + s4 * t534;
+    let t538: f64 = c4 * t534 - s4 * ddw3z_dq2 - qd[3] * dw4x_dq2;
+    let t539: f64 = c5 * dac4y_dq2 + s5 * dac4z_dq2;
+    let t540: f64 = c5 * dac4z_dq2 - s5 * dac4y_dq2;
+    let t541: f64 = qd[4] * dw5y_dq2 + c5 * t538 + s5 * ddw4z_dq2;
+    let ddw6z_dq2: f64 = c5 * ddw4z_dq2 - s5 * t538 - qd[4] * dw5x_dq2;
+    let t542: f64 = w5z * dw5x_dq2 + w5x * dw4x_dq2 + ddw6z_dq2;
+    let t543: f64 = w5z * dw5y_dq2 + w5y * dw4x_dq2 - t541;
+    let t544: f64 = t539 + 0.321 * t542;
+    let dac6z_dq2: f64 = t540 + 0.321 * t543;
+    let t545: f64 = da5z_dq2 - 0.321 * t210;
+    let da7z_dq2: f64 = c6 * t545 + s6 * t544;
+    let dac6y_dq2: f64 = c6 * t544 - s6 * t545;
+    let ddw7z_dq2: f64 = qd[5] * dw6y_dq2 + c6 * ddw5z_dq2 + s6 * t541;
+    let t546: f64 = c6 * t541 - s6 * ddw5z_dq2 - qd[5] * dw6x_dq2;
+    let t547: f64 = qd[6] * dw7y_dq2 + c7 * t546 + s7 * ddw6z_dq2;
+    let t548: f64 = c7 * ddw6z_dq2 - s7 * t546 - qd[6] * dw7x_dq2;
+    let t549: f64 = c7 * dac6y_dq2 + s7 * dac6z_dq2
+        + 0.027_397_260_273_972_608 * (w7z * dw7x_dq2 + w7x * dw6x_dq2 + t548);
+    let t550: f64 = c7 * dac6z_dq2 - s7 * dac6y_dq2
+        + 0.027_397_260_273_972_608 * (w7z * dw7y_dq2 + w7y * dw6x_dq2 - t547);
+    let t551: f64 = 0.183_469_010_969_643_94 * t549;
+    let t552: f64 = 0.183_469_010_969_643_94 * t550;
     let dtau7_dq2: f64 = iw7y * dw7x_dq2 + w7x * diw7y_dq2
         - (iw7x * dw7y_dq2 + w7y * diw7x_dq2)
-        + 0.000_000_000_000_000_000_013_552_527_156_068_805 * t478
+        + 0.000_000_000_000_000_000_013_552_527_156_068_805 * t548
         + 0.001_374_660_414_245_979 * ddw7z_dq2;
-    let t483: f64 = iw7z * dw7y_dq2 + w7y * diw7z_dq2
-        - (iw7y * dw6x_dq2 + w7z * diw7y_dq2) + 0.001_621_477_704_477_050_3 * t477
-        - 0.005_026_548_245_743_671 * t480;
-    let t484: f64 = iw7x * dw6x_dq2 + w7z * diw7x_dq2
-        - (iw7z * dw7x_dq2 + w7x * diw7z_dq2) + 0.000_281_902_596_986_361_9 * t478
+    let t553: f64 = iw7z * dw7y_dq2 + w7y * diw7z_dq2
+        - (iw7y * dw6x_dq2 + w7z * diw7y_dq2) + 0.001_621_477_704_477_050_3 * t547
+        - 0.005_026_548_245_743_671 * t550;
+    let t554: f64 = iw7x * dw6x_dq2 + w7z * diw7x_dq2
+        - (iw7z * dw7x_dq2 + w7x * diw7z_dq2) + 0.000_281_902_596_986_361_9 * t548
         + 0.000_000_000_000_000_000_013_552_527_156_068_805 * ddw7z_dq2
-        + 0.005_026_548_245_743_671 * t479;
-    let t485: f64 = 0.183_469_010_969_643_94
+        + 0.005_026_548_245_743_671 * t549;
+    let t555: f64 = 0.183_469_010_969_643_94
         * (da7z_dq2
             - 0.027_397_260_273_972_608 * (2.0 * w7x * dw7x_dq2 + 2.0 * w7y * dw7y_dq2))
         + 0.005_026_548_245_743_67 * da7z_dq2;
-    let t486: f64 = c7 * t481 - s7 * t482 + 0.005_026_548_245_743_67 * dac6y_dq2;
-    let t487: f64 = s7 * t481 + c7 * t482 + 0.005_026_548_245_743_67 * dac6z_dq2;
-    let t488: f64 = dtau7_dq2 + iw6z * dw6y_dq2 + w6y * diw6z_dq2
+    let t556: f64 = c7 * t551 - s7 * t552 + 0.005_026_548_245_743_67 * dac6y_dq2;
+    let t557: f64 = s7 * t551 + c7 * t552 + 0.005_026_548_245_743_67 * dac6z_dq2;
+    let t558: f64 = dtau7_dq2 + iw6z * dw6y_dq2 + w6y * diw6z_dq2
         - (iw6y * dw5y_dq2 + w6z * diw6y_dq2)
         + 0.000_001_338_318_470_429_252 * ddw7z_dq2;
-    let t489: f64 = c7 * t483 - s7 * t484 + iw6x * dw5y_dq2 + w6z * diw6x_dq2
-        - (iw6z * dw6x_dq2 + w6x * diw6z_dq2) + 0.000_001_338_318_470_429_252 * t476;
-    let dtau6_dq2: f64 = s7 * t483 + c7 * t484 + iw6y * dw6x_dq2 + w6x * diw6y_dq2
+    let t559: f64 = c7 * t553 - s7 * t554 + iw6x * dw5y_dq2 + w6z * diw6x_dq2
+        - (iw6z * dw6x_dq2 + w6x * diw6z_dq2) + 0.000_001_338_318_470_429_252 * t546;
+    let dtau6_dq2: f64 = s7 * t553 + c7 * t554 + iw6y * dw6x_dq2 + w6x * diw6y_dq2
         - (iw6x * dw6y_dq2 + w6y * diw6x_dq2)
         + 0.000_000_238_761_041_672_824_3 * ddw6z_dq2;
-    let t490: f64 = s6 * t485 + c6 * t486;
-    let t491: f64 = t469 + 0.132_104_840_074_462_7 * t472;
-    let t492: f64 = t470 + 0.132_104_840_074_462_7 * t473;
-    let t493: f64 = t490 + 0.928_183_549_503_104_3 * t491;
-    let t494: f64 = t487 + 0.928_183_549_503_104_3 * t492;
-    let t495: f64 = s6 * t488 + c6 * t489 - 0.321 * t487 + iw5z * dw5y_dq2
+    let t560: f64 = s6 * t555 + c6 * t556;
+    let t561: f64 = t539 + 0.132_104_840_074_462_7 * t542;
+    let t562: f64 = t540 + 0.132_104_840_074_462_7 * t543;
+    let t563: f64 = t560 + 0.928_183_549_503_104_3 * t561;
+    let t564: f64 = t557 + 0.928_183_549_503_104_3 * t562;
+    let t565: f64 = s6 * t558 + c6 * t559 - 0.321 * t557 + iw5z * dw5y_dq2
         + w5y * diw5z_dq2 - (iw5y * dw4x_dq2 + w5z * diw5y_dq2)
-        + 0.011_625_140_195_746_547 * t471 - 0.122_617_539_366_854_72 * t492;
-    let t496: f64 = dtau6_dq2 + 0.321 * t490 + iw5x * dw4x_dq2 + w5z * diw5x_dq2
+        + 0.011_625_140_195_746_547 * t541 - 0.122_617_539_366_854_72 * t562;
+    let t566: f64 = dtau6_dq2 + 0.321 * t560 + iw5x * dw4x_dq2 + w5z * diw5x_dq2
         - (iw5z * dw5x_dq2 + w5x * diw5z_dq2) + 0.011_625_140_195_746_547 * ddw6z_dq2
-        + 0.122_617_539_366_854_72 * t491;
-    let dtau5_dq2: f64 = c6 * t488 - s6 * t489 + iw5y * dw5x_dq2 + w5x * diw5y_dq2
+        + 0.122_617_539_366_854_72 * t561;
+    let dtau5_dq2: f64 = c6 * t558 - s6 * t559 + iw5y * dw5x_dq2 + w5x * diw5y_dq2
         - (iw5x * dw5y_dq2 + w5y * diw5x_dq2) + 0.001_030_833_518_662_824_2 * ddw5z_dq2;
-    let t497: f64 = s5 * t493 + c5 * t494 + 0.407_150_407_905_237_15 * dac4z_dq2;
-    let t498: f64 = dtau5_dq2 + iw4z * dw4y_dq2 - w4y * t121
-        - (iw4y * dw3y_dq2 + w4z * diw4y_dq2) + 0.000_883_968_774_496_481_5 * ddw5z_dq2;
-    let t499: f64 = c5 * t495 - s5 * t496 + iw4x * dw3y_dq2 + w4z * diw4x_dq2
-        - (iw4z * dw4x_dq2 - w4x * t121) + 0.000_883_968_774_496_481_5 * t468;
-    let dtau4_dq2: f64 = s5 * t495 + c5 * t496 + iw4y * dw4x_dq2 + w4x * diw4y_dq2
+    let t567: f64 = s5 * t563 + c5 * t564 + 0.407_150_407_905_237_15 * dac4z_dq2;
+    let t568: f64 = dtau5_dq2 + iw4z * dw4y_dq2 - w4y * t211
+        - (w4z * diw4y_dq2 - iw4y * t208) + 0.000_883_968_774_496_481_5 * ddw5z_dq2;
+    let t569: f64 = c5 * t565 - s5 * t566 + w4z * diw4x_dq2 - iw4x * t208
+        - (iw4z * dw4x_dq2 - w4x * t211) + 0.000_883_968_774_496_481_5 * t538;
+    let dtau4_dq2: f64 = s5 * t565 + c5 * t566 + iw4y * dw4x_dq2 + w4x * diw4y_dq2
         - (iw4x * dw4y_dq2 + w4y * diw4x_dq2) + 0.000_635_154_636_332_17 * ddw4z_dq2;
-    let t500: f64 = s4
-        * (c6 * t485 - s6 * t486
-            + 0.928_183_549_503_104_3 * (da5z_dq2 - 0.132_104_840_074_462_7 * t120)
+    let t570: f64 = s4
+        * (c6 * t555 - s6 * t556
+            + 0.928_183_549_503_104_3 * (da5z_dq2 - 0.132_104_840_074_462_7 * t210)
             + 0.407_150_407_905_237_15 * da5z_dq2)
-        + c4 * (c5 * t493 - s5 * t494 + 0.407_150_407_905_237_15 * dac4y_dq2);
-    let t501: f64 = da3x_dq2 + 0.190_029_325_513_196_48 * t465;
-    let t502: f64 = da3y_dq2 + 0.190_029_325_513_196_48 * t466;
-    let t503: f64 = s4 * t498 + c4 * t499 - 0.4 * t497 + iw3z * dw3y_dq2
-        + w3y * diw3z_dq2 + (dddw2y_dq2_dqd2 * iw3y + w3z * t122)
-        + 0.036_631_873_645_480_16 * t464 - 0.325_720_326_324_189_8 * t502;
-    let t504: f64 = dtau4_dq2 + 0.4 * t500 + w3z * diw3x_dq2 - dddw2y_dq2_dqd2 * iw3x
-        - (iw3z * dw3x_dq2 + w3x * diw3z_dq2) + 0.036_631_873_645_480_16 * ddw4z_dq2
-        + 0.325_720_326_324_189_8 * t501;
-    let dtau3_dq2: f64 = c4 * t498 - s4 * t499 + iw3y * dw3x_dq2 - w3x * t122
-        - (iw3x * dw3y_dq2 + w3y * diw3x_dq2) + 0.002_850_454_979_196_319_6 * ddw3z_dq2;
-    let dtau2_dq2: f64 = s3 * t503 + c3 * t504;
+        + c4 * (c5 * t563 - s5 * t564 + 0.407_150_407_905_237_15 * dac4y_dq2);
+    let t571: f64 = da3x_dq2 + 0.190_029_325_513_196_48 * t535;
+    let t572: f64 = da3y_dq2 + 0.190_029_325_513_196_48 * t536;
+    let t573: f64 = s4 * t568 + c4 * t569 - 0.4 * t567 - iw3z * t208 - w3y * t213
+        + (t137 * iw3y + w3z * t212) + 0.036_631_873_645_480_16 * t534
+        - 0.325_720_326_324_189_8 * t572;
+    let t574: f64 = dtau4_dq2 + 0.4 * t570 + w3z * diw3x_dq2 - t137 * iw3x
+        - (iw3z * dw3x_dq2 - w3x * t213) + 0.036_631_873_645_480_16 * ddw4z_dq2
+        + 0.325_720_326_324_189_8 * t571;
+    let dtau3_dq2: f64 = c4 * t568 - s4 * t569 + iw3y * dw3x_dq2 - w3x * t212
+        - (w3y * diw3x_dq2 - iw3x * t208) + 0.002_850_454_979_196_319_6 * ddw3z_dq2;
+    let dtau2_dq2: f64 = s3 * t573 + c3 * t574;
     let dtau1_dq2: f64 = 0.1
-        * (s3 * (t500 + 1.714_052_951_798_591_2 * t501)
-            + c3 * (t497 + 1.714_052_951_798_591_2 * t502))
+        * (s3 * (t570 + 1.714_052_951_798_591_2 * t571)
+            + c3 * (t567 + 1.714_052_951_798_591_2 * t572))
         - (c2
-            * (t452 + t453 + t110 + 0.002_850_454_979_196_319_6 * dw3z + t115
-                + 0.038_013_271_108_436_51 * t356) + s2 * (t462 + dtau3_dq2)
+            * (t522 + t523 + t201 + 0.002_850_454_979_196_319_6 * dw3z + t206
+                + 0.038_013_271_108_436_51 * t426) + s2 * (t532 + dtau3_dq2)
             + c2
-                * (c3 * t503 - s3 * t504 + t113 - t114 + 0.038_013_271_108_436_51 * t463)
-            - s2 * (t460 + t461 + t462));
-    let t505: f64 = -a3x - t360;
-    let t506: f64 = qd[2] * dw3y_dq3 + t359;
-    let ddw4z_dq3: f64 = -t357 - t358 - t50;
-    let t507: f64 = t53 + ddw4z_dq3;
-    let t508: f64 = w3z * dw3y_dq3 - t506;
-    let t509: f64 = t362 + 0.4 * t507;
-    let dac4z_dq3: f64 = t505 + 0.4 * t508;
-    let da5z_dq3: f64 = s4 * t509 - c4 * t123;
-    let dac4y_dq3: f64 = s4 * t123 + c4 * t509;
-    let ddw5z_dq3: f64 = qd[3] * dw4y_dq3 + s4 * t506;
-    let t510: f64 = c4 * t506 - qd[3] * dw4x_dq3;
-    let t511: f64 = c5 * dac4y_dq3 + s5 * dac4z_dq3;
-    let t512: f64 = c5 * dac4z_dq3 - s5 * dac4y_dq3;
-    let t513: f64 = qd[4] * dw5y_dq3 + c5 * t510 + s5 * ddw4z_dq3;
-    let ddw6z_dq3: f64 = c5 * ddw4z_dq3 - s5 * t510 - qd[4] * dw5x_dq3;
-    let t514: f64 = w5z * dw5x_dq3 + w5x * dw4x_dq3 + ddw6z_dq3;
-    let t515: f64 = w5z * dw5y_dq3 + w5y * dw4x_dq3 - t513;
-    let t516: f64 = t511 + 0.321 * t514;
-    let dac6z_dq3: f64 = t512 + 0.321 * t515;
-    let t517: f64 = da5z_dq3 - 0.321 * t124;
-    let da7z_dq3: f64 = c6 * t517 + s6 * t516;
-    let dac6y_dq3: f64 = c6 * t516 - s6 * t517;
-    let ddw7z_dq3: f64 = qd[5] * dw6y_dq3 + c6 * ddw5z_dq3 + s6 * t513;
-    let t518: f64 = c6 * t513 - s6 * ddw5z_dq3 - qd[5] * dw6x_dq3;
-    let t519: f64 = qd[6] * dw7y_dq3 + c7 * t518 + s7 * ddw6z_dq3;
-    let t520: f64 = c7 * ddw6z_dq3 - s7 * t518 - qd[6] * dw7x_dq3;
-    let t521: f64 = c7 * dac6y_dq3 + s7 * dac6z_dq3
-        + 0.027_397_260_273_972_608 * (w7z * dw7x_dq3 + w7x * dw6x_dq3 + t520);
-    let t522: f64 = c7 * dac6z_dq3 - s7 * dac6y_dq3
-        + 0.027_397_260_273_972_608 * (w7z * dw7y_dq3 + w7y * dw6x_dq3 - t519);
-    let t523: f64 = 0.183_469_010_969_643_94 * t521;
-    let t524: f64 = 0.183_469_010_969_643_94 * t522;
+                * (c3 * t573 - s3 * t574 + t204 - t205 + 0.038_013_271_108_436_51 * t533)
+            - s2 * (t530 + t531 + t532));
+    let t575: f64 = -a3x - t430;
+    let t576: f64 = qd[2] * dw3y_dq3 + t429;
+    let ddw4z_dq3: f64 = -t427 - t428 - t142;
+    let t577: f64 = t145 + ddw4z_dq3;
+    let t578: f64 = w3z * dw3y_dq3 - t576;
+    let t579: f64 = t432 + 0.4 * t577;
+    let dac4z_dq3: f64 = t575 + 0.4 * t578;
+    let da5z_dq3: f64 = s4 * t579 - c4 * t214;
+    let dac4y_dq3: f64 = s4 * t214 + c4 * t579;
+    let ddw5z_dq3: f64 = qd[3] * dw4y_dq3 + s4 * t576;
+    let t580: f64 = c4 * t576 - qd[3] * dw4x_dq3;
+    let t581: f64 = c5 * dac4y_dq3 + s5 * dac4z_dq3;
+    let t582: f64 = c5 * dac4z_dq3 - s5 * dac4y_dq3;
+    let t583: f64 = qd[4] * dw5y_dq3 + c5 * t580 + s5 * ddw4z_dq3;
+    let ddw6z_dq3: f64 = c5 * ddw4z_dq3 - s5 * t580 - qd[4] * dw5x_dq3;
+    let t584: f64 = w5z * dw5x_dq3 + w5x * dw4x_dq3 + ddw6z_dq3;
+    let t585: f64 = w5z * dw5y_dq3 + w5y * dw4x_dq3 - t583;
+    let t586: f64 = t581 + 0.321 * t584;
+    let dac6z_dq3: f64 = t582 + 0.321 * t585;
+    let t587: f64 = da5z_dq3 - 0.321 * t215;
+    let da7z_dq3: f64 = c6 * t587 + s6 * t586;
+    let dac6y_dq3: f64 = c6 * t586 - s6 * t587;
+    let ddw7z_dq3: f64 = qd[5] * dw6y_dq3 + c6 * ddw5z_dq3 + s6 * t583;
+    let t588: f64 = c6 * t583 - s6 * ddw5z_dq3 - qd[5] * dw6x_dq3;
+    let t589: f64 = qd[6] * dw7y_dq3 + c7 * t588 + s7 * ddw6z_dq3;
+    let t590: f64 = c7 * ddw6z_dq3 - s7 * t588 - qd[6] * dw7x_dq3;
+    let t591: f64 = c7 * dac6y_dq3 + s7 * dac6z_dq3
+        + 0.027_397_260_273_972_608 * (w7z * dw7x_dq3 + w7x * dw6x_dq3 + t590);
+    let t592: f64 = c7 * dac6z_dq3 - s7 * dac6y_dq3
+        + 0.027_397_260_273_972_608 * (w7z * dw7y_dq3 + w7y * dw6x_dq3 - t589);
+    let t593: f64 = 0.183_469_010_969_643_94 * t591;
+    let t594: f64 = 0.183_469_010_969_643_94 * t592;
     let dtau7_dq3: f64 = iw7y * dw7x_dq3 + w7x * diw7y_dq3
         - (iw7x * dw7y_dq3 + w7y * diw7x_dq3)
-        + 0.000_000_000_000_000_000_013_552_527_156_068_805 * t520
+        + 0.000_000_000_000_000_000_013_552_527_156_068_805 * t590
         + 0.001_374_660_414_245_979 * ddw7z_dq3;
-    let t525: f64 = iw7z * dw7y_dq3 + w7y * diw7z_dq3
-        - (iw7y * dw6x_dq3 + w7z * diw7y_dq3) + 0.001_621_477_704_477_050_3 * t519
-        - 0.005_026_548_245_743_671 * t522;
-    let t526: f64 = iw7x * dw6x_dq3 + w7z * diw7x_dq3
-        - (iw7z * dw7x_dq3 + w7x * diw7z_dq3) + 0.000_281_902_596_986_361_9 * t520
+    let t595: f64 = iw7z * dw7y_dq3 + w7y * diw7z_dq3
+        - (iw7y * dw6x_dq3 + w7z * diw7y_dq3) + 0.001_621_477_704_477_050_3 * t589
+        - 0.005_026_548_245_743_671 * t592;
+    let t596: f64 = iw7x * dw6x_dq3 + w7z * diw7x_dq3
+        - (iw7z * dw7x_dq3 + w7x * diw7z_dq3) + 0.000_281_902_596_986_361_9 * t590
         + 0.000_000_000_000_000_000_013_552_527_156_068_805 * ddw7z_dq3
-        + 0.005_026_548_245_743_671 * t521;
-    let t527: f64 = 0.183_469_010_969_643_94
+        + 0.005_026_548_245_743_671 * t591;
+    let t597: f64 = 0.183_469_010_969_643_94
         * (da7z_dq3
             - 0.027_397_260_273_972_608 * (2.0 * w7x * dw7x_dq3 + 2.0 * w7y * dw7y_dq3))
         + 0.005_026_548_245_743_67 * da7z_dq3;
-    let t528: f64 = c7 * t523 - s7 * t524 + 0.005_026_548_245_743_67 * dac6y_dq3;
-    let t529: f64 = s7 * t523 + c7 * t524 + 0.005_026_548_245_743_67 * dac6z_dq3;
-    let t530: f64 = dtau7_dq3 + iw6z * dw6y_dq3 + w6y * diw6z_dq3
+    let t598: f64 = c7 * t593 - s7 * t594 + 0.005_026_548_245_743_67 * dac6y_dq3;
+    let t599: f64 = s7 * t593 + c7 * t594 + 0.005_026_548_245_743_67 * dac6z_dq3;
+    let t600: f64 = dtau7_dq3 + iw6z * dw6y_dq3 + w6y * diw6z_dq3
         - (iw6y * dw5y_dq3 + w6z * diw6y_dq3)
         + 0.000_001_338_318_470_429_252 * ddw7z_dq3;
-    let t531: f64 = c7 * t525 - s7 * t526 + iw6x * dw5y_dq3 + w6z * diw6x_dq3
-        - (iw6z * dw6x_dq3 + w6x * diw6z_dq3) + 0.000_001_338_318_470_429_252 * t518;
-    let dtau6_dq3: f64 = s7 * t525 + c7 * t526 + iw6y * dw6x_dq3 + w6x * diw6y_dq3
+    let t601: f64 = c7 * t595 - s7 * t596 + iw6x * dw5y_dq3 + w6z * diw6x_dq3
+        - (iw6z * dw6x_dq3 + w6x * diw6z_dq3) + 0.000_001_338_318_470_429_252 * t588;
+    let dtau6_dq3: f64 = s7 * t595 + c7 * t596 + iw6y * dw6x_dq3 + w6x * diw6y_dq3
         - (iw6x * dw6y_dq3 + w6y * diw6x_dq3)
         + 0.000_000_238_761_041_672_824_3 * ddw6z_dq3;
-    let t532: f64 = s6 * t527 + c6 * t528;
-    let t533: f64 = t511 + 0.132_104_840_074_462_7 * t514;
-    let t534: f64 = t512 + 0.132_104_840_074_462_7 * t515;
-    let t535: f64 = t532 + 0.928_183_549_503_104_3 * t533;
-    let t536: f64 = t529 + 0.928_183_549_503_104_3 * t534;
-    let t537: f64 = s6 * t530 + c6 * t531 - 0.321 * t529 + iw5z * dw5y_dq3
+    let t602: f64 = s6 * t597 + c6 * t598;
+    let t603: f64 = t581 + 0.132_104_840_074_462_7 * t584;
+    let t604: f64 = t582 + 0.132_104_840_074_462_7 * t585;
+    let t605: f64 = t602 + 0.928_183_549_503_104_3 * t603;
+    let t606: f64 = t599 + 0.928_183_549_503_104_3 * t604;
+    let t607: f64 = s6 * t600 + c6 * t601 - 0.321 * t599 + iw5z * dw5y_dq3
         + w5y * diw5z_dq3 - (iw5y * dw4x_dq3 + w5z * diw5y_dq3)
-        + 0.011_625_140_195_746_547 * t513 - 0.122_617_539_366_854_72 * t534;
-    let t538: f64 = dtau6_dq3 + 0.321 * t532 + iw5x * dw4x_dq3 + w5z * diw5x_dq3
+        + 0.011_625_140_195_746_547 * t583 - 0.122_617_539_366_854_72 * t604;
+    let t608: f64 = dtau6_dq3 + 0.321 * t602 + iw5x * dw4x_dq3 + w5z * diw5x_dq3
         - (iw5z * dw5x_dq3 + w5x * diw5z_dq3) + 0.011_625_140_195_746_547 * ddw6z_dq3
-        + 0.122_617_539_366_854_72 * t533;
-    let dtau5_dq3: f64 = c6 * t530 - s6 * t531 + iw5y * dw5x_dq3 + w5x * diw5y_dq3
+        + 0.122_617_539_366_854_72 * t603;
+    let dtau5_dq3: f64 = c6 * t600 - s6 * t601 + iw5y * dw5x_dq3 + w5x * diw5y_dq3
         - (iw5x * dw5y_dq3 + w5y * diw5x_dq3) + 0.001_030_833_518_662_824_2 * ddw5z_dq3;
-    let t539: f64 = s5 * t535 + c5 * t536 + 0.407_150_407_905_237_15 * dac4z_dq3;
-    let t540: f64 = dtau5_dq3 + iw4z * dw4y_dq3 + w4y * diw4z_dq3
+    let t609: f64 = s5 * t605 + c5 * t606 + 0.407_150_407_905_237_15 * dac4z_dq3;
+    let t610: f64 = dtau5_dq3 + iw4z * dw4y_dq3 + w4y * diw4z_dq3
         - (iw4y * dw3y_dq3 + w4z * diw4y_dq3) + 0.000_883_968_774_496_481_5 * ddw5z_dq3;
-    let t541: f64 = c5 * t537 - s5 * t538 + iw4x * dw3y_dq3 + w4z * diw4x_dq3
-        - (iw4z * dw4x_dq3 + w4x * diw4z_dq3) + 0.000_883_968_774_496_481_5 * t510;
-    let dtau4_dq3: f64 = s5 * t537 + c5 * t538 + iw4y * dw4x_dq3 + w4x * diw4y_dq3
+    let t611: f64 = c5 * t607 - s5 * t608 + iw4x * dw3y_dq3 + w4z * diw4x_dq3
+        - (iw4z * dw4x_dq3 + w4x * diw4z_dq3) + 0.000_883_968_774_496_481_5 * t580;
+    let dtau4_dq3: f64 = s5 * t607 + c5 * t608 + iw4y * dw4x_dq3 + w4x * diw4y_dq3
         - (iw4x * dw4y_dq3 + w4y * diw4x_dq3) + 0.000_635_154_636_332_17 * ddw4z_dq3;
-    let t542: f64 = s4
-        * (c6 * t527 - s6 * t528
-            + 0.928_183_549_503_104_3 * (da5z_dq3 - 0.132_104_840_074_462_7 * t124)
+    let t612: f64 = s4
+        * (c6 * t597 - s6 * t598
+            + 0.928_183_549_503_104_3 * (da5z_dq3 - 0.132_104_840_074_462_7 * t215)
             + 0.407_150_407_905_237_15 * da5z_dq3)
-        + c4 * (c5 * t535 - s5 * t536 + 0.407_150_407_905_237_15 * dac4y_dq3);
-    let t543: f64 = t362 + 0.190_029_325_513_196_48 * t507;
-    let t544: f64 = t505 + 0.190_029_325_513_196_48 * t508;
-    let t545: f64 = s4 * t540 + c4 * t541 - 0.4 * t539 + iw3z * dw3y_dq3
-        - w3z * diw3y_dq3 + 0.036_631_873_645_480_16 * t506
-        - 0.325_720_326_324_189_8 * t544;
-    let t546: f64 = dtau4_dq3 + 0.4 * t542 + t107 - t106
-        + 0.036_631_873_645_480_16 * ddw4z_dq3 + 0.325_720_326_324_189_8 * t543;
-    let dtau3_dq3: f64 = t125 + w3x * diw3y_dq3 - (t125 + iw3x * dw3y_dq3) + c4 * t540
-        - s4 * t541;
-    let dtau2_dq3: f64 = t460 + s3 * t545 + t461 + c3 * t546;
+        + c4 * (c5 * t605 - s5 * t606 + 0.407_150_407_905_237_15 * dac4y_dq3);
+    let t613: f64 = t432 + 0.190_029_325_513_196_48 * t577;
+    let t614: f64 = t575 + 0.190_029_325_513_196_48 * t578;
+    let t615: f64 = s4 * t610 + c4 * t611 - 0.4 * t609 + iw3z * dw3y_dq3
+        - w3z * diw3y_dq3 + 0.036_631_873_645_480_16 * t576
+        - 0.325_720_326_324_189_8 * t614;
+    let t616: f64 = dtau4_dq3 + 0.4 * t612 + t198 - t197
+        + 0.036_631_873_645_480_16 * ddw4z_dq3 + 0.325_720_326_324_189_8 * t613;
+    let dtau3_dq3: f64 = t216 + w3x * diw3y_dq3 - (t216 + iw3x * dw3y_dq3) + c4 * t610
+        - s4 * t611;
+    let dtau2_dq3: f64 = t530 + s3 * t615 + t531 + c3 * t616;
     let dtau1_dq3: f64 = 0.1
-        * (c3 * (t451 + 1.714_052_951_798_591_2 * t456)
-            + s3 * (t542 + 1.714_052_951_798_591_2 * t543)
-            + c3 * (t539 + 1.714_052_951_798_591_2 * t544)
-            - s3 * (t448 + 1.714_052_951_798_591_2 * t457))
-        - (s2 * dtau3_dq3 + c2 * (c3 * t545 - s3 * t458 - (c3 * t459 + s3 * t546)));
-    let dac4y_dq4: f64 = -t58 - t371;
-    let ddw5z_dq4: f64 = qd[3] * dw4y_dq4 + t370;
-    let t547: f64 = -t368 - t369 - t60;
-    let t548: f64 = c5 * dac4y_dq4;
-    let t549: f64 = -s5 * dac4y_dq4;
-    let t550: f64 = c5 * t547 - qd[4] * t126;
-    let ddw6z_dq4: f64 = -qd[4] * dw5x_dq4 - s5 * t547;
-    let t551: f64 = w5z * dw5x_dq4 + w4y * w5x + ddw6z_dq4;
-    let t552: f64 = w4y * w5y - w5z * t126 - t550;
-    let t553: f64 = t548 + 0.321 * t551;
-    let dac6z_dq4: f64 = t549 + 0.321 * t552;
-    let t554: f64 = ac4y - 0.321 * t127;
-    let da7z_dq4: f64 = c6 * t554 + s6 * t553;
-    let dac6y_dq4: f64 = c6 * t553 - s6 * t554;
-    let ddw7z_dq4: f64 = qd[5] * dw6y_dq4 + c6 * ddw5z_dq4 + s6 * t550;
-    let t555: f64 = c6 * t550 - s6 * ddw5z_dq4 - qd[5] * dw6x_dq4;
-    let t556: f64 = qd[6] * dw7y_dq4 + c7 * t555 + s7 * ddw6z_dq4;
-    let t557: f64 = c7 * ddw6z_dq4 - s7 * t555 - qd[6] * dw7x_dq4;
-    let t558: f64 = c7 * dac6y_dq4 + s7 * dac6z_dq4
-        + 0.027_397_260_273_972_608 * (w7z * dw7x_dq4 + w7x * dw6x_dq4 + t557);
-    let t559: f64 = c7 * dac6z_dq4 - s7 * dac6y_dq4
-        + 0.027_397_260_273_972_608 * (w7z * dw7y_dq4 + w7y * dw6x_dq4 - t556);
-    let t560: f64 = 0.183_469_010_969_643_94 * t558;
-    let t561: f64 = 0.183_469_010_969_643_94 * t559;
+        * (c3 * (t521 + 1.714_052_951_798_591_2 * t526)
+            + s3 * (t612 + 1.714_052_951_798_591_2 * t613)
+            + c3 * (t609 + 1.714_052_951_798_591_2 * t614)
+            - s3 * (t518 + 1.714_052_951_798_591_2 * t527))
+        - (s2 * dtau3_dq3 + c2 * (c3 * t615 - s3 * t528 - (c3 * t529 + s3 * t616)));
+    let dac4y_dq4: f64 = -t150 - t441;
+    let ddw5z_dq4: f64 = qd[3] * dw4y_dq4 + t440;
+    let t617: f64 = -t438 - t439 - t152;
+    let t618: f64 = c5 * dac4y_dq4;
+    let t619: f64 = -s5 * dac4y_dq4;
+    let t620: f64 = c5 * t617 - qd[4] * t217;
+    let ddw6z_dq4: f64 = -qd[4] * dw5x_dq4 - s5 * t617;
+    let t621: f64 = w5z * dw5x_dq4 + w4y * w5x + ddw6z_dq4;
+    let t622: f64 = w4y * w5y - w5z * t217 - t620;
+    let t623: f64 = t618 + 0.321 * t621;
+    let dac6z_dq4: f64 = t619 + 0.321 * t622;
+    let t624: f64 = ac4y - 0.321 * t218;
+    let da7z_dq4: f64 = c6 * t624 + s6 * t623;
+    let dac6y_dq4: f64 = c6 * t623 - s6 * t624;
+    let ddw7z_dq4: f64 = qd[5] * dw6y_dq4 + c6 * ddw5z_dq4 + s6 * t620;
+    let t625: f64 = c6 * t620 - s6 * ddw5z_dq4 - qd[5] * dw6x_dq4;
+    let t626: f64 = qd[6] * dw7y_dq4 + c7 * t625 + s7 * ddw6z_dq4;
+    let t627: f64 = c7 * ddw6z_dq4 - s7 * t625 - qd[6] * dw7x_dq4;
+    let t628: f64 = c7 * dac6y_dq4 + s7 * dac6z_dq4
+        + 0.027_397_260_273_972_608 * (w7z * dw7x_dq4 + w7x * dw6x_dq4 + t627);
+    let t629: f64 = c7 * dac6z_dq4 - s7 * dac6y_dq4
+        + 0.027_397_260_273_972_608 * (w7z * dw7y_dq4 + w7y * dw6x_dq4 - t626);
+    let t630: f64 = 0.183_469_010_969_643_94 * t628;
+    let t631: f64 = 0.183_469_010_969_643_94 * t629;
     let dtau7_dq4: f64 = iw7y * dw7x_dq4 + w7x * diw7y_dq4
         - (iw7x * dw7y_dq4 + w7y * diw7x_dq4)
-        + 0.000_000_000_000_000_000_013_552_527_156_068_805 * t557
+        + 0.000_000_000_000_000_000_013_552_527_156_068_805 * t627
         + 0.001_374_660_414_245_979 * ddw7z_dq4;
-    let t562: f64 = iw7z * dw7y_dq4 + w7y * diw7z_dq4
-        - (iw7y * dw6x_dq4 + w7z * diw7y_dq4) + 0.001_621_477_704_477_050_3 * t556
-        - 0.005_026_548_245_743_671 * t559;
-    let t563: f64 = iw7x * dw6x_dq4 + w7z * diw7x_dq4
-        - (iw7z * dw7x_dq4 + w7x * diw7z_dq4) + 0.000_281_902_596_986_361_9 * t557
+    let t632: f64 = iw7z * dw7y_dq4 + w7y * diw7z_dq4
+        - (iw7y * dw6x_dq4 + w7z * diw7y_dq4) + 0.001_621_477_704_477_050_3 * t626
+        - 0.005_026_548_245_743_671 * t629;
+    let t633: f64 = iw7x * dw6x_dq4 + w7z * diw7x_dq4
+        - (iw7z * dw7x_dq4 + w7x * diw7z_dq4) + 0.000_281_902_596_986_361_9 * t627
         + 0.000_000_000_000_000_000_013_552_527_156_068_805 * ddw7z_dq4
-        + 0.005_026_548_245_743_671 * t558;
-    let t564: f64 = 0.183_469_010_969_643_94
+        + 0.005_026_548_245_743_671 * t628;
+    let t634: f64 = 0.183_469_010_969_643_94
         * (da7z_dq4
             - 0.027_397_260_273_972_608 * (2.0 * w7x * dw7x_dq4 + 2.0 * w7y * dw7y_dq4))
         + 0.005_026_548_245_743_67 * da7z_dq4;
-    let t565: f64 = c7 * t560 - s7 * t561 + 0.005_026_548_245_743_67 * dac6y_dq4;
-    let t566: f64 = s7 * t560 + c7 * t561 + 0.005_026_548_245_743_67 * dac6z_dq4;
-    let t567: f64 = dtau7_dq4 + iw6z * dw6y_dq4 - w6y * t130
-        - (w6z * diw6y_dq4 - iw6y * t126) + 0.000_001_338_318_470_429_252 * ddw7z_dq4;
-    let t568: f64 = c7 * t562 - s7 * t563 + w6z * diw6x_dq4 - iw6x * t126
-        - (iw6z * dw6x_dq4 - w6x * t130) + 0.000_001_338_318_470_429_252 * t555;
-    let dtau6_dq4: f64 = s7 * t562 + c7 * t563 + iw6y * dw6x_dq4 + w6x * diw6y_dq4
+    let t635: f64 = c7 * t630 - s7 * t631 + 0.005_026_548_245_743_67 * dac6y_dq4;
+    let t636: f64 = s7 * t630 + c7 * t631 + 0.005_026_548_245_743_67 * dac6z_dq4;
+    let t637: f64 = dtau7_dq4 + iw6z * dw6y_dq4 - w6y * t219
+        - (w6z * diw6y_dq4 - iw6y * t217) + 0.000_001_338_318_470_429_252 * ddw7z_dq4;
+    let t638: f64 = c7 * t632 - s7 * t633 + w6z * diw6x_dq4 - iw6x * t217
+        - (iw6z * dw6x_dq4 - w6x * t219) + 0.000_001_338_318_470_429_252 * t625;
+    let dtau6_dq4: f64 = s7 * t632 + c7 * t633 + iw6y * dw6x_dq4 + w6x * diw6y_dq4
         - (iw6x * dw6y_dq4 + w6y * diw6x_dq4)
         + 0.000_000_238_761_041_672_824_3 * ddw6z_dq4;
-    let t569: f64 = s6 * t564 + c6 * t565;
-    let t570: f64 = t548 + 0.132_104_840_074_462_7 * t551;
-    let t571: f64 = t549 + 0.132_104_840_074_462_7 * t552;
-    let t572: f64 = t569 + 0.928_183_549_503_104_3 * t570;
-    let t573: f64 = t566 + 0.928_183_549_503_104_3 * t571;
-    let t574: f64 = s6 * t567 + c6 * t568 - 0.321 * t566 + w5y * diw5z_dq4 - iw5z * t126
-        - (w4y * iw5y - w5z * t131) + 0.011_625_140_195_746_547 * t550
-        - 0.122_617_539_366_854_72 * t571;
-    let t575: f64 = dtau6_dq4 + 0.321 * t569 + w4y * iw5x + w5z * diw5x_dq4
+    let t639: f64 = s6 * t634 + c6 * t635;
+    let t640: f64 = t618 + 0.132_104_840_074_462_7 * t621;
+    let t641: f64 = t619 + 0.132_104_840_074_462_7 * t622;
+    let t642: f64 = t639 + 0.928_183_549_503_104_3 * t640;
+    let t643: f64 = t636 + 0.928_183_549_503_104_3 * t641;
+    let t644: f64 = s6 * t637 + c6 * t638 - 0.321 * t636 + w5y * diw5z_dq4 - iw5z * t217
+        - (w4y * iw5y - w5z * t220) + 0.011_625_140_195_746_547 * t620
+        - 0.122_617_539_366_854_72 * t641;
+    let t645: f64 = dtau6_dq4 + 0.321 * t639 + w4y * iw5x + w5z * diw5x_dq4
         - (iw5z * dw5x_dq4 + w5x * diw5z_dq4) + 0.011_625_140_195_746_547 * ddw6z_dq4
-        + 0.122_617_539_366_854_72 * t570;
-    let dtau5_dq4: f64 = c6 * t567 - s6 * t568 + iw5y * dw5x_dq4 - w5x * t131
-        - (w5y * diw5x_dq4 - iw5x * t126) + 0.001_030_833_518_662_824_2 * ddw5z_dq4;
-    let t576: f64 = s5 * t572 + c5 * t573;
-    let t577: f64 = dtau5_dq4 + iw4z * dw4y_dq4 - w4z * diw4y_dq4
+        + 0.122_617_539_366_854_72 * t640;
+    let dtau5_dq4: f64 = c6 * t637 - s6 * t638 + iw5y * dw5x_dq4 - w5x * t220
+        - (w5y * diw5x_dq4 - iw5x * t217) + 0.001_030_833_518_662_824_2 * ddw5z_dq4;
+    let t646: f64 = s5 * t642 + c5 * t643;
+    let t647: f64 = dtau5_dq4 + iw4z * dw4y_dq4 - w4z * diw4y_dq4
         + 0.000_883_968_774_496_481_5 * ddw5z_dq4;
-    let t578: f64 = c5 * t574 - s5 * t575 + t101 - t100
-        + 0.000_883_968_774_496_481_5 * t547;
-    let dtau4_dq4: f64 = t132 + w4x * diw4y_dq4 - (t132 + iw4x * dw4y_dq4) + s5 * t574
-        + c5 * t575;
-    let t579: f64 = c4 * t446
+    let t648: f64 = c5 * t644 - s5 * t645 + t192 - t191
+        + 0.000_883_968_774_496_481_5 * t617;
+    let dtau4_dq4: f64 = t221 + w4x * diw4y_dq4 - (t221 + iw4x * dw4y_dq4) + s5 * t644
+        + c5 * t645;
+    let t649: f64 = c4 * t516
         + s4
-            * (t445 + c6 * t564 - s6 * t565
-                + 0.928_183_549_503_104_3 * (ac4y - 0.132_104_840_074_462_7 * t127))
-        + c4 * (c5 * t572 - s5 * t573 + 0.407_150_407_905_237_15 * dac4y_dq4)
-        - s4 * t447;
-    let dtau3_dq4: f64 = c4 * t577 - t454 - (t455 + s4 * t578);
-    let t580: f64 = t452 + s4 * t577 + t453 + c4 * t578 - 0.4 * t576;
-    let t581: f64 = dtau4_dq4 + 0.4 * t579;
-    let dtau2_dq4: f64 = s3 * t580 + c3 * t581;
-    let dtau1_dq4: f64 = 0.1 * (s3 * t579 + c3 * t576)
-        - (s2 * dtau3_dq4 + c2 * (c3 * t580 - s3 * t581));
-    let t582: f64 = -t377 - t378;
-    let t583: f64 = qd[4] * dw5y_dq5 + t376;
-    let ddw6z_dq5: f64 = -t374 - t375 - t64;
-    let t584: f64 = t67 + ddw6z_dq5;
-    let t585: f64 = w5z * dw5y_dq5 - t583;
-    let t586: f64 = t380 + 0.321 * t584;
-    let dac6z_dq5: f64 = t582 + 0.321 * t585;
-    let da7z_dq5: f64 = s6 * t586 - c6 * t134;
-    let dac6y_dq5: f64 = s6 * t134 + c6 * t586;
-    let ddw7z_dq5: f64 = qd[5] * dw6y_dq5 + s6 * t583;
-    let t587: f64 = c6 * t583 - qd[5] * dw6x_dq5;
-    let t588: f64 = qd[6] * dw7y_dq5 + c7 * t587 + s7 * ddw6z_dq5;
-    let t589: f64 = c7 * ddw6z_dq5 - s7 * t587 - qd[6] * dw7x_dq5;
-    let t590: f64 = c7 * dac6y_dq5 + s7 * dac6z_dq5
-        + 0.027_397_260_273_972_608 * (w7z * dw7x_dq5 + w7x * dw6x_dq5 + t589);
-    let t591: f64 = c7 * dac6z_dq5 - s7 * dac6y_dq5
-        + 0.027_397_260_273_972_608 * (w7z * dw7y_dq5 + w7y * dw6x_dq5 - t588);
-    let t592: f64 = 0.183_469_010_969_643_94 * t590;
-    let t593: f64 = 0.183_469_010_969_643_94 * t591;
+            * (t515 + c6 * t634 - s6 * t635
+                + 0.928_183_549_503_104_3 * (ac4y - 0.132_104_840_074_462_7 * t218))
+        + c4 * (c5 * t642 - s5 * t643 + 0.407_150_407_905_237_15 * dac4y_dq4)
+        - s4 * t517;
+    let dtau3_dq4: f64 = c4 * t647 - t524 - (t525 + s4 * t648);
+    let t650: f64 = t522 + s4 * t647 + t523 + c4 * t648 - 0.4 * t646;
+    let t651: f64 = dtau4_dq4 + 0.4 * t649;
+    let dtau2_dq4: f64 = s3 * t650 + c3 * t651;
+    let dtau1_dq4: f64 = 0.1 * (s3 * t649 + c3 * t646)
+        - (s2 * dtau3_dq4 + c2 * (c3 * t650 - s3 * t651));
+    let t652: f64 = -t447 - t448;
+    let t653: f64 = qd[4] * dw5y_dq5 + t446;
+    let ddw6z_dq5: f64 = -t444 - t445 - t156;
+    let t654: f64 = t159 + ddw6z_dq5;
+    let t655: f64 = w5z * dw5y_dq5 - t653;
+    let t656: f64 = t450 + 0.321 * t654;
+    let dac6z_dq5: f64 = t652 + 0.321 * t655;
+    let da7z_dq5: f64 = s6 * t656 - c6 * t223;
+    let dac6y_dq5: f64 = s6 * t223 + c6 * t656;
+    let ddw7z_dq5: f64 = qd[5] * dw6y_dq5 + s6 * t653;
+    let t657: f64 = c6 * t653 - qd[5] * dw6x_dq5;
+    let t658: f64 = qd[6] * dw7y_dq5 + c7 * t657 + s7 * ddw6z_dq5;
+    let t659: f64 = c7 * ddw6z_dq5 - s7 * t657 - qd[6] * dw7x_dq5;
+    let t660: f64 = c7 * dac6y_dq5 + s7 * dac6z_dq5
+        + 0.027_397_260_273_972_608 * (w7z * dw7x_dq5 + w7x * dw6x_dq5 + t659);
+    let t661: f64 = c7 * dac6z_dq5 - s7 * dac6y_dq5
+        + 0.027_397_260_273_972_608 * (w7z * dw7y_dq5 + w7y * dw6x_dq5 - t658);
+    let t662: f64 = 0.183_469_010_969_643_94 * t660;
+    let t663: f64 = 0.183_469_010_969_643_94 * t661;
     let dtau7_dq5: f64 = iw7y * dw7x_dq5 + w7x * diw7y_dq5
         - (iw7x * dw7y_dq5 + w7y * diw7x_dq5)
-        + 0.000_000_000_000_000_000_013_552_527_156_068_805 * t589
+        + 0.000_000_000_000_000_000_013_552_527_156_068_805 * t659
         + 0.001_374_660_414_245_979 * ddw7z_dq5;
-    let t594: f64 = iw7z * dw7y_dq5 + w7y * diw7z_dq5
-        - (iw7y * dw6x_dq5 + w7z * diw7y_dq5) + 0.001_621_477_704_477_050_3 * t588
-        - 0.005_026_548_245_743_671 * t591;
-    let t595: f64 = iw7x * dw6x_dq5 + w7z * diw7x_dq5
-        - (iw7z * dw7x_dq5 + w7x * diw7z_dq5) + 0.000_281_902_596_986_361_9 * t589
+    let t664: f64 = iw7z * dw7y_dq5 + w7y * diw7z_dq5
+        - (iw7y * dw6x_dq5 + w7z * diw7y_dq5) + 0.001_621_477_704_477_050_3 * t658
+        - 0.005_026_548_245_743_671 * t661;
+    let t665: f64 = iw7x * dw6x_dq5 + w7z * diw7x_dq5
+        - (iw7z * dw7x_dq5 + w7x * diw7z_dq5) + 0.000_281_902_596_986_361_9 * t659
         + 0.000_000_000_000_000_000_013_552_527_156_068_805 * ddw7z_dq5
-        + 0.005_026_548_245_743_671 * t590;
-    let t596: f64 = 0.183_469_010_969_643_94
+        + 0.005_026_548_245_743_671 * t660;
+    let t666: f64 = 0.183_469_010_969_643_94
         * (da7z_dq5
             - 0.027_397_260_273_972_608 * (2.0 * w7x * dw7x_dq5 + 2.0 * w7y * dw7y_dq5))
         + 0.005_026_548_245_743_67 * da7z_dq5;
-    let t597: f64 = c7 * t592 - s7 * t593 + 0.005_026_548_245_743_67 * dac6y_dq5;
-    let t598: f64 = s7 * t592 + c7 * t593 + 0.005_026_548_245_743_67 * dac6z_dq5;
-    let t599: f64 = dtau7_dq5 + iw6z * dw6y_dq5 + w6y * diw6z_dq5
+    let t667: f64 = c7 * t662 - s7 * t663 + 0.005_026_548_245_743_67 * dac6y_dq5;
+    let t668: f64 = s7 * t662 + c7 * t663 + 0.005_026_548_245_743_67 * dac6z_dq5;
+    let t669: f64 = dtau7_dq5 + iw6z * dw6y_dq5 + w6y * diw6z_dq5
         - (iw6y * dw5y_dq5 + w6z * diw6y_dq5)
         + 0.000_001_338_318_470_429_252 * ddw7z_dq5;
-    let t600: f64 = c7 * t594 - s7 * t595 + iw6x * dw5y_dq5 + w6z * diw6x_dq5
-        - (iw6z * dw6x_dq5 + w6x * diw6z_dq5) + 0.000_001_338_318_470_429_252 * t587;
-    let dtau6_dq5: f64 = s7 * t594 + c7 * t595 + iw6y * dw6x_dq5 + w6x * diw6y_dq5
+    let t670: f64 = c7 * t664 - s7 * t665 + iw6x * dw5y_dq5 + w6z * diw6x_dq5
+        - (iw6z * dw6x_dq5 + w6x * diw6z_dq5) + 0.000_001_338_318_470_429_252 * t657;
+    let dtau6_dq5: f64 = s7 * t664 + c7 * t665 + iw6y * dw6x_dq5 + w6x * diw6y_dq5
         - (iw6x * dw6y_dq5 + w6y * diw6x_dq5)
         + 0.000_000_238_761_041_672_824_3 * ddw6z_dq5;
-    let t601: f64 = s6 * t596 + c6 * t597;
-    let t602: f64 = t380 + 0.132_104_840_074_462_7 * t584;
-    let t603: f64 = t582 + 0.132_104_840_074_462_7 * t585;
-    let t604: f64 = t601 + 0.928_183_549_503_104_3 * t602;
-    let t605: f64 = t598 + 0.928_183_549_503_104_3 * t603;
-    let t606: f64 = s6 * t599 + c6 * t600 - 0.321 * t598 + iw5z * dw5y_dq5
-        - w5z * diw5y_dq5 + 0.011_625_140_195_746_547 * t583
-        - 0.122_617_539_366_854_72 * t603;
-    let t607: f64 = dtau6_dq5 + 0.321 * t601 + t96 - t95
-        + 0.011_625_140_195_746_547 * ddw6z_dq5 + 0.122_617_539_366_854_72 * t602;
-    let dtau5_dq5: f64 = t135 + w5x * diw5y_dq5 - (t135 + iw5x * dw5y_dq5) + c6 * t599
-        - s6 * t600;
-    let t608: f64 = t437 + s5 * t604 + t438 + c5 * t605;
-    let t609: f64 = c5 * t606 - t443 - (t444 + s5 * t607);
-    let dtau4_dq5: f64 = t441 + s5 * t606 + t442 + c5 * t607;
-    let t610: f64 = s4 * (c6 * t596 - s6 * t597 - 0.122_617_539_366_854_72 * t133)
-        + c4 * (c5 * t604 - t439 - (t440 + s5 * t605));
-    let dtau3_dq5: f64 = c4 * dtau5_dq5 - s4 * t609;
-    let t611: f64 = s4 * dtau5_dq5 + c4 * t609 - 0.4 * t608;
-    let t612: f64 = dtau4_dq5 + 0.4 * t610;
-    let dtau2_dq5: f64 = s3 * t611 + c3 * t612;
-    let dtau1_dq5: f64 = 0.1 * (s3 * t610 + c3 * t608)
-        - (s2 * dtau3_dq5 + c2 * (c3 * t611 - s3 * t612));
-    let dac6y_dq6: f64 = -t390 - t391;
-    let ddw7z_dq6: f64 = qd[5] * dw6y_dq6 + t389;
-    let t613: f64 = -t387 - t388 - t74;
-    let t614: f64 = c7 * t613 - qd[6] * t136;
-    let t615: f64 = -qd[6] * dw7x_dq6 - s7 * t613;
-    let t616: f64 = c7 * dac6y_dq6
-        + 0.027_397_260_273_972_608 * (w7z * dw7x_dq6 + w6y * w7x + t615);
-    let t617: f64 = 0.027_397_260_273_972_608 * (w6y * w7y - w7z * t136 - t614)
+    let t671: f64 = s6 * t666 + c6 * t667;
+    let t672: f64 = t450 + 0.132_104_840_074_462_7 * t654;
+    let t673: f64 = t652 + 0.132_104_840_074_462_7 * t655;
+    let t674: f64 = t671 + 0.928_183_549_503_104_3 * t672;
+    let t675: f64 = t668 + 0.928_183_549_503_104_3 * t673;
+    let t676: f64 = s6 * t669 + c6 * t670 - 0.321 * t668 + iw5z * dw5y_dq5
+        - w5z * diw5y_dq5 + 0.011_625_140_195_746_547 * t653
+        - 0.122_617_539_366_854_72 * t673;
+    let t677: f64 = dtau6_dq5 + 0.321 * t671 + t187 - t186
+        + 0.011_625_140_195_746_547 * ddw6z_dq5 + 0.122_617_539_366_854_72 * t672;
+    let dtau5_dq5: f64 = t224 + w5x * diw5y_dq5 - (t224 + iw5x * dw5y_dq5) + c6 * t669
+        - s6 * t670;
+    let t678: f64 = t507 + s5 * t674 + t508 + c5 * t675;
+    let t679: f64 = c5 * t676 - t513 - (t514 + s5 * t677);
+    let dtau4_dq5: f64 = t511 + s5 * t676 + t512 + c5 * t677;
+    let t680: f64 = s4 * (c6 * t666 - s6 * t667 - 0.122_617_539_366_854_72 * t222)
+        + c4 * (c5 * t674 - t509 - (t510 + s5 * t675));
+    let dtau3_dq5: f64 = c4 * dtau5_dq5 - s4 * t679;
+    let t681: f64 = s4 * dtau5_dq5 + c4 * t679 - 0.4 * t678;
+    let t682: f64 = dtau4_dq5 + 0.4 * t680;
+    let dtau2_dq5: f64 = s3 * t681 + c3 * t682;
+    let dtau1_dq5: f64 = 0.1 * (s3 * t680 + c3 * t678)
+        - (s2 * dtau3_dq5 + c2 * (c3 * t681 - s3 * t682));
+    let dac6y_dq6: f64 = -t460 - t461;
+    let ddw7z_dq6: f64 = qd[5] * dw6y_dq6 + t459;
+    let t683: f64 = -t457 - t458 - t166;
+    let t684: f64 = c7 * t683 - qd[6] * t225;
+    let t685: f64 = -qd[6] * dw7x_dq6 - s7 * t683;
+    let t686: f64 = c7 * dac6y_dq6
+        + 0.027_397_260_273_972_608 * (w7z * dw7x_dq6 + w6y * w7x + t685);
+    let t687: f64 = 0.027_397_260_273_972_608 * (w6y * w7y - w7z * t225 - t684)
         - s7 * dac6y_dq6;
-    let t618: f64 = 0.183_469_010_969_643_94 * t616;
-    let t619: f64 = 0.183_469_010_969_643_94 * t617;
+    let t688: f64 = 0.183_469_010_969_643_94 * t686;
+    let t689: f64 = 0.183_469_010_969_643_94 * t687;
     let dtau7_dq6: f64 = iw7y * dw7x_dq6 + w7x * diw7y_dq6
-        - (w7y * diw7x_dq6 - iw7x * t136)
-        + 0.000_000_000_000_000_000_013_552_527_156_068_805 * t615
+        - (w7y * diw7x_dq6 - iw7x * t225)
+        + 0.000_000_000_000_000_000_013_552_527_156_068_805 * t685
         + 0.001_374_660_414_245_979 * ddw7z_dq6;
-    let t620: f64 = w7y * diw7z_dq6 - iw7z * t136 - (w6y * iw7y + w7z * diw7y_dq6)
-        + 0.001_621_477_704_477_050_3 * t614 - 0.005_026_548_245_743_671 * t617;
-    let t621: f64 = w6y * iw7x + w7z * diw7x_dq6 - (iw7z * dw7x_dq6 + w7x * diw7z_dq6)
-        + 0.000_281_902_596_986_361_9 * t615
+    let t690: f64 = w7y * diw7z_dq6 - iw7z * t225 - (w6y * iw7y + w7z * diw7y_dq6)
+        + 0.001_621_477_704_477_050_3 * t684 - 0.005_026_548_245_743_671 * t687;
+    let t691: f64 = w6y * iw7x + w7z * diw7x_dq6 - (iw7z * dw7x_dq6 + w7x * diw7z_dq6)
+        + 0.000_281_902_596_986_361_9 * t685
         + 0.000_000_000_000_000_000_013_552_527_156_068_805 * ddw7z_dq6
-        + 0.005_026_548_245_743_671 * t616;
-    let t622: f64 = s7 * t618 + c7 * t619;
-    let t623: f64 = t416
+        + 0.005_026_548_245_743_671 * t686;
+    let t692: f64 = s7 * t688 + c7 * t689;
+    let t693: f64 = t486
         + 0.183_469_010_969_643_94
             * (ac6y
-                - 0.027_397_260_273_972_608 * (2.0 * w7x * dw7x_dq6 - 2.0 * w7y * t136));
-    let t624: f64 = c7 * t618 - s7 * t619 + 0.005_026_548_245_743_67 * dac6y_dq6;
-    let t625: f64 = dtau7_dq6 + iw6z * dw6y_dq6 - w6z * diw6y_dq6
+                - 0.027_397_260_273_972_608 * (2.0 * w7x * dw7x_dq6 - 2.0 * w7y * t225));
+    let t694: f64 = c7 * t688 - s7 * t689 + 0.005_026_548_245_743_67 * dac6y_dq6;
+    let t695: f64 = dtau7_dq6 + iw6z * dw6y_dq6 - w6z * diw6y_dq6
         + 0.000_001_338_318_470_429_252 * ddw7z_dq6;
-    let t626: f64 = c7 * t620 - s7 * t621 + t89 - t88
-        + 0.000_001_338_318_470_429_252 * t613;
-    let dtau6_dq6: f64 = t139 + w6x * diw6y_dq6 - (t139 + iw6x * dw6y_dq6) + s7 * t620
-        + c7 * t621;
-    let t627: f64 = t422 + s6 * t623 + t423 + c6 * t624;
-    let dtau5_dq6: f64 = c6 * t625 - t429 - (t430 + s6 * t626);
-    let t628: f64 = t427 + s6 * t625 + t428 + c6 * t626 - 0.321 * t622;
-    let t629: f64 = dtau6_dq6 + 0.321 * t627;
-    let t630: f64 = s5 * t627 + c5 * t622;
-    let t631: f64 = c5 * t628 - s5 * t629;
-    let dtau4_dq6: f64 = s5 * t628 + c5 * t629;
-    let t632: f64 = s4 * (c6 * t623 - t424 - (t425 + s6 * t624))
-        + c4 * (c5 * t627 - s5 * t622);
-    let dtau3_dq6: f64 = c4 * dtau5_dq6 - s4 * t631;
-    let t633: f64 = s4 * dtau5_dq6 + c4 * t631 - 0.4 * t630;
-    let t634: f64 = dtau4_dq6 + 0.4 * t632;
-    let dtau2_dq6: f64 = s3 * t633 + c3 * t634;
-    let dtau1_dq6: f64 = 0.1 * (s3 * t632 + c3 * t630)
-        - (s2 * dtau3_dq6 + c2 * (c3 * t633 - s3 * t634));
-    let t635: f64 = qd[6] * dw7y_dq7 + t396;
-    let t636: f64 = -t394 - t395 - t78;
-    let t637: f64 = t399 + 0.027_397_260_273_972_608 * (t81 + t636);
-    let t638: f64 = -t397 - t398 + 0.027_397_260_273_972_608 * (w7z * dw7y_dq7 - t635);
-    let t639: f64 = 0.183_469_010_969_643_94 * t637;
-    let t640: f64 = 0.183_469_010_969_643_94 * t638;
+    let t696: f64 = c7 * t690 - s7 * t691 + t180 - t179
+        + 0.000_001_338_318_470_429_252 * t683;
+    let dtau6_dq6: f64 = t226 + w6x * diw6y_dq6 - (t226 + iw6x * dw6y_dq6) + s7 * t690
+        + c7 * t691;
+    let t697: f64 = t492 + s6 * t693 + t493 + c6 * t694;
+    let dtau5_dq6: f64 = c6 * t695 - t499 - (t500 + s6 * t696);
+    let t698: f64 = t497 + s6 * t695 + t498 + c6 * t696 - 0.321 * t692;
+    let t699: f64 = dtau6_dq6 + 0.321 * t697;
+    let t700: f64 = s5 * t697 + c5 * t692;
+    let t701: f64 = c5 * t698 - s5 * t699;
+    let dtau4_dq6: f64 = s5 * t698 + c5 * t699;
+    let t702: f64 = s4 * (c6 * t693 - t494 - (t495 + s6 * t694))
+        + c4 * (c5 * t697 - s5 * t692);
+    let dtau3_dq6: f64 = c4 * dtau5_dq6 - s4 * t701;
+    let t703: f64 = s4 * dtau5_dq6 + c4 * t701 - 0.4 * t700;
+    let t704: f64 = dtau4_dq6 + 0.4 * t702;
+    let dtau2_dq6: f64 = s3 * t703 + c3 * t704;
+    let dtau1_dq6: f64 = 0.1 * (s3 * t702 + c3 * t700)
+        - (s2 * dtau3_dq6 + c2 * (c3 * t703 - s3 * t704));
+    let t705: f64 = qd[6] * dw7y_dq7 + t466;
+    let t706: f64 = -t464 - t465 - t170;
+    let t707: f64 = t469 + 0.027_397_260_273_972_608 * (t173 + t706);
+    let t708: f64 = -t467 - t468 + 0.027_397_260_273_972_608 * (w7z * dw7y_dq7 - t705);
+    let t709: f64 = 0.183_469_010_969_643_94 * t707;
+    let t710: f64 = 0.183_469_010_969_643_94 * t708;
     let dtau7_dq7: f64 = w7y * iw7y + w7x * diw7y_dq7
         - (iw7x * dw7y_dq7 + w7y * diw7x_dq7)
-        + 0.000_000_000_000_000_000_013_552_527_156_068_805 * t636;
-    let t641: f64 = iw7z * dw7y_dq7 + w7y * diw7z_dq7 - w7z * diw7y_dq7
-        + 0.001_621_477_704_477_050_3 * t635 - 0.005_026_548_245_743_671 * t638;
-    let t642: f64 = w7z * diw7x_dq7 - (t84 + w7x * diw7z_dq7)
-        + 0.000_281_902_596_986_361_9 * t636 + 0.005_026_548_245_743_671 * t637;
-    let t643: f64 = c7 * t639 - t410 - (t411 + s7 * t640);
-    let t644: f64 = t408 + s7 * t639 + t409 + c7 * t640;
-    let t645: f64 = c7 * t641 - t414 - (t415 + s7 * t642);
-    let dtau6_dq7: f64 = t412 + s7 * t641 + t413 + c7 * t642;
-    let t646: f64 = c6 * t643 - s6 * t140;
-    let dtau5_dq7: f64 = c6 * dtau7_dq7 - s6 * t645;
-    let t647: f64 = s6 * dtau7_dq7 + c6 * t645 - 0.321 * t644;
-    let t648: f64 = dtau6_dq7 + 0.321 * t646;
-    let t649: f64 = s5 * t646 + c5 * t644;
-    let t650: f64 = c5 * t647 - s5 * t648;
-    let dtau4_dq7: f64 = s5 * t647 + c5 * t648;
-    let t651: f64 = s4 * (-c6 * t140 - s6 * t643) + c4 * (c5 * t646 - s5 * t644);
-    let dtau3_dq7: f64 = c4 * dtau5_dq7 - s4 * t650;
-    let t652: f64 = s4 * dtau5_dq7 + c4 * t650 - 0.4 * t649;
-    let t653: f64 = dtau4_dq7 + 0.4 * t651;
-    let dtau2_dq7: f64 = s3 * t652 + c3 * t653;
-    let dtau1_dq7: f64 = 0.1 * (s3 * t651 + c3 * t649)
-        - (s2 * dtau3_dq7 + c2 * (c3 * t652 - s3 * t653));
-    let t654: f64 = l21 * dtau1_dq2 - dtau2_dq2;
-    let t655: f64 = l31 * dtau1_dq2 - dtau3_dq2 - l32 * t654;
-    let t656: f64 = l41 * dtau1_dq2 - dtau4_dq2 - l42 * t654 - l43 * t655;
-    let t657: f64 = l51 * dtau1_dq2 - dtau5_dq2 - l52 * t654 - l53 * t655 - l54 * t656;
-    let t658: f64 = l61 * dtau1_dq2 - dtau6_dq2 - l62 * t654 - l63 * t655 - l64 * t656
-        - l65 * t657;
+        + 0.000_000_000_000_000_000_013_552_527_156_068_805 * t706;
+    let t711: f64 = iw7z * dw7y_dq7 + w7y * diw7z_dq7 - w7z * diw7y_dq7
+        + 0.001_621_477_704_477_050_3 * t705 - 0.005_026_548_245_743_671 * t708;
+    let t712: f64 = w7z * diw7x_dq7 - (t175 + w7x * diw7z_dq7)
+        + 0.000_281_902_596_986_361_9 * t706 + 0.005_026_548_245_743_671 * t707;
+    let t713: f64 = c7 * t709 - t480 - (t481 + s7 * t710);
+    let t714: f64 = t478 + s7 * t709 + t479 + c7 * t710;
+    let t715: f64 = c7 * t711 - t484 - (t485 + s7 * t712);
+    let dtau6_dq7: f64 = t482 + s7 * t711 + t483 + c7 * t712;
+    let t716: f64 = c6 * t713 - s6 * t227;
+    let dtau5_dq7: f64 = c6 * dtau7_dq7 - s6 * t715;
+    let t717: f64 = s6 * dtau7_dq7 + c6 * t715 - 0.321 * t714;
+    let t718: f64 = dtau6_dq7 + 0.321 * t716;
+    let t719: f64 = s5 * t716 + c5 * t714;
+    let t720: f64 = c5 * t717 - s5 * t718;
+    let dtau4_dq7: f64 = s5 * t717 + c5 * t718;
+    let t721: f64 = s4 * (-c6 * t227 - s6 * t713) + c4 * (c5 * t716 - s5 * t714);
+    let dtau3_dq7: f64 = c4 * dtau5_dq7 - s4 * t720;
+    let t722: f64 = s4 * dtau5_dq7 + c4 * t720 - 0.4 * t719;
+    let t723: f64 = dtau4_dq7 + 0.4 * t721;
+    let dtau2_dq7: f64 = s3 * t722 + c3 * t723;
+    let dtau1_dq7: f64 = 0.1 * (s3 * t721 + c3 * t719)
+        - (s2 * dtau3_dq7 + c2 * (c3 * t722 - s3 * t723));
+    let t724: f64 = l21 * dtau1_dq2 - dtau2_dq2;
+    let t725: f64 = l31 * dtau1_dq2 - dtau3_dq2 - l32 * t724;
+    let t726: f64 = l41 * dtau1_dq2 - dtau4_dq2 - l42 * t724 - l43 * t725;
+    let t727: f64 = l51 * dtau1_dq2 - dtau5_dq2 - l52 * t724 - l53 * t725 - l54 * t726;
+    let t728: f64 = l61 * dtau1_dq2 - dtau6_dq2 - l62 * t724 - l63 * t725 - l64 * t726
+        - l65 * t727;
     let dqdd7_dq2: f64 = dqdd7_dtau7
-        * (l71 * dtau1_dq2 - dtau7_dq2 - l72 * t654 - l73 * t655 - l74 * t656
-            - l75 * t657 - l76 * t658);
-    let dqdd6_dq2: f64 = inv_d6 * t658 - l76 * dqdd7_dq2;
-    let dqdd5_dq2: f64 = inv_d5 * t657 - l65 * dqdd6_dq2 - l75 * dqdd7_dq2;
-    let dqdd4_dq2: f64 = inv_d4 * t656 - l54 * dqdd5_dq2 - l64 * dqdd6_dq2
+        * (l71 * dtau1_dq2 - dtau7_dq2 - l72 * t724 - l73 * t725 - l74 * t726
+            - l75 * t727 - l76 * t728);
+    let dqdd6_dq2: f64 = inv_d6 * t728 - l76 * dqdd7_dq2;
+    let dqdd5_dq2: f64 = inv_d5 * t727 - l65 * dqdd6_dq2 - l75 * dqdd7_dq2;
+    let dqdd4_dq2: f64 = inv_d4 * t726 - l54 * dqdd5_dq2 - l64 * dqdd6_dq2
         - l74 * dqdd7_dq2;
-    let dqdd3_dq2: f64 = inv_d3 * t655 - l43 * dqdd4_dq2 - l53 * dqdd5_dq2
+    let dqdd3_dq2: f64 = inv_d3 * t725 - l43 * dqdd4_dq2 - l53 * dqdd5_dq2
         - l63 * dqdd6_dq2 - l73 * dqdd7_dq2;
-    let dqdd2_dq2: f64 = inv_d2 * t654 - l32 * dqdd3_dq2 - l42 * dqdd4_dq2
+    let dqdd2_dq2: f64 = inv_d2 * t724 - l32 * dqdd3_dq2 - l42 * dqdd4_dq2
         - l52 * dqdd5_dq2 - l62 * dqdd6_dq2 - l72 * dqdd7_dq2;
     let dqdd1_dq2: f64 = -inv_d1 * dtau1_dq2 - l21 * dqdd2_dq2 - l31 * dqdd3_dq2
         - l41 * dqdd4_dq2 - l51 * dqdd5_dq2 - l61 * dqdd6_dq2 - l71 * dqdd7_dq2;
-    let t659: f64 = l21 * dtau1_dq3 - dtau2_dq3;
-    let t660: f64 = l31 * dtau1_dq3 - dtau3_dq3 - l32 * t659;
-    let t661: f64 = l41 * dtau1_dq3 - dtau4_dq3 - l42 * t659 - l43 * t660;
-    let t662: f64 = l51 * dtau1_dq3 - dtau5_dq3 - l52 * t659 - l53 * t660 - l54 * t661;
-    let t663: f64 = l61 * dtau1_dq3 - dtau6_dq3 - l62 * t659 - l63 * t660 - l64 * t661
-        - l65 * t662;
+    let t729: f64 = l21 * dtau1_dq3 - dtau2_dq3;
+    let t730: f64 = l31 * dtau1_dq3 - dtau3_dq3 - l32 * t729;
+    let t731: f64 = l41 * dtau1_dq3 - dtau4_dq3 - l42 * t729 - l43 * t730;
+    let t732: f64 = l51 * dtau1_dq3 - dtau5_dq3 - l52 * t729 - l53 * t730 - l54 * t731;
+    let t733: f64 = l61 * dtau1_dq3 - dtau6_dq3 - l62 * t729 - l63 * t730 - l64 * t731
+        - l65 * t732;
     let dqdd7_dq3: f64 = dqdd7_dtau7
-        * (l71 * dtau1_dq3 - dtau7_dq3 - l72 * t659 - l73 * t660 - l74 * t661
-            - l75 * t662 - l76 * t663);
-    let dqdd6_dq3: f64 = inv_d6 * t663 - l76 * dqdd7_dq3;
-    let dqdd5_dq3: f64 = inv_d5 * t662 - l65 * dqdd6_dq3 - l75 * dqdd7_dq3;
-    let dqdd4_dq3: f64 = inv_d4 * t661 - l54 * dqdd5_dq3 - l64 * dqdd6_dq3
+        * (l71 * dtau1_dq3 - dtau7_dq3 - l72 * t729 - l73 * t730 - l74 * t731
+            - l75 * t732 - l76 * t733);
+    let dqdd6_dq3: f64 = inv_d6 * t733 - l76 * dqdd7_dq3;
+    let dqdd5_dq3: f64 = inv_d5 * t732 - l65 * dqdd6_dq3 - l75 * dqdd7_dq3;
+    let dqdd4_dq3: f64 = inv_d4 * t731 - l54 * dqdd5_dq3 - l64 * dqdd6_dq3
         - l74 * dqdd7_dq3;
-    let dqdd3_dq3: f64 = inv_d3 * t660 - l43 * dqdd4_dq3 - l53 * dqdd5_dq3
+    let dqdd3_dq3: f64 = inv_d3 * t730 - l43 * dqdd4_dq3 - l53 * dqdd5_dq3
         - l63 * dqdd6_dq3 - l73 * dqdd7_dq3;
-    let dqdd2_dq3: f64 = inv_d2 * t659 - l32 * dqdd3_dq3 - l42 * dqdd4_dq3
+    let dqdd2_dq3: f64 = inv_d2 * t729 - l32 * dqdd3_dq3 - l42 * dqdd4_dq3
         - l52 * dqdd5_dq3 - l62 * dqdd6_dq3 - l72 * dqdd7_dq3;
     let dqdd1_dq3: f64 = -inv_d1 * dtau1_dq3 - l21 * dqdd2_dq3 - l31 * dqdd3_dq3
         - l41 * dqdd4_dq3 - l51 * dqdd5_dq3 - l61 * dqdd6_dq3 - l71 * dqdd7_dq3;
-    let t664: f64 = l21 * dtau1_dq4 - dtau2_dq4;
-    let t665: f64 = l31 * dtau1_dq4 - dtau3_dq4 - l32 * t664;
-    let t666: f64 = l41 * dtau1_dq4 - dtau4_dq4 - l42 * t664 - l43 * t665;
-    let t667: f64 = l51 * dtau1_dq4 - dtau5_dq4 - l52 * t664 - l53 * t665 - l54 * t666;
-    let t668: f64 = l61 * dtau1_dq4 - dtau6_dq4 - l62 * t664 - l63 * t665 - l64 * t666
-        - l65 * t667;
+    let t734: f64 = l21 * dtau1_dq4 - dtau2_dq4;
+    let t735: f64 = l31 * dtau1_dq4 - dtau3_dq4 - l32 * t734;
+    let t736: f64 = l41 * dtau1_dq4 - dtau4_dq4 - l42 * t734 - l43 * t735;
+    let t737: f64 = l51 * dtau1_dq4 - dtau5_dq4 - l52 * t734 - l53 * t735 - l54 * t736;
+    let t738: f64 = l61 * dtau1_dq4 - dtau6_dq4 - l62 * t734 - l63 * t735 - l64 * t736
+        - l65 * t737;
     let dqdd7_dq4: f64 = dqdd7_dtau7
-        * (l71 * dtau1_dq4 - dtau7_dq4 - l72 * t664 - l73 * t665 - l74 * t666
-            - l75 * t667 - l76 * t668);
-    let dqdd6_dq4: f64 = inv_d6 * t668 - l76 * dqdd7_dq4;
-    let dqdd5_dq4: f64 = inv_d5 * t667 - l65 * dqdd6_dq4 - l75 * dqdd7_dq4;
-    let dqdd4_dq4: f64 = inv_d4 * t666 - l54 * dqdd5_dq4 - l64 * dqdd6_dq4
+        * (l71 * dtau1_dq4 - dtau7_dq4 - l72 * t734 - l73 * t735 - l74 * t736
+            - l75 * t737 - l76 * t738);
+    let dqdd6_dq4: f64 = inv_d6 * t738 - l76 * dqdd7_dq4;
+    let dqdd5_dq4: f64 = inv_d5 * t737 - l65 * dqdd6_dq4 - l75 * dqdd7_dq4;
+    let dqdd4_dq4: f64 = inv_d4 * t736 - l54 * dqdd5_dq4 - l64 * dqdd6_dq4
         - l74 * dqdd7_dq4;
-    let dqdd3_dq4: f64 = inv_d3 * t665 - l43 * dqdd4_dq4 - l53 * dqdd5_dq4
+    let dqdd3_dq4: f64 = inv_d3 * t735 - l43 * dqdd4_dq4 - l53 * dqdd5_dq4
         - l63 * dqdd6_dq4 - l73 * dqdd7_dq4;
-    let dqdd2_dq4: f64 = inv_d2 * t664 - l32 * dqdd3_dq4 - l42 * dqdd4_dq4
+    let dqdd2_dq4: f64 = inv_d2 * t734 - l32 * dqdd3_dq4 - l42 * dqdd4_dq4
         - l52 * dqdd5_dq4 - l62 * dqdd6_dq4 - l72 * dqdd7_dq4;
     let dqdd1_dq4: f64 = -inv_d1 * dtau1_dq4 - l21 * dqdd2_dq4 - l31 * dqdd3_dq4
         - l41 * dqdd4_dq4 - l51 * dqdd5_dq4 - l61 * dqdd6_dq4 - l71 * dqdd7_dq4;
-    let t669: f64 = l21 * dtau1_dq5 - dtau2_dq5;
-    let t670: f64 = l31 * dtau1_dq5 - dtau3_dq5 - l32 * t669;
-    let t671: f64 = l41 * dtau1_dq5 - dtau4_dq5 - l42 * t669 - l43 * t670;
-    let t672: f64 = l51 * dtau1_dq5 - dtau5_dq5 - l52 * t669 - l53 * t670 - l54 * t671;
-    let t673: f64 = l61 * dtau1_dq5 - dtau6_dq5 - l62 * t669 - l63 * t670 - l64 * t671
-        - l65 * t672;
+    let t739: f64 = l21 * dtau1_dq5 - dtau2_dq5;
+    let t740: f64 = l31 * dtau1_dq5 - dtau3_dq5 - l32 * t739;
+    let t741: f64 = l41 * dtau1_dq5 - dtau4_dq5 - l42 * t739 - l43 * t740;
+    let t742: f64 = l51 * dtau1_dq5 - dtau5_dq5 - l52 * t739 - l53 * t740 - l54 * t741;
+    let t743: f64 = l61 * dtau1_dq5 - dtau6_dq5 - l62 * t739 - l63 * t740 - l64 * t741
+        - l65 * t742;
     let dqdd7_dq5: f64 = dqdd7_dtau7
-        * (l71 * dtau1_dq5 - dtau7_dq5 - l72 * t669 - l73 * t670 - l74 * t671
-            - l75 * t672 - l76 * t673);
-    let dqdd6_dq5: f64 = inv_d6 * t673 - l76 * dqdd7_dq5;
-    let dqdd5_dq5: f64 = inv_d5 * t672 - l65 * dqdd6_dq5 - l75 * dqdd7_dq5;
-    let dqdd4_dq5: f64 = inv_d4 * t671 - l54 * dqdd5_dq5 - l64 * dqdd6_dq5
+        * (l71 * dtau1_dq5 - dtau7_dq5 - l72 * t739 - l73 * t740 - l74 * t741
+            - l75 * t742 - l76 * t743);
+    let dqdd6_dq5: f64 = inv_d6 * t743 - l76 * dqdd7_dq5;
+    let dqdd5_dq5: f64 = inv_d5 * t742 - l65 * dqdd6_dq5 - l75 * dqdd7_dq5;
+    let dqdd4_dq5: f64 = inv_d4 * t741 - l54 * dqdd5_dq5 - l64 * dqdd6_dq5
         - l74 * dqdd7_dq5;
-    let dqdd3_dq5: f64 = inv_d3 * t670 - l43 * dqdd4_dq5 - l53 * dqdd5_dq5
+    let dqdd3_dq5: f64 = inv_d3 * t740 - l43 * dqdd4_dq5 - l53 * dqdd5_dq5
         - l63 * dqdd6_dq5 - l73 * dqdd7_dq5;
-    let dqdd2_dq5: f64 = inv_d2 * t669 - l32 * dqdd3_dq5 - l42 * dqdd4_dq5
+    let dqdd2_dq5: f64 = inv_d2 * t739 - l32 * dqdd3_dq5 - l42 * dqdd4_dq5
         - l52 * dqdd5_dq5 - l62 * dqdd6_dq5 - l72 * dqdd7_dq5;
     let dqdd1_dq5: f64 = -inv_d1 * dtau1_dq5 - l21 * dqdd2_dq5 - l31 * dqdd3_dq5
         - l41 * dqdd4_dq5 - l51 * dqdd5_dq5 - l61 * dqdd6_dq5 - l71 * dqdd7_dq5;
-    let t674: f64 = l21 * dtau1_dq6 - dtau2_dq6;
-    let t675: f64 = l31 * dtau1_dq6 - dtau3_dq6 - l32 * t674;
-    let t676: f64 = l41 * dtau1_dq6 - dtau4_dq6 - l42 * t674 - l43 * t675;
-    let t677: f64 = l51 * dtau1_dq6 - dtau5_dq6 - l52 * t674 - l53 * t675 - l54 * t676;
-    let t678: f64 = l61 * dtau1_dq6 - dtau6_dq6 - l62 * t674 - l63 * t675 - l64 * t676
-        - l65 * t677;
+    let t744: f64 = l21 * dtau1_dq6 - dtau2_dq6;
+    let t745: f64 = l31 * dtau1_dq6 - dtau3_dq6 - l32 * t744;
+    let t746: f64 = l41 * dtau1_dq6 - dtau4_dq6 - l42 * t744 - l43 * t745;
+    let t747: f64 = l51 * dtau1_dq6 - dtau5_dq6 - l52 * t744 - l53 * t745 - l54 * t746;
+    let t748: f64 = l61 * dtau1_dq6 - dtau6_dq6 - l62 * t744 - l63 * t745 - l64 * t746
+        - l65 * t747;
     let dqdd7_dq6: f64 = dqdd7_dtau7
-        * (l71 * dtau1_dq6 - dtau7_dq6 - l72 * t674 - l73 * t675 - l74 * t676
-            - l75 * t677 - l76 * t678);
-    let dqdd6_dq6: f64 = inv_d6 * t678 - l76 * dqdd7_dq6;
-    let dqdd5_dq6: f64 = inv_d5 * t677 - l65 * dqdd6_dq6 - l75 * dqdd7_dq6;
-    let dqdd4_dq6: f64 = inv_d4 * t676 - l54 * dqdd5_dq6 - l64 * dqdd6_dq6
+        * (l71 * dtau1_dq6 - dtau7_dq6 - l72 * t744 - l73 * t745 - l74 * t746
+            - l75 * t747 - l76 * t748);
+    let dqdd6_dq6: f64 = inv_d6 * t748 - l76 * dqdd7_dq6;
+    let dqdd5_dq6: f64 = inv_d5 * t747 - l65 * dqdd6_dq6 - l75 * dqdd7_dq6;
+    let dqdd4_dq6: f64 = inv_d4 * t746 - l54 * dqdd5_dq6 - l64 * dqdd6_dq6
         - l74 * dqdd7_dq6;
-    let dqdd3_dq6: f64 = inv_d3 * t675 - l43 * dqdd4_dq6 - l53 * dqdd5_dq6
+    let dqdd3_dq6: f64 = inv_d3 * t745 - l43 * dqdd4_dq6 - l53 * dqdd5_dq6
         - l63 * dqdd6_dq6 - l73 * dqdd7_dq6;
-    let dqdd2_dq6: f64 = inv_d2 * t674 - l32 * dqdd3_dq6 - l42 * dqdd4_dq6
+    let dqdd2_dq6: f64 = inv_d2 * t744 - l32 * dqdd3_dq6 - l42 * dqdd4_dq6
         - l52 * dqdd5_dq6 - l62 * dqdd6_dq6 - l72 * dqdd7_dq6;
     let dqdd1_dq6: f64 = -inv_d1 * dtau1_dq6 - l21 * dqdd2_dq6 - l31 * dqdd3_dq6
         - l41 * dqdd4_dq6 - l51 * dqdd5_dq6 - l61 * dqdd6_dq6 - l71 * dqdd7_dq6;
-    let t679: f64 = l21 * dtau1_dq7 - dtau2_dq7;
-    let t680: f64 = l31 * dtau1_dq7 - dtau3_dq7 - l32 * t679;
-    let t681: f64 = l41 * dtau1_dq7 - dtau4_dq7 - l42 * t679 - l43 * t680;
-    let t682: f64 = l51 * dtau1_dq7 - dtau5_dq7 - l52 * t679 - l53 * t680 - l54 * t681;
-    let t683: f64 = l61 * dtau1_dq7 - dtau6_dq7 - l62 * t679 - l63 * t680 - l64 * t681
-        - l65 * t682;
+    let t749: f64 = l21 * dtau1_dq7 - dtau2_dq7;
+    let t750: f64 = l31 * dtau1_dq7 - dtau3_dq7 - l32 * t749;
+    let t751: f64 = l41 * dtau1_dq7 - dtau4_dq7 - l42 * t749 - l43 * t750;
+    let t752: f64 = l51 * dtau1_dq7 - dtau5_dq7 - l52 * t749 - l53 * t750 - l54 * t751;
+    let t753: f64 = l61 * dtau1_dq7 - dtau6_dq7 - l62 * t749 - l63 * t750 - l64 * t751
+        - l65 * t752;
     let dqdd7_dq7: f64 = dqdd7_dtau7
-        * (l71 * dtau1_dq7 - dtau7_dq7 - l72 * t679 - l73 * t680 - l74 * t681
-            - l75 * t682 - l76 * t683);
-    let dqdd6_dq7: f64 = inv_d6 * t683 - l76 * dqdd7_dq7;
-    let dqdd5_dq7: f64 = inv_d5 * t682 - l65 * dqdd6_dq7 - l75 * dqdd7_dq7;
-    let dqdd4_dq7: f64 = inv_d4 * t681 - l54 * dqdd5_dq7 - l64 * dqdd6_dq7
+        * (l71 * dtau1_dq7 - dtau7_dq7 - l72 * t749 - l73 * t750 - l74 * t751
+            - l75 * t752 - l76 * t753);
+    let dqdd6_dq7: f64 = inv_d6 * t753 - l76 * dqdd7_dq7;
+    let dqdd5_dq7: f64 = inv_d5 * t752 - l65 * dqdd6_dq7 - l75 * dqdd7_dq7;
+    let dqdd4_dq7: f64 = inv_d4 * t751 - l54 * dqdd5_dq7 - l64 * dqdd6_dq7
         - l74 * dqdd7_dq7;
-    let dqdd3_dq7: f64 = inv_d3 * t680 - l43 * dqdd4_dq7 - l53 * dqdd5_dq7
+    let dqdd3_dq7: f64 = inv_d3 * t750 - l43 * dqdd4_dq7 - l53 * dqdd5_dq7
         - l63 * dqdd6_dq7 - l73 * dqdd7_dq7;
-    let dqdd2_dq7: f64 = inv_d2 * t679 - l32 * dqdd3_dq7 - l42 * dqdd4_dq7
+    let dqdd2_dq7: f64 = inv_d2 * t749 - l32 * dqdd3_dq7 - l42 * dqdd4_dq7
         - l52 * dqdd5_dq7 - l62 * dqdd6_dq7 - l72 * dqdd7_dq7;
     let dqdd1_dq7: f64 = -inv_d1 * dtau1_dq7 - l21 * dqdd2_dq7 - l31 * dqdd3_dq7
         - l41 * dqdd4_dq7 - l51 * dqdd5_dq7 - l61 * dqdd6_dq7 - l71 * dqdd7_dq7;
-    let t684: f64 = l21 * dtau1_dqd1 - dtau2_dqd1;
-    let t685: f64 = l31 * dtau1_dqd1 - dtau3_dqd1 - l32 * t684;
-    let t686: f64 = l41 * dtau1_dqd1 - dtau4_dqd1 - l42 * t684 - l43 * t685;
-    let t687: f64 = l51 * dtau1_dqd1 - dtau5_dqd1 - l52 * t684 - l53 * t685 - l54 * t686;
-    let t688: f64 = l61 * dtau1_dqd1 - dtau6_dqd1 - l62 * t684 - l63 * t685 - l64 * t686
-        - l65 * t687;
+    let t754: f64 = l21 * dtau1_dqd1 - dtau2_dqd1;
+    let t755: f64 = l31 * dtau1_dqd1 - dtau3_dqd1 - l32 * t754;
+    let t756: f64 = l41 * dtau1_dqd1 - dtau4_dqd1 - l42 * t754 - l43 * t755;
+    let t757: f64 = l51 * dtau1_dqd1 - dtau5_dqd1 - l52 * t754 - l53 * t755 - l54 * t756;
+    let t758: f64 = l61 * dtau1_dqd1 - dtau6_dqd1 - l62 * t754 - l63 * t755 - l64 * t756
+        - l65 * t757;
     let dqdd7_dqd1: f64 = dqdd7_dtau7
-        * (l71 * dtau1_dqd1 - dtau7_dqd1 - l72 * t684 - l73 * t685 - l74 * t686
-            - l75 * t687 - l76 * t688);
-    let dqdd6_dqd1: f64 = inv_d6 * t688 - l76 * dqdd7_dqd1;
-    let dqdd5_dqd1: f64 = inv_d5 * t687 - l65 * dqdd6_dqd1 - l75 * dqdd7_dqd1;
-    let dqdd4_dqd1: f64 = inv_d4 * t686 - l54 * dqdd5_dqd1 - l64 * dqdd6_dqd1
+        * (l71 * dtau1_dqd1 - dtau7_dqd1 - l72 * t754 - l73 * t755 - l74 * t756
+            - l75 * t757 - l76 * t758);
+    let dqdd6_dqd1: f64 = inv_d6 * t758 - l76 * dqdd7_dqd1;
+    let dqdd5_dqd1: f64 = inv_d5 * t757 - l65 * dqdd6_dqd1 - l75 * dqdd7_dqd1;
+    let dqdd4_dqd1: f64 = inv_d4 * t756 - l54 * dqdd5_dqd1 - l64 * dqdd6_dqd1
         - l74 * dqdd7_dqd1;
-    let dqdd3_dqd1: f64 = inv_d3 * t685 - l43 * dqdd4_dqd1 - l53 * dqdd5_dqd1
+    let dqdd3_dqd1: f64 = inv_d3 * t755 - l43 * dqdd4_dqd1 - l53 * dqdd5_dqd1
         - l63 * dqdd6_dqd1 - l73 * dqdd7_dqd1;
-    let dqdd2_dqd1: f64 = inv_d2 * t684 - l32 * dqdd3_dqd1 - l42 * dqdd4_dqd1
+    let dqdd2_dqd1: f64 = inv_d2 * t754 - l32 * dqdd3_dqd1 - l42 * dqdd4_dqd1
         - l52 * dqdd5_dqd1 - l62 * dqdd6_dqd1 - l72 * dqdd7_dqd1;
     let dqdd1_dqd1: f64 = -inv_d1 * dtau1_dqd1 - l21 * dqdd2_dqd1 - l31 * dqdd3_dqd1
         - l41 * dqdd4_dqd1 - l51 * dqdd5_dqd1 - l61 * dqdd6_dqd1 - l71 * dqdd7_dqd1;
-    let t689: f64 = l21 * dtau1_dqd2 - dtau2_dqd2;
-    let t690: f64 = l31 * dtau1_dqd2 - dtau3_dqd2 - l32 * t689;
-    let t691: f64 = l41 * dtau1_dqd2 - dtau4_dqd2 - l42 * t689 - l43 * t690;
-    let t692: f64 = l51 * dtau1_dqd2 - dtau5_dqd2 - l52 * t689 - l53 * t690 - l54 * t691;
-    let t693: f64 = l61 * dtau1_dqd2 - dtau6_dqd2 - l62 * t689 - l63 * t690 - l64 * t691
-        - l65 * t692;
+    let t759: f64 = l21 * dtau1_dqd2 - dtau2_dqd2;
+    let t760: f64 = l31 * dtau1_dqd2 - dtau3_dqd2 - l32 * t759;
+    let t761: f64 = l41 * dtau1_dqd2 - dtau4_dqd2 - l42 * t759 - l43 * t760;
+    let t762: f64 = l51 * dtau1_dqd2 - dtau5_dqd2 - l52 * t759 - l53 * t760 - l54 * t761;
+    let t763: f64 = l61 * dtau1_dqd2 - dtau6_dqd2 - l62 * t759 - l63 * t760 - l64 * t761
+        - l65 * t762;
     let dqdd7_dqd2: f64 = dqdd7_dtau7
-        * (l71 * dtau1_dqd2 - dtau7_dqd2 - l72 * t689 - l73 * t690 - l74 * t691
-            - l75 * t692 - l76 * t693);
-    let dqdd6_dqd2: f64 = inv_d6 * t693 - l76 * dqdd7_dqd2;
-    let dqdd5_dqd2: f64 = inv_d5 * t692 - l65 * dqdd6_dqd2 - l75 * dqdd7_dqd2;
-    let dqdd4_dqd2: f64 = inv_d4 * t691 - l54 * dqdd5_dqd2 - l64 * dqdd6_dqd2
+        * (l71 * dtau1_dqd2 - dtau7_dqd2 - l72 * t759 - l73 * t760 - l74 * t761
+            - l75 * t762 - l76 * t763);
+    let dqdd6_dqd2: f64 = inv_d6 * t763 - l76 * dqdd7_dqd2;
+    let dqdd5_dqd2: f64 = inv_d5 * t762 - l65 * dqdd6_dqd2 - l75 * dqdd7_dqd2;
+    let dqdd4_dqd2: f64 = inv_d4 * t761 - l54 * dqdd5_dqd2 - l64 * dqdd6_dqd2
         - l74 * dqdd7_dqd2;
-    let dqdd3_dqd2: f64 = inv_d3 * t690 - l43 * dqdd4_dqd2 - l53 * dqdd5_dqd2
+    let dqdd3_dqd2: f64 = inv_d3 * t760 - l43 * dqdd4_dqd2 - l53 * dqdd5_dqd2
         - l63 * dqdd6_dqd2 - l73 * dqdd7_dqd2;
-    let dqdd2_dqd2: f64 = inv_d2 * t689 - l32 * dqdd3_dqd2 - l42 * dqdd4_dqd2
+    let dqdd2_dqd2: f64 = inv_d2 * t759 - l32 * dqdd3_dqd2 - l42 * dqdd4_dqd2
         - l52 * dqdd5_dqd2 - l62 * dqdd6_dqd2 - l72 * dqdd7_dqd2;
     let dqdd1_dqd2: f64 = -inv_d1 * dtau1_dqd2 - l21 * dqdd2_dqd2 - l31 * dqdd3_dqd2
         - l41 * dqdd4_dqd2 - l51 * dqdd5_dqd2 - l61 * dqdd6_dqd2 - l71 * dqdd7_dqd2;
-    let t694: f64 = l21 * dtau1_dqd3 - dtau2_dqd3;
-    let t695: f64 = l31 * dtau1_dqd3 - dtau3_dqd3 - l32 * t694;
-    let t696: f64 = l41 * dtau1_dqd3 - dtau4_dqd3 - l42 * t694 - l43 * t695;
-    let t697: f64 = l51 * dtau1_dqd3 - dtau5_dqd3 - l52 * t694 - l53 * t695 - l54 * t696;
-    let t698: f64 = l61 * dtau1_dqd3 - dtau6_dqd3 - l62 * t694 - l63 * t695 - l64 * t696
-        - l65 * t697;
+    let t764: f64 = l21 * dtau1_dqd3 - dtau2_dqd3;
+    let t765: f64 = l31 * dtau1_dqd3 - dtau3_dqd3 - l32 * t764;
+    let t766: f64 = l41 * dtau1_dqd3 - dtau4_dqd3 - l42 * t764 - l43 * t765;
+    let t767: f64 = l51 * dtau1_dqd3 - dtau5_dqd3 - l52 * t764 - l53 * t765 - l54 * t766;
+    let t768: f64 = l61 * dtau1_dqd3 - dtau6_dqd3 - l62 * t764 - l63 * t765 - l64 * t766
+        - l65 * t767;
     let dqdd7_dqd3: f64 = dqdd7_dtau7
-        * (l71 * dtau1_dqd3 - dtau7_dqd3 - l72 * t694 - l73 * t695 - l74 * t696
-            - l75 * t697 - l76 * t698);
-    let dqdd6_dqd3: f64 = inv_d6 * t698 - l76 * dqdd7_dqd3;
-    let dqdd5_dqd3: f64 = inv_d5 * t697 - l65 * dqdd6_dqd3 - l75 * dqdd7_dqd3;
-    let dqdd4_dqd3: f64 = inv_d4 * t696 - l54 * dqdd5_dqd3 - l64 * dqdd6_dqd3
+        * (l71 * dtau1_dqd3 - dtau7_dqd3 - l72 * t764 - l73 * t765 - l74 * t766
+            - l75 * t767 - l76 * t768);
+    let dqdd6_dqd3: f64 = inv_d6 * t768 - l76 * dqdd7_dqd3;
+    let dqdd5_dqd3: f64 = inv_d5 * t767 - l65 * dqdd6_dqd3 - l75 * dqdd7_dqd3;
+    let dqdd4_dqd3: f64 = inv_d4 * t766 - l54 * dqdd5_dqd3 - l64 * dqdd6_dqd3
         - l74 * dqdd7_dqd3;
-    let dqdd3_dqd3: f64 = inv_d3 * t695 - l43 * dqdd4_dqd3 - l53 * dqdd5_dqd3
+    let dqdd3_dqd3: f64 = inv_d3 * t765 - l43 * dqdd4_dqd3 - l53 * dqdd5_dqd3
         - l63 * dqdd6_dqd3 - l73 * dqdd7_dqd3;
-    let dqdd2_dqd3: f64 = inv_d2 * t694 - l32 * dqdd3_dqd3 - l42 * dqdd4_dqd3
+    let dqdd2_dqd3: f64 = inv_d2 * t764 - l32 * dqdd3_dqd3 - l42 * dqdd4_dqd3
         - l52 * dqdd5_dqd3 - l62 * dqdd6_dqd3 - l72 * dqdd7_dqd3;
     let dqdd1_dqd3: f64 = -inv_d1 * dtau1_dqd3 - l21 * dqdd2_dqd3 - l31 * dqdd3_dqd3
         - l41 * dqdd4_dqd3 - l51 * dqdd5_dqd3 - l61 * dqdd6_dqd3 - l71 * dqdd7_dqd3;
-    let t699: f64 = l21 * dtau1_dqd4 - dtau2_dqd4;
-    let t700: f64 = l31 * dtau1_dqd4 - dtau3_dqd4 - l32 * t699;
-    let t701: f64 = l41 * dtau1_dqd4 - dtau4_dqd4 - l42 * t699 - l43 * t700;
-    let t702: f64 = l51 * dtau1_dqd4 - dtau5_dqd4 - l52 * t699 - l53 * t700 - l54 * t701;
-    let t703: f64 = l61 * dtau1_dqd4 - dtau6_dqd4 - l62 * t699 - l63 * t700 - l64 * t701
-        - l65 * t702;
+    let t769: f64 = l21 * dtau1_dqd4 - dtau2_dqd4;
+    let t770: f64 = l31 * dtau1_dqd4 - dtau3_dqd4 - l32 * t769;
+    let t771: f64 = l41 * dtau1_dqd4 - dtau4_dqd4 - l42 * t769 - l43 * t770;
+    let t772: f64 = l51 * dtau1_dqd4 - dtau5_dqd4 - l52 * t769 - l53 * t770 - l54 * t771;
+    let t773: f64 = l61 * dtau1_dqd4 - dtau6_dqd4 - l62 * t769 - l63 * t770 - l64 * t771
+        - l65 * t772;
     let dqdd7_dqd4: f64 = dqdd7_dtau7
-        * (l71 * dtau1_dqd4 - dtau7_dqd4 - l72 * t699 - l73 * t700 - l74 * t701
-            - l75 * t702 - l76 * t703);
-    let dqdd6_dqd4: f64 = inv_d6 * t703 - l76 * dqdd7_dqd4;
-    let dqdd5_dqd4: f64 = inv_d5 * t702 - l65 * dqdd6_dqd4 - l75 * dqdd7_dqd4;
-    let dqdd4_dqd4: f64 = inv_d4 * t701 - l54 * dqdd5_dqd4 - l64 * dqdd6_dqd4
+        * (l71 * dtau1_dqd4 - dtau7_dqd4 - l72 * t769 - l73 * t770 - l74 * t771
+            - l75 * t772 - l76 * t773);
+    let dqdd6_dqd4: f64 = inv_d6 * t773 - l76 * dqdd7_dqd4;
+    let dqdd5_dqd4: f64 = inv_d5 * t772 - l65 * dqdd6_dqd4 - l75 * dqdd7_dqd4;
+    let dqdd4_dqd4: f64 = inv_d4 * t771 - l54 * dqdd5_dqd4 - l64 * dqdd6_dqd4
         - l74 * dqdd7_dqd4;
-    let dqdd3_dqd4: f64 = inv_d3 * t700 - l43 * dqdd4_dqd4 - l53 * dqdd5_dqd4
+    let dqdd3_dqd4: f64 = inv_d3 * t770 - l43 * dqdd4_dqd4 - l53 * dqdd5_dqd4
         - l63 * dqdd6_dqd4 - l73 * dqdd7_dqd4;
-    let dqdd2_dqd4: f64 = inv_d2 * t699 - l32 * dqdd3_dqd4 - l42 * dqdd4_dqd4
+    let dqdd2_dqd4: f64 = inv_d2 * t769 - l32 * dqdd3_dqd4 - l42 * dqdd4_dqd4
         - l52 * dqdd5_dqd4 - l62 * dqdd6_dqd4 - l72 * dqdd7_dqd4;
     let dqdd1_dqd4: f64 = -inv_d1 * dtau1_dqd4 - l21 * dqdd2_dqd4 - l31 * dqdd3_dqd4
         - l41 * dqdd4_dqd4 - l51 * dqdd5_dqd4 - l61 * dqdd6_dqd4 - l71 * dqdd7_dqd4;
-    let t704: f64 = l21 * dtau1_dqd5 - dtau2_dqd5;
-    let t705: f64 = l31 * dtau1_dqd5 - dtau3_dqd5 - l32 * t704;
-    let t706: f64 = l41 * dtau1_dqd5 - dtau4_dqd5 - l42 * t704 - l43 * t705;
-    let t707: f64 = l51 * dtau1_dqd5 - dtau5_dqd5 - l52 * t704 - l53 * t705 - l54 * t706;
-    let t708: f64 = l61 * dtau1_dqd5 - dtau6_dqd5 - l62 * t704 - l63 * t705 - l64 * t706
-        - l65 * t707;
+    let t774: f64 = l21 * dtau1_dqd5 - dtau2_dqd5;
+    let t775: f64 = l31 * dtau1_dqd5 - dtau3_dqd5 - l32 * t774;
+    let t776: f64 = l41 * dtau1_dqd5 - dtau4_dqd5 - l42 * t774 - l43 * t775;
+    let t777: f64 = l51 * dtau1_dqd5 - dtau5_dqd5 - l52 * t774 - l53 * t775 - l54 * t776;
+    let t778: f64 = l61 * dtau1_dqd5 - dtau6_dqd5 - l62 * t774 - l63 * t775 - l64 * t776
+        - l65 * t777;
     let dqdd7_dqd5: f64 = dqdd7_dtau7
-        * (l71 * dtau1_dqd5 - dtau7_dqd5 - l72 * t704 - l73 * t705 - l74 * t706
-            - l75 * t707 - l76 * t708);
-    let dqdd6_dqd5: f64 = inv_d6 * t708 - l76 * dqdd7_dqd5;
-    let dqdd5_dqd5: f64 = inv_d5 * t707 - l65 * dqdd6_dqd5 - l75 * dqdd7_dqd5;
-    let dqdd4_dqd5: f64 = inv_d4 * t706 - l54 * dqdd5_dqd5 - l64 * dqdd6_dqd5
+        * (l71 * dtau1_dqd5 - dtau7_dqd5 - l72 * t774 - l73 * t775 - l74 * t776
+            - l75 * t777 - l76 * t778);
+    let dqdd6_dqd5: f64 = inv_d6 * t778 - l76 * dqdd7_dqd5;
+    let dqdd5_dqd5: f64 = inv_d5 * t777 - l65 * dqdd6_dqd5 - l75 * dqdd7_dqd5;
+    let dqdd4_dqd5: f64 = inv_d4 * t776 - l54 * dqdd5_dqd5 - l64 * dqdd6_dqd5
         - l74 * dqdd7_dqd5;
-    let dqdd3_dqd5: f64 = inv_d3 * t705 - l43 * dqdd4_dqd5 - l53 * dqdd5_dqd5
+    let dqdd3_dqd5: f64 = inv_d3 * t775 - l43 * dqdd4_dqd5 - l53 * dqdd5_dqd5
         - l63 * dqdd6_dqd5 - l73 * dqdd7_dqd5;
-    let dqdd2_dqd5: f64 = inv_d2 * t704 - l32 * dqdd3_dqd5 - l42 * dqdd4_dqd5
+    let dqdd2_dqd5: f64 = inv_d2 * t774 - l32 * dqdd3_dqd5 - l42 * dqdd4_dqd5
         - l52 * dqdd5_dqd5 - l62 * dqdd6_dqd5 - l72 * dqdd7_dqd5;
     let dqdd1_dqd5: f64 = -inv_d1 * dtau1_dqd5 - l21 * dqdd2_dqd5 - l31 * dqdd3_dqd5
         - l41 * dqdd4_dqd5 - l51 * dqdd5_dqd5 - l61 * dqdd6_dqd5 - l71 * dqdd7_dqd5;
-    let t709: f64 = l21 * dtau1_dqd6 - dtau2_dqd6;
-    let t710: f64 = l31 * dtau1_dqd6 - dtau3_dqd6 - l32 * t709;
-    let t711: f64 = l41 * dtau1_dqd6 - dtau4_dqd6 - l42 * t709 - l43 * t710;
-    let t712: f64 = l51 * dtau1_dqd6 - dtau5_dqd6 - l52 * t709 - l53 * t710 - l54 * t711;
-    let t713: f64 = l61 * dtau1_dqd6 - dtau6_dqd6 - l62 * t709 - l63 * t710 - l64 * t711
-        - l65 * t712;
+    let t779: f64 = l21 * dtau1_dqd6 - dtau2_dqd6;
+    let t780: f64 = l31 * dtau1_dqd6 - dtau3_dqd6 - l32 * t779;
+    let t781: f64 = l41 * dtau1_dqd6 - dtau4_dqd6 - l42 * t779 - l43 * t780;
+    let t782: f64 = l51 * dtau1_dqd6 - dtau5_dqd6 - l52 * t779 - l53 * t780 - l54 * t781;
+    let t783: f64 = l61 * dtau1_dqd6 - dtau6_dqd6 - l62 * t779 - l63 * t780 - l64 * t781
+        - l65 * t782;
     let dqdd7_dqd6: f64 = dqdd7_dtau7
-        * (l71 * dtau1_dqd6 - dtau7_dqd6 - l72 * t709 - l73 * t710 - l74 * t711
-            - l75 * t712 - l76 * t713);
-    let dqdd6_dqd6: f64 = inv_d6 * t713 - l76 * dqdd7_dqd6;
-    let dqdd5_dqd6: f64 = inv_d5 * t712 - l65 * dqdd6_dqd6 - l75 * dqdd7_dqd6;
-    let dqdd4_dqd6: f64 = inv_d4 * t711 - l54 * dqdd5_dqd6 - l64 * dqdd6_dqd6
+        * (l71 * dtau1_dqd6 - dtau7_dqd6 - l72 * t779 - l73 * t780 - l74 * t781
+            - l75 * t782 - l76 * t783);
+    let dqdd6_dqd6: f64 = inv_d6 * t783 - l76 * dqdd7_dqd6;
+    let dqdd5_dqd6: f64 = inv_d5 * t782 - l65 * dqdd6_dqd6 - l75 * dqdd7_dqd6;
+    let dqdd4_dqd6: f64 = inv_d4 * t781 - l54 * dqdd5_dqd6 - l64 * dqdd6_dqd6
         - l74 * dqdd7_dqd6;
-    let dqdd3_dqd6: f64 = inv_d3 * t710 - l43 * dqdd4_dqd6 - l53 * dqdd5_dqd6
+    let dqdd3_dqd6: f64 = inv_d3 * t780 - l43 * dqdd4_dqd6 - l53 * dqdd5_dqd6
         - l63 * dqdd6_dqd6 - l73 * dqdd7_dqd6;
-    let dqdd2_dqd6: f64 = inv_d2 * t709 - l32 * dqdd3_dqd6 - l42 * dqdd4_dqd6
+    let dqdd2_dqd6: f64 = inv_d2 * t779 - l32 * dqdd3_dqd6 - l42 * dqdd4_dqd6
         - l52 * dqdd5_dqd6 - l62 * dqdd6_dqd6 - l72 * dqdd7_dqd6;
     let dqdd1_dqd6: f64 = -inv_d1 * dtau1_dqd6 - l21 * dqdd2_dqd6 - l31 * dqdd3_dqd6
         - l41 * dqdd4_dqd6 - l51 * dqdd5_dqd6 - l61 * dqdd6_dqd6 - l71 * dqdd7_dqd6;
-    let t714: f64 = -dtau2_dqd7 - l21 * t354;
-    let t715: f64 = -dtau3_dqd7 - l31 * t354 - l32 * t714;
-    let t716: f64 = -dtau4_dqd7 - l41 * t354 - l42 * t714 - l43 * t715;
-    let t717: f64 = t350 - l51 * t354 - l52 * t714 - l53 * t715 - l54 * t716;
-    let t718: f64 = -dtau6_dqd7 - l61 * t354 - l62 * t714 - l63 * t715 - l64 * t716
-        - l65 * t717;
+    let t784: f64 = l21 * dtau1_dqd7 - dtau2_dqd7;
+    let t785: f64 = l31 * dtau1_dqd7 - dtau3_dqd7 - l32 * t784;
+    let t786: f64 = l41 * dtau1_dqd7 - dtau4_dqd7 - l42 * t784 - l43 * t785;
+    let t787: f64 = l51 * dtau1_dqd7 - dtau5_dqd7 - l52 * t784 - l53 * t785 - l54 * t786;
+    let t788: f64 = l61 * dtau1_dqd7 - dtau6_dqd7 - l62 * t784 - l63 * t785 - l64 * t786
+        - l65 * t787;
     let dqdd7_dqd7: f64 = dqdd7_dtau7
-        * (-l71 * t354 - l72 * t714 - l73 * t715 - l74 * t716 - l75 * t717 - l76 * t718
-            - 0.1);
-    let dqdd6_dqd7: f64 = inv_d6 * t718 - l76 * dqdd7_dqd7;
-    let dqdd5_dqd7: f64 = inv_d5 * t717 - l65 * dqdd6_dqd7 - l75 * dqdd7_dqd7;
-    let dqdd4_dqd7: f64 = inv_d4 * t716 - l54 * dqdd5_dqd7 - l64 * dqdd6_dqd7
+        * (l71 * dtau1_dqd7 - l72 * t784 - l73 * t785 - l74 * t786 - l75 * t787
+            - l76 * t788 - 0.1);
+    let dqdd6_dqd7: f64 = inv_d6 * t788 - l76 * dqdd7_dqd7;
+    let dqdd5_dqd7: f64 = inv_d5 * t787 - l65 * dqdd6_dqd7 - l75 * dqdd7_dqd7;
+    let dqdd4_dqd7: f64 = inv_d4 * t786 - l54 * dqdd5_dqd7 - l64 * dqdd6_dqd7
         - l74 * dqdd7_dqd7;
-    let dqdd3_dqd7: f64 = inv_d3 * t715 - l43 * dqdd4_dqd7 - l53 * dqdd5_dqd7
+    let dqdd3_dqd7: f64 = inv_d3 * t785 - l43 * dqdd4_dqd7 - l53 * dqdd5_dqd7
         - l63 * dqdd6_dqd7 - l73 * dqdd7_dqd7;
-    let dqdd2_dqd7: f64 = inv_d2 * t714 - l32 * dqdd3_dqd7 - l42 * dqdd4_dqd7
+    let dqdd2_dqd7: f64 = inv_d2 * t784 - l32 * dqdd3_dqd7 - l42 * dqdd4_dqd7
         - l52 * dqdd5_dqd7 - l62 * dqdd6_dqd7 - l72 * dqdd7_dqd7;
-    let dqdd1_dqd7: f64 = inv_d1 * t354 - l21 * dqdd2_dqd7 - l31 * dqdd3_dqd7
+    let dqdd1_dqd7: f64 = -inv_d1 * dtau1_dqd7 - l21 * dqdd2_dqd7 - l31 * dqdd3_dqd7
         - l41 * dqdd4_dqd7 - l51 * dqdd5_dqd7 - l61 * dqdd6_dqd7 - l71 * dqdd7_dqd7;
-    let t719: f64 = l21 * l32 - l31;
-    let t720: f64 = l21 * l42 - l41 - l43 * t719;
-    let t721: f64 = l21 * l52 - l51 - l53 * t719 - l54 * t720;
-    let t722: f64 = l21 * l62 - l61 - l63 * t719 - l64 * t720 - l65 * t721;
+    let t789: f64 = l21 * l32 - l31;
+    let t790: f64 = l21 * l42 - l41 - l43 * t789;
+    let t791: f64 = l21 * l52 - l51 - l53 * t789 - l54 * t790;
+    let t792: f64 = l21 * l62 - l61 - l63 * t789 - l64 * t790 - l65 * t791;
     let dqdd7_dtau1: f64 = dqdd7_dtau7
-        * (l21 * l72 - l71 - l73 * t719 - l74 * t720 - l75 * t721 - l76 * t722);
-    let dqdd6_dtau1: f64 = inv_d6 * t722 - l76 * dqdd7_dtau1;
-    let dqdd5_dtau1: f64 = inv_d5 * t721 - l65 * dqdd6_dtau1 - l75 * dqdd7_dtau1;
-    let dqdd4_dtau1: f64 = inv_d4 * t720 - l54 * dqdd5_dtau1 - l64 * dqdd6_dtau1
+        * (l21 * l72 - l71 - l73 * t789 - l74 * t790 - l75 * t791 - l76 * t792);
+    let dqdd6_dtau1: f64 = inv_d6 * t792 - l76 * dqdd7_dtau1;
+    let dqdd5_dtau1: f64 = inv_d5 * t791 - l65 * dqdd6_dtau1 - l75 * dqdd7_dtau1;
+    let dqdd4_dtau1: f64 = inv_d4 * t790 - l54 * dqdd5_dtau1 - l64 * dqdd6_dtau1
         - l74 * dqdd7_dtau1;
-    let dqdd3_dtau1: f64 = inv_d3 * t719 - l43 * dqdd4_dtau1 - l53 * dqdd5_dtau1
+    let dqdd3_dtau1: f64 = inv_d3 * t789 - l43 * dqdd4_dtau1 - l53 * dqdd5_dtau1
         - l63 * dqdd6_dtau1 - l73 * dqdd7_dtau1;
     let dqdd2_dtau1: f64 = -l21 * inv_d2 - l32 * dqdd3_dtau1 - l42 * dqdd4_dtau1
         - l52 * dqdd5_dtau1 - l62 * dqdd6_dtau1 - l72 * dqdd7_dtau1;
     let dqdd1_dtau1: f64 = inv_d1 - l21 * dqdd2_dtau1 - l31 * dqdd3_dtau1
         - l41 * dqdd4_dtau1 - l51 * dqdd5_dtau1 - l61 * dqdd6_dtau1 - l71 * dqdd7_dtau1;
-    let t723: f64 = l32 * l43 - l42;
-    let t724: f64 = l32 * l53 - l52 - l54 * t723;
-    let t725: f64 = l32 * l63 - l62 - l64 * t723 - l65 * t724;
+    let t793: f64 = l32 * l43 - l42;
+    let t794: f64 = l32 * l53 - l52 - l54 * t793;
+    let t795: f64 = l32 * l63 - l62 - l64 * t793 - l65 * t794;
     let dqdd7_dtau2: f64 = dqdd7_dtau7
-        * (l32 * l73 - l72 - l74 * t723 - l75 * t724 - l76 * t725);
-    let dqdd6_dtau2: f64 = inv_d6 * t725 - l76 * dqdd7_dtau2;
-    let dqdd5_dtau2: f64 = inv_d5 * t724 - l65 * dqdd6_dtau2 - l75 * dqdd7_dtau2;
-    let dqdd4_dtau2: f64 = inv_d4 * t723 - l54 * dqdd5_dtau2 - l64 * dqdd6_dtau2
+        * (l32 * l73 - l72 - l74 * t793 - l75 * t794 - l76 * t795);
+    let dqdd6_dtau2: f64 = inv_d6 * t795 - l76 * dqdd7_dtau2;
+    let dqdd5_dtau2: f64 = inv_d5 * t794 - l65 * dqdd6_dtau2 - l75 * dqdd7_dtau2;
+    let dqdd4_dtau2: f64 = inv_d4 * t793 - l54 * dqdd5_dtau2 - l64 * dqdd6_dtau2
         - l74 * dqdd7_dtau2;
     let dqdd3_dtau2: f64 = -l32 * inv_d3 - l43 * dqdd4_dtau2 - l53 * dqdd5_dtau2
         - l63 * dqdd6_dtau2 - l73 * dqdd7_dtau2;
@@ -7046,11 +7260,11 @@ pub fn forward_dynamics_derivatives(
         - l52 * dqdd5_dtau2 - l62 * dqdd6_dtau2 - l72 * dqdd7_dtau2;
     let dqdd1_dtau2: f64 = -l21 * dqdd2_dtau2 - l31 * dqdd3_dtau2 - l41 * dqdd4_dtau2
         - l51 * dqdd5_dtau2 - l61 * dqdd6_dtau2 - l71 * dqdd7_dtau2;
-    let t726: f64 = l43 * l54 - l53;
-    let t727: f64 = l43 * l64 - l63 - l65 * t726;
-    let dqdd7_dtau3: f64 = dqdd7_dtau7 * (l43 * l74 - l73 - l75 * t726 - l76 * t727);
-    let dqdd6_dtau3: f64 = inv_d6 * t727 - l76 * dqdd7_dtau3;
-    let dqdd5_dtau3: f64 = inv_d5 * t726 - l65 * dqdd6_dtau3 - l75 * dqdd7_dtau3;
+    let t796: f64 = l43 * l54 - l53;
+    let t797: f64 = l43 * l64 - l63 - l65 * t796;
+    let dqdd7_dtau3: f64 = dqdd7_dtau7 * (l43 * l74 - l73 - l75 * t796 - l76 * t797);
+    let dqdd6_dtau3: f64 = inv_d6 * t797 - l76 * dqdd7_dtau3;
+    let dqdd5_dtau3: f64 = inv_d5 * t796 - l65 * dqdd6_dtau3 - l75 * dqdd7_dtau3;
     let dqdd4_dtau3: f64 = -l43 * inv_d4 - l54 * dqdd5_dtau3 - l64 * dqdd6_dtau3
         - l74 * dqdd7_dtau3;
     let dqdd3_dtau3: f64 = inv_d3 - l43 * dqdd4_dtau3 - l53 * dqdd5_dtau3
@@ -7059,9 +7273,9 @@ pub fn forward_dynamics_derivatives(
         - l62 * dqdd6_dtau3 - l72 * dqdd7_dtau3;
     let dqdd1_dtau3: f64 = -l21 * dqdd2_dtau3 - l31 * dqdd3_dtau3 - l41 * dqdd4_dtau3
         - l51 * dqdd5_dtau3 - l61 * dqdd6_dtau3 - l71 * dqdd7_dtau3;
-    let t728: f64 = l54 * l65 - l64;
-    let dqdd7_dtau4: f64 = dqdd7_dtau7 * (l54 * l75 - l74 - l76 * t728);
-    let dqdd6_dtau4: f64 = inv_d6 * t728 - l76 * dqdd7_dtau4;
+    let t798: f64 = l54 * l65 - l64;
+    let dqdd7_dtau4: f64 = dqdd7_dtau7 * (l54 * l75 - l74 - l76 * t798);
+    let dqdd6_dtau4: f64 = inv_d6 * t798 - l76 * dqdd7_dtau4;
     let dqdd5_dtau4: f64 = -l54 * inv_d5 - l65 * dqdd6_dtau4 - l75 * dqdd7_dtau4;
     let dqdd4_dtau4: f64 = inv_d4 - l54 * dqdd5_dtau4 - l64 * dqdd6_dtau4
         - l74 * dqdd7_dtau4;

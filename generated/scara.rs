@@ -698,15 +698,19 @@ pub fn inverse_dynamics_loaded(
 
 /// The derivatives of `inverse_dynamics` at a motion: `(∂τ/∂q, ∂τ/∂q̇)`, row `i`, column `j` the derivative of `τᵢ` by `qⱼ` (by `q̇ⱼ`): N·m/rad and N·m·s/rad (N/m, N·s/m for prismatic joints).
 ///
-/// `∂τ/∂q̈` is `M(q)` (`mass_matrix`). Viscous friction is in `∂τ/∂q̇`; Coulomb friction, `coulomb · sign(q̇)`, is constant away from `q̇ = 0` and adds nothing, at `q̇ = 0` too, where `τ` jumps and has no derivative. Exact: the torques' own expression graph, differentiated.
+/// `∂τ/∂q̈` is `M(q)` (`mass_matrix`). Viscous friction is in `∂τ/∂q̇`; Coulomb friction, `coulomb · sign(q̇)`, is constant away from `q̇ = 0` and adds nothing, at `q̇ = 0` too, where `τ` jumps and has no derivative. Exact: the torques' own expression graph differentiated, or, where it takes fewer operations, `∂τ/∂q̇ = 2C(q, q̇) + diag(viscous)` from the Christoffel symbols of `M`.
 ///
 /// Steps:
 /// 1. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
 /// 2. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
 /// 3. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
-/// 4. `∂τ/∂qⱼ` and `∂τ/∂q̇ⱼ` by differentiating the torques' graph, each derivative named after what it differentiates (`dtau1_dq2`, `dw3z_dqd1`).
+/// 4. `∂τ/∂qⱼ` by differentiating the torques' graph, each derivative named after what it differentiates (`dtau1_dq2`, `dw3z_dq1`).
+/// 5. Each joint frame in the one before it: its placement, then its joint's motion.
+/// 6. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
+/// 7. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
+/// 8. `∂τ/∂q̇ = 2C + diag(viscous)`: `∂M/∂qₖ` by differentiating the graph of `M`, the Christoffel symbols `∂M_ij/∂q_k + ∂M_ik/∂q_j − ∂M_jk/∂q_i` contracted with `q̇`, and the viscous friction on the diagonal (`dtau1_dqd2`).
 ///
-/// Computed in the unrolled Newton–Euler (85 mul, 58 add, 0 div, 2 trig).
+/// Computed in the unrolled recursion (53 mul, 39 add, 0 div, 2 trig; the unrolled Newton–Euler would take 85 mul, 58 add, 0 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -764,33 +768,11 @@ pub fn inverse_dynamics_derivatives(
     let df3y_dq4: f64 = t8 + c4 * df4y_dq4;
     let dtau2_dq4: f64 = -0.275 * df3y_dq4;
     let dtau1_dq4: f64 = dtau2_dq4 + 0.325 * (s2 * df3x_dq4 - c2 * df3y_dq4);
-    let t11: f64 = 0.65 * qd[0];
-    let da2x_dqd1: f64 = -c2 * t11;
-    let da2y_dqd1: f64 = s2 * t11;
-    let da3x_dqd2: f64 = -0.55 * w2z;
-    let da3x_dqd1: f64 = da2x_dqd1 + da3x_dqd2;
-    let da4x_dqd1: f64 = c4 * da3x_dqd1 - s4 * da2y_dqd1;
-    let da4y_dqd1: f64 = -s4 * da3x_dqd1 - c4 * da2y_dqd1;
-    let df4x_dqd1: f64 = 0.3 * da4x_dqd1;
-    let df4y_dqd1: f64 = 0.3 * da4y_dqd1;
-    let df3x_dqd1: f64 = da3x_dqd1 + c4 * df4x_dqd1 - s4 * df4y_dqd1;
-    let df3y_dqd1: f64 = s4 * df4x_dqd1 + c4 * df4y_dqd1 - da2y_dqd1;
-    let dac2x_dqd2: f64 = -0.275 * w2z;
-    let dac2x_dqd1: f64 = da2x_dqd1 + dac2x_dqd2;
-    let df2x_dqd1: f64 = df3x_dqd1 + 5.0 * dac2x_dqd1;
-    let df2y_dqd1: f64 = 5.0 * da2y_dqd1 - df3y_dqd1;
-    let dtau2_dqd1: f64 = 0.6875 * da2y_dqd1 - 0.275 * df3y_dqd1;
-    let dn1z_dqd1: f64 = dtau2_dqd1 + 0.325 * (s2 * df2x_dqd1 + c2 * df2y_dqd1);
-    let dtau1_dqd1: f64 = dn1z_dqd1 + 0.5;
-    let da4y_dqd2: f64 = -s4 * da3x_dqd2;
-    let t12: f64 = -0.3 * c4 * da3x_dqd2;
-    let df4y_dqd2: f64 = 0.3 * da4y_dqd2;
-    let df3y_dqd2: f64 = c4 * df4y_dqd2 - s4 * t12;
-    let df3x_dqd2: f64 = -c4 * t12 - s4 * df4y_dqd2 + da3x_dqd2;
-    let dn2z_dqd2: f64 = -0.275 * df3y_dqd2;
-    let df2x_dqd2: f64 = df3x_dqd2 - 1.375 * w2z;
-    let dtau1_dqd2: f64 = dn2z_dqd2 + 0.325 * (s2 * df2x_dqd2 - c2 * df3y_dqd2);
-    let dtau2_dqd2: f64 = 0.3 + dn2z_dqd2;
+    let t11: f64 = 0.67925 * s2;
+    let t12: f64 = -qd[1] * t11;
+    let dtau2_dqd1: f64 = qd[0] * t11;
+    let dtau1_dqd2: f64 = t12 - dtau2_dqd1;
+    let dtau1_dqd1: f64 = t12 + 0.5;
     (
         [
             [0.0, dtau1_dq2, 0.0, dtau1_dq4],
@@ -800,7 +782,7 @@ pub fn inverse_dynamics_derivatives(
         ],
         [
             [dtau1_dqd1, dtau1_dqd2, 0.0, 0.0],
-            [dtau2_dqd1, dtau2_dqd2, 0.0, 0.0],
+            [dtau2_dqd1, 0.3, 0.0, 0.0],
             [0.0, 0.0, 20.0, 0.0],
             [0.0, 0.0, 0.0, 0.02],
         ],
@@ -969,7 +951,7 @@ pub fn forward_dynamics_batch(
 
 /// The derivatives of `forward_dynamics` under torques `τ`: `(∂q̈/∂q, ∂q̈/∂q̇, M⁻¹)`, row `i`, column `j` the derivative of `q̈ᵢ` by `qⱼ` (by `q̇ⱼ`, by `τⱼ`): 1/s², 1/s and 1/(kg·m²) for revolute joints.
 ///
-/// What a linearisation of `ẋ = f(x, τ)`, `x = [q; q̇]`, needs: `A = [[0, I], [∂q̈/∂q, ∂q̈/∂q̇]]`, `B = [[0], [M⁻¹]]`. Coulomb friction adds nothing, as for `inverse_dynamics_derivatives`. Exact: `∂q̈/∂x = −M⁻¹ ∂τ/∂x` at `q̈ = forward_dynamics(q, q̇, τ)` (`τ(q, q̇, q̈(q, q̇, τ))` is `τ` itself), with `∂τ/∂x` the torques' graph differentiated at those accelerations held fixed, and `M⁻¹` applied by the factors `M = L D Lᵀ` that forward dynamics computes.
+/// What a linearisation of `ẋ = f(x, τ)`, `x = [q; q̇]`, needs: `A = [[0, I], [∂q̈/∂q, ∂q̈/∂q̇]]`, `B = [[0], [M⁻¹]]`. Coulomb friction adds nothing, as for `inverse_dynamics_derivatives`. Exact: `∂q̈/∂x = −M⁻¹ ∂τ/∂x` at `q̈ = forward_dynamics(q, q̇, τ)` (`τ(q, q̇, q̈(q, q̇, τ))` is `τ` itself), with `∂τ/∂x` the torques' graph differentiated at those accelerations held fixed (or, where it takes fewer operations, `∂τ/∂q̇ = 2C + diag(viscous)` from the Christoffel symbols of `M`), and `M⁻¹` applied by the factors `M = L D Lᵀ` that forward dynamics computes.
 ///
 /// Steps:
 /// 1. Each joint frame in the one before it: its placement, then its joint's motion.
@@ -979,10 +961,10 @@ pub fn forward_dynamics_batch(
 /// 5. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
 /// 6. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
 /// 7. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
-/// 8. `∂τ/∂qⱼ`, `∂τ/∂q̇ⱼ` of the torques at those accelerations (`dtau1_dq2`, `dtau1_dqd2`).
+/// 8. `∂τ/∂qⱼ` of the torques at those accelerations (`dtau1_dq2`), and `∂τ/∂q̇ = 2C + diag(viscous)` from the Christoffel symbols of `M` (`dtau1_dqd2`).
 /// 9. Each column of `∂q̈/∂q`, `∂q̈/∂q̇` and `M⁻¹` by the same factors: `M x = −∂τ/∂xⱼ`, `M x = eⱼ` (`dqdd1_dq2`, `dqdd1_dtau2`).
 ///
-/// Computed in the unrolled Newton–Euler (181 mul, 118 add, 3 div, 2 trig).
+/// Computed in the unrolled recursion (149 mul, 100 add, 3 div, 2 trig; the unrolled Newton–Euler would take 181 mul, 118 add, 3 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -1037,81 +1019,61 @@ pub fn forward_dynamics_derivatives(
     let qdd4: f64 = dqdd4_dtau4 * z4;
     let qdd2: f64 = inv_d2 * z2 - l42 * qdd4;
     let qdd1: f64 = inv_d1 * z1 - l21 * qdd2 + t5 * qdd4;
-    let t6: f64 = 0.65 * qd[0];
-    let dda2y_dq2_dqd1: f64 = c2 * t6;
-    let da2y_dqd1: f64 = s2 * t6;
-    let dac3x_dqd2: f64 = -0.55 * w2z;
-    let dac3x_dqd1: f64 = dac3x_dqd2 - dda2y_dq2_dqd1;
-    let dac4x_dqd1: f64 = c4 * dac3x_dqd1 - s4 * da2y_dqd1;
-    let dac4y_dqd1: f64 = -s4 * dac3x_dqd1 - c4 * da2y_dqd1;
-    let t7: f64 = 0.3 * dac4x_dqd1;
-    let t8: f64 = 0.3 * dac4y_dqd1;
-    let t9: f64 = s4 * t7 + c4 * t8 - da2y_dqd1;
-    let dtau2_dqd1: f64 = 0.6875 * da2y_dqd1 - 0.275 * t9;
-    let dtau1_dqd1: f64 = dtau2_dqd1
-        + 0.325
-            * (s2
-                * (dac3x_dqd1 + c4 * t7 - s4 * t8
-                    + 5.0 * (-dda2y_dq2_dqd1 - 0.275 * w2z))
-                + c2 * (5.0 * da2y_dqd1 - t9)) + 0.5;
-    let dac4y_dqd2: f64 = -s4 * dac3x_dqd2;
-    let t10: f64 = -0.3 * c4 * dac3x_dqd2;
-    let t11: f64 = 0.3 * dac4y_dqd2;
-    let t12: f64 = c4 * t11 - s4 * t10;
-    let t13: f64 = -0.275 * t12;
-    let dtau1_dqd2: f64 = t13
-        + 0.325 * (s2 * (-c4 * t10 - s4 * t11 - 1.925 * w2z) - c2 * t12);
-    let dtau2_dqd2: f64 = t13 + 0.3;
-    let t14: f64 = 0.325 * qdd1;
-    let t15: f64 = s2 * t14;
-    let t16: f64 = t15 - da2y_dq2;
-    let dac3x_dq2: f64 = a2y + c2 * t14;
+    let t6: f64 = 0.67925 * s2;
+    let t7: f64 = -qd[1] * t6;
+    let dtau2_dqd1: f64 = qd[0] * t6;
+    let dtau1_dqd2: f64 = t7 - dtau2_dqd1;
+    let dtau1_dqd1: f64 = t7 + 0.5;
+    let t8: f64 = 0.325 * qdd1;
+    let t9: f64 = s2 * t8;
+    let t10: f64 = t9 - da2y_dq2;
+    let dac3x_dq2: f64 = a2y + c2 * t8;
     let dw2z: f64 = qdd2 + qdd1;
-    let ac3x: f64 = t3 + t16;
+    let ac3x: f64 = t3 + t10;
     let ac3y: f64 = -(dac3x_dq2 + 0.275 * dw2z);
-    let t17: f64 = c4 * ac3x;
-    let t18: f64 = -s4 * ac3y;
-    let ac4x: f64 = t17 - t18;
+    let t11: f64 = c4 * ac3x;
+    let t12: f64 = -s4 * ac3y;
+    let ac4x: f64 = t11 - t12;
     let ac4y: f64 = c4 * ac3y - s4 * ac3x;
-    let t19: f64 = 0.3 * ac4x;
-    let t20: f64 = 0.3 * ac4y;
-    let t21: f64 = c4 * t19;
-    let t22: f64 = s4 * t19;
-    let t23: f64 = c4 * t20;
+    let t13: f64 = 0.3 * ac4x;
+    let t14: f64 = 0.3 * ac4y;
+    let t15: f64 = c4 * t13;
+    let t16: f64 = s4 * t13;
+    let t17: f64 = c4 * t14;
     let ac2y: f64 = dac3x_dq2 + 0.1375 * dw2z;
-    let dac2y_dq2: f64 = da2y_dq2 - t15;
+    let dac2y_dq2: f64 = da2y_dq2 - t9;
     let dac4x_dq2: f64 = c4 * dac3x_dq2 - s4 * dac2y_dq2;
     let dac4y_dq2: f64 = -s4 * dac3x_dq2 - c4 * dac2y_dq2;
-    let t24: f64 = 0.3 * dac4x_dq2;
-    let t25: f64 = 0.3 * dac4y_dq2;
-    let t26: f64 = s4 * t24 + c4 * t25 - dac2y_dq2;
-    let dtau2_dq2: f64 = 0.6875 * dac2y_dq2 - 0.275 * t26;
+    let t18: f64 = 0.3 * dac4x_dq2;
+    let t19: f64 = 0.3 * dac4y_dq2;
+    let t20: f64 = s4 * t18 + c4 * t19 - dac2y_dq2;
+    let dtau2_dq2: f64 = 0.6875 * dac2y_dq2 - 0.275 * t20;
     let dtau1_dq2: f64 = dtau2_dq2
         + 0.325
-            * (c2 * (ac3x + t21 - s4 * t20 + 5.0 * (t4 + t16))
-                + s2 * (c4 * t24 - s4 * t25 + 6.0 * dac3x_dq2)
-                + c2 * (5.0 * dac2y_dq2 - t26) - s2 * (5.0 * ac2y - (t22 + t23 + ac3y)));
-    let dac4y_dq4: f64 = t18 - t17;
-    let t27: f64 = 0.3 * dac4y_dq4;
-    let t28: f64 = t21 + c4 * t27;
-    let dtau2_dq4: f64 = -0.275 * t28;
+            * (c2 * (ac3x + t15 - s4 * t14 + 5.0 * (t4 + t10))
+                + s2 * (c4 * t18 - s4 * t19 + 6.0 * dac3x_dq2)
+                + c2 * (5.0 * dac2y_dq2 - t20) - s2 * (5.0 * ac2y - (t16 + t17 + ac3y)));
+    let dac4y_dq4: f64 = t12 - t11;
+    let t21: f64 = 0.3 * dac4y_dq4;
+    let t22: f64 = t15 + c4 * t21;
+    let dtau2_dq4: f64 = -0.275 * t22;
     let dtau1_dq4: f64 = dtau2_dq4
-        + 0.325 * (s2 * (t23 - t22 - (t23 + s4 * t27)) - c2 * t28);
-    let t29: f64 = l21 * dtau1_dq2 - dtau2_dq2;
-    let dqdd4_dq2: f64 = dqdd4_dtau4 * (-t5 * dtau1_dq2 - l42 * t29);
-    let dqdd2_dq2: f64 = inv_d2 * t29 - l42 * dqdd4_dq2;
+        + 0.325 * (s2 * (t17 - t16 - (t17 + s4 * t21)) - c2 * t22);
+    let t23: f64 = l21 * dtau1_dq2 - dtau2_dq2;
+    let dqdd4_dq2: f64 = dqdd4_dtau4 * (-t5 * dtau1_dq2 - l42 * t23);
+    let dqdd2_dq2: f64 = inv_d2 * t23 - l42 * dqdd4_dq2;
     let dqdd1_dq2: f64 = t5 * dqdd4_dq2 - inv_d1 * dtau1_dq2 - l21 * dqdd2_dq2;
-    let t30: f64 = l21 * dtau1_dq4 - dtau2_dq4;
-    let dqdd4_dq4: f64 = dqdd4_dtau4 * (-t5 * dtau1_dq4 - l42 * t30);
-    let dqdd2_dq4: f64 = inv_d2 * t30 - l42 * dqdd4_dq4;
+    let t24: f64 = l21 * dtau1_dq4 - dtau2_dq4;
+    let dqdd4_dq4: f64 = dqdd4_dtau4 * (-t5 * dtau1_dq4 - l42 * t24);
+    let dqdd2_dq4: f64 = inv_d2 * t24 - l42 * dqdd4_dq4;
     let dqdd1_dq4: f64 = t5 * dqdd4_dq4 - inv_d1 * dtau1_dq4 - l21 * dqdd2_dq4;
-    let t31: f64 = l21 * dtau1_dqd1 - dtau2_dqd1;
-    let dqdd4_dqd1: f64 = dqdd4_dtau4 * (-t5 * dtau1_dqd1 - l42 * t31);
-    let dqdd2_dqd1: f64 = inv_d2 * t31 - l42 * dqdd4_dqd1;
+    let t25: f64 = l21 * dtau1_dqd1 - dtau2_dqd1;
+    let dqdd4_dqd1: f64 = dqdd4_dtau4 * (-t5 * dtau1_dqd1 - l42 * t25);
+    let dqdd2_dqd1: f64 = inv_d2 * t25 - l42 * dqdd4_dqd1;
     let dqdd1_dqd1: f64 = t5 * dqdd4_dqd1 - inv_d1 * dtau1_dqd1 - l21 * dqdd2_dqd1;
-    let t32: f64 = l21 * dtau1_dqd2 - dtau2_dqd2;
-    let dqdd4_dqd2: f64 = dqdd4_dtau4 * (-t5 * dtau1_dqd2 - l42 * t32);
-    let dqdd2_dqd2: f64 = inv_d2 * t32 - l42 * dqdd4_dqd2;
+    let t26: f64 = l21 * dtau1_dqd2 - 0.3;
+    let dqdd4_dqd2: f64 = dqdd4_dtau4 * (-t5 * dtau1_dqd2 - l42 * t26);
+    let dqdd2_dqd2: f64 = inv_d2 * t26 - l42 * dqdd4_dqd2;
     let dqdd1_dqd2: f64 = t5 * dqdd4_dqd2 - inv_d1 * dtau1_dqd2 - l21 * dqdd2_dqd2;
     let dqdd4_dqd4: f64 = -0.02 * dqdd4_dtau4;
     let dqdd2_dqd4: f64 = -l42 * dqdd4_dqd4;

@@ -667,15 +667,19 @@ pub fn inverse_dynamics_loaded(
 
 /// The derivatives of `inverse_dynamics` at a motion: `(∂τ/∂q, ∂τ/∂q̇)`, row `i`, column `j` the derivative of `τᵢ` by `qⱼ` (by `q̇ⱼ`): N·m/rad and N·m·s/rad (N/m, N·s/m for prismatic joints).
 ///
-/// `∂τ/∂q̈` is `M(q)` (`mass_matrix`). Viscous friction is in `∂τ/∂q̇`; Coulomb friction, `coulomb · sign(q̇)`, is constant away from `q̇ = 0` and adds nothing, at `q̇ = 0` too, where `τ` jumps and has no derivative. Exact: the torques' own expression graph, differentiated.
+/// `∂τ/∂q̈` is `M(q)` (`mass_matrix`). Viscous friction is in `∂τ/∂q̇`; Coulomb friction, `coulomb · sign(q̇)`, is constant away from `q̇ = 0` and adds nothing, at `q̇ = 0` too, where `τ` jumps and has no derivative. Exact: the torques' own expression graph differentiated, or, where it takes fewer operations, `∂τ/∂q̇ = 2C(q, q̇) + diag(viscous)` from the Christoffel symbols of `M`.
 ///
 /// Steps:
 /// 1. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
 /// 2. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
 /// 3. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
-/// 4. `∂τ/∂qⱼ` and `∂τ/∂q̇ⱼ` by differentiating the torques' graph, each derivative named after what it differentiates (`dtau1_dq2`, `dw3z_dqd1`).
+/// 4. `∂τ/∂qⱼ` by differentiating the torques' graph, each derivative named after what it differentiates (`dtau1_dq2`, `dw3z_dq1`).
+/// 5. Each joint frame in the one before it: its placement, then its joint's motion.
+/// 6. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
+/// 7. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
+/// 8. `∂τ/∂q̇ = 2C + diag(viscous)`: `∂M/∂qₖ` by differentiating the graph of `M`, the Christoffel symbols `∂M_ij/∂q_k + ∂M_ik/∂q_j − ∂M_jk/∂q_i` contracted with `q̇`, and the viscous friction on the diagonal (`dtau1_dqd2`).
 ///
-/// Computed in the unrolled Newton–Euler (85 mul, 51 add, 0 div, 2 trig).
+/// Computed in the unrolled recursion (53 mul, 35 add, 0 div, 2 trig; the unrolled Newton–Euler would take 85 mul, 51 add, 0 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -730,34 +734,14 @@ pub fn inverse_dynamics_derivatives(
     let t14: f64 = t10 + c3 * df3y_dq3;
     let dtau2_dq3: f64 = -0.275 * t14;
     let dtau1_dq3: f64 = dtau2_dq3 + 0.325 * (s2 * df2x_dq3 - c2 * t14);
-    let t15: f64 = 0.65 * qd[0];
-    let da2x_dqd1: f64 = -c2 * t15;
-    let da2y_dqd1: f64 = s2 * t15;
-    let t16: f64 = 0.55 * w2z;
-    let t17: f64 = da2x_dqd1 - t16;
-    let da3x_dqd1: f64 = c3 * t17 - s3 * da2y_dqd1;
-    let da3y_dqd1: f64 = -s3 * t17 - c3 * da2y_dqd1;
-    let df3x_dqd1: f64 = 1.3 * da3x_dqd1;
-    let df3y_dqd1: f64 = 1.3 * da3y_dqd1;
-    let t18: f64 = s3 * df3x_dqd1 + c3 * df3y_dqd1;
-    let dac2x_dqd2: f64 = -0.275 * w2z;
-    let dac2x_dqd1: f64 = da2x_dqd1 + dac2x_dqd2;
-    let df2x_dqd1: f64 = c3 * df3x_dqd1 - s3 * df3y_dqd1 + 5.0 * dac2x_dqd1;
-    let df2y_dqd1: f64 = 5.0 * da2y_dqd1 - t18;
-    let dtau2_dqd1: f64 = 0.6875 * da2y_dqd1 - 0.275 * t18;
-    let dn1z_dqd1: f64 = dtau2_dqd1 + 0.325 * (s2 * df2x_dqd1 + c2 * df2y_dqd1);
-    let dtau1_dqd1: f64 = dn1z_dqd1 + 0.5;
-    let da3y_dqd2: f64 = s3 * t16;
-    let t19: f64 = 1.3 * c3 * t16;
-    let df3y_dqd2: f64 = 1.3 * da3y_dqd2;
-    let t20: f64 = c3 * df3y_dqd2 - s3 * t19;
-    let dn2z_dqd2: f64 = -0.275 * t20;
-    let df2x_dqd2: f64 = -c3 * t19 - s3 * df3y_dqd2 - 1.375 * w2z;
-    let dtau1_dqd2: f64 = dn2z_dqd2 + 0.325 * (s2 * df2x_dqd2 - c2 * t20);
-    let dtau2_dqd2: f64 = 0.3 + dn2z_dqd2;
+    let t15: f64 = 0.67925 * s2;
+    let t16: f64 = -qd[1] * t15;
+    let dtau2_dqd1: f64 = qd[0] * t15;
+    let dtau1_dqd2: f64 = t16 - dtau2_dqd1;
+    let dtau1_dqd1: f64 = t16 + 0.5;
     (
         [[0.0, dtau1_dq2, dtau1_dq3], [0.0, dtau2_dq2, dtau2_dq3], [0.0, 0.0, 0.0]],
-        [[dtau1_dqd1, dtau1_dqd2, 0.0], [dtau2_dqd1, dtau2_dqd2, 0.0], [0.0, 0.0, 0.05]],
+        [[dtau1_dqd1, dtau1_dqd2, 0.0], [dtau2_dqd1, 0.3, 0.0], [0.0, 0.0, 0.05]],
     )
 }
 
@@ -916,7 +900,7 @@ pub fn forward_dynamics_batch(
 
 /// The derivatives of `forward_dynamics` under torques `τ`: `(∂q̈/∂q, ∂q̈/∂q̇, M⁻¹)`, row `i`, column `j` the derivative of `q̈ᵢ` by `qⱼ` (by `q̇ⱼ`, by `τⱼ`): 1/s², 1/s and 1/(kg·m²) for revolute joints.
 ///
-/// What a linearisation of `ẋ = f(x, τ)`, `x = [q; q̇]`, needs: `A = [[0, I], [∂q̈/∂q, ∂q̈/∂q̇]]`, `B = [[0], [M⁻¹]]`. Coulomb friction adds nothing, as for `inverse_dynamics_derivatives`. Exact: `∂q̈/∂x = −M⁻¹ ∂τ/∂x` at `q̈ = forward_dynamics(q, q̇, τ)` (`τ(q, q̇, q̈(q, q̇, τ))` is `τ` itself), with `∂τ/∂x` the torques' graph differentiated at those accelerations held fixed, and `M⁻¹` applied by the factors `M = L D Lᵀ` that forward dynamics computes.
+/// What a linearisation of `ẋ = f(x, τ)`, `x = [q; q̇]`, needs: `A = [[0, I], [∂q̈/∂q, ∂q̈/∂q̇]]`, `B = [[0], [M⁻¹]]`. Coulomb friction adds nothing, as for `inverse_dynamics_derivatives`. Exact: `∂q̈/∂x = −M⁻¹ ∂τ/∂x` at `q̈ = forward_dynamics(q, q̇, τ)` (`τ(q, q̇, q̈(q, q̇, τ))` is `τ` itself), with `∂τ/∂x` the torques' graph differentiated at those accelerations held fixed (or, where it takes fewer operations, `∂τ/∂q̇ = 2C + diag(viscous)` from the Christoffel symbols of `M`), and `M⁻¹` applied by the factors `M = L D Lᵀ` that forward dynamics computes.
 ///
 /// Steps:
 /// 1. Each joint frame in the one before it: its placement, then its joint's motion.
@@ -926,10 +910,10 @@ pub fn forward_dynamics_batch(
 /// 5. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
 /// 6. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
 /// 7. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
-/// 8. `∂τ/∂qⱼ`, `∂τ/∂q̇ⱼ` of the torques at those accelerations (`dtau1_dq2`, `dtau1_dqd2`).
+/// 8. `∂τ/∂qⱼ` of the torques at those accelerations (`dtau1_dq2`), and `∂τ/∂q̇ = 2C + diag(viscous)` from the Christoffel symbols of `M` (`dtau1_dqd2`).
 /// 9. Each column of `∂q̈/∂q`, `∂q̈/∂q̇` and `M⁻¹` by the same factors: `M x = −∂τ/∂xⱼ`, `M x = eⱼ` (`dqdd1_dq2`, `dqdd1_dtau2`).
 ///
-/// Computed in the unrolled Newton–Euler (181 mul, 112 add, 3 div, 2 trig).
+/// Computed in the unrolled recursion (149 mul, 96 add, 3 div, 2 trig; the unrolled Newton–Euler would take 181 mul, 112 add, 3 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -983,79 +967,61 @@ pub fn forward_dynamics_derivatives(
     let qdd3: f64 = dqdd3_dtau3 * z3;
     let qdd2: f64 = inv_d2 * z2 - l32 * qdd3;
     let qdd1: f64 = inv_d1 * z1 - l21 * qdd2 + t7 * qdd3;
-    let t8: f64 = 0.65 * qd[0];
-    let dda2y_dq2_dqd1: f64 = c2 * t8;
-    let da2y_dqd1: f64 = s2 * t8;
-    let t9: f64 = 0.55 * w2z;
-    let t10: f64 = -dda2y_dq2_dqd1 - t9;
-    let dac3x_dqd1: f64 = c3 * t10 - s3 * da2y_dqd1;
-    let dac3y_dqd1: f64 = -s3 * t10 - c3 * da2y_dqd1;
-    let t11: f64 = 1.3 * dac3x_dqd1;
-    let t12: f64 = 1.3 * dac3y_dqd1;
-    let t13: f64 = s3 * t11 + c3 * t12;
-    let dtau2_dqd1: f64 = 0.6875 * da2y_dqd1 - 0.275 * t13;
-    let dtau1_dqd1: f64 = dtau2_dqd1
-        + 0.325
-            * (s2 * (c3 * t11 - s3 * t12 + 5.0 * (-dda2y_dq2_dqd1 - 0.275 * w2z))
-                + c2 * (5.0 * da2y_dqd1 - t13)) + 0.5;
-    let dac3y_dqd2: f64 = s3 * t9;
-    let t14: f64 = 1.3 * c3 * t9;
-    let t15: f64 = 1.3 * dac3y_dqd2;
-    let t16: f64 = c3 * t15 - s3 * t14;
-    let t17: f64 = -0.275 * t16;
-    let dtau1_dqd2: f64 = t17
-        + 0.325 * (s2 * (-c3 * t14 - s3 * t15 - 1.375 * w2z) - c2 * t16);
-    let dtau2_dqd2: f64 = t17 + 0.3;
-    let t18: f64 = 0.325 * qdd1;
-    let t19: f64 = s2 * t18;
-    let t20: f64 = t19 - da2y_dq2;
-    let t21: f64 = a2y + c2 * t18;
+    let t8: f64 = 0.67925 * s2;
+    let t9: f64 = -qd[1] * t8;
+    let dtau2_dqd1: f64 = qd[0] * t8;
+    let dtau1_dqd2: f64 = t9 - dtau2_dqd1;
+    let dtau1_dqd1: f64 = t9 + 0.5;
+    let t10: f64 = 0.325 * qdd1;
+    let t11: f64 = s2 * t10;
+    let t12: f64 = t11 - da2y_dq2;
+    let t13: f64 = a2y + c2 * t10;
     let dw2z: f64 = qdd2 + qdd1;
-    let t22: f64 = t3 + t20;
-    let t23: f64 = t21 + 0.275 * dw2z;
-    let t24: f64 = c3 * t22;
-    let t25: f64 = s3 * t23;
-    let ac3x: f64 = t24 - t25;
-    let ac3y: f64 = -s3 * t22 - c3 * t23;
-    let t26: f64 = 1.3 * ac3x;
-    let t27: f64 = 1.3 * ac3y;
-    let t28: f64 = c3 * t26;
-    let t29: f64 = s3 * t26;
-    let t30: f64 = c3 * t27;
-    let ac2y: f64 = t21 + 0.1375 * dw2z;
-    let dac2y_dq2: f64 = da2y_dq2 - t19;
-    let dac3x_dq2: f64 = c3 * t21 - s3 * dac2y_dq2;
-    let dac3y_dq2: f64 = -s3 * t21 - c3 * dac2y_dq2;
-    let t31: f64 = 1.3 * dac3x_dq2;
-    let t32: f64 = 1.3 * dac3y_dq2;
-    let t33: f64 = s3 * t31 + c3 * t32;
-    let dtau2_dq2: f64 = 0.6875 * dac2y_dq2 - 0.275 * t33;
+    let t14: f64 = t3 + t12;
+    let t15: f64 = t13 + 0.275 * dw2z;
+    let t16: f64 = c3 * t14;
+    let t17: f64 = s3 * t15;
+    let ac3x: f64 = t16 - t17;
+    let ac3y: f64 = -s3 * t14 - c3 * t15;
+    let t18: f64 = 1.3 * ac3x;
+    let t19: f64 = 1.3 * ac3y;
+    let t20: f64 = c3 * t18;
+    let t21: f64 = s3 * t18;
+    let t22: f64 = c3 * t19;
+    let ac2y: f64 = t13 + 0.1375 * dw2z;
+    let dac2y_dq2: f64 = da2y_dq2 - t11;
+    let dac3x_dq2: f64 = c3 * t13 - s3 * dac2y_dq2;
+    let dac3y_dq2: f64 = -s3 * t13 - c3 * dac2y_dq2;
+    let t23: f64 = 1.3 * dac3x_dq2;
+    let t24: f64 = 1.3 * dac3y_dq2;
+    let t25: f64 = s3 * t23 + c3 * t24;
+    let dtau2_dq2: f64 = 0.6875 * dac2y_dq2 - 0.275 * t25;
     let dtau1_dq2: f64 = dtau2_dq2
         + 0.325
-            * (c2 * (t28 - s3 * t27 + 5.0 * (t6 + t20))
-                + s2 * (c3 * t31 - s3 * t32 + 5.0 * t21) + c2 * (5.0 * dac2y_dq2 - t33)
-                - s2 * (5.0 * ac2y - (t29 + t30)));
-    let dac3y_dq3: f64 = t25 - t24;
-    let t34: f64 = 1.3 * dac3y_dq3;
-    let t35: f64 = t28 + c3 * t34;
-    let dtau2_dq3: f64 = -0.275 * t35;
+            * (c2 * (t20 - s3 * t19 + 5.0 * (t6 + t12))
+                + s2 * (c3 * t23 - s3 * t24 + 5.0 * t13) + c2 * (5.0 * dac2y_dq2 - t25)
+                - s2 * (5.0 * ac2y - (t21 + t22)));
+    let dac3y_dq3: f64 = t17 - t16;
+    let t26: f64 = 1.3 * dac3y_dq3;
+    let t27: f64 = t20 + c3 * t26;
+    let dtau2_dq3: f64 = -0.275 * t27;
     let dtau1_dq3: f64 = dtau2_dq3
-        + 0.325 * (s2 * (t30 - t29 - (t30 + s3 * t34)) - c2 * t35);
-    let t36: f64 = l21 * dtau1_dq2 - dtau2_dq2;
-    let dqdd3_dq2: f64 = dqdd3_dtau3 * (-t7 * dtau1_dq2 - l32 * t36);
-    let dqdd2_dq2: f64 = inv_d2 * t36 - l32 * dqdd3_dq2;
+        + 0.325 * (s2 * (t22 - t21 - (t22 + s3 * t26)) - c2 * t27);
+    let t28: f64 = l21 * dtau1_dq2 - dtau2_dq2;
+    let dqdd3_dq2: f64 = dqdd3_dtau3 * (-t7 * dtau1_dq2 - l32 * t28);
+    let dqdd2_dq2: f64 = inv_d2 * t28 - l32 * dqdd3_dq2;
     let dqdd1_dq2: f64 = t7 * dqdd3_dq2 - inv_d1 * dtau1_dq2 - l21 * dqdd2_dq2;
-    let t37: f64 = l21 * dtau1_dq3 - dtau2_dq3;
-    let dqdd3_dq3: f64 = dqdd3_dtau3 * (-t7 * dtau1_dq3 - l32 * t37);
-    let dqdd2_dq3: f64 = inv_d2 * t37 - l32 * dqdd3_dq3;
+    let t29: f64 = l21 * dtau1_dq3 - dtau2_dq3;
+    let dqdd3_dq3: f64 = dqdd3_dtau3 * (-t7 * dtau1_dq3 - l32 * t29);
+    let dqdd2_dq3: f64 = inv_d2 * t29 - l32 * dqdd3_dq3;
     let dqdd1_dq3: f64 = t7 * dqdd3_dq3 - inv_d1 * dtau1_dq3 - l21 * dqdd2_dq3;
-    let t38: f64 = l21 * dtau1_dqd1 - dtau2_dqd1;
-    let dqdd3_dqd1: f64 = dqdd3_dtau3 * (-t7 * dtau1_dqd1 - l32 * t38);
-    let dqdd2_dqd1: f64 = inv_d2 * t38 - l32 * dqdd3_dqd1;
+    let t30: f64 = l21 * dtau1_dqd1 - dtau2_dqd1;
+    let dqdd3_dqd1: f64 = dqdd3_dtau3 * (-t7 * dtau1_dqd1 - l32 * t30);
+    let dqdd2_dqd1: f64 = inv_d2 * t30 - l32 * dqdd3_dqd1;
     let dqdd1_dqd1: f64 = t7 * dqdd3_dqd1 - inv_d1 * dtau1_dqd1 - l21 * dqdd2_dqd1;
-    let t39: f64 = l21 * dtau1_dqd2 - dtau2_dqd2;
-    let dqdd3_dqd2: f64 = dqdd3_dtau3 * (-t7 * dtau1_dqd2 - l32 * t39);
-    let dqdd2_dqd2: f64 = inv_d2 * t39 - l32 * dqdd3_dqd2;
+    let t31: f64 = l21 * dtau1_dqd2 - 0.3;
+    let dqdd3_dqd2: f64 = dqdd3_dtau3 * (-t7 * dtau1_dqd2 - l32 * t31);
+    let dqdd2_dqd2: f64 = inv_d2 * t31 - l32 * dqdd3_dqd2;
     let dqdd1_dqd2: f64 = t7 * dqdd3_dqd2 - inv_d1 * dtau1_dqd2 - l21 * dqdd2_dqd2;
     let dqdd3_dqd3: f64 = -0.05 * dqdd3_dtau3;
     let dqdd2_dqd3: f64 = -l32 * dqdd3_dqd3;

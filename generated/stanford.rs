@@ -1923,15 +1923,19 @@ pub fn inverse_dynamics_loaded(
 
 /// The derivatives of `inverse_dynamics` at a motion: `(∂τ/∂q, ∂τ/∂q̇)`, row `i`, column `j` the derivative of `τᵢ` by `qⱼ` (by `q̇ⱼ`): N·m/rad and N·m·s/rad (N/m, N·s/m for prismatic joints).
 ///
-/// `∂τ/∂q̈` is `M(q)` (`mass_matrix`). Viscous friction is in `∂τ/∂q̇`; Coulomb friction, `coulomb · sign(q̇)`, is constant away from `q̇ = 0` and adds nothing, at `q̇ = 0` too, where `τ` jumps and has no derivative. Exact: the torques' own expression graph, differentiated.
+/// `∂τ/∂q̈` is `M(q)` (`mass_matrix`). Viscous friction is in `∂τ/∂q̇`; Coulomb friction, `coulomb · sign(q̇)`, is constant away from `q̇ = 0` and adds nothing, at `q̇ = 0` too, where `τ` jumps and has no derivative. Exact: the torques' own expression graph differentiated, or, where it takes fewer operations, `∂τ/∂q̇ = 2C(q, q̇) + diag(viscous)` from the Christoffel symbols of `M`.
 ///
 /// Steps:
 /// 1. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
 /// 2. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
 /// 3. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
-/// 4. `∂τ/∂qⱼ` and `∂τ/∂q̇ⱼ` by differentiating the torques' graph, each derivative named after what it differentiates (`dtau1_dq2`, `dw3z_dqd1`).
+/// 4. `∂τ/∂qⱼ` by differentiating the torques' graph, each derivative named after what it differentiates (`dtau1_dq2`, `dw3z_dq1`).
+/// 5. Each joint frame in the one before it: its placement, then its joint's motion.
+/// 6. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
+/// 7. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
+/// 8. `∂τ/∂q̇ = 2C + diag(viscous)`: `∂M/∂qₖ` by differentiating the graph of `M`, the Christoffel symbols `∂M_ij/∂q_k + ∂M_ik/∂q_j − ∂M_jk/∂q_i` contracted with `q̇`, and the viscous friction on the diagonal (`dtau1_dqd2`).
 ///
-/// Computed in the unrolled Newton–Euler (1474 mul, 1088 add, 0 div, 4 trig).
+/// Computed in the unrolled recursion (1085 mul, 883 add, 0 div, 4 trig; the unrolled Newton–Euler would take 1474 mul, 1088 add, 0 div, 4 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -1951,87 +1955,87 @@ pub fn inverse_dynamics_derivatives(
         q[4],
         q[5],
     ]);
-    let ddw2y_dqd2: f64 = s2 * qd[0];
+    let t1: f64 = s2 * qd[0];
     let w3z: f64 = c2 * qd[0];
-    let t1: f64 = s2 * qdd[0];
+    let t2: f64 = s2 * qdd[0];
     let da2y_dq2: f64 = 9.81 * s2;
     let a2y: f64 = -9.81 * c2;
-    let t2: f64 = qd[1] * w3z;
-    let t3: f64 = qd[1] * ddw2y_dqd2;
-    let dw2x: f64 = -t1 - t2;
-    let dw2y: f64 = t3 - c2 * qdd[0];
-    let t4: f64 = ddw2y_dqd2 * ddw2y_dqd2;
-    let t5: f64 = w3z * w3z;
-    let t6: f64 = ddw2y_dqd2 * w3z;
-    let u2_13: f64 = dw2y - t3;
-    let t7: f64 = t4 + qd[1] * qd[1];
-    let u2_23: f64 = -t2 - dw2x;
-    let u2_32: f64 = dw2x - t2;
-    let t8: f64 = t4 + t5;
-    let u3_12: f64 = t3 + dw2y;
-    let u3_21: f64 = t3 - dw2y;
-    let u3_23: f64 = qdd[1] - t6;
-    let da3y_dqd2: f64 = 2.0 * qd[2];
-    let a3x: f64 = 0.154 * t8 + q[2] * u2_32 - ddw2y_dqd2 * da3y_dqd2;
-    let a3y: f64 = 0.154 * u2_13 - da2y_dq2 + q[2] * u3_23 + qd[1] * da3y_dqd2;
-    let a3z: f64 = qdd[2] - (a2y + 0.154 * u2_23) - q[2] * t7;
-    let t9: f64 = -0.0203 * t8;
-    let t10: f64 = a3x + t9;
-    let t11: f64 = 0.0203 * u3_21;
-    let t12: f64 = a3y + t11;
-    let t13: f64 = 0.0203 * u2_23;
-    let a4z: f64 = a3z + t13;
-    let t14: f64 = c4 * qd[1];
-    let t15: f64 = s4 * ddw2y_dqd2;
-    let w4x: f64 = -t14 - t15;
-    let w4y: f64 = s4 * qd[1] - c4 * ddw2y_dqd2;
-    let t16: f64 = c4 * qdd[1];
-    let t17: f64 = s4 * dw2x;
-    let t18: f64 = s4 * qdd[1] + c4 * dw2x;
-    let t19: f64 = c4 * t10;
-    let t20: f64 = s4 * t12;
-    let a4x: f64 = t19 + t20;
-    let a4y: f64 = c4 * t12 - s4 * t10;
-    let t21: f64 = qd[3] * w4y;
+    let t3: f64 = qd[1] * w3z;
+    let t4: f64 = qd[1] * t1;
+    let dw2x: f64 = -t2 - t3;
+    let dw2y: f64 = t4 - c2 * qdd[0];
+    let t5: f64 = t1 * t1;
+    let t6: f64 = w3z * w3z;
+    let t7: f64 = t1 * w3z;
+    let u2_13: f64 = dw2y - t4;
+    let t8: f64 = t5 + qd[1] * qd[1];
+    let u2_23: f64 = -t3 - dw2x;
+    let u2_32: f64 = dw2x - t3;
+    let t9: f64 = t5 + t6;
+    let u3_12: f64 = t4 + dw2y;
+    let u3_21: f64 = t4 - dw2y;
+    let u3_23: f64 = qdd[1] - t7;
+    let t10: f64 = 2.0 * qd[2];
+    let a3x: f64 = 0.154 * t9 + q[2] * u2_32 - t1 * t10;
+    let a3y: f64 = 0.154 * u2_13 - da2y_dq2 + q[2] * u3_23 + qd[1] * t10;
+    let a3z: f64 = qdd[2] - (a2y + 0.154 * u2_23) - q[2] * t8;
+    let t11: f64 = -0.0203 * t9;
+    let t12: f64 = a3x + t11;
+    let t13: f64 = 0.0203 * u3_21;
+    let t14: f64 = a3y + t13;
+    let t15: f64 = 0.0203 * u2_23;
+    let a4z: f64 = a3z + t15;
+    let t16: f64 = c4 * qd[1];
+    let t17: f64 = s4 * t1;
+    let w4x: f64 = -t16 - t17;
+    let w4y: f64 = s4 * qd[1] - c4 * t1;
+    let t18: f64 = c4 * qdd[1];
+    let t19: f64 = s4 * dw2x;
+    let t20: f64 = s4 * qdd[1] + c4 * dw2x;
+    let t21: f64 = c4 * t12;
+    let t22: f64 = s4 * t14;
+    let a4x: f64 = t21 + t22;
+    let a4y: f64 = c4 * t14 - s4 * t12;
+    let t23: f64 = qd[3] * w4y;
     let w4z: f64 = qd[3] + w3z;
-    let dw4x: f64 = t17 - t16 + t21;
-    let dw4y: f64 = t18 - qd[3] * w4x;
+    let dw4x: f64 = t19 - t18 + t23;
+    let dw4y: f64 = t20 - qd[3] * w4x;
     let dw4z: f64 = qdd[3] - dw2y;
-    let t22: f64 = c5 * w4x;
-    let t23: f64 = s5 * w4z;
-    let w5x: f64 = t22 - t23;
+    let t24: f64 = c5 * w4x;
+    let t25: f64 = s5 * w4z;
+    let w5x: f64 = t24 - t25;
     let w5y: f64 = -s5 * w4x - c5 * w4z;
-    let t24: f64 = c5 * dw4x;
-    let t25: f64 = s5 * dw4z;
-    let t26: f64 = -s5 * dw4x - c5 * dw4z;
-    let t27: f64 = c5 * a4x;
-    let t28: f64 = s5 * a4z;
-    let a5x: f64 = t27 - t28;
+    let t26: f64 = c5 * dw4x;
+    let t27: f64 = s5 * dw4z;
+    let t28: f64 = -s5 * dw4x - c5 * dw4z;
+    let t29: f64 = c5 * a4x;
+    let t30: f64 = s5 * a4z;
+    let a5x: f64 = t29 - t30;
     let a5y: f64 = -s5 * a4x - c5 * a4z;
-    let t29: f64 = qd[4] * w5y;
+    let t31: f64 = qd[4] * w5y;
     let w5z: f64 = qd[4] + w4y;
-    let dw5x: f64 = t24 - t25 + t29;
-    let dw5y: f64 = t26 - qd[4] * w5x;
+    let dw5x: f64 = t26 - t27 + t31;
+    let dw5y: f64 = t28 - qd[4] * w5x;
     let dw5z: f64 = qdd[4] + dw4y;
-    let t30: f64 = c6 * w5x;
-    let t31: f64 = s6 * w5z;
-    let w6x: f64 = t30 + t31;
+    let t32: f64 = c6 * w5x;
+    let t33: f64 = s6 * w5z;
+    let w6x: f64 = t32 + t33;
     let w6y: f64 = c6 * w5z - s6 * w5x;
-    let t32: f64 = c6 * dw5x;
-    let t33: f64 = s6 * dw5z;
-    let t34: f64 = c6 * dw5z - s6 * dw5x;
-    let t35: f64 = c6 * a5x;
-    let t36: f64 = s6 * a4y;
-    let a6x: f64 = t35 + t36;
+    let t34: f64 = c6 * dw5x;
+    let t35: f64 = s6 * dw5z;
+    let t36: f64 = c6 * dw5z - s6 * dw5x;
+    let t37: f64 = c6 * a5x;
+    let t38: f64 = s6 * a4y;
+    let a6x: f64 = t37 + t38;
     let a6y: f64 = c6 * a4y - s6 * a5x;
-    let t37: f64 = qd[5] * w6y;
+    let t39: f64 = qd[5] * w6y;
     let w6z: f64 = qd[5] - w5y;
-    let dw6x: f64 = t32 + t33 + t37;
-    let dw6y: f64 = t34 - qd[5] * w6x;
+    let dw6x: f64 = t34 + t35 + t39;
+    let dw6y: f64 = t36 - qd[5] * w6x;
     let dw6z: f64 = qdd[5] - dw5y;
     let u6_13: f64 = dw6y + w6x * w6z;
-    let t38: f64 = w6y * w6z;
-    let u6_23: f64 = t38 - dw6x;
+    let t40: f64 = w6y * w6z;
+    let u6_23: f64 = t40 - dw6x;
     let ac6x: f64 = a6x + 1.554 * u6_13;
     let ac6y: f64 = a6y + 1.554 * u6_23;
     let ac6z: f64 = -a5y - 1.554 * (w6x * w6x + w6y * w6y);
@@ -2044,138 +2048,251 @@ pub fn inverse_dynamics_derivatives(
     let iw6x: f64 = 0.013 * w6x;
     let iw6y: f64 = 0.013 * w6y;
     let iw6z: f64 = 0.0003 * w6z;
-    let t39: f64 = w6y * iw6z;
-    let t40: f64 = w6z * iw6y;
+    let t41: f64 = w6y * iw6z;
+    let t42: f64 = w6z * iw6y;
     let n6z: f64 = idw6z + w6x * iw6y - w6y * iw6x;
-    let n6x: f64 = idw6x + t39 - t40 - 0.79254 * ac6y;
+    let n6x: f64 = idw6x + t41 - t42 - 0.79254 * ac6y;
     let n6y: f64 = idw6y + w6z * iw6x - w6x * iw6z + 0.79254 * ac6x;
-    let t41: f64 = c6 * f6x;
-    let t42: f64 = -s6 * f6y;
-    let t43: f64 = s6 * f6x;
-    let t44: f64 = c6 * f6y;
-    let t45: f64 = c6 * n6x;
-    let t46: f64 = -s6 * n6y;
-    let t47: f64 = s6 * n6x;
-    let t48: f64 = c6 * n6y;
-    let t49: f64 = w5x * w5x;
-    let t50: f64 = w5y * w5y;
-    let t51: f64 = w5x * w5y;
-    let u5_12: f64 = t51 - dw5z;
+    let t43: f64 = c6 * f6x;
+    let t44: f64 = -s6 * f6y;
+    let t45: f64 = s6 * f6x;
+    let t46: f64 = c6 * f6y;
+    let t47: f64 = c6 * n6x;
+    let t48: f64 = -s6 * n6y;
+    let t49: f64 = s6 * n6x;
+    let t50: f64 = c6 * n6y;
+    let t51: f64 = w5x * w5x;
+    let t52: f64 = w5y * w5y;
+    let t53: f64 = w5x * w5y;
+    let u5_12: f64 = t53 - dw5z;
     let u5_13: f64 = dw5y + w5x * w5z;
-    let t52: f64 = w5y * w5z;
-    let u5_23: f64 = t52 - dw5x;
-    let u5_32: f64 = dw5x + t52;
+    let t54: f64 = w5y * w5z;
+    let u5_23: f64 = t54 - dw5x;
+    let u5_32: f64 = dw5x + t54;
     let ac5x: f64 = a5x - 0.003 * u5_12 + 0.566 * u5_13;
-    let ac5y: f64 = a5y + 0.003 * (t49 + w5z * w5z) + 0.566 * u5_23;
-    let ac5z: f64 = a4y - 0.003 * u5_32 - 0.566 * (t49 + t50);
+    let ac5y: f64 = a5y + 0.003 * (t51 + w5z * w5z) + 0.566 * u5_23;
+    let ac5z: f64 = a4y - 0.003 * u5_32 - 0.566 * (t51 + t52);
     let idw5x: f64 = 0.003 * dw5x;
     let idw5z: f64 = 0.0004 * dw5z;
     let iw5x: f64 = 0.003 * w5x;
     let iw5z: f64 = 0.0004 * w5z;
-    let t53: f64 = w5y * iw5z;
-    let f5x: f64 = t41 + t42 + 0.63 * ac5x;
+    let t55: f64 = w5y * iw5z;
+    let f5x: f64 = t43 + t44 + 0.63 * ac5x;
     let f5y: f64 = 0.63 * ac5y - f6z;
-    let f5z: f64 = t43 + t44 + 0.63 * ac5z;
-    let n5x: f64 = t45 + t46 + idw5x + t53 - 0.00189 * ac5z
+    let f5z: f64 = t45 + t46 + 0.63 * ac5z;
+    let n5x: f64 = t47 + t48 + idw5x + t55 - 0.00189 * ac5z
         - 0.356_579_999_999_999_95 * ac5y;
     let n5y: f64 = w5z * iw5x - w5x * iw5z + 0.356_579_999_999_999_95 * ac5x - n6z;
-    let n5z: f64 = t47 + t48 + idw5z - w5y * iw5x + 0.00189 * ac5x;
-    let t54: f64 = c5 * f5x;
-    let t55: f64 = -s5 * f5y;
-    let t56: f64 = s5 * f5x;
-    let t57: f64 = c5 * f5y;
-    let t58: f64 = c5 * n5x;
-    let t59: f64 = -s5 * n5y;
-    let t60: f64 = s5 * n5x;
-    let t61: f64 = c5 * n5y;
-    let t62: f64 = w4x * w4x;
-    let t63: f64 = w4y * w4y;
-    let t64: f64 = w4x * w4y;
-    let u4_12: f64 = t64 - dw4z;
+    let n5z: f64 = t49 + t50 + idw5z - w5y * iw5x + 0.00189 * ac5x;
+    let t56: f64 = c5 * f5x;
+    let t57: f64 = -s5 * f5y;
+    let t58: f64 = s5 * f5x;
+    let t59: f64 = c5 * f5y;
+    let t60: f64 = c5 * n5x;
+    let t61: f64 = -s5 * n5y;
+    let t62: f64 = s5 * n5x;
+    let t63: f64 = c5 * n5y;
+    let t64: f64 = w4x * w4x;
+    let t65: f64 = w4y * w4y;
+    let t66: f64 = w4x * w4y;
+    let u4_12: f64 = t66 - dw4z;
     let u4_13: f64 = dw4y + w4x * w4z;
-    let t65: f64 = w4y * w4z;
-    let u4_23: f64 = t65 - dw4x;
-    let u4_32: f64 = dw4x + t65;
+    let t67: f64 = w4y * w4z;
+    let u4_23: f64 = t67 - dw4x;
+    let u4_32: f64 = dw4x + t67;
     let ac4x: f64 = a4x - 0.054 * u4_12 - 0.092 * u4_13;
-    let ac4y: f64 = a4y + 0.054 * (t62 + w4z * w4z) - 0.092 * u4_23;
-    let ac4z: f64 = a4z - 0.054 * u4_32 + 0.092 * (t62 + t63);
+    let ac4y: f64 = a4y + 0.054 * (t64 + w4z * w4z) - 0.092 * u4_23;
+    let ac4z: f64 = a4z - 0.054 * u4_32 + 0.092 * (t64 + t65);
     let idw4x: f64 = 0.002 * dw4x;
     let idw4y: f64 = 0.001 * dw4y;
     let idw4z: f64 = 0.001 * dw4z;
     let iw4x: f64 = 0.002 * w4x;
     let iw4y: f64 = 0.001 * w4y;
     let iw4z: f64 = 0.001 * w4z;
-    let t66: f64 = w4y * iw4z;
-    let f4x: f64 = t54 + t55 + 1.08 * ac4x;
+    let t68: f64 = w4y * iw4z;
+    let f4x: f64 = t56 + t57 + 1.08 * ac4x;
     let f4y: f64 = f5z + 1.08 * ac4y;
-    let f4z: f64 = 1.08 * ac4z - (t56 + t57);
-    let n4x: f64 = t58 + t59 + idw4x + t66 - w4z * iw4y + 0.09936 * ac4y
+    let f4z: f64 = 1.08 * ac4z - (t58 + t59);
+    let n4x: f64 = t60 + t61 + idw4x + t68 - w4z * iw4y + 0.09936 * ac4y
         - 0.058_320_000_000_000_004 * ac4z;
     let n4y: f64 = n5z + idw4y + w4z * iw4x - w4x * iw4z - 0.09936 * ac4x;
     let n4z: f64 = idw4z + w4x * iw4y - w4y * iw4x + 0.058_320_000_000_000_004 * ac4x
-        - (t60 + t61);
-    let t67: f64 = c4 * f4x;
-    let t68: f64 = -s4 * f4y;
-    let t69: f64 = s4 * f4x;
-    let t70: f64 = c4 * f4y;
-    let t71: f64 = t69 + t70;
-    let t72: f64 = s4 * n4x;
-    let t73: f64 = c4 * n4y;
-    let ac3x: f64 = a3x + t9 - 6.447 * u2_32;
-    let ac3y: f64 = a3y + t11 - 6.447 * u3_23;
-    let ac3z: f64 = a3z + t13 + 6.447 * t7;
+        - (t62 + t63);
+    let t69: f64 = c4 * f4x;
+    let t70: f64 = -s4 * f4y;
+    let t71: f64 = s4 * f4x;
+    let t72: f64 = c4 * f4y;
+    let t73: f64 = t71 + t72;
+    let t74: f64 = s4 * n4x;
+    let t75: f64 = c4 * n4y;
+    let ac3x: f64 = a3x + t11 - 6.447 * u2_32;
+    let ac3y: f64 = a3y + t13 - 6.447 * u3_23;
+    let ac3z: f64 = a3z + t15 + 6.447 * t8;
     let idw3y: f64 = 2.51 * dw2x;
     let idw3z: f64 = -0.006 * dw2y;
-    let t74: f64 = 2.51 * qd[1];
-    let t75: f64 = 2.51 * ddw2y_dqd2;
+    let t76: f64 = 2.51 * qd[1];
+    let t77: f64 = 2.51 * t1;
     let iw3z: f64 = 0.006 * w3z;
-    let t76: f64 = -w3z * t74;
-    let t77: f64 = ddw2y_dqd2 * t74;
-    let f3x: f64 = t67 + t68 + 4.25 * ac3x;
-    let f3y: f64 = t71 + 4.25 * ac3y;
+    let t78: f64 = -w3z * t76;
+    let t79: f64 = t1 * t76;
+    let f3x: f64 = t69 + t70 + 4.25 * ac3x;
+    let f3y: f64 = t73 + 4.25 * ac3y;
     let f3z: f64 = f4z + 4.25 * ac3z;
-    let n3y: f64 = t72 + t73 - 0.0203 * f4z + idw3y + t76 + qd[1] * iw3z
+    let n3y: f64 = t74 + t75 - 0.0203 * f4z + idw3y + t78 + qd[1] * iw3z
         - 27.39975 * ac3x - 0.086_274_999_999_999_99 * ac3z;
-    let n3z: f64 = n4z + 0.0203 * t71 + qd[1] * t75 - t77 + idw3z
+    let n3z: f64 = n4z + 0.0203 * t73 + qd[1] * t77 - t79 + idw3z
         + 0.086_274_999_999_999_99 * ac3y;
     let ac2x: f64 = -da2y_dq2 - 0.9 * u2_13;
     let ac2y: f64 = a2y - 0.9 * u2_23;
     let idw2x: f64 = 0.108 * dw2x;
     let idw2y: f64 = 0.1 * dw2y;
-    let t78: f64 = 0.108 * ddw2y_dqd2;
-    let t79: f64 = 0.1 * w3z;
+    let t80: f64 = 0.108 * t1;
+    let t81: f64 = 0.1 * w3z;
     let iw2z: f64 = 0.018 * qd[1];
-    let t80: f64 = w3z * iw2z;
-    let t81: f64 = ddw2y_dqd2 * iw2z;
-    let n2x: f64 = n3y + q[2] * f3x + 0.154 * f3z + idw2x + qd[1] * t79 - t80
+    let t82: f64 = w3z * iw2z;
+    let t83: f64 = t1 * iw2z;
+    let n2x: f64 = n3y + q[2] * f3x + 0.154 * f3z + idw2x + qd[1] * t81 - t82
         + 4.509 * ac2y;
-    let n2y: f64 = 0.154 * f3y - n3z + idw2y + t81 - qd[1] * t78 - 4.509 * ac2x;
-    let ddw2y_dq2: f64 = t1 + t2;
-    let t82: f64 = t5 - t4;
-    let du2_13_dq2: f64 = ddw2y_dq2 - t2;
-    let du3_21_dq2: f64 = t2 - ddw2y_dq2;
-    let da3y_dq2: f64 = a2y + 0.154 * du2_13_dq2 - q[2] * t82;
-    let da3z_dq2: f64 = -(da2y_dq2 + 0.154 * u3_21) - q[2] * 2.0 * t6;
-    let da3x_dq2: f64 = q[2] * u3_12 - w3z * da3y_dqd2;
-    let t83: f64 = 0.0203 * du3_21_dq2;
-    let t84: f64 = da3y_dq2 + t83;
-    let da4z_dq2: f64 = t11 + da3z_dq2;
-    let dw4x_dq2: f64 = -s4 * w3z;
-    let dw4y_dq2: f64 = -c4 * w3z;
-    let da4x_dq2: f64 = c4 * da3x_dq2 + s4 * t84;
-    let da4y_dq2: f64 = c4 * t84 - s4 * da3x_dq2;
-    let ddw4x_dq2: f64 = s4 * dw2y + qd[3] * dw4y_dq2;
-    let ddw4y_dq2: f64 = c4 * dw2y - qd[3] * dw4x_dq2;
-    let t85: f64 = s5 * ddw2y_dqd2;
-    let dw5x_dq2: f64 = c5 * dw4x_dq2 + t85;
-    let t86: f64 = c5 * ddw2y_dqd2;
-    let dw5y_dq2: f64 = t86 - s5 * dw4x_dq2;
+    let n2y: f64 = 0.154 * f3y - n3z + idw2y + t83 - qd[1] * t80 - 4.509 * ac2x;
+    let t84: f64 = 1.244_607_160_000_000_2 * c6;
+    let t85: f64 = 1.244_607_160_000_000_2 * s6;
+    let ir6_11: f64 = c6 * t84 + s6 * t85;
+    let t86: f64 = s6 * t84;
+    let t87: f64 = c6 * t85;
+    let ir6_13: f64 = t86 - t87;
+    let t88: f64 = t87 - t86;
+    let ic5_11: f64 = ir6_11 + 0.204_829_949_999_999_93;
+    let ic5_33: f64 = ir6_11 + 0.000_405_669_999_999_988_2;
+    let hr5x: f64 = 0.79443 * s5;
+    let hr5z: f64 = 0.79443 * c5;
+    let t89: f64 = c5 * ic5_11;
+    let t90: f64 = 0.202_124_279_999_999_93 * s5;
+    let t91: f64 = c5 * ir6_13;
+    let t92: f64 = 0.001_069_74 * s5;
+    let ir5_12: f64 = t91 - t92;
+    let t93: f64 = s5 * ic5_11;
+    let t94: f64 = 0.202_124_279_999_999_93 * c5;
+    let t95: f64 = -0.001_069_74 * c5;
+    let m45: f64 = t95 - s5 * ir6_13;
+    let t96: f64 = c5 * t89;
+    let t97: f64 = s5 * t90;
+    let ir5_11: f64 = t96 + t97;
+    let t98: f64 = s5 * t89;
+    let t99: f64 = c5 * t90;
+    let ir5_13: f64 = t99 - t98;
+    let t100: f64 = c5 * t88;
+    let t101: f64 = t100 - t92;
+    let ir5_23: f64 = t95 - s5 * t88;
+    let t102: f64 = c5 * t93;
+    let t103: f64 = s5 * t94;
+    let t104: f64 = t103 - t102;
+    let t105: f64 = s5 * t93;
+    let t106: f64 = c5 * t94;
+    let ir5_33: f64 = t105 + t106;
+    let hc4z: f64 = hr5z - 0.09936;
+    let ic4_11: f64 = ir5_11 + 0.014_290_4;
+    let ic4_22: f64 = ic5_33 + 0.010_141_12;
+    let ic4_23: f64 = ir5_23 - 0.005_365_440_000_000_001;
+    let t107: f64 = m45 - 0.005_365_440_000_000_001;
+    let ic4_33: f64 = ir5_33 + 0.004_149_28;
+    let df5at3x_dq5: f64 = -c4 * hr5x;
+    let t108: f64 = 0.298_259_999_999_999_97 * s4;
+    let hr4x: f64 = -df5at3x_dq5 - t108;
+    let df5at3y_dq5: f64 = -s4 * hr5x;
+    let t109: f64 = 0.298_259_999_999_999_97 * c4;
+    let hr4y: f64 = t109 - df5at3y_dq5;
+    let t110: f64 = c4 * ic4_11 - s4 * t101;
+    let t111: f64 = c4 * ir5_12;
+    let t112: f64 = t111 - s4 * ic4_22;
+    let ir4_13: f64 = c4 * ir5_13 - s4 * ic4_23;
+    let t113: f64 = s4 * ic4_11;
+    let t114: f64 = c4 * t101;
+    let t115: f64 = t113 + t114;
+    let t116: f64 = s4 * ir5_12;
+    let t117: f64 = c4 * ic4_22;
+    let t118: f64 = t116 + t117;
+    let t119: f64 = s4 * ir5_13;
+    let t120: f64 = c4 * ic4_23;
+    let ir4_23: f64 = t119 + t120;
+    let t121: f64 = s4 * t110;
+    let t122: f64 = c4 * t112;
+    let t123: f64 = c4 * t115;
+    let t124: f64 = -s4 * t118;
+    let t125: f64 = s4 * t115;
+    let t126: f64 = c4 * t118;
+    let ir4_22: f64 = t125 + t126;
+    let t127: f64 = c4 * t104 - s4 * t107;
+    let t128: f64 = s4 * t104;
+    let t129: f64 = c4 * t107;
+    let ir3_13: f64 = -(t123 + t124 - 0.0203 * hr4y);
+    let t130: f64 = 0.0406 * hr4x;
+    let hc3x: f64 = hr4x + 0.131_340_999_999_999_99;
+    let hc3z: f64 = hc4z - 27.39975;
+    let ic3_22: f64 = ir4_22 + t130 + 179.158_854_472_3;
+    let ir3_23: f64 = t127 - 0.0203 * hc4z + 0.556_214_924_999_999_9;
+    let ic3_33: f64 = ic4_33 + t130 + 0.008_666_222_299_989_517;
+    let n3at2x: f64 = 0.99638 - hc3x;
+    let t131: f64 = -0.308 * hc3x;
+    let t132: f64 = q[2] * hr4y;
+    let ic2_12: f64 = t132 - ir4_23;
+    let ic2_13: f64 = ir3_13 - 0.154 * hr4y;
+    let t133: f64 = t132 - (t128 + t129);
+    let ic2_23: f64 = ir3_23 + 0.99638 * q[2] + 0.154 * hc3z - q[2] * hc3x;
+    let ic2_11: f64 = ic3_22 + 6.470_000_000_000_001 * q[2] * q[2] + 2.0 * q[2] * hc3z
+        + t131 + 4.319_542_52;
+    let ic2_22: f64 = ic3_33 + t131 + 4.311_542_52;
+    let n3at1x: f64 = c2 * n3at2x;
+    let f4at3x: f64 = df5at3y_dq5 - t109;
+    let t134: f64 = 0.0203 * hr4x;
+    let n4at3z: f64 = ic4_33 + t134;
+    let t135: f64 = q[2] * f4at3x;
+    let t136: f64 = 0.154 * hr4x;
+    let t137: f64 = q[2] * hr4x;
+    let n4at2x: f64 = ir4_23 + t135;
+    let n4at2y: f64 = t136 - n4at3z;
+    let m24: f64 = t137 - ir4_13;
+    let f5at3x: f64 = c4 * hr5z;
+    let f5at3y: f64 = s4 * hr5z;
+    let n5at3x: f64 = t111 - s4 * ic5_33;
+    let t138: f64 = c4 * ic5_33;
+    let t139: f64 = 0.016_126_928_999_999_998 * s5;
+    let t140: f64 = 0.0203 * f5at3y;
+    let n5at3y: f64 = t116 + t138 + t139;
+    let n5at3z: f64 = m45 + t140;
+    let t141: f64 = q[2] * f5at3x;
+    let t142: f64 = -0.122_342_219_999_999_99 * s5;
+    let t143: f64 = 0.154 * f5at3y;
+    let t144: f64 = q[2] * f5at3y;
+    let n5at2x: f64 = n5at3y + t141 + t142;
+    let n5at2y: f64 = t143 - n5at3z;
+    let n6at4x: f64 = 0.0003 * s5;
+    let m46: f64 = 0.0003 * c5;
+    let n6at3x: f64 = c4 * n6at4x;
+    let n6at3y: f64 = s4 * n6at4x;
+    let ddw2y_dq2: f64 = t2 + t3;
+    let t145: f64 = t6 - t5;
+    let du2_13_dq2: f64 = ddw2y_dq2 - t3;
+    let du3_21_dq2: f64 = t3 - ddw2y_dq2;
+    let da3y_dq2: f64 = a2y + 0.154 * du2_13_dq2 - q[2] * t145;
+    let da3z_dq2: f64 = -(da2y_dq2 + 0.154 * u3_21) - q[2] * 2.0 * t7;
+    let da3x_dq2: f64 = q[2] * u3_12 - w3z * t10;
+    let t146: f64 = 0.0203 * du3_21_dq2;
+    let t147: f64 = da3y_dq2 + t146;
+    let da4z_dq2: f64 = t13 + da3z_dq2;
+    let t148: f64 = s4 * w3z;
+    let t149: f64 = c4 * w3z;
+    let da4x_dq2: f64 = c4 * da3x_dq2 + s4 * t147;
+    let da4y_dq2: f64 = c4 * t147 - s4 * da3x_dq2;
+    let ddw4x_dq2: f64 = s4 * dw2y - qd[3] * t149;
+    let ddw4y_dq2: f64 = c4 * dw2y + qd[3] * t148;
+    let dw5x_dq2: f64 = s5 * t1 - c5 * t148;
+    let dw5y_dq2: f64 = s5 * t148 + c5 * t1;
     let da5x_dq2: f64 = c5 * da4x_dq2 - s5 * da4z_dq2;
     let da5y_dq2: f64 = -s5 * da4x_dq2 - c5 * da4z_dq2;
     let ddw5x_dq2: f64 = c5 * ddw4x_dq2 + s5 * ddw2y_dq2 + qd[4] * dw5y_dq2;
     let ddw5y_dq2: f64 = c5 * ddw2y_dq2 - s5 * ddw4x_dq2 - qd[4] * dw5x_dq2;
-    let dw6x_dq2: f64 = c6 * dw5x_dq2 + s6 * dw4y_dq2;
-    let dw6y_dq2: f64 = c6 * dw4y_dq2 - s6 * dw5x_dq2;
+    let dw6x_dq2: f64 = c6 * dw5x_dq2 - s6 * t149;
+    let dw6y_dq2: f64 = -s6 * dw5x_dq2 - c6 * t149;
     let da6x_dq2: f64 = c6 * da5x_dq2 + s6 * da4y_dq2;
     let da6y_dq2: f64 = c6 * da4y_dq2 - s6 * da5x_dq2;
     let ddw6x_dq2: f64 = c6 * ddw5x_dq2 + s6 * ddw4y_dq2 + qd[5] * dw6y_dq2;
@@ -2194,137 +2311,136 @@ pub fn inverse_dynamics_derivatives(
     let didw6z_dq2: f64 = -0.0003 * ddw5y_dq2;
     let diw6x_dq2: f64 = 0.013 * dw6x_dq2;
     let diw6y_dq2: f64 = 0.013 * dw6y_dq2;
-    let t87: f64 = 0.0003 * dw5y_dq2;
+    let t150: f64 = 0.0003 * dw5y_dq2;
     let dtau6_dq2: f64 = iw6y * dw6x_dq2 + w6x * diw6y_dq2
         - (iw6x * dw6y_dq2 + w6y * diw6x_dq2) + didw6z_dq2;
-    let dn6x_dq2: f64 = didw6x_dq2 + iw6z * dw6y_dq2 - w6y * t87
+    let dn6x_dq2: f64 = didw6x_dq2 + iw6z * dw6y_dq2 - w6y * t150
         - (w6z * diw6y_dq2 - iw6y * dw5y_dq2) - 0.79254 * dac6y_dq2;
     let dn6y_dq2: f64 = didw6y_dq2 + w6z * diw6x_dq2 - iw6x * dw5y_dq2
-        - (iw6z * dw6x_dq2 - w6x * t87) + 0.79254 * dac6x_dq2;
-    let t88: f64 = 2.0 * w5x * dw5x_dq2;
+        - (iw6z * dw6x_dq2 - w6x * t150) + 0.79254 * dac6x_dq2;
+    let t151: f64 = 2.0 * w5x * dw5x_dq2;
     let du5_12_dq2: f64 = w5y * dw5x_dq2 + w5x * dw5y_dq2 - ddw4y_dq2;
-    let du5_13_dq2: f64 = ddw5y_dq2 + w5z * dw5x_dq2 + w5x * dw4y_dq2;
-    let t89: f64 = w5z * dw5y_dq2 + w5y * dw4y_dq2;
-    let du5_23_dq2: f64 = t89 - ddw5x_dq2;
-    let du5_32_dq2: f64 = ddw5x_dq2 + t89;
+    let du5_13_dq2: f64 = ddw5y_dq2 + w5z * dw5x_dq2 - w5x * t149;
+    let t152: f64 = w5z * dw5y_dq2 - w5y * t149;
+    let du5_23_dq2: f64 = t152 - ddw5x_dq2;
+    let du5_32_dq2: f64 = ddw5x_dq2 + t152;
     let dac5x_dq2: f64 = da5x_dq2 - 0.003 * du5_12_dq2 + 0.566 * du5_13_dq2;
-    let dac5y_dq2: f64 = da5y_dq2 + 0.003 * (t88 + 2.0 * w5z * dw4y_dq2)
+    let dac5y_dq2: f64 = da5y_dq2 + 0.003 * (t151 - 2.0 * w5z * t149)
         + 0.566 * du5_23_dq2;
     let dac5z_dq2: f64 = da4y_dq2 - 0.003 * du5_32_dq2
-        - 0.566 * (t88 + 2.0 * w5y * dw5y_dq2);
+        - 0.566 * (t151 + 2.0 * w5y * dw5y_dq2);
     let didw5x_dq2: f64 = 0.003 * ddw5x_dq2;
     let didw5z_dq2: f64 = 0.0004 * ddw4y_dq2;
     let diw5x_dq2: f64 = 0.003 * dw5x_dq2;
-    let t90: f64 = -0.0004 * dw4y_dq2;
+    let t153: f64 = 0.0004 * t149;
     let df5x_dq2: f64 = c6 * df6x_dq2 - s6 * df6y_dq2 + 0.63 * dac5x_dq2;
     let df5y_dq2: f64 = 0.63 * dac5y_dq2 - df6z_dq2;
     let df5z_dq2: f64 = s6 * df6x_dq2 + c6 * df6y_dq2 + 0.63 * dac5z_dq2;
     let dn5x_dq2: f64 = c6 * dn6x_dq2 - s6 * dn6y_dq2 + didw5x_dq2 + iw5z * dw5y_dq2
-        - w5y * t90 - 0.00189 * dac5z_dq2 - 0.356_579_999_999_999_95 * dac5y_dq2;
-    let dn5y_dq2: f64 = iw5x * dw4y_dq2 + w5z * diw5x_dq2 - (iw5z * dw5x_dq2 - w5x * t90)
+        - w5y * t153 - 0.00189 * dac5z_dq2 - 0.356_579_999_999_999_95 * dac5y_dq2;
+    let dn5y_dq2: f64 = w5z * diw5x_dq2 - iw5x * t149 - (iw5z * dw5x_dq2 - w5x * t153)
         + 0.356_579_999_999_999_95 * dac5x_dq2 - dtau6_dq2;
     let dtau5_dq2: f64 = s6 * dn6x_dq2 + c6 * dn6y_dq2 + didw5z_dq2
         - (iw5x * dw5y_dq2 + w5y * diw5x_dq2) + 0.00189 * dac5x_dq2;
-    let t91: f64 = 2.0 * w4x * dw4x_dq2;
-    let du4_12_dq2: f64 = ddw2y_dq2 + w4y * dw4x_dq2 + w4x * dw4y_dq2;
-    let du4_13_dq2: f64 = ddw4y_dq2 + w4z * dw4x_dq2 - ddw2y_dqd2 * w4x;
-    let t92: f64 = w4z * dw4y_dq2 - ddw2y_dqd2 * w4y;
-    let du4_23_dq2: f64 = t92 - ddw4x_dq2;
-    let du4_32_dq2: f64 = ddw4x_dq2 + t92;
+    let t154: f64 = -2.0 * w4x * t148;
+    let du4_12_dq2: f64 = ddw2y_dq2 - w4y * t148 - w4x * t149;
+    let du4_13_dq2: f64 = ddw4y_dq2 - w4z * t148 - t1 * w4x;
+    let t155: f64 = -w4z * t149 - t1 * w4y;
+    let du4_23_dq2: f64 = t155 - ddw4x_dq2;
+    let du4_32_dq2: f64 = ddw4x_dq2 + t155;
     let dac4x_dq2: f64 = da4x_dq2 - 0.054 * du4_12_dq2 - 0.092 * du4_13_dq2;
-    let dac4y_dq2: f64 = da4y_dq2 + 0.054 * (t91 - 2.0 * ddw2y_dqd2 * w4z)
-        - 0.092 * du4_23_dq2;
+    let dac4y_dq2: f64 = da4y_dq2 + 0.054 * (t154 - 2.0 * t1 * w4z) - 0.092 * du4_23_dq2;
     let dac4z_dq2: f64 = da4z_dq2 - 0.054 * du4_32_dq2
-        + 0.092 * (t91 + 2.0 * w4y * dw4y_dq2);
+        + 0.092 * (t154 - 2.0 * w4y * t149);
     let didw4x_dq2: f64 = 0.002 * ddw4x_dq2;
     let didw4y_dq2: f64 = 0.001 * ddw4y_dq2;
     let didw4z_dq2: f64 = -0.001 * ddw2y_dq2;
-    let t93: f64 = -0.002 * dw4x_dq2;
-    let t94: f64 = -0.001 * dw4y_dq2;
-    let diw4z_dq2: f64 = -0.001 * ddw2y_dqd2;
+    let t156: f64 = 0.002 * t148;
+    let t157: f64 = 0.001 * t149;
+    let t158: f64 = 0.001 * t1;
     let df4x_dq2: f64 = c5 * df5x_dq2 - s5 * df5y_dq2 + 1.08 * dac4x_dq2;
     let df4y_dq2: f64 = df5z_dq2 + 1.08 * dac4y_dq2;
     let df4z_dq2: f64 = 1.08 * dac4z_dq2 - (s5 * df5x_dq2 + c5 * df5y_dq2);
-    let dn4x_dq2: f64 = c5 * dn5x_dq2 - s5 * dn5y_dq2 + didw4x_dq2 + iw4z * dw4y_dq2
-        + w4y * diw4z_dq2 + (ddw2y_dqd2 * iw4y + w4z * t94) + 0.09936 * dac4y_dq2
+    let dn4x_dq2: f64 = c5 * dn5x_dq2 - s5 * dn5y_dq2 + didw4x_dq2 - iw4z * t149
+        - w4y * t158 + (t1 * iw4y + w4z * t157) + 0.09936 * dac4y_dq2
         - 0.058_320_000_000_000_004 * dac4z_dq2;
-    let dn4y_dq2: f64 = dtau5_dq2 + didw4y_dq2 - ddw2y_dqd2 * iw4x - w4z * t93
-        - (iw4z * dw4x_dq2 + w4x * diw4z_dq2) - 0.09936 * dac4x_dq2;
-    let dtau4_dq2: f64 = iw4y * dw4x_dq2 - w4x * t94 - (iw4x * dw4y_dq2 - w4y * t93)
+    let dn4y_dq2: f64 = dtau5_dq2 + didw4y_dq2 - t1 * iw4x - w4z * t156
+        + (iw4z * t148 + w4x * t158) - 0.09936 * dac4x_dq2;
+    let dtau4_dq2: f64 = -iw4y * t148 - w4x * t157 + (iw4x * t149 + w4y * t156)
         + didw4z_dq2 + 0.058_320_000_000_000_004 * dac4x_dq2
         - (s5 * dn5x_dq2 + c5 * dn5y_dq2);
-    let t95: f64 = s4 * df4x_dq2 + c4 * df4y_dq2;
+    let t159: f64 = s4 * df4x_dq2 + c4 * df4y_dq2;
     let dac3x_dq2: f64 = da3x_dq2 - 6.447 * u3_12;
-    let dac3y_dq2: f64 = da3y_dq2 + t83 + 6.447 * t82;
-    let dac3z_dq2: f64 = t11 + da3z_dq2 + 12.894 * t6;
+    let dac3y_dq2: f64 = da3y_dq2 + t146 + 6.447 * t145;
+    let dac3z_dq2: f64 = t13 + da3z_dq2 + 12.894 * t7;
     let didw3y_dq2: f64 = 2.51 * dw2y;
     let didw3z_dq2: f64 = -0.006 * ddw2y_dq2;
-    let t96: f64 = 2.51 * w3z;
-    let diw3z_dq2: f64 = -0.006 * ddw2y_dqd2;
+    let t160: f64 = 2.51 * w3z;
+    let t161: f64 = 0.006 * t1;
     let df3x_dq2: f64 = c4 * df4x_dq2 - s4 * df4y_dq2 + 4.25 * dac3x_dq2;
-    let df3y_dq2: f64 = t95 + 4.25 * dac3y_dq2;
+    let df3y_dq2: f64 = t159 + 4.25 * dac3y_dq2;
     let dtau3_dq2: f64 = df4z_dq2 + 4.25 * dac3z_dq2;
-    let dn3x_dq2: f64 = c4 * dn4x_dq2 - s4 * dn4y_dq2 + w3z * t96 - ddw2y_dqd2 * t75
-        - (w3z * iw3z + ddw2y_dqd2 * diw3z_dq2) + 27.39975 * dac3y_dq2;
+    let dn3x_dq2: f64 = c4 * dn4x_dq2 - s4 * dn4y_dq2 + w3z * t160 - t1 * t77
+        - (w3z * iw3z - t1 * t161) + 27.39975 * dac3y_dq2;
     let dn3y_dq2: f64 = s4 * dn4x_dq2 + c4 * dn4y_dq2 - 0.0203 * df4z_dq2 + didw3y_dq2
-        + t77 + qd[1] * diw3z_dq2 - 27.39975 * dac3x_dq2
+        + t79 - qd[1] * t161 - 27.39975 * dac3x_dq2
         - 0.086_274_999_999_999_99 * dac3z_dq2;
-    let dn3z_dq2: f64 = dtau4_dq2 + 0.0203 * t95 + t76 + qd[1] * t96 + didw3z_dq2
+    let dn3z_dq2: f64 = dtau4_dq2 + 0.0203 * t159 + t78 + qd[1] * t160 + didw3z_dq2
         + 0.086_274_999_999_999_99 * dac3y_dq2;
     let dac2x_dq2: f64 = a2y - 0.9 * du2_13_dq2;
     let dac2y_dq2: f64 = da2y_dq2 - 0.9 * u3_21;
     let didw2x_dq2: f64 = 0.108 * dw2y;
     let didw2y_dq2: f64 = 0.1 * ddw2y_dq2;
-    let t97: f64 = 0.108 * w3z;
-    let didw2y_dqd2: f64 = 0.1 * ddw2y_dqd2;
-    let dn2x_dq2: f64 = dn3y_dq2 + q[2] * df3x_dq2 + 0.154 * dtau3_dq2 + didw2x_dq2 + t81
-        - qd[1] * didw2y_dqd2 + 4.509 * dac2y_dq2;
-    let dn2y_dq2: f64 = 0.154 * df3y_dq2 - dn3z_dq2 + didw2y_dq2 + t80 - qd[1] * t97
+    let t162: f64 = 0.108 * w3z;
+    let t163: f64 = 0.1 * t1;
+    let dn2x_dq2: f64 = dn3y_dq2 + q[2] * df3x_dq2 + 0.154 * dtau3_dq2 + didw2x_dq2 + t83
+        - qd[1] * t163 + 4.509 * dac2y_dq2;
+    let dn2y_dq2: f64 = 0.154 * df3y_dq2 - dn3z_dq2 + didw2y_dq2 + t82 - qd[1] * t162
         - 4.509 * dac2x_dq2;
-    let dtau2_dq2: f64 = w3z * t79 - ddw2y_dqd2 * didw2y_dqd2
-        - (w3z * t97 - ddw2y_dqd2 * t78) - (dn3x_dq2 - q[2] * df3y_dq2);
+    let dtau2_dq2: f64 = w3z * t81 - t1 * t163 - (w3z * t162 - t1 * t80)
+        - (dn3x_dq2 - q[2] * df3y_dq2);
     let dtau1_dq2: f64 = -(c2 * n2x + s2 * dn2x_dq2 + c2 * dn2y_dq2 - s2 * n2y);
     let da4x_dq3: f64 = c4 * u2_32 + s4 * u3_23;
     let da4y_dq3: f64 = c4 * u3_23 - s4 * u2_32;
-    let da5x_dq3: f64 = c5 * da4x_dq3 + s5 * t7;
-    let da5y_dq3: f64 = c5 * t7 - s5 * da4x_dq3;
+    let da5x_dq3: f64 = c5 * da4x_dq3 + s5 * t8;
+    let da5y_dq3: f64 = c5 * t8 - s5 * da4x_dq3;
     let da6x_dq3: f64 = c6 * da5x_dq3 + s6 * da4y_dq3;
     let da6y_dq3: f64 = c6 * da4y_dq3 - s6 * da5x_dq3;
     let df6x_dq3: f64 = 0.51 * da6x_dq3;
     let df6y_dq3: f64 = 0.51 * da6y_dq3;
-    let t98: f64 = 0.79254 * da6y_dq3;
+    let t164: f64 = 0.79254 * da6y_dq3;
     let dn6y_dq3: f64 = 0.79254 * da6x_dq3;
     let dn5y_dq3: f64 = 0.356_579_999_999_999_95 * da5x_dq3;
     let df5x_dq3: f64 = c6 * df6x_dq3 - s6 * df6y_dq3 + 0.63 * da5x_dq3;
     let df5y_dq3: f64 = 1.140_000_000_000_000_1 * da5y_dq3;
     let df5z_dq3: f64 = s6 * df6x_dq3 + c6 * df6y_dq3 + 0.63 * da4y_dq3;
-    let dn5x_dq3: f64 = -c6 * t98 - s6 * dn6y_dq3 - 0.00189 * da4y_dq3
+    let dn5x_dq3: f64 = -c6 * t164 - s6 * dn6y_dq3 - 0.00189 * da4y_dq3
         - 0.356_579_999_999_999_95 * da5y_dq3;
-    let dtau5_dq3: f64 = c6 * dn6y_dq3 - s6 * t98 + 0.00189 * da5x_dq3;
+    let dtau5_dq3: f64 = c6 * dn6y_dq3 - s6 * t164 + 0.00189 * da5x_dq3;
     let df4x_dq3: f64 = c5 * df5x_dq3 - s5 * df5y_dq3 + 1.08 * da4x_dq3;
     let df4y_dq3: f64 = df5z_dq3 + 1.08 * da4y_dq3;
-    let df4z_dq3: f64 = -(s5 * df5x_dq3 + c5 * df5y_dq3) - 1.08 * t7;
-    let dn4x_dq3: f64 = c5 * dn5x_dq3 - s5 * dn5y_dq3 + 0.058_320_000_000_000_004 * t7
+    let df4z_dq3: f64 = -(s5 * df5x_dq3 + c5 * df5y_dq3) - 1.08 * t8;
+    let dn4x_dq3: f64 = c5 * dn5x_dq3 - s5 * dn5y_dq3 + 0.058_320_000_000_000_004 * t8
         + 0.09936 * da4y_dq3;
     let dn4y_dq3: f64 = dtau5_dq3 - 0.09936 * da4x_dq3;
     let dtau4_dq3: f64 = 0.058_320_000_000_000_004 * da4x_dq3
         - (s5 * dn5x_dq3 + c5 * dn5y_dq3);
-    let t99: f64 = s4 * df4x_dq3 + c4 * df4y_dq3;
+    let t165: f64 = s4 * df4x_dq3 + c4 * df4y_dq3;
     let df3x_dq3: f64 = c4 * df4x_dq3 - s4 * df4y_dq3 + 4.25 * u2_32;
-    let df3y_dq3: f64 = t99 + 4.25 * u3_23;
-    let dtau3_dq3: f64 = df4z_dq3 - 4.25 * t7;
+    let df3y_dq3: f64 = t165 + 4.25 * u3_23;
+    let dtau3_dq3: f64 = df4z_dq3 - 4.25 * t8;
     let dn3x_dq3: f64 = c4 * dn4x_dq3 - s4 * dn4y_dq3 + 27.39975 * u3_23;
     let dn3y_dq3: f64 = s4 * dn4x_dq3 + c4 * dn4y_dq3 - 0.0203 * df4z_dq3
-        + 0.086_274_999_999_999_99 * t7 - 27.39975 * u2_32;
-    let dn3z_dq3: f64 = dtau4_dq3 + 0.0203 * t99 + 0.086_274_999_999_999_99 * u3_23;
+        + 0.086_274_999_999_999_99 * t8 - 27.39975 * u2_32;
+    let dn3z_dq3: f64 = dtau4_dq3 + 0.0203 * t165 + 0.086_274_999_999_999_99 * u3_23;
     let dtau2_dq3: f64 = -(dn3x_dq3 - (f3y + q[2] * df3y_dq3));
     let dn2x_dq3: f64 = dn3y_dq3 + f3x + q[2] * df3x_dq3 + 0.154 * dtau3_dq3;
     let dn2y_dq3: f64 = 0.154 * df3y_dq3 - dn3z_dq3;
     let dtau1_dq3: f64 = -(s2 * dn2x_dq3 + c2 * dn2y_dq3);
-    let dw4y_dq4: f64 = t14 + t15;
-    let da4y_dq4: f64 = -t19 - t20;
-    let ddw4x_dq4: f64 = t18 + qd[3] * dw4y_dq4;
-    let ddw4y_dq4: f64 = t16 - t17 - t21;
+    let dw4y_dq4: f64 = t16 + t17;
+    let da4y_dq4: f64 = -t21 - t22;
+    let ddw4x_dq4: f64 = t20 + qd[3] * dw4y_dq4;
+    let ddw4y_dq4: f64 = t18 - t19 - t23;
     let dw5x_dq4: f64 = c5 * w4y;
     let dw6z_dq4: f64 = s5 * w4y;
     let da5x_dq4: f64 = c5 * a4y;
@@ -2358,17 +2474,17 @@ pub fn inverse_dynamics_derivatives(
         - (iw6y * dw6z_dq4 + w6z * diw6y_dq4) - 0.79254 * dac6y_dq4;
     let dn6y_dq4: f64 = didw6y_dq4 + iw6x * dw6z_dq4 + w6z * diw6x_dq4
         - (iw6z * dw6x_dq4 + w6x * diw6z_dq4) + 0.79254 * dac6x_dq4;
-    let t100: f64 = 2.0 * w5x * dw5x_dq4;
+    let t166: f64 = 2.0 * w5x * dw5x_dq4;
     let du5_12_dq4: f64 = w5y * dw5x_dq4 - w5x * dw6z_dq4 - ddw4y_dq4;
     let du5_13_dq4: f64 = ddw5y_dq4 + w5z * dw5x_dq4 + w5x * dw4y_dq4;
-    let t101: f64 = w5y * dw4y_dq4 - w5z * dw6z_dq4;
-    let du5_23_dq4: f64 = t101 - ddw5x_dq4;
-    let du5_32_dq4: f64 = ddw5x_dq4 + t101;
+    let t167: f64 = w5y * dw4y_dq4 - w5z * dw6z_dq4;
+    let du5_23_dq4: f64 = t167 - ddw5x_dq4;
+    let du5_32_dq4: f64 = ddw5x_dq4 + t167;
     let dac5x_dq4: f64 = da5x_dq4 - 0.003 * du5_12_dq4 + 0.566 * du5_13_dq4;
-    let dac5y_dq4: f64 = 0.003 * (t100 + 2.0 * w5z * dw4y_dq4) - da6z_dq4
+    let dac5y_dq4: f64 = 0.003 * (t166 + 2.0 * w5z * dw4y_dq4) - da6z_dq4
         + 0.566 * du5_23_dq4;
     let dac5z_dq4: f64 = da4y_dq4 - 0.003 * du5_32_dq4
-        - 0.566 * (t100 - 2.0 * w5y * dw6z_dq4);
+        - 0.566 * (t166 - 2.0 * w5y * dw6z_dq4);
     let didw5x_dq4: f64 = 0.003 * ddw5x_dq4;
     let didw5z_dq4: f64 = 0.0004 * ddw4y_dq4;
     let diw5x_dq4: f64 = 0.003 * dw5x_dq4;
@@ -2383,14 +2499,14 @@ pub fn inverse_dynamics_derivatives(
         - dtau6_dq4;
     let dtau5_dq4: f64 = s6 * dn6x_dq4 + c6 * dn6y_dq4 + didw5z_dq4
         - (w5y * diw5x_dq4 - iw5x * dw6z_dq4) + 0.00189 * dac5x_dq4;
-    let du4_12_dq4: f64 = t63 + w4x * dw4y_dq4;
-    let du4_13_dq4: f64 = t65 + ddw4y_dq4;
-    let t102: f64 = w4z * dw4y_dq4;
-    let du4_23_dq4: f64 = t102 - ddw4x_dq4;
-    let du4_32_dq4: f64 = ddw4x_dq4 + t102;
+    let du4_12_dq4: f64 = t65 + w4x * dw4y_dq4;
+    let du4_13_dq4: f64 = t67 + ddw4y_dq4;
+    let t168: f64 = w4z * dw4y_dq4;
+    let du4_23_dq4: f64 = t168 - ddw4x_dq4;
+    let du4_32_dq4: f64 = ddw4x_dq4 + t168;
     let dac4x_dq4: f64 = a4y - 0.054 * du4_12_dq4 - 0.092 * du4_13_dq4;
-    let dac4y_dq4: f64 = da4y_dq4 + 0.108 * t64 - 0.092 * du4_23_dq4;
-    let dac4z_dq4: f64 = 0.092 * (2.0 * t64 + 2.0 * w4y * dw4y_dq4) - 0.054 * du4_32_dq4;
+    let dac4y_dq4: f64 = da4y_dq4 + 0.108 * t66 - 0.092 * du4_23_dq4;
+    let dac4z_dq4: f64 = 0.092 * (2.0 * t66 + 2.0 * w4y * dw4y_dq4) - 0.054 * du4_32_dq4;
     let didw4x_dq4: f64 = 0.002 * ddw4x_dq4;
     let didw4y_dq4: f64 = 0.001 * ddw4y_dq4;
     let diw4x_dq4: f64 = 0.002 * w4y;
@@ -2400,14 +2516,14 @@ pub fn inverse_dynamics_derivatives(
     let dtau3_dq4: f64 = 1.08 * dac4z_dq4 - (s5 * df5x_dq4 + c5 * df5y_dq4);
     let dn4x_dq4: f64 = c5 * dn5x_dq4 - s5 * dn5y_dq4 + didw4x_dq4 + iw4z * dw4y_dq4
         - w4z * diw4y_dq4 + 0.09936 * dac4y_dq4 - 0.058_320_000_000_000_004 * dac4z_dq4;
-    let dn4y_dq4: f64 = dtau5_dq4 + didw4y_dq4 + w4z * diw4x_dq4 - t66
+    let dn4y_dq4: f64 = dtau5_dq4 + didw4y_dq4 + w4z * diw4x_dq4 - t68
         - 0.09936 * dac4x_dq4;
     let dtau4_dq4: f64 = w4y * iw4y + w4x * diw4y_dq4
         - (iw4x * dw4y_dq4 + w4y * diw4x_dq4) + 0.058_320_000_000_000_004 * dac4x_dq4
         - (s5 * dn5x_dq4 + c5 * dn5y_dq4);
-    let df3x_dq4: f64 = c4 * df4x_dq4 - t69 - (t70 + s4 * df4y_dq4);
-    let df3y_dq4: f64 = t67 + s4 * df4x_dq4 + t68 + c4 * df4y_dq4;
-    let dn3x_dq4: f64 = c4 * dn4x_dq4 - t72 - (t73 + s4 * dn4y_dq4);
+    let df3x_dq4: f64 = c4 * df4x_dq4 - t71 - (t72 + s4 * df4y_dq4);
+    let df3y_dq4: f64 = t69 + s4 * df4x_dq4 + t70 + c4 * df4y_dq4;
+    let dn3x_dq4: f64 = c4 * dn4x_dq4 - t74 - (t75 + s4 * dn4y_dq4);
     let dn3y_dq4: f64 = c4 * n4x + s4 * dn4x_dq4 + c4 * dn4y_dq4 - s4 * n4y
         - 0.0203 * dtau3_dq4;
     let dn3z_dq4: f64 = dtau4_dq4 + 0.0203 * df3y_dq4;
@@ -2415,22 +2531,21 @@ pub fn inverse_dynamics_derivatives(
     let dn2x_dq4: f64 = dn3y_dq4 + q[2] * df3x_dq4 + 0.154 * dtau3_dq4;
     let dn2y_dq4: f64 = 0.154 * df3y_dq4 - dn3z_dq4;
     let dtau1_dq4: f64 = -(s2 * dn2x_dq4 + c2 * dn2y_dq4);
-    let dw5y_dq5: f64 = t23 - t22;
-    let da5y_dq5: f64 = t28 - t27;
-    let ddw5x_dq5: f64 = t26 + qd[4] * dw5y_dq5;
-    let ddw5y_dq5: f64 = t25 - t24 - t29;
+    let dw5y_dq5: f64 = t25 - t24;
+    let da5y_dq5: f64 = t30 - t29;
+    let ddw5x_dq5: f64 = t28 + qd[4] * dw5y_dq5;
+    let ddw5y_dq5: f64 = t27 - t26 - t31;
     let dw6x_dq5: f64 = c6 * w5y;
-    let dw6y_dq5: f64 = -s6 * w5y;
+    let t169: f64 = s6 * w5y;
     let da6x_dq5: f64 = c6 * a5y;
     let da6y_dq5: f64 = -s6 * a5y;
-    let ddw6x_dq5: f64 = c6 * ddw5x_dq5 + qd[5] * dw6y_dq5;
+    let ddw6x_dq5: f64 = c6 * ddw5x_dq5 - qd[5] * t169;
     let ddw6y_dq5: f64 = -s6 * ddw5x_dq5 - qd[5] * dw6x_dq5;
     let du6_13_dq5: f64 = ddw6y_dq5 + w6z * dw6x_dq5 - w6x * dw5y_dq5;
-    let du6_23_dq5: f64 = w6z * dw6y_dq5 - w6y * dw5y_dq5 - ddw6x_dq5;
+    let du6_23_dq5: f64 = -w6z * t169 - w6y * dw5y_dq5 - ddw6x_dq5;
     let dac6x_dq5: f64 = da6x_dq5 + 1.554 * du6_13_dq5;
     let dac6y_dq5: f64 = da6y_dq5 + 1.554 * du6_23_dq5;
-    let dac6z_dq5: f64 = -da5y_dq5
-        - 1.554 * (2.0 * w6x * dw6x_dq5 + 2.0 * w6y * dw6y_dq5);
+    let dac6z_dq5: f64 = -da5y_dq5 - 1.554 * (2.0 * w6x * dw6x_dq5 - 2.0 * w6y * t169);
     let df6x_dq5: f64 = 0.51 * dac6x_dq5;
     let df6y_dq5: f64 = 0.51 * dac6y_dq5;
     let df6z_dq5: f64 = 0.51 * dac6z_dq5;
@@ -2438,23 +2553,23 @@ pub fn inverse_dynamics_derivatives(
     let didw6y_dq5: f64 = 0.013 * ddw6y_dq5;
     let didw6z_dq5: f64 = -0.0003 * ddw5y_dq5;
     let diw6x_dq5: f64 = 0.013 * dw6x_dq5;
-    let t103: f64 = -0.013 * dw6y_dq5;
-    let t104: f64 = 0.0003 * dw5y_dq5;
-    let dtau6_dq5: f64 = iw6y * dw6x_dq5 - w6x * t103
-        - (iw6x * dw6y_dq5 + w6y * diw6x_dq5) + didw6z_dq5;
-    let dn6x_dq5: f64 = didw6x_dq5 + iw6z * dw6y_dq5 - w6y * t104
-        + (iw6y * dw5y_dq5 + w6z * t103) - 0.79254 * dac6y_dq5;
+    let t170: f64 = 0.013 * t169;
+    let t171: f64 = 0.0003 * dw5y_dq5;
+    let dtau6_dq5: f64 = iw6y * dw6x_dq5 - w6x * t170 - (w6y * diw6x_dq5 - iw6x * t169)
+        + didw6z_dq5;
+    let dn6x_dq5: f64 = didw6x_dq5 - iw6z * t169 - w6y * t171
+        + (iw6y * dw5y_dq5 + w6z * t170) - 0.79254 * dac6y_dq5;
     let dn6y_dq5: f64 = didw6y_dq5 + w6z * diw6x_dq5 - iw6x * dw5y_dq5
-        - (iw6z * dw6x_dq5 - w6x * t104) + 0.79254 * dac6x_dq5;
-    let du5_12_dq5: f64 = t50 + w5x * dw5y_dq5;
-    let du5_13_dq5: f64 = t52 + ddw5y_dq5;
-    let t105: f64 = w5z * dw5y_dq5;
-    let du5_23_dq5: f64 = t105 - ddw5x_dq5;
-    let du5_32_dq5: f64 = ddw5x_dq5 + t105;
+        - (iw6z * dw6x_dq5 - w6x * t171) + 0.79254 * dac6x_dq5;
+    let du5_12_dq5: f64 = t52 + w5x * dw5y_dq5;
+    let du5_13_dq5: f64 = t54 + ddw5y_dq5;
+    let t172: f64 = w5z * dw5y_dq5;
+    let du5_23_dq5: f64 = t172 - ddw5x_dq5;
+    let du5_32_dq5: f64 = ddw5x_dq5 + t172;
     let dac5x_dq5: f64 = a5y - 0.003 * du5_12_dq5 + 0.566 * du5_13_dq5;
-    let dac5y_dq5: f64 = da5y_dq5 + 0.006 * t51 + 0.566 * du5_23_dq5;
+    let dac5y_dq5: f64 = da5y_dq5 + 0.006 * t53 + 0.566 * du5_23_dq5;
     let dac5z_dq5: f64 = -0.003 * du5_32_dq5
-        - 0.566 * (2.0 * t51 + 2.0 * w5y * dw5y_dq5);
+        - 0.566 * (2.0 * t53 + 2.0 * w5y * dw5y_dq5);
     let didw5x_dq5: f64 = 0.003 * ddw5x_dq5;
     let diw5x_dq5: f64 = 0.003 * w5y;
     let df5x_dq5: f64 = c6 * df6x_dq5 - s6 * df6y_dq5 + 0.63 * dac5x_dq5;
@@ -2462,14 +2577,14 @@ pub fn inverse_dynamics_derivatives(
     let df5z_dq5: f64 = s6 * df6x_dq5 + c6 * df6y_dq5 + 0.63 * dac5z_dq5;
     let dn5x_dq5: f64 = c6 * dn6x_dq5 - s6 * dn6y_dq5 + didw5x_dq5 + iw5z * dw5y_dq5
         - 0.00189 * dac5z_dq5 - 0.356_579_999_999_999_95 * dac5y_dq5;
-    let dn5y_dq5: f64 = w5z * diw5x_dq5 - t53 + 0.356_579_999_999_999_95 * dac5x_dq5
+    let dn5y_dq5: f64 = w5z * diw5x_dq5 - t55 + 0.356_579_999_999_999_95 * dac5x_dq5
         - dtau6_dq5;
     let dtau5_dq5: f64 = s6 * dn6x_dq5 + c6 * dn6y_dq5 + 0.00189 * dac5x_dq5
         - (iw5x * dw5y_dq5 + w5y * diw5x_dq5);
-    let df4x_dq5: f64 = c5 * df5x_dq5 - t56 - (t57 + s5 * df5y_dq5);
-    let dtau3_dq5: f64 = -(t54 + s5 * df5x_dq5 + t55 + c5 * df5y_dq5);
-    let dn4x_dq5: f64 = c5 * dn5x_dq5 - t60 - (t61 + s5 * dn5y_dq5);
-    let dtau4_dq5: f64 = -(t58 + s5 * dn5x_dq5 + t59 + c5 * dn5y_dq5);
+    let df4x_dq5: f64 = c5 * df5x_dq5 - t58 - (t59 + s5 * df5y_dq5);
+    let dtau3_dq5: f64 = -(t56 + s5 * df5x_dq5 + t57 + c5 * df5y_dq5);
+    let dn4x_dq5: f64 = c5 * dn5x_dq5 - t62 - (t63 + s5 * dn5y_dq5);
+    let dtau4_dq5: f64 = -(t60 + s5 * dn5x_dq5 + t61 + c5 * dn5y_dq5);
     let df3x_dq5: f64 = c4 * df4x_dq5 - s4 * df5z_dq5;
     let df3y_dq5: f64 = s4 * df4x_dq5 + c4 * df5z_dq5;
     let dn3x_dq5: f64 = c4 * dn4x_dq5 - s4 * dtau5_dq5;
@@ -2479,11 +2594,11 @@ pub fn inverse_dynamics_derivatives(
     let dn2x_dq5: f64 = dn3y_dq5 + q[2] * df3x_dq5 + 0.154 * dtau3_dq5;
     let dn2y_dq5: f64 = 0.154 * df3y_dq5 - dn3z_dq5;
     let dtau1_dq5: f64 = -(s2 * dn2x_dq5 + c2 * dn2y_dq5);
-    let dw6y_dq6: f64 = -t30 - t31;
-    let da6y_dq6: f64 = -t35 - t36;
-    let ddw6x_dq6: f64 = t34 + qd[5] * dw6y_dq6;
-    let ddw6y_dq6: f64 = -t32 - t33 - t37;
-    let du6_13_dq6: f64 = t38 + ddw6y_dq6;
+    let dw6y_dq6: f64 = -t32 - t33;
+    let da6y_dq6: f64 = -t37 - t38;
+    let ddw6x_dq6: f64 = t36 + qd[5] * dw6y_dq6;
+    let ddw6y_dq6: f64 = -t34 - t35 - t39;
+    let du6_13_dq6: f64 = t40 + ddw6y_dq6;
     let du6_23_dq6: f64 = w6z * dw6y_dq6 - ddw6x_dq6;
     let dac6x_dq6: f64 = a6y + 1.554 * du6_13_dq6;
     let dac6y_dq6: f64 = da6y_dq6 + 1.554 * du6_23_dq6;
@@ -2493,15 +2608,15 @@ pub fn inverse_dynamics_derivatives(
     let didw6x_dq6: f64 = 0.013 * ddw6x_dq6;
     let didw6y_dq6: f64 = 0.013 * ddw6y_dq6;
     let diw6y_dq6: f64 = 0.013 * dw6y_dq6;
-    let t106: f64 = w6y * iw6y;
-    let dtau6_dq6: f64 = t106 + w6x * diw6y_dq6 - (t106 + iw6x * dw6y_dq6);
+    let t173: f64 = w6y * iw6y;
+    let dtau6_dq6: f64 = t173 + w6x * diw6y_dq6 - (t173 + iw6x * dw6y_dq6);
     let dn6x_dq6: f64 = didw6x_dq6 + iw6z * dw6y_dq6 - w6z * diw6y_dq6
         - 0.79254 * dac6y_dq6;
-    let dn6y_dq6: f64 = didw6y_dq6 + t40 - t39 + 0.79254 * dac6x_dq6;
-    let df5x_dq6: f64 = c6 * df6x_dq6 - t43 - (t44 + s6 * df6y_dq6);
-    let df5z_dq6: f64 = t41 + s6 * df6x_dq6 + t42 + c6 * df6y_dq6;
-    let dn5x_dq6: f64 = c6 * dn6x_dq6 - t47 - (t48 + s6 * dn6y_dq6);
-    let dtau5_dq6: f64 = t45 + s6 * dn6x_dq6 + t46 + c6 * dn6y_dq6;
+    let dn6y_dq6: f64 = didw6y_dq6 + t42 - t41 + 0.79254 * dac6x_dq6;
+    let df5x_dq6: f64 = c6 * df6x_dq6 - t45 - (t46 + s6 * df6y_dq6);
+    let df5z_dq6: f64 = t43 + s6 * df6x_dq6 + t44 + c6 * df6y_dq6;
+    let dn5x_dq6: f64 = c6 * dn6x_dq6 - t49 - (t50 + s6 * dn6y_dq6);
+    let dtau5_dq6: f64 = t47 + s6 * dn6x_dq6 + t48 + c6 * dn6y_dq6;
     let df4x_dq6: f64 = c5 * df5x_dq6 - s5 * df5y_dq6;
     let dtau3_dq6: f64 = -(s5 * df5x_dq6 + c5 * df5y_dq6);
     let dn4x_dq6: f64 = c5 * dn5x_dq6 + s5 * dtau6_dq6;
@@ -2515,387 +2630,169 @@ pub fn inverse_dynamics_derivatives(
     let dn2x_dq6: f64 = dn3y_dq6 + q[2] * df3x_dq6 + 0.154 * dtau3_dq6;
     let dn2y_dq6: f64 = 0.154 * df3y_dq6 - dn3z_dq6;
     let dtau1_dq6: f64 = -(s2 * dn2x_dq6 + c2 * dn2y_dq6);
-    let t107: f64 = c2 * qd[1];
-    let ddw2y_dqd1: f64 = s2 * qd[1];
-    let t108: f64 = s2 * ddw2y_dqd2;
-    let t109: f64 = 2.0 * t108;
-    let t110: f64 = s2 * w3z + c2 * ddw2y_dqd2;
-    let t111: f64 = t109 + 2.0 * c2 * w3z;
-    let da3y_dqd1: f64 = -q[2] * t110;
-    let da3z_dqd1: f64 = -q[2] * t109;
-    let da3x_dqd1: f64 = 0.154 * t111 - q[2] * 2.0 * t107 - s2 * da3y_dqd2;
-    let t112: f64 = -0.0203 * t111;
-    let t113: f64 = da3x_dqd1 + t112;
-    let t114: f64 = s2 * s4;
-    let t115: f64 = s2 * c4;
-    let da4x_dqd1: f64 = c4 * t113 + s4 * da3y_dqd1;
-    let da4y_dqd1: f64 = c4 * da3y_dqd1 - s4 * t113;
-    let ddw4x_dqd1: f64 = -s4 * t107 - qd[3] * t115;
-    let ddw4y_dqd1: f64 = qd[3] * t114 - c4 * t107;
-    let dw5x_dqd1: f64 = -c5 * t114 - c2 * s5;
-    let dw5y_dqd1: f64 = s5 * t114 - c2 * c5;
-    let da5x_dqd1: f64 = c5 * da4x_dqd1 - s5 * da3z_dqd1;
-    let da5y_dqd1: f64 = -s5 * da4x_dqd1 - c5 * da3z_dqd1;
-    let ddw5x_dqd1: f64 = c5 * ddw4x_dqd1 + s5 * ddw2y_dqd1 + qd[4] * dw5y_dqd1;
-    let ddw5y_dqd1: f64 = c5 * ddw2y_dqd1 - s5 * ddw4x_dqd1 - qd[4] * dw5x_dqd1;
-    let dw6x_dqd1: f64 = c6 * dw5x_dqd1 - s6 * t115;
-    let dw6y_dqd1: f64 = -s6 * dw5x_dqd1 - c6 * t115;
-    let da6x_dqd1: f64 = c6 * da5x_dqd1 + s6 * da4y_dqd1;
-    let da6y_dqd1: f64 = c6 * da4y_dqd1 - s6 * da5x_dqd1;
-    let ddw6x_dqd1: f64 = c6 * ddw5x_dqd1 + s6 * ddw4y_dqd1 + qd[5] * dw6y_dqd1;
-    let ddw6y_dqd1: f64 = c6 * ddw4y_dqd1 - s6 * ddw5x_dqd1 - qd[5] * dw6x_dqd1;
-    let du6_13_dqd1: f64 = ddw6y_dqd1 + w6z * dw6x_dqd1 - w6x * dw5y_dqd1;
-    let du6_23_dqd1: f64 = w6z * dw6y_dqd1 - w6y * dw5y_dqd1 - ddw6x_dqd1;
-    let dac6x_dqd1: f64 = da6x_dqd1 + 1.554 * du6_13_dqd1;
-    let dac6y_dqd1: f64 = da6y_dqd1 + 1.554 * du6_23_dqd1;
-    let dac6z_dqd1: f64 = -da5y_dqd1
-        - 1.554 * (2.0 * w6x * dw6x_dqd1 + 2.0 * w6y * dw6y_dqd1);
-    let df6x_dqd1: f64 = 0.51 * dac6x_dqd1;
-    let df6y_dqd1: f64 = 0.51 * dac6y_dqd1;
-    let df6z_dqd1: f64 = 0.51 * dac6z_dqd1;
-    let didw6x_dqd1: f64 = 0.013 * ddw6x_dqd1;
-    let didw6y_dqd1: f64 = 0.013 * ddw6y_dqd1;
-    let didw6z_dqd1: f64 = -0.0003 * ddw5y_dqd1;
-    let diw6x_dqd1: f64 = 0.013 * dw6x_dqd1;
-    let diw6y_dqd1: f64 = 0.013 * dw6y_dqd1;
-    let t116: f64 = 0.0003 * dw5y_dqd1;
-    let dtau6_dqd1: f64 = iw6y * dw6x_dqd1 + w6x * diw6y_dqd1
-        - (iw6x * dw6y_dqd1 + w6y * diw6x_dqd1) + didw6z_dqd1;
-    let dn6x_dqd1: f64 = didw6x_dqd1 + iw6z * dw6y_dqd1 - w6y * t116
-        - (w6z * diw6y_dqd1 - iw6y * dw5y_dqd1) - 0.79254 * dac6y_dqd1;
-    let dn6y_dqd1: f64 = didw6y_dqd1 + w6z * diw6x_dqd1 - iw6x * dw5y_dqd1
-        - (iw6z * dw6x_dqd1 - w6x * t116) + 0.79254 * dac6x_dqd1;
-    let t117: f64 = 2.0 * w5x * dw5x_dqd1;
-    let du5_12_dqd1: f64 = w5y * dw5x_dqd1 + w5x * dw5y_dqd1 - ddw4y_dqd1;
-    let du5_13_dqd1: f64 = ddw5y_dqd1 + w5z * dw5x_dqd1 - w5x * t115;
-    let t118: f64 = w5z * dw5y_dqd1 - w5y * t115;
-    let du5_23_dqd1: f64 = t118 - ddw5x_dqd1;
-    let du5_32_dqd1: f64 = ddw5x_dqd1 + t118;
-    let dac5x_dqd1: f64 = da5x_dqd1 - 0.003 * du5_12_dqd1 + 0.566 * du5_13_dqd1;
-    let dac5y_dqd1: f64 = da5y_dqd1 + 0.003 * (t117 - 2.0 * w5z * t115)
-        + 0.566 * du5_23_dqd1;
-    let dac5z_dqd1: f64 = da4y_dqd1 - 0.003 * du5_32_dqd1
-        - 0.566 * (t117 + 2.0 * w5y * dw5y_dqd1);
-    let didw5x_dqd1: f64 = 0.003 * ddw5x_dqd1;
-    let didw5z_dqd1: f64 = 0.0004 * ddw4y_dqd1;
-    let diw5x_dqd1: f64 = 0.003 * dw5x_dqd1;
-    let t119: f64 = 0.0004 * t115;
-    let df5x_dqd1: f64 = c6 * df6x_dqd1 - s6 * df6y_dqd1 + 0.63 * dac5x_dqd1;
-    let df5y_dqd1: f64 = 0.63 * dac5y_dqd1 - df6z_dqd1;
-    let df5z_dqd1: f64 = s6 * df6x_dqd1 + c6 * df6y_dqd1 + 0.63 * dac5z_dqd1;
-    let dn5x_dqd1: f64 = c6 * dn6x_dqd1 - s6 * dn6y_dqd1 + didw5x_dqd1 + iw5z * dw5y_dqd1
-        - w5y * t119 - 0.00189 * dac5z_dqd1 - 0.356_579_999_999_999_95 * dac5y_dqd1;
-    let dn5y_dqd1: f64 = w5z * diw5x_dqd1 - iw5x * t115 - (iw5z * dw5x_dqd1 - w5x * t119)
-        + 0.356_579_999_999_999_95 * dac5x_dqd1 - dtau6_dqd1;
-    let dtau5_dqd1: f64 = s6 * dn6x_dqd1 + c6 * dn6y_dqd1 + didw5z_dqd1
-        - (iw5x * dw5y_dqd1 + w5y * diw5x_dqd1) + 0.00189 * dac5x_dqd1;
-    let t120: f64 = -2.0 * w4x * t114;
-    let du4_12_dqd1: f64 = ddw2y_dqd1 - w4y * t114 - w4x * t115;
-    let du4_13_dqd1: f64 = ddw4y_dqd1 + c2 * w4x - w4z * t114;
-    let t121: f64 = c2 * w4y - w4z * t115;
-    let du4_23_dqd1: f64 = t121 - ddw4x_dqd1;
-    let du4_32_dqd1: f64 = ddw4x_dqd1 + t121;
-    let dac4x_dqd1: f64 = da4x_dqd1 - 0.054 * du4_12_dqd1 - 0.092 * du4_13_dqd1;
-    let dac4y_dqd1: f64 = da4y_dqd1 + 0.054 * (t120 + 2.0 * c2 * w4z)
-        - 0.092 * du4_23_dqd1;
-    let dac4z_dqd1: f64 = da3z_dqd1 + 0.092 * (t120 - 2.0 * w4y * t115)
-        - 0.054 * du4_32_dqd1;
-    let didw4x_dqd1: f64 = 0.002 * ddw4x_dqd1;
-    let didw4y_dqd1: f64 = 0.001 * ddw4y_dqd1;
-    let didw4z_dqd1: f64 = -0.001 * ddw2y_dqd1;
-    let t122: f64 = 0.002 * t114;
-    let t123: f64 = 0.001 * t115;
-    let diw4z_dqd1: f64 = 0.001 * c2;
-    let df4x_dqd1: f64 = c5 * df5x_dqd1 - s5 * df5y_dqd1 + 1.08 * dac4x_dqd1;
-    let df4y_dqd1: f64 = df5z_dqd1 + 1.08 * dac4y_dqd1;
-    let df4z_dqd1: f64 = 1.08 * dac4z_dqd1 - (s5 * df5x_dqd1 + c5 * df5y_dqd1);
-    let dn4x_dqd1: f64 = c5 * dn5x_dqd1 - s5 * dn5y_dqd1 + didw4x_dqd1 + w4y * diw4z_dqd1
-        - iw4z * t115 - (c2 * iw4y - w4z * t123) + 0.09936 * dac4y_dqd1
-        - 0.058_320_000_000_000_004 * dac4z_dqd1;
-    let dn4y_dqd1: f64 = dtau5_dqd1 + didw4y_dqd1 + c2 * iw4x - w4z * t122
-        - (w4x * diw4z_dqd1 - iw4z * t114) - 0.09936 * dac4x_dqd1;
-    let dtau4_dqd1: f64 = -iw4y * t114 - w4x * t123 + (iw4x * t115 + w4y * t122)
-        + didw4z_dqd1 + 0.058_320_000_000_000_004 * dac4x_dqd1
-        - (s5 * dn5x_dqd1 + c5 * dn5y_dqd1);
-    let t124: f64 = s4 * df4x_dqd1 + c4 * df4y_dqd1;
-    let dac3x_dqd1: f64 = da3x_dqd1 + t112 + 12.894 * t107;
-    let dac3y_dqd1: f64 = da3y_dqd1 + 6.447 * t110;
-    let dac3z_dqd1: f64 = da3z_dqd1 + 12.894 * t108;
-    let didw3y_dqd1: f64 = -2.51 * t107;
-    let didw3z_dqd1: f64 = -0.006 * ddw2y_dqd1;
-    let t125: f64 = 2.51 * s2;
-    let diw3z_dqd1: f64 = 0.006 * c2;
-    let df3x_dqd1: f64 = c4 * df4x_dqd1 - s4 * df4y_dqd1 + 4.25 * dac3x_dqd1;
-    let df3y_dqd1: f64 = t124 + 4.25 * dac3y_dqd1;
-    let dtau3_dqd1: f64 = df4z_dqd1 + 4.25 * dac3z_dqd1;
-    let dn3x_dqd1: f64 = c4 * dn4x_dqd1 - s4 * dn4y_dqd1 + c2 * t75 + w3z * t125
-        - (s2 * iw3z + ddw2y_dqd2 * diw3z_dqd1) + 27.39975 * dac3y_dqd1;
-    let dn3y_dqd1: f64 = s4 * dn4x_dqd1 + c4 * dn4y_dqd1 - 0.0203 * df4z_dqd1
-        + qd[1] * diw3z_dqd1 - c2 * t74 + didw3y_dqd1 - 27.39975 * dac3x_dqd1
-        - 0.086_274_999_999_999_99 * dac3z_dqd1;
-    let dn3z_dqd1: f64 = dtau4_dqd1 + 0.0203 * t124 + qd[1] * t125 - s2 * t74
-        + didw3z_dqd1 + 0.086_274_999_999_999_99 * dac3y_dqd1;
-    let didw2x_dqd1: f64 = -0.108 * t107;
-    let didw2y_dqd1: f64 = 0.1 * ddw2y_dqd1;
-    let t126: f64 = 0.108 * s2;
-    let t127: f64 = 0.1 * c2;
-    let dn2x_dqd1: f64 = dn3y_dqd1 + q[2] * df3x_dqd1 + 0.154 * dtau3_dqd1 + qd[1] * t127
-        - c2 * iw2z + didw2x_dqd1;
-    let dn2y_dqd1: f64 = 0.154 * df3y_dqd1 - dn3z_dqd1 + didw2y_dqd1 + s2 * iw2z
-        - qd[1] * t126;
-    let dtau2_dqd1: f64 = s2 * t79 + ddw2y_dqd2 * t127 - (c2 * t78 + w3z * t126)
-        - (dn3x_dqd1 - q[2] * df3y_dqd1);
-    let dtau1_dqd1: f64 = -(s2 * dn2x_dqd1 + c2 * dn2y_dqd1);
-    let da3y_dqd3: f64 = 2.0 * qd[1];
-    let da3x_dqd2: f64 = -q[2] * 2.0 * w3z;
-    let da3z_dqd2: f64 = -q[2] * da3y_dqd3;
-    let da4x_dqd2: f64 = c4 * da3x_dqd2 + s4 * da3y_dqd2;
-    let da4y_dqd2: f64 = c4 * da3y_dqd2 - s4 * da3x_dqd2;
-    let ddw4x_dqd2: f64 = dw4x_dq2 + s4 * qd[3];
-    let ddw4y_dqd2: f64 = dw4y_dq2 + c4 * qd[3];
-    let t128: f64 = c4 * c5;
-    let dw5y_dqd2: f64 = c4 * s5;
-    let da5x_dqd2: f64 = c5 * da4x_dqd2 - s5 * da3z_dqd2;
-    let da5y_dqd2: f64 = -s5 * da4x_dqd2 - c5 * da3z_dqd2;
-    let ddw5x_dqd2: f64 = t85 + c5 * ddw4x_dqd2 + qd[4] * dw5y_dqd2;
-    let ddw5y_dqd2: f64 = t86 - s5 * ddw4x_dqd2 + qd[4] * t128;
-    let dw6x_dqd2: f64 = s4 * s6 - c6 * t128;
-    let dw6y_dqd2: f64 = s6 * t128 + s4 * c6;
-    let da6x_dqd2: f64 = c6 * da5x_dqd2 + s6 * da4y_dqd2;
-    let da6y_dqd2: f64 = c6 * da4y_dqd2 - s6 * da5x_dqd2;
-    let ddw6x_dqd2: f64 = c6 * ddw5x_dqd2 + s6 * ddw4y_dqd2 + qd[5] * dw6y_dqd2;
-    let ddw6y_dqd2: f64 = c6 * ddw4y_dqd2 - s6 * ddw5x_dqd2 - qd[5] * dw6x_dqd2;
-    let du6_13_dqd2: f64 = ddw6y_dqd2 + w6z * dw6x_dqd2 - w6x * dw5y_dqd2;
-    let du6_23_dqd2: f64 = w6z * dw6y_dqd2 - w6y * dw5y_dqd2 - ddw6x_dqd2;
-    let dac6x_dqd2: f64 = da6x_dqd2 + 1.554 * du6_13_dqd2;
-    let dac6y_dqd2: f64 = da6y_dqd2 + 1.554 * du6_23_dqd2;
-    let dac6z_dqd2: f64 = -da5y_dqd2
-        - 1.554 * (2.0 * w6x * dw6x_dqd2 + 2.0 * w6y * dw6y_dqd2);
-    let df6x_dqd2: f64 = 0.51 * dac6x_dqd2;
-    let df6y_dqd2: f64 = 0.51 * dac6y_dqd2;
-    let df6z_dqd2: f64 = 0.51 * dac6z_dqd2;
-    let didw6x_dqd2: f64 = 0.013 * ddw6x_dqd2;
-    let didw6y_dqd2: f64 = 0.013 * ddw6y_dqd2;
-    let didw6z_dqd2: f64 = -0.0003 * ddw5y_dqd2;
-    let diw6x_dqd2: f64 = 0.013 * dw6x_dqd2;
-    let diw6y_dqd2: f64 = 0.013 * dw6y_dqd2;
-    let t129: f64 = 0.0003 * dw5y_dqd2;
-    let dtau6_dqd2: f64 = iw6y * dw6x_dqd2 + w6x * diw6y_dqd2
-        - (iw6x * dw6y_dqd2 + w6y * diw6x_dqd2) + didw6z_dqd2;
-    let dn6x_dqd2: f64 = didw6x_dqd2 + iw6z * dw6y_dqd2 - w6y * t129
-        - (w6z * diw6y_dqd2 - iw6y * dw5y_dqd2) - 0.79254 * dac6y_dqd2;
-    let dn6y_dqd2: f64 = didw6y_dqd2 + w6z * diw6x_dqd2 - iw6x * dw5y_dqd2
-        - (iw6z * dw6x_dqd2 - w6x * t129) + 0.79254 * dac6x_dqd2;
-    let t130: f64 = -2.0 * w5x * t128;
-    let du5_12_dqd2: f64 = w5x * dw5y_dqd2 - w5y * t128 - ddw4y_dqd2;
-    let du5_13_dqd2: f64 = ddw5y_dqd2 + s4 * w5x - w5z * t128;
-    let t131: f64 = w5z * dw5y_dqd2 + s4 * w5y;
-    let du5_23_dqd2: f64 = t131 - ddw5x_dqd2;
-    let du5_32_dqd2: f64 = ddw5x_dqd2 + t131;
-    let dac5x_dqd2: f64 = da5x_dqd2 - 0.003 * du5_12_dqd2 + 0.566 * du5_13_dqd2;
-    let dac5y_dqd2: f64 = da5y_dqd2 + 0.003 * (t130 + 2.0 * s4 * w5z)
-        + 0.566 * du5_23_dqd2;
-    let dac5z_dqd2: f64 = da4y_dqd2 - 0.003 * du5_32_dqd2
-        - 0.566 * (t130 + 2.0 * w5y * dw5y_dqd2);
-    let didw5x_dqd2: f64 = 0.003 * ddw5x_dqd2;
-    let didw5z_dqd2: f64 = 0.0004 * ddw4y_dqd2;
-    let t132: f64 = 0.003 * t128;
-    let diw5z_dqd2: f64 = 0.0004 * s4;
-    let df5x_dqd2: f64 = c6 * df6x_dqd2 - s6 * df6y_dqd2 + 0.63 * dac5x_dqd2;
-    let df5y_dqd2: f64 = 0.63 * dac5y_dqd2 - df6z_dqd2;
-    let df5z_dqd2: f64 = s6 * df6x_dqd2 + c6 * df6y_dqd2 + 0.63 * dac5z_dqd2;
-    let dn5x_dqd2: f64 = c6 * dn6x_dqd2 - s6 * dn6y_dqd2 + didw5x_dqd2 + iw5z * dw5y_dqd2
-        + w5y * diw5z_dqd2 - 0.00189 * dac5z_dqd2
-        - 0.356_579_999_999_999_95 * dac5y_dqd2;
-    let dn5y_dqd2: f64 = s4 * iw5x - w5z * t132 - (w5x * diw5z_dqd2 - iw5z * t128)
-        + 0.356_579_999_999_999_95 * dac5x_dqd2 - dtau6_dqd2;
-    let dtau5_dqd2: f64 = s6 * dn6x_dqd2 + c6 * dn6y_dqd2 + didw5z_dqd2
-        - (iw5x * dw5y_dqd2 - w5y * t132) + 0.00189 * dac5x_dqd2;
-    let t133: f64 = c4 * w4x;
-    let du4_12_dqd2: f64 = ddw2y_dqd2 + s4 * w4x - c4 * w4y;
-    let du4_13_dqd2: f64 = ddw4y_dqd2 - c4 * w4z;
-    let t134: f64 = s4 * w4z;
-    let du4_23_dqd2: f64 = t134 - ddw4x_dqd2;
-    let du4_32_dqd2: f64 = ddw4x_dqd2 + t134;
-    let dac4x_dqd2: f64 = da4x_dqd2 - 0.054 * du4_12_dqd2 - 0.092 * du4_13_dqd2;
-    let dac4y_dqd2: f64 = da4y_dqd2 - 0.108 * t133 - 0.092 * du4_23_dqd2;
-    let dac4z_dqd2: f64 = da3z_dqd2 + 0.092 * (2.0 * s4 * w4y - 2.0 * t133)
-        - 0.054 * du4_32_dqd2;
-    let didw4x_dqd2: f64 = 0.002 * ddw4x_dqd2;
-    let didw4y_dqd2: f64 = 0.001 * ddw4y_dqd2;
-    let t135: f64 = 0.002 * c4;
-    let diw4y_dqd2: f64 = 0.001 * s4;
-    let df4x_dqd2: f64 = c5 * df5x_dqd2 - s5 * df5y_dqd2 + 1.08 * dac4x_dqd2;
-    let df4y_dqd2: f64 = df5z_dqd2 + 1.08 * dac4y_dqd2;
-    let df4z_dqd2: f64 = 1.08 * dac4z_dqd2 - (s5 * df5x_dqd2 + c5 * df5y_dqd2);
-    let dn4x_dqd2: f64 = c5 * dn5x_dqd2 - s5 * dn5y_dqd2 + didw4x_dqd2 + s4 * iw4z
-        - w4z * diw4y_dqd2 + 0.09936 * dac4y_dqd2
-        - 0.058_320_000_000_000_004 * dac4z_dqd2;
-    let dn4y_dqd2: f64 = dtau5_dqd2 + didw4y_dqd2 + c4 * iw4z - w4z * t135
-        - 0.09936 * dac4x_dqd2;
-    let dtau4_dqd2: f64 = w4x * diw4y_dqd2 - c4 * iw4y - (s4 * iw4x - w4y * t135)
-        + diw4z_dq2 + 0.058_320_000_000_000_004 * dac4x_dqd2
-        - (s5 * dn5x_dqd2 + c5 * dn5y_dqd2);
-    let t136: f64 = s4 * df4x_dqd2 + c4 * df4y_dqd2;
-    let dac3x_dqd2: f64 = da3x_dqd2 + 12.894 * w3z;
-    let dac3z_dqd2: f64 = da3z_dqd2 + 12.894 * qd[1];
-    let df3x_dqd2: f64 = c4 * df4x_dqd2 - s4 * df4y_dqd2 + 4.25 * dac3x_dqd2;
-    let df3y_dqd2: f64 = t136 + 8.5 * qd[2];
-    let dtau3_dqd2: f64 = df4z_dqd2 + 4.25 * dac3z_dqd2;
-    let dn3x_dqd2: f64 = c4 * dn4x_dqd2 - s4 * dn4y_dqd2 + 54.7995 * qd[2];
-    let dn3y_dqd2: f64 = s4 * dn4x_dqd2 + c4 * dn4y_dqd2 - 0.0203 * df4z_dqd2
-        - 27.39975 * dac3x_dqd2 - 0.086_274_999_999_999_99 * dac3z_dqd2
-        - 5.013_999_999_999_999 * w3z;
-    let dn3z_dqd2: f64 = dtau4_dqd2 + 0.0203 * t136 + diw3z_dq2
-        + 0.172_549_999_999_999_98 * qd[2];
-    let dtau2_dqd2: f64 = -(dn3x_dqd2 - q[2] * df3y_dqd2);
-    let dn2x_dqd2: f64 = dn3y_dqd2 + q[2] * df3x_dqd2 + 0.154 * dtau3_dqd2
-        - 0.025_999_999_999_999_995 * w3z;
-    let dn2y_dqd2: f64 = 0.154 * df3y_dqd2 - dn3z_dqd2
-        + 0.010_000_000_000_000_009 * ddw2y_dqd2;
-    let dtau1_dqd2: f64 = -(s2 * dn2x_dqd2 + c2 * dn2y_dqd2);
-    let t137: f64 = 2.0 * ddw2y_dqd2;
-    let da4x_dqd3: f64 = s4 * da3y_dqd3 - c4 * t137;
-    let da4y_dqd3: f64 = s4 * t137 + c4 * da3y_dqd3;
-    let da5x_dqd3: f64 = c5 * da4x_dqd3;
-    let da6z_dqd3: f64 = s5 * da4x_dqd3;
-    let da6x_dqd3: f64 = c6 * da5x_dqd3 + s6 * da4y_dqd3;
-    let da6y_dqd3: f64 = c6 * da4y_dqd3 - s6 * da5x_dqd3;
-    let df6x_dqd3: f64 = 0.51 * da6x_dqd3;
-    let df6y_dqd3: f64 = 0.51 * da6y_dqd3;
-    let t138: f64 = 0.79254 * da6y_dqd3;
-    let dn6y_dqd3: f64 = 0.79254 * da6x_dqd3;
-    let dn5y_dqd3: f64 = 0.356_579_999_999_999_95 * da5x_dqd3;
-    let df5x_dqd3: f64 = c6 * df6x_dqd3 - s6 * df6y_dqd3 + 0.63 * da5x_dqd3;
-    let t139: f64 = 1.140_000_000_000_000_1 * da6z_dqd3;
-    let df5z_dqd3: f64 = s6 * df6x_dqd3 + c6 * df6y_dqd3 + 0.63 * da4y_dqd3;
-    let dn5x_dqd3: f64 = -c6 * t138 - s6 * dn6y_dqd3
-        + 0.356_579_999_999_999_95 * da6z_dqd3 - 0.00189 * da4y_dqd3;
-    let dtau5_dqd3: f64 = c6 * dn6y_dqd3 - s6 * t138 + 0.00189 * da5x_dqd3;
-    let dtau3_dqd3: f64 = -(s5 * df5x_dqd3 - c5 * t139);
-    let df4x_dqd3: f64 = c5 * df5x_dqd3 + s5 * t139 + 1.08 * da4x_dqd3;
-    let df4y_dqd3: f64 = df5z_dqd3 + 1.08 * da4y_dqd3;
-    let dn4x_dqd3: f64 = c5 * dn5x_dqd3 - s5 * dn5y_dqd3 + 0.09936 * da4y_dqd3;
-    let dn4y_dqd3: f64 = dtau5_dqd3 - 0.09936 * da4x_dqd3;
-    let dtau4_dqd3: f64 = 0.058_320_000_000_000_004 * da4x_dqd3
-        - (s5 * dn5x_dqd3 + c5 * dn5y_dqd3);
-    let t140: f64 = s4 * df4x_dqd3 + c4 * df4y_dqd3;
-    let df3x_dqd3: f64 = c4 * df4x_dqd3 - s4 * df4y_dqd3 - 8.5 * ddw2y_dqd2;
-    let df3y_dqd3: f64 = t140 + 8.5 * qd[1];
-    let dn3x_dqd3: f64 = c4 * dn4x_dqd3 - s4 * dn4y_dqd3 + 54.7995 * qd[1];
-    let dn3y_dqd3: f64 = s4 * dn4x_dqd3 + c4 * dn4y_dqd3 - 0.0203 * dtau3_dqd3
-        + 54.7995 * ddw2y_dqd2;
-    let dn3z_dqd3: f64 = dtau4_dqd3 + 0.0203 * t140 + 0.172_549_999_999_999_98 * qd[1];
-    let dtau2_dqd3: f64 = -(dn3x_dqd3 - q[2] * df3y_dqd3);
-    let dn2x_dqd3: f64 = dn3y_dqd3 + q[2] * df3x_dqd3 + 0.154 * dtau3_dqd3;
-    let dn2y_dqd3: f64 = 0.154 * df3y_dqd3 - dn3z_dqd3;
-    let dtau1_dqd3: f64 = -(s2 * dn2x_dqd3 + c2 * dn2y_dqd3);
-    let ddw5x_dqd4: f64 = dw5x_dq4 - c5 * qd[4];
-    let ddw5y_dqd4: f64 = s5 * qd[4] - dw6z_dq4;
-    let t141: f64 = s5 * c6;
-    let dw6y_dqd4: f64 = s5 * s6;
-    let ddw6x_dqd4: f64 = c6 * ddw5x_dqd4 - s6 * w4x + qd[5] * dw6y_dqd4;
-    let ddw6y_dqd4: f64 = -s6 * ddw5x_dqd4 - c6 * w4x + qd[5] * t141;
-    let du6_13_dqd4: f64 = ddw6y_dqd4 + c5 * w6x - w6z * t141;
-    let du6_23_dqd4: f64 = w6z * dw6y_dqd4 + c5 * w6y - ddw6x_dqd4;
-    let df6x_dqd4: f64 = 0.79254 * du6_13_dqd4;
-    let df6y_dqd4: f64 = 0.79254 * du6_23_dqd4;
-    let didw6x_dqd4: f64 = 0.013 * ddw6x_dqd4;
-    let didw6y_dqd4: f64 = 0.013 * ddw6y_dqd4;
-    let didw6z_dqd4: f64 = -0.0003 * ddw5y_dqd4;
-    let t142: f64 = 0.013 * t141;
-    let diw6y_dqd4: f64 = 0.013 * dw6y_dqd4;
-    let diw6z_dqd4: f64 = 0.0003 * c5;
-    let dtau6_dqd4: f64 = w6x * diw6y_dqd4 - iw6y * t141
-        - (iw6x * dw6y_dqd4 - w6y * t142) + didw6z_dqd4;
-    let dn6x_dqd4: f64 = didw6x_dqd4 + iw6z * dw6y_dqd4 + w6y * diw6z_dqd4
-        - (c5 * iw6y + w6z * diw6y_dqd4) - 1.231_607_16 * du6_23_dqd4;
-    let dn6y_dqd4: f64 = didw6y_dqd4 + c5 * iw6x - w6z * t142
-        - (w6x * diw6z_dqd4 - iw6z * t141) + 1.231_607_16 * du6_13_dqd4;
-    let t143: f64 = s5 * w5x;
-    let du5_12_dqd4: f64 = w4x - s5 * w5y - c5 * w5x;
-    let du5_13_dqd4: f64 = ddw5y_dqd4 - s5 * w5z;
-    let t144: f64 = -c5 * w5z;
-    let du5_23_dqd4: f64 = t144 - ddw5x_dqd4;
-    let du5_32_dqd4: f64 = ddw5x_dqd4 + t144;
-    let dac5x_dqd4: f64 = 0.566 * du5_13_dqd4 - 0.003 * du5_12_dqd4;
-    let dac5y_dqd4: f64 = 0.566 * du5_23_dqd4 - 0.006 * t143;
-    let dac5z_dqd4: f64 = -0.003 * du5_32_dqd4 - 0.566 * (-2.0 * t143 - 2.0 * c5 * w5y);
-    let didw5x_dqd4: f64 = 0.003 * ddw5x_dqd4;
-    let didw5z_dqd4: f64 = -0.0004 * w4x;
-    let t145: f64 = 0.003 * s5;
-    let df5x_dqd4: f64 = c6 * df6x_dqd4 - s6 * df6y_dqd4 + 0.63 * dac5x_dqd4;
-    let df5y_dqd4: f64 = 0.79254 * (2.0 * w6y * dw6y_dqd4 - 2.0 * w6x * t141)
-        + 0.63 * dac5y_dqd4;
-    let df5z_dqd4: f64 = s6 * df6x_dqd4 + c6 * df6y_dqd4 + 0.63 * dac5z_dqd4;
-    let dn5x_dqd4: f64 = c6 * dn6x_dqd4 - s6 * dn6y_dqd4 + didw5x_dqd4 - c5 * iw5z
-        - 0.00189 * dac5z_dqd4 - 0.356_579_999_999_999_95 * dac5y_dqd4;
-    let dn5y_dqd4: f64 = s5 * iw5z - w5z * t145 + 0.356_579_999_999_999_95 * dac5x_dqd4
-        - dtau6_dqd4;
-    let dtau5_dqd4: f64 = s6 * dn6x_dqd4 + c6 * dn6y_dqd4 + didw5z_dqd4
-        + (c5 * iw5x + w5y * t145) + 0.00189 * dac5x_dqd4;
-    let df4x_dqd4: f64 = c5 * df5x_dqd4 - s5 * df5y_dqd4;
-    let dtau4_dqd4: f64 = -(s5 * dn5x_dqd4 + c5 * dn5y_dqd4);
-    let df4y_dqd4: f64 = df5z_dqd4 + 0.116_640_000_000_000_01 * w4z;
-    let dtau3_dqd4: f64 = -(s5 * df5x_dqd4 + c5 * df5y_dqd4)
-        - 0.116_640_000_000_000_01 * w4y;
-    let dn4x_dqd4: f64 = c5 * dn5x_dqd4 - s5 * dn5y_dqd4 + 0.010_730_88 * w4z
-        + 0.008_298_56 * w4y;
-    let df3x_dqd4: f64 = c4 * df4x_dqd4 - s4 * df4y_dqd4;
-    let df3y_dqd4: f64 = s4 * df4x_dqd4 + c4 * df4y_dqd4;
-    let dn3x_dqd4: f64 = c4 * dn4x_dqd4 - s4 * dtau5_dqd4;
-    let dn3y_dqd4: f64 = s4 * dn4x_dqd4 + c4 * dtau5_dqd4 - 0.0203 * dtau3_dqd4;
-    let dn3z_dqd4: f64 = dtau4_dqd4 + 0.0203 * df3y_dqd4;
-    let dtau2_dqd4: f64 = -(dn3x_dqd4 - q[2] * df3y_dqd4);
-    let dn2x_dqd4: f64 = dn3y_dqd4 + q[2] * df3x_dqd4 + 0.154 * dtau3_dqd4;
-    let dn2y_dqd4: f64 = 0.154 * df3y_dqd4 - dn3z_dqd4;
-    let dtau1_dqd4: f64 = -(s2 * dn2x_dqd4 + c2 * dn2y_dqd4);
-    let ddw6x_dqd5: f64 = dw6x_dq5 + c6 * qd[5];
-    let ddw6y_dqd5: f64 = dw6y_dq5 - s6 * qd[5];
-    let du6_13_dqd5: f64 = ddw6y_dqd5 + s6 * w6z;
-    let du6_23_dqd5: f64 = c6 * w6z - ddw6x_dqd5;
-    let df6x_dqd5: f64 = 0.79254 * du6_13_dqd5;
-    let df6y_dqd5: f64 = 0.79254 * du6_23_dqd5;
-    let didw6x_dqd5: f64 = 0.013 * ddw6x_dqd5;
-    let didw6y_dqd5: f64 = 0.013 * ddw6y_dqd5;
-    let didw6z_dqd5: f64 = 0.0003 * w5x;
-    let diw6x_dqd5: f64 = 0.013 * s6;
-    let diw6y_dqd5: f64 = 0.013 * c6;
-    let dtau6_dqd5: f64 = didw6z_dqd5 + s6 * iw6y + w6x * diw6y_dqd5
-        - (c6 * iw6x + w6y * diw6x_dqd5);
-    let dn6x_dqd5: f64 = didw6x_dqd5 + c6 * iw6z - w6z * diw6y_dqd5
-        - 1.231_607_16 * du6_23_dqd5;
-    let dn6y_dqd5: f64 = didw6y_dqd5 + w6z * diw6x_dqd5 - s6 * iw6z
-        + 1.231_607_16 * du6_13_dqd5;
-    let df5x_dqd5: f64 = c6 * df6x_dqd5 - s6 * df6y_dqd5;
-    let dtau5_dqd5: f64 = s6 * dn6x_dqd5 + c6 * dn6y_dqd5;
-    let df5y_dqd5: f64 = 0.79254 * (2.0 * s6 * w6x + 2.0 * c6 * w6y) + 0.00378 * w5z;
-    let df5z_dqd5: f64 = s6 * df6x_dqd5 + c6 * df6y_dqd5 - 0.00378 * w5y;
-    let dn5x_dqd5: f64 = c6 * dn6x_dqd5 - s6 * dn6y_dqd5 + 0.003_411_34 * w5y
-        - 0.002_139_479_999_999_999_6 * w5z;
-    let dn5y_dqd5: f64 = 0.0026 * w5x - dtau6_dqd5;
-    let df4x_dqd5: f64 = c5 * df5x_dqd5 - s5 * df5y_dqd5;
-    let dtau3_dqd5: f64 = -(s5 * df5x_dqd5 + c5 * df5y_dqd5);
-    let dn4x_dqd5: f64 = c5 * dn5x_dqd5 - s5 * dn5y_dqd5;
-    let dtau4_dqd5: f64 = -(s5 * dn5x_dqd5 + c5 * dn5y_dqd5);
-    let df3x_dqd5: f64 = c4 * df4x_dqd5 - s4 * df5z_dqd5;
-    let df3y_dqd5: f64 = s4 * df4x_dqd5 + c4 * df5z_dqd5;
-    let dn3x_dqd5: f64 = c4 * dn4x_dqd5 - s4 * dtau5_dqd5;
-    let dn3y_dqd5: f64 = s4 * dn4x_dqd5 + c4 * dtau5_dqd5 - 0.0203 * dtau3_dqd5;
-    let dn3z_dqd5: f64 = dtau4_dqd5 + 0.0203 * df3y_dqd5;
-    let dtau2_dqd5: f64 = -(dn3x_dqd5 - q[2] * df3y_dqd5);
-    let dn2x_dqd5: f64 = dn3y_dqd5 + q[2] * df3x_dqd5 + 0.154 * dtau3_dqd5;
-    let dn2y_dqd5: f64 = 0.154 * df3y_dqd5 - dn3z_dqd5;
-    let dtau1_dqd5: f64 = -(s2 * dn2x_dqd5 + c2 * dn2y_dqd5);
-    let dn6x_dqd6: f64 = 0.000_299_999_999_999_999_9 * w6y;
-    let t146: f64 = 0.000_299_999_999_999_999_9 * w6x;
-    let dn5x_dqd6: f64 = c6 * dn6x_dqd6 + s6 * t146;
-    let dtau5_dqd6: f64 = s6 * dn6x_dqd6 - c6 * t146;
-    let dn4x_dqd6: f64 = c5 * dn5x_dqd6;
-    let dn2y_dqd6: f64 = s5 * dn5x_dqd6;
-    let dn3x_dqd6: f64 = c4 * dn4x_dqd6 - s4 * dtau5_dqd6;
-    let dn3y_dqd6: f64 = s4 * dn4x_dqd6 + c4 * dtau5_dqd6;
-    let dtau1_dqd6: f64 = -(s2 * dn3y_dqd6 + c2 * dn2y_dqd6);
+    let dm12_dq2: f64 = s2 * ic2_23 - c2 * ic2_13;
+    let dir2_33_dq2: f64 = -(c2 * (-s2 * ic2_11 - c2 * t133)
+        + s2 * (s2 * t133 - c2 * ic2_11))
+        - (c2 * (s2 * ic2_22 - c2 * ic2_12) - s2 * (-s2 * ic2_12 - c2 * ic2_22));
+    let dm14_dq2: f64 = s2 * n4at2y - c2 * n4at2x;
+    let dm15_dq2: f64 = s2 * n5at2y - c2 * n5at2x;
+    let dm16_dq2: f64 = -c2 * n6at3y - s2 * m46;
+    let dic2_11_dq3: f64 = 12.940_000_000_000_001 * q[2] + 2.0 * hc3z;
+    let dir2_33_dq3: f64 = c2 * s2 * hr4y - s2 * (-c2 * hr4y - s2 * dic2_11_dq3);
+    let dm13_dq4: f64 = s2 * f4at3x;
+    let dm13_dq5: f64 = s2 * f5at3x;
+    let dir4_13_dq4: f64 = -t119 - t120;
+    let dir4_11_dq4: f64 = c4 * (-t113 - t114) - t121 - (t122 + s4 * (-t116 - t117));
+    let dir4_22_dq4: f64 = t121 + t123 + t122 + t124;
+    let dir3_23_dq4: f64 = -t128 - t129;
+    let dir3_13_dq4: f64 = -(c4 * t110 - t125 - (s4 * t112 + t126) - t134);
+    let dic3_33_dq4: f64 = 0.0406 * f4at3x;
+    let dic3_22_dq4: f64 = dir4_22_dq4 + dic3_33_dq4;
+    let dic2_11_dq4: f64 = dic3_22_dq4 - 0.308 * f4at3x;
+    let dic2_13_dq4: f64 = dir3_13_dq4 - t136;
+    let dic2_23_dq4: f64 = dir3_23_dq4 - t135;
+    let dm12_dq4: f64 = -s2 * dic2_13_dq4 - c2 * dic2_23_dq4;
+    let dir2_33_dq4: f64 = -s2 * (-s2 * dic2_11_dq4 - c2 * (t137 - t127))
+        - c2 * (c2 * 0.267_399_999_999_999_97 * f4at3x - s2 * m24);
+    let df4at3x_dq4: f64 = df5at3x_dq5 + t108;
+    let dn4at2x_dq4: f64 = ir4_13 + q[2] * df4at3x_dq4;
+    let dn4at2y_dq4: f64 = 0.133_699_999_999_999_99 * f4at3x;
+    let dm24_dq4: f64 = t135 - dir4_13_dq4;
+    let dm14_dq4: f64 = -s2 * dn4at2x_dq4 - c2 * dn4at2y_dq4;
+    let dn5at3x_dq4: f64 = -t116 - t138;
+    let dn5at3z_dq4: f64 = 0.0203 * f5at3x;
+    let dn5at2x_dq4: f64 = n5at3x - t144;
+    let dn5at2y_dq4: f64 = 0.133_699_999_999_999_99 * f5at3x;
+    let dm25_dq4: f64 = t141 - dn5at3x_dq4;
+    let dm15_dq4: f64 = -s2 * dn5at2x_dq4 - c2 * dn5at2y_dq4;
+    let t174: f64 = s2 * n6at3x;
+    let dm45_dq5: f64 = t92 - t91;
+    let dir5_11_dq5: f64 = -t98 - t102 + t99 + t103;
+    let dir5_13_dq5: f64 = t106 - t97 - (t96 - t105);
+    let dir5_23_dq5: f64 = t92 - t100;
+    let dir5_33_dq5: f64 = t98 + t102 - t99 - t103;
+    let dn5at3x_dq5: f64 = c4 * m45;
+    let t175: f64 = c4 * dir5_13_dq5;
+    let dir4_13_dq5: f64 = t175 - s4 * dir5_23_dq5;
+    let t176: f64 = s4 * dir5_11_dq5 + c4 * ir5_23;
+    let t177: f64 = s4 * m45;
+    let t178: f64 = s4 * dir5_13_dq5;
+    let dir4_23_dq5: f64 = t178 + c4 * dir5_23_dq5;
+    let dir4_11_dq5: f64 = c4 * (c4 * dir5_11_dq5 - s4 * ir5_23) - s4 * dn5at3x_dq5;
+    let dir4_22_dq5: f64 = s4 * t176 + c4 * t177;
+    let dir3_13_dq5: f64 = -(c4 * t176 - s4 * t177 - t140);
+    let t179: f64 = 0.0406 * f5at3x;
+    let dic3_22_dq5: f64 = dir4_22_dq5 + t179;
+    let dir3_23_dq5: f64 = t139 + t175 - s4 * dm45_dq5;
+    let dic3_33_dq5: f64 = dir5_33_dq5 + t179;
+    let t180: f64 = -2.0 * q[2] * hr5x;
+    let t181: f64 = -0.308 * f5at3x;
+    let dic2_11_dq5: f64 = dic3_22_dq5 + t180 + t181;
+    let dic2_12_dq5: f64 = t144 - dir4_23_dq5;
+    let dic2_13_dq5: f64 = dir3_13_dq5 - t143;
+    let dic2_22_dq5: f64 = dic3_33_dq5 + t181;
+    let dic2_23_dq5: f64 = t142 + dir3_23_dq5 - t141;
+    let dic2_33_dq5: f64 = dir4_11_dq5 + t180;
+    let dm12_dq5: f64 = -s2 * dic2_13_dq5 - c2 * dic2_23_dq5;
+    let dir2_33_dq5: f64 = -s2
+        * (-s2 * dic2_11_dq5 - c2 * (t144 - (t178 + c4 * dm45_dq5)))
+        - c2 * (-s2 * dic2_12_dq5 - c2 * dic2_22_dq5);
+    let dn4at3z_dq5: f64 = dn5at3z_dq4 + dir5_33_dq5;
+    let dn4at2x_dq5: f64 = dir4_23_dq5 - t144;
+    let dn4at2y_dq5: f64 = 0.154 * f5at3x - dn4at3z_dq5;
+    let dm24_dq5: f64 = t141 - dir4_13_dq5;
+    let dm14_dq5: f64 = -s2 * dn4at2x_dq5 - c2 * dn4at2y_dq5;
+    let dn5at3y_dq5: f64 = t177 + 0.016_126_928_999_999_998 * c5;
+    let dn5at3z_dq5: f64 = dm45_dq5 + 0.0203 * df5at3y_dq5;
+    let dn5at2x_dq5: f64 = dn5at3y_dq5 + q[2] * df5at3x_dq5
+        - 0.122_342_219_999_999_99 * c5;
+    let dn5at2y_dq5: f64 = 0.154 * df5at3y_dq5 - dn5at3z_dq5;
+    let dm25_dq5: f64 = q[2] * df5at3y_dq5 - dn5at3x_dq5;
+    let dm15_dq5: f64 = -s2 * dn5at2x_dq5 - c2 * dn5at2y_dq5;
+    let dn6at3x_dq5: f64 = c4 * m46;
+    let dn6at3y_dq5: f64 = s4 * m46;
+    let dm16_dq5: f64 = -s2 * dn6at3y_dq5 - c2 * n6at4x;
+    let dtau1_dqd1: f64 = qd[1] * dir2_33_dq2 + qd[2] * dir2_33_dq3 + qd[3] * dir2_33_dq4
+        + qd[4] * dir2_33_dq5;
+    let t182: f64 = qd[0] * dir2_33_dq2;
+    let t183: f64 = 2.0 * n3at1x;
+    let t184: f64 = dm14_dq2 + dm12_dq4;
+    let t185: f64 = dm15_dq2 + dm12_dq5;
+    let t186: f64 = qd[5] * dm16_dq2;
+    let dtau1_dqd2: f64 = t182 + qd[1] * 2.0 * dm12_dq2 - qd[2] * t183 + qd[3] * t184
+        + qd[4] * t185 + t186;
+    let t187: f64 = qd[0] * dir2_33_dq3;
+    let dtau1_dqd3: f64 = t187 - qd[1] * t183;
+    let t188: f64 = qd[0] * dir2_33_dq4;
+    let t189: f64 = dm15_dq4 + dm14_dq5;
+    let t190: f64 = qd[5] * t174;
+    let dtau1_dqd4: f64 = t188 + qd[1] * t184 + qd[3] * 2.0 * dm14_dq4 + qd[4] * t189
+        - t190;
+    let t191: f64 = qd[0] * dir2_33_dq5;
+    let t192: f64 = qd[5] * dm16_dq5;
+    let dtau1_dqd5: f64 = t191 + qd[1] * t185 + qd[3] * t189 + qd[4] * 2.0 * dm15_dq5
+        + t192;
+    let dtau1_dqd6: f64 = qd[1] * dm16_dq2 - qd[3] * t174 + qd[4] * dm16_dq5;
+    let t193: f64 = dm12_dq4 - dm14_dq2;
+    let t194: f64 = dm12_dq5 - dm15_dq2;
+    let dtau2_dqd1: f64 = qd[3] * t193 - t182 + qd[4] * t194 - t186;
+    let dtau2_dqd2: f64 = qd[2] * dic2_11_dq3 + qd[3] * dir4_11_dq4
+        + qd[4] * dic2_33_dq5;
+    let dtau2_dqd3: f64 = qd[1] * dic2_11_dq3;
+    let t195: f64 = qd[1] * dir4_11_dq4;
+    let t196: f64 = dm25_dq4 + dm24_dq5;
+    let t197: f64 = qd[5] * n6at3y;
+    let dtau2_dqd4: f64 = qd[0] * t193 + t195 + qd[3] * 2.0 * dm24_dq4 + qd[4] * t196
+        + t197;
+    let t198: f64 = qd[1] * dic2_33_dq5;
+    let t199: f64 = qd[5] * dn6at3x_dq5;
+    let dtau2_dqd5: f64 = qd[0] * t194 + t198 + qd[3] * t196 + qd[4] * 2.0 * dm25_dq5
+        - t199;
+    let t200: f64 = qd[0] * dm16_dq2;
+    let t201: f64 = qd[3] * n6at3y;
+    let t202: f64 = -qd[4] * dn6at3x_dq5;
+    let dtau2_dqd6: f64 = t201 - t200 + t202;
+    let t203: f64 = 2.0 * dm13_dq4;
+    let t204: f64 = 2.0 * dm13_dq5;
+    let dtau3_dqd1: f64 = qd[3] * t203 - t187 + qd[4] * t204;
+    let t205: f64 = 2.0 * hr4x;
+    let t206: f64 = 2.0 * f5at3y;
+    let dtau3_dqd2: f64 = -dtau2_dqd3 - qd[3] * t205 - qd[4] * t206;
+    let t207: f64 = qd[0] * t203;
+    let t208: f64 = qd[1] * t205;
+    let dtau3_dqd4: f64 = t207 - t208;
+    let t209: f64 = qd[0] * t204;
+    let t210: f64 = qd[1] * t206;
+    let dtau3_dqd5: f64 = t209 - t210 - qd[4] * 1.58886 * c5;
+    let t211: f64 = dm14_dq2 - dm12_dq4;
+    let t212: f64 = dm14_dq5 - dm15_dq4;
+    let dtau4_dqd1: f64 = t190 - t188 + qd[1] * t211 - qd[2] * t203 + qd[4] * t212;
+    let t213: f64 = dm24_dq5 - dm25_dq4;
+    let dtau4_dqd2: f64 = qd[0] * t211 - t195 + qd[2] * t205 + qd[4] * t213 - t197;
+    let dtau4_dqd3: f64 = t208 - t207;
+    let dtau4_dqd4: f64 = qd[4] * dir5_33_dq5;
+    let t214: f64 = qd[3] * dir5_33_dq5;
+    let t215: f64 = qd[5] * n6at4x;
+    let dtau4_dqd5: f64 = qd[0] * t212 + qd[1] * t213 + t214 + qd[4] * 2.0 * dm45_dq5
+        - t215;
+    let t216: f64 = qd[0] * t174;
+    let t217: f64 = qd[1] * n6at3y;
+    let t218: f64 = -qd[4] * n6at4x;
+    let dtau4_dqd6: f64 = t216 - t217 + t218;
+    let t219: f64 = dm15_dq2 - dm12_dq5;
+    let t220: f64 = dm15_dq4 - dm14_dq5;
+    let dtau5_dqd1: f64 = qd[1] * t219 - t191 - qd[2] * t204 + qd[3] * t220 - t192;
+    let t221: f64 = dm25_dq4 - dm24_dq5;
+    let dtau5_dqd2: f64 = t199 + qd[0] * t219 - t198 + qd[2] * t206 + qd[3] * t221;
+    let dtau5_dqd3: f64 = t210 - t209;
+    let dtau5_dqd4: f64 = t215 + qd[0] * t220 + qd[1] * t221 - t214;
+    let t222: f64 = qd[0] * dm16_dq5;
+    let t223: f64 = qd[1] * dn6at3x_dq5;
+    let t224: f64 = qd[3] * n6at4x;
+    let dtau5_dqd6: f64 = t223 - t222 + t224;
+    let dtau6_dqd2: f64 = t200 + t201 + t202;
+    let dtau6_dqd4: f64 = t217 + t218 - t216;
+    let dtau6_dqd5: f64 = t222 - t223 - t224;
     (
         [
             [0.0, dtau1_dq2, dtau1_dq3, dtau1_dq4, dtau1_dq5, dtau1_dq6],
@@ -2907,11 +2804,11 @@ pub fn inverse_dynamics_derivatives(
         ],
         [
             [dtau1_dqd1, dtau1_dqd2, dtau1_dqd3, dtau1_dqd4, dtau1_dqd5, dtau1_dqd6],
-            [dtau2_dqd1, dtau2_dqd2, dtau2_dqd3, dtau2_dqd4, dtau2_dqd5, -dn3x_dqd6],
-            [dtau3_dqd1, dtau3_dqd2, dtau3_dqd3, dtau3_dqd4, dtau3_dqd5, 0.0],
-            [dtau4_dqd1, dtau4_dqd2, dtau4_dqd3, dtau4_dqd4, dtau4_dqd5, -dn2y_dqd6],
-            [dtau5_dqd1, dtau5_dqd2, dtau5_dqd3, dtau5_dqd4, dtau5_dqd5, dtau5_dqd6],
-            [dtau6_dqd1, dtau6_dqd2, 0.0, dtau6_dqd4, dtau6_dqd5, 0.0],
+            [dtau2_dqd1, dtau2_dqd2, dtau2_dqd3, dtau2_dqd4, dtau2_dqd5, dtau2_dqd6],
+            [dtau3_dqd1, dtau3_dqd2, 0.0, dtau3_dqd4, dtau3_dqd5, 0.0],
+            [dtau4_dqd1, dtau4_dqd2, dtau4_dqd3, dtau4_dqd4, dtau4_dqd5, dtau4_dqd6],
+            [dtau5_dqd1, dtau5_dqd2, dtau5_dqd3, dtau5_dqd4, 0.0, dtau5_dqd6],
+            [dtau1_dqd6, dtau6_dqd2, 0.0, dtau6_dqd4, dtau6_dqd5, 0.0],
         ],
     )
 }
@@ -3526,7 +3423,7 @@ pub fn forward_dynamics_batch(
 
 /// The derivatives of `forward_dynamics` under torques `τ`: `(∂q̈/∂q, ∂q̈/∂q̇, M⁻¹)`, row `i`, column `j` the derivative of `q̈ᵢ` by `qⱼ` (by `q̇ⱼ`, by `τⱼ`): 1/s², 1/s and 1/(kg·m²) for revolute joints.
 ///
-/// What a linearisation of `ẋ = f(x, τ)`, `x = [q; q̇]`, needs: `A = [[0, I], [∂q̈/∂q, ∂q̈/∂q̇]]`, `B = [[0], [M⁻¹]]`. Coulomb friction adds nothing, as for `inverse_dynamics_derivatives`. Exact: `∂q̈/∂x = −M⁻¹ ∂τ/∂x` at `q̈ = forward_dynamics(q, q̇, τ)` (`τ(q, q̇, q̈(q, q̇, τ))` is `τ` itself), with `∂τ/∂x` the torques' graph differentiated at those accelerations held fixed, and `M⁻¹` applied by the factors `M = L D Lᵀ` that forward dynamics computes.
+/// What a linearisation of `ẋ = f(x, τ)`, `x = [q; q̇]`, needs: `A = [[0, I], [∂q̈/∂q, ∂q̈/∂q̇]]`, `B = [[0], [M⁻¹]]`. Coulomb friction adds nothing, as for `inverse_dynamics_derivatives`. Exact: `∂q̈/∂x = −M⁻¹ ∂τ/∂x` at `q̈ = forward_dynamics(q, q̇, τ)` (`τ(q, q̇, q̈(q, q̇, τ))` is `τ` itself), with `∂τ/∂x` the torques' graph differentiated at those accelerations held fixed (or, where it takes fewer operations, `∂τ/∂q̇ = 2C + diag(viscous)` from the Christoffel symbols of `M`), and `M⁻¹` applied by the factors `M = L D Lᵀ` that forward dynamics computes.
 ///
 /// Steps:
 /// 1. Each joint frame in the one before it: its placement, then its joint's motion.
@@ -3536,10 +3433,10 @@ pub fn forward_dynamics_batch(
 /// 5. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
 /// 6. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
 /// 7. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
-/// 8. `∂τ/∂qⱼ`, `∂τ/∂q̇ⱼ` of the torques at those accelerations (`dtau1_dq2`, `dtau1_dqd2`).
+/// 8. `∂τ/∂qⱼ` of the torques at those accelerations (`dtau1_dq2`), and `∂τ/∂q̇ = 2C + diag(viscous)` from the Christoffel symbols of `M` (`dtau1_dqd2`).
 /// 9. Each column of `∂q̈/∂q`, `∂q̈/∂q̇` and `M⁻¹` by the same factors: `M x = −∂τ/∂xⱼ`, `M x = eⱼ` (`dqdd1_dq2`, `dqdd1_dtau2`).
 ///
-/// Computed in the unrolled Newton–Euler (2323 mul, 1779 add, 6 div, 4 trig).
+/// Computed in the unrolled recursion (1849 mul, 1506 add, 6 div, 4 trig; the unrolled Newton–Euler would take 2323 mul, 1779 add, 6 div, 4 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -3572,73 +3469,117 @@ pub fn forward_dynamics_derivatives(
     let hr5z: f64 = 0.79443 * c5;
     let t6: f64 = c5 * ic5_11;
     let t7: f64 = 0.202_124_279_999_999_93 * s5;
-    let t8: f64 = -0.001_069_74 * s5;
-    let ir5_12: f64 = c5 * ir6_13 + t8;
-    let t9: f64 = s5 * ic5_11;
-    let t10: f64 = 0.202_124_279_999_999_93 * c5;
-    let t11: f64 = -0.001_069_74 * c5;
-    let m45: f64 = t11 - s5 * ir6_13;
-    let ir5_11: f64 = c5 * t6 + s5 * t7;
-    let ir5_13: f64 = c5 * t7 - s5 * t6;
-    let t12: f64 = t8 + c5 * t5;
-    let ir5_23: f64 = t11 - s5 * t5;
-    let t13: f64 = s5 * t10 - c5 * t9;
-    let ir5_33: f64 = s5 * t9 + c5 * t10;
+    let t8: f64 = c5 * ir6_13;
+    let t9: f64 = 0.001_069_74 * s5;
+    let ir5_12: f64 = t8 - t9;
+    let t10: f64 = s5 * ic5_11;
+    let t11: f64 = 0.202_124_279_999_999_93 * c5;
+    let t12: f64 = -0.001_069_74 * c5;
+    let m45: f64 = t12 - s5 * ir6_13;
+    let t13: f64 = c5 * t6;
+    let t14: f64 = s5 * t7;
+    let ir5_11: f64 = t13 + t14;
+    let t15: f64 = s5 * t6;
+    let t16: f64 = c5 * t7;
+    let ir5_13: f64 = t16 - t15;
+    let t17: f64 = c5 * t5;
+    let t18: f64 = t17 - t9;
+    let ir5_23: f64 = t12 - s5 * t5;
+    let t19: f64 = c5 * t10;
+    let t20: f64 = s5 * t11;
+    let t21: f64 = t20 - t19;
+    let t22: f64 = s5 * t10;
+    let t23: f64 = c5 * t11;
+    let ir5_33: f64 = t22 + t23;
     let hc4z: f64 = hr5z - 0.09936;
     let ic4_11: f64 = ir5_11 + 0.014_290_4;
     let ic4_22: f64 = ic5_33 + 0.010_141_12;
     let ic4_23: f64 = ir5_23 - 0.005_365_440_000_000_001;
-    let t14: f64 = m45 - 0.005_365_440_000_000_001;
+    let t24: f64 = m45 - 0.005_365_440_000_000_001;
     let ic4_33: f64 = ir5_33 + 0.004_149_28;
-    let hr4x: f64 = c4 * hr5x - 0.298_259_999_999_999_97 * s4;
-    let t15: f64 = s4 * hr5x;
-    let t16: f64 = 0.298_259_999_999_999_97 * c4;
-    let hr4y: f64 = t15 + t16;
-    let t17: f64 = c4 * ir5_12;
+    let df5at3x_dq5: f64 = -c4 * hr5x;
+    let t25: f64 = 0.298_259_999_999_999_97 * s4;
+    let hr4x: f64 = -df5at3x_dq5 - t25;
+    let df5at3y_dq5: f64 = -s4 * hr5x;
+    let t26: f64 = 0.298_259_999_999_999_97 * c4;
+    let hr4y: f64 = t26 - df5at3y_dq5;
+    let t27: f64 = c4 * ic4_11 - s4 * t18;
+    let t28: f64 = c4 * ir5_12;
+    let t29: f64 = t28 - s4 * ic4_22;
     let ir4_13: f64 = c4 * ir5_13 - s4 * ic4_23;
-    let t18: f64 = s4 * ic4_11 + c4 * t12;
-    let t19: f64 = s4 * ir5_12;
-    let t20: f64 = t19 + c4 * ic4_22;
-    let ir4_23: f64 = s4 * ir5_13 + c4 * ic4_23;
-    let ir4_11: f64 = c4 * (c4 * ic4_11 - s4 * t12) - s4 * (t17 - s4 * ic4_22);
-    let ir4_22: f64 = s4 * t18 + c4 * t20;
-    let ir3_13: f64 = -(c4 * t18 - s4 * t20 - 0.0203 * hr4y);
-    let t21: f64 = 0.0406 * hr4x;
+    let t30: f64 = s4 * ic4_11;
+    let t31: f64 = c4 * t18;
+    let t32: f64 = t30 + t31;
+    let t33: f64 = s4 * ir5_12;
+    let t34: f64 = c4 * ic4_22;
+    let t35: f64 = t33 + t34;
+    let t36: f64 = s4 * ir5_13;
+    let t37: f64 = c4 * ic4_23;
+    let ir4_23: f64 = t36 + t37;
+    let t38: f64 = c4 * t27;
+    let t39: f64 = s4 * t29;
+    let ir4_11: f64 = t38 - t39;
+    let t40: f64 = s4 * t27;
+    let t41: f64 = c4 * t29;
+    let t42: f64 = c4 * t32;
+    let t43: f64 = -s4 * t35;
+    let t44: f64 = s4 * t32;
+    let t45: f64 = c4 * t35;
+    let ir4_22: f64 = t44 + t45;
+    let t46: f64 = c4 * t21 - s4 * t24;
+    let t47: f64 = s4 * t21;
+    let t48: f64 = c4 * t24;
+    let ir3_13: f64 = -(t42 + t43 - 0.0203 * hr4y);
+    let t49: f64 = 0.0406 * hr4x;
     let hc3x: f64 = hr4x + 0.131_340_999_999_999_99;
     let hc3z: f64 = hc4z - 27.39975;
     let ic3_11: f64 = ir4_11 + 179.156_188_249_999_99;
-    let ic3_22: f64 = ir4_22 + t21 + 179.158_854_472_3;
-    let ir3_23: f64 = c4 * t13 - s4 * t14 - 0.0203 * hc4z + 0.556_214_924_999_999_9;
-    let ic3_33: f64 = ic4_33 + t21 + 0.008_666_222_299_989_517;
+    let ic3_22: f64 = ir4_22 + t49 + 179.158_854_472_3;
+    let ir3_23: f64 = t46 - 0.0203 * hc4z + 0.556_214_924_999_999_9;
+    let ic3_33: f64 = ic4_33 + t49 + 0.008_666_222_299_989_517;
     let n3at2x: f64 = 0.99638 - hc3x;
-    let t22: f64 = 6.470_000_000_000_001 * q[2] * q[2];
-    let t23: f64 = 2.0 * q[2] * hc3z;
-    let t24: f64 = -0.308 * hc3x;
-    let t25: f64 = q[2] * hr4y;
-    let ic2_12: f64 = t25 - ir4_23;
+    let t50: f64 = 6.470_000_000_000_001 * q[2] * q[2];
+    let t51: f64 = 2.0 * q[2] * hc3z;
+    let t52: f64 = -0.308 * hc3x;
+    let t53: f64 = q[2] * hr4y;
+    let ic2_12: f64 = t53 - ir4_23;
     let ic2_13: f64 = ir3_13 - 0.154 * hr4y;
+    let t54: f64 = t53 - (t47 + t48);
     let ic2_23: f64 = ir3_23 + 0.99638 * q[2] + 0.154 * hc3z - q[2] * hc3x;
-    let ic2_11: f64 = ic3_22 + t22 + t23 + t24 + 4.319_542_52;
-    let ic2_22: f64 = ic3_33 + t24 + 4.311_542_52;
-    let ic2_33: f64 = ic3_11 + t22 + t23 + 0.018;
+    let ic2_11: f64 = ic3_22 + t50 + t51 + t52 + 4.319_542_52;
+    let ic2_22: f64 = ic3_33 + t52 + 4.311_542_52;
+    let ic2_33: f64 = ic3_11 + t50 + t51 + 0.018;
+    let t55: f64 = -s2 * ic2_11 - c2 * t54;
+    let t56: f64 = -s2 * ic2_12 - c2 * ic2_22;
     let m12: f64 = -s2 * ic2_13 - c2 * ic2_23;
-    let ir2_33: f64 = -s2 * (-s2 * ic2_11 - c2 * (t25 - (s4 * t13 + c4 * t14)))
-        - c2 * (-s2 * ic2_12 - c2 * ic2_22);
+    let ir2_33: f64 = -s2 * t55 - c2 * t56;
     let ic1_33: f64 = ir2_33 + 0.368_433_222_500_000_05;
-    let f4at3x: f64 = -t15 - t16;
-    let n4at3z: f64 = ic4_33 + 0.0203 * hr4x;
-    let n4at2x: f64 = ir4_23 + q[2] * f4at3x;
-    let n4at2y: f64 = 0.154 * hr4x - n4at3z;
-    let m24: f64 = q[2] * hr4x - ir4_13;
+    let n3at1x: f64 = c2 * n3at2x;
+    let f4at3x: f64 = df5at3y_dq5 - t26;
+    let t57: f64 = 0.0203 * hr4x;
+    let n4at3z: f64 = ic4_33 + t57;
+    let t58: f64 = q[2] * f4at3x;
+    let t59: f64 = 0.154 * hr4x;
+    let t60: f64 = q[2] * hr4x;
+    let n4at2x: f64 = ir4_23 + t58;
+    let n4at2y: f64 = t59 - n4at3z;
+    let m24: f64 = t60 - ir4_13;
     let m14: f64 = -s2 * n4at2x - c2 * n4at2y;
     let f5at3x: f64 = c4 * hr5z;
     let f5at3y: f64 = s4 * hr5z;
-    let n5at3x: f64 = t17 - s4 * ic5_33;
-    let n5at3y: f64 = t19 + c4 * ic5_33 + 0.016_126_928_999_999_998 * s5;
-    let n5at3z: f64 = m45 + 0.0203 * f5at3y;
-    let n5at2x: f64 = n5at3y + q[2] * f5at3x - 0.122_342_219_999_999_99 * s5;
-    let n5at2y: f64 = 0.154 * f5at3y - n5at3z;
-    let m25: f64 = q[2] * f5at3y - n5at3x;
+    let n5at3x: f64 = t28 - s4 * ic5_33;
+    let t61: f64 = c4 * ic5_33;
+    let t62: f64 = 0.016_126_928_999_999_998 * s5;
+    let t63: f64 = 0.0203 * f5at3y;
+    let n5at3y: f64 = t33 + t61 + t62;
+    let n5at3z: f64 = m45 + t63;
+    let t64: f64 = q[2] * f5at3x;
+    let t65: f64 = -0.122_342_219_999_999_99 * s5;
+    let t66: f64 = 0.154 * f5at3y;
+    let t67: f64 = q[2] * f5at3y;
+    let n5at2x: f64 = n5at3y + t64 + t65;
+    let n5at2y: f64 = t66 - n5at3z;
+    let m25: f64 = t67 - n5at3x;
     let m15: f64 = -s2 * n5at2x - c2 * n5at2y;
     let n6at4x: f64 = 0.0003 * s5;
     let m46: f64 = 0.0003 * c5;
@@ -3649,68 +3590,68 @@ pub fn forward_dynamics_derivatives(
     let m22: f64 = ic2_33 + 2.193;
     let m44: f64 = ic4_33 + 0.106;
     let m55: f64 = ic5_33 + 0.097;
-    let ddw2y_dqd2: f64 = s2 * qd[0];
+    let t68: f64 = s2 * qd[0];
     let w3z: f64 = c2 * qd[0];
     let da2y_dq2: f64 = 9.81 * s2;
     let a2y: f64 = -9.81 * c2;
     let ddw2y_dq2: f64 = qd[1] * w3z;
-    let dw2y: f64 = qd[1] * ddw2y_dqd2;
-    let t26: f64 = ddw2y_dqd2 * ddw2y_dqd2;
-    let t27: f64 = w3z * w3z;
-    let u2_12: f64 = ddw2y_dqd2 * w3z;
-    let t28: f64 = t26 + qd[1] * qd[1];
-    let t29: f64 = t26 + t27;
-    let t30: f64 = 0.154 * t29;
-    let t31: f64 = -q[2] * t28;
-    let a3z: f64 = t31 - a2y;
-    let t32: f64 = 2.0 * qd[2];
-    let t33: f64 = -ddw2y_dqd2 * t32;
-    let t34: f64 = qd[1] * t32;
-    let a3x: f64 = t30 - q[2] * 2.0 * ddw2y_dq2 + t33;
-    let a3y: f64 = -da2y_dq2 - q[2] * u2_12 + t34;
-    let t35: f64 = -0.0203 * t29;
-    let t36: f64 = a3x + t35;
-    let t37: f64 = c4 * qd[1];
-    let t38: f64 = s4 * ddw2y_dqd2;
-    let w4x: f64 = -t37 - t38;
-    let w4y: f64 = s4 * qd[1] - c4 * ddw2y_dqd2;
-    let a4x: f64 = c4 * t36 + s4 * a3y;
-    let a4y: f64 = c4 * a3y - s4 * t36;
-    let t39: f64 = qd[3] * w4y;
-    let t40: f64 = -qd[3] * w4x;
+    let dw2y: f64 = qd[1] * t68;
+    let t69: f64 = t68 * t68;
+    let t70: f64 = w3z * w3z;
+    let u2_12: f64 = t68 * w3z;
+    let t71: f64 = t69 + qd[1] * qd[1];
+    let t72: f64 = t69 + t70;
+    let t73: f64 = 0.154 * t72;
+    let t74: f64 = -q[2] * t71;
+    let a3z: f64 = t74 - a2y;
+    let t75: f64 = 2.0 * qd[2];
+    let t76: f64 = -t68 * t75;
+    let t77: f64 = qd[1] * t75;
+    let a3x: f64 = t73 - q[2] * 2.0 * ddw2y_dq2 + t76;
+    let a3y: f64 = -da2y_dq2 - q[2] * u2_12 + t77;
+    let t78: f64 = -0.0203 * t72;
+    let t79: f64 = a3x + t78;
+    let t80: f64 = c4 * qd[1];
+    let t81: f64 = s4 * t68;
+    let w4x: f64 = -t80 - t81;
+    let w4y: f64 = s4 * qd[1] - c4 * t68;
+    let a4x: f64 = c4 * t79 + s4 * a3y;
+    let a4y: f64 = c4 * a3y - s4 * t79;
+    let t82: f64 = qd[3] * w4y;
+    let t83: f64 = -qd[3] * w4x;
     let w4z: f64 = qd[3] + w3z;
-    let dw4x: f64 = t39 - s4 * ddw2y_dq2;
-    let dw4y: f64 = t40 - c4 * ddw2y_dq2;
-    let t41: f64 = c5 * w4x;
-    let t42: f64 = s5 * w4z;
-    let w5x: f64 = t41 - t42;
+    let dw4x: f64 = t82 - s4 * ddw2y_dq2;
+    let dw4y: f64 = t83 - c4 * ddw2y_dq2;
+    let t84: f64 = c5 * w4x;
+    let t85: f64 = s5 * w4z;
+    let w5x: f64 = t84 - t85;
     let w5y: f64 = -s5 * w4x - c5 * w4z;
     let a5x: f64 = c5 * a4x - s5 * a3z;
     let a5y: f64 = -s5 * a4x - c5 * a3z;
-    let t43: f64 = qd[4] * w5y;
-    let t44: f64 = -qd[4] * w5x;
+    let t86: f64 = qd[4] * w5y;
+    let t87: f64 = -qd[4] * w5x;
     let w5z: f64 = qd[4] + w4y;
-    let dw5x: f64 = c5 * dw4x + s5 * dw2y + t43;
-    let dw5y: f64 = c5 * dw2y - s5 * dw4x + t44;
-    let t45: f64 = c6 * w5x;
-    let t46: f64 = s6 * w5z;
-    let w6x: f64 = t45 + t46;
+    let dw5x: f64 = c5 * dw4x + s5 * dw2y + t86;
+    let dw5y: f64 = c5 * dw2y - s5 * dw4x + t87;
+    let t88: f64 = c6 * w5x;
+    let t89: f64 = s6 * w5z;
+    let w6x: f64 = t88 + t89;
     let w6y: f64 = c6 * w5z - s6 * w5x;
     let a6x: f64 = c6 * a5x + s6 * a4y;
     let a6y: f64 = c6 * a4y - s6 * a5x;
-    let t47: f64 = qd[5] * w6y;
-    let t48: f64 = -qd[5] * w6x;
+    let t90: f64 = qd[5] * w6y;
+    let t91: f64 = -qd[5] * w6x;
     let w6z: f64 = qd[5] - w5y;
-    let dw6x: f64 = c6 * dw5x + s6 * dw4y + t47;
-    let dw6y: f64 = c6 * dw4y - s6 * dw5x + t48;
-    let t49: f64 = w6x * w6z;
-    let u6_13: f64 = dw6y + t49;
-    let t50: f64 = w6y * w6z;
-    let u6_23: f64 = t50 - dw6x;
+    let dw6x: f64 = c6 * dw5x + s6 * dw4y + t90;
+    let dw6y: f64 = c6 * dw4y - s6 * dw5x + t91;
+    let t92: f64 = w6x * w6z;
+    let u6_13: f64 = dw6y + t92;
+    let t93: f64 = w6y * w6z;
+    let u6_23: f64 = t93 - dw6x;
     let ac6x: f64 = a6x + 1.554 * u6_13;
     let ac6y: f64 = a6y + 1.554 * u6_23;
-    let t51: f64 = -1.554 * (w6x * w6x + w6y * w6y);
-    let ac6z: f64 = t51 - a5y;
+    let t94: f64 = -1.554 * (w6x * w6x + w6y * w6y);
+    let ac6z: f64 = t94 - a5y;
     let f6x: f64 = 0.51 * ac6x;
     let f6y: f64 = 0.51 * ac6y;
     let f6z: f64 = 0.51 * ac6z;
@@ -3720,125 +3661,125 @@ pub fn forward_dynamics_derivatives(
     let iw6x: f64 = 0.013 * w6x;
     let iw6y: f64 = 0.013 * w6y;
     let iw6z: f64 = 0.0003 * w6z;
-    let t52: f64 = w6y * iw6z;
-    let t53: f64 = w6z * iw6y;
-    let t54: f64 = t52 - t53;
-    let t55: f64 = w6z * iw6x - w6x * iw6z;
-    let t56: f64 = w6x * iw6y - w6y * iw6x;
-    let tau6: f64 = idw6z + t56;
-    let n6x: f64 = idw6x + t54 - 0.79254 * ac6y;
-    let n6y: f64 = idw6y + t55 + 0.79254 * ac6x;
-    let t57: f64 = w5x * w5x;
-    let t58: f64 = w5y * w5y;
-    let t59: f64 = w5x * w5y;
-    let u5_12: f64 = t59 - dw4y;
-    let t60: f64 = w5x * w5z;
-    let u5_13: f64 = dw5y + t60;
-    let t61: f64 = w5y * w5z;
-    let u5_23: f64 = t61 - dw5x;
-    let u5_32: f64 = dw5x + t61;
+    let t95: f64 = w6y * iw6z;
+    let t96: f64 = w6z * iw6y;
+    let t97: f64 = t95 - t96;
+    let t98: f64 = w6z * iw6x - w6x * iw6z;
+    let t99: f64 = w6x * iw6y - w6y * iw6x;
+    let tau6: f64 = idw6z + t99;
+    let n6x: f64 = idw6x + t97 - 0.79254 * ac6y;
+    let n6y: f64 = idw6y + t98 + 0.79254 * ac6x;
+    let t100: f64 = w5x * w5x;
+    let t101: f64 = w5y * w5y;
+    let t102: f64 = w5x * w5y;
+    let u5_12: f64 = t102 - dw4y;
+    let t103: f64 = w5x * w5z;
+    let u5_13: f64 = dw5y + t103;
+    let t104: f64 = w5y * w5z;
+    let u5_23: f64 = t104 - dw5x;
+    let u5_32: f64 = dw5x + t104;
     let ac5x: f64 = a5x - 0.003 * u5_12 + 0.566 * u5_13;
-    let t62: f64 = 0.003 * (t57 + w5z * w5z);
-    let ac5y: f64 = a5y + t62 + 0.566 * u5_23;
-    let t63: f64 = -0.566 * (t57 + t58);
-    let ac5z: f64 = a4y - 0.003 * u5_32 + t63;
+    let t105: f64 = 0.003 * (t100 + w5z * w5z);
+    let ac5y: f64 = a5y + t105 + 0.566 * u5_23;
+    let t106: f64 = -0.566 * (t100 + t101);
+    let ac5z: f64 = a4y - 0.003 * u5_32 + t106;
     let idw5x: f64 = 0.003 * dw5x;
     let idw5z: f64 = 0.0004 * dw4y;
     let iw5x: f64 = 0.003 * w5x;
     let iw5z: f64 = 0.0004 * w5z;
-    let t64: f64 = w5y * iw5z;
-    let t65: f64 = w5z * iw5x - w5x * iw5z;
-    let t66: f64 = -w5y * iw5x;
+    let t107: f64 = w5y * iw5z;
+    let t108: f64 = w5z * iw5x - w5x * iw5z;
+    let t109: f64 = -w5y * iw5x;
     let f5x: f64 = c6 * f6x - s6 * f6y + 0.63 * ac5x;
     let f5y: f64 = 0.63 * ac5y - f6z;
     let f5z: f64 = s6 * f6x + c6 * f6y + 0.63 * ac5z;
-    let n5x: f64 = c6 * n6x - s6 * n6y + idw5x + t64 - 0.00189 * ac5z
+    let n5x: f64 = c6 * n6x - s6 * n6y + idw5x + t107 - 0.00189 * ac5z
         - 0.356_579_999_999_999_95 * ac5y;
-    let n5y: f64 = t65 + 0.356_579_999_999_999_95 * ac5x - tau6;
-    let tau5: f64 = s6 * n6x + c6 * n6y + idw5z + t66 + 0.00189 * ac5x;
-    let t67: f64 = w4x * w4x;
-    let t68: f64 = w4y * w4y;
-    let t69: f64 = w4x * w4y;
-    let u4_12: f64 = dw2y + t69;
-    let t70: f64 = w4x * w4z;
-    let u4_13: f64 = dw4y + t70;
-    let t71: f64 = w4y * w4z;
-    let u4_23: f64 = t71 - dw4x;
-    let u4_32: f64 = dw4x + t71;
+    let n5y: f64 = t108 + 0.356_579_999_999_999_95 * ac5x - tau6;
+    let tau5: f64 = s6 * n6x + c6 * n6y + idw5z + t109 + 0.00189 * ac5x;
+    let t110: f64 = w4x * w4x;
+    let t111: f64 = w4y * w4y;
+    let t112: f64 = w4x * w4y;
+    let u4_12: f64 = dw2y + t112;
+    let t113: f64 = w4x * w4z;
+    let u4_13: f64 = dw4y + t113;
+    let t114: f64 = w4y * w4z;
+    let u4_23: f64 = t114 - dw4x;
+    let u4_32: f64 = dw4x + t114;
     let ac4x: f64 = a4x - 0.054 * u4_12 - 0.092 * u4_13;
-    let t72: f64 = 0.054 * (t67 + w4z * w4z);
-    let ac4y: f64 = a4y + t72 - 0.092 * u4_23;
-    let t73: f64 = 0.092 * (t67 + t68);
-    let ac4z: f64 = a3z - 0.054 * u4_32 + t73;
+    let t115: f64 = 0.054 * (t110 + w4z * w4z);
+    let ac4y: f64 = a4y + t115 - 0.092 * u4_23;
+    let t116: f64 = 0.092 * (t110 + t111);
+    let ac4z: f64 = a3z - 0.054 * u4_32 + t116;
     let idw4x: f64 = 0.002 * dw4x;
     let idw4y: f64 = 0.001 * dw4y;
     let idw4z: f64 = -0.001 * dw2y;
     let iw4x: f64 = 0.002 * w4x;
     let iw4y: f64 = 0.001 * w4y;
     let iw4z: f64 = 0.001 * w4z;
-    let t74: f64 = w4y * iw4z;
-    let t75: f64 = t74 - w4z * iw4y;
-    let t76: f64 = w4z * iw4x - w4x * iw4z;
-    let t77: f64 = w4x * iw4y - w4y * iw4x;
+    let t117: f64 = w4y * iw4z;
+    let t118: f64 = t117 - w4z * iw4y;
+    let t119: f64 = w4z * iw4x - w4x * iw4z;
+    let t120: f64 = w4x * iw4y - w4y * iw4x;
     let f4x: f64 = c5 * f5x - s5 * f5y + 1.08 * ac4x;
     let f4y: f64 = f5z + 1.08 * ac4y;
     let f4z: f64 = 1.08 * ac4z - (s5 * f5x + c5 * f5y);
-    let n4x: f64 = c5 * n5x - s5 * n5y + idw4x + t75 + 0.09936 * ac4y
+    let n4x: f64 = c5 * n5x - s5 * n5y + idw4x + t118 + 0.09936 * ac4y
         - 0.058_320_000_000_000_004 * ac4z;
-    let n4y: f64 = tau5 + idw4y + t76 - 0.09936 * ac4x;
-    let tau4: f64 = idw4z + t77 + 0.058_320_000_000_000_004 * ac4x
+    let n4y: f64 = tau5 + idw4y + t119 - 0.09936 * ac4x;
+    let tau4: f64 = idw4z + t120 + 0.058_320_000_000_000_004 * ac4x
         - (s5 * n5x + c5 * n5y);
-    let t78: f64 = s4 * f4x + c4 * f4y;
-    let ac3x: f64 = a3x + t35 + 12.894 * ddw2y_dq2;
+    let t121: f64 = s4 * f4x + c4 * f4y;
+    let ac3x: f64 = a3x + t78 + 12.894 * ddw2y_dq2;
     let ac3y: f64 = a3y + 6.447 * u2_12;
-    let t79: f64 = 6.447 * t28;
-    let ac3z: f64 = a3z + t79;
+    let t122: f64 = 6.447 * t71;
+    let ac3z: f64 = a3z + t122;
     let idw3y: f64 = -2.51 * ddw2y_dq2;
     let idw3z: f64 = -0.006 * dw2y;
-    let t80: f64 = 2.51 * qd[1];
-    let t81: f64 = 2.51 * ddw2y_dqd2;
+    let t123: f64 = 2.51 * qd[1];
+    let t124: f64 = 2.51 * t68;
     let iw3z: f64 = 0.006 * w3z;
-    let t82: f64 = -w3z * t80;
-    let t83: f64 = t82 + qd[1] * iw3z;
-    let t84: f64 = ddw2y_dqd2 * t80;
-    let t85: f64 = qd[1] * t81 - t84;
+    let t125: f64 = -w3z * t123;
+    let t126: f64 = t125 + qd[1] * iw3z;
+    let t127: f64 = t68 * t123;
+    let t128: f64 = qd[1] * t124 - t127;
     let f3x: f64 = c4 * f4x - s4 * f4y + 4.25 * ac3x;
-    let f3y: f64 = t78 + 4.25 * ac3y;
+    let f3y: f64 = t121 + 4.25 * ac3y;
     let tau3: f64 = f4z + 4.25 * ac3z;
-    let n3x: f64 = c4 * n4x - s4 * n4y + w3z * t81 - ddw2y_dqd2 * iw3z + 27.39975 * ac3y;
-    let n3y: f64 = s4 * n4x + c4 * n4y - 0.0203 * f4z + idw3y + t83 - 27.39975 * ac3x
+    let n3x: f64 = c4 * n4x - s4 * n4y + w3z * t124 - t68 * iw3z + 27.39975 * ac3y;
+    let n3y: f64 = s4 * n4x + c4 * n4y - 0.0203 * f4z + idw3y + t126 - 27.39975 * ac3x
         - 0.086_274_999_999_999_99 * ac3z;
-    let n3z: f64 = tau4 + 0.0203 * t78 + idw3z + t85 + 0.086_274_999_999_999_99 * ac3y;
+    let n3z: f64 = tau4 + 0.0203 * t121 + idw3z + t128 + 0.086_274_999_999_999_99 * ac3y;
     let idw2x: f64 = -0.108 * ddw2y_dq2;
     let idw2y: f64 = 0.1 * dw2y;
-    let t86: f64 = 0.108 * ddw2y_dqd2;
-    let t87: f64 = 0.1 * w3z;
+    let t129: f64 = 0.108 * t68;
+    let t130: f64 = 0.1 * w3z;
     let iw2z: f64 = 0.018 * qd[1];
-    let t88: f64 = w3z * iw2z;
-    let t89: f64 = qd[1] * t87 - t88;
-    let t90: f64 = ddw2y_dqd2 * iw2z;
-    let t91: f64 = t90 - qd[1] * t86;
-    let n2x: f64 = n3y + q[2] * f3x + 0.154 * tau3 + idw2x + t89
+    let t131: f64 = w3z * iw2z;
+    let t132: f64 = qd[1] * t130 - t131;
+    let t133: f64 = t68 * iw2z;
+    let t134: f64 = t133 - qd[1] * t129;
+    let n2x: f64 = n3y + q[2] * f3x + 0.154 * tau3 + idw2x + t132
         - 44.233_290_000_000_004 * c2;
-    let n2y: f64 = 0.154 * f3y - n3z + idw2y + t91 + 44.233_290_000_000_004 * s2;
-    let tau2: f64 = ddw2y_dqd2 * t87 - w3z * t86 - (n3x - q[2] * f3y);
+    let n2y: f64 = 0.154 * f3y - n3z + idw2y + t134 + 44.233_290_000_000_004 * s2;
+    let tau2: f64 = t68 * t130 - w3z * t129 - (n3x - q[2] * f3y);
     let inv_d1: f64 = 1.0 / m11;
     let l21: f64 = m12 * inv_d1;
-    let t92: f64 = s2 * n3at2x * inv_d1;
+    let t135: f64 = s2 * n3at2x * inv_d1;
     let l41: f64 = m14 * inv_d1;
     let l51: f64 = m15 * inv_d1;
     let l61: f64 = m16 * inv_d1;
     let d2: f64 = m22 - m11 * l21 * l21;
     let inv_d2: f64 = 1.0 / d2;
-    let l32: f64 = inv_d2 * (m11 * l21 * t92 - hr4y);
+    let l32: f64 = inv_d2 * (m11 * l21 * t135 - hr4y);
     let l42: f64 = inv_d2 * (m24 - m11 * l21 * l41);
     let l52: f64 = inv_d2 * (m25 - m11 * l21 * l51);
     let l62: f64 = inv_d2 * (-n6at3x - m11 * l21 * l61);
-    let d3: f64 = 7.252_000_000_000_001 - m11 * t92 * t92 - d2 * l32 * l32;
+    let d3: f64 = 7.252_000_000_000_001 - m11 * t135 * t135 - d2 * l32 * l32;
     let inv_d3: f64 = 1.0 / d3;
-    let l43: f64 = inv_d3 * (m11 * t92 * l41 - d2 * l32 * l42);
-    let l53: f64 = inv_d3 * (m11 * t92 * l51 - hr5x - d2 * l32 * l52);
-    let l63: f64 = inv_d3 * (m11 * t92 * l61 - d2 * l32 * l62);
+    let l43: f64 = inv_d3 * (m11 * t135 * l41 - d2 * l32 * l42);
+    let l53: f64 = inv_d3 * (m11 * t135 * l51 - hr5x - d2 * l32 * l52);
+    let l63: f64 = inv_d3 * (m11 * t135 * l61 - d2 * l32 * l62);
     let d4: f64 = m44 - m11 * l41 * l41 - d2 * l42 * l42 - d3 * l43 * l43;
     let inv_d4: f64 = 1.0 / d4;
     let l54: f64 = inv_d4 * (m45 - m11 * l41 * l51 - d2 * l42 * l52 - d3 * l43 * l53);
@@ -3853,7 +3794,7 @@ pub fn forward_dynamics_derivatives(
     let dqdd6_dtau6: f64 = 1.0 / d6;
     let z1: f64 = s2 * n2x + c2 * n2y + tau[0];
     let z2: f64 = tau[1] - tau2 - l21 * z1;
-    let z3: f64 = tau[2] - tau3 + t92 * z1 - l32 * z2;
+    let z3: f64 = tau[2] - tau3 + t135 * z1 - l32 * z2;
     let z4: f64 = tau[3] - tau4 - l41 * z1 - l42 * z2 - l43 * z3;
     let z5: f64 = tau[4] - tau5 - l51 * z1 - l52 * z2 - l53 * z3 - l54 * z4;
     let z6: f64 = tau[5] - tau6 - l61 * z1 - l62 * z2 - l63 * z3 - l64 * z4 - l65 * z5;
@@ -3862,34 +3803,32 @@ pub fn forward_dynamics_derivatives(
     let qdd4: f64 = inv_d4 * z4 - l54 * qdd5 - l64 * qdd6;
     let qdd3: f64 = inv_d3 * z3 - l43 * qdd4 - l53 * qdd5 - l63 * qdd6;
     let qdd2: f64 = inv_d2 * z2 - l32 * qdd3 - l42 * qdd4 - l52 * qdd5 - l62 * qdd6;
-    let qdd1: f64 = inv_d1 * z1 - l21 * qdd2 + t92 * qdd3 - l41 * qdd4 - l51 * qdd5
+    let qdd1: f64 = inv_d1 * z1 - l21 * qdd2 + t135 * qdd3 - l41 * qdd4 - l51 * qdd5
         - l61 * qdd6;
-    let du2_12_dq2: f64 = t27 - t26;
-    let dw4x_dq2: f64 = -s4 * w3z;
-    let dw4y_dq2: f64 = -c4 * w3z;
-    let t93: f64 = s5 * ddw2y_dqd2;
-    let dw5x_dq2: f64 = c5 * dw4x_dq2 + t93;
-    let t94: f64 = c5 * ddw2y_dqd2;
-    let dw5y_dq2: f64 = t94 - s5 * dw4x_dq2;
-    let dw6x_dq2: f64 = c6 * dw5x_dq2 + s6 * dw4y_dq2;
-    let dw6y_dq2: f64 = c6 * dw4y_dq2 - s6 * dw5x_dq2;
+    let du2_12_dq2: f64 = t70 - t69;
+    let t136: f64 = s4 * w3z;
+    let t137: f64 = c4 * w3z;
+    let dw5x_dq2: f64 = s5 * t68 - c5 * t136;
+    let dw5y_dq2: f64 = s5 * t136 + c5 * t68;
+    let dw6x_dq2: f64 = c6 * dw5x_dq2 - s6 * t137;
+    let dw6y_dq2: f64 = -s6 * dw5x_dq2 - c6 * t137;
     let diw6x_dq2: f64 = 0.013 * dw6x_dq2;
     let diw6y_dq2: f64 = 0.013 * dw6y_dq2;
-    let t95: f64 = 0.0003 * dw5y_dq2;
-    let t96: f64 = 2.0 * w5x * dw5x_dq2;
-    let t97: f64 = w5z * dw5y_dq2 + w5y * dw4y_dq2;
+    let t138: f64 = 0.0003 * dw5y_dq2;
+    let t139: f64 = 2.0 * w5x * dw5x_dq2;
+    let t140: f64 = w5z * dw5y_dq2 - w5y * t137;
     let diw5x_dq2: f64 = 0.003 * dw5x_dq2;
-    let t98: f64 = -0.0004 * dw4y_dq2;
-    let t99: f64 = 2.0 * w4x * dw4x_dq2;
-    let t100: f64 = w4z * dw4y_dq2 - ddw2y_dqd2 * w4y;
-    let t101: f64 = -0.002 * dw4x_dq2;
-    let t102: f64 = -0.001 * dw4y_dq2;
-    let diw4z_dq2: f64 = -0.001 * ddw2y_dqd2;
-    let t103: f64 = 2.51 * w3z;
-    let diw3z_dq2: f64 = -0.006 * ddw2y_dqd2;
-    let t104: f64 = 0.108 * w3z;
-    let t105: f64 = 0.1 * ddw2y_dqd2;
-    let dw4y_dq4: f64 = t37 + t38;
+    let t141: f64 = 0.0004 * t137;
+    let t142: f64 = -2.0 * w4x * t136;
+    let t143: f64 = -w4z * t137 - t68 * w4y;
+    let t144: f64 = 0.002 * t136;
+    let t145: f64 = 0.001 * t137;
+    let t146: f64 = 0.001 * t68;
+    let t147: f64 = 2.51 * w3z;
+    let t148: f64 = 0.006 * t68;
+    let t149: f64 = 0.108 * w3z;
+    let t150: f64 = 0.1 * t68;
+    let dw4y_dq4: f64 = t80 + t81;
     let dw5x_dq4: f64 = c5 * w4y;
     let dw6z_dq4: f64 = s5 * w4y;
     let dw6x_dq4: f64 = c6 * dw5x_dq4 + s6 * dw4y_dq4;
@@ -3897,844 +3836,715 @@ pub fn forward_dynamics_derivatives(
     let diw6x_dq4: f64 = 0.013 * dw6x_dq4;
     let diw6y_dq4: f64 = 0.013 * dw6y_dq4;
     let diw6z_dq4: f64 = 0.0003 * dw6z_dq4;
-    let t106: f64 = 2.0 * w5x * dw5x_dq4;
-    let t107: f64 = w5y * dw4y_dq4 - w5z * dw6z_dq4;
+    let t151: f64 = 2.0 * w5x * dw5x_dq4;
+    let t152: f64 = w5y * dw4y_dq4 - w5z * dw6z_dq4;
     let diw5x_dq4: f64 = 0.003 * dw5x_dq4;
     let diw5z_dq4: f64 = 0.0004 * dw4y_dq4;
-    let t108: f64 = w4z * dw4y_dq4;
+    let t153: f64 = w4z * dw4y_dq4;
     let diw4x_dq4: f64 = 0.002 * w4y;
     let diw4y_dq4: f64 = 0.001 * dw4y_dq4;
-    let dw5y_dq5: f64 = t42 - t41;
+    let dw5y_dq5: f64 = t85 - t84;
     let dw6x_dq5: f64 = c6 * w5y;
-    let dw6y_dq5: f64 = -s6 * w5y;
+    let t154: f64 = s6 * w5y;
     let diw6x_dq5: f64 = 0.013 * dw6x_dq5;
-    let t109: f64 = -0.013 * dw6y_dq5;
-    let t110: f64 = 0.0003 * dw5y_dq5;
-    let t111: f64 = w5z * dw5y_dq5;
+    let t155: f64 = 0.013 * t154;
+    let t156: f64 = 0.0003 * dw5y_dq5;
+    let t157: f64 = w5z * dw5y_dq5;
     let diw5x_dq5: f64 = 0.003 * w5y;
-    let dw6y_dq6: f64 = -t45 - t46;
+    let dw6y_dq6: f64 = -t88 - t89;
     let diw6y_dq6: f64 = 0.013 * dw6y_dq6;
-    let t112: f64 = w6y * iw6y;
-    let dtau6_dq6: f64 = t112 + w6x * diw6y_dq6 - (t112 + iw6x * dw6y_dq6);
-    let t113: f64 = 0.79254 * (2.0 * w6x * w6y + 2.0 * w6y * dw6y_dq6);
-    let dddw2y_dq2_dqd1: f64 = c2 * qd[1];
-    let ddw2y_dqd1: f64 = s2 * qd[1];
-    let t114: f64 = s2 * ddw2y_dqd2;
-    let t115: f64 = 2.0 * t114;
-    let du2_12_dqd1: f64 = s2 * w3z + c2 * ddw2y_dqd2;
-    let t116: f64 = t115 + 2.0 * c2 * w3z;
-    let da4z_dqd1: f64 = -q[2] * t115;
-    let t117: f64 = -0.0203 * t116;
-    let t118: f64 = s2 * s4;
-    let t119: f64 = s2 * c4;
-    let dw5x_dqd1: f64 = -c5 * t118 - c2 * s5;
-    let dw5y_dqd1: f64 = s5 * t118 - c2 * c5;
-    let dw6x_dqd1: f64 = c6 * dw5x_dqd1 - s6 * t119;
-    let dw6y_dqd1: f64 = -s6 * dw5x_dqd1 - c6 * t119;
-    let diw6x_dqd1: f64 = 0.013 * dw6x_dqd1;
-    let diw6y_dqd1: f64 = 0.013 * dw6y_dqd1;
-    let t120: f64 = 0.0003 * dw5y_dqd1;
-    let t121: f64 = 2.0 * w5x * dw5x_dqd1;
-    let t122: f64 = w5z * dw5y_dqd1 - w5y * t119;
-    let diw5x_dqd1: f64 = 0.003 * dw5x_dqd1;
-    let t123: f64 = 0.0004 * t119;
-    let t124: f64 = -2.0 * w4x * t118;
-    let t125: f64 = c2 * w4y - w4z * t119;
-    let t126: f64 = 0.002 * t118;
-    let t127: f64 = 0.001 * t119;
-    let diw4z_dqd1: f64 = 0.001 * c2;
-    let t128: f64 = 2.51 * s2;
-    let diw3z_dqd1: f64 = 0.006 * c2;
-    let t129: f64 = 0.108 * s2;
-    let t130: f64 = 0.1 * c2;
-    let t131: f64 = q[2] * du2_12_dqd1;
-    let t132: f64 = 0.154 * t116 - q[2] * 2.0 * dddw2y_dq2_dqd1 - s2 * t32;
-    let t133: f64 = t117 + t132;
-    let t134: f64 = c4 * t133 - s4 * t131;
-    let da5z_dqd1: f64 = -s4 * t133 - c4 * t131;
-    let t135: f64 = -qd[3] * t119 - s4 * dddw2y_dq2_dqd1;
-    let ddw5z_dqd1: f64 = qd[3] * t118 - c4 * dddw2y_dq2_dqd1;
-    let t136: f64 = c5 * t134 - s5 * da4z_dqd1;
-    let t137: f64 = -s5 * t134 - c5 * da4z_dqd1;
-    let t138: f64 = qd[4] * dw5y_dqd1 + c5 * t135 + s5 * ddw2y_dqd1;
-    let t139: f64 = c5 * ddw2y_dqd1 - s5 * t135 - qd[4] * dw5x_dqd1;
-    let t140: f64 = qd[5] * dw6y_dqd1 + c6 * t138 + s6 * ddw5z_dqd1;
-    let t141: f64 = c6 * ddw5z_dqd1 - s6 * t138 - qd[5] * dw6x_dqd1;
-    let t142: f64 = c6 * t136 + s6 * da5z_dqd1
-        + 1.554 * (w6z * dw6x_dqd1 - w6x * dw5y_dqd1 + t141);
-    let t143: f64 = c6 * da5z_dqd1 - s6 * t136
-        + 1.554 * (w6z * dw6y_dqd1 - w6y * dw5y_dqd1 - t140);
-    let t144: f64 = 0.51 * t142;
-    let t145: f64 = 0.51 * t143;
-    let dtau6_dqd1: f64 = iw6y * dw6x_dqd1 + w6x * diw6y_dqd1
-        - (iw6x * dw6y_dqd1 + w6y * diw6x_dqd1) - 0.0003 * t139;
-    let t146: f64 = iw6z * dw6y_dqd1 - w6y * t120 - (w6z * diw6y_dqd1 - iw6y * dw5y_dqd1)
-        + 0.013 * t140 - 0.79254 * t143;
-    let t147: f64 = w6z * diw6x_dqd1 - iw6x * dw5y_dqd1 - (iw6z * dw6x_dqd1 - w6x * t120)
-        + 0.013 * t141 + 0.79254 * t142;
-    let t148: f64 = t136 - 0.003 * (w5y * dw5x_dqd1 + w5x * dw5y_dqd1 - ddw5z_dqd1)
-        + 0.566 * (w5z * dw5x_dqd1 - w5x * t119 + t139);
-    let t149: f64 = 0.003 * (t121 - 2.0 * w5z * t119) + t137 + 0.566 * (t122 - t138);
-    let t150: f64 = da5z_dqd1 - 0.566 * (t121 + 2.0 * w5y * dw5y_dqd1)
-        - 0.003 * (t122 + t138);
-    let t151: f64 = c6 * t144 - s6 * t145 + 0.63 * t148;
-    let t152: f64 = 0.63 * t149
-        - 0.51 * (-1.554 * (2.0 * w6x * dw6x_dqd1 + 2.0 * w6y * dw6y_dqd1) - t137);
-    let t153: f64 = c6 * t146 - s6 * t147 + iw5z * dw5y_dqd1 - w5y * t123 + 0.003 * t138
-        - 0.00189 * t150 - 0.356_579_999_999_999_95 * t149;
-    let t154: f64 = w5z * diw5x_dqd1 - iw5x * t119 - (iw5z * dw5x_dqd1 - w5x * t123)
-        + 0.356_579_999_999_999_95 * t148 - dtau6_dqd1;
-    let dtau5_dqd1: f64 = s6 * t146 + c6 * t147 + 0.0004 * ddw5z_dqd1
-        - (iw5x * dw5y_dqd1 + w5y * diw5x_dqd1) + 0.00189 * t148;
-    let t155: f64 = t134 - 0.054 * (ddw2y_dqd1 - w4y * t118 - w4x * t119)
-        - 0.092 * (c2 * w4x - w4z * t118 + ddw5z_dqd1);
-    let t156: f64 = 0.054 * (t124 + 2.0 * c2 * w4z) + da5z_dqd1 - 0.092 * (t125 - t135);
-    let t157: f64 = da4z_dqd1 + 0.092 * (t124 - 2.0 * w4y * t119)
-        - 0.054 * (t125 + t135);
-    let t158: f64 = c5 * t151 - s5 * t152 + 1.08 * t155;
-    let t159: f64 = s6 * t144 + c6 * t145 + 0.63 * t150 + 1.08 * t156;
-    let t160: f64 = 1.08 * t157 - (s5 * t151 + c5 * t152);
-    let t161: f64 = c5 * t153 - s5 * t154 + w4y * diw4z_dqd1 - iw4z * t119
-        - (c2 * iw4y - w4z * t127) + 0.002 * t135 + 0.09936 * t156
-        - 0.058_320_000_000_000_004 * t157;
-    let t162: f64 = dtau5_dqd1 + c2 * iw4x - w4z * t126
-        - (w4x * diw4z_dqd1 - iw4z * t118) + 0.001 * ddw5z_dqd1 - 0.09936 * t155;
-    let dtau4_dqd1: f64 = -iw4y * t118 - w4x * t127 + (iw4x * t119 + w4y * t126)
-        - 0.001 * ddw2y_dqd1 + 0.058_320_000_000_000_004 * t155
-        - (s5 * t153 + c5 * t154);
-    let t163: f64 = s4 * t158 + c4 * t159;
-    let t164: f64 = t117 + t132 + 12.894 * dddw2y_dq2_dqd1;
-    let t165: f64 = 6.447 * du2_12_dqd1 - t131;
-    let t166: f64 = da4z_dqd1 + 12.894 * t114;
-    let t167: f64 = t163 + 4.25 * t165;
-    let dtau3_dqd1: f64 = t160 + 4.25 * t166;
-    let dtau2_dqd1: f64 = s2 * t87 + ddw2y_dqd2 * t130 - (c2 * t86 + w3z * t129)
-        - (c4 * t161 - s4 * t162 + c2 * t81 + w3z * t128
-            - (s2 * iw3z + ddw2y_dqd2 * diw3z_dqd1) + 27.39975 * t165 - q[2] * t167);
-    let t168: f64 = s2
-        * (s4 * t161 + c4 * t162 - 0.0203 * t160 + qd[1] * diw3z_dqd1 - c2 * t80
-            - 2.51 * dddw2y_dq2_dqd1 - 27.39975 * t164 - 0.086_274_999_999_999_99 * t166
-            + q[2] * (c4 * t158 - s4 * t159 + 4.25 * t164) + 0.154 * dtau3_dqd1
-            + qd[1] * t130 - c2 * iw2z - 0.108 * dddw2y_dq2_dqd1)
-        + c2
-            * (0.154 * t167
-                - (dtau4_dqd1 + 0.0203 * t163 + qd[1] * t128 - s2 * t80
-                    - 0.006 * ddw2y_dqd1 + 0.086_274_999_999_999_99 * t165) + s2 * iw2z
-                - qd[1] * t129 + 0.1 * ddw2y_dqd1);
-    let t169: f64 = 2.0 * qd[1];
-    let da4z_dqd2: f64 = -q[2] * t169;
-    let t170: f64 = c4 * c5;
-    let dw5y_dqd2: f64 = c4 * s5;
-    let dw6x_dqd2: f64 = s4 * s6 - c6 * t170;
-    let dw6y_dqd2: f64 = s6 * t170 + s4 * c6;
-    let diw6x_dqd2: f64 = 0.013 * dw6x_dqd2;
-    let diw6y_dqd2: f64 = 0.013 * dw6y_dqd2;
-    let t171: f64 = 0.0003 * dw5y_dqd2;
-    let t172: f64 = -2.0 * w5x * t170;
-    let t173: f64 = w5z * dw5y_dqd2 + s4 * w5y;
-    let t174: f64 = 0.003 * t170;
-    let diw5z_dqd2: f64 = 0.0004 * s4;
-    let t175: f64 = c4 * w4x;
-    let t176: f64 = s4 * w4z;
-    let t177: f64 = 0.002 * c4;
-    let diw4y_dqd2: f64 = 0.001 * s4;
-    let t178: f64 = q[2] * 2.0 * w3z;
-    let t179: f64 = s4 * t32 - c4 * t178;
-    let da5z_dqd2: f64 = s4 * t178 + c4 * t32;
-    let t180: f64 = dw4x_dq2 + s4 * qd[3];
-    let ddw5z_dqd2: f64 = dw4y_dq2 + c4 * qd[3];
-    let t181: f64 = c5 * t179 - s5 * da4z_dqd2;
-    let t182: f64 = -s5 * t179 - c5 * da4z_dqd2;
-    let t183: f64 = qd[4] * dw5y_dqd2 + t93 + c5 * t180;
-    let t184: f64 = qd[4] * t170 + t94 - s5 * t180;
-    let t185: f64 = qd[5] * dw6y_dqd2 + c6 * t183 + s6 * ddw5z_dqd2;
-    let t186: f64 = c6 * ddw5z_dqd2 - s6 * t183 - qd[5] * dw6x_dqd2;
-    let t187: f64 = c6 * t181 + s6 * da5z_dqd2
-        + 1.554 * (w6z * dw6x_dqd2 - w6x * dw5y_dqd2 + t186);
-    let t188: f64 = c6 * da5z_dqd2 - s6 * t181
-        + 1.554 * (w6z * dw6y_dqd2 - w6y * dw5y_dqd2 - t185);
-    let t189: f64 = 0.51 * t187;
-    let t190: f64 = 0.51 * t188;
-    let dtau6_dqd2: f64 = iw6y * dw6x_dqd2 + w6x * diw6y_dqd2
-        - (iw6x * dw6y_dqd2 + w6y * diw6x_dqd2) - 0.0003 * t184;
-    let t191: f64 = iw6z * dw6y_dqd2 - w6y * t171 - (w6z * diw6y_dqd2 - iw6y * dw5y_dqd2)
-        + 0.013 * t185 - 0.79254 * t188;
-    let t192: f64 = w6z * diw6x_dqd2 - iw6x * dw5y_dqd2 - (iw6z * dw6x_dqd2 - w6x * t171)
-        + 0.013 * t186 + 0.79254 * t187;
-    let t193: f64 = t181 - 0.003 * (w5x * dw5y_dqd2 - w5y * t170 - ddw5z_dqd2)
-        + 0.566 * (s4 * w5x - w5z * t170 + t184);
-    let t194: f64 = 0.003 * (t172 + 2.0 * s4 * w5z) + t182 + 0.566 * (t173 - t183);
-    let t195: f64 = da5z_dqd2 - 0.566 * (t172 + 2.0 * w5y * dw5y_dqd2)
-        - 0.003 * (t173 + t183);
-    let t196: f64 = c6 * t189 - s6 * t190 + 0.63 * t193;
-    let t197: f64 = 0.63 * t194
-        - 0.51 * (-1.554 * (2.0 * w6x * dw6x_dqd2 + 2.0 * w6y * dw6y_dqd2) - t182);
-    let t198: f64 = c6 * t191 - s6 * t192 + iw5z * dw5y_dqd2 + w5y * diw5z_dqd2
-        + 0.003 * t183 - 0.00189 * t195 - 0.356_579_999_999_999_95 * t194;
-    let t199: f64 = s4 * iw5x - w5z * t174 - (w5x * diw5z_dqd2 - iw5z * t170)
-        + 0.356_579_999_999_999_95 * t193 - dtau6_dqd2;
-    let dtau5_dqd2: f64 = s6 * t191 + c6 * t192 + 0.0004 * ddw5z_dqd2
-        - (iw5x * dw5y_dqd2 - w5y * t174) + 0.00189 * t193;
-    let t200: f64 = t179 - 0.054 * (ddw2y_dqd2 + s4 * w4x - c4 * w4y)
-        - 0.092 * (ddw5z_dqd2 - c4 * w4z);
-    let t201: f64 = da5z_dqd2 - 0.108 * t175 - 0.092 * (t176 - t180);
-    let t202: f64 = da4z_dqd2 + 0.092 * (2.0 * s4 * w4y - 2.0 * t175)
-        - 0.054 * (t176 + t180);
-    let t203: f64 = c5 * t196 - s5 * t197 + 1.08 * t200;
-    let t204: f64 = s6 * t189 + c6 * t190 + 0.63 * t195 + 1.08 * t201;
-    let t205: f64 = 1.08 * t202 - (s5 * t196 + c5 * t197);
-    let t206: f64 = c5 * t198 - s5 * t199 + s4 * iw4z - w4z * diw4y_dqd2 + 0.002 * t180
-        + 0.09936 * t201 - 0.058_320_000_000_000_004 * t202;
-    let t207: f64 = dtau5_dqd2 + c4 * iw4z - w4z * t177 + 0.001 * ddw5z_dqd2
-        - 0.09936 * t200;
-    let dtau4_dqd2: f64 = w4x * diw4y_dqd2 - c4 * iw4y - (s4 * iw4x - w4y * t177)
-        + diw4z_dq2 + 0.058_320_000_000_000_004 * t200 - (s5 * t198 + c5 * t199);
-    let t208: f64 = s4 * t203 + c4 * t204;
-    let t209: f64 = 12.894 * w3z - t178;
-    let t210: f64 = da4z_dqd2 + 12.894 * qd[1];
-    let t211: f64 = t208 + 8.5 * qd[2];
-    let dtau3_dqd2: f64 = t205 + 4.25 * t210;
-    let t212: f64 = s2
-        * (s4 * t206 + c4 * t207 - 0.0203 * t205 - 27.39975 * t209
-            - 0.086_274_999_999_999_99 * t210 - 5.013_999_999_999_999 * w3z
-            + q[2] * (c4 * t203 - s4 * t204 + 4.25 * t209) + 0.154 * dtau3_dqd2
-            - 0.025_999_999_999_999_995 * w3z)
-        + c2
-            * (0.154 * t211
-                - (dtau4_dqd2 + 0.0203 * t208 + diw3z_dq2
-                    + 0.172_549_999_999_999_98 * qd[2])
-                + 0.010_000_000_000_000_009 * ddw2y_dqd2);
-    let t213: f64 = 2.0 * ddw2y_dqd2;
-    let t214: f64 = s4 * t169 - c4 * t213;
-    let da5z_dqd3: f64 = s4 * t213 + c4 * t169;
-    let t215: f64 = c5 * t214;
-    let t216: f64 = s5 * t214;
-    let t217: f64 = c6 * t215 + s6 * da5z_dqd3;
-    let t218: f64 = c6 * da5z_dqd3 - s6 * t215;
-    let t219: f64 = 0.51 * t217;
-    let t220: f64 = 0.51 * t218;
-    let t221: f64 = 0.79254 * t218;
-    let t222: f64 = 0.79254 * t217;
-    let t223: f64 = 0.356_579_999_999_999_95 * t215;
-    let t224: f64 = c6 * t219 - s6 * t220 + 0.63 * t215;
-    let t225: f64 = 1.140_000_000_000_000_1 * t216;
-    let t226: f64 = -c6 * t221 - s6 * t222 + 0.356_579_999_999_999_95 * t216
-        - 0.00189 * da5z_dqd3;
-    let dtau5_dqd3: f64 = c6 * t222 - s6 * t221 + 0.00189 * t215;
-    let t227: f64 = s5 * t224 - c5 * t225;
-    let t228: f64 = c5 * t224 + s5 * t225 + 1.08 * t214;
-    let t229: f64 = s6 * t219 + c6 * t220 + 1.71 * da5z_dqd3;
-    let t230: f64 = c5 * t226 - s5 * t223 + 0.09936 * da5z_dqd3;
-    let t231: f64 = dtau5_dqd3 - 0.09936 * t214;
-    let dtau4_dqd3: f64 = 0.058_320_000_000_000_004 * t214 - (s5 * t226 + c5 * t223);
-    let t232: f64 = s4 * t228 + c4 * t229;
-    let t233: f64 = t232 + 8.5 * qd[1];
-    let t234: f64 = s2
-        * (s4 * t230 + c4 * t231 + 0.0203 * t227 + 54.7995 * ddw2y_dqd2
-            + q[2] * (c4 * t228 - s4 * t229 - 8.5 * ddw2y_dqd2) - 0.154 * t227)
-        + c2
-            * (0.154 * t233
-                - (dtau4_dqd3 + 0.0203 * t232 + 0.172_549_999_999_999_98 * qd[1]));
-    let t235: f64 = s5 * c6;
-    let dw6y_dqd4: f64 = s5 * s6;
-    let t236: f64 = 0.013 * t235;
-    let diw6y_dqd4: f64 = 0.013 * dw6y_dqd4;
-    let t237: f64 = s5 * w5x;
-    let t238: f64 = -c5 * w5z;
-    let t239: f64 = 0.003 * s5;
-    let t240: f64 = dw5x_dq4 - c5 * qd[4];
-    let t241: f64 = s5 * qd[4] - dw6z_dq4;
-    let t242: f64 = qd[5] * dw6y_dqd4 + c6 * t240 - s6 * w4x;
-    let t243: f64 = qd[5] * t235 - s6 * t240 - c6 * w4x;
-    let t244: f64 = c5 * w6x - w6z * t235 + t243;
-    let t245: f64 = w6z * dw6y_dqd4 + c5 * w6y - t242;
-    let t246: f64 = 0.79254 * t244;
-    let t247: f64 = 0.79254 * t245;
-    let dtau6_dqd4: f64 = w6x * diw6y_dqd4 - iw6y * t235
-        - (iw6x * dw6y_dqd4 - w6y * t236) - 0.0003 * t241;
-    let t248: f64 = iw6z * dw6y_dqd4 + m46 * w6y - (c5 * iw6y + w6z * diw6y_dqd4)
-        + 0.013 * t242 - 1.231_607_16 * t245;
-    let t249: f64 = c5 * iw6x - w6z * t236 - (m46 * w6x - iw6z * t235) + 0.013 * t243
-        + 1.231_607_16 * t244;
-    let t250: f64 = 0.566 * (t241 - s5 * w5z) - 0.003 * (w4x - s5 * w5y - c5 * w5x);
-    let t251: f64 = 0.566 * (t238 - t240) - 0.006 * t237;
-    let t252: f64 = -0.566 * (-2.0 * t237 - 2.0 * c5 * w5y) - 0.003 * (t238 + t240);
-    let t253: f64 = c6 * t246 - s6 * t247 + 0.63 * t250;
-    let t254: f64 = 0.79254 * (2.0 * w6y * dw6y_dqd4 - 2.0 * w6x * t235) + 0.63 * t251;
-    let t255: f64 = c6 * t248 - s6 * t249 + 0.003 * t240 - c5 * iw5z - 0.00189 * t252
-        - 0.356_579_999_999_999_95 * t251;
-    let t256: f64 = s5 * iw5z - w5z * t239 + 0.356_579_999_999_999_95 * t250
-        - dtau6_dqd4;
-    let dtau5_dqd4: f64 = s6 * t248 + c6 * t249 + (c5 * iw5x + w5y * t239) - 0.0004 * w4x
-        + 0.00189 * t250;
-    let t257: f64 = c5 * t253 - s5 * t254;
-    let dtau4_dqd4: f64 = -(s5 * t255 + c5 * t256);
-    let t258: f64 = s6 * t246 + c6 * t247 + 0.63 * t252 + 0.116_640_000_000_000_01 * w4z;
-    let dtau3_dqd4: f64 = -(s5 * t253 + c5 * t254) - 0.116_640_000_000_000_01 * w4y;
-    let t259: f64 = c5 * t255 - s5 * t256 + 0.010_730_88 * w4z + 0.008_298_56 * w4y;
-    let t260: f64 = s4 * t257 + c4 * t258;
-    let t261: f64 = s2
-        * (s4 * t259 + c4 * dtau5_dqd4 - 0.0203 * dtau3_dqd4
-            + q[2] * (c4 * t257 - s4 * t258) + 0.154 * dtau3_dqd4)
-        + c2 * (0.154 * t260 - (dtau4_dqd4 + 0.0203 * t260));
-    let diw6x_dqd5: f64 = 0.013 * s6;
-    let diw6y_dqd5: f64 = 0.013 * c6;
-    let t262: f64 = dw6x_dq5 + c6 * qd[5];
-    let t263: f64 = dw6y_dq5 - s6 * qd[5];
-    let t264: f64 = s6 * w6z + t263;
-    let t265: f64 = c6 * w6z - t262;
-    let t266: f64 = 0.79254 * t264;
-    let t267: f64 = 0.79254 * t265;
-    let dtau6_dqd5: f64 = s6 * iw6y + w6x * diw6y_dqd5 - (c6 * iw6x + w6y * diw6x_dqd5)
-        + 0.0003 * w5x;
-    let t268: f64 = c6 * iw6z - w6z * diw6y_dqd5 + 0.013 * t262 - 1.231_607_16 * t265;
-    let t269: f64 = w6z * diw6x_dqd5 - s6 * iw6z + 0.013 * t263 + 1.231_607_16 * t264;
-    let t270: f64 = c6 * t266 - s6 * t267;
-    let dtau5_dqd5: f64 = s6 * t268 + c6 * t269;
-    let t271: f64 = 0.79254 * (2.0 * s6 * w6x + 2.0 * c6 * w6y) + 0.00378 * w5z;
-    let t272: f64 = s6 * t266 + c6 * t267 - 0.00378 * w5y;
-    let t273: f64 = c6 * t268 - s6 * t269 + 0.003_411_34 * w5y
-        - 0.002_139_479_999_999_999_6 * w5z;
-    let t274: f64 = 0.0026 * w5x - dtau6_dqd5;
-    let t275: f64 = c5 * t270 - s5 * t271;
-    let t276: f64 = s5 * t270 + c5 * t271;
-    let t277: f64 = c5 * t273 - s5 * t274;
-    let dtau4_dqd5: f64 = -(s5 * t273 + c5 * t274);
-    let t278: f64 = s4 * t275 + c4 * t272;
-    let t279: f64 = s2
-        * (s4 * t277 + c4 * dtau5_dqd5 + 0.0203 * t276 + q[2] * (c4 * t275 - s4 * t272)
-            - 0.154 * t276) + c2 * (0.154 * t278 - (dtau4_dqd5 + 0.0203 * t278));
-    let t280: f64 = 0.000_299_999_999_999_999_9 * w6y;
-    let t281: f64 = 0.000_299_999_999_999_999_9 * w6x;
-    let t282: f64 = c6 * t280 + s6 * t281;
-    let dtau5_dqd6: f64 = s6 * t280 - c6 * t281;
-    let t283: f64 = c5 * t282;
-    let t284: f64 = s5 * t282;
-    let t285: f64 = s2 * (s4 * t283 + c4 * dtau5_dqd6) + c2 * t284;
-    let t286: f64 = s2 * qdd1;
-    let dw3y: f64 = -ddw2y_dq2 - t286;
+    let t158: f64 = w6y * iw6y;
+    let dtau6_dq6: f64 = t158 + w6x * diw6y_dq6 - (t158 + iw6x * dw6y_dq6);
+    let t159: f64 = 0.79254 * (2.0 * w6x * w6y + 2.0 * w6y * dw6y_dq6);
+    let dm12_dq2: f64 = s2 * ic2_23 - c2 * ic2_13;
+    let dir2_33_dq2: f64 = -(c2 * t55 + s2 * (s2 * t54 - c2 * ic2_11))
+        - (c2 * (s2 * ic2_22 - c2 * ic2_12) - s2 * t56);
+    let dm14_dq2: f64 = s2 * n4at2y - c2 * n4at2x;
+    let dm15_dq2: f64 = s2 * n5at2y - c2 * n5at2x;
+    let dm16_dq2: f64 = -c2 * n6at3y - s2 * m46;
+    let dic2_11_dq3: f64 = 12.940_000_000_000_001 * q[2] + 2.0 * hc3z;
+    let dir2_33_dq3: f64 = c2 * s2 * hr4y - s2 * (-c2 * hr4y - s2 * dic2_11_dq3);
+    let dm13_dq4: f64 = s2 * f4at3x;
+    let dm13_dq5: f64 = s2 * f5at3x;
+    let dir4_13_dq4: f64 = -t36 - t37;
+    let dir4_11_dq4: f64 = c4 * (-t30 - t31) - t40 - (t41 + s4 * (-t33 - t34));
+    let dir4_22_dq4: f64 = t40 + t42 + t41 + t43;
+    let dir3_23_dq4: f64 = -t47 - t48;
+    let dir3_13_dq4: f64 = -(t38 - t44 - (t39 + t45) - t57);
+    let dic3_33_dq4: f64 = 0.0406 * f4at3x;
+    let dic3_22_dq4: f64 = dir4_22_dq4 + dic3_33_dq4;
+    let dic2_11_dq4: f64 = dic3_22_dq4 - 0.308 * f4at3x;
+    let dic2_13_dq4: f64 = dir3_13_dq4 - t59;
+    let dic2_23_dq4: f64 = dir3_23_dq4 - t58;
+    let dm12_dq4: f64 = -s2 * dic2_13_dq4 - c2 * dic2_23_dq4;
+    let dir2_33_dq4: f64 = -s2 * (-s2 * dic2_11_dq4 - c2 * (t60 - t46))
+        - c2 * (c2 * 0.267_399_999_999_999_97 * f4at3x - s2 * m24);
+    let df4at3x_dq4: f64 = df5at3x_dq5 + t25;
+    let dn4at2x_dq4: f64 = ir4_13 + q[2] * df4at3x_dq4;
+    let dn4at2y_dq4: f64 = 0.133_699_999_999_999_99 * f4at3x;
+    let dm24_dq4: f64 = t58 - dir4_13_dq4;
+    let dm14_dq4: f64 = -s2 * dn4at2x_dq4 - c2 * dn4at2y_dq4;
+    let dn5at3x_dq4: f64 = -t33 - t61;
+    let dn5at3z_dq4: f64 = 0.0203 * f5at3x;
+    let dn5at2x_dq4: f64 = n5at3x - t67;
+    let dn5at2y_dq4: f64 = 0.133_699_999_999_999_99 * f5at3x;
+    let dm25_dq4: f64 = t64 - dn5at3x_dq4;
+    let dm15_dq4: f64 = -s2 * dn5at2x_dq4 - c2 * dn5at2y_dq4;
+    let t160: f64 = s2 * n6at3x;
+    let dm45_dq5: f64 = t9 - t8;
+    let dir5_11_dq5: f64 = -t15 - t19 + t16 + t20;
+    let dir5_13_dq5: f64 = t23 - t14 - (t13 - t22);
+    let dir5_23_dq5: f64 = t9 - t17;
+    let dir5_33_dq5: f64 = t15 + t19 - t16 - t20;
+    let dn5at3x_dq5: f64 = c4 * m45;
+    let t161: f64 = c4 * dir5_13_dq5;
+    let dir4_13_dq5: f64 = t161 - s4 * dir5_23_dq5;
+    let t162: f64 = s4 * dir5_11_dq5 + c4 * ir5_23;
+    let t163: f64 = s4 * m45;
+    let t164: f64 = s4 * dir5_13_dq5;
+    let dir4_23_dq5: f64 = t164 + c4 * dir5_23_dq5;
+    let dir4_11_dq5: f64 = c4 * (c4 * dir5_11_dq5 - s4 * ir5_23) - s4 * dn5at3x_dq5;
+    let dir4_22_dq5: f64 = s4 * t162 + c4 * t163;
+    let dir3_13_dq5: f64 = -(c4 * t162 - s4 * t163 - t63);
+    let t165: f64 = 0.0406 * f5at3x;
+    let dic3_22_dq5: f64 = dir4_22_dq5 + t165;
+    let dir3_23_dq5: f64 = t62 + t161 - s4 * dm45_dq5;
+    let dic3_33_dq5: f64 = dir5_33_dq5 + t165;
+    let t166: f64 = -2.0 * q[2] * hr5x;
+    let t167: f64 = -0.308 * f5at3x;
+    let dic2_11_dq5: f64 = dic3_22_dq5 + t166 + t167;
+    let dic2_12_dq5: f64 = t67 - dir4_23_dq5;
+    let dic2_13_dq5: f64 = dir3_13_dq5 - t66;
+    let dic2_22_dq5: f64 = dic3_33_dq5 + t167;
+    let dic2_23_dq5: f64 = t65 + dir3_23_dq5 - t64;
+    let dic2_33_dq5: f64 = dir4_11_dq5 + t166;
+    let dm12_dq5: f64 = -s2 * dic2_13_dq5 - c2 * dic2_23_dq5;
+    let dir2_33_dq5: f64 = -s2
+        * (-s2 * dic2_11_dq5 - c2 * (t67 - (t164 + c4 * dm45_dq5)))
+        - c2 * (-s2 * dic2_12_dq5 - c2 * dic2_22_dq5);
+    let dn4at3z_dq5: f64 = dn5at3z_dq4 + dir5_33_dq5;
+    let dn4at2x_dq5: f64 = dir4_23_dq5 - t67;
+    let dn4at2y_dq5: f64 = 0.154 * f5at3x - dn4at3z_dq5;
+    let dm24_dq5: f64 = t64 - dir4_13_dq5;
+    let dm14_dq5: f64 = -s2 * dn4at2x_dq5 - c2 * dn4at2y_dq5;
+    let dn5at3y_dq5: f64 = t163 + 0.016_126_928_999_999_998 * c5;
+    let dn5at3z_dq5: f64 = dm45_dq5 + 0.0203 * df5at3y_dq5;
+    let dn5at2x_dq5: f64 = dn5at3y_dq5 + q[2] * df5at3x_dq5
+        - 0.122_342_219_999_999_99 * c5;
+    let dn5at2y_dq5: f64 = 0.154 * df5at3y_dq5 - dn5at3z_dq5;
+    let dm25_dq5: f64 = q[2] * df5at3y_dq5 - dn5at3x_dq5;
+    let dm15_dq5: f64 = -s2 * dn5at2x_dq5 - c2 * dn5at2y_dq5;
+    let dn6at3x_dq5: f64 = c4 * m46;
+    let dn6at3y_dq5: f64 = s4 * m46;
+    let dm16_dq5: f64 = -s2 * dn6at3y_dq5 - c2 * n6at4x;
+    let dtau1_dqd1: f64 = qd[1] * dir2_33_dq2 + qd[2] * dir2_33_dq3 + qd[3] * dir2_33_dq4
+        + qd[4] * dir2_33_dq5;
+    let t168: f64 = qd[0] * dir2_33_dq2;
+    let t169: f64 = 2.0 * n3at1x;
+    let t170: f64 = dm14_dq2 + dm12_dq4;
+    let t171: f64 = dm15_dq2 + dm12_dq5;
+    let t172: f64 = qd[5] * dm16_dq2;
+    let dtau1_dqd2: f64 = t168 + qd[1] * 2.0 * dm12_dq2 - qd[2] * t169 + qd[3] * t170
+        + qd[4] * t171 + t172;
+    let t173: f64 = qd[0] * dir2_33_dq3;
+    let dtau1_dqd3: f64 = t173 - qd[1] * t169;
+    let t174: f64 = qd[0] * dir2_33_dq4;
+    let t175: f64 = dm15_dq4 + dm14_dq5;
+    let t176: f64 = qd[5] * t160;
+    let dtau1_dqd4: f64 = t174 + qd[1] * t170 + qd[3] * 2.0 * dm14_dq4 + qd[4] * t175
+        - t176;
+    let t177: f64 = qd[0] * dir2_33_dq5;
+    let t178: f64 = qd[5] * dm16_dq5;
+    let dtau1_dqd5: f64 = t177 + qd[1] * t171 + qd[3] * t175 + qd[4] * 2.0 * dm15_dq5
+        + t178;
+    let dtau1_dqd6: f64 = qd[1] * dm16_dq2 - qd[3] * t160 + qd[4] * dm16_dq5;
+    let t179: f64 = dm12_dq4 - dm14_dq2;
+    let t180: f64 = dm12_dq5 - dm15_dq2;
+    let dtau2_dqd1: f64 = qd[3] * t179 - t168 + qd[4] * t180 - t172;
+    let dtau2_dqd2: f64 = qd[2] * dic2_11_dq3 + qd[3] * dir4_11_dq4
+        + qd[4] * dic2_33_dq5;
+    let dtau2_dqd3: f64 = qd[1] * dic2_11_dq3;
+    let t181: f64 = qd[1] * dir4_11_dq4;
+    let t182: f64 = dm25_dq4 + dm24_dq5;
+    let t183: f64 = qd[5] * n6at3y;
+    let dtau2_dqd4: f64 = qd[0] * t179 + t181 + qd[3] * 2.0 * dm24_dq4 + qd[4] * t182
+        + t183;
+    let t184: f64 = qd[1] * dic2_33_dq5;
+    let t185: f64 = qd[5] * dn6at3x_dq5;
+    let dtau2_dqd5: f64 = qd[0] * t180 + t184 + qd[3] * t182 + qd[4] * 2.0 * dm25_dq5
+        - t185;
+    let t186: f64 = qd[0] * dm16_dq2;
+    let t187: f64 = qd[3] * n6at3y;
+    let t188: f64 = -qd[4] * dn6at3x_dq5;
+    let dtau2_dqd6: f64 = t187 - t186 + t188;
+    let t189: f64 = 2.0 * dm13_dq4;
+    let t190: f64 = 2.0 * dm13_dq5;
+    let dtau3_dqd1: f64 = qd[3] * t189 - t173 + qd[4] * t190;
+    let t191: f64 = 2.0 * hr4x;
+    let t192: f64 = 2.0 * f5at3y;
+    let dtau3_dqd2: f64 = -dtau2_dqd3 - qd[3] * t191 - qd[4] * t192;
+    let t193: f64 = qd[0] * t189;
+    let t194: f64 = qd[1] * t191;
+    let dtau3_dqd4: f64 = t193 - t194;
+    let t195: f64 = qd[0] * t190;
+    let t196: f64 = qd[1] * t192;
+    let dtau3_dqd5: f64 = t195 - t196 - qd[4] * 1.58886 * c5;
+    let t197: f64 = dm14_dq2 - dm12_dq4;
+    let t198: f64 = dm14_dq5 - dm15_dq4;
+    let dtau4_dqd1: f64 = t176 - t174 + qd[1] * t197 - qd[2] * t189 + qd[4] * t198;
+    let t199: f64 = dm24_dq5 - dm25_dq4;
+    let dtau4_dqd2: f64 = qd[0] * t197 - t181 + qd[2] * t191 + qd[4] * t199 - t183;
+    let dtau4_dqd3: f64 = t194 - t193;
+    let dtau4_dqd4: f64 = qd[4] * dir5_33_dq5;
+    let t200: f64 = qd[3] * dir5_33_dq5;
+    let t201: f64 = qd[5] * n6at4x;
+    let dtau4_dqd5: f64 = qd[0] * t198 + qd[1] * t199 + t200 + qd[4] * 2.0 * dm45_dq5
+        - t201;
+    let t202: f64 = qd[0] * t160;
+    let t203: f64 = qd[1] * n6at3y;
+    let t204: f64 = -qd[4] * n6at4x;
+    let dtau4_dqd6: f64 = t202 - t203 + t204;
+    let t205: f64 = dm15_dq2 - dm12_dq5;
+    let t206: f64 = dm15_dq4 - dm14_dq5;
+    let dtau5_dqd1: f64 = qd[1] * t205 - t177 - qd[2] * t190 + qd[3] * t206 - t178;
+    let t207: f64 = dm25_dq4 - dm24_dq5;
+    let dtau5_dqd2: f64 = t185 + qd[0] * t205 - t184 + qd[2] * t192 + qd[3] * t207;
+    let dtau5_dqd3: f64 = t196 - t195;
+    let dtau5_dqd4: f64 = t201 + qd[0] * t206 + qd[1] * t207 - t200;
+    let t208: f64 = qd[0] * dm16_dq5;
+    let t209: f64 = qd[1] * dn6at3x_dq5;
+    let t210: f64 = qd[3] * n6at4x;
+    let dtau5_dqd6: f64 = t209 - t208 + t210;
+    let dtau6_dqd2: f64 = t186 + t187 + t188;
+    let dtau6_dqd4: f64 = t203 + t204 - t202;
+    let dtau6_dqd5: f64 = t208 - t209 - t210;
+    let t211: f64 = s2 * qdd1;
+    let dw3y: f64 = -ddw2y_dq2 - t211;
     let ddw3y_dq2: f64 = dw2y - c2 * qdd1;
     let u2_13: f64 = ddw3y_dq2 - dw2y;
     let u2_23: f64 = -ddw2y_dq2 - dw3y;
     let u3_13: f64 = dw3y - ddw2y_dq2;
     let du3_13_dq2: f64 = dw2y + ddw3y_dq2;
     let u3_21: f64 = dw2y - ddw3y_dq2;
-    let t287: f64 = qdd2 - u2_12;
-    let t288: f64 = t33 + t30 + q[2] * u3_13;
-    let t289: f64 = t34 + 0.154 * u2_13 - da2y_dq2 + q[2] * t287;
-    let t290: f64 = qdd3 + t31 - (a2y + 0.154 * u2_23);
-    let t291: f64 = t35 + t288;
-    let t292: f64 = 0.0203 * u3_21;
-    let t293: f64 = t289 + t292;
-    let t294: f64 = 0.0203 * u2_23;
-    let a4z: f64 = t290 + t294;
-    let t295: f64 = c4 * qdd2;
-    let t296: f64 = s4 * dw3y;
-    let t297: f64 = s4 * qdd2 + c4 * dw3y;
-    let t298: f64 = c4 * t291;
-    let t299: f64 = s4 * t293;
-    let t300: f64 = t298 + t299;
-    let a5z: f64 = c4 * t293 - s4 * t291;
-    let t301: f64 = t39 + t296 - t295;
-    let t302: f64 = t40 + t297;
+    let t212: f64 = qdd2 - u2_12;
+    let t213: f64 = t76 + t73 + q[2] * u3_13;
+    let t214: f64 = t77 + 0.154 * u2_13 - da2y_dq2 + q[2] * t212;
+    let t215: f64 = qdd3 + t74 - (a2y + 0.154 * u2_23);
+    let t216: f64 = t78 + t213;
+    let t217: f64 = 0.0203 * u3_21;
+    let t218: f64 = t214 + t217;
+    let t219: f64 = 0.0203 * u2_23;
+    let a4z: f64 = t215 + t219;
+    let t220: f64 = c4 * qdd2;
+    let t221: f64 = s4 * dw3y;
+    let t222: f64 = s4 * qdd2 + c4 * dw3y;
+    let t223: f64 = c4 * t216;
+    let t224: f64 = s4 * t218;
+    let t225: f64 = t223 + t224;
+    let a5z: f64 = c4 * t218 - s4 * t216;
+    let t226: f64 = t82 + t221 - t220;
+    let t227: f64 = t83 + t222;
     let dw4z: f64 = qdd4 - ddw3y_dq2;
-    let t303: f64 = c5 * t301;
-    let t304: f64 = s5 * dw4z;
-    let t305: f64 = -s5 * t301 - c5 * dw4z;
-    let t306: f64 = c5 * t300;
-    let t307: f64 = s5 * a4z;
-    let t308: f64 = t306 - t307;
-    let t309: f64 = -s5 * t300 - c5 * a4z;
-    let t310: f64 = t43 + t303 - t304;
-    let t311: f64 = t44 + t305;
-    let dw5z: f64 = qdd5 + t302;
-    let t312: f64 = c6 * t310;
-    let t313: f64 = s6 * dw5z;
-    let t314: f64 = c6 * dw5z - s6 * t310;
-    let t315: f64 = c6 * t308;
-    let t316: f64 = s6 * a5z;
-    let t317: f64 = c6 * a5z - s6 * t308;
-    let t318: f64 = t47 + t312 + t313;
-    let t319: f64 = t48 + t314;
-    let t320: f64 = t315 + t316 + 1.554 * (t49 + t319);
-    let t321: f64 = t317 + 1.554 * (t50 - t318);
-    let t322: f64 = 0.51 * t320;
-    let t323: f64 = 0.51 * t321;
-    let n6z: f64 = t56 + 0.0003 * (qdd6 - t311);
-    let t324: f64 = t54 + 0.013 * t318 - 0.79254 * t321;
-    let t325: f64 = t55 + 0.013 * t319 + 0.79254 * t320;
-    let t326: f64 = c6 * t322;
-    let t327: f64 = -s6 * t323;
-    let t328: f64 = s6 * t322;
-    let t329: f64 = c6 * t323;
-    let t330: f64 = c6 * t324;
-    let t331: f64 = -s6 * t325;
-    let t332: f64 = s6 * t324;
-    let t333: f64 = c6 * t325;
-    let t334: f64 = t308 - 0.003 * (t59 - dw5z) + 0.566 * (t60 + t311);
-    let t335: f64 = t62 + t309 + 0.566 * (t61 - t310);
-    let t336: f64 = t63 + a5z - 0.003 * (t61 + t310);
-    let t337: f64 = t326 + t327 + 0.63 * t334;
-    let t338: f64 = 0.63 * t335 - 0.51 * (t51 - t309);
-    let t339: f64 = t330 + t331 + t64 + 0.003 * t310 - 0.00189 * t336
-        - 0.356_579_999_999_999_95 * t335;
-    let t340: f64 = t65 + 0.356_579_999_999_999_95 * t334 - n6z;
-    let n5z: f64 = t332 + t333 + t66 + 0.0004 * dw5z + 0.00189 * t334;
-    let t341: f64 = c5 * t337;
-    let t342: f64 = -s5 * t338;
-    let t343: f64 = s5 * t337;
-    let t344: f64 = c5 * t338;
-    let t345: f64 = c5 * t339;
-    let t346: f64 = -s5 * t340;
-    let t347: f64 = s5 * t339;
-    let t348: f64 = c5 * t340;
-    let t349: f64 = t300 - 0.054 * (t69 - dw4z) - 0.092 * (t70 + t302);
-    let t350: f64 = t72 + a5z - 0.092 * (t71 - t301);
-    let t351: f64 = t73 + a4z - 0.054 * (t71 + t301);
-    let t352: f64 = t341 + t342 + 1.08 * t349;
-    let t353: f64 = t328 + t329 + 0.63 * t336 + 1.08 * t350;
-    let t354: f64 = 1.08 * t351 - (t343 + t344);
-    let t355: f64 = t345 + t346 + t75 + 0.002 * t301 + 0.09936 * t350
-        - 0.058_320_000_000_000_004 * t351;
-    let t356: f64 = n5z + t76 + 0.001 * t302 - 0.09936 * t349;
-    let n4z: f64 = t77 + 0.001 * dw4z + 0.058_320_000_000_000_004 * t349 - (t347 + t348);
-    let t357: f64 = c4 * t352;
-    let t358: f64 = -s4 * t353;
-    let t359: f64 = s4 * t352;
-    let t360: f64 = c4 * t353;
-    let t361: f64 = t359 + t360;
-    let t362: f64 = s4 * t355;
-    let t363: f64 = c4 * t356;
-    let t364: f64 = t35 + t288 - 6.447 * u3_13;
-    let t365: f64 = t289 + t292 - 6.447 * t287;
-    let t366: f64 = t79 + t290 + t294;
-    let t367: f64 = t357 + t358 + 4.25 * t364;
-    let t368: f64 = t361 + 4.25 * t365;
-    let f3z: f64 = t354 + 4.25 * t366;
+    let t228: f64 = c5 * t226;
+    let t229: f64 = s5 * dw4z;
+    let t230: f64 = -s5 * t226 - c5 * dw4z;
+    let t231: f64 = c5 * t225;
+    let t232: f64 = s5 * a4z;
+    let t233: f64 = t231 - t232;
+    let t234: f64 = -s5 * t225 - c5 * a4z;
+    let t235: f64 = t86 + t228 - t229;
+    let t236: f64 = t87 + t230;
+    let dw5z: f64 = qdd5 + t227;
+    let t237: f64 = c6 * t235;
+    let t238: f64 = s6 * dw5z;
+    let t239: f64 = c6 * dw5z - s6 * t235;
+    let t240: f64 = c6 * t233;
+    let t241: f64 = s6 * a5z;
+    let t242: f64 = c6 * a5z - s6 * t233;
+    let t243: f64 = t90 + t237 + t238;
+    let t244: f64 = t91 + t239;
+    let t245: f64 = t240 + t241 + 1.554 * (t92 + t244);
+    let t246: f64 = t242 + 1.554 * (t93 - t243);
+    let t247: f64 = 0.51 * t245;
+    let t248: f64 = 0.51 * t246;
+    let n6z: f64 = t99 + 0.0003 * (qdd6 - t236);
+    let t249: f64 = t97 + 0.013 * t243 - 0.79254 * t246;
+    let t250: f64 = t98 + 0.013 * t244 + 0.79254 * t245;
+    let t251: f64 = c6 * t247;
+    let t252: f64 = -s6 * t248;
+    let t253: f64 = s6 * t247;
+    let t254: f64 = c6 * t248;
+    let t255: f64 = c6 * t249;
+    let t256: f64 = -s6 * t250;
+    let t257: f64 = s6 * t249;
+    let t258: f64 = c6 * t250;
+    let t259: f64 = t233 - 0.003 * (t102 - dw5z) + 0.566 * (t103 + t236);
+    let t260: f64 = t105 + t234 + 0.566 * (t104 - t235);
+    let t261: f64 = t106 + a5z - 0.003 * (t104 + t235);
+    let t262: f64 = t251 + t252 + 0.63 * t259;
+    let t263: f64 = 0.63 * t260 - 0.51 * (t94 - t234);
+    let t264: f64 = t255 + t256 + t107 + 0.003 * t235 - 0.00189 * t261
+        - 0.356_579_999_999_999_95 * t260;
+    let t265: f64 = t108 + 0.356_579_999_999_999_95 * t259 - n6z;
+    let n5z: f64 = t257 + t258 + t109 + 0.0004 * dw5z + 0.00189 * t259;
+    let t266: f64 = c5 * t262;
+    let t267: f64 = -s5 * t263;
+    let t268: f64 = s5 * t262;
+    let t269: f64 = c5 * t263;
+    let t270: f64 = c5 * t264;
+    let t271: f64 = -s5 * t265;
+    let t272: f64 = s5 * t264;
+    let t273: f64 = c5 * t265;
+    let t274: f64 = t225 - 0.054 * (t112 - dw4z) - 0.092 * (t113 + t227);
+    let t275: f64 = t115 + a5z - 0.092 * (t114 - t226);
+    let t276: f64 = t116 + a4z - 0.054 * (t114 + t226);
+    let t277: f64 = t266 + t267 + 1.08 * t274;
+    let t278: f64 = t253 + t254 + 0.63 * t261 + 1.08 * t275;
+    let t279: f64 = 1.08 * t276 - (t268 + t269);
+    let t280: f64 = t270 + t271 + t118 + 0.002 * t226 + 0.09936 * t275
+        - 0.058_320_000_000_000_004 * t276;
+    let t281: f64 = n5z + t119 + 0.001 * t227 - 0.09936 * t274;
+    let n4z: f64 = t120 + 0.001 * dw4z + 0.058_320_000_000_000_004 * t274
+        - (t272 + t273);
+    let t282: f64 = c4 * t277;
+    let t283: f64 = -s4 * t278;
+    let t284: f64 = s4 * t277;
+    let t285: f64 = c4 * t278;
+    let t286: f64 = t284 + t285;
+    let t287: f64 = s4 * t280;
+    let t288: f64 = c4 * t281;
+    let t289: f64 = t78 + t213 - 6.447 * u3_13;
+    let t290: f64 = t214 + t217 - 6.447 * t212;
+    let t291: f64 = t122 + t215 + t219;
+    let t292: f64 = t282 + t283 + 4.25 * t289;
+    let t293: f64 = t286 + 4.25 * t290;
+    let f3z: f64 = t279 + 4.25 * t291;
     let ac2x: f64 = -da2y_dq2 - 0.9 * u2_13;
     let ac2y: f64 = a2y - 0.9 * u2_23;
-    let dddw3y_dq2_dq2: f64 = ddw2y_dq2 + t286;
+    let dddw3y_dq2_dq2: f64 = ddw2y_dq2 + t211;
     let du2_13_dq2: f64 = dddw3y_dq2_dq2 - ddw2y_dq2;
     let du3_21_dq2: f64 = ddw2y_dq2 - dddw3y_dq2_dq2;
-    let t369: f64 = a2y + 0.154 * du2_13_dq2 - q[2] * du2_12_dq2;
-    let t370: f64 = -q[2] * 2.0 * u2_12 - (da2y_dq2 + 0.154 * u3_21);
-    let t371: f64 = q[2] * du3_13_dq2 - w3z * t32;
-    let t372: f64 = 0.0203 * du3_21_dq2;
-    let t373: f64 = t369 + t372;
-    let da4z_dq2: f64 = t292 + t370;
-    let t374: f64 = c4 * t371 + s4 * t373;
-    let da5z_dq2: f64 = c4 * t373 - s4 * t371;
-    let t375: f64 = qd[3] * dw4y_dq2 + s4 * ddw3y_dq2;
-    let ddw5z_dq2: f64 = c4 * ddw3y_dq2 - qd[3] * dw4x_dq2;
-    let t376: f64 = c5 * t374 - s5 * da4z_dq2;
-    let t377: f64 = -s5 * t374 - c5 * da4z_dq2;
-    let t378: f64 = qd[4] * dw5y_dq2 + c5 * t375 + s5 * dddw3y_dq2_dq2;
-    let t379: f64 = c5 * dddw3y_dq2_dq2 - s5 * t375 - qd[4] * dw5x_dq2;
-    let t380: f64 = qd[5] * dw6y_dq2 + c6 * t378 + s6 * ddw5z_dq2;
-    let t381: f64 = c6 * ddw5z_dq2 - s6 * t378 - qd[5] * dw6x_dq2;
-    let t382: f64 = c6 * t376 + s6 * da5z_dq2
-        + 1.554 * (w6z * dw6x_dq2 - w6x * dw5y_dq2 + t381);
-    let t383: f64 = c6 * da5z_dq2 - s6 * t376
-        + 1.554 * (w6z * dw6y_dq2 - w6y * dw5y_dq2 - t380);
-    let t384: f64 = 0.51 * t382;
-    let t385: f64 = 0.51 * t383;
+    let t294: f64 = a2y + 0.154 * du2_13_dq2 - q[2] * du2_12_dq2;
+    let t295: f64 = -q[2] * 2.0 * u2_12 - (da2y_dq2 + 0.154 * u3_21);
+    let t296: f64 = q[2] * du3_13_dq2 - w3z * t75;
+    let t297: f64 = 0.0203 * du3_21_dq2;
+    let t298: f64 = t294 + t297;
+    let da4z_dq2: f64 = t217 + t295;
+    let t299: f64 = c4 * t296 + s4 * t298;
+    let da5z_dq2: f64 = c4 * t298 - s4 * t296;
+    let t300: f64 = s4 * ddw3y_dq2 - qd[3] * t137;
+    let ddw5z_dq2: f64 = qd[3] * t136 + c4 * ddw3y_dq2;
+    let t301: f64 = c5 * t299 - s5 * da4z_dq2;
+    let t302: f64 = -s5 * t299 - c5 * da4z_dq2;
+    let t303: f64 = qd[4] * dw5y_dq2 + c5 * t300 + s5 * dddw3y_dq2_dq2;
+    let t304: f64 = c5 * dddw3y_dq2_dq2 - s5 * t300 - qd[4] * dw5x_dq2;
+    let t305: f64 = qd[5] * dw6y_dq2 + c6 * t303 + s6 * ddw5z_dq2;
+    let t306: f64 = c6 * ddw5z_dq2 - s6 * t303 - qd[5] * dw6x_dq2;
+    let t307: f64 = c6 * t301 + s6 * da5z_dq2
+        + 1.554 * (w6z * dw6x_dq2 - w6x * dw5y_dq2 + t306);
+    let t308: f64 = c6 * da5z_dq2 - s6 * t301
+        + 1.554 * (w6z * dw6y_dq2 - w6y * dw5y_dq2 - t305);
+    let t309: f64 = 0.51 * t307;
+    let t310: f64 = 0.51 * t308;
     let dtau6_dq2: f64 = iw6y * dw6x_dq2 + w6x * diw6y_dq2
-        - (iw6x * dw6y_dq2 + w6y * diw6x_dq2) - 0.0003 * t379;
-    let t386: f64 = iw6z * dw6y_dq2 - w6y * t95 - (w6z * diw6y_dq2 - iw6y * dw5y_dq2)
-        + 0.013 * t380 - 0.79254 * t383;
-    let t387: f64 = w6z * diw6x_dq2 - iw6x * dw5y_dq2 - (iw6z * dw6x_dq2 - w6x * t95)
-        + 0.013 * t381 + 0.79254 * t382;
-    let t388: f64 = t376 - 0.003 * (w5y * dw5x_dq2 + w5x * dw5y_dq2 - ddw5z_dq2)
-        + 0.566 * (w5z * dw5x_dq2 + w5x * dw4y_dq2 + t379);
-    let t389: f64 = 0.003 * (t96 + 2.0 * w5z * dw4y_dq2) + t377 + 0.566 * (t97 - t378);
-    let t390: f64 = da5z_dq2 - 0.566 * (t96 + 2.0 * w5y * dw5y_dq2)
-        - 0.003 * (t97 + t378);
-    let t391: f64 = c6 * t384 - s6 * t385 + 0.63 * t388;
-    let t392: f64 = 0.63 * t389
-        - 0.51 * (-1.554 * (2.0 * w6x * dw6x_dq2 + 2.0 * w6y * dw6y_dq2) - t377);
-    let t393: f64 = c6 * t386 - s6 * t387 + iw5z * dw5y_dq2 - w5y * t98 + 0.003 * t378
-        - 0.00189 * t390 - 0.356_579_999_999_999_95 * t389;
-    let t394: f64 = iw5x * dw4y_dq2 + w5z * diw5x_dq2 - (iw5z * dw5x_dq2 - w5x * t98)
-        + 0.356_579_999_999_999_95 * t388 - dtau6_dq2;
-    let dtau5_dq2: f64 = s6 * t386 + c6 * t387 + 0.0004 * ddw5z_dq2
-        - (iw5x * dw5y_dq2 + w5y * diw5x_dq2) + 0.00189 * t388;
-    let t395: f64 = t374 - 0.054 * (w4y * dw4x_dq2 + w4x * dw4y_dq2 + dddw3y_dq2_dq2)
-        - 0.092 * (w4z * dw4x_dq2 - ddw2y_dqd2 * w4x + ddw5z_dq2);
-    let t396: f64 = 0.054 * (t99 - 2.0 * ddw2y_dqd2 * w4z) + da5z_dq2
-        - 0.092 * (t100 - t375);
-    let t397: f64 = 0.092 * (t99 + 2.0 * w4y * dw4y_dq2) + da4z_dq2
-        - 0.054 * (t100 + t375);
-    let t398: f64 = c5 * t391 - s5 * t392 + 1.08 * t395;
-    let t399: f64 = s6 * t384 + c6 * t385 + 0.63 * t390 + 1.08 * t396;
-    let t400: f64 = 1.08 * t397 - (s5 * t391 + c5 * t392);
-    let t401: f64 = c5 * t393 - s5 * t394 + iw4z * dw4y_dq2 + w4y * diw4z_dq2
-        + (ddw2y_dqd2 * iw4y + w4z * t102) + 0.002 * t375 + 0.09936 * t396
-        - 0.058_320_000_000_000_004 * t397;
-    let t402: f64 = dtau5_dq2 - ddw2y_dqd2 * iw4x - w4z * t101
-        - (iw4z * dw4x_dq2 + w4x * diw4z_dq2) + 0.001 * ddw5z_dq2 - 0.09936 * t395;
-    let dtau4_dq2: f64 = iw4y * dw4x_dq2 - w4x * t102 - (iw4x * dw4y_dq2 - w4y * t101)
-        - 0.001 * dddw3y_dq2_dq2 + 0.058_320_000_000_000_004 * t395
-        - (s5 * t393 + c5 * t394);
-    let t403: f64 = s4 * t398 + c4 * t399;
-    let t404: f64 = t371 - 6.447 * du3_13_dq2;
-    let t405: f64 = 6.447 * du2_12_dq2 + t369 + t372;
-    let t406: f64 = 12.894 * u2_12 + t292 + t370;
-    let t407: f64 = t403 + 4.25 * t405;
-    let dtau3_dq2: f64 = t400 + 4.25 * t406;
+        - (iw6x * dw6y_dq2 + w6y * diw6x_dq2) - 0.0003 * t304;
+    let t311: f64 = iw6z * dw6y_dq2 - w6y * t138 - (w6z * diw6y_dq2 - iw6y * dw5y_dq2)
+        + 0.013 * t305 - 0.79254 * t308;
+    let t312: f64 = w6z * diw6x_dq2 - iw6x * dw5y_dq2 - (iw6z * dw6x_dq2 - w6x * t138)
+        + 0.013 * t306 + 0.79254 * t307;
+    let t313: f64 = t301 - 0.003 * (w5y * dw5x_dq2 + w5x * dw5y_dq2 - ddw5z_dq2)
+        + 0.566 * (w5z * dw5x_dq2 - w5x * t137 + t304);
+    let t314: f64 = 0.003 * (t139 - 2.0 * w5z * t137) + t302 + 0.566 * (t140 - t303);
+    let t315: f64 = da5z_dq2 - 0.566 * (t139 + 2.0 * w5y * dw5y_dq2)
+        - 0.003 * (t140 + t303);
+    let t316: f64 = c6 * t309 - s6 * t310 + 0.63 * t313;
+    let t317: f64 = 0.63 * t314
+        - 0.51 * (-1.554 * (2.0 * w6x * dw6x_dq2 + 2.0 * w6y * dw6y_dq2) - t302);
+    let t318: f64 = c6 * t311 - s6 * t312 + iw5z * dw5y_dq2 - w5y * t141 + 0.003 * t303
+        - 0.00189 * t315 - 0.356_579_999_999_999_95 * t314;
+    let t319: f64 = w5z * diw5x_dq2 - iw5x * t137 - (iw5z * dw5x_dq2 - w5x * t141)
+        + 0.356_579_999_999_999_95 * t313 - dtau6_dq2;
+    let dtau5_dq2: f64 = s6 * t311 + c6 * t312 + 0.0004 * ddw5z_dq2
+        - (iw5x * dw5y_dq2 + w5y * diw5x_dq2) + 0.00189 * t313;
+    let t320: f64 = t299 - 0.054 * (-w4y * t136 - w4x * t137 + dddw3y_dq2_dq2)
+        - 0.092 * (-w4z * t136 - t68 * w4x + ddw5z_dq2);
+    let t321: f64 = 0.054 * (t142 - 2.0 * t68 * w4z) + da5z_dq2 - 0.092 * (t143 - t300);
+    let t322: f64 = 0.092 * (t142 - 2.0 * w4y * t137) + da4z_dq2 - 0.054 * (t143 + t300);
+    let t323: f64 = c5 * t316 - s5 * t317 + 1.08 * t320;
+    let t324: f64 = s6 * t309 + c6 * t310 + 0.63 * t315 + 1.08 * t321;
+    let t325: f64 = 1.08 * t322 - (s5 * t316 + c5 * t317);
+    let t326: f64 = c5 * t318 - s5 * t319 - iw4z * t137 - w4y * t146
+        + (t68 * iw4y + w4z * t145) + 0.002 * t300 + 0.09936 * t321
+        - 0.058_320_000_000_000_004 * t322;
+    let t327: f64 = dtau5_dq2 - t68 * iw4x - w4z * t144 + (iw4z * t136 + w4x * t146)
+        + 0.001 * ddw5z_dq2 - 0.09936 * t320;
+    let dtau4_dq2: f64 = -iw4y * t136 - w4x * t145 + (iw4x * t137 + w4y * t144)
+        - 0.001 * dddw3y_dq2_dq2 + 0.058_320_000_000_000_004 * t320
+        - (s5 * t318 + c5 * t319);
+    let t328: f64 = s4 * t323 + c4 * t324;
+    let t329: f64 = t296 - 6.447 * du3_13_dq2;
+    let t330: f64 = 6.447 * du2_12_dq2 + t294 + t297;
+    let t331: f64 = 12.894 * u2_12 + t217 + t295;
+    let t332: f64 = t328 + 4.25 * t330;
+    let dtau3_dq2: f64 = t325 + 4.25 * t331;
     let dac2x_dq2: f64 = a2y - 0.9 * du2_13_dq2;
     let dac2y_dq2: f64 = da2y_dq2 - 0.9 * u3_21;
-    let dtau2_dq2: f64 = w3z * t87 - ddw2y_dqd2 * t105 - (w3z * t104 - ddw2y_dqd2 * t86)
-        - (c4 * t401 - s4 * t402 + w3z * t103 - ddw2y_dqd2 * t81
-            - (w3z * iw3z + ddw2y_dqd2 * diw3z_dq2) + 27.39975 * t405 - q[2] * t407);
-    let t408: f64 = c2
-        * (t362 + t363 - 0.0203 * t354 + t83 + 2.51 * dw3y - 27.39975 * t364
-            - 0.086_274_999_999_999_99 * t366 + q[2] * t367 + 0.154 * f3z + t89
+    let dtau2_dq2: f64 = w3z * t130 - t68 * t150 - (w3z * t149 - t68 * t129)
+        - (c4 * t326 - s4 * t327 + w3z * t147 - t68 * t124 - (w3z * iw3z - t68 * t148)
+            + 27.39975 * t330 - q[2] * t332);
+    let t333: f64 = c2
+        * (t287 + t288 - 0.0203 * t279 + t126 + 2.51 * dw3y - 27.39975 * t289
+            - 0.086_274_999_999_999_99 * t291 + q[2] * t292 + 0.154 * f3z + t132
             + 0.108 * dw3y + 4.509 * ac2y)
         + s2
-            * (s4 * t401 + c4 * t402 - 0.0203 * t400 + t84 + qd[1] * diw3z_dq2
-                + 2.51 * ddw3y_dq2 - 27.39975 * t404 - 0.086_274_999_999_999_99 * t406
-                + q[2] * (c4 * t398 - s4 * t399 + 4.25 * t404) + 0.154 * dtau3_dq2 + t90
-                - qd[1] * t105 + 0.108 * ddw3y_dq2 + 4.509 * dac2y_dq2)
+            * (s4 * t326 + c4 * t327 - 0.0203 * t325 + t127 - qd[1] * t148
+                + 2.51 * ddw3y_dq2 - 27.39975 * t329 - 0.086_274_999_999_999_99 * t331
+                + q[2] * (c4 * t323 - s4 * t324 + 4.25 * t329) + 0.154 * dtau3_dq2 + t133
+                - qd[1] * t150 + 0.108 * ddw3y_dq2 + 4.509 * dac2y_dq2)
         + c2
-            * (0.154 * t407
-                - (dtau4_dq2 + 0.0203 * t403 + t82 + qd[1] * t103
-                    - 0.006 * dddw3y_dq2_dq2 + 0.086_274_999_999_999_99 * t405) + t88
-                - qd[1] * t104 + 0.1 * dddw3y_dq2_dq2 - 4.509 * dac2x_dq2)
+            * (0.154 * t332
+                - (dtau4_dq2 + 0.0203 * t328 + t125 + qd[1] * t147
+                    - 0.006 * dddw3y_dq2_dq2 + 0.086_274_999_999_999_99 * t330) + t131
+                - qd[1] * t149 + 0.1 * dddw3y_dq2_dq2 - 4.509 * dac2x_dq2)
         - s2
-            * (0.154 * t368
-                - (n4z + 0.0203 * t361 + t85 - 0.006 * ddw3y_dq2
-                    + 0.086_274_999_999_999_99 * t365) + t91 + 0.1 * ddw3y_dq2
+            * (0.154 * t293
+                - (n4z + 0.0203 * t286 + t128 - 0.006 * ddw3y_dq2
+                    + 0.086_274_999_999_999_99 * t290) + t134 + 0.1 * ddw3y_dq2
                 - 4.509 * ac2x);
-    let t409: f64 = c4 * u3_13 + s4 * t287;
-    let da5z_dq3: f64 = c4 * t287 - s4 * u3_13;
-    let t410: f64 = s5 * t28 + c5 * t409;
-    let t411: f64 = c5 * t28 - s5 * t409;
-    let t412: f64 = c6 * t410 + s6 * da5z_dq3;
-    let t413: f64 = c6 * da5z_dq3 - s6 * t410;
-    let t414: f64 = 0.51 * t412;
-    let t415: f64 = 0.51 * t413;
-    let t416: f64 = 0.79254 * t413;
-    let t417: f64 = 0.79254 * t412;
-    let t418: f64 = 0.356_579_999_999_999_95 * t410;
-    let t419: f64 = c6 * t414 - s6 * t415 + 0.63 * t410;
-    let t420: f64 = 1.140_000_000_000_000_1 * t411;
-    let t421: f64 = -c6 * t416 - s6 * t417 - 0.00189 * da5z_dq3
-        - 0.356_579_999_999_999_95 * t411;
-    let dtau5_dq3: f64 = c6 * t417 - s6 * t416 + 0.00189 * t410;
-    let t422: f64 = c5 * t419 - s5 * t420 + 1.08 * t409;
-    let t423: f64 = s6 * t414 + c6 * t415 + 1.71 * da5z_dq3;
-    let t424: f64 = -1.08 * t28 - (s5 * t419 + c5 * t420);
-    let t425: f64 = c5 * t421 - s5 * t418 + 0.058_320_000_000_000_004 * t28
+    let t334: f64 = c4 * u3_13 + s4 * t212;
+    let da5z_dq3: f64 = c4 * t212 - s4 * u3_13;
+    let t335: f64 = s5 * t71 + c5 * t334;
+    let t336: f64 = c5 * t71 - s5 * t334;
+    let t337: f64 = c6 * t335 + s6 * da5z_dq3;
+    let t338: f64 = c6 * da5z_dq3 - s6 * t335;
+    let t339: f64 = 0.51 * t337;
+    let t340: f64 = 0.51 * t338;
+    let t341: f64 = 0.79254 * t338;
+    let t342: f64 = 0.79254 * t337;
+    let t343: f64 = 0.356_579_999_999_999_95 * t335;
+    let t344: f64 = c6 * t339 - s6 * t340 + 0.63 * t335;
+    let t345: f64 = 1.140_000_000_000_000_1 * t336;
+    let t346: f64 = -c6 * t341 - s6 * t342 - 0.00189 * da5z_dq3
+        - 0.356_579_999_999_999_95 * t336;
+    let dtau5_dq3: f64 = c6 * t342 - s6 * t341 + 0.00189 * t335;
+    let t347: f64 = c5 * t344 - s5 * t345 + 1.08 * t334;
+    let t348: f64 = s6 * t339 + c6 * t340 + 1.71 * da5z_dq3;
+    let t349: f64 = -1.08 * t71 - (s5 * t344 + c5 * t345);
+    let t350: f64 = c5 * t346 - s5 * t343 + 0.058_320_000_000_000_004 * t71
         + 0.09936 * da5z_dq3;
-    let t426: f64 = dtau5_dq3 - 0.09936 * t409;
-    let dtau4_dq3: f64 = 0.058_320_000_000_000_004 * t409 - (s5 * t421 + c5 * t418);
-    let t427: f64 = s4 * t422 + c4 * t423;
-    let t428: f64 = t427 + 4.25 * t287;
-    let dtau3_dq3: f64 = t424 - 4.25 * t28;
-    let t429: f64 = s2
-        * (s4 * t425 + c4 * t426 - 0.0203 * t424 + 0.086_274_999_999_999_99 * t28
-            - 27.39975 * u3_13 + t367 + q[2] * (c4 * t422 - s4 * t423 + 4.25 * u3_13)
+    let t351: f64 = dtau5_dq3 - 0.09936 * t334;
+    let dtau4_dq3: f64 = 0.058_320_000_000_000_004 * t334 - (s5 * t346 + c5 * t343);
+    let t352: f64 = s4 * t347 + c4 * t348;
+    let t353: f64 = t352 + 4.25 * t212;
+    let dtau3_dq3: f64 = t349 - 4.25 * t71;
+    let t354: f64 = s2
+        * (s4 * t350 + c4 * t351 - 0.0203 * t349 + 0.086_274_999_999_999_99 * t71
+            - 27.39975 * u3_13 + t292 + q[2] * (c4 * t347 - s4 * t348 + 4.25 * u3_13)
             + 0.154 * dtau3_dq3)
         + c2
-            * (0.154 * t428
-                - (dtau4_dq3 + 0.0203 * t427 + 0.086_274_999_999_999_99 * t287));
-    let da5z_dq4: f64 = -t298 - t299;
-    let t430: f64 = qd[3] * dw4y_dq4 + t297;
-    let ddw5z_dq4: f64 = t295 - t296 - t39;
-    let t431: f64 = c5 * a5z;
-    let t432: f64 = s5 * a5z;
-    let t433: f64 = c5 * t430 - qd[4] * dw6z_dq4;
-    let t434: f64 = -qd[4] * dw5x_dq4 - s5 * t430;
-    let t435: f64 = qd[5] * dw6y_dq4 + c6 * t433 + s6 * ddw5z_dq4;
-    let t436: f64 = c6 * ddw5z_dq4 - s6 * t433 - qd[5] * dw6x_dq4;
-    let t437: f64 = c6 * t431 + s6 * da5z_dq4
-        + 1.554 * (w6z * dw6x_dq4 + w6x * dw6z_dq4 + t436);
-    let t438: f64 = c6 * da5z_dq4 - s6 * t431
-        + 1.554 * (w6z * dw6y_dq4 + w6y * dw6z_dq4 - t435);
-    let t439: f64 = 0.51 * t437;
-    let t440: f64 = 0.51 * t438;
+            * (0.154 * t353
+                - (dtau4_dq3 + 0.0203 * t352 + 0.086_274_999_999_999_99 * t212));
+    let da5z_dq4: f64 = -t223 - t224;
+    let t355: f64 = qd[3] * dw4y_dq4 + t222;
+    let ddw5z_dq4: f64 = t220 - t221 - t82;
+    let t356: f64 = c5 * a5z;
+    let t357: f64 = s5 * a5z;
+    let t358: f64 = c5 * t355 - qd[4] * dw6z_dq4;
+    let t359: f64 = -qd[4] * dw5x_dq4 - s5 * t355;
+    let t360: f64 = qd[5] * dw6y_dq4 + c6 * t358 + s6 * ddw5z_dq4;
+    let t361: f64 = c6 * ddw5z_dq4 - s6 * t358 - qd[5] * dw6x_dq4;
+    let t362: f64 = c6 * t356 + s6 * da5z_dq4
+        + 1.554 * (w6z * dw6x_dq4 + w6x * dw6z_dq4 + t361);
+    let t363: f64 = c6 * da5z_dq4 - s6 * t356
+        + 1.554 * (w6z * dw6y_dq4 + w6y * dw6z_dq4 - t360);
+    let t364: f64 = 0.51 * t362;
+    let t365: f64 = 0.51 * t363;
     let dtau6_dq4: f64 = iw6y * dw6x_dq4 + w6x * diw6y_dq4
-        - (iw6x * dw6y_dq4 + w6y * diw6x_dq4) - 0.0003 * t434;
-    let t441: f64 = iw6z * dw6y_dq4 + w6y * diw6z_dq4
-        - (iw6y * dw6z_dq4 + w6z * diw6y_dq4) + 0.013 * t435 - 0.79254 * t438;
-    let t442: f64 = iw6x * dw6z_dq4 + w6z * diw6x_dq4
-        - (iw6z * dw6x_dq4 + w6x * diw6z_dq4) + 0.013 * t436 + 0.79254 * t437;
-    let t443: f64 = t431 - 0.003 * (w5y * dw5x_dq4 - w5x * dw6z_dq4 - ddw5z_dq4)
-        + 0.566 * (w5z * dw5x_dq4 + w5x * dw4y_dq4 + t434);
-    let t444: f64 = 0.003 * (t106 + 2.0 * w5z * dw4y_dq4) - t432 + 0.566 * (t107 - t433);
-    let t445: f64 = da5z_dq4 - 0.566 * (t106 - 2.0 * w5y * dw6z_dq4)
-        - 0.003 * (t107 + t433);
-    let t446: f64 = c6 * t439 - s6 * t440 + 0.63 * t443;
-    let t447: f64 = 0.63 * t444
-        - 0.51 * (t432 - 1.554 * (2.0 * w6x * dw6x_dq4 + 2.0 * w6y * dw6y_dq4));
-    let t448: f64 = c6 * t441 - s6 * t442 + w5y * diw5z_dq4 - iw5z * dw6z_dq4
-        + 0.003 * t433 - 0.00189 * t445 - 0.356_579_999_999_999_95 * t444;
-    let t449: f64 = iw5x * dw4y_dq4 + w5z * diw5x_dq4
-        - (iw5z * dw5x_dq4 + w5x * diw5z_dq4) + 0.356_579_999_999_999_95 * t443
+        - (iw6x * dw6y_dq4 + w6y * diw6x_dq4) - 0.0003 * t359;
+    let t366: f64 = iw6z * dw6y_dq4 + w6y * diw6z_dq4
+        - (iw6y * dw6z_dq4 + w6z * diw6y_dq4) + 0.013 * t360 - 0.79254 * t363;
+    let t367: f64 = iw6x * dw6z_dq4 + w6z * diw6x_dq4
+        - (iw6z * dw6x_dq4 + w6x * diw6z_dq4) + 0.013 * t361 + 0.79254 * t362;
+    let t368: f64 = t356 - 0.003 * (w5y * dw5x_dq4 - w5x * dw6z_dq4 - ddw5z_dq4)
+        + 0.566 * (w5z * dw5x_dq4 + w5x * dw4y_dq4 + t359);
+    let t369: f64 = 0.003 * (t151 + 2.0 * w5z * dw4y_dq4) - t357 + 0.566 * (t152 - t358);
+    let t370: f64 = da5z_dq4 - 0.566 * (t151 - 2.0 * w5y * dw6z_dq4)
+        - 0.003 * (t152 + t358);
+    let t371: f64 = c6 * t364 - s6 * t365 + 0.63 * t368;
+    let t372: f64 = 0.63 * t369
+        - 0.51 * (t357 - 1.554 * (2.0 * w6x * dw6x_dq4 + 2.0 * w6y * dw6y_dq4));
+    let t373: f64 = c6 * t366 - s6 * t367 + w5y * diw5z_dq4 - iw5z * dw6z_dq4
+        + 0.003 * t358 - 0.00189 * t370 - 0.356_579_999_999_999_95 * t369;
+    let t374: f64 = iw5x * dw4y_dq4 + w5z * diw5x_dq4
+        - (iw5z * dw5x_dq4 + w5x * diw5z_dq4) + 0.356_579_999_999_999_95 * t368
         - dtau6_dq4;
-    let dtau5_dq4: f64 = s6 * t441 + c6 * t442 + 0.0004 * ddw5z_dq4
-        - (w5y * diw5x_dq4 - iw5x * dw6z_dq4) + 0.00189 * t443;
-    let t450: f64 = a5z - 0.054 * (t68 + w4x * dw4y_dq4) - 0.092 * (t71 + ddw5z_dq4);
-    let t451: f64 = 0.108 * t69 + da5z_dq4 - 0.092 * (t108 - t430);
-    let t452: f64 = 0.092 * (2.0 * t69 + 2.0 * w4y * dw4y_dq4) - 0.054 * (t108 + t430);
-    let t453: f64 = c5 * t446 - s5 * t447 + 1.08 * t450;
-    let t454: f64 = s6 * t439 + c6 * t440 + 0.63 * t445 + 1.08 * t451;
-    let dtau3_dq4: f64 = 1.08 * t452 - (s5 * t446 + c5 * t447);
-    let t455: f64 = c5 * t448 - s5 * t449 + iw4z * dw4y_dq4 - w4z * diw4y_dq4
-        + 0.002 * t430 + 0.09936 * t451 - 0.058_320_000_000_000_004 * t452;
-    let t456: f64 = dtau5_dq4 + w4z * diw4x_dq4 - t74 + 0.001 * ddw5z_dq4
-        - 0.09936 * t450;
+    let dtau5_dq4: f64 = s6 * t366 + c6 * t367 + 0.0004 * ddw5z_dq4
+        - (w5y * diw5x_dq4 - iw5x * dw6z_dq4) + 0.00189 * t368;
+    let t375: f64 = a5z - 0.054 * (t111 + w4x * dw4y_dq4) - 0.092 * (t114 + ddw5z_dq4);
+    let t376: f64 = 0.108 * t112 + da5z_dq4 - 0.092 * (t153 - t355);
+    let t377: f64 = 0.092 * (2.0 * t112 + 2.0 * w4y * dw4y_dq4) - 0.054 * (t153 + t355);
+    let t378: f64 = c5 * t371 - s5 * t372 + 1.08 * t375;
+    let t379: f64 = s6 * t364 + c6 * t365 + 0.63 * t370 + 1.08 * t376;
+    let dtau3_dq4: f64 = 1.08 * t377 - (s5 * t371 + c5 * t372);
+    let t380: f64 = c5 * t373 - s5 * t374 + iw4z * dw4y_dq4 - w4z * diw4y_dq4
+        + 0.002 * t355 + 0.09936 * t376 - 0.058_320_000_000_000_004 * t377;
+    let t381: f64 = dtau5_dq4 + w4z * diw4x_dq4 - t117 + 0.001 * ddw5z_dq4
+        - 0.09936 * t375;
     let dtau4_dq4: f64 = w4y * iw4y + w4x * diw4y_dq4
-        - (iw4x * dw4y_dq4 + w4y * diw4x_dq4) + 0.058_320_000_000_000_004 * t450
-        - (s5 * t448 + c5 * t449);
-    let t457: f64 = t357 + s4 * t453 + t358 + c4 * t454;
-    let t458: f64 = s2
-        * (c4 * t355 + s4 * t455 + c4 * t456 - s4 * t356 - 0.0203 * dtau3_dq4
-            + q[2] * (c4 * t453 - t359 - (t360 + s4 * t454)) + 0.154 * dtau3_dq4)
-        + c2 * (0.154 * t457 - (dtau4_dq4 + 0.0203 * t457));
-    let t459: f64 = t307 - t306;
-    let t460: f64 = qd[4] * dw5y_dq5 + t305;
-    let t461: f64 = t304 - t303 - t43;
-    let t462: f64 = qd[5] * dw6y_dq5 + c6 * t460;
-    let t463: f64 = -qd[5] * dw6x_dq5 - s6 * t460;
-    let t464: f64 = c6 * t309 + 1.554 * (w6z * dw6x_dq5 - w6x * dw5y_dq5 + t463);
-    let t465: f64 = 1.554 * (w6z * dw6y_dq5 - w6y * dw5y_dq5 - t462) - s6 * t309;
-    let t466: f64 = 0.51 * t464;
-    let t467: f64 = 0.51 * t465;
-    let dtau6_dq5: f64 = iw6y * dw6x_dq5 - w6x * t109
-        - (iw6x * dw6y_dq5 + w6y * diw6x_dq5) - 0.0003 * t461;
-    let t468: f64 = iw6z * dw6y_dq5 - w6y * t110 + (iw6y * dw5y_dq5 + w6z * t109)
-        + 0.013 * t462 - 0.79254 * t465;
-    let t469: f64 = w6z * diw6x_dq5 - iw6x * dw5y_dq5 - (iw6z * dw6x_dq5 - w6x * t110)
-        + 0.013 * t463 + 0.79254 * t464;
-    let t470: f64 = t309 - 0.003 * (t58 + w5x * dw5y_dq5) + 0.566 * (t61 + t461);
-    let t471: f64 = 0.006 * t59 + t459 + 0.566 * (t111 - t460);
-    let t472: f64 = -0.566 * (2.0 * t59 + 2.0 * w5y * dw5y_dq5) - 0.003 * (t111 + t460);
-    let t473: f64 = c6 * t466 - s6 * t467 + 0.63 * t470;
-    let t474: f64 = 0.63 * t471
-        - 0.51 * (-1.554 * (2.0 * w6x * dw6x_dq5 + 2.0 * w6y * dw6y_dq5) - t459);
-    let t475: f64 = s6 * t466 + c6 * t467 + 0.63 * t472;
-    let t476: f64 = c6 * t468 - s6 * t469 + iw5z * dw5y_dq5 + 0.003 * t460
-        - 0.00189 * t472 - 0.356_579_999_999_999_95 * t471;
-    let t477: f64 = w5z * diw5x_dq5 - t64 + 0.356_579_999_999_999_95 * t470 - dtau6_dq5;
-    let dtau5_dq5: f64 = s6 * t468 + c6 * t469 + 0.00189 * t470
+        - (iw4x * dw4y_dq4 + w4y * diw4x_dq4) + 0.058_320_000_000_000_004 * t375
+        - (s5 * t373 + c5 * t374);
+    let t382: f64 = t282 + s4 * t378 + t283 + c4 * t379;
+    let t383: f64 = s2
+        * (c4 * t280 + s4 * t380 + c4 * t381 - s4 * t281 - 0.0203 * dtau3_dq4
+            + q[2] * (c4 * t378 - t284 - (t285 + s4 * t379)) + 0.154 * dtau3_dq4)
+        + c2 * (0.154 * t382 - (dtau4_dq4 + 0.0203 * t382));
+    let t384: f64 = t232 - t231;
+    let t385: f64 = qd[4] * dw5y_dq5 + t230;
+    let t386: f64 = t229 - t228 - t86;
+    let t387: f64 = c6 * t385 - qd[5] * t154;
+    let t388: f64 = -qd[5] * dw6x_dq5 - s6 * t385;
+    let t389: f64 = c6 * t234 + 1.554 * (w6z * dw6x_dq5 - w6x * dw5y_dq5 + t388);
+    let t390: f64 = 1.554 * (-w6z * t154 - w6y * dw5y_dq5 - t387) - s6 * t234;
+    let t391: f64 = 0.51 * t389;
+    let t392: f64 = 0.51 * t390;
+    let dtau6_dq5: f64 = iw6y * dw6x_dq5 - w6x * t155 - (w6y * diw6x_dq5 - iw6x * t154)
+        - 0.0003 * t386;
+    let t393: f64 = -iw6z * t154 - w6y * t156 + (iw6y * dw5y_dq5 + w6z * t155)
+        + 0.013 * t387 - 0.79254 * t390;
+    let t394: f64 = w6z * diw6x_dq5 - iw6x * dw5y_dq5 - (iw6z * dw6x_dq5 - w6x * t156)
+        + 0.013 * t388 + 0.79254 * t389;
+    let t395: f64 = t234 - 0.003 * (t101 + w5x * dw5y_dq5) + 0.566 * (t104 + t386);
+    let t396: f64 = 0.006 * t102 + t384 + 0.566 * (t157 - t385);
+    let t397: f64 = -0.566 * (2.0 * t102 + 2.0 * w5y * dw5y_dq5) - 0.003 * (t157 + t385);
+    let t398: f64 = c6 * t391 - s6 * t392 + 0.63 * t395;
+    let t399: f64 = 0.63 * t396
+        - 0.51 * (-1.554 * (2.0 * w6x * dw6x_dq5 - 2.0 * w6y * t154) - t384);
+    let t400: f64 = s6 * t391 + c6 * t392 + 0.63 * t397;
+    let t401: f64 = c6 * t393 - s6 * t394 + iw5z * dw5y_dq5 + 0.003 * t385
+        - 0.00189 * t397 - 0.356_579_999_999_999_95 * t396;
+    let t402: f64 = w5z * diw5x_dq5 - t107 + 0.356_579_999_999_999_95 * t395 - dtau6_dq5;
+    let dtau5_dq5: f64 = s6 * t393 + c6 * t394 + 0.00189 * t395
         - (iw5x * dw5y_dq5 + w5y * diw5x_dq5);
-    let t478: f64 = c5 * t473 - t343 - (t344 + s5 * t474);
-    let t479: f64 = t341 + s5 * t473 + t342 + c5 * t474;
-    let t480: f64 = c5 * t476 - t347 - (t348 + s5 * t477);
-    let dtau4_dq5: f64 = -(t345 + s5 * t476 + t346 + c5 * t477);
-    let t481: f64 = s4 * t478 + c4 * t475;
-    let t482: f64 = s2
-        * (s4 * t480 + c4 * dtau5_dq5 + 0.0203 * t479 + q[2] * (c4 * t478 - s4 * t475)
-            - 0.154 * t479) + c2 * (0.154 * t481 - (dtau4_dq5 + 0.0203 * t481));
-    let t483: f64 = qd[5] * dw6y_dq6 + t314;
-    let t484: f64 = -t312 - t313 - t47;
-    let t485: f64 = t317 + 1.554 * (t50 + t484);
-    let t486: f64 = -t315 - t316 + 1.554 * (w6z * dw6y_dq6 - t483);
-    let t487: f64 = 0.51 * t485;
-    let t488: f64 = 0.51 * t486;
-    let t489: f64 = iw6z * dw6y_dq6 - w6z * diw6y_dq6 + 0.013 * t483 - 0.79254 * t486;
-    let t490: f64 = t53 - t52 + 0.013 * t484 + 0.79254 * t485;
-    let t491: f64 = c6 * t487 - t328 - (t329 + s6 * t488);
-    let t492: f64 = t326 + s6 * t487 + t327 + c6 * t488;
-    let t493: f64 = c6 * t489 - t332 - (t333 + s6 * t490);
-    let dtau5_dq6: f64 = t330 + s6 * t489 + t331 + c6 * t490;
-    let t494: f64 = c5 * t491 - s5 * t113;
-    let t495: f64 = c5 * t113 + s5 * t491;
-    let t496: f64 = s5 * dtau6_dq6 + c5 * t493;
-    let dtau4_dq6: f64 = -(s5 * t493 - c5 * dtau6_dq6);
-    let t497: f64 = s4 * t494 + c4 * t492;
-    let t498: f64 = s2
-        * (s4 * t496 + c4 * dtau5_dq6 + 0.0203 * t495 + q[2] * (c4 * t494 - s4 * t492)
-            - 0.154 * t495) + c2 * (0.154 * t497 - (dtau4_dq6 + 0.0203 * t497));
-    let t499: f64 = -dtau2_dq2 - l21 * t408;
-    let t500: f64 = t92 * t408 - dtau3_dq2 - l32 * t499;
-    let t501: f64 = -dtau4_dq2 - l41 * t408 - l42 * t499 - l43 * t500;
-    let t502: f64 = -dtau5_dq2 - l51 * t408 - l52 * t499 - l53 * t500 - l54 * t501;
+    let t403: f64 = c5 * t398 - t268 - (t269 + s5 * t399);
+    let t404: f64 = t266 + s5 * t398 + t267 + c5 * t399;
+    let t405: f64 = c5 * t401 - t272 - (t273 + s5 * t402);
+    let dtau4_dq5: f64 = -(t270 + s5 * t401 + t271 + c5 * t402);
+    let t406: f64 = s4 * t403 + c4 * t400;
+    let t407: f64 = s2
+        * (s4 * t405 + c4 * dtau5_dq5 + 0.0203 * t404 + q[2] * (c4 * t403 - s4 * t400)
+            - 0.154 * t404) + c2 * (0.154 * t406 - (dtau4_dq5 + 0.0203 * t406));
+    let t408: f64 = qd[5] * dw6y_dq6 + t239;
+    let t409: f64 = -t237 - t238 - t90;
+    let t410: f64 = t242 + 1.554 * (t93 + t409);
+    let t411: f64 = -t240 - t241 + 1.554 * (w6z * dw6y_dq6 - t408);
+    let t412: f64 = 0.51 * t410;
+    let t413: f64 = 0.51 * t411;
+    let t414: f64 = iw6z * dw6y_dq6 - w6z * diw6y_dq6 + 0.013 * t408 - 0.79254 * t411;
+    let t415: f64 = t96 - t95 + 0.013 * t409 + 0.79254 * t410;
+    let t416: f64 = c6 * t412 - t253 - (t254 + s6 * t413);
+    let t417: f64 = t251 + s6 * t412 + t252 + c6 * t413;
+    let t418: f64 = c6 * t414 - t257 - (t258 + s6 * t415);
+    let dtau5_dq6: f64 = t255 + s6 * t414 + t256 + c6 * t415;
+    let t419: f64 = c5 * t416 - s5 * t159;
+    let t420: f64 = c5 * t159 + s5 * t416;
+    let t421: f64 = s5 * dtau6_dq6 + c5 * t418;
+    let dtau4_dq6: f64 = -(s5 * t418 - c5 * dtau6_dq6);
+    let t422: f64 = s4 * t419 + c4 * t417;
+    let t423: f64 = s2
+        * (s4 * t421 + c4 * dtau5_dq6 + 0.0203 * t420 + q[2] * (c4 * t419 - s4 * t417)
+            - 0.154 * t420) + c2 * (0.154 * t422 - (dtau4_dq6 + 0.0203 * t422));
+    let t424: f64 = -dtau2_dq2 - l21 * t333;
+    let t425: f64 = t135 * t333 - dtau3_dq2 - l32 * t424;
+    let t426: f64 = -dtau4_dq2 - l41 * t333 - l42 * t424 - l43 * t425;
+    let t427: f64 = -dtau5_dq2 - l51 * t333 - l52 * t424 - l53 * t425 - l54 * t426;
     let dqdd6_dq2: f64 = dqdd6_dtau6
-        * (-dtau6_dq2 - l61 * t408 - l62 * t499 - l63 * t500 - l64 * t501 - l65 * t502);
-    let dqdd5_dq2: f64 = inv_d5 * t502 - l65 * dqdd6_dq2;
-    let dqdd4_dq2: f64 = inv_d4 * t501 - l54 * dqdd5_dq2 - l64 * dqdd6_dq2;
-    let dqdd3_dq2: f64 = inv_d3 * t500 - l43 * dqdd4_dq2 - l53 * dqdd5_dq2
+        * (-dtau6_dq2 - l61 * t333 - l62 * t424 - l63 * t425 - l64 * t426 - l65 * t427);
+    let dqdd5_dq2: f64 = inv_d5 * t427 - l65 * dqdd6_dq2;
+    let dqdd4_dq2: f64 = inv_d4 * t426 - l54 * dqdd5_dq2 - l64 * dqdd6_dq2;
+    let dqdd3_dq2: f64 = inv_d3 * t425 - l43 * dqdd4_dq2 - l53 * dqdd5_dq2
         - l63 * dqdd6_dq2;
-    let dqdd2_dq2: f64 = inv_d2 * t499 - l32 * dqdd3_dq2 - l42 * dqdd4_dq2
+    let dqdd2_dq2: f64 = inv_d2 * t424 - l32 * dqdd3_dq2 - l42 * dqdd4_dq2
         - l52 * dqdd5_dq2 - l62 * dqdd6_dq2;
-    let dqdd1_dq2: f64 = inv_d1 * t408 - l21 * dqdd2_dq2 + t92 * dqdd3_dq2
+    let dqdd1_dq2: f64 = inv_d1 * t333 - l21 * dqdd2_dq2 + t135 * dqdd3_dq2
         - l41 * dqdd4_dq2 - l51 * dqdd5_dq2 - l61 * dqdd6_dq2;
-    let t503: f64 = c4 * t425 - s4 * t426 + 27.39975 * t287 - (t368 + q[2] * t428)
-        - l21 * t429;
-    let t504: f64 = t92 * t429 - dtau3_dq3 - l32 * t503;
-    let t505: f64 = -dtau4_dq3 - l41 * t429 - l42 * t503 - l43 * t504;
-    let t506: f64 = -dtau5_dq3 - l51 * t429 - l52 * t503 - l53 * t504 - l54 * t505;
+    let t428: f64 = c4 * t350 - s4 * t351 + 27.39975 * t212 - (t293 + q[2] * t353)
+        - l21 * t354;
+    let t429: f64 = t135 * t354 - dtau3_dq3 - l32 * t428;
+    let t430: f64 = -dtau4_dq3 - l41 * t354 - l42 * t428 - l43 * t429;
+    let t431: f64 = -dtau5_dq3 - l51 * t354 - l52 * t428 - l53 * t429 - l54 * t430;
     let dqdd6_dq3: f64 = dqdd6_dtau6
-        * (-l61 * t429 - l62 * t503 - l63 * t504 - l64 * t505 - l65 * t506);
-    let dqdd5_dq3: f64 = inv_d5 * t506 - l65 * dqdd6_dq3;
-    let dqdd4_dq3: f64 = inv_d4 * t505 - l54 * dqdd5_dq3 - l64 * dqdd6_dq3;
-    let dqdd3_dq3: f64 = inv_d3 * t504 - l43 * dqdd4_dq3 - l53 * dqdd5_dq3
+        * (-l61 * t354 - l62 * t428 - l63 * t429 - l64 * t430 - l65 * t431);
+    let dqdd5_dq3: f64 = inv_d5 * t431 - l65 * dqdd6_dq3;
+    let dqdd4_dq3: f64 = inv_d4 * t430 - l54 * dqdd5_dq3 - l64 * dqdd6_dq3;
+    let dqdd3_dq3: f64 = inv_d3 * t429 - l43 * dqdd4_dq3 - l53 * dqdd5_dq3
         - l63 * dqdd6_dq3;
-    let dqdd2_dq3: f64 = inv_d2 * t503 - l32 * dqdd3_dq3 - l42 * dqdd4_dq3
+    let dqdd2_dq3: f64 = inv_d2 * t428 - l32 * dqdd3_dq3 - l42 * dqdd4_dq3
         - l52 * dqdd5_dq3 - l62 * dqdd6_dq3;
-    let dqdd1_dq3: f64 = inv_d1 * t429 - l21 * dqdd2_dq3 + t92 * dqdd3_dq3
+    let dqdd1_dq3: f64 = inv_d1 * t354 - l21 * dqdd2_dq3 + t135 * dqdd3_dq3
         - l41 * dqdd4_dq3 - l51 * dqdd5_dq3 - l61 * dqdd6_dq3;
-    let t507: f64 = c4 * t455 - t362 - (t363 + s4 * t456) - q[2] * t457 - l21 * t458;
-    let t508: f64 = t92 * t458 - dtau3_dq4 - l32 * t507;
-    let t509: f64 = -dtau4_dq4 - l41 * t458 - l42 * t507 - l43 * t508;
-    let t510: f64 = -dtau5_dq4 - l51 * t458 - l52 * t507 - l53 * t508 - l54 * t509;
+    let t432: f64 = c4 * t380 - t287 - (t288 + s4 * t381) - q[2] * t382 - l21 * t383;
+    let t433: f64 = t135 * t383 - dtau3_dq4 - l32 * t432;
+    let t434: f64 = -dtau4_dq4 - l41 * t383 - l42 * t432 - l43 * t433;
+    let t435: f64 = -dtau5_dq4 - l51 * t383 - l52 * t432 - l53 * t433 - l54 * t434;
     let dqdd6_dq4: f64 = dqdd6_dtau6
-        * (-dtau6_dq4 - l61 * t458 - l62 * t507 - l63 * t508 - l64 * t509 - l65 * t510);
-    let dqdd5_dq4: f64 = inv_d5 * t510 - l65 * dqdd6_dq4;
-    let dqdd4_dq4: f64 = inv_d4 * t509 - l54 * dqdd5_dq4 - l64 * dqdd6_dq4;
-    let dqdd3_dq4: f64 = inv_d3 * t508 - l43 * dqdd4_dq4 - l53 * dqdd5_dq4
+        * (-dtau6_dq4 - l61 * t383 - l62 * t432 - l63 * t433 - l64 * t434 - l65 * t435);
+    let dqdd5_dq4: f64 = inv_d5 * t435 - l65 * dqdd6_dq4;
+    let dqdd4_dq4: f64 = inv_d4 * t434 - l54 * dqdd5_dq4 - l64 * dqdd6_dq4;
+    let dqdd3_dq4: f64 = inv_d3 * t433 - l43 * dqdd4_dq4 - l53 * dqdd5_dq4
         - l63 * dqdd6_dq4;
-    let dqdd2_dq4: f64 = inv_d2 * t507 - l32 * dqdd3_dq4 - l42 * dqdd4_dq4
+    let dqdd2_dq4: f64 = inv_d2 * t432 - l32 * dqdd3_dq4 - l42 * dqdd4_dq4
         - l52 * dqdd5_dq4 - l62 * dqdd6_dq4;
-    let dqdd1_dq4: f64 = inv_d1 * t458 - l21 * dqdd2_dq4 + t92 * dqdd3_dq4
+    let dqdd1_dq4: f64 = inv_d1 * t383 - l21 * dqdd2_dq4 + t135 * dqdd3_dq4
         - l41 * dqdd4_dq4 - l51 * dqdd5_dq4 - l61 * dqdd6_dq4;
-    let t511: f64 = c4 * t480 - s4 * dtau5_dq5 - q[2] * t481 - l21 * t482;
-    let t512: f64 = t479 + t92 * t482 - l32 * t511;
-    let t513: f64 = -dtau4_dq5 - l41 * t482 - l42 * t511 - l43 * t512;
-    let t514: f64 = -dtau5_dq5 - l51 * t482 - l52 * t511 - l53 * t512 - l54 * t513;
+    let t436: f64 = c4 * t405 - s4 * dtau5_dq5 - q[2] * t406 - l21 * t407;
+    let t437: f64 = t404 + t135 * t407 - l32 * t436;
+    let t438: f64 = -dtau4_dq5 - l41 * t407 - l42 * t436 - l43 * t437;
+    let t439: f64 = -dtau5_dq5 - l51 * t407 - l52 * t436 - l53 * t437 - l54 * t438;
     let dqdd6_dq5: f64 = dqdd6_dtau6
-        * (-dtau6_dq5 - l61 * t482 - l62 * t511 - l63 * t512 - l64 * t513 - l65 * t514);
-    let dqdd5_dq5: f64 = inv_d5 * t514 - l65 * dqdd6_dq5;
-    let dqdd4_dq5: f64 = inv_d4 * t513 - l54 * dqdd5_dq5 - l64 * dqdd6_dq5;
-    let dqdd3_dq5: f64 = inv_d3 * t512 - l43 * dqdd4_dq5 - l53 * dqdd5_dq5
+        * (-dtau6_dq5 - l61 * t407 - l62 * t436 - l63 * t437 - l64 * t438 - l65 * t439);
+    let dqdd5_dq5: f64 = inv_d5 * t439 - l65 * dqdd6_dq5;
+    let dqdd4_dq5: f64 = inv_d4 * t438 - l54 * dqdd5_dq5 - l64 * dqdd6_dq5;
+    let dqdd3_dq5: f64 = inv_d3 * t437 - l43 * dqdd4_dq5 - l53 * dqdd5_dq5
         - l63 * dqdd6_dq5;
-    let dqdd2_dq5: f64 = inv_d2 * t511 - l32 * dqdd3_dq5 - l42 * dqdd4_dq5
+    let dqdd2_dq5: f64 = inv_d2 * t436 - l32 * dqdd3_dq5 - l42 * dqdd4_dq5
         - l52 * dqdd5_dq5 - l62 * dqdd6_dq5;
-    let dqdd1_dq5: f64 = inv_d1 * t482 - l21 * dqdd2_dq5 + t92 * dqdd3_dq5
+    let dqdd1_dq5: f64 = inv_d1 * t407 - l21 * dqdd2_dq5 + t135 * dqdd3_dq5
         - l41 * dqdd4_dq5 - l51 * dqdd5_dq5 - l61 * dqdd6_dq5;
-    let t515: f64 = c4 * t496 - s4 * dtau5_dq6 - q[2] * t497 - l21 * t498;
-    let t516: f64 = t495 + t92 * t498 - l32 * t515;
-    let t517: f64 = -dtau4_dq6 - l41 * t498 - l42 * t515 - l43 * t516;
-    let t518: f64 = -dtau5_dq6 - l51 * t498 - l52 * t515 - l53 * t516 - l54 * t517;
+    let t440: f64 = c4 * t421 - s4 * dtau5_dq6 - q[2] * t422 - l21 * t423;
+    let t441: f64 = t420 + t135 * t423 - l32 * t440;
+    let t442: f64 = -dtau4_dq6 - l41 * t423 - l42 * t440 - l43 * t441;
+    let t443: f64 = -dtau5_dq6 - l51 * t423 - l52 * t440 - l53 * t441 - l54 * t442;
     let dqdd6_dq6: f64 = dqdd6_dtau6
-        * (-dtau6_dq6 - l61 * t498 - l62 * t515 - l63 * t516 - l64 * t517 - l65 * t518);
-    let dqdd5_dq6: f64 = inv_d5 * t518 - l65 * dqdd6_dq6;
-    let dqdd4_dq6: f64 = inv_d4 * t517 - l54 * dqdd5_dq6 - l64 * dqdd6_dq6;
-    let dqdd3_dq6: f64 = inv_d3 * t516 - l43 * dqdd4_dq6 - l53 * dqdd5_dq6
+        * (-dtau6_dq6 - l61 * t423 - l62 * t440 - l63 * t441 - l64 * t442 - l65 * t443);
+    let dqdd5_dq6: f64 = inv_d5 * t443 - l65 * dqdd6_dq6;
+    let dqdd4_dq6: f64 = inv_d4 * t442 - l54 * dqdd5_dq6 - l64 * dqdd6_dq6;
+    let dqdd3_dq6: f64 = inv_d3 * t441 - l43 * dqdd4_dq6 - l53 * dqdd5_dq6
         - l63 * dqdd6_dq6;
-    let dqdd2_dq6: f64 = inv_d2 * t515 - l32 * dqdd3_dq6 - l42 * dqdd4_dq6
+    let dqdd2_dq6: f64 = inv_d2 * t440 - l32 * dqdd3_dq6 - l42 * dqdd4_dq6
         - l52 * dqdd5_dq6 - l62 * dqdd6_dq6;
-    let dqdd1_dq6: f64 = inv_d1 * t498 - l21 * dqdd2_dq6 + t92 * dqdd3_dq6
+    let dqdd1_dq6: f64 = inv_d1 * t423 - l21 * dqdd2_dq6 + t135 * dqdd3_dq6
         - l41 * dqdd4_dq6 - l51 * dqdd5_dq6 - l61 * dqdd6_dq6;
-    let t519: f64 = -dtau2_dqd1 - l21 * t168;
-    let t520: f64 = t92 * t168 - dtau3_dqd1 - l32 * t519;
-    let t521: f64 = -dtau4_dqd1 - l41 * t168 - l42 * t519 - l43 * t520;
-    let t522: f64 = -dtau5_dqd1 - l51 * t168 - l52 * t519 - l53 * t520 - l54 * t521;
+    let t444: f64 = l21 * dtau1_dqd1 - dtau2_dqd1;
+    let t445: f64 = -dtau3_dqd1 - t135 * dtau1_dqd1 - l32 * t444;
+    let t446: f64 = l41 * dtau1_dqd1 - dtau4_dqd1 - l42 * t444 - l43 * t445;
+    let t447: f64 = l51 * dtau1_dqd1 - dtau5_dqd1 - l52 * t444 - l53 * t445 - l54 * t446;
     let dqdd6_dqd1: f64 = dqdd6_dtau6
-        * (-dtau6_dqd1 - l61 * t168 - l62 * t519 - l63 * t520 - l64 * t521 - l65 * t522);
-    let dqdd5_dqd1: f64 = inv_d5 * t522 - l65 * dqdd6_dqd1;
-    let dqdd4_dqd1: f64 = inv_d4 * t521 - l54 * dqdd5_dqd1 - l64 * dqdd6_dqd1;
-    let dqdd3_dqd1: f64 = inv_d3 * t520 - l43 * dqdd4_dqd1 - l53 * dqdd5_dqd1
+        * (l61 * dtau1_dqd1 - dtau1_dqd6 - l62 * t444 - l63 * t445 - l64 * t446
+            - l65 * t447);
+    let dqdd5_dqd1: f64 = inv_d5 * t447 - l65 * dqdd6_dqd1;
+    let dqdd4_dqd1: f64 = inv_d4 * t446 - l54 * dqdd5_dqd1 - l64 * dqdd6_dqd1;
+    let dqdd3_dqd1: f64 = inv_d3 * t445 - l43 * dqdd4_dqd1 - l53 * dqdd5_dqd1
         - l63 * dqdd6_dqd1;
-    let dqdd2_dqd1: f64 = inv_d2 * t519 - l32 * dqdd3_dqd1 - l42 * dqdd4_dqd1
+    let dqdd2_dqd1: f64 = inv_d2 * t444 - l32 * dqdd3_dqd1 - l42 * dqdd4_dqd1
         - l52 * dqdd5_dqd1 - l62 * dqdd6_dqd1;
-    let dqdd1_dqd1: f64 = inv_d1 * t168 - l21 * dqdd2_dqd1 + t92 * dqdd3_dqd1
+    let dqdd1_dqd1: f64 = t135 * dqdd3_dqd1 - inv_d1 * dtau1_dqd1 - l21 * dqdd2_dqd1
         - l41 * dqdd4_dqd1 - l51 * dqdd5_dqd1 - l61 * dqdd6_dqd1;
-    let t523: f64 = c4 * t206 - s4 * t207 + 54.7995 * qd[2] - q[2] * t211 - l21 * t212;
-    let t524: f64 = t92 * t212 - dtau3_dqd2 - l32 * t523;
-    let t525: f64 = -dtau4_dqd2 - l41 * t212 - l42 * t523 - l43 * t524;
-    let t526: f64 = -dtau5_dqd2 - l51 * t212 - l52 * t523 - l53 * t524 - l54 * t525;
+    let t448: f64 = l21 * dtau1_dqd2 - dtau2_dqd2;
+    let t449: f64 = -dtau3_dqd2 - t135 * dtau1_dqd2 - l32 * t448;
+    let t450: f64 = l41 * dtau1_dqd2 - dtau4_dqd2 - l42 * t448 - l43 * t449;
+    let t451: f64 = l51 * dtau1_dqd2 - dtau5_dqd2 - l52 * t448 - l53 * t449 - l54 * t450;
     let dqdd6_dqd2: f64 = dqdd6_dtau6
-        * (-dtau6_dqd2 - l61 * t212 - l62 * t523 - l63 * t524 - l64 * t525 - l65 * t526);
-    let dqdd5_dqd2: f64 = inv_d5 * t526 - l65 * dqdd6_dqd2;
-    let dqdd4_dqd2: f64 = inv_d4 * t525 - l54 * dqdd5_dqd2 - l64 * dqdd6_dqd2;
-    let dqdd3_dqd2: f64 = inv_d3 * t524 - l43 * dqdd4_dqd2 - l53 * dqdd5_dqd2
+        * (l61 * dtau1_dqd2 - dtau6_dqd2 - l62 * t448 - l63 * t449 - l64 * t450
+            - l65 * t451);
+    let dqdd5_dqd2: f64 = inv_d5 * t451 - l65 * dqdd6_dqd2;
+    let dqdd4_dqd2: f64 = inv_d4 * t450 - l54 * dqdd5_dqd2 - l64 * dqdd6_dqd2;
+    let dqdd3_dqd2: f64 = inv_d3 * t449 - l43 * dqdd4_dqd2 - l53 * dqdd5_dqd2
         - l63 * dqdd6_dqd2;
-    let dqdd2_dqd2: f64 = inv_d2 * t523 - l32 * dqdd3_dqd2 - l42 * dqdd4_dqd2
+    let dqdd2_dqd2: f64 = inv_d2 * t448 - l32 * dqdd3_dqd2 - l42 * dqdd4_dqd2
         - l52 * dqdd5_dqd2 - l62 * dqdd6_dqd2;
-    let dqdd1_dqd2: f64 = inv_d1 * t212 - l21 * dqdd2_dqd2 + t92 * dqdd3_dqd2
+    let dqdd1_dqd2: f64 = t135 * dqdd3_dqd2 - inv_d1 * dtau1_dqd2 - l21 * dqdd2_dqd2
         - l41 * dqdd4_dqd2 - l51 * dqdd5_dqd2 - l61 * dqdd6_dqd2;
-    let t527: f64 = c4 * t230 - s4 * t231 + 54.7995 * qd[1] - q[2] * t233 - l21 * t234;
-    let t528: f64 = t227 + t92 * t234 - l32 * t527;
-    let t529: f64 = -dtau4_dqd3 - l41 * t234 - l42 * t527 - l43 * t528;
-    let t530: f64 = -dtau5_dqd3 - l51 * t234 - l52 * t527 - l53 * t528 - l54 * t529;
+    let t452: f64 = l21 * dtau1_dqd3 - dtau2_dqd3;
+    let t453: f64 = -t135 * dtau1_dqd3 - l32 * t452;
+    let t454: f64 = l41 * dtau1_dqd3 - dtau4_dqd3 - l42 * t452 - l43 * t453;
+    let t455: f64 = l51 * dtau1_dqd3 - dtau5_dqd3 - l52 * t452 - l53 * t453 - l54 * t454;
     let dqdd6_dqd3: f64 = dqdd6_dtau6
-        * (-l61 * t234 - l62 * t527 - l63 * t528 - l64 * t529 - l65 * t530);
-    let dqdd5_dqd3: f64 = inv_d5 * t530 - l65 * dqdd6_dqd3;
-    let dqdd4_dqd3: f64 = inv_d4 * t529 - l54 * dqdd5_dqd3 - l64 * dqdd6_dqd3;
-    let dqdd3_dqd3: f64 = inv_d3 * t528 - l43 * dqdd4_dqd3 - l53 * dqdd5_dqd3
+        * (l61 * dtau1_dqd3 - l62 * t452 - l63 * t453 - l64 * t454 - l65 * t455);
+    let dqdd5_dqd3: f64 = inv_d5 * t455 - l65 * dqdd6_dqd3;
+    let dqdd4_dqd3: f64 = inv_d4 * t454 - l54 * dqdd5_dqd3 - l64 * dqdd6_dqd3;
+    let dqdd3_dqd3: f64 = inv_d3 * t453 - l43 * dqdd4_dqd3 - l53 * dqdd5_dqd3
         - l63 * dqdd6_dqd3;
-    let dqdd2_dqd3: f64 = inv_d2 * t527 - l32 * dqdd3_dqd3 - l42 * dqdd4_dqd3
+    let dqdd2_dqd3: f64 = inv_d2 * t452 - l32 * dqdd3_dqd3 - l42 * dqdd4_dqd3
         - l52 * dqdd5_dqd3 - l62 * dqdd6_dqd3;
-    let dqdd1_dqd3: f64 = inv_d1 * t234 - l21 * dqdd2_dqd3 + t92 * dqdd3_dqd3
+    let dqdd1_dqd3: f64 = t135 * dqdd3_dqd3 - inv_d1 * dtau1_dqd3 - l21 * dqdd2_dqd3
         - l41 * dqdd4_dqd3 - l51 * dqdd5_dqd3 - l61 * dqdd6_dqd3;
-    let t531: f64 = c4 * t259 - s4 * dtau5_dqd4 - q[2] * t260 - l21 * t261;
-    let t532: f64 = t92 * t261 - dtau3_dqd4 - l32 * t531;
-    let t533: f64 = -dtau4_dqd4 - l41 * t261 - l42 * t531 - l43 * t532;
-    let t534: f64 = -dtau5_dqd4 - l51 * t261 - l52 * t531 - l53 * t532 - l54 * t533;
+    let t456: f64 = l21 * dtau1_dqd4 - dtau2_dqd4;
+    let t457: f64 = -dtau3_dqd4 - t135 * dtau1_dqd4 - l32 * t456;
+    let t458: f64 = l41 * dtau1_dqd4 - dtau4_dqd4 - l42 * t456 - l43 * t457;
+    let t459: f64 = l51 * dtau1_dqd4 - dtau5_dqd4 - l52 * t456 - l53 * t457 - l54 * t458;
     let dqdd6_dqd4: f64 = dqdd6_dtau6
-        * (-dtau6_dqd4 - l61 * t261 - l62 * t531 - l63 * t532 - l64 * t533 - l65 * t534);
-    let dqdd5_dqd4: f64 = inv_d5 * t534 - l65 * dqdd6_dqd4;
-    let dqdd4_dqd4: f64 = inv_d4 * t533 - l54 * dqdd5_dqd4 - l64 * dqdd6_dqd4;
-    let dqdd3_dqd4: f64 = inv_d3 * t532 - l43 * dqdd4_dqd4 - l53 * dqdd5_dqd4
+        * (l61 * dtau1_dqd4 - dtau6_dqd4 - l62 * t456 - l63 * t457 - l64 * t458
+            - l65 * t459);
+    let dqdd5_dqd4: f64 = inv_d5 * t459 - l65 * dqdd6_dqd4;
+    let dqdd4_dqd4: f64 = inv_d4 * t458 - l54 * dqdd5_dqd4 - l64 * dqdd6_dqd4;
+    let dqdd3_dqd4: f64 = inv_d3 * t457 - l43 * dqdd4_dqd4 - l53 * dqdd5_dqd4
         - l63 * dqdd6_dqd4;
-    let dqdd2_dqd4: f64 = inv_d2 * t531 - l32 * dqdd3_dqd4 - l42 * dqdd4_dqd4
+    let dqdd2_dqd4: f64 = inv_d2 * t456 - l32 * dqdd3_dqd4 - l42 * dqdd4_dqd4
         - l52 * dqdd5_dqd4 - l62 * dqdd6_dqd4;
-    let dqdd1_dqd4: f64 = inv_d1 * t261 - l21 * dqdd2_dqd4 + t92 * dqdd3_dqd4
+    let dqdd1_dqd4: f64 = t135 * dqdd3_dqd4 - inv_d1 * dtau1_dqd4 - l21 * dqdd2_dqd4
         - l41 * dqdd4_dqd4 - l51 * dqdd5_dqd4 - l61 * dqdd6_dqd4;
-    let t535: f64 = c4 * t277 - s4 * dtau5_dqd5 - q[2] * t278 - l21 * t279;
-    let t536: f64 = t276 + t92 * t279 - l32 * t535;
-    let t537: f64 = -dtau4_dqd5 - l41 * t279 - l42 * t535 - l43 * t536;
-    let t538: f64 = -dtau5_dqd5 - l51 * t279 - l52 * t535 - l53 * t536 - l54 * t537;
+    let t460: f64 = l21 * dtau1_dqd5 - dtau2_dqd5;
+    let t461: f64 = -dtau3_dqd5 - t135 * dtau1_dqd5 - l32 * t460;
+    let t462: f64 = l41 * dtau1_dqd5 - dtau4_dqd5 - l42 * t460 - l43 * t461;
+    let t463: f64 = l51 * dtau1_dqd5 - l52 * t460 - l53 * t461 - l54 * t462;
     let dqdd6_dqd5: f64 = dqdd6_dtau6
-        * (-dtau6_dqd5 - l61 * t279 - l62 * t535 - l63 * t536 - l64 * t537 - l65 * t538);
-    let dqdd5_dqd5: f64 = inv_d5 * t538 - l65 * dqdd6_dqd5;
-    let dqdd4_dqd5: f64 = inv_d4 * t537 - l54 * dqdd5_dqd5 - l64 * dqdd6_dqd5;
-    let dqdd3_dqd5: f64 = inv_d3 * t536 - l43 * dqdd4_dqd5 - l53 * dqdd5_dqd5
+        * (l61 * dtau1_dqd5 - dtau6_dqd5 - l62 * t460 - l63 * t461 - l64 * t462
+            - l65 * t463);
+    let dqdd5_dqd5: f64 = inv_d5 * t463 - l65 * dqdd6_dqd5;
+    let dqdd4_dqd5: f64 = inv_d4 * t462 - l54 * dqdd5_dqd5 - l64 * dqdd6_dqd5;
+    let dqdd3_dqd5: f64 = inv_d3 * t461 - l43 * dqdd4_dqd5 - l53 * dqdd5_dqd5
         - l63 * dqdd6_dqd5;
-    let dqdd2_dqd5: f64 = inv_d2 * t535 - l32 * dqdd3_dqd5 - l42 * dqdd4_dqd5
+    let dqdd2_dqd5: f64 = inv_d2 * t460 - l32 * dqdd3_dqd5 - l42 * dqdd4_dqd5
         - l52 * dqdd5_dqd5 - l62 * dqdd6_dqd5;
-    let dqdd1_dqd5: f64 = inv_d1 * t279 - l21 * dqdd2_dqd5 + t92 * dqdd3_dqd5
+    let dqdd1_dqd5: f64 = t135 * dqdd3_dqd5 - inv_d1 * dtau1_dqd5 - l21 * dqdd2_dqd5
         - l41 * dqdd4_dqd5 - l51 * dqdd5_dqd5 - l61 * dqdd6_dqd5;
-    let t539: f64 = c4 * t283 - s4 * dtau5_dqd6 - l21 * t285;
-    let t540: f64 = t92 * t285 - l32 * t539;
-    let t541: f64 = t284 - l41 * t285 - l42 * t539 - l43 * t540;
-    let t542: f64 = -dtau5_dqd6 - l51 * t285 - l52 * t539 - l53 * t540 - l54 * t541;
+    let t464: f64 = l21 * dtau1_dqd6 - dtau2_dqd6;
+    let t465: f64 = -t135 * dtau1_dqd6 - l32 * t464;
+    let t466: f64 = l41 * dtau1_dqd6 - dtau4_dqd6 - l42 * t464 - l43 * t465;
+    let t467: f64 = l51 * dtau1_dqd6 - dtau5_dqd6 - l52 * t464 - l53 * t465 - l54 * t466;
     let dqdd6_dqd6: f64 = dqdd6_dtau6
-        * (-l61 * t285 - l62 * t539 - l63 * t540 - l64 * t541 - l65 * t542);
-    let dqdd5_dqd6: f64 = inv_d5 * t542 - l65 * dqdd6_dqd6;
-    let dqdd4_dqd6: f64 = inv_d4 * t541 - l54 * dqdd5_dqd6 - l64 * dqdd6_dqd6;
-    let dqdd3_dqd6: f64 = inv_d3 * t540 - l43 * dqdd4_dqd6 - l53 * dqdd5_dqd6
+        * (l61 * dtau1_dqd6 - l62 * t464 - l63 * t465 - l64 * t466 - l65 * t467);
+    let dqdd5_dqd6: f64 = inv_d5 * t467 - l65 * dqdd6_dqd6;
+    let dqdd4_dqd6: f64 = inv_d4 * t466 - l54 * dqdd5_dqd6 - l64 * dqdd6_dqd6;
+    let dqdd3_dqd6: f64 = inv_d3 * t465 - l43 * dqdd4_dqd6 - l53 * dqdd5_dqd6
         - l63 * dqdd6_dqd6;
-    let dqdd2_dqd6: f64 = inv_d2 * t539 - l32 * dqdd3_dqd6 - l42 * dqdd4_dqd6
+    let dqdd2_dqd6: f64 = inv_d2 * t464 - l32 * dqdd3_dqd6 - l42 * dqdd4_dqd6
         - l52 * dqdd5_dqd6 - l62 * dqdd6_dqd6;
-    let dqdd1_dqd6: f64 = inv_d1 * t285 - l21 * dqdd2_dqd6 + t92 * dqdd3_dqd6
+    let dqdd1_dqd6: f64 = t135 * dqdd3_dqd6 - inv_d1 * dtau1_dqd6 - l21 * dqdd2_dqd6
         - l41 * dqdd4_dqd6 - l51 * dqdd5_dqd6 - l61 * dqdd6_dqd6;
-    let t543: f64 = t92 + l21 * l32;
-    let t544: f64 = l21 * l42 - l41 - l43 * t543;
-    let t545: f64 = l21 * l52 - l51 - l53 * t543 - l54 * t544;
+    let t468: f64 = t135 + l21 * l32;
+    let t469: f64 = l21 * l42 - l41 - l43 * t468;
+    let t470: f64 = l21 * l52 - l51 - l53 * t468 - l54 * t469;
     let dqdd6_dtau1: f64 = dqdd6_dtau6
-        * (l21 * l62 - l61 - l63 * t543 - l64 * t544 - l65 * t545);
-    let dqdd5_dtau1: f64 = inv_d5 * t545 - l65 * dqdd6_dtau1;
-    let dqdd4_dtau1: f64 = inv_d4 * t544 - l54 * dqdd5_dtau1 - l64 * dqdd6_dtau1;
-    let dqdd3_dtau1: f64 = inv_d3 * t543 - l43 * dqdd4_dtau1 - l53 * dqdd5_dtau1
+        * (l21 * l62 - l61 - l63 * t468 - l64 * t469 - l65 * t470);
+    let dqdd5_dtau1: f64 = inv_d5 * t470 - l65 * dqdd6_dtau1;
+    let dqdd4_dtau1: f64 = inv_d4 * t469 - l54 * dqdd5_dtau1 - l64 * dqdd6_dtau1;
+    let dqdd3_dtau1: f64 = inv_d3 * t468 - l43 * dqdd4_dtau1 - l53 * dqdd5_dtau1
         - l63 * dqdd6_dtau1;
     let dqdd2_dtau1: f64 = -l21 * inv_d2 - l32 * dqdd3_dtau1 - l42 * dqdd4_dtau1
         - l52 * dqdd5_dtau1 - l62 * dqdd6_dtau1;
-    let dqdd1_dtau1: f64 = inv_d1 - l21 * dqdd2_dtau1 + t92 * dqdd3_dtau1
+    let dqdd1_dtau1: f64 = inv_d1 - l21 * dqdd2_dtau1 + t135 * dqdd3_dtau1
         - l41 * dqdd4_dtau1 - l51 * dqdd5_dtau1 - l61 * dqdd6_dtau1;
-    let t546: f64 = l32 * l43 - l42;
-    let t547: f64 = l32 * l53 - l52 - l54 * t546;
-    let dqdd6_dtau2: f64 = dqdd6_dtau6 * (l32 * l63 - l62 - l64 * t546 - l65 * t547);
-    let dqdd5_dtau2: f64 = inv_d5 * t547 - l65 * dqdd6_dtau2;
-    let dqdd4_dtau2: f64 = inv_d4 * t546 - l54 * dqdd5_dtau2 - l64 * dqdd6_dtau2;
+    let t471: f64 = l32 * l43 - l42;
+    let t472: f64 = l32 * l53 - l52 - l54 * t471;
+    let dqdd6_dtau2: f64 = dqdd6_dtau6 * (l32 * l63 - l62 - l64 * t471 - l65 * t472);
+    let dqdd5_dtau2: f64 = inv_d5 * t472 - l65 * dqdd6_dtau2;
+    let dqdd4_dtau2: f64 = inv_d4 * t471 - l54 * dqdd5_dtau2 - l64 * dqdd6_dtau2;
     let dqdd3_dtau2: f64 = -l32 * inv_d3 - l43 * dqdd4_dtau2 - l53 * dqdd5_dtau2
         - l63 * dqdd6_dtau2;
     let dqdd2_dtau2: f64 = inv_d2 - l32 * dqdd3_dtau2 - l42 * dqdd4_dtau2
         - l52 * dqdd5_dtau2 - l62 * dqdd6_dtau2;
-    let dqdd1_dtau2: f64 = t92 * dqdd3_dtau2 - l21 * dqdd2_dtau2 - l41 * dqdd4_dtau2
+    let dqdd1_dtau2: f64 = t135 * dqdd3_dtau2 - l21 * dqdd2_dtau2 - l41 * dqdd4_dtau2
         - l51 * dqdd5_dtau2 - l61 * dqdd6_dtau2;
-    let t548: f64 = l43 * l54 - l53;
-    let dqdd6_dtau3: f64 = dqdd6_dtau6 * (l43 * l64 - l63 - l65 * t548);
-    let dqdd5_dtau3: f64 = inv_d5 * t548 - l65 * dqdd6_dtau3;
+    let t473: f64 = l43 * l54 - l53;
+    let dqdd6_dtau3: f64 = dqdd6_dtau6 * (l43 * l64 - l63 - l65 * t473);
+    let dqdd5_dtau3: f64 = inv_d5 * t473 - l65 * dqdd6_dtau3;
     let dqdd4_dtau3: f64 = -l43 * inv_d4 - l54 * dqdd5_dtau3 - l64 * dqdd6_dtau3;
     let dqdd3_dtau3: f64 = inv_d3 - l43 * dqdd4_dtau3 - l53 * dqdd5_dtau3
         - l63 * dqdd6_dtau3;
     let dqdd2_dtau3: f64 = -l32 * dqdd3_dtau3 - l42 * dqdd4_dtau3 - l52 * dqdd5_dtau3
         - l62 * dqdd6_dtau3;
-    let dqdd1_dtau3: f64 = t92 * dqdd3_dtau3 - l21 * dqdd2_dtau3 - l41 * dqdd4_dtau3
+    let dqdd1_dtau3: f64 = t135 * dqdd3_dtau3 - l21 * dqdd2_dtau3 - l41 * dqdd4_dtau3
         - l51 * dqdd5_dtau3 - l61 * dqdd6_dtau3;
     let dqdd6_dtau4: f64 = dqdd6_dtau6 * (l54 * l65 - l64);
     let dqdd5_dtau4: f64 = -l54 * inv_d5 - l65 * dqdd6_dtau4;
@@ -4742,7 +4552,7 @@ pub fn forward_dynamics_derivatives(
     let dqdd3_dtau4: f64 = -l43 * dqdd4_dtau4 - l53 * dqdd5_dtau4 - l63 * dqdd6_dtau4;
     let dqdd2_dtau4: f64 = -l32 * dqdd3_dtau4 - l42 * dqdd4_dtau4 - l52 * dqdd5_dtau4
         - l62 * dqdd6_dtau4;
-    let dqdd1_dtau4: f64 = t92 * dqdd3_dtau4 - l21 * dqdd2_dtau4 - l41 * dqdd4_dtau4
+    let dqdd1_dtau4: f64 = t135 * dqdd3_dtau4 - l21 * dqdd2_dtau4 - l41 * dqdd4_dtau4
         - l51 * dqdd5_dtau4 - l61 * dqdd6_dtau4;
     let dqdd5_dtau6: f64 = -l65 * dqdd6_dtau6;
     let dqdd5_dtau5: f64 = inv_d5 - l65 * dqdd5_dtau6;
@@ -4750,13 +4560,13 @@ pub fn forward_dynamics_derivatives(
     let dqdd3_dtau5: f64 = -l43 * dqdd4_dtau5 - l63 * dqdd5_dtau6 - l53 * dqdd5_dtau5;
     let dqdd2_dtau5: f64 = -l32 * dqdd3_dtau5 - l62 * dqdd5_dtau6 - l42 * dqdd4_dtau5
         - l52 * dqdd5_dtau5;
-    let dqdd1_dtau5: f64 = t92 * dqdd3_dtau5 - l21 * dqdd2_dtau5 - l41 * dqdd4_dtau5
+    let dqdd1_dtau5: f64 = t135 * dqdd3_dtau5 - l21 * dqdd2_dtau5 - l41 * dqdd4_dtau5
         - l51 * dqdd5_dtau5 - l61 * dqdd5_dtau6;
     let dqdd4_dtau6: f64 = -l54 * dqdd5_dtau6 - l64 * dqdd6_dtau6;
     let dqdd3_dtau6: f64 = -l43 * dqdd4_dtau6 - l53 * dqdd5_dtau6 - l63 * dqdd6_dtau6;
     let dqdd2_dtau6: f64 = -l32 * dqdd3_dtau6 - l52 * dqdd5_dtau6 - l42 * dqdd4_dtau6
         - l62 * dqdd6_dtau6;
-    let dqdd1_dtau6: f64 = t92 * dqdd3_dtau6 - l21 * dqdd2_dtau6 - l41 * dqdd4_dtau6
+    let dqdd1_dtau6: f64 = t135 * dqdd3_dtau6 - l21 * dqdd2_dtau6 - l41 * dqdd4_dtau6
         - l51 * dqdd5_dtau6 - l61 * dqdd6_dtau6;
     (
         [

@@ -2197,15 +2197,19 @@ pub fn inverse_dynamics_loaded(
 
 /// The derivatives of `inverse_dynamics` at a motion: `(∂τ/∂q, ∂τ/∂q̇)`, row `i`, column `j` the derivative of `τᵢ` by `qⱼ` (by `q̇ⱼ`): N·m/rad and N·m·s/rad (N/m, N·s/m for prismatic joints).
 ///
-/// `∂τ/∂q̈` is `M(q)` (`mass_matrix`). Viscous friction is in `∂τ/∂q̇`; Coulomb friction, `coulomb · sign(q̇)`, is constant away from `q̇ = 0` and adds nothing, at `q̇ = 0` too, where `τ` jumps and has no derivative. Exact: the torques' own expression graph, differentiated.
+/// `∂τ/∂q̈` is `M(q)` (`mass_matrix`). Viscous friction is in `∂τ/∂q̇`; Coulomb friction, `coulomb · sign(q̇)`, is constant away from `q̇ = 0` and adds nothing, at `q̇ = 0` too, where `τ` jumps and has no derivative. Exact: the torques' own expression graph differentiated, or, where it takes fewer operations, `∂τ/∂q̇ = 2C(q, q̇) + diag(viscous)` from the Christoffel symbols of `M`.
 ///
 /// Steps:
 /// 1. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
 /// 2. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
 /// 3. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
-/// 4. `∂τ/∂qⱼ` and `∂τ/∂q̇ⱼ` by differentiating the torques' graph, each derivative named after what it differentiates (`dtau1_dq2`, `dw3z_dqd1`).
+/// 4. `∂τ/∂qⱼ` by differentiating the torques' graph, each derivative named after what it differentiates (`dtau1_dq2`, `dw3z_dq1`).
+/// 5. Each joint frame in the one before it: its placement, then its joint's motion.
+/// 6. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
+/// 7. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
+/// 8. `∂τ/∂q̇ = 2C + diag(viscous)`: `∂M/∂qₖ` by differentiating the graph of `M`, the Christoffel symbols `∂M_ij/∂q_k + ∂M_ik/∂q_j − ∂M_jk/∂q_i` contracted with `q̇`, and the viscous friction on the diagonal (`dtau1_dqd2`).
 ///
-/// Computed in the unrolled Newton–Euler (1376 mul, 1036 add, 0 div, 5 trig).
+/// Computed in the unrolled recursion (1242 mul, 1054 add, 0 div, 5 trig; the unrolled Newton–Euler would take 1376 mul, 1036 add, 0 div, 5 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -2438,71 +2442,218 @@ pub fn inverse_dynamics_derivatives(
     let n2x: f64 = t93 + t94 + 0.1197 * t92 - 0.425 * f3z + idw2x + t98 - qd[1] * iw2y
         - 2.350_040_000_000_000_4 * ac2z;
     let n2y: f64 = t95 + t96 - 0.1197 * t89 + idw2y + t99 - qd[1] * t97;
+    let t100: f64 = 0.017_136_473_145_4 * c6;
+    let t101: f64 = 0.033_822 * s6;
+    let t102: f64 = 0.017_136_473_145_4 * s6;
+    let t103: f64 = 0.033_822 * c6;
+    let t104: f64 = c6 * t100;
+    let t105: f64 = s6 * t101;
+    let ir6_11: f64 = t104 + t105;
+    let t106: f64 = s6 * t100;
+    let t107: f64 = c6 * t101;
+    let ir6_13: f64 = t107 - t106;
+    let t108: f64 = c6 * t102;
+    let t109: f64 = s6 * t103;
+    let t110: f64 = t109 - t108;
+    let t111: f64 = s6 * t102;
+    let t112: f64 = c6 * t103;
+    let ir6_33: f64 = t111 + t112;
+    let ic5_11: f64 = ir6_11 + 0.112_856_080_698_75;
+    let m55: f64 = ir6_33 + 0.21942;
+    let t113: f64 = c5 * ic5_11;
+    let t114: f64 = 0.129_992_553_844_15 * s5;
+    let n5at4x: f64 = c5 * ir6_13;
+    let t115: f64 = s5 * ic5_11;
+    let t116: f64 = 0.129_992_553_844_15 * c5;
+    let m45: f64 = s5 * ir6_13;
+    let t117: f64 = c5 * t113;
+    let t118: f64 = s5 * t114;
+    let ir5_11: f64 = t117 + t118;
+    let t119: f64 = s5 * t113;
+    let t120: f64 = c5 * t114;
+    let ir5_13: f64 = t119 - t120;
+    let t121: f64 = c5 * t110;
+    let ir5_23: f64 = -s5 * t110;
+    let t122: f64 = c5 * t115;
+    let t123: f64 = s5 * t116;
+    let ic4_23: f64 = 0.001_653_980_354_999_999_9 + ir5_23;
+    let ic4_11: f64 = ir5_11 + 0.123_341_033_631;
+    let ic4_22: f64 = m55 + 0.231_588_278_100_000_02;
+    let hr4x: f64 = 0.017_784_735 * c4;
+    let hr4y: f64 = 0.017_784_735 * s4;
+    let t124: f64 = c4 * t121;
+    let t125: f64 = t124 - s4 * ic4_11;
+    let t126: f64 = s4 * n5at4x;
+    let t127: f64 = t126 - c4 * ic4_22;
+    let ir4_13: f64 = -s4 * ir5_13 - c4 * ic4_23;
+    let t128: f64 = c4 * ic4_11;
+    let t129: f64 = s4 * t121;
+    let t130: f64 = t128 + t129;
+    let t131: f64 = c4 * n5at4x;
+    let t132: f64 = s4 * ic4_22;
+    let t133: f64 = -t131 - t132;
+    let t134: f64 = c4 * ir5_13;
+    let t135: f64 = s4 * ic4_23;
+    let ir4_23: f64 = t134 - t135;
+    let t136: f64 = s4 * t125;
+    let t137: f64 = c4 * t127;
+    let ir4_11: f64 = -t136 - t137;
+    let t138: f64 = c4 * t125;
+    let t139: f64 = s4 * t127;
+    let ir4_12: f64 = t138 - t139;
+    let t140: f64 = -s4 * t130;
+    let t141: f64 = c4 * t133;
+    let t142: f64 = c4 * t130;
+    let t143: f64 = -s4 * t133;
+    let ir4_22: f64 = t142 + t143;
+    let dm34_dq4: f64 = -0.006_976_062_303_75 * c4;
+    let ic3_12: f64 = ir4_12 - dm34_dq4;
+    let t144: f64 = t140 - t141 - dm34_dq4;
+    let ic3_23: f64 = ir4_23 + 0.051_322_656_825;
+    let hc3y: f64 = hr4y - 1.598_759_275;
+    let ic3_11: f64 = ir4_11 - 0.013_952_124_607_5 * s4 + 0.595_651_951_674_75;
+    let ic3_22: f64 = ir4_22 + 0.004_095;
+    let t145: f64 = c3 * hr4x;
+    let t146: f64 = s3 * hc3y;
+    let hr3x: f64 = t145 - t146;
+    let t147: f64 = s3 * hr4x;
+    let t148: f64 = c3 * hc3y;
+    let hr3y: f64 = t147 + t148;
+    let t149: f64 = c3 * ic3_11 - s3 * t144;
+    let t150: f64 = c3 * ic3_12 - s3 * ic3_22;
+    let t151: f64 = c3 * ir4_13;
+    let ir3_13: f64 = t151 - s3 * ic3_23;
+    let t152: f64 = s3 * ic3_11;
+    let t153: f64 = c3 * t144;
+    let t154: f64 = t152 + t153;
+    let t155: f64 = s3 * ic3_12;
+    let t156: f64 = c3 * ic3_22;
+    let t157: f64 = t155 + t156;
+    let t158: f64 = s3 * ir4_13;
+    let t159: f64 = c3 * ic3_23;
+    let ir3_23: f64 = t158 + t159;
+    let t160: f64 = c3 * t149;
+    let t161: f64 = s3 * t150;
+    let ir3_11: f64 = t160 - t161;
+    let t162: f64 = s3 * t149;
+    let t163: f64 = c3 * t150;
+    let ir3_12: f64 = t162 + t163;
+    let t164: f64 = c3 * t154;
+    let t165: f64 = -s3 * t157;
+    let t166: f64 = s3 * t154;
+    let t167: f64 = c3 * t157;
+    let ir3_22: f64 = t166 + t167;
+    let t168: f64 = 0.425 * hr3x;
+    let ic2_12: f64 = ir3_12 + t168;
+    let ic2_13: f64 = ir3_13 + 0.1197 * hr3x;
+    let t169: f64 = t164 + t165 + t168;
+    let ic2_23: f64 = ir3_23 + 0.1197 * hr3y - 0.193_713_312_749_999_98;
+    let hc2y: f64 = hr3y - 4.432_922_5;
+    let ic2_11: f64 = ir3_11 - 0.85 * hr3y + 1.809_023_971_711;
+    let ic2_22: f64 = ir3_22 + 0.054_004_433_301;
+    let t170: f64 = s2 * hr3x;
+    let t171: f64 = s2 * ic2_13;
+    let f2at1z: f64 = t170 + c2 * hc2y;
+    let f3at2x: f64 = -t147 - t148;
+    let t172: f64 = 0.1197 * f3at2x;
+    let t173: f64 = 0.425 * f3at2x;
+    let n3at2y: f64 = ir3_23 - t172;
+    let t174: f64 = -c2 * f3at2x;
+    let f3at1z: f64 = t170 + t174;
+    let t175: f64 = -0.006_976_062_303_75 * s4;
+    let f4at2x: f64 = -t147 - c3 * hr4y;
+    let t176: f64 = s3 * hr4y;
+    let f4at2y: f64 = t145 - t176;
+    let t177: f64 = t151 - s3 * ir4_23;
+    let t178: f64 = c3 * ir4_23;
+    let t179: f64 = 0.1197 * f4at2y;
+    let t180: f64 = 0.1197 * f4at2x;
+    let t181: f64 = 0.425 * f4at2x;
+    let n4at2x: f64 = t177 + t179;
+    let n4at2y: f64 = t158 + t178 - t180;
+    let t182: f64 = -c2 * f4at2x;
+    let f4at1z: f64 = t182 + s2 * f4at2y;
+    let n5at3x: f64 = c4 * m55 - t126;
+    let t183: f64 = s4 * m55;
+    let n5at3y: f64 = t131 + t183;
+    let t184: f64 = c3 * n5at3x;
+    let n5at2x: f64 = t184 - s3 * n5at3y;
+    let t185: f64 = s3 * n5at3x;
+    let t186: f64 = c3 * n5at3y;
+    let n5at2y: f64 = t185 + t186;
+    let t187: f64 = s2 * n5at2x;
+    let n6at4x: f64 = -0.017_136_473_145_4 * s5;
+    let m46: f64 = 0.017_136_473_145_4 * c5;
+    let n6at3x: f64 = -s4 * n6at4x;
+    let dn6at3x_dq4: f64 = -c4 * n6at4x;
+    let n6at2x: f64 = c3 * n6at3x + s3 * dn6at3x_dq4;
+    let t188: f64 = s3 * n6at3x;
+    let t189: f64 = c3 * dn6at3x_dq4;
+    let n6at2y: f64 = t188 - t189;
+    let t190: f64 = s2 * n6at2x;
     let da2y_dq2: f64 = t3 - t4;
     let ddw2y_dq2: f64 = t2 - t5;
-    let t100: f64 = t7 - t8;
+    let t191: f64 = t7 - t8;
     let du2_13_dq2: f64 = t5 + ddw2y_dq2;
     let du2_23_dq2: f64 = t6 - dw2y;
     let du2_32_dq2: f64 = t6 + dw2y;
-    let t101: f64 = a2y + 0.425 * t100 - 0.1197 * du2_13_dq2;
-    let t102: f64 = da2y_dq2 - 0.85 * t9 - 0.1197 * du2_23_dq2;
+    let t192: f64 = a2y + 0.425 * t191 - 0.1197 * du2_13_dq2;
+    let t193: f64 = da2y_dq2 - 0.85 * t9 - 0.1197 * du2_23_dq2;
     let da3z_dq2: f64 = -0.425 * du2_32_dq2;
     let dw3y_dq2: f64 = t13 - t14;
-    let da3x_dq2: f64 = c3 * t101 + s3 * t102;
-    let da3y_dq2: f64 = c3 * t102 - s3 * t101;
-    let t103: f64 = qd[2] * dw3y_dq2;
-    let ddw3x_dq2: f64 = t17 + s3 * ddw2y_dq2 + t103;
+    let da3x_dq2: f64 = c3 * t192 + s3 * t193;
+    let da3y_dq2: f64 = c3 * t193 - s3 * t192;
+    let t194: f64 = qd[2] * dw3y_dq2;
+    let ddw3x_dq2: f64 = t17 + s3 * ddw2y_dq2 + t194;
     let ddw3y_dq2: f64 = c3 * ddw2y_dq2 - t16 - t21;
     let du3_12_dq2: f64 = w3y * w3y + w3x * dw3y_dq2;
-    let t104: f64 = w3z * dw3y_dq2;
-    let du3_32_dq2: f64 = ddw3x_dq2 + t104;
-    let t105: f64 = -0.39225 * du3_12_dq2;
-    let t106: f64 = da3x_dq2 + t105;
-    let t107: f64 = 0.7845 * t22;
-    let t108: f64 = da3y_dq2 + t107;
+    let t195: f64 = w3z * dw3y_dq2;
+    let du3_32_dq2: f64 = ddw3x_dq2 + t195;
+    let t196: f64 = -0.39225 * du3_12_dq2;
+    let t197: f64 = da3x_dq2 + t196;
+    let t198: f64 = 0.7845 * t22;
+    let t199: f64 = da3y_dq2 + t198;
     let da4z_dq2: f64 = da3z_dq2 - 0.39225 * du3_32_dq2;
     let dw4x_dq2: f64 = t28 + c4 * dw3y_dq2;
     let dw4y_dq2: f64 = -t26 - s4 * dw3y_dq2;
-    let da4x_dq2: f64 = c4 * t108 - s4 * t106;
-    let da4y_dq2: f64 = -s4 * t108 - c4 * t106;
-    let t109: f64 = qd[3] * dw4y_dq2;
-    let t110: f64 = -qd[3] * dw4x_dq2;
-    let ddw4x_dq2: f64 = c4 * ddw3y_dq2 - s4 * ddw3x_dq2 + t109;
-    let ddw4y_dq2: f64 = -s4 * ddw3y_dq2 - c4 * ddw3x_dq2 + t110;
-    let t111: f64 = w4z * dw4x_dq2;
-    let du4_13_dq2: f64 = ddw4y_dq2 + t111;
-    let t112: f64 = w4z * dw4y_dq2;
-    let du4_23_dq2: f64 = t112 - ddw4x_dq2;
-    let t113: f64 = da4x_dq2 + 0.093 * du4_13_dq2;
+    let da4x_dq2: f64 = c4 * t199 - s4 * t197;
+    let da4y_dq2: f64 = -s4 * t199 - c4 * t197;
+    let t200: f64 = qd[3] * dw4y_dq2;
+    let t201: f64 = -qd[3] * dw4x_dq2;
+    let ddw4x_dq2: f64 = c4 * ddw3y_dq2 - s4 * ddw3x_dq2 + t200;
+    let ddw4y_dq2: f64 = -s4 * ddw3y_dq2 - c4 * ddw3x_dq2 + t201;
+    let t202: f64 = w4z * dw4x_dq2;
+    let du4_13_dq2: f64 = ddw4y_dq2 + t202;
+    let t203: f64 = w4z * dw4y_dq2;
+    let du4_23_dq2: f64 = t203 - ddw4x_dq2;
+    let t204: f64 = da4x_dq2 + 0.093 * du4_13_dq2;
     let da5z_dq2: f64 = -(da4y_dq2 + 0.093 * du4_23_dq2);
-    let t114: f64 = -0.093 * (2.0 * w4x * dw4x_dq2 + 2.0 * w4y * dw4y_dq2);
-    let t115: f64 = da4z_dq2 + t114;
+    let t205: f64 = -0.093 * (2.0 * w4x * dw4x_dq2 + 2.0 * w4y * dw4y_dq2);
+    let t206: f64 = da4z_dq2 + t205;
     let dw5x_dq2: f64 = c5 * dw4x_dq2;
-    let dw5y_dq2: f64 = -s5 * dw4x_dq2;
-    let da5x_dq2: f64 = c5 * t113 + s5 * t115;
-    let da5y_dq2: f64 = c5 * t115 - s5 * t113;
-    let t116: f64 = qd[4] * dw5y_dq2;
-    let t117: f64 = -qd[4] * dw5x_dq2;
-    let ddw5x_dq2: f64 = c5 * ddw4x_dq2 + t116;
-    let ddw5y_dq2: f64 = t117 - s5 * ddw4x_dq2;
-    let t118: f64 = w5z * dw5x_dq2 - w5x * dw4y_dq2;
-    let du5_13_dq2: f64 = ddw5y_dq2 + t118;
-    let t119: f64 = w5z * dw5y_dq2 - w5y * dw4y_dq2;
-    let du5_23_dq2: f64 = t119 - ddw5x_dq2;
-    let t120: f64 = da5x_dq2 + 0.09465 * du5_13_dq2;
+    let t207: f64 = s5 * dw4x_dq2;
+    let da5x_dq2: f64 = c5 * t204 + s5 * t206;
+    let da5y_dq2: f64 = c5 * t206 - s5 * t204;
+    let t208: f64 = -qd[4] * t207;
+    let t209: f64 = -qd[4] * dw5x_dq2;
+    let ddw5x_dq2: f64 = c5 * ddw4x_dq2 + t208;
+    let ddw5y_dq2: f64 = t209 - s5 * ddw4x_dq2;
+    let t210: f64 = w5z * dw5x_dq2 - w5x * dw4y_dq2;
+    let du5_13_dq2: f64 = ddw5y_dq2 + t210;
+    let t211: f64 = -w5z * t207 - w5y * dw4y_dq2;
+    let du5_23_dq2: f64 = t211 - ddw5x_dq2;
+    let t212: f64 = da5x_dq2 + 0.09465 * du5_13_dq2;
     let da6z_dq2: f64 = da5y_dq2 + 0.09465 * du5_23_dq2;
-    let t121: f64 = -0.09465 * (2.0 * w5x * dw5x_dq2 + 2.0 * w5y * dw5y_dq2);
-    let t122: f64 = da5z_dq2 + t121;
-    let t123: f64 = s6 * dw4y_dq2;
-    let dw6x_dq2: f64 = c6 * dw5x_dq2 + t123;
-    let t124: f64 = c6 * dw4y_dq2;
-    let dw6y_dq2: f64 = t124 - s6 * dw5x_dq2;
-    let da6x_dq2: f64 = c6 * t120 - s6 * t122;
-    let da6y_dq2: f64 = -s6 * t120 - c6 * t122;
-    let t125: f64 = qd[5] * dw6y_dq2;
-    let t126: f64 = -qd[5] * dw6x_dq2;
-    let ddw6x_dq2: f64 = c6 * ddw5x_dq2 + s6 * ddw4y_dq2 + t125;
-    let ddw6y_dq2: f64 = c6 * ddw4y_dq2 - s6 * ddw5x_dq2 + t126;
+    let t213: f64 = -0.09465 * (2.0 * w5x * dw5x_dq2 - 2.0 * w5y * t207);
+    let t214: f64 = da5z_dq2 + t213;
+    let dw6x_dq2: f64 = c6 * dw5x_dq2 + s6 * dw4y_dq2;
+    let dw6y_dq2: f64 = c6 * dw4y_dq2 - s6 * dw5x_dq2;
+    let da6x_dq2: f64 = c6 * t212 - s6 * t214;
+    let da6y_dq2: f64 = -s6 * t212 - c6 * t214;
+    let t215: f64 = qd[5] * dw6y_dq2;
+    let t216: f64 = -qd[5] * dw6x_dq2;
+    let ddw6x_dq2: f64 = c6 * ddw5x_dq2 + s6 * ddw4y_dq2 + t215;
+    let ddw6y_dq2: f64 = c6 * ddw4y_dq2 - s6 * ddw5x_dq2 + t216;
     let df6x_dq2: f64 = 0.1879 * da6x_dq2;
     let df6y_dq2: f64 = 0.1879 * da6y_dq2;
     let df6z_dq2: f64 = 0.1879 * da6z_dq2;
@@ -2511,154 +2662,154 @@ pub fn inverse_dynamics_derivatives(
     let didw6z_dq2: f64 = 0.017_136_473_145_4 * ddw5y_dq2;
     let diw6x_dq2: f64 = 0.017_136_473_145_4 * dw6x_dq2;
     let diw6y_dq2: f64 = 0.033_822 * dw6y_dq2;
-    let t127: f64 = -0.017_136_473_145_4 * dw5y_dq2;
-    let t128: f64 = iw6z * dw6y_dq2 - w6y * t127 - (iw6y * dw5y_dq2 + w6z * diw6y_dq2);
-    let t129: f64 = iw6x * dw5y_dq2 + w6z * diw6x_dq2 - (iw6z * dw6x_dq2 - w6x * t127);
-    let t130: f64 = iw6y * dw6x_dq2 + w6x * diw6y_dq2
+    let t217: f64 = 0.017_136_473_145_4 * t207;
+    let t218: f64 = iw6z * dw6y_dq2 - w6y * t217 - (w6z * diw6y_dq2 - iw6y * t207);
+    let t219: f64 = w6z * diw6x_dq2 - iw6x * t207 - (iw6z * dw6x_dq2 - w6x * t217);
+    let t220: f64 = iw6y * dw6x_dq2 + w6x * diw6y_dq2
         - (iw6x * dw6y_dq2 + w6y * diw6x_dq2);
-    let dn6x_dq2: f64 = didw6x_dq2 + t128;
-    let dn6y_dq2: f64 = didw6y_dq2 + t129;
-    let dtau6_dq2: f64 = didw6z_dq2 + t130;
-    let t131: f64 = c6 * df6x_dq2 - s6 * df6y_dq2;
+    let dn6x_dq2: f64 = didw6x_dq2 + t218;
+    let dn6y_dq2: f64 = didw6y_dq2 + t219;
+    let dtau6_dq2: f64 = didw6z_dq2 + t220;
+    let t221: f64 = c6 * df6x_dq2 - s6 * df6y_dq2;
     let didw5x_dq2: f64 = 0.111_172_755_531 * ddw5x_dq2;
     let didw5y_dq2: f64 = 0.111_172_755_531 * ddw5y_dq2;
     let didw4y_dq2: f64 = 0.21942 * ddw4y_dq2;
     let diw5x_dq2: f64 = 0.111_172_755_531 * dw5x_dq2;
-    let t132: f64 = -0.111_172_755_531 * dw5y_dq2;
+    let t222: f64 = 0.111_172_755_531 * t207;
     let diw4y_dq2: f64 = 0.21942 * dw4y_dq2;
-    let t133: f64 = iw5z * dw5y_dq2 - w5y * diw4y_dq2 + (iw5y * dw4y_dq2 + w5z * t132);
-    let t134: f64 = w5z * diw5x_dq2 - iw5x * dw4y_dq2
+    let t223: f64 = -iw5z * t207 - w5y * diw4y_dq2 + (iw5y * dw4y_dq2 + w5z * t222);
+    let t224: f64 = w5z * diw5x_dq2 - iw5x * dw4y_dq2
         - (iw5z * dw5x_dq2 - w5x * diw4y_dq2);
-    let t135: f64 = iw5y * dw5x_dq2 - w5x * t132 - (iw5x * dw5y_dq2 + w5y * diw5x_dq2);
-    let df5x_dq2: f64 = t131 + 1.219 * da5x_dq2;
+    let t225: f64 = iw5y * dw5x_dq2 - w5x * t222 - (w5y * diw5x_dq2 - iw5x * t207);
+    let df5x_dq2: f64 = t221 + 1.219 * da5x_dq2;
     let df5y_dq2: f64 = df6z_dq2 + 1.219 * da5y_dq2;
     let df5z_dq2: f64 = 1.219 * da5z_dq2 - (s6 * df6x_dq2 + c6 * df6y_dq2);
     let dn5x_dq2: f64 = c6 * dn6x_dq2 - s6 * dn6y_dq2 - 0.017_784_735 * da6z_dq2
-        + didw5x_dq2 + t133;
-    let dn5y_dq2: f64 = dtau6_dq2 + 0.09465 * t131 + didw5y_dq2 + t134;
-    let dtau5_dq2: f64 = t135 - didw4y_dq2 - (s6 * dn6x_dq2 + c6 * dn6y_dq2);
-    let t136: f64 = c5 * df5x_dq2 - s5 * df5y_dq2;
+        + didw5x_dq2 + t223;
+    let dn5y_dq2: f64 = dtau6_dq2 + 0.09465 * t221 + didw5y_dq2 + t224;
+    let dtau5_dq2: f64 = t225 - didw4y_dq2 - (s6 * dn6x_dq2 + c6 * dn6y_dq2);
+    let t226: f64 = c5 * df5x_dq2 - s5 * df5y_dq2;
     let didw4x_dq2: f64 = 0.111_172_755_531 * ddw4x_dq2;
     let diw4x_dq2: f64 = 0.111_172_755_531 * dw4x_dq2;
-    let t137: f64 = iw4z * dw4y_dq2 - w4z * diw4y_dq2;
-    let t138: f64 = w4z * diw4x_dq2 - iw4z * dw4x_dq2;
-    let t139: f64 = iw4y * dw4x_dq2 + w4x * diw4y_dq2
+    let t227: f64 = iw4z * dw4y_dq2 - w4z * diw4y_dq2;
+    let t228: f64 = w4z * diw4x_dq2 - iw4z * dw4x_dq2;
+    let t229: f64 = iw4y * dw4x_dq2 + w4x * diw4y_dq2
         - (iw4x * dw4y_dq2 + w4y * diw4x_dq2);
-    let df4x_dq2: f64 = t136 + 1.219 * da4x_dq2;
+    let df4x_dq2: f64 = t226 + 1.219 * da4x_dq2;
     let df4y_dq2: f64 = 1.219 * da4y_dq2 - df5z_dq2;
     let df4z_dq2: f64 = s5 * df5x_dq2 + c5 * df5y_dq2 + 1.219 * da4z_dq2;
     let dn4x_dq2: f64 = c5 * dn5x_dq2 - s5 * dn5y_dq2 + 0.093 * df5z_dq2 + didw4x_dq2
-        + t137;
-    let dn4y_dq2: f64 = 0.093 * t136 - dtau5_dq2 + didw4y_dq2 + t138;
-    let dtau4_dq2: f64 = s5 * dn5x_dq2 + c5 * dn5y_dq2 + t139;
-    let t140: f64 = s4 * df4x_dq2 + c4 * df4y_dq2;
-    let t141: f64 = -0.25 * du3_12_dq2;
-    let dac3x_dq2: f64 = da3x_dq2 + t141;
-    let t142: f64 = 0.5 * t22;
-    let dac3y_dq2: f64 = da3y_dq2 + t142;
+        + t227;
+    let dn4y_dq2: f64 = 0.093 * t226 - dtau5_dq2 + didw4y_dq2 + t228;
+    let dtau4_dq2: f64 = s5 * dn5x_dq2 + c5 * dn5y_dq2 + t229;
+    let t230: f64 = s4 * df4x_dq2 + c4 * df4y_dq2;
+    let t231: f64 = -0.25 * du3_12_dq2;
+    let dac3x_dq2: f64 = da3x_dq2 + t231;
+    let t232: f64 = 0.5 * t22;
+    let dac3y_dq2: f64 = da3y_dq2 + t232;
     let dac3z_dq2: f64 = da3z_dq2 - 0.25 * du3_32_dq2;
     let didw3x_dq2: f64 = 0.049_443_313_556 * ddw3x_dq2;
     let didw3y_dq2: f64 = 0.004_095 * ddw3y_dq2;
     let diw3x_dq2: f64 = 0.049_443_313_556 * w3y;
     let diw3y_dq2: f64 = 0.004_095 * dw3y_dq2;
-    let t143: f64 = iw3z * dw3y_dq2 - w3z * diw3y_dq2;
-    let t144: f64 = w3z * diw3x_dq2 - t86;
-    let t145: f64 = w3y * iw3y + w3x * diw3y_dq2 - (iw3x * dw3y_dq2 + w3y * diw3x_dq2);
-    let df3x_dq2: f64 = 2.275 * dac3x_dq2 - t140;
+    let t233: f64 = iw3z * dw3y_dq2 - w3z * diw3y_dq2;
+    let t234: f64 = w3z * diw3x_dq2 - t86;
+    let t235: f64 = w3y * iw3y + w3x * diw3y_dq2 - (iw3x * dw3y_dq2 + w3y * diw3x_dq2);
+    let df3x_dq2: f64 = 2.275 * dac3x_dq2 - t230;
     let df3y_dq2: f64 = c4 * df4x_dq2 - s4 * df4y_dq2 + 2.275 * dac3y_dq2;
     let df3z_dq2: f64 = df4z_dq2 + 2.275 * dac3z_dq2;
     let dn3x_dq2: f64 = -(s4 * dn4x_dq2 + c4 * dn4y_dq2) - 0.39225 * df4z_dq2
-        + didw3x_dq2 + t143 - 0.56875 * dac3z_dq2;
-    let dn3y_dq2: f64 = c4 * dn4x_dq2 - s4 * dn4y_dq2 + didw3y_dq2 + t144;
-    let dtau3_dq2: f64 = dtau4_dq2 - 0.39225 * t140 + t145 + 0.56875 * dac3x_dq2;
-    let t146: f64 = c3 * df3x_dq2 - s3 * df3y_dq2;
-    let t147: f64 = s3 * df3x_dq2 + c3 * df3y_dq2;
-    let dac2x_dq2: f64 = a2y + 0.28 * t100;
+        + didw3x_dq2 + t233 - 0.56875 * dac3z_dq2;
+    let dn3y_dq2: f64 = c4 * dn4x_dq2 - s4 * dn4y_dq2 + didw3y_dq2 + t234;
+    let dtau3_dq2: f64 = dtau4_dq2 - 0.39225 * t230 + t235 + 0.56875 * dac3x_dq2;
+    let t236: f64 = c3 * df3x_dq2 - s3 * df3y_dq2;
+    let t237: f64 = s3 * df3x_dq2 + c3 * df3y_dq2;
+    let dac2x_dq2: f64 = a2y + 0.28 * t191;
     let dac2y_dq2: f64 = da2y_dq2 - 0.56 * t9;
     let didw2x_dq2: f64 = 0.226_890_675_91 * dw2y;
     let didw2y_dq2: f64 = 0.015_107_4 * ddw2y_dq2;
-    let didw2x_dqd2: f64 = 0.226_890_675_91 * w2y;
+    let t238: f64 = 0.226_890_675_91 * w2y;
     let diw2y_dq2: f64 = 0.015_107_4 * dw2y_dq2;
-    let df2x_dq2: f64 = t146 + 8.393 * dac2x_dq2;
-    let df2y_dq2: f64 = t147 + 8.393 * dac2y_dq2;
-    let dn2x_dq2: f64 = c3 * dn3x_dq2 - s3 * dn3y_dq2 + 0.1197 * t147 - 0.425 * df3z_dq2
+    let df2x_dq2: f64 = t236 + 8.393 * dac2x_dq2;
+    let df2y_dq2: f64 = t237 + 8.393 * dac2y_dq2;
+    let dn2x_dq2: f64 = c3 * dn3x_dq2 - s3 * dn3y_dq2 + 0.1197 * t237 - 0.425 * df3z_dq2
         + didw2x_dq2 + t99 - qd[1] * diw2y_dq2 + 0.658_011_200_000_000_1 * du2_32_dq2;
-    let dn2y_dq2: f64 = s3 * dn3x_dq2 + c3 * dn3y_dq2 - 0.1197 * t146 + didw2y_dq2
-        + qd[1] * didw2x_dqd2 - t98;
-    let dtau2_dq2: f64 = dtau3_dq2 + 0.425 * t146 + dw2y_dq2 * t97 - w2y * didw2x_dqd2
+    let dn2y_dq2: f64 = s3 * dn3x_dq2 + c3 * dn3y_dq2 - 0.1197 * t236 + didw2y_dq2
+        + qd[1] * t238 - t98;
+    let dtau2_dq2: f64 = dtau3_dq2 + 0.425 * t236 + dw2y_dq2 * t97 - w2y * t238
         - (dw2y_dq2 * diw2y_dq2 - w2y * iw2y) + 2.350_040_000_000_000_4 * dac2x_dq2;
     let dtau1_dq2: f64 = 0.13585 * (c2 * f2x + s2 * df2x_dq2 + c2 * df2y_dq2 - s2 * f2y)
         - (c2 * dn2x_dq2 - s2 * n2x - (c2 * n2y + s2 * dn2y_dq2));
     let da3y_dq3: f64 = -t19 - t20;
-    let ddw3x_dq3: f64 = t18 + t103;
+    let ddw3x_dq3: f64 = t18 + t194;
     let ddw3y_dq3: f64 = -t15 - t16 - t21;
-    let du3_32_dq3: f64 = t104 + ddw3x_dq3;
-    let t148: f64 = a3y + t105;
-    let t149: f64 = t107 + da3y_dq3;
+    let du3_32_dq3: f64 = t195 + ddw3x_dq3;
+    let t239: f64 = a3y + t196;
+    let t240: f64 = t198 + da3y_dq3;
     let da4z_dq3: f64 = -0.39225 * du3_32_dq3;
-    let da4x_dq3: f64 = c4 * t149 - s4 * t148;
-    let da4y_dq3: f64 = -s4 * t149 - c4 * t148;
-    let ddw4x_dq3: f64 = t109 + c4 * ddw3y_dq3 - s4 * ddw3x_dq3;
-    let ddw4y_dq3: f64 = t110 - s4 * ddw3y_dq3 - c4 * ddw3x_dq3;
-    let du4_13_dq3: f64 = t111 + ddw4y_dq3;
-    let du4_23_dq3: f64 = t112 - ddw4x_dq3;
-    let t150: f64 = da4x_dq3 + 0.093 * du4_13_dq3;
+    let da4x_dq3: f64 = c4 * t240 - s4 * t239;
+    let da4y_dq3: f64 = -s4 * t240 - c4 * t239;
+    let ddw4x_dq3: f64 = t200 + c4 * ddw3y_dq3 - s4 * ddw3x_dq3;
+    let ddw4y_dq3: f64 = t201 - s4 * ddw3y_dq3 - c4 * ddw3x_dq3;
+    let du4_13_dq3: f64 = t202 + ddw4y_dq3;
+    let du4_23_dq3: f64 = t203 - ddw4x_dq3;
+    let t241: f64 = da4x_dq3 + 0.093 * du4_13_dq3;
     let da5z_dq3: f64 = -(da4y_dq3 + 0.093 * du4_23_dq3);
-    let t151: f64 = t114 + da4z_dq3;
-    let da5x_dq3: f64 = c5 * t150 + s5 * t151;
-    let da5y_dq3: f64 = c5 * t151 - s5 * t150;
-    let ddw5x_dq3: f64 = t116 + c5 * ddw4x_dq3;
-    let ddw5y_dq3: f64 = t117 - s5 * ddw4x_dq3;
-    let du5_13_dq3: f64 = t118 + ddw5y_dq3;
-    let du5_23_dq3: f64 = t119 - ddw5x_dq3;
-    let t152: f64 = da5x_dq3 + 0.09465 * du5_13_dq3;
+    let t242: f64 = t205 + da4z_dq3;
+    let da5x_dq3: f64 = c5 * t241 + s5 * t242;
+    let da5y_dq3: f64 = c5 * t242 - s5 * t241;
+    let ddw5x_dq3: f64 = t208 + c5 * ddw4x_dq3;
+    let ddw5y_dq3: f64 = t209 - s5 * ddw4x_dq3;
+    let du5_13_dq3: f64 = t210 + ddw5y_dq3;
+    let du5_23_dq3: f64 = t211 - ddw5x_dq3;
+    let t243: f64 = da5x_dq3 + 0.09465 * du5_13_dq3;
     let da6z_dq3: f64 = da5y_dq3 + 0.09465 * du5_23_dq3;
-    let t153: f64 = t121 + da5z_dq3;
-    let da6x_dq3: f64 = c6 * t152 - s6 * t153;
-    let da6y_dq3: f64 = -s6 * t152 - c6 * t153;
-    let ddw6x_dq3: f64 = t125 + c6 * ddw5x_dq3 + s6 * ddw4y_dq3;
-    let ddw6y_dq3: f64 = t126 + c6 * ddw4y_dq3 - s6 * ddw5x_dq3;
+    let t244: f64 = t213 + da5z_dq3;
+    let da6x_dq3: f64 = c6 * t243 - s6 * t244;
+    let da6y_dq3: f64 = -s6 * t243 - c6 * t244;
+    let ddw6x_dq3: f64 = t215 + c6 * ddw5x_dq3 + s6 * ddw4y_dq3;
+    let ddw6y_dq3: f64 = t216 + c6 * ddw4y_dq3 - s6 * ddw5x_dq3;
     let df6x_dq3: f64 = 0.1879 * da6x_dq3;
     let df6y_dq3: f64 = 0.1879 * da6y_dq3;
     let df6z_dq3: f64 = 0.1879 * da6z_dq3;
     let didw6x_dq3: f64 = 0.017_136_473_145_4 * ddw6x_dq3;
     let didw6y_dq3: f64 = 0.033_822 * ddw6y_dq3;
     let didw6z_dq3: f64 = 0.017_136_473_145_4 * ddw5y_dq3;
-    let dn6x_dq3: f64 = t128 + didw6x_dq3;
-    let dn6y_dq3: f64 = t129 + didw6y_dq3;
-    let dtau6_dq3: f64 = t130 + didw6z_dq3;
-    let t154: f64 = c6 * df6x_dq3 - s6 * df6y_dq3;
+    let dn6x_dq3: f64 = t218 + didw6x_dq3;
+    let dn6y_dq3: f64 = t219 + didw6y_dq3;
+    let dtau6_dq3: f64 = t220 + didw6z_dq3;
+    let t245: f64 = c6 * df6x_dq3 - s6 * df6y_dq3;
     let didw5x_dq3: f64 = 0.111_172_755_531 * ddw5x_dq3;
     let didw5y_dq3: f64 = 0.111_172_755_531 * ddw5y_dq3;
     let didw4y_dq3: f64 = 0.21942 * ddw4y_dq3;
-    let df5x_dq3: f64 = t154 + 1.219 * da5x_dq3;
+    let df5x_dq3: f64 = t245 + 1.219 * da5x_dq3;
     let df5y_dq3: f64 = df6z_dq3 + 1.219 * da5y_dq3;
     let df5z_dq3: f64 = 1.219 * da5z_dq3 - (s6 * df6x_dq3 + c6 * df6y_dq3);
-    let dn5x_dq3: f64 = c6 * dn6x_dq3 - s6 * dn6y_dq3 - 0.017_784_735 * da6z_dq3 + t133
+    let dn5x_dq3: f64 = c6 * dn6x_dq3 - s6 * dn6y_dq3 - 0.017_784_735 * da6z_dq3 + t223
         + didw5x_dq3;
-    let dn5y_dq3: f64 = dtau6_dq3 + 0.09465 * t154 + t134 + didw5y_dq3;
-    let dtau5_dq3: f64 = t135 - didw4y_dq3 - (s6 * dn6x_dq3 + c6 * dn6y_dq3);
-    let t155: f64 = c5 * df5x_dq3 - s5 * df5y_dq3;
+    let dn5y_dq3: f64 = dtau6_dq3 + 0.09465 * t245 + t224 + didw5y_dq3;
+    let dtau5_dq3: f64 = t225 - didw4y_dq3 - (s6 * dn6x_dq3 + c6 * dn6y_dq3);
+    let t246: f64 = c5 * df5x_dq3 - s5 * df5y_dq3;
     let didw4x_dq3: f64 = 0.111_172_755_531 * ddw4x_dq3;
-    let df4x_dq3: f64 = t155 + 1.219 * da4x_dq3;
+    let df4x_dq3: f64 = t246 + 1.219 * da4x_dq3;
     let df4y_dq3: f64 = 1.219 * da4y_dq3 - df5z_dq3;
     let df4z_dq3: f64 = s5 * df5x_dq3 + c5 * df5y_dq3 - 0.478_152_75 * du3_32_dq3;
-    let dn4x_dq3: f64 = c5 * dn5x_dq3 - s5 * dn5y_dq3 + 0.093 * df5z_dq3 + t137
+    let dn4x_dq3: f64 = c5 * dn5x_dq3 - s5 * dn5y_dq3 + 0.093 * df5z_dq3 + t227
         + didw4x_dq3;
-    let dn4y_dq3: f64 = 0.093 * t155 - dtau5_dq3 + t138 + didw4y_dq3;
-    let dtau4_dq3: f64 = t139 + s5 * dn5x_dq3 + c5 * dn5y_dq3;
-    let t156: f64 = s4 * df4x_dq3 + c4 * df4y_dq3;
-    let dac3x_dq3: f64 = a3y + t141;
-    let dac3y_dq3: f64 = t142 + da3y_dq3;
+    let dn4y_dq3: f64 = 0.093 * t246 - dtau5_dq3 + t228 + didw4y_dq3;
+    let dtau4_dq3: f64 = t229 + s5 * dn5x_dq3 + c5 * dn5y_dq3;
+    let t247: f64 = s4 * df4x_dq3 + c4 * df4y_dq3;
+    let dac3x_dq3: f64 = a3y + t231;
+    let dac3y_dq3: f64 = t232 + da3y_dq3;
     let didw3x_dq3: f64 = 0.049_443_313_556 * ddw3x_dq3;
     let didw3y_dq3: f64 = 0.004_095 * ddw3y_dq3;
-    let df3x_dq3: f64 = 2.275 * dac3x_dq3 - t156;
+    let df3x_dq3: f64 = 2.275 * dac3x_dq3 - t247;
     let df3y_dq3: f64 = c4 * df4x_dq3 - s4 * df4y_dq3 + 2.275 * dac3y_dq3;
     let df3z_dq3: f64 = df4z_dq3 - 0.56875 * du3_32_dq3;
-    let dn3x_dq3: f64 = -(s4 * dn4x_dq3 + c4 * dn4y_dq3) - 0.39225 * df4z_dq3 + t143
+    let dn3x_dq3: f64 = -(s4 * dn4x_dq3 + c4 * dn4y_dq3) - 0.39225 * df4z_dq3 + t233
         + didw3x_dq3 + 0.142_187_5 * du3_32_dq3;
-    let dn3y_dq3: f64 = c4 * dn4x_dq3 - s4 * dn4y_dq3 + t144 + didw3y_dq3;
-    let dtau3_dq3: f64 = dtau4_dq3 - 0.39225 * t156 + t145 + 0.56875 * dac3x_dq3;
+    let dn3y_dq3: f64 = c4 * dn4x_dq3 - s4 * dn4y_dq3 + t234 + didw3y_dq3;
+    let dtau3_dq3: f64 = dtau4_dq3 - 0.39225 * t247 + t235 + 0.56875 * dac3x_dq3;
     let df2x_dq3: f64 = c3 * df3x_dq3 - t90 - (t91 + s3 * df3y_dq3);
     let df2y_dq3: f64 = t87 + s3 * df3x_dq3 + t88 + c3 * df3y_dq3;
     let dn2x_dq3: f64 = c3 * dn3x_dq3 - t95 - (t96 + s3 * dn3y_dq3) + 0.1197 * df2y_dq3
@@ -2673,26 +2824,24 @@ pub fn inverse_dynamics_derivatives(
     let ddw4y_dq4: f64 = t30 - t29 - t34;
     let du4_13_dq4: f64 = t35 + ddw4y_dq4;
     let du4_23_dq4: f64 = w4z * dw4y_dq4 - ddw4x_dq4;
-    let t157: f64 = a4y + 0.093 * du4_13_dq4;
+    let t248: f64 = a4y + 0.093 * du4_13_dq4;
     let da5z_dq4: f64 = -(da4y_dq4 + 0.093 * du4_23_dq4);
-    let t158: f64 = 0.093 * (2.0 * w4x * w4y + 2.0 * w4y * dw4y_dq4);
+    let t249: f64 = 0.093 * (2.0 * w4x * w4y + 2.0 * w4y * dw4y_dq4);
     let dw5x_dq4: f64 = c5 * w4y;
-    let dw5y_dq4: f64 = -s5 * w4y;
-    let da5x_dq4: f64 = c5 * t157 - s5 * t158;
-    let da5y_dq4: f64 = -s5 * t157 - c5 * t158;
-    let ddw5x_dq4: f64 = c5 * ddw4x_dq4 + qd[4] * dw5y_dq4;
+    let t250: f64 = s5 * w4y;
+    let da5x_dq4: f64 = c5 * t248 - s5 * t249;
+    let da5y_dq4: f64 = -s5 * t248 - c5 * t249;
+    let ddw5x_dq4: f64 = c5 * ddw4x_dq4 - qd[4] * t250;
     let ddw5y_dq4: f64 = -s5 * ddw4x_dq4 - qd[4] * dw5x_dq4;
     let du5_13_dq4: f64 = ddw5y_dq4 + w5z * dw5x_dq4 - w5x * dw4y_dq4;
-    let du5_23_dq4: f64 = w5z * dw5y_dq4 - w5y * dw4y_dq4 - ddw5x_dq4;
-    let t159: f64 = da5x_dq4 + 0.09465 * du5_13_dq4;
+    let du5_23_dq4: f64 = -w5z * t250 - w5y * dw4y_dq4 - ddw5x_dq4;
+    let t251: f64 = da5x_dq4 + 0.09465 * du5_13_dq4;
     let da6z_dq4: f64 = da5y_dq4 + 0.09465 * du5_23_dq4;
-    let t160: f64 = da5z_dq4 - 0.09465 * (2.0 * w5x * dw5x_dq4 + 2.0 * w5y * dw5y_dq4);
-    let t161: f64 = s6 * dw4y_dq4;
-    let dw6x_dq4: f64 = c6 * dw5x_dq4 + t161;
-    let t162: f64 = c6 * dw4y_dq4;
-    let dw6y_dq4: f64 = t162 - s6 * dw5x_dq4;
-    let da6x_dq4: f64 = c6 * t159 - s6 * t160;
-    let da6y_dq4: f64 = -s6 * t159 - c6 * t160;
+    let t252: f64 = da5z_dq4 - 0.09465 * (2.0 * w5x * dw5x_dq4 - 2.0 * w5y * t250);
+    let dw6x_dq4: f64 = c6 * dw5x_dq4 + s6 * dw4y_dq4;
+    let dw6y_dq4: f64 = c6 * dw4y_dq4 - s6 * dw5x_dq4;
+    let da6x_dq4: f64 = c6 * t251 - s6 * t252;
+    let da6y_dq4: f64 = -s6 * t251 - c6 * t252;
     let ddw6x_dq4: f64 = c6 * ddw5x_dq4 + s6 * ddw4y_dq4 + qd[5] * dw6y_dq4;
     let ddw6y_dq4: f64 = c6 * ddw4y_dq4 - s6 * ddw5x_dq4 - qd[5] * dw6x_dq4;
     let df6x_dq4: f64 = 0.1879 * da6x_dq4;
@@ -2703,50 +2852,48 @@ pub fn inverse_dynamics_derivatives(
     let didw6z_dq4: f64 = 0.017_136_473_145_4 * ddw5y_dq4;
     let diw6x_dq4: f64 = 0.017_136_473_145_4 * dw6x_dq4;
     let diw6y_dq4: f64 = 0.033_822 * dw6y_dq4;
-    let t163: f64 = -0.017_136_473_145_4 * dw5y_dq4;
-    let dn6x_dq4: f64 = didw6x_dq4 + iw6z * dw6y_dq4 - w6y * t163
-        - (iw6y * dw5y_dq4 + w6z * diw6y_dq4);
-    let dn6y_dq4: f64 = didw6y_dq4 + iw6x * dw5y_dq4 + w6z * diw6x_dq4
-        - (iw6z * dw6x_dq4 - w6x * t163);
+    let t253: f64 = 0.017_136_473_145_4 * t250;
+    let dn6x_dq4: f64 = didw6x_dq4 + iw6z * dw6y_dq4 - w6y * t253
+        - (w6z * diw6y_dq4 - iw6y * t250);
+    let dn6y_dq4: f64 = didw6y_dq4 + w6z * diw6x_dq4 - iw6x * t250
+        - (iw6z * dw6x_dq4 - w6x * t253);
     let dtau6_dq4: f64 = didw6z_dq4 + iw6y * dw6x_dq4 + w6x * diw6y_dq4
         - (iw6x * dw6y_dq4 + w6y * diw6x_dq4);
-    let t164: f64 = c6 * df6x_dq4 - s6 * df6y_dq4;
+    let t254: f64 = c6 * df6x_dq4 - s6 * df6y_dq4;
     let didw5x_dq4: f64 = 0.111_172_755_531 * ddw5x_dq4;
     let didw5y_dq4: f64 = 0.111_172_755_531 * ddw5y_dq4;
     let didw4y_dq4: f64 = 0.21942 * ddw4y_dq4;
     let diw5x_dq4: f64 = 0.111_172_755_531 * dw5x_dq4;
-    let t165: f64 = -0.111_172_755_531 * dw5y_dq4;
+    let t255: f64 = 0.111_172_755_531 * t250;
     let diw4y_dq4: f64 = 0.21942 * dw4y_dq4;
-    let df5x_dq4: f64 = t164 + 1.219 * da5x_dq4;
+    let df5x_dq4: f64 = t254 + 1.219 * da5x_dq4;
     let df5y_dq4: f64 = df6z_dq4 + 1.219 * da5y_dq4;
     let df5z_dq4: f64 = 1.219 * da5z_dq4 - (s6 * df6x_dq4 + c6 * df6y_dq4);
     let dn5x_dq4: f64 = c6 * dn6x_dq4 - s6 * dn6y_dq4 - 0.017_784_735 * da6z_dq4
-        + didw5x_dq4 + iw5z * dw5y_dq4 - w5y * diw4y_dq4
-        + (iw5y * dw4y_dq4 + w5z * t165);
-    let dn5y_dq4: f64 = dtau6_dq4 + 0.09465 * t164 + didw5y_dq4 + w5z * diw5x_dq4
+        + didw5x_dq4 - iw5z * t250 - w5y * diw4y_dq4 + (iw5y * dw4y_dq4 + w5z * t255);
+    let dn5y_dq4: f64 = dtau6_dq4 + 0.09465 * t254 + didw5y_dq4 + w5z * diw5x_dq4
         - iw5x * dw4y_dq4 - (iw5z * dw5x_dq4 - w5x * diw4y_dq4);
-    let dtau5_dq4: f64 = iw5y * dw5x_dq4 - w5x * t165
-        - (iw5x * dw5y_dq4 + w5y * diw5x_dq4) - didw4y_dq4
-        - (s6 * dn6x_dq4 + c6 * dn6y_dq4);
-    let t166: f64 = c5 * df5x_dq4 - s5 * df5y_dq4;
+    let dtau5_dq4: f64 = iw5y * dw5x_dq4 - w5x * t255 - (w5y * diw5x_dq4 - iw5x * t250)
+        - didw4y_dq4 - (s6 * dn6x_dq4 + c6 * dn6y_dq4);
+    let t256: f64 = c5 * df5x_dq4 - s5 * df5y_dq4;
     let df4z_dq4: f64 = s5 * df5x_dq4 + c5 * df5y_dq4;
     let didw4x_dq4: f64 = 0.111_172_755_531 * ddw4x_dq4;
     let diw4x_dq4: f64 = 0.111_172_755_531 * w4y;
-    let df4x_dq4: f64 = t76 + t166;
+    let df4x_dq4: f64 = t76 + t256;
     let df4y_dq4: f64 = 1.219 * da4y_dq4 - df5z_dq4;
     let dn4x_dq4: f64 = c5 * dn5x_dq4 - s5 * dn5y_dq4 + 0.093 * df5z_dq4 + didw4x_dq4
         + iw4z * dw4y_dq4 - w4z * diw4y_dq4;
-    let dn4y_dq4: f64 = 0.093 * t166 - dtau5_dq4 + didw4y_dq4 + w4z * diw4x_dq4 - t77;
+    let dn4y_dq4: f64 = 0.093 * t256 - dtau5_dq4 + didw4y_dq4 + w4z * diw4x_dq4 - t77;
     let dtau4_dq4: f64 = s5 * dn5x_dq4 + c5 * dn5y_dq4 + w4y * iw4y + w4x * diw4y_dq4
         - (iw4x * dw4y_dq4 + w4y * diw4x_dq4);
     let df3y_dq4: f64 = c4 * df4x_dq4 - t80 - (t81 + s4 * df4y_dq4);
-    let t167: f64 = t78 + s4 * df4x_dq4 + t79 + c4 * df4y_dq4;
+    let t257: f64 = t78 + s4 * df4x_dq4 + t79 + c4 * df4y_dq4;
     let dn3y_dq4: f64 = c4 * dn4x_dq4 - t84 - (t85 + s4 * dn4y_dq4);
     let dn3x_dq4: f64 = -(t82 + s4 * dn4x_dq4 + t83 + c4 * dn4y_dq4)
         - 0.39225 * df4z_dq4;
-    let dtau3_dq4: f64 = dtau4_dq4 - 0.39225 * t167;
-    let df2x_dq4: f64 = -c3 * t167 - s3 * df3y_dq4;
-    let df2y_dq4: f64 = c3 * df3y_dq4 - s3 * t167;
+    let dtau3_dq4: f64 = dtau4_dq4 - 0.39225 * t257;
+    let df2x_dq4: f64 = -c3 * t257 - s3 * df3y_dq4;
+    let df2y_dq4: f64 = c3 * df3y_dq4 - s3 * t257;
     let dn2x_dq4: f64 = c3 * dn3x_dq4 - s3 * dn3y_dq4 + 0.1197 * df2y_dq4
         - 0.425 * df4z_dq4;
     let dn2y_dq4: f64 = s3 * dn3x_dq4 + c3 * dn3y_dq4 - 0.1197 * df2x_dq4;
@@ -2759,14 +2906,14 @@ pub fn inverse_dynamics_derivatives(
     let ddw5y_dq5: f64 = -t40 - t41 - t45;
     let du5_13_dq5: f64 = t46 + ddw5y_dq5;
     let du5_23_dq5: f64 = w5z * dw5y_dq5 - ddw5x_dq5;
-    let t168: f64 = a5y + 0.09465 * du5_13_dq5;
+    let t258: f64 = a5y + 0.09465 * du5_13_dq5;
     let da6z_dq5: f64 = da5y_dq5 + 0.09465 * du5_23_dq5;
-    let t169: f64 = 0.09465 * (2.0 * w5x * w5y + 2.0 * w5y * dw5y_dq5);
+    let t259: f64 = 0.09465 * (2.0 * w5x * w5y + 2.0 * w5y * dw5y_dq5);
     let dw6x_dq5: f64 = c6 * w5y;
-    let dw6y_dq5: f64 = -s6 * w5y;
-    let da6x_dq5: f64 = c6 * t168 + s6 * t169;
-    let da6y_dq5: f64 = c6 * t169 - s6 * t168;
-    let ddw6x_dq5: f64 = c6 * ddw5x_dq5 + qd[5] * dw6y_dq5;
+    let t260: f64 = s6 * w5y;
+    let da6x_dq5: f64 = c6 * t258 + s6 * t259;
+    let da6y_dq5: f64 = c6 * t259 - s6 * t258;
+    let ddw6x_dq5: f64 = c6 * ddw5x_dq5 - qd[5] * t260;
     let ddw6y_dq5: f64 = -s6 * ddw5x_dq5 - qd[5] * dw6x_dq5;
     let df6x_dq5: f64 = 0.1879 * da6x_dq5;
     let df6y_dq5: f64 = 0.1879 * da6y_dq5;
@@ -2775,26 +2922,26 @@ pub fn inverse_dynamics_derivatives(
     let didw6y_dq5: f64 = 0.033_822 * ddw6y_dq5;
     let didw6z_dq5: f64 = 0.017_136_473_145_4 * ddw5y_dq5;
     let diw6x_dq5: f64 = 0.017_136_473_145_4 * dw6x_dq5;
-    let t170: f64 = -0.033_822 * dw6y_dq5;
+    let t261: f64 = 0.033_822 * t260;
     let diw6z_dq5: f64 = 0.017_136_473_145_4 * dw5y_dq5;
-    let dn6x_dq5: f64 = didw6x_dq5 + iw6z * dw6y_dq5 + w6y * diw6z_dq5
-        - (iw6y * dw5y_dq5 - w6z * t170);
+    let dn6x_dq5: f64 = didw6x_dq5 + w6y * diw6z_dq5 - iw6z * t260
+        - (iw6y * dw5y_dq5 - w6z * t261);
     let dn6y_dq5: f64 = didw6y_dq5 + iw6x * dw5y_dq5 + w6z * diw6x_dq5
         - (iw6z * dw6x_dq5 + w6x * diw6z_dq5);
-    let dtau6_dq5: f64 = didw6z_dq5 + iw6y * dw6x_dq5 - w6x * t170
-        - (iw6x * dw6y_dq5 + w6y * diw6x_dq5);
-    let t171: f64 = c6 * df6x_dq5 - s6 * df6y_dq5;
+    let dtau6_dq5: f64 = didw6z_dq5 + iw6y * dw6x_dq5 - w6x * t261
+        - (w6y * diw6x_dq5 - iw6x * t260);
+    let t262: f64 = c6 * df6x_dq5 - s6 * df6y_dq5;
     let df4y_dq5: f64 = s6 * df6x_dq5 + c6 * df6y_dq5;
     let didw5x_dq5: f64 = 0.111_172_755_531 * ddw5x_dq5;
     let didw5y_dq5: f64 = 0.111_172_755_531 * ddw5y_dq5;
     let diw5y_dq5: f64 = 0.111_172_755_531 * dw5y_dq5;
-    let t172: f64 = w5y * iw5y;
-    let df5x_dq5: f64 = t66 + t171;
+    let t263: f64 = w5y * iw5y;
+    let df5x_dq5: f64 = t66 + t262;
     let df5y_dq5: f64 = df6z_dq5 + 1.219 * da5y_dq5;
     let dn5x_dq5: f64 = c6 * dn6x_dq5 - s6 * dn6y_dq5 - 0.017_784_735 * da6z_dq5
         + didw5x_dq5 + iw5z * dw5y_dq5 - w5z * diw5y_dq5;
-    let dn5y_dq5: f64 = dtau6_dq5 + 0.09465 * t171 + didw5y_dq5 + t68 - t67;
-    let dtau5_dq5: f64 = t172 + w5x * diw5y_dq5 - (t172 + iw5x * dw5y_dq5)
+    let dn5y_dq5: f64 = dtau6_dq5 + 0.09465 * t262 + didw5y_dq5 + t68 - t67;
+    let dtau5_dq5: f64 = t263 + w5x * diw5y_dq5 - (t263 + iw5x * dw5y_dq5)
         - (s6 * dn6x_dq5 + c6 * dn6y_dq5);
     let df4x_dq5: f64 = c5 * df5x_dq5 - t72 - (t73 + s5 * df5y_dq5);
     let df4z_dq5: f64 = t69 + s5 * df5x_dq5 + t70 + c5 * df5y_dq5;
@@ -2803,12 +2950,12 @@ pub fn inverse_dynamics_derivatives(
         - 0.093 * df4y_dq5;
     let dn4y_dq5: f64 = 0.093 * df4x_dq5 - dtau5_dq5;
     let df3y_dq5: f64 = c4 * df4x_dq5 - s4 * df4y_dq5;
-    let t173: f64 = s4 * df4x_dq5 + c4 * df4y_dq5;
+    let t264: f64 = s4 * df4x_dq5 + c4 * df4y_dq5;
     let dn3y_dq5: f64 = c4 * dn4x_dq5 - s4 * dn4y_dq5;
     let dn3x_dq5: f64 = -(s4 * dn4x_dq5 + c4 * dn4y_dq5) - 0.39225 * df4z_dq5;
-    let dtau3_dq5: f64 = dtau4_dq5 - 0.39225 * t173;
-    let df2x_dq5: f64 = -c3 * t173 - s3 * df3y_dq5;
-    let df2y_dq5: f64 = c3 * df3y_dq5 - s3 * t173;
+    let dtau3_dq5: f64 = dtau4_dq5 - 0.39225 * t264;
+    let df2x_dq5: f64 = -c3 * t264 - s3 * df3y_dq5;
+    let df2y_dq5: f64 = c3 * df3y_dq5 - s3 * t264;
     let dn2x_dq5: f64 = c3 * dn3x_dq5 - s3 * dn3y_dq5 + 0.1197 * df2y_dq5
         - 0.425 * df4z_dq5;
     let dn2y_dq5: f64 = s3 * dn3x_dq5 + c3 * dn3y_dq5 - 0.1197 * df2x_dq5;
@@ -2839,378 +2986,272 @@ pub fn inverse_dynamics_derivatives(
     let dn4x_dq6: f64 = c5 * dn5x_dq6 - s5 * dn5y_dq6 - 0.093 * df4y_dq6;
     let dn4y_dq6: f64 = 0.093 * df4x_dq6 - dtau5_dq6;
     let df3y_dq6: f64 = c4 * df4x_dq6 - s4 * df4y_dq6;
-    let t174: f64 = s4 * df4x_dq6 + c4 * df4y_dq6;
+    let t265: f64 = s4 * df4x_dq6 + c4 * df4y_dq6;
     let dn3y_dq6: f64 = c4 * dn4x_dq6 - s4 * dn4y_dq6;
     let dn3x_dq6: f64 = -(s4 * dn4x_dq6 + c4 * dn4y_dq6) - 0.39225 * df4z_dq6;
-    let dtau3_dq6: f64 = dtau4_dq6 - 0.39225 * t174;
-    let df2x_dq6: f64 = -c3 * t174 - s3 * df3y_dq6;
-    let df2y_dq6: f64 = c3 * df3y_dq6 - s3 * t174;
+    let dtau3_dq6: f64 = dtau4_dq6 - 0.39225 * t265;
+    let df2x_dq6: f64 = -c3 * t265 - s3 * df3y_dq6;
+    let df2y_dq6: f64 = c3 * df3y_dq6 - s3 * t265;
     let dn2x_dq6: f64 = c3 * dn3x_dq6 - s3 * dn3y_dq6 + 0.1197 * df2y_dq6
         - 0.425 * df4z_dq6;
     let dn2y_dq6: f64 = s3 * dn3x_dq6 + c3 * dn3y_dq6 - 0.1197 * df2x_dq6;
     let dtau2_dq6: f64 = dtau3_dq6 + 0.425 * df2x_dq6;
     let dtau1_dq6: f64 = 0.13585 * (s2 * df2x_dq6 + c2 * df2y_dq6)
         - (c2 * dn2x_dq6 - s2 * dn2y_dq6);
-    let da2z_dqd1: f64 = -0.2717 * qd[0];
-    let ddw2x_dqd1: f64 = s2 * qd[1];
-    let ddw2y_dqd1: f64 = c2 * qd[1];
-    let t175: f64 = c2 * dw2y_dq2;
-    let t176: f64 = c2 * w2y + s2 * dw2y_dq2;
-    let t177: f64 = 0.425 * t176;
-    let t178: f64 = 0.85 * t175;
-    let da3z_dqd1: f64 = da2z_dqd1 + 0.1197 * (2.0 * t175 + 2.0 * s2 * w2y)
-        - 0.85 * ddw2x_dqd1;
-    let dw3x_dqd1: f64 = s2 * s3 - c2 * c3;
-    let dw3y_dqd1: f64 = c2 * s3 + s2 * c3;
-    let da3x_dqd1: f64 = c3 * t177 + s3 * t178;
-    let da3y_dqd1: f64 = c3 * t178 - s3 * t177;
-    let ddw3x_dqd1: f64 = c3 * ddw2x_dqd1 + s3 * ddw2y_dqd1 + qd[2] * dw3y_dqd1;
-    let ddw3y_dqd1: f64 = c3 * ddw2y_dqd1 - s3 * ddw2x_dqd1 - qd[2] * dw3x_dqd1;
-    let t179: f64 = w3x * dw3x_dqd1;
-    let du3_12_dqd1: f64 = w3y * dw3x_dqd1 + w3x * dw3y_dqd1;
-    let du3_32_dqd1: f64 = ddw3x_dqd1 + w3z * dw3y_dqd1;
-    let t180: f64 = da3x_dqd1 - 0.39225 * du3_12_dqd1;
-    let t181: f64 = da3y_dqd1 + 0.7845 * t179;
-    let da4z_dqd1: f64 = da3z_dqd1 - 0.39225 * du3_32_dqd1;
-    let dw4x_dqd1: f64 = c4 * dw3y_dqd1 - s4 * dw3x_dqd1;
-    let dw4y_dqd1: f64 = -s4 * dw3y_dqd1 - c4 * dw3x_dqd1;
-    let da4x_dqd1: f64 = c4 * t181 - s4 * t180;
-    let da4y_dqd1: f64 = -s4 * t181 - c4 * t180;
-    let ddw4x_dqd1: f64 = c4 * ddw3y_dqd1 - s4 * ddw3x_dqd1 + qd[3] * dw4y_dqd1;
-    let ddw4y_dqd1: f64 = -s4 * ddw3y_dqd1 - c4 * ddw3x_dqd1 - qd[3] * dw4x_dqd1;
-    let du4_13_dqd1: f64 = ddw4y_dqd1 + w4z * dw4x_dqd1;
-    let du4_23_dqd1: f64 = w4z * dw4y_dqd1 - ddw4x_dqd1;
-    let t182: f64 = da4x_dqd1 + 0.093 * du4_13_dqd1;
-    let da5z_dqd1: f64 = -(da4y_dqd1 + 0.093 * du4_23_dqd1);
-    let t183: f64 = da4z_dqd1 - 0.093 * (2.0 * w4x * dw4x_dqd1 + 2.0 * w4y * dw4y_dqd1);
-    let dw5x_dqd1: f64 = c5 * dw4x_dqd1;
-    let t184: f64 = s5 * dw4x_dqd1;
-    let da5x_dqd1: f64 = c5 * t182 + s5 * t183;
-    let da5y_dqd1: f64 = c5 * t183 - s5 * t182;
-    let ddw5x_dqd1: f64 = c5 * ddw4x_dqd1 - qd[4] * t184;
-    let ddw5y_dqd1: f64 = -s5 * ddw4x_dqd1 - qd[4] * dw5x_dqd1;
-    let du5_13_dqd1: f64 = ddw5y_dqd1 + w5z * dw5x_dqd1 - w5x * dw4y_dqd1;
-    let du5_23_dqd1: f64 = -w5z * t184 - w5y * dw4y_dqd1 - ddw5x_dqd1;
-    let t185: f64 = da5x_dqd1 + 0.09465 * du5_13_dqd1;
-    let da6z_dqd1: f64 = da5y_dqd1 + 0.09465 * du5_23_dqd1;
-    let t186: f64 = da5z_dqd1 - 0.09465 * (2.0 * w5x * dw5x_dqd1 - 2.0 * w5y * t184);
-    let dw6x_dqd1: f64 = c6 * dw5x_dqd1 + s6 * dw4y_dqd1;
-    let dw6y_dqd1: f64 = c6 * dw4y_dqd1 - s6 * dw5x_dqd1;
-    let da6x_dqd1: f64 = c6 * t185 - s6 * t186;
-    let da6y_dqd1: f64 = -s6 * t185 - c6 * t186;
-    let ddw6x_dqd1: f64 = c6 * ddw5x_dqd1 + s6 * ddw4y_dqd1 + qd[5] * dw6y_dqd1;
-    let ddw6y_dqd1: f64 = c6 * ddw4y_dqd1 - s6 * ddw5x_dqd1 - qd[5] * dw6x_dqd1;
-    let df6x_dqd1: f64 = 0.1879 * da6x_dqd1;
-    let df6y_dqd1: f64 = 0.1879 * da6y_dqd1;
-    let df6z_dqd1: f64 = 0.1879 * da6z_dqd1;
-    let didw6x_dqd1: f64 = 0.017_136_473_145_4 * ddw6x_dqd1;
-    let didw6y_dqd1: f64 = 0.033_822 * ddw6y_dqd1;
-    let didw6z_dqd1: f64 = 0.017_136_473_145_4 * ddw5y_dqd1;
-    let diw6x_dqd1: f64 = 0.017_136_473_145_4 * dw6x_dqd1;
-    let diw6y_dqd1: f64 = 0.033_822 * dw6y_dqd1;
-    let t187: f64 = 0.017_136_473_145_4 * t184;
-    let dn6x_dqd1: f64 = didw6x_dqd1 + iw6z * dw6y_dqd1 - w6y * t187
-        - (w6z * diw6y_dqd1 - iw6y * t184);
-    let dn6y_dqd1: f64 = didw6y_dqd1 + w6z * diw6x_dqd1 - iw6x * t184
-        - (iw6z * dw6x_dqd1 - w6x * t187);
-    let dtau6_dqd1: f64 = didw6z_dqd1 + iw6y * dw6x_dqd1 + w6x * diw6y_dqd1
-        - (iw6x * dw6y_dqd1 + w6y * diw6x_dqd1);
-    let t188: f64 = c6 * df6x_dqd1 - s6 * df6y_dqd1;
-    let didw5x_dqd1: f64 = 0.111_172_755_531 * ddw5x_dqd1;
-    let didw5y_dqd1: f64 = 0.111_172_755_531 * ddw5y_dqd1;
-    let didw4y_dqd1: f64 = 0.21942 * ddw4y_dqd1;
-    let diw5x_dqd1: f64 = 0.111_172_755_531 * dw5x_dqd1;
-    let t189: f64 = 0.111_172_755_531 * t184;
-    let diw4y_dqd1: f64 = 0.21942 * dw4y_dqd1;
-    let df5x_dqd1: f64 = t188 + 1.219 * da5x_dqd1;
-    let df5y_dqd1: f64 = df6z_dqd1 + 1.219 * da5y_dqd1;
-    let df5z_dqd1: f64 = 1.219 * da5z_dqd1 - (s6 * df6x_dqd1 + c6 * df6y_dqd1);
-    let dn5x_dqd1: f64 = c6 * dn6x_dqd1 - s6 * dn6y_dqd1 - 0.017_784_735 * da6z_dqd1
-        + didw5x_dqd1 - iw5z * t184 - w5y * diw4y_dqd1 + (iw5y * dw4y_dqd1 + w5z * t189);
-    let dn5y_dqd1: f64 = dtau6_dqd1 + 0.09465 * t188 + didw5y_dqd1 + w5z * diw5x_dqd1
-        - iw5x * dw4y_dqd1 - (iw5z * dw5x_dqd1 - w5x * diw4y_dqd1);
-    let dtau5_dqd1: f64 = iw5y * dw5x_dqd1 - w5x * t189
-        - (w5y * diw5x_dqd1 - iw5x * t184) - didw4y_dqd1
-        - (s6 * dn6x_dqd1 + c6 * dn6y_dqd1);
-    let t190: f64 = c5 * df5x_dqd1 - s5 * df5y_dqd1;
-    let didw4x_dqd1: f64 = 0.111_172_755_531 * ddw4x_dqd1;
-    let diw4x_dqd1: f64 = 0.111_172_755_531 * dw4x_dqd1;
-    let df4x_dqd1: f64 = t190 + 1.219 * da4x_dqd1;
-    let df4y_dqd1: f64 = 1.219 * da4y_dqd1 - df5z_dqd1;
-    let df4z_dqd1: f64 = s5 * df5x_dqd1 + c5 * df5y_dqd1 + 1.219 * da4z_dqd1;
-    let dn4x_dqd1: f64 = c5 * dn5x_dqd1 - s5 * dn5y_dqd1 + 0.093 * df5z_dqd1
-        + didw4x_dqd1 + iw4z * dw4y_dqd1 - w4z * diw4y_dqd1;
-    let dn4y_dqd1: f64 = 0.093 * t190 - dtau5_dqd1 + didw4y_dqd1 + w4z * diw4x_dqd1
-        - iw4z * dw4x_dqd1;
-    let dtau4_dqd1: f64 = s5 * dn5x_dqd1 + c5 * dn5y_dqd1 + iw4y * dw4x_dqd1
-        + w4x * diw4y_dqd1 - (iw4x * dw4y_dqd1 + w4y * diw4x_dqd1);
-    let t191: f64 = s4 * df4x_dqd1 + c4 * df4y_dqd1;
-    let dac3x_dqd1: f64 = da3x_dqd1 - 0.25 * du3_12_dqd1;
-    let dac3y_dqd1: f64 = da3y_dqd1 + 0.5 * t179;
-    let dac3z_dqd1: f64 = da3z_dqd1 - 0.25 * du3_32_dqd1;
-    let didw3x_dqd1: f64 = 0.049_443_313_556 * ddw3x_dqd1;
-    let didw3y_dqd1: f64 = 0.004_095 * ddw3y_dqd1;
-    let diw3x_dqd1: f64 = 0.049_443_313_556 * dw3x_dqd1;
-    let diw3y_dqd1: f64 = 0.004_095 * dw3y_dqd1;
-    let df3x_dqd1: f64 = 2.275 * dac3x_dqd1 - t191;
-    let df3y_dqd1: f64 = c4 * df4x_dqd1 - s4 * df4y_dqd1 + 2.275 * dac3y_dqd1;
-    let df3z_dqd1: f64 = df4z_dqd1 + 2.275 * dac3z_dqd1;
-    let dn3x_dqd1: f64 = -(s4 * dn4x_dqd1 + c4 * dn4y_dqd1) - 0.39225 * df4z_dqd1
-        + didw3x_dqd1 + iw3z * dw3y_dqd1 - w3z * diw3y_dqd1 - 0.56875 * dac3z_dqd1;
-    let dn3y_dqd1: f64 = c4 * dn4x_dqd1 - s4 * dn4y_dqd1 + didw3y_dqd1 + w3z * diw3x_dqd1
-        - iw3z * dw3x_dqd1;
-    let dtau3_dqd1: f64 = dtau4_dqd1 - 0.39225 * t191 + iw3y * dw3x_dqd1
-        + w3x * diw3y_dqd1 - (iw3x * dw3y_dqd1 + w3y * diw3x_dqd1)
-        + 0.56875 * dac3x_dqd1;
-    let t192: f64 = c3 * df3x_dqd1 - s3 * df3y_dqd1;
-    let t193: f64 = s3 * df3x_dqd1 + c3 * df3y_dqd1;
-    let dac2z_dqd1: f64 = da2z_dqd1 - 0.56 * ddw2x_dqd1;
-    let didw2x_dqd1: f64 = 0.226_890_675_91 * ddw2x_dqd1;
-    let didw2y_dqd1: f64 = 0.015_107_4 * ddw2y_dqd1;
-    let t194: f64 = 0.226_890_675_91 * c2;
-    let diw2y_dqd1: f64 = 0.015_107_4 * s2;
-    let df2x_dqd1: f64 = t192 + 2.350_040_000_000_000_4 * t176;
-    let df2y_dqd1: f64 = t193 + 4.700_080_000_000_001 * t175;
-    let dn2x_dqd1: f64 = c3 * dn3x_dqd1 - s3 * dn3y_dqd1 + 0.1197 * t193
-        - 0.425 * df3z_dqd1 + didw2x_dqd1 + s2 * iw2z - qd[1] * diw2y_dqd1
-        - 2.350_040_000_000_000_4 * dac2z_dqd1;
-    let dn2y_dqd1: f64 = s3 * dn3x_dqd1 + c3 * dn3y_dqd1 - 0.1197 * t192 + didw2y_dqd1
-        + c2 * iw2z - qd[1] * t194;
-    let dtau2_dqd1: f64 = dtau3_dqd1 + 0.425 * t192 + s2 * t97 + w2y * t194
-        - (c2 * iw2y + dw2y_dq2 * diw2y_dqd1) + 0.658_011_200_000_000_1 * t176;
-    let dtau1_dqd1: f64 = 0.13585 * (s2 * df2x_dqd1 + c2 * df2y_dqd1)
-        - (c2 * dn2x_dqd1 - s2 * dn2y_dqd1);
-    let t195: f64 = 0.85 * qd[1];
-    let da3z_dqd2: f64 = -0.85 * w2y;
-    let da3x_dqd2: f64 = s3 * t195;
-    let da3y_dqd2: f64 = c3 * t195;
-    let t196: f64 = 0.7845 * w3z;
-    let t197: f64 = da3y_dqd2 + t196;
-    let da4z_dqd3: f64 = -0.7845 * w3y;
-    let da4z_dqd2: f64 = da3z_dqd2 + da4z_dqd3;
-    let da4x_dqd2: f64 = c4 * t197 - s4 * da3x_dqd2;
-    let da4y_dqd2: f64 = -s4 * t197 - c4 * da3x_dqd2;
-    let du4_13_dqd2: f64 = w4x + dw4y_dq2;
-    let du4_23_dqd2: f64 = w4y - dw4x_dq2;
-    let t198: f64 = da4x_dqd2 + 0.093 * du4_13_dqd2;
-    let da5z_dqd2: f64 = -(da4y_dqd2 + 0.093 * du4_23_dqd2);
-    let da5x_dqd2: f64 = c5 * t198 + s5 * da4z_dqd2;
-    let da5y_dqd2: f64 = c5 * da4z_dqd2 - s5 * t198;
-    let t199: f64 = c5 * qd[4];
-    let t200: f64 = -s5 * qd[4];
-    let ddw5x_dqd2: f64 = dw5x_dq2 + t199;
-    let ddw5y_dqd2: f64 = dw5y_dq2 + t200;
-    let t201: f64 = s5 * w5z;
-    let du5_13_dqd2: f64 = ddw5y_dqd2 + t201;
-    let t202: f64 = c5 * w5z;
-    let du5_23_dqd2: f64 = t202 - ddw5x_dqd2;
-    let t203: f64 = da5x_dqd2 + 0.09465 * du5_13_dqd2;
-    let da6z_dqd2: f64 = da5y_dqd2 + 0.09465 * du5_23_dqd2;
-    let t204: f64 = 0.09465 * (2.0 * s5 * w5x + 2.0 * c5 * w5y);
-    let t205: f64 = da5z_dqd2 - t204;
-    let dw6x_dqd2: f64 = s5 * c6;
-    let t206: f64 = s5 * s6;
-    let da6x_dqd2: f64 = c6 * t203 - s6 * t205;
-    let da6y_dqd2: f64 = -s6 * t203 - c6 * t205;
-    let t207: f64 = -qd[5] * t206;
-    let t208: f64 = -qd[5] * dw6x_dqd2;
-    let ddw6x_dqd2: f64 = t123 + c6 * ddw5x_dqd2 + t207;
-    let ddw6y_dqd2: f64 = t124 - s6 * ddw5x_dqd2 + t208;
-    let df6x_dqd2: f64 = 0.1879 * da6x_dqd2;
-    let df6y_dqd2: f64 = 0.1879 * da6y_dqd2;
-    let df6z_dqd2: f64 = 0.1879 * da6z_dqd2;
-    let didw6x_dqd2: f64 = 0.017_136_473_145_4 * ddw6x_dqd2;
-    let didw6y_dqd2: f64 = 0.033_822 * ddw6y_dqd2;
-    let didw6z_dqd2: f64 = 0.017_136_473_145_4 * ddw5y_dqd2;
-    let diw6x_dqd2: f64 = 0.017_136_473_145_4 * dw6x_dqd2;
-    let t209: f64 = 0.033_822 * t206;
-    let diw6z_dqd2: f64 = 0.017_136_473_145_4 * c5;
-    let t210: f64 = w6y * diw6z_dqd2 - iw6z * t206 - (c5 * iw6y - w6z * t209);
-    let t211: f64 = c5 * iw6x + w6z * diw6x_dqd2 - (iw6z * dw6x_dqd2 + w6x * diw6z_dqd2);
-    let t212: f64 = iw6y * dw6x_dqd2 - w6x * t209 - (w6y * diw6x_dqd2 - iw6x * t206);
-    let dn6x_dqd2: f64 = didw6x_dqd2 + t210;
-    let dn6y_dqd2: f64 = didw6y_dqd2 + t211;
-    let dtau6_dqd2: f64 = didw6z_dqd2 + t212;
-    let t213: f64 = c6 * df6x_dqd2 - s6 * df6y_dqd2;
-    let didw5x_dqd2: f64 = 0.111_172_755_531 * ddw5x_dqd2;
-    let didw5y_dqd2: f64 = 0.111_172_755_531 * ddw5y_dqd2;
-    let diw5x_dqd2: f64 = 0.111_172_755_531 * s5;
-    let diw5y_dqd2: f64 = 0.111_172_755_531 * c5;
-    let t214: f64 = c5 * iw5z - w5z * diw5y_dqd2;
-    let t215: f64 = w5z * diw5x_dqd2 - s5 * iw5z;
-    let t216: f64 = s5 * iw5y + w5x * diw5y_dqd2 - (c5 * iw5x + w5y * diw5x_dqd2);
-    let df5x_dqd2: f64 = t213 + 1.219 * da5x_dqd2;
-    let df5y_dqd2: f64 = df6z_dqd2 + 1.219 * da5y_dqd2;
-    let df5z_dqd2: f64 = 1.219 * da5z_dqd2 - (s6 * df6x_dqd2 + c6 * df6y_dqd2);
-    let dn5x_dqd2: f64 = c6 * dn6x_dqd2 - s6 * dn6y_dqd2 - 0.017_784_735 * da6z_dqd2
-        + didw5x_dqd2 + t214;
-    let dn5y_dqd2: f64 = dtau6_dqd2 + 0.09465 * t213 + didw5y_dqd2 + t215;
-    let dtau5_dqd2: f64 = t216 - diw4y_dq2 - (s6 * dn6x_dqd2 + c6 * dn6y_dqd2);
-    let t217: f64 = c5 * df5x_dqd2 - s5 * df5y_dqd2;
-    let dtau4_dqd2: f64 = s5 * dn5x_dqd2 + c5 * dn5y_dqd2;
-    let df4x_dqd2: f64 = t217 + 1.219 * da4x_dqd2;
-    let df4y_dqd2: f64 = 1.219 * da4y_dqd2 - df5z_dqd2;
-    let df4z_dqd2: f64 = s5 * df5x_dqd2 + c5 * df5y_dqd2 + 1.219 * da4z_dqd2;
-    let dn4x_dqd2: f64 = c5 * dn5x_dqd2 - s5 * dn5y_dqd2 + 0.093 * df5z_dqd2 + diw4x_dq2
-        - 0.108_247_244_469 * w4y;
-    let dn4y_dqd2: f64 = diw4y_dq2 + 0.093 * t217 - dtau5_dqd2;
-    let t218: f64 = s4 * df4x_dqd2 + c4 * df4y_dqd2;
-    let dac3y_dqd3: f64 = 0.5 * w3z;
-    let dac3y_dqd2: f64 = da3y_dqd2 + dac3y_dqd3;
-    let dac3z_dqd3: f64 = -0.5 * w3y;
-    let dac3z_dqd2: f64 = da3z_dqd2 + dac3z_dqd3;
-    let df3x_dqd2: f64 = 2.275 * da3x_dqd2 - t218;
-    let df3y_dqd2: f64 = c4 * df4x_dqd2 - s4 * df4y_dqd2 + 2.275 * dac3y_dqd2;
-    let df3z_dqd2: f64 = df4z_dqd2 + 2.275 * dac3z_dqd2;
-    let dn3x_dqd2: f64 = -(s4 * dn4x_dqd2 + c4 * dn4y_dqd2) - 0.39225 * df4z_dqd2
-        + 0.094_791_627_112 * w3y - 0.56875 * dac3z_dqd2;
-    let dn3y_dqd2: f64 = diw3y_dq2 + c4 * dn4x_dqd2 - s4 * dn4y_dqd2;
-    let dtau3_dqd2: f64 = dtau4_dqd2 - 0.39225 * t218 + 0.56875 * da3x_dqd2;
-    let df2x_dqd2: f64 = c3 * df3x_dqd2 - s3 * df3y_dqd2;
-    let t219: f64 = s3 * df3x_dqd2 + c3 * df3y_dqd2;
-    let dtau2_dqd2: f64 = dtau3_dqd2 + 0.425 * df2x_dqd2;
-    let df2y_dqd2: f64 = t219 + 4.700_080_000_000_001 * qd[1];
-    let dn2x_dqd2: f64 = c3 * dn3x_dqd2 - s3 * dn3y_dqd2 + 0.1197 * t219
-        - 0.425 * df3z_dqd2 + 1.754_696_351_820_000_3 * w2y;
-    let dn2y_dqd2: f64 = diw2y_dq2 + s3 * dn3x_dqd2 + c3 * dn3y_dqd2
-        - 0.1197 * df2x_dqd2;
-    let dtau1_dqd2: f64 = 0.13585 * (s2 * df2x_dqd2 + c2 * df2y_dqd2)
-        - (c2 * dn2x_dqd2 - s2 * dn2y_dqd2);
-    let da4x_dqd3: f64 = c4 * t196;
-    let da5z_dqd3: f64 = s4 * t196;
-    let du4_13_dqd3: f64 = w4x + dw4y_dq4;
-    let t220: f64 = da4x_dqd3 + 0.093 * du4_13_dqd3;
-    let da5x_dqd3: f64 = c5 * t220 + s5 * da4z_dqd3;
-    let da5y_dqd3: f64 = c5 * da4z_dqd3 - s5 * t220;
-    let ddw5x_dqd3: f64 = dw5x_dq4 + t199;
-    let ddw5y_dqd3: f64 = dw5y_dq4 + t200;
-    let du5_13_dqd3: f64 = t201 + ddw5y_dqd3;
-    let du5_23_dqd3: f64 = t202 - ddw5x_dqd3;
-    let t221: f64 = 0.09465 * du5_13_dqd3;
-    let t222: f64 = da5x_dqd3 + t221;
-    let da6z_dqd4: f64 = 0.09465 * du5_23_dqd3;
-    let da6z_dqd3: f64 = da5y_dqd3 + da6z_dqd4;
-    let t223: f64 = da5z_dqd3 - t204;
-    let t224: f64 = c6 * ddw5x_dqd3;
-    let t225: f64 = -s6 * ddw5x_dqd3;
-    let da6x_dqd3: f64 = c6 * t222 - s6 * t223;
-    let da6y_dqd3: f64 = -s6 * t222 - c6 * t223;
-    let ddw6x_dqd3: f64 = t207 + t161 + t224;
-    let ddw6y_dqd3: f64 = t208 + t162 + t225;
-    let df6x_dqd3: f64 = 0.1879 * da6x_dqd3;
-    let df6y_dqd3: f64 = 0.1879 * da6y_dqd3;
-    let df6z_dqd3: f64 = 0.1879 * da6z_dqd3;
-    let didw6x_dqd3: f64 = 0.017_136_473_145_4 * ddw6x_dqd3;
-    let didw6y_dqd3: f64 = 0.033_822 * ddw6y_dqd3;
-    let didw6z_dqd3: f64 = 0.017_136_473_145_4 * ddw5y_dqd3;
-    let dn6x_dqd3: f64 = t210 + didw6x_dqd3;
-    let dn6y_dqd3: f64 = t211 + didw6y_dqd3;
-    let dtau6_dqd4: f64 = t212 + didw6z_dqd3;
-    let t226: f64 = c6 * df6x_dqd3 - s6 * df6y_dqd3;
-    let t227: f64 = 1.219 * da5z_dqd3;
-    let didw5x_dqd3: f64 = 0.111_172_755_531 * ddw5x_dqd3;
-    let didw5y_dqd3: f64 = 0.111_172_755_531 * ddw5y_dqd3;
-    let t228: f64 = t214 + didw5x_dqd3;
-    let t229: f64 = t215 + didw5y_dqd3;
-    let df5x_dqd3: f64 = t226 + 1.219 * da5x_dqd3;
-    let df5y_dqd3: f64 = df6z_dqd3 + 1.219 * da5y_dqd3;
-    let df5z_dqd3: f64 = t227 - (s6 * df6x_dqd3 + c6 * df6y_dqd3);
-    let dn5x_dqd3: f64 = c6 * dn6x_dqd3 - s6 * dn6y_dqd3 - 0.017_784_735 * da6z_dqd3
-        + t228;
-    let dn5y_dqd3: f64 = dtau6_dqd4 + 0.09465 * t226 + t229;
-    let dtau5_dqd3: f64 = t216 - diw4y_dq4 - (s6 * dn6x_dqd3 + c6 * dn6y_dqd3);
-    let t230: f64 = c5 * df5x_dqd3 - s5 * df5y_dqd3;
-    let dtau4_dqd3: f64 = s5 * dn5x_dqd3 + c5 * dn5y_dqd3;
-    let t231: f64 = 0.002_925_511_062_000_008 * w4y;
-    let df4x_dqd3: f64 = t230 + 1.219 * da4x_dqd3;
-    let df4y_dqd3: f64 = -t227 - df5z_dqd3;
-    let df4z_dqd3: f64 = s5 * df5x_dqd3 + c5 * df5y_dqd3 - 0.956_305_5 * w3y;
-    let dn4x_dqd3: f64 = c5 * dn5x_dqd3 - s5 * dn5y_dqd3 + 0.093 * df5z_dqd3 + t231;
-    let dn4y_dqd3: f64 = diw4y_dq4 + 0.093 * t230 - dtau5_dqd3;
-    let t232: f64 = s4 * df4x_dqd3 + c4 * df4y_dqd3;
-    let dtau3_dqd3: f64 = dtau4_dqd3 - 0.39225 * t232;
-    let didw3y_dqd3: f64 = -0.004_095 * w3x;
-    let df3y_dqd3: f64 = c4 * df4x_dqd3 - s4 * df4y_dqd3 + 1.1375 * w3z;
-    let df3z_dqd3: f64 = df4z_dqd3 - 1.1375 * w3y;
-    let dn3x_dqd3: f64 = -(s4 * dn4x_dqd3 + c4 * dn4y_dqd3) - 0.39225 * df4z_dqd3
-        + 0.379_166_627_112 * w3y;
-    let dn3y_dqd3: f64 = c4 * dn4x_dqd3 - s4 * dn4y_dqd3 + didw3y_dqd3;
-    let df2x_dqd3: f64 = -c3 * t232 - s3 * df3y_dqd3;
-    let df2y_dqd3: f64 = c3 * df3y_dqd3 - s3 * t232;
-    let dn2x_dqd3: f64 = c3 * dn3x_dqd3 - s3 * dn3y_dqd3 + 0.1197 * df2y_dqd3
-        - 0.425 * df3z_dqd3;
-    let dn2y_dqd3: f64 = s3 * dn3x_dqd3 + c3 * dn3y_dqd3 - 0.1197 * df2x_dqd3;
-    let dtau2_dqd3: f64 = dtau3_dqd3 + 0.425 * df2x_dqd3;
-    let dtau1_dqd3: f64 = 0.13585 * (s2 * df2x_dqd3 + c2 * df2y_dqd3)
-        - (c2 * dn2x_dqd3 - s2 * dn2y_dqd3);
-    let da6x_dqd4: f64 = c6 * t221 + s6 * t204;
-    let da6y_dqd4: f64 = c6 * t204 - s6 * t221;
-    let ddw6x_dqd4: f64 = t207 + t224 - s6 * w4x;
-    let ddw6y_dqd4: f64 = t208 + t225 - c6 * w4x;
-    let df6x_dqd4: f64 = 0.1879 * da6x_dqd4;
-    let df6y_dqd4: f64 = 0.1879 * da6y_dqd4;
-    let df6z_dqd4: f64 = 0.017_784_735 * du5_23_dqd3;
-    let didw6x_dqd4: f64 = 0.017_136_473_145_4 * ddw6x_dqd4;
-    let didw6y_dqd4: f64 = 0.033_822 * ddw6y_dqd4;
-    let dn6x_dqd4: f64 = t210 + didw6x_dqd4;
-    let dn6y_dqd4: f64 = t211 + didw6y_dqd4;
-    let df5x_dqd4: f64 = c6 * df6x_dqd4 - s6 * df6y_dqd4;
-    let df4y_dqd4: f64 = s6 * df6x_dqd4 + c6 * df6y_dqd4;
-    let didw5z_dqd4: f64 = 0.21942 * w4x;
-    let dn5x_dqd4: f64 = t228 + c6 * dn6x_dqd4 - s6 * dn6y_dqd4
-        - 0.001_683_325_167_75 * du5_23_dqd3;
-    let dn5y_dqd4: f64 = t229 + dtau6_dqd4 + 0.09465 * df5x_dqd4;
-    let dtau5_dqd4: f64 = t216 + didw5z_dqd4 - (s6 * dn6x_dqd4 + c6 * dn6y_dqd4);
-    let df4x_dqd4: f64 = c5 * df5x_dqd4 - s5 * df6z_dqd4;
-    let df4z_dqd4: f64 = s5 * df5x_dqd4 + c5 * df6z_dqd4;
-    let dtau4_dqd4: f64 = s5 * dn5x_dqd4 + c5 * dn5y_dqd4;
-    let dn4x_dqd4: f64 = t231 + c5 * dn5x_dqd4 - s5 * dn5y_dqd4 - 0.093 * df4y_dqd4;
-    let dn4y_dqd4: f64 = 0.093 * df4x_dqd4 - dtau5_dqd4 - didw5z_dqd4;
-    let df3y_dqd4: f64 = c4 * df4x_dqd4 - s4 * df4y_dqd4;
-    let t233: f64 = s4 * df4x_dqd4 + c4 * df4y_dqd4;
-    let dn3y_dqd4: f64 = c4 * dn4x_dqd4 - s4 * dn4y_dqd4;
-    let dn3x_dqd4: f64 = -(s4 * dn4x_dqd4 + c4 * dn4y_dqd4) - 0.39225 * df4z_dqd4;
-    let dtau3_dqd4: f64 = dtau4_dqd4 - 0.39225 * t233;
-    let df2x_dqd4: f64 = -c3 * t233 - s3 * df3y_dqd4;
-    let df2y_dqd4: f64 = c3 * df3y_dqd4 - s3 * t233;
-    let dn2x_dqd4: f64 = c3 * dn3x_dqd4 - s3 * dn3y_dqd4 + 0.1197 * df2y_dqd4
-        - 0.425 * df4z_dqd4;
-    let dn2y_dqd4: f64 = s3 * dn3x_dqd4 + c3 * dn3y_dqd4 - 0.1197 * df2x_dqd4;
-    let dtau2_dqd4: f64 = dtau3_dqd4 + 0.425 * df2x_dqd4;
-    let dtau1_dqd4: f64 = 0.13585 * (s2 * df2x_dqd4 + c2 * df2y_dqd4)
-        - (c2 * dn2x_dqd4 - s2 * dn2y_dqd4);
-    let ddw6x_dqd5: f64 = dw6x_dq5 - c6 * qd[5];
-    let ddw6y_dqd5: f64 = dw6y_dq5 + s6 * qd[5];
-    let didw6x_dqd5: f64 = 0.017_136_473_145_4 * ddw6x_dqd5;
-    let didw6y_dqd5: f64 = 0.033_822 * ddw6y_dqd5;
-    let didw6z_dqd5: f64 = -0.017_136_473_145_4 * w5x;
-    let t234: f64 = 0.017_136_473_145_4 * s6;
-    let t235: f64 = 0.033_822 * c6;
-    let dn6x_dqd5: f64 = didw6x_dqd5 + w6z * t235 - c6 * iw6z;
-    let dn6y_dqd5: f64 = didw6y_dqd5 + s6 * iw6z - w6z * t234;
-    let dtau6_dqd5: f64 = -s6 * iw6y - w6x * t235 + (c6 * iw6x + w6y * t234)
-        + didw6z_dqd5;
-    let dn4y_dqd5: f64 = s6 * dn6x_dqd5 + c6 * dn6y_dqd5;
-    let dn5x_dqd5: f64 = c6 * dn6x_dqd5 - s6 * dn6y_dqd5 + 0.21942 * w5y;
-    let dn5y_dqd5: f64 = dtau6_dqd5 - 0.21942 * w5x;
-    let dn4x_dqd5: f64 = c5 * dn5x_dqd5 - s5 * dn5y_dqd5;
-    let dtau4_dqd5: f64 = s5 * dn5x_dqd5 + c5 * dn5y_dqd5;
-    let dn3y_dqd5: f64 = c4 * dn4x_dqd5 - s4 * dn4y_dqd5;
-    let t236: f64 = s4 * dn4x_dqd5 + c4 * dn4y_dqd5;
-    let dn2x_dqd5: f64 = -c3 * t236 - s3 * dn3y_dqd5;
-    let dn2y_dqd5: f64 = c3 * dn3y_dqd5 - s3 * t236;
-    let dtau1_dqd5: f64 = -(c2 * dn2x_dqd5 - s2 * dn2y_dqd5);
-    let t237: f64 = 0.033_822 * w6x;
-    let dn6x_dqd6: f64 = 0.000_450_946_290_800_002_8 * w6y;
-    let dn5x_dqd6: f64 = c6 * dn6x_dqd6 + s6 * t237;
-    let dn4y_dqd6: f64 = s6 * dn6x_dqd6 - c6 * t237;
-    let dn4x_dqd6: f64 = c5 * dn5x_dqd6;
-    let dtau4_dqd6: f64 = s5 * dn5x_dqd6;
-    let dn3y_dqd6: f64 = c4 * dn4x_dqd6 - s4 * dn4y_dqd6;
-    let t238: f64 = s4 * dn4x_dqd6 + c4 * dn4y_dqd6;
-    let dn2x_dqd6: f64 = -c3 * t238 - s3 * dn3y_dqd6;
-    let dn2y_dqd6: f64 = c3 * dn3y_dqd6 - s3 * t238;
-    let dtau1_dqd6: f64 = -(c2 * dn2x_dqd6 - s2 * dn2y_dqd6);
+    let dir2_33_dq2: f64 = c2 * (s2 * ic2_22 - c2 * ic2_12)
+        + s2 * (s2 * ic2_12 + c2 * ic2_22)
+        - (c2 * (s2 * ic2_11 + c2 * t169) - s2 * (s2 * t169 - c2 * ic2_11));
+    let dm12_dq2: f64 = t171 + c2 * ic2_23 - 0.13585 * f2at1z;
+    let t266: f64 = -0.13585 * f3at1z;
+    let dm13_dq2: f64 = t171 + c2 * n3at2y + t266;
+    let t267: f64 = -0.13585 * f4at1z;
+    let dm14_dq2: f64 = s2 * n4at2x + c2 * n4at2y + t267;
+    let dm15_dq2: f64 = t187 + c2 * n5at2y;
+    let dm16_dq2: f64 = t190 + c2 * n6at2y;
+    let t268: f64 = -t152 - t153;
+    let t269: f64 = -t155 - t156;
+    let dir3_13_dq3: f64 = -t158 - t159;
+    let dir3_11_dq3: f64 = c3 * t268 - t162 - (t163 + s3 * t269);
+    let dir3_12_dq3: f64 = t160 + s3 * t268 + c3 * t269 - t161;
+    let dir3_22_dq3: f64 = t162 + t164 + t163 + t165;
+    let dm22_dq3: f64 = -0.85 * hr3x;
+    let dic2_11_dq3: f64 = dir3_11_dq3 + dm22_dq3;
+    let dic2_12_dq3: f64 = t173 + dir3_12_dq3;
+    let dic2_13_dq3: f64 = t172 + dir3_13_dq3;
+    let t270: f64 = -c2 * dic2_13_dq3;
+    let dir2_33_dq3: f64 = s2 * (s2 * dir3_22_dq3 - c2 * dic2_12_dq3)
+        - c2 * (s2 * (t173 + t160 - t166 - (t161 + t167)) - c2 * dic2_11_dq3);
+    let dm12_dq3: f64 = t266 + t171 + t270;
+    let df3at2x_dq3: f64 = t146 - t145;
+    let dn3at2y_dq3: f64 = ir3_13 - 0.1197 * df3at2x_dq3;
+    let df3at1x_dq3: f64 = t174 - s2 * df3at2x_dq3;
+    let dm13_dq3: f64 = t270 + s2 * dn3at2y_dq3 - 0.13585 * df3at1x_dq3;
+    let df4at2x_dq3: f64 = t176 - t145;
+    let t271: f64 = -0.1197 * df4at2x_dq3;
+    let dm24_dq3: f64 = 0.425 * df4at2x_dq3;
+    let dn4at2x_dq3: f64 = t180 - t158 - t178;
+    let dn4at2y_dq3: f64 = t177 + t271;
+    let df4at1x_dq3: f64 = t182 - s2 * df4at2x_dq3;
+    let t272: f64 = -0.13585 * df4at1x_dq3;
+    let dm14_dq3: f64 = s2 * dn4at2y_dq3 - c2 * dn4at2x_dq3 + t272;
+    let dn5at2x_dq3: f64 = -t185 - t186;
+    let dm15_dq3: f64 = t187 - c2 * dn5at2x_dq3;
+    let dn6at2x_dq3: f64 = t189 - t188;
+    let dm16_dq3: f64 = t190 - c2 * dn6at2x_dq3;
+    let t273: f64 = -t128 - t129;
+    let t274: f64 = t131 + t132;
+    let dir4_13_dq4: f64 = t135 - t134;
+    let dir4_11_dq4: f64 = -(t138 + s4 * t273) - (c4 * t274 - t139);
+    let dir4_12_dq4: f64 = c4 * t273 - t136 - (t137 + s4 * t274);
+    let dir4_22_dq4: f64 = t138 + t140 - (t139 + t141);
+    let dm33_dq4: f64 = -0.013_952_124_607_5 * c4;
+    let dic3_11_dq4: f64 = dir4_11_dq4 + dm33_dq4;
+    let dic3_12_dq4: f64 = t175 + dir4_12_dq4;
+    let t275: f64 = t175 - (t136 + t142) - (t137 + t143);
+    let t276: f64 = c3 * dic3_11_dq4 - s3 * t275;
+    let t277: f64 = c3 * dic3_12_dq4 - s3 * dir4_22_dq4;
+    let dir3_13_dq4: f64 = c3 * dir4_13_dq4 - t158;
+    let t278: f64 = s3 * dic3_11_dq4 + c3 * t275;
+    let t279: f64 = s3 * dic3_12_dq4 + c3 * dir4_22_dq4;
+    let dir3_23_dq4: f64 = t151 + s3 * dir4_13_dq4;
+    let dir3_11_dq4: f64 = c3 * t276 - s3 * t277;
+    let dir3_12_dq4: f64 = s3 * t276 + c3 * t277;
+    let dir3_22_dq4: f64 = s3 * t278 + c3 * t279;
+    let t280: f64 = -0.85 * f4at2y;
+    let dic2_11_dq4: f64 = dir3_11_dq4 + t280;
+    let dic2_12_dq4: f64 = t181 + dir3_12_dq4;
+    let dic2_13_dq4: f64 = t180 + dir3_13_dq4;
+    let dic2_23_dq4: f64 = t179 + dir3_23_dq4;
+    let dm22_dq4: f64 = dm33_dq4 + t280;
+    let t281: f64 = -c2 * dic2_13_dq4;
+    let dir2_33_dq4: f64 = s2 * (s2 * dir3_22_dq4 - c2 * dic2_12_dq4)
+        - c2 * (s2 * (t181 + c3 * t278 - s3 * t279) - c2 * dic2_11_dq4);
+    let dm12_dq4: f64 = t267 + t281 + s2 * dic2_23_dq4;
+    let dn3at2y_dq4: f64 = t271 + dir3_23_dq4;
+    let dm23_dq4: f64 = dm24_dq3 + dm33_dq4;
+    let dm13_dq4: f64 = t272 + t281 + s2 * dn3at2y_dq4;
+    let dm24_dq4: f64 = dm34_dq4 + dm24_dq3;
+    let dn5at3x_dq4: f64 = -t131 - t183;
+    let dn5at2x_dq4: f64 = c3 * dn5at3x_dq4 - t185;
+    let dn5at2y_dq4: f64 = t184 + s3 * dn5at3x_dq4;
+    let dm15_dq4: f64 = s2 * dn5at2y_dq4 - c2 * dn5at2x_dq4;
+    let dir5_11_dq5: f64 = -t119 - t122 + t120 + t123;
+    let dir5_13_dq5: f64 = t117 - s5 * t115 - (c5 * t116 - t118);
+    let dir5_33_dq5: f64 = t119 + t122 - t120 - t123;
+    let t282: f64 = c4 * ir5_23 - s4 * dir5_11_dq5;
+    let dn5at3x_dq5: f64 = s4 * m45;
+    let dir4_13_dq5: f64 = t124 - s4 * dir5_13_dq5;
+    let t283: f64 = c4 * dir5_11_dq5 + s4 * ir5_23;
+    let t284: f64 = c4 * m45;
+    let dir4_23_dq5: f64 = t129 + c4 * dir5_13_dq5;
+    let dir4_11_dq5: f64 = c4 * dn5at3x_dq5 - s4 * t282;
+    let dir4_12_dq5: f64 = c4 * t282 + s4 * dn5at3x_dq5;
+    let t285: f64 = -s4 * t283 - c4 * t284;
+    let dir4_22_dq5: f64 = c4 * t283 - s4 * t284;
+    let t286: f64 = c3 * dir4_11_dq5 - s3 * t285;
+    let t287: f64 = c3 * dir4_12_dq5 - s3 * dir4_22_dq5;
+    let dir3_13_dq5: f64 = c3 * dir4_13_dq5 - s3 * dir4_23_dq5;
+    let t288: f64 = s3 * dir4_11_dq5 + c3 * t285;
+    let t289: f64 = s3 * dir4_12_dq5 + c3 * dir4_22_dq5;
+    let dir3_23_dq5: f64 = s3 * dir4_13_dq5 + c3 * dir4_23_dq5;
+    let dir3_11_dq5: f64 = c3 * t286 - s3 * t287;
+    let dir3_12_dq5: f64 = s3 * t286 + c3 * t287;
+    let dir3_22_dq5: f64 = s3 * t288 + c3 * t289;
+    let dm12_dq5: f64 = s2 * dir3_23_dq5 - c2 * dir3_13_dq5;
+    let dir2_33_dq5: f64 = s2 * (s2 * dir3_22_dq5 - c2 * dir3_12_dq5)
+        - c2 * (s2 * (c3 * t288 - s3 * t289) - c2 * dir3_11_dq5);
+    let dn5at2x_dq5: f64 = c3 * dn5at3x_dq5 + s3 * t284;
+    let dn5at2y_dq5: f64 = s3 * dn5at3x_dq5 - c3 * t284;
+    let dm15_dq5: f64 = s2 * dn5at2y_dq5 - c2 * dn5at2x_dq5;
+    let dn6at3x_dq5: f64 = s4 * m46;
+    let ddn6at3x_dq4_dq5: f64 = c4 * m46;
+    let dn6at2x_dq5: f64 = c3 * dn6at3x_dq5 + s3 * ddn6at3x_dq4_dq5;
+    let dn6at2y_dq5: f64 = s3 * dn6at3x_dq5 - c3 * ddn6at3x_dq4_dq5;
+    let dm16_dq5: f64 = s2 * dn6at2y_dq5 - c2 * dn6at2x_dq5;
+    let dir6_11_dq6: f64 = -t106 - t108 + t107 + t109;
+    let dir6_13_dq6: f64 = t112 - t105 - (t104 - t111);
+    let dir6_33_dq6: f64 = t106 + t108 - t107 - t109;
+    let t290: f64 = c5 * dir6_11_dq6;
+    let dn5at4x_dq6: f64 = c5 * dir6_13_dq6;
+    let dm45_dq6: f64 = s5 * dir6_13_dq6;
+    let dir5_11_dq6: f64 = c5 * t290;
+    let dir5_13_dq6: f64 = s5 * t290;
+    let dir5_33_dq6: f64 = s5 * s5 * dir6_11_dq6;
+    let t291: f64 = c4 * dn5at4x_dq6;
+    let t292: f64 = t291 - s4 * dir5_11_dq6;
+    let t293: f64 = s4 * dn5at4x_dq6;
+    let t294: f64 = c4 * dir6_33_dq6;
+    let t295: f64 = t293 - t294;
+    let dir4_13_dq6: f64 = c4 * dm45_dq6 - s4 * dir5_13_dq6;
+    let t296: f64 = t293 + c4 * dir5_11_dq6;
+    let t297: f64 = s4 * dir6_33_dq6;
+    let t298: f64 = -t291 - t297;
+    let dir4_23_dq6: f64 = c4 * dir5_13_dq6 + s4 * dm45_dq6;
+    let dir4_11_dq6: f64 = -s4 * t292 - c4 * t295;
+    let dir4_12_dq6: f64 = c4 * t292 - s4 * t295;
+    let t299: f64 = -s4 * t296 - c4 * t298;
+    let dir4_22_dq6: f64 = c4 * t296 - s4 * t298;
+    let t300: f64 = c3 * dir4_11_dq6 - s3 * t299;
+    let t301: f64 = c3 * dir4_12_dq6 - s3 * dir4_22_dq6;
+    let dir3_13_dq6: f64 = c3 * dir4_13_dq6 - s3 * dir4_23_dq6;
+    let t302: f64 = s3 * dir4_11_dq6 + c3 * t299;
+    let t303: f64 = s3 * dir4_12_dq6 + c3 * dir4_22_dq6;
+    let dir3_23_dq6: f64 = s3 * dir4_13_dq6 + c3 * dir4_23_dq6;
+    let dir3_11_dq6: f64 = c3 * t300 - s3 * t301;
+    let dir3_12_dq6: f64 = s3 * t300 + c3 * t301;
+    let dir3_22_dq6: f64 = s3 * t302 + c3 * t303;
+    let dm12_dq6: f64 = s2 * dir3_23_dq6 - c2 * dir3_13_dq6;
+    let dir2_33_dq6: f64 = s2 * (s2 * dir3_22_dq6 - c2 * dir3_12_dq6)
+        - c2 * (s2 * (c3 * t302 - s3 * t303) - c2 * dir3_11_dq6);
+    let dn5at3x_dq6: f64 = t294 - t293;
+    let dn5at3y_dq6: f64 = t291 + t297;
+    let dn5at2x_dq6: f64 = c3 * dn5at3x_dq6 - s3 * dn5at3y_dq6;
+    let dn5at2y_dq6: f64 = s3 * dn5at3x_dq6 + c3 * dn5at3y_dq6;
+    let dm15_dq6: f64 = s2 * dn5at2y_dq6 - c2 * dn5at2x_dq6;
+    let dtau1_dqd1: f64 = qd[1] * dir2_33_dq2 + qd[2] * dir2_33_dq3 + qd[3] * dir2_33_dq4
+        + qd[4] * dir2_33_dq5 + qd[5] * dir2_33_dq6;
+    let t304: f64 = qd[0] * dir2_33_dq2;
+    let t305: f64 = dm13_dq2 + dm12_dq3;
+    let t306: f64 = dm14_dq2 + dm12_dq4;
+    let t307: f64 = dm15_dq2 + dm12_dq5;
+    let t308: f64 = dm16_dq2 + dm12_dq6;
+    let dtau1_dqd2: f64 = t304 + qd[1] * 2.0 * dm12_dq2 + qd[2] * t305 + qd[3] * t306
+        + qd[4] * t307 + qd[5] * t308;
+    let t309: f64 = qd[0] * dir2_33_dq3;
+    let t310: f64 = dm14_dq3 + dm13_dq4;
+    let t311: f64 = dm15_dq3 + dm12_dq5;
+    let t312: f64 = dm16_dq3 + dm12_dq6;
+    let t313: f64 = qd[5] * t312;
+    let dtau1_dqd3: f64 = t309 + qd[1] * t305 + qd[2] * 2.0 * dm13_dq3 + qd[3] * t310
+        + qd[4] * t311 + t313;
+    let t314: f64 = qd[0] * dir2_33_dq4;
+    let t315: f64 = dm15_dq4 + dm12_dq5;
+    let dtau1_dqd4: f64 = t313 + t314 + qd[1] * t306 + qd[2] * t310
+        + qd[3] * 2.0 * dm13_dq4 + qd[4] * t315;
+    let t316: f64 = qd[0] * dir2_33_dq5;
+    let t317: f64 = dm16_dq5 + dm15_dq6;
+    let dtau1_dqd5: f64 = t316 + qd[1] * t307 + qd[2] * t311 + qd[3] * t315
+        + qd[4] * 2.0 * dm15_dq5 + qd[5] * t317;
+    let t318: f64 = qd[0] * dir2_33_dq6;
+    let dtau1_dqd6: f64 = t318 + qd[1] * t308 + qd[2] * t312 + qd[3] * t312
+        + qd[4] * t317;
+    let t319: f64 = dm12_dq3 - dm13_dq2;
+    let t320: f64 = dm12_dq4 - dm14_dq2;
+    let t321: f64 = dm12_dq5 - dm15_dq2;
+    let t322: f64 = dm12_dq6 - dm16_dq2;
+    let dtau2_dqd1: f64 = qd[2] * t319 - t304 + qd[3] * t320 + qd[4] * t321
+        + qd[5] * t322;
+    let t323: f64 = qd[4] * dir5_33_dq5;
+    let t324: f64 = qd[5] * dir5_33_dq6;
+    let dtau2_dqd2: f64 = qd[2] * dm22_dq3 + qd[3] * dm22_dq4 + t323 + t324;
+    let t325: f64 = -qd[1] * dm22_dq3;
+    let t326: f64 = dm24_dq3 + dm23_dq4;
+    let dtau2_dqd3: f64 = t323 + t324 + qd[0] * t319 - t325 + qd[2] * 0.85 * df3at2x_dq3
+        + qd[3] * t326;
+    let t327: f64 = qd[1] * dm22_dq4;
+    let dtau2_dqd4: f64 = t323 + t324 + qd[0] * t320 + t327 + qd[2] * t326
+        + qd[3] * 2.0 * dm24_dq4;
+    let t328: f64 = qd[1] * dir5_33_dq5;
+    let t329: f64 = qd[2] * dir5_33_dq5;
+    let t330: f64 = qd[3] * dir5_33_dq5;
+    let t331: f64 = qd[4] * 2.0 * n5at4x;
+    let t332: f64 = n6at4x + dm45_dq6;
+    let t333: f64 = qd[5] * t332;
+    let dtau2_dqd5: f64 = qd[0] * t321 + t328 + t329 + t330 + t331 + t333;
+    let t334: f64 = qd[1] * dir5_33_dq6;
+    let t335: f64 = qd[2] * dir5_33_dq6;
+    let t336: f64 = qd[3] * dir5_33_dq6;
+    let t337: f64 = qd[4] * t332;
+    let dtau2_dqd6: f64 = qd[0] * t322 + t334 + t335 + t336 + t337;
+    let t338: f64 = dm13_dq2 - dm12_dq3;
+    let t339: f64 = dm13_dq4 - dm14_dq3;
+    let t340: f64 = dm12_dq5 - dm15_dq3;
+    let t341: f64 = dm12_dq6 - dm16_dq3;
+    let t342: f64 = qd[5] * t341;
+    let dtau3_dqd1: f64 = qd[1] * t338 - t309 + qd[3] * t339 + qd[4] * t340 + t342;
+    let t343: f64 = dm23_dq4 - dm24_dq3;
+    let dtau3_dqd2: f64 = t323 + t324 + t325 + qd[0] * t338 + qd[3] * t343;
+    let t344: f64 = qd[3] * dm33_dq4;
+    let dtau3_dqd3: f64 = t323 + t324 + t344;
+    let t345: f64 = -qd[2] * dm33_dq4;
+    let dtau3_dqd4: f64 = t323 + t324 + t344 + qd[0] * t339 + qd[1] * t343 - t345;
+    let dtau3_dqd5: f64 = t328 + t329 + t330 + t331 + t333 + qd[0] * t340;
+    let dtau4_dqd6: f64 = t334 + t335 + t336 + t337 + qd[0] * t341;
+    let t346: f64 = dm14_dq2 - dm12_dq4;
+    let t347: f64 = dm14_dq3 - dm13_dq4;
+    let t348: f64 = dm12_dq5 - dm15_dq4;
+    let dtau4_dqd1: f64 = t342 - t314 + qd[1] * t346 + qd[2] * t347 + qd[4] * t348;
+    let t349: f64 = dm24_dq3 - dm23_dq4;
+    let dtau4_dqd2: f64 = t323 + t324 + qd[0] * t346 - t327 + qd[2] * t349;
+    let dtau4_dqd3: f64 = t323 + t324 + t345 + qd[0] * t347 + qd[1] * t349;
+    let dtau4_dqd4: f64 = t323 + t324;
+    let dtau4_dqd5: f64 = t328 + t329 + t330 + t331 + t333 + qd[0] * t348;
+    let t350: f64 = dm15_dq2 - dm12_dq5;
+    let t351: f64 = dm15_dq3 - dm12_dq5;
+    let t352: f64 = dm15_dq4 - dm12_dq5;
+    let t353: f64 = dm15_dq6 - dm16_dq5;
+    let dtau5_dqd1: f64 = qd[1] * t350 - t316 + qd[2] * t351 + qd[3] * t352
+        + qd[5] * t353;
+    let t354: f64 = dm45_dq6 - n6at4x;
+    let t355: f64 = qd[5] * t354;
+    let dtau5_dqd2: f64 = qd[0] * t350 - t328 - t329 - t330 + t355;
+    let dtau5_dqd3: f64 = t355 - t328 - t329 - t330 + qd[0] * t351;
+    let dtau5_dqd4: f64 = t355 - t328 - t329 - t330 + qd[0] * t352;
+    let dtau5_dqd5: f64 = qd[5] * dir6_33_dq6;
+    let t356: f64 = qd[4] * dir6_33_dq6;
+    let dtau5_dqd6: f64 = qd[0] * t353 + qd[1] * t354 + qd[2] * t354 + qd[3] * t354
+        + t356;
+    let t357: f64 = dm16_dq2 - dm12_dq6;
+    let t358: f64 = dm16_dq3 - dm12_dq6;
+    let t359: f64 = dm16_dq5 - dm15_dq6;
+    let dtau6_dqd1: f64 = qd[1] * t357 - t318 + qd[2] * t358 + qd[3] * t358
+        + qd[4] * t359;
+    let t360: f64 = n6at4x - dm45_dq6;
+    let t361: f64 = qd[4] * t360;
+    let dtau6_dqd2: f64 = qd[0] * t357 - t334 - t335 - t336 + t361;
+    let dtau6_dqd4: f64 = t361 - t334 - t335 - t336 + qd[0] * t358;
+    let dtau6_dqd5: f64 = qd[0] * t359 + qd[1] * t360 + qd[2] * t360 + qd[3] * t360
+        - t356;
     (
         [
             [0.0, dtau1_dq2, dtau1_dq3, dtau1_dq4, dtau1_dq5, dtau1_dq6],
@@ -3222,10 +3263,10 @@ pub fn inverse_dynamics_derivatives(
         ],
         [
             [dtau1_dqd1, dtau1_dqd2, dtau1_dqd3, dtau1_dqd4, dtau1_dqd5, dtau1_dqd6],
-            [dtau2_dqd1, dtau2_dqd2, dtau2_dqd3, dtau2_dqd4, dtau4_dqd5, dtau4_dqd6],
-            [dtau3_dqd1, dtau3_dqd2, dtau3_dqd3, dtau3_dqd4, dtau4_dqd5, dtau4_dqd6],
+            [dtau2_dqd1, dtau2_dqd2, dtau2_dqd3, dtau2_dqd4, dtau2_dqd5, dtau2_dqd6],
+            [dtau3_dqd1, dtau3_dqd2, dtau3_dqd3, dtau3_dqd4, dtau3_dqd5, dtau4_dqd6],
             [dtau4_dqd1, dtau4_dqd2, dtau4_dqd3, dtau4_dqd4, dtau4_dqd5, dtau4_dqd6],
-            [dtau5_dqd1, dtau5_dqd2, dtau5_dqd3, dtau5_dqd4, -dn4y_dqd5, -dn4y_dqd6],
+            [dtau5_dqd1, dtau5_dqd2, dtau5_dqd3, dtau5_dqd4, dtau5_dqd5, dtau5_dqd6],
             [dtau6_dqd1, dtau6_dqd2, dtau6_dqd4, dtau6_dqd4, dtau6_dqd5, 0.0],
         ],
     )
@@ -3871,7 +3912,7 @@ pub fn forward_dynamics_batch(
 
 /// The derivatives of `forward_dynamics` under torques `τ`: `(∂q̈/∂q, ∂q̈/∂q̇, M⁻¹)`, row `i`, column `j` the derivative of `q̈ᵢ` by `qⱼ` (by `q̇ⱼ`, by `τⱼ`): 1/s², 1/s and 1/(kg·m²) for revolute joints.
 ///
-/// What a linearisation of `ẋ = f(x, τ)`, `x = [q; q̇]`, needs: `A = [[0, I], [∂q̈/∂q, ∂q̈/∂q̇]]`, `B = [[0], [M⁻¹]]`. Coulomb friction adds nothing, as for `inverse_dynamics_derivatives`. Exact: `∂q̈/∂x = −M⁻¹ ∂τ/∂x` at `q̈ = forward_dynamics(q, q̇, τ)` (`τ(q, q̇, q̈(q, q̇, τ))` is `τ` itself), with `∂τ/∂x` the torques' graph differentiated at those accelerations held fixed, and `M⁻¹` applied by the factors `M = L D Lᵀ` that forward dynamics computes.
+/// What a linearisation of `ẋ = f(x, τ)`, `x = [q; q̇]`, needs: `A = [[0, I], [∂q̈/∂q, ∂q̈/∂q̇]]`, `B = [[0], [M⁻¹]]`. Coulomb friction adds nothing, as for `inverse_dynamics_derivatives`. Exact: `∂q̈/∂x = −M⁻¹ ∂τ/∂x` at `q̈ = forward_dynamics(q, q̇, τ)` (`τ(q, q̇, q̈(q, q̇, τ))` is `τ` itself), with `∂τ/∂x` the torques' graph differentiated at those accelerations held fixed (or, where it takes fewer operations, `∂τ/∂q̇ = 2C + diag(viscous)` from the Christoffel symbols of `M`), and `M⁻¹` applied by the factors `M = L D Lᵀ` that forward dynamics computes.
 ///
 /// Steps:
 /// 1. Each joint frame in the one before it: its placement, then its joint's motion.
@@ -3881,10 +3922,10 @@ pub fn forward_dynamics_batch(
 /// 5. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
 /// 6. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
 /// 7. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
-/// 8. `∂τ/∂qⱼ`, `∂τ/∂q̇ⱼ` of the torques at those accelerations (`dtau1_dq2`, `dtau1_dqd2`).
+/// 8. `∂τ/∂qⱼ` of the torques at those accelerations (`dtau1_dq2`), and `∂τ/∂q̇ = 2C + diag(viscous)` from the Christoffel symbols of `M` (`dtau1_dqd2`).
 /// 9. Each column of `∂q̈/∂q`, `∂q̈/∂q̇` and `M⁻¹` by the same factors: `M x = −∂τ/∂xⱼ`, `M x = eⱼ` (`dqdd1_dq2`, `dqdd1_dtau2`).
 ///
-/// Computed in the unrolled Newton–Euler (2263 mul, 1734 add, 6 div, 5 trig).
+/// Computed in the unrolled recursion (2026 mul, 1687 add, 6 div, 5 trig; the unrolled Newton–Euler would take 2263 mul, 1734 add, 6 div, 5 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -3909,103 +3950,175 @@ pub fn forward_dynamics_derivatives(
     let t2: f64 = 0.033_822 * s6;
     let t3: f64 = 0.017_136_473_145_4 * s6;
     let t4: f64 = 0.033_822 * c6;
-    let ir6_11: f64 = c6 * t1 + s6 * t2;
-    let ir6_13: f64 = c6 * t2 - s6 * t1;
-    let t5: f64 = s6 * t4 - c6 * t3;
-    let ir6_33: f64 = s6 * t3 + c6 * t4;
+    let t5: f64 = c6 * t1;
+    let t6: f64 = s6 * t2;
+    let ir6_11: f64 = t5 + t6;
+    let t7: f64 = s6 * t1;
+    let t8: f64 = c6 * t2;
+    let ir6_13: f64 = t8 - t7;
+    let t9: f64 = c6 * t3;
+    let t10: f64 = s6 * t4;
+    let t11: f64 = t10 - t9;
+    let t12: f64 = s6 * t3;
+    let t13: f64 = c6 * t4;
+    let ir6_33: f64 = t12 + t13;
     let ic5_11: f64 = ir6_11 + 0.112_856_080_698_75;
     let m55: f64 = ir6_33 + 0.21942;
-    let t6: f64 = c5 * ic5_11;
-    let t7: f64 = 0.129_992_553_844_15 * s5;
+    let t14: f64 = c5 * ic5_11;
+    let t15: f64 = 0.129_992_553_844_15 * s5;
     let n5at4x: f64 = c5 * ir6_13;
+    let t16: f64 = s5 * ic5_11;
+    let t17: f64 = 0.129_992_553_844_15 * c5;
     let m45: f64 = s5 * ir6_13;
-    let ir5_11: f64 = c5 * t6 + s5 * t7;
-    let ir5_13: f64 = s5 * t6 - c5 * t7;
-    let t8: f64 = c5 * t5;
-    let ir5_23: f64 = -s5 * t5;
-    let ir5_33: f64 = s5 * s5 * ic5_11 + c5 * 0.129_992_553_844_15 * c5;
+    let t18: f64 = c5 * t14;
+    let t19: f64 = s5 * t15;
+    let ir5_11: f64 = t18 + t19;
+    let t20: f64 = s5 * t14;
+    let t21: f64 = c5 * t15;
+    let ir5_13: f64 = t20 - t21;
+    let t22: f64 = c5 * t11;
+    let ir5_23: f64 = -s5 * t11;
+    let t23: f64 = c5 * t16;
+    let t24: f64 = s5 * t17;
+    let t25: f64 = s5 * t16;
+    let t26: f64 = c5 * t17;
+    let ir5_33: f64 = t25 + t26;
     let ic4_23: f64 = 0.001_653_980_354_999_999_9 + ir5_23;
     let ic4_11: f64 = ir5_11 + 0.123_341_033_631;
     let ic4_22: f64 = m55 + 0.231_588_278_100_000_02;
     let m44: f64 = ir5_33 + 0.111_172_755_531;
     let hr4x: f64 = 0.017_784_735 * c4;
     let hr4y: f64 = 0.017_784_735 * s4;
-    let t9: f64 = c4 * t8 - s4 * ic4_11;
-    let t10: f64 = s4 * n5at4x;
-    let t11: f64 = t10 - c4 * ic4_22;
+    let t27: f64 = c4 * t22;
+    let t28: f64 = t27 - s4 * ic4_11;
+    let t29: f64 = s4 * n5at4x;
+    let t30: f64 = t29 - c4 * ic4_22;
     let ir4_13: f64 = -s4 * ir5_13 - c4 * ic4_23;
-    let t12: f64 = c4 * ic4_11 + s4 * t8;
-    let t13: f64 = c4 * n5at4x;
-    let t14: f64 = -t13 - s4 * ic4_22;
-    let ir4_23: f64 = c4 * ir5_13 - s4 * ic4_23;
-    let ir4_11: f64 = -s4 * t9 - c4 * t11;
-    let ir4_12: f64 = c4 * t9 - s4 * t11;
-    let ir4_22: f64 = c4 * t12 - s4 * t14;
-    let t15: f64 = -0.013_952_124_607_5 * s4;
-    let t16: f64 = 0.006_976_062_303_75 * c4;
-    let ic3_12: f64 = ir4_12 + t16;
-    let t17: f64 = -s4 * t12 - c4 * t14 + t16;
+    let t31: f64 = c4 * ic4_11;
+    let t32: f64 = s4 * t22;
+    let t33: f64 = t31 + t32;
+    let t34: f64 = c4 * n5at4x;
+    let t35: f64 = s4 * ic4_22;
+    let t36: f64 = -t34 - t35;
+    let t37: f64 = c4 * ir5_13;
+    let t38: f64 = s4 * ic4_23;
+    let ir4_23: f64 = t37 - t38;
+    let t39: f64 = s4 * t28;
+    let t40: f64 = c4 * t30;
+    let ir4_11: f64 = -t39 - t40;
+    let t41: f64 = c4 * t28;
+    let t42: f64 = s4 * t30;
+    let ir4_12: f64 = t41 - t42;
+    let t43: f64 = -s4 * t33;
+    let t44: f64 = c4 * t36;
+    let t45: f64 = c4 * t33;
+    let t46: f64 = -s4 * t36;
+    let ir4_22: f64 = t45 + t46;
+    let t47: f64 = -0.013_952_124_607_5 * s4;
+    let dm34_dq4: f64 = -0.006_976_062_303_75 * c4;
+    let ic3_12: f64 = ir4_12 - dm34_dq4;
+    let t48: f64 = t43 - t44 - dm34_dq4;
     let ic3_23: f64 = ir4_23 + 0.051_322_656_825;
     let hc3y: f64 = hr4y - 1.598_759_275;
-    let ic3_11: f64 = ir4_11 + t15 + 0.595_651_951_674_75;
+    let ic3_11: f64 = ir4_11 + t47 + 0.595_651_951_674_75;
     let ic3_22: f64 = ir4_22 + 0.004_095;
-    let m33: f64 = m44 + t15 + 0.595_651_951_674_75;
-    let t18: f64 = c3 * hr4x;
-    let hr3x: f64 = t18 - s3 * hc3y;
-    let t19: f64 = s3 * hr4x;
-    let t20: f64 = c3 * hc3y;
-    let hr3y: f64 = t19 + t20;
-    let t21: f64 = c3 * ic3_11 - s3 * t17;
-    let t22: f64 = c3 * ic3_12 - s3 * ic3_22;
-    let t23: f64 = c3 * ir4_13;
-    let ir3_13: f64 = t23 - s3 * ic3_23;
-    let t24: f64 = s3 * ic3_11 + c3 * t17;
-    let t25: f64 = s3 * ic3_12 + c3 * ic3_22;
-    let t26: f64 = s3 * ir4_13;
-    let ir3_23: f64 = t26 + c3 * ic3_23;
-    let ir3_11: f64 = c3 * t21 - s3 * t22;
-    let ir3_12: f64 = s3 * t21 + c3 * t22;
-    let ir3_22: f64 = s3 * t24 + c3 * t25;
-    let t27: f64 = -0.85 * hr3y;
-    let t28: f64 = 0.425 * hr3x;
-    let ic2_12: f64 = ir3_12 + t28;
+    let m33: f64 = m44 + t47 + 0.595_651_951_674_75;
+    let t49: f64 = c3 * hr4x;
+    let t50: f64 = s3 * hc3y;
+    let hr3x: f64 = t49 - t50;
+    let t51: f64 = s3 * hr4x;
+    let t52: f64 = c3 * hc3y;
+    let hr3y: f64 = t51 + t52;
+    let t53: f64 = c3 * ic3_11 - s3 * t48;
+    let t54: f64 = c3 * ic3_12 - s3 * ic3_22;
+    let t55: f64 = c3 * ir4_13;
+    let ir3_13: f64 = t55 - s3 * ic3_23;
+    let t56: f64 = s3 * ic3_11;
+    let t57: f64 = c3 * t48;
+    let t58: f64 = t56 + t57;
+    let t59: f64 = s3 * ic3_12;
+    let t60: f64 = c3 * ic3_22;
+    let t61: f64 = t59 + t60;
+    let t62: f64 = s3 * ir4_13;
+    let t63: f64 = c3 * ic3_23;
+    let ir3_23: f64 = t62 + t63;
+    let t64: f64 = c3 * t53;
+    let t65: f64 = s3 * t54;
+    let ir3_11: f64 = t64 - t65;
+    let t66: f64 = s3 * t53;
+    let t67: f64 = c3 * t54;
+    let ir3_12: f64 = t66 + t67;
+    let t68: f64 = c3 * t58;
+    let t69: f64 = -s3 * t61;
+    let t70: f64 = s3 * t58;
+    let t71: f64 = c3 * t61;
+    let ir3_22: f64 = t70 + t71;
+    let t72: f64 = -0.85 * hr3y;
+    let t73: f64 = 0.425 * hr3x;
+    let ic2_12: f64 = ir3_12 + t73;
     let ic2_13: f64 = ir3_13 + 0.1197 * hr3x;
+    let t74: f64 = t68 + t69 + t73;
     let ic2_23: f64 = ir3_23 + 0.1197 * hr3y - 0.193_713_312_749_999_98;
     let hc2y: f64 = hr3y - 4.432_922_5;
-    let ic2_11: f64 = ir3_11 + t27 + 1.809_023_971_711;
+    let ic2_11: f64 = ir3_11 + t72 + 1.809_023_971_711;
     let ic2_22: f64 = ir3_22 + 0.054_004_433_301;
-    let m22: f64 = m33 + t27 + 1.770_126_938_41;
-    let t29: f64 = -c2 * hr3x;
-    let hr2z: f64 = t29 + s2 * hc2y;
-    let t30: f64 = -c2 * ic2_13;
-    let ir2_33: f64 = s2 * (s2 * ic2_22 - c2 * ic2_12)
-        - c2 * (s2 * (c3 * t24 - s3 * t25 + t28) - c2 * ic2_11);
-    let m12: f64 = t30 + s2 * ic2_23 - 0.13585 * hr2z;
+    let m22: f64 = m33 + t72 + 1.770_126_938_41;
+    let t75: f64 = s2 * hr3x;
+    let t76: f64 = -c2 * hr3x;
+    let hr2z: f64 = t76 + s2 * hc2y;
+    let t77: f64 = s2 * ic2_13;
+    let t78: f64 = s2 * t74 - c2 * ic2_11;
+    let t79: f64 = s2 * ic2_22 - c2 * ic2_12;
+    let t80: f64 = -c2 * ic2_13;
+    let ir2_33: f64 = s2 * t79 - c2 * t78;
+    let m12: f64 = t80 + s2 * ic2_23 - 0.13585 * hr2z;
     let m11: f64 = ir2_33 + 0.128_162_101_041_750_02;
-    let f3at2x: f64 = -t19 - t20;
-    let n3at2y: f64 = ir3_23 - 0.1197 * f3at2x;
-    let m23: f64 = m33 + 0.425 * f3at2x;
-    let f3at1x: f64 = t29 - s2 * f3at2x;
-    let m13: f64 = t30 + s2 * n3at2y - 0.13585 * f3at1x;
-    let m34: f64 = m44 - 0.006_976_062_303_75 * s4;
-    let f4at2x: f64 = -t19 - c3 * hr4y;
-    let f4at2y: f64 = t18 - s3 * hr4y;
-    let n4at2x: f64 = t23 - s3 * ir4_23 + 0.1197 * f4at2y;
-    let n4at2y: f64 = t26 + c3 * ir4_23 - 0.1197 * f4at2x;
-    let m24: f64 = m34 + 0.425 * f4at2x;
+    let f2at1z: f64 = t75 + c2 * hc2y;
+    let f3at2x: f64 = -t51 - t52;
+    let t81: f64 = 0.1197 * f3at2x;
+    let t82: f64 = 0.425 * f3at2x;
+    let n3at2y: f64 = ir3_23 - t81;
+    let m23: f64 = m33 + t82;
+    let f3at1x: f64 = t76 - s2 * f3at2x;
+    let t83: f64 = -c2 * f3at2x;
+    let f3at1z: f64 = t75 + t83;
+    let m13: f64 = t80 + s2 * n3at2y - 0.13585 * f3at1x;
+    let t84: f64 = -0.006_976_062_303_75 * s4;
+    let m34: f64 = m44 + t84;
+    let f4at2x: f64 = -t51 - c3 * hr4y;
+    let t85: f64 = s3 * hr4y;
+    let f4at2y: f64 = t49 - t85;
+    let t86: f64 = t55 - s3 * ir4_23;
+    let t87: f64 = c3 * ir4_23;
+    let t88: f64 = 0.1197 * f4at2y;
+    let t89: f64 = 0.1197 * f4at2x;
+    let t90: f64 = 0.425 * f4at2x;
+    let n4at2x: f64 = t86 + t88;
+    let n4at2y: f64 = t62 + t87 - t89;
+    let m24: f64 = m34 + t90;
     let f4at1x: f64 = -s2 * f4at2x - c2 * f4at2y;
+    let t91: f64 = -c2 * f4at2x;
+    let f4at1z: f64 = t91 + s2 * f4at2y;
     let m14: f64 = s2 * n4at2y - c2 * n4at2x - 0.13585 * f4at1x;
-    let n5at3x: f64 = c4 * m55 - t10;
-    let n5at3y: f64 = t13 + s4 * m55;
-    let n5at2x: f64 = c3 * n5at3x - s3 * n5at3y;
-    let n5at2y: f64 = s3 * n5at3x + c3 * n5at3y;
+    let n5at3x: f64 = c4 * m55 - t29;
+    let t92: f64 = s4 * m55;
+    let n5at3y: f64 = t34 + t92;
+    let t93: f64 = c3 * n5at3x;
+    let n5at2x: f64 = t93 - s3 * n5at3y;
+    let t94: f64 = s3 * n5at3x;
+    let t95: f64 = c3 * n5at3y;
+    let n5at2y: f64 = t94 + t95;
+    let t96: f64 = s2 * n5at2x;
     let m15: f64 = s2 * n5at2y - c2 * n5at2x;
-    let t31: f64 = 0.017_136_473_145_4 * s5;
+    let n6at4x: f64 = -0.017_136_473_145_4 * s5;
     let m46: f64 = 0.017_136_473_145_4 * c5;
-    let n6at3x: f64 = s4 * t31;
-    let t32: f64 = c4 * t31;
-    let n6at2x: f64 = c3 * n6at3x + s3 * t32;
-    let n6at2y: f64 = s3 * n6at3x - c3 * t32;
+    let n6at3x: f64 = -s4 * n6at4x;
+    let dn6at3x_dq4: f64 = -c4 * n6at4x;
+    let n6at2x: f64 = c3 * n6at3x + s3 * dn6at3x_dq4;
+    let t97: f64 = s3 * n6at3x;
+    let t98: f64 = c3 * dn6at3x_dq4;
+    let n6at2y: f64 = t97 - t98;
+    let t99: f64 = s2 * n6at2x;
     let m16: f64 = s2 * n6at2y - c2 * n6at2x;
     let a2z: f64 = -0.13585 * qd[0] * qd[0];
     let dw2y_dq2: f64 = c2 * qd[0];
@@ -4014,85 +4127,85 @@ pub fn forward_dynamics_derivatives(
     let a2y: f64 = 9.81 * s2;
     let dw2x: f64 = qd[1] * w2y;
     let dw2y: f64 = qd[1] * dw2y_dq2;
-    let t33: f64 = dw2y_dq2 * dw2y_dq2;
-    let t34: f64 = w2y * w2y;
+    let t100: f64 = dw2y_dq2 * dw2y_dq2;
+    let t101: f64 = w2y * w2y;
     let u2_12: f64 = -dw2y_dq2 * w2y;
-    let t35: f64 = t33 + qd[1] * qd[1];
-    let t36: f64 = -da2y_dq2 - 0.425 * u2_12;
-    let t37: f64 = 0.425 * t35;
-    let t38: f64 = a2y + t37;
-    let t39: f64 = 0.1197 * (t33 + t34);
-    let a3z: f64 = a2z + t39 - 0.85 * dw2x;
-    let t40: f64 = c3 * dw2y_dq2;
-    let t41: f64 = s3 * w2y;
-    let w3x: f64 = t41 - t40;
+    let t102: f64 = t100 + qd[1] * qd[1];
+    let t103: f64 = -da2y_dq2 - 0.425 * u2_12;
+    let t104: f64 = 0.425 * t102;
+    let t105: f64 = a2y + t104;
+    let t106: f64 = 0.1197 * (t100 + t101);
+    let a3z: f64 = a2z + t106 - 0.85 * dw2x;
+    let t107: f64 = c3 * dw2y_dq2;
+    let t108: f64 = s3 * w2y;
+    let w3x: f64 = t108 - t107;
     let w3y: f64 = s3 * dw2y_dq2 + c3 * w2y;
-    let a3x: f64 = c3 * t36 + s3 * t38;
-    let a3y: f64 = c3 * t38 - s3 * t36;
-    let t42: f64 = qd[2] * w3y;
-    let t43: f64 = -qd[2] * w3x;
+    let a3x: f64 = c3 * t103 + s3 * t105;
+    let a3y: f64 = c3 * t105 - s3 * t103;
+    let t109: f64 = qd[2] * w3y;
+    let t110: f64 = -qd[2] * w3x;
     let w3z: f64 = qd[1] + qd[2];
-    let dw3x: f64 = c3 * dw2x + s3 * dw2y + t42;
-    let dw3y: f64 = c3 * dw2y - s3 * dw2x + t43;
+    let dw3x: f64 = c3 * dw2x + s3 * dw2y + t109;
+    let dw3y: f64 = c3 * dw2y - s3 * dw2x + t110;
     let u3_12: f64 = w3x * w3y;
-    let t44: f64 = w3x * w3x + w3z * w3z;
-    let t45: f64 = w3y * w3z;
-    let u3_32: f64 = dw3x + t45;
-    let t46: f64 = a3x - 0.39225 * u3_12;
-    let t47: f64 = 0.39225 * t44;
-    let t48: f64 = a3y + t47;
+    let t111: f64 = w3x * w3x + w3z * w3z;
+    let t112: f64 = w3y * w3z;
+    let u3_32: f64 = dw3x + t112;
+    let t113: f64 = a3x - 0.39225 * u3_12;
+    let t114: f64 = 0.39225 * t111;
+    let t115: f64 = a3y + t114;
     let a4z: f64 = a3z - 0.39225 * u3_32;
-    let t49: f64 = c4 * w3y;
-    let t50: f64 = s4 * w3x;
-    let w4x: f64 = t49 - t50;
-    let t51: f64 = -s4 * w3y;
-    let w4y: f64 = t51 - c4 * w3x;
-    let a4x: f64 = c4 * t48 - s4 * t46;
-    let a4y: f64 = -s4 * t48 - c4 * t46;
-    let t52: f64 = qd[3] * w4y;
-    let t53: f64 = -qd[3] * w4x;
+    let t116: f64 = c4 * w3y;
+    let t117: f64 = s4 * w3x;
+    let w4x: f64 = t116 - t117;
+    let t118: f64 = -s4 * w3y;
+    let w4y: f64 = t118 - c4 * w3x;
+    let a4x: f64 = c4 * t115 - s4 * t113;
+    let a4y: f64 = -s4 * t115 - c4 * t113;
+    let t119: f64 = qd[3] * w4y;
+    let t120: f64 = -qd[3] * w4x;
     let w4z: f64 = qd[3] + w3z;
-    let dw4x: f64 = c4 * dw3y - s4 * dw3x + t52;
-    let dw4y: f64 = -s4 * dw3y - c4 * dw3x + t53;
+    let dw4x: f64 = c4 * dw3y - s4 * dw3x + t119;
+    let dw4y: f64 = -s4 * dw3y - c4 * dw3x + t120;
     let u4_12: f64 = w4x * w4y;
-    let t54: f64 = w4x * w4z;
-    let u4_13: f64 = dw4y + t54;
-    let t55: f64 = w4y * w4z;
-    let u4_23: f64 = t55 - dw4x;
-    let t56: f64 = a4x + 0.093 * u4_13;
+    let t121: f64 = w4x * w4z;
+    let u4_13: f64 = dw4y + t121;
+    let t122: f64 = w4y * w4z;
+    let u4_23: f64 = t122 - dw4x;
+    let t123: f64 = a4x + 0.093 * u4_13;
     let a5z: f64 = -(a4y + 0.093 * u4_23);
-    let t57: f64 = -0.093 * (w4x * w4x + w4y * w4y);
-    let t58: f64 = a4z + t57;
-    let t59: f64 = c5 * w4x;
-    let t60: f64 = s5 * w4z;
-    let w5x: f64 = t59 + t60;
+    let t124: f64 = -0.093 * (w4x * w4x + w4y * w4y);
+    let t125: f64 = a4z + t124;
+    let t126: f64 = c5 * w4x;
+    let t127: f64 = s5 * w4z;
+    let w5x: f64 = t126 + t127;
     let w5y: f64 = c5 * w4z - s5 * w4x;
-    let a5x: f64 = c5 * t56 + s5 * t58;
-    let a5y: f64 = c5 * t58 - s5 * t56;
-    let t61: f64 = qd[4] * w5y;
-    let t62: f64 = -qd[4] * w5x;
+    let a5x: f64 = c5 * t123 + s5 * t125;
+    let a5y: f64 = c5 * t125 - s5 * t123;
+    let t128: f64 = qd[4] * w5y;
+    let t129: f64 = -qd[4] * w5x;
     let w5z: f64 = qd[4] - w4y;
-    let dw5x: f64 = c5 * dw4x + t61;
-    let dw5y: f64 = t62 - s5 * dw4x;
-    let t63: f64 = w5x * w5z;
-    let u5_13: f64 = dw5y + t63;
-    let t64: f64 = w5y * w5z;
-    let u5_23: f64 = t64 - dw5x;
-    let t65: f64 = a5x + 0.09465 * u5_13;
+    let dw5x: f64 = c5 * dw4x + t128;
+    let dw5y: f64 = t129 - s5 * dw4x;
+    let t130: f64 = w5x * w5z;
+    let u5_13: f64 = dw5y + t130;
+    let t131: f64 = w5y * w5z;
+    let u5_23: f64 = t131 - dw5x;
+    let t132: f64 = a5x + 0.09465 * u5_13;
     let a6z: f64 = a5y + 0.09465 * u5_23;
-    let t66: f64 = -0.09465 * (w5x * w5x + w5y * w5y);
-    let t67: f64 = a5z + t66;
-    let t68: f64 = c6 * w5x;
-    let t69: f64 = s6 * w5z;
-    let w6x: f64 = t68 - t69;
+    let t133: f64 = -0.09465 * (w5x * w5x + w5y * w5y);
+    let t134: f64 = a5z + t133;
+    let t135: f64 = c6 * w5x;
+    let t136: f64 = s6 * w5z;
+    let w6x: f64 = t135 - t136;
     let w6y: f64 = -s6 * w5x - c6 * w5z;
-    let a6x: f64 = c6 * t65 - s6 * t67;
-    let a6y: f64 = -s6 * t65 - c6 * t67;
-    let t70: f64 = qd[5] * w6y;
-    let t71: f64 = -qd[5] * w6x;
+    let a6x: f64 = c6 * t132 - s6 * t134;
+    let a6y: f64 = -s6 * t132 - c6 * t134;
+    let t137: f64 = qd[5] * w6y;
+    let t138: f64 = -qd[5] * w6x;
     let w6z: f64 = qd[5] + w5y;
-    let dw6x: f64 = c6 * dw5x + s6 * dw4y + t70;
-    let dw6y: f64 = c6 * dw4y - s6 * dw5x + t71;
+    let dw6x: f64 = c6 * dw5x + s6 * dw4y + t137;
+    let dw6y: f64 = c6 * dw4y - s6 * dw5x + t138;
     let f6x: f64 = 0.1879 * a6x;
     let f6y: f64 = 0.1879 * a6y;
     let f6z: f64 = 0.1879 * a6z;
@@ -4102,85 +4215,86 @@ pub fn forward_dynamics_derivatives(
     let iw6x: f64 = 0.017_136_473_145_4 * w6x;
     let iw6y: f64 = 0.033_822 * w6y;
     let iw6z: f64 = 0.017_136_473_145_4 * w6z;
-    let t72: f64 = w6y * iw6z;
-    let t73: f64 = t72 - w6z * iw6y;
-    let t74: f64 = w6z * iw6x - w6x * iw6z;
-    let t75: f64 = w6x * iw6y - w6y * iw6x;
-    let n6x: f64 = idw6x + t73;
-    let n6y: f64 = idw6y + t74;
-    let tau6: f64 = idw6z + t75;
-    let t76: f64 = c6 * f6x - s6 * f6y;
+    let t139: f64 = w6y * iw6z;
+    let t140: f64 = t139 - w6z * iw6y;
+    let t141: f64 = w6z * iw6x - w6x * iw6z;
+    let t142: f64 = w6x * iw6y - w6y * iw6x;
+    let n6x: f64 = idw6x + t140;
+    let n6y: f64 = idw6y + t141;
+    let tau6: f64 = idw6z + t142;
+    let t143: f64 = c6 * f6x - s6 * f6y;
     let idw5x: f64 = 0.111_172_755_531 * dw5x;
     let idw5y: f64 = 0.111_172_755_531 * dw5y;
     let idw4y: f64 = 0.21942 * dw4y;
     let iw5x: f64 = 0.111_172_755_531 * w5x;
     let iw5y: f64 = 0.111_172_755_531 * w5y;
     let iw5z: f64 = 0.21942 * w5z;
-    let t77: f64 = w5y * iw5z;
-    let t78: f64 = w5z * iw5y;
-    let t79: f64 = t77 - t78;
-    let t80: f64 = w5z * iw5x - w5x * iw5z;
-    let t81: f64 = w5x * iw5y - w5y * iw5x;
-    let f5x: f64 = t76 + 1.219 * a5x;
+    let t144: f64 = w5y * iw5z;
+    let t145: f64 = w5z * iw5y;
+    let t146: f64 = t144 - t145;
+    let t147: f64 = w5z * iw5x - w5x * iw5z;
+    let t148: f64 = w5x * iw5y - w5y * iw5x;
+    let f5x: f64 = t143 + 1.219 * a5x;
     let f5y: f64 = f6z + 1.219 * a5y;
     let f5z: f64 = 1.219 * a5z - (s6 * f6x + c6 * f6y);
-    let n5x: f64 = c6 * n6x - s6 * n6y - 0.017_784_735 * a6z + idw5x + t79;
-    let n5y: f64 = tau6 + 0.09465 * t76 + idw5y + t80;
-    let tau5: f64 = t81 - idw4y - (s6 * n6x + c6 * n6y);
-    let t82: f64 = c5 * f5x - s5 * f5y;
+    let n5x: f64 = c6 * n6x - s6 * n6y - 0.017_784_735 * a6z + idw5x + t146;
+    let n5y: f64 = tau6 + 0.09465 * t143 + idw5y + t147;
+    let tau5: f64 = t148 - idw4y - (s6 * n6x + c6 * n6y);
+    let t149: f64 = c5 * f5x - s5 * f5y;
     let idw4x: f64 = 0.111_172_755_531 * dw4x;
     let iw4x: f64 = 0.111_172_755_531 * w4x;
     let iw4y: f64 = 0.21942 * w4y;
     let iw4z: f64 = 0.111_172_755_531 * w4z;
-    let t83: f64 = w4y * iw4z;
-    let t84: f64 = t83 - w4z * iw4y;
-    let t85: f64 = w4z * iw4x - w4x * iw4z;
-    let f4x: f64 = t82 + 1.219 * a4x;
+    let t150: f64 = w4y * iw4z;
+    let t151: f64 = t150 - w4z * iw4y;
+    let t152: f64 = w4z * iw4x - w4x * iw4z;
+    let f4x: f64 = t149 + 1.219 * a4x;
     let f4y: f64 = 1.219 * a4y - f5z;
     let f4z: f64 = s5 * f5x + c5 * f5y + 1.219 * a4z;
-    let n4x: f64 = c5 * n5x - s5 * n5y + 0.093 * f5z + idw4x + t84;
-    let n4y: f64 = 0.093 * t82 - tau5 + idw4y + t85;
+    let n4x: f64 = c5 * n5x - s5 * n5y + 0.093 * f5z + idw4x + t151;
+    let n4y: f64 = 0.093 * t149 - tau5 + idw4y + t152;
     let tau4: f64 = s5 * n5x + c5 * n5y + w4x * iw4y - w4y * iw4x;
-    let t86: f64 = s4 * f4x + c4 * f4y;
+    let t153: f64 = s4 * f4x + c4 * f4y;
     let ac3x: f64 = a3x - 0.25 * u3_12;
-    let t87: f64 = 0.25 * t44;
-    let ac3y: f64 = a3y + t87;
+    let t154: f64 = 0.25 * t111;
+    let ac3y: f64 = a3y + t154;
     let ac3z: f64 = a3z - 0.25 * u3_32;
     let idw3x: f64 = 0.049_443_313_556 * dw3x;
     let idw3y: f64 = 0.004_095 * dw3y;
     let iw3x: f64 = 0.049_443_313_556 * w3x;
     let iw3y: f64 = 0.004_095 * w3y;
     let iw3z: f64 = 0.049_443_313_556 * w3z;
-    let t88: f64 = w3y * iw3z;
-    let t89: f64 = t88 - w3z * iw3y;
-    let t90: f64 = w3z * iw3x - w3x * iw3z;
-    let f3x: f64 = 2.275 * ac3x - t86;
+    let t155: f64 = w3y * iw3z;
+    let t156: f64 = t155 - w3z * iw3y;
+    let t157: f64 = w3z * iw3x - w3x * iw3z;
+    let f3x: f64 = 2.275 * ac3x - t153;
     let f3y: f64 = c4 * f4x - s4 * f4y + 2.275 * ac3y;
     let f3z: f64 = f4z + 2.275 * ac3z;
-    let n3x: f64 = -(s4 * n4x + c4 * n4y) - 0.39225 * f4z + idw3x + t89 - 0.56875 * ac3z;
-    let n3y: f64 = c4 * n4x - s4 * n4y + idw3y + t90;
-    let tau3: f64 = tau4 - 0.39225 * t86 + w3x * iw3y - w3y * iw3x + 0.56875 * ac3x;
-    let t91: f64 = c3 * f3x - s3 * f3y;
-    let t92: f64 = s3 * f3x + c3 * f3y;
+    let n3x: f64 = -(s4 * n4x + c4 * n4y) - 0.39225 * f4z + idw3x + t156
+        - 0.56875 * ac3z;
+    let n3y: f64 = c4 * n4x - s4 * n4y + idw3y + t157;
+    let tau3: f64 = tau4 - 0.39225 * t153 + w3x * iw3y - w3y * iw3x + 0.56875 * ac3x;
+    let t158: f64 = c3 * f3x - s3 * f3y;
+    let t159: f64 = s3 * f3x + c3 * f3y;
     let ac2x: f64 = -da2y_dq2 - 0.28 * u2_12;
-    let t93: f64 = 0.28 * t35;
-    let ac2y: f64 = a2y + t93;
+    let t160: f64 = 0.28 * t102;
+    let ac2y: f64 = a2y + t160;
     let ac2z: f64 = a2z - 0.56 * dw2x;
     let idw2x: f64 = 0.226_890_675_91 * dw2x;
     let idw2y: f64 = 0.015_107_4 * dw2y;
-    let t94: f64 = 0.226_890_675_91 * dw2y_dq2;
+    let t161: f64 = 0.226_890_675_91 * dw2y_dq2;
     let iw2y: f64 = 0.015_107_4 * w2y;
     let iw2z: f64 = 0.226_890_675_91 * qd[1];
-    let t95: f64 = w2y * iw2z;
-    let t96: f64 = t95 - qd[1] * iw2y;
-    let t97: f64 = dw2y_dq2 * iw2z;
-    let t98: f64 = t97 - qd[1] * t94;
-    let f2x: f64 = t91 + 8.393 * ac2x;
-    let f2y: f64 = t92 + 8.393 * ac2y;
-    let n2x: f64 = c3 * n3x - s3 * n3y + 0.1197 * t92 - 0.425 * f3z + idw2x + t96
+    let t162: f64 = w2y * iw2z;
+    let t163: f64 = t162 - qd[1] * iw2y;
+    let t164: f64 = dw2y_dq2 * iw2z;
+    let t165: f64 = t164 - qd[1] * t161;
+    let f2x: f64 = t158 + 8.393 * ac2x;
+    let f2y: f64 = t159 + 8.393 * ac2y;
+    let n2x: f64 = c3 * n3x - s3 * n3y + 0.1197 * t159 - 0.425 * f3z + idw2x + t163
         - 2.350_040_000_000_000_4 * ac2z;
-    let n2y: f64 = s3 * n3x + c3 * n3y - 0.1197 * t91 + idw2y + t98;
-    let tau2: f64 = tau3 + 0.425 * t91 + w2y * t94 - dw2y_dq2 * iw2y
+    let n2y: f64 = s3 * n3x + c3 * n3y - 0.1197 * t158 + idw2y + t165;
+    let tau2: f64 = tau3 + 0.425 * t158 + w2y * t161 - dw2y_dq2 * iw2y
         + 2.350_040_000_000_000_4 * ac2x;
     let tau1: f64 = 0.13585 * (s2 * f2x + c2 * f2y) - (c2 * n2x - s2 * n2y);
     let inv_d1: f64 = 1.0 / m11;
@@ -4225,955 +4339,917 @@ pub fn forward_dynamics_derivatives(
     let qdd2: f64 = inv_d2 * z2 - l32 * qdd3 - l42 * qdd4 - l52 * qdd5 - l62 * qdd6;
     let qdd1: f64 = inv_d1 * z1 - l21 * qdd2 - l31 * qdd3 - l41 * qdd4 - l51 * qdd5
         - l61 * qdd6;
-    let t99: f64 = t33 - t34;
-    let dw3y_dq2: f64 = t40 - t41;
-    let t100: f64 = qd[2] * dw3y_dq2;
+    let t166: f64 = t100 - t101;
+    let dw3y_dq2: f64 = t107 - t108;
+    let t167: f64 = qd[2] * dw3y_dq2;
     let du3_12_dq2: f64 = w3y * w3y + w3x * dw3y_dq2;
-    let t101: f64 = w3z * dw3y_dq2;
-    let t102: f64 = 0.7845 * u3_12;
-    let dw4x_dq2: f64 = t51 + c4 * dw3y_dq2;
-    let dw4y_dq2: f64 = -t49 - s4 * dw3y_dq2;
-    let t103: f64 = qd[3] * dw4y_dq2;
-    let t104: f64 = -qd[3] * dw4x_dq2;
-    let t105: f64 = w4z * dw4x_dq2;
-    let t106: f64 = w4z * dw4y_dq2;
-    let t107: f64 = -0.093 * (2.0 * w4x * dw4x_dq2 + 2.0 * w4y * dw4y_dq2);
+    let t168: f64 = w3z * dw3y_dq2;
+    let t169: f64 = 0.7845 * u3_12;
+    let dw4x_dq2: f64 = t118 + c4 * dw3y_dq2;
+    let dw4y_dq2: f64 = -t116 - s4 * dw3y_dq2;
+    let t170: f64 = qd[3] * dw4y_dq2;
+    let t171: f64 = -qd[3] * dw4x_dq2;
+    let t172: f64 = w4z * dw4x_dq2;
+    let t173: f64 = w4z * dw4y_dq2;
+    let t174: f64 = -0.093 * (2.0 * w4x * dw4x_dq2 + 2.0 * w4y * dw4y_dq2);
     let dw5x_dq2: f64 = c5 * dw4x_dq2;
-    let dw5y_dq2: f64 = -s5 * dw4x_dq2;
-    let t108: f64 = qd[4] * dw5y_dq2;
-    let t109: f64 = -qd[4] * dw5x_dq2;
-    let t110: f64 = w5z * dw5x_dq2 - w5x * dw4y_dq2;
-    let t111: f64 = w5z * dw5y_dq2 - w5y * dw4y_dq2;
-    let t112: f64 = -0.09465 * (2.0 * w5x * dw5x_dq2 + 2.0 * w5y * dw5y_dq2);
-    let t113: f64 = s6 * dw4y_dq2;
-    let dw6x_dq2: f64 = c6 * dw5x_dq2 + t113;
-    let t114: f64 = c6 * dw4y_dq2;
-    let dw6y_dq2: f64 = t114 - s6 * dw5x_dq2;
-    let t115: f64 = qd[5] * dw6y_dq2;
-    let t116: f64 = -qd[5] * dw6x_dq2;
+    let t175: f64 = s5 * dw4x_dq2;
+    let t176: f64 = -qd[4] * t175;
+    let t177: f64 = -qd[4] * dw5x_dq2;
+    let t178: f64 = w5z * dw5x_dq2 - w5x * dw4y_dq2;
+    let t179: f64 = -w5z * t175 - w5y * dw4y_dq2;
+    let t180: f64 = -0.09465 * (2.0 * w5x * dw5x_dq2 - 2.0 * w5y * t175);
+    let dw6x_dq2: f64 = c6 * dw5x_dq2 + s6 * dw4y_dq2;
+    let dw6y_dq2: f64 = c6 * dw4y_dq2 - s6 * dw5x_dq2;
+    let t181: f64 = qd[5] * dw6y_dq2;
+    let t182: f64 = -qd[5] * dw6x_dq2;
     let diw6x_dq2: f64 = 0.017_136_473_145_4 * dw6x_dq2;
     let diw6y_dq2: f64 = 0.033_822 * dw6y_dq2;
-    let t117: f64 = -0.017_136_473_145_4 * dw5y_dq2;
-    let t118: f64 = iw6z * dw6y_dq2 - w6y * t117 - (iw6y * dw5y_dq2 + w6z * diw6y_dq2);
-    let t119: f64 = iw6x * dw5y_dq2 + w6z * diw6x_dq2 - (iw6z * dw6x_dq2 - w6x * t117);
-    let t120: f64 = iw6y * dw6x_dq2 + w6x * diw6y_dq2
+    let t183: f64 = 0.017_136_473_145_4 * t175;
+    let t184: f64 = iw6z * dw6y_dq2 - w6y * t183 - (w6z * diw6y_dq2 - iw6y * t175);
+    let t185: f64 = w6z * diw6x_dq2 - iw6x * t175 - (iw6z * dw6x_dq2 - w6x * t183);
+    let t186: f64 = iw6y * dw6x_dq2 + w6x * diw6y_dq2
         - (iw6x * dw6y_dq2 + w6y * diw6x_dq2);
     let diw5x_dq2: f64 = 0.111_172_755_531 * dw5x_dq2;
-    let t121: f64 = -0.111_172_755_531 * dw5y_dq2;
+    let t187: f64 = 0.111_172_755_531 * t175;
     let diw4y_dq2: f64 = 0.21942 * dw4y_dq2;
-    let t122: f64 = iw5z * dw5y_dq2 - w5y * diw4y_dq2 + (iw5y * dw4y_dq2 + w5z * t121);
-    let t123: f64 = w5z * diw5x_dq2 - iw5x * dw4y_dq2
+    let t188: f64 = -iw5z * t175 - w5y * diw4y_dq2 + (iw5y * dw4y_dq2 + w5z * t187);
+    let t189: f64 = w5z * diw5x_dq2 - iw5x * dw4y_dq2
         - (iw5z * dw5x_dq2 - w5x * diw4y_dq2);
-    let t124: f64 = iw5y * dw5x_dq2 - w5x * t121 - (iw5x * dw5y_dq2 + w5y * diw5x_dq2);
+    let t190: f64 = iw5y * dw5x_dq2 - w5x * t187 - (w5y * diw5x_dq2 - iw5x * t175);
     let diw4x_dq2: f64 = 0.111_172_755_531 * dw4x_dq2;
-    let t125: f64 = iw4z * dw4y_dq2 - w4z * diw4y_dq2;
-    let t126: f64 = w4z * diw4x_dq2 - iw4z * dw4x_dq2;
-    let t127: f64 = iw4y * dw4x_dq2 + w4x * diw4y_dq2
+    let t191: f64 = iw4z * dw4y_dq2 - w4z * diw4y_dq2;
+    let t192: f64 = w4z * diw4x_dq2 - iw4z * dw4x_dq2;
+    let t193: f64 = iw4y * dw4x_dq2 + w4x * diw4y_dq2
         - (iw4x * dw4y_dq2 + w4y * diw4x_dq2);
-    let t128: f64 = 0.5 * u3_12;
+    let t194: f64 = 0.5 * u3_12;
     let diw3x_dq2: f64 = 0.049_443_313_556 * w3y;
     let diw3y_dq2: f64 = 0.004_095 * dw3y_dq2;
-    let t129: f64 = iw3z * dw3y_dq2 - w3z * diw3y_dq2;
-    let t130: f64 = w3z * diw3x_dq2 - t88;
-    let t131: f64 = w3y * iw3y + w3x * diw3y_dq2 - (iw3x * dw3y_dq2 + w3y * diw3x_dq2);
-    let t132: f64 = 0.226_890_675_91 * w2y;
+    let t195: f64 = iw3z * dw3y_dq2 - w3z * diw3y_dq2;
+    let t196: f64 = w3z * diw3x_dq2 - t155;
+    let t197: f64 = w3y * iw3y + w3x * diw3y_dq2 - (iw3x * dw3y_dq2 + w3y * diw3x_dq2);
+    let t198: f64 = 0.226_890_675_91 * w2y;
     let diw2y_dq2: f64 = 0.015_107_4 * dw2y_dq2;
-    let t133: f64 = -0.39225 * du3_12_dq2;
-    let t134: f64 = -0.25 * du3_12_dq2;
-    let dw4y_dq4: f64 = t50 - t49;
-    let t135: f64 = 0.093 * (2.0 * u4_12 + 2.0 * w4y * dw4y_dq4);
+    let t199: f64 = -0.39225 * du3_12_dq2;
+    let t200: f64 = -0.25 * du3_12_dq2;
+    let dw4y_dq4: f64 = t117 - t116;
+    let t201: f64 = 0.093 * (2.0 * u4_12 + 2.0 * w4y * dw4y_dq4);
     let dw5x_dq4: f64 = c5 * w4y;
-    let dw5y_dq4: f64 = -s5 * w4y;
-    let t136: f64 = s6 * dw4y_dq4;
-    let dw6x_dq4: f64 = c6 * dw5x_dq4 + t136;
-    let t137: f64 = c6 * dw4y_dq4;
-    let dw6y_dq4: f64 = t137 - s6 * dw5x_dq4;
+    let t202: f64 = s5 * w4y;
+    let dw6x_dq4: f64 = c6 * dw5x_dq4 + s6 * dw4y_dq4;
+    let dw6y_dq4: f64 = c6 * dw4y_dq4 - s6 * dw5x_dq4;
     let diw6x_dq4: f64 = 0.017_136_473_145_4 * dw6x_dq4;
     let diw6y_dq4: f64 = 0.033_822 * dw6y_dq4;
-    let t138: f64 = -0.017_136_473_145_4 * dw5y_dq4;
+    let t203: f64 = 0.017_136_473_145_4 * t202;
     let diw5x_dq4: f64 = 0.111_172_755_531 * dw5x_dq4;
-    let t139: f64 = -0.111_172_755_531 * dw5y_dq4;
+    let t204: f64 = 0.111_172_755_531 * t202;
     let diw4y_dq4: f64 = 0.21942 * dw4y_dq4;
     let diw4x_dq4: f64 = 0.111_172_755_531 * w4y;
-    let dw5y_dq5: f64 = -t59 - t60;
-    let t140: f64 = 0.09465 * (2.0 * w5x * w5y + 2.0 * w5y * dw5y_dq5);
+    let dw5y_dq5: f64 = -t126 - t127;
+    let t205: f64 = 0.09465 * (2.0 * w5x * w5y + 2.0 * w5y * dw5y_dq5);
     let dw6x_dq5: f64 = c6 * w5y;
-    let dw6y_dq5: f64 = -s6 * w5y;
+    let t206: f64 = s6 * w5y;
     let diw6x_dq5: f64 = 0.017_136_473_145_4 * dw6x_dq5;
-    let t141: f64 = -0.033_822 * dw6y_dq5;
+    let t207: f64 = 0.033_822 * t206;
     let diw6z_dq5: f64 = 0.017_136_473_145_4 * dw5y_dq5;
     let diw5y_dq5: f64 = 0.111_172_755_531 * dw5y_dq5;
-    let t142: f64 = w5y * iw5y;
-    let dw6y_dq6: f64 = t69 - t68;
+    let t208: f64 = w5y * iw5y;
+    let dw6y_dq6: f64 = t136 - t135;
     let diw6x_dq6: f64 = 0.017_136_473_145_4 * w6y;
     let diw6y_dq6: f64 = 0.033_822 * dw6y_dq6;
     let dtau6_dq6: f64 = w6y * iw6y + w6x * diw6y_dq6
         - (iw6x * dw6y_dq6 + w6y * diw6x_dq6);
-    let da2z_dqd1: f64 = -0.2717 * qd[0];
-    let ddw2x_dqd1: f64 = s2 * qd[1];
-    let ddw2y_dqd1: f64 = c2 * qd[1];
-    let t143: f64 = c2 * dw2y_dq2;
-    let t144: f64 = c2 * w2y + s2 * dw2y_dq2;
-    let t145: f64 = 0.85 * t143;
-    let dw3x_dqd1: f64 = s2 * s3 - c2 * c3;
-    let dw3y_dqd1: f64 = c2 * s3 + s2 * c3;
-    let t146: f64 = w3x * dw3x_dqd1;
-    let du3_12_dqd1: f64 = w3y * dw3x_dqd1 + w3x * dw3y_dqd1;
-    let dw4x_dqd1: f64 = c4 * dw3y_dqd1 - s4 * dw3x_dqd1;
-    let dw4y_dqd1: f64 = -s4 * dw3y_dqd1 - c4 * dw3x_dqd1;
-    let dw5x_dqd1: f64 = c5 * dw4x_dqd1;
-    let t147: f64 = s5 * dw4x_dqd1;
-    let dw6x_dqd1: f64 = c6 * dw5x_dqd1 + s6 * dw4y_dqd1;
-    let dw6y_dqd1: f64 = c6 * dw4y_dqd1 - s6 * dw5x_dqd1;
-    let diw6x_dqd1: f64 = 0.017_136_473_145_4 * dw6x_dqd1;
-    let diw6y_dqd1: f64 = 0.033_822 * dw6y_dqd1;
-    let t148: f64 = 0.017_136_473_145_4 * t147;
-    let diw5x_dqd1: f64 = 0.111_172_755_531 * dw5x_dqd1;
-    let t149: f64 = 0.111_172_755_531 * t147;
-    let diw4y_dqd1: f64 = 0.21942 * dw4y_dqd1;
-    let diw4x_dqd1: f64 = 0.111_172_755_531 * dw4x_dqd1;
-    let diw3x_dqd1: f64 = 0.049_443_313_556 * dw3x_dqd1;
-    let diw3y_dqd1: f64 = 0.004_095 * dw3y_dqd1;
-    let t150: f64 = 0.226_890_675_91 * c2;
-    let diw2y_dqd1: f64 = 0.015_107_4 * s2;
-    let t151: f64 = 0.425 * t144;
-    let t152: f64 = da2z_dqd1 + 0.1197 * (2.0 * t143 + 2.0 * s2 * w2y)
-        - 0.85 * ddw2x_dqd1;
-    let t153: f64 = c3 * t151 + s3 * t145;
-    let t154: f64 = c3 * t145 - s3 * t151;
-    let t155: f64 = qd[2] * dw3y_dqd1 + c3 * ddw2x_dqd1 + s3 * ddw2y_dqd1;
-    let t156: f64 = c3 * ddw2y_dqd1 - s3 * ddw2x_dqd1 - qd[2] * dw3x_dqd1;
-    let t157: f64 = w3z * dw3y_dqd1 + t155;
-    let t158: f64 = t153 - 0.39225 * du3_12_dqd1;
-    let t159: f64 = 0.7845 * t146 + t154;
-    let dac4z_dqd1: f64 = t152 - 0.39225 * t157;
-    let dac4x_dqd1: f64 = c4 * t159 - s4 * t158;
-    let dac4y_dqd1: f64 = -s4 * t159 - c4 * t158;
-    let t160: f64 = qd[3] * dw4y_dqd1 + c4 * t156 - s4 * t155;
-    let t161: f64 = -s4 * t156 - c4 * t155 - qd[3] * dw4x_dqd1;
-    let t162: f64 = dac4x_dqd1 + 0.093 * (w4z * dw4x_dqd1 + t161);
-    let dac5z_dqd1: f64 = -(dac4y_dqd1 + 0.093 * (w4z * dw4y_dqd1 - t160));
-    let t163: f64 = dac4z_dqd1 - 0.093 * (2.0 * w4x * dw4x_dqd1 + 2.0 * w4y * dw4y_dqd1);
-    let dac5x_dqd1: f64 = c5 * t162 + s5 * t163;
-    let dac5y_dqd1: f64 = c5 * t163 - s5 * t162;
-    let t164: f64 = c5 * t160 - qd[4] * t147;
-    let ddw6z_dqd1: f64 = -qd[4] * dw5x_dqd1 - s5 * t160;
-    let t165: f64 = dac5x_dqd1
-        + 0.09465 * (w5z * dw5x_dqd1 - w5x * dw4y_dqd1 + ddw6z_dqd1);
-    let dac6z_dqd1: f64 = dac5y_dqd1 + 0.09465 * (-w5z * t147 - w5y * dw4y_dqd1 - t164);
-    let t166: f64 = dac5z_dqd1 - 0.09465 * (2.0 * w5x * dw5x_dqd1 - 2.0 * w5y * t147);
-    let dac6x_dqd1: f64 = c6 * t165 - s6 * t166;
-    let dac6y_dqd1: f64 = -s6 * t165 - c6 * t166;
-    let t167: f64 = 0.1879 * dac6x_dqd1;
-    let t168: f64 = 0.1879 * dac6y_dqd1;
-    let t169: f64 = iw6z * dw6y_dqd1 - w6y * t148 - (w6z * diw6y_dqd1 - iw6y * t147)
-        + 0.017_136_473_145_4 * (qd[5] * dw6y_dqd1 + c6 * t164 + s6 * t161);
-    let t170: f64 = w6z * diw6x_dqd1 - iw6x * t147 - (iw6z * dw6x_dqd1 - w6x * t148)
-        + 0.033_822 * (c6 * t161 - s6 * t164 - qd[5] * dw6x_dqd1);
-    let dtau6_dqd1: f64 = iw6y * dw6x_dqd1 + w6x * diw6y_dqd1
-        - (iw6x * dw6y_dqd1 + w6y * diw6x_dqd1) + 0.017_136_473_145_4 * ddw6z_dqd1;
-    let t171: f64 = c6 * t167 - s6 * t168;
-    let t172: f64 = 0.21942 * t161;
-    let t173: f64 = t171 + 1.219 * dac5x_dqd1;
-    let t174: f64 = 0.1879 * dac6z_dqd1 + 1.219 * dac5y_dqd1;
-    let t175: f64 = 1.219 * dac5z_dqd1 - (s6 * t167 + c6 * t168);
-    let t176: f64 = c6 * t169 - s6 * t170 - 0.017_784_735 * dac6z_dqd1 - iw5z * t147
-        - w5y * diw4y_dqd1 + (iw5y * dw4y_dqd1 + w5z * t149) + 0.111_172_755_531 * t164;
-    let t177: f64 = dtau6_dqd1 + 0.09465 * t171 + w5z * diw5x_dqd1 - iw5x * dw4y_dqd1
-        - (iw5z * dw5x_dqd1 - w5x * diw4y_dqd1) + 0.111_172_755_531 * ddw6z_dqd1;
-    let dtau5_dqd1: f64 = iw5y * dw5x_dqd1 - w5x * t149
-        - (w5y * diw5x_dqd1 - iw5x * t147) - t172 - (s6 * t169 + c6 * t170);
-    let t178: f64 = c5 * t173 - s5 * t174;
-    let t179: f64 = t178 + 1.219 * dac4x_dqd1;
-    let t180: f64 = 1.219 * dac4y_dqd1 - t175;
-    let t181: f64 = s5 * t173 + c5 * t174 + 1.219 * dac4z_dqd1;
-    let t182: f64 = c5 * t176 - s5 * t177 + 0.093 * t175 + iw4z * dw4y_dqd1
-        - w4z * diw4y_dqd1 + 0.111_172_755_531 * t160;
-    let t183: f64 = 0.093 * t178 - dtau5_dqd1 + w4z * diw4x_dqd1 - iw4z * dw4x_dqd1
-        + t172;
-    let dtau4_dqd1: f64 = iw4y * dw4x_dqd1 + w4x * diw4y_dqd1
-        - (iw4x * dw4y_dqd1 + w4y * diw4x_dqd1) + s5 * t176 + c5 * t177;
-    let t184: f64 = s4 * t179 + c4 * t180;
-    let t185: f64 = t153 - 0.25 * du3_12_dqd1;
-    let t186: f64 = t152 - 0.25 * t157;
-    let t187: f64 = 2.275 * t185 - t184;
-    let t188: f64 = c4 * t179 - s4 * t180 + 2.275 * (0.5 * t146 + t154);
-    let t189: f64 = -(s4 * t182 + c4 * t183) - 0.39225 * t181 + iw3z * dw3y_dqd1
-        - w3z * diw3y_dqd1 + 0.049_443_313_556 * t155 - 0.56875 * t186;
-    let t190: f64 = c4 * t182 - s4 * t183 + w3z * diw3x_dqd1 - iw3z * dw3x_dqd1
-        + 0.004_095 * t156;
-    let dtau3_dqd1: f64 = dtau4_dqd1 - 0.39225 * t184 + iw3y * dw3x_dqd1
-        + w3x * diw3y_dqd1 - (iw3x * dw3y_dqd1 + w3y * diw3x_dqd1) + 0.56875 * t185;
-    let t191: f64 = c3 * t187 - s3 * t188;
-    let t192: f64 = s3 * t187 + c3 * t188;
-    let dtau2_dqd1: f64 = dtau3_dqd1 + 0.425 * t191 + s2 * t94 + w2y * t150
-        - (c2 * iw2y + dw2y_dq2 * diw2y_dqd1) + 0.658_011_200_000_000_1 * t144;
-    let dtau1_dqd1: f64 = 0.13585
-        * (s2 * (t191 + 2.350_040_000_000_000_4 * t144)
-            + c2 * (t192 + 4.700_080_000_000_001 * t143))
-        - (c2
-            * (c3 * t189 - s3 * t190 + 0.1197 * t192 - 0.425 * (t181 + 2.275 * t186)
-                + s2 * iw2z - qd[1] * diw2y_dqd1 + 0.226_890_675_91 * ddw2x_dqd1
-                - 2.350_040_000_000_000_4 * (da2z_dqd1 - 0.56 * ddw2x_dqd1))
-            - s2
-                * (s3 * t189 + c3 * t190 - 0.1197 * t191 + c2 * iw2z - qd[1] * t150
-                    + 0.015_107_4 * ddw2y_dqd1));
-    let t193: f64 = 0.85 * qd[1];
-    let t194: f64 = 0.7845 * w3z;
-    let t195: f64 = c5 * qd[4];
-    let t196: f64 = -s5 * qd[4];
-    let t197: f64 = s5 * w5z;
-    let t198: f64 = c5 * w5z;
-    let t199: f64 = 0.09465 * (2.0 * s5 * w5x + 2.0 * c5 * w5y);
-    let dw6x_dqd2: f64 = s5 * c6;
-    let t200: f64 = s5 * s6;
-    let t201: f64 = -qd[5] * t200;
-    let t202: f64 = -qd[5] * dw6x_dqd2;
-    let diw6x_dqd2: f64 = 0.017_136_473_145_4 * dw6x_dqd2;
-    let t203: f64 = 0.033_822 * t200;
-    let t204: f64 = m46 * w6y - iw6z * t200 - (c5 * iw6y - w6z * t203);
-    let t205: f64 = c5 * iw6x + w6z * diw6x_dqd2 - (iw6z * dw6x_dqd2 + m46 * w6x);
-    let t206: f64 = iw6y * dw6x_dqd2 - w6x * t203 - (w6y * diw6x_dqd2 - iw6x * t200);
-    let diw5x_dqd2: f64 = 0.111_172_755_531 * s5;
-    let diw5y_dqd2: f64 = 0.111_172_755_531 * c5;
-    let t207: f64 = c5 * iw5z - w5z * diw5y_dqd2;
-    let t208: f64 = w5z * diw5x_dqd2 - s5 * iw5z;
-    let t209: f64 = s5 * iw5y + w5x * diw5y_dqd2 - (c5 * iw5x + w5y * diw5x_dqd2);
-    let t210: f64 = -0.85 * w2y;
-    let t211: f64 = s3 * t193;
-    let t212: f64 = c3 * t193;
-    let t213: f64 = t194 + t212;
-    let dac4z_dqd3: f64 = -0.7845 * w3y;
-    let dac4z_dqd2: f64 = t210 + dac4z_dqd3;
-    let dac4x_dqd2: f64 = c4 * t213 - s4 * t211;
-    let dac4y_dqd2: f64 = -s4 * t213 - c4 * t211;
-    let t214: f64 = dac4x_dqd2 + 0.093 * (w4x + dw4y_dq2);
-    let dac5z_dqd2: f64 = -(dac4y_dqd2 + 0.093 * (w4y - dw4x_dq2));
-    let dac5x_dqd2: f64 = c5 * t214 + s5 * dac4z_dqd2;
-    let dac5y_dqd2: f64 = c5 * dac4z_dqd2 - s5 * t214;
-    let t215: f64 = dw5x_dq2 + t195;
-    let ddw6z_dqd2: f64 = dw5y_dq2 + t196;
-    let t216: f64 = dac5x_dqd2 + 0.09465 * (t197 + ddw6z_dqd2);
-    let dac6z_dqd2: f64 = dac5y_dqd2 + 0.09465 * (t198 - t215);
-    let t217: f64 = dac5z_dqd2 - t199;
-    let dac6x_dqd2: f64 = c6 * t216 - s6 * t217;
-    let dac6y_dqd2: f64 = -s6 * t216 - c6 * t217;
-    let t218: f64 = 0.1879 * dac6x_dqd2;
-    let t219: f64 = 0.1879 * dac6y_dqd2;
-    let t220: f64 = t204 + 0.017_136_473_145_4 * (t201 + t113 + c6 * t215);
-    let t221: f64 = t205 + 0.033_822 * (t202 + t114 - s6 * t215);
-    let dtau6_dqd2: f64 = t206 + 0.017_136_473_145_4 * ddw6z_dqd2;
-    let t222: f64 = c6 * t218 - s6 * t219;
-    let t223: f64 = t222 + 1.219 * dac5x_dqd2;
-    let t224: f64 = 0.1879 * dac6z_dqd2 + 1.219 * dac5y_dqd2;
-    let t225: f64 = 1.219 * dac5z_dqd2 - (s6 * t218 + c6 * t219);
-    let t226: f64 = c6 * t220 - s6 * t221 - 0.017_784_735 * dac6z_dqd2 + t207
-        + 0.111_172_755_531 * t215;
-    let t227: f64 = dtau6_dqd2 + 0.09465 * t222 + t208 + 0.111_172_755_531 * ddw6z_dqd2;
-    let dtau5_dqd2: f64 = t209 - diw4y_dq2 - (s6 * t220 + c6 * t221);
-    let t228: f64 = c5 * t223 - s5 * t224;
-    let dtau4_dqd2: f64 = s5 * t226 + c5 * t227;
-    let t229: f64 = t228 + 1.219 * dac4x_dqd2;
-    let t230: f64 = 1.219 * dac4y_dqd2 - t225;
-    let t231: f64 = s5 * t223 + c5 * t224 + 1.219 * dac4z_dqd2;
-    let t232: f64 = c5 * t226 - s5 * t227 + 0.093 * t225 + diw4x_dq2
-        - 0.108_247_244_469 * w4y;
-    let t233: f64 = diw4y_dq2 + 0.093 * t228 - dtau5_dqd2;
-    let t234: f64 = s4 * t229 + c4 * t230;
-    let t235: f64 = t210 - 0.5 * w3y;
-    let t236: f64 = 2.275 * t211 - t234;
-    let t237: f64 = c4 * t229 - s4 * t230 + 2.275 * (0.5 * w3z + t212);
-    let t238: f64 = -(s4 * t232 + c4 * t233) - 0.39225 * t231 + 0.094_791_627_112 * w3y
-        - 0.56875 * t235;
-    let t239: f64 = diw3y_dq2 + c4 * t232 - s4 * t233;
-    let dtau3_dqd2: f64 = dtau4_dqd2 - 0.39225 * t234 + 0.56875 * t211;
-    let t240: f64 = c3 * t236 - s3 * t237;
-    let t241: f64 = s3 * t236 + c3 * t237;
-    let dtau2_dqd2: f64 = dtau3_dqd2 + 0.425 * t240;
-    let dtau1_dqd2: f64 = 0.13585
-        * (s2 * t240 + c2 * (t241 + 4.700_080_000_000_001 * qd[1]))
-        - (c2
-            * (c3 * t238 - s3 * t239 + 0.1197 * t241 - 0.425 * (t231 + 2.275 * t235)
-                + 1.754_696_351_820_000_3 * w2y)
-            - s2 * (diw2y_dq2 + s3 * t238 + c3 * t239 - 0.1197 * t240));
-    let dac4x_dqd3: f64 = c4 * t194;
-    let dac5z_dqd3: f64 = s4 * t194;
-    let t242: f64 = dac4x_dqd3 + 0.093 * (w4x + dw4y_dq4);
-    let dac5x_dqd3: f64 = c5 * t242 + s5 * dac4z_dqd3;
-    let dac5y_dqd3: f64 = c5 * dac4z_dqd3 - s5 * t242;
-    let t243: f64 = dw5x_dq4 + t195;
-    let ddw6z_dqd3: f64 = dw5y_dq4 + t196;
-    let t244: f64 = t198 - t243;
-    let t245: f64 = 0.09465 * (t197 + ddw6z_dqd3);
-    let t246: f64 = dac5x_dqd3 + t245;
-    let dac6z_dqd4: f64 = 0.09465 * t244;
-    let dac6z_dqd3: f64 = dac5y_dqd3 + dac6z_dqd4;
-    let t247: f64 = dac5z_dqd3 - t199;
-    let t248: f64 = c6 * t243;
-    let t249: f64 = -s6 * t243;
-    let dac6x_dqd3: f64 = c6 * t246 - s6 * t247;
-    let dac6y_dqd3: f64 = -s6 * t246 - c6 * t247;
-    let t250: f64 = 0.1879 * dac6x_dqd3;
-    let t251: f64 = 0.1879 * dac6y_dqd3;
-    let t252: f64 = t204 + 0.017_136_473_145_4 * (t201 + t136 + t248);
-    let t253: f64 = t205 + 0.033_822 * (t202 + t137 + t249);
-    let dtau6_dqd4: f64 = t206 + 0.017_136_473_145_4 * ddw6z_dqd3;
-    let t254: f64 = c6 * t250 - s6 * t251;
-    let t255: f64 = 1.219 * dac5z_dqd3;
-    let t256: f64 = t207 + 0.111_172_755_531 * t243;
-    let t257: f64 = t208 + 0.111_172_755_531 * ddw6z_dqd3;
-    let t258: f64 = t254 + 1.219 * dac5x_dqd3;
-    let t259: f64 = 0.1879 * dac6z_dqd3 + 1.219 * dac5y_dqd3;
-    let t260: f64 = t255 - (s6 * t250 + c6 * t251);
-    let t261: f64 = c6 * t252 - s6 * t253 - 0.017_784_735 * dac6z_dqd3 + t256;
-    let t262: f64 = dtau6_dqd4 + 0.09465 * t254 + t257;
-    let dtau5_dqd3: f64 = t209 - diw4y_dq4 - (s6 * t252 + c6 * t253);
-    let t263: f64 = c5 * t258 - s5 * t259;
-    let dtau4_dqd3: f64 = s5 * t261 + c5 * t262;
-    let t264: f64 = 0.002_925_511_062_000_008 * w4y;
-    let t265: f64 = t263 + 1.219 * dac4x_dqd3;
-    let t266: f64 = -t255 - t260;
-    let t267: f64 = s5 * t258 + c5 * t259 - 0.956_305_5 * w3y;
-    let t268: f64 = c5 * t261 - s5 * t262 + 0.093 * t260 + t264;
-    let t269: f64 = diw4y_dq4 + 0.093 * t263 - dtau5_dqd3;
-    let t270: f64 = s4 * t265 + c4 * t266;
-    let dtau3_dqd3: f64 = dtau4_dqd3 - 0.39225 * t270;
-    let t271: f64 = c4 * t265 - s4 * t266 + 1.1375 * w3z;
-    let t272: f64 = -(s4 * t268 + c4 * t269) - 0.39225 * t267 + 0.379_166_627_112 * w3y;
-    let t273: f64 = c4 * t268 - s4 * t269 - 0.004_095 * w3x;
-    let t274: f64 = -c3 * t270 - s3 * t271;
-    let t275: f64 = c3 * t271 - s3 * t270;
-    let dtau2_dqd3: f64 = dtau3_dqd3 + 0.425 * t274;
-    let dtau1_dqd3: f64 = 0.13585 * (s2 * t274 + c2 * t275)
-        - (c2 * (c3 * t272 - s3 * t273 + 0.1197 * t275 - 0.425 * (t267 - 1.1375 * w3y))
-            - s2 * (s3 * t272 + c3 * t273 - 0.1197 * t274));
-    let dac6x_dqd4: f64 = c6 * t245 + s6 * t199;
-    let dac6y_dqd4: f64 = c6 * t199 - s6 * t245;
-    let t276: f64 = 0.1879 * dac6x_dqd4;
-    let t277: f64 = 0.1879 * dac6y_dqd4;
-    let t278: f64 = 0.017_784_735 * t244;
-    let t279: f64 = t204 + 0.017_136_473_145_4 * (t201 + t248 - s6 * w4x);
-    let t280: f64 = t205 + 0.033_822 * (t202 + t249 - c6 * w4x);
-    let t281: f64 = c6 * t276 - s6 * t277;
-    let t282: f64 = s6 * t276 + c6 * t277;
-    let t283: f64 = 0.21942 * w4x;
-    let t284: f64 = t256 + c6 * t279 - s6 * t280 - 0.001_683_325_167_75 * t244;
-    let t285: f64 = t257 + dtau6_dqd4 + 0.09465 * t281;
-    let dtau5_dqd4: f64 = t209 + t283 - (s6 * t279 + c6 * t280);
-    let t286: f64 = c5 * t281 - s5 * t278;
-    let t287: f64 = s5 * t281 + c5 * t278;
-    let dtau4_dqd4: f64 = s5 * t284 + c5 * t285;
-    let t288: f64 = t264 + c5 * t284 - s5 * t285 - 0.093 * t282;
-    let t289: f64 = 0.093 * t286 - dtau5_dqd4 - t283;
-    let t290: f64 = c4 * t286 - s4 * t282;
-    let t291: f64 = s4 * t286 + c4 * t282;
-    let t292: f64 = c4 * t288 - s4 * t289;
-    let t293: f64 = -(s4 * t288 + c4 * t289) - 0.39225 * t287;
-    let dtau3_dqd4: f64 = dtau4_dqd4 - 0.39225 * t291;
-    let t294: f64 = -c3 * t291 - s3 * t290;
-    let t295: f64 = c3 * t290 - s3 * t291;
-    let dtau2_dqd4: f64 = dtau3_dqd4 + 0.425 * t294;
-    let dtau1_dqd4: f64 = 0.13585 * (s2 * t294 + c2 * t295)
-        - (c2 * (c3 * t293 - s3 * t292 + 0.1197 * t295 - 0.425 * t287)
-            - s2 * (s3 * t293 + c3 * t292 - 0.1197 * t294));
-    let t296: f64 = t4 * w6z - c6 * iw6z + 0.017_136_473_145_4 * (dw6x_dq5 - c6 * qd[5]);
-    let t297: f64 = s6 * iw6z - t3 * w6z + 0.033_822 * (dw6y_dq5 + s6 * qd[5]);
-    let dtau6_dqd5: f64 = -s6 * iw6y - t4 * w6x + (c6 * iw6x + t3 * w6y)
-        - 0.017_136_473_145_4 * w5x;
-    let t298: f64 = s6 * t296 + c6 * t297;
-    let t299: f64 = 0.21942 * w5y + c6 * t296 - s6 * t297;
-    let t300: f64 = dtau6_dqd5 - 0.21942 * w5x;
-    let t301: f64 = c5 * t299 - s5 * t300;
-    let dtau4_dqd5: f64 = s5 * t299 + c5 * t300;
-    let t302: f64 = c4 * t301 - s4 * t298;
-    let t303: f64 = s4 * t301 + c4 * t298;
-    let t304: f64 = c2 * (-c3 * t303 - s3 * t302) - s2 * (c3 * t302 - s3 * t303);
-    let t305: f64 = 0.033_822 * w6x;
-    let t306: f64 = 0.000_450_946_290_800_002_8 * w6y;
-    let t307: f64 = c6 * t306 + s6 * t305;
-    let t308: f64 = s6 * t306 - c6 * t305;
-    let t309: f64 = c5 * t307;
-    let dtau4_dqd6: f64 = s5 * t307;
-    let t310: f64 = c4 * t309 - s4 * t308;
-    let t311: f64 = s4 * t309 + c4 * t308;
-    let t312: f64 = c2 * (-c3 * t311 - s3 * t310) - s2 * (c3 * t310 - s3 * t311);
-    let t313: f64 = 0.13585 * qdd1;
-    let t314: f64 = c2 * qdd1;
-    let t315: f64 = s2 * t313;
-    let t316: f64 = t315 - da2y_dq2;
-    let t317: f64 = a2y + c2 * t313;
-    let t318: f64 = dw2x - t314;
-    let t319: f64 = dw2y + s2 * qdd1;
-    let t320: f64 = u2_12 - qdd2;
-    let u2_13: f64 = t319 - dw2y;
-    let u2_23: f64 = dw2x - t318;
-    let t321: f64 = dw2x + t318;
-    let t322: f64 = t316 - 0.425 * t320 - 0.1197 * u2_13;
-    let t323: f64 = t37 + t317 - 0.1197 * u2_23;
-    let t324: f64 = a2z + t39 - 0.425 * t321;
-    let t325: f64 = c3 * t318;
-    let t326: f64 = s3 * t319;
-    let t327: f64 = c3 * t319;
-    let t328: f64 = t327 - s3 * t318;
-    let t329: f64 = c3 * t322;
-    let t330: f64 = s3 * t323;
-    let t331: f64 = t329 + t330;
-    let t332: f64 = c3 * t323 - s3 * t322;
-    let t333: f64 = t42 + t325 + t326;
-    let t334: f64 = t43 + t328;
+    let dir2_33_dq2: f64 = c2 * t79 + s2 * (s2 * ic2_12 + c2 * ic2_22)
+        - (c2 * (s2 * ic2_11 + c2 * t74) - s2 * t78);
+    let dm12_dq2: f64 = t77 + c2 * ic2_23 - 0.13585 * f2at1z;
+    let t209: f64 = -0.13585 * f3at1z;
+    let dm13_dq2: f64 = t77 + c2 * n3at2y + t209;
+    let t210: f64 = -0.13585 * f4at1z;
+    let dm14_dq2: f64 = s2 * n4at2x + c2 * n4at2y + t210;
+    let dm15_dq2: f64 = t96 + c2 * n5at2y;
+    let dm16_dq2: f64 = t99 + c2 * n6at2y;
+    let t211: f64 = -t56 - t57;
+    let t212: f64 = -t59 - t60;
+    let dir3_13_dq3: f64 = -t62 - t63;
+    let dir3_11_dq3: f64 = c3 * t211 - t66 - (t67 + s3 * t212);
+    let dir3_12_dq3: f64 = t64 + s3 * t211 + c3 * t212 - t65;
+    let dir3_22_dq3: f64 = t66 + t68 + t67 + t69;
+    let dm22_dq3: f64 = -0.85 * hr3x;
+    let dic2_11_dq3: f64 = dir3_11_dq3 + dm22_dq3;
+    let dic2_12_dq3: f64 = t82 + dir3_12_dq3;
+    let dic2_13_dq3: f64 = t81 + dir3_13_dq3;
+    let t213: f64 = -c2 * dic2_13_dq3;
+    let dir2_33_dq3: f64 = s2 * (s2 * dir3_22_dq3 - c2 * dic2_12_dq3)
+        - c2 * (s2 * (t82 + t64 - t70 - (t65 + t71)) - c2 * dic2_11_dq3);
+    let dm12_dq3: f64 = t209 + t77 + t213;
+    let df3at2x_dq3: f64 = t50 - t49;
+    let dn3at2y_dq3: f64 = ir3_13 - 0.1197 * df3at2x_dq3;
+    let df3at1x_dq3: f64 = t83 - s2 * df3at2x_dq3;
+    let dm13_dq3: f64 = t213 + s2 * dn3at2y_dq3 - 0.13585 * df3at1x_dq3;
+    let df4at2x_dq3: f64 = t85 - t49;
+    let t214: f64 = -0.1197 * df4at2x_dq3;
+    let dm24_dq3: f64 = 0.425 * df4at2x_dq3;
+    let dn4at2x_dq3: f64 = t89 - t62 - t87;
+    let dn4at2y_dq3: f64 = t86 + t214;
+    let df4at1x_dq3: f64 = t91 - s2 * df4at2x_dq3;
+    let t215: f64 = -0.13585 * df4at1x_dq3;
+    let dm14_dq3: f64 = s2 * dn4at2y_dq3 - c2 * dn4at2x_dq3 + t215;
+    let dn5at2x_dq3: f64 = -t94 - t95;
+    let dm15_dq3: f64 = t96 - c2 * dn5at2x_dq3;
+    let dn6at2x_dq3: f64 = t98 - t97;
+    let dm16_dq3: f64 = t99 - c2 * dn6at2x_dq3;
+    let t216: f64 = -t31 - t32;
+    let t217: f64 = t34 + t35;
+    let dir4_13_dq4: f64 = t38 - t37;
+    let dir4_11_dq4: f64 = -(t41 + s4 * t216) - (c4 * t217 - t42);
+    let dir4_12_dq4: f64 = c4 * t216 - t39 - (t40 + s4 * t217);
+    let dir4_22_dq4: f64 = t41 + t43 - (t42 + t44);
+    let dm33_dq4: f64 = -0.013_952_124_607_5 * c4;
+    let dic3_11_dq4: f64 = dir4_11_dq4 + dm33_dq4;
+    let dic3_12_dq4: f64 = t84 + dir4_12_dq4;
+    let t218: f64 = t84 - (t39 + t45) - (t40 + t46);
+    let t219: f64 = c3 * dic3_11_dq4 - s3 * t218;
+    let t220: f64 = c3 * dic3_12_dq4 - s3 * dir4_22_dq4;
+    let dir3_13_dq4: f64 = c3 * dir4_13_dq4 - t62;
+    let t221: f64 = s3 * dic3_11_dq4 + c3 * t218;
+    let t222: f64 = s3 * dic3_12_dq4 + c3 * dir4_22_dq4;
+    let dir3_23_dq4: f64 = t55 + s3 * dir4_13_dq4;
+    let dir3_11_dq4: f64 = c3 * t219 - s3 * t220;
+    let dir3_12_dq4: f64 = s3 * t219 + c3 * t220;
+    let dir3_22_dq4: f64 = s3 * t221 + c3 * t222;
+    let t223: f64 = -0.85 * f4at2y;
+    let dic2_11_dq4: f64 = dir3_11_dq4 + t223;
+    let dic2_12_dq4: f64 = t90 + dir3_12_dq4;
+    let dic2_13_dq4: f64 = t89 + dir3_13_dq4;
+    let dic2_23_dq4: f64 = t88 + dir3_23_dq4;
+    let dm22_dq4: f64 = dm33_dq4 + t223;
+    let t224: f64 = -c2 * dic2_13_dq4;
+    let dir2_33_dq4: f64 = s2 * (s2 * dir3_22_dq4 - c2 * dic2_12_dq4)
+        - c2 * (s2 * (t90 + c3 * t221 - s3 * t222) - c2 * dic2_11_dq4);
+    let dm12_dq4: f64 = t210 + t224 + s2 * dic2_23_dq4;
+    let dn3at2y_dq4: f64 = t214 + dir3_23_dq4;
+    let dm23_dq4: f64 = dm24_dq3 + dm33_dq4;
+    let dm13_dq4: f64 = t215 + t224 + s2 * dn3at2y_dq4;
+    let dm24_dq4: f64 = dm34_dq4 + dm24_dq3;
+    let dn5at3x_dq4: f64 = -t34 - t92;
+    let dn5at2x_dq4: f64 = c3 * dn5at3x_dq4 - t94;
+    let dn5at2y_dq4: f64 = t93 + s3 * dn5at3x_dq4;
+    let dm15_dq4: f64 = s2 * dn5at2y_dq4 - c2 * dn5at2x_dq4;
+    let dir5_11_dq5: f64 = -t20 - t23 + t21 + t24;
+    let dir5_13_dq5: f64 = t18 - t25 - (t26 - t19);
+    let dir5_33_dq5: f64 = t20 + t23 - t21 - t24;
+    let t225: f64 = c4 * ir5_23 - s4 * dir5_11_dq5;
+    let dn5at3x_dq5: f64 = s4 * m45;
+    let dir4_13_dq5: f64 = t27 - s4 * dir5_13_dq5;
+    let t226: f64 = c4 * dir5_11_dq5 + s4 * ir5_23;
+    let t227: f64 = c4 * m45;
+    let dir4_23_dq5: f64 = t32 + c4 * dir5_13_dq5;
+    let dir4_11_dq5: f64 = c4 * dn5at3x_dq5 - s4 * t225;
+    let dir4_12_dq5: f64 = c4 * t225 + s4 * dn5at3x_dq5;
+    let t228: f64 = -s4 * t226 - c4 * t227;
+    let dir4_22_dq5: f64 = c4 * t226 - s4 * t227;
+    let t229: f64 = c3 * dir4_11_dq5 - s3 * t228;
+    let t230: f64 = c3 * dir4_12_dq5 - s3 * dir4_22_dq5;
+    let dir3_13_dq5: f64 = c3 * dir4_13_dq5 - s3 * dir4_23_dq5;
+    let t231: f64 = s3 * dir4_11_dq5 + c3 * t228;
+    let t232: f64 = s3 * dir4_12_dq5 + c3 * dir4_22_dq5;
+    let dir3_23_dq5: f64 = s3 * dir4_13_dq5 + c3 * dir4_23_dq5;
+    let dir3_11_dq5: f64 = c3 * t229 - s3 * t230;
+    let dir3_12_dq5: f64 = s3 * t229 + c3 * t230;
+    let dir3_22_dq5: f64 = s3 * t231 + c3 * t232;
+    let dm12_dq5: f64 = s2 * dir3_23_dq5 - c2 * dir3_13_dq5;
+    let dir2_33_dq5: f64 = s2 * (s2 * dir3_22_dq5 - c2 * dir3_12_dq5)
+        - c2 * (s2 * (c3 * t231 - s3 * t232) - c2 * dir3_11_dq5);
+    let dn5at2x_dq5: f64 = c3 * dn5at3x_dq5 + s3 * t227;
+    let dn5at2y_dq5: f64 = s3 * dn5at3x_dq5 - c3 * t227;
+    let dm15_dq5: f64 = s2 * dn5at2y_dq5 - c2 * dn5at2x_dq5;
+    let dn6at3x_dq5: f64 = s4 * m46;
+    let ddn6at3x_dq4_dq5: f64 = c4 * m46;
+    let dn6at2x_dq5: f64 = c3 * dn6at3x_dq5 + s3 * ddn6at3x_dq4_dq5;
+    let dn6at2y_dq5: f64 = s3 * dn6at3x_dq5 - c3 * ddn6at3x_dq4_dq5;
+    let dm16_dq5: f64 = s2 * dn6at2y_dq5 - c2 * dn6at2x_dq5;
+    let dir6_11_dq6: f64 = -t7 - t9 + t8 + t10;
+    let dir6_13_dq6: f64 = t13 - t6 - (t5 - t12);
+    let dir6_33_dq6: f64 = t7 + t9 - t8 - t10;
+    let t233: f64 = c5 * dir6_11_dq6;
+    let dn5at4x_dq6: f64 = c5 * dir6_13_dq6;
+    let dm45_dq6: f64 = s5 * dir6_13_dq6;
+    let dir5_11_dq6: f64 = c5 * t233;
+    let dir5_13_dq6: f64 = s5 * t233;
+    let dir5_33_dq6: f64 = s5 * s5 * dir6_11_dq6;
+    let t234: f64 = c4 * dn5at4x_dq6;
+    let t235: f64 = t234 - s4 * dir5_11_dq6;
+    let t236: f64 = s4 * dn5at4x_dq6;
+    let t237: f64 = c4 * dir6_33_dq6;
+    let t238: f64 = t236 - t237;
+    let dir4_13_dq6: f64 = c4 * dm45_dq6 - s4 * dir5_13_dq6;
+    let t239: f64 = t236 + c4 * dir5_11_dq6;
+    let t240: f64 = s4 * dir6_33_dq6;
+    let t241: f64 = -t234 - t240;
+    let dir4_23_dq6: f64 = c4 * dir5_13_dq6 + s4 * dm45_dq6;
+    let dir4_11_dq6: f64 = -s4 * t235 - c4 * t238;
+    let dir4_12_dq6: f64 = c4 * t235 - s4 * t238;
+    let t242: f64 = -s4 * t239 - c4 * t241;
+    let dir4_22_dq6: f64 = c4 * t239 - s4 * t241;
+    let t243: f64 = c3 * dir4_11_dq6 - s3 * t242;
+    let t244: f64 = c3 * dir4_12_dq6 - s3 * dir4_22_dq6;
+    let dir3_13_dq6: f64 = c3 * dir4_13_dq6 - s3 * dir4_23_dq6;
+    let t245: f64 = s3 * dir4_11_dq6 + c3 * t242;
+    let t246: f64 = s3 * dir4_12_dq6 + c3 * dir4_22_dq6;
+    let dir3_23_dq6: f64 = s3 * dir4_13_dq6 + c3 * dir4_23_dq6;
+    let dir3_11_dq6: f64 = c3 * t243 - s3 * t244;
+    let dir3_12_dq6: f64 = s3 * t243 + c3 * t244;
+    let dir3_22_dq6: f64 = s3 * t245 + c3 * t246;
+    let dm12_dq6: f64 = s2 * dir3_23_dq6 - c2 * dir3_13_dq6;
+    let dir2_33_dq6: f64 = s2 * (s2 * dir3_22_dq6 - c2 * dir3_12_dq6)
+        - c2 * (s2 * (c3 * t245 - s3 * t246) - c2 * dir3_11_dq6);
+    let dn5at3x_dq6: f64 = t237 - t236;
+    let dn5at3y_dq6: f64 = t234 + t240;
+    let dn5at2x_dq6: f64 = c3 * dn5at3x_dq6 - s3 * dn5at3y_dq6;
+    let dn5at2y_dq6: f64 = s3 * dn5at3x_dq6 + c3 * dn5at3y_dq6;
+    let dm15_dq6: f64 = s2 * dn5at2y_dq6 - c2 * dn5at2x_dq6;
+    let dtau1_dqd1: f64 = qd[1] * dir2_33_dq2 + qd[2] * dir2_33_dq3 + qd[3] * dir2_33_dq4
+        + qd[4] * dir2_33_dq5 + qd[5] * dir2_33_dq6;
+    let t247: f64 = qd[0] * dir2_33_dq2;
+    let t248: f64 = dm13_dq2 + dm12_dq3;
+    let t249: f64 = dm14_dq2 + dm12_dq4;
+    let t250: f64 = dm15_dq2 + dm12_dq5;
+    let t251: f64 = dm16_dq2 + dm12_dq6;
+    let dtau1_dqd2: f64 = t247 + qd[1] * 2.0 * dm12_dq2 + qd[2] * t248 + qd[3] * t249
+        + qd[4] * t250 + qd[5] * t251;
+    let t252: f64 = qd[0] * dir2_33_dq3;
+    let t253: f64 = dm14_dq3 + dm13_dq4;
+    let t254: f64 = dm15_dq3 + dm12_dq5;
+    let t255: f64 = dm16_dq3 + dm12_dq6;
+    let t256: f64 = qd[5] * t255;
+    let dtau1_dqd3: f64 = t252 + qd[1] * t248 + qd[2] * 2.0 * dm13_dq3 + qd[3] * t253
+        + qd[4] * t254 + t256;
+    let t257: f64 = qd[0] * dir2_33_dq4;
+    let t258: f64 = dm15_dq4 + dm12_dq5;
+    let dtau1_dqd4: f64 = t256 + t257 + qd[1] * t249 + qd[2] * t253
+        + qd[3] * 2.0 * dm13_dq4 + qd[4] * t258;
+    let t259: f64 = qd[0] * dir2_33_dq5;
+    let t260: f64 = dm16_dq5 + dm15_dq6;
+    let dtau1_dqd5: f64 = t259 + qd[1] * t250 + qd[2] * t254 + qd[3] * t258
+        + qd[4] * 2.0 * dm15_dq5 + qd[5] * t260;
+    let t261: f64 = qd[0] * dir2_33_dq6;
+    let dtau1_dqd6: f64 = t261 + qd[1] * t251 + qd[2] * t255 + qd[3] * t255
+        + qd[4] * t260;
+    let t262: f64 = dm12_dq3 - dm13_dq2;
+    let t263: f64 = dm12_dq4 - dm14_dq2;
+    let t264: f64 = dm12_dq5 - dm15_dq2;
+    let t265: f64 = dm12_dq6 - dm16_dq2;
+    let dtau2_dqd1: f64 = qd[2] * t262 - t247 + qd[3] * t263 + qd[4] * t264
+        + qd[5] * t265;
+    let t266: f64 = qd[4] * dir5_33_dq5;
+    let t267: f64 = qd[5] * dir5_33_dq6;
+    let dtau2_dqd2: f64 = qd[2] * dm22_dq3 + qd[3] * dm22_dq4 + t266 + t267;
+    let t268: f64 = -qd[1] * dm22_dq3;
+    let t269: f64 = dm24_dq3 + dm23_dq4;
+    let dtau2_dqd3: f64 = t266 + t267 + qd[0] * t262 - t268 + qd[2] * 0.85 * df3at2x_dq3
+        + qd[3] * t269;
+    let t270: f64 = qd[1] * dm22_dq4;
+    let dtau2_dqd4: f64 = t266 + t267 + qd[0] * t263 + t270 + qd[2] * t269
+        + qd[3] * 2.0 * dm24_dq4;
+    let t271: f64 = qd[1] * dir5_33_dq5;
+    let t272: f64 = qd[2] * dir5_33_dq5;
+    let t273: f64 = qd[3] * dir5_33_dq5;
+    let t274: f64 = qd[4] * 2.0 * n5at4x;
+    let t275: f64 = n6at4x + dm45_dq6;
+    let t276: f64 = qd[5] * t275;
+    let dtau2_dqd5: f64 = qd[0] * t264 + t271 + t272 + t273 + t274 + t276;
+    let t277: f64 = qd[1] * dir5_33_dq6;
+    let t278: f64 = qd[2] * dir5_33_dq6;
+    let t279: f64 = qd[3] * dir5_33_dq6;
+    let t280: f64 = qd[4] * t275;
+    let dtau2_dqd6: f64 = qd[0] * t265 + t277 + t278 + t279 + t280;
+    let t281: f64 = dm13_dq2 - dm12_dq3;
+    let t282: f64 = dm13_dq4 - dm14_dq3;
+    let t283: f64 = dm12_dq5 - dm15_dq3;
+    let t284: f64 = dm12_dq6 - dm16_dq3;
+    let t285: f64 = qd[5] * t284;
+    let dtau3_dqd1: f64 = qd[1] * t281 - t252 + qd[3] * t282 + qd[4] * t283 + t285;
+    let t286: f64 = dm23_dq4 - dm24_dq3;
+    let dtau3_dqd2: f64 = t266 + t267 + t268 + qd[0] * t281 + qd[3] * t286;
+    let t287: f64 = qd[3] * dm33_dq4;
+    let dtau3_dqd3: f64 = t266 + t267 + t287;
+    let t288: f64 = -qd[2] * dm33_dq4;
+    let dtau3_dqd4: f64 = t266 + t267 + t287 + qd[0] * t282 + qd[1] * t286 - t288;
+    let dtau3_dqd5: f64 = t271 + t272 + t273 + t274 + t276 + qd[0] * t283;
+    let dtau4_dqd6: f64 = t277 + t278 + t279 + t280 + qd[0] * t284;
+    let t289: f64 = dm14_dq2 - dm12_dq4;
+    let t290: f64 = dm14_dq3 - dm13_dq4;
+    let t291: f64 = dm12_dq5 - dm15_dq4;
+    let dtau4_dqd1: f64 = t285 - t257 + qd[1] * t289 + qd[2] * t290 + qd[4] * t291;
+    let t292: f64 = dm24_dq3 - dm23_dq4;
+    let dtau4_dqd2: f64 = t266 + t267 + qd[0] * t289 - t270 + qd[2] * t292;
+    let dtau4_dqd3: f64 = t266 + t267 + t288 + qd[0] * t290 + qd[1] * t292;
+    let dtau4_dqd4: f64 = t266 + t267;
+    let dtau4_dqd5: f64 = t271 + t272 + t273 + t274 + t276 + qd[0] * t291;
+    let t293: f64 = dm15_dq2 - dm12_dq5;
+    let t294: f64 = dm15_dq3 - dm12_dq5;
+    let t295: f64 = dm15_dq4 - dm12_dq5;
+    let t296: f64 = dm15_dq6 - dm16_dq5;
+    let dtau5_dqd1: f64 = qd[1] * t293 - t259 + qd[2] * t294 + qd[3] * t295
+        + qd[5] * t296;
+    let t297: f64 = dm45_dq6 - n6at4x;
+    let t298: f64 = qd[5] * t297;
+    let dtau5_dqd2: f64 = qd[0] * t293 - t271 - t272 - t273 + t298;
+    let dtau5_dqd3: f64 = t298 - t271 - t272 - t273 + qd[0] * t294;
+    let dtau5_dqd4: f64 = t298 - t271 - t272 - t273 + qd[0] * t295;
+    let dtau5_dqd5: f64 = qd[5] * dir6_33_dq6;
+    let t299: f64 = qd[4] * dir6_33_dq6;
+    let dtau5_dqd6: f64 = qd[0] * t296 + qd[1] * t297 + qd[2] * t297 + qd[3] * t297
+        + t299;
+    let t300: f64 = dm16_dq2 - dm12_dq6;
+    let t301: f64 = dm16_dq3 - dm12_dq6;
+    let t302: f64 = dm16_dq5 - dm15_dq6;
+    let dtau6_dqd1: f64 = qd[1] * t300 - t261 + qd[2] * t301 + qd[3] * t301
+        + qd[4] * t302;
+    let t303: f64 = n6at4x - dm45_dq6;
+    let t304: f64 = qd[4] * t303;
+    let dtau6_dqd2: f64 = qd[0] * t300 - t277 - t278 - t279 + t304;
+    let dtau6_dqd4: f64 = t304 - t277 - t278 - t279 + qd[0] * t301;
+    let dtau6_dqd5: f64 = qd[0] * t302 + qd[1] * t303 + qd[2] * t303 + qd[3] * t303
+        - t299;
+    let t305: f64 = 0.13585 * qdd1;
+    let t306: f64 = c2 * qdd1;
+    let t307: f64 = s2 * t305;
+    let t308: f64 = t307 - da2y_dq2;
+    let t309: f64 = a2y + c2 * t305;
+    let t310: f64 = dw2x - t306;
+    let t311: f64 = dw2y + s2 * qdd1;
+    let t312: f64 = u2_12 - qdd2;
+    let u2_13: f64 = t311 - dw2y;
+    let u2_23: f64 = dw2x - t310;
+    let t313: f64 = dw2x + t310;
+    let t314: f64 = t308 - 0.425 * t312 - 0.1197 * u2_13;
+    let t315: f64 = t104 + t309 - 0.1197 * u2_23;
+    let t316: f64 = a2z + t106 - 0.425 * t313;
+    let t317: f64 = c3 * t310;
+    let t318: f64 = s3 * t311;
+    let t319: f64 = c3 * t311;
+    let t320: f64 = t319 - s3 * t310;
+    let t321: f64 = c3 * t314;
+    let t322: f64 = s3 * t315;
+    let t323: f64 = t321 + t322;
+    let t324: f64 = c3 * t315 - s3 * t314;
+    let t325: f64 = t109 + t317 + t318;
+    let t326: f64 = t110 + t320;
     let dw3z: f64 = qdd3 + qdd2;
-    let t335: f64 = u3_12 - dw3z;
-    let t336: f64 = t45 + t333;
-    let t337: f64 = t331 - 0.39225 * t335;
-    let t338: f64 = t47 + t332;
-    let ac4z: f64 = t324 - 0.39225 * t336;
-    let t339: f64 = c4 * t334;
-    let t340: f64 = s4 * t333;
-    let t341: f64 = -s4 * t334 - c4 * t333;
-    let t342: f64 = c4 * t338;
-    let t343: f64 = s4 * t337;
-    let ac4x: f64 = t342 - t343;
-    let ac4y: f64 = -s4 * t338 - c4 * t337;
-    let t344: f64 = t52 + t339 - t340;
-    let t345: f64 = t53 + t341;
+    let t327: f64 = u3_12 - dw3z;
+    let t328: f64 = t112 + t325;
+    let t329: f64 = t323 - 0.39225 * t327;
+    let t330: f64 = t114 + t324;
+    let ac4z: f64 = t316 - 0.39225 * t328;
+    let t331: f64 = c4 * t326;
+    let t332: f64 = s4 * t325;
+    let t333: f64 = -s4 * t326 - c4 * t325;
+    let t334: f64 = c4 * t330;
+    let t335: f64 = s4 * t329;
+    let ac4x: f64 = t334 - t335;
+    let ac4y: f64 = -s4 * t330 - c4 * t329;
+    let t336: f64 = t119 + t331 - t332;
+    let t337: f64 = t120 + t333;
     let dw4z: f64 = qdd4 + dw3z;
-    let t346: f64 = ac4x + 0.093 * (t54 + t345);
-    let ac5z: f64 = -(ac4y + 0.093 * (t55 - t344));
-    let t347: f64 = t57 + ac4z;
-    let t348: f64 = c5 * t344;
-    let t349: f64 = s5 * dw4z;
-    let t350: f64 = c5 * dw4z - s5 * t344;
-    let t351: f64 = c5 * t346;
-    let t352: f64 = s5 * t347;
-    let ac5x: f64 = t351 + t352;
-    let ac5y: f64 = c5 * t347 - s5 * t346;
-    let t353: f64 = t61 + t348 + t349;
-    let t354: f64 = t62 + t350;
-    let t355: f64 = qdd5 - t345;
-    let t356: f64 = ac5x + 0.09465 * (t63 + t354);
-    let ac6z: f64 = ac5y + 0.09465 * (t64 - t353);
-    let t357: f64 = t66 + ac5z;
-    let t358: f64 = c6 * t353;
-    let t359: f64 = s6 * t355;
-    let t360: f64 = -s6 * t353 - c6 * t355;
-    let t361: f64 = c6 * t356;
-    let t362: f64 = s6 * t357;
-    let ac6x: f64 = t361 - t362;
-    let ac6y: f64 = -s6 * t356 - c6 * t357;
-    let dw6z: f64 = qdd6 + t354;
-    let t363: f64 = 0.1879 * ac6x;
-    let t364: f64 = 0.1879 * ac6y;
-    let t365: f64 = t73 + 0.017_136_473_145_4 * (t70 + t358 - t359);
-    let t366: f64 = t74 + 0.033_822 * (t71 + t360);
-    let n6z: f64 = t75 + 0.017_136_473_145_4 * dw6z;
-    let t367: f64 = c6 * t363;
-    let t368: f64 = t367 - s6 * t364;
-    let t369: f64 = s6 * t363;
-    let t370: f64 = c6 * t364;
-    let t371: f64 = c6 * t365;
-    let t372: f64 = -s6 * t366;
-    let t373: f64 = s6 * t365;
-    let t374: f64 = c6 * t366;
-    let t375: f64 = 1.219 * ac5y;
-    let t376: f64 = t368 + 1.219 * ac5x;
-    let t377: f64 = 0.1879 * ac6z + t375;
-    let t378: f64 = 1.219 * ac5z - (t369 + t370);
-    let t379: f64 = t371 + t372 - 0.017_784_735 * ac6z + t79 + 0.111_172_755_531 * t353;
-    let t380: f64 = n6z + 0.09465 * t368 + t80 + 0.111_172_755_531 * t354;
-    let n5z: f64 = t81 + 0.21942 * t355 - (t373 + t374);
-    let t381: f64 = c5 * t376;
-    let t382: f64 = -s5 * t377;
-    let t383: f64 = t381 + t382;
-    let t384: f64 = s5 * t376;
-    let t385: f64 = c5 * t377;
-    let t386: f64 = c5 * t379;
-    let t387: f64 = -s5 * t380;
-    let t388: f64 = 1.219 * ac4y;
-    let t389: f64 = t383 + 1.219 * ac4x;
-    let t390: f64 = t388 - t378;
-    let t391: f64 = t384 + t385 + 1.219 * ac4z;
-    let t392: f64 = t386 + t387 + 0.093 * t378 + t84 + 0.111_172_755_531 * t344;
-    let t393: f64 = 0.093 * t383 - n5z + t85 + 0.21942 * t345;
-    let t394: f64 = c4 * t389;
-    let t395: f64 = -s4 * t390;
-    let t396: f64 = s4 * t389;
-    let t397: f64 = c4 * t390;
-    let t398: f64 = c4 * t392;
-    let t399: f64 = -s4 * t393;
-    let t400: f64 = s4 * t392;
-    let t401: f64 = c4 * t393;
-    let t402: f64 = t324 - 0.25 * t336;
-    let t403: f64 = 2.275 * (t331 - 0.25 * t335) - (t396 + t397);
-    let t404: f64 = t394 + t395 + 2.275 * (t87 + t332);
-    let t405: f64 = -(t400 + t401) - 0.39225 * t391 + t89 + 0.049_443_313_556 * t333
-        - 0.56875 * t402;
-    let t406: f64 = t398 + t399 + t90 + 0.004_095 * t334;
-    let t407: f64 = c3 * t403;
-    let t408: f64 = -s3 * t404;
-    let t409: f64 = t407 + t408;
-    let t410: f64 = s3 * t403;
-    let t411: f64 = c3 * t404;
-    let t412: f64 = t410 + t411;
-    let t413: f64 = c3 * t405;
-    let t414: f64 = -s3 * t406;
-    let t415: f64 = s3 * t405;
-    let t416: f64 = c3 * t406;
-    let t417: f64 = da2y_dq2 - t315;
-    let t418: f64 = t314 - dw2x;
-    let du2_13_dq2: f64 = dw2x + t418;
-    let du2_23_dq2: f64 = dw2y - t319;
-    let t419: f64 = dw2y + t319;
-    let t420: f64 = 0.425 * t99 + t317 - 0.1197 * du2_13_dq2;
-    let t421: f64 = 0.85 * u2_12 + t417 - 0.1197 * du2_23_dq2;
-    let t422: f64 = -0.425 * t419;
-    let t423: f64 = c3 * t420 + s3 * t421;
-    let t424: f64 = c3 * t421 - s3 * t420;
-    let t425: f64 = t100 + t327 + s3 * t418;
-    let t426: f64 = c3 * t418 - t326 - t42;
-    let t427: f64 = t101 + t425;
-    let t428: f64 = t133 + t423;
-    let t429: f64 = t102 + t424;
-    let dac4z_dq2: f64 = t422 - 0.39225 * t427;
-    let dac4x_dq2: f64 = c4 * t429 - s4 * t428;
-    let dac4y_dq2: f64 = -s4 * t429 - c4 * t428;
-    let t430: f64 = t103 + c4 * t426 - s4 * t425;
-    let t431: f64 = t104 - s4 * t426 - c4 * t425;
-    let t432: f64 = dac4x_dq2 + 0.093 * (t105 + t431);
-    let dac5z_dq2: f64 = -(dac4y_dq2 + 0.093 * (t106 - t430));
-    let t433: f64 = t107 + dac4z_dq2;
-    let dac5x_dq2: f64 = c5 * t432 + s5 * t433;
-    let dac5y_dq2: f64 = c5 * t433 - s5 * t432;
-    let t434: f64 = t108 + c5 * t430;
-    let ddw6z_dq2: f64 = t109 - s5 * t430;
-    let t435: f64 = dac5x_dq2 + 0.09465 * (t110 + ddw6z_dq2);
-    let dac6z_dq2: f64 = dac5y_dq2 + 0.09465 * (t111 - t434);
-    let t436: f64 = t112 + dac5z_dq2;
-    let dac6x_dq2: f64 = c6 * t435 - s6 * t436;
-    let dac6y_dq2: f64 = -s6 * t435 - c6 * t436;
-    let t437: f64 = 0.1879 * dac6x_dq2;
-    let t438: f64 = 0.1879 * dac6y_dq2;
-    let t439: f64 = t118 + 0.017_136_473_145_4 * (t115 + c6 * t434 + s6 * t431);
-    let t440: f64 = t119 + 0.033_822 * (t116 + c6 * t431 - s6 * t434);
-    let dtau6_dq2: f64 = t120 + 0.017_136_473_145_4 * ddw6z_dq2;
-    let t441: f64 = c6 * t437 - s6 * t438;
-    let t442: f64 = 0.21942 * t431;
-    let t443: f64 = t441 + 1.219 * dac5x_dq2;
-    let t444: f64 = 0.1879 * dac6z_dq2 + 1.219 * dac5y_dq2;
-    let t445: f64 = 1.219 * dac5z_dq2 - (s6 * t437 + c6 * t438);
-    let t446: f64 = c6 * t439 - s6 * t440 - 0.017_784_735 * dac6z_dq2 + t122
-        + 0.111_172_755_531 * t434;
-    let t447: f64 = dtau6_dq2 + 0.09465 * t441 + t123 + 0.111_172_755_531 * ddw6z_dq2;
-    let dtau5_dq2: f64 = t124 - t442 - (s6 * t439 + c6 * t440);
-    let t448: f64 = c5 * t443 - s5 * t444;
-    let t449: f64 = t448 + 1.219 * dac4x_dq2;
-    let t450: f64 = 1.219 * dac4y_dq2 - t445;
-    let t451: f64 = s5 * t443 + c5 * t444 + 1.219 * dac4z_dq2;
-    let t452: f64 = c5 * t446 - s5 * t447 + 0.093 * t445 + t125
-        + 0.111_172_755_531 * t430;
-    let t453: f64 = 0.093 * t448 - dtau5_dq2 + t126 + t442;
-    let dtau4_dq2: f64 = t127 + s5 * t446 + c5 * t447;
-    let t454: f64 = s4 * t449 + c4 * t450;
-    let t455: f64 = t134 + t423;
-    let t456: f64 = t422 - 0.25 * t427;
-    let t457: f64 = 2.275 * t455 - t454;
-    let t458: f64 = c4 * t449 - s4 * t450 + 2.275 * (t128 + t424);
-    let t459: f64 = -(s4 * t452 + c4 * t453) - 0.39225 * t451 + t129
-        + 0.049_443_313_556 * t425 - 0.56875 * t456;
-    let t460: f64 = c4 * t452 - s4 * t453 + t130 + 0.004_095 * t426;
-    let dtau3_dq2: f64 = dtau4_dq2 - 0.39225 * t454 + t131 + 0.56875 * t455;
-    let t461: f64 = c3 * t457 - s3 * t458;
-    let t462: f64 = s3 * t457 + c3 * t458;
-    let t463: f64 = 0.28 * t99 + t317;
-    let dtau2_dq2: f64 = dtau3_dq2 + 0.425 * t461 + dw2y_dq2 * t94 - w2y * t132
-        - (dw2y_dq2 * diw2y_dq2 - w2y * iw2y) + 2.350_040_000_000_000_4 * t463;
+    let t338: f64 = ac4x + 0.093 * (t121 + t337);
+    let ac5z: f64 = -(ac4y + 0.093 * (t122 - t336));
+    let t339: f64 = t124 + ac4z;
+    let t340: f64 = c5 * t336;
+    let t341: f64 = s5 * dw4z;
+    let t342: f64 = c5 * dw4z - s5 * t336;
+    let t343: f64 = c5 * t338;
+    let t344: f64 = s5 * t339;
+    let ac5x: f64 = t343 + t344;
+    let ac5y: f64 = c5 * t339 - s5 * t338;
+    let t345: f64 = t128 + t340 + t341;
+    let t346: f64 = t129 + t342;
+    let t347: f64 = qdd5 - t337;
+    let t348: f64 = ac5x + 0.09465 * (t130 + t346);
+    let ac6z: f64 = ac5y + 0.09465 * (t131 - t345);
+    let t349: f64 = t133 + ac5z;
+    let t350: f64 = c6 * t345;
+    let t351: f64 = s6 * t347;
+    let t352: f64 = -s6 * t345 - c6 * t347;
+    let t353: f64 = c6 * t348;
+    let t354: f64 = s6 * t349;
+    let ac6x: f64 = t353 - t354;
+    let ac6y: f64 = -s6 * t348 - c6 * t349;
+    let dw6z: f64 = qdd6 + t346;
+    let t355: f64 = 0.1879 * ac6x;
+    let t356: f64 = 0.1879 * ac6y;
+    let t357: f64 = t140 + 0.017_136_473_145_4 * (t137 + t350 - t351);
+    let t358: f64 = t141 + 0.033_822 * (t138 + t352);
+    let n6z: f64 = t142 + 0.017_136_473_145_4 * dw6z;
+    let t359: f64 = c6 * t355;
+    let t360: f64 = t359 - s6 * t356;
+    let t361: f64 = s6 * t355;
+    let t362: f64 = c6 * t356;
+    let t363: f64 = c6 * t357;
+    let t364: f64 = -s6 * t358;
+    let t365: f64 = s6 * t357;
+    let t366: f64 = c6 * t358;
+    let t367: f64 = 1.219 * ac5y;
+    let t368: f64 = t360 + 1.219 * ac5x;
+    let t369: f64 = 0.1879 * ac6z + t367;
+    let t370: f64 = 1.219 * ac5z - (t361 + t362);
+    let t371: f64 = t363 + t364 - 0.017_784_735 * ac6z + t146 + 0.111_172_755_531 * t345;
+    let t372: f64 = n6z + 0.09465 * t360 + t147 + 0.111_172_755_531 * t346;
+    let n5z: f64 = t148 + 0.21942 * t347 - (t365 + t366);
+    let t373: f64 = c5 * t368;
+    let t374: f64 = -s5 * t369;
+    let t375: f64 = t373 + t374;
+    let t376: f64 = s5 * t368;
+    let t377: f64 = c5 * t369;
+    let t378: f64 = c5 * t371;
+    let t379: f64 = -s5 * t372;
+    let t380: f64 = 1.219 * ac4y;
+    let t381: f64 = t375 + 1.219 * ac4x;
+    let t382: f64 = t380 - t370;
+    let t383: f64 = t376 + t377 + 1.219 * ac4z;
+    let t384: f64 = t378 + t379 + 0.093 * t370 + t151 + 0.111_172_755_531 * t336;
+    let t385: f64 = 0.093 * t375 - n5z + t152 + 0.21942 * t337;
+    let t386: f64 = c4 * t381;
+    let t387: f64 = -s4 * t382;
+    let t388: f64 = s4 * t381;
+    let t389: f64 = c4 * t382;
+    let t390: f64 = c4 * t384;
+    let t391: f64 = -s4 * t385;
+    let t392: f64 = s4 * t384;
+    let t393: f64 = c4 * t385;
+    let t394: f64 = t316 - 0.25 * t328;
+    let t395: f64 = 2.275 * (t323 - 0.25 * t327) - (t388 + t389);
+    let t396: f64 = t386 + t387 + 2.275 * (t154 + t324);
+    let t397: f64 = -(t392 + t393) - 0.39225 * t383 + t156 + 0.049_443_313_556 * t325
+        - 0.56875 * t394;
+    let t398: f64 = t390 + t391 + t157 + 0.004_095 * t326;
+    let t399: f64 = c3 * t395;
+    let t400: f64 = -s3 * t396;
+    let t401: f64 = t399 + t400;
+    let t402: f64 = s3 * t395;
+    let t403: f64 = c3 * t396;
+    let t404: f64 = t402 + t403;
+    let t405: f64 = c3 * t397;
+    let t406: f64 = -s3 * t398;
+    let t407: f64 = s3 * t397;
+    let t408: f64 = c3 * t398;
+    let t409: f64 = da2y_dq2 - t307;
+    let t410: f64 = t306 - dw2x;
+    let du2_13_dq2: f64 = dw2x + t410;
+    let du2_23_dq2: f64 = dw2y - t311;
+    let t411: f64 = dw2y + t311;
+    let t412: f64 = 0.425 * t166 + t309 - 0.1197 * du2_13_dq2;
+    let t413: f64 = 0.85 * u2_12 + t409 - 0.1197 * du2_23_dq2;
+    let t414: f64 = -0.425 * t411;
+    let t415: f64 = c3 * t412 + s3 * t413;
+    let t416: f64 = c3 * t413 - s3 * t412;
+    let t417: f64 = t167 + t319 + s3 * t410;
+    let t418: f64 = c3 * t410 - t318 - t109;
+    let t419: f64 = t168 + t417;
+    let t420: f64 = t199 + t415;
+    let t421: f64 = t169 + t416;
+    let dac4z_dq2: f64 = t414 - 0.39225 * t419;
+    let dac4x_dq2: f64 = c4 * t421 - s4 * t420;
+    let dac4y_dq2: f64 = -s4 * t421 - c4 * t420;
+    let t422: f64 = t170 + c4 * t418 - s4 * t417;
+    let t423: f64 = t171 - s4 * t418 - c4 * t417;
+    let t424: f64 = dac4x_dq2 + 0.093 * (t172 + t423);
+    let dac5z_dq2: f64 = -(dac4y_dq2 + 0.093 * (t173 - t422));
+    let t425: f64 = t174 + dac4z_dq2;
+    let dac5x_dq2: f64 = c5 * t424 + s5 * t425;
+    let dac5y_dq2: f64 = c5 * t425 - s5 * t424;
+    let t426: f64 = t176 + c5 * t422;
+    let ddw6z_dq2: f64 = t177 - s5 * t422;
+    let t427: f64 = dac5x_dq2 + 0.09465 * (t178 + ddw6z_dq2);
+    let dac6z_dq2: f64 = dac5y_dq2 + 0.09465 * (t179 - t426);
+    let t428: f64 = t180 + dac5z_dq2;
+    let dac6x_dq2: f64 = c6 * t427 - s6 * t428;
+    let dac6y_dq2: f64 = -s6 * t427 - c6 * t428;
+    let t429: f64 = 0.1879 * dac6x_dq2;
+    let t430: f64 = 0.1879 * dac6y_dq2;
+    let t431: f64 = t184 + 0.017_136_473_145_4 * (t181 + c6 * t426 + s6 * t423);
+    let t432: f64 = t185 + 0.033_822 * (t182 + c6 * t423 - s6 * t426);
+    let dtau6_dq2: f64 = t186 + 0.017_136_473_145_4 * ddw6z_dq2;
+    let t433: f64 = c6 * t429 - s6 * t430;
+    let t434: f64 = 0.21942 * t423;
+    let t435: f64 = t433 + 1.219 * dac5x_dq2;
+    let t436: f64 = 0.1879 * dac6z_dq2 + 1.219 * dac5y_dq2;
+    let t437: f64 = 1.219 * dac5z_dq2 - (s6 * t429 + c6 * t430);
+    let t438: f64 = c6 * t431 - s6 * t432 - 0.017_784_735 * dac6z_dq2 + t188
+        + 0.111_172_755_531 * t426;
+    let t439: f64 = dtau6_dq2 + 0.09465 * t433 + t189 + 0.111_172_755_531 * ddw6z_dq2;
+    let dtau5_dq2: f64 = t190 - t434 - (s6 * t431 + c6 * t432);
+    let t440: f64 = c5 * t435 - s5 * t436;
+    let t441: f64 = t440 + 1.219 * dac4x_dq2;
+    let t442: f64 = 1.219 * dac4y_dq2 - t437;
+    let t443: f64 = s5 * t435 + c5 * t436 + 1.219 * dac4z_dq2;
+    let t444: f64 = c5 * t438 - s5 * t439 + 0.093 * t437 + t191
+        + 0.111_172_755_531 * t422;
+    let t445: f64 = 0.093 * t440 - dtau5_dq2 + t192 + t434;
+    let dtau4_dq2: f64 = t193 + s5 * t438 + c5 * t439;
+    let t446: f64 = s4 * t441 + c4 * t442;
+    let t447: f64 = t200 + t415;
+    let t448: f64 = t414 - 0.25 * t419;
+    let t449: f64 = 2.275 * t447 - t446;
+    let t450: f64 = c4 * t441 - s4 * t442 + 2.275 * (t194 + t416);
+    let t451: f64 = -(s4 * t444 + c4 * t445) - 0.39225 * t443 + t195
+        + 0.049_443_313_556 * t417 - 0.56875 * t448;
+    let t452: f64 = c4 * t444 - s4 * t445 + t196 + 0.004_095 * t418;
+    let dtau3_dq2: f64 = dtau4_dq2 - 0.39225 * t446 + t197 + 0.56875 * t447;
+    let t453: f64 = c3 * t449 - s3 * t450;
+    let t454: f64 = s3 * t449 + c3 * t450;
+    let t455: f64 = 0.28 * t166 + t309;
+    let dtau2_dq2: f64 = dtau3_dq2 + 0.425 * t453 + dw2y_dq2 * t161 - w2y * t198
+        - (dw2y_dq2 * diw2y_dq2 - w2y * iw2y) + 2.350_040_000_000_000_4 * t455;
     let dtau1_dq2: f64 = 0.13585
-        * (c2 * (t409 + 8.393 * (t316 - 0.28 * t320)) + s2 * (t461 + 8.393 * t463)
-            + c2 * (t462 + 8.393 * (0.56 * u2_12 + t417))
-            - s2 * (t412 + 8.393 * (t93 + t317)))
+        * (c2 * (t401 + 8.393 * (t308 - 0.28 * t312)) + s2 * (t453 + 8.393 * t455)
+            + c2 * (t454 + 8.393 * (0.56 * u2_12 + t409))
+            - s2 * (t404 + 8.393 * (t160 + t309)))
         - (c2
-            * (c3 * t459 - s3 * t460 + 0.1197 * t462 - 0.425 * (t451 + 2.275 * t456)
-                + t97 - qd[1] * diw2y_dq2 + 0.226_890_675_91 * t319
-                + 0.658_011_200_000_000_1 * t419)
+            * (c3 * t451 - s3 * t452 + 0.1197 * t454 - 0.425 * (t443 + 2.275 * t448)
+                + t164 - qd[1] * diw2y_dq2 + 0.226_890_675_91 * t311
+                + 0.658_011_200_000_000_1 * t411)
             - s2
-                * (t413 + t414 + 0.1197 * t412 - 0.425 * (t391 + 2.275 * t402) + t96
-                    + 0.226_890_675_91 * t318
-                    - 2.350_040_000_000_000_4 * (a2z - 0.28 * t321))
-            - (c2 * (t415 + t416 - 0.1197 * t409 + t98 + 0.015_107_4 * t319)
+                * (t405 + t406 + 0.1197 * t404 - 0.425 * (t383 + 2.275 * t394) + t163
+                    + 0.226_890_675_91 * t310
+                    - 2.350_040_000_000_000_4 * (a2z - 0.28 * t313))
+            - (c2 * (t407 + t408 - 0.1197 * t401 + t165 + 0.015_107_4 * t311)
                 + s2
-                    * (s3 * t459 + c3 * t460 - 0.1197 * t461 + qd[1] * t132 - t95
-                        + 0.015_107_4 * t418)));
-    let t464: f64 = -t329 - t330;
-    let t465: f64 = t100 + t328;
-    let t466: f64 = -t325 - t326 - t42;
-    let t467: f64 = t101 + t465;
-    let t468: f64 = t133 + t332;
-    let t469: f64 = t102 + t464;
-    let dac4z_dq3: f64 = -0.39225 * t467;
-    let dac4x_dq3: f64 = c4 * t469 - s4 * t468;
-    let dac4y_dq3: f64 = -s4 * t469 - c4 * t468;
-    let t470: f64 = t103 + c4 * t466 - s4 * t465;
-    let t471: f64 = t104 - s4 * t466 - c4 * t465;
-    let t472: f64 = dac4x_dq3 + 0.093 * (t105 + t471);
-    let dac5z_dq3: f64 = -(dac4y_dq3 + 0.093 * (t106 - t470));
-    let t473: f64 = t107 + dac4z_dq3;
-    let dac5x_dq3: f64 = c5 * t472 + s5 * t473;
-    let dac5y_dq3: f64 = c5 * t473 - s5 * t472;
-    let t474: f64 = t108 + c5 * t470;
-    let ddw6z_dq3: f64 = t109 - s5 * t470;
-    let t475: f64 = dac5x_dq3 + 0.09465 * (t110 + ddw6z_dq3);
-    let dac6z_dq3: f64 = dac5y_dq3 + 0.09465 * (t111 - t474);
-    let t476: f64 = t112 + dac5z_dq3;
-    let dac6x_dq3: f64 = c6 * t475 - s6 * t476;
-    let dac6y_dq3: f64 = -s6 * t475 - c6 * t476;
-    let t477: f64 = 0.1879 * dac6x_dq3;
-    let t478: f64 = 0.1879 * dac6y_dq3;
-    let t479: f64 = t118 + 0.017_136_473_145_4 * (t115 + c6 * t474 + s6 * t471);
-    let t480: f64 = t119 + 0.033_822 * (t116 + c6 * t471 - s6 * t474);
-    let dtau6_dq3: f64 = t120 + 0.017_136_473_145_4 * ddw6z_dq3;
-    let t481: f64 = c6 * t477 - s6 * t478;
-    let t482: f64 = 0.21942 * t471;
-    let t483: f64 = t481 + 1.219 * dac5x_dq3;
-    let t484: f64 = 0.1879 * dac6z_dq3 + 1.219 * dac5y_dq3;
-    let t485: f64 = 1.219 * dac5z_dq3 - (s6 * t477 + c6 * t478);
-    let t486: f64 = c6 * t479 - s6 * t480 - 0.017_784_735 * dac6z_dq3 + t122
-        + 0.111_172_755_531 * t474;
-    let t487: f64 = dtau6_dq3 + 0.09465 * t481 + t123 + 0.111_172_755_531 * ddw6z_dq3;
-    let dtau5_dq3: f64 = t124 - t482 - (s6 * t479 + c6 * t480);
-    let t488: f64 = c5 * t483 - s5 * t484;
-    let t489: f64 = t488 + 1.219 * dac4x_dq3;
-    let t490: f64 = 1.219 * dac4y_dq3 - t485;
-    let t491: f64 = s5 * t483 + c5 * t484 - 0.478_152_75 * t467;
-    let t492: f64 = c5 * t486 - s5 * t487 + 0.093 * t485 + t125
-        + 0.111_172_755_531 * t470;
-    let t493: f64 = 0.093 * t488 - dtau5_dq3 + t126 + t482;
-    let dtau4_dq3: f64 = t127 + s5 * t486 + c5 * t487;
-    let t494: f64 = s4 * t489 + c4 * t490;
-    let t495: f64 = t134 + t332;
-    let t496: f64 = 2.275 * t495 - t494;
-    let t497: f64 = c4 * t489 - s4 * t490 + 2.275 * (t128 + t464);
-    let t498: f64 = -(s4 * t492 + c4 * t493) - 0.39225 * t491 + t129
-        + 0.049_443_313_556 * t465 + 0.142_187_5 * t467;
-    let t499: f64 = c4 * t492 - s4 * t493 + t130 + 0.004_095 * t466;
-    let dtau3_dq3: f64 = dtau4_dq3 - 0.39225 * t494 + t131 + 0.56875 * t495;
-    let t500: f64 = c3 * t496 - t410 - (t411 + s3 * t497);
-    let t501: f64 = t407 + s3 * t496 + t408 + c3 * t497;
-    let dtau2_dq3: f64 = dtau3_dq3 + 0.425 * t500;
-    let dtau1_dq3: f64 = 0.13585 * (s2 * t500 + c2 * t501)
+                    * (s3 * t451 + c3 * t452 - 0.1197 * t453 + qd[1] * t198 - t162
+                        + 0.015_107_4 * t410)));
+    let t456: f64 = -t321 - t322;
+    let t457: f64 = t167 + t320;
+    let t458: f64 = -t317 - t318 - t109;
+    let t459: f64 = t168 + t457;
+    let t460: f64 = t199 + t324;
+    let t461: f64 = t169 + t456;
+    let dac4z_dq3: f64 = -0.39225 * t459;
+    let dac4x_dq3: f64 = c4 * t461 - s4 * t460;
+    let dac4y_dq3: f64 = -s4 * t461 - c4 * t460;
+    let t462: f64 = t170 + c4 * t458 - s4 * t457;
+    let t463: f64 = t171 - s4 * t458 - c4 * t457;
+    let t464: f64 = dac4x_dq3 + 0.093 * (t172 + t463);
+    let dac5z_dq3: f64 = -(dac4y_dq3 + 0.093 * (t173 - t462));
+    let t465: f64 = t174 + dac4z_dq3;
+    let dac5x_dq3: f64 = c5 * t464 + s5 * t465;
+    let dac5y_dq3: f64 = c5 * t465 - s5 * t464;
+    let t466: f64 = t176 + c5 * t462;
+    let ddw6z_dq3: f64 = t177 - s5 * t462;
+    let t467: f64 = dac5x_dq3 + 0.09465 * (t178 + ddw6z_dq3);
+    let dac6z_dq3: f64 = dac5y_dq3 + 0.09465 * (t179 - t466);
+    let t468: f64 = t180 + dac5z_dq3;
+    let dac6x_dq3: f64 = c6 * t467 - s6 * t468;
+    let dac6y_dq3: f64 = -s6 * t467 - c6 * t468;
+    let t469: f64 = 0.1879 * dac6x_dq3;
+    let t470: f64 = 0.1879 * dac6y_dq3;
+    let t471: f64 = t184 + 0.017_136_473_145_4 * (t181 + c6 * t466 + s6 * t463);
+    let t472: f64 = t185 + 0.033_822 * (t182 + c6 * t463 - s6 * t466);
+    let dtau6_dq3: f64 = t186 + 0.017_136_473_145_4 * ddw6z_dq3;
+    let t473: f64 = c6 * t469 - s6 * t470;
+    let t474: f64 = 0.21942 * t463;
+    let t475: f64 = t473 + 1.219 * dac5x_dq3;
+    let t476: f64 = 0.1879 * dac6z_dq3 + 1.219 * dac5y_dq3;
+    let t477: f64 = 1.219 * dac5z_dq3 - (s6 * t469 + c6 * t470);
+    let t478: f64 = c6 * t471 - s6 * t472 - 0.017_784_735 * dac6z_dq3 + t188
+        + 0.111_172_755_531 * t466;
+    let t479: f64 = dtau6_dq3 + 0.09465 * t473 + t189 + 0.111_172_755_531 * ddw6z_dq3;
+    let dtau5_dq3: f64 = t190 - t474 - (s6 * t471 + c6 * t472);
+    let t480: f64 = c5 * t475 - s5 * t476;
+    let t481: f64 = t480 + 1.219 * dac4x_dq3;
+    let t482: f64 = 1.219 * dac4y_dq3 - t477;
+    let t483: f64 = s5 * t475 + c5 * t476 - 0.478_152_75 * t459;
+    let t484: f64 = c5 * t478 - s5 * t479 + 0.093 * t477 + t191
+        + 0.111_172_755_531 * t462;
+    let t485: f64 = 0.093 * t480 - dtau5_dq3 + t192 + t474;
+    let dtau4_dq3: f64 = t193 + s5 * t478 + c5 * t479;
+    let t486: f64 = s4 * t481 + c4 * t482;
+    let t487: f64 = t200 + t324;
+    let t488: f64 = 2.275 * t487 - t486;
+    let t489: f64 = c4 * t481 - s4 * t482 + 2.275 * (t194 + t456);
+    let t490: f64 = -(s4 * t484 + c4 * t485) - 0.39225 * t483 + t195
+        + 0.049_443_313_556 * t457 + 0.142_187_5 * t459;
+    let t491: f64 = c4 * t484 - s4 * t485 + t196 + 0.004_095 * t458;
+    let dtau3_dq3: f64 = dtau4_dq3 - 0.39225 * t486 + t197 + 0.56875 * t487;
+    let t492: f64 = c3 * t488 - t402 - (t403 + s3 * t489);
+    let t493: f64 = t399 + s3 * t488 + t400 + c3 * t489;
+    let dtau2_dq3: f64 = dtau3_dq3 + 0.425 * t492;
+    let dtau1_dq3: f64 = 0.13585 * (s2 * t492 + c2 * t493)
         - (c2
-            * (c3 * t498 - t415 - (t416 + s3 * t499) + 0.1197 * t501
-                - 0.425 * (t491 - 0.56875 * t467))
-            - s2 * (t413 + s3 * t498 + t414 + c3 * t499 - 0.1197 * t500));
-    let dac4y_dq4: f64 = t343 - t342;
-    let t502: f64 = qd[3] * dw4y_dq4 + t341;
-    let t503: f64 = t340 - t339 - t52;
-    let t504: f64 = ac4y + 0.093 * (t55 + t503);
-    let dac5z_dq4: f64 = -(dac4y_dq4 + 0.093 * (w4z * dw4y_dq4 - t502));
-    let dac5x_dq4: f64 = c5 * t504 - s5 * t135;
-    let dac5y_dq4: f64 = -c5 * t135 - s5 * t504;
-    let t505: f64 = qd[4] * dw5y_dq4 + c5 * t502;
-    let ddw6z_dq4: f64 = -qd[4] * dw5x_dq4 - s5 * t502;
-    let t506: f64 = dac5x_dq4 + 0.09465 * (w5z * dw5x_dq4 - w5x * dw4y_dq4 + ddw6z_dq4);
-    let dac6z_dq4: f64 = dac5y_dq4 + 0.09465 * (w5z * dw5y_dq4 - w5y * dw4y_dq4 - t505);
-    let t507: f64 = dac5z_dq4 - 0.09465 * (2.0 * w5x * dw5x_dq4 + 2.0 * w5y * dw5y_dq4);
-    let dac6x_dq4: f64 = c6 * t506 - s6 * t507;
-    let dac6y_dq4: f64 = -s6 * t506 - c6 * t507;
-    let t508: f64 = 0.1879 * dac6x_dq4;
-    let t509: f64 = 0.1879 * dac6y_dq4;
-    let t510: f64 = iw6z * dw6y_dq4 - w6y * t138 - (iw6y * dw5y_dq4 + w6z * diw6y_dq4)
-        + 0.017_136_473_145_4 * (qd[5] * dw6y_dq4 + c6 * t505 + s6 * t503);
-    let t511: f64 = iw6x * dw5y_dq4 + w6z * diw6x_dq4 - (iw6z * dw6x_dq4 - w6x * t138)
-        + 0.033_822 * (c6 * t503 - s6 * t505 - qd[5] * dw6x_dq4);
+            * (c3 * t490 - t407 - (t408 + s3 * t491) + 0.1197 * t493
+                - 0.425 * (t483 - 0.56875 * t459))
+            - s2 * (t405 + s3 * t490 + t406 + c3 * t491 - 0.1197 * t492));
+    let dac4y_dq4: f64 = t335 - t334;
+    let t494: f64 = qd[3] * dw4y_dq4 + t333;
+    let t495: f64 = t332 - t331 - t119;
+    let t496: f64 = ac4y + 0.093 * (t122 + t495);
+    let dac5z_dq4: f64 = -(dac4y_dq4 + 0.093 * (w4z * dw4y_dq4 - t494));
+    let dac5x_dq4: f64 = c5 * t496 - s5 * t201;
+    let dac5y_dq4: f64 = -c5 * t201 - s5 * t496;
+    let t497: f64 = c5 * t494 - qd[4] * t202;
+    let ddw6z_dq4: f64 = -qd[4] * dw5x_dq4 - s5 * t494;
+    let t498: f64 = dac5x_dq4 + 0.09465 * (w5z * dw5x_dq4 - w5x * dw4y_dq4 + ddw6z_dq4);
+    let dac6z_dq4: f64 = dac5y_dq4 + 0.09465 * (-w5z * t202 - w5y * dw4y_dq4 - t497);
+    let t499: f64 = dac5z_dq4 - 0.09465 * (2.0 * w5x * dw5x_dq4 - 2.0 * w5y * t202);
+    let dac6x_dq4: f64 = c6 * t498 - s6 * t499;
+    let dac6y_dq4: f64 = -s6 * t498 - c6 * t499;
+    let t500: f64 = 0.1879 * dac6x_dq4;
+    let t501: f64 = 0.1879 * dac6y_dq4;
+    let t502: f64 = iw6z * dw6y_dq4 - w6y * t203 - (w6z * diw6y_dq4 - iw6y * t202)
+        + 0.017_136_473_145_4 * (qd[5] * dw6y_dq4 + c6 * t497 + s6 * t495);
+    let t503: f64 = w6z * diw6x_dq4 - iw6x * t202 - (iw6z * dw6x_dq4 - w6x * t203)
+        + 0.033_822 * (c6 * t495 - s6 * t497 - qd[5] * dw6x_dq4);
     let dtau6_dq4: f64 = iw6y * dw6x_dq4 + w6x * diw6y_dq4
         - (iw6x * dw6y_dq4 + w6y * diw6x_dq4) + 0.017_136_473_145_4 * ddw6z_dq4;
-    let t512: f64 = c6 * t508 - s6 * t509;
-    let t513: f64 = 0.21942 * t503;
-    let t514: f64 = t512 + 1.219 * dac5x_dq4;
-    let t515: f64 = 0.1879 * dac6z_dq4 + 1.219 * dac5y_dq4;
-    let t516: f64 = 1.219 * dac5z_dq4 - (s6 * t508 + c6 * t509);
-    let t517: f64 = c6 * t510 - s6 * t511 - 0.017_784_735 * dac6z_dq4 + iw5z * dw5y_dq4
-        - w5y * diw4y_dq4 + (iw5y * dw4y_dq4 + w5z * t139) + 0.111_172_755_531 * t505;
-    let t518: f64 = dtau6_dq4 + 0.09465 * t512 + w5z * diw5x_dq4 - iw5x * dw4y_dq4
+    let t504: f64 = c6 * t500 - s6 * t501;
+    let t505: f64 = 0.21942 * t495;
+    let t506: f64 = t504 + 1.219 * dac5x_dq4;
+    let t507: f64 = 0.1879 * dac6z_dq4 + 1.219 * dac5y_dq4;
+    let t508: f64 = 1.219 * dac5z_dq4 - (s6 * t500 + c6 * t501);
+    let t509: f64 = c6 * t502 - s6 * t503 - 0.017_784_735 * dac6z_dq4 - iw5z * t202
+        - w5y * diw4y_dq4 + (iw5y * dw4y_dq4 + w5z * t204) + 0.111_172_755_531 * t497;
+    let t510: f64 = dtau6_dq4 + 0.09465 * t504 + w5z * diw5x_dq4 - iw5x * dw4y_dq4
         - (iw5z * dw5x_dq4 - w5x * diw4y_dq4) + 0.111_172_755_531 * ddw6z_dq4;
-    let dtau5_dq4: f64 = iw5y * dw5x_dq4 - w5x * t139
-        - (iw5x * dw5y_dq4 + w5y * diw5x_dq4) - t513 - (s6 * t510 + c6 * t511);
-    let t519: f64 = c5 * t514 - s5 * t515;
-    let t520: f64 = s5 * t514 + c5 * t515;
-    let t521: f64 = t388 + t519;
-    let t522: f64 = 1.219 * dac4y_dq4 - t516;
-    let t523: f64 = c5 * t517 - s5 * t518 + 0.093 * t516 + iw4z * dw4y_dq4
-        - w4z * diw4y_dq4 + 0.111_172_755_531 * t502;
-    let t524: f64 = 0.093 * t519 - dtau5_dq4 + w4z * diw4x_dq4 - t83 + t513;
+    let dtau5_dq4: f64 = iw5y * dw5x_dq4 - w5x * t204 - (w5y * diw5x_dq4 - iw5x * t202)
+        - t505 - (s6 * t502 + c6 * t503);
+    let t511: f64 = c5 * t506 - s5 * t507;
+    let t512: f64 = s5 * t506 + c5 * t507;
+    let t513: f64 = t380 + t511;
+    let t514: f64 = 1.219 * dac4y_dq4 - t508;
+    let t515: f64 = c5 * t509 - s5 * t510 + 0.093 * t508 + iw4z * dw4y_dq4
+        - w4z * diw4y_dq4 + 0.111_172_755_531 * t494;
+    let t516: f64 = 0.093 * t511 - dtau5_dq4 + w4z * diw4x_dq4 - t150 + t505;
     let dtau4_dq4: f64 = w4y * iw4y + w4x * diw4y_dq4
-        - (iw4x * dw4y_dq4 + w4y * diw4x_dq4) + s5 * t517 + c5 * t518;
-    let t525: f64 = c4 * t521 - t396 - (t397 + s4 * t522);
-    let t526: f64 = t394 + s4 * t521 + t395 + c4 * t522;
-    let t527: f64 = c4 * t523 - t400 - (t401 + s4 * t524);
-    let t528: f64 = -(t398 + s4 * t523 + t399 + c4 * t524) - 0.39225 * t520;
-    let dtau3_dq4: f64 = dtau4_dq4 - 0.39225 * t526;
-    let t529: f64 = -c3 * t526 - s3 * t525;
-    let t530: f64 = c3 * t525 - s3 * t526;
-    let dtau2_dq4: f64 = dtau3_dq4 + 0.425 * t529;
-    let dtau1_dq4: f64 = 0.13585 * (s2 * t529 + c2 * t530)
-        - (c2 * (c3 * t528 - s3 * t527 + 0.1197 * t530 - 0.425 * t520)
-            - s2 * (s3 * t528 + c3 * t527 - 0.1197 * t529));
-    let dac5y_dq5: f64 = -t351 - t352;
-    let t531: f64 = qd[4] * dw5y_dq5 + t350;
-    let ddw6z_dq5: f64 = -t348 - t349 - t61;
-    let t532: f64 = ac5y + 0.09465 * (t64 + ddw6z_dq5);
-    let dac6z_dq5: f64 = dac5y_dq5 + 0.09465 * (w5z * dw5y_dq5 - t531);
-    let dac6x_dq5: f64 = s6 * t140 + c6 * t532;
-    let dac6y_dq5: f64 = c6 * t140 - s6 * t532;
-    let t533: f64 = 0.1879 * dac6x_dq5;
-    let t534: f64 = 0.1879 * dac6y_dq5;
-    let t535: f64 = iw6z * dw6y_dq5 + w6y * diw6z_dq5 - (iw6y * dw5y_dq5 - w6z * t141)
-        + 0.017_136_473_145_4 * (qd[5] * dw6y_dq5 + c6 * t531);
-    let t536: f64 = iw6x * dw5y_dq5 + w6z * diw6x_dq5
+        - (iw4x * dw4y_dq4 + w4y * diw4x_dq4) + s5 * t509 + c5 * t510;
+    let t517: f64 = c4 * t513 - t388 - (t389 + s4 * t514);
+    let t518: f64 = t386 + s4 * t513 + t387 + c4 * t514;
+    let t519: f64 = c4 * t515 - t392 - (t393 + s4 * t516);
+    let t520: f64 = -(t390 + s4 * t515 + t391 + c4 * t516) - 0.39225 * t512;
+    let dtau3_dq4: f64 = dtau4_dq4 - 0.39225 * t518;
+    let t521: f64 = -c3 * t518 - s3 * t517;
+    let t522: f64 = c3 * t517 - s3 * t518;
+    let dtau2_dq4: f64 = dtau3_dq4 + 0.425 * t521;
+    let dtau1_dq4: f64 = 0.13585 * (s2 * t521 + c2 * t522)
+        - (c2 * (c3 * t520 - s3 * t519 + 0.1197 * t522 - 0.425 * t512)
+            - s2 * (s3 * t520 + c3 * t519 - 0.1197 * t521));
+    let dac5y_dq5: f64 = -t343 - t344;
+    let t523: f64 = qd[4] * dw5y_dq5 + t342;
+    let ddw6z_dq5: f64 = -t340 - t341 - t128;
+    let t524: f64 = ac5y + 0.09465 * (t131 + ddw6z_dq5);
+    let dac6z_dq5: f64 = dac5y_dq5 + 0.09465 * (w5z * dw5y_dq5 - t523);
+    let dac6x_dq5: f64 = s6 * t205 + c6 * t524;
+    let dac6y_dq5: f64 = c6 * t205 - s6 * t524;
+    let t525: f64 = 0.1879 * dac6x_dq5;
+    let t526: f64 = 0.1879 * dac6y_dq5;
+    let t527: f64 = w6y * diw6z_dq5 - iw6z * t206 - (iw6y * dw5y_dq5 - w6z * t207)
+        + 0.017_136_473_145_4 * (c6 * t523 - qd[5] * t206);
+    let t528: f64 = iw6x * dw5y_dq5 + w6z * diw6x_dq5
         - (iw6z * dw6x_dq5 + w6x * diw6z_dq5)
-        + 0.033_822 * (-qd[5] * dw6x_dq5 - s6 * t531);
-    let dtau6_dq5: f64 = iw6y * dw6x_dq5 - w6x * t141
-        - (iw6x * dw6y_dq5 + w6y * diw6x_dq5) + 0.017_136_473_145_4 * ddw6z_dq5;
-    let t537: f64 = c6 * t533 - s6 * t534;
-    let t538: f64 = s6 * t533 + c6 * t534;
-    let t539: f64 = t375 + t537;
-    let t540: f64 = 0.1879 * dac6z_dq5 + 1.219 * dac5y_dq5;
-    let t541: f64 = c6 * t535 - s6 * t536 - 0.017_784_735 * dac6z_dq5 + iw5z * dw5y_dq5
-        - w5z * diw5y_dq5 + 0.111_172_755_531 * t531;
-    let t542: f64 = dtau6_dq5 + 0.09465 * t537 + t78 - t77
+        + 0.033_822 * (-qd[5] * dw6x_dq5 - s6 * t523);
+    let dtau6_dq5: f64 = iw6y * dw6x_dq5 - w6x * t207 - (w6y * diw6x_dq5 - iw6x * t206)
+        + 0.017_136_473_145_4 * ddw6z_dq5;
+    let t529: f64 = c6 * t525 - s6 * t526;
+    let t530: f64 = s6 * t525 + c6 * t526;
+    let t531: f64 = t367 + t529;
+    let t532: f64 = 0.1879 * dac6z_dq5 + 1.219 * dac5y_dq5;
+    let t533: f64 = c6 * t527 - s6 * t528 - 0.017_784_735 * dac6z_dq5 + iw5z * dw5y_dq5
+        - w5z * diw5y_dq5 + 0.111_172_755_531 * t523;
+    let t534: f64 = dtau6_dq5 + 0.09465 * t529 + t145 - t144
         + 0.111_172_755_531 * ddw6z_dq5;
-    let dtau5_dq5: f64 = t142 + w5x * diw5y_dq5 - (t142 + iw5x * dw5y_dq5)
-        - (s6 * t535 + c6 * t536);
-    let t543: f64 = c5 * t539 - t384 - (t385 + s5 * t540);
-    let t544: f64 = t381 + s5 * t539 + t382 + c5 * t540;
-    let dtau4_dq5: f64 = t386 + s5 * t541 + t387 + c5 * t542;
-    let t545: f64 = c5 * t541 - s5 * t379 - (c5 * t380 + s5 * t542) - 0.093 * t538;
-    let t546: f64 = 0.093 * t543 - dtau5_dq5;
-    let t547: f64 = c4 * t543 - s4 * t538;
-    let t548: f64 = s4 * t543 + c4 * t538;
-    let t549: f64 = c4 * t545 - s4 * t546;
-    let t550: f64 = -(s4 * t545 + c4 * t546) - 0.39225 * t544;
-    let dtau3_dq5: f64 = dtau4_dq5 - 0.39225 * t548;
-    let t551: f64 = -c3 * t548 - s3 * t547;
-    let t552: f64 = c3 * t547 - s3 * t548;
-    let dtau2_dq5: f64 = dtau3_dq5 + 0.425 * t551;
-    let dtau1_dq5: f64 = 0.13585 * (s2 * t551 + c2 * t552)
-        - (c2 * (c3 * t550 - s3 * t549 + 0.1197 * t552 - 0.425 * t544)
-            - s2 * (s3 * t550 + c3 * t549 - 0.1197 * t551));
-    let dac6y_dq6: f64 = t362 - t361;
-    let t553: f64 = 0.1879 * dac6y_dq6;
-    let t554: f64 = iw6z * dw6y_dq6 - w6z * diw6y_dq6
-        + 0.017_136_473_145_4 * (qd[5] * dw6y_dq6 + t360);
-    let t555: f64 = w6z * diw6x_dq6 - t72 + 0.033_822 * (t359 - t358 - t70);
-    let t556: f64 = t370 - t369 - (t370 + s6 * t553);
-    let t557: f64 = t367 + c6 * t553;
-    let t558: f64 = c6 * t554 - t373 - (t374 + s6 * t555);
-    let t559: f64 = t371 + s6 * t554 + t372 + c6 * t555;
-    let t560: f64 = dtau6_dq6 + 0.09465 * t556;
-    let t561: f64 = c5 * t556;
-    let t562: f64 = s5 * t556;
-    let dtau4_dq6: f64 = s5 * t558 + c5 * t560;
-    let t563: f64 = c5 * t558 - s5 * t560 - 0.093 * t557;
-    let t564: f64 = t559 + 0.093 * t561;
-    let t565: f64 = c4 * t561 - s4 * t557;
-    let t566: f64 = s4 * t561 + c4 * t557;
-    let t567: f64 = c4 * t563 - s4 * t564;
-    let t568: f64 = -(s4 * t563 + c4 * t564) - 0.39225 * t562;
-    let dtau3_dq6: f64 = dtau4_dq6 - 0.39225 * t566;
-    let t569: f64 = -c3 * t566 - s3 * t565;
-    let t570: f64 = c3 * t565 - s3 * t566;
-    let dtau2_dq6: f64 = dtau3_dq6 + 0.425 * t569;
-    let dtau1_dq6: f64 = 0.13585 * (s2 * t569 + c2 * t570)
-        - (c2 * (c3 * t568 - s3 * t567 + 0.1197 * t570 - 0.425 * t562)
-            - s2 * (s3 * t568 + c3 * t567 - 0.1197 * t569));
-    let t571: f64 = l21 * dtau1_dq2 - dtau2_dq2;
-    let t572: f64 = l31 * dtau1_dq2 - dtau3_dq2 - l32 * t571;
-    let t573: f64 = l41 * dtau1_dq2 - dtau4_dq2 - l42 * t571 - l43 * t572;
-    let t574: f64 = l51 * dtau1_dq2 - dtau5_dq2 - l52 * t571 - l53 * t572 - l54 * t573;
+    let dtau5_dq5: f64 = t208 + w5x * diw5y_dq5 - (t208 + iw5x * dw5y_dq5)
+        - (s6 * t527 + c6 * t528);
+    let t535: f64 = c5 * t531 - t376 - (t377 + s5 * t532);
+    let t536: f64 = t373 + s5 * t531 + t374 + c5 * t532;
+    let dtau4_dq5: f64 = t378 + s5 * t533 + t379 + c5 * t534;
+    let t537: f64 = c5 * t533 - s5 * t371 - (c5 * t372 + s5 * t534) - 0.093 * t530;
+    let t538: f64 = 0.093 * t535 - dtau5_dq5;
+    let t539: f64 = c4 * t535 - s4 * t530;
+    let t540: f64 = s4 * t535 + c4 * t530;
+    let t541: f64 = c4 * t537 - s4 * t538;
+    let t542: f64 = -(s4 * t537 + c4 * t538) - 0.39225 * t536;
+    let dtau3_dq5: f64 = dtau4_dq5 - 0.39225 * t540;
+    let t543: f64 = -c3 * t540 - s3 * t539;
+    let t544: f64 = c3 * t539 - s3 * t540;
+    let dtau2_dq5: f64 = dtau3_dq5 + 0.425 * t543;
+    let dtau1_dq5: f64 = 0.13585 * (s2 * t543 + c2 * t544)
+        - (c2 * (c3 * t542 - s3 * t541 + 0.1197 * t544 - 0.425 * t536)
+            - s2 * (s3 * t542 + c3 * t541 - 0.1197 * t543));
+    let dac6y_dq6: f64 = t354 - t353;
+    let t545: f64 = 0.1879 * dac6y_dq6;
+    let t546: f64 = iw6z * dw6y_dq6 - w6z * diw6y_dq6
+        + 0.017_136_473_145_4 * (qd[5] * dw6y_dq6 + t352);
+    let t547: f64 = w6z * diw6x_dq6 - t139 + 0.033_822 * (t351 - t350 - t137);
+    let t548: f64 = t362 - t361 - (t362 + s6 * t545);
+    let t549: f64 = t359 + c6 * t545;
+    let t550: f64 = c6 * t546 - t365 - (t366 + s6 * t547);
+    let t551: f64 = t363 + s6 * t546 + t364 + c6 * t547;
+    let t552: f64 = dtau6_dq6 + 0.09465 * t548;
+    let t553: f64 = c5 * t548;
+    let t554: f64 = s5 * t548;
+    let dtau4_dq6: f64 = s5 * t550 + c5 * t552;
+    let t555: f64 = c5 * t550 - s5 * t552 - 0.093 * t549;
+    let t556: f64 = t551 + 0.093 * t553;
+    let t557: f64 = c4 * t553 - s4 * t549;
+    let t558: f64 = s4 * t553 + c4 * t549;
+    let t559: f64 = c4 * t555 - s4 * t556;
+    let t560: f64 = -(s4 * t555 + c4 * t556) - 0.39225 * t554;
+    let dtau3_dq6: f64 = dtau4_dq6 - 0.39225 * t558;
+    let t561: f64 = -c3 * t558 - s3 * t557;
+    let t562: f64 = c3 * t557 - s3 * t558;
+    let dtau2_dq6: f64 = dtau3_dq6 + 0.425 * t561;
+    let dtau1_dq6: f64 = 0.13585 * (s2 * t561 + c2 * t562)
+        - (c2 * (c3 * t560 - s3 * t559 + 0.1197 * t562 - 0.425 * t554)
+            - s2 * (s3 * t560 + c3 * t559 - 0.1197 * t561));
+    let t563: f64 = l21 * dtau1_dq2 - dtau2_dq2;
+    let t564: f64 = l31 * dtau1_dq2 - dtau3_dq2 - l32 * t563;
+    let t565: f64 = l41 * dtau1_dq2 - dtau4_dq2 - l42 * t563 - l43 * t564;
+    let t566: f64 = l51 * dtau1_dq2 - dtau5_dq2 - l52 * t563 - l53 * t564 - l54 * t565;
     let dqdd6_dq2: f64 = dqdd6_dtau6
-        * (l61 * dtau1_dq2 - dtau6_dq2 - l62 * t571 - l63 * t572 - l64 * t573
-            - l65 * t574);
-    let dqdd5_dq2: f64 = inv_d5 * t574 - l65 * dqdd6_dq2;
-    let dqdd4_dq2: f64 = inv_d4 * t573 - l54 * dqdd5_dq2 - l64 * dqdd6_dq2;
-    let dqdd3_dq2: f64 = inv_d3 * t572 - l43 * dqdd4_dq2 - l53 * dqdd5_dq2
+        * (l61 * dtau1_dq2 - dtau6_dq2 - l62 * t563 - l63 * t564 - l64 * t565
+            - l65 * t566);
+    let dqdd5_dq2: f64 = inv_d5 * t566 - l65 * dqdd6_dq2;
+    let dqdd4_dq2: f64 = inv_d4 * t565 - l54 * dqdd5_dq2 - l64 * dqdd6_dq2;
+    let dqdd3_dq2: f64 = inv_d3 * t564 - l43 * dqdd4_dq2 - l53 * dqdd5_dq2
         - l63 * dqdd6_dq2;
-    let dqdd2_dq2: f64 = inv_d2 * t571 - l32 * dqdd3_dq2 - l42 * dqdd4_dq2
+    let dqdd2_dq2: f64 = inv_d2 * t563 - l32 * dqdd3_dq2 - l42 * dqdd4_dq2
         - l52 * dqdd5_dq2 - l62 * dqdd6_dq2;
     let dqdd1_dq2: f64 = -inv_d1 * dtau1_dq2 - l21 * dqdd2_dq2 - l31 * dqdd3_dq2
         - l41 * dqdd4_dq2 - l51 * dqdd5_dq2 - l61 * dqdd6_dq2;
-    let t575: f64 = l21 * dtau1_dq3 - dtau2_dq3;
-    let t576: f64 = l31 * dtau1_dq3 - dtau3_dq3 - l32 * t575;
-    let t577: f64 = l41 * dtau1_dq3 - dtau4_dq3 - l42 * t575 - l43 * t576;
-    let t578: f64 = l51 * dtau1_dq3 - dtau5_dq3 - l52 * t575 - l53 * t576 - l54 * t577;
+    let t567: f64 = l21 * dtau1_dq3 - dtau2_dq3;
+    let t568: f64 = l31 * dtau1_dq3 - dtau3_dq3 - l32 * t567;
+    let t569: f64 = l41 * dtau1_dq3 - dtau4_dq3 - l42 * t567 - l43 * t568;
+    let t570: f64 = l51 * dtau1_dq3 - dtau5_dq3 - l52 * t567 - l53 * t568 - l54 * t569;
     let dqdd6_dq3: f64 = dqdd6_dtau6
-        * (l61 * dtau1_dq3 - dtau6_dq3 - l62 * t575 - l63 * t576 - l64 * t577
-            - l65 * t578);
-    let dqdd5_dq3: f64 = inv_d5 * t578 - l65 * dqdd6_dq3;
-    let dqdd4_dq3: f64 = inv_d4 * t577 - l54 * dqdd5_dq3 - l64 * dqdd6_dq3;
-    let dqdd3_dq3: f64 = inv_d3 * t576 - l43 * dqdd4_dq3 - l53 * dqdd5_dq3
+        * (l61 * dtau1_dq3 - dtau6_dq3 - l62 * t567 - l63 * t568 - l64 * t569
+            - l65 * t570);
+    let dqdd5_dq3: f64 = inv_d5 * t570 - l65 * dqdd6_dq3;
+    let dqdd4_dq3: f64 = inv_d4 * t569 - l54 * dqdd5_dq3 - l64 * dqdd6_dq3;
+    let dqdd3_dq3: f64 = inv_d3 * t568 - l43 * dqdd4_dq3 - l53 * dqdd5_dq3
         - l63 * dqdd6_dq3;
-    let dqdd2_dq3: f64 = inv_d2 * t575 - l32 * dqdd3_dq3 - l42 * dqdd4_dq3
+    let dqdd2_dq3: f64 = inv_d2 * t567 - l32 * dqdd3_dq3 - l42 * dqdd4_dq3
         - l52 * dqdd5_dq3 - l62 * dqdd6_dq3;
     let dqdd1_dq3: f64 = -inv_d1 * dtau1_dq3 - l21 * dqdd2_dq3 - l31 * dqdd3_dq3
         - l41 * dqdd4_dq3 - l51 * dqdd5_dq3 - l61 * dqdd6_dq3;
-    let t579: f64 = l21 * dtau1_dq4 - dtau2_dq4;
-    let t580: f64 = l31 * dtau1_dq4 - dtau3_dq4 - l32 * t579;
-    let t581: f64 = l41 * dtau1_dq4 - dtau4_dq4 - l42 * t579 - l43 * t580;
-    let t582: f64 = l51 * dtau1_dq4 - dtau5_dq4 - l52 * t579 - l53 * t580 - l54 * t581;
+    let t571: f64 = l21 * dtau1_dq4 - dtau2_dq4;
+    let t572: f64 = l31 * dtau1_dq4 - dtau3_dq4 - l32 * t571;
+    let t573: f64 = l41 * dtau1_dq4 - dtau4_dq4 - l42 * t571 - l43 * t572;
+    let t574: f64 = l51 * dtau1_dq4 - dtau5_dq4 - l52 * t571 - l53 * t572 - l54 * t573;
     let dqdd6_dq4: f64 = dqdd6_dtau6
-        * (l61 * dtau1_dq4 - dtau6_dq4 - l62 * t579 - l63 * t580 - l64 * t581
-            - l65 * t582);
-    let dqdd5_dq4: f64 = inv_d5 * t582 - l65 * dqdd6_dq4;
-    let dqdd4_dq4: f64 = inv_d4 * t581 - l54 * dqdd5_dq4 - l64 * dqdd6_dq4;
-    let dqdd3_dq4: f64 = inv_d3 * t580 - l43 * dqdd4_dq4 - l53 * dqdd5_dq4
+        * (l61 * dtau1_dq4 - dtau6_dq4 - l62 * t571 - l63 * t572 - l64 * t573
+            - l65 * t574);
+    let dqdd5_dq4: f64 = inv_d5 * t574 - l65 * dqdd6_dq4;
+    let dqdd4_dq4: f64 = inv_d4 * t573 - l54 * dqdd5_dq4 - l64 * dqdd6_dq4;
+    let dqdd3_dq4: f64 = inv_d3 * t572 - l43 * dqdd4_dq4 - l53 * dqdd5_dq4
         - l63 * dqdd6_dq4;
-    let dqdd2_dq4: f64 = inv_d2 * t579 - l32 * dqdd3_dq4 - l42 * dqdd4_dq4
+    let dqdd2_dq4: f64 = inv_d2 * t571 - l32 * dqdd3_dq4 - l42 * dqdd4_dq4
         - l52 * dqdd5_dq4 - l62 * dqdd6_dq4;
     let dqdd1_dq4: f64 = -inv_d1 * dtau1_dq4 - l21 * dqdd2_dq4 - l31 * dqdd3_dq4
         - l41 * dqdd4_dq4 - l51 * dqdd5_dq4 - l61 * dqdd6_dq4;
-    let t583: f64 = l21 * dtau1_dq5 - dtau2_dq5;
-    let t584: f64 = l31 * dtau1_dq5 - dtau3_dq5 - l32 * t583;
-    let t585: f64 = l41 * dtau1_dq5 - dtau4_dq5 - l42 * t583 - l43 * t584;
-    let t586: f64 = l51 * dtau1_dq5 - dtau5_dq5 - l52 * t583 - l53 * t584 - l54 * t585;
+    let t575: f64 = l21 * dtau1_dq5 - dtau2_dq5;
+    let t576: f64 = l31 * dtau1_dq5 - dtau3_dq5 - l32 * t575;
+    let t577: f64 = l41 * dtau1_dq5 - dtau4_dq5 - l42 * t575 - l43 * t576;
+    let t578: f64 = l51 * dtau1_dq5 - dtau5_dq5 - l52 * t575 - l53 * t576 - l54 * t577;
     let dqdd6_dq5: f64 = dqdd6_dtau6
-        * (l61 * dtau1_dq5 - dtau6_dq5 - l62 * t583 - l63 * t584 - l64 * t585
-            - l65 * t586);
-    let dqdd5_dq5: f64 = inv_d5 * t586 - l65 * dqdd6_dq5;
-    let dqdd4_dq5: f64 = inv_d4 * t585 - l54 * dqdd5_dq5 - l64 * dqdd6_dq5;
-    let dqdd3_dq5: f64 = inv_d3 * t584 - l43 * dqdd4_dq5 - l53 * dqdd5_dq5
+        * (l61 * dtau1_dq5 - dtau6_dq5 - l62 * t575 - l63 * t576 - l64 * t577
+            - l65 * t578);
+    let dqdd5_dq5: f64 = inv_d5 * t578 - l65 * dqdd6_dq5;
+    let dqdd4_dq5: f64 = inv_d4 * t577 - l54 * dqdd5_dq5 - l64 * dqdd6_dq5;
+    let dqdd3_dq5: f64 = inv_d3 * t576 - l43 * dqdd4_dq5 - l53 * dqdd5_dq5
         - l63 * dqdd6_dq5;
-    let dqdd2_dq5: f64 = inv_d2 * t583 - l32 * dqdd3_dq5 - l42 * dqdd4_dq5
+    let dqdd2_dq5: f64 = inv_d2 * t575 - l32 * dqdd3_dq5 - l42 * dqdd4_dq5
         - l52 * dqdd5_dq5 - l62 * dqdd6_dq5;
     let dqdd1_dq5: f64 = -inv_d1 * dtau1_dq5 - l21 * dqdd2_dq5 - l31 * dqdd3_dq5
         - l41 * dqdd4_dq5 - l51 * dqdd5_dq5 - l61 * dqdd6_dq5;
-    let t587: f64 = l21 * dtau1_dq6 - dtau2_dq6;
-    let t588: f64 = l31 * dtau1_dq6 - dtau3_dq6 - l32 * t587;
-    let t589: f64 = l41 * dtau1_dq6 - dtau4_dq6 - l42 * t587 - l43 * t588;
-    let t590: f64 = t559 + l51 * dtau1_dq6 - l52 * t587 - l53 * t588 - l54 * t589;
+    let t579: f64 = l21 * dtau1_dq6 - dtau2_dq6;
+    let t580: f64 = l31 * dtau1_dq6 - dtau3_dq6 - l32 * t579;
+    let t581: f64 = l41 * dtau1_dq6 - dtau4_dq6 - l42 * t579 - l43 * t580;
+    let t582: f64 = t551 + l51 * dtau1_dq6 - l52 * t579 - l53 * t580 - l54 * t581;
     let dqdd6_dq6: f64 = dqdd6_dtau6
-        * (l61 * dtau1_dq6 - dtau6_dq6 - l62 * t587 - l63 * t588 - l64 * t589
-            - l65 * t590);
-    let dqdd5_dq6: f64 = inv_d5 * t590 - l65 * dqdd6_dq6;
-    let dqdd4_dq6: f64 = inv_d4 * t589 - l54 * dqdd5_dq6 - l64 * dqdd6_dq6;
-    let dqdd3_dq6: f64 = inv_d3 * t588 - l43 * dqdd4_dq6 - l53 * dqdd5_dq6
+        * (l61 * dtau1_dq6 - dtau6_dq6 - l62 * t579 - l63 * t580 - l64 * t581
+            - l65 * t582);
+    let dqdd5_dq6: f64 = inv_d5 * t582 - l65 * dqdd6_dq6;
+    let dqdd4_dq6: f64 = inv_d4 * t581 - l54 * dqdd5_dq6 - l64 * dqdd6_dq6;
+    let dqdd3_dq6: f64 = inv_d3 * t580 - l43 * dqdd4_dq6 - l53 * dqdd5_dq6
         - l63 * dqdd6_dq6;
-    let dqdd2_dq6: f64 = inv_d2 * t587 - l32 * dqdd3_dq6 - l42 * dqdd4_dq6
+    let dqdd2_dq6: f64 = inv_d2 * t579 - l32 * dqdd3_dq6 - l42 * dqdd4_dq6
         - l52 * dqdd5_dq6 - l62 * dqdd6_dq6;
     let dqdd1_dq6: f64 = -inv_d1 * dtau1_dq6 - l21 * dqdd2_dq6 - l31 * dqdd3_dq6
         - l41 * dqdd4_dq6 - l51 * dqdd5_dq6 - l61 * dqdd6_dq6;
-    let t591: f64 = l21 * dtau1_dqd1 - dtau2_dqd1;
-    let t592: f64 = l31 * dtau1_dqd1 - dtau3_dqd1 - l32 * t591;
-    let t593: f64 = l41 * dtau1_dqd1 - dtau4_dqd1 - l42 * t591 - l43 * t592;
-    let t594: f64 = l51 * dtau1_dqd1 - dtau5_dqd1 - l52 * t591 - l53 * t592 - l54 * t593;
+    let t583: f64 = l21 * dtau1_dqd1 - dtau2_dqd1;
+    let t584: f64 = l31 * dtau1_dqd1 - dtau3_dqd1 - l32 * t583;
+    let t585: f64 = l41 * dtau1_dqd1 - dtau4_dqd1 - l42 * t583 - l43 * t584;
+    let t586: f64 = l51 * dtau1_dqd1 - dtau5_dqd1 - l52 * t583 - l53 * t584 - l54 * t585;
     let dqdd6_dqd1: f64 = dqdd6_dtau6
-        * (l61 * dtau1_dqd1 - dtau6_dqd1 - l62 * t591 - l63 * t592 - l64 * t593
-            - l65 * t594);
-    let dqdd5_dqd1: f64 = inv_d5 * t594 - l65 * dqdd6_dqd1;
-    let dqdd4_dqd1: f64 = inv_d4 * t593 - l54 * dqdd5_dqd1 - l64 * dqdd6_dqd1;
-    let dqdd3_dqd1: f64 = inv_d3 * t592 - l43 * dqdd4_dqd1 - l53 * dqdd5_dqd1
+        * (l61 * dtau1_dqd1 - dtau6_dqd1 - l62 * t583 - l63 * t584 - l64 * t585
+            - l65 * t586);
+    let dqdd5_dqd1: f64 = inv_d5 * t586 - l65 * dqdd6_dqd1;
+    let dqdd4_dqd1: f64 = inv_d4 * t585 - l54 * dqdd5_dqd1 - l64 * dqdd6_dqd1;
+    let dqdd3_dqd1: f64 = inv_d3 * t584 - l43 * dqdd4_dqd1 - l53 * dqdd5_dqd1
         - l63 * dqdd6_dqd1;
-    let dqdd2_dqd1: f64 = inv_d2 * t591 - l32 * dqdd3_dqd1 - l42 * dqdd4_dqd1
+    let dqdd2_dqd1: f64 = inv_d2 * t583 - l32 * dqdd3_dqd1 - l42 * dqdd4_dqd1
         - l52 * dqdd5_dqd1 - l62 * dqdd6_dqd1;
     let dqdd1_dqd1: f64 = -inv_d1 * dtau1_dqd1 - l21 * dqdd2_dqd1 - l31 * dqdd3_dqd1
         - l41 * dqdd4_dqd1 - l51 * dqdd5_dqd1 - l61 * dqdd6_dqd1;
-    let t595: f64 = l21 * dtau1_dqd2 - dtau2_dqd2;
-    let t596: f64 = l31 * dtau1_dqd2 - dtau3_dqd2 - l32 * t595;
-    let t597: f64 = l41 * dtau1_dqd2 - dtau4_dqd2 - l42 * t595 - l43 * t596;
-    let t598: f64 = l51 * dtau1_dqd2 - dtau5_dqd2 - l52 * t595 - l53 * t596 - l54 * t597;
+    let t587: f64 = l21 * dtau1_dqd2 - dtau2_dqd2;
+    let t588: f64 = l31 * dtau1_dqd2 - dtau3_dqd2 - l32 * t587;
+    let t589: f64 = l41 * dtau1_dqd2 - dtau4_dqd2 - l42 * t587 - l43 * t588;
+    let t590: f64 = l51 * dtau1_dqd2 - dtau5_dqd2 - l52 * t587 - l53 * t588 - l54 * t589;
     let dqdd6_dqd2: f64 = dqdd6_dtau6
-        * (l61 * dtau1_dqd2 - dtau6_dqd2 - l62 * t595 - l63 * t596 - l64 * t597
-            - l65 * t598);
-    let dqdd5_dqd2: f64 = inv_d5 * t598 - l65 * dqdd6_dqd2;
-    let dqdd4_dqd2: f64 = inv_d4 * t597 - l54 * dqdd5_dqd2 - l64 * dqdd6_dqd2;
-    let dqdd3_dqd2: f64 = inv_d3 * t596 - l43 * dqdd4_dqd2 - l53 * dqdd5_dqd2
+        * (l61 * dtau1_dqd2 - dtau6_dqd2 - l62 * t587 - l63 * t588 - l64 * t589
+            - l65 * t590);
+    let dqdd5_dqd2: f64 = inv_d5 * t590 - l65 * dqdd6_dqd2;
+    let dqdd4_dqd2: f64 = inv_d4 * t589 - l54 * dqdd5_dqd2 - l64 * dqdd6_dqd2;
+    let dqdd3_dqd2: f64 = inv_d3 * t588 - l43 * dqdd4_dqd2 - l53 * dqdd5_dqd2
         - l63 * dqdd6_dqd2;
-    let dqdd2_dqd2: f64 = inv_d2 * t595 - l32 * dqdd3_dqd2 - l42 * dqdd4_dqd2
+    let dqdd2_dqd2: f64 = inv_d2 * t587 - l32 * dqdd3_dqd2 - l42 * dqdd4_dqd2
         - l52 * dqdd5_dqd2 - l62 * dqdd6_dqd2;
     let dqdd1_dqd2: f64 = -inv_d1 * dtau1_dqd2 - l21 * dqdd2_dqd2 - l31 * dqdd3_dqd2
         - l41 * dqdd4_dqd2 - l51 * dqdd5_dqd2 - l61 * dqdd6_dqd2;
-    let t599: f64 = l21 * dtau1_dqd3 - dtau2_dqd3;
-    let t600: f64 = l31 * dtau1_dqd3 - dtau3_dqd3 - l32 * t599;
-    let t601: f64 = l41 * dtau1_dqd3 - dtau4_dqd3 - l42 * t599 - l43 * t600;
-    let t602: f64 = l51 * dtau1_dqd3 - dtau5_dqd3 - l52 * t599 - l53 * t600 - l54 * t601;
+    let t591: f64 = l21 * dtau1_dqd3 - dtau2_dqd3;
+    let t592: f64 = l31 * dtau1_dqd3 - dtau3_dqd3 - l32 * t591;
+    let t593: f64 = l41 * dtau1_dqd3 - dtau4_dqd3 - l42 * t591 - l43 * t592;
+    let t594: f64 = l51 * dtau1_dqd3 - dtau5_dqd3 - l52 * t591 - l53 * t592 - l54 * t593;
     let dqdd6_dqd3: f64 = dqdd6_dtau6
-        * (l61 * dtau1_dqd3 - dtau6_dqd4 - l62 * t599 - l63 * t600 - l64 * t601
-            - l65 * t602);
-    let dqdd5_dqd3: f64 = inv_d5 * t602 - l65 * dqdd6_dqd3;
-    let dqdd4_dqd3: f64 = inv_d4 * t601 - l54 * dqdd5_dqd3 - l64 * dqdd6_dqd3;
-    let dqdd3_dqd3: f64 = inv_d3 * t600 - l43 * dqdd4_dqd3 - l53 * dqdd5_dqd3
+        * (l61 * dtau1_dqd3 - dtau6_dqd4 - l62 * t591 - l63 * t592 - l64 * t593
+            - l65 * t594);
+    let dqdd5_dqd3: f64 = inv_d5 * t594 - l65 * dqdd6_dqd3;
+    let dqdd4_dqd3: f64 = inv_d4 * t593 - l54 * dqdd5_dqd3 - l64 * dqdd6_dqd3;
+    let dqdd3_dqd3: f64 = inv_d3 * t592 - l43 * dqdd4_dqd3 - l53 * dqdd5_dqd3
         - l63 * dqdd6_dqd3;
-    let dqdd2_dqd3: f64 = inv_d2 * t599 - l32 * dqdd3_dqd3 - l42 * dqdd4_dqd3
+    let dqdd2_dqd3: f64 = inv_d2 * t591 - l32 * dqdd3_dqd3 - l42 * dqdd4_dqd3
         - l52 * dqdd5_dqd3 - l62 * dqdd6_dqd3;
     let dqdd1_dqd3: f64 = -inv_d1 * dtau1_dqd3 - l21 * dqdd2_dqd3 - l31 * dqdd3_dqd3
         - l41 * dqdd4_dqd3 - l51 * dqdd5_dqd3 - l61 * dqdd6_dqd3;
-    let t603: f64 = l21 * dtau1_dqd4 - dtau2_dqd4;
-    let t604: f64 = l31 * dtau1_dqd4 - dtau3_dqd4 - l32 * t603;
-    let t605: f64 = l41 * dtau1_dqd4 - dtau4_dqd4 - l42 * t603 - l43 * t604;
-    let t606: f64 = l51 * dtau1_dqd4 - dtau5_dqd4 - l52 * t603 - l53 * t604 - l54 * t605;
+    let t595: f64 = l21 * dtau1_dqd4 - dtau2_dqd4;
+    let t596: f64 = l31 * dtau1_dqd4 - dtau3_dqd4 - l32 * t595;
+    let t597: f64 = l41 * dtau1_dqd4 - dtau4_dqd4 - l42 * t595 - l43 * t596;
+    let t598: f64 = l51 * dtau1_dqd4 - dtau5_dqd4 - l52 * t595 - l53 * t596 - l54 * t597;
     let dqdd6_dqd4: f64 = dqdd6_dtau6
-        * (l61 * dtau1_dqd4 - dtau6_dqd4 - l62 * t603 - l63 * t604 - l64 * t605
-            - l65 * t606);
-    let dqdd5_dqd4: f64 = inv_d5 * t606 - l65 * dqdd6_dqd4;
-    let dqdd4_dqd4: f64 = inv_d4 * t605 - l54 * dqdd5_dqd4 - l64 * dqdd6_dqd4;
-    let dqdd3_dqd4: f64 = inv_d3 * t604 - l43 * dqdd4_dqd4 - l53 * dqdd5_dqd4
+        * (l61 * dtau1_dqd4 - dtau6_dqd4 - l62 * t595 - l63 * t596 - l64 * t597
+            - l65 * t598);
+    let dqdd5_dqd4: f64 = inv_d5 * t598 - l65 * dqdd6_dqd4;
+    let dqdd4_dqd4: f64 = inv_d4 * t597 - l54 * dqdd5_dqd4 - l64 * dqdd6_dqd4;
+    let dqdd3_dqd4: f64 = inv_d3 * t596 - l43 * dqdd4_dqd4 - l53 * dqdd5_dqd4
         - l63 * dqdd6_dqd4;
-    let dqdd2_dqd4: f64 = inv_d2 * t603 - l32 * dqdd3_dqd4 - l42 * dqdd4_dqd4
+    let dqdd2_dqd4: f64 = inv_d2 * t595 - l32 * dqdd3_dqd4 - l42 * dqdd4_dqd4
         - l52 * dqdd5_dqd4 - l62 * dqdd6_dqd4;
     let dqdd1_dqd4: f64 = -inv_d1 * dtau1_dqd4 - l21 * dqdd2_dqd4 - l31 * dqdd3_dqd4
         - l41 * dqdd4_dqd4 - l51 * dqdd5_dqd4 - l61 * dqdd6_dqd4;
-    let t607: f64 = -dtau4_dqd5 - l21 * t304;
-    let t608: f64 = -dtau4_dqd5 - l31 * t304 - l32 * t607;
-    let t609: f64 = -dtau4_dqd5 - l41 * t304 - l42 * t607 - l43 * t608;
-    let t610: f64 = t298 - l51 * t304 - l52 * t607 - l53 * t608 - l54 * t609;
+    let t599: f64 = l21 * dtau1_dqd5 - dtau2_dqd5;
+    let t600: f64 = l31 * dtau1_dqd5 - dtau3_dqd5 - l32 * t599;
+    let t601: f64 = l41 * dtau1_dqd5 - dtau4_dqd5 - l42 * t599 - l43 * t600;
+    let t602: f64 = l51 * dtau1_dqd5 - dtau5_dqd5 - l52 * t599 - l53 * t600 - l54 * t601;
     let dqdd6_dqd5: f64 = dqdd6_dtau6
-        * (-dtau6_dqd5 - l61 * t304 - l62 * t607 - l63 * t608 - l64 * t609 - l65 * t610);
-    let dqdd5_dqd5: f64 = inv_d5 * t610 - l65 * dqdd6_dqd5;
-    let dqdd4_dqd5: f64 = inv_d4 * t609 - l54 * dqdd5_dqd5 - l64 * dqdd6_dqd5;
-    let dqdd3_dqd5: f64 = inv_d3 * t608 - l43 * dqdd4_dqd5 - l53 * dqdd5_dqd5
+        * (l61 * dtau1_dqd5 - dtau6_dqd5 - l62 * t599 - l63 * t600 - l64 * t601
+            - l65 * t602);
+    let dqdd5_dqd5: f64 = inv_d5 * t602 - l65 * dqdd6_dqd5;
+    let dqdd4_dqd5: f64 = inv_d4 * t601 - l54 * dqdd5_dqd5 - l64 * dqdd6_dqd5;
+    let dqdd3_dqd5: f64 = inv_d3 * t600 - l43 * dqdd4_dqd5 - l53 * dqdd5_dqd5
         - l63 * dqdd6_dqd5;
-    let dqdd2_dqd5: f64 = inv_d2 * t607 - l32 * dqdd3_dqd5 - l42 * dqdd4_dqd5
+    let dqdd2_dqd5: f64 = inv_d2 * t599 - l32 * dqdd3_dqd5 - l42 * dqdd4_dqd5
         - l52 * dqdd5_dqd5 - l62 * dqdd6_dqd5;
-    let dqdd1_dqd5: f64 = inv_d1 * t304 - l21 * dqdd2_dqd5 - l31 * dqdd3_dqd5
+    let dqdd1_dqd5: f64 = -inv_d1 * dtau1_dqd5 - l21 * dqdd2_dqd5 - l31 * dqdd3_dqd5
         - l41 * dqdd4_dqd5 - l51 * dqdd5_dqd5 - l61 * dqdd6_dqd5;
-    let t611: f64 = -dtau4_dqd6 - l21 * t312;
-    let t612: f64 = -dtau4_dqd6 - l31 * t312 - l32 * t611;
-    let t613: f64 = -dtau4_dqd6 - l41 * t312 - l42 * t611 - l43 * t612;
-    let t614: f64 = t308 - l51 * t312 - l52 * t611 - l53 * t612 - l54 * t613;
+    let t603: f64 = l21 * dtau1_dqd6 - dtau2_dqd6;
+    let t604: f64 = l31 * dtau1_dqd6 - dtau4_dqd6 - l32 * t603;
+    let t605: f64 = l41 * dtau1_dqd6 - dtau4_dqd6 - l42 * t603 - l43 * t604;
+    let t606: f64 = l51 * dtau1_dqd6 - dtau5_dqd6 - l52 * t603 - l53 * t604 - l54 * t605;
     let dqdd6_dqd6: f64 = dqdd6_dtau6
-        * (-l61 * t312 - l62 * t611 - l63 * t612 - l64 * t613 - l65 * t614);
-    let dqdd5_dqd6: f64 = inv_d5 * t614 - l65 * dqdd6_dqd6;
-    let dqdd4_dqd6: f64 = inv_d4 * t613 - l54 * dqdd5_dqd6 - l64 * dqdd6_dqd6;
-    let dqdd3_dqd6: f64 = inv_d3 * t612 - l43 * dqdd4_dqd6 - l53 * dqdd5_dqd6
+        * (l61 * dtau1_dqd6 - l62 * t603 - l63 * t604 - l64 * t605 - l65 * t606);
+    let dqdd5_dqd6: f64 = inv_d5 * t606 - l65 * dqdd6_dqd6;
+    let dqdd4_dqd6: f64 = inv_d4 * t605 - l54 * dqdd5_dqd6 - l64 * dqdd6_dqd6;
+    let dqdd3_dqd6: f64 = inv_d3 * t604 - l43 * dqdd4_dqd6 - l53 * dqdd5_dqd6
         - l63 * dqdd6_dqd6;
-    let dqdd2_dqd6: f64 = inv_d2 * t611 - l32 * dqdd3_dqd6 - l42 * dqdd4_dqd6
+    let dqdd2_dqd6: f64 = inv_d2 * t603 - l32 * dqdd3_dqd6 - l42 * dqdd4_dqd6
         - l52 * dqdd5_dqd6 - l62 * dqdd6_dqd6;
-    let dqdd1_dqd6: f64 = inv_d1 * t312 - l21 * dqdd2_dqd6 - l31 * dqdd3_dqd6
+    let dqdd1_dqd6: f64 = -inv_d1 * dtau1_dqd6 - l21 * dqdd2_dqd6 - l31 * dqdd3_dqd6
         - l41 * dqdd4_dqd6 - l51 * dqdd5_dqd6 - l61 * dqdd6_dqd6;
-    let t615: f64 = l21 * l32 - l31;
-    let t616: f64 = l21 * l42 - l41 - l43 * t615;
-    let t617: f64 = l21 * l52 - l51 - l53 * t615 - l54 * t616;
+    let t607: f64 = l21 * l32 - l31;
+    let t608: f64 = l21 * l42 - l41 - l43 * t607;
+    let t609: f64 = l21 * l52 - l51 - l53 * t607 - l54 * t608;
     let dqdd6_dtau1: f64 = dqdd6_dtau6
-        * (l21 * l62 - l61 - l63 * t615 - l64 * t616 - l65 * t617);
-    let dqdd5_dtau1: f64 = inv_d5 * t617 - l65 * dqdd6_dtau1;
-    let dqdd4_dtau1: f64 = inv_d4 * t616 - l54 * dqdd5_dtau1 - l64 * dqdd6_dtau1;
-    let dqdd3_dtau1: f64 = inv_d3 * t615 - l43 * dqdd4_dtau1 - l53 * dqdd5_dtau1
+        * (l21 * l62 - l61 - l63 * t607 - l64 * t608 - l65 * t609);
+    let dqdd5_dtau1: f64 = inv_d5 * t609 - l65 * dqdd6_dtau1;
+    let dqdd4_dtau1: f64 = inv_d4 * t608 - l54 * dqdd5_dtau1 - l64 * dqdd6_dtau1;
+    let dqdd3_dtau1: f64 = inv_d3 * t607 - l43 * dqdd4_dtau1 - l53 * dqdd5_dtau1
         - l63 * dqdd6_dtau1;
     let dqdd2_dtau1: f64 = -l21 * inv_d2 - l32 * dqdd3_dtau1 - l42 * dqdd4_dtau1
         - l52 * dqdd5_dtau1 - l62 * dqdd6_dtau1;
     let dqdd1_dtau1: f64 = inv_d1 - l21 * dqdd2_dtau1 - l31 * dqdd3_dtau1
         - l41 * dqdd4_dtau1 - l51 * dqdd5_dtau1 - l61 * dqdd6_dtau1;
-    let t618: f64 = l32 * l43 - l42;
-    let t619: f64 = l32 * l53 - l52 - l54 * t618;
-    let dqdd6_dtau2: f64 = dqdd6_dtau6 * (l32 * l63 - l62 - l64 * t618 - l65 * t619);
-    let dqdd5_dtau2: f64 = inv_d5 * t619 - l65 * dqdd6_dtau2;
-    let dqdd4_dtau2: f64 = inv_d4 * t618 - l54 * dqdd5_dtau2 - l64 * dqdd6_dtau2;
+    let t610: f64 = l32 * l43 - l42;
+    let t611: f64 = l32 * l53 - l52 - l54 * t610;
+    let dqdd6_dtau2: f64 = dqdd6_dtau6 * (l32 * l63 - l62 - l64 * t610 - l65 * t611);
+    let dqdd5_dtau2: f64 = inv_d5 * t611 - l65 * dqdd6_dtau2;
+    let dqdd4_dtau2: f64 = inv_d4 * t610 - l54 * dqdd5_dtau2 - l64 * dqdd6_dtau2;
     let dqdd3_dtau2: f64 = -l32 * inv_d3 - l43 * dqdd4_dtau2 - l53 * dqdd5_dtau2
         - l63 * dqdd6_dtau2;
     let dqdd2_dtau2: f64 = inv_d2 - l32 * dqdd3_dtau2 - l42 * dqdd4_dtau2
         - l52 * dqdd5_dtau2 - l62 * dqdd6_dtau2;
     let dqdd1_dtau2: f64 = -l21 * dqdd2_dtau2 - l31 * dqdd3_dtau2 - l41 * dqdd4_dtau2
         - l51 * dqdd5_dtau2 - l61 * dqdd6_dtau2;
-    let t620: f64 = l43 * l54 - l53;
-    let dqdd6_dtau3: f64 = dqdd6_dtau6 * (l43 * l64 - l63 - l65 * t620);
-    let dqdd5_dtau3: f64 = inv_d5 * t620 - l65 * dqdd6_dtau3;
+    let t612: f64 = l43 * l54 - l53;
+    let dqdd6_dtau3: f64 = dqdd6_dtau6 * (l43 * l64 - l63 - l65 * t612);
+    let dqdd5_dtau3: f64 = inv_d5 * t612 - l65 * dqdd6_dtau3;
     let dqdd4_dtau3: f64 = -l43 * inv_d4 - l54 * dqdd5_dtau3 - l64 * dqdd6_dtau3;
     let dqdd3_dtau3: f64 = inv_d3 - l43 * dqdd4_dtau3 - l53 * dqdd5_dtau3
         - l63 * dqdd6_dtau3;

@@ -64,10 +64,22 @@ fn rotated_inertia<R: Ring>(r: &mut R, rotation: &[[R::E; 3]; 3], tensor: &[[f64
 /// The Coriolis matrix from the Christoffel symbols of `m` (so that `Ṁ − 2C` is skew):
 /// `C_ij = Σ_k ½ (∂M_ij/∂q_k + ∂M_ik/∂q_j − ∂M_jk/∂q_i) q̇_k`, row-major.
 pub fn coriolis_matrix<R: Ring>(r: &mut R, m: &[Vec<R::E>]) -> Vec<Vec<R::E>> {
+    christoffel_contracted(r, m, Some(0.5))
+}
+
+/// `∂(C q̇)/∂q̇ = 2C`, row-major: `C q̇` is the quadratic form `Σ_jk Γ_ijk q̇_j q̇_k` whose
+/// coefficients, the Christoffel symbols of `m`, are symmetric in `j` and `k`, so its derivative
+/// by `q̇_j` is `2 Σ_k Γ_ijk q̇_k` (Siciliano et al., *Robotics*, §7.2).
+pub fn coriolis_by_velocity<R: Ring>(r: &mut R, m: &[Vec<R::E>]) -> Vec<Vec<R::E>> {
+    christoffel_contracted(r, m, None)
+}
+
+/// `Σ_k scale (∂M_ij/∂q_k + ∂M_ik/∂q_j − ∂M_jk/∂q_i) q̇_k` of `m`, row-major; no `scale` is 1.
+fn christoffel_contracted<R: Ring>(r: &mut R, m: &[Vec<R::E>], scale: Option<f64>) -> Vec<Vec<R::E>> {
     let dof = m.len();
     let flat: Vec<R::E> = m.concat();
     let dm: Vec<Vec<R::E>> = (0..dof).map(|k| r.d_position(&flat, k)).collect();
-    let half = r.constant(0.5);
+    let scale = scale.map(|scale| r.constant(scale));
     (0..dof)
         .map(|i| {
             (0..dof)
@@ -77,7 +89,10 @@ pub fn coriolis_matrix<R: Ring>(r: &mut R, m: &[Vec<R::E>]) -> Vec<Vec<R::E>> {
                             let sum = r.add(&[dm[k][i * dof + j], dm[j][i * dof + k]]);
                             let christoffel = r.sub(sum, dm[i][j * dof + k]);
                             let qd = r.input(Quantity::Velocity, k);
-                            r.mul(&[half, christoffel, qd])
+                            match scale {
+                                Some(scale) => r.mul(&[scale, christoffel, qd]),
+                                None => r.mul(&[christoffel, qd]),
+                            }
                         })
                         .collect();
                     r.add(&terms)

@@ -11,7 +11,7 @@ use crate::algebra::graph::{Arg, Graph, Id, indexed};
 use crate::algebra::poly::{TrigPoly, Var};
 use crate::algebra::vector::Pose;
 use crate::algorithms::newton_euler::Wrench;
-use crate::algorithms::{self, crba, kinematics, ldlt, newton_euler};
+use crate::algorithms::{self, crba, kinematics, lagrange, ldlt, newton_euler};
 use crate::model::frames::Rigid;
 use crate::model::parameters::{self, Bodies, Inertial};
 
@@ -383,6 +383,29 @@ impl<'m> Builder<'m> {
                 for (j, column) in columns.iter().enumerate() {
                     flat.push(self.named(column[i], format!("d{prefix}{}_d{}{}", i + 1, arg.name(), j + 1)));
                 }
+            }
+        }
+        flat
+    }
+
+    /// `∂τ/∂q` and `∂τ/∂q̇` of the torques `tau`, flattened as [`Builder::partials`] gives
+    /// them. Without `christoffel_of`, both by differentiating the torques' graph; with the mass
+    /// matrix `m` of those torques, `∂τ/∂q̇` as `2C + diag(FV)` instead: twice the Coriolis
+    /// matrix of `m`'s Christoffel symbols ([`lagrange::coriolis_by_velocity`]), and the viscous
+    /// friction, the only other term of `τ` that depends on `q̇` away from `q̇ = 0`.
+    pub(super) fn state_partials(&mut self, tau: &[Id], christoffel_of: Option<&[Vec<Id>]>) -> Vec<Id> {
+        let Some(m) = christoffel_of else {
+            return self.partials(tau, "tau", &[Arg::Q, Arg::Qd]);
+        };
+        let mut flat = self.partials(tau, "tau", &[Arg::Q]);
+        let by_velocity = lagrange::coriolis_by_velocity(&mut self.ring(), m);
+        for (i, row) in by_velocity.into_iter().enumerate() {
+            for (j, mut entry) in row.into_iter().enumerate() {
+                if i == j {
+                    let viscous = self.graph.constant(self.model.frames.joints[i].friction.viscous);
+                    entry = self.graph.add(&[entry, viscous]);
+                }
+                flat.push(self.named(entry, format!("dtau{}_dqd{}", i + 1, j + 1)));
             }
         }
         flat

@@ -14,12 +14,12 @@ const SPEC: Spec = Spec {
     doc: &[
         "The derivatives of `forward_dynamics` under torques `τ`: `(∂q̈/∂q, ∂q̈/∂q̇, M⁻¹)`, row `i`, column `j` the derivative of `q̈ᵢ` by `qⱼ` (by `q̇ⱼ`, by `τⱼ`): 1/s², 1/s and 1/(kg·m²) for revolute joints.",
         "",
-        "What a linearisation of `ẋ = f(x, τ)`, `x = [q; q̇]`, needs: `A = [[0, I], [∂q̈/∂q, ∂q̈/∂q̇]]`, `B = [[0], [M⁻¹]]`. Coulomb friction adds nothing, as for `inverse_dynamics_derivatives`. Exact: `∂q̈/∂x = −M⁻¹ ∂τ/∂x` at `q̈ = forward_dynamics(q, q̇, τ)` (`τ(q, q̇, q̈(q, q̇, τ))` is `τ` itself), with `∂τ/∂x` the torques' graph differentiated at those accelerations held fixed, and `M⁻¹` applied by the factors `M = L D Lᵀ` that forward dynamics computes.",
+        "What a linearisation of `ẋ = f(x, τ)`, `x = [q; q̇]`, needs: `A = [[0, I], [∂q̈/∂q, ∂q̈/∂q̇]]`, `B = [[0], [M⁻¹]]`. Coulomb friction adds nothing, as for `inverse_dynamics_derivatives`. Exact: `∂q̈/∂x = −M⁻¹ ∂τ/∂x` at `q̈ = forward_dynamics(q, q̇, τ)` (`τ(q, q̇, q̈(q, q̇, τ))` is `τ` itself), with `∂τ/∂x` the torques' graph differentiated at those accelerations held fixed (or, where it takes fewer operations, `∂τ/∂q̇ = 2C + diag(viscous)` from the Christoffel symbols of `M`), and `M⁻¹` applied by the factors `M = L D Lᵀ` that forward dynamics computes.",
     ],
     in_trait: Some(Trait::Derivatives),
     batch: None,
     eval: Some("forward_dynamics_derivatives"),
-    forms: &[Form::Lagrange, Form::NewtonEuler],
+    forms: &[Form::Lagrange, Form::NewtonEuler, Form::Recursive],
     build: forward_dynamics_derivatives,
 };
 
@@ -29,11 +29,15 @@ fn forward_dynamics_derivatives(b: &mut Builder, form: Form) -> Vec<Id> {
     let qdd = b.forward_dynamics(form, &m);
     let accelerations = b.inputs(Arg::Qdd);
     let tau = b.torques(form, Some(&accelerations), false);
+    b.steps(&[if form == Form::Recursive {
+        "`∂τ/∂qⱼ` of the torques at those accelerations (`dtau1_dq2`), and `∂τ/∂q̇ = 2C + diag(viscous)` from the Christoffel symbols of `M` (`dtau1_dqd2`)."
+    } else {
+        "`∂τ/∂qⱼ`, `∂τ/∂q̇ⱼ` of the torques at those accelerations (`dtau1_dq2`, `dtau1_dqd2`)."
+    }]);
     b.steps(&[
-        "`∂τ/∂qⱼ`, `∂τ/∂q̇ⱼ` of the torques at those accelerations (`dtau1_dq2`, `dtau1_dqd2`).",
         "Each column of `∂q̈/∂q`, `∂q̈/∂q̇` and `M⁻¹` by the same factors: `M x = −∂τ/∂xⱼ`, `M x = eⱼ` (`dqdd1_dq2`, `dqdd1_dtau2`).",
     ]);
-    let by_state = b.partials(&tau, "tau", &[Arg::Q, Arg::Qd]);
+    let by_state = b.state_partials(&tau, (form == Form::Recursive).then_some(&m[..]));
     let by_state = b.graph.substitute(&by_state, Arg::Qdd, &qdd);
     let mut outputs = vec![b.graph.constant(0.0); 3 * n * n];
     for (matrix, arg) in [Arg::Q, Arg::Qd, Arg::Tau].into_iter().enumerate() {

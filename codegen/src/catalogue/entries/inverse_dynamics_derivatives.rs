@@ -13,22 +13,34 @@ const SPEC: Spec = Spec {
     doc: &[
         "The derivatives of `inverse_dynamics` at a motion: `(∂τ/∂q, ∂τ/∂q̇)`, row `i`, column `j` the derivative of `τᵢ` by `qⱼ` (by `q̇ⱼ`): N·m/rad and N·m·s/rad (N/m, N·s/m for prismatic joints).",
         "",
-        "`∂τ/∂q̈` is `M(q)` (`mass_matrix`). Viscous friction is in `∂τ/∂q̇`; Coulomb friction, `coulomb · sign(q̇)`, is constant away from `q̇ = 0` and adds nothing, at `q̇ = 0` too, where `τ` jumps and has no derivative. Exact: the torques' own expression graph, differentiated.",
+        "`∂τ/∂q̈` is `M(q)` (`mass_matrix`). Viscous friction is in `∂τ/∂q̇`; Coulomb friction, `coulomb · sign(q̇)`, is constant away from `q̇ = 0` and adds nothing, at `q̇ = 0` too, where `τ` jumps and has no derivative. Exact: the torques' own expression graph differentiated, or, where it takes fewer operations, `∂τ/∂q̇ = 2C(q, q̇) + diag(viscous)` from the Christoffel symbols of `M`.",
     ],
     in_trait: Some(Trait::Derivatives),
     batch: None,
     eval: Some("inverse_dynamics_derivatives"),
-    forms: &[Form::Lagrange, Form::NewtonEuler],
+    forms: &[Form::Lagrange, Form::NewtonEuler, Form::Recursive],
     build: inverse_dynamics_derivatives,
 };
 
+/// In [`Form::Recursive`], the Newton–Euler torques' `∂τ/∂q` with `∂τ/∂q̇` from `M`'s
+/// Christoffel symbols ([`Builder::state_partials`]).
 fn inverse_dynamics_derivatives(b: &mut Builder, form: Form) -> Vec<Id> {
     let qdd = b.inputs(Arg::Qdd);
     let tau = b.torques(form, Some(&qdd), false);
+    if form != Form::Recursive {
+        b.steps(&[
+            "`∂τ/∂qⱼ` and `∂τ/∂q̇ⱼ` by differentiating the torques' graph, each derivative named after what it differentiates (`dtau1_dq2`, `dw3z_dqd1`).",
+        ]);
+        return b.state_partials(&tau, None);
+    }
     b.steps(&[
-        "`∂τ/∂qⱼ` and `∂τ/∂q̇ⱼ` by differentiating the torques' graph, each derivative named after what it differentiates (`dtau1_dq2`, `dw3z_dqd1`).",
+        "`∂τ/∂qⱼ` by differentiating the torques' graph, each derivative named after what it differentiates (`dtau1_dq2`, `dw3z_dq1`).",
     ]);
-    b.partials(&tau, "tau", &[Arg::Q, Arg::Qd])
+    let m = b.mass_matrix(form);
+    b.steps(&[
+        "`∂τ/∂q̇ = 2C + diag(viscous)`: `∂M/∂qₖ` by differentiating the graph of `M`, the Christoffel symbols `∂M_ij/∂q_k + ∂M_ik/∂q_j − ∂M_jk/∂q_i` contracted with `q̇`, and the viscous friction on the diagonal (`dtau1_dqd2`).",
+    ]);
+    b.state_partials(&tau, Some(&m))
 }
 
 /// The entry, the same for both APIs.
