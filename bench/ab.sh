@@ -1,0 +1,68 @@
+#!/usr/bin/env bash
+# Times one robot's generated functions as a commit had them against the working tree's, in one
+# criterion run, old and new interleaved twice, so that a change is measured against its own
+# baseline on the same machine in the same minutes (BENCHMARKS.md §15):
+#
+#   bash bench/ab.sh BASE ROBOT [FUNCTION…]
+#
+# BASE is a commit (`git show BASE:generated/ROBOT.rs`), ROBOT a bundled robot; the functions are
+# any of the generated ones that take `(q, qd, x)`, `inverse_dynamics_derivatives` and
+# `forward_dynamics_derivatives` by default. The crate is built in release in target/ab, its one
+# dependency eomgen-runtime, as a user's crate builds the module.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+root="$PWD"
+[[ $# -ge 2 ]] || { echo "usage: bash bench/ab.sh BASE ROBOT [FUNCTION…]" >&2; exit 2; }
+base=$1
+robot=$2
+shift 2
+functions=("$@")
+[[ ${#functions[@]} -gt 0 ]] || functions=(inverse_dynamics_derivatives forward_dynamics_derivatives)
+
+crate="$root/target/ab"
+mkdir -p "$crate/src" "$crate/benches"
+git show "$base:generated/$robot.rs" > "$crate/src/old.rs"
+cp "generated/$robot.rs" "$crate/src/new.rs"
+cat > "$crate/Cargo.toml" <<TOML
+[package]
+name = "ab"
+version = "0.0.0"
+edition = "2024"
+
+[dependencies]
+eomgen-runtime = { path = "$root/runtime" }
+
+[dev-dependencies]
+criterion = "0.5"
+
+[[bench]]
+name = "ab"
+harness = false
+
+[workspace]
+TOML
+cp Cargo.lock "$crate/Cargo.lock"
+printf 'pub mod old {\n    include!("old.rs");\n}\npub mod new {\n    include!("new.rs");\n}\n' > "$crate/src/lib.rs"
+{
+    echo 'use criterion::{Criterion, black_box, criterion_group, criterion_main};'
+    echo 'fn ab(c: &mut Criterion) {'
+    echo '    let q: [f64; ab::new::DOF] = core::array::from_fn(|i| 0.3 + 0.1 * i as f64);'
+    echo '    let qd: [f64; ab::new::DOF] = core::array::from_fn(|i| -0.2 + 0.07 * i as f64);'
+    echo '    let x: [f64; ab::new::DOF] = core::array::from_fn(|i| 0.5 - 0.05 * i as f64);'
+    echo "    let mut group = c.benchmark_group(\"$robot\");"
+    echo '    for round in 1..=2 {'
+    for function in "${functions[@]}"; do
+        for side in old new; do
+            echo "        group.bench_function(format!(\"$function/$side/{round}\"), |b| b.iter(|| ab::$side::$function(black_box(&q), black_box(&qd), black_box(&x))));"
+        done
+    done
+    echo '    }'
+    echo '    group.finish();'
+    echo '}'
+    echo 'criterion_group!(benches, ab);'
+    echo 'criterion_main!(benches);'
+} > "$crate/benches/ab.rs"
+cd "$crate"
+cargo bench --offline -q --bench ab -- --warm-up-time 1 --measurement-time 3 2>&1 \
+    | grep -E '^[a-z0-9_]+/[a-z_]+/(old|new)/[12] +time:|^[a-z0-9_]+/[a-z_]+/(old|new)/[12]$|^ +time:' \
+    | paste -s -d' ' | sed 's/ \([a-z0-9_]*\/[a-z_]*\/\(old\|new\)\/[12]\)/\n\1/g' | sed 's/  */ /g'
