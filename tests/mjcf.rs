@@ -1,9 +1,9 @@
 //! Robots read from their MJCF models, checked against MuJoCo itself (the `mujoco` wheel, through
 //! `tests/mujoco/reference.py`), which shares nothing with eomgen but the file: the tool pose
 //! (`xpos`, `xmat`), the tip Jacobian (`mj_jacBody`, `mj_jacSite`), M (`mj_fullM`), g and C q̇
-//! (`qfrc_bias`), τ (`mj_inverse`, its damping and armature included, the Coulomb friction
-//! `frictionloss` added here) and q̈ under a random torque (`mj_forward`, the same friction taken
-//! off the torque), at 50 random states each.
+//! (`qfrc_bias`), τ (`mj_inverse`, its damping and armature included, the Coulomb friction of
+//! MuJoCo's `frictionloss` added to it here) and q̈ under a random torque (`mj_forward`; eomgen's
+//! `forward_dynamics` is given that torque plus the same friction), at 50 random states each.
 //!
 //! The models (`tests/data/mjcf/README.md`): dm_control's acrobot (`<default>` classes, capsules
 //! by `fromto`, `<include>`s, its tip a site) and cart-pole (a slide and a hinge, `childclass`),
@@ -77,6 +77,10 @@ fn mjcf_models_agree_with_mujoco() {
         let reference: Value = serde_json::from_slice(&output.stdout).expect("the script writes JSON");
         assert_eq!(chain.dof(), reference["dof"].as_u64().unwrap() as usize, "{}", case.file);
         assert_eq!(chain.gravity.to_vec(), common::json_numbers(&reference["gravity"]), "{}: gravity", case.file);
+        // MuJoCo's `frictionloss`, which the script turns off, is the Coulomb friction eomgen read.
+        let frictionloss = common::json_numbers(&reference["frictionloss"]);
+        let coulomb: Vec<f64> = chain.joints().map(|joint| joint.row.friction.coulomb).collect();
+        assert_eq!(coulomb, frictionloss, "{}: Coulomb friction against MuJoCo's frictionloss", case.file);
         let symbolic = Symbolic::of(&chain, entries);
         let mut worst: Vec<Worst> = entries.iter().map(|generated| Worst::new(generated.name(), TOLERANCE)).collect();
         for (k, state) in reference["states"].as_array().unwrap().iter().enumerate() {
@@ -93,8 +97,7 @@ fn mjcf_models_agree_with_mujoco() {
                 })
                 .collect();
             // MuJoCo's frictionloss is a constraint, disabled in the script: its Coulomb torque here.
-            let coulomb: Vec<f64> =
-                chain.joints().map(|joint| joint.row.friction.coulomb * qd[joint.index].signum()).collect();
+            let coulomb: Vec<f64> = frictionloss.iter().zip(&qd).map(|(loss, qd)| loss * qd.signum()).collect();
             let tau: Vec<f64> =
                 common::json_numbers(&state["tau"]).iter().zip(&coulomb).map(|(tau, c)| tau + c).collect();
             // MuJoCo's q̈ under `torque` is eomgen's under `torque` plus the Coulomb friction.

@@ -99,3 +99,54 @@ fn both_torque_formulations_match_the_reference_on_random_chains() {
         w.finish();
     }
 }
+
+/// Every formulation of the two derivative entries, not only the one a module keeps, against
+/// the reference's derivatives (its RNEA on dual numbers): the graph differentiated by `q` and
+/// `q̇` (Lagrange closed form, unrolled Newton–Euler) and `∂τ/∂q̇ = 2C + diag(viscous)` from
+/// `M`'s Christoffel symbols (unrolled recursion), on random planar and spatial chains with
+/// friction and armature.
+#[test]
+fn every_derivative_formulation_matches_the_reference() {
+    use eomgen_codegen::internal::Model;
+    use eomgen_codegen::internal::{Arg, Form, Generated, Inputs};
+    let mut rng = SmallRng::seed_from_u64(0xc4_215f);
+    let mut worst = [
+        "inverse_dynamics_derivatives, Lagrange closed form",
+        "inverse_dynamics_derivatives, unrolled Newton–Euler",
+        "inverse_dynamics_derivatives, unrolled recursion (2C)",
+        "forward_dynamics_derivatives, Lagrange closed form",
+        "forward_dynamics_derivatives, unrolled Newton–Euler",
+        "forward_dynamics_derivatives, unrolled recursion (2C)",
+    ]
+    .map(|check| Worst::new(check, if check.starts_with("inverse") { TOLERANCE } else { 1e-9 }));
+    let chains = (0..40).map(|k| if k % 2 == 0 { random_chain(&mut rng) } else { random_spatial_chain(&mut rng) });
+    for chain in chains.collect::<Vec<_>>() {
+        let model = Model::derive(&chain);
+        for _ in 0..4 {
+            let (q, qd, qdd) = random_state(&mut rng, chain.dof());
+            let case = || format!("{}\nq = {q:?}\nqd = {qd:?}\nqdd = {qdd:?}", to_toml(&chain));
+            let (by_q, by_qd) = reference::inverse_dynamics_derivatives(&chain, &q, &qd, &qdd);
+            let inverse: Vec<f64> = by_q.transpose().iter().chain(by_qd.transpose().iter()).copied().collect();
+            let tau = reference::inverse_dynamics(&chain, &q, &qd, &qdd);
+            let (dq, dqd, m_inv) =
+                reference::forward_dynamics_derivatives(&chain, &q, &qd, tau.as_slice()).expect("M is definite");
+            let forward: Vec<f64> = [dq, dqd, m_inv]
+                .iter()
+                .flat_map(|matrix| matrix.transpose().iter().copied().collect::<Vec<_>>())
+                .collect();
+            for (k, form) in [Form::Lagrange, Form::NewtonEuler, Form::Recursive].into_iter().enumerate() {
+                let motion = [(Arg::Q, &q[..]), (Arg::Qd, &qd), (Arg::Qdd, &qdd)];
+                if let Some(function) = Generated::InverseDynamicsDerivatives.lower_in(&model, form) {
+                    worst[k].record(&function.eval(Inputs(&motion)), &inverse, case);
+                }
+                let pushed = [(Arg::Q, &q[..]), (Arg::Qd, &qd), (Arg::Tau, tau.as_slice())];
+                if let Some(function) = Generated::ForwardDynamicsDerivatives.lower_in(&model, form) {
+                    worst[3 + k].record(&function.eval(Inputs(&pushed)), &forward, case);
+                }
+            }
+        }
+    }
+    for w in worst {
+        w.finish();
+    }
+}

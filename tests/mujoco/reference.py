@@ -7,8 +7,9 @@ Loads MODEL.xml with mujoco.MjModel.from_xml_path. The chain's joints are named,
 eomgen's order; every other joint of the model stays at qpos = 0 and rests (eomgen locks it at
 0). Constraints are disabled (joint limits and contacts would add forces eomgen does not model)
 and `frictionloss` set to 0, so that mj_inverse gives M q̈ + C q̇ + g with the armature in M and
-the damping in the passive force; the caller adds the Coulomb friction. For N random states it
-writes JSON to stdout, each state with:
+the damping in the passive force; the caller adds the Coulomb friction, for which the JSON gives
+each chain joint's `frictionloss` as MuJoCo compiled it. For N random states it writes JSON to
+stdout, each state with:
 
 - q, qd, qdd: the chain's qpos, qvel, qacc;
 - mass_matrix: mj_fullM's rows and columns of the chain's dofs (armature included);
@@ -45,7 +46,6 @@ def main():
 
     model = mujoco.MjModel.from_xml_path(args.model)
     model.opt.disableflags |= mujoco.mjtDisableBit.mjDSBL_CONSTRAINT
-    model.dof_frictionloss[:] = 0.0
     if args.gravity is not None:
         model.opt.gravity[:] = args.gravity
     data = mujoco.MjData(model)
@@ -60,11 +60,13 @@ def main():
         joints.append(joint)
     qpos_index = [model.jnt_qposadr[j] for j in joints]
     dof = [model.jnt_dofadr[j] for j in joints]
+    frictionloss = model.dof_frictionloss[dof].tolist()
     body = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, args.tip)
     site = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, args.tip)
     if body < 0 and site < 0:
         fail(f"no body or site named {args.tip!r}")
 
+    model.dof_frictionloss[:] = 0.0
     rng = np.random.default_rng(args.seed)
     n = len(joints)
     states = []
@@ -116,7 +118,8 @@ def main():
             "jacobian": jacobian.tolist(),
             "torque": torque.tolist(), "qacc": qacc.tolist(),
         })
-    json.dump({"dof": n, "mujoco": mujoco.__version__, "gravity": model.opt.gravity.tolist(), "states": states}, sys.stdout)
+    json.dump({"dof": n, "mujoco": mujoco.__version__, "gravity": model.opt.gravity.tolist(),
+               "frictionloss": frictionloss, "states": states}, sys.stdout)
 
 
 if __name__ == "__main__":
