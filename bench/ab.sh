@@ -5,10 +5,12 @@
 #
 #   bash bench/ab.sh BASE ROBOT [FUNCTION…]
 #
-# BASE is a commit (`git show BASE:generated/ROBOT.rs`), ROBOT a bundled robot; the functions are
+# BASE is a commit (`git show BASE:generated/ROBOT.rs`), ROBOT a bundled robot; the new side is
+# the working tree's `generated/ROBOT.rs`, so regenerate it first after a change to the generator
+# (`cargo run -p eomgen-codegen -- generate robots/*.toml --out-dir generated`). The functions are
 # any of the generated ones that take `(q, qd, x)`, `inverse_dynamics_derivatives` and
 # `forward_dynamics_derivatives` by default. The crate is built in release in target/ab, its one
-# dependency eomgen-runtime, as a user's crate builds the module.
+# dependency eomgen-runtime, as a user's crate builds the module; a build error is shown whole.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root="$PWD"
@@ -33,7 +35,7 @@ edition = "2024"
 eomgen-runtime = { path = "$root/runtime" }
 
 [dev-dependencies]
-criterion = "0.5"
+criterion = { version = "0.5", default-features = false, features = ["cargo_bench_support"] }
 
 [[bench]]
 name = "ab"
@@ -63,6 +65,7 @@ printf 'pub mod old {\n    include!("old.rs");\n}\npub mod new {\n    include!("
     echo 'criterion_main!(benches);'
 } > "$crate/benches/ab.rs"
 cd "$crate"
+cargo bench --offline -q --bench ab --no-run
 cargo bench --offline -q --bench ab -- --warm-up-time 1 --measurement-time 3 2>&1 \
     | grep -E '^[a-z0-9_]+/[a-z_]+/(old|new)/[12] +time:|^[a-z0-9_]+/[a-z_]+/(old|new)/[12]$|^ +time:' \
     | paste -s -d' ' | sed 's/ \([a-z0-9_]*\/[a-z_]*\/\(old\|new\)\/[12]\)/\n\1/g' | sed 's/  */ /g'

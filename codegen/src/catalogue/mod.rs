@@ -89,7 +89,8 @@ pub enum Form {
     NewtonEuler,
     /// The other algorithms run on the graph itself: frames composed joint by joint, `M` by the
     /// composite-rigid-body algorithm, `C` by differentiating `M`'s graph, gravity by composite
-    /// first moments.
+    /// first moments; for the derivatives, `∂τ/∂q` of the Newton–Euler graph and `∂τ/∂q̇` as
+    /// `2C + diag(viscous)` from that `C`.
     Recursive,
 }
 

@@ -42,7 +42,10 @@ impl Scalar {
         };
         // Constants a reader (and clippy's `approx_constant`) knows by name, compared in the
         // module's scalar: a value an ulp off π in `f64` is π in `f32`, whose literal
-        // `3.141_592_7` clippy denies.
+        // `3.141_592_7` clippy denies. Not handled: a value that is not the constant in its
+        // scalar but whose shortest decimal is the constant rounded (the `f32` after π,
+        // `3.141_593`), which clippy denies as well; a longer decimal of the same value draws
+        // `excessive_precision` instead.
         use std::f64::consts as c;
         let named = [
             (c::PI, "PI"),
