@@ -123,9 +123,9 @@ impl Config {
         self
     }
 
-    /// Adds every description in `dir`, `*.toml`, `*.urdf` and `*.xml` (MJCF), in file-name order; the options
-    /// written after it apply to each. The folder is read by [`Config::generate`], which reports
-    /// a folder it cannot read.
+    /// Adds every description in `dir`, `*.toml`, `*.urdf`, `*.xml` and `*.mjcf`, in file-name
+    /// order; the options written after it apply to each. The folder is read by
+    /// [`Config::generate`], which reports a folder it cannot read.
     pub fn robots_in(&mut self, dir: impl AsRef<Path>) -> &mut Config {
         let options = self.defaults.clone();
         self.robots.push(Source { path: dir.as_ref().to_path_buf(), folder: true, options });
@@ -325,13 +325,14 @@ fn claim(modules: &[(PathBuf, String)]) -> Result<(), Error> {
     Ok(())
 }
 
-/// The `*.toml`, `*.urdf` and `*.xml` (MJCF) files of `dir`, sorted; an error names the folder.
+/// The `*.toml`, `*.urdf`, `*.xml` and `*.mjcf` (MJCF) files of `dir`, sorted; an error names
+/// the folder.
 fn descriptions_in(dir: &Path) -> Result<Vec<PathBuf>, Error> {
     let error = |source| Error::Io { file: dir.to_path_buf(), source };
     let mut found = Vec::new();
     for entry in std::fs::read_dir(dir).map_err(error)? {
         let path = entry.map_err(error)?.path();
-        if path.extension().is_some_and(|ext| ext == "toml" || ext == "urdf" || ext == "xml") {
+        if path.extension().is_some_and(|ext| ["toml", "urdf", "xml", "mjcf"].iter().any(|known| ext == *known)) {
             found.push(path);
         }
     }

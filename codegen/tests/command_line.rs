@@ -537,9 +537,9 @@ fn an_mjcf_model_goes_through_every_subcommand() {
     let body = |text: &str| text.lines().skip(1).collect::<Vec<_>>().join("\n");
     let bundled = success(&eomgen(&["generate", "robots/acrobot.toml"]));
     assert!(body(&run(&["generate"])) == body(&bundled), "the model and its import generate other modules");
-    let comments = |text: &str| text.lines().filter(|line| !line.starts_with('#')).collect::<Vec<_>>().join("\n");
-    let imported = run(&["import"]);
-    assert_eq!(comments(&imported), comments(&fs::read_to_string(workspace().join("robots/acrobot.toml")).unwrap()));
+    let uncommented = |text: &str| text.lines().filter(|line| !line.starts_with('#')).collect::<Vec<_>>().join("\n");
+    let bundled_toml = fs::read_to_string(workspace().join("robots/acrobot.toml")).unwrap();
+    assert_eq!(uncommented(&run(&["import"])), uncommented(&bundled_toml));
     // The first row turns the hinges' y axes into DH's z: no DH row places it, as the note says.
     let dh = eomgen(&[&["import", "--dh"], model].concat());
     assert_eq!(dh.status.code(), Some(0), "{dh:?}");
