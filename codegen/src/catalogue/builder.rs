@@ -392,7 +392,8 @@ impl<'m> Builder<'m> {
     /// them. Without `christoffel_of`, both by differentiating the torques' graph; with the mass
     /// matrix `m` of those torques, `∂τ/∂q̇` as `2C + diag(FV)` instead: twice the Coriolis
     /// matrix of `m`'s Christoffel symbols ([`lagrange::coriolis_by_velocity`]), and the viscous
-    /// friction, the only other term of `τ` that depends on `q̇` away from `q̇ = 0`.
+    /// friction of [`Builder::described_actuation`], the only other term of `τ` that depends on
+    /// `q̇` away from `q̇ = 0`.
     pub(super) fn state_partials(&mut self, tau: &[Id], christoffel_of: Option<&[Vec<Id>]>) -> Vec<Id> {
         let Some(m) = christoffel_of else {
             return self.partials(tau, "tau", &[Arg::Q, Arg::Qd]);
@@ -402,7 +403,7 @@ impl<'m> Builder<'m> {
         for (i, row) in by_velocity.into_iter().enumerate() {
             for (j, mut entry) in row.into_iter().enumerate() {
                 if i == j {
-                    let viscous = self.graph.constant(self.model.frames.joints[i].friction.viscous);
+                    let [_, viscous, _] = self.described_actuation(i, true);
                     entry = self.graph.add(&[entry, viscous]);
                 }
                 flat.push(self.named(entry, format!("dtau{}_dqd{}", i + 1, j + 1)));
