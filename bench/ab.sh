@@ -11,6 +11,8 @@
 # any of the generated ones that take `(q, qd, x)`, `inverse_dynamics_derivatives` and
 # `forward_dynamics_derivatives` by default. The crate is built in release in target/ab, its one
 # dependency eomgen-runtime, as a user's crate builds the module; a build error is shown whole.
+# With AB_COLD=MIB each call is timed alone after reading MIB mebibytes (64: so that neither side's code or
+# constants are in any cache, as a control loop's tick may find them; 2: out of the level-two cache only).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root="$PWD"
@@ -47,15 +49,27 @@ cp Cargo.lock "$crate/Cargo.lock"
 printf 'pub mod old {\n    include!("old.rs");\n}\npub mod new {\n    include!("new.rs");\n}\n' > "$crate/src/lib.rs"
 {
     echo 'use criterion::{Criterion, black_box, criterion_group, criterion_main};'
+    if [[ -n ${AB_COLD:-} ]]; then
+        echo 'fn evict(buffer: &[u8]) { let mut sum = 0u8; for line in buffer.chunks_exact(64) { sum = sum.wrapping_add(line[0]); } black_box(sum); }'
+    fi
     echo 'fn ab(c: &mut Criterion) {'
     echo '    let q: [f64; ab::new::DOF] = core::array::from_fn(|i| 0.3 + 0.1 * i as f64);'
     echo '    let qd: [f64; ab::new::DOF] = core::array::from_fn(|i| -0.2 + 0.07 * i as f64);'
     echo '    let x: [f64; ab::new::DOF] = core::array::from_fn(|i| 0.5 - 0.05 * i as f64);'
+    if [[ -n ${AB_COLD:-} ]]; then
+        echo "    let buffer: Vec<u8> = (0..${AB_COLD}usize << 20).map(|i| (i / 64) as u8).collect();"
+    fi
     echo "    let mut group = c.benchmark_group(\"$robot\");"
+    if [[ -n ${AB_COLD:-} ]]; then echo '    group.sample_size(20);'; fi
     echo '    for round in 1..=2 {'
     for function in "${functions[@]}"; do
         for side in old new; do
-            echo "        group.bench_function(format!(\"$function/$side/{round}\"), |b| b.iter(|| ab::$side::$function(black_box(&q), black_box(&qd), black_box(&x))));"
+            call="ab::$side::$function(black_box(&q), black_box(&qd), black_box(&x))"
+            if [[ -n ${AB_COLD:-} ]]; then
+                echo "        group.bench_function(format!(\"$function/$side/{round}\"), |b| b.iter_custom(|n| { let mut t = std::time::Duration::ZERO; for _ in 0..n { evict(&buffer); let start = std::time::Instant::now(); black_box($call); t += start.elapsed(); } t }));"
+            else
+                echo "        group.bench_function(format!(\"$function/$side/{round}\"), |b| b.iter(|| $call));"
+            fi
         done
     done
     echo '    }'
