@@ -41,6 +41,7 @@ fn call_entry() -> String {
                     Arg::Qdd | Arg::Tau => "$third",
                     Arg::ToolWrench => "$wrench",
                     Arg::Parameters => "&$robot::standard_parameters()",
+                    Arg::Direction => unreachable!("a direction is a loop's, no function's argument"),
                 })
                 .collect();
             format!("            Generated::{entry:?} => $robot::{entry}({}).flatten_into($out),\n", args.join(", "))

@@ -103,8 +103,9 @@ fn both_torque_formulations_match_the_reference_on_random_chains() {
 /// Every formulation of the two derivative entries, not only the one a module keeps, against
 /// the reference's derivatives (its RNEA on dual numbers): the graph differentiated by `q` and
 /// `q̇` (Lagrange closed form, unrolled Newton–Euler) and `∂τ/∂q̇ = 2C + diag(viscous)` from
-/// `M`'s Christoffel symbols (unrolled recursion), on random planar and spatial chains with
-/// friction and armature.
+/// `M`'s Christoffel symbols (unrolled recursion), and that with `∂τ/∂q` along each joint's
+/// direction in loops (evaluated one direction at a time, as the loops run), on random planar
+/// and spatial chains with friction and armature.
 #[test]
 fn every_derivative_formulation_matches_the_reference() {
     use eomgen_codegen::internal::Model;
@@ -114,9 +115,11 @@ fn every_derivative_formulation_matches_the_reference() {
         "inverse_dynamics_derivatives, Lagrange closed form",
         "inverse_dynamics_derivatives, unrolled Newton–Euler",
         "inverse_dynamics_derivatives, unrolled recursion (2C)",
+        "inverse_dynamics_derivatives, recursion in loops over the directions",
         "forward_dynamics_derivatives, Lagrange closed form",
         "forward_dynamics_derivatives, unrolled Newton–Euler",
         "forward_dynamics_derivatives, unrolled recursion (2C)",
+        "forward_dynamics_derivatives, recursion in loops over the directions",
     ]
     .map(|check| Worst::new(check, if check.starts_with("inverse") { TOLERANCE } else { 1e-9 }));
     let chains = (0..40).map(|k| if k % 2 == 0 { random_chain(&mut rng) } else { random_spatial_chain(&mut rng) });
@@ -134,14 +137,15 @@ fn every_derivative_formulation_matches_the_reference() {
                 .iter()
                 .flat_map(|matrix| matrix.transpose().iter().copied().collect::<Vec<_>>())
                 .collect();
-            for (k, form) in [Form::Lagrange, Form::NewtonEuler, Form::Recursive].into_iter().enumerate() {
+            let forms = [Form::Lagrange, Form::NewtonEuler, Form::Recursive, Form::Loops];
+            for (k, form) in forms.into_iter().enumerate() {
                 let motion = [(Arg::Q, &q[..]), (Arg::Qd, &qd), (Arg::Qdd, &qdd)];
                 if let Some(function) = Generated::InverseDynamicsDerivatives.lower_in(&model, form) {
                     worst[k].record(&function.eval(Inputs(&motion)), &inverse, case);
                 }
                 let pushed = [(Arg::Q, &q[..]), (Arg::Qd, &qd), (Arg::Tau, tau.as_slice())];
                 if let Some(function) = Generated::ForwardDynamicsDerivatives.lower_in(&model, form) {
-                    worst[3 + k].record(&function.eval(Inputs(&pushed)), &forward, case);
+                    worst[forms.len() + k].record(&function.eval(Inputs(&pushed)), &forward, case);
                 }
             }
         }

@@ -14,6 +14,37 @@ impl Graph {
         self.derivative_named(outputs, (arg, index), &format!("{}{}", arg.name(), index + 1))
     }
 
+    /// The derivative of each of `outputs` by `arg` along the direction `Input(Arg::Direction,
+    /// i)`: `Σᵢ ∂y/∂argᵢ directionᵢ`, one column of the derivatives for a unit direction, so
+    /// that a loop over the directions computes them all from one body. Named nodes' derivatives
+    /// are named `d{name}_d{arg}` (`dw3y_dq`).
+    pub fn directional(&mut self, outputs: &[Id], arg: Arg) -> Vec<Id> {
+        let reachable = self.reachable(outputs);
+        let mut d: HashMap<Id, Id> = HashMap::with_capacity(reachable.len());
+        let zero = self.constant(0.0);
+        for id in reachable {
+            let derivative = match self.node(id).clone() {
+                Node::Input(a, i) if a == arg => self.input(Arg::Direction, i),
+                Node::Cos(j) if arg == Arg::Q => {
+                    let (sin, along) = (self.sin_of(j), self.input(Arg::Direction, j));
+                    let product = self.mul(&[sin, along]);
+                    self.neg(product)
+                }
+                Node::Sin(j) if arg == Arg::Q => {
+                    let (cos, along) = (self.cos_of(j), self.input(Arg::Direction, j));
+                    self.mul(&[cos, along])
+                }
+                _ => self.tangent(id, &d, zero),
+            };
+            if let Some(name) = self.name_of(id) {
+                let name = format!("d{name}_d{}", arg.name());
+                self.name(derivative, || name);
+            }
+            d.insert(id, derivative);
+        }
+        outputs.iter().map(|o| d.get(o).copied().unwrap_or(zero)).collect()
+    }
+
     /// [`Graph::derivative`], the derivatives of named nodes named `d{name}_d{by}` (`by` the
     /// input's name: `dm12_dq3`, `df3x_dzz2`).
     pub fn derivative_named(&mut self, outputs: &[Id], (arg, index): (Arg, usize), by: &str) -> Vec<Id> {
@@ -21,9 +52,7 @@ impl Graph {
         let mut d: HashMap<Id, Id> = HashMap::with_capacity(reachable.len());
         let zero = self.constant(0.0);
         for id in reachable {
-            let dx = |d: &HashMap<Id, Id>, x: Id| d.get(&x).copied().unwrap_or(zero);
             let derivative = match self.node(id).clone() {
-                Node::Const(_) | Node::Sign(_) => zero,
                 Node::Input(a, i) => self.constant(if (a, i) == (arg, index) { 1.0 } else { 0.0 }),
                 // A joint's cosine exists only beside its sine (both come from `harmonic`).
                 Node::Cos(j) if arg == Arg::Q && j == index => {
@@ -31,46 +60,7 @@ impl Graph {
                     self.neg(sin)
                 }
                 Node::Sin(j) if arg == Arg::Q && j == index => self.cos_of(j),
-                Node::Cos(_) | Node::Sin(_) => zero,
-                Node::Add(ops) => {
-                    let terms: Vec<Id> = ops.iter().map(|&x| dx(&d, x)).collect();
-                    self.add(&terms)
-                }
-                Node::Mul(ops) => {
-                    let mut terms = Vec::new();
-                    for (i, &x) in ops.iter().enumerate() {
-                        let dxi = dx(&d, x);
-                        if self.as_constant(dxi) == Some(0.0) {
-                            continue;
-                        }
-                        let mut factors: Vec<Id> =
-                            ops.iter().enumerate().filter(|&(l, _)| l != i).map(|(_, &y)| y).collect();
-                        factors.push(dxi);
-                        terms.push(self.mul(&factors));
-                    }
-                    self.add(&terms)
-                }
-                Node::Neg(a) => {
-                    let da = dx(&d, a);
-                    self.neg(da)
-                }
-                Node::Div(a, b) => {
-                    // (a/b)' = a'/b − (a/b) b'/b
-                    let (da, db) = (dx(&d, a), dx(&d, b));
-                    let first = self.div(da, b);
-                    let ratio_db = self.mul(&[id, db]);
-                    let second = self.div(ratio_db, b);
-                    self.sub(first, second)
-                }
-                Node::Atan2(y, x) => {
-                    // (x y' − y x') / (x² + y²)
-                    let (dy, dxx) = (dx(&d, y), dx(&d, x));
-                    let (xdy, ydx) = (self.mul(&[x, dy]), self.mul(&[y, dxx]));
-                    let numerator = self.sub(xdy, ydx);
-                    let (xx, yy) = (self.mul(&[x, x]), self.mul(&[y, y]));
-                    let r2 = self.add(&[xx, yy]);
-                    self.div(numerator, r2)
-                }
+                _ => self.tangent(id, &d, zero),
             };
             if let Some(name) = self.name_of(id) {
                 let name = format!("d{name}_d{by}");
@@ -79,6 +69,54 @@ impl Graph {
             d.insert(id, derivative);
         }
         outputs.iter().map(|o| d.get(o).copied().unwrap_or(zero)).collect()
+    }
+
+    /// The derivative of `id` from its operands' derivatives `d` (absent: `zero`), by the rules
+    /// of calculus; an input's or a joint's sine and cosine are the caller's (zero here).
+    fn tangent(&mut self, id: Id, d: &HashMap<Id, Id>, zero: Id) -> Id {
+        let dx = |x: Id| d.get(&x).copied().unwrap_or(zero);
+        match self.node(id).clone() {
+            Node::Const(_) | Node::Sign(_) | Node::Input(..) | Node::Cos(_) | Node::Sin(_) => zero,
+            Node::Add(ops) => {
+                let terms: Vec<Id> = ops.iter().map(|&x| dx(x)).collect();
+                self.add(&terms)
+            }
+            Node::Mul(ops) => {
+                let mut terms = Vec::new();
+                for (i, &x) in ops.iter().enumerate() {
+                    let dxi = dx(x);
+                    if self.as_constant(dxi) == Some(0.0) {
+                        continue;
+                    }
+                    let mut factors: Vec<Id> =
+                        ops.iter().enumerate().filter(|&(l, _)| l != i).map(|(_, &y)| y).collect();
+                    factors.push(dxi);
+                    terms.push(self.mul(&factors));
+                }
+                self.add(&terms)
+            }
+            Node::Neg(a) => {
+                let da = dx(a);
+                self.neg(da)
+            }
+            Node::Div(a, b) => {
+                // (a/b)' = a'/b − (a/b) b'/b
+                let (da, db) = (dx(a), dx(b));
+                let first = self.div(da, b);
+                let ratio_db = self.mul(&[id, db]);
+                let second = self.div(ratio_db, b);
+                self.sub(first, second)
+            }
+            Node::Atan2(y, x) => {
+                // (x y' − y x') / (x² + y²)
+                let (dy, dxx) = (dx(y), dx(x));
+                let (xdy, ydx) = (self.mul(&[x, dy]), self.mul(&[y, dxx]));
+                let numerator = self.sub(xdy, ydx);
+                let (xx, yy) = (self.mul(&[x, x]), self.mul(&[y, y]));
+                let r2 = self.add(&[xx, yy]);
+                self.div(numerator, r2)
+            }
+        }
     }
 }
 

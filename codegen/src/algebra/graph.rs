@@ -15,7 +15,7 @@
 //! first two, which commute exactly).
 
 use std::cmp::Ordering;
-use std::collections::{BTreeMap, HashMap};
+use std::collections::{BTreeMap, BTreeSet, HashMap};
 
 use crate::algebra::poly::{Harmonic, TrigPoly, Var, Wave};
 
@@ -45,6 +45,10 @@ pub enum Arg {
     ToolWrench,
     /// The standard dynamic parameters `π`, thirteen per joint (`model::parameters`).
     Parameters,
+    /// The direction a derivative is taken along, one per joint: not an argument of any
+    /// function, but the unit vector of the loop over a derivative's columns
+    /// (`Graph::directional`).
+    Direction,
 }
 
 /// The standard dynamic parameters of one joint: ten of its body, its armature and two of
@@ -61,6 +65,7 @@ impl Arg {
             Arg::Tau => "tau",
             Arg::ToolWrench => "tool_wrench",
             Arg::Parameters => "parameters",
+            Arg::Direction => "direction",
         }
     }
 
@@ -73,7 +78,7 @@ impl Arg {
     /// Its number of entries for a chain of `dof` joint variables.
     pub fn len(self, dof: usize) -> usize {
         match self {
-            Arg::Q | Arg::Qd | Arg::Qdd | Arg::Tau => dof,
+            Arg::Q | Arg::Qd | Arg::Qdd | Arg::Tau | Arg::Direction => dof,
             Arg::ToolWrench => 6,
             Arg::Parameters => PARAMETERS_PER_JOINT * dof,
         }
@@ -612,6 +617,34 @@ impl Graph {
         (0..self.nodes.len()).filter(|&i| needed[i]).map(|i| Id(i as u32)).collect()
     }
 
+    /// The nodes of `reachable` (in evaluation order) that read the direction of a loop,
+    /// `Input(Arg::Direction, _)`, directly or through their operands, each with the first and
+    /// last entry of the direction it can depend on: a derivative along a unit direction
+    /// outside that range is zero.
+    pub fn direction_ranges(&self, reachable: &[Id]) -> BTreeMap<Id, (usize, usize)> {
+        let mut ranges: BTreeMap<Id, (usize, usize)> = BTreeMap::new();
+        for &id in reachable {
+            let range = match self.node(id) {
+                Node::Input(Arg::Direction, j) => Some((*j, *j)),
+                _ => {
+                    self.operands(id).iter().filter_map(|op| ranges.get(op)).fold(None, |range, &(l, h)| match range {
+                        None => Some((l, h)),
+                        Some((lo, hi)) => Some((l.min(lo), h.max(hi))),
+                    })
+                }
+            };
+            if let Some(range) = range {
+                ranges.insert(id, range);
+            }
+        }
+        ranges
+    }
+
+    /// The nodes of `reachable` that read the direction of a loop ([`Graph::direction_ranges`]).
+    pub fn along_direction(&self, reachable: &[Id]) -> BTreeSet<Id> {
+        self.direction_ranges(reachable).into_keys().collect()
+    }
+
     /// `outputs` with each input `arg[i]` replaced by `values[i]`: the nodes that depend on those
     /// inputs rebuilt (the graph's rules applied again), each taking over its old node's name.
     pub fn substitute(&mut self, outputs: &[Id], arg: Arg, values: &[Id]) -> Vec<Id> {
@@ -653,15 +686,24 @@ impl Graph {
     /// What computing `outputs` costs: `a + b + c` is two additions, `−a` and `a − b` count as
     /// one addition only where they subtract, a joint's `sin_cos` is one trig call.
     pub fn op_count(&self, outputs: &[Id]) -> OpCount {
+        self.op_count_along(outputs, true)
+    }
+
+    /// The operations of `outputs`, each node that reads a loop's direction counted once for
+    /// each direction of its range ([`Graph::direction_ranges`]) where `run` (as the loops run
+    /// it), once where not (as it is written).
+    pub fn op_count_along(&self, outputs: &[Id], run: bool) -> OpCount {
         let mut count = OpCount::default();
         let reachable = self.reachable(outputs);
+        let ranges = self.direction_ranges(&reachable);
         let mut joints = std::collections::BTreeSet::new();
         for &id in &reachable {
+            let times = ranges.get(&id).filter(|_| run).map_or(1, |&(lo, hi)| hi - lo + 1);
             match self.node(id) {
-                Node::Add(ops) => count.add += ops.len() - 1,
-                Node::Mul(ops) => count.mul += ops.len() - 1,
-                Node::Div(..) => count.div += 1,
-                Node::Atan2(..) => count.trig += 1,
+                Node::Add(ops) => count.add += times * (ops.len() - 1),
+                Node::Mul(ops) => count.mul += times * (ops.len() - 1),
+                Node::Div(..) => count.div += times,
+                Node::Atan2(..) => count.trig += times,
                 Node::Cos(j) | Node::Sin(j) => {
                     joints.insert(*j);
                 }

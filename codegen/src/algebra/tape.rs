@@ -77,6 +77,11 @@ impl Tape {
         Tape { steps, operands, outputs }
     }
 
+    /// Whether a step reads argument `arg`.
+    pub fn reads(&self, arg: Arg) -> bool {
+        self.steps.iter().any(|step| matches!(step, Step::Input(a, _) if *a == arg))
+    }
+
     /// The outputs at the arguments' values `input`: the graph's operations in its order;
     /// `values` holds the steps' values (an evaluator of many states allocates it once).
     pub fn eval(&self, input: impl Fn(Arg, usize) -> f64, values: &mut Vec<f64>) -> Vec<f64> {
@@ -127,7 +132,7 @@ mod tests {
         let input = |arg: Arg, i: usize| match arg {
             Arg::Q => [0.7, -1.3][i],
             Arg::Qd => [0.0, 2.5][i],
-            Arg::Qdd | Arg::ToolWrench | Arg::Parameters => 0.0,
+            Arg::Qdd | Arg::ToolWrench | Arg::Parameters | Arg::Direction => 0.0,
             Arg::Tau => -0.4,
         };
         let tape = Tape::new(&g, &outputs);

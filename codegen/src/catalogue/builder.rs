@@ -182,7 +182,7 @@ impl<'m> Builder<'m> {
                 // The closed form's `M` has the armature on its diagonal already.
                 self.actuated(&rigid, &qdd, |b, i| b.described_actuation(i, false))
             }
-            Form::NewtonEuler | Form::Recursive => {
+            Form::NewtonEuler | Form::Recursive | Form::Loops => {
                 let qd = self.inputs(Arg::Qd);
                 let load = if loaded { self.tool_load() } else { None };
                 let rigid = self.newton_euler(&qd, &qdd, model.frames.gravity, load);
@@ -394,11 +394,12 @@ impl<'m> Builder<'m> {
     /// matrix of `m`'s Christoffel symbols ([`lagrange::coriolis_by_velocity`]), and the viscous
     /// friction of [`Builder::described_actuation`], the only other term of `τ` that depends on
     /// `q̇` away from `q̇ = 0`.
-    pub(super) fn state_partials(&mut self, tau: &[Id], christoffel_of: Option<&[Vec<Id>]>) -> Vec<Id> {
+    pub(super) fn state_partials(&mut self, tau: &[Id], christoffel_of: Option<&[Vec<Id>]>, along: bool) -> Vec<Id> {
         let Some(m) = christoffel_of else {
             return self.partials(tau, "tau", &[Arg::Q, Arg::Qd]);
         };
-        let mut flat = self.partials(tau, "tau", &[Arg::Q]);
+        let mut flat =
+            if along { self.partials_along(tau, "tau", Arg::Q) } else { self.partials(tau, "tau", &[Arg::Q]) };
         let by_velocity = lagrange::coriolis_by_velocity(&mut self.ring(), m);
         for (i, row) in by_velocity.into_iter().enumerate() {
             for (j, mut entry) in row.into_iter().enumerate() {
@@ -408,6 +409,21 @@ impl<'m> Builder<'m> {
                 }
                 flat.push(self.named(entry, format!("dtau{}_dqd{}", i + 1, j + 1)));
             }
+        }
+        flat
+    }
+
+    /// [`Builder::partials`] by `arg` as loops over the directions: entry `(i, j)` is the
+    /// derivative of `outputs[i]` along the `j`th unit direction ([`Graph::directional`]), one
+    /// node for every `j`, named `d{prefix}1_dq`, which emission writes as loops over the
+    /// directions (`emit::function`).
+    pub(super) fn partials_along(&mut self, outputs: &[Id], prefix: &str, arg: Arg) -> Vec<Id> {
+        let n = self.model.dof();
+        let column = self.graph.directional(outputs, arg);
+        let mut flat = Vec::with_capacity(outputs.len() * n);
+        for (i, entry) in column.into_iter().enumerate() {
+            let entry = self.named(entry, format!("d{prefix}{}_d{}", i + 1, arg.name()));
+            flat.extend(std::iter::repeat_n(entry, n));
         }
         flat
     }

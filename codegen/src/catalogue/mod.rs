@@ -92,6 +92,11 @@ pub enum Form {
     /// first moments; for the derivatives, `∂τ/∂q` of the Newton–Euler graph and `∂τ/∂q̇` as
     /// `2C + diag(viscous)` from that `C`.
     Recursive,
+    /// For the derivatives, [`Form::Recursive`] with `∂τ/∂q` taken along each joint's direction
+    /// by one loop body for all of them (`Graph::directional`): a loop for each range of joints
+    /// whose motion a value depends on, so that a joint's derivative still skips the links before
+    /// it, in a fraction of the code.
+    Loops,
 }
 
 impl Form {
@@ -99,7 +104,7 @@ impl Form {
     pub fn available(self, model: &Model) -> bool {
         match self {
             Form::Lagrange => model.canonical.is_some(),
-            Form::NewtonEuler | Form::Recursive => true,
+            Form::NewtonEuler | Form::Recursive | Form::Loops => true,
         }
     }
 
@@ -109,6 +114,7 @@ impl Form {
             Form::Lagrange => "Lagrange closed form",
             Form::NewtonEuler => "unrolled Newton–Euler",
             Form::Recursive => "unrolled recursion",
+            Form::Loops => "recursion in loops over the joints' directions",
         }
     }
 }
@@ -234,7 +240,7 @@ pub struct Spec {
     /// engine of [`crate::evaluate`] computes it too); its help lists the keys from here.
     pub eval: Option<&'static str>,
     /// The formulations it can be built in, the preferred first: of those the model allows
-    /// ([`Form::available`]), the one with the lowest [`OpCount::cost`] is kept, the first on a
+    /// ([`Form::available`]), the one with the lowest [`Function::cost`] is kept, the first on a
     /// tie ([`cheaper`]).
     pub forms: &'static [Form],
     /// Builds the graph in a formulation: the outputs, flattened in the order of [`Output`].
@@ -286,6 +292,11 @@ impl std::fmt::Display for Generated {
     }
 }
 
+/// The operations (as [`OpCount::cost`] counts them) whose code a 32 kB level-one instruction
+/// cache holds: about 8 bytes of machine code each, measured on the bundled arms' straight-line
+/// functions (`nm -S` of a release build, BENCHMARKS.md §16).
+pub(crate) const CACHED_OPERATIONS: usize = 4096;
+
 /// One generated function, lowered: its catalogue entry and its graph.
 pub struct Function {
     /// Its catalogue entry.
@@ -332,6 +343,16 @@ impl Function {
         self.graph.op_count(&self.outputs)
     }
 
+    /// What `cheaper` compares formulations by: the [`OpCount::cost`] of the operations run,
+    /// plus that of the operations written beyond `CACHED_OPERATIONS`. Code past what a
+    /// level-one instruction cache holds comes from further out on every call, at about the
+    /// cost of running it again (BENCHMARKS.md §16); so straight-line code that outgrows the
+    /// cache can cost more than loops that run more operations in less code.
+    pub fn cost(&self) -> usize {
+        let written = self.graph.op_count_along(&self.outputs, false).cost();
+        self.op_count().cost() + written.saturating_sub(CACHED_OPERATIONS)
+    }
+
     /// Evaluates the function's outputs at `inputs`, which give every argument it reads.
     pub fn eval(&self, inputs: Inputs) -> Vec<f64> {
         self.eval_in(inputs, &mut Vec::new())
@@ -340,13 +361,26 @@ impl Function {
     /// [`Function::eval`] with the nodes' values kept in `values`, which an evaluator of many
     /// states allocates once ([`Tape::eval`]).
     pub fn eval_in(&self, inputs: Inputs, values: &mut Vec<f64>) -> Vec<f64> {
-        self.tape.eval(|arg, i| inputs.value(arg, i), values)
+        self.along_each_direction(|along| self.tape.eval(|arg, i| inputs.along(arg, i, along), values))
+    }
+
+    /// `eval` at each unit direction of a loop over the directions (`Arg::Direction`), the
+    /// entries of column `j` of each matrix from the `j`th; once, where the function has no such
+    /// loop (`along` is then `None`).
+    fn along_each_direction(&self, mut eval: impl FnMut(Option<usize>) -> Vec<f64>) -> Vec<f64> {
+        let dof = match self.output() {
+            Output::Matrices(count, _, _) if self.tape.reads(Arg::Direction) => (self.outputs.len() / count).isqrt(),
+            _ => return eval(None),
+        };
+        let columns: Vec<Vec<f64>> = (0..dof).map(|j| eval(Some(j))).collect();
+        (0..self.outputs.len()).map(|k| columns[k % dof][k]).collect()
     }
 
     /// [`Function::eval`] with a first-order bound on each output's error in a floating-point
     /// type of unit roundoff `u` ([`Graph::eval_with_error_bound`]).
     pub fn eval_with_error_bound(&self, inputs: Inputs, u: f64) -> (Vec<f64>, Vec<f64>) {
-        self.graph.eval_with_error_bound(&self.outputs, |arg, i| inputs.value(arg, i), u)
+        let bounded = |along| self.graph.eval_with_error_bound(&self.outputs, |arg, i| inputs.along(arg, i, along), u);
+        (self.along_each_direction(|along| bounded(along).0), self.along_each_direction(|along| bounded(along).1))
     }
 }
 
@@ -357,9 +391,13 @@ impl Function {
 pub struct Inputs<'a>(pub &'a [(Arg, &'a [f64])]);
 
 impl Inputs<'_> {
-    /// Entry `i` of argument `arg`. A function read at inputs that lack one of its arguments is
-    /// a mistake of the caller (the cross-checks), reported by name.
-    fn value(&self, arg: Arg, i: usize) -> f64 {
+    /// Entry `i` of argument `arg`, the `j`th unit direction (`along`) as `Arg::Direction`. A
+    /// function read at inputs that lack one of its arguments is a mistake of the caller (the
+    /// cross-checks), reported by name.
+    fn along(&self, arg: Arg, i: usize, along: Option<usize>) -> f64 {
+        if arg == Arg::Direction {
+            return f64::from(u8::from(Some(i) == along));
+        }
         let (_, values) = self.0.iter().find(|(a, _)| *a == arg).unwrap_or_else(|| panic!("no `{}` given", arg.name()));
         values[i]
     }
@@ -386,12 +424,12 @@ pub fn functions(model: &Model, selection: Selection) -> Vec<Function> {
         .collect()
 }
 
-/// Of an entry's formulations, the one with the lowest [`OpCount::cost`] (the first listed, the
+/// Of an entry's formulations, the one with the lowest [`Function::cost`] (the first listed, the
 /// closed form where there is one, on a tie, as it reads better). Its doc comment says which
 /// it is, what it costs and what the others would; an entry with one formulation, the closed
 /// form, needs no such line.
 fn cheaper(mut candidates: Vec<Function>) -> Function {
-    candidates.sort_by_key(|f| f.op_count().cost());
+    candidates.sort_by_key(Function::cost);
     let mut candidates = candidates.into_iter();
     let mut best = candidates.next().expect("every entry has a formulation every model allows");
     let others: Vec<String> =

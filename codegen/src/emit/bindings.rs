@@ -13,8 +13,9 @@ use crate::catalogue::Function;
 /// Which nodes get a `let`, and their names: the joints' sines and cosines, harmonics, the
 /// function's named intermediates, and nodes used more than once (`t1`, `t2`, …). A named `−x`
 /// whose `x` has no name binds `x` under the negation's name (`let w3z = -(qd[2] + w2z);`, and
-/// `x` is written `-w3z`), so the name survives and nothing extra is computed.
-pub(crate) fn bindings(f: &Function, reachable: &[Id]) -> BTreeMap<Id, Binding> {
+/// `x` is written `-w3z`), so the name survives and nothing extra is computed; and the nodes
+/// `also` names, which a loop reads of the values computed before it.
+pub(crate) fn bindings(f: &Function, reachable: &[Id], also: &BTreeSet<Id>) -> BTreeMap<Id, Binding> {
     let graph = &f.graph;
     let own_name = |id: Id| graph.harmonic_name(id).or_else(|| graph.name_of(id).map(str::to_owned));
     let mut uses: BTreeMap<Id, usize> = BTreeMap::new();
@@ -46,7 +47,7 @@ pub(crate) fn bindings(f: &Function, reachable: &[Id]) -> BTreeMap<Id, Binding> 
             // Negating a name is free inline (`-s12`, `-t1`, `-qd[0]`), and as readable as a new one.
             Node::Neg(a) if bound.contains_key(a) || matches!(graph.node(*a), Node::Input(..)) => None,
             _ => own_name(id).map(|name| (name, false)).or_else(|| {
-                (uses.get(&id).copied().unwrap_or(0) >= 2).then(|| {
+                (uses.get(&id).copied().unwrap_or(0) >= 2 || also.contains(&id)).then(|| {
                     temporaries += 1;
                     (format!("t{temporaries}"), false)
                 })

@@ -416,7 +416,7 @@ fn recursion(model: &Model, notation: Notation) -> String {
             Notation::Latex => writeln!(out, "% {title}"),
         };
         let reachable = function.graph.reachable(&function.outputs);
-        let bound = crate::emit::bindings(&function, &reachable);
+        let bound = crate::emit::bindings(&function, &reachable, &std::collections::BTreeSet::new());
         let render = GraphText { graph: &function.graph, bound: &bound, notation };
         let mut line = |name: &str, value: String| {
             let _ = match notation {
@@ -484,6 +484,12 @@ impl GraphText<'_> {
             Arg::Qd => Quantity::Velocity,
             Arg::Qdd => Quantity::Acceleration,
             Arg::Tau => return format!("tau{}", index + 1),
+            Arg::Direction => {
+                return match self.notation {
+                    Notation::Text => format!("direction{}", index + 1),
+                    Notation::Latex => format!("\\delta_{{{}}}", index + 1),
+                };
+            }
             Arg::Parameters => return crate::model::parameters::name(index),
             Arg::ToolWrench => {
                 let (kind, axis) = (["f", "m"][index / 3], ["x", "y", "z"][index % 3]);

@@ -2,7 +2,7 @@
 //! parentheses its precedence needs and signs carried out to where a sum subtracts.
 
 use std::cmp::Ordering;
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, BTreeSet};
 
 use proc_macro2::{Literal, TokenStream};
 use quote::{format_ident, quote};
@@ -71,6 +71,9 @@ pub(super) struct Renderer<'f> {
     /// Whether the standard parameters are bound to named locals (`mx2`) rather than read as
     /// `parameters[7]`.
     pub(super) named_parameters: bool,
+    /// Nodes whose `let` is an array over the directions of a derivative's loops, read as
+    /// `name[k]` (`emit::function`'s loops over the columns).
+    pub(super) by_direction: &'f BTreeSet<Id>,
 }
 
 impl Renderer<'_> {
@@ -90,6 +93,9 @@ impl Renderer<'_> {
         let atom = |negative, tokens| Signed { negative, tokens, precedence: Precedence::Atom };
         if let Some(binding) = self.bound.get(&id).filter(|_| self.defining != Some(id)) {
             let name = format_ident!("{}", binding.name);
+            if self.by_direction.contains(&id) {
+                return atom(binding.negated, quote!(#name[k]));
+            }
             return atom(binding.negated, quote!(#name));
         }
         match self.graph.node(id) {

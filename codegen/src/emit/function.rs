@@ -6,11 +6,12 @@ use std::collections::{BTreeMap, BTreeSet};
 use proc_macro2::{Literal, TokenStream};
 use quote::{format_ident, quote};
 
+use super::bindings::LETS_PER_BLOCK;
 use super::bindings::{bindings, statements, used_args};
-use super::expression::{Renderer, parameter_local};
+use super::expression::{Binding, Renderer, parameter_local};
 use super::literal::Scalar;
 use super::{format, parse, unparse};
-use crate::algebra::graph::{Arg, Node};
+use crate::algebra::graph::{Arg, Id, Node};
 use crate::catalogue::{Dim, Function, Output};
 
 /// The doc line on a function's arguments: which are per joint (`None` without arguments).
@@ -21,6 +22,115 @@ pub(super) fn arguments_doc(args: &[Arg]) -> Option<String> {
     (!args.is_empty()).then(|| format!(" Arguments{but} are per joint, in the units given at [`DOF`]."))
 }
 
+/// The loops of a function that computes derivatives along the directions (the unit vectors
+/// of the joints' space, `DIRECTIONS`): the nodes that read a direction, in evaluation order,
+/// cut where the directions they can depend on change, each run one loop over those
+/// directions. A value read by a later loop, or returned, is an array over the directions
+/// (`dw3x_dq[k]`), zero where it cannot depend on them; the others are the loop's own `let`s.
+/// Each loop runs only over the directions its values depend on, so it computes what the
+/// derivatives by each direction apart would (a joint moves the links after it, not those
+/// before), in one body for all of them.
+struct DirectionLoops {
+    /// Each loop: its first and last direction and its `let`s.
+    loops: Vec<(usize, usize, Vec<Id>)>,
+    /// The values kept in arrays over the directions.
+    arrays: BTreeSet<Id>,
+}
+
+impl DirectionLoops {
+    fn of(f: &Function, reachable: &[Id], along: &BTreeSet<Id>, bound: &BTreeMap<Id, Binding>) -> DirectionLoops {
+        let graph = &f.graph;
+        let range = graph.direction_ranges(reachable);
+        // An operand depends on no direction its user does not (a range is its operands'
+        // union), so ordered by range, last direction first then first direction from the
+        // back, the lets are still in an evaluation order: one loop for each range.
+        let mut lets: Vec<Id> =
+            reachable.iter().copied().filter(|id| along.contains(id) && bound.contains_key(id)).collect();
+        lets.sort_by_key(|id| {
+            let (lo, hi) = range[id];
+            (hi, std::cmp::Reverse(lo))
+        });
+        let mut loops: Vec<(usize, usize, Vec<Id>)> = Vec::new();
+        let mut loop_of: BTreeMap<Id, usize> = BTreeMap::new();
+        for id in lets {
+            let (lo, hi) = range[&id];
+            match loops.last_mut() {
+                Some((l, h, body)) if (*l, *h) == (lo, hi) && body.len() < LETS_PER_BLOCK => body.push(id),
+                _ => loops.push((lo, hi, vec![id])),
+            }
+            loop_of.insert(id, loops.len() - 1);
+        }
+        // A value read in another loop than its own, or by the return, through the nodes
+        // written inline.
+        let mut arrays: BTreeSet<Id> = BTreeSet::new();
+        let readers = loops
+            .iter()
+            .enumerate()
+            .flat_map(|(index, (_, _, body))| body.iter().map(move |&id| (Some(index), graph.operands(id))));
+        let returned = f.outputs.iter().map(|&id| (None, vec![id]));
+        for (reader, read) in readers.chain(returned) {
+            let mut stack = read;
+            while let Some(operand) = stack.pop() {
+                match loop_of.get(&operand) {
+                    Some(&own) if Some(own) == reader => {}
+                    Some(_) => {
+                        arrays.insert(operand);
+                    }
+                    None if along.contains(&operand) && !bound.contains_key(&operand) => {
+                        stack.extend(graph.operands(operand));
+                    }
+                    None => {}
+                }
+            }
+        }
+        DirectionLoops { loops, arrays }
+    }
+
+    /// The arrays' declarations and the loops.
+    fn statements(&self, renderer: &Renderer) -> Vec<TokenStream> {
+        let graph = renderer.graph;
+        let zero = renderer.scalar.literal(0.0);
+        let ty = renderer.scalar.ty();
+        let mut statements = Vec::new();
+        for (lo, hi, body) in &self.loops {
+            let mut lets = Vec::new();
+            for &id in body {
+                let binding = &renderer.bound[&id];
+                let name = format_ident!("{}", binding.name);
+                let definition = Renderer { defining: Some(id), ..*renderer };
+                let value = if binding.negated { definition.signed(id).flip().written() } else { definition.value(id) };
+                if self.arrays.contains(&id) {
+                    statements.push(quote!(let mut #name = [#zero; DOF];));
+                    lets.push(quote!(#name[k] = #value;));
+                } else {
+                    lets.push(quote!(let #name: #ty = #value;));
+                }
+            }
+            let reads_direction = body.iter().any(|&id| {
+                let mut stack = graph.operands(id);
+                while let Some(operand) = stack.pop() {
+                    if matches!(graph.node(operand), Node::Input(Arg::Direction, _)) {
+                        return true;
+                    }
+                    if !renderer.bound.contains_key(&operand) {
+                        stack.extend(graph.operands(operand));
+                    }
+                }
+                false
+            });
+            let direction = reads_direction.then(|| quote!(let direction = &DIRECTIONS[k];));
+            let (lo, hi) = (Literal::usize_unsuffixed(*lo), Literal::usize_unsuffixed(*hi));
+            statements.push(quote! {
+                for k in #lo..=#hi {
+                    #direction
+                    #(#lets)*
+                }
+            });
+        }
+        statements
+    }
+}
+
 /// The longest function clippy's `too_many_lines` lets by, in lines.
 pub(super) const CLIPPY_MAX_LINES: usize = 100;
 
@@ -29,7 +139,15 @@ pub(super) const CLIPPY_MAX_LINES: usize = 100;
 /// named `<name>_lanes`, for the batch form ([`batch`]).
 pub(super) fn function(f: &Function, scalar: Scalar, dof: usize, rows: usize, lanes: bool) -> (String, bool) {
     let reachable = f.graph.reachable(&f.outputs);
-    let bound = bindings(f, &reachable);
+    let along = f.graph.along_direction(&reachable);
+    // What a loop reads of the values before it is bound before it, not written in the loop.
+    let read_in_loops: BTreeSet<Id> = reachable
+        .iter()
+        .filter(|&&id| along.contains(&id))
+        .flat_map(|&id| f.graph.operands(id))
+        .filter(|op| !along.contains(op))
+        .collect();
+    let bound = bindings(f, &reachable, &read_in_loops);
     // The parameters a function reads are named locals (`mx2`), unless a name is taken.
     let read: BTreeSet<usize> = reachable
         .iter()
@@ -40,8 +158,21 @@ pub(super) fn function(f: &Function, scalar: Scalar, dof: usize, rows: usize, la
         .collect();
     let named_parameters =
         !read.is_empty() && read.iter().all(|&i| bound.values().all(|b| b.name != parameter_local(i)));
-    let renderer = Renderer { graph: &f.graph, scalar, lanes, bound: &bound, defining: None, named_parameters };
-    let mut statements = statements(&renderer, &reachable, &f.outputs);
+    let loops = DirectionLoops::of(f, &reachable, &along, &bound);
+    let renderer = Renderer {
+        graph: &f.graph,
+        scalar,
+        lanes,
+        bound: &bound,
+        defining: None,
+        named_parameters,
+        by_direction: &loops.arrays,
+    };
+    let before: Vec<Id> = reachable.iter().copied().filter(|id| !along.contains(id)).collect();
+    let mut handed: Vec<Id> = f.outputs.iter().copied().filter(|id| !along.contains(id)).collect();
+    handed.extend(&read_in_loops);
+    let mut statements = statements(&renderer, &before, &handed);
+    statements.extend(loops.statements(&renderer));
     if named_parameters {
         let count = Arg::Parameters.len(dof);
         let pattern = (0..count).map(|i| {
@@ -61,10 +192,11 @@ pub(super) fn function(f: &Function, scalar: Scalar, dof: usize, rows: usize, la
         match arg {
             Arg::ToolWrench => quote!(#name: &[#ty; 6]),
             Arg::Parameters => quote!(#name: &[#ty; PARAMETERS]),
-            Arg::Q | Arg::Qd | Arg::Qdd | Arg::Tau => quote!(#name: &[#ty; DOF]),
+            Arg::Q | Arg::Qd | Arg::Qdd | Arg::Tau | Arg::Direction => quote!(#name: &[#ty; DOF]),
         }
     });
     let outputs: Vec<TokenStream> = f.outputs.iter().map(|&id| renderer.value(id)).collect();
+
     let pose = |xs: &[TokenStream]| {
         let (x, y, phi) = (&xs[0], &xs[1], &xs[2]);
         quote!(Pose2 { x: #x, y: #y, phi: #phi })
@@ -75,7 +207,28 @@ pub(super) fn function(f: &Function, scalar: Scalar, dof: usize, rows: usize, la
         Output::Vector(_) => quote!([#(#outputs),*]),
         Output::Matrix(r, _) => matrix(&outputs, r.rows(dof, rows)),
         Output::Matrices(count, r, _) => {
-            let matrices = outputs.chunks(outputs.len() / count).map(|entries| matrix(entries, r.rows(dof, rows)));
+            let per_matrix = f.outputs.len() / count;
+            let matrices = outputs.chunks(per_matrix).zip(f.outputs.chunks(per_matrix)).map(|(entries, ids)| {
+                if ids.iter().any(|id| along.contains(id)) {
+                    // Row `i` is the array of `τᵢ`'s derivatives along each direction.
+                    let rows = ids.iter().step_by(dof).map(|&id| {
+                        if loops.arrays.contains(&id) {
+                            let name = format_ident!("{}", bound[&id].name);
+                            quote!(#name)
+                        } else if along.contains(&id) {
+                            let value = renderer.value(id);
+                            quote!(core::array::from_fn(|k| #value))
+                        } else {
+                            // Along no direction: a derivative that is zero.
+                            let zero = scalar.literal(0.0);
+                            quote!([#zero; DOF])
+                        }
+                    });
+                    quote!([#(#rows),*])
+                } else {
+                    matrix(entries, r.rows(dof, rows))
+                }
+            });
             quote!((#(#matrices),*))
         }
         Output::Pose2 => pose(&outputs),
@@ -110,6 +263,9 @@ pub(super) fn function(f: &Function, scalar: Scalar, dof: usize, rows: usize, la
     let by_value = (dof * scalar.bytes() <= 8 && !lanes).then(|| {
         quote!(#[allow(clippy::trivially_copy_pass_by_ref, reason = "every robot takes `&[T; DOF]`, as `Dynamics` does")])
     });
+    let ranged = (!loops.loops.is_empty()).then(|| {
+        quote!(#[allow(clippy::needless_range_loop, reason = "each loop runs over the directions its values depend on, the arrays indexed by direction")])
+    });
     let visibility = if lanes { quote!() } else { quote!(pub) };
     let arguments_doc = arguments_doc(f.args()).map(|line| quote!(#[doc = ""] #[doc = #line]));
     let tokens = quote! {
@@ -118,6 +274,7 @@ pub(super) fn function(f: &Function, scalar: Scalar, dof: usize, rows: usize, la
         #[must_use]
         #similar
         #by_value
+        #ranged
         #visibility fn #name(#(#params),*) -> #ret {
             #(#statements)*
             #value

@@ -10,7 +10,7 @@ use eomgen_runtime::stress::Profile;
 use super::function::{batch, function, return_type};
 use super::literal::Scalar;
 use super::{DOF_DOC, format};
-use crate::algebra::graph::Arg;
+use crate::algebra::graph::{Arg, Node};
 use crate::catalogue::model::Model;
 use crate::catalogue::selection::Selection;
 use crate::catalogue::{Dim, Function, Generated, Output, Trait};
@@ -70,6 +70,8 @@ pub(super) struct Needs {
     pub(super) batch: bool,
     /// The pose type: a function returns poses, or the module implements `Kinematics`.
     pub(super) pose: bool,
+    /// `DIRECTIONS`: a function computes a derivative one column at a time.
+    pub(super) directions: bool,
     /// The runtime traits the module's unit struct implements: those whose every method it has.
     pub(super) traits: Vec<Trait>,
 }
@@ -98,6 +100,12 @@ impl Needs {
                 || selection.contains(Generated::JointWrenchesLoaded),
             batch: functions.iter().any(|f| f.generated.spec(f.api).batch.is_some()),
             pose: poses || traits.contains(&Trait::Kinematics),
+            directions: functions.iter().any(|f| {
+                f.graph
+                    .reachable(&f.outputs)
+                    .iter()
+                    .any(|&id| matches!(f.graph.node(id), Node::Input(Arg::Direction, _)))
+            }),
             traits,
         }
     }
@@ -263,6 +271,17 @@ pub fn module(
             /// This robot's linearisation, as `eomgen_runtime::linearise::linearise` gives it from
             /// the module's unit struct: `A` of [`STATES`] × [`STATES`], `B` of [`STATES`] × [`DOF`].
             pub type Linear = eomgen_runtime::linearise::Linear<DOF, STATES, #ty>;
+        }));
+    }
+    if needs.directions {
+        let rows = (0..dof).map(|i| {
+            let entries = (0..dof).map(|j| scalar.literal(if i == j { 1.0 } else { 0.0 }));
+            quote!([#(#entries),*])
+        });
+        sections.push(format(quote! {
+            /// The unit vectors of the joints' space: the directions the derivatives are taken along,
+            /// one column in each pass of a loop.
+            const DIRECTIONS: [[#ty; DOF]; DOF] = [#(#rows),*];
         }));
     }
     if needs.sections {

@@ -28,7 +28,7 @@ fn coriolis(b: &mut Builder, form: Form) -> Vec<Id> {
     let model = b.model;
     match form {
         Form::Lagrange => b.vector("cqd", closed_form(model)),
-        Form::NewtonEuler | Form::Recursive => {
+        Form::NewtonEuler | Form::Recursive | Form::Loops => {
             let zero = b.graph.constant(0.0);
             let qd = b.inputs(Arg::Qd);
             b.steps(&["Newton–Euler with `q̈ = 0` and no gravity, so that only the velocity products remain."]);

@@ -18,29 +18,32 @@ const SPEC: Spec = Spec {
     in_trait: Some(Trait::Derivatives),
     batch: None,
     eval: Some("inverse_dynamics_derivatives"),
-    forms: &[Form::Lagrange, Form::NewtonEuler, Form::Recursive],
+    forms: &[Form::Lagrange, Form::NewtonEuler, Form::Recursive, Form::Loops],
     build: inverse_dynamics_derivatives,
 };
 
-/// In [`Form::Recursive`], the Newton–Euler torques' `∂τ/∂q` with `∂τ/∂q̇` from `M`'s
-/// Christoffel symbols ([`Builder::state_partials`]).
+/// In [`Form::Recursive`] and [`Form::Loops`], the Newton–Euler torques' `∂τ/∂q` with `∂τ/∂q̇`
+/// from `M`'s Christoffel symbols ([`Builder::state_partials`]).
 fn inverse_dynamics_derivatives(b: &mut Builder, form: Form) -> Vec<Id> {
     let qdd = b.inputs(Arg::Qdd);
     let tau = b.torques(form, Some(&qdd), false);
-    if form != Form::Recursive {
+    if form == Form::Lagrange || form == Form::NewtonEuler {
         b.steps(&[
             "`∂τ/∂qⱼ` and `∂τ/∂q̇ⱼ` by differentiating the torques' graph, each derivative named after what it differentiates (`dtau1_dq2`, `dw3z_dqd1`).",
         ]);
-        return b.state_partials(&tau, None);
+        return b.state_partials(&tau, None, false);
     }
-    b.steps(&[
-        "`∂τ/∂qⱼ` by differentiating the torques' graph, each derivative named after what it differentiates (`dtau1_dq2`, `dw3z_dq1`).",
-    ]);
+    let along = form == Form::Loops;
+    b.steps(&[if along {
+        "`∂τ/∂q` by differentiating the torques' graph along each joint's direction, one column of it in each pass of a loop over the joints whose motion the value depends on (`dw3z_dq[k]`, `dtau1_dq`: row 1)."
+    } else {
+        "`∂τ/∂qⱼ` by differentiating the torques' graph, each derivative named after what it differentiates (`dtau1_dq2`, `dw3z_dq1`)."
+    }]);
     let m = b.mass_matrix(form);
     b.steps(&[
         "`∂τ/∂q̇ = 2C + diag(viscous)`: `∂M/∂qₖ` by differentiating the graph of `M`, the Christoffel symbols `∂M_ij/∂q_k + ∂M_ik/∂q_j − ∂M_jk/∂q_i` contracted with `q̇`, and the viscous friction on the diagonal (`dtau1_dqd2`).",
     ]);
-    b.state_partials(&tau, Some(&m))
+    b.state_partials(&tau, Some(&m), along)
 }
 
 /// The entry, the same for both APIs.

@@ -25,7 +25,7 @@ fn tool_transform(b: &mut Builder, form: Form) -> Vec<Id> {
             let rotation = tool.rotation.iter().map(|row| row.iter().map(|r| b.poly(r)).collect()).collect();
             (rotation, tool.origin.iter().map(|p| b.poly(p)).collect())
         }
-        Form::NewtonEuler | Form::Recursive => {
+        Form::NewtonEuler | Form::Recursive | Form::Loops => {
             let joints = b.joint_poses();
             let tool = b.tool_frame(&joints);
             (tool.rotation.iter().map(|row| row.to_vec()).collect(), tool.origin.to_vec())
