@@ -19,7 +19,7 @@ const SPEC: Spec = Spec {
     in_trait: Some(Trait::Derivatives),
     batch: None,
     eval: Some("forward_dynamics_derivatives"),
-    forms: &[Form::Lagrange, Form::NewtonEuler, Form::Recursive, Form::Loops],
+    forms: &[Form::Lagrange, Form::NewtonEuler, Form::Recursive],
     build: forward_dynamics_derivatives,
 };
 
@@ -29,39 +29,18 @@ fn forward_dynamics_derivatives(b: &mut Builder, form: Form) -> Vec<Id> {
     let qdd = b.forward_dynamics(form, &m);
     let accelerations = b.inputs(Arg::Qdd);
     let tau = b.torques(form, Some(&accelerations), false);
-    b.steps(&[if form == Form::Loops {
-        "`∂τ/∂q` of the torques at those accelerations along each joint's direction, one column in each pass of a loop over the joints whose motion the value depends on (`dtau1_dq`), and `∂τ/∂q̇ = 2C + diag(viscous)` from the Christoffel symbols of `M` (`dtau1_dqd2`)."
-    } else if form == Form::Recursive {
+    b.steps(&[if form == Form::Recursive {
         "`∂τ/∂qⱼ` of the torques at those accelerations (`dtau1_dq2`), and `∂τ/∂q̇ = 2C + diag(viscous)` from the Christoffel symbols of `M` (`dtau1_dqd2`)."
     } else {
         "`∂τ/∂qⱼ`, `∂τ/∂q̇ⱼ` of the torques at those accelerations (`dtau1_dq2`, `dtau1_dqd2`)."
     }]);
-    b.steps(&[if form == Form::Loops {
-        "Each column of `∂q̈/∂q`, `∂q̈/∂q̇` and `M⁻¹` by the same factors: `M x = −∂τ/∂q` along a direction and `M x = eⱼ` in the loops (`dqdd1_dq`, `dqdd1_dtau`), `M x = −∂τ/∂q̇ⱼ` (`dqdd1_dqd2`)."
-    } else {
-        "Each column of `∂q̈/∂q`, `∂q̈/∂q̇` and `M⁻¹` by the same factors: `M x = −∂τ/∂xⱼ`, `M x = eⱼ` (`dqdd1_dq2`, `dqdd1_dtau2`)."
-    }]);
-    let along = form == Form::Loops;
-    let christoffel = matches!(form, Form::Recursive | Form::Loops).then_some(&m[..]);
-    let by_state = b.state_partials(&tau, christoffel, along);
+    b.steps(&[
+        "Each column of `∂q̈/∂q`, `∂q̈/∂q̇` and `M⁻¹` by the same factors: `M x = −∂τ/∂xⱼ`, `M x = eⱼ` (`dqdd1_dq2`, `dqdd1_dtau2`).",
+    ]);
+    let by_state = b.state_partials(&tau, (form == Form::Recursive).then_some(&m[..]), false);
     let by_state = b.graph.substitute(&by_state, Arg::Qdd, &qdd);
     let mut outputs = vec![b.graph.constant(0.0); 3 * n * n];
     for (matrix, arg) in [Arg::Q, Arg::Qd, Arg::Tau].into_iter().enumerate() {
-        if along && arg != Arg::Qd {
-            // One column along each direction: `−∂τ/∂q` along it, or the direction itself for `M⁻¹`.
-            let rhs: Vec<Vec<Id>> = (0..n)
-                .map(|i| match arg {
-                    Arg::Tau => vec![b.graph.input(Arg::Direction, i)],
-                    _ => vec![b.graph.neg(by_state[i * n])],
-                })
-                .collect();
-            let column = b.solve(&m, &rhs);
-            for (i, &entry) in column.iter().enumerate() {
-                let entry = b.named(entry, format!("dqdd{}_d{}", i + 1, arg.name()));
-                outputs[matrix * n * n + i * n..matrix * n * n + (i + 1) * n].fill(entry);
-            }
-            continue;
-        }
         for j in 0..n {
             let rhs: Vec<Vec<Id>> = (0..n)
                 .map(|i| match arg {
