@@ -92,10 +92,10 @@ pub enum Form {
     /// first moments; for the derivatives, `∂τ/∂q` of the Newton–Euler graph and `∂τ/∂q̇` as
     /// `2C + diag(viscous)` from that `C`.
     Recursive,
-    /// For the derivatives, [`Form::Recursive`] with `∂τ/∂q` taken along each joint's direction
-    /// by one loop body for all of them (`Graph::directional`): a loop for each range of joints
-    /// whose motion a value depends on, so that a joint's derivative still skips the links before
-    /// it, in a fraction of the code.
+    /// For `inverse_dynamics_derivatives`, [`Form::Recursive`] with `∂τ/∂q` taken along each
+    /// joint's direction by one loop body for all of them (`Graph::directional`): a loop for each
+    /// range of joints whose motion a value depends on, so that a joint's derivative still skips
+    /// the links before it, in a fraction of the code.
     Loops,
 }
 
