@@ -23,9 +23,8 @@ pub(super) fn arguments_doc(args: &[Arg]) -> Option<String> {
 }
 
 /// The loops of a function that computes derivatives along the directions (the unit vectors
-/// of the joints' space, `DIRECTIONS`): the nodes that read a direction, in evaluation order,
-/// cut where the directions they can depend on change, each run one loop over those
-/// directions. A value read by a later loop, or returned, is an array over the directions
+/// of the joints' space, `DIRECTIONS`): the nodes that read a direction, ordered by the range
+/// of directions they can depend on (still an evaluation order), one loop over each range. A value read by a later loop, or returned, is an array over the directions
 /// (`dw3x_dq[k]`), zero where it cannot depend on them; the others are the loop's own `let`s.
 /// Each loop runs only over the directions its values depend on, so it computes what the
 /// derivatives by each direction apart would (a joint moves the links after it, not those
