@@ -19,47 +19,46 @@ impl Graph {
     /// that a loop over the directions computes them all from one body. Named nodes' derivatives
     /// are named `d{name}_d{arg}` (`dw3y_dq`).
     pub fn directional(&mut self, outputs: &[Id], arg: Arg) -> Vec<Id> {
-        let reachable = self.reachable(outputs);
-        let mut d: HashMap<Id, Id> = HashMap::with_capacity(reachable.len());
-        let zero = self.constant(0.0);
-        for id in reachable {
-            let derivative = match self.node(id).clone() {
-                Node::Input(a, i) if a == arg => self.input(Arg::Direction, i),
-                Node::Cos(j) if arg == Arg::Q => {
-                    let (sin, along) = (self.sin_of(j), self.input(Arg::Direction, j));
-                    let product = self.mul(&[sin, along]);
-                    self.neg(product)
-                }
-                Node::Sin(j) if arg == Arg::Q => {
-                    let (cos, along) = (self.cos_of(j), self.input(Arg::Direction, j));
-                    self.mul(&[cos, along])
-                }
-                _ => self.tangent(id, &d, zero),
-            };
-            if let Some(name) = self.name_of(id) {
-                let name = format!("d{name}_d{}", arg.name());
-                self.name(derivative, || name);
-            }
-            d.insert(id, derivative);
-        }
-        outputs.iter().map(|o| d.get(o).copied().unwrap_or(zero)).collect()
+        self.forward(outputs, arg, &|g, i| g.input(Arg::Direction, i), arg.name())
     }
 
     /// [`Graph::derivative`], the derivatives of named nodes named `d{name}_d{by}` (`by` the
     /// input's name: `dm12_dq3`, `df3x_dzz2`).
     pub fn derivative_named(&mut self, outputs: &[Id], (arg, index): (Arg, usize), by: &str) -> Vec<Id> {
+        self.forward(outputs, arg, &|g, i| g.constant(if i == index { 1.0 } else { 0.0 }), by)
+    }
+
+    /// The entry of `arg` that node `id` reads itself (a joint's sine or cosine reads `q`).
+    fn joint_read(&self, id: Id, arg: Arg) -> Option<usize> {
+        match self.node(id) {
+            Node::Input(a, i) if *a == arg => Some(*i),
+            Node::Cos(j) | Node::Sin(j) if arg == Arg::Q => Some(*j),
+            _ => None,
+        }
+    }
+
+    /// Forward accumulation over the nodes `outputs` need, in evaluation order: the derivative of
+    /// `arg[i]` is `seed(i)`, that of joint `j`'s sine and cosine for `Arg::Q` `seed(j)` times
+    /// its cosine and minus its sine, every other node's by [`Graph::tangent`]; the derivative of
+    /// a node named `x` is named `d{x}_d{by}`.
+    fn forward(&mut self, outputs: &[Id], arg: Arg, seed: &dyn Fn(&mut Graph, usize) -> Id, by: &str) -> Vec<Id> {
         let reachable = self.reachable(outputs);
         let mut d: HashMap<Id, Id> = HashMap::with_capacity(reachable.len());
         let zero = self.constant(0.0);
         for id in reachable {
-            let derivative = match self.node(id).clone() {
-                Node::Input(a, i) => self.constant(if (a, i) == (arg, index) { 1.0 } else { 0.0 }),
+            let along = self.joint_read(id, arg).map(|j| seed(self, j)).filter(|&s| s != zero);
+            let derivative = match (self.node(id).clone(), along) {
+                (Node::Input(..), Some(s)) => s,
                 // A joint's cosine exists only beside its sine (both come from `harmonic`).
-                Node::Cos(j) if arg == Arg::Q && j == index => {
+                (Node::Cos(j), Some(s)) => {
                     let sin = self.sin_of(j);
-                    self.neg(sin)
+                    let product = self.mul(&[sin, s]);
+                    self.neg(product)
                 }
-                Node::Sin(j) if arg == Arg::Q && j == index => self.cos_of(j),
+                (Node::Sin(j), Some(s)) => {
+                    let cos = self.cos_of(j);
+                    self.mul(&[cos, s])
+                }
                 _ => self.tangent(id, &d, zero),
             };
             if let Some(name) = self.name_of(id) {
