@@ -313,6 +313,9 @@ pub struct Function {
     pub form: Form,
     /// The outputs' graph flattened for [`Function::eval`].
     tape: Tape,
+    /// The unit directions a loop of its takes derivatives along (`Arg::Direction`): the
+    /// joints, or none.
+    directions: usize,
 }
 
 impl Function {
@@ -320,7 +323,11 @@ impl Function {
         // The canonical forms have one spelling per expression already.
         let (graph, outputs) = if form == Form::Lagrange { (graph, outputs) } else { graph.spliced(&outputs) };
         let tape = Tape::new(&graph, &outputs);
-        Function { generated, api, doc, graph, outputs, form, tape }
+        let directions = match generated.spec(api).output {
+            Output::Matrices(count, _, _) if tape.reads(Arg::Direction) => (outputs.len() / count).isqrt(),
+            _ => 0,
+        };
+        Function { generated, api, doc, graph, outputs, form, tape, directions }
     }
 
     /// The Rust name of the function.
@@ -364,23 +371,32 @@ impl Function {
         self.along_each_direction(|along| self.tape.eval(|arg, i| inputs.along(arg, i, along), values))
     }
 
+    /// Whether it has loops over the joints' directions ([`Form::Loops`]).
+    pub(crate) fn loops_over_directions(&self) -> bool {
+        self.directions > 0
+    }
+
     /// `eval` at each unit direction of a loop over the directions (`Arg::Direction`), the
     /// entries of column `j` of each matrix from the `j`th; once, where the function has no such
     /// loop (`along` is then `None`).
-    fn along_each_direction(&self, mut eval: impl FnMut(Option<usize>) -> Vec<f64>) -> Vec<f64> {
-        let dof = match self.output() {
-            Output::Matrices(count, _, _) if self.tape.reads(Arg::Direction) => (self.outputs.len() / count).isqrt(),
-            _ => return eval(None),
-        };
-        let columns: Vec<Vec<f64>> = (0..dof).map(|j| eval(Some(j))).collect();
+    fn along_each_direction<T: Copy>(&self, mut eval: impl FnMut(Option<usize>) -> Vec<T>) -> Vec<T> {
+        let dof = self.directions;
+        if dof == 0 {
+            return eval(None);
+        }
+        let columns: Vec<Vec<T>> = (0..dof).map(|j| eval(Some(j))).collect();
         (0..self.outputs.len()).map(|k| columns[k % dof][k]).collect()
     }
 
     /// [`Function::eval`] with a first-order bound on each output's error in a floating-point
     /// type of unit roundoff `u` ([`Graph::eval_with_error_bound`]).
     pub fn eval_with_error_bound(&self, inputs: Inputs, u: f64) -> (Vec<f64>, Vec<f64>) {
-        let bounded = |along| self.graph.eval_with_error_bound(&self.outputs, |arg, i| inputs.along(arg, i, along), u);
-        (self.along_each_direction(|along| bounded(along).0), self.along_each_direction(|along| bounded(along).1))
+        let bounded = self.along_each_direction(|along| {
+            let (values, bounds) =
+                self.graph.eval_with_error_bound(&self.outputs, |arg, i| inputs.along(arg, i, along), u);
+            values.into_iter().zip(bounds).collect()
+        });
+        bounded.into_iter().unzip()
     }
 }
 

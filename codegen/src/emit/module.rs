@@ -10,7 +10,7 @@ use eomgen_runtime::stress::Profile;
 use super::function::{batch, function, return_type};
 use super::literal::Scalar;
 use super::{DOF_DOC, format};
-use crate::algebra::graph::{Arg, Node};
+use crate::algebra::graph::Arg;
 use crate::catalogue::model::Model;
 use crate::catalogue::selection::Selection;
 use crate::catalogue::{Dim, Function, Generated, Output, Trait};
@@ -100,12 +100,7 @@ impl Needs {
                 || selection.contains(Generated::JointWrenchesLoaded),
             batch: functions.iter().any(|f| f.generated.spec(f.api).batch.is_some()),
             pose: poses || traits.contains(&Trait::Kinematics),
-            directions: functions.iter().any(|f| {
-                f.graph
-                    .reachable(&f.outputs)
-                    .iter()
-                    .any(|&id| matches!(f.graph.node(id), Node::Input(Arg::Direction, _)))
-            }),
+            directions: functions.iter().any(Function::loops_over_directions),
             traits,
         }
     }
