@@ -15,7 +15,7 @@
 //! first two, which commute exactly).
 
 use std::cmp::Ordering;
-use std::collections::{BTreeMap, BTreeSet, HashMap};
+use std::collections::{BTreeMap, HashMap};
 
 use crate::algebra::poly::{Harmonic, TrigPoly, Var, Wave};
 
@@ -638,11 +638,6 @@ impl Graph {
             }
         }
         ranges
-    }
-
-    /// The nodes of `reachable` that read the direction of a loop ([`Graph::direction_ranges`]).
-    pub fn along_direction(&self, reachable: &[Id]) -> BTreeSet<Id> {
-        self.direction_ranges(reachable).into_keys().collect()
     }
 
     /// `outputs` with each input `arg[i]` replaced by `values[i]`: the nodes that depend on those

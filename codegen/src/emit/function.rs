@@ -37,14 +37,20 @@ struct DirectionLoops {
 }
 
 impl DirectionLoops {
-    fn of(f: &Function, reachable: &[Id], along: &BTreeSet<Id>, bound: &BTreeMap<Id, Binding>) -> DirectionLoops {
+    /// `range`: each node that reads a direction, with the directions it can depend on
+    /// (`Graph::direction_ranges`).
+    fn of(
+        f: &Function,
+        reachable: &[Id],
+        range: &BTreeMap<Id, (usize, usize)>,
+        bound: &BTreeMap<Id, Binding>,
+    ) -> DirectionLoops {
         let graph = &f.graph;
-        let range = graph.direction_ranges(reachable);
         // An operand depends on no direction its user does not (a range is its operands'
         // union), so ordered by range, last direction first then first direction from the
         // back, the lets are still in an evaluation order: one loop for each range.
         let mut lets: Vec<Id> =
-            reachable.iter().copied().filter(|id| along.contains(id) && bound.contains_key(id)).collect();
+            reachable.iter().copied().filter(|id| range.contains_key(id) && bound.contains_key(id)).collect();
         lets.sort_by_key(|id| {
             let (lo, hi) = range[id];
             (hi, std::cmp::Reverse(lo))
@@ -75,7 +81,7 @@ impl DirectionLoops {
                     Some(_) => {
                         arrays.insert(operand);
                     }
-                    None if along.contains(&operand) && !bound.contains_key(&operand) => {
+                    None if range.contains_key(&operand) && !bound.contains_key(&operand) => {
                         stack.extend(graph.operands(operand));
                     }
                     None => {}
@@ -138,7 +144,8 @@ pub(super) const CLIPPY_MAX_LINES: usize = 100;
 /// named `<name>_lanes`, for the batch form ([`batch`]).
 pub(super) fn function(f: &Function, scalar: Scalar, dof: usize, rows: usize, lanes: bool) -> (String, bool) {
     let reachable = f.graph.reachable(&f.outputs);
-    let along = f.graph.along_direction(&reachable);
+    let ranges = f.graph.direction_ranges(&reachable);
+    let along: BTreeSet<Id> = ranges.keys().copied().collect();
     // What a loop reads of the values before it is bound before it, not written in the loop.
     let read_in_loops: BTreeSet<Id> = reachable
         .iter()
@@ -157,7 +164,7 @@ pub(super) fn function(f: &Function, scalar: Scalar, dof: usize, rows: usize, la
         .collect();
     let named_parameters =
         !read.is_empty() && read.iter().all(|&i| bound.values().all(|b| b.name != parameter_local(i)));
-    let loops = DirectionLoops::of(f, &reachable, &along, &bound);
+    let loops = DirectionLoops::of(f, &reachable, &ranges, &bound);
     let renderer = Renderer {
         graph: &f.graph,
         scalar,
@@ -195,7 +202,6 @@ pub(super) fn function(f: &Function, scalar: Scalar, dof: usize, rows: usize, la
         }
     });
     let outputs: Vec<TokenStream> = f.outputs.iter().map(|&id| renderer.value(id)).collect();
-
     let pose = |xs: &[TokenStream]| {
         let (x, y, phi) = (&xs[0], &xs[1], &xs[2]);
         quote!(Pose2 { x: #x, y: #y, phi: #phi })
