@@ -5269,15 +5269,7 @@ pub fn inverse_dynamics_derivatives(
         dtau1_dq[k] = -(n2x * t232[k] + s2 * dn2x_dq + c2 * dn2y_dq - n2y * t231[k]);
     }
     (
-        [
-            core::array::from_fn(|k| dtau1_dq[k]),
-            dtau2_dq,
-            dtau3_dq,
-            dtau4_dq,
-            dtau5_dq,
-            dtau6_dq,
-            dtau7_dq,
-        ],
+        [dtau1_dq, dtau2_dq, dtau3_dq, dtau4_dq, dtau5_dq, dtau6_dq, dtau7_dq],
         [
             [
                 dtau1_dqd1,

@@ -98,6 +98,12 @@ impl Graph {
                 let da = dx(a);
                 self.neg(da)
             }
+            // The direction is no function of the inputs: an entry's derivative is the entry
+            // of the derivative.
+            Node::At(a, k) => {
+                let da = dx(a);
+                self.at(da, k)
+            }
             Node::Div(a, b) => {
                 // (a/b)' = a'/b − (a/b) b'/b
                 let (da, db) = (dx(a), dx(b));

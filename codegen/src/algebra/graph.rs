@@ -104,6 +104,10 @@ pub enum Node {
     Sign(Id),
     /// `atan2(y, x)`.
     Atan2(Id, Id),
+    /// Entry `k` of a value that depends on the direction of a loop (`Input(Arg::Direction,
+    /// _)`): its value along the `k`th unit direction, read after the loop (`dtau1_dq[k]`);
+    /// itself along no direction.
+    At(Id, usize),
 }
 
 /// Operation counts of a set of outputs, as a generated function computes them.
@@ -287,7 +291,8 @@ impl Graph {
             | Node::Neg(_)
             | Node::Div(..)
             | Node::Sign(_)
-            | Node::Atan2(..) => (if self.harmonic_of.contains_key(&id) { 1 } else { 3 }, None),
+            | Node::Atan2(..)
+            | Node::At(..) => (if self.harmonic_of.contains_key(&id) { 1 } else { 3 }, None),
         }
     }
 
@@ -470,6 +475,17 @@ impl Graph {
         self.intern(Node::Atan2(y, x))
     }
 
+    /// `x` along the `k`th unit direction ([`Node::At`]): `x` itself where it reads no
+    /// direction, zero where its range of directions leaves `k` out
+    /// ([`Graph::direction_ranges`]).
+    pub fn at(&mut self, x: Id, k: usize) -> Id {
+        match self.direction_ranges(&self.reachable(&[x])).get(&x) {
+            None => x,
+            Some(&(lo, hi)) if k < lo || k > hi => self.constant(0.0),
+            Some(_) => self.intern(Node::At(x, k)),
+        }
+    }
+
     /// `cos q[j]` and `sin q[j]`: the nodes [`Graph::harmonic`] builds for joint `j`.
     pub(super) fn cos_of(&mut self, j: usize) -> Id {
         self.intern(Node::Cos(j))
@@ -618,14 +634,15 @@ impl Graph {
     }
 
     /// The nodes of `reachable` (in evaluation order) that read the direction of a loop,
-    /// `Input(Arg::Direction, _)`, directly or through their operands, each with the first and
-    /// last entry of the direction it can depend on: a derivative along a unit direction
-    /// outside that range is zero.
+    /// `Input(Arg::Direction, _)`, directly or through their operands (but not through an
+    /// entry of one, [`Node::At`]), each with the first and last entry of the direction it can
+    /// depend on: a derivative along a unit direction outside that range is zero.
     pub fn direction_ranges(&self, reachable: &[Id]) -> BTreeMap<Id, (usize, usize)> {
         let mut ranges: BTreeMap<Id, (usize, usize)> = BTreeMap::new();
         for &id in reachable {
             let range = match self.node(id) {
                 Node::Input(Arg::Direction, j) => Some((*j, *j)),
+                Node::At(..) => None,
                 _ => {
                     self.operands(id).iter().filter_map(|op| ranges.get(op)).fold(None, |range, &(l, h)| match range {
                         None => Some((l, h)),
@@ -656,6 +673,7 @@ impl Graph {
                     Node::Div(a, b) => self.div(of(&a), of(&b)),
                     Node::Sign(a) => self.sign(of(&a)),
                     Node::Atan2(y, x) => self.atan2(of(&y), of(&x)),
+                    Node::At(x, k) => self.at(of(&x), k),
                 }
             };
             if new != id {
@@ -673,7 +691,7 @@ impl Graph {
         match self.node(id) {
             Node::Const(_) | Node::Input(..) | Node::Cos(_) | Node::Sin(_) => Vec::new(),
             Node::Add(ops) | Node::Mul(ops) => ops.clone(),
-            Node::Neg(a) | Node::Sign(a) => vec![*a],
+            Node::Neg(a) | Node::Sign(a) | Node::At(a, _) => vec![*a],
             Node::Div(a, b) | Node::Atan2(a, b) => vec![*a, *b],
         }
     }
@@ -702,14 +720,16 @@ impl Graph {
                 Node::Cos(j) | Node::Sin(j) => {
                     joints.insert(*j);
                 }
-                Node::Const(_) | Node::Input(..) | Node::Neg(_) | Node::Sign(_) => {}
+                Node::Const(_) | Node::Input(..) | Node::Neg(_) | Node::Sign(_) | Node::At(..) => {}
             }
         }
         count.trig += joints.len();
         count
     }
 
-    /// Node `id`'s value from its operands' values `v` and the arguments' `input`.
+    /// Node `id`'s value from its operands' values `v` and the arguments' `input`; an entry
+    /// [`Node::At`] is its operand's value, which [`Graph::along_directions`] reads along the
+    /// entry's direction.
     fn value_of(&self, id: Id, v: impl Fn(&Id) -> f64, input: impl Fn(Arg, usize) -> f64) -> f64 {
         match self.node(id) {
             Node::Const(bits) => f64::from_bits(*bits),
@@ -719,10 +739,45 @@ impl Graph {
             Node::Add(ops) => ops.iter().map(v).sum(),
             Node::Mul(ops) => ops.iter().map(v).product(),
             Node::Neg(a) => -v(a),
+            Node::At(a, _) => v(a),
             Node::Div(a, b) => v(a) / v(b),
             Node::Sign(a) => eomgen_runtime::Real::signum0(v(a)),
             Node::Atan2(y, x) => v(y).atan2(v(x)),
         }
+    }
+
+    /// `value` of every node `outputs` need, in evaluation order, and the outputs' values. A
+    /// node that reads the direction of a loop is valued once for each unit direction of its
+    /// range (`value` told which, and its operands read along it) and is zero along the others,
+    /// as the loops leave it; any other node once (told `None`). An entry [`Node::At`] reads
+    /// its operand along its own direction.
+    fn along_directions<T: Copy + Default>(
+        &self,
+        outputs: &[Id],
+        mut value: impl FnMut(Id, &dyn Fn(&Id) -> T, Option<usize>) -> T,
+    ) -> Vec<T> {
+        let reachable = self.reachable(outputs);
+        let ranges = self.direction_ranges(&reachable);
+        let mut once = vec![T::default(); self.nodes.len()];
+        let mut along: HashMap<Id, Vec<T>> = HashMap::new();
+        let read = |once: &[T], along: &HashMap<Id, Vec<T>>, id: &Id, direction: Option<usize>| match along.get(id) {
+            Some(values) => direction.and_then(|k| values.get(k)).copied().unwrap_or_default(),
+            None => once[id.index()],
+        };
+        for id in reachable {
+            match (ranges.get(&id), self.node(id)) {
+                (Some(&(lo, hi)), _) => {
+                    let mut values = vec![T::default(); hi + 1];
+                    for (k, slot) in values.iter_mut().enumerate().skip(lo) {
+                        *slot = value(id, &|op| read(&once, &along, op, Some(k)), Some(k));
+                    }
+                    along.insert(id, values);
+                }
+                (None, Node::At(_, k)) => once[id.index()] = value(id, &|op| read(&once, &along, op, Some(*k)), None),
+                (None, _) => once[id.index()] = value(id, &|op| read(&once, &along, op, None), None),
+            }
+        }
+        outputs.iter().map(|id| read(&once, &along, id, None)).collect()
     }
 
     /// The outputs at exact inputs, each with a first-order bound on the error of the same
@@ -733,18 +788,21 @@ impl Graph {
     /// `k − 1` times, a quotient once after its operands' errors; `cos` and `sin` add two units in
     /// the last place of their result, `4u |v|` (the runtime's kernels are within one of libm's,
     /// which are within one), `atan2` two units (`2u |v|`, libm's); a sign is taken as exact (it
-    /// flips only within its operand's error of zero).
+    /// flips only within its operand's error of zero). The direction of a loop is the unit
+    /// vector of each of its directions in turn ([`Graph::along_directions`]).
     pub fn eval_with_error_bound(
         &self,
         outputs: &[Id],
         input: impl Fn(Arg, usize) -> f64,
         u: f64,
     ) -> (Vec<f64>, Vec<f64>) {
-        let mut value = vec![0.0; self.nodes.len()];
-        let mut bound = vec![0.0; self.nodes.len()];
-        for id in self.reachable(outputs) {
-            let (v, e) = (|i: &Id| value[i.index()], |i: &Id| bound[i.index()]);
-            let result = self.value_of(id, v, &input);
+        let bounded = self.along_directions(outputs, |id, of: &dyn Fn(&Id) -> (f64, f64), direction| {
+            let (v, e) = (|i: &Id| of(i).0, |i: &Id| of(i).1);
+            let input = |arg: Arg, i: usize| match arg {
+                Arg::Direction => f64::from(u8::from(direction == Some(i))),
+                _ => input(arg, i),
+            };
+            let result = self.value_of(id, v, input);
             let error = match self.node(id) {
                 Node::Const(_) => u * result.abs(),
                 Node::Input(..) => 0.0,
@@ -762,7 +820,7 @@ impl Graph {
                         .sum();
                     propagated + (ops.len() - 1) as f64 * u * result.abs()
                 }
-                Node::Neg(a) => e(a),
+                Node::Neg(a) | Node::At(a, _) => e(a),
                 Node::Div(a, b) => (e(a) + result.abs() * e(b)) / v(b).abs() + u * result.abs(),
                 Node::Sign(_) => 0.0,
                 Node::Atan2(y, x) => {
@@ -771,10 +829,9 @@ impl Graph {
                     (x.abs() * ey + y.abs() * ex) / (x * x + y * y) + 2.0 * u * result.abs()
                 }
             };
-            value[id.index()] = result;
-            bound[id.index()] = error;
-        }
-        (outputs.iter().map(|id| value[id.index()]).collect(), outputs.iter().map(|id| bound[id.index()]).collect())
+            (result, error)
+        });
+        bounded.into_iter().unzip()
     }
 }
 

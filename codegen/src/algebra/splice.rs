@@ -64,6 +64,7 @@ impl Splice<'_> {
             Node::Div(..) => g.div(operands[0], operands[1]),
             Node::Sign(_) => g.sign(operands[0]),
             Node::Atan2(..) => g.atan2(operands[0], operands[1]),
+            Node::At(_, k) => g.at(operands[0], k),
         }
     }
 

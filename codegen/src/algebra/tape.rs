@@ -1,6 +1,8 @@
 //! A function's graph flattened for evaluation at many states (`eomgen eval --method symbolic`,
 //! the cross-checks): the nodes its outputs need, in evaluation order, each reading its operands
-//! by position, so that a state is one pass pushing values, with no lookup by node.
+//! by position, so that a state is one pass writing values, with no lookup by node. A step that
+//! reads the direction of a loop (`Arg::Direction`) has a value for each unit direction of its
+//! range, computed as the loop would.
 
 use super::graph::{Arg, Graph, Id, Node};
 
@@ -20,6 +22,8 @@ enum Step {
     Div(u32, u32),
     Sign(u32),
     Atan2(u32, u32),
+    /// Entry `k` of a step's values along the directions.
+    At(u32, usize),
 }
 
 impl Graph {
@@ -34,12 +38,21 @@ pub struct Tape {
     steps: Vec<Step>,
     operands: Vec<u32>,
     outputs: Vec<u32>,
+    /// Where each step's values start in an evaluation's buffer.
+    slots: Vec<u32>,
+    /// Each step's directions, first and last, if it reads the direction of a loop; its
+    /// values are then one per direction of every loop, `slot + k`, zero outside the range
+    /// (an operand's range may be narrower than its user's).
+    ranges: Vec<Option<(usize, usize)>>,
+    /// The length of the buffer.
+    len: usize,
 }
 
 impl Tape {
     /// The steps that compute `outputs` of `graph`, in its evaluation order.
     pub fn new(graph: &Graph, outputs: &[Id]) -> Tape {
         let order = graph.reachable(outputs);
+        let ranges = graph.direction_ranges(&order);
         let mut position = vec![u32::MAX; order.last().map_or(0, |id| id.index() + 1)];
         let (mut steps, mut operands) = (Vec::with_capacity(order.len()), Vec::new());
         for (k, &id) in order.iter().enumerate() {
@@ -69,12 +82,25 @@ impl Tape {
                 Node::Div(a, b) => Step::Div(at(a), at(b)),
                 Node::Sign(a) => Step::Sign(at(a)),
                 Node::Atan2(y, x) => Step::Atan2(at(y), at(x)),
+                Node::At(x, entry) => Step::At(at(x), *entry),
             };
             steps.push(step);
             position[id.index()] = k as u32;
         }
-        let outputs = outputs.iter().map(|out| position[out.index()]).collect();
-        Tape { steps, operands, outputs }
+        let outputs: Vec<u32> = outputs.iter().map(|out| position[out.index()]).collect();
+        let ranges: Vec<Option<(usize, usize)>> = order.iter().map(|id| ranges.get(id).copied()).collect();
+        assert!(
+            outputs.iter().all(|&k| ranges[k as usize].is_none()),
+            "an output along the directions of a loop is read by its entries (`Graph::at`)"
+        );
+        let directions = ranges.iter().flatten().map(|&(_, hi)| hi + 1).max().unwrap_or(0);
+        let mut slots = Vec::with_capacity(order.len());
+        let mut len = 0;
+        for range in &ranges {
+            slots.push(len as u32);
+            len += if range.is_some() { directions } else { 1 };
+        }
+        Tape { steps, operands, outputs, slots, ranges, len }
     }
 
     /// Whether a step reads argument `arg`.
@@ -86,26 +112,44 @@ impl Tape {
     /// `values` holds the steps' values (an evaluator of many states allocates it once).
     pub fn eval(&self, input: impl Fn(Arg, usize) -> f64, values: &mut Vec<f64>) -> Vec<f64> {
         values.clear();
-        for &step in &self.steps {
-            let v = |k: u32| values[k as usize];
-            let terms = |start: u32, end: u32| self.operands[start as usize..end as usize].iter().map(|&k| v(k));
-            let value = match step {
-                Step::Const(c) => c,
-                Step::Input(arg, i) => input(arg, i),
-                Step::Cos(j) => input(Arg::Q, j).cos(),
-                Step::Sin(j) => input(Arg::Q, j).sin(),
-                Step::Add2(a, b) => v(a) + v(b),
-                Step::Mul2(a, b) => v(a) * v(b),
-                Step::Add(start, end) => terms(start, end).sum(),
-                Step::Mul(start, end) => terms(start, end).product(),
-                Step::Neg(a) => -v(a),
-                Step::Div(a, b) => v(a) / v(b),
-                Step::Sign(a) => eomgen_runtime::Real::signum0(v(a)),
-                Step::Atan2(y, x) => v(y).atan2(v(x)),
-            };
-            values.push(value);
+        values.resize(self.len, 0.0);
+        for (k, &step) in self.steps.iter().enumerate() {
+            let slot = self.slots[k] as usize;
+            match self.ranges[k] {
+                None => values[slot] = self.value(step, None, values, &input),
+                Some((lo, hi)) => {
+                    for direction in lo..=hi {
+                        values[slot + direction] = self.value(step, Some(direction), values, &input);
+                    }
+                }
+            }
         }
-        self.outputs.iter().map(|&k| values[k as usize]).collect()
+        self.outputs.iter().map(|&k| values[self.slots[k as usize] as usize]).collect()
+    }
+
+    /// One step's value along `direction` (`None` for a step that reads none): its operands
+    /// read along the same direction where they have one value for each.
+    fn value(&self, step: Step, direction: Option<usize>, values: &[f64], input: impl Fn(Arg, usize) -> f64) -> f64 {
+        let along = direction.unwrap_or(0);
+        let at = |k: u32, entry: usize| values[self.slots[k as usize] as usize + entry];
+        let v = |k: u32| at(k, if self.ranges[k as usize].is_some() { along } else { 0 });
+        let terms = |start: u32, end: u32| self.operands[start as usize..end as usize].iter().map(|&k| v(k));
+        match step {
+            Step::Const(c) => c,
+            Step::Input(Arg::Direction, i) => f64::from(u8::from(direction == Some(i))),
+            Step::Input(arg, i) => input(arg, i),
+            Step::Cos(j) => input(Arg::Q, j).cos(),
+            Step::Sin(j) => input(Arg::Q, j).sin(),
+            Step::Add2(a, b) => v(a) + v(b),
+            Step::Mul2(a, b) => v(a) * v(b),
+            Step::Add(start, end) => terms(start, end).sum(),
+            Step::Mul(start, end) => terms(start, end).product(),
+            Step::Neg(a) => -v(a),
+            Step::Div(a, b) => v(a) / v(b),
+            Step::Sign(a) => eomgen_runtime::Real::signum0(v(a)),
+            Step::Atan2(y, x) => v(y).atan2(v(x)),
+            Step::At(x, entry) => at(x, entry),
+        }
     }
 }
 
@@ -142,5 +186,25 @@ mod tests {
         // The buffer is reused, not appended to.
         assert_eq!(tape.eval(input, &mut values), expected);
         assert_eq!(values.len(), tape.steps.len());
+    }
+
+    #[test]
+    fn a_loop_over_the_directions_is_evaluated_along_each_and_read_by_its_entries() {
+        // y = q₀ q₁ + q₀² differentiated along a direction: (q₁ + 2 q₀, q₀) by entries, read
+        // after the loop, the derivative of q₀² (along direction 0 only) an operand of one
+        // along both; a value of the entries, their sum, along no direction.
+        let mut g = Graph::new();
+        let (q0, q1) = (g.input(Arg::Q, 0), g.input(Arg::Q, 1));
+        let (q0q1, q0q0) = (g.mul(&[q0, q1]), g.mul(&[q0, q0]));
+        let y = g.add(&[q0q0, q0q1]);
+        let dy = g.directional(&[y], Arg::Q)[0];
+        let (first, second) = (g.at(dy, 0), g.at(dy, 1));
+        let sum = g.add(&[first, second]);
+        let outputs = [first, second, sum];
+        let input = |_: Arg, i: usize| [0.5, -3.0][i];
+        let expected = [-2.0, 0.5, -1.5];
+        let mut values = Vec::new();
+        assert_eq!(Tape::new(&g, &outputs).eval(input, &mut values), expected);
+        assert_eq!(g.eval_with_error_bound(&outputs, input, f64::EPSILON / 2.0).0, expected);
     }
 }

@@ -393,7 +393,8 @@ impl<'m> Builder<'m> {
     /// matrix `m` of those torques, `∂τ/∂q̇` as `2C + diag(FV)` instead: twice the Coriolis
     /// matrix of `m`'s Christoffel symbols ([`lagrange::coriolis_by_velocity`]), and the viscous
     /// friction of [`Builder::described_actuation`], the only other term of `τ` that depends on
-    /// `q̇` away from `q̇ = 0`.
+    /// `q̇` away from `q̇ = 0`. `along` takes `∂τ/∂q` along the joints' directions
+    /// ([`Builder::partials_along`]).
     pub(super) fn state_partials(&mut self, tau: &[Id], christoffel_of: Option<&[Vec<Id>]>, along: bool) -> Vec<Id> {
         let Some(m) = christoffel_of else {
             return self.partials(tau, "tau", &[Arg::Q, Arg::Qd]);
@@ -414,16 +415,16 @@ impl<'m> Builder<'m> {
     }
 
     /// [`Builder::partials`] by `arg` as loops over the directions: entry `(i, j)` is the
-    /// derivative of `outputs[i]` along the `j`th unit direction ([`Graph::directional`]), one
-    /// node for every `j`, named `d{prefix}1_dq`, which emission writes as loops over the
-    /// directions (`emit::function`).
+    /// derivative of `outputs[i]` along the `j`th unit direction ([`Graph::directional`]), the
+    /// `j`th entry ([`Graph::at`]) of one node named `d{prefix}1_dq`, which emission writes as
+    /// loops over the directions (`emit::function`).
     pub(super) fn partials_along(&mut self, outputs: &[Id], prefix: &str, arg: Arg) -> Vec<Id> {
         let n = self.model.dof();
         let column = self.graph.directional(outputs, arg);
         let mut flat = Vec::with_capacity(outputs.len() * n);
         for (i, entry) in column.into_iter().enumerate() {
             let entry = self.named(entry, format!("d{prefix}{}_d{}", i + 1, arg.name()));
-            flat.extend(std::iter::repeat_n(entry, n));
+            flat.extend((0..n).map(|j| self.graph.at(entry, j)));
         }
         flat
     }

@@ -313,9 +313,8 @@ pub struct Function {
     pub form: Form,
     /// The outputs' graph flattened for [`Function::eval`].
     tape: Tape,
-    /// The unit directions a loop of its takes derivatives along (`Arg::Direction`): the
-    /// joints, or none.
-    directions: usize,
+    /// Whether it has loops over the joints' directions (`Arg::Direction`).
+    loops: bool,
 }
 
 impl Function {
@@ -323,11 +322,8 @@ impl Function {
         // The canonical forms have one spelling per expression already.
         let (graph, outputs) = if form == Form::Lagrange { (graph, outputs) } else { graph.spliced(&outputs) };
         let tape = Tape::new(&graph, &outputs);
-        let directions = match generated.spec(api).output {
-            Output::Matrices(count, _, _) if tape.reads(Arg::Direction) => (outputs.len() / count).isqrt(),
-            _ => 0,
-        };
-        Function { generated, api, doc, graph, outputs, form, tape, directions }
+        let loops = tape.reads(Arg::Direction);
+        Function { generated, api, doc, graph, outputs, form, tape, loops }
     }
 
     /// The Rust name of the function.
@@ -368,35 +364,18 @@ impl Function {
     /// [`Function::eval`] with the nodes' values kept in `values`, which an evaluator of many
     /// states allocates once ([`Tape::eval`]).
     pub fn eval_in(&self, inputs: Inputs, values: &mut Vec<f64>) -> Vec<f64> {
-        self.along_each_direction(|along| self.tape.eval(|arg, i| inputs.along(arg, i, along), values))
+        self.tape.eval(|arg, i| inputs.value(arg, i), values)
     }
 
     /// Whether it has loops over the joints' directions ([`Form::Loops`]).
     pub(crate) fn loops_over_directions(&self) -> bool {
-        self.directions > 0
-    }
-
-    /// `eval` at each unit direction of a loop over the directions (`Arg::Direction`), the
-    /// entries of column `j` of each matrix from the `j`th; once, where the function has no such
-    /// loop (`along` is then `None`).
-    fn along_each_direction<T: Copy>(&self, mut eval: impl FnMut(Option<usize>) -> Vec<T>) -> Vec<T> {
-        let dof = self.directions;
-        if dof == 0 {
-            return eval(None);
-        }
-        let columns: Vec<Vec<T>> = (0..dof).map(|j| eval(Some(j))).collect();
-        (0..self.outputs.len()).map(|k| columns[k % dof][k]).collect()
+        self.loops
     }
 
     /// [`Function::eval`] with a first-order bound on each output's error in a floating-point
     /// type of unit roundoff `u` ([`Graph::eval_with_error_bound`]).
     pub fn eval_with_error_bound(&self, inputs: Inputs, u: f64) -> (Vec<f64>, Vec<f64>) {
-        let bounded = self.along_each_direction(|along| {
-            let (values, bounds) =
-                self.graph.eval_with_error_bound(&self.outputs, |arg, i| inputs.along(arg, i, along), u);
-            values.into_iter().zip(bounds).collect()
-        });
-        bounded.into_iter().unzip()
+        self.graph.eval_with_error_bound(&self.outputs, |arg, i| inputs.value(arg, i), u)
     }
 }
 
@@ -407,13 +386,9 @@ impl Function {
 pub struct Inputs<'a>(pub &'a [(Arg, &'a [f64])]);
 
 impl Inputs<'_> {
-    /// Entry `i` of argument `arg`, the `j`th unit direction (`along`) as `Arg::Direction`. A
-    /// function read at inputs that lack one of its arguments is a mistake of the caller (the
-    /// cross-checks), reported by name.
-    fn along(&self, arg: Arg, i: usize, along: Option<usize>) -> f64 {
-        if arg == Arg::Direction {
-            return f64::from(u8::from(Some(i) == along));
-        }
+    /// Entry `i` of argument `arg`. A function read at inputs that lack one of its arguments
+    /// is a mistake of the caller (the cross-checks), reported by name.
+    fn value(&self, arg: Arg, i: usize) -> f64 {
         let (_, values) = self.0.iter().find(|(a, _)| *a == arg).unwrap_or_else(|| panic!("no `{}` given", arg.name()));
         values[i]
     }

@@ -30,7 +30,7 @@ pub(crate) fn bindings(f: &Function, reachable: &[Id], also: &BTreeSet<Id>) -> B
     let negation_names: BTreeMap<Id, String> = reachable
         .iter()
         .filter_map(|&id| match graph.node(id) {
-            Node::Neg(x) if !matches!(graph.node(*x), Node::Input(..)) && own_name(*x).is_none() => {
+            Node::Neg(x) if !matches!(graph.node(*x), Node::Input(..) | Node::At(..)) && own_name(*x).is_none() => {
                 own_name(id).map(|name| (*x, name))
             }
             _ => None,
@@ -41,11 +41,12 @@ pub(crate) fn bindings(f: &Function, reachable: &[Id], also: &BTreeSet<Id>) -> B
     for &id in reachable {
         let binding = match graph.node(id) {
             Node::Cos(_) | Node::Sin(_) => joint_trig_name(graph.node(id)).map(|name| (name, false)),
-            Node::Const(_) | Node::Input(..) => None,
+            // An entry of an array is read where it is used (`dtau1_dq[3]`).
+            Node::Const(_) | Node::Input(..) | Node::At(..) => None,
             _ if negation_names.contains_key(&id) => Some((negation_names[&id].clone(), true)),
             Node::Neg(x) if negation_names.contains_key(x) => None,
             // Negating a name is free inline (`-s12`, `-t1`, `-qd[0]`), and as readable as a new one.
-            Node::Neg(a) if bound.contains_key(a) || matches!(graph.node(*a), Node::Input(..)) => None,
+            Node::Neg(a) if bound.contains_key(a) || matches!(graph.node(*a), Node::Input(..) | Node::At(..)) => None,
             _ => own_name(id).map(|name| (name, false)).or_else(|| {
                 (uses.get(&id).copied().unwrap_or(0) >= 2 || also.contains(&id)).then(|| {
                     temporaries += 1;

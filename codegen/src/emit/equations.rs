@@ -563,6 +563,15 @@ impl GraphText<'_> {
             }
             Node::Sign(a) => (self.call("sign", &self.expr(*a).0), false),
             Node::Atan2(y, x) => (format!("atan2({}, {})", self.expr(*y).0, self.expr(*x).0), false),
+            // The value along the `k`th unit direction.
+            Node::At(x, k) => {
+                let (text, sum) = self.expr(*x);
+                let text = if sum { format!("({text})") } else { text };
+                match self.notation {
+                    Notation::Text => (format!("{text}(e{})", k + 1), false),
+                    Notation::Latex => (format!("{text}(e_{{{}}})", k + 1), false),
+                }
+            }
         }
     }
 }

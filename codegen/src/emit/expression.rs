@@ -5,7 +5,7 @@ use std::cmp::Ordering;
 use std::collections::{BTreeMap, BTreeSet};
 
 use proc_macro2::{Literal, TokenStream};
-use quote::{format_ident, quote};
+use quote::{ToTokens, format_ident, quote};
 
 use super::literal::Scalar;
 use crate::algebra::graph::{Arg, Graph, Id, Node};
@@ -74,6 +74,9 @@ pub(super) struct Renderer<'f> {
     /// Nodes whose `let` is an array over the directions of a derivative's loops, read as
     /// `name[k]` (`emit::function`'s loops over the columns).
     pub(super) by_direction: &'f BTreeSet<Id>,
+    /// The direction an entry ([`Node::At`]) is read along after the loops: the arrays read as
+    /// `name[3]`, and the direction as the unit vector it is; `None` in the loops, `name[k]`.
+    pub(super) entry: Option<usize>,
 }
 
 impl Renderer<'_> {
@@ -94,7 +97,8 @@ impl Renderer<'_> {
         if let Some(binding) = self.bound.get(&id).filter(|_| self.defining != Some(id)) {
             let name = format_ident!("{}", binding.name);
             if self.by_direction.contains(&id) {
-                return atom(binding.negated, quote!(#name[k]));
+                let k = self.entry.map_or_else(|| quote!(k), |k| Literal::usize_unsuffixed(k).into_token_stream());
+                return atom(binding.negated, quote!(#name[#k]));
             }
             return atom(binding.negated, quote!(#name));
         }
@@ -107,6 +111,10 @@ impl Renderer<'_> {
             Node::Input(Arg::Parameters, i) if self.named_parameters => {
                 let name = format_ident!("{}", parameter_local(*i));
                 atom(false, quote!(#name))
+            }
+            Node::Input(Arg::Direction, i) if self.entry.is_some() => {
+                let unit = self.scalar.literal(f64::from(u8::from(self.entry == Some(*i))));
+                atom(false, if self.lanes { quote!(Lanes::splat(#unit)) } else { unit })
             }
             Node::Input(arg, i) => {
                 let arg = format_ident!("{}", arg.name());
@@ -146,6 +154,8 @@ impl Renderer<'_> {
                 let (y, x) = (self.value(*y), self.value(*x));
                 atom(false, quote!(Real::atan2(#y, #x)))
             }
+            // Read after the loops, from the arrays over the directions the loops wrote.
+            Node::At(x, k) => Renderer { entry: Some(*k), defining: None, ..*self }.signed(*x),
         }
     }
 

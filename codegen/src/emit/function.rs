@@ -11,7 +11,7 @@ use super::bindings::{bindings, statements, used_args};
 use super::expression::{Binding, Renderer, parameter_local};
 use super::literal::Scalar;
 use super::{format, parse, unparse};
-use crate::algebra::graph::{Arg, Id, Node};
+use crate::algebra::graph::{Arg, Graph, Id, Node};
 use crate::catalogue::{Dim, Function, Output};
 
 /// The doc line on a function's arguments: which are per joint (`None` without arguments).
@@ -44,6 +44,7 @@ impl DirectionLoops {
         reachable: &[Id],
         range: &BTreeMap<Id, (usize, usize)>,
         bound: &BTreeMap<Id, Binding>,
+        after: &BTreeSet<Id>,
     ) -> DirectionLoops {
         let graph = &f.graph;
         // An operand depends on no direction its user does not (a range is its operands'
@@ -65,15 +66,15 @@ impl DirectionLoops {
             }
             loop_of.insert(id, loops.len() - 1);
         }
-        // A value read in another loop than its own, or by the return, through the nodes
+        // A value read in another loop than its own, or after the loops, through the nodes
         // written inline.
         let mut arrays: BTreeSet<Id> = BTreeSet::new();
         let readers = loops
             .iter()
             .enumerate()
             .flat_map(|(index, (_, _, body))| body.iter().map(move |&id| (Some(index), graph.operands(id))));
-        let returned = f.outputs.iter().map(|&id| (None, vec![id]));
-        for (reader, read) in readers.chain(returned) {
+        let read_after = after.iter().map(|&id| (None, graph.operands(id)));
+        for (reader, read) in readers.chain(read_after) {
             let mut stack = read;
             while let Some(operand) = stack.pop() {
                 match loop_of.get(&operand) {
@@ -89,6 +90,34 @@ impl DirectionLoops {
             }
         }
         DirectionLoops { loops, arrays }
+    }
+
+    /// The array a row of a matrix `ids` is, whole: the one holding `x` where entry `j` is
+    /// `x`'s `j`th ([`Node::At`]), or zero where `x` depends on no direction `j` (`range`). A
+    /// named `−y` is held by `y`'s array, bound to its name ([`bindings`]).
+    fn read_whole(
+        &self,
+        graph: &Graph,
+        ids: &[Id],
+        range: &BTreeMap<Id, (usize, usize)>,
+        bound: &BTreeMap<Id, Binding>,
+    ) -> Option<Id> {
+        let x = ids.iter().find_map(|&id| match graph.node(id) {
+            Node::At(x, _) => Some(*x),
+            _ => None,
+        })?;
+        let (lo, hi) = range[&x];
+        let whole = ids.iter().enumerate().all(|(j, &id)| match graph.node(id) {
+            Node::At(of, k) => *of == x && *k == j,
+            _ => graph.as_constant(id) == Some(0.0) && !(lo..=hi).contains(&j),
+        });
+        // The name holding `x`: its own, or for a named `−y`, `y`'s, which holds `−y`.
+        let holder = match graph.node(x) {
+            Node::Neg(y) if bound.get(y).is_some_and(|binding| binding.negated) => *y,
+            _ if bound.get(&x).is_some_and(|binding| !binding.negated) => x,
+            _ => return None,
+        };
+        (whole && self.arrays.contains(&holder)).then_some(holder)
     }
 
     /// The arrays' declarations and the loops.
@@ -146,14 +175,29 @@ pub(super) fn function(f: &Function, scalar: Scalar, dof: usize, rows: usize, la
     let reachable = f.graph.reachable(&f.outputs);
     let ranges = f.graph.direction_ranges(&reachable);
     let along: BTreeSet<Id> = ranges.keys().copied().collect();
-    // What a loop reads of the values before it is bound before it, not written in the loop.
+    // After the loops: the entries of their arrays (`dtau1_dq[3]`), and what reads those.
+    let mut after: BTreeSet<Id> = BTreeSet::new();
+    for &id in &reachable {
+        if matches!(f.graph.node(id), Node::At(..)) || f.graph.operands(id).iter().any(|op| after.contains(op)) {
+            after.insert(id);
+        }
+    }
+    // What a loop reads of the values before it is bound before it, not written in the loop;
+    // what the entries read is bound in a loop, an array.
     let read_in_loops: BTreeSet<Id> = reachable
         .iter()
         .filter(|&&id| along.contains(&id))
         .flat_map(|&id| f.graph.operands(id))
         .filter(|op| !along.contains(op))
         .collect();
-    let bound = bindings(f, &reachable, &read_in_loops);
+    let entries_of: BTreeSet<Id> = after
+        .iter()
+        .filter_map(|&id| match f.graph.node(id) {
+            Node::At(x, _) => Some(*x),
+            _ => None,
+        })
+        .collect();
+    let bound = bindings(f, &reachable, &read_in_loops.union(&entries_of).copied().collect());
     // The parameters a function reads are named locals (`mx2`), unless a name is taken.
     let read: BTreeSet<usize> = reachable
         .iter()
@@ -164,7 +208,7 @@ pub(super) fn function(f: &Function, scalar: Scalar, dof: usize, rows: usize, la
         .collect();
     let named_parameters =
         !read.is_empty() && read.iter().all(|&i| bound.values().all(|b| b.name != parameter_local(i)));
-    let loops = DirectionLoops::of(f, &reachable, &ranges, &bound);
+    let loops = DirectionLoops::of(f, &reachable, &ranges, &bound, &after);
     let renderer = Renderer {
         graph: &f.graph,
         scalar,
@@ -173,12 +217,16 @@ pub(super) fn function(f: &Function, scalar: Scalar, dof: usize, rows: usize, la
         defining: None,
         named_parameters,
         by_direction: &loops.arrays,
+        entry: None,
     };
-    let before: Vec<Id> = reachable.iter().copied().filter(|id| !along.contains(id)).collect();
-    let mut handed: Vec<Id> = f.outputs.iter().copied().filter(|id| !along.contains(id)).collect();
+    let (before, after): (Vec<Id>, Vec<Id>) =
+        reachable.iter().copied().filter(|id| !along.contains(id)).partition(|id| !after.contains(id));
+    let mut handed: Vec<Id> = f.outputs.iter().copied().filter(|id| !after.contains(id)).collect();
     handed.extend(&read_in_loops);
+    handed.extend(after.iter().flat_map(|&id| f.graph.operands(id)));
     let mut statements = statements(&renderer, &before, &handed);
     statements.extend(loops.statements(&renderer));
+    statements.extend(super::bindings::statements(&renderer, &after, &f.outputs));
     if named_parameters {
         let count = Arg::Parameters.len(dof);
         let pattern = (0..count).map(|i| {
@@ -214,25 +262,17 @@ pub(super) fn function(f: &Function, scalar: Scalar, dof: usize, rows: usize, la
         Output::Matrices(count, r, _) => {
             let per_matrix = f.outputs.len() / count;
             let matrices = outputs.chunks(per_matrix).zip(f.outputs.chunks(per_matrix)).map(|(entries, ids)| {
-                if ids.iter().any(|id| along.contains(id)) {
-                    // Row `i` is the array of `τᵢ`'s derivatives along each direction.
-                    let rows = ids.iter().step_by(dof).map(|&id| {
-                        if loops.arrays.contains(&id) {
-                            let name = format_ident!("{}", bound[&id].name);
+                let per_row = per_matrix / r.rows(dof, rows).max(1);
+                let rows = entries.chunks(per_row).zip(ids.chunks(per_row)).map(|(entries, ids)| {
+                    match loops.read_whole(&f.graph, ids, &ranges, &bound) {
+                        Some(array) => {
+                            let name = format_ident!("{}", bound[&array].name);
                             quote!(#name)
-                        } else if along.contains(&id) {
-                            let value = renderer.value(id);
-                            quote!(core::array::from_fn(|k| #value))
-                        } else {
-                            // Along no direction: a derivative that is zero.
-                            let zero = scalar.literal(0.0);
-                            quote!([#zero; DOF])
                         }
-                    });
-                    quote!([#(#rows),*])
-                } else {
-                    matrix(entries, r.rows(dof, rows))
-                }
+                        None => quote!([#(#entries),*]),
+                    }
+                });
+                quote!([#(#rows),*])
             });
             quote!((#(#matrices),*))
         }
