@@ -2474,7 +2474,7 @@ pub fn forward_dynamics_batch(
 /// 8. `∂τ/∂qⱼ`, `∂τ/∂q̇ⱼ` of the torques at those accelerations (`dtau1_dq2`, `dtau1_dqd2`).
 /// 9. Each column of `∂q̈/∂q`, `∂q̈/∂q̇` and `M⁻¹` by the same factors: `M x = −∂τ/∂xⱼ`, `M x = eⱼ` (`dqdd1_dq2`, `dqdd1_dtau2`).
 ///
-/// Computed in the unrolled Newton–Euler (1412 mul, 1040 add, 6 div, 6 trig; the unrolled recursion would take 1521 mul, 1221 add, 6 div, 6 trig; the Lagrange closed form would take 1940 mul, 3853 add, 6 div, 6 trig).
+/// Computed in the unrolled Newton–Euler (1412 mul, 1040 add, 6 div, 6 trig; the unrolled recursion would take 1521 mul, 1221 add, 6 div, 6 trig; the recursion in loops over the joints' directions would take 1578 mul, 1436 add, 6 div, 6 trig; the Lagrange closed form would take 1940 mul, 3853 add, 6 div, 6 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]

@@ -6473,16 +6473,20 @@ pub fn forward_dynamics_batch(
 /// 5. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
 /// 6. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
 /// 7. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
-/// 8. `∂τ/∂qⱼ` of the torques at those accelerations (`dtau1_dq2`), and `∂τ/∂q̇ = 2C + diag(viscous)` from the Christoffel symbols of `M` (`dtau1_dqd2`).
-/// 9. Each column of `∂q̈/∂q`, `∂q̈/∂q̇` and `M⁻¹` by the same factors: `M x = −∂τ/∂xⱼ`, `M x = eⱼ` (`dqdd1_dq2`, `dqdd1_dtau2`).
+/// 8. `∂τ/∂q` of the torques at those accelerations, one column in each pass of a loop over the joints whose motion the value depends on (`dtau1_dq[k]`), and `∂τ/∂q̇ = 2C + diag(viscous)` from the Christoffel symbols of `M` (`dtau1_dqd2`).
+/// 9. After the loops, each column of `∂q̈/∂q`, `∂q̈/∂q̇` and `M⁻¹` by the same factors: `M x = −∂τ/∂xⱼ` (`dtau1_dq[2]` its entries), `M x = eⱼ` (`dqdd1_dq2`, `dqdd1_dtau2`).
 ///
-/// Computed in the unrolled recursion (4393 mul, 3881 add, 7 div, 6 trig; the unrolled Newton–Euler would take 5414 mul, 4602 add, 7 div, 6 trig).
+/// Computed in the recursion in loops over the joints' directions (4550 mul, 4478 add, 7 div, 6 trig; the unrolled recursion would take 4393 mul, 3881 add, 7 div, 6 trig; the unrolled Newton–Euler would take 5414 mul, 4602 add, 7 div, 6 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
 #[allow(
     clippy::similar_names,
     reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
+)]
+#[allow(
+    clippy::needless_range_loop,
+    reason = "each loop runs over the directions its values depend on, the arrays indexed by direction"
 )]
 #[allow(clippy::too_many_lines, reason = "the formula, unrolled")]
 pub fn forward_dynamics_derivatives(
@@ -6498,3877 +6502,1594 @@ pub fn forward_dynamics_derivatives(
         q[5],
         q[6],
     ]);
-    let (
-        t1,
-        t2,
-        t5,
-        t7,
-        n7at6x,
-        t11,
-        t13,
-        m67,
-        t17,
-        t18,
-        t19,
-        t20,
-        dir7_23_dq7,
-        ir7_23,
-        t21,
-        t22,
-        t23,
-        t24,
-        t30,
-        t31,
-        hr6x,
-        n6at5x,
-        t36,
-        t37,
-        t39,
-        t40,
-        t42,
-        t43,
-        t44,
-        t45,
-        t46,
-        t47,
-        dir6_23_dq6,
-        t48,
-        t49,
-        t50,
-        t51,
-        t52,
-        t53,
-        n4at3x,
-        n3at2x,
-        n4at2x,
-        dm35_dq4,
-        n5at2x,
-        f6at5x,
-        t155,
-        f6at4x,
-        f6at3y,
-        t156,
-        t158,
-        dn6at4x_dq5,
-        t159,
-        t160,
-        f6at3x,
-        f6at3z,
-        dm36_dq4,
-        t165,
-        t166,
-        t167,
-        n6at2x,
-        f7at6x,
-        t170,
-        f7at5x,
-        f7at5z,
-        t171,
-        dm57_dq6,
-        t172,
-        t173,
-        t174,
-        t175,
-        t176,
-        t177,
-        f7at4x,
-        f7at4z,
-        t178,
-        t179,
-        dn7at4x_dq5,
-        t180,
-        t181,
-        f7at3x,
-        f7at3z,
-        dm37_dq4,
-        t186,
-        t187,
-        t188,
-        n7at2x,
-        t191,
-        t192,
-        da2y_dq2,
-        a3z,
-        ddw2y_dq2,
-        dw2y,
-        w3x,
-        w3y,
-        da3y_dq3,
-        a3y,
-        t195,
-        t196,
-        w3z,
-        t201,
-        t202,
-        t203,
-        t205,
-        t207,
-        w4x,
-        w4y,
-        t211,
-        t212,
-        w4z,
-        t217,
-        t218,
-        t219,
-        t220,
-        w5x,
-        w5y,
-        t225,
-        t226,
-        w5z,
-        t230,
-        t231,
-        t232,
-        t235,
-        w6x,
-        w6y,
-        t239,
-        t240,
-        w6z,
-        t245,
-        t246,
-        t247,
-        t248,
-        w7x,
-        w7y,
-        t253,
-        t254,
-        w7z,
-        t258,
-        t259,
-        t260,
-        t261,
-        t262,
-        t263,
-        iw7x,
-        iw7y,
-        iw7z,
-        t265,
-        t266,
-        t267,
-        t268,
-        t270,
-        t271,
-        t272,
-        iw6x,
-        iw6y,
-        iw6z,
-        t274,
-        t275,
-        t276,
-        t277,
-        t279,
-        t280,
-        t281,
-        iw5x,
-        iw5y,
-        iw5z,
-        t283,
-        t284,
-        t285,
-        t286,
-        t288,
-        t289,
-        t290,
-        iw4x,
-        iw4y,
-        iw4z,
-        t292,
-        t293,
-        t294,
-        t295,
-        t296,
-        t297,
-        t298,
-        iw3x,
-        iw3y,
-        iw3z,
-        t300,
-        t301,
-        t302,
-        t303,
-        u2_12,
-        t307,
-        t308,
-        t309,
-        iw2x,
-        iw2y,
-        t312,
-        t313,
-        t314,
-        t315,
-        inv_d1,
-        l21,
-        l31,
-        l41,
-        l51,
-        l61,
-        l71,
-        inv_d2,
-        l32,
-        l42,
-        l52,
-        l62,
-        l72,
-        inv_d3,
-        l43,
-        l53,
-        l63,
-        l73,
-        inv_d4,
-        l54,
-        l64,
-        l74,
-        inv_d5,
-        l65,
-        l75,
-        inv_d6,
-        l76,
-        dqdd7_dtau7,
-        qdd7,
-        qdd6,
-        qdd5,
-        qdd4,
-        qdd3,
-        qdd2,
-        qdd1,
-        t316,
-        dw3y_dq2,
-        da3x_dq2,
-        da3y_dq2,
-        t317,
-        t319,
-        t320,
-        t321,
-        t322,
-        t323,
-        t324,
-        dw4x_dq2,
-        dw4y_dq2,
-        t325,
-        t326,
-        t327,
-        t328,
-        t329,
-        t330,
-        t331,
-        dw5x_dq2,
-        dw5y_dq2,
-        t332,
-        t333,
-        t334,
-        t335,
-        t336,
-        t337,
-        t338,
-        dw6x_dq2,
-        dw6y_dq2,
-        t339,
-        t340,
-        t341,
-        t342,
-        t343,
-        t344,
-        t345,
-        dw7x_dq2,
-        dw7y_dq2,
-        t346,
-        t347,
-        t348,
-        t349,
-        t350,
-        t351,
-        diw7x_dq2,
-        diw7y_dq2,
-        diw7z_dq2,
-        diw6x_dq2,
-        diw6y_dq2,
-        diw6z_dq2,
-        diw5x_dq2,
-        diw5y_dq2,
-        diw5z_dq2,
-        diw4x_dq2,
-        diw4y_dq2,
-        diw4z_dq2,
-        diw3x_dq2,
-        diw3y_dq2,
-        diw3z_dq2,
-        du2_12_dq2,
-        diw2x_dq2,
-        diw2y_dq2,
-        diw2z_dq2,
-        dw3y_dq3,
-        t352,
-        t353,
-        t354,
-        t355,
-        dw4x_dq3,
-        t356,
-        t357,
-        t358,
-        t359,
-        t360,
-        t361,
-        t362,
-        t363,
-        dw5x_dq3,
-        dw5y_dq3,
-        t364,
-        t365,
-        t366,
-        t367,
-        t368,
-        t369,
-        t370,
-        dw6x_dq3,
-        dw6y_dq3,
-        t371,
-        t372,
-        t373,
-        t374,
-        t375,
-        t376,
-        t377,
-        dw7x_dq3,
-        dw7y_dq3,
-        t378,
-        t379,
-        t380,
-        t381,
-        t382,
-        t383,
-        diw7x_dq3,
-        diw7y_dq3,
-        diw7z_dq3,
-        diw6x_dq3,
-        diw6y_dq3,
-        diw6z_dq3,
-        diw5x_dq3,
-        diw5y_dq3,
-        diw5z_dq3,
-        diw4x_dq3,
-        diw4y_dq3,
-        diw4z_dq3,
-        diw3x_dq3,
-        diw3y_dq3,
-        diw3z_dq3,
-        dw4y_dq4,
-        t384,
-        t385,
-        t386,
-        dw5x_dq4,
-        dw6z_dq4,
-        t387,
-        t388,
-        t389,
-        t390,
-        t391,
-        t392,
-        t393,
-        dw6x_dq4,
-        dw6y_dq4,
-        t394,
-        t395,
-        t396,
-        t397,
-        t398,
-        t399,
-        t400,
-        dw7x_dq4,
-        dw7y_dq4,
-        t401,
-        t402,
-        t403,
-        t404,
-        t405,
-        t406,
-        diw7x_dq4,
-        diw7y_dq4,
-        diw7z_dq4,
-        diw6x_dq4,
-        diw6y_dq4,
-        diw6z_dq4,
-        diw5x_dq4,
-        diw5y_dq4,
-        diw5z_dq4,
-        diw4x_dq4,
-        diw4y_dq4,
-        diw4z_dq4,
-        dw5y_dq5,
-        t407,
-        t408,
-        t409,
-        t410,
-        t411,
-        dw6x_dq5,
-        dw7z_dq5,
-        t412,
-        t413,
-        t414,
-        t415,
-        t416,
-        t417,
-        t418,
-        dw7x_dq5,
-        dw7y_dq5,
-        t419,
-        t420,
-        t421,
-        t422,
-        t423,
-        t424,
-        diw7x_dq5,
-        diw7y_dq5,
-        diw7z_dq5,
-        diw6x_dq5,
-        diw6y_dq5,
-        diw6z_dq5,
-        diw5x_dq5,
-        diw5y_dq5,
-        diw5z_dq5,
-        dw6y_dq6,
-        t425,
-        t426,
-        t427,
-        dw7x_dq6,
-        t428,
-        t429,
-        t430,
-        t431,
-        t432,
-        t433,
-        t434,
-        diw7x_dq6,
-        diw7y_dq6,
-        diw7z_dq6,
-        diw6x_dq6,
-        diw6y_dq6,
-        diw6z_dq6,
-        dw7y_dq7,
-        t435,
-        t436,
-        t437,
-        diw7x_dq7,
-        diw7y_dq7,
-        diw7z_dq7,
-        dm12_dq2,
-        dir2_33_dq2,
-        dm13_dq2,
-        dm14_dq2,
-        dm15_dq2,
-        dm16_dq2,
-        dm17_dq2,
-        dir3_33_dq3,
-        t440,
-        dm12_dq3,
-        dir2_33_dq3,
-        dm14_dq3,
-        dm15_dq3,
-        dm16_dq3,
-        dm17_dq3,
-        dm33_dq4,
-        dm23_dq4,
-        dir3_33_dq4,
-        dm12_dq4,
-        dir2_33_dq4,
-        dm13_dq4,
-        dm24_dq4,
-        dm14_dq4,
-        dm25_dq4,
-        dm15_dq4,
-        dn6at3y_dq4,
-        dm26_dq4,
-        dm16_dq4,
-        dn7at3y_dq4,
-        dm27_dq4,
-        dm17_dq4,
-        dm45_dq5,
-        dm44_dq5,
-        dm34_dq5,
-        dm33_dq5,
-        dm23_dq5,
-        dir3_33_dq5,
-        dm12_dq5,
-        dir2_33_dq5,
-        dm13_dq5,
-        dm24_dq5,
-        dm14_dq5,
-        dm35_dq5,
-        dm25_dq5,
-        dm15_dq5,
-        ddn6at4x_dq5_dq5,
-        dn6at4y_dq5,
-        ddm36_dq4_dq5,
-    ) = {
-        let t1: f64 = 0.007_735_484_874 * c7;
-        let t2: f64 = 0.003_127_439_543_999_999_6 * s7;
-        let hr7x: f64 = t1 + t2;
-        let t3: f64 = 0.007_735_484_874 * s7;
-        let t4: f64 = 0.003_127_439_543_999_999_6 * c7;
-        let hr7z: f64 = t3 - t4;
-        let t5: f64 = 0.000_395_108_718_315_752 * s7;
-        let t6: f64 = 0.015_320_008_390_949_585 * c7 + t5;
-        let t7: f64 = 0.000_395_108_718_315_752 * c7;
-        let t8: f64 = -t7 - 0.012_899_064_612_428_356 * s7;
-        let t9: f64 = 0.001_672_482_661_783_778 * c7;
-        let t10: f64 = 0.000_548_359_106_408_232 * s7;
-        let n7at6x: f64 = t10 - t9;
-        let t11: f64 = 0.015_320_008_390_949_585 * s7;
-        let t12: f64 = t11 - t7;
-        let t13: f64 = 0.012_899_064_612_428_356 * c7;
-        let t14: f64 = t13 - t5;
-        let t15: f64 = 0.001_672_482_661_783_778 * s7;
-        let t16: f64 = 0.000_548_359_106_408_232 * c7;
-        let m67: f64 = -t15 - t16;
-        let t17: f64 = c7 * t6;
-        let t18: f64 = s7 * t8;
-        let ir7_11: f64 = t17 - t18;
-        let t19: f64 = s7 * t6;
-        let t20: f64 = c7 * t8;
-        let ir7_13: f64 = t19 + t20;
-        let dir7_23_dq7: f64 = t9 - t10;
-        let ir7_23: f64 = t15 + t16;
-        let t21: f64 = c7 * t12;
-        let t22: f64 = -s7 * t14;
-        let t23: f64 = s7 * t12;
-        let t24: f64 = c7 * t14;
-        let ir7_33: f64 = t23 + t24;
-        let t25: f64 = -0.088 * hr7z;
-        let t26: f64 = 0.176 * hr7x;
-        let hc6x: f64 = hr7x + 0.164_967_552_695_000_02;
-        let hc6z: f64 = hr7z - 0.017_527_158_935_000_002;
-        let ic6_11: f64 = ir7_11 + 0.002_480_460_358_170_789_3;
-        let ic6_12: f64 = 0.005_511_034_382_675_315 - n7at6x;
-        let ic6_13: f64 = ir7_13 + t25 - 0.000_103_758_917_218_684_92;
-        let t27: f64 = dir7_23_dq7 + 0.005_511_034_382_675_315;
-        let ic6_22: f64 = t26 + 0.021_173_300_468_467_895;
-        let ic6_23: f64 = ir7_23 + 0.000_093_569_097_314_605;
-        let t28: f64 = t21 + t22 + t25 - 0.000_103_758_917_218_684_92;
-        let t29: f64 = 0.000_093_569_097_314_605 - m67;
-        let m66: f64 = ir7_33 + t26 + 0.017_490_442_598_238_946;
-        let t30: f64 = c6 * hc6x;
-        let t31: f64 = 0.068_832_705_569 * s6;
-        let hr6x: f64 = t30 + t31;
-        let t32: f64 = s6 * hc6x;
-        let t33: f64 = 0.068_832_705_569 * c6;
-        let hr6z: f64 = t32 - t33;
-        let t34: f64 = c6 * ic6_11 - s6 * t27;
-        let t35: f64 = c6 * ic6_12 - s6 * ic6_22;
-        let n6at5x: f64 = c6 * ic6_13 - s6 * ic6_23;
-        let t36: f64 = s6 * ic6_11;
-        let t37: f64 = c6 * t27;
-        let t38: f64 = t36 + t37;
-        let t39: f64 = s6 * ic6_12;
-        let t40: f64 = c6 * ic6_22;
-        let t41: f64 = t39 + t40;
-        let t42: f64 = s6 * ic6_13;
-        let t43: f64 = c6 * ic6_23;
-        let m56: f64 = t42 + t43;
-        let t44: f64 = c6 * t34;
-        let t45: f64 = s6 * t35;
-        let ir6_11: f64 = t44 - t45;
-        let t46: f64 = s6 * t34;
-        let t47: f64 = c6 * t35;
-        let ir6_13: f64 = t46 + t47;
-        let dir6_23_dq6: f64 = s6 * t29 - c6 * t28;
-        let t48: f64 = s6 * t28;
-        let t49: f64 = c6 * t29;
-        let ir6_23: f64 = -t48 - t49;
-        let t50: f64 = c6 * t38;
-        let t51: f64 = -s6 * t41;
-        let t52: f64 = s6 * t38;
-        let t53: f64 = c6 * t41;
-        let ir6_33: f64 = t52 + t53;
-        let t54: f64 = 0.768 * hr6z;
-        let t55: f64 = -0.384 * hr6x;
-        let t56: f64 = 0.384 * hc6z;
-        let hc5x: f64 = hr6x - 0.014_653_732_538;
-        let hc5y: f64 = 0.050_343_472_49 - hc6z;
-        let hc5z: f64 = hr6z + 1.346_039_145_598;
-        let ic5_11: f64 = ir6_11 + t54 + 0.538_211_875_289_299_6;
-        let ic5_12: f64 = -n6at5x - 0.001_515_244_473_327_030_1;
-        let ic5_13: f64 = ir6_13 + t55 + 0.001_026_787_777_028_893_8;
-        let t57: f64 = dir6_23_dq6 - 0.001_515_244_473_327_030_1;
-        let ic5_22: f64 = m66 + t54 + 0.530_244_676_656_524_4;
-        let ic5_23: f64 = ir6_23 + t56 - 0.017_167_841_384_061_87;
-        let t58: f64 = t50 + t51 + t55 + 0.001_026_787_777_028_893_8;
-        let t59: f64 = t56 - m56 - 0.017_167_841_384_061_87;
-        let m55: f64 = ir6_33 + 0.010_869_510_762_828_565;
-        let t60: f64 = c5 * hc5x;
-        let t61: f64 = s5 * hc5y;
-        let hr5x: f64 = t60 - t61;
-        let t62: f64 = s5 * hc5x;
-        let t63: f64 = c5 * hc5y;
-        let hr5z: f64 = -t62 - t63;
-        let t64: f64 = c5 * ic5_11;
-        let t65: f64 = s5 * t57;
-        let t66: f64 = t64 - t65;
-        let t67: f64 = c5 * ic5_12;
-        let t68: f64 = s5 * ic5_22;
-        let t69: f64 = t67 - t68;
-        let t70: f64 = c5 * ic5_13;
-        let t71: f64 = s5 * ic5_23;
-        let ir5_12: f64 = t70 - t71;
-        let t72: f64 = -s5 * ic5_11 - c5 * t57;
-        let t73: f64 = -s5 * ic5_12 - c5 * ic5_22;
-        let m45: f64 = -s5 * ic5_13 - c5 * ic5_23;
-        let t74: f64 = c5 * t66;
-        let t75: f64 = -s5 * t69;
-        let ir5_11: f64 = t74 + t75;
-        let t76: f64 = -s5 * t66;
-        let t77: f64 = c5 * t69;
-        let ir5_13: f64 = t76 - t77;
-        let t78: f64 = c5 * t58;
-        let t79: f64 = s5 * t59;
-        let ir5_23: f64 = -s5 * t58 - c5 * t59;
-        let t80: f64 = c5 * t72;
-        let t81: f64 = s5 * t73;
-        let t82: f64 = s5 * t72;
-        let t83: f64 = c5 * t73;
-        let ir5_33: f64 = -t82 - t83;
-        let t84: f64 = 0.0825 * hc5z;
-        let t85: f64 = 0.0825 * hr5z;
-        let t86: f64 = -0.165 * hr5x;
-        let hc4x: f64 = hr5x - 0.490_080_274_650_000_04;
-        let hc4y: f64 = hc5z + 0.374_644_408_005;
-        let hc4z: f64 = hr5z + 0.098_502_069_33;
-        let ic4_11: f64 = ir5_11 + 0.067_677_270_250_859_91;
-        let ic4_12: f64 = ir5_12 + t84 + 0.027_715_843_173_625_85;
-        let ic4_13: f64 = ir5_13 + t85 + 0.003_905_355_026_276_100_3;
-        let t87: f64 = t78 - t79 + t84 + 0.027_715_843_173_625_85;
-        let ic4_22: f64 = m55 + t86 + 0.057_092_661_968_201_33;
-        let ic4_23: f64 = ir5_23 - 0.001_644_487_577_369_270_5;
-        let t88: f64 = t80 - t81 + t85 + 0.003_905_355_026_276_100_3;
-        let t89: f64 = m45 - 0.001_644_487_577_369_270_5;
-        let m44: f64 = ir5_33 + t86 + 0.102_279_380_596_289_6;
-        let t90: f64 = c4 * hc4x;
-        let t91: f64 = s4 * hc4y;
-        let hr4x: f64 = t90 - t91;
-        let t92: f64 = s4 * hc4x;
-        let t93: f64 = c4 * hc4y;
-        let hr4z: f64 = t92 + t93;
-        let t94: f64 = c4 * ic4_11 - s4 * t87;
-        let t95: f64 = c4 * ic4_12 - s4 * ic4_22;
-        let n4at3x: f64 = c4 * ic4_13 - s4 * ic4_23;
-        let t96: f64 = s4 * ic4_11;
-        let t97: f64 = c4 * t87;
-        let t98: f64 = t96 + t97;
-        let t99: f64 = s4 * ic4_12;
-        let t100: f64 = c4 * ic4_22;
-        let t101: f64 = t99 + t100;
-        let t102: f64 = s4 * ic4_13;
-        let t103: f64 = c4 * ic4_23;
-        let m34: f64 = t102 + t103;
-        let t104: f64 = c4 * t94;
-        let t105: f64 = s4 * t95;
-        let ir4_11: f64 = t104 - t105;
-        let t106: f64 = s4 * t94;
-        let t107: f64 = c4 * t95;
-        let ir4_13: f64 = t106 + t107;
-        let dir4_23_dq4: f64 = s4 * t89 - c4 * t88;
-        let t108: f64 = s4 * t88;
-        let t109: f64 = c4 * t89;
-        let ir4_23: f64 = -t108 - t109;
-        let t110: f64 = c4 * t98;
-        let t111: f64 = -s4 * t101;
-        let t112: f64 = s4 * t98;
-        let t113: f64 = c4 * t101;
-        let ir4_33: f64 = t112 + t113;
-        let t114: f64 = 0.632 * hr4z;
-        let t115: f64 = 0.0825 * hc4z;
-        let t116: f64 = -0.316 * hr4x;
-        let t117: f64 = -0.0825 * hr4z;
-        let t118: f64 = 0.165 * hr4x;
-        let t119: f64 = 0.316 * hc4z;
-        let ic3_11: f64 = ir4_11 + t114 + 0.963_747_264_978_615;
-        let ic3_12: f64 = t115 - n4at3x - 0.008_248_333_140_675_744;
-        let ic3_13: f64 = ir4_13 + t116 + t117 - 0.221_681_563_426_114_28;
-        let t120: f64 = dir4_23_dq4 + t115 - 0.008_248_333_140_675_744;
-        let ic3_22: f64 = m44 + t114 + t118 + 1.009_244_062_851_650_1;
-        let ic3_23: f64 = ir4_23 + t119 - 0.044_423_673_011_567_58;
-        let t121: f64 = t110 + t111 + t116 + t117 - 0.221_681_563_426_114_28;
-        let t122: f64 = t119 - m34 - 0.044_423_673_011_567_58;
-        let m33: f64 = ir4_33 + t118 + 0.067_362_544_180_020_13;
-        let t123: f64 = c3 * ic3_11 - s3 * t120;
-        let t124: f64 = c3 * ic3_12 - s3 * ic3_22;
-        let n3at2x: f64 = c3 * ic3_13 - s3 * ic3_23;
-        let t125: f64 = s3 * ic3_11;
-        let t126: f64 = c3 * t120;
-        let t127: f64 = t125 + t126;
-        let t128: f64 = s3 * ic3_12;
-        let t129: f64 = c3 * ic3_22;
-        let t130: f64 = t128 + t129;
-        let t131: f64 = s3 * ic3_13;
-        let t132: f64 = c3 * ic3_23;
-        let m23: f64 = t131 + t132;
-        let t133: f64 = c3 * t123;
-        let t134: f64 = -s3 * t124;
-        let ir3_11: f64 = t133 + t134;
-        let t135: f64 = s3 * t123;
-        let t136: f64 = c3 * t124;
-        let ir3_13: f64 = t135 + t136;
-        let dir3_23_dq3: f64 = s3 * t122 - c3 * t121;
-        let t137: f64 = s3 * t121;
-        let t138: f64 = c3 * t122;
-        let ir3_23: f64 = -t137 - t138;
-        let ir3_33: f64 = s3 * t127 + c3 * t130;
-        let ic2_11: f64 = ir3_11 + 0.008_503_511_624_021_55;
-        let ic2_12: f64 = -n3at2x - 0.003_983_358_883_935_52;
-        let ic2_13: f64 = ir3_13 + 0.010_261_101_821_008_17;
-        let t139: f64 = dir3_23_dq3 - 0.003_983_358_883_935_52;
-        let ic2_22: f64 = m33 + 0.028_124_284_712_194_955;
-        let ic2_23: f64 = ir3_23 + 0.000_768_936_102_946_4;
-        let m22: f64 = ir3_33 + 0.026_534_991_901_690_206;
-        let t140: f64 = -s2 * ic2_11 - c2 * t139;
-        let t141: f64 = -s2 * ic2_12 - c2 * ic2_22;
-        let m12: f64 = -s2 * ic2_13 - c2 * ic2_23;
-        let ir2_33: f64 = -s2 * t140 - c2 * t141;
-        let m11: f64 = ir2_33 + 0.009_213_163_777_211_207;
-        let m13: f64 = c2 * m33 - s2 * n3at2x;
-        let f4at3x: f64 = -t92 - t93;
-        let t142: f64 = 0.316 * f4at3x;
-        let t143: f64 = -0.0825 * hr4x;
-        let n4at3y: f64 = t142 + t143 - m44;
-        let t144: f64 = c3 * n4at3x;
-        let n4at2x: f64 = t144 - s3 * n4at3y;
-        let t145: f64 = s3 * n4at3x;
-        let t146: f64 = c3 * n4at3y;
-        let m24: f64 = t145 + t146;
-        let m14: f64 = c2 * m34 - s2 * n4at2x;
-        let f5at4z: f64 = t61 - t60;
-        let t147: f64 = 0.0825 * f5at4z;
-        let n5at4y: f64 = m55 + t147;
-        let f5at3x: f64 = c4 * hr5z;
-        let f5at3z: f64 = s4 * hr5z;
-        let dm35_dq4: f64 = c4 * ir5_12 - s4 * n5at4y;
-        let t148: f64 = s4 * ir5_12;
-        let t149: f64 = c4 * n5at4y;
-        let t150: f64 = 0.316 * f5at4z;
-        let t151: f64 = 0.316 * f5at3x;
-        let t152: f64 = -0.0825 * f5at3z;
-        let n5at3x: f64 = dm35_dq4 + t150;
-        let n5at3y: f64 = t151 + t152 - m45;
-        let m35: f64 = t148 + t149 - t147;
-        let n5at2x: f64 = c3 * n5at3x - s3 * n5at3y;
-        let t153: f64 = s3 * n5at3x;
-        let t154: f64 = c3 * n5at3y;
-        let m25: f64 = t153 + t154;
-        let m15: f64 = c2 * m35 - s2 * n5at2x;
-        let f6at5x: f64 = t33 - t32;
-        let t155: f64 = 0.384 * f6at5x;
-        let n6at5y: f64 = t155 - m66;
-        let f6at4x: f64 = c5 * f6at5x;
-        let f6at3y: f64 = s5 * f6at5x;
-        let t156: f64 = c5 * n6at5x;
-        let t157: f64 = s5 * n6at5y;
-        let n6at4x: f64 = t156 - t157;
-        let t158: f64 = s5 * n6at5x;
-        let dn6at4x_dq5: f64 = -t158 - c5 * n6at5y;
-        let t159: f64 = 0.0825 * f6at3y;
-        let t160: f64 = 0.0825 * hr6x;
-        let n6at4y: f64 = m56 - t159;
-        let m46: f64 = dn6at4x_dq5 - t160;
-        let f6at3x: f64 = c4 * f6at4x - s4 * hr6x;
-        let t161: f64 = s4 * f6at4x;
-        let t162: f64 = c4 * hr6x;
-        let f6at3z: f64 = t161 + t162;
-        let dm36_dq4: f64 = c4 * n6at4x - s4 * n6at4y;
-        let t163: f64 = s4 * n6at4x;
-        let t164: f64 = c4 * n6at4y;
-        let t165: f64 = -0.316 * f6at3y;
-        let t166: f64 = 0.316 * f6at3x;
-        let t167: f64 = -0.0825 * f6at3z;
-        let n6at3x: f64 = dm36_dq4 + t165;
-        let n6at3y: f64 = t166 + t167 - m46;
-        let m36: f64 = t159 + t163 + t164;
-        let n6at2x: f64 = c3 * n6at3x - s3 * n6at3y;
-        let t168: f64 = s3 * n6at3x;
-        let t169: f64 = c3 * n6at3y;
-        let m26: f64 = t168 + t169;
-        let m16: f64 = c2 * m36 - s2 * n6at2x;
-        let f7at6x: f64 = t4 - t3;
-        let t170: f64 = -0.088 * hr7x;
-        let n7at6y: f64 = t170 - 0.004_909_651_967_360_946;
-        let f7at5x: f64 = c6 * f7at6x;
-        let f7at5z: f64 = s6 * f7at6x;
-        let t171: f64 = c6 * n7at6x;
-        let dm57_dq6: f64 = t171 - s6 * n7at6y;
-        let t172: f64 = s6 * n7at6x;
-        let t173: f64 = c6 * n7at6y;
-        let m57: f64 = t172 + t173;
-        let t174: f64 = 0.384 * hr7x;
-        let t175: f64 = 0.384 * f7at5x;
-        let n7at5x: f64 = dm57_dq6 + t174;
-        let n7at5y: f64 = t175 - m67;
-        let t176: f64 = c5 * f7at5x;
-        let t177: f64 = s5 * hr7x;
-        let f7at4x: f64 = t176 + t177;
-        let f7at4z: f64 = c5 * hr7x - s5 * f7at5x;
-        let t178: f64 = c5 * n7at5x;
-        let t179: f64 = s5 * n7at5y;
-        let n7at4x: f64 = t178 - t179;
-        let dn7at4x_dq5: f64 = -s5 * n7at5x - c5 * n7at5y;
-        let t180: f64 = 0.0825 * f7at4z;
-        let t181: f64 = 0.0825 * f7at5z;
-        let n7at4y: f64 = m57 + t180;
-        let m47: f64 = dn7at4x_dq5 - t181;
-        let f7at3x: f64 = c4 * f7at4x - s4 * f7at5z;
-        let t182: f64 = s4 * f7at4x;
-        let t183: f64 = c4 * f7at5z;
-        let f7at3z: f64 = t182 + t183;
-        let dm37_dq4: f64 = c4 * n7at4x - s4 * n7at4y;
-        let t184: f64 = s4 * n7at4x;
-        let t185: f64 = c4 * n7at4y;
-        let t186: f64 = 0.316 * f7at4z;
-        let t187: f64 = 0.316 * f7at3x;
-        let t188: f64 = -0.0825 * f7at3z;
-        let n7at3x: f64 = dm37_dq4 + t186;
-        let n7at3y: f64 = t187 + t188 - m47;
-        let m37: f64 = t184 + t185 - t180;
-        let n7at2x: f64 = c3 * n7at3x - s3 * n7at3y;
-        let t189: f64 = s3 * n7at3x;
-        let t190: f64 = c3 * n7at3y;
-        let m27: f64 = t189 + t190;
-        let m17: f64 = c2 * m37 - s2 * n7at2x;
-        let t191: f64 = s2 * qd[0];
-        let t192: f64 = c2 * qd[0];
-        let da2y_dq2: f64 = 9.81 * s2;
-        let a3z: f64 = 9.81 * c2;
-        let ddw2y_dq2: f64 = qd[1] * t192;
-        let dw2y: f64 = qd[1] * t191;
-        let t193: f64 = c3 * t191;
-        let t194: f64 = s3 * qd[1];
-        let w3x: f64 = t194 - t193;
-        let w3y: f64 = s3 * t191 + c3 * qd[1];
-        let da3y_dq3: f64 = c3 * da2y_dq2;
-        let a3y: f64 = s3 * da2y_dq2;
-        let t195: f64 = qd[2] * w3y;
-        let t196: f64 = -qd[2] * w3x;
-        let w3z: f64 = qd[2] + t192;
-        let dw3x: f64 = t195 - c3 * ddw2y_dq2;
-        let dw3y: f64 = s3 * ddw2y_dq2 + t196;
-        let t197: f64 = w3x * w3x;
-        let t198: f64 = w3y * w3y;
-        let t199: f64 = w3z * w3z;
-        let t200: f64 = t198 + t199;
-        let t201: f64 = w3x * w3y;
-        let u3_12: f64 = dw2y + t201;
-        let t202: f64 = w3x * w3z;
-        let u3_13: f64 = dw3y + t202;
-        let u3_21: f64 = t201 - dw2y;
-        let t203: f64 = w3y * w3z;
-        let u3_23: f64 = t203 - dw3x;
-        let u3_31: f64 = t202 - dw3y;
-        let u3_32: f64 = dw3x + t203;
-        let t204: f64 = t197 + t198;
-        let t205: f64 = -0.0825 * t200;
-        let t206: f64 = t205 - da3y_dq3 + 0.316 * u3_13;
-        let a4z: f64 = -(a3y + 0.0825 * u3_21 + 0.316 * u3_23);
-        let t207: f64 = -0.316 * t204;
-        let t208: f64 = a3z + 0.0825 * u3_31 + t207;
-        let t209: f64 = c4 * w3x;
-        let t210: f64 = s4 * w3z;
-        let w4x: f64 = t209 + t210;
-        let w4y: f64 = c4 * w3z - s4 * w3x;
-        let a4x: f64 = c4 * t206 + s4 * t208;
-        let a4y: f64 = c4 * t208 - s4 * t206;
-        let t211: f64 = qd[3] * w4y;
-        let t212: f64 = -qd[3] * w4x;
-        let w4z: f64 = qd[3] - w3y;
-        let dw4x: f64 = c4 * dw3x - s4 * dw2y + t211;
-        let dw4y: f64 = -s4 * dw3x - c4 * dw2y + t212;
-        let t213: f64 = w4x * w4x;
-        let t214: f64 = w4y * w4y;
-        let t215: f64 = w4z * w4z;
-        let t216: f64 = t214 + t215;
-        let t217: f64 = w4x * w4y;
-        let u4_12: f64 = dw3y + t217;
-        let t218: f64 = w4x * w4z;
-        let u4_13: f64 = dw4y + t218;
-        let u4_21: f64 = t217 - dw3y;
-        let t219: f64 = w4y * w4z;
-        let u4_23: f64 = t219 - dw4x;
-        let u4_31: f64 = t218 - dw4y;
-        let u4_32: f64 = dw4x + t219;
-        let t220: f64 = 0.0825 * t216;
-        let t221: f64 = a4x + t220;
-        let a5z: f64 = a4y - 0.0825 * u4_21;
-        let t222: f64 = a4z - 0.0825 * u4_31;
-        let t223: f64 = c5 * w4x;
-        let t224: f64 = s5 * w4z;
-        let w5x: f64 = t223 - t224;
-        let w5y: f64 = -s5 * w4x - c5 * w4z;
-        let a5x: f64 = c5 * t221 - s5 * t222;
-        let a5y: f64 = -s5 * t221 - c5 * t222;
-        let t225: f64 = qd[4] * w5y;
-        let t226: f64 = -qd[4] * w5x;
-        let w5z: f64 = qd[4] + w4y;
-        let dw5x: f64 = c5 * dw4x + s5 * dw3y + t225;
-        let dw5y: f64 = c5 * dw3y - s5 * dw4x + t226;
-        let t227: f64 = w5x * w5x;
-        let t228: f64 = w5y * w5y;
-        let t229: f64 = w5z * w5z;
-        let t230: f64 = w5x * w5y;
-        let u5_12: f64 = t230 - dw4y;
-        let t231: f64 = w5x * w5z;
-        let u5_13: f64 = dw5y + t231;
-        let u5_21: f64 = dw4y + t230;
-        let t232: f64 = w5y * w5z;
-        let u5_23: f64 = t232 - dw5x;
-        let u5_31: f64 = t231 - dw5y;
-        let u5_32: f64 = dw5x + t232;
-        let t233: f64 = t227 + t228;
-        let t234: f64 = a5x + 0.384 * u5_13;
-        let a6z: f64 = -(a5y + 0.384 * u5_23);
-        let t235: f64 = -0.384 * t233;
-        let t236: f64 = a5z + t235;
-        let t237: f64 = c6 * w5x;
-        let t238: f64 = s6 * w5z;
-        let w6x: f64 = t237 + t238;
-        let w6y: f64 = c6 * w5z - s6 * w5x;
-        let a6x: f64 = c6 * t234 + s6 * t236;
-        let a6y: f64 = c6 * t236 - s6 * t234;
-        let t239: f64 = qd[5] * w6y;
-        let t240: f64 = -qd[5] * w6x;
-        let w6z: f64 = qd[5] - w5y;
-        let dw6x: f64 = c6 * dw5x + s6 * dw4y + t239;
-        let dw6y: f64 = c6 * dw4y - s6 * dw5x + t240;
-        let t241: f64 = w6x * w6x;
-        let t242: f64 = w6y * w6y;
-        let t243: f64 = w6z * w6z;
-        let t244: f64 = t242 + t243;
-        let t245: f64 = w6x * w6y;
-        let u6_12: f64 = dw5y + t245;
-        let t246: f64 = w6x * w6z;
-        let u6_13: f64 = dw6y + t246;
-        let u6_21: f64 = t245 - dw5y;
-        let t247: f64 = w6y * w6z;
-        let u6_23: f64 = t247 - dw6x;
-        let u6_31: f64 = t246 - dw6y;
-        let u6_32: f64 = dw6x + t247;
-        let t248: f64 = -0.088 * t244;
-        let t249: f64 = a6x + t248;
-        let a7z: f64 = -(a6y + 0.088 * u6_21);
-        let t250: f64 = a6z + 0.088 * u6_31;
-        let t251: f64 = c7 * w6x;
-        let t252: f64 = s7 * w6z;
-        let w7x: f64 = t251 + t252;
-        let w7y: f64 = c7 * w6z - s7 * w6x;
-        let a7x: f64 = c7 * t249 + s7 * t250;
-        let a7y: f64 = c7 * t250 - s7 * t249;
-        let t253: f64 = qd[6] * w7y;
-        let t254: f64 = -qd[6] * w7x;
-        let w7z: f64 = qd[6] - w6y;
-        let dw7x: f64 = c7 * dw6x - s7 * dw5y + t253;
-        let dw7y: f64 = -s7 * dw6x - c7 * dw5y + t254;
-        let t255: f64 = w7x * w7x;
-        let t256: f64 = w7y * w7y;
-        let t257: f64 = w7z * w7z;
-        let t258: f64 = w7x * w7y;
-        let u7_12: f64 = dw6y + t258;
-        let t259: f64 = w7x * w7z;
-        let u7_13: f64 = dw7y + t259;
-        let u7_21: f64 = t258 - dw6y;
-        let t260: f64 = w7y * w7z;
-        let u7_23: f64 = t260 - dw7x;
-        let u7_31: f64 = t259 - dw7y;
-        let u7_32: f64 = dw7x + t260;
-        let t261: f64 = -0.010_517 * (t256 + t257);
-        let ac7x: f64 = a7x + t261 - 0.004_252 * u7_12 + 0.061_597 * u7_13;
-        let t262: f64 = 0.004_252 * (t255 + t257);
-        let ac7y: f64 = a7y + 0.010_517 * u7_21 + t262 + 0.061_597 * u7_23;
-        let t263: f64 = -0.061_597 * (t255 + t256);
-        let ac7z: f64 = a7z + 0.010_517 * u7_31 - 0.004_252 * u7_32 + t263;
-        let f7x: f64 = 0.735_522 * ac7x;
-        let f7y: f64 = 0.735_522 * ac7y;
-        let f7z: f64 = 0.735_522 * ac7z;
-        let idw7x: f64 = 0.012_516 * dw7x - 0.000_428 * dw7y + 0.001_196 * dw6y;
-        let idw7y: f64 = 0.010_027 * dw7y - 0.000_428 * dw7x + 0.000_741 * dw6y;
-        let idw7z: f64 = -0.001_196 * dw7x - 0.000_741 * dw7y - 0.004_815 * dw6y;
-        let t264: f64 = -0.000_428 * w7y;
-        let iw7x: f64 = 0.012_516 * w7x + t264 - 0.001_196 * w7z;
-        let iw7y: f64 = 0.010_027 * w7y - 0.000_428 * w7x - 0.000_741 * w7z;
-        let iw7z: f64 = 0.004_815 * w7z - 0.001_196 * w7x - 0.000_741 * w7y;
-        let t265: f64 = w7y * iw7z;
-        let t266: f64 = t265 - w7z * iw7y;
-        let t267: f64 = w7z * iw7x - w7x * iw7z;
-        let t268: f64 = w7x * iw7y - w7y * iw7x;
-        let n7x: f64 = idw7x + t266 - 0.003_127_439_543_999_999_6 * ac7z
-            - 0.045_305_948_634 * ac7y;
-        let n7y: f64 = idw7y + t267 + 0.045_305_948_634 * ac7x
-            - 0.007_735_484_874 * ac7z;
-        let tau7: f64 = idw7z + t268 + 0.007_735_484_874 * ac7y
-            + 0.003_127_439_543_999_999_6 * ac7x;
-        let t269: f64 = s7 * f7x + c7 * f7y;
-        let t270: f64 = -0.060_149 * t244;
-        let ac6x: f64 = a6x + t270 - 0.014_117 * u6_12 - 0.010_517 * u6_13;
-        let t271: f64 = 0.014_117 * (t241 + t243);
-        let ac6y: f64 = a6y + 0.060_149 * u6_21 + t271 - 0.010_517 * u6_23;
-        let t272: f64 = 0.010_517 * (t241 + t242);
-        let ac6z: f64 = a6z + 0.060_149 * u6_31 - 0.014_117 * u6_32 + t272;
-        let idw6x: f64 = 0.001_964 * dw6x + 0.000_109 * dw6y + 0.001_158 * dw5y;
-        let idw6y: f64 = 0.000_109 * dw6x + 0.004_354 * dw6y - 0.000_341 * dw5y;
-        let idw6z: f64 = 0.000_341 * dw6y - 0.001_158 * dw6x - 0.005_433 * dw5y;
-        let t273: f64 = 0.000_109 * w6y;
-        let iw6x: f64 = 0.001_964 * w6x + t273 - 0.001_158 * w6z;
-        let iw6y: f64 = 0.000_109 * w6x + 0.004_354 * w6y + 0.000_341 * w6z;
-        let iw6z: f64 = 0.000_341 * w6y - 0.001_158 * w6x + 0.005_433 * w6z;
-        let t274: f64 = w6y * iw6z;
-        let t275: f64 = t274 - w6z * iw6y;
-        let t276: f64 = w6z * iw6x - w6x * iw6z;
-        let t277: f64 = w6x * iw6y - w6y * iw6x;
-        let f6x: f64 = c7 * f7x - s7 * f7y + 1.666_555 * ac6x;
-        let f6y: f64 = 1.666_555 * ac6y - f7z;
-        let f6z: f64 = t269 + 1.666_555 * ac6z;
-        let n6x: f64 = c7 * n7x - s7 * n7y + idw6x + t275
-            + 0.017_527_158_935_000_002 * ac6y - 0.023_526_756_935 * ac6z;
-        let n6y: f64 = -tau7 - 0.088 * t269 + idw6y + t276
-            - 0.017_527_158_935_000_002 * ac6x - 0.100_241_616_695_000_01 * ac6z;
-        let tau6: f64 = s7 * n7x + c7 * n7y - 0.064_725_936 * ac7z + idw6z + t277
-            + 0.100_241_616_695_000_01 * ac6y + 0.023_526_756_935 * ac6x;
-        let t278: f64 = c6 * f6x - s6 * f6y;
-        let t279: f64 = 0.011_953 * (t228 + t229);
-        let ac5x: f64 = a5x + t279 + 0.041_065 * u5_12 + 0.345_563 * u5_13;
-        let t280: f64 = -0.041_065 * (t227 + t229);
-        let ac5y: f64 = a5y - 0.011_953 * u5_21 + t280 + 0.345_563 * u5_23;
-        let t281: f64 = -0.345_563 * t233;
-        let ac5z: f64 = a5z - 0.011_953 * u5_31 + 0.041_065 * u5_32 + t281;
-        let idw5x: f64 = 0.035_549 * dw5x - 0.002_117 * dw5y - 0.004_037 * dw4y;
-        let idw5y: f64 = 0.029_474 * dw5y - 0.002_117 * dw5x + 0.000_229 * dw4y;
-        let idw5z: f64 = 0.000_229 * dw5y - 0.004_037 * dw5x + 0.008_627 * dw4y;
-        let t282: f64 = -0.002_117 * w5y;
-        let iw5x: f64 = 0.035_549 * w5x + t282 - 0.004_037 * w5z;
-        let iw5y: f64 = 0.029_474 * w5y - 0.002_117 * w5x + 0.000_229 * w5z;
-        let iw5z: f64 = 0.000_229 * w5y - 0.004_037 * w5x + 0.008_627 * w5z;
-        let t283: f64 = w5y * iw5z;
-        let t284: f64 = t283 - w5z * iw5y;
-        let t285: f64 = w5z * iw5x - w5x * iw5z;
-        let t286: f64 = w5x * iw5y - w5y * iw5x;
-        let f5x: f64 = t278 + 1.225_946 * ac5x;
-        let f5y: f64 = 1.225_946 * ac5y - f6z;
-        let f5z: f64 = s6 * f6x + c6 * f6y + 1.225_946 * ac5z;
-        let n5x: f64 = c6 * n6x - s6 * n6y + 0.384 * f6z + idw5x + t284
-            + 0.050_343_472_49 * ac5z - 0.423_641_577_598_000_03 * ac5y;
-        let n5y: f64 = 0.384 * t278 - tau6 + idw5y + t285
-            + 0.423_641_577_598_000_03 * ac5x + 0.014_653_732_538 * ac5z;
-        let tau5: f64 = s6 * n6x + c6 * n6y + idw5z + t286 - 0.014_653_732_538 * ac5y
-            - 0.050_343_472_49 * ac5x;
-        let t287: f64 = s5 * f5x + c5 * f5y;
-        let t288: f64 = 0.05317 * t216;
-        let ac4x: f64 = a4x + t288 + 0.104_419 * u4_12 + 0.027_454 * u4_13;
-        let t289: f64 = -0.104_419 * (t213 + t215);
-        let ac4y: f64 = a4y - 0.05317 * u4_21 + t289 + 0.027_454 * u4_23;
-        let t290: f64 = -0.027_454 * (t213 + t214);
-        let ac4z: f64 = a4z + 0.104_419 * u4_32 - 0.05317 * u4_31 + t290;
-        let idw4x: f64 = 0.025_853 * dw4x + 0.007_796 * dw4y + 0.001_332 * dw3y;
-        let idw4y: f64 = 0.007_796 * dw4x + 0.019_552 * dw4y - 0.008_641 * dw3y;
-        let idw4z: f64 = 0.008_641 * dw4y - 0.001_332 * dw4x - 0.028_323 * dw3y;
-        let t291: f64 = 0.007_796 * w4y;
-        let iw4x: f64 = 0.025_853 * w4x + t291 - 0.001_332 * w4z;
-        let iw4y: f64 = 0.007_796 * w4x + 0.019_552 * w4y + 0.008_641 * w4z;
-        let iw4z: f64 = 0.008_641 * w4y - 0.001_332 * w4x + 0.028_323 * w4z;
-        let t292: f64 = w4y * iw4z;
-        let t293: f64 = t292 - w4z * iw4y;
-        let t294: f64 = w4z * iw4x - w4x * iw4z;
-        let t295: f64 = w4x * iw4y - w4y * iw4x;
-        let f4x: f64 = c5 * f5x - s5 * f5y + 3.587_895 * ac4x;
-        let f4y: f64 = f5z + 3.587_895 * ac4y;
-        let f4z: f64 = 3.587_895 * ac4z - t287;
-        let n4x: f64 = c5 * n5x - s5 * n5y + idw4x + t293 + 0.374_644_408_005 * ac4z
-            - 0.098_502_069_33 * ac4y;
-        let n4y: f64 = tau5 - 0.0825 * t287 + idw4y + t294 + 0.098_502_069_33 * ac4x
-            + 0.190_768_377_15 * ac4z;
-        let tau4: f64 = -(s5 * n5x + c5 * n5y) - 0.0825 * f5z + idw4z + t295
-            - 0.190_768_377_15 * ac4y - 0.374_644_408_005 * ac4x;
-        let t296: f64 = -0.027_518 * t200;
-        let ac3x: f64 = t296 - da3y_dq3 + 0.039_252 * u3_12 + 0.249_498 * u3_13;
-        let t297: f64 = -0.039_252 * (t197 + t199);
-        let ac3y: f64 = a3y + 0.027_518 * u3_21 + t297 + 0.249_498 * u3_23;
-        let t298: f64 = -0.249_498 * t204;
-        let ac3z: f64 = a3z + 0.027_518 * u3_31 + 0.039_252 * u3_32 + t298;
-        let idw3x: f64 = 0.037_242 * dw3x - 0.004_761 * dw3y + 0.011_396 * dw2y;
-        let idw3y: f64 = 0.036_155 * dw3y - 0.004_761 * dw3x + 0.012_805 * dw2y;
-        let idw3z: f64 = -0.011_396 * dw3x - 0.012_805 * dw3y - 0.01083 * dw2y;
-        let t299: f64 = -0.004_761 * w3y;
-        let iw3x: f64 = 0.037_242 * w3x + t299 - 0.011_396 * w3z;
-        let iw3y: f64 = 0.036_155 * w3y - 0.004_761 * w3x - 0.012_805 * w3z;
-        let iw3z: f64 = 0.01083 * w3z - 0.011_396 * w3x - 0.012_805 * w3y;
-        let t300: f64 = w3y * iw3z;
-        let t301: f64 = t300 - w3z * iw3y;
-        let t302: f64 = w3z * iw3x - w3x * iw3z;
-        let t303: f64 = w3x * iw3y - w3y * iw3x;
-        let n3x: f64 = c4 * n4x - s4 * n4y + 0.316 * f4z + idw3x + t301
-            + 0.126_729_164_208 * ac3z - 0.805_530_240_792 * ac3y;
-        let n3y: f64 = 0.316 * (c4 * f4x - s4 * f4y) - 0.0825 * (s4 * f4x + c4 * f4y)
-            - tau4 + idw3y + t302 + 0.805_530_240_792 * ac3x - 0.088_844_724_872 * ac3z;
-        let tau3: f64 = s4 * n4x + c4 * n4y - 0.0825 * f4z + idw3z + t303
-            + 0.088_844_724_872 * ac3y - 0.126_729_164_208 * ac3x;
-        let t304: f64 = t191 * t191;
-        let t305: f64 = t192 * t192;
-        let t306: f64 = qd[1] * qd[1];
-        let u2_12: f64 = t191 * t192;
-        let t307: f64 = 0.003_141 * (t305 + t306);
-        let ac2x: f64 = t307 - da2y_dq2 - 0.02872 * u2_12;
-        let t308: f64 = 0.02872 * (t304 + t306);
-        let ac2y: f64 = t308 - a3z - 0.003_141 * u2_12;
-        let t309: f64 = -0.003_495 * (t304 + t305);
-        let ac2z: f64 = 0.006_282 * dw2y + 0.05744 * ddw2y_dq2 + t309;
-        let idw2x: f64 = -0.007_962 * ddw2y_dq2 - 0.003_925 * dw2y;
-        let idw2y: f64 = 0.003_925 * ddw2y_dq2 + 0.02811 * dw2y;
-        let idw2z: f64 = 0.000_704 * dw2y - 0.010_254 * ddw2y_dq2;
-        let t310: f64 = 0.003_925 * t192;
-        let iw2x: f64 = t310 - 0.007_962 * t191 + 0.010_254 * qd[1];
-        let t311: f64 = 0.003_925 * t191;
-        let iw2y: f64 = t311 - 0.02811 * t192 + 0.000_704 * qd[1];
-        let iw2z: f64 = 0.025_995 * qd[1] - 0.010_254 * t191 - 0.000_704 * t192;
-        let t312: f64 = t192 * iw2z;
-        let t313: f64 = -t312 - qd[1] * iw2y;
-        let t314: f64 = t191 * iw2z;
-        let t315: f64 = qd[1] * iw2x + t314;
-        let n2x: f64 = c3 * n3x - s3 * n3y + idw2x + t313
-            - 0.018_579_714_719_999_998 * ac2z - 0.002_261_006_369_999_999_7 * ac2y;
-        let n2y: f64 = idw2y + t315 + 0.002_261_006_369_999_999_7 * ac2x
-            + 0.002_031_994_566 * ac2z - tau3;
-        let tau2: f64 = s3 * n3x + c3 * n3y + idw2z + t192 * iw2x - t191 * iw2y
-            + 0.018_579_714_719_999_998 * ac2x - 0.002_031_994_566 * ac2y;
-        let inv_d1: f64 = 1.0 / m11;
-        let l21: f64 = m12 * inv_d1;
-        let l31: f64 = m13 * inv_d1;
-        let l41: f64 = m14 * inv_d1;
-        let l51: f64 = m15 * inv_d1;
-        let l61: f64 = m16 * inv_d1;
-        let l71: f64 = m17 * inv_d1;
-        let d2: f64 = m22 - m11 * l21 * l21;
-        let inv_d2: f64 = 1.0 / d2;
-        let l32: f64 = inv_d2 * (m23 - m11 * l21 * l31);
-        let l42: f64 = inv_d2 * (m24 - m11 * l21 * l41);
-        let l52: f64 = inv_d2 * (m25 - m11 * l21 * l51);
-        let l62: f64 = inv_d2 * (m26 - m11 * l21 * l61);
-        let l72: f64 = inv_d2 * (m27 - m11 * l21 * l71);
-        let d3: f64 = m33 - m11 * l31 * l31 - d2 * l32 * l32;
-        let inv_d3: f64 = 1.0 / d3;
-        let l43: f64 = inv_d3 * (m34 - m11 * l31 * l41 - d2 * l32 * l42);
-        let l53: f64 = inv_d3 * (m35 - m11 * l31 * l51 - d2 * l32 * l52);
-        let l63: f64 = inv_d3 * (m36 - m11 * l31 * l61 - d2 * l32 * l62);
-        let l73: f64 = inv_d3 * (m37 - m11 * l31 * l71 - d2 * l32 * l72);
-        let d4: f64 = m44 - m11 * l41 * l41 - d2 * l42 * l42 - d3 * l43 * l43;
-        let inv_d4: f64 = 1.0 / d4;
-        let l54: f64 = inv_d4
-            * (m45 - m11 * l41 * l51 - d2 * l42 * l52 - d3 * l43 * l53);
-        let l64: f64 = inv_d4
-            * (m46 - m11 * l41 * l61 - d2 * l42 * l62 - d3 * l43 * l63);
-        let l74: f64 = inv_d4
-            * (m47 - m11 * l41 * l71 - d2 * l42 * l72 - d3 * l43 * l73);
-        let d5: f64 = m55 - m11 * l51 * l51 - d2 * l52 * l52 - d3 * l53 * l53
-            - d4 * l54 * l54;
-        let inv_d5: f64 = 1.0 / d5;
-        let l65: f64 = inv_d5
-            * (m56 - m11 * l51 * l61 - d2 * l52 * l62 - d3 * l53 * l63 - d4 * l54 * l64);
-        let l75: f64 = inv_d5
-            * (m57 - m11 * l51 * l71 - d2 * l52 * l72 - d3 * l53 * l73 - d4 * l54 * l74);
-        let d6: f64 = m66 - m11 * l61 * l61 - d2 * l62 * l62 - d3 * l63 * l63
-            - d4 * l64 * l64 - d5 * l65 * l65;
-        let inv_d6: f64 = 1.0 / d6;
-        let l76: f64 = inv_d6
-            * (m67 - m11 * l61 * l71 - d2 * l62 * l72 - d3 * l63 * l73 - d4 * l64 * l74
-                - d5 * l65 * l75);
-        let d7: f64 = 0.004_909_651_967_360_946 - m11 * l71 * l71 - d2 * l72 * l72
-            - d3 * l73 * l73 - d4 * l74 * l74 - d5 * l75 * l75 - d6 * l76 * l76;
-        let dqdd7_dtau7: f64 = 1.0 / d7;
-        let z1: f64 = s2 * n2x + c2 * n2y + tau[0];
-        let z2: f64 = tau[1] - tau2 - l21 * z1;
-        let z3: f64 = tau[2] - tau3 - l31 * z1 - l32 * z2;
-        let z4: f64 = tau[3] - tau4 - l41 * z1 - l42 * z2 - l43 * z3;
-        let z5: f64 = tau[4] - tau5 - l51 * z1 - l52 * z2 - l53 * z3 - l54 * z4;
-        let z6: f64 = tau[5] - tau6 - l61 * z1 - l62 * z2 - l63 * z3 - l64 * z4
-            - l65 * z5;
-        let z7: f64 = tau[6] - tau7 - l71 * z1 - l72 * z2 - l73 * z3 - l74 * z4
-            - l75 * z5 - l76 * z6;
-        let qdd7: f64 = dqdd7_dtau7 * z7;
-        let qdd6: f64 = inv_d6 * z6 - l76 * qdd7;
-        let qdd5: f64 = inv_d5 * z5 - l65 * qdd6 - l75 * qdd7;
-        let qdd4: f64 = inv_d4 * z4 - l54 * qdd5 - l64 * qdd6 - l74 * qdd7;
-        let qdd3: f64 = inv_d3 * z3 - l43 * qdd4 - l53 * qdd5 - l63 * qdd6 - l73 * qdd7;
-        let qdd2: f64 = inv_d2 * z2 - l32 * qdd3 - l42 * qdd4 - l52 * qdd5 - l62 * qdd6
-            - l72 * qdd7;
-        let qdd1: f64 = inv_d1 * z1 - l21 * qdd2 - l31 * qdd3 - l41 * qdd4 - l51 * qdd5
-            - l61 * qdd6 - l71 * qdd7;
-        let t316: f64 = c3 * t192;
-        let dw3y_dq2: f64 = s3 * t192;
-        let da3x_dq2: f64 = -c3 * a3z;
-        let da3y_dq2: f64 = s3 * a3z;
-        let t317: f64 = -2.0 * w3x * t316;
-        let t318: f64 = 2.0 * w3y * dw3y_dq2;
-        let t319: f64 = -2.0 * t191 * w3z;
-        let t320: f64 = t318 + t319;
-        let t321: f64 = w3x * dw3y_dq2 - w3y * t316;
-        let t322: f64 = -w3z * t316 - t191 * w3x;
-        let t323: f64 = w3z * dw3y_dq2 - t191 * w3y;
-        let t324: f64 = t317 + t318;
-        let dw4x_dq2: f64 = -c4 * t316 - s4 * t191;
-        let dw4y_dq2: f64 = s4 * t316 - c4 * t191;
-        let t325: f64 = 2.0 * w4x * dw4x_dq2;
-        let t326: f64 = 2.0 * w4y * dw4y_dq2;
-        let t327: f64 = -2.0 * w4z * dw3y_dq2;
-        let t328: f64 = t326 + t327;
-        let t329: f64 = w4y * dw4x_dq2 + w4x * dw4y_dq2;
-        let t330: f64 = w4z * dw4x_dq2 - w4x * dw3y_dq2;
-        let t331: f64 = w4z * dw4y_dq2 - w4y * dw3y_dq2;
-        let dw5x_dq2: f64 = c5 * dw4x_dq2 + s5 * dw3y_dq2;
-        let dw5y_dq2: f64 = c5 * dw3y_dq2 - s5 * dw4x_dq2;
-        let t332: f64 = 2.0 * w5x * dw5x_dq2;
-        let t333: f64 = 2.0 * w5y * dw5y_dq2;
-        let t334: f64 = 2.0 * w5z * dw4y_dq2;
-        let t335: f64 = w5y * dw5x_dq2 + w5x * dw5y_dq2;
-        let t336: f64 = w5z * dw5x_dq2 + w5x * dw4y_dq2;
-        let t337: f64 = w5z * dw5y_dq2 + w5y * dw4y_dq2;
-        let t338: f64 = t332 + t333;
-        let dw6x_dq2: f64 = c6 * dw5x_dq2 + s6 * dw4y_dq2;
-        let dw6y_dq2: f64 = c6 * dw4y_dq2 - s6 * dw5x_dq2;
-        let t339: f64 = 2.0 * w6x * dw6x_dq2;
-        let t340: f64 = 2.0 * w6y * dw6y_dq2;
-        let t341: f64 = -2.0 * w6z * dw5y_dq2;
-        let t342: f64 = t340 + t341;
-        let t343: f64 = w6y * dw6x_dq2 + w6x * dw6y_dq2;
-        let t344: f64 = w6z * dw6x_dq2 - w6x * dw5y_dq2;
-        let t345: f64 = w6z * dw6y_dq2 - w6y * dw5y_dq2;
-        let dw7x_dq2: f64 = c7 * dw6x_dq2 - s7 * dw5y_dq2;
-        let dw7y_dq2: f64 = -s7 * dw6x_dq2 - c7 * dw5y_dq2;
-        let t346: f64 = 2.0 * w7x * dw7x_dq2;
-        let t347: f64 = 2.0 * w7y * dw7y_dq2;
-        let t348: f64 = -2.0 * w7z * dw6y_dq2;
-        let t349: f64 = w7y * dw7x_dq2 + w7x * dw7y_dq2;
-        let t350: f64 = w7z * dw7x_dq2 - w7x * dw6y_dq2;
-        let t351: f64 = w7z * dw7y_dq2 - w7y * dw6y_dq2;
-        let diw7x_dq2: f64 = 0.012_516 * dw7x_dq2 - 0.000_428 * dw7y_dq2
-            + 0.001_196 * dw6y_dq2;
-        let diw7y_dq2: f64 = 0.010_027 * dw7y_dq2 - 0.000_428 * dw7x_dq2
-            + 0.000_741 * dw6y_dq2;
-        let diw7z_dq2: f64 = -0.001_196 * dw7x_dq2 - 0.000_741 * dw7y_dq2
-            - 0.004_815 * dw6y_dq2;
-        let diw6x_dq2: f64 = 0.001_964 * dw6x_dq2 + 0.000_109 * dw6y_dq2
-            + 0.001_158 * dw5y_dq2;
-        let diw6y_dq2: f64 = 0.000_109 * dw6x_dq2 + 0.004_354 * dw6y_dq2
-            - 0.000_341 * dw5y_dq2;
-        let diw6z_dq2: f64 = 0.000_341 * dw6y_dq2 - 0.001_158 * dw6x_dq2
-            - 0.005_433 * dw5y_dq2;
-        let diw5x_dq2: f64 = 0.035_549 * dw5x_dq2 - 0.002_117 * dw5y_dq2
-            - 0.004_037 * dw4y_dq2;
-        let diw5y_dq2: f64 = 0.029_474 * dw5y_dq2 - 0.002_117 * dw5x_dq2
-            + 0.000_229 * dw4y_dq2;
-        let diw5z_dq2: f64 = 0.000_229 * dw5y_dq2 - 0.004_037 * dw5x_dq2
-            + 0.008_627 * dw4y_dq2;
-        let diw4x_dq2: f64 = 0.025_853 * dw4x_dq2 + 0.007_796 * dw4y_dq2
-            + 0.001_332 * dw3y_dq2;
-        let diw4y_dq2: f64 = 0.007_796 * dw4x_dq2 + 0.019_552 * dw4y_dq2
-            - 0.008_641 * dw3y_dq2;
-        let diw4z_dq2: f64 = 0.008_641 * dw4y_dq2 - 0.001_332 * dw4x_dq2
-            - 0.028_323 * dw3y_dq2;
-        let diw3x_dq2: f64 = 0.011_396 * t191 - 0.037_242 * t316 - 0.004_761 * dw3y_dq2;
-        let diw3y_dq2: f64 = 0.004_761 * t316 + 0.036_155 * dw3y_dq2 + 0.012_805 * t191;
-        let diw3z_dq2: f64 = 0.011_396 * t316 - 0.012_805 * dw3y_dq2 - 0.01083 * t191;
-        let du2_12_dq2: f64 = t305 - t304;
-        let diw2x_dq2: f64 = -t311 - 0.007_962 * t192;
-        let diw2y_dq2: f64 = t310 + 0.02811 * t191;
-        let diw2z_dq2: f64 = 0.000_704 * t191 - 0.010_254 * t192;
-        let dw3y_dq3: f64 = t193 - t194;
-        let t352: f64 = w3y * dw3y_dq3;
-        let t353: f64 = t198 + w3x * dw3y_dq3;
-        let t354: f64 = w3z * dw3y_dq3;
-        let t355: f64 = 2.0 * t201 + 2.0 * t352;
-        let dw4x_dq3: f64 = c4 * w3y;
-        let t356: f64 = s4 * w3y;
-        let t357: f64 = 2.0 * w4x * dw4x_dq3;
-        let t358: f64 = -2.0 * w4y * t356;
-        let t359: f64 = -2.0 * w4z * dw3y_dq3;
-        let t360: f64 = t358 + t359;
-        let t361: f64 = w4y * dw4x_dq3 - w4x * t356;
-        let t362: f64 = w4z * dw4x_dq3 - w4x * dw3y_dq3;
-        let t363: f64 = -w4z * t356 - w4y * dw3y_dq3;
-        let dw5x_dq3: f64 = c5 * dw4x_dq3 + s5 * dw3y_dq3;
-        let dw5y_dq3: f64 = c5 * dw3y_dq3 - s5 * dw4x_dq3;
-        let t364: f64 = 2.0 * w5x * dw5x_dq3;
-        let t365: f64 = 2.0 * w5y * dw5y_dq3;
-        let t366: f64 = -2.0 * w5z * t356;
-        let t367: f64 = w5y * dw5x_dq3 + w5x * dw5y_dq3;
-        let t368: f64 = w5z * dw5x_dq3 - w5x * t356;
-        let t369: f64 = w5z * dw5y_dq3 - w5y * t356;
-        let t370: f64 = t364 + t365;
-        let dw6x_dq3: f64 = c6 * dw5x_dq3 - s6 * t356;
-        let dw6y_dq3: f64 = -s6 * dw5x_dq3 - c6 * t356;
-        let t371: f64 = 2.0 * w6x * dw6x_dq3;
-        let t372: f64 = 2.0 * w6y * dw6y_dq3;
-        let t373: f64 = -2.0 * w6z * dw5y_dq3;
-        let t374: f64 = t372 + t373;
-        let t375: f64 = w6y * dw6x_dq3 + w6x * dw6y_dq3;
-        let t376: f64 = w6z * dw6x_dq3 - w6x * dw5y_dq3;
-        let t377: f64 = w6z * dw6y_dq3 - w6y * dw5y_dq3;
-        let dw7x_dq3: f64 = c7 * dw6x_dq3 - s7 * dw5y_dq3;
-        let dw7y_dq3: f64 = -s7 * dw6x_dq3 - c7 * dw5y_dq3;
-        let t378: f64 = 2.0 * w7x * dw7x_dq3;
-        let t379: f64 = 2.0 * w7y * dw7y_dq3;
-        let t380: f64 = -2.0 * w7z * dw6y_dq3;
-        let t381: f64 = w7y * dw7x_dq3 + w7x * dw7y_dq3;
-        let t382: f64 = w7z * dw7x_dq3 - w7x * dw6y_dq3;
-        let t383: f64 = w7z * dw7y_dq3 - w7y * dw6y_dq3;
-        let diw7x_dq3: f64 = 0.012_516 * dw7x_dq3 - 0.000_428 * dw7y_dq3
-            + 0.001_196 * dw6y_dq3;
-        let diw7y_dq3: f64 = 0.010_027 * dw7y_dq3 - 0.000_428 * dw7x_dq3
-            + 0.000_741 * dw6y_dq3;
-        let diw7z_dq3: f64 = -0.001_196 * dw7x_dq3 - 0.000_741 * dw7y_dq3
-            - 0.004_815 * dw6y_dq3;
-        let diw6x_dq3: f64 = 0.001_964 * dw6x_dq3 + 0.000_109 * dw6y_dq3
-            + 0.001_158 * dw5y_dq3;
-        let diw6y_dq3: f64 = 0.000_109 * dw6x_dq3 + 0.004_354 * dw6y_dq3
-            - 0.000_341 * dw5y_dq3;
-        let diw6z_dq3: f64 = 0.000_341 * dw6y_dq3 - 0.001_158 * dw6x_dq3
-            - 0.005_433 * dw5y_dq3;
-        let diw5x_dq3: f64 = 0.035_549 * dw5x_dq3 - 0.002_117 * dw5y_dq3
-            + 0.004_037 * t356;
-        let diw5y_dq3: f64 = 0.029_474 * dw5y_dq3 - 0.002_117 * dw5x_dq3
-            - 0.000_229 * t356;
-        let diw5z_dq3: f64 = 0.000_229 * dw5y_dq3 - 0.004_037 * dw5x_dq3
-            - 0.008_627 * t356;
-        let diw4x_dq3: f64 = 0.025_853 * dw4x_dq3 - 0.007_796 * t356
-            + 0.001_332 * dw3y_dq3;
-        let diw4y_dq3: f64 = 0.007_796 * dw4x_dq3 - 0.019_552 * t356
-            - 0.008_641 * dw3y_dq3;
-        let diw4z_dq3: f64 = -0.001_332 * dw4x_dq3 - 0.008_641 * t356
-            - 0.028_323 * dw3y_dq3;
-        let diw3x_dq3: f64 = 0.037_242 * w3y - 0.004_761 * dw3y_dq3;
-        let diw3y_dq3: f64 = t299 + 0.036_155 * dw3y_dq3;
-        let diw3z_dq3: f64 = -0.011_396 * w3y - 0.012_805 * dw3y_dq3;
-        let dw4y_dq4: f64 = -t209 - t210;
-        let t384: f64 = w4y * dw4y_dq4;
-        let t385: f64 = t214 + w4x * dw4y_dq4;
-        let t386: f64 = w4z * dw4y_dq4;
-        let dw5x_dq4: f64 = c5 * w4y;
-        let dw6z_dq4: f64 = s5 * w4y;
-        let t387: f64 = 2.0 * w5x * dw5x_dq4;
-        let t388: f64 = -2.0 * w5y * dw6z_dq4;
-        let t389: f64 = 2.0 * w5z * dw4y_dq4;
-        let t390: f64 = w5y * dw5x_dq4 - w5x * dw6z_dq4;
-        let t391: f64 = w5z * dw5x_dq4 + w5x * dw4y_dq4;
-        let t392: f64 = w5y * dw4y_dq4 - w5z * dw6z_dq4;
-        let t393: f64 = t387 + t388;
-        let dw6x_dq4: f64 = c6 * dw5x_dq4 + s6 * dw4y_dq4;
-        let dw6y_dq4: f64 = c6 * dw4y_dq4 - s6 * dw5x_dq4;
-        let t394: f64 = 2.0 * w6x * dw6x_dq4;
-        let t395: f64 = 2.0 * w6y * dw6y_dq4;
-        let t396: f64 = 2.0 * w6z * dw6z_dq4;
-        let t397: f64 = t395 + t396;
-        let t398: f64 = w6y * dw6x_dq4 + w6x * dw6y_dq4;
-        let t399: f64 = w6z * dw6x_dq4 + w6x * dw6z_dq4;
-        let t400: f64 = w6z * dw6y_dq4 + w6y * dw6z_dq4;
-        let dw7x_dq4: f64 = c7 * dw6x_dq4 + s7 * dw6z_dq4;
-        let dw7y_dq4: f64 = c7 * dw6z_dq4 - s7 * dw6x_dq4;
-        let t401: f64 = 2.0 * w7x * dw7x_dq4;
-        let t402: f64 = 2.0 * w7y * dw7y_dq4;
-        let t403: f64 = -2.0 * w7z * dw6y_dq4;
-        let t404: f64 = w7y * dw7x_dq4 + w7x * dw7y_dq4;
-        let t405: f64 = w7z * dw7x_dq4 - w7x * dw6y_dq4;
-        let t406: f64 = w7z * dw7y_dq4 - w7y * dw6y_dq4;
-        let diw7x_dq4: f64 = 0.012_516 * dw7x_dq4 - 0.000_428 * dw7y_dq4
-            + 0.001_196 * dw6y_dq4;
-        let diw7y_dq4: f64 = 0.010_027 * dw7y_dq4 - 0.000_428 * dw7x_dq4
-            + 0.000_741 * dw6y_dq4;
-        let diw7z_dq4: f64 = -0.001_196 * dw7x_dq4 - 0.000_741 * dw7y_dq4
-            - 0.004_815 * dw6y_dq4;
-        let diw6x_dq4: f64 = 0.001_964 * dw6x_dq4 + 0.000_109 * dw6y_dq4
-            - 0.001_158 * dw6z_dq4;
-        let diw6y_dq4: f64 = 0.000_109 * dw6x_dq4 + 0.004_354 * dw6y_dq4
-            + 0.000_341 * dw6z_dq4;
-        let diw6z_dq4: f64 = 0.000_341 * dw6y_dq4 - 0.001_158 * dw6x_dq4
-            + 0.005_433 * dw6z_dq4;
-        let diw5x_dq4: f64 = 0.035_549 * dw5x_dq4 + 0.002_117 * dw6z_dq4
-            - 0.004_037 * dw4y_dq4;
-        let diw5y_dq4: f64 = 0.000_229 * dw4y_dq4 - 0.002_117 * dw5x_dq4
-            - 0.029_474 * dw6z_dq4;
-        let diw5z_dq4: f64 = 0.008_627 * dw4y_dq4 - 0.004_037 * dw5x_dq4
-            - 0.000_229 * dw6z_dq4;
-        let diw4x_dq4: f64 = 0.025_853 * w4y + 0.007_796 * dw4y_dq4;
-        let diw4y_dq4: f64 = t291 + 0.019_552 * dw4y_dq4;
-        let diw4z_dq4: f64 = 0.008_641 * dw4y_dq4 - 0.001_332 * w4y;
-        let dw5y_dq5: f64 = t224 - t223;
-        let t407: f64 = w5y * dw5y_dq5;
-        let t408: f64 = t228 + w5x * dw5y_dq5;
-        let t409: f64 = w5z * dw5y_dq5;
-        let t410: f64 = 2.0 * t230 + 2.0 * t407;
-        let t411: f64 = 0.384 * t410;
-        let dw6x_dq5: f64 = c6 * w5y;
-        let dw7z_dq5: f64 = s6 * w5y;
-        let t412: f64 = 2.0 * w6x * dw6x_dq5;
-        let t413: f64 = -2.0 * w6y * dw7z_dq5;
-        let t414: f64 = -2.0 * w6z * dw5y_dq5;
-        let t415: f64 = t413 + t414;
-        let t416: f64 = w6y * dw6x_dq5 - w6x * dw7z_dq5;
-        let t417: f64 = w6z * dw6x_dq5 - w6x * dw5y_dq5;
-        let t418: f64 = -w6z * dw7z_dq5 - w6y * dw5y_dq5;
-        let dw7x_dq5: f64 = c7 * dw6x_dq5 - s7 * dw5y_dq5;
-        let dw7y_dq5: f64 = -s7 * dw6x_dq5 - c7 * dw5y_dq5;
-        let t419: f64 = 2.0 * w7x * dw7x_dq5;
-        let t420: f64 = 2.0 * w7y * dw7y_dq5;
-        let t421: f64 = 2.0 * w7z * dw7z_dq5;
-        let t422: f64 = w7y * dw7x_dq5 + w7x * dw7y_dq5;
-        let t423: f64 = w7z * dw7x_dq5 + w7x * dw7z_dq5;
-        let t424: f64 = w7z * dw7y_dq5 + w7y * dw7z_dq5;
-        let diw7x_dq5: f64 = 0.012_516 * dw7x_dq5 - 0.000_428 * dw7y_dq5
-            - 0.001_196 * dw7z_dq5;
-        let diw7y_dq5: f64 = 0.010_027 * dw7y_dq5 - 0.000_428 * dw7x_dq5
-            - 0.000_741 * dw7z_dq5;
-        let diw7z_dq5: f64 = 0.004_815 * dw7z_dq5 - 0.001_196 * dw7x_dq5
-            - 0.000_741 * dw7y_dq5;
-        let diw6x_dq5: f64 = 0.001_964 * dw6x_dq5 - 0.000_109 * dw7z_dq5
-            + 0.001_158 * dw5y_dq5;
-        let diw6y_dq5: f64 = 0.000_109 * dw6x_dq5 - 0.004_354 * dw7z_dq5
-            - 0.000_341 * dw5y_dq5;
-        let diw6z_dq5: f64 = -0.001_158 * dw6x_dq5 - 0.000_341 * dw7z_dq5
-            - 0.005_433 * dw5y_dq5;
-        let diw5x_dq5: f64 = 0.035_549 * w5y - 0.002_117 * dw5y_dq5;
-        let diw5y_dq5: f64 = t282 + 0.029_474 * dw5y_dq5;
-        let diw5z_dq5: f64 = 0.000_229 * dw5y_dq5 - 0.004_037 * w5y;
-        let dw6y_dq6: f64 = -t237 - t238;
-        let t425: f64 = w6y * dw6y_dq6;
-        let t426: f64 = t242 + w6x * dw6y_dq6;
-        let t427: f64 = w6z * dw6y_dq6;
-        let dw7x_dq6: f64 = c7 * w6y;
-        let t428: f64 = s7 * w6y;
-        let t429: f64 = 2.0 * w7x * dw7x_dq6;
-        let t430: f64 = -2.0 * w7y * t428;
-        let t431: f64 = -2.0 * w7z * dw6y_dq6;
-        let t432: f64 = w7y * dw7x_dq6 - w7x * t428;
-        let t433: f64 = w7z * dw7x_dq6 - w7x * dw6y_dq6;
-        let t434: f64 = -w7z * t428 - w7y * dw6y_dq6;
-        let diw7x_dq6: f64 = 0.012_516 * dw7x_dq6 + 0.000_428 * t428
-            + 0.001_196 * dw6y_dq6;
-        let diw7y_dq6: f64 = 0.000_741 * dw6y_dq6 - 0.000_428 * dw7x_dq6
-            - 0.010_027 * t428;
-        let diw7z_dq6: f64 = 0.000_741 * t428 - 0.001_196 * dw7x_dq6
-            - 0.004_815 * dw6y_dq6;
-        let diw6x_dq6: f64 = 0.001_964 * w6y + 0.000_109 * dw6y_dq6;
-        let diw6y_dq6: f64 = t273 + 0.004_354 * dw6y_dq6;
-        let diw6z_dq6: f64 = 0.000_341 * dw6y_dq6 - 0.001_158 * w6y;
-        let dw7y_dq7: f64 = -t251 - t252;
-        let t435: f64 = w7y * dw7y_dq7;
-        let t436: f64 = t256 + w7x * dw7y_dq7;
-        let t437: f64 = w7z * dw7y_dq7;
-        let diw7x_dq7: f64 = 0.012_516 * w7y - 0.000_428 * dw7y_dq7;
-        let diw7y_dq7: f64 = t264 + 0.010_027 * dw7y_dq7;
-        let diw7z_dq7: f64 = -0.001_196 * w7y - 0.000_741 * dw7y_dq7;
-        let dm12_dq2: f64 = s2 * ic2_23 - c2 * ic2_13;
-        let dir2_33_dq2: f64 = -(c2 * t140 + s2 * (s2 * t139 - c2 * ic2_11))
-            - (c2 * (s2 * ic2_22 - c2 * ic2_12) - s2 * t141);
-        let dm13_dq2: f64 = -c2 * n3at2x - s2 * m33;
-        let dm14_dq2: f64 = -c2 * n4at2x - s2 * m34;
-        let dm15_dq2: f64 = -c2 * n5at2x - s2 * m35;
-        let dm16_dq2: f64 = -c2 * n6at2x - s2 * m36;
-        let dm17_dq2: f64 = -c2 * n7at2x - s2 * m37;
-        let t438: f64 = -t125 - t126;
-        let t439: f64 = -t128 - t129;
-        let dn3at2x_dq3: f64 = -t131 - t132;
-        let dir3_11_dq3: f64 = c3 * t438 - t135 - (t136 + s3 * t439);
-        let dir3_13_dq3: f64 = t133 + s3 * t438 + t134 + c3 * t439;
-        let dir3_33_dq3: f64 = t135 + c3 * t127 + t136 - s3 * t130;
-        let t440: f64 = s2 * dn3at2x_dq3;
-        let dm12_dq3: f64 = -s2 * dir3_13_dq3 - c2 * dir3_23_dq3;
-        let dir2_33_dq3: f64 = -s2 * (-s2 * dir3_11_dq3 - c2 * (t137 + t138))
-            - c2 * t440;
-        let dn4at2x_dq3: f64 = -t145 - t146;
-        let dm14_dq3: f64 = -s2 * dn4at2x_dq3;
-        let dn5at2x_dq3: f64 = -t153 - t154;
-        let dm15_dq3: f64 = -s2 * dn5at2x_dq3;
-        let dn6at2x_dq3: f64 = -t168 - t169;
-        let dm16_dq3: f64 = -s2 * dn6at2x_dq3;
-        let dn7at2x_dq3: f64 = -t189 - t190;
-        let dm17_dq3: f64 = -s2 * dn7at2x_dq3;
-        let t441: f64 = -t96 - t97;
-        let t442: f64 = -t99 - t100;
-        let dn4at3x_dq4: f64 = -t102 - t103;
-        let dir4_11_dq4: f64 = c4 * t441 - t106 - (t107 + s4 * t442);
-        let dir4_13_dq4: f64 = t104 + s4 * t441 + c4 * t442 - t105;
-        let t443: f64 = t108 + t109;
-        let dir4_33_dq4: f64 = t106 + t110 + t107 + t111;
-        let t444: f64 = 0.632 * hr4x;
-        let dic3_11_dq4: f64 = dir4_11_dq4 + t444;
-        let dic3_13_dq4: f64 = t143 + dir4_13_dq4 - t142;
-        let t445: f64 = 0.165 * f4at3x;
-        let dic3_22_dq4: f64 = t444 + t445;
-        let t446: f64 = t143 + t104 - t112 - (t105 + t113) - t142;
-        let dm33_dq4: f64 = dir4_33_dq4 + t445;
-        let t447: f64 = c3 * dic3_11_dq4 - s3 * t443;
-        let t448: f64 = c3 * dn4at3x_dq4;
-        let t449: f64 = -t448 - s3 * dic3_22_dq4;
-        let dn3at2x_dq4: f64 = c3 * dic3_13_dq4 - s3 * dir4_23_dq4;
-        let t450: f64 = s3 * dn4at3x_dq4;
-        let dm23_dq4: f64 = s3 * dic3_13_dq4 + c3 * dir4_23_dq4;
-        let dir3_11_dq4: f64 = c3 * t447 - s3 * t449;
-        let dir3_13_dq4: f64 = s3 * t447 + c3 * t449;
-        let ddir3_23_dq3_dq4: f64 = -t145 - c3 * t446;
-        let dir3_23_dq4: f64 = t144 - s3 * t446;
-        let dir3_33_dq4: f64 = s3 * (s3 * dic3_11_dq4 + c3 * t443)
-            + c3 * (c3 * dic3_22_dq4 - t450);
-        let t451: f64 = s2 * dn3at2x_dq4;
-        let t452: f64 = c2 * dm33_dq4;
-        let dm12_dq4: f64 = -s2 * dir3_13_dq4 - c2 * dir3_23_dq4;
-        let dir2_33_dq4: f64 = -s2 * (-s2 * dir3_11_dq4 - c2 * ddir3_23_dq3_dq4)
-            - c2 * (t451 - t452);
-        let dm13_dq4: f64 = t452 - t451;
-        let df4at3x_dq4: f64 = t91 - t90;
-        let dn4at3y_dq4: f64 = 0.316 * df4at3x_dq4 - 0.0825 * f4at3x;
-        let dn4at2x_dq4: f64 = t448 - s3 * dn4at3y_dq4;
-        let dm24_dq4: f64 = t450 + c3 * dn4at3y_dq4;
-        let dm14_dq4: f64 = c2 * n4at3x - s2 * dn4at2x_dq4;
-        let dn5at3x_dq4: f64 = -t148 - t149;
-        let dn5at3y_dq4: f64 = -0.316 * f5at3z - 0.0825 * f5at3x;
-        let dn5at2x_dq4: f64 = c3 * dn5at3x_dq4 - s3 * dn5at3y_dq4;
-        let dm25_dq4: f64 = s3 * dn5at3x_dq4 + c3 * dn5at3y_dq4;
-        let dm15_dq4: f64 = c2 * dm35_dq4 - s2 * dn5at2x_dq4;
-        let df6at3x_dq4: f64 = -t161 - t162;
-        let dn6at3x_dq4: f64 = -t163 - t164;
-        let dn6at3y_dq4: f64 = 0.316 * df6at3x_dq4 - 0.0825 * f6at3x;
-        let dn6at2x_dq4: f64 = c3 * dn6at3x_dq4 - s3 * dn6at3y_dq4;
-        let dm26_dq4: f64 = s3 * dn6at3x_dq4 + c3 * dn6at3y_dq4;
-        let dm16_dq4: f64 = c2 * dm36_dq4 - s2 * dn6at2x_dq4;
-        let df7at3x_dq4: f64 = -t182 - t183;
-        let dn7at3x_dq4: f64 = -t184 - t185;
-        let dn7at3y_dq4: f64 = 0.316 * df7at3x_dq4 - 0.0825 * f7at3x;
-        let dn7at2x_dq4: f64 = c3 * dn7at3x_dq4 - s3 * dn7at3y_dq4;
-        let dm27_dq4: f64 = s3 * dn7at3x_dq4 + c3 * dn7at3y_dq4;
-        let dm17_dq4: f64 = c2 * dm37_dq4 - s2 * dn7at2x_dq4;
-        let t453: f64 = t65 - t64;
-        let t454: f64 = t68 - t67;
-        let dm45_dq5: f64 = t71 - t70;
-        let dir5_11_dq5: f64 = t76 + t80 - (t77 + t81);
-        let dir5_13_dq5: f64 = -(t74 + t82) - (t75 + t83);
-        let dir5_23_dq5: f64 = t79 - t78;
-        let dir5_33_dq5: f64 = -(t80 + s5 * t453) - (c5 * t454 - t81);
-        let dic4_13_dq5: f64 = t147 + dir5_13_dq5;
-        let dic4_22_dq5: f64 = -0.165 * hr5z;
-        let t455: f64 = t147 + c5 * t453 - t82 - (t83 + s5 * t454);
-        let dm44_dq5: f64 = dir5_33_dq5 + dic4_22_dq5;
-        let t456: f64 = c4 * dir5_11_dq5 - s4 * ir5_23;
-        let t457: f64 = c4 * m45;
-        let t458: f64 = t457 - s4 * dic4_22_dq5;
-        let dn4at3x_dq5: f64 = c4 * dic4_13_dq5 - s4 * dir5_23_dq5;
-        let t459: f64 = s4 * dir5_11_dq5 + c4 * ir5_23;
-        let t460: f64 = s4 * m45;
-        let t461: f64 = t460 + c4 * dic4_22_dq5;
-        let dm34_dq5: f64 = s4 * dic4_13_dq5 + c4 * dir5_23_dq5;
-        let dir4_11_dq5: f64 = c4 * t456 - s4 * t458;
-        let dir4_13_dq5: f64 = s4 * t456 + c4 * t458;
-        let ddir4_23_dq4_dq5: f64 = s4 * dm45_dq5 - c4 * t455;
-        let dir4_23_dq5: f64 = -s4 * t455 - c4 * dm45_dq5;
-        let dir4_33_dq5: f64 = s4 * t459 + c4 * t461;
-        let t462: f64 = 0.632 * f5at3z;
-        let dic3_11_dq5: f64 = dir4_11_dq5 + t462;
-        let dic3_12_dq5: f64 = t147 - dn4at3x_dq5;
-        let dic3_13_dq5: f64 = t152 + dir4_13_dq5 - t151;
-        let t463: f64 = t147 + ddir4_23_dq4_dq5;
-        let t464: f64 = 0.165 * f5at3x;
-        let dic3_22_dq5: f64 = dm44_dq5 + t462 + t464;
-        let dic3_23_dq5: f64 = t150 + dir4_23_dq5;
-        let t465: f64 = t152 + c4 * t459 - s4 * t461 - t151;
-        let t466: f64 = t150 - dm34_dq5;
-        let dm33_dq5: f64 = dir4_33_dq5 + t464;
-        let t467: f64 = c3 * dic3_11_dq5 - s3 * t463;
-        let t468: f64 = c3 * dic3_12_dq5 - s3 * dic3_22_dq5;
-        let dn3at2x_dq5: f64 = c3 * dic3_13_dq5 - s3 * dic3_23_dq5;
-        let dm23_dq5: f64 = s3 * dic3_13_dq5 + c3 * dic3_23_dq5;
-        let dir3_11_dq5: f64 = c3 * t467 - s3 * t468;
-        let dir3_13_dq5: f64 = s3 * t467 + c3 * t468;
-        let ddir3_23_dq3_dq5: f64 = s3 * t466 - c3 * t465;
-        let dir3_23_dq5: f64 = -s3 * t465 - c3 * t466;
-        let dir3_33_dq5: f64 = s3 * (s3 * dic3_11_dq5 + c3 * t463)
-            + c3 * (s3 * dic3_12_dq5 + c3 * dic3_22_dq5);
-        let t469: f64 = s2 * dn3at2x_dq5;
-        let t470: f64 = c2 * dm33_dq5;
-        let dm12_dq5: f64 = -s2 * dir3_13_dq5 - c2 * dir3_23_dq5;
-        let dir2_33_dq5: f64 = -s2 * (-s2 * dir3_11_dq5 - c2 * ddir3_23_dq3_dq5)
-            - c2 * (t469 - t470);
-        let dm13_dq5: f64 = t470 - t469;
-        let dn4at3y_dq5: f64 = dn5at3y_dq4 - dm44_dq5;
-        let dn4at2x_dq5: f64 = c3 * dn4at3x_dq5 - s3 * dn4at3y_dq5;
-        let dm24_dq5: f64 = s3 * dn4at3x_dq5 + c3 * dn4at3y_dq5;
-        let dm14_dq5: f64 = c2 * dm34_dq5 - s2 * dn4at2x_dq5;
-        let df5at4z_dq5: f64 = t62 + t63;
-        let dn5at4y_dq5: f64 = 0.0825 * df5at4z_dq5;
-        let df5at3x_dq5: f64 = c4 * f5at4z;
-        let df5at3z_dq5: f64 = s4 * f5at4z;
-        let ddm35_dq4_dq5: f64 = t457 - s4 * dn5at4y_dq5;
-        let dn5at3x_dq5: f64 = ddm35_dq4_dq5 + 0.316 * df5at4z_dq5;
-        let dn5at3y_dq5: f64 = 0.316 * df5at3x_dq5 - 0.0825 * df5at3z_dq5 - dm45_dq5;
-        let dm35_dq5: f64 = t460 + c4 * dn5at4y_dq5 - dn5at4y_dq5;
-        let dn5at2x_dq5: f64 = c3 * dn5at3x_dq5 - s3 * dn5at3y_dq5;
-        let dm25_dq5: f64 = s3 * dn5at3x_dq5 + c3 * dn5at3y_dq5;
-        let dm15_dq5: f64 = c2 * dm35_dq5 - s2 * dn5at2x_dq5;
-        let ddn6at4x_dq5_dq5: f64 = t157 - t156;
-        let dn6at4y_dq5: f64 = -0.0825 * f6at4x;
-        let ddm36_dq4_dq5: f64 = c4 * dn6at4x_dq5 - s4 * dn6at4y_dq5;
-        (
-            t1,
-            t2,
-            t5,
-            t7,
-            n7at6x,
-            t11,
-            t13,
-            m67,
-            t17,
-            t18,
-            t19,
-            t20,
-            dir7_23_dq7,
-            ir7_23,
-            t21,
-            t22,
-            t23,
-            t24,
-            t30,
-            t31,
-            hr6x,
-            n6at5x,
-            t36,
-            t37,
-            t39,
-            t40,
-            t42,
-            t43,
-            t44,
-            t45,
-            t46,
-            t47,
-            dir6_23_dq6,
-            t48,
-            t49,
-            t50,
-            t51,
-            t52,
-            t53,
-            n4at3x,
-            n3at2x,
-            n4at2x,
-            dm35_dq4,
-            n5at2x,
-            f6at5x,
-            t155,
-            f6at4x,
-            f6at3y,
-            t156,
-            t158,
-            dn6at4x_dq5,
-            t159,
-            t160,
-            f6at3x,
-            f6at3z,
-            dm36_dq4,
-            t165,
-            t166,
-            t167,
-            n6at2x,
-            f7at6x,
-            t170,
-            f7at5x,
-            f7at5z,
-            t171,
-            dm57_dq6,
-            t172,
-            t173,
-            t174,
-            t175,
-            t176,
-            t177,
-            f7at4x,
-            f7at4z,
-            t178,
-            t179,
-            dn7at4x_dq5,
-            t180,
-            t181,
-            f7at3x,
-            f7at3z,
-            dm37_dq4,
-            t186,
-            t187,
-            t188,
-            n7at2x,
-            t191,
-            t192,
-            da2y_dq2,
-            a3z,
-            ddw2y_dq2,
-            dw2y,
-            w3x,
-            w3y,
-            da3y_dq3,
-            a3y,
-            t195,
-            t196,
-            w3z,
-            t201,
-            t202,
-            t203,
-            t205,
-            t207,
-            w4x,
-            w4y,
-            t211,
-            t212,
-            w4z,
-            t217,
-            t218,
-            t219,
-            t220,
-            w5x,
-            w5y,
-            t225,
-            t226,
-            w5z,
-            t230,
-            t231,
-            t232,
-            t235,
-            w6x,
-            w6y,
-            t239,
-            t240,
-            w6z,
-            t245,
-            t246,
-            t247,
-            t248,
-            w7x,
-            w7y,
-            t253,
-            t254,
-            w7z,
-            t258,
-            t259,
-            t260,
-            t261,
-            t262,
-            t263,
-            iw7x,
-            iw7y,
-            iw7z,
-            t265,
-            t266,
-            t267,
-            t268,
-            t270,
-            t271,
-            t272,
-            iw6x,
-            iw6y,
-            iw6z,
-            t274,
-            t275,
-            t276,
-            t277,
-            t279,
-            t280,
-            t281,
-            iw5x,
-            iw5y,
-            iw5z,
-            t283,
-            t284,
-            t285,
-            t286,
-            t288,
-            t289,
-            t290,
-            iw4x,
-            iw4y,
-            iw4z,
-            t292,
-            t293,
-            t294,
-            t295,
-            t296,
-            t297,
-            t298,
-            iw3x,
-            iw3y,
-            iw3z,
-            t300,
-            t301,
-            t302,
-            t303,
-            u2_12,
-            t307,
-            t308,
-            t309,
-            iw2x,
-            iw2y,
-            t312,
-            t313,
-            t314,
-            t315,
-            inv_d1,
-            l21,
-            l31,
-            l41,
-            l51,
-            l61,
-            l71,
-            inv_d2,
-            l32,
-            l42,
-            l52,
-            l62,
-            l72,
-            inv_d3,
-            l43,
-            l53,
-            l63,
-            l73,
-            inv_d4,
-            l54,
-            l64,
-            l74,
-            inv_d5,
-            l65,
-            l75,
-            inv_d6,
-            l76,
-            dqdd7_dtau7,
-            qdd7,
-            qdd6,
-            qdd5,
-            qdd4,
-            qdd3,
-            qdd2,
-            qdd1,
-            t316,
-            dw3y_dq2,
-            da3x_dq2,
-            da3y_dq2,
-            t317,
-            t319,
-            t320,
-            t321,
-            t322,
-            t323,
-            t324,
-            dw4x_dq2,
-            dw4y_dq2,
-            t325,
-            t326,
-            t327,
-            t328,
-            t329,
-            t330,
-            t331,
-            dw5x_dq2,
-            dw5y_dq2,
-            t332,
-            t333,
-            t334,
-            t335,
-            t336,
-            t337,
-            t338,
-            dw6x_dq2,
-            dw6y_dq2,
-            t339,
-            t340,
-            t341,
-            t342,
-            t343,
-            t344,
-            t345,
-            dw7x_dq2,
-            dw7y_dq2,
-            t346,
-            t347,
-            t348,
-            t349,
-            t350,
-            t351,
-            diw7x_dq2,
-            diw7y_dq2,
-            diw7z_dq2,
-            diw6x_dq2,
-            diw6y_dq2,
-            diw6z_dq2,
-            diw5x_dq2,
-            diw5y_dq2,
-            diw5z_dq2,
-            diw4x_dq2,
-            diw4y_dq2,
-            diw4z_dq2,
-            diw3x_dq2,
-            diw3y_dq2,
-            diw3z_dq2,
-            du2_12_dq2,
-            diw2x_dq2,
-            diw2y_dq2,
-            diw2z_dq2,
-            dw3y_dq3,
-            t352,
-            t353,
-            t354,
-            t355,
-            dw4x_dq3,
-            t356,
-            t357,
-            t358,
-            t359,
-            t360,
-            t361,
-            t362,
-            t363,
-            dw5x_dq3,
-            dw5y_dq3,
-            t364,
-            t365,
-            t366,
-            t367,
-            t368,
-            t369,
-            t370,
-            dw6x_dq3,
-            dw6y_dq3,
-            t371,
-            t372,
-            t373,
-            t374,
-            t375,
-            t376,
-            t377,
-            dw7x_dq3,
-            dw7y_dq3,
-            t378,
-            t379,
-            t380,
-            t381,
-            t382,
-            t383,
-            diw7x_dq3,
-            diw7y_dq3,
-            diw7z_dq3,
-            diw6x_dq3,
-            diw6y_dq3,
-            diw6z_dq3,
-            diw5x_dq3,
-            diw5y_dq3,
-            diw5z_dq3,
-            diw4x_dq3,
-            diw4y_dq3,
-            diw4z_dq3,
-            diw3x_dq3,
-            diw3y_dq3,
-            diw3z_dq3,
-            dw4y_dq4,
-            t384,
-            t385,
-            t386,
-            dw5x_dq4,
-            dw6z_dq4,
-            t387,
-            t388,
-            t389,
-            t390,
-            t391,
-            t392,
-            t393,
-            dw6x_dq4,
-            dw6y_dq4,
-            t394,
-            t395,
-            t396,
-            t397,
-            t398,
-            t399,
-            t400,
-            dw7x_dq4,
-            dw7y_dq4,
-            t401,
-            t402,
-            t403,
-            t404,
-            t405,
-            t406,
-            diw7x_dq4,
-            diw7y_dq4,
-            diw7z_dq4,
-            diw6x_dq4,
-            diw6y_dq4,
-            diw6z_dq4,
-            diw5x_dq4,
-            diw5y_dq4,
-            diw5z_dq4,
-            diw4x_dq4,
-            diw4y_dq4,
-            diw4z_dq4,
-            dw5y_dq5,
-            t407,
-            t408,
-            t409,
-            t410,
-            t411,
-            dw6x_dq5,
-            dw7z_dq5,
-            t412,
-            t413,
-            t414,
-            t415,
-            t416,
-            t417,
-            t418,
-            dw7x_dq5,
-            dw7y_dq5,
-            t419,
-            t420,
-            t421,
-            t422,
-            t423,
-            t424,
-            diw7x_dq5,
-            diw7y_dq5,
-            diw7z_dq5,
-            diw6x_dq5,
-            diw6y_dq5,
-            diw6z_dq5,
-            diw5x_dq5,
-            diw5y_dq5,
-            diw5z_dq5,
-            dw6y_dq6,
-            t425,
-            t426,
-            t427,
-            dw7x_dq6,
-            t428,
-            t429,
-            t430,
-            t431,
-            t432,
-            t433,
-            t434,
-            diw7x_dq6,
-            diw7y_dq6,
-            diw7z_dq6,
-            diw6x_dq6,
-            diw6y_dq6,
-            diw6z_dq6,
-            dw7y_dq7,
-            t435,
-            t436,
-            t437,
-            diw7x_dq7,
-            diw7y_dq7,
-            diw7z_dq7,
-            dm12_dq2,
-            dir2_33_dq2,
-            dm13_dq2,
-            dm14_dq2,
-            dm15_dq2,
-            dm16_dq2,
-            dm17_dq2,
-            dir3_33_dq3,
-            t440,
-            dm12_dq3,
-            dir2_33_dq3,
-            dm14_dq3,
-            dm15_dq3,
-            dm16_dq3,
-            dm17_dq3,
-            dm33_dq4,
-            dm23_dq4,
-            dir3_33_dq4,
-            dm12_dq4,
-            dir2_33_dq4,
-            dm13_dq4,
-            dm24_dq4,
-            dm14_dq4,
-            dm25_dq4,
-            dm15_dq4,
-            dn6at3y_dq4,
-            dm26_dq4,
-            dm16_dq4,
-            dn7at3y_dq4,
-            dm27_dq4,
-            dm17_dq4,
-            dm45_dq5,
-            dm44_dq5,
-            dm34_dq5,
-            dm33_dq5,
-            dm23_dq5,
-            dir3_33_dq5,
-            dm12_dq5,
-            dir2_33_dq5,
-            dm13_dq5,
-            dm24_dq5,
-            dm14_dq5,
-            dm35_dq5,
-            dm25_dq5,
-            dm15_dq5,
-            ddn6at4x_dq5_dq5,
-            dn6at4y_dq5,
-            ddm36_dq4_dq5,
-        )
-    };
-    let (
-        dtau1_dqd1,
-        dtau1_dqd2,
-        dtau1_dqd3,
-        dtau1_dqd4,
-        dtau1_dqd5,
-        dtau1_dqd6,
-        dtau1_dqd7,
-        dtau2_dqd1,
-        dtau2_dqd2,
-        dtau2_dqd3,
-        dtau2_dqd4,
-        dtau2_dqd5,
-        dtau2_dqd6,
-        dtau2_dqd7,
-        dtau3_dqd1,
-        dtau3_dqd2,
-        dtau3_dqd3,
-        dtau3_dqd4,
-        dtau3_dqd5,
-        dtau3_dqd6,
-        dtau3_dqd7,
-        dtau4_dqd1,
-        dtau4_dqd2,
-        dtau4_dqd3,
-        dtau4_dqd4,
-        dtau4_dqd5,
-        dtau4_dqd6,
-        dtau4_dqd7,
-        dtau5_dqd1,
-        dtau5_dqd2,
-        dtau5_dqd3,
-        dtau5_dqd4,
-        dtau5_dqd5,
-        dtau5_dqd6,
-        dtau5_dqd7,
-        dtau6_dqd1,
-        dtau6_dqd2,
-        dtau6_dqd3,
-        dtau6_dqd4,
-        dtau6_dqd5,
-        dtau6_dqd6,
-        dtau6_dqd7,
-        dtau7_dqd1,
-        dtau7_dqd2,
-        dtau7_dqd3,
-        dtau7_dqd4,
-        dtau7_dqd5,
-        dtau7_dqd6,
-        t1114,
-        dtau7_dq7,
-        dtau6_dq7,
-        dtau5_dq7,
-        dtau4_dq7,
-        dtau3_dq7,
-        dtau2_dq7,
-        t1140,
-        dqdd7_dq2,
-        dqdd6_dq2,
-        dqdd5_dq2,
-        dqdd4_dq2,
-        dqdd3_dq2,
-        dqdd2_dq2,
-        dqdd1_dq2,
-        dqdd7_dq3,
-        dqdd6_dq3,
-        dqdd5_dq3,
-        dqdd4_dq3,
-        dqdd3_dq3,
-        dqdd2_dq3,
-        dqdd1_dq3,
-        dqdd7_dq4,
-        dqdd6_dq4,
-        dqdd5_dq4,
-        dqdd4_dq4,
-        dqdd3_dq4,
-        dqdd2_dq4,
-        dqdd1_dq4,
-        dqdd7_dq5,
-        dqdd6_dq5,
-        dqdd5_dq5,
-        dqdd4_dq5,
-        dqdd3_dq5,
-        dqdd2_dq5,
-        dqdd1_dq5,
-        t1161,
-        t1162,
-        dqdd7_dq6,
-        dqdd6_dq6,
-        dqdd5_dq6,
-        dqdd4_dq6,
-    ) = {
-        let t471: f64 = -0.316 * f6at4x;
-        let t472: f64 = 0.0825 * s4 * f6at3y - 0.316 * c4 * f6at3y;
-        let dn6at3x_dq5: f64 = ddm36_dq4_dq5 + t471;
-        let dn6at3y_dq5: f64 = t472 - ddn6at4x_dq5_dq5;
-        let dm36_dq5: f64 = -dn6at4y_dq5 + s4 * dn6at4x_dq5 + c4 * dn6at4y_dq5;
-        let dn6at2x_dq5: f64 = c3 * dn6at3x_dq5 - s3 * dn6at3y_dq5;
-        let dm26_dq5: f64 = s3 * dn6at3x_dq5 + c3 * dn6at3y_dq5;
-        let dm16_dq5: f64 = c2 * dm36_dq5 - s2 * dn6at2x_dq5;
-        let df7at4z_dq5: f64 = -t176 - t177;
-        let ddn7at4x_dq5_dq5: f64 = t179 - t178;
-        let dn7at4y_dq5: f64 = 0.0825 * df7at4z_dq5;
-        let df7at3x_dq5: f64 = c4 * f7at4z;
-        let df7at3z_dq5: f64 = s4 * f7at4z;
-        let ddm37_dq4_dq5: f64 = c4 * dn7at4x_dq5 - s4 * dn7at4y_dq5;
-        let t473: f64 = 0.316 * df7at4z_dq5;
-        let t474: f64 = 0.316 * df7at3x_dq5 - 0.0825 * df7at3z_dq5;
-        let dn7at3x_dq5: f64 = ddm37_dq4_dq5 + t473;
-        let dn7at3y_dq5: f64 = t474 - ddn7at4x_dq5_dq5;
-        let dm37_dq5: f64 = s4 * dn7at4x_dq5 + c4 * dn7at4y_dq5 - dn7at4y_dq5;
-        let dn7at2x_dq5: f64 = c3 * dn7at3x_dq5 - s3 * dn7at3y_dq5;
-        let dm27_dq5: f64 = s3 * dn7at3x_dq5 + c3 * dn7at3y_dq5;
-        let dm17_dq5: f64 = c2 * dm37_dq5 - s2 * dn7at2x_dq5;
-        let t475: f64 = -t36 - t37;
-        let t476: f64 = -t39 - t40;
-        let dn6at5x_dq6: f64 = -t42 - t43;
-        let dir6_11_dq6: f64 = c6 * t475 - t46 - (t47 + s6 * t476);
-        let dir6_13_dq6: f64 = t44 + s6 * t475 + c6 * t476 - t45;
-        let t477: f64 = t48 + t49;
-        let dir6_33_dq6: f64 = t46 + t50 + t47 + t51;
-        let dic5_22_dq6: f64 = 0.768 * hr6x;
-        let dic5_11_dq6: f64 = dir6_11_dq6 + dic5_22_dq6;
-        let dic5_13_dq6: f64 = dir6_13_dq6 - t155;
-        let t478: f64 = t44 - t52 - (t45 + t53) - t155;
-        let t479: f64 = c5 * dic5_11_dq6 - s5 * t477;
-        let t480: f64 = c5 * dn6at5x_dq6;
-        let t481: f64 = -t480 - s5 * dic5_22_dq6;
-        let dir5_12_dq6: f64 = c5 * dic5_13_dq6 - s5 * dir6_23_dq6;
-        let t482: f64 = -s5 * dic5_11_dq6 - c5 * t477;
-        let t483: f64 = s5 * dn6at5x_dq6;
-        let t484: f64 = t483 - c5 * dic5_22_dq6;
-        let dm45_dq6: f64 = -s5 * dic5_13_dq6 - c5 * dir6_23_dq6;
-        let dir5_11_dq6: f64 = c5 * t479 - s5 * t481;
-        let dir5_13_dq6: f64 = -s5 * t479 - c5 * t481;
-        let dir5_23_dq6: f64 = t156 - s5 * t478;
-        let dir5_33_dq6: f64 = -s5 * t482 - c5 * t484;
-        let dic4_12_dq6: f64 = t160 + dir5_12_dq6;
-        let dic4_13_dq6: f64 = dir5_13_dq6 - t159;
-        let t485: f64 = t160 + t158 + c5 * t478;
-        let t486: f64 = -0.165 * f6at4x;
-        let dic4_22_dq6: f64 = dir6_33_dq6 + t486;
-        let t487: f64 = c5 * t482 - s5 * t484 - t159;
-        let dm44_dq6: f64 = dir5_33_dq6 + t486;
-        let t488: f64 = c4 * dir5_11_dq6 - s4 * t485;
-        let t489: f64 = c4 * dic4_12_dq6 - s4 * dic4_22_dq6;
-        let dn4at3x_dq6: f64 = c4 * dic4_13_dq6 - s4 * dir5_23_dq6;
-        let t490: f64 = s4 * dir5_11_dq6 + c4 * t485;
-        let t491: f64 = s4 * dic4_12_dq6 + c4 * dic4_22_dq6;
-        let dm34_dq6: f64 = s4 * dic4_13_dq6 + c4 * dir5_23_dq6;
-        let dir4_11_dq6: f64 = c4 * t488 - s4 * t489;
-        let dir4_13_dq6: f64 = s4 * t488 + c4 * t489;
-        let ddir4_23_dq4_dq6: f64 = s4 * dm45_dq6 - c4 * t487;
-        let dir4_23_dq6: f64 = -s4 * t487 - c4 * dm45_dq6;
-        let dir4_33_dq6: f64 = s4 * t490 + c4 * t491;
-        let t492: f64 = 0.632 * f6at3z;
-        let dic3_11_dq6: f64 = dir4_11_dq6 + t492;
-        let dic3_12_dq6: f64 = -t159 - dn4at3x_dq6;
-        let dic3_13_dq6: f64 = t167 + dir4_13_dq6 - t166;
-        let t493: f64 = ddir4_23_dq4_dq6 - t159;
-        let t494: f64 = 0.165 * f6at3x;
-        let dic3_22_dq6: f64 = dm44_dq6 + t492 + t494;
-        let dic3_23_dq6: f64 = t165 + dir4_23_dq6;
-        let t495: f64 = t167 + c4 * t490 - s4 * t491 - t166;
-        let t496: f64 = t165 - dm34_dq6;
-        let dm33_dq6: f64 = dir4_33_dq6 + t494;
-        let t497: f64 = c3 * dic3_11_dq6 - s3 * t493;
-        let t498: f64 = c3 * dic3_12_dq6 - s3 * dic3_22_dq6;
-        let dn3at2x_dq6: f64 = c3 * dic3_13_dq6 - s3 * dic3_23_dq6;
-        let dm23_dq6: f64 = s3 * dic3_13_dq6 + c3 * dic3_23_dq6;
-        let dir3_11_dq6: f64 = c3 * t497 - s3 * t498;
-        let dir3_13_dq6: f64 = s3 * t497 + c3 * t498;
-        let ddir3_23_dq3_dq6: f64 = s3 * t496 - c3 * t495;
-        let dir3_23_dq6: f64 = -s3 * t495 - c3 * t496;
-        let dir3_33_dq6: f64 = s3 * (s3 * dic3_11_dq6 + c3 * t493)
-            + c3 * (s3 * dic3_12_dq6 + c3 * dic3_22_dq6);
-        let t499: f64 = s2 * dn3at2x_dq6;
-        let t500: f64 = c2 * dm33_dq6;
-        let dm12_dq6: f64 = -s2 * dir3_13_dq6 - c2 * dir3_23_dq6;
-        let dir2_33_dq6: f64 = -s2 * (-s2 * dir3_11_dq6 - c2 * ddir3_23_dq3_dq6)
-            - c2 * (t499 - t500);
-        let dm13_dq6: f64 = t500 - t499;
-        let dn4at3y_dq6: f64 = dn6at3y_dq4 - dm44_dq6;
-        let dn4at2x_dq6: f64 = c3 * dn4at3x_dq6 - s3 * dn4at3y_dq6;
-        let dm24_dq6: f64 = s3 * dn4at3x_dq6 + c3 * dn4at3y_dq6;
-        let dm14_dq6: f64 = c2 * dm34_dq6 - s2 * dn4at2x_dq6;
-        let dn5at4y_dq6: f64 = dn6at4y_dq5 + dir6_33_dq6;
-        let ddm35_dq4_dq6: f64 = c4 * dir5_12_dq6 - s4 * dn5at4y_dq6;
-        let dn5at3x_dq6: f64 = t471 + ddm35_dq4_dq6;
-        let dn5at3y_dq6: f64 = t472 - dm45_dq6;
-        let dm35_dq6: f64 = -dn6at4y_dq5 + s4 * dir5_12_dq6 + c4 * dn5at4y_dq6;
-        let dn5at2x_dq6: f64 = c3 * dn5at3x_dq6 - s3 * dn5at3y_dq6;
-        let dm25_dq6: f64 = s3 * dn5at3x_dq6 + c3 * dn5at3y_dq6;
-        let dm15_dq6: f64 = c2 * dm35_dq6 - s2 * dn5at2x_dq6;
-        let df6at5x_dq6: f64 = -t30 - t31;
-        let dn6at5y_dq6: f64 = 0.384 * df6at5x_dq6;
-        let df6at4x_dq6: f64 = c5 * df6at5x_dq6;
-        let df6at3y_dq6: f64 = s5 * df6at5x_dq6;
-        let dn6at4x_dq6: f64 = t480 - s5 * dn6at5y_dq6;
-        let ddn6at4x_dq5_dq6: f64 = -t483 - c5 * dn6at5y_dq6;
-        let t501: f64 = 0.0825 * df6at3y_dq6;
-        let dn6at4y_dq6: f64 = n6at5x - t501;
-        let dm46_dq6: f64 = ddn6at4x_dq5_dq6 - 0.0825 * f6at5x;
-        let df6at3x_dq6: f64 = c4 * df6at4x_dq6 - s4 * f6at5x;
-        let df6at3z_dq6: f64 = s4 * df6at4x_dq6 + c4 * f6at5x;
-        let ddm36_dq4_dq6: f64 = c4 * dn6at4x_dq6 - s4 * dn6at4y_dq6;
-        let dn6at3x_dq6: f64 = ddm36_dq4_dq6 - 0.316 * df6at3y_dq6;
-        let dn6at3y_dq6: f64 = 0.316 * df6at3x_dq6 - 0.0825 * df6at3z_dq6 - dm46_dq6;
-        let dm36_dq6: f64 = t501 + s4 * dn6at4x_dq6 + c4 * dn6at4y_dq6;
-        let dn6at2x_dq6: f64 = c3 * dn6at3x_dq6 - s3 * dn6at3y_dq6;
-        let dm26_dq6: f64 = s3 * dn6at3x_dq6 + c3 * dn6at3y_dq6;
-        let dm16_dq6: f64 = c2 * dm36_dq6 - s2 * dn6at2x_dq6;
-        let dn7at5x_dq6: f64 = -t172 - t173;
-        let dn7at5y_dq6: f64 = -0.384 * f7at5z;
-        let t502: f64 = c5 * f7at5z;
-        let df7at4z_dq6: f64 = s5 * f7at5z;
-        let dn7at4x_dq6: f64 = c5 * dn7at5x_dq6 - s5 * dn7at5y_dq6;
-        let ddn7at4x_dq5_dq6: f64 = -s5 * dn7at5x_dq6 - c5 * dn7at5y_dq6;
-        let t503: f64 = 0.0825 * df7at4z_dq6;
-        let t504: f64 = -0.0825 * f7at5x;
-        let dn7at4y_dq6: f64 = dm57_dq6 + t503;
-        let dm47_dq6: f64 = ddn7at4x_dq5_dq6 + t504;
-        let df7at3x_dq6: f64 = -c4 * t502 - s4 * f7at5x;
-        let df7at3z_dq6: f64 = c4 * f7at5x - s4 * t502;
-        let ddm37_dq4_dq6: f64 = c4 * dn7at4x_dq6 - s4 * dn7at4y_dq6;
-        let t505: f64 = 0.316 * df7at4z_dq6;
-        let t506: f64 = 0.316 * df7at3x_dq6 - 0.0825 * df7at3z_dq6;
-        let dn7at3x_dq6: f64 = ddm37_dq4_dq6 + t505;
-        let dn7at3y_dq6: f64 = t506 - dm47_dq6;
-        let dm37_dq6: f64 = s4 * dn7at4x_dq6 + c4 * dn7at4y_dq6 - t503;
-        let dn7at2x_dq6: f64 = c3 * dn7at3x_dq6 - s3 * dn7at3y_dq6;
-        let dm27_dq6: f64 = s3 * dn7at3x_dq6 + c3 * dn7at3y_dq6;
-        let dm17_dq6: f64 = c2 * dm37_dq6 - s2 * dn7at2x_dq6;
-        let t507: f64 = t7 - t11;
-        let t508: f64 = t5 - t13;
-        let dir7_11_dq7: f64 = c7 * t507 - t19 - (t20 + s7 * t508);
-        let dir7_13_dq7: f64 = t17 + s7 * t507 + c7 * t508 - t18;
-        let dir7_33_dq7: f64 = t19 + t21 + t20 + t22;
-        let dic6_13_dq7: f64 = t170 + dir7_13_dq7;
-        let dic6_22_dq7: f64 = 0.176 * f7at6x;
-        let t509: f64 = t170 + t17 - t23 - (t18 + t24);
-        let dm66_dq7: f64 = dir7_33_dq7 + dic6_22_dq7;
-        let t510: f64 = c6 * dir7_11_dq7 - s6 * m67;
-        let t511: f64 = c6 * ir7_23;
-        let t512: f64 = -t511 - s6 * dic6_22_dq7;
-        let dn6at5x_dq7: f64 = c6 * dic6_13_dq7 - s6 * dir7_23_dq7;
-        let t513: f64 = s6 * dir7_11_dq7 + c6 * m67;
-        let t514: f64 = s6 * ir7_23;
-        let t515: f64 = c6 * dic6_22_dq7 - t514;
-        let dm56_dq7: f64 = s6 * dic6_13_dq7 + c6 * dir7_23_dq7;
-        let dir6_11_dq7: f64 = c6 * t510 - s6 * t512;
-        let dir6_13_dq7: f64 = s6 * t510 + c6 * t512;
-        let ddir6_23_dq6_dq7: f64 = -t172 - c6 * t509;
-        let dir6_23_dq7: f64 = t171 - s6 * t509;
-        let dir6_33_dq7: f64 = s6 * t513 + c6 * t515;
-        let t516: f64 = 0.768 * f7at5z;
-        let dic5_11_dq7: f64 = dir6_11_dq7 + t516;
-        let dic5_13_dq7: f64 = dir6_13_dq7 - t175;
-        let dic5_22_dq7: f64 = dm66_dq7 + t516;
-        let dic5_23_dq7: f64 = t174 + dir6_23_dq7;
-        let t517: f64 = c6 * t513 - s6 * t515 - t175;
-        let t518: f64 = t174 - dm56_dq7;
-        let t519: f64 = c5 * dic5_11_dq7 - s5 * ddir6_23_dq6_dq7;
-        let t520: f64 = c5 * dn6at5x_dq7;
-        let t521: f64 = -t520 - s5 * dic5_22_dq7;
-        let dir5_12_dq7: f64 = c5 * dic5_13_dq7 - s5 * dic5_23_dq7;
-        let t522: f64 = -s5 * dic5_11_dq7 - c5 * ddir6_23_dq6_dq7;
-        let t523: f64 = s5 * dn6at5x_dq7;
-        let t524: f64 = t523 - c5 * dic5_22_dq7;
-        let dm45_dq7: f64 = -s5 * dic5_13_dq7 - c5 * dic5_23_dq7;
-        let dir5_11_dq7: f64 = c5 * t519 - s5 * t521;
-        let dir5_13_dq7: f64 = -s5 * t519 - c5 * t521;
-        let dir5_23_dq7: f64 = -s5 * t517 - c5 * t518;
-        let dir5_33_dq7: f64 = -s5 * t522 - c5 * t524;
-        let dic4_12_dq7: f64 = t181 + dir5_12_dq7;
-        let dic4_13_dq7: f64 = t180 + dir5_13_dq7;
-        let t525: f64 = t181 + c5 * t517 - s5 * t518;
-        let t526: f64 = -0.165 * f7at4x;
-        let dic4_22_dq7: f64 = dir6_33_dq7 + t526;
-        let t527: f64 = t180 + c5 * t522 - s5 * t524;
-        let dm44_dq7: f64 = dir5_33_dq7 + t526;
-        let t528: f64 = c4 * dir5_11_dq7 - s4 * t525;
-        let t529: f64 = c4 * dic4_12_dq7 - s4 * dic4_22_dq7;
-        let dn4at3x_dq7: f64 = c4 * dic4_13_dq7 - s4 * dir5_23_dq7;
-        let t530: f64 = s4 * dir5_11_dq7 + c4 * t525;
-        let t531: f64 = s4 * dic4_12_dq7 + c4 * dic4_22_dq7;
-        let dm34_dq7: f64 = s4 * dic4_13_dq7 + c4 * dir5_23_dq7;
-        let dir4_11_dq7: f64 = c4 * t528 - s4 * t529;
-        let dir4_13_dq7: f64 = s4 * t528 + c4 * t529;
-        let ddir4_23_dq4_dq7: f64 = s4 * dm45_dq7 - c4 * t527;
-        let dir4_23_dq7: f64 = -s4 * t527 - c4 * dm45_dq7;
-        let dir4_33_dq7: f64 = s4 * t530 + c4 * t531;
-        let t532: f64 = 0.632 * f7at3z;
-        let dic3_11_dq7: f64 = dir4_11_dq7 + t532;
-        let dic3_12_dq7: f64 = t180 - dn4at3x_dq7;
-        let dic3_13_dq7: f64 = t188 + dir4_13_dq7 - t187;
-        let t533: f64 = t180 + ddir4_23_dq4_dq7;
-        let t534: f64 = 0.165 * f7at3x;
-        let dic3_22_dq7: f64 = dm44_dq7 + t532 + t534;
-        let dic3_23_dq7: f64 = t186 + dir4_23_dq7;
-        let t535: f64 = t188 + c4 * t530 - s4 * t531 - t187;
-        let t536: f64 = t186 - dm34_dq7;
-        let dm33_dq7: f64 = dir4_33_dq7 + t534;
-        let t537: f64 = c3 * dic3_11_dq7 - s3 * t533;
-        let t538: f64 = c3 * dic3_12_dq7 - s3 * dic3_22_dq7;
-        let dn3at2x_dq7: f64 = c3 * dic3_13_dq7 - s3 * dic3_23_dq7;
-        let dm23_dq7: f64 = s3 * dic3_13_dq7 + c3 * dic3_23_dq7;
-        let dir3_11_dq7: f64 = c3 * t537 - s3 * t538;
-        let dir3_13_dq7: f64 = s3 * t537 + c3 * t538;
-        let ddir3_23_dq3_dq7: f64 = s3 * t536 - c3 * t535;
-        let dir3_23_dq7: f64 = -s3 * t535 - c3 * t536;
-        let dir3_33_dq7: f64 = s3 * (s3 * dic3_11_dq7 + c3 * t533)
-            + c3 * (s3 * dic3_12_dq7 + c3 * dic3_22_dq7);
-        let t539: f64 = s2 * dn3at2x_dq7;
-        let t540: f64 = c2 * dm33_dq7;
-        let dm12_dq7: f64 = -s2 * dir3_13_dq7 - c2 * dir3_23_dq7;
-        let dir2_33_dq7: f64 = -s2 * (-s2 * dir3_11_dq7 - c2 * ddir3_23_dq3_dq7)
-            - c2 * (t539 - t540);
-        let dm13_dq7: f64 = t540 - t539;
-        let dn4at3y_dq7: f64 = dn7at3y_dq4 - dm44_dq7;
-        let dn4at2x_dq7: f64 = c3 * dn4at3x_dq7 - s3 * dn4at3y_dq7;
-        let dm24_dq7: f64 = s3 * dn4at3x_dq7 + c3 * dn4at3y_dq7;
-        let dm14_dq7: f64 = c2 * dm34_dq7 - s2 * dn4at2x_dq7;
-        let dn5at4y_dq7: f64 = dn7at4y_dq5 + dir6_33_dq7;
-        let ddm35_dq4_dq7: f64 = c4 * dir5_12_dq7 - s4 * dn5at4y_dq7;
-        let dn5at3x_dq7: f64 = t473 + ddm35_dq4_dq7;
-        let dn5at3y_dq7: f64 = t474 - dm45_dq7;
-        let dm35_dq7: f64 = s4 * dir5_12_dq7 + c4 * dn5at4y_dq7 - dn7at4y_dq5;
-        let dn5at2x_dq7: f64 = c3 * dn5at3x_dq7 - s3 * dn5at3y_dq7;
-        let dm25_dq7: f64 = s3 * dn5at3x_dq7 + c3 * dn5at3y_dq7;
-        let dm15_dq7: f64 = c2 * dm35_dq7 - s2 * dn5at2x_dq7;
-        let dn6at5y_dq7: f64 = dn7at5y_dq6 - dm66_dq7;
-        let dn6at4x_dq7: f64 = t520 - s5 * dn6at5y_dq7;
-        let ddn6at4x_dq5_dq7: f64 = -t523 - c5 * dn6at5y_dq7;
-        let dn6at4y_dq7: f64 = t503 + dm56_dq7;
-        let dm46_dq7: f64 = t504 + ddn6at4x_dq5_dq7;
-        let ddm36_dq4_dq7: f64 = c4 * dn6at4x_dq7 - s4 * dn6at4y_dq7;
-        let dn6at3x_dq7: f64 = t505 + ddm36_dq4_dq7;
-        let dn6at3y_dq7: f64 = t506 - dm46_dq7;
-        let dm36_dq7: f64 = s4 * dn6at4x_dq7 + c4 * dn6at4y_dq7 - t503;
-        let dn6at2x_dq7: f64 = c3 * dn6at3x_dq7 - s3 * dn6at3y_dq7;
-        let dm26_dq7: f64 = s3 * dn6at3x_dq7 + c3 * dn6at3y_dq7;
-        let dm16_dq7: f64 = c2 * dm36_dq7 - s2 * dn6at2x_dq7;
-        let df7at6x_dq7: f64 = -t1 - t2;
-        let t541: f64 = 0.088 * f7at6x;
-        let df7at5x_dq7: f64 = c6 * df7at6x_dq7;
-        let df7at5z_dq7: f64 = s6 * df7at6x_dq7;
-        let ddm57_dq6_dq7: f64 = t511 + s6 * t541;
-        let dm57_dq7: f64 = t514 - c6 * t541;
-        let dn7at5x_dq7: f64 = ddm57_dq6_dq7 + 0.384 * f7at6x;
-        let dn7at5y_dq7: f64 = 0.384 * df7at5x_dq7 - n7at6x;
-        let df7at4x_dq7: f64 = c5 * df7at5x_dq7 + s5 * f7at6x;
-        let df7at4z_dq7: f64 = c5 * f7at6x - s5 * df7at5x_dq7;
-        let dn7at4x_dq7: f64 = c5 * dn7at5x_dq7 - s5 * dn7at5y_dq7;
-        let ddn7at4x_dq5_dq7: f64 = -s5 * dn7at5x_dq7 - c5 * dn7at5y_dq7;
-        let t542: f64 = 0.0825 * df7at4z_dq7;
-        let dn7at4y_dq7: f64 = dm57_dq7 + t542;
-        let dm47_dq7: f64 = ddn7at4x_dq5_dq7 - 0.0825 * df7at5z_dq7;
-        let df7at3x_dq7: f64 = c4 * df7at4x_dq7 - s4 * df7at5z_dq7;
-        let df7at3z_dq7: f64 = s4 * df7at4x_dq7 + c4 * df7at5z_dq7;
-        let ddm37_dq4_dq7: f64 = c4 * dn7at4x_dq7 - s4 * dn7at4y_dq7;
-        let dn7at3x_dq7: f64 = ddm37_dq4_dq7 + 0.316 * df7at4z_dq7;
-        let dn7at3y_dq7: f64 = 0.316 * df7at3x_dq7 - 0.0825 * df7at3z_dq7 - dm47_dq7;
-        let dm37_dq7: f64 = s4 * dn7at4x_dq7 + c4 * dn7at4y_dq7 - t542;
-        let dn7at2x_dq7: f64 = c3 * dn7at3x_dq7 - s3 * dn7at3y_dq7;
-        let dm27_dq7: f64 = s3 * dn7at3x_dq7 + c3 * dn7at3y_dq7;
-        let dm17_dq7: f64 = c2 * dm37_dq7 - s2 * dn7at2x_dq7;
-        let dtau1_dqd1: f64 = qd[1] * dir2_33_dq2 + qd[2] * dir2_33_dq3
-            + qd[3] * dir2_33_dq4 + qd[4] * dir2_33_dq5 + qd[5] * dir2_33_dq6
-            + qd[6] * dir2_33_dq7;
-        let t543: f64 = qd[0] * dir2_33_dq2;
-        let t544: f64 = dm13_dq2 + dm12_dq3;
-        let t545: f64 = dm14_dq2 + dm12_dq4;
-        let t546: f64 = dm15_dq2 + dm12_dq5;
-        let t547: f64 = dm16_dq2 + dm12_dq6;
-        let t548: f64 = dm17_dq2 + dm12_dq7;
-        let dtau1_dqd2: f64 = t543 + qd[1] * 2.0 * dm12_dq2 + qd[2] * t544 + qd[3] * t545
-            + qd[4] * t546 + qd[5] * t547 + qd[6] * t548;
-        let t549: f64 = qd[0] * dir2_33_dq3;
-        let t550: f64 = dm14_dq3 + dm13_dq4;
-        let t551: f64 = dm15_dq3 + dm13_dq5;
-        let t552: f64 = dm16_dq3 + dm13_dq6;
-        let t553: f64 = dm17_dq3 + dm13_dq7;
-        let dtau1_dqd3: f64 = t549 + qd[1] * t544 - qd[2] * 2.0 * t440 + qd[3] * t550
-            + qd[4] * t551 + qd[5] * t552 + qd[6] * t553;
-        let t554: f64 = qd[0] * dir2_33_dq4;
-        let t555: f64 = dm15_dq4 + dm14_dq5;
-        let t556: f64 = dm16_dq4 + dm14_dq6;
-        let t557: f64 = dm17_dq4 + dm14_dq7;
-        let dtau1_dqd4: f64 = t554 + qd[1] * t545 + qd[2] * t550 + qd[3] * 2.0 * dm14_dq4
-            + qd[4] * t555 + qd[5] * t556 + qd[6] * t557;
-        let t558: f64 = qd[0] * dir2_33_dq5;
-        let t559: f64 = dm16_dq5 + dm15_dq6;
-        let t560: f64 = dm17_dq5 + dm15_dq7;
-        let dtau1_dqd5: f64 = t558 + qd[1] * t546 + qd[2] * t551 + qd[3] * t555
-            + qd[4] * 2.0 * dm15_dq5 + qd[5] * t559 + qd[6] * t560;
-        let t561: f64 = qd[0] * dir2_33_dq6;
-        let t562: f64 = dm17_dq6 + dm16_dq7;
-        let dtau1_dqd6: f64 = t561 + qd[1] * t547 + qd[2] * t552 + qd[3] * t556
-            + qd[4] * t559 + qd[5] * 2.0 * dm16_dq6 + qd[6] * t562;
-        let t563: f64 = qd[0] * dir2_33_dq7;
-        let dtau1_dqd7: f64 = t563 + qd[1] * t548 + qd[2] * t553 + qd[3] * t557
-            + qd[4] * t560 + qd[5] * t562 + qd[6] * 2.0 * dm17_dq7;
-        let t564: f64 = dm12_dq3 - dm13_dq2;
-        let t565: f64 = dm12_dq4 - dm14_dq2;
-        let t566: f64 = dm12_dq5 - dm15_dq2;
-        let t567: f64 = dm12_dq6 - dm16_dq2;
-        let t568: f64 = dm12_dq7 - dm17_dq2;
-        let dtau2_dqd1: f64 = qd[2] * t564 - t543 + qd[3] * t565 + qd[4] * t566
-            + qd[5] * t567 + qd[6] * t568;
-        let dtau2_dqd2: f64 = qd[2] * dir3_33_dq3 + qd[3] * dir3_33_dq4
-            + qd[4] * dir3_33_dq5 + qd[5] * dir3_33_dq6 + qd[6] * dir3_33_dq7;
-        let t569: f64 = qd[1] * dir3_33_dq3;
-        let t570: f64 = n4at2x + dm23_dq4;
-        let t571: f64 = n5at2x + dm23_dq5;
-        let t572: f64 = n6at2x + dm23_dq6;
-        let t573: f64 = n7at2x + dm23_dq7;
-        let dtau2_dqd3: f64 = qd[0] * t564 + t569 + qd[2] * 2.0 * n3at2x + qd[3] * t570
-            + qd[4] * t571 + qd[5] * t572 + qd[6] * t573;
-        let t574: f64 = qd[1] * dir3_33_dq4;
-        let t575: f64 = dm25_dq4 + dm24_dq5;
-        let t576: f64 = dm26_dq4 + dm24_dq6;
-        let t577: f64 = dm27_dq4 + dm24_dq7;
-        let dtau2_dqd4: f64 = qd[0] * t565 + t574 + qd[2] * t570 + qd[3] * 2.0 * dm24_dq4
-            + qd[4] * t575 + qd[5] * t576 + qd[6] * t577;
-        let t578: f64 = qd[1] * dir3_33_dq5;
-        let t579: f64 = dm26_dq5 + dm25_dq6;
-        let t580: f64 = dm27_dq5 + dm25_dq7;
-        let dtau2_dqd5: f64 = qd[0] * t566 + t578 + qd[2] * t571 + qd[3] * t575
-            + qd[4] * 2.0 * dm25_dq5 + qd[5] * t579 + qd[6] * t580;
-        let t581: f64 = qd[1] * dir3_33_dq6;
-        let t582: f64 = dm27_dq6 + dm26_dq7;
-        let dtau2_dqd6: f64 = qd[0] * t567 + t581 + qd[2] * t572 + qd[3] * t576
-            + qd[4] * t579 + qd[5] * 2.0 * dm26_dq6 + qd[6] * t582;
-        let t583: f64 = qd[1] * dir3_33_dq7;
-        let dtau2_dqd7: f64 = qd[0] * t568 + t583 + qd[2] * t573 + qd[3] * t577
-            + qd[4] * t580 + qd[5] * t582 + qd[6] * 2.0 * dm27_dq7;
-        let t584: f64 = dm13_dq2 - dm12_dq3;
-        let t585: f64 = dm13_dq4 - dm14_dq3;
-        let t586: f64 = dm13_dq5 - dm15_dq3;
-        let t587: f64 = dm13_dq6 - dm16_dq3;
-        let t588: f64 = dm13_dq7 - dm17_dq3;
-        let dtau3_dqd1: f64 = qd[1] * t584 - t549 + qd[3] * t585 + qd[4] * t586
-            + qd[5] * t587 + qd[6] * t588;
-        let t589: f64 = dm23_dq4 - n4at2x;
-        let t590: f64 = dm23_dq5 - n5at2x;
-        let t591: f64 = dm23_dq6 - n6at2x;
-        let t592: f64 = dm23_dq7 - n7at2x;
-        let dtau3_dqd2: f64 = qd[0] * t584 - t569 + qd[3] * t589 + qd[4] * t590
-            + qd[5] * t591 + qd[6] * t592;
-        let dtau3_dqd3: f64 = qd[3] * dm33_dq4 + qd[4] * dm33_dq5 + qd[5] * dm33_dq6
-            + qd[6] * dm33_dq7;
-        let t593: f64 = qd[2] * dm33_dq4;
-        let t594: f64 = dm35_dq4 + dm34_dq5;
-        let t595: f64 = dm36_dq4 + dm34_dq6;
-        let t596: f64 = dm37_dq4 + dm34_dq7;
-        let dtau3_dqd4: f64 = qd[0] * t585 + qd[1] * t589 + t593 + qd[3] * 2.0 * n4at3x
-            + qd[4] * t594 + qd[5] * t595 + qd[6] * t596;
-        let t597: f64 = qd[2] * dm33_dq5;
-        let t598: f64 = dm36_dq5 + dm35_dq6;
-        let t599: f64 = dm37_dq5 + dm35_dq7;
-        let dtau3_dqd5: f64 = qd[0] * t586 + qd[1] * t590 + t597 + qd[3] * t594
-            + qd[4] * 2.0 * dm35_dq5 + qd[5] * t598 + qd[6] * t599;
-        let t600: f64 = qd[2] * dm33_dq6;
-        let t601: f64 = dm37_dq6 + dm36_dq7;
-        let dtau3_dqd6: f64 = qd[0] * t587 + qd[1] * t591 + t600 + qd[3] * t595
-            + qd[4] * t598 + qd[5] * 2.0 * dm36_dq6 + qd[6] * t601;
-        let t602: f64 = qd[2] * dm33_dq7;
-        let dtau3_dqd7: f64 = qd[0] * t588 + qd[1] * t592 + t602 + qd[3] * t596
-            + qd[4] * t599 + qd[5] * t601 + qd[6] * 2.0 * dm37_dq7;
-        let t603: f64 = dm14_dq2 - dm12_dq4;
-        let t604: f64 = dm14_dq3 - dm13_dq4;
-        let t605: f64 = dm14_dq5 - dm15_dq4;
-        let t606: f64 = dm14_dq6 - dm16_dq4;
-        let t607: f64 = dm14_dq7 - dm17_dq4;
-        let dtau4_dqd1: f64 = qd[1] * t603 - t554 + qd[2] * t604 + qd[4] * t605
-            + qd[5] * t606 + qd[6] * t607;
-        let t608: f64 = n4at2x - dm23_dq4;
-        let t609: f64 = dm24_dq5 - dm25_dq4;
-        let t610: f64 = dm24_dq6 - dm26_dq4;
-        let t611: f64 = dm24_dq7 - dm27_dq4;
-        let dtau4_dqd2: f64 = qd[0] * t603 - t574 + qd[2] * t608 + qd[4] * t609
-            + qd[5] * t610 + qd[6] * t611;
-        let t612: f64 = dm34_dq5 - dm35_dq4;
-        let t613: f64 = dm34_dq6 - dm36_dq4;
-        let t614: f64 = dm34_dq7 - dm37_dq4;
-        let dtau4_dqd3: f64 = qd[0] * t604 + qd[1] * t608 - t593 + qd[4] * t612
-            + qd[5] * t613 + qd[6] * t614;
-        let dtau4_dqd4: f64 = qd[4] * dm44_dq5 + qd[5] * dm44_dq6 + qd[6] * dm44_dq7;
-        let t615: f64 = qd[3] * dm44_dq5;
-        let t616: f64 = ddn6at4x_dq5_dq5 + dm45_dq6;
-        let t617: f64 = ddn7at4x_dq5_dq5 + dm45_dq7;
-        let dtau4_dqd5: f64 = qd[0] * t605 + qd[1] * t609 + qd[2] * t612 + t615
-            + qd[4] * 2.0 * dm45_dq5 + qd[5] * t616 + qd[6] * t617;
-        let t618: f64 = qd[3] * dm44_dq6;
-        let t619: f64 = dm47_dq6 + dm46_dq7;
-        let dtau4_dqd6: f64 = qd[0] * t606 + qd[1] * t610 + qd[2] * t613 + t618
-            + qd[4] * t616 + qd[5] * 2.0 * dm46_dq6 + qd[6] * t619;
-        let t620: f64 = qd[3] * dm44_dq7;
-        let dtau4_dqd7: f64 = qd[0] * t607 + qd[1] * t611 + qd[2] * t614 + t620
-            + qd[4] * t617 + qd[5] * t619 + qd[6] * 2.0 * dm47_dq7;
-        let t621: f64 = dm15_dq2 - dm12_dq5;
-        let t622: f64 = dm15_dq3 - dm13_dq5;
-        let t623: f64 = dm15_dq4 - dm14_dq5;
-        let t624: f64 = dm15_dq6 - dm16_dq5;
-        let t625: f64 = dm15_dq7 - dm17_dq5;
-        let dtau5_dqd1: f64 = qd[1] * t621 - t558 + qd[2] * t622 + qd[3] * t623
-            + qd[5] * t624 + qd[6] * t625;
-        let t626: f64 = n5at2x - dm23_dq5;
-        let t627: f64 = dm25_dq4 - dm24_dq5;
-        let t628: f64 = dm25_dq6 - dm26_dq5;
-        let t629: f64 = dm25_dq7 - dm27_dq5;
-        let dtau5_dqd2: f64 = qd[0] * t621 - t578 + qd[2] * t626 + qd[3] * t627
-            + qd[5] * t628 + qd[6] * t629;
-        let t630: f64 = dm35_dq4 - dm34_dq5;
-        let t631: f64 = dm35_dq6 - dm36_dq5;
-        let t632: f64 = dm35_dq7 - dm37_dq5;
-        let dtau5_dqd3: f64 = qd[0] * t622 + qd[1] * t626 - t597 + qd[3] * t630
-            + qd[5] * t631 + qd[6] * t632;
-        let t633: f64 = dm45_dq6 - ddn6at4x_dq5_dq5;
-        let t634: f64 = dm45_dq7 - ddn7at4x_dq5_dq5;
-        let dtau5_dqd4: f64 = qd[0] * t623 + qd[1] * t627 + qd[2] * t630 - t615
-            + qd[5] * t633 + qd[6] * t634;
-        let dtau5_dqd5: f64 = qd[5] * dir6_33_dq6 + qd[6] * dir6_33_dq7;
-        let t635: f64 = qd[4] * dir6_33_dq6;
-        let t636: f64 = dm57_dq6 + dm56_dq7;
-        let dtau5_dqd6: f64 = qd[0] * t624 + qd[1] * t628 + qd[2] * t631 + qd[3] * t633
-            + t635 + qd[5] * 2.0 * n6at5x + qd[6] * t636;
-        let t637: f64 = qd[4] * dir6_33_dq7;
-        let dtau5_dqd7: f64 = qd[0] * t625 + qd[1] * t629 + qd[2] * t632 + qd[3] * t634
-            + t637 + qd[5] * t636 + qd[6] * 2.0 * dm57_dq7;
-        let t638: f64 = dm16_dq2 - dm12_dq6;
-        let t639: f64 = dm16_dq3 - dm13_dq6;
-        let t640: f64 = dm16_dq4 - dm14_dq6;
-        let t641: f64 = dm16_dq5 - dm15_dq6;
-        let t642: f64 = dm16_dq7 - dm17_dq6;
-        let dtau6_dqd1: f64 = qd[1] * t638 - t561 + qd[2] * t639 + qd[3] * t640
-            + qd[4] * t641 + qd[6] * t642;
-        let t643: f64 = n6at2x - dm23_dq6;
-        let t644: f64 = dm26_dq4 - dm24_dq6;
-        let t645: f64 = dm26_dq5 - dm25_dq6;
-        let t646: f64 = dm26_dq7 - dm27_dq6;
-        let dtau6_dqd2: f64 = qd[0] * t638 - t581 + qd[2] * t643 + qd[3] * t644
-            + qd[4] * t645 + qd[6] * t646;
-        let t647: f64 = dm36_dq4 - dm34_dq6;
-        let t648: f64 = dm36_dq5 - dm35_dq6;
-        let t649: f64 = dm36_dq7 - dm37_dq6;
-        let dtau6_dqd3: f64 = qd[0] * t639 + qd[1] * t643 - t600 + qd[3] * t647
-            + qd[4] * t648 + qd[6] * t649;
-        let t650: f64 = ddn6at4x_dq5_dq5 - dm45_dq6;
-        let t651: f64 = dm46_dq7 - dm47_dq6;
-        let dtau6_dqd4: f64 = qd[0] * t640 + qd[1] * t644 + qd[2] * t647 - t618
-            + qd[4] * t650 + qd[6] * t651;
-        let t652: f64 = dm56_dq7 - dm57_dq6;
-        let dtau6_dqd5: f64 = qd[0] * t641 + qd[1] * t645 + qd[2] * t648 + qd[3] * t650
-            - t635 + qd[6] * t652;
-        let dtau6_dqd6: f64 = qd[6] * dm66_dq7;
-        let t653: f64 = qd[5] * dm66_dq7;
-        let dtau6_dqd7: f64 = qd[0] * t642 + qd[1] * t646 + qd[2] * t649 + qd[3] * t651
-            + qd[4] * t652 + t653 + qd[6] * 2.0 * n7at6x;
-        let t654: f64 = dm17_dq2 - dm12_dq7;
-        let t655: f64 = dm17_dq3 - dm13_dq7;
-        let t656: f64 = dm17_dq4 - dm14_dq7;
-        let t657: f64 = dm17_dq5 - dm15_dq7;
-        let t658: f64 = dm17_dq6 - dm16_dq7;
-        let dtau7_dqd1: f64 = qd[1] * t654 - t563 + qd[2] * t655 + qd[3] * t656
-            + qd[4] * t657 + qd[5] * t658;
-        let t659: f64 = n7at2x - dm23_dq7;
-        let t660: f64 = dm27_dq4 - dm24_dq7;
-        let t661: f64 = dm27_dq5 - dm25_dq7;
-        let t662: f64 = dm27_dq6 - dm26_dq7;
-        let dtau7_dqd2: f64 = qd[0] * t654 - t583 + qd[2] * t659 + qd[3] * t660
-            + qd[4] * t661 + qd[5] * t662;
-        let t663: f64 = dm37_dq4 - dm34_dq7;
-        let t664: f64 = dm37_dq5 - dm35_dq7;
-        let t665: f64 = dm37_dq6 - dm36_dq7;
-        let dtau7_dqd3: f64 = qd[0] * t655 + qd[1] * t659 - t602 + qd[3] * t663
-            + qd[4] * t664 + qd[5] * t665;
-        let t666: f64 = ddn7at4x_dq5_dq5 - dm45_dq7;
-        let t667: f64 = dm47_dq6 - dm46_dq7;
-        let dtau7_dqd4: f64 = qd[0] * t656 + qd[1] * t660 + qd[2] * t663 - t620
-            + qd[4] * t666 + qd[5] * t667;
-        let t668: f64 = dm57_dq6 - dm56_dq7;
-        let dtau7_dqd5: f64 = qd[0] * t657 + qd[1] * t661 + qd[2] * t664 + qd[3] * t666
-            - t637 + qd[5] * t668;
-        let dtau7_dqd6: f64 = qd[0] * t658 + qd[1] * t662 + qd[2] * t665 + qd[3] * t667
-            + qd[4] * t668 - t653;
-        let t669: f64 = s2 * qdd1;
-        let t670: f64 = -ddw2y_dq2 - t669;
-        let t671: f64 = dw2y - c2 * qdd1;
-        let t672: f64 = c3 * t670;
-        let t673: f64 = s3 * qdd2;
-        let t674: f64 = c3 * qdd2 - s3 * t670;
-        let t675: f64 = t195 + t672 + t673;
-        let t676: f64 = t196 + t674;
-        let t677: f64 = qdd3 - t671;
-        let t678: f64 = t202 + t676;
-        let t679: f64 = t201 + t677;
-        let t680: f64 = t203 - t675;
-        let t681: f64 = t202 - t676;
-        let t682: f64 = t205 - da3y_dq3 + 0.316 * t678;
-        let t683: f64 = a3z + t207 + 0.0825 * t681;
-        let t684: f64 = -(a3y + 0.0825 * t679 + 0.316 * t680);
-        let t685: f64 = c4 * t675;
-        let t686: f64 = s4 * t677;
-        let t687: f64 = c4 * t677 - s4 * t675;
-        let t688: f64 = c4 * t682;
-        let t689: f64 = s4 * t683;
-        let t690: f64 = t688 + t689;
-        let t691: f64 = c4 * t683 - s4 * t682;
-        let t692: f64 = t211 + t685 + t686;
-        let t693: f64 = t212 + t687;
-        let t694: f64 = qdd4 - t676;
-        let t695: f64 = t217 + t694;
-        let t696: f64 = t218 - t693;
-        let t697: f64 = t220 + t690;
-        let t698: f64 = t691 - 0.0825 * t695;
-        let t699: f64 = t684 - 0.0825 * t696;
-        let t700: f64 = c5 * t692;
-        let t701: f64 = s5 * t694;
-        let t702: f64 = -s5 * t692 - c5 * t694;
-        let t703: f64 = c5 * t697;
-        let t704: f64 = s5 * t699;
-        let t705: f64 = t703 - t704;
-        let t706: f64 = -s5 * t697 - c5 * t699;
-        let t707: f64 = t225 + t700 - t701;
-        let t708: f64 = t226 + t702;
-        let dw5z: f64 = qdd5 + t693;
-        let t709: f64 = t231 + t708;
-        let t710: f64 = t232 - t707;
-        let t711: f64 = t705 + 0.384 * t709;
-        let t712: f64 = t235 + t698;
-        let t713: f64 = -(t706 + 0.384 * t710);
-        let t714: f64 = c6 * t707;
-        let t715: f64 = s6 * dw5z;
-        let t716: f64 = c6 * dw5z - s6 * t707;
-        let t717: f64 = c6 * t711;
-        let t718: f64 = s6 * t712;
-        let t719: f64 = t717 + t718;
-        let t720: f64 = c6 * t712 - s6 * t711;
-        let t721: f64 = t239 + t714 + t715;
-        let t722: f64 = t240 + t716;
-        let t723: f64 = qdd6 - t708;
-        let t724: f64 = t245 + t723;
-        let t725: f64 = t246 - t722;
-        let t726: f64 = t248 + t719;
-        let t727: f64 = t713 + 0.088 * t725;
-        let t728: f64 = c7 * t721;
-        let t729: f64 = s7 * t723;
-        let t730: f64 = c7 * t723 - s7 * t721;
-        let t731: f64 = c7 * t726;
-        let t732: f64 = s7 * t727;
-        let t733: f64 = c7 * t727 - s7 * t726;
-        let t734: f64 = t253 + t728 + t729;
-        let t735: f64 = t254 + t730;
-        let t736: f64 = qdd7 - t722;
-        let t737: f64 = t261 + t731 + t732 - 0.004_252 * (t258 - t736)
-            + 0.061_597 * (t259 + t735);
-        let t738: f64 = t262 + t733 + 0.010_517 * (t258 + t736)
-            + 0.061_597 * (t260 - t734);
-        let t739: f64 = t263 - (t720 + 0.088 * t724) + 0.010_517 * (t259 - t735)
-            - 0.004_252 * (t260 + t734);
-        let t740: f64 = 0.735_522 * t737;
-        let t741: f64 = 0.735_522 * t738;
-        let t742: f64 = t266 + 0.012_516 * t734 - 0.000_428 * t735 - 0.001_196 * t736
-            - 0.003_127_439_543_999_999_6 * t739 - 0.045_305_948_634 * t738;
-        let t743: f64 = t267 + 0.010_027 * t735 - 0.000_428 * t734 - 0.000_741 * t736
-            + 0.045_305_948_634 * t737 - 0.007_735_484_874 * t739;
-        let n7z: f64 = t268 + 0.004_815 * t736 - 0.001_196 * t734 - 0.000_741 * t735
-            + 0.007_735_484_874 * t738 + 0.003_127_439_543_999_999_6 * t737;
-        let t744: f64 = c7 * t740;
-        let t745: f64 = -s7 * t741;
-        let t746: f64 = s7 * t740;
-        let t747: f64 = c7 * t741;
-        let t748: f64 = t746 + t747;
-        let t749: f64 = c7 * t742;
-        let t750: f64 = -s7 * t743;
-        let t751: f64 = s7 * t742;
-        let t752: f64 = c7 * t743;
-        let t753: f64 = t270 + t719 - 0.014_117 * (t245 - t723)
-            - 0.010_517 * (t246 + t722);
-        let t754: f64 = t271 + t720 + 0.060_149 * t724 - 0.010_517 * (t247 - t721);
-        let t755: f64 = t272 + t713 + 0.060_149 * t725 - 0.014_117 * (t247 + t721);
-        let t756: f64 = t744 + t745 + 1.666_555 * t753;
-        let t757: f64 = 1.666_555 * t754 - 0.735_522 * t739;
-        let t758: f64 = t748 + 1.666_555 * t755;
-        let t759: f64 = t749 + t750 + t275 + 0.001_964 * t721 + 0.000_109 * t722
-            - 0.001_158 * t723 + 0.017_527_158_935_000_002 * t754
-            - 0.023_526_756_935 * t755;
-        let t760: f64 = -n7z - 0.088 * t748 + t276 + 0.000_109 * t721 + 0.004_354 * t722
-            + 0.000_341 * t723 - 0.017_527_158_935_000_002 * t753
-            - 0.100_241_616_695_000_01 * t755;
-        let n6z: f64 = t751 + t752 - 0.064_725_936 * t739 + t277 + 0.000_341 * t722
-            - 0.001_158 * t721 + 0.005_433 * t723 + 0.100_241_616_695_000_01 * t754
-            + 0.023_526_756_935 * t753;
-        let t761: f64 = c6 * t756;
-        let t762: f64 = -s6 * t757;
-        let t763: f64 = t761 + t762;
-        let t764: f64 = s6 * t756;
-        let t765: f64 = c6 * t757;
-        let t766: f64 = c6 * t759;
-        let t767: f64 = -s6 * t760;
-        let t768: f64 = s6 * t759;
-        let t769: f64 = c6 * t760;
-        let t770: f64 = t279 + t705 + 0.041_065 * (t230 - dw5z) + 0.345_563 * t709;
-        let t771: f64 = t280 + t706 - 0.011_953 * (t230 + dw5z) + 0.345_563 * t710;
-        let t772: f64 = t281 + t698 - 0.011_953 * (t231 - t708)
-            + 0.041_065 * (t232 + t707);
-        let t773: f64 = t763 + 1.225_946 * t770;
-        let t774: f64 = 1.225_946 * t771 - t758;
-        let t775: f64 = t764 + t765 + 1.225_946 * t772;
-        let t776: f64 = t766 + t767 + 0.384 * t758 + t284 + 0.035_549 * t707
-            - 0.002_117 * t708 - 0.004_037 * dw5z + 0.050_343_472_49 * t772
-            - 0.423_641_577_598_000_03 * t771;
-        let t777: f64 = 0.384 * t763 - n6z + t285 + 0.029_474 * t708 - 0.002_117 * t707
-            + 0.000_229 * dw5z + 0.423_641_577_598_000_03 * t770
-            + 0.014_653_732_538 * t772;
-        let n5z: f64 = t768 + t769 + t286 + 0.000_229 * t708 - 0.004_037 * t707
-            + 0.008_627 * dw5z - 0.014_653_732_538 * t771 - 0.050_343_472_49 * t770;
-        let t778: f64 = c5 * t773;
-        let t779: f64 = -s5 * t774;
-        let t780: f64 = s5 * t773;
-        let t781: f64 = c5 * t774;
-        let t782: f64 = t780 + t781;
-        let t783: f64 = c5 * t776;
-        let t784: f64 = -s5 * t777;
-        let t785: f64 = s5 * t776;
-        let t786: f64 = c5 * t777;
-        let t787: f64 = t288 + t690 + 0.104_419 * (t217 - t694)
-            + 0.027_454 * (t218 + t693);
-        let t788: f64 = t289 + t691 - 0.05317 * t695 + 0.027_454 * (t219 - t692);
-        let t789: f64 = t290 + t684 - 0.05317 * t696 + 0.104_419 * (t219 + t692);
-        let t790: f64 = t778 + t779 + 3.587_895 * t787;
-        let t791: f64 = t775 + 3.587_895 * t788;
-        let t792: f64 = 3.587_895 * t789 - t782;
-        let t793: f64 = t783 + t784 + t293 + 0.025_853 * t692 + 0.007_796 * t693
-            - 0.001_332 * t694 + 0.374_644_408_005 * t789 - 0.098_502_069_33 * t788;
-        let t794: f64 = n5z - 0.0825 * t782 + t294 + 0.007_796 * t692 + 0.019_552 * t693
-            + 0.008_641 * t694 + 0.098_502_069_33 * t787 + 0.190_768_377_15 * t789;
-        let n4z: f64 = -(t785 + t786) - 0.0825 * t775 + t295 + 0.008_641 * t693
-            - 0.001_332 * t692 + 0.028_323 * t694 - 0.190_768_377_15 * t788
-            - 0.374_644_408_005 * t787;
-        let t795: f64 = c4 * t790;
-        let t796: f64 = -s4 * t791;
-        let t797: f64 = s4 * t790;
-        let t798: f64 = c4 * t791;
-        let t799: f64 = c4 * t793;
-        let t800: f64 = -s4 * t794;
-        let t801: f64 = s4 * t793;
-        let t802: f64 = c4 * t794;
-        let t803: f64 = t296 - da3y_dq3 + 0.039_252 * (t201 - t677) + 0.249_498 * t678;
-        let t804: f64 = a3y + t297 + 0.027_518 * t679 + 0.249_498 * t680;
-        let t805: f64 = a3z + t298 + 0.027_518 * t681 + 0.039_252 * (t203 + t675);
-        let t806: f64 = t799 + t800 + 0.316 * t792 + t301 + 0.037_242 * t675
-            - 0.004_761 * t676 - 0.011_396 * t677 + 0.126_729_164_208 * t805
-            - 0.805_530_240_792 * t804;
-        let t807: f64 = 0.316 * (t795 + t796) - 0.0825 * (t797 + t798) - n4z + t302
-            + 0.036_155 * t676 - 0.004_761 * t675 - 0.012_805 * t677
-            + 0.805_530_240_792 * t803 - 0.088_844_724_872 * t805;
-        let n3z: f64 = t801 + t802 - 0.0825 * t792 + t303 + 0.01083 * t677
-            - 0.011_396 * t675 - 0.012_805 * t676 + 0.088_844_724_872 * t804
-            - 0.126_729_164_208 * t803;
-        let t808: f64 = c3 * t806;
-        let t809: f64 = -s3 * t807;
-        let u2_13: f64 = t671 - dw2y;
-        let u2_21: f64 = u2_12 + qdd2;
-        let u2_23: f64 = -ddw2y_dq2 - t670;
-        let t810: f64 = t309 - 0.003_141 * (-dw2y - t671) - 0.02872 * (t670 - ddw2y_dq2);
-        let t811: f64 = -0.003_925 * t671;
-        let t812: f64 = ddw2y_dq2 + t669;
-        let t813: f64 = qd[2] * dw3y_dq2 + c3 * t671;
-        let t814: f64 = qd[2] * t316 - s3 * t671;
-        let t815: f64 = t322 + t814;
-        let t816: f64 = t321 - t812;
-        let t817: f64 = t323 - t813;
-        let t818: f64 = t322 - t814;
-        let t819: f64 = da3x_dq2 + 0.316 * t815 - 0.0825 * t320;
-        let t820: f64 = 0.0825 * t818 - da2y_dq2 - 0.316 * t324;
-        let t821: f64 = -(da3y_dq2 + 0.0825 * t816 + 0.316 * t817);
-        let t822: f64 = c4 * t819 + s4 * t820;
-        let t823: f64 = c4 * t820 - s4 * t819;
-        let t824: f64 = qd[3] * dw4y_dq2 + c4 * t813 - s4 * t812;
-        let ddw5z_dq2: f64 = -s4 * t813 - c4 * t812 - qd[3] * dw4x_dq2;
-        let t825: f64 = t329 - t814;
-        let t826: f64 = t330 - ddw5z_dq2;
-        let t827: f64 = 0.0825 * t328 + t822;
-        let t828: f64 = t823 - 0.0825 * t825;
-        let t829: f64 = t821 - 0.0825 * t826;
-        let t830: f64 = c5 * t827 - s5 * t829;
-        let t831: f64 = -s5 * t827 - c5 * t829;
-        let t832: f64 = qd[4] * dw5y_dq2 + c5 * t824 + s5 * t814;
-        let t833: f64 = c5 * t814 - s5 * t824 - qd[4] * dw5x_dq2;
-        let t834: f64 = t336 + t833;
-        let t835: f64 = t337 - t832;
-        let t836: f64 = t830 + 0.384 * t834;
-        let t837: f64 = t828 - 0.384 * t338;
-        let t838: f64 = -(t831 + 0.384 * t835);
-        let t839: f64 = c6 * t836 + s6 * t837;
-        let t840: f64 = c6 * t837 - s6 * t836;
-        let t841: f64 = qd[5] * dw6y_dq2 + c6 * t832 + s6 * ddw5z_dq2;
-        let t842: f64 = c6 * ddw5z_dq2 - s6 * t832 - qd[5] * dw6x_dq2;
-        let t843: f64 = t343 - t833;
-        let t844: f64 = t344 - t842;
-        let t845: f64 = t839 - 0.088 * t342;
-        let t846: f64 = t838 + 0.088 * t844;
-        let t847: f64 = qd[6] * dw7y_dq2 + c7 * t841 - s7 * t833;
-        let t848: f64 = -s7 * t841 - c7 * t833 - qd[6] * dw7x_dq2;
-        let t849: f64 = c7 * t845 + s7 * t846 - 0.010_517 * (t347 + t348)
-            - 0.004_252 * (t349 + t842) + 0.061_597 * (t350 + t848);
-        let t850: f64 = 0.004_252 * (t346 + t348) + c7 * t846 - s7 * t845
-            + 0.010_517 * (t349 - t842) + 0.061_597 * (t351 - t847);
-        let t851: f64 = 0.010_517 * (t350 - t848) - 0.061_597 * (t346 + t347)
-            - (t840 + 0.088 * t843) - 0.004_252 * (t351 + t847);
-        let t852: f64 = 0.735_522 * t849;
-        let t853: f64 = 0.735_522 * t850;
-        let t854: f64 = iw7z * dw7y_dq2 + w7y * diw7z_dq2
-            - (w7z * diw7y_dq2 - iw7y * dw6y_dq2) + 0.012_516 * t847 - 0.000_428 * t848
-            + 0.001_196 * t842 - 0.003_127_439_543_999_999_6 * t851
-            - 0.045_305_948_634 * t850;
-        let t855: f64 = w7z * diw7x_dq2 - iw7x * dw6y_dq2
-            - (iw7z * dw7x_dq2 + w7x * diw7z_dq2) + 0.010_027 * t848 - 0.000_428 * t847
-            + 0.000_741 * t842 + 0.045_305_948_634 * t849 - 0.007_735_484_874 * t851;
-        let dtau7_dq2: f64 = iw7y * dw7x_dq2 + w7x * diw7y_dq2
-            - (iw7x * dw7y_dq2 + w7y * diw7x_dq2) - 0.001_196 * t847 - 0.000_741 * t848
-            - 0.004_815 * t842 + 0.007_735_484_874 * t850
-            + 0.003_127_439_543_999_999_6 * t849;
-        let t856: f64 = s7 * t852 + c7 * t853;
-        let t857: f64 = t839 - 0.060_149 * t342 - 0.014_117 * (t343 + t833)
-            - 0.010_517 * (t344 + t842);
-        let t858: f64 = 0.014_117 * (t339 + t341) + t840 + 0.060_149 * t843
-            - 0.010_517 * (t345 - t841);
-        let t859: f64 = 0.010_517 * (t339 + t340) + t838 + 0.060_149 * t844
-            - 0.014_117 * (t345 + t841);
-        let t860: f64 = c7 * t852 - s7 * t853 + 1.666_555 * t857;
-        let t861: f64 = 1.666_555 * t858 - 0.735_522 * t851;
-        let t862: f64 = t856 + 1.666_555 * t859;
-        let t863: f64 = c7 * t854 - s7 * t855 + iw6z * dw6y_dq2 + w6y * diw6z_dq2
-            - (w6z * diw6y_dq2 - iw6y * dw5y_dq2) + 0.001_964 * t841 + 0.000_109 * t842
-            + 0.001_158 * t833 + 0.017_527_158_935_000_002 * t858
-            - 0.023_526_756_935 * t859;
-        let t864: f64 = -dtau7_dq2 - 0.088 * t856 + w6z * diw6x_dq2 - iw6x * dw5y_dq2
-            - (iw6z * dw6x_dq2 + w6x * diw6z_dq2) + 0.000_109 * t841 + 0.004_354 * t842
-            - 0.000_341 * t833 - 0.017_527_158_935_000_002 * t857
-            - 0.100_241_616_695_000_01 * t859;
-        let dtau6_dq2: f64 = s7 * t854 + c7 * t855 - 0.064_725_936 * t851
-            + iw6y * dw6x_dq2 + w6x * diw6y_dq2 - (iw6x * dw6y_dq2 + w6y * diw6x_dq2)
-            + 0.000_341 * t842 - 0.001_158 * t841 - 0.005_433 * t833
-            + 0.100_241_616_695_000_01 * t858 + 0.023_526_756_935 * t857;
-        let t865: f64 = c6 * t860 - s6 * t861;
-        let t866: f64 = 0.011_953 * (t333 + t334) + t830 + 0.041_065 * (t335 - ddw5z_dq2)
-            + 0.345_563 * t834;
-        let t867: f64 = t831 - 0.041_065 * (t332 + t334) - 0.011_953 * (t335 + ddw5z_dq2)
-            + 0.345_563 * t835;
-        let t868: f64 = t828 - 0.345_563 * t338 - 0.011_953 * (t336 - t833)
-            + 0.041_065 * (t337 + t832);
-        let t869: f64 = t865 + 1.225_946 * t866;
-        let t870: f64 = 1.225_946 * t867 - t862;
-        let t871: f64 = s6 * t860 + c6 * t861 + 1.225_946 * t868;
-        let t872: f64 = c6 * t863 - s6 * t864 + 0.384 * t862 + iw5z * dw5y_dq2
-            + w5y * diw5z_dq2 - (iw5y * dw4y_dq2 + w5z * diw5y_dq2) + 0.035_549 * t832
-            - 0.002_117 * t833 - 0.004_037 * ddw5z_dq2 + 0.050_343_472_49 * t868
-            - 0.423_641_577_598_000_03 * t867;
-        let t873: f64 = 0.384 * t865 - dtau6_dq2 + iw5x * dw4y_dq2 + w5z * diw5x_dq2
-            - (iw5z * dw5x_dq2 + w5x * diw5z_dq2) + 0.029_474 * t833 - 0.002_117 * t832
-            + 0.000_229 * ddw5z_dq2 + 0.423_641_577_598_000_03 * t866
-            + 0.014_653_732_538 * t868;
-        let dtau5_dq2: f64 = s6 * t863 + c6 * t864 + iw5y * dw5x_dq2 + w5x * diw5y_dq2
-            - (iw5x * dw5y_dq2 + w5y * diw5x_dq2) + 0.000_229 * t833 - 0.004_037 * t832
-            + 0.008_627 * ddw5z_dq2 - 0.014_653_732_538 * t867 - 0.050_343_472_49 * t866;
-        let t874: f64 = s5 * t869 + c5 * t870;
-        let t875: f64 = 0.05317 * t328 + t822 + 0.104_419 * (t329 + t814)
-            + 0.027_454 * (t330 + ddw5z_dq2);
-        let t876: f64 = t823 - 0.104_419 * (t325 + t327) - 0.05317 * t825
-            + 0.027_454 * (t331 - t824);
-        let t877: f64 = t821 - 0.027_454 * (t325 + t326) - 0.05317 * t826
-            + 0.104_419 * (t331 + t824);
-        let t878: f64 = c5 * t869 - s5 * t870 + 3.587_895 * t875;
-        let t879: f64 = t871 + 3.587_895 * t876;
-        let t880: f64 = 3.587_895 * t877 - t874;
-        let t881: f64 = c5 * t872 - s5 * t873 + iw4z * dw4y_dq2 + w4y * diw4z_dq2
-            - (w4z * diw4y_dq2 - iw4y * dw3y_dq2) + 0.025_853 * t824
-            + 0.007_796 * ddw5z_dq2 + 0.001_332 * t814 + 0.374_644_408_005 * t877
-            - 0.098_502_069_33 * t876;
-        let t882: f64 = dtau5_dq2 - 0.0825 * t874 + w4z * diw4x_dq2 - iw4x * dw3y_dq2
-            - (iw4z * dw4x_dq2 + w4x * diw4z_dq2) + 0.007_796 * t824
-            + 0.019_552 * ddw5z_dq2 - 0.008_641 * t814 + 0.098_502_069_33 * t875
-            + 0.190_768_377_15 * t877;
-        let dtau4_dq2: f64 = -(s5 * t872 + c5 * t873) - 0.0825 * t871 + iw4y * dw4x_dq2
-            + w4x * diw4y_dq2 - (iw4x * dw4y_dq2 + w4y * diw4x_dq2)
-            + 0.008_641 * ddw5z_dq2 - 0.001_332 * t824 - 0.028_323 * t814
-            - 0.190_768_377_15 * t876 - 0.374_644_408_005 * t875;
-        let t883: f64 = da3x_dq2 + 0.039_252 * (t321 + t812) - 0.027_518 * t320
-            + 0.249_498 * t815;
-        let t884: f64 = da3y_dq2 - 0.039_252 * (t317 + t319) + 0.027_518 * t816
-            + 0.249_498 * t817;
-        let t885: f64 = 0.027_518 * t818 - da2y_dq2 - 0.249_498 * t324
-            + 0.039_252 * (t323 + t813);
-        let t886: f64 = c4 * t881 - s4 * t882 + 0.316 * t880 + iw3z * dw3y_dq2
-            + w3y * diw3z_dq2 - (w3z * diw3y_dq2 - t191 * iw3y) + 0.037_242 * t813
-            - 0.004_761 * t814 + 0.011_396 * t812 + 0.126_729_164_208 * t885
-            - 0.805_530_240_792 * t884;
-        let t887: f64 = 0.316 * (c4 * t878 - s4 * t879)
-            - 0.0825 * (s4 * t878 + c4 * t879) - dtau4_dq2 + w3z * diw3x_dq2
-            - t191 * iw3x - (w3x * diw3z_dq2 - iw3z * t316) + 0.036_155 * t814
-            - 0.004_761 * t813 + 0.012_805 * t812 + 0.805_530_240_792 * t883
-            - 0.088_844_724_872 * t885;
-        let dtau3_dq2: f64 = s4 * t881 + c4 * t882 - 0.0825 * t880 + w3x * diw3y_dq2
-            - iw3y * t316 - (iw3x * dw3y_dq2 + w3y * diw3x_dq2) - 0.011_396 * t813
-            - 0.012_805 * t814 - 0.01083 * t812 + 0.088_844_724_872 * t884
-            - 0.126_729_164_208 * t883;
-        let du2_13_dq2: f64 = t812 - ddw2y_dq2;
-        let du2_23_dq2: f64 = dw2y - t671;
-        let t888: f64 = 0.003_495 * du2_13_dq2 - a3z - 0.006_282 * u2_12
-            - 0.02872 * du2_12_dq2;
-        let t889: f64 = da2y_dq2 + 0.05744 * u2_12 - 0.003_141 * du2_12_dq2
-            + 0.003_495 * du2_23_dq2;
-        let t890: f64 = -0.003_141 * (-ddw2y_dq2 - t812) - 0.02872 * (dw2y + t671);
-        let dtau2_dq2: f64 = s3 * t886 + c3 * t887 + t192 * diw2x_dq2 - t191 * iw2x
-            - (t192 * iw2y + t191 * diw2y_dq2) + 0.010_254 * t671 + 0.000_704 * t812
-            + 0.018_579_714_719_999_998 * t888 - 0.002_031_994_566 * t889;
-        let t891: f64 = c2
-            * (t808 + t809 + t313 + 0.007_962 * t670 + t811 + 0.010_254 * qdd2
-                - 0.018_579_714_719_999_998 * t810
-                - 0.002_261_006_369_999_999_7
-                    * (t308 - a3z - 0.003_141 * u2_21 + 0.003_495 * u2_23))
-            + s2
-                * (c3 * t886 - s3 * t887 - (t192 * diw2z_dq2 - t314) - qd[1] * diw2y_dq2
-                    + 0.007_962 * t671 - 0.003_925 * t812
-                    - 0.018_579_714_719_999_998 * t890
-                    - 0.002_261_006_369_999_999_7 * t889)
-            + c2
-                * (qd[1] * diw2x_dq2 + t312 + t191 * diw2z_dq2 + t811 + 0.02811 * t812
-                    + 0.002_261_006_369_999_999_7 * t888 + 0.002_031_994_566 * t890
-                    - dtau3_dq2)
-            - s2
-                * (t315 + 0.02811 * t671 - 0.003_925 * t670 + 0.000_704 * qdd2
-                    + 0.002_261_006_369_999_999_7
-                        * (t307 - da2y_dq2 - 0.02872 * (u2_12 - qdd2)
-                            + 0.003_495 * u2_13) + 0.002_031_994_566 * t810 - n3z);
-        let t892: f64 = qd[2] * dw3y_dq3 + t674;
-        let t893: f64 = -t672 - t673 - t195;
-        let t894: f64 = t203 + t893;
-        let t895: f64 = t354 - t892;
-        let t896: f64 = t203 - t893;
-        let t897: f64 = a3y - 0.165 * t352 + 0.316 * t894;
-        let t898: f64 = 0.0825 * t896 - 0.316 * t355;
-        let t899: f64 = -(da3y_dq3 + 0.0825 * t353 + 0.316 * t895);
-        let t900: f64 = c4 * t897 + s4 * t898;
-        let t901: f64 = c4 * t898 - s4 * t897;
-        let t902: f64 = c4 * t892 - qd[3] * t356;
-        let ddw5z_dq3: f64 = -qd[3] * dw4x_dq3 - s4 * t892;
-        let t903: f64 = t361 - t893;
-        let t904: f64 = t362 - ddw5z_dq3;
-        let t905: f64 = 0.0825 * t360 + t900;
-        let t906: f64 = t901 - 0.0825 * t903;
-        let t907: f64 = t899 - 0.0825 * t904;
-        let t908: f64 = c5 * t905 - s5 * t907;
-        let t909: f64 = -s5 * t905 - c5 * t907;
-        let t910: f64 = qd[4] * dw5y_dq3 + c5 * t902 + s5 * t893;
-        let t911: f64 = c5 * t893 - s5 * t902 - qd[4] * dw5x_dq3;
-        let t912: f64 = t368 + t911;
-        let t913: f64 = t369 - t910;
-        let t914: f64 = t908 + 0.384 * t912;
-        let t915: f64 = t906 - 0.384 * t370;
-        let t916: f64 = -(t909 + 0.384 * t913);
-        let t917: f64 = c6 * t914 + s6 * t915;
-        let t918: f64 = c6 * t915 - s6 * t914;
-        let t919: f64 = qd[5] * dw6y_dq3 + c6 * t910 + s6 * ddw5z_dq3;
-        let t920: f64 = c6 * ddw5z_dq3 - s6 * t910 - qd[5] * dw6x_dq3;
-        let t921: f64 = t375 - t911;
-        let t922: f64 = t376 - t920;
-        let t923: f64 = t917 - 0.088 * t374;
-        let t924: f64 = t916 + 0.088 * t922;
-        let t925: f64 = qd[6] * dw7y_dq3 + c7 * t919 - s7 * t911;
-        let t926: f64 = -s7 * t919 - c7 * t911 - qd[6] * dw7x_dq3;
-        let t927: f64 = c7 * t923 + s7 * t924 - 0.010_517 * (t379 + t380)
-            - 0.004_252 * (t381 + t920) + 0.061_597 * (t382 + t926);
-        let t928: f64 = 0.004_252 * (t378 + t380) + c7 * t924 - s7 * t923
-            + 0.010_517 * (t381 - t920) + 0.061_597 * (t383 - t925);
-        let t929: f64 = 0.010_517 * (t382 - t926) - 0.061_597 * (t378 + t379)
-            - (t918 + 0.088 * t921) - 0.004_252 * (t383 + t925);
-        let t930: f64 = 0.735_522 * t927;
-        let t931: f64 = 0.735_522 * t928;
-        let t932: f64 = iw7z * dw7y_dq3 + w7y * diw7z_dq3
-            - (w7z * diw7y_dq3 - iw7y * dw6y_dq3) + 0.012_516 * t925 - 0.000_428 * t926
-            + 0.001_196 * t920 - 0.003_127_439_543_999_999_6 * t929
-            - 0.045_305_948_634 * t928;
-        let t933: f64 = w7z * diw7x_dq3 - iw7x * dw6y_dq3
-            - (iw7z * dw7x_dq3 + w7x * diw7z_dq3) + 0.010_027 * t926 - 0.000_428 * t925
-            + 0.000_741 * t920 + 0.045_305_948_634 * t927 - 0.007_735_484_874 * t929;
-        let dtau7_dq3: f64 = iw7y * dw7x_dq3 + w7x * diw7y_dq3
-            - (iw7x * dw7y_dq3 + w7y * diw7x_dq3) - 0.001_196 * t925 - 0.000_741 * t926
-            - 0.004_815 * t920 + 0.007_735_484_874 * t928
-            + 0.003_127_439_543_999_999_6 * t927;
-        let t934: f64 = s7 * t930 + c7 * t931;
-        let t935: f64 = t917 - 0.060_149 * t374 - 0.014_117 * (t375 + t911)
-            - 0.010_517 * (t376 + t920);
-        let t936: f64 = 0.014_117 * (t371 + t373) + t918 + 0.060_149 * t921
-            - 0.010_517 * (t377 - t919);
-        let t937: f64 = 0.010_517 * (t371 + t372) + t916 + 0.060_149 * t922
-            - 0.014_117 * (t377 + t919);
-        let t938: f64 = c7 * t930 - s7 * t931 + 1.666_555 * t935;
-        let t939: f64 = 1.666_555 * t936 - 0.735_522 * t929;
-        let t940: f64 = t934 + 1.666_555 * t937;
-        let t941: f64 = c7 * t932 - s7 * t933 + iw6z * dw6y_dq3 + w6y * diw6z_dq3
-            - (w6z * diw6y_dq3 - iw6y * dw5y_dq3) + 0.001_964 * t919 + 0.000_109 * t920
-            + 0.001_158 * t911 + 0.017_527_158_935_000_002 * t936
-            - 0.023_526_756_935 * t937;
-        let t942: f64 = -dtau7_dq3 - 0.088 * t934 + w6z * diw6x_dq3 - iw6x * dw5y_dq3
-            - (iw6z * dw6x_dq3 + w6x * diw6z_dq3) + 0.000_109 * t919 + 0.004_354 * t920
-            - 0.000_341 * t911 - 0.017_527_158_935_000_002 * t935
-            - 0.100_241_616_695_000_01 * t937;
-        let dtau6_dq3: f64 = s7 * t932 + c7 * t933 - 0.064_725_936 * t929
-            + iw6y * dw6x_dq3 + w6x * diw6y_dq3 - (iw6x * dw6y_dq3 + w6y * diw6x_dq3)
-            + 0.000_341 * t920 - 0.001_158 * t919 - 0.005_433 * t911
-            + 0.100_241_616_695_000_01 * t936 + 0.023_526_756_935 * t935;
-        let t943: f64 = c6 * t938 - s6 * t939;
-        let t944: f64 = 0.011_953 * (t365 + t366) + t908 + 0.041_065 * (t367 - ddw5z_dq3)
-            + 0.345_563 * t912;
-        let t945: f64 = t909 - 0.041_065 * (t364 + t366) - 0.011_953 * (t367 + ddw5z_dq3)
-            + 0.345_563 * t913;
-        let t946: f64 = t906 - 0.345_563 * t370 - 0.011_953 * (t368 - t911)
-            + 0.041_065 * (t369 + t910);
-        let t947: f64 = t943 + 1.225_946 * t944;
-        let t948: f64 = 1.225_946 * t945 - t940;
-        let t949: f64 = s6 * t938 + c6 * t939 + 1.225_946 * t946;
-        let t950: f64 = c6 * t941 - s6 * t942 + 0.384 * t940 + iw5z * dw5y_dq3
-            + w5y * diw5z_dq3 - (w5z * diw5y_dq3 - iw5y * t356) + 0.035_549 * t910
-            - 0.002_117 * t911 - 0.004_037 * ddw5z_dq3 + 0.050_343_472_49 * t946
-            - 0.423_641_577_598_000_03 * t945;
-        let t951: f64 = 0.384 * t943 - dtau6_dq3 + w5z * diw5x_dq3 - iw5x * t356
-            - (iw5z * dw5x_dq3 + w5x * diw5z_dq3) + 0.029_474 * t911 - 0.002_117 * t910
-            + 0.000_229 * ddw5z_dq3 + 0.423_641_577_598_000_03 * t944
-            + 0.014_653_732_538 * t946;
-        let dtau5_dq3: f64 = s6 * t941 + c6 * t942 + iw5y * dw5x_dq3 + w5x * diw5y_dq3
-            - (iw5x * dw5y_dq3 + w5y * diw5x_dq3) + 0.000_229 * t911 - 0.004_037 * t910
-            + 0.008_627 * ddw5z_dq3 - 0.014_653_732_538 * t945 - 0.050_343_472_49 * t944;
-        let t952: f64 = s5 * t947 + c5 * t948;
-        let t953: f64 = 0.05317 * t360 + t900 + 0.104_419 * (t361 + t893)
-            + 0.027_454 * (t362 + ddw5z_dq3);
-        let t954: f64 = t901 - 0.104_419 * (t357 + t359) - 0.05317 * t903
-            + 0.027_454 * (t363 - t902);
-        let t955: f64 = t899 - 0.027_454 * (t357 + t358) - 0.05317 * t904
-            + 0.104_419 * (t363 + t902);
-        let t956: f64 = c5 * t947 - s5 * t948 + 3.587_895 * t953;
-        let t957: f64 = t949 + 3.587_895 * t954;
-        let t958: f64 = 3.587_895 * t955 - t952;
-        let t959: f64 = c5 * t950 - s5 * t951 + w4y * diw4z_dq3 - iw4z * t356
-            - (w4z * diw4y_dq3 - iw4y * dw3y_dq3) + 0.025_853 * t902
-            + 0.007_796 * ddw5z_dq3 + 0.001_332 * t893 + 0.374_644_408_005 * t955
-            - 0.098_502_069_33 * t954;
-        let t960: f64 = dtau5_dq3 - 0.0825 * t952 + w4z * diw4x_dq3 - iw4x * dw3y_dq3
-            - (iw4z * dw4x_dq3 + w4x * diw4z_dq3) + 0.007_796 * t902
-            + 0.019_552 * ddw5z_dq3 - 0.008_641 * t893 + 0.098_502_069_33 * t953
-            + 0.190_768_377_15 * t955;
-        let dtau4_dq3: f64 = -(s5 * t950 + c5 * t951) - 0.0825 * t949 + iw4y * dw4x_dq3
-            + w4x * diw4y_dq3 - (w4y * diw4x_dq3 - iw4x * t356) + 0.008_641 * ddw5z_dq3
-            - 0.001_332 * t902 - 0.028_323 * t893 - 0.190_768_377_15 * t954
-            - 0.374_644_408_005 * t953;
-        let t961: f64 = a3y - 0.055_036 * t352 + 0.039_252 * t353 + 0.249_498 * t894;
-        let t962: f64 = da3y_dq3 - 0.078_504 * t201 + 0.027_518 * t353
-            + 0.249_498 * t895;
-        let t963: f64 = 0.027_518 * t896 - 0.249_498 * t355 + 0.039_252 * (t354 + t892);
-        let t964: f64 = c4 * t959 - s4 * t960 + 0.316 * t958 + iw3z * dw3y_dq3
-            + w3y * diw3z_dq3 - w3z * diw3y_dq3 + 0.037_242 * t892 - 0.004_761 * t893
-            + 0.126_729_164_208 * t963 - 0.805_530_240_792 * t962;
-        let t965: f64 = 0.316 * (c4 * t956 - s4 * t957)
-            - 0.0825 * (s4 * t956 + c4 * t957) - dtau4_dq3 + w3z * diw3x_dq3
-            - (t300 + w3x * diw3z_dq3) + 0.036_155 * t893 - 0.004_761 * t892
-            + 0.805_530_240_792 * t961 - 0.088_844_724_872 * t963;
-        let dtau3_dq3: f64 = s4 * t959 + c4 * t960 - 0.0825 * t958 + w3y * iw3y
-            + w3x * diw3y_dq3 - (iw3x * dw3y_dq3 + w3y * diw3x_dq3) - 0.011_396 * t892
-            - 0.012_805 * t893 + 0.088_844_724_872 * t962 - 0.126_729_164_208 * t961;
-        let dtau2_dq3: f64 = t808 + s3 * t964 + t809 + c3 * t965;
-        let t966: f64 = s2 * (c3 * t964 - s3 * t806 - (c3 * t807 + s3 * t965))
-            - c2 * dtau3_dq3;
-        let t967: f64 = -t688 - t689;
-        let t968: f64 = qd[3] * dw4y_dq4 + t687;
-        let ddw5z_dq4: f64 = -t685 - t686 - t211;
-        let t969: f64 = t219 - ddw5z_dq4;
-        let t970: f64 = 0.165 * t384 + t691;
-        let t971: f64 = t967 - 0.0825 * t385;
-        let t972: f64 = 0.0825 * t969;
-        let t973: f64 = c5 * t970 + s5 * t972;
-        let t974: f64 = c5 * t972 - s5 * t970;
-        let t975: f64 = c5 * t968 - qd[4] * dw6z_dq4;
-        let t976: f64 = -qd[4] * dw5x_dq4 - s5 * t968;
-        let t977: f64 = t391 + t976;
-        let t978: f64 = t392 - t975;
-        let t979: f64 = t973 + 0.384 * t977;
-        let t980: f64 = t971 - 0.384 * t393;
-        let t981: f64 = -(t974 + 0.384 * t978);
-        let t982: f64 = c6 * t979 + s6 * t980;
-        let t983: f64 = c6 * t980 - s6 * t979;
-        let t984: f64 = qd[5] * dw6y_dq4 + c6 * t975 + s6 * ddw5z_dq4;
-        let t985: f64 = c6 * ddw5z_dq4 - s6 * t975 - qd[5] * dw6x_dq4;
-        let t986: f64 = t398 - t976;
-        let t987: f64 = t399 - t985;
-        let t988: f64 = t982 - 0.088 * t397;
-        let t989: f64 = t981 + 0.088 * t987;
-        let t990: f64 = qd[6] * dw7y_dq4 + c7 * t984 - s7 * t976;
-        let t991: f64 = -s7 * t984 - c7 * t976 - qd[6] * dw7x_dq4;
-        let t992: f64 = c7 * t988 + s7 * t989 - 0.010_517 * (t402 + t403)
-            - 0.004_252 * (t404 + t985) + 0.061_597 * (t405 + t991);
-        let t993: f64 = 0.004_252 * (t401 + t403) + c7 * t989 - s7 * t988
-            + 0.010_517 * (t404 - t985) + 0.061_597 * (t406 - t990);
-        let t994: f64 = 0.010_517 * (t405 - t991) - 0.061_597 * (t401 + t402)
-            - (t983 + 0.088 * t986) - 0.004_252 * (t406 + t990);
-        let t995: f64 = 0.735_522 * t992;
-        let t996: f64 = 0.735_522 * t993;
-        let t997: f64 = iw7z * dw7y_dq4 + w7y * diw7z_dq4
-            - (w7z * diw7y_dq4 - iw7y * dw6y_dq4) + 0.012_516 * t990 - 0.000_428 * t991
-            + 0.001_196 * t985 - 0.003_127_439_543_999_999_6 * t994
-            - 0.045_305_948_634 * t993;
-        let t998: f64 = w7z * diw7x_dq4 - iw7x * dw6y_dq4
-            - (iw7z * dw7x_dq4 + w7x * diw7z_dq4) + 0.010_027 * t991 - 0.000_428 * t990
-            + 0.000_741 * t985 + 0.045_305_948_634 * t992 - 0.007_735_484_874 * t994;
-        let dtau7_dq4: f64 = iw7y * dw7x_dq4 + w7x * diw7y_dq4
-            - (iw7x * dw7y_dq4 + w7y * diw7x_dq4) - 0.001_196 * t990 - 0.000_741 * t991
-            - 0.004_815 * t985 + 0.007_735_484_874 * t993
-            + 0.003_127_439_543_999_999_6 * t992;
-        let t999: f64 = s7 * t995 + c7 * t996;
-        let t1000: f64 = t982 - 0.060_149 * t397 - 0.014_117 * (t398 + t976)
-            - 0.010_517 * (t399 + t985);
-        let t1001: f64 = 0.014_117 * (t394 + t396) + t983 + 0.060_149 * t986
-            - 0.010_517 * (t400 - t984);
-        let t1002: f64 = 0.010_517 * (t394 + t395) + t981 + 0.060_149 * t987
-            - 0.014_117 * (t400 + t984);
-        let t1003: f64 = c7 * t995 - s7 * t996 + 1.666_555 * t1000;
-        let t1004: f64 = 1.666_555 * t1001 - 0.735_522 * t994;
-        let t1005: f64 = t999 + 1.666_555 * t1002;
-        let t1006: f64 = c7 * t997 - s7 * t998 + iw6z * dw6y_dq4 + w6y * diw6z_dq4
-            - (iw6y * dw6z_dq4 + w6z * diw6y_dq4) + 0.001_964 * t984 + 0.000_109 * t985
-            + 0.001_158 * t976 + 0.017_527_158_935_000_002 * t1001
-            - 0.023_526_756_935 * t1002;
-        let t1007: f64 = -dtau7_dq4 - 0.088 * t999 + iw6x * dw6z_dq4 + w6z * diw6x_dq4
-            - (iw6z * dw6x_dq4 + w6x * diw6z_dq4) + 0.000_109 * t984 + 0.004_354 * t985
-            - 0.000_341 * t976 - 0.017_527_158_935_000_002 * t1000
-            - 0.100_241_616_695_000_01 * t1002;
-        let dtau6_dq4: f64 = s7 * t997 + c7 * t998 - 0.064_725_936 * t994
-            + iw6y * dw6x_dq4 + w6x * diw6y_dq4 - (iw6x * dw6y_dq4 + w6y * diw6x_dq4)
-            + 0.000_341 * t985 - 0.001_158 * t984 - 0.005_433 * t976
-            + 0.100_241_616_695_000_01 * t1001 + 0.023_526_756_935 * t1000;
-        let t1008: f64 = c6 * t1003 - s6 * t1004;
-        let t1009: f64 = 0.011_953 * (t388 + t389) + t973
-            + 0.041_065 * (t390 - ddw5z_dq4) + 0.345_563 * t977;
-        let t1010: f64 = t974 - 0.041_065 * (t387 + t389)
-            - 0.011_953 * (t390 + ddw5z_dq4) + 0.345_563 * t978;
-        let t1011: f64 = t971 - 0.345_563 * t393 - 0.011_953 * (t391 - t976)
-            + 0.041_065 * (t392 + t975);
-        let t1012: f64 = t1008 + 1.225_946 * t1009;
-        let t1013: f64 = 1.225_946 * t1010 - t1005;
-        let t1014: f64 = s6 * t1003 + c6 * t1004 + 1.225_946 * t1011;
-        let t1015: f64 = c6 * t1006 - s6 * t1007 + 0.384 * t1005 + w5y * diw5z_dq4
-            - iw5z * dw6z_dq4 - (iw5y * dw4y_dq4 + w5z * diw5y_dq4) + 0.035_549 * t975
-            - 0.002_117 * t976 - 0.004_037 * ddw5z_dq4 + 0.050_343_472_49 * t1011
-            - 0.423_641_577_598_000_03 * t1010;
-        let t1016: f64 = 0.384 * t1008 - dtau6_dq4 + iw5x * dw4y_dq4 + w5z * diw5x_dq4
-            - (iw5z * dw5x_dq4 + w5x * diw5z_dq4) + 0.029_474 * t976 - 0.002_117 * t975
-            + 0.000_229 * ddw5z_dq4 + 0.423_641_577_598_000_03 * t1009
-            + 0.014_653_732_538 * t1011;
-        let dtau5_dq4: f64 = s6 * t1006 + c6 * t1007 + iw5y * dw5x_dq4 + w5x * diw5y_dq4
-            - (w5y * diw5x_dq4 - iw5x * dw6z_dq4) + 0.000_229 * t976 - 0.004_037 * t975
-            + 0.008_627 * ddw5z_dq4 - 0.014_653_732_538 * t1010
-            - 0.050_343_472_49 * t1009;
-        let t1017: f64 = s5 * t1012 + c5 * t1013;
-        let t1018: f64 = 0.10634 * t384 + 0.104_419 * t385 + t691
-            + 0.027_454 * (t219 + ddw5z_dq4);
-        let t1019: f64 = t967 - 0.208_838 * t217 - 0.05317 * t385
-            + 0.027_454 * (t386 - t968);
-        let t1020: f64 = 0.104_419 * (t386 + t968)
-            - 0.027_454 * (2.0 * t217 + 2.0 * t384) - 0.05317 * t969;
-        let t1021: f64 = c5 * t1012 - s5 * t1013 + 3.587_895 * t1018;
-        let t1022: f64 = t1014 + 3.587_895 * t1019;
-        let t1023: f64 = 3.587_895 * t1020 - t1017;
-        let t1024: f64 = c5 * t1015 - s5 * t1016 + iw4z * dw4y_dq4 + w4y * diw4z_dq4
-            - w4z * diw4y_dq4 + 0.025_853 * t968 + 0.007_796 * ddw5z_dq4
-            + 0.374_644_408_005 * t1020 - 0.098_502_069_33 * t1019;
-        let t1025: f64 = dtau5_dq4 - 0.0825 * t1017 + w4z * diw4x_dq4
-            - (t292 + w4x * diw4z_dq4) + 0.007_796 * t968 + 0.019_552 * ddw5z_dq4
-            + 0.098_502_069_33 * t1018 + 0.190_768_377_15 * t1020;
-        let dtau4_dq4: f64 = -(s5 * t1015 + c5 * t1016) - 0.0825 * t1014 + w4y * iw4y
-            + w4x * diw4y_dq4 - (iw4x * dw4y_dq4 + w4y * diw4x_dq4)
-            + 0.008_641 * ddw5z_dq4 - 0.001_332 * t968 - 0.190_768_377_15 * t1019
-            - 0.374_644_408_005 * t1018;
-        let t1026: f64 = c4 * t1024 - t801 - (t802 + s4 * t1025) + 0.316 * t1023;
-        let t1027: f64 = 0.316 * (c4 * t1021 - t797 - (t798 + s4 * t1022))
-            - 0.0825 * (t795 + s4 * t1021 + t796 + c4 * t1022) - dtau4_dq4;
-        let dtau3_dq4: f64 = t799 + s4 * t1024 + t800 + c4 * t1025 - 0.0825 * t1023;
-        let dtau2_dq4: f64 = s3 * t1026 + c3 * t1027;
-        let t1028: f64 = s2 * (c3 * t1026 - s3 * t1027) - c2 * dtau3_dq4;
-        let t1029: f64 = t704 - t703;
-        let t1030: f64 = qd[4] * dw5y_dq5 + t702;
-        let t1031: f64 = t701 - t700 - t225;
-        let t1032: f64 = t232 + t1031;
-        let t1033: f64 = t409 - t1030;
-        let t1034: f64 = t706 + 0.384 * t1032;
-        let t1035: f64 = -(t1029 + 0.384 * t1033);
-        let t1036: f64 = c6 * t1034 - s6 * t411;
-        let t1037: f64 = -c6 * t411 - s6 * t1034;
-        let t1038: f64 = c6 * t1030 - qd[5] * dw7z_dq5;
-        let t1039: f64 = -qd[5] * dw6x_dq5 - s6 * t1030;
-        let t1040: f64 = t416 - t1031;
-        let t1041: f64 = t417 - t1039;
-        let t1042: f64 = t1036 - 0.088 * t415;
-        let t1043: f64 = t1035 + 0.088 * t1041;
-        let t1044: f64 = qd[6] * dw7y_dq5 + c7 * t1038 - s7 * t1031;
-        let t1045: f64 = -s7 * t1038 - c7 * t1031 - qd[6] * dw7x_dq5;
-        let t1046: f64 = c7 * t1042 + s7 * t1043 - 0.010_517 * (t420 + t421)
-            - 0.004_252 * (t422 + t1039) + 0.061_597 * (t423 + t1045);
-        let t1047: f64 = 0.004_252 * (t419 + t421) + c7 * t1043 - s7 * t1042
-            + 0.010_517 * (t422 - t1039) + 0.061_597 * (t424 - t1044);
-        let t1048: f64 = 0.010_517 * (t423 - t1045) - 0.061_597 * (t419 + t420)
-            - (t1037 + 0.088 * t1040) - 0.004_252 * (t424 + t1044);
-        let t1049: f64 = 0.735_522 * t1046;
-        let t1050: f64 = 0.735_522 * t1047;
-        let t1051: f64 = iw7z * dw7y_dq5 + w7y * diw7z_dq5
-            - (iw7y * dw7z_dq5 + w7z * diw7y_dq5) + 0.012_516 * t1044 - 0.000_428 * t1045
-            + 0.001_196 * t1039 - 0.003_127_439_543_999_999_6 * t1048
-            - 0.045_305_948_634 * t1047;
-        let t1052: f64 = iw7x * dw7z_dq5 + w7z * diw7x_dq5
-            - (iw7z * dw7x_dq5 + w7x * diw7z_dq5) + 0.010_027 * t1045 - 0.000_428 * t1044
-            + 0.000_741 * t1039 + 0.045_305_948_634 * t1046 - 0.007_735_484_874 * t1048;
-        let dtau7_dq5: f64 = iw7y * dw7x_dq5 + w7x * diw7y_dq5
-            - (iw7x * dw7y_dq5 + w7y * diw7x_dq5) - 0.001_196 * t1044 - 0.000_741 * t1045
-            - 0.004_815 * t1039 + 0.007_735_484_874 * t1047
-            + 0.003_127_439_543_999_999_6 * t1046;
-        let t1053: f64 = s7 * t1049 + c7 * t1050;
-        let t1054: f64 = t1036 - 0.060_149 * t415 - 0.014_117 * (t416 + t1031)
-            - 0.010_517 * (t417 + t1039);
-        let t1055: f64 = 0.014_117 * (t412 + t414) + t1037 + 0.060_149 * t1040
-            - 0.010_517 * (t418 - t1038);
-        let t1056: f64 = 0.010_517 * (t412 + t413) + t1035 + 0.060_149 * t1041
-            - 0.014_117 * (t418 + t1038);
-        let t1057: f64 = c7 * t1049 - s7 * t1050 + 1.666_555 * t1054;
-        let t1058: f64 = 1.666_555 * t1055 - 0.735_522 * t1048;
-        let t1059: f64 = t1053 + 1.666_555 * t1056;
-        let t1060: f64 = c7 * t1051 - s7 * t1052 + w6y * diw6z_dq5 - iw6z * dw7z_dq5
-            - (w6z * diw6y_dq5 - iw6y * dw5y_dq5) + 0.001_964 * t1038 + 0.000_109 * t1039
-            + 0.001_158 * t1031 + 0.017_527_158_935_000_002 * t1055
-            - 0.023_526_756_935 * t1056;
-        let t1061: f64 = -dtau7_dq5 - 0.088 * t1053 + w6z * diw6x_dq5 - iw6x * dw5y_dq5
-            - (iw6z * dw6x_dq5 + w6x * diw6z_dq5) + 0.000_109 * t1038 + 0.004_354 * t1039
-            - 0.000_341 * t1031 - 0.017_527_158_935_000_002 * t1054
-            - 0.100_241_616_695_000_01 * t1056;
-        let dtau6_dq5: f64 = s7 * t1051 + c7 * t1052 - 0.064_725_936 * t1048
-            + iw6y * dw6x_dq5 + w6x * diw6y_dq5 - (w6y * diw6x_dq5 - iw6x * dw7z_dq5)
-            + 0.000_341 * t1039 - 0.001_158 * t1038 - 0.005_433 * t1031
-            + 0.100_241_616_695_000_01 * t1055 + 0.023_526_756_935 * t1054;
-        let t1062: f64 = c6 * t1057 - s6 * t1058;
-        let t1063: f64 = 0.023_906 * t407 + 0.041_065 * t408 + t706 + 0.345_563 * t1032;
-        let t1064: f64 = t1029 - 0.08213 * t230 - 0.011_953 * t408 + 0.345_563 * t1033;
-        let t1065: f64 = 0.041_065 * (t409 + t1030) - 0.345_563 * t410
-            - 0.011_953 * (t232 - t1031);
-        let t1066: f64 = t1062 + 1.225_946 * t1063;
-        let t1067: f64 = 1.225_946 * t1064 - t1059;
-        let t1068: f64 = s6 * t1057 + c6 * t1058 + 1.225_946 * t1065;
-        let t1069: f64 = c6 * t1060 - s6 * t1061 + 0.384 * t1059 + iw5z * dw5y_dq5
-            + w5y * diw5z_dq5 - w5z * diw5y_dq5 + 0.035_549 * t1030 - 0.002_117 * t1031
-            + 0.050_343_472_49 * t1065 - 0.423_641_577_598_000_03 * t1064;
-        let t1070: f64 = 0.384 * t1062 - dtau6_dq5 + w5z * diw5x_dq5
-            - (t283 + w5x * diw5z_dq5) + 0.029_474 * t1031 - 0.002_117 * t1030
-            + 0.423_641_577_598_000_03 * t1063 + 0.014_653_732_538 * t1065;
-        let dtau5_dq5: f64 = s6 * t1060 + c6 * t1061 + w5y * iw5y + w5x * diw5y_dq5
-            - (iw5x * dw5y_dq5 + w5y * diw5x_dq5) + 0.000_229 * t1031 - 0.004_037 * t1030
-            - 0.014_653_732_538 * t1064 - 0.050_343_472_49 * t1063;
-        let t1071: f64 = c5 * t1066 - t780 - (t781 + s5 * t1067);
-        let t1072: f64 = t778 + s5 * t1066 + t779 + c5 * t1067;
-        let t1073: f64 = c5 * t1069 - t785 - (t786 + s5 * t1070);
-        let t1074: f64 = 0.0825 * t1072;
-        let t1075: f64 = dtau5_dq5 - t1074;
-        let dtau4_dq5: f64 = -(t783 + s5 * t1069 + t784 + c5 * t1070) - 0.0825 * t1068;
-        let t1076: f64 = c4 * t1073 - s4 * t1075 - 0.316 * t1072;
-        let t1077: f64 = 0.316 * (c4 * t1071 - s4 * t1068)
-            - 0.0825 * (s4 * t1071 + c4 * t1068) - dtau4_dq5;
-        let dtau3_dq5: f64 = t1074 + s4 * t1073 + c4 * t1075;
-        let dtau2_dq5: f64 = s3 * t1076 + c3 * t1077;
-        let t1078: f64 = s2 * (c3 * t1076 - s3 * t1077) - c2 * dtau3_dq5;
-        let t1079: f64 = -t717 - t718;
-        let t1080: f64 = qd[5] * dw6y_dq6 + t716;
-        let t1081: f64 = -t714 - t715 - t239;
-        let t1082: f64 = t247 - t1081;
-        let t1083: f64 = t720 - 0.176 * t425;
-        let t1084: f64 = 0.088 * t1082;
-        let t1085: f64 = c7 * t1080 - qd[6] * t428;
-        let t1086: f64 = -qd[6] * dw7x_dq6 - s7 * t1080;
-        let t1087: f64 = c7 * t1083 + s7 * t1084 - 0.010_517 * (t430 + t431)
-            - 0.004_252 * (t432 + t1081) + 0.061_597 * (t433 + t1086);
-        let t1088: f64 = 0.004_252 * (t429 + t431) + c7 * t1084 - s7 * t1083
-            + 0.010_517 * (t432 - t1081) + 0.061_597 * (t434 - t1085);
-        let t1089: f64 = 0.010_517 * (t433 - t1086) - 0.061_597 * (t429 + t430)
-            - (0.088 * t426 + t1079) - 0.004_252 * (t434 + t1085);
-        let t1090: f64 = 0.735_522 * t1087;
-        let t1091: f64 = 0.735_522 * t1088;
-        let t1092: f64 = w7y * diw7z_dq6 - iw7z * t428
-            - (w7z * diw7y_dq6 - iw7y * dw6y_dq6) + 0.012_516 * t1085 - 0.000_428 * t1086
-            + 0.001_196 * t1081 - 0.003_127_439_543_999_999_6 * t1089
-            - 0.045_305_948_634 * t1088;
-        let t1093: f64 = w7z * diw7x_dq6 - iw7x * dw6y_dq6
-            - (iw7z * dw7x_dq6 + w7x * diw7z_dq6) + 0.010_027 * t1086 - 0.000_428 * t1085
-            + 0.000_741 * t1081 + 0.045_305_948_634 * t1087 - 0.007_735_484_874 * t1089;
-        let dtau7_dq6: f64 = iw7y * dw7x_dq6 + w7x * diw7y_dq6
-            - (w7y * diw7x_dq6 - iw7x * t428) - 0.001_196 * t1085 - 0.000_741 * t1086
-            - 0.004_815 * t1081 + 0.007_735_484_874 * t1088
-            + 0.003_127_439_543_999_999_6 * t1087;
-        let t1094: f64 = s7 * t1090 + c7 * t1091;
-        let t1095: f64 = t720 - 0.120_298 * t425 - 0.014_117 * t426
-            - 0.010_517 * (t247 + t1081);
-        let t1096: f64 = 0.028_234 * t245 + 0.060_149 * t426 + t1079
-            - 0.010_517 * (t427 - t1080);
-        let t1097: f64 = 0.010_517 * (2.0 * t245 + 2.0 * t425) + 0.060_149 * t1082
-            - 0.014_117 * (t427 + t1080);
-        let t1098: f64 = c7 * t1090 - s7 * t1091 + 1.666_555 * t1095;
-        let t1099: f64 = 1.666_555 * t1096 - 0.735_522 * t1089;
-        let t1100: f64 = t1094 + 1.666_555 * t1097;
-        let t1101: f64 = c7 * t1092 - s7 * t1093 + iw6z * dw6y_dq6 + w6y * diw6z_dq6
-            - w6z * diw6y_dq6 + 0.001_964 * t1080 + 0.000_109 * t1081
-            + 0.017_527_158_935_000_002 * t1096 - 0.023_526_756_935 * t1097;
-        let t1102: f64 = -dtau7_dq6 - 0.088 * t1094 + w6z * diw6x_dq6
-            - (t274 + w6x * diw6z_dq6) + 0.000_109 * t1080 + 0.004_354 * t1081
-            - 0.017_527_158_935_000_002 * t1095 - 0.100_241_616_695_000_01 * t1097;
-        let dtau6_dq6: f64 = s7 * t1092 + c7 * t1093 - 0.064_725_936 * t1089 + w6y * iw6y
-            + w6x * diw6y_dq6 - (iw6x * dw6y_dq6 + w6y * diw6x_dq6) + 0.000_341 * t1081
-            - 0.001_158 * t1080 + 0.100_241_616_695_000_01 * t1096
-            + 0.023_526_756_935 * t1095;
-        let t1103: f64 = c6 * t1098 - t764 - (t765 + s6 * t1099);
-        let t1104: f64 = t761 + s6 * t1098 + t762 + c6 * t1099;
-        let dtau5_dq6: f64 = t766 + s6 * t1101 + t767 + c6 * t1102;
-        let t1105: f64 = c6 * t1101 - t768 - (t769 + s6 * t1102) + 0.384 * t1100;
-        let t1106: f64 = 0.384 * t1103 - dtau6_dq6;
-        let t1107: f64 = c5 * t1103 + s5 * t1100;
-        let t1108: f64 = s5 * t1103 - c5 * t1100;
-        let t1109: f64 = c5 * t1105 - s5 * t1106;
-        let t1110: f64 = 0.0825 * t1108;
-        let t1111: f64 = dtau5_dq6 - t1110;
-        let dtau4_dq6: f64 = -(s5 * t1105 + c5 * t1106) - 0.0825 * t1104;
-        let t1112: f64 = c4 * t1109 - s4 * t1111 - 0.316 * t1108;
-        let t1113: f64 = 0.316 * (c4 * t1107 - s4 * t1104)
-            - 0.0825 * (s4 * t1107 + c4 * t1104) - dtau4_dq6;
-        let dtau3_dq6: f64 = t1110 + s4 * t1109 + c4 * t1111;
-        let dtau2_dq6: f64 = s3 * t1112 + c3 * t1113;
-        let t1114: f64 = s2 * (c3 * t1112 - s3 * t1113) - c2 * dtau3_dq6;
-        let t1115: f64 = qd[6] * dw7y_dq7 + t730;
-        let t1116: f64 = -t728 - t729 - t253;
-        let t1117: f64 = t733 - 0.021_034 * t435 - 0.004_252 * t436
-            + 0.061_597 * (t260 + t1116);
-        let t1118: f64 = 0.008_504 * t258 + 0.010_517 * t436 - t731 - t732
-            + 0.061_597 * (t437 - t1115);
-        let t1119: f64 = 0.010_517 * (t260 - t1116)
-            - 0.061_597 * (2.0 * t258 + 2.0 * t435) - 0.004_252 * (t437 + t1115);
-        let t1120: f64 = 0.735_522 * t1117;
-        let t1121: f64 = 0.735_522 * t1118;
-        let t1122: f64 = 0.735_522 * t1119;
-        let t1123: f64 = iw7z * dw7y_dq7 + w7y * diw7z_dq7 - w7z * diw7y_dq7
-            + 0.012_516 * t1115 - 0.000_428 * t1116 - 0.003_127_439_543_999_999_6 * t1119
-            - 0.045_305_948_634 * t1118;
-        let t1124: f64 = w7z * diw7x_dq7 - (t265 + w7x * diw7z_dq7) + 0.010_027 * t1116
-            - 0.000_428 * t1115 + 0.045_305_948_634 * t1117 - 0.007_735_484_874 * t1119;
-        let dtau7_dq7: f64 = w7y * iw7y + w7x * diw7y_dq7
-            - (iw7x * dw7y_dq7 + w7y * diw7x_dq7) - 0.001_196 * t1115 - 0.000_741 * t1116
-            + 0.007_735_484_874 * t1118 + 0.003_127_439_543_999_999_6 * t1117;
-        let t1125: f64 = c7 * t1120 - t746 - (t747 + s7 * t1121);
-        let t1126: f64 = t744 + s7 * t1120 + t745 + c7 * t1121;
-        let t1127: f64 = c7 * t1123 - t751 - (t752 + s7 * t1124);
-        let t1128: f64 = -dtau7_dq7 - 0.088 * t1126;
-        let dtau6_dq7: f64 = t749 + s7 * t1123 + t750 + c7 * t1124
-            - 0.064_725_936 * t1119;
-        let t1129: f64 = c6 * t1125 + s6 * t1122;
-        let t1130: f64 = s6 * t1125 - c6 * t1122;
-        let dtau5_dq7: f64 = s6 * t1127 + c6 * t1128;
-        let t1131: f64 = c6 * t1127 - s6 * t1128 + 0.384 * t1126;
-        let t1132: f64 = 0.384 * t1129 - dtau6_dq7;
-        let t1133: f64 = c5 * t1129 + s5 * t1126;
-        let t1134: f64 = s5 * t1129 - c5 * t1126;
-        let t1135: f64 = c5 * t1131 - s5 * t1132;
-        let t1136: f64 = 0.0825 * t1134;
-        let t1137: f64 = dtau5_dq7 - t1136;
-        let dtau4_dq7: f64 = -(s5 * t1131 + c5 * t1132) - 0.0825 * t1130;
-        let t1138: f64 = c4 * t1135 - s4 * t1137 - 0.316 * t1134;
-        let t1139: f64 = 0.316 * (c4 * t1133 - s4 * t1130)
-            - 0.0825 * (s4 * t1133 + c4 * t1130) - dtau4_dq7;
-        let dtau3_dq7: f64 = t1136 + s4 * t1135 + c4 * t1137;
-        let dtau2_dq7: f64 = s3 * t1138 + c3 * t1139;
-        let t1140: f64 = s2 * (c3 * t1138 - s3 * t1139) - c2 * dtau3_dq7;
-        let t1141: f64 = -dtau2_dq2 - l21 * t891;
-        let t1142: f64 = -dtau3_dq2 - l31 * t891 - l32 * t1141;
-        let t1143: f64 = -dtau4_dq2 - l41 * t891 - l42 * t1141 - l43 * t1142;
-        let t1144: f64 = -dtau5_dq2 - l51 * t891 - l52 * t1141 - l53 * t1142
-            - l54 * t1143;
-        let t1145: f64 = -dtau6_dq2 - l61 * t891 - l62 * t1141 - l63 * t1142
-            - l64 * t1143 - l65 * t1144;
-        let dqdd7_dq2: f64 = dqdd7_dtau7
-            * (-dtau7_dq2 - l71 * t891 - l72 * t1141 - l73 * t1142 - l74 * t1143
-                - l75 * t1144 - l76 * t1145);
-        let dqdd6_dq2: f64 = inv_d6 * t1145 - l76 * dqdd7_dq2;
-        let dqdd5_dq2: f64 = inv_d5 * t1144 - l65 * dqdd6_dq2 - l75 * dqdd7_dq2;
-        let dqdd4_dq2: f64 = inv_d4 * t1143 - l54 * dqdd5_dq2 - l64 * dqdd6_dq2
-            - l74 * dqdd7_dq2;
-        let dqdd3_dq2: f64 = inv_d3 * t1142 - l43 * dqdd4_dq2 - l53 * dqdd5_dq2
-            - l63 * dqdd6_dq2 - l73 * dqdd7_dq2;
-        let dqdd2_dq2: f64 = inv_d2 * t1141 - l32 * dqdd3_dq2 - l42 * dqdd4_dq2
-            - l52 * dqdd5_dq2 - l62 * dqdd6_dq2 - l72 * dqdd7_dq2;
-        let dqdd1_dq2: f64 = inv_d1 * t891 - l21 * dqdd2_dq2 - l31 * dqdd3_dq2
-            - l41 * dqdd4_dq2 - l51 * dqdd5_dq2 - l61 * dqdd6_dq2 - l71 * dqdd7_dq2;
-        let t1146: f64 = -dtau2_dq3 - l21 * t966;
-        let t1147: f64 = -dtau3_dq3 - l31 * t966 - l32 * t1146;
-        let t1148: f64 = -dtau4_dq3 - l41 * t966 - l42 * t1146 - l43 * t1147;
-        let t1149: f64 = -dtau5_dq3 - l51 * t966 - l52 * t1146 - l53 * t1147
-            - l54 * t1148;
-        let t1150: f64 = -dtau6_dq3 - l61 * t966 - l62 * t1146 - l63 * t1147
-            - l64 * t1148 - l65 * t1149;
-        let dqdd7_dq3: f64 = dqdd7_dtau7
-            * (-dtau7_dq3 - l71 * t966 - l72 * t1146 - l73 * t1147 - l74 * t1148
-                - l75 * t1149 - l76 * t1150);
-        let dqdd6_dq3: f64 = inv_d6 * t1150 - l76 * dqdd7_dq3;
-        let dqdd5_dq3: f64 = inv_d5 * t1149 - l65 * dqdd6_dq3 - l75 * dqdd7_dq3;
-        let dqdd4_dq3: f64 = inv_d4 * t1148 - l54 * dqdd5_dq3 - l64 * dqdd6_dq3
-            - l74 * dqdd7_dq3;
-        let dqdd3_dq3: f64 = inv_d3 * t1147 - l43 * dqdd4_dq3 - l53 * dqdd5_dq3
-            - l63 * dqdd6_dq3 - l73 * dqdd7_dq3;
-        let dqdd2_dq3: f64 = inv_d2 * t1146 - l32 * dqdd3_dq3 - l42 * dqdd4_dq3
-            - l52 * dqdd5_dq3 - l62 * dqdd6_dq3 - l72 * dqdd7_dq3;
-        let dqdd1_dq3: f64 = inv_d1 * t966 - l21 * dqdd2_dq3 - l31 * dqdd3_dq3
-            - l41 * dqdd4_dq3 - l51 * dqdd5_dq3 - l61 * dqdd6_dq3 - l71 * dqdd7_dq3;
-        let t1151: f64 = -dtau2_dq4 - l21 * t1028;
-        let t1152: f64 = -dtau3_dq4 - l31 * t1028 - l32 * t1151;
-        let t1153: f64 = -dtau4_dq4 - l41 * t1028 - l42 * t1151 - l43 * t1152;
-        let t1154: f64 = -dtau5_dq4 - l51 * t1028 - l52 * t1151 - l53 * t1152
-            - l54 * t1153;
-        let t1155: f64 = -dtau6_dq4 - l61 * t1028 - l62 * t1151 - l63 * t1152
-            - l64 * t1153 - l65 * t1154;
-        let dqdd7_dq4: f64 = dqdd7_dtau7
-            * (-dtau7_dq4 - l71 * t1028 - l72 * t1151 - l73 * t1152 - l74 * t1153
-                - l75 * t1154 - l76 * t1155);
-        let dqdd6_dq4: f64 = inv_d6 * t1155 - l76 * dqdd7_dq4;
-        let dqdd5_dq4: f64 = inv_d5 * t1154 - l65 * dqdd6_dq4 - l75 * dqdd7_dq4;
-        let dqdd4_dq4: f64 = inv_d4 * t1153 - l54 * dqdd5_dq4 - l64 * dqdd6_dq4
-            - l74 * dqdd7_dq4;
-        let dqdd3_dq4: f64 = inv_d3 * t1152 - l43 * dqdd4_dq4 - l53 * dqdd5_dq4
-            - l63 * dqdd6_dq4 - l73 * dqdd7_dq4;
-        let dqdd2_dq4: f64 = inv_d2 * t1151 - l32 * dqdd3_dq4 - l42 * dqdd4_dq4
-            - l52 * dqdd5_dq4 - l62 * dqdd6_dq4 - l72 * dqdd7_dq4;
-        let dqdd1_dq4: f64 = inv_d1 * t1028 - l21 * dqdd2_dq4 - l31 * dqdd3_dq4
-            - l41 * dqdd4_dq4 - l51 * dqdd5_dq4 - l61 * dqdd6_dq4 - l71 * dqdd7_dq4;
-        let t1156: f64 = -dtau2_dq5 - l21 * t1078;
-        let t1157: f64 = -dtau3_dq5 - l31 * t1078 - l32 * t1156;
-        let t1158: f64 = -dtau4_dq5 - l41 * t1078 - l42 * t1156 - l43 * t1157;
-        let t1159: f64 = -dtau5_dq5 - l51 * t1078 - l52 * t1156 - l53 * t1157
-            - l54 * t1158;
-        let t1160: f64 = -dtau6_dq5 - l61 * t1078 - l62 * t1156 - l63 * t1157
-            - l64 * t1158 - l65 * t1159;
-        let dqdd7_dq5: f64 = dqdd7_dtau7
-            * (-dtau7_dq5 - l71 * t1078 - l72 * t1156 - l73 * t1157 - l74 * t1158
-                - l75 * t1159 - l76 * t1160);
-        let dqdd6_dq5: f64 = inv_d6 * t1160 - l76 * dqdd7_dq5;
-        let dqdd5_dq5: f64 = inv_d5 * t1159 - l65 * dqdd6_dq5 - l75 * dqdd7_dq5;
-        let dqdd4_dq5: f64 = inv_d4 * t1158 - l54 * dqdd5_dq5 - l64 * dqdd6_dq5
-            - l74 * dqdd7_dq5;
-        let dqdd3_dq5: f64 = inv_d3 * t1157 - l43 * dqdd4_dq5 - l53 * dqdd5_dq5
-            - l63 * dqdd6_dq5 - l73 * dqdd7_dq5;
-        let dqdd2_dq5: f64 = inv_d2 * t1156 - l32 * dqdd3_dq5 - l42 * dqdd4_dq5
-            - l52 * dqdd5_dq5 - l62 * dqdd6_dq5 - l72 * dqdd7_dq5;
-        let dqdd1_dq5: f64 = inv_d1 * t1078 - l21 * dqdd2_dq5 - l31 * dqdd3_dq5
-            - l41 * dqdd4_dq5 - l51 * dqdd5_dq5 - l61 * dqdd6_dq5 - l71 * dqdd7_dq5;
-        let t1161: f64 = -dtau2_dq6 - l21 * t1114;
-        let t1162: f64 = -dtau3_dq6 - l31 * t1114 - l32 * t1161;
-        let t1163: f64 = -dtau4_dq6 - l41 * t1114 - l42 * t1161 - l43 * t1162;
-        let t1164: f64 = -dtau5_dq6 - l51 * t1114 - l52 * t1161 - l53 * t1162
-            - l54 * t1163;
-        let t1165: f64 = -dtau6_dq6 - l61 * t1114 - l62 * t1161 - l63 * t1162
-            - l64 * t1163 - l65 * t1164;
-        let dqdd7_dq6: f64 = dqdd7_dtau7
-            * (-dtau7_dq6 - l71 * t1114 - l72 * t1161 - l73 * t1162 - l74 * t1163
-                - l75 * t1164 - l76 * t1165);
-        let dqdd6_dq6: f64 = inv_d6 * t1165 - l76 * dqdd7_dq6;
-        let dqdd5_dq6: f64 = inv_d5 * t1164 - l65 * dqdd6_dq6 - l75 * dqdd7_dq6;
-        let dqdd4_dq6: f64 = inv_d4 * t1163 - l54 * dqdd5_dq6 - l64 * dqdd6_dq6
-            - l74 * dqdd7_dq6;
-        (
-            dtau1_dqd1,
-            dtau1_dqd2,
-            dtau1_dqd3,
-            dtau1_dqd4,
-            dtau1_dqd5,
-            dtau1_dqd6,
-            dtau1_dqd7,
-            dtau2_dqd1,
-            dtau2_dqd2,
-            dtau2_dqd3,
-            dtau2_dqd4,
-            dtau2_dqd5,
-            dtau2_dqd6,
-            dtau2_dqd7,
-            dtau3_dqd1,
-            dtau3_dqd2,
-            dtau3_dqd3,
-            dtau3_dqd4,
-            dtau3_dqd5,
-            dtau3_dqd6,
-            dtau3_dqd7,
-            dtau4_dqd1,
-            dtau4_dqd2,
-            dtau4_dqd3,
-            dtau4_dqd4,
-            dtau4_dqd5,
-            dtau4_dqd6,
-            dtau4_dqd7,
-            dtau5_dqd1,
-            dtau5_dqd2,
-            dtau5_dqd3,
-            dtau5_dqd4,
-            dtau5_dqd5,
-            dtau5_dqd6,
-            dtau5_dqd7,
-            dtau6_dqd1,
-            dtau6_dqd2,
-            dtau6_dqd3,
-            dtau6_dqd4,
-            dtau6_dqd5,
-            dtau6_dqd6,
-            dtau6_dqd7,
-            dtau7_dqd1,
-            dtau7_dqd2,
-            dtau7_dqd3,
-            dtau7_dqd4,
-            dtau7_dqd5,
-            dtau7_dqd6,
-            t1114,
-            dtau7_dq7,
-            dtau6_dq7,
-            dtau5_dq7,
-            dtau4_dq7,
-            dtau3_dq7,
-            dtau2_dq7,
-            t1140,
-            dqdd7_dq2,
-            dqdd6_dq2,
-            dqdd5_dq2,
-            dqdd4_dq2,
-            dqdd3_dq2,
-            dqdd2_dq2,
-            dqdd1_dq2,
-            dqdd7_dq3,
-            dqdd6_dq3,
-            dqdd5_dq3,
-            dqdd4_dq3,
-            dqdd3_dq3,
-            dqdd2_dq3,
-            dqdd1_dq3,
-            dqdd7_dq4,
-            dqdd6_dq4,
-            dqdd5_dq4,
-            dqdd4_dq4,
-            dqdd3_dq4,
-            dqdd2_dq4,
-            dqdd1_dq4,
-            dqdd7_dq5,
-            dqdd6_dq5,
-            dqdd5_dq5,
-            dqdd4_dq5,
-            dqdd3_dq5,
-            dqdd2_dq5,
-            dqdd1_dq5,
-            t1161,
-            t1162,
-            dqdd7_dq6,
-            dqdd6_dq6,
-            dqdd5_dq6,
-            dqdd4_dq6,
-        )
-    };
-    let dqdd3_dq6: f64 = inv_d3 * t1162 - l43 * dqdd4_dq6 - l53 * dqdd5_dq6
-        - l63 * dqdd6_dq6 - l73 * dqdd7_dq6;
-    let dqdd2_dq6: f64 = inv_d2 * t1161 - l32 * dqdd3_dq6 - l42 * dqdd4_dq6
-        - l52 * dqdd5_dq6 - l62 * dqdd6_dq6 - l72 * dqdd7_dq6;
-    let dqdd1_dq6: f64 = inv_d1 * t1114 - l21 * dqdd2_dq6 - l31 * dqdd3_dq6
-        - l41 * dqdd4_dq6 - l51 * dqdd5_dq6 - l61 * dqdd6_dq6 - l71 * dqdd7_dq6;
-    let t1166: f64 = -dtau2_dq7 - l21 * t1140;
-    let t1167: f64 = -dtau3_dq7 - l31 * t1140 - l32 * t1166;
-    let t1168: f64 = -dtau4_dq7 - l41 * t1140 - l42 * t1166 - l43 * t1167;
-    let t1169: f64 = -dtau5_dq7 - l51 * t1140 - l52 * t1166 - l53 * t1167 - l54 * t1168;
-    let t1170: f64 = -dtau6_dq7 - l61 * t1140 - l62 * t1166 - l63 * t1167 - l64 * t1168
-        - l65 * t1169;
-    let dqdd7_dq7: f64 = dqdd7_dtau7
-        * (-dtau7_dq7 - l71 * t1140 - l72 * t1166 - l73 * t1167 - l74 * t1168
-            - l75 * t1169 - l76 * t1170);
-    let dqdd6_dq7: f64 = inv_d6 * t1170 - l76 * dqdd7_dq7;
-    let dqdd5_dq7: f64 = inv_d5 * t1169 - l65 * dqdd6_dq7 - l75 * dqdd7_dq7;
-    let dqdd4_dq7: f64 = inv_d4 * t1168 - l54 * dqdd5_dq7 - l64 * dqdd6_dq7
-        - l74 * dqdd7_dq7;
-    let dqdd3_dq7: f64 = inv_d3 * t1167 - l43 * dqdd4_dq7 - l53 * dqdd5_dq7
-        - l63 * dqdd6_dq7 - l73 * dqdd7_dq7;
-    let dqdd2_dq7: f64 = inv_d2 * t1166 - l32 * dqdd3_dq7 - l42 * dqdd4_dq7
-        - l52 * dqdd5_dq7 - l62 * dqdd6_dq7 - l72 * dqdd7_dq7;
-    let dqdd1_dq7: f64 = inv_d1 * t1140 - l21 * dqdd2_dq7 - l31 * dqdd3_dq7
-        - l41 * dqdd4_dq7 - l51 * dqdd5_dq7 - l61 * dqdd6_dq7 - l71 * dqdd7_dq7;
-    let t1171: f64 = l21 * dtau1_dqd1 - dtau2_dqd1;
-    let t1172: f64 = l31 * dtau1_dqd1 - dtau3_dqd1 - l32 * t1171;
-    let t1173: f64 = l41 * dtau1_dqd1 - dtau4_dqd1 - l42 * t1171 - l43 * t1172;
-    let t1174: f64 = l51 * dtau1_dqd1 - dtau5_dqd1 - l52 * t1171 - l53 * t1172
-        - l54 * t1173;
-    let t1175: f64 = l61 * dtau1_dqd1 - dtau6_dqd1 - l62 * t1171 - l63 * t1172
-        - l64 * t1173 - l65 * t1174;
+    let t1: f64 = 0.007_735_484_874 * c7;
+    let t2: f64 = 0.003_127_439_543_999_999_6 * s7;
+    let hr7x: f64 = t1 + t2;
+    let t3: f64 = 0.007_735_484_874 * s7;
+    let t4: f64 = 0.003_127_439_543_999_999_6 * c7;
+    let hr7z: f64 = t3 - t4;
+    let t5: f64 = 0.000_395_108_718_315_752 * s7;
+    let t6: f64 = 0.015_320_008_390_949_585 * c7 + t5;
+    let t7: f64 = 0.000_395_108_718_315_752 * c7;
+    let t8: f64 = -t7 - 0.012_899_064_612_428_356 * s7;
+    let t9: f64 = 0.001_672_482_661_783_778 * c7;
+    let t10: f64 = 0.000_548_359_106_408_232 * s7;
+    let n7at6x: f64 = t10 - t9;
+    let t11: f64 = 0.015_320_008_390_949_585 * s7;
+    let t12: f64 = t11 - t7;
+    let t13: f64 = 0.012_899_064_612_428_356 * c7;
+    let t14: f64 = t13 - t5;
+    let t15: f64 = 0.001_672_482_661_783_778 * s7;
+    let t16: f64 = 0.000_548_359_106_408_232 * c7;
+    let m67: f64 = -t15 - t16;
+    let t17: f64 = c7 * t6;
+    let t18: f64 = s7 * t8;
+    let ir7_11: f64 = t17 - t18;
+    let t19: f64 = s7 * t6;
+    let t20: f64 = c7 * t8;
+    let ir7_13: f64 = t19 + t20;
+    let dir7_23_dq7: f64 = t9 - t10;
+    let ir7_23: f64 = t15 + t16;
+    let t21: f64 = c7 * t12;
+    let t22: f64 = -s7 * t14;
+    let t23: f64 = s7 * t12;
+    let t24: f64 = c7 * t14;
+    let ir7_33: f64 = t23 + t24;
+    let t25: f64 = -0.088 * hr7z;
+    let t26: f64 = 0.176 * hr7x;
+    let hc6x: f64 = hr7x + 0.164_967_552_695_000_02;
+    let hc6z: f64 = hr7z - 0.017_527_158_935_000_002;
+    let ic6_11: f64 = ir7_11 + 0.002_480_460_358_170_789_3;
+    let ic6_12: f64 = 0.005_511_034_382_675_315 - n7at6x;
+    let ic6_13: f64 = ir7_13 + t25 - 0.000_103_758_917_218_684_92;
+    let t27: f64 = dir7_23_dq7 + 0.005_511_034_382_675_315;
+    let ic6_22: f64 = t26 + 0.021_173_300_468_467_895;
+    let ic6_23: f64 = ir7_23 + 0.000_093_569_097_314_605;
+    let t28: f64 = t21 + t22 + t25 - 0.000_103_758_917_218_684_92;
+    let t29: f64 = 0.000_093_569_097_314_605 - m67;
+    let m66: f64 = ir7_33 + t26 + 0.017_490_442_598_238_946;
+    let t30: f64 = c6 * hc6x;
+    let t31: f64 = 0.068_832_705_569 * s6;
+    let hr6x: f64 = t30 + t31;
+    let t32: f64 = s6 * hc6x;
+    let t33: f64 = 0.068_832_705_569 * c6;
+    let hr6z: f64 = t32 - t33;
+    let t34: f64 = c6 * ic6_11 - s6 * t27;
+    let t35: f64 = c6 * ic6_12 - s6 * ic6_22;
+    let n6at5x: f64 = c6 * ic6_13 - s6 * ic6_23;
+    let t36: f64 = s6 * ic6_11;
+    let t37: f64 = c6 * t27;
+    let t38: f64 = t36 + t37;
+    let t39: f64 = s6 * ic6_12;
+    let t40: f64 = c6 * ic6_22;
+    let t41: f64 = t39 + t40;
+    let t42: f64 = s6 * ic6_13;
+    let t43: f64 = c6 * ic6_23;
+    let m56: f64 = t42 + t43;
+    let t44: f64 = c6 * t34;
+    let t45: f64 = s6 * t35;
+    let ir6_11: f64 = t44 - t45;
+    let t46: f64 = s6 * t34;
+    let t47: f64 = c6 * t35;
+    let ir6_13: f64 = t46 + t47;
+    let dir6_23_dq6: f64 = s6 * t29 - c6 * t28;
+    let t48: f64 = s6 * t28;
+    let t49: f64 = c6 * t29;
+    let ir6_23: f64 = -t48 - t49;
+    let t50: f64 = c6 * t38;
+    let t51: f64 = -s6 * t41;
+    let t52: f64 = s6 * t38;
+    let t53: f64 = c6 * t41;
+    let ir6_33: f64 = t52 + t53;
+    let t54: f64 = 0.768 * hr6z;
+    let t55: f64 = -0.384 * hr6x;
+    let t56: f64 = 0.384 * hc6z;
+    let hc5x: f64 = hr6x - 0.014_653_732_538;
+    let hc5y: f64 = 0.050_343_472_49 - hc6z;
+    let hc5z: f64 = hr6z + 1.346_039_145_598;
+    let ic5_11: f64 = ir6_11 + t54 + 0.538_211_875_289_299_6;
+    let ic5_12: f64 = -n6at5x - 0.001_515_244_473_327_030_1;
+    let ic5_13: f64 = ir6_13 + t55 + 0.001_026_787_777_028_893_8;
+    let t57: f64 = dir6_23_dq6 - 0.001_515_244_473_327_030_1;
+    let ic5_22: f64 = m66 + t54 + 0.530_244_676_656_524_4;
+    let ic5_23: f64 = ir6_23 + t56 - 0.017_167_841_384_061_87;
+    let t58: f64 = t50 + t51 + t55 + 0.001_026_787_777_028_893_8;
+    let t59: f64 = t56 - m56 - 0.017_167_841_384_061_87;
+    let m55: f64 = ir6_33 + 0.010_869_510_762_828_565;
+    let t60: f64 = c5 * hc5x;
+    let t61: f64 = s5 * hc5y;
+    let hr5x: f64 = t60 - t61;
+    let t62: f64 = s5 * hc5x;
+    let t63: f64 = c5 * hc5y;
+    let hr5z: f64 = -t62 - t63;
+    let t64: f64 = c5 * ic5_11;
+    let t65: f64 = s5 * t57;
+    let t66: f64 = t64 - t65;
+    let t67: f64 = c5 * ic5_12;
+    let t68: f64 = s5 * ic5_22;
+    let t69: f64 = t67 - t68;
+    let t70: f64 = c5 * ic5_13;
+    let t71: f64 = s5 * ic5_23;
+    let ir5_12: f64 = t70 - t71;
+    let t72: f64 = -s5 * ic5_11 - c5 * t57;
+    let t73: f64 = -s5 * ic5_12 - c5 * ic5_22;
+    let m45: f64 = -s5 * ic5_13 - c5 * ic5_23;
+    let t74: f64 = c5 * t66;
+    let t75: f64 = -s5 * t69;
+    let ir5_11: f64 = t74 + t75;
+    let t76: f64 = -s5 * t66;
+    let t77: f64 = c5 * t69;
+    let ir5_13: f64 = t76 - t77;
+    let t78: f64 = c5 * t58;
+    let t79: f64 = s5 * t59;
+    let ir5_23: f64 = -s5 * t58 - c5 * t59;
+    let t80: f64 = c5 * t72;
+    let t81: f64 = s5 * t73;
+    let t82: f64 = s5 * t72;
+    let t83: f64 = c5 * t73;
+    let ir5_33: f64 = -t82 - t83;
+    let t84: f64 = 0.0825 * hc5z;
+    let t85: f64 = 0.0825 * hr5z;
+    let t86: f64 = -0.165 * hr5x;
+    let hc4x: f64 = hr5x - 0.490_080_274_650_000_04;
+    let hc4y: f64 = hc5z + 0.374_644_408_005;
+    let hc4z: f64 = hr5z + 0.098_502_069_33;
+    let ic4_11: f64 = ir5_11 + 0.067_677_270_250_859_91;
+    let ic4_12: f64 = ir5_12 + t84 + 0.027_715_843_173_625_85;
+    let ic4_13: f64 = ir5_13 + t85 + 0.003_905_355_026_276_100_3;
+    let t87: f64 = t78 - t79 + t84 + 0.027_715_843_173_625_85;
+    let ic4_22: f64 = m55 + t86 + 0.057_092_661_968_201_33;
+    let ic4_23: f64 = ir5_23 - 0.001_644_487_577_369_270_5;
+    let t88: f64 = t80 - t81 + t85 + 0.003_905_355_026_276_100_3;
+    let t89: f64 = m45 - 0.001_644_487_577_369_270_5;
+    let m44: f64 = ir5_33 + t86 + 0.102_279_380_596_289_6;
+    let t90: f64 = c4 * hc4x;
+    let t91: f64 = s4 * hc4y;
+    let hr4x: f64 = t90 - t91;
+    let t92: f64 = s4 * hc4x;
+    let t93: f64 = c4 * hc4y;
+    let hr4z: f64 = t92 + t93;
+    let t94: f64 = c4 * ic4_11 - s4 * t87;
+    let t95: f64 = c4 * ic4_12 - s4 * ic4_22;
+    let n4at3x: f64 = c4 * ic4_13 - s4 * ic4_23;
+    let t96: f64 = s4 * ic4_11;
+    let t97: f64 = c4 * t87;
+    let t98: f64 = t96 + t97;
+    let t99: f64 = s4 * ic4_12;
+    let t100: f64 = c4 * ic4_22;
+    let t101: f64 = t99 + t100;
+    let t102: f64 = s4 * ic4_13;
+    let t103: f64 = c4 * ic4_23;
+    let m34: f64 = t102 + t103;
+    let t104: f64 = c4 * t94;
+    let t105: f64 = s4 * t95;
+    let ir4_11: f64 = t104 - t105;
+    let t106: f64 = s4 * t94;
+    let t107: f64 = c4 * t95;
+    let ir4_13: f64 = t106 + t107;
+    let dir4_23_dq4: f64 = s4 * t89 - c4 * t88;
+    let t108: f64 = s4 * t88;
+    let t109: f64 = c4 * t89;
+    let ir4_23: f64 = -t108 - t109;
+    let t110: f64 = c4 * t98;
+    let t111: f64 = -s4 * t101;
+    let t112: f64 = s4 * t98;
+    let t113: f64 = c4 * t101;
+    let ir4_33: f64 = t112 + t113;
+    let t114: f64 = 0.632 * hr4z;
+    let t115: f64 = 0.0825 * hc4z;
+    let t116: f64 = -0.316 * hr4x;
+    let t117: f64 = -0.0825 * hr4z;
+    let t118: f64 = 0.165 * hr4x;
+    let t119: f64 = 0.316 * hc4z;
+    let ic3_11: f64 = ir4_11 + t114 + 0.963_747_264_978_615;
+    let ic3_12: f64 = t115 - n4at3x - 0.008_248_333_140_675_744;
+    let ic3_13: f64 = ir4_13 + t116 + t117 - 0.221_681_563_426_114_28;
+    let t120: f64 = dir4_23_dq4 + t115 - 0.008_248_333_140_675_744;
+    let ic3_22: f64 = m44 + t114 + t118 + 1.009_244_062_851_650_1;
+    let ic3_23: f64 = ir4_23 + t119 - 0.044_423_673_011_567_58;
+    let t121: f64 = t110 + t111 + t116 + t117 - 0.221_681_563_426_114_28;
+    let t122: f64 = t119 - m34 - 0.044_423_673_011_567_58;
+    let m33: f64 = ir4_33 + t118 + 0.067_362_544_180_020_13;
+    let t123: f64 = c3 * ic3_11 - s3 * t120;
+    let t124: f64 = c3 * ic3_12 - s3 * ic3_22;
+    let n3at2x: f64 = c3 * ic3_13 - s3 * ic3_23;
+    let t125: f64 = s3 * ic3_11;
+    let t126: f64 = c3 * t120;
+    let t127: f64 = t125 + t126;
+    let t128: f64 = s3 * ic3_12;
+    let t129: f64 = c3 * ic3_22;
+    let t130: f64 = t128 + t129;
+    let t131: f64 = s3 * ic3_13;
+    let t132: f64 = c3 * ic3_23;
+    let m23: f64 = t131 + t132;
+    let t133: f64 = c3 * t123;
+    let t134: f64 = -s3 * t124;
+    let ir3_11: f64 = t133 + t134;
+    let t135: f64 = s3 * t123;
+    let t136: f64 = c3 * t124;
+    let ir3_13: f64 = t135 + t136;
+    let dir3_23_dq3: f64 = s3 * t122 - c3 * t121;
+    let t137: f64 = s3 * t121;
+    let t138: f64 = c3 * t122;
+    let ir3_23: f64 = -t137 - t138;
+    let ir3_33: f64 = s3 * t127 + c3 * t130;
+    let ic2_11: f64 = ir3_11 + 0.008_503_511_624_021_55;
+    let ic2_12: f64 = -n3at2x - 0.003_983_358_883_935_52;
+    let ic2_13: f64 = ir3_13 + 0.010_261_101_821_008_17;
+    let t139: f64 = dir3_23_dq3 - 0.003_983_358_883_935_52;
+    let ic2_22: f64 = m33 + 0.028_124_284_712_194_955;
+    let ic2_23: f64 = ir3_23 + 0.000_768_936_102_946_4;
+    let m22: f64 = ir3_33 + 0.026_534_991_901_690_206;
+    let t140: f64 = -s2 * ic2_11 - c2 * t139;
+    let t141: f64 = -s2 * ic2_12 - c2 * ic2_22;
+    let m12: f64 = -s2 * ic2_13 - c2 * ic2_23;
+    let ir2_33: f64 = -s2 * t140 - c2 * t141;
+    let m11: f64 = ir2_33 + 0.009_213_163_777_211_207;
+    let m13: f64 = c2 * m33 - s2 * n3at2x;
+    let f4at3x: f64 = -t92 - t93;
+    let t142: f64 = 0.316 * f4at3x;
+    let t143: f64 = -0.0825 * hr4x;
+    let n4at3y: f64 = t142 + t143 - m44;
+    let t144: f64 = c3 * n4at3x;
+    let n4at2x: f64 = t144 - s3 * n4at3y;
+    let t145: f64 = s3 * n4at3x;
+    let t146: f64 = c3 * n4at3y;
+    let m24: f64 = t145 + t146;
+    let m14: f64 = c2 * m34 - s2 * n4at2x;
+    let f5at4z: f64 = t61 - t60;
+    let t147: f64 = 0.0825 * f5at4z;
+    let n5at4y: f64 = m55 + t147;
+    let f5at3x: f64 = c4 * hr5z;
+    let f5at3z: f64 = s4 * hr5z;
+    let dm35_dq4: f64 = c4 * ir5_12 - s4 * n5at4y;
+    let t148: f64 = s4 * ir5_12;
+    let t149: f64 = c4 * n5at4y;
+    let t150: f64 = 0.316 * f5at4z;
+    let t151: f64 = 0.316 * f5at3x;
+    let t152: f64 = -0.0825 * f5at3z;
+    let n5at3x: f64 = dm35_dq4 + t150;
+    let n5at3y: f64 = t151 + t152 - m45;
+    let m35: f64 = t148 + t149 - t147;
+    let n5at2x: f64 = c3 * n5at3x - s3 * n5at3y;
+    let t153: f64 = s3 * n5at3x;
+    let t154: f64 = c3 * n5at3y;
+    let m25: f64 = t153 + t154;
+    let m15: f64 = c2 * m35 - s2 * n5at2x;
+    let f6at5x: f64 = t33 - t32;
+    let t155: f64 = 0.384 * f6at5x;
+    let n6at5y: f64 = t155 - m66;
+    let f6at4x: f64 = c5 * f6at5x;
+    let f6at3y: f64 = s5 * f6at5x;
+    let t156: f64 = c5 * n6at5x;
+    let t157: f64 = s5 * n6at5y;
+    let n6at4x: f64 = t156 - t157;
+    let t158: f64 = s5 * n6at5x;
+    let dn6at4x_dq5: f64 = -t158 - c5 * n6at5y;
+    let t159: f64 = 0.0825 * f6at3y;
+    let t160: f64 = 0.0825 * hr6x;
+    let n6at4y: f64 = m56 - t159;
+    let m46: f64 = dn6at4x_dq5 - t160;
+    let f6at3x: f64 = c4 * f6at4x - s4 * hr6x;
+    let t161: f64 = s4 * f6at4x;
+    let t162: f64 = c4 * hr6x;
+    let f6at3z: f64 = t161 + t162;
+    let dm36_dq4: f64 = c4 * n6at4x - s4 * n6at4y;
+    let t163: f64 = s4 * n6at4x;
+    let t164: f64 = c4 * n6at4y;
+    let t165: f64 = -0.316 * f6at3y;
+    let t166: f64 = 0.316 * f6at3x;
+    let t167: f64 = -0.0825 * f6at3z;
+    let n6at3x: f64 = dm36_dq4 + t165;
+    let n6at3y: f64 = t166 + t167 - m46;
+    let m36: f64 = t159 + t163 + t164;
+    let n6at2x: f64 = c3 * n6at3x - s3 * n6at3y;
+    let t168: f64 = s3 * n6at3x;
+    let t169: f64 = c3 * n6at3y;
+    let m26: f64 = t168 + t169;
+    let m16: f64 = c2 * m36 - s2 * n6at2x;
+    let f7at6x: f64 = t4 - t3;
+    let t170: f64 = -0.088 * hr7x;
+    let n7at6y: f64 = t170 - 0.004_909_651_967_360_946;
+    let f7at5x: f64 = c6 * f7at6x;
+    let f7at5z: f64 = s6 * f7at6x;
+    let t171: f64 = c6 * n7at6x;
+    let dm57_dq6: f64 = t171 - s6 * n7at6y;
+    let t172: f64 = s6 * n7at6x;
+    let t173: f64 = c6 * n7at6y;
+    let m57: f64 = t172 + t173;
+    let t174: f64 = 0.384 * hr7x;
+    let t175: f64 = 0.384 * f7at5x;
+    let n7at5x: f64 = dm57_dq6 + t174;
+    let n7at5y: f64 = t175 - m67;
+    let t176: f64 = c5 * f7at5x;
+    let t177: f64 = s5 * hr7x;
+    let f7at4x: f64 = t176 + t177;
+    let f7at4z: f64 = c5 * hr7x - s5 * f7at5x;
+    let t178: f64 = c5 * n7at5x;
+    let t179: f64 = s5 * n7at5y;
+    let n7at4x: f64 = t178 - t179;
+    let dn7at4x_dq5: f64 = -s5 * n7at5x - c5 * n7at5y;
+    let t180: f64 = 0.0825 * f7at4z;
+    let t181: f64 = 0.0825 * f7at5z;
+    let n7at4y: f64 = m57 + t180;
+    let m47: f64 = dn7at4x_dq5 - t181;
+    let f7at3x: f64 = c4 * f7at4x - s4 * f7at5z;
+    let t182: f64 = s4 * f7at4x;
+    let t183: f64 = c4 * f7at5z;
+    let f7at3z: f64 = t182 + t183;
+    let dm37_dq4: f64 = c4 * n7at4x - s4 * n7at4y;
+    let t184: f64 = s4 * n7at4x;
+    let t185: f64 = c4 * n7at4y;
+    let t186: f64 = 0.316 * f7at4z;
+    let t187: f64 = 0.316 * f7at3x;
+    let t188: f64 = -0.0825 * f7at3z;
+    let n7at3x: f64 = dm37_dq4 + t186;
+    let n7at3y: f64 = t187 + t188 - m47;
+    let m37: f64 = t184 + t185 - t180;
+    let n7at2x: f64 = c3 * n7at3x - s3 * n7at3y;
+    let t189: f64 = s3 * n7at3x;
+    let t190: f64 = c3 * n7at3y;
+    let m27: f64 = t189 + t190;
+    let m17: f64 = c2 * m37 - s2 * n7at2x;
+    let t191: f64 = s2 * qd[0];
+    let t192: f64 = c2 * qd[0];
+    let a2x: f64 = -9.81 * s2;
+    let a3z: f64 = 9.81 * c2;
+    let dw2x: f64 = -qd[1] * t192;
+    let dw2y: f64 = qd[1] * t191;
+    let w3x: f64 = s3 * qd[1] - c3 * t191;
+    let w3y: f64 = s3 * t191 + c3 * qd[1];
+    let a3x: f64 = c3 * a2x;
+    let a3y: f64 = -s3 * a2x;
+    let t193: f64 = qd[2] * w3y;
+    let t194: f64 = -qd[2] * w3x;
+    let w3z: f64 = qd[2] + t192;
+    let dw3x: f64 = c3 * dw2x + t193;
+    let dw3y: f64 = t194 - s3 * dw2x;
+    let t195: f64 = w3x * w3x;
+    let t196: f64 = w3y * w3y;
+    let t197: f64 = w3z * w3z;
+    let t198: f64 = t196 + t197;
+    let t199: f64 = w3x * w3y;
+    let u3_12: f64 = dw2y + t199;
+    let t200: f64 = w3x * w3z;
+    let u3_13: f64 = dw3y + t200;
+    let u3_21: f64 = t199 - dw2y;
+    let t201: f64 = w3y * w3z;
+    let u3_23: f64 = t201 - dw3x;
+    let u3_31: f64 = t200 - dw3y;
+    let u3_32: f64 = dw3x + t201;
+    let t202: f64 = t195 + t196;
+    let t203: f64 = -0.0825 * t198;
+    let t204: f64 = a3x + t203 + 0.316 * u3_13;
+    let a4z: f64 = -(a3y + 0.0825 * u3_21 + 0.316 * u3_23);
+    let t205: f64 = -0.316 * t202;
+    let t206: f64 = a3z + 0.0825 * u3_31 + t205;
+    let w4x: f64 = c4 * w3x + s4 * w3z;
+    let w4y: f64 = c4 * w3z - s4 * w3x;
+    let a4x: f64 = c4 * t204 + s4 * t206;
+    let a4y: f64 = c4 * t206 - s4 * t204;
+    let t207: f64 = qd[3] * w4y;
+    let t208: f64 = -qd[3] * w4x;
+    let w4z: f64 = qd[3] - w3y;
+    let dw4x: f64 = c4 * dw3x - s4 * dw2y + t207;
+    let dw4y: f64 = -s4 * dw3x - c4 * dw2y + t208;
+    let t209: f64 = w4x * w4x;
+    let t210: f64 = w4y * w4y;
+    let t211: f64 = w4z * w4z;
+    let t212: f64 = t210 + t211;
+    let t213: f64 = w4x * w4y;
+    let u4_12: f64 = dw3y + t213;
+    let t214: f64 = w4x * w4z;
+    let u4_13: f64 = dw4y + t214;
+    let u4_21: f64 = t213 - dw3y;
+    let t215: f64 = w4y * w4z;
+    let u4_23: f64 = t215 - dw4x;
+    let u4_31: f64 = t214 - dw4y;
+    let u4_32: f64 = dw4x + t215;
+    let t216: f64 = 0.0825 * t212;
+    let t217: f64 = a4x + t216;
+    let a5z: f64 = a4y - 0.0825 * u4_21;
+    let t218: f64 = a4z - 0.0825 * u4_31;
+    let w5x: f64 = c5 * w4x - s5 * w4z;
+    let w5y: f64 = -s5 * w4x - c5 * w4z;
+    let a5x: f64 = c5 * t217 - s5 * t218;
+    let a5y: f64 = -s5 * t217 - c5 * t218;
+    let t219: f64 = qd[4] * w5y;
+    let t220: f64 = -qd[4] * w5x;
+    let w5z: f64 = qd[4] + w4y;
+    let dw5x: f64 = c5 * dw4x + s5 * dw3y + t219;
+    let dw5y: f64 = c5 * dw3y - s5 * dw4x + t220;
+    let t221: f64 = w5x * w5x;
+    let t222: f64 = w5y * w5y;
+    let t223: f64 = w5z * w5z;
+    let t224: f64 = w5x * w5y;
+    let u5_12: f64 = t224 - dw4y;
+    let t225: f64 = w5x * w5z;
+    let u5_13: f64 = dw5y + t225;
+    let u5_21: f64 = dw4y + t224;
+    let t226: f64 = w5y * w5z;
+    let u5_23: f64 = t226 - dw5x;
+    let u5_31: f64 = t225 - dw5y;
+    let u5_32: f64 = dw5x + t226;
+    let t227: f64 = t221 + t222;
+    let t228: f64 = a5x + 0.384 * u5_13;
+    let a6z: f64 = -(a5y + 0.384 * u5_23);
+    let t229: f64 = -0.384 * t227;
+    let t230: f64 = a5z + t229;
+    let w6x: f64 = c6 * w5x + s6 * w5z;
+    let w6y: f64 = c6 * w5z - s6 * w5x;
+    let a6x: f64 = c6 * t228 + s6 * t230;
+    let a6y: f64 = c6 * t230 - s6 * t228;
+    let t231: f64 = qd[5] * w6y;
+    let t232: f64 = -qd[5] * w6x;
+    let w6z: f64 = qd[5] - w5y;
+    let dw6x: f64 = c6 * dw5x + s6 * dw4y + t231;
+    let dw6y: f64 = c6 * dw4y - s6 * dw5x + t232;
+    let t233: f64 = w6x * w6x;
+    let t234: f64 = w6y * w6y;
+    let t235: f64 = w6z * w6z;
+    let t236: f64 = t234 + t235;
+    let t237: f64 = w6x * w6y;
+    let u6_12: f64 = dw5y + t237;
+    let t238: f64 = w6x * w6z;
+    let u6_13: f64 = dw6y + t238;
+    let u6_21: f64 = t237 - dw5y;
+    let t239: f64 = w6y * w6z;
+    let u6_23: f64 = t239 - dw6x;
+    let u6_31: f64 = t238 - dw6y;
+    let u6_32: f64 = dw6x + t239;
+    let t240: f64 = -0.088 * t236;
+    let t241: f64 = a6x + t240;
+    let a7z: f64 = -(a6y + 0.088 * u6_21);
+    let t242: f64 = a6z + 0.088 * u6_31;
+    let w7x: f64 = c7 * w6x + s7 * w6z;
+    let w7y: f64 = c7 * w6z - s7 * w6x;
+    let a7x: f64 = c7 * t241 + s7 * t242;
+    let a7y: f64 = c7 * t242 - s7 * t241;
+    let t243: f64 = qd[6] * w7y;
+    let t244: f64 = -qd[6] * w7x;
+    let w7z: f64 = qd[6] - w6y;
+    let dw7x: f64 = c7 * dw6x - s7 * dw5y + t243;
+    let dw7y: f64 = -s7 * dw6x - c7 * dw5y + t244;
+    let t245: f64 = w7x * w7x;
+    let t246: f64 = w7y * w7y;
+    let t247: f64 = w7z * w7z;
+    let t248: f64 = w7x * w7y;
+    let u7_12: f64 = dw6y + t248;
+    let t249: f64 = w7x * w7z;
+    let u7_13: f64 = dw7y + t249;
+    let u7_21: f64 = t248 - dw6y;
+    let t250: f64 = w7y * w7z;
+    let u7_23: f64 = t250 - dw7x;
+    let u7_31: f64 = t249 - dw7y;
+    let u7_32: f64 = dw7x + t250;
+    let t251: f64 = -0.010_517 * (t246 + t247);
+    let ac7x: f64 = a7x + t251 - 0.004_252 * u7_12 + 0.061_597 * u7_13;
+    let t252: f64 = 0.004_252 * (t245 + t247);
+    let ac7y: f64 = a7y + 0.010_517 * u7_21 + t252 + 0.061_597 * u7_23;
+    let t253: f64 = -0.061_597 * (t245 + t246);
+    let ac7z: f64 = a7z + 0.010_517 * u7_31 - 0.004_252 * u7_32 + t253;
+    let f7x: f64 = 0.735_522 * ac7x;
+    let f7y: f64 = 0.735_522 * ac7y;
+    let f7z: f64 = 0.735_522 * ac7z;
+    let idw7x: f64 = 0.012_516 * dw7x - 0.000_428 * dw7y + 0.001_196 * dw6y;
+    let idw7y: f64 = 0.010_027 * dw7y - 0.000_428 * dw7x + 0.000_741 * dw6y;
+    let idw7z: f64 = -0.001_196 * dw7x - 0.000_741 * dw7y - 0.004_815 * dw6y;
+    let iw7x: f64 = 0.012_516 * w7x - 0.000_428 * w7y - 0.001_196 * w7z;
+    let iw7y: f64 = 0.010_027 * w7y - 0.000_428 * w7x - 0.000_741 * w7z;
+    let iw7z: f64 = 0.004_815 * w7z - 0.001_196 * w7x - 0.000_741 * w7y;
+    let t254: f64 = w7y * iw7z - w7z * iw7y;
+    let t255: f64 = w7z * iw7x - w7x * iw7z;
+    let t256: f64 = w7x * iw7y - w7y * iw7x;
+    let n7x: f64 = idw7x + t254 - 0.003_127_439_543_999_999_6 * ac7z
+        - 0.045_305_948_634 * ac7y;
+    let n7y: f64 = idw7y + t255 + 0.045_305_948_634 * ac7x - 0.007_735_484_874 * ac7z;
+    let tau7: f64 = idw7z + t256 + 0.007_735_484_874 * ac7y
+        + 0.003_127_439_543_999_999_6 * ac7x;
+    let t257: f64 = s7 * f7x + c7 * f7y;
+    let t258: f64 = -0.060_149 * t236;
+    let ac6x: f64 = a6x + t258 - 0.014_117 * u6_12 - 0.010_517 * u6_13;
+    let t259: f64 = 0.014_117 * (t233 + t235);
+    let ac6y: f64 = a6y + 0.060_149 * u6_21 + t259 - 0.010_517 * u6_23;
+    let t260: f64 = 0.010_517 * (t233 + t234);
+    let ac6z: f64 = a6z + 0.060_149 * u6_31 - 0.014_117 * u6_32 + t260;
+    let idw6x: f64 = 0.001_964 * dw6x + 0.000_109 * dw6y + 0.001_158 * dw5y;
+    let idw6y: f64 = 0.000_109 * dw6x + 0.004_354 * dw6y - 0.000_341 * dw5y;
+    let idw6z: f64 = 0.000_341 * dw6y - 0.001_158 * dw6x - 0.005_433 * dw5y;
+    let iw6x: f64 = 0.001_964 * w6x + 0.000_109 * w6y - 0.001_158 * w6z;
+    let iw6y: f64 = 0.000_109 * w6x + 0.004_354 * w6y + 0.000_341 * w6z;
+    let iw6z: f64 = 0.000_341 * w6y - 0.001_158 * w6x + 0.005_433 * w6z;
+    let t261: f64 = w6y * iw6z - w6z * iw6y;
+    let t262: f64 = w6z * iw6x - w6x * iw6z;
+    let t263: f64 = w6x * iw6y - w6y * iw6x;
+    let f6x: f64 = c7 * f7x - s7 * f7y + 1.666_555 * ac6x;
+    let f6y: f64 = 1.666_555 * ac6y - f7z;
+    let f6z: f64 = t257 + 1.666_555 * ac6z;
+    let n6x: f64 = c7 * n7x - s7 * n7y + idw6x + t261 + 0.017_527_158_935_000_002 * ac6y
+        - 0.023_526_756_935 * ac6z;
+    let n6y: f64 = -tau7 - 0.088 * t257 + idw6y + t262 - 0.017_527_158_935_000_002 * ac6x
+        - 0.100_241_616_695_000_01 * ac6z;
+    let tau6: f64 = s7 * n7x + c7 * n7y - 0.064_725_936 * ac7z + idw6z + t263
+        + 0.100_241_616_695_000_01 * ac6y + 0.023_526_756_935 * ac6x;
+    let t264: f64 = c6 * f6x - s6 * f6y;
+    let t265: f64 = 0.011_953 * (t222 + t223);
+    let ac5x: f64 = a5x + t265 + 0.041_065 * u5_12 + 0.345_563 * u5_13;
+    let t266: f64 = -0.041_065 * (t221 + t223);
+    let ac5y: f64 = a5y - 0.011_953 * u5_21 + t266 + 0.345_563 * u5_23;
+    let t267: f64 = -0.345_563 * t227;
+    let ac5z: f64 = a5z - 0.011_953 * u5_31 + 0.041_065 * u5_32 + t267;
+    let idw5x: f64 = 0.035_549 * dw5x - 0.002_117 * dw5y - 0.004_037 * dw4y;
+    let idw5y: f64 = 0.029_474 * dw5y - 0.002_117 * dw5x + 0.000_229 * dw4y;
+    let idw5z: f64 = 0.000_229 * dw5y - 0.004_037 * dw5x + 0.008_627 * dw4y;
+    let iw5x: f64 = 0.035_549 * w5x - 0.002_117 * w5y - 0.004_037 * w5z;
+    let iw5y: f64 = 0.029_474 * w5y - 0.002_117 * w5x + 0.000_229 * w5z;
+    let iw5z: f64 = 0.000_229 * w5y - 0.004_037 * w5x + 0.008_627 * w5z;
+    let t268: f64 = w5y * iw5z - w5z * iw5y;
+    let t269: f64 = w5z * iw5x - w5x * iw5z;
+    let t270: f64 = w5x * iw5y - w5y * iw5x;
+    let f5x: f64 = t264 + 1.225_946 * ac5x;
+    let f5y: f64 = 1.225_946 * ac5y - f6z;
+    let f5z: f64 = s6 * f6x + c6 * f6y + 1.225_946 * ac5z;
+    let n5x: f64 = c6 * n6x - s6 * n6y + 0.384 * f6z + idw5x + t268
+        + 0.050_343_472_49 * ac5z - 0.423_641_577_598_000_03 * ac5y;
+    let n5y: f64 = 0.384 * t264 - tau6 + idw5y + t269 + 0.423_641_577_598_000_03 * ac5x
+        + 0.014_653_732_538 * ac5z;
+    let tau5: f64 = s6 * n6x + c6 * n6y + idw5z + t270 - 0.014_653_732_538 * ac5y
+        - 0.050_343_472_49 * ac5x;
+    let t271: f64 = s5 * f5x + c5 * f5y;
+    let t272: f64 = 0.05317 * t212;
+    let ac4x: f64 = a4x + t272 + 0.104_419 * u4_12 + 0.027_454 * u4_13;
+    let t273: f64 = -0.104_419 * (t209 + t211);
+    let ac4y: f64 = a4y - 0.05317 * u4_21 + t273 + 0.027_454 * u4_23;
+    let t274: f64 = -0.027_454 * (t209 + t210);
+    let ac4z: f64 = a4z + 0.104_419 * u4_32 - 0.05317 * u4_31 + t274;
+    let idw4x: f64 = 0.025_853 * dw4x + 0.007_796 * dw4y + 0.001_332 * dw3y;
+    let idw4y: f64 = 0.007_796 * dw4x + 0.019_552 * dw4y - 0.008_641 * dw3y;
+    let idw4z: f64 = 0.008_641 * dw4y - 0.001_332 * dw4x - 0.028_323 * dw3y;
+    let iw4x: f64 = 0.025_853 * w4x + 0.007_796 * w4y - 0.001_332 * w4z;
+    let iw4y: f64 = 0.007_796 * w4x + 0.019_552 * w4y + 0.008_641 * w4z;
+    let iw4z: f64 = 0.008_641 * w4y - 0.001_332 * w4x + 0.028_323 * w4z;
+    let t275: f64 = w4y * iw4z - w4z * iw4y;
+    let t276: f64 = w4z * iw4x - w4x * iw4z;
+    let t277: f64 = w4x * iw4y - w4y * iw4x;
+    let f4x: f64 = c5 * f5x - s5 * f5y + 3.587_895 * ac4x;
+    let f4y: f64 = f5z + 3.587_895 * ac4y;
+    let f4z: f64 = 3.587_895 * ac4z - t271;
+    let n4x: f64 = c5 * n5x - s5 * n5y + idw4x + t275 + 0.374_644_408_005 * ac4z
+        - 0.098_502_069_33 * ac4y;
+    let n4y: f64 = tau5 - 0.0825 * t271 + idw4y + t276 + 0.098_502_069_33 * ac4x
+        + 0.190_768_377_15 * ac4z;
+    let tau4: f64 = -(s5 * n5x + c5 * n5y) - 0.0825 * f5z + idw4z + t277
+        - 0.190_768_377_15 * ac4y - 0.374_644_408_005 * ac4x;
+    let t278: f64 = -0.027_518 * t198;
+    let ac3x: f64 = a3x + t278 + 0.039_252 * u3_12 + 0.249_498 * u3_13;
+    let t279: f64 = -0.039_252 * (t195 + t197);
+    let ac3y: f64 = a3y + 0.027_518 * u3_21 + t279 + 0.249_498 * u3_23;
+    let t280: f64 = -0.249_498 * t202;
+    let ac3z: f64 = a3z + 0.027_518 * u3_31 + 0.039_252 * u3_32 + t280;
+    let idw3x: f64 = 0.037_242 * dw3x - 0.004_761 * dw3y + 0.011_396 * dw2y;
+    let idw3y: f64 = 0.036_155 * dw3y - 0.004_761 * dw3x + 0.012_805 * dw2y;
+    let idw3z: f64 = -0.011_396 * dw3x - 0.012_805 * dw3y - 0.01083 * dw2y;
+    let iw3x: f64 = 0.037_242 * w3x - 0.004_761 * w3y - 0.011_396 * w3z;
+    let iw3y: f64 = 0.036_155 * w3y - 0.004_761 * w3x - 0.012_805 * w3z;
+    let iw3z: f64 = 0.01083 * w3z - 0.011_396 * w3x - 0.012_805 * w3y;
+    let t281: f64 = w3y * iw3z - w3z * iw3y;
+    let t282: f64 = w3z * iw3x - w3x * iw3z;
+    let t283: f64 = w3x * iw3y - w3y * iw3x;
+    let n3x: f64 = c4 * n4x - s4 * n4y + 0.316 * f4z + idw3x + t281
+        + 0.126_729_164_208 * ac3z - 0.805_530_240_792 * ac3y;
+    let n3y: f64 = 0.316 * (c4 * f4x - s4 * f4y) - 0.0825 * (s4 * f4x + c4 * f4y) - tau4
+        + idw3y + t282 + 0.805_530_240_792 * ac3x - 0.088_844_724_872 * ac3z;
+    let tau3: f64 = s4 * n4x + c4 * n4y - 0.0825 * f4z + idw3z + t283
+        + 0.088_844_724_872 * ac3y - 0.126_729_164_208 * ac3x;
+    let t284: f64 = t191 * t191;
+    let t285: f64 = t192 * t192;
+    let t286: f64 = qd[1] * qd[1];
+    let u2_12: f64 = t191 * t192;
+    let t287: f64 = 0.003_141 * (t285 + t286);
+    let ac2x: f64 = a2x + t287 - 0.02872 * u2_12;
+    let t288: f64 = 0.02872 * (t284 + t286);
+    let ac2y: f64 = t288 - a3z - 0.003_141 * u2_12;
+    let t289: f64 = -0.003_495 * (t284 + t285);
+    let ac2z: f64 = 0.006_282 * dw2y - 0.05744 * dw2x + t289;
+    let idw2x: f64 = 0.007_962 * dw2x - 0.003_925 * dw2y;
+    let idw2y: f64 = 0.02811 * dw2y - 0.003_925 * dw2x;
+    let idw2z: f64 = 0.010_254 * dw2x + 0.000_704 * dw2y;
+    let iw2x: f64 = 0.003_925 * t192 - 0.007_962 * t191 + 0.010_254 * qd[1];
+    let iw2y: f64 = 0.003_925 * t191 - 0.02811 * t192 + 0.000_704 * qd[1];
+    let iw2z: f64 = 0.025_995 * qd[1] - 0.010_254 * t191 - 0.000_704 * t192;
+    let t290: f64 = -t192 * iw2z - qd[1] * iw2y;
+    let t291: f64 = qd[1] * iw2x + t191 * iw2z;
+    let n2x: f64 = c3 * n3x - s3 * n3y + idw2x + t290 - 0.018_579_714_719_999_998 * ac2z
+        - 0.002_261_006_369_999_999_7 * ac2y;
+    let n2y: f64 = idw2y + t291 + 0.002_261_006_369_999_999_7 * ac2x
+        + 0.002_031_994_566 * ac2z - tau3;
+    let tau2: f64 = s3 * n3x + c3 * n3y + idw2z + t192 * iw2x - t191 * iw2y
+        + 0.018_579_714_719_999_998 * ac2x - 0.002_031_994_566 * ac2y;
+    let inv_d1: f64 = 1.0 / m11;
+    let l21: f64 = m12 * inv_d1;
+    let l31: f64 = m13 * inv_d1;
+    let l41: f64 = m14 * inv_d1;
+    let l51: f64 = m15 * inv_d1;
+    let l61: f64 = m16 * inv_d1;
+    let l71: f64 = m17 * inv_d1;
+    let d2: f64 = m22 - m11 * l21 * l21;
+    let inv_d2: f64 = 1.0 / d2;
+    let l32: f64 = inv_d2 * (m23 - m11 * l21 * l31);
+    let l42: f64 = inv_d2 * (m24 - m11 * l21 * l41);
+    let l52: f64 = inv_d2 * (m25 - m11 * l21 * l51);
+    let l62: f64 = inv_d2 * (m26 - m11 * l21 * l61);
+    let l72: f64 = inv_d2 * (m27 - m11 * l21 * l71);
+    let d3: f64 = m33 - m11 * l31 * l31 - d2 * l32 * l32;
+    let inv_d3: f64 = 1.0 / d3;
+    let l43: f64 = inv_d3 * (m34 - m11 * l31 * l41 - d2 * l32 * l42);
+    let l53: f64 = inv_d3 * (m35 - m11 * l31 * l51 - d2 * l32 * l52);
+    let l63: f64 = inv_d3 * (m36 - m11 * l31 * l61 - d2 * l32 * l62);
+    let l73: f64 = inv_d3 * (m37 - m11 * l31 * l71 - d2 * l32 * l72);
+    let d4: f64 = m44 - m11 * l41 * l41 - d2 * l42 * l42 - d3 * l43 * l43;
+    let inv_d4: f64 = 1.0 / d4;
+    let l54: f64 = inv_d4 * (m45 - m11 * l41 * l51 - d2 * l42 * l52 - d3 * l43 * l53);
+    let l64: f64 = inv_d4 * (m46 - m11 * l41 * l61 - d2 * l42 * l62 - d3 * l43 * l63);
+    let l74: f64 = inv_d4 * (m47 - m11 * l41 * l71 - d2 * l42 * l72 - d3 * l43 * l73);
+    let d5: f64 = m55 - m11 * l51 * l51 - d2 * l52 * l52 - d3 * l53 * l53
+        - d4 * l54 * l54;
+    let inv_d5: f64 = 1.0 / d5;
+    let l65: f64 = inv_d5
+        * (m56 - m11 * l51 * l61 - d2 * l52 * l62 - d3 * l53 * l63 - d4 * l54 * l64);
+    let l75: f64 = inv_d5
+        * (m57 - m11 * l51 * l71 - d2 * l52 * l72 - d3 * l53 * l73 - d4 * l54 * l74);
+    let d6: f64 = m66 - m11 * l61 * l61 - d2 * l62 * l62 - d3 * l63 * l63
+        - d4 * l64 * l64 - d5 * l65 * l65;
+    let inv_d6: f64 = 1.0 / d6;
+    let l76: f64 = inv_d6
+        * (m67 - m11 * l61 * l71 - d2 * l62 * l72 - d3 * l63 * l73 - d4 * l64 * l74
+            - d5 * l65 * l75);
+    let d7: f64 = 0.004_909_651_967_360_946 - m11 * l71 * l71 - d2 * l72 * l72
+        - d3 * l73 * l73 - d4 * l74 * l74 - d5 * l75 * l75 - d6 * l76 * l76;
+    let dqdd7_dtau7: f64 = 1.0 / d7;
+    let z1: f64 = s2 * n2x + c2 * n2y + tau[0];
+    let z2: f64 = tau[1] - tau2 - l21 * z1;
+    let z3: f64 = tau[2] - tau3 - l31 * z1 - l32 * z2;
+    let z4: f64 = tau[3] - tau4 - l41 * z1 - l42 * z2 - l43 * z3;
+    let z5: f64 = tau[4] - tau5 - l51 * z1 - l52 * z2 - l53 * z3 - l54 * z4;
+    let z6: f64 = tau[5] - tau6 - l61 * z1 - l62 * z2 - l63 * z3 - l64 * z4 - l65 * z5;
+    let z7: f64 = tau[6] - tau7 - l71 * z1 - l72 * z2 - l73 * z3 - l74 * z4 - l75 * z5
+        - l76 * z6;
+    let qdd7: f64 = dqdd7_dtau7 * z7;
+    let qdd6: f64 = inv_d6 * z6 - l76 * qdd7;
+    let qdd5: f64 = inv_d5 * z5 - l65 * qdd6 - l75 * qdd7;
+    let qdd4: f64 = inv_d4 * z4 - l54 * qdd5 - l64 * qdd6 - l74 * qdd7;
+    let qdd3: f64 = inv_d3 * z3 - l43 * qdd4 - l53 * qdd5 - l63 * qdd6 - l73 * qdd7;
+    let qdd2: f64 = inv_d2 * z2 - l32 * qdd3 - l42 * qdd4 - l52 * qdd5 - l62 * qdd6
+        - l72 * qdd7;
+    let qdd1: f64 = inv_d1 * z1 - l21 * qdd2 - l31 * qdd3 - l41 * qdd4 - l51 * qdd5
+        - l61 * qdd6 - l71 * qdd7;
+    let dm12_dq2: f64 = s2 * ic2_23 - c2 * ic2_13;
+    let dir2_33_dq2: f64 = -(c2 * t140 + s2 * (s2 * t139 - c2 * ic2_11))
+        - (c2 * (s2 * ic2_22 - c2 * ic2_12) - s2 * t141);
+    let dm13_dq2: f64 = -c2 * n3at2x - s2 * m33;
+    let dm14_dq2: f64 = -c2 * n4at2x - s2 * m34;
+    let dm15_dq2: f64 = -c2 * n5at2x - s2 * m35;
+    let dm16_dq2: f64 = -c2 * n6at2x - s2 * m36;
+    let dm17_dq2: f64 = -c2 * n7at2x - s2 * m37;
+    let t343: f64 = -t125 - t126;
+    let t344: f64 = -t128 - t129;
+    let dn3at2x_dq3: f64 = -t131 - t132;
+    let dir3_11_dq3: f64 = c3 * t343 - t135 - (t136 + s3 * t344);
+    let dir3_13_dq3: f64 = t133 + s3 * t343 + t134 + c3 * t344;
+    let dir3_33_dq3: f64 = t135 + c3 * t127 + t136 - s3 * t130;
+    let t345: f64 = s2 * dn3at2x_dq3;
+    let dm12_dq3: f64 = -s2 * dir3_13_dq3 - c2 * dir3_23_dq3;
+    let dir2_33_dq3: f64 = -s2 * (-s2 * dir3_11_dq3 - c2 * (t137 + t138)) - c2 * t345;
+    let dn4at2x_dq3: f64 = -t145 - t146;
+    let dm14_dq3: f64 = -s2 * dn4at2x_dq3;
+    let dn5at2x_dq3: f64 = -t153 - t154;
+    let dm15_dq3: f64 = -s2 * dn5at2x_dq3;
+    let dn6at2x_dq3: f64 = -t168 - t169;
+    let dm16_dq3: f64 = -s2 * dn6at2x_dq3;
+    let dn7at2x_dq3: f64 = -t189 - t190;
+    let dm17_dq3: f64 = -s2 * dn7at2x_dq3;
+    let t346: f64 = -t96 - t97;
+    let t347: f64 = -t99 - t100;
+    let dn4at3x_dq4: f64 = -t102 - t103;
+    let dir4_11_dq4: f64 = c4 * t346 - t106 - (t107 + s4 * t347);
+    let dir4_13_dq4: f64 = t104 + s4 * t346 + c4 * t347 - t105;
+    let t348: f64 = t108 + t109;
+    let dir4_33_dq4: f64 = t106 + t110 + t107 + t111;
+    let t349: f64 = 0.632 * hr4x;
+    let dic3_11_dq4: f64 = dir4_11_dq4 + t349;
+    let dic3_13_dq4: f64 = t143 + dir4_13_dq4 - t142;
+    let t350: f64 = 0.165 * f4at3x;
+    let dic3_22_dq4: f64 = t349 + t350;
+    let t351: f64 = t143 + t104 - t112 - (t105 + t113) - t142;
+    let dm33_dq4: f64 = dir4_33_dq4 + t350;
+    let t352: f64 = c3 * dic3_11_dq4 - s3 * t348;
+    let t353: f64 = c3 * dn4at3x_dq4;
+    let t354: f64 = -t353 - s3 * dic3_22_dq4;
+    let dn3at2x_dq4: f64 = c3 * dic3_13_dq4 - s3 * dir4_23_dq4;
+    let t355: f64 = s3 * dn4at3x_dq4;
+    let dm23_dq4: f64 = s3 * dic3_13_dq4 + c3 * dir4_23_dq4;
+    let dir3_11_dq4: f64 = c3 * t352 - s3 * t354;
+    let dir3_13_dq4: f64 = s3 * t352 + c3 * t354;
+    let ddir3_23_dq3_dq4: f64 = -t145 - c3 * t351;
+    let dir3_23_dq4: f64 = t144 - s3 * t351;
+    let dir3_33_dq4: f64 = s3 * (s3 * dic3_11_dq4 + c3 * t348)
+        + c3 * (c3 * dic3_22_dq4 - t355);
+    let t356: f64 = s2 * dn3at2x_dq4;
+    let t357: f64 = c2 * dm33_dq4;
+    let dm12_dq4: f64 = -s2 * dir3_13_dq4 - c2 * dir3_23_dq4;
+    let dir2_33_dq4: f64 = -s2 * (-s2 * dir3_11_dq4 - c2 * ddir3_23_dq3_dq4)
+        - c2 * (t356 - t357);
+    let dm13_dq4: f64 = t357 - t356;
+    let df4at3x_dq4: f64 = t91 - t90;
+    let dn4at3y_dq4: f64 = 0.316 * df4at3x_dq4 - 0.0825 * f4at3x;
+    let dn4at2x_dq4: f64 = t353 - s3 * dn4at3y_dq4;
+    let dm24_dq4: f64 = t355 + c3 * dn4at3y_dq4;
+    let dm14_dq4: f64 = c2 * n4at3x - s2 * dn4at2x_dq4;
+    let dn5at3x_dq4: f64 = -t148 - t149;
+    let dn5at3y_dq4: f64 = -0.316 * f5at3z - 0.0825 * f5at3x;
+    let dn5at2x_dq4: f64 = c3 * dn5at3x_dq4 - s3 * dn5at3y_dq4;
+    let dm25_dq4: f64 = s3 * dn5at3x_dq4 + c3 * dn5at3y_dq4;
+    let dm15_dq4: f64 = c2 * dm35_dq4 - s2 * dn5at2x_dq4;
+    let df6at3x_dq4: f64 = -t161 - t162;
+    let dn6at3x_dq4: f64 = -t163 - t164;
+    let dn6at3y_dq4: f64 = 0.316 * df6at3x_dq4 - 0.0825 * f6at3x;
+    let dn6at2x_dq4: f64 = c3 * dn6at3x_dq4 - s3 * dn6at3y_dq4;
+    let dm26_dq4: f64 = s3 * dn6at3x_dq4 + c3 * dn6at3y_dq4;
+    let dm16_dq4: f64 = c2 * dm36_dq4 - s2 * dn6at2x_dq4;
+    let df7at3x_dq4: f64 = -t182 - t183;
+    let dn7at3x_dq4: f64 = -t184 - t185;
+    let dn7at3y_dq4: f64 = 0.316 * df7at3x_dq4 - 0.0825 * f7at3x;
+    let dn7at2x_dq4: f64 = c3 * dn7at3x_dq4 - s3 * dn7at3y_dq4;
+    let dm27_dq4: f64 = s3 * dn7at3x_dq4 + c3 * dn7at3y_dq4;
+    let dm17_dq4: f64 = c2 * dm37_dq4 - s2 * dn7at2x_dq4;
+    let t358: f64 = t65 - t64;
+    let t359: f64 = t68 - t67;
+    let dm45_dq5: f64 = t71 - t70;
+    let dir5_11_dq5: f64 = t76 + t80 - (t77 + t81);
+    let dir5_13_dq5: f64 = -(t74 + t82) - (t75 + t83);
+    let dir5_23_dq5: f64 = t79 - t78;
+    let dir5_33_dq5: f64 = -(t80 + s5 * t358) - (c5 * t359 - t81);
+    let dic4_13_dq5: f64 = t147 + dir5_13_dq5;
+    let dic4_22_dq5: f64 = -0.165 * hr5z;
+    let t360: f64 = t147 + c5 * t358 - t82 - (t83 + s5 * t359);
+    let dm44_dq5: f64 = dir5_33_dq5 + dic4_22_dq5;
+    let t361: f64 = c4 * dir5_11_dq5 - s4 * ir5_23;
+    let t362: f64 = c4 * m45;
+    let t363: f64 = t362 - s4 * dic4_22_dq5;
+    let dn4at3x_dq5: f64 = c4 * dic4_13_dq5 - s4 * dir5_23_dq5;
+    let t364: f64 = s4 * dir5_11_dq5 + c4 * ir5_23;
+    let t365: f64 = s4 * m45;
+    let t366: f64 = t365 + c4 * dic4_22_dq5;
+    let dm34_dq5: f64 = s4 * dic4_13_dq5 + c4 * dir5_23_dq5;
+    let dir4_11_dq5: f64 = c4 * t361 - s4 * t363;
+    let dir4_13_dq5: f64 = s4 * t361 + c4 * t363;
+    let ddir4_23_dq4_dq5: f64 = s4 * dm45_dq5 - c4 * t360;
+    let dir4_23_dq5: f64 = -s4 * t360 - c4 * dm45_dq5;
+    let dir4_33_dq5: f64 = s4 * t364 + c4 * t366;
+    let t367: f64 = 0.632 * f5at3z;
+    let dic3_11_dq5: f64 = dir4_11_dq5 + t367;
+    let dic3_12_dq5: f64 = t147 - dn4at3x_dq5;
+    let dic3_13_dq5: f64 = t152 + dir4_13_dq5 - t151;
+    let t368: f64 = t147 + ddir4_23_dq4_dq5;
+    let t369: f64 = 0.165 * f5at3x;
+    let dic3_22_dq5: f64 = dm44_dq5 + t367 + t369;
+    let dic3_23_dq5: f64 = t150 + dir4_23_dq5;
+    let t370: f64 = t152 + c4 * t364 - s4 * t366 - t151;
+    let t371: f64 = t150 - dm34_dq5;
+    let dm33_dq5: f64 = dir4_33_dq5 + t369;
+    let t372: f64 = c3 * dic3_11_dq5 - s3 * t368;
+    let t373: f64 = c3 * dic3_12_dq5 - s3 * dic3_22_dq5;
+    let dn3at2x_dq5: f64 = c3 * dic3_13_dq5 - s3 * dic3_23_dq5;
+    let dm23_dq5: f64 = s3 * dic3_13_dq5 + c3 * dic3_23_dq5;
+    let dir3_11_dq5: f64 = c3 * t372 - s3 * t373;
+    let dir3_13_dq5: f64 = s3 * t372 + c3 * t373;
+    let ddir3_23_dq3_dq5: f64 = s3 * t371 - c3 * t370;
+    let dir3_23_dq5: f64 = -s3 * t370 - c3 * t371;
+    let dir3_33_dq5: f64 = s3 * (s3 * dic3_11_dq5 + c3 * t368)
+        + c3 * (s3 * dic3_12_dq5 + c3 * dic3_22_dq5);
+    let t374: f64 = s2 * dn3at2x_dq5;
+    let t375: f64 = c2 * dm33_dq5;
+    let dm12_dq5: f64 = -s2 * dir3_13_dq5 - c2 * dir3_23_dq5;
+    let dir2_33_dq5: f64 = -s2 * (-s2 * dir3_11_dq5 - c2 * ddir3_23_dq3_dq5)
+        - c2 * (t374 - t375);
+    let dm13_dq5: f64 = t375 - t374;
+    let dn4at3y_dq5: f64 = dn5at3y_dq4 - dm44_dq5;
+    let dn4at2x_dq5: f64 = c3 * dn4at3x_dq5 - s3 * dn4at3y_dq5;
+    let dm24_dq5: f64 = s3 * dn4at3x_dq5 + c3 * dn4at3y_dq5;
+    let dm14_dq5: f64 = c2 * dm34_dq5 - s2 * dn4at2x_dq5;
+    let df5at4z_dq5: f64 = t62 + t63;
+    let dn5at4y_dq5: f64 = 0.0825 * df5at4z_dq5;
+    let df5at3x_dq5: f64 = c4 * f5at4z;
+    let df5at3z_dq5: f64 = s4 * f5at4z;
+    let ddm35_dq4_dq5: f64 = t362 - s4 * dn5at4y_dq5;
+    let dn5at3x_dq5: f64 = ddm35_dq4_dq5 + 0.316 * df5at4z_dq5;
+    let dn5at3y_dq5: f64 = 0.316 * df5at3x_dq5 - 0.0825 * df5at3z_dq5 - dm45_dq5;
+    let dm35_dq5: f64 = t365 + c4 * dn5at4y_dq5 - dn5at4y_dq5;
+    let dn5at2x_dq5: f64 = c3 * dn5at3x_dq5 - s3 * dn5at3y_dq5;
+    let dm25_dq5: f64 = s3 * dn5at3x_dq5 + c3 * dn5at3y_dq5;
+    let dm15_dq5: f64 = c2 * dm35_dq5 - s2 * dn5at2x_dq5;
+    let ddn6at4x_dq5_dq5: f64 = t157 - t156;
+    let dn6at4y_dq5: f64 = -0.0825 * f6at4x;
+    let ddm36_dq4_dq5: f64 = c4 * dn6at4x_dq5 - s4 * dn6at4y_dq5;
+    let t376: f64 = -0.316 * f6at4x;
+    let t377: f64 = 0.0825 * s4 * f6at3y - 0.316 * c4 * f6at3y;
+    let dn6at3x_dq5: f64 = ddm36_dq4_dq5 + t376;
+    let dn6at3y_dq5: f64 = t377 - ddn6at4x_dq5_dq5;
+    let dm36_dq5: f64 = -dn6at4y_dq5 + s4 * dn6at4x_dq5 + c4 * dn6at4y_dq5;
+    let dn6at2x_dq5: f64 = c3 * dn6at3x_dq5 - s3 * dn6at3y_dq5;
+    let dm26_dq5: f64 = s3 * dn6at3x_dq5 + c3 * dn6at3y_dq5;
+    let dm16_dq5: f64 = c2 * dm36_dq5 - s2 * dn6at2x_dq5;
+    let df7at4z_dq5: f64 = -t176 - t177;
+    let ddn7at4x_dq5_dq5: f64 = t179 - t178;
+    let dn7at4y_dq5: f64 = 0.0825 * df7at4z_dq5;
+    let df7at3x_dq5: f64 = c4 * f7at4z;
+    let df7at3z_dq5: f64 = s4 * f7at4z;
+    let ddm37_dq4_dq5: f64 = c4 * dn7at4x_dq5 - s4 * dn7at4y_dq5;
+    let t378: f64 = 0.316 * df7at4z_dq5;
+    let t379: f64 = 0.316 * df7at3x_dq5 - 0.0825 * df7at3z_dq5;
+    let dn7at3x_dq5: f64 = ddm37_dq4_dq5 + t378;
+    let dn7at3y_dq5: f64 = t379 - ddn7at4x_dq5_dq5;
+    let dm37_dq5: f64 = s4 * dn7at4x_dq5 + c4 * dn7at4y_dq5 - dn7at4y_dq5;
+    let dn7at2x_dq5: f64 = c3 * dn7at3x_dq5 - s3 * dn7at3y_dq5;
+    let dm27_dq5: f64 = s3 * dn7at3x_dq5 + c3 * dn7at3y_dq5;
+    let dm17_dq5: f64 = c2 * dm37_dq5 - s2 * dn7at2x_dq5;
+    let t380: f64 = -t36 - t37;
+    let t381: f64 = -t39 - t40;
+    let dn6at5x_dq6: f64 = -t42 - t43;
+    let dir6_11_dq6: f64 = c6 * t380 - t46 - (t47 + s6 * t381);
+    let dir6_13_dq6: f64 = t44 + s6 * t380 + c6 * t381 - t45;
+    let t382: f64 = t48 + t49;
+    let dir6_33_dq6: f64 = t46 + t50 + t47 + t51;
+    let dic5_22_dq6: f64 = 0.768 * hr6x;
+    let dic5_11_dq6: f64 = dir6_11_dq6 + dic5_22_dq6;
+    let dic5_13_dq6: f64 = dir6_13_dq6 - t155;
+    let t383: f64 = t44 - t52 - (t45 + t53) - t155;
+    let t384: f64 = c5 * dic5_11_dq6 - s5 * t382;
+    let t385: f64 = c5 * dn6at5x_dq6;
+    let t386: f64 = -t385 - s5 * dic5_22_dq6;
+    let dir5_12_dq6: f64 = c5 * dic5_13_dq6 - s5 * dir6_23_dq6;
+    let t387: f64 = -s5 * dic5_11_dq6 - c5 * t382;
+    let t388: f64 = s5 * dn6at5x_dq6;
+    let t389: f64 = t388 - c5 * dic5_22_dq6;
+    let dm45_dq6: f64 = -s5 * dic5_13_dq6 - c5 * dir6_23_dq6;
+    let dir5_11_dq6: f64 = c5 * t384 - s5 * t386;
+    let dir5_13_dq6: f64 = -s5 * t384 - c5 * t386;
+    let dir5_23_dq6: f64 = t156 - s5 * t383;
+    let dir5_33_dq6: f64 = -s5 * t387 - c5 * t389;
+    let dic4_12_dq6: f64 = t160 + dir5_12_dq6;
+    let dic4_13_dq6: f64 = dir5_13_dq6 - t159;
+    let t390: f64 = t160 + t158 + c5 * t383;
+    let t391: f64 = -0.165 * f6at4x;
+    let dic4_22_dq6: f64 = dir6_33_dq6 + t391;
+    let t392: f64 = c5 * t387 - s5 * t389 - t159;
+    let dm44_dq6: f64 = dir5_33_dq6 + t391;
+    let t393: f64 = c4 * dir5_11_dq6 - s4 * t390;
+    let t394: f64 = c4 * dic4_12_dq6 - s4 * dic4_22_dq6;
+    let dn4at3x_dq6: f64 = c4 * dic4_13_dq6 - s4 * dir5_23_dq6;
+    let t395: f64 = s4 * dir5_11_dq6 + c4 * t390;
+    let t396: f64 = s4 * dic4_12_dq6 + c4 * dic4_22_dq6;
+    let dm34_dq6: f64 = s4 * dic4_13_dq6 + c4 * dir5_23_dq6;
+    let dir4_11_dq6: f64 = c4 * t393 - s4 * t394;
+    let dir4_13_dq6: f64 = s4 * t393 + c4 * t394;
+    let ddir4_23_dq4_dq6: f64 = s4 * dm45_dq6 - c4 * t392;
+    let dir4_23_dq6: f64 = -s4 * t392 - c4 * dm45_dq6;
+    let dir4_33_dq6: f64 = s4 * t395 + c4 * t396;
+    let t397: f64 = 0.632 * f6at3z;
+    let dic3_11_dq6: f64 = dir4_11_dq6 + t397;
+    let dic3_12_dq6: f64 = -t159 - dn4at3x_dq6;
+    let dic3_13_dq6: f64 = t167 + dir4_13_dq6 - t166;
+    let t398: f64 = ddir4_23_dq4_dq6 - t159;
+    let t399: f64 = 0.165 * f6at3x;
+    let dic3_22_dq6: f64 = dm44_dq6 + t397 + t399;
+    let dic3_23_dq6: f64 = t165 + dir4_23_dq6;
+    let t400: f64 = t167 + c4 * t395 - s4 * t396 - t166;
+    let t401: f64 = t165 - dm34_dq6;
+    let dm33_dq6: f64 = dir4_33_dq6 + t399;
+    let t402: f64 = c3 * dic3_11_dq6 - s3 * t398;
+    let t403: f64 = c3 * dic3_12_dq6 - s3 * dic3_22_dq6;
+    let dn3at2x_dq6: f64 = c3 * dic3_13_dq6 - s3 * dic3_23_dq6;
+    let dm23_dq6: f64 = s3 * dic3_13_dq6 + c3 * dic3_23_dq6;
+    let dir3_11_dq6: f64 = c3 * t402 - s3 * t403;
+    let dir3_13_dq6: f64 = s3 * t402 + c3 * t403;
+    let ddir3_23_dq3_dq6: f64 = s3 * t401 - c3 * t400;
+    let dir3_23_dq6: f64 = -s3 * t400 - c3 * t401;
+    let dir3_33_dq6: f64 = s3 * (s3 * dic3_11_dq6 + c3 * t398)
+        + c3 * (s3 * dic3_12_dq6 + c3 * dic3_22_dq6);
+    let t404: f64 = s2 * dn3at2x_dq6;
+    let t405: f64 = c2 * dm33_dq6;
+    let dm12_dq6: f64 = -s2 * dir3_13_dq6 - c2 * dir3_23_dq6;
+    let dir2_33_dq6: f64 = -s2 * (-s2 * dir3_11_dq6 - c2 * ddir3_23_dq3_dq6)
+        - c2 * (t404 - t405);
+    let dm13_dq6: f64 = t405 - t404;
+    let dn4at3y_dq6: f64 = dn6at3y_dq4 - dm44_dq6;
+    let dn4at2x_dq6: f64 = c3 * dn4at3x_dq6 - s3 * dn4at3y_dq6;
+    let dm24_dq6: f64 = s3 * dn4at3x_dq6 + c3 * dn4at3y_dq6;
+    let dm14_dq6: f64 = c2 * dm34_dq6 - s2 * dn4at2x_dq6;
+    let dn5at4y_dq6: f64 = dn6at4y_dq5 + dir6_33_dq6;
+    let ddm35_dq4_dq6: f64 = c4 * dir5_12_dq6 - s4 * dn5at4y_dq6;
+    let dn5at3x_dq6: f64 = t376 + ddm35_dq4_dq6;
+    let dn5at3y_dq6: f64 = t377 - dm45_dq6;
+    let dm35_dq6: f64 = -dn6at4y_dq5 + s4 * dir5_12_dq6 + c4 * dn5at4y_dq6;
+    let dn5at2x_dq6: f64 = c3 * dn5at3x_dq6 - s3 * dn5at3y_dq6;
+    let dm25_dq6: f64 = s3 * dn5at3x_dq6 + c3 * dn5at3y_dq6;
+    let dm15_dq6: f64 = c2 * dm35_dq6 - s2 * dn5at2x_dq6;
+    let df6at5x_dq6: f64 = -t30 - t31;
+    let dn6at5y_dq6: f64 = 0.384 * df6at5x_dq6;
+    let df6at4x_dq6: f64 = c5 * df6at5x_dq6;
+    let df6at3y_dq6: f64 = s5 * df6at5x_dq6;
+    let dn6at4x_dq6: f64 = t385 - s5 * dn6at5y_dq6;
+    let ddn6at4x_dq5_dq6: f64 = -t388 - c5 * dn6at5y_dq6;
+    let t406: f64 = 0.0825 * df6at3y_dq6;
+    let dn6at4y_dq6: f64 = n6at5x - t406;
+    let dm46_dq6: f64 = ddn6at4x_dq5_dq6 - 0.0825 * f6at5x;
+    let df6at3x_dq6: f64 = c4 * df6at4x_dq6 - s4 * f6at5x;
+    let df6at3z_dq6: f64 = s4 * df6at4x_dq6 + c4 * f6at5x;
+    let ddm36_dq4_dq6: f64 = c4 * dn6at4x_dq6 - s4 * dn6at4y_dq6;
+    let dn6at3x_dq6: f64 = ddm36_dq4_dq6 - 0.316 * df6at3y_dq6;
+    let dn6at3y_dq6: f64 = 0.316 * df6at3x_dq6 - 0.0825 * df6at3z_dq6 - dm46_dq6;
+    let dm36_dq6: f64 = t406 + s4 * dn6at4x_dq6 + c4 * dn6at4y_dq6;
+    let dn6at2x_dq6: f64 = c3 * dn6at3x_dq6 - s3 * dn6at3y_dq6;
+    let dm26_dq6: f64 = s3 * dn6at3x_dq6 + c3 * dn6at3y_dq6;
+    let dm16_dq6: f64 = c2 * dm36_dq6 - s2 * dn6at2x_dq6;
+    let dn7at5x_dq6: f64 = -t172 - t173;
+    let dn7at5y_dq6: f64 = -0.384 * f7at5z;
+    let t407: f64 = c5 * f7at5z;
+    let df7at4z_dq6: f64 = s5 * f7at5z;
+    let dn7at4x_dq6: f64 = c5 * dn7at5x_dq6 - s5 * dn7at5y_dq6;
+    let ddn7at4x_dq5_dq6: f64 = -s5 * dn7at5x_dq6 - c5 * dn7at5y_dq6;
+    let t408: f64 = 0.0825 * df7at4z_dq6;
+    let t409: f64 = -0.0825 * f7at5x;
+    let dn7at4y_dq6: f64 = dm57_dq6 + t408;
+    let dm47_dq6: f64 = ddn7at4x_dq5_dq6 + t409;
+    let df7at3x_dq6: f64 = -c4 * t407 - s4 * f7at5x;
+    let df7at3z_dq6: f64 = c4 * f7at5x - s4 * t407;
+    let ddm37_dq4_dq6: f64 = c4 * dn7at4x_dq6 - s4 * dn7at4y_dq6;
+    let t410: f64 = 0.316 * df7at4z_dq6;
+    let t411: f64 = 0.316 * df7at3x_dq6 - 0.0825 * df7at3z_dq6;
+    let dn7at3x_dq6: f64 = ddm37_dq4_dq6 + t410;
+    let dn7at3y_dq6: f64 = t411 - dm47_dq6;
+    let dm37_dq6: f64 = s4 * dn7at4x_dq6 + c4 * dn7at4y_dq6 - t408;
+    let dn7at2x_dq6: f64 = c3 * dn7at3x_dq6 - s3 * dn7at3y_dq6;
+    let dm27_dq6: f64 = s3 * dn7at3x_dq6 + c3 * dn7at3y_dq6;
+    let dm17_dq6: f64 = c2 * dm37_dq6 - s2 * dn7at2x_dq6;
+    let t412: f64 = t7 - t11;
+    let t413: f64 = t5 - t13;
+    let dir7_11_dq7: f64 = c7 * t412 - t19 - (t20 + s7 * t413);
+    let dir7_13_dq7: f64 = t17 + s7 * t412 + c7 * t413 - t18;
+    let dir7_33_dq7: f64 = t19 + t21 + t20 + t22;
+    let dic6_13_dq7: f64 = t170 + dir7_13_dq7;
+    let dic6_22_dq7: f64 = 0.176 * f7at6x;
+    let t414: f64 = t170 + t17 - t23 - (t18 + t24);
+    let dm66_dq7: f64 = dir7_33_dq7 + dic6_22_dq7;
+    let t415: f64 = c6 * dir7_11_dq7 - s6 * m67;
+    let t416: f64 = c6 * ir7_23;
+    let t417: f64 = -t416 - s6 * dic6_22_dq7;
+    let dn6at5x_dq7: f64 = c6 * dic6_13_dq7 - s6 * dir7_23_dq7;
+    let t418: f64 = s6 * dir7_11_dq7 + c6 * m67;
+    let t419: f64 = s6 * ir7_23;
+    let t420: f64 = c6 * dic6_22_dq7 - t419;
+    let dm56_dq7: f64 = s6 * dic6_13_dq7 + c6 * dir7_23_dq7;
+    let dir6_11_dq7: f64 = c6 * t415 - s6 * t417;
+    let dir6_13_dq7: f64 = s6 * t415 + c6 * t417;
+    let ddir6_23_dq6_dq7: f64 = -t172 - c6 * t414;
+    let dir6_23_dq7: f64 = t171 - s6 * t414;
+    let dir6_33_dq7: f64 = s6 * t418 + c6 * t420;
+    let t421: f64 = 0.768 * f7at5z;
+    let dic5_11_dq7: f64 = dir6_11_dq7 + t421;
+    let dic5_13_dq7: f64 = dir6_13_dq7 - t175;
+    let dic5_22_dq7: f64 = dm66_dq7 + t421;
+    let dic5_23_dq7: f64 = t174 + dir6_23_dq7;
+    let t422: f64 = c6 * t418 - s6 * t420 - t175;
+    let t423: f64 = t174 - dm56_dq7;
+    let t424: f64 = c5 * dic5_11_dq7 - s5 * ddir6_23_dq6_dq7;
+    let t425: f64 = c5 * dn6at5x_dq7;
+    let t426: f64 = -t425 - s5 * dic5_22_dq7;
+    let dir5_12_dq7: f64 = c5 * dic5_13_dq7 - s5 * dic5_23_dq7;
+    let t427: f64 = -s5 * dic5_11_dq7 - c5 * ddir6_23_dq6_dq7;
+    let t428: f64 = s5 * dn6at5x_dq7;
+    let t429: f64 = t428 - c5 * dic5_22_dq7;
+    let dm45_dq7: f64 = -s5 * dic5_13_dq7 - c5 * dic5_23_dq7;
+    let dir5_11_dq7: f64 = c5 * t424 - s5 * t426;
+    let dir5_13_dq7: f64 = -s5 * t424 - c5 * t426;
+    let dir5_23_dq7: f64 = -s5 * t422 - c5 * t423;
+    let dir5_33_dq7: f64 = -s5 * t427 - c5 * t429;
+    let dic4_12_dq7: f64 = t181 + dir5_12_dq7;
+    let dic4_13_dq7: f64 = t180 + dir5_13_dq7;
+    let t430: f64 = t181 + c5 * t422 - s5 * t423;
+    let t431: f64 = -0.165 * f7at4x;
+    let dic4_22_dq7: f64 = dir6_33_dq7 + t431;
+    let t432: f64 = t180 + c5 * t427 - s5 * t429;
+    let dm44_dq7: f64 = dir5_33_dq7 + t431;
+    let t433: f64 = c4 * dir5_11_dq7 - s4 * t430;
+    let t434: f64 = c4 * dic4_12_dq7 - s4 * dic4_22_dq7;
+    let dn4at3x_dq7: f64 = c4 * dic4_13_dq7 - s4 * dir5_23_dq7;
+    let t435: f64 = s4 * dir5_11_dq7 + c4 * t430;
+    let t436: f64 = s4 * dic4_12_dq7 + c4 * dic4_22_dq7;
+    let dm34_dq7: f64 = s4 * dic4_13_dq7 + c4 * dir5_23_dq7;
+    let dir4_11_dq7: f64 = c4 * t433 - s4 * t434;
+    let dir4_13_dq7: f64 = s4 * t433 + c4 * t434;
+    let ddir4_23_dq4_dq7: f64 = s4 * dm45_dq7 - c4 * t432;
+    let dir4_23_dq7: f64 = -s4 * t432 - c4 * dm45_dq7;
+    let dir4_33_dq7: f64 = s4 * t435 + c4 * t436;
+    let t437: f64 = 0.632 * f7at3z;
+    let dic3_11_dq7: f64 = dir4_11_dq7 + t437;
+    let dic3_12_dq7: f64 = t180 - dn4at3x_dq7;
+    let dic3_13_dq7: f64 = t188 + dir4_13_dq7 - t187;
+    let t438: f64 = t180 + ddir4_23_dq4_dq7;
+    let t439: f64 = 0.165 * f7at3x;
+    let dic3_22_dq7: f64 = dm44_dq7 + t437 + t439;
+    let dic3_23_dq7: f64 = t186 + dir4_23_dq7;
+    let t440: f64 = t188 + c4 * t435 - s4 * t436 - t187;
+    let t441: f64 = t186 - dm34_dq7;
+    let dm33_dq7: f64 = dir4_33_dq7 + t439;
+    let t442: f64 = c3 * dic3_11_dq7 - s3 * t438;
+    let t443: f64 = c3 * dic3_12_dq7 - s3 * dic3_22_dq7;
+    let dn3at2x_dq7: f64 = c3 * dic3_13_dq7 - s3 * dic3_23_dq7;
+    let dm23_dq7: f64 = s3 * dic3_13_dq7 + c3 * dic3_23_dq7;
+    let dir3_11_dq7: f64 = c3 * t442 - s3 * t443;
+    let dir3_13_dq7: f64 = s3 * t442 + c3 * t443;
+    let ddir3_23_dq3_dq7: f64 = s3 * t441 - c3 * t440;
+    let dir3_23_dq7: f64 = -s3 * t440 - c3 * t441;
+    let dir3_33_dq7: f64 = s3 * (s3 * dic3_11_dq7 + c3 * t438)
+        + c3 * (s3 * dic3_12_dq7 + c3 * dic3_22_dq7);
+    let t444: f64 = s2 * dn3at2x_dq7;
+    let t445: f64 = c2 * dm33_dq7;
+    let dm12_dq7: f64 = -s2 * dir3_13_dq7 - c2 * dir3_23_dq7;
+    let dir2_33_dq7: f64 = -s2 * (-s2 * dir3_11_dq7 - c2 * ddir3_23_dq3_dq7)
+        - c2 * (t444 - t445);
+    let dm13_dq7: f64 = t445 - t444;
+    let dn4at3y_dq7: f64 = dn7at3y_dq4 - dm44_dq7;
+    let dn4at2x_dq7: f64 = c3 * dn4at3x_dq7 - s3 * dn4at3y_dq7;
+    let dm24_dq7: f64 = s3 * dn4at3x_dq7 + c3 * dn4at3y_dq7;
+    let dm14_dq7: f64 = c2 * dm34_dq7 - s2 * dn4at2x_dq7;
+    let dn5at4y_dq7: f64 = dn7at4y_dq5 + dir6_33_dq7;
+    let ddm35_dq4_dq7: f64 = c4 * dir5_12_dq7 - s4 * dn5at4y_dq7;
+    let dn5at3x_dq7: f64 = t378 + ddm35_dq4_dq7;
+    let dn5at3y_dq7: f64 = t379 - dm45_dq7;
+    let dm35_dq7: f64 = s4 * dir5_12_dq7 + c4 * dn5at4y_dq7 - dn7at4y_dq5;
+    let dn5at2x_dq7: f64 = c3 * dn5at3x_dq7 - s3 * dn5at3y_dq7;
+    let dm25_dq7: f64 = s3 * dn5at3x_dq7 + c3 * dn5at3y_dq7;
+    let dm15_dq7: f64 = c2 * dm35_dq7 - s2 * dn5at2x_dq7;
+    let dn6at5y_dq7: f64 = dn7at5y_dq6 - dm66_dq7;
+    let dn6at4x_dq7: f64 = t425 - s5 * dn6at5y_dq7;
+    let ddn6at4x_dq5_dq7: f64 = -t428 - c5 * dn6at5y_dq7;
+    let dn6at4y_dq7: f64 = t408 + dm56_dq7;
+    let dm46_dq7: f64 = t409 + ddn6at4x_dq5_dq7;
+    let ddm36_dq4_dq7: f64 = c4 * dn6at4x_dq7 - s4 * dn6at4y_dq7;
+    let dn6at3x_dq7: f64 = t410 + ddm36_dq4_dq7;
+    let dn6at3y_dq7: f64 = t411 - dm46_dq7;
+    let dm36_dq7: f64 = s4 * dn6at4x_dq7 + c4 * dn6at4y_dq7 - t408;
+    let dn6at2x_dq7: f64 = c3 * dn6at3x_dq7 - s3 * dn6at3y_dq7;
+    let dm26_dq7: f64 = s3 * dn6at3x_dq7 + c3 * dn6at3y_dq7;
+    let dm16_dq7: f64 = c2 * dm36_dq7 - s2 * dn6at2x_dq7;
+    let df7at6x_dq7: f64 = -t1 - t2;
+    let t446: f64 = 0.088 * f7at6x;
+    let df7at5x_dq7: f64 = c6 * df7at6x_dq7;
+    let df7at5z_dq7: f64 = s6 * df7at6x_dq7;
+    let ddm57_dq6_dq7: f64 = t416 + s6 * t446;
+    let dm57_dq7: f64 = t419 - c6 * t446;
+    let dn7at5x_dq7: f64 = ddm57_dq6_dq7 + 0.384 * f7at6x;
+    let dn7at5y_dq7: f64 = 0.384 * df7at5x_dq7 - n7at6x;
+    let df7at4x_dq7: f64 = c5 * df7at5x_dq7 + s5 * f7at6x;
+    let df7at4z_dq7: f64 = c5 * f7at6x - s5 * df7at5x_dq7;
+    let dn7at4x_dq7: f64 = c5 * dn7at5x_dq7 - s5 * dn7at5y_dq7;
+    let ddn7at4x_dq5_dq7: f64 = -s5 * dn7at5x_dq7 - c5 * dn7at5y_dq7;
+    let t447: f64 = 0.0825 * df7at4z_dq7;
+    let dn7at4y_dq7: f64 = dm57_dq7 + t447;
+    let dm47_dq7: f64 = ddn7at4x_dq5_dq7 - 0.0825 * df7at5z_dq7;
+    let df7at3x_dq7: f64 = c4 * df7at4x_dq7 - s4 * df7at5z_dq7;
+    let df7at3z_dq7: f64 = s4 * df7at4x_dq7 + c4 * df7at5z_dq7;
+    let ddm37_dq4_dq7: f64 = c4 * dn7at4x_dq7 - s4 * dn7at4y_dq7;
+    let dn7at3x_dq7: f64 = ddm37_dq4_dq7 + 0.316 * df7at4z_dq7;
+    let dn7at3y_dq7: f64 = 0.316 * df7at3x_dq7 - 0.0825 * df7at3z_dq7 - dm47_dq7;
+    let dm37_dq7: f64 = s4 * dn7at4x_dq7 + c4 * dn7at4y_dq7 - t447;
+    let dn7at2x_dq7: f64 = c3 * dn7at3x_dq7 - s3 * dn7at3y_dq7;
+    let dm27_dq7: f64 = s3 * dn7at3x_dq7 + c3 * dn7at3y_dq7;
+    let dm17_dq7: f64 = c2 * dm37_dq7 - s2 * dn7at2x_dq7;
+    let dtau1_dqd1: f64 = qd[1] * dir2_33_dq2 + qd[2] * dir2_33_dq3 + qd[3] * dir2_33_dq4
+        + qd[4] * dir2_33_dq5 + qd[5] * dir2_33_dq6 + qd[6] * dir2_33_dq7;
+    let t448: f64 = qd[0] * dir2_33_dq2;
+    let t449: f64 = dm13_dq2 + dm12_dq3;
+    let t450: f64 = dm14_dq2 + dm12_dq4;
+    let t451: f64 = dm15_dq2 + dm12_dq5;
+    let t452: f64 = dm16_dq2 + dm12_dq6;
+    let t453: f64 = dm17_dq2 + dm12_dq7;
+    let dtau1_dqd2: f64 = t448 + qd[1] * 2.0 * dm12_dq2 + qd[2] * t449 + qd[3] * t450
+        + qd[4] * t451 + qd[5] * t452 + qd[6] * t453;
+    let t454: f64 = qd[0] * dir2_33_dq3;
+    let t455: f64 = dm14_dq3 + dm13_dq4;
+    let t456: f64 = dm15_dq3 + dm13_dq5;
+    let t457: f64 = dm16_dq3 + dm13_dq6;
+    let t458: f64 = dm17_dq3 + dm13_dq7;
+    let dtau1_dqd3: f64 = t454 + qd[1] * t449 - qd[2] * 2.0 * t345 + qd[3] * t455
+        + qd[4] * t456 + qd[5] * t457 + qd[6] * t458;
+    let t459: f64 = qd[0] * dir2_33_dq4;
+    let t460: f64 = dm15_dq4 + dm14_dq5;
+    let t461: f64 = dm16_dq4 + dm14_dq6;
+    let t462: f64 = dm17_dq4 + dm14_dq7;
+    let dtau1_dqd4: f64 = t459 + qd[1] * t450 + qd[2] * t455 + qd[3] * 2.0 * dm14_dq4
+        + qd[4] * t460 + qd[5] * t461 + qd[6] * t462;
+    let t463: f64 = qd[0] * dir2_33_dq5;
+    let t464: f64 = dm16_dq5 + dm15_dq6;
+    let t465: f64 = dm17_dq5 + dm15_dq7;
+    let dtau1_dqd5: f64 = t463 + qd[1] * t451 + qd[2] * t456 + qd[3] * t460
+        + qd[4] * 2.0 * dm15_dq5 + qd[5] * t464 + qd[6] * t465;
+    let t466: f64 = qd[0] * dir2_33_dq6;
+    let t467: f64 = dm17_dq6 + dm16_dq7;
+    let dtau1_dqd6: f64 = t466 + qd[1] * t452 + qd[2] * t457 + qd[3] * t461
+        + qd[4] * t464 + qd[5] * 2.0 * dm16_dq6 + qd[6] * t467;
+    let t468: f64 = qd[0] * dir2_33_dq7;
+    let dtau1_dqd7: f64 = t468 + qd[1] * t453 + qd[2] * t458 + qd[3] * t462
+        + qd[4] * t465 + qd[5] * t467 + qd[6] * 2.0 * dm17_dq7;
+    let t469: f64 = dm12_dq3 - dm13_dq2;
+    let t470: f64 = dm12_dq4 - dm14_dq2;
+    let t471: f64 = dm12_dq5 - dm15_dq2;
+    let t472: f64 = dm12_dq6 - dm16_dq2;
+    let t473: f64 = dm12_dq7 - dm17_dq2;
+    let dtau2_dqd1: f64 = qd[2] * t469 - t448 + qd[3] * t470 + qd[4] * t471
+        + qd[5] * t472 + qd[6] * t473;
+    let dtau2_dqd2: f64 = qd[2] * dir3_33_dq3 + qd[3] * dir3_33_dq4 + qd[4] * dir3_33_dq5
+        + qd[5] * dir3_33_dq6 + qd[6] * dir3_33_dq7;
+    let t474: f64 = qd[1] * dir3_33_dq3;
+    let t475: f64 = n4at2x + dm23_dq4;
+    let t476: f64 = n5at2x + dm23_dq5;
+    let t477: f64 = n6at2x + dm23_dq6;
+    let t478: f64 = n7at2x + dm23_dq7;
+    let dtau2_dqd3: f64 = qd[0] * t469 + t474 + qd[2] * 2.0 * n3at2x + qd[3] * t475
+        + qd[4] * t476 + qd[5] * t477 + qd[6] * t478;
+    let t479: f64 = qd[1] * dir3_33_dq4;
+    let t480: f64 = dm25_dq4 + dm24_dq5;
+    let t481: f64 = dm26_dq4 + dm24_dq6;
+    let t482: f64 = dm27_dq4 + dm24_dq7;
+    let dtau2_dqd4: f64 = qd[0] * t470 + t479 + qd[2] * t475 + qd[3] * 2.0 * dm24_dq4
+        + qd[4] * t480 + qd[5] * t481 + qd[6] * t482;
+    let t483: f64 = qd[1] * dir3_33_dq5;
+    let t484: f64 = dm26_dq5 + dm25_dq6;
+    let t485: f64 = dm27_dq5 + dm25_dq7;
+    let dtau2_dqd5: f64 = qd[0] * t471 + t483 + qd[2] * t476 + qd[3] * t480
+        + qd[4] * 2.0 * dm25_dq5 + qd[5] * t484 + qd[6] * t485;
+    let t486: f64 = qd[1] * dir3_33_dq6;
+    let t487: f64 = dm27_dq6 + dm26_dq7;
+    let dtau2_dqd6: f64 = qd[0] * t472 + t486 + qd[2] * t477 + qd[3] * t481
+        + qd[4] * t484 + qd[5] * 2.0 * dm26_dq6 + qd[6] * t487;
+    let t488: f64 = qd[1] * dir3_33_dq7;
+    let dtau2_dqd7: f64 = qd[0] * t473 + t488 + qd[2] * t478 + qd[3] * t482
+        + qd[4] * t485 + qd[5] * t487 + qd[6] * 2.0 * dm27_dq7;
+    let t489: f64 = dm13_dq2 - dm12_dq3;
+    let t490: f64 = dm13_dq4 - dm14_dq3;
+    let t491: f64 = dm13_dq5 - dm15_dq3;
+    let t492: f64 = dm13_dq6 - dm16_dq3;
+    let t493: f64 = dm13_dq7 - dm17_dq3;
+    let dtau3_dqd1: f64 = qd[1] * t489 - t454 + qd[3] * t490 + qd[4] * t491
+        + qd[5] * t492 + qd[6] * t493;
+    let t494: f64 = dm23_dq4 - n4at2x;
+    let t495: f64 = dm23_dq5 - n5at2x;
+    let t496: f64 = dm23_dq6 - n6at2x;
+    let t497: f64 = dm23_dq7 - n7at2x;
+    let dtau3_dqd2: f64 = qd[0] * t489 - t474 + qd[3] * t494 + qd[4] * t495
+        + qd[5] * t496 + qd[6] * t497;
+    let dtau3_dqd3: f64 = qd[3] * dm33_dq4 + qd[4] * dm33_dq5 + qd[5] * dm33_dq6
+        + qd[6] * dm33_dq7;
+    let t498: f64 = qd[2] * dm33_dq4;
+    let t499: f64 = dm35_dq4 + dm34_dq5;
+    let t500: f64 = dm36_dq4 + dm34_dq6;
+    let t501: f64 = dm37_dq4 + dm34_dq7;
+    let dtau3_dqd4: f64 = qd[0] * t490 + qd[1] * t494 + t498 + qd[3] * 2.0 * n4at3x
+        + qd[4] * t499 + qd[5] * t500 + qd[6] * t501;
+    let t502: f64 = qd[2] * dm33_dq5;
+    let t503: f64 = dm36_dq5 + dm35_dq6;
+    let t504: f64 = dm37_dq5 + dm35_dq7;
+    let dtau3_dqd5: f64 = qd[0] * t491 + qd[1] * t495 + t502 + qd[3] * t499
+        + qd[4] * 2.0 * dm35_dq5 + qd[5] * t503 + qd[6] * t504;
+    let t505: f64 = qd[2] * dm33_dq6;
+    let t506: f64 = dm37_dq6 + dm36_dq7;
+    let dtau3_dqd6: f64 = qd[0] * t492 + qd[1] * t496 + t505 + qd[3] * t500
+        + qd[4] * t503 + qd[5] * 2.0 * dm36_dq6 + qd[6] * t506;
+    let t507: f64 = qd[2] * dm33_dq7;
+    let dtau3_dqd7: f64 = qd[0] * t493 + qd[1] * t497 + t507 + qd[3] * t501
+        + qd[4] * t504 + qd[5] * t506 + qd[6] * 2.0 * dm37_dq7;
+    let t508: f64 = dm14_dq2 - dm12_dq4;
+    let t509: f64 = dm14_dq3 - dm13_dq4;
+    let t510: f64 = dm14_dq5 - dm15_dq4;
+    let t511: f64 = dm14_dq6 - dm16_dq4;
+    let t512: f64 = dm14_dq7 - dm17_dq4;
+    let dtau4_dqd1: f64 = qd[1] * t508 - t459 + qd[2] * t509 + qd[4] * t510
+        + qd[5] * t511 + qd[6] * t512;
+    let t513: f64 = n4at2x - dm23_dq4;
+    let t514: f64 = dm24_dq5 - dm25_dq4;
+    let t515: f64 = dm24_dq6 - dm26_dq4;
+    let t516: f64 = dm24_dq7 - dm27_dq4;
+    let dtau4_dqd2: f64 = qd[0] * t508 - t479 + qd[2] * t513 + qd[4] * t514
+        + qd[5] * t515 + qd[6] * t516;
+    let t517: f64 = dm34_dq5 - dm35_dq4;
+    let t518: f64 = dm34_dq6 - dm36_dq4;
+    let t519: f64 = dm34_dq7 - dm37_dq4;
+    let dtau4_dqd3: f64 = qd[0] * t509 + qd[1] * t513 - t498 + qd[4] * t517
+        + qd[5] * t518 + qd[6] * t519;
+    let dtau4_dqd4: f64 = qd[4] * dm44_dq5 + qd[5] * dm44_dq6 + qd[6] * dm44_dq7;
+    let t520: f64 = qd[3] * dm44_dq5;
+    let t521: f64 = ddn6at4x_dq5_dq5 + dm45_dq6;
+    let t522: f64 = ddn7at4x_dq5_dq5 + dm45_dq7;
+    let dtau4_dqd5: f64 = qd[0] * t510 + qd[1] * t514 + qd[2] * t517 + t520
+        + qd[4] * 2.0 * dm45_dq5 + qd[5] * t521 + qd[6] * t522;
+    let t523: f64 = qd[3] * dm44_dq6;
+    let t524: f64 = dm47_dq6 + dm46_dq7;
+    let dtau4_dqd6: f64 = qd[0] * t511 + qd[1] * t515 + qd[2] * t518 + t523
+        + qd[4] * t521 + qd[5] * 2.0 * dm46_dq6 + qd[6] * t524;
+    let t525: f64 = qd[3] * dm44_dq7;
+    let dtau4_dqd7: f64 = qd[0] * t512 + qd[1] * t516 + qd[2] * t519 + t525
+        + qd[4] * t522 + qd[5] * t524 + qd[6] * 2.0 * dm47_dq7;
+    let t526: f64 = dm15_dq2 - dm12_dq5;
+    let t527: f64 = dm15_dq3 - dm13_dq5;
+    let t528: f64 = dm15_dq4 - dm14_dq5;
+    let t529: f64 = dm15_dq6 - dm16_dq5;
+    let t530: f64 = dm15_dq7 - dm17_dq5;
+    let dtau5_dqd1: f64 = qd[1] * t526 - t463 + qd[2] * t527 + qd[3] * t528
+        + qd[5] * t529 + qd[6] * t530;
+    let t531: f64 = n5at2x - dm23_dq5;
+    let t532: f64 = dm25_dq4 - dm24_dq5;
+    let t533: f64 = dm25_dq6 - dm26_dq5;
+    let t534: f64 = dm25_dq7 - dm27_dq5;
+    let dtau5_dqd2: f64 = qd[0] * t526 - t483 + qd[2] * t531 + qd[3] * t532
+        + qd[5] * t533 + qd[6] * t534;
+    let t535: f64 = dm35_dq4 - dm34_dq5;
+    let t536: f64 = dm35_dq6 - dm36_dq5;
+    let t537: f64 = dm35_dq7 - dm37_dq5;
+    let dtau5_dqd3: f64 = qd[0] * t527 + qd[1] * t531 - t502 + qd[3] * t535
+        + qd[5] * t536 + qd[6] * t537;
+    let t538: f64 = dm45_dq6 - ddn6at4x_dq5_dq5;
+    let t539: f64 = dm45_dq7 - ddn7at4x_dq5_dq5;
+    let dtau5_dqd4: f64 = qd[0] * t528 + qd[1] * t532 + qd[2] * t535 - t520
+        + qd[5] * t538 + qd[6] * t539;
+    let dtau5_dqd5: f64 = qd[5] * dir6_33_dq6 + qd[6] * dir6_33_dq7;
+    let t540: f64 = qd[4] * dir6_33_dq6;
+    let t541: f64 = dm57_dq6 + dm56_dq7;
+    let dtau5_dqd6: f64 = qd[0] * t529 + qd[1] * t533 + qd[2] * t536 + qd[3] * t538
+        + t540 + qd[5] * 2.0 * n6at5x + qd[6] * t541;
+    let t542: f64 = qd[4] * dir6_33_dq7;
+    let dtau5_dqd7: f64 = qd[0] * t530 + qd[1] * t534 + qd[2] * t537 + qd[3] * t539
+        + t542 + qd[5] * t541 + qd[6] * 2.0 * dm57_dq7;
+    let t543: f64 = dm16_dq2 - dm12_dq6;
+    let t544: f64 = dm16_dq3 - dm13_dq6;
+    let t545: f64 = dm16_dq4 - dm14_dq6;
+    let t546: f64 = dm16_dq5 - dm15_dq6;
+    let t547: f64 = dm16_dq7 - dm17_dq6;
+    let dtau6_dqd1: f64 = qd[1] * t543 - t466 + qd[2] * t544 + qd[3] * t545
+        + qd[4] * t546 + qd[6] * t547;
+    let t548: f64 = n6at2x - dm23_dq6;
+    let t549: f64 = dm26_dq4 - dm24_dq6;
+    let t550: f64 = dm26_dq5 - dm25_dq6;
+    let t551: f64 = dm26_dq7 - dm27_dq6;
+    let dtau6_dqd2: f64 = qd[0] * t543 - t486 + qd[2] * t548 + qd[3] * t549
+        + qd[4] * t550 + qd[6] * t551;
+    let t552: f64 = dm36_dq4 - dm34_dq6;
+    let t553: f64 = dm36_dq5 - dm35_dq6;
+    let t554: f64 = dm36_dq7 - dm37_dq6;
+    let dtau6_dqd3: f64 = qd[0] * t544 + qd[1] * t548 - t505 + qd[3] * t552
+        + qd[4] * t553 + qd[6] * t554;
+    let t555: f64 = ddn6at4x_dq5_dq5 - dm45_dq6;
+    let t556: f64 = dm46_dq7 - dm47_dq6;
+    let dtau6_dqd4: f64 = qd[0] * t545 + qd[1] * t549 + qd[2] * t552 - t523
+        + qd[4] * t555 + qd[6] * t556;
+    let t557: f64 = dm56_dq7 - dm57_dq6;
+    let dtau6_dqd5: f64 = qd[0] * t546 + qd[1] * t550 + qd[2] * t553 + qd[3] * t555
+        - t540 + qd[6] * t557;
+    let dtau6_dqd6: f64 = qd[6] * dm66_dq7;
+    let t558: f64 = qd[5] * dm66_dq7;
+    let dtau6_dqd7: f64 = qd[0] * t547 + qd[1] * t551 + qd[2] * t554 + qd[3] * t556
+        + qd[4] * t557 + t558 + qd[6] * 2.0 * n7at6x;
+    let t559: f64 = dm17_dq2 - dm12_dq7;
+    let t560: f64 = dm17_dq3 - dm13_dq7;
+    let t561: f64 = dm17_dq4 - dm14_dq7;
+    let t562: f64 = dm17_dq5 - dm15_dq7;
+    let t563: f64 = dm17_dq6 - dm16_dq7;
+    let dtau7_dqd1: f64 = qd[1] * t559 - t468 + qd[2] * t560 + qd[3] * t561
+        + qd[4] * t562 + qd[5] * t563;
+    let t564: f64 = n7at2x - dm23_dq7;
+    let t565: f64 = dm27_dq4 - dm24_dq7;
+    let t566: f64 = dm27_dq5 - dm25_dq7;
+    let t567: f64 = dm27_dq6 - dm26_dq7;
+    let dtau7_dqd2: f64 = qd[0] * t559 - t488 + qd[2] * t564 + qd[3] * t565
+        + qd[4] * t566 + qd[5] * t567;
+    let t568: f64 = dm37_dq4 - dm34_dq7;
+    let t569: f64 = dm37_dq5 - dm35_dq7;
+    let t570: f64 = dm37_dq6 - dm36_dq7;
+    let dtau7_dqd3: f64 = qd[0] * t560 + qd[1] * t564 - t507 + qd[3] * t568
+        + qd[4] * t569 + qd[5] * t570;
+    let t571: f64 = ddn7at4x_dq5_dq5 - dm45_dq7;
+    let t572: f64 = dm47_dq6 - dm46_dq7;
+    let dtau7_dqd4: f64 = qd[0] * t561 + qd[1] * t565 + qd[2] * t568 - t525
+        + qd[4] * t571 + qd[5] * t572;
+    let t573: f64 = dm57_dq6 - dm56_dq7;
+    let dtau7_dqd5: f64 = qd[0] * t562 + qd[1] * t566 + qd[2] * t569 + qd[3] * t571
+        - t542 + qd[5] * t573;
+    let dtau7_dqd6: f64 = qd[0] * t563 + qd[1] * t567 + qd[2] * t570 + qd[3] * t572
+        + qd[4] * t573 - t558;
+    let t574: f64 = dw2x - s2 * qdd1;
+    let t575: f64 = dw2y - c2 * qdd1;
+    let t576: f64 = t193 + c3 * t574 + s3 * qdd2;
+    let t577: f64 = t194 + c3 * qdd2 - s3 * t574;
+    let t578: f64 = qdd3 - t575;
+    let t579: f64 = t200 + t577;
+    let t580: f64 = t199 + t578;
+    let t581: f64 = t201 - t576;
+    let t582: f64 = t200 - t577;
+    let t583: f64 = a3x + t203 + 0.316 * t579;
+    let t584: f64 = a3z + t205 + 0.0825 * t582;
+    let t585: f64 = -(a3y + 0.0825 * t580 + 0.316 * t581);
+    let t586: f64 = c4 * t583 + s4 * t584;
+    let t587: f64 = c4 * t584 - s4 * t583;
+    let t588: f64 = t207 + c4 * t576 + s4 * t578;
+    let t589: f64 = t208 + c4 * t578 - s4 * t576;
+    let t590: f64 = qdd4 - t577;
+    let t591: f64 = t213 + t590;
+    let t592: f64 = t214 - t589;
+    let t593: f64 = t216 + t586;
+    let t594: f64 = t587 - 0.0825 * t591;
+    let t595: f64 = t585 - 0.0825 * t592;
+    let t596: f64 = c5 * t593 - s5 * t595;
+    let t597: f64 = -s5 * t593 - c5 * t595;
+    let t598: f64 = t219 + c5 * t588 - s5 * t590;
+    let t599: f64 = t220 - s5 * t588 - c5 * t590;
+    let dw5z: f64 = qdd5 + t589;
+    let t600: f64 = t225 + t599;
+    let t601: f64 = t226 - t598;
+    let t602: f64 = t596 + 0.384 * t600;
+    let t603: f64 = t229 + t594;
+    let t604: f64 = -(t597 + 0.384 * t601);
+    let t605: f64 = c6 * t602 + s6 * t603;
+    let t606: f64 = c6 * t603 - s6 * t602;
+    let t607: f64 = t231 + c6 * t598 + s6 * dw5z;
+    let t608: f64 = t232 + c6 * dw5z - s6 * t598;
+    let t609: f64 = qdd6 - t599;
+    let t610: f64 = t237 + t609;
+    let t611: f64 = t238 - t608;
+    let t612: f64 = t240 + t605;
+    let t613: f64 = t604 + 0.088 * t611;
+    let t614: f64 = t243 + c7 * t607 + s7 * t609;
+    let t615: f64 = t244 + c7 * t609 - s7 * t607;
+    let t616: f64 = qdd7 - t608;
+    let t617: f64 = t251 + c7 * t612 + s7 * t613 - 0.004_252 * (t248 - t616)
+        + 0.061_597 * (t249 + t615);
+    let t618: f64 = t252 + c7 * t613 - s7 * t612 + 0.010_517 * (t248 + t616)
+        + 0.061_597 * (t250 - t614);
+    let t619: f64 = t253 - (t606 + 0.088 * t610) + 0.010_517 * (t249 - t615)
+        - 0.004_252 * (t250 + t614);
+    let t620: f64 = 0.735_522 * t617;
+    let t621: f64 = 0.735_522 * t618;
+    let t622: f64 = t254 + 0.012_516 * t614 - 0.000_428 * t615 - 0.001_196 * t616
+        - 0.003_127_439_543_999_999_6 * t619 - 0.045_305_948_634 * t618;
+    let t623: f64 = t255 + 0.010_027 * t615 - 0.000_428 * t614 - 0.000_741 * t616
+        + 0.045_305_948_634 * t617 - 0.007_735_484_874 * t619;
+    let n7z: f64 = t256 + 0.004_815 * t616 - 0.001_196 * t614 - 0.000_741 * t615
+        + 0.007_735_484_874 * t618 + 0.003_127_439_543_999_999_6 * t617;
+    let t624: f64 = s7 * t620 + c7 * t621;
+    let t625: f64 = t258 + t605 - 0.014_117 * (t237 - t609) - 0.010_517 * (t238 + t608);
+    let t626: f64 = t259 + t606 + 0.060_149 * t610 - 0.010_517 * (t239 - t607);
+    let t627: f64 = t260 + t604 + 0.060_149 * t611 - 0.014_117 * (t239 + t607);
+    let t628: f64 = c7 * t620 - s7 * t621 + 1.666_555 * t625;
+    let t629: f64 = 1.666_555 * t626 - 0.735_522 * t619;
+    let t630: f64 = t624 + 1.666_555 * t627;
+    let t631: f64 = c7 * t622 - s7 * t623 + t261 + 0.001_964 * t607 + 0.000_109 * t608
+        - 0.001_158 * t609 + 0.017_527_158_935_000_002 * t626 - 0.023_526_756_935 * t627;
+    let t632: f64 = -n7z - 0.088 * t624 + t262 + 0.000_109 * t607 + 0.004_354 * t608
+        + 0.000_341 * t609 - 0.017_527_158_935_000_002 * t625
+        - 0.100_241_616_695_000_01 * t627;
+    let n6z: f64 = s7 * t622 + c7 * t623 - 0.064_725_936 * t619 + t263 + 0.000_341 * t608
+        - 0.001_158 * t607 + 0.005_433 * t609 + 0.100_241_616_695_000_01 * t626
+        + 0.023_526_756_935 * t625;
+    let t633: f64 = c6 * t628 - s6 * t629;
+    let t634: f64 = t265 + t596 + 0.041_065 * (t224 - dw5z) + 0.345_563 * t600;
+    let t635: f64 = t266 + t597 - 0.011_953 * (t224 + dw5z) + 0.345_563 * t601;
+    let t636: f64 = t267 + t594 - 0.011_953 * (t225 - t599) + 0.041_065 * (t226 + t598);
+    let t637: f64 = t633 + 1.225_946 * t634;
+    let t638: f64 = 1.225_946 * t635 - t630;
+    let t639: f64 = s6 * t628 + c6 * t629 + 1.225_946 * t636;
+    let t640: f64 = c6 * t631 - s6 * t632 + 0.384 * t630 + t268 + 0.035_549 * t598
+        - 0.002_117 * t599 - 0.004_037 * dw5z + 0.050_343_472_49 * t636
+        - 0.423_641_577_598_000_03 * t635;
+    let t641: f64 = 0.384 * t633 - n6z + t269 + 0.029_474 * t599 - 0.002_117 * t598
+        + 0.000_229 * dw5z + 0.423_641_577_598_000_03 * t634 + 0.014_653_732_538 * t636;
+    let n5z: f64 = s6 * t631 + c6 * t632 + t270 + 0.000_229 * t599 - 0.004_037 * t598
+        + 0.008_627 * dw5z - 0.014_653_732_538 * t635 - 0.050_343_472_49 * t634;
+    let t642: f64 = s5 * t637 + c5 * t638;
+    let t643: f64 = t272 + t586 + 0.104_419 * (t213 - t590) + 0.027_454 * (t214 + t589);
+    let t644: f64 = t273 + t587 - 0.05317 * t591 + 0.027_454 * (t215 - t588);
+    let t645: f64 = t274 + t585 - 0.05317 * t592 + 0.104_419 * (t215 + t588);
+    let t646: f64 = c5 * t637 - s5 * t638 + 3.587_895 * t643;
+    let t647: f64 = t639 + 3.587_895 * t644;
+    let t648: f64 = 3.587_895 * t645 - t642;
+    let t649: f64 = c5 * t640 - s5 * t641 + t275 + 0.025_853 * t588 + 0.007_796 * t589
+        - 0.001_332 * t590 + 0.374_644_408_005 * t645 - 0.098_502_069_33 * t644;
+    let t650: f64 = n5z - 0.0825 * t642 + t276 + 0.007_796 * t588 + 0.019_552 * t589
+        + 0.008_641 * t590 + 0.098_502_069_33 * t643 + 0.190_768_377_15 * t645;
+    let n4z: f64 = -(s5 * t640 + c5 * t641) - 0.0825 * t639 + t277 + 0.008_641 * t589
+        - 0.001_332 * t588 + 0.028_323 * t590 - 0.190_768_377_15 * t644
+        - 0.374_644_408_005 * t643;
+    let t651: f64 = a3x + t278 + 0.039_252 * (t199 - t578) + 0.249_498 * t579;
+    let t652: f64 = a3y + t279 + 0.027_518 * t580 + 0.249_498 * t581;
+    let t653: f64 = a3z + t280 + 0.027_518 * t582 + 0.039_252 * (t201 + t576);
+    let t654: f64 = c4 * t649 - s4 * t650 + 0.316 * t648 + t281 + 0.037_242 * t576
+        - 0.004_761 * t577 - 0.011_396 * t578 + 0.126_729_164_208 * t653
+        - 0.805_530_240_792 * t652;
+    let t655: f64 = 0.316 * (c4 * t646 - s4 * t647) - 0.0825 * (s4 * t646 + c4 * t647)
+        - n4z + t282 + 0.036_155 * t577 - 0.004_761 * t576 - 0.012_805 * t578
+        + 0.805_530_240_792 * t651 - 0.088_844_724_872 * t653;
+    let n3z: f64 = s4 * t649 + c4 * t650 - 0.0825 * t648 + t283 + 0.01083 * t578
+        - 0.011_396 * t576 - 0.012_805 * t577 + 0.088_844_724_872 * t652
+        - 0.126_729_164_208 * t651;
+    let u2_13: f64 = t575 - dw2y;
+    let u2_21: f64 = u2_12 + qdd2;
+    let u2_23: f64 = dw2x - t574;
+    let t656: f64 = t289 - 0.003_141 * (-dw2y - t575) - 0.02872 * (dw2x + t574);
+    let t657: f64 = c3 * t654 - s3 * t655 + t290 + 0.007_962 * t574 - 0.003_925 * t575
+        + 0.010_254 * qdd2 - 0.018_579_714_719_999_998 * t656
+        - 0.002_261_006_369_999_999_7
+            * (t288 - a3z - 0.003_141 * u2_21 + 0.003_495 * u2_23);
+    let t658: f64 = t291 + 0.02811 * t575 - 0.003_925 * t574 + 0.000_704 * qdd2
+        + 0.002_261_006_369_999_999_7
+            * (a2x + t287 - 0.02872 * (u2_12 - qdd2) + 0.003_495 * u2_13)
+        + 0.002_031_994_566 * t656 - n3z;
+    let t769: f64 = l21 * dtau1_dqd1 - dtau2_dqd1;
+    let t770: f64 = l31 * dtau1_dqd1 - dtau3_dqd1 - l32 * t769;
+    let t771: f64 = l41 * dtau1_dqd1 - dtau4_dqd1 - l42 * t769 - l43 * t770;
+    let t772: f64 = l51 * dtau1_dqd1 - dtau5_dqd1 - l52 * t769 - l53 * t770 - l54 * t771;
+    let t773: f64 = l61 * dtau1_dqd1 - dtau6_dqd1 - l62 * t769 - l63 * t770 - l64 * t771
+        - l65 * t772;
     let dqdd7_dqd1: f64 = dqdd7_dtau7
-        * (l71 * dtau1_dqd1 - dtau7_dqd1 - l72 * t1171 - l73 * t1172 - l74 * t1173
-            - l75 * t1174 - l76 * t1175);
-    let dqdd6_dqd1: f64 = inv_d6 * t1175 - l76 * dqdd7_dqd1;
-    let dqdd5_dqd1: f64 = inv_d5 * t1174 - l65 * dqdd6_dqd1 - l75 * dqdd7_dqd1;
-    let dqdd4_dqd1: f64 = inv_d4 * t1173 - l54 * dqdd5_dqd1 - l64 * dqdd6_dqd1
+        * (l71 * dtau1_dqd1 - dtau7_dqd1 - l72 * t769 - l73 * t770 - l74 * t771
+            - l75 * t772 - l76 * t773);
+    let dqdd6_dqd1: f64 = inv_d6 * t773 - l76 * dqdd7_dqd1;
+    let dqdd5_dqd1: f64 = inv_d5 * t772 - l65 * dqdd6_dqd1 - l75 * dqdd7_dqd1;
+    let dqdd4_dqd1: f64 = inv_d4 * t771 - l54 * dqdd5_dqd1 - l64 * dqdd6_dqd1
         - l74 * dqdd7_dqd1;
-    let dqdd3_dqd1: f64 = inv_d3 * t1172 - l43 * dqdd4_dqd1 - l53 * dqdd5_dqd1
+    let dqdd3_dqd1: f64 = inv_d3 * t770 - l43 * dqdd4_dqd1 - l53 * dqdd5_dqd1
         - l63 * dqdd6_dqd1 - l73 * dqdd7_dqd1;
-    let dqdd2_dqd1: f64 = inv_d2 * t1171 - l32 * dqdd3_dqd1 - l42 * dqdd4_dqd1
+    let dqdd2_dqd1: f64 = inv_d2 * t769 - l32 * dqdd3_dqd1 - l42 * dqdd4_dqd1
         - l52 * dqdd5_dqd1 - l62 * dqdd6_dqd1 - l72 * dqdd7_dqd1;
     let dqdd1_dqd1: f64 = -inv_d1 * dtau1_dqd1 - l21 * dqdd2_dqd1 - l31 * dqdd3_dqd1
         - l41 * dqdd4_dqd1 - l51 * dqdd5_dqd1 - l61 * dqdd6_dqd1 - l71 * dqdd7_dqd1;
-    let t1176: f64 = l21 * dtau1_dqd2 - dtau2_dqd2;
-    let t1177: f64 = l31 * dtau1_dqd2 - dtau3_dqd2 - l32 * t1176;
-    let t1178: f64 = l41 * dtau1_dqd2 - dtau4_dqd2 - l42 * t1176 - l43 * t1177;
-    let t1179: f64 = l51 * dtau1_dqd2 - dtau5_dqd2 - l52 * t1176 - l53 * t1177
-        - l54 * t1178;
-    let t1180: f64 = l61 * dtau1_dqd2 - dtau6_dqd2 - l62 * t1176 - l63 * t1177
-        - l64 * t1178 - l65 * t1179;
+    let t774: f64 = l21 * dtau1_dqd2 - dtau2_dqd2;
+    let t775: f64 = l31 * dtau1_dqd2 - dtau3_dqd2 - l32 * t774;
+    let t776: f64 = l41 * dtau1_dqd2 - dtau4_dqd2 - l42 * t774 - l43 * t775;
+    let t777: f64 = l51 * dtau1_dqd2 - dtau5_dqd2 - l52 * t774 - l53 * t775 - l54 * t776;
+    let t778: f64 = l61 * dtau1_dqd2 - dtau6_dqd2 - l62 * t774 - l63 * t775 - l64 * t776
+        - l65 * t777;
     let dqdd7_dqd2: f64 = dqdd7_dtau7
-        * (l71 * dtau1_dqd2 - dtau7_dqd2 - l72 * t1176 - l73 * t1177 - l74 * t1178
-            - l75 * t1179 - l76 * t1180);
-    let dqdd6_dqd2: f64 = inv_d6 * t1180 - l76 * dqdd7_dqd2;
-    let dqdd5_dqd2: f64 = inv_d5 * t1179 - l65 * dqdd6_dqd2 - l75 * dqdd7_dqd2;
-    let dqdd4_dqd2: f64 = inv_d4 * t1178 - l54 * dqdd5_dqd2 - l64 * dqdd6_dqd2
+        * (l71 * dtau1_dqd2 - dtau7_dqd2 - l72 * t774 - l73 * t775 - l74 * t776
+            - l75 * t777 - l76 * t778);
+    let dqdd6_dqd2: f64 = inv_d6 * t778 - l76 * dqdd7_dqd2;
+    let dqdd5_dqd2: f64 = inv_d5 * t777 - l65 * dqdd6_dqd2 - l75 * dqdd7_dqd2;
+    let dqdd4_dqd2: f64 = inv_d4 * t776 - l54 * dqdd5_dqd2 - l64 * dqdd6_dqd2
         - l74 * dqdd7_dqd2;
-    let dqdd3_dqd2: f64 = inv_d3 * t1177 - l43 * dqdd4_dqd2 - l53 * dqdd5_dqd2
+    let dqdd3_dqd2: f64 = inv_d3 * t775 - l43 * dqdd4_dqd2 - l53 * dqdd5_dqd2
         - l63 * dqdd6_dqd2 - l73 * dqdd7_dqd2;
-    let dqdd2_dqd2: f64 = inv_d2 * t1176 - l32 * dqdd3_dqd2 - l42 * dqdd4_dqd2
+    let dqdd2_dqd2: f64 = inv_d2 * t774 - l32 * dqdd3_dqd2 - l42 * dqdd4_dqd2
         - l52 * dqdd5_dqd2 - l62 * dqdd6_dqd2 - l72 * dqdd7_dqd2;
     let dqdd1_dqd2: f64 = -inv_d1 * dtau1_dqd2 - l21 * dqdd2_dqd2 - l31 * dqdd3_dqd2
         - l41 * dqdd4_dqd2 - l51 * dqdd5_dqd2 - l61 * dqdd6_dqd2 - l71 * dqdd7_dqd2;
-    let t1181: f64 = l21 * dtau1_dqd3 - dtau2_dqd3;
-    let t1182: f64 = l31 * dtau1_dqd3 - dtau3_dqd3 - l32 * t1181;
-    let t1183: f64 = l41 * dtau1_dqd3 - dtau4_dqd3 - l42 * t1181 - l43 * t1182;
-    let t1184: f64 = l51 * dtau1_dqd3 - dtau5_dqd3 - l52 * t1181 - l53 * t1182
-        - l54 * t1183;
-    let t1185: f64 = l61 * dtau1_dqd3 - dtau6_dqd3 - l62 * t1181 - l63 * t1182
-        - l64 * t1183 - l65 * t1184;
+    let t779: f64 = l21 * dtau1_dqd3 - dtau2_dqd3;
+    let t780: f64 = l31 * dtau1_dqd3 - dtau3_dqd3 - l32 * t779;
+    let t781: f64 = l41 * dtau1_dqd3 - dtau4_dqd3 - l42 * t779 - l43 * t780;
+    let t782: f64 = l51 * dtau1_dqd3 - dtau5_dqd3 - l52 * t779 - l53 * t780 - l54 * t781;
+    let t783: f64 = l61 * dtau1_dqd3 - dtau6_dqd3 - l62 * t779 - l63 * t780 - l64 * t781
+        - l65 * t782;
     let dqdd7_dqd3: f64 = dqdd7_dtau7
-        * (l71 * dtau1_dqd3 - dtau7_dqd3 - l72 * t1181 - l73 * t1182 - l74 * t1183
-            - l75 * t1184 - l76 * t1185);
-    let dqdd6_dqd3: f64 = inv_d6 * t1185 - l76 * dqdd7_dqd3;
-    let dqdd5_dqd3: f64 = inv_d5 * t1184 - l65 * dqdd6_dqd3 - l75 * dqdd7_dqd3;
-    let dqdd4_dqd3: f64 = inv_d4 * t1183 - l54 * dqdd5_dqd3 - l64 * dqdd6_dqd3
+        * (l71 * dtau1_dqd3 - dtau7_dqd3 - l72 * t779 - l73 * t780 - l74 * t781
+            - l75 * t782 - l76 * t783);
+    let dqdd6_dqd3: f64 = inv_d6 * t783 - l76 * dqdd7_dqd3;
+    let dqdd5_dqd3: f64 = inv_d5 * t782 - l65 * dqdd6_dqd3 - l75 * dqdd7_dqd3;
+    let dqdd4_dqd3: f64 = inv_d4 * t781 - l54 * dqdd5_dqd3 - l64 * dqdd6_dqd3
         - l74 * dqdd7_dqd3;
-    let dqdd3_dqd3: f64 = inv_d3 * t1182 - l43 * dqdd4_dqd3 - l53 * dqdd5_dqd3
+    let dqdd3_dqd3: f64 = inv_d3 * t780 - l43 * dqdd4_dqd3 - l53 * dqdd5_dqd3
         - l63 * dqdd6_dqd3 - l73 * dqdd7_dqd3;
-    let dqdd2_dqd3: f64 = inv_d2 * t1181 - l32 * dqdd3_dqd3 - l42 * dqdd4_dqd3
+    let dqdd2_dqd3: f64 = inv_d2 * t779 - l32 * dqdd3_dqd3 - l42 * dqdd4_dqd3
         - l52 * dqdd5_dqd3 - l62 * dqdd6_dqd3 - l72 * dqdd7_dqd3;
     let dqdd1_dqd3: f64 = -inv_d1 * dtau1_dqd3 - l21 * dqdd2_dqd3 - l31 * dqdd3_dqd3
         - l41 * dqdd4_dqd3 - l51 * dqdd5_dqd3 - l61 * dqdd6_dqd3 - l71 * dqdd7_dqd3;
-    let t1186: f64 = l21 * dtau1_dqd4 - dtau2_dqd4;
-    let t1187: f64 = l31 * dtau1_dqd4 - dtau3_dqd4 - l32 * t1186;
-    let t1188: f64 = l41 * dtau1_dqd4 - dtau4_dqd4 - l42 * t1186 - l43 * t1187;
-    let t1189: f64 = l51 * dtau1_dqd4 - dtau5_dqd4 - l52 * t1186 - l53 * t1187
-        - l54 * t1188;
-    let t1190: f64 = l61 * dtau1_dqd4 - dtau6_dqd4 - l62 * t1186 - l63 * t1187
-        - l64 * t1188 - l65 * t1189;
+    let t784: f64 = l21 * dtau1_dqd4 - dtau2_dqd4;
+    let t785: f64 = l31 * dtau1_dqd4 - dtau3_dqd4 - l32 * t784;
+    let t786: f64 = l41 * dtau1_dqd4 - dtau4_dqd4 - l42 * t784 - l43 * t785;
+    let t787: f64 = l51 * dtau1_dqd4 - dtau5_dqd4 - l52 * t784 - l53 * t785 - l54 * t786;
+    let t788: f64 = l61 * dtau1_dqd4 - dtau6_dqd4 - l62 * t784 - l63 * t785 - l64 * t786
+        - l65 * t787;
     let dqdd7_dqd4: f64 = dqdd7_dtau7
-        * (l71 * dtau1_dqd4 - dtau7_dqd4 - l72 * t1186 - l73 * t1187 - l74 * t1188
-            - l75 * t1189 - l76 * t1190);
-    let dqdd6_dqd4: f64 = inv_d6 * t1190 - l76 * dqdd7_dqd4;
-    let dqdd5_dqd4: f64 = inv_d5 * t1189 - l65 * dqdd6_dqd4 - l75 * dqdd7_dqd4;
-    let dqdd4_dqd4: f64 = inv_d4 * t1188 - l54 * dqdd5_dqd4 - l64 * dqdd6_dqd4
+        * (l71 * dtau1_dqd4 - dtau7_dqd4 - l72 * t784 - l73 * t785 - l74 * t786
+            - l75 * t787 - l76 * t788);
+    let dqdd6_dqd4: f64 = inv_d6 * t788 - l76 * dqdd7_dqd4;
+    let dqdd5_dqd4: f64 = inv_d5 * t787 - l65 * dqdd6_dqd4 - l75 * dqdd7_dqd4;
+    let dqdd4_dqd4: f64 = inv_d4 * t786 - l54 * dqdd5_dqd4 - l64 * dqdd6_dqd4
         - l74 * dqdd7_dqd4;
-    let dqdd3_dqd4: f64 = inv_d3 * t1187 - l43 * dqdd4_dqd4 - l53 * dqdd5_dqd4
+    let dqdd3_dqd4: f64 = inv_d3 * t785 - l43 * dqdd4_dqd4 - l53 * dqdd5_dqd4
         - l63 * dqdd6_dqd4 - l73 * dqdd7_dqd4;
-    let dqdd2_dqd4: f64 = inv_d2 * t1186 - l32 * dqdd3_dqd4 - l42 * dqdd4_dqd4
+    let dqdd2_dqd4: f64 = inv_d2 * t784 - l32 * dqdd3_dqd4 - l42 * dqdd4_dqd4
         - l52 * dqdd5_dqd4 - l62 * dqdd6_dqd4 - l72 * dqdd7_dqd4;
     let dqdd1_dqd4: f64 = -inv_d1 * dtau1_dqd4 - l21 * dqdd2_dqd4 - l31 * dqdd3_dqd4
         - l41 * dqdd4_dqd4 - l51 * dqdd5_dqd4 - l61 * dqdd6_dqd4 - l71 * dqdd7_dqd4;
-    let t1191: f64 = l21 * dtau1_dqd5 - dtau2_dqd5;
-    let t1192: f64 = l31 * dtau1_dqd5 - dtau3_dqd5 - l32 * t1191;
-    let t1193: f64 = l41 * dtau1_dqd5 - dtau4_dqd5 - l42 * t1191 - l43 * t1192;
-    let t1194: f64 = l51 * dtau1_dqd5 - dtau5_dqd5 - l52 * t1191 - l53 * t1192
-        - l54 * t1193;
-    let t1195: f64 = l61 * dtau1_dqd5 - dtau6_dqd5 - l62 * t1191 - l63 * t1192
-        - l64 * t1193 - l65 * t1194;
+    let t789: f64 = l21 * dtau1_dqd5 - dtau2_dqd5;
+    let t790: f64 = l31 * dtau1_dqd5 - dtau3_dqd5 - l32 * t789;
+    let t791: f64 = l41 * dtau1_dqd5 - dtau4_dqd5 - l42 * t789 - l43 * t790;
+    let t792: f64 = l51 * dtau1_dqd5 - dtau5_dqd5 - l52 * t789 - l53 * t790 - l54 * t791;
+    let t793: f64 = l61 * dtau1_dqd5 - dtau6_dqd5 - l62 * t789 - l63 * t790 - l64 * t791
+        - l65 * t792;
     let dqdd7_dqd5: f64 = dqdd7_dtau7
-        * (l71 * dtau1_dqd5 - dtau7_dqd5 - l72 * t1191 - l73 * t1192 - l74 * t1193
-            - l75 * t1194 - l76 * t1195);
-    let dqdd6_dqd5: f64 = inv_d6 * t1195 - l76 * dqdd7_dqd5;
-    let dqdd5_dqd5: f64 = inv_d5 * t1194 - l65 * dqdd6_dqd5 - l75 * dqdd7_dqd5;
-    let dqdd4_dqd5: f64 = inv_d4 * t1193 - l54 * dqdd5_dqd5 - l64 * dqdd6_dqd5
+        * (l71 * dtau1_dqd5 - dtau7_dqd5 - l72 * t789 - l73 * t790 - l74 * t791
+            - l75 * t792 - l76 * t793);
+    let dqdd6_dqd5: f64 = inv_d6 * t793 - l76 * dqdd7_dqd5;
+    let dqdd5_dqd5: f64 = inv_d5 * t792 - l65 * dqdd6_dqd5 - l75 * dqdd7_dqd5;
+    let dqdd4_dqd5: f64 = inv_d4 * t791 - l54 * dqdd5_dqd5 - l64 * dqdd6_dqd5
         - l74 * dqdd7_dqd5;
-    let dqdd3_dqd5: f64 = inv_d3 * t1192 - l43 * dqdd4_dqd5 - l53 * dqdd5_dqd5
+    let dqdd3_dqd5: f64 = inv_d3 * t790 - l43 * dqdd4_dqd5 - l53 * dqdd5_dqd5
         - l63 * dqdd6_dqd5 - l73 * dqdd7_dqd5;
-    let dqdd2_dqd5: f64 = inv_d2 * t1191 - l32 * dqdd3_dqd5 - l42 * dqdd4_dqd5
+    let dqdd2_dqd5: f64 = inv_d2 * t789 - l32 * dqdd3_dqd5 - l42 * dqdd4_dqd5
         - l52 * dqdd5_dqd5 - l62 * dqdd6_dqd5 - l72 * dqdd7_dqd5;
     let dqdd1_dqd5: f64 = -inv_d1 * dtau1_dqd5 - l21 * dqdd2_dqd5 - l31 * dqdd3_dqd5
         - l41 * dqdd4_dqd5 - l51 * dqdd5_dqd5 - l61 * dqdd6_dqd5 - l71 * dqdd7_dqd5;
-    let t1196: f64 = l21 * dtau1_dqd6 - dtau2_dqd6;
-    let t1197: f64 = l31 * dtau1_dqd6 - dtau3_dqd6 - l32 * t1196;
-    let t1198: f64 = l41 * dtau1_dqd6 - dtau4_dqd6 - l42 * t1196 - l43 * t1197;
-    let t1199: f64 = l51 * dtau1_dqd6 - dtau5_dqd6 - l52 * t1196 - l53 * t1197
-        - l54 * t1198;
-    let t1200: f64 = l61 * dtau1_dqd6 - dtau6_dqd6 - l62 * t1196 - l63 * t1197
-        - l64 * t1198 - l65 * t1199;
+    let t794: f64 = l21 * dtau1_dqd6 - dtau2_dqd6;
+    let t795: f64 = l31 * dtau1_dqd6 - dtau3_dqd6 - l32 * t794;
+    let t796: f64 = l41 * dtau1_dqd6 - dtau4_dqd6 - l42 * t794 - l43 * t795;
+    let t797: f64 = l51 * dtau1_dqd6 - dtau5_dqd6 - l52 * t794 - l53 * t795 - l54 * t796;
+    let t798: f64 = l61 * dtau1_dqd6 - dtau6_dqd6 - l62 * t794 - l63 * t795 - l64 * t796
+        - l65 * t797;
     let dqdd7_dqd6: f64 = dqdd7_dtau7
-        * (l71 * dtau1_dqd6 - dtau7_dqd6 - l72 * t1196 - l73 * t1197 - l74 * t1198
-            - l75 * t1199 - l76 * t1200);
-    let dqdd6_dqd6: f64 = inv_d6 * t1200 - l76 * dqdd7_dqd6;
-    let dqdd5_dqd6: f64 = inv_d5 * t1199 - l65 * dqdd6_dqd6 - l75 * dqdd7_dqd6;
-    let dqdd4_dqd6: f64 = inv_d4 * t1198 - l54 * dqdd5_dqd6 - l64 * dqdd6_dqd6
+        * (l71 * dtau1_dqd6 - dtau7_dqd6 - l72 * t794 - l73 * t795 - l74 * t796
+            - l75 * t797 - l76 * t798);
+    let dqdd6_dqd6: f64 = inv_d6 * t798 - l76 * dqdd7_dqd6;
+    let dqdd5_dqd6: f64 = inv_d5 * t797 - l65 * dqdd6_dqd6 - l75 * dqdd7_dqd6;
+    let dqdd4_dqd6: f64 = inv_d4 * t796 - l54 * dqdd5_dqd6 - l64 * dqdd6_dqd6
         - l74 * dqdd7_dqd6;
-    let dqdd3_dqd6: f64 = inv_d3 * t1197 - l43 * dqdd4_dqd6 - l53 * dqdd5_dqd6
+    let dqdd3_dqd6: f64 = inv_d3 * t795 - l43 * dqdd4_dqd6 - l53 * dqdd5_dqd6
         - l63 * dqdd6_dqd6 - l73 * dqdd7_dqd6;
-    let dqdd2_dqd6: f64 = inv_d2 * t1196 - l32 * dqdd3_dqd6 - l42 * dqdd4_dqd6
+    let dqdd2_dqd6: f64 = inv_d2 * t794 - l32 * dqdd3_dqd6 - l42 * dqdd4_dqd6
         - l52 * dqdd5_dqd6 - l62 * dqdd6_dqd6 - l72 * dqdd7_dqd6;
     let dqdd1_dqd6: f64 = -inv_d1 * dtau1_dqd6 - l21 * dqdd2_dqd6 - l31 * dqdd3_dqd6
         - l41 * dqdd4_dqd6 - l51 * dqdd5_dqd6 - l61 * dqdd6_dqd6 - l71 * dqdd7_dqd6;
-    let t1201: f64 = l21 * dtau1_dqd7 - dtau2_dqd7;
-    let t1202: f64 = l31 * dtau1_dqd7 - dtau3_dqd7 - l32 * t1201;
-    let t1203: f64 = l41 * dtau1_dqd7 - dtau4_dqd7 - l42 * t1201 - l43 * t1202;
-    let t1204: f64 = l51 * dtau1_dqd7 - dtau5_dqd7 - l52 * t1201 - l53 * t1202
-        - l54 * t1203;
-    let t1205: f64 = l61 * dtau1_dqd7 - dtau6_dqd7 - l62 * t1201 - l63 * t1202
-        - l64 * t1203 - l65 * t1204;
+    let t799: f64 = l21 * dtau1_dqd7 - dtau2_dqd7;
+    let t800: f64 = l31 * dtau1_dqd7 - dtau3_dqd7 - l32 * t799;
+    let t801: f64 = l41 * dtau1_dqd7 - dtau4_dqd7 - l42 * t799 - l43 * t800;
+    let t802: f64 = l51 * dtau1_dqd7 - dtau5_dqd7 - l52 * t799 - l53 * t800 - l54 * t801;
+    let t803: f64 = l61 * dtau1_dqd7 - dtau6_dqd7 - l62 * t799 - l63 * t800 - l64 * t801
+        - l65 * t802;
     let dqdd7_dqd7: f64 = dqdd7_dtau7
-        * (l71 * dtau1_dqd7 - l72 * t1201 - l73 * t1202 - l74 * t1203 - l75 * t1204
-            - l76 * t1205);
-    let dqdd6_dqd7: f64 = inv_d6 * t1205 - l76 * dqdd7_dqd7;
-    let dqdd5_dqd7: f64 = inv_d5 * t1204 - l65 * dqdd6_dqd7 - l75 * dqdd7_dqd7;
-    let dqdd4_dqd7: f64 = inv_d4 * t1203 - l54 * dqdd5_dqd7 - l64 * dqdd6_dqd7
+        * (l71 * dtau1_dqd7 - l72 * t799 - l73 * t800 - l74 * t801 - l75 * t802
+            - l76 * t803);
+    let dqdd6_dqd7: f64 = inv_d6 * t803 - l76 * dqdd7_dqd7;
+    let dqdd5_dqd7: f64 = inv_d5 * t802 - l65 * dqdd6_dqd7 - l75 * dqdd7_dqd7;
+    let dqdd4_dqd7: f64 = inv_d4 * t801 - l54 * dqdd5_dqd7 - l64 * dqdd6_dqd7
         - l74 * dqdd7_dqd7;
-    let dqdd3_dqd7: f64 = inv_d3 * t1202 - l43 * dqdd4_dqd7 - l53 * dqdd5_dqd7
+    let dqdd3_dqd7: f64 = inv_d3 * t800 - l43 * dqdd4_dqd7 - l53 * dqdd5_dqd7
         - l63 * dqdd6_dqd7 - l73 * dqdd7_dqd7;
-    let dqdd2_dqd7: f64 = inv_d2 * t1201 - l32 * dqdd3_dqd7 - l42 * dqdd4_dqd7
+    let dqdd2_dqd7: f64 = inv_d2 * t799 - l32 * dqdd3_dqd7 - l42 * dqdd4_dqd7
         - l52 * dqdd5_dqd7 - l62 * dqdd6_dqd7 - l72 * dqdd7_dqd7;
     let dqdd1_dqd7: f64 = -inv_d1 * dtau1_dqd7 - l21 * dqdd2_dqd7 - l31 * dqdd3_dqd7
         - l41 * dqdd4_dqd7 - l51 * dqdd5_dqd7 - l61 * dqdd6_dqd7 - l71 * dqdd7_dqd7;
-    let t1206: f64 = l21 * l32 - l31;
-    let t1207: f64 = l21 * l42 - l41 - l43 * t1206;
-    let t1208: f64 = l21 * l52 - l51 - l53 * t1206 - l54 * t1207;
-    let t1209: f64 = l21 * l62 - l61 - l63 * t1206 - l64 * t1207 - l65 * t1208;
+    let t804: f64 = l21 * l32 - l31;
+    let t805: f64 = l21 * l42 - l41 - l43 * t804;
+    let t806: f64 = l21 * l52 - l51 - l53 * t804 - l54 * t805;
+    let t807: f64 = l21 * l62 - l61 - l63 * t804 - l64 * t805 - l65 * t806;
     let dqdd7_dtau1: f64 = dqdd7_dtau7
-        * (l21 * l72 - l71 - l73 * t1206 - l74 * t1207 - l75 * t1208 - l76 * t1209);
-    let dqdd6_dtau1: f64 = inv_d6 * t1209 - l76 * dqdd7_dtau1;
-    let dqdd5_dtau1: f64 = inv_d5 * t1208 - l65 * dqdd6_dtau1 - l75 * dqdd7_dtau1;
-    let dqdd4_dtau1: f64 = inv_d4 * t1207 - l54 * dqdd5_dtau1 - l64 * dqdd6_dtau1
+        * (l21 * l72 - l71 - l73 * t804 - l74 * t805 - l75 * t806 - l76 * t807);
+    let dqdd6_dtau1: f64 = inv_d6 * t807 - l76 * dqdd7_dtau1;
+    let dqdd5_dtau1: f64 = inv_d5 * t806 - l65 * dqdd6_dtau1 - l75 * dqdd7_dtau1;
+    let dqdd4_dtau1: f64 = inv_d4 * t805 - l54 * dqdd5_dtau1 - l64 * dqdd6_dtau1
         - l74 * dqdd7_dtau1;
-    let dqdd3_dtau1: f64 = inv_d3 * t1206 - l43 * dqdd4_dtau1 - l53 * dqdd5_dtau1
+    let dqdd3_dtau1: f64 = inv_d3 * t804 - l43 * dqdd4_dtau1 - l53 * dqdd5_dtau1
         - l63 * dqdd6_dtau1 - l73 * dqdd7_dtau1;
     let dqdd2_dtau1: f64 = -l21 * inv_d2 - l32 * dqdd3_dtau1 - l42 * dqdd4_dtau1
         - l52 * dqdd5_dtau1 - l62 * dqdd6_dtau1 - l72 * dqdd7_dtau1;
     let dqdd1_dtau1: f64 = inv_d1 - l21 * dqdd2_dtau1 - l31 * dqdd3_dtau1
         - l41 * dqdd4_dtau1 - l51 * dqdd5_dtau1 - l61 * dqdd6_dtau1 - l71 * dqdd7_dtau1;
-    let t1210: f64 = l32 * l43 - l42;
-    let t1211: f64 = l32 * l53 - l52 - l54 * t1210;
-    let t1212: f64 = l32 * l63 - l62 - l64 * t1210 - l65 * t1211;
+    let t808: f64 = l32 * l43 - l42;
+    let t809: f64 = l32 * l53 - l52 - l54 * t808;
+    let t810: f64 = l32 * l63 - l62 - l64 * t808 - l65 * t809;
     let dqdd7_dtau2: f64 = dqdd7_dtau7
-        * (l32 * l73 - l72 - l74 * t1210 - l75 * t1211 - l76 * t1212);
-    let dqdd6_dtau2: f64 = inv_d6 * t1212 - l76 * dqdd7_dtau2;
-    let dqdd5_dtau2: f64 = inv_d5 * t1211 - l65 * dqdd6_dtau2 - l75 * dqdd7_dtau2;
-    let dqdd4_dtau2: f64 = inv_d4 * t1210 - l54 * dqdd5_dtau2 - l64 * dqdd6_dtau2
+        * (l32 * l73 - l72 - l74 * t808 - l75 * t809 - l76 * t810);
+    let dqdd6_dtau2: f64 = inv_d6 * t810 - l76 * dqdd7_dtau2;
+    let dqdd5_dtau2: f64 = inv_d5 * t809 - l65 * dqdd6_dtau2 - l75 * dqdd7_dtau2;
+    let dqdd4_dtau2: f64 = inv_d4 * t808 - l54 * dqdd5_dtau2 - l64 * dqdd6_dtau2
         - l74 * dqdd7_dtau2;
     let dqdd3_dtau2: f64 = -l32 * inv_d3 - l43 * dqdd4_dtau2 - l53 * dqdd5_dtau2
         - l63 * dqdd6_dtau2 - l73 * dqdd7_dtau2;
@@ -10376,11 +8097,11 @@ pub fn forward_dynamics_derivatives(
         - l52 * dqdd5_dtau2 - l62 * dqdd6_dtau2 - l72 * dqdd7_dtau2;
     let dqdd1_dtau2: f64 = -l21 * dqdd2_dtau2 - l31 * dqdd3_dtau2 - l41 * dqdd4_dtau2
         - l51 * dqdd5_dtau2 - l61 * dqdd6_dtau2 - l71 * dqdd7_dtau2;
-    let t1213: f64 = l43 * l54 - l53;
-    let t1214: f64 = l43 * l64 - l63 - l65 * t1213;
-    let dqdd7_dtau3: f64 = dqdd7_dtau7 * (l43 * l74 - l73 - l75 * t1213 - l76 * t1214);
-    let dqdd6_dtau3: f64 = inv_d6 * t1214 - l76 * dqdd7_dtau3;
-    let dqdd5_dtau3: f64 = inv_d5 * t1213 - l65 * dqdd6_dtau3 - l75 * dqdd7_dtau3;
+    let t811: f64 = l43 * l54 - l53;
+    let t812: f64 = l43 * l64 - l63 - l65 * t811;
+    let dqdd7_dtau3: f64 = dqdd7_dtau7 * (l43 * l74 - l73 - l75 * t811 - l76 * t812);
+    let dqdd6_dtau3: f64 = inv_d6 * t812 - l76 * dqdd7_dtau3;
+    let dqdd5_dtau3: f64 = inv_d5 * t811 - l65 * dqdd6_dtau3 - l75 * dqdd7_dtau3;
     let dqdd4_dtau3: f64 = -l43 * inv_d4 - l54 * dqdd5_dtau3 - l64 * dqdd6_dtau3
         - l74 * dqdd7_dtau3;
     let dqdd3_dtau3: f64 = inv_d3 - l43 * dqdd4_dtau3 - l53 * dqdd5_dtau3
@@ -10389,9 +8110,9 @@ pub fn forward_dynamics_derivatives(
         - l62 * dqdd6_dtau3 - l72 * dqdd7_dtau3;
     let dqdd1_dtau3: f64 = -l21 * dqdd2_dtau3 - l31 * dqdd3_dtau3 - l41 * dqdd4_dtau3
         - l51 * dqdd5_dtau3 - l61 * dqdd6_dtau3 - l71 * dqdd7_dtau3;
-    let t1215: f64 = l54 * l65 - l64;
-    let dqdd7_dtau4: f64 = dqdd7_dtau7 * (l54 * l75 - l74 - l76 * t1215);
-    let dqdd6_dtau4: f64 = inv_d6 * t1215 - l76 * dqdd7_dtau4;
+    let t813: f64 = l54 * l65 - l64;
+    let dqdd7_dtau4: f64 = dqdd7_dtau7 * (l54 * l75 - l74 - l76 * t813);
+    let dqdd6_dtau4: f64 = inv_d6 * t813 - l76 * dqdd7_dtau4;
     let dqdd5_dtau4: f64 = -l54 * inv_d5 - l65 * dqdd6_dtau4 - l75 * dqdd7_dtau4;
     let dqdd4_dtau4: f64 = inv_d4 - l54 * dqdd5_dtau4 - l64 * dqdd6_dtau4
         - l74 * dqdd7_dtau4;
@@ -10429,6 +8150,537 @@ pub fn forward_dynamics_derivatives(
         - l52 * dqdd5_dtau7 - l72 * dqdd7_dtau7;
     let dqdd1_dtau7: f64 = -l21 * dqdd2_dtau7 - l61 * dqdd6_dtau7 - l31 * dqdd3_dtau7
         - l41 * dqdd4_dtau7 - l51 * dqdd5_dtau7 - l71 * dqdd7_dtau7;
+    let mut t292 = [0.0; DOF];
+    let mut t293 = [0.0; DOF];
+    let mut t304 = [0.0; DOF];
+    let mut t305 = [0.0; DOF];
+    let mut da2x_dq = [0.0; DOF];
+    let mut da2y_dq = [0.0; DOF];
+    let mut t308 = [0.0; DOF];
+    let mut diw2x_dq = [0.0; DOF];
+    let mut diw2y_dq = [0.0; DOF];
+    let mut diw2z_dq = [0.0; DOF];
+    let mut t659 = [0.0; DOF];
+    let mut t660 = [0.0; DOF];
+    let mut t736 = [0.0; DOF];
+    let mut t737 = [0.0; DOF];
+    let mut t738 = [0.0; DOF];
+    for k in 1..=1 {
+        let direction = &DIRECTIONS[k];
+        t292[k] = s2 * direction[1];
+        t293[k] = c2 * direction[1];
+        t304[k] = qd[0] * t293[k];
+        t305[k] = qd[0] * t292[k];
+        da2x_dq[k] = -9.81 * t293[k];
+        da2y_dq[k] = 9.81 * t292[k];
+        let ddw2x_dq: f64 = qd[1] * t305[k];
+        let ddw2y_dq: f64 = qd[1] * t304[k];
+        t308[k] = -2.0 * w3z * t305[k];
+        let t341: f64 = t191 * t304[k];
+        let t342: f64 = t192 * t305[k];
+        let du2_12_dq: f64 = t192 * t304[k] - t191 * t305[k];
+        diw2x_dq[k] = -0.007_962 * t304[k] - 0.003_925 * t305[k];
+        diw2y_dq[k] = 0.003_925 * t304[k] + 0.02811 * t305[k];
+        diw2z_dq[k] = 0.000_704 * t305[k] - 0.010_254 * t304[k];
+        t659[k] = ddw2x_dq - qdd1 * t293[k];
+        t660[k] = ddw2y_dq + qdd1 * t292[k];
+        let du2_13_dq: f64 = t660[k] - ddw2y_dq;
+        let du2_23_dq: f64 = ddw2x_dq - t659[k];
+        t736[k] = da2x_dq[k] + 0.003_495 * du2_13_dq - 0.006_282 * t342
+            - 0.02872 * du2_12_dq;
+        t737[k] = da2y_dq[k] + 0.05744 * t341 - 0.003_141 * du2_12_dq
+            + 0.003_495 * du2_23_dq;
+        t738[k] = -0.003_495 * (2.0 * t341 - 2.0 * t342)
+            - 0.003_141 * (-ddw2y_dq - t660[k]) - 0.02872 * (ddw2x_dq + t659[k]);
+    }
+    let mut t294 = [0.0; DOF];
+    let mut t295 = [0.0; DOF];
+    for k in 2..=2 {
+        let direction = &DIRECTIONS[k];
+        t294[k] = s3 * direction[2];
+        t295[k] = c3 * direction[2];
+    }
+    let mut dw3x_dq = [0.0; DOF];
+    let mut dw3y_dq = [0.0; DOF];
+    let mut t316 = [0.0; DOF];
+    let mut diw3x_dq = [0.0; DOF];
+    let mut diw3y_dq = [0.0; DOF];
+    let mut diw3z_dq = [0.0; DOF];
+    let mut t661 = [0.0; DOF];
+    let mut t662 = [0.0; DOF];
+    let mut t667 = [0.0; DOF];
+    let mut t668 = [0.0; DOF];
+    let mut t669 = [0.0; DOF];
+    let mut t731 = [0.0; DOF];
+    let mut t732 = [0.0; DOF];
+    let mut t733 = [0.0; DOF];
+    for k in 1..=2 {
+        dw3x_dq[k] = qd[1] * t295[k] - (c3 * t304[k] - t191 * t294[k]);
+        dw3y_dq[k] = t191 * t295[k] + s3 * t304[k] - qd[1] * t294[k];
+        let da3x_dq: f64 = -(a2x * t294[k] - c3 * da2x_dq[k]);
+        let da3y_dq: f64 = -a2x * t295[k] - s3 * da2x_dq[k];
+        let t306: f64 = 2.0 * w3x * dw3x_dq[k];
+        let t307: f64 = 2.0 * w3y * dw3y_dq[k];
+        let t309: f64 = t307 + t308[k];
+        let t310: f64 = w3y * dw3x_dq[k] + w3x * dw3y_dq[k];
+        let t311: f64 = w3z * dw3x_dq[k] - w3x * t305[k];
+        let t312: f64 = w3z * dw3y_dq[k] - w3y * t305[k];
+        let t313: f64 = t306 + t307;
+        t316[k] = -2.0 * w4z * dw3y_dq[k];
+        diw3x_dq[k] = 0.037_242 * dw3x_dq[k] - 0.004_761 * dw3y_dq[k]
+            + 0.011_396 * t305[k];
+        diw3y_dq[k] = 0.036_155 * dw3y_dq[k] - 0.004_761 * dw3x_dq[k]
+            + 0.012_805 * t305[k];
+        diw3z_dq[k] = -0.011_396 * dw3x_dq[k] - 0.012_805 * dw3y_dq[k]
+            - 0.01083 * t305[k];
+        t661[k] = qd[2] * dw3y_dq[k] + c3 * t659[k] - t294[k] * t574 + qdd2 * t295[k];
+        t662[k] = -(t295[k] * t574 + s3 * t659[k]) - qdd2 * t294[k] - qd[2] * dw3x_dq[k];
+        let t663: f64 = t311 + t662[k];
+        let t664: f64 = t310 - t660[k];
+        let t665: f64 = t312 - t661[k];
+        let t666: f64 = t311 - t662[k];
+        t667[k] = da3x_dq + 0.316 * t663 - 0.0825 * t309;
+        t668[k] = 0.0825 * t666 - da2y_dq[k] - 0.316 * t313;
+        t669[k] = -(da3y_dq + 0.0825 * t664 + 0.316 * t665);
+        t731[k] = da3x_dq + 0.039_252 * (t310 + t660[k]) - 0.027_518 * t309
+            + 0.249_498 * t663;
+        t732[k] = da3y_dq - 0.039_252 * (t306 + t308[k]) + 0.027_518 * t664
+            + 0.249_498 * t665;
+        t733[k] = 0.027_518 * t666 - da2y_dq[k] - 0.249_498 * t313
+            + 0.039_252 * (t312 + t661[k]);
+    }
+    let mut t296 = [0.0; DOF];
+    let mut t297 = [0.0; DOF];
+    for k in 3..=3 {
+        let direction = &DIRECTIONS[k];
+        t296[k] = s4 * direction[3];
+        t297[k] = c4 * direction[3];
+    }
+    let mut dw4x_dq = [0.0; DOF];
+    let mut dw4y_dq = [0.0; DOF];
+    let mut t323 = [0.0; DOF];
+    let mut diw4x_dq = [0.0; DOF];
+    let mut diw4y_dq = [0.0; DOF];
+    let mut diw4z_dq = [0.0; DOF];
+    let mut t672 = [0.0; DOF];
+    let mut ddw5z_dq = [0.0; DOF];
+    let mut t675 = [0.0; DOF];
+    let mut t676 = [0.0; DOF];
+    let mut t677 = [0.0; DOF];
+    let mut t723 = [0.0; DOF];
+    let mut t724 = [0.0; DOF];
+    let mut t725 = [0.0; DOF];
+    for k in 1..=3 {
+        dw4x_dq[k] = c4 * dw3x_dq[k] - w3x * t296[k] + w3z * t297[k] - s4 * t305[k];
+        dw4y_dq[k] = -w3z * t296[k] - c4 * t305[k] - (w3x * t297[k] + s4 * dw3x_dq[k]);
+        let t314: f64 = 2.0 * w4x * dw4x_dq[k];
+        let t315: f64 = 2.0 * w4y * dw4y_dq[k];
+        let t317: f64 = t315 + t316[k];
+        let t318: f64 = w4y * dw4x_dq[k] + w4x * dw4y_dq[k];
+        let t319: f64 = w4z * dw4x_dq[k] - w4x * dw3y_dq[k];
+        let t320: f64 = w4z * dw4y_dq[k] - w4y * dw3y_dq[k];
+        t323[k] = 2.0 * w5z * dw4y_dq[k];
+        diw4x_dq[k] = 0.025_853 * dw4x_dq[k] + 0.007_796 * dw4y_dq[k]
+            + 0.001_332 * dw3y_dq[k];
+        diw4y_dq[k] = 0.007_796 * dw4x_dq[k] + 0.019_552 * dw4y_dq[k]
+            - 0.008_641 * dw3y_dq[k];
+        diw4z_dq[k] = 0.008_641 * dw4y_dq[k] - 0.001_332 * dw4x_dq[k]
+            - 0.028_323 * dw3y_dq[k];
+        let t670: f64 = c4 * t667[k] - t296[k] * t583 + t297[k] * t584 + s4 * t668[k];
+        let t671: f64 = c4 * t668[k] - t296[k] * t584 - (t297[k] * t583 + s4 * t667[k]);
+        t672[k] = qd[3] * dw4y_dq[k] + c4 * t661[k] - t296[k] * t576 + t297[k] * t578
+            - s4 * t660[k];
+        ddw5z_dq[k] = -t296[k] * t578 - c4 * t660[k] - (t297[k] * t576 + s4 * t661[k])
+            - qd[3] * dw4x_dq[k];
+        let t673: f64 = t318 - t662[k];
+        let t674: f64 = t319 - ddw5z_dq[k];
+        t675[k] = 0.0825 * t317 + t670;
+        t676[k] = t671 - 0.0825 * t673;
+        t677[k] = t669[k] - 0.0825 * t674;
+        t723[k] = 0.05317 * t317 + t670 + 0.104_419 * (t318 + t662[k])
+            + 0.027_454 * (t319 + ddw5z_dq[k]);
+        t724[k] = t671 - 0.104_419 * (t314 + t316[k]) - 0.05317 * t673
+            + 0.027_454 * (t320 - t672[k]);
+        t725[k] = t669[k] - 0.027_454 * (t314 + t315) - 0.05317 * t674
+            + 0.104_419 * (t320 + t672[k]);
+    }
+    let mut t298 = [0.0; DOF];
+    let mut t299 = [0.0; DOF];
+    for k in 4..=4 {
+        let direction = &DIRECTIONS[k];
+        t298[k] = s5 * direction[4];
+        t299[k] = c5 * direction[4];
+    }
+    let mut dw5x_dq = [0.0; DOF];
+    let mut dw5y_dq = [0.0; DOF];
+    let mut t330 = [0.0; DOF];
+    let mut diw5x_dq = [0.0; DOF];
+    let mut diw5y_dq = [0.0; DOF];
+    let mut diw5z_dq = [0.0; DOF];
+    let mut t680 = [0.0; DOF];
+    let mut t681 = [0.0; DOF];
+    let mut t684 = [0.0; DOF];
+    let mut t685 = [0.0; DOF];
+    let mut t686 = [0.0; DOF];
+    let mut t714 = [0.0; DOF];
+    let mut t715 = [0.0; DOF];
+    let mut t716 = [0.0; DOF];
+    for k in 1..=4 {
+        dw5x_dq[k] = c5 * dw4x_dq[k] - w4x * t298[k] - (w4z * t299[k] - s5 * dw3y_dq[k]);
+        dw5y_dq[k] = (w4z * t298[k] + c5 * dw3y_dq[k])
+            - (w4x * t299[k] + s5 * dw4x_dq[k]);
+        let t321: f64 = 2.0 * w5x * dw5x_dq[k];
+        let t322: f64 = 2.0 * w5y * dw5y_dq[k];
+        let t324: f64 = w5y * dw5x_dq[k] + w5x * dw5y_dq[k];
+        let t325: f64 = w5z * dw5x_dq[k] + w5x * dw4y_dq[k];
+        let t326: f64 = w5z * dw5y_dq[k] + w5y * dw4y_dq[k];
+        let t327: f64 = t321 + t322;
+        t330[k] = -2.0 * w6z * dw5y_dq[k];
+        diw5x_dq[k] = 0.035_549 * dw5x_dq[k] - 0.002_117 * dw5y_dq[k]
+            - 0.004_037 * dw4y_dq[k];
+        diw5y_dq[k] = 0.029_474 * dw5y_dq[k] - 0.002_117 * dw5x_dq[k]
+            + 0.000_229 * dw4y_dq[k];
+        diw5z_dq[k] = 0.000_229 * dw5y_dq[k] - 0.004_037 * dw5x_dq[k]
+            + 0.008_627 * dw4y_dq[k];
+        let t678: f64 = c5 * t675[k] - t298[k] * t593 - (t299[k] * t595 + s5 * t677[k]);
+        let t679: f64 = -(t299[k] * t593 + s5 * t675[k])
+            - (c5 * t677[k] - t298[k] * t595);
+        t680[k] = qd[4] * dw5y_dq[k] + c5 * t672[k] - t298[k] * t588
+            - (t299[k] * t590 - s5 * t662[k]);
+        t681[k] = (t298[k] * t590 + c5 * t662[k]) - (t299[k] * t588 + s5 * t672[k])
+            - qd[4] * dw5x_dq[k];
+        let t682: f64 = t325 + t681[k];
+        let t683: f64 = t326 - t680[k];
+        t684[k] = t678 + 0.384 * t682;
+        t685[k] = t676[k] - 0.384 * t327;
+        t686[k] = -(t679 + 0.384 * t683);
+        t714[k] = 0.011_953 * (t322 + t323[k]) + t678 + 0.041_065 * (t324 - ddw5z_dq[k])
+            + 0.345_563 * t682;
+        t715[k] = t679 - 0.041_065 * (t321 + t323[k]) - 0.011_953 * (t324 + ddw5z_dq[k])
+            + 0.345_563 * t683;
+        t716[k] = t676[k] - 0.345_563 * t327 - 0.011_953 * (t325 - t681[k])
+            + 0.041_065 * (t326 + t680[k]);
+    }
+    let mut t300 = [0.0; DOF];
+    let mut t301 = [0.0; DOF];
+    for k in 5..=5 {
+        let direction = &DIRECTIONS[k];
+        t300[k] = s6 * direction[5];
+        t301[k] = c6 * direction[5];
+    }
+    let mut dw6x_dq = [0.0; DOF];
+    let mut dw6y_dq = [0.0; DOF];
+    let mut t337 = [0.0; DOF];
+    let mut diw6x_dq = [0.0; DOF];
+    let mut diw6y_dq = [0.0; DOF];
+    let mut diw6z_dq = [0.0; DOF];
+    let mut t688 = [0.0; DOF];
+    let mut t689 = [0.0; DOF];
+    let mut t690 = [0.0; DOF];
+    let mut t691 = [0.0; DOF];
+    let mut t693 = [0.0; DOF];
+    let mut t694 = [0.0; DOF];
+    let mut t705 = [0.0; DOF];
+    let mut t706 = [0.0; DOF];
+    let mut t707 = [0.0; DOF];
+    for k in 1..=5 {
+        dw6x_dq[k] = c6 * dw5x_dq[k] - w5x * t300[k] + w5z * t301[k] + s6 * dw4y_dq[k];
+        dw6y_dq[k] = c6 * dw4y_dq[k] - w5z * t300[k] - (w5x * t301[k] + s6 * dw5x_dq[k]);
+        let t328: f64 = 2.0 * w6x * dw6x_dq[k];
+        let t329: f64 = 2.0 * w6y * dw6y_dq[k];
+        let t331: f64 = t329 + t330[k];
+        let t332: f64 = w6y * dw6x_dq[k] + w6x * dw6y_dq[k];
+        let t333: f64 = w6z * dw6x_dq[k] - w6x * dw5y_dq[k];
+        let t334: f64 = w6z * dw6y_dq[k] - w6y * dw5y_dq[k];
+        t337[k] = -2.0 * w7z * dw6y_dq[k];
+        diw6x_dq[k] = 0.001_964 * dw6x_dq[k] + 0.000_109 * dw6y_dq[k]
+            + 0.001_158 * dw5y_dq[k];
+        diw6y_dq[k] = 0.000_109 * dw6x_dq[k] + 0.004_354 * dw6y_dq[k]
+            - 0.000_341 * dw5y_dq[k];
+        diw6z_dq[k] = 0.000_341 * dw6y_dq[k] - 0.001_158 * dw6x_dq[k]
+            - 0.005_433 * dw5y_dq[k];
+        let t687: f64 = c6 * t684[k] - t300[k] * t602 + t301[k] * t603 + s6 * t685[k];
+        t688[k] = c6 * t685[k] - t300[k] * t603 - (t301[k] * t602 + s6 * t684[k]);
+        t689[k] = qd[5] * dw6y_dq[k] + c6 * t680[k] - t300[k] * t598 + t301[k] * dw5z
+            + s6 * ddw5z_dq[k];
+        t690[k] = c6 * ddw5z_dq[k] - t300[k] * dw5z - (t301[k] * t598 + s6 * t680[k])
+            - qd[5] * dw6x_dq[k];
+        t691[k] = t332 - t681[k];
+        let t692: f64 = t333 - t690[k];
+        t693[k] = t687 - 0.088 * t331;
+        t694[k] = t686[k] + 0.088 * t692;
+        t705[k] = t687 - 0.060_149 * t331 - 0.014_117 * (t332 + t681[k])
+            - 0.010_517 * (t333 + t690[k]);
+        t706[k] = 0.014_117 * (t328 + t330[k]) + t688[k] + 0.060_149 * t691[k]
+            - 0.010_517 * (t334 - t689[k]);
+        t707[k] = 0.010_517 * (t328 + t329) + t686[k] + 0.060_149 * t692
+            - 0.014_117 * (t334 + t689[k]);
+    }
+    let mut t302 = [0.0; DOF];
+    let mut t303 = [0.0; DOF];
+    for k in 6..=6 {
+        let direction = &DIRECTIONS[k];
+        t302[k] = s7 * direction[6];
+        t303[k] = c7 * direction[6];
+    }
+    let mut dtau7_dq = [0.0; DOF];
+    let mut dtau6_dq = [0.0; DOF];
+    let mut dtau5_dq = [0.0; DOF];
+    let mut dtau4_dq = [0.0; DOF];
+    let mut dtau3_dq = [0.0; DOF];
+    let mut dtau2_dq = [0.0; DOF];
+    let mut dtau1_dq = [0.0; DOF];
+    for k in 1..=6 {
+        let dw7x_dq: f64 = c7 * dw6x_dq[k] - w6x * t302[k] + w6z * t303[k]
+            - s7 * dw5y_dq[k];
+        let dw7y_dq: f64 = -w6z * t302[k] - c7 * dw5y_dq[k]
+            - (w6x * t303[k] + s7 * dw6x_dq[k]);
+        let t335: f64 = 2.0 * w7x * dw7x_dq;
+        let t336: f64 = 2.0 * w7y * dw7y_dq;
+        let t338: f64 = w7y * dw7x_dq + w7x * dw7y_dq;
+        let t339: f64 = w7z * dw7x_dq - w7x * dw6y_dq[k];
+        let t340: f64 = w7z * dw7y_dq - w7y * dw6y_dq[k];
+        let diw7x_dq: f64 = 0.012_516 * dw7x_dq - 0.000_428 * dw7y_dq
+            + 0.001_196 * dw6y_dq[k];
+        let diw7y_dq: f64 = 0.010_027 * dw7y_dq - 0.000_428 * dw7x_dq
+            + 0.000_741 * dw6y_dq[k];
+        let diw7z_dq: f64 = -0.001_196 * dw7x_dq - 0.000_741 * dw7y_dq
+            - 0.004_815 * dw6y_dq[k];
+        let t695: f64 = qd[6] * dw7y_dq + c7 * t689[k] - t302[k] * t607 + t303[k] * t609
+            - s7 * t681[k];
+        let t696: f64 = -t302[k] * t609 - c7 * t681[k] - (t303[k] * t607 + s7 * t689[k])
+            - qd[6] * dw7x_dq;
+        let t697: f64 = c7 * t693[k] - t302[k] * t612 + t303[k] * t613 + s7 * t694[k]
+            - 0.010_517 * (t336 + t337[k]) - 0.004_252 * (t338 + t690[k])
+            + 0.061_597 * (t339 + t696);
+        let t698: f64 = 0.004_252 * (t335 + t337[k]) + c7 * t694[k] - t302[k] * t613
+            - (t303[k] * t612 + s7 * t693[k]) + 0.010_517 * (t338 - t690[k])
+            + 0.061_597 * (t340 - t695);
+        let t699: f64 = 0.010_517 * (t339 - t696) - 0.061_597 * (t335 + t336)
+            - (t688[k] + 0.088 * t691[k]) - 0.004_252 * (t340 + t695);
+        let t700: f64 = 0.735_522 * t697;
+        let t701: f64 = 0.735_522 * t698;
+        let t702: f64 = iw7z * dw7y_dq + w7y * diw7z_dq
+            - (w7z * diw7y_dq - iw7y * dw6y_dq[k]) + 0.012_516 * t695 - 0.000_428 * t696
+            + 0.001_196 * t690[k] - 0.003_127_439_543_999_999_6 * t699
+            - 0.045_305_948_634 * t698;
+        let t703: f64 = w7z * diw7x_dq - iw7x * dw6y_dq[k]
+            - (iw7z * dw7x_dq + w7x * diw7z_dq) + 0.010_027 * t696 - 0.000_428 * t695
+            + 0.000_741 * t690[k] + 0.045_305_948_634 * t697 - 0.007_735_484_874 * t699;
+        dtau7_dq[k] = iw7y * dw7x_dq + w7x * diw7y_dq - (iw7x * dw7y_dq + w7y * diw7x_dq)
+            - 0.001_196 * t695 - 0.000_741 * t696 - 0.004_815 * t690[k]
+            + 0.007_735_484_874 * t698 + 0.003_127_439_543_999_999_6 * t697;
+        let t704: f64 = t303[k] * t620 + s7 * t700 + c7 * t701 - t302[k] * t621;
+        let t708: f64 = c7 * t700 - t302[k] * t620 - (t303[k] * t621 + s7 * t701)
+            + 1.666_555 * t705[k];
+        let t709: f64 = 1.666_555 * t706[k] - 0.735_522 * t699;
+        let t710: f64 = t704 + 1.666_555 * t707[k];
+        let t711: f64 = c7 * t702 - t302[k] * t622 - (t303[k] * t623 + s7 * t703)
+            + iw6z * dw6y_dq[k] + w6y * diw6z_dq[k]
+            - (w6z * diw6y_dq[k] - iw6y * dw5y_dq[k]) + 0.001_964 * t689[k]
+            + 0.000_109 * t690[k] + 0.001_158 * t681[k]
+            + 0.017_527_158_935_000_002 * t706[k] - 0.023_526_756_935 * t707[k];
+        let t712: f64 = -dtau7_dq[k] - 0.088 * t704 + w6z * diw6x_dq[k]
+            - iw6x * dw5y_dq[k] - (iw6z * dw6x_dq[k] + w6x * diw6z_dq[k])
+            + 0.000_109 * t689[k] + 0.004_354 * t690[k] - 0.000_341 * t681[k]
+            - 0.017_527_158_935_000_002 * t705[k] - 0.100_241_616_695_000_01 * t707[k];
+        dtau6_dq[k] = t303[k] * t622 + s7 * t702 + c7 * t703 - t302[k] * t623
+            - 0.064_725_936 * t699 + iw6y * dw6x_dq[k] + w6x * diw6y_dq[k]
+            - (iw6x * dw6y_dq[k] + w6y * diw6x_dq[k]) + 0.000_341 * t690[k]
+            - 0.001_158 * t689[k] - 0.005_433 * t681[k]
+            + 0.100_241_616_695_000_01 * t706[k] + 0.023_526_756_935 * t705[k];
+        let t713: f64 = c6 * t708 - t300[k] * t628 - (t301[k] * t629 + s6 * t709);
+        let t717: f64 = t713 + 1.225_946 * t714[k];
+        let t718: f64 = 1.225_946 * t715[k] - t710;
+        let t719: f64 = t301[k] * t628 + s6 * t708 + c6 * t709 - t300[k] * t629
+            + 1.225_946 * t716[k];
+        let t720: f64 = c6 * t711 - t300[k] * t631 - (t301[k] * t632 + s6 * t712)
+            + 0.384 * t710 + iw5z * dw5y_dq[k] + w5y * diw5z_dq[k]
+            - (iw5y * dw4y_dq[k] + w5z * diw5y_dq[k]) + 0.035_549 * t680[k]
+            - 0.002_117 * t681[k] - 0.004_037 * ddw5z_dq[k] + 0.050_343_472_49 * t716[k]
+            - 0.423_641_577_598_000_03 * t715[k];
+        let t721: f64 = 0.384 * t713 - dtau6_dq[k] + iw5x * dw4y_dq[k]
+            + w5z * diw5x_dq[k] - (iw5z * dw5x_dq[k] + w5x * diw5z_dq[k])
+            + 0.029_474 * t681[k] - 0.002_117 * t680[k] + 0.000_229 * ddw5z_dq[k]
+            + 0.423_641_577_598_000_03 * t714[k] + 0.014_653_732_538 * t716[k];
+        dtau5_dq[k] = t301[k] * t631 + s6 * t711 + c6 * t712 - t300[k] * t632
+            + iw5y * dw5x_dq[k] + w5x * diw5y_dq[k]
+            - (iw5x * dw5y_dq[k] + w5y * diw5x_dq[k]) + 0.000_229 * t681[k]
+            - 0.004_037 * t680[k] + 0.008_627 * ddw5z_dq[k] - 0.014_653_732_538 * t715[k]
+            - 0.050_343_472_49 * t714[k];
+        let t722: f64 = t299[k] * t637 + s5 * t717 + c5 * t718 - t298[k] * t638;
+        let t726: f64 = c5 * t717 - t298[k] * t637 - (t299[k] * t638 + s5 * t718)
+            + 3.587_895 * t723[k];
+        let t727: f64 = t719 + 3.587_895 * t724[k];
+        let t728: f64 = 3.587_895 * t725[k] - t722;
+        let t729: f64 = c5 * t720 - t298[k] * t640 - (t299[k] * t641 + s5 * t721)
+            + iw4z * dw4y_dq[k] + w4y * diw4z_dq[k]
+            - (w4z * diw4y_dq[k] - iw4y * dw3y_dq[k]) + 0.025_853 * t672[k]
+            + 0.007_796 * ddw5z_dq[k] + 0.001_332 * t662[k] + 0.374_644_408_005 * t725[k]
+            - 0.098_502_069_33 * t724[k];
+        let t730: f64 = dtau5_dq[k] - 0.0825 * t722 + w4z * diw4x_dq[k]
+            - iw4x * dw3y_dq[k] - (iw4z * dw4x_dq[k] + w4x * diw4z_dq[k])
+            + 0.007_796 * t672[k] + 0.019_552 * ddw5z_dq[k] - 0.008_641 * t662[k]
+            + 0.098_502_069_33 * t723[k] + 0.190_768_377_15 * t725[k];
+        dtau4_dq[k] = -(t299[k] * t640 + s5 * t720 + c5 * t721 - t298[k] * t641)
+            - 0.0825 * t719 + iw4y * dw4x_dq[k] + w4x * diw4y_dq[k]
+            - (iw4x * dw4y_dq[k] + w4y * diw4x_dq[k]) + 0.008_641 * ddw5z_dq[k]
+            - 0.001_332 * t672[k] - 0.028_323 * t662[k] - 0.190_768_377_15 * t724[k]
+            - 0.374_644_408_005 * t723[k];
+        let t734: f64 = c4 * t729 - t296[k] * t649 - (t297[k] * t650 + s4 * t730)
+            + 0.316 * t728 + iw3z * dw3y_dq[k] + w3y * diw3z_dq[k]
+            - (w3z * diw3y_dq[k] - iw3y * t305[k]) + 0.037_242 * t661[k]
+            - 0.004_761 * t662[k] + 0.011_396 * t660[k] + 0.126_729_164_208 * t733[k]
+            - 0.805_530_240_792 * t732[k];
+        let t735: f64 = 0.316
+            * (c4 * t726 - t296[k] * t646 - (t297[k] * t647 + s4 * t727))
+            - 0.0825 * (t297[k] * t646 + s4 * t726 + c4 * t727 - t296[k] * t647)
+            - dtau4_dq[k] + w3z * diw3x_dq[k] - iw3x * t305[k]
+            - (iw3z * dw3x_dq[k] + w3x * diw3z_dq[k]) + 0.036_155 * t662[k]
+            - 0.004_761 * t661[k] + 0.012_805 * t660[k] + 0.805_530_240_792 * t731[k]
+            - 0.088_844_724_872 * t733[k];
+        dtau3_dq[k] = t297[k] * t649 + s4 * t729 + c4 * t730 - t296[k] * t650
+            - 0.0825 * t728 + iw3y * dw3x_dq[k] + w3x * diw3y_dq[k]
+            - (iw3x * dw3y_dq[k] + w3y * diw3x_dq[k]) - 0.011_396 * t661[k]
+            - 0.012_805 * t662[k] - 0.01083 * t660[k] + 0.088_844_724_872 * t732[k]
+            - 0.126_729_164_208 * t731[k];
+        dtau2_dq[k] = t295[k] * t654 + s3 * t734 + c3 * t735 - t294[k] * t655
+            + t192 * diw2x_dq[k] - iw2x * t305[k] - (iw2y * t304[k] + t191 * diw2y_dq[k])
+            + 0.010_254 * t659[k] + 0.000_704 * t660[k]
+            + 0.018_579_714_719_999_998 * t736[k] - 0.002_031_994_566 * t737[k];
+        dtau1_dq[k] = -(t293[k] * t657
+            + s2
+                * (c3 * t734 - t294[k] * t654 - (t295[k] * t655 + s3 * t735)
+                    - (t192 * diw2z_dq[k] - iw2z * t305[k]) - qd[1] * diw2y_dq[k]
+                    + 0.007_962 * t659[k] - 0.003_925 * t660[k]
+                    - 0.018_579_714_719_999_998 * t738[k]
+                    - 0.002_261_006_369_999_999_7 * t737[k])
+            + c2
+                * (qd[1] * diw2x_dq[k] + iw2z * t304[k] + t191 * diw2z_dq[k]
+                    + 0.02811 * t660[k] - 0.003_925 * t659[k]
+                    + 0.002_261_006_369_999_999_7 * t736[k] + 0.002_031_994_566 * t738[k]
+                    - dtau3_dq[k]) - t292[k] * t658);
+    }
+    let t739: f64 = l21 * dtau1_dq[1] - dtau2_dq[1];
+    let t740: f64 = l31 * dtau1_dq[1] - dtau3_dq[1] - l32 * t739;
+    let t741: f64 = l41 * dtau1_dq[1] - dtau4_dq[1] - l42 * t739 - l43 * t740;
+    let t742: f64 = l51 * dtau1_dq[1] - dtau5_dq[1] - l52 * t739 - l53 * t740
+        - l54 * t741;
+    let t743: f64 = l61 * dtau1_dq[1] - dtau6_dq[1] - l62 * t739 - l63 * t740
+        - l64 * t741 - l65 * t742;
+    let dqdd7_dq2: f64 = dqdd7_dtau7
+        * (l71 * dtau1_dq[1] - dtau7_dq[1] - l72 * t739 - l73 * t740 - l74 * t741
+            - l75 * t742 - l76 * t743);
+    let dqdd6_dq2: f64 = inv_d6 * t743 - l76 * dqdd7_dq2;
+    let dqdd5_dq2: f64 = inv_d5 * t742 - l65 * dqdd6_dq2 - l75 * dqdd7_dq2;
+    let dqdd4_dq2: f64 = inv_d4 * t741 - l54 * dqdd5_dq2 - l64 * dqdd6_dq2
+        - l74 * dqdd7_dq2;
+    let dqdd3_dq2: f64 = inv_d3 * t740 - l43 * dqdd4_dq2 - l53 * dqdd5_dq2
+        - l63 * dqdd6_dq2 - l73 * dqdd7_dq2;
+    let dqdd2_dq2: f64 = inv_d2 * t739 - l32 * dqdd3_dq2 - l42 * dqdd4_dq2
+        - l52 * dqdd5_dq2 - l62 * dqdd6_dq2 - l72 * dqdd7_dq2;
+    let dqdd1_dq2: f64 = -inv_d1 * dtau1_dq[1] - l21 * dqdd2_dq2 - l31 * dqdd3_dq2
+        - l41 * dqdd4_dq2 - l51 * dqdd5_dq2 - l61 * dqdd6_dq2 - l71 * dqdd7_dq2;
+    let t744: f64 = l21 * dtau1_dq[2] - dtau2_dq[2];
+    let t745: f64 = l31 * dtau1_dq[2] - dtau3_dq[2] - l32 * t744;
+    let t746: f64 = l41 * dtau1_dq[2] - dtau4_dq[2] - l42 * t744 - l43 * t745;
+    let t747: f64 = l51 * dtau1_dq[2] - dtau5_dq[2] - l52 * t744 - l53 * t745
+        - l54 * t746;
+    let t748: f64 = l61 * dtau1_dq[2] - dtau6_dq[2] - l62 * t744 - l63 * t745
+        - l64 * t746 - l65 * t747;
+    let dqdd7_dq3: f64 = dqdd7_dtau7
+        * (l71 * dtau1_dq[2] - dtau7_dq[2] - l72 * t744 - l73 * t745 - l74 * t746
+            - l75 * t747 - l76 * t748);
+    let dqdd6_dq3: f64 = inv_d6 * t748 - l76 * dqdd7_dq3;
+    let dqdd5_dq3: f64 = inv_d5 * t747 - l65 * dqdd6_dq3 - l75 * dqdd7_dq3;
+    let dqdd4_dq3: f64 = inv_d4 * t746 - l54 * dqdd5_dq3 - l64 * dqdd6_dq3
+        - l74 * dqdd7_dq3;
+    let dqdd3_dq3: f64 = inv_d3 * t745 - l43 * dqdd4_dq3 - l53 * dqdd5_dq3
+        - l63 * dqdd6_dq3 - l73 * dqdd7_dq3;
+    let dqdd2_dq3: f64 = inv_d2 * t744 - l32 * dqdd3_dq3 - l42 * dqdd4_dq3
+        - l52 * dqdd5_dq3 - l62 * dqdd6_dq3 - l72 * dqdd7_dq3;
+    let dqdd1_dq3: f64 = -inv_d1 * dtau1_dq[2] - l21 * dqdd2_dq3 - l31 * dqdd3_dq3
+        - l41 * dqdd4_dq3 - l51 * dqdd5_dq3 - l61 * dqdd6_dq3 - l71 * dqdd7_dq3;
+    let t749: f64 = l21 * dtau1_dq[3] - dtau2_dq[3];
+    let t750: f64 = l31 * dtau1_dq[3] - dtau3_dq[3] - l32 * t749;
+    let t751: f64 = l41 * dtau1_dq[3] - dtau4_dq[3] - l42 * t749 - l43 * t750;
+    let t752: f64 = l51 * dtau1_dq[3] - dtau5_dq[3] - l52 * t749 - l53 * t750
+        - l54 * t751;
+    let t753: f64 = l61 * dtau1_dq[3] - dtau6_dq[3] - l62 * t749 - l63 * t750
+        - l64 * t751 - l65 * t752;
+    let dqdd7_dq4: f64 = dqdd7_dtau7
+        * (l71 * dtau1_dq[3] - dtau7_dq[3] - l72 * t749 - l73 * t750 - l74 * t751
+            - l75 * t752 - l76 * t753);
+    let dqdd6_dq4: f64 = inv_d6 * t753 - l76 * dqdd7_dq4;
+    let dqdd5_dq4: f64 = inv_d5 * t752 - l65 * dqdd6_dq4 - l75 * dqdd7_dq4;
+    let dqdd4_dq4: f64 = inv_d4 * t751 - l54 * dqdd5_dq4 - l64 * dqdd6_dq4
+        - l74 * dqdd7_dq4;
+    let dqdd3_dq4: f64 = inv_d3 * t750 - l43 * dqdd4_dq4 - l53 * dqdd5_dq4
+        - l63 * dqdd6_dq4 - l73 * dqdd7_dq4;
+    let dqdd2_dq4: f64 = inv_d2 * t749 - l32 * dqdd3_dq4 - l42 * dqdd4_dq4
+        - l52 * dqdd5_dq4 - l62 * dqdd6_dq4 - l72 * dqdd7_dq4;
+    let dqdd1_dq4: f64 = -inv_d1 * dtau1_dq[3] - l21 * dqdd2_dq4 - l31 * dqdd3_dq4
+        - l41 * dqdd4_dq4 - l51 * dqdd5_dq4 - l61 * dqdd6_dq4 - l71 * dqdd7_dq4;
+    let t754: f64 = l21 * dtau1_dq[4] - dtau2_dq[4];
+    let t755: f64 = l31 * dtau1_dq[4] - dtau3_dq[4] - l32 * t754;
+    let t756: f64 = l41 * dtau1_dq[4] - dtau4_dq[4] - l42 * t754 - l43 * t755;
+    let t757: f64 = l51 * dtau1_dq[4] - dtau5_dq[4] - l52 * t754 - l53 * t755
+        - l54 * t756;
+    let t758: f64 = l61 * dtau1_dq[4] - dtau6_dq[4] - l62 * t754 - l63 * t755
+        - l64 * t756 - l65 * t757;
+    let dqdd7_dq5: f64 = dqdd7_dtau7
+        * (l71 * dtau1_dq[4] - dtau7_dq[4] - l72 * t754 - l73 * t755 - l74 * t756
+            - l75 * t757 - l76 * t758);
+    let dqdd6_dq5: f64 = inv_d6 * t758 - l76 * dqdd7_dq5;
+    let dqdd5_dq5: f64 = inv_d5 * t757 - l65 * dqdd6_dq5 - l75 * dqdd7_dq5;
+    let dqdd4_dq5: f64 = inv_d4 * t756 - l54 * dqdd5_dq5 - l64 * dqdd6_dq5
+        - l74 * dqdd7_dq5;
+    let dqdd3_dq5: f64 = inv_d3 * t755 - l43 * dqdd4_dq5 - l53 * dqdd5_dq5
+        - l63 * dqdd6_dq5 - l73 * dqdd7_dq5;
+    let dqdd2_dq5: f64 = inv_d2 * t754 - l32 * dqdd3_dq5 - l42 * dqdd4_dq5
+        - l52 * dqdd5_dq5 - l62 * dqdd6_dq5 - l72 * dqdd7_dq5;
+    let dqdd1_dq5: f64 = -inv_d1 * dtau1_dq[4] - l21 * dqdd2_dq5 - l31 * dqdd3_dq5
+        - l41 * dqdd4_dq5 - l51 * dqdd5_dq5 - l61 * dqdd6_dq5 - l71 * dqdd7_dq5;
+    let t759: f64 = l21 * dtau1_dq[5] - dtau2_dq[5];
+    let t760: f64 = l31 * dtau1_dq[5] - dtau3_dq[5] - l32 * t759;
+    let t761: f64 = l41 * dtau1_dq[5] - dtau4_dq[5] - l42 * t759 - l43 * t760;
+    let t762: f64 = l51 * dtau1_dq[5] - dtau5_dq[5] - l52 * t759 - l53 * t760
+        - l54 * t761;
+    let t763: f64 = l61 * dtau1_dq[5] - dtau6_dq[5] - l62 * t759 - l63 * t760
+        - l64 * t761 - l65 * t762;
+    let dqdd7_dq6: f64 = dqdd7_dtau7
+        * (l71 * dtau1_dq[5] - dtau7_dq[5] - l72 * t759 - l73 * t760 - l74 * t761
+            - l75 * t762 - l76 * t763);
+    let dqdd6_dq6: f64 = inv_d6 * t763 - l76 * dqdd7_dq6;
+    let dqdd5_dq6: f64 = inv_d5 * t762 - l65 * dqdd6_dq6 - l75 * dqdd7_dq6;
+    let dqdd4_dq6: f64 = inv_d4 * t761 - l54 * dqdd5_dq6 - l64 * dqdd6_dq6
+        - l74 * dqdd7_dq6;
+    let dqdd3_dq6: f64 = inv_d3 * t760 - l43 * dqdd4_dq6 - l53 * dqdd5_dq6
+        - l63 * dqdd6_dq6 - l73 * dqdd7_dq6;
+    let dqdd2_dq6: f64 = inv_d2 * t759 - l32 * dqdd3_dq6 - l42 * dqdd4_dq6
+        - l52 * dqdd5_dq6 - l62 * dqdd6_dq6 - l72 * dqdd7_dq6;
+    let dqdd1_dq6: f64 = -inv_d1 * dtau1_dq[5] - l21 * dqdd2_dq6 - l31 * dqdd3_dq6
+        - l41 * dqdd4_dq6 - l51 * dqdd5_dq6 - l61 * dqdd6_dq6 - l71 * dqdd7_dq6;
+    let t764: f64 = l21 * dtau1_dq[6] - dtau2_dq[6];
+    let t765: f64 = l31 * dtau1_dq[6] - dtau3_dq[6] - l32 * t764;
+    let t766: f64 = l41 * dtau1_dq[6] - dtau4_dq[6] - l42 * t764 - l43 * t765;
+    let t767: f64 = l51 * dtau1_dq[6] - dtau5_dq[6] - l52 * t764 - l53 * t765
+        - l54 * t766;
+    let t768: f64 = l61 * dtau1_dq[6] - dtau6_dq[6] - l62 * t764 - l63 * t765
+        - l64 * t766 - l65 * t767;
+    let dqdd7_dq7: f64 = dqdd7_dtau7
+        * (l71 * dtau1_dq[6] - dtau7_dq[6] - l72 * t764 - l73 * t765 - l74 * t766
+            - l75 * t767 - l76 * t768);
+    let dqdd6_dq7: f64 = inv_d6 * t768 - l76 * dqdd7_dq7;
+    let dqdd5_dq7: f64 = inv_d5 * t767 - l65 * dqdd6_dq7 - l75 * dqdd7_dq7;
+    let dqdd4_dq7: f64 = inv_d4 * t766 - l54 * dqdd5_dq7 - l64 * dqdd6_dq7
+        - l74 * dqdd7_dq7;
+    let dqdd3_dq7: f64 = inv_d3 * t765 - l43 * dqdd4_dq7 - l53 * dqdd5_dq7
+        - l63 * dqdd6_dq7 - l73 * dqdd7_dq7;
+    let dqdd2_dq7: f64 = inv_d2 * t764 - l32 * dqdd3_dq7 - l42 * dqdd4_dq7
+        - l52 * dqdd5_dq7 - l62 * dqdd6_dq7 - l72 * dqdd7_dq7;
+    let dqdd1_dq7: f64 = -inv_d1 * dtau1_dq[6] - l21 * dqdd2_dq7 - l31 * dqdd3_dq7
+        - l41 * dqdd4_dq7 - l51 * dqdd5_dq7 - l61 * dqdd6_dq7 - l71 * dqdd7_dq7;
     (
         [
             [0.0, dqdd1_dq2, dqdd1_dq3, dqdd1_dq4, dqdd1_dq5, dqdd1_dq6, dqdd1_dq7],

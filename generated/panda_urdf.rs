@@ -6806,16 +6806,20 @@ pub fn forward_dynamics_batch(
 /// 5. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
 /// 6. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
 /// 7. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
-/// 8. `∂τ/∂qⱼ` of the torques at those accelerations (`dtau1_dq2`), and `∂τ/∂q̇ = 2C + diag(viscous)` from the Christoffel symbols of `M` (`dtau1_dqd2`).
-/// 9. Each column of `∂q̈/∂q`, `∂q̈/∂q̇` and `M⁻¹` by the same factors: `M x = −∂τ/∂xⱼ`, `M x = eⱼ` (`dqdd1_dq2`, `dqdd1_dtau2`).
+/// 8. `∂τ/∂q` of the torques at those accelerations, one column in each pass of a loop over the joints whose motion the value depends on (`dtau1_dq[k]`), and `∂τ/∂q̇ = 2C + diag(viscous)` from the Christoffel symbols of `M` (`dtau1_dqd2`).
+/// 9. After the loops, each column of `∂q̈/∂q`, `∂q̈/∂q̇` and `M⁻¹` by the same factors: `M x = −∂τ/∂xⱼ` (`dtau1_dq[2]` its entries), `M x = eⱼ` (`dqdd1_dq2`, `dqdd1_dtau2`).
 ///
-/// Computed in the unrolled recursion (4504 mul, 3989 add, 7 div, 6 trig; the unrolled Newton–Euler would take 5520 mul, 4682 add, 7 div, 6 trig).
+/// Computed in the recursion in loops over the joints' directions (4665 mul, 4620 add, 7 div, 6 trig; the unrolled recursion would take 4504 mul, 3989 add, 7 div, 6 trig; the unrolled Newton–Euler would take 5520 mul, 4682 add, 7 div, 6 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
 #[allow(
     clippy::similar_names,
     reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
+)]
+#[allow(
+    clippy::needless_range_loop,
+    reason = "each loop runs over the directions its values depend on, the arrays indexed by direction"
 )]
 #[allow(clippy::too_many_lines, reason = "the formula, unrolled")]
 pub fn forward_dynamics_derivatives(
@@ -6831,4036 +6835,1687 @@ pub fn forward_dynamics_derivatives(
         q[5],
         q[6],
     ]);
-    let (
-        t1,
-        t2,
-        t5,
-        t7,
-        n7at6x,
-        t11,
-        t13,
-        m67,
-        t17,
-        t18,
-        t19,
-        t20,
-        dir7_23_dq7,
-        ir7_23,
-        t21,
-        t22,
-        t23,
-        t24,
-        t30,
-        t31,
-        hr6x,
-        n6at5x,
-        t36,
-        t37,
-        t39,
-        t40,
-        t42,
-        t43,
-        t44,
-        t45,
-        t46,
-        t47,
-        dir6_23_dq6,
-        t48,
-        t49,
-        t50,
-        t51,
-        t52,
-        t53,
-        t59,
-        t60,
-        hr5z,
-        dir5_12_dq5,
-        t79,
-        t80,
-        t87,
-        m45,
-        n4at3x,
-        n4at2x,
-        f5at4z,
-        t153,
-        t154,
-        f5at3x,
-        f5at3z,
-        n5at3x,
-        t157,
-        t163,
-        t164,
-        f6at5x,
-        f6at4x,
-        f6at3y,
-        t165,
-        t166,
-        t167,
-        t168,
-        t169,
-        t170,
-        t171,
-        t172,
-        f6at3x,
-        f6at3z,
-        n6at3x,
-        t177,
-        t183,
-        t184,
-        f7at6x,
-        t185,
-        f7at5x,
-        f7at5z,
-        t186,
-        n7at5x,
-        t187,
-        t188,
-        t189,
-        t190,
-        f7at4x,
-        f7at4z,
-        t191,
-        t192,
-        t193,
-        t194,
-        t195,
-        t196,
-        t197,
-        f7at3x,
-        f7at3z,
-        n7at3x,
-        t202,
-        t208,
-        t209,
-        t210,
-        t211,
-        da2y_dq2,
-        a2y,
-        ddw2y_dq2,
-        dw2y,
-        u2_12,
-        a3z,
-        w3x,
-        w3y,
-        t220,
-        t221,
-        w3z,
-        t226,
-        t227,
-        t228,
-        t229,
-        w4x,
-        w4y,
-        t234,
-        t235,
-        w4z,
-        t240,
-        t241,
-        t243,
-        t244,
-        t246,
-        w5x,
-        w5y,
-        t250,
-        t251,
-        w5z,
-        w6x,
-        w6y,
-        t254,
-        t255,
-        w6z,
-        t260,
-        t261,
-        t262,
-        t263,
-        w7x,
-        w7y,
-        t268,
-        t269,
-        w7z,
-        t273,
-        t274,
-        t275,
-        t276,
-        t277,
-        t278,
-        iw7x,
-        iw7y,
-        iw7z,
-        t280,
-        t281,
-        t282,
-        t283,
-        t285,
-        t286,
-        t287,
-        iw6x,
-        iw6y,
-        iw6z,
-        t289,
-        t290,
-        t291,
-        t292,
-        t296,
-        t297,
-        t298,
-        t299,
-        t300,
-        t301,
-        iw5x,
-        iw5y,
-        iw5z,
-        t303,
-        t304,
-        t305,
-        t306,
-        t309,
-        t310,
-        t311,
-        iw4x,
-        iw4y,
-        iw4z,
-        t313,
-        t314,
-        t315,
-        t316,
-        t317,
-        t318,
-        t319,
-        iw3x,
-        iw3y,
-        iw3z,
-        t321,
-        t322,
-        t323,
-        t324,
-        t325,
-        t326,
-        t327,
-        iw2x,
-        iw2y,
-        t330,
-        t331,
-        t332,
-        t333,
-        inv_d1,
-        l21,
-        l31,
-        l41,
-        l51,
-        l61,
-        l71,
-        inv_d2,
-        l32,
-        l42,
-        l52,
-        l62,
-        l72,
-        inv_d3,
-        l43,
-        l53,
-        l63,
-        l73,
-        inv_d4,
-        l54,
-        l64,
-        l74,
-        inv_d5,
-        l65,
-        l75,
-        inv_d6,
-        l76,
-        dqdd7_dtau7,
-        qdd7,
-        qdd6,
-        qdd5,
-        qdd4,
-        qdd3,
-        qdd2,
-        qdd1,
-        du2_12_dq2,
-        da3z_dq2,
-        t334,
-        dw3y_dq2,
-        t335,
-        t336,
-        t337,
-        t338,
-        t339,
-        t340,
-        t341,
-        dw4x_dq2,
-        dw4y_dq2,
-        t342,
-        t343,
-        t345,
-        t346,
-        t347,
-        t348,
-        t349,
-        dw5x_dq2,
-        dw5y_dq2,
-        dw6x_dq2,
-        dw6y_dq2,
-        t350,
-        t351,
-        t352,
-        t353,
-        t354,
-        t355,
-        t356,
-        dw7x_dq2,
-        dw7y_dq2,
-        t357,
-        t358,
-        t359,
-        t360,
-        t361,
-        t362,
-        diw7x_dq2,
-        diw7y_dq2,
-        diw7z_dq2,
-        diw6x_dq2,
-        diw6y_dq2,
-        diw6z_dq2,
-        t363,
-        t364,
-        t365,
-        t366,
-        t367,
-        t368,
-        diw5x_dq2,
-        diw5y_dq2,
-        diw5z_dq2,
-        diw4x_dq2,
-        diw4y_dq2,
-        diw4z_dq2,
-        diw3x_dq2,
-        diw3y_dq2,
-        diw3z_dq2,
-        diw2x_dq2,
-        diw2y_dq2,
-        diw2z_dq2,
-        t369,
-        dw3y_dq3,
-        t370,
-        t371,
-        t372,
-        dw4x_dq3,
-        t373,
-        t374,
-        t375,
-        t377,
-        t378,
-        t379,
-        t380,
-        t381,
-        dw5x_dq3,
-        dw5y_dq3,
-        dw6x_dq3,
-        dw6y_dq3,
-        t382,
-        t383,
-        t384,
-        t385,
-        t386,
-        t387,
-        t388,
-        dw7x_dq3,
-        dw7y_dq3,
-        t389,
-        t390,
-        t391,
-        t392,
-        t393,
-        t394,
-        diw7x_dq3,
-        diw7y_dq3,
-        diw7z_dq3,
-        diw6x_dq3,
-        diw6y_dq3,
-        diw6z_dq3,
-        t395,
-        t396,
-        t397,
-        t398,
-        t399,
-        t400,
-        diw5x_dq3,
-        diw5y_dq3,
-        diw5z_dq3,
-        diw4x_dq3,
-        diw4y_dq3,
-        diw4z_dq3,
-        diw3x_dq3,
-        diw3y_dq3,
-        diw3z_dq3,
-        dw4y_dq4,
-        t401,
-        t402,
-        t403,
-        dw5x_dq4,
-        dw6z_dq4,
-        dw6x_dq4,
-        dw6y_dq4,
-        t404,
-        t405,
-        t406,
-        t407,
-        t408,
-        t409,
-        t410,
-        dw7x_dq4,
-        dw7y_dq4,
-        t411,
-        t412,
-        t413,
-        t414,
-        t415,
-        t416,
-        diw7x_dq4,
-        diw7y_dq4,
-        diw7z_dq4,
-        diw6x_dq4,
-        diw6y_dq4,
-        diw6z_dq4,
-        t417,
-        t418,
-        t419,
-        t420,
-        t421,
-        t422,
-        diw5x_dq4,
-        diw5y_dq4,
-        diw5z_dq4,
-        diw4x_dq4,
-        diw4y_dq4,
-        diw4z_dq4,
-        dw5y_dq5,
-        dw6x_dq5,
-        dw7z_dq5,
-        t423,
-        t424,
-        t425,
-        t426,
-        t427,
-        t428,
-        t429,
-        dw7x_dq5,
-        dw7y_dq5,
-        t430,
-        t431,
-        t432,
-        t433,
-        t434,
-        t435,
-        diw7x_dq5,
-        diw7y_dq5,
-        diw7z_dq5,
-        diw6x_dq5,
-        diw6y_dq5,
-        diw6z_dq5,
-        t436,
-        t437,
-        t438,
-        diw5x_dq5,
-        diw5y_dq5,
-        diw5z_dq5,
-        dw6y_dq6,
-        t439,
-        t440,
-        t441,
-        dw7x_dq6,
-        t442,
-        t443,
-        t444,
-        t445,
-        t446,
-        t447,
-        t448,
-        diw7x_dq6,
-        diw7y_dq6,
-        diw7z_dq6,
-        diw6x_dq6,
-        diw6y_dq6,
-        diw6z_dq6,
-        dw7y_dq7,
-        t449,
-        t450,
-        t451,
-        diw7x_dq7,
-        diw7y_dq7,
-        diw7z_dq7,
-        dm12_dq2,
-        dir2_33_dq2,
-        dm13_dq2,
-        dm14_dq2,
-        dm15_dq2,
-        dm16_dq2,
-        dm17_dq2,
-        dir3_33_dq3,
-        dm12_dq3,
-        dir2_33_dq3,
-        dn3at2x_dq3,
-        dm23_dq3,
-        dm14_dq3,
-        t454,
-        dm25_dq3,
-        dm15_dq3,
-        t455,
-        dm26_dq3,
-        dm16_dq3,
-        t456,
-        dm27_dq3,
-        dm17_dq3,
-        dm33_dq4,
-        dm22_dq4,
-        dm12_dq4,
-        dir2_33_dq4,
-        dm23_dq4,
-        dm13_dq4,
-        dm24_dq4,
-        dm14_dq4,
-        dn5at3y_dq4,
-        t468,
-        t469,
-        dm25_dq4,
-        dm15_dq4,
-        dn6at3y_dq4,
-        t470,
-        t471,
-        dm26_dq4,
-        dm16_dq4,
-        dn7at3y_dq4,
-        t472,
-        t473,
-        dm27_dq4,
-        dm17_dq4,
-        t474,
-        t475,
-        ddir5_12_dq5_dq5,
-        dir5_11_dq5,
-        dir5_13_dq5,
-        dir5_23_dq5,
-        dir5_33_dq5,
-    ) = {
-        let t1: f64 = 0.002_573_605_371_338_202 * c7;
-        let t2: f64 = 0.002_034_439_958_661_796_5 * s7;
-        let hr7x: f64 = t1 - t2;
-        let t3: f64 = 0.002_573_605_371_338_202 * s7;
-        let t4: f64 = 0.002_034_439_958_661_796_5 * c7;
-        let hr7z: f64 = t3 + t4;
-        let t5: f64 = 0.000_391_391_281_684_248_1 * s7;
-        let t6: f64 = 0.031_633_343_190_949_584 * c7 - t5;
-        let t7: f64 = 0.000_391_391_281_684_248_1 * c7;
-        let t8: f64 = t7 - 0.029_212_399_412_428_362 * s7;
-        let t9: f64 = 0.000_965_305_169_919_111_6 * c7;
-        let t10: f64 = 0.001_255_536_598_272_898_3 * s7;
-        let n7at6x: f64 = t10 - t9;
-        let t11: f64 = 0.031_633_343_190_949_584 * s7;
-        let t12: f64 = t7 + t11;
-        let t13: f64 = 0.029_212_399_412_428_362 * c7;
-        let t14: f64 = t5 + t13;
-        let t15: f64 = 0.000_965_305_169_919_111_6 * s7;
-        let t16: f64 = 0.001_255_536_598_272_898_3 * c7;
-        let m67: f64 = -t15 - t16;
-        let t17: f64 = c7 * t6;
-        let t18: f64 = s7 * t8;
-        let ir7_11: f64 = t17 - t18;
-        let t19: f64 = s7 * t6;
-        let t20: f64 = c7 * t8;
-        let ir7_13: f64 = t19 + t20;
-        let dir7_23_dq7: f64 = t9 - t10;
-        let ir7_23: f64 = t15 + t16;
-        let t21: f64 = c7 * t12;
-        let t22: f64 = -s7 * t14;
-        let t23: f64 = s7 * t12;
-        let t24: f64 = c7 * t14;
-        let ir7_33: f64 = t23 + t24;
-        let t25: f64 = -0.088 * hr7z;
-        let t26: f64 = 0.176 * hr7x;
-        let hc6x: f64 = hr7x + 0.231_847_552_695_000_01;
-        let hc6z: f64 = hr7z - 0.017_527_158_935_000_002;
-        let ic6_11: f64 = ir7_11 + 0.002_480_460_358_170_789_3;
-        let ic6_12: f64 = 0.014_748_570_382_675_316 - n7at6x;
-        let ic6_13: f64 = ir7_13 + t25 - 0.000_103_758_917_218_684_92;
-        let t27: f64 = dir7_23_dq7 + 0.014_748_570_382_675_316;
-        let ic6_22: f64 = t26 + 0.028_833_240_468_467_893;
-        let ic6_23: f64 = ir7_23 + 0.000_093_569_097_314_605;
-        let t28: f64 = t21 + t22 + t25 - 0.000_103_758_917_218_684_92;
-        let t29: f64 = 0.000_093_569_097_314_605 - m67;
-        let m66: f64 = ir7_33 + t26 + 0.023_375_882_598_238_95;
-        let t30: f64 = c6 * hc6x;
-        let t31: f64 = 0.173_804_705_569_000_02 * s6;
-        let hr6x: f64 = t30 + t31;
-        let t32: f64 = s6 * hc6x;
-        let t33: f64 = 0.173_804_705_569_000_02 * c6;
-        let hr6z: f64 = t32 - t33;
-        let t34: f64 = c6 * ic6_11 - s6 * t27;
-        let t35: f64 = c6 * ic6_12 - s6 * ic6_22;
-        let n6at5x: f64 = c6 * ic6_13 - s6 * ic6_23;
-        let t36: f64 = s6 * ic6_11;
-        let t37: f64 = c6 * t27;
-        let t38: f64 = t36 + t37;
-        let t39: f64 = s6 * ic6_12;
-        let t40: f64 = c6 * ic6_22;
-        let t41: f64 = t39 + t40;
-        let t42: f64 = s6 * ic6_13;
-        let t43: f64 = c6 * ic6_23;
-        let m56: f64 = t42 + t43;
-        let t44: f64 = c6 * t34;
-        let t45: f64 = s6 * t35;
-        let ir6_11: f64 = t44 - t45;
-        let t46: f64 = s6 * t34;
-        let t47: f64 = c6 * t35;
-        let ir6_13: f64 = t46 + t47;
-        let dir6_23_dq6: f64 = s6 * t29 - c6 * t28;
-        let t48: f64 = s6 * t28;
-        let t49: f64 = c6 * t29;
-        let ir6_23: f64 = -t48 - t49;
-        let t50: f64 = c6 * t38;
-        let t51: f64 = -s6 * t41;
-        let t52: f64 = s6 * t38;
-        let t53: f64 = c6 * t41;
-        let ir6_33: f64 = t52 + t53;
-        let hc5x: f64 = hr6x - 0.014_653_732_538;
-        let hc5y: f64 = 0.050_343_472_49 - hc6z;
-        let hc5z: f64 = hr6z - 0.047_121_686_402;
-        let ic5_11: f64 = ir6_11 + 0.039_427_570_958_035_52;
-        let ic5_12: f64 = -n6at5x - 0.001_515_244_473_327_030_1;
-        let ic5_13: f64 = ir6_13 - 0.004_600_245_517_563_105;
-        let t54: f64 = dir6_23_dq6 - 0.001_515_244_473_327_030_1;
-        let ic5_22: f64 = m66 + 0.031_460_372_325_260_39;
-        let ic5_23: f64 = ir6_23 + 0.002_164_052_052_098_129_7;
-        let t55: f64 = t50 + t51 - 0.004_600_245_517_563_105;
-        let t56: f64 = 0.002_164_052_052_098_129_7 - m56;
-        let m55: f64 = ir6_33 + 0.010_869_510_762_828_563;
-        let t57: f64 = c5 * hc5x;
-        let t58: f64 = s5 * hc5y;
-        let hr5x: f64 = t57 - t58;
-        let t59: f64 = s5 * hc5x;
-        let t60: f64 = c5 * hc5y;
-        let hr5z: f64 = -t59 - t60;
-        let t61: f64 = c5 * ic5_11;
-        let t62: f64 = s5 * t54;
-        let t63: f64 = t61 - t62;
-        let t64: f64 = c5 * ic5_12;
-        let t65: f64 = s5 * ic5_22;
-        let t66: f64 = t64 - t65;
-        let t67: f64 = c5 * ic5_13;
-        let t68: f64 = s5 * ic5_23;
-        let ir5_12: f64 = t67 - t68;
-        let t69: f64 = -s5 * ic5_11 - c5 * t54;
-        let t70: f64 = -s5 * ic5_12 - c5 * ic5_22;
-        let dir5_12_dq5: f64 = -s5 * ic5_13 - c5 * ic5_23;
-        let t71: f64 = c5 * t63;
-        let t72: f64 = -s5 * t66;
-        let ir5_11: f64 = t71 + t72;
-        let t73: f64 = -s5 * t63;
-        let t74: f64 = c5 * t66;
-        let ir5_13: f64 = t73 - t74;
-        let t75: f64 = c5 * t55;
-        let t76: f64 = s5 * t56;
-        let ir5_23: f64 = -s5 * t55 - c5 * t56;
-        let t77: f64 = c5 * t69;
-        let t78: f64 = s5 * t70;
-        let t79: f64 = s5 * t69;
-        let t80: f64 = c5 * t70;
-        let ir5_33: f64 = -t79 - t80;
-        let t81: f64 = 0.768 * hc5z;
-        let t82: f64 = 0.0825 * hc5z;
-        let t83: f64 = -0.384 * hr5x;
-        let t84: f64 = 0.0825 * hr5z;
-        let t85: f64 = -0.165 * hr5x;
-        let t86: f64 = -0.384 * hr5z;
-        let t87: f64 = ir5_23 + t86;
-        let m45: f64 = dir5_12_dq5 + t86;
-        let hc4x: f64 = hr5x - 0.552_780_274_650_000_1;
-        let hc4y: f64 = hc5z + 2.059_645_240_005_000_5;
-        let hc4z: f64 = hr5z + 0.098_502_069_33;
-        let ic4_11: f64 = ir5_11 + t81 + 0.714_717_589_738_86;
-        let ic4_12: f64 = ir5_12 + t82 + t83 + 0.166_728_411_813_625_88;
-        let ic4_13: f64 = ir5_13 + t84 + 0.003_905_355_026_276_100_3;
-        let t88: f64 = t75 - t76 + t82 + t83 + 0.166_728_411_813_625_88;
-        let ic4_22: f64 = m55 + t85 + 0.062_265_411_968_201_33;
-        let ic4_23: f64 = t87 - 0.001_644_487_577_369_270_5;
-        let t89: f64 = t77 - t78 + t84 + 0.003_905_355_026_276_100_3;
-        let t90: f64 = m45 - 0.001_644_487_577_369_270_5;
-        let m44: f64 = ir5_33 + t81 + t85 + 0.754_492_450_084_289_7;
-        let t91: f64 = c4 * hc4x;
-        let t92: f64 = s4 * hc4y;
-        let hr4x: f64 = t91 - t92;
-        let t93: f64 = s4 * hc4x;
-        let t94: f64 = c4 * hc4y;
-        let hr4z: f64 = t93 + t94;
-        let t95: f64 = c4 * ic4_11 - s4 * t88;
-        let t96: f64 = c4 * ic4_12 - s4 * ic4_22;
-        let n4at3x: f64 = c4 * ic4_13 - s4 * ic4_23;
-        let t97: f64 = s4 * ic4_11;
-        let t98: f64 = c4 * t88;
-        let t99: f64 = t97 + t98;
-        let t100: f64 = s4 * ic4_12;
-        let t101: f64 = c4 * ic4_22;
-        let t102: f64 = t100 + t101;
-        let t103: f64 = s4 * ic4_13;
-        let t104: f64 = c4 * ic4_23;
-        let m34: f64 = t103 + t104;
-        let t105: f64 = c4 * t95;
-        let t106: f64 = s4 * t96;
-        let ir4_11: f64 = t105 - t106;
-        let t107: f64 = s4 * t95;
-        let t108: f64 = c4 * t96;
-        let ir4_13: f64 = t107 + t108;
-        let dir4_23_dq4: f64 = s4 * t90 - c4 * t89;
-        let t109: f64 = s4 * t89;
-        let t110: f64 = c4 * t90;
-        let ir4_23: f64 = -t109 - t110;
-        let t111: f64 = c4 * t99;
-        let t112: f64 = -s4 * t102;
-        let t113: f64 = s4 * t99;
-        let t114: f64 = c4 * t102;
-        let ir4_33: f64 = t113 + t114;
-        let t115: f64 = 0.0825 * hc4z;
-        let t116: f64 = -0.0825 * hr4z;
-        let t117: f64 = 0.165 * hr4x;
-        let hc3x: f64 = hr4x + 0.746_857_959_872_000_1;
-        let hc3y: f64 = 0.126_729_164_208 - hc4z;
-        let hc3z: f64 = hr4z - 0.214_708_623_208;
-        let ic3_11: f64 = ir4_11 + 0.056_494_926_014_070_83;
-        let ic3_12: f64 = t115 - n4at3x - 0.008_248_333_140_675_744;
-        let ic3_13: f64 = ir4_13 + t116 - 0.005_487_648_106_562_256;
-        let t118: f64 = dir4_23_dq4 + t115 - 0.008_248_333_140_675_744;
-        let ic3_22: f64 = m44 + t117 + 0.107_164_473_887_106_12;
-        let ic3_23: f64 = ir4_23 - 0.004_377_257_121_839_584;
-        let t119: f64 = t111 + t112 + t116 - 0.005_487_648_106_562_256;
-        let t120: f64 = -m34 - 0.004_377_257_121_839_584;
-        let m33: f64 = ir4_33 + t117 + 0.072_535_294_180_020_12;
-        let t121: f64 = c3 * hc3x;
-        let t122: f64 = s3 * hc3y;
-        let hr3x: f64 = t121 - t122;
-        let t123: f64 = s3 * hc3x;
-        let t124: f64 = c3 * hc3y;
-        let hr3z: f64 = t123 + t124;
-        let t125: f64 = c3 * ic3_11 - s3 * t118;
-        let t126: f64 = c3 * ic3_12 - s3 * ic3_22;
-        let ir3_12: f64 = -(c3 * ic3_13 - s3 * ic3_23);
-        let t127: f64 = s3 * ic3_11;
-        let t128: f64 = c3 * t118;
-        let t129: f64 = t127 + t128;
-        let t130: f64 = s3 * ic3_12;
-        let t131: f64 = c3 * ic3_22;
-        let t132: f64 = t130 + t131;
-        let t133: f64 = s3 * ic3_13;
-        let t134: f64 = c3 * ic3_23;
-        let t135: f64 = c3 * t125;
-        let t136: f64 = -s3 * t126;
-        let ir3_11: f64 = t135 + t136;
-        let t137: f64 = s3 * t125;
-        let t138: f64 = c3 * t126;
-        let ir3_13: f64 = t137 + t138;
-        let dir3_23_dq3: f64 = s3 * t120 - c3 * t119;
-        let t139: f64 = s3 * t119;
-        let t140: f64 = c3 * t120;
-        let ir3_23: f64 = -t139 - t140;
-        let ir3_33: f64 = s3 * t129 + c3 * t132;
-        let t141: f64 = 0.632 * hc3z;
-        let t142: f64 = 0.316 * hr3x;
-        let dic2_23_dq3: f64 = dir3_23_dq3 + t142;
-        let ic2_11: f64 = ir3_11 + t141 + 1.127_342_260_456_021_7;
-        let ic2_12: f64 = ir3_12 + t142 - 0.003_983_358_883_935_52;
-        let ic2_13: f64 = ir3_13 + 0.010_261_101_821_008_17;
-        let t143: f64 = dic2_23_dq3 - 0.003_983_358_883_935_52;
-        let ic2_22: f64 = m33 + 0.028_124_284_712_194_955;
-        let ic2_23: f64 = ir3_23 + 0.316 * hr3z + 0.000_768_936_102_946_4;
-        let m22: f64 = ir3_33 + t141 + 1.145_373_740_733_690_4;
-        let t144: f64 = -s2 * ic2_11 - c2 * t143;
-        let t145: f64 = -s2 * ic2_12 - c2 * ic2_22;
-        let m12: f64 = -s2 * ic2_13 - c2 * ic2_23;
-        let ir2_33: f64 = -s2 * t144 - c2 * t145;
-        let m11: f64 = ir2_33 + 0.009_213_163_777_211_224;
-        let f3at2x: f64 = -t123 - t124;
-        let t146: f64 = 0.316 * f3at2x;
-        let n3at2x: f64 = -ir3_12 - t142;
-        let m23: f64 = t133 + t134 + t146;
-        let m13: f64 = c2 * m33 - s2 * n3at2x;
-        let f4at3x: f64 = -t93 - t94;
-        let t147: f64 = -0.0825 * hr4x;
-        let n4at3y: f64 = t147 - m44;
-        let f4at2x: f64 = c3 * f4at3x;
-        let f4at2z: f64 = s3 * f4at3x;
-        let t148: f64 = c3 * n4at3x;
-        let t149: f64 = s3 * n4at3x;
-        let t150: f64 = c3 * n4at3y;
-        let t151: f64 = 0.316 * f4at2z;
-        let t152: f64 = 0.316 * f4at2x;
-        let n4at2x: f64 = t148 - s3 * n4at3y - t151;
-        let m24: f64 = t149 + t150 + t152;
-        let m14: f64 = c2 * m34 - s2 * n4at2x;
-        let f5at4z: f64 = t58 - t57;
-        let t153: f64 = 0.384 * f5at4z;
-        let t154: f64 = 0.0825 * f5at4z;
-        let n5at4x: f64 = ir5_12 + t153;
-        let n5at4y: f64 = m55 + t154;
-        let f5at3x: f64 = c4 * hr5z;
-        let f5at3z: f64 = s4 * hr5z;
-        let n5at3x: f64 = c4 * n5at4x - s4 * n5at4y;
-        let t155: f64 = s4 * n5at4x;
-        let t156: f64 = c4 * n5at4y;
-        let t157: f64 = -0.0825 * f5at3z;
-        let n5at3y: f64 = t157 - m45;
-        let m35: f64 = t155 + t156 - t154;
-        let f5at2x: f64 = c3 * f5at3x + s3 * f5at4z;
-        let t158: f64 = s3 * f5at3x;
-        let t159: f64 = c3 * f5at4z;
-        let f5at2z: f64 = t158 - t159;
-        let t160: f64 = c3 * n5at3x - s3 * n5at3y;
-        let t161: f64 = s3 * n5at3x;
-        let t162: f64 = c3 * n5at3y;
-        let t163: f64 = 0.316 * f5at2z;
-        let t164: f64 = 0.316 * f5at2x;
-        let n5at2x: f64 = t160 - t163;
-        let m25: f64 = t161 + t162 + t164;
-        let m15: f64 = c2 * m35 - s2 * n5at2x;
-        let f6at5x: f64 = t33 - t32;
-        let f6at4x: f64 = c5 * f6at5x;
-        let f6at3y: f64 = s5 * f6at5x;
-        let t165: f64 = c5 * n6at5x;
-        let t166: f64 = s5 * m66;
-        let t167: f64 = s5 * n6at5x;
-        let t168: f64 = c5 * m66 - t167;
-        let t169: f64 = 0.384 * f6at3y;
-        let t170: f64 = 0.0825 * f6at3y;
-        let t171: f64 = 0.0825 * hr6x;
-        let t172: f64 = -0.384 * f6at4x;
-        let n6at4x: f64 = t165 + t166 - t169;
-        let n6at4y: f64 = m56 - t170;
-        let m46: f64 = t168 + t172 - t171;
-        let f6at3x: f64 = c4 * f6at4x - s4 * hr6x;
-        let t173: f64 = s4 * f6at4x;
-        let t174: f64 = c4 * hr6x;
-        let f6at3z: f64 = t173 + t174;
-        let n6at3x: f64 = c4 * n6at4x - s4 * n6at4y;
-        let t175: f64 = s4 * n6at4x;
-        let t176: f64 = c4 * n6at4y;
-        let t177: f64 = -0.0825 * f6at3z;
-        let n6at3y: f64 = t177 - m46;
-        let m36: f64 = t170 + t175 + t176;
-        let f6at2x: f64 = c3 * f6at3x - s3 * f6at3y;
-        let t178: f64 = s3 * f6at3x;
-        let t179: f64 = c3 * f6at3y;
-        let f6at2z: f64 = t178 + t179;
-        let t180: f64 = c3 * n6at3x - s3 * n6at3y;
-        let t181: f64 = s3 * n6at3x;
-        let t182: f64 = c3 * n6at3y;
-        let t183: f64 = 0.316 * f6at2z;
-        let t184: f64 = 0.316 * f6at2x;
-        let n6at2x: f64 = t180 - t183;
-        let m26: f64 = t181 + t182 + t184;
-        let m16: f64 = c2 * m36 - s2 * n6at2x;
-        let f7at6x: f64 = -t3 - t4;
-        let t185: f64 = -0.088 * hr7x;
-        let n7at6y: f64 = t185 - 0.006_684_151_967_360_946;
-        let f7at5x: f64 = c6 * f7at6x;
-        let f7at5z: f64 = s6 * f7at6x;
-        let t186: f64 = c6 * n7at6x;
-        let n7at5x: f64 = t186 - s6 * n7at6y;
-        let t187: f64 = s6 * n7at6x;
-        let t188: f64 = c6 * n7at6y;
-        let m57: f64 = t187 + t188;
-        let t189: f64 = c5 * f7at5x;
-        let t190: f64 = s5 * hr7x;
-        let f7at4x: f64 = t189 + t190;
-        let f7at4z: f64 = c5 * hr7x - s5 * f7at5x;
-        let t191: f64 = c5 * n7at5x;
-        let t192: f64 = s5 * m67;
-        let t193: f64 = c5 * m67 - s5 * n7at5x;
-        let t194: f64 = 0.384 * f7at4z;
-        let t195: f64 = 0.0825 * f7at4z;
-        let t196: f64 = 0.0825 * f7at5z;
-        let t197: f64 = -0.384 * f7at4x;
-        let n7at4x: f64 = t191 + t192 + t194;
-        let n7at4y: f64 = m57 + t195;
-        let m47: f64 = t193 + t197 - t196;
-        let f7at3x: f64 = c4 * f7at4x - s4 * f7at5z;
-        let t198: f64 = s4 * f7at4x;
-        let t199: f64 = c4 * f7at5z;
-        let f7at3z: f64 = t198 + t199;
-        let n7at3x: f64 = c4 * n7at4x - s4 * n7at4y;
-        let t200: f64 = s4 * n7at4x;
-        let t201: f64 = c4 * n7at4y;
-        let t202: f64 = -0.0825 * f7at3z;
-        let n7at3y: f64 = t202 - m47;
-        let m37: f64 = t200 + t201 - t195;
-        let f7at2x: f64 = c3 * f7at3x + s3 * f7at4z;
-        let t203: f64 = s3 * f7at3x;
-        let t204: f64 = c3 * f7at4z;
-        let f7at2z: f64 = t203 - t204;
-        let t205: f64 = c3 * n7at3x - s3 * n7at3y;
-        let t206: f64 = s3 * n7at3x;
-        let t207: f64 = c3 * n7at3y;
-        let t208: f64 = 0.316 * f7at2z;
-        let t209: f64 = 0.316 * f7at2x;
-        let n7at2x: f64 = t205 - t208;
-        let m27: f64 = t206 + t207 + t209;
-        let m17: f64 = c2 * m37 - s2 * n7at2x;
-        let t210: f64 = s2 * qd[0];
-        let t211: f64 = c2 * qd[0];
-        let da2y_dq2: f64 = 9.81 * s2;
-        let a2y: f64 = -9.81 * c2;
-        let ddw2y_dq2: f64 = qd[1] * t211;
-        let dw2y: f64 = qd[1] * t210;
-        let t212: f64 = t210 * t210;
-        let t213: f64 = t211 * t211;
-        let t214: f64 = qd[1] * qd[1];
-        let u2_12: f64 = t210 * t211;
-        let t215: f64 = t212 + t214;
-        let t216: f64 = -da2y_dq2 - 0.316 * u2_12;
-        let a3z: f64 = -(a2y + 0.316 * t215);
-        let t217: f64 = 0.632 * ddw2y_dq2;
-        let t218: f64 = c3 * t210;
-        let t219: f64 = s3 * qd[1];
-        let w3x: f64 = t219 - t218;
-        let w3y: f64 = s3 * t210 + c3 * qd[1];
-        let a3x: f64 = c3 * t216 + s3 * t217;
-        let a3y: f64 = c3 * t217 - s3 * t216;
-        let t220: f64 = qd[2] * w3y;
-        let t221: f64 = -qd[2] * w3x;
-        let w3z: f64 = qd[2] + t211;
-        let dw3x: f64 = t220 - c3 * ddw2y_dq2;
-        let dw3y: f64 = s3 * ddw2y_dq2 + t221;
-        let t222: f64 = w3x * w3x;
-        let t223: f64 = w3y * w3y;
-        let t224: f64 = w3z * w3z;
-        let t225: f64 = t223 + t224;
-        let t226: f64 = w3x * w3y;
-        let u3_12: f64 = dw2y + t226;
-        let t227: f64 = w3x * w3z;
-        let u3_13: f64 = dw3y + t227;
-        let u3_21: f64 = t226 - dw2y;
-        let t228: f64 = w3y * w3z;
-        let u3_23: f64 = t228 - dw3x;
-        let u3_31: f64 = t227 - dw3y;
-        let u3_32: f64 = dw3x + t228;
-        let t229: f64 = -0.0825 * t225;
-        let t230: f64 = a3x + t229;
-        let a4z: f64 = -(a3y + 0.0825 * u3_21);
-        let t231: f64 = a3z + 0.0825 * u3_31;
-        let t232: f64 = c4 * w3x;
-        let t233: f64 = s4 * w3z;
-        let w4x: f64 = t232 + t233;
-        let w4y: f64 = c4 * w3z - s4 * w3x;
-        let a4x: f64 = c4 * t230 + s4 * t231;
-        let a4y: f64 = c4 * t231 - s4 * t230;
-        let t234: f64 = qd[3] * w4y;
-        let t235: f64 = -qd[3] * w4x;
-        let w4z: f64 = qd[3] - w3y;
-        let dw4x: f64 = c4 * dw3x - s4 * dw2y + t234;
-        let dw4y: f64 = -s4 * dw3x - c4 * dw2y + t235;
-        let t236: f64 = w4x * w4x;
-        let t237: f64 = w4y * w4y;
-        let t238: f64 = w4z * w4z;
-        let t239: f64 = t237 + t238;
-        let t240: f64 = w4x * w4y;
-        let u4_12: f64 = dw3y + t240;
-        let t241: f64 = w4x * w4z;
-        let u4_13: f64 = dw4y + t241;
-        let u4_21: f64 = t240 - dw3y;
-        let t242: f64 = t236 + t238;
-        let t243: f64 = w4y * w4z;
-        let u4_23: f64 = t243 - dw4x;
-        let u4_31: f64 = t241 - dw4y;
-        let u4_32: f64 = dw4x + t243;
-        let t244: f64 = 0.0825 * t239;
-        let t245: f64 = a4x + t244 + 0.384 * u4_12;
-        let t246: f64 = -0.384 * t242;
-        let a5z: f64 = a4y - 0.0825 * u4_21 + t246;
-        let t247: f64 = a4z + 0.384 * u4_32 - 0.0825 * u4_31;
-        let t248: f64 = c5 * w4x;
-        let t249: f64 = s5 * w4z;
-        let w5x: f64 = t248 - t249;
-        let w5y: f64 = -s5 * w4x - c5 * w4z;
-        let a5x: f64 = c5 * t245 - s5 * t247;
-        let a5y: f64 = -s5 * t245 - c5 * t247;
-        let t250: f64 = qd[4] * w5y;
-        let t251: f64 = -qd[4] * w5x;
-        let w5z: f64 = qd[4] + w4y;
-        let dw5x: f64 = c5 * dw4x + s5 * dw3y + t250;
-        let dw5y: f64 = c5 * dw3y - s5 * dw4x + t251;
-        let t252: f64 = c6 * w5x;
-        let t253: f64 = s6 * w5z;
-        let w6x: f64 = t252 + t253;
-        let w6y: f64 = c6 * w5z - s6 * w5x;
-        let a6x: f64 = c6 * a5x + s6 * a5z;
-        let a6y: f64 = c6 * a5z - s6 * a5x;
-        let t254: f64 = qd[5] * w6y;
-        let t255: f64 = -qd[5] * w6x;
-        let w6z: f64 = qd[5] - w5y;
-        let dw6x: f64 = c6 * dw5x + s6 * dw4y + t254;
-        let dw6y: f64 = c6 * dw4y - s6 * dw5x + t255;
-        let t256: f64 = w6x * w6x;
-        let t257: f64 = w6y * w6y;
-        let t258: f64 = w6z * w6z;
-        let t259: f64 = t257 + t258;
-        let t260: f64 = w6x * w6y;
-        let u6_12: f64 = dw5y + t260;
-        let t261: f64 = w6x * w6z;
-        let u6_13: f64 = dw6y + t261;
-        let u6_21: f64 = t260 - dw5y;
-        let t262: f64 = w6y * w6z;
-        let u6_23: f64 = t262 - dw6x;
-        let u6_31: f64 = t261 - dw6y;
-        let u6_32: f64 = dw6x + t262;
-        let t263: f64 = -0.088 * t259;
-        let t264: f64 = a6x + t263;
-        let a7z: f64 = -(a6y + 0.088 * u6_21);
-        let t265: f64 = 0.088 * u6_31 - a5y;
-        let t266: f64 = c7 * w6x;
-        let t267: f64 = s7 * w6z;
-        let w7x: f64 = t266 + t267;
-        let w7y: f64 = c7 * w6z - s7 * w6x;
-        let a7x: f64 = c7 * t264 + s7 * t265;
-        let a7y: f64 = c7 * t265 - s7 * t264;
-        let t268: f64 = qd[6] * w7y;
-        let t269: f64 = -qd[6] * w7x;
-        let w7z: f64 = qd[6] - w6y;
-        let dw7x: f64 = c7 * dw6x - s7 * dw5y + t268;
-        let dw7y: f64 = -s7 * dw6x - c7 * dw5y + t269;
-        let t270: f64 = w7x * w7x;
-        let t271: f64 = w7y * w7y;
-        let t272: f64 = w7z * w7z;
-        let t273: f64 = w7x * w7y;
-        let u7_12: f64 = dw6y + t273;
-        let t274: f64 = w7x * w7z;
-        let u7_13: f64 = dw7y + t274;
-        let u7_21: f64 = t273 - dw6y;
-        let t275: f64 = w7y * w7z;
-        let u7_23: f64 = t275 - dw7x;
-        let u7_31: f64 = t274 - dw7y;
-        let u7_32: f64 = dw7x + t275;
-        let t276: f64 = -0.001_720_874_297_628_655_5 * (t271 + t272);
-        let ac7x: f64 = a7x + t276 + 0.001_360_354_417_161_229_6 * u7_12
-            + 0.100_485_281_148_655_79 * u7_13;
-        let t277: f64 = -0.001_360_354_417_161_229_6 * (t270 + t272);
-        let ac7y: f64 = a7y + 0.001_720_874_297_628_655_5 * u7_21 + t277
-            + 0.100_485_281_148_655_79 * u7_23;
-        let t278: f64 = -0.100_485_281_148_655_79 * (t270 + t271);
-        let ac7z: f64 = a7z + 0.001_720_874_297_628_655_5 * u7_31
-            + 0.001_360_354_417_161_229_6 * u7_32 + t278;
-        let f7x: f64 = 1.495_522 * ac7x;
-        let f7y: f64 = 1.495_522 * ac7y;
-        let f7z: f64 = 1.495_522 * ac7z;
-        let idw7x: f64 = 0.016_529_853_712_634_626 * dw7x
-            + 0.000_394_892_297_119_177_9 * dw7y + 0.000_706_695_710_614_501_7 * dw6y;
-        let idw7y: f64 = 0.000_394_892_297_119_177_9 * dw7x
-            + 0.014_107_248_642_161_839 * dw7y + 0.001_051_105_327_046_708 * dw6y;
-        let idw7z: f64 = -0.000_706_695_710_614_501_7 * dw7x
-            - 0.001_051_105_327_046_708 * dw7y - 0.006_676_955_556_640_956 * dw6y;
-        let t279: f64 = 0.000_394_892_297_119_177_9 * w7y;
-        let iw7x: f64 = 0.016_529_853_712_634_626 * w7x + t279
-            - 0.000_706_695_710_614_501_7 * w7z;
-        let iw7y: f64 = 0.000_394_892_297_119_177_9 * w7x
-            + 0.014_107_248_642_161_839 * w7y - 0.001_051_105_327_046_708 * w7z;
-        let iw7z: f64 = 0.006_676_955_556_640_956 * w7z
-            - 0.000_706_695_710_614_501_7 * w7x - 0.001_051_105_327_046_708 * w7y;
-        let t280: f64 = w7y * iw7z;
-        let t281: f64 = t280 - w7z * iw7y;
-        let t282: f64 = w7z * iw7x - w7x * iw7z;
-        let t283: f64 = w7x * iw7y - w7y * iw7x;
-        let n7x: f64 = idw7x + t281 + 0.002_034_439_958_661_796_5 * ac7z
-            - 0.150_277_948_634 * ac7y;
-        let n7y: f64 = idw7y + t282 + 0.150_277_948_634 * ac7x
-            - 0.002_573_605_371_338_202 * ac7z;
-        let n7z: f64 = idw7z + t283 + 0.002_573_605_371_338_202 * ac7y
-            - 0.002_034_439_958_661_796_5 * ac7x;
-        let t284: f64 = s7 * f7x + c7 * f7y;
-        let t285: f64 = -0.060_149 * t259;
-        let ac6x: f64 = a6x + t285 - 0.014_117 * u6_12 - 0.010_517 * u6_13;
-        let t286: f64 = 0.014_117 * (t256 + t258);
-        let ac6y: f64 = a6y + 0.060_149 * u6_21 + t286 - 0.010_517 * u6_23;
-        let t287: f64 = 0.010_517 * (t256 + t257);
-        let ac6z: f64 = 0.060_149 * u6_31 - a5y - 0.014_117 * u6_32 + t287;
-        let idw6x: f64 = 0.001_964 * dw6x + 0.000_109 * dw6y + 0.001_158 * dw5y;
-        let idw6y: f64 = 0.000_109 * dw6x + 0.004_354 * dw6y - 0.000_341 * dw5y;
-        let idw6z: f64 = 0.000_341 * dw6y - 0.001_158 * dw6x - 0.005_433 * dw5y;
-        let t288: f64 = 0.000_109 * w6y;
-        let iw6x: f64 = 0.001_964 * w6x + t288 - 0.001_158 * w6z;
-        let iw6y: f64 = 0.000_109 * w6x + 0.004_354 * w6y + 0.000_341 * w6z;
-        let iw6z: f64 = 0.000_341 * w6y - 0.001_158 * w6x + 0.005_433 * w6z;
-        let t289: f64 = w6y * iw6z;
-        let t290: f64 = t289 - w6z * iw6y;
-        let t291: f64 = w6z * iw6x - w6x * iw6z;
-        let t292: f64 = w6x * iw6y - w6y * iw6x;
-        let f6x: f64 = c7 * f7x - s7 * f7y + 1.666_555 * ac6x;
-        let f6y: f64 = 1.666_555 * ac6y - f7z;
-        let f6z: f64 = t284 + 1.666_555 * ac6z;
-        let n6x: f64 = c7 * n7x - s7 * n7y + idw6x + t290
-            + 0.017_527_158_935_000_002 * ac6y - 0.023_526_756_935 * ac6z;
-        let n6y: f64 = -n7z - 0.088 * t284 + idw6y + t291
-            - 0.017_527_158_935_000_002 * ac6x - 0.100_241_616_695_000_01 * ac6z;
-        let n6z: f64 = s7 * n7x + c7 * n7y - 0.131_605_936 * ac7z + idw6z + t292
-            + 0.100_241_616_695_000_01 * ac6y + 0.023_526_756_935 * ac6x;
-        let t293: f64 = w5x * w5x;
-        let t294: f64 = w5y * w5y;
-        let t295: f64 = w5z * w5z;
-        let t296: f64 = w5x * w5y;
-        let u5_12: f64 = t296 - dw4y;
-        let t297: f64 = w5x * w5z;
-        let u5_13: f64 = dw5y + t297;
-        let u5_21: f64 = dw4y + t296;
-        let t298: f64 = w5y * w5z;
-        let u5_23: f64 = t298 - dw5x;
-        let u5_31: f64 = t297 - dw5y;
-        let u5_32: f64 = dw5x + t298;
-        let t299: f64 = 0.011_953 * (t294 + t295);
-        let ac5x: f64 = a5x + t299 + 0.041_065 * u5_12 - 0.038_437 * u5_13;
-        let t300: f64 = -0.041_065 * (t293 + t295);
-        let ac5y: f64 = a5y - 0.011_953 * u5_21 + t300 - 0.038_437 * u5_23;
-        let t301: f64 = 0.038_437 * (t293 + t294);
-        let ac5z: f64 = a5z - 0.011_953 * u5_31 + 0.041_065 * u5_32 + t301;
-        let idw5x: f64 = 0.035_549 * dw5x - 0.002_117 * dw5y - 0.004_037 * dw4y;
-        let idw5y: f64 = 0.029_474 * dw5y - 0.002_117 * dw5x + 0.000_229 * dw4y;
-        let idw5z: f64 = 0.000_229 * dw5y - 0.004_037 * dw5x + 0.008_627 * dw4y;
-        let t302: f64 = -0.002_117 * w5y;
-        let iw5x: f64 = 0.035_549 * w5x + t302 - 0.004_037 * w5z;
-        let iw5y: f64 = 0.029_474 * w5y - 0.002_117 * w5x + 0.000_229 * w5z;
-        let iw5z: f64 = 0.000_229 * w5y - 0.004_037 * w5x + 0.008_627 * w5z;
-        let t303: f64 = w5y * iw5z;
-        let t304: f64 = t303 - w5z * iw5y;
-        let t305: f64 = w5z * iw5x - w5x * iw5z;
-        let t306: f64 = w5x * iw5y - w5y * iw5x;
-        let f5x: f64 = c6 * f6x - s6 * f6y + 1.225_946 * ac5x;
-        let f5y: f64 = 1.225_946 * ac5y - f6z;
-        let f5z: f64 = s6 * f6x + c6 * f6y + 1.225_946 * ac5z;
-        let n5x: f64 = c6 * n6x - s6 * n6y + idw5x + t304 + 0.050_343_472_49 * ac5z
-            + 0.047_121_686_402 * ac5y;
-        let n5y: f64 = idw5y + t305 + 0.014_653_732_538 * ac5z - 0.047_121_686_402 * ac5x
-            - n6z;
-        let n5z: f64 = s6 * n6x + c6 * n6y + idw5z + t306 - 0.014_653_732_538 * ac5y
-            - 0.050_343_472_49 * ac5x;
-        let t307: f64 = c5 * f5x - s5 * f5y;
-        let t308: f64 = s5 * f5x + c5 * f5y;
-        let t309: f64 = 0.05317 * t239;
-        let ac4x: f64 = a4x + t309 + 0.104_419 * u4_12 + 0.027_454 * u4_13;
-        let t310: f64 = -0.104_419 * t242;
-        let ac4y: f64 = a4y - 0.05317 * u4_21 + t310 + 0.027_454 * u4_23;
-        let t311: f64 = -0.027_454 * (t236 + t237);
-        let ac4z: f64 = a4z + 0.104_419 * u4_32 - 0.05317 * u4_31 + t311;
-        let idw4x: f64 = 0.025_853 * dw4x + 0.007_796 * dw4y + 0.001_332 * dw3y;
-        let idw4y: f64 = 0.007_796 * dw4x + 0.019_552 * dw4y - 0.008_641 * dw3y;
-        let idw4z: f64 = 0.008_641 * dw4y - 0.001_332 * dw4x - 0.028_323 * dw3y;
-        let t312: f64 = 0.007_796 * w4y;
-        let iw4x: f64 = 0.025_853 * w4x + t312 - 0.001_332 * w4z;
-        let iw4y: f64 = 0.007_796 * w4x + 0.019_552 * w4y + 0.008_641 * w4z;
-        let iw4z: f64 = 0.008_641 * w4y - 0.001_332 * w4x + 0.028_323 * w4z;
-        let t313: f64 = w4y * iw4z;
-        let t314: f64 = t313 - w4z * iw4y;
-        let t315: f64 = w4z * iw4x - w4x * iw4z;
-        let t316: f64 = w4x * iw4y - w4y * iw4x;
-        let f4x: f64 = t307 + 3.587_895 * ac4x;
-        let f4y: f64 = f5z + 3.587_895 * ac4y;
-        let f4z: f64 = 3.587_895 * ac4z - t308;
-        let n4x: f64 = c5 * n5x - s5 * n5y - 0.384 * t308 + idw4x + t314
-            + 0.374_644_408_005 * ac4z - 0.098_502_069_33 * ac4y;
-        let n4y: f64 = n5z - 0.0825 * t308 + idw4y + t315 + 0.098_502_069_33 * ac4x
-            + 0.190_768_377_15 * ac4z;
-        let n4z: f64 = -0.0825 * f5z - 0.384 * t307 - (s5 * n5x + c5 * n5y) + idw4z
-            + t316 - 0.190_768_377_15 * ac4y - 0.374_644_408_005 * ac4x;
-        let t317: f64 = -0.027_518 * t225;
-        let ac3x: f64 = a3x + t317 + 0.039_252 * u3_12 - 0.066_502 * u3_13;
-        let t318: f64 = -0.039_252 * (t222 + t224);
-        let ac3y: f64 = a3y + 0.027_518 * u3_21 + t318 - 0.066_502 * u3_23;
-        let t319: f64 = 0.066_502 * (t222 + t223);
-        let ac3z: f64 = a3z + 0.027_518 * u3_31 + 0.039_252 * u3_32 + t319;
-        let idw3x: f64 = 0.037_242 * dw3x - 0.004_761 * dw3y + 0.011_396 * dw2y;
-        let idw3y: f64 = 0.036_155 * dw3y - 0.004_761 * dw3x + 0.012_805 * dw2y;
-        let idw3z: f64 = -0.011_396 * dw3x - 0.012_805 * dw3y - 0.01083 * dw2y;
-        let t320: f64 = -0.004_761 * w3y;
-        let iw3x: f64 = 0.037_242 * w3x + t320 - 0.011_396 * w3z;
-        let iw3y: f64 = 0.036_155 * w3y - 0.004_761 * w3x - 0.012_805 * w3z;
-        let iw3z: f64 = 0.01083 * w3z - 0.011_396 * w3x - 0.012_805 * w3y;
-        let t321: f64 = w3y * iw3z;
-        let t322: f64 = t321 - w3z * iw3y;
-        let t323: f64 = w3z * iw3x - w3x * iw3z;
-        let t324: f64 = w3x * iw3y - w3y * iw3x;
-        let f3x: f64 = c4 * f4x - s4 * f4y + 3.228_604 * ac3x;
-        let f3y: f64 = 3.228_604 * ac3y - f4z;
-        let n3x: f64 = c4 * n4x - s4 * n4y + idw3x + t322 + 0.126_729_164_208 * ac3z
-            + 0.214_708_623_208 * ac3y;
-        let n3y: f64 = -n4z - 0.0825 * (s4 * f4x + c4 * f4y) + idw3y + t323
-            - 0.214_708_623_208 * ac3x - 0.088_844_724_872 * ac3z;
-        let n3z: f64 = s4 * n4x + c4 * n4y - 0.0825 * f4z + idw3z + t324
-            + 0.088_844_724_872 * ac3y - 0.126_729_164_208 * ac3x;
-        let t325: f64 = 0.003_141 * (t213 + t214);
-        let ac2x: f64 = t325 - da2y_dq2 - 0.02872 * u2_12;
-        let t326: f64 = 0.02872 * t215;
-        let ac2y: f64 = a2y + t326 - 0.003_141 * u2_12;
-        let t327: f64 = -0.003_495 * (t212 + t213);
-        let ac2z: f64 = 0.006_282 * dw2y + 0.05744 * ddw2y_dq2 + t327;
-        let idw2x: f64 = -0.007_962 * ddw2y_dq2 - 0.003_925 * dw2y;
-        let idw2y: f64 = 0.003_925 * ddw2y_dq2 + 0.02811 * dw2y;
-        let idw2z: f64 = 0.000_704 * dw2y - 0.010_254 * ddw2y_dq2;
-        let t328: f64 = 0.003_925 * t211;
-        let iw2x: f64 = t328 - 0.007_962 * t210 + 0.010_254 * qd[1];
-        let t329: f64 = 0.003_925 * t210;
-        let iw2y: f64 = t329 - 0.02811 * t211 + 0.000_704 * qd[1];
-        let iw2z: f64 = 0.025_995 * qd[1] - 0.010_254 * t210 - 0.000_704 * t211;
-        let t330: f64 = t211 * iw2z;
-        let t331: f64 = -t330 - qd[1] * iw2y;
-        let t332: f64 = t210 * iw2z;
-        let t333: f64 = qd[1] * iw2x + t332;
-        let n2x: f64 = c3 * n3x - s3 * n3y - 0.316 * (s3 * f3x + c3 * f3y) + idw2x + t331
-            - 0.018_579_714_719_999_998 * ac2z - 0.002_261_006_369_999_999_7 * ac2y;
-        let n2y: f64 = idw2y + t333 + 0.002_261_006_369_999_999_7 * ac2x
-            + 0.002_031_994_566 * ac2z - n3z;
-        let n2z: f64 = s3 * n3x + c3 * n3y + 0.316 * (c3 * f3x - s3 * f3y) + idw2z
-            + t211 * iw2x - t210 * iw2y + 0.018_579_714_719_999_998 * ac2x
-            - 0.002_031_994_566 * ac2y;
-        let n1z: f64 = -(s2 * n2x + c2 * n2y);
-        let tau1: f64 = n1z + 0.003 * qd[0];
-        let tau2: f64 = n2z + 0.003 * qd[1];
-        let tau3: f64 = n3z + 0.003 * qd[2];
-        let tau4: f64 = n4z + 0.003 * qd[3];
-        let tau5: f64 = n5z + 0.003 * qd[4];
-        let tau6: f64 = n6z + 0.003 * qd[5];
-        let tau7: f64 = n7z + 0.003 * qd[6];
-        let inv_d1: f64 = 1.0 / m11;
-        let l21: f64 = m12 * inv_d1;
-        let l31: f64 = m13 * inv_d1;
-        let l41: f64 = m14 * inv_d1;
-        let l51: f64 = m15 * inv_d1;
-        let l61: f64 = m16 * inv_d1;
-        let l71: f64 = m17 * inv_d1;
-        let d2: f64 = m22 - m11 * l21 * l21;
-        let inv_d2: f64 = 1.0 / d2;
-        let l32: f64 = inv_d2 * (m23 - m11 * l21 * l31);
-        let l42: f64 = inv_d2 * (m24 - m11 * l21 * l41);
-        let l52: f64 = inv_d2 * (m25 - m11 * l21 * l51);
-        let l62: f64 = inv_d2 * (m26 - m11 * l21 * l61);
-        let l72: f64 = inv_d2 * (m27 - m11 * l21 * l71);
-        let d3: f64 = m33 - m11 * l31 * l31 - d2 * l32 * l32;
-        let inv_d3: f64 = 1.0 / d3;
-        let l43: f64 = inv_d3 * (m34 - m11 * l31 * l41 - d2 * l32 * l42);
-        let l53: f64 = inv_d3 * (m35 - m11 * l31 * l51 - d2 * l32 * l52);
-        let l63: f64 = inv_d3 * (m36 - m11 * l31 * l61 - d2 * l32 * l62);
-        let l73: f64 = inv_d3 * (m37 - m11 * l31 * l71 - d2 * l32 * l72);
-        let d4: f64 = m44 - m11 * l41 * l41 - d2 * l42 * l42 - d3 * l43 * l43;
-        let inv_d4: f64 = 1.0 / d4;
-        let l54: f64 = inv_d4
-            * (m45 - m11 * l41 * l51 - d2 * l42 * l52 - d3 * l43 * l53);
-        let l64: f64 = inv_d4
-            * (m46 - m11 * l41 * l61 - d2 * l42 * l62 - d3 * l43 * l63);
-        let l74: f64 = inv_d4
-            * (m47 - m11 * l41 * l71 - d2 * l42 * l72 - d3 * l43 * l73);
-        let d5: f64 = m55 - m11 * l51 * l51 - d2 * l52 * l52 - d3 * l53 * l53
-            - d4 * l54 * l54;
-        let inv_d5: f64 = 1.0 / d5;
-        let l65: f64 = inv_d5
-            * (m56 - m11 * l51 * l61 - d2 * l52 * l62 - d3 * l53 * l63 - d4 * l54 * l64);
-        let l75: f64 = inv_d5
-            * (m57 - m11 * l51 * l71 - d2 * l52 * l72 - d3 * l53 * l73 - d4 * l54 * l74);
-        let d6: f64 = m66 - m11 * l61 * l61 - d2 * l62 * l62 - d3 * l63 * l63
-            - d4 * l64 * l64 - d5 * l65 * l65;
-        let inv_d6: f64 = 1.0 / d6;
-        let l76: f64 = inv_d6
-            * (m67 - m11 * l61 * l71 - d2 * l62 * l72 - d3 * l63 * l73 - d4 * l64 * l74
-                - d5 * l65 * l75);
-        let d7: f64 = 0.006_684_151_967_360_946 - m11 * l71 * l71 - d2 * l72 * l72
-            - d3 * l73 * l73 - d4 * l74 * l74 - d5 * l75 * l75 - d6 * l76 * l76;
-        let dqdd7_dtau7: f64 = 1.0 / d7;
-        let z1: f64 = tau[0] - tau1;
-        let z2: f64 = tau[1] - tau2 - l21 * z1;
-        let z3: f64 = tau[2] - tau3 - l31 * z1 - l32 * z2;
-        let z4: f64 = tau[3] - tau4 - l41 * z1 - l42 * z2 - l43 * z3;
-        let z5: f64 = tau[4] - tau5 - l51 * z1 - l52 * z2 - l53 * z3 - l54 * z4;
-        let z6: f64 = tau[5] - tau6 - l61 * z1 - l62 * z2 - l63 * z3 - l64 * z4
-            - l65 * z5;
-        let z7: f64 = tau[6] - tau7 - l71 * z1 - l72 * z2 - l73 * z3 - l74 * z4
-            - l75 * z5 - l76 * z6;
-        let qdd7: f64 = dqdd7_dtau7 * z7;
-        let qdd6: f64 = inv_d6 * z6 - l76 * qdd7;
-        let qdd5: f64 = inv_d5 * z5 - l65 * qdd6 - l75 * qdd7;
-        let qdd4: f64 = inv_d4 * z4 - l54 * qdd5 - l64 * qdd6 - l74 * qdd7;
-        let qdd3: f64 = inv_d3 * z3 - l43 * qdd4 - l53 * qdd5 - l63 * qdd6 - l73 * qdd7;
-        let qdd2: f64 = inv_d2 * z2 - l32 * qdd3 - l42 * qdd4 - l52 * qdd5 - l62 * qdd6
-            - l72 * qdd7;
-        let qdd1: f64 = inv_d1 * z1 - l21 * qdd2 - l31 * qdd3 - l41 * qdd4 - l51 * qdd5
-            - l61 * qdd6 - l71 * qdd7;
-        let du2_12_dq2: f64 = t213 - t212;
-        let da3z_dq2: f64 = -(da2y_dq2 + 0.632 * u2_12);
-        let t334: f64 = c3 * t211;
-        let dw3y_dq2: f64 = s3 * t211;
-        let t335: f64 = -2.0 * w3x * t334;
-        let t336: f64 = 2.0 * w3y * dw3y_dq2;
-        let t337: f64 = -2.0 * t210 * w3z;
-        let t338: f64 = t336 + t337;
-        let t339: f64 = w3x * dw3y_dq2 - w3y * t334;
-        let t340: f64 = -w3z * t334 - t210 * w3x;
-        let t341: f64 = w3z * dw3y_dq2 - t210 * w3y;
-        let dw4x_dq2: f64 = -c4 * t334 - s4 * t210;
-        let dw4y_dq2: f64 = s4 * t334 - c4 * t210;
-        let t342: f64 = 2.0 * w4x * dw4x_dq2;
-        let t343: f64 = 2.0 * w4y * dw4y_dq2;
-        let t344: f64 = -2.0 * w4z * dw3y_dq2;
-        let t345: f64 = t343 + t344;
-        let t346: f64 = w4y * dw4x_dq2 + w4x * dw4y_dq2;
-        let t347: f64 = w4z * dw4x_dq2 - w4x * dw3y_dq2;
-        let t348: f64 = t342 + t344;
-        let t349: f64 = w4z * dw4y_dq2 - w4y * dw3y_dq2;
-        let dw5x_dq2: f64 = c5 * dw4x_dq2 + s5 * dw3y_dq2;
-        let dw5y_dq2: f64 = c5 * dw3y_dq2 - s5 * dw4x_dq2;
-        let dw6x_dq2: f64 = c6 * dw5x_dq2 + s6 * dw4y_dq2;
-        let dw6y_dq2: f64 = c6 * dw4y_dq2 - s6 * dw5x_dq2;
-        let t350: f64 = 2.0 * w6x * dw6x_dq2;
-        let t351: f64 = 2.0 * w6y * dw6y_dq2;
-        let t352: f64 = -2.0 * w6z * dw5y_dq2;
-        let t353: f64 = t351 + t352;
-        let t354: f64 = w6y * dw6x_dq2 + w6x * dw6y_dq2;
-        let t355: f64 = w6z * dw6x_dq2 - w6x * dw5y_dq2;
-        let t356: f64 = w6z * dw6y_dq2 - w6y * dw5y_dq2;
-        let dw7x_dq2: f64 = c7 * dw6x_dq2 - s7 * dw5y_dq2;
-        let dw7y_dq2: f64 = -s7 * dw6x_dq2 - c7 * dw5y_dq2;
-        let t357: f64 = 2.0 * w7x * dw7x_dq2;
-        let t358: f64 = 2.0 * w7y * dw7y_dq2;
-        let t359: f64 = -2.0 * w7z * dw6y_dq2;
-        let t360: f64 = w7y * dw7x_dq2 + w7x * dw7y_dq2;
-        let t361: f64 = w7z * dw7x_dq2 - w7x * dw6y_dq2;
-        let t362: f64 = w7z * dw7y_dq2 - w7y * dw6y_dq2;
-        let diw7x_dq2: f64 = 0.016_529_853_712_634_626 * dw7x_dq2
-            + 0.000_394_892_297_119_177_9 * dw7y_dq2
-            + 0.000_706_695_710_614_501_7 * dw6y_dq2;
-        let diw7y_dq2: f64 = 0.000_394_892_297_119_177_9 * dw7x_dq2
-            + 0.014_107_248_642_161_839 * dw7y_dq2
-            + 0.001_051_105_327_046_708 * dw6y_dq2;
-        let diw7z_dq2: f64 = -0.000_706_695_710_614_501_7 * dw7x_dq2
-            - 0.001_051_105_327_046_708 * dw7y_dq2
-            - 0.006_676_955_556_640_956 * dw6y_dq2;
-        let diw6x_dq2: f64 = 0.001_964 * dw6x_dq2 + 0.000_109 * dw6y_dq2
-            + 0.001_158 * dw5y_dq2;
-        let diw6y_dq2: f64 = 0.000_109 * dw6x_dq2 + 0.004_354 * dw6y_dq2
-            - 0.000_341 * dw5y_dq2;
-        let diw6z_dq2: f64 = 0.000_341 * dw6y_dq2 - 0.001_158 * dw6x_dq2
-            - 0.005_433 * dw5y_dq2;
-        let t363: f64 = 2.0 * w5x * dw5x_dq2;
-        let t364: f64 = 2.0 * w5y * dw5y_dq2;
-        let t365: f64 = 2.0 * w5z * dw4y_dq2;
-        let t366: f64 = w5y * dw5x_dq2 + w5x * dw5y_dq2;
-        let t367: f64 = w5z * dw5x_dq2 + w5x * dw4y_dq2;
-        let t368: f64 = w5z * dw5y_dq2 + w5y * dw4y_dq2;
-        let diw5x_dq2: f64 = 0.035_549 * dw5x_dq2 - 0.002_117 * dw5y_dq2
-            - 0.004_037 * dw4y_dq2;
-        let diw5y_dq2: f64 = 0.029_474 * dw5y_dq2 - 0.002_117 * dw5x_dq2
-            + 0.000_229 * dw4y_dq2;
-        let diw5z_dq2: f64 = 0.000_229 * dw5y_dq2 - 0.004_037 * dw5x_dq2
-            + 0.008_627 * dw4y_dq2;
-        let diw4x_dq2: f64 = 0.025_853 * dw4x_dq2 + 0.007_796 * dw4y_dq2
-            + 0.001_332 * dw3y_dq2;
-        let diw4y_dq2: f64 = 0.007_796 * dw4x_dq2 + 0.019_552 * dw4y_dq2
-            - 0.008_641 * dw3y_dq2;
-        let diw4z_dq2: f64 = 0.008_641 * dw4y_dq2 - 0.001_332 * dw4x_dq2
-            - 0.028_323 * dw3y_dq2;
-        let diw3x_dq2: f64 = 0.011_396 * t210 - 0.037_242 * t334 - 0.004_761 * dw3y_dq2;
-        let diw3y_dq2: f64 = 0.004_761 * t334 + 0.036_155 * dw3y_dq2 + 0.012_805 * t210;
-        let diw3z_dq2: f64 = 0.011_396 * t334 - 0.012_805 * dw3y_dq2 - 0.01083 * t210;
-        let diw2x_dq2: f64 = -t329 - 0.007_962 * t211;
-        let diw2y_dq2: f64 = t328 + 0.02811 * t210;
-        let diw2z_dq2: f64 = 0.000_704 * t210 - 0.010_254 * t211;
-        let t369: f64 = a2y - 0.316 * du2_12_dq2;
-        let dw3y_dq3: f64 = t218 - t219;
-        let t370: f64 = w3y * dw3y_dq3;
-        let t371: f64 = t223 + w3x * dw3y_dq3;
-        let t372: f64 = w3z * dw3y_dq3;
-        let dw4x_dq3: f64 = c4 * w3y;
-        let t373: f64 = s4 * w3y;
-        let t374: f64 = 2.0 * w4x * dw4x_dq3;
-        let t375: f64 = -2.0 * w4y * t373;
-        let t376: f64 = -2.0 * w4z * dw3y_dq3;
-        let t377: f64 = t375 + t376;
-        let t378: f64 = w4y * dw4x_dq3 - w4x * t373;
-        let t379: f64 = w4z * dw4x_dq3 - w4x * dw3y_dq3;
-        let t380: f64 = t374 + t376;
-        let t381: f64 = -w4z * t373 - w4y * dw3y_dq3;
-        let dw5x_dq3: f64 = c5 * dw4x_dq3 + s5 * dw3y_dq3;
-        let dw5y_dq3: f64 = c5 * dw3y_dq3 - s5 * dw4x_dq3;
-        let dw6x_dq3: f64 = c6 * dw5x_dq3 - s6 * t373;
-        let dw6y_dq3: f64 = -s6 * dw5x_dq3 - c6 * t373;
-        let t382: f64 = 2.0 * w6x * dw6x_dq3;
-        let t383: f64 = 2.0 * w6y * dw6y_dq3;
-        let t384: f64 = -2.0 * w6z * dw5y_dq3;
-        let t385: f64 = t383 + t384;
-        let t386: f64 = w6y * dw6x_dq3 + w6x * dw6y_dq3;
-        let t387: f64 = w6z * dw6x_dq3 - w6x * dw5y_dq3;
-        let t388: f64 = w6z * dw6y_dq3 - w6y * dw5y_dq3;
-        let dw7x_dq3: f64 = c7 * dw6x_dq3 - s7 * dw5y_dq3;
-        let dw7y_dq3: f64 = -s7 * dw6x_dq3 - c7 * dw5y_dq3;
-        let t389: f64 = 2.0 * w7x * dw7x_dq3;
-        let t390: f64 = 2.0 * w7y * dw7y_dq3;
-        let t391: f64 = -2.0 * w7z * dw6y_dq3;
-        let t392: f64 = w7y * dw7x_dq3 + w7x * dw7y_dq3;
-        let t393: f64 = w7z * dw7x_dq3 - w7x * dw6y_dq3;
-        let t394: f64 = w7z * dw7y_dq3 - w7y * dw6y_dq3;
-        let diw7x_dq3: f64 = 0.016_529_853_712_634_626 * dw7x_dq3
-            + 0.000_394_892_297_119_177_9 * dw7y_dq3
-            + 0.000_706_695_710_614_501_7 * dw6y_dq3;
-        let diw7y_dq3: f64 = 0.000_394_892_297_119_177_9 * dw7x_dq3
-            + 0.014_107_248_642_161_839 * dw7y_dq3
-            + 0.001_051_105_327_046_708 * dw6y_dq3;
-        let diw7z_dq3: f64 = -0.000_706_695_710_614_501_7 * dw7x_dq3
-            - 0.001_051_105_327_046_708 * dw7y_dq3
-            - 0.006_676_955_556_640_956 * dw6y_dq3;
-        let diw6x_dq3: f64 = 0.001_964 * dw6x_dq3 + 0.000_109 * dw6y_dq3
-            + 0.001_158 * dw5y_dq3;
-        let diw6y_dq3: f64 = 0.000_109 * dw6x_dq3 + 0.004_354 * dw6y_dq3
-            - 0.000_341 * dw5y_dq3;
-        let diw6z_dq3: f64 = 0.000_341 * dw6y_dq3 - 0.001_158 * dw6x_dq3
-            - 0.005_433 * dw5y_dq3;
-        let t395: f64 = 2.0 * w5x * dw5x_dq3;
-        let t396: f64 = 2.0 * w5y * dw5y_dq3;
-        let t397: f64 = -2.0 * w5z * t373;
-        let t398: f64 = w5y * dw5x_dq3 + w5x * dw5y_dq3;
-        let t399: f64 = w5z * dw5x_dq3 - w5x * t373;
-        let t400: f64 = w5z * dw5y_dq3 - w5y * t373;
-        let diw5x_dq3: f64 = 0.035_549 * dw5x_dq3 - 0.002_117 * dw5y_dq3
-            + 0.004_037 * t373;
-        let diw5y_dq3: f64 = 0.029_474 * dw5y_dq3 - 0.002_117 * dw5x_dq3
-            - 0.000_229 * t373;
-        let diw5z_dq3: f64 = 0.000_229 * dw5y_dq3 - 0.004_037 * dw5x_dq3
-            - 0.008_627 * t373;
-        let diw4x_dq3: f64 = 0.025_853 * dw4x_dq3 - 0.007_796 * t373
-            + 0.001_332 * dw3y_dq3;
-        let diw4y_dq3: f64 = 0.007_796 * dw4x_dq3 - 0.019_552 * t373
-            - 0.008_641 * dw3y_dq3;
-        let diw4z_dq3: f64 = -0.001_332 * dw4x_dq3 - 0.008_641 * t373
-            - 0.028_323 * dw3y_dq3;
-        let diw3x_dq3: f64 = 0.037_242 * w3y - 0.004_761 * dw3y_dq3;
-        let diw3y_dq3: f64 = t320 + 0.036_155 * dw3y_dq3;
-        let diw3z_dq3: f64 = -0.011_396 * w3y - 0.012_805 * dw3y_dq3;
-        let dw4y_dq4: f64 = -t232 - t233;
-        let t401: f64 = w4y * dw4y_dq4;
-        let t402: f64 = t237 + w4x * dw4y_dq4;
-        let t403: f64 = w4z * dw4y_dq4;
-        let dw5x_dq4: f64 = c5 * w4y;
-        let dw6z_dq4: f64 = s5 * w4y;
-        let dw6x_dq4: f64 = c6 * dw5x_dq4 + s6 * dw4y_dq4;
-        let dw6y_dq4: f64 = c6 * dw4y_dq4 - s6 * dw5x_dq4;
-        let t404: f64 = 2.0 * w6x * dw6x_dq4;
-        let t405: f64 = 2.0 * w6y * dw6y_dq4;
-        let t406: f64 = 2.0 * w6z * dw6z_dq4;
-        let t407: f64 = t405 + t406;
-        let t408: f64 = w6y * dw6x_dq4 + w6x * dw6y_dq4;
-        let t409: f64 = w6z * dw6x_dq4 + w6x * dw6z_dq4;
-        let t410: f64 = w6z * dw6y_dq4 + w6y * dw6z_dq4;
-        let dw7x_dq4: f64 = c7 * dw6x_dq4 + s7 * dw6z_dq4;
-        let dw7y_dq4: f64 = c7 * dw6z_dq4 - s7 * dw6x_dq4;
-        let t411: f64 = 2.0 * w7x * dw7x_dq4;
-        let t412: f64 = 2.0 * w7y * dw7y_dq4;
-        let t413: f64 = -2.0 * w7z * dw6y_dq4;
-        let t414: f64 = w7y * dw7x_dq4 + w7x * dw7y_dq4;
-        let t415: f64 = w7z * dw7x_dq4 - w7x * dw6y_dq4;
-        let t416: f64 = w7z * dw7y_dq4 - w7y * dw6y_dq4;
-        let diw7x_dq4: f64 = 0.016_529_853_712_634_626 * dw7x_dq4
-            + 0.000_394_892_297_119_177_9 * dw7y_dq4
-            + 0.000_706_695_710_614_501_7 * dw6y_dq4;
-        let diw7y_dq4: f64 = 0.000_394_892_297_119_177_9 * dw7x_dq4
-            + 0.014_107_248_642_161_839 * dw7y_dq4
-            + 0.001_051_105_327_046_708 * dw6y_dq4;
-        let diw7z_dq4: f64 = -0.000_706_695_710_614_501_7 * dw7x_dq4
-            - 0.001_051_105_327_046_708 * dw7y_dq4
-            - 0.006_676_955_556_640_956 * dw6y_dq4;
-        let diw6x_dq4: f64 = 0.001_964 * dw6x_dq4 + 0.000_109 * dw6y_dq4
-            - 0.001_158 * dw6z_dq4;
-        let diw6y_dq4: f64 = 0.000_109 * dw6x_dq4 + 0.004_354 * dw6y_dq4
-            + 0.000_341 * dw6z_dq4;
-        let diw6z_dq4: f64 = 0.000_341 * dw6y_dq4 - 0.001_158 * dw6x_dq4
-            + 0.005_433 * dw6z_dq4;
-        let t417: f64 = 2.0 * w5x * dw5x_dq4;
-        let t418: f64 = -2.0 * w5y * dw6z_dq4;
-        let t419: f64 = 2.0 * w5z * dw4y_dq4;
-        let t420: f64 = w5y * dw5x_dq4 - w5x * dw6z_dq4;
-        let t421: f64 = w5z * dw5x_dq4 + w5x * dw4y_dq4;
-        let t422: f64 = w5y * dw4y_dq4 - w5z * dw6z_dq4;
-        let diw5x_dq4: f64 = 0.035_549 * dw5x_dq4 + 0.002_117 * dw6z_dq4
-            - 0.004_037 * dw4y_dq4;
-        let diw5y_dq4: f64 = 0.000_229 * dw4y_dq4 - 0.002_117 * dw5x_dq4
-            - 0.029_474 * dw6z_dq4;
-        let diw5z_dq4: f64 = 0.008_627 * dw4y_dq4 - 0.004_037 * dw5x_dq4
-            - 0.000_229 * dw6z_dq4;
-        let diw4x_dq4: f64 = 0.025_853 * w4y + 0.007_796 * dw4y_dq4;
-        let diw4y_dq4: f64 = t312 + 0.019_552 * dw4y_dq4;
-        let diw4z_dq4: f64 = 0.008_641 * dw4y_dq4 - 0.001_332 * w4y;
-        let dw5y_dq5: f64 = t249 - t248;
-        let dw6x_dq5: f64 = c6 * w5y;
-        let dw7z_dq5: f64 = s6 * w5y;
-        let t423: f64 = 2.0 * w6x * dw6x_dq5;
-        let t424: f64 = -2.0 * w6y * dw7z_dq5;
-        let t425: f64 = -2.0 * w6z * dw5y_dq5;
-        let t426: f64 = t424 + t425;
-        let t427: f64 = w6y * dw6x_dq5 - w6x * dw7z_dq5;
-        let t428: f64 = w6z * dw6x_dq5 - w6x * dw5y_dq5;
-        let t429: f64 = -w6z * dw7z_dq5 - w6y * dw5y_dq5;
-        let dw7x_dq5: f64 = c7 * dw6x_dq5 - s7 * dw5y_dq5;
-        let dw7y_dq5: f64 = -s7 * dw6x_dq5 - c7 * dw5y_dq5;
-        let t430: f64 = 2.0 * w7x * dw7x_dq5;
-        let t431: f64 = 2.0 * w7y * dw7y_dq5;
-        let t432: f64 = 2.0 * w7z * dw7z_dq5;
-        let t433: f64 = w7y * dw7x_dq5 + w7x * dw7y_dq5;
-        let t434: f64 = w7z * dw7x_dq5 + w7x * dw7z_dq5;
-        let t435: f64 = w7z * dw7y_dq5 + w7y * dw7z_dq5;
-        let diw7x_dq5: f64 = 0.016_529_853_712_634_626 * dw7x_dq5
-            + 0.000_394_892_297_119_177_9 * dw7y_dq5
-            - 0.000_706_695_710_614_501_7 * dw7z_dq5;
-        let diw7y_dq5: f64 = 0.000_394_892_297_119_177_9 * dw7x_dq5
-            + 0.014_107_248_642_161_839 * dw7y_dq5
-            - 0.001_051_105_327_046_708 * dw7z_dq5;
-        let diw7z_dq5: f64 = 0.006_676_955_556_640_956 * dw7z_dq5
-            - 0.000_706_695_710_614_501_7 * dw7x_dq5
-            - 0.001_051_105_327_046_708 * dw7y_dq5;
-        let diw6x_dq5: f64 = 0.001_964 * dw6x_dq5 - 0.000_109 * dw7z_dq5
-            + 0.001_158 * dw5y_dq5;
-        let diw6y_dq5: f64 = 0.000_109 * dw6x_dq5 - 0.004_354 * dw7z_dq5
-            - 0.000_341 * dw5y_dq5;
-        let diw6z_dq5: f64 = -0.001_158 * dw6x_dq5 - 0.000_341 * dw7z_dq5
-            - 0.005_433 * dw5y_dq5;
-        let t436: f64 = w5y * dw5y_dq5;
-        let t437: f64 = t294 + w5x * dw5y_dq5;
-        let t438: f64 = w5z * dw5y_dq5;
-        let diw5x_dq5: f64 = 0.035_549 * w5y - 0.002_117 * dw5y_dq5;
-        let diw5y_dq5: f64 = t302 + 0.029_474 * dw5y_dq5;
-        let diw5z_dq5: f64 = 0.000_229 * dw5y_dq5 - 0.004_037 * w5y;
-        let dw6y_dq6: f64 = -t252 - t253;
-        let t439: f64 = w6y * dw6y_dq6;
-        let t440: f64 = t257 + w6x * dw6y_dq6;
-        let t441: f64 = w6z * dw6y_dq6;
-        let dw7x_dq6: f64 = c7 * w6y;
-        let t442: f64 = s7 * w6y;
-        let t443: f64 = 2.0 * w7x * dw7x_dq6;
-        let t444: f64 = -2.0 * w7y * t442;
-        let t445: f64 = -2.0 * w7z * dw6y_dq6;
-        let t446: f64 = w7y * dw7x_dq6 - w7x * t442;
-        let t447: f64 = w7z * dw7x_dq6 - w7x * dw6y_dq6;
-        let t448: f64 = -w7z * t442 - w7y * dw6y_dq6;
-        let diw7x_dq6: f64 = 0.016_529_853_712_634_626 * dw7x_dq6
-            - 0.000_394_892_297_119_177_9 * t442
-            + 0.000_706_695_710_614_501_7 * dw6y_dq6;
-        let diw7y_dq6: f64 = 0.000_394_892_297_119_177_9 * dw7x_dq6
-            - 0.014_107_248_642_161_839 * t442 + 0.001_051_105_327_046_708 * dw6y_dq6;
-        let diw7z_dq6: f64 = 0.001_051_105_327_046_708 * t442
-            - 0.000_706_695_710_614_501_7 * dw7x_dq6
-            - 0.006_676_955_556_640_956 * dw6y_dq6;
-        let diw6x_dq6: f64 = 0.001_964 * w6y + 0.000_109 * dw6y_dq6;
-        let diw6y_dq6: f64 = t288 + 0.004_354 * dw6y_dq6;
-        let diw6z_dq6: f64 = 0.000_341 * dw6y_dq6 - 0.001_158 * w6y;
-        let dw7y_dq7: f64 = -t266 - t267;
-        let t449: f64 = w7y * dw7y_dq7;
-        let t450: f64 = t271 + w7x * dw7y_dq7;
-        let t451: f64 = w7z * dw7y_dq7;
-        let diw7x_dq7: f64 = 0.016_529_853_712_634_626 * w7y
-            + 0.000_394_892_297_119_177_9 * dw7y_dq7;
-        let diw7y_dq7: f64 = t279 + 0.014_107_248_642_161_839 * dw7y_dq7;
-        let diw7z_dq7: f64 = -0.000_706_695_710_614_501_7 * w7y
-            - 0.001_051_105_327_046_708 * dw7y_dq7;
-        let dm12_dq2: f64 = s2 * ic2_23 - c2 * ic2_13;
-        let dir2_33_dq2: f64 = -(c2 * t144 + s2 * (s2 * t143 - c2 * ic2_11))
-            - (c2 * (s2 * ic2_22 - c2 * ic2_12) - s2 * t145);
-        let dm13_dq2: f64 = -c2 * n3at2x - s2 * m33;
-        let dm14_dq2: f64 = -c2 * n4at2x - s2 * m34;
-        let dm15_dq2: f64 = -c2 * n5at2x - s2 * m35;
-        let dm16_dq2: f64 = -c2 * n6at2x - s2 * m36;
-        let dm17_dq2: f64 = -c2 * n7at2x - s2 * m37;
-        let t452: f64 = -t127 - t128;
-        let t453: f64 = -t130 - t131;
-        let dir3_12_dq3: f64 = t133 + t134;
-        let dir3_11_dq3: f64 = c3 * t452 - t137 - (t138 + s3 * t453);
-        let dir3_13_dq3: f64 = t135 + s3 * t452 + t136 + c3 * t453;
-        let dir3_33_dq3: f64 = t137 + c3 * t129 + t138 - s3 * t132;
-        let dic2_12_dq3: f64 = t146 + dir3_12_dq3;
-        let dm12_dq3: f64 = -s2 * dir3_13_dq3 - c2 * dic2_23_dq3;
-        let dir2_33_dq3: f64 = c2 * s2 * dic2_12_dq3
-            - s2 * (-s2 * dir3_11_dq3 - c2 * (t146 + t139 + t140));
-        let df3at2x_dq3: f64 = t122 - t121;
-        let dn3at2x_dq3: f64 = -t146 - dir3_12_dq3;
-        let dm23_dq3: f64 = 0.316 * df3at2x_dq3 - ir3_12;
-        let dn4at2x_dq3: f64 = -t149 - t150 - t152;
-        let dm14_dq3: f64 = -s2 * dn4at2x_dq3;
-        let df5at2x_dq3: f64 = t159 - t158;
-        let t454: f64 = 0.316 * df5at2x_dq3;
-        let dn5at2x_dq3: f64 = -t161 - t162 - t164;
-        let dm25_dq3: f64 = t160 + t454;
-        let dm15_dq3: f64 = -s2 * dn5at2x_dq3;
-        let df6at2x_dq3: f64 = -t178 - t179;
-        let t455: f64 = 0.316 * df6at2x_dq3;
-        let dn6at2x_dq3: f64 = -t181 - t182 - t184;
-        let dm26_dq3: f64 = t180 + t455;
-        let dm16_dq3: f64 = -s2 * dn6at2x_dq3;
-        let df7at2x_dq3: f64 = t204 - t203;
-        let t456: f64 = 0.316 * df7at2x_dq3;
-        let dn7at2x_dq3: f64 = -t206 - t207 - t209;
-        let dm27_dq3: f64 = t205 + t456;
-        let dm17_dq3: f64 = -s2 * dn7at2x_dq3;
-        let t457: f64 = -t97 - t98;
-        let t458: f64 = -t100 - t101;
-        let dn4at3x_dq4: f64 = -t103 - t104;
-        let dir4_11_dq4: f64 = c4 * t457 - t107 - (t108 + s4 * t458);
-        let dir4_13_dq4: f64 = t105 + s4 * t457 + c4 * t458 - t106;
-        let t459: f64 = t109 + t110;
-        let dir4_33_dq4: f64 = t107 + t111 + t108 + t112;
-        let dic3_13_dq4: f64 = t147 + dir4_13_dq4;
-        let dic3_22_dq4: f64 = 0.165 * f4at3x;
-        let t460: f64 = t147 + t105 - t113 - (t106 + t114);
-        let dm33_dq4: f64 = dir4_33_dq4 + dic3_22_dq4;
-        let t461: f64 = c3 * dir4_11_dq4 - s3 * t459;
-        let t462: f64 = c3 * dn4at3x_dq4;
-        let t463: f64 = -t462 - s3 * dic3_22_dq4;
-        let dir3_12_dq4: f64 = -(c3 * dic3_13_dq4 - s3 * dir4_23_dq4);
-        let t464: f64 = s3 * dn4at3x_dq4;
-        let dir3_11_dq4: f64 = c3 * t461 - s3 * t463;
-        let dir3_13_dq4: f64 = s3 * t461 + c3 * t463;
-        let ddir3_23_dq3_dq4: f64 = -t149 - c3 * t460;
-        let dir3_23_dq4: f64 = t148 - s3 * t460;
-        let dir3_33_dq4: f64 = s3 * (s3 * dir4_11_dq4 + c3 * t459)
-            + c3 * (c3 * dic3_22_dq4 - t464);
-        let t465: f64 = 0.632 * hr4x;
-        let dic2_11_dq4: f64 = dir3_11_dq4 + t465;
-        let dic2_12_dq4: f64 = t152 + dir3_12_dq4;
-        let ddic2_23_dq3_dq4: f64 = t152 + ddir3_23_dq3_dq4;
-        let dic2_23_dq4: f64 = t151 + dir3_23_dq4;
-        let dm22_dq4: f64 = dir3_33_dq4 + t465;
-        let t466: f64 = c2 * dm33_dq4;
-        let dm12_dq4: f64 = -s2 * dir3_13_dq4 - c2 * dic2_23_dq4;
-        let dir2_33_dq4: f64 = -s2 * (-s2 * dic2_11_dq4 - c2 * ddic2_23_dq3_dq4)
-            - c2 * (-s2 * dic2_12_dq4 - t466);
-        let dn3at2x_dq4: f64 = -t152 - dir3_12_dq4;
-        let dm23_dq4: f64 = s3 * dic3_13_dq4 + c3 * dir4_23_dq4 - t151;
-        let dm13_dq4: f64 = t466 - s2 * dn3at2x_dq4;
-        let df4at3x_dq4: f64 = t92 - t91;
-        let t467: f64 = 0.0825 * f4at3x;
-        let df4at2x_dq4: f64 = c3 * df4at3x_dq4;
-        let df4at2z_dq4: f64 = s3 * df4at3x_dq4;
-        let dn4at2x_dq4: f64 = t462 + s3 * t467 - 0.316 * df4at2z_dq4;
-        let dm24_dq4: f64 = t464 - c3 * t467 + 0.316 * df4at2x_dq4;
-        let dm14_dq4: f64 = c2 * n4at3x - s2 * dn4at2x_dq4;
-        let dn5at3x_dq4: f64 = -t155 - t156;
-        let dn5at3y_dq4: f64 = -0.0825 * f5at3x;
-        let t468: f64 = 0.316 * s3 * f5at3z;
-        let t469: f64 = -0.316 * c3 * f5at3z;
-        let dn5at2x_dq4: f64 = c3 * dn5at3x_dq4 - s3 * dn5at3y_dq4 + t468;
-        let dm25_dq4: f64 = s3 * dn5at3x_dq4 + c3 * dn5at3y_dq4 + t469;
-        let dm15_dq4: f64 = c2 * n5at3x - s2 * dn5at2x_dq4;
-        let df6at3x_dq4: f64 = -t173 - t174;
-        let dn6at3x_dq4: f64 = -t175 - t176;
-        let dn6at3y_dq4: f64 = -0.0825 * f6at3x;
-        let df6at2x_dq4: f64 = c3 * df6at3x_dq4;
-        let df6at2z_dq4: f64 = s3 * df6at3x_dq4;
-        let t470: f64 = -0.316 * df6at2z_dq4;
-        let t471: f64 = 0.316 * df6at2x_dq4;
-        let dn6at2x_dq4: f64 = c3 * dn6at3x_dq4 - s3 * dn6at3y_dq4 + t470;
-        let dm26_dq4: f64 = s3 * dn6at3x_dq4 + c3 * dn6at3y_dq4 + t471;
-        let dm16_dq4: f64 = c2 * n6at3x - s2 * dn6at2x_dq4;
-        let df7at3x_dq4: f64 = -t198 - t199;
-        let dn7at3x_dq4: f64 = -t200 - t201;
-        let dn7at3y_dq4: f64 = -0.0825 * f7at3x;
-        let df7at2x_dq4: f64 = c3 * df7at3x_dq4;
-        let df7at2z_dq4: f64 = s3 * df7at3x_dq4;
-        let t472: f64 = -0.316 * df7at2z_dq4;
-        let t473: f64 = 0.316 * df7at2x_dq4;
-        let dn7at2x_dq4: f64 = c3 * dn7at3x_dq4 - s3 * dn7at3y_dq4 + t472;
-        let dm27_dq4: f64 = s3 * dn7at3x_dq4 + c3 * dn7at3y_dq4 + t473;
-        let dm17_dq4: f64 = c2 * n7at3x - s2 * dn7at2x_dq4;
-        let t474: f64 = t62 - t61;
-        let t475: f64 = t65 - t64;
-        let ddir5_12_dq5_dq5: f64 = t68 - t67;
-        let dir5_11_dq5: f64 = t73 + t77 - (t74 + t78);
-        let dir5_13_dq5: f64 = -(t71 + t79) - (t72 + t80);
-        let dir5_23_dq5: f64 = t76 - t75;
-        let dir5_33_dq5: f64 = -(t77 + s5 * t474) - (c5 * t475 - t78);
-        (
-            t1,
-            t2,
-            t5,
-            t7,
-            n7at6x,
-            t11,
-            t13,
-            m67,
-            t17,
-            t18,
-            t19,
-            t20,
-            dir7_23_dq7,
-            ir7_23,
-            t21,
-            t22,
-            t23,
-            t24,
-            t30,
-            t31,
-            hr6x,
-            n6at5x,
-            t36,
-            t37,
-            t39,
-            t40,
-            t42,
-            t43,
-            t44,
-            t45,
-            t46,
-            t47,
-            dir6_23_dq6,
-            t48,
-            t49,
-            t50,
-            t51,
-            t52,
-            t53,
-            t59,
-            t60,
-            hr5z,
-            dir5_12_dq5,
-            t79,
-            t80,
-            t87,
-            m45,
-            n4at3x,
-            n4at2x,
-            f5at4z,
-            t153,
-            t154,
-            f5at3x,
-            f5at3z,
-            n5at3x,
-            t157,
-            t163,
-            t164,
-            f6at5x,
-            f6at4x,
-            f6at3y,
-            t165,
-            t166,
-            t167,
-            t168,
-            t169,
-            t170,
-            t171,
-            t172,
-            f6at3x,
-            f6at3z,
-            n6at3x,
-            t177,
-            t183,
-            t184,
-            f7at6x,
-            t185,
-            f7at5x,
-            f7at5z,
-            t186,
-            n7at5x,
-            t187,
-            t188,
-            t189,
-            t190,
-            f7at4x,
-            f7at4z,
-            t191,
-            t192,
-            t193,
-            t194,
-            t195,
-            t196,
-            t197,
-            f7at3x,
-            f7at3z,
-            n7at3x,
-            t202,
-            t208,
-            t209,
-            t210,
-            t211,
-            da2y_dq2,
-            a2y,
-            ddw2y_dq2,
-            dw2y,
-            u2_12,
-            a3z,
-            w3x,
-            w3y,
-            t220,
-            t221,
-            w3z,
-            t226,
-            t227,
-            t228,
-            t229,
-            w4x,
-            w4y,
-            t234,
-            t235,
-            w4z,
-            t240,
-            t241,
-            t243,
-            t244,
-            t246,
-            w5x,
-            w5y,
-            t250,
-            t251,
-            w5z,
-            w6x,
-            w6y,
-            t254,
-            t255,
-            w6z,
-            t260,
-            t261,
-            t262,
-            t263,
-            w7x,
-            w7y,
-            t268,
-            t269,
-            w7z,
-            t273,
-            t274,
-            t275,
-            t276,
-            t277,
-            t278,
-            iw7x,
-            iw7y,
-            iw7z,
-            t280,
-            t281,
-            t282,
-            t283,
-            t285,
-            t286,
-            t287,
-            iw6x,
-            iw6y,
-            iw6z,
-            t289,
-            t290,
-            t291,
-            t292,
-            t296,
-            t297,
-            t298,
-            t299,
-            t300,
-            t301,
-            iw5x,
-            iw5y,
-            iw5z,
-            t303,
-            t304,
-            t305,
-            t306,
-            t309,
-            t310,
-            t311,
-            iw4x,
-            iw4y,
-            iw4z,
-            t313,
-            t314,
-            t315,
-            t316,
-            t317,
-            t318,
-            t319,
-            iw3x,
-            iw3y,
-            iw3z,
-            t321,
-            t322,
-            t323,
-            t324,
-            t325,
-            t326,
-            t327,
-            iw2x,
-            iw2y,
-            t330,
-            t331,
-            t332,
-            t333,
-            inv_d1,
-            l21,
-            l31,
-            l41,
-            l51,
-            l61,
-            l71,
-            inv_d2,
-            l32,
-            l42,
-            l52,
-            l62,
-            l72,
-            inv_d3,
-            l43,
-            l53,
-            l63,
-            l73,
-            inv_d4,
-            l54,
-            l64,
-            l74,
-            inv_d5,
-            l65,
-            l75,
-            inv_d6,
-            l76,
-            dqdd7_dtau7,
-            qdd7,
-            qdd6,
-            qdd5,
-            qdd4,
-            qdd3,
-            qdd2,
-            qdd1,
-            du2_12_dq2,
-            da3z_dq2,
-            t334,
-            dw3y_dq2,
-            t335,
-            t336,
-            t337,
-            t338,
-            t339,
-            t340,
-            t341,
-            dw4x_dq2,
-            dw4y_dq2,
-            t342,
-            t343,
-            t345,
-            t346,
-            t347,
-            t348,
-            t349,
-            dw5x_dq2,
-            dw5y_dq2,
-            dw6x_dq2,
-            dw6y_dq2,
-            t350,
-            t351,
-            t352,
-            t353,
-            t354,
-            t355,
-            t356,
-            dw7x_dq2,
-            dw7y_dq2,
-            t357,
-            t358,
-            t359,
-            t360,
-            t361,
-            t362,
-            diw7x_dq2,
-            diw7y_dq2,
-            diw7z_dq2,
-            diw6x_dq2,
-            diw6y_dq2,
-            diw6z_dq2,
-            t363,
-            t364,
-            t365,
-            t366,
-            t367,
-            t368,
-            diw5x_dq2,
-            diw5y_dq2,
-            diw5z_dq2,
-            diw4x_dq2,
-            diw4y_dq2,
-            diw4z_dq2,
-            diw3x_dq2,
-            diw3y_dq2,
-            diw3z_dq2,
-            diw2x_dq2,
-            diw2y_dq2,
-            diw2z_dq2,
-            t369,
-            dw3y_dq3,
-            t370,
-            t371,
-            t372,
-            dw4x_dq3,
-            t373,
-            t374,
-            t375,
-            t377,
-            t378,
-            t379,
-            t380,
-            t381,
-            dw5x_dq3,
-            dw5y_dq3,
-            dw6x_dq3,
-            dw6y_dq3,
-            t382,
-            t383,
-            t384,
-            t385,
-            t386,
-            t387,
-            t388,
-            dw7x_dq3,
-            dw7y_dq3,
-            t389,
-            t390,
-            t391,
-            t392,
-            t393,
-            t394,
-            diw7x_dq3,
-            diw7y_dq3,
-            diw7z_dq3,
-            diw6x_dq3,
-            diw6y_dq3,
-            diw6z_dq3,
-            t395,
-            t396,
-            t397,
-            t398,
-            t399,
-            t400,
-            diw5x_dq3,
-            diw5y_dq3,
-            diw5z_dq3,
-            diw4x_dq3,
-            diw4y_dq3,
-            diw4z_dq3,
-            diw3x_dq3,
-            diw3y_dq3,
-            diw3z_dq3,
-            dw4y_dq4,
-            t401,
-            t402,
-            t403,
-            dw5x_dq4,
-            dw6z_dq4,
-            dw6x_dq4,
-            dw6y_dq4,
-            t404,
-            t405,
-            t406,
-            t407,
-            t408,
-            t409,
-            t410,
-            dw7x_dq4,
-            dw7y_dq4,
-            t411,
-            t412,
-            t413,
-            t414,
-            t415,
-            t416,
-            diw7x_dq4,
-            diw7y_dq4,
-            diw7z_dq4,
-            diw6x_dq4,
-            diw6y_dq4,
-            diw6z_dq4,
-            t417,
-            t418,
-            t419,
-            t420,
-            t421,
-            t422,
-            diw5x_dq4,
-            diw5y_dq4,
-            diw5z_dq4,
-            diw4x_dq4,
-            diw4y_dq4,
-            diw4z_dq4,
-            dw5y_dq5,
-            dw6x_dq5,
-            dw7z_dq5,
-            t423,
-            t424,
-            t425,
-            t426,
-            t427,
-            t428,
-            t429,
-            dw7x_dq5,
-            dw7y_dq5,
-            t430,
-            t431,
-            t432,
-            t433,
-            t434,
-            t435,
-            diw7x_dq5,
-            diw7y_dq5,
-            diw7z_dq5,
-            diw6x_dq5,
-            diw6y_dq5,
-            diw6z_dq5,
-            t436,
-            t437,
-            t438,
-            diw5x_dq5,
-            diw5y_dq5,
-            diw5z_dq5,
-            dw6y_dq6,
-            t439,
-            t440,
-            t441,
-            dw7x_dq6,
-            t442,
-            t443,
-            t444,
-            t445,
-            t446,
-            t447,
-            t448,
-            diw7x_dq6,
-            diw7y_dq6,
-            diw7z_dq6,
-            diw6x_dq6,
-            diw6y_dq6,
-            diw6z_dq6,
-            dw7y_dq7,
-            t449,
-            t450,
-            t451,
-            diw7x_dq7,
-            diw7y_dq7,
-            diw7z_dq7,
-            dm12_dq2,
-            dir2_33_dq2,
-            dm13_dq2,
-            dm14_dq2,
-            dm15_dq2,
-            dm16_dq2,
-            dm17_dq2,
-            dir3_33_dq3,
-            dm12_dq3,
-            dir2_33_dq3,
-            dn3at2x_dq3,
-            dm23_dq3,
-            dm14_dq3,
-            t454,
-            dm25_dq3,
-            dm15_dq3,
-            t455,
-            dm26_dq3,
-            dm16_dq3,
-            t456,
-            dm27_dq3,
-            dm17_dq3,
-            dm33_dq4,
-            dm22_dq4,
-            dm12_dq4,
-            dir2_33_dq4,
-            dm23_dq4,
-            dm13_dq4,
-            dm24_dq4,
-            dm14_dq4,
-            dn5at3y_dq4,
-            t468,
-            t469,
-            dm25_dq4,
-            dm15_dq4,
-            dn6at3y_dq4,
-            t470,
-            t471,
-            dm26_dq4,
-            dm16_dq4,
-            dn7at3y_dq4,
-            t472,
-            t473,
-            dm27_dq4,
-            dm17_dq4,
-            t474,
-            t475,
-            ddir5_12_dq5_dq5,
-            dir5_11_dq5,
-            dir5_13_dq5,
-            dir5_23_dq5,
-            dir5_33_dq5,
-        )
-    };
-    let (
-        dtau1_dqd2,
-        dtau1_dqd3,
-        dtau1_dqd4,
-        dtau1_dqd5,
-        dtau1_dqd6,
-        dtau1_dqd7,
-        dtau2_dqd1,
-        dtau2_dqd3,
-        dtau2_dqd4,
-        dtau2_dqd5,
-        dtau2_dqd6,
-        dtau2_dqd7,
-        dtau3_dqd1,
-        dtau3_dqd2,
-        dtau3_dqd4,
-        dtau3_dqd5,
-        dtau3_dqd6,
-        dtau3_dqd7,
-        dtau4_dqd1,
-        dtau4_dqd2,
-        dtau4_dqd3,
-        dtau4_dqd5,
-        dtau4_dqd6,
-        dtau4_dqd7,
-        dtau5_dqd1,
-        dtau5_dqd2,
-        dtau5_dqd3,
-        dtau5_dqd4,
-        dtau5_dqd6,
-        dtau5_dqd7,
-        dtau6_dqd1,
-        dtau6_dqd2,
-        dtau6_dqd3,
-        dtau6_dqd4,
-        dtau6_dqd5,
-        dtau6_dqd7,
-        dtau7_dqd1,
-        dtau7_dqd2,
-        dtau7_dqd3,
-        dtau7_dqd4,
-        dtau7_dqd5,
-        dtau7_dqd6,
-        dtau1_dqd1,
-        dtau2_dqd2,
-        dtau3_dqd3,
-        dtau4_dqd4,
-        dtau5_dqd5,
-        dtau6_dqd6,
-        dtau7_dq2,
-        dtau6_dq2,
-        dtau5_dq2,
-        dtau4_dq2,
-        dtau3_dq2,
-        dtau2_dq2,
-        t916,
-        dtau7_dq3,
-        dtau6_dq3,
-        dtau5_dq3,
-        dtau4_dq3,
-        dtau3_dq3,
-        dtau2_dq3,
-        t988,
-        dtau7_dq4,
-        dtau6_dq4,
-        dtau5_dq4,
-        dtau4_dq4,
-        dtau3_dq4,
-        dtau2_dq4,
-        t1046,
-        dtau7_dq5,
-        dtau6_dq5,
-        dtau5_dq5,
-        dtau4_dq5,
-        dtau3_dq5,
-        dtau2_dq5,
-        t1091,
-        dtau7_dq6,
-        dtau6_dq6,
-        dtau5_dq6,
-        dtau4_dq6,
-        dtau3_dq6,
-        dtau2_dq6,
-        t1127,
-        dtau7_dq7,
-        dtau6_dq7,
-        dtau5_dq7,
-        t1146,
-        dtau4_dq7,
-        t1150,
-        t1151,
-        t1152,
-        dtau3_dq7,
-    ) = {
-        let dic4_13_dq5: f64 = t154 + dir5_13_dq5;
-        let dic4_22_dq5: f64 = -0.165 * hr5z;
-        let dic4_23_dq5: f64 = dir5_23_dq5 - t153;
-        let t476: f64 = t154 + c5 * t474 - t79 - (t80 + s5 * t475);
-        let dm45_dq5: f64 = ddir5_12_dq5_dq5 - t153;
-        let dm44_dq5: f64 = dir5_33_dq5 + dic4_22_dq5;
-        let t477: f64 = c4 * dir5_11_dq5 - s4 * t87;
-        let t478: f64 = c4 * m45 - s4 * dic4_22_dq5;
-        let dn4at3x_dq5: f64 = c4 * dic4_13_dq5 - s4 * dic4_23_dq5;
-        let t479: f64 = s4 * dir5_11_dq5 + c4 * t87;
-        let t480: f64 = s4 * m45 + c4 * dic4_22_dq5;
-        let dm34_dq5: f64 = s4 * dic4_13_dq5 + c4 * dic4_23_dq5;
-        let dir4_11_dq5: f64 = c4 * t477 - s4 * t478;
-        let dir4_13_dq5: f64 = s4 * t477 + c4 * t478;
-        let ddir4_23_dq4_dq5: f64 = s4 * dm45_dq5 - c4 * t476;
-        let dir4_23_dq5: f64 = -s4 * t476 - c4 * dm45_dq5;
-        let dir4_33_dq5: f64 = s4 * t479 + c4 * t480;
-        let dic3_12_dq5: f64 = t154 - dn4at3x_dq5;
-        let dic3_13_dq5: f64 = t157 + dir4_13_dq5;
-        let t481: f64 = t154 + ddir4_23_dq4_dq5;
-        let t482: f64 = 0.165 * f5at3x;
-        let dic3_22_dq5: f64 = dm44_dq5 + t482;
-        let t483: f64 = t157 + c4 * t479 - s4 * t480;
-        let dm33_dq5: f64 = dir4_33_dq5 + t482;
-        let t484: f64 = c3 * dir4_11_dq5 - s3 * t481;
-        let t485: f64 = c3 * dic3_12_dq5 - s3 * dic3_22_dq5;
-        let dir3_12_dq5: f64 = -(c3 * dic3_13_dq5 - s3 * dir4_23_dq5);
-        let dir3_11_dq5: f64 = c3 * t484 - s3 * t485;
-        let dir3_13_dq5: f64 = s3 * t484 + c3 * t485;
-        let ddir3_23_dq3_dq5: f64 = -c3 * t483 - s3 * dm34_dq5;
-        let dir3_23_dq5: f64 = c3 * dm34_dq5 - s3 * t483;
-        let dir3_33_dq5: f64 = s3 * (s3 * dir4_11_dq5 + c3 * t481)
-            + c3 * (s3 * dic3_12_dq5 + c3 * dic3_22_dq5);
-        let t486: f64 = 0.632 * f5at3z;
-        let dic2_11_dq5: f64 = dir3_11_dq5 + t486;
-        let dic2_12_dq5: f64 = t164 + dir3_12_dq5;
-        let ddic2_23_dq3_dq5: f64 = t164 + ddir3_23_dq3_dq5;
-        let dic2_23_dq5: f64 = t163 + dir3_23_dq5;
-        let dm22_dq5: f64 = dir3_33_dq5 + t486;
-        let t487: f64 = c2 * dm33_dq5;
-        let dm12_dq5: f64 = -s2 * dir3_13_dq5 - c2 * dic2_23_dq5;
-        let dir2_33_dq5: f64 = -s2 * (-s2 * dic2_11_dq5 - c2 * ddic2_23_dq3_dq5)
-            - c2 * (-s2 * dic2_12_dq5 - t487);
-        let dn3at2x_dq5: f64 = -t164 - dir3_12_dq5;
-        let dm23_dq5: f64 = t454 + s3 * dic3_13_dq5 + c3 * dir4_23_dq5;
-        let dm13_dq5: f64 = t487 - s2 * dn3at2x_dq5;
-        let dn4at3y_dq5: f64 = dn5at3y_dq4 - dm44_dq5;
-        let dn4at2x_dq5: f64 = t468 + c3 * dn4at3x_dq5 - s3 * dn4at3y_dq5;
-        let dm24_dq5: f64 = t469 + s3 * dn4at3x_dq5 + c3 * dn4at3y_dq5;
-        let dm14_dq5: f64 = c2 * dm34_dq5 - s2 * dn4at2x_dq5;
-        let df5at4z_dq5: f64 = t59 + t60;
-        let dn5at4y_dq5: f64 = 0.0825 * df5at4z_dq5;
-        let dn5at4x_dq5: f64 = dir5_12_dq5 + 0.384 * df5at4z_dq5;
-        let df5at3x_dq5: f64 = c4 * f5at4z;
-        let df5at3z_dq5: f64 = s4 * f5at4z;
-        let dn5at3x_dq5: f64 = c4 * dn5at4x_dq5 - s4 * dn5at4y_dq5;
-        let dn5at3y_dq5: f64 = -dm45_dq5 - 0.0825 * df5at3z_dq5;
-        let dm35_dq5: f64 = s4 * dn5at4x_dq5 + c4 * dn5at4y_dq5 - dn5at4y_dq5;
-        let df5at2x_dq5: f64 = c3 * df5at3x_dq5 + s3 * df5at4z_dq5;
-        let df5at2z_dq5: f64 = s3 * df5at3x_dq5 - c3 * df5at4z_dq5;
-        let dn5at2x_dq5: f64 = c3 * dn5at3x_dq5 - s3 * dn5at3y_dq5 - 0.316 * df5at2z_dq5;
-        let dm25_dq5: f64 = s3 * dn5at3x_dq5 + c3 * dn5at3y_dq5 + 0.316 * df5at2x_dq5;
-        let dm15_dq5: f64 = c2 * dm35_dq5 - s2 * dn5at2x_dq5;
-        let dn6at4y_dq5: f64 = -0.0825 * f6at4x;
-        let dn6at4x_dq5: f64 = t168 + t172;
-        let dm46_dq5: f64 = t169 - t165 - t166;
-        let t488: f64 = c4 * f6at3y;
-        let dn6at3x_dq5: f64 = c4 * dn6at4x_dq5 - s4 * dn6at4y_dq5;
-        let t489: f64 = 0.0825 * s4 * f6at3y;
-        let dn6at3y_dq5: f64 = t489 - dm46_dq5;
-        let dm36_dq5: f64 = -dn6at4y_dq5 + s4 * dn6at4x_dq5 + c4 * dn6at4y_dq5;
-        let df6at2x_dq5: f64 = -c3 * t488 - s3 * f6at4x;
-        let df6at2z_dq5: f64 = c3 * f6at4x - s3 * t488;
-        let t490: f64 = -0.316 * df6at2z_dq5;
-        let t491: f64 = 0.316 * df6at2x_dq5;
-        let dn6at2x_dq5: f64 = c3 * dn6at3x_dq5 - s3 * dn6at3y_dq5 + t490;
-        let dm26_dq5: f64 = s3 * dn6at3x_dq5 + c3 * dn6at3y_dq5 + t491;
-        let dm16_dq5: f64 = c2 * dm36_dq5 - s2 * dn6at2x_dq5;
-        let df7at4z_dq5: f64 = -t189 - t190;
-        let t492: f64 = 0.384 * df7at4z_dq5;
-        let dn7at4y_dq5: f64 = 0.0825 * df7at4z_dq5;
-        let dn7at4x_dq5: f64 = t193 + t492;
-        let dm47_dq5: f64 = -t191 - t192 - t194;
-        let df7at3x_dq5: f64 = c4 * f7at4z;
-        let df7at3z_dq5: f64 = s4 * f7at4z;
-        let dn7at3x_dq5: f64 = c4 * dn7at4x_dq5 - s4 * dn7at4y_dq5;
-        let t493: f64 = -0.0825 * df7at3z_dq5;
-        let dn7at3y_dq5: f64 = t493 - dm47_dq5;
-        let dm37_dq5: f64 = s4 * dn7at4x_dq5 + c4 * dn7at4y_dq5 - dn7at4y_dq5;
-        let df7at2x_dq5: f64 = c3 * df7at3x_dq5 + s3 * df7at4z_dq5;
-        let df7at2z_dq5: f64 = s3 * df7at3x_dq5 - c3 * df7at4z_dq5;
-        let t494: f64 = -0.316 * df7at2z_dq5;
-        let t495: f64 = 0.316 * df7at2x_dq5;
-        let dn7at2x_dq5: f64 = c3 * dn7at3x_dq5 - s3 * dn7at3y_dq5 + t494;
-        let dm27_dq5: f64 = s3 * dn7at3x_dq5 + c3 * dn7at3y_dq5 + t495;
-        let dm17_dq5: f64 = c2 * dm37_dq5 - s2 * dn7at2x_dq5;
-        let t496: f64 = -t36 - t37;
-        let t497: f64 = -t39 - t40;
-        let dn6at5x_dq6: f64 = -t42 - t43;
-        let dir6_11_dq6: f64 = c6 * t496 - t46 - (t47 + s6 * t497);
-        let dir6_13_dq6: f64 = t44 + s6 * t496 + c6 * t497 - t45;
-        let t498: f64 = t48 + t49;
-        let t499: f64 = t44 - t52 - (t45 + t53);
-        let dir6_33_dq6: f64 = t46 + t50 + t47 + t51;
-        let t500: f64 = c5 * dir6_11_dq6 - s5 * t498;
-        let t501: f64 = c5 * dn6at5x_dq6;
-        let dir5_12_dq6: f64 = c5 * dir6_13_dq6 - s5 * dir6_23_dq6;
-        let t502: f64 = -s5 * dir6_11_dq6 - c5 * t498;
-        let t503: f64 = s5 * dn6at5x_dq6;
-        let ddir5_12_dq5_dq6: f64 = -s5 * dir6_13_dq6 - c5 * dir6_23_dq6;
-        let dir5_11_dq6: f64 = c5 * t500 + s5 * t501;
-        let dir5_13_dq6: f64 = c5 * t501 - s5 * t500;
-        let dir5_23_dq6: f64 = t165 - s5 * t499;
-        let dir5_33_dq6: f64 = -s5 * t502 - c5 * t503;
-        let t504: f64 = 0.768 * hr6x;
-        let dic4_11_dq6: f64 = dir5_11_dq6 + t504;
-        let dic4_12_dq6: f64 = t171 + t172 + dir5_12_dq6;
-        let dic4_13_dq6: f64 = dir5_13_dq6 - t170;
-        let t505: f64 = t171 + t172 + t167 + c5 * t499;
-        let t506: f64 = -0.165 * f6at4x;
-        let dic4_22_dq6: f64 = dir6_33_dq6 + t506;
-        let dic4_23_dq6: f64 = t169 + dir5_23_dq6;
-        let t507: f64 = c5 * t502 - s5 * t503 - t170;
-        let dm45_dq6: f64 = t169 + ddir5_12_dq5_dq6;
-        let dm44_dq6: f64 = dir5_33_dq6 + t504 + t506;
-        let t508: f64 = c4 * dic4_11_dq6 - s4 * t505;
-        let t509: f64 = c4 * dic4_12_dq6 - s4 * dic4_22_dq6;
-        let dn4at3x_dq6: f64 = c4 * dic4_13_dq6 - s4 * dic4_23_dq6;
-        let t510: f64 = s4 * dic4_11_dq6 + c4 * t505;
-        let t511: f64 = s4 * dic4_12_dq6 + c4 * dic4_22_dq6;
-        let dm34_dq6: f64 = s4 * dic4_13_dq6 + c4 * dic4_23_dq6;
-        let dir4_11_dq6: f64 = c4 * t508 - s4 * t509;
-        let dir4_13_dq6: f64 = s4 * t508 + c4 * t509;
-        let ddir4_23_dq4_dq6: f64 = s4 * dm45_dq6 - c4 * t507;
-        let dir4_23_dq6: f64 = -s4 * t507 - c4 * dm45_dq6;
-        let dir4_33_dq6: f64 = s4 * t510 + c4 * t511;
-        let dic3_12_dq6: f64 = -t170 - dn4at3x_dq6;
-        let dic3_13_dq6: f64 = t177 + dir4_13_dq6;
-        let t512: f64 = ddir4_23_dq4_dq6 - t170;
-        let t513: f64 = 0.165 * f6at3x;
-        let dic3_22_dq6: f64 = dm44_dq6 + t513;
-        let t514: f64 = t177 + c4 * t510 - s4 * t511;
-        let dm33_dq6: f64 = dir4_33_dq6 + t513;
-        let t515: f64 = c3 * dir4_11_dq6 - s3 * t512;
-        let t516: f64 = c3 * dic3_12_dq6 - s3 * dic3_22_dq6;
-        let dir3_12_dq6: f64 = -(c3 * dic3_13_dq6 - s3 * dir4_23_dq6);
-        let dir3_11_dq6: f64 = c3 * t515 - s3 * t516;
-        let dir3_13_dq6: f64 = s3 * t515 + c3 * t516;
-        let ddir3_23_dq3_dq6: f64 = -c3 * t514 - s3 * dm34_dq6;
-        let dir3_23_dq6: f64 = c3 * dm34_dq6 - s3 * t514;
-        let dir3_33_dq6: f64 = s3 * (s3 * dir4_11_dq6 + c3 * t512)
-            + c3 * (s3 * dic3_12_dq6 + c3 * dic3_22_dq6);
-        let t517: f64 = 0.632 * f6at3z;
-        let dic2_11_dq6: f64 = dir3_11_dq6 + t517;
-        let dic2_12_dq6: f64 = t184 + dir3_12_dq6;
-        let ddic2_23_dq3_dq6: f64 = t184 + ddir3_23_dq3_dq6;
-        let dic2_23_dq6: f64 = t183 + dir3_23_dq6;
-        let dm22_dq6: f64 = dir3_33_dq6 + t517;
-        let t518: f64 = c2 * dm33_dq6;
-        let dm12_dq6: f64 = -s2 * dir3_13_dq6 - c2 * dic2_23_dq6;
-        let dir2_33_dq6: f64 = -s2 * (-s2 * dic2_11_dq6 - c2 * ddic2_23_dq3_dq6)
-            - c2 * (-s2 * dic2_12_dq6 - t518);
-        let dn3at2x_dq6: f64 = -t184 - dir3_12_dq6;
-        let dm23_dq6: f64 = t455 + s3 * dic3_13_dq6 + c3 * dir4_23_dq6;
-        let dm13_dq6: f64 = t518 - s2 * dn3at2x_dq6;
-        let dn4at3y_dq6: f64 = dn6at3y_dq4 - dm44_dq6;
-        let dn4at2x_dq6: f64 = t470 + c3 * dn4at3x_dq6 - s3 * dn4at3y_dq6;
-        let dm24_dq6: f64 = t471 + s3 * dn4at3x_dq6 + c3 * dn4at3y_dq6;
-        let dm14_dq6: f64 = c2 * dm34_dq6 - s2 * dn4at2x_dq6;
-        let dn5at4x_dq6: f64 = t172 + dir5_12_dq6;
-        let dn5at4y_dq6: f64 = dn6at4y_dq5 + dir6_33_dq6;
-        let dn5at3x_dq6: f64 = c4 * dn5at4x_dq6 - s4 * dn5at4y_dq6;
-        let dn5at3y_dq6: f64 = t489 - dm45_dq6;
-        let dm35_dq6: f64 = -dn6at4y_dq5 + s4 * dn5at4x_dq6 + c4 * dn5at4y_dq6;
-        let dn5at2x_dq6: f64 = t490 + c3 * dn5at3x_dq6 - s3 * dn5at3y_dq6;
-        let dm25_dq6: f64 = t491 + s3 * dn5at3x_dq6 + c3 * dn5at3y_dq6;
-        let dm15_dq6: f64 = c2 * dm35_dq6 - s2 * dn5at2x_dq6;
-        let df6at5x_dq6: f64 = -t30 - t31;
-        let df6at4x_dq6: f64 = c5 * df6at5x_dq6;
-        let df6at3y_dq6: f64 = s5 * df6at5x_dq6;
-        let t519: f64 = 0.0825 * df6at3y_dq6;
-        let dn6at4x_dq6: f64 = t501 - 0.384 * df6at3y_dq6;
-        let dn6at4y_dq6: f64 = n6at5x - t519;
-        let dm46_dq6: f64 = -0.0825 * f6at5x - 0.384 * df6at4x_dq6 - t503;
-        let df6at3x_dq6: f64 = c4 * df6at4x_dq6 - s4 * f6at5x;
-        let df6at3z_dq6: f64 = s4 * df6at4x_dq6 + c4 * f6at5x;
-        let dn6at3x_dq6: f64 = c4 * dn6at4x_dq6 - s4 * dn6at4y_dq6;
-        let dn6at3y_dq6: f64 = -dm46_dq6 - 0.0825 * df6at3z_dq6;
-        let dm36_dq6: f64 = t519 + s4 * dn6at4x_dq6 + c4 * dn6at4y_dq6;
-        let df6at2x_dq6: f64 = c3 * df6at3x_dq6 - s3 * df6at3y_dq6;
-        let df6at2z_dq6: f64 = s3 * df6at3x_dq6 + c3 * df6at3y_dq6;
-        let dn6at2x_dq6: f64 = c3 * dn6at3x_dq6 - s3 * dn6at3y_dq6 - 0.316 * df6at2z_dq6;
-        let dm26_dq6: f64 = s3 * dn6at3x_dq6 + c3 * dn6at3y_dq6 + 0.316 * df6at2x_dq6;
-        let dm16_dq6: f64 = c2 * dm36_dq6 - s2 * dn6at2x_dq6;
-        let dn7at5x_dq6: f64 = -t187 - t188;
-        let t520: f64 = c5 * f7at5z;
-        let df7at4z_dq6: f64 = s5 * f7at5z;
-        let t521: f64 = 0.384 * df7at4z_dq6;
-        let t522: f64 = 0.0825 * df7at4z_dq6;
-        let t523: f64 = 0.384 * t520 - 0.0825 * f7at5x;
-        let dn7at4x_dq6: f64 = c5 * dn7at5x_dq6 + t521;
-        let dn7at4y_dq6: f64 = n7at5x + t522;
-        let dm47_dq6: f64 = t523 - s5 * dn7at5x_dq6;
-        let df7at3x_dq6: f64 = -c4 * t520 - s4 * f7at5x;
-        let df7at3z_dq6: f64 = c4 * f7at5x - s4 * t520;
-        let dn7at3x_dq6: f64 = c4 * dn7at4x_dq6 - s4 * dn7at4y_dq6;
-        let t524: f64 = -0.0825 * df7at3z_dq6;
-        let dn7at3y_dq6: f64 = t524 - dm47_dq6;
-        let dm37_dq6: f64 = s4 * dn7at4x_dq6 + c4 * dn7at4y_dq6 - t522;
-        let df7at2x_dq6: f64 = c3 * df7at3x_dq6 + s3 * df7at4z_dq6;
-        let df7at2z_dq6: f64 = s3 * df7at3x_dq6 - c3 * df7at4z_dq6;
-        let t525: f64 = -0.316 * df7at2z_dq6;
-        let t526: f64 = 0.316 * df7at2x_dq6;
-        let dn7at2x_dq6: f64 = c3 * dn7at3x_dq6 - s3 * dn7at3y_dq6 + t525;
-        let dm27_dq6: f64 = s3 * dn7at3x_dq6 + c3 * dn7at3y_dq6 + t526;
-        let dm17_dq6: f64 = c2 * dm37_dq6 - s2 * dn7at2x_dq6;
-        let t527: f64 = -t7 - t11;
-        let t528: f64 = -t5 - t13;
-        let dir7_11_dq7: f64 = c7 * t527 - t19 - (t20 + s7 * t528);
-        let dir7_13_dq7: f64 = t17 + s7 * t527 + c7 * t528 - t18;
-        let dir7_33_dq7: f64 = t19 + t21 + t20 + t22;
-        let dic6_13_dq7: f64 = t185 + dir7_13_dq7;
-        let dic6_22_dq7: f64 = 0.176 * f7at6x;
-        let t529: f64 = t185 + t17 - t23 - (t18 + t24);
-        let dm66_dq7: f64 = dir7_33_dq7 + dic6_22_dq7;
-        let t530: f64 = c6 * dir7_11_dq7 - s6 * m67;
-        let t531: f64 = c6 * ir7_23;
-        let t532: f64 = -t531 - s6 * dic6_22_dq7;
-        let dn6at5x_dq7: f64 = c6 * dic6_13_dq7 - s6 * dir7_23_dq7;
-        let t533: f64 = s6 * dir7_11_dq7 + c6 * m67;
-        let t534: f64 = s6 * ir7_23;
-        let t535: f64 = c6 * dic6_22_dq7 - t534;
-        let dm56_dq7: f64 = s6 * dic6_13_dq7 + c6 * dir7_23_dq7;
-        let dir6_11_dq7: f64 = c6 * t530 - s6 * t532;
-        let dir6_13_dq7: f64 = s6 * t530 + c6 * t532;
-        let ddir6_23_dq6_dq7: f64 = -t187 - c6 * t529;
-        let dir6_23_dq7: f64 = t186 - s6 * t529;
-        let t536: f64 = c6 * t533 - s6 * t535;
-        let dir6_33_dq7: f64 = s6 * t533 + c6 * t535;
-        let t537: f64 = c5 * dir6_11_dq7 - s5 * ddir6_23_dq6_dq7;
-        let t538: f64 = c5 * dn6at5x_dq7;
-        let t539: f64 = s5 * dm66_dq7;
-        let t540: f64 = -t538 - t539;
-        let dir5_12_dq7: f64 = c5 * dir6_13_dq7 - s5 * dir6_23_dq7;
-        let t541: f64 = -s5 * dir6_11_dq7 - c5 * ddir6_23_dq6_dq7;
-        let t542: f64 = s5 * dn6at5x_dq7;
-        let t543: f64 = c5 * dm66_dq7;
-        let t544: f64 = t542 - t543;
-        let ddir5_12_dq5_dq7: f64 = -s5 * dir6_13_dq7 - c5 * dir6_23_dq7;
-        let dir5_11_dq7: f64 = c5 * t537 - s5 * t540;
-        let dir5_13_dq7: f64 = -s5 * t537 - c5 * t540;
-        let dir5_23_dq7: f64 = c5 * dm56_dq7 - s5 * t536;
-        let dir5_33_dq7: f64 = -s5 * t541 - c5 * t544;
-        let t545: f64 = 0.768 * f7at5z;
-        let dic4_11_dq7: f64 = dir5_11_dq7 + t545;
-        let dic4_12_dq7: f64 = t196 + t197 + dir5_12_dq7;
-        let dic4_13_dq7: f64 = t195 + dir5_13_dq7;
-        let t546: f64 = t196 + t197 + c5 * t536 + s5 * dm56_dq7;
-        let t547: f64 = -0.165 * f7at4x;
-        let dic4_22_dq7: f64 = dir6_33_dq7 + t547;
-        let dic4_23_dq7: f64 = dir5_23_dq7 - t194;
-        let t548: f64 = t195 + c5 * t541 - s5 * t544;
-        let dm45_dq7: f64 = ddir5_12_dq5_dq7 - t194;
-        let dm44_dq7: f64 = dir5_33_dq7 + t545 + t547;
-        let t549: f64 = c4 * dic4_11_dq7 - s4 * t546;
-        let t550: f64 = c4 * dic4_12_dq7 - s4 * dic4_22_dq7;
-        let dn4at3x_dq7: f64 = c4 * dic4_13_dq7 - s4 * dic4_23_dq7;
-        let t551: f64 = s4 * dic4_11_dq7 + c4 * t546;
-        let t552: f64 = s4 * dic4_12_dq7 + c4 * dic4_22_dq7;
-        let dm34_dq7: f64 = s4 * dic4_13_dq7 + c4 * dic4_23_dq7;
-        let dir4_11_dq7: f64 = c4 * t549 - s4 * t550;
-        let dir4_13_dq7: f64 = s4 * t549 + c4 * t550;
-        let ddir4_23_dq4_dq7: f64 = s4 * dm45_dq7 - c4 * t548;
-        let dir4_23_dq7: f64 = -s4 * t548 - c4 * dm45_dq7;
-        let dir4_33_dq7: f64 = s4 * t551 + c4 * t552;
-        let dic3_12_dq7: f64 = t195 - dn4at3x_dq7;
-        let dic3_13_dq7: f64 = t202 + dir4_13_dq7;
-        let t553: f64 = t195 + ddir4_23_dq4_dq7;
-        let t554: f64 = 0.165 * f7at3x;
-        let dic3_22_dq7: f64 = dm44_dq7 + t554;
-        let t555: f64 = t202 + c4 * t551 - s4 * t552;
-        let dm33_dq7: f64 = dir4_33_dq7 + t554;
-        let t556: f64 = c3 * dir4_11_dq7 - s3 * t553;
-        let t557: f64 = c3 * dic3_12_dq7 - s3 * dic3_22_dq7;
-        let dir3_12_dq7: f64 = -(c3 * dic3_13_dq7 - s3 * dir4_23_dq7);
-        let dir3_11_dq7: f64 = c3 * t556 - s3 * t557;
-        let dir3_13_dq7: f64 = s3 * t556 + c3 * t557;
-        let ddir3_23_dq3_dq7: f64 = -c3 * t555 - s3 * dm34_dq7;
-        let dir3_23_dq7: f64 = c3 * dm34_dq7 - s3 * t555;
-        let dir3_33_dq7: f64 = s3 * (s3 * dir4_11_dq7 + c3 * t553)
-            + c3 * (s3 * dic3_12_dq7 + c3 * dic3_22_dq7);
-        let t558: f64 = 0.632 * f7at3z;
-        let dic2_11_dq7: f64 = dir3_11_dq7 + t558;
-        let dic2_12_dq7: f64 = t209 + dir3_12_dq7;
-        let ddic2_23_dq3_dq7: f64 = t209 + ddir3_23_dq3_dq7;
-        let dic2_23_dq7: f64 = t208 + dir3_23_dq7;
-        let dm22_dq7: f64 = dir3_33_dq7 + t558;
-        let t559: f64 = c2 * dm33_dq7;
-        let dm12_dq7: f64 = -s2 * dir3_13_dq7 - c2 * dic2_23_dq7;
-        let dir2_33_dq7: f64 = -s2 * (-s2 * dic2_11_dq7 - c2 * ddic2_23_dq3_dq7)
-            - c2 * (-s2 * dic2_12_dq7 - t559);
-        let dn3at2x_dq7: f64 = -t209 - dir3_12_dq7;
-        let dm23_dq7: f64 = t456 + s3 * dic3_13_dq7 + c3 * dir4_23_dq7;
-        let dm13_dq7: f64 = t559 - s2 * dn3at2x_dq7;
-        let dn4at3y_dq7: f64 = dn7at3y_dq4 - dm44_dq7;
-        let dn4at2x_dq7: f64 = t472 + c3 * dn4at3x_dq7 - s3 * dn4at3y_dq7;
-        let dm24_dq7: f64 = t473 + s3 * dn4at3x_dq7 + c3 * dn4at3y_dq7;
-        let dm14_dq7: f64 = c2 * dm34_dq7 - s2 * dn4at2x_dq7;
-        let dn5at4x_dq7: f64 = t492 + dir5_12_dq7;
-        let dn5at4y_dq7: f64 = dn7at4y_dq5 + dir6_33_dq7;
-        let dn5at3x_dq7: f64 = c4 * dn5at4x_dq7 - s4 * dn5at4y_dq7;
-        let dn5at3y_dq7: f64 = t493 - dm45_dq7;
-        let dm35_dq7: f64 = s4 * dn5at4x_dq7 + c4 * dn5at4y_dq7 - dn7at4y_dq5;
-        let dn5at2x_dq7: f64 = t494 + c3 * dn5at3x_dq7 - s3 * dn5at3y_dq7;
-        let dm25_dq7: f64 = t495 + s3 * dn5at3x_dq7 + c3 * dn5at3y_dq7;
-        let dm15_dq7: f64 = c2 * dm35_dq7 - s2 * dn5at2x_dq7;
-        let dn6at4x_dq7: f64 = t521 + t538 + t539;
-        let dn6at4y_dq7: f64 = t522 + dm56_dq7;
-        let dm46_dq7: f64 = t523 + t543 - t542;
-        let dn6at3x_dq7: f64 = c4 * dn6at4x_dq7 - s4 * dn6at4y_dq7;
-        let dn6at3y_dq7: f64 = t524 - dm46_dq7;
-        let dm36_dq7: f64 = s4 * dn6at4x_dq7 + c4 * dn6at4y_dq7 - t522;
-        let dn6at2x_dq7: f64 = t525 + c3 * dn6at3x_dq7 - s3 * dn6at3y_dq7;
-        let dm26_dq7: f64 = t526 + s3 * dn6at3x_dq7 + c3 * dn6at3y_dq7;
-        let dm16_dq7: f64 = c2 * dm36_dq7 - s2 * dn6at2x_dq7;
-        let df7at6x_dq7: f64 = t2 - t1;
-        let t560: f64 = 0.088 * f7at6x;
-        let df7at5x_dq7: f64 = c6 * df7at6x_dq7;
-        let df7at5z_dq7: f64 = s6 * df7at6x_dq7;
-        let dn7at5x_dq7: f64 = t531 + s6 * t560;
-        let dm57_dq7: f64 = t534 - c6 * t560;
-        let df7at4x_dq7: f64 = c5 * df7at5x_dq7 + s5 * f7at6x;
-        let df7at4z_dq7: f64 = c5 * f7at6x - s5 * df7at5x_dq7;
-        let t561: f64 = 0.0825 * df7at4z_dq7;
-        let dn7at4x_dq7: f64 = c5 * dn7at5x_dq7 + s5 * n7at6x + 0.384 * df7at4z_dq7;
-        let dn7at4y_dq7: f64 = dm57_dq7 + t561;
-        let dm47_dq7: f64 = c5 * n7at6x - s5 * dn7at5x_dq7 - 0.0825 * df7at5z_dq7
-            - 0.384 * df7at4x_dq7;
-        let df7at3x_dq7: f64 = c4 * df7at4x_dq7 - s4 * df7at5z_dq7;
-        let df7at3z_dq7: f64 = s4 * df7at4x_dq7 + c4 * df7at5z_dq7;
-        let dn7at3x_dq7: f64 = c4 * dn7at4x_dq7 - s4 * dn7at4y_dq7;
-        let dn7at3y_dq7: f64 = -dm47_dq7 - 0.0825 * df7at3z_dq7;
-        let dm37_dq7: f64 = s4 * dn7at4x_dq7 + c4 * dn7at4y_dq7 - t561;
-        let df7at2x_dq7: f64 = c3 * df7at3x_dq7 + s3 * df7at4z_dq7;
-        let df7at2z_dq7: f64 = s3 * df7at3x_dq7 - c3 * df7at4z_dq7;
-        let dn7at2x_dq7: f64 = c3 * dn7at3x_dq7 - s3 * dn7at3y_dq7 - 0.316 * df7at2z_dq7;
-        let dm27_dq7: f64 = s3 * dn7at3x_dq7 + c3 * dn7at3y_dq7 + 0.316 * df7at2x_dq7;
-        let dm17_dq7: f64 = c2 * dm37_dq7 - s2 * dn7at2x_dq7;
-        let t562: f64 = qd[0] * dir2_33_dq2;
-        let t563: f64 = dm13_dq2 + dm12_dq3;
-        let t564: f64 = dm14_dq2 + dm12_dq4;
-        let t565: f64 = dm15_dq2 + dm12_dq5;
-        let t566: f64 = dm16_dq2 + dm12_dq6;
-        let t567: f64 = dm17_dq2 + dm12_dq7;
-        let dtau1_dqd2: f64 = t562 + qd[1] * 2.0 * dm12_dq2 + qd[2] * t563 + qd[3] * t564
-            + qd[4] * t565 + qd[5] * t566 + qd[6] * t567;
-        let t568: f64 = qd[0] * dir2_33_dq3;
-        let t569: f64 = dm14_dq3 + dm13_dq4;
-        let t570: f64 = dm15_dq3 + dm13_dq5;
-        let t571: f64 = dm16_dq3 + dm13_dq6;
-        let t572: f64 = dm17_dq3 + dm13_dq7;
-        let dtau1_dqd3: f64 = t568 + qd[1] * t563 - qd[2] * 2.0 * s2 * dn3at2x_dq3
-            + qd[3] * t569 + qd[4] * t570 + qd[5] * t571 + qd[6] * t572;
-        let t573: f64 = qd[0] * dir2_33_dq4;
-        let t574: f64 = dm15_dq4 + dm14_dq5;
-        let t575: f64 = dm16_dq4 + dm14_dq6;
-        let t576: f64 = dm17_dq4 + dm14_dq7;
-        let dtau1_dqd4: f64 = t573 + qd[1] * t564 + qd[2] * t569 + qd[3] * 2.0 * dm14_dq4
-            + qd[4] * t574 + qd[5] * t575 + qd[6] * t576;
-        let t577: f64 = qd[0] * dir2_33_dq5;
-        let t578: f64 = dm16_dq5 + dm15_dq6;
-        let t579: f64 = dm17_dq5 + dm15_dq7;
-        let dtau1_dqd5: f64 = t577 + qd[1] * t565 + qd[2] * t570 + qd[3] * t574
-            + qd[4] * 2.0 * dm15_dq5 + qd[5] * t578 + qd[6] * t579;
-        let t580: f64 = qd[0] * dir2_33_dq6;
-        let t581: f64 = dm17_dq6 + dm16_dq7;
-        let dtau1_dqd6: f64 = t580 + qd[1] * t566 + qd[2] * t571 + qd[3] * t575
-            + qd[4] * t578 + qd[5] * 2.0 * dm16_dq6 + qd[6] * t581;
-        let t582: f64 = qd[0] * dir2_33_dq7;
-        let dtau1_dqd7: f64 = t582 + qd[1] * t567 + qd[2] * t572 + qd[3] * t576
-            + qd[4] * t579 + qd[5] * t581 + qd[6] * 2.0 * dm17_dq7;
-        let t583: f64 = dm12_dq3 - dm13_dq2;
-        let t584: f64 = dm12_dq4 - dm14_dq2;
-        let t585: f64 = dm12_dq5 - dm15_dq2;
-        let t586: f64 = dm12_dq6 - dm16_dq2;
-        let t587: f64 = dm12_dq7 - dm17_dq2;
-        let dtau2_dqd1: f64 = qd[2] * t583 - t562 + qd[3] * t584 + qd[4] * t585
-            + qd[5] * t586 + qd[6] * t587;
-        let t588: f64 = qd[1] * dir3_33_dq3;
-        let t589: f64 = n4at2x + dm23_dq4;
-        let t590: f64 = dm25_dq3 + dm23_dq5;
-        let t591: f64 = dm26_dq3 + dm23_dq6;
-        let t592: f64 = dm27_dq3 + dm23_dq7;
-        let dtau2_dqd3: f64 = qd[0] * t583 + t588 + qd[2] * 2.0 * dm23_dq3 + qd[3] * t589
-            + qd[4] * t590 + qd[5] * t591 + qd[6] * t592;
-        let t593: f64 = qd[1] * dm22_dq4;
-        let t594: f64 = dm25_dq4 + dm24_dq5;
-        let t595: f64 = dm26_dq4 + dm24_dq6;
-        let t596: f64 = dm27_dq4 + dm24_dq7;
-        let dtau2_dqd4: f64 = qd[0] * t584 + t593 + qd[2] * t589 + qd[3] * 2.0 * dm24_dq4
-            + qd[4] * t594 + qd[5] * t595 + qd[6] * t596;
-        let t597: f64 = qd[1] * dm22_dq5;
-        let t598: f64 = dm26_dq5 + dm25_dq6;
-        let t599: f64 = dm27_dq5 + dm25_dq7;
-        let dtau2_dqd5: f64 = qd[0] * t585 + t597 + qd[2] * t590 + qd[3] * t594
-            + qd[4] * 2.0 * dm25_dq5 + qd[5] * t598 + qd[6] * t599;
-        let t600: f64 = qd[1] * dm22_dq6;
-        let t601: f64 = dm27_dq6 + dm26_dq7;
-        let dtau2_dqd6: f64 = qd[0] * t586 + t600 + qd[2] * t591 + qd[3] * t595
-            + qd[4] * t598 + qd[5] * 2.0 * dm26_dq6 + qd[6] * t601;
-        let t602: f64 = qd[1] * dm22_dq7;
-        let dtau2_dqd7: f64 = qd[0] * t587 + t602 + qd[2] * t592 + qd[3] * t596
-            + qd[4] * t599 + qd[5] * t601 + qd[6] * 2.0 * dm27_dq7;
-        let t603: f64 = dm13_dq2 - dm12_dq3;
-        let t604: f64 = dm13_dq4 - dm14_dq3;
-        let t605: f64 = dm13_dq5 - dm15_dq3;
-        let t606: f64 = dm13_dq6 - dm16_dq3;
-        let t607: f64 = dm13_dq7 - dm17_dq3;
-        let dtau3_dqd1: f64 = qd[1] * t603 - t568 + qd[3] * t604 + qd[4] * t605
-            + qd[5] * t606 + qd[6] * t607;
-        let t608: f64 = dm23_dq4 - n4at2x;
-        let t609: f64 = dm23_dq5 - dm25_dq3;
-        let t610: f64 = dm23_dq6 - dm26_dq3;
-        let t611: f64 = dm23_dq7 - dm27_dq3;
-        let dtau3_dqd2: f64 = qd[0] * t603 - t588 + qd[3] * t608 + qd[4] * t609
-            + qd[5] * t610 + qd[6] * t611;
-        let t612: f64 = qd[2] * dm33_dq4;
-        let t613: f64 = n5at3x + dm34_dq5;
-        let t614: f64 = n6at3x + dm34_dq6;
-        let t615: f64 = n7at3x + dm34_dq7;
-        let dtau3_dqd4: f64 = qd[0] * t604 + qd[1] * t608 + t612 + qd[3] * 2.0 * n4at3x
-            + qd[4] * t613 + qd[5] * t614 + qd[6] * t615;
-        let t616: f64 = qd[2] * dm33_dq5;
-        let t617: f64 = dm36_dq5 + dm35_dq6;
-        let t618: f64 = dm37_dq5 + dm35_dq7;
-        let dtau3_dqd5: f64 = qd[0] * t605 + qd[1] * t609 + t616 + qd[3] * t613
-            + qd[4] * 2.0 * dm35_dq5 + qd[5] * t617 + qd[6] * t618;
-        let t619: f64 = qd[2] * dm33_dq6;
-        let t620: f64 = dm37_dq6 + dm36_dq7;
-        let dtau3_dqd6: f64 = qd[0] * t606 + qd[1] * t610 + t619 + qd[3] * t614
-            + qd[4] * t617 + qd[5] * 2.0 * dm36_dq6 + qd[6] * t620;
-        let t621: f64 = qd[2] * dm33_dq7;
-        let dtau3_dqd7: f64 = qd[0] * t607 + qd[1] * t611 + t621 + qd[3] * t615
-            + qd[4] * t618 + qd[5] * t620 + qd[6] * 2.0 * dm37_dq7;
-        let t622: f64 = dm14_dq2 - dm12_dq4;
-        let t623: f64 = dm14_dq3 - dm13_dq4;
-        let t624: f64 = dm14_dq5 - dm15_dq4;
-        let t625: f64 = dm14_dq6 - dm16_dq4;
-        let t626: f64 = dm14_dq7 - dm17_dq4;
-        let dtau4_dqd1: f64 = qd[1] * t622 - t573 + qd[2] * t623 + qd[4] * t624
-            + qd[5] * t625 + qd[6] * t626;
-        let t627: f64 = n4at2x - dm23_dq4;
-        let t628: f64 = dm24_dq5 - dm25_dq4;
-        let t629: f64 = dm24_dq6 - dm26_dq4;
-        let t630: f64 = dm24_dq7 - dm27_dq4;
-        let dtau4_dqd2: f64 = qd[0] * t622 - t593 + qd[2] * t627 + qd[4] * t628
-            + qd[5] * t629 + qd[6] * t630;
-        let t631: f64 = dm34_dq5 - n5at3x;
-        let t632: f64 = dm34_dq6 - n6at3x;
-        let t633: f64 = dm34_dq7 - n7at3x;
-        let dtau4_dqd3: f64 = qd[0] * t623 + qd[1] * t627 - t612 + qd[4] * t631
-            + qd[5] * t632 + qd[6] * t633;
-        let t634: f64 = qd[3] * dm44_dq5;
-        let t635: f64 = dm46_dq5 + dm45_dq6;
-        let t636: f64 = dm47_dq5 + dm45_dq7;
-        let dtau4_dqd5: f64 = qd[0] * t624 + qd[1] * t628 + qd[2] * t631 + t634
-            + qd[4] * 2.0 * dm45_dq5 + qd[5] * t635 + qd[6] * t636;
-        let t637: f64 = qd[3] * dm44_dq6;
-        let t638: f64 = dm47_dq6 + dm46_dq7;
-        let dtau4_dqd6: f64 = qd[0] * t625 + qd[1] * t629 + qd[2] * t632 + t637
-            + qd[4] * t635 + qd[5] * 2.0 * dm46_dq6 + qd[6] * t638;
-        let t639: f64 = qd[3] * dm44_dq7;
-        let dtau4_dqd7: f64 = qd[0] * t626 + qd[1] * t630 + qd[2] * t633 + t639
-            + qd[4] * t636 + qd[5] * t638 + qd[6] * 2.0 * dm47_dq7;
-        let t640: f64 = dm15_dq2 - dm12_dq5;
-        let t641: f64 = dm15_dq3 - dm13_dq5;
-        let t642: f64 = dm15_dq4 - dm14_dq5;
-        let t643: f64 = dm15_dq6 - dm16_dq5;
-        let t644: f64 = dm15_dq7 - dm17_dq5;
-        let dtau5_dqd1: f64 = qd[1] * t640 - t577 + qd[2] * t641 + qd[3] * t642
-            + qd[5] * t643 + qd[6] * t644;
-        let t645: f64 = dm25_dq3 - dm23_dq5;
-        let t646: f64 = dm25_dq4 - dm24_dq5;
-        let t647: f64 = dm25_dq6 - dm26_dq5;
-        let t648: f64 = dm25_dq7 - dm27_dq5;
-        let dtau5_dqd2: f64 = qd[0] * t640 - t597 + qd[2] * t645 + qd[3] * t646
-            + qd[5] * t647 + qd[6] * t648;
-        let t649: f64 = n5at3x - dm34_dq5;
-        let t650: f64 = dm35_dq6 - dm36_dq5;
-        let t651: f64 = dm35_dq7 - dm37_dq5;
-        let dtau5_dqd3: f64 = qd[0] * t641 + qd[1] * t645 - t616 + qd[3] * t649
-            + qd[5] * t650 + qd[6] * t651;
-        let t652: f64 = dm45_dq6 - dm46_dq5;
-        let t653: f64 = dm45_dq7 - dm47_dq5;
-        let dtau5_dqd4: f64 = qd[0] * t642 + qd[1] * t646 + qd[2] * t649 - t634
-            + qd[5] * t652 + qd[6] * t653;
-        let t654: f64 = qd[4] * dir6_33_dq6;
-        let t655: f64 = n7at5x + dm56_dq7;
-        let dtau5_dqd6: f64 = qd[0] * t643 + qd[1] * t647 + qd[2] * t650 + qd[3] * t652
-            + t654 + qd[5] * 2.0 * n6at5x + qd[6] * t655;
-        let t656: f64 = qd[4] * dir6_33_dq7;
-        let dtau5_dqd7: f64 = qd[0] * t644 + qd[1] * t648 + qd[2] * t651 + qd[3] * t653
-            + t656 + qd[5] * t655 + qd[6] * 2.0 * dm57_dq7;
-        let t657: f64 = dm16_dq2 - dm12_dq6;
-        let t658: f64 = dm16_dq3 - dm13_dq6;
-        let t659: f64 = dm16_dq4 - dm14_dq6;
-        let t660: f64 = dm16_dq5 - dm15_dq6;
-        let t661: f64 = dm16_dq7 - dm17_dq6;
-        let dtau6_dqd1: f64 = qd[1] * t657 - t580 + qd[2] * t658 + qd[3] * t659
-            + qd[4] * t660 + qd[6] * t661;
-        let t662: f64 = dm26_dq3 - dm23_dq6;
-        let t663: f64 = dm26_dq4 - dm24_dq6;
-        let t664: f64 = dm26_dq5 - dm25_dq6;
-        let t665: f64 = dm26_dq7 - dm27_dq6;
-        let dtau6_dqd2: f64 = qd[0] * t657 - t600 + qd[2] * t662 + qd[3] * t663
-            + qd[4] * t664 + qd[6] * t665;
-        let t666: f64 = n6at3x - dm34_dq6;
-        let t667: f64 = dm36_dq5 - dm35_dq6;
-        let t668: f64 = dm36_dq7 - dm37_dq6;
-        let dtau6_dqd3: f64 = qd[0] * t658 + qd[1] * t662 - t619 + qd[3] * t666
-            + qd[4] * t667 + qd[6] * t668;
-        let t669: f64 = dm46_dq5 - dm45_dq6;
-        let t670: f64 = dm46_dq7 - dm47_dq6;
-        let dtau6_dqd4: f64 = qd[0] * t659 + qd[1] * t663 + qd[2] * t666 - t637
-            + qd[4] * t669 + qd[6] * t670;
-        let t671: f64 = dm56_dq7 - n7at5x;
-        let dtau6_dqd5: f64 = qd[0] * t660 + qd[1] * t664 + qd[2] * t667 + qd[3] * t669
-            - t654 + qd[6] * t671;
-        let t672: f64 = qd[5] * dm66_dq7;
-        let dtau6_dqd7: f64 = qd[0] * t661 + qd[1] * t665 + qd[2] * t668 + qd[3] * t670
-            + qd[4] * t671 + t672 + qd[6] * 2.0 * n7at6x;
-        let t673: f64 = dm17_dq2 - dm12_dq7;
-        let t674: f64 = dm17_dq3 - dm13_dq7;
-        let t675: f64 = dm17_dq4 - dm14_dq7;
-        let t676: f64 = dm17_dq5 - dm15_dq7;
-        let t677: f64 = dm17_dq6 - dm16_dq7;
-        let dtau7_dqd1: f64 = qd[1] * t673 - t582 + qd[2] * t674 + qd[3] * t675
-            + qd[4] * t676 + qd[5] * t677;
-        let t678: f64 = dm27_dq3 - dm23_dq7;
-        let t679: f64 = dm27_dq4 - dm24_dq7;
-        let t680: f64 = dm27_dq5 - dm25_dq7;
-        let t681: f64 = dm27_dq6 - dm26_dq7;
-        let dtau7_dqd2: f64 = qd[0] * t673 - t602 + qd[2] * t678 + qd[3] * t679
-            + qd[4] * t680 + qd[5] * t681;
-        let t682: f64 = n7at3x - dm34_dq7;
-        let t683: f64 = dm37_dq5 - dm35_dq7;
-        let t684: f64 = dm37_dq6 - dm36_dq7;
-        let dtau7_dqd3: f64 = qd[0] * t674 + qd[1] * t678 - t621 + qd[3] * t682
-            + qd[4] * t683 + qd[5] * t684;
-        let t685: f64 = dm47_dq5 - dm45_dq7;
-        let t686: f64 = dm47_dq6 - dm46_dq7;
-        let dtau7_dqd4: f64 = qd[0] * t675 + qd[1] * t679 + qd[2] * t682 - t639
-            + qd[4] * t685 + qd[5] * t686;
-        let t687: f64 = n7at5x - dm56_dq7;
-        let dtau7_dqd5: f64 = qd[0] * t676 + qd[1] * t680 + qd[2] * t683 + qd[3] * t685
-            - t656 + qd[5] * t687;
-        let dtau7_dqd6: f64 = qd[0] * t677 + qd[1] * t681 + qd[2] * t684 + qd[3] * t686
-            + qd[4] * t687 - t672;
-        let dtau1_dqd1: f64 = qd[1] * dir2_33_dq2 + qd[2] * dir2_33_dq3
-            + qd[3] * dir2_33_dq4 + qd[4] * dir2_33_dq5 + qd[5] * dir2_33_dq6
-            + qd[6] * dir2_33_dq7 + 0.003;
-        let dtau2_dqd2: f64 = qd[2] * dir3_33_dq3 + qd[3] * dm22_dq4 + qd[4] * dm22_dq5
-            + qd[5] * dm22_dq6 + qd[6] * dm22_dq7 + 0.003;
-        let dtau3_dqd3: f64 = qd[3] * dm33_dq4 + qd[4] * dm33_dq5 + qd[5] * dm33_dq6
-            + qd[6] * dm33_dq7 + 0.003;
-        let dtau4_dqd4: f64 = qd[4] * dm44_dq5 + qd[5] * dm44_dq6 + qd[6] * dm44_dq7
-            + 0.003;
-        let dtau5_dqd5: f64 = qd[5] * dir6_33_dq6 + qd[6] * dir6_33_dq7 + 0.003;
-        let dtau6_dqd6: f64 = qd[6] * dm66_dq7 + 0.003;
-        let t688: f64 = s2 * qdd1;
-        let t689: f64 = -ddw2y_dq2 - t688;
-        let t690: f64 = dw2y - c2 * qdd1;
-        let t691: f64 = u2_12 - qdd2;
-        let u2_13: f64 = t690 - dw2y;
-        let u2_21: f64 = u2_12 + qdd2;
-        let u2_23: f64 = -ddw2y_dq2 - t689;
-        let t692: f64 = t689 - ddw2y_dq2;
-        let t693: f64 = -da2y_dq2 - 0.316 * t691;
-        let t694: f64 = 0.316 * t692;
-        let t695: f64 = c3 * t689;
-        let t696: f64 = s3 * qdd2;
-        let t697: f64 = c3 * qdd2 - s3 * t689;
-        let t698: f64 = c3 * t693;
-        let t699: f64 = s3 * t694;
-        let t700: f64 = t698 - t699;
-        let t701: f64 = -s3 * t693 - c3 * t694;
-        let t702: f64 = t220 + t695 + t696;
-        let t703: f64 = t221 + t697;
-        let t704: f64 = qdd3 - t690;
-        let t705: f64 = t226 + t704;
-        let t706: f64 = t227 - t703;
-        let t707: f64 = t229 + t700;
-        let t708: f64 = a3z + 0.0825 * t706;
-        let t709: f64 = -(t701 + 0.0825 * t705);
-        let t710: f64 = c4 * t702;
-        let t711: f64 = s4 * t704;
-        let t712: f64 = c4 * t704 - s4 * t702;
-        let t713: f64 = c4 * t707;
-        let t714: f64 = s4 * t708;
-        let t715: f64 = t713 + t714;
-        let t716: f64 = c4 * t708 - s4 * t707;
-        let t717: f64 = t234 + t710 + t711;
-        let t718: f64 = t235 + t712;
-        let t719: f64 = qdd4 - t703;
-        let t720: f64 = t240 - t719;
-        let t721: f64 = t240 + t719;
-        let t722: f64 = t241 - t718;
-        let t723: f64 = t243 + t717;
-        let t724: f64 = t244 + t715 + 0.384 * t720;
-        let t725: f64 = t246 + t716 - 0.0825 * t721;
-        let t726: f64 = t709 - 0.0825 * t722 + 0.384 * t723;
-        let t727: f64 = c5 * t717;
-        let t728: f64 = s5 * t719;
-        let t729: f64 = -s5 * t717 - c5 * t719;
-        let t730: f64 = c5 * t724;
-        let t731: f64 = s5 * t726;
-        let t732: f64 = t730 - t731;
-        let t733: f64 = -s5 * t724 - c5 * t726;
-        let t734: f64 = t250 + t727 - t728;
-        let t735: f64 = t251 + t729;
-        let dw5z: f64 = qdd5 + t718;
-        let t736: f64 = c6 * t734;
-        let t737: f64 = s6 * dw5z;
-        let t738: f64 = c6 * dw5z - s6 * t734;
-        let t739: f64 = c6 * t732;
-        let t740: f64 = s6 * t725;
-        let t741: f64 = t739 + t740;
-        let t742: f64 = c6 * t725 - s6 * t732;
-        let t743: f64 = t254 + t736 + t737;
-        let t744: f64 = t255 + t738;
-        let t745: f64 = qdd6 - t735;
-        let t746: f64 = t260 + t745;
-        let t747: f64 = t261 - t744;
-        let t748: f64 = t263 + t741;
-        let t749: f64 = 0.088 * t747 - t733;
-        let t750: f64 = c7 * t743;
-        let t751: f64 = s7 * t745;
-        let t752: f64 = c7 * t745 - s7 * t743;
-        let t753: f64 = c7 * t748;
-        let t754: f64 = s7 * t749;
-        let t755: f64 = c7 * t749 - s7 * t748;
-        let t756: f64 = t268 + t750 + t751;
-        let t757: f64 = t269 + t752;
-        let t758: f64 = qdd7 - t744;
-        let t759: f64 = t276 + t753 + t754 + 0.001_360_354_417_161_229_6 * (t273 - t758)
-            + 0.100_485_281_148_655_79 * (t274 + t757);
-        let t760: f64 = t277 + t755 + 0.001_720_874_297_628_655_5 * (t273 + t758)
-            + 0.100_485_281_148_655_79 * (t275 - t756);
-        let t761: f64 = t278 - (t742 + 0.088 * t746)
-            + 0.001_720_874_297_628_655_5 * (t274 - t757)
-            + 0.001_360_354_417_161_229_6 * (t275 + t756);
-        let t762: f64 = 1.495_522 * t759;
-        let t763: f64 = 1.495_522 * t760;
-        let t764: f64 = t281 + 0.016_529_853_712_634_626 * t756
-            + 0.000_394_892_297_119_177_9 * t757 - 0.000_706_695_710_614_501_7 * t758
-            + 0.002_034_439_958_661_796_5 * t761 - 0.150_277_948_634 * t760;
-        let t765: f64 = t282 + 0.000_394_892_297_119_177_9 * t756
-            + 0.014_107_248_642_161_839 * t757 - 0.001_051_105_327_046_708 * t758
-            + 0.150_277_948_634 * t759 - 0.002_573_605_371_338_202 * t761;
-        let t766: f64 = c7 * t762;
-        let t767: f64 = -s7 * t763;
-        let t768: f64 = s7 * t762;
-        let t769: f64 = c7 * t763;
-        let t770: f64 = t768 + t769;
-        let t771: f64 = c7 * t764;
-        let t772: f64 = -s7 * t765;
-        let t773: f64 = s7 * t764;
-        let t774: f64 = c7 * t765;
-        let t775: f64 = t285 + t741 - 0.014_117 * (t260 - t745)
-            - 0.010_517 * (t261 + t744);
-        let t776: f64 = t286 + t742 + 0.060_149 * t746 - 0.010_517 * (t262 - t743);
-        let t777: f64 = t287 - t733 + 0.060_149 * t747 - 0.014_117 * (t262 + t743);
-        let t778: f64 = t766 + t767 + 1.666_555 * t775;
-        let t779: f64 = 1.666_555 * t776 - 1.495_522 * t761;
-        let t780: f64 = t771 + t772 + t290 + 0.001_964 * t743 + 0.000_109 * t744
-            - 0.001_158 * t745 + 0.017_527_158_935_000_002 * t776
-            - 0.023_526_756_935 * t777;
-        let t781: f64 = -(t283 + 0.006_676_955_556_640_956 * t758
-            - 0.000_706_695_710_614_501_7 * t756 - 0.001_051_105_327_046_708 * t757
-            + 0.002_573_605_371_338_202 * t760 - 0.002_034_439_958_661_796_5 * t759)
-            - 0.088 * t770 + t291 + 0.000_109 * t743 + 0.004_354 * t744
-            + 0.000_341 * t745 - 0.017_527_158_935_000_002 * t775
-            - 0.100_241_616_695_000_01 * t777;
-        let t782: f64 = c6 * t778;
-        let t783: f64 = -s6 * t779;
-        let t784: f64 = s6 * t778;
-        let t785: f64 = c6 * t779;
-        let t786: f64 = c6 * t780;
-        let t787: f64 = -s6 * t781;
-        let t788: f64 = s6 * t780;
-        let t789: f64 = c6 * t781;
-        let t790: f64 = t299 + t732 + 0.041_065 * (t296 - dw5z)
-            - 0.038_437 * (t297 + t735);
-        let t791: f64 = t300 + t733 - 0.011_953 * (t296 + dw5z)
-            - 0.038_437 * (t298 - t734);
-        let t792: f64 = t301 + t725 - 0.011_953 * (t297 - t735)
-            + 0.041_065 * (t298 + t734);
-        let t793: f64 = t782 + t783 + 1.225_946 * t790;
-        let t794: f64 = 1.225_946 * t791 - (t770 + 1.666_555 * t777);
-        let t795: f64 = t784 + t785 + 1.225_946 * t792;
-        let t796: f64 = t786 + t787 + t304 + 0.035_549 * t734 - 0.002_117 * t735
-            - 0.004_037 * dw5z + 0.050_343_472_49 * t792 + 0.047_121_686_402 * t791;
-        let t797: f64 = t305 + 0.029_474 * t735 - 0.002_117 * t734 + 0.000_229 * dw5z
-            + 0.014_653_732_538 * t792 - 0.047_121_686_402 * t790
-            - (t773 + t774 - 0.131_605_936 * t761 + t292 + 0.000_341 * t744
-                - 0.001_158 * t743 + 0.005_433 * t745 + 0.100_241_616_695_000_01 * t776
-                + 0.023_526_756_935 * t775);
-        let t798: f64 = c5 * t793;
-        let t799: f64 = -s5 * t794;
-        let t800: f64 = t798 + t799;
-        let t801: f64 = s5 * t793;
-        let t802: f64 = c5 * t794;
-        let t803: f64 = t801 + t802;
-        let t804: f64 = c5 * t796;
-        let t805: f64 = -s5 * t797;
-        let t806: f64 = s5 * t796;
-        let t807: f64 = c5 * t797;
-        let t808: f64 = t309 + t715 + 0.104_419 * t720 + 0.027_454 * (t241 + t718);
-        let t809: f64 = t310 + t716 - 0.05317 * t721 + 0.027_454 * (t243 - t717);
-        let t810: f64 = t311 + t709 - 0.05317 * t722 + 0.104_419 * t723;
-        let t811: f64 = t800 + 3.587_895 * t808;
-        let t812: f64 = t795 + 3.587_895 * t809;
-        let t813: f64 = 3.587_895 * t810 - t803;
-        let t814: f64 = t804 + t805 - 0.384 * t803 + t314 + 0.025_853 * t717
-            + 0.007_796 * t718 - 0.001_332 * t719 + 0.374_644_408_005 * t810
-            - 0.098_502_069_33 * t809;
-        let t815: f64 = t788 + t789 + t306 + 0.000_229 * t735 - 0.004_037 * t734
-            + 0.008_627 * dw5z - 0.014_653_732_538 * t791 - 0.050_343_472_49 * t790
-            - 0.0825 * t803 + t315 + 0.007_796 * t717 + 0.019_552 * t718
-            + 0.008_641 * t719 + 0.098_502_069_33 * t808 + 0.190_768_377_15 * t810;
-        let t816: f64 = c4 * t811;
-        let t817: f64 = -s4 * t812;
-        let t818: f64 = s4 * t811;
-        let t819: f64 = c4 * t812;
-        let t820: f64 = c4 * t814;
-        let t821: f64 = -s4 * t815;
-        let t822: f64 = s4 * t814;
-        let t823: f64 = c4 * t815;
-        let t824: f64 = t317 + t700 + 0.039_252 * (t226 - t704)
-            - 0.066_502 * (t227 + t703);
-        let t825: f64 = t318 + t701 + 0.027_518 * t705 - 0.066_502 * (t228 - t702);
-        let t826: f64 = a3z + t319 + 0.027_518 * t706 + 0.039_252 * (t228 + t702);
-        let t827: f64 = t816 + t817 + 3.228_604 * t824;
-        let t828: f64 = 3.228_604 * t825 - t813;
-        let t829: f64 = t820 + t821 + t322 + 0.037_242 * t702 - 0.004_761 * t703
-            - 0.011_396 * t704 + 0.126_729_164_208 * t826 + 0.214_708_623_208 * t825;
-        let t830: f64 = -(-0.0825 * t795 - 0.384 * t800 - (t806 + t807) + t316
-            + 0.008_641 * t718 - 0.001_332 * t717 + 0.028_323 * t719
-            - 0.190_768_377_15 * t809 - 0.374_644_408_005 * t808)
-            - 0.0825 * (t818 + t819) + t323 + 0.036_155 * t703 - 0.004_761 * t702
-            - 0.012_805 * t704 - 0.214_708_623_208 * t824 - 0.088_844_724_872 * t826;
-        let t831: f64 = s3 * t827;
-        let t832: f64 = c3 * t828;
-        let t833: f64 = c3 * t829;
-        let t834: f64 = -s3 * t830;
-        let t835: f64 = t327 - 0.003_141 * (-dw2y - t690) - 0.02872 * t692;
-        let t836: f64 = -0.003_925 * t690;
-        let t837: f64 = ddw2y_dq2 + t688;
-        let du2_13_dq2: f64 = t837 - ddw2y_dq2;
-        let du2_23_dq2: f64 = dw2y - t690;
-        let t838: f64 = dw2y + t690;
-        let t839: f64 = 0.316 * t838;
-        let t840: f64 = c3 * t369 - s3 * t839;
-        let t841: f64 = -s3 * t369 - c3 * t839;
-        let t842: f64 = qd[2] * dw3y_dq2 + c3 * t690;
-        let t843: f64 = qd[2] * t334 - s3 * t690;
-        let t844: f64 = t339 - t837;
-        let t845: f64 = t340 - t843;
-        let t846: f64 = t840 - 0.0825 * t338;
-        let t847: f64 = da3z_dq2 + 0.0825 * t845;
-        let t848: f64 = -(t841 + 0.0825 * t844);
-        let t849: f64 = c4 * t846 + s4 * t847;
-        let t850: f64 = c4 * t847 - s4 * t846;
-        let t851: f64 = qd[3] * dw4y_dq2 + c4 * t842 - s4 * t837;
-        let ddw5z_dq2: f64 = -s4 * t842 - c4 * t837 - qd[3] * dw4x_dq2;
-        let t852: f64 = t346 + t843;
-        let t853: f64 = t346 - t843;
-        let t854: f64 = t347 - ddw5z_dq2;
-        let t855: f64 = t349 + t851;
-        let t856: f64 = 0.0825 * t345 + t849 + 0.384 * t852;
-        let t857: f64 = t850 - 0.384 * t348 - 0.0825 * t853;
-        let t858: f64 = t848 - 0.0825 * t854 + 0.384 * t855;
-        let t859: f64 = c5 * t856 - s5 * t858;
-        let t860: f64 = -s5 * t856 - c5 * t858;
-        let t861: f64 = qd[4] * dw5y_dq2 + c5 * t851 + s5 * t843;
-        let t862: f64 = c5 * t843 - s5 * t851 - qd[4] * dw5x_dq2;
-        let t863: f64 = c6 * t859 + s6 * t857;
-        let t864: f64 = c6 * t857 - s6 * t859;
-        let t865: f64 = qd[5] * dw6y_dq2 + c6 * t861 + s6 * ddw5z_dq2;
-        let t866: f64 = c6 * ddw5z_dq2 - s6 * t861 - qd[5] * dw6x_dq2;
-        let t867: f64 = t354 - t862;
-        let t868: f64 = t355 - t866;
-        let t869: f64 = t863 - 0.088 * t353;
-        let t870: f64 = 0.088 * t868 - t860;
-        let t871: f64 = qd[6] * dw7y_dq2 + c7 * t865 - s7 * t862;
-        let t872: f64 = -s7 * t865 - c7 * t862 - qd[6] * dw7x_dq2;
-        let t873: f64 = c7 * t869 + s7 * t870
-            - 0.001_720_874_297_628_655_5 * (t358 + t359)
-            + 0.001_360_354_417_161_229_6 * (t360 + t866)
-            + 0.100_485_281_148_655_79 * (t361 + t872);
-        let t874: f64 = c7 * t870 - s7 * t869
-            - 0.001_360_354_417_161_229_6 * (t357 + t359)
-            + 0.001_720_874_297_628_655_5 * (t360 - t866)
-            + 0.100_485_281_148_655_79 * (t362 - t871);
-        let t875: f64 = 0.001_720_874_297_628_655_5 * (t361 - t872)
-            - 0.100_485_281_148_655_79 * (t357 + t358) - (t864 + 0.088 * t867)
-            + 0.001_360_354_417_161_229_6 * (t362 + t871);
-        let t876: f64 = 1.495_522 * t873;
-        let t877: f64 = 1.495_522 * t874;
-        let t878: f64 = iw7z * dw7y_dq2 + w7y * diw7z_dq2
-            - (w7z * diw7y_dq2 - iw7y * dw6y_dq2) + 0.016_529_853_712_634_626 * t871
-            + 0.000_394_892_297_119_177_9 * t872 + 0.000_706_695_710_614_501_7 * t866
-            + 0.002_034_439_958_661_796_5 * t875 - 0.150_277_948_634 * t874;
-        let t879: f64 = w7z * diw7x_dq2 - iw7x * dw6y_dq2
-            - (iw7z * dw7x_dq2 + w7x * diw7z_dq2) + 0.000_394_892_297_119_177_9 * t871
-            + 0.014_107_248_642_161_839 * t872 + 0.001_051_105_327_046_708 * t866
-            + 0.150_277_948_634 * t873 - 0.002_573_605_371_338_202 * t875;
-        let dtau7_dq2: f64 = iw7y * dw7x_dq2 + w7x * diw7y_dq2
-            - (iw7x * dw7y_dq2 + w7y * diw7x_dq2) - 0.000_706_695_710_614_501_7 * t871
-            - 0.001_051_105_327_046_708 * t872 - 0.006_676_955_556_640_956 * t866
-            + 0.002_573_605_371_338_202 * t874 - 0.002_034_439_958_661_796_5 * t873;
-        let t880: f64 = s7 * t876 + c7 * t877;
-        let t881: f64 = t863 - 0.060_149 * t353 - 0.014_117 * (t354 + t862)
-            - 0.010_517 * (t355 + t866);
-        let t882: f64 = 0.014_117 * (t350 + t352) + t864 + 0.060_149 * t867
-            - 0.010_517 * (t356 - t865);
-        let t883: f64 = 0.010_517 * (t350 + t351) - t860 + 0.060_149 * t868
-            - 0.014_117 * (t356 + t865);
-        let t884: f64 = c7 * t876 - s7 * t877 + 1.666_555 * t881;
-        let t885: f64 = 1.666_555 * t882 - 1.495_522 * t875;
-        let t886: f64 = c7 * t878 - s7 * t879 + iw6z * dw6y_dq2 + w6y * diw6z_dq2
-            - (w6z * diw6y_dq2 - iw6y * dw5y_dq2) + 0.001_964 * t865 + 0.000_109 * t866
-            + 0.001_158 * t862 + 0.017_527_158_935_000_002 * t882
-            - 0.023_526_756_935 * t883;
-        let t887: f64 = -dtau7_dq2 - 0.088 * t880 + w6z * diw6x_dq2 - iw6x * dw5y_dq2
-            - (iw6z * dw6x_dq2 + w6x * diw6z_dq2) + 0.000_109 * t865 + 0.004_354 * t866
-            - 0.000_341 * t862 - 0.017_527_158_935_000_002 * t881
-            - 0.100_241_616_695_000_01 * t883;
-        let dtau6_dq2: f64 = s7 * t878 + c7 * t879 - 0.131_605_936 * t875
-            + iw6y * dw6x_dq2 + w6x * diw6y_dq2 - (iw6x * dw6y_dq2 + w6y * diw6x_dq2)
-            + 0.000_341 * t866 - 0.001_158 * t865 - 0.005_433 * t862
-            + 0.100_241_616_695_000_01 * t882 + 0.023_526_756_935 * t881;
-        let t888: f64 = 0.011_953 * (t364 + t365) + t859 + 0.041_065 * (t366 - ddw5z_dq2)
-            - 0.038_437 * (t367 + t862);
-        let t889: f64 = t860 - 0.041_065 * (t363 + t365) - 0.011_953 * (t366 + ddw5z_dq2)
-            - 0.038_437 * (t368 - t861);
-        let t890: f64 = 0.038_437 * (t363 + t364) + t857 - 0.011_953 * (t367 - t862)
-            + 0.041_065 * (t368 + t861);
-        let t891: f64 = c6 * t884 - s6 * t885 + 1.225_946 * t888;
-        let t892: f64 = 1.225_946 * t889 - (t880 + 1.666_555 * t883);
-        let t893: f64 = s6 * t884 + c6 * t885 + 1.225_946 * t890;
-        let t894: f64 = c6 * t886 - s6 * t887 + iw5z * dw5y_dq2 + w5y * diw5z_dq2
-            - (iw5y * dw4y_dq2 + w5z * diw5y_dq2) + 0.035_549 * t861 - 0.002_117 * t862
-            - 0.004_037 * ddw5z_dq2 + 0.050_343_472_49 * t890 + 0.047_121_686_402 * t889;
-        let t895: f64 = iw5x * dw4y_dq2 + w5z * diw5x_dq2
-            - (iw5z * dw5x_dq2 + w5x * diw5z_dq2) + 0.029_474 * t862 - 0.002_117 * t861
-            + 0.000_229 * ddw5z_dq2 + 0.014_653_732_538 * t890 - 0.047_121_686_402 * t888
-            - dtau6_dq2;
-        let dtau5_dq2: f64 = s6 * t886 + c6 * t887 + iw5y * dw5x_dq2 + w5x * diw5y_dq2
-            - (iw5x * dw5y_dq2 + w5y * diw5x_dq2) + 0.000_229 * t862 - 0.004_037 * t861
-            + 0.008_627 * ddw5z_dq2 - 0.014_653_732_538 * t889 - 0.050_343_472_49 * t888;
-        let t896: f64 = c5 * t891 - s5 * t892;
-        let t897: f64 = s5 * t891 + c5 * t892;
-        let t898: f64 = 0.05317 * t345 + t849 + 0.104_419 * t852
-            + 0.027_454 * (t347 + ddw5z_dq2);
-        let t899: f64 = t850 - 0.104_419 * t348 - 0.05317 * t853
-            + 0.027_454 * (t349 - t851);
-        let t900: f64 = t848 - 0.027_454 * (t342 + t343) - 0.05317 * t854
-            + 0.104_419 * t855;
-        let t901: f64 = t896 + 3.587_895 * t898;
-        let t902: f64 = t893 + 3.587_895 * t899;
-        let t903: f64 = 3.587_895 * t900 - t897;
-        let t904: f64 = c5 * t894 - s5 * t895 - 0.384 * t897 + iw4z * dw4y_dq2
-            + w4y * diw4z_dq2 - (w4z * diw4y_dq2 - iw4y * dw3y_dq2) + 0.025_853 * t851
-            + 0.007_796 * ddw5z_dq2 + 0.001_332 * t843 + 0.374_644_408_005 * t900
-            - 0.098_502_069_33 * t899;
-        let t905: f64 = dtau5_dq2 - 0.0825 * t897 + w4z * diw4x_dq2 - iw4x * dw3y_dq2
-            - (iw4z * dw4x_dq2 + w4x * diw4z_dq2) + 0.007_796 * t851
-            + 0.019_552 * ddw5z_dq2 - 0.008_641 * t843 + 0.098_502_069_33 * t898
-            + 0.190_768_377_15 * t900;
-        let dtau4_dq2: f64 = -0.0825 * t893 - 0.384 * t896 - (s5 * t894 + c5 * t895)
-            + iw4y * dw4x_dq2 + w4x * diw4y_dq2 - (iw4x * dw4y_dq2 + w4y * diw4x_dq2)
-            + 0.008_641 * ddw5z_dq2 - 0.001_332 * t851 - 0.028_323 * t843
-            - 0.190_768_377_15 * t899 - 0.374_644_408_005 * t898;
-        let t906: f64 = t840 - 0.027_518 * t338 + 0.039_252 * (t339 + t837)
-            - 0.066_502 * (t340 + t843);
-        let t907: f64 = t841 - 0.039_252 * (t335 + t337) + 0.027_518 * t844
-            - 0.066_502 * (t341 - t842);
-        let t908: f64 = da3z_dq2 + 0.066_502 * (t335 + t336) + 0.027_518 * t845
-            + 0.039_252 * (t341 + t842);
-        let t909: f64 = c4 * t901 - s4 * t902 + 3.228_604 * t906;
-        let t910: f64 = 3.228_604 * t907 - t903;
-        let t911: f64 = c4 * t904 - s4 * t905 + iw3z * dw3y_dq2 + w3y * diw3z_dq2
-            - (w3z * diw3y_dq2 - t210 * iw3y) + 0.037_242 * t842 - 0.004_761 * t843
-            + 0.011_396 * t837 + 0.126_729_164_208 * t908 + 0.214_708_623_208 * t907;
-        let t912: f64 = -dtau4_dq2 - 0.0825 * (s4 * t901 + c4 * t902) + w3z * diw3x_dq2
-            - t210 * iw3x - (w3x * diw3z_dq2 - iw3z * t334) + 0.036_155 * t843
-            - 0.004_761 * t842 + 0.012_805 * t837 - 0.214_708_623_208 * t906
-            - 0.088_844_724_872 * t908;
-        let dtau3_dq2: f64 = s4 * t904 + c4 * t905 - 0.0825 * t903 + w3x * diw3y_dq2
-            - iw3y * t334 - (iw3x * dw3y_dq2 + w3y * diw3x_dq2) - 0.011_396 * t842
-            - 0.012_805 * t843 - 0.01083 * t837 + 0.088_844_724_872 * t907
-            - 0.126_729_164_208 * t906;
-        let t913: f64 = a2y + 0.003_495 * du2_13_dq2 - 0.006_282 * u2_12
-            - 0.02872 * du2_12_dq2;
-        let t914: f64 = da2y_dq2 + 0.05744 * u2_12 - 0.003_141 * du2_12_dq2
-            + 0.003_495 * du2_23_dq2;
-        let t915: f64 = -0.003_141 * (-ddw2y_dq2 - t837) - 0.02872 * t838;
-        let dtau2_dq2: f64 = s3 * t911 + c3 * t912 + 0.316 * (c3 * t909 - s3 * t910)
-            + t211 * diw2x_dq2 - t210 * iw2x - (t211 * iw2y + t210 * diw2y_dq2)
-            + 0.010_254 * t690 + 0.000_704 * t837 + 0.018_579_714_719_999_998 * t913
-            - 0.002_031_994_566 * t914;
-        let t916: f64 = c2
-            * (t833 + t834 - 0.316 * (t831 + t832) + t331 + 0.007_962 * t689 + t836
-                + 0.010_254 * qdd2 - 0.018_579_714_719_999_998 * t835
-                - 0.002_261_006_369_999_999_7
-                    * (a2y + t326 - 0.003_141 * u2_21 + 0.003_495 * u2_23))
-            + s2
-                * (c3 * t911 - s3 * t912 - 0.316 * (s3 * t909 + c3 * t910)
-                    - (t211 * diw2z_dq2 - t332) - qd[1] * diw2y_dq2 + 0.007_962 * t690
-                    - 0.003_925 * t837 - 0.018_579_714_719_999_998 * t915
-                    - 0.002_261_006_369_999_999_7 * t914)
-            + c2
-                * (qd[1] * diw2x_dq2 + t330 + t210 * diw2z_dq2 + t836 + 0.02811 * t837
-                    + 0.002_261_006_369_999_999_7 * t913 + 0.002_031_994_566 * t915
-                    - dtau3_dq2)
-            - s2
-                * (t333 + 0.02811 * t690 - 0.003_925 * t689 + 0.000_704 * qdd2
-                    + 0.002_261_006_369_999_999_7
-                        * (t325 - da2y_dq2 - 0.02872 * t691 + 0.003_495 * u2_13)
-                    + 0.002_031_994_566 * t835
-                    - (t822 + t823 - 0.0825 * t813 + t324 + 0.01083 * t704
-                        - 0.011_396 * t702 - 0.012_805 * t703 + 0.088_844_724_872 * t825
-                        - 0.126_729_164_208 * t824));
-        let t917: f64 = t699 - t698;
-        let t918: f64 = qd[2] * dw3y_dq3 + t697;
-        let t919: f64 = -t695 - t696 - t220;
-        let t920: f64 = t228 - t919;
-        let t921: f64 = t701 - 0.165 * t370;
-        let t922: f64 = 0.0825 * t920;
-        let t923: f64 = -(0.0825 * t371 + t917);
-        let t924: f64 = c4 * t921 + s4 * t922;
-        let t925: f64 = c4 * t922 - s4 * t921;
-        let t926: f64 = c4 * t918 - qd[3] * t373;
-        let ddw5z_dq3: f64 = -qd[3] * dw4x_dq3 - s4 * t918;
-        let t927: f64 = t378 + t919;
-        let t928: f64 = t378 - t919;
-        let t929: f64 = t379 - ddw5z_dq3;
-        let t930: f64 = t381 + t926;
-        let t931: f64 = 0.0825 * t377 + t924 + 0.384 * t927;
-        let t932: f64 = t925 - 0.384 * t380 - 0.0825 * t928;
-        let t933: f64 = t923 - 0.0825 * t929 + 0.384 * t930;
-        let t934: f64 = c5 * t931 - s5 * t933;
-        let t935: f64 = -s5 * t931 - c5 * t933;
-        let t936: f64 = qd[4] * dw5y_dq3 + c5 * t926 + s5 * t919;
-        let t937: f64 = c5 * t919 - s5 * t926 - qd[4] * dw5x_dq3;
-        let t938: f64 = c6 * t934 + s6 * t932;
-        let t939: f64 = c6 * t932 - s6 * t934;
-        let t940: f64 = qd[5] * dw6y_dq3 + c6 * t936 + s6 * ddw5z_dq3;
-        let t941: f64 = c6 * ddw5z_dq3 - s6 * t936 - qd[5] * dw6x_dq3;
-        let t942: f64 = t386 - t937;
-        let t943: f64 = t387 - t941;
-        let t944: f64 = t938 - 0.088 * t385;
-        let t945: f64 = 0.088 * t943 - t935;
-        let t946: f64 = qd[6] * dw7y_dq3 + c7 * t940 - s7 * t937;
-        let t947: f64 = -s7 * t940 - c7 * t937 - qd[6] * dw7x_dq3;
-        let t948: f64 = c7 * t944 + s7 * t945
-            - 0.001_720_874_297_628_655_5 * (t390 + t391)
-            + 0.001_360_354_417_161_229_6 * (t392 + t941)
-            + 0.100_485_281_148_655_79 * (t393 + t947);
-        let t949: f64 = c7 * t945 - s7 * t944
-            - 0.001_360_354_417_161_229_6 * (t389 + t391)
-            + 0.001_720_874_297_628_655_5 * (t392 - t941)
-            + 0.100_485_281_148_655_79 * (t394 - t946);
-        let t950: f64 = 0.001_720_874_297_628_655_5 * (t393 - t947)
-            - 0.100_485_281_148_655_79 * (t389 + t390) - (t939 + 0.088 * t942)
-            + 0.001_360_354_417_161_229_6 * (t394 + t946);
-        let t951: f64 = 1.495_522 * t948;
-        let t952: f64 = 1.495_522 * t949;
-        let t953: f64 = iw7z * dw7y_dq3 + w7y * diw7z_dq3
-            - (w7z * diw7y_dq3 - iw7y * dw6y_dq3) + 0.016_529_853_712_634_626 * t946
-            + 0.000_394_892_297_119_177_9 * t947 + 0.000_706_695_710_614_501_7 * t941
-            + 0.002_034_439_958_661_796_5 * t950 - 0.150_277_948_634 * t949;
-        let t954: f64 = w7z * diw7x_dq3 - iw7x * dw6y_dq3
-            - (iw7z * dw7x_dq3 + w7x * diw7z_dq3) + 0.000_394_892_297_119_177_9 * t946
-            + 0.014_107_248_642_161_839 * t947 + 0.001_051_105_327_046_708 * t941
-            + 0.150_277_948_634 * t948 - 0.002_573_605_371_338_202 * t950;
-        let dtau7_dq3: f64 = iw7y * dw7x_dq3 + w7x * diw7y_dq3
-            - (iw7x * dw7y_dq3 + w7y * diw7x_dq3) - 0.000_706_695_710_614_501_7 * t946
-            - 0.001_051_105_327_046_708 * t947 - 0.006_676_955_556_640_956 * t941
-            + 0.002_573_605_371_338_202 * t949 - 0.002_034_439_958_661_796_5 * t948;
-        let t955: f64 = s7 * t951 + c7 * t952;
-        let t956: f64 = t938 - 0.060_149 * t385 - 0.014_117 * (t386 + t937)
-            - 0.010_517 * (t387 + t941);
-        let t957: f64 = 0.014_117 * (t382 + t384) + t939 + 0.060_149 * t942
-            - 0.010_517 * (t388 - t940);
-        let t958: f64 = 0.010_517 * (t382 + t383) - t935 + 0.060_149 * t943
-            - 0.014_117 * (t388 + t940);
-        let t959: f64 = c7 * t951 - s7 * t952 + 1.666_555 * t956;
-        let t960: f64 = 1.666_555 * t957 - 1.495_522 * t950;
-        let t961: f64 = c7 * t953 - s7 * t954 + iw6z * dw6y_dq3 + w6y * diw6z_dq3
-            - (w6z * diw6y_dq3 - iw6y * dw5y_dq3) + 0.001_964 * t940 + 0.000_109 * t941
-            + 0.001_158 * t937 + 0.017_527_158_935_000_002 * t957
-            - 0.023_526_756_935 * t958;
-        let t962: f64 = -dtau7_dq3 - 0.088 * t955 + w6z * diw6x_dq3 - iw6x * dw5y_dq3
-            - (iw6z * dw6x_dq3 + w6x * diw6z_dq3) + 0.000_109 * t940 + 0.004_354 * t941
-            - 0.000_341 * t937 - 0.017_527_158_935_000_002 * t956
-            - 0.100_241_616_695_000_01 * t958;
-        let dtau6_dq3: f64 = s7 * t953 + c7 * t954 - 0.131_605_936 * t950
-            + iw6y * dw6x_dq3 + w6x * diw6y_dq3 - (iw6x * dw6y_dq3 + w6y * diw6x_dq3)
-            + 0.000_341 * t941 - 0.001_158 * t940 - 0.005_433 * t937
-            + 0.100_241_616_695_000_01 * t957 + 0.023_526_756_935 * t956;
-        let t963: f64 = 0.011_953 * (t396 + t397) + t934 + 0.041_065 * (t398 - ddw5z_dq3)
-            - 0.038_437 * (t399 + t937);
-        let t964: f64 = t935 - 0.041_065 * (t395 + t397) - 0.011_953 * (t398 + ddw5z_dq3)
-            - 0.038_437 * (t400 - t936);
-        let t965: f64 = 0.038_437 * (t395 + t396) + t932 - 0.011_953 * (t399 - t937)
-            + 0.041_065 * (t400 + t936);
-        let t966: f64 = c6 * t959 - s6 * t960 + 1.225_946 * t963;
-        let t967: f64 = 1.225_946 * t964 - (t955 + 1.666_555 * t958);
-        let t968: f64 = s6 * t959 + c6 * t960 + 1.225_946 * t965;
-        let t969: f64 = c6 * t961 - s6 * t962 + iw5z * dw5y_dq3 + w5y * diw5z_dq3
-            - (w5z * diw5y_dq3 - iw5y * t373) + 0.035_549 * t936 - 0.002_117 * t937
-            - 0.004_037 * ddw5z_dq3 + 0.050_343_472_49 * t965 + 0.047_121_686_402 * t964;
-        let t970: f64 = w5z * diw5x_dq3 - iw5x * t373
-            - (iw5z * dw5x_dq3 + w5x * diw5z_dq3) + 0.029_474 * t937 - 0.002_117 * t936
-            + 0.000_229 * ddw5z_dq3 + 0.014_653_732_538 * t965 - 0.047_121_686_402 * t963
-            - dtau6_dq3;
-        let dtau5_dq3: f64 = s6 * t961 + c6 * t962 + iw5y * dw5x_dq3 + w5x * diw5y_dq3
-            - (iw5x * dw5y_dq3 + w5y * diw5x_dq3) + 0.000_229 * t937 - 0.004_037 * t936
-            + 0.008_627 * ddw5z_dq3 - 0.014_653_732_538 * t964 - 0.050_343_472_49 * t963;
-        let t971: f64 = c5 * t966 - s5 * t967;
-        let t972: f64 = s5 * t966 + c5 * t967;
-        let t973: f64 = 0.05317 * t377 + t924 + 0.104_419 * t927
-            + 0.027_454 * (t379 + ddw5z_dq3);
-        let t974: f64 = t925 - 0.104_419 * t380 - 0.05317 * t928
-            + 0.027_454 * (t381 - t926);
-        let t975: f64 = t923 - 0.027_454 * (t374 + t375) - 0.05317 * t929
-            + 0.104_419 * t930;
-        let t976: f64 = t971 + 3.587_895 * t973;
-        let t977: f64 = t968 + 3.587_895 * t974;
-        let t978: f64 = 3.587_895 * t975 - t972;
-        let t979: f64 = c5 * t969 - s5 * t970 - 0.384 * t972 + w4y * diw4z_dq3
-            - iw4z * t373 - (w4z * diw4y_dq3 - iw4y * dw3y_dq3) + 0.025_853 * t926
-            + 0.007_796 * ddw5z_dq3 + 0.001_332 * t919 + 0.374_644_408_005 * t975
-            - 0.098_502_069_33 * t974;
-        let t980: f64 = dtau5_dq3 - 0.0825 * t972 + w4z * diw4x_dq3 - iw4x * dw3y_dq3
-            - (iw4z * dw4x_dq3 + w4x * diw4z_dq3) + 0.007_796 * t926
-            + 0.019_552 * ddw5z_dq3 - 0.008_641 * t919 + 0.098_502_069_33 * t973
-            + 0.190_768_377_15 * t975;
-        let dtau4_dq3: f64 = -0.0825 * t968 - 0.384 * t971 - (s5 * t969 + c5 * t970)
-            + iw4y * dw4x_dq3 + w4x * diw4y_dq3 - (w4y * diw4x_dq3 - iw4x * t373)
-            + 0.008_641 * ddw5z_dq3 - 0.001_332 * t926 - 0.028_323 * t919
-            - 0.190_768_377_15 * t974 - 0.374_644_408_005 * t973;
-        let t981: f64 = 0.039_252 * t371 - 0.055_036 * t370 + t701
-            - 0.066_502 * (t228 + t919);
-        let t982: f64 = 0.027_518 * t371 - 0.078_504 * t226 + t917
-            - 0.066_502 * (t372 - t918);
-        let t983: f64 = 0.066_502 * (2.0 * t226 + 2.0 * t370) + 0.027_518 * t920
-            + 0.039_252 * (t372 + t918);
-        let t984: f64 = c4 * t976 - s4 * t977 + 3.228_604 * t981;
-        let t985: f64 = 3.228_604 * t982 - t978;
-        let t986: f64 = c4 * t979 - s4 * t980 + iw3z * dw3y_dq3 + w3y * diw3z_dq3
-            - w3z * diw3y_dq3 + 0.037_242 * t918 - 0.004_761 * t919
-            + 0.126_729_164_208 * t983 + 0.214_708_623_208 * t982;
-        let t987: f64 = -dtau4_dq3 - 0.0825 * (s4 * t976 + c4 * t977) + w3z * diw3x_dq3
-            - (t321 + w3x * diw3z_dq3) + 0.036_155 * t919 - 0.004_761 * t918
-            - 0.214_708_623_208 * t981 - 0.088_844_724_872 * t983;
-        let dtau3_dq3: f64 = s4 * t979 + c4 * t980 - 0.0825 * t978 + w3y * iw3y
-            + w3x * diw3y_dq3 - (iw3x * dw3y_dq3 + w3y * diw3x_dq3) - 0.011_396 * t918
-            - 0.012_805 * t919 + 0.088_844_724_872 * t982 - 0.126_729_164_208 * t981;
-        let dtau2_dq3: f64 = t833 + s3 * t986 + t834 + c3 * t987
-            + 0.316 * (c3 * t984 - t831 - (t832 + s3 * t985));
-        let t988: f64 = s2
-            * (c3 * t986 - s3 * t829 - (c3 * t830 + s3 * t987)
-                - 0.316 * (c3 * t827 + s3 * t984 + c3 * t985 - s3 * t828))
-            - c2 * dtau3_dq3;
-        let t989: f64 = -t713 - t714;
-        let t990: f64 = qd[3] * dw4y_dq4 + t712;
-        let ddw5z_dq4: f64 = -t710 - t711 - t234;
-        let t991: f64 = t243 - ddw5z_dq4;
-        let t992: f64 = t403 + t990;
-        let t993: f64 = 0.165 * t401 + 0.384 * t402 + t716;
-        let t994: f64 = t989 - 0.768 * t240 - 0.0825 * t402;
-        let t995: f64 = 0.384 * t992 - 0.0825 * t991;
-        let t996: f64 = c5 * t993 - s5 * t995;
-        let t997: f64 = -s5 * t993 - c5 * t995;
-        let t998: f64 = c5 * t990 - qd[4] * dw6z_dq4;
-        let t999: f64 = -qd[4] * dw5x_dq4 - s5 * t990;
-        let t1000: f64 = c6 * t996 + s6 * t994;
-        let t1001: f64 = c6 * t994 - s6 * t996;
-        let t1002: f64 = qd[5] * dw6y_dq4 + c6 * t998 + s6 * ddw5z_dq4;
-        let t1003: f64 = c6 * ddw5z_dq4 - s6 * t998 - qd[5] * dw6x_dq4;
-        let t1004: f64 = t408 - t999;
-        let t1005: f64 = t409 - t1003;
-        let t1006: f64 = t1000 - 0.088 * t407;
-        let t1007: f64 = 0.088 * t1005 - t997;
-        let t1008: f64 = qd[6] * dw7y_dq4 + c7 * t1002 - s7 * t999;
-        let t1009: f64 = -s7 * t1002 - c7 * t999 - qd[6] * dw7x_dq4;
-        let t1010: f64 = c7 * t1006 + s7 * t1007
-            - 0.001_720_874_297_628_655_5 * (t412 + t413)
-            + 0.001_360_354_417_161_229_6 * (t414 + t1003)
-            + 0.100_485_281_148_655_79 * (t415 + t1009);
-        let t1011: f64 = c7 * t1007 - s7 * t1006
-            - 0.001_360_354_417_161_229_6 * (t411 + t413)
-            + 0.001_720_874_297_628_655_5 * (t414 - t1003)
-            + 0.100_485_281_148_655_79 * (t416 - t1008);
-        let t1012: f64 = 0.001_720_874_297_628_655_5 * (t415 - t1009)
-            - 0.100_485_281_148_655_79 * (t411 + t412) - (t1001 + 0.088 * t1004)
-            + 0.001_360_354_417_161_229_6 * (t416 + t1008);
-        let t1013: f64 = 1.495_522 * t1010;
-        let t1014: f64 = 1.495_522 * t1011;
-        let t1015: f64 = iw7z * dw7y_dq4 + w7y * diw7z_dq4
-            - (w7z * diw7y_dq4 - iw7y * dw6y_dq4) + 0.016_529_853_712_634_626 * t1008
-            + 0.000_394_892_297_119_177_9 * t1009 + 0.000_706_695_710_614_501_7 * t1003
-            + 0.002_034_439_958_661_796_5 * t1012 - 0.150_277_948_634 * t1011;
-        let t1016: f64 = w7z * diw7x_dq4 - iw7x * dw6y_dq4
-            - (iw7z * dw7x_dq4 + w7x * diw7z_dq4) + 0.000_394_892_297_119_177_9 * t1008
-            + 0.014_107_248_642_161_839 * t1009 + 0.001_051_105_327_046_708 * t1003
-            + 0.150_277_948_634 * t1010 - 0.002_573_605_371_338_202 * t1012;
-        let dtau7_dq4: f64 = iw7y * dw7x_dq4 + w7x * diw7y_dq4
-            - (iw7x * dw7y_dq4 + w7y * diw7x_dq4) - 0.000_706_695_710_614_501_7 * t1008
-            - 0.001_051_105_327_046_708 * t1009 - 0.006_676_955_556_640_956 * t1003
-            + 0.002_573_605_371_338_202 * t1011 - 0.002_034_439_958_661_796_5 * t1010;
-        let t1017: f64 = s7 * t1013 + c7 * t1014;
-        let t1018: f64 = t1000 - 0.060_149 * t407 - 0.014_117 * (t408 + t999)
-            - 0.010_517 * (t409 + t1003);
-        let t1019: f64 = 0.014_117 * (t404 + t406) + t1001 + 0.060_149 * t1004
-            - 0.010_517 * (t410 - t1002);
-        let t1020: f64 = 0.010_517 * (t404 + t405) - t997 + 0.060_149 * t1005
-            - 0.014_117 * (t410 + t1002);
-        let t1021: f64 = c7 * t1013 - s7 * t1014 + 1.666_555 * t1018;
-        let t1022: f64 = 1.666_555 * t1019 - 1.495_522 * t1012;
-        let t1023: f64 = c7 * t1015 - s7 * t1016 + iw6z * dw6y_dq4 + w6y * diw6z_dq4
-            - (iw6y * dw6z_dq4 + w6z * diw6y_dq4) + 0.001_964 * t1002 + 0.000_109 * t1003
-            + 0.001_158 * t999 + 0.017_527_158_935_000_002 * t1019
-            - 0.023_526_756_935 * t1020;
-        let t1024: f64 = -dtau7_dq4 - 0.088 * t1017 + iw6x * dw6z_dq4 + w6z * diw6x_dq4
-            - (iw6z * dw6x_dq4 + w6x * diw6z_dq4) + 0.000_109 * t1002 + 0.004_354 * t1003
-            - 0.000_341 * t999 - 0.017_527_158_935_000_002 * t1018
-            - 0.100_241_616_695_000_01 * t1020;
-        let dtau6_dq4: f64 = s7 * t1015 + c7 * t1016 - 0.131_605_936 * t1012
-            + iw6y * dw6x_dq4 + w6x * diw6y_dq4 - (iw6x * dw6y_dq4 + w6y * diw6x_dq4)
-            + 0.000_341 * t1003 - 0.001_158 * t1002 - 0.005_433 * t999
-            + 0.100_241_616_695_000_01 * t1019 + 0.023_526_756_935 * t1018;
-        let t1025: f64 = 0.011_953 * (t418 + t419) + t996
-            + 0.041_065 * (t420 - ddw5z_dq4) - 0.038_437 * (t421 + t999);
-        let t1026: f64 = t997 - 0.041_065 * (t417 + t419)
-            - 0.011_953 * (t420 + ddw5z_dq4) - 0.038_437 * (t422 - t998);
-        let t1027: f64 = 0.038_437 * (t417 + t418) + t994 - 0.011_953 * (t421 - t999)
-            + 0.041_065 * (t422 + t998);
-        let t1028: f64 = c6 * t1021 - s6 * t1022 + 1.225_946 * t1025;
-        let t1029: f64 = 1.225_946 * t1026 - (t1017 + 1.666_555 * t1020);
-        let t1030: f64 = s6 * t1021 + c6 * t1022 + 1.225_946 * t1027;
-        let t1031: f64 = c6 * t1023 - s6 * t1024 + w5y * diw5z_dq4 - iw5z * dw6z_dq4
-            - (iw5y * dw4y_dq4 + w5z * diw5y_dq4) + 0.035_549 * t998 - 0.002_117 * t999
-            - 0.004_037 * ddw5z_dq4 + 0.050_343_472_49 * t1027
-            + 0.047_121_686_402 * t1026;
-        let t1032: f64 = iw5x * dw4y_dq4 + w5z * diw5x_dq4
-            - (iw5z * dw5x_dq4 + w5x * diw5z_dq4) + 0.029_474 * t999 - 0.002_117 * t998
-            + 0.000_229 * ddw5z_dq4 + 0.014_653_732_538 * t1027
-            - 0.047_121_686_402 * t1025 - dtau6_dq4;
-        let dtau5_dq4: f64 = s6 * t1023 + c6 * t1024 + iw5y * dw5x_dq4 + w5x * diw5y_dq4
-            - (w5y * diw5x_dq4 - iw5x * dw6z_dq4) + 0.000_229 * t999 - 0.004_037 * t998
-            + 0.008_627 * ddw5z_dq4 - 0.014_653_732_538 * t1026
-            - 0.050_343_472_49 * t1025;
-        let t1033: f64 = c5 * t1028 - s5 * t1029;
-        let t1034: f64 = s5 * t1028 + c5 * t1029;
-        let t1035: f64 = 0.10634 * t401 + 0.104_419 * t402 + t716
-            + 0.027_454 * (t243 + ddw5z_dq4);
-        let t1036: f64 = t989 - 0.208_838 * t240 - 0.05317 * t402
-            + 0.027_454 * (t403 - t990);
-        let t1037: f64 = 0.104_419 * t992 - 0.027_454 * (2.0 * t240 + 2.0 * t401)
-            - 0.05317 * t991;
-        let t1038: f64 = t1033 + 3.587_895 * t1035;
-        let t1039: f64 = t1030 + 3.587_895 * t1036;
-        let t1040: f64 = 3.587_895 * t1037 - t1034;
-        let t1041: f64 = c5 * t1031 - s5 * t1032 - 0.384 * t1034 + iw4z * dw4y_dq4
-            + w4y * diw4z_dq4 - w4z * diw4y_dq4 + 0.025_853 * t990
-            + 0.007_796 * ddw5z_dq4 + 0.374_644_408_005 * t1037
-            - 0.098_502_069_33 * t1036;
-        let t1042: f64 = dtau5_dq4 - 0.0825 * t1034 + w4z * diw4x_dq4
-            - (t313 + w4x * diw4z_dq4) + 0.007_796 * t990 + 0.019_552 * ddw5z_dq4
-            + 0.098_502_069_33 * t1035 + 0.190_768_377_15 * t1037;
-        let dtau4_dq4: f64 = -0.0825 * t1030 - 0.384 * t1033 - (s5 * t1031 + c5 * t1032)
-            + w4y * iw4y + w4x * diw4y_dq4 - (iw4x * dw4y_dq4 + w4y * diw4x_dq4)
-            + 0.008_641 * ddw5z_dq4 - 0.001_332 * t990 - 0.190_768_377_15 * t1036
-            - 0.374_644_408_005 * t1035;
-        let t1043: f64 = c4 * t1038 - t818 - (t819 + s4 * t1039);
-        let t1044: f64 = c4 * t1041 - t822 - (t823 + s4 * t1042);
-        let t1045: f64 = -dtau4_dq4 - 0.0825 * (t816 + s4 * t1038 + t817 + c4 * t1039);
-        let dtau3_dq4: f64 = t820 + s4 * t1041 + t821 + c4 * t1042 - 0.0825 * t1040;
-        let dtau2_dq4: f64 = s3 * t1044 + c3 * t1045 + 0.316 * (c3 * t1043 + s3 * t1040);
-        let t1046: f64 = s2
-            * (c3 * t1044 - s3 * t1045 - 0.316 * (s3 * t1043 - c3 * t1040))
-            - c2 * dtau3_dq4;
-        let t1047: f64 = t731 - t730;
-        let t1048: f64 = qd[4] * dw5y_dq5 + t729;
-        let t1049: f64 = t728 - t727 - t250;
-        let t1050: f64 = c6 * t733;
-        let t1051: f64 = -s6 * t733;
-        let t1052: f64 = c6 * t1048 - qd[5] * dw7z_dq5;
-        let t1053: f64 = -qd[5] * dw6x_dq5 - s6 * t1048;
-        let t1054: f64 = t427 - t1049;
-        let t1055: f64 = t428 - t1053;
-        let t1056: f64 = t1050 - 0.088 * t426;
-        let t1057: f64 = 0.088 * t1055 - t1047;
-        let t1058: f64 = qd[6] * dw7y_dq5 + c7 * t1052 - s7 * t1049;
-        let t1059: f64 = -s7 * t1052 - c7 * t1049 - qd[6] * dw7x_dq5;
-        let t1060: f64 = c7 * t1056 + s7 * t1057
-            - 0.001_720_874_297_628_655_5 * (t431 + t432)
-            + 0.001_360_354_417_161_229_6 * (t433 + t1053)
-            + 0.100_485_281_148_655_79 * (t434 + t1059);
-        let t1061: f64 = c7 * t1057 - s7 * t1056
-            - 0.001_360_354_417_161_229_6 * (t430 + t432)
-            + 0.001_720_874_297_628_655_5 * (t433 - t1053)
-            + 0.100_485_281_148_655_79 * (t435 - t1058);
-        let t1062: f64 = 0.001_720_874_297_628_655_5 * (t434 - t1059)
-            - 0.100_485_281_148_655_79 * (t430 + t431) - (t1051 + 0.088 * t1054)
-            + 0.001_360_354_417_161_229_6 * (t435 + t1058);
-        let t1063: f64 = 1.495_522 * t1060;
-        let t1064: f64 = 1.495_522 * t1061;
-        let t1065: f64 = iw7z * dw7y_dq5 + w7y * diw7z_dq5
-            - (iw7y * dw7z_dq5 + w7z * diw7y_dq5) + 0.016_529_853_712_634_626 * t1058
-            + 0.000_394_892_297_119_177_9 * t1059 + 0.000_706_695_710_614_501_7 * t1053
-            + 0.002_034_439_958_661_796_5 * t1062 - 0.150_277_948_634 * t1061;
-        let t1066: f64 = iw7x * dw7z_dq5 + w7z * diw7x_dq5
-            - (iw7z * dw7x_dq5 + w7x * diw7z_dq5) + 0.000_394_892_297_119_177_9 * t1058
-            + 0.014_107_248_642_161_839 * t1059 + 0.001_051_105_327_046_708 * t1053
-            + 0.150_277_948_634 * t1060 - 0.002_573_605_371_338_202 * t1062;
-        let dtau7_dq5: f64 = iw7y * dw7x_dq5 + w7x * diw7y_dq5
-            - (iw7x * dw7y_dq5 + w7y * diw7x_dq5) - 0.000_706_695_710_614_501_7 * t1058
-            - 0.001_051_105_327_046_708 * t1059 - 0.006_676_955_556_640_956 * t1053
-            + 0.002_573_605_371_338_202 * t1061 - 0.002_034_439_958_661_796_5 * t1060;
-        let t1067: f64 = s7 * t1063 + c7 * t1064;
-        let t1068: f64 = t1050 - 0.060_149 * t426 - 0.014_117 * (t427 + t1049)
-            - 0.010_517 * (t428 + t1053);
-        let t1069: f64 = 0.014_117 * (t423 + t425) + t1051 + 0.060_149 * t1054
-            - 0.010_517 * (t429 - t1052);
-        let t1070: f64 = 0.010_517 * (t423 + t424) - t1047 + 0.060_149 * t1055
-            - 0.014_117 * (t429 + t1052);
-        let t1071: f64 = c7 * t1063 - s7 * t1064 + 1.666_555 * t1068;
-        let t1072: f64 = 1.666_555 * t1069 - 1.495_522 * t1062;
-        let t1073: f64 = c7 * t1065 - s7 * t1066 + w6y * diw6z_dq5 - iw6z * dw7z_dq5
-            - (w6z * diw6y_dq5 - iw6y * dw5y_dq5) + 0.001_964 * t1052 + 0.000_109 * t1053
-            + 0.001_158 * t1049 + 0.017_527_158_935_000_002 * t1069
-            - 0.023_526_756_935 * t1070;
-        let t1074: f64 = -dtau7_dq5 - 0.088 * t1067 + w6z * diw6x_dq5 - iw6x * dw5y_dq5
-            - (iw6z * dw6x_dq5 + w6x * diw6z_dq5) + 0.000_109 * t1052 + 0.004_354 * t1053
-            - 0.000_341 * t1049 - 0.017_527_158_935_000_002 * t1068
-            - 0.100_241_616_695_000_01 * t1070;
-        let dtau6_dq5: f64 = s7 * t1065 + c7 * t1066 - 0.131_605_936 * t1062
-            + iw6y * dw6x_dq5 + w6x * diw6y_dq5 - (w6y * diw6x_dq5 - iw6x * dw7z_dq5)
-            + 0.000_341 * t1053 - 0.001_158 * t1052 - 0.005_433 * t1049
-            + 0.100_241_616_695_000_01 * t1069 + 0.023_526_756_935 * t1068;
-        let t1075: f64 = 0.023_906 * t436 + 0.041_065 * t437 + t733
-            - 0.038_437 * (t298 + t1049);
-        let t1076: f64 = t1047 - 0.08213 * t296 - 0.011_953 * t437
-            - 0.038_437 * (t438 - t1048);
-        let t1077: f64 = 0.038_437 * (2.0 * t296 + 2.0 * t436)
-            - 0.011_953 * (t298 - t1049) + 0.041_065 * (t438 + t1048);
-        let t1078: f64 = c6 * t1071 - s6 * t1072 + 1.225_946 * t1075;
-        let t1079: f64 = 1.225_946 * t1076 - (t1067 + 1.666_555 * t1070);
-        let t1080: f64 = s6 * t1071 + c6 * t1072 + 1.225_946 * t1077;
-        let t1081: f64 = c6 * t1073 - s6 * t1074 + iw5z * dw5y_dq5 + w5y * diw5z_dq5
-            - w5z * diw5y_dq5 + 0.035_549 * t1048 - 0.002_117 * t1049
-            + 0.050_343_472_49 * t1077 + 0.047_121_686_402 * t1076;
-        let t1082: f64 = w5z * diw5x_dq5 - (t303 + w5x * diw5z_dq5) + 0.029_474 * t1049
-            - 0.002_117 * t1048 + 0.014_653_732_538 * t1077 - 0.047_121_686_402 * t1075
-            - dtau6_dq5;
-        let dtau5_dq5: f64 = s6 * t1073 + c6 * t1074 + w5y * iw5y + w5x * diw5y_dq5
-            - (iw5x * dw5y_dq5 + w5y * diw5x_dq5) + 0.000_229 * t1049 - 0.004_037 * t1048
-            - 0.014_653_732_538 * t1076 - 0.050_343_472_49 * t1075;
-        let t1083: f64 = c5 * t1078 - t801 - (t802 + s5 * t1079);
-        let t1084: f64 = t798 + s5 * t1078 + t799 + c5 * t1079;
-        let t1085: f64 = 0.0825 * t1084;
-        let t1086: f64 = c5 * t1081 - t806 - (t807 + s5 * t1082) - 0.384 * t1084;
-        let t1087: f64 = dtau5_dq5 - t1085;
-        let dtau4_dq5: f64 = -0.0825 * t1080 - 0.384 * t1083
-            - (t804 + s5 * t1081 + t805 + c5 * t1082);
-        let t1088: f64 = c4 * t1083 - s4 * t1080;
-        let t1089: f64 = c4 * t1086 - s4 * t1087;
-        let t1090: f64 = -dtau4_dq5 - 0.0825 * (s4 * t1083 + c4 * t1080);
-        let dtau3_dq5: f64 = t1085 + s4 * t1086 + c4 * t1087;
-        let dtau2_dq5: f64 = s3 * t1089 + c3 * t1090 + 0.316 * (c3 * t1088 - s3 * t1084);
-        let t1091: f64 = s2
-            * (c3 * t1089 - s3 * t1090 - 0.316 * (s3 * t1088 + c3 * t1084))
-            - c2 * dtau3_dq5;
-        let t1092: f64 = -t739 - t740;
-        let t1093: f64 = qd[5] * dw6y_dq6 + t738;
-        let t1094: f64 = -t736 - t737 - t254;
-        let t1095: f64 = t262 - t1094;
-        let t1096: f64 = t742 - 0.176 * t439;
-        let t1097: f64 = 0.088 * t1095;
-        let t1098: f64 = c7 * t1093 - qd[6] * t442;
-        let t1099: f64 = -qd[6] * dw7x_dq6 - s7 * t1093;
-        let t1100: f64 = c7 * t1096 + s7 * t1097
-            - 0.001_720_874_297_628_655_5 * (t444 + t445)
-            + 0.001_360_354_417_161_229_6 * (t446 + t1094)
-            + 0.100_485_281_148_655_79 * (t447 + t1099);
-        let t1101: f64 = c7 * t1097 - s7 * t1096
-            - 0.001_360_354_417_161_229_6 * (t443 + t445)
-            + 0.001_720_874_297_628_655_5 * (t446 - t1094)
-            + 0.100_485_281_148_655_79 * (t448 - t1098);
-        let t1102: f64 = 0.001_720_874_297_628_655_5 * (t447 - t1099)
-            - 0.100_485_281_148_655_79 * (t443 + t444) - (0.088 * t440 + t1092)
-            + 0.001_360_354_417_161_229_6 * (t448 + t1098);
-        let t1103: f64 = 1.495_522 * t1100;
-        let t1104: f64 = 1.495_522 * t1101;
-        let t1105: f64 = w7y * diw7z_dq6 - iw7z * t442
-            - (w7z * diw7y_dq6 - iw7y * dw6y_dq6) + 0.016_529_853_712_634_626 * t1098
-            + 0.000_394_892_297_119_177_9 * t1099 + 0.000_706_695_710_614_501_7 * t1094
-            + 0.002_034_439_958_661_796_5 * t1102 - 0.150_277_948_634 * t1101;
-        let t1106: f64 = w7z * diw7x_dq6 - iw7x * dw6y_dq6
-            - (iw7z * dw7x_dq6 + w7x * diw7z_dq6) + 0.000_394_892_297_119_177_9 * t1098
-            + 0.014_107_248_642_161_839 * t1099 + 0.001_051_105_327_046_708 * t1094
-            + 0.150_277_948_634 * t1100 - 0.002_573_605_371_338_202 * t1102;
-        let dtau7_dq6: f64 = iw7y * dw7x_dq6 + w7x * diw7y_dq6
-            - (w7y * diw7x_dq6 - iw7x * t442) - 0.000_706_695_710_614_501_7 * t1098
-            - 0.001_051_105_327_046_708 * t1099 - 0.006_676_955_556_640_956 * t1094
-            + 0.002_573_605_371_338_202 * t1101 - 0.002_034_439_958_661_796_5 * t1100;
-        let t1107: f64 = s7 * t1103 + c7 * t1104;
-        let t1108: f64 = t742 - 0.120_298 * t439 - 0.014_117 * t440
-            - 0.010_517 * (t262 + t1094);
-        let t1109: f64 = 0.028_234 * t260 + 0.060_149 * t440 + t1092
-            - 0.010_517 * (t441 - t1093);
-        let t1110: f64 = 0.010_517 * (2.0 * t260 + 2.0 * t439) + 0.060_149 * t1095
-            - 0.014_117 * (t441 + t1093);
-        let t1111: f64 = c7 * t1103 - s7 * t1104 + 1.666_555 * t1108;
-        let t1112: f64 = 1.666_555 * t1109 - 1.495_522 * t1102;
-        let t1113: f64 = t1107 + 1.666_555 * t1110;
-        let t1114: f64 = c7 * t1105 - s7 * t1106 + iw6z * dw6y_dq6 + w6y * diw6z_dq6
-            - w6z * diw6y_dq6 + 0.001_964 * t1093 + 0.000_109 * t1094
-            + 0.017_527_158_935_000_002 * t1109 - 0.023_526_756_935 * t1110;
-        let t1115: f64 = -dtau7_dq6 - 0.088 * t1107 + w6z * diw6x_dq6
-            - (t289 + w6x * diw6z_dq6) + 0.000_109 * t1093 + 0.004_354 * t1094
-            - 0.017_527_158_935_000_002 * t1108 - 0.100_241_616_695_000_01 * t1110;
-        let dtau6_dq6: f64 = s7 * t1105 + c7 * t1106 - 0.131_605_936 * t1102 + w6y * iw6y
-            + w6x * diw6y_dq6 - (iw6x * dw6y_dq6 + w6y * diw6x_dq6) + 0.000_341 * t1094
-            - 0.001_158 * t1093 + 0.100_241_616_695_000_01 * t1109
-            + 0.023_526_756_935 * t1108;
-        let t1116: f64 = c6 * t1111 - t784 - (t785 + s6 * t1112);
-        let t1117: f64 = t782 + s6 * t1111 + t783 + c6 * t1112;
-        let t1118: f64 = c6 * t1114 - t788 - (t789 + s6 * t1115);
-        let dtau5_dq6: f64 = t786 + s6 * t1114 + t787 + c6 * t1115;
-        let t1119: f64 = c5 * t1116 + s5 * t1113;
-        let t1120: f64 = s5 * t1116 - c5 * t1113;
-        let t1121: f64 = 0.0825 * t1120;
-        let t1122: f64 = c5 * t1118 + s5 * dtau6_dq6 - 0.384 * t1120;
-        let t1123: f64 = dtau5_dq6 - t1121;
-        let dtau4_dq6: f64 = -0.0825 * t1117 - 0.384 * t1119
-            - (s5 * t1118 - c5 * dtau6_dq6);
-        let t1124: f64 = c4 * t1119 - s4 * t1117;
-        let t1125: f64 = c4 * t1122 - s4 * t1123;
-        let t1126: f64 = -dtau4_dq6 - 0.0825 * (s4 * t1119 + c4 * t1117);
-        let dtau3_dq6: f64 = t1121 + s4 * t1122 + c4 * t1123;
-        let dtau2_dq6: f64 = s3 * t1125 + c3 * t1126 + 0.316 * (c3 * t1124 - s3 * t1120);
-        let t1127: f64 = s2
-            * (c3 * t1125 - s3 * t1126 - 0.316 * (s3 * t1124 + c3 * t1120))
-            - c2 * dtau3_dq6;
-        let t1128: f64 = qd[6] * dw7y_dq7 + t752;
-        let t1129: f64 = -t750 - t751 - t268;
-        let t1130: f64 = 0.001_360_354_417_161_229_6 * t450
-            - 0.003_441_748_595_257_311 * t449 + t755
-            + 0.100_485_281_148_655_79 * (t275 + t1129);
-        let t1131: f64 = 0.001_720_874_297_628_655_5 * t450
-            - 0.002_720_708_834_322_459_3 * t273 - t753 - t754
-            + 0.100_485_281_148_655_79 * (t451 - t1128);
-        let t1132: f64 = 0.001_720_874_297_628_655_5 * (t275 - t1129)
-            - 0.100_485_281_148_655_79 * (2.0 * t273 + 2.0 * t449)
-            + 0.001_360_354_417_161_229_6 * (t451 + t1128);
-        let t1133: f64 = 1.495_522 * t1130;
-        let t1134: f64 = 1.495_522 * t1131;
-        let t1135: f64 = 1.495_522 * t1132;
-        let t1136: f64 = iw7z * dw7y_dq7 + w7y * diw7z_dq7 - w7z * diw7y_dq7
-            + 0.016_529_853_712_634_626 * t1128 + 0.000_394_892_297_119_177_9 * t1129
-            + 0.002_034_439_958_661_796_5 * t1132 - 0.150_277_948_634 * t1131;
-        let t1137: f64 = w7z * diw7x_dq7 - (t280 + w7x * diw7z_dq7)
-            + 0.000_394_892_297_119_177_9 * t1128 + 0.014_107_248_642_161_839 * t1129
-            + 0.150_277_948_634 * t1130 - 0.002_573_605_371_338_202 * t1132;
-        let dtau7_dq7: f64 = w7y * iw7y + w7x * diw7y_dq7
-            - (iw7x * dw7y_dq7 + w7y * diw7x_dq7) - 0.000_706_695_710_614_501_7 * t1128
-            - 0.001_051_105_327_046_708 * t1129 + 0.002_573_605_371_338_202 * t1131
-            - 0.002_034_439_958_661_796_5 * t1130;
-        let t1138: f64 = c7 * t1133 - t768 - (t769 + s7 * t1134);
-        let t1139: f64 = t766 + s7 * t1133 + t767 + c7 * t1134;
-        let t1140: f64 = c7 * t1136 - t773 - (t774 + s7 * t1137);
-        let t1141: f64 = -dtau7_dq7 - 0.088 * t1139;
-        let dtau6_dq7: f64 = t771 + s7 * t1136 + t772 + c7 * t1137
-            - 0.131_605_936 * t1132;
-        let t1142: f64 = c6 * t1138 + s6 * t1135;
-        let t1143: f64 = s6 * t1138 - c6 * t1135;
-        let t1144: f64 = c6 * t1140 - s6 * t1141;
-        let dtau5_dq7: f64 = s6 * t1140 + c6 * t1141;
-        let t1145: f64 = c5 * t1142 + s5 * t1139;
-        let t1146: f64 = s5 * t1142 - c5 * t1139;
-        let t1147: f64 = 0.0825 * t1146;
-        let t1148: f64 = c5 * t1144 + s5 * dtau6_dq7 - 0.384 * t1146;
-        let t1149: f64 = dtau5_dq7 - t1147;
-        let dtau4_dq7: f64 = -0.0825 * t1143 - 0.384 * t1145
-            - (s5 * t1144 - c5 * dtau6_dq7);
-        let t1150: f64 = c4 * t1145 - s4 * t1143;
-        let t1151: f64 = c4 * t1148 - s4 * t1149;
-        let t1152: f64 = -dtau4_dq7 - 0.0825 * (s4 * t1145 + c4 * t1143);
-        let dtau3_dq7: f64 = t1147 + s4 * t1148 + c4 * t1149;
-        (
-            dtau1_dqd2,
-            dtau1_dqd3,
-            dtau1_dqd4,
-            dtau1_dqd5,
-            dtau1_dqd6,
-            dtau1_dqd7,
-            dtau2_dqd1,
-            dtau2_dqd3,
-            dtau2_dqd4,
-            dtau2_dqd5,
-            dtau2_dqd6,
-            dtau2_dqd7,
-            dtau3_dqd1,
-            dtau3_dqd2,
-            dtau3_dqd4,
-            dtau3_dqd5,
-            dtau3_dqd6,
-            dtau3_dqd7,
-            dtau4_dqd1,
-            dtau4_dqd2,
-            dtau4_dqd3,
-            dtau4_dqd5,
-            dtau4_dqd6,
-            dtau4_dqd7,
-            dtau5_dqd1,
-            dtau5_dqd2,
-            dtau5_dqd3,
-            dtau5_dqd4,
-            dtau5_dqd6,
-            dtau5_dqd7,
-            dtau6_dqd1,
-            dtau6_dqd2,
-            dtau6_dqd3,
-            dtau6_dqd4,
-            dtau6_dqd5,
-            dtau6_dqd7,
-            dtau7_dqd1,
-            dtau7_dqd2,
-            dtau7_dqd3,
-            dtau7_dqd4,
-            dtau7_dqd5,
-            dtau7_dqd6,
-            dtau1_dqd1,
-            dtau2_dqd2,
-            dtau3_dqd3,
-            dtau4_dqd4,
-            dtau5_dqd5,
-            dtau6_dqd6,
-            dtau7_dq2,
-            dtau6_dq2,
-            dtau5_dq2,
-            dtau4_dq2,
-            dtau3_dq2,
-            dtau2_dq2,
-            t916,
-            dtau7_dq3,
-            dtau6_dq3,
-            dtau5_dq3,
-            dtau4_dq3,
-            dtau3_dq3,
-            dtau2_dq3,
-            t988,
-            dtau7_dq4,
-            dtau6_dq4,
-            dtau5_dq4,
-            dtau4_dq4,
-            dtau3_dq4,
-            dtau2_dq4,
-            t1046,
-            dtau7_dq5,
-            dtau6_dq5,
-            dtau5_dq5,
-            dtau4_dq5,
-            dtau3_dq5,
-            dtau2_dq5,
-            t1091,
-            dtau7_dq6,
-            dtau6_dq6,
-            dtau5_dq6,
-            dtau4_dq6,
-            dtau3_dq6,
-            dtau2_dq6,
-            t1127,
-            dtau7_dq7,
-            dtau6_dq7,
-            dtau5_dq7,
-            t1146,
-            dtau4_dq7,
-            t1150,
-            t1151,
-            t1152,
-            dtau3_dq7,
-        )
-    };
-    let dtau2_dq7: f64 = s3 * t1151 + c3 * t1152 + 0.316 * (c3 * t1150 - s3 * t1146);
-    let t1153: f64 = s2 * (c3 * t1151 - s3 * t1152 - 0.316 * (s3 * t1150 + c3 * t1146))
-        - c2 * dtau3_dq7;
-    let t1154: f64 = -dtau2_dq2 - l21 * t916;
-    let t1155: f64 = -dtau3_dq2 - l31 * t916 - l32 * t1154;
-    let t1156: f64 = -dtau4_dq2 - l41 * t916 - l42 * t1154 - l43 * t1155;
-    let t1157: f64 = -dtau5_dq2 - l51 * t916 - l52 * t1154 - l53 * t1155 - l54 * t1156;
-    let t1158: f64 = -dtau6_dq2 - l61 * t916 - l62 * t1154 - l63 * t1155 - l64 * t1156
-        - l65 * t1157;
-    let dqdd7_dq2: f64 = dqdd7_dtau7
-        * (-dtau7_dq2 - l71 * t916 - l72 * t1154 - l73 * t1155 - l74 * t1156
-            - l75 * t1157 - l76 * t1158);
-    let dqdd6_dq2: f64 = inv_d6 * t1158 - l76 * dqdd7_dq2;
-    let dqdd5_dq2: f64 = inv_d5 * t1157 - l65 * dqdd6_dq2 - l75 * dqdd7_dq2;
-    let dqdd4_dq2: f64 = inv_d4 * t1156 - l54 * dqdd5_dq2 - l64 * dqdd6_dq2
-        - l74 * dqdd7_dq2;
-    let dqdd3_dq2: f64 = inv_d3 * t1155 - l43 * dqdd4_dq2 - l53 * dqdd5_dq2
-        - l63 * dqdd6_dq2 - l73 * dqdd7_dq2;
-    let dqdd2_dq2: f64 = inv_d2 * t1154 - l32 * dqdd3_dq2 - l42 * dqdd4_dq2
-        - l52 * dqdd5_dq2 - l62 * dqdd6_dq2 - l72 * dqdd7_dq2;
-    let dqdd1_dq2: f64 = inv_d1 * t916 - l21 * dqdd2_dq2 - l31 * dqdd3_dq2
-        - l41 * dqdd4_dq2 - l51 * dqdd5_dq2 - l61 * dqdd6_dq2 - l71 * dqdd7_dq2;
-    let t1159: f64 = -dtau2_dq3 - l21 * t988;
-    let t1160: f64 = -dtau3_dq3 - l31 * t988 - l32 * t1159;
-    let t1161: f64 = -dtau4_dq3 - l41 * t988 - l42 * t1159 - l43 * t1160;
-    let t1162: f64 = -dtau5_dq3 - l51 * t988 - l52 * t1159 - l53 * t1160 - l54 * t1161;
-    let t1163: f64 = -dtau6_dq3 - l61 * t988 - l62 * t1159 - l63 * t1160 - l64 * t1161
-        - l65 * t1162;
-    let dqdd7_dq3: f64 = dqdd7_dtau7
-        * (-dtau7_dq3 - l71 * t988 - l72 * t1159 - l73 * t1160 - l74 * t1161
-            - l75 * t1162 - l76 * t1163);
-    let dqdd6_dq3: f64 = inv_d6 * t1163 - l76 * dqdd7_dq3;
-    let dqdd5_dq3: f64 = inv_d5 * t1162 - l65 * dqdd6_dq3 - l75 * dqdd7_dq3;
-    let dqdd4_dq3: f64 = inv_d4 * t1161 - l54 * dqdd5_dq3 - l64 * dqdd6_dq3
-        - l74 * dqdd7_dq3;
-    let dqdd3_dq3: f64 = inv_d3 * t1160 - l43 * dqdd4_dq3 - l53 * dqdd5_dq3
-        - l63 * dqdd6_dq3 - l73 * dqdd7_dq3;
-    let dqdd2_dq3: f64 = inv_d2 * t1159 - l32 * dqdd3_dq3 - l42 * dqdd4_dq3
-        - l52 * dqdd5_dq3 - l62 * dqdd6_dq3 - l72 * dqdd7_dq3;
-    let dqdd1_dq3: f64 = inv_d1 * t988 - l21 * dqdd2_dq3 - l31 * dqdd3_dq3
-        - l41 * dqdd4_dq3 - l51 * dqdd5_dq3 - l61 * dqdd6_dq3 - l71 * dqdd7_dq3;
-    let t1164: f64 = -dtau2_dq4 - l21 * t1046;
-    let t1165: f64 = -dtau3_dq4 - l31 * t1046 - l32 * t1164;
-    let t1166: f64 = -dtau4_dq4 - l41 * t1046 - l42 * t1164 - l43 * t1165;
-    let t1167: f64 = -dtau5_dq4 - l51 * t1046 - l52 * t1164 - l53 * t1165 - l54 * t1166;
-    let t1168: f64 = -dtau6_dq4 - l61 * t1046 - l62 * t1164 - l63 * t1165 - l64 * t1166
-        - l65 * t1167;
-    let dqdd7_dq4: f64 = dqdd7_dtau7
-        * (-dtau7_dq4 - l71 * t1046 - l72 * t1164 - l73 * t1165 - l74 * t1166
-            - l75 * t1167 - l76 * t1168);
-    let dqdd6_dq4: f64 = inv_d6 * t1168 - l76 * dqdd7_dq4;
-    let dqdd5_dq4: f64 = inv_d5 * t1167 - l65 * dqdd6_dq4 - l75 * dqdd7_dq4;
-    let dqdd4_dq4: f64 = inv_d4 * t1166 - l54 * dqdd5_dq4 - l64 * dqdd6_dq4
-        - l74 * dqdd7_dq4;
-    let dqdd3_dq4: f64 = inv_d3 * t1165 - l43 * dqdd4_dq4 - l53 * dqdd5_dq4
-        - l63 * dqdd6_dq4 - l73 * dqdd7_dq4;
-    let dqdd2_dq4: f64 = inv_d2 * t1164 - l32 * dqdd3_dq4 - l42 * dqdd4_dq4
-        - l52 * dqdd5_dq4 - l62 * dqdd6_dq4 - l72 * dqdd7_dq4;
-    let dqdd1_dq4: f64 = inv_d1 * t1046 - l21 * dqdd2_dq4 - l31 * dqdd3_dq4
-        - l41 * dqdd4_dq4 - l51 * dqdd5_dq4 - l61 * dqdd6_dq4 - l71 * dqdd7_dq4;
-    let t1169: f64 = -dtau2_dq5 - l21 * t1091;
-    let t1170: f64 = -dtau3_dq5 - l31 * t1091 - l32 * t1169;
-    let t1171: f64 = -dtau4_dq5 - l41 * t1091 - l42 * t1169 - l43 * t1170;
-    let t1172: f64 = -dtau5_dq5 - l51 * t1091 - l52 * t1169 - l53 * t1170 - l54 * t1171;
-    let t1173: f64 = -dtau6_dq5 - l61 * t1091 - l62 * t1169 - l63 * t1170 - l64 * t1171
-        - l65 * t1172;
-    let dqdd7_dq5: f64 = dqdd7_dtau7
-        * (-dtau7_dq5 - l71 * t1091 - l72 * t1169 - l73 * t1170 - l74 * t1171
-            - l75 * t1172 - l76 * t1173);
-    let dqdd6_dq5: f64 = inv_d6 * t1173 - l76 * dqdd7_dq5;
-    let dqdd5_dq5: f64 = inv_d5 * t1172 - l65 * dqdd6_dq5 - l75 * dqdd7_dq5;
-    let dqdd4_dq5: f64 = inv_d4 * t1171 - l54 * dqdd5_dq5 - l64 * dqdd6_dq5
-        - l74 * dqdd7_dq5;
-    let dqdd3_dq5: f64 = inv_d3 * t1170 - l43 * dqdd4_dq5 - l53 * dqdd5_dq5
-        - l63 * dqdd6_dq5 - l73 * dqdd7_dq5;
-    let dqdd2_dq5: f64 = inv_d2 * t1169 - l32 * dqdd3_dq5 - l42 * dqdd4_dq5
-        - l52 * dqdd5_dq5 - l62 * dqdd6_dq5 - l72 * dqdd7_dq5;
-    let dqdd1_dq5: f64 = inv_d1 * t1091 - l21 * dqdd2_dq5 - l31 * dqdd3_dq5
-        - l41 * dqdd4_dq5 - l51 * dqdd5_dq5 - l61 * dqdd6_dq5 - l71 * dqdd7_dq5;
-    let t1174: f64 = -dtau2_dq6 - l21 * t1127;
-    let t1175: f64 = -dtau3_dq6 - l31 * t1127 - l32 * t1174;
-    let t1176: f64 = -dtau4_dq6 - l41 * t1127 - l42 * t1174 - l43 * t1175;
-    let t1177: f64 = -dtau5_dq6 - l51 * t1127 - l52 * t1174 - l53 * t1175 - l54 * t1176;
-    let t1178: f64 = -dtau6_dq6 - l61 * t1127 - l62 * t1174 - l63 * t1175 - l64 * t1176
-        - l65 * t1177;
-    let dqdd7_dq6: f64 = dqdd7_dtau7
-        * (-dtau7_dq6 - l71 * t1127 - l72 * t1174 - l73 * t1175 - l74 * t1176
-            - l75 * t1177 - l76 * t1178);
-    let dqdd6_dq6: f64 = inv_d6 * t1178 - l76 * dqdd7_dq6;
-    let dqdd5_dq6: f64 = inv_d5 * t1177 - l65 * dqdd6_dq6 - l75 * dqdd7_dq6;
-    let dqdd4_dq6: f64 = inv_d4 * t1176 - l54 * dqdd5_dq6 - l64 * dqdd6_dq6
-        - l74 * dqdd7_dq6;
-    let dqdd3_dq6: f64 = inv_d3 * t1175 - l43 * dqdd4_dq6 - l53 * dqdd5_dq6
-        - l63 * dqdd6_dq6 - l73 * dqdd7_dq6;
-    let dqdd2_dq6: f64 = inv_d2 * t1174 - l32 * dqdd3_dq6 - l42 * dqdd4_dq6
-        - l52 * dqdd5_dq6 - l62 * dqdd6_dq6 - l72 * dqdd7_dq6;
-    let dqdd1_dq6: f64 = inv_d1 * t1127 - l21 * dqdd2_dq6 - l31 * dqdd3_dq6
-        - l41 * dqdd4_dq6 - l51 * dqdd5_dq6 - l61 * dqdd6_dq6 - l71 * dqdd7_dq6;
-    let t1179: f64 = -dtau2_dq7 - l21 * t1153;
-    let t1180: f64 = -dtau3_dq7 - l31 * t1153 - l32 * t1179;
-    let t1181: f64 = -dtau4_dq7 - l41 * t1153 - l42 * t1179 - l43 * t1180;
-    let t1182: f64 = -dtau5_dq7 - l51 * t1153 - l52 * t1179 - l53 * t1180 - l54 * t1181;
-    let t1183: f64 = -dtau6_dq7 - l61 * t1153 - l62 * t1179 - l63 * t1180 - l64 * t1181
-        - l65 * t1182;
-    let dqdd7_dq7: f64 = dqdd7_dtau7
-        * (-dtau7_dq7 - l71 * t1153 - l72 * t1179 - l73 * t1180 - l74 * t1181
-            - l75 * t1182 - l76 * t1183);
-    let dqdd6_dq7: f64 = inv_d6 * t1183 - l76 * dqdd7_dq7;
-    let dqdd5_dq7: f64 = inv_d5 * t1182 - l65 * dqdd6_dq7 - l75 * dqdd7_dq7;
-    let dqdd4_dq7: f64 = inv_d4 * t1181 - l54 * dqdd5_dq7 - l64 * dqdd6_dq7
-        - l74 * dqdd7_dq7;
-    let dqdd3_dq7: f64 = inv_d3 * t1180 - l43 * dqdd4_dq7 - l53 * dqdd5_dq7
-        - l63 * dqdd6_dq7 - l73 * dqdd7_dq7;
-    let dqdd2_dq7: f64 = inv_d2 * t1179 - l32 * dqdd3_dq7 - l42 * dqdd4_dq7
-        - l52 * dqdd5_dq7 - l62 * dqdd6_dq7 - l72 * dqdd7_dq7;
-    let dqdd1_dq7: f64 = inv_d1 * t1153 - l21 * dqdd2_dq7 - l31 * dqdd3_dq7
-        - l41 * dqdd4_dq7 - l51 * dqdd5_dq7 - l61 * dqdd6_dq7 - l71 * dqdd7_dq7;
-    let t1184: f64 = l21 * dtau1_dqd1 - dtau2_dqd1;
-    let t1185: f64 = l31 * dtau1_dqd1 - dtau3_dqd1 - l32 * t1184;
-    let t1186: f64 = l41 * dtau1_dqd1 - dtau4_dqd1 - l42 * t1184 - l43 * t1185;
-    let t1187: f64 = l51 * dtau1_dqd1 - dtau5_dqd1 - l52 * t1184 - l53 * t1185
-        - l54 * t1186;
-    let t1188: f64 = l61 * dtau1_dqd1 - dtau6_dqd1 - l62 * t1184 - l63 * t1185
-        - l64 * t1186 - l65 * t1187;
+    let t1: f64 = 0.002_573_605_371_338_202 * c7;
+    let t2: f64 = 0.002_034_439_958_661_796_5 * s7;
+    let hr7x: f64 = t1 - t2;
+    let t3: f64 = 0.002_573_605_371_338_202 * s7;
+    let t4: f64 = 0.002_034_439_958_661_796_5 * c7;
+    let hr7z: f64 = t3 + t4;
+    let t5: f64 = 0.000_391_391_281_684_248_1 * s7;
+    let t6: f64 = 0.031_633_343_190_949_584 * c7 - t5;
+    let t7: f64 = 0.000_391_391_281_684_248_1 * c7;
+    let t8: f64 = t7 - 0.029_212_399_412_428_362 * s7;
+    let t9: f64 = 0.000_965_305_169_919_111_6 * c7;
+    let t10: f64 = 0.001_255_536_598_272_898_3 * s7;
+    let n7at6x: f64 = t10 - t9;
+    let t11: f64 = 0.031_633_343_190_949_584 * s7;
+    let t12: f64 = t7 + t11;
+    let t13: f64 = 0.029_212_399_412_428_362 * c7;
+    let t14: f64 = t5 + t13;
+    let t15: f64 = 0.000_965_305_169_919_111_6 * s7;
+    let t16: f64 = 0.001_255_536_598_272_898_3 * c7;
+    let m67: f64 = -t15 - t16;
+    let t17: f64 = c7 * t6;
+    let t18: f64 = s7 * t8;
+    let ir7_11: f64 = t17 - t18;
+    let t19: f64 = s7 * t6;
+    let t20: f64 = c7 * t8;
+    let ir7_13: f64 = t19 + t20;
+    let dir7_23_dq7: f64 = t9 - t10;
+    let ir7_23: f64 = t15 + t16;
+    let t21: f64 = c7 * t12;
+    let t22: f64 = -s7 * t14;
+    let t23: f64 = s7 * t12;
+    let t24: f64 = c7 * t14;
+    let ir7_33: f64 = t23 + t24;
+    let t25: f64 = -0.088 * hr7z;
+    let t26: f64 = 0.176 * hr7x;
+    let hc6x: f64 = hr7x + 0.231_847_552_695_000_01;
+    let hc6z: f64 = hr7z - 0.017_527_158_935_000_002;
+    let ic6_11: f64 = ir7_11 + 0.002_480_460_358_170_789_3;
+    let ic6_12: f64 = 0.014_748_570_382_675_316 - n7at6x;
+    let ic6_13: f64 = ir7_13 + t25 - 0.000_103_758_917_218_684_92;
+    let t27: f64 = dir7_23_dq7 + 0.014_748_570_382_675_316;
+    let ic6_22: f64 = t26 + 0.028_833_240_468_467_893;
+    let ic6_23: f64 = ir7_23 + 0.000_093_569_097_314_605;
+    let t28: f64 = t21 + t22 + t25 - 0.000_103_758_917_218_684_92;
+    let t29: f64 = 0.000_093_569_097_314_605 - m67;
+    let m66: f64 = ir7_33 + t26 + 0.023_375_882_598_238_95;
+    let t30: f64 = c6 * hc6x;
+    let t31: f64 = 0.173_804_705_569_000_02 * s6;
+    let hr6x: f64 = t30 + t31;
+    let t32: f64 = s6 * hc6x;
+    let t33: f64 = 0.173_804_705_569_000_02 * c6;
+    let hr6z: f64 = t32 - t33;
+    let t34: f64 = c6 * ic6_11 - s6 * t27;
+    let t35: f64 = c6 * ic6_12 - s6 * ic6_22;
+    let n6at5x: f64 = c6 * ic6_13 - s6 * ic6_23;
+    let t36: f64 = s6 * ic6_11;
+    let t37: f64 = c6 * t27;
+    let t38: f64 = t36 + t37;
+    let t39: f64 = s6 * ic6_12;
+    let t40: f64 = c6 * ic6_22;
+    let t41: f64 = t39 + t40;
+    let t42: f64 = s6 * ic6_13;
+    let t43: f64 = c6 * ic6_23;
+    let m56: f64 = t42 + t43;
+    let t44: f64 = c6 * t34;
+    let t45: f64 = s6 * t35;
+    let ir6_11: f64 = t44 - t45;
+    let t46: f64 = s6 * t34;
+    let t47: f64 = c6 * t35;
+    let ir6_13: f64 = t46 + t47;
+    let dir6_23_dq6: f64 = s6 * t29 - c6 * t28;
+    let t48: f64 = s6 * t28;
+    let t49: f64 = c6 * t29;
+    let ir6_23: f64 = -t48 - t49;
+    let t50: f64 = c6 * t38;
+    let t51: f64 = -s6 * t41;
+    let t52: f64 = s6 * t38;
+    let t53: f64 = c6 * t41;
+    let ir6_33: f64 = t52 + t53;
+    let hc5x: f64 = hr6x - 0.014_653_732_538;
+    let hc5y: f64 = 0.050_343_472_49 - hc6z;
+    let hc5z: f64 = hr6z - 0.047_121_686_402;
+    let ic5_11: f64 = ir6_11 + 0.039_427_570_958_035_52;
+    let ic5_12: f64 = -n6at5x - 0.001_515_244_473_327_030_1;
+    let ic5_13: f64 = ir6_13 - 0.004_600_245_517_563_105;
+    let t54: f64 = dir6_23_dq6 - 0.001_515_244_473_327_030_1;
+    let ic5_22: f64 = m66 + 0.031_460_372_325_260_39;
+    let ic5_23: f64 = ir6_23 + 0.002_164_052_052_098_129_7;
+    let t55: f64 = t50 + t51 - 0.004_600_245_517_563_105;
+    let t56: f64 = 0.002_164_052_052_098_129_7 - m56;
+    let m55: f64 = ir6_33 + 0.010_869_510_762_828_563;
+    let t57: f64 = c5 * hc5x;
+    let t58: f64 = s5 * hc5y;
+    let hr5x: f64 = t57 - t58;
+    let t59: f64 = s5 * hc5x;
+    let t60: f64 = c5 * hc5y;
+    let hr5z: f64 = -t59 - t60;
+    let t61: f64 = c5 * ic5_11;
+    let t62: f64 = s5 * t54;
+    let t63: f64 = t61 - t62;
+    let t64: f64 = c5 * ic5_12;
+    let t65: f64 = s5 * ic5_22;
+    let t66: f64 = t64 - t65;
+    let t67: f64 = c5 * ic5_13;
+    let t68: f64 = s5 * ic5_23;
+    let ir5_12: f64 = t67 - t68;
+    let t69: f64 = -s5 * ic5_11 - c5 * t54;
+    let t70: f64 = -s5 * ic5_12 - c5 * ic5_22;
+    let dir5_12_dq5: f64 = -s5 * ic5_13 - c5 * ic5_23;
+    let t71: f64 = c5 * t63;
+    let t72: f64 = -s5 * t66;
+    let ir5_11: f64 = t71 + t72;
+    let t73: f64 = -s5 * t63;
+    let t74: f64 = c5 * t66;
+    let ir5_13: f64 = t73 - t74;
+    let t75: f64 = c5 * t55;
+    let t76: f64 = s5 * t56;
+    let ir5_23: f64 = -s5 * t55 - c5 * t56;
+    let t77: f64 = c5 * t69;
+    let t78: f64 = s5 * t70;
+    let t79: f64 = s5 * t69;
+    let t80: f64 = c5 * t70;
+    let ir5_33: f64 = -t79 - t80;
+    let t81: f64 = 0.768 * hc5z;
+    let t82: f64 = 0.0825 * hc5z;
+    let t83: f64 = -0.384 * hr5x;
+    let t84: f64 = 0.0825 * hr5z;
+    let t85: f64 = -0.165 * hr5x;
+    let t86: f64 = -0.384 * hr5z;
+    let t87: f64 = ir5_23 + t86;
+    let m45: f64 = dir5_12_dq5 + t86;
+    let hc4x: f64 = hr5x - 0.552_780_274_650_000_1;
+    let hc4y: f64 = hc5z + 2.059_645_240_005_000_5;
+    let hc4z: f64 = hr5z + 0.098_502_069_33;
+    let ic4_11: f64 = ir5_11 + t81 + 0.714_717_589_738_86;
+    let ic4_12: f64 = ir5_12 + t82 + t83 + 0.166_728_411_813_625_88;
+    let ic4_13: f64 = ir5_13 + t84 + 0.003_905_355_026_276_100_3;
+    let t88: f64 = t75 - t76 + t82 + t83 + 0.166_728_411_813_625_88;
+    let ic4_22: f64 = m55 + t85 + 0.062_265_411_968_201_33;
+    let ic4_23: f64 = t87 - 0.001_644_487_577_369_270_5;
+    let t89: f64 = t77 - t78 + t84 + 0.003_905_355_026_276_100_3;
+    let t90: f64 = m45 - 0.001_644_487_577_369_270_5;
+    let m44: f64 = ir5_33 + t81 + t85 + 0.754_492_450_084_289_7;
+    let t91: f64 = c4 * hc4x;
+    let t92: f64 = s4 * hc4y;
+    let hr4x: f64 = t91 - t92;
+    let t93: f64 = s4 * hc4x;
+    let t94: f64 = c4 * hc4y;
+    let hr4z: f64 = t93 + t94;
+    let t95: f64 = c4 * ic4_11 - s4 * t88;
+    let t96: f64 = c4 * ic4_12 - s4 * ic4_22;
+    let n4at3x: f64 = c4 * ic4_13 - s4 * ic4_23;
+    let t97: f64 = s4 * ic4_11;
+    let t98: f64 = c4 * t88;
+    let t99: f64 = t97 + t98;
+    let t100: f64 = s4 * ic4_12;
+    let t101: f64 = c4 * ic4_22;
+    let t102: f64 = t100 + t101;
+    let t103: f64 = s4 * ic4_13;
+    let t104: f64 = c4 * ic4_23;
+    let m34: f64 = t103 + t104;
+    let t105: f64 = c4 * t95;
+    let t106: f64 = s4 * t96;
+    let ir4_11: f64 = t105 - t106;
+    let t107: f64 = s4 * t95;
+    let t108: f64 = c4 * t96;
+    let ir4_13: f64 = t107 + t108;
+    let dir4_23_dq4: f64 = s4 * t90 - c4 * t89;
+    let t109: f64 = s4 * t89;
+    let t110: f64 = c4 * t90;
+    let ir4_23: f64 = -t109 - t110;
+    let t111: f64 = c4 * t99;
+    let t112: f64 = -s4 * t102;
+    let t113: f64 = s4 * t99;
+    let t114: f64 = c4 * t102;
+    let ir4_33: f64 = t113 + t114;
+    let t115: f64 = 0.0825 * hc4z;
+    let t116: f64 = -0.0825 * hr4z;
+    let t117: f64 = 0.165 * hr4x;
+    let hc3x: f64 = hr4x + 0.746_857_959_872_000_1;
+    let hc3y: f64 = 0.126_729_164_208 - hc4z;
+    let hc3z: f64 = hr4z - 0.214_708_623_208;
+    let ic3_11: f64 = ir4_11 + 0.056_494_926_014_070_83;
+    let ic3_12: f64 = t115 - n4at3x - 0.008_248_333_140_675_744;
+    let ic3_13: f64 = ir4_13 + t116 - 0.005_487_648_106_562_256;
+    let t118: f64 = dir4_23_dq4 + t115 - 0.008_248_333_140_675_744;
+    let ic3_22: f64 = m44 + t117 + 0.107_164_473_887_106_12;
+    let ic3_23: f64 = ir4_23 - 0.004_377_257_121_839_584;
+    let t119: f64 = t111 + t112 + t116 - 0.005_487_648_106_562_256;
+    let t120: f64 = -m34 - 0.004_377_257_121_839_584;
+    let m33: f64 = ir4_33 + t117 + 0.072_535_294_180_020_12;
+    let t121: f64 = c3 * hc3x;
+    let t122: f64 = s3 * hc3y;
+    let hr3x: f64 = t121 - t122;
+    let t123: f64 = s3 * hc3x;
+    let t124: f64 = c3 * hc3y;
+    let hr3z: f64 = t123 + t124;
+    let t125: f64 = c3 * ic3_11 - s3 * t118;
+    let t126: f64 = c3 * ic3_12 - s3 * ic3_22;
+    let ir3_12: f64 = -(c3 * ic3_13 - s3 * ic3_23);
+    let t127: f64 = s3 * ic3_11;
+    let t128: f64 = c3 * t118;
+    let t129: f64 = t127 + t128;
+    let t130: f64 = s3 * ic3_12;
+    let t131: f64 = c3 * ic3_22;
+    let t132: f64 = t130 + t131;
+    let t133: f64 = s3 * ic3_13;
+    let t134: f64 = c3 * ic3_23;
+    let t135: f64 = c3 * t125;
+    let t136: f64 = -s3 * t126;
+    let ir3_11: f64 = t135 + t136;
+    let t137: f64 = s3 * t125;
+    let t138: f64 = c3 * t126;
+    let ir3_13: f64 = t137 + t138;
+    let dir3_23_dq3: f64 = s3 * t120 - c3 * t119;
+    let t139: f64 = s3 * t119;
+    let t140: f64 = c3 * t120;
+    let ir3_23: f64 = -t139 - t140;
+    let ir3_33: f64 = s3 * t129 + c3 * t132;
+    let t141: f64 = 0.632 * hc3z;
+    let t142: f64 = 0.316 * hr3x;
+    let dic2_23_dq3: f64 = dir3_23_dq3 + t142;
+    let ic2_11: f64 = ir3_11 + t141 + 1.127_342_260_456_021_7;
+    let ic2_12: f64 = ir3_12 + t142 - 0.003_983_358_883_935_52;
+    let ic2_13: f64 = ir3_13 + 0.010_261_101_821_008_17;
+    let t143: f64 = dic2_23_dq3 - 0.003_983_358_883_935_52;
+    let ic2_22: f64 = m33 + 0.028_124_284_712_194_955;
+    let ic2_23: f64 = ir3_23 + 0.316 * hr3z + 0.000_768_936_102_946_4;
+    let m22: f64 = ir3_33 + t141 + 1.145_373_740_733_690_4;
+    let t144: f64 = -s2 * ic2_11 - c2 * t143;
+    let t145: f64 = -s2 * ic2_12 - c2 * ic2_22;
+    let m12: f64 = -s2 * ic2_13 - c2 * ic2_23;
+    let ir2_33: f64 = -s2 * t144 - c2 * t145;
+    let m11: f64 = ir2_33 + 0.009_213_163_777_211_224;
+    let f3at2x: f64 = -t123 - t124;
+    let t146: f64 = 0.316 * f3at2x;
+    let n3at2x: f64 = -ir3_12 - t142;
+    let m23: f64 = t133 + t134 + t146;
+    let m13: f64 = c2 * m33 - s2 * n3at2x;
+    let f4at3x: f64 = -t93 - t94;
+    let t147: f64 = -0.0825 * hr4x;
+    let n4at3y: f64 = t147 - m44;
+    let f4at2x: f64 = c3 * f4at3x;
+    let f4at2z: f64 = s3 * f4at3x;
+    let t148: f64 = c3 * n4at3x;
+    let t149: f64 = s3 * n4at3x;
+    let t150: f64 = c3 * n4at3y;
+    let t151: f64 = 0.316 * f4at2z;
+    let t152: f64 = 0.316 * f4at2x;
+    let n4at2x: f64 = t148 - s3 * n4at3y - t151;
+    let m24: f64 = t149 + t150 + t152;
+    let m14: f64 = c2 * m34 - s2 * n4at2x;
+    let f5at4z: f64 = t58 - t57;
+    let t153: f64 = 0.384 * f5at4z;
+    let t154: f64 = 0.0825 * f5at4z;
+    let n5at4x: f64 = ir5_12 + t153;
+    let n5at4y: f64 = m55 + t154;
+    let f5at3x: f64 = c4 * hr5z;
+    let f5at3z: f64 = s4 * hr5z;
+    let n5at3x: f64 = c4 * n5at4x - s4 * n5at4y;
+    let t155: f64 = s4 * n5at4x;
+    let t156: f64 = c4 * n5at4y;
+    let t157: f64 = -0.0825 * f5at3z;
+    let n5at3y: f64 = t157 - m45;
+    let m35: f64 = t155 + t156 - t154;
+    let f5at2x: f64 = c3 * f5at3x + s3 * f5at4z;
+    let t158: f64 = s3 * f5at3x;
+    let t159: f64 = c3 * f5at4z;
+    let f5at2z: f64 = t158 - t159;
+    let t160: f64 = c3 * n5at3x - s3 * n5at3y;
+    let t161: f64 = s3 * n5at3x;
+    let t162: f64 = c3 * n5at3y;
+    let t163: f64 = 0.316 * f5at2z;
+    let t164: f64 = 0.316 * f5at2x;
+    let n5at2x: f64 = t160 - t163;
+    let m25: f64 = t161 + t162 + t164;
+    let m15: f64 = c2 * m35 - s2 * n5at2x;
+    let f6at5x: f64 = t33 - t32;
+    let f6at4x: f64 = c5 * f6at5x;
+    let f6at3y: f64 = s5 * f6at5x;
+    let t165: f64 = c5 * n6at5x;
+    let t166: f64 = s5 * m66;
+    let t167: f64 = s5 * n6at5x;
+    let t168: f64 = c5 * m66 - t167;
+    let t169: f64 = 0.384 * f6at3y;
+    let t170: f64 = 0.0825 * f6at3y;
+    let t171: f64 = 0.0825 * hr6x;
+    let t172: f64 = -0.384 * f6at4x;
+    let n6at4x: f64 = t165 + t166 - t169;
+    let n6at4y: f64 = m56 - t170;
+    let m46: f64 = t168 + t172 - t171;
+    let f6at3x: f64 = c4 * f6at4x - s4 * hr6x;
+    let t173: f64 = s4 * f6at4x;
+    let t174: f64 = c4 * hr6x;
+    let f6at3z: f64 = t173 + t174;
+    let n6at3x: f64 = c4 * n6at4x - s4 * n6at4y;
+    let t175: f64 = s4 * n6at4x;
+    let t176: f64 = c4 * n6at4y;
+    let t177: f64 = -0.0825 * f6at3z;
+    let n6at3y: f64 = t177 - m46;
+    let m36: f64 = t170 + t175 + t176;
+    let f6at2x: f64 = c3 * f6at3x - s3 * f6at3y;
+    let t178: f64 = s3 * f6at3x;
+    let t179: f64 = c3 * f6at3y;
+    let f6at2z: f64 = t178 + t179;
+    let t180: f64 = c3 * n6at3x - s3 * n6at3y;
+    let t181: f64 = s3 * n6at3x;
+    let t182: f64 = c3 * n6at3y;
+    let t183: f64 = 0.316 * f6at2z;
+    let t184: f64 = 0.316 * f6at2x;
+    let n6at2x: f64 = t180 - t183;
+    let m26: f64 = t181 + t182 + t184;
+    let m16: f64 = c2 * m36 - s2 * n6at2x;
+    let f7at6x: f64 = -t3 - t4;
+    let t185: f64 = -0.088 * hr7x;
+    let n7at6y: f64 = t185 - 0.006_684_151_967_360_946;
+    let f7at5x: f64 = c6 * f7at6x;
+    let f7at5z: f64 = s6 * f7at6x;
+    let t186: f64 = c6 * n7at6x;
+    let n7at5x: f64 = t186 - s6 * n7at6y;
+    let t187: f64 = s6 * n7at6x;
+    let t188: f64 = c6 * n7at6y;
+    let m57: f64 = t187 + t188;
+    let t189: f64 = c5 * f7at5x;
+    let t190: f64 = s5 * hr7x;
+    let f7at4x: f64 = t189 + t190;
+    let f7at4z: f64 = c5 * hr7x - s5 * f7at5x;
+    let t191: f64 = c5 * n7at5x;
+    let t192: f64 = s5 * m67;
+    let t193: f64 = c5 * m67 - s5 * n7at5x;
+    let t194: f64 = 0.384 * f7at4z;
+    let t195: f64 = 0.0825 * f7at4z;
+    let t196: f64 = 0.0825 * f7at5z;
+    let t197: f64 = -0.384 * f7at4x;
+    let n7at4x: f64 = t191 + t192 + t194;
+    let n7at4y: f64 = m57 + t195;
+    let m47: f64 = t193 + t197 - t196;
+    let f7at3x: f64 = c4 * f7at4x - s4 * f7at5z;
+    let t198: f64 = s4 * f7at4x;
+    let t199: f64 = c4 * f7at5z;
+    let f7at3z: f64 = t198 + t199;
+    let n7at3x: f64 = c4 * n7at4x - s4 * n7at4y;
+    let t200: f64 = s4 * n7at4x;
+    let t201: f64 = c4 * n7at4y;
+    let t202: f64 = -0.0825 * f7at3z;
+    let n7at3y: f64 = t202 - m47;
+    let m37: f64 = t200 + t201 - t195;
+    let f7at2x: f64 = c3 * f7at3x + s3 * f7at4z;
+    let t203: f64 = s3 * f7at3x;
+    let t204: f64 = c3 * f7at4z;
+    let f7at2z: f64 = t203 - t204;
+    let t205: f64 = c3 * n7at3x - s3 * n7at3y;
+    let t206: f64 = s3 * n7at3x;
+    let t207: f64 = c3 * n7at3y;
+    let t208: f64 = 0.316 * f7at2z;
+    let t209: f64 = 0.316 * f7at2x;
+    let n7at2x: f64 = t205 - t208;
+    let m27: f64 = t206 + t207 + t209;
+    let m17: f64 = c2 * m37 - s2 * n7at2x;
+    let t210: f64 = s2 * qd[0];
+    let t211: f64 = c2 * qd[0];
+    let a2x: f64 = -9.81 * s2;
+    let a2y: f64 = -9.81 * c2;
+    let dw2x: f64 = -qd[1] * t211;
+    let dw2y: f64 = qd[1] * t210;
+    let t212: f64 = t210 * t210;
+    let t213: f64 = t211 * t211;
+    let t214: f64 = qd[1] * qd[1];
+    let u2_12: f64 = t210 * t211;
+    let t215: f64 = t212 + t214;
+    let t216: f64 = a2x - 0.316 * u2_12;
+    let a3z: f64 = -(a2y + 0.316 * t215);
+    let t217: f64 = -0.632 * dw2x;
+    let w3x: f64 = s3 * qd[1] - c3 * t210;
+    let w3y: f64 = s3 * t210 + c3 * qd[1];
+    let a3x: f64 = c3 * t216 + s3 * t217;
+    let a3y: f64 = c3 * t217 - s3 * t216;
+    let t218: f64 = qd[2] * w3y;
+    let t219: f64 = -qd[2] * w3x;
+    let w3z: f64 = qd[2] + t211;
+    let dw3x: f64 = c3 * dw2x + t218;
+    let dw3y: f64 = t219 - s3 * dw2x;
+    let t220: f64 = w3x * w3x;
+    let t221: f64 = w3y * w3y;
+    let t222: f64 = w3z * w3z;
+    let t223: f64 = t221 + t222;
+    let t224: f64 = w3x * w3y;
+    let u3_12: f64 = dw2y + t224;
+    let t225: f64 = w3x * w3z;
+    let u3_13: f64 = dw3y + t225;
+    let u3_21: f64 = t224 - dw2y;
+    let t226: f64 = w3y * w3z;
+    let u3_23: f64 = t226 - dw3x;
+    let u3_31: f64 = t225 - dw3y;
+    let u3_32: f64 = dw3x + t226;
+    let t227: f64 = -0.0825 * t223;
+    let t228: f64 = a3x + t227;
+    let a4z: f64 = -(a3y + 0.0825 * u3_21);
+    let t229: f64 = a3z + 0.0825 * u3_31;
+    let w4x: f64 = c4 * w3x + s4 * w3z;
+    let w4y: f64 = c4 * w3z - s4 * w3x;
+    let a4x: f64 = c4 * t228 + s4 * t229;
+    let a4y: f64 = c4 * t229 - s4 * t228;
+    let t230: f64 = qd[3] * w4y;
+    let t231: f64 = -qd[3] * w4x;
+    let w4z: f64 = qd[3] - w3y;
+    let dw4x: f64 = c4 * dw3x - s4 * dw2y + t230;
+    let dw4y: f64 = -s4 * dw3x - c4 * dw2y + t231;
+    let t232: f64 = w4x * w4x;
+    let t233: f64 = w4y * w4y;
+    let t234: f64 = w4z * w4z;
+    let t235: f64 = t233 + t234;
+    let t236: f64 = w4x * w4y;
+    let u4_12: f64 = dw3y + t236;
+    let t237: f64 = w4x * w4z;
+    let u4_13: f64 = dw4y + t237;
+    let u4_21: f64 = t236 - dw3y;
+    let t238: f64 = t232 + t234;
+    let t239: f64 = w4y * w4z;
+    let u4_23: f64 = t239 - dw4x;
+    let u4_31: f64 = t237 - dw4y;
+    let u4_32: f64 = dw4x + t239;
+    let t240: f64 = 0.0825 * t235;
+    let t241: f64 = a4x + t240 + 0.384 * u4_12;
+    let t242: f64 = -0.384 * t238;
+    let a5z: f64 = a4y - 0.0825 * u4_21 + t242;
+    let t243: f64 = a4z + 0.384 * u4_32 - 0.0825 * u4_31;
+    let w5x: f64 = c5 * w4x - s5 * w4z;
+    let w5y: f64 = -s5 * w4x - c5 * w4z;
+    let a5x: f64 = c5 * t241 - s5 * t243;
+    let a5y: f64 = -s5 * t241 - c5 * t243;
+    let t244: f64 = qd[4] * w5y;
+    let t245: f64 = -qd[4] * w5x;
+    let w5z: f64 = qd[4] + w4y;
+    let dw5x: f64 = c5 * dw4x + s5 * dw3y + t244;
+    let dw5y: f64 = c5 * dw3y - s5 * dw4x + t245;
+    let w6x: f64 = c6 * w5x + s6 * w5z;
+    let w6y: f64 = c6 * w5z - s6 * w5x;
+    let a6x: f64 = c6 * a5x + s6 * a5z;
+    let a6y: f64 = c6 * a5z - s6 * a5x;
+    let t246: f64 = qd[5] * w6y;
+    let t247: f64 = -qd[5] * w6x;
+    let w6z: f64 = qd[5] - w5y;
+    let dw6x: f64 = c6 * dw5x + s6 * dw4y + t246;
+    let dw6y: f64 = c6 * dw4y - s6 * dw5x + t247;
+    let t248: f64 = w6x * w6x;
+    let t249: f64 = w6y * w6y;
+    let t250: f64 = w6z * w6z;
+    let t251: f64 = t249 + t250;
+    let t252: f64 = w6x * w6y;
+    let u6_12: f64 = dw5y + t252;
+    let t253: f64 = w6x * w6z;
+    let u6_13: f64 = dw6y + t253;
+    let u6_21: f64 = t252 - dw5y;
+    let t254: f64 = w6y * w6z;
+    let u6_23: f64 = t254 - dw6x;
+    let u6_31: f64 = t253 - dw6y;
+    let u6_32: f64 = dw6x + t254;
+    let t255: f64 = -0.088 * t251;
+    let t256: f64 = a6x + t255;
+    let a7z: f64 = -(a6y + 0.088 * u6_21);
+    let t257: f64 = 0.088 * u6_31 - a5y;
+    let w7x: f64 = c7 * w6x + s7 * w6z;
+    let w7y: f64 = c7 * w6z - s7 * w6x;
+    let a7x: f64 = c7 * t256 + s7 * t257;
+    let a7y: f64 = c7 * t257 - s7 * t256;
+    let t258: f64 = qd[6] * w7y;
+    let t259: f64 = -qd[6] * w7x;
+    let w7z: f64 = qd[6] - w6y;
+    let dw7x: f64 = c7 * dw6x - s7 * dw5y + t258;
+    let dw7y: f64 = -s7 * dw6x - c7 * dw5y + t259;
+    let t260: f64 = w7x * w7x;
+    let t261: f64 = w7y * w7y;
+    let t262: f64 = w7z * w7z;
+    let t263: f64 = w7x * w7y;
+    let u7_12: f64 = dw6y + t263;
+    let t264: f64 = w7x * w7z;
+    let u7_13: f64 = dw7y + t264;
+    let u7_21: f64 = t263 - dw6y;
+    let t265: f64 = w7y * w7z;
+    let u7_23: f64 = t265 - dw7x;
+    let u7_31: f64 = t264 - dw7y;
+    let u7_32: f64 = dw7x + t265;
+    let t266: f64 = -0.001_720_874_297_628_655_5 * (t261 + t262);
+    let ac7x: f64 = a7x + t266 + 0.001_360_354_417_161_229_6 * u7_12
+        + 0.100_485_281_148_655_79 * u7_13;
+    let t267: f64 = -0.001_360_354_417_161_229_6 * (t260 + t262);
+    let ac7y: f64 = a7y + 0.001_720_874_297_628_655_5 * u7_21 + t267
+        + 0.100_485_281_148_655_79 * u7_23;
+    let t268: f64 = -0.100_485_281_148_655_79 * (t260 + t261);
+    let ac7z: f64 = a7z + 0.001_720_874_297_628_655_5 * u7_31
+        + 0.001_360_354_417_161_229_6 * u7_32 + t268;
+    let f7x: f64 = 1.495_522 * ac7x;
+    let f7y: f64 = 1.495_522 * ac7y;
+    let f7z: f64 = 1.495_522 * ac7z;
+    let idw7x: f64 = 0.016_529_853_712_634_626 * dw7x
+        + 0.000_394_892_297_119_177_9 * dw7y + 0.000_706_695_710_614_501_7 * dw6y;
+    let idw7y: f64 = 0.000_394_892_297_119_177_9 * dw7x
+        + 0.014_107_248_642_161_839 * dw7y + 0.001_051_105_327_046_708 * dw6y;
+    let idw7z: f64 = -0.000_706_695_710_614_501_7 * dw7x
+        - 0.001_051_105_327_046_708 * dw7y - 0.006_676_955_556_640_956 * dw6y;
+    let iw7x: f64 = 0.016_529_853_712_634_626 * w7x + 0.000_394_892_297_119_177_9 * w7y
+        - 0.000_706_695_710_614_501_7 * w7z;
+    let iw7y: f64 = 0.000_394_892_297_119_177_9 * w7x + 0.014_107_248_642_161_839 * w7y
+        - 0.001_051_105_327_046_708 * w7z;
+    let iw7z: f64 = 0.006_676_955_556_640_956 * w7z - 0.000_706_695_710_614_501_7 * w7x
+        - 0.001_051_105_327_046_708 * w7y;
+    let t269: f64 = w7y * iw7z - w7z * iw7y;
+    let t270: f64 = w7z * iw7x - w7x * iw7z;
+    let t271: f64 = w7x * iw7y - w7y * iw7x;
+    let n7x: f64 = idw7x + t269 + 0.002_034_439_958_661_796_5 * ac7z
+        - 0.150_277_948_634 * ac7y;
+    let n7y: f64 = idw7y + t270 + 0.150_277_948_634 * ac7x
+        - 0.002_573_605_371_338_202 * ac7z;
+    let n7z: f64 = idw7z + t271 + 0.002_573_605_371_338_202 * ac7y
+        - 0.002_034_439_958_661_796_5 * ac7x;
+    let t272: f64 = s7 * f7x + c7 * f7y;
+    let t273: f64 = -0.060_149 * t251;
+    let ac6x: f64 = a6x + t273 - 0.014_117 * u6_12 - 0.010_517 * u6_13;
+    let t274: f64 = 0.014_117 * (t248 + t250);
+    let ac6y: f64 = a6y + 0.060_149 * u6_21 + t274 - 0.010_517 * u6_23;
+    let t275: f64 = 0.010_517 * (t248 + t249);
+    let ac6z: f64 = 0.060_149 * u6_31 - a5y - 0.014_117 * u6_32 + t275;
+    let idw6x: f64 = 0.001_964 * dw6x + 0.000_109 * dw6y + 0.001_158 * dw5y;
+    let idw6y: f64 = 0.000_109 * dw6x + 0.004_354 * dw6y - 0.000_341 * dw5y;
+    let idw6z: f64 = 0.000_341 * dw6y - 0.001_158 * dw6x - 0.005_433 * dw5y;
+    let iw6x: f64 = 0.001_964 * w6x + 0.000_109 * w6y - 0.001_158 * w6z;
+    let iw6y: f64 = 0.000_109 * w6x + 0.004_354 * w6y + 0.000_341 * w6z;
+    let iw6z: f64 = 0.000_341 * w6y - 0.001_158 * w6x + 0.005_433 * w6z;
+    let t276: f64 = w6y * iw6z - w6z * iw6y;
+    let t277: f64 = w6z * iw6x - w6x * iw6z;
+    let t278: f64 = w6x * iw6y - w6y * iw6x;
+    let f6x: f64 = c7 * f7x - s7 * f7y + 1.666_555 * ac6x;
+    let f6y: f64 = 1.666_555 * ac6y - f7z;
+    let f6z: f64 = t272 + 1.666_555 * ac6z;
+    let n6x: f64 = c7 * n7x - s7 * n7y + idw6x + t276 + 0.017_527_158_935_000_002 * ac6y
+        - 0.023_526_756_935 * ac6z;
+    let n6y: f64 = -n7z - 0.088 * t272 + idw6y + t277 - 0.017_527_158_935_000_002 * ac6x
+        - 0.100_241_616_695_000_01 * ac6z;
+    let n6z: f64 = s7 * n7x + c7 * n7y - 0.131_605_936 * ac7z + idw6z + t278
+        + 0.100_241_616_695_000_01 * ac6y + 0.023_526_756_935 * ac6x;
+    let t279: f64 = w5x * w5x;
+    let t280: f64 = w5y * w5y;
+    let t281: f64 = w5z * w5z;
+    let t282: f64 = w5x * w5y;
+    let u5_12: f64 = t282 - dw4y;
+    let t283: f64 = w5x * w5z;
+    let u5_13: f64 = dw5y + t283;
+    let u5_21: f64 = dw4y + t282;
+    let t284: f64 = w5y * w5z;
+    let u5_23: f64 = t284 - dw5x;
+    let u5_31: f64 = t283 - dw5y;
+    let u5_32: f64 = dw5x + t284;
+    let t285: f64 = 0.011_953 * (t280 + t281);
+    let ac5x: f64 = a5x + t285 + 0.041_065 * u5_12 - 0.038_437 * u5_13;
+    let t286: f64 = -0.041_065 * (t279 + t281);
+    let ac5y: f64 = a5y - 0.011_953 * u5_21 + t286 - 0.038_437 * u5_23;
+    let t287: f64 = 0.038_437 * (t279 + t280);
+    let ac5z: f64 = a5z - 0.011_953 * u5_31 + 0.041_065 * u5_32 + t287;
+    let idw5x: f64 = 0.035_549 * dw5x - 0.002_117 * dw5y - 0.004_037 * dw4y;
+    let idw5y: f64 = 0.029_474 * dw5y - 0.002_117 * dw5x + 0.000_229 * dw4y;
+    let idw5z: f64 = 0.000_229 * dw5y - 0.004_037 * dw5x + 0.008_627 * dw4y;
+    let iw5x: f64 = 0.035_549 * w5x - 0.002_117 * w5y - 0.004_037 * w5z;
+    let iw5y: f64 = 0.029_474 * w5y - 0.002_117 * w5x + 0.000_229 * w5z;
+    let iw5z: f64 = 0.000_229 * w5y - 0.004_037 * w5x + 0.008_627 * w5z;
+    let t288: f64 = w5y * iw5z - w5z * iw5y;
+    let t289: f64 = w5z * iw5x - w5x * iw5z;
+    let t290: f64 = w5x * iw5y - w5y * iw5x;
+    let f5x: f64 = c6 * f6x - s6 * f6y + 1.225_946 * ac5x;
+    let f5y: f64 = 1.225_946 * ac5y - f6z;
+    let f5z: f64 = s6 * f6x + c6 * f6y + 1.225_946 * ac5z;
+    let n5x: f64 = c6 * n6x - s6 * n6y + idw5x + t288 + 0.050_343_472_49 * ac5z
+        + 0.047_121_686_402 * ac5y;
+    let n5y: f64 = idw5y + t289 + 0.014_653_732_538 * ac5z - 0.047_121_686_402 * ac5x
+        - n6z;
+    let n5z: f64 = s6 * n6x + c6 * n6y + idw5z + t290 - 0.014_653_732_538 * ac5y
+        - 0.050_343_472_49 * ac5x;
+    let t291: f64 = c5 * f5x - s5 * f5y;
+    let t292: f64 = s5 * f5x + c5 * f5y;
+    let t293: f64 = 0.05317 * t235;
+    let ac4x: f64 = a4x + t293 + 0.104_419 * u4_12 + 0.027_454 * u4_13;
+    let t294: f64 = -0.104_419 * t238;
+    let ac4y: f64 = a4y - 0.05317 * u4_21 + t294 + 0.027_454 * u4_23;
+    let t295: f64 = -0.027_454 * (t232 + t233);
+    let ac4z: f64 = a4z + 0.104_419 * u4_32 - 0.05317 * u4_31 + t295;
+    let idw4x: f64 = 0.025_853 * dw4x + 0.007_796 * dw4y + 0.001_332 * dw3y;
+    let idw4y: f64 = 0.007_796 * dw4x + 0.019_552 * dw4y - 0.008_641 * dw3y;
+    let idw4z: f64 = 0.008_641 * dw4y - 0.001_332 * dw4x - 0.028_323 * dw3y;
+    let iw4x: f64 = 0.025_853 * w4x + 0.007_796 * w4y - 0.001_332 * w4z;
+    let iw4y: f64 = 0.007_796 * w4x + 0.019_552 * w4y + 0.008_641 * w4z;
+    let iw4z: f64 = 0.008_641 * w4y - 0.001_332 * w4x + 0.028_323 * w4z;
+    let t296: f64 = w4y * iw4z - w4z * iw4y;
+    let t297: f64 = w4z * iw4x - w4x * iw4z;
+    let t298: f64 = w4x * iw4y - w4y * iw4x;
+    let f4x: f64 = t291 + 3.587_895 * ac4x;
+    let f4y: f64 = f5z + 3.587_895 * ac4y;
+    let f4z: f64 = 3.587_895 * ac4z - t292;
+    let n4x: f64 = c5 * n5x - s5 * n5y - 0.384 * t292 + idw4x + t296
+        + 0.374_644_408_005 * ac4z - 0.098_502_069_33 * ac4y;
+    let n4y: f64 = n5z - 0.0825 * t292 + idw4y + t297 + 0.098_502_069_33 * ac4x
+        + 0.190_768_377_15 * ac4z;
+    let n4z: f64 = -0.0825 * f5z - 0.384 * t291 - (s5 * n5x + c5 * n5y) + idw4z + t298
+        - 0.190_768_377_15 * ac4y - 0.374_644_408_005 * ac4x;
+    let t299: f64 = -0.027_518 * t223;
+    let ac3x: f64 = a3x + t299 + 0.039_252 * u3_12 - 0.066_502 * u3_13;
+    let t300: f64 = -0.039_252 * (t220 + t222);
+    let ac3y: f64 = a3y + 0.027_518 * u3_21 + t300 - 0.066_502 * u3_23;
+    let t301: f64 = 0.066_502 * (t220 + t221);
+    let ac3z: f64 = a3z + 0.027_518 * u3_31 + 0.039_252 * u3_32 + t301;
+    let idw3x: f64 = 0.037_242 * dw3x - 0.004_761 * dw3y + 0.011_396 * dw2y;
+    let idw3y: f64 = 0.036_155 * dw3y - 0.004_761 * dw3x + 0.012_805 * dw2y;
+    let idw3z: f64 = -0.011_396 * dw3x - 0.012_805 * dw3y - 0.01083 * dw2y;
+    let iw3x: f64 = 0.037_242 * w3x - 0.004_761 * w3y - 0.011_396 * w3z;
+    let iw3y: f64 = 0.036_155 * w3y - 0.004_761 * w3x - 0.012_805 * w3z;
+    let iw3z: f64 = 0.01083 * w3z - 0.011_396 * w3x - 0.012_805 * w3y;
+    let t302: f64 = w3y * iw3z - w3z * iw3y;
+    let t303: f64 = w3z * iw3x - w3x * iw3z;
+    let t304: f64 = w3x * iw3y - w3y * iw3x;
+    let f3x: f64 = c4 * f4x - s4 * f4y + 3.228_604 * ac3x;
+    let f3y: f64 = 3.228_604 * ac3y - f4z;
+    let n3x: f64 = c4 * n4x - s4 * n4y + idw3x + t302 + 0.126_729_164_208 * ac3z
+        + 0.214_708_623_208 * ac3y;
+    let n3y: f64 = -n4z - 0.0825 * (s4 * f4x + c4 * f4y) + idw3y + t303
+        - 0.214_708_623_208 * ac3x - 0.088_844_724_872 * ac3z;
+    let n3z: f64 = s4 * n4x + c4 * n4y - 0.0825 * f4z + idw3z + t304
+        + 0.088_844_724_872 * ac3y - 0.126_729_164_208 * ac3x;
+    let t305: f64 = 0.003_141 * (t213 + t214);
+    let ac2x: f64 = a2x + t305 - 0.02872 * u2_12;
+    let t306: f64 = 0.02872 * t215;
+    let ac2y: f64 = a2y + t306 - 0.003_141 * u2_12;
+    let t307: f64 = -0.003_495 * (t212 + t213);
+    let ac2z: f64 = 0.006_282 * dw2y - 0.05744 * dw2x + t307;
+    let idw2x: f64 = 0.007_962 * dw2x - 0.003_925 * dw2y;
+    let idw2y: f64 = 0.02811 * dw2y - 0.003_925 * dw2x;
+    let idw2z: f64 = 0.010_254 * dw2x + 0.000_704 * dw2y;
+    let iw2x: f64 = 0.003_925 * t211 - 0.007_962 * t210 + 0.010_254 * qd[1];
+    let iw2y: f64 = 0.003_925 * t210 - 0.02811 * t211 + 0.000_704 * qd[1];
+    let iw2z: f64 = 0.025_995 * qd[1] - 0.010_254 * t210 - 0.000_704 * t211;
+    let t308: f64 = -t211 * iw2z - qd[1] * iw2y;
+    let t309: f64 = qd[1] * iw2x + t210 * iw2z;
+    let n2x: f64 = c3 * n3x - s3 * n3y - 0.316 * (s3 * f3x + c3 * f3y) + idw2x + t308
+        - 0.018_579_714_719_999_998 * ac2z - 0.002_261_006_369_999_999_7 * ac2y;
+    let n2y: f64 = idw2y + t309 + 0.002_261_006_369_999_999_7 * ac2x
+        + 0.002_031_994_566 * ac2z - n3z;
+    let n2z: f64 = s3 * n3x + c3 * n3y + 0.316 * (c3 * f3x - s3 * f3y) + idw2z
+        + t211 * iw2x - t210 * iw2y + 0.018_579_714_719_999_998 * ac2x
+        - 0.002_031_994_566 * ac2y;
+    let n1z: f64 = -(s2 * n2x + c2 * n2y);
+    let tau1: f64 = n1z + 0.003 * qd[0];
+    let tau2: f64 = n2z + 0.003 * qd[1];
+    let tau3: f64 = n3z + 0.003 * qd[2];
+    let tau4: f64 = n4z + 0.003 * qd[3];
+    let tau5: f64 = n5z + 0.003 * qd[4];
+    let tau6: f64 = n6z + 0.003 * qd[5];
+    let tau7: f64 = n7z + 0.003 * qd[6];
+    let inv_d1: f64 = 1.0 / m11;
+    let l21: f64 = m12 * inv_d1;
+    let l31: f64 = m13 * inv_d1;
+    let l41: f64 = m14 * inv_d1;
+    let l51: f64 = m15 * inv_d1;
+    let l61: f64 = m16 * inv_d1;
+    let l71: f64 = m17 * inv_d1;
+    let d2: f64 = m22 - m11 * l21 * l21;
+    let inv_d2: f64 = 1.0 / d2;
+    let l32: f64 = inv_d2 * (m23 - m11 * l21 * l31);
+    let l42: f64 = inv_d2 * (m24 - m11 * l21 * l41);
+    let l52: f64 = inv_d2 * (m25 - m11 * l21 * l51);
+    let l62: f64 = inv_d2 * (m26 - m11 * l21 * l61);
+    let l72: f64 = inv_d2 * (m27 - m11 * l21 * l71);
+    let d3: f64 = m33 - m11 * l31 * l31 - d2 * l32 * l32;
+    let inv_d3: f64 = 1.0 / d3;
+    let l43: f64 = inv_d3 * (m34 - m11 * l31 * l41 - d2 * l32 * l42);
+    let l53: f64 = inv_d3 * (m35 - m11 * l31 * l51 - d2 * l32 * l52);
+    let l63: f64 = inv_d3 * (m36 - m11 * l31 * l61 - d2 * l32 * l62);
+    let l73: f64 = inv_d3 * (m37 - m11 * l31 * l71 - d2 * l32 * l72);
+    let d4: f64 = m44 - m11 * l41 * l41 - d2 * l42 * l42 - d3 * l43 * l43;
+    let inv_d4: f64 = 1.0 / d4;
+    let l54: f64 = inv_d4 * (m45 - m11 * l41 * l51 - d2 * l42 * l52 - d3 * l43 * l53);
+    let l64: f64 = inv_d4 * (m46 - m11 * l41 * l61 - d2 * l42 * l62 - d3 * l43 * l63);
+    let l74: f64 = inv_d4 * (m47 - m11 * l41 * l71 - d2 * l42 * l72 - d3 * l43 * l73);
+    let d5: f64 = m55 - m11 * l51 * l51 - d2 * l52 * l52 - d3 * l53 * l53
+        - d4 * l54 * l54;
+    let inv_d5: f64 = 1.0 / d5;
+    let l65: f64 = inv_d5
+        * (m56 - m11 * l51 * l61 - d2 * l52 * l62 - d3 * l53 * l63 - d4 * l54 * l64);
+    let l75: f64 = inv_d5
+        * (m57 - m11 * l51 * l71 - d2 * l52 * l72 - d3 * l53 * l73 - d4 * l54 * l74);
+    let d6: f64 = m66 - m11 * l61 * l61 - d2 * l62 * l62 - d3 * l63 * l63
+        - d4 * l64 * l64 - d5 * l65 * l65;
+    let inv_d6: f64 = 1.0 / d6;
+    let l76: f64 = inv_d6
+        * (m67 - m11 * l61 * l71 - d2 * l62 * l72 - d3 * l63 * l73 - d4 * l64 * l74
+            - d5 * l65 * l75);
+    let d7: f64 = 0.006_684_151_967_360_946 - m11 * l71 * l71 - d2 * l72 * l72
+        - d3 * l73 * l73 - d4 * l74 * l74 - d5 * l75 * l75 - d6 * l76 * l76;
+    let dqdd7_dtau7: f64 = 1.0 / d7;
+    let z1: f64 = tau[0] - tau1;
+    let z2: f64 = tau[1] - tau2 - l21 * z1;
+    let z3: f64 = tau[2] - tau3 - l31 * z1 - l32 * z2;
+    let z4: f64 = tau[3] - tau4 - l41 * z1 - l42 * z2 - l43 * z3;
+    let z5: f64 = tau[4] - tau5 - l51 * z1 - l52 * z2 - l53 * z3 - l54 * z4;
+    let z6: f64 = tau[5] - tau6 - l61 * z1 - l62 * z2 - l63 * z3 - l64 * z4 - l65 * z5;
+    let z7: f64 = tau[6] - tau7 - l71 * z1 - l72 * z2 - l73 * z3 - l74 * z4 - l75 * z5
+        - l76 * z6;
+    let qdd7: f64 = dqdd7_dtau7 * z7;
+    let qdd6: f64 = inv_d6 * z6 - l76 * qdd7;
+    let qdd5: f64 = inv_d5 * z5 - l65 * qdd6 - l75 * qdd7;
+    let qdd4: f64 = inv_d4 * z4 - l54 * qdd5 - l64 * qdd6 - l74 * qdd7;
+    let qdd3: f64 = inv_d3 * z3 - l43 * qdd4 - l53 * qdd5 - l63 * qdd6 - l73 * qdd7;
+    let qdd2: f64 = inv_d2 * z2 - l32 * qdd3 - l42 * qdd4 - l52 * qdd5 - l62 * qdd6
+        - l72 * qdd7;
+    let qdd1: f64 = inv_d1 * z1 - l21 * qdd2 - l31 * qdd3 - l41 * qdd4 - l51 * qdd5
+        - l61 * qdd6 - l71 * qdd7;
+    let dm12_dq2: f64 = s2 * ic2_23 - c2 * ic2_13;
+    let dir2_33_dq2: f64 = -(c2 * t144 + s2 * (s2 * t143 - c2 * ic2_11))
+        - (c2 * (s2 * ic2_22 - c2 * ic2_12) - s2 * t145);
+    let dm13_dq2: f64 = -c2 * n3at2x - s2 * m33;
+    let dm14_dq2: f64 = -c2 * n4at2x - s2 * m34;
+    let dm15_dq2: f64 = -c2 * n5at2x - s2 * m35;
+    let dm16_dq2: f64 = -c2 * n6at2x - s2 * m36;
+    let dm17_dq2: f64 = -c2 * n7at2x - s2 * m37;
+    let t361: f64 = -t127 - t128;
+    let t362: f64 = -t130 - t131;
+    let dir3_12_dq3: f64 = t133 + t134;
+    let dir3_11_dq3: f64 = c3 * t361 - t137 - (t138 + s3 * t362);
+    let dir3_13_dq3: f64 = t135 + s3 * t361 + t136 + c3 * t362;
+    let dir3_33_dq3: f64 = t137 + c3 * t129 + t138 - s3 * t132;
+    let dic2_12_dq3: f64 = t146 + dir3_12_dq3;
+    let dm12_dq3: f64 = -s2 * dir3_13_dq3 - c2 * dic2_23_dq3;
+    let dir2_33_dq3: f64 = c2 * s2 * dic2_12_dq3
+        - s2 * (-s2 * dir3_11_dq3 - c2 * (t146 + t139 + t140));
+    let df3at2x_dq3: f64 = t122 - t121;
+    let dn3at2x_dq3: f64 = -t146 - dir3_12_dq3;
+    let dm23_dq3: f64 = 0.316 * df3at2x_dq3 - ir3_12;
+    let dn4at2x_dq3: f64 = -t149 - t150 - t152;
+    let dm14_dq3: f64 = -s2 * dn4at2x_dq3;
+    let df5at2x_dq3: f64 = t159 - t158;
+    let t363: f64 = 0.316 * df5at2x_dq3;
+    let dn5at2x_dq3: f64 = -t161 - t162 - t164;
+    let dm25_dq3: f64 = t160 + t363;
+    let dm15_dq3: f64 = -s2 * dn5at2x_dq3;
+    let df6at2x_dq3: f64 = -t178 - t179;
+    let t364: f64 = 0.316 * df6at2x_dq3;
+    let dn6at2x_dq3: f64 = -t181 - t182 - t184;
+    let dm26_dq3: f64 = t180 + t364;
+    let dm16_dq3: f64 = -s2 * dn6at2x_dq3;
+    let df7at2x_dq3: f64 = t204 - t203;
+    let t365: f64 = 0.316 * df7at2x_dq3;
+    let dn7at2x_dq3: f64 = -t206 - t207 - t209;
+    let dm27_dq3: f64 = t205 + t365;
+    let dm17_dq3: f64 = -s2 * dn7at2x_dq3;
+    let t366: f64 = -t97 - t98;
+    let t367: f64 = -t100 - t101;
+    let dn4at3x_dq4: f64 = -t103 - t104;
+    let dir4_11_dq4: f64 = c4 * t366 - t107 - (t108 + s4 * t367);
+    let dir4_13_dq4: f64 = t105 + s4 * t366 + c4 * t367 - t106;
+    let t368: f64 = t109 + t110;
+    let dir4_33_dq4: f64 = t107 + t111 + t108 + t112;
+    let dic3_13_dq4: f64 = t147 + dir4_13_dq4;
+    let dic3_22_dq4: f64 = 0.165 * f4at3x;
+    let t369: f64 = t147 + t105 - t113 - (t106 + t114);
+    let dm33_dq4: f64 = dir4_33_dq4 + dic3_22_dq4;
+    let t370: f64 = c3 * dir4_11_dq4 - s3 * t368;
+    let t371: f64 = c3 * dn4at3x_dq4;
+    let t372: f64 = -t371 - s3 * dic3_22_dq4;
+    let dir3_12_dq4: f64 = -(c3 * dic3_13_dq4 - s3 * dir4_23_dq4);
+    let t373: f64 = s3 * dn4at3x_dq4;
+    let dir3_11_dq4: f64 = c3 * t370 - s3 * t372;
+    let dir3_13_dq4: f64 = s3 * t370 + c3 * t372;
+    let ddir3_23_dq3_dq4: f64 = -t149 - c3 * t369;
+    let dir3_23_dq4: f64 = t148 - s3 * t369;
+    let dir3_33_dq4: f64 = s3 * (s3 * dir4_11_dq4 + c3 * t368)
+        + c3 * (c3 * dic3_22_dq4 - t373);
+    let t374: f64 = 0.632 * hr4x;
+    let dic2_11_dq4: f64 = dir3_11_dq4 + t374;
+    let dic2_12_dq4: f64 = t152 + dir3_12_dq4;
+    let ddic2_23_dq3_dq4: f64 = t152 + ddir3_23_dq3_dq4;
+    let dic2_23_dq4: f64 = t151 + dir3_23_dq4;
+    let dm22_dq4: f64 = dir3_33_dq4 + t374;
+    let t375: f64 = c2 * dm33_dq4;
+    let dm12_dq4: f64 = -s2 * dir3_13_dq4 - c2 * dic2_23_dq4;
+    let dir2_33_dq4: f64 = -s2 * (-s2 * dic2_11_dq4 - c2 * ddic2_23_dq3_dq4)
+        - c2 * (-s2 * dic2_12_dq4 - t375);
+    let dn3at2x_dq4: f64 = -t152 - dir3_12_dq4;
+    let dm23_dq4: f64 = s3 * dic3_13_dq4 + c3 * dir4_23_dq4 - t151;
+    let dm13_dq4: f64 = t375 - s2 * dn3at2x_dq4;
+    let df4at3x_dq4: f64 = t92 - t91;
+    let t376: f64 = 0.0825 * f4at3x;
+    let df4at2x_dq4: f64 = c3 * df4at3x_dq4;
+    let df4at2z_dq4: f64 = s3 * df4at3x_dq4;
+    let dn4at2x_dq4: f64 = t371 + s3 * t376 - 0.316 * df4at2z_dq4;
+    let dm24_dq4: f64 = t373 - c3 * t376 + 0.316 * df4at2x_dq4;
+    let dm14_dq4: f64 = c2 * n4at3x - s2 * dn4at2x_dq4;
+    let dn5at3x_dq4: f64 = -t155 - t156;
+    let dn5at3y_dq4: f64 = -0.0825 * f5at3x;
+    let t377: f64 = 0.316 * s3 * f5at3z;
+    let t378: f64 = -0.316 * c3 * f5at3z;
+    let dn5at2x_dq4: f64 = c3 * dn5at3x_dq4 - s3 * dn5at3y_dq4 + t377;
+    let dm25_dq4: f64 = s3 * dn5at3x_dq4 + c3 * dn5at3y_dq4 + t378;
+    let dm15_dq4: f64 = c2 * n5at3x - s2 * dn5at2x_dq4;
+    let df6at3x_dq4: f64 = -t173 - t174;
+    let dn6at3x_dq4: f64 = -t175 - t176;
+    let dn6at3y_dq4: f64 = -0.0825 * f6at3x;
+    let df6at2x_dq4: f64 = c3 * df6at3x_dq4;
+    let df6at2z_dq4: f64 = s3 * df6at3x_dq4;
+    let t379: f64 = -0.316 * df6at2z_dq4;
+    let t380: f64 = 0.316 * df6at2x_dq4;
+    let dn6at2x_dq4: f64 = c3 * dn6at3x_dq4 - s3 * dn6at3y_dq4 + t379;
+    let dm26_dq4: f64 = s3 * dn6at3x_dq4 + c3 * dn6at3y_dq4 + t380;
+    let dm16_dq4: f64 = c2 * n6at3x - s2 * dn6at2x_dq4;
+    let df7at3x_dq4: f64 = -t198 - t199;
+    let dn7at3x_dq4: f64 = -t200 - t201;
+    let dn7at3y_dq4: f64 = -0.0825 * f7at3x;
+    let df7at2x_dq4: f64 = c3 * df7at3x_dq4;
+    let df7at2z_dq4: f64 = s3 * df7at3x_dq4;
+    let t381: f64 = -0.316 * df7at2z_dq4;
+    let t382: f64 = 0.316 * df7at2x_dq4;
+    let dn7at2x_dq4: f64 = c3 * dn7at3x_dq4 - s3 * dn7at3y_dq4 + t381;
+    let dm27_dq4: f64 = s3 * dn7at3x_dq4 + c3 * dn7at3y_dq4 + t382;
+    let dm17_dq4: f64 = c2 * n7at3x - s2 * dn7at2x_dq4;
+    let t383: f64 = t62 - t61;
+    let t384: f64 = t65 - t64;
+    let ddir5_12_dq5_dq5: f64 = t68 - t67;
+    let dir5_11_dq5: f64 = t73 + t77 - (t74 + t78);
+    let dir5_13_dq5: f64 = -(t71 + t79) - (t72 + t80);
+    let dir5_23_dq5: f64 = t76 - t75;
+    let dir5_33_dq5: f64 = -(t77 + s5 * t383) - (c5 * t384 - t78);
+    let dic4_13_dq5: f64 = t154 + dir5_13_dq5;
+    let dic4_22_dq5: f64 = -0.165 * hr5z;
+    let dic4_23_dq5: f64 = dir5_23_dq5 - t153;
+    let t385: f64 = t154 + c5 * t383 - t79 - (t80 + s5 * t384);
+    let dm45_dq5: f64 = ddir5_12_dq5_dq5 - t153;
+    let dm44_dq5: f64 = dir5_33_dq5 + dic4_22_dq5;
+    let t386: f64 = c4 * dir5_11_dq5 - s4 * t87;
+    let t387: f64 = c4 * m45 - s4 * dic4_22_dq5;
+    let dn4at3x_dq5: f64 = c4 * dic4_13_dq5 - s4 * dic4_23_dq5;
+    let t388: f64 = s4 * dir5_11_dq5 + c4 * t87;
+    let t389: f64 = s4 * m45 + c4 * dic4_22_dq5;
+    let dm34_dq5: f64 = s4 * dic4_13_dq5 + c4 * dic4_23_dq5;
+    let dir4_11_dq5: f64 = c4 * t386 - s4 * t387;
+    let dir4_13_dq5: f64 = s4 * t386 + c4 * t387;
+    let ddir4_23_dq4_dq5: f64 = s4 * dm45_dq5 - c4 * t385;
+    let dir4_23_dq5: f64 = -s4 * t385 - c4 * dm45_dq5;
+    let dir4_33_dq5: f64 = s4 * t388 + c4 * t389;
+    let dic3_12_dq5: f64 = t154 - dn4at3x_dq5;
+    let dic3_13_dq5: f64 = t157 + dir4_13_dq5;
+    let t390: f64 = t154 + ddir4_23_dq4_dq5;
+    let t391: f64 = 0.165 * f5at3x;
+    let dic3_22_dq5: f64 = dm44_dq5 + t391;
+    let t392: f64 = t157 + c4 * t388 - s4 * t389;
+    let dm33_dq5: f64 = dir4_33_dq5 + t391;
+    let t393: f64 = c3 * dir4_11_dq5 - s3 * t390;
+    let t394: f64 = c3 * dic3_12_dq5 - s3 * dic3_22_dq5;
+    let dir3_12_dq5: f64 = -(c3 * dic3_13_dq5 - s3 * dir4_23_dq5);
+    let dir3_11_dq5: f64 = c3 * t393 - s3 * t394;
+    let dir3_13_dq5: f64 = s3 * t393 + c3 * t394;
+    let ddir3_23_dq3_dq5: f64 = -c3 * t392 - s3 * dm34_dq5;
+    let dir3_23_dq5: f64 = c3 * dm34_dq5 - s3 * t392;
+    let dir3_33_dq5: f64 = s3 * (s3 * dir4_11_dq5 + c3 * t390)
+        + c3 * (s3 * dic3_12_dq5 + c3 * dic3_22_dq5);
+    let t395: f64 = 0.632 * f5at3z;
+    let dic2_11_dq5: f64 = dir3_11_dq5 + t395;
+    let dic2_12_dq5: f64 = t164 + dir3_12_dq5;
+    let ddic2_23_dq3_dq5: f64 = t164 + ddir3_23_dq3_dq5;
+    let dic2_23_dq5: f64 = t163 + dir3_23_dq5;
+    let dm22_dq5: f64 = dir3_33_dq5 + t395;
+    let t396: f64 = c2 * dm33_dq5;
+    let dm12_dq5: f64 = -s2 * dir3_13_dq5 - c2 * dic2_23_dq5;
+    let dir2_33_dq5: f64 = -s2 * (-s2 * dic2_11_dq5 - c2 * ddic2_23_dq3_dq5)
+        - c2 * (-s2 * dic2_12_dq5 - t396);
+    let dn3at2x_dq5: f64 = -t164 - dir3_12_dq5;
+    let dm23_dq5: f64 = t363 + s3 * dic3_13_dq5 + c3 * dir4_23_dq5;
+    let dm13_dq5: f64 = t396 - s2 * dn3at2x_dq5;
+    let dn4at3y_dq5: f64 = dn5at3y_dq4 - dm44_dq5;
+    let dn4at2x_dq5: f64 = t377 + c3 * dn4at3x_dq5 - s3 * dn4at3y_dq5;
+    let dm24_dq5: f64 = t378 + s3 * dn4at3x_dq5 + c3 * dn4at3y_dq5;
+    let dm14_dq5: f64 = c2 * dm34_dq5 - s2 * dn4at2x_dq5;
+    let df5at4z_dq5: f64 = t59 + t60;
+    let dn5at4y_dq5: f64 = 0.0825 * df5at4z_dq5;
+    let dn5at4x_dq5: f64 = dir5_12_dq5 + 0.384 * df5at4z_dq5;
+    let df5at3x_dq5: f64 = c4 * f5at4z;
+    let df5at3z_dq5: f64 = s4 * f5at4z;
+    let dn5at3x_dq5: f64 = c4 * dn5at4x_dq5 - s4 * dn5at4y_dq5;
+    let dn5at3y_dq5: f64 = -dm45_dq5 - 0.0825 * df5at3z_dq5;
+    let dm35_dq5: f64 = s4 * dn5at4x_dq5 + c4 * dn5at4y_dq5 - dn5at4y_dq5;
+    let df5at2x_dq5: f64 = c3 * df5at3x_dq5 + s3 * df5at4z_dq5;
+    let df5at2z_dq5: f64 = s3 * df5at3x_dq5 - c3 * df5at4z_dq5;
+    let dn5at2x_dq5: f64 = c3 * dn5at3x_dq5 - s3 * dn5at3y_dq5 - 0.316 * df5at2z_dq5;
+    let dm25_dq5: f64 = s3 * dn5at3x_dq5 + c3 * dn5at3y_dq5 + 0.316 * df5at2x_dq5;
+    let dm15_dq5: f64 = c2 * dm35_dq5 - s2 * dn5at2x_dq5;
+    let dn6at4y_dq5: f64 = -0.0825 * f6at4x;
+    let dn6at4x_dq5: f64 = t168 + t172;
+    let dm46_dq5: f64 = t169 - t165 - t166;
+    let t397: f64 = c4 * f6at3y;
+    let dn6at3x_dq5: f64 = c4 * dn6at4x_dq5 - s4 * dn6at4y_dq5;
+    let t398: f64 = 0.0825 * s4 * f6at3y;
+    let dn6at3y_dq5: f64 = t398 - dm46_dq5;
+    let dm36_dq5: f64 = -dn6at4y_dq5 + s4 * dn6at4x_dq5 + c4 * dn6at4y_dq5;
+    let df6at2x_dq5: f64 = -c3 * t397 - s3 * f6at4x;
+    let df6at2z_dq5: f64 = c3 * f6at4x - s3 * t397;
+    let t399: f64 = -0.316 * df6at2z_dq5;
+    let t400: f64 = 0.316 * df6at2x_dq5;
+    let dn6at2x_dq5: f64 = c3 * dn6at3x_dq5 - s3 * dn6at3y_dq5 + t399;
+    let dm26_dq5: f64 = s3 * dn6at3x_dq5 + c3 * dn6at3y_dq5 + t400;
+    let dm16_dq5: f64 = c2 * dm36_dq5 - s2 * dn6at2x_dq5;
+    let df7at4z_dq5: f64 = -t189 - t190;
+    let t401: f64 = 0.384 * df7at4z_dq5;
+    let dn7at4y_dq5: f64 = 0.0825 * df7at4z_dq5;
+    let dn7at4x_dq5: f64 = t193 + t401;
+    let dm47_dq5: f64 = -t191 - t192 - t194;
+    let df7at3x_dq5: f64 = c4 * f7at4z;
+    let df7at3z_dq5: f64 = s4 * f7at4z;
+    let dn7at3x_dq5: f64 = c4 * dn7at4x_dq5 - s4 * dn7at4y_dq5;
+    let t402: f64 = -0.0825 * df7at3z_dq5;
+    let dn7at3y_dq5: f64 = t402 - dm47_dq5;
+    let dm37_dq5: f64 = s4 * dn7at4x_dq5 + c4 * dn7at4y_dq5 - dn7at4y_dq5;
+    let df7at2x_dq5: f64 = c3 * df7at3x_dq5 + s3 * df7at4z_dq5;
+    let df7at2z_dq5: f64 = s3 * df7at3x_dq5 - c3 * df7at4z_dq5;
+    let t403: f64 = -0.316 * df7at2z_dq5;
+    let t404: f64 = 0.316 * df7at2x_dq5;
+    let dn7at2x_dq5: f64 = c3 * dn7at3x_dq5 - s3 * dn7at3y_dq5 + t403;
+    let dm27_dq5: f64 = s3 * dn7at3x_dq5 + c3 * dn7at3y_dq5 + t404;
+    let dm17_dq5: f64 = c2 * dm37_dq5 - s2 * dn7at2x_dq5;
+    let t405: f64 = -t36 - t37;
+    let t406: f64 = -t39 - t40;
+    let dn6at5x_dq6: f64 = -t42 - t43;
+    let dir6_11_dq6: f64 = c6 * t405 - t46 - (t47 + s6 * t406);
+    let dir6_13_dq6: f64 = t44 + s6 * t405 + c6 * t406 - t45;
+    let t407: f64 = t48 + t49;
+    let t408: f64 = t44 - t52 - (t45 + t53);
+    let dir6_33_dq6: f64 = t46 + t50 + t47 + t51;
+    let t409: f64 = c5 * dir6_11_dq6 - s5 * t407;
+    let t410: f64 = c5 * dn6at5x_dq6;
+    let dir5_12_dq6: f64 = c5 * dir6_13_dq6 - s5 * dir6_23_dq6;
+    let t411: f64 = -s5 * dir6_11_dq6 - c5 * t407;
+    let t412: f64 = s5 * dn6at5x_dq6;
+    let ddir5_12_dq5_dq6: f64 = -s5 * dir6_13_dq6 - c5 * dir6_23_dq6;
+    let dir5_11_dq6: f64 = c5 * t409 + s5 * t410;
+    let dir5_13_dq6: f64 = c5 * t410 - s5 * t409;
+    let dir5_23_dq6: f64 = t165 - s5 * t408;
+    let dir5_33_dq6: f64 = -s5 * t411 - c5 * t412;
+    let t413: f64 = 0.768 * hr6x;
+    let dic4_11_dq6: f64 = dir5_11_dq6 + t413;
+    let dic4_12_dq6: f64 = t171 + t172 + dir5_12_dq6;
+    let dic4_13_dq6: f64 = dir5_13_dq6 - t170;
+    let t414: f64 = t171 + t172 + t167 + c5 * t408;
+    let t415: f64 = -0.165 * f6at4x;
+    let dic4_22_dq6: f64 = dir6_33_dq6 + t415;
+    let dic4_23_dq6: f64 = t169 + dir5_23_dq6;
+    let t416: f64 = c5 * t411 - s5 * t412 - t170;
+    let dm45_dq6: f64 = t169 + ddir5_12_dq5_dq6;
+    let dm44_dq6: f64 = dir5_33_dq6 + t413 + t415;
+    let t417: f64 = c4 * dic4_11_dq6 - s4 * t414;
+    let t418: f64 = c4 * dic4_12_dq6 - s4 * dic4_22_dq6;
+    let dn4at3x_dq6: f64 = c4 * dic4_13_dq6 - s4 * dic4_23_dq6;
+    let t419: f64 = s4 * dic4_11_dq6 + c4 * t414;
+    let t420: f64 = s4 * dic4_12_dq6 + c4 * dic4_22_dq6;
+    let dm34_dq6: f64 = s4 * dic4_13_dq6 + c4 * dic4_23_dq6;
+    let dir4_11_dq6: f64 = c4 * t417 - s4 * t418;
+    let dir4_13_dq6: f64 = s4 * t417 + c4 * t418;
+    let ddir4_23_dq4_dq6: f64 = s4 * dm45_dq6 - c4 * t416;
+    let dir4_23_dq6: f64 = -s4 * t416 - c4 * dm45_dq6;
+    let dir4_33_dq6: f64 = s4 * t419 + c4 * t420;
+    let dic3_12_dq6: f64 = -t170 - dn4at3x_dq6;
+    let dic3_13_dq6: f64 = t177 + dir4_13_dq6;
+    let t421: f64 = ddir4_23_dq4_dq6 - t170;
+    let t422: f64 = 0.165 * f6at3x;
+    let dic3_22_dq6: f64 = dm44_dq6 + t422;
+    let t423: f64 = t177 + c4 * t419 - s4 * t420;
+    let dm33_dq6: f64 = dir4_33_dq6 + t422;
+    let t424: f64 = c3 * dir4_11_dq6 - s3 * t421;
+    let t425: f64 = c3 * dic3_12_dq6 - s3 * dic3_22_dq6;
+    let dir3_12_dq6: f64 = -(c3 * dic3_13_dq6 - s3 * dir4_23_dq6);
+    let dir3_11_dq6: f64 = c3 * t424 - s3 * t425;
+    let dir3_13_dq6: f64 = s3 * t424 + c3 * t425;
+    let ddir3_23_dq3_dq6: f64 = -c3 * t423 - s3 * dm34_dq6;
+    let dir3_23_dq6: f64 = c3 * dm34_dq6 - s3 * t423;
+    let dir3_33_dq6: f64 = s3 * (s3 * dir4_11_dq6 + c3 * t421)
+        + c3 * (s3 * dic3_12_dq6 + c3 * dic3_22_dq6);
+    let t426: f64 = 0.632 * f6at3z;
+    let dic2_11_dq6: f64 = dir3_11_dq6 + t426;
+    let dic2_12_dq6: f64 = t184 + dir3_12_dq6;
+    let ddic2_23_dq3_dq6: f64 = t184 + ddir3_23_dq3_dq6;
+    let dic2_23_dq6: f64 = t183 + dir3_23_dq6;
+    let dm22_dq6: f64 = dir3_33_dq6 + t426;
+    let t427: f64 = c2 * dm33_dq6;
+    let dm12_dq6: f64 = -s2 * dir3_13_dq6 - c2 * dic2_23_dq6;
+    let dir2_33_dq6: f64 = -s2 * (-s2 * dic2_11_dq6 - c2 * ddic2_23_dq3_dq6)
+        - c2 * (-s2 * dic2_12_dq6 - t427);
+    let dn3at2x_dq6: f64 = -t184 - dir3_12_dq6;
+    let dm23_dq6: f64 = t364 + s3 * dic3_13_dq6 + c3 * dir4_23_dq6;
+    let dm13_dq6: f64 = t427 - s2 * dn3at2x_dq6;
+    let dn4at3y_dq6: f64 = dn6at3y_dq4 - dm44_dq6;
+    let dn4at2x_dq6: f64 = t379 + c3 * dn4at3x_dq6 - s3 * dn4at3y_dq6;
+    let dm24_dq6: f64 = t380 + s3 * dn4at3x_dq6 + c3 * dn4at3y_dq6;
+    let dm14_dq6: f64 = c2 * dm34_dq6 - s2 * dn4at2x_dq6;
+    let dn5at4x_dq6: f64 = t172 + dir5_12_dq6;
+    let dn5at4y_dq6: f64 = dn6at4y_dq5 + dir6_33_dq6;
+    let dn5at3x_dq6: f64 = c4 * dn5at4x_dq6 - s4 * dn5at4y_dq6;
+    let dn5at3y_dq6: f64 = t398 - dm45_dq6;
+    let dm35_dq6: f64 = -dn6at4y_dq5 + s4 * dn5at4x_dq6 + c4 * dn5at4y_dq6;
+    let dn5at2x_dq6: f64 = t399 + c3 * dn5at3x_dq6 - s3 * dn5at3y_dq6;
+    let dm25_dq6: f64 = t400 + s3 * dn5at3x_dq6 + c3 * dn5at3y_dq6;
+    let dm15_dq6: f64 = c2 * dm35_dq6 - s2 * dn5at2x_dq6;
+    let df6at5x_dq6: f64 = -t30 - t31;
+    let df6at4x_dq6: f64 = c5 * df6at5x_dq6;
+    let df6at3y_dq6: f64 = s5 * df6at5x_dq6;
+    let t428: f64 = 0.0825 * df6at3y_dq6;
+    let dn6at4x_dq6: f64 = t410 - 0.384 * df6at3y_dq6;
+    let dn6at4y_dq6: f64 = n6at5x - t428;
+    let dm46_dq6: f64 = -0.0825 * f6at5x - 0.384 * df6at4x_dq6 - t412;
+    let df6at3x_dq6: f64 = c4 * df6at4x_dq6 - s4 * f6at5x;
+    let df6at3z_dq6: f64 = s4 * df6at4x_dq6 + c4 * f6at5x;
+    let dn6at3x_dq6: f64 = c4 * dn6at4x_dq6 - s4 * dn6at4y_dq6;
+    let dn6at3y_dq6: f64 = -dm46_dq6 - 0.0825 * df6at3z_dq6;
+    let dm36_dq6: f64 = t428 + s4 * dn6at4x_dq6 + c4 * dn6at4y_dq6;
+    let df6at2x_dq6: f64 = c3 * df6at3x_dq6 - s3 * df6at3y_dq6;
+    let df6at2z_dq6: f64 = s3 * df6at3x_dq6 + c3 * df6at3y_dq6;
+    let dn6at2x_dq6: f64 = c3 * dn6at3x_dq6 - s3 * dn6at3y_dq6 - 0.316 * df6at2z_dq6;
+    let dm26_dq6: f64 = s3 * dn6at3x_dq6 + c3 * dn6at3y_dq6 + 0.316 * df6at2x_dq6;
+    let dm16_dq6: f64 = c2 * dm36_dq6 - s2 * dn6at2x_dq6;
+    let dn7at5x_dq6: f64 = -t187 - t188;
+    let t429: f64 = c5 * f7at5z;
+    let df7at4z_dq6: f64 = s5 * f7at5z;
+    let t430: f64 = 0.384 * df7at4z_dq6;
+    let t431: f64 = 0.0825 * df7at4z_dq6;
+    let t432: f64 = 0.384 * t429 - 0.0825 * f7at5x;
+    let dn7at4x_dq6: f64 = c5 * dn7at5x_dq6 + t430;
+    let dn7at4y_dq6: f64 = n7at5x + t431;
+    let dm47_dq6: f64 = t432 - s5 * dn7at5x_dq6;
+    let df7at3x_dq6: f64 = -c4 * t429 - s4 * f7at5x;
+    let df7at3z_dq6: f64 = c4 * f7at5x - s4 * t429;
+    let dn7at3x_dq6: f64 = c4 * dn7at4x_dq6 - s4 * dn7at4y_dq6;
+    let t433: f64 = -0.0825 * df7at3z_dq6;
+    let dn7at3y_dq6: f64 = t433 - dm47_dq6;
+    let dm37_dq6: f64 = s4 * dn7at4x_dq6 + c4 * dn7at4y_dq6 - t431;
+    let df7at2x_dq6: f64 = c3 * df7at3x_dq6 + s3 * df7at4z_dq6;
+    let df7at2z_dq6: f64 = s3 * df7at3x_dq6 - c3 * df7at4z_dq6;
+    let t434: f64 = -0.316 * df7at2z_dq6;
+    let t435: f64 = 0.316 * df7at2x_dq6;
+    let dn7at2x_dq6: f64 = c3 * dn7at3x_dq6 - s3 * dn7at3y_dq6 + t434;
+    let dm27_dq6: f64 = s3 * dn7at3x_dq6 + c3 * dn7at3y_dq6 + t435;
+    let dm17_dq6: f64 = c2 * dm37_dq6 - s2 * dn7at2x_dq6;
+    let t436: f64 = -t7 - t11;
+    let t437: f64 = -t5 - t13;
+    let dir7_11_dq7: f64 = c7 * t436 - t19 - (t20 + s7 * t437);
+    let dir7_13_dq7: f64 = t17 + s7 * t436 + c7 * t437 - t18;
+    let dir7_33_dq7: f64 = t19 + t21 + t20 + t22;
+    let dic6_13_dq7: f64 = t185 + dir7_13_dq7;
+    let dic6_22_dq7: f64 = 0.176 * f7at6x;
+    let t438: f64 = t185 + t17 - t23 - (t18 + t24);
+    let dm66_dq7: f64 = dir7_33_dq7 + dic6_22_dq7;
+    let t439: f64 = c6 * dir7_11_dq7 - s6 * m67;
+    let t440: f64 = c6 * ir7_23;
+    let t441: f64 = -t440 - s6 * dic6_22_dq7;
+    let dn6at5x_dq7: f64 = c6 * dic6_13_dq7 - s6 * dir7_23_dq7;
+    let t442: f64 = s6 * dir7_11_dq7 + c6 * m67;
+    let t443: f64 = s6 * ir7_23;
+    let t444: f64 = c6 * dic6_22_dq7 - t443;
+    let dm56_dq7: f64 = s6 * dic6_13_dq7 + c6 * dir7_23_dq7;
+    let dir6_11_dq7: f64 = c6 * t439 - s6 * t441;
+    let dir6_13_dq7: f64 = s6 * t439 + c6 * t441;
+    let ddir6_23_dq6_dq7: f64 = -t187 - c6 * t438;
+    let dir6_23_dq7: f64 = t186 - s6 * t438;
+    let t445: f64 = c6 * t442 - s6 * t444;
+    let dir6_33_dq7: f64 = s6 * t442 + c6 * t444;
+    let t446: f64 = c5 * dir6_11_dq7 - s5 * ddir6_23_dq6_dq7;
+    let t447: f64 = c5 * dn6at5x_dq7;
+    let t448: f64 = s5 * dm66_dq7;
+    let t449: f64 = -t447 - t448;
+    let dir5_12_dq7: f64 = c5 * dir6_13_dq7 - s5 * dir6_23_dq7;
+    let t450: f64 = -s5 * dir6_11_dq7 - c5 * ddir6_23_dq6_dq7;
+    let t451: f64 = s5 * dn6at5x_dq7;
+    let t452: f64 = c5 * dm66_dq7;
+    let t453: f64 = t451 - t452;
+    let ddir5_12_dq5_dq7: f64 = -s5 * dir6_13_dq7 - c5 * dir6_23_dq7;
+    let dir5_11_dq7: f64 = c5 * t446 - s5 * t449;
+    let dir5_13_dq7: f64 = -s5 * t446 - c5 * t449;
+    let dir5_23_dq7: f64 = c5 * dm56_dq7 - s5 * t445;
+    let dir5_33_dq7: f64 = -s5 * t450 - c5 * t453;
+    let t454: f64 = 0.768 * f7at5z;
+    let dic4_11_dq7: f64 = dir5_11_dq7 + t454;
+    let dic4_12_dq7: f64 = t196 + t197 + dir5_12_dq7;
+    let dic4_13_dq7: f64 = t195 + dir5_13_dq7;
+    let t455: f64 = t196 + t197 + c5 * t445 + s5 * dm56_dq7;
+    let t456: f64 = -0.165 * f7at4x;
+    let dic4_22_dq7: f64 = dir6_33_dq7 + t456;
+    let dic4_23_dq7: f64 = dir5_23_dq7 - t194;
+    let t457: f64 = t195 + c5 * t450 - s5 * t453;
+    let dm45_dq7: f64 = ddir5_12_dq5_dq7 - t194;
+    let dm44_dq7: f64 = dir5_33_dq7 + t454 + t456;
+    let t458: f64 = c4 * dic4_11_dq7 - s4 * t455;
+    let t459: f64 = c4 * dic4_12_dq7 - s4 * dic4_22_dq7;
+    let dn4at3x_dq7: f64 = c4 * dic4_13_dq7 - s4 * dic4_23_dq7;
+    let t460: f64 = s4 * dic4_11_dq7 + c4 * t455;
+    let t461: f64 = s4 * dic4_12_dq7 + c4 * dic4_22_dq7;
+    let dm34_dq7: f64 = s4 * dic4_13_dq7 + c4 * dic4_23_dq7;
+    let dir4_11_dq7: f64 = c4 * t458 - s4 * t459;
+    let dir4_13_dq7: f64 = s4 * t458 + c4 * t459;
+    let ddir4_23_dq4_dq7: f64 = s4 * dm45_dq7 - c4 * t457;
+    let dir4_23_dq7: f64 = -s4 * t457 - c4 * dm45_dq7;
+    let dir4_33_dq7: f64 = s4 * t460 + c4 * t461;
+    let dic3_12_dq7: f64 = t195 - dn4at3x_dq7;
+    let dic3_13_dq7: f64 = t202 + dir4_13_dq7;
+    let t462: f64 = t195 + ddir4_23_dq4_dq7;
+    let t463: f64 = 0.165 * f7at3x;
+    let dic3_22_dq7: f64 = dm44_dq7 + t463;
+    let t464: f64 = t202 + c4 * t460 - s4 * t461;
+    let dm33_dq7: f64 = dir4_33_dq7 + t463;
+    let t465: f64 = c3 * dir4_11_dq7 - s3 * t462;
+    let t466: f64 = c3 * dic3_12_dq7 - s3 * dic3_22_dq7;
+    let dir3_12_dq7: f64 = -(c3 * dic3_13_dq7 - s3 * dir4_23_dq7);
+    let dir3_11_dq7: f64 = c3 * t465 - s3 * t466;
+    let dir3_13_dq7: f64 = s3 * t465 + c3 * t466;
+    let ddir3_23_dq3_dq7: f64 = -c3 * t464 - s3 * dm34_dq7;
+    let dir3_23_dq7: f64 = c3 * dm34_dq7 - s3 * t464;
+    let dir3_33_dq7: f64 = s3 * (s3 * dir4_11_dq7 + c3 * t462)
+        + c3 * (s3 * dic3_12_dq7 + c3 * dic3_22_dq7);
+    let t467: f64 = 0.632 * f7at3z;
+    let dic2_11_dq7: f64 = dir3_11_dq7 + t467;
+    let dic2_12_dq7: f64 = t209 + dir3_12_dq7;
+    let ddic2_23_dq3_dq7: f64 = t209 + ddir3_23_dq3_dq7;
+    let dic2_23_dq7: f64 = t208 + dir3_23_dq7;
+    let dm22_dq7: f64 = dir3_33_dq7 + t467;
+    let t468: f64 = c2 * dm33_dq7;
+    let dm12_dq7: f64 = -s2 * dir3_13_dq7 - c2 * dic2_23_dq7;
+    let dir2_33_dq7: f64 = -s2 * (-s2 * dic2_11_dq7 - c2 * ddic2_23_dq3_dq7)
+        - c2 * (-s2 * dic2_12_dq7 - t468);
+    let dn3at2x_dq7: f64 = -t209 - dir3_12_dq7;
+    let dm23_dq7: f64 = t365 + s3 * dic3_13_dq7 + c3 * dir4_23_dq7;
+    let dm13_dq7: f64 = t468 - s2 * dn3at2x_dq7;
+    let dn4at3y_dq7: f64 = dn7at3y_dq4 - dm44_dq7;
+    let dn4at2x_dq7: f64 = t381 + c3 * dn4at3x_dq7 - s3 * dn4at3y_dq7;
+    let dm24_dq7: f64 = t382 + s3 * dn4at3x_dq7 + c3 * dn4at3y_dq7;
+    let dm14_dq7: f64 = c2 * dm34_dq7 - s2 * dn4at2x_dq7;
+    let dn5at4x_dq7: f64 = t401 + dir5_12_dq7;
+    let dn5at4y_dq7: f64 = dn7at4y_dq5 + dir6_33_dq7;
+    let dn5at3x_dq7: f64 = c4 * dn5at4x_dq7 - s4 * dn5at4y_dq7;
+    let dn5at3y_dq7: f64 = t402 - dm45_dq7;
+    let dm35_dq7: f64 = s4 * dn5at4x_dq7 + c4 * dn5at4y_dq7 - dn7at4y_dq5;
+    let dn5at2x_dq7: f64 = t403 + c3 * dn5at3x_dq7 - s3 * dn5at3y_dq7;
+    let dm25_dq7: f64 = t404 + s3 * dn5at3x_dq7 + c3 * dn5at3y_dq7;
+    let dm15_dq7: f64 = c2 * dm35_dq7 - s2 * dn5at2x_dq7;
+    let dn6at4x_dq7: f64 = t430 + t447 + t448;
+    let dn6at4y_dq7: f64 = t431 + dm56_dq7;
+    let dm46_dq7: f64 = t432 + t452 - t451;
+    let dn6at3x_dq7: f64 = c4 * dn6at4x_dq7 - s4 * dn6at4y_dq7;
+    let dn6at3y_dq7: f64 = t433 - dm46_dq7;
+    let dm36_dq7: f64 = s4 * dn6at4x_dq7 + c4 * dn6at4y_dq7 - t431;
+    let dn6at2x_dq7: f64 = t434 + c3 * dn6at3x_dq7 - s3 * dn6at3y_dq7;
+    let dm26_dq7: f64 = t435 + s3 * dn6at3x_dq7 + c3 * dn6at3y_dq7;
+    let dm16_dq7: f64 = c2 * dm36_dq7 - s2 * dn6at2x_dq7;
+    let df7at6x_dq7: f64 = t2 - t1;
+    let t469: f64 = 0.088 * f7at6x;
+    let df7at5x_dq7: f64 = c6 * df7at6x_dq7;
+    let df7at5z_dq7: f64 = s6 * df7at6x_dq7;
+    let dn7at5x_dq7: f64 = t440 + s6 * t469;
+    let dm57_dq7: f64 = t443 - c6 * t469;
+    let df7at4x_dq7: f64 = c5 * df7at5x_dq7 + s5 * f7at6x;
+    let df7at4z_dq7: f64 = c5 * f7at6x - s5 * df7at5x_dq7;
+    let t470: f64 = 0.0825 * df7at4z_dq7;
+    let dn7at4x_dq7: f64 = c5 * dn7at5x_dq7 + s5 * n7at6x + 0.384 * df7at4z_dq7;
+    let dn7at4y_dq7: f64 = dm57_dq7 + t470;
+    let dm47_dq7: f64 = c5 * n7at6x - s5 * dn7at5x_dq7 - 0.0825 * df7at5z_dq7
+        - 0.384 * df7at4x_dq7;
+    let df7at3x_dq7: f64 = c4 * df7at4x_dq7 - s4 * df7at5z_dq7;
+    let df7at3z_dq7: f64 = s4 * df7at4x_dq7 + c4 * df7at5z_dq7;
+    let dn7at3x_dq7: f64 = c4 * dn7at4x_dq7 - s4 * dn7at4y_dq7;
+    let dn7at3y_dq7: f64 = -dm47_dq7 - 0.0825 * df7at3z_dq7;
+    let dm37_dq7: f64 = s4 * dn7at4x_dq7 + c4 * dn7at4y_dq7 - t470;
+    let df7at2x_dq7: f64 = c3 * df7at3x_dq7 + s3 * df7at4z_dq7;
+    let df7at2z_dq7: f64 = s3 * df7at3x_dq7 - c3 * df7at4z_dq7;
+    let dn7at2x_dq7: f64 = c3 * dn7at3x_dq7 - s3 * dn7at3y_dq7 - 0.316 * df7at2z_dq7;
+    let dm27_dq7: f64 = s3 * dn7at3x_dq7 + c3 * dn7at3y_dq7 + 0.316 * df7at2x_dq7;
+    let dm17_dq7: f64 = c2 * dm37_dq7 - s2 * dn7at2x_dq7;
+    let t471: f64 = qd[0] * dir2_33_dq2;
+    let t472: f64 = dm13_dq2 + dm12_dq3;
+    let t473: f64 = dm14_dq2 + dm12_dq4;
+    let t474: f64 = dm15_dq2 + dm12_dq5;
+    let t475: f64 = dm16_dq2 + dm12_dq6;
+    let t476: f64 = dm17_dq2 + dm12_dq7;
+    let dtau1_dqd2: f64 = t471 + qd[1] * 2.0 * dm12_dq2 + qd[2] * t472 + qd[3] * t473
+        + qd[4] * t474 + qd[5] * t475 + qd[6] * t476;
+    let t477: f64 = qd[0] * dir2_33_dq3;
+    let t478: f64 = dm14_dq3 + dm13_dq4;
+    let t479: f64 = dm15_dq3 + dm13_dq5;
+    let t480: f64 = dm16_dq3 + dm13_dq6;
+    let t481: f64 = dm17_dq3 + dm13_dq7;
+    let dtau1_dqd3: f64 = t477 + qd[1] * t472 - qd[2] * 2.0 * s2 * dn3at2x_dq3
+        + qd[3] * t478 + qd[4] * t479 + qd[5] * t480 + qd[6] * t481;
+    let t482: f64 = qd[0] * dir2_33_dq4;
+    let t483: f64 = dm15_dq4 + dm14_dq5;
+    let t484: f64 = dm16_dq4 + dm14_dq6;
+    let t485: f64 = dm17_dq4 + dm14_dq7;
+    let dtau1_dqd4: f64 = t482 + qd[1] * t473 + qd[2] * t478 + qd[3] * 2.0 * dm14_dq4
+        + qd[4] * t483 + qd[5] * t484 + qd[6] * t485;
+    let t486: f64 = qd[0] * dir2_33_dq5;
+    let t487: f64 = dm16_dq5 + dm15_dq6;
+    let t488: f64 = dm17_dq5 + dm15_dq7;
+    let dtau1_dqd5: f64 = t486 + qd[1] * t474 + qd[2] * t479 + qd[3] * t483
+        + qd[4] * 2.0 * dm15_dq5 + qd[5] * t487 + qd[6] * t488;
+    let t489: f64 = qd[0] * dir2_33_dq6;
+    let t490: f64 = dm17_dq6 + dm16_dq7;
+    let dtau1_dqd6: f64 = t489 + qd[1] * t475 + qd[2] * t480 + qd[3] * t484
+        + qd[4] * t487 + qd[5] * 2.0 * dm16_dq6 + qd[6] * t490;
+    let t491: f64 = qd[0] * dir2_33_dq7;
+    let dtau1_dqd7: f64 = t491 + qd[1] * t476 + qd[2] * t481 + qd[3] * t485
+        + qd[4] * t488 + qd[5] * t490 + qd[6] * 2.0 * dm17_dq7;
+    let t492: f64 = dm12_dq3 - dm13_dq2;
+    let t493: f64 = dm12_dq4 - dm14_dq2;
+    let t494: f64 = dm12_dq5 - dm15_dq2;
+    let t495: f64 = dm12_dq6 - dm16_dq2;
+    let t496: f64 = dm12_dq7 - dm17_dq2;
+    let dtau2_dqd1: f64 = qd[2] * t492 - t471 + qd[3] * t493 + qd[4] * t494
+        + qd[5] * t495 + qd[6] * t496;
+    let t497: f64 = qd[1] * dir3_33_dq3;
+    let t498: f64 = n4at2x + dm23_dq4;
+    let t499: f64 = dm25_dq3 + dm23_dq5;
+    let t500: f64 = dm26_dq3 + dm23_dq6;
+    let t501: f64 = dm27_dq3 + dm23_dq7;
+    let dtau2_dqd3: f64 = qd[0] * t492 + t497 + qd[2] * 2.0 * dm23_dq3 + qd[3] * t498
+        + qd[4] * t499 + qd[5] * t500 + qd[6] * t501;
+    let t502: f64 = qd[1] * dm22_dq4;
+    let t503: f64 = dm25_dq4 + dm24_dq5;
+    let t504: f64 = dm26_dq4 + dm24_dq6;
+    let t505: f64 = dm27_dq4 + dm24_dq7;
+    let dtau2_dqd4: f64 = qd[0] * t493 + t502 + qd[2] * t498 + qd[3] * 2.0 * dm24_dq4
+        + qd[4] * t503 + qd[5] * t504 + qd[6] * t505;
+    let t506: f64 = qd[1] * dm22_dq5;
+    let t507: f64 = dm26_dq5 + dm25_dq6;
+    let t508: f64 = dm27_dq5 + dm25_dq7;
+    let dtau2_dqd5: f64 = qd[0] * t494 + t506 + qd[2] * t499 + qd[3] * t503
+        + qd[4] * 2.0 * dm25_dq5 + qd[5] * t507 + qd[6] * t508;
+    let t509: f64 = qd[1] * dm22_dq6;
+    let t510: f64 = dm27_dq6 + dm26_dq7;
+    let dtau2_dqd6: f64 = qd[0] * t495 + t509 + qd[2] * t500 + qd[3] * t504
+        + qd[4] * t507 + qd[5] * 2.0 * dm26_dq6 + qd[6] * t510;
+    let t511: f64 = qd[1] * dm22_dq7;
+    let dtau2_dqd7: f64 = qd[0] * t496 + t511 + qd[2] * t501 + qd[3] * t505
+        + qd[4] * t508 + qd[5] * t510 + qd[6] * 2.0 * dm27_dq7;
+    let t512: f64 = dm13_dq2 - dm12_dq3;
+    let t513: f64 = dm13_dq4 - dm14_dq3;
+    let t514: f64 = dm13_dq5 - dm15_dq3;
+    let t515: f64 = dm13_dq6 - dm16_dq3;
+    let t516: f64 = dm13_dq7 - dm17_dq3;
+    let dtau3_dqd1: f64 = qd[1] * t512 - t477 + qd[3] * t513 + qd[4] * t514
+        + qd[5] * t515 + qd[6] * t516;
+    let t517: f64 = dm23_dq4 - n4at2x;
+    let t518: f64 = dm23_dq5 - dm25_dq3;
+    let t519: f64 = dm23_dq6 - dm26_dq3;
+    let t520: f64 = dm23_dq7 - dm27_dq3;
+    let dtau3_dqd2: f64 = qd[0] * t512 - t497 + qd[3] * t517 + qd[4] * t518
+        + qd[5] * t519 + qd[6] * t520;
+    let t521: f64 = qd[2] * dm33_dq4;
+    let t522: f64 = n5at3x + dm34_dq5;
+    let t523: f64 = n6at3x + dm34_dq6;
+    let t524: f64 = n7at3x + dm34_dq7;
+    let dtau3_dqd4: f64 = qd[0] * t513 + qd[1] * t517 + t521 + qd[3] * 2.0 * n4at3x
+        + qd[4] * t522 + qd[5] * t523 + qd[6] * t524;
+    let t525: f64 = qd[2] * dm33_dq5;
+    let t526: f64 = dm36_dq5 + dm35_dq6;
+    let t527: f64 = dm37_dq5 + dm35_dq7;
+    let dtau3_dqd5: f64 = qd[0] * t514 + qd[1] * t518 + t525 + qd[3] * t522
+        + qd[4] * 2.0 * dm35_dq5 + qd[5] * t526 + qd[6] * t527;
+    let t528: f64 = qd[2] * dm33_dq6;
+    let t529: f64 = dm37_dq6 + dm36_dq7;
+    let dtau3_dqd6: f64 = qd[0] * t515 + qd[1] * t519 + t528 + qd[3] * t523
+        + qd[4] * t526 + qd[5] * 2.0 * dm36_dq6 + qd[6] * t529;
+    let t530: f64 = qd[2] * dm33_dq7;
+    let dtau3_dqd7: f64 = qd[0] * t516 + qd[1] * t520 + t530 + qd[3] * t524
+        + qd[4] * t527 + qd[5] * t529 + qd[6] * 2.0 * dm37_dq7;
+    let t531: f64 = dm14_dq2 - dm12_dq4;
+    let t532: f64 = dm14_dq3 - dm13_dq4;
+    let t533: f64 = dm14_dq5 - dm15_dq4;
+    let t534: f64 = dm14_dq6 - dm16_dq4;
+    let t535: f64 = dm14_dq7 - dm17_dq4;
+    let dtau4_dqd1: f64 = qd[1] * t531 - t482 + qd[2] * t532 + qd[4] * t533
+        + qd[5] * t534 + qd[6] * t535;
+    let t536: f64 = n4at2x - dm23_dq4;
+    let t537: f64 = dm24_dq5 - dm25_dq4;
+    let t538: f64 = dm24_dq6 - dm26_dq4;
+    let t539: f64 = dm24_dq7 - dm27_dq4;
+    let dtau4_dqd2: f64 = qd[0] * t531 - t502 + qd[2] * t536 + qd[4] * t537
+        + qd[5] * t538 + qd[6] * t539;
+    let t540: f64 = dm34_dq5 - n5at3x;
+    let t541: f64 = dm34_dq6 - n6at3x;
+    let t542: f64 = dm34_dq7 - n7at3x;
+    let dtau4_dqd3: f64 = qd[0] * t532 + qd[1] * t536 - t521 + qd[4] * t540
+        + qd[5] * t541 + qd[6] * t542;
+    let t543: f64 = qd[3] * dm44_dq5;
+    let t544: f64 = dm46_dq5 + dm45_dq6;
+    let t545: f64 = dm47_dq5 + dm45_dq7;
+    let dtau4_dqd5: f64 = qd[0] * t533 + qd[1] * t537 + qd[2] * t540 + t543
+        + qd[4] * 2.0 * dm45_dq5 + qd[5] * t544 + qd[6] * t545;
+    let t546: f64 = qd[3] * dm44_dq6;
+    let t547: f64 = dm47_dq6 + dm46_dq7;
+    let dtau4_dqd6: f64 = qd[0] * t534 + qd[1] * t538 + qd[2] * t541 + t546
+        + qd[4] * t544 + qd[5] * 2.0 * dm46_dq6 + qd[6] * t547;
+    let t548: f64 = qd[3] * dm44_dq7;
+    let dtau4_dqd7: f64 = qd[0] * t535 + qd[1] * t539 + qd[2] * t542 + t548
+        + qd[4] * t545 + qd[5] * t547 + qd[6] * 2.0 * dm47_dq7;
+    let t549: f64 = dm15_dq2 - dm12_dq5;
+    let t550: f64 = dm15_dq3 - dm13_dq5;
+    let t551: f64 = dm15_dq4 - dm14_dq5;
+    let t552: f64 = dm15_dq6 - dm16_dq5;
+    let t553: f64 = dm15_dq7 - dm17_dq5;
+    let dtau5_dqd1: f64 = qd[1] * t549 - t486 + qd[2] * t550 + qd[3] * t551
+        + qd[5] * t552 + qd[6] * t553;
+    let t554: f64 = dm25_dq3 - dm23_dq5;
+    let t555: f64 = dm25_dq4 - dm24_dq5;
+    let t556: f64 = dm25_dq6 - dm26_dq5;
+    let t557: f64 = dm25_dq7 - dm27_dq5;
+    let dtau5_dqd2: f64 = qd[0] * t549 - t506 + qd[2] * t554 + qd[3] * t555
+        + qd[5] * t556 + qd[6] * t557;
+    let t558: f64 = n5at3x - dm34_dq5;
+    let t559: f64 = dm35_dq6 - dm36_dq5;
+    let t560: f64 = dm35_dq7 - dm37_dq5;
+    let dtau5_dqd3: f64 = qd[0] * t550 + qd[1] * t554 - t525 + qd[3] * t558
+        + qd[5] * t559 + qd[6] * t560;
+    let t561: f64 = dm45_dq6 - dm46_dq5;
+    let t562: f64 = dm45_dq7 - dm47_dq5;
+    let dtau5_dqd4: f64 = qd[0] * t551 + qd[1] * t555 + qd[2] * t558 - t543
+        + qd[5] * t561 + qd[6] * t562;
+    let t563: f64 = qd[4] * dir6_33_dq6;
+    let t564: f64 = n7at5x + dm56_dq7;
+    let dtau5_dqd6: f64 = qd[0] * t552 + qd[1] * t556 + qd[2] * t559 + qd[3] * t561
+        + t563 + qd[5] * 2.0 * n6at5x + qd[6] * t564;
+    let t565: f64 = qd[4] * dir6_33_dq7;
+    let dtau5_dqd7: f64 = qd[0] * t553 + qd[1] * t557 + qd[2] * t560 + qd[3] * t562
+        + t565 + qd[5] * t564 + qd[6] * 2.0 * dm57_dq7;
+    let t566: f64 = dm16_dq2 - dm12_dq6;
+    let t567: f64 = dm16_dq3 - dm13_dq6;
+    let t568: f64 = dm16_dq4 - dm14_dq6;
+    let t569: f64 = dm16_dq5 - dm15_dq6;
+    let t570: f64 = dm16_dq7 - dm17_dq6;
+    let dtau6_dqd1: f64 = qd[1] * t566 - t489 + qd[2] * t567 + qd[3] * t568
+        + qd[4] * t569 + qd[6] * t570;
+    let t571: f64 = dm26_dq3 - dm23_dq6;
+    let t572: f64 = dm26_dq4 - dm24_dq6;
+    let t573: f64 = dm26_dq5 - dm25_dq6;
+    let t574: f64 = dm26_dq7 - dm27_dq6;
+    let dtau6_dqd2: f64 = qd[0] * t566 - t509 + qd[2] * t571 + qd[3] * t572
+        + qd[4] * t573 + qd[6] * t574;
+    let t575: f64 = n6at3x - dm34_dq6;
+    let t576: f64 = dm36_dq5 - dm35_dq6;
+    let t577: f64 = dm36_dq7 - dm37_dq6;
+    let dtau6_dqd3: f64 = qd[0] * t567 + qd[1] * t571 - t528 + qd[3] * t575
+        + qd[4] * t576 + qd[6] * t577;
+    let t578: f64 = dm46_dq5 - dm45_dq6;
+    let t579: f64 = dm46_dq7 - dm47_dq6;
+    let dtau6_dqd4: f64 = qd[0] * t568 + qd[1] * t572 + qd[2] * t575 - t546
+        + qd[4] * t578 + qd[6] * t579;
+    let t580: f64 = dm56_dq7 - n7at5x;
+    let dtau6_dqd5: f64 = qd[0] * t569 + qd[1] * t573 + qd[2] * t576 + qd[3] * t578
+        - t563 + qd[6] * t580;
+    let t581: f64 = qd[5] * dm66_dq7;
+    let dtau6_dqd7: f64 = qd[0] * t570 + qd[1] * t574 + qd[2] * t577 + qd[3] * t579
+        + qd[4] * t580 + t581 + qd[6] * 2.0 * n7at6x;
+    let t582: f64 = dm17_dq2 - dm12_dq7;
+    let t583: f64 = dm17_dq3 - dm13_dq7;
+    let t584: f64 = dm17_dq4 - dm14_dq7;
+    let t585: f64 = dm17_dq5 - dm15_dq7;
+    let t586: f64 = dm17_dq6 - dm16_dq7;
+    let dtau7_dqd1: f64 = qd[1] * t582 - t491 + qd[2] * t583 + qd[3] * t584
+        + qd[4] * t585 + qd[5] * t586;
+    let t587: f64 = dm27_dq3 - dm23_dq7;
+    let t588: f64 = dm27_dq4 - dm24_dq7;
+    let t589: f64 = dm27_dq5 - dm25_dq7;
+    let t590: f64 = dm27_dq6 - dm26_dq7;
+    let dtau7_dqd2: f64 = qd[0] * t582 - t511 + qd[2] * t587 + qd[3] * t588
+        + qd[4] * t589 + qd[5] * t590;
+    let t591: f64 = n7at3x - dm34_dq7;
+    let t592: f64 = dm37_dq5 - dm35_dq7;
+    let t593: f64 = dm37_dq6 - dm36_dq7;
+    let dtau7_dqd3: f64 = qd[0] * t583 + qd[1] * t587 - t530 + qd[3] * t591
+        + qd[4] * t592 + qd[5] * t593;
+    let t594: f64 = dm47_dq5 - dm45_dq7;
+    let t595: f64 = dm47_dq6 - dm46_dq7;
+    let dtau7_dqd4: f64 = qd[0] * t584 + qd[1] * t588 + qd[2] * t591 - t548
+        + qd[4] * t594 + qd[5] * t595;
+    let t596: f64 = n7at5x - dm56_dq7;
+    let dtau7_dqd5: f64 = qd[0] * t585 + qd[1] * t589 + qd[2] * t592 + qd[3] * t594
+        - t565 + qd[5] * t596;
+    let dtau7_dqd6: f64 = qd[0] * t586 + qd[1] * t590 + qd[2] * t593 + qd[3] * t595
+        + qd[4] * t596 - t581;
+    let dtau1_dqd1: f64 = qd[1] * dir2_33_dq2 + qd[2] * dir2_33_dq3 + qd[3] * dir2_33_dq4
+        + qd[4] * dir2_33_dq5 + qd[5] * dir2_33_dq6 + qd[6] * dir2_33_dq7 + 0.003;
+    let dtau2_dqd2: f64 = qd[2] * dir3_33_dq3 + qd[3] * dm22_dq4 + qd[4] * dm22_dq5
+        + qd[5] * dm22_dq6 + qd[6] * dm22_dq7 + 0.003;
+    let dtau3_dqd3: f64 = qd[3] * dm33_dq4 + qd[4] * dm33_dq5 + qd[5] * dm33_dq6
+        + qd[6] * dm33_dq7 + 0.003;
+    let dtau4_dqd4: f64 = qd[4] * dm44_dq5 + qd[5] * dm44_dq6 + qd[6] * dm44_dq7 + 0.003;
+    let dtau5_dqd5: f64 = qd[5] * dir6_33_dq6 + qd[6] * dir6_33_dq7 + 0.003;
+    let dtau6_dqd6: f64 = qd[6] * dm66_dq7 + 0.003;
+    let t597: f64 = dw2x - s2 * qdd1;
+    let t598: f64 = dw2y - c2 * qdd1;
+    let t599: f64 = u2_12 - qdd2;
+    let u2_13: f64 = t598 - dw2y;
+    let u2_21: f64 = u2_12 + qdd2;
+    let u2_23: f64 = dw2x - t597;
+    let t600: f64 = dw2x + t597;
+    let t601: f64 = a2x - 0.316 * t599;
+    let t602: f64 = 0.316 * t600;
+    let t603: f64 = c3 * t601 - s3 * t602;
+    let t604: f64 = -s3 * t601 - c3 * t602;
+    let t605: f64 = t218 + c3 * t597 + s3 * qdd2;
+    let t606: f64 = t219 + c3 * qdd2 - s3 * t597;
+    let t607: f64 = qdd3 - t598;
+    let t608: f64 = t224 + t607;
+    let t609: f64 = t225 - t606;
+    let t610: f64 = t227 + t603;
+    let t611: f64 = a3z + 0.0825 * t609;
+    let t612: f64 = -(t604 + 0.0825 * t608);
+    let t613: f64 = c4 * t610 + s4 * t611;
+    let t614: f64 = c4 * t611 - s4 * t610;
+    let t615: f64 = t230 + c4 * t605 + s4 * t607;
+    let t616: f64 = t231 + c4 * t607 - s4 * t605;
+    let t617: f64 = qdd4 - t606;
+    let t618: f64 = t236 - t617;
+    let t619: f64 = t236 + t617;
+    let t620: f64 = t237 - t616;
+    let t621: f64 = t239 + t615;
+    let t622: f64 = t240 + t613 + 0.384 * t618;
+    let t623: f64 = t242 + t614 - 0.0825 * t619;
+    let t624: f64 = t612 - 0.0825 * t620 + 0.384 * t621;
+    let t625: f64 = c5 * t622 - s5 * t624;
+    let t626: f64 = -s5 * t622 - c5 * t624;
+    let t627: f64 = t244 + c5 * t615 - s5 * t617;
+    let t628: f64 = t245 - s5 * t615 - c5 * t617;
+    let dw5z: f64 = qdd5 + t616;
+    let t629: f64 = c6 * t625 + s6 * t623;
+    let t630: f64 = c6 * t623 - s6 * t625;
+    let t631: f64 = t246 + c6 * t627 + s6 * dw5z;
+    let t632: f64 = t247 + c6 * dw5z - s6 * t627;
+    let t633: f64 = qdd6 - t628;
+    let t634: f64 = t252 + t633;
+    let t635: f64 = t253 - t632;
+    let t636: f64 = t255 + t629;
+    let t637: f64 = 0.088 * t635 - t626;
+    let t638: f64 = t258 + c7 * t631 + s7 * t633;
+    let t639: f64 = t259 + c7 * t633 - s7 * t631;
+    let t640: f64 = qdd7 - t632;
+    let t641: f64 = t266 + c7 * t636 + s7 * t637
+        + 0.001_360_354_417_161_229_6 * (t263 - t640)
+        + 0.100_485_281_148_655_79 * (t264 + t639);
+    let t642: f64 = t267 + c7 * t637 - s7 * t636
+        + 0.001_720_874_297_628_655_5 * (t263 + t640)
+        + 0.100_485_281_148_655_79 * (t265 - t638);
+    let t643: f64 = t268 - (t630 + 0.088 * t634)
+        + 0.001_720_874_297_628_655_5 * (t264 - t639)
+        + 0.001_360_354_417_161_229_6 * (t265 + t638);
+    let t644: f64 = 1.495_522 * t641;
+    let t645: f64 = 1.495_522 * t642;
+    let t646: f64 = t269 + 0.016_529_853_712_634_626 * t638
+        + 0.000_394_892_297_119_177_9 * t639 - 0.000_706_695_710_614_501_7 * t640
+        + 0.002_034_439_958_661_796_5 * t643 - 0.150_277_948_634 * t642;
+    let t647: f64 = t270 + 0.000_394_892_297_119_177_9 * t638
+        + 0.014_107_248_642_161_839 * t639 - 0.001_051_105_327_046_708 * t640
+        + 0.150_277_948_634 * t641 - 0.002_573_605_371_338_202 * t643;
+    let t648: f64 = s7 * t644 + c7 * t645;
+    let t649: f64 = t273 + t629 - 0.014_117 * (t252 - t633) - 0.010_517 * (t253 + t632);
+    let t650: f64 = t274 + t630 + 0.060_149 * t634 - 0.010_517 * (t254 - t631);
+    let t651: f64 = t275 - t626 + 0.060_149 * t635 - 0.014_117 * (t254 + t631);
+    let t652: f64 = c7 * t644 - s7 * t645 + 1.666_555 * t649;
+    let t653: f64 = 1.666_555 * t650 - 1.495_522 * t643;
+    let t654: f64 = c7 * t646 - s7 * t647 + t276 + 0.001_964 * t631 + 0.000_109 * t632
+        - 0.001_158 * t633 + 0.017_527_158_935_000_002 * t650 - 0.023_526_756_935 * t651;
+    let t655: f64 = -(t271 + 0.006_676_955_556_640_956 * t640
+        - 0.000_706_695_710_614_501_7 * t638 - 0.001_051_105_327_046_708 * t639
+        + 0.002_573_605_371_338_202 * t642 - 0.002_034_439_958_661_796_5 * t641)
+        - 0.088 * t648 + t277 + 0.000_109 * t631 + 0.004_354 * t632 + 0.000_341 * t633
+        - 0.017_527_158_935_000_002 * t649 - 0.100_241_616_695_000_01 * t651;
+    let t656: f64 = t285 + t625 + 0.041_065 * (t282 - dw5z) - 0.038_437 * (t283 + t628);
+    let t657: f64 = t286 + t626 - 0.011_953 * (t282 + dw5z) - 0.038_437 * (t284 - t627);
+    let t658: f64 = t287 + t623 - 0.011_953 * (t283 - t628) + 0.041_065 * (t284 + t627);
+    let t659: f64 = c6 * t652 - s6 * t653 + 1.225_946 * t656;
+    let t660: f64 = 1.225_946 * t657 - (t648 + 1.666_555 * t651);
+    let t661: f64 = s6 * t652 + c6 * t653 + 1.225_946 * t658;
+    let t662: f64 = c6 * t654 - s6 * t655 + t288 + 0.035_549 * t627 - 0.002_117 * t628
+        - 0.004_037 * dw5z + 0.050_343_472_49 * t658 + 0.047_121_686_402 * t657;
+    let t663: f64 = t289 + 0.029_474 * t628 - 0.002_117 * t627 + 0.000_229 * dw5z
+        + 0.014_653_732_538 * t658 - 0.047_121_686_402 * t656
+        - (s7 * t646 + c7 * t647 - 0.131_605_936 * t643 + t278 + 0.000_341 * t632
+            - 0.001_158 * t631 + 0.005_433 * t633 + 0.100_241_616_695_000_01 * t650
+            + 0.023_526_756_935 * t649);
+    let t664: f64 = c5 * t659 - s5 * t660;
+    let t665: f64 = s5 * t659 + c5 * t660;
+    let t666: f64 = t293 + t613 + 0.104_419 * t618 + 0.027_454 * (t237 + t616);
+    let t667: f64 = t294 + t614 - 0.05317 * t619 + 0.027_454 * (t239 - t615);
+    let t668: f64 = t295 + t612 - 0.05317 * t620 + 0.104_419 * t621;
+    let t669: f64 = t664 + 3.587_895 * t666;
+    let t670: f64 = t661 + 3.587_895 * t667;
+    let t671: f64 = 3.587_895 * t668 - t665;
+    let t672: f64 = c5 * t662 - s5 * t663 - 0.384 * t665 + t296 + 0.025_853 * t615
+        + 0.007_796 * t616 - 0.001_332 * t617 + 0.374_644_408_005 * t668
+        - 0.098_502_069_33 * t667;
+    let t673: f64 = s6 * t654 + c6 * t655 + t290 + 0.000_229 * t628 - 0.004_037 * t627
+        + 0.008_627 * dw5z - 0.014_653_732_538 * t657 - 0.050_343_472_49 * t656
+        - 0.0825 * t665 + t297 + 0.007_796 * t615 + 0.019_552 * t616 + 0.008_641 * t617
+        + 0.098_502_069_33 * t666 + 0.190_768_377_15 * t668;
+    let t674: f64 = t299 + t603 + 0.039_252 * (t224 - t607) - 0.066_502 * (t225 + t606);
+    let t675: f64 = t300 + t604 + 0.027_518 * t608 - 0.066_502 * (t226 - t605);
+    let t676: f64 = a3z + t301 + 0.027_518 * t609 + 0.039_252 * (t226 + t605);
+    let t677: f64 = c4 * t669 - s4 * t670 + 3.228_604 * t674;
+    let t678: f64 = 3.228_604 * t675 - t671;
+    let t679: f64 = c4 * t672 - s4 * t673 + t302 + 0.037_242 * t605 - 0.004_761 * t606
+        - 0.011_396 * t607 + 0.126_729_164_208 * t676 + 0.214_708_623_208 * t675;
+    let t680: f64 = -(-0.0825 * t661 - 0.384 * t664 - (s5 * t662 + c5 * t663) + t298
+        + 0.008_641 * t616 - 0.001_332 * t615 + 0.028_323 * t617
+        - 0.190_768_377_15 * t667 - 0.374_644_408_005 * t666)
+        - 0.0825 * (s4 * t669 + c4 * t670) + t303 + 0.036_155 * t606 - 0.004_761 * t605
+        - 0.012_805 * t607 - 0.214_708_623_208 * t674 - 0.088_844_724_872 * t676;
+    let t681: f64 = t307 - 0.003_141 * (-dw2y - t598) - 0.02872 * t600;
+    let t682: f64 = c3 * t679 - s3 * t680 - 0.316 * (s3 * t677 + c3 * t678) + t308
+        + 0.007_962 * t597 - 0.003_925 * t598 + 0.010_254 * qdd2
+        - 0.018_579_714_719_999_998 * t681
+        - 0.002_261_006_369_999_999_7
+            * (a2y + t306 - 0.003_141 * u2_21 + 0.003_495 * u2_23);
+    let t683: f64 = t309 + 0.02811 * t598 - 0.003_925 * t597 + 0.000_704 * qdd2
+        + 0.002_261_006_369_999_999_7 * (a2x + t305 - 0.02872 * t599 + 0.003_495 * u2_13)
+        + 0.002_031_994_566 * t681
+        - (s4 * t672 + c4 * t673 - 0.0825 * t671 + t304 + 0.01083 * t607
+            - 0.011_396 * t605 - 0.012_805 * t606 + 0.088_844_724_872 * t675
+            - 0.126_729_164_208 * t674);
+    let t794: f64 = l21 * dtau1_dqd1 - dtau2_dqd1;
+    let t795: f64 = l31 * dtau1_dqd1 - dtau3_dqd1 - l32 * t794;
+    let t796: f64 = l41 * dtau1_dqd1 - dtau4_dqd1 - l42 * t794 - l43 * t795;
+    let t797: f64 = l51 * dtau1_dqd1 - dtau5_dqd1 - l52 * t794 - l53 * t795 - l54 * t796;
+    let t798: f64 = l61 * dtau1_dqd1 - dtau6_dqd1 - l62 * t794 - l63 * t795 - l64 * t796
+        - l65 * t797;
     let dqdd7_dqd1: f64 = dqdd7_dtau7
-        * (l71 * dtau1_dqd1 - dtau7_dqd1 - l72 * t1184 - l73 * t1185 - l74 * t1186
-            - l75 * t1187 - l76 * t1188);
-    let dqdd6_dqd1: f64 = inv_d6 * t1188 - l76 * dqdd7_dqd1;
-    let dqdd5_dqd1: f64 = inv_d5 * t1187 - l65 * dqdd6_dqd1 - l75 * dqdd7_dqd1;
-    let dqdd4_dqd1: f64 = inv_d4 * t1186 - l54 * dqdd5_dqd1 - l64 * dqdd6_dqd1
+        * (l71 * dtau1_dqd1 - dtau7_dqd1 - l72 * t794 - l73 * t795 - l74 * t796
+            - l75 * t797 - l76 * t798);
+    let dqdd6_dqd1: f64 = inv_d6 * t798 - l76 * dqdd7_dqd1;
+    let dqdd5_dqd1: f64 = inv_d5 * t797 - l65 * dqdd6_dqd1 - l75 * dqdd7_dqd1;
+    let dqdd4_dqd1: f64 = inv_d4 * t796 - l54 * dqdd5_dqd1 - l64 * dqdd6_dqd1
         - l74 * dqdd7_dqd1;
-    let dqdd3_dqd1: f64 = inv_d3 * t1185 - l43 * dqdd4_dqd1 - l53 * dqdd5_dqd1
+    let dqdd3_dqd1: f64 = inv_d3 * t795 - l43 * dqdd4_dqd1 - l53 * dqdd5_dqd1
         - l63 * dqdd6_dqd1 - l73 * dqdd7_dqd1;
-    let dqdd2_dqd1: f64 = inv_d2 * t1184 - l32 * dqdd3_dqd1 - l42 * dqdd4_dqd1
+    let dqdd2_dqd1: f64 = inv_d2 * t794 - l32 * dqdd3_dqd1 - l42 * dqdd4_dqd1
         - l52 * dqdd5_dqd1 - l62 * dqdd6_dqd1 - l72 * dqdd7_dqd1;
     let dqdd1_dqd1: f64 = -inv_d1 * dtau1_dqd1 - l21 * dqdd2_dqd1 - l31 * dqdd3_dqd1
         - l41 * dqdd4_dqd1 - l51 * dqdd5_dqd1 - l61 * dqdd6_dqd1 - l71 * dqdd7_dqd1;
-    let t1189: f64 = l21 * dtau1_dqd2 - dtau2_dqd2;
-    let t1190: f64 = l31 * dtau1_dqd2 - dtau3_dqd2 - l32 * t1189;
-    let t1191: f64 = l41 * dtau1_dqd2 - dtau4_dqd2 - l42 * t1189 - l43 * t1190;
-    let t1192: f64 = l51 * dtau1_dqd2 - dtau5_dqd2 - l52 * t1189 - l53 * t1190
-        - l54 * t1191;
-    let t1193: f64 = l61 * dtau1_dqd2 - dtau6_dqd2 - l62 * t1189 - l63 * t1190
-        - l64 * t1191 - l65 * t1192;
+    let t799: f64 = l21 * dtau1_dqd2 - dtau2_dqd2;
+    let t800: f64 = l31 * dtau1_dqd2 - dtau3_dqd2 - l32 * t799;
+    let t801: f64 = l41 * dtau1_dqd2 - dtau4_dqd2 - l42 * t799 - l43 * t800;
+    let t802: f64 = l51 * dtau1_dqd2 - dtau5_dqd2 - l52 * t799 - l53 * t800 - l54 * t801;
+    let t803: f64 = l61 * dtau1_dqd2 - dtau6_dqd2 - l62 * t799 - l63 * t800 - l64 * t801
+        - l65 * t802;
     let dqdd7_dqd2: f64 = dqdd7_dtau7
-        * (l71 * dtau1_dqd2 - dtau7_dqd2 - l72 * t1189 - l73 * t1190 - l74 * t1191
-            - l75 * t1192 - l76 * t1193);
-    let dqdd6_dqd2: f64 = inv_d6 * t1193 - l76 * dqdd7_dqd2;
-    let dqdd5_dqd2: f64 = inv_d5 * t1192 - l65 * dqdd6_dqd2 - l75 * dqdd7_dqd2;
-    let dqdd4_dqd2: f64 = inv_d4 * t1191 - l54 * dqdd5_dqd2 - l64 * dqdd6_dqd2
+        * (l71 * dtau1_dqd2 - dtau7_dqd2 - l72 * t799 - l73 * t800 - l74 * t801
+            - l75 * t802 - l76 * t803);
+    let dqdd6_dqd2: f64 = inv_d6 * t803 - l76 * dqdd7_dqd2;
+    let dqdd5_dqd2: f64 = inv_d5 * t802 - l65 * dqdd6_dqd2 - l75 * dqdd7_dqd2;
+    let dqdd4_dqd2: f64 = inv_d4 * t801 - l54 * dqdd5_dqd2 - l64 * dqdd6_dqd2
         - l74 * dqdd7_dqd2;
-    let dqdd3_dqd2: f64 = inv_d3 * t1190 - l43 * dqdd4_dqd2 - l53 * dqdd5_dqd2
+    let dqdd3_dqd2: f64 = inv_d3 * t800 - l43 * dqdd4_dqd2 - l53 * dqdd5_dqd2
         - l63 * dqdd6_dqd2 - l73 * dqdd7_dqd2;
-    let dqdd2_dqd2: f64 = inv_d2 * t1189 - l32 * dqdd3_dqd2 - l42 * dqdd4_dqd2
+    let dqdd2_dqd2: f64 = inv_d2 * t799 - l32 * dqdd3_dqd2 - l42 * dqdd4_dqd2
         - l52 * dqdd5_dqd2 - l62 * dqdd6_dqd2 - l72 * dqdd7_dqd2;
     let dqdd1_dqd2: f64 = -inv_d1 * dtau1_dqd2 - l21 * dqdd2_dqd2 - l31 * dqdd3_dqd2
         - l41 * dqdd4_dqd2 - l51 * dqdd5_dqd2 - l61 * dqdd6_dqd2 - l71 * dqdd7_dqd2;
-    let t1194: f64 = l21 * dtau1_dqd3 - dtau2_dqd3;
-    let t1195: f64 = l31 * dtau1_dqd3 - dtau3_dqd3 - l32 * t1194;
-    let t1196: f64 = l41 * dtau1_dqd3 - dtau4_dqd3 - l42 * t1194 - l43 * t1195;
-    let t1197: f64 = l51 * dtau1_dqd3 - dtau5_dqd3 - l52 * t1194 - l53 * t1195
-        - l54 * t1196;
-    let t1198: f64 = l61 * dtau1_dqd3 - dtau6_dqd3 - l62 * t1194 - l63 * t1195
-        - l64 * t1196 - l65 * t1197;
+    let t804: f64 = l21 * dtau1_dqd3 - dtau2_dqd3;
+    let t805: f64 = l31 * dtau1_dqd3 - dtau3_dqd3 - l32 * t804;
+    let t806: f64 = l41 * dtau1_dqd3 - dtau4_dqd3 - l42 * t804 - l43 * t805;
+    let t807: f64 = l51 * dtau1_dqd3 - dtau5_dqd3 - l52 * t804 - l53 * t805 - l54 * t806;
+    let t808: f64 = l61 * dtau1_dqd3 - dtau6_dqd3 - l62 * t804 - l63 * t805 - l64 * t806
+        - l65 * t807;
     let dqdd7_dqd3: f64 = dqdd7_dtau7
-        * (l71 * dtau1_dqd3 - dtau7_dqd3 - l72 * t1194 - l73 * t1195 - l74 * t1196
-            - l75 * t1197 - l76 * t1198);
-    let dqdd6_dqd3: f64 = inv_d6 * t1198 - l76 * dqdd7_dqd3;
-    let dqdd5_dqd3: f64 = inv_d5 * t1197 - l65 * dqdd6_dqd3 - l75 * dqdd7_dqd3;
-    let dqdd4_dqd3: f64 = inv_d4 * t1196 - l54 * dqdd5_dqd3 - l64 * dqdd6_dqd3
+        * (l71 * dtau1_dqd3 - dtau7_dqd3 - l72 * t804 - l73 * t805 - l74 * t806
+            - l75 * t807 - l76 * t808);
+    let dqdd6_dqd3: f64 = inv_d6 * t808 - l76 * dqdd7_dqd3;
+    let dqdd5_dqd3: f64 = inv_d5 * t807 - l65 * dqdd6_dqd3 - l75 * dqdd7_dqd3;
+    let dqdd4_dqd3: f64 = inv_d4 * t806 - l54 * dqdd5_dqd3 - l64 * dqdd6_dqd3
         - l74 * dqdd7_dqd3;
-    let dqdd3_dqd3: f64 = inv_d3 * t1195 - l43 * dqdd4_dqd3 - l53 * dqdd5_dqd3
+    let dqdd3_dqd3: f64 = inv_d3 * t805 - l43 * dqdd4_dqd3 - l53 * dqdd5_dqd3
         - l63 * dqdd6_dqd3 - l73 * dqdd7_dqd3;
-    let dqdd2_dqd3: f64 = inv_d2 * t1194 - l32 * dqdd3_dqd3 - l42 * dqdd4_dqd3
+    let dqdd2_dqd3: f64 = inv_d2 * t804 - l32 * dqdd3_dqd3 - l42 * dqdd4_dqd3
         - l52 * dqdd5_dqd3 - l62 * dqdd6_dqd3 - l72 * dqdd7_dqd3;
     let dqdd1_dqd3: f64 = -inv_d1 * dtau1_dqd3 - l21 * dqdd2_dqd3 - l31 * dqdd3_dqd3
         - l41 * dqdd4_dqd3 - l51 * dqdd5_dqd3 - l61 * dqdd6_dqd3 - l71 * dqdd7_dqd3;
-    let t1199: f64 = l21 * dtau1_dqd4 - dtau2_dqd4;
-    let t1200: f64 = l31 * dtau1_dqd4 - dtau3_dqd4 - l32 * t1199;
-    let t1201: f64 = l41 * dtau1_dqd4 - dtau4_dqd4 - l42 * t1199 - l43 * t1200;
-    let t1202: f64 = l51 * dtau1_dqd4 - dtau5_dqd4 - l52 * t1199 - l53 * t1200
-        - l54 * t1201;
-    let t1203: f64 = l61 * dtau1_dqd4 - dtau6_dqd4 - l62 * t1199 - l63 * t1200
-        - l64 * t1201 - l65 * t1202;
+    let t809: f64 = l21 * dtau1_dqd4 - dtau2_dqd4;
+    let t810: f64 = l31 * dtau1_dqd4 - dtau3_dqd4 - l32 * t809;
+    let t811: f64 = l41 * dtau1_dqd4 - dtau4_dqd4 - l42 * t809 - l43 * t810;
+    let t812: f64 = l51 * dtau1_dqd4 - dtau5_dqd4 - l52 * t809 - l53 * t810 - l54 * t811;
+    let t813: f64 = l61 * dtau1_dqd4 - dtau6_dqd4 - l62 * t809 - l63 * t810 - l64 * t811
+        - l65 * t812;
     let dqdd7_dqd4: f64 = dqdd7_dtau7
-        * (l71 * dtau1_dqd4 - dtau7_dqd4 - l72 * t1199 - l73 * t1200 - l74 * t1201
-            - l75 * t1202 - l76 * t1203);
-    let dqdd6_dqd4: f64 = inv_d6 * t1203 - l76 * dqdd7_dqd4;
-    let dqdd5_dqd4: f64 = inv_d5 * t1202 - l65 * dqdd6_dqd4 - l75 * dqdd7_dqd4;
-    let dqdd4_dqd4: f64 = inv_d4 * t1201 - l54 * dqdd5_dqd4 - l64 * dqdd6_dqd4
+        * (l71 * dtau1_dqd4 - dtau7_dqd4 - l72 * t809 - l73 * t810 - l74 * t811
+            - l75 * t812 - l76 * t813);
+    let dqdd6_dqd4: f64 = inv_d6 * t813 - l76 * dqdd7_dqd4;
+    let dqdd5_dqd4: f64 = inv_d5 * t812 - l65 * dqdd6_dqd4 - l75 * dqdd7_dqd4;
+    let dqdd4_dqd4: f64 = inv_d4 * t811 - l54 * dqdd5_dqd4 - l64 * dqdd6_dqd4
         - l74 * dqdd7_dqd4;
-    let dqdd3_dqd4: f64 = inv_d3 * t1200 - l43 * dqdd4_dqd4 - l53 * dqdd5_dqd4
+    let dqdd3_dqd4: f64 = inv_d3 * t810 - l43 * dqdd4_dqd4 - l53 * dqdd5_dqd4
         - l63 * dqdd6_dqd4 - l73 * dqdd7_dqd4;
-    let dqdd2_dqd4: f64 = inv_d2 * t1199 - l32 * dqdd3_dqd4 - l42 * dqdd4_dqd4
+    let dqdd2_dqd4: f64 = inv_d2 * t809 - l32 * dqdd3_dqd4 - l42 * dqdd4_dqd4
         - l52 * dqdd5_dqd4 - l62 * dqdd6_dqd4 - l72 * dqdd7_dqd4;
     let dqdd1_dqd4: f64 = -inv_d1 * dtau1_dqd4 - l21 * dqdd2_dqd4 - l31 * dqdd3_dqd4
         - l41 * dqdd4_dqd4 - l51 * dqdd5_dqd4 - l61 * dqdd6_dqd4 - l71 * dqdd7_dqd4;
-    let t1204: f64 = l21 * dtau1_dqd5 - dtau2_dqd5;
-    let t1205: f64 = l31 * dtau1_dqd5 - dtau3_dqd5 - l32 * t1204;
-    let t1206: f64 = l41 * dtau1_dqd5 - dtau4_dqd5 - l42 * t1204 - l43 * t1205;
-    let t1207: f64 = l51 * dtau1_dqd5 - dtau5_dqd5 - l52 * t1204 - l53 * t1205
-        - l54 * t1206;
-    let t1208: f64 = l61 * dtau1_dqd5 - dtau6_dqd5 - l62 * t1204 - l63 * t1205
-        - l64 * t1206 - l65 * t1207;
+    let t814: f64 = l21 * dtau1_dqd5 - dtau2_dqd5;
+    let t815: f64 = l31 * dtau1_dqd5 - dtau3_dqd5 - l32 * t814;
+    let t816: f64 = l41 * dtau1_dqd5 - dtau4_dqd5 - l42 * t814 - l43 * t815;
+    let t817: f64 = l51 * dtau1_dqd5 - dtau5_dqd5 - l52 * t814 - l53 * t815 - l54 * t816;
+    let t818: f64 = l61 * dtau1_dqd5 - dtau6_dqd5 - l62 * t814 - l63 * t815 - l64 * t816
+        - l65 * t817;
     let dqdd7_dqd5: f64 = dqdd7_dtau7
-        * (l71 * dtau1_dqd5 - dtau7_dqd5 - l72 * t1204 - l73 * t1205 - l74 * t1206
-            - l75 * t1207 - l76 * t1208);
-    let dqdd6_dqd5: f64 = inv_d6 * t1208 - l76 * dqdd7_dqd5;
-    let dqdd5_dqd5: f64 = inv_d5 * t1207 - l65 * dqdd6_dqd5 - l75 * dqdd7_dqd5;
-    let dqdd4_dqd5: f64 = inv_d4 * t1206 - l54 * dqdd5_dqd5 - l64 * dqdd6_dqd5
+        * (l71 * dtau1_dqd5 - dtau7_dqd5 - l72 * t814 - l73 * t815 - l74 * t816
+            - l75 * t817 - l76 * t818);
+    let dqdd6_dqd5: f64 = inv_d6 * t818 - l76 * dqdd7_dqd5;
+    let dqdd5_dqd5: f64 = inv_d5 * t817 - l65 * dqdd6_dqd5 - l75 * dqdd7_dqd5;
+    let dqdd4_dqd5: f64 = inv_d4 * t816 - l54 * dqdd5_dqd5 - l64 * dqdd6_dqd5
         - l74 * dqdd7_dqd5;
-    let dqdd3_dqd5: f64 = inv_d3 * t1205 - l43 * dqdd4_dqd5 - l53 * dqdd5_dqd5
+    let dqdd3_dqd5: f64 = inv_d3 * t815 - l43 * dqdd4_dqd5 - l53 * dqdd5_dqd5
         - l63 * dqdd6_dqd5 - l73 * dqdd7_dqd5;
-    let dqdd2_dqd5: f64 = inv_d2 * t1204 - l32 * dqdd3_dqd5 - l42 * dqdd4_dqd5
+    let dqdd2_dqd5: f64 = inv_d2 * t814 - l32 * dqdd3_dqd5 - l42 * dqdd4_dqd5
         - l52 * dqdd5_dqd5 - l62 * dqdd6_dqd5 - l72 * dqdd7_dqd5;
     let dqdd1_dqd5: f64 = -inv_d1 * dtau1_dqd5 - l21 * dqdd2_dqd5 - l31 * dqdd3_dqd5
         - l41 * dqdd4_dqd5 - l51 * dqdd5_dqd5 - l61 * dqdd6_dqd5 - l71 * dqdd7_dqd5;
-    let t1209: f64 = l21 * dtau1_dqd6 - dtau2_dqd6;
-    let t1210: f64 = l31 * dtau1_dqd6 - dtau3_dqd6 - l32 * t1209;
-    let t1211: f64 = l41 * dtau1_dqd6 - dtau4_dqd6 - l42 * t1209 - l43 * t1210;
-    let t1212: f64 = l51 * dtau1_dqd6 - dtau5_dqd6 - l52 * t1209 - l53 * t1210
-        - l54 * t1211;
-    let t1213: f64 = l61 * dtau1_dqd6 - dtau6_dqd6 - l62 * t1209 - l63 * t1210
-        - l64 * t1211 - l65 * t1212;
+    let t819: f64 = l21 * dtau1_dqd6 - dtau2_dqd6;
+    let t820: f64 = l31 * dtau1_dqd6 - dtau3_dqd6 - l32 * t819;
+    let t821: f64 = l41 * dtau1_dqd6 - dtau4_dqd6 - l42 * t819 - l43 * t820;
+    let t822: f64 = l51 * dtau1_dqd6 - dtau5_dqd6 - l52 * t819 - l53 * t820 - l54 * t821;
+    let t823: f64 = l61 * dtau1_dqd6 - dtau6_dqd6 - l62 * t819 - l63 * t820 - l64 * t821
+        - l65 * t822;
     let dqdd7_dqd6: f64 = dqdd7_dtau7
-        * (l71 * dtau1_dqd6 - dtau7_dqd6 - l72 * t1209 - l73 * t1210 - l74 * t1211
-            - l75 * t1212 - l76 * t1213);
-    let dqdd6_dqd6: f64 = inv_d6 * t1213 - l76 * dqdd7_dqd6;
-    let dqdd5_dqd6: f64 = inv_d5 * t1212 - l65 * dqdd6_dqd6 - l75 * dqdd7_dqd6;
-    let dqdd4_dqd6: f64 = inv_d4 * t1211 - l54 * dqdd5_dqd6 - l64 * dqdd6_dqd6
+        * (l71 * dtau1_dqd6 - dtau7_dqd6 - l72 * t819 - l73 * t820 - l74 * t821
+            - l75 * t822 - l76 * t823);
+    let dqdd6_dqd6: f64 = inv_d6 * t823 - l76 * dqdd7_dqd6;
+    let dqdd5_dqd6: f64 = inv_d5 * t822 - l65 * dqdd6_dqd6 - l75 * dqdd7_dqd6;
+    let dqdd4_dqd6: f64 = inv_d4 * t821 - l54 * dqdd5_dqd6 - l64 * dqdd6_dqd6
         - l74 * dqdd7_dqd6;
-    let dqdd3_dqd6: f64 = inv_d3 * t1210 - l43 * dqdd4_dqd6 - l53 * dqdd5_dqd6
+    let dqdd3_dqd6: f64 = inv_d3 * t820 - l43 * dqdd4_dqd6 - l53 * dqdd5_dqd6
         - l63 * dqdd6_dqd6 - l73 * dqdd7_dqd6;
-    let dqdd2_dqd6: f64 = inv_d2 * t1209 - l32 * dqdd3_dqd6 - l42 * dqdd4_dqd6
+    let dqdd2_dqd6: f64 = inv_d2 * t819 - l32 * dqdd3_dqd6 - l42 * dqdd4_dqd6
         - l52 * dqdd5_dqd6 - l62 * dqdd6_dqd6 - l72 * dqdd7_dqd6;
     let dqdd1_dqd6: f64 = -inv_d1 * dtau1_dqd6 - l21 * dqdd2_dqd6 - l31 * dqdd3_dqd6
         - l41 * dqdd4_dqd6 - l51 * dqdd5_dqd6 - l61 * dqdd6_dqd6 - l71 * dqdd7_dqd6;
-    let t1214: f64 = l21 * dtau1_dqd7 - dtau2_dqd7;
-    let t1215: f64 = l31 * dtau1_dqd7 - dtau3_dqd7 - l32 * t1214;
-    let t1216: f64 = l41 * dtau1_dqd7 - dtau4_dqd7 - l42 * t1214 - l43 * t1215;
-    let t1217: f64 = l51 * dtau1_dqd7 - dtau5_dqd7 - l52 * t1214 - l53 * t1215
-        - l54 * t1216;
-    let t1218: f64 = l61 * dtau1_dqd7 - dtau6_dqd7 - l62 * t1214 - l63 * t1215
-        - l64 * t1216 - l65 * t1217;
+    let t824: f64 = l21 * dtau1_dqd7 - dtau2_dqd7;
+    let t825: f64 = l31 * dtau1_dqd7 - dtau3_dqd7 - l32 * t824;
+    let t826: f64 = l41 * dtau1_dqd7 - dtau4_dqd7 - l42 * t824 - l43 * t825;
+    let t827: f64 = l51 * dtau1_dqd7 - dtau5_dqd7 - l52 * t824 - l53 * t825 - l54 * t826;
+    let t828: f64 = l61 * dtau1_dqd7 - dtau6_dqd7 - l62 * t824 - l63 * t825 - l64 * t826
+        - l65 * t827;
     let dqdd7_dqd7: f64 = dqdd7_dtau7
-        * (l71 * dtau1_dqd7 - l72 * t1214 - l73 * t1215 - l74 * t1216 - l75 * t1217
-            - l76 * t1218 - 0.003);
-    let dqdd6_dqd7: f64 = inv_d6 * t1218 - l76 * dqdd7_dqd7;
-    let dqdd5_dqd7: f64 = inv_d5 * t1217 - l65 * dqdd6_dqd7 - l75 * dqdd7_dqd7;
-    let dqdd4_dqd7: f64 = inv_d4 * t1216 - l54 * dqdd5_dqd7 - l64 * dqdd6_dqd7
+        * (l71 * dtau1_dqd7 - l72 * t824 - l73 * t825 - l74 * t826 - l75 * t827
+            - l76 * t828 - 0.003);
+    let dqdd6_dqd7: f64 = inv_d6 * t828 - l76 * dqdd7_dqd7;
+    let dqdd5_dqd7: f64 = inv_d5 * t827 - l65 * dqdd6_dqd7 - l75 * dqdd7_dqd7;
+    let dqdd4_dqd7: f64 = inv_d4 * t826 - l54 * dqdd5_dqd7 - l64 * dqdd6_dqd7
         - l74 * dqdd7_dqd7;
-    let dqdd3_dqd7: f64 = inv_d3 * t1215 - l43 * dqdd4_dqd7 - l53 * dqdd5_dqd7
+    let dqdd3_dqd7: f64 = inv_d3 * t825 - l43 * dqdd4_dqd7 - l53 * dqdd5_dqd7
         - l63 * dqdd6_dqd7 - l73 * dqdd7_dqd7;
-    let dqdd2_dqd7: f64 = inv_d2 * t1214 - l32 * dqdd3_dqd7 - l42 * dqdd4_dqd7
+    let dqdd2_dqd7: f64 = inv_d2 * t824 - l32 * dqdd3_dqd7 - l42 * dqdd4_dqd7
         - l52 * dqdd5_dqd7 - l62 * dqdd6_dqd7 - l72 * dqdd7_dqd7;
     let dqdd1_dqd7: f64 = -inv_d1 * dtau1_dqd7 - l21 * dqdd2_dqd7 - l31 * dqdd3_dqd7
         - l41 * dqdd4_dqd7 - l51 * dqdd5_dqd7 - l61 * dqdd6_dqd7 - l71 * dqdd7_dqd7;
-    let t1219: f64 = l21 * l32 - l31;
-    let t1220: f64 = l21 * l42 - l41 - l43 * t1219;
-    let t1221: f64 = l21 * l52 - l51 - l53 * t1219 - l54 * t1220;
-    let t1222: f64 = l21 * l62 - l61 - l63 * t1219 - l64 * t1220 - l65 * t1221;
+    let t829: f64 = l21 * l32 - l31;
+    let t830: f64 = l21 * l42 - l41 - l43 * t829;
+    let t831: f64 = l21 * l52 - l51 - l53 * t829 - l54 * t830;
+    let t832: f64 = l21 * l62 - l61 - l63 * t829 - l64 * t830 - l65 * t831;
     let dqdd7_dtau1: f64 = dqdd7_dtau7
-        * (l21 * l72 - l71 - l73 * t1219 - l74 * t1220 - l75 * t1221 - l76 * t1222);
-    let dqdd6_dtau1: f64 = inv_d6 * t1222 - l76 * dqdd7_dtau1;
-    let dqdd5_dtau1: f64 = inv_d5 * t1221 - l65 * dqdd6_dtau1 - l75 * dqdd7_dtau1;
-    let dqdd4_dtau1: f64 = inv_d4 * t1220 - l54 * dqdd5_dtau1 - l64 * dqdd6_dtau1
+        * (l21 * l72 - l71 - l73 * t829 - l74 * t830 - l75 * t831 - l76 * t832);
+    let dqdd6_dtau1: f64 = inv_d6 * t832 - l76 * dqdd7_dtau1;
+    let dqdd5_dtau1: f64 = inv_d5 * t831 - l65 * dqdd6_dtau1 - l75 * dqdd7_dtau1;
+    let dqdd4_dtau1: f64 = inv_d4 * t830 - l54 * dqdd5_dtau1 - l64 * dqdd6_dtau1
         - l74 * dqdd7_dtau1;
-    let dqdd3_dtau1: f64 = inv_d3 * t1219 - l43 * dqdd4_dtau1 - l53 * dqdd5_dtau1
+    let dqdd3_dtau1: f64 = inv_d3 * t829 - l43 * dqdd4_dtau1 - l53 * dqdd5_dtau1
         - l63 * dqdd6_dtau1 - l73 * dqdd7_dtau1;
     let dqdd2_dtau1: f64 = -l21 * inv_d2 - l32 * dqdd3_dtau1 - l42 * dqdd4_dtau1
         - l52 * dqdd5_dtau1 - l62 * dqdd6_dtau1 - l72 * dqdd7_dtau1;
     let dqdd1_dtau1: f64 = inv_d1 - l21 * dqdd2_dtau1 - l31 * dqdd3_dtau1
         - l41 * dqdd4_dtau1 - l51 * dqdd5_dtau1 - l61 * dqdd6_dtau1 - l71 * dqdd7_dtau1;
-    let t1223: f64 = l32 * l43 - l42;
-    let t1224: f64 = l32 * l53 - l52 - l54 * t1223;
-    let t1225: f64 = l32 * l63 - l62 - l64 * t1223 - l65 * t1224;
+    let t833: f64 = l32 * l43 - l42;
+    let t834: f64 = l32 * l53 - l52 - l54 * t833;
+    let t835: f64 = l32 * l63 - l62 - l64 * t833 - l65 * t834;
     let dqdd7_dtau2: f64 = dqdd7_dtau7
-        * (l32 * l73 - l72 - l74 * t1223 - l75 * t1224 - l76 * t1225);
-    let dqdd6_dtau2: f64 = inv_d6 * t1225 - l76 * dqdd7_dtau2;
-    let dqdd5_dtau2: f64 = inv_d5 * t1224 - l65 * dqdd6_dtau2 - l75 * dqdd7_dtau2;
-    let dqdd4_dtau2: f64 = inv_d4 * t1223 - l54 * dqdd5_dtau2 - l64 * dqdd6_dtau2
+        * (l32 * l73 - l72 - l74 * t833 - l75 * t834 - l76 * t835);
+    let dqdd6_dtau2: f64 = inv_d6 * t835 - l76 * dqdd7_dtau2;
+    let dqdd5_dtau2: f64 = inv_d5 * t834 - l65 * dqdd6_dtau2 - l75 * dqdd7_dtau2;
+    let dqdd4_dtau2: f64 = inv_d4 * t833 - l54 * dqdd5_dtau2 - l64 * dqdd6_dtau2
         - l74 * dqdd7_dtau2;
     let dqdd3_dtau2: f64 = -l32 * inv_d3 - l43 * dqdd4_dtau2 - l53 * dqdd5_dtau2
         - l63 * dqdd6_dtau2 - l73 * dqdd7_dtau2;
@@ -10868,11 +8523,11 @@ pub fn forward_dynamics_derivatives(
         - l52 * dqdd5_dtau2 - l62 * dqdd6_dtau2 - l72 * dqdd7_dtau2;
     let dqdd1_dtau2: f64 = -l21 * dqdd2_dtau2 - l31 * dqdd3_dtau2 - l41 * dqdd4_dtau2
         - l51 * dqdd5_dtau2 - l61 * dqdd6_dtau2 - l71 * dqdd7_dtau2;
-    let t1226: f64 = l43 * l54 - l53;
-    let t1227: f64 = l43 * l64 - l63 - l65 * t1226;
-    let dqdd7_dtau3: f64 = dqdd7_dtau7 * (l43 * l74 - l73 - l75 * t1226 - l76 * t1227);
-    let dqdd6_dtau3: f64 = inv_d6 * t1227 - l76 * dqdd7_dtau3;
-    let dqdd5_dtau3: f64 = inv_d5 * t1226 - l65 * dqdd6_dtau3 - l75 * dqdd7_dtau3;
+    let t836: f64 = l43 * l54 - l53;
+    let t837: f64 = l43 * l64 - l63 - l65 * t836;
+    let dqdd7_dtau3: f64 = dqdd7_dtau7 * (l43 * l74 - l73 - l75 * t836 - l76 * t837);
+    let dqdd6_dtau3: f64 = inv_d6 * t837 - l76 * dqdd7_dtau3;
+    let dqdd5_dtau3: f64 = inv_d5 * t836 - l65 * dqdd6_dtau3 - l75 * dqdd7_dtau3;
     let dqdd4_dtau3: f64 = -l43 * inv_d4 - l54 * dqdd5_dtau3 - l64 * dqdd6_dtau3
         - l74 * dqdd7_dtau3;
     let dqdd3_dtau3: f64 = inv_d3 - l43 * dqdd4_dtau3 - l53 * dqdd5_dtau3
@@ -10881,9 +8536,9 @@ pub fn forward_dynamics_derivatives(
         - l62 * dqdd6_dtau3 - l72 * dqdd7_dtau3;
     let dqdd1_dtau3: f64 = -l21 * dqdd2_dtau3 - l31 * dqdd3_dtau3 - l41 * dqdd4_dtau3
         - l51 * dqdd5_dtau3 - l61 * dqdd6_dtau3 - l71 * dqdd7_dtau3;
-    let t1228: f64 = l54 * l65 - l64;
-    let dqdd7_dtau4: f64 = dqdd7_dtau7 * (l54 * l75 - l74 - l76 * t1228);
-    let dqdd6_dtau4: f64 = inv_d6 * t1228 - l76 * dqdd7_dtau4;
+    let t838: f64 = l54 * l65 - l64;
+    let dqdd7_dtau4: f64 = dqdd7_dtau7 * (l54 * l75 - l74 - l76 * t838);
+    let dqdd6_dtau4: f64 = inv_d6 * t838 - l76 * dqdd7_dtau4;
     let dqdd5_dtau4: f64 = -l54 * inv_d5 - l65 * dqdd6_dtau4 - l75 * dqdd7_dtau4;
     let dqdd4_dtau4: f64 = inv_d4 - l54 * dqdd5_dtau4 - l64 * dqdd6_dtau4
         - l74 * dqdd7_dtau4;
@@ -10921,6 +8576,547 @@ pub fn forward_dynamics_derivatives(
         - l52 * dqdd5_dtau7 - l72 * dqdd7_dtau7;
     let dqdd1_dtau7: f64 = -l21 * dqdd2_dtau7 - l61 * dqdd6_dtau7 - l31 * dqdd3_dtau7
         - l41 * dqdd4_dtau7 - l51 * dqdd5_dtau7 - l71 * dqdd7_dtau7;
+    let mut t310 = [0.0; DOF];
+    let mut t311 = [0.0; DOF];
+    let mut t322 = [0.0; DOF];
+    let mut t323 = [0.0; DOF];
+    let mut da3z_dq = [0.0; DOF];
+    let mut t328 = [0.0; DOF];
+    let mut diw2x_dq = [0.0; DOF];
+    let mut diw2y_dq = [0.0; DOF];
+    let mut diw2z_dq = [0.0; DOF];
+    let mut t360 = [0.0; DOF];
+    let mut t684 = [0.0; DOF];
+    let mut t685 = [0.0; DOF];
+    let mut t687 = [0.0; DOF];
+    let mut t761 = [0.0; DOF];
+    let mut t762 = [0.0; DOF];
+    let mut t763 = [0.0; DOF];
+    for k in 1..=1 {
+        let direction = &DIRECTIONS[k];
+        t310[k] = s2 * direction[1];
+        t311[k] = c2 * direction[1];
+        t322[k] = qd[0] * t311[k];
+        t323[k] = qd[0] * t310[k];
+        let da2x_dq: f64 = -9.81 * t311[k];
+        let da2y_dq: f64 = 9.81 * t310[k];
+        let ddw2x_dq: f64 = qd[1] * t323[k];
+        let ddw2y_dq: f64 = qd[1] * t322[k];
+        let t324: f64 = t210 * t322[k];
+        let t325: f64 = t211 * t323[k];
+        let du2_12_dq: f64 = t211 * t322[k] - t210 * t323[k];
+        da3z_dq[k] = -(da2y_dq + 0.632 * t324);
+        t328[k] = -2.0 * w3z * t323[k];
+        diw2x_dq[k] = -0.007_962 * t322[k] - 0.003_925 * t323[k];
+        diw2y_dq[k] = 0.003_925 * t322[k] + 0.02811 * t323[k];
+        diw2z_dq[k] = 0.000_704 * t323[k] - 0.010_254 * t322[k];
+        t360[k] = da2x_dq - 0.316 * du2_12_dq;
+        t684[k] = ddw2x_dq - qdd1 * t311[k];
+        t685[k] = ddw2y_dq + qdd1 * t310[k];
+        let du2_13_dq: f64 = t685[k] - ddw2y_dq;
+        let du2_23_dq: f64 = ddw2x_dq - t684[k];
+        let t686: f64 = ddw2x_dq + t684[k];
+        t687[k] = 0.316 * t686;
+        t761[k] = da2x_dq + 0.003_495 * du2_13_dq - 0.006_282 * t325
+            - 0.02872 * du2_12_dq;
+        t762[k] = da2y_dq + 0.05744 * t324 - 0.003_141 * du2_12_dq
+            + 0.003_495 * du2_23_dq;
+        t763[k] = -0.003_495 * (2.0 * t324 - 2.0 * t325)
+            - 0.003_141 * (-ddw2y_dq - t685[k]) - 0.02872 * t686;
+    }
+    let mut t312 = [0.0; DOF];
+    let mut t313 = [0.0; DOF];
+    for k in 2..=2 {
+        let direction = &DIRECTIONS[k];
+        t312[k] = s3 * direction[2];
+        t313[k] = c3 * direction[2];
+    }
+    let mut dw3x_dq = [0.0; DOF];
+    let mut dw3y_dq = [0.0; DOF];
+    let mut t335 = [0.0; DOF];
+    let mut diw3x_dq = [0.0; DOF];
+    let mut diw3y_dq = [0.0; DOF];
+    let mut diw3z_dq = [0.0; DOF];
+    let mut t690 = [0.0; DOF];
+    let mut t691 = [0.0; DOF];
+    let mut t694 = [0.0; DOF];
+    let mut t695 = [0.0; DOF];
+    let mut t696 = [0.0; DOF];
+    let mut t754 = [0.0; DOF];
+    let mut t755 = [0.0; DOF];
+    let mut t756 = [0.0; DOF];
+    for k in 1..=2 {
+        dw3x_dq[k] = qd[1] * t313[k] - (c3 * t322[k] - t210 * t312[k]);
+        dw3y_dq[k] = t210 * t313[k] + s3 * t322[k] - qd[1] * t312[k];
+        let t326: f64 = 2.0 * w3x * dw3x_dq[k];
+        let t327: f64 = 2.0 * w3y * dw3y_dq[k];
+        let t329: f64 = t327 + t328[k];
+        let t330: f64 = w3y * dw3x_dq[k] + w3x * dw3y_dq[k];
+        let t331: f64 = w3z * dw3x_dq[k] - w3x * t323[k];
+        let t332: f64 = w3z * dw3y_dq[k] - w3y * t323[k];
+        t335[k] = -2.0 * w4z * dw3y_dq[k];
+        diw3x_dq[k] = 0.037_242 * dw3x_dq[k] - 0.004_761 * dw3y_dq[k]
+            + 0.011_396 * t323[k];
+        diw3y_dq[k] = 0.036_155 * dw3y_dq[k] - 0.004_761 * dw3x_dq[k]
+            + 0.012_805 * t323[k];
+        diw3z_dq[k] = -0.011_396 * dw3x_dq[k] - 0.012_805 * dw3y_dq[k]
+            - 0.01083 * t323[k];
+        let t688: f64 = c3 * t360[k] - t312[k] * t601 - (t313[k] * t602 + s3 * t687[k]);
+        let t689: f64 = -(s3 * t360[k] + t313[k] * t601)
+            - (c3 * t687[k] - t312[k] * t602);
+        t690[k] = qd[2] * dw3y_dq[k] + c3 * t684[k] - t312[k] * t597 + qdd2 * t313[k];
+        t691[k] = -(t313[k] * t597 + s3 * t684[k]) - qdd2 * t312[k] - qd[2] * dw3x_dq[k];
+        let t692: f64 = t330 - t685[k];
+        let t693: f64 = t331 - t691[k];
+        t694[k] = t688 - 0.0825 * t329;
+        t695[k] = da3z_dq[k] + 0.0825 * t693;
+        t696[k] = -(t689 + 0.0825 * t692);
+        t754[k] = t688 - 0.027_518 * t329 + 0.039_252 * (t330 + t685[k])
+            - 0.066_502 * (t331 + t691[k]);
+        t755[k] = t689 - 0.039_252 * (t326 + t328[k]) + 0.027_518 * t692
+            - 0.066_502 * (t332 - t690[k]);
+        t756[k] = da3z_dq[k] + 0.066_502 * (t326 + t327) + 0.027_518 * t693
+            + 0.039_252 * (t332 + t690[k]);
+    }
+    let mut t314 = [0.0; DOF];
+    let mut t315 = [0.0; DOF];
+    for k in 3..=3 {
+        let direction = &DIRECTIONS[k];
+        t314[k] = s4 * direction[3];
+        t315[k] = c4 * direction[3];
+    }
+    let mut dw4x_dq = [0.0; DOF];
+    let mut dw4y_dq = [0.0; DOF];
+    let mut t356 = [0.0; DOF];
+    let mut diw4x_dq = [0.0; DOF];
+    let mut diw4y_dq = [0.0; DOF];
+    let mut diw4z_dq = [0.0; DOF];
+    let mut t699 = [0.0; DOF];
+    let mut ddw5z_dq = [0.0; DOF];
+    let mut t704 = [0.0; DOF];
+    let mut t705 = [0.0; DOF];
+    let mut t706 = [0.0; DOF];
+    let mut t746 = [0.0; DOF];
+    let mut t747 = [0.0; DOF];
+    let mut t748 = [0.0; DOF];
+    for k in 1..=3 {
+        dw4x_dq[k] = c4 * dw3x_dq[k] - w3x * t314[k] + w3z * t315[k] - s4 * t323[k];
+        dw4y_dq[k] = -w3z * t314[k] - c4 * t323[k] - (w3x * t315[k] + s4 * dw3x_dq[k]);
+        let t333: f64 = 2.0 * w4x * dw4x_dq[k];
+        let t334: f64 = 2.0 * w4y * dw4y_dq[k];
+        let t336: f64 = t334 + t335[k];
+        let t337: f64 = w4y * dw4x_dq[k] + w4x * dw4y_dq[k];
+        let t338: f64 = w4z * dw4x_dq[k] - w4x * dw3y_dq[k];
+        let t339: f64 = t333 + t335[k];
+        let t340: f64 = w4z * dw4y_dq[k] - w4y * dw3y_dq[k];
+        t356[k] = 2.0 * w5z * dw4y_dq[k];
+        diw4x_dq[k] = 0.025_853 * dw4x_dq[k] + 0.007_796 * dw4y_dq[k]
+            + 0.001_332 * dw3y_dq[k];
+        diw4y_dq[k] = 0.007_796 * dw4x_dq[k] + 0.019_552 * dw4y_dq[k]
+            - 0.008_641 * dw3y_dq[k];
+        diw4z_dq[k] = 0.008_641 * dw4y_dq[k] - 0.001_332 * dw4x_dq[k]
+            - 0.028_323 * dw3y_dq[k];
+        let t697: f64 = c4 * t694[k] - t314[k] * t610 + t315[k] * t611 + s4 * t695[k];
+        let t698: f64 = c4 * t695[k] - t314[k] * t611 - (t315[k] * t610 + s4 * t694[k]);
+        t699[k] = qd[3] * dw4y_dq[k] + c4 * t690[k] - t314[k] * t605 + t315[k] * t607
+            - s4 * t685[k];
+        ddw5z_dq[k] = -t314[k] * t607 - c4 * t685[k] - (t315[k] * t605 + s4 * t690[k])
+            - qd[3] * dw4x_dq[k];
+        let t700: f64 = t337 + t691[k];
+        let t701: f64 = t337 - t691[k];
+        let t702: f64 = t338 - ddw5z_dq[k];
+        let t703: f64 = t340 + t699[k];
+        t704[k] = 0.0825 * t336 + t697 + 0.384 * t700;
+        t705[k] = t698 - 0.384 * t339 - 0.0825 * t701;
+        t706[k] = t696[k] - 0.0825 * t702 + 0.384 * t703;
+        t746[k] = 0.05317 * t336 + t697 + 0.104_419 * t700
+            + 0.027_454 * (t338 + ddw5z_dq[k]);
+        t747[k] = t698 - 0.104_419 * t339 - 0.05317 * t701
+            + 0.027_454 * (t340 - t699[k]);
+        t748[k] = t696[k] - 0.027_454 * (t333 + t334) - 0.05317 * t702
+            + 0.104_419 * t703;
+    }
+    let mut t316 = [0.0; DOF];
+    let mut t317 = [0.0; DOF];
+    for k in 4..=4 {
+        let direction = &DIRECTIONS[k];
+        t316[k] = s5 * direction[4];
+        t317[k] = c5 * direction[4];
+    }
+    let mut dw5x_dq = [0.0; DOF];
+    let mut dw5y_dq = [0.0; DOF];
+    let mut t343 = [0.0; DOF];
+    let mut diw5x_dq = [0.0; DOF];
+    let mut diw5y_dq = [0.0; DOF];
+    let mut diw5z_dq = [0.0; DOF];
+    let mut t707 = [0.0; DOF];
+    let mut t708 = [0.0; DOF];
+    let mut t709 = [0.0; DOF];
+    let mut t710 = [0.0; DOF];
+    let mut t736 = [0.0; DOF];
+    let mut t737 = [0.0; DOF];
+    let mut t738 = [0.0; DOF];
+    for k in 1..=4 {
+        dw5x_dq[k] = c5 * dw4x_dq[k] - w4x * t316[k] - (w4z * t317[k] - s5 * dw3y_dq[k]);
+        dw5y_dq[k] = (w4z * t316[k] + c5 * dw3y_dq[k])
+            - (w4x * t317[k] + s5 * dw4x_dq[k]);
+        t343[k] = -2.0 * w6z * dw5y_dq[k];
+        let t354: f64 = 2.0 * w5x * dw5x_dq[k];
+        let t355: f64 = 2.0 * w5y * dw5y_dq[k];
+        let t357: f64 = w5y * dw5x_dq[k] + w5x * dw5y_dq[k];
+        let t358: f64 = w5z * dw5x_dq[k] + w5x * dw4y_dq[k];
+        let t359: f64 = w5z * dw5y_dq[k] + w5y * dw4y_dq[k];
+        diw5x_dq[k] = 0.035_549 * dw5x_dq[k] - 0.002_117 * dw5y_dq[k]
+            - 0.004_037 * dw4y_dq[k];
+        diw5y_dq[k] = 0.029_474 * dw5y_dq[k] - 0.002_117 * dw5x_dq[k]
+            + 0.000_229 * dw4y_dq[k];
+        diw5z_dq[k] = 0.000_229 * dw5y_dq[k] - 0.004_037 * dw5x_dq[k]
+            + 0.008_627 * dw4y_dq[k];
+        t707[k] = c5 * t704[k] - t316[k] * t622 - (t317[k] * t624 + s5 * t706[k]);
+        t708[k] = -(t317[k] * t622 + s5 * t704[k]) - (c5 * t706[k] - t316[k] * t624);
+        t709[k] = qd[4] * dw5y_dq[k] + c5 * t699[k] - t316[k] * t615
+            - (t317[k] * t617 - s5 * t691[k]);
+        t710[k] = (t316[k] * t617 + c5 * t691[k]) - (t317[k] * t615 + s5 * t699[k])
+            - qd[4] * dw5x_dq[k];
+        t736[k] = 0.011_953 * (t355 + t356[k]) + t707[k]
+            + 0.041_065 * (t357 - ddw5z_dq[k]) - 0.038_437 * (t358 + t710[k]);
+        t737[k] = t708[k] - 0.041_065 * (t354 + t356[k])
+            - 0.011_953 * (t357 + ddw5z_dq[k]) - 0.038_437 * (t359 - t709[k]);
+        t738[k] = 0.038_437 * (t354 + t355) + t705[k] - 0.011_953 * (t358 - t710[k])
+            + 0.041_065 * (t359 + t709[k]);
+    }
+    let mut t318 = [0.0; DOF];
+    let mut t319 = [0.0; DOF];
+    for k in 5..=5 {
+        let direction = &DIRECTIONS[k];
+        t318[k] = s6 * direction[5];
+        t319[k] = c6 * direction[5];
+    }
+    let mut dw6x_dq = [0.0; DOF];
+    let mut dw6y_dq = [0.0; DOF];
+    let mut t350 = [0.0; DOF];
+    let mut diw6x_dq = [0.0; DOF];
+    let mut diw6y_dq = [0.0; DOF];
+    let mut diw6z_dq = [0.0; DOF];
+    let mut t712 = [0.0; DOF];
+    let mut t713 = [0.0; DOF];
+    let mut t714 = [0.0; DOF];
+    let mut t715 = [0.0; DOF];
+    let mut t717 = [0.0; DOF];
+    let mut t718 = [0.0; DOF];
+    let mut t729 = [0.0; DOF];
+    let mut t730 = [0.0; DOF];
+    let mut t731 = [0.0; DOF];
+    for k in 1..=5 {
+        dw6x_dq[k] = c6 * dw5x_dq[k] - w5x * t318[k] + w5z * t319[k] + s6 * dw4y_dq[k];
+        dw6y_dq[k] = c6 * dw4y_dq[k] - w5z * t318[k] - (w5x * t319[k] + s6 * dw5x_dq[k]);
+        let t341: f64 = 2.0 * w6x * dw6x_dq[k];
+        let t342: f64 = 2.0 * w6y * dw6y_dq[k];
+        let t344: f64 = t342 + t343[k];
+        let t345: f64 = w6y * dw6x_dq[k] + w6x * dw6y_dq[k];
+        let t346: f64 = w6z * dw6x_dq[k] - w6x * dw5y_dq[k];
+        let t347: f64 = w6z * dw6y_dq[k] - w6y * dw5y_dq[k];
+        t350[k] = -2.0 * w7z * dw6y_dq[k];
+        diw6x_dq[k] = 0.001_964 * dw6x_dq[k] + 0.000_109 * dw6y_dq[k]
+            + 0.001_158 * dw5y_dq[k];
+        diw6y_dq[k] = 0.000_109 * dw6x_dq[k] + 0.004_354 * dw6y_dq[k]
+            - 0.000_341 * dw5y_dq[k];
+        diw6z_dq[k] = 0.000_341 * dw6y_dq[k] - 0.001_158 * dw6x_dq[k]
+            - 0.005_433 * dw5y_dq[k];
+        let t711: f64 = c6 * t707[k] - t318[k] * t625 + t319[k] * t623 + s6 * t705[k];
+        t712[k] = c6 * t705[k] - t318[k] * t623 - (t319[k] * t625 + s6 * t707[k]);
+        t713[k] = qd[5] * dw6y_dq[k] + c6 * t709[k] - t318[k] * t627 + t319[k] * dw5z
+            + s6 * ddw5z_dq[k];
+        t714[k] = c6 * ddw5z_dq[k] - t318[k] * dw5z - (t319[k] * t627 + s6 * t709[k])
+            - qd[5] * dw6x_dq[k];
+        t715[k] = t345 - t710[k];
+        let t716: f64 = t346 - t714[k];
+        t717[k] = t711 - 0.088 * t344;
+        t718[k] = 0.088 * t716 - t708[k];
+        t729[k] = t711 - 0.060_149 * t344 - 0.014_117 * (t345 + t710[k])
+            - 0.010_517 * (t346 + t714[k]);
+        t730[k] = 0.014_117 * (t341 + t343[k]) + t712[k] + 0.060_149 * t715[k]
+            - 0.010_517 * (t347 - t713[k]);
+        t731[k] = 0.010_517 * (t341 + t342) - t708[k] + 0.060_149 * t716
+            - 0.014_117 * (t347 + t713[k]);
+    }
+    let mut t320 = [0.0; DOF];
+    let mut t321 = [0.0; DOF];
+    for k in 6..=6 {
+        let direction = &DIRECTIONS[k];
+        t320[k] = s7 * direction[6];
+        t321[k] = c7 * direction[6];
+    }
+    let mut dtau7_dq = [0.0; DOF];
+    let mut dtau6_dq = [0.0; DOF];
+    let mut dtau5_dq = [0.0; DOF];
+    let mut dtau4_dq = [0.0; DOF];
+    let mut dtau3_dq = [0.0; DOF];
+    let mut dtau2_dq = [0.0; DOF];
+    let mut dtau1_dq = [0.0; DOF];
+    for k in 1..=6 {
+        let dw7x_dq: f64 = c7 * dw6x_dq[k] - w6x * t320[k] + w6z * t321[k]
+            - s7 * dw5y_dq[k];
+        let dw7y_dq: f64 = -w6z * t320[k] - c7 * dw5y_dq[k]
+            - (w6x * t321[k] + s7 * dw6x_dq[k]);
+        let t348: f64 = 2.0 * w7x * dw7x_dq;
+        let t349: f64 = 2.0 * w7y * dw7y_dq;
+        let t351: f64 = w7y * dw7x_dq + w7x * dw7y_dq;
+        let t352: f64 = w7z * dw7x_dq - w7x * dw6y_dq[k];
+        let t353: f64 = w7z * dw7y_dq - w7y * dw6y_dq[k];
+        let diw7x_dq: f64 = 0.016_529_853_712_634_626 * dw7x_dq
+            + 0.000_394_892_297_119_177_9 * dw7y_dq
+            + 0.000_706_695_710_614_501_7 * dw6y_dq[k];
+        let diw7y_dq: f64 = 0.000_394_892_297_119_177_9 * dw7x_dq
+            + 0.014_107_248_642_161_839 * dw7y_dq
+            + 0.001_051_105_327_046_708 * dw6y_dq[k];
+        let diw7z_dq: f64 = -0.000_706_695_710_614_501_7 * dw7x_dq
+            - 0.001_051_105_327_046_708 * dw7y_dq
+            - 0.006_676_955_556_640_956 * dw6y_dq[k];
+        let t719: f64 = qd[6] * dw7y_dq + c7 * t713[k] - t320[k] * t631 + t321[k] * t633
+            - s7 * t710[k];
+        let t720: f64 = -t320[k] * t633 - c7 * t710[k] - (t321[k] * t631 + s7 * t713[k])
+            - qd[6] * dw7x_dq;
+        let t721: f64 = c7 * t717[k] - t320[k] * t636 + t321[k] * t637 + s7 * t718[k]
+            - 0.001_720_874_297_628_655_5 * (t349 + t350[k])
+            + 0.001_360_354_417_161_229_6 * (t351 + t714[k])
+            + 0.100_485_281_148_655_79 * (t352 + t720);
+        let t722: f64 = c7 * t718[k] - t320[k] * t637 - (t321[k] * t636 + s7 * t717[k])
+            - 0.001_360_354_417_161_229_6 * (t348 + t350[k])
+            + 0.001_720_874_297_628_655_5 * (t351 - t714[k])
+            + 0.100_485_281_148_655_79 * (t353 - t719);
+        let t723: f64 = 0.001_720_874_297_628_655_5 * (t352 - t720)
+            - 0.100_485_281_148_655_79 * (t348 + t349) - (t712[k] + 0.088 * t715[k])
+            + 0.001_360_354_417_161_229_6 * (t353 + t719);
+        let t724: f64 = 1.495_522 * t721;
+        let t725: f64 = 1.495_522 * t722;
+        let t726: f64 = iw7z * dw7y_dq + w7y * diw7z_dq
+            - (w7z * diw7y_dq - iw7y * dw6y_dq[k]) + 0.016_529_853_712_634_626 * t719
+            + 0.000_394_892_297_119_177_9 * t720 + 0.000_706_695_710_614_501_7 * t714[k]
+            + 0.002_034_439_958_661_796_5 * t723 - 0.150_277_948_634 * t722;
+        let t727: f64 = w7z * diw7x_dq - iw7x * dw6y_dq[k]
+            - (iw7z * dw7x_dq + w7x * diw7z_dq) + 0.000_394_892_297_119_177_9 * t719
+            + 0.014_107_248_642_161_839 * t720 + 0.001_051_105_327_046_708 * t714[k]
+            + 0.150_277_948_634 * t721 - 0.002_573_605_371_338_202 * t723;
+        dtau7_dq[k] = iw7y * dw7x_dq + w7x * diw7y_dq - (iw7x * dw7y_dq + w7y * diw7x_dq)
+            - 0.000_706_695_710_614_501_7 * t719 - 0.001_051_105_327_046_708 * t720
+            - 0.006_676_955_556_640_956 * t714[k] + 0.002_573_605_371_338_202 * t722
+            - 0.002_034_439_958_661_796_5 * t721;
+        let t728: f64 = t321[k] * t644 + s7 * t724 + c7 * t725 - t320[k] * t645;
+        let t732: f64 = c7 * t724 - t320[k] * t644 - (t321[k] * t645 + s7 * t725)
+            + 1.666_555 * t729[k];
+        let t733: f64 = 1.666_555 * t730[k] - 1.495_522 * t723;
+        let t734: f64 = c7 * t726 - t320[k] * t646 - (t321[k] * t647 + s7 * t727)
+            + iw6z * dw6y_dq[k] + w6y * diw6z_dq[k]
+            - (w6z * diw6y_dq[k] - iw6y * dw5y_dq[k]) + 0.001_964 * t713[k]
+            + 0.000_109 * t714[k] + 0.001_158 * t710[k]
+            + 0.017_527_158_935_000_002 * t730[k] - 0.023_526_756_935 * t731[k];
+        let t735: f64 = -dtau7_dq[k] - 0.088 * t728 + w6z * diw6x_dq[k]
+            - iw6x * dw5y_dq[k] - (iw6z * dw6x_dq[k] + w6x * diw6z_dq[k])
+            + 0.000_109 * t713[k] + 0.004_354 * t714[k] - 0.000_341 * t710[k]
+            - 0.017_527_158_935_000_002 * t729[k] - 0.100_241_616_695_000_01 * t731[k];
+        dtau6_dq[k] = t321[k] * t646 + s7 * t726 + c7 * t727 - t320[k] * t647
+            - 0.131_605_936 * t723 + iw6y * dw6x_dq[k] + w6x * diw6y_dq[k]
+            - (iw6x * dw6y_dq[k] + w6y * diw6x_dq[k]) + 0.000_341 * t714[k]
+            - 0.001_158 * t713[k] - 0.005_433 * t710[k]
+            + 0.100_241_616_695_000_01 * t730[k] + 0.023_526_756_935 * t729[k];
+        let t739: f64 = c6 * t732 - t318[k] * t652 - (t319[k] * t653 + s6 * t733)
+            + 1.225_946 * t736[k];
+        let t740: f64 = 1.225_946 * t737[k] - (t728 + 1.666_555 * t731[k]);
+        let t741: f64 = t319[k] * t652 + s6 * t732 + c6 * t733 - t318[k] * t653
+            + 1.225_946 * t738[k];
+        let t742: f64 = c6 * t734 - t318[k] * t654 - (t319[k] * t655 + s6 * t735)
+            + iw5z * dw5y_dq[k] + w5y * diw5z_dq[k]
+            - (iw5y * dw4y_dq[k] + w5z * diw5y_dq[k]) + 0.035_549 * t709[k]
+            - 0.002_117 * t710[k] - 0.004_037 * ddw5z_dq[k] + 0.050_343_472_49 * t738[k]
+            + 0.047_121_686_402 * t737[k];
+        let t743: f64 = iw5x * dw4y_dq[k] + w5z * diw5x_dq[k]
+            - (iw5z * dw5x_dq[k] + w5x * diw5z_dq[k]) + 0.029_474 * t710[k]
+            - 0.002_117 * t709[k] + 0.000_229 * ddw5z_dq[k] + 0.014_653_732_538 * t738[k]
+            - 0.047_121_686_402 * t736[k] - dtau6_dq[k];
+        dtau5_dq[k] = t319[k] * t654 + s6 * t734 + c6 * t735 - t318[k] * t655
+            + iw5y * dw5x_dq[k] + w5x * diw5y_dq[k]
+            - (iw5x * dw5y_dq[k] + w5y * diw5x_dq[k]) + 0.000_229 * t710[k]
+            - 0.004_037 * t709[k] + 0.008_627 * ddw5z_dq[k] - 0.014_653_732_538 * t737[k]
+            - 0.050_343_472_49 * t736[k];
+        let t744: f64 = c5 * t739 - t316[k] * t659 - (t317[k] * t660 + s5 * t740);
+        let t745: f64 = t317[k] * t659 + s5 * t739 + c5 * t740 - t316[k] * t660;
+        let t749: f64 = t744 + 3.587_895 * t746[k];
+        let t750: f64 = t741 + 3.587_895 * t747[k];
+        let t751: f64 = 3.587_895 * t748[k] - t745;
+        let t752: f64 = c5 * t742 - t316[k] * t662 - (t317[k] * t663 + s5 * t743)
+            - 0.384 * t745 + iw4z * dw4y_dq[k] + w4y * diw4z_dq[k]
+            - (w4z * diw4y_dq[k] - iw4y * dw3y_dq[k]) + 0.025_853 * t699[k]
+            + 0.007_796 * ddw5z_dq[k] + 0.001_332 * t691[k] + 0.374_644_408_005 * t748[k]
+            - 0.098_502_069_33 * t747[k];
+        let t753: f64 = dtau5_dq[k] - 0.0825 * t745 + w4z * diw4x_dq[k]
+            - iw4x * dw3y_dq[k] - (iw4z * dw4x_dq[k] + w4x * diw4z_dq[k])
+            + 0.007_796 * t699[k] + 0.019_552 * ddw5z_dq[k] - 0.008_641 * t691[k]
+            + 0.098_502_069_33 * t746[k] + 0.190_768_377_15 * t748[k];
+        dtau4_dq[k] = -0.0825 * t741 - 0.384 * t744
+            - (t317[k] * t662 + s5 * t742 + c5 * t743 - t316[k] * t663)
+            + iw4y * dw4x_dq[k] + w4x * diw4y_dq[k]
+            - (iw4x * dw4y_dq[k] + w4y * diw4x_dq[k]) + 0.008_641 * ddw5z_dq[k]
+            - 0.001_332 * t699[k] - 0.028_323 * t691[k] - 0.190_768_377_15 * t747[k]
+            - 0.374_644_408_005 * t746[k];
+        let t757: f64 = c4 * t749 - t314[k] * t669 - (t315[k] * t670 + s4 * t750)
+            + 3.228_604 * t754[k];
+        let t758: f64 = 3.228_604 * t755[k] - t751;
+        let t759: f64 = c4 * t752 - t314[k] * t672 - (t315[k] * t673 + s4 * t753)
+            + iw3z * dw3y_dq[k] + w3y * diw3z_dq[k]
+            - (w3z * diw3y_dq[k] - iw3y * t323[k]) + 0.037_242 * t690[k]
+            - 0.004_761 * t691[k] + 0.011_396 * t685[k] + 0.126_729_164_208 * t756[k]
+            + 0.214_708_623_208 * t755[k];
+        let t760: f64 = -dtau4_dq[k]
+            - 0.0825 * (t315[k] * t669 + s4 * t749 + c4 * t750 - t314[k] * t670)
+            + w3z * diw3x_dq[k] - iw3x * t323[k]
+            - (iw3z * dw3x_dq[k] + w3x * diw3z_dq[k]) + 0.036_155 * t691[k]
+            - 0.004_761 * t690[k] + 0.012_805 * t685[k] - 0.214_708_623_208 * t754[k]
+            - 0.088_844_724_872 * t756[k];
+        dtau3_dq[k] = t315[k] * t672 + s4 * t752 + c4 * t753 - t314[k] * t673
+            - 0.0825 * t751 + iw3y * dw3x_dq[k] + w3x * diw3y_dq[k]
+            - (iw3x * dw3y_dq[k] + w3y * diw3x_dq[k]) - 0.011_396 * t690[k]
+            - 0.012_805 * t691[k] - 0.01083 * t685[k] + 0.088_844_724_872 * t755[k]
+            - 0.126_729_164_208 * t754[k];
+        dtau2_dq[k] = t313[k] * t679 + s3 * t759 + c3 * t760 - t312[k] * t680
+            + 0.316 * (c3 * t757 - t312[k] * t677 - (t313[k] * t678 + s3 * t758))
+            + t211 * diw2x_dq[k] - iw2x * t323[k] - (iw2y * t322[k] + t210 * diw2y_dq[k])
+            + 0.010_254 * t684[k] + 0.000_704 * t685[k]
+            + 0.018_579_714_719_999_998 * t761[k] - 0.002_031_994_566 * t762[k];
+        dtau1_dq[k] = -(t311[k] * t682
+            + s2
+                * (c3 * t759 - t312[k] * t679 - (t313[k] * t680 + s3 * t760)
+                    - 0.316 * (t313[k] * t677 + s3 * t757 + c3 * t758 - t312[k] * t678)
+                    - (t211 * diw2z_dq[k] - iw2z * t323[k]) - qd[1] * diw2y_dq[k]
+                    + 0.007_962 * t684[k] - 0.003_925 * t685[k]
+                    - 0.018_579_714_719_999_998 * t763[k]
+                    - 0.002_261_006_369_999_999_7 * t762[k])
+            + c2
+                * (qd[1] * diw2x_dq[k] + iw2z * t322[k] + t210 * diw2z_dq[k]
+                    + 0.02811 * t685[k] - 0.003_925 * t684[k]
+                    + 0.002_261_006_369_999_999_7 * t761[k] + 0.002_031_994_566 * t763[k]
+                    - dtau3_dq[k]) - t310[k] * t683);
+    }
+    let t764: f64 = l21 * dtau1_dq[1] - dtau2_dq[1];
+    let t765: f64 = l31 * dtau1_dq[1] - dtau3_dq[1] - l32 * t764;
+    let t766: f64 = l41 * dtau1_dq[1] - dtau4_dq[1] - l42 * t764 - l43 * t765;
+    let t767: f64 = l51 * dtau1_dq[1] - dtau5_dq[1] - l52 * t764 - l53 * t765
+        - l54 * t766;
+    let t768: f64 = l61 * dtau1_dq[1] - dtau6_dq[1] - l62 * t764 - l63 * t765
+        - l64 * t766 - l65 * t767;
+    let dqdd7_dq2: f64 = dqdd7_dtau7
+        * (l71 * dtau1_dq[1] - dtau7_dq[1] - l72 * t764 - l73 * t765 - l74 * t766
+            - l75 * t767 - l76 * t768);
+    let dqdd6_dq2: f64 = inv_d6 * t768 - l76 * dqdd7_dq2;
+    let dqdd5_dq2: f64 = inv_d5 * t767 - l65 * dqdd6_dq2 - l75 * dqdd7_dq2;
+    let dqdd4_dq2: f64 = inv_d4 * t766 - l54 * dqdd5_dq2 - l64 * dqdd6_dq2
+        - l74 * dqdd7_dq2;
+    let dqdd3_dq2: f64 = inv_d3 * t765 - l43 * dqdd4_dq2 - l53 * dqdd5_dq2
+        - l63 * dqdd6_dq2 - l73 * dqdd7_dq2;
+    let dqdd2_dq2: f64 = inv_d2 * t764 - l32 * dqdd3_dq2 - l42 * dqdd4_dq2
+        - l52 * dqdd5_dq2 - l62 * dqdd6_dq2 - l72 * dqdd7_dq2;
+    let dqdd1_dq2: f64 = -inv_d1 * dtau1_dq[1] - l21 * dqdd2_dq2 - l31 * dqdd3_dq2
+        - l41 * dqdd4_dq2 - l51 * dqdd5_dq2 - l61 * dqdd6_dq2 - l71 * dqdd7_dq2;
+    let t769: f64 = l21 * dtau1_dq[2] - dtau2_dq[2];
+    let t770: f64 = l31 * dtau1_dq[2] - dtau3_dq[2] - l32 * t769;
+    let t771: f64 = l41 * dtau1_dq[2] - dtau4_dq[2] - l42 * t769 - l43 * t770;
+    let t772: f64 = l51 * dtau1_dq[2] - dtau5_dq[2] - l52 * t769 - l53 * t770
+        - l54 * t771;
+    let t773: f64 = l61 * dtau1_dq[2] - dtau6_dq[2] - l62 * t769 - l63 * t770
+        - l64 * t771 - l65 * t772;
+    let dqdd7_dq3: f64 = dqdd7_dtau7
+        * (l71 * dtau1_dq[2] - dtau7_dq[2] - l72 * t769 - l73 * t770 - l74 * t771
+            - l75 * t772 - l76 * t773);
+    let dqdd6_dq3: f64 = inv_d6 * t773 - l76 * dqdd7_dq3;
+    let dqdd5_dq3: f64 = inv_d5 * t772 - l65 * dqdd6_dq3 - l75 * dqdd7_dq3;
+    let dqdd4_dq3: f64 = inv_d4 * t771 - l54 * dqdd5_dq3 - l64 * dqdd6_dq3
+        - l74 * dqdd7_dq3;
+    let dqdd3_dq3: f64 = inv_d3 * t770 - l43 * dqdd4_dq3 - l53 * dqdd5_dq3
+        - l63 * dqdd6_dq3 - l73 * dqdd7_dq3;
+    let dqdd2_dq3: f64 = inv_d2 * t769 - l32 * dqdd3_dq3 - l42 * dqdd4_dq3
+        - l52 * dqdd5_dq3 - l62 * dqdd6_dq3 - l72 * dqdd7_dq3;
+    let dqdd1_dq3: f64 = -inv_d1 * dtau1_dq[2] - l21 * dqdd2_dq3 - l31 * dqdd3_dq3
+        - l41 * dqdd4_dq3 - l51 * dqdd5_dq3 - l61 * dqdd6_dq3 - l71 * dqdd7_dq3;
+    let t774: f64 = l21 * dtau1_dq[3] - dtau2_dq[3];
+    let t775: f64 = l31 * dtau1_dq[3] - dtau3_dq[3] - l32 * t774;
+    let t776: f64 = l41 * dtau1_dq[3] - dtau4_dq[3] - l42 * t774 - l43 * t775;
+    let t777: f64 = l51 * dtau1_dq[3] - dtau5_dq[3] - l52 * t774 - l53 * t775
+        - l54 * t776;
+    let t778: f64 = l61 * dtau1_dq[3] - dtau6_dq[3] - l62 * t774 - l63 * t775
+        - l64 * t776 - l65 * t777;
+    let dqdd7_dq4: f64 = dqdd7_dtau7
+        * (l71 * dtau1_dq[3] - dtau7_dq[3] - l72 * t774 - l73 * t775 - l74 * t776
+            - l75 * t777 - l76 * t778);
+    let dqdd6_dq4: f64 = inv_d6 * t778 - l76 * dqdd7_dq4;
+    let dqdd5_dq4: f64 = inv_d5 * t777 - l65 * dqdd6_dq4 - l75 * dqdd7_dq4;
+    let dqdd4_dq4: f64 = inv_d4 * t776 - l54 * dqdd5_dq4 - l64 * dqdd6_dq4
+        - l74 * dqdd7_dq4;
+    let dqdd3_dq4: f64 = inv_d3 * t775 - l43 * dqdd4_dq4 - l53 * dqdd5_dq4
+        - l63 * dqdd6_dq4 - l73 * dqdd7_dq4;
+    let dqdd2_dq4: f64 = inv_d2 * t774 - l32 * dqdd3_dq4 - l42 * dqdd4_dq4
+        - l52 * dqdd5_dq4 - l62 * dqdd6_dq4 - l72 * dqdd7_dq4;
+    let dqdd1_dq4: f64 = -inv_d1 * dtau1_dq[3] - l21 * dqdd2_dq4 - l31 * dqdd3_dq4
+        - l41 * dqdd4_dq4 - l51 * dqdd5_dq4 - l61 * dqdd6_dq4 - l71 * dqdd7_dq4;
+    let t779: f64 = l21 * dtau1_dq[4] - dtau2_dq[4];
+    let t780: f64 = l31 * dtau1_dq[4] - dtau3_dq[4] - l32 * t779;
+    let t781: f64 = l41 * dtau1_dq[4] - dtau4_dq[4] - l42 * t779 - l43 * t780;
+    let t782: f64 = l51 * dtau1_dq[4] - dtau5_dq[4] - l52 * t779 - l53 * t780
+        - l54 * t781;
+    let t783: f64 = l61 * dtau1_dq[4] - dtau6_dq[4] - l62 * t779 - l63 * t780
+        - l64 * t781 - l65 * t782;
+    let dqdd7_dq5: f64 = dqdd7_dtau7
+        * (l71 * dtau1_dq[4] - dtau7_dq[4] - l72 * t779 - l73 * t780 - l74 * t781
+            - l75 * t782 - l76 * t783);
+    let dqdd6_dq5: f64 = inv_d6 * t783 - l76 * dqdd7_dq5;
+    let dqdd5_dq5: f64 = inv_d5 * t782 - l65 * dqdd6_dq5 - l75 * dqdd7_dq5;
+    let dqdd4_dq5: f64 = inv_d4 * t781 - l54 * dqdd5_dq5 - l64 * dqdd6_dq5
+        - l74 * dqdd7_dq5;
+    let dqdd3_dq5: f64 = inv_d3 * t780 - l43 * dqdd4_dq5 - l53 * dqdd5_dq5
+        - l63 * dqdd6_dq5 - l73 * dqdd7_dq5;
+    let dqdd2_dq5: f64 = inv_d2 * t779 - l32 * dqdd3_dq5 - l42 * dqdd4_dq5
+        - l52 * dqdd5_dq5 - l62 * dqdd6_dq5 - l72 * dqdd7_dq5;
+    let dqdd1_dq5: f64 = -inv_d1 * dtau1_dq[4] - l21 * dqdd2_dq5 - l31 * dqdd3_dq5
+        - l41 * dqdd4_dq5 - l51 * dqdd5_dq5 - l61 * dqdd6_dq5 - l71 * dqdd7_dq5;
+    let t784: f64 = l21 * dtau1_dq[5] - dtau2_dq[5];
+    let t785: f64 = l31 * dtau1_dq[5] - dtau3_dq[5] - l32 * t784;
+    let t786: f64 = l41 * dtau1_dq[5] - dtau4_dq[5] - l42 * t784 - l43 * t785;
+    let t787: f64 = l51 * dtau1_dq[5] - dtau5_dq[5] - l52 * t784 - l53 * t785
+        - l54 * t786;
+    let t788: f64 = l61 * dtau1_dq[5] - dtau6_dq[5] - l62 * t784 - l63 * t785
+        - l64 * t786 - l65 * t787;
+    let dqdd7_dq6: f64 = dqdd7_dtau7
+        * (l71 * dtau1_dq[5] - dtau7_dq[5] - l72 * t784 - l73 * t785 - l74 * t786
+            - l75 * t787 - l76 * t788);
+    let dqdd6_dq6: f64 = inv_d6 * t788 - l76 * dqdd7_dq6;
+    let dqdd5_dq6: f64 = inv_d5 * t787 - l65 * dqdd6_dq6 - l75 * dqdd7_dq6;
+    let dqdd4_dq6: f64 = inv_d4 * t786 - l54 * dqdd5_dq6 - l64 * dqdd6_dq6
+        - l74 * dqdd7_dq6;
+    let dqdd3_dq6: f64 = inv_d3 * t785 - l43 * dqdd4_dq6 - l53 * dqdd5_dq6
+        - l63 * dqdd6_dq6 - l73 * dqdd7_dq6;
+    let dqdd2_dq6: f64 = inv_d2 * t784 - l32 * dqdd3_dq6 - l42 * dqdd4_dq6
+        - l52 * dqdd5_dq6 - l62 * dqdd6_dq6 - l72 * dqdd7_dq6;
+    let dqdd1_dq6: f64 = -inv_d1 * dtau1_dq[5] - l21 * dqdd2_dq6 - l31 * dqdd3_dq6
+        - l41 * dqdd4_dq6 - l51 * dqdd5_dq6 - l61 * dqdd6_dq6 - l71 * dqdd7_dq6;
+    let t789: f64 = l21 * dtau1_dq[6] - dtau2_dq[6];
+    let t790: f64 = l31 * dtau1_dq[6] - dtau3_dq[6] - l32 * t789;
+    let t791: f64 = l41 * dtau1_dq[6] - dtau4_dq[6] - l42 * t789 - l43 * t790;
+    let t792: f64 = l51 * dtau1_dq[6] - dtau5_dq[6] - l52 * t789 - l53 * t790
+        - l54 * t791;
+    let t793: f64 = l61 * dtau1_dq[6] - dtau6_dq[6] - l62 * t789 - l63 * t790
+        - l64 * t791 - l65 * t792;
+    let dqdd7_dq7: f64 = dqdd7_dtau7
+        * (l71 * dtau1_dq[6] - dtau7_dq[6] - l72 * t789 - l73 * t790 - l74 * t791
+            - l75 * t792 - l76 * t793);
+    let dqdd6_dq7: f64 = inv_d6 * t793 - l76 * dqdd7_dq7;
+    let dqdd5_dq7: f64 = inv_d5 * t792 - l65 * dqdd6_dq7 - l75 * dqdd7_dq7;
+    let dqdd4_dq7: f64 = inv_d4 * t791 - l54 * dqdd5_dq7 - l64 * dqdd6_dq7
+        - l74 * dqdd7_dq7;
+    let dqdd3_dq7: f64 = inv_d3 * t790 - l43 * dqdd4_dq7 - l53 * dqdd5_dq7
+        - l63 * dqdd6_dq7 - l73 * dqdd7_dq7;
+    let dqdd2_dq7: f64 = inv_d2 * t789 - l32 * dqdd3_dq7 - l42 * dqdd4_dq7
+        - l52 * dqdd5_dq7 - l62 * dqdd6_dq7 - l72 * dqdd7_dq7;
+    let dqdd1_dq7: f64 = -inv_d1 * dtau1_dq[6] - l21 * dqdd2_dq7 - l31 * dqdd3_dq7
+        - l41 * dqdd4_dq7 - l51 * dqdd5_dq7 - l61 * dqdd6_dq7 - l71 * dqdd7_dq7;
     (
         [
             [0.0, dqdd1_dq2, dqdd1_dq3, dqdd1_dq4, dqdd1_dq5, dqdd1_dq6, dqdd1_dq7],

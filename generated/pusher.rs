@@ -66,6 +66,18 @@ pub const STATES: usize = 2 * DOF;
 /// the module's unit struct: `A` of [`STATES`] × [`STATES`], `B` of [`STATES`] × [`DOF`].
 pub type Linear = eomgen_runtime::linearise::Linear<DOF, STATES, f64>;
 
+/// The unit vectors of the joints' space: the directions the derivatives are taken along,
+/// one column in each pass of a loop.
+const DIRECTIONS: [[f64; DOF]; DOF] = [
+    [1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+    [0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+    [0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0],
+    [0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0],
+    [0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0],
+    [0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0],
+    [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0],
+];
+
 /// The root section of each joint's link, where the joint's wrench (its row of
 /// `joint_wrenches`) enters the link: the link's cross-section and its centroid and axes
 /// in the joint's frame (the one `joint_wrenches` reports in), for [`RootSection::stress`](eomgen_runtime::stress::RootSection::stress)
@@ -5242,16 +5254,20 @@ pub fn forward_dynamics_batch(
 /// 5. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
 /// 6. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
 /// 7. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
-/// 8. `∂τ/∂qⱼ` of the torques at those accelerations (`dtau1_dq2`), and `∂τ/∂q̇ = 2C + diag(viscous)` from the Christoffel symbols of `M` (`dtau1_dqd2`).
-/// 9. Each column of `∂q̈/∂q`, `∂q̈/∂q̇` and `M⁻¹` by the same factors: `M x = −∂τ/∂xⱼ`, `M x = eⱼ` (`dqdd1_dq2`, `dqdd1_dtau2`).
+/// 8. `∂τ/∂q` of the torques at those accelerations, one column in each pass of a loop over the joints whose motion the value depends on (`dtau1_dq[k]`), and `∂τ/∂q̇ = 2C + diag(viscous)` from the Christoffel symbols of `M` (`dtau1_dqd2`).
+/// 9. After the loops, each column of `∂q̈/∂q`, `∂q̈/∂q̇` and `M⁻¹` by the same factors: `M x = −∂τ/∂xⱼ` (`dtau1_dq[2]` its entries), `M x = eⱼ` (`dqdd1_dq2`, `dqdd1_dtau2`).
 ///
-/// Computed in the unrolled recursion (3334 mul, 2683 add, 7 div, 6 trig; the unrolled Newton–Euler would take 3652 mul, 2708 add, 7 div, 6 trig).
+/// Computed in the recursion in loops over the joints' directions (3486 mul, 3259 add, 7 div, 6 trig; the unrolled recursion would take 3334 mul, 2683 add, 7 div, 6 trig; the unrolled Newton–Euler would take 3652 mul, 2708 add, 7 div, 6 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
 #[allow(
     clippy::similar_names,
     reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
+)]
+#[allow(
+    clippy::needless_range_loop,
+    reason = "each loop runs over the directions its values depend on, the arrays indexed by direction"
 )]
 #[allow(clippy::too_many_lines, reason = "the formula, unrolled")]
 pub fn forward_dynamics_derivatives(
@@ -5520,93 +5536,81 @@ pub fn forward_dynamics_derivatives(
     let t136: f64 = 0.1 * qd[0] * qd[0];
     let w2x: f64 = -s2 * qd[0];
     let t137: f64 = c2 * qd[0];
-    let t138: f64 = c2 * t136;
-    let t139: f64 = 9.81 * s2;
-    let a2x: f64 = -t138 - t139;
+    let a2x: f64 = -c2 * t136 - 9.81 * s2;
     let a2y: f64 = s2 * t136 - 9.81 * c2;
-    let ddw2y_dq2: f64 = qd[1] * t137;
+    let dw2x: f64 = -qd[1] * t137;
     let dw2y: f64 = -qd[1] * w2x;
-    let t140: f64 = c3 * t137;
-    let t141: f64 = s3 * qd[1];
-    let w3x: f64 = t141 - t140;
+    let w3x: f64 = s3 * qd[1] - c3 * t137;
     let w3y: f64 = s3 * t137 + c3 * qd[1];
     let a3x: f64 = c3 * a2y;
     let a3y: f64 = -s3 * a2y;
-    let t142: f64 = qd[2] * w3y;
-    let t143: f64 = -qd[2] * w3x;
+    let t138: f64 = qd[2] * w3y;
+    let t139: f64 = -qd[2] * w3x;
     let w3z: f64 = qd[2] + w2x;
-    let dw3x: f64 = c3 * dw2y + t142;
-    let dw3y: f64 = t143 - s3 * dw2y;
-    let t144: f64 = w3x * w3z;
-    let u3_13: f64 = dw3y + t144;
-    let t145: f64 = w3y * w3z;
-    let u3_23: f64 = t145 - dw3x;
-    let t146: f64 = a3x + 0.4 * u3_13;
+    let dw3x: f64 = c3 * dw2y + t138;
+    let dw3y: f64 = t139 - s3 * dw2y;
+    let t140: f64 = w3x * w3z;
+    let u3_13: f64 = dw3y + t140;
+    let t141: f64 = w3y * w3z;
+    let u3_23: f64 = t141 - dw3x;
+    let t142: f64 = a3x + 0.4 * u3_13;
     let a4z: f64 = a3y + 0.4 * u3_23;
-    let t147: f64 = a2x - 0.4 * (w3x * w3x + w3y * w3y);
-    let t148: f64 = c4 * w3z;
-    let t149: f64 = s4 * w3x;
-    let w4x: f64 = t148 + t149;
+    let t143: f64 = a2x - 0.4 * (w3x * w3x + w3y * w3y);
+    let w4x: f64 = c4 * w3z + s4 * w3x;
     let w4y: f64 = c4 * w3x - s4 * w3z;
-    let t150: f64 = c4 * t147;
-    let a4x: f64 = t150 + s4 * t146;
-    let t151: f64 = -s4 * t147;
-    let a4y: f64 = t151 + c4 * t146;
-    let t152: f64 = qd[3] * w4y;
-    let t153: f64 = -qd[3] * w4x;
+    let t144: f64 = c4 * t143;
+    let a4x: f64 = t144 + s4 * t142;
+    let t145: f64 = -s4 * t143;
+    let a4y: f64 = t145 + c4 * t142;
+    let t146: f64 = qd[3] * w4y;
+    let t147: f64 = -qd[3] * w4x;
     let w4z: f64 = qd[3] + w3y;
-    let dw4x: f64 = s4 * dw3x - c4 * ddw2y_dq2 + t152;
-    let dw4y: f64 = s4 * ddw2y_dq2 + c4 * dw3x + t153;
-    let t154: f64 = c5 * w4y;
-    let t155: f64 = s5 * w4z;
-    let w5x: f64 = t154 + t155;
+    let dw4x: f64 = c4 * dw2x + s4 * dw3x + t146;
+    let dw4y: f64 = c4 * dw3x - s4 * dw2x + t147;
+    let w5x: f64 = c5 * w4y + s5 * w4z;
     let w5y: f64 = c5 * w4z - s5 * w4y;
     let a5x: f64 = c5 * a4y + s5 * a4z;
     let a5y: f64 = c5 * a4z - s5 * a4y;
-    let t156: f64 = qd[4] * w5y;
-    let t157: f64 = -qd[4] * w5x;
+    let t148: f64 = qd[4] * w5y;
+    let t149: f64 = -qd[4] * w5x;
     let w5z: f64 = qd[4] + w4x;
-    let dw5x: f64 = c5 * dw4y + s5 * dw3y + t156;
-    let dw5y: f64 = c5 * dw3y - s5 * dw4y + t157;
-    let t158: f64 = w5x * w5z;
-    let u5_13: f64 = dw5y + t158;
-    let t159: f64 = w5y * w5z;
-    let u5_23: f64 = t159 - dw5x;
-    let t160: f64 = w5x * w5x + w5y * w5y;
-    let t161: f64 = a5x + 0.321 * u5_13;
+    let dw5x: f64 = c5 * dw4y + s5 * dw3y + t148;
+    let dw5y: f64 = c5 * dw3y - s5 * dw4y + t149;
+    let t150: f64 = w5x * w5z;
+    let u5_13: f64 = dw5y + t150;
+    let t151: f64 = w5y * w5z;
+    let u5_23: f64 = t151 - dw5x;
+    let t152: f64 = w5x * w5x + w5y * w5y;
+    let t153: f64 = a5x + 0.321 * u5_13;
     let a6z: f64 = a5y + 0.321 * u5_23;
-    let t162: f64 = -0.321 * t160;
-    let t163: f64 = a4x + t162;
-    let t164: f64 = c6 * w5z;
-    let t165: f64 = s6 * w5x;
-    let w6x: f64 = t164 + t165;
+    let t154: f64 = -0.321 * t152;
+    let t155: f64 = a4x + t154;
+    let w6x: f64 = c6 * w5z + s6 * w5x;
     let w6y: f64 = c6 * w5x - s6 * w5z;
-    let a6x: f64 = c6 * t163 + s6 * t161;
-    let a6y: f64 = c6 * t161 - s6 * t163;
-    let t166: f64 = qd[5] * w6y;
-    let t167: f64 = -qd[5] * w6x;
+    let a6x: f64 = c6 * t155 + s6 * t153;
+    let a6y: f64 = c6 * t153 - s6 * t155;
+    let t156: f64 = qd[5] * w6y;
+    let t157: f64 = -qd[5] * w6x;
     let w6z: f64 = qd[5] + w5y;
-    let dw6x: f64 = c6 * dw4x + s6 * dw5x + t166;
-    let dw6y: f64 = c6 * dw5x - s6 * dw4x + t167;
-    let t168: f64 = c7 * w6y;
-    let t169: f64 = s7 * w6z;
-    let w7x: f64 = t168 + t169;
+    let dw6x: f64 = c6 * dw4x + s6 * dw5x + t156;
+    let dw6y: f64 = c6 * dw5x - s6 * dw4x + t157;
+    let w7x: f64 = c7 * w6y + s7 * w6z;
     let w7y: f64 = c7 * w6z - s7 * w6y;
     let a7x: f64 = c7 * a6y + s7 * a6z;
     let a7y: f64 = c7 * a6z - s7 * a6y;
-    let t170: f64 = qd[6] * w7y;
-    let t171: f64 = -qd[6] * w7x;
+    let t158: f64 = qd[6] * w7y;
+    let t159: f64 = -qd[6] * w7x;
     let w7z: f64 = qd[6] + w6x;
-    let dw7x: f64 = c7 * dw6y + s7 * dw5y + t170;
-    let dw7y: f64 = c7 * dw5y - s7 * dw6y + t171;
-    let t172: f64 = w7x * w7z;
-    let u7_13: f64 = dw7y + t172;
-    let t173: f64 = w7y * w7z;
-    let u7_23: f64 = t173 - dw7x;
+    let dw7x: f64 = c7 * dw6y + s7 * dw5y + t158;
+    let dw7y: f64 = c7 * dw5y - s7 * dw6y + t159;
+    let t160: f64 = w7x * w7z;
+    let u7_13: f64 = dw7y + t160;
+    let t161: f64 = w7y * w7z;
+    let u7_23: f64 = t161 - dw7x;
     let ac7x: f64 = a7x + 0.027_397_260_273_972_608 * u7_13;
     let ac7y: f64 = a7y + 0.027_397_260_273_972_608 * u7_23;
-    let t174: f64 = -0.027_397_260_273_972_608 * (w7x * w7x + w7y * w7y);
-    let ac7z: f64 = a6x + t174;
+    let t162: f64 = -0.027_397_260_273_972_608 * (w7x * w7x + w7y * w7y);
+    let ac7z: f64 = a6x + t162;
     let f7x: f64 = 0.183_469_010_969_643_94 * ac7x;
     let f7y: f64 = 0.183_469_010_969_643_94 * ac7y;
     let f7z: f64 = 0.183_469_010_969_643_94 * ac7z;
@@ -5620,103 +5624,92 @@ pub fn forward_dynamics_derivatives(
         + 0.000_000_000_000_000_000_013_552_527_156_068_805 * w7z;
     let iw7z: f64 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * w7y
         + 0.001_374_660_414_245_979 * w7z;
-    let t175: f64 = w7y * iw7z;
-    let t176: f64 = t175 - w7z * iw7y;
-    let t177: f64 = w7z * iw7x - w7x * iw7z;
-    let t178: f64 = w7x * iw7y - w7y * iw7x;
-    let n7z: f64 = idw7z + t178;
-    let n7x: f64 = idw7x + t176 - 0.005_026_548_245_743_671 * ac7y;
-    let n7y: f64 = idw7y + t177 + 0.005_026_548_245_743_671 * ac7x;
+    let t163: f64 = w7y * iw7z - w7z * iw7y;
+    let t164: f64 = w7z * iw7x - w7x * iw7z;
+    let t165: f64 = w7x * iw7y - w7y * iw7x;
+    let n7z: f64 = idw7z + t165;
+    let n7x: f64 = idw7x + t163 - 0.005_026_548_245_743_671 * ac7y;
+    let n7y: f64 = idw7y + t164 + 0.005_026_548_245_743_671 * ac7x;
     let idw6x: f64 = 0.000_001_338_318_470_429_252 * dw6x;
     let idw6y: f64 = 0.000_001_338_318_470_429_252 * dw6y;
     let idw6z: f64 = 0.000_000_238_761_041_672_824_3 * dw5y;
     let iw6x: f64 = 0.000_001_338_318_470_429_252 * w6x;
     let iw6y: f64 = 0.000_001_338_318_470_429_252 * w6y;
     let iw6z: f64 = 0.000_000_238_761_041_672_824_3 * w6z;
-    let t179: f64 = w6y * iw6z;
-    let t180: f64 = w6z * iw6y;
-    let t181: f64 = t179 - t180;
-    let t182: f64 = w6z * iw6x - w6x * iw6z;
-    let t183: f64 = w6x * iw6y - w6y * iw6x;
+    let t166: f64 = w6y * iw6z - w6z * iw6y;
+    let t167: f64 = w6z * iw6x - w6x * iw6z;
+    let t168: f64 = w6x * iw6y - w6y * iw6x;
     let f6x: f64 = f7z + 0.005_026_548_245_743_67 * a6x;
     let f6y: f64 = c7 * f7x - s7 * f7y + 0.005_026_548_245_743_67 * a6y;
     let f6z: f64 = s7 * f7x + c7 * f7y + 0.005_026_548_245_743_67 * a6z;
-    let n6x: f64 = n7z + idw6x + t181;
-    let n6y: f64 = c7 * n7x - s7 * n7y + idw6y + t182;
-    let n6z: f64 = s7 * n7x + c7 * n7y + idw6z + t183;
-    let t184: f64 = s6 * f6x + c6 * f6y;
+    let n6x: f64 = n7z + idw6x + t166;
+    let n6y: f64 = c7 * n7x - s7 * n7y + idw6y + t167;
+    let n6z: f64 = s7 * n7x + c7 * n7y + idw6z + t168;
+    let t169: f64 = s6 * f6x + c6 * f6y;
     let ac5x: f64 = a5x + 0.132_104_840_074_462_7 * u5_13;
     let ac5y: f64 = a5y + 0.132_104_840_074_462_7 * u5_23;
-    let t185: f64 = -0.132_104_840_074_462_7 * t160;
-    let ac5z: f64 = a4x + t185;
+    let t170: f64 = -0.132_104_840_074_462_7 * t152;
+    let ac5z: f64 = a4x + t170;
     let idw5x: f64 = 0.011_625_140_195_746_547 * dw5x;
     let idw5y: f64 = 0.011_625_140_195_746_547 * dw5y;
     let idw5z: f64 = 0.001_030_833_518_662_824_2 * dw4x;
     let iw5x: f64 = 0.011_625_140_195_746_547 * w5x;
     let iw5y: f64 = 0.011_625_140_195_746_547 * w5y;
     let iw5z: f64 = 0.001_030_833_518_662_824_2 * w5z;
-    let t186: f64 = w5y * iw5z;
-    let t187: f64 = w5z * iw5y;
-    let t188: f64 = t186 - t187;
-    let t189: f64 = w5z * iw5x - w5x * iw5z;
-    let t190: f64 = w5x * iw5y - w5y * iw5x;
-    let f5x: f64 = t184 + 0.928_183_549_503_104_3 * ac5x;
+    let t171: f64 = w5y * iw5z - w5z * iw5y;
+    let t172: f64 = w5z * iw5x - w5x * iw5z;
+    let t173: f64 = w5x * iw5y - w5y * iw5x;
+    let f5x: f64 = t169 + 0.928_183_549_503_104_3 * ac5x;
     let f5y: f64 = f6z + 0.928_183_549_503_104_3 * ac5y;
     let f5z: f64 = c6 * f6x - s6 * f6y + 0.928_183_549_503_104_3 * ac5z;
-    let n5x: f64 = s6 * n6x + c6 * n6y - 0.321 * f6z + idw5x + t188
+    let n5x: f64 = s6 * n6x + c6 * n6y - 0.321 * f6z + idw5x + t171
         - 0.122_617_539_366_854_72 * ac5y;
-    let n5y: f64 = n6z + 0.321 * t184 + idw5y + t189 + 0.122_617_539_366_854_72 * ac5x;
-    let n5z: f64 = c6 * n6x - s6 * n6y + idw5z + t190;
+    let n5y: f64 = n6z + 0.321 * t169 + idw5y + t172 + 0.122_617_539_366_854_72 * ac5x;
+    let n5z: f64 = c6 * n6x - s6 * n6y + idw5z + t173;
     let idw4x: f64 = 0.000_883_968_774_496_481_5 * dw4x;
     let idw4y: f64 = 0.000_883_968_774_496_481_5 * dw4y;
     let idw4z: f64 = 0.000_635_154_636_332_17 * dw3y;
     let iw4x: f64 = 0.000_883_968_774_496_481_5 * w4x;
     let iw4y: f64 = 0.000_883_968_774_496_481_5 * w4y;
     let iw4z: f64 = 0.000_635_154_636_332_17 * w4z;
-    let t191: f64 = w4y * iw4z;
-    let t192: f64 = w4z * iw4y;
-    let t193: f64 = t191 - t192;
-    let t194: f64 = w4z * iw4x - w4x * iw4z;
-    let t195: f64 = w4x * iw4y - w4y * iw4x;
+    let t174: f64 = w4y * iw4z - w4z * iw4y;
+    let t175: f64 = w4z * iw4x - w4x * iw4z;
+    let t176: f64 = w4x * iw4y - w4y * iw4x;
     let f4x: f64 = f5z + 0.407_150_407_905_237_15 * a4x;
     let f4y: f64 = c5 * f5x - s5 * f5y + 0.407_150_407_905_237_15 * a4y;
     let f4z: f64 = s5 * f5x + c5 * f5y + 0.407_150_407_905_237_15 * a4z;
-    let n4x: f64 = n5z + idw4x + t193;
-    let n4y: f64 = c5 * n5x - s5 * n5y + idw4y + t194;
-    let n4z: f64 = s5 * n5x + c5 * n5y + idw4z + t195;
-    let t196: f64 = s4 * f4x + c4 * f4y;
+    let n4x: f64 = n5z + idw4x + t174;
+    let n4y: f64 = c5 * n5x - s5 * n5y + idw4y + t175;
+    let n4z: f64 = s5 * n5x + c5 * n5y + idw4z + t176;
+    let t177: f64 = s4 * f4x + c4 * f4y;
     let ac3x: f64 = a3x + 0.190_029_325_513_196_48 * u3_13;
     let ac3y: f64 = a3y + 0.190_029_325_513_196_48 * u3_23;
     let idw3x: f64 = 0.036_631_873_645_480_16 * dw3x;
     let idw3y: f64 = 0.036_631_873_645_480_16 * dw3y;
-    let idw3z: f64 = -0.002_850_454_979_196_319_6 * ddw2y_dq2;
+    let idw3z: f64 = 0.002_850_454_979_196_319_6 * dw2x;
     let iw3x: f64 = 0.036_631_873_645_480_16 * w3x;
     let iw3y: f64 = 0.036_631_873_645_480_16 * w3y;
     let iw3z: f64 = 0.002_850_454_979_196_319_6 * w3z;
-    let t197: f64 = w3y * iw3z;
-    let t198: f64 = w3z * iw3y;
-    let t199: f64 = t197 - t198;
-    let t200: f64 = w3z * iw3x - w3x * iw3z;
-    let t201: f64 = w3x * iw3y - w3y * iw3x;
-    let f3x: f64 = t196 + 1.714_052_951_798_591_2 * ac3x;
+    let t178: f64 = w3y * iw3z - w3z * iw3y;
+    let t179: f64 = w3z * iw3x - w3x * iw3z;
+    let t180: f64 = w3x * iw3y - w3y * iw3x;
+    let f3x: f64 = t177 + 1.714_052_951_798_591_2 * ac3x;
     let f3y: f64 = f4z + 1.714_052_951_798_591_2 * ac3y;
-    let n3x: f64 = s4 * n4x + c4 * n4y - 0.4 * f4z + idw3x + t199
+    let n3x: f64 = s4 * n4x + c4 * n4y - 0.4 * f4z + idw3x + t178
         - 0.325_720_326_324_189_8 * ac3y;
-    let n3y: f64 = n4z + 0.4 * t196 + idw3y + t200 + 0.325_720_326_324_189_8 * ac3x;
-    let n3z: f64 = c4 * n4x - s4 * n4y + idw3z + t201;
+    let n3y: f64 = n4z + 0.4 * t177 + idw3y + t179 + 0.325_720_326_324_189_8 * ac3x;
+    let n3z: f64 = c4 * n4x - s4 * n4y + idw3z + t180;
     let f2z: f64 = s3 * f3x + c3 * f3y;
-    let idw2x: f64 = -0.038_013_271_108_436_51 * ddw2y_dq2;
+    let idw2x: f64 = 0.038_013_271_108_436_51 * dw2x;
     let idw2y: f64 = 0.038_013_271_108_436_51 * dw2y;
-    let t202: f64 = -0.038_013_271_108_436_51 * w2x;
-    let t203: f64 = 0.038_013_271_108_436_51 * t137;
+    let t181: f64 = -0.038_013_271_108_436_51 * w2x;
+    let t182: f64 = 0.038_013_271_108_436_51 * t137;
     let iw2z: f64 = 0.014_451_326_206_513_055 * qd[1];
-    let t204: f64 = t137 * iw2z;
-    let t205: f64 = qd[1] * t203;
-    let t206: f64 = t205 - t204;
-    let t207: f64 = -qd[1] * t202 - w2x * iw2z;
-    let n2x: f64 = n3z + idw2x + t206;
-    let n2y: f64 = c3 * n3x - s3 * n3y + idw2y + t207;
-    let n2z: f64 = s3 * n3x + c3 * n3y - w2x * t203 - t137 * t202;
+    let t183: f64 = qd[1] * t182 - t137 * iw2z;
+    let t184: f64 = -qd[1] * t181 - w2x * iw2z;
+    let n2x: f64 = n3z + idw2x + t183;
+    let n2y: f64 = c3 * n3x - s3 * n3y + idw2y + t184;
+    let n2z: f64 = s3 * n3x + c3 * n3y - w2x * t182 - t137 * t181;
     let n1z: f64 = 0.1 * f2z - (s2 * n2x + c2 * n2y);
     let tau1: f64 = qd[0] + n1z;
     let tau2: f64 = qd[1] + n2z;
@@ -5783,118 +5776,6 @@ pub fn forward_dynamics_derivatives(
         - l72 * qdd7;
     let qdd1: f64 = inv_d1 * z1 - l21 * qdd2 - l31 * qdd3 - l41 * qdd4 - l51 * qdd5
         - l61 * qdd6 - l71 * qdd7;
-    let da2y_dq2: f64 = t138 + t139;
-    let dw3x_dq2: f64 = -c3 * w2x;
-    let t208: f64 = -s3 * w2x;
-    let da3x_dq2: f64 = c3 * da2y_dq2;
-    let da3y_dq2: f64 = -s3 * da2y_dq2;
-    let t209: f64 = a2y - 0.4 * (2.0 * w3x * dw3x_dq2 - 2.0 * w3y * t208);
-    let dw4x_dq2: f64 = s4 * dw3x_dq2 - c4 * t137;
-    let dw4y_dq2: f64 = s4 * t137 + c4 * dw3x_dq2;
-    let dw5x_dq2: f64 = c5 * dw4y_dq2 - s5 * t208;
-    let dw5y_dq2: f64 = -s5 * dw4y_dq2 - c5 * t208;
-    let t210: f64 = 2.0 * w5x * dw5x_dq2 + 2.0 * w5y * dw5y_dq2;
-    let dw6x_dq2: f64 = c6 * dw4x_dq2 + s6 * dw5x_dq2;
-    let dw6y_dq2: f64 = c6 * dw5x_dq2 - s6 * dw4x_dq2;
-    let dw7x_dq2: f64 = c7 * dw6y_dq2 + s7 * dw5y_dq2;
-    let dw7y_dq2: f64 = c7 * dw5y_dq2 - s7 * dw6y_dq2;
-    let diw7x_dq2: f64 = 0.001_621_477_704_477_050_3 * dw7x_dq2;
-    let diw7y_dq2: f64 = 0.000_281_902_596_986_361_9 * dw7y_dq2
-        + 0.000_000_000_000_000_000_013_552_527_156_068_805 * dw6x_dq2;
-    let diw7z_dq2: f64 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * dw7y_dq2
-        + 0.001_374_660_414_245_979 * dw6x_dq2;
-    let diw6x_dq2: f64 = 0.000_001_338_318_470_429_252 * dw6x_dq2;
-    let diw6y_dq2: f64 = 0.000_001_338_318_470_429_252 * dw6y_dq2;
-    let diw6z_dq2: f64 = 0.000_000_238_761_041_672_824_3 * dw5y_dq2;
-    let diw5x_dq2: f64 = 0.011_625_140_195_746_547 * dw5x_dq2;
-    let diw5y_dq2: f64 = 0.011_625_140_195_746_547 * dw5y_dq2;
-    let diw5z_dq2: f64 = 0.001_030_833_518_662_824_2 * dw4x_dq2;
-    let diw4x_dq2: f64 = 0.000_883_968_774_496_481_5 * dw4x_dq2;
-    let diw4y_dq2: f64 = 0.000_883_968_774_496_481_5 * dw4y_dq2;
-    let t211: f64 = 0.000_635_154_636_332_17 * t208;
-    let diw3x_dq2: f64 = 0.036_631_873_645_480_16 * dw3x_dq2;
-    let t212: f64 = 0.036_631_873_645_480_16 * t208;
-    let t213: f64 = 0.002_850_454_979_196_319_6 * t137;
-    let dw3y_dq3: f64 = t140 - t141;
-    let t214: f64 = 0.4 * (2.0 * w3x * w3y + 2.0 * w3y * dw3y_dq3);
-    let dw4x_dq3: f64 = s4 * w3y;
-    let dw4y_dq3: f64 = c4 * w3y;
-    let dw5x_dq3: f64 = c5 * dw4y_dq3 + s5 * dw3y_dq3;
-    let dw5y_dq3: f64 = c5 * dw3y_dq3 - s5 * dw4y_dq3;
-    let t215: f64 = 2.0 * w5x * dw5x_dq3 + 2.0 * w5y * dw5y_dq3;
-    let dw6x_dq3: f64 = c6 * dw4x_dq3 + s6 * dw5x_dq3;
-    let dw6y_dq3: f64 = c6 * dw5x_dq3 - s6 * dw4x_dq3;
-    let dw7x_dq3: f64 = c7 * dw6y_dq3 + s7 * dw5y_dq3;
-    let dw7y_dq3: f64 = c7 * dw5y_dq3 - s7 * dw6y_dq3;
-    let diw7x_dq3: f64 = 0.001_621_477_704_477_050_3 * dw7x_dq3;
-    let diw7y_dq3: f64 = 0.000_281_902_596_986_361_9 * dw7y_dq3
-        + 0.000_000_000_000_000_000_013_552_527_156_068_805 * dw6x_dq3;
-    let diw7z_dq3: f64 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * dw7y_dq3
-        + 0.001_374_660_414_245_979 * dw6x_dq3;
-    let diw6x_dq3: f64 = 0.000_001_338_318_470_429_252 * dw6x_dq3;
-    let diw6y_dq3: f64 = 0.000_001_338_318_470_429_252 * dw6y_dq3;
-    let diw6z_dq3: f64 = 0.000_000_238_761_041_672_824_3 * dw5y_dq3;
-    let diw5x_dq3: f64 = 0.011_625_140_195_746_547 * dw5x_dq3;
-    let diw5y_dq3: f64 = 0.011_625_140_195_746_547 * dw5y_dq3;
-    let diw5z_dq3: f64 = 0.001_030_833_518_662_824_2 * dw4x_dq3;
-    let diw4x_dq3: f64 = 0.000_883_968_774_496_481_5 * dw4x_dq3;
-    let diw4y_dq3: f64 = 0.000_883_968_774_496_481_5 * dw4y_dq3;
-    let diw4z_dq3: f64 = 0.000_635_154_636_332_17 * dw3y_dq3;
-    let diw3y_dq3: f64 = 0.036_631_873_645_480_16 * dw3y_dq3;
-    let t216: f64 = w3y * iw3y;
-    let dw4y_dq4: f64 = -t148 - t149;
-    let dw5x_dq4: f64 = c5 * dw4y_dq4;
-    let t217: f64 = s5 * dw4y_dq4;
-    let t218: f64 = 2.0 * w5x * dw5x_dq4 - 2.0 * w5y * t217;
-    let dw6x_dq4: f64 = c6 * w4y + s6 * dw5x_dq4;
-    let dw6y_dq4: f64 = c6 * dw5x_dq4 - s6 * w4y;
-    let dw7x_dq4: f64 = c7 * dw6y_dq4 - s7 * t217;
-    let dw7y_dq4: f64 = -s7 * dw6y_dq4 - c7 * t217;
-    let diw7x_dq4: f64 = 0.001_621_477_704_477_050_3 * dw7x_dq4;
-    let diw7y_dq4: f64 = 0.000_281_902_596_986_361_9 * dw7y_dq4
-        + 0.000_000_000_000_000_000_013_552_527_156_068_805 * dw6x_dq4;
-    let diw7z_dq4: f64 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * dw7y_dq4
-        + 0.001_374_660_414_245_979 * dw6x_dq4;
-    let diw6x_dq4: f64 = 0.000_001_338_318_470_429_252 * dw6x_dq4;
-    let diw6y_dq4: f64 = 0.000_001_338_318_470_429_252 * dw6y_dq4;
-    let t219: f64 = 0.000_000_238_761_041_672_824_3 * t217;
-    let diw5x_dq4: f64 = 0.011_625_140_195_746_547 * dw5x_dq4;
-    let t220: f64 = 0.011_625_140_195_746_547 * t217;
-    let diw5z_dq4: f64 = 0.001_030_833_518_662_824_2 * w4y;
-    let diw4y_dq4: f64 = 0.000_883_968_774_496_481_5 * dw4y_dq4;
-    let t221: f64 = w4y * iw4y;
-    let dw5y_dq5: f64 = -t154 - t155;
-    let t222: f64 = 2.0 * w5x * w5y + 2.0 * w5y * dw5y_dq5;
-    let t223: f64 = 0.321 * t222;
-    let dw6x_dq5: f64 = s6 * w5y;
-    let dw6y_dq5: f64 = c6 * w5y;
-    let dw7x_dq5: f64 = c7 * dw6y_dq5 + s7 * dw5y_dq5;
-    let dw7y_dq5: f64 = c7 * dw5y_dq5 - s7 * dw6y_dq5;
-    let diw7x_dq5: f64 = 0.001_621_477_704_477_050_3 * dw7x_dq5;
-    let diw7y_dq5: f64 = 0.000_281_902_596_986_361_9 * dw7y_dq5
-        + 0.000_000_000_000_000_000_013_552_527_156_068_805 * dw6x_dq5;
-    let diw7z_dq5: f64 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * dw7y_dq5
-        + 0.001_374_660_414_245_979 * dw6x_dq5;
-    let diw6x_dq5: f64 = 0.000_001_338_318_470_429_252 * dw6x_dq5;
-    let diw6y_dq5: f64 = 0.000_001_338_318_470_429_252 * dw6y_dq5;
-    let diw6z_dq5: f64 = 0.000_000_238_761_041_672_824_3 * dw5y_dq5;
-    let diw5y_dq5: f64 = 0.011_625_140_195_746_547 * dw5y_dq5;
-    let t224: f64 = w5y * iw5y;
-    let dw6y_dq6: f64 = -t164 - t165;
-    let dw7x_dq6: f64 = c7 * dw6y_dq6;
-    let t225: f64 = s7 * dw6y_dq6;
-    let diw7x_dq6: f64 = 0.001_621_477_704_477_050_3 * dw7x_dq6;
-    let diw7y_dq6: f64 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * w6y
-        - 0.000_281_902_596_986_361_9 * t225;
-    let diw7z_dq6: f64 = 0.001_374_660_414_245_979 * w6y
-        - 0.000_000_000_000_000_000_013_552_527_156_068_805 * t225;
-    let diw6y_dq6: f64 = 0.000_001_338_318_470_429_252 * dw6y_dq6;
-    let t226: f64 = w6y * iw6y;
-    let dw7y_dq7: f64 = -t168 - t169;
-    let diw7x_dq7: f64 = 0.001_621_477_704_477_050_3 * w7y;
-    let diw7y_dq7: f64 = 0.000_281_902_596_986_361_9 * dw7y_dq7;
-    let diw7z_dq7: f64 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * dw7y_dq7;
-    let t227: f64 = 0.005_026_548_245_743_671 * (2.0 * w7x * w7y + 2.0 * w7y * dw7y_dq7);
     let dm12_dq2: f64 = s2 * ir3_23 - c2 * ir3_13;
     let dir2_33_dq2: f64 = -(c2 * t109 + s2 * (t107 - c2 * ic2_11))
         - (c2 * (s2 * ic2_22 - c2 * ir3_12) - s2 * t111);
@@ -5904,218 +5785,218 @@ pub fn forward_dynamics_derivatives(
     let dm15_dq2: f64 = s2 * n5at2y - c2 * m35;
     let dm16_dq2: f64 = s2 * n6at2y - c2 * m36;
     let dm17_dq2: f64 = s2 * n7at2y - c2 * m37;
-    let t228: f64 = -t93 - t94;
-    let t229: f64 = -t96 - t97;
+    let t204: f64 = -t93 - t94;
+    let t205: f64 = -t96 - t97;
     let dn3at2y_dq3: f64 = -t99 - t100;
     let dir3_12_dq3: f64 = -t101 - t102;
-    let dir3_22_dq3: f64 = c3 * t228 - t105 - (t106 + s3 * t229);
-    let dir3_23_dq3: f64 = t103 + s3 * t228 + t104 + c3 * t229;
+    let dir3_22_dq3: f64 = c3 * t204 - t105 - (t106 + s3 * t205);
+    let dir3_23_dq3: f64 = t103 + s3 * t204 + t104 + c3 * t205;
     let dir3_33_dq3: f64 = t105 + c3 * t95 + t106 - s3 * t98;
-    let t230: f64 = c2 * dn3at2y_dq3;
+    let t206: f64 = c2 * dn3at2y_dq3;
     let dm12_dq3: f64 = t110 - c2 * dir3_23_dq3;
-    let dir2_33_dq3: f64 = s2 * t230 - c2 * (-s2 * dir3_12_dq3 - c2 * dir3_22_dq3);
+    let dir2_33_dq3: f64 = s2 * t206 - c2 * (-s2 * dir3_12_dq3 - c2 * dir3_22_dq3);
     let dic1_33_dq3: f64 = dir2_33_dq3 - 0.2 * s2 * f3at2y;
-    let dm13_dq3: f64 = 0.1 * f3at2y - t230;
+    let dm13_dq3: f64 = 0.1 * f3at2y - t206;
     let dn4at2y_dq3: f64 = -t96 - t114;
-    let t231: f64 = 0.1 * f4at2y;
-    let dm14_dq3: f64 = t231 - c2 * dn4at2y_dq3;
+    let t207: f64 = 0.1 * f4at2y;
+    let dm14_dq3: f64 = t207 - c2 * dn4at2y_dq3;
     let dn5at2y_dq3: f64 = -t119 - t120;
-    let t232: f64 = 0.1 * f5at2y;
-    let dm15_dq3: f64 = t232 - c2 * dn5at2y_dq3;
+    let t208: f64 = 0.1 * f5at2y;
+    let dm15_dq3: f64 = t208 - c2 * dn5at2y_dq3;
     let dn6at2y_dq3: f64 = -t127 - t128;
-    let t233: f64 = 0.1 * f6at2y;
-    let dm16_dq3: f64 = t233 - c2 * dn6at2y_dq3;
+    let t209: f64 = 0.1 * f6at2y;
+    let dm16_dq3: f64 = t209 - c2 * dn6at2y_dq3;
     let dn7at2y_dq3: f64 = -t134 - t135;
     let dm17_dq3: f64 = -c2 * dn7at2y_dq3;
-    let t234: f64 = -t62 - t63;
-    let t235: f64 = -t65 - t66;
+    let t210: f64 = -t62 - t63;
+    let t211: f64 = -t65 - t66;
     let dm34_dq4: f64 = -t68 - t69;
     let dir4_11_dq4: f64 = t76 + t81 + t77 + t82;
     let dir4_13_dq4: f64 = t83 - t74 - (t75 + t84);
     let dir4_23_dq4: f64 = -t78 - t79;
-    let dir4_33_dq4: f64 = c4 * t234 - t81 - (t82 + s4 * t235);
+    let dir4_33_dq4: f64 = c4 * t210 - t81 - (t82 + s4 * t211);
     let dic3_22_dq4: f64 = 0.8 * f4at3z;
     let dic3_11_dq4: f64 = dir4_11_dq4 + dic3_22_dq4;
     let dic3_13_dq4: f64 = dir4_13_dq4 - t113;
-    let t236: f64 = t83 + s4 * t234 + c4 * t235 - t84 - t113;
-    let t237: f64 = c3 * dic3_11_dq4 - s3 * ir4_23;
-    let t238: f64 = c3 * m34;
-    let t239: f64 = t238 - s3 * dic3_22_dq4;
+    let t212: f64 = t83 + s4 * t210 + c4 * t211 - t84 - t113;
+    let t213: f64 = c3 * dic3_11_dq4 - s3 * ir4_23;
+    let t214: f64 = c3 * m34;
+    let t215: f64 = t214 - s3 * dic3_22_dq4;
     let dn3at2y_dq4: f64 = c3 * dic3_13_dq4 - s3 * dir4_23_dq4;
-    let t240: f64 = s3 * m34;
+    let t216: f64 = s3 * m34;
     let dm23_dq4: f64 = s3 * dic3_13_dq4 + c3 * dir4_23_dq4;
-    let dir3_12_dq4: f64 = c3 * t236 - s3 * dm34_dq4;
-    let dir3_13_dq4: f64 = s3 * t236 + c3 * dm34_dq4;
-    let dir3_22_dq4: f64 = c3 * t237 - s3 * t239;
-    let dir3_23_dq4: f64 = s3 * t237 + c3 * t239;
+    let dir3_12_dq4: f64 = c3 * t212 - s3 * dm34_dq4;
+    let dir3_13_dq4: f64 = s3 * t212 + c3 * dm34_dq4;
+    let dir3_22_dq4: f64 = c3 * t213 - s3 * t215;
+    let dir3_23_dq4: f64 = s3 * t213 + c3 * t215;
     let dir3_33_dq4: f64 = s3 * (s3 * dic3_11_dq4 + c3 * ir4_23)
-        + c3 * (t240 + c3 * dic3_22_dq4);
-    let t241: f64 = -s2 * dir4_33_dq4 - c2 * dn3at2y_dq4;
+        + c3 * (t216 + c3 * dic3_22_dq4);
+    let t217: f64 = -s2 * dir4_33_dq4 - c2 * dn3at2y_dq4;
     let dm12_dq4: f64 = -s2 * dir3_13_dq4 - c2 * dir3_23_dq4;
-    let dir2_33_dq4: f64 = -s2 * t241 - c2 * (-s2 * dir3_12_dq4 - c2 * dir3_22_dq4);
+    let dir2_33_dq4: f64 = -s2 * t217 - c2 * (-s2 * dir3_12_dq4 - c2 * dir3_22_dq4);
     let dic1_33_dq4: f64 = dir2_33_dq4 + 0.2 * f4at1x;
-    let dm13_dq4: f64 = t231 + t241;
+    let dm13_dq4: f64 = t207 + t217;
     let dn4at3y_dq4: f64 = 0.4 * f4at3z;
     let df4at2z_dq4: f64 = s3 * f4at3z;
-    let dn4at2y_dq4: f64 = t238 - s3 * dn4at3y_dq4;
-    let dm24_dq4: f64 = t240 + c3 * dn4at3y_dq4;
+    let dn4at2y_dq4: f64 = t214 - s3 * dn4at3y_dq4;
+    let dm24_dq4: f64 = t216 + c3 * dn4at3y_dq4;
     let dm14_dq4: f64 = -s2 * dm34_dq4 - c2 * dn4at2y_dq4 + 0.1 * df4at2z_dq4;
     let dm35_dq4: f64 = -t63 - t116;
     let dn5at3y_dq4: f64 = 0.4 * f5at3z;
     let df5at2z_dq4: f64 = s3 * f5at3z;
     let dn5at2y_dq4: f64 = c3 * m35 - s3 * dn5at3y_dq4;
     let dm25_dq4: f64 = s3 * m35 + c3 * dn5at3y_dq4;
-    let t242: f64 = 0.1 * df5at2z_dq4;
-    let dm15_dq4: f64 = -s2 * dm35_dq4 - c2 * dn5at2y_dq4 + t242;
+    let t218: f64 = 0.1 * df5at2z_dq4;
+    let dm15_dq4: f64 = -s2 * dm35_dq4 - c2 * dn5at2y_dq4 + t218;
     let dm36_dq4: f64 = -t123 - t124;
     let dn6at3y_dq4: f64 = 0.4 * f6at3z;
     let df6at2z_dq4: f64 = s3 * f6at3z;
     let dn6at2y_dq4: f64 = c3 * m36 - s3 * dn6at3y_dq4;
     let dm26_dq4: f64 = s3 * m36 + c3 * dn6at3y_dq4;
-    let t243: f64 = 0.1 * df6at2z_dq4;
-    let dm16_dq4: f64 = -s2 * dm36_dq4 - c2 * dn6at2y_dq4 + t243;
+    let t219: f64 = 0.1 * df6at2z_dq4;
+    let dm16_dq4: f64 = -s2 * dm36_dq4 - c2 * dn6at2y_dq4 + t219;
     let dm37_dq4: f64 = -t132 - t133;
     let dn7at2y_dq4: f64 = c3 * m37;
     let dm27_dq4: f64 = s3 * m37;
     let dm17_dq4: f64 = -s2 * dm37_dq4 - c2 * dn7at2y_dq4;
-    let t244: f64 = -t40 - t41;
-    let t245: f64 = -t43 - t44;
+    let t220: f64 = -t40 - t41;
+    let t221: f64 = -t43 - t44;
     let dn5at4y_dq5: f64 = -t46 - t47;
     let dir5_12_dq5: f64 = -t49 - t50;
-    let dir5_22_dq5: f64 = c5 * t244 - t53 - (t54 + s5 * t245);
-    let dir5_23_dq5: f64 = t51 + s5 * t244 + c5 * t245 - t52;
-    let t246: f64 = t51 - t58 - (t52 + t59);
+    let dir5_22_dq5: f64 = c5 * t220 - t53 - (t54 + s5 * t221);
+    let dir5_23_dq5: f64 = t51 + s5 * t220 + c5 * t221 - t52;
+    let t222: f64 = t51 - t58 - (t52 + t59);
     let dir5_33_dq5: f64 = t53 + t55 + t54 + t56;
-    let t247: f64 = c4 * dn5at4y_dq5;
-    let t248: f64 = s4 * dir5_12_dq5 + c4 * dir5_22_dq5;
+    let t223: f64 = c4 * dn5at4y_dq5;
+    let t224: f64 = s4 * dir5_12_dq5 + c4 * dir5_22_dq5;
     let dir4_12_dq5: f64 = t65 + c4 * dir5_23_dq5;
-    let t249: f64 = s4 * dn5at4y_dq5;
-    let t250: f64 = c4 * dir5_12_dq5 - s4 * dir5_22_dq5;
+    let t225: f64 = s4 * dn5at4y_dq5;
+    let t226: f64 = c4 * dir5_12_dq5 - s4 * dir5_22_dq5;
     let dm34_dq5: f64 = t72 - s4 * dir5_23_dq5;
-    let dir4_11_dq5: f64 = s4 * t247 + c4 * t248;
-    let dir4_13_dq5: f64 = c4 * t247 - s4 * t248;
-    let t251: f64 = t70 + c4 * t246;
-    let dir4_23_dq5: f64 = t63 - s4 * t246;
-    let dir4_33_dq5: f64 = -c4 * t249 - s4 * t250;
-    let t252: f64 = 0.8 * f5at3z;
-    let dic3_11_dq5: f64 = dir4_11_dq5 + t252;
+    let dir4_11_dq5: f64 = s4 * t223 + c4 * t224;
+    let dir4_13_dq5: f64 = c4 * t223 - s4 * t224;
+    let t227: f64 = t70 + c4 * t222;
+    let dir4_23_dq5: f64 = t63 - s4 * t222;
+    let dir4_33_dq5: f64 = -c4 * t225 - s4 * t226;
+    let t228: f64 = 0.8 * f5at3z;
+    let dic3_11_dq5: f64 = dir4_11_dq5 + t228;
     let dic3_13_dq5: f64 = t118 + dir4_13_dq5;
-    let dic3_22_dq5: f64 = dir5_33_dq5 + t252;
+    let dic3_22_dq5: f64 = dir5_33_dq5 + t228;
     let dic3_23_dq5: f64 = t117 + dir4_23_dq5;
-    let t253: f64 = t118 + c4 * t250 - s4 * t249;
-    let t254: f64 = t117 + dm34_dq5;
-    let t255: f64 = c3 * dic3_11_dq5 - s3 * t251;
-    let t256: f64 = c3 * dir4_12_dq5;
-    let t257: f64 = t256 - s3 * dic3_22_dq5;
+    let t229: f64 = t118 + c4 * t226 - s4 * t225;
+    let t230: f64 = t117 + dm34_dq5;
+    let t231: f64 = c3 * dic3_11_dq5 - s3 * t227;
+    let t232: f64 = c3 * dir4_12_dq5;
+    let t233: f64 = t232 - s3 * dic3_22_dq5;
     let dn3at2y_dq5: f64 = c3 * dic3_13_dq5 - s3 * dic3_23_dq5;
-    let t258: f64 = s3 * dir4_12_dq5;
+    let t234: f64 = s3 * dir4_12_dq5;
     let dm23_dq5: f64 = s3 * dic3_13_dq5 + c3 * dic3_23_dq5;
-    let dir3_12_dq5: f64 = c3 * t253 - s3 * t254;
-    let dir3_13_dq5: f64 = s3 * t253 + c3 * t254;
-    let dir3_22_dq5: f64 = c3 * t255 - s3 * t257;
-    let dir3_23_dq5: f64 = s3 * t255 + c3 * t257;
-    let dir3_33_dq5: f64 = s3 * (s3 * dic3_11_dq5 + c3 * t251)
-        + c3 * (t258 + c3 * dic3_22_dq5);
-    let t259: f64 = -s2 * dir4_33_dq5 - c2 * dn3at2y_dq5;
+    let dir3_12_dq5: f64 = c3 * t229 - s3 * t230;
+    let dir3_13_dq5: f64 = s3 * t229 + c3 * t230;
+    let dir3_22_dq5: f64 = c3 * t231 - s3 * t233;
+    let dir3_23_dq5: f64 = s3 * t231 + c3 * t233;
+    let dir3_33_dq5: f64 = s3 * (s3 * dic3_11_dq5 + c3 * t227)
+        + c3 * (t234 + c3 * dic3_22_dq5);
+    let t235: f64 = -s2 * dir4_33_dq5 - c2 * dn3at2y_dq5;
     let dm12_dq5: f64 = -s2 * dir3_13_dq5 - c2 * dir3_23_dq5;
-    let dir2_33_dq5: f64 = -s2 * t259 - c2 * (-s2 * dir3_12_dq5 - c2 * dir3_22_dq5);
+    let dir2_33_dq5: f64 = -s2 * t235 - c2 * (-s2 * dir3_12_dq5 - c2 * dir3_22_dq5);
     let dic1_33_dq5: f64 = dir2_33_dq5 + 0.2 * f5at1x;
-    let dm13_dq5: f64 = t232 + t259;
+    let dm13_dq5: f64 = t208 + t235;
     let dn4at3y_dq5: f64 = dn5at3y_dq4 + dir5_33_dq5;
-    let dn4at2y_dq5: f64 = t256 - s3 * dn4at3y_dq5;
-    let dm24_dq5: f64 = t258 + c3 * dn4at3y_dq5;
-    let dm14_dq5: f64 = t242 - s2 * dm34_dq5 - c2 * dn4at2y_dq5;
-    let dn5at3x_dq5: f64 = t87 + t247;
+    let dn4at2y_dq5: f64 = t232 - s3 * dn4at3y_dq5;
+    let dm24_dq5: f64 = t234 + c3 * dn4at3y_dq5;
+    let dm14_dq5: f64 = t218 - s2 * dm34_dq5 - c2 * dn4at2y_dq5;
+    let dn5at3x_dq5: f64 = t87 + t223;
     let dn5at3y_dq5: f64 = n5at4y - 0.4 * t61;
     let df5at2z_dq5: f64 = t112 - s3 * t61;
     let dn5at2y_dq5: f64 = c3 * dn5at3x_dq5 - s3 * dn5at3y_dq5;
     let dm25_dq5: f64 = s3 * dn5at3x_dq5 + c3 * dn5at3y_dq5;
-    let dm15_dq5: f64 = s2 * t249 - c2 * dn5at2y_dq5 + 0.1 * df5at2z_dq5;
+    let dm15_dq5: f64 = s2 * t225 - c2 * dn5at2y_dq5 + 0.1 * df5at2z_dq5;
     let dn6at4y_dq5: f64 = -t43 - t122;
-    let t260: f64 = c4 * f6at4z;
+    let t236: f64 = c4 * f6at4z;
     let dm36_dq5: f64 = -s4 * dn6at4y_dq5;
-    let t261: f64 = -0.4 * f6at4y;
-    let t262: f64 = -0.4 * t260;
-    let dn6at3x_dq5: f64 = c4 * dn6at4y_dq5 + t261;
-    let dn6at3y_dq5: f64 = n6at4y + t262;
-    let df6at2z_dq5: f64 = c3 * f6at4y - s3 * t260;
+    let t237: f64 = -0.4 * f6at4y;
+    let t238: f64 = -0.4 * t236;
+    let dn6at3x_dq5: f64 = c4 * dn6at4y_dq5 + t237;
+    let dn6at3y_dq5: f64 = n6at4y + t238;
+    let df6at2z_dq5: f64 = c3 * f6at4y - s3 * t236;
     let dn6at2y_dq5: f64 = c3 * dn6at3x_dq5 - s3 * dn6at3y_dq5;
     let dm26_dq5: f64 = s3 * dn6at3x_dq5 + c3 * dn6at3y_dq5;
-    let t263: f64 = 0.1 * df6at2z_dq5;
-    let dm16_dq5: f64 = -s2 * dm36_dq5 - c2 * dn6at2y_dq5 + t263;
+    let t239: f64 = 0.1 * df6at2z_dq5;
+    let dm16_dq5: f64 = -s2 * dm36_dq5 - c2 * dn6at2y_dq5 + t239;
     let dn7at4y_dq5: f64 = -t130 - t131;
     let dn7at3x_dq5: f64 = c4 * dn7at4y_dq5;
     let dm37_dq5: f64 = -s4 * dn7at4y_dq5;
     let dn7at2y_dq5: f64 = c3 * dn7at3x_dq5 - s3 * n7at4y;
     let dm27_dq5: f64 = s3 * dn7at3x_dq5 + c3 * n7at4y;
     let dm17_dq5: f64 = -s2 * dm37_dq5 - c2 * dn7at2y_dq5;
-    let t264: f64 = t16 - t15;
-    let t265: f64 = t18 - t19;
+    let t240: f64 = t16 - t15;
+    let t241: f64 = t18 - t19;
     let dm56_dq6: f64 = -dm57_dq7 - t21;
     let dir6_11_dq6: f64 = t26 + t30 + t27 + t31;
     let dir6_13_dq6: f64 = t32 - t24 - (t25 + t33);
     let dir6_23_dq6: f64 = -dm57_dq7 - t28;
-    let dir6_33_dq6: f64 = c6 * t264 - t30 - (t31 + s6 * t265);
+    let dir6_33_dq6: f64 = c6 * t240 - t30 - (t31 + s6 * t241);
     let dic5_22_dq6: f64 = -0.003_227_043_973_767_436_7 * s6;
     let dic5_11_dq6: f64 = dir6_11_dq6 + dic5_22_dq6;
     let dic5_13_dq6: f64 = dir6_13_dq6 - t121;
-    let t266: f64 = t32 + s6 * t264 + c6 * t265 - t33 - t121;
-    let t267: f64 = t39 + c5 * dic5_11_dq6;
-    let t268: f64 = t50 - s5 * dic5_22_dq6;
+    let t242: f64 = t32 + s6 * t240 + c6 * t241 - t33 - t121;
+    let t243: f64 = t39 + c5 * dic5_11_dq6;
+    let t244: f64 = t50 - s5 * dic5_22_dq6;
     let dn5at4y_dq6: f64 = c5 * dic5_13_dq6 - s5 * dir6_23_dq6;
-    let t269: f64 = t47 + s5 * dic5_11_dq6;
-    let t270: f64 = t48 + c5 * dic5_22_dq6;
+    let t245: f64 = t47 + s5 * dic5_11_dq6;
+    let t246: f64 = t48 + c5 * dic5_22_dq6;
     let dm45_dq6: f64 = s5 * dic5_13_dq6 + c5 * dir6_23_dq6;
-    let dir5_12_dq6: f64 = c5 * t266 - s5 * dm56_dq6;
-    let dir5_13_dq6: f64 = s5 * t266 + c5 * dm56_dq6;
-    let dir5_22_dq6: f64 = c5 * t267 - s5 * t268;
-    let dir5_23_dq6: f64 = s5 * t267 + c5 * t268;
-    let t271: f64 = c5 * t269 - s5 * t270;
-    let dir5_33_dq6: f64 = s5 * t269 + c5 * t270;
-    let t272: f64 = s4 * dir6_33_dq6 + c4 * dn5at4y_dq6;
-    let t273: f64 = s4 * dir5_12_dq6 + c4 * dir5_22_dq6;
+    let dir5_12_dq6: f64 = c5 * t242 - s5 * dm56_dq6;
+    let dir5_13_dq6: f64 = s5 * t242 + c5 * dm56_dq6;
+    let dir5_22_dq6: f64 = c5 * t243 - s5 * t244;
+    let dir5_23_dq6: f64 = s5 * t243 + c5 * t244;
+    let t247: f64 = c5 * t245 - s5 * t246;
+    let dir5_33_dq6: f64 = s5 * t245 + c5 * t246;
+    let t248: f64 = s4 * dir6_33_dq6 + c4 * dn5at4y_dq6;
+    let t249: f64 = s4 * dir5_12_dq6 + c4 * dir5_22_dq6;
     let dir4_12_dq6: f64 = s4 * dir5_13_dq6 + c4 * dir5_23_dq6;
     let dm35_dq6: f64 = c4 * dir6_33_dq6 - s4 * dn5at4y_dq6;
-    let t274: f64 = c4 * dir5_12_dq6 - s4 * dir5_22_dq6;
+    let t250: f64 = c4 * dir5_12_dq6 - s4 * dir5_22_dq6;
     let dm34_dq6: f64 = c4 * dir5_13_dq6 - s4 * dir5_23_dq6;
-    let dir4_11_dq6: f64 = s4 * t272 + c4 * t273;
-    let dir4_13_dq6: f64 = c4 * t272 - s4 * t273;
-    let t275: f64 = s4 * dm45_dq6 + c4 * t271;
-    let dir4_23_dq6: f64 = c4 * dm45_dq6 - s4 * t271;
-    let dir4_33_dq6: f64 = c4 * dm35_dq6 - s4 * t274;
-    let t276: f64 = 0.8 * f6at3z;
-    let dic3_11_dq6: f64 = dir4_11_dq6 + t276;
+    let dir4_11_dq6: f64 = s4 * t248 + c4 * t249;
+    let dir4_13_dq6: f64 = c4 * t248 - s4 * t249;
+    let t251: f64 = s4 * dm45_dq6 + c4 * t247;
+    let dir4_23_dq6: f64 = c4 * dm45_dq6 - s4 * t247;
+    let dir4_33_dq6: f64 = c4 * dm35_dq6 - s4 * t250;
+    let t252: f64 = 0.8 * f6at3z;
+    let dic3_11_dq6: f64 = dir4_11_dq6 + t252;
     let dic3_13_dq6: f64 = dir4_13_dq6 - t126;
-    let dic3_22_dq6: f64 = dir5_33_dq6 + t276;
+    let dic3_22_dq6: f64 = dir5_33_dq6 + t252;
     let dic3_23_dq6: f64 = t125 + dir4_23_dq6;
-    let t277: f64 = s4 * dm35_dq6 + c4 * t274 - t126;
-    let t278: f64 = t125 + dm34_dq6;
-    let t279: f64 = c3 * dic3_11_dq6 - s3 * t275;
-    let t280: f64 = c3 * dir4_12_dq6;
-    let t281: f64 = t280 - s3 * dic3_22_dq6;
+    let t253: f64 = s4 * dm35_dq6 + c4 * t250 - t126;
+    let t254: f64 = t125 + dm34_dq6;
+    let t255: f64 = c3 * dic3_11_dq6 - s3 * t251;
+    let t256: f64 = c3 * dir4_12_dq6;
+    let t257: f64 = t256 - s3 * dic3_22_dq6;
     let dn3at2y_dq6: f64 = c3 * dic3_13_dq6 - s3 * dic3_23_dq6;
-    let t282: f64 = s3 * dir4_12_dq6;
+    let t258: f64 = s3 * dir4_12_dq6;
     let dm23_dq6: f64 = s3 * dic3_13_dq6 + c3 * dic3_23_dq6;
-    let dir3_12_dq6: f64 = c3 * t277 - s3 * t278;
-    let dir3_13_dq6: f64 = s3 * t277 + c3 * t278;
-    let dir3_22_dq6: f64 = c3 * t279 - s3 * t281;
-    let dir3_23_dq6: f64 = s3 * t279 + c3 * t281;
-    let dir3_33_dq6: f64 = s3 * (s3 * dic3_11_dq6 + c3 * t275)
-        + c3 * (t282 + c3 * dic3_22_dq6);
-    let t283: f64 = -s2 * dir4_33_dq6 - c2 * dn3at2y_dq6;
+    let dir3_12_dq6: f64 = c3 * t253 - s3 * t254;
+    let dir3_13_dq6: f64 = s3 * t253 + c3 * t254;
+    let dir3_22_dq6: f64 = c3 * t255 - s3 * t257;
+    let dir3_23_dq6: f64 = s3 * t255 + c3 * t257;
+    let dir3_33_dq6: f64 = s3 * (s3 * dic3_11_dq6 + c3 * t251)
+        + c3 * (t258 + c3 * dic3_22_dq6);
+    let t259: f64 = -s2 * dir4_33_dq6 - c2 * dn3at2y_dq6;
     let dm12_dq6: f64 = -s2 * dir3_13_dq6 - c2 * dir3_23_dq6;
-    let dir2_33_dq6: f64 = -s2 * t283 - c2 * (-s2 * dir3_12_dq6 - c2 * dir3_22_dq6);
+    let dir2_33_dq6: f64 = -s2 * t259 - c2 * (-s2 * dir3_12_dq6 - c2 * dir3_22_dq6);
     let dic1_33_dq6: f64 = dir2_33_dq6 + 0.2 * f6at1x;
-    let dm13_dq6: f64 = t233 + t283;
+    let dm13_dq6: f64 = t209 + t259;
     let dn4at3y_dq6: f64 = dn6at3y_dq4 + dir5_33_dq6;
-    let dn4at2y_dq6: f64 = t280 - s3 * dn4at3y_dq6;
-    let dm24_dq6: f64 = t282 + c3 * dn4at3y_dq6;
-    let dm14_dq6: f64 = t243 - s2 * dm34_dq6 - c2 * dn4at2y_dq6;
-    let dn5at3x_dq6: f64 = t261 + t272;
-    let dn5at3y_dq6: f64 = t262 + dm45_dq6;
+    let dn4at2y_dq6: f64 = t256 - s3 * dn4at3y_dq6;
+    let dm24_dq6: f64 = t258 + c3 * dn4at3y_dq6;
+    let dm14_dq6: f64 = t219 - s2 * dm34_dq6 - c2 * dn4at2y_dq6;
+    let dn5at3x_dq6: f64 = t237 + t248;
+    let dn5at3y_dq6: f64 = t238 + dm45_dq6;
     let dn5at2y_dq6: f64 = c3 * dn5at3x_dq6 - s3 * dn5at3y_dq6;
     let dm25_dq6: f64 = s3 * dn5at3x_dq6 + c3 * dn5at3y_dq6;
-    let dm15_dq6: f64 = t263 - s2 * dm35_dq6 - c2 * dn5at2y_dq6;
+    let dm15_dq6: f64 = t239 - s2 * dm35_dq6 - c2 * dn5at2y_dq6;
     let dn6at4y_dq6: f64 = t50 - s5 * dn6at5y_dq6;
     let dm46_dq6: f64 = t48 + c5 * dn6at5y_dq6;
     let df6at3x_dq6: f64 = -t61 - s4 * hr6z;
@@ -6137,52 +6018,52 @@ pub fn forward_dynamics_derivatives(
     let dir7_22_dq7: f64 = -t8 - t10 + t9 + t11;
     let dir7_23_dq7: f64 = t6 - t13 - (t14 - t7);
     let dir7_33_dq7: f64 = t8 + t10 - t9 - t11;
-    let t284: f64 = c6 * dir7_22_dq7 - dm57_dq7;
+    let t260: f64 = c6 * dir7_22_dq7 - dm57_dq7;
     let dir6_12_dq7: f64 = c6 * dir7_23_dq7 - t18;
-    let t285: f64 = dn7at5x_dq7 - s6 * dir7_22_dq7;
+    let t261: f64 = dn7at5x_dq7 - s6 * dir7_22_dq7;
     let dm56_dq7: f64 = -t16 - s6 * dir7_23_dq7;
-    let dir6_11_dq7: f64 = s6 * dn7at5x_dq7 + c6 * t284;
-    let dir6_13_dq7: f64 = c6 * dn7at5x_dq7 - s6 * t284;
-    let t286: f64 = s6 * dm57_dq7 + c6 * t285;
-    let dir6_33_dq7: f64 = c6 * dm57_dq7 - s6 * t285;
-    let t287: f64 = s5 * dir6_12_dq7;
-    let t288: f64 = c5 * dir6_11_dq7 - t287;
-    let t289: f64 = c5 * dir6_12_dq7;
-    let dn6at4y_dq7: f64 = t289 - s5 * dir7_33_dq7;
-    let t290: f64 = -s5 * dm56_dq7;
-    let dn5at4y_dq7: f64 = c5 * dir6_13_dq7 + t290;
-    let t291: f64 = t289 + s5 * dir6_11_dq7;
-    let dm46_dq7: f64 = t287 + c5 * dir7_33_dq7;
-    let t292: f64 = c5 * dm56_dq7;
-    let dm45_dq7: f64 = s5 * dir6_13_dq7 + t292;
-    let dir5_12_dq7: f64 = t290 + c5 * t286;
-    let dir5_13_dq7: f64 = t292 + s5 * t286;
-    let dir5_22_dq7: f64 = c5 * t288 - s5 * dn6at4y_dq7;
-    let dir5_23_dq7: f64 = s5 * t288 + c5 * dn6at4y_dq7;
-    let t293: f64 = c5 * t291 - s5 * dm46_dq7;
-    let dir5_33_dq7: f64 = s5 * t291 + c5 * dm46_dq7;
+    let dir6_11_dq7: f64 = s6 * dn7at5x_dq7 + c6 * t260;
+    let dir6_13_dq7: f64 = c6 * dn7at5x_dq7 - s6 * t260;
+    let t262: f64 = s6 * dm57_dq7 + c6 * t261;
+    let dir6_33_dq7: f64 = c6 * dm57_dq7 - s6 * t261;
+    let t263: f64 = s5 * dir6_12_dq7;
+    let t264: f64 = c5 * dir6_11_dq7 - t263;
+    let t265: f64 = c5 * dir6_12_dq7;
+    let dn6at4y_dq7: f64 = t265 - s5 * dir7_33_dq7;
+    let t266: f64 = -s5 * dm56_dq7;
+    let dn5at4y_dq7: f64 = c5 * dir6_13_dq7 + t266;
+    let t267: f64 = t265 + s5 * dir6_11_dq7;
+    let dm46_dq7: f64 = t263 + c5 * dir7_33_dq7;
+    let t268: f64 = c5 * dm56_dq7;
+    let dm45_dq7: f64 = s5 * dir6_13_dq7 + t268;
+    let dir5_12_dq7: f64 = t266 + c5 * t262;
+    let dir5_13_dq7: f64 = t268 + s5 * t262;
+    let dir5_22_dq7: f64 = c5 * t264 - s5 * dn6at4y_dq7;
+    let dir5_23_dq7: f64 = s5 * t264 + c5 * dn6at4y_dq7;
+    let t269: f64 = c5 * t267 - s5 * dm46_dq7;
+    let dir5_33_dq7: f64 = s5 * t267 + c5 * dm46_dq7;
     let dn5at3x_dq7: f64 = s4 * dir6_33_dq7 + c4 * dn5at4y_dq7;
-    let t294: f64 = s4 * dir5_12_dq7 + c4 * dir5_22_dq7;
+    let t270: f64 = s4 * dir5_12_dq7 + c4 * dir5_22_dq7;
     let dir4_12_dq7: f64 = s4 * dir5_13_dq7 + c4 * dir5_23_dq7;
     let dm35_dq7: f64 = c4 * dir6_33_dq7 - s4 * dn5at4y_dq7;
-    let t295: f64 = c4 * dir5_12_dq7 - s4 * dir5_22_dq7;
+    let t271: f64 = c4 * dir5_12_dq7 - s4 * dir5_22_dq7;
     let dm34_dq7: f64 = c4 * dir5_13_dq7 - s4 * dir5_23_dq7;
-    let dir4_11_dq7: f64 = s4 * dn5at3x_dq7 + c4 * t294;
-    let dir4_13_dq7: f64 = c4 * dn5at3x_dq7 - s4 * t294;
-    let t296: f64 = s4 * dm45_dq7 + c4 * t293;
-    let dir4_23_dq7: f64 = c4 * dm45_dq7 - s4 * t293;
-    let t297: f64 = s4 * dm35_dq7 + c4 * t295;
-    let dir4_33_dq7: f64 = c4 * dm35_dq7 - s4 * t295;
-    let t298: f64 = c3 * dir4_11_dq7 - s3 * t296;
+    let dir4_11_dq7: f64 = s4 * dn5at3x_dq7 + c4 * t270;
+    let dir4_13_dq7: f64 = c4 * dn5at3x_dq7 - s4 * t270;
+    let t272: f64 = s4 * dm45_dq7 + c4 * t269;
+    let dir4_23_dq7: f64 = c4 * dm45_dq7 - s4 * t269;
+    let t273: f64 = s4 * dm35_dq7 + c4 * t271;
+    let dir4_33_dq7: f64 = c4 * dm35_dq7 - s4 * t271;
+    let t274: f64 = c3 * dir4_11_dq7 - s3 * t272;
     let dn4at2y_dq7: f64 = c3 * dir4_12_dq7 - s3 * dir5_33_dq7;
     let dn3at2y_dq7: f64 = c3 * dir4_13_dq7 - s3 * dir4_23_dq7;
     let dm24_dq7: f64 = s3 * dir4_12_dq7 + c3 * dir5_33_dq7;
     let dm23_dq7: f64 = s3 * dir4_13_dq7 + c3 * dir4_23_dq7;
-    let dir3_12_dq7: f64 = c3 * t297 - s3 * dm34_dq7;
-    let dir3_13_dq7: f64 = s3 * t297 + c3 * dm34_dq7;
-    let dir3_22_dq7: f64 = c3 * t298 - s3 * dn4at2y_dq7;
-    let dir3_23_dq7: f64 = s3 * t298 + c3 * dn4at2y_dq7;
-    let dir3_33_dq7: f64 = s3 * (s3 * dir4_11_dq7 + c3 * t296) + c3 * dm24_dq7;
+    let dir3_12_dq7: f64 = c3 * t273 - s3 * dm34_dq7;
+    let dir3_13_dq7: f64 = s3 * t273 + c3 * dm34_dq7;
+    let dir3_22_dq7: f64 = c3 * t274 - s3 * dn4at2y_dq7;
+    let dir3_23_dq7: f64 = s3 * t274 + c3 * dn4at2y_dq7;
+    let dir3_33_dq7: f64 = s3 * (s3 * dir4_11_dq7 + c3 * t272) + c3 * dm24_dq7;
     let dm13_dq7: f64 = -s2 * dir4_33_dq7 - c2 * dn3at2y_dq7;
     let dm12_dq7: f64 = -s2 * dir3_13_dq7 - c2 * dir3_23_dq7;
     let dir2_33_dq7: f64 = -s2 * dm13_dq7 - c2 * (-s2 * dir3_12_dq7 - c2 * dir3_22_dq7);
@@ -6202,217 +6083,217 @@ pub fn forward_dynamics_derivatives(
     let dn7at2y_dq7: f64 = c3 * dn7at3x_dq7 - s3 * dm47_dq7;
     let dm27_dq7: f64 = s3 * dn7at3x_dq7 + c3 * dm47_dq7;
     let dm17_dq7: f64 = -s2 * dm37_dq7 - c2 * dn7at2y_dq7;
-    let t299: f64 = qd[0] * dic1_33_dq2;
-    let t300: f64 = dm13_dq2 + dm12_dq3;
-    let t301: f64 = dm14_dq2 + dm12_dq4;
-    let t302: f64 = dm15_dq2 + dm12_dq5;
-    let t303: f64 = dm16_dq2 + dm12_dq6;
-    let t304: f64 = dm17_dq2 + dm12_dq7;
-    let dtau1_dqd2: f64 = t299 + qd[1] * 2.0 * dm12_dq2 + qd[2] * t300 + qd[3] * t301
-        + qd[4] * t302 + qd[5] * t303 + qd[6] * t304;
-    let t305: f64 = qd[0] * dic1_33_dq3;
-    let t306: f64 = dm14_dq3 + dm13_dq4;
-    let t307: f64 = dm15_dq3 + dm13_dq5;
-    let t308: f64 = dm16_dq3 + dm13_dq6;
-    let t309: f64 = dm17_dq3 + dm13_dq7;
-    let dtau1_dqd3: f64 = t305 + qd[1] * t300 + qd[2] * 2.0 * dm13_dq3 + qd[3] * t306
+    let t275: f64 = qd[0] * dic1_33_dq2;
+    let t276: f64 = dm13_dq2 + dm12_dq3;
+    let t277: f64 = dm14_dq2 + dm12_dq4;
+    let t278: f64 = dm15_dq2 + dm12_dq5;
+    let t279: f64 = dm16_dq2 + dm12_dq6;
+    let t280: f64 = dm17_dq2 + dm12_dq7;
+    let dtau1_dqd2: f64 = t275 + qd[1] * 2.0 * dm12_dq2 + qd[2] * t276 + qd[3] * t277
+        + qd[4] * t278 + qd[5] * t279 + qd[6] * t280;
+    let t281: f64 = qd[0] * dic1_33_dq3;
+    let t282: f64 = dm14_dq3 + dm13_dq4;
+    let t283: f64 = dm15_dq3 + dm13_dq5;
+    let t284: f64 = dm16_dq3 + dm13_dq6;
+    let t285: f64 = dm17_dq3 + dm13_dq7;
+    let dtau1_dqd3: f64 = t281 + qd[1] * t276 + qd[2] * 2.0 * dm13_dq3 + qd[3] * t282
+        + qd[4] * t283 + qd[5] * t284 + qd[6] * t285;
+    let t286: f64 = qd[0] * dic1_33_dq4;
+    let t287: f64 = dm15_dq4 + dm14_dq5;
+    let t288: f64 = dm16_dq4 + dm14_dq6;
+    let t289: f64 = dm17_dq4 + dm14_dq7;
+    let dtau1_dqd4: f64 = t286 + qd[1] * t277 + qd[2] * t282 + qd[3] * 2.0 * dm14_dq4
+        + qd[4] * t287 + qd[5] * t288 + qd[6] * t289;
+    let t290: f64 = qd[0] * dic1_33_dq5;
+    let t291: f64 = dm16_dq5 + dm15_dq6;
+    let t292: f64 = dm17_dq5 + dm15_dq7;
+    let dtau1_dqd5: f64 = t290 + qd[1] * t278 + qd[2] * t283 + qd[3] * t287
+        + qd[4] * 2.0 * dm15_dq5 + qd[5] * t291 + qd[6] * t292;
+    let t293: f64 = qd[0] * dic1_33_dq6;
+    let t294: f64 = dm17_dq6 + dm16_dq7;
+    let dtau1_dqd6: f64 = t293 + qd[1] * t279 + qd[2] * t284 + qd[3] * t288
+        + qd[4] * t291 + qd[5] * 2.0 * dm16_dq6 + qd[6] * t294;
+    let t295: f64 = qd[0] * dir2_33_dq7;
+    let dtau1_dqd7: f64 = t295 + qd[1] * t280 + qd[2] * t285 + qd[3] * t289
+        + qd[4] * t292 + qd[5] * t294 + qd[6] * 2.0 * dm17_dq7;
+    let t296: f64 = dm12_dq3 - dm13_dq2;
+    let t297: f64 = dm12_dq4 - dm14_dq2;
+    let t298: f64 = dm12_dq5 - dm15_dq2;
+    let t299: f64 = dm12_dq6 - dm16_dq2;
+    let t300: f64 = dm12_dq7 - dm17_dq2;
+    let dtau2_dqd1: f64 = qd[2] * t296 - t275 + qd[3] * t297 + qd[4] * t298
+        + qd[5] * t299 + qd[6] * t300;
+    let t301: f64 = qd[1] * dir3_33_dq3;
+    let t302: f64 = n4at2y + dm23_dq4;
+    let t303: f64 = n5at2y + dm23_dq5;
+    let t304: f64 = n6at2y + dm23_dq6;
+    let t305: f64 = n7at2y + dm23_dq7;
+    let dtau2_dqd3: f64 = qd[0] * t296 + t301 + qd[2] * 2.0 * n3at2y + qd[3] * t302
+        + qd[4] * t303 + qd[5] * t304 + qd[6] * t305;
+    let t306: f64 = qd[1] * dir3_33_dq4;
+    let t307: f64 = dm25_dq4 + dm24_dq5;
+    let t308: f64 = dm26_dq4 + dm24_dq6;
+    let t309: f64 = dm27_dq4 + dm24_dq7;
+    let dtau2_dqd4: f64 = qd[0] * t297 + t306 + qd[2] * t302 + qd[3] * 2.0 * dm24_dq4
         + qd[4] * t307 + qd[5] * t308 + qd[6] * t309;
-    let t310: f64 = qd[0] * dic1_33_dq4;
-    let t311: f64 = dm15_dq4 + dm14_dq5;
-    let t312: f64 = dm16_dq4 + dm14_dq6;
-    let t313: f64 = dm17_dq4 + dm14_dq7;
-    let dtau1_dqd4: f64 = t310 + qd[1] * t301 + qd[2] * t306 + qd[3] * 2.0 * dm14_dq4
-        + qd[4] * t311 + qd[5] * t312 + qd[6] * t313;
-    let t314: f64 = qd[0] * dic1_33_dq5;
-    let t315: f64 = dm16_dq5 + dm15_dq6;
-    let t316: f64 = dm17_dq5 + dm15_dq7;
-    let dtau1_dqd5: f64 = t314 + qd[1] * t302 + qd[2] * t307 + qd[3] * t311
-        + qd[4] * 2.0 * dm15_dq5 + qd[5] * t315 + qd[6] * t316;
-    let t317: f64 = qd[0] * dic1_33_dq6;
-    let t318: f64 = dm17_dq6 + dm16_dq7;
-    let dtau1_dqd6: f64 = t317 + qd[1] * t303 + qd[2] * t308 + qd[3] * t312
-        + qd[4] * t315 + qd[5] * 2.0 * dm16_dq6 + qd[6] * t318;
-    let t319: f64 = qd[0] * dir2_33_dq7;
-    let dtau1_dqd7: f64 = t319 + qd[1] * t304 + qd[2] * t309 + qd[3] * t313
-        + qd[4] * t316 + qd[5] * t318 + qd[6] * 2.0 * dm17_dq7;
-    let t320: f64 = dm12_dq3 - dm13_dq2;
-    let t321: f64 = dm12_dq4 - dm14_dq2;
-    let t322: f64 = dm12_dq5 - dm15_dq2;
-    let t323: f64 = dm12_dq6 - dm16_dq2;
-    let t324: f64 = dm12_dq7 - dm17_dq2;
-    let dtau2_dqd1: f64 = qd[2] * t320 - t299 + qd[3] * t321 + qd[4] * t322
+    let t310: f64 = qd[1] * dir3_33_dq5;
+    let t311: f64 = dm26_dq5 + dm25_dq6;
+    let t312: f64 = dm27_dq5 + dm25_dq7;
+    let dtau2_dqd5: f64 = qd[0] * t298 + t310 + qd[2] * t303 + qd[3] * t307
+        + qd[4] * 2.0 * dm25_dq5 + qd[5] * t311 + qd[6] * t312;
+    let t313: f64 = qd[1] * dir3_33_dq6;
+    let t314: f64 = dm27_dq6 + dm26_dq7;
+    let dtau2_dqd6: f64 = qd[0] * t299 + t313 + qd[2] * t304 + qd[3] * t308
+        + qd[4] * t311 + qd[5] * 2.0 * dm26_dq6 + qd[6] * t314;
+    let t315: f64 = qd[1] * dir3_33_dq7;
+    let dtau2_dqd7: f64 = qd[0] * t300 + t315 + qd[2] * t305 + qd[3] * t309
+        + qd[4] * t312 + qd[5] * t314 + qd[6] * 2.0 * dm27_dq7;
+    let t316: f64 = dm13_dq2 - dm12_dq3;
+    let t317: f64 = dm13_dq4 - dm14_dq3;
+    let t318: f64 = dm13_dq5 - dm15_dq3;
+    let t319: f64 = dm13_dq6 - dm16_dq3;
+    let t320: f64 = dm13_dq7 - dm17_dq3;
+    let dtau3_dqd1: f64 = qd[1] * t316 - t281 + qd[3] * t317 + qd[4] * t318
+        + qd[5] * t319 + qd[6] * t320;
+    let t321: f64 = dm23_dq4 - n4at2y;
+    let t322: f64 = dm23_dq5 - n5at2y;
+    let t323: f64 = dm23_dq6 - n6at2y;
+    let t324: f64 = dm23_dq7 - n7at2y;
+    let dtau3_dqd2: f64 = qd[0] * t316 - t301 + qd[3] * t321 + qd[4] * t322
         + qd[5] * t323 + qd[6] * t324;
-    let t325: f64 = qd[1] * dir3_33_dq3;
-    let t326: f64 = n4at2y + dm23_dq4;
-    let t327: f64 = n5at2y + dm23_dq5;
-    let t328: f64 = n6at2y + dm23_dq6;
-    let t329: f64 = n7at2y + dm23_dq7;
-    let dtau2_dqd3: f64 = qd[0] * t320 + t325 + qd[2] * 2.0 * n3at2y + qd[3] * t326
-        + qd[4] * t327 + qd[5] * t328 + qd[6] * t329;
-    let t330: f64 = qd[1] * dir3_33_dq4;
-    let t331: f64 = dm25_dq4 + dm24_dq5;
-    let t332: f64 = dm26_dq4 + dm24_dq6;
-    let t333: f64 = dm27_dq4 + dm24_dq7;
-    let dtau2_dqd4: f64 = qd[0] * t321 + t330 + qd[2] * t326 + qd[3] * 2.0 * dm24_dq4
-        + qd[4] * t331 + qd[5] * t332 + qd[6] * t333;
-    let t334: f64 = qd[1] * dir3_33_dq5;
-    let t335: f64 = dm26_dq5 + dm25_dq6;
-    let t336: f64 = dm27_dq5 + dm25_dq7;
-    let dtau2_dqd5: f64 = qd[0] * t322 + t334 + qd[2] * t327 + qd[3] * t331
-        + qd[4] * 2.0 * dm25_dq5 + qd[5] * t335 + qd[6] * t336;
-    let t337: f64 = qd[1] * dir3_33_dq6;
-    let t338: f64 = dm27_dq6 + dm26_dq7;
-    let dtau2_dqd6: f64 = qd[0] * t323 + t337 + qd[2] * t328 + qd[3] * t332
-        + qd[4] * t335 + qd[5] * 2.0 * dm26_dq6 + qd[6] * t338;
-    let t339: f64 = qd[1] * dir3_33_dq7;
-    let dtau2_dqd7: f64 = qd[0] * t324 + t339 + qd[2] * t329 + qd[3] * t333
-        + qd[4] * t336 + qd[5] * t338 + qd[6] * 2.0 * dm27_dq7;
-    let t340: f64 = dm13_dq2 - dm12_dq3;
-    let t341: f64 = dm13_dq4 - dm14_dq3;
-    let t342: f64 = dm13_dq5 - dm15_dq3;
-    let t343: f64 = dm13_dq6 - dm16_dq3;
-    let t344: f64 = dm13_dq7 - dm17_dq3;
-    let dtau3_dqd1: f64 = qd[1] * t340 - t305 + qd[3] * t341 + qd[4] * t342
-        + qd[5] * t343 + qd[6] * t344;
-    let t345: f64 = dm23_dq4 - n4at2y;
-    let t346: f64 = dm23_dq5 - n5at2y;
-    let t347: f64 = dm23_dq6 - n6at2y;
-    let t348: f64 = dm23_dq7 - n7at2y;
-    let dtau3_dqd2: f64 = qd[0] * t340 - t325 + qd[3] * t345 + qd[4] * t346
-        + qd[5] * t347 + qd[6] * t348;
-    let t349: f64 = qd[2] * dir4_33_dq4;
-    let t350: f64 = dm35_dq4 + dm34_dq5;
-    let t351: f64 = dm36_dq4 + dm34_dq6;
-    let t352: f64 = dm37_dq4 + dm34_dq7;
-    let dtau3_dqd4: f64 = qd[0] * t341 + qd[1] * t345 + t349 + qd[3] * 2.0 * dm34_dq4
-        + qd[4] * t350 + qd[5] * t351 + qd[6] * t352;
-    let t353: f64 = qd[2] * dir4_33_dq5;
-    let t354: f64 = dm36_dq5 + dm35_dq6;
-    let t355: f64 = dm37_dq5 + dm35_dq7;
-    let dtau3_dqd5: f64 = qd[0] * t342 + qd[1] * t346 + t353 + qd[3] * t350
-        - qd[4] * 2.0 * t249 + qd[5] * t354 + qd[6] * t355;
-    let t356: f64 = qd[2] * dir4_33_dq6;
-    let t357: f64 = dm37_dq6 + dm36_dq7;
-    let dtau3_dqd6: f64 = qd[0] * t343 + qd[1] * t347 + t356 + qd[3] * t351
-        + qd[4] * t354 + qd[5] * 2.0 * dm36_dq6 + qd[6] * t357;
-    let t358: f64 = qd[2] * dir4_33_dq7;
-    let dtau3_dqd7: f64 = qd[0] * t344 + qd[1] * t348 + t358 + qd[3] * t352
-        + qd[4] * t355 + qd[5] * t357 + qd[6] * 2.0 * dm37_dq7;
-    let t359: f64 = dm14_dq2 - dm12_dq4;
-    let t360: f64 = dm14_dq3 - dm13_dq4;
-    let t361: f64 = dm14_dq5 - dm15_dq4;
-    let t362: f64 = dm14_dq6 - dm16_dq4;
-    let t363: f64 = dm14_dq7 - dm17_dq4;
-    let dtau4_dqd1: f64 = qd[1] * t359 - t310 + qd[2] * t360 + qd[4] * t361
-        + qd[5] * t362 + qd[6] * t363;
-    let t364: f64 = n4at2y - dm23_dq4;
-    let t365: f64 = dm24_dq5 - dm25_dq4;
-    let t366: f64 = dm24_dq6 - dm26_dq4;
-    let t367: f64 = dm24_dq7 - dm27_dq4;
-    let dtau4_dqd2: f64 = qd[0] * t359 - t330 + qd[2] * t364 + qd[4] * t365
-        + qd[5] * t366 + qd[6] * t367;
-    let t368: f64 = dm34_dq5 - dm35_dq4;
-    let t369: f64 = dm34_dq6 - dm36_dq4;
-    let t370: f64 = dm34_dq7 - dm37_dq4;
-    let dtau4_dqd3: f64 = qd[0] * t360 + qd[1] * t364 - t349 + qd[4] * t368
-        + qd[5] * t369 + qd[6] * t370;
-    let t371: f64 = qd[3] * dir5_33_dq5;
-    let t372: f64 = n6at4y + dm45_dq6;
-    let t373: f64 = n7at4y + dm45_dq7;
-    let dtau4_dqd5: f64 = qd[0] * t361 + qd[1] * t365 + qd[2] * t368 + t371
-        + qd[4] * 2.0 * n5at4y + qd[5] * t372 + qd[6] * t373;
-    let t374: f64 = qd[3] * dir5_33_dq6;
-    let t375: f64 = dm47_dq6 + dm46_dq7;
-    let dtau4_dqd6: f64 = qd[0] * t362 + qd[1] * t366 + qd[2] * t369 + t374
-        + qd[4] * t372 + qd[5] * 2.0 * dm46_dq6 + qd[6] * t375;
-    let t376: f64 = qd[3] * dir5_33_dq7;
-    let dtau4_dqd7: f64 = qd[0] * t363 + qd[1] * t367 + qd[2] * t370 + t376
-        + qd[4] * t373 + qd[5] * t375 + qd[6] * 2.0 * dm47_dq7;
-    let t377: f64 = dm15_dq2 - dm12_dq5;
-    let t378: f64 = dm15_dq3 - dm13_dq5;
-    let t379: f64 = dm15_dq4 - dm14_dq5;
-    let t380: f64 = dm15_dq6 - dm16_dq5;
-    let t381: f64 = dm15_dq7 - dm17_dq5;
-    let dtau5_dqd1: f64 = qd[1] * t377 - t314 + qd[2] * t378 + qd[3] * t379
-        + qd[5] * t380 + qd[6] * t381;
-    let t382: f64 = n5at2y - dm23_dq5;
-    let t383: f64 = dm25_dq4 - dm24_dq5;
-    let t384: f64 = dm25_dq6 - dm26_dq5;
-    let t385: f64 = dm25_dq7 - dm27_dq5;
-    let dtau5_dqd2: f64 = qd[0] * t377 - t334 + qd[2] * t382 + qd[3] * t383
-        + qd[5] * t384 + qd[6] * t385;
-    let t386: f64 = dm35_dq4 - dm34_dq5;
-    let t387: f64 = dm35_dq6 - dm36_dq5;
-    let t388: f64 = dm35_dq7 - dm37_dq5;
-    let dtau5_dqd3: f64 = qd[0] * t378 + qd[1] * t382 - t353 + qd[3] * t386
-        + qd[5] * t387 + qd[6] * t388;
-    let t389: f64 = dm45_dq6 - n6at4y;
-    let t390: f64 = dm45_dq7 - n7at4y;
-    let dtau5_dqd4: f64 = qd[0] * t379 + qd[1] * t383 + qd[2] * t386 - t371
-        + qd[5] * t389 + qd[6] * t390;
-    let t391: f64 = qd[4] * dir6_33_dq6;
-    let t392: f64 = dm57_dq6 + dm56_dq7;
-    let dtau5_dqd6: f64 = qd[0] * t380 + qd[1] * t384 + qd[2] * t387 + qd[3] * t389
-        + t391 + qd[5] * 2.0 * dm56_dq6 + qd[6] * t392;
-    let t393: f64 = qd[4] * dir6_33_dq7;
-    let dtau5_dqd7: f64 = qd[0] * t381 + qd[1] * t385 + qd[2] * t388 + qd[3] * t390
-        + t393 + qd[5] * t392 + qd[6] * 2.0 * dm57_dq7;
-    let t394: f64 = dm16_dq2 - dm12_dq6;
-    let t395: f64 = dm16_dq3 - dm13_dq6;
-    let t396: f64 = dm16_dq4 - dm14_dq6;
-    let t397: f64 = dm16_dq5 - dm15_dq6;
-    let t398: f64 = dm16_dq7 - dm17_dq6;
-    let dtau6_dqd1: f64 = qd[1] * t394 - t317 + qd[2] * t395 + qd[3] * t396
-        + qd[4] * t397 + qd[6] * t398;
-    let t399: f64 = n6at2y - dm23_dq6;
-    let t400: f64 = dm26_dq4 - dm24_dq6;
-    let t401: f64 = dm26_dq5 - dm25_dq6;
-    let t402: f64 = dm26_dq7 - dm27_dq6;
-    let dtau6_dqd2: f64 = qd[0] * t394 - t337 + qd[2] * t399 + qd[3] * t400
-        + qd[4] * t401 + qd[6] * t402;
-    let t403: f64 = dm36_dq4 - dm34_dq6;
-    let t404: f64 = dm36_dq5 - dm35_dq6;
-    let t405: f64 = dm36_dq7 - dm37_dq6;
-    let dtau6_dqd3: f64 = qd[0] * t395 + qd[1] * t399 - t356 + qd[3] * t403
-        + qd[4] * t404 + qd[6] * t405;
-    let t406: f64 = n6at4y - dm45_dq6;
-    let t407: f64 = dm46_dq7 - dm47_dq6;
-    let dtau6_dqd4: f64 = qd[0] * t396 + qd[1] * t400 + qd[2] * t403 - t374
-        + qd[4] * t406 + qd[6] * t407;
-    let t408: f64 = dm56_dq7 - dm57_dq6;
-    let dtau6_dqd5: f64 = qd[0] * t397 + qd[1] * t401 + qd[2] * t404 + qd[3] * t406
-        - t391 + qd[6] * t408;
-    let t409: f64 = qd[5] * dir7_33_dq7;
-    let dtau6_dqd7: f64 = qd[0] * t398 + qd[1] * t402 + qd[2] * t405 + qd[3] * t407
-        + qd[4] * t408 + t409
+    let t325: f64 = qd[2] * dir4_33_dq4;
+    let t326: f64 = dm35_dq4 + dm34_dq5;
+    let t327: f64 = dm36_dq4 + dm34_dq6;
+    let t328: f64 = dm37_dq4 + dm34_dq7;
+    let dtau3_dqd4: f64 = qd[0] * t317 + qd[1] * t321 + t325 + qd[3] * 2.0 * dm34_dq4
+        + qd[4] * t326 + qd[5] * t327 + qd[6] * t328;
+    let t329: f64 = qd[2] * dir4_33_dq5;
+    let t330: f64 = dm36_dq5 + dm35_dq6;
+    let t331: f64 = dm37_dq5 + dm35_dq7;
+    let dtau3_dqd5: f64 = qd[0] * t318 + qd[1] * t322 + t329 + qd[3] * t326
+        - qd[4] * 2.0 * t225 + qd[5] * t330 + qd[6] * t331;
+    let t332: f64 = qd[2] * dir4_33_dq6;
+    let t333: f64 = dm37_dq6 + dm36_dq7;
+    let dtau3_dqd6: f64 = qd[0] * t319 + qd[1] * t323 + t332 + qd[3] * t327
+        + qd[4] * t330 + qd[5] * 2.0 * dm36_dq6 + qd[6] * t333;
+    let t334: f64 = qd[2] * dir4_33_dq7;
+    let dtau3_dqd7: f64 = qd[0] * t320 + qd[1] * t324 + t334 + qd[3] * t328
+        + qd[4] * t331 + qd[5] * t333 + qd[6] * 2.0 * dm37_dq7;
+    let t335: f64 = dm14_dq2 - dm12_dq4;
+    let t336: f64 = dm14_dq3 - dm13_dq4;
+    let t337: f64 = dm14_dq5 - dm15_dq4;
+    let t338: f64 = dm14_dq6 - dm16_dq4;
+    let t339: f64 = dm14_dq7 - dm17_dq4;
+    let dtau4_dqd1: f64 = qd[1] * t335 - t286 + qd[2] * t336 + qd[4] * t337
+        + qd[5] * t338 + qd[6] * t339;
+    let t340: f64 = n4at2y - dm23_dq4;
+    let t341: f64 = dm24_dq5 - dm25_dq4;
+    let t342: f64 = dm24_dq6 - dm26_dq4;
+    let t343: f64 = dm24_dq7 - dm27_dq4;
+    let dtau4_dqd2: f64 = qd[0] * t335 - t306 + qd[2] * t340 + qd[4] * t341
+        + qd[5] * t342 + qd[6] * t343;
+    let t344: f64 = dm34_dq5 - dm35_dq4;
+    let t345: f64 = dm34_dq6 - dm36_dq4;
+    let t346: f64 = dm34_dq7 - dm37_dq4;
+    let dtau4_dqd3: f64 = qd[0] * t336 + qd[1] * t340 - t325 + qd[4] * t344
+        + qd[5] * t345 + qd[6] * t346;
+    let t347: f64 = qd[3] * dir5_33_dq5;
+    let t348: f64 = n6at4y + dm45_dq6;
+    let t349: f64 = n7at4y + dm45_dq7;
+    let dtau4_dqd5: f64 = qd[0] * t337 + qd[1] * t341 + qd[2] * t344 + t347
+        + qd[4] * 2.0 * n5at4y + qd[5] * t348 + qd[6] * t349;
+    let t350: f64 = qd[3] * dir5_33_dq6;
+    let t351: f64 = dm47_dq6 + dm46_dq7;
+    let dtau4_dqd6: f64 = qd[0] * t338 + qd[1] * t342 + qd[2] * t345 + t350
+        + qd[4] * t348 + qd[5] * 2.0 * dm46_dq6 + qd[6] * t351;
+    let t352: f64 = qd[3] * dir5_33_dq7;
+    let dtau4_dqd7: f64 = qd[0] * t339 + qd[1] * t343 + qd[2] * t346 + t352
+        + qd[4] * t349 + qd[5] * t351 + qd[6] * 2.0 * dm47_dq7;
+    let t353: f64 = dm15_dq2 - dm12_dq5;
+    let t354: f64 = dm15_dq3 - dm13_dq5;
+    let t355: f64 = dm15_dq4 - dm14_dq5;
+    let t356: f64 = dm15_dq6 - dm16_dq5;
+    let t357: f64 = dm15_dq7 - dm17_dq5;
+    let dtau5_dqd1: f64 = qd[1] * t353 - t290 + qd[2] * t354 + qd[3] * t355
+        + qd[5] * t356 + qd[6] * t357;
+    let t358: f64 = n5at2y - dm23_dq5;
+    let t359: f64 = dm25_dq4 - dm24_dq5;
+    let t360: f64 = dm25_dq6 - dm26_dq5;
+    let t361: f64 = dm25_dq7 - dm27_dq5;
+    let dtau5_dqd2: f64 = qd[0] * t353 - t310 + qd[2] * t358 + qd[3] * t359
+        + qd[5] * t360 + qd[6] * t361;
+    let t362: f64 = dm35_dq4 - dm34_dq5;
+    let t363: f64 = dm35_dq6 - dm36_dq5;
+    let t364: f64 = dm35_dq7 - dm37_dq5;
+    let dtau5_dqd3: f64 = qd[0] * t354 + qd[1] * t358 - t329 + qd[3] * t362
+        + qd[5] * t363 + qd[6] * t364;
+    let t365: f64 = dm45_dq6 - n6at4y;
+    let t366: f64 = dm45_dq7 - n7at4y;
+    let dtau5_dqd4: f64 = qd[0] * t355 + qd[1] * t359 + qd[2] * t362 - t347
+        + qd[5] * t365 + qd[6] * t366;
+    let t367: f64 = qd[4] * dir6_33_dq6;
+    let t368: f64 = dm57_dq6 + dm56_dq7;
+    let dtau5_dqd6: f64 = qd[0] * t356 + qd[1] * t360 + qd[2] * t363 + qd[3] * t365
+        + t367 + qd[5] * 2.0 * dm56_dq6 + qd[6] * t368;
+    let t369: f64 = qd[4] * dir6_33_dq7;
+    let dtau5_dqd7: f64 = qd[0] * t357 + qd[1] * t361 + qd[2] * t364 + qd[3] * t366
+        + t369 + qd[5] * t368 + qd[6] * 2.0 * dm57_dq7;
+    let t370: f64 = dm16_dq2 - dm12_dq6;
+    let t371: f64 = dm16_dq3 - dm13_dq6;
+    let t372: f64 = dm16_dq4 - dm14_dq6;
+    let t373: f64 = dm16_dq5 - dm15_dq6;
+    let t374: f64 = dm16_dq7 - dm17_dq6;
+    let dtau6_dqd1: f64 = qd[1] * t370 - t293 + qd[2] * t371 + qd[3] * t372
+        + qd[4] * t373 + qd[6] * t374;
+    let t375: f64 = n6at2y - dm23_dq6;
+    let t376: f64 = dm26_dq4 - dm24_dq6;
+    let t377: f64 = dm26_dq5 - dm25_dq6;
+    let t378: f64 = dm26_dq7 - dm27_dq6;
+    let dtau6_dqd2: f64 = qd[0] * t370 - t313 + qd[2] * t375 + qd[3] * t376
+        + qd[4] * t377 + qd[6] * t378;
+    let t379: f64 = dm36_dq4 - dm34_dq6;
+    let t380: f64 = dm36_dq5 - dm35_dq6;
+    let t381: f64 = dm36_dq7 - dm37_dq6;
+    let dtau6_dqd3: f64 = qd[0] * t371 + qd[1] * t375 - t332 + qd[3] * t379
+        + qd[4] * t380 + qd[6] * t381;
+    let t382: f64 = n6at4y - dm45_dq6;
+    let t383: f64 = dm46_dq7 - dm47_dq6;
+    let dtau6_dqd4: f64 = qd[0] * t372 + qd[1] * t376 + qd[2] * t379 - t350
+        + qd[4] * t382 + qd[6] * t383;
+    let t384: f64 = dm56_dq7 - dm57_dq6;
+    let dtau6_dqd5: f64 = qd[0] * t373 + qd[1] * t377 + qd[2] * t380 + qd[3] * t382
+        - t367 + qd[6] * t384;
+    let t385: f64 = qd[5] * dir7_33_dq7;
+    let dtau6_dqd7: f64 = qd[0] * t374 + qd[1] * t378 + qd[2] * t381 + qd[3] * t383
+        + qd[4] * t384 + t385
         - qd[6] * 0.000_000_000_000_000_000_027_105_054_312_137_61 * s7;
-    let t410: f64 = dm17_dq2 - dm12_dq7;
-    let t411: f64 = dm17_dq3 - dm13_dq7;
-    let t412: f64 = dm17_dq4 - dm14_dq7;
-    let t413: f64 = dm17_dq5 - dm15_dq7;
-    let t414: f64 = dm17_dq6 - dm16_dq7;
-    let dtau7_dqd1: f64 = qd[1] * t410 - t319 + qd[2] * t411 + qd[3] * t412
-        + qd[4] * t413 + qd[5] * t414;
-    let t415: f64 = n7at2y - dm23_dq7;
-    let t416: f64 = dm27_dq4 - dm24_dq7;
-    let t417: f64 = dm27_dq5 - dm25_dq7;
-    let t418: f64 = dm27_dq6 - dm26_dq7;
-    let dtau7_dqd2: f64 = qd[0] * t410 - t339 + qd[2] * t415 + qd[3] * t416
-        + qd[4] * t417 + qd[5] * t418;
-    let t419: f64 = dm37_dq4 - dm34_dq7;
-    let t420: f64 = dm37_dq5 - dm35_dq7;
-    let t421: f64 = dm37_dq6 - dm36_dq7;
-    let dtau7_dqd3: f64 = qd[0] * t411 + qd[1] * t415 - t358 + qd[3] * t419
-        + qd[4] * t420 + qd[5] * t421;
-    let t422: f64 = n7at4y - dm45_dq7;
-    let t423: f64 = dm47_dq6 - dm46_dq7;
-    let dtau7_dqd4: f64 = qd[0] * t412 + qd[1] * t416 + qd[2] * t419 - t376
-        + qd[4] * t422 + qd[5] * t423;
-    let t424: f64 = dm57_dq6 - dm56_dq7;
-    let dtau7_dqd5: f64 = qd[0] * t413 + qd[1] * t417 + qd[2] * t420 + qd[3] * t422
-        - t393 + qd[5] * t424;
-    let dtau7_dqd6: f64 = qd[0] * t414 + qd[1] * t418 + qd[2] * t421 + qd[3] * t423
-        + qd[4] * t424 - t409;
+    let t386: f64 = dm17_dq2 - dm12_dq7;
+    let t387: f64 = dm17_dq3 - dm13_dq7;
+    let t388: f64 = dm17_dq4 - dm14_dq7;
+    let t389: f64 = dm17_dq5 - dm15_dq7;
+    let t390: f64 = dm17_dq6 - dm16_dq7;
+    let dtau7_dqd1: f64 = qd[1] * t386 - t295 + qd[2] * t387 + qd[3] * t388
+        + qd[4] * t389 + qd[5] * t390;
+    let t391: f64 = n7at2y - dm23_dq7;
+    let t392: f64 = dm27_dq4 - dm24_dq7;
+    let t393: f64 = dm27_dq5 - dm25_dq7;
+    let t394: f64 = dm27_dq6 - dm26_dq7;
+    let dtau7_dqd2: f64 = qd[0] * t386 - t315 + qd[2] * t391 + qd[3] * t392
+        + qd[4] * t393 + qd[5] * t394;
+    let t395: f64 = dm37_dq4 - dm34_dq7;
+    let t396: f64 = dm37_dq5 - dm35_dq7;
+    let t397: f64 = dm37_dq6 - dm36_dq7;
+    let dtau7_dqd3: f64 = qd[0] * t387 + qd[1] * t391 - t334 + qd[3] * t395
+        + qd[4] * t396 + qd[5] * t397;
+    let t398: f64 = n7at4y - dm45_dq7;
+    let t399: f64 = dm47_dq6 - dm46_dq7;
+    let dtau7_dqd4: f64 = qd[0] * t388 + qd[1] * t392 + qd[2] * t395 - t352
+        + qd[4] * t398 + qd[5] * t399;
+    let t400: f64 = dm57_dq6 - dm56_dq7;
+    let dtau7_dqd5: f64 = qd[0] * t389 + qd[1] * t393 + qd[2] * t396 + qd[3] * t398
+        - t369 + qd[5] * t400;
+    let dtau7_dqd6: f64 = qd[0] * t390 + qd[1] * t394 + qd[2] * t397 + qd[3] * t399
+        + qd[4] * t400 - t385;
     let dtau1_dqd1: f64 = qd[1] * dic1_33_dq2 + qd[2] * dic1_33_dq3 + qd[3] * dic1_33_dq4
         + qd[4] * dic1_33_dq5 + qd[5] * dic1_33_dq6 + qd[6] * dir2_33_dq7 + 1.0;
     let dtau2_dqd2: f64 = qd[2] * dir3_33_dq3 + qd[3] * dir3_33_dq4 + qd[4] * dir3_33_dq5
@@ -6424,835 +6305,243 @@ pub fn forward_dynamics_derivatives(
     let dtau5_dqd5: f64 = qd[5] * dir6_33_dq6 + qd[6] * dir6_33_dq7 + 0.1;
     let dtau6_dqd6: f64 = qd[6] * dir7_33_dq7 + 0.1;
     let a2z: f64 = 0.1 * qdd1;
-    let t425: f64 = s2 * qdd1;
-    let t426: f64 = -ddw2y_dq2 - t425;
-    let ddw3z_dq2: f64 = dw2y - c2 * qdd1;
-    let t427: f64 = c3 * ddw3z_dq2;
-    let t428: f64 = s3 * qdd2;
-    let t429: f64 = c3 * qdd2 - s3 * ddw3z_dq2;
-    let t430: f64 = s3 * a2z;
-    let t431: f64 = a3x + t430;
-    let t432: f64 = a3y + c3 * a2z;
-    let t433: f64 = t142 + t427 + t428;
-    let t434: f64 = t143 + t429;
-    let dw3z: f64 = qdd3 + t426;
-    let t435: f64 = t144 + t434;
-    let t436: f64 = t145 - t433;
-    let t437: f64 = t431 + 0.4 * t435;
-    let ac4z: f64 = t432 + 0.4 * t436;
-    let t438: f64 = c4 * dw3z;
-    let t439: f64 = s4 * t433;
-    let t440: f64 = c4 * t433 - s4 * dw3z;
-    let t441: f64 = s4 * t437;
-    let a5z: f64 = t150 + t441;
-    let ac4y: f64 = t151 + c4 * t437;
-    let t442: f64 = t152 + t438 + t439;
-    let t443: f64 = t153 + t440;
-    let dw4z: f64 = qdd4 + t434;
-    let t444: f64 = c5 * t443;
-    let t445: f64 = s5 * dw4z;
-    let t446: f64 = c5 * dw4z - s5 * t443;
-    let t447: f64 = c5 * ac4y;
-    let t448: f64 = s5 * ac4z;
-    let t449: f64 = t447 + t448;
-    let t450: f64 = c5 * ac4z - s5 * ac4y;
-    let t451: f64 = t156 + t444 + t445;
-    let t452: f64 = t157 + t446;
-    let dw5z: f64 = qdd5 + t442;
-    let t453: f64 = t158 + t452;
-    let t454: f64 = t159 - t451;
-    let t455: f64 = t449 + 0.321 * t453;
-    let ac6z: f64 = t450 + 0.321 * t454;
-    let t456: f64 = t162 + a5z;
-    let t457: f64 = c6 * dw5z;
-    let t458: f64 = s6 * t451;
-    let t459: f64 = c6 * t451 - s6 * dw5z;
-    let t460: f64 = c6 * t456;
-    let t461: f64 = s6 * t455;
-    let a7z: f64 = t460 + t461;
-    let ac6y: f64 = c6 * t455 - s6 * t456;
-    let t462: f64 = t166 + t457 + t458;
-    let t463: f64 = t167 + t459;
-    let dw6z: f64 = qdd6 + t452;
-    let t464: f64 = c7 * t463;
-    let t465: f64 = s7 * dw6z;
-    let t466: f64 = c7 * dw6z - s7 * t463;
-    let t467: f64 = c7 * ac6y;
-    let t468: f64 = s7 * ac6z;
-    let t469: f64 = c7 * ac6z - s7 * ac6y;
-    let t470: f64 = t170 + t464 + t465;
-    let t471: f64 = t171 + t466;
-    let dw7z: f64 = qdd7 + t462;
-    let t472: f64 = t467 + t468 + 0.027_397_260_273_972_608 * (t172 + t471);
-    let t473: f64 = t469 + 0.027_397_260_273_972_608 * (t173 - t470);
-    let t474: f64 = 0.183_469_010_969_643_94 * t472;
-    let t475: f64 = 0.183_469_010_969_643_94 * t473;
-    let t476: f64 = t176 + 0.001_621_477_704_477_050_3 * t470
-        - 0.005_026_548_245_743_671 * t473;
-    let t477: f64 = t177 + 0.000_281_902_596_986_361_9 * t471
+    let t401: f64 = dw2x - s2 * qdd1;
+    let t402: f64 = dw2y - c2 * qdd1;
+    let t403: f64 = a3x + s3 * a2z;
+    let t404: f64 = a3y + c3 * a2z;
+    let t405: f64 = t138 + c3 * t402 + s3 * qdd2;
+    let t406: f64 = t139 + c3 * qdd2 - s3 * t402;
+    let dw3z: f64 = qdd3 + t401;
+    let t407: f64 = t140 + t406;
+    let t408: f64 = t141 - t405;
+    let t409: f64 = t403 + 0.4 * t407;
+    let ac4z: f64 = t404 + 0.4 * t408;
+    let a5z: f64 = t144 + s4 * t409;
+    let ac4y: f64 = t145 + c4 * t409;
+    let t410: f64 = t146 + c4 * dw3z + s4 * t405;
+    let t411: f64 = t147 + c4 * t405 - s4 * dw3z;
+    let dw4z: f64 = qdd4 + t406;
+    let t412: f64 = c5 * ac4y + s5 * ac4z;
+    let t413: f64 = c5 * ac4z - s5 * ac4y;
+    let t414: f64 = t148 + c5 * t411 + s5 * dw4z;
+    let t415: f64 = t149 + c5 * dw4z - s5 * t411;
+    let dw5z: f64 = qdd5 + t410;
+    let t416: f64 = t150 + t415;
+    let t417: f64 = t151 - t414;
+    let t418: f64 = t412 + 0.321 * t416;
+    let ac6z: f64 = t413 + 0.321 * t417;
+    let t419: f64 = t154 + a5z;
+    let a7z: f64 = c6 * t419 + s6 * t418;
+    let ac6y: f64 = c6 * t418 - s6 * t419;
+    let t420: f64 = t156 + c6 * dw5z + s6 * t414;
+    let t421: f64 = t157 + c6 * t414 - s6 * dw5z;
+    let dw6z: f64 = qdd6 + t415;
+    let t422: f64 = t158 + c7 * t421 + s7 * dw6z;
+    let t423: f64 = t159 + c7 * dw6z - s7 * t421;
+    let dw7z: f64 = qdd7 + t420;
+    let t424: f64 = c7 * ac6y + s7 * ac6z + 0.027_397_260_273_972_608 * (t160 + t423);
+    let t425: f64 = c7 * ac6z - s7 * ac6y + 0.027_397_260_273_972_608 * (t161 - t422);
+    let t426: f64 = 0.183_469_010_969_643_94 * t424;
+    let t427: f64 = 0.183_469_010_969_643_94 * t425;
+    let t428: f64 = t163 + 0.001_621_477_704_477_050_3 * t422
+        - 0.005_026_548_245_743_671 * t425;
+    let t429: f64 = t164 + 0.000_281_902_596_986_361_9 * t423
         + 0.000_000_000_000_000_000_013_552_527_156_068_805 * dw7z
-        + 0.005_026_548_245_743_671 * t472;
-    let t478: f64 = c7 * t474;
-    let t479: f64 = -s7 * t475;
-    let t480: f64 = s7 * t474;
-    let t481: f64 = c7 * t475;
-    let t482: f64 = c7 * t476;
-    let t483: f64 = -s7 * t477;
-    let t484: f64 = s7 * t476;
-    let t485: f64 = c7 * t477;
-    let t486: f64 = 0.005_026_548_245_743_67 * ac6y;
-    let t487: f64 = 0.183_469_010_969_643_94 * (t174 + a7z)
+        + 0.005_026_548_245_743_671 * t424;
+    let t430: f64 = 0.183_469_010_969_643_94 * (t162 + a7z)
         + 0.005_026_548_245_743_67 * a7z;
-    let t488: f64 = t478 + t479 + t486;
-    let t489: f64 = t480 + t481 + 0.005_026_548_245_743_67 * ac6z;
-    let t490: f64 = t178 + 0.000_000_000_000_000_000_013_552_527_156_068_805 * t471
-        + 0.001_374_660_414_245_979 * dw7z + t181 + 0.000_001_338_318_470_429_252 * t462;
-    let t491: f64 = t482 + t483 + t182 + 0.000_001_338_318_470_429_252 * t463;
-    let t492: f64 = c6 * t487;
-    let t493: f64 = -s6 * t488;
-    let t494: f64 = s6 * t487;
-    let t495: f64 = c6 * t488;
-    let t496: f64 = t494 + t495;
-    let t497: f64 = c6 * t490;
-    let t498: f64 = -s6 * t491;
-    let t499: f64 = s6 * t490;
-    let t500: f64 = c6 * t491;
-    let t501: f64 = t449 + 0.132_104_840_074_462_7 * t453;
-    let t502: f64 = t450 + 0.132_104_840_074_462_7 * t454;
-    let t503: f64 = t496 + 0.928_183_549_503_104_3 * t501;
-    let t504: f64 = t489 + 0.928_183_549_503_104_3 * t502;
-    let t505: f64 = t499 + t500 - 0.321 * t489 + t188 + 0.011_625_140_195_746_547 * t451
-        - 0.122_617_539_366_854_72 * t502;
-    let t506: f64 = t484 + t485 + t183 + 0.000_000_238_761_041_672_824_3 * dw6z
-        + 0.321 * t496 + t189 + 0.011_625_140_195_746_547 * t452
-        + 0.122_617_539_366_854_72 * t501;
-    let t507: f64 = c5 * t503;
-    let t508: f64 = -s5 * t504;
-    let t509: f64 = s5 * t503;
-    let t510: f64 = c5 * t504;
-    let t511: f64 = c5 * t505;
-    let t512: f64 = -s5 * t506;
-    let t513: f64 = s5 * t505;
-    let t514: f64 = c5 * t506;
-    let t515: f64 = 0.407_150_407_905_237_15 * ac4y;
-    let t516: f64 = t492 + t493 + 0.928_183_549_503_104_3 * (t185 + a5z)
+    let t431: f64 = c7 * t426 - s7 * t427 + 0.005_026_548_245_743_67 * ac6y;
+    let t432: f64 = s7 * t426 + c7 * t427 + 0.005_026_548_245_743_67 * ac6z;
+    let t433: f64 = t165 + 0.000_000_000_000_000_000_013_552_527_156_068_805 * t423
+        + 0.001_374_660_414_245_979 * dw7z + t166 + 0.000_001_338_318_470_429_252 * t420;
+    let t434: f64 = c7 * t428 - s7 * t429 + t167 + 0.000_001_338_318_470_429_252 * t421;
+    let t435: f64 = s6 * t430 + c6 * t431;
+    let t436: f64 = t412 + 0.132_104_840_074_462_7 * t416;
+    let t437: f64 = t413 + 0.132_104_840_074_462_7 * t417;
+    let t438: f64 = t435 + 0.928_183_549_503_104_3 * t436;
+    let t439: f64 = t432 + 0.928_183_549_503_104_3 * t437;
+    let t440: f64 = s6 * t433 + c6 * t434 - 0.321 * t432 + t171
+        + 0.011_625_140_195_746_547 * t414 - 0.122_617_539_366_854_72 * t437;
+    let t441: f64 = s7 * t428 + c7 * t429 + t168 + 0.000_000_238_761_041_672_824_3 * dw6z
+        + 0.321 * t435 + t172 + 0.011_625_140_195_746_547 * t415
+        + 0.122_617_539_366_854_72 * t436;
+    let t442: f64 = c6 * t430 - s6 * t431 + 0.928_183_549_503_104_3 * (t170 + a5z)
         + 0.407_150_407_905_237_15 * a5z;
-    let t517: f64 = t507 + t508 + t515;
-    let t518: f64 = t509 + t510 + 0.407_150_407_905_237_15 * ac4z;
-    let t519: f64 = t497 + t498 + t190 + 0.001_030_833_518_662_824_2 * dw5z + t193
-        + 0.000_883_968_774_496_481_5 * t442;
-    let t520: f64 = t511 + t512 + t194 + 0.000_883_968_774_496_481_5 * t443;
-    let t521: f64 = s4 * t516 + c4 * t517;
-    let t522: f64 = c4 * t519;
-    let t523: f64 = -s4 * t520;
-    let t524: f64 = s4 * t519;
-    let t525: f64 = c4 * t520;
-    let t526: f64 = t431 + 0.190_029_325_513_196_48 * t435;
-    let t527: f64 = t432 + 0.190_029_325_513_196_48 * t436;
-    let t528: f64 = t524 + t525 - 0.4 * t518 + t199 + 0.036_631_873_645_480_16 * t433
-        - 0.325_720_326_324_189_8 * t527;
-    let t529: f64 = t513 + t514 + t195 + 0.000_635_154_636_332_17 * dw4z + 0.4 * t521
-        + t200 + 0.036_631_873_645_480_16 * t434 + 0.325_720_326_324_189_8 * t526;
-    let t530: f64 = c3 * t528;
-    let t531: f64 = -s3 * t529;
-    let t532: f64 = t207 + 0.038_013_271_108_436_51 * ddw3z_dq2;
-    let t533: f64 = ddw2y_dq2 + t425;
-    let t534: f64 = c3 * t533 - qd[2] * t208;
-    let ddw4z_dq2: f64 = -qd[2] * dw3x_dq2 - s3 * t533;
-    let t535: f64 = w3z * dw3x_dq2 - t137 * w3x + ddw4z_dq2;
-    let t536: f64 = -w3z * t208 - t137 * w3y - t534;
-    let t537: f64 = da3x_dq2 + 0.4 * t535;
-    let dac4z_dq2: f64 = da3y_dq2 + 0.4 * t536;
-    let da5z_dq2: f64 = c4 * t209 + s4 * t537;
-    let dac4y_dq2: f64 = c4 * t537 - s4 * t209;
-    let ddw5z_dq2: f64 = qd[3] * dw4y_dq2 + c4 * ddw3z_dq2 + s4 * t534;
-    let t538: f64 = c4 * t534 - s4 * ddw3z_dq2 - qd[3] * dw4x_dq2;
-    let t539: f64 = c5 * dac4y_dq2 + s5 * dac4z_dq2;
-    let t540: f64 = c5 * dac4z_dq2 - s5 * dac4y_dq2;
-    let t541: f64 = qd[4] * dw5y_dq2 + c5 * t538 + s5 * ddw4z_dq2;
-    let ddw6z_dq2: f64 = c5 * ddw4z_dq2 - s5 * t538 - qd[4] * dw5x_dq2;
-    let t542: f64 = w5z * dw5x_dq2 + w5x * dw4x_dq2 + ddw6z_dq2;
-    let t543: f64 = w5z * dw5y_dq2 + w5y * dw4x_dq2 - t541;
-    let t544: f64 = t539 + 0.321 * t542;
-    let dac6z_dq2: f64 = t540 + 0.321 * t543;
-    let t545: f64 = da5z_dq2 - 0.321 * t210;
-    let da7z_dq2: f64 = c6 * t545 + s6 * t544;
-    let dac6y_dq2: f64 = c6 * t544 - s6 * t545;
-    let ddw7z_dq2: f64 = qd[5] * dw6y_dq2 + c6 * ddw5z_dq2 + s6 * t541;
-    let t546: f64 = c6 * t541 - s6 * ddw5z_dq2 - qd[5] * dw6x_dq2;
-    let t547: f64 = qd[6] * dw7y_dq2 + c7 * t546 + s7 * ddw6z_dq2;
-    let t548: f64 = c7 * ddw6z_dq2 - s7 * t546 - qd[6] * dw7x_dq2;
-    let t549: f64 = c7 * dac6y_dq2 + s7 * dac6z_dq2
-        + 0.027_397_260_273_972_608 * (w7z * dw7x_dq2 + w7x * dw6x_dq2 + t548);
-    let t550: f64 = c7 * dac6z_dq2 - s7 * dac6y_dq2
-        + 0.027_397_260_273_972_608 * (w7z * dw7y_dq2 + w7y * dw6x_dq2 - t547);
-    let t551: f64 = 0.183_469_010_969_643_94 * t549;
-    let t552: f64 = 0.183_469_010_969_643_94 * t550;
-    let dtau7_dq2: f64 = iw7y * dw7x_dq2 + w7x * diw7y_dq2
-        - (iw7x * dw7y_dq2 + w7y * diw7x_dq2)
-        + 0.000_000_000_000_000_000_013_552_527_156_068_805 * t548
-        + 0.001_374_660_414_245_979 * ddw7z_dq2;
-    let t553: f64 = iw7z * dw7y_dq2 + w7y * diw7z_dq2
-        - (iw7y * dw6x_dq2 + w7z * diw7y_dq2) + 0.001_621_477_704_477_050_3 * t547
-        - 0.005_026_548_245_743_671 * t550;
-    let t554: f64 = iw7x * dw6x_dq2 + w7z * diw7x_dq2
-        - (iw7z * dw7x_dq2 + w7x * diw7z_dq2) + 0.000_281_902_596_986_361_9 * t548
-        + 0.000_000_000_000_000_000_013_552_527_156_068_805 * ddw7z_dq2
-        + 0.005_026_548_245_743_671 * t549;
-    let t555: f64 = 0.183_469_010_969_643_94
-        * (da7z_dq2
-            - 0.027_397_260_273_972_608 * (2.0 * w7x * dw7x_dq2 + 2.0 * w7y * dw7y_dq2))
-        + 0.005_026_548_245_743_67 * da7z_dq2;
-    let t556: f64 = c7 * t551 - s7 * t552 + 0.005_026_548_245_743_67 * dac6y_dq2;
-    let t557: f64 = s7 * t551 + c7 * t552 + 0.005_026_548_245_743_67 * dac6z_dq2;
-    let t558: f64 = dtau7_dq2 + iw6z * dw6y_dq2 + w6y * diw6z_dq2
-        - (iw6y * dw5y_dq2 + w6z * diw6y_dq2)
-        + 0.000_001_338_318_470_429_252 * ddw7z_dq2;
-    let t559: f64 = c7 * t553 - s7 * t554 + iw6x * dw5y_dq2 + w6z * diw6x_dq2
-        - (iw6z * dw6x_dq2 + w6x * diw6z_dq2) + 0.000_001_338_318_470_429_252 * t546;
-    let dtau6_dq2: f64 = s7 * t553 + c7 * t554 + iw6y * dw6x_dq2 + w6x * diw6y_dq2
-        - (iw6x * dw6y_dq2 + w6y * diw6x_dq2)
-        + 0.000_000_238_761_041_672_824_3 * ddw6z_dq2;
-    let t560: f64 = s6 * t555 + c6 * t556;
-    let t561: f64 = t539 + 0.132_104_840_074_462_7 * t542;
-    let t562: f64 = t540 + 0.132_104_840_074_462_7 * t543;
-    let t563: f64 = t560 + 0.928_183_549_503_104_3 * t561;
-    let t564: f64 = t557 + 0.928_183_549_503_104_3 * t562;
-    let t565: f64 = s6 * t558 + c6 * t559 - 0.321 * t557 + iw5z * dw5y_dq2
-        + w5y * diw5z_dq2 - (iw5y * dw4x_dq2 + w5z * diw5y_dq2)
-        + 0.011_625_140_195_746_547 * t541 - 0.122_617_539_366_854_72 * t562;
-    let t566: f64 = dtau6_dq2 + 0.321 * t560 + iw5x * dw4x_dq2 + w5z * diw5x_dq2
-        - (iw5z * dw5x_dq2 + w5x * diw5z_dq2) + 0.011_625_140_195_746_547 * ddw6z_dq2
-        + 0.122_617_539_366_854_72 * t561;
-    let dtau5_dq2: f64 = c6 * t558 - s6 * t559 + iw5y * dw5x_dq2 + w5x * diw5y_dq2
-        - (iw5x * dw5y_dq2 + w5y * diw5x_dq2) + 0.001_030_833_518_662_824_2 * ddw5z_dq2;
-    let t567: f64 = s5 * t563 + c5 * t564 + 0.407_150_407_905_237_15 * dac4z_dq2;
-    let t568: f64 = dtau5_dq2 + iw4z * dw4y_dq2 - w4y * t211
-        - (w4z * diw4y_dq2 - iw4y * t208) + 0.000_883_968_774_496_481_5 * ddw5z_dq2;
-    let t569: f64 = c5 * t565 - s5 * t566 + w4z * diw4x_dq2 - iw4x * t208
-        - (iw4z * dw4x_dq2 - w4x * t211) + 0.000_883_968_774_496_481_5 * t538;
-    let dtau4_dq2: f64 = s5 * t565 + c5 * t566 + iw4y * dw4x_dq2 + w4x * diw4y_dq2
-        - (iw4x * dw4y_dq2 + w4y * diw4x_dq2) + 0.000_635_154_636_332_17 * ddw4z_dq2;
-    let t570: f64 = s4
-        * (c6 * t555 - s6 * t556
-            + 0.928_183_549_503_104_3 * (da5z_dq2 - 0.132_104_840_074_462_7 * t210)
-            + 0.407_150_407_905_237_15 * da5z_dq2)
-        + c4 * (c5 * t563 - s5 * t564 + 0.407_150_407_905_237_15 * dac4y_dq2);
-    let t571: f64 = da3x_dq2 + 0.190_029_325_513_196_48 * t535;
-    let t572: f64 = da3y_dq2 + 0.190_029_325_513_196_48 * t536;
-    let t573: f64 = s4 * t568 + c4 * t569 - 0.4 * t567 - iw3z * t208 - w3y * t213
-        + (t137 * iw3y + w3z * t212) + 0.036_631_873_645_480_16 * t534
-        - 0.325_720_326_324_189_8 * t572;
-    let t574: f64 = dtau4_dq2 + 0.4 * t570 + w3z * diw3x_dq2 - t137 * iw3x
-        - (iw3z * dw3x_dq2 - w3x * t213) + 0.036_631_873_645_480_16 * ddw4z_dq2
-        + 0.325_720_326_324_189_8 * t571;
-    let dtau3_dq2: f64 = c4 * t568 - s4 * t569 + iw3y * dw3x_dq2 - w3x * t212
-        - (w3y * diw3x_dq2 - iw3x * t208) + 0.002_850_454_979_196_319_6 * ddw3z_dq2;
-    let dtau2_dq2: f64 = s3 * t573 + c3 * t574;
-    let dtau1_dq2: f64 = 0.1
-        * (s3 * (t570 + 1.714_052_951_798_591_2 * t571)
-            + c3 * (t567 + 1.714_052_951_798_591_2 * t572))
-        - (c2
-            * (t522 + t523 + t201 + 0.002_850_454_979_196_319_6 * dw3z + t206
-                + 0.038_013_271_108_436_51 * t426) + s2 * (t532 + dtau3_dq2)
-            + c2
-                * (c3 * t573 - s3 * t574 + t204 - t205 + 0.038_013_271_108_436_51 * t533)
-            - s2 * (t530 + t531 + t532));
-    let t575: f64 = -a3x - t430;
-    let t576: f64 = qd[2] * dw3y_dq3 + t429;
-    let ddw4z_dq3: f64 = -t427 - t428 - t142;
-    let t577: f64 = t145 + ddw4z_dq3;
-    let t578: f64 = w3z * dw3y_dq3 - t576;
-    let t579: f64 = t432 + 0.4 * t577;
-    let dac4z_dq3: f64 = t575 + 0.4 * t578;
-    let da5z_dq3: f64 = s4 * t579 - c4 * t214;
-    let dac4y_dq3: f64 = s4 * t214 + c4 * t579;
-    let ddw5z_dq3: f64 = qd[3] * dw4y_dq3 + s4 * t576;
-    let t580: f64 = c4 * t576 - qd[3] * dw4x_dq3;
-    let t581: f64 = c5 * dac4y_dq3 + s5 * dac4z_dq3;
-    let t582: f64 = c5 * dac4z_dq3 - s5 * dac4y_dq3;
-    let t583: f64 = qd[4] * dw5y_dq3 + c5 * t580 + s5 * ddw4z_dq3;
-    let ddw6z_dq3: f64 = c5 * ddw4z_dq3 - s5 * t580 - qd[4] * dw5x_dq3;
-    let t584: f64 = w5z * dw5x_dq3 + w5x * dw4x_dq3 + ddw6z_dq3;
-    let t585: f64 = w5z * dw5y_dq3 + w5y * dw4x_dq3 - t583;
-    let t586: f64 = t581 + 0.321 * t584;
-    let dac6z_dq3: f64 = t582 + 0.321 * t585;
-    let t587: f64 = da5z_dq3 - 0.321 * t215;
-    let da7z_dq3: f64 = c6 * t587 + s6 * t586;
-    let dac6y_dq3: f64 = c6 * t586 - s6 * t587;
-    let ddw7z_dq3: f64 = qd[5] * dw6y_dq3 + c6 * ddw5z_dq3 + s6 * t583;
-    let t588: f64 = c6 * t583 - s6 * ddw5z_dq3 - qd[5] * dw6x_dq3;
-    let t589: f64 = qd[6] * dw7y_dq3 + c7 * t588 + s7 * ddw6z_dq3;
-    let t590: f64 = c7 * ddw6z_dq3 - s7 * t588 - qd[6] * dw7x_dq3;
-    let t591: f64 = c7 * dac6y_dq3 + s7 * dac6z_dq3
-        + 0.027_397_260_273_972_608 * (w7z * dw7x_dq3 + w7x * dw6x_dq3 + t590);
-    let t592: f64 = c7 * dac6z_dq3 - s7 * dac6y_dq3
-        + 0.027_397_260_273_972_608 * (w7z * dw7y_dq3 + w7y * dw6x_dq3 - t589);
-    let t593: f64 = 0.183_469_010_969_643_94 * t591;
-    let t594: f64 = 0.183_469_010_969_643_94 * t592;
-    let dtau7_dq3: f64 = iw7y * dw7x_dq3 + w7x * diw7y_dq3
-        - (iw7x * dw7y_dq3 + w7y * diw7x_dq3)
-        + 0.000_000_000_000_000_000_013_552_527_156_068_805 * t590
-        + 0.001_374_660_414_245_979 * ddw7z_dq3;
-    let t595: f64 = iw7z * dw7y_dq3 + w7y * diw7z_dq3
-        - (iw7y * dw6x_dq3 + w7z * diw7y_dq3) + 0.001_621_477_704_477_050_3 * t589
-        - 0.005_026_548_245_743_671 * t592;
-    let t596: f64 = iw7x * dw6x_dq3 + w7z * diw7x_dq3
-        - (iw7z * dw7x_dq3 + w7x * diw7z_dq3) + 0.000_281_902_596_986_361_9 * t590
-        + 0.000_000_000_000_000_000_013_552_527_156_068_805 * ddw7z_dq3
-        + 0.005_026_548_245_743_671 * t591;
-    let t597: f64 = 0.183_469_010_969_643_94
-        * (da7z_dq3
-            - 0.027_397_260_273_972_608 * (2.0 * w7x * dw7x_dq3 + 2.0 * w7y * dw7y_dq3))
-        + 0.005_026_548_245_743_67 * da7z_dq3;
-    let t598: f64 = c7 * t593 - s7 * t594 + 0.005_026_548_245_743_67 * dac6y_dq3;
-    let t599: f64 = s7 * t593 + c7 * t594 + 0.005_026_548_245_743_67 * dac6z_dq3;
-    let t600: f64 = dtau7_dq3 + iw6z * dw6y_dq3 + w6y * diw6z_dq3
-        - (iw6y * dw5y_dq3 + w6z * diw6y_dq3)
-        + 0.000_001_338_318_470_429_252 * ddw7z_dq3;
-    let t601: f64 = c7 * t595 - s7 * t596 + iw6x * dw5y_dq3 + w6z * diw6x_dq3
-        - (iw6z * dw6x_dq3 + w6x * diw6z_dq3) + 0.000_001_338_318_470_429_252 * t588;
-    let dtau6_dq3: f64 = s7 * t595 + c7 * t596 + iw6y * dw6x_dq3 + w6x * diw6y_dq3
-        - (iw6x * dw6y_dq3 + w6y * diw6x_dq3)
-        + 0.000_000_238_761_041_672_824_3 * ddw6z_dq3;
-    let t602: f64 = s6 * t597 + c6 * t598;
-    let t603: f64 = t581 + 0.132_104_840_074_462_7 * t584;
-    let t604: f64 = t582 + 0.132_104_840_074_462_7 * t585;
-    let t605: f64 = t602 + 0.928_183_549_503_104_3 * t603;
-    let t606: f64 = t599 + 0.928_183_549_503_104_3 * t604;
-    let t607: f64 = s6 * t600 + c6 * t601 - 0.321 * t599 + iw5z * dw5y_dq3
-        + w5y * diw5z_dq3 - (iw5y * dw4x_dq3 + w5z * diw5y_dq3)
-        + 0.011_625_140_195_746_547 * t583 - 0.122_617_539_366_854_72 * t604;
-    let t608: f64 = dtau6_dq3 + 0.321 * t602 + iw5x * dw4x_dq3 + w5z * diw5x_dq3
-        - (iw5z * dw5x_dq3 + w5x * diw5z_dq3) + 0.011_625_140_195_746_547 * ddw6z_dq3
-        + 0.122_617_539_366_854_72 * t603;
-    let dtau5_dq3: f64 = c6 * t600 - s6 * t601 + iw5y * dw5x_dq3 + w5x * diw5y_dq3
-        - (iw5x * dw5y_dq3 + w5y * diw5x_dq3) + 0.001_030_833_518_662_824_2 * ddw5z_dq3;
-    let t609: f64 = s5 * t605 + c5 * t606 + 0.407_150_407_905_237_15 * dac4z_dq3;
-    let t610: f64 = dtau5_dq3 + iw4z * dw4y_dq3 + w4y * diw4z_dq3
-        - (iw4y * dw3y_dq3 + w4z * diw4y_dq3) + 0.000_883_968_774_496_481_5 * ddw5z_dq3;
-    let t611: f64 = c5 * t607 - s5 * t608 + iw4x * dw3y_dq3 + w4z * diw4x_dq3
-        - (iw4z * dw4x_dq3 + w4x * diw4z_dq3) + 0.000_883_968_774_496_481_5 * t580;
-    let dtau4_dq3: f64 = s5 * t607 + c5 * t608 + iw4y * dw4x_dq3 + w4x * diw4y_dq3
-        - (iw4x * dw4y_dq3 + w4y * diw4x_dq3) + 0.000_635_154_636_332_17 * ddw4z_dq3;
-    let t612: f64 = s4
-        * (c6 * t597 - s6 * t598
-            + 0.928_183_549_503_104_3 * (da5z_dq3 - 0.132_104_840_074_462_7 * t215)
-            + 0.407_150_407_905_237_15 * da5z_dq3)
-        + c4 * (c5 * t605 - s5 * t606 + 0.407_150_407_905_237_15 * dac4y_dq3);
-    let t613: f64 = t432 + 0.190_029_325_513_196_48 * t577;
-    let t614: f64 = t575 + 0.190_029_325_513_196_48 * t578;
-    let t615: f64 = s4 * t610 + c4 * t611 - 0.4 * t609 + iw3z * dw3y_dq3
-        - w3z * diw3y_dq3 + 0.036_631_873_645_480_16 * t576
-        - 0.325_720_326_324_189_8 * t614;
-    let t616: f64 = dtau4_dq3 + 0.4 * t612 + t198 - t197
-        + 0.036_631_873_645_480_16 * ddw4z_dq3 + 0.325_720_326_324_189_8 * t613;
-    let dtau3_dq3: f64 = t216 + w3x * diw3y_dq3 - (t216 + iw3x * dw3y_dq3) + c4 * t610
-        - s4 * t611;
-    let dtau2_dq3: f64 = t530 + s3 * t615 + t531 + c3 * t616;
-    let dtau1_dq3: f64 = 0.1
-        * (c3 * (t521 + 1.714_052_951_798_591_2 * t526)
-            + s3 * (t612 + 1.714_052_951_798_591_2 * t613)
-            + c3 * (t609 + 1.714_052_951_798_591_2 * t614)
-            - s3 * (t518 + 1.714_052_951_798_591_2 * t527))
-        - (s2 * dtau3_dq3 + c2 * (c3 * t615 - s3 * t528 - (c3 * t529 + s3 * t616)));
-    let dac4y_dq4: f64 = -t150 - t441;
-    let ddw5z_dq4: f64 = qd[3] * dw4y_dq4 + t440;
-    let t617: f64 = -t438 - t439 - t152;
-    let t618: f64 = c5 * dac4y_dq4;
-    let t619: f64 = -s5 * dac4y_dq4;
-    let t620: f64 = c5 * t617 - qd[4] * t217;
-    let ddw6z_dq4: f64 = -qd[4] * dw5x_dq4 - s5 * t617;
-    let t621: f64 = w5z * dw5x_dq4 + w4y * w5x + ddw6z_dq4;
-    let t622: f64 = w4y * w5y - w5z * t217 - t620;
-    let t623: f64 = t618 + 0.321 * t621;
-    let dac6z_dq4: f64 = t619 + 0.321 * t622;
-    let t624: f64 = ac4y - 0.321 * t218;
-    let da7z_dq4: f64 = c6 * t624 + s6 * t623;
-    let dac6y_dq4: f64 = c6 * t623 - s6 * t624;
-    let ddw7z_dq4: f64 = qd[5] * dw6y_dq4 + c6 * ddw5z_dq4 + s6 * t620;
-    let t625: f64 = c6 * t620 - s6 * ddw5z_dq4 - qd[5] * dw6x_dq4;
-    let t626: f64 = qd[6] * dw7y_dq4 + c7 * t625 + s7 * ddw6z_dq4;
-    let t627: f64 = c7 * ddw6z_dq4 - s7 * t625 - qd[6] * dw7x_dq4;
-    let t628: f64 = c7 * dac6y_dq4 + s7 * dac6z_dq4
-        + 0.027_397_260_273_972_608 * (w7z * dw7x_dq4 + w7x * dw6x_dq4 + t627);
-    let t629: f64 = c7 * dac6z_dq4 - s7 * dac6y_dq4
-        + 0.027_397_260_273_972_608 * (w7z * dw7y_dq4 + w7y * dw6x_dq4 - t626);
-    let t630: f64 = 0.183_469_010_969_643_94 * t628;
-    let t631: f64 = 0.183_469_010_969_643_94 * t629;
-    let dtau7_dq4: f64 = iw7y * dw7x_dq4 + w7x * diw7y_dq4
-        - (iw7x * dw7y_dq4 + w7y * diw7x_dq4)
-        + 0.000_000_000_000_000_000_013_552_527_156_068_805 * t627
-        + 0.001_374_660_414_245_979 * ddw7z_dq4;
-    let t632: f64 = iw7z * dw7y_dq4 + w7y * diw7z_dq4
-        - (iw7y * dw6x_dq4 + w7z * diw7y_dq4) + 0.001_621_477_704_477_050_3 * t626
-        - 0.005_026_548_245_743_671 * t629;
-    let t633: f64 = iw7x * dw6x_dq4 + w7z * diw7x_dq4
-        - (iw7z * dw7x_dq4 + w7x * diw7z_dq4) + 0.000_281_902_596_986_361_9 * t627
-        + 0.000_000_000_000_000_000_013_552_527_156_068_805 * ddw7z_dq4
-        + 0.005_026_548_245_743_671 * t628;
-    let t634: f64 = 0.183_469_010_969_643_94
-        * (da7z_dq4
-            - 0.027_397_260_273_972_608 * (2.0 * w7x * dw7x_dq4 + 2.0 * w7y * dw7y_dq4))
-        + 0.005_026_548_245_743_67 * da7z_dq4;
-    let t635: f64 = c7 * t630 - s7 * t631 + 0.005_026_548_245_743_67 * dac6y_dq4;
-    let t636: f64 = s7 * t630 + c7 * t631 + 0.005_026_548_245_743_67 * dac6z_dq4;
-    let t637: f64 = dtau7_dq4 + iw6z * dw6y_dq4 - w6y * t219
-        - (w6z * diw6y_dq4 - iw6y * t217) + 0.000_001_338_318_470_429_252 * ddw7z_dq4;
-    let t638: f64 = c7 * t632 - s7 * t633 + w6z * diw6x_dq4 - iw6x * t217
-        - (iw6z * dw6x_dq4 - w6x * t219) + 0.000_001_338_318_470_429_252 * t625;
-    let dtau6_dq4: f64 = s7 * t632 + c7 * t633 + iw6y * dw6x_dq4 + w6x * diw6y_dq4
-        - (iw6x * dw6y_dq4 + w6y * diw6x_dq4)
-        + 0.000_000_238_761_041_672_824_3 * ddw6z_dq4;
-    let t639: f64 = s6 * t634 + c6 * t635;
-    let t640: f64 = t618 + 0.132_104_840_074_462_7 * t621;
-    let t641: f64 = t619 + 0.132_104_840_074_462_7 * t622;
-    let t642: f64 = t639 + 0.928_183_549_503_104_3 * t640;
-    let t643: f64 = t636 + 0.928_183_549_503_104_3 * t641;
-    let t644: f64 = s6 * t637 + c6 * t638 - 0.321 * t636 + w5y * diw5z_dq4 - iw5z * t217
-        - (w4y * iw5y - w5z * t220) + 0.011_625_140_195_746_547 * t620
-        - 0.122_617_539_366_854_72 * t641;
-    let t645: f64 = dtau6_dq4 + 0.321 * t639 + w4y * iw5x + w5z * diw5x_dq4
-        - (iw5z * dw5x_dq4 + w5x * diw5z_dq4) + 0.011_625_140_195_746_547 * ddw6z_dq4
-        + 0.122_617_539_366_854_72 * t640;
-    let dtau5_dq4: f64 = c6 * t637 - s6 * t638 + iw5y * dw5x_dq4 - w5x * t220
-        - (w5y * diw5x_dq4 - iw5x * t217) + 0.001_030_833_518_662_824_2 * ddw5z_dq4;
-    let t646: f64 = s5 * t642 + c5 * t643;
-    let t647: f64 = dtau5_dq4 + iw4z * dw4y_dq4 - w4z * diw4y_dq4
-        + 0.000_883_968_774_496_481_5 * ddw5z_dq4;
-    let t648: f64 = c5 * t644 - s5 * t645 + t192 - t191
-        + 0.000_883_968_774_496_481_5 * t617;
-    let dtau4_dq4: f64 = t221 + w4x * diw4y_dq4 - (t221 + iw4x * dw4y_dq4) + s5 * t644
-        + c5 * t645;
-    let t649: f64 = c4 * t516
-        + s4
-            * (t515 + c6 * t634 - s6 * t635
-                + 0.928_183_549_503_104_3 * (ac4y - 0.132_104_840_074_462_7 * t218))
-        + c4 * (c5 * t642 - s5 * t643 + 0.407_150_407_905_237_15 * dac4y_dq4)
-        - s4 * t517;
-    let dtau3_dq4: f64 = c4 * t647 - t524 - (t525 + s4 * t648);
-    let t650: f64 = t522 + s4 * t647 + t523 + c4 * t648 - 0.4 * t646;
-    let t651: f64 = dtau4_dq4 + 0.4 * t649;
-    let dtau2_dq4: f64 = s3 * t650 + c3 * t651;
-    let dtau1_dq4: f64 = 0.1 * (s3 * t649 + c3 * t646)
-        - (s2 * dtau3_dq4 + c2 * (c3 * t650 - s3 * t651));
-    let t652: f64 = -t447 - t448;
-    let t653: f64 = qd[4] * dw5y_dq5 + t446;
-    let ddw6z_dq5: f64 = -t444 - t445 - t156;
-    let t654: f64 = t159 + ddw6z_dq5;
-    let t655: f64 = w5z * dw5y_dq5 - t653;
-    let t656: f64 = t450 + 0.321 * t654;
-    let dac6z_dq5: f64 = t652 + 0.321 * t655;
-    let da7z_dq5: f64 = s6 * t656 - c6 * t223;
-    let dac6y_dq5: f64 = s6 * t223 + c6 * t656;
-    let ddw7z_dq5: f64 = qd[5] * dw6y_dq5 + s6 * t653;
-    let t657: f64 = c6 * t653 - qd[5] * dw6x_dq5;
-    let t658: f64 = qd[6] * dw7y_dq5 + c7 * t657 + s7 * ddw6z_dq5;
-    let t659: f64 = c7 * ddw6z_dq5 - s7 * t657 - qd[6] * dw7x_dq5;
-    let t660: f64 = c7 * dac6y_dq5 + s7 * dac6z_dq5
-        + 0.027_397_260_273_972_608 * (w7z * dw7x_dq5 + w7x * dw6x_dq5 + t659);
-    let t661: f64 = c7 * dac6z_dq5 - s7 * dac6y_dq5
-        + 0.027_397_260_273_972_608 * (w7z * dw7y_dq5 + w7y * dw6x_dq5 - t658);
-    let t662: f64 = 0.183_469_010_969_643_94 * t660;
-    let t663: f64 = 0.183_469_010_969_643_94 * t661;
-    let dtau7_dq5: f64 = iw7y * dw7x_dq5 + w7x * diw7y_dq5
-        - (iw7x * dw7y_dq5 + w7y * diw7x_dq5)
-        + 0.000_000_000_000_000_000_013_552_527_156_068_805 * t659
-        + 0.001_374_660_414_245_979 * ddw7z_dq5;
-    let t664: f64 = iw7z * dw7y_dq5 + w7y * diw7z_dq5
-        - (iw7y * dw6x_dq5 + w7z * diw7y_dq5) + 0.001_621_477_704_477_050_3 * t658
-        - 0.005_026_548_245_743_671 * t661;
-    let t665: f64 = iw7x * dw6x_dq5 + w7z * diw7x_dq5
-        - (iw7z * dw7x_dq5 + w7x * diw7z_dq5) + 0.000_281_902_596_986_361_9 * t659
-        + 0.000_000_000_000_000_000_013_552_527_156_068_805 * ddw7z_dq5
-        + 0.005_026_548_245_743_671 * t660;
-    let t666: f64 = 0.183_469_010_969_643_94
-        * (da7z_dq5
-            - 0.027_397_260_273_972_608 * (2.0 * w7x * dw7x_dq5 + 2.0 * w7y * dw7y_dq5))
-        + 0.005_026_548_245_743_67 * da7z_dq5;
-    let t667: f64 = c7 * t662 - s7 * t663 + 0.005_026_548_245_743_67 * dac6y_dq5;
-    let t668: f64 = s7 * t662 + c7 * t663 + 0.005_026_548_245_743_67 * dac6z_dq5;
-    let t669: f64 = dtau7_dq5 + iw6z * dw6y_dq5 + w6y * diw6z_dq5
-        - (iw6y * dw5y_dq5 + w6z * diw6y_dq5)
-        + 0.000_001_338_318_470_429_252 * ddw7z_dq5;
-    let t670: f64 = c7 * t664 - s7 * t665 + iw6x * dw5y_dq5 + w6z * diw6x_dq5
-        - (iw6z * dw6x_dq5 + w6x * diw6z_dq5) + 0.000_001_338_318_470_429_252 * t657;
-    let dtau6_dq5: f64 = s7 * t664 + c7 * t665 + iw6y * dw6x_dq5 + w6x * diw6y_dq5
-        - (iw6x * dw6y_dq5 + w6y * diw6x_dq5)
-        + 0.000_000_238_761_041_672_824_3 * ddw6z_dq5;
-    let t671: f64 = s6 * t666 + c6 * t667;
-    let t672: f64 = t450 + 0.132_104_840_074_462_7 * t654;
-    let t673: f64 = t652 + 0.132_104_840_074_462_7 * t655;
-    let t674: f64 = t671 + 0.928_183_549_503_104_3 * t672;
-    let t675: f64 = t668 + 0.928_183_549_503_104_3 * t673;
-    let t676: f64 = s6 * t669 + c6 * t670 - 0.321 * t668 + iw5z * dw5y_dq5
-        - w5z * diw5y_dq5 + 0.011_625_140_195_746_547 * t653
-        - 0.122_617_539_366_854_72 * t673;
-    let t677: f64 = dtau6_dq5 + 0.321 * t671 + t187 - t186
-        + 0.011_625_140_195_746_547 * ddw6z_dq5 + 0.122_617_539_366_854_72 * t672;
-    let dtau5_dq5: f64 = t224 + w5x * diw5y_dq5 - (t224 + iw5x * dw5y_dq5) + c6 * t669
-        - s6 * t670;
-    let t678: f64 = t507 + s5 * t674 + t508 + c5 * t675;
-    let t679: f64 = c5 * t676 - t513 - (t514 + s5 * t677);
-    let dtau4_dq5: f64 = t511 + s5 * t676 + t512 + c5 * t677;
-    let t680: f64 = s4 * (c6 * t666 - s6 * t667 - 0.122_617_539_366_854_72 * t222)
-        + c4 * (c5 * t674 - t509 - (t510 + s5 * t675));
-    let dtau3_dq5: f64 = c4 * dtau5_dq5 - s4 * t679;
-    let t681: f64 = s4 * dtau5_dq5 + c4 * t679 - 0.4 * t678;
-    let t682: f64 = dtau4_dq5 + 0.4 * t680;
-    let dtau2_dq5: f64 = s3 * t681 + c3 * t682;
-    let dtau1_dq5: f64 = 0.1 * (s3 * t680 + c3 * t678)
-        - (s2 * dtau3_dq5 + c2 * (c3 * t681 - s3 * t682));
-    let dac6y_dq6: f64 = -t460 - t461;
-    let ddw7z_dq6: f64 = qd[5] * dw6y_dq6 + t459;
-    let t683: f64 = -t457 - t458 - t166;
-    let t684: f64 = c7 * t683 - qd[6] * t225;
-    let t685: f64 = -qd[6] * dw7x_dq6 - s7 * t683;
-    let t686: f64 = c7 * dac6y_dq6
-        + 0.027_397_260_273_972_608 * (w7z * dw7x_dq6 + w6y * w7x + t685);
-    let t687: f64 = 0.027_397_260_273_972_608 * (w6y * w7y - w7z * t225 - t684)
-        - s7 * dac6y_dq6;
-    let t688: f64 = 0.183_469_010_969_643_94 * t686;
-    let t689: f64 = 0.183_469_010_969_643_94 * t687;
-    let dtau7_dq6: f64 = iw7y * dw7x_dq6 + w7x * diw7y_dq6
-        - (w7y * diw7x_dq6 - iw7x * t225)
-        + 0.000_000_000_000_000_000_013_552_527_156_068_805 * t685
-        + 0.001_374_660_414_245_979 * ddw7z_dq6;
-    let t690: f64 = w7y * diw7z_dq6 - iw7z * t225 - (w6y * iw7y + w7z * diw7y_dq6)
-        + 0.001_621_477_704_477_050_3 * t684 - 0.005_026_548_245_743_671 * t687;
-    let t691: f64 = w6y * iw7x + w7z * diw7x_dq6 - (iw7z * dw7x_dq6 + w7x * diw7z_dq6)
-        + 0.000_281_902_596_986_361_9 * t685
-        + 0.000_000_000_000_000_000_013_552_527_156_068_805 * ddw7z_dq6
-        + 0.005_026_548_245_743_671 * t686;
-    let t692: f64 = s7 * t688 + c7 * t689;
-    let t693: f64 = t486
-        + 0.183_469_010_969_643_94
-            * (ac6y
-                - 0.027_397_260_273_972_608 * (2.0 * w7x * dw7x_dq6 - 2.0 * w7y * t225));
-    let t694: f64 = c7 * t688 - s7 * t689 + 0.005_026_548_245_743_67 * dac6y_dq6;
-    let t695: f64 = dtau7_dq6 + iw6z * dw6y_dq6 - w6z * diw6y_dq6
-        + 0.000_001_338_318_470_429_252 * ddw7z_dq6;
-    let t696: f64 = c7 * t690 - s7 * t691 + t180 - t179
-        + 0.000_001_338_318_470_429_252 * t683;
-    let dtau6_dq6: f64 = t226 + w6x * diw6y_dq6 - (t226 + iw6x * dw6y_dq6) + s7 * t690
-        + c7 * t691;
-    let t697: f64 = t492 + s6 * t693 + t493 + c6 * t694;
-    let dtau5_dq6: f64 = c6 * t695 - t499 - (t500 + s6 * t696);
-    let t698: f64 = t497 + s6 * t695 + t498 + c6 * t696 - 0.321 * t692;
-    let t699: f64 = dtau6_dq6 + 0.321 * t697;
-    let t700: f64 = s5 * t697 + c5 * t692;
-    let t701: f64 = c5 * t698 - s5 * t699;
-    let dtau4_dq6: f64 = s5 * t698 + c5 * t699;
-    let t702: f64 = s4 * (c6 * t693 - t494 - (t495 + s6 * t694))
-        + c4 * (c5 * t697 - s5 * t692);
-    let dtau3_dq6: f64 = c4 * dtau5_dq6 - s4 * t701;
-    let t703: f64 = s4 * dtau5_dq6 + c4 * t701 - 0.4 * t700;
-    let t704: f64 = dtau4_dq6 + 0.4 * t702;
-    let dtau2_dq6: f64 = s3 * t703 + c3 * t704;
-    let dtau1_dq6: f64 = 0.1 * (s3 * t702 + c3 * t700)
-        - (s2 * dtau3_dq6 + c2 * (c3 * t703 - s3 * t704));
-    let t705: f64 = qd[6] * dw7y_dq7 + t466;
-    let t706: f64 = -t464 - t465 - t170;
-    let t707: f64 = t469 + 0.027_397_260_273_972_608 * (t173 + t706);
-    let t708: f64 = -t467 - t468 + 0.027_397_260_273_972_608 * (w7z * dw7y_dq7 - t705);
-    let t709: f64 = 0.183_469_010_969_643_94 * t707;
-    let t710: f64 = 0.183_469_010_969_643_94 * t708;
-    let dtau7_dq7: f64 = w7y * iw7y + w7x * diw7y_dq7
-        - (iw7x * dw7y_dq7 + w7y * diw7x_dq7)
-        + 0.000_000_000_000_000_000_013_552_527_156_068_805 * t706;
-    let t711: f64 = iw7z * dw7y_dq7 + w7y * diw7z_dq7 - w7z * diw7y_dq7
-        + 0.001_621_477_704_477_050_3 * t705 - 0.005_026_548_245_743_671 * t708;
-    let t712: f64 = w7z * diw7x_dq7 - (t175 + w7x * diw7z_dq7)
-        + 0.000_281_902_596_986_361_9 * t706 + 0.005_026_548_245_743_671 * t707;
-    let t713: f64 = c7 * t709 - t480 - (t481 + s7 * t710);
-    let t714: f64 = t478 + s7 * t709 + t479 + c7 * t710;
-    let t715: f64 = c7 * t711 - t484 - (t485 + s7 * t712);
-    let dtau6_dq7: f64 = t482 + s7 * t711 + t483 + c7 * t712;
-    let t716: f64 = c6 * t713 - s6 * t227;
-    let dtau5_dq7: f64 = c6 * dtau7_dq7 - s6 * t715;
-    let t717: f64 = s6 * dtau7_dq7 + c6 * t715 - 0.321 * t714;
-    let t718: f64 = dtau6_dq7 + 0.321 * t716;
-    let t719: f64 = s5 * t716 + c5 * t714;
-    let t720: f64 = c5 * t717 - s5 * t718;
-    let dtau4_dq7: f64 = s5 * t717 + c5 * t718;
-    let t721: f64 = s4 * (-c6 * t227 - s6 * t713) + c4 * (c5 * t716 - s5 * t714);
-    let dtau3_dq7: f64 = c4 * dtau5_dq7 - s4 * t720;
-    let t722: f64 = s4 * dtau5_dq7 + c4 * t720 - 0.4 * t719;
-    let t723: f64 = dtau4_dq7 + 0.4 * t721;
-    let dtau2_dq7: f64 = s3 * t722 + c3 * t723;
-    let dtau1_dq7: f64 = 0.1 * (s3 * t721 + c3 * t719)
-        - (s2 * dtau3_dq7 + c2 * (c3 * t722 - s3 * t723));
-    let t724: f64 = l21 * dtau1_dq2 - dtau2_dq2;
-    let t725: f64 = l31 * dtau1_dq2 - dtau3_dq2 - l32 * t724;
-    let t726: f64 = l41 * dtau1_dq2 - dtau4_dq2 - l42 * t724 - l43 * t725;
-    let t727: f64 = l51 * dtau1_dq2 - dtau5_dq2 - l52 * t724 - l53 * t725 - l54 * t726;
-    let t728: f64 = l61 * dtau1_dq2 - dtau6_dq2 - l62 * t724 - l63 * t725 - l64 * t726
-        - l65 * t727;
-    let dqdd7_dq2: f64 = dqdd7_dtau7
-        * (l71 * dtau1_dq2 - dtau7_dq2 - l72 * t724 - l73 * t725 - l74 * t726
-            - l75 * t727 - l76 * t728);
-    let dqdd6_dq2: f64 = inv_d6 * t728 - l76 * dqdd7_dq2;
-    let dqdd5_dq2: f64 = inv_d5 * t727 - l65 * dqdd6_dq2 - l75 * dqdd7_dq2;
-    let dqdd4_dq2: f64 = inv_d4 * t726 - l54 * dqdd5_dq2 - l64 * dqdd6_dq2
-        - l74 * dqdd7_dq2;
-    let dqdd3_dq2: f64 = inv_d3 * t725 - l43 * dqdd4_dq2 - l53 * dqdd5_dq2
-        - l63 * dqdd6_dq2 - l73 * dqdd7_dq2;
-    let dqdd2_dq2: f64 = inv_d2 * t724 - l32 * dqdd3_dq2 - l42 * dqdd4_dq2
-        - l52 * dqdd5_dq2 - l62 * dqdd6_dq2 - l72 * dqdd7_dq2;
-    let dqdd1_dq2: f64 = -inv_d1 * dtau1_dq2 - l21 * dqdd2_dq2 - l31 * dqdd3_dq2
-        - l41 * dqdd4_dq2 - l51 * dqdd5_dq2 - l61 * dqdd6_dq2 - l71 * dqdd7_dq2;
-    let t729: f64 = l21 * dtau1_dq3 - dtau2_dq3;
-    let t730: f64 = l31 * dtau1_dq3 - dtau3_dq3 - l32 * t729;
-    let t731: f64 = l41 * dtau1_dq3 - dtau4_dq3 - l42 * t729 - l43 * t730;
-    let t732: f64 = l51 * dtau1_dq3 - dtau5_dq3 - l52 * t729 - l53 * t730 - l54 * t731;
-    let t733: f64 = l61 * dtau1_dq3 - dtau6_dq3 - l62 * t729 - l63 * t730 - l64 * t731
-        - l65 * t732;
-    let dqdd7_dq3: f64 = dqdd7_dtau7
-        * (l71 * dtau1_dq3 - dtau7_dq3 - l72 * t729 - l73 * t730 - l74 * t731
-            - l75 * t732 - l76 * t733);
-    let dqdd6_dq3: f64 = inv_d6 * t733 - l76 * dqdd7_dq3;
-    let dqdd5_dq3: f64 = inv_d5 * t732 - l65 * dqdd6_dq3 - l75 * dqdd7_dq3;
-    let dqdd4_dq3: f64 = inv_d4 * t731 - l54 * dqdd5_dq3 - l64 * dqdd6_dq3
-        - l74 * dqdd7_dq3;
-    let dqdd3_dq3: f64 = inv_d3 * t730 - l43 * dqdd4_dq3 - l53 * dqdd5_dq3
-        - l63 * dqdd6_dq3 - l73 * dqdd7_dq3;
-    let dqdd2_dq3: f64 = inv_d2 * t729 - l32 * dqdd3_dq3 - l42 * dqdd4_dq3
-        - l52 * dqdd5_dq3 - l62 * dqdd6_dq3 - l72 * dqdd7_dq3;
-    let dqdd1_dq3: f64 = -inv_d1 * dtau1_dq3 - l21 * dqdd2_dq3 - l31 * dqdd3_dq3
-        - l41 * dqdd4_dq3 - l51 * dqdd5_dq3 - l61 * dqdd6_dq3 - l71 * dqdd7_dq3;
-    let t734: f64 = l21 * dtau1_dq4 - dtau2_dq4;
-    let t735: f64 = l31 * dtau1_dq4 - dtau3_dq4 - l32 * t734;
-    let t736: f64 = l41 * dtau1_dq4 - dtau4_dq4 - l42 * t734 - l43 * t735;
-    let t737: f64 = l51 * dtau1_dq4 - dtau5_dq4 - l52 * t734 - l53 * t735 - l54 * t736;
-    let t738: f64 = l61 * dtau1_dq4 - dtau6_dq4 - l62 * t734 - l63 * t735 - l64 * t736
-        - l65 * t737;
-    let dqdd7_dq4: f64 = dqdd7_dtau7
-        * (l71 * dtau1_dq4 - dtau7_dq4 - l72 * t734 - l73 * t735 - l74 * t736
-            - l75 * t737 - l76 * t738);
-    let dqdd6_dq4: f64 = inv_d6 * t738 - l76 * dqdd7_dq4;
-    let dqdd5_dq4: f64 = inv_d5 * t737 - l65 * dqdd6_dq4 - l75 * dqdd7_dq4;
-    let dqdd4_dq4: f64 = inv_d4 * t736 - l54 * dqdd5_dq4 - l64 * dqdd6_dq4
-        - l74 * dqdd7_dq4;
-    let dqdd3_dq4: f64 = inv_d3 * t735 - l43 * dqdd4_dq4 - l53 * dqdd5_dq4
-        - l63 * dqdd6_dq4 - l73 * dqdd7_dq4;
-    let dqdd2_dq4: f64 = inv_d2 * t734 - l32 * dqdd3_dq4 - l42 * dqdd4_dq4
-        - l52 * dqdd5_dq4 - l62 * dqdd6_dq4 - l72 * dqdd7_dq4;
-    let dqdd1_dq4: f64 = -inv_d1 * dtau1_dq4 - l21 * dqdd2_dq4 - l31 * dqdd3_dq4
-        - l41 * dqdd4_dq4 - l51 * dqdd5_dq4 - l61 * dqdd6_dq4 - l71 * dqdd7_dq4;
-    let t739: f64 = l21 * dtau1_dq5 - dtau2_dq5;
-    let t740: f64 = l31 * dtau1_dq5 - dtau3_dq5 - l32 * t739;
-    let t741: f64 = l41 * dtau1_dq5 - dtau4_dq5 - l42 * t739 - l43 * t740;
-    let t742: f64 = l51 * dtau1_dq5 - dtau5_dq5 - l52 * t739 - l53 * t740 - l54 * t741;
-    let t743: f64 = l61 * dtau1_dq5 - dtau6_dq5 - l62 * t739 - l63 * t740 - l64 * t741
-        - l65 * t742;
-    let dqdd7_dq5: f64 = dqdd7_dtau7
-        * (l71 * dtau1_dq5 - dtau7_dq5 - l72 * t739 - l73 * t740 - l74 * t741
-            - l75 * t742 - l76 * t743);
-    let dqdd6_dq5: f64 = inv_d6 * t743 - l76 * dqdd7_dq5;
-    let dqdd5_dq5: f64 = inv_d5 * t742 - l65 * dqdd6_dq5 - l75 * dqdd7_dq5;
-    let dqdd4_dq5: f64 = inv_d4 * t741 - l54 * dqdd5_dq5 - l64 * dqdd6_dq5
-        - l74 * dqdd7_dq5;
-    let dqdd3_dq5: f64 = inv_d3 * t740 - l43 * dqdd4_dq5 - l53 * dqdd5_dq5
-        - l63 * dqdd6_dq5 - l73 * dqdd7_dq5;
-    let dqdd2_dq5: f64 = inv_d2 * t739 - l32 * dqdd3_dq5 - l42 * dqdd4_dq5
-        - l52 * dqdd5_dq5 - l62 * dqdd6_dq5 - l72 * dqdd7_dq5;
-    let dqdd1_dq5: f64 = -inv_d1 * dtau1_dq5 - l21 * dqdd2_dq5 - l31 * dqdd3_dq5
-        - l41 * dqdd4_dq5 - l51 * dqdd5_dq5 - l61 * dqdd6_dq5 - l71 * dqdd7_dq5;
-    let t744: f64 = l21 * dtau1_dq6 - dtau2_dq6;
-    let t745: f64 = l31 * dtau1_dq6 - dtau3_dq6 - l32 * t744;
-    let t746: f64 = l41 * dtau1_dq6 - dtau4_dq6 - l42 * t744 - l43 * t745;
-    let t747: f64 = l51 * dtau1_dq6 - dtau5_dq6 - l52 * t744 - l53 * t745 - l54 * t746;
-    let t748: f64 = l61 * dtau1_dq6 - dtau6_dq6 - l62 * t744 - l63 * t745 - l64 * t746
-        - l65 * t747;
-    let dqdd7_dq6: f64 = dqdd7_dtau7
-        * (l71 * dtau1_dq6 - dtau7_dq6 - l72 * t744 - l73 * t745 - l74 * t746
-            - l75 * t747 - l76 * t748);
-    let dqdd6_dq6: f64 = inv_d6 * t748 - l76 * dqdd7_dq6;
-    let dqdd5_dq6: f64 = inv_d5 * t747 - l65 * dqdd6_dq6 - l75 * dqdd7_dq6;
-    let dqdd4_dq6: f64 = inv_d4 * t746 - l54 * dqdd5_dq6 - l64 * dqdd6_dq6
-        - l74 * dqdd7_dq6;
-    let dqdd3_dq6: f64 = inv_d3 * t745 - l43 * dqdd4_dq6 - l53 * dqdd5_dq6
-        - l63 * dqdd6_dq6 - l73 * dqdd7_dq6;
-    let dqdd2_dq6: f64 = inv_d2 * t744 - l32 * dqdd3_dq6 - l42 * dqdd4_dq6
-        - l52 * dqdd5_dq6 - l62 * dqdd6_dq6 - l72 * dqdd7_dq6;
-    let dqdd1_dq6: f64 = -inv_d1 * dtau1_dq6 - l21 * dqdd2_dq6 - l31 * dqdd3_dq6
-        - l41 * dqdd4_dq6 - l51 * dqdd5_dq6 - l61 * dqdd6_dq6 - l71 * dqdd7_dq6;
-    let t749: f64 = l21 * dtau1_dq7 - dtau2_dq7;
-    let t750: f64 = l31 * dtau1_dq7 - dtau3_dq7 - l32 * t749;
-    let t751: f64 = l41 * dtau1_dq7 - dtau4_dq7 - l42 * t749 - l43 * t750;
-    let t752: f64 = l51 * dtau1_dq7 - dtau5_dq7 - l52 * t749 - l53 * t750 - l54 * t751;
-    let t753: f64 = l61 * dtau1_dq7 - dtau6_dq7 - l62 * t749 - l63 * t750 - l64 * t751
-        - l65 * t752;
-    let dqdd7_dq7: f64 = dqdd7_dtau7
-        * (l71 * dtau1_dq7 - dtau7_dq7 - l72 * t749 - l73 * t750 - l74 * t751
-            - l75 * t752 - l76 * t753);
-    let dqdd6_dq7: f64 = inv_d6 * t753 - l76 * dqdd7_dq7;
-    let dqdd5_dq7: f64 = inv_d5 * t752 - l65 * dqdd6_dq7 - l75 * dqdd7_dq7;
-    let dqdd4_dq7: f64 = inv_d4 * t751 - l54 * dqdd5_dq7 - l64 * dqdd6_dq7
-        - l74 * dqdd7_dq7;
-    let dqdd3_dq7: f64 = inv_d3 * t750 - l43 * dqdd4_dq7 - l53 * dqdd5_dq7
-        - l63 * dqdd6_dq7 - l73 * dqdd7_dq7;
-    let dqdd2_dq7: f64 = inv_d2 * t749 - l32 * dqdd3_dq7 - l42 * dqdd4_dq7
-        - l52 * dqdd5_dq7 - l62 * dqdd6_dq7 - l72 * dqdd7_dq7;
-    let dqdd1_dq7: f64 = -inv_d1 * dtau1_dq7 - l21 * dqdd2_dq7 - l31 * dqdd3_dq7
-        - l41 * dqdd4_dq7 - l51 * dqdd5_dq7 - l61 * dqdd6_dq7 - l71 * dqdd7_dq7;
-    let t754: f64 = l21 * dtau1_dqd1 - dtau2_dqd1;
-    let t755: f64 = l31 * dtau1_dqd1 - dtau3_dqd1 - l32 * t754;
-    let t756: f64 = l41 * dtau1_dqd1 - dtau4_dqd1 - l42 * t754 - l43 * t755;
-    let t757: f64 = l51 * dtau1_dqd1 - dtau5_dqd1 - l52 * t754 - l53 * t755 - l54 * t756;
-    let t758: f64 = l61 * dtau1_dqd1 - dtau6_dqd1 - l62 * t754 - l63 * t755 - l64 * t756
-        - l65 * t757;
+    let t443: f64 = c5 * t438 - s5 * t439 + 0.407_150_407_905_237_15 * ac4y;
+    let t444: f64 = s5 * t438 + c5 * t439 + 0.407_150_407_905_237_15 * ac4z;
+    let t445: f64 = c6 * t433 - s6 * t434 + t173 + 0.001_030_833_518_662_824_2 * dw5z
+        + t174 + 0.000_883_968_774_496_481_5 * t410;
+    let t446: f64 = c5 * t440 - s5 * t441 + t175 + 0.000_883_968_774_496_481_5 * t411;
+    let t447: f64 = s4 * t442 + c4 * t443;
+    let t448: f64 = t403 + 0.190_029_325_513_196_48 * t407;
+    let t449: f64 = t404 + 0.190_029_325_513_196_48 * t408;
+    let t450: f64 = t447 + 1.714_052_951_798_591_2 * t448;
+    let t451: f64 = t444 + 1.714_052_951_798_591_2 * t449;
+    let t452: f64 = s4 * t445 + c4 * t446 - 0.4 * t444 + t178
+        + 0.036_631_873_645_480_16 * t405 - 0.325_720_326_324_189_8 * t449;
+    let t453: f64 = s5 * t440 + c5 * t441 + t176 + 0.000_635_154_636_332_17 * dw4z
+        + 0.4 * t447 + t179 + 0.036_631_873_645_480_16 * t406
+        + 0.325_720_326_324_189_8 * t448;
+    let t454: f64 = c4 * t445 - s4 * t446 + t180 + 0.002_850_454_979_196_319_6 * dw3z
+        + t183 + 0.038_013_271_108_436_51 * t401;
+    let t455: f64 = c3 * t452 - s3 * t453 + t184 + 0.038_013_271_108_436_51 * t402;
+    let t530: f64 = l21 * dtau1_dqd1 - dtau2_dqd1;
+    let t531: f64 = l31 * dtau1_dqd1 - dtau3_dqd1 - l32 * t530;
+    let t532: f64 = l41 * dtau1_dqd1 - dtau4_dqd1 - l42 * t530 - l43 * t531;
+    let t533: f64 = l51 * dtau1_dqd1 - dtau5_dqd1 - l52 * t530 - l53 * t531 - l54 * t532;
+    let t534: f64 = l61 * dtau1_dqd1 - dtau6_dqd1 - l62 * t530 - l63 * t531 - l64 * t532
+        - l65 * t533;
     let dqdd7_dqd1: f64 = dqdd7_dtau7
-        * (l71 * dtau1_dqd1 - dtau7_dqd1 - l72 * t754 - l73 * t755 - l74 * t756
-            - l75 * t757 - l76 * t758);
-    let dqdd6_dqd1: f64 = inv_d6 * t758 - l76 * dqdd7_dqd1;
-    let dqdd5_dqd1: f64 = inv_d5 * t757 - l65 * dqdd6_dqd1 - l75 * dqdd7_dqd1;
-    let dqdd4_dqd1: f64 = inv_d4 * t756 - l54 * dqdd5_dqd1 - l64 * dqdd6_dqd1
+        * (l71 * dtau1_dqd1 - dtau7_dqd1 - l72 * t530 - l73 * t531 - l74 * t532
+            - l75 * t533 - l76 * t534);
+    let dqdd6_dqd1: f64 = inv_d6 * t534 - l76 * dqdd7_dqd1;
+    let dqdd5_dqd1: f64 = inv_d5 * t533 - l65 * dqdd6_dqd1 - l75 * dqdd7_dqd1;
+    let dqdd4_dqd1: f64 = inv_d4 * t532 - l54 * dqdd5_dqd1 - l64 * dqdd6_dqd1
         - l74 * dqdd7_dqd1;
-    let dqdd3_dqd1: f64 = inv_d3 * t755 - l43 * dqdd4_dqd1 - l53 * dqdd5_dqd1
+    let dqdd3_dqd1: f64 = inv_d3 * t531 - l43 * dqdd4_dqd1 - l53 * dqdd5_dqd1
         - l63 * dqdd6_dqd1 - l73 * dqdd7_dqd1;
-    let dqdd2_dqd1: f64 = inv_d2 * t754 - l32 * dqdd3_dqd1 - l42 * dqdd4_dqd1
+    let dqdd2_dqd1: f64 = inv_d2 * t530 - l32 * dqdd3_dqd1 - l42 * dqdd4_dqd1
         - l52 * dqdd5_dqd1 - l62 * dqdd6_dqd1 - l72 * dqdd7_dqd1;
     let dqdd1_dqd1: f64 = -inv_d1 * dtau1_dqd1 - l21 * dqdd2_dqd1 - l31 * dqdd3_dqd1
         - l41 * dqdd4_dqd1 - l51 * dqdd5_dqd1 - l61 * dqdd6_dqd1 - l71 * dqdd7_dqd1;
-    let t759: f64 = l21 * dtau1_dqd2 - dtau2_dqd2;
-    let t760: f64 = l31 * dtau1_dqd2 - dtau3_dqd2 - l32 * t759;
-    let t761: f64 = l41 * dtau1_dqd2 - dtau4_dqd2 - l42 * t759 - l43 * t760;
-    let t762: f64 = l51 * dtau1_dqd2 - dtau5_dqd2 - l52 * t759 - l53 * t760 - l54 * t761;
-    let t763: f64 = l61 * dtau1_dqd2 - dtau6_dqd2 - l62 * t759 - l63 * t760 - l64 * t761
-        - l65 * t762;
+    let t535: f64 = l21 * dtau1_dqd2 - dtau2_dqd2;
+    let t536: f64 = l31 * dtau1_dqd2 - dtau3_dqd2 - l32 * t535;
+    let t537: f64 = l41 * dtau1_dqd2 - dtau4_dqd2 - l42 * t535 - l43 * t536;
+    let t538: f64 = l51 * dtau1_dqd2 - dtau5_dqd2 - l52 * t535 - l53 * t536 - l54 * t537;
+    let t539: f64 = l61 * dtau1_dqd2 - dtau6_dqd2 - l62 * t535 - l63 * t536 - l64 * t537
+        - l65 * t538;
     let dqdd7_dqd2: f64 = dqdd7_dtau7
-        * (l71 * dtau1_dqd2 - dtau7_dqd2 - l72 * t759 - l73 * t760 - l74 * t761
-            - l75 * t762 - l76 * t763);
-    let dqdd6_dqd2: f64 = inv_d6 * t763 - l76 * dqdd7_dqd2;
-    let dqdd5_dqd2: f64 = inv_d5 * t762 - l65 * dqdd6_dqd2 - l75 * dqdd7_dqd2;
-    let dqdd4_dqd2: f64 = inv_d4 * t761 - l54 * dqdd5_dqd2 - l64 * dqdd6_dqd2
+        * (l71 * dtau1_dqd2 - dtau7_dqd2 - l72 * t535 - l73 * t536 - l74 * t537
+            - l75 * t538 - l76 * t539);
+    let dqdd6_dqd2: f64 = inv_d6 * t539 - l76 * dqdd7_dqd2;
+    let dqdd5_dqd2: f64 = inv_d5 * t538 - l65 * dqdd6_dqd2 - l75 * dqdd7_dqd2;
+    let dqdd4_dqd2: f64 = inv_d4 * t537 - l54 * dqdd5_dqd2 - l64 * dqdd6_dqd2
         - l74 * dqdd7_dqd2;
-    let dqdd3_dqd2: f64 = inv_d3 * t760 - l43 * dqdd4_dqd2 - l53 * dqdd5_dqd2
+    let dqdd3_dqd2: f64 = inv_d3 * t536 - l43 * dqdd4_dqd2 - l53 * dqdd5_dqd2
         - l63 * dqdd6_dqd2 - l73 * dqdd7_dqd2;
-    let dqdd2_dqd2: f64 = inv_d2 * t759 - l32 * dqdd3_dqd2 - l42 * dqdd4_dqd2
+    let dqdd2_dqd2: f64 = inv_d2 * t535 - l32 * dqdd3_dqd2 - l42 * dqdd4_dqd2
         - l52 * dqdd5_dqd2 - l62 * dqdd6_dqd2 - l72 * dqdd7_dqd2;
     let dqdd1_dqd2: f64 = -inv_d1 * dtau1_dqd2 - l21 * dqdd2_dqd2 - l31 * dqdd3_dqd2
         - l41 * dqdd4_dqd2 - l51 * dqdd5_dqd2 - l61 * dqdd6_dqd2 - l71 * dqdd7_dqd2;
-    let t764: f64 = l21 * dtau1_dqd3 - dtau2_dqd3;
-    let t765: f64 = l31 * dtau1_dqd3 - dtau3_dqd3 - l32 * t764;
-    let t766: f64 = l41 * dtau1_dqd3 - dtau4_dqd3 - l42 * t764 - l43 * t765;
-    let t767: f64 = l51 * dtau1_dqd3 - dtau5_dqd3 - l52 * t764 - l53 * t765 - l54 * t766;
-    let t768: f64 = l61 * dtau1_dqd3 - dtau6_dqd3 - l62 * t764 - l63 * t765 - l64 * t766
-        - l65 * t767;
+    let t540: f64 = l21 * dtau1_dqd3 - dtau2_dqd3;
+    let t541: f64 = l31 * dtau1_dqd3 - dtau3_dqd3 - l32 * t540;
+    let t542: f64 = l41 * dtau1_dqd3 - dtau4_dqd3 - l42 * t540 - l43 * t541;
+    let t543: f64 = l51 * dtau1_dqd3 - dtau5_dqd3 - l52 * t540 - l53 * t541 - l54 * t542;
+    let t544: f64 = l61 * dtau1_dqd3 - dtau6_dqd3 - l62 * t540 - l63 * t541 - l64 * t542
+        - l65 * t543;
     let dqdd7_dqd3: f64 = dqdd7_dtau7
-        * (l71 * dtau1_dqd3 - dtau7_dqd3 - l72 * t764 - l73 * t765 - l74 * t766
-            - l75 * t767 - l76 * t768);
-    let dqdd6_dqd3: f64 = inv_d6 * t768 - l76 * dqdd7_dqd3;
-    let dqdd5_dqd3: f64 = inv_d5 * t767 - l65 * dqdd6_dqd3 - l75 * dqdd7_dqd3;
-    let dqdd4_dqd3: f64 = inv_d4 * t766 - l54 * dqdd5_dqd3 - l64 * dqdd6_dqd3
+        * (l71 * dtau1_dqd3 - dtau7_dqd3 - l72 * t540 - l73 * t541 - l74 * t542
+            - l75 * t543 - l76 * t544);
+    let dqdd6_dqd3: f64 = inv_d6 * t544 - l76 * dqdd7_dqd3;
+    let dqdd5_dqd3: f64 = inv_d5 * t543 - l65 * dqdd6_dqd3 - l75 * dqdd7_dqd3;
+    let dqdd4_dqd3: f64 = inv_d4 * t542 - l54 * dqdd5_dqd3 - l64 * dqdd6_dqd3
         - l74 * dqdd7_dqd3;
-    let dqdd3_dqd3: f64 = inv_d3 * t765 - l43 * dqdd4_dqd3 - l53 * dqdd5_dqd3
+    let dqdd3_dqd3: f64 = inv_d3 * t541 - l43 * dqdd4_dqd3 - l53 * dqdd5_dqd3
         - l63 * dqdd6_dqd3 - l73 * dqdd7_dqd3;
-    let dqdd2_dqd3: f64 = inv_d2 * t764 - l32 * dqdd3_dqd3 - l42 * dqdd4_dqd3
+    let dqdd2_dqd3: f64 = inv_d2 * t540 - l32 * dqdd3_dqd3 - l42 * dqdd4_dqd3
         - l52 * dqdd5_dqd3 - l62 * dqdd6_dqd3 - l72 * dqdd7_dqd3;
     let dqdd1_dqd3: f64 = -inv_d1 * dtau1_dqd3 - l21 * dqdd2_dqd3 - l31 * dqdd3_dqd3
         - l41 * dqdd4_dqd3 - l51 * dqdd5_dqd3 - l61 * dqdd6_dqd3 - l71 * dqdd7_dqd3;
-    let t769: f64 = l21 * dtau1_dqd4 - dtau2_dqd4;
-    let t770: f64 = l31 * dtau1_dqd4 - dtau3_dqd4 - l32 * t769;
-    let t771: f64 = l41 * dtau1_dqd4 - dtau4_dqd4 - l42 * t769 - l43 * t770;
-    let t772: f64 = l51 * dtau1_dqd4 - dtau5_dqd4 - l52 * t769 - l53 * t770 - l54 * t771;
-    let t773: f64 = l61 * dtau1_dqd4 - dtau6_dqd4 - l62 * t769 - l63 * t770 - l64 * t771
-        - l65 * t772;
+    let t545: f64 = l21 * dtau1_dqd4 - dtau2_dqd4;
+    let t546: f64 = l31 * dtau1_dqd4 - dtau3_dqd4 - l32 * t545;
+    let t547: f64 = l41 * dtau1_dqd4 - dtau4_dqd4 - l42 * t545 - l43 * t546;
+    let t548: f64 = l51 * dtau1_dqd4 - dtau5_dqd4 - l52 * t545 - l53 * t546 - l54 * t547;
+    let t549: f64 = l61 * dtau1_dqd4 - dtau6_dqd4 - l62 * t545 - l63 * t546 - l64 * t547
+        - l65 * t548;
     let dqdd7_dqd4: f64 = dqdd7_dtau7
-        * (l71 * dtau1_dqd4 - dtau7_dqd4 - l72 * t769 - l73 * t770 - l74 * t771
-            - l75 * t772 - l76 * t773);
-    let dqdd6_dqd4: f64 = inv_d6 * t773 - l76 * dqdd7_dqd4;
-    let dqdd5_dqd4: f64 = inv_d5 * t772 - l65 * dqdd6_dqd4 - l75 * dqdd7_dqd4;
-    let dqdd4_dqd4: f64 = inv_d4 * t771 - l54 * dqdd5_dqd4 - l64 * dqdd6_dqd4
+        * (l71 * dtau1_dqd4 - dtau7_dqd4 - l72 * t545 - l73 * t546 - l74 * t547
+            - l75 * t548 - l76 * t549);
+    let dqdd6_dqd4: f64 = inv_d6 * t549 - l76 * dqdd7_dqd4;
+    let dqdd5_dqd4: f64 = inv_d5 * t548 - l65 * dqdd6_dqd4 - l75 * dqdd7_dqd4;
+    let dqdd4_dqd4: f64 = inv_d4 * t547 - l54 * dqdd5_dqd4 - l64 * dqdd6_dqd4
         - l74 * dqdd7_dqd4;
-    let dqdd3_dqd4: f64 = inv_d3 * t770 - l43 * dqdd4_dqd4 - l53 * dqdd5_dqd4
+    let dqdd3_dqd4: f64 = inv_d3 * t546 - l43 * dqdd4_dqd4 - l53 * dqdd5_dqd4
         - l63 * dqdd6_dqd4 - l73 * dqdd7_dqd4;
-    let dqdd2_dqd4: f64 = inv_d2 * t769 - l32 * dqdd3_dqd4 - l42 * dqdd4_dqd4
+    let dqdd2_dqd4: f64 = inv_d2 * t545 - l32 * dqdd3_dqd4 - l42 * dqdd4_dqd4
         - l52 * dqdd5_dqd4 - l62 * dqdd6_dqd4 - l72 * dqdd7_dqd4;
     let dqdd1_dqd4: f64 = -inv_d1 * dtau1_dqd4 - l21 * dqdd2_dqd4 - l31 * dqdd3_dqd4
         - l41 * dqdd4_dqd4 - l51 * dqdd5_dqd4 - l61 * dqdd6_dqd4 - l71 * dqdd7_dqd4;
-    let t774: f64 = l21 * dtau1_dqd5 - dtau2_dqd5;
-    let t775: f64 = l31 * dtau1_dqd5 - dtau3_dqd5 - l32 * t774;
-    let t776: f64 = l41 * dtau1_dqd5 - dtau4_dqd5 - l42 * t774 - l43 * t775;
-    let t777: f64 = l51 * dtau1_dqd5 - dtau5_dqd5 - l52 * t774 - l53 * t775 - l54 * t776;
-    let t778: f64 = l61 * dtau1_dqd5 - dtau6_dqd5 - l62 * t774 - l63 * t775 - l64 * t776
-        - l65 * t777;
+    let t550: f64 = l21 * dtau1_dqd5 - dtau2_dqd5;
+    let t551: f64 = l31 * dtau1_dqd5 - dtau3_dqd5 - l32 * t550;
+    let t552: f64 = l41 * dtau1_dqd5 - dtau4_dqd5 - l42 * t550 - l43 * t551;
+    let t553: f64 = l51 * dtau1_dqd5 - dtau5_dqd5 - l52 * t550 - l53 * t551 - l54 * t552;
+    let t554: f64 = l61 * dtau1_dqd5 - dtau6_dqd5 - l62 * t550 - l63 * t551 - l64 * t552
+        - l65 * t553;
     let dqdd7_dqd5: f64 = dqdd7_dtau7
-        * (l71 * dtau1_dqd5 - dtau7_dqd5 - l72 * t774 - l73 * t775 - l74 * t776
-            - l75 * t777 - l76 * t778);
-    let dqdd6_dqd5: f64 = inv_d6 * t778 - l76 * dqdd7_dqd5;
-    let dqdd5_dqd5: f64 = inv_d5 * t777 - l65 * dqdd6_dqd5 - l75 * dqdd7_dqd5;
-    let dqdd4_dqd5: f64 = inv_d4 * t776 - l54 * dqdd5_dqd5 - l64 * dqdd6_dqd5
+        * (l71 * dtau1_dqd5 - dtau7_dqd5 - l72 * t550 - l73 * t551 - l74 * t552
+            - l75 * t553 - l76 * t554);
+    let dqdd6_dqd5: f64 = inv_d6 * t554 - l76 * dqdd7_dqd5;
+    let dqdd5_dqd5: f64 = inv_d5 * t553 - l65 * dqdd6_dqd5 - l75 * dqdd7_dqd5;
+    let dqdd4_dqd5: f64 = inv_d4 * t552 - l54 * dqdd5_dqd5 - l64 * dqdd6_dqd5
         - l74 * dqdd7_dqd5;
-    let dqdd3_dqd5: f64 = inv_d3 * t775 - l43 * dqdd4_dqd5 - l53 * dqdd5_dqd5
+    let dqdd3_dqd5: f64 = inv_d3 * t551 - l43 * dqdd4_dqd5 - l53 * dqdd5_dqd5
         - l63 * dqdd6_dqd5 - l73 * dqdd7_dqd5;
-    let dqdd2_dqd5: f64 = inv_d2 * t774 - l32 * dqdd3_dqd5 - l42 * dqdd4_dqd5
+    let dqdd2_dqd5: f64 = inv_d2 * t550 - l32 * dqdd3_dqd5 - l42 * dqdd4_dqd5
         - l52 * dqdd5_dqd5 - l62 * dqdd6_dqd5 - l72 * dqdd7_dqd5;
     let dqdd1_dqd5: f64 = -inv_d1 * dtau1_dqd5 - l21 * dqdd2_dqd5 - l31 * dqdd3_dqd5
         - l41 * dqdd4_dqd5 - l51 * dqdd5_dqd5 - l61 * dqdd6_dqd5 - l71 * dqdd7_dqd5;
-    let t779: f64 = l21 * dtau1_dqd6 - dtau2_dqd6;
-    let t780: f64 = l31 * dtau1_dqd6 - dtau3_dqd6 - l32 * t779;
-    let t781: f64 = l41 * dtau1_dqd6 - dtau4_dqd6 - l42 * t779 - l43 * t780;
-    let t782: f64 = l51 * dtau1_dqd6 - dtau5_dqd6 - l52 * t779 - l53 * t780 - l54 * t781;
-    let t783: f64 = l61 * dtau1_dqd6 - dtau6_dqd6 - l62 * t779 - l63 * t780 - l64 * t781
-        - l65 * t782;
+    let t555: f64 = l21 * dtau1_dqd6 - dtau2_dqd6;
+    let t556: f64 = l31 * dtau1_dqd6 - dtau3_dqd6 - l32 * t555;
+    let t557: f64 = l41 * dtau1_dqd6 - dtau4_dqd6 - l42 * t555 - l43 * t556;
+    let t558: f64 = l51 * dtau1_dqd6 - dtau5_dqd6 - l52 * t555 - l53 * t556 - l54 * t557;
+    let t559: f64 = l61 * dtau1_dqd6 - dtau6_dqd6 - l62 * t555 - l63 * t556 - l64 * t557
+        - l65 * t558;
     let dqdd7_dqd6: f64 = dqdd7_dtau7
-        * (l71 * dtau1_dqd6 - dtau7_dqd6 - l72 * t779 - l73 * t780 - l74 * t781
-            - l75 * t782 - l76 * t783);
-    let dqdd6_dqd6: f64 = inv_d6 * t783 - l76 * dqdd7_dqd6;
-    let dqdd5_dqd6: f64 = inv_d5 * t782 - l65 * dqdd6_dqd6 - l75 * dqdd7_dqd6;
-    let dqdd4_dqd6: f64 = inv_d4 * t781 - l54 * dqdd5_dqd6 - l64 * dqdd6_dqd6
+        * (l71 * dtau1_dqd6 - dtau7_dqd6 - l72 * t555 - l73 * t556 - l74 * t557
+            - l75 * t558 - l76 * t559);
+    let dqdd6_dqd6: f64 = inv_d6 * t559 - l76 * dqdd7_dqd6;
+    let dqdd5_dqd6: f64 = inv_d5 * t558 - l65 * dqdd6_dqd6 - l75 * dqdd7_dqd6;
+    let dqdd4_dqd6: f64 = inv_d4 * t557 - l54 * dqdd5_dqd6 - l64 * dqdd6_dqd6
         - l74 * dqdd7_dqd6;
-    let dqdd3_dqd6: f64 = inv_d3 * t780 - l43 * dqdd4_dqd6 - l53 * dqdd5_dqd6
+    let dqdd3_dqd6: f64 = inv_d3 * t556 - l43 * dqdd4_dqd6 - l53 * dqdd5_dqd6
         - l63 * dqdd6_dqd6 - l73 * dqdd7_dqd6;
-    let dqdd2_dqd6: f64 = inv_d2 * t779 - l32 * dqdd3_dqd6 - l42 * dqdd4_dqd6
+    let dqdd2_dqd6: f64 = inv_d2 * t555 - l32 * dqdd3_dqd6 - l42 * dqdd4_dqd6
         - l52 * dqdd5_dqd6 - l62 * dqdd6_dqd6 - l72 * dqdd7_dqd6;
     let dqdd1_dqd6: f64 = -inv_d1 * dtau1_dqd6 - l21 * dqdd2_dqd6 - l31 * dqdd3_dqd6
         - l41 * dqdd4_dqd6 - l51 * dqdd5_dqd6 - l61 * dqdd6_dqd6 - l71 * dqdd7_dqd6;
-    let t784: f64 = l21 * dtau1_dqd7 - dtau2_dqd7;
-    let t785: f64 = l31 * dtau1_dqd7 - dtau3_dqd7 - l32 * t784;
-    let t786: f64 = l41 * dtau1_dqd7 - dtau4_dqd7 - l42 * t784 - l43 * t785;
-    let t787: f64 = l51 * dtau1_dqd7 - dtau5_dqd7 - l52 * t784 - l53 * t785 - l54 * t786;
-    let t788: f64 = l61 * dtau1_dqd7 - dtau6_dqd7 - l62 * t784 - l63 * t785 - l64 * t786
-        - l65 * t787;
+    let t560: f64 = l21 * dtau1_dqd7 - dtau2_dqd7;
+    let t561: f64 = l31 * dtau1_dqd7 - dtau3_dqd7 - l32 * t560;
+    let t562: f64 = l41 * dtau1_dqd7 - dtau4_dqd7 - l42 * t560 - l43 * t561;
+    let t563: f64 = l51 * dtau1_dqd7 - dtau5_dqd7 - l52 * t560 - l53 * t561 - l54 * t562;
+    let t564: f64 = l61 * dtau1_dqd7 - dtau6_dqd7 - l62 * t560 - l63 * t561 - l64 * t562
+        - l65 * t563;
     let dqdd7_dqd7: f64 = dqdd7_dtau7
-        * (l71 * dtau1_dqd7 - l72 * t784 - l73 * t785 - l74 * t786 - l75 * t787
-            - l76 * t788 - 0.1);
-    let dqdd6_dqd7: f64 = inv_d6 * t788 - l76 * dqdd7_dqd7;
-    let dqdd5_dqd7: f64 = inv_d5 * t787 - l65 * dqdd6_dqd7 - l75 * dqdd7_dqd7;
-    let dqdd4_dqd7: f64 = inv_d4 * t786 - l54 * dqdd5_dqd7 - l64 * dqdd6_dqd7
+        * (l71 * dtau1_dqd7 - l72 * t560 - l73 * t561 - l74 * t562 - l75 * t563
+            - l76 * t564 - 0.1);
+    let dqdd6_dqd7: f64 = inv_d6 * t564 - l76 * dqdd7_dqd7;
+    let dqdd5_dqd7: f64 = inv_d5 * t563 - l65 * dqdd6_dqd7 - l75 * dqdd7_dqd7;
+    let dqdd4_dqd7: f64 = inv_d4 * t562 - l54 * dqdd5_dqd7 - l64 * dqdd6_dqd7
         - l74 * dqdd7_dqd7;
-    let dqdd3_dqd7: f64 = inv_d3 * t785 - l43 * dqdd4_dqd7 - l53 * dqdd5_dqd7
+    let dqdd3_dqd7: f64 = inv_d3 * t561 - l43 * dqdd4_dqd7 - l53 * dqdd5_dqd7
         - l63 * dqdd6_dqd7 - l73 * dqdd7_dqd7;
-    let dqdd2_dqd7: f64 = inv_d2 * t784 - l32 * dqdd3_dqd7 - l42 * dqdd4_dqd7
+    let dqdd2_dqd7: f64 = inv_d2 * t560 - l32 * dqdd3_dqd7 - l42 * dqdd4_dqd7
         - l52 * dqdd5_dqd7 - l62 * dqdd6_dqd7 - l72 * dqdd7_dqd7;
     let dqdd1_dqd7: f64 = -inv_d1 * dtau1_dqd7 - l21 * dqdd2_dqd7 - l31 * dqdd3_dqd7
         - l41 * dqdd4_dqd7 - l51 * dqdd5_dqd7 - l61 * dqdd6_dqd7 - l71 * dqdd7_dqd7;
-    let t789: f64 = l21 * l32 - l31;
-    let t790: f64 = l21 * l42 - l41 - l43 * t789;
-    let t791: f64 = l21 * l52 - l51 - l53 * t789 - l54 * t790;
-    let t792: f64 = l21 * l62 - l61 - l63 * t789 - l64 * t790 - l65 * t791;
+    let t565: f64 = l21 * l32 - l31;
+    let t566: f64 = l21 * l42 - l41 - l43 * t565;
+    let t567: f64 = l21 * l52 - l51 - l53 * t565 - l54 * t566;
+    let t568: f64 = l21 * l62 - l61 - l63 * t565 - l64 * t566 - l65 * t567;
     let dqdd7_dtau1: f64 = dqdd7_dtau7
-        * (l21 * l72 - l71 - l73 * t789 - l74 * t790 - l75 * t791 - l76 * t792);
-    let dqdd6_dtau1: f64 = inv_d6 * t792 - l76 * dqdd7_dtau1;
-    let dqdd5_dtau1: f64 = inv_d5 * t791 - l65 * dqdd6_dtau1 - l75 * dqdd7_dtau1;
-    let dqdd4_dtau1: f64 = inv_d4 * t790 - l54 * dqdd5_dtau1 - l64 * dqdd6_dtau1
+        * (l21 * l72 - l71 - l73 * t565 - l74 * t566 - l75 * t567 - l76 * t568);
+    let dqdd6_dtau1: f64 = inv_d6 * t568 - l76 * dqdd7_dtau1;
+    let dqdd5_dtau1: f64 = inv_d5 * t567 - l65 * dqdd6_dtau1 - l75 * dqdd7_dtau1;
+    let dqdd4_dtau1: f64 = inv_d4 * t566 - l54 * dqdd5_dtau1 - l64 * dqdd6_dtau1
         - l74 * dqdd7_dtau1;
-    let dqdd3_dtau1: f64 = inv_d3 * t789 - l43 * dqdd4_dtau1 - l53 * dqdd5_dtau1
+    let dqdd3_dtau1: f64 = inv_d3 * t565 - l43 * dqdd4_dtau1 - l53 * dqdd5_dtau1
         - l63 * dqdd6_dtau1 - l73 * dqdd7_dtau1;
     let dqdd2_dtau1: f64 = -l21 * inv_d2 - l32 * dqdd3_dtau1 - l42 * dqdd4_dtau1
         - l52 * dqdd5_dtau1 - l62 * dqdd6_dtau1 - l72 * dqdd7_dtau1;
     let dqdd1_dtau1: f64 = inv_d1 - l21 * dqdd2_dtau1 - l31 * dqdd3_dtau1
         - l41 * dqdd4_dtau1 - l51 * dqdd5_dtau1 - l61 * dqdd6_dtau1 - l71 * dqdd7_dtau1;
-    let t793: f64 = l32 * l43 - l42;
-    let t794: f64 = l32 * l53 - l52 - l54 * t793;
-    let t795: f64 = l32 * l63 - l62 - l64 * t793 - l65 * t794;
+    let t569: f64 = l32 * l43 - l42;
+    let t570: f64 = l32 * l53 - l52 - l54 * t569;
+    let t571: f64 = l32 * l63 - l62 - l64 * t569 - l65 * t570;
     let dqdd7_dtau2: f64 = dqdd7_dtau7
-        * (l32 * l73 - l72 - l74 * t793 - l75 * t794 - l76 * t795);
-    let dqdd6_dtau2: f64 = inv_d6 * t795 - l76 * dqdd7_dtau2;
-    let dqdd5_dtau2: f64 = inv_d5 * t794 - l65 * dqdd6_dtau2 - l75 * dqdd7_dtau2;
-    let dqdd4_dtau2: f64 = inv_d4 * t793 - l54 * dqdd5_dtau2 - l64 * dqdd6_dtau2
+        * (l32 * l73 - l72 - l74 * t569 - l75 * t570 - l76 * t571);
+    let dqdd6_dtau2: f64 = inv_d6 * t571 - l76 * dqdd7_dtau2;
+    let dqdd5_dtau2: f64 = inv_d5 * t570 - l65 * dqdd6_dtau2 - l75 * dqdd7_dtau2;
+    let dqdd4_dtau2: f64 = inv_d4 * t569 - l54 * dqdd5_dtau2 - l64 * dqdd6_dtau2
         - l74 * dqdd7_dtau2;
     let dqdd3_dtau2: f64 = -l32 * inv_d3 - l43 * dqdd4_dtau2 - l53 * dqdd5_dtau2
         - l63 * dqdd6_dtau2 - l73 * dqdd7_dtau2;
@@ -7260,11 +6549,11 @@ pub fn forward_dynamics_derivatives(
         - l52 * dqdd5_dtau2 - l62 * dqdd6_dtau2 - l72 * dqdd7_dtau2;
     let dqdd1_dtau2: f64 = -l21 * dqdd2_dtau2 - l31 * dqdd3_dtau2 - l41 * dqdd4_dtau2
         - l51 * dqdd5_dtau2 - l61 * dqdd6_dtau2 - l71 * dqdd7_dtau2;
-    let t796: f64 = l43 * l54 - l53;
-    let t797: f64 = l43 * l64 - l63 - l65 * t796;
-    let dqdd7_dtau3: f64 = dqdd7_dtau7 * (l43 * l74 - l73 - l75 * t796 - l76 * t797);
-    let dqdd6_dtau3: f64 = inv_d6 * t797 - l76 * dqdd7_dtau3;
-    let dqdd5_dtau3: f64 = inv_d5 * t796 - l65 * dqdd6_dtau3 - l75 * dqdd7_dtau3;
+    let t572: f64 = l43 * l54 - l53;
+    let t573: f64 = l43 * l64 - l63 - l65 * t572;
+    let dqdd7_dtau3: f64 = dqdd7_dtau7 * (l43 * l74 - l73 - l75 * t572 - l76 * t573);
+    let dqdd6_dtau3: f64 = inv_d6 * t573 - l76 * dqdd7_dtau3;
+    let dqdd5_dtau3: f64 = inv_d5 * t572 - l65 * dqdd6_dtau3 - l75 * dqdd7_dtau3;
     let dqdd4_dtau3: f64 = -l43 * inv_d4 - l54 * dqdd5_dtau3 - l64 * dqdd6_dtau3
         - l74 * dqdd7_dtau3;
     let dqdd3_dtau3: f64 = inv_d3 - l43 * dqdd4_dtau3 - l53 * dqdd5_dtau3
@@ -7273,9 +6562,9 @@ pub fn forward_dynamics_derivatives(
         - l62 * dqdd6_dtau3 - l72 * dqdd7_dtau3;
     let dqdd1_dtau3: f64 = -l21 * dqdd2_dtau3 - l31 * dqdd3_dtau3 - l41 * dqdd4_dtau3
         - l51 * dqdd5_dtau3 - l61 * dqdd6_dtau3 - l71 * dqdd7_dtau3;
-    let t798: f64 = l54 * l65 - l64;
-    let dqdd7_dtau4: f64 = dqdd7_dtau7 * (l54 * l75 - l74 - l76 * t798);
-    let dqdd6_dtau4: f64 = inv_d6 * t798 - l76 * dqdd7_dtau4;
+    let t574: f64 = l54 * l65 - l64;
+    let dqdd7_dtau4: f64 = dqdd7_dtau7 * (l54 * l75 - l74 - l76 * t574);
+    let dqdd6_dtau4: f64 = inv_d6 * t574 - l76 * dqdd7_dtau4;
     let dqdd5_dtau4: f64 = -l54 * inv_d5 - l65 * dqdd6_dtau4 - l75 * dqdd7_dtau4;
     let dqdd4_dtau4: f64 = inv_d4 - l54 * dqdd5_dtau4 - l64 * dqdd6_dtau4
         - l74 * dqdd7_dtau4;
@@ -7313,6 +6602,420 @@ pub fn forward_dynamics_derivatives(
         - l52 * dqdd5_dtau7 - l72 * dqdd7_dtau7;
     let dqdd1_dtau7: f64 = -l21 * dqdd2_dtau7 - l61 * dqdd6_dtau7 - l31 * dqdd3_dtau7
         - l41 * dqdd4_dtau7 - l51 * dqdd5_dtau7 - l71 * dqdd7_dtau7;
+    let mut t185 = [0.0; DOF];
+    let mut t186 = [0.0; DOF];
+    let mut t197 = [0.0; DOF];
+    let mut t198 = [0.0; DOF];
+    let mut da2x_dq = [0.0; DOF];
+    let mut da2y_dq = [0.0; DOF];
+    let mut t201 = [0.0; DOF];
+    let mut t202 = [0.0; DOF];
+    let mut t203 = [0.0; DOF];
+    let mut ddw3z_dq = [0.0; DOF];
+    let mut t456 = [0.0; DOF];
+    for k in 1..=1 {
+        let direction = &DIRECTIONS[k];
+        t185[k] = s2 * direction[1];
+        t186[k] = c2 * direction[1];
+        t197[k] = qd[0] * t186[k];
+        t198[k] = qd[0] * t185[k];
+        da2x_dq[k] = t136 * t185[k] - 9.81 * t186[k];
+        da2y_dq[k] = t136 * t186[k] + 9.81 * t185[k];
+        let ddw2x_dq: f64 = qd[1] * t198[k];
+        let ddw2y_dq: f64 = qd[1] * t197[k];
+        t201[k] = 0.002_850_454_979_196_319_6 * t197[k];
+        t202[k] = 0.038_013_271_108_436_51 * t197[k];
+        t203[k] = 0.038_013_271_108_436_51 * t198[k];
+        ddw3z_dq[k] = ddw2x_dq - qdd1 * t186[k];
+        t456[k] = ddw2y_dq + qdd1 * t185[k];
+    }
+    let mut t187 = [0.0; DOF];
+    let mut t188 = [0.0; DOF];
+    for k in 2..=2 {
+        let direction = &DIRECTIONS[k];
+        t187[k] = s3 * direction[2];
+        t188[k] = c3 * direction[2];
+    }
+    let mut dw3x_dq = [0.0; DOF];
+    let mut dw3y_dq = [0.0; DOF];
+    let mut t199 = [0.0; DOF];
+    let mut diw4z_dq = [0.0; DOF];
+    let mut diw3x_dq = [0.0; DOF];
+    let mut diw3y_dq = [0.0; DOF];
+    let mut t459 = [0.0; DOF];
+    let mut ddw4z_dq = [0.0; DOF];
+    let mut t462 = [0.0; DOF];
+    let mut dac4z_dq = [0.0; DOF];
+    let mut t496 = [0.0; DOF];
+    let mut t497 = [0.0; DOF];
+    for k in 1..=2 {
+        dw3x_dq[k] = (t137 * t187[k] + c3 * t198[k]) + qd[1] * t188[k];
+        dw3y_dq[k] = t137 * t188[k] - s3 * t198[k] - qd[1] * t187[k];
+        let da3x_dq: f64 = c3 * da2y_dq[k] - a2y * t187[k];
+        let da3y_dq: f64 = -(a2y * t188[k] + s3 * da2y_dq[k]);
+        t199[k] = da2x_dq[k] - 0.4 * (2.0 * w3x * dw3x_dq[k] + 2.0 * w3y * dw3y_dq[k]);
+        diw4z_dq[k] = 0.000_635_154_636_332_17 * dw3y_dq[k];
+        diw3x_dq[k] = 0.036_631_873_645_480_16 * dw3x_dq[k];
+        diw3y_dq[k] = 0.036_631_873_645_480_16 * dw3y_dq[k];
+        let t457: f64 = da3x_dq + t188[k] * a2z;
+        let t458: f64 = da3y_dq - t187[k] * a2z;
+        t459[k] = qd[2] * dw3y_dq[k] + c3 * t456[k] - t187[k] * t402 + qdd2 * t188[k];
+        ddw4z_dq[k] = -(t188[k] * t402 + s3 * t456[k]) - qdd2 * t187[k]
+            - qd[2] * dw3x_dq[k];
+        let t460: f64 = w3z * dw3x_dq[k] - w3x * t197[k] + ddw4z_dq[k];
+        let t461: f64 = w3z * dw3y_dq[k] - w3y * t197[k] - t459[k];
+        t462[k] = t457 + 0.4 * t460;
+        dac4z_dq[k] = t458 + 0.4 * t461;
+        t496[k] = t457 + 0.190_029_325_513_196_48 * t460;
+        t497[k] = t458 + 0.190_029_325_513_196_48 * t461;
+    }
+    let mut t189 = [0.0; DOF];
+    let mut t190 = [0.0; DOF];
+    for k in 3..=3 {
+        let direction = &DIRECTIONS[k];
+        t189[k] = s4 * direction[3];
+        t190[k] = c4 * direction[3];
+    }
+    let mut dw4x_dq = [0.0; DOF];
+    let mut dw4y_dq = [0.0; DOF];
+    let mut diw5z_dq = [0.0; DOF];
+    let mut diw4x_dq = [0.0; DOF];
+    let mut diw4y_dq = [0.0; DOF];
+    let mut da5z_dq = [0.0; DOF];
+    let mut dac4y_dq = [0.0; DOF];
+    let mut ddw5z_dq = [0.0; DOF];
+    let mut t463 = [0.0; DOF];
+    for k in 1..=3 {
+        dw4x_dq[k] = -w3z * t189[k] - c4 * t197[k] + w3x * t190[k] + s4 * dw3x_dq[k];
+        dw4y_dq[k] = c4 * dw3x_dq[k] - w3x * t189[k] - (w3z * t190[k] - s4 * t197[k]);
+        diw5z_dq[k] = 0.001_030_833_518_662_824_2 * dw4x_dq[k];
+        diw4x_dq[k] = 0.000_883_968_774_496_481_5 * dw4x_dq[k];
+        diw4y_dq[k] = 0.000_883_968_774_496_481_5 * dw4y_dq[k];
+        da5z_dq[k] = c4 * t199[k] - t143 * t189[k] + t190[k] * t409 + s4 * t462[k];
+        dac4y_dq[k] = c4 * t462[k] - t189[k] * t409 - (t143 * t190[k] + s4 * t199[k]);
+        ddw5z_dq[k] = qd[3] * dw4y_dq[k] + c4 * ddw3z_dq[k] - t189[k] * dw3z
+            + t190[k] * t405 + s4 * t459[k];
+        t463[k] = c4 * t459[k] - t189[k] * t405 - (t190[k] * dw3z + s4 * ddw3z_dq[k])
+            - qd[3] * dw4x_dq[k];
+    }
+    let mut t191 = [0.0; DOF];
+    let mut t192 = [0.0; DOF];
+    for k in 4..=4 {
+        let direction = &DIRECTIONS[k];
+        t191[k] = s5 * direction[4];
+        t192[k] = c5 * direction[4];
+    }
+    let mut dw5x_dq = [0.0; DOF];
+    let mut dw5y_dq = [0.0; DOF];
+    let mut t200 = [0.0; DOF];
+    let mut diw6z_dq = [0.0; DOF];
+    let mut diw5x_dq = [0.0; DOF];
+    let mut diw5y_dq = [0.0; DOF];
+    let mut t466 = [0.0; DOF];
+    let mut ddw6z_dq = [0.0; DOF];
+    let mut t469 = [0.0; DOF];
+    let mut dac6z_dq = [0.0; DOF];
+    let mut t470 = [0.0; DOF];
+    let mut t486 = [0.0; DOF];
+    let mut t487 = [0.0; DOF];
+    for k in 1..=4 {
+        dw5x_dq[k] = c5 * dw4y_dq[k] - w4y * t191[k] + w4z * t192[k] + s5 * dw3y_dq[k];
+        dw5y_dq[k] = c5 * dw3y_dq[k] - w4z * t191[k] - (w4y * t192[k] + s5 * dw4y_dq[k]);
+        t200[k] = 2.0 * w5x * dw5x_dq[k] + 2.0 * w5y * dw5y_dq[k];
+        diw6z_dq[k] = 0.000_000_238_761_041_672_824_3 * dw5y_dq[k];
+        diw5x_dq[k] = 0.011_625_140_195_746_547 * dw5x_dq[k];
+        diw5y_dq[k] = 0.011_625_140_195_746_547 * dw5y_dq[k];
+        let t464: f64 = c5 * dac4y_dq[k] - t191[k] * ac4y + t192[k] * ac4z
+            + s5 * dac4z_dq[k];
+        let t465: f64 = c5 * dac4z_dq[k] - t191[k] * ac4z
+            - (t192[k] * ac4y + s5 * dac4y_dq[k]);
+        t466[k] = qd[4] * dw5y_dq[k] + c5 * t463[k] - t191[k] * t411 + t192[k] * dw4z
+            + s5 * ddw4z_dq[k];
+        ddw6z_dq[k] = c5 * ddw4z_dq[k] - t191[k] * dw4z - (t192[k] * t411 + s5 * t463[k])
+            - qd[4] * dw5x_dq[k];
+        let t467: f64 = w5z * dw5x_dq[k] + w5x * dw4x_dq[k] + ddw6z_dq[k];
+        let t468: f64 = w5z * dw5y_dq[k] + w5y * dw4x_dq[k] - t466[k];
+        t469[k] = t464 + 0.321 * t467;
+        dac6z_dq[k] = t465 + 0.321 * t468;
+        t470[k] = da5z_dq[k] - 0.321 * t200[k];
+        t486[k] = t464 + 0.132_104_840_074_462_7 * t467;
+        t487[k] = t465 + 0.132_104_840_074_462_7 * t468;
+    }
+    let mut t193 = [0.0; DOF];
+    let mut t194 = [0.0; DOF];
+    for k in 5..=5 {
+        let direction = &DIRECTIONS[k];
+        t193[k] = s6 * direction[5];
+        t194[k] = c6 * direction[5];
+    }
+    let mut dw6x_dq = [0.0; DOF];
+    let mut dw6y_dq = [0.0; DOF];
+    let mut diw6x_dq = [0.0; DOF];
+    let mut diw6y_dq = [0.0; DOF];
+    let mut da7z_dq = [0.0; DOF];
+    let mut dac6y_dq = [0.0; DOF];
+    let mut ddw7z_dq = [0.0; DOF];
+    let mut t471 = [0.0; DOF];
+    for k in 1..=5 {
+        dw6x_dq[k] = c6 * dw4x_dq[k] - w5z * t193[k] + w5x * t194[k] + s6 * dw5x_dq[k];
+        dw6y_dq[k] = c6 * dw5x_dq[k] - w5x * t193[k] - (w5z * t194[k] + s6 * dw4x_dq[k]);
+        diw6x_dq[k] = 0.000_001_338_318_470_429_252 * dw6x_dq[k];
+        diw6y_dq[k] = 0.000_001_338_318_470_429_252 * dw6y_dq[k];
+        da7z_dq[k] = c6 * t470[k] - t193[k] * t419 + t194[k] * t418 + s6 * t469[k];
+        dac6y_dq[k] = c6 * t469[k] - t193[k] * t418 - (t194[k] * t419 + s6 * t470[k]);
+        ddw7z_dq[k] = qd[5] * dw6y_dq[k] + c6 * ddw5z_dq[k] - t193[k] * dw5z
+            + t194[k] * t414 + s6 * t466[k];
+        t471[k] = c6 * t466[k] - t193[k] * t414 - (t194[k] * dw5z + s6 * ddw5z_dq[k])
+            - qd[5] * dw6x_dq[k];
+    }
+    let mut t195 = [0.0; DOF];
+    let mut t196 = [0.0; DOF];
+    for k in 6..=6 {
+        let direction = &DIRECTIONS[k];
+        t195[k] = s7 * direction[6];
+        t196[k] = c7 * direction[6];
+    }
+    let mut dtau7_dq = [0.0; DOF];
+    let mut dtau6_dq = [0.0; DOF];
+    let mut dtau5_dq = [0.0; DOF];
+    let mut dtau4_dq = [0.0; DOF];
+    let mut dtau3_dq = [0.0; DOF];
+    let mut dtau2_dq = [0.0; DOF];
+    let mut dtau1_dq = [0.0; DOF];
+    for k in 1..=6 {
+        let dw7x_dq: f64 = c7 * dw6y_dq[k] - w6y * t195[k] + w6z * t196[k]
+            + s7 * dw5y_dq[k];
+        let dw7y_dq: f64 = c7 * dw5y_dq[k] - w6z * t195[k]
+            - (w6y * t196[k] + s7 * dw6y_dq[k]);
+        let diw7x_dq: f64 = 0.001_621_477_704_477_050_3 * dw7x_dq;
+        let diw7y_dq: f64 = 0.000_281_902_596_986_361_9 * dw7y_dq
+            + 0.000_000_000_000_000_000_013_552_527_156_068_805 * dw6x_dq[k];
+        let diw7z_dq: f64 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * dw7y_dq
+            + 0.001_374_660_414_245_979 * dw6x_dq[k];
+        let t472: f64 = qd[6] * dw7y_dq + c7 * t471[k] - t195[k] * t421 + t196[k] * dw6z
+            + s7 * ddw6z_dq[k];
+        let t473: f64 = c7 * ddw6z_dq[k] - t195[k] * dw6z
+            - (t196[k] * t421 + s7 * t471[k]) - qd[6] * dw7x_dq;
+        let t474: f64 = c7 * dac6y_dq[k] - t195[k] * ac6y + t196[k] * ac6z
+            + s7 * dac6z_dq[k]
+            + 0.027_397_260_273_972_608 * (w7z * dw7x_dq + w7x * dw6x_dq[k] + t473);
+        let t475: f64 = c7 * dac6z_dq[k] - t195[k] * ac6z
+            - (t196[k] * ac6y + s7 * dac6y_dq[k])
+            + 0.027_397_260_273_972_608 * (w7z * dw7y_dq + w7y * dw6x_dq[k] - t472);
+        let t476: f64 = 0.183_469_010_969_643_94 * t474;
+        let t477: f64 = 0.183_469_010_969_643_94 * t475;
+        dtau7_dq[k] = iw7y * dw7x_dq + w7x * diw7y_dq - (iw7x * dw7y_dq + w7y * diw7x_dq)
+            + 0.000_000_000_000_000_000_013_552_527_156_068_805 * t473
+            + 0.001_374_660_414_245_979 * ddw7z_dq[k];
+        let t478: f64 = iw7z * dw7y_dq + w7y * diw7z_dq
+            - (iw7y * dw6x_dq[k] + w7z * diw7y_dq) + 0.001_621_477_704_477_050_3 * t472
+            - 0.005_026_548_245_743_671 * t475;
+        let t479: f64 = iw7x * dw6x_dq[k] + w7z * diw7x_dq
+            - (iw7z * dw7x_dq + w7x * diw7z_dq) + 0.000_281_902_596_986_361_9 * t473
+            + 0.000_000_000_000_000_000_013_552_527_156_068_805 * ddw7z_dq[k]
+            + 0.005_026_548_245_743_671 * t474;
+        let t480: f64 = 0.183_469_010_969_643_94
+            * (da7z_dq[k]
+                - 0.027_397_260_273_972_608
+                    * (2.0 * w7x * dw7x_dq + 2.0 * w7y * dw7y_dq))
+            + 0.005_026_548_245_743_67 * da7z_dq[k];
+        let t481: f64 = c7 * t476 - t195[k] * t426 - (t196[k] * t427 + s7 * t477)
+            + 0.005_026_548_245_743_67 * dac6y_dq[k];
+        let t482: f64 = t196[k] * t426 + s7 * t476 + c7 * t477 - t195[k] * t427
+            + 0.005_026_548_245_743_67 * dac6z_dq[k];
+        let t483: f64 = dtau7_dq[k] + iw6z * dw6y_dq[k] + w6y * diw6z_dq[k]
+            - (iw6y * dw5y_dq[k] + w6z * diw6y_dq[k])
+            + 0.000_001_338_318_470_429_252 * ddw7z_dq[k];
+        let t484: f64 = c7 * t478 - t195[k] * t428 - (t196[k] * t429 + s7 * t479)
+            + iw6x * dw5y_dq[k] + w6z * diw6x_dq[k]
+            - (iw6z * dw6x_dq[k] + w6x * diw6z_dq[k])
+            + 0.000_001_338_318_470_429_252 * t471[k];
+        dtau6_dq[k] = t196[k] * t428 + s7 * t478 + c7 * t479 - t195[k] * t429
+            + iw6y * dw6x_dq[k] + w6x * diw6y_dq[k]
+            - (iw6x * dw6y_dq[k] + w6y * diw6x_dq[k])
+            + 0.000_000_238_761_041_672_824_3 * ddw6z_dq[k];
+        let t485: f64 = t194[k] * t430 + s6 * t480 + c6 * t481 - t193[k] * t431;
+        let t488: f64 = t485 + 0.928_183_549_503_104_3 * t486[k];
+        let t489: f64 = t482 + 0.928_183_549_503_104_3 * t487[k];
+        let t490: f64 = t194[k] * t433 + s6 * t483 + c6 * t484 - t193[k] * t434
+            - 0.321 * t482 + iw5z * dw5y_dq[k] + w5y * diw5z_dq[k]
+            - (iw5y * dw4x_dq[k] + w5z * diw5y_dq[k])
+            + 0.011_625_140_195_746_547 * t466[k] - 0.122_617_539_366_854_72 * t487[k];
+        let t491: f64 = dtau6_dq[k] + 0.321 * t485 + iw5x * dw4x_dq[k]
+            + w5z * diw5x_dq[k] - (iw5z * dw5x_dq[k] + w5x * diw5z_dq[k])
+            + 0.011_625_140_195_746_547 * ddw6z_dq[k]
+            + 0.122_617_539_366_854_72 * t486[k];
+        dtau5_dq[k] = c6 * t483 - t193[k] * t433 - (t194[k] * t434 + s6 * t484)
+            + iw5y * dw5x_dq[k] + w5x * diw5y_dq[k]
+            - (iw5x * dw5y_dq[k] + w5y * diw5x_dq[k])
+            + 0.001_030_833_518_662_824_2 * ddw5z_dq[k];
+        let t492: f64 = t192[k] * t438 + s5 * t488 + c5 * t489 - t191[k] * t439
+            + 0.407_150_407_905_237_15 * dac4z_dq[k];
+        let t493: f64 = dtau5_dq[k] + iw4z * dw4y_dq[k] + w4y * diw4z_dq[k]
+            - (iw4y * dw3y_dq[k] + w4z * diw4y_dq[k])
+            + 0.000_883_968_774_496_481_5 * ddw5z_dq[k];
+        let t494: f64 = c5 * t490 - t191[k] * t440 - (t192[k] * t441 + s5 * t491)
+            + iw4x * dw3y_dq[k] + w4z * diw4x_dq[k]
+            - (iw4z * dw4x_dq[k] + w4x * diw4z_dq[k])
+            + 0.000_883_968_774_496_481_5 * t463[k];
+        dtau4_dq[k] = t192[k] * t440 + s5 * t490 + c5 * t491 - t191[k] * t441
+            + iw4y * dw4x_dq[k] + w4x * diw4y_dq[k]
+            - (iw4x * dw4y_dq[k] + w4y * diw4x_dq[k])
+            + 0.000_635_154_636_332_17 * ddw4z_dq[k];
+        let t495: f64 = t190[k] * t442
+            + s4
+                * (c6 * t480 - t193[k] * t430 - (t194[k] * t431 + s6 * t481)
+                    + 0.928_183_549_503_104_3
+                        * (da5z_dq[k] - 0.132_104_840_074_462_7 * t200[k])
+                    + 0.407_150_407_905_237_15 * da5z_dq[k])
+            + c4
+                * (c5 * t488 - t191[k] * t438 - (t192[k] * t439 + s5 * t489)
+                    + 0.407_150_407_905_237_15 * dac4y_dq[k]) - t189[k] * t443;
+        let t498: f64 = t190[k] * t445 + s4 * t493 + c4 * t494 - t189[k] * t446
+            - 0.4 * t492 + iw3z * dw3y_dq[k] - w3y * t201[k]
+            - (w3z * diw3y_dq[k] - iw3y * t197[k]) + 0.036_631_873_645_480_16 * t459[k]
+            - 0.325_720_326_324_189_8 * t497[k];
+        let t499: f64 = dtau4_dq[k] + 0.4 * t495 + w3z * diw3x_dq[k] - iw3x * t197[k]
+            - (iw3z * dw3x_dq[k] - w3x * t201[k])
+            + 0.036_631_873_645_480_16 * ddw4z_dq[k] + 0.325_720_326_324_189_8 * t496[k];
+        dtau3_dq[k] = c4 * t493 - t189[k] * t445 - (t190[k] * t446 + s4 * t494)
+            + iw3y * dw3x_dq[k] + w3x * diw3y_dq[k]
+            - (iw3x * dw3y_dq[k] + w3y * diw3x_dq[k])
+            + 0.002_850_454_979_196_319_6 * ddw3z_dq[k];
+        dtau2_dq[k] = t182 * t197[k] + w2x * t203[k] - (t137 * t202[k] - t181 * t198[k])
+            + t188[k] * t452 + s3 * t498 + c3 * t499 - t187[k] * t453;
+        dtau1_dq[k] = 0.1
+            * (t188[k] * t450 + s3 * (t495 + 1.714_052_951_798_591_2 * t496[k])
+                + c3 * (t492 + 1.714_052_951_798_591_2 * t497[k]) - t187[k] * t451)
+            - (t186[k] * t454
+                + s2
+                    * (dtau3_dq[k] + iw2z * t198[k] - qd[1] * t203[k]
+                        + 0.038_013_271_108_436_51 * ddw3z_dq[k])
+                + c2
+                    * (c3 * t498 - t187[k] * t452 - (t188[k] * t453 + s3 * t499)
+                        + iw2z * t197[k] - qd[1] * t202[k]
+                        + 0.038_013_271_108_436_51 * t456[k]) - t185[k] * t455);
+    }
+    let t500: f64 = l21 * dtau1_dq[1] - dtau2_dq[1];
+    let t501: f64 = l31 * dtau1_dq[1] - dtau3_dq[1] - l32 * t500;
+    let t502: f64 = l41 * dtau1_dq[1] - dtau4_dq[1] - l42 * t500 - l43 * t501;
+    let t503: f64 = l51 * dtau1_dq[1] - dtau5_dq[1] - l52 * t500 - l53 * t501
+        - l54 * t502;
+    let t504: f64 = l61 * dtau1_dq[1] - dtau6_dq[1] - l62 * t500 - l63 * t501
+        - l64 * t502 - l65 * t503;
+    let dqdd7_dq2: f64 = dqdd7_dtau7
+        * (l71 * dtau1_dq[1] - dtau7_dq[1] - l72 * t500 - l73 * t501 - l74 * t502
+            - l75 * t503 - l76 * t504);
+    let dqdd6_dq2: f64 = inv_d6 * t504 - l76 * dqdd7_dq2;
+    let dqdd5_dq2: f64 = inv_d5 * t503 - l65 * dqdd6_dq2 - l75 * dqdd7_dq2;
+    let dqdd4_dq2: f64 = inv_d4 * t502 - l54 * dqdd5_dq2 - l64 * dqdd6_dq2
+        - l74 * dqdd7_dq2;
+    let dqdd3_dq2: f64 = inv_d3 * t501 - l43 * dqdd4_dq2 - l53 * dqdd5_dq2
+        - l63 * dqdd6_dq2 - l73 * dqdd7_dq2;
+    let dqdd2_dq2: f64 = inv_d2 * t500 - l32 * dqdd3_dq2 - l42 * dqdd4_dq2
+        - l52 * dqdd5_dq2 - l62 * dqdd6_dq2 - l72 * dqdd7_dq2;
+    let dqdd1_dq2: f64 = -inv_d1 * dtau1_dq[1] - l21 * dqdd2_dq2 - l31 * dqdd3_dq2
+        - l41 * dqdd4_dq2 - l51 * dqdd5_dq2 - l61 * dqdd6_dq2 - l71 * dqdd7_dq2;
+    let t505: f64 = l21 * dtau1_dq[2] - dtau2_dq[2];
+    let t506: f64 = l31 * dtau1_dq[2] - dtau3_dq[2] - l32 * t505;
+    let t507: f64 = l41 * dtau1_dq[2] - dtau4_dq[2] - l42 * t505 - l43 * t506;
+    let t508: f64 = l51 * dtau1_dq[2] - dtau5_dq[2] - l52 * t505 - l53 * t506
+        - l54 * t507;
+    let t509: f64 = l61 * dtau1_dq[2] - dtau6_dq[2] - l62 * t505 - l63 * t506
+        - l64 * t507 - l65 * t508;
+    let dqdd7_dq3: f64 = dqdd7_dtau7
+        * (l71 * dtau1_dq[2] - dtau7_dq[2] - l72 * t505 - l73 * t506 - l74 * t507
+            - l75 * t508 - l76 * t509);
+    let dqdd6_dq3: f64 = inv_d6 * t509 - l76 * dqdd7_dq3;
+    let dqdd5_dq3: f64 = inv_d5 * t508 - l65 * dqdd6_dq3 - l75 * dqdd7_dq3;
+    let dqdd4_dq3: f64 = inv_d4 * t507 - l54 * dqdd5_dq3 - l64 * dqdd6_dq3
+        - l74 * dqdd7_dq3;
+    let dqdd3_dq3: f64 = inv_d3 * t506 - l43 * dqdd4_dq3 - l53 * dqdd5_dq3
+        - l63 * dqdd6_dq3 - l73 * dqdd7_dq3;
+    let dqdd2_dq3: f64 = inv_d2 * t505 - l32 * dqdd3_dq3 - l42 * dqdd4_dq3
+        - l52 * dqdd5_dq3 - l62 * dqdd6_dq3 - l72 * dqdd7_dq3;
+    let dqdd1_dq3: f64 = -inv_d1 * dtau1_dq[2] - l21 * dqdd2_dq3 - l31 * dqdd3_dq3
+        - l41 * dqdd4_dq3 - l51 * dqdd5_dq3 - l61 * dqdd6_dq3 - l71 * dqdd7_dq3;
+    let t510: f64 = l21 * dtau1_dq[3] - dtau2_dq[3];
+    let t511: f64 = l31 * dtau1_dq[3] - dtau3_dq[3] - l32 * t510;
+    let t512: f64 = l41 * dtau1_dq[3] - dtau4_dq[3] - l42 * t510 - l43 * t511;
+    let t513: f64 = l51 * dtau1_dq[3] - dtau5_dq[3] - l52 * t510 - l53 * t511
+        - l54 * t512;
+    let t514: f64 = l61 * dtau1_dq[3] - dtau6_dq[3] - l62 * t510 - l63 * t511
+        - l64 * t512 - l65 * t513;
+    let dqdd7_dq4: f64 = dqdd7_dtau7
+        * (l71 * dtau1_dq[3] - dtau7_dq[3] - l72 * t510 - l73 * t511 - l74 * t512
+            - l75 * t513 - l76 * t514);
+    let dqdd6_dq4: f64 = inv_d6 * t514 - l76 * dqdd7_dq4;
+    let dqdd5_dq4: f64 = inv_d5 * t513 - l65 * dqdd6_dq4 - l75 * dqdd7_dq4;
+    let dqdd4_dq4: f64 = inv_d4 * t512 - l54 * dqdd5_dq4 - l64 * dqdd6_dq4
+        - l74 * dqdd7_dq4;
+    let dqdd3_dq4: f64 = inv_d3 * t511 - l43 * dqdd4_dq4 - l53 * dqdd5_dq4
+        - l63 * dqdd6_dq4 - l73 * dqdd7_dq4;
+    let dqdd2_dq4: f64 = inv_d2 * t510 - l32 * dqdd3_dq4 - l42 * dqdd4_dq4
+        - l52 * dqdd5_dq4 - l62 * dqdd6_dq4 - l72 * dqdd7_dq4;
+    let dqdd1_dq4: f64 = -inv_d1 * dtau1_dq[3] - l21 * dqdd2_dq4 - l31 * dqdd3_dq4
+        - l41 * dqdd4_dq4 - l51 * dqdd5_dq4 - l61 * dqdd6_dq4 - l71 * dqdd7_dq4;
+    let t515: f64 = l21 * dtau1_dq[4] - dtau2_dq[4];
+    let t516: f64 = l31 * dtau1_dq[4] - dtau3_dq[4] - l32 * t515;
+    let t517: f64 = l41 * dtau1_dq[4] - dtau4_dq[4] - l42 * t515 - l43 * t516;
+    let t518: f64 = l51 * dtau1_dq[4] - dtau5_dq[4] - l52 * t515 - l53 * t516
+        - l54 * t517;
+    let t519: f64 = l61 * dtau1_dq[4] - dtau6_dq[4] - l62 * t515 - l63 * t516
+        - l64 * t517 - l65 * t518;
+    let dqdd7_dq5: f64 = dqdd7_dtau7
+        * (l71 * dtau1_dq[4] - dtau7_dq[4] - l72 * t515 - l73 * t516 - l74 * t517
+            - l75 * t518 - l76 * t519);
+    let dqdd6_dq5: f64 = inv_d6 * t519 - l76 * dqdd7_dq5;
+    let dqdd5_dq5: f64 = inv_d5 * t518 - l65 * dqdd6_dq5 - l75 * dqdd7_dq5;
+    let dqdd4_dq5: f64 = inv_d4 * t517 - l54 * dqdd5_dq5 - l64 * dqdd6_dq5
+        - l74 * dqdd7_dq5;
+    let dqdd3_dq5: f64 = inv_d3 * t516 - l43 * dqdd4_dq5 - l53 * dqdd5_dq5
+        - l63 * dqdd6_dq5 - l73 * dqdd7_dq5;
+    let dqdd2_dq5: f64 = inv_d2 * t515 - l32 * dqdd3_dq5 - l42 * dqdd4_dq5
+        - l52 * dqdd5_dq5 - l62 * dqdd6_dq5 - l72 * dqdd7_dq5;
+    let dqdd1_dq5: f64 = -inv_d1 * dtau1_dq[4] - l21 * dqdd2_dq5 - l31 * dqdd3_dq5
+        - l41 * dqdd4_dq5 - l51 * dqdd5_dq5 - l61 * dqdd6_dq5 - l71 * dqdd7_dq5;
+    let t520: f64 = l21 * dtau1_dq[5] - dtau2_dq[5];
+    let t521: f64 = l31 * dtau1_dq[5] - dtau3_dq[5] - l32 * t520;
+    let t522: f64 = l41 * dtau1_dq[5] - dtau4_dq[5] - l42 * t520 - l43 * t521;
+    let t523: f64 = l51 * dtau1_dq[5] - dtau5_dq[5] - l52 * t520 - l53 * t521
+        - l54 * t522;
+    let t524: f64 = l61 * dtau1_dq[5] - dtau6_dq[5] - l62 * t520 - l63 * t521
+        - l64 * t522 - l65 * t523;
+    let dqdd7_dq6: f64 = dqdd7_dtau7
+        * (l71 * dtau1_dq[5] - dtau7_dq[5] - l72 * t520 - l73 * t521 - l74 * t522
+            - l75 * t523 - l76 * t524);
+    let dqdd6_dq6: f64 = inv_d6 * t524 - l76 * dqdd7_dq6;
+    let dqdd5_dq6: f64 = inv_d5 * t523 - l65 * dqdd6_dq6 - l75 * dqdd7_dq6;
+    let dqdd4_dq6: f64 = inv_d4 * t522 - l54 * dqdd5_dq6 - l64 * dqdd6_dq6
+        - l74 * dqdd7_dq6;
+    let dqdd3_dq6: f64 = inv_d3 * t521 - l43 * dqdd4_dq6 - l53 * dqdd5_dq6
+        - l63 * dqdd6_dq6 - l73 * dqdd7_dq6;
+    let dqdd2_dq6: f64 = inv_d2 * t520 - l32 * dqdd3_dq6 - l42 * dqdd4_dq6
+        - l52 * dqdd5_dq6 - l62 * dqdd6_dq6 - l72 * dqdd7_dq6;
+    let dqdd1_dq6: f64 = -inv_d1 * dtau1_dq[5] - l21 * dqdd2_dq6 - l31 * dqdd3_dq6
+        - l41 * dqdd4_dq6 - l51 * dqdd5_dq6 - l61 * dqdd6_dq6 - l71 * dqdd7_dq6;
+    let t525: f64 = l21 * dtau1_dq[6] - dtau2_dq[6];
+    let t526: f64 = l31 * dtau1_dq[6] - dtau3_dq[6] - l32 * t525;
+    let t527: f64 = l41 * dtau1_dq[6] - dtau4_dq[6] - l42 * t525 - l43 * t526;
+    let t528: f64 = l51 * dtau1_dq[6] - dtau5_dq[6] - l52 * t525 - l53 * t526
+        - l54 * t527;
+    let t529: f64 = l61 * dtau1_dq[6] - dtau6_dq[6] - l62 * t525 - l63 * t526
+        - l64 * t527 - l65 * t528;
+    let dqdd7_dq7: f64 = dqdd7_dtau7
+        * (l71 * dtau1_dq[6] - dtau7_dq[6] - l72 * t525 - l73 * t526 - l74 * t527
+            - l75 * t528 - l76 * t529);
+    let dqdd6_dq7: f64 = inv_d6 * t529 - l76 * dqdd7_dq7;
+    let dqdd5_dq7: f64 = inv_d5 * t528 - l65 * dqdd6_dq7 - l75 * dqdd7_dq7;
+    let dqdd4_dq7: f64 = inv_d4 * t527 - l54 * dqdd5_dq7 - l64 * dqdd6_dq7
+        - l74 * dqdd7_dq7;
+    let dqdd3_dq7: f64 = inv_d3 * t526 - l43 * dqdd4_dq7 - l53 * dqdd5_dq7
+        - l63 * dqdd6_dq7 - l73 * dqdd7_dq7;
+    let dqdd2_dq7: f64 = inv_d2 * t525 - l32 * dqdd3_dq7 - l42 * dqdd4_dq7
+        - l52 * dqdd5_dq7 - l62 * dqdd6_dq7 - l72 * dqdd7_dq7;
+    let dqdd1_dq7: f64 = -inv_d1 * dtau1_dq[6] - l21 * dqdd2_dq7 - l31 * dqdd3_dq7
+        - l41 * dqdd4_dq7 - l51 * dqdd5_dq7 - l61 * dqdd6_dq7 - l71 * dqdd7_dq7;
     (
         [
             [0.0, dqdd1_dq2, dqdd1_dq3, dqdd1_dq4, dqdd1_dq5, dqdd1_dq6, dqdd1_dq7],

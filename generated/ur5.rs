@@ -3925,7 +3925,7 @@ pub fn forward_dynamics_batch(
 /// 8. `∂τ/∂qⱼ` of the torques at those accelerations (`dtau1_dq2`), and `∂τ/∂q̇ = 2C + diag(viscous)` from the Christoffel symbols of `M` (`dtau1_dqd2`).
 /// 9. Each column of `∂q̈/∂q`, `∂q̈/∂q̇` and `M⁻¹` by the same factors: `M x = −∂τ/∂xⱼ`, `M x = eⱼ` (`dqdd1_dq2`, `dqdd1_dtau2`).
 ///
-/// Computed in the unrolled recursion (2026 mul, 1687 add, 6 div, 5 trig; the unrolled Newton–Euler would take 2263 mul, 1734 add, 6 div, 5 trig).
+/// Computed in the unrolled recursion (2026 mul, 1687 add, 6 div, 5 trig; the unrolled Newton–Euler would take 2263 mul, 1734 add, 6 div, 5 trig; the recursion in loops over the joints' directions would take 2252 mul, 2130 add, 6 div, 5 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]

@@ -92,10 +92,11 @@ pub enum Form {
     /// first moments; for the derivatives, `∂τ/∂q` of the Newton–Euler graph and `∂τ/∂q̇` as
     /// `2C + diag(viscous)` from that `C`.
     Recursive,
-    /// For `inverse_dynamics_derivatives`, [`Form::Recursive`] with `∂τ/∂q` taken along each
-    /// joint's direction by one loop body for all of them (`Graph::directional`): a loop for each
-    /// range of joints whose motion a value depends on, so that a joint's derivative still skips
-    /// the links before it, in a fraction of the code.
+    /// For the derivatives, [`Form::Recursive`] with `∂τ/∂q` taken along each joint's direction
+    /// by one loop body for all of them (`Graph::directional`): a loop for each range of joints
+    /// whose motion a value depends on, so that a joint's derivative still skips the links
+    /// before it, in a fraction of the code. What reads the columns one by one (the solves of
+    /// `forward_dynamics_derivatives`) reads their entries after the loops (`Graph::at`).
     Loops,
 }
 

@@ -19,7 +19,7 @@ const SPEC: Spec = Spec {
     in_trait: Some(Trait::Derivatives),
     batch: None,
     eval: Some("forward_dynamics_derivatives"),
-    forms: &[Form::Lagrange, Form::NewtonEuler, Form::Recursive],
+    forms: &[Form::Lagrange, Form::NewtonEuler, Form::Recursive, Form::Loops],
     build: forward_dynamics_derivatives,
 };
 
@@ -29,15 +29,18 @@ fn forward_dynamics_derivatives(b: &mut Builder, form: Form) -> Vec<Id> {
     let qdd = b.forward_dynamics(form, &m);
     let accelerations = b.inputs(Arg::Qdd);
     let tau = b.torques(form, Some(&accelerations), false);
-    b.steps(&[if form == Form::Recursive {
-        "`∂τ/∂qⱼ` of the torques at those accelerations (`dtau1_dq2`), and `∂τ/∂q̇ = 2C + diag(viscous)` from the Christoffel symbols of `M` (`dtau1_dqd2`)."
-    } else {
-        "`∂τ/∂qⱼ`, `∂τ/∂q̇ⱼ` of the torques at those accelerations (`dtau1_dq2`, `dtau1_dqd2`)."
+    let christoffel = form == Form::Recursive || form == Form::Loops;
+    b.steps(&[match form {
+        Form::Loops => "`∂τ/∂q` of the torques at those accelerations, one column in each pass of a loop over the joints whose motion the value depends on (`dtau1_dq[k]`), and `∂τ/∂q̇ = 2C + diag(viscous)` from the Christoffel symbols of `M` (`dtau1_dqd2`).",
+        Form::Recursive => "`∂τ/∂qⱼ` of the torques at those accelerations (`dtau1_dq2`), and `∂τ/∂q̇ = 2C + diag(viscous)` from the Christoffel symbols of `M` (`dtau1_dqd2`).",
+        Form::Lagrange | Form::NewtonEuler => "`∂τ/∂qⱼ`, `∂τ/∂q̇ⱼ` of the torques at those accelerations (`dtau1_dq2`, `dtau1_dqd2`).",
     }]);
-    b.steps(&[
-        "Each column of `∂q̈/∂q`, `∂q̈/∂q̇` and `M⁻¹` by the same factors: `M x = −∂τ/∂xⱼ`, `M x = eⱼ` (`dqdd1_dq2`, `dqdd1_dtau2`).",
-    ]);
-    let by_state = b.state_partials(&tau, (form == Form::Recursive).then_some(&m[..]), false);
+    b.steps(&[if form == Form::Loops {
+        "After the loops, each column of `∂q̈/∂q`, `∂q̈/∂q̇` and `M⁻¹` by the same factors: `M x = −∂τ/∂xⱼ` (`dtau1_dq[2]` its entries), `M x = eⱼ` (`dqdd1_dq2`, `dqdd1_dtau2`)."
+    } else {
+        "Each column of `∂q̈/∂q`, `∂q̈/∂q̇` and `M⁻¹` by the same factors: `M x = −∂τ/∂xⱼ`, `M x = eⱼ` (`dqdd1_dq2`, `dqdd1_dtau2`)."
+    }]);
+    let by_state = b.state_partials(&tau, christoffel.then_some(&m[..]), form == Form::Loops);
     let by_state = b.graph.substitute(&by_state, Arg::Qdd, &qdd);
     let mut outputs = vec![b.graph.constant(0.0); 3 * n * n];
     for (matrix, arg) in [Arg::Q, Arg::Qd, Arg::Tau].into_iter().enumerate() {
