@@ -6474,7 +6474,7 @@ pub fn forward_dynamics_batch(
 /// 6. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
 /// 7. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
 /// 8. `∂τ/∂q` of the torques at those accelerations, one column in each pass of a loop over the joints whose motion the value depends on (`dtau1_dq[k]`), and `∂τ/∂q̇ = 2C + diag(viscous)` from the Christoffel symbols of `M` (`dtau1_dqd2`).
-/// 9. After the loops, each column of `∂q̈/∂q`, `∂q̈/∂q̇` and `M⁻¹` by the same factors: `M x = −∂τ/∂xⱼ` (`dtau1_dq[2]` its entries), `M x = eⱼ` (`dqdd1_dq2`, `dqdd1_dtau2`).
+/// 9. Each column of `∂q̈/∂q̇` and `M⁻¹` by the same factors, `M x = −∂τ/∂q̇ⱼ`, `M x = eⱼ`, before the loops, and of `∂q̈/∂q`, `M x = −∂τ/∂qⱼ`, after them on the loops' arrays (`dqdd1_dq2` from `dtau1_dq[1]`, …, `dqdd1_dtau2`).
 ///
 /// Computed in the recursion in loops over the joints' directions (4550 mul, 4478 add, 7 div, 6 trig; the unrolled recursion would take 4393 mul, 3881 add, 7 div, 6 trig; the unrolled Newton–Euler would take 5414 mul, 4602 add, 7 div, 6 trig).
 ///

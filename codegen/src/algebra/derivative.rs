@@ -17,8 +17,13 @@ impl Graph {
     /// The derivative of each of `outputs` by `arg` along the direction `Input(Arg::Direction,
     /// i)`: `Σᵢ ∂y/∂argᵢ directionᵢ`, one column of the derivatives for a unit direction, so
     /// that a loop over the directions computes them all from one body. Named nodes' derivatives
-    /// are named `d{name}_d{arg}` (`dw3y_dq`).
+    /// are named `d{name}_d{arg}` (`dw3y_dq`). The outputs read no direction already: a
+    /// second derivative along the same direction would be a Hessian's diagonal, not its rows.
     pub fn directional(&mut self, outputs: &[Id], arg: Arg) -> Vec<Id> {
+        assert!(
+            self.direction_ranges(&self.reachable(outputs)).is_empty(),
+            "a derivative along the directions is not differentiated along them again"
+        );
         self.forward(outputs, arg, &|g, i| g.input(Arg::Direction, i), arg.name())
     }
 
@@ -98,8 +103,8 @@ impl Graph {
                 let da = dx(a);
                 self.neg(da)
             }
-            // The direction is no function of the inputs: an entry's derivative is the entry
-            // of the derivative.
+            // The direction is no function of the inputs: an entry's derivative by an input is
+            // the entry of the derivative (`directional` takes no graph that has entries).
             Node::At(a, k) => {
                 let da = dx(a);
                 self.at(da, k)

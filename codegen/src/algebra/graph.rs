@@ -236,10 +236,10 @@ impl Graph {
         }
     }
 
-    /// Whether `id` has its own spelling in emitted code (a constant, an input, a harmonic) and
-    /// so takes no name.
+    /// Whether `id` has its own spelling in emitted code (a constant, an input, an array's
+    /// entry, a harmonic) and so takes no name.
     fn spelled(&self, id: Id) -> bool {
-        matches!(self.node(id), Node::Const(_) | Node::Input(..)) || self.harmonic_of.contains_key(&id)
+        matches!(self.node(id), Node::Const(_) | Node::Input(..) | Node::At(..)) || self.harmonic_of.contains_key(&id)
     }
 
     /// The name given to `id` with [`Graph::name`], if any.
@@ -777,6 +777,10 @@ impl Graph {
                 (None, _) => once[id.index()] = value(id, &|op| read(&once, &along, op, None), None),
             }
         }
+        assert!(
+            outputs.iter().all(|id| !along.contains_key(id)),
+            "an output along the directions of a loop is read by its entries (`Graph::at`)"
+        );
         outputs.iter().map(|id| read(&once, &along, id, None)).collect()
     }
 

@@ -14,7 +14,8 @@ use crate::catalogue::Function;
 /// function's named intermediates, and nodes used more than once (`t1`, `t2`, …). A named `−x`
 /// whose `x` has no name binds `x` under the negation's name (`let w3z = -(qd[2] + w2z);`, and
 /// `x` is written `-w3z`), so the name survives and nothing extra is computed; and the nodes
-/// `also` names, which a loop reads of the values computed before it.
+/// `also` names: what a loop reads of the values computed before it, and the loops' values
+/// whose entries are read after them. An entry of an array (`dtau1_dq[3]`) is never bound.
 pub(crate) fn bindings(f: &Function, reachable: &[Id], also: &BTreeSet<Id>) -> BTreeMap<Id, Binding> {
     let graph = &f.graph;
     let own_name = |id: Id| graph.harmonic_name(id).or_else(|| graph.name_of(id).map(str::to_owned));
@@ -41,7 +42,6 @@ pub(crate) fn bindings(f: &Function, reachable: &[Id], also: &BTreeSet<Id>) -> B
     for &id in reachable {
         let binding = match graph.node(id) {
             Node::Cos(_) | Node::Sin(_) => joint_trig_name(graph.node(id)).map(|name| (name, false)),
-            // An entry of an array is read where it is used (`dtau1_dq[3]`).
             Node::Const(_) | Node::Input(..) | Node::At(..) => None,
             _ if negation_names.contains_key(&id) => Some((negation_names[&id].clone(), true)),
             Node::Neg(x) if negation_names.contains_key(x) => None,

@@ -24,8 +24,10 @@ pub(super) fn arguments_doc(args: &[Arg]) -> Option<String> {
 
 /// The loops of a function that computes derivatives along the directions (the unit vectors
 /// of the joints' space, `DIRECTIONS`): the nodes that read a direction, ordered by the range
-/// of directions they can depend on (still an evaluation order), one loop over each range. A value read by a later loop, or returned, is an array over the directions
-/// (`dw3x_dq[k]`), zero where it cannot depend on them; the others are the loop's own `let`s.
+/// of directions they can depend on (still an evaluation order), one loop over each range. A
+/// value read by a later loop, or after the loops (by an entry, [`Node::At`]), is an array over
+/// the directions (`dw3x_dq[k]`), zero where it cannot depend on them; the others are the
+/// loop's own `let`s.
 /// Each loop runs only over the directions its values depend on, so it computes what the
 /// derivatives by each direction apart would (a joint moves the links after it, not those
 /// before), in one body for all of them.
@@ -175,13 +177,16 @@ pub(super) fn function(f: &Function, scalar: Scalar, dof: usize, rows: usize, la
     let reachable = f.graph.reachable(&f.outputs);
     let ranges = f.graph.direction_ranges(&reachable);
     let along: BTreeSet<Id> = ranges.keys().copied().collect();
-    // After the loops: the entries of their arrays (`dtau1_dq[3]`), and what reads those.
-    let mut after: BTreeSet<Id> = BTreeSet::new();
+    // After the loops: the entries of their arrays (`dtau1_dq[3]`), and what reads those,
+    // none of it along a direction (`Graph::directional` takes no graph with entries).
+    let mut reads_entries: BTreeSet<Id> = BTreeSet::new();
     for &id in &reachable {
-        if matches!(f.graph.node(id), Node::At(..)) || f.graph.operands(id).iter().any(|op| after.contains(op)) {
-            after.insert(id);
+        if matches!(f.graph.node(id), Node::At(..)) || f.graph.operands(id).iter().any(|op| reads_entries.contains(op))
+        {
+            reads_entries.insert(id);
         }
     }
+    assert!(reads_entries.is_disjoint(&along), "{}: a value along the directions reads an entry", f.name());
     // What a loop reads of the values before it is bound before it, not written in the loop;
     // what the entries read is bound in a loop, an array.
     let read_in_loops: BTreeSet<Id> = reachable
@@ -190,7 +195,7 @@ pub(super) fn function(f: &Function, scalar: Scalar, dof: usize, rows: usize, la
         .flat_map(|&id| f.graph.operands(id))
         .filter(|op| !along.contains(op))
         .collect();
-    let entries_of: BTreeSet<Id> = after
+    let entries_of: BTreeSet<Id> = reads_entries
         .iter()
         .filter_map(|&id| match f.graph.node(id) {
             Node::At(x, _) => Some(*x),
@@ -208,7 +213,7 @@ pub(super) fn function(f: &Function, scalar: Scalar, dof: usize, rows: usize, la
         .collect();
     let named_parameters =
         !read.is_empty() && read.iter().all(|&i| bound.values().all(|b| b.name != parameter_local(i)));
-    let loops = DirectionLoops::of(f, &reachable, &ranges, &bound, &after);
+    let loops = DirectionLoops::of(f, &reachable, &ranges, &bound, &reads_entries);
     let renderer = Renderer {
         graph: &f.graph,
         scalar,
@@ -220,13 +225,15 @@ pub(super) fn function(f: &Function, scalar: Scalar, dof: usize, rows: usize, la
         entry: None,
     };
     let (before, after): (Vec<Id>, Vec<Id>) =
-        reachable.iter().copied().filter(|id| !along.contains(id)).partition(|id| !after.contains(id));
-    let mut handed: Vec<Id> = f.outputs.iter().copied().filter(|id| !after.contains(id)).collect();
+        reachable.iter().copied().filter(|id| !along.contains(id)).partition(|id| !reads_entries.contains(id));
+    // What the statements before the loops hand on (`in_blocks`): to the return, the loops,
+    // and the statements after them.
+    let mut handed: Vec<Id> = f.outputs.iter().copied().filter(|id| !reads_entries.contains(id)).collect();
     handed.extend(&read_in_loops);
     handed.extend(after.iter().flat_map(|&id| f.graph.operands(id)));
-    let mut statements = statements(&renderer, &before, &handed);
-    statements.extend(loops.statements(&renderer));
-    statements.extend(super::bindings::statements(&renderer, &after, &f.outputs));
+    let mut body = statements(&renderer, &before, &handed);
+    body.extend(loops.statements(&renderer));
+    body.extend(statements(&renderer, &after, &f.outputs));
     if named_parameters {
         let count = Arg::Parameters.len(dof);
         let pattern = (0..count).map(|i| {
@@ -237,7 +244,7 @@ pub(super) fn function(f: &Function, scalar: Scalar, dof: usize, rows: usize, la
                 quote!(_)
             }
         });
-        statements.insert(0, quote!(let [#(#pattern),*] = *parameters;));
+        body.insert(0, quote!(let [#(#pattern),*] = *parameters;));
     }
     let ty = if lanes { quote!(Lanes) } else { scalar.ty() };
     let used = used_args(&f.graph, &reachable);
@@ -321,7 +328,7 @@ pub(super) fn function(f: &Function, scalar: Scalar, dof: usize, rows: usize, la
         #by_value
         #ranged
         #visibility fn #name(#(#params),*) -> #ret {
-            #(#statements)*
+            #(#body)*
             #value
         }
     };

@@ -36,7 +36,7 @@ fn forward_dynamics_derivatives(b: &mut Builder, form: Form) -> Vec<Id> {
         Form::Lagrange | Form::NewtonEuler => "`∂τ/∂qⱼ`, `∂τ/∂q̇ⱼ` of the torques at those accelerations (`dtau1_dq2`, `dtau1_dqd2`).",
     }]);
     b.steps(&[if form == Form::Loops {
-        "After the loops, each column of `∂q̈/∂q`, `∂q̈/∂q̇` and `M⁻¹` by the same factors: `M x = −∂τ/∂xⱼ` (`dtau1_dq[2]` its entries), `M x = eⱼ` (`dqdd1_dq2`, `dqdd1_dtau2`)."
+        "Each column of `∂q̈/∂q̇` and `M⁻¹` by the same factors, `M x = −∂τ/∂q̇ⱼ`, `M x = eⱼ`, before the loops, and of `∂q̈/∂q`, `M x = −∂τ/∂qⱼ`, after them on the loops' arrays (`dqdd1_dq2` from `dtau1_dq[1]`, …, `dqdd1_dtau2`)."
     } else {
         "Each column of `∂q̈/∂q`, `∂q̈/∂q̇` and `M⁻¹` by the same factors: `M x = −∂τ/∂xⱼ`, `M x = eⱼ` (`dqdd1_dq2`, `dqdd1_dtau2`)."
     }]);
