@@ -13,6 +13,12 @@
 # dependency eomgen-runtime, as a user's crate builds the module; a build error is shown whole.
 # With AB_COLD=MIB each call is timed alone after reading MIB mebibytes (64: so that neither side's code or
 # constants are in any cache, as a control loop's tick may find them; 2: out of the level-two cache only).
+#
+# A large function's time depends on where the linker places it: the same 51 kB function, old and
+# new byte for byte, took 1.64 µs on one side of one binary and 1.15 µs on the other (BENCHMARKS.md
+# §17). So the crate is built and timed once per placement, every function aligned to each of
+# AB_ALIGN's powers of two (`-C llvm-args=-align-all-functions=K`; default "4 5 6": 16 bytes, the
+# target's own, 32 and 64), and a difference counts only where it holds in every placement.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root="$PWD"
@@ -79,7 +85,11 @@ printf 'pub mod old {\n    include!("old.rs");\n}\npub mod new {\n    include!("
     echo 'criterion_main!(benches);'
 } > "$crate/benches/ab.rs"
 cd "$crate"
-cargo bench --offline -q --bench ab --no-run
-cargo bench --offline -q --bench ab -- --warm-up-time 1 --measurement-time 3 2>&1 \
-    | grep -E '^[a-z0-9_]+/[a-z_]+/(old|new)/[12] +time:|^[a-z0-9_]+/[a-z_]+/(old|new)/[12]$|^ +time:' \
-    | paste -s -d' ' | sed 's/ \([a-z0-9_]*\/[a-z_]*\/\(old\|new\)\/[12]\)/\n\1/g' | sed 's/  */ /g'
+for align in ${AB_ALIGN:-4 5 6}; do
+    echo "functions aligned to $((1 << align)) bytes:"
+    export RUSTFLAGS="-C llvm-args=-align-all-functions=$align" CARGO_TARGET_DIR="$crate/target/align-$align"
+    cargo bench --offline -q --bench ab --no-run
+    cargo bench --offline -q --bench ab -- --warm-up-time 1 --measurement-time 3 2>&1 \
+        | grep -E '^[a-z0-9_]+/[a-z_]+/(old|new)/[12] +time:|^[a-z0-9_]+/[a-z_]+/(old|new)/[12]$|^ +time:' \
+        | paste -s -d' ' | sed 's/ \([a-z0-9_]*\/[a-z_]*\/\(old\|new\)\/[12]\)/\n\1/g' | sed 's/  */ /g'
+done

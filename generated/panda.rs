@@ -4818,7 +4818,7 @@ pub fn inverse_dynamics_derivatives(
     let mut diw2x_dq = [0.0; DOF];
     let mut diw2y_dq = [0.0; DOF];
     let mut diw2z_dq = [0.0; DOF];
-    for k in 1..=1 {
+    for k in 1..2 {
         let direction = &DIRECTIONS[k];
         t231[k] = s2 * direction[1];
         t232[k] = c2 * direction[1];
@@ -4853,7 +4853,7 @@ pub fn inverse_dynamics_derivatives(
     }
     let mut t237 = [0.0; DOF];
     let mut t238 = [0.0; DOF];
-    for k in 2..=2 {
+    for k in 2..3 {
         let direction = &DIRECTIONS[k];
         t237[k] = s3 * direction[2];
         t238[k] = c3 * direction[2];
@@ -4875,7 +4875,7 @@ pub fn inverse_dynamics_derivatives(
     let mut diw3x_dq = [0.0; DOF];
     let mut diw3y_dq = [0.0; DOF];
     let mut diw3z_dq = [0.0; DOF];
-    for k in 1..=2 {
+    for k in 1..3 {
         dw3x_dq[k] = qd[1] * t238[k] - (c3 * t233[k] - t1 * t237[k]);
         dw3y_dq[k] = t1 * t238[k] + s3 * t233[k] - qd[1] * t237[k];
         let da3x_dq: f64 = -(a2x * t237[k] - c3 * da2x_dq[k]);
@@ -4922,7 +4922,7 @@ pub fn inverse_dynamics_derivatives(
     }
     let mut t249 = [0.0; DOF];
     let mut t250 = [0.0; DOF];
-    for k in 3..=3 {
+    for k in 3..4 {
         let direction = &DIRECTIONS[k];
         t249[k] = s4 * direction[3];
         t250[k] = c4 * direction[3];
@@ -4944,7 +4944,7 @@ pub fn inverse_dynamics_derivatives(
     let mut diw4x_dq = [0.0; DOF];
     let mut diw4y_dq = [0.0; DOF];
     let mut diw4z_dq = [0.0; DOF];
-    for k in 1..=3 {
+    for k in 1..4 {
         dw4x_dq[k] = c4 * dw3x_dq[k] - w3x * t249[k] + w3z * t250[k] - s4 * t234[k];
         dw4y_dq[k] = -w3z * t249[k] - c4 * t234[k] - (w3x * t250[k] + s4 * dw3x_dq[k]);
         let da4x_dq: f64 = c4 * t247[k] - t13 * t249[k] + t14 * t250[k] + s4 * t248[k];
@@ -4990,7 +4990,7 @@ pub fn inverse_dynamics_derivatives(
     }
     let mut t260 = [0.0; DOF];
     let mut t261 = [0.0; DOF];
-    for k in 4..=4 {
+    for k in 4..5 {
         let direction = &DIRECTIONS[k];
         t260[k] = s5 * direction[4];
         t261[k] = c5 * direction[4];
@@ -5012,7 +5012,7 @@ pub fn inverse_dynamics_derivatives(
     let mut diw5x_dq = [0.0; DOF];
     let mut diw5y_dq = [0.0; DOF];
     let mut diw5z_dq = [0.0; DOF];
-    for k in 1..=4 {
+    for k in 1..5 {
         dw5x_dq[k] = c5 * dw4x_dq[k] - w4x * t260[k] - (w4z * t261[k] - s5 * dw3y_dq[k]);
         dw5y_dq[k] = (w4z * t260[k] + c5 * dw3y_dq[k])
             - (w4x * t261[k] + s5 * dw4x_dq[k]);
@@ -5060,7 +5060,7 @@ pub fn inverse_dynamics_derivatives(
     }
     let mut t271 = [0.0; DOF];
     let mut t272 = [0.0; DOF];
-    for k in 5..=5 {
+    for k in 5..6 {
         let direction = &DIRECTIONS[k];
         t271[k] = s6 * direction[5];
         t272[k] = c6 * direction[5];
@@ -5082,7 +5082,7 @@ pub fn inverse_dynamics_derivatives(
     let mut diw6x_dq = [0.0; DOF];
     let mut diw6y_dq = [0.0; DOF];
     let mut diw6z_dq = [0.0; DOF];
-    for k in 1..=5 {
+    for k in 1..6 {
         dw6x_dq[k] = c6 * dw5x_dq[k] - w5x * t271[k] + w5z * t272[k] + s6 * dw4y_dq[k];
         dw6y_dq[k] = c6 * dw4y_dq[k] - w5z * t271[k] - (w5x * t272[k] + s6 * dw5x_dq[k]);
         let da6x_dq: f64 = c6 * t269[k] - t31 * t271[k] + t32 * t272[k] + s6 * t270[k];
@@ -5128,7 +5128,7 @@ pub fn inverse_dynamics_derivatives(
     }
     let mut t282 = [0.0; DOF];
     let mut t283 = [0.0; DOF];
-    for k in 6..=6 {
+    for k in 6..7 {
         let direction = &DIRECTIONS[k];
         t282[k] = s7 * direction[6];
         t283[k] = c7 * direction[6];
@@ -5140,7 +5140,7 @@ pub fn inverse_dynamics_derivatives(
     let mut dtau3_dq = [0.0; DOF];
     let mut dtau2_dq = [0.0; DOF];
     let mut dtau1_dq = [0.0; DOF];
-    for k in 1..=6 {
+    for k in 1..7 {
         let dw7x_dq: f64 = c7 * dw6x_dq[k] - w6x * t282[k] + w6z * t283[k]
             - s7 * dw5y_dq[k];
         let dw7y_dq: f64 = -w6z * t282[k] - c7 * dw5y_dq[k]
@@ -8165,7 +8165,7 @@ pub fn forward_dynamics_derivatives(
     let mut t736 = [0.0; DOF];
     let mut t737 = [0.0; DOF];
     let mut t738 = [0.0; DOF];
-    for k in 1..=1 {
+    for k in 1..2 {
         let direction = &DIRECTIONS[k];
         t292[k] = s2 * direction[1];
         t293[k] = c2 * direction[1];
@@ -8195,7 +8195,7 @@ pub fn forward_dynamics_derivatives(
     }
     let mut t294 = [0.0; DOF];
     let mut t295 = [0.0; DOF];
-    for k in 2..=2 {
+    for k in 2..3 {
         let direction = &DIRECTIONS[k];
         t294[k] = s3 * direction[2];
         t295[k] = c3 * direction[2];
@@ -8214,7 +8214,7 @@ pub fn forward_dynamics_derivatives(
     let mut t731 = [0.0; DOF];
     let mut t732 = [0.0; DOF];
     let mut t733 = [0.0; DOF];
-    for k in 1..=2 {
+    for k in 1..3 {
         dw3x_dq[k] = qd[1] * t295[k] - (c3 * t304[k] - t191 * t294[k]);
         dw3y_dq[k] = t191 * t295[k] + s3 * t304[k] - qd[1] * t294[k];
         let da3x_dq: f64 = -(a2x * t294[k] - c3 * da2x_dq[k]);
@@ -8251,7 +8251,7 @@ pub fn forward_dynamics_derivatives(
     }
     let mut t296 = [0.0; DOF];
     let mut t297 = [0.0; DOF];
-    for k in 3..=3 {
+    for k in 3..4 {
         let direction = &DIRECTIONS[k];
         t296[k] = s4 * direction[3];
         t297[k] = c4 * direction[3];
@@ -8270,7 +8270,7 @@ pub fn forward_dynamics_derivatives(
     let mut t723 = [0.0; DOF];
     let mut t724 = [0.0; DOF];
     let mut t725 = [0.0; DOF];
-    for k in 1..=3 {
+    for k in 1..4 {
         dw4x_dq[k] = c4 * dw3x_dq[k] - w3x * t296[k] + w3z * t297[k] - s4 * t305[k];
         dw4y_dq[k] = -w3z * t296[k] - c4 * t305[k] - (w3x * t297[k] + s4 * dw3x_dq[k]);
         let t314: f64 = 2.0 * w4x * dw4x_dq[k];
@@ -8306,7 +8306,7 @@ pub fn forward_dynamics_derivatives(
     }
     let mut t298 = [0.0; DOF];
     let mut t299 = [0.0; DOF];
-    for k in 4..=4 {
+    for k in 4..5 {
         let direction = &DIRECTIONS[k];
         t298[k] = s5 * direction[4];
         t299[k] = c5 * direction[4];
@@ -8325,7 +8325,7 @@ pub fn forward_dynamics_derivatives(
     let mut t714 = [0.0; DOF];
     let mut t715 = [0.0; DOF];
     let mut t716 = [0.0; DOF];
-    for k in 1..=4 {
+    for k in 1..5 {
         dw5x_dq[k] = c5 * dw4x_dq[k] - w4x * t298[k] - (w4z * t299[k] - s5 * dw3y_dq[k]);
         dw5y_dq[k] = (w4z * t298[k] + c5 * dw3y_dq[k])
             - (w4x * t299[k] + s5 * dw4x_dq[k]);
@@ -8363,7 +8363,7 @@ pub fn forward_dynamics_derivatives(
     }
     let mut t300 = [0.0; DOF];
     let mut t301 = [0.0; DOF];
-    for k in 5..=5 {
+    for k in 5..6 {
         let direction = &DIRECTIONS[k];
         t300[k] = s6 * direction[5];
         t301[k] = c6 * direction[5];
@@ -8383,7 +8383,7 @@ pub fn forward_dynamics_derivatives(
     let mut t705 = [0.0; DOF];
     let mut t706 = [0.0; DOF];
     let mut t707 = [0.0; DOF];
-    for k in 1..=5 {
+    for k in 1..6 {
         dw6x_dq[k] = c6 * dw5x_dq[k] - w5x * t300[k] + w5z * t301[k] + s6 * dw4y_dq[k];
         dw6y_dq[k] = c6 * dw4y_dq[k] - w5z * t300[k] - (w5x * t301[k] + s6 * dw5x_dq[k]);
         let t328: f64 = 2.0 * w6x * dw6x_dq[k];
@@ -8418,7 +8418,7 @@ pub fn forward_dynamics_derivatives(
     }
     let mut t302 = [0.0; DOF];
     let mut t303 = [0.0; DOF];
-    for k in 6..=6 {
+    for k in 6..7 {
         let direction = &DIRECTIONS[k];
         t302[k] = s7 * direction[6];
         t303[k] = c7 * direction[6];
@@ -8430,7 +8430,7 @@ pub fn forward_dynamics_derivatives(
     let mut dtau3_dq = [0.0; DOF];
     let mut dtau2_dq = [0.0; DOF];
     let mut dtau1_dq = [0.0; DOF];
-    for k in 1..=6 {
+    for k in 1..7 {
         let dw7x_dq: f64 = c7 * dw6x_dq[k] - w6x * t302[k] + w6z * t303[k]
             - s7 * dw5y_dq[k];
         let dw7y_dq: f64 = -w6z * t302[k] - c7 * dw5y_dq[k]

@@ -5061,7 +5061,7 @@ pub fn inverse_dynamics_derivatives(
     let mut diw2x_dq = [0.0; DOF];
     let mut diw2y_dq = [0.0; DOF];
     let mut diw2z_dq = [0.0; DOF];
-    for k in 1..=1 {
+    for k in 1..2 {
         let direction = &DIRECTIONS[k];
         t249[k] = s2 * direction[1];
         t250[k] = c2 * direction[1];
@@ -5099,7 +5099,7 @@ pub fn inverse_dynamics_derivatives(
     }
     let mut t259 = [0.0; DOF];
     let mut t260 = [0.0; DOF];
-    for k in 2..=2 {
+    for k in 2..3 {
         let direction = &DIRECTIONS[k];
         t259[k] = s3 * direction[2];
         t260[k] = c3 * direction[2];
@@ -5121,7 +5121,7 @@ pub fn inverse_dynamics_derivatives(
     let mut diw3x_dq = [0.0; DOF];
     let mut diw3y_dq = [0.0; DOF];
     let mut diw3z_dq = [0.0; DOF];
-    for k in 1..=2 {
+    for k in 1..3 {
         dw3x_dq[k] = qd[1] * t260[k] - (c3 * t251[k] - t1 * t259[k]);
         dw3y_dq[k] = t1 * t260[k] + s3 * t251[k] - qd[1] * t259[k];
         let da3x_dq: f64 = c3 * t257[k] - t10 * t259[k] - (t11 * t260[k] + s3 * t258[k]);
@@ -5168,7 +5168,7 @@ pub fn inverse_dynamics_derivatives(
     }
     let mut t270 = [0.0; DOF];
     let mut t271 = [0.0; DOF];
-    for k in 3..=3 {
+    for k in 3..4 {
         let direction = &DIRECTIONS[k];
         t270[k] = s4 * direction[3];
         t271[k] = c4 * direction[3];
@@ -5190,7 +5190,7 @@ pub fn inverse_dynamics_derivatives(
     let mut diw4x_dq = [0.0; DOF];
     let mut diw4y_dq = [0.0; DOF];
     let mut diw4z_dq = [0.0; DOF];
-    for k in 1..=3 {
+    for k in 1..4 {
         dw4x_dq[k] = c4 * dw3x_dq[k] - w3x * t270[k] + w3z * t271[k] - s4 * t252[k];
         dw4y_dq[k] = -w3z * t270[k] - c4 * t252[k] - (w3x * t271[k] + s4 * dw3x_dq[k]);
         let da4x_dq: f64 = c4 * t268[k] - t19 * t270[k] + t20 * t271[k] + s4 * t269[k];
@@ -5237,7 +5237,7 @@ pub fn inverse_dynamics_derivatives(
     }
     let mut t282 = [0.0; DOF];
     let mut t283 = [0.0; DOF];
-    for k in 4..=4 {
+    for k in 4..5 {
         let direction = &DIRECTIONS[k];
         t282[k] = s5 * direction[4];
         t283[k] = c5 * direction[4];
@@ -5258,7 +5258,7 @@ pub fn inverse_dynamics_derivatives(
     let mut diw5x_dq = [0.0; DOF];
     let mut diw5y_dq = [0.0; DOF];
     let mut diw5z_dq = [0.0; DOF];
-    for k in 1..=4 {
+    for k in 1..5 {
         dw5x_dq[k] = c5 * dw4x_dq[k] - w4x * t282[k] - (w4z * t283[k] - s5 * dw3y_dq[k]);
         dw5y_dq[k] = (w4z * t282[k] + c5 * dw3y_dq[k])
             - (w4x * t283[k] + s5 * dw4x_dq[k]);
@@ -5301,7 +5301,7 @@ pub fn inverse_dynamics_derivatives(
     }
     let mut t284 = [0.0; DOF];
     let mut t285 = [0.0; DOF];
-    for k in 5..=5 {
+    for k in 5..6 {
         let direction = &DIRECTIONS[k];
         t284[k] = s6 * direction[5];
         t285[k] = c6 * direction[5];
@@ -5323,7 +5323,7 @@ pub fn inverse_dynamics_derivatives(
     let mut diw6x_dq = [0.0; DOF];
     let mut diw6y_dq = [0.0; DOF];
     let mut diw6z_dq = [0.0; DOF];
-    for k in 1..=5 {
+    for k in 1..6 {
         dw6x_dq[k] = c6 * dw5x_dq[k] - w5x * t284[k] + w5z * t285[k] + s6 * dw4y_dq[k];
         dw6y_dq[k] = c6 * dw4y_dq[k] - w5z * t284[k] - (w5x * t285[k] + s6 * dw5x_dq[k]);
         let da6x_dq: f64 = c6 * da5x_dq[k] - a5x * t284[k] + a5z * t285[k]
@@ -5371,7 +5371,7 @@ pub fn inverse_dynamics_derivatives(
     }
     let mut t295 = [0.0; DOF];
     let mut t296 = [0.0; DOF];
-    for k in 6..=6 {
+    for k in 6..7 {
         let direction = &DIRECTIONS[k];
         t295[k] = s7 * direction[6];
         t296[k] = c7 * direction[6];
@@ -5383,7 +5383,7 @@ pub fn inverse_dynamics_derivatives(
     let mut dtau3_dq = [0.0; DOF];
     let mut dtau2_dq = [0.0; DOF];
     let mut dtau1_dq = [0.0; DOF];
-    for k in 1..=6 {
+    for k in 1..7 {
         let dw7x_dq: f64 = c7 * dw6x_dq[k] - w6x * t295[k] + w6z * t296[k]
             - s7 * dw5y_dq[k];
         let dw7y_dq: f64 = -w6z * t295[k] - c7 * dw5y_dq[k]
@@ -8592,7 +8592,7 @@ pub fn forward_dynamics_derivatives(
     let mut t761 = [0.0; DOF];
     let mut t762 = [0.0; DOF];
     let mut t763 = [0.0; DOF];
-    for k in 1..=1 {
+    for k in 1..2 {
         let direction = &DIRECTIONS[k];
         t310[k] = s2 * direction[1];
         t311[k] = c2 * direction[1];
@@ -8626,7 +8626,7 @@ pub fn forward_dynamics_derivatives(
     }
     let mut t312 = [0.0; DOF];
     let mut t313 = [0.0; DOF];
-    for k in 2..=2 {
+    for k in 2..3 {
         let direction = &DIRECTIONS[k];
         t312[k] = s3 * direction[2];
         t313[k] = c3 * direction[2];
@@ -8645,7 +8645,7 @@ pub fn forward_dynamics_derivatives(
     let mut t754 = [0.0; DOF];
     let mut t755 = [0.0; DOF];
     let mut t756 = [0.0; DOF];
-    for k in 1..=2 {
+    for k in 1..3 {
         dw3x_dq[k] = qd[1] * t313[k] - (c3 * t322[k] - t210 * t312[k]);
         dw3y_dq[k] = t210 * t313[k] + s3 * t322[k] - qd[1] * t312[k];
         let t326: f64 = 2.0 * w3x * dw3x_dq[k];
@@ -8680,7 +8680,7 @@ pub fn forward_dynamics_derivatives(
     }
     let mut t314 = [0.0; DOF];
     let mut t315 = [0.0; DOF];
-    for k in 3..=3 {
+    for k in 3..4 {
         let direction = &DIRECTIONS[k];
         t314[k] = s4 * direction[3];
         t315[k] = c4 * direction[3];
@@ -8699,7 +8699,7 @@ pub fn forward_dynamics_derivatives(
     let mut t746 = [0.0; DOF];
     let mut t747 = [0.0; DOF];
     let mut t748 = [0.0; DOF];
-    for k in 1..=3 {
+    for k in 1..4 {
         dw4x_dq[k] = c4 * dw3x_dq[k] - w3x * t314[k] + w3z * t315[k] - s4 * t323[k];
         dw4y_dq[k] = -w3z * t314[k] - c4 * t323[k] - (w3x * t315[k] + s4 * dw3x_dq[k]);
         let t333: f64 = 2.0 * w4x * dw4x_dq[k];
@@ -8738,7 +8738,7 @@ pub fn forward_dynamics_derivatives(
     }
     let mut t316 = [0.0; DOF];
     let mut t317 = [0.0; DOF];
-    for k in 4..=4 {
+    for k in 4..5 {
         let direction = &DIRECTIONS[k];
         t316[k] = s5 * direction[4];
         t317[k] = c5 * direction[4];
@@ -8756,7 +8756,7 @@ pub fn forward_dynamics_derivatives(
     let mut t736 = [0.0; DOF];
     let mut t737 = [0.0; DOF];
     let mut t738 = [0.0; DOF];
-    for k in 1..=4 {
+    for k in 1..5 {
         dw5x_dq[k] = c5 * dw4x_dq[k] - w4x * t316[k] - (w4z * t317[k] - s5 * dw3y_dq[k]);
         dw5y_dq[k] = (w4z * t316[k] + c5 * dw3y_dq[k])
             - (w4x * t317[k] + s5 * dw4x_dq[k]);
@@ -8787,7 +8787,7 @@ pub fn forward_dynamics_derivatives(
     }
     let mut t318 = [0.0; DOF];
     let mut t319 = [0.0; DOF];
-    for k in 5..=5 {
+    for k in 5..6 {
         let direction = &DIRECTIONS[k];
         t318[k] = s6 * direction[5];
         t319[k] = c6 * direction[5];
@@ -8807,7 +8807,7 @@ pub fn forward_dynamics_derivatives(
     let mut t729 = [0.0; DOF];
     let mut t730 = [0.0; DOF];
     let mut t731 = [0.0; DOF];
-    for k in 1..=5 {
+    for k in 1..6 {
         dw6x_dq[k] = c6 * dw5x_dq[k] - w5x * t318[k] + w5z * t319[k] + s6 * dw4y_dq[k];
         dw6y_dq[k] = c6 * dw4y_dq[k] - w5z * t318[k] - (w5x * t319[k] + s6 * dw5x_dq[k]);
         let t341: f64 = 2.0 * w6x * dw6x_dq[k];
@@ -8842,7 +8842,7 @@ pub fn forward_dynamics_derivatives(
     }
     let mut t320 = [0.0; DOF];
     let mut t321 = [0.0; DOF];
-    for k in 6..=6 {
+    for k in 6..7 {
         let direction = &DIRECTIONS[k];
         t320[k] = s7 * direction[6];
         t321[k] = c7 * direction[6];
@@ -8854,7 +8854,7 @@ pub fn forward_dynamics_derivatives(
     let mut dtau3_dq = [0.0; DOF];
     let mut dtau2_dq = [0.0; DOF];
     let mut dtau1_dq = [0.0; DOF];
-    for k in 1..=6 {
+    for k in 1..7 {
         let dw7x_dq: f64 = c7 * dw6x_dq[k] - w6x * t320[k] + w6z * t321[k]
             - s7 * dw5y_dq[k];
         let dw7y_dq: f64 = -w6z * t320[k] - c7 * dw5y_dq[k]

@@ -6613,7 +6613,7 @@ pub fn forward_dynamics_derivatives(
     let mut t203 = [0.0; DOF];
     let mut ddw3z_dq = [0.0; DOF];
     let mut t456 = [0.0; DOF];
-    for k in 1..=1 {
+    for k in 1..2 {
         let direction = &DIRECTIONS[k];
         t185[k] = s2 * direction[1];
         t186[k] = c2 * direction[1];
@@ -6631,7 +6631,7 @@ pub fn forward_dynamics_derivatives(
     }
     let mut t187 = [0.0; DOF];
     let mut t188 = [0.0; DOF];
-    for k in 2..=2 {
+    for k in 2..3 {
         let direction = &DIRECTIONS[k];
         t187[k] = s3 * direction[2];
         t188[k] = c3 * direction[2];
@@ -6648,7 +6648,7 @@ pub fn forward_dynamics_derivatives(
     let mut dac4z_dq = [0.0; DOF];
     let mut t496 = [0.0; DOF];
     let mut t497 = [0.0; DOF];
-    for k in 1..=2 {
+    for k in 1..3 {
         dw3x_dq[k] = (t137 * t187[k] + c3 * t198[k]) + qd[1] * t188[k];
         dw3y_dq[k] = t137 * t188[k] - s3 * t198[k] - qd[1] * t187[k];
         let da3x_dq: f64 = c3 * da2y_dq[k] - a2y * t187[k];
@@ -6671,7 +6671,7 @@ pub fn forward_dynamics_derivatives(
     }
     let mut t189 = [0.0; DOF];
     let mut t190 = [0.0; DOF];
-    for k in 3..=3 {
+    for k in 3..4 {
         let direction = &DIRECTIONS[k];
         t189[k] = s4 * direction[3];
         t190[k] = c4 * direction[3];
@@ -6685,7 +6685,7 @@ pub fn forward_dynamics_derivatives(
     let mut dac4y_dq = [0.0; DOF];
     let mut ddw5z_dq = [0.0; DOF];
     let mut t463 = [0.0; DOF];
-    for k in 1..=3 {
+    for k in 1..4 {
         dw4x_dq[k] = -w3z * t189[k] - c4 * t197[k] + w3x * t190[k] + s4 * dw3x_dq[k];
         dw4y_dq[k] = c4 * dw3x_dq[k] - w3x * t189[k] - (w3z * t190[k] - s4 * t197[k]);
         diw5z_dq[k] = 0.001_030_833_518_662_824_2 * dw4x_dq[k];
@@ -6700,7 +6700,7 @@ pub fn forward_dynamics_derivatives(
     }
     let mut t191 = [0.0; DOF];
     let mut t192 = [0.0; DOF];
-    for k in 4..=4 {
+    for k in 4..5 {
         let direction = &DIRECTIONS[k];
         t191[k] = s5 * direction[4];
         t192[k] = c5 * direction[4];
@@ -6718,7 +6718,7 @@ pub fn forward_dynamics_derivatives(
     let mut t470 = [0.0; DOF];
     let mut t486 = [0.0; DOF];
     let mut t487 = [0.0; DOF];
-    for k in 1..=4 {
+    for k in 1..5 {
         dw5x_dq[k] = c5 * dw4y_dq[k] - w4y * t191[k] + w4z * t192[k] + s5 * dw3y_dq[k];
         dw5y_dq[k] = c5 * dw3y_dq[k] - w4z * t191[k] - (w4y * t192[k] + s5 * dw4y_dq[k]);
         t200[k] = 2.0 * w5x * dw5x_dq[k] + 2.0 * w5y * dw5y_dq[k];
@@ -6743,7 +6743,7 @@ pub fn forward_dynamics_derivatives(
     }
     let mut t193 = [0.0; DOF];
     let mut t194 = [0.0; DOF];
-    for k in 5..=5 {
+    for k in 5..6 {
         let direction = &DIRECTIONS[k];
         t193[k] = s6 * direction[5];
         t194[k] = c6 * direction[5];
@@ -6756,7 +6756,7 @@ pub fn forward_dynamics_derivatives(
     let mut dac6y_dq = [0.0; DOF];
     let mut ddw7z_dq = [0.0; DOF];
     let mut t471 = [0.0; DOF];
-    for k in 1..=5 {
+    for k in 1..6 {
         dw6x_dq[k] = c6 * dw4x_dq[k] - w5z * t193[k] + w5x * t194[k] + s6 * dw5x_dq[k];
         dw6y_dq[k] = c6 * dw5x_dq[k] - w5x * t193[k] - (w5z * t194[k] + s6 * dw4x_dq[k]);
         diw6x_dq[k] = 0.000_001_338_318_470_429_252 * dw6x_dq[k];
@@ -6770,7 +6770,7 @@ pub fn forward_dynamics_derivatives(
     }
     let mut t195 = [0.0; DOF];
     let mut t196 = [0.0; DOF];
-    for k in 6..=6 {
+    for k in 6..7 {
         let direction = &DIRECTIONS[k];
         t195[k] = s7 * direction[6];
         t196[k] = c7 * direction[6];
@@ -6782,7 +6782,7 @@ pub fn forward_dynamics_derivatives(
     let mut dtau3_dq = [0.0; DOF];
     let mut dtau2_dq = [0.0; DOF];
     let mut dtau1_dq = [0.0; DOF];
-    for k in 1..=6 {
+    for k in 1..7 {
         let dw7x_dq: f64 = c7 * dw6y_dq[k] - w6y * t195[k] + w6z * t196[k]
             + s7 * dw5y_dq[k];
         let dw7y_dq: f64 = c7 * dw5y_dq[k] - w6z * t195[k]

@@ -155,9 +155,12 @@ impl DirectionLoops {
                 false
             });
             let direction = reads_direction.then(|| quote!(let direction = &DIRECTIONS[k];));
-            let (lo, hi) = (Literal::usize_unsuffixed(*lo), Literal::usize_unsuffixed(*hi));
+            // Half-open, `lo..hi + 1`: an inclusive range's iterator carries a flag of its own
+            // that hides the trip count from LLVM, which then leaves the loop scalar, where it
+            // runs two directions at a time in SSE2's lanes otherwise (BENCHMARKS §17).
+            let (lo, end) = (Literal::usize_unsuffixed(*lo), Literal::usize_unsuffixed(hi + 1));
             statements.push(quote! {
-                for k in #lo..=#hi {
+                for k in #lo..#end {
                     #direction
                     #(#lets)*
                 }
