@@ -156,8 +156,9 @@ impl DirectionLoops {
             });
             let direction = reads_direction.then(|| quote!(let direction = &DIRECTIONS[k];));
             // Half-open, `lo..hi + 1`: an inclusive range's iterator carries a flag of its own
-            // that hides the trip count from LLVM, which then leaves the loop scalar, where it
-            // runs two directions at a time in SSE2's lanes otherwise (BENCHMARKS §17).
+            // that hides the trip count from LLVM, which then keeps every loop, scalar; with the
+            // count in sight it unrolls the loops of two directions and runs those of an even
+            // count two directions at a time in SSE2's lanes (BENCHMARKS §17).
             let (lo, end) = (Literal::usize_unsuffixed(*lo), Literal::usize_unsuffixed(hi + 1));
             statements.push(quote! {
                 for k in #lo..#end {
