@@ -117,12 +117,12 @@ type Lanes = lanes::Lanes<f64, LANES>;
 #[must_use]
 pub fn tool_pose(q: &[f64; DOF]) -> Pose3<f64> {
     let ([s1, s2], [c1, c2]) = Real::sin_cos_array([q[0], q[1]]);
-    let o2z: f64 = c1 + 2.0;
-    let t1: f64 = c1 * c2;
-    let t2: f64 = s1 * s2;
-    let rot2_11: f64 = t1 - t2;
-    let rot2_12: f64 = -c1 * s2 - s1 * c2;
-    let rot2_32: f64 = t2 - t1;
+    let o2z = c1 + 2.0;
+    let t1 = c1 * c2;
+    let t2 = s1 * s2;
+    let rot2_11 = t1 - t2;
+    let rot2_12 = -c1 * s2 - s1 * c2;
+    let rot2_32 = t2 - t1;
     Pose3 {
         position: [s1 - rot2_12, 0.0, o2z - rot2_32],
         rotation: [[rot2_11, 0.0, -rot2_12], [0.0, 1.0, 0.0], [rot2_12, 0.0, -rot2_32]],
@@ -144,14 +144,14 @@ pub fn tool_pose(q: &[f64; DOF]) -> Pose3<f64> {
 #[must_use]
 pub fn link_poses(q: &[f64; DOF]) -> [Pose3<f64>; ROWS] {
     let ([s1, s2], [c1, c2]) = Real::sin_cos_array([q[0], q[1]]);
-    let z2: f64 = c1 + 2.0;
-    let t1: f64 = c1 * c2;
-    let t2: f64 = s1 * s2;
-    let r3_11: f64 = t1 - t2;
-    let r3_31: f64 = -c1 * s2 - s1 * c2;
-    let rot2_32: f64 = t2 - t1;
-    let x3: f64 = s1 - r3_31;
-    let z3: f64 = z2 - rot2_32;
+    let z2 = c1 + 2.0;
+    let t1 = c1 * c2;
+    let t2 = s1 * s2;
+    let r3_11 = t1 - t2;
+    let r3_31 = -c1 * s2 - s1 * c2;
+    let rot2_32 = t2 - t1;
+    let x3 = s1 - r3_31;
+    let z3 = z2 - rot2_32;
     [
         Pose3 {
             position: [0.0, 0.0, 2.0],
@@ -180,14 +180,14 @@ pub fn link_poses(q: &[f64; DOF]) -> [Pose3<f64>; ROWS] {
 #[must_use]
 pub fn tool_transform(q: &[f64; DOF]) -> [[f64; 4]; 4] {
     let ([s1, s2], [c1, c2]) = Real::sin_cos_array([q[0], q[1]]);
-    let o2z: f64 = c1 + 2.0;
-    let t1: f64 = c1 * c2;
-    let t2: f64 = s1 * s2;
-    let h11: f64 = t1 - t2;
-    let h31: f64 = -c1 * s2 - s1 * c2;
-    let rot2_32: f64 = t2 - t1;
-    let h14: f64 = s1 - h31;
-    let h34: f64 = o2z - rot2_32;
+    let o2z = c1 + 2.0;
+    let t1 = c1 * c2;
+    let t2 = s1 * s2;
+    let h11 = t1 - t2;
+    let h31 = -c1 * s2 - s1 * c2;
+    let rot2_32 = t2 - t1;
+    let h14 = s1 - h31;
+    let h34 = o2z - rot2_32;
     [
         [h11, 0.0, -h31, h14],
         [0.0, 1.0, 0.0, 0.0],
@@ -210,14 +210,14 @@ pub fn tool_transform(q: &[f64; DOF]) -> [[f64; 4]; 4] {
 #[must_use]
 pub fn jacobian(q: &[f64; DOF]) -> [[f64; DOF]; 6] {
     let ([s1, s2], [c1, c2]) = Real::sin_cos_array([q[0], q[1]]);
-    let o2z: f64 = c1 + 2.0;
-    let rot2_12: f64 = -c1 * s2 - s1 * c2;
-    let rot2_32: f64 = s1 * s2 - c1 * c2;
-    let j31: f64 = -(s1 - rot2_12);
-    let t1: f64 = o2z - rot2_32;
-    let j11: f64 = t1 - 2.0;
-    let j32: f64 = s1 + j31;
-    let j12: f64 = t1 - o2z;
+    let o2z = c1 + 2.0;
+    let rot2_12 = -c1 * s2 - s1 * c2;
+    let rot2_32 = s1 * s2 - c1 * c2;
+    let j31 = -(s1 - rot2_12);
+    let t1 = o2z - rot2_32;
+    let j11 = t1 - 2.0;
+    let j32 = s1 + j31;
+    let j12 = t1 - o2z;
     [[j11, j12], [0.0, 0.0], [j31, j32], [0.0, 0.0], [1.0, 1.0], [0.0, 0.0]]
 }
 
@@ -234,18 +234,18 @@ pub fn jacobian(q: &[f64; DOF]) -> [[f64; DOF]; 6] {
 #[must_use]
 pub fn jacobian_dot_qd(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; 6] {
     let ([s1, s2], [c1, c2]) = Real::sin_cos_array([q[0], q[1]]);
-    let t1: f64 = c1 * c2;
-    let t2: f64 = s1 * s2;
-    let rot2_11: f64 = t1 - t2;
-    let rot2_12: f64 = -c1 * s2 - s1 * c2;
-    let rot2_32: f64 = t2 - t1;
-    let t3: f64 = qd[0] * qd[0];
-    let a2x: f64 = s2 * t3;
-    let a2y: f64 = c2 * t3;
-    let w2z: f64 = qd[0] + qd[1];
-    let t4: f64 = a2y + w2z * w2z;
-    let jdqd1: f64 = rot2_11 * a2x + rot2_12 * t4;
-    let jdqd3: f64 = rot2_12 * a2x + rot2_32 * t4;
+    let t1 = c1 * c2;
+    let t2 = s1 * s2;
+    let rot2_11 = t1 - t2;
+    let rot2_12 = -c1 * s2 - s1 * c2;
+    let rot2_32 = t2 - t1;
+    let t3 = qd[0] * qd[0];
+    let a2x = s2 * t3;
+    let a2y = c2 * t3;
+    let w2z = qd[0] + qd[1];
+    let t4 = a2y + w2z * w2z;
+    let jdqd1 = rot2_11 * a2x + rot2_12 * t4;
+    let jdqd3 = rot2_12 * a2x + rot2_32 * t4;
     [jdqd1, 0.0, jdqd3, 0.0, 0.0, 0.0]
 }
 
@@ -262,9 +262,9 @@ pub fn jacobian_dot_qd(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; 6] {
 #[must_use]
 pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let c2 = Real::cos(q[1]);
-    let f2at1x: f64 = 0.5 * c2;
-    let m11: f64 = c2 + 1.690_873_969_696_495_6;
-    let m12: f64 = f2at1x + 0.345_303_657_196_495_6;
+    let f2at1x = 0.5 * c2;
+    let m11 = c2 + 1.690_873_969_696_495_6;
+    let m12 = f2at1x + 0.345_303_657_196_495_6;
     [[m11, m12], [m12, 0.345_303_657_196_495_6]]
 }
 
@@ -274,9 +274,9 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
 #[must_use]
 fn mass_matrix_lanes(q: &[Lanes; DOF]) -> [[Lanes; DOF]; DOF] {
     let c2 = Real::cos(q[1]);
-    let f2at1x: Lanes = Lanes::splat(0.5) * c2;
-    let m11: Lanes = c2 + Lanes::splat(1.690_873_969_696_495_6);
-    let m12: Lanes = f2at1x + Lanes::splat(0.345_303_657_196_495_6);
+    let f2at1x = Lanes::splat(0.5) * c2;
+    let m11 = c2 + Lanes::splat(1.690_873_969_696_495_6);
+    let m12 = f2at1x + Lanes::splat(0.345_303_657_196_495_6);
     [[m11, m12], [m12, Lanes::splat(0.345_303_657_196_495_6)]]
 }
 
@@ -311,9 +311,9 @@ pub fn mass_matrix_batch(
 #[must_use]
 pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let s2 = Real::sin(q[1]);
-    let cm11: f64 = -0.5 * s2 * qd[1];
-    let cm21: f64 = 0.5 * s2 * qd[0];
-    let cm12: f64 = cm11 - cm21;
+    let cm11 = -0.5 * s2 * qd[1];
+    let cm21 = 0.5 * s2 * qd[0];
+    let cm12 = cm11 - cm21;
     [[cm11, cm12], [cm21, 0.0]]
 }
 
@@ -334,14 +334,14 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
 )]
 pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
     let (s2, c2) = Real::sin_cos(q[1]);
-    let t1: f64 = qd[0] * qd[0];
-    let a2x: f64 = s2 * t1;
-    let a2y: f64 = c2 * t1;
-    let w2z: f64 = qd[0] + qd[1];
-    let ac2y: f64 = a2y + 0.5 * w2z * w2z;
-    let cqd2: f64 = 0.5 * a2x;
-    let f1x: f64 = c2 * a2x - s2 * ac2y;
-    let cqd1: f64 = cqd2 + f1x;
+    let t1 = qd[0] * qd[0];
+    let a2x = s2 * t1;
+    let a2y = c2 * t1;
+    let w2z = qd[0] + qd[1];
+    let ac2y = a2y + 0.5 * w2z * w2z;
+    let cqd2 = 0.5 * a2x;
+    let f1x = c2 * a2x - s2 * ac2y;
+    let cqd1 = cqd2 + f1x;
     [cqd1, cqd2]
 }
 
@@ -362,14 +362,14 @@ pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
 )]
 pub fn gravity(q: &[f64; DOF]) -> [f64; DOF] {
     let ([s1, s2], [c1, c2]) = Real::sin_cos_array([q[0], q[1]]);
-    let hr2x: f64 = 0.5 * s2;
-    let hr2y: f64 = -0.5 * c2;
-    let hc1y: f64 = hr2y - 1.5;
-    let g1x: f64 = 9.81 * s1;
-    let g1y: f64 = 9.81 * c1;
-    let g1: f64 = hc1y * g1x - hr2x * g1y;
-    let g2x: f64 = c2 * g1x + s2 * g1y;
-    let g2: f64 = -0.5 * g2x;
+    let hr2x = 0.5 * s2;
+    let hr2y = -0.5 * c2;
+    let hc1y = hr2y - 1.5;
+    let g1x = 9.81 * s1;
+    let g1y = 9.81 * c1;
+    let g1 = hc1y * g1x - hr2x * g1y;
+    let g2x = c2 * g1x + s2 * g1y;
+    let g2 = -0.5 * g2x;
     [g1, g2]
 }
 
@@ -396,23 +396,23 @@ pub fn inverse_dynamics(
     qdd: &[f64; DOF],
 ) -> [f64; DOF] {
     let ([s1, s2], [c1, c2]) = Real::sin_cos_array([q[0], q[1]]);
-    let a1x: f64 = -9.81 * s1;
-    let a1y: f64 = -9.81 * c1;
-    let t1: f64 = qdd[0] + a1x;
-    let t2: f64 = a1y + qd[0] * qd[0];
-    let a2x: f64 = c2 * t1 + s2 * t2;
-    let a2y: f64 = c2 * t2 - s2 * t1;
-    let w2z: f64 = qd[0] + qd[1];
-    let dw2z: f64 = qdd[0] + qdd[1];
-    let ac2x: f64 = a2x + 0.5 * dw2z;
-    let ac2y: f64 = a2y + 0.5 * w2z * w2z;
-    let idw2z: f64 = 0.095_303_657_196_495_61 * dw2z;
-    let n2z: f64 = idw2z + 0.5 * ac2x;
-    let ac1x: f64 = a1x + 0.5 * qdd[0];
-    let idw1z: f64 = 0.095_570_312_499_999_99 * qdd[0];
-    let n1z: f64 = n2z + c2 * ac2x - s2 * ac2y + idw1z + 0.5 * ac1x;
-    let tau1: f64 = n1z + 0.05 * qd[0];
-    let tau2: f64 = n2z + 0.05 * qd[1];
+    let a1x = -9.81 * s1;
+    let a1y = -9.81 * c1;
+    let t1 = qdd[0] + a1x;
+    let t2 = a1y + qd[0] * qd[0];
+    let a2x = c2 * t1 + s2 * t2;
+    let a2y = c2 * t2 - s2 * t1;
+    let w2z = qd[0] + qd[1];
+    let dw2z = qdd[0] + qdd[1];
+    let ac2x = a2x + 0.5 * dw2z;
+    let ac2y = a2y + 0.5 * w2z * w2z;
+    let idw2z = 0.095_303_657_196_495_61 * dw2z;
+    let n2z = idw2z + 0.5 * ac2x;
+    let ac1x = a1x + 0.5 * qdd[0];
+    let idw1z = 0.095_570_312_499_999_99 * qdd[0];
+    let n1z = n2z + c2 * ac2x - s2 * ac2y + idw1z + 0.5 * ac1x;
+    let tau1 = n1z + 0.05 * qd[0];
+    let tau2 = n2z + 0.05 * qd[1];
     [tau1, tau2]
 }
 
@@ -430,23 +430,23 @@ fn inverse_dynamics_lanes(
     qdd: &[Lanes; DOF],
 ) -> [Lanes; DOF] {
     let ([s1, s2], [c1, c2]) = Real::sin_cos_array([q[0], q[1]]);
-    let a1x: Lanes = -Lanes::splat(9.81) * s1;
-    let a1y: Lanes = -Lanes::splat(9.81) * c1;
-    let t1: Lanes = qdd[0] + a1x;
-    let t2: Lanes = a1y + qd[0] * qd[0];
-    let a2x: Lanes = c2 * t1 + s2 * t2;
-    let a2y: Lanes = c2 * t2 - s2 * t1;
-    let w2z: Lanes = qd[0] + qd[1];
-    let dw2z: Lanes = qdd[0] + qdd[1];
-    let ac2x: Lanes = a2x + Lanes::splat(0.5) * dw2z;
-    let ac2y: Lanes = a2y + Lanes::splat(0.5) * w2z * w2z;
-    let idw2z: Lanes = Lanes::splat(0.095_303_657_196_495_61) * dw2z;
-    let n2z: Lanes = idw2z + Lanes::splat(0.5) * ac2x;
-    let ac1x: Lanes = a1x + Lanes::splat(0.5) * qdd[0];
-    let idw1z: Lanes = Lanes::splat(0.095_570_312_499_999_99) * qdd[0];
-    let n1z: Lanes = n2z + c2 * ac2x - s2 * ac2y + idw1z + Lanes::splat(0.5) * ac1x;
-    let tau1: Lanes = n1z + Lanes::splat(0.05) * qd[0];
-    let tau2: Lanes = n2z + Lanes::splat(0.05) * qd[1];
+    let a1x = -Lanes::splat(9.81) * s1;
+    let a1y = -Lanes::splat(9.81) * c1;
+    let t1 = qdd[0] + a1x;
+    let t2 = a1y + qd[0] * qd[0];
+    let a2x = c2 * t1 + s2 * t2;
+    let a2y = c2 * t2 - s2 * t1;
+    let w2z = qd[0] + qd[1];
+    let dw2z = qdd[0] + qdd[1];
+    let ac2x = a2x + Lanes::splat(0.5) * dw2z;
+    let ac2y = a2y + Lanes::splat(0.5) * w2z * w2z;
+    let idw2z = Lanes::splat(0.095_303_657_196_495_61) * dw2z;
+    let n2z = idw2z + Lanes::splat(0.5) * ac2x;
+    let ac1x = a1x + Lanes::splat(0.5) * qdd[0];
+    let idw1z = Lanes::splat(0.095_570_312_499_999_99) * qdd[0];
+    let n1z = n2z + c2 * ac2x - s2 * ac2y + idw1z + Lanes::splat(0.5) * ac1x;
+    let tau1 = n1z + Lanes::splat(0.05) * qd[0];
+    let tau2 = n2z + Lanes::splat(0.05) * qd[1];
     [tau1, tau2]
 }
 
@@ -501,33 +501,33 @@ pub fn inverse_dynamics_loaded(
     tool_wrench: &[f64; 6],
 ) -> [f64; DOF] {
     let ([s1, s2], [c1, c2]) = Real::sin_cos_array([q[0], q[1]]);
-    let t1: f64 = c1 * c2;
-    let t2: f64 = s1 * s2;
-    let rot2_11: f64 = t1 - t2;
-    let rot2_12: f64 = -c1 * s2 - s1 * c2;
-    let rot2_32: f64 = t2 - t1;
-    let ft2x: f64 = tool_wrench[0] * rot2_11 + tool_wrench[2] * rot2_12;
-    let ft2y: f64 = tool_wrench[0] * rot2_12 + tool_wrench[2] * rot2_32;
-    let nt2z: f64 = tool_wrench[4] + ft2x;
-    let a1x: f64 = -9.81 * s1;
-    let a1y: f64 = -9.81 * c1;
-    let t3: f64 = qdd[0] + a1x;
-    let t4: f64 = a1y + qd[0] * qd[0];
-    let a2x: f64 = c2 * t3 + s2 * t4;
-    let a2y: f64 = c2 * t4 - s2 * t3;
-    let w2z: f64 = qd[0] + qd[1];
-    let dw2z: f64 = qdd[0] + qdd[1];
-    let ac2x: f64 = a2x + 0.5 * dw2z;
-    let ac2y: f64 = a2y + 0.5 * w2z * w2z;
-    let idw2z: f64 = 0.095_303_657_196_495_61 * dw2z;
-    let f2x: f64 = ac2x - ft2x;
-    let f2y: f64 = ac2y - ft2y;
-    let n2z: f64 = idw2z + 0.5 * ac2x - nt2z;
-    let ac1x: f64 = a1x + 0.5 * qdd[0];
-    let idw1z: f64 = 0.095_570_312_499_999_99 * qdd[0];
-    let n1z: f64 = n2z + c2 * f2x - s2 * f2y + idw1z + 0.5 * ac1x;
-    let tau1: f64 = n1z + 0.05 * qd[0];
-    let tau2: f64 = n2z + 0.05 * qd[1];
+    let t1 = c1 * c2;
+    let t2 = s1 * s2;
+    let rot2_11 = t1 - t2;
+    let rot2_12 = -c1 * s2 - s1 * c2;
+    let rot2_32 = t2 - t1;
+    let ft2x = tool_wrench[0] * rot2_11 + tool_wrench[2] * rot2_12;
+    let ft2y = tool_wrench[0] * rot2_12 + tool_wrench[2] * rot2_32;
+    let nt2z = tool_wrench[4] + ft2x;
+    let a1x = -9.81 * s1;
+    let a1y = -9.81 * c1;
+    let t3 = qdd[0] + a1x;
+    let t4 = a1y + qd[0] * qd[0];
+    let a2x = c2 * t3 + s2 * t4;
+    let a2y = c2 * t4 - s2 * t3;
+    let w2z = qd[0] + qd[1];
+    let dw2z = qdd[0] + qdd[1];
+    let ac2x = a2x + 0.5 * dw2z;
+    let ac2y = a2y + 0.5 * w2z * w2z;
+    let idw2z = 0.095_303_657_196_495_61 * dw2z;
+    let f2x = ac2x - ft2x;
+    let f2y = ac2y - ft2y;
+    let n2z = idw2z + 0.5 * ac2x - nt2z;
+    let ac1x = a1x + 0.5 * qdd[0];
+    let idw1z = 0.095_570_312_499_999_99 * qdd[0];
+    let n1z = n2z + c2 * f2x - s2 * f2y + idw1z + 0.5 * ac1x;
+    let tau1 = n1z + 0.05 * qd[0];
+    let tau2 = n2z + 0.05 * qd[1];
     [tau1, tau2]
 }
 
@@ -559,29 +559,29 @@ pub fn inverse_dynamics_derivatives(
     qdd: &[f64; DOF],
 ) -> (JointMatrix<f64>, JointMatrix<f64>) {
     let ([s1, s2], [c1, c2]) = Real::sin_cos_array([q[0], q[1]]);
-    let da1y_dq1: f64 = 9.81 * s1;
-    let a1y: f64 = -9.81 * c1;
-    let t1: f64 = qdd[0] - da1y_dq1;
-    let t2: f64 = a1y + qd[0] * qd[0];
-    let t3: f64 = c2 * t1;
-    let t4: f64 = s2 * t2;
-    let a2x: f64 = t3 + t4;
-    let a2y: f64 = c2 * t2 - s2 * t1;
-    let w2z: f64 = qd[0] + qd[1];
-    let dw2z: f64 = qdd[0] + qdd[1];
-    let ac2x: f64 = a2x + 0.5 * dw2z;
-    let ac2y: f64 = a2y + 0.5 * w2z * w2z;
-    let da2x_dq1: f64 = c2 * a1y + s2 * da1y_dq1;
-    let da2y_dq1: f64 = c2 * da1y_dq1 - s2 * a1y;
-    let dtau2_dq1: f64 = 0.5 * da2x_dq1;
-    let dtau1_dq1: f64 = dtau2_dq1 + c2 * da2x_dq1 - s2 * da2y_dq1 - 4.905 * c1;
-    let da2y_dq2: f64 = -t3 - t4;
-    let dtau2_dq2: f64 = 0.5 * a2y;
-    let dtau1_dq2: f64 = dtau2_dq2 + c2 * a2y - s2 * ac2x - (c2 * ac2y + s2 * da2y_dq2);
-    let t5: f64 = -s2 * qd[1];
-    let dtau2_dqd1: f64 = s2 * qd[0];
-    let dtau1_dqd2: f64 = t5 - dtau2_dqd1;
-    let dtau1_dqd1: f64 = t5 + 0.05;
+    let da1y_dq1 = 9.81 * s1;
+    let a1y = -9.81 * c1;
+    let t1 = qdd[0] - da1y_dq1;
+    let t2 = a1y + qd[0] * qd[0];
+    let t3 = c2 * t1;
+    let t4 = s2 * t2;
+    let a2x = t3 + t4;
+    let a2y = c2 * t2 - s2 * t1;
+    let w2z = qd[0] + qd[1];
+    let dw2z = qdd[0] + qdd[1];
+    let ac2x = a2x + 0.5 * dw2z;
+    let ac2y = a2y + 0.5 * w2z * w2z;
+    let da2x_dq1 = c2 * a1y + s2 * da1y_dq1;
+    let da2y_dq1 = c2 * da1y_dq1 - s2 * a1y;
+    let dtau2_dq1 = 0.5 * da2x_dq1;
+    let dtau1_dq1 = dtau2_dq1 + c2 * da2x_dq1 - s2 * da2y_dq1 - 4.905 * c1;
+    let da2y_dq2 = -t3 - t4;
+    let dtau2_dq2 = 0.5 * a2y;
+    let dtau1_dq2 = dtau2_dq2 + c2 * a2y - s2 * ac2x - (c2 * ac2y + s2 * da2y_dq2);
+    let t5 = -s2 * qd[1];
+    let dtau2_dqd1 = s2 * qd[0];
+    let dtau1_dqd2 = t5 - dtau2_dqd1;
+    let dtau1_dqd1 = t5 + 0.05;
     (
         [[dtau1_dq1, dtau1_dq2], [dtau2_dq1, dtau2_dq2]],
         [[dtau1_dqd1, dtau1_dqd2], [dtau2_dqd1, 0.05]],
@@ -615,28 +615,28 @@ pub fn forward_dynamics(
     tau: &[f64; DOF],
 ) -> [f64; DOF] {
     let ([s1, s2], [c1, c2]) = Real::sin_cos_array([q[0], q[1]]);
-    let f2at1x: f64 = 0.5 * c2;
-    let m11: f64 = c2 + 1.690_873_969_696_495_6;
-    let m12: f64 = f2at1x + 0.345_303_657_196_495_6;
-    let t1: f64 = 9.81 * s1;
-    let a1y: f64 = -9.81 * c1;
-    let t2: f64 = a1y + qd[0] * qd[0];
-    let a2x: f64 = s2 * t2 - c2 * t1;
-    let a2y: f64 = s2 * t1 + c2 * t2;
-    let w2z: f64 = qd[0] + qd[1];
-    let ac2y: f64 = a2y + 0.5 * w2z * w2z;
-    let n2z: f64 = 0.5 * a2x;
-    let n1z: f64 = n2z + c2 * a2x - s2 * ac2y - 4.905 * s1;
-    let tau1: f64 = n1z + 0.05 * qd[0];
-    let tau2: f64 = n2z + 0.05 * qd[1];
-    let inv_d1: f64 = 1.0 / m11;
-    let l21: f64 = m12 * inv_d1;
-    let d2: f64 = 0.345_303_657_196_495_6 - m11 * l21 * l21;
-    let inv_d2: f64 = 1.0 / d2;
-    let z1: f64 = tau[0] - tau1;
-    let z2: f64 = tau[1] - tau2 - l21 * z1;
-    let qdd2: f64 = inv_d2 * z2;
-    let qdd1: f64 = inv_d1 * z1 - l21 * qdd2;
+    let f2at1x = 0.5 * c2;
+    let m11 = c2 + 1.690_873_969_696_495_6;
+    let m12 = f2at1x + 0.345_303_657_196_495_6;
+    let t1 = 9.81 * s1;
+    let a1y = -9.81 * c1;
+    let t2 = a1y + qd[0] * qd[0];
+    let a2x = s2 * t2 - c2 * t1;
+    let a2y = s2 * t1 + c2 * t2;
+    let w2z = qd[0] + qd[1];
+    let ac2y = a2y + 0.5 * w2z * w2z;
+    let n2z = 0.5 * a2x;
+    let n1z = n2z + c2 * a2x - s2 * ac2y - 4.905 * s1;
+    let tau1 = n1z + 0.05 * qd[0];
+    let tau2 = n2z + 0.05 * qd[1];
+    let inv_d1 = 1.0 / m11;
+    let l21 = m12 * inv_d1;
+    let d2 = 0.345_303_657_196_495_6 - m11 * l21 * l21;
+    let inv_d2 = 1.0 / d2;
+    let z1 = tau[0] - tau1;
+    let z2 = tau[1] - tau2 - l21 * z1;
+    let qdd2 = inv_d2 * z2;
+    let qdd1 = inv_d1 * z1 - l21 * qdd2;
     [qdd1, qdd2]
 }
 
@@ -654,28 +654,28 @@ fn forward_dynamics_lanes(
     tau: &[Lanes; DOF],
 ) -> [Lanes; DOF] {
     let ([s1, s2], [c1, c2]) = Real::sin_cos_array([q[0], q[1]]);
-    let f2at1x: Lanes = Lanes::splat(0.5) * c2;
-    let m11: Lanes = c2 + Lanes::splat(1.690_873_969_696_495_6);
-    let m12: Lanes = f2at1x + Lanes::splat(0.345_303_657_196_495_6);
-    let t1: Lanes = Lanes::splat(9.81) * s1;
-    let a1y: Lanes = -Lanes::splat(9.81) * c1;
-    let t2: Lanes = a1y + qd[0] * qd[0];
-    let a2x: Lanes = s2 * t2 - c2 * t1;
-    let a2y: Lanes = s2 * t1 + c2 * t2;
-    let w2z: Lanes = qd[0] + qd[1];
-    let ac2y: Lanes = a2y + Lanes::splat(0.5) * w2z * w2z;
-    let n2z: Lanes = Lanes::splat(0.5) * a2x;
-    let n1z: Lanes = n2z + c2 * a2x - s2 * ac2y - Lanes::splat(4.905) * s1;
-    let tau1: Lanes = n1z + Lanes::splat(0.05) * qd[0];
-    let tau2: Lanes = n2z + Lanes::splat(0.05) * qd[1];
-    let inv_d1: Lanes = Lanes::splat(1.0) / m11;
-    let l21: Lanes = m12 * inv_d1;
-    let d2: Lanes = Lanes::splat(0.345_303_657_196_495_6) - m11 * l21 * l21;
-    let inv_d2: Lanes = Lanes::splat(1.0) / d2;
-    let z1: Lanes = tau[0] - tau1;
-    let z2: Lanes = tau[1] - tau2 - l21 * z1;
-    let qdd2: Lanes = inv_d2 * z2;
-    let qdd1: Lanes = inv_d1 * z1 - l21 * qdd2;
+    let f2at1x = Lanes::splat(0.5) * c2;
+    let m11 = c2 + Lanes::splat(1.690_873_969_696_495_6);
+    let m12 = f2at1x + Lanes::splat(0.345_303_657_196_495_6);
+    let t1 = Lanes::splat(9.81) * s1;
+    let a1y = -Lanes::splat(9.81) * c1;
+    let t2 = a1y + qd[0] * qd[0];
+    let a2x = s2 * t2 - c2 * t1;
+    let a2y = s2 * t1 + c2 * t2;
+    let w2z = qd[0] + qd[1];
+    let ac2y = a2y + Lanes::splat(0.5) * w2z * w2z;
+    let n2z = Lanes::splat(0.5) * a2x;
+    let n1z = n2z + c2 * a2x - s2 * ac2y - Lanes::splat(4.905) * s1;
+    let tau1 = n1z + Lanes::splat(0.05) * qd[0];
+    let tau2 = n2z + Lanes::splat(0.05) * qd[1];
+    let inv_d1 = Lanes::splat(1.0) / m11;
+    let l21 = m12 * inv_d1;
+    let d2 = Lanes::splat(0.345_303_657_196_495_6) - m11 * l21 * l21;
+    let inv_d2 = Lanes::splat(1.0) / d2;
+    let z1 = tau[0] - tau1;
+    let z2 = tau[1] - tau2 - l21 * z1;
+    let qdd2 = inv_d2 * z2;
+    let qdd1 = inv_d1 * z1 - l21 * qdd2;
     [qdd1, qdd2]
 }
 
@@ -733,61 +733,60 @@ pub fn forward_dynamics_derivatives(
     tau: &[f64; DOF],
 ) -> (JointMatrix<f64>, JointMatrix<f64>, JointMatrix<f64>) {
     let ([s1, s2], [c1, c2]) = Real::sin_cos_array([q[0], q[1]]);
-    let f2at1x: f64 = 0.5 * c2;
-    let m11: f64 = c2 + 1.690_873_969_696_495_6;
-    let m12: f64 = f2at1x + 0.345_303_657_196_495_6;
-    let da1y_dq1: f64 = 9.81 * s1;
-    let a1y: f64 = -9.81 * c1;
-    let t1: f64 = a1y + qd[0] * qd[0];
-    let t2: f64 = c2 * da1y_dq1;
-    let t3: f64 = s2 * t1;
-    let a2x: f64 = t3 - t2;
-    let t4: f64 = s2 * da1y_dq1;
-    let t5: f64 = c2 * t1;
-    let a2y: f64 = t4 + t5;
-    let w2z: f64 = qd[0] + qd[1];
-    let t6: f64 = 0.5 * w2z * w2z;
-    let ac2y: f64 = a2y + t6;
-    let n2z: f64 = 0.5 * a2x;
-    let n1z: f64 = n2z + c2 * a2x - s2 * ac2y - 4.905 * s1;
-    let tau1: f64 = n1z + 0.05 * qd[0];
-    let tau2: f64 = n2z + 0.05 * qd[1];
-    let inv_d1: f64 = 1.0 / m11;
-    let l21: f64 = m12 * inv_d1;
-    let d2: f64 = 0.345_303_657_196_495_6 - m11 * l21 * l21;
-    let dqdd2_dtau2: f64 = 1.0 / d2;
-    let z1: f64 = tau[0] - tau1;
-    let z2: f64 = tau[1] - tau2 - l21 * z1;
-    let qdd2: f64 = dqdd2_dtau2 * z2;
-    let qdd1: f64 = inv_d1 * z1 - l21 * qdd2;
-    let dac2x_dq1: f64 = t4 + c2 * a1y;
-    let df2y_dq1: f64 = t2 - s2 * a1y;
-    let dtau2_dq1: f64 = 0.5 * dac2x_dq1;
-    let dtau1_dq1: f64 = dtau2_dq1 + c2 * dac2x_dq1 - s2 * df2y_dq1 - 4.905 * c1;
-    let t7: f64 = -s2 * qd[1];
-    let dtau2_dqd1: f64 = s2 * qd[0];
-    let dtau1_dqd2: f64 = t7 - dtau2_dqd1;
-    let dtau1_dqd1: f64 = t7 + 0.05;
-    let t8: f64 = qdd1 - da1y_dq1;
-    let t9: f64 = c2 * t8;
-    let dac2x_dq2: f64 = t5 - s2 * t8;
-    let dw2z: f64 = qdd2 + qdd1;
-    let ac2x: f64 = t3 + t9 + 0.5 * dw2z;
-    let f2y: f64 = t6 + dac2x_dq2;
-    let df2y_dq2: f64 = -t3 - t9;
-    let dtau2_dq2: f64 = 0.5 * dac2x_dq2;
-    let dtau1_dq2: f64 = dtau2_dq2 + c2 * dac2x_dq2 - s2 * ac2x
-        - (c2 * f2y + s2 * df2y_dq2);
-    let dqdd2_dq1: f64 = dqdd2_dtau2 * (l21 * dtau1_dq1 - dtau2_dq1);
-    let dqdd1_dq1: f64 = -inv_d1 * dtau1_dq1 - l21 * dqdd2_dq1;
-    let dqdd2_dq2: f64 = dqdd2_dtau2 * (l21 * dtau1_dq2 - dtau2_dq2);
-    let dqdd1_dq2: f64 = -inv_d1 * dtau1_dq2 - l21 * dqdd2_dq2;
-    let dqdd2_dqd1: f64 = dqdd2_dtau2 * (l21 * dtau1_dqd1 - dtau2_dqd1);
-    let dqdd1_dqd1: f64 = -inv_d1 * dtau1_dqd1 - l21 * dqdd2_dqd1;
-    let dqdd2_dqd2: f64 = dqdd2_dtau2 * (l21 * dtau1_dqd2 - 0.05);
-    let dqdd1_dqd2: f64 = -inv_d1 * dtau1_dqd2 - l21 * dqdd2_dqd2;
-    let dqdd1_dtau2: f64 = -l21 * dqdd2_dtau2;
-    let dqdd1_dtau1: f64 = inv_d1 - l21 * dqdd1_dtau2;
+    let f2at1x = 0.5 * c2;
+    let m11 = c2 + 1.690_873_969_696_495_6;
+    let m12 = f2at1x + 0.345_303_657_196_495_6;
+    let da1y_dq1 = 9.81 * s1;
+    let a1y = -9.81 * c1;
+    let t1 = a1y + qd[0] * qd[0];
+    let t2 = c2 * da1y_dq1;
+    let t3 = s2 * t1;
+    let a2x = t3 - t2;
+    let t4 = s2 * da1y_dq1;
+    let t5 = c2 * t1;
+    let a2y = t4 + t5;
+    let w2z = qd[0] + qd[1];
+    let t6 = 0.5 * w2z * w2z;
+    let ac2y = a2y + t6;
+    let n2z = 0.5 * a2x;
+    let n1z = n2z + c2 * a2x - s2 * ac2y - 4.905 * s1;
+    let tau1 = n1z + 0.05 * qd[0];
+    let tau2 = n2z + 0.05 * qd[1];
+    let inv_d1 = 1.0 / m11;
+    let l21 = m12 * inv_d1;
+    let d2 = 0.345_303_657_196_495_6 - m11 * l21 * l21;
+    let dqdd2_dtau2 = 1.0 / d2;
+    let z1 = tau[0] - tau1;
+    let z2 = tau[1] - tau2 - l21 * z1;
+    let qdd2 = dqdd2_dtau2 * z2;
+    let qdd1 = inv_d1 * z1 - l21 * qdd2;
+    let dac2x_dq1 = t4 + c2 * a1y;
+    let df2y_dq1 = t2 - s2 * a1y;
+    let dtau2_dq1 = 0.5 * dac2x_dq1;
+    let dtau1_dq1 = dtau2_dq1 + c2 * dac2x_dq1 - s2 * df2y_dq1 - 4.905 * c1;
+    let t7 = -s2 * qd[1];
+    let dtau2_dqd1 = s2 * qd[0];
+    let dtau1_dqd2 = t7 - dtau2_dqd1;
+    let dtau1_dqd1 = t7 + 0.05;
+    let t8 = qdd1 - da1y_dq1;
+    let t9 = c2 * t8;
+    let dac2x_dq2 = t5 - s2 * t8;
+    let dw2z = qdd2 + qdd1;
+    let ac2x = t3 + t9 + 0.5 * dw2z;
+    let f2y = t6 + dac2x_dq2;
+    let df2y_dq2 = -t3 - t9;
+    let dtau2_dq2 = 0.5 * dac2x_dq2;
+    let dtau1_dq2 = dtau2_dq2 + c2 * dac2x_dq2 - s2 * ac2x - (c2 * f2y + s2 * df2y_dq2);
+    let dqdd2_dq1 = dqdd2_dtau2 * (l21 * dtau1_dq1 - dtau2_dq1);
+    let dqdd1_dq1 = -inv_d1 * dtau1_dq1 - l21 * dqdd2_dq1;
+    let dqdd2_dq2 = dqdd2_dtau2 * (l21 * dtau1_dq2 - dtau2_dq2);
+    let dqdd1_dq2 = -inv_d1 * dtau1_dq2 - l21 * dqdd2_dq2;
+    let dqdd2_dqd1 = dqdd2_dtau2 * (l21 * dtau1_dqd1 - dtau2_dqd1);
+    let dqdd1_dqd1 = -inv_d1 * dtau1_dqd1 - l21 * dqdd2_dqd1;
+    let dqdd2_dqd2 = dqdd2_dtau2 * (l21 * dtau1_dqd2 - 0.05);
+    let dqdd1_dqd2 = -inv_d1 * dtau1_dqd2 - l21 * dqdd2_dqd2;
+    let dqdd1_dtau2 = -l21 * dqdd2_dtau2;
+    let dqdd1_dtau1 = inv_d1 - l21 * dqdd1_dtau2;
     (
         [[dqdd1_dq1, dqdd1_dq2], [dqdd2_dq1, dqdd2_dq2]],
         [[dqdd1_dqd1, dqdd1_dqd2], [dqdd2_dqd1, dqdd2_dqd2]],
@@ -818,26 +817,26 @@ pub fn joint_wrenches(
     qdd: &[f64; DOF],
 ) -> [[f64; 6]; DOF] {
     let ([s1, s2], [c1, c2]) = Real::sin_cos_array([q[0], q[1]]);
-    let a1x: f64 = -9.81 * s1;
-    let a1y: f64 = -9.81 * c1;
-    let t1: f64 = qd[0] * qd[0];
-    let t2: f64 = qdd[0] + a1x;
-    let t3: f64 = a1y + t1;
-    let a2x: f64 = c2 * t2 + s2 * t3;
-    let a2y: f64 = c2 * t3 - s2 * t2;
-    let w2z: f64 = qd[0] + qd[1];
-    let dw2z: f64 = qdd[0] + qdd[1];
-    let ac2x: f64 = a2x + 0.5 * dw2z;
-    let ac2y: f64 = a2y + 0.5 * w2z * w2z;
-    let idw2z: f64 = 0.095_303_657_196_495_61 * dw2z;
-    let n2z: f64 = idw2z + 0.5 * ac2x;
-    let t4: f64 = c2 * ac2x - s2 * ac2y;
-    let ac1x: f64 = a1x + 0.5 * qdd[0];
-    let ac1y: f64 = a1y + 0.5 * t1;
-    let idw1z: f64 = 0.095_570_312_499_999_99 * qdd[0];
-    let f1x: f64 = t4 + ac1x;
-    let f1y: f64 = s2 * ac2x + c2 * ac2y + ac1y;
-    let n1z: f64 = n2z + t4 + idw1z + 0.5 * ac1x;
+    let a1x = -9.81 * s1;
+    let a1y = -9.81 * c1;
+    let t1 = qd[0] * qd[0];
+    let t2 = qdd[0] + a1x;
+    let t3 = a1y + t1;
+    let a2x = c2 * t2 + s2 * t3;
+    let a2y = c2 * t3 - s2 * t2;
+    let w2z = qd[0] + qd[1];
+    let dw2z = qdd[0] + qdd[1];
+    let ac2x = a2x + 0.5 * dw2z;
+    let ac2y = a2y + 0.5 * w2z * w2z;
+    let idw2z = 0.095_303_657_196_495_61 * dw2z;
+    let n2z = idw2z + 0.5 * ac2x;
+    let t4 = c2 * ac2x - s2 * ac2y;
+    let ac1x = a1x + 0.5 * qdd[0];
+    let ac1y = a1y + 0.5 * t1;
+    let idw1z = 0.095_570_312_499_999_99 * qdd[0];
+    let f1x = t4 + ac1x;
+    let f1y = s2 * ac2x + c2 * ac2y + ac1y;
+    let n1z = n2z + t4 + idw1z + 0.5 * ac1x;
     [[f1x, 0.0, -f1y, 0.0, n1z, 0.0], [ac2x, 0.0, -ac2y, 0.0, n2z, 0.0]]
 }
 
@@ -867,40 +866,40 @@ pub fn joint_wrenches_loaded(
     tool_wrench: &[f64; 6],
 ) -> [[f64; 6]; DOF] {
     let ([s1, s2], [c1, c2]) = Real::sin_cos_array([q[0], q[1]]);
-    let t1: f64 = c1 * c2;
-    let t2: f64 = s1 * s2;
-    let rot2_11: f64 = t1 - t2;
-    let rot2_12: f64 = -c1 * s2 - s1 * c2;
-    let rot2_32: f64 = t2 - t1;
-    let ft2x: f64 = tool_wrench[0] * rot2_11 + tool_wrench[2] * rot2_12;
-    let ft2y: f64 = tool_wrench[0] * rot2_12 + tool_wrench[2] * rot2_32;
-    let nt2y: f64 = tool_wrench[3] * rot2_12 + tool_wrench[5] * rot2_32;
-    let nt2x: f64 = tool_wrench[3] * rot2_11 + tool_wrench[5] * rot2_12 - tool_wrench[1];
-    let nt2z: f64 = tool_wrench[4] + ft2x;
-    let a1x: f64 = -9.81 * s1;
-    let a1y: f64 = -9.81 * c1;
-    let t3: f64 = qd[0] * qd[0];
-    let t4: f64 = qdd[0] + a1x;
-    let t5: f64 = a1y + t3;
-    let a2x: f64 = c2 * t4 + s2 * t5;
-    let a2y: f64 = c2 * t5 - s2 * t4;
-    let w2z: f64 = qd[0] + qd[1];
-    let dw2z: f64 = qdd[0] + qdd[1];
-    let ac2x: f64 = a2x + 0.5 * dw2z;
-    let ac2y: f64 = a2y + 0.5 * w2z * w2z;
-    let idw2z: f64 = 0.095_303_657_196_495_61 * dw2z;
-    let f2x: f64 = ac2x - ft2x;
-    let f2y: f64 = ac2y - ft2y;
-    let n2z: f64 = idw2z + 0.5 * ac2x - nt2z;
-    let t6: f64 = c2 * f2x - s2 * f2y;
-    let n1y: f64 = -s2 * nt2x - c2 * nt2y;
-    let n1x: f64 = tool_wrench[1] + s2 * nt2y - c2 * nt2x;
-    let ac1x: f64 = a1x + 0.5 * qdd[0];
-    let ac1y: f64 = a1y + 0.5 * t3;
-    let idw1z: f64 = 0.095_570_312_499_999_99 * qdd[0];
-    let f1x: f64 = t6 + ac1x;
-    let f1y: f64 = s2 * f2x + c2 * f2y + ac1y;
-    let n1z: f64 = n2z + t6 + idw1z + 0.5 * ac1x;
+    let t1 = c1 * c2;
+    let t2 = s1 * s2;
+    let rot2_11 = t1 - t2;
+    let rot2_12 = -c1 * s2 - s1 * c2;
+    let rot2_32 = t2 - t1;
+    let ft2x = tool_wrench[0] * rot2_11 + tool_wrench[2] * rot2_12;
+    let ft2y = tool_wrench[0] * rot2_12 + tool_wrench[2] * rot2_32;
+    let nt2y = tool_wrench[3] * rot2_12 + tool_wrench[5] * rot2_32;
+    let nt2x = tool_wrench[3] * rot2_11 + tool_wrench[5] * rot2_12 - tool_wrench[1];
+    let nt2z = tool_wrench[4] + ft2x;
+    let a1x = -9.81 * s1;
+    let a1y = -9.81 * c1;
+    let t3 = qd[0] * qd[0];
+    let t4 = qdd[0] + a1x;
+    let t5 = a1y + t3;
+    let a2x = c2 * t4 + s2 * t5;
+    let a2y = c2 * t5 - s2 * t4;
+    let w2z = qd[0] + qd[1];
+    let dw2z = qdd[0] + qdd[1];
+    let ac2x = a2x + 0.5 * dw2z;
+    let ac2y = a2y + 0.5 * w2z * w2z;
+    let idw2z = 0.095_303_657_196_495_61 * dw2z;
+    let f2x = ac2x - ft2x;
+    let f2y = ac2y - ft2y;
+    let n2z = idw2z + 0.5 * ac2x - nt2z;
+    let t6 = c2 * f2x - s2 * f2y;
+    let n1y = -s2 * nt2x - c2 * nt2y;
+    let n1x = tool_wrench[1] + s2 * nt2y - c2 * nt2x;
+    let ac1x = a1x + 0.5 * qdd[0];
+    let ac1y = a1y + 0.5 * t3;
+    let idw1z = 0.095_570_312_499_999_99 * qdd[0];
+    let f1x = t6 + ac1x;
+    let f1y = s2 * f2x + c2 * f2y + ac1y;
+    let n1z = n2z + t6 + idw1z + 0.5 * ac1x;
     [
         [f1x, -tool_wrench[1], -f1y, n1x, n1z, -n1y],
         [f2x, -tool_wrench[1], -f2y, -nt2x, n2z, nt2y],
@@ -921,9 +920,9 @@ pub fn joint_wrenches_loaded(
 #[must_use]
 pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
     let c2 = Real::cos(q[1]);
-    let f2at1x: f64 = 0.5 * c2;
-    let m11: f64 = c2 + 1.690_873_969_696_495_6;
-    let m12: f64 = f2at1x + 0.345_303_657_196_495_6;
+    let f2at1x = 0.5 * c2;
+    let m11 = c2 + 1.690_873_969_696_495_6;
+    let m12 = f2at1x + 0.345_303_657_196_495_6;
     0.5 * qd[0] * qd[0] * m11 + qd[0] * qd[1] * m12
         + 0.172_651_828_598_247_8 * qd[1] * qd[1]
 }
@@ -940,8 +939,8 @@ pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
 #[must_use]
 pub fn potential_energy(q: &[f64; DOF]) -> f64 {
     let ([s1, s2], [c1, c2]) = Real::sin_cos_array([q[0], q[1]]);
-    let o2z: f64 = c1 + 2.0;
-    let rot2_32: f64 = s1 * s2 - c1 * c2;
+    let o2z = c1 + 2.0;
+    let rot2_32 = s1 * s2 - c1 * c2;
     9.81 * (0.5 * c1 + 2.0) + 9.81 * (o2z - 0.5 * rot2_32)
 }
 
@@ -1001,20 +1000,20 @@ pub fn regressor(
     qdd: &[f64; DOF],
 ) -> [[f64; PARAMETERS]; DOF] {
     let ([s1, s2], [c1, c2]) = Real::sin_cos_array([q[0], q[1]]);
-    let a1x: f64 = -9.81 * s1;
-    let a1y: f64 = -9.81 * c1;
-    let t1: f64 = qdd[0] + a1x;
-    let t2: f64 = a1y + qd[0] * qd[0];
-    let a2x: f64 = c2 * t1 + s2 * t2;
-    let a2y: f64 = c2 * t2 - s2 * t1;
-    let w2z: f64 = qd[0] + qd[1];
-    let dw2z: f64 = qdd[0] + qdd[1];
-    let df2y_dmz2: f64 = w2z * w2z;
-    let dtau1_dfc1: f64 = Real::signum0(qd[0]);
-    let dtau2_dfc2: f64 = Real::signum0(qd[1]);
-    let dn1z_dmx2: f64 = a2y - c2 * df2y_dmz2 - s2 * dw2z;
-    let dn1z_dmz2: f64 = a2x + c2 * dw2z - s2 * df2y_dmz2;
-    let dn1z_dm2: f64 = c2 * a2x - s2 * a2y;
+    let a1x = -9.81 * s1;
+    let a1y = -9.81 * c1;
+    let t1 = qdd[0] + a1x;
+    let t2 = a1y + qd[0] * qd[0];
+    let a2x = c2 * t1 + s2 * t2;
+    let a2y = c2 * t2 - s2 * t1;
+    let w2z = qd[0] + qd[1];
+    let dw2z = qdd[0] + qdd[1];
+    let df2y_dmz2 = w2z * w2z;
+    let dtau1_dfc1 = Real::signum0(qd[0]);
+    let dtau2_dfc2 = Real::signum0(qd[1]);
+    let dn1z_dmx2 = a2y - c2 * df2y_dmz2 - s2 * dw2z;
+    let dn1z_dmz2 = a2x + c2 * dw2z - s2 * df2y_dmz2;
+    let dn1z_dm2 = c2 * a2x - s2 * a2y;
     [
         [
             0.0,
@@ -1129,19 +1128,19 @@ pub fn base_regressor(
     qdd: &[f64; DOF],
 ) -> [[f64; BASE_PARAMETERS]; DOF] {
     let ([s1, s2], [c1, c2]) = Real::sin_cos_array([q[0], q[1]]);
-    let a1x: f64 = -9.81 * s1;
-    let a1y: f64 = -9.81 * c1;
-    let t1: f64 = qdd[0] + a1x;
-    let t2: f64 = a1y + qd[0] * qd[0];
-    let a2x: f64 = c2 * t1 + s2 * t2;
-    let a2y: f64 = c2 * t2 - s2 * t1;
-    let w2z: f64 = qd[0] + qd[1];
-    let dw2z: f64 = qdd[0] + qdd[1];
-    let df2y_dmz2: f64 = w2z * w2z;
-    let dtau1_dfc1: f64 = Real::signum0(qd[0]);
-    let dtau2_dfc2: f64 = Real::signum0(qd[1]);
-    let dn1z_dmx2: f64 = a2y - c2 * df2y_dmz2 - s2 * dw2z;
-    let dn1z_dmz2: f64 = a2x + c2 * dw2z - s2 * df2y_dmz2;
+    let a1x = -9.81 * s1;
+    let a1y = -9.81 * c1;
+    let t1 = qdd[0] + a1x;
+    let t2 = a1y + qd[0] * qd[0];
+    let a2x = c2 * t1 + s2 * t2;
+    let a2y = c2 * t2 - s2 * t1;
+    let w2z = qd[0] + qd[1];
+    let dw2z = qdd[0] + qdd[1];
+    let df2y_dmz2 = w2z * w2z;
+    let dtau1_dfc1 = Real::signum0(qd[0]);
+    let dtau2_dfc2 = Real::signum0(qd[1]);
+    let dn1z_dmx2 = a2y - c2 * df2y_dmz2 - s2 * dw2z;
+    let dn1z_dmz2 = a2x + c2 * dw2z - s2 * df2y_dmz2;
     [
         [qdd[0], a1y, a1x, qd[0], dtau1_dfc1, dw2z, dn1z_dmx2, dn1z_dmz2, 0.0, 0.0, 0.0],
         [0.0, 0.0, 0.0, 0.0, 0.0, dw2z, a2y, a2x, qdd[1], qd[1], dtau2_dfc2],
@@ -1167,23 +1166,23 @@ pub fn inverse_dynamics_with(
     let [_, _, _, yy1, _, _, mx1, _, mz1, _, ia1, fv1, fc1, _, _, _, yy2, _, _, mx2, _,
     mz2, m2, ia2, fv2, fc2] = *parameters;
     let ([s1, s2], [c1, c2]) = Real::sin_cos_array([q[0], q[1]]);
-    let a1x: f64 = -9.81 * s1;
-    let a1y: f64 = -9.81 * c1;
-    let t1: f64 = qdd[0] + a1x;
-    let t2: f64 = a1y + qd[0] * qd[0];
-    let a2x: f64 = c2 * t1 + s2 * t2;
-    let a2y: f64 = c2 * t2 - s2 * t1;
-    let w2z: f64 = qd[0] + qd[1];
-    let dw2z: f64 = qdd[0] + qdd[1];
-    let t3: f64 = w2z * w2z;
-    let f2x: f64 = mz2 * dw2z - mx2 * t3 + m2 * a2x;
-    let f2y: f64 = mx2 * dw2z + mz2 * t3 + m2 * a2y;
-    let idw2z: f64 = yy2 * dw2z;
-    let n2z: f64 = idw2z + mx2 * a2y + mz2 * a2x;
-    let idw1z: f64 = qdd[0] * yy1;
-    let n1z: f64 = n2z + c2 * f2x - s2 * f2y + idw1z + mx1 * a1y + mz1 * a1x;
-    let tau1: f64 = n1z + qdd[0] * ia1 + qd[0] * fv1 + fc1 * Real::signum0(qd[0]);
-    let tau2: f64 = n2z + qdd[1] * ia2 + qd[1] * fv2 + fc2 * Real::signum0(qd[1]);
+    let a1x = -9.81 * s1;
+    let a1y = -9.81 * c1;
+    let t1 = qdd[0] + a1x;
+    let t2 = a1y + qd[0] * qd[0];
+    let a2x = c2 * t1 + s2 * t2;
+    let a2y = c2 * t2 - s2 * t1;
+    let w2z = qd[0] + qd[1];
+    let dw2z = qdd[0] + qdd[1];
+    let t3 = w2z * w2z;
+    let f2x = mz2 * dw2z - mx2 * t3 + m2 * a2x;
+    let f2y = mx2 * dw2z + mz2 * t3 + m2 * a2y;
+    let idw2z = yy2 * dw2z;
+    let n2z = idw2z + mx2 * a2y + mz2 * a2x;
+    let idw1z = qdd[0] * yy1;
+    let n1z = n2z + c2 * f2x - s2 * f2y + idw1z + mx1 * a1y + mz1 * a1x;
+    let tau1 = n1z + qdd[0] * ia1 + qd[0] * fv1 + fc1 * Real::signum0(qd[0]);
+    let tau2 = n2z + qdd[1] * ia2 + qd[1] * fv2 + fc2 * Real::signum0(qd[1]);
     [tau1, tau2]
 }
 
@@ -1205,14 +1204,14 @@ pub fn mass_matrix_with(
     let [_, _, _, yy1, _, _, _, _, _, _, ia1, _, _, _, _, _, yy2, _, _, mx2, _, mz2, m2,
     ia2, _, _] = *parameters;
     let (s2, c2) = Real::sin_cos(q[1]);
-    let t1: f64 = s2 * mx2;
-    let t2: f64 = c2 * mz2;
-    let hr2y: f64 = t1 - t2;
-    let ic1_33: f64 = yy1 + yy2 + m2 - 2.0 * hr2y;
-    let f2at1x: f64 = t2 - t1;
-    let m12: f64 = yy2 + f2at1x;
-    let m11: f64 = ia1 + ic1_33;
-    let m22: f64 = yy2 + ia2;
+    let t1 = s2 * mx2;
+    let t2 = c2 * mz2;
+    let hr2y = t1 - t2;
+    let ic1_33 = yy1 + yy2 + m2 - 2.0 * hr2y;
+    let f2at1x = t2 - t1;
+    let m12 = yy2 + f2at1x;
+    let m11 = ia1 + ic1_33;
+    let m22 = yy2 + ia2;
     [[m11, m12], [m12, m22]]
 }
 
@@ -1239,35 +1238,35 @@ pub fn forward_dynamics_with(
     let [_, _, _, yy1, _, _, mx1, _, mz1, _, ia1, fv1, fc1, _, _, _, yy2, _, _, mx2, _,
     mz2, m2, ia2, fv2, fc2] = *parameters;
     let ([s1, s2], [c1, c2]) = Real::sin_cos_array([q[0], q[1]]);
-    let t1: f64 = s2 * mx2;
-    let t2: f64 = c2 * mz2;
-    let hr2y: f64 = t1 - t2;
-    let ic1_33: f64 = yy1 + yy2 + m2 - 2.0 * hr2y;
-    let f2at1x: f64 = t2 - t1;
-    let m12: f64 = yy2 + f2at1x;
-    let m11: f64 = ia1 + ic1_33;
-    let m22: f64 = yy2 + ia2;
-    let t3: f64 = 9.81 * s1;
-    let a1y: f64 = -9.81 * c1;
-    let t4: f64 = a1y + qd[0] * qd[0];
-    let a2x: f64 = s2 * t4 - c2 * t3;
-    let a2y: f64 = s2 * t3 + c2 * t4;
-    let w2z: f64 = qd[0] + qd[1];
-    let t5: f64 = w2z * w2z;
-    let f2x: f64 = m2 * a2x - mx2 * t5;
-    let f2y: f64 = mz2 * t5 + m2 * a2y;
-    let n2z: f64 = mx2 * a2y + mz2 * a2x;
-    let n1z: f64 = n2z + c2 * f2x - s2 * f2y + mx1 * a1y - mz1 * t3;
-    let tau1: f64 = n1z + qd[0] * fv1 + fc1 * Real::signum0(qd[0]);
-    let tau2: f64 = n2z + qd[1] * fv2 + fc2 * Real::signum0(qd[1]);
-    let inv_d1: f64 = 1.0 / m11;
-    let l21: f64 = m12 * inv_d1;
-    let d2: f64 = m22 - m11 * l21 * l21;
-    let inv_d2: f64 = 1.0 / d2;
-    let z1: f64 = tau[0] - tau1;
-    let z2: f64 = tau[1] - tau2 - l21 * z1;
-    let qdd2: f64 = inv_d2 * z2;
-    let qdd1: f64 = inv_d1 * z1 - l21 * qdd2;
+    let t1 = s2 * mx2;
+    let t2 = c2 * mz2;
+    let hr2y = t1 - t2;
+    let ic1_33 = yy1 + yy2 + m2 - 2.0 * hr2y;
+    let f2at1x = t2 - t1;
+    let m12 = yy2 + f2at1x;
+    let m11 = ia1 + ic1_33;
+    let m22 = yy2 + ia2;
+    let t3 = 9.81 * s1;
+    let a1y = -9.81 * c1;
+    let t4 = a1y + qd[0] * qd[0];
+    let a2x = s2 * t4 - c2 * t3;
+    let a2y = s2 * t3 + c2 * t4;
+    let w2z = qd[0] + qd[1];
+    let t5 = w2z * w2z;
+    let f2x = m2 * a2x - mx2 * t5;
+    let f2y = mz2 * t5 + m2 * a2y;
+    let n2z = mx2 * a2y + mz2 * a2x;
+    let n1z = n2z + c2 * f2x - s2 * f2y + mx1 * a1y - mz1 * t3;
+    let tau1 = n1z + qd[0] * fv1 + fc1 * Real::signum0(qd[0]);
+    let tau2 = n2z + qd[1] * fv2 + fc2 * Real::signum0(qd[1]);
+    let inv_d1 = 1.0 / m11;
+    let l21 = m12 * inv_d1;
+    let d2 = m22 - m11 * l21 * l21;
+    let inv_d2 = 1.0 / d2;
+    let z1 = tau[0] - tau1;
+    let z2 = tau[1] - tau2 - l21 * z1;
+    let qdd2 = inv_d2 * z2;
+    let qdd1 = inv_d1 * z1 - l21 * qdd2;
     [qdd1, qdd2]
 }
 

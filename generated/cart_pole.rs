@@ -124,9 +124,9 @@ pub fn tool_pose(q: &[f64; DOF]) -> Pose2<f64> {
 #[must_use]
 pub fn link_poses(q: &[f64; DOF]) -> [Pose2<f64>; ROWS] {
     let (s2, c2) = Real::sin_cos(q[1]);
-    let x3: f64 = q[0] - 0.5 * s2;
-    let y3: f64 = 0.5 * c2;
-    let phi3: f64 = q[1] + core::f64::consts::FRAC_PI_2;
+    let x3 = q[0] - 0.5 * s2;
+    let y3 = 0.5 * c2;
+    let phi3 = q[1] + core::f64::consts::FRAC_PI_2;
     [
         Pose2 {
             x: 0.0,
@@ -150,8 +150,8 @@ pub fn link_poses(q: &[f64; DOF]) -> [Pose2<f64>; ROWS] {
 #[must_use]
 pub fn tool_transform(q: &[f64; DOF]) -> [[f64; 4]; 4] {
     let (s2, c2) = Real::sin_cos(q[1]);
-    let h14: f64 = q[0] - 0.5 * s2;
-    let h24: f64 = 0.5 * c2;
+    let h14 = q[0] - 0.5 * s2;
+    let h24 = 0.5 * c2;
     [
         [-s2, -c2, 0.0, h14],
         [c2, -s2, 0.0, h24],
@@ -167,8 +167,8 @@ pub fn tool_transform(q: &[f64; DOF]) -> [[f64; 4]; 4] {
 #[must_use]
 pub fn jacobian(q: &[f64; DOF]) -> [[f64; DOF]; 3] {
     let (s2, c2) = Real::sin_cos(q[1]);
-    let j12: f64 = -0.5 * c2;
-    let j22: f64 = -0.5 * s2;
+    let j12 = -0.5 * c2;
+    let j22 = -0.5 * s2;
     [[1.0, j12], [0.0, j22], [0.0, 1.0]]
 }
 
@@ -178,8 +178,8 @@ pub fn jacobian(q: &[f64; DOF]) -> [[f64; DOF]; 3] {
 #[must_use]
 pub fn jacobian_dot_qd(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; 3] {
     let (s2, c2) = Real::sin_cos(q[1]);
-    let jdqd1: f64 = 0.5 * s2 * qd[1] * qd[1];
-    let jdqd2: f64 = -0.5 * c2 * qd[1] * qd[1];
+    let jdqd1 = 0.5 * s2 * qd[1] * qd[1];
+    let jdqd2 = -0.5 * c2 * qd[1] * qd[1];
     [jdqd1, jdqd2, 0.0]
 }
 
@@ -191,7 +191,7 @@ pub fn jacobian_dot_qd(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; 3] {
 #[must_use]
 pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let c2 = Real::cos(q[1]);
-    let m21: f64 = -0.05 * c2;
+    let m21 = -0.05 * c2;
     [[1.1, m21], [m21, 0.025]]
 }
 
@@ -201,7 +201,7 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
 #[must_use]
 fn mass_matrix_lanes(q: &[Lanes; DOF]) -> [[Lanes; DOF]; DOF] {
     let c2 = Real::cos(q[1]);
-    let m21: Lanes = -Lanes::splat(0.05) * c2;
+    let m21 = -Lanes::splat(0.05) * c2;
     [[Lanes::splat(1.1), m21], [m21, Lanes::splat(0.025)]]
 }
 
@@ -229,7 +229,7 @@ pub fn mass_matrix_batch(
 #[must_use]
 pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let s2 = Real::sin(q[1]);
-    let cm12: f64 = 0.05 * s2 * qd[1];
+    let cm12 = 0.05 * s2 * qd[1];
     [[0.0, cm12], [0.0, 0.0]]
 }
 
@@ -241,7 +241,7 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
 #[must_use]
 pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
     let s2 = Real::sin(q[1]);
-    let cqd1: f64 = 0.05 * s2 * qd[1] * qd[1];
+    let cqd1 = 0.05 * s2 * qd[1] * qd[1];
     [cqd1, 0.0]
 }
 
@@ -253,7 +253,7 @@ pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
 #[must_use]
 pub fn gravity(q: &[f64; DOF]) -> [f64; DOF] {
     let s2 = Real::sin(q[1]);
-    let g2: f64 = -0.490_500_000_000_000_05 * s2;
+    let g2 = -0.490_500_000_000_000_05 * s2;
     [0.0, g2]
 }
 
@@ -271,9 +271,9 @@ pub fn inverse_dynamics(
     qdd: &[f64; DOF],
 ) -> [f64; DOF] {
     let (s2, c2) = Real::sin_cos(q[1]);
-    let cqd1: f64 = 0.05 * s2 * qd[1] * qd[1];
-    let g2: f64 = -0.490_500_000_000_000_05 * s2;
-    let t1: f64 = 0.05 * c2;
+    let cqd1 = 0.05 * s2 * qd[1] * qd[1];
+    let g2 = -0.490_500_000_000_000_05 * s2;
+    let t1 = 0.05 * c2;
     [cqd1 + 1.1 * qdd[0] - qdd[1] * t1, g2 + 0.025 * qdd[1] - qdd[0] * t1]
 }
 
@@ -287,9 +287,9 @@ fn inverse_dynamics_lanes(
     qdd: &[Lanes; DOF],
 ) -> [Lanes; DOF] {
     let (s2, c2) = Real::sin_cos(q[1]);
-    let cqd1: Lanes = Lanes::splat(0.05) * s2 * qd[1] * qd[1];
-    let g2: Lanes = -Lanes::splat(0.490_500_000_000_000_05) * s2;
-    let t1: Lanes = Lanes::splat(0.05) * c2;
+    let cqd1 = Lanes::splat(0.05) * s2 * qd[1] * qd[1];
+    let g2 = -Lanes::splat(0.490_500_000_000_000_05) * s2;
+    let t1 = Lanes::splat(0.05) * c2;
     [
         cqd1 + Lanes::splat(1.1) * qdd[0] - qdd[1] * t1,
         g2 + Lanes::splat(0.025) * qdd[1] - qdd[0] * t1,
@@ -336,11 +336,10 @@ pub fn inverse_dynamics_loaded(
     tool_wrench: &[f64; 6],
 ) -> [f64; DOF] {
     let (s2, c2) = Real::sin_cos(q[1]);
-    let cqd1: f64 = 0.05 * s2 * qd[1] * qd[1];
-    let g2: f64 = -0.490_500_000_000_000_05 * s2;
-    let t1: f64 = 0.05 * c2;
-    let jtf2: f64 = tool_wrench[5] - tool_wrench[0] * 0.5 * c2
-        - tool_wrench[1] * 0.5 * s2;
+    let cqd1 = 0.05 * s2 * qd[1] * qd[1];
+    let g2 = -0.490_500_000_000_000_05 * s2;
+    let t1 = 0.05 * c2;
+    let jtf2 = tool_wrench[5] - tool_wrench[0] * 0.5 * c2 - tool_wrench[1] * 0.5 * s2;
     [
         cqd1 + 1.1 * qdd[0] - qdd[1] * t1 - tool_wrench[0],
         g2 + 0.025 * qdd[1] - qdd[0] * t1 - jtf2,
@@ -368,12 +367,12 @@ pub fn inverse_dynamics_derivatives(
     qdd: &[f64; DOF],
 ) -> (JointMatrix<f64>, JointMatrix<f64>) {
     let (s2, c2) = Real::sin_cos(q[1]);
-    let dcqd1_dq2: f64 = 0.05 * c2 * qd[1] * qd[1];
-    let dg2_dq2: f64 = -0.490_500_000_000_000_05 * c2;
-    let t1: f64 = 0.05 * s2;
-    let dtau1_dq2: f64 = dcqd1_dq2 + qdd[1] * t1;
-    let dtau2_dq2: f64 = dg2_dq2 + qdd[0] * t1;
-    let dtau1_dqd2: f64 = 2.0 * 0.05 * s2 * qd[1];
+    let dcqd1_dq2 = 0.05 * c2 * qd[1] * qd[1];
+    let dg2_dq2 = -0.490_500_000_000_000_05 * c2;
+    let t1 = 0.05 * s2;
+    let dtau1_dq2 = dcqd1_dq2 + qdd[1] * t1;
+    let dtau2_dq2 = dg2_dq2 + qdd[0] * t1;
+    let dtau1_dqd2 = 2.0 * 0.05 * s2 * qd[1];
     ([[0.0, dtau1_dq2], [0.0, dtau2_dq2]], [[0.0, dtau1_dqd2], [0.0, 0.0]])
 }
 
@@ -394,14 +393,14 @@ pub fn forward_dynamics(
     tau: &[f64; DOF],
 ) -> [f64; DOF] {
     let (s2, c2) = Real::sin_cos(q[1]);
-    let cqd1: f64 = 0.05 * s2 * qd[1] * qd[1];
-    let t1: f64 = 0.045_454_545_454_545_456 * c2;
-    let d2: f64 = 0.025 - 1.1 * t1 * t1;
-    let inv_d2: f64 = 1.0 / d2;
-    let z1: f64 = tau[0] - cqd1;
-    let z2: f64 = tau[1] + 0.490_500_000_000_000_05 * s2 + t1 * z1;
-    let qdd2: f64 = inv_d2 * z2;
-    let qdd1: f64 = 0.909_090_909_090_909_1 * z1 + t1 * qdd2;
+    let cqd1 = 0.05 * s2 * qd[1] * qd[1];
+    let t1 = 0.045_454_545_454_545_456 * c2;
+    let d2 = 0.025 - 1.1 * t1 * t1;
+    let inv_d2 = 1.0 / d2;
+    let z1 = tau[0] - cqd1;
+    let z2 = tau[1] + 0.490_500_000_000_000_05 * s2 + t1 * z1;
+    let qdd2 = inv_d2 * z2;
+    let qdd1 = 0.909_090_909_090_909_1 * z1 + t1 * qdd2;
     [qdd1, qdd2]
 }
 
@@ -415,14 +414,14 @@ fn forward_dynamics_lanes(
     tau: &[Lanes; DOF],
 ) -> [Lanes; DOF] {
     let (s2, c2) = Real::sin_cos(q[1]);
-    let cqd1: Lanes = Lanes::splat(0.05) * s2 * qd[1] * qd[1];
-    let t1: Lanes = Lanes::splat(0.045_454_545_454_545_456) * c2;
-    let d2: Lanes = Lanes::splat(0.025) - Lanes::splat(1.1) * t1 * t1;
-    let inv_d2: Lanes = Lanes::splat(1.0) / d2;
-    let z1: Lanes = tau[0] - cqd1;
-    let z2: Lanes = tau[1] + Lanes::splat(0.490_500_000_000_000_05) * s2 + t1 * z1;
-    let qdd2: Lanes = inv_d2 * z2;
-    let qdd1: Lanes = Lanes::splat(0.909_090_909_090_909_1) * z1 + t1 * qdd2;
+    let cqd1 = Lanes::splat(0.05) * s2 * qd[1] * qd[1];
+    let t1 = Lanes::splat(0.045_454_545_454_545_456) * c2;
+    let d2 = Lanes::splat(0.025) - Lanes::splat(1.1) * t1 * t1;
+    let inv_d2 = Lanes::splat(1.0) / d2;
+    let z1 = tau[0] - cqd1;
+    let z2 = tau[1] + Lanes::splat(0.490_500_000_000_000_05) * s2 + t1 * z1;
+    let qdd2 = inv_d2 * z2;
+    let qdd1 = Lanes::splat(0.909_090_909_090_909_1) * z1 + t1 * qdd2;
     [qdd1, qdd2]
 }
 
@@ -474,27 +473,27 @@ pub fn forward_dynamics_derivatives(
     tau: &[f64; DOF],
 ) -> (JointMatrix<f64>, JointMatrix<f64>, JointMatrix<f64>) {
     let (s2, c2) = Real::sin_cos(q[1]);
-    let cqd1: f64 = 0.05 * s2 * qd[1] * qd[1];
-    let t1: f64 = 0.045_454_545_454_545_456 * c2;
-    let d2: f64 = 0.025 - 1.1 * t1 * t1;
-    let dqdd2_dtau2: f64 = 1.0 / d2;
-    let z1: f64 = tau[0] - cqd1;
-    let z2: f64 = tau[1] + 0.490_500_000_000_000_05 * s2 + t1 * z1;
-    let qdd2: f64 = dqdd2_dtau2 * z2;
-    let qdd1: f64 = 0.909_090_909_090_909_1 * z1 + t1 * qdd2;
-    let t2: f64 = 0.05 * s2;
-    let dcqd1_dq2: f64 = 0.05 * c2 * qd[1] * qd[1];
-    let dg2_dq2: f64 = -0.490_500_000_000_000_05 * c2;
-    let t3: f64 = 0.05 * s2 * qd[1];
-    let dtau1_dqd2: f64 = 2.0 * t3;
-    let dtau1_dq2: f64 = dcqd1_dq2 + qdd2 * t2;
-    let dtau2_dq2: f64 = dg2_dq2 + qdd1 * t2;
-    let dqdd2_dq2: f64 = dqdd2_dtau2 * (-dtau2_dq2 - t1 * dtau1_dq2);
-    let dqdd1_dq2: f64 = t1 * dqdd2_dq2 - 0.909_090_909_090_909_1 * dtau1_dq2;
-    let dqdd2_dqd2: f64 = -dqdd2_dtau2 * t1 * dtau1_dqd2;
-    let dqdd1_dqd2: f64 = t1 * dqdd2_dqd2 - 1.818_181_818_181_818_1 * t3;
-    let dqdd1_dtau2: f64 = t1 * dqdd2_dtau2;
-    let dqdd1_dtau1: f64 = t1 * dqdd1_dtau2 + 0.909_090_909_090_909_1;
+    let cqd1 = 0.05 * s2 * qd[1] * qd[1];
+    let t1 = 0.045_454_545_454_545_456 * c2;
+    let d2 = 0.025 - 1.1 * t1 * t1;
+    let dqdd2_dtau2 = 1.0 / d2;
+    let z1 = tau[0] - cqd1;
+    let z2 = tau[1] + 0.490_500_000_000_000_05 * s2 + t1 * z1;
+    let qdd2 = dqdd2_dtau2 * z2;
+    let qdd1 = 0.909_090_909_090_909_1 * z1 + t1 * qdd2;
+    let t2 = 0.05 * s2;
+    let dcqd1_dq2 = 0.05 * c2 * qd[1] * qd[1];
+    let dg2_dq2 = -0.490_500_000_000_000_05 * c2;
+    let t3 = 0.05 * s2 * qd[1];
+    let dtau1_dqd2 = 2.0 * t3;
+    let dtau1_dq2 = dcqd1_dq2 + qdd2 * t2;
+    let dtau2_dq2 = dg2_dq2 + qdd1 * t2;
+    let dqdd2_dq2 = dqdd2_dtau2 * (-dtau2_dq2 - t1 * dtau1_dq2);
+    let dqdd1_dq2 = t1 * dqdd2_dq2 - 0.909_090_909_090_909_1 * dtau1_dq2;
+    let dqdd2_dqd2 = -dqdd2_dtau2 * t1 * dtau1_dqd2;
+    let dqdd1_dqd2 = t1 * dqdd2_dqd2 - 1.818_181_818_181_818_1 * t3;
+    let dqdd1_dtau2 = t1 * dqdd2_dtau2;
+    let dqdd1_dtau1 = t1 * dqdd1_dtau2 + 0.909_090_909_090_909_1;
     (
         [[0.0, dqdd1_dq2], [0.0, dqdd2_dq2]],
         [[0.0, dqdd1_dqd2], [0.0, dqdd2_dqd2]],
@@ -524,15 +523,15 @@ pub fn joint_wrenches(
     qdd: &[f64; DOF],
 ) -> [[f64; 6]; DOF] {
     let (s2, c2) = Real::sin_cos(q[1]);
-    let a2x: f64 = 9.81 * c2 - s2 * qdd[0];
-    let a2y: f64 = -9.81 * s2 - c2 * qdd[0];
-    let ac2x: f64 = a2x - 0.5 * qd[1] * qd[1];
-    let ac2y: f64 = a2y + 0.5 * qdd[1];
-    let f2x: f64 = 0.1 * ac2x;
-    let f2y: f64 = 0.1 * ac2y;
-    let n2z: f64 = 0.05 * ac2y;
-    let f1x: f64 = c2 * f2x - s2 * f2y + 9.81;
-    let f1z: f64 = qdd[0] - (s2 * f2x + c2 * f2y);
+    let a2x = 9.81 * c2 - s2 * qdd[0];
+    let a2y = -9.81 * s2 - c2 * qdd[0];
+    let ac2x = a2x - 0.5 * qd[1] * qd[1];
+    let ac2y = a2y + 0.5 * qdd[1];
+    let f2x = 0.1 * ac2x;
+    let f2y = 0.1 * ac2y;
+    let n2z = 0.05 * ac2y;
+    let f1x = c2 * f2x - s2 * f2y + 9.81;
+    let f1z = qdd[0] - (s2 * f2x + c2 * f2y);
     [[f1x, 0.0, f1z, 0.0, n2z, 0.0], [f2x, f2y, 0.0, 0.0, 0.0, n2z]]
 }
 
@@ -561,22 +560,22 @@ pub fn joint_wrenches_loaded(
     tool_wrench: &[f64; 6],
 ) -> [[f64; 6]; DOF] {
     let (s2, c2) = Real::sin_cos(q[1]);
-    let ft2x: f64 = c2 * tool_wrench[1] - s2 * tool_wrench[0];
-    let ft2y: f64 = -c2 * tool_wrench[0] - s2 * tool_wrench[1];
-    let nt2x: f64 = c2 * tool_wrench[4] - s2 * tool_wrench[3];
-    let nt2y: f64 = -c2 * tool_wrench[3] - s2 * tool_wrench[4] - 0.5 * tool_wrench[2];
-    let nt2z: f64 = tool_wrench[5] + 0.5 * ft2y;
-    let a2x: f64 = 9.81 * c2 - s2 * qdd[0];
-    let a2y: f64 = -9.81 * s2 - c2 * qdd[0];
-    let ac2x: f64 = a2x - 0.5 * qd[1] * qd[1];
-    let ac2y: f64 = a2y + 0.5 * qdd[1];
-    let f2x: f64 = 0.1 * ac2x - ft2x;
-    let f2y: f64 = 0.1 * ac2y - ft2y;
-    let n2z: f64 = 0.05 * ac2y - nt2z;
-    let n1x: f64 = s2 * nt2y - c2 * nt2x;
-    let n1z: f64 = s2 * nt2x + c2 * nt2y;
-    let f1x: f64 = c2 * f2x - s2 * f2y + 9.81;
-    let f1z: f64 = qdd[0] - (s2 * f2x + c2 * f2y);
+    let ft2x = c2 * tool_wrench[1] - s2 * tool_wrench[0];
+    let ft2y = -c2 * tool_wrench[0] - s2 * tool_wrench[1];
+    let nt2x = c2 * tool_wrench[4] - s2 * tool_wrench[3];
+    let nt2y = -c2 * tool_wrench[3] - s2 * tool_wrench[4] - 0.5 * tool_wrench[2];
+    let nt2z = tool_wrench[5] + 0.5 * ft2y;
+    let a2x = 9.81 * c2 - s2 * qdd[0];
+    let a2y = -9.81 * s2 - c2 * qdd[0];
+    let ac2x = a2x - 0.5 * qd[1] * qd[1];
+    let ac2y = a2y + 0.5 * qdd[1];
+    let f2x = 0.1 * ac2x - ft2x;
+    let f2y = 0.1 * ac2y - ft2y;
+    let n2z = 0.05 * ac2y - nt2z;
+    let n1x = s2 * nt2y - c2 * nt2x;
+    let n1z = s2 * nt2x + c2 * nt2y;
+    let f1x = c2 * f2x - s2 * f2y + 9.81;
+    let f1z = qdd[0] - (s2 * f2x + c2 * f2y);
     [
         [f1x, -tool_wrench[2], f1z, n1x, n2z, n1z],
         [f2x, f2y, -tool_wrench[2], -nt2x, -nt2y, n2z],
@@ -661,14 +660,14 @@ pub fn regressor(
     qdd: &[f64; DOF],
 ) -> [[f64; PARAMETERS]; DOF] {
     let (s2, c2) = Real::sin_cos(q[1]);
-    let a2x: f64 = 9.81 * c2 - s2 * qdd[0];
-    let a2y: f64 = -9.81 * s2 - c2 * qdd[0];
-    let t1: f64 = qd[1] * qd[1];
-    let dtau1_dfc1: f64 = Real::signum0(qd[0]);
-    let dtau2_dfc2: f64 = Real::signum0(qd[1]);
-    let df1z_dmx2: f64 = -(c2 * qdd[1] - s2 * t1);
-    let df1z_dmy2: f64 = s2 * qdd[1] + c2 * t1;
-    let df1z_dm2: f64 = -(s2 * a2x + c2 * a2y);
+    let a2x = 9.81 * c2 - s2 * qdd[0];
+    let a2y = -9.81 * s2 - c2 * qdd[0];
+    let t1 = qd[1] * qd[1];
+    let dtau1_dfc1 = Real::signum0(qd[0]);
+    let dtau2_dfc2 = Real::signum0(qd[1]);
+    let df1z_dmx2 = -(c2 * qdd[1] - s2 * t1);
+    let df1z_dmy2 = s2 * qdd[1] + c2 * t1;
+    let df1z_dm2 = -(s2 * a2x + c2 * a2y);
     [
         [
             0.0,
@@ -768,13 +767,13 @@ pub fn base_regressor(
     qdd: &[f64; DOF],
 ) -> [[f64; BASE_PARAMETERS]; DOF] {
     let (s2, c2) = Real::sin_cos(q[1]);
-    let a2x: f64 = 9.81 * c2 - s2 * qdd[0];
-    let a2y: f64 = -9.81 * s2 - c2 * qdd[0];
-    let t1: f64 = qd[1] * qd[1];
-    let dtau1_dfc1: f64 = Real::signum0(qd[0]);
-    let dtau2_dfc2: f64 = Real::signum0(qd[1]);
-    let df1z_dmx2: f64 = -(c2 * qdd[1] - s2 * t1);
-    let df1z_dmy2: f64 = s2 * qdd[1] + c2 * t1;
+    let a2x = 9.81 * c2 - s2 * qdd[0];
+    let a2y = -9.81 * s2 - c2 * qdd[0];
+    let t1 = qd[1] * qd[1];
+    let dtau1_dfc1 = Real::signum0(qd[0]);
+    let dtau2_dfc2 = Real::signum0(qd[1]);
+    let df1z_dmx2 = -(c2 * qdd[1] - s2 * t1);
+    let df1z_dmy2 = s2 * qdd[1] + c2 * t1;
     [
         [qdd[0], qd[0], dtau1_dfc1, 0.0, df1z_dmx2, df1z_dmy2, 0.0, 0.0],
         [0.0, 0.0, 0.0, qdd[1], a2y, -a2x, qd[1], dtau2_dfc2],
@@ -800,16 +799,16 @@ pub fn inverse_dynamics_with(
     let [_, _, _, _, _, _, _, _, _, m1, ia1, fv1, fc1, _, _, _, _, _, zz2, mx2, my2, _,
     m2, ia2, fv2, fc2] = *parameters;
     let (s2, c2) = Real::sin_cos(q[1]);
-    let a2x: f64 = 9.81 * c2 - s2 * qdd[0];
-    let a2y: f64 = -9.81 * s2 - c2 * qdd[0];
-    let t1: f64 = qd[1] * qd[1];
-    let f2x: f64 = -mx2 * t1 - qdd[1] * my2 + m2 * a2x;
-    let f2y: f64 = qdd[1] * mx2 - my2 * t1 + m2 * a2y;
-    let idw2z: f64 = qdd[1] * zz2;
-    let n2z: f64 = idw2z + mx2 * a2y - my2 * a2x;
-    let f1z: f64 = qdd[0] * m1 - (s2 * f2x + c2 * f2y);
-    let tau1: f64 = f1z + qdd[0] * ia1 + qd[0] * fv1 + fc1 * Real::signum0(qd[0]);
-    let tau2: f64 = n2z + qdd[1] * ia2 + qd[1] * fv2 + fc2 * Real::signum0(qd[1]);
+    let a2x = 9.81 * c2 - s2 * qdd[0];
+    let a2y = -9.81 * s2 - c2 * qdd[0];
+    let t1 = qd[1] * qd[1];
+    let f2x = -mx2 * t1 - qdd[1] * my2 + m2 * a2x;
+    let f2y = qdd[1] * mx2 - my2 * t1 + m2 * a2y;
+    let idw2z = qdd[1] * zz2;
+    let n2z = idw2z + mx2 * a2y - my2 * a2x;
+    let f1z = qdd[0] * m1 - (s2 * f2x + c2 * f2y);
+    let tau1 = f1z + qdd[0] * ia1 + qd[0] * fv1 + fc1 * Real::signum0(qd[0]);
+    let tau2 = n2z + qdd[1] * ia2 + qd[1] * fv2 + fc2 * Real::signum0(qd[1]);
     [tau1, tau2]
 }
 
@@ -831,10 +830,10 @@ pub fn mass_matrix_with(
     let [_, _, _, _, _, _, _, _, _, m1, ia1, _, _, _, _, _, _, _, zz2, mx2, my2, _, m2,
     ia2, _, _] = *parameters;
     let (s2, c2) = Real::sin_cos(q[1]);
-    let mc1: f64 = m1 + m2;
-    let m12: f64 = s2 * my2 - c2 * mx2;
-    let m11: f64 = ia1 + mc1;
-    let m22: f64 = zz2 + ia2;
+    let mc1 = m1 + m2;
+    let m12 = s2 * my2 - c2 * mx2;
+    let m11 = ia1 + mc1;
+    let m22 = zz2 + ia2;
     [[m11, m12], [m12, m22]]
 }
 
@@ -861,27 +860,27 @@ pub fn forward_dynamics_with(
     let [_, _, _, _, _, _, _, _, _, m1, ia1, fv1, fc1, _, _, _, _, _, zz2, mx2, my2, _,
     m2, ia2, fv2, fc2] = *parameters;
     let (s2, c2) = Real::sin_cos(q[1]);
-    let mc1: f64 = m1 + m2;
-    let m12: f64 = s2 * my2 - c2 * mx2;
-    let m11: f64 = ia1 + mc1;
-    let m22: f64 = zz2 + ia2;
-    let a2x: f64 = 9.81 * c2;
-    let t1: f64 = 9.81 * s2;
-    let t2: f64 = qd[1] * qd[1];
-    let f2x: f64 = m2 * a2x - mx2 * t2;
-    let f2y: f64 = -my2 * t2 - m2 * t1;
-    let n2z: f64 = -mx2 * t1 - my2 * a2x;
-    let f1z: f64 = -(s2 * f2x + c2 * f2y);
-    let tau1: f64 = f1z + qd[0] * fv1 + fc1 * Real::signum0(qd[0]);
-    let tau2: f64 = n2z + qd[1] * fv2 + fc2 * Real::signum0(qd[1]);
-    let inv_d1: f64 = 1.0 / m11;
-    let l21: f64 = m12 * inv_d1;
-    let d2: f64 = m22 - m11 * l21 * l21;
-    let inv_d2: f64 = 1.0 / d2;
-    let z1: f64 = tau[0] - tau1;
-    let z2: f64 = tau[1] - tau2 - l21 * z1;
-    let qdd2: f64 = inv_d2 * z2;
-    let qdd1: f64 = inv_d1 * z1 - l21 * qdd2;
+    let mc1 = m1 + m2;
+    let m12 = s2 * my2 - c2 * mx2;
+    let m11 = ia1 + mc1;
+    let m22 = zz2 + ia2;
+    let a2x = 9.81 * c2;
+    let t1 = 9.81 * s2;
+    let t2 = qd[1] * qd[1];
+    let f2x = m2 * a2x - mx2 * t2;
+    let f2y = -my2 * t2 - m2 * t1;
+    let n2z = -mx2 * t1 - my2 * a2x;
+    let f1z = -(s2 * f2x + c2 * f2y);
+    let tau1 = f1z + qd[0] * fv1 + fc1 * Real::signum0(qd[0]);
+    let tau2 = n2z + qd[1] * fv2 + fc2 * Real::signum0(qd[1]);
+    let inv_d1 = 1.0 / m11;
+    let l21 = m12 * inv_d1;
+    let d2 = m22 - m11 * l21 * l21;
+    let inv_d2 = 1.0 / d2;
+    let z1 = tau[0] - tau1;
+    let z2 = tau[1] - tau2 - l21 * z1;
+    let qdd2 = inv_d2 * z2;
+    let qdd1 = inv_d1 * z1 - l21 * qdd2;
     [qdd1, qdd2]
 }
 

@@ -133,8 +133,8 @@ type Lanes = lanes::Lanes<f64, LANES>;
 #[must_use]
 pub fn tool_pose(q: &[f64; DOF]) -> Pose2<f64> {
     let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
-    let c23: f64 = c2 * c3 - s2 * s3;
-    let s23: f64 = s2 * c3 + c2 * s3;
+    let c23 = c2 * c3 - s2 * s3;
+    let s23 = s2 * c3 + c2 * s3;
     Pose2 {
         x: q[0] + 0.35 * c2 + 0.25 * c23,
         y: 0.35 * s2 + 0.25 * s23,
@@ -150,14 +150,14 @@ pub fn tool_pose(q: &[f64; DOF]) -> Pose2<f64> {
 #[must_use]
 pub fn link_poses(q: &[f64; DOF]) -> [Pose2<f64>; ROWS] {
     let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
-    let t1: f64 = 0.35 * c2;
-    let x3: f64 = q[0] + t1;
-    let y3: f64 = 0.35 * s2;
-    let c23: f64 = c2 * c3 - s2 * s3;
-    let s23: f64 = s2 * c3 + c2 * s3;
-    let x4: f64 = q[0] + t1 + 0.25 * c23;
-    let y4: f64 = y3 + 0.25 * s23;
-    let phi4: f64 = q[1] + q[2];
+    let t1 = 0.35 * c2;
+    let x3 = q[0] + t1;
+    let y3 = 0.35 * s2;
+    let c23 = c2 * c3 - s2 * s3;
+    let s23 = s2 * c3 + c2 * s3;
+    let x4 = q[0] + t1 + 0.25 * c23;
+    let y4 = y3 + 0.25 * s23;
+    let phi4 = q[1] + q[2];
     [
         Pose2 {
             x: 0.0,
@@ -182,10 +182,10 @@ pub fn link_poses(q: &[f64; DOF]) -> [Pose2<f64>; ROWS] {
 #[must_use]
 pub fn tool_transform(q: &[f64; DOF]) -> [[f64; 4]; 4] {
     let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
-    let c23: f64 = c2 * c3 - s2 * s3;
-    let s23: f64 = s2 * c3 + c2 * s3;
-    let h14: f64 = q[0] + 0.35 * c2 + 0.25 * c23;
-    let h24: f64 = 0.35 * s2 + 0.25 * s23;
+    let c23 = c2 * c3 - s2 * s3;
+    let s23 = s2 * c3 + c2 * s3;
+    let h14 = q[0] + 0.35 * c2 + 0.25 * c23;
+    let h24 = 0.35 * s2 + 0.25 * s23;
     [
         [c23, -s23, 0.0, h14],
         [s23, c23, 0.0, h24],
@@ -201,12 +201,12 @@ pub fn tool_transform(q: &[f64; DOF]) -> [[f64; 4]; 4] {
 #[must_use]
 pub fn jacobian(q: &[f64; DOF]) -> [[f64; DOF]; 3] {
     let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
-    let c23: f64 = c2 * c3 - s2 * s3;
-    let s23: f64 = s2 * c3 + c2 * s3;
-    let j13: f64 = -0.25 * s23;
-    let j12: f64 = j13 - 0.35 * s2;
-    let j23: f64 = 0.25 * c23;
-    let j22: f64 = 0.35 * c2 + j23;
+    let c23 = c2 * c3 - s2 * s3;
+    let s23 = s2 * c3 + c2 * s3;
+    let j13 = -0.25 * s23;
+    let j12 = j13 - 0.35 * s2;
+    let j23 = 0.25 * c23;
+    let j22 = 0.35 * c2 + j23;
     [[1.0, j12, j13], [0.0, j22, j23], [0.0, 1.0, 1.0]]
 }
 
@@ -216,11 +216,11 @@ pub fn jacobian(q: &[f64; DOF]) -> [[f64; DOF]; 3] {
 #[must_use]
 pub fn jacobian_dot_qd(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; 3] {
     let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
-    let c23: f64 = c2 * c3 - s2 * s3;
-    let s23: f64 = s2 * c3 + c2 * s3;
-    let t1: f64 = qd[1] * (-0.5 * qd[2] - 0.25 * qd[1]) - 0.25 * qd[2] * qd[2];
-    let jdqd1: f64 = c23 * t1 - 0.35 * c2 * qd[1] * qd[1];
-    let jdqd2: f64 = s23 * t1 - 0.35 * s2 * qd[1] * qd[1];
+    let c23 = c2 * c3 - s2 * s3;
+    let s23 = s2 * c3 + c2 * s3;
+    let t1 = qd[1] * (-0.5 * qd[2] - 0.25 * qd[1]) - 0.25 * qd[2] * qd[2];
+    let jdqd1 = c23 * t1 - 0.35 * c2 * qd[1] * qd[1];
+    let jdqd2 = s23 * t1 - 0.35 * s2 * qd[1] * qd[1];
     [jdqd1, jdqd2, 0.0]
 }
 
@@ -232,11 +232,11 @@ pub fn jacobian_dot_qd(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; 3] {
 #[must_use]
 pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
-    let s23: f64 = s2 * c3 + c2 * s3;
-    let m31: f64 = -0.075 * s23;
-    let m21: f64 = m31 - 0.42 * s2;
-    let m22: f64 = 0.0525 * c3 + 0.135_205;
-    let m32: f64 = 0.02625 * c3 + 0.012_545;
+    let s23 = s2 * c3 + c2 * s3;
+    let m31 = -0.075 * s23;
+    let m21 = m31 - 0.42 * s2;
+    let m22 = 0.0525 * c3 + 0.135_205;
+    let m32 = 0.02625 * c3 + 0.012_545;
     [[5.3, m21, m31], [m21, m22, m32], [m31, m32, 0.012_545]]
 }
 
@@ -246,11 +246,11 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
 #[must_use]
 fn mass_matrix_lanes(q: &[Lanes; DOF]) -> [[Lanes; DOF]; DOF] {
     let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
-    let s23: Lanes = s2 * c3 + c2 * s3;
-    let m31: Lanes = -Lanes::splat(0.075) * s23;
-    let m21: Lanes = m31 - Lanes::splat(0.42) * s2;
-    let m22: Lanes = Lanes::splat(0.0525) * c3 + Lanes::splat(0.135_205);
-    let m32: Lanes = Lanes::splat(0.02625) * c3 + Lanes::splat(0.012_545);
+    let s23 = s2 * c3 + c2 * s3;
+    let m31 = -Lanes::splat(0.075) * s23;
+    let m21 = m31 - Lanes::splat(0.42) * s2;
+    let m22 = Lanes::splat(0.0525) * c3 + Lanes::splat(0.135_205);
+    let m32 = Lanes::splat(0.02625) * c3 + Lanes::splat(0.012_545);
     [[Lanes::splat(5.3), m21, m31], [m21, m22, m32], [m31, m32, Lanes::splat(0.012_545)]]
 }
 
@@ -282,12 +282,12 @@ pub fn mass_matrix_batch(
 )]
 pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
-    let c23: f64 = c2 * c3 - s2 * s3;
-    let cm13: f64 = c23 * (-0.075 * qd[1] - 0.075 * qd[2]);
-    let cm12: f64 = cm13 - 0.42 * c2 * qd[1];
-    let cm22: f64 = -0.02625 * s3 * qd[2];
-    let cm23: f64 = s3 * (-0.02625 * qd[1] - 0.02625 * qd[2]);
-    let cm32: f64 = 0.02625 * s3 * qd[1];
+    let c23 = c2 * c3 - s2 * s3;
+    let cm13 = c23 * (-0.075 * qd[1] - 0.075 * qd[2]);
+    let cm12 = cm13 - 0.42 * c2 * qd[1];
+    let cm22 = -0.02625 * s3 * qd[2];
+    let cm23 = s3 * (-0.02625 * qd[1] - 0.02625 * qd[2]);
+    let cm32 = 0.02625 * s3 * qd[1];
     [[0.0, cm12, cm13], [0.0, cm22, cm23], [0.0, cm32, 0.0]]
 }
 
@@ -299,12 +299,11 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
 #[must_use]
 pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
     let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
-    let c23: f64 = c2 * c3 - s2 * s3;
-    let cqd1: f64 = c23
-        * (qd[1] * (-0.15 * qd[2] - 0.075 * qd[1]) - 0.075 * qd[2] * qd[2])
+    let c23 = c2 * c3 - s2 * s3;
+    let cqd1 = c23 * (qd[1] * (-0.15 * qd[2] - 0.075 * qd[1]) - 0.075 * qd[2] * qd[2])
         - 0.42 * c2 * qd[1] * qd[1];
-    let cqd2: f64 = s3 * qd[2] * (-0.0525 * qd[1] - 0.02625 * qd[2]);
-    let cqd3: f64 = 0.02625 * s3 * qd[1] * qd[1];
+    let cqd2 = s3 * qd[2] * (-0.0525 * qd[1] - 0.02625 * qd[2]);
+    let cqd3 = 0.02625 * s3 * qd[1] * qd[1];
     [cqd1, cqd2, cqd3]
 }
 
@@ -316,9 +315,9 @@ pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
 #[must_use]
 pub fn gravity(q: &[f64; DOF]) -> [f64; DOF] {
     let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
-    let c23: f64 = c2 * c3 - s2 * s3;
-    let g3: f64 = 0.73575 * c23;
-    let g2: f64 = 4.1202 * c2 + g3;
+    let c23 = c2 * c3 - s2 * s3;
+    let g3 = 0.73575 * c23;
+    let g2 = 4.1202 * c2 + g3;
     [0.0, g2, g3]
 }
 
@@ -336,19 +335,18 @@ pub fn inverse_dynamics(
     qdd: &[f64; DOF],
 ) -> [f64; DOF] {
     let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
-    let c23: f64 = c2 * c3 - s2 * s3;
-    let s23: f64 = s2 * c3 + c2 * s3;
-    let cqd1: f64 = c23
-        * (qd[1] * (-0.15 * qd[2] - 0.075 * qd[1]) - 0.075 * qd[2] * qd[2])
+    let c23 = c2 * c3 - s2 * s3;
+    let s23 = s2 * c3 + c2 * s3;
+    let cqd1 = c23 * (qd[1] * (-0.15 * qd[2] - 0.075 * qd[1]) - 0.075 * qd[2] * qd[2])
         - 0.42 * c2 * qd[1] * qd[1];
-    let cqd2: f64 = s3 * qd[2] * (-0.0525 * qd[1] - 0.02625 * qd[2]);
-    let cqd3: f64 = 0.02625 * s3 * qd[1] * qd[1];
-    let g3: f64 = 0.73575 * c23;
-    let g2: f64 = 4.1202 * c2 + g3;
-    let m31: f64 = -0.075 * s23;
-    let m21: f64 = m31 - 0.42 * s2;
-    let m22: f64 = 0.0525 * c3 + 0.135_205;
-    let m32: f64 = 0.02625 * c3 + 0.012_545;
+    let cqd2 = s3 * qd[2] * (-0.0525 * qd[1] - 0.02625 * qd[2]);
+    let cqd3 = 0.02625 * s3 * qd[1] * qd[1];
+    let g3 = 0.73575 * c23;
+    let g2 = 4.1202 * c2 + g3;
+    let m31 = -0.075 * s23;
+    let m21 = m31 - 0.42 * s2;
+    let m22 = 0.0525 * c3 + 0.135_205;
+    let m32 = 0.02625 * c3 + 0.012_545;
     [
         cqd1 + 5.3 * qdd[0] + qdd[1] * m21 + qdd[2] * m31 + 20.0 * qd[0]
             + 5.0 * Real::signum0(qd[0]),
@@ -367,21 +365,21 @@ fn inverse_dynamics_lanes(
     qdd: &[Lanes; DOF],
 ) -> [Lanes; DOF] {
     let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
-    let c23: Lanes = c2 * c3 - s2 * s3;
-    let s23: Lanes = s2 * c3 + c2 * s3;
-    let cqd1: Lanes = c23
+    let c23 = c2 * c3 - s2 * s3;
+    let s23 = s2 * c3 + c2 * s3;
+    let cqd1 = c23
         * (qd[1] * (-Lanes::splat(0.15) * qd[2] - Lanes::splat(0.075) * qd[1])
             - Lanes::splat(0.075) * qd[2] * qd[2])
         - Lanes::splat(0.42) * c2 * qd[1] * qd[1];
-    let cqd2: Lanes = s3 * qd[2]
+    let cqd2 = s3 * qd[2]
         * (-Lanes::splat(0.0525) * qd[1] - Lanes::splat(0.02625) * qd[2]);
-    let cqd3: Lanes = Lanes::splat(0.02625) * s3 * qd[1] * qd[1];
-    let g3: Lanes = Lanes::splat(0.73575) * c23;
-    let g2: Lanes = Lanes::splat(4.1202) * c2 + g3;
-    let m31: Lanes = -Lanes::splat(0.075) * s23;
-    let m21: Lanes = m31 - Lanes::splat(0.42) * s2;
-    let m22: Lanes = Lanes::splat(0.0525) * c3 + Lanes::splat(0.135_205);
-    let m32: Lanes = Lanes::splat(0.02625) * c3 + Lanes::splat(0.012_545);
+    let cqd3 = Lanes::splat(0.02625) * s3 * qd[1] * qd[1];
+    let g3 = Lanes::splat(0.73575) * c23;
+    let g2 = Lanes::splat(4.1202) * c2 + g3;
+    let m31 = -Lanes::splat(0.075) * s23;
+    let m21 = m31 - Lanes::splat(0.42) * s2;
+    let m22 = Lanes::splat(0.0525) * c3 + Lanes::splat(0.135_205);
+    let m32 = Lanes::splat(0.02625) * c3 + Lanes::splat(0.012_545);
     [
         cqd1 + Lanes::splat(5.3) * qdd[0] + qdd[1] * m21 + qdd[2] * m31
             + Lanes::splat(20.0) * qd[0] + Lanes::splat(5.0) * Real::signum0(qd[0]),
@@ -430,25 +428,24 @@ pub fn inverse_dynamics_loaded(
     tool_wrench: &[f64; 6],
 ) -> [f64; DOF] {
     let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
-    let c23: f64 = c2 * c3 - s2 * s3;
-    let s23: f64 = s2 * c3 + c2 * s3;
-    let cqd1: f64 = c23
-        * (qd[1] * (-0.15 * qd[2] - 0.075 * qd[1]) - 0.075 * qd[2] * qd[2])
+    let c23 = c2 * c3 - s2 * s3;
+    let s23 = s2 * c3 + c2 * s3;
+    let cqd1 = c23 * (qd[1] * (-0.15 * qd[2] - 0.075 * qd[1]) - 0.075 * qd[2] * qd[2])
         - 0.42 * c2 * qd[1] * qd[1];
-    let cqd2: f64 = s3 * qd[2] * (-0.0525 * qd[1] - 0.02625 * qd[2]);
-    let cqd3: f64 = 0.02625 * s3 * qd[1] * qd[1];
-    let g3: f64 = 0.73575 * c23;
-    let g2: f64 = 4.1202 * c2 + g3;
-    let m31: f64 = -0.075 * s23;
-    let m21: f64 = m31 - 0.42 * s2;
-    let m22: f64 = 0.0525 * c3 + 0.135_205;
-    let m32: f64 = 0.02625 * c3 + 0.012_545;
-    let j13: f64 = -0.25 * s23;
-    let j12: f64 = j13 - 0.35 * s2;
-    let j23: f64 = 0.25 * c23;
-    let j22: f64 = 0.35 * c2 + j23;
-    let jtf2: f64 = tool_wrench[5] + tool_wrench[0] * j12 + tool_wrench[1] * j22;
-    let jtf3: f64 = tool_wrench[5] + tool_wrench[0] * j13 + tool_wrench[1] * j23;
+    let cqd2 = s3 * qd[2] * (-0.0525 * qd[1] - 0.02625 * qd[2]);
+    let cqd3 = 0.02625 * s3 * qd[1] * qd[1];
+    let g3 = 0.73575 * c23;
+    let g2 = 4.1202 * c2 + g3;
+    let m31 = -0.075 * s23;
+    let m21 = m31 - 0.42 * s2;
+    let m22 = 0.0525 * c3 + 0.135_205;
+    let m32 = 0.02625 * c3 + 0.012_545;
+    let j13 = -0.25 * s23;
+    let j12 = j13 - 0.35 * s2;
+    let j23 = 0.25 * c23;
+    let j22 = 0.35 * c2 + j23;
+    let jtf2 = tool_wrench[5] + tool_wrench[0] * j12 + tool_wrench[1] * j22;
+    let jtf3 = tool_wrench[5] + tool_wrench[0] * j13 + tool_wrench[1] * j23;
     [
         cqd1 + 5.3 * qdd[0] + qdd[1] * m21 + qdd[2] * m31 - tool_wrench[0] + 20.0 * qd[0]
             + 5.0 * Real::signum0(qd[0]),
@@ -478,35 +475,35 @@ pub fn inverse_dynamics_derivatives(
     qdd: &[f64; DOF],
 ) -> (JointMatrix<f64>, JointMatrix<f64>) {
     let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
-    let c23: f64 = c2 * c3 - s2 * s3;
-    let t1: f64 = -0.15 * qd[2];
-    let t2: f64 = -0.075 * qd[1];
-    let t3: f64 = t1 + t2;
-    let t4: f64 = -0.02625 * qd[2];
-    let t5: f64 = t4 - 0.0525 * qd[1];
-    let t6: f64 = -s2 * c3 - c2 * s3;
-    let dcqd1_dq3: f64 = (qd[1] * t3 - 0.075 * qd[2] * qd[2]) * t6;
-    let dcqd1_dq2: f64 = dcqd1_dq3 + 0.42 * s2 * qd[1] * qd[1];
-    let dg3_dq2: f64 = 0.73575 * t6;
-    let dg2_dq2: f64 = dg3_dq2 - 4.1202 * s2;
-    let dm31_dq2: f64 = -0.075 * c23;
-    let dm21_dq2: f64 = dm31_dq2 - 0.42 * c2;
-    let t7: f64 = qdd[2] * dm31_dq2;
-    let dtau1_dq2: f64 = dcqd1_dq2 + qdd[1] * dm21_dq2 + t7;
-    let dtau2_dq2: f64 = dg2_dq2 + qdd[0] * dm21_dq2;
-    let t8: f64 = qdd[0] * dm31_dq2;
-    let dtau3_dq2: f64 = dg3_dq2 + t8;
-    let dcqd2_dq3: f64 = c3 * qd[2] * t5;
-    let dcqd3_dq3: f64 = 0.02625 * c3 * qd[1] * qd[1];
-    let t9: f64 = 0.02625 * s3;
-    let dtau1_dq3: f64 = dcqd1_dq3 + t7 + qdd[1] * dm31_dq2;
-    let dtau2_dq3: f64 = dg3_dq2 + t8 + dcqd2_dq3 - qdd[1] * 0.0525 * s3 - qdd[2] * t9;
-    let dtau3_dq3: f64 = dg3_dq2 + t8 + dcqd3_dq3 - qdd[1] * t9;
-    let dtau1_dqd2: f64 = c23 * (t2 + t3) - 2.0 * 0.42 * c2 * qd[1];
-    let dtau2_dqd2: f64 = -s3 * 0.0525 * qd[2];
-    let dtau3_dqd2: f64 = 2.0 * 0.02625 * s3 * qd[1];
-    let dtau1_dqd3: f64 = c23 * (t1 - 0.15 * qd[1]);
-    let dtau2_dqd3: f64 = s3 * (t4 + t5);
+    let c23 = c2 * c3 - s2 * s3;
+    let t1 = -0.15 * qd[2];
+    let t2 = -0.075 * qd[1];
+    let t3 = t1 + t2;
+    let t4 = -0.02625 * qd[2];
+    let t5 = t4 - 0.0525 * qd[1];
+    let t6 = -s2 * c3 - c2 * s3;
+    let dcqd1_dq3 = (qd[1] * t3 - 0.075 * qd[2] * qd[2]) * t6;
+    let dcqd1_dq2 = dcqd1_dq3 + 0.42 * s2 * qd[1] * qd[1];
+    let dg3_dq2 = 0.73575 * t6;
+    let dg2_dq2 = dg3_dq2 - 4.1202 * s2;
+    let dm31_dq2 = -0.075 * c23;
+    let dm21_dq2 = dm31_dq2 - 0.42 * c2;
+    let t7 = qdd[2] * dm31_dq2;
+    let dtau1_dq2 = dcqd1_dq2 + qdd[1] * dm21_dq2 + t7;
+    let dtau2_dq2 = dg2_dq2 + qdd[0] * dm21_dq2;
+    let t8 = qdd[0] * dm31_dq2;
+    let dtau3_dq2 = dg3_dq2 + t8;
+    let dcqd2_dq3 = c3 * qd[2] * t5;
+    let dcqd3_dq3 = 0.02625 * c3 * qd[1] * qd[1];
+    let t9 = 0.02625 * s3;
+    let dtau1_dq3 = dcqd1_dq3 + t7 + qdd[1] * dm31_dq2;
+    let dtau2_dq3 = dg3_dq2 + t8 + dcqd2_dq3 - qdd[1] * 0.0525 * s3 - qdd[2] * t9;
+    let dtau3_dq3 = dg3_dq2 + t8 + dcqd3_dq3 - qdd[1] * t9;
+    let dtau1_dqd2 = c23 * (t2 + t3) - 2.0 * 0.42 * c2 * qd[1];
+    let dtau2_dqd2 = -s3 * 0.0525 * qd[2];
+    let dtau3_dqd2 = 2.0 * 0.02625 * s3 * qd[1];
+    let dtau1_dqd3 = c23 * (t1 - 0.15 * qd[1]);
+    let dtau2_dqd3 = s3 * (t4 + t5);
     (
         [
             [0.0, dtau1_dq2, dtau1_dq3],
@@ -538,32 +535,31 @@ pub fn forward_dynamics(
     tau: &[f64; DOF],
 ) -> [f64; DOF] {
     let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
-    let c23: f64 = c2 * c3 - s2 * s3;
-    let s23: f64 = s2 * c3 + c2 * s3;
-    let m31: f64 = -0.075 * s23;
-    let m21: f64 = m31 - 0.42 * s2;
-    let m22: f64 = 0.0525 * c3 + 0.135_205;
-    let m32: f64 = 0.02625 * c3 + 0.012_545;
-    let cqd1: f64 = c23
-        * (qd[1] * (-0.15 * qd[2] - 0.075 * qd[1]) - 0.075 * qd[2] * qd[2])
+    let c23 = c2 * c3 - s2 * s3;
+    let s23 = s2 * c3 + c2 * s3;
+    let m31 = -0.075 * s23;
+    let m21 = m31 - 0.42 * s2;
+    let m22 = 0.0525 * c3 + 0.135_205;
+    let m32 = 0.02625 * c3 + 0.012_545;
+    let cqd1 = c23 * (qd[1] * (-0.15 * qd[2] - 0.075 * qd[1]) - 0.075 * qd[2] * qd[2])
         - 0.42 * c2 * qd[1] * qd[1];
-    let cqd2: f64 = s3 * qd[2] * (-0.0525 * qd[1] - 0.02625 * qd[2]);
-    let cqd3: f64 = 0.02625 * s3 * qd[1] * qd[1];
-    let g3: f64 = 0.73575 * c23;
-    let g2: f64 = 4.1202 * c2 + g3;
-    let l21: f64 = 0.188_679_245_283_018_88 * m21;
-    let t1: f64 = 0.014_150_943_396_226_415 * s23;
-    let d2: f64 = m22 - 5.3 * l21 * l21;
-    let inv_d2: f64 = 1.0 / d2;
-    let l32: f64 = inv_d2 * (m32 + 5.3 * l21 * t1);
-    let d3: f64 = 0.012_545 - 5.3 * t1 * t1 - d2 * l32 * l32;
-    let inv_d3: f64 = 1.0 / d3;
-    let z1: f64 = tau[0] - (cqd1 + 20.0 * qd[0] + 5.0 * Real::signum0(qd[0]));
-    let z2: f64 = tau[1] - (cqd2 + g2) - l21 * z1;
-    let z3: f64 = tau[2] - (cqd3 + g3) + t1 * z1 - l32 * z2;
-    let qdd3: f64 = inv_d3 * z3;
-    let qdd2: f64 = inv_d2 * z2 - l32 * qdd3;
-    let qdd1: f64 = 0.188_679_245_283_018_88 * z1 - l21 * qdd2 + t1 * qdd3;
+    let cqd2 = s3 * qd[2] * (-0.0525 * qd[1] - 0.02625 * qd[2]);
+    let cqd3 = 0.02625 * s3 * qd[1] * qd[1];
+    let g3 = 0.73575 * c23;
+    let g2 = 4.1202 * c2 + g3;
+    let l21 = 0.188_679_245_283_018_88 * m21;
+    let t1 = 0.014_150_943_396_226_415 * s23;
+    let d2 = m22 - 5.3 * l21 * l21;
+    let inv_d2 = 1.0 / d2;
+    let l32 = inv_d2 * (m32 + 5.3 * l21 * t1);
+    let d3 = 0.012_545 - 5.3 * t1 * t1 - d2 * l32 * l32;
+    let inv_d3 = 1.0 / d3;
+    let z1 = tau[0] - (cqd1 + 20.0 * qd[0] + 5.0 * Real::signum0(qd[0]));
+    let z2 = tau[1] - (cqd2 + g2) - l21 * z1;
+    let z3 = tau[2] - (cqd3 + g3) + t1 * z1 - l32 * z2;
+    let qdd3 = inv_d3 * z3;
+    let qdd2 = inv_d2 * z2 - l32 * qdd3;
+    let qdd1 = 0.188_679_245_283_018_88 * z1 - l21 * qdd2 + t1 * qdd3;
     [qdd1, qdd2, qdd3]
 }
 
@@ -577,37 +573,35 @@ fn forward_dynamics_lanes(
     tau: &[Lanes; DOF],
 ) -> [Lanes; DOF] {
     let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
-    let c23: Lanes = c2 * c3 - s2 * s3;
-    let s23: Lanes = s2 * c3 + c2 * s3;
-    let m31: Lanes = -Lanes::splat(0.075) * s23;
-    let m21: Lanes = m31 - Lanes::splat(0.42) * s2;
-    let m22: Lanes = Lanes::splat(0.0525) * c3 + Lanes::splat(0.135_205);
-    let m32: Lanes = Lanes::splat(0.02625) * c3 + Lanes::splat(0.012_545);
-    let cqd1: Lanes = c23
+    let c23 = c2 * c3 - s2 * s3;
+    let s23 = s2 * c3 + c2 * s3;
+    let m31 = -Lanes::splat(0.075) * s23;
+    let m21 = m31 - Lanes::splat(0.42) * s2;
+    let m22 = Lanes::splat(0.0525) * c3 + Lanes::splat(0.135_205);
+    let m32 = Lanes::splat(0.02625) * c3 + Lanes::splat(0.012_545);
+    let cqd1 = c23
         * (qd[1] * (-Lanes::splat(0.15) * qd[2] - Lanes::splat(0.075) * qd[1])
             - Lanes::splat(0.075) * qd[2] * qd[2])
         - Lanes::splat(0.42) * c2 * qd[1] * qd[1];
-    let cqd2: Lanes = s3 * qd[2]
+    let cqd2 = s3 * qd[2]
         * (-Lanes::splat(0.0525) * qd[1] - Lanes::splat(0.02625) * qd[2]);
-    let cqd3: Lanes = Lanes::splat(0.02625) * s3 * qd[1] * qd[1];
-    let g3: Lanes = Lanes::splat(0.73575) * c23;
-    let g2: Lanes = Lanes::splat(4.1202) * c2 + g3;
-    let l21: Lanes = Lanes::splat(0.188_679_245_283_018_88) * m21;
-    let t1: Lanes = Lanes::splat(0.014_150_943_396_226_415) * s23;
-    let d2: Lanes = m22 - Lanes::splat(5.3) * l21 * l21;
-    let inv_d2: Lanes = Lanes::splat(1.0) / d2;
-    let l32: Lanes = inv_d2 * (m32 + Lanes::splat(5.3) * l21 * t1);
-    let d3: Lanes = Lanes::splat(0.012_545) - Lanes::splat(5.3) * t1 * t1
-        - d2 * l32 * l32;
-    let inv_d3: Lanes = Lanes::splat(1.0) / d3;
-    let z1: Lanes = tau[0]
+    let cqd3 = Lanes::splat(0.02625) * s3 * qd[1] * qd[1];
+    let g3 = Lanes::splat(0.73575) * c23;
+    let g2 = Lanes::splat(4.1202) * c2 + g3;
+    let l21 = Lanes::splat(0.188_679_245_283_018_88) * m21;
+    let t1 = Lanes::splat(0.014_150_943_396_226_415) * s23;
+    let d2 = m22 - Lanes::splat(5.3) * l21 * l21;
+    let inv_d2 = Lanes::splat(1.0) / d2;
+    let l32 = inv_d2 * (m32 + Lanes::splat(5.3) * l21 * t1);
+    let d3 = Lanes::splat(0.012_545) - Lanes::splat(5.3) * t1 * t1 - d2 * l32 * l32;
+    let inv_d3 = Lanes::splat(1.0) / d3;
+    let z1 = tau[0]
         - (cqd1 + Lanes::splat(20.0) * qd[0] + Lanes::splat(5.0) * Real::signum0(qd[0]));
-    let z2: Lanes = tau[1] - (cqd2 + g2) - l21 * z1;
-    let z3: Lanes = tau[2] - (cqd3 + g3) + t1 * z1 - l32 * z2;
-    let qdd3: Lanes = inv_d3 * z3;
-    let qdd2: Lanes = inv_d2 * z2 - l32 * qdd3;
-    let qdd1: Lanes = Lanes::splat(0.188_679_245_283_018_88) * z1 - l21 * qdd2
-        + t1 * qdd3;
+    let z2 = tau[1] - (cqd2 + g2) - l21 * z1;
+    let z3 = tau[2] - (cqd3 + g3) + t1 * z1 - l32 * z2;
+    let qdd3 = inv_d3 * z3;
+    let qdd2 = inv_d2 * z2 - l32 * qdd3;
+    let qdd1 = Lanes::splat(0.188_679_245_283_018_88) * z1 - l21 * qdd2 + t1 * qdd3;
     [qdd1, qdd2, qdd3]
 }
 
@@ -660,93 +654,92 @@ pub fn forward_dynamics_derivatives(
     tau: &[f64; DOF],
 ) -> (JointMatrix<f64>, JointMatrix<f64>, JointMatrix<f64>) {
     let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
-    let t1: f64 = s2 * c3;
-    let t2: f64 = c2 * s3;
-    let c23: f64 = c2 * c3 - s2 * s3;
-    let s23: f64 = t1 + t2;
-    let m31: f64 = -0.075 * s23;
-    let m21: f64 = m31 - 0.42 * s2;
-    let m22: f64 = 0.0525 * c3 + 0.135_205;
-    let m32: f64 = 0.02625 * c3 + 0.012_545;
-    let t3: f64 = -0.15 * qd[2];
-    let t4: f64 = -0.075 * qd[1];
-    let t5: f64 = t3 + t4;
-    let t6: f64 = qd[1] * t5 - 0.075 * qd[2] * qd[2];
-    let cqd1: f64 = c23 * t6 - 0.42 * c2 * qd[1] * qd[1];
-    let t7: f64 = -0.02625 * qd[2];
-    let t8: f64 = t7 - 0.0525 * qd[1];
-    let t9: f64 = qd[2] * t8;
-    let cqd2: f64 = s3 * t9;
-    let cqd3: f64 = 0.02625 * s3 * qd[1] * qd[1];
-    let g3: f64 = 0.73575 * c23;
-    let g2: f64 = 4.1202 * c2 + g3;
-    let l21: f64 = 0.188_679_245_283_018_88 * m21;
-    let t10: f64 = 0.014_150_943_396_226_415 * s23;
-    let d2: f64 = m22 - 5.3 * l21 * l21;
-    let inv_d2: f64 = 1.0 / d2;
-    let l32: f64 = inv_d2 * (m32 + 5.3 * l21 * t10);
-    let d3: f64 = 0.012_545 - 5.3 * t10 * t10 - d2 * l32 * l32;
-    let dqdd3_dtau3: f64 = 1.0 / d3;
-    let z1: f64 = tau[0] - (cqd1 + 20.0 * qd[0] + 5.0 * Real::signum0(qd[0]));
-    let z2: f64 = tau[1] - (cqd2 + g2) - l21 * z1;
-    let z3: f64 = tau[2] - (cqd3 + g3) + t10 * z1 - l32 * z2;
-    let qdd3: f64 = dqdd3_dtau3 * z3;
-    let qdd2: f64 = inv_d2 * z2 - l32 * qdd3;
-    let qdd1: f64 = 0.188_679_245_283_018_88 * z1 - l21 * qdd2 + t10 * qdd3;
-    let t11: f64 = -t1 - t2;
-    let dm31_dq2: f64 = -0.075 * c23;
-    let dm21_dq2: f64 = dm31_dq2 - 0.42 * c2;
-    let dcqd1_dq3: f64 = t6 * t11;
-    let dcqd1_dq2: f64 = dcqd1_dq3 + 0.42 * s2 * qd[1] * qd[1];
-    let dg3_dq2: f64 = 0.73575 * t11;
-    let dg2_dq2: f64 = dg3_dq2 - 4.1202 * s2;
-    let t12: f64 = 0.02625 * s3;
-    let dcqd2_dq3: f64 = c3 * t9;
-    let dcqd3_dq3: f64 = 0.02625 * c3 * qd[1] * qd[1];
-    let dtau1_dqd2: f64 = c23 * (t4 + t5) - 2.0 * 0.42 * c2 * qd[1];
-    let dtau3_dqd2: f64 = 2.0 * 0.02625 * s3 * qd[1];
-    let dtau1_dqd3: f64 = c23 * (t3 - 0.15 * qd[1]);
-    let dtau2_dqd3: f64 = s3 * (t7 + t8);
-    let t13: f64 = qdd3 * dm31_dq2;
-    let dtau1_dq2: f64 = dcqd1_dq2 + qdd2 * dm21_dq2 + t13;
-    let dtau2_dq2: f64 = dg2_dq2 + qdd1 * dm21_dq2;
-    let t14: f64 = qdd1 * dm31_dq2;
-    let dtau3_dq2: f64 = dg3_dq2 + t14;
-    let dtau1_dq3: f64 = dcqd1_dq3 + t13 + qdd2 * dm31_dq2;
-    let dtau2_dq3: f64 = dg3_dq2 + dcqd2_dq3 + t14 - qdd2 * 0.0525 * s3 - qdd3 * t12;
-    let dtau3_dq3: f64 = dg3_dq2 + dcqd3_dq3 + t14 - qdd2 * t12;
-    let t15: f64 = l21 * dtau1_dq2 - dtau2_dq2;
-    let dqdd3_dq2: f64 = dqdd3_dtau3 * (-dtau3_dq2 - t10 * dtau1_dq2 - l32 * t15);
-    let dqdd2_dq2: f64 = inv_d2 * t15 - l32 * dqdd3_dq2;
-    let dqdd1_dq2: f64 = t10 * dqdd3_dq2 - 0.188_679_245_283_018_88 * dtau1_dq2
+    let t1 = s2 * c3;
+    let t2 = c2 * s3;
+    let c23 = c2 * c3 - s2 * s3;
+    let s23 = t1 + t2;
+    let m31 = -0.075 * s23;
+    let m21 = m31 - 0.42 * s2;
+    let m22 = 0.0525 * c3 + 0.135_205;
+    let m32 = 0.02625 * c3 + 0.012_545;
+    let t3 = -0.15 * qd[2];
+    let t4 = -0.075 * qd[1];
+    let t5 = t3 + t4;
+    let t6 = qd[1] * t5 - 0.075 * qd[2] * qd[2];
+    let cqd1 = c23 * t6 - 0.42 * c2 * qd[1] * qd[1];
+    let t7 = -0.02625 * qd[2];
+    let t8 = t7 - 0.0525 * qd[1];
+    let t9 = qd[2] * t8;
+    let cqd2 = s3 * t9;
+    let cqd3 = 0.02625 * s3 * qd[1] * qd[1];
+    let g3 = 0.73575 * c23;
+    let g2 = 4.1202 * c2 + g3;
+    let l21 = 0.188_679_245_283_018_88 * m21;
+    let t10 = 0.014_150_943_396_226_415 * s23;
+    let d2 = m22 - 5.3 * l21 * l21;
+    let inv_d2 = 1.0 / d2;
+    let l32 = inv_d2 * (m32 + 5.3 * l21 * t10);
+    let d3 = 0.012_545 - 5.3 * t10 * t10 - d2 * l32 * l32;
+    let dqdd3_dtau3 = 1.0 / d3;
+    let z1 = tau[0] - (cqd1 + 20.0 * qd[0] + 5.0 * Real::signum0(qd[0]));
+    let z2 = tau[1] - (cqd2 + g2) - l21 * z1;
+    let z3 = tau[2] - (cqd3 + g3) + t10 * z1 - l32 * z2;
+    let qdd3 = dqdd3_dtau3 * z3;
+    let qdd2 = inv_d2 * z2 - l32 * qdd3;
+    let qdd1 = 0.188_679_245_283_018_88 * z1 - l21 * qdd2 + t10 * qdd3;
+    let t11 = -t1 - t2;
+    let dm31_dq2 = -0.075 * c23;
+    let dm21_dq2 = dm31_dq2 - 0.42 * c2;
+    let dcqd1_dq3 = t6 * t11;
+    let dcqd1_dq2 = dcqd1_dq3 + 0.42 * s2 * qd[1] * qd[1];
+    let dg3_dq2 = 0.73575 * t11;
+    let dg2_dq2 = dg3_dq2 - 4.1202 * s2;
+    let t12 = 0.02625 * s3;
+    let dcqd2_dq3 = c3 * t9;
+    let dcqd3_dq3 = 0.02625 * c3 * qd[1] * qd[1];
+    let dtau1_dqd2 = c23 * (t4 + t5) - 2.0 * 0.42 * c2 * qd[1];
+    let dtau3_dqd2 = 2.0 * 0.02625 * s3 * qd[1];
+    let dtau1_dqd3 = c23 * (t3 - 0.15 * qd[1]);
+    let dtau2_dqd3 = s3 * (t7 + t8);
+    let t13 = qdd3 * dm31_dq2;
+    let dtau1_dq2 = dcqd1_dq2 + qdd2 * dm21_dq2 + t13;
+    let dtau2_dq2 = dg2_dq2 + qdd1 * dm21_dq2;
+    let t14 = qdd1 * dm31_dq2;
+    let dtau3_dq2 = dg3_dq2 + t14;
+    let dtau1_dq3 = dcqd1_dq3 + t13 + qdd2 * dm31_dq2;
+    let dtau2_dq3 = dg3_dq2 + dcqd2_dq3 + t14 - qdd2 * 0.0525 * s3 - qdd3 * t12;
+    let dtau3_dq3 = dg3_dq2 + dcqd3_dq3 + t14 - qdd2 * t12;
+    let t15 = l21 * dtau1_dq2 - dtau2_dq2;
+    let dqdd3_dq2 = dqdd3_dtau3 * (-dtau3_dq2 - t10 * dtau1_dq2 - l32 * t15);
+    let dqdd2_dq2 = inv_d2 * t15 - l32 * dqdd3_dq2;
+    let dqdd1_dq2 = t10 * dqdd3_dq2 - 0.188_679_245_283_018_88 * dtau1_dq2
         - l21 * dqdd2_dq2;
-    let t16: f64 = l21 * dtau1_dq3 - dtau2_dq3;
-    let dqdd3_dq3: f64 = dqdd3_dtau3 * (-dtau3_dq3 - t10 * dtau1_dq3 - l32 * t16);
-    let dqdd2_dq3: f64 = inv_d2 * t16 - l32 * dqdd3_dq3;
-    let dqdd1_dq3: f64 = t10 * dqdd3_dq3 - 0.188_679_245_283_018_88 * dtau1_dq3
+    let t16 = l21 * dtau1_dq3 - dtau2_dq3;
+    let dqdd3_dq3 = dqdd3_dtau3 * (-dtau3_dq3 - t10 * dtau1_dq3 - l32 * t16);
+    let dqdd2_dq3 = inv_d2 * t16 - l32 * dqdd3_dq3;
+    let dqdd1_dq3 = t10 * dqdd3_dq3 - 0.188_679_245_283_018_88 * dtau1_dq3
         - l21 * dqdd2_dq3;
-    let t17: f64 = 3.773_584_905_660_377_4 * m21;
-    let dqdd3_dqd1: f64 = dqdd3_dtau3 * (-0.283_018_867_924_528_3 * s23 - l32 * t17);
-    let dqdd2_dqd1: f64 = inv_d2 * t17 - l32 * dqdd3_dqd1;
-    let dqdd1_dqd1: f64 = t10 * dqdd3_dqd1 - l21 * dqdd2_dqd1 - 3.773_584_905_660_377_4;
-    let t18: f64 = s3 * 0.0525 * qd[2] + l21 * dtau1_dqd2;
-    let dqdd3_dqd2: f64 = dqdd3_dtau3 * (-dtau3_dqd2 - t10 * dtau1_dqd2 - l32 * t18);
-    let dqdd2_dqd2: f64 = inv_d2 * t18 - l32 * dqdd3_dqd2;
-    let dqdd1_dqd2: f64 = t10 * dqdd3_dqd2 - 0.188_679_245_283_018_88 * dtau1_dqd2
+    let t17 = 3.773_584_905_660_377_4 * m21;
+    let dqdd3_dqd1 = dqdd3_dtau3 * (-0.283_018_867_924_528_3 * s23 - l32 * t17);
+    let dqdd2_dqd1 = inv_d2 * t17 - l32 * dqdd3_dqd1;
+    let dqdd1_dqd1 = t10 * dqdd3_dqd1 - l21 * dqdd2_dqd1 - 3.773_584_905_660_377_4;
+    let t18 = s3 * 0.0525 * qd[2] + l21 * dtau1_dqd2;
+    let dqdd3_dqd2 = dqdd3_dtau3 * (-dtau3_dqd2 - t10 * dtau1_dqd2 - l32 * t18);
+    let dqdd2_dqd2 = inv_d2 * t18 - l32 * dqdd3_dqd2;
+    let dqdd1_dqd2 = t10 * dqdd3_dqd2 - 0.188_679_245_283_018_88 * dtau1_dqd2
         - l21 * dqdd2_dqd2;
-    let t19: f64 = l21 * dtau1_dqd3 - dtau2_dqd3;
-    let dqdd3_dqd3: f64 = dqdd3_dtau3 * (-t10 * dtau1_dqd3 - l32 * t19);
-    let dqdd2_dqd3: f64 = inv_d2 * t19 - l32 * dqdd3_dqd3;
-    let dqdd1_dqd3: f64 = t10 * dqdd3_dqd3 - 0.188_679_245_283_018_88 * dtau1_dqd3
+    let t19 = l21 * dtau1_dqd3 - dtau2_dqd3;
+    let dqdd3_dqd3 = dqdd3_dtau3 * (-t10 * dtau1_dqd3 - l32 * t19);
+    let dqdd2_dqd3 = inv_d2 * t19 - l32 * dqdd3_dqd3;
+    let dqdd1_dqd3 = t10 * dqdd3_dqd3 - 0.188_679_245_283_018_88 * dtau1_dqd3
         - l21 * dqdd2_dqd3;
-    let dqdd3_dtau1: f64 = dqdd3_dtau3 * (t10 + l21 * l32);
-    let dqdd2_dtau1: f64 = -l21 * inv_d2 - l32 * dqdd3_dtau1;
-    let dqdd1_dtau1: f64 = t10 * dqdd3_dtau1 - l21 * dqdd2_dtau1
-        + 0.188_679_245_283_018_88;
-    let dqdd2_dtau3: f64 = -l32 * dqdd3_dtau3;
-    let dqdd2_dtau2: f64 = inv_d2 - l32 * dqdd2_dtau3;
-    let dqdd1_dtau2: f64 = t10 * dqdd2_dtau3 - l21 * dqdd2_dtau2;
-    let dqdd1_dtau3: f64 = t10 * dqdd3_dtau3 - l21 * dqdd2_dtau3;
+    let dqdd3_dtau1 = dqdd3_dtau3 * (t10 + l21 * l32);
+    let dqdd2_dtau1 = -l21 * inv_d2 - l32 * dqdd3_dtau1;
+    let dqdd1_dtau1 = t10 * dqdd3_dtau1 - l21 * dqdd2_dtau1 + 0.188_679_245_283_018_88;
+    let dqdd2_dtau3 = -l32 * dqdd3_dtau3;
+    let dqdd2_dtau2 = inv_d2 - l32 * dqdd2_dtau3;
+    let dqdd1_dtau2 = t10 * dqdd2_dtau3 - l21 * dqdd2_dtau2;
+    let dqdd1_dtau3 = t10 * dqdd3_dtau3 - l21 * dqdd2_dtau3;
     (
         [
             [0.0, dqdd1_dq2, dqdd1_dq3],
@@ -788,30 +781,30 @@ pub fn joint_wrenches(
     qdd: &[f64; DOF],
 ) -> [[f64; 6]; DOF] {
     let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
-    let a2x: f64 = 9.81 * s2 + c2 * qdd[0];
-    let a2y: f64 = 9.81 * c2 - s2 * qdd[0];
-    let t1: f64 = qd[1] * qd[1];
-    let t2: f64 = a2x - 0.35 * t1;
-    let t3: f64 = a2y + 0.35 * qdd[1];
-    let a3x: f64 = c3 * t2 + s3 * t3;
-    let a3y: f64 = c3 * t3 - s3 * t2;
-    let w3z: f64 = qd[1] + qd[2];
-    let dw3z: f64 = qdd[1] + qdd[2];
-    let ac3x: f64 = a3x - 0.125 * w3z * w3z;
-    let ac3y: f64 = a3y + 0.125 * dw3z;
-    let f3x: f64 = 0.6 * ac3x;
-    let f3y: f64 = 0.6 * ac3y;
-    let idw3z: f64 = 0.00317 * dw3z;
-    let n3z: f64 = idw3z + 0.075 * ac3y;
-    let t4: f64 = s3 * f3x + c3 * f3y;
-    let ac2x: f64 = a2x - 0.175 * t1;
-    let ac2y: f64 = a2y + 0.175 * qdd[1];
-    let idw2z: f64 = 0.01241 * qdd[1];
-    let f2x: f64 = c3 * f3x - s3 * f3y + 1.2 * ac2x;
-    let f2y: f64 = t4 + 1.2 * ac2y;
-    let n2z: f64 = n3z + 0.35 * t4 + idw2z + 0.21 * ac2y;
-    let f1x: f64 = s2 * f2x + c2 * f2y + 29.43;
-    let f1z: f64 = 3.0 * qdd[0] - (s2 * f2y - c2 * f2x);
+    let a2x = 9.81 * s2 + c2 * qdd[0];
+    let a2y = 9.81 * c2 - s2 * qdd[0];
+    let t1 = qd[1] * qd[1];
+    let t2 = a2x - 0.35 * t1;
+    let t3 = a2y + 0.35 * qdd[1];
+    let a3x = c3 * t2 + s3 * t3;
+    let a3y = c3 * t3 - s3 * t2;
+    let w3z = qd[1] + qd[2];
+    let dw3z = qdd[1] + qdd[2];
+    let ac3x = a3x - 0.125 * w3z * w3z;
+    let ac3y = a3y + 0.125 * dw3z;
+    let f3x = 0.6 * ac3x;
+    let f3y = 0.6 * ac3y;
+    let idw3z = 0.00317 * dw3z;
+    let n3z = idw3z + 0.075 * ac3y;
+    let t4 = s3 * f3x + c3 * f3y;
+    let ac2x = a2x - 0.175 * t1;
+    let ac2y = a2y + 0.175 * qdd[1];
+    let idw2z = 0.01241 * qdd[1];
+    let f2x = c3 * f3x - s3 * f3y + 1.2 * ac2x;
+    let f2y = t4 + 1.2 * ac2y;
+    let n2z = n3z + 0.35 * t4 + idw2z + 0.21 * ac2y;
+    let f1x = s2 * f2x + c2 * f2y + 29.43;
+    let f1z = 3.0 * qdd[0] - (s2 * f2y - c2 * f2x);
     [
         [f1x, 0.0, f1z, 0.0, n2z, 0.0],
         [f2x, f2y, 0.0, 0.0, 0.0, n2z],
@@ -844,45 +837,45 @@ pub fn joint_wrenches_loaded(
     tool_wrench: &[f64; 6],
 ) -> [[f64; 6]; DOF] {
     let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
-    let rot3_11: f64 = c2 * c3 - s2 * s3;
-    let t1: f64 = c2 * s3;
-    let t2: f64 = s2 * c3;
-    let rot3_12: f64 = -t1 - t2;
-    let rot3_21: f64 = t1 + t2;
-    let ft3x: f64 = tool_wrench[0] * rot3_11 + tool_wrench[1] * rot3_21;
-    let ft3y: f64 = tool_wrench[0] * rot3_12 + tool_wrench[1] * rot3_11;
-    let nt3x: f64 = tool_wrench[3] * rot3_11 + tool_wrench[4] * rot3_21;
-    let nt3y: f64 = tool_wrench[3] * rot3_12 + tool_wrench[4] * rot3_11
+    let rot3_11 = c2 * c3 - s2 * s3;
+    let t1 = c2 * s3;
+    let t2 = s2 * c3;
+    let rot3_12 = -t1 - t2;
+    let rot3_21 = t1 + t2;
+    let ft3x = tool_wrench[0] * rot3_11 + tool_wrench[1] * rot3_21;
+    let ft3y = tool_wrench[0] * rot3_12 + tool_wrench[1] * rot3_11;
+    let nt3x = tool_wrench[3] * rot3_11 + tool_wrench[4] * rot3_21;
+    let nt3y = tool_wrench[3] * rot3_12 + tool_wrench[4] * rot3_11
         - 0.25 * tool_wrench[2];
-    let nt3z: f64 = tool_wrench[5] + 0.25 * ft3y;
-    let a2x: f64 = 9.81 * s2 + c2 * qdd[0];
-    let a2y: f64 = 9.81 * c2 - s2 * qdd[0];
-    let t3: f64 = qd[1] * qd[1];
-    let t4: f64 = a2x - 0.35 * t3;
-    let t5: f64 = a2y + 0.35 * qdd[1];
-    let a3x: f64 = c3 * t4 + s3 * t5;
-    let a3y: f64 = c3 * t5 - s3 * t4;
-    let w3z: f64 = qd[1] + qd[2];
-    let dw3z: f64 = qdd[1] + qdd[2];
-    let ac3x: f64 = a3x - 0.125 * w3z * w3z;
-    let ac3y: f64 = a3y + 0.125 * dw3z;
-    let idw3z: f64 = 0.00317 * dw3z;
-    let f3x: f64 = 0.6 * ac3x - ft3x;
-    let f3y: f64 = 0.6 * ac3y - ft3y;
-    let n3z: f64 = idw3z + 0.075 * ac3y - nt3z;
-    let t6: f64 = s3 * f3x + c3 * f3y;
-    let n2x: f64 = s3 * nt3y - c3 * nt3x;
-    let n2y: f64 = -s3 * nt3x - c3 * nt3y + 0.35 * tool_wrench[2];
-    let ac2x: f64 = a2x - 0.175 * t3;
-    let ac2y: f64 = a2y + 0.175 * qdd[1];
-    let idw2z: f64 = 0.01241 * qdd[1];
-    let f2x: f64 = c3 * f3x - s3 * f3y + 1.2 * ac2x;
-    let f2y: f64 = t6 + 1.2 * ac2y;
-    let n2z: f64 = n3z + 0.35 * t6 + idw2z + 0.21 * ac2y;
-    let n1x: f64 = s2 * n2x + c2 * n2y;
-    let n1z: f64 = -(s2 * n2y - c2 * n2x);
-    let f1x: f64 = s2 * f2x + c2 * f2y + 29.43;
-    let f1z: f64 = 3.0 * qdd[0] - (s2 * f2y - c2 * f2x);
+    let nt3z = tool_wrench[5] + 0.25 * ft3y;
+    let a2x = 9.81 * s2 + c2 * qdd[0];
+    let a2y = 9.81 * c2 - s2 * qdd[0];
+    let t3 = qd[1] * qd[1];
+    let t4 = a2x - 0.35 * t3;
+    let t5 = a2y + 0.35 * qdd[1];
+    let a3x = c3 * t4 + s3 * t5;
+    let a3y = c3 * t5 - s3 * t4;
+    let w3z = qd[1] + qd[2];
+    let dw3z = qdd[1] + qdd[2];
+    let ac3x = a3x - 0.125 * w3z * w3z;
+    let ac3y = a3y + 0.125 * dw3z;
+    let idw3z = 0.00317 * dw3z;
+    let f3x = 0.6 * ac3x - ft3x;
+    let f3y = 0.6 * ac3y - ft3y;
+    let n3z = idw3z + 0.075 * ac3y - nt3z;
+    let t6 = s3 * f3x + c3 * f3y;
+    let n2x = s3 * nt3y - c3 * nt3x;
+    let n2y = -s3 * nt3x - c3 * nt3y + 0.35 * tool_wrench[2];
+    let ac2x = a2x - 0.175 * t3;
+    let ac2y = a2y + 0.175 * qdd[1];
+    let idw2z = 0.01241 * qdd[1];
+    let f2x = c3 * f3x - s3 * f3y + 1.2 * ac2x;
+    let f2y = t6 + 1.2 * ac2y;
+    let n2z = n3z + 0.35 * t6 + idw2z + 0.21 * ac2y;
+    let n1x = s2 * n2x + c2 * n2y;
+    let n1z = -(s2 * n2y - c2 * n2x);
+    let f1x = s2 * f2x + c2 * f2y + 29.43;
+    let f1z = 3.0 * qdd[0] - (s2 * f2y - c2 * f2x);
     [
         [f1x, -tool_wrench[2], f1z, n1x, n2z, n1z],
         [f2x, f2y, -tool_wrench[2], n2x, n2y, n2z],
@@ -898,7 +891,7 @@ pub fn joint_wrenches_loaded(
 #[must_use]
 pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
     let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
-    let s23: f64 = s2 * c3 + c2 * s3;
+    let s23 = s2 * c3 + c2 * s3;
     qd[1]
         * (c3 * (0.02625 * qd[2] + 0.02625 * qd[1]) + qd[0] * (-0.42 * s2 - 0.075 * s23)
             + 0.012_545 * qd[2] + 0.067_602_5 * qd[1])
@@ -913,7 +906,7 @@ pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
 #[must_use]
 pub fn potential_energy(q: &[f64; DOF]) -> f64 {
     let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
-    let s23: f64 = s2 * c3 + c2 * s3;
+    let s23 = s2 * c3 + c2 * s3;
     4.1202 * s2 + 0.73575 * s23
 }
 
@@ -987,35 +980,35 @@ pub fn regressor(
     qdd: &[f64; DOF],
 ) -> [[f64; PARAMETERS]; DOF] {
     let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
-    let a2x: f64 = 9.81 * s2 + c2 * qdd[0];
-    let a2y: f64 = 9.81 * c2 - s2 * qdd[0];
-    let t1: f64 = qd[1] * qd[1];
-    let t2: f64 = a2x - 0.35 * t1;
-    let t3: f64 = a2y + 0.35 * qdd[1];
-    let a3x: f64 = c3 * t2 + s3 * t3;
-    let a3y: f64 = c3 * t3 - s3 * t2;
-    let w3z: f64 = qd[1] + qd[2];
-    let dw3z: f64 = qdd[1] + qdd[2];
-    let t4: f64 = w3z * w3z;
-    let dtau1_dfc1: f64 = Real::signum0(qd[0]);
-    let dtau2_dfc2: f64 = Real::signum0(qd[1]);
-    let dtau3_dfc3: f64 = Real::signum0(qd[2]);
-    let df1z_dmx2: f64 = -(c2 * t1 + s2 * qdd[1]);
-    let df1z_dmy2: f64 = -(c2 * qdd[1] - s2 * t1);
-    let df1z_dm2: f64 = -(s2 * a2y - c2 * a2x);
-    let df2x_dmx3: f64 = -c3 * t4 - s3 * dw3z;
-    let t5: f64 = s3 * t4;
-    let t6: f64 = c3 * dw3z;
-    let df2y_dmx3: f64 = t6 - t5;
-    let dn2z_dmx3: f64 = a3y + 0.35 * df2y_dmx3;
-    let df1z_dmx3: f64 = -(s2 * df2y_dmx3 - c2 * df2x_dmx3);
-    let df2x_dmy3: f64 = t5 - t6;
-    let dn2z_dmy3: f64 = 0.35 * df2x_dmx3 - a3x;
-    let df1z_dmy3: f64 = -(s2 * df2x_dmx3 - c2 * df2x_dmy3);
-    let df2x_dm3: f64 = c3 * a3x - s3 * a3y;
-    let df2y_dm3: f64 = s3 * a3x + c3 * a3y;
-    let dn2z_dm3: f64 = 0.35 * df2y_dm3;
-    let df1z_dm3: f64 = -(s2 * df2y_dm3 - c2 * df2x_dm3);
+    let a2x = 9.81 * s2 + c2 * qdd[0];
+    let a2y = 9.81 * c2 - s2 * qdd[0];
+    let t1 = qd[1] * qd[1];
+    let t2 = a2x - 0.35 * t1;
+    let t3 = a2y + 0.35 * qdd[1];
+    let a3x = c3 * t2 + s3 * t3;
+    let a3y = c3 * t3 - s3 * t2;
+    let w3z = qd[1] + qd[2];
+    let dw3z = qdd[1] + qdd[2];
+    let t4 = w3z * w3z;
+    let dtau1_dfc1 = Real::signum0(qd[0]);
+    let dtau2_dfc2 = Real::signum0(qd[1]);
+    let dtau3_dfc3 = Real::signum0(qd[2]);
+    let df1z_dmx2 = -(c2 * t1 + s2 * qdd[1]);
+    let df1z_dmy2 = -(c2 * qdd[1] - s2 * t1);
+    let df1z_dm2 = -(s2 * a2y - c2 * a2x);
+    let df2x_dmx3 = -c3 * t4 - s3 * dw3z;
+    let t5 = s3 * t4;
+    let t6 = c3 * dw3z;
+    let df2y_dmx3 = t6 - t5;
+    let dn2z_dmx3 = a3y + 0.35 * df2y_dmx3;
+    let df1z_dmx3 = -(s2 * df2y_dmx3 - c2 * df2x_dmx3);
+    let df2x_dmy3 = t5 - t6;
+    let dn2z_dmy3 = 0.35 * df2x_dmx3 - a3x;
+    let df1z_dmy3 = -(s2 * df2x_dmx3 - c2 * df2x_dmy3);
+    let df2x_dm3 = c3 * a3x - s3 * a3y;
+    let df2y_dm3 = s3 * a3x + c3 * a3y;
+    let dn2z_dm3 = 0.35 * df2y_dm3;
+    let df1z_dm3 = -(s2 * df2y_dm3 - c2 * df2x_dm3);
     [
         [
             0.0,
@@ -1203,30 +1196,30 @@ pub fn base_regressor(
     qdd: &[f64; DOF],
 ) -> [[f64; BASE_PARAMETERS]; DOF] {
     let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
-    let a2x: f64 = 9.81 * s2 + c2 * qdd[0];
-    let a2y: f64 = 9.81 * c2 - s2 * qdd[0];
-    let t1: f64 = qd[1] * qd[1];
-    let t2: f64 = a2x - 0.35 * t1;
-    let t3: f64 = a2y + 0.35 * qdd[1];
-    let a3x: f64 = c3 * t2 + s3 * t3;
-    let a3y: f64 = c3 * t3 - s3 * t2;
-    let w3z: f64 = qd[1] + qd[2];
-    let dw3z: f64 = qdd[1] + qdd[2];
-    let t4: f64 = w3z * w3z;
-    let dtau1_dfc1: f64 = Real::signum0(qd[0]);
-    let dtau2_dfc2: f64 = Real::signum0(qd[1]);
-    let dtau3_dfc3: f64 = Real::signum0(qd[2]);
-    let df1z_dmx2: f64 = -(c2 * t1 + s2 * qdd[1]);
-    let df1z_dmy2: f64 = -(c2 * qdd[1] - s2 * t1);
-    let df2x_dmx3: f64 = -c3 * t4 - s3 * dw3z;
-    let t5: f64 = s3 * t4;
-    let t6: f64 = c3 * dw3z;
-    let df2y_dmx3: f64 = t6 - t5;
-    let dn2z_dmx3: f64 = a3y + 0.35 * df2y_dmx3;
-    let df1z_dmx3: f64 = -(s2 * df2y_dmx3 - c2 * df2x_dmx3);
-    let df2x_dmy3: f64 = t5 - t6;
-    let dn2z_dmy3: f64 = 0.35 * df2x_dmx3 - a3x;
-    let df1z_dmy3: f64 = -(s2 * df2x_dmx3 - c2 * df2x_dmy3);
+    let a2x = 9.81 * s2 + c2 * qdd[0];
+    let a2y = 9.81 * c2 - s2 * qdd[0];
+    let t1 = qd[1] * qd[1];
+    let t2 = a2x - 0.35 * t1;
+    let t3 = a2y + 0.35 * qdd[1];
+    let a3x = c3 * t2 + s3 * t3;
+    let a3y = c3 * t3 - s3 * t2;
+    let w3z = qd[1] + qd[2];
+    let dw3z = qdd[1] + qdd[2];
+    let t4 = w3z * w3z;
+    let dtau1_dfc1 = Real::signum0(qd[0]);
+    let dtau2_dfc2 = Real::signum0(qd[1]);
+    let dtau3_dfc3 = Real::signum0(qd[2]);
+    let df1z_dmx2 = -(c2 * t1 + s2 * qdd[1]);
+    let df1z_dmy2 = -(c2 * qdd[1] - s2 * t1);
+    let df2x_dmx3 = -c3 * t4 - s3 * dw3z;
+    let t5 = s3 * t4;
+    let t6 = c3 * dw3z;
+    let df2y_dmx3 = t6 - t5;
+    let dn2z_dmx3 = a3y + 0.35 * df2y_dmx3;
+    let df1z_dmx3 = -(s2 * df2y_dmx3 - c2 * df2x_dmx3);
+    let df2x_dmy3 = t5 - t6;
+    let dn2z_dmy3 = 0.35 * df2x_dmx3 - a3x;
+    let df1z_dmy3 = -(s2 * df2x_dmx3 - c2 * df2x_dmy3);
     [
         [
             qdd[0],
@@ -1298,29 +1291,29 @@ pub fn inverse_dynamics_with(
     let [_, _, _, _, _, _, _, _, _, m1, ia1, fv1, fc1, _, _, _, _, _, zz2, mx2, my2, _,
     m2, ia2, fv2, fc2, _, _, _, _, _, zz3, mx3, my3, _, m3, ia3, fv3, fc3] = *parameters;
     let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
-    let a2x: f64 = 9.81 * s2 + c2 * qdd[0];
-    let a2y: f64 = 9.81 * c2 - s2 * qdd[0];
-    let t1: f64 = qd[1] * qd[1];
-    let t2: f64 = a2x - 0.35 * t1;
-    let t3: f64 = a2y + 0.35 * qdd[1];
-    let a3x: f64 = c3 * t2 + s3 * t3;
-    let a3y: f64 = c3 * t3 - s3 * t2;
-    let w3z: f64 = qd[1] + qd[2];
-    let dw3z: f64 = qdd[1] + qdd[2];
-    let t4: f64 = w3z * w3z;
-    let f3x: f64 = -mx3 * t4 - my3 * dw3z + m3 * a3x;
-    let f3y: f64 = mx3 * dw3z - my3 * t4 + m3 * a3y;
-    let idw3z: f64 = zz3 * dw3z;
-    let n3z: f64 = idw3z + mx3 * a3y - my3 * a3x;
-    let t5: f64 = s3 * f3x + c3 * f3y;
-    let idw2z: f64 = qdd[1] * zz2;
-    let f2x: f64 = c3 * f3x - s3 * f3y - mx2 * t1 - qdd[1] * my2 + m2 * a2x;
-    let f2y: f64 = t5 + qdd[1] * mx2 - my2 * t1 + m2 * a2y;
-    let n2z: f64 = n3z + 0.35 * t5 + idw2z + mx2 * a2y - my2 * a2x;
-    let f1z: f64 = qdd[0] * m1 - (s2 * f2y - c2 * f2x);
-    let tau1: f64 = f1z + qdd[0] * ia1 + qd[0] * fv1 + fc1 * Real::signum0(qd[0]);
-    let tau2: f64 = n2z + qdd[1] * ia2 + qd[1] * fv2 + fc2 * Real::signum0(qd[1]);
-    let tau3: f64 = n3z + qdd[2] * ia3 + qd[2] * fv3 + fc3 * Real::signum0(qd[2]);
+    let a2x = 9.81 * s2 + c2 * qdd[0];
+    let a2y = 9.81 * c2 - s2 * qdd[0];
+    let t1 = qd[1] * qd[1];
+    let t2 = a2x - 0.35 * t1;
+    let t3 = a2y + 0.35 * qdd[1];
+    let a3x = c3 * t2 + s3 * t3;
+    let a3y = c3 * t3 - s3 * t2;
+    let w3z = qd[1] + qd[2];
+    let dw3z = qdd[1] + qdd[2];
+    let t4 = w3z * w3z;
+    let f3x = -mx3 * t4 - my3 * dw3z + m3 * a3x;
+    let f3y = mx3 * dw3z - my3 * t4 + m3 * a3y;
+    let idw3z = zz3 * dw3z;
+    let n3z = idw3z + mx3 * a3y - my3 * a3x;
+    let t5 = s3 * f3x + c3 * f3y;
+    let idw2z = qdd[1] * zz2;
+    let f2x = c3 * f3x - s3 * f3y - mx2 * t1 - qdd[1] * my2 + m2 * a2x;
+    let f2y = t5 + qdd[1] * mx2 - my2 * t1 + m2 * a2y;
+    let n2z = n3z + 0.35 * t5 + idw2z + mx2 * a2y - my2 * a2x;
+    let f1z = qdd[0] * m1 - (s2 * f2y - c2 * f2x);
+    let tau1 = f1z + qdd[0] * ia1 + qd[0] * fv1 + fc1 * Real::signum0(qd[0]);
+    let tau2 = n2z + qdd[1] * ia2 + qd[1] * fv2 + fc2 * Real::signum0(qd[1]);
+    let tau3 = n3z + qdd[2] * ia3 + qd[2] * fv3 + fc3 * Real::signum0(qd[2]);
     [tau1, tau2, tau3]
 }
 
@@ -1346,22 +1339,22 @@ pub fn mass_matrix_with(
     let [_, _, _, _, _, _, _, _, _, m1, ia1, _, _, _, _, _, _, _, zz2, mx2, my2, _, m2,
     ia2, _, _, _, _, _, _, _, zz3, mx3, my3, _, m3, ia3, _, _] = *parameters;
     let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
-    let hr3x: f64 = c3 * mx3 - s3 * my3;
-    let t1: f64 = s3 * mx3;
-    let t2: f64 = c3 * my3;
-    let hr3y: f64 = t1 + t2;
-    let mc2: f64 = m2 + m3;
-    let hc2x: f64 = mx2 + hr3x + 0.35 * m3;
-    let hc2y: f64 = my2 + hr3y;
-    let ic2_33: f64 = zz2 + zz3 + 0.122_499_999_999_999_98 * m3 + 0.7 * hr3x;
-    let mc1: f64 = m1 + mc2;
-    let m12: f64 = -s2 * hc2x - c2 * hc2y;
-    let f3at2x: f64 = -t1 - t2;
-    let m23: f64 = zz3 + 0.35 * hr3x;
-    let m13: f64 = c2 * f3at2x - s2 * hr3x;
-    let m11: f64 = ia1 + mc1;
-    let m22: f64 = ia2 + ic2_33;
-    let m33: f64 = zz3 + ia3;
+    let hr3x = c3 * mx3 - s3 * my3;
+    let t1 = s3 * mx3;
+    let t2 = c3 * my3;
+    let hr3y = t1 + t2;
+    let mc2 = m2 + m3;
+    let hc2x = mx2 + hr3x + 0.35 * m3;
+    let hc2y = my2 + hr3y;
+    let ic2_33 = zz2 + zz3 + 0.122_499_999_999_999_98 * m3 + 0.7 * hr3x;
+    let mc1 = m1 + mc2;
+    let m12 = -s2 * hc2x - c2 * hc2y;
+    let f3at2x = -t1 - t2;
+    let m23 = zz3 + 0.35 * hr3x;
+    let m13 = c2 * f3at2x - s2 * hr3x;
+    let m11 = ia1 + mc1;
+    let m22 = ia2 + ic2_33;
+    let m33 = zz3 + ia3;
     [[m11, m12, m13], [m12, m22, m23], [m13, m23, m33]]
 }
 
@@ -1392,55 +1385,55 @@ pub fn forward_dynamics_with(
     let [_, _, _, _, _, _, _, _, _, m1, ia1, fv1, fc1, _, _, _, _, _, zz2, mx2, my2, _,
     m2, ia2, fv2, fc2, _, _, _, _, _, zz3, mx3, my3, _, m3, ia3, fv3, fc3] = *parameters;
     let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
-    let hr3x: f64 = c3 * mx3 - s3 * my3;
-    let t1: f64 = s3 * mx3;
-    let t2: f64 = c3 * my3;
-    let hr3y: f64 = t1 + t2;
-    let mc2: f64 = m2 + m3;
-    let hc2x: f64 = mx2 + hr3x + 0.35 * m3;
-    let hc2y: f64 = my2 + hr3y;
-    let ic2_33: f64 = zz2 + zz3 + 0.122_499_999_999_999_98 * m3 + 0.7 * hr3x;
-    let mc1: f64 = m1 + mc2;
-    let m12: f64 = -s2 * hc2x - c2 * hc2y;
-    let f3at2x: f64 = -t1 - t2;
-    let m23: f64 = zz3 + 0.35 * hr3x;
-    let m13: f64 = c2 * f3at2x - s2 * hr3x;
-    let m11: f64 = ia1 + mc1;
-    let m22: f64 = ia2 + ic2_33;
-    let m33: f64 = zz3 + ia3;
-    let a2x: f64 = 9.81 * s2;
-    let a2y: f64 = 9.81 * c2;
-    let t3: f64 = qd[1] * qd[1];
-    let t4: f64 = a2x - 0.35 * t3;
-    let a3x: f64 = c3 * t4 + s3 * a2y;
-    let a3y: f64 = c3 * a2y - s3 * t4;
-    let w3z: f64 = qd[1] + qd[2];
-    let t5: f64 = w3z * w3z;
-    let f3x: f64 = m3 * a3x - mx3 * t5;
-    let f3y: f64 = m3 * a3y - my3 * t5;
-    let n3z: f64 = mx3 * a3y - my3 * a3x;
-    let t6: f64 = s3 * f3x + c3 * f3y;
-    let f2x: f64 = c3 * f3x - s3 * f3y + m2 * a2x - mx2 * t3;
-    let f2y: f64 = t6 + m2 * a2y - my2 * t3;
-    let n2z: f64 = n3z + 0.35 * t6 + mx2 * a2y - my2 * a2x;
-    let f1z: f64 = -(s2 * f2y - c2 * f2x);
-    let tau1: f64 = f1z + qd[0] * fv1 + fc1 * Real::signum0(qd[0]);
-    let tau2: f64 = n2z + qd[1] * fv2 + fc2 * Real::signum0(qd[1]);
-    let tau3: f64 = n3z + qd[2] * fv3 + fc3 * Real::signum0(qd[2]);
-    let inv_d1: f64 = 1.0 / m11;
-    let l21: f64 = m12 * inv_d1;
-    let l31: f64 = m13 * inv_d1;
-    let d2: f64 = m22 - m11 * l21 * l21;
-    let inv_d2: f64 = 1.0 / d2;
-    let l32: f64 = inv_d2 * (m23 - m11 * l21 * l31);
-    let d3: f64 = m33 - m11 * l31 * l31 - d2 * l32 * l32;
-    let inv_d3: f64 = 1.0 / d3;
-    let z1: f64 = tau[0] - tau1;
-    let z2: f64 = tau[1] - tau2 - l21 * z1;
-    let z3: f64 = tau[2] - tau3 - l31 * z1 - l32 * z2;
-    let qdd3: f64 = inv_d3 * z3;
-    let qdd2: f64 = inv_d2 * z2 - l32 * qdd3;
-    let qdd1: f64 = inv_d1 * z1 - l21 * qdd2 - l31 * qdd3;
+    let hr3x = c3 * mx3 - s3 * my3;
+    let t1 = s3 * mx3;
+    let t2 = c3 * my3;
+    let hr3y = t1 + t2;
+    let mc2 = m2 + m3;
+    let hc2x = mx2 + hr3x + 0.35 * m3;
+    let hc2y = my2 + hr3y;
+    let ic2_33 = zz2 + zz3 + 0.122_499_999_999_999_98 * m3 + 0.7 * hr3x;
+    let mc1 = m1 + mc2;
+    let m12 = -s2 * hc2x - c2 * hc2y;
+    let f3at2x = -t1 - t2;
+    let m23 = zz3 + 0.35 * hr3x;
+    let m13 = c2 * f3at2x - s2 * hr3x;
+    let m11 = ia1 + mc1;
+    let m22 = ia2 + ic2_33;
+    let m33 = zz3 + ia3;
+    let a2x = 9.81 * s2;
+    let a2y = 9.81 * c2;
+    let t3 = qd[1] * qd[1];
+    let t4 = a2x - 0.35 * t3;
+    let a3x = c3 * t4 + s3 * a2y;
+    let a3y = c3 * a2y - s3 * t4;
+    let w3z = qd[1] + qd[2];
+    let t5 = w3z * w3z;
+    let f3x = m3 * a3x - mx3 * t5;
+    let f3y = m3 * a3y - my3 * t5;
+    let n3z = mx3 * a3y - my3 * a3x;
+    let t6 = s3 * f3x + c3 * f3y;
+    let f2x = c3 * f3x - s3 * f3y + m2 * a2x - mx2 * t3;
+    let f2y = t6 + m2 * a2y - my2 * t3;
+    let n2z = n3z + 0.35 * t6 + mx2 * a2y - my2 * a2x;
+    let f1z = -(s2 * f2y - c2 * f2x);
+    let tau1 = f1z + qd[0] * fv1 + fc1 * Real::signum0(qd[0]);
+    let tau2 = n2z + qd[1] * fv2 + fc2 * Real::signum0(qd[1]);
+    let tau3 = n3z + qd[2] * fv3 + fc3 * Real::signum0(qd[2]);
+    let inv_d1 = 1.0 / m11;
+    let l21 = m12 * inv_d1;
+    let l31 = m13 * inv_d1;
+    let d2 = m22 - m11 * l21 * l21;
+    let inv_d2 = 1.0 / d2;
+    let l32 = inv_d2 * (m23 - m11 * l21 * l31);
+    let d3 = m33 - m11 * l31 * l31 - d2 * l32 * l32;
+    let inv_d3 = 1.0 / d3;
+    let z1 = tau[0] - tau1;
+    let z2 = tau[1] - tau2 - l21 * z1;
+    let z3 = tau[2] - tau3 - l31 * z1 - l32 * z2;
+    let qdd3 = inv_d3 * z3;
+    let qdd2 = inv_d2 * z2 - l32 * qdd3;
+    let qdd1 = inv_d1 * z1 - l21 * qdd2 - l31 * qdd3;
     [qdd1, qdd2, qdd3]
 }
 

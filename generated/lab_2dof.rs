@@ -112,8 +112,8 @@ type Lanes = lanes::Lanes<f64, LANES>;
 #[must_use]
 pub fn tool_pose(q: &[f64; DOF]) -> Pose2<f64> {
     let ([s1, s2], [c1, c2]) = Real::sin_cos_array([q[0], q[1]]);
-    let c12: f64 = c1 * c2 - s1 * s2;
-    let s12: f64 = s1 * c2 + c1 * s2;
+    let c12 = c1 * c2 - s1 * s2;
+    let s12 = s1 * c2 + c1 * s2;
     Pose2 {
         x: 0.4 * c1 + 0.2 * c12,
         y: 0.4 * s1 + 0.2 * s12,
@@ -129,13 +129,13 @@ pub fn tool_pose(q: &[f64; DOF]) -> Pose2<f64> {
 #[must_use]
 pub fn link_poses(q: &[f64; DOF]) -> [Pose2<f64>; ROWS] {
     let ([s1, s2], [c1, c2]) = Real::sin_cos_array([q[0], q[1]]);
-    let x1: f64 = 0.4 * c1;
-    let y1: f64 = 0.4 * s1;
-    let c12: f64 = c1 * c2 - s1 * s2;
-    let s12: f64 = s1 * c2 + c1 * s2;
-    let x3: f64 = x1 + 0.2 * c12;
-    let y3: f64 = y1 + 0.2 * s12;
-    let phi3: f64 = q[0] + q[1];
+    let x1 = 0.4 * c1;
+    let y1 = 0.4 * s1;
+    let c12 = c1 * c2 - s1 * s2;
+    let s12 = s1 * c2 + c1 * s2;
+    let x3 = x1 + 0.2 * c12;
+    let y3 = y1 + 0.2 * s12;
+    let phi3 = q[0] + q[1];
     [
         Pose2 { x: x1, y: y1, phi: q[0] },
         Pose2 { x: x3, y: y3, phi: phi3 },
@@ -151,10 +151,10 @@ pub fn link_poses(q: &[f64; DOF]) -> [Pose2<f64>; ROWS] {
 #[must_use]
 pub fn tool_transform(q: &[f64; DOF]) -> [[f64; 4]; 4] {
     let ([s1, s2], [c1, c2]) = Real::sin_cos_array([q[0], q[1]]);
-    let c12: f64 = c1 * c2 - s1 * s2;
-    let s12: f64 = s1 * c2 + c1 * s2;
-    let h14: f64 = 0.4 * c1 + 0.2 * c12;
-    let h24: f64 = 0.4 * s1 + 0.2 * s12;
+    let c12 = c1 * c2 - s1 * s2;
+    let s12 = s1 * c2 + c1 * s2;
+    let h14 = 0.4 * c1 + 0.2 * c12;
+    let h24 = 0.4 * s1 + 0.2 * s12;
     [
         [c12, -s12, 0.0, h14],
         [s12, c12, 0.0, h24],
@@ -170,12 +170,12 @@ pub fn tool_transform(q: &[f64; DOF]) -> [[f64; 4]; 4] {
 #[must_use]
 pub fn jacobian(q: &[f64; DOF]) -> [[f64; DOF]; 3] {
     let ([s1, s2], [c1, c2]) = Real::sin_cos_array([q[0], q[1]]);
-    let c12: f64 = c1 * c2 - s1 * s2;
-    let s12: f64 = s1 * c2 + c1 * s2;
-    let j12: f64 = -0.2 * s12;
-    let j11: f64 = j12 - 0.4 * s1;
-    let j22: f64 = 0.2 * c12;
-    let j21: f64 = 0.4 * c1 + j22;
+    let c12 = c1 * c2 - s1 * s2;
+    let s12 = s1 * c2 + c1 * s2;
+    let j12 = -0.2 * s12;
+    let j11 = j12 - 0.4 * s1;
+    let j22 = 0.2 * c12;
+    let j21 = 0.4 * c1 + j22;
     [[j11, j12], [j21, j22], [1.0, 1.0]]
 }
 
@@ -185,11 +185,11 @@ pub fn jacobian(q: &[f64; DOF]) -> [[f64; DOF]; 3] {
 #[must_use]
 pub fn jacobian_dot_qd(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; 3] {
     let ([s1, s2], [c1, c2]) = Real::sin_cos_array([q[0], q[1]]);
-    let c12: f64 = c1 * c2 - s1 * s2;
-    let s12: f64 = s1 * c2 + c1 * s2;
-    let t1: f64 = qd[0] * (-0.4 * qd[1] - 0.2 * qd[0]) - 0.2 * qd[1] * qd[1];
-    let jdqd1: f64 = c12 * t1 - 0.4 * c1 * qd[0] * qd[0];
-    let jdqd2: f64 = s12 * t1 - 0.4 * s1 * qd[0] * qd[0];
+    let c12 = c1 * c2 - s1 * s2;
+    let s12 = s1 * c2 + c1 * s2;
+    let t1 = qd[0] * (-0.4 * qd[1] - 0.2 * qd[0]) - 0.2 * qd[1] * qd[1];
+    let jdqd1 = c12 * t1 - 0.4 * c1 * qd[0] * qd[0];
+    let jdqd2 = s12 * t1 - 0.4 * s1 * qd[0] * qd[0];
     [jdqd1, jdqd2, 0.0]
 }
 
@@ -201,8 +201,8 @@ pub fn jacobian_dot_qd(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; 3] {
 #[must_use]
 pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let c2 = Real::cos(q[1]);
-    let m11: f64 = 0.020_736 * c2 + 0.057_950_400_000_000_006;
-    let m21: f64 = 0.010_368 * c2 + 0.004_163_399_999_999_999;
+    let m11 = 0.020_736 * c2 + 0.057_950_400_000_000_006;
+    let m21 = 0.010_368 * c2 + 0.004_163_399_999_999_999;
     [[m11, m21], [m21, 0.004_163_399_999_999_999]]
 }
 
@@ -212,10 +212,8 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
 #[must_use]
 fn mass_matrix_lanes(q: &[Lanes; DOF]) -> [[Lanes; DOF]; DOF] {
     let c2 = Real::cos(q[1]);
-    let m11: Lanes = Lanes::splat(0.020_736) * c2
-        + Lanes::splat(0.057_950_400_000_000_006);
-    let m21: Lanes = Lanes::splat(0.010_368) * c2
-        + Lanes::splat(0.004_163_399_999_999_999);
+    let m11 = Lanes::splat(0.020_736) * c2 + Lanes::splat(0.057_950_400_000_000_006);
+    let m21 = Lanes::splat(0.010_368) * c2 + Lanes::splat(0.004_163_399_999_999_999);
     [[m11, m21], [m21, Lanes::splat(0.004_163_399_999_999_999)]]
 }
 
@@ -250,10 +248,10 @@ pub fn mass_matrix_batch(
 #[must_use]
 pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let s2 = Real::sin(q[1]);
-    let t1: f64 = 0.020_736 * s2;
-    let cm11: f64 = -0.5 * qd[1] * t1;
-    let cm21: f64 = 0.5 * qd[0] * t1;
-    let cm12: f64 = cm11 - cm21;
+    let t1 = 0.020_736 * s2;
+    let cm11 = -0.5 * qd[1] * t1;
+    let cm21 = 0.5 * qd[0] * t1;
+    let cm12 = cm11 - cm21;
     [[cm11, cm12], [cm21, 0.0]]
 }
 
@@ -265,8 +263,8 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
 #[must_use]
 pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
     let s2 = Real::sin(q[1]);
-    let cqd1: f64 = s2 * qd[1] * (-0.020_736 * qd[0] - 0.010_368 * qd[1]);
-    let cqd2: f64 = 0.010_368 * s2 * qd[0] * qd[0];
+    let cqd1 = s2 * qd[1] * (-0.020_736 * qd[0] - 0.010_368 * qd[1]);
+    let cqd2 = 0.010_368 * s2 * qd[0] * qd[0];
     [cqd1, cqd2]
 }
 
@@ -278,9 +276,9 @@ pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
 #[must_use]
 pub fn gravity(q: &[f64; DOF]) -> [f64; DOF] {
     let ([s1, s2], [c1, c2]) = Real::sin_cos_array([q[0], q[1]]);
-    let c12: f64 = c1 * c2 - s1 * s2;
-    let g2: f64 = 0.254_275_2 * c12;
-    let g1: f64 = 1.553_904_000_000_000_2 * c1 + g2;
+    let c12 = c1 * c2 - s1 * s2;
+    let g2 = 0.254_275_2 * c12;
+    let g1 = 1.553_904_000_000_000_2 * c1 + g2;
     [g1, g2]
 }
 
@@ -298,13 +296,13 @@ pub fn inverse_dynamics(
     qdd: &[f64; DOF],
 ) -> [f64; DOF] {
     let ([s1, s2], [c1, c2]) = Real::sin_cos_array([q[0], q[1]]);
-    let cqd1: f64 = s2 * qd[1] * (-0.020_736 * qd[0] - 0.010_368 * qd[1]);
-    let cqd2: f64 = 0.010_368 * s2 * qd[0] * qd[0];
-    let c12: f64 = c1 * c2 - s1 * s2;
-    let g2: f64 = 0.254_275_2 * c12;
-    let g1: f64 = 1.553_904_000_000_000_2 * c1 + g2;
-    let m11: f64 = 0.020_736 * c2 + 0.057_950_400_000_000_006;
-    let m21: f64 = 0.010_368 * c2 + 0.004_163_399_999_999_999;
+    let cqd1 = s2 * qd[1] * (-0.020_736 * qd[0] - 0.010_368 * qd[1]);
+    let cqd2 = 0.010_368 * s2 * qd[0] * qd[0];
+    let c12 = c1 * c2 - s1 * s2;
+    let g2 = 0.254_275_2 * c12;
+    let g1 = 1.553_904_000_000_000_2 * c1 + g2;
+    let m11 = 0.020_736 * c2 + 0.057_950_400_000_000_006;
+    let m21 = 0.010_368 * c2 + 0.004_163_399_999_999_999;
     [
         cqd1 + g1 + qdd[0] * m11 + qdd[1] * m21,
         cqd2 + g2 + qdd[0] * m21 + 0.004_163_399_999_999_999 * qdd[1],
@@ -321,16 +319,14 @@ fn inverse_dynamics_lanes(
     qdd: &[Lanes; DOF],
 ) -> [Lanes; DOF] {
     let ([s1, s2], [c1, c2]) = Real::sin_cos_array([q[0], q[1]]);
-    let cqd1: Lanes = s2 * qd[1]
+    let cqd1 = s2 * qd[1]
         * (-Lanes::splat(0.020_736) * qd[0] - Lanes::splat(0.010_368) * qd[1]);
-    let cqd2: Lanes = Lanes::splat(0.010_368) * s2 * qd[0] * qd[0];
-    let c12: Lanes = c1 * c2 - s1 * s2;
-    let g2: Lanes = Lanes::splat(0.254_275_2) * c12;
-    let g1: Lanes = Lanes::splat(1.553_904_000_000_000_2) * c1 + g2;
-    let m11: Lanes = Lanes::splat(0.020_736) * c2
-        + Lanes::splat(0.057_950_400_000_000_006);
-    let m21: Lanes = Lanes::splat(0.010_368) * c2
-        + Lanes::splat(0.004_163_399_999_999_999);
+    let cqd2 = Lanes::splat(0.010_368) * s2 * qd[0] * qd[0];
+    let c12 = c1 * c2 - s1 * s2;
+    let g2 = Lanes::splat(0.254_275_2) * c12;
+    let g1 = Lanes::splat(1.553_904_000_000_000_2) * c1 + g2;
+    let m11 = Lanes::splat(0.020_736) * c2 + Lanes::splat(0.057_950_400_000_000_006);
+    let m21 = Lanes::splat(0.010_368) * c2 + Lanes::splat(0.004_163_399_999_999_999);
     [
         cqd1 + g1 + qdd[0] * m11 + qdd[1] * m21,
         cqd2 + g2 + qdd[0] * m21 + Lanes::splat(0.004_163_399_999_999_999) * qdd[1],
@@ -377,20 +373,20 @@ pub fn inverse_dynamics_loaded(
     tool_wrench: &[f64; 6],
 ) -> [f64; DOF] {
     let ([s1, s2], [c1, c2]) = Real::sin_cos_array([q[0], q[1]]);
-    let cqd1: f64 = s2 * qd[1] * (-0.020_736 * qd[0] - 0.010_368 * qd[1]);
-    let cqd2: f64 = 0.010_368 * s2 * qd[0] * qd[0];
-    let c12: f64 = c1 * c2 - s1 * s2;
-    let s12: f64 = s1 * c2 + c1 * s2;
-    let g2: f64 = 0.254_275_2 * c12;
-    let g1: f64 = 1.553_904_000_000_000_2 * c1 + g2;
-    let m11: f64 = 0.020_736 * c2 + 0.057_950_400_000_000_006;
-    let m21: f64 = 0.010_368 * c2 + 0.004_163_399_999_999_999;
-    let j12: f64 = -0.2 * s12;
-    let j11: f64 = j12 - 0.4 * s1;
-    let j22: f64 = 0.2 * c12;
-    let j21: f64 = 0.4 * c1 + j22;
-    let jtf1: f64 = tool_wrench[5] + tool_wrench[0] * j11 + tool_wrench[1] * j21;
-    let jtf2: f64 = tool_wrench[5] + tool_wrench[0] * j12 + tool_wrench[1] * j22;
+    let cqd1 = s2 * qd[1] * (-0.020_736 * qd[0] - 0.010_368 * qd[1]);
+    let cqd2 = 0.010_368 * s2 * qd[0] * qd[0];
+    let c12 = c1 * c2 - s1 * s2;
+    let s12 = s1 * c2 + c1 * s2;
+    let g2 = 0.254_275_2 * c12;
+    let g1 = 1.553_904_000_000_000_2 * c1 + g2;
+    let m11 = 0.020_736 * c2 + 0.057_950_400_000_000_006;
+    let m21 = 0.010_368 * c2 + 0.004_163_399_999_999_999;
+    let j12 = -0.2 * s12;
+    let j11 = j12 - 0.4 * s1;
+    let j22 = 0.2 * c12;
+    let j21 = 0.4 * c1 + j22;
+    let jtf1 = tool_wrench[5] + tool_wrench[0] * j11 + tool_wrench[1] * j21;
+    let jtf2 = tool_wrench[5] + tool_wrench[0] * j12 + tool_wrench[1] * j22;
     [
         cqd1 + g1 + qdd[0] * m11 + qdd[1] * m21 - jtf1,
         cqd2 + g2 + qdd[0] * m21 + 0.004_163_399_999_999_999 * qdd[1] - jtf2,
@@ -418,18 +414,18 @@ pub fn inverse_dynamics_derivatives(
     qdd: &[f64; DOF],
 ) -> (JointMatrix<f64>, JointMatrix<f64>) {
     let ([s1, s2], [c1, c2]) = Real::sin_cos_array([q[0], q[1]]);
-    let t1: f64 = -0.010_368 * qd[1];
-    let t2: f64 = t1 - 0.020_736 * qd[0];
-    let dtau2_dq1: f64 = 0.254_275_2 * (-s1 * c2 - c1 * s2);
-    let dtau1_dq1: f64 = dtau2_dq1 - 1.553_904_000_000_000_2 * s1;
-    let dcqd1_dq2: f64 = c2 * qd[1] * t2;
-    let dcqd2_dq2: f64 = 0.010_368 * c2 * qd[0] * qd[0];
-    let t3: f64 = 0.010_368 * s2;
-    let dtau1_dq2: f64 = dtau2_dq1 + dcqd1_dq2 - qdd[0] * 0.020_736 * s2 - qdd[1] * t3;
-    let dtau2_dq2: f64 = dtau2_dq1 + dcqd2_dq2 - qdd[0] * t3;
-    let dtau1_dqd1: f64 = -s2 * 0.020_736 * qd[1];
-    let dtau2_dqd1: f64 = 2.0 * 0.010_368 * s2 * qd[0];
-    let dtau1_dqd2: f64 = s2 * (t1 + t2);
+    let t1 = -0.010_368 * qd[1];
+    let t2 = t1 - 0.020_736 * qd[0];
+    let dtau2_dq1 = 0.254_275_2 * (-s1 * c2 - c1 * s2);
+    let dtau1_dq1 = dtau2_dq1 - 1.553_904_000_000_000_2 * s1;
+    let dcqd1_dq2 = c2 * qd[1] * t2;
+    let dcqd2_dq2 = 0.010_368 * c2 * qd[0] * qd[0];
+    let t3 = 0.010_368 * s2;
+    let dtau1_dq2 = dtau2_dq1 + dcqd1_dq2 - qdd[0] * 0.020_736 * s2 - qdd[1] * t3;
+    let dtau2_dq2 = dtau2_dq1 + dcqd2_dq2 - qdd[0] * t3;
+    let dtau1_dqd1 = -s2 * 0.020_736 * qd[1];
+    let dtau2_dqd1 = 2.0 * 0.010_368 * s2 * qd[0];
+    let dtau1_dqd2 = s2 * (t1 + t2);
     (
         [[dtau1_dq1, dtau1_dq2], [dtau2_dq1, dtau2_dq2]],
         [[dtau1_dqd1, dtau1_dqd2], [dtau2_dqd1, 0.0]],
@@ -453,21 +449,21 @@ pub fn forward_dynamics(
     tau: &[f64; DOF],
 ) -> [f64; DOF] {
     let ([s1, s2], [c1, c2]) = Real::sin_cos_array([q[0], q[1]]);
-    let m11: f64 = 0.020_736 * c2 + 0.057_950_400_000_000_006;
-    let m21: f64 = 0.010_368 * c2 + 0.004_163_399_999_999_999;
-    let cqd1: f64 = s2 * qd[1] * (-0.020_736 * qd[0] - 0.010_368 * qd[1]);
-    let cqd2: f64 = 0.010_368 * s2 * qd[0] * qd[0];
-    let c12: f64 = c1 * c2 - s1 * s2;
-    let g2: f64 = 0.254_275_2 * c12;
-    let g1: f64 = 1.553_904_000_000_000_2 * c1 + g2;
-    let inv_d1: f64 = 1.0 / m11;
-    let l21: f64 = m21 * inv_d1;
-    let d2: f64 = 0.004_163_399_999_999_999 - m11 * l21 * l21;
-    let inv_d2: f64 = 1.0 / d2;
-    let z1: f64 = tau[0] - (cqd1 + g1);
-    let z2: f64 = tau[1] - (cqd2 + g2) - l21 * z1;
-    let qdd2: f64 = inv_d2 * z2;
-    let qdd1: f64 = inv_d1 * z1 - l21 * qdd2;
+    let m11 = 0.020_736 * c2 + 0.057_950_400_000_000_006;
+    let m21 = 0.010_368 * c2 + 0.004_163_399_999_999_999;
+    let cqd1 = s2 * qd[1] * (-0.020_736 * qd[0] - 0.010_368 * qd[1]);
+    let cqd2 = 0.010_368 * s2 * qd[0] * qd[0];
+    let c12 = c1 * c2 - s1 * s2;
+    let g2 = 0.254_275_2 * c12;
+    let g1 = 1.553_904_000_000_000_2 * c1 + g2;
+    let inv_d1 = 1.0 / m11;
+    let l21 = m21 * inv_d1;
+    let d2 = 0.004_163_399_999_999_999 - m11 * l21 * l21;
+    let inv_d2 = 1.0 / d2;
+    let z1 = tau[0] - (cqd1 + g1);
+    let z2 = tau[1] - (cqd2 + g2) - l21 * z1;
+    let qdd2 = inv_d2 * z2;
+    let qdd1 = inv_d1 * z1 - l21 * qdd2;
     [qdd1, qdd2]
 }
 
@@ -481,24 +477,22 @@ fn forward_dynamics_lanes(
     tau: &[Lanes; DOF],
 ) -> [Lanes; DOF] {
     let ([s1, s2], [c1, c2]) = Real::sin_cos_array([q[0], q[1]]);
-    let m11: Lanes = Lanes::splat(0.020_736) * c2
-        + Lanes::splat(0.057_950_400_000_000_006);
-    let m21: Lanes = Lanes::splat(0.010_368) * c2
-        + Lanes::splat(0.004_163_399_999_999_999);
-    let cqd1: Lanes = s2 * qd[1]
+    let m11 = Lanes::splat(0.020_736) * c2 + Lanes::splat(0.057_950_400_000_000_006);
+    let m21 = Lanes::splat(0.010_368) * c2 + Lanes::splat(0.004_163_399_999_999_999);
+    let cqd1 = s2 * qd[1]
         * (-Lanes::splat(0.020_736) * qd[0] - Lanes::splat(0.010_368) * qd[1]);
-    let cqd2: Lanes = Lanes::splat(0.010_368) * s2 * qd[0] * qd[0];
-    let c12: Lanes = c1 * c2 - s1 * s2;
-    let g2: Lanes = Lanes::splat(0.254_275_2) * c12;
-    let g1: Lanes = Lanes::splat(1.553_904_000_000_000_2) * c1 + g2;
-    let inv_d1: Lanes = Lanes::splat(1.0) / m11;
-    let l21: Lanes = m21 * inv_d1;
-    let d2: Lanes = Lanes::splat(0.004_163_399_999_999_999) - m11 * l21 * l21;
-    let inv_d2: Lanes = Lanes::splat(1.0) / d2;
-    let z1: Lanes = tau[0] - (cqd1 + g1);
-    let z2: Lanes = tau[1] - (cqd2 + g2) - l21 * z1;
-    let qdd2: Lanes = inv_d2 * z2;
-    let qdd1: Lanes = inv_d1 * z1 - l21 * qdd2;
+    let cqd2 = Lanes::splat(0.010_368) * s2 * qd[0] * qd[0];
+    let c12 = c1 * c2 - s1 * s2;
+    let g2 = Lanes::splat(0.254_275_2) * c12;
+    let g1 = Lanes::splat(1.553_904_000_000_000_2) * c1 + g2;
+    let inv_d1 = Lanes::splat(1.0) / m11;
+    let l21 = m21 * inv_d1;
+    let d2 = Lanes::splat(0.004_163_399_999_999_999) - m11 * l21 * l21;
+    let inv_d2 = Lanes::splat(1.0) / d2;
+    let z1 = tau[0] - (cqd1 + g1);
+    let z2 = tau[1] - (cqd2 + g2) - l21 * z1;
+    let qdd2 = inv_d2 * z2;
+    let qdd1 = inv_d1 * z1 - l21 * qdd2;
     [qdd1, qdd2]
 }
 
@@ -550,44 +544,44 @@ pub fn forward_dynamics_derivatives(
     tau: &[f64; DOF],
 ) -> (JointMatrix<f64>, JointMatrix<f64>, JointMatrix<f64>) {
     let ([s1, s2], [c1, c2]) = Real::sin_cos_array([q[0], q[1]]);
-    let m11: f64 = 0.020_736 * c2 + 0.057_950_400_000_000_006;
-    let m21: f64 = 0.010_368 * c2 + 0.004_163_399_999_999_999;
-    let t1: f64 = -0.010_368 * qd[1];
-    let t2: f64 = t1 - 0.020_736 * qd[0];
-    let t3: f64 = qd[1] * t2;
-    let cqd1: f64 = s2 * t3;
-    let cqd2: f64 = 0.010_368 * s2 * qd[0] * qd[0];
-    let c12: f64 = c1 * c2 - s1 * s2;
-    let g2: f64 = 0.254_275_2 * c12;
-    let g1: f64 = 1.553_904_000_000_000_2 * c1 + g2;
-    let inv_d1: f64 = 1.0 / m11;
-    let l21: f64 = m21 * inv_d1;
-    let d2: f64 = 0.004_163_399_999_999_999 - m11 * l21 * l21;
-    let dqdd2_dtau2: f64 = 1.0 / d2;
-    let z1: f64 = tau[0] - (cqd1 + g1);
-    let z2: f64 = tau[1] - (cqd2 + g2) - l21 * z1;
-    let qdd2: f64 = dqdd2_dtau2 * z2;
-    let qdd1: f64 = inv_d1 * z1 - l21 * qdd2;
-    let dtau2_dq1: f64 = 0.254_275_2 * (-s1 * c2 - c1 * s2);
-    let dtau1_dq1: f64 = dtau2_dq1 - 1.553_904_000_000_000_2 * s1;
-    let t4: f64 = 0.010_368 * s2;
-    let dcqd1_dq2: f64 = c2 * t3;
-    let dcqd2_dq2: f64 = 0.010_368 * c2 * qd[0] * qd[0];
-    let t5: f64 = s2 * 0.020_736 * qd[1];
-    let dtau2_dqd1: f64 = 2.0 * 0.010_368 * s2 * qd[0];
-    let dtau1_dqd2: f64 = s2 * (t1 + t2);
-    let dtau1_dq2: f64 = dtau2_dq1 + dcqd1_dq2 - qdd1 * 0.020_736 * s2 - qdd2 * t4;
-    let dtau2_dq2: f64 = dtau2_dq1 + dcqd2_dq2 - qdd1 * t4;
-    let dqdd2_dq1: f64 = dqdd2_dtau2 * (l21 * dtau1_dq1 - dtau2_dq1);
-    let dqdd1_dq1: f64 = -inv_d1 * dtau1_dq1 - l21 * dqdd2_dq1;
-    let dqdd2_dq2: f64 = dqdd2_dtau2 * (l21 * dtau1_dq2 - dtau2_dq2);
-    let dqdd1_dq2: f64 = -inv_d1 * dtau1_dq2 - l21 * dqdd2_dq2;
-    let dqdd2_dqd1: f64 = dqdd2_dtau2 * (-dtau2_dqd1 - l21 * t5);
-    let dqdd1_dqd1: f64 = inv_d1 * t5 - l21 * dqdd2_dqd1;
-    let dqdd2_dqd2: f64 = dqdd2_dtau2 * l21 * dtau1_dqd2;
-    let dqdd1_dqd2: f64 = -inv_d1 * dtau1_dqd2 - l21 * dqdd2_dqd2;
-    let dqdd1_dtau2: f64 = -l21 * dqdd2_dtau2;
-    let dqdd1_dtau1: f64 = inv_d1 - l21 * dqdd1_dtau2;
+    let m11 = 0.020_736 * c2 + 0.057_950_400_000_000_006;
+    let m21 = 0.010_368 * c2 + 0.004_163_399_999_999_999;
+    let t1 = -0.010_368 * qd[1];
+    let t2 = t1 - 0.020_736 * qd[0];
+    let t3 = qd[1] * t2;
+    let cqd1 = s2 * t3;
+    let cqd2 = 0.010_368 * s2 * qd[0] * qd[0];
+    let c12 = c1 * c2 - s1 * s2;
+    let g2 = 0.254_275_2 * c12;
+    let g1 = 1.553_904_000_000_000_2 * c1 + g2;
+    let inv_d1 = 1.0 / m11;
+    let l21 = m21 * inv_d1;
+    let d2 = 0.004_163_399_999_999_999 - m11 * l21 * l21;
+    let dqdd2_dtau2 = 1.0 / d2;
+    let z1 = tau[0] - (cqd1 + g1);
+    let z2 = tau[1] - (cqd2 + g2) - l21 * z1;
+    let qdd2 = dqdd2_dtau2 * z2;
+    let qdd1 = inv_d1 * z1 - l21 * qdd2;
+    let dtau2_dq1 = 0.254_275_2 * (-s1 * c2 - c1 * s2);
+    let dtau1_dq1 = dtau2_dq1 - 1.553_904_000_000_000_2 * s1;
+    let t4 = 0.010_368 * s2;
+    let dcqd1_dq2 = c2 * t3;
+    let dcqd2_dq2 = 0.010_368 * c2 * qd[0] * qd[0];
+    let t5 = s2 * 0.020_736 * qd[1];
+    let dtau2_dqd1 = 2.0 * 0.010_368 * s2 * qd[0];
+    let dtau1_dqd2 = s2 * (t1 + t2);
+    let dtau1_dq2 = dtau2_dq1 + dcqd1_dq2 - qdd1 * 0.020_736 * s2 - qdd2 * t4;
+    let dtau2_dq2 = dtau2_dq1 + dcqd2_dq2 - qdd1 * t4;
+    let dqdd2_dq1 = dqdd2_dtau2 * (l21 * dtau1_dq1 - dtau2_dq1);
+    let dqdd1_dq1 = -inv_d1 * dtau1_dq1 - l21 * dqdd2_dq1;
+    let dqdd2_dq2 = dqdd2_dtau2 * (l21 * dtau1_dq2 - dtau2_dq2);
+    let dqdd1_dq2 = -inv_d1 * dtau1_dq2 - l21 * dqdd2_dq2;
+    let dqdd2_dqd1 = dqdd2_dtau2 * (-dtau2_dqd1 - l21 * t5);
+    let dqdd1_dqd1 = inv_d1 * t5 - l21 * dqdd2_dqd1;
+    let dqdd2_dqd2 = dqdd2_dtau2 * l21 * dtau1_dqd2;
+    let dqdd1_dqd2 = -inv_d1 * dtau1_dqd2 - l21 * dqdd2_dqd2;
+    let dqdd1_dtau2 = -l21 * dqdd2_dtau2;
+    let dqdd1_dtau1 = inv_d1 - l21 * dqdd1_dtau2;
     (
         [[dqdd1_dq1, dqdd1_dq2], [dqdd2_dq1, dqdd2_dq2]],
         [[dqdd1_dqd1, dqdd1_dqd2], [dqdd2_dqd1, dqdd2_dqd2]],
@@ -617,28 +611,28 @@ pub fn joint_wrenches(
     qdd: &[f64; DOF],
 ) -> [[f64; 6]; DOF] {
     let ([s1, s2], [c1, c2]) = Real::sin_cos_array([q[0], q[1]]);
-    let a1x: f64 = 9.81 * s1;
-    let a1y: f64 = 9.81 * c1;
-    let t1: f64 = qd[0] * qd[0];
-    let t2: f64 = a1x - 0.4 * t1;
-    let t3: f64 = a1y + 0.4 * qdd[0];
-    let a2x: f64 = c2 * t2 + s2 * t3;
-    let a2y: f64 = c2 * t3 - s2 * t2;
-    let w2z: f64 = qd[0] + qd[1];
-    let dw2z: f64 = qdd[0] + qdd[1];
-    let ac2x: f64 = a2x - 0.12 * w2z * w2z;
-    let ac2y: f64 = a2y + 0.12 * dw2z;
-    let f2x: f64 = 0.216 * ac2x;
-    let f2y: f64 = 0.216 * ac2y;
-    let idw2z: f64 = 0.001_053 * dw2z;
-    let n2z: f64 = idw2z + 0.02592 * ac2y;
-    let t4: f64 = s2 * f2x + c2 * f2y;
-    let ac1x: f64 = a1x - 0.2 * t1;
-    let ac1y: f64 = a1y + 0.2 * qdd[0];
-    let idw1z: f64 = 0.004_827 * qdd[0];
-    let f1x: f64 = c2 * f2x - s2 * f2y + 0.36 * ac1x;
-    let f1y: f64 = t4 + 0.36 * ac1y;
-    let n1z: f64 = n2z + 0.4 * t4 + idw1z + 0.072 * ac1y;
+    let a1x = 9.81 * s1;
+    let a1y = 9.81 * c1;
+    let t1 = qd[0] * qd[0];
+    let t2 = a1x - 0.4 * t1;
+    let t3 = a1y + 0.4 * qdd[0];
+    let a2x = c2 * t2 + s2 * t3;
+    let a2y = c2 * t3 - s2 * t2;
+    let w2z = qd[0] + qd[1];
+    let dw2z = qdd[0] + qdd[1];
+    let ac2x = a2x - 0.12 * w2z * w2z;
+    let ac2y = a2y + 0.12 * dw2z;
+    let f2x = 0.216 * ac2x;
+    let f2y = 0.216 * ac2y;
+    let idw2z = 0.001_053 * dw2z;
+    let n2z = idw2z + 0.02592 * ac2y;
+    let t4 = s2 * f2x + c2 * f2y;
+    let ac1x = a1x - 0.2 * t1;
+    let ac1y = a1y + 0.2 * qdd[0];
+    let idw1z = 0.004_827 * qdd[0];
+    let f1x = c2 * f2x - s2 * f2y + 0.36 * ac1x;
+    let f1y = t4 + 0.36 * ac1y;
+    let n1z = n2z + 0.4 * t4 + idw1z + 0.072 * ac1y;
     [[f1x, f1y, 0.0, 0.0, 0.0, n1z], [f2x, f2y, 0.0, 0.0, 0.0, n2z]]
 }
 
@@ -667,41 +661,41 @@ pub fn joint_wrenches_loaded(
     tool_wrench: &[f64; 6],
 ) -> [[f64; 6]; DOF] {
     let ([s1, s2], [c1, c2]) = Real::sin_cos_array([q[0], q[1]]);
-    let rot2_11: f64 = c1 * c2 - s1 * s2;
-    let t1: f64 = c1 * s2;
-    let t2: f64 = s1 * c2;
-    let rot2_12: f64 = -t1 - t2;
-    let rot2_21: f64 = t1 + t2;
-    let ft2x: f64 = tool_wrench[0] * rot2_11 + tool_wrench[1] * rot2_21;
-    let ft2y: f64 = tool_wrench[0] * rot2_12 + tool_wrench[1] * rot2_11;
-    let nt2x: f64 = tool_wrench[3] * rot2_11 + tool_wrench[4] * rot2_21;
-    let nt2y: f64 = tool_wrench[3] * rot2_12 + tool_wrench[4] * rot2_11
+    let rot2_11 = c1 * c2 - s1 * s2;
+    let t1 = c1 * s2;
+    let t2 = s1 * c2;
+    let rot2_12 = -t1 - t2;
+    let rot2_21 = t1 + t2;
+    let ft2x = tool_wrench[0] * rot2_11 + tool_wrench[1] * rot2_21;
+    let ft2y = tool_wrench[0] * rot2_12 + tool_wrench[1] * rot2_11;
+    let nt2x = tool_wrench[3] * rot2_11 + tool_wrench[4] * rot2_21;
+    let nt2y = tool_wrench[3] * rot2_12 + tool_wrench[4] * rot2_11
         - 0.2 * tool_wrench[2];
-    let nt2z: f64 = tool_wrench[5] + 0.2 * ft2y;
-    let a1x: f64 = 9.81 * s1;
-    let a1y: f64 = 9.81 * c1;
-    let t3: f64 = qd[0] * qd[0];
-    let t4: f64 = a1x - 0.4 * t3;
-    let t5: f64 = a1y + 0.4 * qdd[0];
-    let a2x: f64 = c2 * t4 + s2 * t5;
-    let a2y: f64 = c2 * t5 - s2 * t4;
-    let w2z: f64 = qd[0] + qd[1];
-    let dw2z: f64 = qdd[0] + qdd[1];
-    let ac2x: f64 = a2x - 0.12 * w2z * w2z;
-    let ac2y: f64 = a2y + 0.12 * dw2z;
-    let idw2z: f64 = 0.001_053 * dw2z;
-    let f2x: f64 = 0.216 * ac2x - ft2x;
-    let f2y: f64 = 0.216 * ac2y - ft2y;
-    let n2z: f64 = idw2z + 0.02592 * ac2y - nt2z;
-    let t6: f64 = s2 * f2x + c2 * f2y;
-    let n1x: f64 = s2 * nt2y - c2 * nt2x;
-    let n1y: f64 = -s2 * nt2x - c2 * nt2y + 0.4 * tool_wrench[2];
-    let ac1x: f64 = a1x - 0.2 * t3;
-    let ac1y: f64 = a1y + 0.2 * qdd[0];
-    let idw1z: f64 = 0.004_827 * qdd[0];
-    let f1x: f64 = c2 * f2x - s2 * f2y + 0.36 * ac1x;
-    let f1y: f64 = t6 + 0.36 * ac1y;
-    let n1z: f64 = n2z + 0.4 * t6 + idw1z + 0.072 * ac1y;
+    let nt2z = tool_wrench[5] + 0.2 * ft2y;
+    let a1x = 9.81 * s1;
+    let a1y = 9.81 * c1;
+    let t3 = qd[0] * qd[0];
+    let t4 = a1x - 0.4 * t3;
+    let t5 = a1y + 0.4 * qdd[0];
+    let a2x = c2 * t4 + s2 * t5;
+    let a2y = c2 * t5 - s2 * t4;
+    let w2z = qd[0] + qd[1];
+    let dw2z = qdd[0] + qdd[1];
+    let ac2x = a2x - 0.12 * w2z * w2z;
+    let ac2y = a2y + 0.12 * dw2z;
+    let idw2z = 0.001_053 * dw2z;
+    let f2x = 0.216 * ac2x - ft2x;
+    let f2y = 0.216 * ac2y - ft2y;
+    let n2z = idw2z + 0.02592 * ac2y - nt2z;
+    let t6 = s2 * f2x + c2 * f2y;
+    let n1x = s2 * nt2y - c2 * nt2x;
+    let n1y = -s2 * nt2x - c2 * nt2y + 0.4 * tool_wrench[2];
+    let ac1x = a1x - 0.2 * t3;
+    let ac1y = a1y + 0.2 * qdd[0];
+    let idw1z = 0.004_827 * qdd[0];
+    let f1x = c2 * f2x - s2 * f2y + 0.36 * ac1x;
+    let f1y = t6 + 0.36 * ac1y;
+    let n1z = n2z + 0.4 * t6 + idw1z + 0.072 * ac1y;
     [
         [f1x, f1y, -tool_wrench[2], n1x, n1y, n1z],
         [f2x, f2y, -tool_wrench[2], -nt2x, -nt2y, n2z],
@@ -730,7 +724,7 @@ pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
 #[must_use]
 pub fn potential_energy(q: &[f64; DOF]) -> f64 {
     let ([s1, s2], [c1, c2]) = Real::sin_cos_array([q[0], q[1]]);
-    let s12: f64 = s1 * c2 + c1 * s2;
+    let s12 = s1 * c2 + c1 * s2;
     1.553_904_000_000_000_2 * s1 + 0.254_275_2 * s12
 }
 
@@ -790,20 +784,20 @@ pub fn regressor(
     qdd: &[f64; DOF],
 ) -> [[f64; PARAMETERS]; DOF] {
     let ([s1, s2], [c1, c2]) = Real::sin_cos_array([q[0], q[1]]);
-    let a1x: f64 = 9.81 * s1;
-    let a1y: f64 = 9.81 * c1;
-    let t1: f64 = a1x - 0.4 * qd[0] * qd[0];
-    let t2: f64 = a1y + 0.4 * qdd[0];
-    let a2x: f64 = c2 * t1 + s2 * t2;
-    let a2y: f64 = c2 * t2 - s2 * t1;
-    let w2z: f64 = qd[0] + qd[1];
-    let dw2z: f64 = qdd[0] + qdd[1];
-    let t3: f64 = w2z * w2z;
-    let dtau1_dfc1: f64 = Real::signum0(qd[0]);
-    let dtau2_dfc2: f64 = Real::signum0(qd[1]);
-    let dn1z_dmx2: f64 = a2y + 0.4 * (c2 * dw2z - s2 * t3);
-    let dn1z_dmy2: f64 = 0.4 * (-s2 * dw2z - c2 * t3) - a2x;
-    let dn1z_dm2: f64 = 0.4 * (s2 * a2x + c2 * a2y);
+    let a1x = 9.81 * s1;
+    let a1y = 9.81 * c1;
+    let t1 = a1x - 0.4 * qd[0] * qd[0];
+    let t2 = a1y + 0.4 * qdd[0];
+    let a2x = c2 * t1 + s2 * t2;
+    let a2y = c2 * t2 - s2 * t1;
+    let w2z = qd[0] + qd[1];
+    let dw2z = qdd[0] + qdd[1];
+    let t3 = w2z * w2z;
+    let dtau1_dfc1 = Real::signum0(qd[0]);
+    let dtau2_dfc2 = Real::signum0(qd[1]);
+    let dn1z_dmx2 = a2y + 0.4 * (c2 * dw2z - s2 * t3);
+    let dn1z_dmy2 = 0.4 * (-s2 * dw2z - c2 * t3) - a2x;
+    let dn1z_dm2 = 0.4 * (s2 * a2x + c2 * a2y);
     [
         [
             0.0,
@@ -918,19 +912,19 @@ pub fn base_regressor(
     qdd: &[f64; DOF],
 ) -> [[f64; BASE_PARAMETERS]; DOF] {
     let ([s1, s2], [c1, c2]) = Real::sin_cos_array([q[0], q[1]]);
-    let a1x: f64 = 9.81 * s1;
-    let a1y: f64 = 9.81 * c1;
-    let t1: f64 = a1x - 0.4 * qd[0] * qd[0];
-    let t2: f64 = a1y + 0.4 * qdd[0];
-    let a2x: f64 = c2 * t1 + s2 * t2;
-    let a2y: f64 = c2 * t2 - s2 * t1;
-    let w2z: f64 = qd[0] + qd[1];
-    let dw2z: f64 = qdd[0] + qdd[1];
-    let t3: f64 = w2z * w2z;
-    let dtau1_dfc1: f64 = Real::signum0(qd[0]);
-    let dtau2_dfc2: f64 = Real::signum0(qd[1]);
-    let dn1z_dmx2: f64 = a2y + 0.4 * (c2 * dw2z - s2 * t3);
-    let dn1z_dmy2: f64 = 0.4 * (-s2 * dw2z - c2 * t3) - a2x;
+    let a1x = 9.81 * s1;
+    let a1y = 9.81 * c1;
+    let t1 = a1x - 0.4 * qd[0] * qd[0];
+    let t2 = a1y + 0.4 * qdd[0];
+    let a2x = c2 * t1 + s2 * t2;
+    let a2y = c2 * t2 - s2 * t1;
+    let w2z = qd[0] + qd[1];
+    let dw2z = qdd[0] + qdd[1];
+    let t3 = w2z * w2z;
+    let dtau1_dfc1 = Real::signum0(qd[0]);
+    let dtau2_dfc2 = Real::signum0(qd[1]);
+    let dn1z_dmx2 = a2y + 0.4 * (c2 * dw2z - s2 * t3);
+    let dn1z_dmy2 = 0.4 * (-s2 * dw2z - c2 * t3) - a2x;
     [
         [
             qdd[0],
@@ -968,23 +962,23 @@ pub fn inverse_dynamics_with(
     let [_, _, _, _, _, zz1, mx1, my1, _, _, ia1, fv1, fc1, _, _, _, _, _, zz2, mx2, my2,
     _, m2, ia2, fv2, fc2] = *parameters;
     let ([s1, s2], [c1, c2]) = Real::sin_cos_array([q[0], q[1]]);
-    let a1x: f64 = 9.81 * s1;
-    let a1y: f64 = 9.81 * c1;
-    let t1: f64 = a1x - 0.4 * qd[0] * qd[0];
-    let t2: f64 = a1y + 0.4 * qdd[0];
-    let a2x: f64 = c2 * t1 + s2 * t2;
-    let a2y: f64 = c2 * t2 - s2 * t1;
-    let w2z: f64 = qd[0] + qd[1];
-    let dw2z: f64 = qdd[0] + qdd[1];
-    let t3: f64 = w2z * w2z;
-    let f2x: f64 = -mx2 * t3 - my2 * dw2z + m2 * a2x;
-    let f2y: f64 = mx2 * dw2z - my2 * t3 + m2 * a2y;
-    let idw2z: f64 = zz2 * dw2z;
-    let n2z: f64 = idw2z + mx2 * a2y - my2 * a2x;
-    let idw1z: f64 = qdd[0] * zz1;
-    let n1z: f64 = n2z + 0.4 * (s2 * f2x + c2 * f2y) + idw1z + mx1 * a1y - my1 * a1x;
-    let tau1: f64 = n1z + qdd[0] * ia1 + qd[0] * fv1 + fc1 * Real::signum0(qd[0]);
-    let tau2: f64 = n2z + qdd[1] * ia2 + qd[1] * fv2 + fc2 * Real::signum0(qd[1]);
+    let a1x = 9.81 * s1;
+    let a1y = 9.81 * c1;
+    let t1 = a1x - 0.4 * qd[0] * qd[0];
+    let t2 = a1y + 0.4 * qdd[0];
+    let a2x = c2 * t1 + s2 * t2;
+    let a2y = c2 * t2 - s2 * t1;
+    let w2z = qd[0] + qd[1];
+    let dw2z = qdd[0] + qdd[1];
+    let t3 = w2z * w2z;
+    let f2x = -mx2 * t3 - my2 * dw2z + m2 * a2x;
+    let f2y = mx2 * dw2z - my2 * t3 + m2 * a2y;
+    let idw2z = zz2 * dw2z;
+    let n2z = idw2z + mx2 * a2y - my2 * a2x;
+    let idw1z = qdd[0] * zz1;
+    let n1z = n2z + 0.4 * (s2 * f2x + c2 * f2y) + idw1z + mx1 * a1y - my1 * a1x;
+    let tau1 = n1z + qdd[0] * ia1 + qd[0] * fv1 + fc1 * Real::signum0(qd[0]);
+    let tau2 = n2z + qdd[1] * ia2 + qd[1] * fv2 + fc2 * Real::signum0(qd[1]);
     [tau1, tau2]
 }
 
@@ -1006,11 +1000,11 @@ pub fn mass_matrix_with(
     let [_, _, _, _, _, zz1, _, _, _, _, ia1, _, _, _, _, _, _, _, zz2, mx2, my2, _, m2,
     ia2, _, _] = *parameters;
     let (s2, c2) = Real::sin_cos(q[1]);
-    let hr2x: f64 = c2 * mx2 - s2 * my2;
-    let ic1_33: f64 = zz1 + zz2 + 0.160_000_000_000_000_03 * m2 + 0.8 * hr2x;
-    let m12: f64 = zz2 + 0.4 * hr2x;
-    let m11: f64 = ia1 + ic1_33;
-    let m22: f64 = zz2 + ia2;
+    let hr2x = c2 * mx2 - s2 * my2;
+    let ic1_33 = zz1 + zz2 + 0.160_000_000_000_000_03 * m2 + 0.8 * hr2x;
+    let m12 = zz2 + 0.4 * hr2x;
+    let m11 = ia1 + ic1_33;
+    let m22 = zz2 + ia2;
     [[m11, m12], [m12, m22]]
 }
 
@@ -1037,32 +1031,32 @@ pub fn forward_dynamics_with(
     let [_, _, _, _, _, zz1, mx1, my1, _, _, ia1, fv1, fc1, _, _, _, _, _, zz2, mx2, my2,
     _, m2, ia2, fv2, fc2] = *parameters;
     let ([s1, s2], [c1, c2]) = Real::sin_cos_array([q[0], q[1]]);
-    let hr2x: f64 = c2 * mx2 - s2 * my2;
-    let ic1_33: f64 = zz1 + zz2 + 0.160_000_000_000_000_03 * m2 + 0.8 * hr2x;
-    let m12: f64 = zz2 + 0.4 * hr2x;
-    let m11: f64 = ia1 + ic1_33;
-    let m22: f64 = zz2 + ia2;
-    let a1x: f64 = 9.81 * s1;
-    let a1y: f64 = 9.81 * c1;
-    let t1: f64 = a1x - 0.4 * qd[0] * qd[0];
-    let a2x: f64 = c2 * t1 + s2 * a1y;
-    let a2y: f64 = c2 * a1y - s2 * t1;
-    let w2z: f64 = qd[0] + qd[1];
-    let t2: f64 = w2z * w2z;
-    let f2x: f64 = m2 * a2x - mx2 * t2;
-    let f2y: f64 = m2 * a2y - my2 * t2;
-    let n2z: f64 = mx2 * a2y - my2 * a2x;
-    let n1z: f64 = n2z + 0.4 * (s2 * f2x + c2 * f2y) + mx1 * a1y - my1 * a1x;
-    let tau1: f64 = n1z + qd[0] * fv1 + fc1 * Real::signum0(qd[0]);
-    let tau2: f64 = n2z + qd[1] * fv2 + fc2 * Real::signum0(qd[1]);
-    let inv_d1: f64 = 1.0 / m11;
-    let l21: f64 = m12 * inv_d1;
-    let d2: f64 = m22 - m11 * l21 * l21;
-    let inv_d2: f64 = 1.0 / d2;
-    let z1: f64 = tau[0] - tau1;
-    let z2: f64 = tau[1] - tau2 - l21 * z1;
-    let qdd2: f64 = inv_d2 * z2;
-    let qdd1: f64 = inv_d1 * z1 - l21 * qdd2;
+    let hr2x = c2 * mx2 - s2 * my2;
+    let ic1_33 = zz1 + zz2 + 0.160_000_000_000_000_03 * m2 + 0.8 * hr2x;
+    let m12 = zz2 + 0.4 * hr2x;
+    let m11 = ia1 + ic1_33;
+    let m22 = zz2 + ia2;
+    let a1x = 9.81 * s1;
+    let a1y = 9.81 * c1;
+    let t1 = a1x - 0.4 * qd[0] * qd[0];
+    let a2x = c2 * t1 + s2 * a1y;
+    let a2y = c2 * a1y - s2 * t1;
+    let w2z = qd[0] + qd[1];
+    let t2 = w2z * w2z;
+    let f2x = m2 * a2x - mx2 * t2;
+    let f2y = m2 * a2y - my2 * t2;
+    let n2z = mx2 * a2y - my2 * a2x;
+    let n1z = n2z + 0.4 * (s2 * f2x + c2 * f2y) + mx1 * a1y - my1 * a1x;
+    let tau1 = n1z + qd[0] * fv1 + fc1 * Real::signum0(qd[0]);
+    let tau2 = n2z + qd[1] * fv2 + fc2 * Real::signum0(qd[1]);
+    let inv_d1 = 1.0 / m11;
+    let l21 = m12 * inv_d1;
+    let d2 = m22 - m11 * l21 * l21;
+    let inv_d2 = 1.0 / d2;
+    let z1 = tau[0] - tau1;
+    let z2 = tau[1] - tau2 - l21 * z1;
+    let qdd2 = inv_d2 * z2;
+    let qdd1 = inv_d1 * z1 - l21 * qdd2;
     [qdd1, qdd2]
 }
 

@@ -136,10 +136,10 @@ type Lanes = lanes::Lanes<f64, LANES>;
 #[must_use]
 pub fn tool_pose(q: &[f64; DOF]) -> Pose2<f64> {
     let ([s1, s2, s3], [c1, c2, c3]) = Real::sin_cos_array([q[0], q[1], q[2]]);
-    let c12: f64 = c1 * c2 - s1 * s2;
-    let s12: f64 = s1 * c2 + c1 * s2;
-    let c123: f64 = c12 * c3 - s12 * s3;
-    let s123: f64 = s12 * c3 + c12 * s3;
+    let c12 = c1 * c2 - s1 * s2;
+    let s12 = s1 * c2 + c1 * s2;
+    let c123 = c12 * c3 - s12 * s3;
+    let s123 = s12 * c3 + c12 * s3;
     Pose2 {
         x: 0.5 * c1 + 0.4 * c12 + 0.3 * c123,
         y: 0.5 * s1 + 0.4 * s12 + 0.3 * s123,
@@ -155,20 +155,20 @@ pub fn tool_pose(q: &[f64; DOF]) -> Pose2<f64> {
 #[must_use]
 pub fn link_poses(q: &[f64; DOF]) -> [Pose2<f64>; ROWS] {
     let ([s1, s2, s3], [c1, c2, c3]) = Real::sin_cos_array([q[0], q[1], q[2]]);
-    let x2: f64 = 0.5 * c1;
-    let y2: f64 = 0.5 * s1;
-    let phi2: f64 = q[0] + q[1];
-    let c12: f64 = c1 * c2 - s1 * s2;
-    let s12: f64 = s1 * c2 + c1 * s2;
-    let t1: f64 = 0.4 * c12;
-    let x3: f64 = x2 + t1;
-    let t2: f64 = 0.4 * s12;
-    let y3: f64 = y2 + t2;
-    let phi4: f64 = q[0] + q[1] + q[2];
-    let c123: f64 = c12 * c3 - s12 * s3;
-    let s123: f64 = s12 * c3 + c12 * s3;
-    let x4: f64 = x2 + t1 + 0.3 * c123;
-    let y4: f64 = y2 + t2 + 0.3 * s123;
+    let x2 = 0.5 * c1;
+    let y2 = 0.5 * s1;
+    let phi2 = q[0] + q[1];
+    let c12 = c1 * c2 - s1 * s2;
+    let s12 = s1 * c2 + c1 * s2;
+    let t1 = 0.4 * c12;
+    let x3 = x2 + t1;
+    let t2 = 0.4 * s12;
+    let y3 = y2 + t2;
+    let phi4 = q[0] + q[1] + q[2];
+    let c123 = c12 * c3 - s12 * s3;
+    let s123 = s12 * c3 + c12 * s3;
+    let x4 = x2 + t1 + 0.3 * c123;
+    let y4 = y2 + t2 + 0.3 * s123;
     [
         Pose2 { x: 0.0, y: 0.0, phi: q[0] },
         Pose2 { x: x2, y: y2, phi: phi2 },
@@ -185,12 +185,12 @@ pub fn link_poses(q: &[f64; DOF]) -> [Pose2<f64>; ROWS] {
 #[must_use]
 pub fn tool_transform(q: &[f64; DOF]) -> [[f64; 4]; 4] {
     let ([s1, s2, s3], [c1, c2, c3]) = Real::sin_cos_array([q[0], q[1], q[2]]);
-    let c12: f64 = c1 * c2 - s1 * s2;
-    let s12: f64 = s1 * c2 + c1 * s2;
-    let c123: f64 = c12 * c3 - s12 * s3;
-    let s123: f64 = s12 * c3 + c12 * s3;
-    let h14: f64 = 0.5 * c1 + 0.4 * c12 + 0.3 * c123;
-    let h24: f64 = 0.5 * s1 + 0.4 * s12 + 0.3 * s123;
+    let c12 = c1 * c2 - s1 * s2;
+    let s12 = s1 * c2 + c1 * s2;
+    let c123 = c12 * c3 - s12 * s3;
+    let s123 = s12 * c3 + c12 * s3;
+    let h14 = 0.5 * c1 + 0.4 * c12 + 0.3 * c123;
+    let h24 = 0.5 * s1 + 0.4 * s12 + 0.3 * s123;
     [
         [c123, -s123, 0.0, h14],
         [s123, c123, 0.0, h24],
@@ -206,18 +206,18 @@ pub fn tool_transform(q: &[f64; DOF]) -> [[f64; 4]; 4] {
 #[must_use]
 pub fn jacobian(q: &[f64; DOF]) -> [[f64; DOF]; 3] {
     let ([s1, s2, s3], [c1, c2, c3]) = Real::sin_cos_array([q[0], q[1], q[2]]);
-    let c12: f64 = c1 * c2 - s1 * s2;
-    let s12: f64 = s1 * c2 + c1 * s2;
-    let t1: f64 = -0.4 * s12;
-    let c123: f64 = c12 * c3 - s12 * s3;
-    let s123: f64 = s12 * c3 + c12 * s3;
-    let j13: f64 = -0.3 * s123;
-    let j11: f64 = t1 - 0.5 * s1 + j13;
-    let j12: f64 = t1 + j13;
-    let t2: f64 = 0.4 * c12;
-    let j23: f64 = 0.3 * c123;
-    let j21: f64 = 0.5 * c1 + t2 + j23;
-    let j22: f64 = t2 + j23;
+    let c12 = c1 * c2 - s1 * s2;
+    let s12 = s1 * c2 + c1 * s2;
+    let t1 = -0.4 * s12;
+    let c123 = c12 * c3 - s12 * s3;
+    let s123 = s12 * c3 + c12 * s3;
+    let j13 = -0.3 * s123;
+    let j11 = t1 - 0.5 * s1 + j13;
+    let j12 = t1 + j13;
+    let t2 = 0.4 * c12;
+    let j23 = 0.3 * c123;
+    let j21 = 0.5 * c1 + t2 + j23;
+    let j22 = t2 + j23;
     [[j11, j12, j13], [j21, j22, j23], [1.0, 1.0, 1.0]]
 }
 
@@ -227,16 +227,16 @@ pub fn jacobian(q: &[f64; DOF]) -> [[f64; DOF]; 3] {
 #[must_use]
 pub fn jacobian_dot_qd(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; 3] {
     let ([s1, s2, s3], [c1, c2, c3]) = Real::sin_cos_array([q[0], q[1], q[2]]);
-    let c12: f64 = c1 * c2 - s1 * s2;
-    let s12: f64 = s1 * c2 + c1 * s2;
-    let c123: f64 = c12 * c3 - s12 * s3;
-    let s123: f64 = s12 * c3 + c12 * s3;
-    let t1: f64 = -0.6 * qd[2];
-    let t2: f64 = qd[0] * (t1 - 0.6 * qd[1] - 0.3 * qd[0]) + qd[1] * (t1 - 0.3 * qd[1])
+    let c12 = c1 * c2 - s1 * s2;
+    let s12 = s1 * c2 + c1 * s2;
+    let c123 = c12 * c3 - s12 * s3;
+    let s123 = s12 * c3 + c12 * s3;
+    let t1 = -0.6 * qd[2];
+    let t2 = qd[0] * (t1 - 0.6 * qd[1] - 0.3 * qd[0]) + qd[1] * (t1 - 0.3 * qd[1])
         - 0.3 * qd[2] * qd[2];
-    let t3: f64 = qd[0] * (-0.8 * qd[1] - 0.4 * qd[0]) - 0.4 * qd[1] * qd[1];
-    let jdqd1: f64 = c123 * t2 + c12 * t3 - 0.5 * c1 * qd[0] * qd[0];
-    let jdqd2: f64 = s123 * t2 + s12 * t3 - 0.5 * s1 * qd[0] * qd[0];
+    let t3 = qd[0] * (-0.8 * qd[1] - 0.4 * qd[0]) - 0.4 * qd[1] * qd[1];
+    let jdqd1 = c123 * t2 + c12 * t3 - 0.5 * c1 * qd[0] * qd[0];
+    let jdqd2 = s123 * t2 + s12 * t3 - 0.5 * s1 * qd[0] * qd[0];
     [jdqd1, jdqd2, 0.0]
 }
 
@@ -248,16 +248,16 @@ pub fn jacobian_dot_qd(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; 3] {
 #[must_use]
 pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
-    let t1: f64 = 0.1992 * c3;
-    let c23: f64 = c2 * c3 - s2 * s3;
-    let m11: f64 = t1 + 0.820_000_000_000_000_1 * c2 + 0.248_999_999_999_999_97 * c23
+    let t1 = 0.1992 * c3;
+    let c23 = c2 * c3 - s2 * s3;
+    let m11 = t1 + 0.820_000_000_000_000_1 * c2 + 0.248_999_999_999_999_97 * c23
         + 1.228_404_130_000_000_1;
-    let t2: f64 = 0.124_499_999_999_999_99 * c23;
-    let m21: f64 = t1 + 0.410_000_000_000_000_03 * c2 + t2 + 0.351_320_830_000_000_03;
-    let t3: f64 = 0.0996 * c3;
-    let m31: f64 = t2 + t3 + 0.063_008_329_999_999_99;
-    let m22: f64 = t1 + 0.359_320_830_000_000_04;
-    let m32: f64 = t3 + 0.063_008_329_999_999_99;
+    let t2 = 0.124_499_999_999_999_99 * c23;
+    let m21 = t1 + 0.410_000_000_000_000_03 * c2 + t2 + 0.351_320_830_000_000_03;
+    let t3 = 0.0996 * c3;
+    let m31 = t2 + t3 + 0.063_008_329_999_999_99;
+    let m22 = t1 + 0.359_320_830_000_000_04;
+    let m32 = t3 + 0.063_008_329_999_999_99;
     [[m11, m21, m31], [m21, m22, m32], [m31, m32, 0.068_008_329_999_999_99]]
 }
 
@@ -267,18 +267,18 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
 #[must_use]
 fn mass_matrix_lanes(q: &[Lanes; DOF]) -> [[Lanes; DOF]; DOF] {
     let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
-    let t1: Lanes = Lanes::splat(0.1992) * c3;
-    let c23: Lanes = c2 * c3 - s2 * s3;
-    let m11: Lanes = t1 + Lanes::splat(0.820_000_000_000_000_1) * c2
+    let t1 = Lanes::splat(0.1992) * c3;
+    let c23 = c2 * c3 - s2 * s3;
+    let m11 = t1 + Lanes::splat(0.820_000_000_000_000_1) * c2
         + Lanes::splat(0.248_999_999_999_999_97) * c23
         + Lanes::splat(1.228_404_130_000_000_1);
-    let t2: Lanes = Lanes::splat(0.124_499_999_999_999_99) * c23;
-    let m21: Lanes = t1 + Lanes::splat(0.410_000_000_000_000_03) * c2 + t2
+    let t2 = Lanes::splat(0.124_499_999_999_999_99) * c23;
+    let m21 = t1 + Lanes::splat(0.410_000_000_000_000_03) * c2 + t2
         + Lanes::splat(0.351_320_830_000_000_03);
-    let t3: Lanes = Lanes::splat(0.0996) * c3;
-    let m31: Lanes = t2 + t3 + Lanes::splat(0.063_008_329_999_999_99);
-    let m22: Lanes = t1 + Lanes::splat(0.359_320_830_000_000_04);
-    let m32: Lanes = t3 + Lanes::splat(0.063_008_329_999_999_99);
+    let t3 = Lanes::splat(0.0996) * c3;
+    let m31 = t2 + t3 + Lanes::splat(0.063_008_329_999_999_99);
+    let m22 = t1 + Lanes::splat(0.359_320_830_000_000_04);
+    let m32 = t3 + Lanes::splat(0.063_008_329_999_999_99);
     [
         [m11, m21, m31],
         [m21, m22, m32],
@@ -310,22 +310,22 @@ pub fn mass_matrix_batch(
 #[must_use]
 pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
-    let s23: f64 = s2 * c3 + c2 * s3;
-    let t1: f64 = -0.124_499_999_999_999_99 * qd[1];
-    let t2: f64 = -0.124_499_999_999_999_99 * qd[2];
-    let cm22: f64 = -0.0996 * s3 * qd[2];
-    let cm11: f64 = s23 * (t1 + t2) + cm22 - 0.410_000_000_000_000_03 * s2 * qd[1];
-    let t3: f64 = s23 * (t1 + t2 - 0.124_499_999_999_999_99 * qd[0]);
-    let cm12: f64 = t3 + cm22
+    let s23 = s2 * c3 + c2 * s3;
+    let t1 = -0.124_499_999_999_999_99 * qd[1];
+    let t2 = -0.124_499_999_999_999_99 * qd[2];
+    let cm22 = -0.0996 * s3 * qd[2];
+    let cm11 = s23 * (t1 + t2) + cm22 - 0.410_000_000_000_000_03 * s2 * qd[1];
+    let t3 = s23 * (t1 + t2 - 0.124_499_999_999_999_99 * qd[0]);
+    let cm12 = t3 + cm22
         + s2 * (-0.410_000_000_000_000_03 * qd[0] - 0.410_000_000_000_000_03 * qd[1]);
-    let t4: f64 = 0.0996 * qd[0];
-    let t5: f64 = 0.0996 * qd[1];
-    let cm23: f64 = s3 * (-t4 - t5 - 0.0996 * qd[2]);
-    let cm13: f64 = t3 + cm23;
-    let cm21: f64 = cm22
+    let t4 = 0.0996 * qd[0];
+    let t5 = 0.0996 * qd[1];
+    let cm23 = s3 * (-t4 - t5 - 0.0996 * qd[2]);
+    let cm13 = t3 + cm23;
+    let cm21 = cm22
         + qd[0] * (0.410_000_000_000_000_03 * s2 + 0.124_499_999_999_999_99 * s23);
-    let cm32: f64 = s3 * (t4 + t5);
-    let cm31: f64 = cm32 + 0.124_499_999_999_999_99 * s23 * qd[0];
+    let cm32 = s3 * (t4 + t5);
+    let cm31 = cm32 + 0.124_499_999_999_999_99 * s23 * qd[0];
     [[cm11, cm12, cm13], [cm21, cm22, cm23], [cm31, cm32, 0.0]]
 }
 
@@ -346,26 +346,26 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
 )]
 pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
     let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
-    let t1: f64 = 0.5 * qd[0] * qd[0];
-    let a2x: f64 = -c2 * t1;
-    let a2y: f64 = s2 * t1;
-    let w2z: f64 = qd[0] + qd[1];
-    let t2: f64 = w2z * w2z;
-    let t3: f64 = a2x - 0.4 * t2;
-    let a3x: f64 = c3 * t3 + s3 * a2y;
-    let a3y: f64 = c3 * a2y - s3 * t3;
-    let w3z: f64 = qd[2] + w2z;
-    let ac3x: f64 = a3x - 0.191_538_461_538_461_52 * w3z * w3z;
-    let f3x: f64 = 1.3 * ac3x;
-    let f3y: f64 = 1.3 * a3y;
-    let cqd3: f64 = 0.248_999_999_999_999_97 * a3y;
-    let t4: f64 = s3 * f3x + c3 * f3y;
-    let ac2x: f64 = a2x - 0.2 * t2;
-    let f2x: f64 = c3 * f3x - s3 * f3y + 1.5 * ac2x;
-    let f2y: f64 = t4 + 1.5 * a2y;
-    let cqd2: f64 = cqd3 + 0.4 * t4 + 0.300_000_000_000_000_04 * a2y;
-    let f1y: f64 = s2 * f2x + c2 * f2y;
-    let cqd1: f64 = cqd2 + 0.5 * f1y;
+    let t1 = 0.5 * qd[0] * qd[0];
+    let a2x = -c2 * t1;
+    let a2y = s2 * t1;
+    let w2z = qd[0] + qd[1];
+    let t2 = w2z * w2z;
+    let t3 = a2x - 0.4 * t2;
+    let a3x = c3 * t3 + s3 * a2y;
+    let a3y = c3 * a2y - s3 * t3;
+    let w3z = qd[2] + w2z;
+    let ac3x = a3x - 0.191_538_461_538_461_52 * w3z * w3z;
+    let f3x = 1.3 * ac3x;
+    let f3y = 1.3 * a3y;
+    let cqd3 = 0.248_999_999_999_999_97 * a3y;
+    let t4 = s3 * f3x + c3 * f3y;
+    let ac2x = a2x - 0.2 * t2;
+    let f2x = c3 * f3x - s3 * f3y + 1.5 * ac2x;
+    let f2y = t4 + 1.5 * a2y;
+    let cqd2 = cqd3 + 0.4 * t4 + 0.300_000_000_000_000_04 * a2y;
+    let f1y = s2 * f2x + c2 * f2y;
+    let cqd1 = cqd2 + 0.5 * f1y;
     [cqd1, cqd2, cqd3]
 }
 
@@ -377,13 +377,13 @@ pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
 #[must_use]
 pub fn gravity(q: &[f64; DOF]) -> [f64; DOF] {
     let ([s1, s2, s3], [c1, c2, c3]) = Real::sin_cos_array([q[0], q[1], q[2]]);
-    let c12: f64 = c1 * c2 - s1 * s2;
-    let s12: f64 = s1 * c2 + c1 * s2;
-    let t1: f64 = 8.0442 * c12;
-    let c123: f64 = c12 * c3 - s12 * s3;
-    let g3: f64 = 2.44269 * c123;
-    let g1: f64 = 18.639 * c1 + t1 + g3;
-    let g2: f64 = t1 + g3;
+    let c12 = c1 * c2 - s1 * s2;
+    let s12 = s1 * c2 + c1 * s2;
+    let t1 = 8.0442 * c12;
+    let c123 = c12 * c3 - s12 * s3;
+    let g3 = 2.44269 * c123;
+    let g1 = 18.639 * c1 + t1 + g3;
+    let g2 = t1 + g3;
     [g1, g2, g3]
 }
 
@@ -410,40 +410,40 @@ pub fn inverse_dynamics(
     qdd: &[f64; DOF],
 ) -> [f64; DOF] {
     let ([s1, s2, s3], [c1, c2, c3]) = Real::sin_cos_array([q[0], q[1], q[2]]);
-    let a1x: f64 = 9.81 * s1;
-    let a1y: f64 = 9.81 * c1;
-    let t1: f64 = a1x - 0.5 * qd[0] * qd[0];
-    let t2: f64 = a1y + 0.5 * qdd[0];
-    let a2x: f64 = c2 * t1 + s2 * t2;
-    let a2y: f64 = c2 * t2 - s2 * t1;
-    let w2z: f64 = qd[0] + qd[1];
-    let dw2z: f64 = qdd[0] + qdd[1];
-    let t3: f64 = w2z * w2z;
-    let t4: f64 = a2x - 0.4 * t3;
-    let t5: f64 = a2y + 0.4 * dw2z;
-    let a3x: f64 = c3 * t4 + s3 * t5;
-    let a3y: f64 = c3 * t5 - s3 * t4;
-    let w3z: f64 = qd[2] + w2z;
-    let dw3z: f64 = qdd[2] + dw2z;
-    let ac3x: f64 = a3x - 0.191_538_461_538_461_52 * w3z * w3z;
-    let ac3y: f64 = a3y + 0.191_538_461_538_461_52 * dw3z;
-    let f3x: f64 = 1.3 * ac3x;
-    let f3y: f64 = 1.3 * ac3y;
-    let idw3z: f64 = 0.015_315_253_076_923_075 * dw3z;
-    let n3z: f64 = idw3z + 0.248_999_999_999_999_97 * ac3y;
-    let t6: f64 = s3 * f3x + c3 * f3y;
-    let ac2x: f64 = a2x - 0.2 * t3;
-    let ac2y: f64 = a2y + 0.2 * dw2z;
-    let idw2z: f64 = 0.020_312_5 * dw2z;
-    let f2x: f64 = c3 * f3x - s3 * f3y + 1.5 * ac2x;
-    let f2y: f64 = t6 + 1.5 * ac2y;
-    let n2z: f64 = n3z + 0.4 * t6 + idw2z + 0.300_000_000_000_000_04 * ac2y;
-    let ac1y: f64 = a1y + 0.25 * qdd[0];
-    let idw1z: f64 = 0.042_083_3 * qdd[0];
-    let n1z: f64 = n2z + 0.5 * (s2 * f2x + c2 * f2y) + idw1z + 0.5 * ac1y;
-    let tau1: f64 = n1z + 0.01 * qdd[0] + 0.05 * qd[0] + 0.1 * Real::signum0(qd[0]);
-    let tau2: f64 = n2z + 0.008 * qdd[1] + 0.04 * qd[1] + 0.08 * Real::signum0(qd[1]);
-    let tau3: f64 = n3z + 0.005 * qdd[2] + 0.03 * qd[2] + 0.05 * Real::signum0(qd[2]);
+    let a1x = 9.81 * s1;
+    let a1y = 9.81 * c1;
+    let t1 = a1x - 0.5 * qd[0] * qd[0];
+    let t2 = a1y + 0.5 * qdd[0];
+    let a2x = c2 * t1 + s2 * t2;
+    let a2y = c2 * t2 - s2 * t1;
+    let w2z = qd[0] + qd[1];
+    let dw2z = qdd[0] + qdd[1];
+    let t3 = w2z * w2z;
+    let t4 = a2x - 0.4 * t3;
+    let t5 = a2y + 0.4 * dw2z;
+    let a3x = c3 * t4 + s3 * t5;
+    let a3y = c3 * t5 - s3 * t4;
+    let w3z = qd[2] + w2z;
+    let dw3z = qdd[2] + dw2z;
+    let ac3x = a3x - 0.191_538_461_538_461_52 * w3z * w3z;
+    let ac3y = a3y + 0.191_538_461_538_461_52 * dw3z;
+    let f3x = 1.3 * ac3x;
+    let f3y = 1.3 * ac3y;
+    let idw3z = 0.015_315_253_076_923_075 * dw3z;
+    let n3z = idw3z + 0.248_999_999_999_999_97 * ac3y;
+    let t6 = s3 * f3x + c3 * f3y;
+    let ac2x = a2x - 0.2 * t3;
+    let ac2y = a2y + 0.2 * dw2z;
+    let idw2z = 0.020_312_5 * dw2z;
+    let f2x = c3 * f3x - s3 * f3y + 1.5 * ac2x;
+    let f2y = t6 + 1.5 * ac2y;
+    let n2z = n3z + 0.4 * t6 + idw2z + 0.300_000_000_000_000_04 * ac2y;
+    let ac1y = a1y + 0.25 * qdd[0];
+    let idw1z = 0.042_083_3 * qdd[0];
+    let n1z = n2z + 0.5 * (s2 * f2x + c2 * f2y) + idw1z + 0.5 * ac1y;
+    let tau1 = n1z + 0.01 * qdd[0] + 0.05 * qd[0] + 0.1 * Real::signum0(qd[0]);
+    let tau2 = n2z + 0.008 * qdd[1] + 0.04 * qd[1] + 0.08 * Real::signum0(qd[1]);
+    let tau3 = n3z + 0.005 * qdd[2] + 0.03 * qd[2] + 0.05 * Real::signum0(qd[2]);
     [tau1, tau2, tau3]
 }
 
@@ -461,44 +461,44 @@ fn inverse_dynamics_lanes(
     qdd: &[Lanes; DOF],
 ) -> [Lanes; DOF] {
     let ([s1, s2, s3], [c1, c2, c3]) = Real::sin_cos_array([q[0], q[1], q[2]]);
-    let a1x: Lanes = Lanes::splat(9.81) * s1;
-    let a1y: Lanes = Lanes::splat(9.81) * c1;
-    let t1: Lanes = a1x - Lanes::splat(0.5) * qd[0] * qd[0];
-    let t2: Lanes = a1y + Lanes::splat(0.5) * qdd[0];
-    let a2x: Lanes = c2 * t1 + s2 * t2;
-    let a2y: Lanes = c2 * t2 - s2 * t1;
-    let w2z: Lanes = qd[0] + qd[1];
-    let dw2z: Lanes = qdd[0] + qdd[1];
-    let t3: Lanes = w2z * w2z;
-    let t4: Lanes = a2x - Lanes::splat(0.4) * t3;
-    let t5: Lanes = a2y + Lanes::splat(0.4) * dw2z;
-    let a3x: Lanes = c3 * t4 + s3 * t5;
-    let a3y: Lanes = c3 * t5 - s3 * t4;
-    let w3z: Lanes = qd[2] + w2z;
-    let dw3z: Lanes = qdd[2] + dw2z;
-    let ac3x: Lanes = a3x - Lanes::splat(0.191_538_461_538_461_52) * w3z * w3z;
-    let ac3y: Lanes = a3y + Lanes::splat(0.191_538_461_538_461_52) * dw3z;
-    let f3x: Lanes = Lanes::splat(1.3) * ac3x;
-    let f3y: Lanes = Lanes::splat(1.3) * ac3y;
-    let idw3z: Lanes = Lanes::splat(0.015_315_253_076_923_075) * dw3z;
-    let n3z: Lanes = idw3z + Lanes::splat(0.248_999_999_999_999_97) * ac3y;
-    let t6: Lanes = s3 * f3x + c3 * f3y;
-    let ac2x: Lanes = a2x - Lanes::splat(0.2) * t3;
-    let ac2y: Lanes = a2y + Lanes::splat(0.2) * dw2z;
-    let idw2z: Lanes = Lanes::splat(0.020_312_5) * dw2z;
-    let f2x: Lanes = c3 * f3x - s3 * f3y + Lanes::splat(1.5) * ac2x;
-    let f2y: Lanes = t6 + Lanes::splat(1.5) * ac2y;
-    let n2z: Lanes = n3z + Lanes::splat(0.4) * t6 + idw2z
+    let a1x = Lanes::splat(9.81) * s1;
+    let a1y = Lanes::splat(9.81) * c1;
+    let t1 = a1x - Lanes::splat(0.5) * qd[0] * qd[0];
+    let t2 = a1y + Lanes::splat(0.5) * qdd[0];
+    let a2x = c2 * t1 + s2 * t2;
+    let a2y = c2 * t2 - s2 * t1;
+    let w2z = qd[0] + qd[1];
+    let dw2z = qdd[0] + qdd[1];
+    let t3 = w2z * w2z;
+    let t4 = a2x - Lanes::splat(0.4) * t3;
+    let t5 = a2y + Lanes::splat(0.4) * dw2z;
+    let a3x = c3 * t4 + s3 * t5;
+    let a3y = c3 * t5 - s3 * t4;
+    let w3z = qd[2] + w2z;
+    let dw3z = qdd[2] + dw2z;
+    let ac3x = a3x - Lanes::splat(0.191_538_461_538_461_52) * w3z * w3z;
+    let ac3y = a3y + Lanes::splat(0.191_538_461_538_461_52) * dw3z;
+    let f3x = Lanes::splat(1.3) * ac3x;
+    let f3y = Lanes::splat(1.3) * ac3y;
+    let idw3z = Lanes::splat(0.015_315_253_076_923_075) * dw3z;
+    let n3z = idw3z + Lanes::splat(0.248_999_999_999_999_97) * ac3y;
+    let t6 = s3 * f3x + c3 * f3y;
+    let ac2x = a2x - Lanes::splat(0.2) * t3;
+    let ac2y = a2y + Lanes::splat(0.2) * dw2z;
+    let idw2z = Lanes::splat(0.020_312_5) * dw2z;
+    let f2x = c3 * f3x - s3 * f3y + Lanes::splat(1.5) * ac2x;
+    let f2y = t6 + Lanes::splat(1.5) * ac2y;
+    let n2z = n3z + Lanes::splat(0.4) * t6 + idw2z
         + Lanes::splat(0.300_000_000_000_000_04) * ac2y;
-    let ac1y: Lanes = a1y + Lanes::splat(0.25) * qdd[0];
-    let idw1z: Lanes = Lanes::splat(0.042_083_3) * qdd[0];
-    let n1z: Lanes = n2z + Lanes::splat(0.5) * (s2 * f2x + c2 * f2y) + idw1z
+    let ac1y = a1y + Lanes::splat(0.25) * qdd[0];
+    let idw1z = Lanes::splat(0.042_083_3) * qdd[0];
+    let n1z = n2z + Lanes::splat(0.5) * (s2 * f2x + c2 * f2y) + idw1z
         + Lanes::splat(0.5) * ac1y;
-    let tau1: Lanes = n1z + Lanes::splat(0.01) * qdd[0] + Lanes::splat(0.05) * qd[0]
+    let tau1 = n1z + Lanes::splat(0.01) * qdd[0] + Lanes::splat(0.05) * qd[0]
         + Lanes::splat(0.1) * Real::signum0(qd[0]);
-    let tau2: Lanes = n2z + Lanes::splat(0.008) * qdd[1] + Lanes::splat(0.04) * qd[1]
+    let tau2 = n2z + Lanes::splat(0.008) * qdd[1] + Lanes::splat(0.04) * qd[1]
         + Lanes::splat(0.08) * Real::signum0(qd[1]);
-    let tau3: Lanes = n3z + Lanes::splat(0.005) * qdd[2] + Lanes::splat(0.03) * qd[2]
+    let tau3 = n3z + Lanes::splat(0.005) * qdd[2] + Lanes::splat(0.03) * qd[2]
         + Lanes::splat(0.05) * Real::signum0(qd[2]);
     [tau1, tau2, tau3]
 }
@@ -554,54 +554,54 @@ pub fn inverse_dynamics_loaded(
     tool_wrench: &[f64; 6],
 ) -> [f64; DOF] {
     let ([s1, s2, s3], [c1, c2, c3]) = Real::sin_cos_array([q[0], q[1], q[2]]);
-    let rot2_11: f64 = c1 * c2 - s1 * s2;
-    let t1: f64 = c1 * s2;
-    let t2: f64 = s1 * c2;
-    let rot2_12: f64 = -t1 - t2;
-    let rot2_21: f64 = t1 + t2;
-    let t3: f64 = c3 * rot2_11;
-    let rot3_11: f64 = t3 + s3 * rot2_12;
-    let t4: f64 = s3 * rot2_11;
-    let rot3_12: f64 = c3 * rot2_12 - t4;
-    let rot3_21: f64 = t4 + c3 * rot2_21;
-    let rot3_22: f64 = t3 - s3 * rot2_21;
-    let ft3x: f64 = tool_wrench[0] * rot3_11 + tool_wrench[1] * rot3_21;
-    let ft3y: f64 = tool_wrench[0] * rot3_12 + tool_wrench[1] * rot3_22;
-    let nt3z: f64 = tool_wrench[5] + 0.3 * ft3y;
-    let a1x: f64 = 9.81 * s1;
-    let a1y: f64 = 9.81 * c1;
-    let t5: f64 = a1x - 0.5 * qd[0] * qd[0];
-    let t6: f64 = a1y + 0.5 * qdd[0];
-    let a2x: f64 = c2 * t5 + s2 * t6;
-    let a2y: f64 = c2 * t6 - s2 * t5;
-    let w2z: f64 = qd[0] + qd[1];
-    let dw2z: f64 = qdd[0] + qdd[1];
-    let t7: f64 = w2z * w2z;
-    let t8: f64 = a2x - 0.4 * t7;
-    let t9: f64 = a2y + 0.4 * dw2z;
-    let a3x: f64 = c3 * t8 + s3 * t9;
-    let a3y: f64 = c3 * t9 - s3 * t8;
-    let w3z: f64 = qd[2] + w2z;
-    let dw3z: f64 = qdd[2] + dw2z;
-    let ac3x: f64 = a3x - 0.191_538_461_538_461_52 * w3z * w3z;
-    let ac3y: f64 = a3y + 0.191_538_461_538_461_52 * dw3z;
-    let idw3z: f64 = 0.015_315_253_076_923_075 * dw3z;
-    let f3x: f64 = 1.3 * ac3x - ft3x;
-    let f3y: f64 = 1.3 * ac3y - ft3y;
-    let n3z: f64 = idw3z + 0.248_999_999_999_999_97 * ac3y - nt3z;
-    let t10: f64 = s3 * f3x + c3 * f3y;
-    let ac2x: f64 = a2x - 0.2 * t7;
-    let ac2y: f64 = a2y + 0.2 * dw2z;
-    let idw2z: f64 = 0.020_312_5 * dw2z;
-    let f2x: f64 = c3 * f3x - s3 * f3y + 1.5 * ac2x;
-    let f2y: f64 = t10 + 1.5 * ac2y;
-    let n2z: f64 = n3z + 0.4 * t10 + idw2z + 0.300_000_000_000_000_04 * ac2y;
-    let ac1y: f64 = a1y + 0.25 * qdd[0];
-    let idw1z: f64 = 0.042_083_3 * qdd[0];
-    let n1z: f64 = n2z + 0.5 * (s2 * f2x + c2 * f2y) + idw1z + 0.5 * ac1y;
-    let tau1: f64 = n1z + 0.01 * qdd[0] + 0.05 * qd[0] + 0.1 * Real::signum0(qd[0]);
-    let tau2: f64 = n2z + 0.008 * qdd[1] + 0.04 * qd[1] + 0.08 * Real::signum0(qd[1]);
-    let tau3: f64 = n3z + 0.005 * qdd[2] + 0.03 * qd[2] + 0.05 * Real::signum0(qd[2]);
+    let rot2_11 = c1 * c2 - s1 * s2;
+    let t1 = c1 * s2;
+    let t2 = s1 * c2;
+    let rot2_12 = -t1 - t2;
+    let rot2_21 = t1 + t2;
+    let t3 = c3 * rot2_11;
+    let rot3_11 = t3 + s3 * rot2_12;
+    let t4 = s3 * rot2_11;
+    let rot3_12 = c3 * rot2_12 - t4;
+    let rot3_21 = t4 + c3 * rot2_21;
+    let rot3_22 = t3 - s3 * rot2_21;
+    let ft3x = tool_wrench[0] * rot3_11 + tool_wrench[1] * rot3_21;
+    let ft3y = tool_wrench[0] * rot3_12 + tool_wrench[1] * rot3_22;
+    let nt3z = tool_wrench[5] + 0.3 * ft3y;
+    let a1x = 9.81 * s1;
+    let a1y = 9.81 * c1;
+    let t5 = a1x - 0.5 * qd[0] * qd[0];
+    let t6 = a1y + 0.5 * qdd[0];
+    let a2x = c2 * t5 + s2 * t6;
+    let a2y = c2 * t6 - s2 * t5;
+    let w2z = qd[0] + qd[1];
+    let dw2z = qdd[0] + qdd[1];
+    let t7 = w2z * w2z;
+    let t8 = a2x - 0.4 * t7;
+    let t9 = a2y + 0.4 * dw2z;
+    let a3x = c3 * t8 + s3 * t9;
+    let a3y = c3 * t9 - s3 * t8;
+    let w3z = qd[2] + w2z;
+    let dw3z = qdd[2] + dw2z;
+    let ac3x = a3x - 0.191_538_461_538_461_52 * w3z * w3z;
+    let ac3y = a3y + 0.191_538_461_538_461_52 * dw3z;
+    let idw3z = 0.015_315_253_076_923_075 * dw3z;
+    let f3x = 1.3 * ac3x - ft3x;
+    let f3y = 1.3 * ac3y - ft3y;
+    let n3z = idw3z + 0.248_999_999_999_999_97 * ac3y - nt3z;
+    let t10 = s3 * f3x + c3 * f3y;
+    let ac2x = a2x - 0.2 * t7;
+    let ac2y = a2y + 0.2 * dw2z;
+    let idw2z = 0.020_312_5 * dw2z;
+    let f2x = c3 * f3x - s3 * f3y + 1.5 * ac2x;
+    let f2y = t10 + 1.5 * ac2y;
+    let n2z = n3z + 0.4 * t10 + idw2z + 0.300_000_000_000_000_04 * ac2y;
+    let ac1y = a1y + 0.25 * qdd[0];
+    let idw1z = 0.042_083_3 * qdd[0];
+    let n1z = n2z + 0.5 * (s2 * f2x + c2 * f2y) + idw1z + 0.5 * ac1y;
+    let tau1 = n1z + 0.01 * qdd[0] + 0.05 * qd[0] + 0.1 * Real::signum0(qd[0]);
+    let tau2 = n2z + 0.008 * qdd[1] + 0.04 * qd[1] + 0.08 * Real::signum0(qd[1]);
+    let tau3 = n3z + 0.005 * qdd[2] + 0.03 * qd[2] + 0.05 * Real::signum0(qd[2]);
     [tau1, tau2, tau3]
 }
 
@@ -626,78 +626,75 @@ pub fn inverse_dynamics_derivatives(
     qdd: &[f64; DOF],
 ) -> (JointMatrix<f64>, JointMatrix<f64>) {
     let ([s1, s2, s3], [c1, c2, c3]) = Real::sin_cos_array([q[0], q[1], q[2]]);
-    let t1: f64 = s2 * c3;
-    let t2: f64 = c2 * s3;
-    let c23: f64 = c2 * c3 - s2 * s3;
-    let s23: f64 = t1 + t2;
-    let t3: f64 = -0.248_999_999_999_999_97 * qd[0];
-    let t4: f64 = t3 - 0.248_999_999_999_999_97 * qd[2]
-        - 0.124_499_999_999_999_99 * qd[1];
-    let t5: f64 = -0.820_000_000_000_000_1 * qd[0] - 0.410_000_000_000_000_03 * qd[1];
-    let t6: f64 = 0.1992 * qd[0];
-    let t7: f64 = -0.0996 * qd[2];
-    let t8: f64 = t7 - t6;
-    let t9: f64 = t3 - 0.124_499_999_999_999_99 * qd[2];
-    let t10: f64 = 0.1992 * qd[1];
-    let t11: f64 = t7 - t6 - t10;
-    let t12: f64 = 0.410_000_000_000_000_03 * s2;
-    let t13: f64 = 0.124_499_999_999_999_99 * s23;
-    let t14: f64 = 0.0996 * qd[0];
-    let t15: f64 = t10 + t14;
-    let t16: f64 = s1 * c2;
-    let t17: f64 = c1 * s2;
-    let c12: f64 = c1 * c2 - s1 * s2;
-    let s12: f64 = t16 + t17;
-    let t18: f64 = 0.124_499_999_999_999_99 * c23;
-    let t19: f64 = -t16 - t17;
-    let t20: f64 = 8.0442 * t19;
-    let t21: f64 = -c12 * s3;
-    let dtau3_dq1: f64 = 2.44269 * (t21 + c3 * t19);
-    let dtau1_dq1: f64 = t20 - 18.639 * s1 + dtau3_dq1;
-    let dtau2_dq1: f64 = t20 + dtau3_dq1;
-    let t22: f64 = -t1 - t2;
-    let t23: f64 = c23 * t4;
-    let t24: f64 = c23 * t9;
-    let dcqd1_dq2: f64 = qd[1] * (t23 + c2 * t5) + qd[2] * t24;
-    let dcqd2_dq2: f64 = qd[0] * qd[0] * (0.410_000_000_000_000_03 * c2 + t18);
-    let dcqd3_dq2: f64 = 0.124_499_999_999_999_99 * c23 * qd[0] * qd[0];
-    let t25: f64 = -0.820_000_000_000_000_1 * s2;
-    let t26: f64 = 0.248_999_999_999_999_97 * t22;
-    let dm11_dq2: f64 = t25 + t26;
-    let dm31_dq2: f64 = 0.124_499_999_999_999_99 * t22;
-    let dm21_dq2: f64 = dm31_dq2 - t12;
-    let dtau1_dq2: f64 = dtau2_dq1 + dcqd1_dq2 + qdd[0] * dm11_dq2 + qdd[1] * dm21_dq2
+    let t1 = s2 * c3;
+    let t2 = c2 * s3;
+    let c23 = c2 * c3 - s2 * s3;
+    let s23 = t1 + t2;
+    let t3 = -0.248_999_999_999_999_97 * qd[0];
+    let t4 = t3 - 0.248_999_999_999_999_97 * qd[2] - 0.124_499_999_999_999_99 * qd[1];
+    let t5 = -0.820_000_000_000_000_1 * qd[0] - 0.410_000_000_000_000_03 * qd[1];
+    let t6 = 0.1992 * qd[0];
+    let t7 = -0.0996 * qd[2];
+    let t8 = t7 - t6;
+    let t9 = t3 - 0.124_499_999_999_999_99 * qd[2];
+    let t10 = 0.1992 * qd[1];
+    let t11 = t7 - t6 - t10;
+    let t12 = 0.410_000_000_000_000_03 * s2;
+    let t13 = 0.124_499_999_999_999_99 * s23;
+    let t14 = 0.0996 * qd[0];
+    let t15 = t10 + t14;
+    let t16 = s1 * c2;
+    let t17 = c1 * s2;
+    let c12 = c1 * c2 - s1 * s2;
+    let s12 = t16 + t17;
+    let t18 = 0.124_499_999_999_999_99 * c23;
+    let t19 = -t16 - t17;
+    let t20 = 8.0442 * t19;
+    let t21 = -c12 * s3;
+    let dtau3_dq1 = 2.44269 * (t21 + c3 * t19);
+    let dtau1_dq1 = t20 - 18.639 * s1 + dtau3_dq1;
+    let dtau2_dq1 = t20 + dtau3_dq1;
+    let t22 = -t1 - t2;
+    let t23 = c23 * t4;
+    let t24 = c23 * t9;
+    let dcqd1_dq2 = qd[1] * (t23 + c2 * t5) + qd[2] * t24;
+    let dcqd2_dq2 = qd[0] * qd[0] * (0.410_000_000_000_000_03 * c2 + t18);
+    let dcqd3_dq2 = 0.124_499_999_999_999_99 * c23 * qd[0] * qd[0];
+    let t25 = -0.820_000_000_000_000_1 * s2;
+    let t26 = 0.248_999_999_999_999_97 * t22;
+    let dm11_dq2 = t25 + t26;
+    let dm31_dq2 = 0.124_499_999_999_999_99 * t22;
+    let dm21_dq2 = dm31_dq2 - t12;
+    let dtau1_dq2 = dtau2_dq1 + dcqd1_dq2 + qdd[0] * dm11_dq2 + qdd[1] * dm21_dq2
         + qdd[2] * dm31_dq2;
-    let dtau2_dq2: f64 = dtau2_dq1 + dcqd2_dq2 + qdd[0] * dm21_dq2;
-    let dtau3_dq2: f64 = dtau3_dq1 + dcqd3_dq2 + qdd[0] * dm31_dq2;
-    let dcqd1_dq3: f64 = qd[1] * (t23 - 0.1992 * c3 * qd[2]) + qd[2] * (t24 + c3 * t8);
-    let dcqd2_dq3: f64 = c3 * qd[2] * t11 + qd[0] * qd[0] * t18;
-    let dcqd3_dq3: f64 = dcqd3_dq2 + c3 * (qd[0] * t15 + 0.0996 * qd[1] * qd[1]);
-    let dg3_dq3: f64 = 2.44269 * (t21 - s12 * c3);
-    let dm22_dq3: f64 = -0.1992 * s3;
-    let dm11_dq3: f64 = t26 + dm22_dq3;
-    let dm21_dq3: f64 = dm31_dq2 + dm22_dq3;
-    let dm32_dq3: f64 = -0.0996 * s3;
-    let dm31_dq3: f64 = dm31_dq2 + dm32_dq3;
-    let dtau1_dq3: f64 = dcqd1_dq3 + dg3_dq3 + qdd[0] * dm11_dq3 + qdd[1] * dm21_dq3
+    let dtau2_dq2 = dtau2_dq1 + dcqd2_dq2 + qdd[0] * dm21_dq2;
+    let dtau3_dq2 = dtau3_dq1 + dcqd3_dq2 + qdd[0] * dm31_dq2;
+    let dcqd1_dq3 = qd[1] * (t23 - 0.1992 * c3 * qd[2]) + qd[2] * (t24 + c3 * t8);
+    let dcqd2_dq3 = c3 * qd[2] * t11 + qd[0] * qd[0] * t18;
+    let dcqd3_dq3 = dcqd3_dq2 + c3 * (qd[0] * t15 + 0.0996 * qd[1] * qd[1]);
+    let dg3_dq3 = 2.44269 * (t21 - s12 * c3);
+    let dm22_dq3 = -0.1992 * s3;
+    let dm11_dq3 = t26 + dm22_dq3;
+    let dm21_dq3 = dm31_dq2 + dm22_dq3;
+    let dm32_dq3 = -0.0996 * s3;
+    let dm31_dq3 = dm31_dq2 + dm32_dq3;
+    let dtau1_dq3 = dcqd1_dq3 + dg3_dq3 + qdd[0] * dm11_dq3 + qdd[1] * dm21_dq3
         + qdd[2] * dm31_dq3;
-    let dtau2_dq3: f64 = dcqd2_dq3 + dg3_dq3 + qdd[0] * dm21_dq3 + qdd[1] * dm22_dq3
+    let dtau2_dq3 = dcqd2_dq3 + dg3_dq3 + qdd[0] * dm21_dq3 + qdd[1] * dm22_dq3
         + qdd[2] * dm32_dq3;
-    let dtau3_dq3: f64 = dcqd3_dq3 + dg3_dq3 + qdd[0] * dm31_dq3 + qdd[1] * dm32_dq3;
-    let t27: f64 = -0.248_999_999_999_999_97 * s23;
-    let t28: f64 = dm22_dq3 + t27;
-    let dcqd1_dqd1: f64 = qd[1] * (t25 + t27) + qd[2] * t28;
-    let dcqd2_dqd2: f64 = -s3 * 0.1992 * qd[2];
-    let dtau2_dqd1: f64 = dcqd2_dqd2 + 2.0 * qd[0] * (t12 + t13);
-    let dtau3_dqd1: f64 = s3 * (t14 + t15)
-        + 2.0 * 0.124_499_999_999_999_99 * s23 * qd[0];
-    let dtau1_dqd1: f64 = dcqd1_dqd1 + 0.05;
-    let dtau1_dqd2: f64 = s23 * t4 + s2 * t5 - 0.1992 * s3 * qd[2]
-        + qd[1] * (-t12 - t13);
-    let dtau3_dqd2: f64 = s3 * (t6 + t10);
-    let dtau2_dqd2: f64 = 0.04 + dcqd2_dqd2;
-    let dtau1_dqd3: f64 = qd[1] * t28 + s3 * t8 + s23 * t9 + qd[2] * (dm32_dq3 - t13);
-    let dtau2_dqd3: f64 = s3 * (t7 + t11);
+    let dtau3_dq3 = dcqd3_dq3 + dg3_dq3 + qdd[0] * dm31_dq3 + qdd[1] * dm32_dq3;
+    let t27 = -0.248_999_999_999_999_97 * s23;
+    let t28 = dm22_dq3 + t27;
+    let dcqd1_dqd1 = qd[1] * (t25 + t27) + qd[2] * t28;
+    let dcqd2_dqd2 = -s3 * 0.1992 * qd[2];
+    let dtau2_dqd1 = dcqd2_dqd2 + 2.0 * qd[0] * (t12 + t13);
+    let dtau3_dqd1 = s3 * (t14 + t15) + 2.0 * 0.124_499_999_999_999_99 * s23 * qd[0];
+    let dtau1_dqd1 = dcqd1_dqd1 + 0.05;
+    let dtau1_dqd2 = s23 * t4 + s2 * t5 - 0.1992 * s3 * qd[2] + qd[1] * (-t12 - t13);
+    let dtau3_dqd2 = s3 * (t6 + t10);
+    let dtau2_dqd2 = 0.04 + dcqd2_dqd2;
+    let dtau1_dqd3 = qd[1] * t28 + s3 * t8 + s23 * t9 + qd[2] * (dm32_dq3 - t13);
+    let dtau2_dqd3 = s3 * (t7 + t11);
     (
         [
             [dtau1_dq1, dtau1_dq2, dtau1_dq3],
@@ -736,54 +733,54 @@ pub fn forward_dynamics(
     tau: &[f64; DOF],
 ) -> [f64; DOF] {
     let ([s1, s2, s3], [c1, c2, c3]) = Real::sin_cos_array([q[0], q[1], q[2]]);
-    let t1: f64 = 0.1992 * c3;
-    let c23: f64 = c2 * c3 - s2 * s3;
-    let m11: f64 = t1 + 0.820_000_000_000_000_1 * c2 + 0.248_999_999_999_999_97 * c23
+    let t1 = 0.1992 * c3;
+    let c23 = c2 * c3 - s2 * s3;
+    let m11 = t1 + 0.820_000_000_000_000_1 * c2 + 0.248_999_999_999_999_97 * c23
         + 1.228_404_130_000_000_1;
-    let t2: f64 = 0.124_499_999_999_999_99 * c23;
-    let m21: f64 = t1 + 0.410_000_000_000_000_03 * c2 + t2 + 0.351_320_830_000_000_03;
-    let t3: f64 = 0.0996 * c3;
-    let m31: f64 = t2 + t3 + 0.063_008_329_999_999_99;
-    let m22: f64 = t1 + 0.359_320_830_000_000_04;
-    let m32: f64 = t3 + 0.063_008_329_999_999_99;
-    let a1x: f64 = 9.81 * s1;
-    let a1y: f64 = 9.81 * c1;
-    let t4: f64 = a1x - 0.5 * qd[0] * qd[0];
-    let a2x: f64 = c2 * t4 + s2 * a1y;
-    let a2y: f64 = c2 * a1y - s2 * t4;
-    let w2z: f64 = qd[0] + qd[1];
-    let t5: f64 = w2z * w2z;
-    let t6: f64 = a2x - 0.4 * t5;
-    let a3x: f64 = c3 * t6 + s3 * a2y;
-    let a3y: f64 = c3 * a2y - s3 * t6;
-    let w3z: f64 = qd[2] + w2z;
-    let ac3x: f64 = a3x - 0.191_538_461_538_461_52 * w3z * w3z;
-    let f3x: f64 = 1.3 * ac3x;
-    let f3y: f64 = 1.3 * a3y;
-    let n3z: f64 = 0.248_999_999_999_999_97 * a3y;
-    let t7: f64 = s3 * f3x + c3 * f3y;
-    let ac2x: f64 = a2x - 0.2 * t5;
-    let f2x: f64 = c3 * f3x - s3 * f3y + 1.5 * ac2x;
-    let f2y: f64 = t7 + 1.5 * a2y;
-    let n2z: f64 = n3z + 0.4 * t7 + 0.300_000_000_000_000_04 * a2y;
-    let n1z: f64 = n2z + 0.5 * (s2 * f2x + c2 * f2y) + 4.905 * c1;
-    let tau1: f64 = n1z + 0.05 * qd[0] + 0.1 * Real::signum0(qd[0]);
-    let tau2: f64 = n2z + 0.04 * qd[1] + 0.08 * Real::signum0(qd[1]);
-    let tau3: f64 = n3z + 0.03 * qd[2] + 0.05 * Real::signum0(qd[2]);
-    let inv_d1: f64 = 1.0 / m11;
-    let l21: f64 = m21 * inv_d1;
-    let l31: f64 = m31 * inv_d1;
-    let d2: f64 = m22 - m11 * l21 * l21;
-    let inv_d2: f64 = 1.0 / d2;
-    let l32: f64 = inv_d2 * (m32 - m11 * l21 * l31);
-    let d3: f64 = 0.068_008_329_999_999_99 - m11 * l31 * l31 - d2 * l32 * l32;
-    let inv_d3: f64 = 1.0 / d3;
-    let z1: f64 = tau[0] - tau1;
-    let z2: f64 = tau[1] - tau2 - l21 * z1;
-    let z3: f64 = tau[2] - tau3 - l31 * z1 - l32 * z2;
-    let qdd3: f64 = inv_d3 * z3;
-    let qdd2: f64 = inv_d2 * z2 - l32 * qdd3;
-    let qdd1: f64 = inv_d1 * z1 - l21 * qdd2 - l31 * qdd3;
+    let t2 = 0.124_499_999_999_999_99 * c23;
+    let m21 = t1 + 0.410_000_000_000_000_03 * c2 + t2 + 0.351_320_830_000_000_03;
+    let t3 = 0.0996 * c3;
+    let m31 = t2 + t3 + 0.063_008_329_999_999_99;
+    let m22 = t1 + 0.359_320_830_000_000_04;
+    let m32 = t3 + 0.063_008_329_999_999_99;
+    let a1x = 9.81 * s1;
+    let a1y = 9.81 * c1;
+    let t4 = a1x - 0.5 * qd[0] * qd[0];
+    let a2x = c2 * t4 + s2 * a1y;
+    let a2y = c2 * a1y - s2 * t4;
+    let w2z = qd[0] + qd[1];
+    let t5 = w2z * w2z;
+    let t6 = a2x - 0.4 * t5;
+    let a3x = c3 * t6 + s3 * a2y;
+    let a3y = c3 * a2y - s3 * t6;
+    let w3z = qd[2] + w2z;
+    let ac3x = a3x - 0.191_538_461_538_461_52 * w3z * w3z;
+    let f3x = 1.3 * ac3x;
+    let f3y = 1.3 * a3y;
+    let n3z = 0.248_999_999_999_999_97 * a3y;
+    let t7 = s3 * f3x + c3 * f3y;
+    let ac2x = a2x - 0.2 * t5;
+    let f2x = c3 * f3x - s3 * f3y + 1.5 * ac2x;
+    let f2y = t7 + 1.5 * a2y;
+    let n2z = n3z + 0.4 * t7 + 0.300_000_000_000_000_04 * a2y;
+    let n1z = n2z + 0.5 * (s2 * f2x + c2 * f2y) + 4.905 * c1;
+    let tau1 = n1z + 0.05 * qd[0] + 0.1 * Real::signum0(qd[0]);
+    let tau2 = n2z + 0.04 * qd[1] + 0.08 * Real::signum0(qd[1]);
+    let tau3 = n3z + 0.03 * qd[2] + 0.05 * Real::signum0(qd[2]);
+    let inv_d1 = 1.0 / m11;
+    let l21 = m21 * inv_d1;
+    let l31 = m31 * inv_d1;
+    let d2 = m22 - m11 * l21 * l21;
+    let inv_d2 = 1.0 / d2;
+    let l32 = inv_d2 * (m32 - m11 * l21 * l31);
+    let d3 = 0.068_008_329_999_999_99 - m11 * l31 * l31 - d2 * l32 * l32;
+    let inv_d3 = 1.0 / d3;
+    let z1 = tau[0] - tau1;
+    let z2 = tau[1] - tau2 - l21 * z1;
+    let z3 = tau[2] - tau3 - l31 * z1 - l32 * z2;
+    let qdd3 = inv_d3 * z3;
+    let qdd2 = inv_d2 * z2 - l32 * qdd3;
+    let qdd1 = inv_d1 * z1 - l21 * qdd2 - l31 * qdd3;
     [qdd1, qdd2, qdd3]
 }
 
@@ -801,62 +798,60 @@ fn forward_dynamics_lanes(
     tau: &[Lanes; DOF],
 ) -> [Lanes; DOF] {
     let ([s1, s2, s3], [c1, c2, c3]) = Real::sin_cos_array([q[0], q[1], q[2]]);
-    let t1: Lanes = Lanes::splat(0.1992) * c3;
-    let c23: Lanes = c2 * c3 - s2 * s3;
-    let m11: Lanes = t1 + Lanes::splat(0.820_000_000_000_000_1) * c2
+    let t1 = Lanes::splat(0.1992) * c3;
+    let c23 = c2 * c3 - s2 * s3;
+    let m11 = t1 + Lanes::splat(0.820_000_000_000_000_1) * c2
         + Lanes::splat(0.248_999_999_999_999_97) * c23
         + Lanes::splat(1.228_404_130_000_000_1);
-    let t2: Lanes = Lanes::splat(0.124_499_999_999_999_99) * c23;
-    let m21: Lanes = t1 + Lanes::splat(0.410_000_000_000_000_03) * c2 + t2
+    let t2 = Lanes::splat(0.124_499_999_999_999_99) * c23;
+    let m21 = t1 + Lanes::splat(0.410_000_000_000_000_03) * c2 + t2
         + Lanes::splat(0.351_320_830_000_000_03);
-    let t3: Lanes = Lanes::splat(0.0996) * c3;
-    let m31: Lanes = t2 + t3 + Lanes::splat(0.063_008_329_999_999_99);
-    let m22: Lanes = t1 + Lanes::splat(0.359_320_830_000_000_04);
-    let m32: Lanes = t3 + Lanes::splat(0.063_008_329_999_999_99);
-    let a1x: Lanes = Lanes::splat(9.81) * s1;
-    let a1y: Lanes = Lanes::splat(9.81) * c1;
-    let t4: Lanes = a1x - Lanes::splat(0.5) * qd[0] * qd[0];
-    let a2x: Lanes = c2 * t4 + s2 * a1y;
-    let a2y: Lanes = c2 * a1y - s2 * t4;
-    let w2z: Lanes = qd[0] + qd[1];
-    let t5: Lanes = w2z * w2z;
-    let t6: Lanes = a2x - Lanes::splat(0.4) * t5;
-    let a3x: Lanes = c3 * t6 + s3 * a2y;
-    let a3y: Lanes = c3 * a2y - s3 * t6;
-    let w3z: Lanes = qd[2] + w2z;
-    let ac3x: Lanes = a3x - Lanes::splat(0.191_538_461_538_461_52) * w3z * w3z;
-    let f3x: Lanes = Lanes::splat(1.3) * ac3x;
-    let f3y: Lanes = Lanes::splat(1.3) * a3y;
-    let n3z: Lanes = Lanes::splat(0.248_999_999_999_999_97) * a3y;
-    let t7: Lanes = s3 * f3x + c3 * f3y;
-    let ac2x: Lanes = a2x - Lanes::splat(0.2) * t5;
-    let f2x: Lanes = c3 * f3x - s3 * f3y + Lanes::splat(1.5) * ac2x;
-    let f2y: Lanes = t7 + Lanes::splat(1.5) * a2y;
-    let n2z: Lanes = n3z + Lanes::splat(0.4) * t7
+    let t3 = Lanes::splat(0.0996) * c3;
+    let m31 = t2 + t3 + Lanes::splat(0.063_008_329_999_999_99);
+    let m22 = t1 + Lanes::splat(0.359_320_830_000_000_04);
+    let m32 = t3 + Lanes::splat(0.063_008_329_999_999_99);
+    let a1x = Lanes::splat(9.81) * s1;
+    let a1y = Lanes::splat(9.81) * c1;
+    let t4 = a1x - Lanes::splat(0.5) * qd[0] * qd[0];
+    let a2x = c2 * t4 + s2 * a1y;
+    let a2y = c2 * a1y - s2 * t4;
+    let w2z = qd[0] + qd[1];
+    let t5 = w2z * w2z;
+    let t6 = a2x - Lanes::splat(0.4) * t5;
+    let a3x = c3 * t6 + s3 * a2y;
+    let a3y = c3 * a2y - s3 * t6;
+    let w3z = qd[2] + w2z;
+    let ac3x = a3x - Lanes::splat(0.191_538_461_538_461_52) * w3z * w3z;
+    let f3x = Lanes::splat(1.3) * ac3x;
+    let f3y = Lanes::splat(1.3) * a3y;
+    let n3z = Lanes::splat(0.248_999_999_999_999_97) * a3y;
+    let t7 = s3 * f3x + c3 * f3y;
+    let ac2x = a2x - Lanes::splat(0.2) * t5;
+    let f2x = c3 * f3x - s3 * f3y + Lanes::splat(1.5) * ac2x;
+    let f2y = t7 + Lanes::splat(1.5) * a2y;
+    let n2z = n3z + Lanes::splat(0.4) * t7
         + Lanes::splat(0.300_000_000_000_000_04) * a2y;
-    let n1z: Lanes = n2z + Lanes::splat(0.5) * (s2 * f2x + c2 * f2y)
-        + Lanes::splat(4.905) * c1;
-    let tau1: Lanes = n1z + Lanes::splat(0.05) * qd[0]
+    let n1z = n2z + Lanes::splat(0.5) * (s2 * f2x + c2 * f2y) + Lanes::splat(4.905) * c1;
+    let tau1 = n1z + Lanes::splat(0.05) * qd[0]
         + Lanes::splat(0.1) * Real::signum0(qd[0]);
-    let tau2: Lanes = n2z + Lanes::splat(0.04) * qd[1]
+    let tau2 = n2z + Lanes::splat(0.04) * qd[1]
         + Lanes::splat(0.08) * Real::signum0(qd[1]);
-    let tau3: Lanes = n3z + Lanes::splat(0.03) * qd[2]
+    let tau3 = n3z + Lanes::splat(0.03) * qd[2]
         + Lanes::splat(0.05) * Real::signum0(qd[2]);
-    let inv_d1: Lanes = Lanes::splat(1.0) / m11;
-    let l21: Lanes = m21 * inv_d1;
-    let l31: Lanes = m31 * inv_d1;
-    let d2: Lanes = m22 - m11 * l21 * l21;
-    let inv_d2: Lanes = Lanes::splat(1.0) / d2;
-    let l32: Lanes = inv_d2 * (m32 - m11 * l21 * l31);
-    let d3: Lanes = Lanes::splat(0.068_008_329_999_999_99) - m11 * l31 * l31
-        - d2 * l32 * l32;
-    let inv_d3: Lanes = Lanes::splat(1.0) / d3;
-    let z1: Lanes = tau[0] - tau1;
-    let z2: Lanes = tau[1] - tau2 - l21 * z1;
-    let z3: Lanes = tau[2] - tau3 - l31 * z1 - l32 * z2;
-    let qdd3: Lanes = inv_d3 * z3;
-    let qdd2: Lanes = inv_d2 * z2 - l32 * qdd3;
-    let qdd1: Lanes = inv_d1 * z1 - l21 * qdd2 - l31 * qdd3;
+    let inv_d1 = Lanes::splat(1.0) / m11;
+    let l21 = m21 * inv_d1;
+    let l31 = m31 * inv_d1;
+    let d2 = m22 - m11 * l21 * l21;
+    let inv_d2 = Lanes::splat(1.0) / d2;
+    let l32 = inv_d2 * (m32 - m11 * l21 * l31);
+    let d3 = Lanes::splat(0.068_008_329_999_999_99) - m11 * l31 * l31 - d2 * l32 * l32;
+    let inv_d3 = Lanes::splat(1.0) / d3;
+    let z1 = tau[0] - tau1;
+    let z2 = tau[1] - tau2 - l21 * z1;
+    let z3 = tau[2] - tau3 - l31 * z1 - l32 * z2;
+    let qdd3 = inv_d3 * z3;
+    let qdd2 = inv_d2 * z2 - l32 * qdd3;
+    let qdd1 = inv_d1 * z1 - l21 * qdd2 - l31 * qdd3;
     [qdd1, qdd2, qdd3]
 }
 
@@ -909,146 +904,144 @@ pub fn forward_dynamics_derivatives(
     tau: &[f64; DOF],
 ) -> (JointMatrix<f64>, JointMatrix<f64>, JointMatrix<f64>) {
     let ([s1, s2, s3], [c1, c2, c3]) = Real::sin_cos_array([q[0], q[1], q[2]]);
-    let t1: f64 = 0.1992 * c3;
-    let t2: f64 = s2 * c3;
-    let t3: f64 = c2 * s3;
-    let c23: f64 = c2 * c3 - s2 * s3;
-    let s23: f64 = t2 + t3;
-    let m11: f64 = t1 + 0.820_000_000_000_000_1 * c2 + 0.248_999_999_999_999_97 * c23
+    let t1 = 0.1992 * c3;
+    let t2 = s2 * c3;
+    let t3 = c2 * s3;
+    let c23 = c2 * c3 - s2 * s3;
+    let s23 = t2 + t3;
+    let m11 = t1 + 0.820_000_000_000_000_1 * c2 + 0.248_999_999_999_999_97 * c23
         + 1.228_404_130_000_000_1;
-    let t4: f64 = 0.410_000_000_000_000_03 * c2;
-    let t5: f64 = 0.124_499_999_999_999_99 * c23;
-    let m21: f64 = t1 + t4 + t5 + 0.351_320_830_000_000_03;
-    let t6: f64 = 0.0996 * c3;
-    let m31: f64 = t5 + t6 + 0.063_008_329_999_999_99;
-    let m22: f64 = t1 + 0.359_320_830_000_000_04;
-    let m32: f64 = t6 + 0.063_008_329_999_999_99;
-    let t7: f64 = -0.248_999_999_999_999_97 * qd[0];
-    let t8: f64 = t7 - 0.248_999_999_999_999_97 * qd[2]
-        - 0.124_499_999_999_999_99 * qd[1];
-    let t9: f64 = -0.820_000_000_000_000_1 * qd[0] - 0.410_000_000_000_000_03 * qd[1];
-    let t10: f64 = s23 * t8 + s2 * t9 - 0.1992 * s3 * qd[2];
-    let t11: f64 = 0.1992 * qd[0];
-    let t12: f64 = -0.0996 * qd[2];
-    let t13: f64 = t12 - t11;
-    let t14: f64 = t7 - 0.124_499_999_999_999_99 * qd[2];
-    let t15: f64 = s3 * t13 + s23 * t14;
-    let cqd1: f64 = qd[1] * t10 + qd[2] * t15;
-    let t16: f64 = 0.1992 * qd[1];
-    let t17: f64 = t12 - t11 - t16;
-    let t18: f64 = qd[2] * t17;
-    let t19: f64 = 0.410_000_000_000_000_03 * s2;
-    let t20: f64 = 0.124_499_999_999_999_99 * s23;
-    let t21: f64 = qd[0] * (t19 + t20);
-    let cqd2: f64 = s3 * t18 + qd[0] * t21;
-    let t22: f64 = 0.0996 * qd[0];
-    let t23: f64 = t16 + t22;
-    let t24: f64 = qd[0] * t23 + 0.0996 * qd[1] * qd[1];
-    let cqd3: f64 = s3 * t24 + 0.124_499_999_999_999_99 * s23 * qd[0] * qd[0];
-    let t25: f64 = s1 * c2;
-    let t26: f64 = c1 * s2;
-    let c12: f64 = c1 * c2 - s1 * s2;
-    let s12: f64 = t25 + t26;
-    let t27: f64 = 8.0442 * c12;
-    let c123: f64 = c12 * c3 - s12 * s3;
-    let g3: f64 = 2.44269 * c123;
-    let g1: f64 = 18.639 * c1 + t27 + g3;
-    let g2: f64 = t27 + g3;
-    let inv_d1: f64 = 1.0 / m11;
-    let l21: f64 = m21 * inv_d1;
-    let l31: f64 = m31 * inv_d1;
-    let d2: f64 = m22 - m11 * l21 * l21;
-    let inv_d2: f64 = 1.0 / d2;
-    let l32: f64 = inv_d2 * (m32 - m11 * l21 * l31);
-    let d3: f64 = 0.068_008_329_999_999_99 - m11 * l31 * l31 - d2 * l32 * l32;
-    let dqdd3_dtau3: f64 = 1.0 / d3;
-    let z1: f64 = tau[0] - (cqd1 + g1 + 0.05 * qd[0] + 0.1 * Real::signum0(qd[0]));
-    let z2: f64 = tau[1] - (cqd2 + g2 + 0.04 * qd[1] + 0.08 * Real::signum0(qd[1]))
+    let t4 = 0.410_000_000_000_000_03 * c2;
+    let t5 = 0.124_499_999_999_999_99 * c23;
+    let m21 = t1 + t4 + t5 + 0.351_320_830_000_000_03;
+    let t6 = 0.0996 * c3;
+    let m31 = t5 + t6 + 0.063_008_329_999_999_99;
+    let m22 = t1 + 0.359_320_830_000_000_04;
+    let m32 = t6 + 0.063_008_329_999_999_99;
+    let t7 = -0.248_999_999_999_999_97 * qd[0];
+    let t8 = t7 - 0.248_999_999_999_999_97 * qd[2] - 0.124_499_999_999_999_99 * qd[1];
+    let t9 = -0.820_000_000_000_000_1 * qd[0] - 0.410_000_000_000_000_03 * qd[1];
+    let t10 = s23 * t8 + s2 * t9 - 0.1992 * s3 * qd[2];
+    let t11 = 0.1992 * qd[0];
+    let t12 = -0.0996 * qd[2];
+    let t13 = t12 - t11;
+    let t14 = t7 - 0.124_499_999_999_999_99 * qd[2];
+    let t15 = s3 * t13 + s23 * t14;
+    let cqd1 = qd[1] * t10 + qd[2] * t15;
+    let t16 = 0.1992 * qd[1];
+    let t17 = t12 - t11 - t16;
+    let t18 = qd[2] * t17;
+    let t19 = 0.410_000_000_000_000_03 * s2;
+    let t20 = 0.124_499_999_999_999_99 * s23;
+    let t21 = qd[0] * (t19 + t20);
+    let cqd2 = s3 * t18 + qd[0] * t21;
+    let t22 = 0.0996 * qd[0];
+    let t23 = t16 + t22;
+    let t24 = qd[0] * t23 + 0.0996 * qd[1] * qd[1];
+    let cqd3 = s3 * t24 + 0.124_499_999_999_999_99 * s23 * qd[0] * qd[0];
+    let t25 = s1 * c2;
+    let t26 = c1 * s2;
+    let c12 = c1 * c2 - s1 * s2;
+    let s12 = t25 + t26;
+    let t27 = 8.0442 * c12;
+    let c123 = c12 * c3 - s12 * s3;
+    let g3 = 2.44269 * c123;
+    let g1 = 18.639 * c1 + t27 + g3;
+    let g2 = t27 + g3;
+    let inv_d1 = 1.0 / m11;
+    let l21 = m21 * inv_d1;
+    let l31 = m31 * inv_d1;
+    let d2 = m22 - m11 * l21 * l21;
+    let inv_d2 = 1.0 / d2;
+    let l32 = inv_d2 * (m32 - m11 * l21 * l31);
+    let d3 = 0.068_008_329_999_999_99 - m11 * l31 * l31 - d2 * l32 * l32;
+    let dqdd3_dtau3 = 1.0 / d3;
+    let z1 = tau[0] - (cqd1 + g1 + 0.05 * qd[0] + 0.1 * Real::signum0(qd[0]));
+    let z2 = tau[1] - (cqd2 + g2 + 0.04 * qd[1] + 0.08 * Real::signum0(qd[1]))
         - l21 * z1;
-    let z3: f64 = tau[2] - (cqd3 + g3 + 0.03 * qd[2] + 0.05 * Real::signum0(qd[2]))
-        - l31 * z1 - l32 * z2;
-    let qdd3: f64 = dqdd3_dtau3 * z3;
-    let qdd2: f64 = inv_d2 * z2 - l32 * qdd3;
-    let qdd1: f64 = inv_d1 * z1 - l21 * qdd2 - l31 * qdd3;
-    let t28: f64 = -t25 - t26;
-    let t29: f64 = 8.0442 * t28;
-    let t30: f64 = -c12 * s3;
-    let dtau3_dq1: f64 = 2.44269 * (t30 + c3 * t28);
-    let dtau1_dq1: f64 = t29 - 18.639 * s1 + dtau3_dq1;
-    let dtau2_dq1: f64 = t29 + dtau3_dq1;
-    let t31: f64 = -0.820_000_000_000_000_1 * s2;
-    let t32: f64 = -t2 - t3;
-    let t33: f64 = 0.248_999_999_999_999_97 * t32;
-    let dm11_dq2: f64 = t31 + t33;
-    let dm31_dq2: f64 = 0.124_499_999_999_999_99 * t32;
-    let dm21_dq2: f64 = dm31_dq2 - t19;
-    let t34: f64 = c23 * t8;
-    let t35: f64 = c23 * t14;
-    let dcqd1_dq2: f64 = qd[1] * (t34 + c2 * t9) + qd[2] * t35;
-    let dcqd2_dq2: f64 = qd[0] * qd[0] * (t4 + t5);
-    let dcqd3_dq2: f64 = 0.124_499_999_999_999_99 * c23 * qd[0] * qd[0];
-    let dm22_dq3: f64 = -0.1992 * s3;
-    let dm11_dq3: f64 = t33 + dm22_dq3;
-    let dm21_dq3: f64 = dm31_dq2 + dm22_dq3;
-    let dm32_dq3: f64 = -0.0996 * s3;
-    let dm31_dq3: f64 = dm31_dq2 + dm32_dq3;
-    let dcqd1_dq3: f64 = qd[1] * (t34 - 0.1992 * c3 * qd[2]) + qd[2] * (t35 + c3 * t13);
-    let dcqd2_dq3: f64 = c3 * t18 + qd[0] * qd[0] * t5;
-    let dcqd3_dq3: f64 = dcqd3_dq2 + c3 * t24;
-    let dg3_dq3: f64 = 2.44269 * (t30 - s12 * c3);
-    let t36: f64 = -0.248_999_999_999_999_97 * s23;
-    let t37: f64 = dm22_dq3 + t36;
-    let dcqd1_dqd1: f64 = qd[1] * (t31 + t36) + qd[2] * t37;
-    let dcqd2_dqd2: f64 = -s3 * 0.1992 * qd[2];
-    let dtau2_dqd1: f64 = dcqd2_dqd2 + 2.0 * t21;
-    let dtau3_dqd1: f64 = s3 * (t22 + t23)
-        + 2.0 * 0.124_499_999_999_999_99 * s23 * qd[0];
-    let dtau1_dqd1: f64 = dcqd1_dqd1 + 0.05;
-    let dtau1_dqd2: f64 = t10 + qd[1] * (-t19 - t20);
-    let dtau3_dqd2: f64 = s3 * (t11 + t16);
-    let dtau2_dqd2: f64 = 0.04 + dcqd2_dqd2;
-    let dtau1_dqd3: f64 = qd[1] * t37 + t15 + qd[2] * (dm32_dq3 - t20);
-    let dtau2_dqd3: f64 = s3 * (t12 + t17);
-    let dtau1_dq2: f64 = dtau2_dq1 + dcqd1_dq2 + qdd1 * dm11_dq2 + qdd2 * dm21_dq2
+    let z3 = tau[2] - (cqd3 + g3 + 0.03 * qd[2] + 0.05 * Real::signum0(qd[2])) - l31 * z1
+        - l32 * z2;
+    let qdd3 = dqdd3_dtau3 * z3;
+    let qdd2 = inv_d2 * z2 - l32 * qdd3;
+    let qdd1 = inv_d1 * z1 - l21 * qdd2 - l31 * qdd3;
+    let t28 = -t25 - t26;
+    let t29 = 8.0442 * t28;
+    let t30 = -c12 * s3;
+    let dtau3_dq1 = 2.44269 * (t30 + c3 * t28);
+    let dtau1_dq1 = t29 - 18.639 * s1 + dtau3_dq1;
+    let dtau2_dq1 = t29 + dtau3_dq1;
+    let t31 = -0.820_000_000_000_000_1 * s2;
+    let t32 = -t2 - t3;
+    let t33 = 0.248_999_999_999_999_97 * t32;
+    let dm11_dq2 = t31 + t33;
+    let dm31_dq2 = 0.124_499_999_999_999_99 * t32;
+    let dm21_dq2 = dm31_dq2 - t19;
+    let t34 = c23 * t8;
+    let t35 = c23 * t14;
+    let dcqd1_dq2 = qd[1] * (t34 + c2 * t9) + qd[2] * t35;
+    let dcqd2_dq2 = qd[0] * qd[0] * (t4 + t5);
+    let dcqd3_dq2 = 0.124_499_999_999_999_99 * c23 * qd[0] * qd[0];
+    let dm22_dq3 = -0.1992 * s3;
+    let dm11_dq3 = t33 + dm22_dq3;
+    let dm21_dq3 = dm31_dq2 + dm22_dq3;
+    let dm32_dq3 = -0.0996 * s3;
+    let dm31_dq3 = dm31_dq2 + dm32_dq3;
+    let dcqd1_dq3 = qd[1] * (t34 - 0.1992 * c3 * qd[2]) + qd[2] * (t35 + c3 * t13);
+    let dcqd2_dq3 = c3 * t18 + qd[0] * qd[0] * t5;
+    let dcqd3_dq3 = dcqd3_dq2 + c3 * t24;
+    let dg3_dq3 = 2.44269 * (t30 - s12 * c3);
+    let t36 = -0.248_999_999_999_999_97 * s23;
+    let t37 = dm22_dq3 + t36;
+    let dcqd1_dqd1 = qd[1] * (t31 + t36) + qd[2] * t37;
+    let dcqd2_dqd2 = -s3 * 0.1992 * qd[2];
+    let dtau2_dqd1 = dcqd2_dqd2 + 2.0 * t21;
+    let dtau3_dqd1 = s3 * (t22 + t23) + 2.0 * 0.124_499_999_999_999_99 * s23 * qd[0];
+    let dtau1_dqd1 = dcqd1_dqd1 + 0.05;
+    let dtau1_dqd2 = t10 + qd[1] * (-t19 - t20);
+    let dtau3_dqd2 = s3 * (t11 + t16);
+    let dtau2_dqd2 = 0.04 + dcqd2_dqd2;
+    let dtau1_dqd3 = qd[1] * t37 + t15 + qd[2] * (dm32_dq3 - t20);
+    let dtau2_dqd3 = s3 * (t12 + t17);
+    let dtau1_dq2 = dtau2_dq1 + dcqd1_dq2 + qdd1 * dm11_dq2 + qdd2 * dm21_dq2
         + qdd3 * dm31_dq2;
-    let dtau2_dq2: f64 = dtau2_dq1 + dcqd2_dq2 + qdd1 * dm21_dq2;
-    let dtau3_dq2: f64 = dtau3_dq1 + dcqd3_dq2 + qdd1 * dm31_dq2;
-    let dtau1_dq3: f64 = dcqd1_dq3 + dg3_dq3 + qdd1 * dm11_dq3 + qdd2 * dm21_dq3
+    let dtau2_dq2 = dtau2_dq1 + dcqd2_dq2 + qdd1 * dm21_dq2;
+    let dtau3_dq2 = dtau3_dq1 + dcqd3_dq2 + qdd1 * dm31_dq2;
+    let dtau1_dq3 = dcqd1_dq3 + dg3_dq3 + qdd1 * dm11_dq3 + qdd2 * dm21_dq3
         + qdd3 * dm31_dq3;
-    let dtau2_dq3: f64 = dcqd2_dq3 + dg3_dq3 + qdd1 * dm21_dq3 + qdd2 * dm22_dq3
+    let dtau2_dq3 = dcqd2_dq3 + dg3_dq3 + qdd1 * dm21_dq3 + qdd2 * dm22_dq3
         + qdd3 * dm32_dq3;
-    let dtau3_dq3: f64 = dcqd3_dq3 + dg3_dq3 + qdd1 * dm31_dq3 + qdd2 * dm32_dq3;
-    let t38: f64 = l21 * dtau1_dq1 - dtau2_dq1;
-    let dqdd3_dq1: f64 = dqdd3_dtau3 * (l31 * dtau1_dq1 - dtau3_dq1 - l32 * t38);
-    let dqdd2_dq1: f64 = inv_d2 * t38 - l32 * dqdd3_dq1;
-    let dqdd1_dq1: f64 = -inv_d1 * dtau1_dq1 - l21 * dqdd2_dq1 - l31 * dqdd3_dq1;
-    let t39: f64 = l21 * dtau1_dq2 - dtau2_dq2;
-    let dqdd3_dq2: f64 = dqdd3_dtau3 * (l31 * dtau1_dq2 - dtau3_dq2 - l32 * t39);
-    let dqdd2_dq2: f64 = inv_d2 * t39 - l32 * dqdd3_dq2;
-    let dqdd1_dq2: f64 = -inv_d1 * dtau1_dq2 - l21 * dqdd2_dq2 - l31 * dqdd3_dq2;
-    let t40: f64 = l21 * dtau1_dq3 - dtau2_dq3;
-    let dqdd3_dq3: f64 = dqdd3_dtau3 * (l31 * dtau1_dq3 - dtau3_dq3 - l32 * t40);
-    let dqdd2_dq3: f64 = inv_d2 * t40 - l32 * dqdd3_dq3;
-    let dqdd1_dq3: f64 = -inv_d1 * dtau1_dq3 - l21 * dqdd2_dq3 - l31 * dqdd3_dq3;
-    let t41: f64 = l21 * dtau1_dqd1 - dtau2_dqd1;
-    let dqdd3_dqd1: f64 = dqdd3_dtau3 * (l31 * dtau1_dqd1 - dtau3_dqd1 - l32 * t41);
-    let dqdd2_dqd1: f64 = inv_d2 * t41 - l32 * dqdd3_dqd1;
-    let dqdd1_dqd1: f64 = -inv_d1 * dtau1_dqd1 - l21 * dqdd2_dqd1 - l31 * dqdd3_dqd1;
-    let t42: f64 = l21 * dtau1_dqd2 - dtau2_dqd2;
-    let dqdd3_dqd2: f64 = dqdd3_dtau3 * (l31 * dtau1_dqd2 - dtau3_dqd2 - l32 * t42);
-    let dqdd2_dqd2: f64 = inv_d2 * t42 - l32 * dqdd3_dqd2;
-    let dqdd1_dqd2: f64 = -inv_d1 * dtau1_dqd2 - l21 * dqdd2_dqd2 - l31 * dqdd3_dqd2;
-    let t43: f64 = l21 * dtau1_dqd3 - dtau2_dqd3;
-    let dqdd3_dqd3: f64 = dqdd3_dtau3 * (l31 * dtau1_dqd3 - l32 * t43 - 0.03);
-    let dqdd2_dqd3: f64 = inv_d2 * t43 - l32 * dqdd3_dqd3;
-    let dqdd1_dqd3: f64 = -inv_d1 * dtau1_dqd3 - l21 * dqdd2_dqd3 - l31 * dqdd3_dqd3;
-    let dqdd3_dtau1: f64 = dqdd3_dtau3 * (l21 * l32 - l31);
-    let dqdd2_dtau1: f64 = -l21 * inv_d2 - l32 * dqdd3_dtau1;
-    let dqdd1_dtau1: f64 = inv_d1 - l21 * dqdd2_dtau1 - l31 * dqdd3_dtau1;
-    let dqdd2_dtau3: f64 = -l32 * dqdd3_dtau3;
-    let dqdd2_dtau2: f64 = inv_d2 - l32 * dqdd2_dtau3;
-    let dqdd1_dtau2: f64 = -l21 * dqdd2_dtau2 - l31 * dqdd2_dtau3;
-    let dqdd1_dtau3: f64 = -l21 * dqdd2_dtau3 - l31 * dqdd3_dtau3;
+    let dtau3_dq3 = dcqd3_dq3 + dg3_dq3 + qdd1 * dm31_dq3 + qdd2 * dm32_dq3;
+    let t38 = l21 * dtau1_dq1 - dtau2_dq1;
+    let dqdd3_dq1 = dqdd3_dtau3 * (l31 * dtau1_dq1 - dtau3_dq1 - l32 * t38);
+    let dqdd2_dq1 = inv_d2 * t38 - l32 * dqdd3_dq1;
+    let dqdd1_dq1 = -inv_d1 * dtau1_dq1 - l21 * dqdd2_dq1 - l31 * dqdd3_dq1;
+    let t39 = l21 * dtau1_dq2 - dtau2_dq2;
+    let dqdd3_dq2 = dqdd3_dtau3 * (l31 * dtau1_dq2 - dtau3_dq2 - l32 * t39);
+    let dqdd2_dq2 = inv_d2 * t39 - l32 * dqdd3_dq2;
+    let dqdd1_dq2 = -inv_d1 * dtau1_dq2 - l21 * dqdd2_dq2 - l31 * dqdd3_dq2;
+    let t40 = l21 * dtau1_dq3 - dtau2_dq3;
+    let dqdd3_dq3 = dqdd3_dtau3 * (l31 * dtau1_dq3 - dtau3_dq3 - l32 * t40);
+    let dqdd2_dq3 = inv_d2 * t40 - l32 * dqdd3_dq3;
+    let dqdd1_dq3 = -inv_d1 * dtau1_dq3 - l21 * dqdd2_dq3 - l31 * dqdd3_dq3;
+    let t41 = l21 * dtau1_dqd1 - dtau2_dqd1;
+    let dqdd3_dqd1 = dqdd3_dtau3 * (l31 * dtau1_dqd1 - dtau3_dqd1 - l32 * t41);
+    let dqdd2_dqd1 = inv_d2 * t41 - l32 * dqdd3_dqd1;
+    let dqdd1_dqd1 = -inv_d1 * dtau1_dqd1 - l21 * dqdd2_dqd1 - l31 * dqdd3_dqd1;
+    let t42 = l21 * dtau1_dqd2 - dtau2_dqd2;
+    let dqdd3_dqd2 = dqdd3_dtau3 * (l31 * dtau1_dqd2 - dtau3_dqd2 - l32 * t42);
+    let dqdd2_dqd2 = inv_d2 * t42 - l32 * dqdd3_dqd2;
+    let dqdd1_dqd2 = -inv_d1 * dtau1_dqd2 - l21 * dqdd2_dqd2 - l31 * dqdd3_dqd2;
+    let t43 = l21 * dtau1_dqd3 - dtau2_dqd3;
+    let dqdd3_dqd3 = dqdd3_dtau3 * (l31 * dtau1_dqd3 - l32 * t43 - 0.03);
+    let dqdd2_dqd3 = inv_d2 * t43 - l32 * dqdd3_dqd3;
+    let dqdd1_dqd3 = -inv_d1 * dtau1_dqd3 - l21 * dqdd2_dqd3 - l31 * dqdd3_dqd3;
+    let dqdd3_dtau1 = dqdd3_dtau3 * (l21 * l32 - l31);
+    let dqdd2_dtau1 = -l21 * inv_d2 - l32 * dqdd3_dtau1;
+    let dqdd1_dtau1 = inv_d1 - l21 * dqdd2_dtau1 - l31 * dqdd3_dtau1;
+    let dqdd2_dtau3 = -l32 * dqdd3_dtau3;
+    let dqdd2_dtau2 = inv_d2 - l32 * dqdd2_dtau3;
+    let dqdd1_dtau2 = -l21 * dqdd2_dtau2 - l31 * dqdd2_dtau3;
+    let dqdd1_dtau3 = -l21 * dqdd2_dtau3 - l31 * dqdd3_dtau3;
     (
         [
             [dqdd1_dq1, dqdd1_dq2, dqdd1_dq3],
@@ -1090,42 +1083,42 @@ pub fn joint_wrenches(
     qdd: &[f64; DOF],
 ) -> [[f64; 6]; DOF] {
     let ([s1, s2, s3], [c1, c2, c3]) = Real::sin_cos_array([q[0], q[1], q[2]]);
-    let a1x: f64 = 9.81 * s1;
-    let a1y: f64 = 9.81 * c1;
-    let t1: f64 = qd[0] * qd[0];
-    let t2: f64 = a1x - 0.5 * t1;
-    let t3: f64 = a1y + 0.5 * qdd[0];
-    let a2x: f64 = c2 * t2 + s2 * t3;
-    let a2y: f64 = c2 * t3 - s2 * t2;
-    let w2z: f64 = qd[0] + qd[1];
-    let dw2z: f64 = qdd[0] + qdd[1];
-    let t4: f64 = w2z * w2z;
-    let t5: f64 = a2x - 0.4 * t4;
-    let t6: f64 = a2y + 0.4 * dw2z;
-    let a3x: f64 = c3 * t5 + s3 * t6;
-    let a3y: f64 = c3 * t6 - s3 * t5;
-    let w3z: f64 = qd[2] + w2z;
-    let dw3z: f64 = qdd[2] + dw2z;
-    let ac3x: f64 = a3x - 0.191_538_461_538_461_52 * w3z * w3z;
-    let ac3y: f64 = a3y + 0.191_538_461_538_461_52 * dw3z;
-    let f3x: f64 = 1.3 * ac3x;
-    let f3y: f64 = 1.3 * ac3y;
-    let idw3z: f64 = 0.015_315_253_076_923_075 * dw3z;
-    let n3z: f64 = idw3z + 0.248_999_999_999_999_97 * ac3y;
-    let t7: f64 = s3 * f3x + c3 * f3y;
-    let ac2x: f64 = a2x - 0.2 * t4;
-    let ac2y: f64 = a2y + 0.2 * dw2z;
-    let idw2z: f64 = 0.020_312_5 * dw2z;
-    let f2x: f64 = c3 * f3x - s3 * f3y + 1.5 * ac2x;
-    let f2y: f64 = t7 + 1.5 * ac2y;
-    let n2z: f64 = n3z + 0.4 * t7 + idw2z + 0.300_000_000_000_000_04 * ac2y;
-    let t8: f64 = s2 * f2x + c2 * f2y;
-    let ac1x: f64 = a1x - 0.25 * t1;
-    let ac1y: f64 = a1y + 0.25 * qdd[0];
-    let idw1z: f64 = 0.042_083_3 * qdd[0];
-    let f1x: f64 = c2 * f2x - s2 * f2y + 2.0 * ac1x;
-    let f1y: f64 = t8 + 2.0 * ac1y;
-    let n1z: f64 = n2z + 0.5 * t8 + idw1z + 0.5 * ac1y;
+    let a1x = 9.81 * s1;
+    let a1y = 9.81 * c1;
+    let t1 = qd[0] * qd[0];
+    let t2 = a1x - 0.5 * t1;
+    let t3 = a1y + 0.5 * qdd[0];
+    let a2x = c2 * t2 + s2 * t3;
+    let a2y = c2 * t3 - s2 * t2;
+    let w2z = qd[0] + qd[1];
+    let dw2z = qdd[0] + qdd[1];
+    let t4 = w2z * w2z;
+    let t5 = a2x - 0.4 * t4;
+    let t6 = a2y + 0.4 * dw2z;
+    let a3x = c3 * t5 + s3 * t6;
+    let a3y = c3 * t6 - s3 * t5;
+    let w3z = qd[2] + w2z;
+    let dw3z = qdd[2] + dw2z;
+    let ac3x = a3x - 0.191_538_461_538_461_52 * w3z * w3z;
+    let ac3y = a3y + 0.191_538_461_538_461_52 * dw3z;
+    let f3x = 1.3 * ac3x;
+    let f3y = 1.3 * ac3y;
+    let idw3z = 0.015_315_253_076_923_075 * dw3z;
+    let n3z = idw3z + 0.248_999_999_999_999_97 * ac3y;
+    let t7 = s3 * f3x + c3 * f3y;
+    let ac2x = a2x - 0.2 * t4;
+    let ac2y = a2y + 0.2 * dw2z;
+    let idw2z = 0.020_312_5 * dw2z;
+    let f2x = c3 * f3x - s3 * f3y + 1.5 * ac2x;
+    let f2y = t7 + 1.5 * ac2y;
+    let n2z = n3z + 0.4 * t7 + idw2z + 0.300_000_000_000_000_04 * ac2y;
+    let t8 = s2 * f2x + c2 * f2y;
+    let ac1x = a1x - 0.25 * t1;
+    let ac1y = a1y + 0.25 * qdd[0];
+    let idw1z = 0.042_083_3 * qdd[0];
+    let f1x = c2 * f2x - s2 * f2y + 2.0 * ac1x;
+    let f1y = t8 + 2.0 * ac1y;
+    let n1z = n2z + 0.5 * t8 + idw1z + 0.5 * ac1y;
     [
         [f1x, f1y, 0.0, 0.0, 0.0, n1z],
         [f2x, f2y, 0.0, 0.0, 0.0, n2z],
@@ -1158,63 +1151,63 @@ pub fn joint_wrenches_loaded(
     tool_wrench: &[f64; 6],
 ) -> [[f64; 6]; DOF] {
     let ([s1, s2, s3], [c1, c2, c3]) = Real::sin_cos_array([q[0], q[1], q[2]]);
-    let rot2_11: f64 = c1 * c2 - s1 * s2;
-    let t1: f64 = c1 * s2;
-    let t2: f64 = s1 * c2;
-    let rot2_12: f64 = -t1 - t2;
-    let rot2_21: f64 = t1 + t2;
-    let t3: f64 = c3 * rot2_11;
-    let rot3_11: f64 = t3 + s3 * rot2_12;
-    let t4: f64 = s3 * rot2_11;
-    let rot3_12: f64 = c3 * rot2_12 - t4;
-    let rot3_21: f64 = t4 + c3 * rot2_21;
-    let rot3_22: f64 = t3 - s3 * rot2_21;
-    let ft3x: f64 = tool_wrench[0] * rot3_11 + tool_wrench[1] * rot3_21;
-    let ft3y: f64 = tool_wrench[0] * rot3_12 + tool_wrench[1] * rot3_22;
-    let nt3x: f64 = tool_wrench[3] * rot3_11 + tool_wrench[4] * rot3_21;
-    let nt3y: f64 = tool_wrench[3] * rot3_12 + tool_wrench[4] * rot3_22
+    let rot2_11 = c1 * c2 - s1 * s2;
+    let t1 = c1 * s2;
+    let t2 = s1 * c2;
+    let rot2_12 = -t1 - t2;
+    let rot2_21 = t1 + t2;
+    let t3 = c3 * rot2_11;
+    let rot3_11 = t3 + s3 * rot2_12;
+    let t4 = s3 * rot2_11;
+    let rot3_12 = c3 * rot2_12 - t4;
+    let rot3_21 = t4 + c3 * rot2_21;
+    let rot3_22 = t3 - s3 * rot2_21;
+    let ft3x = tool_wrench[0] * rot3_11 + tool_wrench[1] * rot3_21;
+    let ft3y = tool_wrench[0] * rot3_12 + tool_wrench[1] * rot3_22;
+    let nt3x = tool_wrench[3] * rot3_11 + tool_wrench[4] * rot3_21;
+    let nt3y = tool_wrench[3] * rot3_12 + tool_wrench[4] * rot3_22
         - 0.3 * tool_wrench[2];
-    let nt3z: f64 = tool_wrench[5] + 0.3 * ft3y;
-    let a1x: f64 = 9.81 * s1;
-    let a1y: f64 = 9.81 * c1;
-    let t5: f64 = qd[0] * qd[0];
-    let t6: f64 = a1x - 0.5 * t5;
-    let t7: f64 = a1y + 0.5 * qdd[0];
-    let a2x: f64 = c2 * t6 + s2 * t7;
-    let a2y: f64 = c2 * t7 - s2 * t6;
-    let w2z: f64 = qd[0] + qd[1];
-    let dw2z: f64 = qdd[0] + qdd[1];
-    let t8: f64 = w2z * w2z;
-    let t9: f64 = a2x - 0.4 * t8;
-    let t10: f64 = a2y + 0.4 * dw2z;
-    let a3x: f64 = c3 * t9 + s3 * t10;
-    let a3y: f64 = c3 * t10 - s3 * t9;
-    let w3z: f64 = qd[2] + w2z;
-    let dw3z: f64 = qdd[2] + dw2z;
-    let ac3x: f64 = a3x - 0.191_538_461_538_461_52 * w3z * w3z;
-    let ac3y: f64 = a3y + 0.191_538_461_538_461_52 * dw3z;
-    let idw3z: f64 = 0.015_315_253_076_923_075 * dw3z;
-    let f3x: f64 = 1.3 * ac3x - ft3x;
-    let f3y: f64 = 1.3 * ac3y - ft3y;
-    let n3z: f64 = idw3z + 0.248_999_999_999_999_97 * ac3y - nt3z;
-    let t11: f64 = s3 * f3x + c3 * f3y;
-    let n2x: f64 = s3 * nt3y - c3 * nt3x;
-    let n2y: f64 = -s3 * nt3x - c3 * nt3y + 0.4 * tool_wrench[2];
-    let ac2x: f64 = a2x - 0.2 * t8;
-    let ac2y: f64 = a2y + 0.2 * dw2z;
-    let idw2z: f64 = 0.020_312_5 * dw2z;
-    let f2x: f64 = c3 * f3x - s3 * f3y + 1.5 * ac2x;
-    let f2y: f64 = t11 + 1.5 * ac2y;
-    let n2z: f64 = n3z + 0.4 * t11 + idw2z + 0.300_000_000_000_000_04 * ac2y;
-    let t12: f64 = s2 * f2x + c2 * f2y;
-    let n1x: f64 = c2 * n2x - s2 * n2y;
-    let n1y: f64 = s2 * n2x + c2 * n2y + 0.5 * tool_wrench[2];
-    let ac1x: f64 = a1x - 0.25 * t5;
-    let ac1y: f64 = a1y + 0.25 * qdd[0];
-    let idw1z: f64 = 0.042_083_3 * qdd[0];
-    let f1x: f64 = c2 * f2x - s2 * f2y + 2.0 * ac1x;
-    let f1y: f64 = t12 + 2.0 * ac1y;
-    let n1z: f64 = n2z + 0.5 * t12 + idw1z + 0.5 * ac1y;
+    let nt3z = tool_wrench[5] + 0.3 * ft3y;
+    let a1x = 9.81 * s1;
+    let a1y = 9.81 * c1;
+    let t5 = qd[0] * qd[0];
+    let t6 = a1x - 0.5 * t5;
+    let t7 = a1y + 0.5 * qdd[0];
+    let a2x = c2 * t6 + s2 * t7;
+    let a2y = c2 * t7 - s2 * t6;
+    let w2z = qd[0] + qd[1];
+    let dw2z = qdd[0] + qdd[1];
+    let t8 = w2z * w2z;
+    let t9 = a2x - 0.4 * t8;
+    let t10 = a2y + 0.4 * dw2z;
+    let a3x = c3 * t9 + s3 * t10;
+    let a3y = c3 * t10 - s3 * t9;
+    let w3z = qd[2] + w2z;
+    let dw3z = qdd[2] + dw2z;
+    let ac3x = a3x - 0.191_538_461_538_461_52 * w3z * w3z;
+    let ac3y = a3y + 0.191_538_461_538_461_52 * dw3z;
+    let idw3z = 0.015_315_253_076_923_075 * dw3z;
+    let f3x = 1.3 * ac3x - ft3x;
+    let f3y = 1.3 * ac3y - ft3y;
+    let n3z = idw3z + 0.248_999_999_999_999_97 * ac3y - nt3z;
+    let t11 = s3 * f3x + c3 * f3y;
+    let n2x = s3 * nt3y - c3 * nt3x;
+    let n2y = -s3 * nt3x - c3 * nt3y + 0.4 * tool_wrench[2];
+    let ac2x = a2x - 0.2 * t8;
+    let ac2y = a2y + 0.2 * dw2z;
+    let idw2z = 0.020_312_5 * dw2z;
+    let f2x = c3 * f3x - s3 * f3y + 1.5 * ac2x;
+    let f2y = t11 + 1.5 * ac2y;
+    let n2z = n3z + 0.4 * t11 + idw2z + 0.300_000_000_000_000_04 * ac2y;
+    let t12 = s2 * f2x + c2 * f2y;
+    let n1x = c2 * n2x - s2 * n2y;
+    let n1y = s2 * n2x + c2 * n2y + 0.5 * tool_wrench[2];
+    let ac1x = a1x - 0.25 * t5;
+    let ac1y = a1y + 0.25 * qdd[0];
+    let idw1z = 0.042_083_3 * qdd[0];
+    let f1x = c2 * f2x - s2 * f2y + 2.0 * ac1x;
+    let f1y = t12 + 2.0 * ac1y;
+    let n1z = n2z + 0.5 * t12 + idw1z + 0.5 * ac1y;
     [
         [f1x, f1y, -tool_wrench[2], n1x, n1y, n1z],
         [f2x, f2y, -tool_wrench[2], n2x, n2y, n2z],
@@ -1230,10 +1223,10 @@ pub fn joint_wrenches_loaded(
 #[must_use]
 pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
     let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
-    let t1: f64 = 0.0996 * c3;
-    let t2: f64 = 0.410_000_000_000_000_03 * c2;
-    let c23: f64 = c2 * c3 - s2 * s3;
-    let t3: f64 = 0.124_499_999_999_999_99 * c23;
+    let t1 = 0.0996 * c3;
+    let t2 = 0.410_000_000_000_000_03 * c2;
+    let c23 = c2 * c3 - s2 * s3;
+    let t3 = 0.124_499_999_999_999_99 * c23;
     qd[0]
         * (qd[0] * (t1 + t2 + t3 + 0.614_202_065_000_000_1)
             + qd[1] * (t2 + t3 + 0.1992 * c3 + 0.351_320_830_000_000_03)
@@ -1252,9 +1245,9 @@ pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
 #[must_use]
 pub fn potential_energy(q: &[f64; DOF]) -> f64 {
     let ([s1, s2, s3], [c1, c2, c3]) = Real::sin_cos_array([q[0], q[1], q[2]]);
-    let c12: f64 = c1 * c2 - s1 * s2;
-    let s12: f64 = s1 * c2 + c1 * s2;
-    let s123: f64 = s12 * c3 + c12 * s3;
+    let c12 = c1 * c2 - s1 * s2;
+    let s12 = s1 * c2 + c1 * s2;
+    let s123 = s12 * c3 + c12 * s3;
     18.639 * s1 + 8.0442 * s12 + 2.44269 * s123
 }
 
@@ -1328,41 +1321,41 @@ pub fn regressor(
     qdd: &[f64; DOF],
 ) -> [[f64; PARAMETERS]; DOF] {
     let ([s1, s2, s3], [c1, c2, c3]) = Real::sin_cos_array([q[0], q[1], q[2]]);
-    let a1x: f64 = 9.81 * s1;
-    let a1y: f64 = 9.81 * c1;
-    let t1: f64 = a1x - 0.5 * qd[0] * qd[0];
-    let t2: f64 = a1y + 0.5 * qdd[0];
-    let a2x: f64 = c2 * t1 + s2 * t2;
-    let a2y: f64 = c2 * t2 - s2 * t1;
-    let w2z: f64 = qd[0] + qd[1];
-    let dw2z: f64 = qdd[0] + qdd[1];
-    let t3: f64 = w2z * w2z;
-    let t4: f64 = a2x - 0.4 * t3;
-    let t5: f64 = a2y + 0.4 * dw2z;
-    let a3x: f64 = c3 * t4 + s3 * t5;
-    let a3y: f64 = c3 * t5 - s3 * t4;
-    let w3z: f64 = qd[2] + w2z;
-    let dw3z: f64 = qdd[2] + dw2z;
-    let t6: f64 = w3z * w3z;
-    let dtau1_dfc1: f64 = Real::signum0(qd[0]);
-    let dtau2_dfc2: f64 = Real::signum0(qd[1]);
-    let dtau3_dfc3: f64 = Real::signum0(qd[2]);
-    let dn1z_dmx2: f64 = a2y + 0.5 * (c2 * dw2z - s2 * t3);
-    let dn1z_dmy2: f64 = 0.5 * (-s2 * dw2z - c2 * t3) - a2x;
-    let dn1z_dm2: f64 = 0.5 * (s2 * a2x + c2 * a2y);
-    let df2x_dmx3: f64 = -c3 * t6 - s3 * dw3z;
-    let t7: f64 = s3 * t6;
-    let t8: f64 = c3 * dw3z;
-    let df2y_dmx3: f64 = t8 - t7;
-    let dn2z_dmx3: f64 = a3y + 0.4 * df2y_dmx3;
-    let dn1z_dmx3: f64 = dn2z_dmx3 + 0.5 * (s2 * df2x_dmx3 + c2 * df2y_dmx3);
-    let df2x_dmy3: f64 = t7 - t8;
-    let dn2z_dmy3: f64 = 0.4 * df2x_dmx3 - a3x;
-    let dn1z_dmy3: f64 = dn2z_dmy3 + 0.5 * (s2 * df2x_dmy3 + c2 * df2x_dmx3);
-    let df2x_dm3: f64 = c3 * a3x - s3 * a3y;
-    let df2y_dm3: f64 = s3 * a3x + c3 * a3y;
-    let dn2z_dm3: f64 = 0.4 * df2y_dm3;
-    let dn1z_dm3: f64 = dn2z_dm3 + 0.5 * (s2 * df2x_dm3 + c2 * df2y_dm3);
+    let a1x = 9.81 * s1;
+    let a1y = 9.81 * c1;
+    let t1 = a1x - 0.5 * qd[0] * qd[0];
+    let t2 = a1y + 0.5 * qdd[0];
+    let a2x = c2 * t1 + s2 * t2;
+    let a2y = c2 * t2 - s2 * t1;
+    let w2z = qd[0] + qd[1];
+    let dw2z = qdd[0] + qdd[1];
+    let t3 = w2z * w2z;
+    let t4 = a2x - 0.4 * t3;
+    let t5 = a2y + 0.4 * dw2z;
+    let a3x = c3 * t4 + s3 * t5;
+    let a3y = c3 * t5 - s3 * t4;
+    let w3z = qd[2] + w2z;
+    let dw3z = qdd[2] + dw2z;
+    let t6 = w3z * w3z;
+    let dtau1_dfc1 = Real::signum0(qd[0]);
+    let dtau2_dfc2 = Real::signum0(qd[1]);
+    let dtau3_dfc3 = Real::signum0(qd[2]);
+    let dn1z_dmx2 = a2y + 0.5 * (c2 * dw2z - s2 * t3);
+    let dn1z_dmy2 = 0.5 * (-s2 * dw2z - c2 * t3) - a2x;
+    let dn1z_dm2 = 0.5 * (s2 * a2x + c2 * a2y);
+    let df2x_dmx3 = -c3 * t6 - s3 * dw3z;
+    let t7 = s3 * t6;
+    let t8 = c3 * dw3z;
+    let df2y_dmx3 = t8 - t7;
+    let dn2z_dmx3 = a3y + 0.4 * df2y_dmx3;
+    let dn1z_dmx3 = dn2z_dmx3 + 0.5 * (s2 * df2x_dmx3 + c2 * df2y_dmx3);
+    let df2x_dmy3 = t7 - t8;
+    let dn2z_dmy3 = 0.4 * df2x_dmx3 - a3x;
+    let dn1z_dmy3 = dn2z_dmy3 + 0.5 * (s2 * df2x_dmy3 + c2 * df2x_dmx3);
+    let df2x_dm3 = c3 * a3x - s3 * a3y;
+    let df2y_dm3 = s3 * a3x + c3 * a3y;
+    let dn2z_dm3 = 0.4 * df2y_dm3;
+    let dn1z_dm3 = dn2z_dm3 + 0.5 * (s2 * df2x_dm3 + c2 * df2y_dm3);
     [
         [
             0.0,
@@ -1556,36 +1549,36 @@ pub fn base_regressor(
     qdd: &[f64; DOF],
 ) -> [[f64; BASE_PARAMETERS]; DOF] {
     let ([s1, s2, s3], [c1, c2, c3]) = Real::sin_cos_array([q[0], q[1], q[2]]);
-    let a1x: f64 = 9.81 * s1;
-    let a1y: f64 = 9.81 * c1;
-    let t1: f64 = a1x - 0.5 * qd[0] * qd[0];
-    let t2: f64 = a1y + 0.5 * qdd[0];
-    let a2x: f64 = c2 * t1 + s2 * t2;
-    let a2y: f64 = c2 * t2 - s2 * t1;
-    let w2z: f64 = qd[0] + qd[1];
-    let dw2z: f64 = qdd[0] + qdd[1];
-    let t3: f64 = w2z * w2z;
-    let t4: f64 = a2x - 0.4 * t3;
-    let t5: f64 = a2y + 0.4 * dw2z;
-    let a3x: f64 = c3 * t4 + s3 * t5;
-    let a3y: f64 = c3 * t5 - s3 * t4;
-    let w3z: f64 = qd[2] + w2z;
-    let dw3z: f64 = qdd[2] + dw2z;
-    let t6: f64 = w3z * w3z;
-    let dtau1_dfc1: f64 = Real::signum0(qd[0]);
-    let dtau2_dfc2: f64 = Real::signum0(qd[1]);
-    let dtau3_dfc3: f64 = Real::signum0(qd[2]);
-    let dn1z_dmx2: f64 = a2y + 0.5 * (c2 * dw2z - s2 * t3);
-    let dn1z_dmy2: f64 = 0.5 * (-s2 * dw2z - c2 * t3) - a2x;
-    let df2x_dmx3: f64 = -c3 * t6 - s3 * dw3z;
-    let t7: f64 = s3 * t6;
-    let t8: f64 = c3 * dw3z;
-    let df2y_dmx3: f64 = t8 - t7;
-    let dn2z_dmx3: f64 = a3y + 0.4 * df2y_dmx3;
-    let dn1z_dmx3: f64 = dn2z_dmx3 + 0.5 * (s2 * df2x_dmx3 + c2 * df2y_dmx3);
-    let df2x_dmy3: f64 = t7 - t8;
-    let dn2z_dmy3: f64 = 0.4 * df2x_dmx3 - a3x;
-    let dn1z_dmy3: f64 = dn2z_dmy3 + 0.5 * (s2 * df2x_dmy3 + c2 * df2x_dmx3);
+    let a1x = 9.81 * s1;
+    let a1y = 9.81 * c1;
+    let t1 = a1x - 0.5 * qd[0] * qd[0];
+    let t2 = a1y + 0.5 * qdd[0];
+    let a2x = c2 * t1 + s2 * t2;
+    let a2y = c2 * t2 - s2 * t1;
+    let w2z = qd[0] + qd[1];
+    let dw2z = qdd[0] + qdd[1];
+    let t3 = w2z * w2z;
+    let t4 = a2x - 0.4 * t3;
+    let t5 = a2y + 0.4 * dw2z;
+    let a3x = c3 * t4 + s3 * t5;
+    let a3y = c3 * t5 - s3 * t4;
+    let w3z = qd[2] + w2z;
+    let dw3z = qdd[2] + dw2z;
+    let t6 = w3z * w3z;
+    let dtau1_dfc1 = Real::signum0(qd[0]);
+    let dtau2_dfc2 = Real::signum0(qd[1]);
+    let dtau3_dfc3 = Real::signum0(qd[2]);
+    let dn1z_dmx2 = a2y + 0.5 * (c2 * dw2z - s2 * t3);
+    let dn1z_dmy2 = 0.5 * (-s2 * dw2z - c2 * t3) - a2x;
+    let df2x_dmx3 = -c3 * t6 - s3 * dw3z;
+    let t7 = s3 * t6;
+    let t8 = c3 * dw3z;
+    let df2y_dmx3 = t8 - t7;
+    let dn2z_dmx3 = a3y + 0.4 * df2y_dmx3;
+    let dn1z_dmx3 = dn2z_dmx3 + 0.5 * (s2 * df2x_dmx3 + c2 * df2y_dmx3);
+    let df2x_dmy3 = t7 - t8;
+    let dn2z_dmy3 = 0.4 * df2x_dmx3 - a3x;
+    let dn1z_dmy3 = dn2z_dmy3 + 0.5 * (s2 * df2x_dmy3 + c2 * df2x_dmx3);
     [
         [
             qdd[0],
@@ -1666,36 +1659,36 @@ pub fn inverse_dynamics_with(
     let [_, _, _, _, _, zz1, mx1, my1, _, _, ia1, fv1, fc1, _, _, _, _, _, zz2, mx2, my2,
     _, m2, ia2, fv2, fc2, _, _, _, _, _, zz3, mx3, my3, _, m3, ia3, fv3, fc3] = *parameters;
     let ([s1, s2, s3], [c1, c2, c3]) = Real::sin_cos_array([q[0], q[1], q[2]]);
-    let a1x: f64 = 9.81 * s1;
-    let a1y: f64 = 9.81 * c1;
-    let t1: f64 = a1x - 0.5 * qd[0] * qd[0];
-    let t2: f64 = a1y + 0.5 * qdd[0];
-    let a2x: f64 = c2 * t1 + s2 * t2;
-    let a2y: f64 = c2 * t2 - s2 * t1;
-    let w2z: f64 = qd[0] + qd[1];
-    let dw2z: f64 = qdd[0] + qdd[1];
-    let t3: f64 = w2z * w2z;
-    let t4: f64 = a2x - 0.4 * t3;
-    let t5: f64 = a2y + 0.4 * dw2z;
-    let a3x: f64 = c3 * t4 + s3 * t5;
-    let a3y: f64 = c3 * t5 - s3 * t4;
-    let w3z: f64 = qd[2] + w2z;
-    let dw3z: f64 = qdd[2] + dw2z;
-    let t6: f64 = w3z * w3z;
-    let f3x: f64 = -mx3 * t6 - my3 * dw3z + m3 * a3x;
-    let f3y: f64 = mx3 * dw3z - my3 * t6 + m3 * a3y;
-    let idw3z: f64 = zz3 * dw3z;
-    let n3z: f64 = idw3z + mx3 * a3y - my3 * a3x;
-    let t7: f64 = s3 * f3x + c3 * f3y;
-    let idw2z: f64 = zz2 * dw2z;
-    let f2x: f64 = c3 * f3x - s3 * f3y - mx2 * t3 - my2 * dw2z + m2 * a2x;
-    let f2y: f64 = t7 + mx2 * dw2z - my2 * t3 + m2 * a2y;
-    let n2z: f64 = n3z + 0.4 * t7 + idw2z + mx2 * a2y - my2 * a2x;
-    let idw1z: f64 = qdd[0] * zz1;
-    let n1z: f64 = n2z + 0.5 * (s2 * f2x + c2 * f2y) + idw1z + mx1 * a1y - my1 * a1x;
-    let tau1: f64 = n1z + qdd[0] * ia1 + qd[0] * fv1 + fc1 * Real::signum0(qd[0]);
-    let tau2: f64 = n2z + qdd[1] * ia2 + qd[1] * fv2 + fc2 * Real::signum0(qd[1]);
-    let tau3: f64 = n3z + qdd[2] * ia3 + qd[2] * fv3 + fc3 * Real::signum0(qd[2]);
+    let a1x = 9.81 * s1;
+    let a1y = 9.81 * c1;
+    let t1 = a1x - 0.5 * qd[0] * qd[0];
+    let t2 = a1y + 0.5 * qdd[0];
+    let a2x = c2 * t1 + s2 * t2;
+    let a2y = c2 * t2 - s2 * t1;
+    let w2z = qd[0] + qd[1];
+    let dw2z = qdd[0] + qdd[1];
+    let t3 = w2z * w2z;
+    let t4 = a2x - 0.4 * t3;
+    let t5 = a2y + 0.4 * dw2z;
+    let a3x = c3 * t4 + s3 * t5;
+    let a3y = c3 * t5 - s3 * t4;
+    let w3z = qd[2] + w2z;
+    let dw3z = qdd[2] + dw2z;
+    let t6 = w3z * w3z;
+    let f3x = -mx3 * t6 - my3 * dw3z + m3 * a3x;
+    let f3y = mx3 * dw3z - my3 * t6 + m3 * a3y;
+    let idw3z = zz3 * dw3z;
+    let n3z = idw3z + mx3 * a3y - my3 * a3x;
+    let t7 = s3 * f3x + c3 * f3y;
+    let idw2z = zz2 * dw2z;
+    let f2x = c3 * f3x - s3 * f3y - mx2 * t3 - my2 * dw2z + m2 * a2x;
+    let f2y = t7 + mx2 * dw2z - my2 * t3 + m2 * a2y;
+    let n2z = n3z + 0.4 * t7 + idw2z + mx2 * a2y - my2 * a2x;
+    let idw1z = qdd[0] * zz1;
+    let n1z = n2z + 0.5 * (s2 * f2x + c2 * f2y) + idw1z + mx1 * a1y - my1 * a1x;
+    let tau1 = n1z + qdd[0] * ia1 + qd[0] * fv1 + fc1 * Real::signum0(qd[0]);
+    let tau2 = n2z + qdd[1] * ia2 + qd[1] * fv2 + fc2 * Real::signum0(qd[1]);
+    let tau3 = n3z + qdd[2] * ia3 + qd[2] * fv3 + fc3 * Real::signum0(qd[2]);
     [tau1, tau2, tau3]
 }
 
@@ -1721,24 +1714,24 @@ pub fn mass_matrix_with(
     let [_, _, _, _, _, zz1, _, _, _, _, ia1, _, _, _, _, _, _, _, zz2, mx2, my2, _, m2,
     ia2, _, _, _, _, _, _, _, zz3, mx3, my3, _, m3, ia3, _, _] = *parameters;
     let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
-    let hr3x: f64 = c3 * mx3 - s3 * my3;
-    let t1: f64 = s3 * mx3;
-    let t2: f64 = c3 * my3;
-    let hr3y: f64 = t1 + t2;
-    let mc2: f64 = m2 + m3;
-    let hc2x: f64 = mx2 + hr3x + 0.4 * m3;
-    let hc2y: f64 = my2 + hr3y;
-    let ic2_33: f64 = zz2 + zz3 + 0.160_000_000_000_000_03 * m3 + 0.8 * hr3x;
-    let hr2x: f64 = c2 * hc2x - s2 * hc2y;
-    let ic1_33: f64 = zz1 + ic2_33 + hr2x + 0.25 * mc2;
-    let m12: f64 = ic2_33 + 0.5 * hr2x;
-    let f3at2x: f64 = -t1 - t2;
-    let m23: f64 = zz3 + 0.4 * hr3x;
-    let f3at1y: f64 = s2 * f3at2x + c2 * hr3x;
-    let m13: f64 = m23 + 0.5 * f3at1y;
-    let m11: f64 = ia1 + ic1_33;
-    let m22: f64 = ia2 + ic2_33;
-    let m33: f64 = zz3 + ia3;
+    let hr3x = c3 * mx3 - s3 * my3;
+    let t1 = s3 * mx3;
+    let t2 = c3 * my3;
+    let hr3y = t1 + t2;
+    let mc2 = m2 + m3;
+    let hc2x = mx2 + hr3x + 0.4 * m3;
+    let hc2y = my2 + hr3y;
+    let ic2_33 = zz2 + zz3 + 0.160_000_000_000_000_03 * m3 + 0.8 * hr3x;
+    let hr2x = c2 * hc2x - s2 * hc2y;
+    let ic1_33 = zz1 + ic2_33 + hr2x + 0.25 * mc2;
+    let m12 = ic2_33 + 0.5 * hr2x;
+    let f3at2x = -t1 - t2;
+    let m23 = zz3 + 0.4 * hr3x;
+    let f3at1y = s2 * f3at2x + c2 * hr3x;
+    let m13 = m23 + 0.5 * f3at1y;
+    let m11 = ia1 + ic1_33;
+    let m22 = ia2 + ic2_33;
+    let m33 = zz3 + ia3;
     [[m11, m12, m13], [m12, m22, m23], [m13, m23, m33]]
 }
 
@@ -1769,61 +1762,61 @@ pub fn forward_dynamics_with(
     let [_, _, _, _, _, zz1, mx1, my1, _, _, ia1, fv1, fc1, _, _, _, _, _, zz2, mx2, my2,
     _, m2, ia2, fv2, fc2, _, _, _, _, _, zz3, mx3, my3, _, m3, ia3, fv3, fc3] = *parameters;
     let ([s1, s2, s3], [c1, c2, c3]) = Real::sin_cos_array([q[0], q[1], q[2]]);
-    let hr3x: f64 = c3 * mx3 - s3 * my3;
-    let t1: f64 = s3 * mx3;
-    let t2: f64 = c3 * my3;
-    let hr3y: f64 = t1 + t2;
-    let mc2: f64 = m2 + m3;
-    let hc2x: f64 = mx2 + hr3x + 0.4 * m3;
-    let hc2y: f64 = my2 + hr3y;
-    let ic2_33: f64 = zz2 + zz3 + 0.160_000_000_000_000_03 * m3 + 0.8 * hr3x;
-    let hr2x: f64 = c2 * hc2x - s2 * hc2y;
-    let ic1_33: f64 = zz1 + ic2_33 + hr2x + 0.25 * mc2;
-    let m12: f64 = ic2_33 + 0.5 * hr2x;
-    let f3at2x: f64 = -t1 - t2;
-    let m23: f64 = zz3 + 0.4 * hr3x;
-    let f3at1y: f64 = s2 * f3at2x + c2 * hr3x;
-    let m13: f64 = m23 + 0.5 * f3at1y;
-    let m11: f64 = ia1 + ic1_33;
-    let m22: f64 = ia2 + ic2_33;
-    let m33: f64 = zz3 + ia3;
-    let a1x: f64 = 9.81 * s1;
-    let a1y: f64 = 9.81 * c1;
-    let t3: f64 = a1x - 0.5 * qd[0] * qd[0];
-    let a2x: f64 = c2 * t3 + s2 * a1y;
-    let a2y: f64 = c2 * a1y - s2 * t3;
-    let w2z: f64 = qd[0] + qd[1];
-    let t4: f64 = w2z * w2z;
-    let t5: f64 = a2x - 0.4 * t4;
-    let a3x: f64 = c3 * t5 + s3 * a2y;
-    let a3y: f64 = c3 * a2y - s3 * t5;
-    let w3z: f64 = qd[2] + w2z;
-    let t6: f64 = w3z * w3z;
-    let f3x: f64 = m3 * a3x - mx3 * t6;
-    let f3y: f64 = m3 * a3y - my3 * t6;
-    let n3z: f64 = mx3 * a3y - my3 * a3x;
-    let t7: f64 = s3 * f3x + c3 * f3y;
-    let f2x: f64 = c3 * f3x - s3 * f3y + m2 * a2x - mx2 * t4;
-    let f2y: f64 = t7 + m2 * a2y - my2 * t4;
-    let n2z: f64 = n3z + 0.4 * t7 + mx2 * a2y - my2 * a2x;
-    let n1z: f64 = n2z + 0.5 * (s2 * f2x + c2 * f2y) + mx1 * a1y - my1 * a1x;
-    let tau1: f64 = n1z + qd[0] * fv1 + fc1 * Real::signum0(qd[0]);
-    let tau2: f64 = n2z + qd[1] * fv2 + fc2 * Real::signum0(qd[1]);
-    let tau3: f64 = n3z + qd[2] * fv3 + fc3 * Real::signum0(qd[2]);
-    let inv_d1: f64 = 1.0 / m11;
-    let l21: f64 = m12 * inv_d1;
-    let l31: f64 = m13 * inv_d1;
-    let d2: f64 = m22 - m11 * l21 * l21;
-    let inv_d2: f64 = 1.0 / d2;
-    let l32: f64 = inv_d2 * (m23 - m11 * l21 * l31);
-    let d3: f64 = m33 - m11 * l31 * l31 - d2 * l32 * l32;
-    let inv_d3: f64 = 1.0 / d3;
-    let z1: f64 = tau[0] - tau1;
-    let z2: f64 = tau[1] - tau2 - l21 * z1;
-    let z3: f64 = tau[2] - tau3 - l31 * z1 - l32 * z2;
-    let qdd3: f64 = inv_d3 * z3;
-    let qdd2: f64 = inv_d2 * z2 - l32 * qdd3;
-    let qdd1: f64 = inv_d1 * z1 - l21 * qdd2 - l31 * qdd3;
+    let hr3x = c3 * mx3 - s3 * my3;
+    let t1 = s3 * mx3;
+    let t2 = c3 * my3;
+    let hr3y = t1 + t2;
+    let mc2 = m2 + m3;
+    let hc2x = mx2 + hr3x + 0.4 * m3;
+    let hc2y = my2 + hr3y;
+    let ic2_33 = zz2 + zz3 + 0.160_000_000_000_000_03 * m3 + 0.8 * hr3x;
+    let hr2x = c2 * hc2x - s2 * hc2y;
+    let ic1_33 = zz1 + ic2_33 + hr2x + 0.25 * mc2;
+    let m12 = ic2_33 + 0.5 * hr2x;
+    let f3at2x = -t1 - t2;
+    let m23 = zz3 + 0.4 * hr3x;
+    let f3at1y = s2 * f3at2x + c2 * hr3x;
+    let m13 = m23 + 0.5 * f3at1y;
+    let m11 = ia1 + ic1_33;
+    let m22 = ia2 + ic2_33;
+    let m33 = zz3 + ia3;
+    let a1x = 9.81 * s1;
+    let a1y = 9.81 * c1;
+    let t3 = a1x - 0.5 * qd[0] * qd[0];
+    let a2x = c2 * t3 + s2 * a1y;
+    let a2y = c2 * a1y - s2 * t3;
+    let w2z = qd[0] + qd[1];
+    let t4 = w2z * w2z;
+    let t5 = a2x - 0.4 * t4;
+    let a3x = c3 * t5 + s3 * a2y;
+    let a3y = c3 * a2y - s3 * t5;
+    let w3z = qd[2] + w2z;
+    let t6 = w3z * w3z;
+    let f3x = m3 * a3x - mx3 * t6;
+    let f3y = m3 * a3y - my3 * t6;
+    let n3z = mx3 * a3y - my3 * a3x;
+    let t7 = s3 * f3x + c3 * f3y;
+    let f2x = c3 * f3x - s3 * f3y + m2 * a2x - mx2 * t4;
+    let f2y = t7 + m2 * a2y - my2 * t4;
+    let n2z = n3z + 0.4 * t7 + mx2 * a2y - my2 * a2x;
+    let n1z = n2z + 0.5 * (s2 * f2x + c2 * f2y) + mx1 * a1y - my1 * a1x;
+    let tau1 = n1z + qd[0] * fv1 + fc1 * Real::signum0(qd[0]);
+    let tau2 = n2z + qd[1] * fv2 + fc2 * Real::signum0(qd[1]);
+    let tau3 = n3z + qd[2] * fv3 + fc3 * Real::signum0(qd[2]);
+    let inv_d1 = 1.0 / m11;
+    let l21 = m12 * inv_d1;
+    let l31 = m13 * inv_d1;
+    let d2 = m22 - m11 * l21 * l21;
+    let inv_d2 = 1.0 / d2;
+    let l32 = inv_d2 * (m23 - m11 * l21 * l31);
+    let d3 = m33 - m11 * l31 * l31 - d2 * l32 * l32;
+    let inv_d3 = 1.0 / d3;
+    let z1 = tau[0] - tau1;
+    let z2 = tau[1] - tau2 - l21 * z1;
+    let z3 = tau[2] - tau3 - l31 * z1 - l32 * z2;
+    let qdd3 = inv_d3 * z3;
+    let qdd2 = inv_d2 * z2 - l32 * qdd3;
+    let qdd1 = inv_d1 * z1 - l21 * qdd2 - l31 * qdd3;
     [qdd1, qdd2, qdd3]
 }
 

@@ -127,9 +127,9 @@ pub fn tool_pose(q: &[f64; DOF]) -> Pose2<f64> {
 #[must_use]
 pub fn link_poses(q: &[f64; DOF]) -> [Pose2<f64>; ROWS] {
     let (s1, c1) = Real::sin_cos(q[0]);
-    let phi2: f64 = q[0] - core::f64::consts::FRAC_PI_2;
-    let x3: f64 = c1 * q[1];
-    let y3: f64 = s1 * q[1];
+    let phi2 = q[0] - core::f64::consts::FRAC_PI_2;
+    let x3 = c1 * q[1];
+    let y3 = s1 * q[1];
     [
         Pose2 { x: 0.0, y: 0.0, phi: phi2 },
         Pose2 { x: x3, y: y3, phi: phi2 },
@@ -145,8 +145,8 @@ pub fn link_poses(q: &[f64; DOF]) -> [Pose2<f64>; ROWS] {
 #[must_use]
 pub fn tool_transform(q: &[f64; DOF]) -> [[f64; 4]; 4] {
     let (s1, c1) = Real::sin_cos(q[0]);
-    let h14: f64 = c1 * q[1];
-    let h24: f64 = s1 * q[1];
+    let h14 = c1 * q[1];
+    let h24 = s1 * q[1];
     [[c1, -s1, 0.0, h14], [s1, c1, 0.0, h24], [0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 0.0, 1.0]]
 }
 
@@ -157,8 +157,8 @@ pub fn tool_transform(q: &[f64; DOF]) -> [[f64; 4]; 4] {
 #[must_use]
 pub fn jacobian(q: &[f64; DOF]) -> [[f64; DOF]; 3] {
     let (s1, c1) = Real::sin_cos(q[0]);
-    let j11: f64 = -s1 * q[1];
-    let j21: f64 = c1 * q[1];
+    let j11 = -s1 * q[1];
+    let j21 = c1 * q[1];
     [[j11, c1], [j21, s1], [1.0, 0.0]]
 }
 
@@ -168,8 +168,8 @@ pub fn jacobian(q: &[f64; DOF]) -> [[f64; DOF]; 3] {
 #[must_use]
 pub fn jacobian_dot_qd(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; 3] {
     let (s1, c1) = Real::sin_cos(q[0]);
-    let jdqd1: f64 = qd[0] * (-c1 * q[1] * qd[0] - 2.0 * s1 * qd[1]);
-    let jdqd2: f64 = qd[0] * (2.0 * c1 * qd[1] - s1 * q[1] * qd[0]);
+    let jdqd1 = qd[0] * (-c1 * q[1] * qd[0] - 2.0 * s1 * qd[1]);
+    let jdqd2 = qd[0] * (2.0 * c1 * qd[1] - s1 * q[1] * qd[0]);
     [jdqd1, jdqd2, 0.0]
 }
 
@@ -180,7 +180,7 @@ pub fn jacobian_dot_qd(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; 3] {
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
 pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
-    let m11: f64 = q[1] * (1.39511 * q[1] - 0.672_066) + 0.140_310_933_000_000_03;
+    let m11 = q[1] * (1.39511 * q[1] - 0.672_066) + 0.140_310_933_000_000_03;
     [[m11, 0.0], [0.0, 1.39511]]
 }
 
@@ -189,7 +189,7 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
 fn mass_matrix_lanes(q: &[Lanes; DOF]) -> [[Lanes; DOF]; DOF] {
-    let m11: Lanes = q[1] * (Lanes::splat(1.39511) * q[1] - Lanes::splat(0.672_066))
+    let m11 = q[1] * (Lanes::splat(1.39511) * q[1] - Lanes::splat(0.672_066))
         + Lanes::splat(0.140_310_933_000_000_03);
     [[m11, Lanes::splat(0.0)], [Lanes::splat(0.0), Lanes::splat(1.39511)]]
 }
@@ -217,11 +217,11 @@ pub fn mass_matrix_batch(
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
 pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
-    let t1: f64 = 1.39511 * q[1];
-    let t2: f64 = t1 - 0.336_033;
-    let cm11: f64 = qd[1] * t2;
-    let cm12: f64 = qd[0] * t2;
-    let cm21: f64 = qd[0] * (0.336_033 - t1);
+    let t1 = 1.39511 * q[1];
+    let t2 = t1 - 0.336_033;
+    let cm11 = qd[1] * t2;
+    let cm12 = qd[0] * t2;
+    let cm21 = qd[0] * (0.336_033 - t1);
     [[cm11, cm12], [cm21, 0.0]]
 }
 
@@ -232,8 +232,8 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
 pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
-    let cqd1: f64 = qd[0] * qd[1] * (2.79022 * q[1] - 0.672_066);
-    let cqd2: f64 = qd[0] * qd[0] * (0.336_033 - 1.39511 * q[1]);
+    let cqd1 = qd[0] * qd[1] * (2.79022 * q[1] - 0.672_066);
+    let cqd2 = qd[0] * qd[0] * (0.336_033 - 1.39511 * q[1]);
     [cqd1, cqd2]
 }
 
@@ -245,8 +245,8 @@ pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
 #[must_use]
 pub fn gravity(q: &[f64; DOF]) -> [f64; DOF] {
     let (s1, c1) = Real::sin_cos(q[0]);
-    let g1: f64 = c1 * (13.686_029_1 * q[1] - 3.296_483_730_000_000_3);
-    let g2: f64 = 13.686_029_1 * s1;
+    let g1 = c1 * (13.686_029_1 * q[1] - 3.296_483_730_000_000_3);
+    let g2 = 13.686_029_1 * s1;
     [g1, g2]
 }
 
@@ -264,12 +264,12 @@ pub fn inverse_dynamics(
     qdd: &[f64; DOF],
 ) -> [f64; DOF] {
     let (s1, c1) = Real::sin_cos(q[0]);
-    let cqd1: f64 = qd[0] * qd[1] * (2.79022 * q[1] - 0.672_066);
-    let t1: f64 = 1.39511 * q[1];
-    let cqd2: f64 = qd[0] * qd[0] * (0.336_033 - t1);
-    let g1: f64 = c1 * (13.686_029_1 * q[1] - 3.296_483_730_000_000_3);
-    let g2: f64 = 13.686_029_1 * s1;
-    let m11: f64 = q[1] * (t1 - 0.672_066) + 0.140_310_933_000_000_03;
+    let cqd1 = qd[0] * qd[1] * (2.79022 * q[1] - 0.672_066);
+    let t1 = 1.39511 * q[1];
+    let cqd2 = qd[0] * qd[0] * (0.336_033 - t1);
+    let g1 = c1 * (13.686_029_1 * q[1] - 3.296_483_730_000_000_3);
+    let g2 = 13.686_029_1 * s1;
+    let m11 = q[1] * (t1 - 0.672_066) + 0.140_310_933_000_000_03;
     [
         cqd1 + g1 + qdd[0] * m11 + 0.2 * qd[0] + 0.3 * Real::signum0(qd[0]),
         cqd2 + g2 + 1.39511 * qdd[1] + 5.0 * qd[1] + 2.0 * Real::signum0(qd[1]),
@@ -286,14 +286,13 @@ fn inverse_dynamics_lanes(
     qdd: &[Lanes; DOF],
 ) -> [Lanes; DOF] {
     let (s1, c1) = Real::sin_cos(q[0]);
-    let cqd1: Lanes = qd[0] * qd[1]
-        * (Lanes::splat(2.79022) * q[1] - Lanes::splat(0.672_066));
-    let t1: Lanes = Lanes::splat(1.39511) * q[1];
-    let cqd2: Lanes = qd[0] * qd[0] * (Lanes::splat(0.336_033) - t1);
-    let g1: Lanes = c1
+    let cqd1 = qd[0] * qd[1] * (Lanes::splat(2.79022) * q[1] - Lanes::splat(0.672_066));
+    let t1 = Lanes::splat(1.39511) * q[1];
+    let cqd2 = qd[0] * qd[0] * (Lanes::splat(0.336_033) - t1);
+    let g1 = c1
         * (Lanes::splat(13.686_029_1) * q[1] - Lanes::splat(3.296_483_730_000_000_3));
-    let g2: Lanes = Lanes::splat(13.686_029_1) * s1;
-    let m11: Lanes = q[1] * (t1 - Lanes::splat(0.672_066))
+    let g2 = Lanes::splat(13.686_029_1) * s1;
+    let m11 = q[1] * (t1 - Lanes::splat(0.672_066))
         + Lanes::splat(0.140_310_933_000_000_03);
     [
         cqd1 + g1 + qdd[0] * m11 + Lanes::splat(0.2) * qd[0]
@@ -343,15 +342,15 @@ pub fn inverse_dynamics_loaded(
     tool_wrench: &[f64; 6],
 ) -> [f64; DOF] {
     let (s1, c1) = Real::sin_cos(q[0]);
-    let cqd1: f64 = qd[0] * qd[1] * (2.79022 * q[1] - 0.672_066);
-    let t1: f64 = 1.39511 * q[1];
-    let cqd2: f64 = qd[0] * qd[0] * (0.336_033 - t1);
-    let g1: f64 = c1 * (13.686_029_1 * q[1] - 3.296_483_730_000_000_3);
-    let g2: f64 = 13.686_029_1 * s1;
-    let m11: f64 = q[1] * (t1 - 0.672_066) + 0.140_310_933_000_000_03;
-    let j21: f64 = c1 * q[1];
-    let jtf1: f64 = tool_wrench[5] - tool_wrench[0] * s1 * q[1] + tool_wrench[1] * j21;
-    let jtf2: f64 = c1 * tool_wrench[0] + s1 * tool_wrench[1];
+    let cqd1 = qd[0] * qd[1] * (2.79022 * q[1] - 0.672_066);
+    let t1 = 1.39511 * q[1];
+    let cqd2 = qd[0] * qd[0] * (0.336_033 - t1);
+    let g1 = c1 * (13.686_029_1 * q[1] - 3.296_483_730_000_000_3);
+    let g2 = 13.686_029_1 * s1;
+    let m11 = q[1] * (t1 - 0.672_066) + 0.140_310_933_000_000_03;
+    let j21 = c1 * q[1];
+    let jtf1 = tool_wrench[5] - tool_wrench[0] * s1 * q[1] + tool_wrench[1] * j21;
+    let jtf2 = c1 * tool_wrench[0] + s1 * tool_wrench[1];
     [
         cqd1 + g1 + qdd[0] * m11 - jtf1 + 0.2 * qd[0] + 0.3 * Real::signum0(qd[0]),
         cqd2 + g2 + 1.39511 * qdd[1] - jtf2 + 5.0 * qd[1] + 2.0 * Real::signum0(qd[1]),
@@ -379,18 +378,18 @@ pub fn inverse_dynamics_derivatives(
     qdd: &[f64; DOF],
 ) -> (JointMatrix<f64>, JointMatrix<f64>) {
     let (s1, c1) = Real::sin_cos(q[0]);
-    let ddcqd1_dqd1_dqd2: f64 = 2.79022 * q[1] - 0.672_066;
-    let dcqd1_dqd1: f64 = qd[1] * ddcqd1_dqd1_dqd2;
-    let t1: f64 = 1.39511 * q[1];
-    let dtau1_dq1: f64 = -s1 * (13.686_029_1 * q[1] - 3.296_483_730_000_000_3);
-    let dtau2_dq1: f64 = 13.686_029_1 * c1;
-    let dcqd1_dq2: f64 = qd[0] * 2.79022 * qd[1];
-    let dtau2_dq2: f64 = -qd[0] * 1.39511 * qd[0];
-    let dm11_dq2: f64 = t1 + t1 - 0.672_066;
-    let dtau1_dq2: f64 = dtau2_dq1 + dcqd1_dq2 + qdd[0] * dm11_dq2;
-    let dtau2_dqd1: f64 = 2.0 * qd[0] * (0.336_033 - t1);
-    let dtau1_dqd1: f64 = dcqd1_dqd1 + 0.2;
-    let dtau1_dqd2: f64 = qd[0] * ddcqd1_dqd1_dqd2;
+    let ddcqd1_dqd1_dqd2 = 2.79022 * q[1] - 0.672_066;
+    let dcqd1_dqd1 = qd[1] * ddcqd1_dqd1_dqd2;
+    let t1 = 1.39511 * q[1];
+    let dtau1_dq1 = -s1 * (13.686_029_1 * q[1] - 3.296_483_730_000_000_3);
+    let dtau2_dq1 = 13.686_029_1 * c1;
+    let dcqd1_dq2 = qd[0] * 2.79022 * qd[1];
+    let dtau2_dq2 = -qd[0] * 1.39511 * qd[0];
+    let dm11_dq2 = t1 + t1 - 0.672_066;
+    let dtau1_dq2 = dtau2_dq1 + dcqd1_dq2 + qdd[0] * dm11_dq2;
+    let dtau2_dqd1 = 2.0 * qd[0] * (0.336_033 - t1);
+    let dtau1_dqd1 = dcqd1_dqd1 + 0.2;
+    let dtau1_dqd2 = qd[0] * ddcqd1_dqd1_dqd2;
     (
         [[dtau1_dq1, dtau1_dq2], [dtau2_dq1, dtau2_dq2]],
         [[dtau1_dqd1, dtau1_dqd2], [dtau2_dqd1, 5.0]],
@@ -414,17 +413,17 @@ pub fn forward_dynamics(
     tau: &[f64; DOF],
 ) -> [f64; DOF] {
     let (s1, c1) = Real::sin_cos(q[0]);
-    let t1: f64 = 1.39511 * q[1];
-    let m11: f64 = q[1] * (t1 - 0.672_066) + 0.140_310_933_000_000_03;
-    let cqd1: f64 = qd[0] * qd[1] * (2.79022 * q[1] - 0.672_066);
-    let cqd2: f64 = qd[0] * qd[0] * (0.336_033 - t1);
-    let g1: f64 = c1 * (13.686_029_1 * q[1] - 3.296_483_730_000_000_3);
-    let g2: f64 = 13.686_029_1 * s1;
-    let inv_d1: f64 = 1.0 / m11;
-    let z1: f64 = tau[0] - (cqd1 + g1 + 0.2 * qd[0] + 0.3 * Real::signum0(qd[0]));
-    let z2: f64 = tau[1] - (cqd2 + g2 + 5.0 * qd[1] + 2.0 * Real::signum0(qd[1]));
-    let qdd2: f64 = 0.716_789_357_111_625_6 * z2;
-    let qdd1: f64 = inv_d1 * z1;
+    let t1 = 1.39511 * q[1];
+    let m11 = q[1] * (t1 - 0.672_066) + 0.140_310_933_000_000_03;
+    let cqd1 = qd[0] * qd[1] * (2.79022 * q[1] - 0.672_066);
+    let cqd2 = qd[0] * qd[0] * (0.336_033 - t1);
+    let g1 = c1 * (13.686_029_1 * q[1] - 3.296_483_730_000_000_3);
+    let g2 = 13.686_029_1 * s1;
+    let inv_d1 = 1.0 / m11;
+    let z1 = tau[0] - (cqd1 + g1 + 0.2 * qd[0] + 0.3 * Real::signum0(qd[0]));
+    let z2 = tau[1] - (cqd2 + g2 + 5.0 * qd[1] + 2.0 * Real::signum0(qd[1]));
+    let qdd2 = 0.716_789_357_111_625_6 * z2;
+    let qdd1 = inv_d1 * z1;
     [qdd1, qdd2]
 }
 
@@ -438,24 +437,23 @@ fn forward_dynamics_lanes(
     tau: &[Lanes; DOF],
 ) -> [Lanes; DOF] {
     let (s1, c1) = Real::sin_cos(q[0]);
-    let t1: Lanes = Lanes::splat(1.39511) * q[1];
-    let m11: Lanes = q[1] * (t1 - Lanes::splat(0.672_066))
+    let t1 = Lanes::splat(1.39511) * q[1];
+    let m11 = q[1] * (t1 - Lanes::splat(0.672_066))
         + Lanes::splat(0.140_310_933_000_000_03);
-    let cqd1: Lanes = qd[0] * qd[1]
-        * (Lanes::splat(2.79022) * q[1] - Lanes::splat(0.672_066));
-    let cqd2: Lanes = qd[0] * qd[0] * (Lanes::splat(0.336_033) - t1);
-    let g1: Lanes = c1
+    let cqd1 = qd[0] * qd[1] * (Lanes::splat(2.79022) * q[1] - Lanes::splat(0.672_066));
+    let cqd2 = qd[0] * qd[0] * (Lanes::splat(0.336_033) - t1);
+    let g1 = c1
         * (Lanes::splat(13.686_029_1) * q[1] - Lanes::splat(3.296_483_730_000_000_3));
-    let g2: Lanes = Lanes::splat(13.686_029_1) * s1;
-    let inv_d1: Lanes = Lanes::splat(1.0) / m11;
-    let z1: Lanes = tau[0]
+    let g2 = Lanes::splat(13.686_029_1) * s1;
+    let inv_d1 = Lanes::splat(1.0) / m11;
+    let z1 = tau[0]
         - (cqd1 + g1 + Lanes::splat(0.2) * qd[0]
             + Lanes::splat(0.3) * Real::signum0(qd[0]));
-    let z2: Lanes = tau[1]
+    let z2 = tau[1]
         - (cqd2 + g2 + Lanes::splat(5.0) * qd[1]
             + Lanes::splat(2.0) * Real::signum0(qd[1]));
-    let qdd2: Lanes = Lanes::splat(0.716_789_357_111_625_6) * z2;
-    let qdd1: Lanes = inv_d1 * z1;
+    let qdd2 = Lanes::splat(0.716_789_357_111_625_6) * z2;
+    let qdd1 = inv_d1 * z1;
     [qdd1, qdd2]
 }
 
@@ -507,30 +505,30 @@ pub fn forward_dynamics_derivatives(
     tau: &[f64; DOF],
 ) -> (JointMatrix<f64>, JointMatrix<f64>, JointMatrix<f64>) {
     let (s1, c1) = Real::sin_cos(q[0]);
-    let t1: f64 = 1.39511 * q[1];
-    let t2: f64 = t1 - 0.672_066;
-    let m11: f64 = q[1] * t2 + 0.140_310_933_000_000_03;
-    let ddcqd1_dqd1_dqd2: f64 = 2.79022 * q[1] - 0.672_066;
-    let dcqd1_dqd1: f64 = qd[1] * ddcqd1_dqd1_dqd2;
-    let cqd1: f64 = qd[0] * dcqd1_dqd1;
-    let t3: f64 = 13.686_029_1 * q[1] - 3.296_483_730_000_000_3;
-    let g1: f64 = c1 * t3;
-    let dqdd1_dtau1: f64 = 1.0 / m11;
-    let z1: f64 = tau[0] - (cqd1 + g1 + 0.2 * qd[0] + 0.3 * Real::signum0(qd[0]));
-    let qdd1: f64 = dqdd1_dtau1 * z1;
-    let dtau2_dq1: f64 = 13.686_029_1 * c1;
-    let dm11_dq2: f64 = t1 + t2;
-    let dcqd1_dq2: f64 = qd[0] * 2.79022 * qd[1];
-    let dtau1_dqd1: f64 = dcqd1_dqd1 + 0.2;
-    let dtau1_dqd2: f64 = qd[0] * ddcqd1_dqd1_dqd2;
-    let dtau1_dq2: f64 = dtau2_dq1 + dcqd1_dq2 + qdd1 * dm11_dq2;
-    let dqdd2_dq1: f64 = -9.81 * c1;
-    let dqdd1_dq1: f64 = dqdd1_dtau1 * s1 * t3;
-    let dqdd2_dq2: f64 = 0.716_789_357_111_625_6 * qd[0] * 1.39511 * qd[0];
-    let dqdd1_dq2: f64 = -dqdd1_dtau1 * dtau1_dq2;
-    let dqdd2_dqd1: f64 = -1.433_578_714_223_251_2 * qd[0] * (0.336_033 - t1);
-    let dqdd1_dqd1: f64 = -dqdd1_dtau1 * dtau1_dqd1;
-    let dqdd1_dqd2: f64 = -dqdd1_dtau1 * dtau1_dqd2;
+    let t1 = 1.39511 * q[1];
+    let t2 = t1 - 0.672_066;
+    let m11 = q[1] * t2 + 0.140_310_933_000_000_03;
+    let ddcqd1_dqd1_dqd2 = 2.79022 * q[1] - 0.672_066;
+    let dcqd1_dqd1 = qd[1] * ddcqd1_dqd1_dqd2;
+    let cqd1 = qd[0] * dcqd1_dqd1;
+    let t3 = 13.686_029_1 * q[1] - 3.296_483_730_000_000_3;
+    let g1 = c1 * t3;
+    let dqdd1_dtau1 = 1.0 / m11;
+    let z1 = tau[0] - (cqd1 + g1 + 0.2 * qd[0] + 0.3 * Real::signum0(qd[0]));
+    let qdd1 = dqdd1_dtau1 * z1;
+    let dtau2_dq1 = 13.686_029_1 * c1;
+    let dm11_dq2 = t1 + t2;
+    let dcqd1_dq2 = qd[0] * 2.79022 * qd[1];
+    let dtau1_dqd1 = dcqd1_dqd1 + 0.2;
+    let dtau1_dqd2 = qd[0] * ddcqd1_dqd1_dqd2;
+    let dtau1_dq2 = dtau2_dq1 + dcqd1_dq2 + qdd1 * dm11_dq2;
+    let dqdd2_dq1 = -9.81 * c1;
+    let dqdd1_dq1 = dqdd1_dtau1 * s1 * t3;
+    let dqdd2_dq2 = 0.716_789_357_111_625_6 * qd[0] * 1.39511 * qd[0];
+    let dqdd1_dq2 = -dqdd1_dtau1 * dtau1_dq2;
+    let dqdd2_dqd1 = -1.433_578_714_223_251_2 * qd[0] * (0.336_033 - t1);
+    let dqdd1_dqd1 = -dqdd1_dtau1 * dtau1_dqd1;
+    let dqdd1_dqd2 = -dqdd1_dtau1 * dtau1_dqd2;
     (
         [[dqdd1_dq1, dqdd1_dq2], [dqdd2_dq1, dqdd2_dq2]],
         [[dqdd1_dqd1, dqdd1_dqd2], [dqdd2_dqd1, -3.583_946_785_558_128]],
@@ -560,21 +558,21 @@ pub fn joint_wrenches(
     qdd: &[f64; DOF],
 ) -> [[f64; 6]; DOF] {
     let (s1, c1) = Real::sin_cos(q[0]);
-    let a1x: f64 = -9.81 * c1;
-    let a1y: f64 = 9.81 * s1;
-    let t1: f64 = qd[0] * qd[0];
-    let a2x: f64 = a1x - q[1] * qdd[0] - qd[0] * 2.0 * qd[1];
-    let a2z: f64 = qdd[1] + a1y - q[1] * t1;
-    let ac2x: f64 = a2x + 0.240_864_878_038_290_9 * qdd[0];
-    let ac2z: f64 = a2z + 0.240_864_878_038_290_9 * t1;
-    let f2x: f64 = 1.39511 * ac2x;
-    let f2z: f64 = 1.39511 * ac2z;
-    let idw2y: f64 = -0.056_872_385_438_159 * qdd[0];
-    let n2y: f64 = idw2y - 0.336_033 * ac2x;
-    let idw1z: f64 = 0.0025 * qdd[0];
-    let f1x: f64 = f2x - 19.62 * c1;
-    let f1y: f64 = f2z + 19.62 * s1;
-    let n1z: f64 = idw1z - (n2y + q[1] * f2x);
+    let a1x = -9.81 * c1;
+    let a1y = 9.81 * s1;
+    let t1 = qd[0] * qd[0];
+    let a2x = a1x - q[1] * qdd[0] - qd[0] * 2.0 * qd[1];
+    let a2z = qdd[1] + a1y - q[1] * t1;
+    let ac2x = a2x + 0.240_864_878_038_290_9 * qdd[0];
+    let ac2z = a2z + 0.240_864_878_038_290_9 * t1;
+    let f2x = 1.39511 * ac2x;
+    let f2z = 1.39511 * ac2z;
+    let idw2y = -0.056_872_385_438_159 * qdd[0];
+    let n2y = idw2y - 0.336_033 * ac2x;
+    let idw1z = 0.0025 * qdd[0];
+    let f1x = f2x - 19.62 * c1;
+    let f1y = f2z + 19.62 * s1;
+    let n1z = idw1z - (n2y + q[1] * f2x);
     [[f1x, f1y, 0.0, 0.0, 0.0, n1z], [f2x, 0.0, f2z, 0.0, n2y, 0.0]]
 }
 
@@ -603,26 +601,26 @@ pub fn joint_wrenches_loaded(
     tool_wrench: &[f64; 6],
 ) -> [[f64; 6]; DOF] {
     let (s1, c1) = Real::sin_cos(q[0]);
-    let ft2x: f64 = s1 * tool_wrench[0] - c1 * tool_wrench[1];
-    let ft2z: f64 = c1 * tool_wrench[0] + s1 * tool_wrench[1];
-    let nt2x: f64 = s1 * tool_wrench[3] - c1 * tool_wrench[4];
-    let nt2z: f64 = c1 * tool_wrench[3] + s1 * tool_wrench[4];
-    let a1x: f64 = -9.81 * c1;
-    let a1y: f64 = 9.81 * s1;
-    let t1: f64 = qd[0] * qd[0];
-    let a2x: f64 = a1x - q[1] * qdd[0] - qd[0] * 2.0 * qd[1];
-    let a2z: f64 = qdd[1] + a1y - q[1] * t1;
-    let ac2x: f64 = a2x + 0.240_864_878_038_290_9 * qdd[0];
-    let ac2z: f64 = a2z + 0.240_864_878_038_290_9 * t1;
-    let idw2y: f64 = -0.056_872_385_438_159 * qdd[0];
-    let f2x: f64 = 1.39511 * ac2x - ft2x;
-    let f2z: f64 = 1.39511 * ac2z - ft2z;
-    let n2y: f64 = tool_wrench[5] + idw2y - 0.336_033 * ac2x;
-    let n1x: f64 = -nt2x - q[1] * tool_wrench[2];
-    let idw1z: f64 = 0.0025 * qdd[0];
-    let f1x: f64 = f2x - 19.62 * c1;
-    let f1y: f64 = f2z + 19.62 * s1;
-    let n1z: f64 = idw1z - (n2y + q[1] * f2x);
+    let ft2x = s1 * tool_wrench[0] - c1 * tool_wrench[1];
+    let ft2z = c1 * tool_wrench[0] + s1 * tool_wrench[1];
+    let nt2x = s1 * tool_wrench[3] - c1 * tool_wrench[4];
+    let nt2z = c1 * tool_wrench[3] + s1 * tool_wrench[4];
+    let a1x = -9.81 * c1;
+    let a1y = 9.81 * s1;
+    let t1 = qd[0] * qd[0];
+    let a2x = a1x - q[1] * qdd[0] - qd[0] * 2.0 * qd[1];
+    let a2z = qdd[1] + a1y - q[1] * t1;
+    let ac2x = a2x + 0.240_864_878_038_290_9 * qdd[0];
+    let ac2z = a2z + 0.240_864_878_038_290_9 * t1;
+    let idw2y = -0.056_872_385_438_159 * qdd[0];
+    let f2x = 1.39511 * ac2x - ft2x;
+    let f2z = 1.39511 * ac2z - ft2z;
+    let n2y = tool_wrench[5] + idw2y - 0.336_033 * ac2x;
+    let n1x = -nt2x - q[1] * tool_wrench[2];
+    let idw1z = 0.0025 * qdd[0];
+    let f1x = f2x - 19.62 * c1;
+    let f1y = f2z + 19.62 * s1;
+    let n1z = idw1z - (n2y + q[1] * f2x);
     [
         [f1x, f1y, -tool_wrench[2], n1x, -nt2z, n1z],
         [f2x, tool_wrench[2], f2z, -nt2x, n2y, -nt2z],
@@ -707,18 +705,18 @@ pub fn regressor(
     qdd: &[f64; DOF],
 ) -> [[f64; PARAMETERS]; DOF] {
     let (s1, c1) = Real::sin_cos(q[0]);
-    let dn1z_dmy1: f64 = 9.81 * c1;
-    let a1y: f64 = 9.81 * s1;
-    let df2x_dmx2: f64 = -qd[0] * qd[0];
-    let t1: f64 = -q[1] * qdd[0];
-    let t2: f64 = q[1] * df2x_dmx2;
-    let a2x: f64 = t1 - dn1z_dmy1 - qd[0] * 2.0 * qd[1];
-    let a2z: f64 = qdd[1] + a1y + t2;
-    let dtau1_dfc1: f64 = Real::signum0(qd[0]);
-    let dtau2_dfc2: f64 = Real::signum0(qd[1]);
-    let dn1z_dmx2: f64 = -(t2 - a2z);
-    let dn1z_dmz2: f64 = -(t1 + a2x);
-    let dn1z_dm2: f64 = -q[1] * a2x;
+    let dn1z_dmy1 = 9.81 * c1;
+    let a1y = 9.81 * s1;
+    let df2x_dmx2 = -qd[0] * qd[0];
+    let t1 = -q[1] * qdd[0];
+    let t2 = q[1] * df2x_dmx2;
+    let a2x = t1 - dn1z_dmy1 - qd[0] * 2.0 * qd[1];
+    let a2z = qdd[1] + a1y + t2;
+    let dtau1_dfc1 = Real::signum0(qd[0]);
+    let dtau2_dfc2 = Real::signum0(qd[1]);
+    let dn1z_dmx2 = -(t2 - a2z);
+    let dn1z_dmz2 = -(t1 + a2x);
+    let dn1z_dm2 = -q[1] * a2x;
     [
         [
             0.0,
@@ -833,18 +831,18 @@ pub fn base_regressor(
     qdd: &[f64; DOF],
 ) -> [[f64; BASE_PARAMETERS]; DOF] {
     let (s1, c1) = Real::sin_cos(q[0]);
-    let dn1z_dmy1: f64 = 9.81 * c1;
-    let a1y: f64 = 9.81 * s1;
-    let df2x_dmx2: f64 = -qd[0] * qd[0];
-    let t1: f64 = -q[1] * qdd[0];
-    let t2: f64 = q[1] * df2x_dmx2;
-    let a2x: f64 = t1 - dn1z_dmy1 - qd[0] * 2.0 * qd[1];
-    let a2z: f64 = qdd[1] + a1y + t2;
-    let dtau1_dfc1: f64 = Real::signum0(qd[0]);
-    let dtau2_dfc2: f64 = Real::signum0(qd[1]);
-    let dn1z_dmx2: f64 = -(t2 - a2z);
-    let dn1z_dmz2: f64 = -(t1 + a2x);
-    let dn1z_dm2: f64 = -q[1] * a2x;
+    let dn1z_dmy1 = 9.81 * c1;
+    let a1y = 9.81 * s1;
+    let df2x_dmx2 = -qd[0] * qd[0];
+    let t1 = -q[1] * qdd[0];
+    let t2 = q[1] * df2x_dmx2;
+    let a2x = t1 - dn1z_dmy1 - qd[0] * 2.0 * qd[1];
+    let a2z = qdd[1] + a1y + t2;
+    let dtau1_dfc1 = Real::signum0(qd[0]);
+    let dtau2_dfc2 = Real::signum0(qd[1]);
+    let dn1z_dmx2 = -(t2 - a2z);
+    let dn1z_dmz2 = -(t1 + a2x);
+    let dn1z_dm2 = -q[1] * a2x;
     [
         [
             qdd[0],
@@ -886,19 +884,19 @@ pub fn inverse_dynamics_with(
     let [_, _, _, _, _, zz1, mx1, my1, _, _, ia1, fv1, fc1, _, _, _, yy2, _, _, mx2, _,
     mz2, m2, ia2, fv2, fc2] = *parameters;
     let (s1, c1) = Real::sin_cos(q[0]);
-    let a1x: f64 = -9.81 * c1;
-    let a1y: f64 = 9.81 * s1;
-    let t1: f64 = qd[0] * qd[0];
-    let a2x: f64 = a1x - q[1] * qdd[0] - qd[0] * 2.0 * qd[1];
-    let a2z: f64 = qdd[1] + a1y - q[1] * t1;
-    let f2x: f64 = -mx2 * t1 - qdd[0] * mz2 + m2 * a2x;
-    let f2z: f64 = qdd[0] * mx2 - mz2 * t1 + m2 * a2z;
-    let idw2y: f64 = -qdd[0] * yy2;
-    let n2y: f64 = mz2 * a2x - mx2 * a2z + idw2y;
-    let idw1z: f64 = qdd[0] * zz1;
-    let n1z: f64 = idw1z + mx1 * a1y - my1 * a1x - (n2y + q[1] * f2x);
-    let tau1: f64 = n1z + qdd[0] * ia1 + qd[0] * fv1 + fc1 * Real::signum0(qd[0]);
-    let tau2: f64 = f2z + qdd[1] * ia2 + qd[1] * fv2 + fc2 * Real::signum0(qd[1]);
+    let a1x = -9.81 * c1;
+    let a1y = 9.81 * s1;
+    let t1 = qd[0] * qd[0];
+    let a2x = a1x - q[1] * qdd[0] - qd[0] * 2.0 * qd[1];
+    let a2z = qdd[1] + a1y - q[1] * t1;
+    let f2x = -mx2 * t1 - qdd[0] * mz2 + m2 * a2x;
+    let f2z = qdd[0] * mx2 - mz2 * t1 + m2 * a2z;
+    let idw2y = -qdd[0] * yy2;
+    let n2y = mz2 * a2x - mx2 * a2z + idw2y;
+    let idw1z = qdd[0] * zz1;
+    let n1z = idw1z + mx1 * a1y - my1 * a1x - (n2y + q[1] * f2x);
+    let tau1 = n1z + qdd[0] * ia1 + qd[0] * fv1 + fc1 * Real::signum0(qd[0]);
+    let tau2 = f2z + qdd[1] * ia2 + qd[1] * fv2 + fc2 * Real::signum0(qd[1]);
     [tau1, tau2]
 }
 
@@ -919,9 +917,9 @@ pub fn mass_matrix_with(
 ) -> [[f64; DOF]; DOF] {
     let [_, _, _, _, _, zz1, _, _, _, _, ia1, _, _, _, _, _, yy2, _, _, mx2, _, mz2, m2,
     ia2, _, _] = *parameters;
-    let ic1_33: f64 = zz1 + yy2 + q[1] * q[1] * m2 + 2.0 * q[1] * mz2;
-    let m11: f64 = ia1 + ic1_33;
-    let m22: f64 = m2 + ia2;
+    let ic1_33 = zz1 + yy2 + q[1] * q[1] * m2 + 2.0 * q[1] * mz2;
+    let m11 = ia1 + ic1_33;
+    let m22 = m2 + ia2;
     [[m11, mx2], [mx2, m22]]
 }
 
@@ -948,28 +946,28 @@ pub fn forward_dynamics_with(
     let [_, _, _, _, _, zz1, mx1, my1, _, _, ia1, fv1, fc1, _, _, _, yy2, _, _, mx2, _,
     mz2, m2, ia2, fv2, fc2] = *parameters;
     let (s1, c1) = Real::sin_cos(q[0]);
-    let ic1_33: f64 = zz1 + yy2 + q[1] * q[1] * m2 + 2.0 * q[1] * mz2;
-    let m11: f64 = ia1 + ic1_33;
-    let m22: f64 = m2 + ia2;
-    let a1x: f64 = -9.81 * c1;
-    let a1y: f64 = 9.81 * s1;
-    let t1: f64 = qd[0] * qd[0];
-    let a2z: f64 = a1y - q[1] * t1;
-    let a2x: f64 = a1x - qd[0] * 2.0 * qd[1];
-    let f2x: f64 = m2 * a2x - mx2 * t1;
-    let f2z: f64 = m2 * a2z - mz2 * t1;
-    let n2y: f64 = mz2 * a2x - mx2 * a2z;
-    let n1z: f64 = mx1 * a1y - my1 * a1x - (n2y + q[1] * f2x);
-    let tau1: f64 = n1z + qd[0] * fv1 + fc1 * Real::signum0(qd[0]);
-    let tau2: f64 = f2z + qd[1] * fv2 + fc2 * Real::signum0(qd[1]);
-    let inv_d1: f64 = 1.0 / m11;
-    let l21: f64 = mx2 * inv_d1;
-    let d2: f64 = m22 - m11 * l21 * l21;
-    let inv_d2: f64 = 1.0 / d2;
-    let z1: f64 = tau[0] - tau1;
-    let z2: f64 = tau[1] - tau2 - l21 * z1;
-    let qdd2: f64 = inv_d2 * z2;
-    let qdd1: f64 = inv_d1 * z1 - l21 * qdd2;
+    let ic1_33 = zz1 + yy2 + q[1] * q[1] * m2 + 2.0 * q[1] * mz2;
+    let m11 = ia1 + ic1_33;
+    let m22 = m2 + ia2;
+    let a1x = -9.81 * c1;
+    let a1y = 9.81 * s1;
+    let t1 = qd[0] * qd[0];
+    let a2z = a1y - q[1] * t1;
+    let a2x = a1x - qd[0] * 2.0 * qd[1];
+    let f2x = m2 * a2x - mx2 * t1;
+    let f2z = m2 * a2z - mz2 * t1;
+    let n2y = mz2 * a2x - mx2 * a2z;
+    let n1z = mx1 * a1y - my1 * a1x - (n2y + q[1] * f2x);
+    let tau1 = n1z + qd[0] * fv1 + fc1 * Real::signum0(qd[0]);
+    let tau2 = f2z + qd[1] * fv2 + fc2 * Real::signum0(qd[1]);
+    let inv_d1 = 1.0 / m11;
+    let l21 = mx2 * inv_d1;
+    let d2 = m22 - m11 * l21 * l21;
+    let inv_d2 = 1.0 / d2;
+    let z1 = tau[0] - tau1;
+    let z2 = tau[1] - tau2 - l21 * z1;
+    let qdd2 = inv_d2 * z2;
+    let qdd1 = inv_d1 * z1 - l21 * qdd2;
     [qdd1, qdd2]
 }
 

@@ -156,22 +156,22 @@ type Lanes = lanes::Lanes<f64, LANES>;
 #[must_use]
 pub fn tool_pose(q: &[f64; DOF]) -> Pose3<f64> {
     let ([s1, s2, s4], [c1, c2, c4]) = Real::sin_cos_array([q[0], q[1], q[3]]);
-    let o2x: f64 = 0.325 * c1;
-    let o2y: f64 = 0.325 * s1;
-    let rot2_11: f64 = c1 * c2 - s1 * s2;
-    let t1: f64 = c1 * s2;
-    let t2: f64 = s1 * c2;
-    let rot2_12: f64 = -t1 - t2;
-    let rot2_21: f64 = t1 + t2;
-    let o3x: f64 = o2x + 0.275 * rot2_11;
-    let o3y: f64 = o2y + 0.275 * rot2_21;
-    let o3z: f64 = 0.387 - q[2];
-    let t3: f64 = c4 * rot2_11;
-    let rot4_11: f64 = t3 - s4 * rot2_12;
-    let t4: f64 = -s4 * rot2_11;
-    let rot4_12: f64 = t4 - c4 * rot2_12;
-    let rot4_21: f64 = t4 + c4 * rot2_21;
-    let rot4_22: f64 = -t3 - s4 * rot2_21;
+    let o2x = 0.325 * c1;
+    let o2y = 0.325 * s1;
+    let rot2_11 = c1 * c2 - s1 * s2;
+    let t1 = c1 * s2;
+    let t2 = s1 * c2;
+    let rot2_12 = -t1 - t2;
+    let rot2_21 = t1 + t2;
+    let o3x = o2x + 0.275 * rot2_11;
+    let o3y = o2y + 0.275 * rot2_21;
+    let o3z = 0.387 - q[2];
+    let t3 = c4 * rot2_11;
+    let rot4_11 = t3 - s4 * rot2_12;
+    let t4 = -s4 * rot2_11;
+    let rot4_12 = t4 - c4 * rot2_12;
+    let rot4_21 = t4 + c4 * rot2_21;
+    let rot4_22 = -t3 - s4 * rot2_21;
     Pose3 {
         position: [o3x, o3y, o3z],
         rotation: [[rot4_11, rot4_12, 0.0], [rot4_21, rot4_22, 0.0], [0.0, 0.0, -1.0]],
@@ -193,22 +193,22 @@ pub fn tool_pose(q: &[f64; DOF]) -> Pose3<f64> {
 #[must_use]
 pub fn link_poses(q: &[f64; DOF]) -> [Pose3<f64>; ROWS] {
     let ([s1, s2, s4], [c1, c2, c4]) = Real::sin_cos_array([q[0], q[1], q[3]]);
-    let x1: f64 = 0.325 * c1;
-    let y1: f64 = 0.325 * s1;
-    let r3_11: f64 = c1 * c2 - s1 * s2;
-    let t1: f64 = c1 * s2;
-    let t2: f64 = s1 * c2;
-    let rot2_12: f64 = -t1 - t2;
-    let r3_21: f64 = t1 + t2;
-    let x4: f64 = x1 + 0.275 * r3_11;
-    let y4: f64 = y1 + 0.275 * r3_21;
-    let z4: f64 = 0.387 - q[2];
-    let t3: f64 = c4 * r3_11;
-    let r4_11: f64 = t3 - s4 * rot2_12;
-    let t4: f64 = -s4 * r3_11;
-    let r4_12: f64 = t4 - c4 * rot2_12;
-    let r4_21: f64 = t4 + c4 * r3_21;
-    let r4_22: f64 = -t3 - s4 * r3_21;
+    let x1 = 0.325 * c1;
+    let y1 = 0.325 * s1;
+    let r3_11 = c1 * c2 - s1 * s2;
+    let t1 = c1 * s2;
+    let t2 = s1 * c2;
+    let rot2_12 = -t1 - t2;
+    let r3_21 = t1 + t2;
+    let x4 = x1 + 0.275 * r3_11;
+    let y4 = y1 + 0.275 * r3_21;
+    let z4 = 0.387 - q[2];
+    let t3 = c4 * r3_11;
+    let r4_11 = t3 - s4 * rot2_12;
+    let t4 = -s4 * r3_11;
+    let r4_12 = t4 - c4 * rot2_12;
+    let r4_21 = t4 + c4 * r3_21;
+    let r4_22 = -t3 - s4 * r3_21;
     [
         Pose3 {
             position: [x1, y1, 0.387],
@@ -241,22 +241,22 @@ pub fn link_poses(q: &[f64; DOF]) -> [Pose3<f64>; ROWS] {
 #[must_use]
 pub fn tool_transform(q: &[f64; DOF]) -> [[f64; 4]; 4] {
     let ([s1, s2, s4], [c1, c2, c4]) = Real::sin_cos_array([q[0], q[1], q[3]]);
-    let o2x: f64 = 0.325 * c1;
-    let o2y: f64 = 0.325 * s1;
-    let rot2_11: f64 = c1 * c2 - s1 * s2;
-    let t1: f64 = c1 * s2;
-    let t2: f64 = s1 * c2;
-    let rot2_12: f64 = -t1 - t2;
-    let rot2_21: f64 = t1 + t2;
-    let h14: f64 = o2x + 0.275 * rot2_11;
-    let h24: f64 = o2y + 0.275 * rot2_21;
-    let h34: f64 = 0.387 - q[2];
-    let t3: f64 = c4 * rot2_11;
-    let h11: f64 = t3 - s4 * rot2_12;
-    let t4: f64 = -s4 * rot2_11;
-    let h12: f64 = t4 - c4 * rot2_12;
-    let h21: f64 = t4 + c4 * rot2_21;
-    let h22: f64 = -t3 - s4 * rot2_21;
+    let o2x = 0.325 * c1;
+    let o2y = 0.325 * s1;
+    let rot2_11 = c1 * c2 - s1 * s2;
+    let t1 = c1 * s2;
+    let t2 = s1 * c2;
+    let rot2_12 = -t1 - t2;
+    let rot2_21 = t1 + t2;
+    let h14 = o2x + 0.275 * rot2_11;
+    let h24 = o2y + 0.275 * rot2_21;
+    let h34 = 0.387 - q[2];
+    let t3 = c4 * rot2_11;
+    let h11 = t3 - s4 * rot2_12;
+    let t4 = -s4 * rot2_11;
+    let h12 = t4 - c4 * rot2_12;
+    let h21 = t4 + c4 * rot2_21;
+    let h22 = -t3 - s4 * rot2_21;
     [
         [h11, h12, 0.0, h14],
         [h21, h22, 0.0, h24],
@@ -279,14 +279,14 @@ pub fn tool_transform(q: &[f64; DOF]) -> [[f64; 4]; 4] {
 #[must_use]
 pub fn jacobian(q: &[f64; DOF]) -> [[f64; DOF]; 6] {
     let ([s1, s2], [c1, c2]) = Real::sin_cos_array([q[0], q[1]]);
-    let o2x: f64 = 0.325 * c1;
-    let o2y: f64 = 0.325 * s1;
-    let rot2_11: f64 = c1 * c2 - s1 * s2;
-    let rot2_21: f64 = c1 * s2 + s1 * c2;
-    let j21: f64 = o2x + 0.275 * rot2_11;
-    let o3y: f64 = o2y + 0.275 * rot2_21;
-    let j22: f64 = j21 - o2x;
-    let j12: f64 = -(o3y - o2y);
+    let o2x = 0.325 * c1;
+    let o2y = 0.325 * s1;
+    let rot2_11 = c1 * c2 - s1 * s2;
+    let rot2_21 = c1 * s2 + s1 * c2;
+    let j21 = o2x + 0.275 * rot2_11;
+    let o3y = o2y + 0.275 * rot2_21;
+    let j22 = j21 - o2x;
+    let j12 = -(o3y - o2y);
     [
         [-o3y, j12, 0.0, 0.0],
         [j21, j22, 0.0, 0.0],
@@ -310,26 +310,26 @@ pub fn jacobian(q: &[f64; DOF]) -> [[f64; DOF]; 6] {
 #[must_use]
 pub fn jacobian_dot_qd(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; 6] {
     let ([s1, s2, s4], [c1, c2, c4]) = Real::sin_cos_array([q[0], q[1], q[3]]);
-    let rot2_11: f64 = c1 * c2 - s1 * s2;
-    let t1: f64 = c1 * s2;
-    let t2: f64 = s1 * c2;
-    let rot2_12: f64 = -t1 - t2;
-    let rot2_21: f64 = t1 + t2;
-    let t3: f64 = c4 * rot2_11;
-    let rot4_11: f64 = t3 - s4 * rot2_12;
-    let t4: f64 = -s4 * rot2_11;
-    let rot4_12: f64 = t4 - c4 * rot2_12;
-    let rot4_21: f64 = t4 + c4 * rot2_21;
-    let rot4_22: f64 = -t3 - s4 * rot2_21;
-    let t5: f64 = 0.325 * qd[0] * qd[0];
-    let a2x: f64 = -c2 * t5;
-    let a2y: f64 = s2 * t5;
-    let w2z: f64 = qd[0] + qd[1];
-    let a3x: f64 = a2x - 0.275 * w2z * w2z;
-    let a4x: f64 = c4 * a3x - s4 * a2y;
-    let a4y: f64 = -s4 * a3x - c4 * a2y;
-    let jdqd1: f64 = rot4_11 * a4x + rot4_12 * a4y;
-    let jdqd2: f64 = rot4_21 * a4x + rot4_22 * a4y;
+    let rot2_11 = c1 * c2 - s1 * s2;
+    let t1 = c1 * s2;
+    let t2 = s1 * c2;
+    let rot2_12 = -t1 - t2;
+    let rot2_21 = t1 + t2;
+    let t3 = c4 * rot2_11;
+    let rot4_11 = t3 - s4 * rot2_12;
+    let t4 = -s4 * rot2_11;
+    let rot4_12 = t4 - c4 * rot2_12;
+    let rot4_21 = t4 + c4 * rot2_21;
+    let rot4_22 = -t3 - s4 * rot2_21;
+    let t5 = 0.325 * qd[0] * qd[0];
+    let a2x = -c2 * t5;
+    let a2y = s2 * t5;
+    let w2z = qd[0] + qd[1];
+    let a3x = a2x - 0.275 * w2z * w2z;
+    let a4x = c4 * a3x - s4 * a2y;
+    let a4y = -s4 * a3x - c4 * a2y;
+    let jdqd1 = rot4_11 * a4x + rot4_12 * a4y;
+    let jdqd2 = rot4_21 * a4x + rot4_22 * a4y;
     [jdqd1, jdqd2, 0.0, 0.0, 0.0, 0.0]
 }
 
@@ -346,9 +346,9 @@ pub fn jacobian_dot_qd(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; 6] {
 #[must_use]
 pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let c2 = Real::cos(q[1]);
-    let ic1_33: f64 = 0.67925 * c2 + 1.149_001_666_666_666_7;
-    let m12: f64 = 0.339_625 * c2 + 0.228_705_833_333_333_39;
-    let m11: f64 = ic1_33 + 0.05;
+    let ic1_33 = 0.67925 * c2 + 1.149_001_666_666_666_7;
+    let m12 = 0.339_625 * c2 + 0.228_705_833_333_333_39;
+    let m11 = ic1_33 + 0.05;
     [
         [m11, m12, 0.0, -0.000_134_999_999_999_999_97],
         [m12, 0.248_705_833_333_333_38, 0.0, -0.000_134_999_999_999_999_97],
@@ -363,11 +363,9 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
 #[must_use]
 fn mass_matrix_lanes(q: &[Lanes; DOF]) -> [[Lanes; DOF]; DOF] {
     let c2 = Real::cos(q[1]);
-    let ic1_33: Lanes = Lanes::splat(0.67925) * c2
-        + Lanes::splat(1.149_001_666_666_666_7);
-    let m12: Lanes = Lanes::splat(0.339_625) * c2
-        + Lanes::splat(0.228_705_833_333_333_39);
-    let m11: Lanes = ic1_33 + Lanes::splat(0.05);
+    let ic1_33 = Lanes::splat(0.67925) * c2 + Lanes::splat(1.149_001_666_666_666_7);
+    let m12 = Lanes::splat(0.339_625) * c2 + Lanes::splat(0.228_705_833_333_333_39);
+    let m11 = ic1_33 + Lanes::splat(0.05);
     [
         [m11, m12, Lanes::splat(0.0), -Lanes::splat(0.000_134_999_999_999_999_97)],
         [
@@ -417,10 +415,10 @@ pub fn mass_matrix_batch(
 #[must_use]
 pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let s2 = Real::sin(q[1]);
-    let t1: f64 = 0.67925 * s2;
-    let cm11: f64 = -0.5 * qd[1] * t1;
-    let cm21: f64 = 0.5 * qd[0] * t1;
-    let cm12: f64 = cm11 - cm21;
+    let t1 = 0.67925 * s2;
+    let cm11 = -0.5 * qd[1] * t1;
+    let cm21 = 0.5 * qd[0] * t1;
+    let cm12 = cm11 - cm21;
     [
         [cm11, cm12, 0.0, 0.0],
         [cm21, 0.0, 0.0, 0.0],
@@ -446,24 +444,24 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
 )]
 pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
     let ([s2, s4], [c2, c4]) = Real::sin_cos_array([q[1], q[3]]);
-    let t1: f64 = 0.325 * qd[0] * qd[0];
-    let a2x: f64 = -c2 * t1;
-    let a2y: f64 = s2 * t1;
-    let w2z: f64 = qd[0] + qd[1];
-    let t2: f64 = w2z * w2z;
-    let a3x: f64 = a2x - 0.275 * t2;
-    let a4x: f64 = c4 * a3x - s4 * a2y;
-    let a4y: f64 = -s4 * a3x - c4 * a2y;
-    let f4x: f64 = 0.3 * a4x;
-    let f4y: f64 = 0.3 * a4y;
-    let f3x: f64 = a3x + c4 * f4x - s4 * f4y;
-    let f3y: f64 = s4 * f4x + c4 * f4y - a2y;
-    let ac2x: f64 = a2x - 0.1375 * t2;
-    let f2x: f64 = f3x + 5.0 * ac2x;
-    let f2y: f64 = 5.0 * a2y - f3y;
-    let cqd2: f64 = 0.6875 * a2y - 0.275 * f3y;
-    let f1y: f64 = s2 * f2x + c2 * f2y;
-    let cqd1: f64 = cqd2 + 0.325 * f1y;
+    let t1 = 0.325 * qd[0] * qd[0];
+    let a2x = -c2 * t1;
+    let a2y = s2 * t1;
+    let w2z = qd[0] + qd[1];
+    let t2 = w2z * w2z;
+    let a3x = a2x - 0.275 * t2;
+    let a4x = c4 * a3x - s4 * a2y;
+    let a4y = -s4 * a3x - c4 * a2y;
+    let f4x = 0.3 * a4x;
+    let f4y = 0.3 * a4y;
+    let f3x = a3x + c4 * f4x - s4 * f4y;
+    let f3y = s4 * f4x + c4 * f4y - a2y;
+    let ac2x = a2x - 0.1375 * t2;
+    let f2x = f3x + 5.0 * ac2x;
+    let f2y = 5.0 * a2y - f3y;
+    let cqd2 = 0.6875 * a2y - 0.275 * f3y;
+    let f1y = s2 * f2x + c2 * f2y;
+    let cqd1 = cqd2 + 0.325 * f1y;
     [cqd1, cqd2, 0.0, 0.0]
 }
 
@@ -503,39 +501,38 @@ pub fn inverse_dynamics(
     qdd: &[f64; DOF],
 ) -> [f64; DOF] {
     let ([s2, s4], [c2, c4]) = Real::sin_cos_array([q[1], q[3]]);
-    let t1: f64 = 0.325 * qd[0] * qd[0];
-    let t2: f64 = 0.325 * qdd[0];
-    let a2x: f64 = s2 * t2 - c2 * t1;
-    let a2y: f64 = s2 * t1 + c2 * t2;
-    let w2z: f64 = qd[0] + qd[1];
-    let dw2z: f64 = qdd[0] + qdd[1];
-    let t3: f64 = w2z * w2z;
-    let a3x: f64 = a2x - 0.275 * t3;
-    let a3y: f64 = -(a2y + 0.275 * dw2z);
-    let a3z: f64 = qdd[2] - 9.81;
-    let a4x: f64 = c4 * a3x + s4 * a3y;
-    let a4y: f64 = c4 * a3y - s4 * a3x;
-    let dw4z: f64 = qdd[3] - dw2z;
-    let f4x: f64 = 0.3 * a4x;
-    let f4y: f64 = 0.3 * a4y;
-    let idw4z: f64 = 0.000_134_999_999_999_999_97 * dw4z;
-    let idw3z: f64 = -0.00005 * dw2z;
-    let f3x: f64 = a3x + c4 * f4x - s4 * f4y;
-    let f3y: f64 = s4 * f4x + c4 * f4y + a3y;
-    let f3z: f64 = 1.3 * a3z;
-    let n3z: f64 = idw4z + idw3z;
-    let ac2x: f64 = a2x - 0.1375 * t3;
-    let ac2y: f64 = a2y + 0.1375 * dw2z;
-    let idw2z: f64 = 0.035_677_083_333_333_34 * dw2z;
-    let f2x: f64 = f3x + 5.0 * ac2x;
-    let f2y: f64 = 5.0 * ac2y - f3y;
-    let n2z: f64 = -n3z - 0.275 * f3y + idw2z + 0.6875 * ac2y;
-    let n1z: f64 = n2z + 0.325 * (s2 * f2x + c2 * f2y)
-        + 0.254_858_333_333_333_35 * qdd[0];
-    let tau1: f64 = n1z + 0.05 * qdd[0] + 0.5 * qd[0] + Real::signum0(qd[0]);
-    let tau2: f64 = n2z + 0.02 * qdd[1] + 0.3 * qd[1] + 0.5 * Real::signum0(qd[1]);
-    let tau3: f64 = f3z + 0.5 * qdd[2] + 20.0 * qd[2] + 5.0 * Real::signum0(qd[2]);
-    let tau4: f64 = idw4z + 0.001 * qdd[3] + 0.02 * qd[3] + 0.05 * Real::signum0(qd[3]);
+    let t1 = 0.325 * qd[0] * qd[0];
+    let t2 = 0.325 * qdd[0];
+    let a2x = s2 * t2 - c2 * t1;
+    let a2y = s2 * t1 + c2 * t2;
+    let w2z = qd[0] + qd[1];
+    let dw2z = qdd[0] + qdd[1];
+    let t3 = w2z * w2z;
+    let a3x = a2x - 0.275 * t3;
+    let a3y = -(a2y + 0.275 * dw2z);
+    let a3z = qdd[2] - 9.81;
+    let a4x = c4 * a3x + s4 * a3y;
+    let a4y = c4 * a3y - s4 * a3x;
+    let dw4z = qdd[3] - dw2z;
+    let f4x = 0.3 * a4x;
+    let f4y = 0.3 * a4y;
+    let idw4z = 0.000_134_999_999_999_999_97 * dw4z;
+    let idw3z = -0.00005 * dw2z;
+    let f3x = a3x + c4 * f4x - s4 * f4y;
+    let f3y = s4 * f4x + c4 * f4y + a3y;
+    let f3z = 1.3 * a3z;
+    let n3z = idw4z + idw3z;
+    let ac2x = a2x - 0.1375 * t3;
+    let ac2y = a2y + 0.1375 * dw2z;
+    let idw2z = 0.035_677_083_333_333_34 * dw2z;
+    let f2x = f3x + 5.0 * ac2x;
+    let f2y = 5.0 * ac2y - f3y;
+    let n2z = -n3z - 0.275 * f3y + idw2z + 0.6875 * ac2y;
+    let n1z = n2z + 0.325 * (s2 * f2x + c2 * f2y) + 0.254_858_333_333_333_35 * qdd[0];
+    let tau1 = n1z + 0.05 * qdd[0] + 0.5 * qd[0] + Real::signum0(qd[0]);
+    let tau2 = n2z + 0.02 * qdd[1] + 0.3 * qd[1] + 0.5 * Real::signum0(qd[1]);
+    let tau3 = f3z + 0.5 * qdd[2] + 20.0 * qd[2] + 5.0 * Real::signum0(qd[2]);
+    let tau4 = idw4z + 0.001 * qdd[3] + 0.02 * qd[3] + 0.05 * Real::signum0(qd[3]);
     [tau1, tau2, tau3, tau4]
 }
 
@@ -553,43 +550,42 @@ fn inverse_dynamics_lanes(
     qdd: &[Lanes; DOF],
 ) -> [Lanes; DOF] {
     let ([s2, s4], [c2, c4]) = Real::sin_cos_array([q[1], q[3]]);
-    let t1: Lanes = Lanes::splat(0.325) * qd[0] * qd[0];
-    let t2: Lanes = Lanes::splat(0.325) * qdd[0];
-    let a2x: Lanes = s2 * t2 - c2 * t1;
-    let a2y: Lanes = s2 * t1 + c2 * t2;
-    let w2z: Lanes = qd[0] + qd[1];
-    let dw2z: Lanes = qdd[0] + qdd[1];
-    let t3: Lanes = w2z * w2z;
-    let a3x: Lanes = a2x - Lanes::splat(0.275) * t3;
-    let a3y: Lanes = -(a2y + Lanes::splat(0.275) * dw2z);
-    let a3z: Lanes = qdd[2] - Lanes::splat(9.81);
-    let a4x: Lanes = c4 * a3x + s4 * a3y;
-    let a4y: Lanes = c4 * a3y - s4 * a3x;
-    let dw4z: Lanes = qdd[3] - dw2z;
-    let f4x: Lanes = Lanes::splat(0.3) * a4x;
-    let f4y: Lanes = Lanes::splat(0.3) * a4y;
-    let idw4z: Lanes = Lanes::splat(0.000_134_999_999_999_999_97) * dw4z;
-    let idw3z: Lanes = -Lanes::splat(0.00005) * dw2z;
-    let f3x: Lanes = a3x + c4 * f4x - s4 * f4y;
-    let f3y: Lanes = s4 * f4x + c4 * f4y + a3y;
-    let f3z: Lanes = Lanes::splat(1.3) * a3z;
-    let n3z: Lanes = idw4z + idw3z;
-    let ac2x: Lanes = a2x - Lanes::splat(0.1375) * t3;
-    let ac2y: Lanes = a2y + Lanes::splat(0.1375) * dw2z;
-    let idw2z: Lanes = Lanes::splat(0.035_677_083_333_333_34) * dw2z;
-    let f2x: Lanes = f3x + Lanes::splat(5.0) * ac2x;
-    let f2y: Lanes = Lanes::splat(5.0) * ac2y - f3y;
-    let n2z: Lanes = -n3z - Lanes::splat(0.275) * f3y + idw2z
-        + Lanes::splat(0.6875) * ac2y;
-    let n1z: Lanes = n2z + Lanes::splat(0.325) * (s2 * f2x + c2 * f2y)
+    let t1 = Lanes::splat(0.325) * qd[0] * qd[0];
+    let t2 = Lanes::splat(0.325) * qdd[0];
+    let a2x = s2 * t2 - c2 * t1;
+    let a2y = s2 * t1 + c2 * t2;
+    let w2z = qd[0] + qd[1];
+    let dw2z = qdd[0] + qdd[1];
+    let t3 = w2z * w2z;
+    let a3x = a2x - Lanes::splat(0.275) * t3;
+    let a3y = -(a2y + Lanes::splat(0.275) * dw2z);
+    let a3z = qdd[2] - Lanes::splat(9.81);
+    let a4x = c4 * a3x + s4 * a3y;
+    let a4y = c4 * a3y - s4 * a3x;
+    let dw4z = qdd[3] - dw2z;
+    let f4x = Lanes::splat(0.3) * a4x;
+    let f4y = Lanes::splat(0.3) * a4y;
+    let idw4z = Lanes::splat(0.000_134_999_999_999_999_97) * dw4z;
+    let idw3z = -Lanes::splat(0.00005) * dw2z;
+    let f3x = a3x + c4 * f4x - s4 * f4y;
+    let f3y = s4 * f4x + c4 * f4y + a3y;
+    let f3z = Lanes::splat(1.3) * a3z;
+    let n3z = idw4z + idw3z;
+    let ac2x = a2x - Lanes::splat(0.1375) * t3;
+    let ac2y = a2y + Lanes::splat(0.1375) * dw2z;
+    let idw2z = Lanes::splat(0.035_677_083_333_333_34) * dw2z;
+    let f2x = f3x + Lanes::splat(5.0) * ac2x;
+    let f2y = Lanes::splat(5.0) * ac2y - f3y;
+    let n2z = -n3z - Lanes::splat(0.275) * f3y + idw2z + Lanes::splat(0.6875) * ac2y;
+    let n1z = n2z + Lanes::splat(0.325) * (s2 * f2x + c2 * f2y)
         + Lanes::splat(0.254_858_333_333_333_35) * qdd[0];
-    let tau1: Lanes = n1z + Lanes::splat(0.05) * qdd[0] + Lanes::splat(0.5) * qd[0]
+    let tau1 = n1z + Lanes::splat(0.05) * qdd[0] + Lanes::splat(0.5) * qd[0]
         + Real::signum0(qd[0]);
-    let tau2: Lanes = n2z + Lanes::splat(0.02) * qdd[1] + Lanes::splat(0.3) * qd[1]
+    let tau2 = n2z + Lanes::splat(0.02) * qdd[1] + Lanes::splat(0.3) * qd[1]
         + Lanes::splat(0.5) * Real::signum0(qd[1]);
-    let tau3: Lanes = f3z + Lanes::splat(0.5) * qdd[2] + Lanes::splat(20.0) * qd[2]
+    let tau3 = f3z + Lanes::splat(0.5) * qdd[2] + Lanes::splat(20.0) * qd[2]
         + Lanes::splat(5.0) * Real::signum0(qd[2]);
-    let tau4: Lanes = idw4z + Lanes::splat(0.001) * qdd[3] + Lanes::splat(0.02) * qd[3]
+    let tau4 = idw4z + Lanes::splat(0.001) * qdd[3] + Lanes::splat(0.02) * qd[3]
         + Lanes::splat(0.05) * Real::signum0(qd[3]);
     [tau1, tau2, tau3, tau4]
 }
@@ -645,54 +641,53 @@ pub fn inverse_dynamics_loaded(
     tool_wrench: &[f64; 6],
 ) -> [f64; DOF] {
     let ([s1, s2, s4], [c1, c2, c4]) = Real::sin_cos_array([q[0], q[1], q[3]]);
-    let rot2_11: f64 = c1 * c2 - s1 * s2;
-    let t1: f64 = c1 * s2;
-    let t2: f64 = s1 * c2;
-    let rot2_12: f64 = -t1 - t2;
-    let rot2_21: f64 = t1 + t2;
-    let t3: f64 = c4 * rot2_11;
-    let rot4_11: f64 = t3 - s4 * rot2_12;
-    let t4: f64 = -s4 * rot2_11;
-    let rot4_12: f64 = t4 - c4 * rot2_12;
-    let rot4_21: f64 = t4 + c4 * rot2_21;
-    let rot4_22: f64 = -t3 - s4 * rot2_21;
-    let ft4x: f64 = tool_wrench[0] * rot4_11 + tool_wrench[1] * rot4_21;
-    let ft4y: f64 = tool_wrench[0] * rot4_12 + tool_wrench[1] * rot4_22;
-    let t5: f64 = 0.325 * qd[0] * qd[0];
-    let t6: f64 = 0.325 * qdd[0];
-    let a2x: f64 = s2 * t6 - c2 * t5;
-    let a2y: f64 = s2 * t5 + c2 * t6;
-    let w2z: f64 = qd[0] + qd[1];
-    let dw2z: f64 = qdd[0] + qdd[1];
-    let t7: f64 = w2z * w2z;
-    let a3x: f64 = a2x - 0.275 * t7;
-    let a3y: f64 = -(a2y + 0.275 * dw2z);
-    let a3z: f64 = qdd[2] - 9.81;
-    let a4x: f64 = c4 * a3x + s4 * a3y;
-    let a4y: f64 = c4 * a3y - s4 * a3x;
-    let dw4z: f64 = qdd[3] - dw2z;
-    let idw4z: f64 = 0.000_134_999_999_999_999_97 * dw4z;
-    let f4x: f64 = 0.3 * a4x - ft4x;
-    let f4y: f64 = 0.3 * a4y - ft4y;
-    let f4z: f64 = tool_wrench[2] + 0.3 * a3z;
-    let n4z: f64 = tool_wrench[5] + idw4z;
-    let idw3z: f64 = -0.00005 * dw2z;
-    let f3x: f64 = a3x + c4 * f4x - s4 * f4y;
-    let f3y: f64 = s4 * f4x + c4 * f4y + a3y;
-    let f3z: f64 = a3z + f4z;
-    let n3z: f64 = n4z + idw3z;
-    let ac2x: f64 = a2x - 0.1375 * t7;
-    let ac2y: f64 = a2y + 0.1375 * dw2z;
-    let idw2z: f64 = 0.035_677_083_333_333_34 * dw2z;
-    let f2x: f64 = f3x + 5.0 * ac2x;
-    let f2y: f64 = 5.0 * ac2y - f3y;
-    let n2z: f64 = -n3z - 0.275 * f3y + idw2z + 0.6875 * ac2y;
-    let n1z: f64 = n2z + 0.325 * (s2 * f2x + c2 * f2y)
-        + 0.254_858_333_333_333_35 * qdd[0];
-    let tau1: f64 = n1z + 0.05 * qdd[0] + 0.5 * qd[0] + Real::signum0(qd[0]);
-    let tau2: f64 = n2z + 0.02 * qdd[1] + 0.3 * qd[1] + 0.5 * Real::signum0(qd[1]);
-    let tau3: f64 = f3z + 0.5 * qdd[2] + 20.0 * qd[2] + 5.0 * Real::signum0(qd[2]);
-    let tau4: f64 = n4z + 0.001 * qdd[3] + 0.02 * qd[3] + 0.05 * Real::signum0(qd[3]);
+    let rot2_11 = c1 * c2 - s1 * s2;
+    let t1 = c1 * s2;
+    let t2 = s1 * c2;
+    let rot2_12 = -t1 - t2;
+    let rot2_21 = t1 + t2;
+    let t3 = c4 * rot2_11;
+    let rot4_11 = t3 - s4 * rot2_12;
+    let t4 = -s4 * rot2_11;
+    let rot4_12 = t4 - c4 * rot2_12;
+    let rot4_21 = t4 + c4 * rot2_21;
+    let rot4_22 = -t3 - s4 * rot2_21;
+    let ft4x = tool_wrench[0] * rot4_11 + tool_wrench[1] * rot4_21;
+    let ft4y = tool_wrench[0] * rot4_12 + tool_wrench[1] * rot4_22;
+    let t5 = 0.325 * qd[0] * qd[0];
+    let t6 = 0.325 * qdd[0];
+    let a2x = s2 * t6 - c2 * t5;
+    let a2y = s2 * t5 + c2 * t6;
+    let w2z = qd[0] + qd[1];
+    let dw2z = qdd[0] + qdd[1];
+    let t7 = w2z * w2z;
+    let a3x = a2x - 0.275 * t7;
+    let a3y = -(a2y + 0.275 * dw2z);
+    let a3z = qdd[2] - 9.81;
+    let a4x = c4 * a3x + s4 * a3y;
+    let a4y = c4 * a3y - s4 * a3x;
+    let dw4z = qdd[3] - dw2z;
+    let idw4z = 0.000_134_999_999_999_999_97 * dw4z;
+    let f4x = 0.3 * a4x - ft4x;
+    let f4y = 0.3 * a4y - ft4y;
+    let f4z = tool_wrench[2] + 0.3 * a3z;
+    let n4z = tool_wrench[5] + idw4z;
+    let idw3z = -0.00005 * dw2z;
+    let f3x = a3x + c4 * f4x - s4 * f4y;
+    let f3y = s4 * f4x + c4 * f4y + a3y;
+    let f3z = a3z + f4z;
+    let n3z = n4z + idw3z;
+    let ac2x = a2x - 0.1375 * t7;
+    let ac2y = a2y + 0.1375 * dw2z;
+    let idw2z = 0.035_677_083_333_333_34 * dw2z;
+    let f2x = f3x + 5.0 * ac2x;
+    let f2y = 5.0 * ac2y - f3y;
+    let n2z = -n3z - 0.275 * f3y + idw2z + 0.6875 * ac2y;
+    let n1z = n2z + 0.325 * (s2 * f2x + c2 * f2y) + 0.254_858_333_333_333_35 * qdd[0];
+    let tau1 = n1z + 0.05 * qdd[0] + 0.5 * qd[0] + Real::signum0(qd[0]);
+    let tau2 = n2z + 0.02 * qdd[1] + 0.3 * qd[1] + 0.5 * Real::signum0(qd[1]);
+    let tau3 = f3z + 0.5 * qdd[2] + 20.0 * qd[2] + 5.0 * Real::signum0(qd[2]);
+    let tau4 = n4z + 0.001 * qdd[3] + 0.02 * qd[3] + 0.05 * Real::signum0(qd[3]);
     [tau1, tau2, tau3, tau4]
 }
 
@@ -724,55 +719,55 @@ pub fn inverse_dynamics_derivatives(
     qdd: &[f64; DOF],
 ) -> (JointMatrix<f64>, JointMatrix<f64>) {
     let ([s2, s4], [c2, c4]) = Real::sin_cos_array([q[1], q[3]]);
-    let t1: f64 = 0.325 * qd[0] * qd[0];
-    let t2: f64 = 0.325 * qdd[0];
-    let t3: f64 = c2 * t1;
-    let t4: f64 = s2 * t2;
-    let a2x: f64 = t4 - t3;
-    let a2y: f64 = s2 * t1 + c2 * t2;
-    let w2z: f64 = qd[0] + qd[1];
-    let dw2z: f64 = qdd[0] + qdd[1];
-    let t5: f64 = w2z * w2z;
-    let a3x: f64 = a2x - 0.275 * t5;
-    let a3y: f64 = -(a2y + 0.275 * dw2z);
-    let t6: f64 = c4 * a3x;
-    let t7: f64 = -s4 * a3y;
-    let a4x: f64 = t6 - t7;
-    let a4y: f64 = c4 * a3y - s4 * a3x;
-    let f4x: f64 = 0.3 * a4x;
-    let f4y: f64 = 0.3 * a4y;
-    let t8: f64 = c4 * f4x;
-    let t9: f64 = s4 * f4x;
-    let t10: f64 = c4 * f4y;
-    let f3x: f64 = a3x + t8 - s4 * f4y;
-    let f3y: f64 = t9 + t10 + a3y;
-    let ac2x: f64 = a2x - 0.1375 * t5;
-    let ac2y: f64 = a2y + 0.1375 * dw2z;
-    let f2x: f64 = f3x + 5.0 * ac2x;
-    let f2y: f64 = 5.0 * ac2y - f3y;
-    let da2y_dq2: f64 = t3 - t4;
-    let da4x_dq2: f64 = c4 * a2y - s4 * da2y_dq2;
-    let da4y_dq2: f64 = -s4 * a2y - c4 * da2y_dq2;
-    let df4x_dq2: f64 = 0.3 * da4x_dq2;
-    let df4y_dq2: f64 = 0.3 * da4y_dq2;
-    let df3x_dq2: f64 = a2y + c4 * df4x_dq2 - s4 * df4y_dq2;
-    let df3y_dq2: f64 = s4 * df4x_dq2 + c4 * df4y_dq2 - da2y_dq2;
-    let df2x_dq2: f64 = df3x_dq2 + 5.0 * a2y;
-    let df2y_dq2: f64 = 5.0 * da2y_dq2 - df3y_dq2;
-    let dtau2_dq2: f64 = 0.6875 * da2y_dq2 - 0.275 * df3y_dq2;
-    let dtau1_dq2: f64 = dtau2_dq2
+    let t1 = 0.325 * qd[0] * qd[0];
+    let t2 = 0.325 * qdd[0];
+    let t3 = c2 * t1;
+    let t4 = s2 * t2;
+    let a2x = t4 - t3;
+    let a2y = s2 * t1 + c2 * t2;
+    let w2z = qd[0] + qd[1];
+    let dw2z = qdd[0] + qdd[1];
+    let t5 = w2z * w2z;
+    let a3x = a2x - 0.275 * t5;
+    let a3y = -(a2y + 0.275 * dw2z);
+    let t6 = c4 * a3x;
+    let t7 = -s4 * a3y;
+    let a4x = t6 - t7;
+    let a4y = c4 * a3y - s4 * a3x;
+    let f4x = 0.3 * a4x;
+    let f4y = 0.3 * a4y;
+    let t8 = c4 * f4x;
+    let t9 = s4 * f4x;
+    let t10 = c4 * f4y;
+    let f3x = a3x + t8 - s4 * f4y;
+    let f3y = t9 + t10 + a3y;
+    let ac2x = a2x - 0.1375 * t5;
+    let ac2y = a2y + 0.1375 * dw2z;
+    let f2x = f3x + 5.0 * ac2x;
+    let f2y = 5.0 * ac2y - f3y;
+    let da2y_dq2 = t3 - t4;
+    let da4x_dq2 = c4 * a2y - s4 * da2y_dq2;
+    let da4y_dq2 = -s4 * a2y - c4 * da2y_dq2;
+    let df4x_dq2 = 0.3 * da4x_dq2;
+    let df4y_dq2 = 0.3 * da4y_dq2;
+    let df3x_dq2 = a2y + c4 * df4x_dq2 - s4 * df4y_dq2;
+    let df3y_dq2 = s4 * df4x_dq2 + c4 * df4y_dq2 - da2y_dq2;
+    let df2x_dq2 = df3x_dq2 + 5.0 * a2y;
+    let df2y_dq2 = 5.0 * da2y_dq2 - df3y_dq2;
+    let dtau2_dq2 = 0.6875 * da2y_dq2 - 0.275 * df3y_dq2;
+    let dtau1_dq2 = dtau2_dq2
         + 0.325 * (c2 * f2x + s2 * df2x_dq2 + c2 * df2y_dq2 - s2 * f2y);
-    let da4y_dq4: f64 = t7 - t6;
-    let df4y_dq4: f64 = 0.3 * da4y_dq4;
-    let df3x_dq4: f64 = t10 - t9 - (t10 + s4 * df4y_dq4);
-    let df3y_dq4: f64 = t8 + c4 * df4y_dq4;
-    let dtau2_dq4: f64 = -0.275 * df3y_dq4;
-    let dtau1_dq4: f64 = dtau2_dq4 + 0.325 * (s2 * df3x_dq4 - c2 * df3y_dq4);
-    let t11: f64 = 0.67925 * s2;
-    let t12: f64 = -qd[1] * t11;
-    let dtau2_dqd1: f64 = qd[0] * t11;
-    let dtau1_dqd2: f64 = t12 - dtau2_dqd1;
-    let dtau1_dqd1: f64 = t12 + 0.5;
+    let da4y_dq4 = t7 - t6;
+    let df4y_dq4 = 0.3 * da4y_dq4;
+    let df3x_dq4 = t10 - t9 - (t10 + s4 * df4y_dq4);
+    let df3y_dq4 = t8 + c4 * df4y_dq4;
+    let dtau2_dq4 = -0.275 * df3y_dq4;
+    let dtau1_dq4 = dtau2_dq4 + 0.325 * (s2 * df3x_dq4 - c2 * df3y_dq4);
+    let t11 = 0.67925 * s2;
+    let t12 = -qd[1] * t11;
+    let dtau2_dqd1 = qd[0] * t11;
+    let dtau1_dqd2 = t12 - dtau2_dqd1;
+    let dtau1_dqd1 = t12 + 0.5;
     (
         [
             [0.0, dtau1_dq2, 0.0, dtau1_dq4],
@@ -816,47 +811,47 @@ pub fn forward_dynamics(
     tau: &[f64; DOF],
 ) -> [f64; DOF] {
     let ([s2, s4], [c2, c4]) = Real::sin_cos_array([q[1], q[3]]);
-    let ic1_33: f64 = 0.67925 * c2 + 1.149_001_666_666_666_7;
-    let m12: f64 = 0.339_625 * c2 + 0.228_705_833_333_333_39;
-    let m11: f64 = ic1_33 + 0.05;
-    let t1: f64 = 0.325 * qd[0] * qd[0];
-    let a2x: f64 = -c2 * t1;
-    let a2y: f64 = s2 * t1;
-    let w2z: f64 = qd[0] + qd[1];
-    let t2: f64 = w2z * w2z;
-    let a3x: f64 = a2x - 0.275 * t2;
-    let a4x: f64 = c4 * a3x - s4 * a2y;
-    let a4y: f64 = -s4 * a3x - c4 * a2y;
-    let f4x: f64 = 0.3 * a4x;
-    let f4y: f64 = 0.3 * a4y;
-    let f3x: f64 = a3x + c4 * f4x - s4 * f4y;
-    let f3y: f64 = s4 * f4x + c4 * f4y - a2y;
-    let ac2x: f64 = a2x - 0.1375 * t2;
-    let f2x: f64 = f3x + 5.0 * ac2x;
-    let f2y: f64 = 5.0 * a2y - f3y;
-    let n2z: f64 = 0.6875 * a2y - 0.275 * f3y;
-    let f1y: f64 = s2 * f2x + c2 * f2y;
-    let n1z: f64 = n2z + 0.325 * f1y;
-    let tau1: f64 = n1z + 0.5 * qd[0] + Real::signum0(qd[0]);
-    let tau2: f64 = n2z + 0.3 * qd[1] + 0.5 * Real::signum0(qd[1]);
-    let tau3: f64 = 20.0 * qd[2] + 5.0 * Real::signum0(qd[2]) - 12.753;
-    let tau4: f64 = 0.02 * qd[3] + 0.05 * Real::signum0(qd[3]);
-    let inv_d1: f64 = 1.0 / m11;
-    let l21: f64 = m12 * inv_d1;
-    let t3: f64 = 0.000_134_999_999_999_999_97 * inv_d1;
-    let d2: f64 = 0.248_705_833_333_333_38 - m11 * l21 * l21;
-    let inv_d2: f64 = 1.0 / d2;
-    let l42: f64 = inv_d2 * (m11 * l21 * t3 - 0.000_134_999_999_999_999_97);
-    let d4: f64 = 0.001_135 - m11 * t3 * t3 - d2 * l42 * l42;
-    let inv_d4: f64 = 1.0 / d4;
-    let z1: f64 = tau[0] - tau1;
-    let z2: f64 = tau[1] - tau2 - l21 * z1;
-    let z3: f64 = tau[2] - tau3;
-    let z4: f64 = tau[3] - tau4 + t3 * z1 - l42 * z2;
-    let qdd4: f64 = inv_d4 * z4;
-    let qdd3: f64 = 0.555_555_555_555_555_6 * z3;
-    let qdd2: f64 = inv_d2 * z2 - l42 * qdd4;
-    let qdd1: f64 = inv_d1 * z1 - l21 * qdd2 + t3 * qdd4;
+    let ic1_33 = 0.67925 * c2 + 1.149_001_666_666_666_7;
+    let m12 = 0.339_625 * c2 + 0.228_705_833_333_333_39;
+    let m11 = ic1_33 + 0.05;
+    let t1 = 0.325 * qd[0] * qd[0];
+    let a2x = -c2 * t1;
+    let a2y = s2 * t1;
+    let w2z = qd[0] + qd[1];
+    let t2 = w2z * w2z;
+    let a3x = a2x - 0.275 * t2;
+    let a4x = c4 * a3x - s4 * a2y;
+    let a4y = -s4 * a3x - c4 * a2y;
+    let f4x = 0.3 * a4x;
+    let f4y = 0.3 * a4y;
+    let f3x = a3x + c4 * f4x - s4 * f4y;
+    let f3y = s4 * f4x + c4 * f4y - a2y;
+    let ac2x = a2x - 0.1375 * t2;
+    let f2x = f3x + 5.0 * ac2x;
+    let f2y = 5.0 * a2y - f3y;
+    let n2z = 0.6875 * a2y - 0.275 * f3y;
+    let f1y = s2 * f2x + c2 * f2y;
+    let n1z = n2z + 0.325 * f1y;
+    let tau1 = n1z + 0.5 * qd[0] + Real::signum0(qd[0]);
+    let tau2 = n2z + 0.3 * qd[1] + 0.5 * Real::signum0(qd[1]);
+    let tau3 = 20.0 * qd[2] + 5.0 * Real::signum0(qd[2]) - 12.753;
+    let tau4 = 0.02 * qd[3] + 0.05 * Real::signum0(qd[3]);
+    let inv_d1 = 1.0 / m11;
+    let l21 = m12 * inv_d1;
+    let t3 = 0.000_134_999_999_999_999_97 * inv_d1;
+    let d2 = 0.248_705_833_333_333_38 - m11 * l21 * l21;
+    let inv_d2 = 1.0 / d2;
+    let l42 = inv_d2 * (m11 * l21 * t3 - 0.000_134_999_999_999_999_97);
+    let d4 = 0.001_135 - m11 * t3 * t3 - d2 * l42 * l42;
+    let inv_d4 = 1.0 / d4;
+    let z1 = tau[0] - tau1;
+    let z2 = tau[1] - tau2 - l21 * z1;
+    let z3 = tau[2] - tau3;
+    let z4 = tau[3] - tau4 + t3 * z1 - l42 * z2;
+    let qdd4 = inv_d4 * z4;
+    let qdd3 = 0.555_555_555_555_555_6 * z3;
+    let qdd2 = inv_d2 * z2 - l42 * qdd4;
+    let qdd1 = inv_d1 * z1 - l21 * qdd2 + t3 * qdd4;
     [qdd1, qdd2, qdd3, qdd4]
 }
 
@@ -874,53 +869,49 @@ fn forward_dynamics_lanes(
     tau: &[Lanes; DOF],
 ) -> [Lanes; DOF] {
     let ([s2, s4], [c2, c4]) = Real::sin_cos_array([q[1], q[3]]);
-    let ic1_33: Lanes = Lanes::splat(0.67925) * c2
-        + Lanes::splat(1.149_001_666_666_666_7);
-    let m12: Lanes = Lanes::splat(0.339_625) * c2
-        + Lanes::splat(0.228_705_833_333_333_39);
-    let m11: Lanes = ic1_33 + Lanes::splat(0.05);
-    let t1: Lanes = Lanes::splat(0.325) * qd[0] * qd[0];
-    let a2x: Lanes = -c2 * t1;
-    let a2y: Lanes = s2 * t1;
-    let w2z: Lanes = qd[0] + qd[1];
-    let t2: Lanes = w2z * w2z;
-    let a3x: Lanes = a2x - Lanes::splat(0.275) * t2;
-    let a4x: Lanes = c4 * a3x - s4 * a2y;
-    let a4y: Lanes = -s4 * a3x - c4 * a2y;
-    let f4x: Lanes = Lanes::splat(0.3) * a4x;
-    let f4y: Lanes = Lanes::splat(0.3) * a4y;
-    let f3x: Lanes = a3x + c4 * f4x - s4 * f4y;
-    let f3y: Lanes = s4 * f4x + c4 * f4y - a2y;
-    let ac2x: Lanes = a2x - Lanes::splat(0.1375) * t2;
-    let f2x: Lanes = f3x + Lanes::splat(5.0) * ac2x;
-    let f2y: Lanes = Lanes::splat(5.0) * a2y - f3y;
-    let n2z: Lanes = Lanes::splat(0.6875) * a2y - Lanes::splat(0.275) * f3y;
-    let f1y: Lanes = s2 * f2x + c2 * f2y;
-    let n1z: Lanes = n2z + Lanes::splat(0.325) * f1y;
-    let tau1: Lanes = n1z + Lanes::splat(0.5) * qd[0] + Real::signum0(qd[0]);
-    let tau2: Lanes = n2z + Lanes::splat(0.3) * qd[1]
+    let ic1_33 = Lanes::splat(0.67925) * c2 + Lanes::splat(1.149_001_666_666_666_7);
+    let m12 = Lanes::splat(0.339_625) * c2 + Lanes::splat(0.228_705_833_333_333_39);
+    let m11 = ic1_33 + Lanes::splat(0.05);
+    let t1 = Lanes::splat(0.325) * qd[0] * qd[0];
+    let a2x = -c2 * t1;
+    let a2y = s2 * t1;
+    let w2z = qd[0] + qd[1];
+    let t2 = w2z * w2z;
+    let a3x = a2x - Lanes::splat(0.275) * t2;
+    let a4x = c4 * a3x - s4 * a2y;
+    let a4y = -s4 * a3x - c4 * a2y;
+    let f4x = Lanes::splat(0.3) * a4x;
+    let f4y = Lanes::splat(0.3) * a4y;
+    let f3x = a3x + c4 * f4x - s4 * f4y;
+    let f3y = s4 * f4x + c4 * f4y - a2y;
+    let ac2x = a2x - Lanes::splat(0.1375) * t2;
+    let f2x = f3x + Lanes::splat(5.0) * ac2x;
+    let f2y = Lanes::splat(5.0) * a2y - f3y;
+    let n2z = Lanes::splat(0.6875) * a2y - Lanes::splat(0.275) * f3y;
+    let f1y = s2 * f2x + c2 * f2y;
+    let n1z = n2z + Lanes::splat(0.325) * f1y;
+    let tau1 = n1z + Lanes::splat(0.5) * qd[0] + Real::signum0(qd[0]);
+    let tau2 = n2z + Lanes::splat(0.3) * qd[1]
         + Lanes::splat(0.5) * Real::signum0(qd[1]);
-    let tau3: Lanes = Lanes::splat(20.0) * qd[2]
-        + Lanes::splat(5.0) * Real::signum0(qd[2]) - Lanes::splat(12.753);
-    let tau4: Lanes = Lanes::splat(0.02) * qd[3]
-        + Lanes::splat(0.05) * Real::signum0(qd[3]);
-    let inv_d1: Lanes = Lanes::splat(1.0) / m11;
-    let l21: Lanes = m12 * inv_d1;
-    let t3: Lanes = Lanes::splat(0.000_134_999_999_999_999_97) * inv_d1;
-    let d2: Lanes = Lanes::splat(0.248_705_833_333_333_38) - m11 * l21 * l21;
-    let inv_d2: Lanes = Lanes::splat(1.0) / d2;
-    let l42: Lanes = inv_d2
-        * (m11 * l21 * t3 - Lanes::splat(0.000_134_999_999_999_999_97));
-    let d4: Lanes = Lanes::splat(0.001_135) - m11 * t3 * t3 - d2 * l42 * l42;
-    let inv_d4: Lanes = Lanes::splat(1.0) / d4;
-    let z1: Lanes = tau[0] - tau1;
-    let z2: Lanes = tau[1] - tau2 - l21 * z1;
-    let z3: Lanes = tau[2] - tau3;
-    let z4: Lanes = tau[3] - tau4 + t3 * z1 - l42 * z2;
-    let qdd4: Lanes = inv_d4 * z4;
-    let qdd3: Lanes = Lanes::splat(0.555_555_555_555_555_6) * z3;
-    let qdd2: Lanes = inv_d2 * z2 - l42 * qdd4;
-    let qdd1: Lanes = inv_d1 * z1 - l21 * qdd2 + t3 * qdd4;
+    let tau3 = Lanes::splat(20.0) * qd[2] + Lanes::splat(5.0) * Real::signum0(qd[2])
+        - Lanes::splat(12.753);
+    let tau4 = Lanes::splat(0.02) * qd[3] + Lanes::splat(0.05) * Real::signum0(qd[3]);
+    let inv_d1 = Lanes::splat(1.0) / m11;
+    let l21 = m12 * inv_d1;
+    let t3 = Lanes::splat(0.000_134_999_999_999_999_97) * inv_d1;
+    let d2 = Lanes::splat(0.248_705_833_333_333_38) - m11 * l21 * l21;
+    let inv_d2 = Lanes::splat(1.0) / d2;
+    let l42 = inv_d2 * (m11 * l21 * t3 - Lanes::splat(0.000_134_999_999_999_999_97));
+    let d4 = Lanes::splat(0.001_135) - m11 * t3 * t3 - d2 * l42 * l42;
+    let inv_d4 = Lanes::splat(1.0) / d4;
+    let z1 = tau[0] - tau1;
+    let z2 = tau[1] - tau2 - l21 * z1;
+    let z3 = tau[2] - tau3;
+    let z4 = tau[3] - tau4 + t3 * z1 - l42 * z2;
+    let qdd4 = inv_d4 * z4;
+    let qdd3 = Lanes::splat(0.555_555_555_555_555_6) * z3;
+    let qdd2 = inv_d2 * z2 - l42 * qdd4;
+    let qdd1 = inv_d1 * z1 - l21 * qdd2 + t3 * qdd4;
     [qdd1, qdd2, qdd3, qdd4]
 }
 
@@ -979,112 +970,111 @@ pub fn forward_dynamics_derivatives(
     tau: &[f64; DOF],
 ) -> (JointMatrix<f64>, JointMatrix<f64>, JointMatrix<f64>) {
     let ([s2, s4], [c2, c4]) = Real::sin_cos_array([q[1], q[3]]);
-    let ic1_33: f64 = 0.67925 * c2 + 1.149_001_666_666_666_7;
-    let m12: f64 = 0.339_625 * c2 + 0.228_705_833_333_333_39;
-    let m11: f64 = ic1_33 + 0.05;
-    let t1: f64 = 0.325 * qd[0] * qd[0];
-    let da2y_dq2: f64 = c2 * t1;
-    let a2y: f64 = s2 * t1;
-    let w2z: f64 = qd[0] + qd[1];
-    let t2: f64 = w2z * w2z;
-    let t3: f64 = -0.275 * t2;
-    let a3x: f64 = t3 - da2y_dq2;
-    let a4x: f64 = c4 * a3x - s4 * a2y;
-    let a4y: f64 = -s4 * a3x - c4 * a2y;
-    let f4x: f64 = 0.3 * a4x;
-    let f4y: f64 = 0.3 * a4y;
-    let f3x: f64 = a3x + c4 * f4x - s4 * f4y;
-    let f3y: f64 = s4 * f4x + c4 * f4y - a2y;
-    let t4: f64 = -0.1375 * t2;
-    let ac2x: f64 = t4 - da2y_dq2;
-    let f2x: f64 = f3x + 5.0 * ac2x;
-    let f2y: f64 = 5.0 * a2y - f3y;
-    let n2z: f64 = 0.6875 * a2y - 0.275 * f3y;
-    let f1y: f64 = s2 * f2x + c2 * f2y;
-    let n1z: f64 = n2z + 0.325 * f1y;
-    let tau1: f64 = n1z + 0.5 * qd[0] + Real::signum0(qd[0]);
-    let tau2: f64 = n2z + 0.3 * qd[1] + 0.5 * Real::signum0(qd[1]);
-    let tau4: f64 = 0.02 * qd[3] + 0.05 * Real::signum0(qd[3]);
-    let inv_d1: f64 = 1.0 / m11;
-    let l21: f64 = m12 * inv_d1;
-    let t5: f64 = 0.000_134_999_999_999_999_97 * inv_d1;
-    let d2: f64 = 0.248_705_833_333_333_38 - m11 * l21 * l21;
-    let inv_d2: f64 = 1.0 / d2;
-    let l42: f64 = inv_d2 * (m11 * l21 * t5 - 0.000_134_999_999_999_999_97);
-    let d4: f64 = 0.001_135 - m11 * t5 * t5 - d2 * l42 * l42;
-    let dqdd4_dtau4: f64 = 1.0 / d4;
-    let z1: f64 = tau[0] - tau1;
-    let z2: f64 = tau[1] - tau2 - l21 * z1;
-    let z4: f64 = tau[3] - tau4 + t5 * z1 - l42 * z2;
-    let qdd4: f64 = dqdd4_dtau4 * z4;
-    let qdd2: f64 = inv_d2 * z2 - l42 * qdd4;
-    let qdd1: f64 = inv_d1 * z1 - l21 * qdd2 + t5 * qdd4;
-    let t6: f64 = 0.67925 * s2;
-    let t7: f64 = -qd[1] * t6;
-    let dtau2_dqd1: f64 = qd[0] * t6;
-    let dtau1_dqd2: f64 = t7 - dtau2_dqd1;
-    let dtau1_dqd1: f64 = t7 + 0.5;
-    let t8: f64 = 0.325 * qdd1;
-    let t9: f64 = s2 * t8;
-    let t10: f64 = t9 - da2y_dq2;
-    let dac3x_dq2: f64 = a2y + c2 * t8;
-    let dw2z: f64 = qdd2 + qdd1;
-    let ac3x: f64 = t3 + t10;
-    let ac3y: f64 = -(dac3x_dq2 + 0.275 * dw2z);
-    let t11: f64 = c4 * ac3x;
-    let t12: f64 = -s4 * ac3y;
-    let ac4x: f64 = t11 - t12;
-    let ac4y: f64 = c4 * ac3y - s4 * ac3x;
-    let t13: f64 = 0.3 * ac4x;
-    let t14: f64 = 0.3 * ac4y;
-    let t15: f64 = c4 * t13;
-    let t16: f64 = s4 * t13;
-    let t17: f64 = c4 * t14;
-    let ac2y: f64 = dac3x_dq2 + 0.1375 * dw2z;
-    let dac2y_dq2: f64 = da2y_dq2 - t9;
-    let dac4x_dq2: f64 = c4 * dac3x_dq2 - s4 * dac2y_dq2;
-    let dac4y_dq2: f64 = -s4 * dac3x_dq2 - c4 * dac2y_dq2;
-    let t18: f64 = 0.3 * dac4x_dq2;
-    let t19: f64 = 0.3 * dac4y_dq2;
-    let t20: f64 = s4 * t18 + c4 * t19 - dac2y_dq2;
-    let dtau2_dq2: f64 = 0.6875 * dac2y_dq2 - 0.275 * t20;
-    let dtau1_dq2: f64 = dtau2_dq2
+    let ic1_33 = 0.67925 * c2 + 1.149_001_666_666_666_7;
+    let m12 = 0.339_625 * c2 + 0.228_705_833_333_333_39;
+    let m11 = ic1_33 + 0.05;
+    let t1 = 0.325 * qd[0] * qd[0];
+    let da2y_dq2 = c2 * t1;
+    let a2y = s2 * t1;
+    let w2z = qd[0] + qd[1];
+    let t2 = w2z * w2z;
+    let t3 = -0.275 * t2;
+    let a3x = t3 - da2y_dq2;
+    let a4x = c4 * a3x - s4 * a2y;
+    let a4y = -s4 * a3x - c4 * a2y;
+    let f4x = 0.3 * a4x;
+    let f4y = 0.3 * a4y;
+    let f3x = a3x + c4 * f4x - s4 * f4y;
+    let f3y = s4 * f4x + c4 * f4y - a2y;
+    let t4 = -0.1375 * t2;
+    let ac2x = t4 - da2y_dq2;
+    let f2x = f3x + 5.0 * ac2x;
+    let f2y = 5.0 * a2y - f3y;
+    let n2z = 0.6875 * a2y - 0.275 * f3y;
+    let f1y = s2 * f2x + c2 * f2y;
+    let n1z = n2z + 0.325 * f1y;
+    let tau1 = n1z + 0.5 * qd[0] + Real::signum0(qd[0]);
+    let tau2 = n2z + 0.3 * qd[1] + 0.5 * Real::signum0(qd[1]);
+    let tau4 = 0.02 * qd[3] + 0.05 * Real::signum0(qd[3]);
+    let inv_d1 = 1.0 / m11;
+    let l21 = m12 * inv_d1;
+    let t5 = 0.000_134_999_999_999_999_97 * inv_d1;
+    let d2 = 0.248_705_833_333_333_38 - m11 * l21 * l21;
+    let inv_d2 = 1.0 / d2;
+    let l42 = inv_d2 * (m11 * l21 * t5 - 0.000_134_999_999_999_999_97);
+    let d4 = 0.001_135 - m11 * t5 * t5 - d2 * l42 * l42;
+    let dqdd4_dtau4 = 1.0 / d4;
+    let z1 = tau[0] - tau1;
+    let z2 = tau[1] - tau2 - l21 * z1;
+    let z4 = tau[3] - tau4 + t5 * z1 - l42 * z2;
+    let qdd4 = dqdd4_dtau4 * z4;
+    let qdd2 = inv_d2 * z2 - l42 * qdd4;
+    let qdd1 = inv_d1 * z1 - l21 * qdd2 + t5 * qdd4;
+    let t6 = 0.67925 * s2;
+    let t7 = -qd[1] * t6;
+    let dtau2_dqd1 = qd[0] * t6;
+    let dtau1_dqd2 = t7 - dtau2_dqd1;
+    let dtau1_dqd1 = t7 + 0.5;
+    let t8 = 0.325 * qdd1;
+    let t9 = s2 * t8;
+    let t10 = t9 - da2y_dq2;
+    let dac3x_dq2 = a2y + c2 * t8;
+    let dw2z = qdd2 + qdd1;
+    let ac3x = t3 + t10;
+    let ac3y = -(dac3x_dq2 + 0.275 * dw2z);
+    let t11 = c4 * ac3x;
+    let t12 = -s4 * ac3y;
+    let ac4x = t11 - t12;
+    let ac4y = c4 * ac3y - s4 * ac3x;
+    let t13 = 0.3 * ac4x;
+    let t14 = 0.3 * ac4y;
+    let t15 = c4 * t13;
+    let t16 = s4 * t13;
+    let t17 = c4 * t14;
+    let ac2y = dac3x_dq2 + 0.1375 * dw2z;
+    let dac2y_dq2 = da2y_dq2 - t9;
+    let dac4x_dq2 = c4 * dac3x_dq2 - s4 * dac2y_dq2;
+    let dac4y_dq2 = -s4 * dac3x_dq2 - c4 * dac2y_dq2;
+    let t18 = 0.3 * dac4x_dq2;
+    let t19 = 0.3 * dac4y_dq2;
+    let t20 = s4 * t18 + c4 * t19 - dac2y_dq2;
+    let dtau2_dq2 = 0.6875 * dac2y_dq2 - 0.275 * t20;
+    let dtau1_dq2 = dtau2_dq2
         + 0.325
             * (c2 * (ac3x + t15 - s4 * t14 + 5.0 * (t4 + t10))
                 + s2 * (c4 * t18 - s4 * t19 + 6.0 * dac3x_dq2)
                 + c2 * (5.0 * dac2y_dq2 - t20) - s2 * (5.0 * ac2y - (t16 + t17 + ac3y)));
-    let dac4y_dq4: f64 = t12 - t11;
-    let t21: f64 = 0.3 * dac4y_dq4;
-    let t22: f64 = t15 + c4 * t21;
-    let dtau2_dq4: f64 = -0.275 * t22;
-    let dtau1_dq4: f64 = dtau2_dq4
-        + 0.325 * (s2 * (t17 - t16 - (t17 + s4 * t21)) - c2 * t22);
-    let t23: f64 = l21 * dtau1_dq2 - dtau2_dq2;
-    let dqdd4_dq2: f64 = dqdd4_dtau4 * (-t5 * dtau1_dq2 - l42 * t23);
-    let dqdd2_dq2: f64 = inv_d2 * t23 - l42 * dqdd4_dq2;
-    let dqdd1_dq2: f64 = t5 * dqdd4_dq2 - inv_d1 * dtau1_dq2 - l21 * dqdd2_dq2;
-    let t24: f64 = l21 * dtau1_dq4 - dtau2_dq4;
-    let dqdd4_dq4: f64 = dqdd4_dtau4 * (-t5 * dtau1_dq4 - l42 * t24);
-    let dqdd2_dq4: f64 = inv_d2 * t24 - l42 * dqdd4_dq4;
-    let dqdd1_dq4: f64 = t5 * dqdd4_dq4 - inv_d1 * dtau1_dq4 - l21 * dqdd2_dq4;
-    let t25: f64 = l21 * dtau1_dqd1 - dtau2_dqd1;
-    let dqdd4_dqd1: f64 = dqdd4_dtau4 * (-t5 * dtau1_dqd1 - l42 * t25);
-    let dqdd2_dqd1: f64 = inv_d2 * t25 - l42 * dqdd4_dqd1;
-    let dqdd1_dqd1: f64 = t5 * dqdd4_dqd1 - inv_d1 * dtau1_dqd1 - l21 * dqdd2_dqd1;
-    let t26: f64 = l21 * dtau1_dqd2 - 0.3;
-    let dqdd4_dqd2: f64 = dqdd4_dtau4 * (-t5 * dtau1_dqd2 - l42 * t26);
-    let dqdd2_dqd2: f64 = inv_d2 * t26 - l42 * dqdd4_dqd2;
-    let dqdd1_dqd2: f64 = t5 * dqdd4_dqd2 - inv_d1 * dtau1_dqd2 - l21 * dqdd2_dqd2;
-    let dqdd4_dqd4: f64 = -0.02 * dqdd4_dtau4;
-    let dqdd2_dqd4: f64 = -l42 * dqdd4_dqd4;
-    let dqdd1_dqd4: f64 = t5 * dqdd4_dqd4 - l21 * dqdd2_dqd4;
-    let dqdd4_dtau1: f64 = dqdd4_dtau4 * (t5 + l21 * l42);
-    let dqdd2_dtau1: f64 = -l21 * inv_d2 - l42 * dqdd4_dtau1;
-    let dqdd1_dtau1: f64 = inv_d1 - l21 * dqdd2_dtau1 + t5 * dqdd4_dtau1;
-    let dqdd2_dtau4: f64 = -l42 * dqdd4_dtau4;
-    let dqdd2_dtau2: f64 = inv_d2 - l42 * dqdd2_dtau4;
-    let dqdd1_dtau2: f64 = t5 * dqdd2_dtau4 - l21 * dqdd2_dtau2;
-    let dqdd1_dtau4: f64 = t5 * dqdd4_dtau4 - l21 * dqdd2_dtau4;
+    let dac4y_dq4 = t12 - t11;
+    let t21 = 0.3 * dac4y_dq4;
+    let t22 = t15 + c4 * t21;
+    let dtau2_dq4 = -0.275 * t22;
+    let dtau1_dq4 = dtau2_dq4 + 0.325 * (s2 * (t17 - t16 - (t17 + s4 * t21)) - c2 * t22);
+    let t23 = l21 * dtau1_dq2 - dtau2_dq2;
+    let dqdd4_dq2 = dqdd4_dtau4 * (-t5 * dtau1_dq2 - l42 * t23);
+    let dqdd2_dq2 = inv_d2 * t23 - l42 * dqdd4_dq2;
+    let dqdd1_dq2 = t5 * dqdd4_dq2 - inv_d1 * dtau1_dq2 - l21 * dqdd2_dq2;
+    let t24 = l21 * dtau1_dq4 - dtau2_dq4;
+    let dqdd4_dq4 = dqdd4_dtau4 * (-t5 * dtau1_dq4 - l42 * t24);
+    let dqdd2_dq4 = inv_d2 * t24 - l42 * dqdd4_dq4;
+    let dqdd1_dq4 = t5 * dqdd4_dq4 - inv_d1 * dtau1_dq4 - l21 * dqdd2_dq4;
+    let t25 = l21 * dtau1_dqd1 - dtau2_dqd1;
+    let dqdd4_dqd1 = dqdd4_dtau4 * (-t5 * dtau1_dqd1 - l42 * t25);
+    let dqdd2_dqd1 = inv_d2 * t25 - l42 * dqdd4_dqd1;
+    let dqdd1_dqd1 = t5 * dqdd4_dqd1 - inv_d1 * dtau1_dqd1 - l21 * dqdd2_dqd1;
+    let t26 = l21 * dtau1_dqd2 - 0.3;
+    let dqdd4_dqd2 = dqdd4_dtau4 * (-t5 * dtau1_dqd2 - l42 * t26);
+    let dqdd2_dqd2 = inv_d2 * t26 - l42 * dqdd4_dqd2;
+    let dqdd1_dqd2 = t5 * dqdd4_dqd2 - inv_d1 * dtau1_dqd2 - l21 * dqdd2_dqd2;
+    let dqdd4_dqd4 = -0.02 * dqdd4_dtau4;
+    let dqdd2_dqd4 = -l42 * dqdd4_dqd4;
+    let dqdd1_dqd4 = t5 * dqdd4_dqd4 - l21 * dqdd2_dqd4;
+    let dqdd4_dtau1 = dqdd4_dtau4 * (t5 + l21 * l42);
+    let dqdd2_dtau1 = -l21 * inv_d2 - l42 * dqdd4_dtau1;
+    let dqdd1_dtau1 = inv_d1 - l21 * dqdd2_dtau1 + t5 * dqdd4_dtau1;
+    let dqdd2_dtau4 = -l42 * dqdd4_dtau4;
+    let dqdd2_dtau2 = inv_d2 - l42 * dqdd2_dtau4;
+    let dqdd1_dtau2 = t5 * dqdd2_dtau4 - l21 * dqdd2_dtau2;
+    let dqdd1_dtau4 = t5 * dqdd4_dtau4 - l21 * dqdd2_dtau4;
     (
         [
             [0.0, dqdd1_dq2, 0.0, dqdd1_dq4],
@@ -1129,52 +1119,52 @@ pub fn joint_wrenches(
     qdd: &[f64; DOF],
 ) -> [[f64; 6]; DOF] {
     let ([s2, s4], [c2, c4]) = Real::sin_cos_array([q[1], q[3]]);
-    let t1: f64 = qd[0] * qd[0];
-    let t2: f64 = 0.325 * t1;
-    let t3: f64 = 0.325 * qdd[0];
-    let a2x: f64 = s2 * t3 - c2 * t2;
-    let a2y: f64 = s2 * t2 + c2 * t3;
-    let w2z: f64 = qd[0] + qd[1];
-    let dw2z: f64 = qdd[0] + qdd[1];
-    let t4: f64 = w2z * w2z;
-    let a3x: f64 = a2x - 0.275 * t4;
-    let a3y: f64 = -(a2y + 0.275 * dw2z);
-    let a3z: f64 = qdd[2] - 9.81;
-    let a4x: f64 = c4 * a3x + s4 * a3y;
-    let a4y: f64 = c4 * a3y - s4 * a3x;
-    let dw4z: f64 = qdd[3] - dw2z;
-    let f4x: f64 = 0.3 * a4x;
-    let f4y: f64 = 0.3 * a4y;
-    let f4z: f64 = 0.3 * a3z;
-    let idw4z: f64 = 0.000_134_999_999_999_999_97 * dw4z;
-    let n4x: f64 = -0.003 * a4y;
-    let n4y: f64 = 0.003 * a4x;
-    let idw3z: f64 = -0.00005 * dw2z;
-    let f3x: f64 = a3x + c4 * f4x - s4 * f4y;
-    let f3y: f64 = s4 * f4x + c4 * f4y + a3y;
-    let f3z: f64 = 1.3 * a3z;
-    let n3x: f64 = c4 * n4x - s4 * n4y + 0.2 * a3y;
-    let n3y: f64 = s4 * n4x + c4 * n4y - 0.2 * a3x;
-    let n3z: f64 = idw4z + idw3z;
-    let n2x: f64 = n3x - q[2] * f3y;
-    let ac2x: f64 = a2x - 0.1375 * t4;
-    let ac2y: f64 = a2y + 0.1375 * dw2z;
-    let idw2z: f64 = 0.035_677_083_333_333_34 * dw2z;
-    let f2x: f64 = f3x + 5.0 * ac2x;
-    let f2y: f64 = 5.0 * ac2y - f3y;
-    let f2z: f64 = 49.050_000_000_000_004 - f3z;
-    let n2y: f64 = 0.357_500_000_000_000_04 * a3z - (n3y + q[2] * f3x)
+    let t1 = qd[0] * qd[0];
+    let t2 = 0.325 * t1;
+    let t3 = 0.325 * qdd[0];
+    let a2x = s2 * t3 - c2 * t2;
+    let a2y = s2 * t2 + c2 * t3;
+    let w2z = qd[0] + qd[1];
+    let dw2z = qdd[0] + qdd[1];
+    let t4 = w2z * w2z;
+    let a3x = a2x - 0.275 * t4;
+    let a3y = -(a2y + 0.275 * dw2z);
+    let a3z = qdd[2] - 9.81;
+    let a4x = c4 * a3x + s4 * a3y;
+    let a4y = c4 * a3y - s4 * a3x;
+    let dw4z = qdd[3] - dw2z;
+    let f4x = 0.3 * a4x;
+    let f4y = 0.3 * a4y;
+    let f4z = 0.3 * a3z;
+    let idw4z = 0.000_134_999_999_999_999_97 * dw4z;
+    let n4x = -0.003 * a4y;
+    let n4y = 0.003 * a4x;
+    let idw3z = -0.00005 * dw2z;
+    let f3x = a3x + c4 * f4x - s4 * f4y;
+    let f3y = s4 * f4x + c4 * f4y + a3y;
+    let f3z = 1.3 * a3z;
+    let n3x = c4 * n4x - s4 * n4y + 0.2 * a3y;
+    let n3y = s4 * n4x + c4 * n4y - 0.2 * a3x;
+    let n3z = idw4z + idw3z;
+    let n2x = n3x - q[2] * f3y;
+    let ac2x = a2x - 0.1375 * t4;
+    let ac2y = a2y + 0.1375 * dw2z;
+    let idw2z = 0.035_677_083_333_333_34 * dw2z;
+    let f2x = f3x + 5.0 * ac2x;
+    let f2y = 5.0 * ac2y - f3y;
+    let f2z = 49.050_000_000_000_004 - f3z;
+    let n2y = 0.357_500_000_000_000_04 * a3z - (n3y + q[2] * f3x)
         - 6.744_375_000_000_002;
-    let n2z: f64 = -n3z - 0.275 * f3y + idw2z + 0.6875 * ac2y;
-    let t5: f64 = c2 * f2x - s2 * f2y;
-    let t6: f64 = s2 * f2x + c2 * f2y;
-    let f1x: f64 = t5 - 1.1375 * t1;
-    let f1y: f64 = t6 + 1.1375 * qdd[0];
-    let f1z: f64 = f2z + 68.67;
-    let n1x: f64 = c2 * n2x - s2 * n2y - 0.387 * t6 - 0.440_212_5 * qdd[0];
-    let n1y: f64 = s2 * n2x + c2 * n2y + 0.387 * t5 - 0.325 * f2z - 0.440_212_5 * t1
+    let n2z = -n3z - 0.275 * f3y + idw2z + 0.6875 * ac2y;
+    let t5 = c2 * f2x - s2 * f2y;
+    let t6 = s2 * f2x + c2 * f2y;
+    let f1x = t5 - 1.1375 * t1;
+    let f1y = t6 + 1.1375 * qdd[0];
+    let f1z = f2z + 68.67;
+    let n1x = c2 * n2x - s2 * n2y - 0.387 * t6 - 0.440_212_5 * qdd[0];
+    let n1y = s2 * n2x + c2 * n2y + 0.387 * t5 - 0.325 * f2z - 0.440_212_5 * t1
         - 11.158_875;
-    let n1z: f64 = n2z + 0.325 * t6 + 0.254_858_333_333_333_35 * qdd[0];
+    let n1z = n2z + 0.325 * t6 + 0.254_858_333_333_333_35 * qdd[0];
     [
         [f1x, f1y, f1z, n1x, n1y, n1z],
         [f2x, f2y, f2z, n2x, n2y, n2z],
@@ -1208,67 +1198,67 @@ pub fn joint_wrenches_loaded(
     tool_wrench: &[f64; 6],
 ) -> [[f64; 6]; DOF] {
     let ([s1, s2, s4], [c1, c2, c4]) = Real::sin_cos_array([q[0], q[1], q[3]]);
-    let rot2_11: f64 = c1 * c2 - s1 * s2;
-    let t1: f64 = c1 * s2;
-    let t2: f64 = s1 * c2;
-    let rot2_12: f64 = -t1 - t2;
-    let rot2_21: f64 = t1 + t2;
-    let t3: f64 = c4 * rot2_11;
-    let rot4_11: f64 = t3 - s4 * rot2_12;
-    let t4: f64 = -s4 * rot2_11;
-    let rot4_12: f64 = t4 - c4 * rot2_12;
-    let rot4_21: f64 = t4 + c4 * rot2_21;
-    let rot4_22: f64 = -t3 - s4 * rot2_21;
-    let ft4x: f64 = tool_wrench[0] * rot4_11 + tool_wrench[1] * rot4_21;
-    let ft4y: f64 = tool_wrench[0] * rot4_12 + tool_wrench[1] * rot4_22;
-    let nt4x: f64 = tool_wrench[3] * rot4_11 + tool_wrench[4] * rot4_21;
-    let nt4y: f64 = tool_wrench[3] * rot4_12 + tool_wrench[4] * rot4_22;
-    let t5: f64 = qd[0] * qd[0];
-    let t6: f64 = 0.325 * t5;
-    let t7: f64 = 0.325 * qdd[0];
-    let a2x: f64 = s2 * t7 - c2 * t6;
-    let a2y: f64 = s2 * t6 + c2 * t7;
-    let w2z: f64 = qd[0] + qd[1];
-    let dw2z: f64 = qdd[0] + qdd[1];
-    let t8: f64 = w2z * w2z;
-    let a3x: f64 = a2x - 0.275 * t8;
-    let a3y: f64 = -(a2y + 0.275 * dw2z);
-    let a3z: f64 = qdd[2] - 9.81;
-    let a4x: f64 = c4 * a3x + s4 * a3y;
-    let a4y: f64 = c4 * a3y - s4 * a3x;
-    let dw4z: f64 = qdd[3] - dw2z;
-    let idw4z: f64 = 0.000_134_999_999_999_999_97 * dw4z;
-    let f4x: f64 = 0.3 * a4x - ft4x;
-    let f4y: f64 = 0.3 * a4y - ft4y;
-    let f4z: f64 = tool_wrench[2] + 0.3 * a3z;
-    let n4x: f64 = -nt4x - 0.003 * a4y;
-    let n4y: f64 = 0.003 * a4x - nt4y;
-    let n4z: f64 = tool_wrench[5] + idw4z;
-    let idw3z: f64 = -0.00005 * dw2z;
-    let f3x: f64 = a3x + c4 * f4x - s4 * f4y;
-    let f3y: f64 = s4 * f4x + c4 * f4y + a3y;
-    let f3z: f64 = a3z + f4z;
-    let n3x: f64 = c4 * n4x - s4 * n4y + 0.2 * a3y;
-    let n3y: f64 = s4 * n4x + c4 * n4y - 0.2 * a3x;
-    let n3z: f64 = n4z + idw3z;
-    let n2x: f64 = n3x - q[2] * f3y;
-    let ac2x: f64 = a2x - 0.1375 * t8;
-    let ac2y: f64 = a2y + 0.1375 * dw2z;
-    let idw2z: f64 = 0.035_677_083_333_333_34 * dw2z;
-    let f2x: f64 = f3x + 5.0 * ac2x;
-    let f2y: f64 = 5.0 * ac2y - f3y;
-    let f2z: f64 = 49.050_000_000_000_004 - f3z;
-    let n2y: f64 = 0.275 * f3z - (n3y + q[2] * f3x) - 6.744_375_000_000_002;
-    let n2z: f64 = -n3z - 0.275 * f3y + idw2z + 0.6875 * ac2y;
-    let t9: f64 = c2 * f2x - s2 * f2y;
-    let t10: f64 = s2 * f2x + c2 * f2y;
-    let f1x: f64 = t9 - 1.1375 * t5;
-    let f1y: f64 = t10 + 1.1375 * qdd[0];
-    let f1z: f64 = f2z + 68.67;
-    let n1x: f64 = c2 * n2x - s2 * n2y - 0.387 * t10 - 0.440_212_5 * qdd[0];
-    let n1y: f64 = s2 * n2x + c2 * n2y + 0.387 * t9 - 0.325 * f2z - 0.440_212_5 * t5
+    let rot2_11 = c1 * c2 - s1 * s2;
+    let t1 = c1 * s2;
+    let t2 = s1 * c2;
+    let rot2_12 = -t1 - t2;
+    let rot2_21 = t1 + t2;
+    let t3 = c4 * rot2_11;
+    let rot4_11 = t3 - s4 * rot2_12;
+    let t4 = -s4 * rot2_11;
+    let rot4_12 = t4 - c4 * rot2_12;
+    let rot4_21 = t4 + c4 * rot2_21;
+    let rot4_22 = -t3 - s4 * rot2_21;
+    let ft4x = tool_wrench[0] * rot4_11 + tool_wrench[1] * rot4_21;
+    let ft4y = tool_wrench[0] * rot4_12 + tool_wrench[1] * rot4_22;
+    let nt4x = tool_wrench[3] * rot4_11 + tool_wrench[4] * rot4_21;
+    let nt4y = tool_wrench[3] * rot4_12 + tool_wrench[4] * rot4_22;
+    let t5 = qd[0] * qd[0];
+    let t6 = 0.325 * t5;
+    let t7 = 0.325 * qdd[0];
+    let a2x = s2 * t7 - c2 * t6;
+    let a2y = s2 * t6 + c2 * t7;
+    let w2z = qd[0] + qd[1];
+    let dw2z = qdd[0] + qdd[1];
+    let t8 = w2z * w2z;
+    let a3x = a2x - 0.275 * t8;
+    let a3y = -(a2y + 0.275 * dw2z);
+    let a3z = qdd[2] - 9.81;
+    let a4x = c4 * a3x + s4 * a3y;
+    let a4y = c4 * a3y - s4 * a3x;
+    let dw4z = qdd[3] - dw2z;
+    let idw4z = 0.000_134_999_999_999_999_97 * dw4z;
+    let f4x = 0.3 * a4x - ft4x;
+    let f4y = 0.3 * a4y - ft4y;
+    let f4z = tool_wrench[2] + 0.3 * a3z;
+    let n4x = -nt4x - 0.003 * a4y;
+    let n4y = 0.003 * a4x - nt4y;
+    let n4z = tool_wrench[5] + idw4z;
+    let idw3z = -0.00005 * dw2z;
+    let f3x = a3x + c4 * f4x - s4 * f4y;
+    let f3y = s4 * f4x + c4 * f4y + a3y;
+    let f3z = a3z + f4z;
+    let n3x = c4 * n4x - s4 * n4y + 0.2 * a3y;
+    let n3y = s4 * n4x + c4 * n4y - 0.2 * a3x;
+    let n3z = n4z + idw3z;
+    let n2x = n3x - q[2] * f3y;
+    let ac2x = a2x - 0.1375 * t8;
+    let ac2y = a2y + 0.1375 * dw2z;
+    let idw2z = 0.035_677_083_333_333_34 * dw2z;
+    let f2x = f3x + 5.0 * ac2x;
+    let f2y = 5.0 * ac2y - f3y;
+    let f2z = 49.050_000_000_000_004 - f3z;
+    let n2y = 0.275 * f3z - (n3y + q[2] * f3x) - 6.744_375_000_000_002;
+    let n2z = -n3z - 0.275 * f3y + idw2z + 0.6875 * ac2y;
+    let t9 = c2 * f2x - s2 * f2y;
+    let t10 = s2 * f2x + c2 * f2y;
+    let f1x = t9 - 1.1375 * t5;
+    let f1y = t10 + 1.1375 * qdd[0];
+    let f1z = f2z + 68.67;
+    let n1x = c2 * n2x - s2 * n2y - 0.387 * t10 - 0.440_212_5 * qdd[0];
+    let n1y = s2 * n2x + c2 * n2y + 0.387 * t9 - 0.325 * f2z - 0.440_212_5 * t5
         - 11.158_875;
-    let n1z: f64 = n2z + 0.325 * t10 + 0.254_858_333_333_333_35 * qdd[0];
+    let n1z = n2z + 0.325 * t10 + 0.254_858_333_333_333_35 * qdd[0];
     [
         [f1x, f1y, f1z, n1x, n1y, n1z],
         [f2x, f2y, f2z, n2x, n2y, n2z],
@@ -1291,9 +1281,9 @@ pub fn joint_wrenches_loaded(
 #[must_use]
 pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
     let c2 = Real::cos(q[1]);
-    let ic1_33: f64 = 0.67925 * c2 + 1.149_001_666_666_666_7;
-    let m12: f64 = 0.339_625 * c2 + 0.228_705_833_333_333_39;
-    let m11: f64 = ic1_33 + 0.05;
+    let ic1_33 = 0.67925 * c2 + 1.149_001_666_666_666_7;
+    let m12 = 0.339_625 * c2 + 0.228_705_833_333_333_39;
+    let m11 = ic1_33 + 0.05;
     0.5 * qd[0] * qd[0] * m11 + qd[0] * qd[1] * m12
         - 0.000_134_999_999_999_999_97 * qd[0] * qd[3]
         + 0.124_352_916_666_666_69 * qd[1] * qd[1]
@@ -1312,7 +1302,7 @@ pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
 pub fn potential_energy(q: &[f64; DOF]) -> f64 {
-    let o3z: f64 = 0.387 - q[2];
+    let o3z = 0.387 - q[2];
     9.81 * (o3z + 0.2) + 2.943 * (o3z - 0.01) + 45.557_640_000_000_006
 }
 
@@ -1399,52 +1389,52 @@ pub fn regressor(
     qdd: &[f64; DOF],
 ) -> [[f64; PARAMETERS]; DOF] {
     let ([s2, s4], [c2, c4]) = Real::sin_cos_array([q[1], q[3]]);
-    let t1: f64 = 0.325 * qd[0] * qd[0];
-    let t2: f64 = 0.325 * qdd[0];
-    let a2x: f64 = s2 * t2 - c2 * t1;
-    let a2y: f64 = s2 * t1 + c2 * t2;
-    let w2z: f64 = qd[0] + qd[1];
-    let dw2z: f64 = qdd[0] + qdd[1];
-    let df2y_dmy3: f64 = w2z * w2z;
-    let t3: f64 = 0.275 * df2y_dmy3;
-    let a3x: f64 = a2x - t3;
-    let t4: f64 = 0.275 * dw2z;
-    let df2y_dm3: f64 = a2y + t4;
-    let a3z: f64 = qdd[2] - 9.81;
-    let a4x: f64 = c4 * a3x - s4 * df2y_dm3;
-    let a4y: f64 = -s4 * a3x - c4 * df2y_dm3;
-    let w4z: f64 = qd[3] - w2z;
-    let dw4z: f64 = qdd[3] - dw2z;
-    let t5: f64 = w4z * w4z;
-    let dtau1_dfc1: f64 = Real::signum0(qd[0]);
-    let dtau2_dfc2: f64 = Real::signum0(qd[1]);
-    let dtau3_dfc3: f64 = Real::signum0(qd[2]);
-    let dtau4_dfc4: f64 = Real::signum0(qd[3]);
-    let t6: f64 = 0.325 * (c2 * dw2z - s2 * df2y_dmy3);
-    let dn1z_dmx2: f64 = a2y + t6;
-    let t7: f64 = s2 * dw2z;
-    let t8: f64 = c2 * df2y_dmy3;
-    let dn1z_dmy2: f64 = 0.325 * (-t7 - t8) - a2x;
-    let dn1z_dm2: f64 = 0.325 * (s2 * a2x + c2 * a2y);
-    let dn2z_dmx3: f64 = t4 + df2y_dm3;
-    let dn1z_dmx3: f64 = t6 + dn2z_dmx3;
-    let dn2z_dmy3: f64 = t3 + a3x;
-    let dn1z_dmy3: f64 = dn2z_dmy3 + 0.325 * (t7 + t8);
-    let dn2z_dm3: f64 = 0.275 * df2y_dm3;
-    let dn1z_dm3: f64 = dn2z_dm3 + 0.325 * (s2 * a3x + c2 * df2y_dm3);
-    let df3x_dmx4: f64 = -c4 * t5 - s4 * dw4z;
-    let t9: f64 = s4 * t5;
-    let t10: f64 = c4 * dw4z;
-    let df3y_dmx4: f64 = t10 - t9;
-    let dn2z_dmx4: f64 = -a4y - 0.275 * df3y_dmx4;
-    let dn1z_dmx4: f64 = dn2z_dmx4 + 0.325 * (s2 * df3x_dmx4 - c2 * df3y_dmx4);
-    let df3x_dmy4: f64 = t9 - t10;
-    let dn2z_dmy4: f64 = a4x - 0.275 * df3x_dmx4;
-    let dn1z_dmy4: f64 = dn2z_dmy4 + 0.325 * (s2 * df3x_dmy4 - c2 * df3x_dmx4);
-    let df3x_dm4: f64 = c4 * a4x - s4 * a4y;
-    let df3y_dm4: f64 = s4 * a4x + c4 * a4y;
-    let dn2z_dm4: f64 = -0.275 * df3y_dm4;
-    let dn1z_dm4: f64 = dn2z_dm4 + 0.325 * (s2 * df3x_dm4 - c2 * df3y_dm4);
+    let t1 = 0.325 * qd[0] * qd[0];
+    let t2 = 0.325 * qdd[0];
+    let a2x = s2 * t2 - c2 * t1;
+    let a2y = s2 * t1 + c2 * t2;
+    let w2z = qd[0] + qd[1];
+    let dw2z = qdd[0] + qdd[1];
+    let df2y_dmy3 = w2z * w2z;
+    let t3 = 0.275 * df2y_dmy3;
+    let a3x = a2x - t3;
+    let t4 = 0.275 * dw2z;
+    let df2y_dm3 = a2y + t4;
+    let a3z = qdd[2] - 9.81;
+    let a4x = c4 * a3x - s4 * df2y_dm3;
+    let a4y = -s4 * a3x - c4 * df2y_dm3;
+    let w4z = qd[3] - w2z;
+    let dw4z = qdd[3] - dw2z;
+    let t5 = w4z * w4z;
+    let dtau1_dfc1 = Real::signum0(qd[0]);
+    let dtau2_dfc2 = Real::signum0(qd[1]);
+    let dtau3_dfc3 = Real::signum0(qd[2]);
+    let dtau4_dfc4 = Real::signum0(qd[3]);
+    let t6 = 0.325 * (c2 * dw2z - s2 * df2y_dmy3);
+    let dn1z_dmx2 = a2y + t6;
+    let t7 = s2 * dw2z;
+    let t8 = c2 * df2y_dmy3;
+    let dn1z_dmy2 = 0.325 * (-t7 - t8) - a2x;
+    let dn1z_dm2 = 0.325 * (s2 * a2x + c2 * a2y);
+    let dn2z_dmx3 = t4 + df2y_dm3;
+    let dn1z_dmx3 = t6 + dn2z_dmx3;
+    let dn2z_dmy3 = t3 + a3x;
+    let dn1z_dmy3 = dn2z_dmy3 + 0.325 * (t7 + t8);
+    let dn2z_dm3 = 0.275 * df2y_dm3;
+    let dn1z_dm3 = dn2z_dm3 + 0.325 * (s2 * a3x + c2 * df2y_dm3);
+    let df3x_dmx4 = -c4 * t5 - s4 * dw4z;
+    let t9 = s4 * t5;
+    let t10 = c4 * dw4z;
+    let df3y_dmx4 = t10 - t9;
+    let dn2z_dmx4 = -a4y - 0.275 * df3y_dmx4;
+    let dn1z_dmx4 = dn2z_dmx4 + 0.325 * (s2 * df3x_dmx4 - c2 * df3y_dmx4);
+    let df3x_dmy4 = t9 - t10;
+    let dn2z_dmy4 = a4x - 0.275 * df3x_dmx4;
+    let dn1z_dmy4 = dn2z_dmy4 + 0.325 * (s2 * df3x_dmy4 - c2 * df3x_dmx4);
+    let df3x_dm4 = c4 * a4x - s4 * a4y;
+    let df3y_dm4 = s4 * a4x + c4 * a4y;
+    let dn2z_dm4 = -0.275 * df3y_dm4;
+    let dn1z_dm4 = dn2z_dm4 + 0.325 * (s2 * df3x_dm4 - c2 * df3y_dm4);
     [
         [
             0.0,
@@ -1736,38 +1726,38 @@ pub fn base_regressor(
     qdd: &[f64; DOF],
 ) -> [[f64; BASE_PARAMETERS]; DOF] {
     let ([s2, s4], [c2, c4]) = Real::sin_cos_array([q[1], q[3]]);
-    let t1: f64 = 0.325 * qd[0] * qd[0];
-    let t2: f64 = 0.325 * qdd[0];
-    let a2x: f64 = s2 * t2 - c2 * t1;
-    let a2y: f64 = s2 * t1 + c2 * t2;
-    let w2z: f64 = qd[0] + qd[1];
-    let dw2z: f64 = qdd[0] + qdd[1];
-    let df2y_dmy3: f64 = w2z * w2z;
-    let a3x: f64 = a2x - 0.275 * df2y_dmy3;
-    let df2y_dm3: f64 = a2y + 0.275 * dw2z;
-    let a3z: f64 = qdd[2] - 9.81;
-    let a4x: f64 = c4 * a3x - s4 * df2y_dm3;
-    let a4y: f64 = -s4 * a3x - c4 * df2y_dm3;
-    let w4z: f64 = qd[3] - w2z;
-    let dw4z: f64 = qdd[3] - dw2z;
-    let t3: f64 = w4z * w4z;
-    let dtau1_dfc1: f64 = Real::signum0(qd[0]);
-    let dtau2_dfc2: f64 = Real::signum0(qd[1]);
-    let dtau3_dfc3: f64 = Real::signum0(qd[2]);
-    let dtau4_dfc4: f64 = Real::signum0(qd[3]);
-    let dn1z_dmx2: f64 = a2y + 0.325 * (c2 * dw2z - s2 * df2y_dmy3);
-    let dn1z_dmy2: f64 = 0.325 * (-s2 * dw2z - c2 * df2y_dmy3) - a2x;
-    let dn2z_dm3: f64 = 0.275 * df2y_dm3;
-    let dn1z_dm3: f64 = dn2z_dm3 + 0.325 * (s2 * a3x + c2 * df2y_dm3);
-    let df3x_dmx4: f64 = -c4 * t3 - s4 * dw4z;
-    let t4: f64 = s4 * t3;
-    let t5: f64 = c4 * dw4z;
-    let df3y_dmx4: f64 = t5 - t4;
-    let dn2z_dmx4: f64 = -a4y - 0.275 * df3y_dmx4;
-    let dn1z_dmx4: f64 = dn2z_dmx4 + 0.325 * (s2 * df3x_dmx4 - c2 * df3y_dmx4);
-    let df3x_dmy4: f64 = t4 - t5;
-    let dn2z_dmy4: f64 = a4x - 0.275 * df3x_dmx4;
-    let dn1z_dmy4: f64 = dn2z_dmy4 + 0.325 * (s2 * df3x_dmy4 - c2 * df3x_dmx4);
+    let t1 = 0.325 * qd[0] * qd[0];
+    let t2 = 0.325 * qdd[0];
+    let a2x = s2 * t2 - c2 * t1;
+    let a2y = s2 * t1 + c2 * t2;
+    let w2z = qd[0] + qd[1];
+    let dw2z = qdd[0] + qdd[1];
+    let df2y_dmy3 = w2z * w2z;
+    let a3x = a2x - 0.275 * df2y_dmy3;
+    let df2y_dm3 = a2y + 0.275 * dw2z;
+    let a3z = qdd[2] - 9.81;
+    let a4x = c4 * a3x - s4 * df2y_dm3;
+    let a4y = -s4 * a3x - c4 * df2y_dm3;
+    let w4z = qd[3] - w2z;
+    let dw4z = qdd[3] - dw2z;
+    let t3 = w4z * w4z;
+    let dtau1_dfc1 = Real::signum0(qd[0]);
+    let dtau2_dfc2 = Real::signum0(qd[1]);
+    let dtau3_dfc3 = Real::signum0(qd[2]);
+    let dtau4_dfc4 = Real::signum0(qd[3]);
+    let dn1z_dmx2 = a2y + 0.325 * (c2 * dw2z - s2 * df2y_dmy3);
+    let dn1z_dmy2 = 0.325 * (-s2 * dw2z - c2 * df2y_dmy3) - a2x;
+    let dn2z_dm3 = 0.275 * df2y_dm3;
+    let dn1z_dm3 = dn2z_dm3 + 0.325 * (s2 * a3x + c2 * df2y_dm3);
+    let df3x_dmx4 = -c4 * t3 - s4 * dw4z;
+    let t4 = s4 * t3;
+    let t5 = c4 * dw4z;
+    let df3y_dmx4 = t5 - t4;
+    let dn2z_dmx4 = -a4y - 0.275 * df3y_dmx4;
+    let dn1z_dmx4 = dn2z_dmx4 + 0.325 * (s2 * df3x_dmx4 - c2 * df3y_dmx4);
+    let df3x_dmy4 = t4 - t5;
+    let dn2z_dmy4 = a4x - 0.275 * df3x_dmx4;
+    let dn1z_dmy4 = dn2z_dmy4 + 0.325 * (s2 * df3x_dmy4 - c2 * df3x_dmx4);
     [
         [
             qdd[0],
@@ -1876,41 +1866,41 @@ pub fn inverse_dynamics_with(
     m2, ia2, fv2, fc2, _, _, _, _, _, zz3, mx3, my3, _, m3, ia3, fv3, fc3, _, _, _, _, _,
     zz4, mx4, my4, _, m4, ia4, fv4, fc4] = *parameters;
     let ([s2, s4], [c2, c4]) = Real::sin_cos_array([q[1], q[3]]);
-    let t1: f64 = 0.325 * qd[0] * qd[0];
-    let t2: f64 = 0.325 * qdd[0];
-    let a2x: f64 = s2 * t2 - c2 * t1;
-    let a2y: f64 = s2 * t1 + c2 * t2;
-    let w2z: f64 = qd[0] + qd[1];
-    let dw2z: f64 = qdd[0] + qdd[1];
-    let t3: f64 = w2z * w2z;
-    let a3x: f64 = a2x - 0.275 * t3;
-    let t4: f64 = a2y + 0.275 * dw2z;
-    let a3z: f64 = qdd[2] - 9.81;
-    let a4x: f64 = c4 * a3x - s4 * t4;
-    let a4y: f64 = -s4 * a3x - c4 * t4;
-    let w4z: f64 = qd[3] - w2z;
-    let dw4z: f64 = qdd[3] - dw2z;
-    let t5: f64 = w4z * w4z;
-    let f4z: f64 = m4 * a3z;
-    let f4x: f64 = -mx4 * t5 - my4 * dw4z + m4 * a4x;
-    let f4y: f64 = mx4 * dw4z - my4 * t5 + m4 * a4y;
-    let idw4z: f64 = zz4 * dw4z;
-    let n4z: f64 = idw4z + mx4 * a4y - my4 * a4x;
-    let idw3z: f64 = -zz3 * dw2z;
-    let f3x: f64 = c4 * f4x - s4 * f4y + my3 * dw2z - mx3 * t3 + m3 * a3x;
-    let f3y: f64 = s4 * f4x + c4 * f4y - mx3 * dw2z - my3 * t3 - m3 * t4;
-    let f3z: f64 = f4z + m3 * a3z;
-    let n3z: f64 = n4z - mx3 * t4 - my3 * a3x + idw3z;
-    let idw2z: f64 = zz2 * dw2z;
-    let f2x: f64 = f3x - mx2 * t3 - my2 * dw2z + m2 * a2x;
-    let f2y: f64 = mx2 * dw2z - my2 * t3 + m2 * a2y - f3y;
-    let n2z: f64 = -n3z - 0.275 * f3y + idw2z + mx2 * a2y - my2 * a2x;
-    let idw1z: f64 = qdd[0] * zz1;
-    let n1z: f64 = n2z + 0.325 * (s2 * f2x + c2 * f2y) + idw1z;
-    let tau1: f64 = n1z + qdd[0] * ia1 + qd[0] * fv1 + fc1 * Real::signum0(qd[0]);
-    let tau2: f64 = n2z + qdd[1] * ia2 + qd[1] * fv2 + fc2 * Real::signum0(qd[1]);
-    let tau3: f64 = f3z + qdd[2] * ia3 + qd[2] * fv3 + fc3 * Real::signum0(qd[2]);
-    let tau4: f64 = n4z + qdd[3] * ia4 + qd[3] * fv4 + fc4 * Real::signum0(qd[3]);
+    let t1 = 0.325 * qd[0] * qd[0];
+    let t2 = 0.325 * qdd[0];
+    let a2x = s2 * t2 - c2 * t1;
+    let a2y = s2 * t1 + c2 * t2;
+    let w2z = qd[0] + qd[1];
+    let dw2z = qdd[0] + qdd[1];
+    let t3 = w2z * w2z;
+    let a3x = a2x - 0.275 * t3;
+    let t4 = a2y + 0.275 * dw2z;
+    let a3z = qdd[2] - 9.81;
+    let a4x = c4 * a3x - s4 * t4;
+    let a4y = -s4 * a3x - c4 * t4;
+    let w4z = qd[3] - w2z;
+    let dw4z = qdd[3] - dw2z;
+    let t5 = w4z * w4z;
+    let f4z = m4 * a3z;
+    let f4x = -mx4 * t5 - my4 * dw4z + m4 * a4x;
+    let f4y = mx4 * dw4z - my4 * t5 + m4 * a4y;
+    let idw4z = zz4 * dw4z;
+    let n4z = idw4z + mx4 * a4y - my4 * a4x;
+    let idw3z = -zz3 * dw2z;
+    let f3x = c4 * f4x - s4 * f4y + my3 * dw2z - mx3 * t3 + m3 * a3x;
+    let f3y = s4 * f4x + c4 * f4y - mx3 * dw2z - my3 * t3 - m3 * t4;
+    let f3z = f4z + m3 * a3z;
+    let n3z = n4z - mx3 * t4 - my3 * a3x + idw3z;
+    let idw2z = zz2 * dw2z;
+    let f2x = f3x - mx2 * t3 - my2 * dw2z + m2 * a2x;
+    let f2y = mx2 * dw2z - my2 * t3 + m2 * a2y - f3y;
+    let n2z = -n3z - 0.275 * f3y + idw2z + mx2 * a2y - my2 * a2x;
+    let idw1z = qdd[0] * zz1;
+    let n1z = n2z + 0.325 * (s2 * f2x + c2 * f2y) + idw1z;
+    let tau1 = n1z + qdd[0] * ia1 + qd[0] * fv1 + fc1 * Real::signum0(qd[0]);
+    let tau2 = n2z + qdd[1] * ia2 + qd[1] * fv2 + fc2 * Real::signum0(qd[1]);
+    let tau3 = f3z + qdd[2] * ia3 + qd[2] * fv3 + fc3 * Real::signum0(qd[2]);
+    let tau4 = n4z + qdd[3] * ia4 + qd[3] * fv4 + fc4 * Real::signum0(qd[3]);
     [tau1, tau2, tau3, tau4]
 }
 
@@ -1937,30 +1927,30 @@ pub fn mass_matrix_with(
     ia2, _, _, _, _, _, _, _, zz3, mx3, my3, _, m3, ia3, _, _, _, _, _, _, _, zz4, mx4,
     my4, _, m4, ia4, _, _] = *parameters;
     let ([s2, s4], [c2, c4]) = Real::sin_cos_array([q[1], q[3]]);
-    let hr4x: f64 = c4 * mx4 - s4 * my4;
-    let t1: f64 = s4 * mx4;
-    let t2: f64 = c4 * my4;
-    let hr4y: f64 = t1 + t2;
-    let mc3: f64 = m3 + m4;
-    let hc3x: f64 = mx3 + hr4x;
-    let hc3y: f64 = my3 + hr4y;
-    let ic3_33: f64 = zz3 + zz4;
-    let n3at2y: f64 = hc3x + 0.275 * mc3;
-    let mc2: f64 = m2 + mc3;
-    let hc2x: f64 = mx2 + n3at2y;
-    let hc2y: f64 = my2 - hc3y;
-    let ic2_33: f64 = zz2 + ic3_33 + 0.075_625_000_000_000_01 * mc3 + 0.55 * hc3x;
-    let hr2x: f64 = c2 * hc2x - s2 * hc2y;
-    let ic1_33: f64 = zz1 + ic2_33 + 0.105_625_000_000_000_01 * mc2 + 0.65 * hr2x;
-    let m12: f64 = ic2_33 + 0.325 * hr2x;
-    let f4at3x: f64 = -t1 - t2;
-    let m24: f64 = -zz4 - 0.275 * hr4x;
-    let f4at1y: f64 = s2 * f4at3x - c2 * hr4x;
-    let m14: f64 = m24 + 0.325 * f4at1y;
-    let m11: f64 = ia1 + ic1_33;
-    let m22: f64 = ia2 + ic2_33;
-    let m33: f64 = ia3 + mc3;
-    let m44: f64 = zz4 + ia4;
+    let hr4x = c4 * mx4 - s4 * my4;
+    let t1 = s4 * mx4;
+    let t2 = c4 * my4;
+    let hr4y = t1 + t2;
+    let mc3 = m3 + m4;
+    let hc3x = mx3 + hr4x;
+    let hc3y = my3 + hr4y;
+    let ic3_33 = zz3 + zz4;
+    let n3at2y = hc3x + 0.275 * mc3;
+    let mc2 = m2 + mc3;
+    let hc2x = mx2 + n3at2y;
+    let hc2y = my2 - hc3y;
+    let ic2_33 = zz2 + ic3_33 + 0.075_625_000_000_000_01 * mc3 + 0.55 * hc3x;
+    let hr2x = c2 * hc2x - s2 * hc2y;
+    let ic1_33 = zz1 + ic2_33 + 0.105_625_000_000_000_01 * mc2 + 0.65 * hr2x;
+    let m12 = ic2_33 + 0.325 * hr2x;
+    let f4at3x = -t1 - t2;
+    let m24 = -zz4 - 0.275 * hr4x;
+    let f4at1y = s2 * f4at3x - c2 * hr4x;
+    let m14 = m24 + 0.325 * f4at1y;
+    let m11 = ia1 + ic1_33;
+    let m22 = ia2 + ic2_33;
+    let m33 = ia3 + mc3;
+    let m44 = zz4 + ia4;
     [
         [m11, m12, 0.0, m14],
         [m12, m22, 0.0, m24],
@@ -1997,73 +1987,73 @@ pub fn forward_dynamics_with(
     m2, ia2, fv2, fc2, _, _, _, _, _, zz3, mx3, my3, _, m3, ia3, fv3, fc3, _, _, _, _, _,
     zz4, mx4, my4, _, m4, ia4, fv4, fc4] = *parameters;
     let ([s2, s4], [c2, c4]) = Real::sin_cos_array([q[1], q[3]]);
-    let hr4x: f64 = c4 * mx4 - s4 * my4;
-    let t1: f64 = s4 * mx4;
-    let t2: f64 = c4 * my4;
-    let hr4y: f64 = t1 + t2;
-    let mc3: f64 = m3 + m4;
-    let hc3x: f64 = mx3 + hr4x;
-    let hc3y: f64 = my3 + hr4y;
-    let ic3_33: f64 = zz3 + zz4;
-    let n3at2y: f64 = hc3x + 0.275 * mc3;
-    let mc2: f64 = m2 + mc3;
-    let hc2x: f64 = mx2 + n3at2y;
-    let hc2y: f64 = my2 - hc3y;
-    let ic2_33: f64 = zz2 + ic3_33 + 0.075_625_000_000_000_01 * mc3 + 0.55 * hc3x;
-    let hr2x: f64 = c2 * hc2x - s2 * hc2y;
-    let ic1_33: f64 = zz1 + ic2_33 + 0.105_625_000_000_000_01 * mc2 + 0.65 * hr2x;
-    let m12: f64 = ic2_33 + 0.325 * hr2x;
-    let f4at3x: f64 = -t1 - t2;
-    let m24: f64 = -zz4 - 0.275 * hr4x;
-    let f4at1y: f64 = s2 * f4at3x - c2 * hr4x;
-    let m14: f64 = m24 + 0.325 * f4at1y;
-    let m11: f64 = ia1 + ic1_33;
-    let m22: f64 = ia2 + ic2_33;
-    let m33: f64 = ia3 + mc3;
-    let m44: f64 = zz4 + ia4;
-    let t3: f64 = 0.325 * qd[0] * qd[0];
-    let a2x: f64 = -c2 * t3;
-    let a2y: f64 = s2 * t3;
-    let w2z: f64 = qd[0] + qd[1];
-    let t4: f64 = w2z * w2z;
-    let a3x: f64 = a2x - 0.275 * t4;
-    let a4x: f64 = c4 * a3x - s4 * a2y;
-    let a4y: f64 = -s4 * a3x - c4 * a2y;
-    let w4z: f64 = qd[3] - w2z;
-    let t5: f64 = w4z * w4z;
-    let f4z: f64 = -9.81 * m4;
-    let f4x: f64 = m4 * a4x - mx4 * t5;
-    let f4y: f64 = m4 * a4y - my4 * t5;
-    let n4z: f64 = mx4 * a4y - my4 * a4x;
-    let f3x: f64 = c4 * f4x - s4 * f4y + m3 * a3x - mx3 * t4;
-    let f3y: f64 = s4 * f4x + c4 * f4y - my3 * t4 - m3 * a2y;
-    let f3z: f64 = f4z - 9.81 * m3;
-    let n3z: f64 = n4z - mx3 * a2y - my3 * a3x;
-    let f2x: f64 = f3x + m2 * a2x - mx2 * t4;
-    let f2y: f64 = m2 * a2y - my2 * t4 - f3y;
-    let n2z: f64 = -n3z - 0.275 * f3y + mx2 * a2y - my2 * a2x;
-    let n1z: f64 = n2z + 0.325 * (s2 * f2x + c2 * f2y);
-    let tau1: f64 = n1z + qd[0] * fv1 + fc1 * Real::signum0(qd[0]);
-    let tau2: f64 = n2z + qd[1] * fv2 + fc2 * Real::signum0(qd[1]);
-    let tau3: f64 = f3z + qd[2] * fv3 + fc3 * Real::signum0(qd[2]);
-    let tau4: f64 = n4z + qd[3] * fv4 + fc4 * Real::signum0(qd[3]);
-    let inv_d1: f64 = 1.0 / m11;
-    let l21: f64 = m12 * inv_d1;
-    let l41: f64 = m14 * inv_d1;
-    let d2: f64 = m22 - m11 * l21 * l21;
-    let inv_d2: f64 = 1.0 / d2;
-    let l42: f64 = inv_d2 * (m24 - m11 * l21 * l41);
-    let inv_d3: f64 = 1.0 / m33;
-    let d4: f64 = m44 - m11 * l41 * l41 - d2 * l42 * l42;
-    let inv_d4: f64 = 1.0 / d4;
-    let z1: f64 = tau[0] - tau1;
-    let z2: f64 = tau[1] - tau2 - l21 * z1;
-    let z3: f64 = tau[2] - tau3;
-    let z4: f64 = tau[3] - tau4 - l41 * z1 - l42 * z2;
-    let qdd4: f64 = inv_d4 * z4;
-    let qdd3: f64 = inv_d3 * z3;
-    let qdd2: f64 = inv_d2 * z2 - l42 * qdd4;
-    let qdd1: f64 = inv_d1 * z1 - l21 * qdd2 - l41 * qdd4;
+    let hr4x = c4 * mx4 - s4 * my4;
+    let t1 = s4 * mx4;
+    let t2 = c4 * my4;
+    let hr4y = t1 + t2;
+    let mc3 = m3 + m4;
+    let hc3x = mx3 + hr4x;
+    let hc3y = my3 + hr4y;
+    let ic3_33 = zz3 + zz4;
+    let n3at2y = hc3x + 0.275 * mc3;
+    let mc2 = m2 + mc3;
+    let hc2x = mx2 + n3at2y;
+    let hc2y = my2 - hc3y;
+    let ic2_33 = zz2 + ic3_33 + 0.075_625_000_000_000_01 * mc3 + 0.55 * hc3x;
+    let hr2x = c2 * hc2x - s2 * hc2y;
+    let ic1_33 = zz1 + ic2_33 + 0.105_625_000_000_000_01 * mc2 + 0.65 * hr2x;
+    let m12 = ic2_33 + 0.325 * hr2x;
+    let f4at3x = -t1 - t2;
+    let m24 = -zz4 - 0.275 * hr4x;
+    let f4at1y = s2 * f4at3x - c2 * hr4x;
+    let m14 = m24 + 0.325 * f4at1y;
+    let m11 = ia1 + ic1_33;
+    let m22 = ia2 + ic2_33;
+    let m33 = ia3 + mc3;
+    let m44 = zz4 + ia4;
+    let t3 = 0.325 * qd[0] * qd[0];
+    let a2x = -c2 * t3;
+    let a2y = s2 * t3;
+    let w2z = qd[0] + qd[1];
+    let t4 = w2z * w2z;
+    let a3x = a2x - 0.275 * t4;
+    let a4x = c4 * a3x - s4 * a2y;
+    let a4y = -s4 * a3x - c4 * a2y;
+    let w4z = qd[3] - w2z;
+    let t5 = w4z * w4z;
+    let f4z = -9.81 * m4;
+    let f4x = m4 * a4x - mx4 * t5;
+    let f4y = m4 * a4y - my4 * t5;
+    let n4z = mx4 * a4y - my4 * a4x;
+    let f3x = c4 * f4x - s4 * f4y + m3 * a3x - mx3 * t4;
+    let f3y = s4 * f4x + c4 * f4y - my3 * t4 - m3 * a2y;
+    let f3z = f4z - 9.81 * m3;
+    let n3z = n4z - mx3 * a2y - my3 * a3x;
+    let f2x = f3x + m2 * a2x - mx2 * t4;
+    let f2y = m2 * a2y - my2 * t4 - f3y;
+    let n2z = -n3z - 0.275 * f3y + mx2 * a2y - my2 * a2x;
+    let n1z = n2z + 0.325 * (s2 * f2x + c2 * f2y);
+    let tau1 = n1z + qd[0] * fv1 + fc1 * Real::signum0(qd[0]);
+    let tau2 = n2z + qd[1] * fv2 + fc2 * Real::signum0(qd[1]);
+    let tau3 = f3z + qd[2] * fv3 + fc3 * Real::signum0(qd[2]);
+    let tau4 = n4z + qd[3] * fv4 + fc4 * Real::signum0(qd[3]);
+    let inv_d1 = 1.0 / m11;
+    let l21 = m12 * inv_d1;
+    let l41 = m14 * inv_d1;
+    let d2 = m22 - m11 * l21 * l21;
+    let inv_d2 = 1.0 / d2;
+    let l42 = inv_d2 * (m24 - m11 * l21 * l41);
+    let inv_d3 = 1.0 / m33;
+    let d4 = m44 - m11 * l41 * l41 - d2 * l42 * l42;
+    let inv_d4 = 1.0 / d4;
+    let z1 = tau[0] - tau1;
+    let z2 = tau[1] - tau2 - l21 * z1;
+    let z3 = tau[2] - tau3;
+    let z4 = tau[3] - tau4 - l41 * z1 - l42 * z2;
+    let qdd4 = inv_d4 * z4;
+    let qdd3 = inv_d3 * z3;
+    let qdd2 = inv_d2 * z2 - l42 * qdd4;
+    let qdd1 = inv_d1 * z1 - l21 * qdd2 - l41 * qdd4;
     [qdd1, qdd2, qdd3, qdd4]
 }
 

@@ -141,22 +141,22 @@ type Lanes = lanes::Lanes<f64, LANES>;
 #[must_use]
 pub fn tool_pose(q: &[f64; DOF]) -> Pose3<f64> {
     let ([s1, s2, s3], [c1, c2, c3]) = Real::sin_cos_array([q[0], q[1], q[2]]);
-    let o2x: f64 = 0.325 * c1;
-    let o2y: f64 = 0.325 * s1;
-    let rot2_11: f64 = c1 * c2 - s1 * s2;
-    let t1: f64 = c1 * s2;
-    let t2: f64 = s1 * c2;
-    let rot2_12: f64 = -t1 - t2;
-    let rot2_21: f64 = t1 + t2;
-    let o3x: f64 = o2x + 0.275 * rot2_11;
-    let o3y: f64 = o2y + 0.275 * rot2_21;
-    let t3: f64 = c3 * rot2_11;
-    let rot3_11: f64 = t3 - s3 * rot2_12;
-    let t4: f64 = -s3 * rot2_11;
-    let rot3_12: f64 = t4 - c3 * rot2_12;
-    let rot3_21: f64 = t4 + c3 * rot2_21;
-    let rot3_22: f64 = -t3 - s3 * rot2_21;
-    let o3z: f64 = 0.387 - 0.003_183_098_861_837_906_7 * q[2];
+    let o2x = 0.325 * c1;
+    let o2y = 0.325 * s1;
+    let rot2_11 = c1 * c2 - s1 * s2;
+    let t1 = c1 * s2;
+    let t2 = s1 * c2;
+    let rot2_12 = -t1 - t2;
+    let rot2_21 = t1 + t2;
+    let o3x = o2x + 0.275 * rot2_11;
+    let o3y = o2y + 0.275 * rot2_21;
+    let t3 = c3 * rot2_11;
+    let rot3_11 = t3 - s3 * rot2_12;
+    let t4 = -s3 * rot2_11;
+    let rot3_12 = t4 - c3 * rot2_12;
+    let rot3_21 = t4 + c3 * rot2_21;
+    let rot3_22 = -t3 - s3 * rot2_21;
+    let o3z = 0.387 - 0.003_183_098_861_837_906_7 * q[2];
     Pose3 {
         position: [o3x, o3y, o3z - 0.3],
         rotation: [[rot3_11, rot3_12, 0.0], [rot3_21, rot3_22, 0.0], [0.0, 0.0, -1.0]],
@@ -178,23 +178,23 @@ pub fn tool_pose(q: &[f64; DOF]) -> Pose3<f64> {
 #[must_use]
 pub fn link_poses(q: &[f64; DOF]) -> [Pose3<f64>; ROWS] {
     let ([s1, s2, s3], [c1, c2, c3]) = Real::sin_cos_array([q[0], q[1], q[2]]);
-    let x2: f64 = 0.325 * c1;
-    let y2: f64 = 0.325 * s1;
-    let r2_22: f64 = c1 * c2 - s1 * s2;
-    let t1: f64 = c1 * s2;
-    let t2: f64 = s1 * c2;
-    let r2_12: f64 = -t1 - t2;
-    let r2_21: f64 = t1 + t2;
-    let x4: f64 = x2 + 0.275 * r2_22;
-    let y4: f64 = y2 + 0.275 * r2_21;
-    let t3: f64 = c3 * r2_22;
-    let r4_11: f64 = t3 - s3 * r2_12;
-    let t4: f64 = -s3 * r2_22;
-    let r4_12: f64 = t4 - c3 * r2_12;
-    let r4_21: f64 = t4 + c3 * r2_21;
-    let r4_22: f64 = -t3 - s3 * r2_21;
-    let z3: f64 = 0.387 - 0.003_183_098_861_837_906_7 * q[2];
-    let z4: f64 = z3 - 0.3;
+    let x2 = 0.325 * c1;
+    let y2 = 0.325 * s1;
+    let r2_22 = c1 * c2 - s1 * s2;
+    let t1 = c1 * s2;
+    let t2 = s1 * c2;
+    let r2_12 = -t1 - t2;
+    let r2_21 = t1 + t2;
+    let x4 = x2 + 0.275 * r2_22;
+    let y4 = y2 + 0.275 * r2_21;
+    let t3 = c3 * r2_22;
+    let r4_11 = t3 - s3 * r2_12;
+    let t4 = -s3 * r2_22;
+    let r4_12 = t4 - c3 * r2_12;
+    let r4_21 = t4 + c3 * r2_21;
+    let r4_22 = -t3 - s3 * r2_21;
+    let z3 = 0.387 - 0.003_183_098_861_837_906_7 * q[2];
+    let z4 = z3 - 0.3;
     [
         Pose3 {
             position: [0.0, 0.0, 0.387],
@@ -227,23 +227,23 @@ pub fn link_poses(q: &[f64; DOF]) -> [Pose3<f64>; ROWS] {
 #[must_use]
 pub fn tool_transform(q: &[f64; DOF]) -> [[f64; 4]; 4] {
     let ([s1, s2, s3], [c1, c2, c3]) = Real::sin_cos_array([q[0], q[1], q[2]]);
-    let o2x: f64 = 0.325 * c1;
-    let o2y: f64 = 0.325 * s1;
-    let rot2_11: f64 = c1 * c2 - s1 * s2;
-    let t1: f64 = c1 * s2;
-    let t2: f64 = s1 * c2;
-    let rot2_12: f64 = -t1 - t2;
-    let rot2_21: f64 = t1 + t2;
-    let h14: f64 = o2x + 0.275 * rot2_11;
-    let h24: f64 = o2y + 0.275 * rot2_21;
-    let t3: f64 = c3 * rot2_11;
-    let h11: f64 = t3 - s3 * rot2_12;
-    let t4: f64 = -s3 * rot2_11;
-    let h12: f64 = t4 - c3 * rot2_12;
-    let h21: f64 = t4 + c3 * rot2_21;
-    let h22: f64 = -t3 - s3 * rot2_21;
-    let o3z: f64 = 0.387 - 0.003_183_098_861_837_906_7 * q[2];
-    let h34: f64 = o3z - 0.3;
+    let o2x = 0.325 * c1;
+    let o2y = 0.325 * s1;
+    let rot2_11 = c1 * c2 - s1 * s2;
+    let t1 = c1 * s2;
+    let t2 = s1 * c2;
+    let rot2_12 = -t1 - t2;
+    let rot2_21 = t1 + t2;
+    let h14 = o2x + 0.275 * rot2_11;
+    let h24 = o2y + 0.275 * rot2_21;
+    let t3 = c3 * rot2_11;
+    let h11 = t3 - s3 * rot2_12;
+    let t4 = -s3 * rot2_11;
+    let h12 = t4 - c3 * rot2_12;
+    let h21 = t4 + c3 * rot2_21;
+    let h22 = -t3 - s3 * rot2_21;
+    let o3z = 0.387 - 0.003_183_098_861_837_906_7 * q[2];
+    let h34 = o3z - 0.3;
     [
         [h11, h12, 0.0, h14],
         [h21, h22, 0.0, h24],
@@ -266,14 +266,14 @@ pub fn tool_transform(q: &[f64; DOF]) -> [[f64; 4]; 4] {
 #[must_use]
 pub fn jacobian(q: &[f64; DOF]) -> [[f64; DOF]; 6] {
     let ([s1, s2], [c1, c2]) = Real::sin_cos_array([q[0], q[1]]);
-    let o2x: f64 = 0.325 * c1;
-    let o2y: f64 = 0.325 * s1;
-    let rot2_11: f64 = c1 * c2 - s1 * s2;
-    let rot2_21: f64 = c1 * s2 + s1 * c2;
-    let j21: f64 = o2x + 0.275 * rot2_11;
-    let o3y: f64 = o2y + 0.275 * rot2_21;
-    let j22: f64 = j21 - o2x;
-    let j12: f64 = -(o3y - o2y);
+    let o2x = 0.325 * c1;
+    let o2y = 0.325 * s1;
+    let rot2_11 = c1 * c2 - s1 * s2;
+    let rot2_21 = c1 * s2 + s1 * c2;
+    let j21 = o2x + 0.275 * rot2_11;
+    let o3y = o2y + 0.275 * rot2_21;
+    let j22 = j21 - o2x;
+    let j12 = -(o3y - o2y);
     [
         [-o3y, j12, 0.0],
         [j21, j22, 0.0],
@@ -297,26 +297,26 @@ pub fn jacobian(q: &[f64; DOF]) -> [[f64; DOF]; 6] {
 #[must_use]
 pub fn jacobian_dot_qd(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; 6] {
     let ([s1, s2, s3], [c1, c2, c3]) = Real::sin_cos_array([q[0], q[1], q[2]]);
-    let rot2_11: f64 = c1 * c2 - s1 * s2;
-    let t1: f64 = c1 * s2;
-    let t2: f64 = s1 * c2;
-    let rot2_12: f64 = -t1 - t2;
-    let rot2_21: f64 = t1 + t2;
-    let t3: f64 = c3 * rot2_11;
-    let rot3_11: f64 = t3 - s3 * rot2_12;
-    let t4: f64 = -s3 * rot2_11;
-    let rot3_12: f64 = t4 - c3 * rot2_12;
-    let rot3_21: f64 = t4 + c3 * rot2_21;
-    let rot3_22: f64 = -t3 - s3 * rot2_21;
-    let t5: f64 = 0.325 * qd[0] * qd[0];
-    let a2x: f64 = -c2 * t5;
-    let a2y: f64 = s2 * t5;
-    let w2z: f64 = qd[0] + qd[1];
-    let t6: f64 = a2x - 0.275 * w2z * w2z;
-    let a3x: f64 = c3 * t6 - s3 * a2y;
-    let a3y: f64 = -s3 * t6 - c3 * a2y;
-    let jdqd1: f64 = rot3_11 * a3x + rot3_12 * a3y;
-    let jdqd2: f64 = rot3_21 * a3x + rot3_22 * a3y;
+    let rot2_11 = c1 * c2 - s1 * s2;
+    let t1 = c1 * s2;
+    let t2 = s1 * c2;
+    let rot2_12 = -t1 - t2;
+    let rot2_21 = t1 + t2;
+    let t3 = c3 * rot2_11;
+    let rot3_11 = t3 - s3 * rot2_12;
+    let t4 = -s3 * rot2_11;
+    let rot3_12 = t4 - c3 * rot2_12;
+    let rot3_21 = t4 + c3 * rot2_21;
+    let rot3_22 = -t3 - s3 * rot2_21;
+    let t5 = 0.325 * qd[0] * qd[0];
+    let a2x = -c2 * t5;
+    let a2y = s2 * t5;
+    let w2z = qd[0] + qd[1];
+    let t6 = a2x - 0.275 * w2z * w2z;
+    let a3x = c3 * t6 - s3 * a2y;
+    let a3y = -s3 * t6 - c3 * a2y;
+    let jdqd1 = rot3_11 * a3x + rot3_12 * a3y;
+    let jdqd2 = rot3_21 * a3x + rot3_22 * a3y;
     [jdqd1, jdqd2, 0.0, 0.0, 0.0, 0.0]
 }
 
@@ -333,9 +333,9 @@ pub fn jacobian_dot_qd(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; 6] {
 #[must_use]
 pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let c2 = Real::cos(q[1]);
-    let ic1_33: f64 = 0.67925 * c2 + 1.149_001_666_666_666_7;
-    let m12: f64 = 0.339_625 * c2 + 0.228_705_833_333_333_39;
-    let m11: f64 = ic1_33 + 0.05;
+    let ic1_33 = 0.67925 * c2 + 1.149_001_666_666_666_7;
+    let m12 = 0.339_625 * c2 + 0.228_705_833_333_333_39;
+    let m11 = ic1_33 + 0.05;
     [
         [m11, m12, -0.000_184_999_999_999_999_97],
         [m12, 0.248_705_833_333_333_38, -0.000_184_999_999_999_999_97],
@@ -353,11 +353,9 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
 #[must_use]
 fn mass_matrix_lanes(q: &[Lanes; DOF]) -> [[Lanes; DOF]; DOF] {
     let c2 = Real::cos(q[1]);
-    let ic1_33: Lanes = Lanes::splat(0.67925) * c2
-        + Lanes::splat(1.149_001_666_666_666_7);
-    let m12: Lanes = Lanes::splat(0.339_625) * c2
-        + Lanes::splat(0.228_705_833_333_333_39);
-    let m11: Lanes = ic1_33 + Lanes::splat(0.05);
+    let ic1_33 = Lanes::splat(0.67925) * c2 + Lanes::splat(1.149_001_666_666_666_7);
+    let m12 = Lanes::splat(0.339_625) * c2 + Lanes::splat(0.228_705_833_333_333_39);
+    let m11 = ic1_33 + Lanes::splat(0.05);
     [
         [m11, m12, -Lanes::splat(0.000_184_999_999_999_999_97)],
         [
@@ -404,10 +402,10 @@ pub fn mass_matrix_batch(
 #[must_use]
 pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let s2 = Real::sin(q[1]);
-    let t1: f64 = 0.67925 * s2;
-    let cm11: f64 = -0.5 * qd[1] * t1;
-    let cm21: f64 = 0.5 * qd[0] * t1;
-    let cm12: f64 = cm11 - cm21;
+    let t1 = 0.67925 * s2;
+    let cm11 = -0.5 * qd[1] * t1;
+    let cm21 = 0.5 * qd[0] * t1;
+    let cm12 = cm11 - cm21;
     [[cm11, cm12, 0.0], [cm21, 0.0, 0.0], [0.0, 0.0, 0.0]]
 }
 
@@ -428,23 +426,23 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
 )]
 pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
     let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
-    let t1: f64 = 0.325 * qd[0] * qd[0];
-    let a2x: f64 = -c2 * t1;
-    let a2y: f64 = s2 * t1;
-    let w2z: f64 = qd[0] + qd[1];
-    let t2: f64 = w2z * w2z;
-    let t3: f64 = a2x - 0.275 * t2;
-    let a3x: f64 = c3 * t3 - s3 * a2y;
-    let a3y: f64 = -s3 * t3 - c3 * a2y;
-    let f3x: f64 = 1.3 * a3x;
-    let f3y: f64 = 1.3 * a3y;
-    let t4: f64 = s3 * f3x + c3 * f3y;
-    let ac2x: f64 = a2x - 0.1375 * t2;
-    let f2x: f64 = c3 * f3x - s3 * f3y + 5.0 * ac2x;
-    let f2y: f64 = 5.0 * a2y - t4;
-    let cqd2: f64 = 0.6875 * a2y - 0.275 * t4;
-    let f1y: f64 = s2 * f2x + c2 * f2y;
-    let cqd1: f64 = cqd2 + 0.325 * f1y;
+    let t1 = 0.325 * qd[0] * qd[0];
+    let a2x = -c2 * t1;
+    let a2y = s2 * t1;
+    let w2z = qd[0] + qd[1];
+    let t2 = w2z * w2z;
+    let t3 = a2x - 0.275 * t2;
+    let a3x = c3 * t3 - s3 * a2y;
+    let a3y = -s3 * t3 - c3 * a2y;
+    let f3x = 1.3 * a3x;
+    let f3y = 1.3 * a3y;
+    let t4 = s3 * f3x + c3 * f3y;
+    let ac2x = a2x - 0.1375 * t2;
+    let f2x = c3 * f3x - s3 * f3y + 5.0 * ac2x;
+    let f2y = 5.0 * a2y - t4;
+    let cqd2 = 0.6875 * a2y - 0.275 * t4;
+    let f1y = s2 * f2x + c2 * f2y;
+    let cqd1 = cqd2 + 0.325 * f1y;
     [cqd1, cqd2, 0.0]
 }
 
@@ -484,35 +482,34 @@ pub fn inverse_dynamics(
     qdd: &[f64; DOF],
 ) -> [f64; DOF] {
     let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
-    let t1: f64 = 0.325 * qd[0] * qd[0];
-    let t2: f64 = 0.325 * qdd[0];
-    let a2x: f64 = s2 * t2 - c2 * t1;
-    let a2y: f64 = s2 * t1 + c2 * t2;
-    let w2z: f64 = qd[0] + qd[1];
-    let dw2z: f64 = qdd[0] + qdd[1];
-    let t3: f64 = w2z * w2z;
-    let t4: f64 = a2x - 0.275 * t3;
-    let t5: f64 = a2y + 0.275 * dw2z;
-    let a3x: f64 = c3 * t4 - s3 * t5;
-    let a3y: f64 = -s3 * t4 - c3 * t5;
-    let dw3z: f64 = qdd[2] - dw2z;
-    let a3z: f64 = 0.003_183_098_861_837_906_7 * qdd[2] - 9.81;
-    let f3x: f64 = 1.3 * a3x;
-    let f3y: f64 = 1.3 * a3y;
-    let idw3z: f64 = 0.000_184_999_999_999_999_97 * dw3z;
-    let t6: f64 = s3 * f3x + c3 * f3y;
-    let ac2x: f64 = a2x - 0.1375 * t3;
-    let ac2y: f64 = a2y + 0.1375 * dw2z;
-    let idw2z: f64 = 0.035_677_083_333_333_34 * dw2z;
-    let f2x: f64 = c3 * f3x - s3 * f3y + 5.0 * ac2x;
-    let f2y: f64 = 5.0 * ac2y - t6;
-    let n2z: f64 = -idw3z - 0.275 * t6 + idw2z + 0.6875 * ac2y;
-    let n1z: f64 = n2z + 0.325 * (s2 * f2x + c2 * f2y)
-        + 0.254_858_333_333_333_35 * qdd[0];
-    let tau1: f64 = n1z + 0.05 * qdd[0] + 0.5 * qd[0] + Real::signum0(qd[0]);
-    let tau2: f64 = n2z + 0.02 * qdd[1] + 0.3 * qd[1] + 0.5 * Real::signum0(qd[1]);
-    let tau3: f64 = idw3z + 0.004_138_028_520_389_279 * a3z + 0.002 * qdd[2]
-        + 0.05 * qd[2] + 0.1 * Real::signum0(qd[2]);
+    let t1 = 0.325 * qd[0] * qd[0];
+    let t2 = 0.325 * qdd[0];
+    let a2x = s2 * t2 - c2 * t1;
+    let a2y = s2 * t1 + c2 * t2;
+    let w2z = qd[0] + qd[1];
+    let dw2z = qdd[0] + qdd[1];
+    let t3 = w2z * w2z;
+    let t4 = a2x - 0.275 * t3;
+    let t5 = a2y + 0.275 * dw2z;
+    let a3x = c3 * t4 - s3 * t5;
+    let a3y = -s3 * t4 - c3 * t5;
+    let dw3z = qdd[2] - dw2z;
+    let a3z = 0.003_183_098_861_837_906_7 * qdd[2] - 9.81;
+    let f3x = 1.3 * a3x;
+    let f3y = 1.3 * a3y;
+    let idw3z = 0.000_184_999_999_999_999_97 * dw3z;
+    let t6 = s3 * f3x + c3 * f3y;
+    let ac2x = a2x - 0.1375 * t3;
+    let ac2y = a2y + 0.1375 * dw2z;
+    let idw2z = 0.035_677_083_333_333_34 * dw2z;
+    let f2x = c3 * f3x - s3 * f3y + 5.0 * ac2x;
+    let f2y = 5.0 * ac2y - t6;
+    let n2z = -idw3z - 0.275 * t6 + idw2z + 0.6875 * ac2y;
+    let n1z = n2z + 0.325 * (s2 * f2x + c2 * f2y) + 0.254_858_333_333_333_35 * qdd[0];
+    let tau1 = n1z + 0.05 * qdd[0] + 0.5 * qd[0] + Real::signum0(qd[0]);
+    let tau2 = n2z + 0.02 * qdd[1] + 0.3 * qd[1] + 0.5 * Real::signum0(qd[1]);
+    let tau3 = idw3z + 0.004_138_028_520_389_279 * a3z + 0.002 * qdd[2] + 0.05 * qd[2]
+        + 0.1 * Real::signum0(qd[2]);
     [tau1, tau2, tau3]
 }
 
@@ -530,38 +527,36 @@ fn inverse_dynamics_lanes(
     qdd: &[Lanes; DOF],
 ) -> [Lanes; DOF] {
     let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
-    let t1: Lanes = Lanes::splat(0.325) * qd[0] * qd[0];
-    let t2: Lanes = Lanes::splat(0.325) * qdd[0];
-    let a2x: Lanes = s2 * t2 - c2 * t1;
-    let a2y: Lanes = s2 * t1 + c2 * t2;
-    let w2z: Lanes = qd[0] + qd[1];
-    let dw2z: Lanes = qdd[0] + qdd[1];
-    let t3: Lanes = w2z * w2z;
-    let t4: Lanes = a2x - Lanes::splat(0.275) * t3;
-    let t5: Lanes = a2y + Lanes::splat(0.275) * dw2z;
-    let a3x: Lanes = c3 * t4 - s3 * t5;
-    let a3y: Lanes = -s3 * t4 - c3 * t5;
-    let dw3z: Lanes = qdd[2] - dw2z;
-    let a3z: Lanes = Lanes::splat(0.003_183_098_861_837_906_7) * qdd[2]
-        - Lanes::splat(9.81);
-    let f3x: Lanes = Lanes::splat(1.3) * a3x;
-    let f3y: Lanes = Lanes::splat(1.3) * a3y;
-    let idw3z: Lanes = Lanes::splat(0.000_184_999_999_999_999_97) * dw3z;
-    let t6: Lanes = s3 * f3x + c3 * f3y;
-    let ac2x: Lanes = a2x - Lanes::splat(0.1375) * t3;
-    let ac2y: Lanes = a2y + Lanes::splat(0.1375) * dw2z;
-    let idw2z: Lanes = Lanes::splat(0.035_677_083_333_333_34) * dw2z;
-    let f2x: Lanes = c3 * f3x - s3 * f3y + Lanes::splat(5.0) * ac2x;
-    let f2y: Lanes = Lanes::splat(5.0) * ac2y - t6;
-    let n2z: Lanes = -idw3z - Lanes::splat(0.275) * t6 + idw2z
-        + Lanes::splat(0.6875) * ac2y;
-    let n1z: Lanes = n2z + Lanes::splat(0.325) * (s2 * f2x + c2 * f2y)
+    let t1 = Lanes::splat(0.325) * qd[0] * qd[0];
+    let t2 = Lanes::splat(0.325) * qdd[0];
+    let a2x = s2 * t2 - c2 * t1;
+    let a2y = s2 * t1 + c2 * t2;
+    let w2z = qd[0] + qd[1];
+    let dw2z = qdd[0] + qdd[1];
+    let t3 = w2z * w2z;
+    let t4 = a2x - Lanes::splat(0.275) * t3;
+    let t5 = a2y + Lanes::splat(0.275) * dw2z;
+    let a3x = c3 * t4 - s3 * t5;
+    let a3y = -s3 * t4 - c3 * t5;
+    let dw3z = qdd[2] - dw2z;
+    let a3z = Lanes::splat(0.003_183_098_861_837_906_7) * qdd[2] - Lanes::splat(9.81);
+    let f3x = Lanes::splat(1.3) * a3x;
+    let f3y = Lanes::splat(1.3) * a3y;
+    let idw3z = Lanes::splat(0.000_184_999_999_999_999_97) * dw3z;
+    let t6 = s3 * f3x + c3 * f3y;
+    let ac2x = a2x - Lanes::splat(0.1375) * t3;
+    let ac2y = a2y + Lanes::splat(0.1375) * dw2z;
+    let idw2z = Lanes::splat(0.035_677_083_333_333_34) * dw2z;
+    let f2x = c3 * f3x - s3 * f3y + Lanes::splat(5.0) * ac2x;
+    let f2y = Lanes::splat(5.0) * ac2y - t6;
+    let n2z = -idw3z - Lanes::splat(0.275) * t6 + idw2z + Lanes::splat(0.6875) * ac2y;
+    let n1z = n2z + Lanes::splat(0.325) * (s2 * f2x + c2 * f2y)
         + Lanes::splat(0.254_858_333_333_333_35) * qdd[0];
-    let tau1: Lanes = n1z + Lanes::splat(0.05) * qdd[0] + Lanes::splat(0.5) * qd[0]
+    let tau1 = n1z + Lanes::splat(0.05) * qdd[0] + Lanes::splat(0.5) * qd[0]
         + Real::signum0(qd[0]);
-    let tau2: Lanes = n2z + Lanes::splat(0.02) * qdd[1] + Lanes::splat(0.3) * qd[1]
+    let tau2 = n2z + Lanes::splat(0.02) * qdd[1] + Lanes::splat(0.3) * qd[1]
         + Lanes::splat(0.5) * Real::signum0(qd[1]);
-    let tau3: Lanes = idw3z + Lanes::splat(0.004_138_028_520_389_279) * a3z
+    let tau3 = idw3z + Lanes::splat(0.004_138_028_520_389_279) * a3z
         + Lanes::splat(0.002) * qdd[2] + Lanes::splat(0.05) * qd[2]
         + Lanes::splat(0.1) * Real::signum0(qd[2]);
     [tau1, tau2, tau3]
@@ -618,50 +613,49 @@ pub fn inverse_dynamics_loaded(
     tool_wrench: &[f64; 6],
 ) -> [f64; DOF] {
     let ([s1, s2, s3], [c1, c2, c3]) = Real::sin_cos_array([q[0], q[1], q[2]]);
-    let rot2_11: f64 = c1 * c2 - s1 * s2;
-    let t1: f64 = c1 * s2;
-    let t2: f64 = s1 * c2;
-    let rot2_12: f64 = -t1 - t2;
-    let rot2_21: f64 = t1 + t2;
-    let t3: f64 = c3 * rot2_11;
-    let rot3_11: f64 = t3 - s3 * rot2_12;
-    let t4: f64 = -s3 * rot2_11;
-    let rot3_12: f64 = t4 - c3 * rot2_12;
-    let rot3_21: f64 = t4 + c3 * rot2_21;
-    let rot3_22: f64 = -t3 - s3 * rot2_21;
-    let ft3x: f64 = tool_wrench[0] * rot3_11 + tool_wrench[1] * rot3_21;
-    let ft3y: f64 = tool_wrench[0] * rot3_12 + tool_wrench[1] * rot3_22;
-    let t5: f64 = 0.325 * qd[0] * qd[0];
-    let t6: f64 = 0.325 * qdd[0];
-    let a2x: f64 = s2 * t6 - c2 * t5;
-    let a2y: f64 = s2 * t5 + c2 * t6;
-    let w2z: f64 = qd[0] + qd[1];
-    let dw2z: f64 = qdd[0] + qdd[1];
-    let t7: f64 = w2z * w2z;
-    let t8: f64 = a2x - 0.275 * t7;
-    let t9: f64 = a2y + 0.275 * dw2z;
-    let a3x: f64 = c3 * t8 - s3 * t9;
-    let a3y: f64 = -s3 * t8 - c3 * t9;
-    let dw3z: f64 = qdd[2] - dw2z;
-    let a3z: f64 = 0.003_183_098_861_837_906_7 * qdd[2] - 9.81;
-    let idw3z: f64 = 0.000_184_999_999_999_999_97 * dw3z;
-    let f3x: f64 = 1.3 * a3x - ft3x;
-    let f3y: f64 = 1.3 * a3y - ft3y;
-    let f3z: f64 = tool_wrench[2] + 1.3 * a3z;
-    let n3z: f64 = tool_wrench[5] + idw3z;
-    let t10: f64 = s3 * f3x + c3 * f3y;
-    let ac2x: f64 = a2x - 0.1375 * t7;
-    let ac2y: f64 = a2y + 0.1375 * dw2z;
-    let idw2z: f64 = 0.035_677_083_333_333_34 * dw2z;
-    let f2x: f64 = c3 * f3x - s3 * f3y + 5.0 * ac2x;
-    let f2y: f64 = 5.0 * ac2y - t10;
-    let n2z: f64 = -n3z - 0.275 * t10 + idw2z + 0.6875 * ac2y;
-    let n1z: f64 = n2z + 0.325 * (s2 * f2x + c2 * f2y)
-        + 0.254_858_333_333_333_35 * qdd[0];
-    let tau1: f64 = n1z + 0.05 * qdd[0] + 0.5 * qd[0] + Real::signum0(qd[0]);
-    let tau2: f64 = n2z + 0.02 * qdd[1] + 0.3 * qd[1] + 0.5 * Real::signum0(qd[1]);
-    let tau3: f64 = n3z + 0.003_183_098_861_837_906_7 * f3z + 0.002 * qdd[2]
-        + 0.05 * qd[2] + 0.1 * Real::signum0(qd[2]);
+    let rot2_11 = c1 * c2 - s1 * s2;
+    let t1 = c1 * s2;
+    let t2 = s1 * c2;
+    let rot2_12 = -t1 - t2;
+    let rot2_21 = t1 + t2;
+    let t3 = c3 * rot2_11;
+    let rot3_11 = t3 - s3 * rot2_12;
+    let t4 = -s3 * rot2_11;
+    let rot3_12 = t4 - c3 * rot2_12;
+    let rot3_21 = t4 + c3 * rot2_21;
+    let rot3_22 = -t3 - s3 * rot2_21;
+    let ft3x = tool_wrench[0] * rot3_11 + tool_wrench[1] * rot3_21;
+    let ft3y = tool_wrench[0] * rot3_12 + tool_wrench[1] * rot3_22;
+    let t5 = 0.325 * qd[0] * qd[0];
+    let t6 = 0.325 * qdd[0];
+    let a2x = s2 * t6 - c2 * t5;
+    let a2y = s2 * t5 + c2 * t6;
+    let w2z = qd[0] + qd[1];
+    let dw2z = qdd[0] + qdd[1];
+    let t7 = w2z * w2z;
+    let t8 = a2x - 0.275 * t7;
+    let t9 = a2y + 0.275 * dw2z;
+    let a3x = c3 * t8 - s3 * t9;
+    let a3y = -s3 * t8 - c3 * t9;
+    let dw3z = qdd[2] - dw2z;
+    let a3z = 0.003_183_098_861_837_906_7 * qdd[2] - 9.81;
+    let idw3z = 0.000_184_999_999_999_999_97 * dw3z;
+    let f3x = 1.3 * a3x - ft3x;
+    let f3y = 1.3 * a3y - ft3y;
+    let f3z = tool_wrench[2] + 1.3 * a3z;
+    let n3z = tool_wrench[5] + idw3z;
+    let t10 = s3 * f3x + c3 * f3y;
+    let ac2x = a2x - 0.1375 * t7;
+    let ac2y = a2y + 0.1375 * dw2z;
+    let idw2z = 0.035_677_083_333_333_34 * dw2z;
+    let f2x = c3 * f3x - s3 * f3y + 5.0 * ac2x;
+    let f2y = 5.0 * ac2y - t10;
+    let n2z = -n3z - 0.275 * t10 + idw2z + 0.6875 * ac2y;
+    let n1z = n2z + 0.325 * (s2 * f2x + c2 * f2y) + 0.254_858_333_333_333_35 * qdd[0];
+    let tau1 = n1z + 0.05 * qdd[0] + 0.5 * qd[0] + Real::signum0(qd[0]);
+    let tau2 = n2z + 0.02 * qdd[1] + 0.3 * qd[1] + 0.5 * Real::signum0(qd[1]);
+    let tau3 = n3z + 0.003_183_098_861_837_906_7 * f3z + 0.002 * qdd[2] + 0.05 * qd[2]
+        + 0.1 * Real::signum0(qd[2]);
     [tau1, tau2, tau3]
 }
 
@@ -693,52 +687,52 @@ pub fn inverse_dynamics_derivatives(
     qdd: &[f64; DOF],
 ) -> (JointMatrix<f64>, JointMatrix<f64>) {
     let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
-    let t1: f64 = 0.325 * qd[0] * qd[0];
-    let t2: f64 = 0.325 * qdd[0];
-    let t3: f64 = c2 * t1;
-    let t4: f64 = s2 * t2;
-    let a2x: f64 = t4 - t3;
-    let a2y: f64 = s2 * t1 + c2 * t2;
-    let w2z: f64 = qd[0] + qd[1];
-    let dw2z: f64 = qdd[0] + qdd[1];
-    let t5: f64 = w2z * w2z;
-    let t6: f64 = a2x - 0.275 * t5;
-    let t7: f64 = a2y + 0.275 * dw2z;
-    let t8: f64 = c3 * t6;
-    let t9: f64 = s3 * t7;
-    let a3x: f64 = t8 - t9;
-    let a3y: f64 = -s3 * t6 - c3 * t7;
-    let f3x: f64 = 1.3 * a3x;
-    let f3y: f64 = 1.3 * a3y;
-    let t10: f64 = c3 * f3x;
-    let t11: f64 = s3 * f3x;
-    let t12: f64 = c3 * f3y;
-    let ac2x: f64 = a2x - 0.1375 * t5;
-    let ac2y: f64 = a2y + 0.1375 * dw2z;
-    let f2x: f64 = t10 - s3 * f3y + 5.0 * ac2x;
-    let f2y: f64 = 5.0 * ac2y - (t11 + t12);
-    let da2y_dq2: f64 = t3 - t4;
-    let da3x_dq2: f64 = c3 * a2y - s3 * da2y_dq2;
-    let da3y_dq2: f64 = -s3 * a2y - c3 * da2y_dq2;
-    let df3x_dq2: f64 = 1.3 * da3x_dq2;
-    let df3y_dq2: f64 = 1.3 * da3y_dq2;
-    let t13: f64 = s3 * df3x_dq2 + c3 * df3y_dq2;
-    let df2x_dq2: f64 = c3 * df3x_dq2 - s3 * df3y_dq2 + 5.0 * a2y;
-    let df2y_dq2: f64 = 5.0 * da2y_dq2 - t13;
-    let dtau2_dq2: f64 = 0.6875 * da2y_dq2 - 0.275 * t13;
-    let dtau1_dq2: f64 = dtau2_dq2
+    let t1 = 0.325 * qd[0] * qd[0];
+    let t2 = 0.325 * qdd[0];
+    let t3 = c2 * t1;
+    let t4 = s2 * t2;
+    let a2x = t4 - t3;
+    let a2y = s2 * t1 + c2 * t2;
+    let w2z = qd[0] + qd[1];
+    let dw2z = qdd[0] + qdd[1];
+    let t5 = w2z * w2z;
+    let t6 = a2x - 0.275 * t5;
+    let t7 = a2y + 0.275 * dw2z;
+    let t8 = c3 * t6;
+    let t9 = s3 * t7;
+    let a3x = t8 - t9;
+    let a3y = -s3 * t6 - c3 * t7;
+    let f3x = 1.3 * a3x;
+    let f3y = 1.3 * a3y;
+    let t10 = c3 * f3x;
+    let t11 = s3 * f3x;
+    let t12 = c3 * f3y;
+    let ac2x = a2x - 0.1375 * t5;
+    let ac2y = a2y + 0.1375 * dw2z;
+    let f2x = t10 - s3 * f3y + 5.0 * ac2x;
+    let f2y = 5.0 * ac2y - (t11 + t12);
+    let da2y_dq2 = t3 - t4;
+    let da3x_dq2 = c3 * a2y - s3 * da2y_dq2;
+    let da3y_dq2 = -s3 * a2y - c3 * da2y_dq2;
+    let df3x_dq2 = 1.3 * da3x_dq2;
+    let df3y_dq2 = 1.3 * da3y_dq2;
+    let t13 = s3 * df3x_dq2 + c3 * df3y_dq2;
+    let df2x_dq2 = c3 * df3x_dq2 - s3 * df3y_dq2 + 5.0 * a2y;
+    let df2y_dq2 = 5.0 * da2y_dq2 - t13;
+    let dtau2_dq2 = 0.6875 * da2y_dq2 - 0.275 * t13;
+    let dtau1_dq2 = dtau2_dq2
         + 0.325 * (c2 * f2x + s2 * df2x_dq2 + c2 * df2y_dq2 - s2 * f2y);
-    let da3y_dq3: f64 = t9 - t8;
-    let df3y_dq3: f64 = 1.3 * da3y_dq3;
-    let df2x_dq3: f64 = t12 - t11 - (t12 + s3 * df3y_dq3);
-    let t14: f64 = t10 + c3 * df3y_dq3;
-    let dtau2_dq3: f64 = -0.275 * t14;
-    let dtau1_dq3: f64 = dtau2_dq3 + 0.325 * (s2 * df2x_dq3 - c2 * t14);
-    let t15: f64 = 0.67925 * s2;
-    let t16: f64 = -qd[1] * t15;
-    let dtau2_dqd1: f64 = qd[0] * t15;
-    let dtau1_dqd2: f64 = t16 - dtau2_dqd1;
-    let dtau1_dqd1: f64 = t16 + 0.5;
+    let da3y_dq3 = t9 - t8;
+    let df3y_dq3 = 1.3 * da3y_dq3;
+    let df2x_dq3 = t12 - t11 - (t12 + s3 * df3y_dq3);
+    let t14 = t10 + c3 * df3y_dq3;
+    let dtau2_dq3 = -0.275 * t14;
+    let dtau1_dq3 = dtau2_dq3 + 0.325 * (s2 * df2x_dq3 - c2 * t14);
+    let t15 = 0.67925 * s2;
+    let t16 = -qd[1] * t15;
+    let dtau2_dqd1 = qd[0] * t15;
+    let dtau1_dqd2 = t16 - dtau2_dqd1;
+    let dtau1_dqd1 = t16 + 0.5;
     (
         [[0.0, dtau1_dq2, dtau1_dq3], [0.0, dtau2_dq2, dtau2_dq3], [0.0, 0.0, 0.0]],
         [[dtau1_dqd1, dtau1_dqd2, 0.0], [dtau2_dqd1, 0.3, 0.0], [0.0, 0.0, 0.05]],
@@ -772,43 +766,43 @@ pub fn forward_dynamics(
     tau: &[f64; DOF],
 ) -> [f64; DOF] {
     let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
-    let ic1_33: f64 = 0.67925 * c2 + 1.149_001_666_666_666_7;
-    let m12: f64 = 0.339_625 * c2 + 0.228_705_833_333_333_39;
-    let m11: f64 = ic1_33 + 0.05;
-    let t1: f64 = 0.325 * qd[0] * qd[0];
-    let a2x: f64 = -c2 * t1;
-    let a2y: f64 = s2 * t1;
-    let w2z: f64 = qd[0] + qd[1];
-    let t2: f64 = w2z * w2z;
-    let t3: f64 = a2x - 0.275 * t2;
-    let a3x: f64 = c3 * t3 - s3 * a2y;
-    let a3y: f64 = -s3 * t3 - c3 * a2y;
-    let f3x: f64 = 1.3 * a3x;
-    let f3y: f64 = 1.3 * a3y;
-    let t4: f64 = s3 * f3x + c3 * f3y;
-    let ac2x: f64 = a2x - 0.1375 * t2;
-    let f2x: f64 = c3 * f3x - s3 * f3y + 5.0 * ac2x;
-    let f2y: f64 = 5.0 * a2y - t4;
-    let n2z: f64 = 0.6875 * a2y - 0.275 * t4;
-    let f1y: f64 = s2 * f2x + c2 * f2y;
-    let n1z: f64 = n2z + 0.325 * f1y;
-    let tau1: f64 = n1z + 0.5 * qd[0] + Real::signum0(qd[0]);
-    let tau2: f64 = n2z + 0.3 * qd[1] + 0.5 * Real::signum0(qd[1]);
-    let tau3: f64 = 0.05 * qd[2] + 0.1 * Real::signum0(qd[2]) - 0.040_594_059_785_018_83;
-    let inv_d1: f64 = 1.0 / m11;
-    let l21: f64 = m12 * inv_d1;
-    let t5: f64 = 0.000_184_999_999_999_999_97 * inv_d1;
-    let d2: f64 = 0.248_705_833_333_333_38 - m11 * l21 * l21;
-    let inv_d2: f64 = 1.0 / d2;
-    let l32: f64 = inv_d2 * (m11 * l21 * t5 - 0.000_184_999_999_999_999_97);
-    let d3: f64 = 0.002_198_171_753_873_504 - m11 * t5 * t5 - d2 * l32 * l32;
-    let inv_d3: f64 = 1.0 / d3;
-    let z1: f64 = tau[0] - tau1;
-    let z2: f64 = tau[1] - tau2 - l21 * z1;
-    let z3: f64 = tau[2] - tau3 + t5 * z1 - l32 * z2;
-    let qdd3: f64 = inv_d3 * z3;
-    let qdd2: f64 = inv_d2 * z2 - l32 * qdd3;
-    let qdd1: f64 = inv_d1 * z1 - l21 * qdd2 + t5 * qdd3;
+    let ic1_33 = 0.67925 * c2 + 1.149_001_666_666_666_7;
+    let m12 = 0.339_625 * c2 + 0.228_705_833_333_333_39;
+    let m11 = ic1_33 + 0.05;
+    let t1 = 0.325 * qd[0] * qd[0];
+    let a2x = -c2 * t1;
+    let a2y = s2 * t1;
+    let w2z = qd[0] + qd[1];
+    let t2 = w2z * w2z;
+    let t3 = a2x - 0.275 * t2;
+    let a3x = c3 * t3 - s3 * a2y;
+    let a3y = -s3 * t3 - c3 * a2y;
+    let f3x = 1.3 * a3x;
+    let f3y = 1.3 * a3y;
+    let t4 = s3 * f3x + c3 * f3y;
+    let ac2x = a2x - 0.1375 * t2;
+    let f2x = c3 * f3x - s3 * f3y + 5.0 * ac2x;
+    let f2y = 5.0 * a2y - t4;
+    let n2z = 0.6875 * a2y - 0.275 * t4;
+    let f1y = s2 * f2x + c2 * f2y;
+    let n1z = n2z + 0.325 * f1y;
+    let tau1 = n1z + 0.5 * qd[0] + Real::signum0(qd[0]);
+    let tau2 = n2z + 0.3 * qd[1] + 0.5 * Real::signum0(qd[1]);
+    let tau3 = 0.05 * qd[2] + 0.1 * Real::signum0(qd[2]) - 0.040_594_059_785_018_83;
+    let inv_d1 = 1.0 / m11;
+    let l21 = m12 * inv_d1;
+    let t5 = 0.000_184_999_999_999_999_97 * inv_d1;
+    let d2 = 0.248_705_833_333_333_38 - m11 * l21 * l21;
+    let inv_d2 = 1.0 / d2;
+    let l32 = inv_d2 * (m11 * l21 * t5 - 0.000_184_999_999_999_999_97);
+    let d3 = 0.002_198_171_753_873_504 - m11 * t5 * t5 - d2 * l32 * l32;
+    let inv_d3 = 1.0 / d3;
+    let z1 = tau[0] - tau1;
+    let z2 = tau[1] - tau2 - l21 * z1;
+    let z3 = tau[2] - tau3 + t5 * z1 - l32 * z2;
+    let qdd3 = inv_d3 * z3;
+    let qdd2 = inv_d2 * z2 - l32 * qdd3;
+    let qdd1 = inv_d1 * z1 - l21 * qdd2 + t5 * qdd3;
     [qdd1, qdd2, qdd3]
 }
 
@@ -826,50 +820,45 @@ fn forward_dynamics_lanes(
     tau: &[Lanes; DOF],
 ) -> [Lanes; DOF] {
     let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
-    let ic1_33: Lanes = Lanes::splat(0.67925) * c2
-        + Lanes::splat(1.149_001_666_666_666_7);
-    let m12: Lanes = Lanes::splat(0.339_625) * c2
-        + Lanes::splat(0.228_705_833_333_333_39);
-    let m11: Lanes = ic1_33 + Lanes::splat(0.05);
-    let t1: Lanes = Lanes::splat(0.325) * qd[0] * qd[0];
-    let a2x: Lanes = -c2 * t1;
-    let a2y: Lanes = s2 * t1;
-    let w2z: Lanes = qd[0] + qd[1];
-    let t2: Lanes = w2z * w2z;
-    let t3: Lanes = a2x - Lanes::splat(0.275) * t2;
-    let a3x: Lanes = c3 * t3 - s3 * a2y;
-    let a3y: Lanes = -s3 * t3 - c3 * a2y;
-    let f3x: Lanes = Lanes::splat(1.3) * a3x;
-    let f3y: Lanes = Lanes::splat(1.3) * a3y;
-    let t4: Lanes = s3 * f3x + c3 * f3y;
-    let ac2x: Lanes = a2x - Lanes::splat(0.1375) * t2;
-    let f2x: Lanes = c3 * f3x - s3 * f3y + Lanes::splat(5.0) * ac2x;
-    let f2y: Lanes = Lanes::splat(5.0) * a2y - t4;
-    let n2z: Lanes = Lanes::splat(0.6875) * a2y - Lanes::splat(0.275) * t4;
-    let f1y: Lanes = s2 * f2x + c2 * f2y;
-    let n1z: Lanes = n2z + Lanes::splat(0.325) * f1y;
-    let tau1: Lanes = n1z + Lanes::splat(0.5) * qd[0] + Real::signum0(qd[0]);
-    let tau2: Lanes = n2z + Lanes::splat(0.3) * qd[1]
+    let ic1_33 = Lanes::splat(0.67925) * c2 + Lanes::splat(1.149_001_666_666_666_7);
+    let m12 = Lanes::splat(0.339_625) * c2 + Lanes::splat(0.228_705_833_333_333_39);
+    let m11 = ic1_33 + Lanes::splat(0.05);
+    let t1 = Lanes::splat(0.325) * qd[0] * qd[0];
+    let a2x = -c2 * t1;
+    let a2y = s2 * t1;
+    let w2z = qd[0] + qd[1];
+    let t2 = w2z * w2z;
+    let t3 = a2x - Lanes::splat(0.275) * t2;
+    let a3x = c3 * t3 - s3 * a2y;
+    let a3y = -s3 * t3 - c3 * a2y;
+    let f3x = Lanes::splat(1.3) * a3x;
+    let f3y = Lanes::splat(1.3) * a3y;
+    let t4 = s3 * f3x + c3 * f3y;
+    let ac2x = a2x - Lanes::splat(0.1375) * t2;
+    let f2x = c3 * f3x - s3 * f3y + Lanes::splat(5.0) * ac2x;
+    let f2y = Lanes::splat(5.0) * a2y - t4;
+    let n2z = Lanes::splat(0.6875) * a2y - Lanes::splat(0.275) * t4;
+    let f1y = s2 * f2x + c2 * f2y;
+    let n1z = n2z + Lanes::splat(0.325) * f1y;
+    let tau1 = n1z + Lanes::splat(0.5) * qd[0] + Real::signum0(qd[0]);
+    let tau2 = n2z + Lanes::splat(0.3) * qd[1]
         + Lanes::splat(0.5) * Real::signum0(qd[1]);
-    let tau3: Lanes = Lanes::splat(0.05) * qd[2]
-        + Lanes::splat(0.1) * Real::signum0(qd[2])
+    let tau3 = Lanes::splat(0.05) * qd[2] + Lanes::splat(0.1) * Real::signum0(qd[2])
         - Lanes::splat(0.040_594_059_785_018_83);
-    let inv_d1: Lanes = Lanes::splat(1.0) / m11;
-    let l21: Lanes = m12 * inv_d1;
-    let t5: Lanes = Lanes::splat(0.000_184_999_999_999_999_97) * inv_d1;
-    let d2: Lanes = Lanes::splat(0.248_705_833_333_333_38) - m11 * l21 * l21;
-    let inv_d2: Lanes = Lanes::splat(1.0) / d2;
-    let l32: Lanes = inv_d2
-        * (m11 * l21 * t5 - Lanes::splat(0.000_184_999_999_999_999_97));
-    let d3: Lanes = Lanes::splat(0.002_198_171_753_873_504) - m11 * t5 * t5
-        - d2 * l32 * l32;
-    let inv_d3: Lanes = Lanes::splat(1.0) / d3;
-    let z1: Lanes = tau[0] - tau1;
-    let z2: Lanes = tau[1] - tau2 - l21 * z1;
-    let z3: Lanes = tau[2] - tau3 + t5 * z1 - l32 * z2;
-    let qdd3: Lanes = inv_d3 * z3;
-    let qdd2: Lanes = inv_d2 * z2 - l32 * qdd3;
-    let qdd1: Lanes = inv_d1 * z1 - l21 * qdd2 + t5 * qdd3;
+    let inv_d1 = Lanes::splat(1.0) / m11;
+    let l21 = m12 * inv_d1;
+    let t5 = Lanes::splat(0.000_184_999_999_999_999_97) * inv_d1;
+    let d2 = Lanes::splat(0.248_705_833_333_333_38) - m11 * l21 * l21;
+    let inv_d2 = Lanes::splat(1.0) / d2;
+    let l32 = inv_d2 * (m11 * l21 * t5 - Lanes::splat(0.000_184_999_999_999_999_97));
+    let d3 = Lanes::splat(0.002_198_171_753_873_504) - m11 * t5 * t5 - d2 * l32 * l32;
+    let inv_d3 = Lanes::splat(1.0) / d3;
+    let z1 = tau[0] - tau1;
+    let z2 = tau[1] - tau2 - l21 * z1;
+    let z3 = tau[2] - tau3 + t5 * z1 - l32 * z2;
+    let qdd3 = inv_d3 * z3;
+    let qdd2 = inv_d2 * z2 - l32 * qdd3;
+    let qdd1 = inv_d1 * z1 - l21 * qdd2 + t5 * qdd3;
     [qdd1, qdd2, qdd3]
 }
 
@@ -928,111 +917,110 @@ pub fn forward_dynamics_derivatives(
     tau: &[f64; DOF],
 ) -> (JointMatrix<f64>, JointMatrix<f64>, JointMatrix<f64>) {
     let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
-    let ic1_33: f64 = 0.67925 * c2 + 1.149_001_666_666_666_7;
-    let m12: f64 = 0.339_625 * c2 + 0.228_705_833_333_333_39;
-    let m11: f64 = ic1_33 + 0.05;
-    let t1: f64 = 0.325 * qd[0] * qd[0];
-    let da2y_dq2: f64 = c2 * t1;
-    let a2y: f64 = s2 * t1;
-    let w2z: f64 = qd[0] + qd[1];
-    let t2: f64 = w2z * w2z;
-    let t3: f64 = -0.275 * t2;
-    let t4: f64 = t3 - da2y_dq2;
-    let a3x: f64 = c3 * t4 - s3 * a2y;
-    let a3y: f64 = -s3 * t4 - c3 * a2y;
-    let f3x: f64 = 1.3 * a3x;
-    let f3y: f64 = 1.3 * a3y;
-    let t5: f64 = s3 * f3x + c3 * f3y;
-    let t6: f64 = -0.1375 * t2;
-    let ac2x: f64 = t6 - da2y_dq2;
-    let f2x: f64 = c3 * f3x - s3 * f3y + 5.0 * ac2x;
-    let f2y: f64 = 5.0 * a2y - t5;
-    let n2z: f64 = 0.6875 * a2y - 0.275 * t5;
-    let f1y: f64 = s2 * f2x + c2 * f2y;
-    let n1z: f64 = n2z + 0.325 * f1y;
-    let tau1: f64 = n1z + 0.5 * qd[0] + Real::signum0(qd[0]);
-    let tau2: f64 = n2z + 0.3 * qd[1] + 0.5 * Real::signum0(qd[1]);
-    let tau3: f64 = 0.05 * qd[2] + 0.1 * Real::signum0(qd[2]) - 0.040_594_059_785_018_83;
-    let inv_d1: f64 = 1.0 / m11;
-    let l21: f64 = m12 * inv_d1;
-    let t7: f64 = 0.000_184_999_999_999_999_97 * inv_d1;
-    let d2: f64 = 0.248_705_833_333_333_38 - m11 * l21 * l21;
-    let inv_d2: f64 = 1.0 / d2;
-    let l32: f64 = inv_d2 * (m11 * l21 * t7 - 0.000_184_999_999_999_999_97);
-    let d3: f64 = 0.002_198_171_753_873_504 - m11 * t7 * t7 - d2 * l32 * l32;
-    let dqdd3_dtau3: f64 = 1.0 / d3;
-    let z1: f64 = tau[0] - tau1;
-    let z2: f64 = tau[1] - tau2 - l21 * z1;
-    let z3: f64 = tau[2] - tau3 + t7 * z1 - l32 * z2;
-    let qdd3: f64 = dqdd3_dtau3 * z3;
-    let qdd2: f64 = inv_d2 * z2 - l32 * qdd3;
-    let qdd1: f64 = inv_d1 * z1 - l21 * qdd2 + t7 * qdd3;
-    let t8: f64 = 0.67925 * s2;
-    let t9: f64 = -qd[1] * t8;
-    let dtau2_dqd1: f64 = qd[0] * t8;
-    let dtau1_dqd2: f64 = t9 - dtau2_dqd1;
-    let dtau1_dqd1: f64 = t9 + 0.5;
-    let t10: f64 = 0.325 * qdd1;
-    let t11: f64 = s2 * t10;
-    let t12: f64 = t11 - da2y_dq2;
-    let t13: f64 = a2y + c2 * t10;
-    let dw2z: f64 = qdd2 + qdd1;
-    let t14: f64 = t3 + t12;
-    let t15: f64 = t13 + 0.275 * dw2z;
-    let t16: f64 = c3 * t14;
-    let t17: f64 = s3 * t15;
-    let ac3x: f64 = t16 - t17;
-    let ac3y: f64 = -s3 * t14 - c3 * t15;
-    let t18: f64 = 1.3 * ac3x;
-    let t19: f64 = 1.3 * ac3y;
-    let t20: f64 = c3 * t18;
-    let t21: f64 = s3 * t18;
-    let t22: f64 = c3 * t19;
-    let ac2y: f64 = t13 + 0.1375 * dw2z;
-    let dac2y_dq2: f64 = da2y_dq2 - t11;
-    let dac3x_dq2: f64 = c3 * t13 - s3 * dac2y_dq2;
-    let dac3y_dq2: f64 = -s3 * t13 - c3 * dac2y_dq2;
-    let t23: f64 = 1.3 * dac3x_dq2;
-    let t24: f64 = 1.3 * dac3y_dq2;
-    let t25: f64 = s3 * t23 + c3 * t24;
-    let dtau2_dq2: f64 = 0.6875 * dac2y_dq2 - 0.275 * t25;
-    let dtau1_dq2: f64 = dtau2_dq2
+    let ic1_33 = 0.67925 * c2 + 1.149_001_666_666_666_7;
+    let m12 = 0.339_625 * c2 + 0.228_705_833_333_333_39;
+    let m11 = ic1_33 + 0.05;
+    let t1 = 0.325 * qd[0] * qd[0];
+    let da2y_dq2 = c2 * t1;
+    let a2y = s2 * t1;
+    let w2z = qd[0] + qd[1];
+    let t2 = w2z * w2z;
+    let t3 = -0.275 * t2;
+    let t4 = t3 - da2y_dq2;
+    let a3x = c3 * t4 - s3 * a2y;
+    let a3y = -s3 * t4 - c3 * a2y;
+    let f3x = 1.3 * a3x;
+    let f3y = 1.3 * a3y;
+    let t5 = s3 * f3x + c3 * f3y;
+    let t6 = -0.1375 * t2;
+    let ac2x = t6 - da2y_dq2;
+    let f2x = c3 * f3x - s3 * f3y + 5.0 * ac2x;
+    let f2y = 5.0 * a2y - t5;
+    let n2z = 0.6875 * a2y - 0.275 * t5;
+    let f1y = s2 * f2x + c2 * f2y;
+    let n1z = n2z + 0.325 * f1y;
+    let tau1 = n1z + 0.5 * qd[0] + Real::signum0(qd[0]);
+    let tau2 = n2z + 0.3 * qd[1] + 0.5 * Real::signum0(qd[1]);
+    let tau3 = 0.05 * qd[2] + 0.1 * Real::signum0(qd[2]) - 0.040_594_059_785_018_83;
+    let inv_d1 = 1.0 / m11;
+    let l21 = m12 * inv_d1;
+    let t7 = 0.000_184_999_999_999_999_97 * inv_d1;
+    let d2 = 0.248_705_833_333_333_38 - m11 * l21 * l21;
+    let inv_d2 = 1.0 / d2;
+    let l32 = inv_d2 * (m11 * l21 * t7 - 0.000_184_999_999_999_999_97);
+    let d3 = 0.002_198_171_753_873_504 - m11 * t7 * t7 - d2 * l32 * l32;
+    let dqdd3_dtau3 = 1.0 / d3;
+    let z1 = tau[0] - tau1;
+    let z2 = tau[1] - tau2 - l21 * z1;
+    let z3 = tau[2] - tau3 + t7 * z1 - l32 * z2;
+    let qdd3 = dqdd3_dtau3 * z3;
+    let qdd2 = inv_d2 * z2 - l32 * qdd3;
+    let qdd1 = inv_d1 * z1 - l21 * qdd2 + t7 * qdd3;
+    let t8 = 0.67925 * s2;
+    let t9 = -qd[1] * t8;
+    let dtau2_dqd1 = qd[0] * t8;
+    let dtau1_dqd2 = t9 - dtau2_dqd1;
+    let dtau1_dqd1 = t9 + 0.5;
+    let t10 = 0.325 * qdd1;
+    let t11 = s2 * t10;
+    let t12 = t11 - da2y_dq2;
+    let t13 = a2y + c2 * t10;
+    let dw2z = qdd2 + qdd1;
+    let t14 = t3 + t12;
+    let t15 = t13 + 0.275 * dw2z;
+    let t16 = c3 * t14;
+    let t17 = s3 * t15;
+    let ac3x = t16 - t17;
+    let ac3y = -s3 * t14 - c3 * t15;
+    let t18 = 1.3 * ac3x;
+    let t19 = 1.3 * ac3y;
+    let t20 = c3 * t18;
+    let t21 = s3 * t18;
+    let t22 = c3 * t19;
+    let ac2y = t13 + 0.1375 * dw2z;
+    let dac2y_dq2 = da2y_dq2 - t11;
+    let dac3x_dq2 = c3 * t13 - s3 * dac2y_dq2;
+    let dac3y_dq2 = -s3 * t13 - c3 * dac2y_dq2;
+    let t23 = 1.3 * dac3x_dq2;
+    let t24 = 1.3 * dac3y_dq2;
+    let t25 = s3 * t23 + c3 * t24;
+    let dtau2_dq2 = 0.6875 * dac2y_dq2 - 0.275 * t25;
+    let dtau1_dq2 = dtau2_dq2
         + 0.325
             * (c2 * (t20 - s3 * t19 + 5.0 * (t6 + t12))
                 + s2 * (c3 * t23 - s3 * t24 + 5.0 * t13) + c2 * (5.0 * dac2y_dq2 - t25)
                 - s2 * (5.0 * ac2y - (t21 + t22)));
-    let dac3y_dq3: f64 = t17 - t16;
-    let t26: f64 = 1.3 * dac3y_dq3;
-    let t27: f64 = t20 + c3 * t26;
-    let dtau2_dq3: f64 = -0.275 * t27;
-    let dtau1_dq3: f64 = dtau2_dq3
-        + 0.325 * (s2 * (t22 - t21 - (t22 + s3 * t26)) - c2 * t27);
-    let t28: f64 = l21 * dtau1_dq2 - dtau2_dq2;
-    let dqdd3_dq2: f64 = dqdd3_dtau3 * (-t7 * dtau1_dq2 - l32 * t28);
-    let dqdd2_dq2: f64 = inv_d2 * t28 - l32 * dqdd3_dq2;
-    let dqdd1_dq2: f64 = t7 * dqdd3_dq2 - inv_d1 * dtau1_dq2 - l21 * dqdd2_dq2;
-    let t29: f64 = l21 * dtau1_dq3 - dtau2_dq3;
-    let dqdd3_dq3: f64 = dqdd3_dtau3 * (-t7 * dtau1_dq3 - l32 * t29);
-    let dqdd2_dq3: f64 = inv_d2 * t29 - l32 * dqdd3_dq3;
-    let dqdd1_dq3: f64 = t7 * dqdd3_dq3 - inv_d1 * dtau1_dq3 - l21 * dqdd2_dq3;
-    let t30: f64 = l21 * dtau1_dqd1 - dtau2_dqd1;
-    let dqdd3_dqd1: f64 = dqdd3_dtau3 * (-t7 * dtau1_dqd1 - l32 * t30);
-    let dqdd2_dqd1: f64 = inv_d2 * t30 - l32 * dqdd3_dqd1;
-    let dqdd1_dqd1: f64 = t7 * dqdd3_dqd1 - inv_d1 * dtau1_dqd1 - l21 * dqdd2_dqd1;
-    let t31: f64 = l21 * dtau1_dqd2 - 0.3;
-    let dqdd3_dqd2: f64 = dqdd3_dtau3 * (-t7 * dtau1_dqd2 - l32 * t31);
-    let dqdd2_dqd2: f64 = inv_d2 * t31 - l32 * dqdd3_dqd2;
-    let dqdd1_dqd2: f64 = t7 * dqdd3_dqd2 - inv_d1 * dtau1_dqd2 - l21 * dqdd2_dqd2;
-    let dqdd3_dqd3: f64 = -0.05 * dqdd3_dtau3;
-    let dqdd2_dqd3: f64 = -l32 * dqdd3_dqd3;
-    let dqdd1_dqd3: f64 = t7 * dqdd3_dqd3 - l21 * dqdd2_dqd3;
-    let dqdd3_dtau1: f64 = dqdd3_dtau3 * (t7 + l21 * l32);
-    let dqdd2_dtau1: f64 = -l21 * inv_d2 - l32 * dqdd3_dtau1;
-    let dqdd1_dtau1: f64 = inv_d1 - l21 * dqdd2_dtau1 + t7 * dqdd3_dtau1;
-    let dqdd2_dtau3: f64 = -l32 * dqdd3_dtau3;
-    let dqdd2_dtau2: f64 = inv_d2 - l32 * dqdd2_dtau3;
-    let dqdd1_dtau2: f64 = t7 * dqdd2_dtau3 - l21 * dqdd2_dtau2;
-    let dqdd1_dtau3: f64 = t7 * dqdd3_dtau3 - l21 * dqdd2_dtau3;
+    let dac3y_dq3 = t17 - t16;
+    let t26 = 1.3 * dac3y_dq3;
+    let t27 = t20 + c3 * t26;
+    let dtau2_dq3 = -0.275 * t27;
+    let dtau1_dq3 = dtau2_dq3 + 0.325 * (s2 * (t22 - t21 - (t22 + s3 * t26)) - c2 * t27);
+    let t28 = l21 * dtau1_dq2 - dtau2_dq2;
+    let dqdd3_dq2 = dqdd3_dtau3 * (-t7 * dtau1_dq2 - l32 * t28);
+    let dqdd2_dq2 = inv_d2 * t28 - l32 * dqdd3_dq2;
+    let dqdd1_dq2 = t7 * dqdd3_dq2 - inv_d1 * dtau1_dq2 - l21 * dqdd2_dq2;
+    let t29 = l21 * dtau1_dq3 - dtau2_dq3;
+    let dqdd3_dq3 = dqdd3_dtau3 * (-t7 * dtau1_dq3 - l32 * t29);
+    let dqdd2_dq3 = inv_d2 * t29 - l32 * dqdd3_dq3;
+    let dqdd1_dq3 = t7 * dqdd3_dq3 - inv_d1 * dtau1_dq3 - l21 * dqdd2_dq3;
+    let t30 = l21 * dtau1_dqd1 - dtau2_dqd1;
+    let dqdd3_dqd1 = dqdd3_dtau3 * (-t7 * dtau1_dqd1 - l32 * t30);
+    let dqdd2_dqd1 = inv_d2 * t30 - l32 * dqdd3_dqd1;
+    let dqdd1_dqd1 = t7 * dqdd3_dqd1 - inv_d1 * dtau1_dqd1 - l21 * dqdd2_dqd1;
+    let t31 = l21 * dtau1_dqd2 - 0.3;
+    let dqdd3_dqd2 = dqdd3_dtau3 * (-t7 * dtau1_dqd2 - l32 * t31);
+    let dqdd2_dqd2 = inv_d2 * t31 - l32 * dqdd3_dqd2;
+    let dqdd1_dqd2 = t7 * dqdd3_dqd2 - inv_d1 * dtau1_dqd2 - l21 * dqdd2_dqd2;
+    let dqdd3_dqd3 = -0.05 * dqdd3_dtau3;
+    let dqdd2_dqd3 = -l32 * dqdd3_dqd3;
+    let dqdd1_dqd3 = t7 * dqdd3_dqd3 - l21 * dqdd2_dqd3;
+    let dqdd3_dtau1 = dqdd3_dtau3 * (t7 + l21 * l32);
+    let dqdd2_dtau1 = -l21 * inv_d2 - l32 * dqdd3_dtau1;
+    let dqdd1_dtau1 = inv_d1 - l21 * dqdd2_dtau1 + t7 * dqdd3_dtau1;
+    let dqdd2_dtau3 = -l32 * dqdd3_dtau3;
+    let dqdd2_dtau2 = inv_d2 - l32 * dqdd2_dtau3;
+    let dqdd1_dtau2 = t7 * dqdd2_dtau3 - l21 * dqdd2_dtau2;
+    let dqdd1_dtau3 = t7 * dqdd3_dtau3 - l21 * dqdd2_dtau3;
     (
         [
             [0.0, dqdd1_dq2, dqdd1_dq3],
@@ -1075,48 +1063,48 @@ pub fn joint_wrenches(
     qdd: &[f64; DOF],
 ) -> [[f64; 6]; DOF] {
     let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
-    let t1: f64 = qd[0] * qd[0];
-    let t2: f64 = 0.325 * t1;
-    let t3: f64 = 0.325 * qdd[0];
-    let a2x: f64 = s2 * t3 - c2 * t2;
-    let a2y: f64 = s2 * t2 + c2 * t3;
-    let w2z: f64 = qd[0] + qd[1];
-    let dw2z: f64 = qdd[0] + qdd[1];
-    let t4: f64 = w2z * w2z;
-    let t5: f64 = a2x - 0.275 * t4;
-    let t6: f64 = a2y + 0.275 * dw2z;
-    let t7: f64 = 0.003_183_098_861_837_906_7 * q[2];
-    let a3x: f64 = c3 * t5 - s3 * t6;
-    let a3y: f64 = -s3 * t5 - c3 * t6;
-    let dw3z: f64 = qdd[2] - dw2z;
-    let a3z: f64 = 0.003_183_098_861_837_906_7 * qdd[2] - 9.81;
-    let f3x: f64 = 1.3 * a3x;
-    let f3y: f64 = 1.3 * a3y;
-    let f3z: f64 = 1.3 * a3z;
-    let idw3z: f64 = 0.000_184_999_999_999_999_97 * dw3z;
-    let n3x: f64 = -0.193 * a3y;
-    let n3y: f64 = 0.193 * a3x;
-    let t8: f64 = c3 * f3x - s3 * f3y;
-    let t9: f64 = s3 * f3x + c3 * f3y;
-    let n2x: f64 = c3 * n3x - s3 * n3y - t7 * t9;
-    let ac2x: f64 = a2x - 0.1375 * t4;
-    let ac2y: f64 = a2y + 0.1375 * dw2z;
-    let idw2z: f64 = 0.035_677_083_333_333_34 * dw2z;
-    let f2x: f64 = t8 + 5.0 * ac2x;
-    let f2y: f64 = 5.0 * ac2y - t9;
-    let f2z: f64 = 49.050_000_000_000_004 - f3z;
-    let n2y: f64 = 0.357_500_000_000_000_04 * a3z - (s3 * n3x + c3 * n3y + t7 * t8)
+    let t1 = qd[0] * qd[0];
+    let t2 = 0.325 * t1;
+    let t3 = 0.325 * qdd[0];
+    let a2x = s2 * t3 - c2 * t2;
+    let a2y = s2 * t2 + c2 * t3;
+    let w2z = qd[0] + qd[1];
+    let dw2z = qdd[0] + qdd[1];
+    let t4 = w2z * w2z;
+    let t5 = a2x - 0.275 * t4;
+    let t6 = a2y + 0.275 * dw2z;
+    let t7 = 0.003_183_098_861_837_906_7 * q[2];
+    let a3x = c3 * t5 - s3 * t6;
+    let a3y = -s3 * t5 - c3 * t6;
+    let dw3z = qdd[2] - dw2z;
+    let a3z = 0.003_183_098_861_837_906_7 * qdd[2] - 9.81;
+    let f3x = 1.3 * a3x;
+    let f3y = 1.3 * a3y;
+    let f3z = 1.3 * a3z;
+    let idw3z = 0.000_184_999_999_999_999_97 * dw3z;
+    let n3x = -0.193 * a3y;
+    let n3y = 0.193 * a3x;
+    let t8 = c3 * f3x - s3 * f3y;
+    let t9 = s3 * f3x + c3 * f3y;
+    let n2x = c3 * n3x - s3 * n3y - t7 * t9;
+    let ac2x = a2x - 0.1375 * t4;
+    let ac2y = a2y + 0.1375 * dw2z;
+    let idw2z = 0.035_677_083_333_333_34 * dw2z;
+    let f2x = t8 + 5.0 * ac2x;
+    let f2y = 5.0 * ac2y - t9;
+    let f2z = 49.050_000_000_000_004 - f3z;
+    let n2y = 0.357_500_000_000_000_04 * a3z - (s3 * n3x + c3 * n3y + t7 * t8)
         - 6.744_375_000_000_002;
-    let n2z: f64 = -idw3z - 0.275 * t9 + idw2z + 0.6875 * ac2y;
-    let t10: f64 = c2 * f2x - s2 * f2y;
-    let t11: f64 = s2 * f2x + c2 * f2y;
-    let f1x: f64 = t10 - 1.1375 * t1;
-    let f1y: f64 = t11 + 1.1375 * qdd[0];
-    let f1z: f64 = f2z + 68.67;
-    let n1x: f64 = c2 * n2x - s2 * n2y - 0.387 * t11 - 0.440_212_5 * qdd[0];
-    let n1y: f64 = s2 * n2x + c2 * n2y + 0.387 * t10 - 0.325 * f2z - 0.440_212_5 * t1
+    let n2z = -idw3z - 0.275 * t9 + idw2z + 0.6875 * ac2y;
+    let t10 = c2 * f2x - s2 * f2y;
+    let t11 = s2 * f2x + c2 * f2y;
+    let f1x = t10 - 1.1375 * t1;
+    let f1y = t11 + 1.1375 * qdd[0];
+    let f1z = f2z + 68.67;
+    let n1x = c2 * n2x - s2 * n2y - 0.387 * t11 - 0.440_212_5 * qdd[0];
+    let n1y = s2 * n2x + c2 * n2y + 0.387 * t10 - 0.325 * f2z - 0.440_212_5 * t1
         - 11.158_875;
-    let n1z: f64 = n2z + 0.325 * t11 + 0.254_858_333_333_333_35 * qdd[0];
+    let n1z = n2z + 0.325 * t11 + 0.254_858_333_333_333_35 * qdd[0];
     [
         [f1x, f1y, f1z, n1x + 0.387 * f1y, n1y - 0.387 * f1x, n1z],
         [f2x, f2y, f2z, n2x, n2y, n2z],
@@ -1150,64 +1138,63 @@ pub fn joint_wrenches_loaded(
     tool_wrench: &[f64; 6],
 ) -> [[f64; 6]; DOF] {
     let ([s1, s2, s3], [c1, c2, c3]) = Real::sin_cos_array([q[0], q[1], q[2]]);
-    let rot2_11: f64 = c1 * c2 - s1 * s2;
-    let t1: f64 = c1 * s2;
-    let t2: f64 = s1 * c2;
-    let rot2_12: f64 = -t1 - t2;
-    let rot2_21: f64 = t1 + t2;
-    let t3: f64 = 0.003_183_098_861_837_906_7 * q[2];
-    let t4: f64 = c3 * rot2_11;
-    let rot3_11: f64 = t4 - s3 * rot2_12;
-    let t5: f64 = -s3 * rot2_11;
-    let rot3_12: f64 = t5 - c3 * rot2_12;
-    let rot3_21: f64 = t5 + c3 * rot2_21;
-    let rot3_22: f64 = -t4 - s3 * rot2_21;
-    let ft3x: f64 = tool_wrench[0] * rot3_11 + tool_wrench[1] * rot3_21;
-    let ft3y: f64 = tool_wrench[0] * rot3_12 + tool_wrench[1] * rot3_22;
-    let nt3x: f64 = tool_wrench[3] * rot3_11 + tool_wrench[4] * rot3_21 - 0.3 * ft3y;
-    let nt3y: f64 = tool_wrench[3] * rot3_12 + tool_wrench[4] * rot3_22 + 0.3 * ft3x;
-    let t6: f64 = qd[0] * qd[0];
-    let t7: f64 = 0.325 * t6;
-    let t8: f64 = 0.325 * qdd[0];
-    let a2x: f64 = s2 * t8 - c2 * t7;
-    let a2y: f64 = s2 * t7 + c2 * t8;
-    let w2z: f64 = qd[0] + qd[1];
-    let dw2z: f64 = qdd[0] + qdd[1];
-    let t9: f64 = w2z * w2z;
-    let t10: f64 = a2x - 0.275 * t9;
-    let t11: f64 = a2y + 0.275 * dw2z;
-    let a3x: f64 = c3 * t10 - s3 * t11;
-    let a3y: f64 = -s3 * t10 - c3 * t11;
-    let dw3z: f64 = qdd[2] - dw2z;
-    let a3z: f64 = 0.003_183_098_861_837_906_7 * qdd[2] - 9.81;
-    let idw3z: f64 = 0.000_184_999_999_999_999_97 * dw3z;
-    let f3x: f64 = 1.3 * a3x - ft3x;
-    let f3y: f64 = 1.3 * a3y - ft3y;
-    let f3z: f64 = tool_wrench[2] + 1.3 * a3z;
-    let n3x: f64 = -nt3x - 0.193 * a3y;
-    let n3y: f64 = 0.193 * a3x - nt3y;
-    let n3z: f64 = tool_wrench[5] + idw3z;
-    let t12: f64 = c3 * f3x - s3 * f3y;
-    let t13: f64 = s3 * f3x + c3 * f3y;
-    let n2x: f64 = c3 * n3x - s3 * n3y - t3 * t13;
-    let ac2x: f64 = a2x - 0.1375 * t9;
-    let ac2y: f64 = a2y + 0.1375 * dw2z;
-    let idw2z: f64 = 0.035_677_083_333_333_34 * dw2z;
-    let f2x: f64 = t12 + 5.0 * ac2x;
-    let f2y: f64 = 5.0 * ac2y - t13;
-    let f2z: f64 = 49.050_000_000_000_004 - f3z;
-    let n2y: f64 = 0.275 * f3z - (s3 * n3x + c3 * n3y + t3 * t12)
-        - 6.744_375_000_000_002;
-    let n2z: f64 = -n3z - 0.275 * t13 + idw2z + 0.6875 * ac2y;
-    let t14: f64 = c2 * f2x - s2 * f2y;
-    let t15: f64 = s2 * f2x + c2 * f2y;
-    let f1x: f64 = t14 - 1.1375 * t6;
-    let f1y: f64 = t15 + 1.1375 * qdd[0];
-    let f1z: f64 = f2z + 68.67;
-    let n1x: f64 = c2 * n2x - s2 * n2y - 0.387 * t15 - 0.440_212_5 * qdd[0];
-    let n1y: f64 = s2 * n2x + c2 * n2y + 0.387 * t14 - 0.325 * f2z - 0.440_212_5 * t6
+    let rot2_11 = c1 * c2 - s1 * s2;
+    let t1 = c1 * s2;
+    let t2 = s1 * c2;
+    let rot2_12 = -t1 - t2;
+    let rot2_21 = t1 + t2;
+    let t3 = 0.003_183_098_861_837_906_7 * q[2];
+    let t4 = c3 * rot2_11;
+    let rot3_11 = t4 - s3 * rot2_12;
+    let t5 = -s3 * rot2_11;
+    let rot3_12 = t5 - c3 * rot2_12;
+    let rot3_21 = t5 + c3 * rot2_21;
+    let rot3_22 = -t4 - s3 * rot2_21;
+    let ft3x = tool_wrench[0] * rot3_11 + tool_wrench[1] * rot3_21;
+    let ft3y = tool_wrench[0] * rot3_12 + tool_wrench[1] * rot3_22;
+    let nt3x = tool_wrench[3] * rot3_11 + tool_wrench[4] * rot3_21 - 0.3 * ft3y;
+    let nt3y = tool_wrench[3] * rot3_12 + tool_wrench[4] * rot3_22 + 0.3 * ft3x;
+    let t6 = qd[0] * qd[0];
+    let t7 = 0.325 * t6;
+    let t8 = 0.325 * qdd[0];
+    let a2x = s2 * t8 - c2 * t7;
+    let a2y = s2 * t7 + c2 * t8;
+    let w2z = qd[0] + qd[1];
+    let dw2z = qdd[0] + qdd[1];
+    let t9 = w2z * w2z;
+    let t10 = a2x - 0.275 * t9;
+    let t11 = a2y + 0.275 * dw2z;
+    let a3x = c3 * t10 - s3 * t11;
+    let a3y = -s3 * t10 - c3 * t11;
+    let dw3z = qdd[2] - dw2z;
+    let a3z = 0.003_183_098_861_837_906_7 * qdd[2] - 9.81;
+    let idw3z = 0.000_184_999_999_999_999_97 * dw3z;
+    let f3x = 1.3 * a3x - ft3x;
+    let f3y = 1.3 * a3y - ft3y;
+    let f3z = tool_wrench[2] + 1.3 * a3z;
+    let n3x = -nt3x - 0.193 * a3y;
+    let n3y = 0.193 * a3x - nt3y;
+    let n3z = tool_wrench[5] + idw3z;
+    let t12 = c3 * f3x - s3 * f3y;
+    let t13 = s3 * f3x + c3 * f3y;
+    let n2x = c3 * n3x - s3 * n3y - t3 * t13;
+    let ac2x = a2x - 0.1375 * t9;
+    let ac2y = a2y + 0.1375 * dw2z;
+    let idw2z = 0.035_677_083_333_333_34 * dw2z;
+    let f2x = t12 + 5.0 * ac2x;
+    let f2y = 5.0 * ac2y - t13;
+    let f2z = 49.050_000_000_000_004 - f3z;
+    let n2y = 0.275 * f3z - (s3 * n3x + c3 * n3y + t3 * t12) - 6.744_375_000_000_002;
+    let n2z = -n3z - 0.275 * t13 + idw2z + 0.6875 * ac2y;
+    let t14 = c2 * f2x - s2 * f2y;
+    let t15 = s2 * f2x + c2 * f2y;
+    let f1x = t14 - 1.1375 * t6;
+    let f1y = t15 + 1.1375 * qdd[0];
+    let f1z = f2z + 68.67;
+    let n1x = c2 * n2x - s2 * n2y - 0.387 * t15 - 0.440_212_5 * qdd[0];
+    let n1y = s2 * n2x + c2 * n2y + 0.387 * t14 - 0.325 * f2z - 0.440_212_5 * t6
         - 11.158_875;
-    let n1z: f64 = n2z + 0.325 * t15 + 0.254_858_333_333_333_35 * qdd[0];
+    let n1z = n2z + 0.325 * t15 + 0.254_858_333_333_333_35 * qdd[0];
     [
         [f1x, f1y, f1z, n1x + 0.387 * f1y, n1y - 0.387 * f1x, n1z],
         [f2x, f2y, f2z, n2x, n2y, n2z],
@@ -1229,9 +1216,9 @@ pub fn joint_wrenches_loaded(
 #[must_use]
 pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
     let c2 = Real::cos(q[1]);
-    let ic1_33: f64 = 0.67925 * c2 + 1.149_001_666_666_666_7;
-    let m12: f64 = 0.339_625 * c2 + 0.228_705_833_333_333_39;
-    let m11: f64 = ic1_33 + 0.05;
+    let ic1_33 = 0.67925 * c2 + 1.149_001_666_666_666_7;
+    let m12 = 0.339_625 * c2 + 0.228_705_833_333_333_39;
+    let m11 = ic1_33 + 0.05;
     0.5 * qd[0] * qd[0] * m11 + qd[0] * qd[1] * m12
         - 0.000_184_999_999_999_999_97 * qd[0] * qd[2]
         + 0.124_352_916_666_666_69 * qd[1] * qd[1]
@@ -1250,7 +1237,7 @@ pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
 pub fn potential_energy(q: &[f64; DOF]) -> f64 {
-    let o3z: f64 = 0.387 - 0.003_183_098_861_837_906_7 * q[2];
+    let o3z = 0.387 - 0.003_183_098_861_837_906_7 * q[2];
     12.753_000_000_000_002 * (o3z - 0.148_461_538_461_538_45) + 45.557_640_000_000_006
 }
 
@@ -1324,41 +1311,41 @@ pub fn regressor(
     qdd: &[f64; DOF],
 ) -> [[f64; PARAMETERS]; DOF] {
     let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
-    let t1: f64 = 0.325 * qd[0] * qd[0];
-    let t2: f64 = 0.325 * qdd[0];
-    let a2x: f64 = s2 * t2 - c2 * t1;
-    let a2y: f64 = s2 * t1 + c2 * t2;
-    let w2z: f64 = qd[0] + qd[1];
-    let dw2z: f64 = qdd[0] + qdd[1];
-    let t3: f64 = w2z * w2z;
-    let t4: f64 = a2x - 0.275 * t3;
-    let t5: f64 = a2y + 0.275 * dw2z;
-    let a3x: f64 = c3 * t4 - s3 * t5;
-    let a3y: f64 = -s3 * t4 - c3 * t5;
-    let w3z: f64 = qd[2] - w2z;
-    let dw3z: f64 = qdd[2] - dw2z;
-    let a3z: f64 = 0.003_183_098_861_837_906_7 * qdd[2] - 9.81;
-    let t6: f64 = w3z * w3z;
-    let dtau1_dfc1: f64 = Real::signum0(qd[0]);
-    let dtau2_dfc2: f64 = Real::signum0(qd[1]);
-    let dtau3_dfc3: f64 = Real::signum0(qd[2]);
-    let dn1z_dmx2: f64 = a2y + 0.325 * (c2 * dw2z - s2 * t3);
-    let dn1z_dmy2: f64 = 0.325 * (-s2 * dw2z - c2 * t3) - a2x;
-    let dn1z_dm2: f64 = 0.325 * (s2 * a2x + c2 * a2y);
-    let df2x_dmx3: f64 = -c3 * t6 - s3 * dw3z;
-    let t7: f64 = s3 * t6;
-    let t8: f64 = c3 * dw3z;
-    let t9: f64 = t8 - t7;
-    let dn2z_dmx3: f64 = -a3y - 0.275 * t9;
-    let dn1z_dmx3: f64 = dn2z_dmx3 + 0.325 * (s2 * df2x_dmx3 - c2 * t9);
-    let df2x_dmy3: f64 = t7 - t8;
-    let dn2z_dmy3: f64 = a3x - 0.275 * df2x_dmx3;
-    let dn1z_dmy3: f64 = dn2z_dmy3 + 0.325 * (s2 * df2x_dmy3 - c2 * df2x_dmx3);
-    let df2x_dm3: f64 = c3 * a3x - s3 * a3y;
-    let t10: f64 = s3 * a3x + c3 * a3y;
-    let dn2z_dm3: f64 = -0.275 * t10;
-    let dn1z_dm3: f64 = dn2z_dm3 + 0.325 * (s2 * df2x_dm3 - c2 * t10);
-    let dtau3_dm3: f64 = 0.003_183_098_861_837_906_7 * a3z;
+    let t1 = 0.325 * qd[0] * qd[0];
+    let t2 = 0.325 * qdd[0];
+    let a2x = s2 * t2 - c2 * t1;
+    let a2y = s2 * t1 + c2 * t2;
+    let w2z = qd[0] + qd[1];
+    let dw2z = qdd[0] + qdd[1];
+    let t3 = w2z * w2z;
+    let t4 = a2x - 0.275 * t3;
+    let t5 = a2y + 0.275 * dw2z;
+    let a3x = c3 * t4 - s3 * t5;
+    let a3y = -s3 * t4 - c3 * t5;
+    let w3z = qd[2] - w2z;
+    let dw3z = qdd[2] - dw2z;
+    let a3z = 0.003_183_098_861_837_906_7 * qdd[2] - 9.81;
+    let t6 = w3z * w3z;
+    let dtau1_dfc1 = Real::signum0(qd[0]);
+    let dtau2_dfc2 = Real::signum0(qd[1]);
+    let dtau3_dfc3 = Real::signum0(qd[2]);
+    let dn1z_dmx2 = a2y + 0.325 * (c2 * dw2z - s2 * t3);
+    let dn1z_dmy2 = 0.325 * (-s2 * dw2z - c2 * t3) - a2x;
+    let dn1z_dm2 = 0.325 * (s2 * a2x + c2 * a2y);
+    let df2x_dmx3 = -c3 * t6 - s3 * dw3z;
+    let t7 = s3 * t6;
+    let t8 = c3 * dw3z;
+    let t9 = t8 - t7;
+    let dn2z_dmx3 = -a3y - 0.275 * t9;
+    let dn1z_dmx3 = dn2z_dmx3 + 0.325 * (s2 * df2x_dmx3 - c2 * t9);
+    let df2x_dmy3 = t7 - t8;
+    let dn2z_dmy3 = a3x - 0.275 * df2x_dmx3;
+    let dn1z_dmy3 = dn2z_dmy3 + 0.325 * (s2 * df2x_dmy3 - c2 * df2x_dmx3);
+    let df2x_dm3 = c3 * a3x - s3 * a3y;
+    let t10 = s3 * a3x + c3 * a3y;
+    let dn2z_dm3 = -0.275 * t10;
+    let dn1z_dm3 = dn2z_dm3 + 0.325 * (s2 * df2x_dm3 - c2 * t10);
+    let dtau3_dm3 = 0.003_183_098_861_837_906_7 * a3z;
     [
         [
             0.0,
@@ -1550,40 +1537,40 @@ pub fn base_regressor(
     qdd: &[f64; DOF],
 ) -> [[f64; BASE_PARAMETERS]; DOF] {
     let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
-    let t1: f64 = 0.325 * qd[0] * qd[0];
-    let t2: f64 = 0.325 * qdd[0];
-    let a2x: f64 = s2 * t2 - c2 * t1;
-    let a2y: f64 = s2 * t1 + c2 * t2;
-    let w2z: f64 = qd[0] + qd[1];
-    let dw2z: f64 = qdd[0] + qdd[1];
-    let t3: f64 = w2z * w2z;
-    let t4: f64 = a2x - 0.275 * t3;
-    let t5: f64 = a2y + 0.275 * dw2z;
-    let a3x: f64 = c3 * t4 - s3 * t5;
-    let a3y: f64 = -s3 * t4 - c3 * t5;
-    let w3z: f64 = qd[2] - w2z;
-    let dw3z: f64 = qdd[2] - dw2z;
-    let a3z: f64 = 0.003_183_098_861_837_906_7 * qdd[2] - 9.81;
-    let t6: f64 = w3z * w3z;
-    let dtau1_dfc1: f64 = Real::signum0(qd[0]);
-    let dtau2_dfc2: f64 = Real::signum0(qd[1]);
-    let dtau3_dfc3: f64 = Real::signum0(qd[2]);
-    let dn1z_dmx2: f64 = a2y + 0.325 * (c2 * dw2z - s2 * t3);
-    let dn1z_dmy2: f64 = 0.325 * (-s2 * dw2z - c2 * t3) - a2x;
-    let df2x_dmx3: f64 = -c3 * t6 - s3 * dw3z;
-    let t7: f64 = s3 * t6;
-    let t8: f64 = c3 * dw3z;
-    let t9: f64 = t8 - t7;
-    let dn2z_dmx3: f64 = -a3y - 0.275 * t9;
-    let dn1z_dmx3: f64 = dn2z_dmx3 + 0.325 * (s2 * df2x_dmx3 - c2 * t9);
-    let df2x_dmy3: f64 = t7 - t8;
-    let dn2z_dmy3: f64 = a3x - 0.275 * df2x_dmx3;
-    let dn1z_dmy3: f64 = dn2z_dmy3 + 0.325 * (s2 * df2x_dmy3 - c2 * df2x_dmx3);
-    let df2x_dm3: f64 = c3 * a3x - s3 * a3y;
-    let t10: f64 = s3 * a3x + c3 * a3y;
-    let dn2z_dm3: f64 = -0.275 * t10;
-    let dn1z_dm3: f64 = dn2z_dm3 + 0.325 * (s2 * df2x_dm3 - c2 * t10);
-    let dtau3_dm3: f64 = 0.003_183_098_861_837_906_7 * a3z;
+    let t1 = 0.325 * qd[0] * qd[0];
+    let t2 = 0.325 * qdd[0];
+    let a2x = s2 * t2 - c2 * t1;
+    let a2y = s2 * t1 + c2 * t2;
+    let w2z = qd[0] + qd[1];
+    let dw2z = qdd[0] + qdd[1];
+    let t3 = w2z * w2z;
+    let t4 = a2x - 0.275 * t3;
+    let t5 = a2y + 0.275 * dw2z;
+    let a3x = c3 * t4 - s3 * t5;
+    let a3y = -s3 * t4 - c3 * t5;
+    let w3z = qd[2] - w2z;
+    let dw3z = qdd[2] - dw2z;
+    let a3z = 0.003_183_098_861_837_906_7 * qdd[2] - 9.81;
+    let t6 = w3z * w3z;
+    let dtau1_dfc1 = Real::signum0(qd[0]);
+    let dtau2_dfc2 = Real::signum0(qd[1]);
+    let dtau3_dfc3 = Real::signum0(qd[2]);
+    let dn1z_dmx2 = a2y + 0.325 * (c2 * dw2z - s2 * t3);
+    let dn1z_dmy2 = 0.325 * (-s2 * dw2z - c2 * t3) - a2x;
+    let df2x_dmx3 = -c3 * t6 - s3 * dw3z;
+    let t7 = s3 * t6;
+    let t8 = c3 * dw3z;
+    let t9 = t8 - t7;
+    let dn2z_dmx3 = -a3y - 0.275 * t9;
+    let dn1z_dmx3 = dn2z_dmx3 + 0.325 * (s2 * df2x_dmx3 - c2 * t9);
+    let df2x_dmy3 = t7 - t8;
+    let dn2z_dmy3 = a3x - 0.275 * df2x_dmx3;
+    let dn1z_dmy3 = dn2z_dmy3 + 0.325 * (s2 * df2x_dmy3 - c2 * df2x_dmx3);
+    let df2x_dm3 = c3 * a3x - s3 * a3y;
+    let t10 = s3 * a3x + c3 * a3y;
+    let dn2z_dm3 = -0.275 * t10;
+    let dn1z_dm3 = dn2z_dm3 + 0.325 * (s2 * df2x_dm3 - c2 * t10);
+    let dtau3_dm3 = 0.003_183_098_861_837_906_7 * a3z;
     [
         [
             qdd[0],
@@ -1661,36 +1648,36 @@ pub fn inverse_dynamics_with(
     let [_, _, _, _, _, zz1, _, _, _, _, ia1, fv1, fc1, _, _, _, _, _, zz2, mx2, my2, _,
     m2, ia2, fv2, fc2, _, _, _, _, _, zz3, mx3, my3, _, m3, ia3, fv3, fc3] = *parameters;
     let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
-    let t1: f64 = 0.325 * qd[0] * qd[0];
-    let t2: f64 = 0.325 * qdd[0];
-    let a2x: f64 = s2 * t2 - c2 * t1;
-    let a2y: f64 = s2 * t1 + c2 * t2;
-    let w2z: f64 = qd[0] + qd[1];
-    let dw2z: f64 = qdd[0] + qdd[1];
-    let t3: f64 = w2z * w2z;
-    let t4: f64 = a2x - 0.275 * t3;
-    let t5: f64 = a2y + 0.275 * dw2z;
-    let a3x: f64 = c3 * t4 - s3 * t5;
-    let a3y: f64 = -s3 * t4 - c3 * t5;
-    let w3z: f64 = qd[2] - w2z;
-    let dw3z: f64 = qdd[2] - dw2z;
-    let a3z: f64 = 0.003_183_098_861_837_906_7 * qdd[2] - 9.81;
-    let t6: f64 = w3z * w3z;
-    let f3z: f64 = m3 * a3z;
-    let f3x: f64 = -mx3 * t6 - my3 * dw3z + m3 * a3x;
-    let f3y: f64 = mx3 * dw3z - my3 * t6 + m3 * a3y;
-    let idw3z: f64 = zz3 * dw3z;
-    let n3z: f64 = idw3z + mx3 * a3y - my3 * a3x;
-    let t7: f64 = s3 * f3x + c3 * f3y;
-    let idw2z: f64 = zz2 * dw2z;
-    let f2x: f64 = c3 * f3x - s3 * f3y - mx2 * t3 - my2 * dw2z + m2 * a2x;
-    let f2y: f64 = mx2 * dw2z - my2 * t3 + m2 * a2y - t7;
-    let n2z: f64 = -n3z - 0.275 * t7 + idw2z + mx2 * a2y - my2 * a2x;
-    let idw1z: f64 = qdd[0] * zz1;
-    let n1z: f64 = n2z + 0.325 * (s2 * f2x + c2 * f2y) + idw1z;
-    let tau1: f64 = n1z + qdd[0] * ia1 + qd[0] * fv1 + fc1 * Real::signum0(qd[0]);
-    let tau2: f64 = n2z + qdd[1] * ia2 + qd[1] * fv2 + fc2 * Real::signum0(qd[1]);
-    let tau3: f64 = n3z + 0.003_183_098_861_837_906_7 * f3z + qdd[2] * ia3 + qd[2] * fv3
+    let t1 = 0.325 * qd[0] * qd[0];
+    let t2 = 0.325 * qdd[0];
+    let a2x = s2 * t2 - c2 * t1;
+    let a2y = s2 * t1 + c2 * t2;
+    let w2z = qd[0] + qd[1];
+    let dw2z = qdd[0] + qdd[1];
+    let t3 = w2z * w2z;
+    let t4 = a2x - 0.275 * t3;
+    let t5 = a2y + 0.275 * dw2z;
+    let a3x = c3 * t4 - s3 * t5;
+    let a3y = -s3 * t4 - c3 * t5;
+    let w3z = qd[2] - w2z;
+    let dw3z = qdd[2] - dw2z;
+    let a3z = 0.003_183_098_861_837_906_7 * qdd[2] - 9.81;
+    let t6 = w3z * w3z;
+    let f3z = m3 * a3z;
+    let f3x = -mx3 * t6 - my3 * dw3z + m3 * a3x;
+    let f3y = mx3 * dw3z - my3 * t6 + m3 * a3y;
+    let idw3z = zz3 * dw3z;
+    let n3z = idw3z + mx3 * a3y - my3 * a3x;
+    let t7 = s3 * f3x + c3 * f3y;
+    let idw2z = zz2 * dw2z;
+    let f2x = c3 * f3x - s3 * f3y - mx2 * t3 - my2 * dw2z + m2 * a2x;
+    let f2y = mx2 * dw2z - my2 * t3 + m2 * a2y - t7;
+    let n2z = -n3z - 0.275 * t7 + idw2z + mx2 * a2y - my2 * a2x;
+    let idw1z = qdd[0] * zz1;
+    let n1z = n2z + 0.325 * (s2 * f2x + c2 * f2y) + idw1z;
+    let tau1 = n1z + qdd[0] * ia1 + qd[0] * fv1 + fc1 * Real::signum0(qd[0]);
+    let tau2 = n2z + qdd[1] * ia2 + qd[1] * fv2 + fc2 * Real::signum0(qd[1]);
+    let tau3 = n3z + 0.003_183_098_861_837_906_7 * f3z + qdd[2] * ia3 + qd[2] * fv3
         + fc3 * Real::signum0(qd[2]);
     [tau1, tau2, tau3]
 }
@@ -1717,24 +1704,24 @@ pub fn mass_matrix_with(
     let [_, _, _, _, _, zz1, _, _, _, _, ia1, _, _, _, _, _, _, _, zz2, mx2, my2, _, m2,
     ia2, _, _, _, _, _, _, _, zz3, mx3, my3, _, m3, ia3, _, _] = *parameters;
     let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
-    let t1: f64 = c3 * mx3;
-    let t2: f64 = s3 * my3;
-    let hr3x: f64 = t1 - t2;
-    let hr3y: f64 = -s3 * mx3 - c3 * my3;
-    let mc2: f64 = m2 + m3;
-    let hc2x: f64 = mx2 + hr3x + 0.275 * m3;
-    let hc2y: f64 = my2 + hr3y;
-    let ic2_33: f64 = zz2 + zz3 + 0.075_625_000_000_000_01 * m3 + 0.55 * hr3x;
-    let hr2x: f64 = c2 * hc2x - s2 * hc2y;
-    let ic1_33: f64 = zz1 + ic2_33 + 0.105_625_000_000_000_01 * mc2 + 0.65 * hr2x;
-    let m12: f64 = ic2_33 + 0.325 * hr2x;
-    let f3at2y: f64 = t2 - t1;
-    let m23: f64 = 0.275 * f3at2y - zz3;
-    let f3at1y: f64 = s2 * hr3y + c2 * f3at2y;
-    let m13: f64 = m23 + 0.325 * f3at1y;
-    let m11: f64 = ia1 + ic1_33;
-    let m22: f64 = ia2 + ic2_33;
-    let m33: f64 = ia3 + zz3 + 0.000_010_132_118_364_233_778 * m3;
+    let t1 = c3 * mx3;
+    let t2 = s3 * my3;
+    let hr3x = t1 - t2;
+    let hr3y = -s3 * mx3 - c3 * my3;
+    let mc2 = m2 + m3;
+    let hc2x = mx2 + hr3x + 0.275 * m3;
+    let hc2y = my2 + hr3y;
+    let ic2_33 = zz2 + zz3 + 0.075_625_000_000_000_01 * m3 + 0.55 * hr3x;
+    let hr2x = c2 * hc2x - s2 * hc2y;
+    let ic1_33 = zz1 + ic2_33 + 0.105_625_000_000_000_01 * mc2 + 0.65 * hr2x;
+    let m12 = ic2_33 + 0.325 * hr2x;
+    let f3at2y = t2 - t1;
+    let m23 = 0.275 * f3at2y - zz3;
+    let f3at1y = s2 * hr3y + c2 * f3at2y;
+    let m13 = m23 + 0.325 * f3at1y;
+    let m11 = ia1 + ic1_33;
+    let m22 = ia2 + ic2_33;
+    let m33 = ia3 + zz3 + 0.000_010_132_118_364_233_778 * m3;
     [[m11, m12, m13], [m12, m22, m23], [m13, m23, m33]]
 }
 
@@ -1765,60 +1752,60 @@ pub fn forward_dynamics_with(
     let [_, _, _, _, _, zz1, _, _, _, _, ia1, fv1, fc1, _, _, _, _, _, zz2, mx2, my2, _,
     m2, ia2, fv2, fc2, _, _, _, _, _, zz3, mx3, my3, _, m3, ia3, fv3, fc3] = *parameters;
     let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
-    let t1: f64 = c3 * mx3;
-    let t2: f64 = s3 * my3;
-    let hr3x: f64 = t1 - t2;
-    let hr3y: f64 = -s3 * mx3 - c3 * my3;
-    let mc2: f64 = m2 + m3;
-    let hc2x: f64 = mx2 + hr3x + 0.275 * m3;
-    let hc2y: f64 = my2 + hr3y;
-    let ic2_33: f64 = zz2 + zz3 + 0.075_625_000_000_000_01 * m3 + 0.55 * hr3x;
-    let hr2x: f64 = c2 * hc2x - s2 * hc2y;
-    let ic1_33: f64 = zz1 + ic2_33 + 0.105_625_000_000_000_01 * mc2 + 0.65 * hr2x;
-    let m12: f64 = ic2_33 + 0.325 * hr2x;
-    let f3at2y: f64 = t2 - t1;
-    let m23: f64 = 0.275 * f3at2y - zz3;
-    let f3at1y: f64 = s2 * hr3y + c2 * f3at2y;
-    let m13: f64 = m23 + 0.325 * f3at1y;
-    let m11: f64 = ia1 + ic1_33;
-    let m22: f64 = ia2 + ic2_33;
-    let m33: f64 = ia3 + zz3 + 0.000_010_132_118_364_233_778 * m3;
-    let t3: f64 = 0.325 * qd[0] * qd[0];
-    let a2x: f64 = -c2 * t3;
-    let a2y: f64 = s2 * t3;
-    let w2z: f64 = qd[0] + qd[1];
-    let t4: f64 = w2z * w2z;
-    let t5: f64 = a2x - 0.275 * t4;
-    let a3x: f64 = c3 * t5 - s3 * a2y;
-    let a3y: f64 = -s3 * t5 - c3 * a2y;
-    let w3z: f64 = qd[2] - w2z;
-    let t6: f64 = w3z * w3z;
-    let f3x: f64 = m3 * a3x - mx3 * t6;
-    let f3y: f64 = m3 * a3y - my3 * t6;
-    let n3z: f64 = mx3 * a3y - my3 * a3x;
-    let t7: f64 = s3 * f3x + c3 * f3y;
-    let f2x: f64 = c3 * f3x - s3 * f3y + m2 * a2x - mx2 * t4;
-    let f2y: f64 = m2 * a2y - my2 * t4 - t7;
-    let n2z: f64 = -n3z - 0.275 * t7 + mx2 * a2y - my2 * a2x;
-    let n1z: f64 = n2z + 0.325 * (s2 * f2x + c2 * f2y);
-    let tau1: f64 = n1z + qd[0] * fv1 + fc1 * Real::signum0(qd[0]);
-    let tau2: f64 = n2z + qd[1] * fv2 + fc2 * Real::signum0(qd[1]);
-    let tau3: f64 = n3z - 0.031_226_199_834_629_865 * m3 + qd[2] * fv3
+    let t1 = c3 * mx3;
+    let t2 = s3 * my3;
+    let hr3x = t1 - t2;
+    let hr3y = -s3 * mx3 - c3 * my3;
+    let mc2 = m2 + m3;
+    let hc2x = mx2 + hr3x + 0.275 * m3;
+    let hc2y = my2 + hr3y;
+    let ic2_33 = zz2 + zz3 + 0.075_625_000_000_000_01 * m3 + 0.55 * hr3x;
+    let hr2x = c2 * hc2x - s2 * hc2y;
+    let ic1_33 = zz1 + ic2_33 + 0.105_625_000_000_000_01 * mc2 + 0.65 * hr2x;
+    let m12 = ic2_33 + 0.325 * hr2x;
+    let f3at2y = t2 - t1;
+    let m23 = 0.275 * f3at2y - zz3;
+    let f3at1y = s2 * hr3y + c2 * f3at2y;
+    let m13 = m23 + 0.325 * f3at1y;
+    let m11 = ia1 + ic1_33;
+    let m22 = ia2 + ic2_33;
+    let m33 = ia3 + zz3 + 0.000_010_132_118_364_233_778 * m3;
+    let t3 = 0.325 * qd[0] * qd[0];
+    let a2x = -c2 * t3;
+    let a2y = s2 * t3;
+    let w2z = qd[0] + qd[1];
+    let t4 = w2z * w2z;
+    let t5 = a2x - 0.275 * t4;
+    let a3x = c3 * t5 - s3 * a2y;
+    let a3y = -s3 * t5 - c3 * a2y;
+    let w3z = qd[2] - w2z;
+    let t6 = w3z * w3z;
+    let f3x = m3 * a3x - mx3 * t6;
+    let f3y = m3 * a3y - my3 * t6;
+    let n3z = mx3 * a3y - my3 * a3x;
+    let t7 = s3 * f3x + c3 * f3y;
+    let f2x = c3 * f3x - s3 * f3y + m2 * a2x - mx2 * t4;
+    let f2y = m2 * a2y - my2 * t4 - t7;
+    let n2z = -n3z - 0.275 * t7 + mx2 * a2y - my2 * a2x;
+    let n1z = n2z + 0.325 * (s2 * f2x + c2 * f2y);
+    let tau1 = n1z + qd[0] * fv1 + fc1 * Real::signum0(qd[0]);
+    let tau2 = n2z + qd[1] * fv2 + fc2 * Real::signum0(qd[1]);
+    let tau3 = n3z - 0.031_226_199_834_629_865 * m3 + qd[2] * fv3
         + fc3 * Real::signum0(qd[2]);
-    let inv_d1: f64 = 1.0 / m11;
-    let l21: f64 = m12 * inv_d1;
-    let l31: f64 = m13 * inv_d1;
-    let d2: f64 = m22 - m11 * l21 * l21;
-    let inv_d2: f64 = 1.0 / d2;
-    let l32: f64 = inv_d2 * (m23 - m11 * l21 * l31);
-    let d3: f64 = m33 - m11 * l31 * l31 - d2 * l32 * l32;
-    let inv_d3: f64 = 1.0 / d3;
-    let z1: f64 = tau[0] - tau1;
-    let z2: f64 = tau[1] - tau2 - l21 * z1;
-    let z3: f64 = tau[2] - tau3 - l31 * z1 - l32 * z2;
-    let qdd3: f64 = inv_d3 * z3;
-    let qdd2: f64 = inv_d2 * z2 - l32 * qdd3;
-    let qdd1: f64 = inv_d1 * z1 - l21 * qdd2 - l31 * qdd3;
+    let inv_d1 = 1.0 / m11;
+    let l21 = m12 * inv_d1;
+    let l31 = m13 * inv_d1;
+    let d2 = m22 - m11 * l21 * l21;
+    let inv_d2 = 1.0 / d2;
+    let l32 = inv_d2 * (m23 - m11 * l21 * l31);
+    let d3 = m33 - m11 * l31 * l31 - d2 * l32 * l32;
+    let inv_d3 = 1.0 / d3;
+    let z1 = tau[0] - tau1;
+    let z2 = tau[1] - tau2 - l21 * z1;
+    let z3 = tau[2] - tau3 - l31 * z1 - l32 * z2;
+    let qdd3 = inv_d3 * z3;
+    let qdd2 = inv_d2 * z2 - l32 * qdd3;
+    let qdd1 = inv_d1 * z1 - l21 * qdd2 - l31 * qdd3;
     [qdd1, qdd2, qdd3]
 }
 

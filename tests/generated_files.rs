@@ -80,7 +80,10 @@ fn no_generated_sum_adds_and_subtracts_the_same_term() {
         let file = format!("{}.rs", chain.name);
         let code = std::fs::read_to_string(root.join("generated").join(&file)).expect("generated module");
         for statement in code.split("let ").skip(1) {
-            let Some((name, rest)) = statement.split_once(": f64 = ") else { continue };
+            let Some((name, rest)) = statement.split_once(" = ") else { continue };
+            if !name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') {
+                continue;
+            }
             let Some((expression, _)) = rest.split_once(';') else { continue };
             let terms = signed_terms(&expression.replace('\n', " "));
             sums += usize::from(terms.len() > 1);

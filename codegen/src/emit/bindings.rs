@@ -64,7 +64,6 @@ pub(crate) fn bindings(f: &Function, reachable: &[Id], also: &BTreeSet<Id>) -> B
 /// The `let` statements of a function, in evaluation order.
 pub(super) fn statements(renderer: &Renderer, reachable: &[Id], outputs: &[Id]) -> Vec<TokenStream> {
     let graph = renderer.graph;
-    let ty = if renderer.lanes { quote!(Lanes) } else { renderer.scalar.ty() };
     let mut statements: Vec<TokenStream> = joint_sines_and_cosines(graph, reachable).into_iter().collect();
     let mut lets: Vec<(Id, TokenStream)> = Vec::new();
     for &id in reachable {
@@ -73,7 +72,7 @@ pub(super) fn statements(renderer: &Renderer, reachable: &[Id], outputs: &[Id]) 
             let name = format_ident!("{}", binding.name);
             let definition = Renderer { defining: Some(id), ..*renderer };
             let value = if binding.negated { definition.signed(id).flip().written() } else { definition.value(id) };
-            lets.push((id, quote!(let #name: #ty = #value;)));
+            lets.push((id, quote!(let #name = #value;)));
         }
     }
     if lets.len() <= SCOPED_LETS {

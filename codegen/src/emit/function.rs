@@ -126,7 +126,6 @@ impl DirectionLoops {
     fn statements(&self, renderer: &Renderer) -> Vec<TokenStream> {
         let graph = renderer.graph;
         let zero = renderer.scalar.literal(0.0);
-        let ty = renderer.scalar.ty();
         let mut statements = Vec::new();
         for (lo, hi, body) in &self.loops {
             let mut lets = Vec::new();
@@ -139,7 +138,7 @@ impl DirectionLoops {
                     statements.push(quote!(let mut #name = [#zero; DOF];));
                     lets.push(quote!(#name[k] = #value;));
                 } else {
-                    lets.push(quote!(let #name: #ty = #value;));
+                    lets.push(quote!(let #name = #value;));
                 }
             }
             let reads_direction = body.iter().any(|&id| {

@@ -210,11 +210,11 @@ mod tests {
         // The Panda's joint frame 4 is turned by alpha = π/2 from frame 3, so its origin's
         // acceleration has a4z = −(a3y + …): the sum is bound under the negation's name.
         let code = bundled("panda");
-        assert!(code.contains("let a4z: f64 = -(a3y + 0.0825 * u3_21 + 0.316 * u3_23);"), "a4z lost its name");
+        assert!(code.contains("let a4z = -(a3y + 0.0825 * u3_21 + 0.316 * u3_23);"), "a4z lost its name");
         // Row 3 of chain_6r flips z (alpha = π), which joint frame 4's placement carries: its ω
         // subtracts, it does not add a negative.
         let code = bundled("chain_6r");
-        for line in ["let w3z: f64 = qd[2] + w2z;", "let w4z: f64 = qd[3] - w3z;"] {
+        for line in ["let w3z = qd[2] + w2z;", "let w4z = qd[3] - w3z;"] {
             assert!(code.contains(line), "missing `{line}`");
         }
         assert!(!code.contains("+ -"), "a subtraction written as adding a negative");
@@ -223,10 +223,10 @@ mod tests {
     #[test]
     fn a_subexpression_reads_the_same_in_every_function() {
         let code = bundled("paper_2dof");
-        // The batch forms' lanes functions write it too, typed `Lanes`.
+        // The batch forms' lanes functions write it too.
         let c12: BTreeSet<&str> = code
             .lines()
-            .filter(|line| line.trim_start().starts_with("let c12:"))
+            .filter(|line| line.trim_start().starts_with("let c12 = "))
             .filter_map(|line| line.split_once(" = ").map(|(_, value)| value))
             .collect();
         assert_eq!(c12.into_iter().collect::<Vec<_>>(), ["c1 * c2 - s1 * s2;"]);
