@@ -11,7 +11,7 @@ mod common;
 use std::path::Path;
 use std::process::Command;
 
-use common::{random_chain, random_spatial_chain, random_state, to_toml};
+use common::{random_chain, random_spatial_chain, random_state, to_toml, users_cargo};
 use eomgen_runtime::reference;
 use rand::SeedableRng;
 use rand::rngs::SmallRng;
@@ -112,22 +112,11 @@ fn a_users_build_script_generates_no_std_code_that_runs() {
     );
     std::fs::write(dir.join("examples/run.rs"), format!("fn main() {{\n{calls}}}\n")).expect("example written");
 
-    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
     let target = dir.join("target");
-    run(Command::new(&cargo)
-        .args(["clippy", "--quiet", "--all-targets", "--", "-D", "warnings"])
-        .current_dir(&dir)
-        .env("CARGO_TARGET_DIR", &target));
+    run(&mut users_cargo(&dir, &target, &["clippy", "--quiet", "--all-targets", "--", "-D", "warnings"]));
     // A user documenting their crate with warnings denied sees none from the generated modules.
-    run(Command::new(&cargo)
-        .args(["doc", "--quiet", "--no-deps"])
-        .current_dir(&dir)
-        .env("CARGO_TARGET_DIR", &target)
-        .env("RUSTDOCFLAGS", "-D warnings"));
-    let stdout = run(Command::new(&cargo)
-        .args(["run", "--quiet", "--example", "run"])
-        .current_dir(&dir)
-        .env("CARGO_TARGET_DIR", &target));
+    run(users_cargo(&dir, &target, &["doc", "--quiet", "--no-deps"]).env("RUSTDOCFLAGS", "-D warnings"));
+    let stdout = run(&mut users_cargo(&dir, &target, &["run", "--quiet", "--example", "run"]));
     let parse = |line: &str| -> Vec<f64> {
         line.trim_matches(|c| c == '[' || c == ']').split(", ").map(|v| v.parse().expect("a number")).collect()
     };

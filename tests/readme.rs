@@ -3,9 +3,12 @@
 //! and its picture of the generated code what the generator writes and `eomgen equations`
 //! prints. (Its commands are run by `codegen/tests/command_line.rs`, which has the binary.)
 
+mod common;
+
 use std::path::Path;
 use std::process::Command;
 
+use common::users_cargo;
 use eomgen_codegen::internal::{Model, Notation, equations};
 use eomgen_runtime::reference;
 
@@ -85,15 +88,12 @@ fn the_quick_start_builds_a_crate_whose_control_step_is_the_inverse_dynamics() {
 
     // tests/build_script.rs builds a user crate of the same dependencies: one of them compiles them.
     let target = Path::new(env!("CARGO_TARGET_TMPDIR")).join("build_script_user/target");
-    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-    run(Command::new(&cargo)
-        .args(["clippy", "--quiet", "--lib", "--", "-D", "warnings", "-W", "clippy::pedantic"])
-        .current_dir(&dir)
-        .env("CARGO_TARGET_DIR", &target));
-    let stdout = run(Command::new(&cargo)
-        .args(["run", "--quiet", "--example", "step"])
-        .current_dir(&dir)
-        .env("CARGO_TARGET_DIR", &target));
+    run(&mut users_cargo(
+        &dir,
+        &target,
+        &["clippy", "--quiet", "--lib", "--", "-D", "warnings", "-W", "clippy::pedantic"],
+    ));
+    let stdout = run(&mut users_cargo(&dir, &target, &["run", "--quiet", "--example", "step"]));
     let tau: Vec<f64> = stdout
         .trim()
         .trim_matches(|c| c == '[' || c == ']')

@@ -197,6 +197,8 @@ fn a_build_script_on_a_bad_description_prints_the_error_without_a_panic() {
         .args(["build", "--quiet"])
         .current_dir(&dir)
         .env("CARGO_TARGET_DIR", &target)
+        // As the root's tests build it there (tests/common/mod.rs, `users_cargo`), or it is compiled again.
+        .env("CARGO_PROFILE_DEV_BUILD_OVERRIDE_DEBUG", "false")
         // A user with backtraces on must still see the message, not a trace.
         .env("RUST_BACKTRACE", "1")
         .output()

@@ -784,3 +784,19 @@ pub fn json_numbers(value: &serde_json::Value) -> Vec<f64> {
         other => panic!("not a number: {other}"),
     }
 }
+
+/// `cargo <args>` in a user's crate at `dir`, building into `target` (the one folder every test's
+/// user crate shares, so that one of them compiles the generator for all). The build
+/// dependencies are built without debug info, explicitly: by default cargo builds them without
+/// it for `cargo check` and `cargo clippy` but with it for `cargo build` when they share a crate
+/// with the library (rust-lang/cargo#11252), so a test that runs clippy and then the crate
+/// compiled the generator twice, a third of these tests' time.
+pub fn users_cargo(dir: &std::path::Path, target: &std::path::Path, args: &[&str]) -> std::process::Command {
+    let mut command = std::process::Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()));
+    command
+        .args(args)
+        .current_dir(dir)
+        .env("CARGO_TARGET_DIR", target)
+        .env("CARGO_PROFILE_DEV_BUILD_OVERRIDE_DEBUG", "false");
+    command
+}
