@@ -137,6 +137,8 @@ impl std::fmt::Display for OpCount {
 #[derive(Default)]
 pub struct Graph {
     nodes: Vec<Node>,
+    /// Each node's range of directions ([`Graph::direction_range`]), set when it is made.
+    ranges: Vec<Option<(usize, usize)>>,
     index: HashMap<Node, Id>,
     /// `(cos, sin)` of each harmonic frequency built so far.
     harmonics: BTreeMap<Vec<i32>, (Id, Id)>,
@@ -318,7 +320,16 @@ impl Graph {
             return id;
         }
         let id = Id(u32::try_from(self.nodes.len()).expect("expression size is bounded by validation"));
+        let range = match node {
+            Node::Input(Arg::Direction, j) => Some((j, j)),
+            Node::At(..) => None,
+            _ => Self::operands_of(&node)
+                .iter()
+                .filter_map(|op| self.ranges[op.index()])
+                .reduce(|(l, h), (lo, hi)| (l.min(lo), h.max(hi))),
+        };
         self.nodes.push(node.clone());
+        self.ranges.push(range);
         self.index.insert(node, id);
         id
     }
@@ -479,9 +490,9 @@ impl Graph {
     /// direction, zero where its range of directions leaves `k` out
     /// ([`Graph::direction_ranges`]).
     pub fn at(&mut self, x: Id, k: usize) -> Id {
-        match self.direction_ranges(&self.reachable(&[x])).get(&x) {
+        match self.direction_range(x) {
             None => x,
-            Some(&(lo, hi)) if k < lo || k > hi => self.constant(0.0),
+            Some((lo, hi)) if k < lo || k > hi => self.constant(0.0),
             Some(_) => self.intern(Node::At(x, k)),
         }
     }
@@ -633,28 +644,18 @@ impl Graph {
         (0..self.nodes.len()).filter(|&i| needed[i]).map(|i| Id(i as u32)).collect()
     }
 
-    /// The nodes of `reachable` (in evaluation order) that read the direction of a loop,
-    /// `Input(Arg::Direction, _)`, directly or through their operands (but not through an
-    /// entry of one, [`Node::At`]), each with the first and last entry of the direction it can
-    /// depend on: a derivative along a unit direction outside that range is zero.
+    /// The first and last entry of the direction of a loop that node `id` can depend on, if it
+    /// reads one, `Input(Arg::Direction, _)`, directly or through its operands (but not through
+    /// an entry of one, [`Node::At`]): a derivative along a unit direction outside that range is
+    /// zero. Known from the node's operands when it is made.
+    pub fn direction_range(&self, id: Id) -> Option<(usize, usize)> {
+        self.ranges[id.index()]
+    }
+
+    /// The nodes of `reachable` that read the direction of a loop, with their
+    /// [`Graph::direction_range`].
     pub fn direction_ranges(&self, reachable: &[Id]) -> BTreeMap<Id, (usize, usize)> {
-        let mut ranges: BTreeMap<Id, (usize, usize)> = BTreeMap::new();
-        for &id in reachable {
-            let range = match self.node(id) {
-                Node::Input(Arg::Direction, j) => Some((*j, *j)),
-                Node::At(..) => None,
-                _ => {
-                    self.operands(id).iter().filter_map(|op| ranges.get(op)).fold(None, |range, &(l, h)| match range {
-                        None => Some((l, h)),
-                        Some((lo, hi)) => Some((l.min(lo), h.max(hi))),
-                    })
-                }
-            };
-            if let Some(range) = range {
-                ranges.insert(id, range);
-            }
-        }
-        ranges
+        reachable.iter().filter_map(|&id| Some((id, self.direction_range(id)?))).collect()
     }
 
     /// `outputs` with each input `arg[i]` replaced by `values[i]`: the nodes that depend on those
@@ -688,7 +689,11 @@ impl Graph {
     }
 
     pub fn operands(&self, id: Id) -> Vec<Id> {
-        match self.node(id) {
+        Self::operands_of(self.node(id))
+    }
+
+    fn operands_of(node: &Node) -> Vec<Id> {
+        match node {
             Node::Const(_) | Node::Input(..) | Node::Cos(_) | Node::Sin(_) => Vec::new(),
             Node::Add(ops) | Node::Mul(ops) => ops.clone(),
             Node::Neg(a) | Node::Sign(a) | Node::At(a, _) => vec![*a],
@@ -725,117 +730,6 @@ impl Graph {
         }
         count.trig += joints.len();
         count
-    }
-
-    /// Node `id`'s value from its operands' values `v` and the arguments' `input`; an entry
-    /// [`Node::At`] is its operand's value, which [`Graph::along_directions`] reads along the
-    /// entry's direction.
-    fn value_of(&self, id: Id, v: impl Fn(&Id) -> f64, input: impl Fn(Arg, usize) -> f64) -> f64 {
-        match self.node(id) {
-            Node::Const(bits) => f64::from_bits(*bits),
-            Node::Input(arg, i) => input(*arg, *i),
-            Node::Cos(j) => input(Arg::Q, *j).cos(),
-            Node::Sin(j) => input(Arg::Q, *j).sin(),
-            Node::Add(ops) => ops.iter().map(v).sum(),
-            Node::Mul(ops) => ops.iter().map(v).product(),
-            Node::Neg(a) => -v(a),
-            Node::At(a, _) => v(a),
-            Node::Div(a, b) => v(a) / v(b),
-            Node::Sign(a) => eomgen_runtime::Real::signum0(v(a)),
-            Node::Atan2(y, x) => v(y).atan2(v(x)),
-        }
-    }
-
-    /// `value` of every node `outputs` need, in evaluation order, and the outputs' values. A
-    /// node that reads the direction of a loop is valued once for each unit direction of its
-    /// range (`value` told which, and its operands read along it) and is zero along the others,
-    /// as the loops leave it; any other node once (told `None`). An entry [`Node::At`] reads
-    /// its operand along its own direction.
-    fn along_directions<T: Copy + Default>(
-        &self,
-        outputs: &[Id],
-        mut value: impl FnMut(Id, &dyn Fn(&Id) -> T, Option<usize>) -> T,
-    ) -> Vec<T> {
-        let reachable = self.reachable(outputs);
-        let ranges = self.direction_ranges(&reachable);
-        let mut once = vec![T::default(); self.nodes.len()];
-        let mut along: HashMap<Id, Vec<T>> = HashMap::new();
-        let read = |once: &[T], along: &HashMap<Id, Vec<T>>, id: &Id, direction: Option<usize>| match along.get(id) {
-            Some(values) => direction.and_then(|k| values.get(k)).copied().unwrap_or_default(),
-            None => once[id.index()],
-        };
-        for id in reachable {
-            match (ranges.get(&id), self.node(id)) {
-                (Some(&(lo, hi)), _) => {
-                    let mut values = vec![T::default(); hi + 1];
-                    for (k, slot) in values.iter_mut().enumerate().skip(lo) {
-                        *slot = value(id, &|op| read(&once, &along, op, Some(k)), Some(k));
-                    }
-                    along.insert(id, values);
-                }
-                (None, Node::At(_, k)) => once[id.index()] = value(id, &|op| read(&once, &along, op, Some(*k)), None),
-                (None, _) => once[id.index()] = value(id, &|op| read(&once, &along, op, None), None),
-            }
-        }
-        assert!(
-            outputs.iter().all(|id| !along.contains_key(id)),
-            "an output along the directions of a loop is read by its entries (`Graph::at`)"
-        );
-        outputs.iter().map(|id| read(&once, &along, id, None)).collect()
-    }
-
-    /// The outputs at exact inputs, each with a first-order bound on the error of the same
-    /// operations done in a floating-point type of unit roundoff `u` (`f32::EPSILON / 2`): a
-    /// running error analysis (Higham, *Accuracy and Stability of Numerical Algorithms*, 2002,
-    /// §3.3), carried node by node beside the values. Constants are rounded once (`u |c|`), a sum
-    /// of `k` terms rounds `k − 1` times with partial sums below `Σ|tᵢ|`, a product of `k` factors
-    /// `k − 1` times, a quotient once after its operands' errors; `cos` and `sin` add two units in
-    /// the last place of their result, `4u |v|` (the runtime's kernels are within one of libm's,
-    /// which are within one), `atan2` two units (`2u |v|`, libm's); a sign is taken as exact (it
-    /// flips only within its operand's error of zero). The direction of a loop is the unit
-    /// vector of each of its directions in turn ([`Graph::along_directions`]).
-    pub fn eval_with_error_bound(
-        &self,
-        outputs: &[Id],
-        input: impl Fn(Arg, usize) -> f64,
-        u: f64,
-    ) -> (Vec<f64>, Vec<f64>) {
-        let bounded = self.along_directions(outputs, |id, of: &dyn Fn(&Id) -> (f64, f64), direction| {
-            let (v, e) = (|i: &Id| of(i).0, |i: &Id| of(i).1);
-            let input = |arg: Arg, i: usize| match arg {
-                Arg::Direction => f64::from(u8::from(direction == Some(i))),
-                _ => input(arg, i),
-            };
-            let result = self.value_of(id, v, input);
-            let error = match self.node(id) {
-                Node::Const(_) => u * result.abs(),
-                Node::Input(..) => 0.0,
-                Node::Cos(_) | Node::Sin(_) => 4.0 * u * result.abs().max(f64::MIN_POSITIVE),
-                Node::Add(ops) => {
-                    let magnitude: f64 = ops.iter().map(|i| v(i).abs()).sum();
-                    ops.iter().map(e).sum::<f64>() + (ops.len() - 1) as f64 * u * magnitude
-                }
-                Node::Mul(ops) => {
-                    // |Π(xᵢ + δᵢ) − Π xᵢ| to first order: Σ δᵢ Π_{j≠i} |xⱼ|.
-                    let propagated: f64 = (0..ops.len())
-                        .map(|i| {
-                            e(&ops[i]) * (0..ops.len()).filter(|&j| j != i).map(|j| v(&ops[j]).abs()).product::<f64>()
-                        })
-                        .sum();
-                    propagated + (ops.len() - 1) as f64 * u * result.abs()
-                }
-                Node::Neg(a) | Node::At(a, _) => e(a),
-                Node::Div(a, b) => (e(a) + result.abs() * e(b)) / v(b).abs() + u * result.abs(),
-                Node::Sign(_) => 0.0,
-                Node::Atan2(y, x) => {
-                    // |∂atan2/∂y| = |x| / r², |∂atan2/∂x| = |y| / r².
-                    let (y, x, (ey, ex)) = (v(y), v(x), (e(y), e(x)));
-                    (x.abs() * ey + y.abs() * ex) / (x * x + y * y) + 2.0 * u * result.abs()
-                }
-            };
-            (result, error)
-        });
-        bounded.into_iter().unzip()
     }
 }
 

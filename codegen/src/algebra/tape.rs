@@ -111,28 +111,97 @@ impl Tape {
     /// The outputs at the arguments' values `input`: the graph's operations in its order;
     /// `values` holds the steps' values (an evaluator of many states allocates it once).
     pub fn eval(&self, input: impl Fn(Arg, usize) -> f64, values: &mut Vec<f64>) -> Vec<f64> {
+        self.run(values, |step, read, direction| self.value(step, |k| read.get(k), direction, &input))
+    }
+
+    /// The outputs at exact inputs, each with a first-order bound on the error of the same
+    /// operations done in a floating-point type of unit roundoff `u` (`f32::EPSILON / 2`): a
+    /// running error analysis (Higham, *Accuracy and Stability of Numerical Algorithms*, 2002,
+    /// §3.3), carried step by step beside the values. Constants are rounded once (`u |c|`), a sum
+    /// of `k` terms rounds `k − 1` times with partial sums below `Σ|tᵢ|`, a product of `k` factors
+    /// `k − 1` times, a quotient once after its operands' errors; `cos` and `sin` add two units in
+    /// the last place of their result, `4u |v|` (the runtime's kernels are within one of libm's,
+    /// which are within one), `atan2` two units (`2u |v|`, libm's); a sign is taken as exact (it
+    /// flips only within its operand's error of zero). The direction of a loop is the unit
+    /// vector of each of its directions in turn, as for [`Tape::eval`].
+    pub fn eval_with_error_bound(&self, input: impl Fn(Arg, usize) -> f64, u: f64) -> (Vec<f64>, Vec<f64>) {
+        let bounded = self.run(&mut Vec::new(), |step, read: &Operands<(f64, f64)>, direction| {
+            let (v, e) = (|k: u32| read.get(k).0, |k: u32| read.get(k).1);
+            let result = self.value(step, v, direction, &input);
+            let pair;
+            let operands: &[u32] = match step {
+                Step::Add2(a, b) | Step::Mul2(a, b) => {
+                    pair = [a, b];
+                    &pair
+                }
+                Step::Add(start, end) | Step::Mul(start, end) => &self.operands[start as usize..end as usize],
+                _ => &[],
+            };
+            let error = match step {
+                Step::Const(_) => u * result.abs(),
+                Step::Input(..) => 0.0,
+                Step::Cos(_) | Step::Sin(_) => 4.0 * u * result.abs().max(f64::MIN_POSITIVE),
+                Step::Add2(..) | Step::Add(..) => {
+                    let magnitude: f64 = operands.iter().map(|&k| v(k).abs()).sum();
+                    operands.iter().map(|&k| e(k)).sum::<f64>() + (operands.len() - 1) as f64 * u * magnitude
+                }
+                Step::Mul2(..) | Step::Mul(..) => {
+                    // |Π(xᵢ + δᵢ) − Π xᵢ| to first order: Σ δᵢ Π_{j≠i} |xⱼ|.
+                    let others = |i: usize| {
+                        operands.iter().enumerate().filter(|&(j, _)| j != i).map(|(_, &k)| v(k).abs()).product::<f64>()
+                    };
+                    let propagated: f64 = operands.iter().enumerate().map(|(i, &k)| e(k) * others(i)).sum();
+                    propagated + (operands.len() - 1) as f64 * u * result.abs()
+                }
+                Step::Neg(a) | Step::At(a, _) => e(a),
+                Step::Div(a, b) => (e(a) + result.abs() * e(b)) / v(b).abs() + u * result.abs(),
+                Step::Sign(_) => 0.0,
+                Step::Atan2(y, x) => {
+                    // |∂atan2/∂y| = |x| / r², |∂atan2/∂x| = |y| / r².
+                    let (y, x, (ey, ex)) = (v(y), v(x), (e(y), e(x)));
+                    (x.abs() * ey + y.abs() * ex) / (x * x + y * y) + 2.0 * u * result.abs()
+                }
+            };
+            (result, error)
+        });
+        bounded.into_iter().unzip()
+    }
+
+    /// One pass over the steps, each valued by `value` from its operands' values (read by
+    /// position) and the direction it is valued along: once (`None`) for a step that reads no
+    /// direction, else once for each direction of its range, its operands read along the same
+    /// direction where they have one value for each (zero outside their own range, as the loops
+    /// leave them); an entry [`Step::At`] is valued once, its operand read along its entry's
+    /// direction. `values` holds the steps' values; the outputs' are returned.
+    fn run<T: Copy + Default>(
+        &self,
+        values: &mut Vec<T>,
+        mut value: impl FnMut(Step, &Operands<'_, T>, Option<usize>) -> T,
+    ) -> Vec<T> {
         values.clear();
-        values.resize(self.len, 0.0);
+        values.resize(self.len, T::default());
         for (k, &step) in self.steps.iter().enumerate() {
             let slot = self.slots[k] as usize;
-            match self.ranges[k] {
-                None => values[slot] = self.value(step, None, values, &input),
-                Some((lo, hi)) => {
-                    for direction in lo..=hi {
-                        values[slot + direction] = self.value(step, Some(direction), values, &input);
-                    }
-                }
+            let (lo, end) = self.ranges[k].map_or((0, 1), |(lo, hi)| (lo, hi + 1));
+            for entry in lo..end {
+                let direction = self.ranges[k].map(|_| entry);
+                let along = if let Step::At(_, entry) = step { Some(entry) } else { direction };
+                let result = value(step, &Operands { tape: self, values, along }, direction);
+                values[slot + entry] = result;
             }
         }
         self.outputs.iter().map(|&k| values[self.slots[k as usize] as usize]).collect()
     }
 
-    /// One step's value along `direction` (`None` for a step that reads none): its operands
-    /// read along the same direction where they have one value for each.
-    fn value(&self, step: Step, direction: Option<usize>, values: &[f64], input: impl Fn(Arg, usize) -> f64) -> f64 {
-        let along = direction.unwrap_or(0);
-        let at = |k: u32, entry: usize| values[self.slots[k as usize] as usize + entry];
-        let v = |k: u32| at(k, if self.ranges[k as usize].is_some() { along } else { 0 });
+    /// One step's value along `direction` (`None` for a step that reads none) from its
+    /// operands' values `v`: the one place a direction's input is its unit vector.
+    fn value(
+        &self,
+        step: Step,
+        v: impl Fn(u32) -> f64,
+        direction: Option<usize>,
+        input: impl Fn(Arg, usize) -> f64,
+    ) -> f64 {
         let terms = |start: u32, end: u32| self.operands[start as usize..end as usize].iter().map(|&k| v(k));
         match step {
             Step::Const(c) => c,
@@ -145,11 +214,27 @@ impl Tape {
             Step::Add(start, end) => terms(start, end).sum(),
             Step::Mul(start, end) => terms(start, end).product(),
             Step::Neg(a) => -v(a),
+            Step::At(a, _) => v(a),
             Step::Div(a, b) => v(a) / v(b),
             Step::Sign(a) => eomgen_runtime::Real::signum0(v(a)),
             Step::Atan2(y, x) => v(y).atan2(v(x)),
-            Step::At(x, entry) => at(x, entry),
         }
+    }
+}
+
+/// The values a step reads: its operands' by position, along the direction it is valued
+/// along where they have one value for each.
+struct Operands<'a, T> {
+    tape: &'a Tape,
+    values: &'a [T],
+    along: Option<usize>,
+}
+
+impl<T: Copy> Operands<'_, T> {
+    fn get(&self, operand: u32) -> T {
+        let k = operand as usize;
+        let entry = if self.tape.ranges[k].is_some() { self.along.unwrap_or(0) } else { 0 };
+        self.values[self.tape.slots[k] as usize + entry]
     }
 }
 
@@ -159,8 +244,8 @@ mod tests {
 
     #[test]
     fn a_tape_computes_what_the_graph_says_node_by_node() {
-        // Every kind of node, sums and products of two and of three operands; the node-by-node
-        // evaluation of the error analysis is the other reading of the same graph.
+        // Every kind of node, sums and products of two and of three operands, against the same
+        // arithmetic written out.
         let mut g = Graph::new();
         let (c1, s1) = g.harmonic(&[1, 0]);
         let (c12, s12) = g.harmonic(&[1, 1]);
@@ -179,13 +264,20 @@ mod tests {
             Arg::Qdd | Arg::ToolWrench | Arg::Parameters | Arg::Direction => 0.0,
             Arg::Tau => -0.4,
         };
+        let (sum, product) = (0.7_f64.cos() + 2.5 - 0.4, 0.3 * 0.7_f64.sin() * (-0.6_f64).cos());
+        let minus_value = sum / product - (-0.6_f64).sin();
+        let expected = [sum, product, minus_value, minus_value.signum(), minus_value.atan2(product), 0.3];
         let tape = Tape::new(&g, &outputs);
-        let (expected, _) = g.eval_with_error_bound(&outputs, input, f64::EPSILON / 2.0);
         let mut values = Vec::new();
-        assert_eq!(tape.eval(input, &mut values), expected);
+        let got = tape.eval(input, &mut values);
+        for (got, expected) in got.iter().zip(expected) {
+            approx::assert_relative_eq!(*got, expected, epsilon = 1e-15, max_relative = 1e-14);
+        }
         // The buffer is reused, not appended to.
-        assert_eq!(tape.eval(input, &mut values), expected);
+        assert_eq!(tape.eval(input, &mut values), got);
         assert_eq!(values.len(), tape.steps.len());
+        // The error analysis values the same steps.
+        assert_eq!(tape.eval_with_error_bound(input, f64::EPSILON / 2.0).0, got);
     }
 
     #[test]
@@ -205,6 +297,15 @@ mod tests {
         let expected = [-2.0, 0.5, -1.5];
         let mut values = Vec::new();
         assert_eq!(Tape::new(&g, &outputs).eval(input, &mut values), expected);
-        assert_eq!(g.eval_with_error_bound(&outputs, input, f64::EPSILON / 2.0).0, expected);
+        let tape = Tape::new(&g, &outputs);
+        let (values, errors) = tape.eval_with_error_bound(input, f64::EPSILON / 2.0);
+        assert_eq!(values, expected);
+        // The entries are products and sums of exact inputs: each within a few roundings.
+        for (value, error) in values.iter().zip(&errors) {
+            assert!(
+                *error > 0.0 && *error < 8.0 * f64::EPSILON * (1.0 + value.abs()),
+                "error bound {error} of {value}"
+            );
+        }
     }
 }

@@ -374,9 +374,9 @@ impl Function {
     }
 
     /// [`Function::eval`] with a first-order bound on each output's error in a floating-point
-    /// type of unit roundoff `u` ([`Graph::eval_with_error_bound`]).
+    /// type of unit roundoff `u` ([`Tape::eval_with_error_bound`]).
     pub fn eval_with_error_bound(&self, inputs: Inputs, u: f64) -> (Vec<f64>, Vec<f64>) {
-        self.graph.eval_with_error_bound(&self.outputs, |arg, i| inputs.value(arg, i), u)
+        self.tape.eval_with_error_bound(|arg, i| inputs.value(arg, i), u)
     }
 }
 
