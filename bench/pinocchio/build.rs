@@ -1,7 +1,8 @@
 //! Compiles `harness.cpp` against the headers of the `pin` wheel (Pinocchio 4.1.0, with Eigen
 //! from `cmeel-eigen`) that `scripts/casadi-env.sh` installs into the venv of `EOMGEN_PYTHON`.
 //!
-//! One translation unit, `-O3 -DNDEBUG`, about three minutes of one core and 4 GB: it depends
+//! One translation unit, `-O3 -DNDEBUG`, about a minute of one core and 2.8 GB (Pinocchio's
+//! algorithms instantiated for the joints a chain has, `SerialJoints` in the harness): it depends
 //! only on the harness and the venv, so it is compiled once for all profiles and for clippy, into
 //! a folder of the target directory named by a hash of its inputs (`../peer_cache.rs`).
 

@@ -4,7 +4,7 @@
 // axis through their frame's origin, prismatic along it or helical, a screw about it; each placed
 // in its parent joint's frame), bodies (placed in their joint's frame) and the tool frame (placed
 // in the last joint's); the algorithms are Pinocchio's own, header-only, on its generic
-// joint-model variant.
+// joint-model variant (of the kinds of joint a chain has, `SerialJoints`).
 #include <cstddef>
 #include <exception>
 #include <stdexcept>
@@ -43,10 +43,56 @@ struct EomgenPinBody {
 
 namespace {
 
+// The joints of eomgen's chains as a joint collection of Pinocchio's: revolute, prismatic and
+// helical, about a coordinate axis or any other, and the mimic joint, which Pinocchio's `Model`
+// and `Data` look for in every collection. Its algorithms are the same templates on the default
+// collection's twenty-five kinds (free-flyer, spherical, planar, composite, …); instantiated
+// for these thirteen, the harness compiles in half the time and memory (58 s and 2.8 GB against
+// 121 s and 5.2 GB, g++ -O3, the two side by side; BENCHMARKS.md §18).
+template<typename S, int O>
+struct SerialJoints {
+  typedef S Scalar;
+  static constexpr int Options = O;
+  typedef boost::variant<
+      pinocchio::JointModelRevoluteTpl<Scalar, Options, 0>,
+      pinocchio::JointModelRevoluteTpl<Scalar, Options, 1>,
+      pinocchio::JointModelRevoluteTpl<Scalar, Options, 2>,
+      pinocchio::JointModelRevoluteUnalignedTpl<Scalar, Options>,
+      pinocchio::JointModelPrismaticTpl<Scalar, Options, 0>,
+      pinocchio::JointModelPrismaticTpl<Scalar, Options, 1>,
+      pinocchio::JointModelPrismaticTpl<Scalar, Options, 2>,
+      pinocchio::JointModelPrismaticUnalignedTpl<Scalar, Options>,
+      pinocchio::JointModelHelicalTpl<Scalar, Options, 0>,
+      pinocchio::JointModelHelicalTpl<Scalar, Options, 1>,
+      pinocchio::JointModelHelicalTpl<Scalar, Options, 2>,
+      pinocchio::JointModelHelicalUnalignedTpl<Scalar, Options>,
+      boost::recursive_wrapper<pinocchio::JointModelMimicTpl<Scalar, Options, SerialJoints>>>
+      JointModelVariant;
+  typedef boost::variant<
+      pinocchio::JointDataRevoluteTpl<Scalar, Options, 0>,
+      pinocchio::JointDataRevoluteTpl<Scalar, Options, 1>,
+      pinocchio::JointDataRevoluteTpl<Scalar, Options, 2>,
+      pinocchio::JointDataRevoluteUnalignedTpl<Scalar, Options>,
+      pinocchio::JointDataPrismaticTpl<Scalar, Options, 0>,
+      pinocchio::JointDataPrismaticTpl<Scalar, Options, 1>,
+      pinocchio::JointDataPrismaticTpl<Scalar, Options, 2>,
+      pinocchio::JointDataPrismaticUnalignedTpl<Scalar, Options>,
+      pinocchio::JointDataHelicalTpl<Scalar, Options, 0>,
+      pinocchio::JointDataHelicalTpl<Scalar, Options, 1>,
+      pinocchio::JointDataHelicalTpl<Scalar, Options, 2>,
+      pinocchio::JointDataHelicalUnalignedTpl<Scalar, Options>,
+      boost::recursive_wrapper<pinocchio::JointDataMimicTpl<Scalar, Options, SerialJoints>>>
+      JointDataVariant;
+};
+
+using Model = pinocchio::ModelTpl<double, 0, SerialJoints>;
+using Data = pinocchio::DataTpl<double, 0, SerialJoints>;
+using JointModel = pinocchio::JointModelTpl<double, 0, SerialJoints>;
+
 struct Chain {
-  pinocchio::Model model;
-  pinocchio::Data data;
-  explicit Chain(pinocchio::Model built) : model(std::move(built)), data(model) {}
+  Model model;
+  Data data;
+  explicit Chain(Model built) : model(std::move(built)), data(model) {}
 };
 
 pinocchio::SE3 placement(const double rotation[9], const double translation[3]) {
@@ -70,7 +116,7 @@ void symmetric_from_upper(const Eigen::MatrixXd& upper, Eigen::Index n, double* 
 
 // The joint's model: about or along a coordinate axis, Pinocchio's specialised joints (RX, PY,
 // HZ, …); about any other axis, its unaligned ones.
-pinocchio::JointModel joint_model(const EomgenPinJoint& joint) {
+JointModel joint_model(const EomgenPinJoint& joint) {
   const Eigen::Vector3d axis(joint.axis[0], joint.axis[1], joint.axis[2]);
   const double pitch = joint.pitch;
   for (int k = 0; k < 3; ++k) {
@@ -106,7 +152,7 @@ void* eomgen_pin_new(std::size_t n_joints, const EomgenPinJoint* joints, std::si
                      const EomgenPinBody* bodies, const double gravity[3],
                      const double tool_rotation[9], const double tool_translation[3]) {
   try {
-    pinocchio::Model model;
+    Model model;
     model.gravity.linear(Eigen::Vector3d(gravity[0], gravity[1], gravity[2]));
     pinocchio::JointIndex parent = 0;
     for (std::size_t i = 0; i < n_joints; ++i) {
