@@ -21,7 +21,7 @@ impl Graph {
     /// second derivative along the same direction would be a Hessian's diagonal, not its rows.
     pub fn directional(&mut self, outputs: &[Id], arg: Arg) -> Vec<Id> {
         assert!(
-            self.direction_ranges(&self.reachable(outputs)).is_empty(),
+            self.reachable(outputs).iter().all(|&id| self.direction_range(id).is_none()),
             "a derivative along the directions is not differentiated along them again"
         );
         self.forward(outputs, arg, &|g, i| g.input(Arg::Direction, i), arg.name())

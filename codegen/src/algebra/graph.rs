@@ -708,15 +708,14 @@ impl Graph {
     }
 
     /// The operations of `outputs`, each node that reads a loop's direction counted once for
-    /// each direction of its range ([`Graph::direction_ranges`]) where `run` (as the loops run
+    /// each direction of its range ([`Graph::direction_range`]) where `run` (as the loops run
     /// it), once where not (as it is written).
     pub fn op_count_along(&self, outputs: &[Id], run: bool) -> OpCount {
         let mut count = OpCount::default();
         let reachable = self.reachable(outputs);
-        let ranges = self.direction_ranges(&reachable);
         let mut joints = std::collections::BTreeSet::new();
         for &id in &reachable {
-            let times = ranges.get(&id).filter(|_| run).map_or(1, |&(lo, hi)| hi - lo + 1);
+            let times = self.direction_range(id).filter(|_| run).map_or(1, |(lo, hi)| hi - lo + 1);
             match self.node(id) {
                 Node::Add(ops) => count.add += times * (ops.len() - 1),
                 Node::Mul(ops) => count.mul += times * (ops.len() - 1),

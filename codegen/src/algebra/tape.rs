@@ -52,7 +52,6 @@ impl Tape {
     /// The steps that compute `outputs` of `graph`, in its evaluation order.
     pub fn new(graph: &Graph, outputs: &[Id]) -> Tape {
         let order = graph.reachable(outputs);
-        let ranges = graph.direction_ranges(&order);
         let mut position = vec![u32::MAX; order.last().map_or(0, |id| id.index() + 1)];
         let (mut steps, mut operands) = (Vec::with_capacity(order.len()), Vec::new());
         for (k, &id) in order.iter().enumerate() {
@@ -88,7 +87,7 @@ impl Tape {
             position[id.index()] = k as u32;
         }
         let outputs: Vec<u32> = outputs.iter().map(|out| position[out.index()]).collect();
-        let ranges: Vec<Option<(usize, usize)>> = order.iter().map(|id| ranges.get(id).copied()).collect();
+        let ranges: Vec<Option<(usize, usize)>> = order.iter().map(|&id| graph.direction_range(id)).collect();
         assert!(
             outputs.iter().all(|&k| ranges[k as usize].is_none()),
             "an output along the directions of a loop is read by its entries (`Graph::at`)"
