@@ -11,21 +11,10 @@ mod common;
 use std::path::Path;
 use std::process::Command;
 
-use common::{random_chain, random_spatial_chain, random_state, to_toml, users_cargo};
+use common::{random_chain, random_spatial_chain, random_state, run, to_toml, users_cargo};
 use eomgen_runtime::reference;
 use rand::SeedableRng;
 use rand::rngs::SmallRng;
-
-fn run(command: &mut Command) -> String {
-    let output = command.output().unwrap_or_else(|e| panic!("cannot run {command:?}: {e}"));
-    let stdout = String::from_utf8_lossy(&output.stdout).into_owned();
-    assert!(
-        output.status.success(),
-        "{command:?} failed\nstdout:\n{stdout}\nstderr:\n{}",
-        String::from_utf8_lossy(&output.stderr)
-    );
-    stdout
-}
 
 /// The README's manifest of a user crate, the paths made absolute: the runtime without `std`,
 /// the generator without its command line.

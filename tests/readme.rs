@@ -6,9 +6,8 @@
 mod common;
 
 use std::path::Path;
-use std::process::Command;
 
-use common::users_cargo;
+use common::{run, users_cargo};
 use eomgen_codegen::internal::{Model, Notation, equations};
 use eomgen_runtime::reference;
 
@@ -36,17 +35,6 @@ fn block(readme: &str, language: &str, first: &str) -> String {
     let found = matching.next().unwrap_or_else(|| panic!("the README has no ```{language} block starting `{first}`"));
     assert!(matching.next().is_none(), "the README has two blocks starting `{first}`");
     found
-}
-
-fn run(command: &mut Command) -> String {
-    let output = command.output().unwrap_or_else(|e| panic!("cannot run {command:?}: {e}"));
-    assert!(
-        output.status.success(),
-        "{command:?} failed\nstdout:\n{}\nstderr:\n{}",
-        String::from_utf8_lossy(&output.stdout),
-        String::from_utf8_lossy(&output.stderr)
-    );
-    String::from_utf8_lossy(&output.stdout).into_owned()
 }
 
 #[test]

@@ -800,3 +800,16 @@ pub fn users_cargo(dir: &std::path::Path, target: &std::path::Path, args: &[&str
         .env("CARGO_PROFILE_DEV_BUILD_OVERRIDE_DEBUG", "false");
     command
 }
+
+/// Runs `command` and gives its standard output; a failure panics with the command and both of
+/// its outputs.
+pub fn run(command: &mut std::process::Command) -> String {
+    let output = command.output().unwrap_or_else(|e| panic!("cannot run {command:?}: {e}"));
+    let stdout = String::from_utf8_lossy(&output.stdout).into_owned();
+    assert!(
+        output.status.success(),
+        "{command:?} failed\nstdout:\n{stdout}\nstderr:\n{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    stdout
+}
