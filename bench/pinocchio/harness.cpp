@@ -49,41 +49,33 @@ namespace {
 // collection's twenty-five kinds (free-flyer, spherical, planar, composite, …); instantiated
 // for these thirteen, the harness compiles in half the time and memory (58 s and 2.8 GB against
 // 121 s and 5.2 GB, g++ -O3, the two side by side; BENCHMARKS.md §18).
+//
+// The kinds are listed once, for the variant of the joint models (PART = Model) and for that of
+// their data (PART = Data), so that the two cannot disagree.
+#define EOMGEN_SERIAL_JOINTS(PART)                                                          \
+  pinocchio::Joint##PART##RevoluteTpl<Scalar, Options, 0>,                                  \
+  pinocchio::Joint##PART##RevoluteTpl<Scalar, Options, 1>,                                  \
+  pinocchio::Joint##PART##RevoluteTpl<Scalar, Options, 2>,                                  \
+  pinocchio::Joint##PART##RevoluteUnalignedTpl<Scalar, Options>,                            \
+  pinocchio::Joint##PART##PrismaticTpl<Scalar, Options, 0>,                                 \
+  pinocchio::Joint##PART##PrismaticTpl<Scalar, Options, 1>,                                 \
+  pinocchio::Joint##PART##PrismaticTpl<Scalar, Options, 2>,                                 \
+  pinocchio::Joint##PART##PrismaticUnalignedTpl<Scalar, Options>,                           \
+  pinocchio::Joint##PART##HelicalTpl<Scalar, Options, 0>,                                   \
+  pinocchio::Joint##PART##HelicalTpl<Scalar, Options, 1>,                                   \
+  pinocchio::Joint##PART##HelicalTpl<Scalar, Options, 2>,                                   \
+  pinocchio::Joint##PART##HelicalUnalignedTpl<Scalar, Options>,                             \
+  boost::recursive_wrapper<pinocchio::Joint##PART##MimicTpl<Scalar, Options, SerialJoints>>
+
 template<typename S, int O>
 struct SerialJoints {
   typedef S Scalar;
   static constexpr int Options = O;
-  typedef boost::variant<
-      pinocchio::JointModelRevoluteTpl<Scalar, Options, 0>,
-      pinocchio::JointModelRevoluteTpl<Scalar, Options, 1>,
-      pinocchio::JointModelRevoluteTpl<Scalar, Options, 2>,
-      pinocchio::JointModelRevoluteUnalignedTpl<Scalar, Options>,
-      pinocchio::JointModelPrismaticTpl<Scalar, Options, 0>,
-      pinocchio::JointModelPrismaticTpl<Scalar, Options, 1>,
-      pinocchio::JointModelPrismaticTpl<Scalar, Options, 2>,
-      pinocchio::JointModelPrismaticUnalignedTpl<Scalar, Options>,
-      pinocchio::JointModelHelicalTpl<Scalar, Options, 0>,
-      pinocchio::JointModelHelicalTpl<Scalar, Options, 1>,
-      pinocchio::JointModelHelicalTpl<Scalar, Options, 2>,
-      pinocchio::JointModelHelicalUnalignedTpl<Scalar, Options>,
-      boost::recursive_wrapper<pinocchio::JointModelMimicTpl<Scalar, Options, SerialJoints>>>
-      JointModelVariant;
-  typedef boost::variant<
-      pinocchio::JointDataRevoluteTpl<Scalar, Options, 0>,
-      pinocchio::JointDataRevoluteTpl<Scalar, Options, 1>,
-      pinocchio::JointDataRevoluteTpl<Scalar, Options, 2>,
-      pinocchio::JointDataRevoluteUnalignedTpl<Scalar, Options>,
-      pinocchio::JointDataPrismaticTpl<Scalar, Options, 0>,
-      pinocchio::JointDataPrismaticTpl<Scalar, Options, 1>,
-      pinocchio::JointDataPrismaticTpl<Scalar, Options, 2>,
-      pinocchio::JointDataPrismaticUnalignedTpl<Scalar, Options>,
-      pinocchio::JointDataHelicalTpl<Scalar, Options, 0>,
-      pinocchio::JointDataHelicalTpl<Scalar, Options, 1>,
-      pinocchio::JointDataHelicalTpl<Scalar, Options, 2>,
-      pinocchio::JointDataHelicalUnalignedTpl<Scalar, Options>,
-      boost::recursive_wrapper<pinocchio::JointDataMimicTpl<Scalar, Options, SerialJoints>>>
-      JointDataVariant;
+  typedef boost::variant<EOMGEN_SERIAL_JOINTS(Model)> JointModelVariant;
+  typedef boost::variant<EOMGEN_SERIAL_JOINTS(Data)> JointDataVariant;
 };
+
+#undef EOMGEN_SERIAL_JOINTS
 
 using Model = pinocchio::ModelTpl<double, 0, SerialJoints>;
 using Data = pinocchio::DataTpl<double, 0, SerialJoints>;
