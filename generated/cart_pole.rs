@@ -353,7 +353,7 @@ pub fn inverse_dynamics_loaded(
 /// Steps:
 /// 1. `∂τ/∂qⱼ` and `∂τ/∂q̇ⱼ` by differentiating the torques' graph, each derivative named after what it differentiates (`dtau1_dq2`, `dw3z_dqd1`).
 ///
-/// Computed in the Lagrange closed form (10 mul, 2 add, 0 div, 1 trig; the unrolled Newton–Euler would take 18 mul, 8 add, 0 div, 1 trig; the unrolled recursion would take 18 mul, 8 add, 0 div, 1 trig; the recursion in loops over the joints' directions would take 24 mul, 9 add, 0 div, 1 trig).
+/// Computed in the Lagrange closed form (10 mul, 2 add, 0 div, 1 trig; the unrolled Newton–Euler would take 18 mul, 8 add, 0 div, 1 trig; the unrolled recursion would take 18 mul, 8 add, 0 div, 1 trig; the recursion in loops over the joints' directions would take 20 mul, 8 add, 0 div, 1 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -459,7 +459,7 @@ pub fn forward_dynamics_batch(
 /// 2. `∂τ/∂qⱼ`, `∂τ/∂q̇ⱼ` of the torques at those accelerations (`dtau1_dq2`, `dtau1_dqd2`).
 /// 3. Each column of `∂q̈/∂q`, `∂q̈/∂q̇` and `M⁻¹` by the same factors: `M x = −∂τ/∂xⱼ`, `M x = eⱼ` (`dqdd1_dq2`, `dqdd1_dtau2`).
 ///
-/// Computed in the Lagrange closed form (31 mul, 11 add, 1 div, 1 trig; the unrolled Newton–Euler would take 40 mul, 19 add, 1 div, 1 trig; the unrolled recursion would take 40 mul, 19 add, 1 div, 1 trig; the recursion in loops over the joints' directions would take 46 mul, 20 add, 1 div, 1 trig).
+/// Computed in the Lagrange closed form (31 mul, 11 add, 1 div, 1 trig; the unrolled Newton–Euler would take 40 mul, 19 add, 1 div, 1 trig; the unrolled recursion would take 40 mul, 19 add, 1 div, 1 trig; the recursion in loops over the joints' directions would take 42 mul, 19 add, 1 div, 1 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]

@@ -400,7 +400,7 @@ pub fn inverse_dynamics_loaded(
 /// Steps:
 /// 1. `∂τ/∂qⱼ` and `∂τ/∂q̇ⱼ` by differentiating the torques' graph, each derivative named after what it differentiates (`dtau1_dq2`, `dw3z_dqd1`).
 ///
-/// Computed in the Lagrange closed form (22 mul, 9 add, 0 div, 2 trig; the unrolled recursion would take 36 mul, 19 add, 0 div, 2 trig; the unrolled Newton–Euler would take 46 mul, 21 add, 0 div, 2 trig; the recursion in loops over the joints' directions would take 46 mul, 31 add, 0 div, 2 trig).
+/// Computed in the Lagrange closed form (22 mul, 9 add, 0 div, 2 trig; the unrolled recursion would take 36 mul, 19 add, 0 div, 2 trig; the unrolled Newton–Euler would take 46 mul, 21 add, 0 div, 2 trig; the recursion in loops over the joints' directions would take 44 mul, 27 add, 0 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -530,7 +530,7 @@ pub fn forward_dynamics_batch(
 /// 2. `∂τ/∂qⱼ`, `∂τ/∂q̇ⱼ` of the torques at those accelerations (`dtau1_dq2`, `dtau1_dqd2`).
 /// 3. Each column of `∂q̈/∂q`, `∂q̈/∂q̇` and `M⁻¹` by the same factors: `M x = −∂τ/∂xⱼ`, `M x = eⱼ` (`dqdd1_dq2`, `dqdd1_dtau2`).
 ///
-/// Computed in the Lagrange closed form (57 mul, 28 add, 2 div, 2 trig; the unrolled recursion would take 70 mul, 40 add, 2 div, 2 trig; the unrolled Newton–Euler would take 80 mul, 42 add, 2 div, 2 trig; the recursion in loops over the joints' directions would take 82 mul, 52 add, 2 div, 2 trig).
+/// Computed in the Lagrange closed form (57 mul, 28 add, 2 div, 2 trig; the unrolled recursion would take 70 mul, 40 add, 2 div, 2 trig; the unrolled Newton–Euler would take 80 mul, 42 add, 2 div, 2 trig; the recursion in loops over the joints' directions would take 78 mul, 48 add, 2 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]

@@ -3551,7 +3551,7 @@ pub fn inverse_dynamics_loaded(
 /// 7. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
 /// 8. `∂τ/∂q̇ = 2C + diag(viscous)`: `∂M/∂qₖ` by differentiating the graph of `M`, the Christoffel symbols `∂M_ij/∂q_k + ∂M_ik/∂q_j − ∂M_jk/∂q_i` contracted with `q̇`, and the viscous friction on the diagonal (`dtau1_dqd2`).
 ///
-/// Computed in the recursion in loops over the joints' directions (3286 mul, 3389 add, 0 div, 6 trig; the unrolled recursion would take 3129 mul, 2792 add, 0 div, 6 trig; the unrolled Newton–Euler would take 3938 mul, 3350 add, 0 div, 6 trig).
+/// Computed in the recursion in loops over the joints' directions (3263 mul, 3282 add, 0 div, 6 trig; the unrolled recursion would take 3129 mul, 2792 add, 0 div, 6 trig; the unrolled Newton–Euler would take 3938 mul, 3350 add, 0 div, 6 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -3579,132 +3579,173 @@ pub fn inverse_dynamics_derivatives(
     ]);
     let t1 = s2 * qd[0];
     let t2 = c2 * qd[0];
+    let t3 = s2 * qdd[0];
     let a2x = -9.81 * s2;
     let a3z = 9.81 * c2;
-    let t3 = -qd[1] * t2;
-    let t4 = qd[1] * t1;
-    let dw2x = t3 - s2 * qdd[0];
-    let dw2y = t4 - c2 * qdd[0];
-    let w3x = s3 * qd[1] - c3 * t1;
-    let w3y = s3 * t1 + c3 * qd[1];
+    let t4 = qd[1] * t2;
+    let t5 = qd[1] * t1;
+    let dw2x = -t3 - t4;
+    let dw2y = t5 - c2 * qdd[0];
+    let t6 = c3 * t1;
+    let t7 = s3 * qd[1];
+    let w3x = t7 - t6;
+    let t8 = s3 * t1;
+    let t9 = c3 * qd[1];
+    let w3y = t8 + t9;
+    let t10 = c3 * dw2x;
+    let t11 = s3 * qdd[1];
+    let t12 = c3 * qdd[1] - s3 * dw2x;
     let a3x = c3 * a2x;
     let a3y = -s3 * a2x;
     let w3z = qd[2] + t2;
-    let dw3x = c3 * dw2x + s3 * qdd[1] + qd[2] * w3y;
-    let dw3y = c3 * qdd[1] - s3 * dw2x - qd[2] * w3x;
+    let dw3x = t10 + t11 + qd[2] * w3y;
+    let dw3y = t12 - qd[2] * w3x;
     let dw3z = qdd[2] - dw2y;
-    let t5 = w3x * w3x;
-    let t6 = w3y * w3y;
-    let t7 = w3z * w3z;
-    let t8 = t6 + t7;
-    let t9 = w3x * w3y;
-    let u3_12 = t9 - dw3z;
-    let t10 = w3x * w3z;
-    let u3_13 = dw3y + t10;
-    let u3_21 = dw3z + t9;
-    let t11 = w3y * w3z;
-    let u3_23 = t11 - dw3x;
-    let u3_31 = t10 - dw3y;
-    let u3_32 = dw3x + t11;
-    let t12 = t5 + t6;
-    let t13 = a3x + 0.316 * u3_13 - 0.0825 * t8;
+    let t13 = w3x * w3x;
+    let t14 = w3y * w3y;
+    let t15 = w3z * w3z;
+    let t16 = t14 + t15;
+    let t17 = w3x * w3y;
+    let u3_12 = t17 - dw3z;
+    let t18 = w3x * w3z;
+    let u3_13 = dw3y + t18;
+    let u3_21 = dw3z + t17;
+    let t19 = w3y * w3z;
+    let u3_23 = t19 - dw3x;
+    let u3_31 = t18 - dw3y;
+    let u3_32 = dw3x + t19;
+    let t20 = t13 + t14;
+    let t21 = a3x + 0.316 * u3_13 - 0.0825 * t16;
     let a4z = -(a3y + 0.0825 * u3_21 + 0.316 * u3_23);
-    let t14 = a3z + 0.0825 * u3_31 - 0.316 * t12;
-    let w4x = c4 * w3x + s4 * w3z;
+    let t22 = a3z + 0.0825 * u3_31 - 0.316 * t20;
+    let t23 = c4 * w3x;
+    let t24 = s4 * w3z;
+    let w4x = t23 + t24;
     let w4y = c4 * w3z - s4 * w3x;
-    let a4x = c4 * t13 + s4 * t14;
-    let a4y = c4 * t14 - s4 * t13;
+    let t25 = c4 * dw3x;
+    let t26 = s4 * dw3z;
+    let t27 = c4 * dw3z - s4 * dw3x;
+    let t28 = c4 * t21;
+    let t29 = s4 * t22;
+    let a4x = t28 + t29;
+    let a4y = c4 * t22 - s4 * t21;
     let w4z = qd[3] - w3y;
-    let dw4x = c4 * dw3x + s4 * dw3z + qd[3] * w4y;
-    let dw4y = c4 * dw3z - s4 * dw3x - qd[3] * w4x;
+    let dw4x = t25 + t26 + qd[3] * w4y;
+    let dw4y = t27 - qd[3] * w4x;
     let dw4z = qdd[3] - dw3y;
-    let t15 = w4x * w4x;
-    let t16 = w4y * w4y;
-    let t17 = w4z * w4z;
-    let t18 = t16 + t17;
-    let t19 = w4x * w4y;
-    let u4_12 = t19 - dw4z;
-    let t20 = w4x * w4z;
-    let u4_13 = dw4y + t20;
-    let u4_21 = dw4z + t19;
-    let t21 = w4y * w4z;
-    let u4_23 = t21 - dw4x;
-    let u4_31 = t20 - dw4y;
-    let u4_32 = dw4x + t21;
-    let t22 = a4x + 0.0825 * t18;
+    let t30 = w4x * w4x;
+    let t31 = w4y * w4y;
+    let t32 = w4z * w4z;
+    let t33 = t31 + t32;
+    let t34 = w4x * w4y;
+    let u4_12 = t34 - dw4z;
+    let t35 = w4x * w4z;
+    let u4_13 = dw4y + t35;
+    let u4_21 = dw4z + t34;
+    let t36 = w4y * w4z;
+    let u4_23 = t36 - dw4x;
+    let u4_31 = t35 - dw4y;
+    let u4_32 = dw4x + t36;
+    let t37 = a4x + 0.0825 * t33;
     let a5z = a4y - 0.0825 * u4_21;
-    let t23 = a4z - 0.0825 * u4_31;
-    let w5x = c5 * w4x - s5 * w4z;
-    let w5y = -s5 * w4x - c5 * w4z;
-    let a5x = c5 * t22 - s5 * t23;
-    let a5y = -s5 * t22 - c5 * t23;
+    let t38 = a4z - 0.0825 * u4_31;
+    let t39 = c5 * w4x;
+    let t40 = s5 * w4z;
+    let w5x = t39 - t40;
+    let t41 = s5 * w4x;
+    let t42 = c5 * w4z;
+    let w5y = -t41 - t42;
+    let t43 = c5 * dw4x;
+    let t44 = s5 * dw4z;
+    let t45 = s5 * dw4x;
+    let t46 = c5 * dw4z;
+    let t47 = c5 * t37;
+    let t48 = s5 * t38;
+    let a5x = t47 - t48;
+    let t49 = s5 * t37;
+    let t50 = c5 * t38;
+    let a5y = -t49 - t50;
     let w5z = qd[4] + w4y;
-    let dw5x = c5 * dw4x - s5 * dw4z + qd[4] * w5y;
-    let dw5y = -s5 * dw4x - c5 * dw4z - qd[4] * w5x;
+    let dw5x = t43 - t44 + qd[4] * w5y;
+    let dw5y = -t45 - t46 - qd[4] * w5x;
     let dw5z = qdd[4] + dw4y;
-    let t24 = w5x * w5x;
-    let t25 = w5y * w5y;
-    let t26 = w5z * w5z;
-    let t27 = w5x * w5y;
-    let u5_12 = t27 - dw5z;
-    let t28 = w5x * w5z;
-    let u5_13 = dw5y + t28;
-    let u5_21 = dw5z + t27;
-    let t29 = w5y * w5z;
-    let u5_23 = t29 - dw5x;
-    let u5_31 = t28 - dw5y;
-    let u5_32 = dw5x + t29;
-    let t30 = t24 + t25;
-    let t31 = a5x + 0.384 * u5_13;
+    let t51 = w5x * w5x;
+    let t52 = w5y * w5y;
+    let t53 = w5z * w5z;
+    let t54 = w5x * w5y;
+    let u5_12 = t54 - dw5z;
+    let t55 = w5x * w5z;
+    let u5_13 = dw5y + t55;
+    let u5_21 = dw5z + t54;
+    let t56 = w5y * w5z;
+    let u5_23 = t56 - dw5x;
+    let u5_31 = t55 - dw5y;
+    let u5_32 = dw5x + t56;
+    let t57 = t51 + t52;
+    let t58 = a5x + 0.384 * u5_13;
     let a6z = -(a5y + 0.384 * u5_23);
-    let t32 = a5z - 0.384 * t30;
-    let w6x = c6 * w5x + s6 * w5z;
+    let t59 = a5z - 0.384 * t57;
+    let t60 = c6 * w5x;
+    let t61 = s6 * w5z;
+    let w6x = t60 + t61;
     let w6y = c6 * w5z - s6 * w5x;
-    let a6x = c6 * t31 + s6 * t32;
-    let a6y = c6 * t32 - s6 * t31;
+    let t62 = c6 * dw5x;
+    let t63 = s6 * dw5z;
+    let t64 = c6 * dw5z - s6 * dw5x;
+    let t65 = c6 * t58;
+    let t66 = s6 * t59;
+    let a6x = t65 + t66;
+    let a6y = c6 * t59 - s6 * t58;
     let w6z = qd[5] - w5y;
-    let dw6x = c6 * dw5x + s6 * dw5z + qd[5] * w6y;
-    let dw6y = c6 * dw5z - s6 * dw5x - qd[5] * w6x;
+    let dw6x = t62 + t63 + qd[5] * w6y;
+    let dw6y = t64 - qd[5] * w6x;
     let dw6z = qdd[5] - dw5y;
-    let t33 = w6x * w6x;
-    let t34 = w6y * w6y;
-    let t35 = w6z * w6z;
-    let t36 = t34 + t35;
-    let t37 = w6x * w6y;
-    let u6_12 = t37 - dw6z;
-    let t38 = w6x * w6z;
-    let u6_13 = dw6y + t38;
-    let u6_21 = dw6z + t37;
-    let t39 = w6y * w6z;
-    let u6_23 = t39 - dw6x;
-    let u6_31 = t38 - dw6y;
-    let u6_32 = dw6x + t39;
-    let t40 = a6x - 0.088 * t36;
+    let t67 = w6x * w6x;
+    let t68 = w6y * w6y;
+    let t69 = w6z * w6z;
+    let t70 = t68 + t69;
+    let t71 = w6x * w6y;
+    let u6_12 = t71 - dw6z;
+    let t72 = w6x * w6z;
+    let u6_13 = dw6y + t72;
+    let u6_21 = dw6z + t71;
+    let t73 = w6y * w6z;
+    let u6_23 = t73 - dw6x;
+    let u6_31 = t72 - dw6y;
+    let u6_32 = dw6x + t73;
+    let t74 = a6x - 0.088 * t70;
     let a7z = -(a6y + 0.088 * u6_21);
-    let t41 = a6z + 0.088 * u6_31;
-    let w7x = c7 * w6x + s7 * w6z;
+    let t75 = a6z + 0.088 * u6_31;
+    let t76 = c7 * w6x;
+    let t77 = s7 * w6z;
+    let w7x = t76 + t77;
     let w7y = c7 * w6z - s7 * w6x;
-    let a7x = c7 * t40 + s7 * t41;
-    let a7y = c7 * t41 - s7 * t40;
+    let t78 = c7 * dw6x;
+    let t79 = s7 * dw6z;
+    let t80 = c7 * dw6z - s7 * dw6x;
+    let t81 = c7 * t74;
+    let t82 = s7 * t75;
+    let a7x = t81 + t82;
+    let a7y = c7 * t75 - s7 * t74;
     let w7z = qd[6] - w6y;
-    let dw7x = c7 * dw6x + s7 * dw6z + qd[6] * w7y;
-    let dw7y = c7 * dw6z - s7 * dw6x - qd[6] * w7x;
+    let dw7x = t78 + t79 + qd[6] * w7y;
+    let dw7y = t80 - qd[6] * w7x;
     let dw7z = qdd[6] - dw6y;
-    let t42 = w7x * w7x;
-    let t43 = w7y * w7y;
-    let t44 = w7z * w7z;
-    let t45 = w7x * w7y;
-    let u7_12 = t45 - dw7z;
-    let t46 = w7x * w7z;
-    let u7_13 = dw7y + t46;
-    let u7_21 = dw7z + t45;
-    let t47 = w7y * w7z;
-    let u7_23 = t47 - dw7x;
-    let u7_31 = t46 - dw7y;
-    let u7_32 = dw7x + t47;
-    let ac7x = a7x - 0.010_517 * (t43 + t44) - 0.004_252 * u7_12 + 0.061_597 * u7_13;
-    let ac7y = a7y + 0.010_517 * u7_21 + 0.004_252 * (t42 + t44) + 0.061_597 * u7_23;
-    let ac7z = a7z + 0.010_517 * u7_31 - 0.004_252 * u7_32 - 0.061_597 * (t42 + t43);
+    let t83 = w7x * w7x;
+    let t84 = w7y * w7y;
+    let t85 = w7z * w7z;
+    let t86 = w7x * w7y;
+    let u7_12 = t86 - dw7z;
+    let t87 = w7x * w7z;
+    let u7_13 = dw7y + t87;
+    let u7_21 = dw7z + t86;
+    let t88 = w7y * w7z;
+    let u7_23 = t88 - dw7x;
+    let u7_31 = t87 - dw7y;
+    let u7_32 = dw7x + t88;
+    let ac7x = a7x - 0.010_517 * (t84 + t85) - 0.004_252 * u7_12 + 0.061_597 * u7_13;
+    let ac7y = a7y + 0.010_517 * u7_21 + 0.004_252 * (t83 + t85) + 0.061_597 * u7_23;
+    let ac7z = a7z + 0.010_517 * u7_31 - 0.004_252 * u7_32 - 0.061_597 * (t83 + t84);
     let f7x = 0.735_522 * ac7x;
     let f7y = 0.735_522 * ac7y;
     let f7z = 0.735_522 * ac7z;
@@ -3720,421 +3761,489 @@ pub fn inverse_dynamics_derivatives(
         - 0.007_735_484_874 * ac7z;
     let tau7 = idw7z + w7x * iw7y - w7y * iw7x + 0.007_735_484_874 * ac7y
         + 0.003_127_439_543_999_999_6 * ac7x;
-    let t48 = s7 * f7x + c7 * f7y;
-    let ac6x = a6x - 0.060_149 * t36 - 0.014_117 * u6_12 - 0.010_517 * u6_13;
-    let ac6y = a6y + 0.060_149 * u6_21 + 0.014_117 * (t33 + t35) - 0.010_517 * u6_23;
-    let ac6z = a6z + 0.060_149 * u6_31 - 0.014_117 * u6_32 + 0.010_517 * (t33 + t34);
+    let t89 = c7 * f7x - s7 * f7y;
+    let t90 = s7 * f7x;
+    let t91 = c7 * f7y;
+    let t92 = t90 + t91;
+    let t93 = c7 * n7x - s7 * n7y;
+    let t94 = s7 * n7x;
+    let t95 = c7 * n7y;
+    let ac6x = a6x - 0.060_149 * t70 - 0.014_117 * u6_12 - 0.010_517 * u6_13;
+    let ac6y = a6y + 0.060_149 * u6_21 + 0.014_117 * (t67 + t69) - 0.010_517 * u6_23;
+    let ac6z = a6z + 0.060_149 * u6_31 - 0.014_117 * u6_32 + 0.010_517 * (t67 + t68);
     let idw6x = 0.001_964 * dw6x + 0.000_109 * dw6y - 0.001_158 * dw6z;
     let idw6y = 0.000_109 * dw6x + 0.004_354 * dw6y + 0.000_341 * dw6z;
     let idw6z = 0.000_341 * dw6y - 0.001_158 * dw6x + 0.005_433 * dw6z;
     let iw6x = 0.001_964 * w6x + 0.000_109 * w6y - 0.001_158 * w6z;
     let iw6y = 0.000_109 * w6x + 0.004_354 * w6y + 0.000_341 * w6z;
     let iw6z = 0.000_341 * w6y - 0.001_158 * w6x + 0.005_433 * w6z;
-    let f6x = c7 * f7x - s7 * f7y + 1.666_555 * ac6x;
+    let f6x = t89 + 1.666_555 * ac6x;
     let f6y = 1.666_555 * ac6y - f7z;
-    let f6z = t48 + 1.666_555 * ac6z;
-    let n6x = c7 * n7x - s7 * n7y + idw6x + w6y * iw6z - w6z * iw6y
-        + 0.017_527_158_935_000_002 * ac6y - 0.023_526_756_935 * ac6z;
-    let n6y = -tau7 - 0.088 * t48 + idw6y + w6z * iw6x - w6x * iw6z
+    let f6z = t92 + 1.666_555 * ac6z;
+    let n6x = t93 + idw6x + w6y * iw6z - w6z * iw6y + 0.017_527_158_935_000_002 * ac6y
+        - 0.023_526_756_935 * ac6z;
+    let n6y = -tau7 - 0.088 * t92 + idw6y + w6z * iw6x - w6x * iw6z
         - 0.017_527_158_935_000_002 * ac6x - 0.100_241_616_695_000_01 * ac6z;
-    let tau6 = s7 * n7x + c7 * n7y - 0.064_725_936 * ac7z + idw6z + w6x * iw6y
-        - w6y * iw6x + 0.100_241_616_695_000_01 * ac6y + 0.023_526_756_935 * ac6x;
-    let t49 = c6 * f6x - s6 * f6y;
-    let ac5x = a5x + 0.011_953 * (t25 + t26) + 0.041_065 * u5_12 + 0.345_563 * u5_13;
-    let ac5y = a5y - 0.011_953 * u5_21 - 0.041_065 * (t24 + t26) + 0.345_563 * u5_23;
-    let ac5z = a5z - 0.011_953 * u5_31 + 0.041_065 * u5_32 - 0.345_563 * t30;
+    let tau6 = t94 + t95 - 0.064_725_936 * ac7z + idw6z + w6x * iw6y - w6y * iw6x
+        + 0.100_241_616_695_000_01 * ac6y + 0.023_526_756_935 * ac6x;
+    let t96 = c6 * f6x - s6 * f6y;
+    let t97 = s6 * f6x;
+    let t98 = c6 * f6y;
+    let t99 = c6 * n6x - s6 * n6y;
+    let t100 = s6 * n6x;
+    let t101 = c6 * n6y;
+    let ac5x = a5x + 0.011_953 * (t52 + t53) + 0.041_065 * u5_12 + 0.345_563 * u5_13;
+    let ac5y = a5y - 0.011_953 * u5_21 - 0.041_065 * (t51 + t53) + 0.345_563 * u5_23;
+    let ac5z = a5z - 0.011_953 * u5_31 + 0.041_065 * u5_32 - 0.345_563 * t57;
     let idw5x = 0.035_549 * dw5x - 0.002_117 * dw5y - 0.004_037 * dw5z;
     let idw5y = 0.029_474 * dw5y - 0.002_117 * dw5x + 0.000_229 * dw5z;
     let idw5z = 0.000_229 * dw5y - 0.004_037 * dw5x + 0.008_627 * dw5z;
     let iw5x = 0.035_549 * w5x - 0.002_117 * w5y - 0.004_037 * w5z;
     let iw5y = 0.029_474 * w5y - 0.002_117 * w5x + 0.000_229 * w5z;
     let iw5z = 0.000_229 * w5y - 0.004_037 * w5x + 0.008_627 * w5z;
-    let f5x = t49 + 1.225_946 * ac5x;
+    let f5x = t96 + 1.225_946 * ac5x;
     let f5y = 1.225_946 * ac5y - f6z;
-    let f5z = s6 * f6x + c6 * f6y + 1.225_946 * ac5z;
-    let n5x = c6 * n6x - s6 * n6y + 0.384 * f6z + idw5x + w5y * iw5z - w5z * iw5y
+    let f5z = t97 + t98 + 1.225_946 * ac5z;
+    let n5x = t99 + 0.384 * f6z + idw5x + w5y * iw5z - w5z * iw5y
         + 0.050_343_472_49 * ac5z - 0.423_641_577_598_000_03 * ac5y;
-    let n5y = 0.384 * t49 - tau6 + idw5y + w5z * iw5x - w5x * iw5z
+    let n5y = 0.384 * t96 - tau6 + idw5y + w5z * iw5x - w5x * iw5z
         + 0.423_641_577_598_000_03 * ac5x + 0.014_653_732_538 * ac5z;
-    let tau5 = s6 * n6x + c6 * n6y + idw5z + w5x * iw5y - w5y * iw5x
-        - 0.014_653_732_538 * ac5y - 0.050_343_472_49 * ac5x;
-    let t50 = s5 * f5x + c5 * f5y;
-    let ac4x = a4x + 0.05317 * t18 + 0.104_419 * u4_12 + 0.027_454 * u4_13;
-    let ac4y = a4y - 0.05317 * u4_21 - 0.104_419 * (t15 + t17) + 0.027_454 * u4_23;
-    let ac4z = a4z + 0.104_419 * u4_32 - 0.05317 * u4_31 - 0.027_454 * (t15 + t16);
+    let tau5 = t100 + t101 + idw5z + w5x * iw5y - w5y * iw5x - 0.014_653_732_538 * ac5y
+        - 0.050_343_472_49 * ac5x;
+    let t102 = c5 * f5x - s5 * f5y;
+    let t103 = s5 * f5x;
+    let t104 = c5 * f5y;
+    let t105 = t103 + t104;
+    let t106 = c5 * n5x - s5 * n5y;
+    let t107 = s5 * n5x;
+    let t108 = c5 * n5y;
+    let ac4x = a4x + 0.05317 * t33 + 0.104_419 * u4_12 + 0.027_454 * u4_13;
+    let ac4y = a4y - 0.05317 * u4_21 - 0.104_419 * (t30 + t32) + 0.027_454 * u4_23;
+    let ac4z = a4z + 0.104_419 * u4_32 - 0.05317 * u4_31 - 0.027_454 * (t30 + t31);
     let idw4x = 0.025_853 * dw4x + 0.007_796 * dw4y - 0.001_332 * dw4z;
     let idw4y = 0.007_796 * dw4x + 0.019_552 * dw4y + 0.008_641 * dw4z;
     let idw4z = 0.008_641 * dw4y - 0.001_332 * dw4x + 0.028_323 * dw4z;
     let iw4x = 0.025_853 * w4x + 0.007_796 * w4y - 0.001_332 * w4z;
     let iw4y = 0.007_796 * w4x + 0.019_552 * w4y + 0.008_641 * w4z;
     let iw4z = 0.008_641 * w4y - 0.001_332 * w4x + 0.028_323 * w4z;
-    let f4x = c5 * f5x - s5 * f5y + 3.587_895 * ac4x;
+    let f4x = t102 + 3.587_895 * ac4x;
     let f4y = f5z + 3.587_895 * ac4y;
-    let f4z = 3.587_895 * ac4z - t50;
-    let n4x = c5 * n5x - s5 * n5y + idw4x + w4y * iw4z - w4z * iw4y
-        + 0.374_644_408_005 * ac4z - 0.098_502_069_33 * ac4y;
-    let n4y = tau5 - 0.0825 * t50 + idw4y + w4z * iw4x - w4x * iw4z
+    let f4z = 3.587_895 * ac4z - t105;
+    let n4x = t106 + idw4x + w4y * iw4z - w4z * iw4y + 0.374_644_408_005 * ac4z
+        - 0.098_502_069_33 * ac4y;
+    let n4y = tau5 - 0.0825 * t105 + idw4y + w4z * iw4x - w4x * iw4z
         + 0.098_502_069_33 * ac4x + 0.190_768_377_15 * ac4z;
-    let tau4 = -(s5 * n5x + c5 * n5y) - 0.0825 * f5z + idw4z + w4x * iw4y - w4y * iw4x
+    let tau4 = -(t107 + t108) - 0.0825 * f5z + idw4z + w4x * iw4y - w4y * iw4x
         - 0.190_768_377_15 * ac4y - 0.374_644_408_005 * ac4x;
-    let ac3x = a3x + 0.039_252 * u3_12 - 0.027_518 * t8 + 0.249_498 * u3_13;
-    let ac3y = a3y + 0.027_518 * u3_21 - 0.039_252 * (t5 + t7) + 0.249_498 * u3_23;
-    let ac3z = a3z + 0.027_518 * u3_31 + 0.039_252 * u3_32 - 0.249_498 * t12;
+    let t109 = c4 * f4x - s4 * f4y;
+    let t110 = s4 * f4x;
+    let t111 = c4 * f4y;
+    let t112 = c4 * n4x - s4 * n4y;
+    let t113 = s4 * n4x;
+    let t114 = c4 * n4y;
+    let ac3x = a3x + 0.039_252 * u3_12 - 0.027_518 * t16 + 0.249_498 * u3_13;
+    let ac3y = a3y + 0.027_518 * u3_21 - 0.039_252 * (t13 + t15) + 0.249_498 * u3_23;
+    let ac3z = a3z + 0.027_518 * u3_31 + 0.039_252 * u3_32 - 0.249_498 * t20;
     let idw3x = 0.037_242 * dw3x - 0.004_761 * dw3y - 0.011_396 * dw3z;
     let idw3y = 0.036_155 * dw3y - 0.004_761 * dw3x - 0.012_805 * dw3z;
     let idw3z = 0.01083 * dw3z - 0.011_396 * dw3x - 0.012_805 * dw3y;
     let iw3x = 0.037_242 * w3x - 0.004_761 * w3y - 0.011_396 * w3z;
     let iw3y = 0.036_155 * w3y - 0.004_761 * w3x - 0.012_805 * w3z;
     let iw3z = 0.01083 * w3z - 0.011_396 * w3x - 0.012_805 * w3y;
-    let n3x = c4 * n4x - s4 * n4y + 0.316 * f4z + idw3x + w3y * iw3z - w3z * iw3y
+    let n3x = t112 + 0.316 * f4z + idw3x + w3y * iw3z - w3z * iw3y
         + 0.126_729_164_208 * ac3z - 0.805_530_240_792 * ac3y;
-    let n3y = 0.316 * (c4 * f4x - s4 * f4y) - 0.0825 * (s4 * f4x + c4 * f4y) - tau4
-        + idw3y + w3z * iw3x - w3x * iw3z + 0.805_530_240_792 * ac3x
-        - 0.088_844_724_872 * ac3z;
-    let tau3 = s4 * n4x + c4 * n4y - 0.0825 * f4z + idw3z + w3x * iw3y - w3y * iw3x
+    let n3y = 0.316 * t109 - 0.0825 * (t110 + t111) - tau4 + idw3y + w3z * iw3x
+        - w3x * iw3z + 0.805_530_240_792 * ac3x - 0.088_844_724_872 * ac3z;
+    let tau3 = t113 + t114 - 0.0825 * f4z + idw3z + w3x * iw3y - w3y * iw3x
         + 0.088_844_724_872 * ac3y - 0.126_729_164_208 * ac3x;
-    let t51 = t1 * t1;
-    let t52 = t2 * t2;
-    let t53 = qd[1] * qd[1];
-    let t54 = t1 * t2;
-    let u2_12 = t54 - qdd[1];
-    let u2_13 = dw2y - t4;
-    let u2_21 = qdd[1] + t54;
-    let u2_23 = t3 - dw2x;
-    let u2_31 = -t4 - dw2y;
-    let u2_32 = t3 + dw2x;
-    let ac2x = a2x + 0.003_141 * (t52 + t53) - 0.02872 * u2_12 + 0.003_495 * u2_13;
-    let ac2y = 0.02872 * (t51 + t53) - a3z - 0.003_141 * u2_21 + 0.003_495 * u2_23;
-    let ac2z = -0.003_141 * u2_31 - 0.02872 * u2_32 - 0.003_495 * (t51 + t52);
-    let idw2x = 0.007_962 * dw2x - 0.003_925 * dw2y + 0.010_254 * qdd[1];
+    let t115 = c3 * n3x - s3 * n3y;
+    let t116 = s3 * n3x;
+    let t117 = c3 * n3y;
+    let t118 = t1 * t1;
+    let t119 = t2 * t2;
+    let t120 = qd[1] * qd[1];
+    let t121 = t1 * t2;
+    let u2_12 = t121 - qdd[1];
+    let u2_13 = dw2y - t5;
+    let u2_21 = qdd[1] + t121;
+    let u2_23 = -t4 - dw2x;
+    let u2_31 = -t5 - dw2y;
+    let u2_32 = dw2x - t4;
+    let ac2x = a2x + 0.003_141 * (t119 + t120) - 0.02872 * u2_12 + 0.003_495 * u2_13;
+    let ac2y = 0.02872 * (t118 + t120) - a3z - 0.003_141 * u2_21 + 0.003_495 * u2_23;
+    let ac2z = -0.003_141 * u2_31 - 0.02872 * u2_32 - 0.003_495 * (t118 + t119);
+    let t122 = -0.003_925 * dw2y;
+    let idw2x = 0.007_962 * dw2x + t122 + 0.010_254 * qdd[1];
     let idw2y = 0.02811 * dw2y - 0.003_925 * dw2x + 0.000_704 * qdd[1];
-    let iw2x = 0.003_925 * t2 - 0.007_962 * t1 + 0.010_254 * qd[1];
-    let iw2y = 0.003_925 * t1 - 0.02811 * t2 + 0.000_704 * qd[1];
+    let t123 = 0.003_925 * t2;
+    let iw2x = t123 - 0.007_962 * t1 + 0.010_254 * qd[1];
+    let t124 = 0.003_925 * t1;
+    let iw2y = t124 - 0.02811 * t2 + 0.000_704 * qd[1];
     let iw2z = 0.025_995 * qd[1] - 0.010_254 * t1 - 0.000_704 * t2;
-    let n2x = c3 * n3x - s3 * n3y + idw2x - t2 * iw2z - qd[1] * iw2y
-        - 0.018_579_714_719_999_998 * ac2z - 0.002_261_006_369_999_999_7 * ac2y;
-    let n2y = idw2y + qd[1] * iw2x + t1 * iw2z + 0.002_261_006_369_999_999_7 * ac2x
+    let t125 = t2 * iw2z;
+    let t126 = t1 * iw2z;
+    let n2x = t115 + idw2x - t125 - qd[1] * iw2y - 0.018_579_714_719_999_998 * ac2z
+        - 0.002_261_006_369_999_999_7 * ac2y;
+    let n2y = idw2y + qd[1] * iw2x + t126 + 0.002_261_006_369_999_999_7 * ac2x
         + 0.002_031_994_566 * ac2z - tau3;
-    let t55 = 0.007_735_484_874 * c7;
-    let t56 = 0.003_127_439_543_999_999_6 * s7;
-    let hr7x = t55 + t56;
-    let t57 = 0.007_735_484_874 * s7;
-    let t58 = 0.003_127_439_543_999_999_6 * c7;
-    let hr7z = t57 - t58;
-    let t59 = 0.000_395_108_718_315_752 * s7;
-    let t60 = 0.015_320_008_390_949_585 * c7 + t59;
-    let t61 = 0.000_395_108_718_315_752 * c7;
-    let t62 = -t61 - 0.012_899_064_612_428_356 * s7;
-    let t63 = 0.001_672_482_661_783_778 * c7;
-    let t64 = 0.000_548_359_106_408_232 * s7;
-    let n7at6x = t64 - t63;
-    let t65 = 0.015_320_008_390_949_585 * s7;
-    let t66 = t65 - t61;
-    let t67 = 0.012_899_064_612_428_356 * c7;
-    let t68 = t67 - t59;
-    let t69 = 0.001_672_482_661_783_778 * s7;
-    let t70 = 0.000_548_359_106_408_232 * c7;
-    let m67 = -t69 - t70;
-    let t71 = c7 * t60;
-    let t72 = s7 * t62;
-    let ir7_11 = t71 - t72;
-    let t73 = s7 * t60;
-    let t74 = c7 * t62;
-    let ir7_13 = t73 + t74;
-    let dir7_23_dq7 = t63 - t64;
-    let ir7_23 = t69 + t70;
-    let t75 = c7 * t66;
-    let t76 = -s7 * t68;
-    let t77 = s7 * t66;
-    let t78 = c7 * t68;
-    let ir7_33 = t77 + t78;
-    let t79 = -0.088 * hr7z;
-    let t80 = 0.176 * hr7x;
+    let t127 = 0.007_735_484_874 * c7;
+    let t128 = 0.003_127_439_543_999_999_6 * s7;
+    let hr7x = t127 + t128;
+    let t129 = 0.007_735_484_874 * s7;
+    let t130 = 0.003_127_439_543_999_999_6 * c7;
+    let hr7z = t129 - t130;
+    let t131 = 0.000_395_108_718_315_752 * s7;
+    let t132 = 0.015_320_008_390_949_585 * c7 + t131;
+    let t133 = 0.000_395_108_718_315_752 * c7;
+    let t134 = -t133 - 0.012_899_064_612_428_356 * s7;
+    let t135 = 0.001_672_482_661_783_778 * c7;
+    let t136 = 0.000_548_359_106_408_232 * s7;
+    let n7at6x = t136 - t135;
+    let t137 = 0.015_320_008_390_949_585 * s7;
+    let t138 = t137 - t133;
+    let t139 = 0.012_899_064_612_428_356 * c7;
+    let t140 = t139 - t131;
+    let t141 = 0.001_672_482_661_783_778 * s7;
+    let t142 = 0.000_548_359_106_408_232 * c7;
+    let m67 = -t141 - t142;
+    let t143 = c7 * t132;
+    let t144 = s7 * t134;
+    let ir7_11 = t143 - t144;
+    let t145 = s7 * t132;
+    let t146 = c7 * t134;
+    let ir7_13 = t145 + t146;
+    let dir7_23_dq7 = t135 - t136;
+    let ir7_23 = t141 + t142;
+    let t147 = c7 * t138;
+    let t148 = -s7 * t140;
+    let t149 = s7 * t138;
+    let t150 = c7 * t140;
+    let ir7_33 = t149 + t150;
+    let t151 = -0.088 * hr7z;
+    let t152 = 0.176 * hr7x;
     let hc6x = hr7x + 0.164_967_552_695_000_02;
     let hc6z = hr7z - 0.017_527_158_935_000_002;
     let ic6_11 = ir7_11 + 0.002_480_460_358_170_789_3;
     let ic6_12 = 0.005_511_034_382_675_315 - n7at6x;
-    let ic6_13 = ir7_13 + t79 - 0.000_103_758_917_218_684_92;
-    let t81 = dir7_23_dq7 + 0.005_511_034_382_675_315;
-    let ic6_22 = t80 + 0.021_173_300_468_467_895;
+    let ic6_13 = ir7_13 + t151 - 0.000_103_758_917_218_684_92;
+    let t153 = dir7_23_dq7 + 0.005_511_034_382_675_315;
+    let ic6_22 = t152 + 0.021_173_300_468_467_895;
     let ic6_23 = ir7_23 + 0.000_093_569_097_314_605;
-    let t82 = t75 + t76 + t79 - 0.000_103_758_917_218_684_92;
-    let t83 = 0.000_093_569_097_314_605 - m67;
-    let m66 = ir7_33 + t80 + 0.017_490_442_598_238_946;
-    let t84 = c6 * hc6x;
-    let t85 = 0.068_832_705_569 * s6;
-    let hr6x = t84 + t85;
-    let t86 = s6 * hc6x;
-    let t87 = 0.068_832_705_569 * c6;
-    let hr6z = t86 - t87;
-    let t88 = c6 * ic6_11 - s6 * t81;
-    let t89 = c6 * ic6_12 - s6 * ic6_22;
+    let t154 = t147 + t148 + t151 - 0.000_103_758_917_218_684_92;
+    let t155 = 0.000_093_569_097_314_605 - m67;
+    let m66 = ir7_33 + t152 + 0.017_490_442_598_238_946;
+    let t156 = c6 * hc6x;
+    let t157 = 0.068_832_705_569 * s6;
+    let hr6x = t156 + t157;
+    let t158 = s6 * hc6x;
+    let t159 = 0.068_832_705_569 * c6;
+    let hr6z = t158 - t159;
+    let t160 = c6 * ic6_11 - s6 * t153;
+    let t161 = c6 * ic6_12 - s6 * ic6_22;
     let n6at5x = c6 * ic6_13 - s6 * ic6_23;
-    let t90 = s6 * ic6_11;
-    let t91 = c6 * t81;
-    let t92 = t90 + t91;
-    let t93 = s6 * ic6_12;
-    let t94 = c6 * ic6_22;
-    let t95 = t93 + t94;
-    let t96 = s6 * ic6_13;
-    let t97 = c6 * ic6_23;
-    let m56 = t96 + t97;
-    let t98 = c6 * t88;
-    let t99 = s6 * t89;
-    let ir6_11 = t98 - t99;
-    let t100 = s6 * t88;
-    let t101 = c6 * t89;
-    let ir6_13 = t100 + t101;
-    let dir6_23_dq6 = s6 * t83 - c6 * t82;
-    let t102 = s6 * t82;
-    let t103 = c6 * t83;
-    let ir6_23 = -t102 - t103;
-    let t104 = c6 * t92;
-    let t105 = -s6 * t95;
-    let t106 = s6 * t92;
-    let t107 = c6 * t95;
-    let ir6_33 = t106 + t107;
-    let t108 = 0.768 * hr6z;
-    let t109 = -0.384 * hr6x;
-    let t110 = 0.384 * hc6z;
+    let t162 = s6 * ic6_11;
+    let t163 = c6 * t153;
+    let t164 = t162 + t163;
+    let t165 = s6 * ic6_12;
+    let t166 = c6 * ic6_22;
+    let t167 = t165 + t166;
+    let t168 = s6 * ic6_13;
+    let t169 = c6 * ic6_23;
+    let m56 = t168 + t169;
+    let t170 = c6 * t160;
+    let t171 = s6 * t161;
+    let ir6_11 = t170 - t171;
+    let t172 = s6 * t160;
+    let t173 = c6 * t161;
+    let ir6_13 = t172 + t173;
+    let dir6_23_dq6 = s6 * t155 - c6 * t154;
+    let t174 = s6 * t154;
+    let t175 = c6 * t155;
+    let ir6_23 = -t174 - t175;
+    let t176 = c6 * t164;
+    let t177 = -s6 * t167;
+    let t178 = s6 * t164;
+    let t179 = c6 * t167;
+    let ir6_33 = t178 + t179;
+    let t180 = 0.768 * hr6z;
+    let t181 = -0.384 * hr6x;
+    let t182 = 0.384 * hc6z;
     let hc5x = hr6x - 0.014_653_732_538;
     let hc5y = 0.050_343_472_49 - hc6z;
     let hc5z = hr6z + 1.346_039_145_598;
-    let ic5_11 = ir6_11 + t108 + 0.538_211_875_289_299_6;
+    let ic5_11 = ir6_11 + t180 + 0.538_211_875_289_299_6;
     let ic5_12 = -n6at5x - 0.001_515_244_473_327_030_1;
-    let ic5_13 = ir6_13 + t109 + 0.001_026_787_777_028_893_8;
-    let t111 = dir6_23_dq6 - 0.001_515_244_473_327_030_1;
-    let ic5_22 = m66 + t108 + 0.530_244_676_656_524_4;
-    let ic5_23 = ir6_23 + t110 - 0.017_167_841_384_061_87;
-    let t112 = t104 + t105 + t109 + 0.001_026_787_777_028_893_8;
-    let t113 = t110 - m56 - 0.017_167_841_384_061_87;
+    let ic5_13 = ir6_13 + t181 + 0.001_026_787_777_028_893_8;
+    let t183 = dir6_23_dq6 - 0.001_515_244_473_327_030_1;
+    let ic5_22 = m66 + t180 + 0.530_244_676_656_524_4;
+    let ic5_23 = ir6_23 + t182 - 0.017_167_841_384_061_87;
+    let t184 = t176 + t177 + t181 + 0.001_026_787_777_028_893_8;
+    let t185 = t182 - m56 - 0.017_167_841_384_061_87;
     let m55 = ir6_33 + 0.010_869_510_762_828_565;
-    let t114 = c5 * hc5x;
-    let t115 = s5 * hc5y;
-    let hr5x = t114 - t115;
-    let t116 = s5 * hc5x;
-    let t117 = c5 * hc5y;
-    let hr5z = -t116 - t117;
-    let t118 = c5 * ic5_11;
-    let t119 = s5 * t111;
-    let t120 = t118 - t119;
-    let t121 = c5 * ic5_12;
-    let t122 = s5 * ic5_22;
-    let t123 = t121 - t122;
-    let t124 = c5 * ic5_13;
-    let t125 = s5 * ic5_23;
-    let ir5_12 = t124 - t125;
-    let t126 = -s5 * ic5_11 - c5 * t111;
-    let t127 = -s5 * ic5_12 - c5 * ic5_22;
+    let t186 = c5 * hc5x;
+    let t187 = s5 * hc5y;
+    let hr5x = t186 - t187;
+    let t188 = s5 * hc5x;
+    let t189 = c5 * hc5y;
+    let hr5z = -t188 - t189;
+    let t190 = c5 * ic5_11;
+    let t191 = s5 * t183;
+    let t192 = t190 - t191;
+    let t193 = c5 * ic5_12;
+    let t194 = s5 * ic5_22;
+    let t195 = t193 - t194;
+    let t196 = c5 * ic5_13;
+    let t197 = s5 * ic5_23;
+    let ir5_12 = t196 - t197;
+    let t198 = -s5 * ic5_11 - c5 * t183;
+    let t199 = -s5 * ic5_12 - c5 * ic5_22;
     let m45 = -s5 * ic5_13 - c5 * ic5_23;
-    let t128 = c5 * t120;
-    let t129 = -s5 * t123;
-    let ir5_11 = t128 + t129;
-    let t130 = -s5 * t120;
-    let t131 = c5 * t123;
-    let ir5_13 = t130 - t131;
-    let t132 = c5 * t112;
-    let t133 = s5 * t113;
-    let ir5_23 = -s5 * t112 - c5 * t113;
-    let t134 = c5 * t126;
-    let t135 = s5 * t127;
-    let t136 = s5 * t126;
-    let t137 = c5 * t127;
-    let ir5_33 = -t136 - t137;
-    let t138 = 0.0825 * hc5z;
-    let t139 = 0.0825 * hr5z;
-    let t140 = -0.165 * hr5x;
+    let t200 = c5 * t192;
+    let t201 = -s5 * t195;
+    let ir5_11 = t200 + t201;
+    let t202 = -s5 * t192;
+    let t203 = c5 * t195;
+    let ir5_13 = t202 - t203;
+    let t204 = c5 * t184;
+    let t205 = s5 * t185;
+    let ir5_23 = -s5 * t184 - c5 * t185;
+    let t206 = c5 * t198;
+    let t207 = s5 * t199;
+    let t208 = s5 * t198;
+    let t209 = c5 * t199;
+    let ir5_33 = -t208 - t209;
+    let t210 = 0.0825 * hc5z;
+    let t211 = 0.0825 * hr5z;
+    let t212 = -0.165 * hr5x;
     let hc4x = hr5x - 0.490_080_274_650_000_04;
     let hc4y = hc5z + 0.374_644_408_005;
     let hc4z = hr5z + 0.098_502_069_33;
     let ic4_11 = ir5_11 + 0.067_677_270_250_859_91;
-    let ic4_12 = ir5_12 + t138 + 0.027_715_843_173_625_85;
-    let ic4_13 = ir5_13 + t139 + 0.003_905_355_026_276_100_3;
-    let t141 = t132 - t133 + t138 + 0.027_715_843_173_625_85;
-    let ic4_22 = m55 + t140 + 0.057_092_661_968_201_33;
+    let ic4_12 = ir5_12 + t210 + 0.027_715_843_173_625_85;
+    let ic4_13 = ir5_13 + t211 + 0.003_905_355_026_276_100_3;
+    let t213 = t204 - t205 + t210 + 0.027_715_843_173_625_85;
+    let ic4_22 = m55 + t212 + 0.057_092_661_968_201_33;
     let ic4_23 = ir5_23 - 0.001_644_487_577_369_270_5;
-    let t142 = t134 - t135 + t139 + 0.003_905_355_026_276_100_3;
-    let t143 = m45 - 0.001_644_487_577_369_270_5;
-    let m44 = ir5_33 + t140 + 0.102_279_380_596_289_6;
-    let t144 = c4 * hc4x;
-    let t145 = s4 * hc4y;
-    let hr4x = t144 - t145;
-    let t146 = s4 * hc4x;
-    let t147 = c4 * hc4y;
-    let hr4z = t146 + t147;
-    let t148 = c4 * ic4_11 - s4 * t141;
-    let t149 = c4 * ic4_12 - s4 * ic4_22;
+    let t214 = t206 - t207 + t211 + 0.003_905_355_026_276_100_3;
+    let t215 = m45 - 0.001_644_487_577_369_270_5;
+    let m44 = ir5_33 + t212 + 0.102_279_380_596_289_6;
+    let t216 = c4 * hc4x;
+    let t217 = s4 * hc4y;
+    let hr4x = t216 - t217;
+    let t218 = s4 * hc4x;
+    let t219 = c4 * hc4y;
+    let hr4z = t218 + t219;
+    let t220 = c4 * ic4_11 - s4 * t213;
+    let t221 = c4 * ic4_12 - s4 * ic4_22;
     let n4at3x = c4 * ic4_13 - s4 * ic4_23;
-    let t150 = s4 * ic4_11;
-    let t151 = c4 * t141;
-    let t152 = t150 + t151;
-    let t153 = s4 * ic4_12;
-    let t154 = c4 * ic4_22;
-    let t155 = t153 + t154;
-    let t156 = s4 * ic4_13;
-    let t157 = c4 * ic4_23;
-    let m34 = t156 + t157;
-    let t158 = c4 * t148;
-    let t159 = s4 * t149;
-    let ir4_11 = t158 - t159;
-    let t160 = s4 * t148;
-    let t161 = c4 * t149;
-    let ir4_13 = t160 + t161;
-    let dir4_23_dq4 = s4 * t143 - c4 * t142;
-    let t162 = s4 * t142;
-    let t163 = c4 * t143;
-    let ir4_23 = -t162 - t163;
-    let t164 = c4 * t152;
-    let t165 = -s4 * t155;
-    let t166 = s4 * t152;
-    let t167 = c4 * t155;
-    let ir4_33 = t166 + t167;
-    let t168 = 0.632 * hr4z;
-    let t169 = 0.0825 * hc4z;
-    let t170 = -0.316 * hr4x;
-    let t171 = -0.0825 * hr4z;
-    let t172 = 0.165 * hr4x;
-    let t173 = 0.316 * hc4z;
-    let ic3_11 = ir4_11 + t168 + 0.963_747_264_978_615;
-    let ic3_12 = t169 - n4at3x - 0.008_248_333_140_675_744;
-    let ic3_13 = ir4_13 + t170 + t171 - 0.221_681_563_426_114_28;
-    let t174 = dir4_23_dq4 + t169 - 0.008_248_333_140_675_744;
-    let ic3_22 = m44 + t168 + t172 + 1.009_244_062_851_650_1;
-    let ic3_23 = ir4_23 + t173 - 0.044_423_673_011_567_58;
-    let t175 = t164 + t165 + t170 + t171 - 0.221_681_563_426_114_28;
-    let t176 = t173 - m34 - 0.044_423_673_011_567_58;
-    let m33 = ir4_33 + t172 + 0.067_362_544_180_020_13;
-    let t177 = c3 * ic3_11 - s3 * t174;
-    let t178 = c3 * ic3_12 - s3 * ic3_22;
+    let t222 = s4 * ic4_11;
+    let t223 = c4 * t213;
+    let t224 = t222 + t223;
+    let t225 = s4 * ic4_12;
+    let t226 = c4 * ic4_22;
+    let t227 = t225 + t226;
+    let t228 = s4 * ic4_13;
+    let t229 = c4 * ic4_23;
+    let m34 = t228 + t229;
+    let t230 = c4 * t220;
+    let t231 = s4 * t221;
+    let ir4_11 = t230 - t231;
+    let t232 = s4 * t220;
+    let t233 = c4 * t221;
+    let ir4_13 = t232 + t233;
+    let dir4_23_dq4 = s4 * t215 - c4 * t214;
+    let t234 = s4 * t214;
+    let t235 = c4 * t215;
+    let ir4_23 = -t234 - t235;
+    let t236 = c4 * t224;
+    let t237 = -s4 * t227;
+    let t238 = s4 * t224;
+    let t239 = c4 * t227;
+    let ir4_33 = t238 + t239;
+    let t240 = 0.632 * hr4z;
+    let t241 = 0.0825 * hc4z;
+    let t242 = -0.316 * hr4x;
+    let t243 = -0.0825 * hr4z;
+    let t244 = 0.165 * hr4x;
+    let t245 = 0.316 * hc4z;
+    let ic3_11 = ir4_11 + t240 + 0.963_747_264_978_615;
+    let ic3_12 = t241 - n4at3x - 0.008_248_333_140_675_744;
+    let ic3_13 = ir4_13 + t242 + t243 - 0.221_681_563_426_114_28;
+    let t246 = dir4_23_dq4 + t241 - 0.008_248_333_140_675_744;
+    let ic3_22 = m44 + t240 + t244 + 1.009_244_062_851_650_1;
+    let ic3_23 = ir4_23 + t245 - 0.044_423_673_011_567_58;
+    let t247 = t236 + t237 + t242 + t243 - 0.221_681_563_426_114_28;
+    let t248 = t245 - m34 - 0.044_423_673_011_567_58;
+    let m33 = ir4_33 + t244 + 0.067_362_544_180_020_13;
+    let t249 = c3 * ic3_11 - s3 * t246;
+    let t250 = c3 * ic3_12 - s3 * ic3_22;
     let n3at2x = c3 * ic3_13 - s3 * ic3_23;
-    let t179 = s3 * ic3_11;
-    let t180 = c3 * t174;
-    let t181 = s3 * ic3_12;
-    let t182 = c3 * ic3_22;
-    let t183 = c3 * t177;
-    let t184 = -s3 * t178;
-    let ir3_11 = t183 + t184;
-    let t185 = s3 * t177;
-    let t186 = c3 * t178;
-    let ir3_13 = t185 + t186;
-    let dir3_23_dq3 = s3 * t176 - c3 * t175;
-    let t187 = s3 * t175;
-    let t188 = c3 * t176;
-    let ir3_23 = -t187 - t188;
+    let t251 = s3 * ic3_11;
+    let t252 = c3 * t246;
+    let t253 = s3 * ic3_12;
+    let t254 = c3 * ic3_22;
+    let t255 = c3 * t249;
+    let t256 = -s3 * t250;
+    let ir3_11 = t255 + t256;
+    let t257 = s3 * t249;
+    let t258 = c3 * t250;
+    let ir3_13 = t257 + t258;
+    let dir3_23_dq3 = s3 * t248 - c3 * t247;
+    let t259 = s3 * t247;
+    let t260 = c3 * t248;
+    let ir3_23 = -t259 - t260;
     let ic2_11 = ir3_11 + 0.008_503_511_624_021_55;
     let ic2_12 = -n3at2x - 0.003_983_358_883_935_52;
     let ic2_13 = ir3_13 + 0.010_261_101_821_008_17;
-    let t189 = dir3_23_dq3 - 0.003_983_358_883_935_52;
+    let t261 = dir3_23_dq3 - 0.003_983_358_883_935_52;
     let ic2_22 = m33 + 0.028_124_284_712_194_955;
     let ic2_23 = ir3_23 + 0.000_768_936_102_946_4;
-    let f4at3x = -t146 - t147;
-    let t190 = 0.316 * f4at3x;
-    let t191 = -0.0825 * hr4x;
-    let n4at3y = t190 + t191 - m44;
-    let t192 = c3 * n4at3x;
-    let n4at2x = t192 - s3 * n4at3y;
-    let f5at4z = t115 - t114;
-    let t193 = 0.0825 * f5at4z;
-    let n5at4y = m55 + t193;
+    let f4at3x = -t218 - t219;
+    let t262 = 0.316 * f4at3x;
+    let t263 = -0.0825 * hr4x;
+    let n4at3y = t262 + t263 - m44;
+    let t264 = c3 * n4at3x;
+    let n4at2x = t264 - s3 * n4at3y;
+    let f5at4z = t187 - t186;
+    let t265 = 0.0825 * f5at4z;
+    let n5at4y = m55 + t265;
     let f5at3x = c4 * hr5z;
     let f5at3z = s4 * hr5z;
     let dm35_dq4 = c4 * ir5_12 - s4 * n5at4y;
-    let t194 = s4 * ir5_12;
-    let t195 = c4 * n5at4y;
-    let t196 = 0.316 * f5at4z;
-    let t197 = 0.316 * f5at3x;
-    let t198 = -0.0825 * f5at3z;
-    let n5at3x = dm35_dq4 + t196;
-    let n5at3y = t197 + t198 - m45;
-    let m35 = t194 + t195 - t193;
+    let t266 = s4 * ir5_12;
+    let t267 = c4 * n5at4y;
+    let t268 = 0.316 * f5at4z;
+    let t269 = 0.316 * f5at3x;
+    let t270 = -0.0825 * f5at3z;
+    let n5at3x = dm35_dq4 + t268;
+    let n5at3y = t269 + t270 - m45;
+    let m35 = t266 + t267 - t265;
     let n5at2x = c3 * n5at3x - s3 * n5at3y;
-    let f6at5x = t87 - t86;
-    let t199 = 0.384 * f6at5x;
-    let n6at5y = t199 - m66;
+    let f6at5x = t159 - t158;
+    let t271 = 0.384 * f6at5x;
+    let n6at5y = t271 - m66;
     let f6at4x = c5 * f6at5x;
     let f6at3y = s5 * f6at5x;
-    let t200 = c5 * n6at5x;
-    let t201 = s5 * n6at5y;
-    let n6at4x = t200 - t201;
-    let t202 = s5 * n6at5x;
-    let dn6at4x_dq5 = -t202 - c5 * n6at5y;
-    let t203 = 0.0825 * f6at3y;
-    let t204 = 0.0825 * hr6x;
-    let n6at4y = m56 - t203;
-    let m46 = dn6at4x_dq5 - t204;
+    let t272 = c5 * n6at5x;
+    let t273 = s5 * n6at5y;
+    let n6at4x = t272 - t273;
+    let t274 = s5 * n6at5x;
+    let dn6at4x_dq5 = -t274 - c5 * n6at5y;
+    let t275 = 0.0825 * f6at3y;
+    let t276 = 0.0825 * hr6x;
+    let n6at4y = m56 - t275;
+    let m46 = dn6at4x_dq5 - t276;
     let f6at3x = c4 * f6at4x - s4 * hr6x;
-    let t205 = s4 * f6at4x;
-    let t206 = c4 * hr6x;
-    let f6at3z = t205 + t206;
+    let t277 = s4 * f6at4x;
+    let t278 = c4 * hr6x;
+    let f6at3z = t277 + t278;
     let dm36_dq4 = c4 * n6at4x - s4 * n6at4y;
-    let t207 = s4 * n6at4x;
-    let t208 = c4 * n6at4y;
-    let t209 = -0.316 * f6at3y;
-    let t210 = 0.316 * f6at3x;
-    let t211 = -0.0825 * f6at3z;
-    let n6at3x = dm36_dq4 + t209;
-    let n6at3y = t210 + t211 - m46;
-    let m36 = t203 + t207 + t208;
+    let t279 = s4 * n6at4x;
+    let t280 = c4 * n6at4y;
+    let t281 = -0.316 * f6at3y;
+    let t282 = 0.316 * f6at3x;
+    let t283 = -0.0825 * f6at3z;
+    let n6at3x = dm36_dq4 + t281;
+    let n6at3y = t282 + t283 - m46;
+    let m36 = t275 + t279 + t280;
     let n6at2x = c3 * n6at3x - s3 * n6at3y;
-    let f7at6x = t58 - t57;
-    let t212 = -0.088 * hr7x;
-    let n7at6y = t212 - 0.004_909_651_967_360_946;
+    let f7at6x = t130 - t129;
+    let t284 = -0.088 * hr7x;
+    let n7at6y = t284 - 0.004_909_651_967_360_946;
     let f7at5x = c6 * f7at6x;
     let f7at5z = s6 * f7at6x;
-    let t213 = c6 * n7at6x;
-    let dm57_dq6 = t213 - s6 * n7at6y;
-    let t214 = s6 * n7at6x;
-    let t215 = c6 * n7at6y;
-    let m57 = t214 + t215;
-    let t216 = 0.384 * hr7x;
-    let t217 = 0.384 * f7at5x;
-    let n7at5x = dm57_dq6 + t216;
-    let n7at5y = t217 - m67;
-    let t218 = c5 * f7at5x;
-    let t219 = s5 * hr7x;
-    let f7at4x = t218 + t219;
+    let t285 = c6 * n7at6x;
+    let dm57_dq6 = t285 - s6 * n7at6y;
+    let t286 = s6 * n7at6x;
+    let t287 = c6 * n7at6y;
+    let m57 = t286 + t287;
+    let t288 = 0.384 * hr7x;
+    let t289 = 0.384 * f7at5x;
+    let n7at5x = dm57_dq6 + t288;
+    let n7at5y = t289 - m67;
+    let t290 = c5 * f7at5x;
+    let t291 = s5 * hr7x;
+    let f7at4x = t290 + t291;
     let f7at4z = c5 * hr7x - s5 * f7at5x;
-    let t220 = c5 * n7at5x;
-    let t221 = s5 * n7at5y;
-    let n7at4x = t220 - t221;
+    let t292 = c5 * n7at5x;
+    let t293 = s5 * n7at5y;
+    let n7at4x = t292 - t293;
     let dn7at4x_dq5 = -s5 * n7at5x - c5 * n7at5y;
-    let t222 = 0.0825 * f7at4z;
-    let t223 = 0.0825 * f7at5z;
-    let n7at4y = m57 + t222;
-    let m47 = dn7at4x_dq5 - t223;
+    let t294 = 0.0825 * f7at4z;
+    let t295 = 0.0825 * f7at5z;
+    let n7at4y = m57 + t294;
+    let m47 = dn7at4x_dq5 - t295;
     let f7at3x = c4 * f7at4x - s4 * f7at5z;
-    let t224 = s4 * f7at4x;
-    let t225 = c4 * f7at5z;
-    let f7at3z = t224 + t225;
+    let t296 = s4 * f7at4x;
+    let t297 = c4 * f7at5z;
+    let f7at3z = t296 + t297;
     let dm37_dq4 = c4 * n7at4x - s4 * n7at4y;
-    let t226 = s4 * n7at4x;
-    let t227 = c4 * n7at4y;
-    let t228 = 0.316 * f7at4z;
-    let t229 = 0.316 * f7at3x;
-    let t230 = -0.0825 * f7at3z;
-    let n7at3x = dm37_dq4 + t228;
-    let n7at3y = t229 + t230 - m47;
-    let m37 = t226 + t227 - t222;
+    let t298 = s4 * n7at4x;
+    let t299 = c4 * n7at4y;
+    let t300 = 0.316 * f7at4z;
+    let t301 = 0.316 * f7at3x;
+    let t302 = -0.0825 * f7at3z;
+    let n7at3x = dm37_dq4 + t300;
+    let n7at3y = t301 + t302 - m47;
+    let m37 = t298 + t299 - t294;
     let n7at2x = c3 * n7at3x - s3 * n7at3y;
+    let t303 = t3 + t4;
+    let t304 = c3 * t2;
+    let t305 = s3 * t2;
+    let t306 = t6 - t7;
+    let t307 = c3 * dw2y;
+    let t308 = s3 * dw2y;
+    let t309 = c3 * a3z;
+    let t310 = s3 * a3z;
+    let t313 = 2.0 * t1 * w3z;
+    let t317 = t1 * w3x;
+    let t319 = t1 * w3y;
+    let t324 = s4 * t1;
+    let t325 = c4 * t1;
+    let t326 = s4 * t303;
+    let t327 = c4 * t303;
+    let t364 = 0.011_396 * t303;
+    let t365 = 0.012_805 * t303;
+    let t366 = 0.01083 * t303;
+    let t367 = 0.011_396 * t1;
+    let t368 = 0.012_805 * t1;
+    let t369 = 0.01083 * t1;
+    let t370 = t1 * iw3y;
+    let t371 = t1 * iw3x;
+    let t372 = t119 - t118;
+    let t373 = 0.003_495 * (t303 - t4) - a3z - 0.006_282 * t121 - 0.02872 * t372;
+    let t374 = 0.05744 * t121 - a2x + 0.003_495 * (t5 - dw2y) - 0.003_141 * t372;
+    let t375 = -0.003_141 * (-t4 - t303) - 0.02872 * (t5 + dw2y);
+    let t376 = -t124 - 0.007_962 * t2;
+    let t377 = t123 + 0.02811 * t1;
+    let t378 = 0.000_704 * t1 - 0.010_254 * t2;
+    let t379 = 0.007_962 * dw2y - 0.003_925 * t303 - (t2 * t378 - t126) - qd[1] * t377
+        - 0.018_579_714_719_999_998 * t375 - 0.002_261_006_369_999_999_7 * t374;
+    let t380 = t122 + 0.02811 * t303 + qd[1] * t376 + t125 + t1 * t378
+        + 0.002_261_006_369_999_999_7 * t373 + 0.002_031_994_566 * t375;
+    let t381 = 0.010_254 * dw2y + 0.000_704 * t303 + t2 * t376 - t1 * iw2x
+        - (t2 * iw2y + t1 * t377) + 0.018_579_714_719_999_998 * t373
+        - 0.002_031_994_566 * t374;
+    let t382 = c2 * n2x - s2 * n2y;
     let dm12_dq2 = s2 * ic2_23 - c2 * ic2_13;
-    let dir2_33_dq2 = -(c2 * (-s2 * ic2_11 - c2 * t189) + s2 * (s2 * t189 - c2 * ic2_11))
+    let dir2_33_dq2 = -(c2 * (-s2 * ic2_11 - c2 * t261) + s2 * (s2 * t261 - c2 * ic2_11))
         - (c2 * (s2 * ic2_22 - c2 * ic2_12) - s2 * (-s2 * ic2_12 - c2 * ic2_22));
     let dm13_dq2 = -c2 * n3at2x - s2 * m33;
     let dm14_dq2 = -c2 * n4at2x - s2 * m34;
     let dm15_dq2 = -c2 * n5at2x - s2 * m35;
     let dm16_dq2 = -c2 * n6at2x - s2 * m36;
     let dm17_dq2 = -c2 * n7at2x - s2 * m37;
-    let t295 = -t179 - t180;
-    let t296 = -t181 - t182;
+    let t383 = -t251 - t252;
+    let t384 = -t253 - t254;
     let dn3at2x_dq3 = -s3 * ic3_13 - c3 * ic3_23;
-    let dir3_11_dq3 = c3 * t295 - t185 - (t186 + s3 * t296);
-    let dir3_13_dq3 = t183 + s3 * t295 + t184 + c3 * t296;
-    let dir3_33_dq3 = t185 + c3 * (t179 + t180) + t186 - s3 * (t181 + t182);
-    let t297 = s2 * dn3at2x_dq3;
+    let dir3_11_dq3 = c3 * t383 - t257 - (t258 + s3 * t384);
+    let dir3_13_dq3 = t255 + s3 * t383 + t256 + c3 * t384;
+    let dir3_33_dq3 = t257 + c3 * (t251 + t252) + t258 - s3 * (t253 + t254);
+    let t385 = s2 * dn3at2x_dq3;
     let dm12_dq3 = -s2 * dir3_13_dq3 - c2 * dir3_23_dq3;
-    let dir2_33_dq3 = -s2 * (-s2 * dir3_11_dq3 - c2 * (t187 + t188)) - c2 * t297;
-    let t298 = -s3 * n4at3x;
-    let dn4at2x_dq3 = t298 - c3 * n4at3y;
+    let dir2_33_dq3 = -s2 * (-s2 * dir3_11_dq3 - c2 * (t259 + t260)) - c2 * t385;
+    let t386 = -s3 * n4at3x;
+    let dn4at2x_dq3 = t386 - c3 * n4at3y;
     let dm14_dq3 = -s2 * dn4at2x_dq3;
     let dn5at2x_dq3 = -s3 * n5at3x - c3 * n5at3y;
     let dm15_dq3 = -s2 * dn5at2x_dq3;
@@ -4142,689 +4251,640 @@ pub fn inverse_dynamics_derivatives(
     let dm16_dq3 = -s2 * dn6at2x_dq3;
     let dn7at2x_dq3 = -s3 * n7at3x - c3 * n7at3y;
     let dm17_dq3 = -s2 * dn7at2x_dq3;
-    let t299 = -t150 - t151;
-    let t300 = -t153 - t154;
-    let dn4at3x_dq4 = -t156 - t157;
-    let dir4_11_dq4 = c4 * t299 - t160 - (t161 + s4 * t300);
-    let dir4_13_dq4 = t158 + s4 * t299 + c4 * t300 - t159;
-    let t301 = t162 + t163;
-    let dir4_33_dq4 = t160 + t164 + t161 + t165;
-    let t302 = 0.632 * hr4x;
-    let dic3_11_dq4 = dir4_11_dq4 + t302;
-    let dic3_13_dq4 = t191 + dir4_13_dq4 - t190;
-    let t303 = 0.165 * f4at3x;
-    let dic3_22_dq4 = t302 + t303;
-    let t304 = t191 + t158 - t166 - (t159 + t167) - t190;
-    let dm33_dq4 = dir4_33_dq4 + t303;
-    let t305 = c3 * dic3_11_dq4 - s3 * t301;
-    let t306 = c3 * dn4at3x_dq4;
-    let t307 = -t306 - s3 * dic3_22_dq4;
+    let t387 = -t222 - t223;
+    let t388 = -t225 - t226;
+    let dn4at3x_dq4 = -t228 - t229;
+    let dir4_11_dq4 = c4 * t387 - t232 - (t233 + s4 * t388);
+    let dir4_13_dq4 = t230 + s4 * t387 + c4 * t388 - t231;
+    let t389 = t234 + t235;
+    let dir4_33_dq4 = t232 + t236 + t233 + t237;
+    let t390 = 0.632 * hr4x;
+    let dic3_11_dq4 = dir4_11_dq4 + t390;
+    let dic3_13_dq4 = t263 + dir4_13_dq4 - t262;
+    let t391 = 0.165 * f4at3x;
+    let dic3_22_dq4 = t390 + t391;
+    let t392 = t263 + t230 - t238 - (t231 + t239) - t262;
+    let dm33_dq4 = dir4_33_dq4 + t391;
+    let t393 = c3 * dic3_11_dq4 - s3 * t389;
+    let t394 = c3 * dn4at3x_dq4;
+    let t395 = -t394 - s3 * dic3_22_dq4;
     let dn3at2x_dq4 = c3 * dic3_13_dq4 - s3 * dir4_23_dq4;
-    let t308 = s3 * dn4at3x_dq4;
+    let t396 = s3 * dn4at3x_dq4;
     let dm23_dq4 = s3 * dic3_13_dq4 + c3 * dir4_23_dq4;
-    let dir3_11_dq4 = c3 * t305 - s3 * t307;
-    let dir3_13_dq4 = s3 * t305 + c3 * t307;
-    let ddir3_23_dq3_dq4 = t298 - c3 * t304;
-    let dir3_23_dq4 = t192 - s3 * t304;
-    let dir3_33_dq4 = s3 * (s3 * dic3_11_dq4 + c3 * t301)
-        + c3 * (c3 * dic3_22_dq4 - t308);
-    let t309 = s2 * dn3at2x_dq4;
-    let t310 = c2 * dm33_dq4;
+    let dir3_11_dq4 = c3 * t393 - s3 * t395;
+    let dir3_13_dq4 = s3 * t393 + c3 * t395;
+    let ddir3_23_dq3_dq4 = t386 - c3 * t392;
+    let dir3_23_dq4 = t264 - s3 * t392;
+    let dir3_33_dq4 = s3 * (s3 * dic3_11_dq4 + c3 * t389)
+        + c3 * (c3 * dic3_22_dq4 - t396);
+    let t397 = s2 * dn3at2x_dq4;
+    let t398 = c2 * dm33_dq4;
     let dm12_dq4 = -s2 * dir3_13_dq4 - c2 * dir3_23_dq4;
     let dir2_33_dq4 = -s2 * (-s2 * dir3_11_dq4 - c2 * ddir3_23_dq3_dq4)
-        - c2 * (t309 - t310);
-    let dm13_dq4 = t310 - t309;
-    let df4at3x_dq4 = t145 - t144;
+        - c2 * (t397 - t398);
+    let dm13_dq4 = t398 - t397;
+    let df4at3x_dq4 = t217 - t216;
     let dn4at3y_dq4 = 0.316 * df4at3x_dq4 - 0.0825 * f4at3x;
-    let dn4at2x_dq4 = t306 - s3 * dn4at3y_dq4;
-    let dm24_dq4 = t308 + c3 * dn4at3y_dq4;
+    let dn4at2x_dq4 = t394 - s3 * dn4at3y_dq4;
+    let dm24_dq4 = t396 + c3 * dn4at3y_dq4;
     let dm14_dq4 = c2 * n4at3x - s2 * dn4at2x_dq4;
-    let dn5at3x_dq4 = -t194 - t195;
+    let dn5at3x_dq4 = -t266 - t267;
     let dn5at3y_dq4 = -0.316 * f5at3z - 0.0825 * f5at3x;
     let dn5at2x_dq4 = c3 * dn5at3x_dq4 - s3 * dn5at3y_dq4;
     let dm25_dq4 = s3 * dn5at3x_dq4 + c3 * dn5at3y_dq4;
     let dm15_dq4 = c2 * dm35_dq4 - s2 * dn5at2x_dq4;
-    let df6at3x_dq4 = -t205 - t206;
-    let dn6at3x_dq4 = -t207 - t208;
+    let df6at3x_dq4 = -t277 - t278;
+    let dn6at3x_dq4 = -t279 - t280;
     let dn6at3y_dq4 = 0.316 * df6at3x_dq4 - 0.0825 * f6at3x;
     let dn6at2x_dq4 = c3 * dn6at3x_dq4 - s3 * dn6at3y_dq4;
     let dm26_dq4 = s3 * dn6at3x_dq4 + c3 * dn6at3y_dq4;
     let dm16_dq4 = c2 * dm36_dq4 - s2 * dn6at2x_dq4;
-    let df7at3x_dq4 = -t224 - t225;
-    let dn7at3x_dq4 = -t226 - t227;
+    let df7at3x_dq4 = -t296 - t297;
+    let dn7at3x_dq4 = -t298 - t299;
     let dn7at3y_dq4 = 0.316 * df7at3x_dq4 - 0.0825 * f7at3x;
     let dn7at2x_dq4 = c3 * dn7at3x_dq4 - s3 * dn7at3y_dq4;
     let dm27_dq4 = s3 * dn7at3x_dq4 + c3 * dn7at3y_dq4;
     let dm17_dq4 = c2 * dm37_dq4 - s2 * dn7at2x_dq4;
-    let t311 = t119 - t118;
-    let t312 = t122 - t121;
-    let dm45_dq5 = t125 - t124;
-    let dir5_11_dq5 = t130 + t134 - (t131 + t135);
-    let dir5_13_dq5 = -(t128 + t136) - (t129 + t137);
-    let dir5_23_dq5 = t133 - t132;
-    let dir5_33_dq5 = -(t134 + s5 * t311) - (c5 * t312 - t135);
-    let dic4_13_dq5 = t193 + dir5_13_dq5;
+    let t399 = t191 - t190;
+    let t400 = t194 - t193;
+    let dm45_dq5 = t197 - t196;
+    let dir5_11_dq5 = t202 + t206 - (t203 + t207);
+    let dir5_13_dq5 = -(t200 + t208) - (t201 + t209);
+    let dir5_23_dq5 = t205 - t204;
+    let dir5_33_dq5 = -(t206 + s5 * t399) - (c5 * t400 - t207);
+    let dic4_13_dq5 = t265 + dir5_13_dq5;
     let dic4_22_dq5 = -0.165 * hr5z;
-    let t313 = t193 + c5 * t311 - t136 - (t137 + s5 * t312);
+    let t401 = t265 + c5 * t399 - t208 - (t209 + s5 * t400);
     let dm44_dq5 = dir5_33_dq5 + dic4_22_dq5;
-    let t314 = c4 * dir5_11_dq5 - s4 * ir5_23;
-    let t315 = c4 * m45;
-    let t316 = t315 - s4 * dic4_22_dq5;
+    let t402 = c4 * dir5_11_dq5 - s4 * ir5_23;
+    let t403 = c4 * m45;
+    let t404 = t403 - s4 * dic4_22_dq5;
     let dn4at3x_dq5 = c4 * dic4_13_dq5 - s4 * dir5_23_dq5;
-    let t317 = s4 * dir5_11_dq5 + c4 * ir5_23;
-    let t318 = s4 * m45;
-    let t319 = t318 + c4 * dic4_22_dq5;
+    let t405 = s4 * dir5_11_dq5 + c4 * ir5_23;
+    let t406 = s4 * m45;
+    let t407 = t406 + c4 * dic4_22_dq5;
     let dm34_dq5 = s4 * dic4_13_dq5 + c4 * dir5_23_dq5;
-    let dir4_11_dq5 = c4 * t314 - s4 * t316;
-    let dir4_13_dq5 = s4 * t314 + c4 * t316;
-    let ddir4_23_dq4_dq5 = s4 * dm45_dq5 - c4 * t313;
-    let dir4_23_dq5 = -s4 * t313 - c4 * dm45_dq5;
-    let dir4_33_dq5 = s4 * t317 + c4 * t319;
-    let t320 = 0.632 * f5at3z;
-    let dic3_11_dq5 = dir4_11_dq5 + t320;
-    let dic3_12_dq5 = t193 - dn4at3x_dq5;
-    let dic3_13_dq5 = t198 + dir4_13_dq5 - t197;
-    let t321 = t193 + ddir4_23_dq4_dq5;
-    let t322 = 0.165 * f5at3x;
-    let dic3_22_dq5 = dm44_dq5 + t320 + t322;
-    let dic3_23_dq5 = t196 + dir4_23_dq5;
-    let t323 = t198 + c4 * t317 - s4 * t319 - t197;
-    let t324 = t196 - dm34_dq5;
-    let dm33_dq5 = dir4_33_dq5 + t322;
-    let t325 = c3 * dic3_11_dq5 - s3 * t321;
-    let t326 = c3 * dic3_12_dq5 - s3 * dic3_22_dq5;
+    let dir4_11_dq5 = c4 * t402 - s4 * t404;
+    let dir4_13_dq5 = s4 * t402 + c4 * t404;
+    let ddir4_23_dq4_dq5 = s4 * dm45_dq5 - c4 * t401;
+    let dir4_23_dq5 = -s4 * t401 - c4 * dm45_dq5;
+    let dir4_33_dq5 = s4 * t405 + c4 * t407;
+    let t408 = 0.632 * f5at3z;
+    let dic3_11_dq5 = dir4_11_dq5 + t408;
+    let dic3_12_dq5 = t265 - dn4at3x_dq5;
+    let dic3_13_dq5 = t270 + dir4_13_dq5 - t269;
+    let t409 = t265 + ddir4_23_dq4_dq5;
+    let t410 = 0.165 * f5at3x;
+    let dic3_22_dq5 = dm44_dq5 + t408 + t410;
+    let dic3_23_dq5 = t268 + dir4_23_dq5;
+    let t411 = t270 + c4 * t405 - s4 * t407 - t269;
+    let t412 = t268 - dm34_dq5;
+    let dm33_dq5 = dir4_33_dq5 + t410;
+    let t413 = c3 * dic3_11_dq5 - s3 * t409;
+    let t414 = c3 * dic3_12_dq5 - s3 * dic3_22_dq5;
     let dn3at2x_dq5 = c3 * dic3_13_dq5 - s3 * dic3_23_dq5;
     let dm23_dq5 = s3 * dic3_13_dq5 + c3 * dic3_23_dq5;
-    let dir3_11_dq5 = c3 * t325 - s3 * t326;
-    let dir3_13_dq5 = s3 * t325 + c3 * t326;
-    let ddir3_23_dq3_dq5 = s3 * t324 - c3 * t323;
-    let dir3_23_dq5 = -s3 * t323 - c3 * t324;
-    let dir3_33_dq5 = s3 * (s3 * dic3_11_dq5 + c3 * t321)
+    let dir3_11_dq5 = c3 * t413 - s3 * t414;
+    let dir3_13_dq5 = s3 * t413 + c3 * t414;
+    let ddir3_23_dq3_dq5 = s3 * t412 - c3 * t411;
+    let dir3_23_dq5 = -s3 * t411 - c3 * t412;
+    let dir3_33_dq5 = s3 * (s3 * dic3_11_dq5 + c3 * t409)
         + c3 * (s3 * dic3_12_dq5 + c3 * dic3_22_dq5);
-    let t327 = s2 * dn3at2x_dq5;
-    let t328 = c2 * dm33_dq5;
+    let t415 = s2 * dn3at2x_dq5;
+    let t416 = c2 * dm33_dq5;
     let dm12_dq5 = -s2 * dir3_13_dq5 - c2 * dir3_23_dq5;
     let dir2_33_dq5 = -s2 * (-s2 * dir3_11_dq5 - c2 * ddir3_23_dq3_dq5)
-        - c2 * (t327 - t328);
-    let dm13_dq5 = t328 - t327;
+        - c2 * (t415 - t416);
+    let dm13_dq5 = t416 - t415;
     let dn4at3y_dq5 = dn5at3y_dq4 - dm44_dq5;
     let dn4at2x_dq5 = c3 * dn4at3x_dq5 - s3 * dn4at3y_dq5;
     let dm24_dq5 = s3 * dn4at3x_dq5 + c3 * dn4at3y_dq5;
     let dm14_dq5 = c2 * dm34_dq5 - s2 * dn4at2x_dq5;
-    let df5at4z_dq5 = t116 + t117;
+    let df5at4z_dq5 = t188 + t189;
     let dn5at4y_dq5 = 0.0825 * df5at4z_dq5;
     let df5at3x_dq5 = c4 * f5at4z;
     let df5at3z_dq5 = s4 * f5at4z;
-    let ddm35_dq4_dq5 = t315 - s4 * dn5at4y_dq5;
+    let ddm35_dq4_dq5 = t403 - s4 * dn5at4y_dq5;
     let dn5at3x_dq5 = ddm35_dq4_dq5 + 0.316 * df5at4z_dq5;
     let dn5at3y_dq5 = 0.316 * df5at3x_dq5 - 0.0825 * df5at3z_dq5 - dm45_dq5;
-    let dm35_dq5 = t318 + c4 * dn5at4y_dq5 - dn5at4y_dq5;
+    let dm35_dq5 = t406 + c4 * dn5at4y_dq5 - dn5at4y_dq5;
     let dn5at2x_dq5 = c3 * dn5at3x_dq5 - s3 * dn5at3y_dq5;
     let dm25_dq5 = s3 * dn5at3x_dq5 + c3 * dn5at3y_dq5;
     let dm15_dq5 = c2 * dm35_dq5 - s2 * dn5at2x_dq5;
-    let ddn6at4x_dq5_dq5 = t201 - t200;
+    let ddn6at4x_dq5_dq5 = t273 - t272;
     let dn6at4y_dq5 = -0.0825 * f6at4x;
     let ddm36_dq4_dq5 = c4 * dn6at4x_dq5 - s4 * dn6at4y_dq5;
-    let t329 = -0.316 * f6at4x;
-    let t330 = 0.0825 * s4 * f6at3y - 0.316 * c4 * f6at3y;
-    let dn6at3x_dq5 = ddm36_dq4_dq5 + t329;
-    let dn6at3y_dq5 = t330 - ddn6at4x_dq5_dq5;
+    let t417 = -0.316 * f6at4x;
+    let t418 = 0.0825 * s4 * f6at3y - 0.316 * c4 * f6at3y;
+    let dn6at3x_dq5 = ddm36_dq4_dq5 + t417;
+    let dn6at3y_dq5 = t418 - ddn6at4x_dq5_dq5;
     let dm36_dq5 = -dn6at4y_dq5 + s4 * dn6at4x_dq5 + c4 * dn6at4y_dq5;
     let dn6at2x_dq5 = c3 * dn6at3x_dq5 - s3 * dn6at3y_dq5;
     let dm26_dq5 = s3 * dn6at3x_dq5 + c3 * dn6at3y_dq5;
     let dm16_dq5 = c2 * dm36_dq5 - s2 * dn6at2x_dq5;
-    let df7at4z_dq5 = -t218 - t219;
-    let ddn7at4x_dq5_dq5 = t221 - t220;
+    let df7at4z_dq5 = -t290 - t291;
+    let ddn7at4x_dq5_dq5 = t293 - t292;
     let dn7at4y_dq5 = 0.0825 * df7at4z_dq5;
     let df7at3x_dq5 = c4 * f7at4z;
     let df7at3z_dq5 = s4 * f7at4z;
     let ddm37_dq4_dq5 = c4 * dn7at4x_dq5 - s4 * dn7at4y_dq5;
-    let t331 = 0.316 * df7at4z_dq5;
-    let t332 = 0.316 * df7at3x_dq5 - 0.0825 * df7at3z_dq5;
-    let dn7at3x_dq5 = ddm37_dq4_dq5 + t331;
-    let dn7at3y_dq5 = t332 - ddn7at4x_dq5_dq5;
+    let t419 = 0.316 * df7at4z_dq5;
+    let t420 = 0.316 * df7at3x_dq5 - 0.0825 * df7at3z_dq5;
+    let dn7at3x_dq5 = ddm37_dq4_dq5 + t419;
+    let dn7at3y_dq5 = t420 - ddn7at4x_dq5_dq5;
     let dm37_dq5 = s4 * dn7at4x_dq5 + c4 * dn7at4y_dq5 - dn7at4y_dq5;
     let dn7at2x_dq5 = c3 * dn7at3x_dq5 - s3 * dn7at3y_dq5;
     let dm27_dq5 = s3 * dn7at3x_dq5 + c3 * dn7at3y_dq5;
     let dm17_dq5 = c2 * dm37_dq5 - s2 * dn7at2x_dq5;
-    let t333 = -t90 - t91;
-    let t334 = -t93 - t94;
-    let dn6at5x_dq6 = -t96 - t97;
-    let dir6_11_dq6 = c6 * t333 - t100 - (t101 + s6 * t334);
-    let dir6_13_dq6 = t98 + s6 * t333 + c6 * t334 - t99;
-    let t335 = t102 + t103;
-    let dir6_33_dq6 = t100 + t104 + t101 + t105;
+    let t421 = -t162 - t163;
+    let t422 = -t165 - t166;
+    let dn6at5x_dq6 = -t168 - t169;
+    let dir6_11_dq6 = c6 * t421 - t172 - (t173 + s6 * t422);
+    let dir6_13_dq6 = t170 + s6 * t421 + c6 * t422 - t171;
+    let t423 = t174 + t175;
+    let dir6_33_dq6 = t172 + t176 + t173 + t177;
     let dic5_22_dq6 = 0.768 * hr6x;
     let dic5_11_dq6 = dir6_11_dq6 + dic5_22_dq6;
-    let dic5_13_dq6 = dir6_13_dq6 - t199;
-    let t336 = t98 - t106 - (t99 + t107) - t199;
-    let t337 = c5 * dic5_11_dq6 - s5 * t335;
-    let t338 = c5 * dn6at5x_dq6;
-    let t339 = -t338 - s5 * dic5_22_dq6;
+    let dic5_13_dq6 = dir6_13_dq6 - t271;
+    let t424 = t170 - t178 - (t171 + t179) - t271;
+    let t425 = c5 * dic5_11_dq6 - s5 * t423;
+    let t426 = c5 * dn6at5x_dq6;
+    let t427 = -t426 - s5 * dic5_22_dq6;
     let dir5_12_dq6 = c5 * dic5_13_dq6 - s5 * dir6_23_dq6;
-    let t340 = -s5 * dic5_11_dq6 - c5 * t335;
-    let t341 = s5 * dn6at5x_dq6;
-    let t342 = t341 - c5 * dic5_22_dq6;
+    let t428 = -s5 * dic5_11_dq6 - c5 * t423;
+    let t429 = s5 * dn6at5x_dq6;
+    let t430 = t429 - c5 * dic5_22_dq6;
     let dm45_dq6 = -s5 * dic5_13_dq6 - c5 * dir6_23_dq6;
-    let dir5_11_dq6 = c5 * t337 - s5 * t339;
-    let dir5_13_dq6 = -s5 * t337 - c5 * t339;
-    let dir5_23_dq6 = t200 - s5 * t336;
-    let dir5_33_dq6 = -s5 * t340 - c5 * t342;
-    let dic4_12_dq6 = t204 + dir5_12_dq6;
-    let dic4_13_dq6 = dir5_13_dq6 - t203;
-    let t343 = t204 + t202 + c5 * t336;
-    let t344 = -0.165 * f6at4x;
-    let dic4_22_dq6 = dir6_33_dq6 + t344;
-    let t345 = c5 * t340 - s5 * t342 - t203;
-    let dm44_dq6 = dir5_33_dq6 + t344;
-    let t346 = c4 * dir5_11_dq6 - s4 * t343;
-    let t347 = c4 * dic4_12_dq6 - s4 * dic4_22_dq6;
+    let dir5_11_dq6 = c5 * t425 - s5 * t427;
+    let dir5_13_dq6 = -s5 * t425 - c5 * t427;
+    let dir5_23_dq6 = t272 - s5 * t424;
+    let dir5_33_dq6 = -s5 * t428 - c5 * t430;
+    let dic4_12_dq6 = t276 + dir5_12_dq6;
+    let dic4_13_dq6 = dir5_13_dq6 - t275;
+    let t431 = t276 + t274 + c5 * t424;
+    let t432 = -0.165 * f6at4x;
+    let dic4_22_dq6 = dir6_33_dq6 + t432;
+    let t433 = c5 * t428 - s5 * t430 - t275;
+    let dm44_dq6 = dir5_33_dq6 + t432;
+    let t434 = c4 * dir5_11_dq6 - s4 * t431;
+    let t435 = c4 * dic4_12_dq6 - s4 * dic4_22_dq6;
     let dn4at3x_dq6 = c4 * dic4_13_dq6 - s4 * dir5_23_dq6;
-    let t348 = s4 * dir5_11_dq6 + c4 * t343;
-    let t349 = s4 * dic4_12_dq6 + c4 * dic4_22_dq6;
+    let t436 = s4 * dir5_11_dq6 + c4 * t431;
+    let t437 = s4 * dic4_12_dq6 + c4 * dic4_22_dq6;
     let dm34_dq6 = s4 * dic4_13_dq6 + c4 * dir5_23_dq6;
-    let dir4_11_dq6 = c4 * t346 - s4 * t347;
-    let dir4_13_dq6 = s4 * t346 + c4 * t347;
-    let ddir4_23_dq4_dq6 = s4 * dm45_dq6 - c4 * t345;
-    let dir4_23_dq6 = -s4 * t345 - c4 * dm45_dq6;
-    let dir4_33_dq6 = s4 * t348 + c4 * t349;
-    let t350 = 0.632 * f6at3z;
-    let dic3_11_dq6 = dir4_11_dq6 + t350;
-    let dic3_12_dq6 = -t203 - dn4at3x_dq6;
-    let dic3_13_dq6 = t211 + dir4_13_dq6 - t210;
-    let t351 = ddir4_23_dq4_dq6 - t203;
-    let t352 = 0.165 * f6at3x;
-    let dic3_22_dq6 = dm44_dq6 + t350 + t352;
-    let dic3_23_dq6 = t209 + dir4_23_dq6;
-    let t353 = t211 + c4 * t348 - s4 * t349 - t210;
-    let t354 = t209 - dm34_dq6;
-    let dm33_dq6 = dir4_33_dq6 + t352;
-    let t355 = c3 * dic3_11_dq6 - s3 * t351;
-    let t356 = c3 * dic3_12_dq6 - s3 * dic3_22_dq6;
+    let dir4_11_dq6 = c4 * t434 - s4 * t435;
+    let dir4_13_dq6 = s4 * t434 + c4 * t435;
+    let ddir4_23_dq4_dq6 = s4 * dm45_dq6 - c4 * t433;
+    let dir4_23_dq6 = -s4 * t433 - c4 * dm45_dq6;
+    let dir4_33_dq6 = s4 * t436 + c4 * t437;
+    let t438 = 0.632 * f6at3z;
+    let dic3_11_dq6 = dir4_11_dq6 + t438;
+    let dic3_12_dq6 = -t275 - dn4at3x_dq6;
+    let dic3_13_dq6 = t283 + dir4_13_dq6 - t282;
+    let t439 = ddir4_23_dq4_dq6 - t275;
+    let t440 = 0.165 * f6at3x;
+    let dic3_22_dq6 = dm44_dq6 + t438 + t440;
+    let dic3_23_dq6 = t281 + dir4_23_dq6;
+    let t441 = t283 + c4 * t436 - s4 * t437 - t282;
+    let t442 = t281 - dm34_dq6;
+    let dm33_dq6 = dir4_33_dq6 + t440;
+    let t443 = c3 * dic3_11_dq6 - s3 * t439;
+    let t444 = c3 * dic3_12_dq6 - s3 * dic3_22_dq6;
     let dn3at2x_dq6 = c3 * dic3_13_dq6 - s3 * dic3_23_dq6;
     let dm23_dq6 = s3 * dic3_13_dq6 + c3 * dic3_23_dq6;
-    let dir3_11_dq6 = c3 * t355 - s3 * t356;
-    let dir3_13_dq6 = s3 * t355 + c3 * t356;
-    let ddir3_23_dq3_dq6 = s3 * t354 - c3 * t353;
-    let dir3_23_dq6 = -s3 * t353 - c3 * t354;
-    let dir3_33_dq6 = s3 * (s3 * dic3_11_dq6 + c3 * t351)
+    let dir3_11_dq6 = c3 * t443 - s3 * t444;
+    let dir3_13_dq6 = s3 * t443 + c3 * t444;
+    let ddir3_23_dq3_dq6 = s3 * t442 - c3 * t441;
+    let dir3_23_dq6 = -s3 * t441 - c3 * t442;
+    let dir3_33_dq6 = s3 * (s3 * dic3_11_dq6 + c3 * t439)
         + c3 * (s3 * dic3_12_dq6 + c3 * dic3_22_dq6);
-    let t357 = s2 * dn3at2x_dq6;
-    let t358 = c2 * dm33_dq6;
+    let t445 = s2 * dn3at2x_dq6;
+    let t446 = c2 * dm33_dq6;
     let dm12_dq6 = -s2 * dir3_13_dq6 - c2 * dir3_23_dq6;
     let dir2_33_dq6 = -s2 * (-s2 * dir3_11_dq6 - c2 * ddir3_23_dq3_dq6)
-        - c2 * (t357 - t358);
-    let dm13_dq6 = t358 - t357;
+        - c2 * (t445 - t446);
+    let dm13_dq6 = t446 - t445;
     let dn4at3y_dq6 = dn6at3y_dq4 - dm44_dq6;
     let dn4at2x_dq6 = c3 * dn4at3x_dq6 - s3 * dn4at3y_dq6;
     let dm24_dq6 = s3 * dn4at3x_dq6 + c3 * dn4at3y_dq6;
     let dm14_dq6 = c2 * dm34_dq6 - s2 * dn4at2x_dq6;
     let dn5at4y_dq6 = dn6at4y_dq5 + dir6_33_dq6;
     let ddm35_dq4_dq6 = c4 * dir5_12_dq6 - s4 * dn5at4y_dq6;
-    let dn5at3x_dq6 = t329 + ddm35_dq4_dq6;
-    let dn5at3y_dq6 = t330 - dm45_dq6;
+    let dn5at3x_dq6 = t417 + ddm35_dq4_dq6;
+    let dn5at3y_dq6 = t418 - dm45_dq6;
     let dm35_dq6 = -dn6at4y_dq5 + s4 * dir5_12_dq6 + c4 * dn5at4y_dq6;
     let dn5at2x_dq6 = c3 * dn5at3x_dq6 - s3 * dn5at3y_dq6;
     let dm25_dq6 = s3 * dn5at3x_dq6 + c3 * dn5at3y_dq6;
     let dm15_dq6 = c2 * dm35_dq6 - s2 * dn5at2x_dq6;
-    let df6at5x_dq6 = -t84 - t85;
+    let df6at5x_dq6 = -t156 - t157;
     let dn6at5y_dq6 = 0.384 * df6at5x_dq6;
     let df6at4x_dq6 = c5 * df6at5x_dq6;
     let df6at3y_dq6 = s5 * df6at5x_dq6;
-    let dn6at4x_dq6 = t338 - s5 * dn6at5y_dq6;
-    let ddn6at4x_dq5_dq6 = -t341 - c5 * dn6at5y_dq6;
-    let t359 = 0.0825 * df6at3y_dq6;
-    let dn6at4y_dq6 = n6at5x - t359;
+    let dn6at4x_dq6 = t426 - s5 * dn6at5y_dq6;
+    let ddn6at4x_dq5_dq6 = -t429 - c5 * dn6at5y_dq6;
+    let t447 = 0.0825 * df6at3y_dq6;
+    let dn6at4y_dq6 = n6at5x - t447;
     let dm46_dq6 = ddn6at4x_dq5_dq6 - 0.0825 * f6at5x;
     let df6at3x_dq6 = c4 * df6at4x_dq6 - s4 * f6at5x;
     let df6at3z_dq6 = s4 * df6at4x_dq6 + c4 * f6at5x;
     let ddm36_dq4_dq6 = c4 * dn6at4x_dq6 - s4 * dn6at4y_dq6;
     let dn6at3x_dq6 = ddm36_dq4_dq6 - 0.316 * df6at3y_dq6;
     let dn6at3y_dq6 = 0.316 * df6at3x_dq6 - 0.0825 * df6at3z_dq6 - dm46_dq6;
-    let dm36_dq6 = t359 + s4 * dn6at4x_dq6 + c4 * dn6at4y_dq6;
+    let dm36_dq6 = t447 + s4 * dn6at4x_dq6 + c4 * dn6at4y_dq6;
     let dn6at2x_dq6 = c3 * dn6at3x_dq6 - s3 * dn6at3y_dq6;
     let dm26_dq6 = s3 * dn6at3x_dq6 + c3 * dn6at3y_dq6;
     let dm16_dq6 = c2 * dm36_dq6 - s2 * dn6at2x_dq6;
-    let dn7at5x_dq6 = -t214 - t215;
+    let dn7at5x_dq6 = -t286 - t287;
     let dn7at5y_dq6 = -0.384 * f7at5z;
-    let t360 = c5 * f7at5z;
+    let t448 = c5 * f7at5z;
     let df7at4z_dq6 = s5 * f7at5z;
     let dn7at4x_dq6 = c5 * dn7at5x_dq6 - s5 * dn7at5y_dq6;
     let ddn7at4x_dq5_dq6 = -s5 * dn7at5x_dq6 - c5 * dn7at5y_dq6;
-    let t361 = 0.0825 * df7at4z_dq6;
-    let t362 = -0.0825 * f7at5x;
-    let dn7at4y_dq6 = dm57_dq6 + t361;
-    let dm47_dq6 = ddn7at4x_dq5_dq6 + t362;
-    let df7at3x_dq6 = -c4 * t360 - s4 * f7at5x;
-    let df7at3z_dq6 = c4 * f7at5x - s4 * t360;
+    let t449 = 0.0825 * df7at4z_dq6;
+    let t450 = -0.0825 * f7at5x;
+    let dn7at4y_dq6 = dm57_dq6 + t449;
+    let dm47_dq6 = ddn7at4x_dq5_dq6 + t450;
+    let df7at3x_dq6 = -c4 * t448 - s4 * f7at5x;
+    let df7at3z_dq6 = c4 * f7at5x - s4 * t448;
     let ddm37_dq4_dq6 = c4 * dn7at4x_dq6 - s4 * dn7at4y_dq6;
-    let t363 = 0.316 * df7at4z_dq6;
-    let t364 = 0.316 * df7at3x_dq6 - 0.0825 * df7at3z_dq6;
-    let dn7at3x_dq6 = ddm37_dq4_dq6 + t363;
-    let dn7at3y_dq6 = t364 - dm47_dq6;
-    let dm37_dq6 = s4 * dn7at4x_dq6 + c4 * dn7at4y_dq6 - t361;
+    let t451 = 0.316 * df7at4z_dq6;
+    let t452 = 0.316 * df7at3x_dq6 - 0.0825 * df7at3z_dq6;
+    let dn7at3x_dq6 = ddm37_dq4_dq6 + t451;
+    let dn7at3y_dq6 = t452 - dm47_dq6;
+    let dm37_dq6 = s4 * dn7at4x_dq6 + c4 * dn7at4y_dq6 - t449;
     let dn7at2x_dq6 = c3 * dn7at3x_dq6 - s3 * dn7at3y_dq6;
     let dm27_dq6 = s3 * dn7at3x_dq6 + c3 * dn7at3y_dq6;
     let dm17_dq6 = c2 * dm37_dq6 - s2 * dn7at2x_dq6;
-    let t365 = t61 - t65;
-    let t366 = t59 - t67;
-    let dir7_11_dq7 = c7 * t365 - t73 - (t74 + s7 * t366);
-    let dir7_13_dq7 = t71 + s7 * t365 + c7 * t366 - t72;
-    let dir7_33_dq7 = t73 + t75 + t74 + t76;
-    let dic6_13_dq7 = t212 + dir7_13_dq7;
+    let t453 = t133 - t137;
+    let t454 = t131 - t139;
+    let dir7_11_dq7 = c7 * t453 - t145 - (t146 + s7 * t454);
+    let dir7_13_dq7 = t143 + s7 * t453 + c7 * t454 - t144;
+    let dir7_33_dq7 = t145 + t147 + t146 + t148;
+    let dic6_13_dq7 = t284 + dir7_13_dq7;
     let dic6_22_dq7 = 0.176 * f7at6x;
-    let t367 = t212 + t71 - t77 - (t72 + t78);
+    let t455 = t284 + t143 - t149 - (t144 + t150);
     let dm66_dq7 = dir7_33_dq7 + dic6_22_dq7;
-    let t368 = c6 * dir7_11_dq7 - s6 * m67;
-    let t369 = c6 * ir7_23;
-    let t370 = -t369 - s6 * dic6_22_dq7;
+    let t456 = c6 * dir7_11_dq7 - s6 * m67;
+    let t457 = c6 * ir7_23;
+    let t458 = -t457 - s6 * dic6_22_dq7;
     let dn6at5x_dq7 = c6 * dic6_13_dq7 - s6 * dir7_23_dq7;
-    let t371 = s6 * dir7_11_dq7 + c6 * m67;
-    let t372 = s6 * ir7_23;
-    let t373 = c6 * dic6_22_dq7 - t372;
+    let t459 = s6 * dir7_11_dq7 + c6 * m67;
+    let t460 = s6 * ir7_23;
+    let t461 = c6 * dic6_22_dq7 - t460;
     let dm56_dq7 = s6 * dic6_13_dq7 + c6 * dir7_23_dq7;
-    let dir6_11_dq7 = c6 * t368 - s6 * t370;
-    let dir6_13_dq7 = s6 * t368 + c6 * t370;
-    let ddir6_23_dq6_dq7 = -t214 - c6 * t367;
-    let dir6_23_dq7 = t213 - s6 * t367;
-    let dir6_33_dq7 = s6 * t371 + c6 * t373;
-    let t374 = 0.768 * f7at5z;
-    let dic5_11_dq7 = dir6_11_dq7 + t374;
-    let dic5_13_dq7 = dir6_13_dq7 - t217;
-    let dic5_22_dq7 = dm66_dq7 + t374;
-    let dic5_23_dq7 = t216 + dir6_23_dq7;
-    let t375 = c6 * t371 - s6 * t373 - t217;
-    let t376 = t216 - dm56_dq7;
-    let t377 = c5 * dic5_11_dq7 - s5 * ddir6_23_dq6_dq7;
-    let t378 = c5 * dn6at5x_dq7;
-    let t379 = -t378 - s5 * dic5_22_dq7;
+    let dir6_11_dq7 = c6 * t456 - s6 * t458;
+    let dir6_13_dq7 = s6 * t456 + c6 * t458;
+    let ddir6_23_dq6_dq7 = -t286 - c6 * t455;
+    let dir6_23_dq7 = t285 - s6 * t455;
+    let dir6_33_dq7 = s6 * t459 + c6 * t461;
+    let t462 = 0.768 * f7at5z;
+    let dic5_11_dq7 = dir6_11_dq7 + t462;
+    let dic5_13_dq7 = dir6_13_dq7 - t289;
+    let dic5_22_dq7 = dm66_dq7 + t462;
+    let dic5_23_dq7 = t288 + dir6_23_dq7;
+    let t463 = c6 * t459 - s6 * t461 - t289;
+    let t464 = t288 - dm56_dq7;
+    let t465 = c5 * dic5_11_dq7 - s5 * ddir6_23_dq6_dq7;
+    let t466 = c5 * dn6at5x_dq7;
+    let t467 = -t466 - s5 * dic5_22_dq7;
     let dir5_12_dq7 = c5 * dic5_13_dq7 - s5 * dic5_23_dq7;
-    let t380 = -s5 * dic5_11_dq7 - c5 * ddir6_23_dq6_dq7;
-    let t381 = s5 * dn6at5x_dq7;
-    let t382 = t381 - c5 * dic5_22_dq7;
+    let t468 = -s5 * dic5_11_dq7 - c5 * ddir6_23_dq6_dq7;
+    let t469 = s5 * dn6at5x_dq7;
+    let t470 = t469 - c5 * dic5_22_dq7;
     let dm45_dq7 = -s5 * dic5_13_dq7 - c5 * dic5_23_dq7;
-    let dir5_11_dq7 = c5 * t377 - s5 * t379;
-    let dir5_13_dq7 = -s5 * t377 - c5 * t379;
-    let dir5_23_dq7 = -s5 * t375 - c5 * t376;
-    let dir5_33_dq7 = -s5 * t380 - c5 * t382;
-    let dic4_12_dq7 = t223 + dir5_12_dq7;
-    let dic4_13_dq7 = t222 + dir5_13_dq7;
-    let t383 = t223 + c5 * t375 - s5 * t376;
-    let t384 = -0.165 * f7at4x;
-    let dic4_22_dq7 = dir6_33_dq7 + t384;
-    let t385 = t222 + c5 * t380 - s5 * t382;
-    let dm44_dq7 = dir5_33_dq7 + t384;
-    let t386 = c4 * dir5_11_dq7 - s4 * t383;
-    let t387 = c4 * dic4_12_dq7 - s4 * dic4_22_dq7;
+    let dir5_11_dq7 = c5 * t465 - s5 * t467;
+    let dir5_13_dq7 = -s5 * t465 - c5 * t467;
+    let dir5_23_dq7 = -s5 * t463 - c5 * t464;
+    let dir5_33_dq7 = -s5 * t468 - c5 * t470;
+    let dic4_12_dq7 = t295 + dir5_12_dq7;
+    let dic4_13_dq7 = t294 + dir5_13_dq7;
+    let t471 = t295 + c5 * t463 - s5 * t464;
+    let t472 = -0.165 * f7at4x;
+    let dic4_22_dq7 = dir6_33_dq7 + t472;
+    let t473 = t294 + c5 * t468 - s5 * t470;
+    let dm44_dq7 = dir5_33_dq7 + t472;
+    let t474 = c4 * dir5_11_dq7 - s4 * t471;
+    let t475 = c4 * dic4_12_dq7 - s4 * dic4_22_dq7;
     let dn4at3x_dq7 = c4 * dic4_13_dq7 - s4 * dir5_23_dq7;
-    let t388 = s4 * dir5_11_dq7 + c4 * t383;
-    let t389 = s4 * dic4_12_dq7 + c4 * dic4_22_dq7;
+    let t476 = s4 * dir5_11_dq7 + c4 * t471;
+    let t477 = s4 * dic4_12_dq7 + c4 * dic4_22_dq7;
     let dm34_dq7 = s4 * dic4_13_dq7 + c4 * dir5_23_dq7;
-    let dir4_11_dq7 = c4 * t386 - s4 * t387;
-    let dir4_13_dq7 = s4 * t386 + c4 * t387;
-    let ddir4_23_dq4_dq7 = s4 * dm45_dq7 - c4 * t385;
-    let dir4_23_dq7 = -s4 * t385 - c4 * dm45_dq7;
-    let dir4_33_dq7 = s4 * t388 + c4 * t389;
-    let t390 = 0.632 * f7at3z;
-    let dic3_11_dq7 = dir4_11_dq7 + t390;
-    let dic3_12_dq7 = t222 - dn4at3x_dq7;
-    let dic3_13_dq7 = t230 + dir4_13_dq7 - t229;
-    let t391 = t222 + ddir4_23_dq4_dq7;
-    let t392 = 0.165 * f7at3x;
-    let dic3_22_dq7 = dm44_dq7 + t390 + t392;
-    let dic3_23_dq7 = t228 + dir4_23_dq7;
-    let t393 = t230 + c4 * t388 - s4 * t389 - t229;
-    let t394 = t228 - dm34_dq7;
-    let dm33_dq7 = dir4_33_dq7 + t392;
-    let t395 = c3 * dic3_11_dq7 - s3 * t391;
-    let t396 = c3 * dic3_12_dq7 - s3 * dic3_22_dq7;
+    let dir4_11_dq7 = c4 * t474 - s4 * t475;
+    let dir4_13_dq7 = s4 * t474 + c4 * t475;
+    let ddir4_23_dq4_dq7 = s4 * dm45_dq7 - c4 * t473;
+    let dir4_23_dq7 = -s4 * t473 - c4 * dm45_dq7;
+    let dir4_33_dq7 = s4 * t476 + c4 * t477;
+    let t478 = 0.632 * f7at3z;
+    let dic3_11_dq7 = dir4_11_dq7 + t478;
+    let dic3_12_dq7 = t294 - dn4at3x_dq7;
+    let dic3_13_dq7 = t302 + dir4_13_dq7 - t301;
+    let t479 = t294 + ddir4_23_dq4_dq7;
+    let t480 = 0.165 * f7at3x;
+    let dic3_22_dq7 = dm44_dq7 + t478 + t480;
+    let dic3_23_dq7 = t300 + dir4_23_dq7;
+    let t481 = t302 + c4 * t476 - s4 * t477 - t301;
+    let t482 = t300 - dm34_dq7;
+    let dm33_dq7 = dir4_33_dq7 + t480;
+    let t483 = c3 * dic3_11_dq7 - s3 * t479;
+    let t484 = c3 * dic3_12_dq7 - s3 * dic3_22_dq7;
     let dn3at2x_dq7 = c3 * dic3_13_dq7 - s3 * dic3_23_dq7;
     let dm23_dq7 = s3 * dic3_13_dq7 + c3 * dic3_23_dq7;
-    let dir3_11_dq7 = c3 * t395 - s3 * t396;
-    let dir3_13_dq7 = s3 * t395 + c3 * t396;
-    let ddir3_23_dq3_dq7 = s3 * t394 - c3 * t393;
-    let dir3_23_dq7 = -s3 * t393 - c3 * t394;
-    let dir3_33_dq7 = s3 * (s3 * dic3_11_dq7 + c3 * t391)
+    let dir3_11_dq7 = c3 * t483 - s3 * t484;
+    let dir3_13_dq7 = s3 * t483 + c3 * t484;
+    let ddir3_23_dq3_dq7 = s3 * t482 - c3 * t481;
+    let dir3_23_dq7 = -s3 * t481 - c3 * t482;
+    let dir3_33_dq7 = s3 * (s3 * dic3_11_dq7 + c3 * t479)
         + c3 * (s3 * dic3_12_dq7 + c3 * dic3_22_dq7);
-    let t397 = s2 * dn3at2x_dq7;
-    let t398 = c2 * dm33_dq7;
+    let t485 = s2 * dn3at2x_dq7;
+    let t486 = c2 * dm33_dq7;
     let dm12_dq7 = -s2 * dir3_13_dq7 - c2 * dir3_23_dq7;
     let dir2_33_dq7 = -s2 * (-s2 * dir3_11_dq7 - c2 * ddir3_23_dq3_dq7)
-        - c2 * (t397 - t398);
-    let dm13_dq7 = t398 - t397;
+        - c2 * (t485 - t486);
+    let dm13_dq7 = t486 - t485;
     let dn4at3y_dq7 = dn7at3y_dq4 - dm44_dq7;
     let dn4at2x_dq7 = c3 * dn4at3x_dq7 - s3 * dn4at3y_dq7;
     let dm24_dq7 = s3 * dn4at3x_dq7 + c3 * dn4at3y_dq7;
     let dm14_dq7 = c2 * dm34_dq7 - s2 * dn4at2x_dq7;
     let dn5at4y_dq7 = dn7at4y_dq5 + dir6_33_dq7;
     let ddm35_dq4_dq7 = c4 * dir5_12_dq7 - s4 * dn5at4y_dq7;
-    let dn5at3x_dq7 = t331 + ddm35_dq4_dq7;
-    let dn5at3y_dq7 = t332 - dm45_dq7;
+    let dn5at3x_dq7 = t419 + ddm35_dq4_dq7;
+    let dn5at3y_dq7 = t420 - dm45_dq7;
     let dm35_dq7 = s4 * dir5_12_dq7 + c4 * dn5at4y_dq7 - dn7at4y_dq5;
     let dn5at2x_dq7 = c3 * dn5at3x_dq7 - s3 * dn5at3y_dq7;
     let dm25_dq7 = s3 * dn5at3x_dq7 + c3 * dn5at3y_dq7;
     let dm15_dq7 = c2 * dm35_dq7 - s2 * dn5at2x_dq7;
     let dn6at5y_dq7 = dn7at5y_dq6 - dm66_dq7;
-    let dn6at4x_dq7 = t378 - s5 * dn6at5y_dq7;
-    let ddn6at4x_dq5_dq7 = -t381 - c5 * dn6at5y_dq7;
-    let dn6at4y_dq7 = t361 + dm56_dq7;
-    let dm46_dq7 = t362 + ddn6at4x_dq5_dq7;
+    let dn6at4x_dq7 = t466 - s5 * dn6at5y_dq7;
+    let ddn6at4x_dq5_dq7 = -t469 - c5 * dn6at5y_dq7;
+    let dn6at4y_dq7 = t449 + dm56_dq7;
+    let dm46_dq7 = t450 + ddn6at4x_dq5_dq7;
     let ddm36_dq4_dq7 = c4 * dn6at4x_dq7 - s4 * dn6at4y_dq7;
-    let dn6at3x_dq7 = t363 + ddm36_dq4_dq7;
-    let dn6at3y_dq7 = t364 - dm46_dq7;
-    let dm36_dq7 = s4 * dn6at4x_dq7 + c4 * dn6at4y_dq7 - t361;
+    let dn6at3x_dq7 = t451 + ddm36_dq4_dq7;
+    let dn6at3y_dq7 = t452 - dm46_dq7;
+    let dm36_dq7 = s4 * dn6at4x_dq7 + c4 * dn6at4y_dq7 - t449;
     let dn6at2x_dq7 = c3 * dn6at3x_dq7 - s3 * dn6at3y_dq7;
     let dm26_dq7 = s3 * dn6at3x_dq7 + c3 * dn6at3y_dq7;
     let dm16_dq7 = c2 * dm36_dq7 - s2 * dn6at2x_dq7;
-    let df7at6x_dq7 = -t55 - t56;
-    let t399 = 0.088 * f7at6x;
+    let df7at6x_dq7 = -t127 - t128;
+    let t487 = 0.088 * f7at6x;
     let df7at5x_dq7 = c6 * df7at6x_dq7;
     let df7at5z_dq7 = s6 * df7at6x_dq7;
-    let ddm57_dq6_dq7 = t369 + s6 * t399;
-    let dm57_dq7 = t372 - c6 * t399;
+    let ddm57_dq6_dq7 = t457 + s6 * t487;
+    let dm57_dq7 = t460 - c6 * t487;
     let dn7at5x_dq7 = ddm57_dq6_dq7 + 0.384 * f7at6x;
     let dn7at5y_dq7 = 0.384 * df7at5x_dq7 - n7at6x;
     let df7at4x_dq7 = c5 * df7at5x_dq7 + s5 * f7at6x;
     let df7at4z_dq7 = c5 * f7at6x - s5 * df7at5x_dq7;
     let dn7at4x_dq7 = c5 * dn7at5x_dq7 - s5 * dn7at5y_dq7;
     let ddn7at4x_dq5_dq7 = -s5 * dn7at5x_dq7 - c5 * dn7at5y_dq7;
-    let t400 = 0.0825 * df7at4z_dq7;
-    let dn7at4y_dq7 = dm57_dq7 + t400;
+    let t488 = 0.0825 * df7at4z_dq7;
+    let dn7at4y_dq7 = dm57_dq7 + t488;
     let dm47_dq7 = ddn7at4x_dq5_dq7 - 0.0825 * df7at5z_dq7;
     let df7at3x_dq7 = c4 * df7at4x_dq7 - s4 * df7at5z_dq7;
     let df7at3z_dq7 = s4 * df7at4x_dq7 + c4 * df7at5z_dq7;
     let ddm37_dq4_dq7 = c4 * dn7at4x_dq7 - s4 * dn7at4y_dq7;
     let dn7at3x_dq7 = ddm37_dq4_dq7 + 0.316 * df7at4z_dq7;
     let dn7at3y_dq7 = 0.316 * df7at3x_dq7 - 0.0825 * df7at3z_dq7 - dm47_dq7;
-    let dm37_dq7 = s4 * dn7at4x_dq7 + c4 * dn7at4y_dq7 - t400;
+    let dm37_dq7 = s4 * dn7at4x_dq7 + c4 * dn7at4y_dq7 - t488;
     let dn7at2x_dq7 = c3 * dn7at3x_dq7 - s3 * dn7at3y_dq7;
     let dm27_dq7 = s3 * dn7at3x_dq7 + c3 * dn7at3y_dq7;
     let dm17_dq7 = c2 * dm37_dq7 - s2 * dn7at2x_dq7;
     let dtau1_dqd1 = qd[1] * dir2_33_dq2 + qd[2] * dir2_33_dq3 + qd[3] * dir2_33_dq4
         + qd[4] * dir2_33_dq5 + qd[5] * dir2_33_dq6 + qd[6] * dir2_33_dq7;
-    let t401 = qd[0] * dir2_33_dq2;
-    let t402 = dm13_dq2 + dm12_dq3;
-    let t403 = dm14_dq2 + dm12_dq4;
-    let t404 = dm15_dq2 + dm12_dq5;
-    let t405 = dm16_dq2 + dm12_dq6;
-    let t406 = dm17_dq2 + dm12_dq7;
-    let dtau1_dqd2 = t401 + qd[1] * 2.0 * dm12_dq2 + qd[2] * t402 + qd[3] * t403
-        + qd[4] * t404 + qd[5] * t405 + qd[6] * t406;
-    let t407 = qd[0] * dir2_33_dq3;
-    let t408 = dm14_dq3 + dm13_dq4;
-    let t409 = dm15_dq3 + dm13_dq5;
-    let t410 = dm16_dq3 + dm13_dq6;
-    let t411 = dm17_dq3 + dm13_dq7;
-    let dtau1_dqd3 = t407 + qd[1] * t402 - qd[2] * 2.0 * t297 + qd[3] * t408
-        + qd[4] * t409 + qd[5] * t410 + qd[6] * t411;
-    let t412 = qd[0] * dir2_33_dq4;
-    let t413 = dm15_dq4 + dm14_dq5;
-    let t414 = dm16_dq4 + dm14_dq6;
-    let t415 = dm17_dq4 + dm14_dq7;
-    let dtau1_dqd4 = t412 + qd[1] * t403 + qd[2] * t408 + qd[3] * 2.0 * dm14_dq4
-        + qd[4] * t413 + qd[5] * t414 + qd[6] * t415;
-    let t416 = qd[0] * dir2_33_dq5;
-    let t417 = dm16_dq5 + dm15_dq6;
-    let t418 = dm17_dq5 + dm15_dq7;
-    let dtau1_dqd5 = t416 + qd[1] * t404 + qd[2] * t409 + qd[3] * t413
-        + qd[4] * 2.0 * dm15_dq5 + qd[5] * t417 + qd[6] * t418;
-    let t419 = qd[0] * dir2_33_dq6;
-    let t420 = dm17_dq6 + dm16_dq7;
-    let dtau1_dqd6 = t419 + qd[1] * t405 + qd[2] * t410 + qd[3] * t414 + qd[4] * t417
-        + qd[5] * 2.0 * dm16_dq6 + qd[6] * t420;
-    let t421 = qd[0] * dir2_33_dq7;
-    let dtau1_dqd7 = t421 + qd[1] * t406 + qd[2] * t411 + qd[3] * t415 + qd[4] * t418
-        + qd[5] * t420 + qd[6] * 2.0 * dm17_dq7;
-    let t422 = dm12_dq3 - dm13_dq2;
-    let t423 = dm12_dq4 - dm14_dq2;
-    let t424 = dm12_dq5 - dm15_dq2;
-    let t425 = dm12_dq6 - dm16_dq2;
-    let t426 = dm12_dq7 - dm17_dq2;
-    let dtau2_dqd1 = qd[2] * t422 - t401 + qd[3] * t423 + qd[4] * t424 + qd[5] * t425
-        + qd[6] * t426;
+    let t489 = qd[0] * dir2_33_dq2;
+    let t490 = dm13_dq2 + dm12_dq3;
+    let t491 = dm14_dq2 + dm12_dq4;
+    let t492 = dm15_dq2 + dm12_dq5;
+    let t493 = dm16_dq2 + dm12_dq6;
+    let t494 = dm17_dq2 + dm12_dq7;
+    let dtau1_dqd2 = t489 + qd[1] * 2.0 * dm12_dq2 + qd[2] * t490 + qd[3] * t491
+        + qd[4] * t492 + qd[5] * t493 + qd[6] * t494;
+    let t495 = qd[0] * dir2_33_dq3;
+    let t496 = dm14_dq3 + dm13_dq4;
+    let t497 = dm15_dq3 + dm13_dq5;
+    let t498 = dm16_dq3 + dm13_dq6;
+    let t499 = dm17_dq3 + dm13_dq7;
+    let dtau1_dqd3 = t495 + qd[1] * t490 - qd[2] * 2.0 * t385 + qd[3] * t496
+        + qd[4] * t497 + qd[5] * t498 + qd[6] * t499;
+    let t500 = qd[0] * dir2_33_dq4;
+    let t501 = dm15_dq4 + dm14_dq5;
+    let t502 = dm16_dq4 + dm14_dq6;
+    let t503 = dm17_dq4 + dm14_dq7;
+    let dtau1_dqd4 = t500 + qd[1] * t491 + qd[2] * t496 + qd[3] * 2.0 * dm14_dq4
+        + qd[4] * t501 + qd[5] * t502 + qd[6] * t503;
+    let t504 = qd[0] * dir2_33_dq5;
+    let t505 = dm16_dq5 + dm15_dq6;
+    let t506 = dm17_dq5 + dm15_dq7;
+    let dtau1_dqd5 = t504 + qd[1] * t492 + qd[2] * t497 + qd[3] * t501
+        + qd[4] * 2.0 * dm15_dq5 + qd[5] * t505 + qd[6] * t506;
+    let t507 = qd[0] * dir2_33_dq6;
+    let t508 = dm17_dq6 + dm16_dq7;
+    let dtau1_dqd6 = t507 + qd[1] * t493 + qd[2] * t498 + qd[3] * t502 + qd[4] * t505
+        + qd[5] * 2.0 * dm16_dq6 + qd[6] * t508;
+    let t509 = qd[0] * dir2_33_dq7;
+    let dtau1_dqd7 = t509 + qd[1] * t494 + qd[2] * t499 + qd[3] * t503 + qd[4] * t506
+        + qd[5] * t508 + qd[6] * 2.0 * dm17_dq7;
+    let t510 = dm12_dq3 - dm13_dq2;
+    let t511 = dm12_dq4 - dm14_dq2;
+    let t512 = dm12_dq5 - dm15_dq2;
+    let t513 = dm12_dq6 - dm16_dq2;
+    let t514 = dm12_dq7 - dm17_dq2;
+    let dtau2_dqd1 = qd[2] * t510 - t489 + qd[3] * t511 + qd[4] * t512 + qd[5] * t513
+        + qd[6] * t514;
     let dtau2_dqd2 = qd[2] * dir3_33_dq3 + qd[3] * dir3_33_dq4 + qd[4] * dir3_33_dq5
         + qd[5] * dir3_33_dq6 + qd[6] * dir3_33_dq7;
-    let t427 = qd[1] * dir3_33_dq3;
-    let t428 = n4at2x + dm23_dq4;
-    let t429 = n5at2x + dm23_dq5;
-    let t430 = n6at2x + dm23_dq6;
-    let t431 = n7at2x + dm23_dq7;
-    let dtau2_dqd3 = qd[0] * t422 + t427 + qd[2] * 2.0 * n3at2x + qd[3] * t428
-        + qd[4] * t429 + qd[5] * t430 + qd[6] * t431;
-    let t432 = qd[1] * dir3_33_dq4;
-    let t433 = dm25_dq4 + dm24_dq5;
-    let t434 = dm26_dq4 + dm24_dq6;
-    let t435 = dm27_dq4 + dm24_dq7;
-    let dtau2_dqd4 = qd[0] * t423 + t432 + qd[2] * t428 + qd[3] * 2.0 * dm24_dq4
-        + qd[4] * t433 + qd[5] * t434 + qd[6] * t435;
-    let t436 = qd[1] * dir3_33_dq5;
-    let t437 = dm26_dq5 + dm25_dq6;
-    let t438 = dm27_dq5 + dm25_dq7;
-    let dtau2_dqd5 = qd[0] * t424 + t436 + qd[2] * t429 + qd[3] * t433
-        + qd[4] * 2.0 * dm25_dq5 + qd[5] * t437 + qd[6] * t438;
-    let t439 = qd[1] * dir3_33_dq6;
-    let t440 = dm27_dq6 + dm26_dq7;
-    let dtau2_dqd6 = qd[0] * t425 + t439 + qd[2] * t430 + qd[3] * t434 + qd[4] * t437
-        + qd[5] * 2.0 * dm26_dq6 + qd[6] * t440;
-    let t441 = qd[1] * dir3_33_dq7;
-    let dtau2_dqd7 = qd[0] * t426 + t441 + qd[2] * t431 + qd[3] * t435 + qd[4] * t438
-        + qd[5] * t440 + qd[6] * 2.0 * dm27_dq7;
-    let t442 = dm13_dq2 - dm12_dq3;
-    let t443 = dm13_dq4 - dm14_dq3;
-    let t444 = dm13_dq5 - dm15_dq3;
-    let t445 = dm13_dq6 - dm16_dq3;
-    let t446 = dm13_dq7 - dm17_dq3;
-    let dtau3_dqd1 = qd[1] * t442 - t407 + qd[3] * t443 + qd[4] * t444 + qd[5] * t445
-        + qd[6] * t446;
-    let t447 = dm23_dq4 - n4at2x;
-    let t448 = dm23_dq5 - n5at2x;
-    let t449 = dm23_dq6 - n6at2x;
-    let t450 = dm23_dq7 - n7at2x;
-    let dtau3_dqd2 = qd[0] * t442 - t427 + qd[3] * t447 + qd[4] * t448 + qd[5] * t449
-        + qd[6] * t450;
+    let t515 = qd[1] * dir3_33_dq3;
+    let t516 = n4at2x + dm23_dq4;
+    let t517 = n5at2x + dm23_dq5;
+    let t518 = n6at2x + dm23_dq6;
+    let t519 = n7at2x + dm23_dq7;
+    let dtau2_dqd3 = qd[0] * t510 + t515 + qd[2] * 2.0 * n3at2x + qd[3] * t516
+        + qd[4] * t517 + qd[5] * t518 + qd[6] * t519;
+    let t520 = qd[1] * dir3_33_dq4;
+    let t521 = dm25_dq4 + dm24_dq5;
+    let t522 = dm26_dq4 + dm24_dq6;
+    let t523 = dm27_dq4 + dm24_dq7;
+    let dtau2_dqd4 = qd[0] * t511 + t520 + qd[2] * t516 + qd[3] * 2.0 * dm24_dq4
+        + qd[4] * t521 + qd[5] * t522 + qd[6] * t523;
+    let t524 = qd[1] * dir3_33_dq5;
+    let t525 = dm26_dq5 + dm25_dq6;
+    let t526 = dm27_dq5 + dm25_dq7;
+    let dtau2_dqd5 = qd[0] * t512 + t524 + qd[2] * t517 + qd[3] * t521
+        + qd[4] * 2.0 * dm25_dq5 + qd[5] * t525 + qd[6] * t526;
+    let t527 = qd[1] * dir3_33_dq6;
+    let t528 = dm27_dq6 + dm26_dq7;
+    let dtau2_dqd6 = qd[0] * t513 + t527 + qd[2] * t518 + qd[3] * t522 + qd[4] * t525
+        + qd[5] * 2.0 * dm26_dq6 + qd[6] * t528;
+    let t529 = qd[1] * dir3_33_dq7;
+    let dtau2_dqd7 = qd[0] * t514 + t529 + qd[2] * t519 + qd[3] * t523 + qd[4] * t526
+        + qd[5] * t528 + qd[6] * 2.0 * dm27_dq7;
+    let t530 = dm13_dq2 - dm12_dq3;
+    let t531 = dm13_dq4 - dm14_dq3;
+    let t532 = dm13_dq5 - dm15_dq3;
+    let t533 = dm13_dq6 - dm16_dq3;
+    let t534 = dm13_dq7 - dm17_dq3;
+    let dtau3_dqd1 = qd[1] * t530 - t495 + qd[3] * t531 + qd[4] * t532 + qd[5] * t533
+        + qd[6] * t534;
+    let t535 = dm23_dq4 - n4at2x;
+    let t536 = dm23_dq5 - n5at2x;
+    let t537 = dm23_dq6 - n6at2x;
+    let t538 = dm23_dq7 - n7at2x;
+    let dtau3_dqd2 = qd[0] * t530 - t515 + qd[3] * t535 + qd[4] * t536 + qd[5] * t537
+        + qd[6] * t538;
     let dtau3_dqd3 = qd[3] * dm33_dq4 + qd[4] * dm33_dq5 + qd[5] * dm33_dq6
         + qd[6] * dm33_dq7;
-    let t451 = qd[2] * dm33_dq4;
-    let t452 = dm35_dq4 + dm34_dq5;
-    let t453 = dm36_dq4 + dm34_dq6;
-    let t454 = dm37_dq4 + dm34_dq7;
-    let dtau3_dqd4 = qd[0] * t443 + qd[1] * t447 + t451 + qd[3] * 2.0 * n4at3x
-        + qd[4] * t452 + qd[5] * t453 + qd[6] * t454;
-    let t455 = qd[2] * dm33_dq5;
-    let t456 = dm36_dq5 + dm35_dq6;
-    let t457 = dm37_dq5 + dm35_dq7;
-    let dtau3_dqd5 = qd[0] * t444 + qd[1] * t448 + t455 + qd[3] * t452
-        + qd[4] * 2.0 * dm35_dq5 + qd[5] * t456 + qd[6] * t457;
-    let t458 = qd[2] * dm33_dq6;
-    let t459 = dm37_dq6 + dm36_dq7;
-    let dtau3_dqd6 = qd[0] * t445 + qd[1] * t449 + t458 + qd[3] * t453 + qd[4] * t456
-        + qd[5] * 2.0 * dm36_dq6 + qd[6] * t459;
-    let t460 = qd[2] * dm33_dq7;
-    let dtau3_dqd7 = qd[0] * t446 + qd[1] * t450 + t460 + qd[3] * t454 + qd[4] * t457
-        + qd[5] * t459 + qd[6] * 2.0 * dm37_dq7;
-    let t461 = dm14_dq2 - dm12_dq4;
-    let t462 = dm14_dq3 - dm13_dq4;
-    let t463 = dm14_dq5 - dm15_dq4;
-    let t464 = dm14_dq6 - dm16_dq4;
-    let t465 = dm14_dq7 - dm17_dq4;
-    let dtau4_dqd1 = qd[1] * t461 - t412 + qd[2] * t462 + qd[4] * t463 + qd[5] * t464
-        + qd[6] * t465;
-    let t466 = n4at2x - dm23_dq4;
-    let t467 = dm24_dq5 - dm25_dq4;
-    let t468 = dm24_dq6 - dm26_dq4;
-    let t469 = dm24_dq7 - dm27_dq4;
-    let dtau4_dqd2 = qd[0] * t461 - t432 + qd[2] * t466 + qd[4] * t467 + qd[5] * t468
-        + qd[6] * t469;
-    let t470 = dm34_dq5 - dm35_dq4;
-    let t471 = dm34_dq6 - dm36_dq4;
-    let t472 = dm34_dq7 - dm37_dq4;
-    let dtau4_dqd3 = qd[0] * t462 + qd[1] * t466 - t451 + qd[4] * t470 + qd[5] * t471
-        + qd[6] * t472;
+    let t539 = qd[2] * dm33_dq4;
+    let t540 = dm35_dq4 + dm34_dq5;
+    let t541 = dm36_dq4 + dm34_dq6;
+    let t542 = dm37_dq4 + dm34_dq7;
+    let dtau3_dqd4 = qd[0] * t531 + qd[1] * t535 + t539 + qd[3] * 2.0 * n4at3x
+        + qd[4] * t540 + qd[5] * t541 + qd[6] * t542;
+    let t543 = qd[2] * dm33_dq5;
+    let t544 = dm36_dq5 + dm35_dq6;
+    let t545 = dm37_dq5 + dm35_dq7;
+    let dtau3_dqd5 = qd[0] * t532 + qd[1] * t536 + t543 + qd[3] * t540
+        + qd[4] * 2.0 * dm35_dq5 + qd[5] * t544 + qd[6] * t545;
+    let t546 = qd[2] * dm33_dq6;
+    let t547 = dm37_dq6 + dm36_dq7;
+    let dtau3_dqd6 = qd[0] * t533 + qd[1] * t537 + t546 + qd[3] * t541 + qd[4] * t544
+        + qd[5] * 2.0 * dm36_dq6 + qd[6] * t547;
+    let t548 = qd[2] * dm33_dq7;
+    let dtau3_dqd7 = qd[0] * t534 + qd[1] * t538 + t548 + qd[3] * t542 + qd[4] * t545
+        + qd[5] * t547 + qd[6] * 2.0 * dm37_dq7;
+    let t549 = dm14_dq2 - dm12_dq4;
+    let t550 = dm14_dq3 - dm13_dq4;
+    let t551 = dm14_dq5 - dm15_dq4;
+    let t552 = dm14_dq6 - dm16_dq4;
+    let t553 = dm14_dq7 - dm17_dq4;
+    let dtau4_dqd1 = qd[1] * t549 - t500 + qd[2] * t550 + qd[4] * t551 + qd[5] * t552
+        + qd[6] * t553;
+    let t554 = n4at2x - dm23_dq4;
+    let t555 = dm24_dq5 - dm25_dq4;
+    let t556 = dm24_dq6 - dm26_dq4;
+    let t557 = dm24_dq7 - dm27_dq4;
+    let dtau4_dqd2 = qd[0] * t549 - t520 + qd[2] * t554 + qd[4] * t555 + qd[5] * t556
+        + qd[6] * t557;
+    let t558 = dm34_dq5 - dm35_dq4;
+    let t559 = dm34_dq6 - dm36_dq4;
+    let t560 = dm34_dq7 - dm37_dq4;
+    let dtau4_dqd3 = qd[0] * t550 + qd[1] * t554 - t539 + qd[4] * t558 + qd[5] * t559
+        + qd[6] * t560;
     let dtau4_dqd4 = qd[4] * dm44_dq5 + qd[5] * dm44_dq6 + qd[6] * dm44_dq7;
-    let t473 = qd[3] * dm44_dq5;
-    let t474 = ddn6at4x_dq5_dq5 + dm45_dq6;
-    let t475 = ddn7at4x_dq5_dq5 + dm45_dq7;
-    let dtau4_dqd5 = qd[0] * t463 + qd[1] * t467 + qd[2] * t470 + t473
-        + qd[4] * 2.0 * dm45_dq5 + qd[5] * t474 + qd[6] * t475;
-    let t476 = qd[3] * dm44_dq6;
-    let t477 = dm47_dq6 + dm46_dq7;
-    let dtau4_dqd6 = qd[0] * t464 + qd[1] * t468 + qd[2] * t471 + t476 + qd[4] * t474
-        + qd[5] * 2.0 * dm46_dq6 + qd[6] * t477;
-    let t478 = qd[3] * dm44_dq7;
-    let dtau4_dqd7 = qd[0] * t465 + qd[1] * t469 + qd[2] * t472 + t478 + qd[4] * t475
-        + qd[5] * t477 + qd[6] * 2.0 * dm47_dq7;
-    let t479 = dm15_dq2 - dm12_dq5;
-    let t480 = dm15_dq3 - dm13_dq5;
-    let t481 = dm15_dq4 - dm14_dq5;
-    let t482 = dm15_dq6 - dm16_dq5;
-    let t483 = dm15_dq7 - dm17_dq5;
-    let dtau5_dqd1 = qd[1] * t479 - t416 + qd[2] * t480 + qd[3] * t481 + qd[5] * t482
-        + qd[6] * t483;
-    let t484 = n5at2x - dm23_dq5;
-    let t485 = dm25_dq4 - dm24_dq5;
-    let t486 = dm25_dq6 - dm26_dq5;
-    let t487 = dm25_dq7 - dm27_dq5;
-    let dtau5_dqd2 = qd[0] * t479 - t436 + qd[2] * t484 + qd[3] * t485 + qd[5] * t486
-        + qd[6] * t487;
-    let t488 = dm35_dq4 - dm34_dq5;
-    let t489 = dm35_dq6 - dm36_dq5;
-    let t490 = dm35_dq7 - dm37_dq5;
-    let dtau5_dqd3 = qd[0] * t480 + qd[1] * t484 - t455 + qd[3] * t488 + qd[5] * t489
-        + qd[6] * t490;
-    let t491 = dm45_dq6 - ddn6at4x_dq5_dq5;
-    let t492 = dm45_dq7 - ddn7at4x_dq5_dq5;
-    let dtau5_dqd4 = qd[0] * t481 + qd[1] * t485 + qd[2] * t488 - t473 + qd[5] * t491
-        + qd[6] * t492;
+    let t561 = qd[3] * dm44_dq5;
+    let t562 = ddn6at4x_dq5_dq5 + dm45_dq6;
+    let t563 = ddn7at4x_dq5_dq5 + dm45_dq7;
+    let dtau4_dqd5 = qd[0] * t551 + qd[1] * t555 + qd[2] * t558 + t561
+        + qd[4] * 2.0 * dm45_dq5 + qd[5] * t562 + qd[6] * t563;
+    let t564 = qd[3] * dm44_dq6;
+    let t565 = dm47_dq6 + dm46_dq7;
+    let dtau4_dqd6 = qd[0] * t552 + qd[1] * t556 + qd[2] * t559 + t564 + qd[4] * t562
+        + qd[5] * 2.0 * dm46_dq6 + qd[6] * t565;
+    let t566 = qd[3] * dm44_dq7;
+    let dtau4_dqd7 = qd[0] * t553 + qd[1] * t557 + qd[2] * t560 + t566 + qd[4] * t563
+        + qd[5] * t565 + qd[6] * 2.0 * dm47_dq7;
+    let t567 = dm15_dq2 - dm12_dq5;
+    let t568 = dm15_dq3 - dm13_dq5;
+    let t569 = dm15_dq4 - dm14_dq5;
+    let t570 = dm15_dq6 - dm16_dq5;
+    let t571 = dm15_dq7 - dm17_dq5;
+    let dtau5_dqd1 = qd[1] * t567 - t504 + qd[2] * t568 + qd[3] * t569 + qd[5] * t570
+        + qd[6] * t571;
+    let t572 = n5at2x - dm23_dq5;
+    let t573 = dm25_dq4 - dm24_dq5;
+    let t574 = dm25_dq6 - dm26_dq5;
+    let t575 = dm25_dq7 - dm27_dq5;
+    let dtau5_dqd2 = qd[0] * t567 - t524 + qd[2] * t572 + qd[3] * t573 + qd[5] * t574
+        + qd[6] * t575;
+    let t576 = dm35_dq4 - dm34_dq5;
+    let t577 = dm35_dq6 - dm36_dq5;
+    let t578 = dm35_dq7 - dm37_dq5;
+    let dtau5_dqd3 = qd[0] * t568 + qd[1] * t572 - t543 + qd[3] * t576 + qd[5] * t577
+        + qd[6] * t578;
+    let t579 = dm45_dq6 - ddn6at4x_dq5_dq5;
+    let t580 = dm45_dq7 - ddn7at4x_dq5_dq5;
+    let dtau5_dqd4 = qd[0] * t569 + qd[1] * t573 + qd[2] * t576 - t561 + qd[5] * t579
+        + qd[6] * t580;
     let dtau5_dqd5 = qd[5] * dir6_33_dq6 + qd[6] * dir6_33_dq7;
-    let t493 = qd[4] * dir6_33_dq6;
-    let t494 = dm57_dq6 + dm56_dq7;
-    let dtau5_dqd6 = qd[0] * t482 + qd[1] * t486 + qd[2] * t489 + qd[3] * t491 + t493
-        + qd[5] * 2.0 * n6at5x + qd[6] * t494;
-    let t495 = qd[4] * dir6_33_dq7;
-    let dtau5_dqd7 = qd[0] * t483 + qd[1] * t487 + qd[2] * t490 + qd[3] * t492 + t495
-        + qd[5] * t494 + qd[6] * 2.0 * dm57_dq7;
-    let t496 = dm16_dq2 - dm12_dq6;
-    let t497 = dm16_dq3 - dm13_dq6;
-    let t498 = dm16_dq4 - dm14_dq6;
-    let t499 = dm16_dq5 - dm15_dq6;
-    let t500 = dm16_dq7 - dm17_dq6;
-    let dtau6_dqd1 = qd[1] * t496 - t419 + qd[2] * t497 + qd[3] * t498 + qd[4] * t499
-        + qd[6] * t500;
-    let t501 = n6at2x - dm23_dq6;
-    let t502 = dm26_dq4 - dm24_dq6;
-    let t503 = dm26_dq5 - dm25_dq6;
-    let t504 = dm26_dq7 - dm27_dq6;
-    let dtau6_dqd2 = qd[0] * t496 - t439 + qd[2] * t501 + qd[3] * t502 + qd[4] * t503
-        + qd[6] * t504;
-    let t505 = dm36_dq4 - dm34_dq6;
-    let t506 = dm36_dq5 - dm35_dq6;
-    let t507 = dm36_dq7 - dm37_dq6;
-    let dtau6_dqd3 = qd[0] * t497 + qd[1] * t501 - t458 + qd[3] * t505 + qd[4] * t506
-        + qd[6] * t507;
-    let t508 = ddn6at4x_dq5_dq5 - dm45_dq6;
-    let t509 = dm46_dq7 - dm47_dq6;
-    let dtau6_dqd4 = qd[0] * t498 + qd[1] * t502 + qd[2] * t505 - t476 + qd[4] * t508
-        + qd[6] * t509;
-    let t510 = dm56_dq7 - dm57_dq6;
-    let dtau6_dqd5 = qd[0] * t499 + qd[1] * t503 + qd[2] * t506 + qd[3] * t508 - t493
-        + qd[6] * t510;
+    let t581 = qd[4] * dir6_33_dq6;
+    let t582 = dm57_dq6 + dm56_dq7;
+    let dtau5_dqd6 = qd[0] * t570 + qd[1] * t574 + qd[2] * t577 + qd[3] * t579 + t581
+        + qd[5] * 2.0 * n6at5x + qd[6] * t582;
+    let t583 = qd[4] * dir6_33_dq7;
+    let dtau5_dqd7 = qd[0] * t571 + qd[1] * t575 + qd[2] * t578 + qd[3] * t580 + t583
+        + qd[5] * t582 + qd[6] * 2.0 * dm57_dq7;
+    let t584 = dm16_dq2 - dm12_dq6;
+    let t585 = dm16_dq3 - dm13_dq6;
+    let t586 = dm16_dq4 - dm14_dq6;
+    let t587 = dm16_dq5 - dm15_dq6;
+    let t588 = dm16_dq7 - dm17_dq6;
+    let dtau6_dqd1 = qd[1] * t584 - t507 + qd[2] * t585 + qd[3] * t586 + qd[4] * t587
+        + qd[6] * t588;
+    let t589 = n6at2x - dm23_dq6;
+    let t590 = dm26_dq4 - dm24_dq6;
+    let t591 = dm26_dq5 - dm25_dq6;
+    let t592 = dm26_dq7 - dm27_dq6;
+    let dtau6_dqd2 = qd[0] * t584 - t527 + qd[2] * t589 + qd[3] * t590 + qd[4] * t591
+        + qd[6] * t592;
+    let t593 = dm36_dq4 - dm34_dq6;
+    let t594 = dm36_dq5 - dm35_dq6;
+    let t595 = dm36_dq7 - dm37_dq6;
+    let dtau6_dqd3 = qd[0] * t585 + qd[1] * t589 - t546 + qd[3] * t593 + qd[4] * t594
+        + qd[6] * t595;
+    let t596 = ddn6at4x_dq5_dq5 - dm45_dq6;
+    let t597 = dm46_dq7 - dm47_dq6;
+    let dtau6_dqd4 = qd[0] * t586 + qd[1] * t590 + qd[2] * t593 - t564 + qd[4] * t596
+        + qd[6] * t597;
+    let t598 = dm56_dq7 - dm57_dq6;
+    let dtau6_dqd5 = qd[0] * t587 + qd[1] * t591 + qd[2] * t594 + qd[3] * t596 - t581
+        + qd[6] * t598;
     let dtau6_dqd6 = qd[6] * dm66_dq7;
-    let t511 = qd[5] * dm66_dq7;
-    let dtau6_dqd7 = qd[0] * t500 + qd[1] * t504 + qd[2] * t507 + qd[3] * t509
-        + qd[4] * t510 + t511 + qd[6] * 2.0 * n7at6x;
-    let t512 = dm17_dq2 - dm12_dq7;
-    let t513 = dm17_dq3 - dm13_dq7;
-    let t514 = dm17_dq4 - dm14_dq7;
-    let t515 = dm17_dq5 - dm15_dq7;
-    let t516 = dm17_dq6 - dm16_dq7;
-    let dtau7_dqd1 = qd[1] * t512 - t421 + qd[2] * t513 + qd[3] * t514 + qd[4] * t515
-        + qd[5] * t516;
-    let t517 = n7at2x - dm23_dq7;
-    let t518 = dm27_dq4 - dm24_dq7;
-    let t519 = dm27_dq5 - dm25_dq7;
-    let t520 = dm27_dq6 - dm26_dq7;
-    let dtau7_dqd2 = qd[0] * t512 - t441 + qd[2] * t517 + qd[3] * t518 + qd[4] * t519
-        + qd[5] * t520;
-    let t521 = dm37_dq4 - dm34_dq7;
-    let t522 = dm37_dq5 - dm35_dq7;
-    let t523 = dm37_dq6 - dm36_dq7;
-    let dtau7_dqd3 = qd[0] * t513 + qd[1] * t517 - t460 + qd[3] * t521 + qd[4] * t522
-        + qd[5] * t523;
-    let t524 = ddn7at4x_dq5_dq5 - dm45_dq7;
-    let t525 = dm47_dq6 - dm46_dq7;
-    let dtau7_dqd4 = qd[0] * t514 + qd[1] * t518 + qd[2] * t521 - t478 + qd[4] * t524
-        + qd[5] * t525;
-    let t526 = dm57_dq6 - dm56_dq7;
-    let dtau7_dqd5 = qd[0] * t515 + qd[1] * t519 + qd[2] * t522 + qd[3] * t524 - t495
-        + qd[5] * t526;
-    let dtau7_dqd6 = qd[0] * t516 + qd[1] * t520 + qd[2] * t523 + qd[3] * t525
-        + qd[4] * t526 - t511;
-    let mut t231 = [0.0; DOF];
-    let mut t232 = [0.0; DOF];
-    let mut t233 = [0.0; DOF];
-    let mut t234 = [0.0; DOF];
-    let mut da2x_dq = [0.0; DOF];
+    let t599 = qd[5] * dm66_dq7;
+    let dtau6_dqd7 = qd[0] * t588 + qd[1] * t592 + qd[2] * t595 + qd[3] * t597
+        + qd[4] * t598 + t599 + qd[6] * 2.0 * n7at6x;
+    let t600 = dm17_dq2 - dm12_dq7;
+    let t601 = dm17_dq3 - dm13_dq7;
+    let t602 = dm17_dq4 - dm14_dq7;
+    let t603 = dm17_dq5 - dm15_dq7;
+    let t604 = dm17_dq6 - dm16_dq7;
+    let dtau7_dqd1 = qd[1] * t600 - t509 + qd[2] * t601 + qd[3] * t602 + qd[4] * t603
+        + qd[5] * t604;
+    let t605 = n7at2x - dm23_dq7;
+    let t606 = dm27_dq4 - dm24_dq7;
+    let t607 = dm27_dq5 - dm25_dq7;
+    let t608 = dm27_dq6 - dm26_dq7;
+    let dtau7_dqd2 = qd[0] * t600 - t529 + qd[2] * t605 + qd[3] * t606 + qd[4] * t607
+        + qd[5] * t608;
+    let t609 = dm37_dq4 - dm34_dq7;
+    let t610 = dm37_dq5 - dm35_dq7;
+    let t611 = dm37_dq6 - dm36_dq7;
+    let dtau7_dqd3 = qd[0] * t601 + qd[1] * t605 - t548 + qd[3] * t609 + qd[4] * t610
+        + qd[5] * t611;
+    let t612 = ddn7at4x_dq5_dq5 - dm45_dq7;
+    let t613 = dm47_dq6 - dm46_dq7;
+    let dtau7_dqd4 = qd[0] * t602 + qd[1] * t606 + qd[2] * t609 - t566 + qd[4] * t612
+        + qd[5] * t613;
+    let t614 = dm57_dq6 - dm56_dq7;
+    let dtau7_dqd5 = qd[0] * t603 + qd[1] * t607 + qd[2] * t610 + qd[3] * t612 - t583
+        + qd[5] * t614;
+    let dtau7_dqd6 = qd[0] * t604 + qd[1] * t608 + qd[2] * t611 + qd[3] * t613
+        + qd[4] * t614 - t599;
     let mut da2y_dq = [0.0; DOF];
-    let mut ddw2x_dq = [0.0; DOF];
     let mut ddw2y_dq = [0.0; DOF];
-    let mut t241 = [0.0; DOF];
-    let mut dac2x_dq = [0.0; DOF];
-    let mut dac2y_dq = [0.0; DOF];
-    let mut dac2z_dq = [0.0; DOF];
-    let mut didw2x_dq = [0.0; DOF];
-    let mut didw2y_dq = [0.0; DOF];
-    let mut didw2z_dq = [0.0; DOF];
-    let mut diw2x_dq = [0.0; DOF];
-    let mut diw2y_dq = [0.0; DOF];
-    let mut diw2z_dq = [0.0; DOF];
+    let mut t314 = [0.0; DOF];
     for k in 1..2 {
         let direction = &DIRECTIONS[k];
-        t231[k] = s2 * direction[1];
-        t232[k] = c2 * direction[1];
-        t233[k] = qd[0] * t232[k];
-        t234[k] = qd[0] * t231[k];
-        da2x_dq[k] = -9.81 * t232[k];
-        da2y_dq[k] = 9.81 * t231[k];
-        let t235 = qd[1] * t234[k];
-        let t236 = qd[1] * t233[k];
-        ddw2x_dq[k] = t235 - qdd[0] * t232[k];
-        ddw2y_dq[k] = qdd[0] * t231[k] + t236;
-        t241[k] = -2.0 * w3z * t234[k];
-        let t293 = t1 * t233[k];
-        let t294 = t2 * t234[k];
-        let du2_12_dq = t2 * t233[k] - t1 * t234[k];
-        let du2_13_dq = ddw2y_dq[k] - t236;
-        let du2_23_dq = t235 - ddw2x_dq[k];
-        let du2_31_dq = -t236 - ddw2y_dq[k];
-        let du2_32_dq = t235 + ddw2x_dq[k];
-        dac2x_dq[k] = da2x_dq[k] + 0.003_495 * du2_13_dq - 0.006_282 * t294
-            - 0.02872 * du2_12_dq;
-        dac2y_dq[k] = da2y_dq[k] - 0.003_141 * du2_12_dq + 0.05744 * t293
-            + 0.003_495 * du2_23_dq;
-        dac2z_dq[k] = -0.003_141 * du2_31_dq - 0.02872 * du2_32_dq
-            - 0.003_495 * (2.0 * t293 - 2.0 * t294);
-        didw2x_dq[k] = 0.007_962 * ddw2x_dq[k] - 0.003_925 * ddw2y_dq[k];
-        didw2y_dq[k] = 0.02811 * ddw2y_dq[k] - 0.003_925 * ddw2x_dq[k];
-        didw2z_dq[k] = 0.010_254 * ddw2x_dq[k] + 0.000_704 * ddw2y_dq[k];
-        diw2x_dq[k] = -0.007_962 * t233[k] - 0.003_925 * t234[k];
-        diw2y_dq[k] = 0.003_925 * t233[k] + 0.02811 * t234[k];
-        diw2z_dq[k] = 0.000_704 * t234[k] - 0.010_254 * t233[k];
-    }
-    let mut t237 = [0.0; DOF];
-    let mut t238 = [0.0; DOF];
-    for k in 2..3 {
-        let direction = &DIRECTIONS[k];
-        t237[k] = s3 * direction[2];
-        t238[k] = c3 * direction[2];
+        da2y_dq[k] = -direction[1] * a2x;
+        ddw2y_dq[k] = direction[1] * t303;
+        t314[k] = -direction[1] * t313;
     }
     let mut dw3x_dq = [0.0; DOF];
     let mut dw3y_dq = [0.0; DOF];
     let mut ddw3x_dq = [0.0; DOF];
     let mut ddw3y_dq = [0.0; DOF];
-    let mut t247 = [0.0; DOF];
+    let mut t322 = [0.0; DOF];
     let mut da4z_dq = [0.0; DOF];
-    let mut t248 = [0.0; DOF];
-    let mut t253 = [0.0; DOF];
+    let mut t323 = [0.0; DOF];
+    let mut t330 = [0.0; DOF];
     let mut dac3x_dq = [0.0; DOF];
     let mut dac3y_dq = [0.0; DOF];
     let mut dac3z_dq = [0.0; DOF];
@@ -4835,65 +4895,58 @@ pub fn inverse_dynamics_derivatives(
     let mut diw3y_dq = [0.0; DOF];
     let mut diw3z_dq = [0.0; DOF];
     for k in 1..3 {
-        dw3x_dq[k] = qd[1] * t238[k] - (c3 * t233[k] - t1 * t237[k]);
-        dw3y_dq[k] = t1 * t238[k] + s3 * t233[k] - qd[1] * t237[k];
-        let da3x_dq = -(a2x * t237[k] - c3 * da2x_dq[k]);
-        let da3y_dq = -a2x * t238[k] - s3 * da2x_dq[k];
-        ddw3x_dq[k] = c3 * ddw2x_dq[k] - dw2x * t237[k] + qdd[1] * t238[k]
-            + qd[2] * dw3y_dq[k];
-        ddw3y_dq[k] = -(dw2x * t238[k] + s3 * ddw2x_dq[k]) - qdd[1] * t237[k]
+        let direction = &DIRECTIONS[k];
+        dw3x_dq[k] = direction[2] * t9 - (direction[1] * t304 - direction[2] * t8);
+        dw3y_dq[k] = direction[1] * t305 + direction[2] * t306;
+        let da3x_dq = -(direction[1] * t309 - direction[2] * a3y);
+        let da3y_dq = direction[1] * t310 - direction[2] * a3x;
+        ddw3x_dq[k] = direction[1] * t307 + direction[2] * t12 + qd[2] * dw3y_dq[k];
+        ddw3y_dq[k] = -(direction[2] * t10 + direction[1] * t308) - direction[2] * t11
             - qd[2] * dw3x_dq[k];
-        let t239 = 2.0 * w3x * dw3x_dq[k];
-        let t240 = 2.0 * w3y * dw3y_dq[k];
-        let t242 = t240 + t241[k];
-        let t243 = w3y * dw3x_dq[k] + w3x * dw3y_dq[k];
-        let du3_12_dq = ddw2y_dq[k] + t243;
-        let t244 = w3z * dw3x_dq[k] - w3x * t234[k];
-        let du3_13_dq = ddw3y_dq[k] + t244;
-        let du3_21_dq = t243 - ddw2y_dq[k];
-        let t245 = w3z * dw3y_dq[k] - w3y * t234[k];
-        let du3_23_dq = t245 - ddw3x_dq[k];
-        let du3_31_dq = t244 - ddw3y_dq[k];
-        let du3_32_dq = ddw3x_dq[k] + t245;
-        let t246 = t239 + t240;
-        t247[k] = da3x_dq + 0.316 * du3_13_dq - 0.0825 * t242;
+        let t311 = 2.0 * w3x * dw3x_dq[k];
+        let t312 = 2.0 * w3y * dw3y_dq[k];
+        let t315 = t312 + t314[k];
+        let t316 = w3y * dw3x_dq[k] + w3x * dw3y_dq[k];
+        let du3_12_dq = ddw2y_dq[k] + t316;
+        let t318 = w3z * dw3x_dq[k] - direction[1] * t317;
+        let du3_13_dq = ddw3y_dq[k] + t318;
+        let du3_21_dq = t316 - ddw2y_dq[k];
+        let t320 = w3z * dw3y_dq[k] - direction[1] * t319;
+        let du3_23_dq = t320 - ddw3x_dq[k];
+        let du3_31_dq = t318 - ddw3y_dq[k];
+        let du3_32_dq = ddw3x_dq[k] + t320;
+        let t321 = t311 + t312;
+        t322[k] = da3x_dq + 0.316 * du3_13_dq - 0.0825 * t315;
         da4z_dq[k] = -(da3y_dq + 0.0825 * du3_21_dq + 0.316 * du3_23_dq);
-        t248[k] = 0.0825 * du3_31_dq - da2y_dq[k] - 0.316 * t246;
-        t253[k] = -2.0 * w4z * dw3y_dq[k];
-        dac3x_dq[k] = da3x_dq + 0.039_252 * du3_12_dq - 0.027_518 * t242
+        t323[k] = 0.0825 * du3_31_dq - da2y_dq[k] - 0.316 * t321;
+        t330[k] = -2.0 * w4z * dw3y_dq[k];
+        dac3x_dq[k] = da3x_dq + 0.039_252 * du3_12_dq - 0.027_518 * t315
             + 0.249_498 * du3_13_dq;
-        dac3y_dq[k] = da3y_dq + 0.027_518 * du3_21_dq - 0.039_252 * (t239 + t241[k])
+        dac3y_dq[k] = da3y_dq + 0.027_518 * du3_21_dq - 0.039_252 * (t311 + t314[k])
             + 0.249_498 * du3_23_dq;
         dac3z_dq[k] = 0.027_518 * du3_31_dq - da2y_dq[k] + 0.039_252 * du3_32_dq
-            - 0.249_498 * t246;
+            - 0.249_498 * t321;
         didw3x_dq[k] = 0.037_242 * ddw3x_dq[k] - 0.004_761 * ddw3y_dq[k]
-            + 0.011_396 * ddw2y_dq[k];
+            + direction[1] * t364;
         didw3y_dq[k] = 0.036_155 * ddw3y_dq[k] - 0.004_761 * ddw3x_dq[k]
-            + 0.012_805 * ddw2y_dq[k];
+            + direction[1] * t365;
         didw3z_dq[k] = -0.011_396 * ddw3x_dq[k] - 0.012_805 * ddw3y_dq[k]
-            - 0.01083 * ddw2y_dq[k];
+            - direction[1] * t366;
         diw3x_dq[k] = 0.037_242 * dw3x_dq[k] - 0.004_761 * dw3y_dq[k]
-            + 0.011_396 * t234[k];
+            + direction[1] * t367;
         diw3y_dq[k] = 0.036_155 * dw3y_dq[k] - 0.004_761 * dw3x_dq[k]
-            + 0.012_805 * t234[k];
+            + direction[1] * t368;
         diw3z_dq[k] = -0.011_396 * dw3x_dq[k] - 0.012_805 * dw3y_dq[k]
-            - 0.01083 * t234[k];
-    }
-    let mut t249 = [0.0; DOF];
-    let mut t250 = [0.0; DOF];
-    for k in 3..4 {
-        let direction = &DIRECTIONS[k];
-        t249[k] = s4 * direction[3];
-        t250[k] = c4 * direction[3];
+            - direction[1] * t369;
     }
     let mut dw4x_dq = [0.0; DOF];
     let mut dw4y_dq = [0.0; DOF];
     let mut ddw4x_dq = [0.0; DOF];
     let mut ddw4y_dq = [0.0; DOF];
-    let mut t258 = [0.0; DOF];
+    let mut t335 = [0.0; DOF];
     let mut da5z_dq = [0.0; DOF];
-    let mut t259 = [0.0; DOF];
-    let mut t264 = [0.0; DOF];
+    let mut t336 = [0.0; DOF];
+    let mut t339 = [0.0; DOF];
     let mut dac4x_dq = [0.0; DOF];
     let mut dac4y_dq = [0.0; DOF];
     let mut dac4z_dq = [0.0; DOF];
@@ -4904,36 +4957,39 @@ pub fn inverse_dynamics_derivatives(
     let mut diw4y_dq = [0.0; DOF];
     let mut diw4z_dq = [0.0; DOF];
     for k in 1..4 {
-        dw4x_dq[k] = c4 * dw3x_dq[k] - w3x * t249[k] + w3z * t250[k] - s4 * t234[k];
-        dw4y_dq[k] = -w3z * t249[k] - c4 * t234[k] - (w3x * t250[k] + s4 * dw3x_dq[k]);
-        let da4x_dq = c4 * t247[k] - t13 * t249[k] + t14 * t250[k] + s4 * t248[k];
-        let da4y_dq = c4 * t248[k] - t14 * t249[k] - (t13 * t250[k] + s4 * t247[k]);
-        ddw4x_dq[k] = c4 * ddw3x_dq[k] - dw3x * t249[k] + dw3z * t250[k]
-            - s4 * ddw2y_dq[k] + qd[3] * dw4y_dq[k];
-        ddw4y_dq[k] = -dw3z * t249[k] - c4 * ddw2y_dq[k]
-            - (dw3x * t250[k] + s4 * ddw3x_dq[k]) - qd[3] * dw4x_dq[k];
-        let t251 = 2.0 * w4x * dw4x_dq[k];
-        let t252 = 2.0 * w4y * dw4y_dq[k];
-        let t254 = t252 + t253[k];
-        let t255 = w4y * dw4x_dq[k] + w4x * dw4y_dq[k];
-        let du4_12_dq = ddw3y_dq[k] + t255;
-        let t256 = w4z * dw4x_dq[k] - w4x * dw3y_dq[k];
-        let du4_13_dq = ddw4y_dq[k] + t256;
-        let du4_21_dq = t255 - ddw3y_dq[k];
-        let t257 = w4z * dw4y_dq[k] - w4y * dw3y_dq[k];
-        let du4_23_dq = t257 - ddw4x_dq[k];
-        let du4_31_dq = t256 - ddw4y_dq[k];
-        let du4_32_dq = ddw4x_dq[k] + t257;
-        t258[k] = da4x_dq + 0.0825 * t254;
+        let direction = &DIRECTIONS[k];
+        dw4x_dq[k] = c4 * dw3x_dq[k] - direction[1] * t324 + direction[3] * w4y;
+        dw4y_dq[k] = -direction[3] * t24 - direction[1] * t325
+            - (direction[3] * t23 + s4 * dw3x_dq[k]);
+        let da4x_dq = c4 * t322[k] + s4 * t323[k] + direction[3] * a4y;
+        let da4y_dq = c4 * t323[k] - direction[3] * t29
+            - (direction[3] * t28 + s4 * t322[k]);
+        ddw4x_dq[k] = c4 * ddw3x_dq[k] - direction[1] * t326 + direction[3] * t27
+            + qd[3] * dw4y_dq[k];
+        ddw4y_dq[k] = -direction[3] * t26 - direction[1] * t327
+            - (direction[3] * t25 + s4 * ddw3x_dq[k]) - qd[3] * dw4x_dq[k];
+        let t328 = 2.0 * w4x * dw4x_dq[k];
+        let t329 = 2.0 * w4y * dw4y_dq[k];
+        let t331 = t329 + t330[k];
+        let t332 = w4y * dw4x_dq[k] + w4x * dw4y_dq[k];
+        let du4_12_dq = ddw3y_dq[k] + t332;
+        let t333 = w4z * dw4x_dq[k] - w4x * dw3y_dq[k];
+        let du4_13_dq = ddw4y_dq[k] + t333;
+        let du4_21_dq = t332 - ddw3y_dq[k];
+        let t334 = w4z * dw4y_dq[k] - w4y * dw3y_dq[k];
+        let du4_23_dq = t334 - ddw4x_dq[k];
+        let du4_31_dq = t333 - ddw4y_dq[k];
+        let du4_32_dq = ddw4x_dq[k] + t334;
+        t335[k] = da4x_dq + 0.0825 * t331;
         da5z_dq[k] = da4y_dq - 0.0825 * du4_21_dq;
-        t259[k] = da4z_dq[k] - 0.0825 * du4_31_dq;
-        t264[k] = 2.0 * w5z * dw4y_dq[k];
-        dac4x_dq[k] = da4x_dq + 0.05317 * t254 + 0.104_419 * du4_12_dq
+        t336[k] = da4z_dq[k] - 0.0825 * du4_31_dq;
+        t339[k] = 2.0 * w5z * dw4y_dq[k];
+        dac4x_dq[k] = da4x_dq + 0.05317 * t331 + 0.104_419 * du4_12_dq
             + 0.027_454 * du4_13_dq;
-        dac4y_dq[k] = da4y_dq - 0.05317 * du4_21_dq - 0.104_419 * (t251 + t253[k])
+        dac4y_dq[k] = da4y_dq - 0.05317 * du4_21_dq - 0.104_419 * (t328 + t330[k])
             + 0.027_454 * du4_23_dq;
         dac4z_dq[k] = da4z_dq[k] + 0.104_419 * du4_32_dq - 0.05317 * du4_31_dq
-            - 0.027_454 * (t251 + t252);
+            - 0.027_454 * (t328 + t329);
         didw4x_dq[k] = 0.025_853 * ddw4x_dq[k] + 0.007_796 * ddw4y_dq[k]
             + 0.001_332 * ddw3y_dq[k];
         didw4y_dq[k] = 0.007_796 * ddw4x_dq[k] + 0.019_552 * ddw4y_dq[k]
@@ -4947,21 +5003,14 @@ pub fn inverse_dynamics_derivatives(
         diw4z_dq[k] = 0.008_641 * dw4y_dq[k] - 0.001_332 * dw4x_dq[k]
             - 0.028_323 * dw3y_dq[k];
     }
-    let mut t260 = [0.0; DOF];
-    let mut t261 = [0.0; DOF];
-    for k in 4..5 {
-        let direction = &DIRECTIONS[k];
-        t260[k] = s5 * direction[4];
-        t261[k] = c5 * direction[4];
-    }
     let mut dw5x_dq = [0.0; DOF];
     let mut dw5y_dq = [0.0; DOF];
     let mut ddw5x_dq = [0.0; DOF];
     let mut ddw5y_dq = [0.0; DOF];
-    let mut t269 = [0.0; DOF];
+    let mut t344 = [0.0; DOF];
     let mut da6z_dq = [0.0; DOF];
-    let mut t270 = [0.0; DOF];
-    let mut t275 = [0.0; DOF];
+    let mut t345 = [0.0; DOF];
+    let mut t348 = [0.0; DOF];
     let mut dac5x_dq = [0.0; DOF];
     let mut dac5y_dq = [0.0; DOF];
     let mut dac5z_dq = [0.0; DOF];
@@ -4972,37 +5021,41 @@ pub fn inverse_dynamics_derivatives(
     let mut diw5y_dq = [0.0; DOF];
     let mut diw5z_dq = [0.0; DOF];
     for k in 1..5 {
-        dw5x_dq[k] = c5 * dw4x_dq[k] - w4x * t260[k] - (w4z * t261[k] - s5 * dw3y_dq[k]);
-        dw5y_dq[k] = (w4z * t260[k] + c5 * dw3y_dq[k])
-            - (w4x * t261[k] + s5 * dw4x_dq[k]);
-        let da5x_dq = c5 * t258[k] - t22 * t260[k] - (t23 * t261[k] + s5 * t259[k]);
-        let da5y_dq = -(t22 * t261[k] + s5 * t258[k]) - (c5 * t259[k] - t23 * t260[k]);
-        ddw5x_dq[k] = c5 * ddw4x_dq[k] - dw4x * t260[k]
-            - (dw4z * t261[k] - s5 * ddw3y_dq[k]) + qd[4] * dw5y_dq[k];
-        ddw5y_dq[k] = (dw4z * t260[k] + c5 * ddw3y_dq[k])
-            - (dw4x * t261[k] + s5 * ddw4x_dq[k]) - qd[4] * dw5x_dq[k];
-        let t262 = 2.0 * w5x * dw5x_dq[k];
-        let t263 = 2.0 * w5y * dw5y_dq[k];
-        let t265 = w5y * dw5x_dq[k] + w5x * dw5y_dq[k];
-        let du5_12_dq = t265 - ddw4y_dq[k];
-        let t266 = w5z * dw5x_dq[k] + w5x * dw4y_dq[k];
-        let du5_13_dq = ddw5y_dq[k] + t266;
-        let du5_21_dq = ddw4y_dq[k] + t265;
-        let t267 = w5z * dw5y_dq[k] + w5y * dw4y_dq[k];
-        let du5_23_dq = t267 - ddw5x_dq[k];
-        let du5_31_dq = t266 - ddw5y_dq[k];
-        let du5_32_dq = ddw5x_dq[k] + t267;
-        let t268 = t262 + t263;
-        t269[k] = da5x_dq + 0.384 * du5_13_dq;
+        let direction = &DIRECTIONS[k];
+        dw5x_dq[k] = c5 * dw4x_dq[k] - direction[4] * t41
+            - (direction[4] * t42 - s5 * dw3y_dq[k]);
+        dw5y_dq[k] = (direction[4] * t40 + c5 * dw3y_dq[k])
+            - (direction[4] * t39 + s5 * dw4x_dq[k]);
+        let da5x_dq = c5 * t335[k] - direction[4] * t49
+            - (direction[4] * t50 + s5 * t336[k]);
+        let da5y_dq = -(direction[4] * t47 + s5 * t335[k])
+            - (c5 * t336[k] - direction[4] * t48);
+        ddw5x_dq[k] = c5 * ddw4x_dq[k] - direction[4] * t45
+            - (direction[4] * t46 - s5 * ddw3y_dq[k]) + qd[4] * dw5y_dq[k];
+        ddw5y_dq[k] = (direction[4] * t44 + c5 * ddw3y_dq[k])
+            - (direction[4] * t43 + s5 * ddw4x_dq[k]) - qd[4] * dw5x_dq[k];
+        let t337 = 2.0 * w5x * dw5x_dq[k];
+        let t338 = 2.0 * w5y * dw5y_dq[k];
+        let t340 = w5y * dw5x_dq[k] + w5x * dw5y_dq[k];
+        let du5_12_dq = t340 - ddw4y_dq[k];
+        let t341 = w5z * dw5x_dq[k] + w5x * dw4y_dq[k];
+        let du5_13_dq = ddw5y_dq[k] + t341;
+        let du5_21_dq = ddw4y_dq[k] + t340;
+        let t342 = w5z * dw5y_dq[k] + w5y * dw4y_dq[k];
+        let du5_23_dq = t342 - ddw5x_dq[k];
+        let du5_31_dq = t341 - ddw5y_dq[k];
+        let du5_32_dq = ddw5x_dq[k] + t342;
+        let t343 = t337 + t338;
+        t344[k] = da5x_dq + 0.384 * du5_13_dq;
         da6z_dq[k] = -(da5y_dq + 0.384 * du5_23_dq);
-        t270[k] = da5z_dq[k] - 0.384 * t268;
-        t275[k] = -2.0 * w6z * dw5y_dq[k];
-        dac5x_dq[k] = da5x_dq + 0.011_953 * (t263 + t264[k]) + 0.041_065 * du5_12_dq
+        t345[k] = da5z_dq[k] - 0.384 * t343;
+        t348[k] = -2.0 * w6z * dw5y_dq[k];
+        dac5x_dq[k] = da5x_dq + 0.011_953 * (t338 + t339[k]) + 0.041_065 * du5_12_dq
             + 0.345_563 * du5_13_dq;
-        dac5y_dq[k] = da5y_dq - 0.011_953 * du5_21_dq - 0.041_065 * (t262 + t264[k])
+        dac5y_dq[k] = da5y_dq - 0.011_953 * du5_21_dq - 0.041_065 * (t337 + t339[k])
             + 0.345_563 * du5_23_dq;
         dac5z_dq[k] = da5z_dq[k] - 0.011_953 * du5_31_dq + 0.041_065 * du5_32_dq
-            - 0.345_563 * t268;
+            - 0.345_563 * t343;
         didw5x_dq[k] = 0.035_549 * ddw5x_dq[k] - 0.002_117 * ddw5y_dq[k]
             - 0.004_037 * ddw4y_dq[k];
         didw5y_dq[k] = 0.029_474 * ddw5y_dq[k] - 0.002_117 * ddw5x_dq[k]
@@ -5016,21 +5069,14 @@ pub fn inverse_dynamics_derivatives(
         diw5z_dq[k] = 0.000_229 * dw5y_dq[k] - 0.004_037 * dw5x_dq[k]
             + 0.008_627 * dw4y_dq[k];
     }
-    let mut t271 = [0.0; DOF];
-    let mut t272 = [0.0; DOF];
-    for k in 5..6 {
-        let direction = &DIRECTIONS[k];
-        t271[k] = s6 * direction[5];
-        t272[k] = c6 * direction[5];
-    }
     let mut dw6x_dq = [0.0; DOF];
     let mut dw6y_dq = [0.0; DOF];
     let mut ddw6x_dq = [0.0; DOF];
     let mut ddw6y_dq = [0.0; DOF];
-    let mut t280 = [0.0; DOF];
+    let mut t353 = [0.0; DOF];
     let mut da7z_dq = [0.0; DOF];
-    let mut t281 = [0.0; DOF];
-    let mut t286 = [0.0; DOF];
+    let mut t354 = [0.0; DOF];
+    let mut t357 = [0.0; DOF];
     let mut dac6x_dq = [0.0; DOF];
     let mut dac6y_dq = [0.0; DOF];
     let mut dac6z_dq = [0.0; DOF];
@@ -5041,36 +5087,39 @@ pub fn inverse_dynamics_derivatives(
     let mut diw6y_dq = [0.0; DOF];
     let mut diw6z_dq = [0.0; DOF];
     for k in 1..6 {
-        dw6x_dq[k] = c6 * dw5x_dq[k] - w5x * t271[k] + w5z * t272[k] + s6 * dw4y_dq[k];
-        dw6y_dq[k] = c6 * dw4y_dq[k] - w5z * t271[k] - (w5x * t272[k] + s6 * dw5x_dq[k]);
-        let da6x_dq = c6 * t269[k] - t31 * t271[k] + t32 * t272[k] + s6 * t270[k];
-        let da6y_dq = c6 * t270[k] - t32 * t271[k] - (t31 * t272[k] + s6 * t269[k]);
-        ddw6x_dq[k] = c6 * ddw5x_dq[k] - dw5x * t271[k] + dw5z * t272[k]
-            + s6 * ddw4y_dq[k] + qd[5] * dw6y_dq[k];
-        ddw6y_dq[k] = c6 * ddw4y_dq[k] - dw5z * t271[k]
-            - (dw5x * t272[k] + s6 * ddw5x_dq[k]) - qd[5] * dw6x_dq[k];
-        let t273 = 2.0 * w6x * dw6x_dq[k];
-        let t274 = 2.0 * w6y * dw6y_dq[k];
-        let t276 = t274 + t275[k];
-        let t277 = w6y * dw6x_dq[k] + w6x * dw6y_dq[k];
-        let du6_12_dq = ddw5y_dq[k] + t277;
-        let t278 = w6z * dw6x_dq[k] - w6x * dw5y_dq[k];
-        let du6_13_dq = ddw6y_dq[k] + t278;
-        let du6_21_dq = t277 - ddw5y_dq[k];
-        let t279 = w6z * dw6y_dq[k] - w6y * dw5y_dq[k];
-        let du6_23_dq = t279 - ddw6x_dq[k];
-        let du6_31_dq = t278 - ddw6y_dq[k];
-        let du6_32_dq = ddw6x_dq[k] + t279;
-        t280[k] = da6x_dq - 0.088 * t276;
+        let direction = &DIRECTIONS[k];
+        dw6x_dq[k] = c6 * dw5x_dq[k] + s6 * dw4y_dq[k] + direction[5] * w6y;
+        dw6y_dq[k] = c6 * dw4y_dq[k] - direction[5] * t61
+            - (direction[5] * t60 + s6 * dw5x_dq[k]);
+        let da6x_dq = c6 * t344[k] + s6 * t345[k] + direction[5] * a6y;
+        let da6y_dq = c6 * t345[k] - direction[5] * t66
+            - (direction[5] * t65 + s6 * t344[k]);
+        ddw6x_dq[k] = c6 * ddw5x_dq[k] + s6 * ddw4y_dq[k] + direction[5] * t64
+            + qd[5] * dw6y_dq[k];
+        ddw6y_dq[k] = c6 * ddw4y_dq[k] - direction[5] * t63
+            - (direction[5] * t62 + s6 * ddw5x_dq[k]) - qd[5] * dw6x_dq[k];
+        let t346 = 2.0 * w6x * dw6x_dq[k];
+        let t347 = 2.0 * w6y * dw6y_dq[k];
+        let t349 = t347 + t348[k];
+        let t350 = w6y * dw6x_dq[k] + w6x * dw6y_dq[k];
+        let du6_12_dq = ddw5y_dq[k] + t350;
+        let t351 = w6z * dw6x_dq[k] - w6x * dw5y_dq[k];
+        let du6_13_dq = ddw6y_dq[k] + t351;
+        let du6_21_dq = t350 - ddw5y_dq[k];
+        let t352 = w6z * dw6y_dq[k] - w6y * dw5y_dq[k];
+        let du6_23_dq = t352 - ddw6x_dq[k];
+        let du6_31_dq = t351 - ddw6y_dq[k];
+        let du6_32_dq = ddw6x_dq[k] + t352;
+        t353[k] = da6x_dq - 0.088 * t349;
         da7z_dq[k] = -(da6y_dq + 0.088 * du6_21_dq);
-        t281[k] = da6z_dq[k] + 0.088 * du6_31_dq;
-        t286[k] = -2.0 * w7z * dw6y_dq[k];
-        dac6x_dq[k] = da6x_dq - 0.060_149 * t276 - 0.014_117 * du6_12_dq
+        t354[k] = da6z_dq[k] + 0.088 * du6_31_dq;
+        t357[k] = -2.0 * w7z * dw6y_dq[k];
+        dac6x_dq[k] = da6x_dq - 0.060_149 * t349 - 0.014_117 * du6_12_dq
             - 0.010_517 * du6_13_dq;
-        dac6y_dq[k] = da6y_dq + 0.060_149 * du6_21_dq + 0.014_117 * (t273 + t275[k])
+        dac6y_dq[k] = da6y_dq + 0.060_149 * du6_21_dq + 0.014_117 * (t346 + t348[k])
             - 0.010_517 * du6_23_dq;
         dac6z_dq[k] = da6z_dq[k] + 0.060_149 * du6_31_dq - 0.014_117 * du6_32_dq
-            + 0.010_517 * (t273 + t274);
+            + 0.010_517 * (t346 + t347);
         didw6x_dq[k] = 0.001_964 * ddw6x_dq[k] + 0.000_109 * ddw6y_dq[k]
             + 0.001_158 * ddw5y_dq[k];
         didw6y_dq[k] = 0.000_109 * ddw6x_dq[k] + 0.004_354 * ddw6y_dq[k]
@@ -5084,13 +5133,6 @@ pub fn inverse_dynamics_derivatives(
         diw6z_dq[k] = 0.000_341 * dw6y_dq[k] - 0.001_158 * dw6x_dq[k]
             - 0.005_433 * dw5y_dq[k];
     }
-    let mut t282 = [0.0; DOF];
-    let mut t283 = [0.0; DOF];
-    for k in 6..7 {
-        let direction = &DIRECTIONS[k];
-        t282[k] = s7 * direction[6];
-        t283[k] = c7 * direction[6];
-    }
     let mut dtau7_dq = [0.0; DOF];
     let mut dtau6_dq = [0.0; DOF];
     let mut dtau5_dq = [0.0; DOF];
@@ -5099,32 +5141,34 @@ pub fn inverse_dynamics_derivatives(
     let mut dtau2_dq = [0.0; DOF];
     let mut dtau1_dq = [0.0; DOF];
     for k in 1..7 {
-        let dw7x_dq = c7 * dw6x_dq[k] - w6x * t282[k] + w6z * t283[k] - s7 * dw5y_dq[k];
-        let dw7y_dq = -w6z * t282[k] - c7 * dw5y_dq[k]
-            - (w6x * t283[k] + s7 * dw6x_dq[k]);
-        let da7x_dq = c7 * t280[k] - t40 * t282[k] + t41 * t283[k] + s7 * t281[k];
-        let da7y_dq = c7 * t281[k] - t41 * t282[k] - (t40 * t283[k] + s7 * t280[k]);
-        let ddw7x_dq = c7 * ddw6x_dq[k] - dw6x * t282[k] + dw6z * t283[k]
-            - s7 * ddw5y_dq[k] + qd[6] * dw7y_dq;
-        let ddw7y_dq = -dw6z * t282[k] - c7 * ddw5y_dq[k]
-            - (dw6x * t283[k] + s7 * ddw6x_dq[k]) - qd[6] * dw7x_dq;
-        let t284 = 2.0 * w7x * dw7x_dq;
-        let t285 = 2.0 * w7y * dw7y_dq;
-        let t287 = w7y * dw7x_dq + w7x * dw7y_dq;
-        let du7_12_dq = ddw6y_dq[k] + t287;
-        let t288 = w7z * dw7x_dq - w7x * dw6y_dq[k];
-        let du7_13_dq = ddw7y_dq + t288;
-        let du7_21_dq = t287 - ddw6y_dq[k];
-        let t289 = w7z * dw7y_dq - w7y * dw6y_dq[k];
-        let du7_23_dq = t289 - ddw7x_dq;
-        let du7_31_dq = t288 - ddw7y_dq;
-        let du7_32_dq = ddw7x_dq + t289;
-        let dac7x_dq = da7x_dq - 0.010_517 * (t285 + t286[k]) - 0.004_252 * du7_12_dq
+        let direction = &DIRECTIONS[k];
+        let dw7x_dq = c7 * dw6x_dq[k] - s7 * dw5y_dq[k] + direction[6] * w7y;
+        let dw7y_dq = -direction[6] * t77 - c7 * dw5y_dq[k]
+            - (direction[6] * t76 + s7 * dw6x_dq[k]);
+        let da7x_dq = c7 * t353[k] + s7 * t354[k] + direction[6] * a7y;
+        let da7y_dq = c7 * t354[k] - direction[6] * t82
+            - (direction[6] * t81 + s7 * t353[k]);
+        let ddw7x_dq = c7 * ddw6x_dq[k] - s7 * ddw5y_dq[k] + direction[6] * t80
+            + qd[6] * dw7y_dq;
+        let ddw7y_dq = -direction[6] * t79 - c7 * ddw5y_dq[k]
+            - (direction[6] * t78 + s7 * ddw6x_dq[k]) - qd[6] * dw7x_dq;
+        let t355 = 2.0 * w7x * dw7x_dq;
+        let t356 = 2.0 * w7y * dw7y_dq;
+        let t358 = w7y * dw7x_dq + w7x * dw7y_dq;
+        let du7_12_dq = ddw6y_dq[k] + t358;
+        let t359 = w7z * dw7x_dq - w7x * dw6y_dq[k];
+        let du7_13_dq = ddw7y_dq + t359;
+        let du7_21_dq = t358 - ddw6y_dq[k];
+        let t360 = w7z * dw7y_dq - w7y * dw6y_dq[k];
+        let du7_23_dq = t360 - ddw7x_dq;
+        let du7_31_dq = t359 - ddw7y_dq;
+        let du7_32_dq = ddw7x_dq + t360;
+        let dac7x_dq = da7x_dq - 0.010_517 * (t356 + t357[k]) - 0.004_252 * du7_12_dq
             + 0.061_597 * du7_13_dq;
-        let dac7y_dq = da7y_dq + 0.010_517 * du7_21_dq + 0.004_252 * (t284 + t286[k])
+        let dac7y_dq = da7y_dq + 0.010_517 * du7_21_dq + 0.004_252 * (t355 + t357[k])
             + 0.061_597 * du7_23_dq;
         let dac7z_dq = da7z_dq[k] + 0.010_517 * du7_31_dq - 0.004_252 * du7_32_dq
-            - 0.061_597 * (t284 + t285);
+            - 0.061_597 * (t355 + t356);
         let df7x_dq = 0.735_522 * dac7x_dq;
         let df7y_dq = 0.735_522 * dac7y_dq;
         let df7z_dq = 0.735_522 * dac7z_dq;
@@ -5149,81 +5193,78 @@ pub fn inverse_dynamics_derivatives(
         dtau7_dq[k] = didw7z_dq + iw7y * dw7x_dq + w7x * diw7y_dq
             - (iw7x * dw7y_dq + w7y * diw7x_dq) + 0.007_735_484_874 * dac7y_dq
             + 0.003_127_439_543_999_999_6 * dac7x_dq;
-        let t290 = f7x * t283[k] + s7 * df7x_dq + c7 * df7y_dq - f7y * t282[k];
-        let df6x_dq = c7 * df7x_dq - f7x * t282[k] - (f7y * t283[k] + s7 * df7y_dq)
-            + 1.666_555 * dac6x_dq[k];
+        let t361 = s7 * df7x_dq + c7 * df7y_dq + direction[6] * t89;
+        let df6x_dq = c7 * df7x_dq - direction[6] * t90
+            - (direction[6] * t91 + s7 * df7y_dq) + 1.666_555 * dac6x_dq[k];
         let df6y_dq = 1.666_555 * dac6y_dq[k] - df7z_dq;
-        let df6z_dq = t290 + 1.666_555 * dac6z_dq[k];
-        let dn6x_dq = c7 * dn7x_dq - n7x * t282[k] - (n7y * t283[k] + s7 * dn7y_dq)
-            + didw6x_dq[k] + iw6z * dw6y_dq[k] + w6y * diw6z_dq[k]
-            - (w6z * diw6y_dq[k] - iw6y * dw5y_dq[k])
+        let df6z_dq = t361 + 1.666_555 * dac6z_dq[k];
+        let dn6x_dq = c7 * dn7x_dq - direction[6] * t94
+            - (direction[6] * t95 + s7 * dn7y_dq) + didw6x_dq[k] + iw6z * dw6y_dq[k]
+            + w6y * diw6z_dq[k] - (w6z * diw6y_dq[k] - iw6y * dw5y_dq[k])
             + 0.017_527_158_935_000_002 * dac6y_dq[k] - 0.023_526_756_935 * dac6z_dq[k];
-        let dn6y_dq = -dtau7_dq[k] - 0.088 * t290 + didw6y_dq[k] + w6z * diw6x_dq[k]
+        let dn6y_dq = -dtau7_dq[k] - 0.088 * t361 + didw6y_dq[k] + w6z * diw6x_dq[k]
             - iw6x * dw5y_dq[k] - (iw6z * dw6x_dq[k] + w6x * diw6z_dq[k])
             - 0.017_527_158_935_000_002 * dac6x_dq[k]
             - 0.100_241_616_695_000_01 * dac6z_dq[k];
-        dtau6_dq[k] = n7x * t283[k] + s7 * dn7x_dq + c7 * dn7y_dq - n7y * t282[k]
+        dtau6_dq[k] = s7 * dn7x_dq + c7 * dn7y_dq + direction[6] * t93
             - 0.064_725_936 * dac7z_dq + didw6z_dq[k] + iw6y * dw6x_dq[k]
             + w6x * diw6y_dq[k] - (iw6x * dw6y_dq[k] + w6y * diw6x_dq[k])
             + 0.100_241_616_695_000_01 * dac6y_dq[k] + 0.023_526_756_935 * dac6x_dq[k];
-        let t291 = c6 * df6x_dq - f6x * t271[k] - (f6y * t272[k] + s6 * df6y_dq);
-        let df5x_dq = t291 + 1.225_946 * dac5x_dq[k];
+        let t362 = c6 * df6x_dq - direction[5] * t97
+            - (direction[5] * t98 + s6 * df6y_dq);
+        let df5x_dq = t362 + 1.225_946 * dac5x_dq[k];
         let df5y_dq = 1.225_946 * dac5y_dq[k] - df6z_dq;
-        let df5z_dq = f6x * t272[k] + s6 * df6x_dq + c6 * df6y_dq - f6y * t271[k]
+        let df5z_dq = s6 * df6x_dq + c6 * df6y_dq + direction[5] * t96
             + 1.225_946 * dac5z_dq[k];
-        let dn5x_dq = c6 * dn6x_dq - n6x * t271[k] - (n6y * t272[k] + s6 * dn6y_dq)
-            + 0.384 * df6z_dq + didw5x_dq[k] + iw5z * dw5y_dq[k] + w5y * diw5z_dq[k]
+        let dn5x_dq = c6 * dn6x_dq - direction[5] * t100
+            - (direction[5] * t101 + s6 * dn6y_dq) + 0.384 * df6z_dq + didw5x_dq[k]
+            + iw5z * dw5y_dq[k] + w5y * diw5z_dq[k]
             - (iw5y * dw4y_dq[k] + w5z * diw5y_dq[k]) + 0.050_343_472_49 * dac5z_dq[k]
             - 0.423_641_577_598_000_03 * dac5y_dq[k];
-        let dn5y_dq = 0.384 * t291 - dtau6_dq[k] + didw5y_dq[k] + iw5x * dw4y_dq[k]
+        let dn5y_dq = 0.384 * t362 - dtau6_dq[k] + didw5y_dq[k] + iw5x * dw4y_dq[k]
             + w5z * diw5x_dq[k] - (iw5z * dw5x_dq[k] + w5x * diw5z_dq[k])
             + 0.423_641_577_598_000_03 * dac5x_dq[k] + 0.014_653_732_538 * dac5z_dq[k];
-        dtau5_dq[k] = n6x * t272[k] + s6 * dn6x_dq + c6 * dn6y_dq - n6y * t271[k]
-            + didw5z_dq[k] + iw5y * dw5x_dq[k] + w5x * diw5y_dq[k]
+        dtau5_dq[k] = s6 * dn6x_dq + c6 * dn6y_dq + direction[5] * t99 + didw5z_dq[k]
+            + iw5y * dw5x_dq[k] + w5x * diw5y_dq[k]
             - (iw5x * dw5y_dq[k] + w5y * diw5x_dq[k]) - 0.014_653_732_538 * dac5y_dq[k]
             - 0.050_343_472_49 * dac5x_dq[k];
-        let t292 = f5x * t261[k] + s5 * df5x_dq + c5 * df5y_dq - f5y * t260[k];
-        let df4x_dq = c5 * df5x_dq - f5x * t260[k] - (f5y * t261[k] + s5 * df5y_dq)
-            + 3.587_895 * dac4x_dq[k];
+        let t363 = s5 * df5x_dq + c5 * df5y_dq + direction[4] * t102;
+        let df4x_dq = c5 * df5x_dq - direction[4] * t103
+            - (direction[4] * t104 + s5 * df5y_dq) + 3.587_895 * dac4x_dq[k];
         let df4y_dq = df5z_dq + 3.587_895 * dac4y_dq[k];
-        let df4z_dq = 3.587_895 * dac4z_dq[k] - t292;
-        let dn4x_dq = c5 * dn5x_dq - n5x * t260[k] - (n5y * t261[k] + s5 * dn5y_dq)
-            + didw4x_dq[k] + iw4z * dw4y_dq[k] + w4y * diw4z_dq[k]
-            - (w4z * diw4y_dq[k] - iw4y * dw3y_dq[k]) + 0.374_644_408_005 * dac4z_dq[k]
-            - 0.098_502_069_33 * dac4y_dq[k];
-        let dn4y_dq = dtau5_dq[k] - 0.0825 * t292 + didw4y_dq[k] + w4z * diw4x_dq[k]
+        let df4z_dq = 3.587_895 * dac4z_dq[k] - t363;
+        let dn4x_dq = c5 * dn5x_dq - direction[4] * t107
+            - (direction[4] * t108 + s5 * dn5y_dq) + didw4x_dq[k] + iw4z * dw4y_dq[k]
+            + w4y * diw4z_dq[k] - (w4z * diw4y_dq[k] - iw4y * dw3y_dq[k])
+            + 0.374_644_408_005 * dac4z_dq[k] - 0.098_502_069_33 * dac4y_dq[k];
+        let dn4y_dq = dtau5_dq[k] - 0.0825 * t363 + didw4y_dq[k] + w4z * diw4x_dq[k]
             - iw4x * dw3y_dq[k] - (iw4z * dw4x_dq[k] + w4x * diw4z_dq[k])
             + 0.098_502_069_33 * dac4x_dq[k] + 0.190_768_377_15 * dac4z_dq[k];
-        dtau4_dq[k] = -(n5x * t261[k] + s5 * dn5x_dq + c5 * dn5y_dq - n5y * t260[k])
+        dtau4_dq[k] = -(s5 * dn5x_dq + c5 * dn5y_dq + direction[4] * t106)
             - 0.0825 * df5z_dq + didw4z_dq[k] + iw4y * dw4x_dq[k] + w4x * diw4y_dq[k]
             - (iw4x * dw4y_dq[k] + w4y * diw4x_dq[k]) - 0.190_768_377_15 * dac4y_dq[k]
             - 0.374_644_408_005 * dac4x_dq[k];
-        let dn3x_dq = c4 * dn4x_dq - n4x * t249[k] - (n4y * t250[k] + s4 * dn4y_dq)
-            + 0.316 * df4z_dq + didw3x_dq[k] + iw3z * dw3y_dq[k] + w3y * diw3z_dq[k]
-            - (w3z * diw3y_dq[k] - iw3y * t234[k]) + 0.126_729_164_208 * dac3z_dq[k]
+        let dn3x_dq = c4 * dn4x_dq - direction[3] * t113
+            - (direction[3] * t114 + s4 * dn4y_dq) + 0.316 * df4z_dq + didw3x_dq[k]
+            + iw3z * dw3y_dq[k] + w3y * diw3z_dq[k]
+            - (w3z * diw3y_dq[k] - direction[1] * t370) + 0.126_729_164_208 * dac3z_dq[k]
             - 0.805_530_240_792 * dac3y_dq[k];
         let dn3y_dq = 0.316
-            * (c4 * df4x_dq - f4x * t249[k] - (f4y * t250[k] + s4 * df4y_dq))
-            - 0.0825 * (f4x * t250[k] + s4 * df4x_dq + c4 * df4y_dq - f4y * t249[k])
-            - dtau4_dq[k] + didw3y_dq[k] + w3z * diw3x_dq[k] - iw3x * t234[k]
+            * (c4 * df4x_dq - direction[3] * t110 - (direction[3] * t111 + s4 * df4y_dq))
+            - 0.0825 * (s4 * df4x_dq + c4 * df4y_dq + direction[3] * t109) - dtau4_dq[k]
+            + didw3y_dq[k] + w3z * diw3x_dq[k] - direction[1] * t371
             - (iw3z * dw3x_dq[k] + w3x * diw3z_dq[k]) + 0.805_530_240_792 * dac3x_dq[k]
             - 0.088_844_724_872 * dac3z_dq[k];
-        dtau3_dq[k] = n4x * t250[k] + s4 * dn4x_dq + c4 * dn4y_dq - n4y * t249[k]
+        dtau3_dq[k] = s4 * dn4x_dq + c4 * dn4y_dq + direction[3] * t112
             - 0.0825 * df4z_dq + didw3z_dq[k] + iw3y * dw3x_dq[k] + w3x * diw3y_dq[k]
             - (iw3x * dw3y_dq[k] + w3y * diw3x_dq[k]) + 0.088_844_724_872 * dac3y_dq[k]
             - 0.126_729_164_208 * dac3x_dq[k];
-        let dn2x_dq = c3 * dn3x_dq - n3x * t237[k] - (n3y * t238[k] + s3 * dn3y_dq)
-            + didw2x_dq[k] - (t2 * diw2z_dq[k] - iw2z * t234[k]) - qd[1] * diw2y_dq[k]
-            - 0.018_579_714_719_999_998 * dac2z_dq[k]
-            - 0.002_261_006_369_999_999_7 * dac2y_dq[k];
-        let dn2y_dq = didw2y_dq[k] + qd[1] * diw2x_dq[k] + iw2z * t233[k]
-            + t1 * diw2z_dq[k] + 0.002_261_006_369_999_999_7 * dac2x_dq[k]
-            + 0.002_031_994_566 * dac2z_dq[k] - dtau3_dq[k];
-        dtau2_dq[k] = n3x * t238[k] + s3 * dn3x_dq + c3 * dn3y_dq - n3y * t237[k]
-            + didw2z_dq[k] + t2 * diw2x_dq[k] - iw2x * t234[k]
-            - (iw2y * t233[k] + t1 * diw2y_dq[k])
-            + 0.018_579_714_719_999_998 * dac2x_dq[k] - 0.002_031_994_566 * dac2y_dq[k];
-        dtau1_dq[k] = -(n2x * t232[k] + s2 * dn2x_dq + c2 * dn2y_dq - n2y * t231[k]);
+        let dn2x_dq = c3 * dn3x_dq - direction[2] * t116
+            - (direction[2] * t117 + s3 * dn3y_dq) + direction[1] * t379;
+        let dn2y_dq = direction[1] * t380 - dtau3_dq[k];
+        dtau2_dq[k] = s3 * dn3x_dq + c3 * dn3y_dq + direction[2] * t115
+            + direction[1] * t381;
+        dtau1_dq[k] = -(s2 * dn2x_dq + c2 * dn2y_dq + direction[1] * t382);
     }
     (
         [dtau1_dq, dtau2_dq, dtau3_dq, dtau4_dq, dtau5_dq, dtau6_dq, dtau7_dq],
@@ -6412,7 +6453,7 @@ pub fn forward_dynamics_batch(
 /// 8. `∂τ/∂q` of the torques at those accelerations, one column in each pass of a loop over the joints whose motion the value depends on (`dtau1_dq[k]`), and `∂τ/∂q̇ = 2C + diag(viscous)` from the Christoffel symbols of `M` (`dtau1_dqd2`).
 /// 9. Each column of `∂q̈/∂q̇` and `M⁻¹` by the same factors, `M x = −∂τ/∂q̇ⱼ`, `M x = eⱼ`, before the loops, and of `∂q̈/∂q`, `M x = −∂τ/∂qⱼ`, after them on the loops' arrays (`dqdd1_dq2` from `dtau1_dq[1]`, …, `dqdd1_dtau2`).
 ///
-/// Computed in the recursion in loops over the joints' directions (4550 mul, 4478 add, 7 div, 6 trig; the unrolled recursion would take 4393 mul, 3881 add, 7 div, 6 trig; the unrolled Newton–Euler would take 5414 mul, 4602 add, 7 div, 6 trig).
+/// Computed in the recursion in loops over the joints' directions (4527 mul, 4371 add, 7 div, 6 trig; the unrolled recursion would take 4393 mul, 3881 add, 7 div, 6 trig; the unrolled Newton–Euler would take 5414 mul, 4602 add, 7 div, 6 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -6774,139 +6815,153 @@ pub fn forward_dynamics_derivatives(
     let a3z = 9.81 * c2;
     let dw2x = -qd[1] * t192;
     let dw2y = qd[1] * t191;
-    let w3x = s3 * qd[1] - c3 * t191;
-    let w3y = s3 * t191 + c3 * qd[1];
+    let t193 = c3 * t191;
+    let t194 = s3 * qd[1];
+    let w3x = t194 - t193;
+    let t195 = s3 * t191;
+    let t196 = c3 * qd[1];
+    let w3y = t195 + t196;
     let a3x = c3 * a2x;
     let a3y = -s3 * a2x;
-    let t193 = qd[2] * w3y;
-    let t194 = -qd[2] * w3x;
+    let t197 = qd[2] * w3y;
+    let t198 = -qd[2] * w3x;
     let w3z = qd[2] + t192;
-    let dw3x = c3 * dw2x + t193;
-    let dw3y = t194 - s3 * dw2x;
-    let t195 = w3x * w3x;
-    let t196 = w3y * w3y;
-    let t197 = w3z * w3z;
-    let t198 = t196 + t197;
-    let t199 = w3x * w3y;
-    let u3_12 = dw2y + t199;
-    let t200 = w3x * w3z;
-    let u3_13 = dw3y + t200;
-    let u3_21 = t199 - dw2y;
-    let t201 = w3y * w3z;
-    let u3_23 = t201 - dw3x;
-    let u3_31 = t200 - dw3y;
-    let u3_32 = dw3x + t201;
-    let t202 = t195 + t196;
-    let t203 = -0.0825 * t198;
-    let t204 = a3x + t203 + 0.316 * u3_13;
+    let dw3x = c3 * dw2x + t197;
+    let dw3y = t198 - s3 * dw2x;
+    let t199 = w3x * w3x;
+    let t200 = w3y * w3y;
+    let t201 = w3z * w3z;
+    let t202 = t200 + t201;
+    let t203 = w3x * w3y;
+    let u3_12 = dw2y + t203;
+    let t204 = w3x * w3z;
+    let u3_13 = dw3y + t204;
+    let u3_21 = t203 - dw2y;
+    let t205 = w3y * w3z;
+    let u3_23 = t205 - dw3x;
+    let u3_31 = t204 - dw3y;
+    let u3_32 = dw3x + t205;
+    let t206 = t199 + t200;
+    let t207 = -0.0825 * t202;
+    let t208 = a3x + t207 + 0.316 * u3_13;
     let a4z = -(a3y + 0.0825 * u3_21 + 0.316 * u3_23);
-    let t205 = -0.316 * t202;
-    let t206 = a3z + 0.0825 * u3_31 + t205;
-    let w4x = c4 * w3x + s4 * w3z;
+    let t209 = -0.316 * t206;
+    let t210 = a3z + 0.0825 * u3_31 + t209;
+    let t211 = c4 * w3x;
+    let t212 = s4 * w3z;
+    let w4x = t211 + t212;
     let w4y = c4 * w3z - s4 * w3x;
-    let a4x = c4 * t204 + s4 * t206;
-    let a4y = c4 * t206 - s4 * t204;
-    let t207 = qd[3] * w4y;
-    let t208 = -qd[3] * w4x;
+    let a4x = c4 * t208 + s4 * t210;
+    let a4y = c4 * t210 - s4 * t208;
+    let t213 = qd[3] * w4y;
+    let t214 = -qd[3] * w4x;
     let w4z = qd[3] - w3y;
-    let dw4x = c4 * dw3x - s4 * dw2y + t207;
-    let dw4y = -s4 * dw3x - c4 * dw2y + t208;
-    let t209 = w4x * w4x;
-    let t210 = w4y * w4y;
-    let t211 = w4z * w4z;
-    let t212 = t210 + t211;
-    let t213 = w4x * w4y;
-    let u4_12 = dw3y + t213;
-    let t214 = w4x * w4z;
-    let u4_13 = dw4y + t214;
-    let u4_21 = t213 - dw3y;
-    let t215 = w4y * w4z;
-    let u4_23 = t215 - dw4x;
-    let u4_31 = t214 - dw4y;
-    let u4_32 = dw4x + t215;
-    let t216 = 0.0825 * t212;
-    let t217 = a4x + t216;
+    let dw4x = c4 * dw3x - s4 * dw2y + t213;
+    let dw4y = -s4 * dw3x - c4 * dw2y + t214;
+    let t215 = w4x * w4x;
+    let t216 = w4y * w4y;
+    let t217 = w4z * w4z;
+    let t218 = t216 + t217;
+    let t219 = w4x * w4y;
+    let u4_12 = dw3y + t219;
+    let t220 = w4x * w4z;
+    let u4_13 = dw4y + t220;
+    let u4_21 = t219 - dw3y;
+    let t221 = w4y * w4z;
+    let u4_23 = t221 - dw4x;
+    let u4_31 = t220 - dw4y;
+    let u4_32 = dw4x + t221;
+    let t222 = 0.0825 * t218;
+    let t223 = a4x + t222;
     let a5z = a4y - 0.0825 * u4_21;
-    let t218 = a4z - 0.0825 * u4_31;
-    let w5x = c5 * w4x - s5 * w4z;
-    let w5y = -s5 * w4x - c5 * w4z;
-    let a5x = c5 * t217 - s5 * t218;
-    let a5y = -s5 * t217 - c5 * t218;
-    let t219 = qd[4] * w5y;
-    let t220 = -qd[4] * w5x;
+    let t224 = a4z - 0.0825 * u4_31;
+    let t225 = c5 * w4x;
+    let t226 = s5 * w4z;
+    let w5x = t225 - t226;
+    let t227 = s5 * w4x;
+    let t228 = c5 * w4z;
+    let w5y = -t227 - t228;
+    let a5x = c5 * t223 - s5 * t224;
+    let a5y = -s5 * t223 - c5 * t224;
+    let t229 = qd[4] * w5y;
+    let t230 = -qd[4] * w5x;
     let w5z = qd[4] + w4y;
-    let dw5x = c5 * dw4x + s5 * dw3y + t219;
-    let dw5y = c5 * dw3y - s5 * dw4x + t220;
-    let t221 = w5x * w5x;
-    let t222 = w5y * w5y;
-    let t223 = w5z * w5z;
-    let t224 = w5x * w5y;
-    let u5_12 = t224 - dw4y;
-    let t225 = w5x * w5z;
-    let u5_13 = dw5y + t225;
-    let u5_21 = dw4y + t224;
-    let t226 = w5y * w5z;
-    let u5_23 = t226 - dw5x;
-    let u5_31 = t225 - dw5y;
-    let u5_32 = dw5x + t226;
-    let t227 = t221 + t222;
-    let t228 = a5x + 0.384 * u5_13;
+    let dw5x = c5 * dw4x + s5 * dw3y + t229;
+    let dw5y = c5 * dw3y - s5 * dw4x + t230;
+    let t231 = w5x * w5x;
+    let t232 = w5y * w5y;
+    let t233 = w5z * w5z;
+    let t234 = w5x * w5y;
+    let u5_12 = t234 - dw4y;
+    let t235 = w5x * w5z;
+    let u5_13 = dw5y + t235;
+    let u5_21 = dw4y + t234;
+    let t236 = w5y * w5z;
+    let u5_23 = t236 - dw5x;
+    let u5_31 = t235 - dw5y;
+    let u5_32 = dw5x + t236;
+    let t237 = t231 + t232;
+    let t238 = a5x + 0.384 * u5_13;
     let a6z = -(a5y + 0.384 * u5_23);
-    let t229 = -0.384 * t227;
-    let t230 = a5z + t229;
-    let w6x = c6 * w5x + s6 * w5z;
+    let t239 = -0.384 * t237;
+    let t240 = a5z + t239;
+    let t241 = c6 * w5x;
+    let t242 = s6 * w5z;
+    let w6x = t241 + t242;
     let w6y = c6 * w5z - s6 * w5x;
-    let a6x = c6 * t228 + s6 * t230;
-    let a6y = c6 * t230 - s6 * t228;
-    let t231 = qd[5] * w6y;
-    let t232 = -qd[5] * w6x;
+    let a6x = c6 * t238 + s6 * t240;
+    let a6y = c6 * t240 - s6 * t238;
+    let t243 = qd[5] * w6y;
+    let t244 = -qd[5] * w6x;
     let w6z = qd[5] - w5y;
-    let dw6x = c6 * dw5x + s6 * dw4y + t231;
-    let dw6y = c6 * dw4y - s6 * dw5x + t232;
-    let t233 = w6x * w6x;
-    let t234 = w6y * w6y;
-    let t235 = w6z * w6z;
-    let t236 = t234 + t235;
-    let t237 = w6x * w6y;
-    let u6_12 = dw5y + t237;
-    let t238 = w6x * w6z;
-    let u6_13 = dw6y + t238;
-    let u6_21 = t237 - dw5y;
-    let t239 = w6y * w6z;
-    let u6_23 = t239 - dw6x;
-    let u6_31 = t238 - dw6y;
-    let u6_32 = dw6x + t239;
-    let t240 = -0.088 * t236;
-    let t241 = a6x + t240;
+    let dw6x = c6 * dw5x + s6 * dw4y + t243;
+    let dw6y = c6 * dw4y - s6 * dw5x + t244;
+    let t245 = w6x * w6x;
+    let t246 = w6y * w6y;
+    let t247 = w6z * w6z;
+    let t248 = t246 + t247;
+    let t249 = w6x * w6y;
+    let u6_12 = dw5y + t249;
+    let t250 = w6x * w6z;
+    let u6_13 = dw6y + t250;
+    let u6_21 = t249 - dw5y;
+    let t251 = w6y * w6z;
+    let u6_23 = t251 - dw6x;
+    let u6_31 = t250 - dw6y;
+    let u6_32 = dw6x + t251;
+    let t252 = -0.088 * t248;
+    let t253 = a6x + t252;
     let a7z = -(a6y + 0.088 * u6_21);
-    let t242 = a6z + 0.088 * u6_31;
-    let w7x = c7 * w6x + s7 * w6z;
+    let t254 = a6z + 0.088 * u6_31;
+    let t255 = c7 * w6x;
+    let t256 = s7 * w6z;
+    let w7x = t255 + t256;
     let w7y = c7 * w6z - s7 * w6x;
-    let a7x = c7 * t241 + s7 * t242;
-    let a7y = c7 * t242 - s7 * t241;
-    let t243 = qd[6] * w7y;
-    let t244 = -qd[6] * w7x;
+    let a7x = c7 * t253 + s7 * t254;
+    let a7y = c7 * t254 - s7 * t253;
+    let t257 = qd[6] * w7y;
+    let t258 = -qd[6] * w7x;
     let w7z = qd[6] - w6y;
-    let dw7x = c7 * dw6x - s7 * dw5y + t243;
-    let dw7y = -s7 * dw6x - c7 * dw5y + t244;
-    let t245 = w7x * w7x;
-    let t246 = w7y * w7y;
-    let t247 = w7z * w7z;
-    let t248 = w7x * w7y;
-    let u7_12 = dw6y + t248;
-    let t249 = w7x * w7z;
-    let u7_13 = dw7y + t249;
-    let u7_21 = t248 - dw6y;
-    let t250 = w7y * w7z;
-    let u7_23 = t250 - dw7x;
-    let u7_31 = t249 - dw7y;
-    let u7_32 = dw7x + t250;
-    let t251 = -0.010_517 * (t246 + t247);
-    let ac7x = a7x + t251 - 0.004_252 * u7_12 + 0.061_597 * u7_13;
-    let t252 = 0.004_252 * (t245 + t247);
-    let ac7y = a7y + 0.010_517 * u7_21 + t252 + 0.061_597 * u7_23;
-    let t253 = -0.061_597 * (t245 + t246);
-    let ac7z = a7z + 0.010_517 * u7_31 - 0.004_252 * u7_32 + t253;
+    let dw7x = c7 * dw6x - s7 * dw5y + t257;
+    let dw7y = -s7 * dw6x - c7 * dw5y + t258;
+    let t259 = w7x * w7x;
+    let t260 = w7y * w7y;
+    let t261 = w7z * w7z;
+    let t262 = w7x * w7y;
+    let u7_12 = dw6y + t262;
+    let t263 = w7x * w7z;
+    let u7_13 = dw7y + t263;
+    let u7_21 = t262 - dw6y;
+    let t264 = w7y * w7z;
+    let u7_23 = t264 - dw7x;
+    let u7_31 = t263 - dw7y;
+    let u7_32 = dw7x + t264;
+    let t265 = -0.010_517 * (t260 + t261);
+    let ac7x = a7x + t265 - 0.004_252 * u7_12 + 0.061_597 * u7_13;
+    let t266 = 0.004_252 * (t259 + t261);
+    let ac7y = a7y + 0.010_517 * u7_21 + t266 + 0.061_597 * u7_23;
+    let t267 = -0.061_597 * (t259 + t260);
+    let ac7z = a7z + 0.010_517 * u7_31 - 0.004_252 * u7_32 + t267;
     let f7x = 0.735_522 * ac7x;
     let f7y = 0.735_522 * ac7y;
     let f7z = 0.735_522 * ac7z;
@@ -6916,131 +6971,135 @@ pub fn forward_dynamics_derivatives(
     let iw7x = 0.012_516 * w7x - 0.000_428 * w7y - 0.001_196 * w7z;
     let iw7y = 0.010_027 * w7y - 0.000_428 * w7x - 0.000_741 * w7z;
     let iw7z = 0.004_815 * w7z - 0.001_196 * w7x - 0.000_741 * w7y;
-    let t254 = w7y * iw7z - w7z * iw7y;
-    let t255 = w7z * iw7x - w7x * iw7z;
-    let t256 = w7x * iw7y - w7y * iw7x;
-    let n7x = idw7x + t254 - 0.003_127_439_543_999_999_6 * ac7z
+    let t268 = w7y * iw7z - w7z * iw7y;
+    let t269 = w7z * iw7x - w7x * iw7z;
+    let t270 = w7x * iw7y - w7y * iw7x;
+    let n7x = idw7x + t268 - 0.003_127_439_543_999_999_6 * ac7z
         - 0.045_305_948_634 * ac7y;
-    let n7y = idw7y + t255 + 0.045_305_948_634 * ac7x - 0.007_735_484_874 * ac7z;
-    let tau7 = idw7z + t256 + 0.007_735_484_874 * ac7y
+    let n7y = idw7y + t269 + 0.045_305_948_634 * ac7x - 0.007_735_484_874 * ac7z;
+    let tau7 = idw7z + t270 + 0.007_735_484_874 * ac7y
         + 0.003_127_439_543_999_999_6 * ac7x;
-    let t257 = s7 * f7x + c7 * f7y;
-    let t258 = -0.060_149 * t236;
-    let ac6x = a6x + t258 - 0.014_117 * u6_12 - 0.010_517 * u6_13;
-    let t259 = 0.014_117 * (t233 + t235);
-    let ac6y = a6y + 0.060_149 * u6_21 + t259 - 0.010_517 * u6_23;
-    let t260 = 0.010_517 * (t233 + t234);
-    let ac6z = a6z + 0.060_149 * u6_31 - 0.014_117 * u6_32 + t260;
+    let t271 = s7 * f7x + c7 * f7y;
+    let t272 = -0.060_149 * t248;
+    let ac6x = a6x + t272 - 0.014_117 * u6_12 - 0.010_517 * u6_13;
+    let t273 = 0.014_117 * (t245 + t247);
+    let ac6y = a6y + 0.060_149 * u6_21 + t273 - 0.010_517 * u6_23;
+    let t274 = 0.010_517 * (t245 + t246);
+    let ac6z = a6z + 0.060_149 * u6_31 - 0.014_117 * u6_32 + t274;
     let idw6x = 0.001_964 * dw6x + 0.000_109 * dw6y + 0.001_158 * dw5y;
     let idw6y = 0.000_109 * dw6x + 0.004_354 * dw6y - 0.000_341 * dw5y;
     let idw6z = 0.000_341 * dw6y - 0.001_158 * dw6x - 0.005_433 * dw5y;
     let iw6x = 0.001_964 * w6x + 0.000_109 * w6y - 0.001_158 * w6z;
     let iw6y = 0.000_109 * w6x + 0.004_354 * w6y + 0.000_341 * w6z;
     let iw6z = 0.000_341 * w6y - 0.001_158 * w6x + 0.005_433 * w6z;
-    let t261 = w6y * iw6z - w6z * iw6y;
-    let t262 = w6z * iw6x - w6x * iw6z;
-    let t263 = w6x * iw6y - w6y * iw6x;
+    let t275 = w6y * iw6z - w6z * iw6y;
+    let t276 = w6z * iw6x - w6x * iw6z;
+    let t277 = w6x * iw6y - w6y * iw6x;
     let f6x = c7 * f7x - s7 * f7y + 1.666_555 * ac6x;
     let f6y = 1.666_555 * ac6y - f7z;
-    let f6z = t257 + 1.666_555 * ac6z;
-    let n6x = c7 * n7x - s7 * n7y + idw6x + t261 + 0.017_527_158_935_000_002 * ac6y
+    let f6z = t271 + 1.666_555 * ac6z;
+    let n6x = c7 * n7x - s7 * n7y + idw6x + t275 + 0.017_527_158_935_000_002 * ac6y
         - 0.023_526_756_935 * ac6z;
-    let n6y = -tau7 - 0.088 * t257 + idw6y + t262 - 0.017_527_158_935_000_002 * ac6x
+    let n6y = -tau7 - 0.088 * t271 + idw6y + t276 - 0.017_527_158_935_000_002 * ac6x
         - 0.100_241_616_695_000_01 * ac6z;
-    let tau6 = s7 * n7x + c7 * n7y - 0.064_725_936 * ac7z + idw6z + t263
+    let tau6 = s7 * n7x + c7 * n7y - 0.064_725_936 * ac7z + idw6z + t277
         + 0.100_241_616_695_000_01 * ac6y + 0.023_526_756_935 * ac6x;
-    let t264 = c6 * f6x - s6 * f6y;
-    let t265 = 0.011_953 * (t222 + t223);
-    let ac5x = a5x + t265 + 0.041_065 * u5_12 + 0.345_563 * u5_13;
-    let t266 = -0.041_065 * (t221 + t223);
-    let ac5y = a5y - 0.011_953 * u5_21 + t266 + 0.345_563 * u5_23;
-    let t267 = -0.345_563 * t227;
-    let ac5z = a5z - 0.011_953 * u5_31 + 0.041_065 * u5_32 + t267;
+    let t278 = c6 * f6x - s6 * f6y;
+    let t279 = 0.011_953 * (t232 + t233);
+    let ac5x = a5x + t279 + 0.041_065 * u5_12 + 0.345_563 * u5_13;
+    let t280 = -0.041_065 * (t231 + t233);
+    let ac5y = a5y - 0.011_953 * u5_21 + t280 + 0.345_563 * u5_23;
+    let t281 = -0.345_563 * t237;
+    let ac5z = a5z - 0.011_953 * u5_31 + 0.041_065 * u5_32 + t281;
     let idw5x = 0.035_549 * dw5x - 0.002_117 * dw5y - 0.004_037 * dw4y;
     let idw5y = 0.029_474 * dw5y - 0.002_117 * dw5x + 0.000_229 * dw4y;
     let idw5z = 0.000_229 * dw5y - 0.004_037 * dw5x + 0.008_627 * dw4y;
     let iw5x = 0.035_549 * w5x - 0.002_117 * w5y - 0.004_037 * w5z;
     let iw5y = 0.029_474 * w5y - 0.002_117 * w5x + 0.000_229 * w5z;
     let iw5z = 0.000_229 * w5y - 0.004_037 * w5x + 0.008_627 * w5z;
-    let t268 = w5y * iw5z - w5z * iw5y;
-    let t269 = w5z * iw5x - w5x * iw5z;
-    let t270 = w5x * iw5y - w5y * iw5x;
-    let f5x = t264 + 1.225_946 * ac5x;
+    let t282 = w5y * iw5z - w5z * iw5y;
+    let t283 = w5z * iw5x - w5x * iw5z;
+    let t284 = w5x * iw5y - w5y * iw5x;
+    let f5x = t278 + 1.225_946 * ac5x;
     let f5y = 1.225_946 * ac5y - f6z;
     let f5z = s6 * f6x + c6 * f6y + 1.225_946 * ac5z;
-    let n5x = c6 * n6x - s6 * n6y + 0.384 * f6z + idw5x + t268 + 0.050_343_472_49 * ac5z
+    let n5x = c6 * n6x - s6 * n6y + 0.384 * f6z + idw5x + t282 + 0.050_343_472_49 * ac5z
         - 0.423_641_577_598_000_03 * ac5y;
-    let n5y = 0.384 * t264 - tau6 + idw5y + t269 + 0.423_641_577_598_000_03 * ac5x
+    let n5y = 0.384 * t278 - tau6 + idw5y + t283 + 0.423_641_577_598_000_03 * ac5x
         + 0.014_653_732_538 * ac5z;
-    let tau5 = s6 * n6x + c6 * n6y + idw5z + t270 - 0.014_653_732_538 * ac5y
+    let tau5 = s6 * n6x + c6 * n6y + idw5z + t284 - 0.014_653_732_538 * ac5y
         - 0.050_343_472_49 * ac5x;
-    let t271 = s5 * f5x + c5 * f5y;
-    let t272 = 0.05317 * t212;
-    let ac4x = a4x + t272 + 0.104_419 * u4_12 + 0.027_454 * u4_13;
-    let t273 = -0.104_419 * (t209 + t211);
-    let ac4y = a4y - 0.05317 * u4_21 + t273 + 0.027_454 * u4_23;
-    let t274 = -0.027_454 * (t209 + t210);
-    let ac4z = a4z + 0.104_419 * u4_32 - 0.05317 * u4_31 + t274;
+    let t285 = s5 * f5x + c5 * f5y;
+    let t286 = 0.05317 * t218;
+    let ac4x = a4x + t286 + 0.104_419 * u4_12 + 0.027_454 * u4_13;
+    let t287 = -0.104_419 * (t215 + t217);
+    let ac4y = a4y - 0.05317 * u4_21 + t287 + 0.027_454 * u4_23;
+    let t288 = -0.027_454 * (t215 + t216);
+    let ac4z = a4z + 0.104_419 * u4_32 - 0.05317 * u4_31 + t288;
     let idw4x = 0.025_853 * dw4x + 0.007_796 * dw4y + 0.001_332 * dw3y;
     let idw4y = 0.007_796 * dw4x + 0.019_552 * dw4y - 0.008_641 * dw3y;
     let idw4z = 0.008_641 * dw4y - 0.001_332 * dw4x - 0.028_323 * dw3y;
     let iw4x = 0.025_853 * w4x + 0.007_796 * w4y - 0.001_332 * w4z;
     let iw4y = 0.007_796 * w4x + 0.019_552 * w4y + 0.008_641 * w4z;
     let iw4z = 0.008_641 * w4y - 0.001_332 * w4x + 0.028_323 * w4z;
-    let t275 = w4y * iw4z - w4z * iw4y;
-    let t276 = w4z * iw4x - w4x * iw4z;
-    let t277 = w4x * iw4y - w4y * iw4x;
+    let t289 = w4y * iw4z - w4z * iw4y;
+    let t290 = w4z * iw4x - w4x * iw4z;
+    let t291 = w4x * iw4y - w4y * iw4x;
     let f4x = c5 * f5x - s5 * f5y + 3.587_895 * ac4x;
     let f4y = f5z + 3.587_895 * ac4y;
-    let f4z = 3.587_895 * ac4z - t271;
-    let n4x = c5 * n5x - s5 * n5y + idw4x + t275 + 0.374_644_408_005 * ac4z
+    let f4z = 3.587_895 * ac4z - t285;
+    let n4x = c5 * n5x - s5 * n5y + idw4x + t289 + 0.374_644_408_005 * ac4z
         - 0.098_502_069_33 * ac4y;
-    let n4y = tau5 - 0.0825 * t271 + idw4y + t276 + 0.098_502_069_33 * ac4x
+    let n4y = tau5 - 0.0825 * t285 + idw4y + t290 + 0.098_502_069_33 * ac4x
         + 0.190_768_377_15 * ac4z;
-    let tau4 = -(s5 * n5x + c5 * n5y) - 0.0825 * f5z + idw4z + t277
+    let tau4 = -(s5 * n5x + c5 * n5y) - 0.0825 * f5z + idw4z + t291
         - 0.190_768_377_15 * ac4y - 0.374_644_408_005 * ac4x;
-    let t278 = -0.027_518 * t198;
-    let ac3x = a3x + t278 + 0.039_252 * u3_12 + 0.249_498 * u3_13;
-    let t279 = -0.039_252 * (t195 + t197);
-    let ac3y = a3y + 0.027_518 * u3_21 + t279 + 0.249_498 * u3_23;
-    let t280 = -0.249_498 * t202;
-    let ac3z = a3z + 0.027_518 * u3_31 + 0.039_252 * u3_32 + t280;
+    let t292 = -0.027_518 * t202;
+    let ac3x = a3x + t292 + 0.039_252 * u3_12 + 0.249_498 * u3_13;
+    let t293 = -0.039_252 * (t199 + t201);
+    let ac3y = a3y + 0.027_518 * u3_21 + t293 + 0.249_498 * u3_23;
+    let t294 = -0.249_498 * t206;
+    let ac3z = a3z + 0.027_518 * u3_31 + 0.039_252 * u3_32 + t294;
     let idw3x = 0.037_242 * dw3x - 0.004_761 * dw3y + 0.011_396 * dw2y;
     let idw3y = 0.036_155 * dw3y - 0.004_761 * dw3x + 0.012_805 * dw2y;
     let idw3z = -0.011_396 * dw3x - 0.012_805 * dw3y - 0.01083 * dw2y;
     let iw3x = 0.037_242 * w3x - 0.004_761 * w3y - 0.011_396 * w3z;
     let iw3y = 0.036_155 * w3y - 0.004_761 * w3x - 0.012_805 * w3z;
     let iw3z = 0.01083 * w3z - 0.011_396 * w3x - 0.012_805 * w3y;
-    let t281 = w3y * iw3z - w3z * iw3y;
-    let t282 = w3z * iw3x - w3x * iw3z;
-    let t283 = w3x * iw3y - w3y * iw3x;
-    let n3x = c4 * n4x - s4 * n4y + 0.316 * f4z + idw3x + t281 + 0.126_729_164_208 * ac3z
+    let t295 = w3y * iw3z - w3z * iw3y;
+    let t296 = w3z * iw3x - w3x * iw3z;
+    let t297 = w3x * iw3y - w3y * iw3x;
+    let n3x = c4 * n4x - s4 * n4y + 0.316 * f4z + idw3x + t295 + 0.126_729_164_208 * ac3z
         - 0.805_530_240_792 * ac3y;
     let n3y = 0.316 * (c4 * f4x - s4 * f4y) - 0.0825 * (s4 * f4x + c4 * f4y) - tau4
-        + idw3y + t282 + 0.805_530_240_792 * ac3x - 0.088_844_724_872 * ac3z;
-    let tau3 = s4 * n4x + c4 * n4y - 0.0825 * f4z + idw3z + t283
+        + idw3y + t296 + 0.805_530_240_792 * ac3x - 0.088_844_724_872 * ac3z;
+    let tau3 = s4 * n4x + c4 * n4y - 0.0825 * f4z + idw3z + t297
         + 0.088_844_724_872 * ac3y - 0.126_729_164_208 * ac3x;
-    let t284 = t191 * t191;
-    let t285 = t192 * t192;
-    let t286 = qd[1] * qd[1];
+    let t298 = t191 * t191;
+    let t299 = t192 * t192;
+    let t300 = qd[1] * qd[1];
     let u2_12 = t191 * t192;
-    let t287 = 0.003_141 * (t285 + t286);
-    let ac2x = a2x + t287 - 0.02872 * u2_12;
-    let t288 = 0.02872 * (t284 + t286);
-    let ac2y = t288 - a3z - 0.003_141 * u2_12;
-    let t289 = -0.003_495 * (t284 + t285);
-    let ac2z = 0.006_282 * dw2y - 0.05744 * dw2x + t289;
+    let t301 = 0.003_141 * (t299 + t300);
+    let ac2x = a2x + t301 - 0.02872 * u2_12;
+    let t302 = 0.02872 * (t298 + t300);
+    let ac2y = t302 - a3z - 0.003_141 * u2_12;
+    let t303 = -0.003_495 * (t298 + t299);
+    let ac2z = 0.006_282 * dw2y - 0.05744 * dw2x + t303;
     let idw2x = 0.007_962 * dw2x - 0.003_925 * dw2y;
     let idw2y = 0.02811 * dw2y - 0.003_925 * dw2x;
     let idw2z = 0.010_254 * dw2x + 0.000_704 * dw2y;
-    let iw2x = 0.003_925 * t192 - 0.007_962 * t191 + 0.010_254 * qd[1];
-    let iw2y = 0.003_925 * t191 - 0.02811 * t192 + 0.000_704 * qd[1];
+    let t304 = 0.003_925 * t192;
+    let iw2x = t304 - 0.007_962 * t191 + 0.010_254 * qd[1];
+    let t305 = 0.003_925 * t191;
+    let iw2y = t305 - 0.02811 * t192 + 0.000_704 * qd[1];
     let iw2z = 0.025_995 * qd[1] - 0.010_254 * t191 - 0.000_704 * t192;
-    let t290 = -t192 * iw2z - qd[1] * iw2y;
-    let t291 = qd[1] * iw2x + t191 * iw2z;
-    let n2x = c3 * n3x - s3 * n3y + idw2x + t290 - 0.018_579_714_719_999_998 * ac2z
+    let t306 = t192 * iw2z;
+    let t307 = -t306 - qd[1] * iw2y;
+    let t308 = t191 * iw2z;
+    let t309 = qd[1] * iw2x + t308;
+    let n2x = c3 * n3x - s3 * n3y + idw2x + t307 - 0.018_579_714_719_999_998 * ac2z
         - 0.002_261_006_369_999_999_7 * ac2y;
-    let n2y = idw2y + t291 + 0.002_261_006_369_999_999_7 * ac2x
+    let n2y = idw2y + t309 + 0.002_261_006_369_999_999_7 * ac2x
         + 0.002_031_994_566 * ac2z - tau3;
     let tau2 = s3 * n3x + c3 * n3y + idw2z + t192 * iw2x - t191 * iw2y
         + 0.018_579_714_719_999_998 * ac2x - 0.002_031_994_566 * ac2y;
@@ -7101,6 +7160,25 @@ pub fn forward_dynamics_derivatives(
         - l72 * qdd7;
     let qdd1 = inv_d1 * z1 - l21 * qdd2 - l31 * qdd3 - l41 * qdd4 - l51 * qdd5
         - l61 * qdd6 - l71 * qdd7;
+    let t310 = c3 * t192;
+    let t311 = s3 * t192;
+    let t312 = t193 - t194;
+    let t313 = c3 * a3z;
+    let t314 = s3 * a3z;
+    let t317 = 2.0 * t191 * w3z;
+    let t321 = t191 * w3x;
+    let t323 = t191 * w3y;
+    let t326 = s4 * t191;
+    let t327 = c4 * t191;
+    let t355 = 0.011_396 * t191;
+    let t356 = 0.012_805 * t191;
+    let t357 = 0.01083 * t191;
+    let t358 = t191 * iw3y;
+    let t359 = t191 * iw3x;
+    let t360 = t299 - t298;
+    let t361 = -t305 - 0.007_962 * t192;
+    let t362 = t304 + 0.02811 * t191;
+    let t363 = 0.000_704 * t191 - 0.010_254 * t192;
     let dm12_dq2 = s2 * ic2_23 - c2 * ic2_13;
     let dir2_33_dq2 = -(c2 * t140 + s2 * (s2 * t139 - c2 * ic2_11))
         - (c2 * (s2 * ic2_22 - c2 * ic2_12) - s2 * t141);
@@ -7109,15 +7187,15 @@ pub fn forward_dynamics_derivatives(
     let dm15_dq2 = -c2 * n5at2x - s2 * m35;
     let dm16_dq2 = -c2 * n6at2x - s2 * m36;
     let dm17_dq2 = -c2 * n7at2x - s2 * m37;
-    let t343 = -t125 - t126;
-    let t344 = -t128 - t129;
+    let t364 = -t125 - t126;
+    let t365 = -t128 - t129;
     let dn3at2x_dq3 = -t131 - t132;
-    let dir3_11_dq3 = c3 * t343 - t135 - (t136 + s3 * t344);
-    let dir3_13_dq3 = t133 + s3 * t343 + t134 + c3 * t344;
+    let dir3_11_dq3 = c3 * t364 - t135 - (t136 + s3 * t365);
+    let dir3_13_dq3 = t133 + s3 * t364 + t134 + c3 * t365;
     let dir3_33_dq3 = t135 + c3 * t127 + t136 - s3 * t130;
-    let t345 = s2 * dn3at2x_dq3;
+    let t366 = s2 * dn3at2x_dq3;
     let dm12_dq3 = -s2 * dir3_13_dq3 - c2 * dir3_23_dq3;
-    let dir2_33_dq3 = -s2 * (-s2 * dir3_11_dq3 - c2 * (t137 + t138)) - c2 * t345;
+    let dir2_33_dq3 = -s2 * (-s2 * dir3_11_dq3 - c2 * (t137 + t138)) - c2 * t366;
     let dn4at2x_dq3 = -t145 - t146;
     let dm14_dq3 = -s2 * dn4at2x_dq3;
     let dn5at2x_dq3 = -t153 - t154;
@@ -7126,42 +7204,42 @@ pub fn forward_dynamics_derivatives(
     let dm16_dq3 = -s2 * dn6at2x_dq3;
     let dn7at2x_dq3 = -t189 - t190;
     let dm17_dq3 = -s2 * dn7at2x_dq3;
-    let t346 = -t96 - t97;
-    let t347 = -t99 - t100;
+    let t367 = -t96 - t97;
+    let t368 = -t99 - t100;
     let dn4at3x_dq4 = -t102 - t103;
-    let dir4_11_dq4 = c4 * t346 - t106 - (t107 + s4 * t347);
-    let dir4_13_dq4 = t104 + s4 * t346 + c4 * t347 - t105;
-    let t348 = t108 + t109;
+    let dir4_11_dq4 = c4 * t367 - t106 - (t107 + s4 * t368);
+    let dir4_13_dq4 = t104 + s4 * t367 + c4 * t368 - t105;
+    let t369 = t108 + t109;
     let dir4_33_dq4 = t106 + t110 + t107 + t111;
-    let t349 = 0.632 * hr4x;
-    let dic3_11_dq4 = dir4_11_dq4 + t349;
+    let t370 = 0.632 * hr4x;
+    let dic3_11_dq4 = dir4_11_dq4 + t370;
     let dic3_13_dq4 = t143 + dir4_13_dq4 - t142;
-    let t350 = 0.165 * f4at3x;
-    let dic3_22_dq4 = t349 + t350;
-    let t351 = t143 + t104 - t112 - (t105 + t113) - t142;
-    let dm33_dq4 = dir4_33_dq4 + t350;
-    let t352 = c3 * dic3_11_dq4 - s3 * t348;
-    let t353 = c3 * dn4at3x_dq4;
-    let t354 = -t353 - s3 * dic3_22_dq4;
+    let t371 = 0.165 * f4at3x;
+    let dic3_22_dq4 = t370 + t371;
+    let t372 = t143 + t104 - t112 - (t105 + t113) - t142;
+    let dm33_dq4 = dir4_33_dq4 + t371;
+    let t373 = c3 * dic3_11_dq4 - s3 * t369;
+    let t374 = c3 * dn4at3x_dq4;
+    let t375 = -t374 - s3 * dic3_22_dq4;
     let dn3at2x_dq4 = c3 * dic3_13_dq4 - s3 * dir4_23_dq4;
-    let t355 = s3 * dn4at3x_dq4;
+    let t376 = s3 * dn4at3x_dq4;
     let dm23_dq4 = s3 * dic3_13_dq4 + c3 * dir4_23_dq4;
-    let dir3_11_dq4 = c3 * t352 - s3 * t354;
-    let dir3_13_dq4 = s3 * t352 + c3 * t354;
-    let ddir3_23_dq3_dq4 = -t145 - c3 * t351;
-    let dir3_23_dq4 = t144 - s3 * t351;
-    let dir3_33_dq4 = s3 * (s3 * dic3_11_dq4 + c3 * t348)
-        + c3 * (c3 * dic3_22_dq4 - t355);
-    let t356 = s2 * dn3at2x_dq4;
-    let t357 = c2 * dm33_dq4;
+    let dir3_11_dq4 = c3 * t373 - s3 * t375;
+    let dir3_13_dq4 = s3 * t373 + c3 * t375;
+    let ddir3_23_dq3_dq4 = -t145 - c3 * t372;
+    let dir3_23_dq4 = t144 - s3 * t372;
+    let dir3_33_dq4 = s3 * (s3 * dic3_11_dq4 + c3 * t369)
+        + c3 * (c3 * dic3_22_dq4 - t376);
+    let t377 = s2 * dn3at2x_dq4;
+    let t378 = c2 * dm33_dq4;
     let dm12_dq4 = -s2 * dir3_13_dq4 - c2 * dir3_23_dq4;
     let dir2_33_dq4 = -s2 * (-s2 * dir3_11_dq4 - c2 * ddir3_23_dq3_dq4)
-        - c2 * (t356 - t357);
-    let dm13_dq4 = t357 - t356;
+        - c2 * (t377 - t378);
+    let dm13_dq4 = t378 - t377;
     let df4at3x_dq4 = t91 - t90;
     let dn4at3y_dq4 = 0.316 * df4at3x_dq4 - 0.0825 * f4at3x;
-    let dn4at2x_dq4 = t353 - s3 * dn4at3y_dq4;
-    let dm24_dq4 = t355 + c3 * dn4at3y_dq4;
+    let dn4at2x_dq4 = t374 - s3 * dn4at3y_dq4;
+    let dm24_dq4 = t376 + c3 * dn4at3y_dq4;
     let dm14_dq4 = c2 * n4at3x - s2 * dn4at2x_dq4;
     let dn5at3x_dq4 = -t148 - t149;
     let dn5at3y_dq4 = -0.316 * f5at3z - 0.0825 * f5at3x;
@@ -7180,57 +7258,57 @@ pub fn forward_dynamics_derivatives(
     let dn7at2x_dq4 = c3 * dn7at3x_dq4 - s3 * dn7at3y_dq4;
     let dm27_dq4 = s3 * dn7at3x_dq4 + c3 * dn7at3y_dq4;
     let dm17_dq4 = c2 * dm37_dq4 - s2 * dn7at2x_dq4;
-    let t358 = t65 - t64;
-    let t359 = t68 - t67;
+    let t379 = t65 - t64;
+    let t380 = t68 - t67;
     let dm45_dq5 = t71 - t70;
     let dir5_11_dq5 = t76 + t80 - (t77 + t81);
     let dir5_13_dq5 = -(t74 + t82) - (t75 + t83);
     let dir5_23_dq5 = t79 - t78;
-    let dir5_33_dq5 = -(t80 + s5 * t358) - (c5 * t359 - t81);
+    let dir5_33_dq5 = -(t80 + s5 * t379) - (c5 * t380 - t81);
     let dic4_13_dq5 = t147 + dir5_13_dq5;
     let dic4_22_dq5 = -0.165 * hr5z;
-    let t360 = t147 + c5 * t358 - t82 - (t83 + s5 * t359);
+    let t381 = t147 + c5 * t379 - t82 - (t83 + s5 * t380);
     let dm44_dq5 = dir5_33_dq5 + dic4_22_dq5;
-    let t361 = c4 * dir5_11_dq5 - s4 * ir5_23;
-    let t362 = c4 * m45;
-    let t363 = t362 - s4 * dic4_22_dq5;
+    let t382 = c4 * dir5_11_dq5 - s4 * ir5_23;
+    let t383 = c4 * m45;
+    let t384 = t383 - s4 * dic4_22_dq5;
     let dn4at3x_dq5 = c4 * dic4_13_dq5 - s4 * dir5_23_dq5;
-    let t364 = s4 * dir5_11_dq5 + c4 * ir5_23;
-    let t365 = s4 * m45;
-    let t366 = t365 + c4 * dic4_22_dq5;
+    let t385 = s4 * dir5_11_dq5 + c4 * ir5_23;
+    let t386 = s4 * m45;
+    let t387 = t386 + c4 * dic4_22_dq5;
     let dm34_dq5 = s4 * dic4_13_dq5 + c4 * dir5_23_dq5;
-    let dir4_11_dq5 = c4 * t361 - s4 * t363;
-    let dir4_13_dq5 = s4 * t361 + c4 * t363;
-    let ddir4_23_dq4_dq5 = s4 * dm45_dq5 - c4 * t360;
-    let dir4_23_dq5 = -s4 * t360 - c4 * dm45_dq5;
-    let dir4_33_dq5 = s4 * t364 + c4 * t366;
-    let t367 = 0.632 * f5at3z;
-    let dic3_11_dq5 = dir4_11_dq5 + t367;
+    let dir4_11_dq5 = c4 * t382 - s4 * t384;
+    let dir4_13_dq5 = s4 * t382 + c4 * t384;
+    let ddir4_23_dq4_dq5 = s4 * dm45_dq5 - c4 * t381;
+    let dir4_23_dq5 = -s4 * t381 - c4 * dm45_dq5;
+    let dir4_33_dq5 = s4 * t385 + c4 * t387;
+    let t388 = 0.632 * f5at3z;
+    let dic3_11_dq5 = dir4_11_dq5 + t388;
     let dic3_12_dq5 = t147 - dn4at3x_dq5;
     let dic3_13_dq5 = t152 + dir4_13_dq5 - t151;
-    let t368 = t147 + ddir4_23_dq4_dq5;
-    let t369 = 0.165 * f5at3x;
-    let dic3_22_dq5 = dm44_dq5 + t367 + t369;
+    let t389 = t147 + ddir4_23_dq4_dq5;
+    let t390 = 0.165 * f5at3x;
+    let dic3_22_dq5 = dm44_dq5 + t388 + t390;
     let dic3_23_dq5 = t150 + dir4_23_dq5;
-    let t370 = t152 + c4 * t364 - s4 * t366 - t151;
-    let t371 = t150 - dm34_dq5;
-    let dm33_dq5 = dir4_33_dq5 + t369;
-    let t372 = c3 * dic3_11_dq5 - s3 * t368;
-    let t373 = c3 * dic3_12_dq5 - s3 * dic3_22_dq5;
+    let t391 = t152 + c4 * t385 - s4 * t387 - t151;
+    let t392 = t150 - dm34_dq5;
+    let dm33_dq5 = dir4_33_dq5 + t390;
+    let t393 = c3 * dic3_11_dq5 - s3 * t389;
+    let t394 = c3 * dic3_12_dq5 - s3 * dic3_22_dq5;
     let dn3at2x_dq5 = c3 * dic3_13_dq5 - s3 * dic3_23_dq5;
     let dm23_dq5 = s3 * dic3_13_dq5 + c3 * dic3_23_dq5;
-    let dir3_11_dq5 = c3 * t372 - s3 * t373;
-    let dir3_13_dq5 = s3 * t372 + c3 * t373;
-    let ddir3_23_dq3_dq5 = s3 * t371 - c3 * t370;
-    let dir3_23_dq5 = -s3 * t370 - c3 * t371;
-    let dir3_33_dq5 = s3 * (s3 * dic3_11_dq5 + c3 * t368)
+    let dir3_11_dq5 = c3 * t393 - s3 * t394;
+    let dir3_13_dq5 = s3 * t393 + c3 * t394;
+    let ddir3_23_dq3_dq5 = s3 * t392 - c3 * t391;
+    let dir3_23_dq5 = -s3 * t391 - c3 * t392;
+    let dir3_33_dq5 = s3 * (s3 * dic3_11_dq5 + c3 * t389)
         + c3 * (s3 * dic3_12_dq5 + c3 * dic3_22_dq5);
-    let t374 = s2 * dn3at2x_dq5;
-    let t375 = c2 * dm33_dq5;
+    let t395 = s2 * dn3at2x_dq5;
+    let t396 = c2 * dm33_dq5;
     let dm12_dq5 = -s2 * dir3_13_dq5 - c2 * dir3_23_dq5;
     let dir2_33_dq5 = -s2 * (-s2 * dir3_11_dq5 - c2 * ddir3_23_dq3_dq5)
-        - c2 * (t374 - t375);
-    let dm13_dq5 = t375 - t374;
+        - c2 * (t395 - t396);
+    let dm13_dq5 = t396 - t395;
     let dn4at3y_dq5 = dn5at3y_dq4 - dm44_dq5;
     let dn4at2x_dq5 = c3 * dn4at3x_dq5 - s3 * dn4at3y_dq5;
     let dm24_dq5 = s3 * dn4at3x_dq5 + c3 * dn4at3y_dq5;
@@ -7239,20 +7317,20 @@ pub fn forward_dynamics_derivatives(
     let dn5at4y_dq5 = 0.0825 * df5at4z_dq5;
     let df5at3x_dq5 = c4 * f5at4z;
     let df5at3z_dq5 = s4 * f5at4z;
-    let ddm35_dq4_dq5 = t362 - s4 * dn5at4y_dq5;
+    let ddm35_dq4_dq5 = t383 - s4 * dn5at4y_dq5;
     let dn5at3x_dq5 = ddm35_dq4_dq5 + 0.316 * df5at4z_dq5;
     let dn5at3y_dq5 = 0.316 * df5at3x_dq5 - 0.0825 * df5at3z_dq5 - dm45_dq5;
-    let dm35_dq5 = t365 + c4 * dn5at4y_dq5 - dn5at4y_dq5;
+    let dm35_dq5 = t386 + c4 * dn5at4y_dq5 - dn5at4y_dq5;
     let dn5at2x_dq5 = c3 * dn5at3x_dq5 - s3 * dn5at3y_dq5;
     let dm25_dq5 = s3 * dn5at3x_dq5 + c3 * dn5at3y_dq5;
     let dm15_dq5 = c2 * dm35_dq5 - s2 * dn5at2x_dq5;
     let ddn6at4x_dq5_dq5 = t157 - t156;
     let dn6at4y_dq5 = -0.0825 * f6at4x;
     let ddm36_dq4_dq5 = c4 * dn6at4x_dq5 - s4 * dn6at4y_dq5;
-    let t376 = -0.316 * f6at4x;
-    let t377 = 0.0825 * s4 * f6at3y - 0.316 * c4 * f6at3y;
-    let dn6at3x_dq5 = ddm36_dq4_dq5 + t376;
-    let dn6at3y_dq5 = t377 - ddn6at4x_dq5_dq5;
+    let t397 = -0.316 * f6at4x;
+    let t398 = 0.0825 * s4 * f6at3y - 0.316 * c4 * f6at3y;
+    let dn6at3x_dq5 = ddm36_dq4_dq5 + t397;
+    let dn6at3y_dq5 = t398 - ddn6at4x_dq5_dq5;
     let dm36_dq5 = -dn6at4y_dq5 + s4 * dn6at4x_dq5 + c4 * dn6at4y_dq5;
     let dn6at2x_dq5 = c3 * dn6at3x_dq5 - s3 * dn6at3y_dq5;
     let dm26_dq5 = s3 * dn6at3x_dq5 + c3 * dn6at3y_dq5;
@@ -7263,90 +7341,90 @@ pub fn forward_dynamics_derivatives(
     let df7at3x_dq5 = c4 * f7at4z;
     let df7at3z_dq5 = s4 * f7at4z;
     let ddm37_dq4_dq5 = c4 * dn7at4x_dq5 - s4 * dn7at4y_dq5;
-    let t378 = 0.316 * df7at4z_dq5;
-    let t379 = 0.316 * df7at3x_dq5 - 0.0825 * df7at3z_dq5;
-    let dn7at3x_dq5 = ddm37_dq4_dq5 + t378;
-    let dn7at3y_dq5 = t379 - ddn7at4x_dq5_dq5;
+    let t399 = 0.316 * df7at4z_dq5;
+    let t400 = 0.316 * df7at3x_dq5 - 0.0825 * df7at3z_dq5;
+    let dn7at3x_dq5 = ddm37_dq4_dq5 + t399;
+    let dn7at3y_dq5 = t400 - ddn7at4x_dq5_dq5;
     let dm37_dq5 = s4 * dn7at4x_dq5 + c4 * dn7at4y_dq5 - dn7at4y_dq5;
     let dn7at2x_dq5 = c3 * dn7at3x_dq5 - s3 * dn7at3y_dq5;
     let dm27_dq5 = s3 * dn7at3x_dq5 + c3 * dn7at3y_dq5;
     let dm17_dq5 = c2 * dm37_dq5 - s2 * dn7at2x_dq5;
-    let t380 = -t36 - t37;
-    let t381 = -t39 - t40;
+    let t401 = -t36 - t37;
+    let t402 = -t39 - t40;
     let dn6at5x_dq6 = -t42 - t43;
-    let dir6_11_dq6 = c6 * t380 - t46 - (t47 + s6 * t381);
-    let dir6_13_dq6 = t44 + s6 * t380 + c6 * t381 - t45;
-    let t382 = t48 + t49;
+    let dir6_11_dq6 = c6 * t401 - t46 - (t47 + s6 * t402);
+    let dir6_13_dq6 = t44 + s6 * t401 + c6 * t402 - t45;
+    let t403 = t48 + t49;
     let dir6_33_dq6 = t46 + t50 + t47 + t51;
     let dic5_22_dq6 = 0.768 * hr6x;
     let dic5_11_dq6 = dir6_11_dq6 + dic5_22_dq6;
     let dic5_13_dq6 = dir6_13_dq6 - t155;
-    let t383 = t44 - t52 - (t45 + t53) - t155;
-    let t384 = c5 * dic5_11_dq6 - s5 * t382;
-    let t385 = c5 * dn6at5x_dq6;
-    let t386 = -t385 - s5 * dic5_22_dq6;
+    let t404 = t44 - t52 - (t45 + t53) - t155;
+    let t405 = c5 * dic5_11_dq6 - s5 * t403;
+    let t406 = c5 * dn6at5x_dq6;
+    let t407 = -t406 - s5 * dic5_22_dq6;
     let dir5_12_dq6 = c5 * dic5_13_dq6 - s5 * dir6_23_dq6;
-    let t387 = -s5 * dic5_11_dq6 - c5 * t382;
-    let t388 = s5 * dn6at5x_dq6;
-    let t389 = t388 - c5 * dic5_22_dq6;
+    let t408 = -s5 * dic5_11_dq6 - c5 * t403;
+    let t409 = s5 * dn6at5x_dq6;
+    let t410 = t409 - c5 * dic5_22_dq6;
     let dm45_dq6 = -s5 * dic5_13_dq6 - c5 * dir6_23_dq6;
-    let dir5_11_dq6 = c5 * t384 - s5 * t386;
-    let dir5_13_dq6 = -s5 * t384 - c5 * t386;
-    let dir5_23_dq6 = t156 - s5 * t383;
-    let dir5_33_dq6 = -s5 * t387 - c5 * t389;
+    let dir5_11_dq6 = c5 * t405 - s5 * t407;
+    let dir5_13_dq6 = -s5 * t405 - c5 * t407;
+    let dir5_23_dq6 = t156 - s5 * t404;
+    let dir5_33_dq6 = -s5 * t408 - c5 * t410;
     let dic4_12_dq6 = t160 + dir5_12_dq6;
     let dic4_13_dq6 = dir5_13_dq6 - t159;
-    let t390 = t160 + t158 + c5 * t383;
-    let t391 = -0.165 * f6at4x;
-    let dic4_22_dq6 = dir6_33_dq6 + t391;
-    let t392 = c5 * t387 - s5 * t389 - t159;
-    let dm44_dq6 = dir5_33_dq6 + t391;
-    let t393 = c4 * dir5_11_dq6 - s4 * t390;
-    let t394 = c4 * dic4_12_dq6 - s4 * dic4_22_dq6;
+    let t411 = t160 + t158 + c5 * t404;
+    let t412 = -0.165 * f6at4x;
+    let dic4_22_dq6 = dir6_33_dq6 + t412;
+    let t413 = c5 * t408 - s5 * t410 - t159;
+    let dm44_dq6 = dir5_33_dq6 + t412;
+    let t414 = c4 * dir5_11_dq6 - s4 * t411;
+    let t415 = c4 * dic4_12_dq6 - s4 * dic4_22_dq6;
     let dn4at3x_dq6 = c4 * dic4_13_dq6 - s4 * dir5_23_dq6;
-    let t395 = s4 * dir5_11_dq6 + c4 * t390;
-    let t396 = s4 * dic4_12_dq6 + c4 * dic4_22_dq6;
+    let t416 = s4 * dir5_11_dq6 + c4 * t411;
+    let t417 = s4 * dic4_12_dq6 + c4 * dic4_22_dq6;
     let dm34_dq6 = s4 * dic4_13_dq6 + c4 * dir5_23_dq6;
-    let dir4_11_dq6 = c4 * t393 - s4 * t394;
-    let dir4_13_dq6 = s4 * t393 + c4 * t394;
-    let ddir4_23_dq4_dq6 = s4 * dm45_dq6 - c4 * t392;
-    let dir4_23_dq6 = -s4 * t392 - c4 * dm45_dq6;
-    let dir4_33_dq6 = s4 * t395 + c4 * t396;
-    let t397 = 0.632 * f6at3z;
-    let dic3_11_dq6 = dir4_11_dq6 + t397;
+    let dir4_11_dq6 = c4 * t414 - s4 * t415;
+    let dir4_13_dq6 = s4 * t414 + c4 * t415;
+    let ddir4_23_dq4_dq6 = s4 * dm45_dq6 - c4 * t413;
+    let dir4_23_dq6 = -s4 * t413 - c4 * dm45_dq6;
+    let dir4_33_dq6 = s4 * t416 + c4 * t417;
+    let t418 = 0.632 * f6at3z;
+    let dic3_11_dq6 = dir4_11_dq6 + t418;
     let dic3_12_dq6 = -t159 - dn4at3x_dq6;
     let dic3_13_dq6 = t167 + dir4_13_dq6 - t166;
-    let t398 = ddir4_23_dq4_dq6 - t159;
-    let t399 = 0.165 * f6at3x;
-    let dic3_22_dq6 = dm44_dq6 + t397 + t399;
+    let t419 = ddir4_23_dq4_dq6 - t159;
+    let t420 = 0.165 * f6at3x;
+    let dic3_22_dq6 = dm44_dq6 + t418 + t420;
     let dic3_23_dq6 = t165 + dir4_23_dq6;
-    let t400 = t167 + c4 * t395 - s4 * t396 - t166;
-    let t401 = t165 - dm34_dq6;
-    let dm33_dq6 = dir4_33_dq6 + t399;
-    let t402 = c3 * dic3_11_dq6 - s3 * t398;
-    let t403 = c3 * dic3_12_dq6 - s3 * dic3_22_dq6;
+    let t421 = t167 + c4 * t416 - s4 * t417 - t166;
+    let t422 = t165 - dm34_dq6;
+    let dm33_dq6 = dir4_33_dq6 + t420;
+    let t423 = c3 * dic3_11_dq6 - s3 * t419;
+    let t424 = c3 * dic3_12_dq6 - s3 * dic3_22_dq6;
     let dn3at2x_dq6 = c3 * dic3_13_dq6 - s3 * dic3_23_dq6;
     let dm23_dq6 = s3 * dic3_13_dq6 + c3 * dic3_23_dq6;
-    let dir3_11_dq6 = c3 * t402 - s3 * t403;
-    let dir3_13_dq6 = s3 * t402 + c3 * t403;
-    let ddir3_23_dq3_dq6 = s3 * t401 - c3 * t400;
-    let dir3_23_dq6 = -s3 * t400 - c3 * t401;
-    let dir3_33_dq6 = s3 * (s3 * dic3_11_dq6 + c3 * t398)
+    let dir3_11_dq6 = c3 * t423 - s3 * t424;
+    let dir3_13_dq6 = s3 * t423 + c3 * t424;
+    let ddir3_23_dq3_dq6 = s3 * t422 - c3 * t421;
+    let dir3_23_dq6 = -s3 * t421 - c3 * t422;
+    let dir3_33_dq6 = s3 * (s3 * dic3_11_dq6 + c3 * t419)
         + c3 * (s3 * dic3_12_dq6 + c3 * dic3_22_dq6);
-    let t404 = s2 * dn3at2x_dq6;
-    let t405 = c2 * dm33_dq6;
+    let t425 = s2 * dn3at2x_dq6;
+    let t426 = c2 * dm33_dq6;
     let dm12_dq6 = -s2 * dir3_13_dq6 - c2 * dir3_23_dq6;
     let dir2_33_dq6 = -s2 * (-s2 * dir3_11_dq6 - c2 * ddir3_23_dq3_dq6)
-        - c2 * (t404 - t405);
-    let dm13_dq6 = t405 - t404;
+        - c2 * (t425 - t426);
+    let dm13_dq6 = t426 - t425;
     let dn4at3y_dq6 = dn6at3y_dq4 - dm44_dq6;
     let dn4at2x_dq6 = c3 * dn4at3x_dq6 - s3 * dn4at3y_dq6;
     let dm24_dq6 = s3 * dn4at3x_dq6 + c3 * dn4at3y_dq6;
     let dm14_dq6 = c2 * dm34_dq6 - s2 * dn4at2x_dq6;
     let dn5at4y_dq6 = dn6at4y_dq5 + dir6_33_dq6;
     let ddm35_dq4_dq6 = c4 * dir5_12_dq6 - s4 * dn5at4y_dq6;
-    let dn5at3x_dq6 = t376 + ddm35_dq4_dq6;
-    let dn5at3y_dq6 = t377 - dm45_dq6;
+    let dn5at3x_dq6 = t397 + ddm35_dq4_dq6;
+    let dn5at3y_dq6 = t398 - dm45_dq6;
     let dm35_dq6 = -dn6at4y_dq5 + s4 * dir5_12_dq6 + c4 * dn5at4y_dq6;
     let dn5at2x_dq6 = c3 * dn5at3x_dq6 - s3 * dn5at3y_dq6;
     let dm25_dq6 = s3 * dn5at3x_dq6 + c3 * dn5at3y_dq6;
@@ -7355,676 +7433,745 @@ pub fn forward_dynamics_derivatives(
     let dn6at5y_dq6 = 0.384 * df6at5x_dq6;
     let df6at4x_dq6 = c5 * df6at5x_dq6;
     let df6at3y_dq6 = s5 * df6at5x_dq6;
-    let dn6at4x_dq6 = t385 - s5 * dn6at5y_dq6;
-    let ddn6at4x_dq5_dq6 = -t388 - c5 * dn6at5y_dq6;
-    let t406 = 0.0825 * df6at3y_dq6;
-    let dn6at4y_dq6 = n6at5x - t406;
+    let dn6at4x_dq6 = t406 - s5 * dn6at5y_dq6;
+    let ddn6at4x_dq5_dq6 = -t409 - c5 * dn6at5y_dq6;
+    let t427 = 0.0825 * df6at3y_dq6;
+    let dn6at4y_dq6 = n6at5x - t427;
     let dm46_dq6 = ddn6at4x_dq5_dq6 - 0.0825 * f6at5x;
     let df6at3x_dq6 = c4 * df6at4x_dq6 - s4 * f6at5x;
     let df6at3z_dq6 = s4 * df6at4x_dq6 + c4 * f6at5x;
     let ddm36_dq4_dq6 = c4 * dn6at4x_dq6 - s4 * dn6at4y_dq6;
     let dn6at3x_dq6 = ddm36_dq4_dq6 - 0.316 * df6at3y_dq6;
     let dn6at3y_dq6 = 0.316 * df6at3x_dq6 - 0.0825 * df6at3z_dq6 - dm46_dq6;
-    let dm36_dq6 = t406 + s4 * dn6at4x_dq6 + c4 * dn6at4y_dq6;
+    let dm36_dq6 = t427 + s4 * dn6at4x_dq6 + c4 * dn6at4y_dq6;
     let dn6at2x_dq6 = c3 * dn6at3x_dq6 - s3 * dn6at3y_dq6;
     let dm26_dq6 = s3 * dn6at3x_dq6 + c3 * dn6at3y_dq6;
     let dm16_dq6 = c2 * dm36_dq6 - s2 * dn6at2x_dq6;
     let dn7at5x_dq6 = -t172 - t173;
     let dn7at5y_dq6 = -0.384 * f7at5z;
-    let t407 = c5 * f7at5z;
+    let t428 = c5 * f7at5z;
     let df7at4z_dq6 = s5 * f7at5z;
     let dn7at4x_dq6 = c5 * dn7at5x_dq6 - s5 * dn7at5y_dq6;
     let ddn7at4x_dq5_dq6 = -s5 * dn7at5x_dq6 - c5 * dn7at5y_dq6;
-    let t408 = 0.0825 * df7at4z_dq6;
-    let t409 = -0.0825 * f7at5x;
-    let dn7at4y_dq6 = dm57_dq6 + t408;
-    let dm47_dq6 = ddn7at4x_dq5_dq6 + t409;
-    let df7at3x_dq6 = -c4 * t407 - s4 * f7at5x;
-    let df7at3z_dq6 = c4 * f7at5x - s4 * t407;
+    let t429 = 0.0825 * df7at4z_dq6;
+    let t430 = -0.0825 * f7at5x;
+    let dn7at4y_dq6 = dm57_dq6 + t429;
+    let dm47_dq6 = ddn7at4x_dq5_dq6 + t430;
+    let df7at3x_dq6 = -c4 * t428 - s4 * f7at5x;
+    let df7at3z_dq6 = c4 * f7at5x - s4 * t428;
     let ddm37_dq4_dq6 = c4 * dn7at4x_dq6 - s4 * dn7at4y_dq6;
-    let t410 = 0.316 * df7at4z_dq6;
-    let t411 = 0.316 * df7at3x_dq6 - 0.0825 * df7at3z_dq6;
-    let dn7at3x_dq6 = ddm37_dq4_dq6 + t410;
-    let dn7at3y_dq6 = t411 - dm47_dq6;
-    let dm37_dq6 = s4 * dn7at4x_dq6 + c4 * dn7at4y_dq6 - t408;
+    let t431 = 0.316 * df7at4z_dq6;
+    let t432 = 0.316 * df7at3x_dq6 - 0.0825 * df7at3z_dq6;
+    let dn7at3x_dq6 = ddm37_dq4_dq6 + t431;
+    let dn7at3y_dq6 = t432 - dm47_dq6;
+    let dm37_dq6 = s4 * dn7at4x_dq6 + c4 * dn7at4y_dq6 - t429;
     let dn7at2x_dq6 = c3 * dn7at3x_dq6 - s3 * dn7at3y_dq6;
     let dm27_dq6 = s3 * dn7at3x_dq6 + c3 * dn7at3y_dq6;
     let dm17_dq6 = c2 * dm37_dq6 - s2 * dn7at2x_dq6;
-    let t412 = t7 - t11;
-    let t413 = t5 - t13;
-    let dir7_11_dq7 = c7 * t412 - t19 - (t20 + s7 * t413);
-    let dir7_13_dq7 = t17 + s7 * t412 + c7 * t413 - t18;
+    let t433 = t7 - t11;
+    let t434 = t5 - t13;
+    let dir7_11_dq7 = c7 * t433 - t19 - (t20 + s7 * t434);
+    let dir7_13_dq7 = t17 + s7 * t433 + c7 * t434 - t18;
     let dir7_33_dq7 = t19 + t21 + t20 + t22;
     let dic6_13_dq7 = t170 + dir7_13_dq7;
     let dic6_22_dq7 = 0.176 * f7at6x;
-    let t414 = t170 + t17 - t23 - (t18 + t24);
+    let t435 = t170 + t17 - t23 - (t18 + t24);
     let dm66_dq7 = dir7_33_dq7 + dic6_22_dq7;
-    let t415 = c6 * dir7_11_dq7 - s6 * m67;
-    let t416 = c6 * ir7_23;
-    let t417 = -t416 - s6 * dic6_22_dq7;
+    let t436 = c6 * dir7_11_dq7 - s6 * m67;
+    let t437 = c6 * ir7_23;
+    let t438 = -t437 - s6 * dic6_22_dq7;
     let dn6at5x_dq7 = c6 * dic6_13_dq7 - s6 * dir7_23_dq7;
-    let t418 = s6 * dir7_11_dq7 + c6 * m67;
-    let t419 = s6 * ir7_23;
-    let t420 = c6 * dic6_22_dq7 - t419;
+    let t439 = s6 * dir7_11_dq7 + c6 * m67;
+    let t440 = s6 * ir7_23;
+    let t441 = c6 * dic6_22_dq7 - t440;
     let dm56_dq7 = s6 * dic6_13_dq7 + c6 * dir7_23_dq7;
-    let dir6_11_dq7 = c6 * t415 - s6 * t417;
-    let dir6_13_dq7 = s6 * t415 + c6 * t417;
-    let ddir6_23_dq6_dq7 = -t172 - c6 * t414;
-    let dir6_23_dq7 = t171 - s6 * t414;
-    let dir6_33_dq7 = s6 * t418 + c6 * t420;
-    let t421 = 0.768 * f7at5z;
-    let dic5_11_dq7 = dir6_11_dq7 + t421;
+    let dir6_11_dq7 = c6 * t436 - s6 * t438;
+    let dir6_13_dq7 = s6 * t436 + c6 * t438;
+    let ddir6_23_dq6_dq7 = -t172 - c6 * t435;
+    let dir6_23_dq7 = t171 - s6 * t435;
+    let dir6_33_dq7 = s6 * t439 + c6 * t441;
+    let t442 = 0.768 * f7at5z;
+    let dic5_11_dq7 = dir6_11_dq7 + t442;
     let dic5_13_dq7 = dir6_13_dq7 - t175;
-    let dic5_22_dq7 = dm66_dq7 + t421;
+    let dic5_22_dq7 = dm66_dq7 + t442;
     let dic5_23_dq7 = t174 + dir6_23_dq7;
-    let t422 = c6 * t418 - s6 * t420 - t175;
-    let t423 = t174 - dm56_dq7;
-    let t424 = c5 * dic5_11_dq7 - s5 * ddir6_23_dq6_dq7;
-    let t425 = c5 * dn6at5x_dq7;
-    let t426 = -t425 - s5 * dic5_22_dq7;
+    let t443 = c6 * t439 - s6 * t441 - t175;
+    let t444 = t174 - dm56_dq7;
+    let t445 = c5 * dic5_11_dq7 - s5 * ddir6_23_dq6_dq7;
+    let t446 = c5 * dn6at5x_dq7;
+    let t447 = -t446 - s5 * dic5_22_dq7;
     let dir5_12_dq7 = c5 * dic5_13_dq7 - s5 * dic5_23_dq7;
-    let t427 = -s5 * dic5_11_dq7 - c5 * ddir6_23_dq6_dq7;
-    let t428 = s5 * dn6at5x_dq7;
-    let t429 = t428 - c5 * dic5_22_dq7;
+    let t448 = -s5 * dic5_11_dq7 - c5 * ddir6_23_dq6_dq7;
+    let t449 = s5 * dn6at5x_dq7;
+    let t450 = t449 - c5 * dic5_22_dq7;
     let dm45_dq7 = -s5 * dic5_13_dq7 - c5 * dic5_23_dq7;
-    let dir5_11_dq7 = c5 * t424 - s5 * t426;
-    let dir5_13_dq7 = -s5 * t424 - c5 * t426;
-    let dir5_23_dq7 = -s5 * t422 - c5 * t423;
-    let dir5_33_dq7 = -s5 * t427 - c5 * t429;
+    let dir5_11_dq7 = c5 * t445 - s5 * t447;
+    let dir5_13_dq7 = -s5 * t445 - c5 * t447;
+    let dir5_23_dq7 = -s5 * t443 - c5 * t444;
+    let dir5_33_dq7 = -s5 * t448 - c5 * t450;
     let dic4_12_dq7 = t181 + dir5_12_dq7;
     let dic4_13_dq7 = t180 + dir5_13_dq7;
-    let t430 = t181 + c5 * t422 - s5 * t423;
-    let t431 = -0.165 * f7at4x;
-    let dic4_22_dq7 = dir6_33_dq7 + t431;
-    let t432 = t180 + c5 * t427 - s5 * t429;
-    let dm44_dq7 = dir5_33_dq7 + t431;
-    let t433 = c4 * dir5_11_dq7 - s4 * t430;
-    let t434 = c4 * dic4_12_dq7 - s4 * dic4_22_dq7;
+    let t451 = t181 + c5 * t443 - s5 * t444;
+    let t452 = -0.165 * f7at4x;
+    let dic4_22_dq7 = dir6_33_dq7 + t452;
+    let t453 = t180 + c5 * t448 - s5 * t450;
+    let dm44_dq7 = dir5_33_dq7 + t452;
+    let t454 = c4 * dir5_11_dq7 - s4 * t451;
+    let t455 = c4 * dic4_12_dq7 - s4 * dic4_22_dq7;
     let dn4at3x_dq7 = c4 * dic4_13_dq7 - s4 * dir5_23_dq7;
-    let t435 = s4 * dir5_11_dq7 + c4 * t430;
-    let t436 = s4 * dic4_12_dq7 + c4 * dic4_22_dq7;
+    let t456 = s4 * dir5_11_dq7 + c4 * t451;
+    let t457 = s4 * dic4_12_dq7 + c4 * dic4_22_dq7;
     let dm34_dq7 = s4 * dic4_13_dq7 + c4 * dir5_23_dq7;
-    let dir4_11_dq7 = c4 * t433 - s4 * t434;
-    let dir4_13_dq7 = s4 * t433 + c4 * t434;
-    let ddir4_23_dq4_dq7 = s4 * dm45_dq7 - c4 * t432;
-    let dir4_23_dq7 = -s4 * t432 - c4 * dm45_dq7;
-    let dir4_33_dq7 = s4 * t435 + c4 * t436;
-    let t437 = 0.632 * f7at3z;
-    let dic3_11_dq7 = dir4_11_dq7 + t437;
+    let dir4_11_dq7 = c4 * t454 - s4 * t455;
+    let dir4_13_dq7 = s4 * t454 + c4 * t455;
+    let ddir4_23_dq4_dq7 = s4 * dm45_dq7 - c4 * t453;
+    let dir4_23_dq7 = -s4 * t453 - c4 * dm45_dq7;
+    let dir4_33_dq7 = s4 * t456 + c4 * t457;
+    let t458 = 0.632 * f7at3z;
+    let dic3_11_dq7 = dir4_11_dq7 + t458;
     let dic3_12_dq7 = t180 - dn4at3x_dq7;
     let dic3_13_dq7 = t188 + dir4_13_dq7 - t187;
-    let t438 = t180 + ddir4_23_dq4_dq7;
-    let t439 = 0.165 * f7at3x;
-    let dic3_22_dq7 = dm44_dq7 + t437 + t439;
+    let t459 = t180 + ddir4_23_dq4_dq7;
+    let t460 = 0.165 * f7at3x;
+    let dic3_22_dq7 = dm44_dq7 + t458 + t460;
     let dic3_23_dq7 = t186 + dir4_23_dq7;
-    let t440 = t188 + c4 * t435 - s4 * t436 - t187;
-    let t441 = t186 - dm34_dq7;
-    let dm33_dq7 = dir4_33_dq7 + t439;
-    let t442 = c3 * dic3_11_dq7 - s3 * t438;
-    let t443 = c3 * dic3_12_dq7 - s3 * dic3_22_dq7;
+    let t461 = t188 + c4 * t456 - s4 * t457 - t187;
+    let t462 = t186 - dm34_dq7;
+    let dm33_dq7 = dir4_33_dq7 + t460;
+    let t463 = c3 * dic3_11_dq7 - s3 * t459;
+    let t464 = c3 * dic3_12_dq7 - s3 * dic3_22_dq7;
     let dn3at2x_dq7 = c3 * dic3_13_dq7 - s3 * dic3_23_dq7;
     let dm23_dq7 = s3 * dic3_13_dq7 + c3 * dic3_23_dq7;
-    let dir3_11_dq7 = c3 * t442 - s3 * t443;
-    let dir3_13_dq7 = s3 * t442 + c3 * t443;
-    let ddir3_23_dq3_dq7 = s3 * t441 - c3 * t440;
-    let dir3_23_dq7 = -s3 * t440 - c3 * t441;
-    let dir3_33_dq7 = s3 * (s3 * dic3_11_dq7 + c3 * t438)
+    let dir3_11_dq7 = c3 * t463 - s3 * t464;
+    let dir3_13_dq7 = s3 * t463 + c3 * t464;
+    let ddir3_23_dq3_dq7 = s3 * t462 - c3 * t461;
+    let dir3_23_dq7 = -s3 * t461 - c3 * t462;
+    let dir3_33_dq7 = s3 * (s3 * dic3_11_dq7 + c3 * t459)
         + c3 * (s3 * dic3_12_dq7 + c3 * dic3_22_dq7);
-    let t444 = s2 * dn3at2x_dq7;
-    let t445 = c2 * dm33_dq7;
+    let t465 = s2 * dn3at2x_dq7;
+    let t466 = c2 * dm33_dq7;
     let dm12_dq7 = -s2 * dir3_13_dq7 - c2 * dir3_23_dq7;
     let dir2_33_dq7 = -s2 * (-s2 * dir3_11_dq7 - c2 * ddir3_23_dq3_dq7)
-        - c2 * (t444 - t445);
-    let dm13_dq7 = t445 - t444;
+        - c2 * (t465 - t466);
+    let dm13_dq7 = t466 - t465;
     let dn4at3y_dq7 = dn7at3y_dq4 - dm44_dq7;
     let dn4at2x_dq7 = c3 * dn4at3x_dq7 - s3 * dn4at3y_dq7;
     let dm24_dq7 = s3 * dn4at3x_dq7 + c3 * dn4at3y_dq7;
     let dm14_dq7 = c2 * dm34_dq7 - s2 * dn4at2x_dq7;
     let dn5at4y_dq7 = dn7at4y_dq5 + dir6_33_dq7;
     let ddm35_dq4_dq7 = c4 * dir5_12_dq7 - s4 * dn5at4y_dq7;
-    let dn5at3x_dq7 = t378 + ddm35_dq4_dq7;
-    let dn5at3y_dq7 = t379 - dm45_dq7;
+    let dn5at3x_dq7 = t399 + ddm35_dq4_dq7;
+    let dn5at3y_dq7 = t400 - dm45_dq7;
     let dm35_dq7 = s4 * dir5_12_dq7 + c4 * dn5at4y_dq7 - dn7at4y_dq5;
     let dn5at2x_dq7 = c3 * dn5at3x_dq7 - s3 * dn5at3y_dq7;
     let dm25_dq7 = s3 * dn5at3x_dq7 + c3 * dn5at3y_dq7;
     let dm15_dq7 = c2 * dm35_dq7 - s2 * dn5at2x_dq7;
     let dn6at5y_dq7 = dn7at5y_dq6 - dm66_dq7;
-    let dn6at4x_dq7 = t425 - s5 * dn6at5y_dq7;
-    let ddn6at4x_dq5_dq7 = -t428 - c5 * dn6at5y_dq7;
-    let dn6at4y_dq7 = t408 + dm56_dq7;
-    let dm46_dq7 = t409 + ddn6at4x_dq5_dq7;
+    let dn6at4x_dq7 = t446 - s5 * dn6at5y_dq7;
+    let ddn6at4x_dq5_dq7 = -t449 - c5 * dn6at5y_dq7;
+    let dn6at4y_dq7 = t429 + dm56_dq7;
+    let dm46_dq7 = t430 + ddn6at4x_dq5_dq7;
     let ddm36_dq4_dq7 = c4 * dn6at4x_dq7 - s4 * dn6at4y_dq7;
-    let dn6at3x_dq7 = t410 + ddm36_dq4_dq7;
-    let dn6at3y_dq7 = t411 - dm46_dq7;
-    let dm36_dq7 = s4 * dn6at4x_dq7 + c4 * dn6at4y_dq7 - t408;
+    let dn6at3x_dq7 = t431 + ddm36_dq4_dq7;
+    let dn6at3y_dq7 = t432 - dm46_dq7;
+    let dm36_dq7 = s4 * dn6at4x_dq7 + c4 * dn6at4y_dq7 - t429;
     let dn6at2x_dq7 = c3 * dn6at3x_dq7 - s3 * dn6at3y_dq7;
     let dm26_dq7 = s3 * dn6at3x_dq7 + c3 * dn6at3y_dq7;
     let dm16_dq7 = c2 * dm36_dq7 - s2 * dn6at2x_dq7;
     let df7at6x_dq7 = -t1 - t2;
-    let t446 = 0.088 * f7at6x;
+    let t467 = 0.088 * f7at6x;
     let df7at5x_dq7 = c6 * df7at6x_dq7;
     let df7at5z_dq7 = s6 * df7at6x_dq7;
-    let ddm57_dq6_dq7 = t416 + s6 * t446;
-    let dm57_dq7 = t419 - c6 * t446;
+    let ddm57_dq6_dq7 = t437 + s6 * t467;
+    let dm57_dq7 = t440 - c6 * t467;
     let dn7at5x_dq7 = ddm57_dq6_dq7 + 0.384 * f7at6x;
     let dn7at5y_dq7 = 0.384 * df7at5x_dq7 - n7at6x;
     let df7at4x_dq7 = c5 * df7at5x_dq7 + s5 * f7at6x;
     let df7at4z_dq7 = c5 * f7at6x - s5 * df7at5x_dq7;
     let dn7at4x_dq7 = c5 * dn7at5x_dq7 - s5 * dn7at5y_dq7;
     let ddn7at4x_dq5_dq7 = -s5 * dn7at5x_dq7 - c5 * dn7at5y_dq7;
-    let t447 = 0.0825 * df7at4z_dq7;
-    let dn7at4y_dq7 = dm57_dq7 + t447;
+    let t468 = 0.0825 * df7at4z_dq7;
+    let dn7at4y_dq7 = dm57_dq7 + t468;
     let dm47_dq7 = ddn7at4x_dq5_dq7 - 0.0825 * df7at5z_dq7;
     let df7at3x_dq7 = c4 * df7at4x_dq7 - s4 * df7at5z_dq7;
     let df7at3z_dq7 = s4 * df7at4x_dq7 + c4 * df7at5z_dq7;
     let ddm37_dq4_dq7 = c4 * dn7at4x_dq7 - s4 * dn7at4y_dq7;
     let dn7at3x_dq7 = ddm37_dq4_dq7 + 0.316 * df7at4z_dq7;
     let dn7at3y_dq7 = 0.316 * df7at3x_dq7 - 0.0825 * df7at3z_dq7 - dm47_dq7;
-    let dm37_dq7 = s4 * dn7at4x_dq7 + c4 * dn7at4y_dq7 - t447;
+    let dm37_dq7 = s4 * dn7at4x_dq7 + c4 * dn7at4y_dq7 - t468;
     let dn7at2x_dq7 = c3 * dn7at3x_dq7 - s3 * dn7at3y_dq7;
     let dm27_dq7 = s3 * dn7at3x_dq7 + c3 * dn7at3y_dq7;
     let dm17_dq7 = c2 * dm37_dq7 - s2 * dn7at2x_dq7;
     let dtau1_dqd1 = qd[1] * dir2_33_dq2 + qd[2] * dir2_33_dq3 + qd[3] * dir2_33_dq4
         + qd[4] * dir2_33_dq5 + qd[5] * dir2_33_dq6 + qd[6] * dir2_33_dq7;
-    let t448 = qd[0] * dir2_33_dq2;
-    let t449 = dm13_dq2 + dm12_dq3;
-    let t450 = dm14_dq2 + dm12_dq4;
-    let t451 = dm15_dq2 + dm12_dq5;
-    let t452 = dm16_dq2 + dm12_dq6;
-    let t453 = dm17_dq2 + dm12_dq7;
-    let dtau1_dqd2 = t448 + qd[1] * 2.0 * dm12_dq2 + qd[2] * t449 + qd[3] * t450
-        + qd[4] * t451 + qd[5] * t452 + qd[6] * t453;
-    let t454 = qd[0] * dir2_33_dq3;
-    let t455 = dm14_dq3 + dm13_dq4;
-    let t456 = dm15_dq3 + dm13_dq5;
-    let t457 = dm16_dq3 + dm13_dq6;
-    let t458 = dm17_dq3 + dm13_dq7;
-    let dtau1_dqd3 = t454 + qd[1] * t449 - qd[2] * 2.0 * t345 + qd[3] * t455
-        + qd[4] * t456 + qd[5] * t457 + qd[6] * t458;
-    let t459 = qd[0] * dir2_33_dq4;
-    let t460 = dm15_dq4 + dm14_dq5;
-    let t461 = dm16_dq4 + dm14_dq6;
-    let t462 = dm17_dq4 + dm14_dq7;
-    let dtau1_dqd4 = t459 + qd[1] * t450 + qd[2] * t455 + qd[3] * 2.0 * dm14_dq4
-        + qd[4] * t460 + qd[5] * t461 + qd[6] * t462;
-    let t463 = qd[0] * dir2_33_dq5;
-    let t464 = dm16_dq5 + dm15_dq6;
-    let t465 = dm17_dq5 + dm15_dq7;
-    let dtau1_dqd5 = t463 + qd[1] * t451 + qd[2] * t456 + qd[3] * t460
-        + qd[4] * 2.0 * dm15_dq5 + qd[5] * t464 + qd[6] * t465;
-    let t466 = qd[0] * dir2_33_dq6;
-    let t467 = dm17_dq6 + dm16_dq7;
-    let dtau1_dqd6 = t466 + qd[1] * t452 + qd[2] * t457 + qd[3] * t461 + qd[4] * t464
-        + qd[5] * 2.0 * dm16_dq6 + qd[6] * t467;
-    let t468 = qd[0] * dir2_33_dq7;
-    let dtau1_dqd7 = t468 + qd[1] * t453 + qd[2] * t458 + qd[3] * t462 + qd[4] * t465
-        + qd[5] * t467 + qd[6] * 2.0 * dm17_dq7;
-    let t469 = dm12_dq3 - dm13_dq2;
-    let t470 = dm12_dq4 - dm14_dq2;
-    let t471 = dm12_dq5 - dm15_dq2;
-    let t472 = dm12_dq6 - dm16_dq2;
-    let t473 = dm12_dq7 - dm17_dq2;
-    let dtau2_dqd1 = qd[2] * t469 - t448 + qd[3] * t470 + qd[4] * t471 + qd[5] * t472
-        + qd[6] * t473;
+    let t469 = qd[0] * dir2_33_dq2;
+    let t470 = dm13_dq2 + dm12_dq3;
+    let t471 = dm14_dq2 + dm12_dq4;
+    let t472 = dm15_dq2 + dm12_dq5;
+    let t473 = dm16_dq2 + dm12_dq6;
+    let t474 = dm17_dq2 + dm12_dq7;
+    let dtau1_dqd2 = t469 + qd[1] * 2.0 * dm12_dq2 + qd[2] * t470 + qd[3] * t471
+        + qd[4] * t472 + qd[5] * t473 + qd[6] * t474;
+    let t475 = qd[0] * dir2_33_dq3;
+    let t476 = dm14_dq3 + dm13_dq4;
+    let t477 = dm15_dq3 + dm13_dq5;
+    let t478 = dm16_dq3 + dm13_dq6;
+    let t479 = dm17_dq3 + dm13_dq7;
+    let dtau1_dqd3 = t475 + qd[1] * t470 - qd[2] * 2.0 * t366 + qd[3] * t476
+        + qd[4] * t477 + qd[5] * t478 + qd[6] * t479;
+    let t480 = qd[0] * dir2_33_dq4;
+    let t481 = dm15_dq4 + dm14_dq5;
+    let t482 = dm16_dq4 + dm14_dq6;
+    let t483 = dm17_dq4 + dm14_dq7;
+    let dtau1_dqd4 = t480 + qd[1] * t471 + qd[2] * t476 + qd[3] * 2.0 * dm14_dq4
+        + qd[4] * t481 + qd[5] * t482 + qd[6] * t483;
+    let t484 = qd[0] * dir2_33_dq5;
+    let t485 = dm16_dq5 + dm15_dq6;
+    let t486 = dm17_dq5 + dm15_dq7;
+    let dtau1_dqd5 = t484 + qd[1] * t472 + qd[2] * t477 + qd[3] * t481
+        + qd[4] * 2.0 * dm15_dq5 + qd[5] * t485 + qd[6] * t486;
+    let t487 = qd[0] * dir2_33_dq6;
+    let t488 = dm17_dq6 + dm16_dq7;
+    let dtau1_dqd6 = t487 + qd[1] * t473 + qd[2] * t478 + qd[3] * t482 + qd[4] * t485
+        + qd[5] * 2.0 * dm16_dq6 + qd[6] * t488;
+    let t489 = qd[0] * dir2_33_dq7;
+    let dtau1_dqd7 = t489 + qd[1] * t474 + qd[2] * t479 + qd[3] * t483 + qd[4] * t486
+        + qd[5] * t488 + qd[6] * 2.0 * dm17_dq7;
+    let t490 = dm12_dq3 - dm13_dq2;
+    let t491 = dm12_dq4 - dm14_dq2;
+    let t492 = dm12_dq5 - dm15_dq2;
+    let t493 = dm12_dq6 - dm16_dq2;
+    let t494 = dm12_dq7 - dm17_dq2;
+    let dtau2_dqd1 = qd[2] * t490 - t469 + qd[3] * t491 + qd[4] * t492 + qd[5] * t493
+        + qd[6] * t494;
     let dtau2_dqd2 = qd[2] * dir3_33_dq3 + qd[3] * dir3_33_dq4 + qd[4] * dir3_33_dq5
         + qd[5] * dir3_33_dq6 + qd[6] * dir3_33_dq7;
-    let t474 = qd[1] * dir3_33_dq3;
-    let t475 = n4at2x + dm23_dq4;
-    let t476 = n5at2x + dm23_dq5;
-    let t477 = n6at2x + dm23_dq6;
-    let t478 = n7at2x + dm23_dq7;
-    let dtau2_dqd3 = qd[0] * t469 + t474 + qd[2] * 2.0 * n3at2x + qd[3] * t475
-        + qd[4] * t476 + qd[5] * t477 + qd[6] * t478;
-    let t479 = qd[1] * dir3_33_dq4;
-    let t480 = dm25_dq4 + dm24_dq5;
-    let t481 = dm26_dq4 + dm24_dq6;
-    let t482 = dm27_dq4 + dm24_dq7;
-    let dtau2_dqd4 = qd[0] * t470 + t479 + qd[2] * t475 + qd[3] * 2.0 * dm24_dq4
-        + qd[4] * t480 + qd[5] * t481 + qd[6] * t482;
-    let t483 = qd[1] * dir3_33_dq5;
-    let t484 = dm26_dq5 + dm25_dq6;
-    let t485 = dm27_dq5 + dm25_dq7;
-    let dtau2_dqd5 = qd[0] * t471 + t483 + qd[2] * t476 + qd[3] * t480
-        + qd[4] * 2.0 * dm25_dq5 + qd[5] * t484 + qd[6] * t485;
-    let t486 = qd[1] * dir3_33_dq6;
-    let t487 = dm27_dq6 + dm26_dq7;
-    let dtau2_dqd6 = qd[0] * t472 + t486 + qd[2] * t477 + qd[3] * t481 + qd[4] * t484
-        + qd[5] * 2.0 * dm26_dq6 + qd[6] * t487;
-    let t488 = qd[1] * dir3_33_dq7;
-    let dtau2_dqd7 = qd[0] * t473 + t488 + qd[2] * t478 + qd[3] * t482 + qd[4] * t485
-        + qd[5] * t487 + qd[6] * 2.0 * dm27_dq7;
-    let t489 = dm13_dq2 - dm12_dq3;
-    let t490 = dm13_dq4 - dm14_dq3;
-    let t491 = dm13_dq5 - dm15_dq3;
-    let t492 = dm13_dq6 - dm16_dq3;
-    let t493 = dm13_dq7 - dm17_dq3;
-    let dtau3_dqd1 = qd[1] * t489 - t454 + qd[3] * t490 + qd[4] * t491 + qd[5] * t492
-        + qd[6] * t493;
-    let t494 = dm23_dq4 - n4at2x;
-    let t495 = dm23_dq5 - n5at2x;
-    let t496 = dm23_dq6 - n6at2x;
-    let t497 = dm23_dq7 - n7at2x;
-    let dtau3_dqd2 = qd[0] * t489 - t474 + qd[3] * t494 + qd[4] * t495 + qd[5] * t496
-        + qd[6] * t497;
+    let t495 = qd[1] * dir3_33_dq3;
+    let t496 = n4at2x + dm23_dq4;
+    let t497 = n5at2x + dm23_dq5;
+    let t498 = n6at2x + dm23_dq6;
+    let t499 = n7at2x + dm23_dq7;
+    let dtau2_dqd3 = qd[0] * t490 + t495 + qd[2] * 2.0 * n3at2x + qd[3] * t496
+        + qd[4] * t497 + qd[5] * t498 + qd[6] * t499;
+    let t500 = qd[1] * dir3_33_dq4;
+    let t501 = dm25_dq4 + dm24_dq5;
+    let t502 = dm26_dq4 + dm24_dq6;
+    let t503 = dm27_dq4 + dm24_dq7;
+    let dtau2_dqd4 = qd[0] * t491 + t500 + qd[2] * t496 + qd[3] * 2.0 * dm24_dq4
+        + qd[4] * t501 + qd[5] * t502 + qd[6] * t503;
+    let t504 = qd[1] * dir3_33_dq5;
+    let t505 = dm26_dq5 + dm25_dq6;
+    let t506 = dm27_dq5 + dm25_dq7;
+    let dtau2_dqd5 = qd[0] * t492 + t504 + qd[2] * t497 + qd[3] * t501
+        + qd[4] * 2.0 * dm25_dq5 + qd[5] * t505 + qd[6] * t506;
+    let t507 = qd[1] * dir3_33_dq6;
+    let t508 = dm27_dq6 + dm26_dq7;
+    let dtau2_dqd6 = qd[0] * t493 + t507 + qd[2] * t498 + qd[3] * t502 + qd[4] * t505
+        + qd[5] * 2.0 * dm26_dq6 + qd[6] * t508;
+    let t509 = qd[1] * dir3_33_dq7;
+    let dtau2_dqd7 = qd[0] * t494 + t509 + qd[2] * t499 + qd[3] * t503 + qd[4] * t506
+        + qd[5] * t508 + qd[6] * 2.0 * dm27_dq7;
+    let t510 = dm13_dq2 - dm12_dq3;
+    let t511 = dm13_dq4 - dm14_dq3;
+    let t512 = dm13_dq5 - dm15_dq3;
+    let t513 = dm13_dq6 - dm16_dq3;
+    let t514 = dm13_dq7 - dm17_dq3;
+    let dtau3_dqd1 = qd[1] * t510 - t475 + qd[3] * t511 + qd[4] * t512 + qd[5] * t513
+        + qd[6] * t514;
+    let t515 = dm23_dq4 - n4at2x;
+    let t516 = dm23_dq5 - n5at2x;
+    let t517 = dm23_dq6 - n6at2x;
+    let t518 = dm23_dq7 - n7at2x;
+    let dtau3_dqd2 = qd[0] * t510 - t495 + qd[3] * t515 + qd[4] * t516 + qd[5] * t517
+        + qd[6] * t518;
     let dtau3_dqd3 = qd[3] * dm33_dq4 + qd[4] * dm33_dq5 + qd[5] * dm33_dq6
         + qd[6] * dm33_dq7;
-    let t498 = qd[2] * dm33_dq4;
-    let t499 = dm35_dq4 + dm34_dq5;
-    let t500 = dm36_dq4 + dm34_dq6;
-    let t501 = dm37_dq4 + dm34_dq7;
-    let dtau3_dqd4 = qd[0] * t490 + qd[1] * t494 + t498 + qd[3] * 2.0 * n4at3x
-        + qd[4] * t499 + qd[5] * t500 + qd[6] * t501;
-    let t502 = qd[2] * dm33_dq5;
-    let t503 = dm36_dq5 + dm35_dq6;
-    let t504 = dm37_dq5 + dm35_dq7;
-    let dtau3_dqd5 = qd[0] * t491 + qd[1] * t495 + t502 + qd[3] * t499
-        + qd[4] * 2.0 * dm35_dq5 + qd[5] * t503 + qd[6] * t504;
-    let t505 = qd[2] * dm33_dq6;
-    let t506 = dm37_dq6 + dm36_dq7;
-    let dtau3_dqd6 = qd[0] * t492 + qd[1] * t496 + t505 + qd[3] * t500 + qd[4] * t503
-        + qd[5] * 2.0 * dm36_dq6 + qd[6] * t506;
-    let t507 = qd[2] * dm33_dq7;
-    let dtau3_dqd7 = qd[0] * t493 + qd[1] * t497 + t507 + qd[3] * t501 + qd[4] * t504
-        + qd[5] * t506 + qd[6] * 2.0 * dm37_dq7;
-    let t508 = dm14_dq2 - dm12_dq4;
-    let t509 = dm14_dq3 - dm13_dq4;
-    let t510 = dm14_dq5 - dm15_dq4;
-    let t511 = dm14_dq6 - dm16_dq4;
-    let t512 = dm14_dq7 - dm17_dq4;
-    let dtau4_dqd1 = qd[1] * t508 - t459 + qd[2] * t509 + qd[4] * t510 + qd[5] * t511
-        + qd[6] * t512;
-    let t513 = n4at2x - dm23_dq4;
-    let t514 = dm24_dq5 - dm25_dq4;
-    let t515 = dm24_dq6 - dm26_dq4;
-    let t516 = dm24_dq7 - dm27_dq4;
-    let dtau4_dqd2 = qd[0] * t508 - t479 + qd[2] * t513 + qd[4] * t514 + qd[5] * t515
-        + qd[6] * t516;
-    let t517 = dm34_dq5 - dm35_dq4;
-    let t518 = dm34_dq6 - dm36_dq4;
-    let t519 = dm34_dq7 - dm37_dq4;
-    let dtau4_dqd3 = qd[0] * t509 + qd[1] * t513 - t498 + qd[4] * t517 + qd[5] * t518
-        + qd[6] * t519;
-    let dtau4_dqd4 = qd[4] * dm44_dq5 + qd[5] * dm44_dq6 + qd[6] * dm44_dq7;
-    let t520 = qd[3] * dm44_dq5;
-    let t521 = ddn6at4x_dq5_dq5 + dm45_dq6;
-    let t522 = ddn7at4x_dq5_dq5 + dm45_dq7;
-    let dtau4_dqd5 = qd[0] * t510 + qd[1] * t514 + qd[2] * t517 + t520
-        + qd[4] * 2.0 * dm45_dq5 + qd[5] * t521 + qd[6] * t522;
-    let t523 = qd[3] * dm44_dq6;
-    let t524 = dm47_dq6 + dm46_dq7;
-    let dtau4_dqd6 = qd[0] * t511 + qd[1] * t515 + qd[2] * t518 + t523 + qd[4] * t521
-        + qd[5] * 2.0 * dm46_dq6 + qd[6] * t524;
-    let t525 = qd[3] * dm44_dq7;
-    let dtau4_dqd7 = qd[0] * t512 + qd[1] * t516 + qd[2] * t519 + t525 + qd[4] * t522
-        + qd[5] * t524 + qd[6] * 2.0 * dm47_dq7;
-    let t526 = dm15_dq2 - dm12_dq5;
-    let t527 = dm15_dq3 - dm13_dq5;
-    let t528 = dm15_dq4 - dm14_dq5;
-    let t529 = dm15_dq6 - dm16_dq5;
-    let t530 = dm15_dq7 - dm17_dq5;
-    let dtau5_dqd1 = qd[1] * t526 - t463 + qd[2] * t527 + qd[3] * t528 + qd[5] * t529
-        + qd[6] * t530;
-    let t531 = n5at2x - dm23_dq5;
-    let t532 = dm25_dq4 - dm24_dq5;
-    let t533 = dm25_dq6 - dm26_dq5;
-    let t534 = dm25_dq7 - dm27_dq5;
-    let dtau5_dqd2 = qd[0] * t526 - t483 + qd[2] * t531 + qd[3] * t532 + qd[5] * t533
-        + qd[6] * t534;
-    let t535 = dm35_dq4 - dm34_dq5;
-    let t536 = dm35_dq6 - dm36_dq5;
-    let t537 = dm35_dq7 - dm37_dq5;
-    let dtau5_dqd3 = qd[0] * t527 + qd[1] * t531 - t502 + qd[3] * t535 + qd[5] * t536
+    let t519 = qd[2] * dm33_dq4;
+    let t520 = dm35_dq4 + dm34_dq5;
+    let t521 = dm36_dq4 + dm34_dq6;
+    let t522 = dm37_dq4 + dm34_dq7;
+    let dtau3_dqd4 = qd[0] * t511 + qd[1] * t515 + t519 + qd[3] * 2.0 * n4at3x
+        + qd[4] * t520 + qd[5] * t521 + qd[6] * t522;
+    let t523 = qd[2] * dm33_dq5;
+    let t524 = dm36_dq5 + dm35_dq6;
+    let t525 = dm37_dq5 + dm35_dq7;
+    let dtau3_dqd5 = qd[0] * t512 + qd[1] * t516 + t523 + qd[3] * t520
+        + qd[4] * 2.0 * dm35_dq5 + qd[5] * t524 + qd[6] * t525;
+    let t526 = qd[2] * dm33_dq6;
+    let t527 = dm37_dq6 + dm36_dq7;
+    let dtau3_dqd6 = qd[0] * t513 + qd[1] * t517 + t526 + qd[3] * t521 + qd[4] * t524
+        + qd[5] * 2.0 * dm36_dq6 + qd[6] * t527;
+    let t528 = qd[2] * dm33_dq7;
+    let dtau3_dqd7 = qd[0] * t514 + qd[1] * t518 + t528 + qd[3] * t522 + qd[4] * t525
+        + qd[5] * t527 + qd[6] * 2.0 * dm37_dq7;
+    let t529 = dm14_dq2 - dm12_dq4;
+    let t530 = dm14_dq3 - dm13_dq4;
+    let t531 = dm14_dq5 - dm15_dq4;
+    let t532 = dm14_dq6 - dm16_dq4;
+    let t533 = dm14_dq7 - dm17_dq4;
+    let dtau4_dqd1 = qd[1] * t529 - t480 + qd[2] * t530 + qd[4] * t531 + qd[5] * t532
+        + qd[6] * t533;
+    let t534 = n4at2x - dm23_dq4;
+    let t535 = dm24_dq5 - dm25_dq4;
+    let t536 = dm24_dq6 - dm26_dq4;
+    let t537 = dm24_dq7 - dm27_dq4;
+    let dtau4_dqd2 = qd[0] * t529 - t500 + qd[2] * t534 + qd[4] * t535 + qd[5] * t536
         + qd[6] * t537;
-    let t538 = dm45_dq6 - ddn6at4x_dq5_dq5;
-    let t539 = dm45_dq7 - ddn7at4x_dq5_dq5;
-    let dtau5_dqd4 = qd[0] * t528 + qd[1] * t532 + qd[2] * t535 - t520 + qd[5] * t538
-        + qd[6] * t539;
-    let dtau5_dqd5 = qd[5] * dir6_33_dq6 + qd[6] * dir6_33_dq7;
-    let t540 = qd[4] * dir6_33_dq6;
-    let t541 = dm57_dq6 + dm56_dq7;
-    let dtau5_dqd6 = qd[0] * t529 + qd[1] * t533 + qd[2] * t536 + qd[3] * t538 + t540
-        + qd[5] * 2.0 * n6at5x + qd[6] * t541;
-    let t542 = qd[4] * dir6_33_dq7;
-    let dtau5_dqd7 = qd[0] * t530 + qd[1] * t534 + qd[2] * t537 + qd[3] * t539 + t542
-        + qd[5] * t541 + qd[6] * 2.0 * dm57_dq7;
-    let t543 = dm16_dq2 - dm12_dq6;
-    let t544 = dm16_dq3 - dm13_dq6;
-    let t545 = dm16_dq4 - dm14_dq6;
-    let t546 = dm16_dq5 - dm15_dq6;
-    let t547 = dm16_dq7 - dm17_dq6;
-    let dtau6_dqd1 = qd[1] * t543 - t466 + qd[2] * t544 + qd[3] * t545 + qd[4] * t546
-        + qd[6] * t547;
-    let t548 = n6at2x - dm23_dq6;
-    let t549 = dm26_dq4 - dm24_dq6;
-    let t550 = dm26_dq5 - dm25_dq6;
-    let t551 = dm26_dq7 - dm27_dq6;
-    let dtau6_dqd2 = qd[0] * t543 - t486 + qd[2] * t548 + qd[3] * t549 + qd[4] * t550
+    let t538 = dm34_dq5 - dm35_dq4;
+    let t539 = dm34_dq6 - dm36_dq4;
+    let t540 = dm34_dq7 - dm37_dq4;
+    let dtau4_dqd3 = qd[0] * t530 + qd[1] * t534 - t519 + qd[4] * t538 + qd[5] * t539
+        + qd[6] * t540;
+    let dtau4_dqd4 = qd[4] * dm44_dq5 + qd[5] * dm44_dq6 + qd[6] * dm44_dq7;
+    let t541 = qd[3] * dm44_dq5;
+    let t542 = ddn6at4x_dq5_dq5 + dm45_dq6;
+    let t543 = ddn7at4x_dq5_dq5 + dm45_dq7;
+    let dtau4_dqd5 = qd[0] * t531 + qd[1] * t535 + qd[2] * t538 + t541
+        + qd[4] * 2.0 * dm45_dq5 + qd[5] * t542 + qd[6] * t543;
+    let t544 = qd[3] * dm44_dq6;
+    let t545 = dm47_dq6 + dm46_dq7;
+    let dtau4_dqd6 = qd[0] * t532 + qd[1] * t536 + qd[2] * t539 + t544 + qd[4] * t542
+        + qd[5] * 2.0 * dm46_dq6 + qd[6] * t545;
+    let t546 = qd[3] * dm44_dq7;
+    let dtau4_dqd7 = qd[0] * t533 + qd[1] * t537 + qd[2] * t540 + t546 + qd[4] * t543
+        + qd[5] * t545 + qd[6] * 2.0 * dm47_dq7;
+    let t547 = dm15_dq2 - dm12_dq5;
+    let t548 = dm15_dq3 - dm13_dq5;
+    let t549 = dm15_dq4 - dm14_dq5;
+    let t550 = dm15_dq6 - dm16_dq5;
+    let t551 = dm15_dq7 - dm17_dq5;
+    let dtau5_dqd1 = qd[1] * t547 - t484 + qd[2] * t548 + qd[3] * t549 + qd[5] * t550
         + qd[6] * t551;
-    let t552 = dm36_dq4 - dm34_dq6;
-    let t553 = dm36_dq5 - dm35_dq6;
-    let t554 = dm36_dq7 - dm37_dq6;
-    let dtau6_dqd3 = qd[0] * t544 + qd[1] * t548 - t505 + qd[3] * t552 + qd[4] * t553
-        + qd[6] * t554;
-    let t555 = ddn6at4x_dq5_dq5 - dm45_dq6;
-    let t556 = dm46_dq7 - dm47_dq6;
-    let dtau6_dqd4 = qd[0] * t545 + qd[1] * t549 + qd[2] * t552 - t523 + qd[4] * t555
-        + qd[6] * t556;
-    let t557 = dm56_dq7 - dm57_dq6;
-    let dtau6_dqd5 = qd[0] * t546 + qd[1] * t550 + qd[2] * t553 + qd[3] * t555 - t540
-        + qd[6] * t557;
+    let t552 = n5at2x - dm23_dq5;
+    let t553 = dm25_dq4 - dm24_dq5;
+    let t554 = dm25_dq6 - dm26_dq5;
+    let t555 = dm25_dq7 - dm27_dq5;
+    let dtau5_dqd2 = qd[0] * t547 - t504 + qd[2] * t552 + qd[3] * t553 + qd[5] * t554
+        + qd[6] * t555;
+    let t556 = dm35_dq4 - dm34_dq5;
+    let t557 = dm35_dq6 - dm36_dq5;
+    let t558 = dm35_dq7 - dm37_dq5;
+    let dtau5_dqd3 = qd[0] * t548 + qd[1] * t552 - t523 + qd[3] * t556 + qd[5] * t557
+        + qd[6] * t558;
+    let t559 = dm45_dq6 - ddn6at4x_dq5_dq5;
+    let t560 = dm45_dq7 - ddn7at4x_dq5_dq5;
+    let dtau5_dqd4 = qd[0] * t549 + qd[1] * t553 + qd[2] * t556 - t541 + qd[5] * t559
+        + qd[6] * t560;
+    let dtau5_dqd5 = qd[5] * dir6_33_dq6 + qd[6] * dir6_33_dq7;
+    let t561 = qd[4] * dir6_33_dq6;
+    let t562 = dm57_dq6 + dm56_dq7;
+    let dtau5_dqd6 = qd[0] * t550 + qd[1] * t554 + qd[2] * t557 + qd[3] * t559 + t561
+        + qd[5] * 2.0 * n6at5x + qd[6] * t562;
+    let t563 = qd[4] * dir6_33_dq7;
+    let dtau5_dqd7 = qd[0] * t551 + qd[1] * t555 + qd[2] * t558 + qd[3] * t560 + t563
+        + qd[5] * t562 + qd[6] * 2.0 * dm57_dq7;
+    let t564 = dm16_dq2 - dm12_dq6;
+    let t565 = dm16_dq3 - dm13_dq6;
+    let t566 = dm16_dq4 - dm14_dq6;
+    let t567 = dm16_dq5 - dm15_dq6;
+    let t568 = dm16_dq7 - dm17_dq6;
+    let dtau6_dqd1 = qd[1] * t564 - t487 + qd[2] * t565 + qd[3] * t566 + qd[4] * t567
+        + qd[6] * t568;
+    let t569 = n6at2x - dm23_dq6;
+    let t570 = dm26_dq4 - dm24_dq6;
+    let t571 = dm26_dq5 - dm25_dq6;
+    let t572 = dm26_dq7 - dm27_dq6;
+    let dtau6_dqd2 = qd[0] * t564 - t507 + qd[2] * t569 + qd[3] * t570 + qd[4] * t571
+        + qd[6] * t572;
+    let t573 = dm36_dq4 - dm34_dq6;
+    let t574 = dm36_dq5 - dm35_dq6;
+    let t575 = dm36_dq7 - dm37_dq6;
+    let dtau6_dqd3 = qd[0] * t565 + qd[1] * t569 - t526 + qd[3] * t573 + qd[4] * t574
+        + qd[6] * t575;
+    let t576 = ddn6at4x_dq5_dq5 - dm45_dq6;
+    let t577 = dm46_dq7 - dm47_dq6;
+    let dtau6_dqd4 = qd[0] * t566 + qd[1] * t570 + qd[2] * t573 - t544 + qd[4] * t576
+        + qd[6] * t577;
+    let t578 = dm56_dq7 - dm57_dq6;
+    let dtau6_dqd5 = qd[0] * t567 + qd[1] * t571 + qd[2] * t574 + qd[3] * t576 - t561
+        + qd[6] * t578;
     let dtau6_dqd6 = qd[6] * dm66_dq7;
-    let t558 = qd[5] * dm66_dq7;
-    let dtau6_dqd7 = qd[0] * t547 + qd[1] * t551 + qd[2] * t554 + qd[3] * t556
-        + qd[4] * t557 + t558 + qd[6] * 2.0 * n7at6x;
-    let t559 = dm17_dq2 - dm12_dq7;
-    let t560 = dm17_dq3 - dm13_dq7;
-    let t561 = dm17_dq4 - dm14_dq7;
-    let t562 = dm17_dq5 - dm15_dq7;
-    let t563 = dm17_dq6 - dm16_dq7;
-    let dtau7_dqd1 = qd[1] * t559 - t468 + qd[2] * t560 + qd[3] * t561 + qd[4] * t562
-        + qd[5] * t563;
-    let t564 = n7at2x - dm23_dq7;
-    let t565 = dm27_dq4 - dm24_dq7;
-    let t566 = dm27_dq5 - dm25_dq7;
-    let t567 = dm27_dq6 - dm26_dq7;
-    let dtau7_dqd2 = qd[0] * t559 - t488 + qd[2] * t564 + qd[3] * t565 + qd[4] * t566
-        + qd[5] * t567;
-    let t568 = dm37_dq4 - dm34_dq7;
-    let t569 = dm37_dq5 - dm35_dq7;
-    let t570 = dm37_dq6 - dm36_dq7;
-    let dtau7_dqd3 = qd[0] * t560 + qd[1] * t564 - t507 + qd[3] * t568 + qd[4] * t569
-        + qd[5] * t570;
-    let t571 = ddn7at4x_dq5_dq5 - dm45_dq7;
-    let t572 = dm47_dq6 - dm46_dq7;
-    let dtau7_dqd4 = qd[0] * t561 + qd[1] * t565 + qd[2] * t568 - t525 + qd[4] * t571
-        + qd[5] * t572;
-    let t573 = dm57_dq6 - dm56_dq7;
-    let dtau7_dqd5 = qd[0] * t562 + qd[1] * t566 + qd[2] * t569 + qd[3] * t571 - t542
-        + qd[5] * t573;
-    let dtau7_dqd6 = qd[0] * t563 + qd[1] * t567 + qd[2] * t570 + qd[3] * t572
-        + qd[4] * t573 - t558;
-    let t574 = dw2x - s2 * qdd1;
-    let t575 = dw2y - c2 * qdd1;
-    let t576 = t193 + c3 * t574 + s3 * qdd2;
-    let t577 = t194 + c3 * qdd2 - s3 * t574;
-    let t578 = qdd3 - t575;
-    let t579 = t200 + t577;
-    let t580 = t199 + t578;
-    let t581 = t201 - t576;
-    let t582 = t200 - t577;
-    let t583 = a3x + t203 + 0.316 * t579;
-    let t584 = a3z + t205 + 0.0825 * t582;
-    let t585 = -(a3y + 0.0825 * t580 + 0.316 * t581);
-    let t586 = c4 * t583 + s4 * t584;
-    let t587 = c4 * t584 - s4 * t583;
-    let t588 = t207 + c4 * t576 + s4 * t578;
-    let t589 = t208 + c4 * t578 - s4 * t576;
-    let t590 = qdd4 - t577;
-    let t591 = t213 + t590;
-    let t592 = t214 - t589;
-    let t593 = t216 + t586;
-    let t594 = t587 - 0.0825 * t591;
-    let t595 = t585 - 0.0825 * t592;
-    let t596 = c5 * t593 - s5 * t595;
-    let t597 = -s5 * t593 - c5 * t595;
-    let t598 = t219 + c5 * t588 - s5 * t590;
-    let t599 = t220 - s5 * t588 - c5 * t590;
-    let dw5z = qdd5 + t589;
-    let t600 = t225 + t599;
-    let t601 = t226 - t598;
-    let t602 = t596 + 0.384 * t600;
-    let t603 = t229 + t594;
-    let t604 = -(t597 + 0.384 * t601);
-    let t605 = c6 * t602 + s6 * t603;
-    let t606 = c6 * t603 - s6 * t602;
-    let t607 = t231 + c6 * t598 + s6 * dw5z;
-    let t608 = t232 + c6 * dw5z - s6 * t598;
-    let t609 = qdd6 - t599;
-    let t610 = t237 + t609;
-    let t611 = t238 - t608;
-    let t612 = t240 + t605;
-    let t613 = t604 + 0.088 * t611;
-    let t614 = t243 + c7 * t607 + s7 * t609;
-    let t615 = t244 + c7 * t609 - s7 * t607;
-    let t616 = qdd7 - t608;
-    let t617 = t251 + c7 * t612 + s7 * t613 - 0.004_252 * (t248 - t616)
-        + 0.061_597 * (t249 + t615);
-    let t618 = t252 + c7 * t613 - s7 * t612 + 0.010_517 * (t248 + t616)
-        + 0.061_597 * (t250 - t614);
-    let t619 = t253 - (t606 + 0.088 * t610) + 0.010_517 * (t249 - t615)
-        - 0.004_252 * (t250 + t614);
-    let t620 = 0.735_522 * t617;
-    let t621 = 0.735_522 * t618;
-    let t622 = t254 + 0.012_516 * t614 - 0.000_428 * t615 - 0.001_196 * t616
-        - 0.003_127_439_543_999_999_6 * t619 - 0.045_305_948_634 * t618;
-    let t623 = t255 + 0.010_027 * t615 - 0.000_428 * t614 - 0.000_741 * t616
-        + 0.045_305_948_634 * t617 - 0.007_735_484_874 * t619;
-    let n7z = t256 + 0.004_815 * t616 - 0.001_196 * t614 - 0.000_741 * t615
-        + 0.007_735_484_874 * t618 + 0.003_127_439_543_999_999_6 * t617;
-    let t624 = s7 * t620 + c7 * t621;
-    let t625 = t258 + t605 - 0.014_117 * (t237 - t609) - 0.010_517 * (t238 + t608);
-    let t626 = t259 + t606 + 0.060_149 * t610 - 0.010_517 * (t239 - t607);
-    let t627 = t260 + t604 + 0.060_149 * t611 - 0.014_117 * (t239 + t607);
-    let t628 = c7 * t620 - s7 * t621 + 1.666_555 * t625;
-    let t629 = 1.666_555 * t626 - 0.735_522 * t619;
-    let t630 = t624 + 1.666_555 * t627;
-    let t631 = c7 * t622 - s7 * t623 + t261 + 0.001_964 * t607 + 0.000_109 * t608
-        - 0.001_158 * t609 + 0.017_527_158_935_000_002 * t626 - 0.023_526_756_935 * t627;
-    let t632 = -n7z - 0.088 * t624 + t262 + 0.000_109 * t607 + 0.004_354 * t608
-        + 0.000_341 * t609 - 0.017_527_158_935_000_002 * t625
-        - 0.100_241_616_695_000_01 * t627;
-    let n6z = s7 * t622 + c7 * t623 - 0.064_725_936 * t619 + t263 + 0.000_341 * t608
-        - 0.001_158 * t607 + 0.005_433 * t609 + 0.100_241_616_695_000_01 * t626
-        + 0.023_526_756_935 * t625;
-    let t633 = c6 * t628 - s6 * t629;
-    let t634 = t265 + t596 + 0.041_065 * (t224 - dw5z) + 0.345_563 * t600;
-    let t635 = t266 + t597 - 0.011_953 * (t224 + dw5z) + 0.345_563 * t601;
-    let t636 = t267 + t594 - 0.011_953 * (t225 - t599) + 0.041_065 * (t226 + t598);
-    let t637 = t633 + 1.225_946 * t634;
-    let t638 = 1.225_946 * t635 - t630;
-    let t639 = s6 * t628 + c6 * t629 + 1.225_946 * t636;
-    let t640 = c6 * t631 - s6 * t632 + 0.384 * t630 + t268 + 0.035_549 * t598
-        - 0.002_117 * t599 - 0.004_037 * dw5z + 0.050_343_472_49 * t636
-        - 0.423_641_577_598_000_03 * t635;
-    let t641 = 0.384 * t633 - n6z + t269 + 0.029_474 * t599 - 0.002_117 * t598
-        + 0.000_229 * dw5z + 0.423_641_577_598_000_03 * t634 + 0.014_653_732_538 * t636;
-    let n5z = s6 * t631 + c6 * t632 + t270 + 0.000_229 * t599 - 0.004_037 * t598
-        + 0.008_627 * dw5z - 0.014_653_732_538 * t635 - 0.050_343_472_49 * t634;
-    let t642 = s5 * t637 + c5 * t638;
-    let t643 = t272 + t586 + 0.104_419 * (t213 - t590) + 0.027_454 * (t214 + t589);
-    let t644 = t273 + t587 - 0.05317 * t591 + 0.027_454 * (t215 - t588);
-    let t645 = t274 + t585 - 0.05317 * t592 + 0.104_419 * (t215 + t588);
-    let t646 = c5 * t637 - s5 * t638 + 3.587_895 * t643;
-    let t647 = t639 + 3.587_895 * t644;
-    let t648 = 3.587_895 * t645 - t642;
-    let t649 = c5 * t640 - s5 * t641 + t275 + 0.025_853 * t588 + 0.007_796 * t589
-        - 0.001_332 * t590 + 0.374_644_408_005 * t645 - 0.098_502_069_33 * t644;
-    let t650 = n5z - 0.0825 * t642 + t276 + 0.007_796 * t588 + 0.019_552 * t589
-        + 0.008_641 * t590 + 0.098_502_069_33 * t643 + 0.190_768_377_15 * t645;
-    let n4z = -(s5 * t640 + c5 * t641) - 0.0825 * t639 + t277 + 0.008_641 * t589
-        - 0.001_332 * t588 + 0.028_323 * t590 - 0.190_768_377_15 * t644
-        - 0.374_644_408_005 * t643;
-    let t651 = a3x + t278 + 0.039_252 * (t199 - t578) + 0.249_498 * t579;
-    let t652 = a3y + t279 + 0.027_518 * t580 + 0.249_498 * t581;
-    let t653 = a3z + t280 + 0.027_518 * t582 + 0.039_252 * (t201 + t576);
-    let t654 = c4 * t649 - s4 * t650 + 0.316 * t648 + t281 + 0.037_242 * t576
-        - 0.004_761 * t577 - 0.011_396 * t578 + 0.126_729_164_208 * t653
-        - 0.805_530_240_792 * t652;
-    let t655 = 0.316 * (c4 * t646 - s4 * t647) - 0.0825 * (s4 * t646 + c4 * t647) - n4z
-        + t282 + 0.036_155 * t577 - 0.004_761 * t576 - 0.012_805 * t578
-        + 0.805_530_240_792 * t651 - 0.088_844_724_872 * t653;
-    let n3z = s4 * t649 + c4 * t650 - 0.0825 * t648 + t283 + 0.01083 * t578
-        - 0.011_396 * t576 - 0.012_805 * t577 + 0.088_844_724_872 * t652
-        - 0.126_729_164_208 * t651;
-    let u2_13 = t575 - dw2y;
+    let t579 = qd[5] * dm66_dq7;
+    let dtau6_dqd7 = qd[0] * t568 + qd[1] * t572 + qd[2] * t575 + qd[3] * t577
+        + qd[4] * t578 + t579 + qd[6] * 2.0 * n7at6x;
+    let t580 = dm17_dq2 - dm12_dq7;
+    let t581 = dm17_dq3 - dm13_dq7;
+    let t582 = dm17_dq4 - dm14_dq7;
+    let t583 = dm17_dq5 - dm15_dq7;
+    let t584 = dm17_dq6 - dm16_dq7;
+    let dtau7_dqd1 = qd[1] * t580 - t489 + qd[2] * t581 + qd[3] * t582 + qd[4] * t583
+        + qd[5] * t584;
+    let t585 = n7at2x - dm23_dq7;
+    let t586 = dm27_dq4 - dm24_dq7;
+    let t587 = dm27_dq5 - dm25_dq7;
+    let t588 = dm27_dq6 - dm26_dq7;
+    let dtau7_dqd2 = qd[0] * t580 - t509 + qd[2] * t585 + qd[3] * t586 + qd[4] * t587
+        + qd[5] * t588;
+    let t589 = dm37_dq4 - dm34_dq7;
+    let t590 = dm37_dq5 - dm35_dq7;
+    let t591 = dm37_dq6 - dm36_dq7;
+    let dtau7_dqd3 = qd[0] * t581 + qd[1] * t585 - t528 + qd[3] * t589 + qd[4] * t590
+        + qd[5] * t591;
+    let t592 = ddn7at4x_dq5_dq5 - dm45_dq7;
+    let t593 = dm47_dq6 - dm46_dq7;
+    let dtau7_dqd4 = qd[0] * t582 + qd[1] * t586 + qd[2] * t589 - t546 + qd[4] * t592
+        + qd[5] * t593;
+    let t594 = dm57_dq6 - dm56_dq7;
+    let dtau7_dqd5 = qd[0] * t583 + qd[1] * t587 + qd[2] * t590 + qd[3] * t592 - t563
+        + qd[5] * t594;
+    let dtau7_dqd6 = qd[0] * t584 + qd[1] * t588 + qd[2] * t591 + qd[3] * t593
+        + qd[4] * t594 - t579;
+    let t595 = s2 * qdd1;
+    let t596 = dw2x - t595;
+    let t597 = dw2y - c2 * qdd1;
+    let t598 = c3 * t596;
+    let t599 = s3 * qdd2;
+    let t600 = c3 * qdd2 - s3 * t596;
+    let t601 = t197 + t598 + t599;
+    let t602 = t198 + t600;
+    let t603 = qdd3 - t597;
+    let t604 = t204 + t602;
+    let t605 = t203 + t603;
+    let t606 = t205 - t601;
+    let t607 = t204 - t602;
+    let t608 = a3x + t207 + 0.316 * t604;
+    let t609 = a3z + t209 + 0.0825 * t607;
+    let t610 = -(a3y + 0.0825 * t605 + 0.316 * t606);
+    let t611 = c4 * t601;
+    let t612 = s4 * t603;
+    let t613 = c4 * t603 - s4 * t601;
+    let t614 = c4 * t608;
+    let t615 = s4 * t609;
+    let t616 = t614 + t615;
+    let t617 = c4 * t609 - s4 * t608;
+    let t618 = t213 + t611 + t612;
+    let t619 = t214 + t613;
+    let t620 = qdd4 - t602;
+    let t621 = t219 + t620;
+    let t622 = t220 - t619;
+    let t623 = t222 + t616;
+    let t624 = t617 - 0.0825 * t621;
+    let t625 = t610 - 0.0825 * t622;
+    let t626 = c5 * t618;
+    let t627 = s5 * t620;
+    let t628 = s5 * t618;
+    let t629 = c5 * t620;
+    let t630 = c5 * t623;
+    let t631 = s5 * t625;
+    let t632 = t630 - t631;
+    let t633 = s5 * t623;
+    let t634 = c5 * t625;
+    let t635 = -t633 - t634;
+    let t636 = t229 + t626 - t627;
+    let t637 = t230 - t628 - t629;
+    let dw5z = qdd5 + t619;
+    let t638 = t235 + t637;
+    let t639 = t236 - t636;
+    let t640 = t632 + 0.384 * t638;
+    let t641 = t239 + t624;
+    let t642 = -(t635 + 0.384 * t639);
+    let t643 = c6 * t636;
+    let t644 = s6 * dw5z;
+    let t645 = c6 * dw5z - s6 * t636;
+    let t646 = c6 * t640;
+    let t647 = s6 * t641;
+    let t648 = t646 + t647;
+    let t649 = c6 * t641 - s6 * t640;
+    let t650 = t243 + t643 + t644;
+    let t651 = t244 + t645;
+    let t652 = qdd6 - t637;
+    let t653 = t249 + t652;
+    let t654 = t250 - t651;
+    let t655 = t252 + t648;
+    let t656 = t642 + 0.088 * t654;
+    let t657 = c7 * t650;
+    let t658 = s7 * t652;
+    let t659 = c7 * t652 - s7 * t650;
+    let t660 = c7 * t655;
+    let t661 = s7 * t656;
+    let t662 = c7 * t656 - s7 * t655;
+    let t663 = t257 + t657 + t658;
+    let t664 = t258 + t659;
+    let t665 = qdd7 - t651;
+    let t666 = t265 + t660 + t661 - 0.004_252 * (t262 - t665)
+        + 0.061_597 * (t263 + t664);
+    let t667 = t266 + t662 + 0.010_517 * (t262 + t665) + 0.061_597 * (t264 - t663);
+    let t668 = t267 - (t649 + 0.088 * t653) + 0.010_517 * (t263 - t664)
+        - 0.004_252 * (t264 + t663);
+    let t669 = 0.735_522 * t666;
+    let t670 = 0.735_522 * t667;
+    let t671 = t268 + 0.012_516 * t663 - 0.000_428 * t664 - 0.001_196 * t665
+        - 0.003_127_439_543_999_999_6 * t668 - 0.045_305_948_634 * t667;
+    let t672 = t269 + 0.010_027 * t664 - 0.000_428 * t663 - 0.000_741 * t665
+        + 0.045_305_948_634 * t666 - 0.007_735_484_874 * t668;
+    let n7z = t270 + 0.004_815 * t665 - 0.001_196 * t663 - 0.000_741 * t664
+        + 0.007_735_484_874 * t667 + 0.003_127_439_543_999_999_6 * t666;
+    let t673 = c7 * t669 - s7 * t670;
+    let t674 = s7 * t669;
+    let t675 = c7 * t670;
+    let t676 = t674 + t675;
+    let t677 = c7 * t671 - s7 * t672;
+    let t678 = s7 * t671;
+    let t679 = c7 * t672;
+    let t680 = t272 + t648 - 0.014_117 * (t249 - t652) - 0.010_517 * (t250 + t651);
+    let t681 = t273 + t649 + 0.060_149 * t653 - 0.010_517 * (t251 - t650);
+    let t682 = t274 + t642 + 0.060_149 * t654 - 0.014_117 * (t251 + t650);
+    let t683 = t673 + 1.666_555 * t680;
+    let t684 = 1.666_555 * t681 - 0.735_522 * t668;
+    let t685 = t676 + 1.666_555 * t682;
+    let t686 = t677 + t275 + 0.001_964 * t650 + 0.000_109 * t651 - 0.001_158 * t652
+        + 0.017_527_158_935_000_002 * t681 - 0.023_526_756_935 * t682;
+    let t687 = -n7z - 0.088 * t676 + t276 + 0.000_109 * t650 + 0.004_354 * t651
+        + 0.000_341 * t652 - 0.017_527_158_935_000_002 * t680
+        - 0.100_241_616_695_000_01 * t682;
+    let n6z = t678 + t679 - 0.064_725_936 * t668 + t277 + 0.000_341 * t651
+        - 0.001_158 * t650 + 0.005_433 * t652 + 0.100_241_616_695_000_01 * t681
+        + 0.023_526_756_935 * t680;
+    let t688 = c6 * t683 - s6 * t684;
+    let t689 = s6 * t683;
+    let t690 = c6 * t684;
+    let t691 = c6 * t686 - s6 * t687;
+    let t692 = s6 * t686;
+    let t693 = c6 * t687;
+    let t694 = t279 + t632 + 0.041_065 * (t234 - dw5z) + 0.345_563 * t638;
+    let t695 = t280 + t635 - 0.011_953 * (t234 + dw5z) + 0.345_563 * t639;
+    let t696 = t281 + t624 - 0.011_953 * (t235 - t637) + 0.041_065 * (t236 + t636);
+    let t697 = t688 + 1.225_946 * t694;
+    let t698 = 1.225_946 * t695 - t685;
+    let t699 = t689 + t690 + 1.225_946 * t696;
+    let t700 = t691 + 0.384 * t685 + t282 + 0.035_549 * t636 - 0.002_117 * t637
+        - 0.004_037 * dw5z + 0.050_343_472_49 * t696 - 0.423_641_577_598_000_03 * t695;
+    let t701 = 0.384 * t688 - n6z + t283 + 0.029_474 * t637 - 0.002_117 * t636
+        + 0.000_229 * dw5z + 0.423_641_577_598_000_03 * t694 + 0.014_653_732_538 * t696;
+    let n5z = t692 + t693 + t284 + 0.000_229 * t637 - 0.004_037 * t636 + 0.008_627 * dw5z
+        - 0.014_653_732_538 * t695 - 0.050_343_472_49 * t694;
+    let t702 = c5 * t697 - s5 * t698;
+    let t703 = s5 * t697;
+    let t704 = c5 * t698;
+    let t705 = t703 + t704;
+    let t706 = c5 * t700 - s5 * t701;
+    let t707 = s5 * t700;
+    let t708 = c5 * t701;
+    let t709 = t286 + t616 + 0.104_419 * (t219 - t620) + 0.027_454 * (t220 + t619);
+    let t710 = t287 + t617 - 0.05317 * t621 + 0.027_454 * (t221 - t618);
+    let t711 = t288 + t610 - 0.05317 * t622 + 0.104_419 * (t221 + t618);
+    let t712 = t702 + 3.587_895 * t709;
+    let t713 = t699 + 3.587_895 * t710;
+    let t714 = 3.587_895 * t711 - t705;
+    let t715 = t706 + t289 + 0.025_853 * t618 + 0.007_796 * t619 - 0.001_332 * t620
+        + 0.374_644_408_005 * t711 - 0.098_502_069_33 * t710;
+    let t716 = n5z - 0.0825 * t705 + t290 + 0.007_796 * t618 + 0.019_552 * t619
+        + 0.008_641 * t620 + 0.098_502_069_33 * t709 + 0.190_768_377_15 * t711;
+    let n4z = -(t707 + t708) - 0.0825 * t699 + t291 + 0.008_641 * t619 - 0.001_332 * t618
+        + 0.028_323 * t620 - 0.190_768_377_15 * t710 - 0.374_644_408_005 * t709;
+    let t717 = c4 * t712 - s4 * t713;
+    let t718 = s4 * t712;
+    let t719 = c4 * t713;
+    let t720 = c4 * t715 - s4 * t716;
+    let t721 = s4 * t715;
+    let t722 = c4 * t716;
+    let t723 = a3x + t292 + 0.039_252 * (t203 - t603) + 0.249_498 * t604;
+    let t724 = a3y + t293 + 0.027_518 * t605 + 0.249_498 * t606;
+    let t725 = a3z + t294 + 0.027_518 * t607 + 0.039_252 * (t205 + t601);
+    let t726 = t720 + 0.316 * t714 + t295 + 0.037_242 * t601 - 0.004_761 * t602
+        - 0.011_396 * t603 + 0.126_729_164_208 * t725 - 0.805_530_240_792 * t724;
+    let t727 = 0.316 * t717 - 0.0825 * (t718 + t719) - n4z + t296 + 0.036_155 * t602
+        - 0.004_761 * t601 - 0.012_805 * t603 + 0.805_530_240_792 * t723
+        - 0.088_844_724_872 * t725;
+    let n3z = t721 + t722 - 0.0825 * t714 + t297 + 0.01083 * t603 - 0.011_396 * t601
+        - 0.012_805 * t602 + 0.088_844_724_872 * t724 - 0.126_729_164_208 * t723;
+    let t728 = c3 * t726 - s3 * t727;
+    let t729 = s3 * t726;
+    let t730 = c3 * t727;
+    let u2_13 = t597 - dw2y;
     let u2_21 = u2_12 + qdd2;
-    let u2_23 = dw2x - t574;
-    let t656 = t289 - 0.003_141 * (-dw2y - t575) - 0.02872 * (dw2x + t574);
-    let t657 = c3 * t654 - s3 * t655 + t290 + 0.007_962 * t574 - 0.003_925 * t575
-        + 0.010_254 * qdd2 - 0.018_579_714_719_999_998 * t656
-        - 0.002_261_006_369_999_999_7
-            * (t288 - a3z - 0.003_141 * u2_21 + 0.003_495 * u2_23);
-    let t658 = t291 + 0.02811 * t575 - 0.003_925 * t574 + 0.000_704 * qdd2
-        + 0.002_261_006_369_999_999_7
-            * (a2x + t287 - 0.02872 * (u2_12 - qdd2) + 0.003_495 * u2_13)
-        + 0.002_031_994_566 * t656 - n3z;
-    let t769 = l21 * dtau1_dqd1 - dtau2_dqd1;
-    let t770 = l31 * dtau1_dqd1 - dtau3_dqd1 - l32 * t769;
-    let t771 = l41 * dtau1_dqd1 - dtau4_dqd1 - l42 * t769 - l43 * t770;
-    let t772 = l51 * dtau1_dqd1 - dtau5_dqd1 - l52 * t769 - l53 * t770 - l54 * t771;
-    let t773 = l61 * dtau1_dqd1 - dtau6_dqd1 - l62 * t769 - l63 * t770 - l64 * t771
-        - l65 * t772;
+    let u2_23 = dw2x - t596;
+    let t731 = t303 - 0.003_141 * (-dw2y - t597) - 0.02872 * (dw2x + t596);
+    let t732 = -0.003_925 * t597;
+    let t733 = t595 - dw2x;
+    let t735 = c3 * t597;
+    let t736 = s3 * t597;
+    let t746 = s4 * t733;
+    let t747 = c4 * t733;
+    let t812 = 0.011_396 * t733;
+    let t813 = 0.012_805 * t733;
+    let t814 = 0.01083 * t733;
+    let t817 = 0.003_495 * (dw2x + t733) - a3z - 0.006_282 * u2_12 - 0.02872 * t360;
+    let t818 = 0.05744 * u2_12 - a2x - 0.003_141 * t360 + 0.003_495 * (dw2y - t597);
+    let t819 = -0.003_141 * (dw2x - t733) - 0.02872 * (dw2y + t597);
+    let t820 = -(t192 * t363 - t308) - qd[1] * t362 + 0.007_962 * t597 - 0.003_925 * t733
+        - 0.018_579_714_719_999_998 * t819 - 0.002_261_006_369_999_999_7 * t818;
+    let t821 = qd[1] * t361 + t306 + t191 * t363 + t732 + 0.02811 * t733
+        + 0.002_261_006_369_999_999_7 * t817 + 0.002_031_994_566 * t819;
+    let t822 = t192 * t361 - t191 * iw2x - (t192 * iw2y + t191 * t362) + 0.010_254 * t597
+        + 0.000_704 * t733 + 0.018_579_714_719_999_998 * t817 - 0.002_031_994_566 * t818;
+    let t823 = c2
+        * (t728 + t307 + 0.007_962 * t596 + t732 + 0.010_254 * qdd2
+            - 0.018_579_714_719_999_998 * t731
+            - 0.002_261_006_369_999_999_7
+                * (t302 - a3z - 0.003_141 * u2_21 + 0.003_495 * u2_23))
+        - s2
+            * (t309 + 0.02811 * t597 - 0.003_925 * t596 + 0.000_704 * qdd2
+                + 0.002_261_006_369_999_999_7
+                    * (a2x + t301 - 0.02872 * (u2_12 - qdd2) + 0.003_495 * u2_13)
+                + 0.002_031_994_566 * t731 - n3z);
+    let t854 = l21 * dtau1_dqd1 - dtau2_dqd1;
+    let t855 = l31 * dtau1_dqd1 - dtau3_dqd1 - l32 * t854;
+    let t856 = l41 * dtau1_dqd1 - dtau4_dqd1 - l42 * t854 - l43 * t855;
+    let t857 = l51 * dtau1_dqd1 - dtau5_dqd1 - l52 * t854 - l53 * t855 - l54 * t856;
+    let t858 = l61 * dtau1_dqd1 - dtau6_dqd1 - l62 * t854 - l63 * t855 - l64 * t856
+        - l65 * t857;
     let dqdd7_dqd1 = dqdd7_dtau7
-        * (l71 * dtau1_dqd1 - dtau7_dqd1 - l72 * t769 - l73 * t770 - l74 * t771
-            - l75 * t772 - l76 * t773);
-    let dqdd6_dqd1 = inv_d6 * t773 - l76 * dqdd7_dqd1;
-    let dqdd5_dqd1 = inv_d5 * t772 - l65 * dqdd6_dqd1 - l75 * dqdd7_dqd1;
-    let dqdd4_dqd1 = inv_d4 * t771 - l54 * dqdd5_dqd1 - l64 * dqdd6_dqd1
+        * (l71 * dtau1_dqd1 - dtau7_dqd1 - l72 * t854 - l73 * t855 - l74 * t856
+            - l75 * t857 - l76 * t858);
+    let dqdd6_dqd1 = inv_d6 * t858 - l76 * dqdd7_dqd1;
+    let dqdd5_dqd1 = inv_d5 * t857 - l65 * dqdd6_dqd1 - l75 * dqdd7_dqd1;
+    let dqdd4_dqd1 = inv_d4 * t856 - l54 * dqdd5_dqd1 - l64 * dqdd6_dqd1
         - l74 * dqdd7_dqd1;
-    let dqdd3_dqd1 = inv_d3 * t770 - l43 * dqdd4_dqd1 - l53 * dqdd5_dqd1
+    let dqdd3_dqd1 = inv_d3 * t855 - l43 * dqdd4_dqd1 - l53 * dqdd5_dqd1
         - l63 * dqdd6_dqd1 - l73 * dqdd7_dqd1;
-    let dqdd2_dqd1 = inv_d2 * t769 - l32 * dqdd3_dqd1 - l42 * dqdd4_dqd1
+    let dqdd2_dqd1 = inv_d2 * t854 - l32 * dqdd3_dqd1 - l42 * dqdd4_dqd1
         - l52 * dqdd5_dqd1 - l62 * dqdd6_dqd1 - l72 * dqdd7_dqd1;
     let dqdd1_dqd1 = -inv_d1 * dtau1_dqd1 - l21 * dqdd2_dqd1 - l31 * dqdd3_dqd1
         - l41 * dqdd4_dqd1 - l51 * dqdd5_dqd1 - l61 * dqdd6_dqd1 - l71 * dqdd7_dqd1;
-    let t774 = l21 * dtau1_dqd2 - dtau2_dqd2;
-    let t775 = l31 * dtau1_dqd2 - dtau3_dqd2 - l32 * t774;
-    let t776 = l41 * dtau1_dqd2 - dtau4_dqd2 - l42 * t774 - l43 * t775;
-    let t777 = l51 * dtau1_dqd2 - dtau5_dqd2 - l52 * t774 - l53 * t775 - l54 * t776;
-    let t778 = l61 * dtau1_dqd2 - dtau6_dqd2 - l62 * t774 - l63 * t775 - l64 * t776
-        - l65 * t777;
+    let t859 = l21 * dtau1_dqd2 - dtau2_dqd2;
+    let t860 = l31 * dtau1_dqd2 - dtau3_dqd2 - l32 * t859;
+    let t861 = l41 * dtau1_dqd2 - dtau4_dqd2 - l42 * t859 - l43 * t860;
+    let t862 = l51 * dtau1_dqd2 - dtau5_dqd2 - l52 * t859 - l53 * t860 - l54 * t861;
+    let t863 = l61 * dtau1_dqd2 - dtau6_dqd2 - l62 * t859 - l63 * t860 - l64 * t861
+        - l65 * t862;
     let dqdd7_dqd2 = dqdd7_dtau7
-        * (l71 * dtau1_dqd2 - dtau7_dqd2 - l72 * t774 - l73 * t775 - l74 * t776
-            - l75 * t777 - l76 * t778);
-    let dqdd6_dqd2 = inv_d6 * t778 - l76 * dqdd7_dqd2;
-    let dqdd5_dqd2 = inv_d5 * t777 - l65 * dqdd6_dqd2 - l75 * dqdd7_dqd2;
-    let dqdd4_dqd2 = inv_d4 * t776 - l54 * dqdd5_dqd2 - l64 * dqdd6_dqd2
+        * (l71 * dtau1_dqd2 - dtau7_dqd2 - l72 * t859 - l73 * t860 - l74 * t861
+            - l75 * t862 - l76 * t863);
+    let dqdd6_dqd2 = inv_d6 * t863 - l76 * dqdd7_dqd2;
+    let dqdd5_dqd2 = inv_d5 * t862 - l65 * dqdd6_dqd2 - l75 * dqdd7_dqd2;
+    let dqdd4_dqd2 = inv_d4 * t861 - l54 * dqdd5_dqd2 - l64 * dqdd6_dqd2
         - l74 * dqdd7_dqd2;
-    let dqdd3_dqd2 = inv_d3 * t775 - l43 * dqdd4_dqd2 - l53 * dqdd5_dqd2
+    let dqdd3_dqd2 = inv_d3 * t860 - l43 * dqdd4_dqd2 - l53 * dqdd5_dqd2
         - l63 * dqdd6_dqd2 - l73 * dqdd7_dqd2;
-    let dqdd2_dqd2 = inv_d2 * t774 - l32 * dqdd3_dqd2 - l42 * dqdd4_dqd2
+    let dqdd2_dqd2 = inv_d2 * t859 - l32 * dqdd3_dqd2 - l42 * dqdd4_dqd2
         - l52 * dqdd5_dqd2 - l62 * dqdd6_dqd2 - l72 * dqdd7_dqd2;
     let dqdd1_dqd2 = -inv_d1 * dtau1_dqd2 - l21 * dqdd2_dqd2 - l31 * dqdd3_dqd2
         - l41 * dqdd4_dqd2 - l51 * dqdd5_dqd2 - l61 * dqdd6_dqd2 - l71 * dqdd7_dqd2;
-    let t779 = l21 * dtau1_dqd3 - dtau2_dqd3;
-    let t780 = l31 * dtau1_dqd3 - dtau3_dqd3 - l32 * t779;
-    let t781 = l41 * dtau1_dqd3 - dtau4_dqd3 - l42 * t779 - l43 * t780;
-    let t782 = l51 * dtau1_dqd3 - dtau5_dqd3 - l52 * t779 - l53 * t780 - l54 * t781;
-    let t783 = l61 * dtau1_dqd3 - dtau6_dqd3 - l62 * t779 - l63 * t780 - l64 * t781
-        - l65 * t782;
+    let t864 = l21 * dtau1_dqd3 - dtau2_dqd3;
+    let t865 = l31 * dtau1_dqd3 - dtau3_dqd3 - l32 * t864;
+    let t866 = l41 * dtau1_dqd3 - dtau4_dqd3 - l42 * t864 - l43 * t865;
+    let t867 = l51 * dtau1_dqd3 - dtau5_dqd3 - l52 * t864 - l53 * t865 - l54 * t866;
+    let t868 = l61 * dtau1_dqd3 - dtau6_dqd3 - l62 * t864 - l63 * t865 - l64 * t866
+        - l65 * t867;
     let dqdd7_dqd3 = dqdd7_dtau7
-        * (l71 * dtau1_dqd3 - dtau7_dqd3 - l72 * t779 - l73 * t780 - l74 * t781
-            - l75 * t782 - l76 * t783);
-    let dqdd6_dqd3 = inv_d6 * t783 - l76 * dqdd7_dqd3;
-    let dqdd5_dqd3 = inv_d5 * t782 - l65 * dqdd6_dqd3 - l75 * dqdd7_dqd3;
-    let dqdd4_dqd3 = inv_d4 * t781 - l54 * dqdd5_dqd3 - l64 * dqdd6_dqd3
+        * (l71 * dtau1_dqd3 - dtau7_dqd3 - l72 * t864 - l73 * t865 - l74 * t866
+            - l75 * t867 - l76 * t868);
+    let dqdd6_dqd3 = inv_d6 * t868 - l76 * dqdd7_dqd3;
+    let dqdd5_dqd3 = inv_d5 * t867 - l65 * dqdd6_dqd3 - l75 * dqdd7_dqd3;
+    let dqdd4_dqd3 = inv_d4 * t866 - l54 * dqdd5_dqd3 - l64 * dqdd6_dqd3
         - l74 * dqdd7_dqd3;
-    let dqdd3_dqd3 = inv_d3 * t780 - l43 * dqdd4_dqd3 - l53 * dqdd5_dqd3
+    let dqdd3_dqd3 = inv_d3 * t865 - l43 * dqdd4_dqd3 - l53 * dqdd5_dqd3
         - l63 * dqdd6_dqd3 - l73 * dqdd7_dqd3;
-    let dqdd2_dqd3 = inv_d2 * t779 - l32 * dqdd3_dqd3 - l42 * dqdd4_dqd3
+    let dqdd2_dqd3 = inv_d2 * t864 - l32 * dqdd3_dqd3 - l42 * dqdd4_dqd3
         - l52 * dqdd5_dqd3 - l62 * dqdd6_dqd3 - l72 * dqdd7_dqd3;
     let dqdd1_dqd3 = -inv_d1 * dtau1_dqd3 - l21 * dqdd2_dqd3 - l31 * dqdd3_dqd3
         - l41 * dqdd4_dqd3 - l51 * dqdd5_dqd3 - l61 * dqdd6_dqd3 - l71 * dqdd7_dqd3;
-    let t784 = l21 * dtau1_dqd4 - dtau2_dqd4;
-    let t785 = l31 * dtau1_dqd4 - dtau3_dqd4 - l32 * t784;
-    let t786 = l41 * dtau1_dqd4 - dtau4_dqd4 - l42 * t784 - l43 * t785;
-    let t787 = l51 * dtau1_dqd4 - dtau5_dqd4 - l52 * t784 - l53 * t785 - l54 * t786;
-    let t788 = l61 * dtau1_dqd4 - dtau6_dqd4 - l62 * t784 - l63 * t785 - l64 * t786
-        - l65 * t787;
+    let t869 = l21 * dtau1_dqd4 - dtau2_dqd4;
+    let t870 = l31 * dtau1_dqd4 - dtau3_dqd4 - l32 * t869;
+    let t871 = l41 * dtau1_dqd4 - dtau4_dqd4 - l42 * t869 - l43 * t870;
+    let t872 = l51 * dtau1_dqd4 - dtau5_dqd4 - l52 * t869 - l53 * t870 - l54 * t871;
+    let t873 = l61 * dtau1_dqd4 - dtau6_dqd4 - l62 * t869 - l63 * t870 - l64 * t871
+        - l65 * t872;
     let dqdd7_dqd4 = dqdd7_dtau7
-        * (l71 * dtau1_dqd4 - dtau7_dqd4 - l72 * t784 - l73 * t785 - l74 * t786
-            - l75 * t787 - l76 * t788);
-    let dqdd6_dqd4 = inv_d6 * t788 - l76 * dqdd7_dqd4;
-    let dqdd5_dqd4 = inv_d5 * t787 - l65 * dqdd6_dqd4 - l75 * dqdd7_dqd4;
-    let dqdd4_dqd4 = inv_d4 * t786 - l54 * dqdd5_dqd4 - l64 * dqdd6_dqd4
+        * (l71 * dtau1_dqd4 - dtau7_dqd4 - l72 * t869 - l73 * t870 - l74 * t871
+            - l75 * t872 - l76 * t873);
+    let dqdd6_dqd4 = inv_d6 * t873 - l76 * dqdd7_dqd4;
+    let dqdd5_dqd4 = inv_d5 * t872 - l65 * dqdd6_dqd4 - l75 * dqdd7_dqd4;
+    let dqdd4_dqd4 = inv_d4 * t871 - l54 * dqdd5_dqd4 - l64 * dqdd6_dqd4
         - l74 * dqdd7_dqd4;
-    let dqdd3_dqd4 = inv_d3 * t785 - l43 * dqdd4_dqd4 - l53 * dqdd5_dqd4
+    let dqdd3_dqd4 = inv_d3 * t870 - l43 * dqdd4_dqd4 - l53 * dqdd5_dqd4
         - l63 * dqdd6_dqd4 - l73 * dqdd7_dqd4;
-    let dqdd2_dqd4 = inv_d2 * t784 - l32 * dqdd3_dqd4 - l42 * dqdd4_dqd4
+    let dqdd2_dqd4 = inv_d2 * t869 - l32 * dqdd3_dqd4 - l42 * dqdd4_dqd4
         - l52 * dqdd5_dqd4 - l62 * dqdd6_dqd4 - l72 * dqdd7_dqd4;
     let dqdd1_dqd4 = -inv_d1 * dtau1_dqd4 - l21 * dqdd2_dqd4 - l31 * dqdd3_dqd4
         - l41 * dqdd4_dqd4 - l51 * dqdd5_dqd4 - l61 * dqdd6_dqd4 - l71 * dqdd7_dqd4;
-    let t789 = l21 * dtau1_dqd5 - dtau2_dqd5;
-    let t790 = l31 * dtau1_dqd5 - dtau3_dqd5 - l32 * t789;
-    let t791 = l41 * dtau1_dqd5 - dtau4_dqd5 - l42 * t789 - l43 * t790;
-    let t792 = l51 * dtau1_dqd5 - dtau5_dqd5 - l52 * t789 - l53 * t790 - l54 * t791;
-    let t793 = l61 * dtau1_dqd5 - dtau6_dqd5 - l62 * t789 - l63 * t790 - l64 * t791
-        - l65 * t792;
+    let t874 = l21 * dtau1_dqd5 - dtau2_dqd5;
+    let t875 = l31 * dtau1_dqd5 - dtau3_dqd5 - l32 * t874;
+    let t876 = l41 * dtau1_dqd5 - dtau4_dqd5 - l42 * t874 - l43 * t875;
+    let t877 = l51 * dtau1_dqd5 - dtau5_dqd5 - l52 * t874 - l53 * t875 - l54 * t876;
+    let t878 = l61 * dtau1_dqd5 - dtau6_dqd5 - l62 * t874 - l63 * t875 - l64 * t876
+        - l65 * t877;
     let dqdd7_dqd5 = dqdd7_dtau7
-        * (l71 * dtau1_dqd5 - dtau7_dqd5 - l72 * t789 - l73 * t790 - l74 * t791
-            - l75 * t792 - l76 * t793);
-    let dqdd6_dqd5 = inv_d6 * t793 - l76 * dqdd7_dqd5;
-    let dqdd5_dqd5 = inv_d5 * t792 - l65 * dqdd6_dqd5 - l75 * dqdd7_dqd5;
-    let dqdd4_dqd5 = inv_d4 * t791 - l54 * dqdd5_dqd5 - l64 * dqdd6_dqd5
+        * (l71 * dtau1_dqd5 - dtau7_dqd5 - l72 * t874 - l73 * t875 - l74 * t876
+            - l75 * t877 - l76 * t878);
+    let dqdd6_dqd5 = inv_d6 * t878 - l76 * dqdd7_dqd5;
+    let dqdd5_dqd5 = inv_d5 * t877 - l65 * dqdd6_dqd5 - l75 * dqdd7_dqd5;
+    let dqdd4_dqd5 = inv_d4 * t876 - l54 * dqdd5_dqd5 - l64 * dqdd6_dqd5
         - l74 * dqdd7_dqd5;
-    let dqdd3_dqd5 = inv_d3 * t790 - l43 * dqdd4_dqd5 - l53 * dqdd5_dqd5
+    let dqdd3_dqd5 = inv_d3 * t875 - l43 * dqdd4_dqd5 - l53 * dqdd5_dqd5
         - l63 * dqdd6_dqd5 - l73 * dqdd7_dqd5;
-    let dqdd2_dqd5 = inv_d2 * t789 - l32 * dqdd3_dqd5 - l42 * dqdd4_dqd5
+    let dqdd2_dqd5 = inv_d2 * t874 - l32 * dqdd3_dqd5 - l42 * dqdd4_dqd5
         - l52 * dqdd5_dqd5 - l62 * dqdd6_dqd5 - l72 * dqdd7_dqd5;
     let dqdd1_dqd5 = -inv_d1 * dtau1_dqd5 - l21 * dqdd2_dqd5 - l31 * dqdd3_dqd5
         - l41 * dqdd4_dqd5 - l51 * dqdd5_dqd5 - l61 * dqdd6_dqd5 - l71 * dqdd7_dqd5;
-    let t794 = l21 * dtau1_dqd6 - dtau2_dqd6;
-    let t795 = l31 * dtau1_dqd6 - dtau3_dqd6 - l32 * t794;
-    let t796 = l41 * dtau1_dqd6 - dtau4_dqd6 - l42 * t794 - l43 * t795;
-    let t797 = l51 * dtau1_dqd6 - dtau5_dqd6 - l52 * t794 - l53 * t795 - l54 * t796;
-    let t798 = l61 * dtau1_dqd6 - dtau6_dqd6 - l62 * t794 - l63 * t795 - l64 * t796
-        - l65 * t797;
+    let t879 = l21 * dtau1_dqd6 - dtau2_dqd6;
+    let t880 = l31 * dtau1_dqd6 - dtau3_dqd6 - l32 * t879;
+    let t881 = l41 * dtau1_dqd6 - dtau4_dqd6 - l42 * t879 - l43 * t880;
+    let t882 = l51 * dtau1_dqd6 - dtau5_dqd6 - l52 * t879 - l53 * t880 - l54 * t881;
+    let t883 = l61 * dtau1_dqd6 - dtau6_dqd6 - l62 * t879 - l63 * t880 - l64 * t881
+        - l65 * t882;
     let dqdd7_dqd6 = dqdd7_dtau7
-        * (l71 * dtau1_dqd6 - dtau7_dqd6 - l72 * t794 - l73 * t795 - l74 * t796
-            - l75 * t797 - l76 * t798);
-    let dqdd6_dqd6 = inv_d6 * t798 - l76 * dqdd7_dqd6;
-    let dqdd5_dqd6 = inv_d5 * t797 - l65 * dqdd6_dqd6 - l75 * dqdd7_dqd6;
-    let dqdd4_dqd6 = inv_d4 * t796 - l54 * dqdd5_dqd6 - l64 * dqdd6_dqd6
+        * (l71 * dtau1_dqd6 - dtau7_dqd6 - l72 * t879 - l73 * t880 - l74 * t881
+            - l75 * t882 - l76 * t883);
+    let dqdd6_dqd6 = inv_d6 * t883 - l76 * dqdd7_dqd6;
+    let dqdd5_dqd6 = inv_d5 * t882 - l65 * dqdd6_dqd6 - l75 * dqdd7_dqd6;
+    let dqdd4_dqd6 = inv_d4 * t881 - l54 * dqdd5_dqd6 - l64 * dqdd6_dqd6
         - l74 * dqdd7_dqd6;
-    let dqdd3_dqd6 = inv_d3 * t795 - l43 * dqdd4_dqd6 - l53 * dqdd5_dqd6
+    let dqdd3_dqd6 = inv_d3 * t880 - l43 * dqdd4_dqd6 - l53 * dqdd5_dqd6
         - l63 * dqdd6_dqd6 - l73 * dqdd7_dqd6;
-    let dqdd2_dqd6 = inv_d2 * t794 - l32 * dqdd3_dqd6 - l42 * dqdd4_dqd6
+    let dqdd2_dqd6 = inv_d2 * t879 - l32 * dqdd3_dqd6 - l42 * dqdd4_dqd6
         - l52 * dqdd5_dqd6 - l62 * dqdd6_dqd6 - l72 * dqdd7_dqd6;
     let dqdd1_dqd6 = -inv_d1 * dtau1_dqd6 - l21 * dqdd2_dqd6 - l31 * dqdd3_dqd6
         - l41 * dqdd4_dqd6 - l51 * dqdd5_dqd6 - l61 * dqdd6_dqd6 - l71 * dqdd7_dqd6;
-    let t799 = l21 * dtau1_dqd7 - dtau2_dqd7;
-    let t800 = l31 * dtau1_dqd7 - dtau3_dqd7 - l32 * t799;
-    let t801 = l41 * dtau1_dqd7 - dtau4_dqd7 - l42 * t799 - l43 * t800;
-    let t802 = l51 * dtau1_dqd7 - dtau5_dqd7 - l52 * t799 - l53 * t800 - l54 * t801;
-    let t803 = l61 * dtau1_dqd7 - dtau6_dqd7 - l62 * t799 - l63 * t800 - l64 * t801
-        - l65 * t802;
+    let t884 = l21 * dtau1_dqd7 - dtau2_dqd7;
+    let t885 = l31 * dtau1_dqd7 - dtau3_dqd7 - l32 * t884;
+    let t886 = l41 * dtau1_dqd7 - dtau4_dqd7 - l42 * t884 - l43 * t885;
+    let t887 = l51 * dtau1_dqd7 - dtau5_dqd7 - l52 * t884 - l53 * t885 - l54 * t886;
+    let t888 = l61 * dtau1_dqd7 - dtau6_dqd7 - l62 * t884 - l63 * t885 - l64 * t886
+        - l65 * t887;
     let dqdd7_dqd7 = dqdd7_dtau7
-        * (l71 * dtau1_dqd7 - l72 * t799 - l73 * t800 - l74 * t801 - l75 * t802
-            - l76 * t803);
-    let dqdd6_dqd7 = inv_d6 * t803 - l76 * dqdd7_dqd7;
-    let dqdd5_dqd7 = inv_d5 * t802 - l65 * dqdd6_dqd7 - l75 * dqdd7_dqd7;
-    let dqdd4_dqd7 = inv_d4 * t801 - l54 * dqdd5_dqd7 - l64 * dqdd6_dqd7
+        * (l71 * dtau1_dqd7 - l72 * t884 - l73 * t885 - l74 * t886 - l75 * t887
+            - l76 * t888);
+    let dqdd6_dqd7 = inv_d6 * t888 - l76 * dqdd7_dqd7;
+    let dqdd5_dqd7 = inv_d5 * t887 - l65 * dqdd6_dqd7 - l75 * dqdd7_dqd7;
+    let dqdd4_dqd7 = inv_d4 * t886 - l54 * dqdd5_dqd7 - l64 * dqdd6_dqd7
         - l74 * dqdd7_dqd7;
-    let dqdd3_dqd7 = inv_d3 * t800 - l43 * dqdd4_dqd7 - l53 * dqdd5_dqd7
+    let dqdd3_dqd7 = inv_d3 * t885 - l43 * dqdd4_dqd7 - l53 * dqdd5_dqd7
         - l63 * dqdd6_dqd7 - l73 * dqdd7_dqd7;
-    let dqdd2_dqd7 = inv_d2 * t799 - l32 * dqdd3_dqd7 - l42 * dqdd4_dqd7
+    let dqdd2_dqd7 = inv_d2 * t884 - l32 * dqdd3_dqd7 - l42 * dqdd4_dqd7
         - l52 * dqdd5_dqd7 - l62 * dqdd6_dqd7 - l72 * dqdd7_dqd7;
     let dqdd1_dqd7 = -inv_d1 * dtau1_dqd7 - l21 * dqdd2_dqd7 - l31 * dqdd3_dqd7
         - l41 * dqdd4_dqd7 - l51 * dqdd5_dqd7 - l61 * dqdd6_dqd7 - l71 * dqdd7_dqd7;
-    let t804 = l21 * l32 - l31;
-    let t805 = l21 * l42 - l41 - l43 * t804;
-    let t806 = l21 * l52 - l51 - l53 * t804 - l54 * t805;
-    let t807 = l21 * l62 - l61 - l63 * t804 - l64 * t805 - l65 * t806;
+    let t889 = l21 * l32 - l31;
+    let t890 = l21 * l42 - l41 - l43 * t889;
+    let t891 = l21 * l52 - l51 - l53 * t889 - l54 * t890;
+    let t892 = l21 * l62 - l61 - l63 * t889 - l64 * t890 - l65 * t891;
     let dqdd7_dtau1 = dqdd7_dtau7
-        * (l21 * l72 - l71 - l73 * t804 - l74 * t805 - l75 * t806 - l76 * t807);
-    let dqdd6_dtau1 = inv_d6 * t807 - l76 * dqdd7_dtau1;
-    let dqdd5_dtau1 = inv_d5 * t806 - l65 * dqdd6_dtau1 - l75 * dqdd7_dtau1;
-    let dqdd4_dtau1 = inv_d4 * t805 - l54 * dqdd5_dtau1 - l64 * dqdd6_dtau1
+        * (l21 * l72 - l71 - l73 * t889 - l74 * t890 - l75 * t891 - l76 * t892);
+    let dqdd6_dtau1 = inv_d6 * t892 - l76 * dqdd7_dtau1;
+    let dqdd5_dtau1 = inv_d5 * t891 - l65 * dqdd6_dtau1 - l75 * dqdd7_dtau1;
+    let dqdd4_dtau1 = inv_d4 * t890 - l54 * dqdd5_dtau1 - l64 * dqdd6_dtau1
         - l74 * dqdd7_dtau1;
-    let dqdd3_dtau1 = inv_d3 * t804 - l43 * dqdd4_dtau1 - l53 * dqdd5_dtau1
+    let dqdd3_dtau1 = inv_d3 * t889 - l43 * dqdd4_dtau1 - l53 * dqdd5_dtau1
         - l63 * dqdd6_dtau1 - l73 * dqdd7_dtau1;
     let dqdd2_dtau1 = -l21 * inv_d2 - l32 * dqdd3_dtau1 - l42 * dqdd4_dtau1
         - l52 * dqdd5_dtau1 - l62 * dqdd6_dtau1 - l72 * dqdd7_dtau1;
     let dqdd1_dtau1 = inv_d1 - l21 * dqdd2_dtau1 - l31 * dqdd3_dtau1 - l41 * dqdd4_dtau1
         - l51 * dqdd5_dtau1 - l61 * dqdd6_dtau1 - l71 * dqdd7_dtau1;
-    let t808 = l32 * l43 - l42;
-    let t809 = l32 * l53 - l52 - l54 * t808;
-    let t810 = l32 * l63 - l62 - l64 * t808 - l65 * t809;
+    let t893 = l32 * l43 - l42;
+    let t894 = l32 * l53 - l52 - l54 * t893;
+    let t895 = l32 * l63 - l62 - l64 * t893 - l65 * t894;
     let dqdd7_dtau2 = dqdd7_dtau7
-        * (l32 * l73 - l72 - l74 * t808 - l75 * t809 - l76 * t810);
-    let dqdd6_dtau2 = inv_d6 * t810 - l76 * dqdd7_dtau2;
-    let dqdd5_dtau2 = inv_d5 * t809 - l65 * dqdd6_dtau2 - l75 * dqdd7_dtau2;
-    let dqdd4_dtau2 = inv_d4 * t808 - l54 * dqdd5_dtau2 - l64 * dqdd6_dtau2
+        * (l32 * l73 - l72 - l74 * t893 - l75 * t894 - l76 * t895);
+    let dqdd6_dtau2 = inv_d6 * t895 - l76 * dqdd7_dtau2;
+    let dqdd5_dtau2 = inv_d5 * t894 - l65 * dqdd6_dtau2 - l75 * dqdd7_dtau2;
+    let dqdd4_dtau2 = inv_d4 * t893 - l54 * dqdd5_dtau2 - l64 * dqdd6_dtau2
         - l74 * dqdd7_dtau2;
     let dqdd3_dtau2 = -l32 * inv_d3 - l43 * dqdd4_dtau2 - l53 * dqdd5_dtau2
         - l63 * dqdd6_dtau2 - l73 * dqdd7_dtau2;
@@ -8032,11 +8179,11 @@ pub fn forward_dynamics_derivatives(
         - l62 * dqdd6_dtau2 - l72 * dqdd7_dtau2;
     let dqdd1_dtau2 = -l21 * dqdd2_dtau2 - l31 * dqdd3_dtau2 - l41 * dqdd4_dtau2
         - l51 * dqdd5_dtau2 - l61 * dqdd6_dtau2 - l71 * dqdd7_dtau2;
-    let t811 = l43 * l54 - l53;
-    let t812 = l43 * l64 - l63 - l65 * t811;
-    let dqdd7_dtau3 = dqdd7_dtau7 * (l43 * l74 - l73 - l75 * t811 - l76 * t812);
-    let dqdd6_dtau3 = inv_d6 * t812 - l76 * dqdd7_dtau3;
-    let dqdd5_dtau3 = inv_d5 * t811 - l65 * dqdd6_dtau3 - l75 * dqdd7_dtau3;
+    let t896 = l43 * l54 - l53;
+    let t897 = l43 * l64 - l63 - l65 * t896;
+    let dqdd7_dtau3 = dqdd7_dtau7 * (l43 * l74 - l73 - l75 * t896 - l76 * t897);
+    let dqdd6_dtau3 = inv_d6 * t897 - l76 * dqdd7_dtau3;
+    let dqdd5_dtau3 = inv_d5 * t896 - l65 * dqdd6_dtau3 - l75 * dqdd7_dtau3;
     let dqdd4_dtau3 = -l43 * inv_d4 - l54 * dqdd5_dtau3 - l64 * dqdd6_dtau3
         - l74 * dqdd7_dtau3;
     let dqdd3_dtau3 = inv_d3 - l43 * dqdd4_dtau3 - l53 * dqdd5_dtau3 - l63 * dqdd6_dtau3
@@ -8045,9 +8192,9 @@ pub fn forward_dynamics_derivatives(
         - l62 * dqdd6_dtau3 - l72 * dqdd7_dtau3;
     let dqdd1_dtau3 = -l21 * dqdd2_dtau3 - l31 * dqdd3_dtau3 - l41 * dqdd4_dtau3
         - l51 * dqdd5_dtau3 - l61 * dqdd6_dtau3 - l71 * dqdd7_dtau3;
-    let t813 = l54 * l65 - l64;
-    let dqdd7_dtau4 = dqdd7_dtau7 * (l54 * l75 - l74 - l76 * t813);
-    let dqdd6_dtau4 = inv_d6 * t813 - l76 * dqdd7_dtau4;
+    let t898 = l54 * l65 - l64;
+    let dqdd7_dtau4 = dqdd7_dtau7 * (l54 * l75 - l74 - l76 * t898);
+    let dqdd6_dtau4 = inv_d6 * t898 - l76 * dqdd7_dtau4;
     let dqdd5_dtau4 = -l54 * inv_d5 - l65 * dqdd6_dtau4 - l75 * dqdd7_dtau4;
     let dqdd4_dtau4 = inv_d4 - l54 * dqdd5_dtau4 - l64 * dqdd6_dtau4 - l74 * dqdd7_dtau4;
     let dqdd3_dtau4 = -l43 * dqdd4_dtau4 - l53 * dqdd5_dtau4 - l63 * dqdd6_dtau4
@@ -8084,277 +8231,220 @@ pub fn forward_dynamics_derivatives(
         - l52 * dqdd5_dtau7 - l72 * dqdd7_dtau7;
     let dqdd1_dtau7 = -l21 * dqdd2_dtau7 - l61 * dqdd6_dtau7 - l31 * dqdd3_dtau7
         - l41 * dqdd4_dtau7 - l51 * dqdd5_dtau7 - l71 * dqdd7_dtau7;
-    let mut t292 = [0.0; DOF];
-    let mut t293 = [0.0; DOF];
-    let mut t304 = [0.0; DOF];
-    let mut t305 = [0.0; DOF];
-    let mut da2x_dq = [0.0; DOF];
     let mut da2y_dq = [0.0; DOF];
-    let mut t308 = [0.0; DOF];
-    let mut diw2x_dq = [0.0; DOF];
-    let mut diw2y_dq = [0.0; DOF];
-    let mut diw2z_dq = [0.0; DOF];
-    let mut t659 = [0.0; DOF];
-    let mut t660 = [0.0; DOF];
-    let mut t736 = [0.0; DOF];
-    let mut t737 = [0.0; DOF];
-    let mut t738 = [0.0; DOF];
+    let mut t318 = [0.0; DOF];
+    let mut t734 = [0.0; DOF];
     for k in 1..2 {
         let direction = &DIRECTIONS[k];
-        t292[k] = s2 * direction[1];
-        t293[k] = c2 * direction[1];
-        t304[k] = qd[0] * t293[k];
-        t305[k] = qd[0] * t292[k];
-        da2x_dq[k] = -9.81 * t293[k];
-        da2y_dq[k] = 9.81 * t292[k];
-        let ddw2x_dq = qd[1] * t305[k];
-        let ddw2y_dq = qd[1] * t304[k];
-        t308[k] = -2.0 * w3z * t305[k];
-        let t341 = t191 * t304[k];
-        let t342 = t192 * t305[k];
-        let du2_12_dq = t192 * t304[k] - t191 * t305[k];
-        diw2x_dq[k] = -0.007_962 * t304[k] - 0.003_925 * t305[k];
-        diw2y_dq[k] = 0.003_925 * t304[k] + 0.02811 * t305[k];
-        diw2z_dq[k] = 0.000_704 * t305[k] - 0.010_254 * t304[k];
-        t659[k] = ddw2x_dq - qdd1 * t293[k];
-        t660[k] = ddw2y_dq + qdd1 * t292[k];
-        let du2_13_dq = t660[k] - ddw2y_dq;
-        let du2_23_dq = ddw2x_dq - t659[k];
-        t736[k] = da2x_dq[k] + 0.003_495 * du2_13_dq - 0.006_282 * t342
-            - 0.02872 * du2_12_dq;
-        t737[k] = da2y_dq[k] + 0.05744 * t341 - 0.003_141 * du2_12_dq
-            + 0.003_495 * du2_23_dq;
-        t738[k] = -0.003_495 * (2.0 * t341 - 2.0 * t342)
-            - 0.003_141 * (-ddw2y_dq - t660[k]) - 0.02872 * (ddw2x_dq + t659[k]);
-    }
-    let mut t294 = [0.0; DOF];
-    let mut t295 = [0.0; DOF];
-    for k in 2..3 {
-        let direction = &DIRECTIONS[k];
-        t294[k] = s3 * direction[2];
-        t295[k] = c3 * direction[2];
+        da2y_dq[k] = -direction[1] * a2x;
+        t318[k] = -direction[1] * t317;
+        t734[k] = direction[1] * t733;
     }
     let mut dw3x_dq = [0.0; DOF];
     let mut dw3y_dq = [0.0; DOF];
-    let mut t316 = [0.0; DOF];
+    let mut t330 = [0.0; DOF];
     let mut diw3x_dq = [0.0; DOF];
     let mut diw3y_dq = [0.0; DOF];
     let mut diw3z_dq = [0.0; DOF];
-    let mut t661 = [0.0; DOF];
-    let mut t662 = [0.0; DOF];
-    let mut t667 = [0.0; DOF];
-    let mut t668 = [0.0; DOF];
-    let mut t669 = [0.0; DOF];
-    let mut t731 = [0.0; DOF];
-    let mut t732 = [0.0; DOF];
-    let mut t733 = [0.0; DOF];
+    let mut t737 = [0.0; DOF];
+    let mut t738 = [0.0; DOF];
+    let mut t743 = [0.0; DOF];
+    let mut t744 = [0.0; DOF];
+    let mut t745 = [0.0; DOF];
+    let mut t809 = [0.0; DOF];
+    let mut t810 = [0.0; DOF];
+    let mut t811 = [0.0; DOF];
     for k in 1..3 {
-        dw3x_dq[k] = qd[1] * t295[k] - (c3 * t304[k] - t191 * t294[k]);
-        dw3y_dq[k] = t191 * t295[k] + s3 * t304[k] - qd[1] * t294[k];
-        let da3x_dq = -(a2x * t294[k] - c3 * da2x_dq[k]);
-        let da3y_dq = -a2x * t295[k] - s3 * da2x_dq[k];
-        let t306 = 2.0 * w3x * dw3x_dq[k];
-        let t307 = 2.0 * w3y * dw3y_dq[k];
-        let t309 = t307 + t308[k];
-        let t310 = w3y * dw3x_dq[k] + w3x * dw3y_dq[k];
-        let t311 = w3z * dw3x_dq[k] - w3x * t305[k];
-        let t312 = w3z * dw3y_dq[k] - w3y * t305[k];
-        let t313 = t306 + t307;
-        t316[k] = -2.0 * w4z * dw3y_dq[k];
-        diw3x_dq[k] = 0.037_242 * dw3x_dq[k] - 0.004_761 * dw3y_dq[k]
-            + 0.011_396 * t305[k];
-        diw3y_dq[k] = 0.036_155 * dw3y_dq[k] - 0.004_761 * dw3x_dq[k]
-            + 0.012_805 * t305[k];
-        diw3z_dq[k] = -0.011_396 * dw3x_dq[k] - 0.012_805 * dw3y_dq[k]
-            - 0.01083 * t305[k];
-        t661[k] = qd[2] * dw3y_dq[k] + c3 * t659[k] - t294[k] * t574 + qdd2 * t295[k];
-        t662[k] = -(t295[k] * t574 + s3 * t659[k]) - qdd2 * t294[k] - qd[2] * dw3x_dq[k];
-        let t663 = t311 + t662[k];
-        let t664 = t310 - t660[k];
-        let t665 = t312 - t661[k];
-        let t666 = t311 - t662[k];
-        t667[k] = da3x_dq + 0.316 * t663 - 0.0825 * t309;
-        t668[k] = 0.0825 * t666 - da2y_dq[k] - 0.316 * t313;
-        t669[k] = -(da3y_dq + 0.0825 * t664 + 0.316 * t665);
-        t731[k] = da3x_dq + 0.039_252 * (t310 + t660[k]) - 0.027_518 * t309
-            + 0.249_498 * t663;
-        t732[k] = da3y_dq - 0.039_252 * (t306 + t308[k]) + 0.027_518 * t664
-            + 0.249_498 * t665;
-        t733[k] = 0.027_518 * t666 - da2y_dq[k] - 0.249_498 * t313
-            + 0.039_252 * (t312 + t661[k]);
-    }
-    let mut t296 = [0.0; DOF];
-    let mut t297 = [0.0; DOF];
-    for k in 3..4 {
         let direction = &DIRECTIONS[k];
-        t296[k] = s4 * direction[3];
-        t297[k] = c4 * direction[3];
+        dw3x_dq[k] = direction[2] * t196 - (direction[1] * t310 - direction[2] * t195);
+        dw3y_dq[k] = direction[1] * t311 + direction[2] * t312;
+        let da3x_dq = -(direction[1] * t313 - direction[2] * a3y);
+        let da3y_dq = direction[1] * t314 - direction[2] * a3x;
+        let t315 = 2.0 * w3x * dw3x_dq[k];
+        let t316 = 2.0 * w3y * dw3y_dq[k];
+        let t319 = t316 + t318[k];
+        let t320 = w3y * dw3x_dq[k] + w3x * dw3y_dq[k];
+        let t322 = w3z * dw3x_dq[k] - direction[1] * t321;
+        let t324 = w3z * dw3y_dq[k] - direction[1] * t323;
+        let t325 = t315 + t316;
+        t330[k] = -2.0 * w4z * dw3y_dq[k];
+        diw3x_dq[k] = 0.037_242 * dw3x_dq[k] - 0.004_761 * dw3y_dq[k]
+            + direction[1] * t355;
+        diw3y_dq[k] = 0.036_155 * dw3y_dq[k] - 0.004_761 * dw3x_dq[k]
+            + direction[1] * t356;
+        diw3z_dq[k] = -0.011_396 * dw3x_dq[k] - 0.012_805 * dw3y_dq[k]
+            - direction[1] * t357;
+        t737[k] = qd[2] * dw3y_dq[k] + direction[1] * t735 + direction[2] * t600;
+        t738[k] = -(direction[2] * t598 + direction[1] * t736) - direction[2] * t599
+            - qd[2] * dw3x_dq[k];
+        let t739 = t322 + t738[k];
+        let t740 = t320 - t734[k];
+        let t741 = t324 - t737[k];
+        let t742 = t322 - t738[k];
+        t743[k] = da3x_dq + 0.316 * t739 - 0.0825 * t319;
+        t744[k] = 0.0825 * t742 - da2y_dq[k] - 0.316 * t325;
+        t745[k] = -(da3y_dq + 0.0825 * t740 + 0.316 * t741);
+        t809[k] = da3x_dq + 0.039_252 * (t320 + t734[k]) - 0.027_518 * t319
+            + 0.249_498 * t739;
+        t810[k] = da3y_dq - 0.039_252 * (t315 + t318[k]) + 0.027_518 * t740
+            + 0.249_498 * t741;
+        t811[k] = 0.027_518 * t742 - da2y_dq[k] - 0.249_498 * t325
+            + 0.039_252 * (t324 + t737[k]);
     }
     let mut dw4x_dq = [0.0; DOF];
     let mut dw4y_dq = [0.0; DOF];
-    let mut t323 = [0.0; DOF];
+    let mut t337 = [0.0; DOF];
     let mut diw4x_dq = [0.0; DOF];
     let mut diw4y_dq = [0.0; DOF];
     let mut diw4z_dq = [0.0; DOF];
-    let mut t672 = [0.0; DOF];
+    let mut t750 = [0.0; DOF];
     let mut ddw5z_dq = [0.0; DOF];
-    let mut t675 = [0.0; DOF];
-    let mut t676 = [0.0; DOF];
-    let mut t677 = [0.0; DOF];
-    let mut t723 = [0.0; DOF];
-    let mut t724 = [0.0; DOF];
-    let mut t725 = [0.0; DOF];
+    let mut t753 = [0.0; DOF];
+    let mut t754 = [0.0; DOF];
+    let mut t755 = [0.0; DOF];
+    let mut t801 = [0.0; DOF];
+    let mut t802 = [0.0; DOF];
+    let mut t803 = [0.0; DOF];
     for k in 1..4 {
-        dw4x_dq[k] = c4 * dw3x_dq[k] - w3x * t296[k] + w3z * t297[k] - s4 * t305[k];
-        dw4y_dq[k] = -w3z * t296[k] - c4 * t305[k] - (w3x * t297[k] + s4 * dw3x_dq[k]);
-        let t314 = 2.0 * w4x * dw4x_dq[k];
-        let t315 = 2.0 * w4y * dw4y_dq[k];
-        let t317 = t315 + t316[k];
-        let t318 = w4y * dw4x_dq[k] + w4x * dw4y_dq[k];
-        let t319 = w4z * dw4x_dq[k] - w4x * dw3y_dq[k];
-        let t320 = w4z * dw4y_dq[k] - w4y * dw3y_dq[k];
-        t323[k] = 2.0 * w5z * dw4y_dq[k];
+        let direction = &DIRECTIONS[k];
+        dw4x_dq[k] = c4 * dw3x_dq[k] - direction[1] * t326 + direction[3] * w4y;
+        dw4y_dq[k] = -direction[3] * t212 - direction[1] * t327
+            - (direction[3] * t211 + s4 * dw3x_dq[k]);
+        let t328 = 2.0 * w4x * dw4x_dq[k];
+        let t329 = 2.0 * w4y * dw4y_dq[k];
+        let t331 = t329 + t330[k];
+        let t332 = w4y * dw4x_dq[k] + w4x * dw4y_dq[k];
+        let t333 = w4z * dw4x_dq[k] - w4x * dw3y_dq[k];
+        let t334 = w4z * dw4y_dq[k] - w4y * dw3y_dq[k];
+        t337[k] = 2.0 * w5z * dw4y_dq[k];
         diw4x_dq[k] = 0.025_853 * dw4x_dq[k] + 0.007_796 * dw4y_dq[k]
             + 0.001_332 * dw3y_dq[k];
         diw4y_dq[k] = 0.007_796 * dw4x_dq[k] + 0.019_552 * dw4y_dq[k]
             - 0.008_641 * dw3y_dq[k];
         diw4z_dq[k] = 0.008_641 * dw4y_dq[k] - 0.001_332 * dw4x_dq[k]
             - 0.028_323 * dw3y_dq[k];
-        let t670 = c4 * t667[k] - t296[k] * t583 + t297[k] * t584 + s4 * t668[k];
-        let t671 = c4 * t668[k] - t296[k] * t584 - (t297[k] * t583 + s4 * t667[k]);
-        t672[k] = qd[3] * dw4y_dq[k] + c4 * t661[k] - t296[k] * t576 + t297[k] * t578
-            - s4 * t660[k];
-        ddw5z_dq[k] = -t296[k] * t578 - c4 * t660[k] - (t297[k] * t576 + s4 * t661[k])
-            - qd[3] * dw4x_dq[k];
-        let t673 = t318 - t662[k];
-        let t674 = t319 - ddw5z_dq[k];
-        t675[k] = 0.0825 * t317 + t670;
-        t676[k] = t671 - 0.0825 * t673;
-        t677[k] = t669[k] - 0.0825 * t674;
-        t723[k] = 0.05317 * t317 + t670 + 0.104_419 * (t318 + t662[k])
-            + 0.027_454 * (t319 + ddw5z_dq[k]);
-        t724[k] = t671 - 0.104_419 * (t314 + t316[k]) - 0.05317 * t673
-            + 0.027_454 * (t320 - t672[k]);
-        t725[k] = t669[k] - 0.027_454 * (t314 + t315) - 0.05317 * t674
-            + 0.104_419 * (t320 + t672[k]);
-    }
-    let mut t298 = [0.0; DOF];
-    let mut t299 = [0.0; DOF];
-    for k in 4..5 {
-        let direction = &DIRECTIONS[k];
-        t298[k] = s5 * direction[4];
-        t299[k] = c5 * direction[4];
+        let t748 = c4 * t743[k] + s4 * t744[k] + direction[3] * t617;
+        let t749 = c4 * t744[k] - direction[3] * t615
+            - (direction[3] * t614 + s4 * t743[k]);
+        t750[k] = qd[3] * dw4y_dq[k] + c4 * t737[k] - direction[1] * t746
+            + direction[3] * t613;
+        ddw5z_dq[k] = -direction[3] * t612 - direction[1] * t747
+            - (direction[3] * t611 + s4 * t737[k]) - qd[3] * dw4x_dq[k];
+        let t751 = t332 - t738[k];
+        let t752 = t333 - ddw5z_dq[k];
+        t753[k] = 0.0825 * t331 + t748;
+        t754[k] = t749 - 0.0825 * t751;
+        t755[k] = t745[k] - 0.0825 * t752;
+        t801[k] = 0.05317 * t331 + t748 + 0.104_419 * (t332 + t738[k])
+            + 0.027_454 * (t333 + ddw5z_dq[k]);
+        t802[k] = t749 - 0.104_419 * (t328 + t330[k]) - 0.05317 * t751
+            + 0.027_454 * (t334 - t750[k]);
+        t803[k] = t745[k] - 0.027_454 * (t328 + t329) - 0.05317 * t752
+            + 0.104_419 * (t334 + t750[k]);
     }
     let mut dw5x_dq = [0.0; DOF];
     let mut dw5y_dq = [0.0; DOF];
-    let mut t330 = [0.0; DOF];
+    let mut t344 = [0.0; DOF];
     let mut diw5x_dq = [0.0; DOF];
     let mut diw5y_dq = [0.0; DOF];
     let mut diw5z_dq = [0.0; DOF];
-    let mut t680 = [0.0; DOF];
-    let mut t681 = [0.0; DOF];
-    let mut t684 = [0.0; DOF];
-    let mut t685 = [0.0; DOF];
-    let mut t686 = [0.0; DOF];
-    let mut t714 = [0.0; DOF];
-    let mut t715 = [0.0; DOF];
-    let mut t716 = [0.0; DOF];
+    let mut t758 = [0.0; DOF];
+    let mut t759 = [0.0; DOF];
+    let mut t762 = [0.0; DOF];
+    let mut t763 = [0.0; DOF];
+    let mut t764 = [0.0; DOF];
+    let mut t792 = [0.0; DOF];
+    let mut t793 = [0.0; DOF];
+    let mut t794 = [0.0; DOF];
     for k in 1..5 {
-        dw5x_dq[k] = c5 * dw4x_dq[k] - w4x * t298[k] - (w4z * t299[k] - s5 * dw3y_dq[k]);
-        dw5y_dq[k] = (w4z * t298[k] + c5 * dw3y_dq[k])
-            - (w4x * t299[k] + s5 * dw4x_dq[k]);
-        let t321 = 2.0 * w5x * dw5x_dq[k];
-        let t322 = 2.0 * w5y * dw5y_dq[k];
-        let t324 = w5y * dw5x_dq[k] + w5x * dw5y_dq[k];
-        let t325 = w5z * dw5x_dq[k] + w5x * dw4y_dq[k];
-        let t326 = w5z * dw5y_dq[k] + w5y * dw4y_dq[k];
-        let t327 = t321 + t322;
-        t330[k] = -2.0 * w6z * dw5y_dq[k];
+        let direction = &DIRECTIONS[k];
+        dw5x_dq[k] = c5 * dw4x_dq[k] - direction[4] * t227
+            - (direction[4] * t228 - s5 * dw3y_dq[k]);
+        dw5y_dq[k] = (direction[4] * t226 + c5 * dw3y_dq[k])
+            - (direction[4] * t225 + s5 * dw4x_dq[k]);
+        let t335 = 2.0 * w5x * dw5x_dq[k];
+        let t336 = 2.0 * w5y * dw5y_dq[k];
+        let t338 = w5y * dw5x_dq[k] + w5x * dw5y_dq[k];
+        let t339 = w5z * dw5x_dq[k] + w5x * dw4y_dq[k];
+        let t340 = w5z * dw5y_dq[k] + w5y * dw4y_dq[k];
+        let t341 = t335 + t336;
+        t344[k] = -2.0 * w6z * dw5y_dq[k];
         diw5x_dq[k] = 0.035_549 * dw5x_dq[k] - 0.002_117 * dw5y_dq[k]
             - 0.004_037 * dw4y_dq[k];
         diw5y_dq[k] = 0.029_474 * dw5y_dq[k] - 0.002_117 * dw5x_dq[k]
             + 0.000_229 * dw4y_dq[k];
         diw5z_dq[k] = 0.000_229 * dw5y_dq[k] - 0.004_037 * dw5x_dq[k]
             + 0.008_627 * dw4y_dq[k];
-        let t678 = c5 * t675[k] - t298[k] * t593 - (t299[k] * t595 + s5 * t677[k]);
-        let t679 = -(t299[k] * t593 + s5 * t675[k]) - (c5 * t677[k] - t298[k] * t595);
-        t680[k] = qd[4] * dw5y_dq[k] + c5 * t672[k] - t298[k] * t588
-            - (t299[k] * t590 - s5 * t662[k]);
-        t681[k] = (t298[k] * t590 + c5 * t662[k]) - (t299[k] * t588 + s5 * t672[k])
-            - qd[4] * dw5x_dq[k];
-        let t682 = t325 + t681[k];
-        let t683 = t326 - t680[k];
-        t684[k] = t678 + 0.384 * t682;
-        t685[k] = t676[k] - 0.384 * t327;
-        t686[k] = -(t679 + 0.384 * t683);
-        t714[k] = 0.011_953 * (t322 + t323[k]) + t678 + 0.041_065 * (t324 - ddw5z_dq[k])
-            + 0.345_563 * t682;
-        t715[k] = t679 - 0.041_065 * (t321 + t323[k]) - 0.011_953 * (t324 + ddw5z_dq[k])
-            + 0.345_563 * t683;
-        t716[k] = t676[k] - 0.345_563 * t327 - 0.011_953 * (t325 - t681[k])
-            + 0.041_065 * (t326 + t680[k]);
-    }
-    let mut t300 = [0.0; DOF];
-    let mut t301 = [0.0; DOF];
-    for k in 5..6 {
-        let direction = &DIRECTIONS[k];
-        t300[k] = s6 * direction[5];
-        t301[k] = c6 * direction[5];
+        let t756 = c5 * t753[k] - direction[4] * t633
+            - (direction[4] * t634 + s5 * t755[k]);
+        let t757 = -(direction[4] * t630 + s5 * t753[k])
+            - (c5 * t755[k] - direction[4] * t631);
+        t758[k] = qd[4] * dw5y_dq[k] + c5 * t750[k] - direction[4] * t628
+            - (direction[4] * t629 - s5 * t738[k]);
+        t759[k] = (direction[4] * t627 + c5 * t738[k])
+            - (direction[4] * t626 + s5 * t750[k]) - qd[4] * dw5x_dq[k];
+        let t760 = t339 + t759[k];
+        let t761 = t340 - t758[k];
+        t762[k] = t756 + 0.384 * t760;
+        t763[k] = t754[k] - 0.384 * t341;
+        t764[k] = -(t757 + 0.384 * t761);
+        t792[k] = 0.011_953 * (t336 + t337[k]) + t756 + 0.041_065 * (t338 - ddw5z_dq[k])
+            + 0.345_563 * t760;
+        t793[k] = t757 - 0.041_065 * (t335 + t337[k]) - 0.011_953 * (t338 + ddw5z_dq[k])
+            + 0.345_563 * t761;
+        t794[k] = t754[k] - 0.345_563 * t341 - 0.011_953 * (t339 - t759[k])
+            + 0.041_065 * (t340 + t758[k]);
     }
     let mut dw6x_dq = [0.0; DOF];
     let mut dw6y_dq = [0.0; DOF];
-    let mut t337 = [0.0; DOF];
+    let mut t351 = [0.0; DOF];
     let mut diw6x_dq = [0.0; DOF];
     let mut diw6y_dq = [0.0; DOF];
     let mut diw6z_dq = [0.0; DOF];
-    let mut t688 = [0.0; DOF];
-    let mut t689 = [0.0; DOF];
-    let mut t690 = [0.0; DOF];
-    let mut t691 = [0.0; DOF];
-    let mut t693 = [0.0; DOF];
-    let mut t694 = [0.0; DOF];
-    let mut t705 = [0.0; DOF];
-    let mut t706 = [0.0; DOF];
-    let mut t707 = [0.0; DOF];
+    let mut t766 = [0.0; DOF];
+    let mut t767 = [0.0; DOF];
+    let mut t768 = [0.0; DOF];
+    let mut t769 = [0.0; DOF];
+    let mut t771 = [0.0; DOF];
+    let mut t772 = [0.0; DOF];
+    let mut t783 = [0.0; DOF];
+    let mut t784 = [0.0; DOF];
+    let mut t785 = [0.0; DOF];
     for k in 1..6 {
-        dw6x_dq[k] = c6 * dw5x_dq[k] - w5x * t300[k] + w5z * t301[k] + s6 * dw4y_dq[k];
-        dw6y_dq[k] = c6 * dw4y_dq[k] - w5z * t300[k] - (w5x * t301[k] + s6 * dw5x_dq[k]);
-        let t328 = 2.0 * w6x * dw6x_dq[k];
-        let t329 = 2.0 * w6y * dw6y_dq[k];
-        let t331 = t329 + t330[k];
-        let t332 = w6y * dw6x_dq[k] + w6x * dw6y_dq[k];
-        let t333 = w6z * dw6x_dq[k] - w6x * dw5y_dq[k];
-        let t334 = w6z * dw6y_dq[k] - w6y * dw5y_dq[k];
-        t337[k] = -2.0 * w7z * dw6y_dq[k];
+        let direction = &DIRECTIONS[k];
+        dw6x_dq[k] = c6 * dw5x_dq[k] + s6 * dw4y_dq[k] + direction[5] * w6y;
+        dw6y_dq[k] = c6 * dw4y_dq[k] - direction[5] * t242
+            - (direction[5] * t241 + s6 * dw5x_dq[k]);
+        let t342 = 2.0 * w6x * dw6x_dq[k];
+        let t343 = 2.0 * w6y * dw6y_dq[k];
+        let t345 = t343 + t344[k];
+        let t346 = w6y * dw6x_dq[k] + w6x * dw6y_dq[k];
+        let t347 = w6z * dw6x_dq[k] - w6x * dw5y_dq[k];
+        let t348 = w6z * dw6y_dq[k] - w6y * dw5y_dq[k];
+        t351[k] = -2.0 * w7z * dw6y_dq[k];
         diw6x_dq[k] = 0.001_964 * dw6x_dq[k] + 0.000_109 * dw6y_dq[k]
             + 0.001_158 * dw5y_dq[k];
         diw6y_dq[k] = 0.000_109 * dw6x_dq[k] + 0.004_354 * dw6y_dq[k]
             - 0.000_341 * dw5y_dq[k];
         diw6z_dq[k] = 0.000_341 * dw6y_dq[k] - 0.001_158 * dw6x_dq[k]
             - 0.005_433 * dw5y_dq[k];
-        let t687 = c6 * t684[k] - t300[k] * t602 + t301[k] * t603 + s6 * t685[k];
-        t688[k] = c6 * t685[k] - t300[k] * t603 - (t301[k] * t602 + s6 * t684[k]);
-        t689[k] = qd[5] * dw6y_dq[k] + c6 * t680[k] - t300[k] * t598 + t301[k] * dw5z
-            + s6 * ddw5z_dq[k];
-        t690[k] = c6 * ddw5z_dq[k] - t300[k] * dw5z - (t301[k] * t598 + s6 * t680[k])
-            - qd[5] * dw6x_dq[k];
-        t691[k] = t332 - t681[k];
-        let t692 = t333 - t690[k];
-        t693[k] = t687 - 0.088 * t331;
-        t694[k] = t686[k] + 0.088 * t692;
-        t705[k] = t687 - 0.060_149 * t331 - 0.014_117 * (t332 + t681[k])
-            - 0.010_517 * (t333 + t690[k]);
-        t706[k] = 0.014_117 * (t328 + t330[k]) + t688[k] + 0.060_149 * t691[k]
-            - 0.010_517 * (t334 - t689[k]);
-        t707[k] = 0.010_517 * (t328 + t329) + t686[k] + 0.060_149 * t692
-            - 0.014_117 * (t334 + t689[k]);
-    }
-    let mut t302 = [0.0; DOF];
-    let mut t303 = [0.0; DOF];
-    for k in 6..7 {
-        let direction = &DIRECTIONS[k];
-        t302[k] = s7 * direction[6];
-        t303[k] = c7 * direction[6];
+        let t765 = c6 * t762[k] + s6 * t763[k] + direction[5] * t649;
+        t766[k] = c6 * t763[k] - direction[5] * t647
+            - (direction[5] * t646 + s6 * t762[k]);
+        t767[k] = qd[5] * dw6y_dq[k] + c6 * t758[k] + s6 * ddw5z_dq[k]
+            + direction[5] * t645;
+        t768[k] = c6 * ddw5z_dq[k] - direction[5] * t644
+            - (direction[5] * t643 + s6 * t758[k]) - qd[5] * dw6x_dq[k];
+        t769[k] = t346 - t759[k];
+        let t770 = t347 - t768[k];
+        t771[k] = t765 - 0.088 * t345;
+        t772[k] = t764[k] + 0.088 * t770;
+        t783[k] = t765 - 0.060_149 * t345 - 0.014_117 * (t346 + t759[k])
+            - 0.010_517 * (t347 + t768[k]);
+        t784[k] = 0.014_117 * (t342 + t344[k]) + t766[k] + 0.060_149 * t769[k]
+            - 0.010_517 * (t348 - t767[k]);
+        t785[k] = 0.010_517 * (t342 + t343) + t764[k] + 0.060_149 * t770
+            - 0.014_117 * (t348 + t767[k]);
     }
     let mut dtau7_dq = [0.0; DOF];
     let mut dtau6_dq = [0.0; DOF];
@@ -8364,238 +8454,226 @@ pub fn forward_dynamics_derivatives(
     let mut dtau2_dq = [0.0; DOF];
     let mut dtau1_dq = [0.0; DOF];
     for k in 1..7 {
-        let dw7x_dq = c7 * dw6x_dq[k] - w6x * t302[k] + w6z * t303[k] - s7 * dw5y_dq[k];
-        let dw7y_dq = -w6z * t302[k] - c7 * dw5y_dq[k]
-            - (w6x * t303[k] + s7 * dw6x_dq[k]);
-        let t335 = 2.0 * w7x * dw7x_dq;
-        let t336 = 2.0 * w7y * dw7y_dq;
-        let t338 = w7y * dw7x_dq + w7x * dw7y_dq;
-        let t339 = w7z * dw7x_dq - w7x * dw6y_dq[k];
-        let t340 = w7z * dw7y_dq - w7y * dw6y_dq[k];
+        let direction = &DIRECTIONS[k];
+        let dw7x_dq = c7 * dw6x_dq[k] - s7 * dw5y_dq[k] + direction[6] * w7y;
+        let dw7y_dq = -direction[6] * t256 - c7 * dw5y_dq[k]
+            - (direction[6] * t255 + s7 * dw6x_dq[k]);
+        let t349 = 2.0 * w7x * dw7x_dq;
+        let t350 = 2.0 * w7y * dw7y_dq;
+        let t352 = w7y * dw7x_dq + w7x * dw7y_dq;
+        let t353 = w7z * dw7x_dq - w7x * dw6y_dq[k];
+        let t354 = w7z * dw7y_dq - w7y * dw6y_dq[k];
         let diw7x_dq = 0.012_516 * dw7x_dq - 0.000_428 * dw7y_dq
             + 0.001_196 * dw6y_dq[k];
         let diw7y_dq = 0.010_027 * dw7y_dq - 0.000_428 * dw7x_dq
             + 0.000_741 * dw6y_dq[k];
         let diw7z_dq = -0.001_196 * dw7x_dq - 0.000_741 * dw7y_dq
             - 0.004_815 * dw6y_dq[k];
-        let t695 = qd[6] * dw7y_dq + c7 * t689[k] - t302[k] * t607 + t303[k] * t609
-            - s7 * t681[k];
-        let t696 = -t302[k] * t609 - c7 * t681[k] - (t303[k] * t607 + s7 * t689[k])
-            - qd[6] * dw7x_dq;
-        let t697 = c7 * t693[k] - t302[k] * t612 + t303[k] * t613 + s7 * t694[k]
-            - 0.010_517 * (t336 + t337[k]) - 0.004_252 * (t338 + t690[k])
-            + 0.061_597 * (t339 + t696);
-        let t698 = 0.004_252 * (t335 + t337[k]) + c7 * t694[k] - t302[k] * t613
-            - (t303[k] * t612 + s7 * t693[k]) + 0.010_517 * (t338 - t690[k])
-            + 0.061_597 * (t340 - t695);
-        let t699 = 0.010_517 * (t339 - t696) - 0.061_597 * (t335 + t336)
-            - (t688[k] + 0.088 * t691[k]) - 0.004_252 * (t340 + t695);
-        let t700 = 0.735_522 * t697;
-        let t701 = 0.735_522 * t698;
-        let t702 = iw7z * dw7y_dq + w7y * diw7z_dq - (w7z * diw7y_dq - iw7y * dw6y_dq[k])
-            + 0.012_516 * t695 - 0.000_428 * t696 + 0.001_196 * t690[k]
-            - 0.003_127_439_543_999_999_6 * t699 - 0.045_305_948_634 * t698;
-        let t703 = w7z * diw7x_dq - iw7x * dw6y_dq[k] - (iw7z * dw7x_dq + w7x * diw7z_dq)
-            + 0.010_027 * t696 - 0.000_428 * t695 + 0.000_741 * t690[k]
-            + 0.045_305_948_634 * t697 - 0.007_735_484_874 * t699;
+        let t773 = qd[6] * dw7y_dq + c7 * t767[k] - s7 * t759[k] + direction[6] * t659;
+        let t774 = -direction[6] * t658 - c7 * t759[k]
+            - (direction[6] * t657 + s7 * t767[k]) - qd[6] * dw7x_dq;
+        let t775 = c7 * t771[k] + s7 * t772[k] + direction[6] * t662
+            - 0.010_517 * (t350 + t351[k]) - 0.004_252 * (t352 + t768[k])
+            + 0.061_597 * (t353 + t774);
+        let t776 = 0.004_252 * (t349 + t351[k]) + c7 * t772[k] - direction[6] * t661
+            - (direction[6] * t660 + s7 * t771[k]) + 0.010_517 * (t352 - t768[k])
+            + 0.061_597 * (t354 - t773);
+        let t777 = 0.010_517 * (t353 - t774) - 0.061_597 * (t349 + t350)
+            - (t766[k] + 0.088 * t769[k]) - 0.004_252 * (t354 + t773);
+        let t778 = 0.735_522 * t775;
+        let t779 = 0.735_522 * t776;
+        let t780 = iw7z * dw7y_dq + w7y * diw7z_dq - (w7z * diw7y_dq - iw7y * dw6y_dq[k])
+            + 0.012_516 * t773 - 0.000_428 * t774 + 0.001_196 * t768[k]
+            - 0.003_127_439_543_999_999_6 * t777 - 0.045_305_948_634 * t776;
+        let t781 = w7z * diw7x_dq - iw7x * dw6y_dq[k] - (iw7z * dw7x_dq + w7x * diw7z_dq)
+            + 0.010_027 * t774 - 0.000_428 * t773 + 0.000_741 * t768[k]
+            + 0.045_305_948_634 * t775 - 0.007_735_484_874 * t777;
         dtau7_dq[k] = iw7y * dw7x_dq + w7x * diw7y_dq - (iw7x * dw7y_dq + w7y * diw7x_dq)
-            - 0.001_196 * t695 - 0.000_741 * t696 - 0.004_815 * t690[k]
-            + 0.007_735_484_874 * t698 + 0.003_127_439_543_999_999_6 * t697;
-        let t704 = t303[k] * t620 + s7 * t700 + c7 * t701 - t302[k] * t621;
-        let t708 = c7 * t700 - t302[k] * t620 - (t303[k] * t621 + s7 * t701)
-            + 1.666_555 * t705[k];
-        let t709 = 1.666_555 * t706[k] - 0.735_522 * t699;
-        let t710 = t704 + 1.666_555 * t707[k];
-        let t711 = c7 * t702 - t302[k] * t622 - (t303[k] * t623 + s7 * t703)
+            - 0.001_196 * t773 - 0.000_741 * t774 - 0.004_815 * t768[k]
+            + 0.007_735_484_874 * t776 + 0.003_127_439_543_999_999_6 * t775;
+        let t782 = s7 * t778 + c7 * t779 + direction[6] * t673;
+        let t786 = c7 * t778 - direction[6] * t674 - (direction[6] * t675 + s7 * t779)
+            + 1.666_555 * t783[k];
+        let t787 = 1.666_555 * t784[k] - 0.735_522 * t777;
+        let t788 = t782 + 1.666_555 * t785[k];
+        let t789 = c7 * t780 - direction[6] * t678 - (direction[6] * t679 + s7 * t781)
             + iw6z * dw6y_dq[k] + w6y * diw6z_dq[k]
-            - (w6z * diw6y_dq[k] - iw6y * dw5y_dq[k]) + 0.001_964 * t689[k]
-            + 0.000_109 * t690[k] + 0.001_158 * t681[k]
-            + 0.017_527_158_935_000_002 * t706[k] - 0.023_526_756_935 * t707[k];
-        let t712 = -dtau7_dq[k] - 0.088 * t704 + w6z * diw6x_dq[k] - iw6x * dw5y_dq[k]
-            - (iw6z * dw6x_dq[k] + w6x * diw6z_dq[k]) + 0.000_109 * t689[k]
-            + 0.004_354 * t690[k] - 0.000_341 * t681[k]
-            - 0.017_527_158_935_000_002 * t705[k] - 0.100_241_616_695_000_01 * t707[k];
-        dtau6_dq[k] = t303[k] * t622 + s7 * t702 + c7 * t703 - t302[k] * t623
-            - 0.064_725_936 * t699 + iw6y * dw6x_dq[k] + w6x * diw6y_dq[k]
-            - (iw6x * dw6y_dq[k] + w6y * diw6x_dq[k]) + 0.000_341 * t690[k]
-            - 0.001_158 * t689[k] - 0.005_433 * t681[k]
-            + 0.100_241_616_695_000_01 * t706[k] + 0.023_526_756_935 * t705[k];
-        let t713 = c6 * t708 - t300[k] * t628 - (t301[k] * t629 + s6 * t709);
-        let t717 = t713 + 1.225_946 * t714[k];
-        let t718 = 1.225_946 * t715[k] - t710;
-        let t719 = t301[k] * t628 + s6 * t708 + c6 * t709 - t300[k] * t629
-            + 1.225_946 * t716[k];
-        let t720 = c6 * t711 - t300[k] * t631 - (t301[k] * t632 + s6 * t712)
-            + 0.384 * t710 + iw5z * dw5y_dq[k] + w5y * diw5z_dq[k]
-            - (iw5y * dw4y_dq[k] + w5z * diw5y_dq[k]) + 0.035_549 * t680[k]
-            - 0.002_117 * t681[k] - 0.004_037 * ddw5z_dq[k] + 0.050_343_472_49 * t716[k]
-            - 0.423_641_577_598_000_03 * t715[k];
-        let t721 = 0.384 * t713 - dtau6_dq[k] + iw5x * dw4y_dq[k] + w5z * diw5x_dq[k]
-            - (iw5z * dw5x_dq[k] + w5x * diw5z_dq[k]) + 0.029_474 * t681[k]
-            - 0.002_117 * t680[k] + 0.000_229 * ddw5z_dq[k]
-            + 0.423_641_577_598_000_03 * t714[k] + 0.014_653_732_538 * t716[k];
-        dtau5_dq[k] = t301[k] * t631 + s6 * t711 + c6 * t712 - t300[k] * t632
-            + iw5y * dw5x_dq[k] + w5x * diw5y_dq[k]
-            - (iw5x * dw5y_dq[k] + w5y * diw5x_dq[k]) + 0.000_229 * t681[k]
-            - 0.004_037 * t680[k] + 0.008_627 * ddw5z_dq[k] - 0.014_653_732_538 * t715[k]
-            - 0.050_343_472_49 * t714[k];
-        let t722 = t299[k] * t637 + s5 * t717 + c5 * t718 - t298[k] * t638;
-        let t726 = c5 * t717 - t298[k] * t637 - (t299[k] * t638 + s5 * t718)
-            + 3.587_895 * t723[k];
-        let t727 = t719 + 3.587_895 * t724[k];
-        let t728 = 3.587_895 * t725[k] - t722;
-        let t729 = c5 * t720 - t298[k] * t640 - (t299[k] * t641 + s5 * t721)
+            - (w6z * diw6y_dq[k] - iw6y * dw5y_dq[k]) + 0.001_964 * t767[k]
+            + 0.000_109 * t768[k] + 0.001_158 * t759[k]
+            + 0.017_527_158_935_000_002 * t784[k] - 0.023_526_756_935 * t785[k];
+        let t790 = -dtau7_dq[k] - 0.088 * t782 + w6z * diw6x_dq[k] - iw6x * dw5y_dq[k]
+            - (iw6z * dw6x_dq[k] + w6x * diw6z_dq[k]) + 0.000_109 * t767[k]
+            + 0.004_354 * t768[k] - 0.000_341 * t759[k]
+            - 0.017_527_158_935_000_002 * t783[k] - 0.100_241_616_695_000_01 * t785[k];
+        dtau6_dq[k] = s7 * t780 + c7 * t781 + direction[6] * t677 - 0.064_725_936 * t777
+            + iw6y * dw6x_dq[k] + w6x * diw6y_dq[k]
+            - (iw6x * dw6y_dq[k] + w6y * diw6x_dq[k]) + 0.000_341 * t768[k]
+            - 0.001_158 * t767[k] - 0.005_433 * t759[k]
+            + 0.100_241_616_695_000_01 * t784[k] + 0.023_526_756_935 * t783[k];
+        let t791 = c6 * t786 - direction[5] * t689 - (direction[5] * t690 + s6 * t787);
+        let t795 = t791 + 1.225_946 * t792[k];
+        let t796 = 1.225_946 * t793[k] - t788;
+        let t797 = s6 * t786 + c6 * t787 + direction[5] * t688 + 1.225_946 * t794[k];
+        let t798 = c6 * t789 - direction[5] * t692 - (direction[5] * t693 + s6 * t790)
+            + 0.384 * t788 + iw5z * dw5y_dq[k] + w5y * diw5z_dq[k]
+            - (iw5y * dw4y_dq[k] + w5z * diw5y_dq[k]) + 0.035_549 * t758[k]
+            - 0.002_117 * t759[k] - 0.004_037 * ddw5z_dq[k] + 0.050_343_472_49 * t794[k]
+            - 0.423_641_577_598_000_03 * t793[k];
+        let t799 = 0.384 * t791 - dtau6_dq[k] + iw5x * dw4y_dq[k] + w5z * diw5x_dq[k]
+            - (iw5z * dw5x_dq[k] + w5x * diw5z_dq[k]) + 0.029_474 * t759[k]
+            - 0.002_117 * t758[k] + 0.000_229 * ddw5z_dq[k]
+            + 0.423_641_577_598_000_03 * t792[k] + 0.014_653_732_538 * t794[k];
+        dtau5_dq[k] = s6 * t789 + c6 * t790 + direction[5] * t691 + iw5y * dw5x_dq[k]
+            + w5x * diw5y_dq[k] - (iw5x * dw5y_dq[k] + w5y * diw5x_dq[k])
+            + 0.000_229 * t759[k] - 0.004_037 * t758[k] + 0.008_627 * ddw5z_dq[k]
+            - 0.014_653_732_538 * t793[k] - 0.050_343_472_49 * t792[k];
+        let t800 = s5 * t795 + c5 * t796 + direction[4] * t702;
+        let t804 = c5 * t795 - direction[4] * t703 - (direction[4] * t704 + s5 * t796)
+            + 3.587_895 * t801[k];
+        let t805 = t797 + 3.587_895 * t802[k];
+        let t806 = 3.587_895 * t803[k] - t800;
+        let t807 = c5 * t798 - direction[4] * t707 - (direction[4] * t708 + s5 * t799)
             + iw4z * dw4y_dq[k] + w4y * diw4z_dq[k]
-            - (w4z * diw4y_dq[k] - iw4y * dw3y_dq[k]) + 0.025_853 * t672[k]
-            + 0.007_796 * ddw5z_dq[k] + 0.001_332 * t662[k] + 0.374_644_408_005 * t725[k]
-            - 0.098_502_069_33 * t724[k];
-        let t730 = dtau5_dq[k] - 0.0825 * t722 + w4z * diw4x_dq[k] - iw4x * dw3y_dq[k]
-            - (iw4z * dw4x_dq[k] + w4x * diw4z_dq[k]) + 0.007_796 * t672[k]
-            + 0.019_552 * ddw5z_dq[k] - 0.008_641 * t662[k] + 0.098_502_069_33 * t723[k]
-            + 0.190_768_377_15 * t725[k];
-        dtau4_dq[k] = -(t299[k] * t640 + s5 * t720 + c5 * t721 - t298[k] * t641)
-            - 0.0825 * t719 + iw4y * dw4x_dq[k] + w4x * diw4y_dq[k]
+            - (w4z * diw4y_dq[k] - iw4y * dw3y_dq[k]) + 0.025_853 * t750[k]
+            + 0.007_796 * ddw5z_dq[k] + 0.001_332 * t738[k] + 0.374_644_408_005 * t803[k]
+            - 0.098_502_069_33 * t802[k];
+        let t808 = dtau5_dq[k] - 0.0825 * t800 + w4z * diw4x_dq[k] - iw4x * dw3y_dq[k]
+            - (iw4z * dw4x_dq[k] + w4x * diw4z_dq[k]) + 0.007_796 * t750[k]
+            + 0.019_552 * ddw5z_dq[k] - 0.008_641 * t738[k] + 0.098_502_069_33 * t801[k]
+            + 0.190_768_377_15 * t803[k];
+        dtau4_dq[k] = -(s5 * t798 + c5 * t799 + direction[4] * t706) - 0.0825 * t797
+            + iw4y * dw4x_dq[k] + w4x * diw4y_dq[k]
             - (iw4x * dw4y_dq[k] + w4y * diw4x_dq[k]) + 0.008_641 * ddw5z_dq[k]
-            - 0.001_332 * t672[k] - 0.028_323 * t662[k] - 0.190_768_377_15 * t724[k]
-            - 0.374_644_408_005 * t723[k];
-        let t734 = c4 * t729 - t296[k] * t649 - (t297[k] * t650 + s4 * t730)
-            + 0.316 * t728 + iw3z * dw3y_dq[k] + w3y * diw3z_dq[k]
-            - (w3z * diw3y_dq[k] - iw3y * t305[k]) + 0.037_242 * t661[k]
-            - 0.004_761 * t662[k] + 0.011_396 * t660[k] + 0.126_729_164_208 * t733[k]
-            - 0.805_530_240_792 * t732[k];
-        let t735 = 0.316 * (c4 * t726 - t296[k] * t646 - (t297[k] * t647 + s4 * t727))
-            - 0.0825 * (t297[k] * t646 + s4 * t726 + c4 * t727 - t296[k] * t647)
-            - dtau4_dq[k] + w3z * diw3x_dq[k] - iw3x * t305[k]
-            - (iw3z * dw3x_dq[k] + w3x * diw3z_dq[k]) + 0.036_155 * t662[k]
-            - 0.004_761 * t661[k] + 0.012_805 * t660[k] + 0.805_530_240_792 * t731[k]
-            - 0.088_844_724_872 * t733[k];
-        dtau3_dq[k] = t297[k] * t649 + s4 * t729 + c4 * t730 - t296[k] * t650
-            - 0.0825 * t728 + iw3y * dw3x_dq[k] + w3x * diw3y_dq[k]
-            - (iw3x * dw3y_dq[k] + w3y * diw3x_dq[k]) - 0.011_396 * t661[k]
-            - 0.012_805 * t662[k] - 0.01083 * t660[k] + 0.088_844_724_872 * t732[k]
-            - 0.126_729_164_208 * t731[k];
-        dtau2_dq[k] = t295[k] * t654 + s3 * t734 + c3 * t735 - t294[k] * t655
-            + t192 * diw2x_dq[k] - iw2x * t305[k] - (iw2y * t304[k] + t191 * diw2y_dq[k])
-            + 0.010_254 * t659[k] + 0.000_704 * t660[k]
-            + 0.018_579_714_719_999_998 * t736[k] - 0.002_031_994_566 * t737[k];
-        dtau1_dq[k] = -(t293[k] * t657
-            + s2
-                * (c3 * t734 - t294[k] * t654 - (t295[k] * t655 + s3 * t735)
-                    - (t192 * diw2z_dq[k] - iw2z * t305[k]) - qd[1] * diw2y_dq[k]
-                    + 0.007_962 * t659[k] - 0.003_925 * t660[k]
-                    - 0.018_579_714_719_999_998 * t738[k]
-                    - 0.002_261_006_369_999_999_7 * t737[k])
-            + c2
-                * (qd[1] * diw2x_dq[k] + iw2z * t304[k] + t191 * diw2z_dq[k]
-                    + 0.02811 * t660[k] - 0.003_925 * t659[k]
-                    + 0.002_261_006_369_999_999_7 * t736[k] + 0.002_031_994_566 * t738[k]
-                    - dtau3_dq[k]) - t292[k] * t658);
+            - 0.001_332 * t750[k] - 0.028_323 * t738[k] - 0.190_768_377_15 * t802[k]
+            - 0.374_644_408_005 * t801[k];
+        let t815 = c4 * t807 - direction[3] * t721 - (direction[3] * t722 + s4 * t808)
+            + 0.316 * t806 + iw3z * dw3y_dq[k] + w3y * diw3z_dq[k]
+            - (w3z * diw3y_dq[k] - direction[1] * t358) + 0.037_242 * t737[k]
+            - 0.004_761 * t738[k] + direction[1] * t812 + 0.126_729_164_208 * t811[k]
+            - 0.805_530_240_792 * t810[k];
+        let t816 = 0.316
+            * (c4 * t804 - direction[3] * t718 - (direction[3] * t719 + s4 * t805))
+            - 0.0825 * (s4 * t804 + c4 * t805 + direction[3] * t717) - dtau4_dq[k]
+            + w3z * diw3x_dq[k] - direction[1] * t359
+            - (iw3z * dw3x_dq[k] + w3x * diw3z_dq[k]) + 0.036_155 * t738[k]
+            - 0.004_761 * t737[k] + direction[1] * t813 + 0.805_530_240_792 * t809[k]
+            - 0.088_844_724_872 * t811[k];
+        dtau3_dq[k] = s4 * t807 + c4 * t808 + direction[3] * t720 - 0.0825 * t806
+            + iw3y * dw3x_dq[k] + w3x * diw3y_dq[k]
+            - (iw3x * dw3y_dq[k] + w3y * diw3x_dq[k]) - 0.011_396 * t737[k]
+            - 0.012_805 * t738[k] - direction[1] * t814 + 0.088_844_724_872 * t810[k]
+            - 0.126_729_164_208 * t809[k];
+        dtau2_dq[k] = s3 * t815 + c3 * t816 + direction[2] * t728 + direction[1] * t822;
+        dtau1_dq[k] = -(s2
+            * (c3 * t815 - direction[2] * t729 - (direction[2] * t730 + s3 * t816)
+                + direction[1] * t820) + c2 * (direction[1] * t821 - dtau3_dq[k])
+            + direction[1] * t823);
     }
-    let t739 = l21 * dtau1_dq[1] - dtau2_dq[1];
-    let t740 = l31 * dtau1_dq[1] - dtau3_dq[1] - l32 * t739;
-    let t741 = l41 * dtau1_dq[1] - dtau4_dq[1] - l42 * t739 - l43 * t740;
-    let t742 = l51 * dtau1_dq[1] - dtau5_dq[1] - l52 * t739 - l53 * t740 - l54 * t741;
-    let t743 = l61 * dtau1_dq[1] - dtau6_dq[1] - l62 * t739 - l63 * t740 - l64 * t741
-        - l65 * t742;
+    let t824 = l21 * dtau1_dq[1] - dtau2_dq[1];
+    let t825 = l31 * dtau1_dq[1] - dtau3_dq[1] - l32 * t824;
+    let t826 = l41 * dtau1_dq[1] - dtau4_dq[1] - l42 * t824 - l43 * t825;
+    let t827 = l51 * dtau1_dq[1] - dtau5_dq[1] - l52 * t824 - l53 * t825 - l54 * t826;
+    let t828 = l61 * dtau1_dq[1] - dtau6_dq[1] - l62 * t824 - l63 * t825 - l64 * t826
+        - l65 * t827;
     let dqdd7_dq2 = dqdd7_dtau7
-        * (l71 * dtau1_dq[1] - dtau7_dq[1] - l72 * t739 - l73 * t740 - l74 * t741
-            - l75 * t742 - l76 * t743);
-    let dqdd6_dq2 = inv_d6 * t743 - l76 * dqdd7_dq2;
-    let dqdd5_dq2 = inv_d5 * t742 - l65 * dqdd6_dq2 - l75 * dqdd7_dq2;
-    let dqdd4_dq2 = inv_d4 * t741 - l54 * dqdd5_dq2 - l64 * dqdd6_dq2 - l74 * dqdd7_dq2;
-    let dqdd3_dq2 = inv_d3 * t740 - l43 * dqdd4_dq2 - l53 * dqdd5_dq2 - l63 * dqdd6_dq2
+        * (l71 * dtau1_dq[1] - dtau7_dq[1] - l72 * t824 - l73 * t825 - l74 * t826
+            - l75 * t827 - l76 * t828);
+    let dqdd6_dq2 = inv_d6 * t828 - l76 * dqdd7_dq2;
+    let dqdd5_dq2 = inv_d5 * t827 - l65 * dqdd6_dq2 - l75 * dqdd7_dq2;
+    let dqdd4_dq2 = inv_d4 * t826 - l54 * dqdd5_dq2 - l64 * dqdd6_dq2 - l74 * dqdd7_dq2;
+    let dqdd3_dq2 = inv_d3 * t825 - l43 * dqdd4_dq2 - l53 * dqdd5_dq2 - l63 * dqdd6_dq2
         - l73 * dqdd7_dq2;
-    let dqdd2_dq2 = inv_d2 * t739 - l32 * dqdd3_dq2 - l42 * dqdd4_dq2 - l52 * dqdd5_dq2
+    let dqdd2_dq2 = inv_d2 * t824 - l32 * dqdd3_dq2 - l42 * dqdd4_dq2 - l52 * dqdd5_dq2
         - l62 * dqdd6_dq2 - l72 * dqdd7_dq2;
     let dqdd1_dq2 = -inv_d1 * dtau1_dq[1] - l21 * dqdd2_dq2 - l31 * dqdd3_dq2
         - l41 * dqdd4_dq2 - l51 * dqdd5_dq2 - l61 * dqdd6_dq2 - l71 * dqdd7_dq2;
-    let t744 = l21 * dtau1_dq[2] - dtau2_dq[2];
-    let t745 = l31 * dtau1_dq[2] - dtau3_dq[2] - l32 * t744;
-    let t746 = l41 * dtau1_dq[2] - dtau4_dq[2] - l42 * t744 - l43 * t745;
-    let t747 = l51 * dtau1_dq[2] - dtau5_dq[2] - l52 * t744 - l53 * t745 - l54 * t746;
-    let t748 = l61 * dtau1_dq[2] - dtau6_dq[2] - l62 * t744 - l63 * t745 - l64 * t746
-        - l65 * t747;
+    let t829 = l21 * dtau1_dq[2] - dtau2_dq[2];
+    let t830 = l31 * dtau1_dq[2] - dtau3_dq[2] - l32 * t829;
+    let t831 = l41 * dtau1_dq[2] - dtau4_dq[2] - l42 * t829 - l43 * t830;
+    let t832 = l51 * dtau1_dq[2] - dtau5_dq[2] - l52 * t829 - l53 * t830 - l54 * t831;
+    let t833 = l61 * dtau1_dq[2] - dtau6_dq[2] - l62 * t829 - l63 * t830 - l64 * t831
+        - l65 * t832;
     let dqdd7_dq3 = dqdd7_dtau7
-        * (l71 * dtau1_dq[2] - dtau7_dq[2] - l72 * t744 - l73 * t745 - l74 * t746
-            - l75 * t747 - l76 * t748);
-    let dqdd6_dq3 = inv_d6 * t748 - l76 * dqdd7_dq3;
-    let dqdd5_dq3 = inv_d5 * t747 - l65 * dqdd6_dq3 - l75 * dqdd7_dq3;
-    let dqdd4_dq3 = inv_d4 * t746 - l54 * dqdd5_dq3 - l64 * dqdd6_dq3 - l74 * dqdd7_dq3;
-    let dqdd3_dq3 = inv_d3 * t745 - l43 * dqdd4_dq3 - l53 * dqdd5_dq3 - l63 * dqdd6_dq3
+        * (l71 * dtau1_dq[2] - dtau7_dq[2] - l72 * t829 - l73 * t830 - l74 * t831
+            - l75 * t832 - l76 * t833);
+    let dqdd6_dq3 = inv_d6 * t833 - l76 * dqdd7_dq3;
+    let dqdd5_dq3 = inv_d5 * t832 - l65 * dqdd6_dq3 - l75 * dqdd7_dq3;
+    let dqdd4_dq3 = inv_d4 * t831 - l54 * dqdd5_dq3 - l64 * dqdd6_dq3 - l74 * dqdd7_dq3;
+    let dqdd3_dq3 = inv_d3 * t830 - l43 * dqdd4_dq3 - l53 * dqdd5_dq3 - l63 * dqdd6_dq3
         - l73 * dqdd7_dq3;
-    let dqdd2_dq3 = inv_d2 * t744 - l32 * dqdd3_dq3 - l42 * dqdd4_dq3 - l52 * dqdd5_dq3
+    let dqdd2_dq3 = inv_d2 * t829 - l32 * dqdd3_dq3 - l42 * dqdd4_dq3 - l52 * dqdd5_dq3
         - l62 * dqdd6_dq3 - l72 * dqdd7_dq3;
     let dqdd1_dq3 = -inv_d1 * dtau1_dq[2] - l21 * dqdd2_dq3 - l31 * dqdd3_dq3
         - l41 * dqdd4_dq3 - l51 * dqdd5_dq3 - l61 * dqdd6_dq3 - l71 * dqdd7_dq3;
-    let t749 = l21 * dtau1_dq[3] - dtau2_dq[3];
-    let t750 = l31 * dtau1_dq[3] - dtau3_dq[3] - l32 * t749;
-    let t751 = l41 * dtau1_dq[3] - dtau4_dq[3] - l42 * t749 - l43 * t750;
-    let t752 = l51 * dtau1_dq[3] - dtau5_dq[3] - l52 * t749 - l53 * t750 - l54 * t751;
-    let t753 = l61 * dtau1_dq[3] - dtau6_dq[3] - l62 * t749 - l63 * t750 - l64 * t751
-        - l65 * t752;
+    let t834 = l21 * dtau1_dq[3] - dtau2_dq[3];
+    let t835 = l31 * dtau1_dq[3] - dtau3_dq[3] - l32 * t834;
+    let t836 = l41 * dtau1_dq[3] - dtau4_dq[3] - l42 * t834 - l43 * t835;
+    let t837 = l51 * dtau1_dq[3] - dtau5_dq[3] - l52 * t834 - l53 * t835 - l54 * t836;
+    let t838 = l61 * dtau1_dq[3] - dtau6_dq[3] - l62 * t834 - l63 * t835 - l64 * t836
+        - l65 * t837;
     let dqdd7_dq4 = dqdd7_dtau7
-        * (l71 * dtau1_dq[3] - dtau7_dq[3] - l72 * t749 - l73 * t750 - l74 * t751
-            - l75 * t752 - l76 * t753);
-    let dqdd6_dq4 = inv_d6 * t753 - l76 * dqdd7_dq4;
-    let dqdd5_dq4 = inv_d5 * t752 - l65 * dqdd6_dq4 - l75 * dqdd7_dq4;
-    let dqdd4_dq4 = inv_d4 * t751 - l54 * dqdd5_dq4 - l64 * dqdd6_dq4 - l74 * dqdd7_dq4;
-    let dqdd3_dq4 = inv_d3 * t750 - l43 * dqdd4_dq4 - l53 * dqdd5_dq4 - l63 * dqdd6_dq4
+        * (l71 * dtau1_dq[3] - dtau7_dq[3] - l72 * t834 - l73 * t835 - l74 * t836
+            - l75 * t837 - l76 * t838);
+    let dqdd6_dq4 = inv_d6 * t838 - l76 * dqdd7_dq4;
+    let dqdd5_dq4 = inv_d5 * t837 - l65 * dqdd6_dq4 - l75 * dqdd7_dq4;
+    let dqdd4_dq4 = inv_d4 * t836 - l54 * dqdd5_dq4 - l64 * dqdd6_dq4 - l74 * dqdd7_dq4;
+    let dqdd3_dq4 = inv_d3 * t835 - l43 * dqdd4_dq4 - l53 * dqdd5_dq4 - l63 * dqdd6_dq4
         - l73 * dqdd7_dq4;
-    let dqdd2_dq4 = inv_d2 * t749 - l32 * dqdd3_dq4 - l42 * dqdd4_dq4 - l52 * dqdd5_dq4
+    let dqdd2_dq4 = inv_d2 * t834 - l32 * dqdd3_dq4 - l42 * dqdd4_dq4 - l52 * dqdd5_dq4
         - l62 * dqdd6_dq4 - l72 * dqdd7_dq4;
     let dqdd1_dq4 = -inv_d1 * dtau1_dq[3] - l21 * dqdd2_dq4 - l31 * dqdd3_dq4
         - l41 * dqdd4_dq4 - l51 * dqdd5_dq4 - l61 * dqdd6_dq4 - l71 * dqdd7_dq4;
-    let t754 = l21 * dtau1_dq[4] - dtau2_dq[4];
-    let t755 = l31 * dtau1_dq[4] - dtau3_dq[4] - l32 * t754;
-    let t756 = l41 * dtau1_dq[4] - dtau4_dq[4] - l42 * t754 - l43 * t755;
-    let t757 = l51 * dtau1_dq[4] - dtau5_dq[4] - l52 * t754 - l53 * t755 - l54 * t756;
-    let t758 = l61 * dtau1_dq[4] - dtau6_dq[4] - l62 * t754 - l63 * t755 - l64 * t756
-        - l65 * t757;
+    let t839 = l21 * dtau1_dq[4] - dtau2_dq[4];
+    let t840 = l31 * dtau1_dq[4] - dtau3_dq[4] - l32 * t839;
+    let t841 = l41 * dtau1_dq[4] - dtau4_dq[4] - l42 * t839 - l43 * t840;
+    let t842 = l51 * dtau1_dq[4] - dtau5_dq[4] - l52 * t839 - l53 * t840 - l54 * t841;
+    let t843 = l61 * dtau1_dq[4] - dtau6_dq[4] - l62 * t839 - l63 * t840 - l64 * t841
+        - l65 * t842;
     let dqdd7_dq5 = dqdd7_dtau7
-        * (l71 * dtau1_dq[4] - dtau7_dq[4] - l72 * t754 - l73 * t755 - l74 * t756
-            - l75 * t757 - l76 * t758);
-    let dqdd6_dq5 = inv_d6 * t758 - l76 * dqdd7_dq5;
-    let dqdd5_dq5 = inv_d5 * t757 - l65 * dqdd6_dq5 - l75 * dqdd7_dq5;
-    let dqdd4_dq5 = inv_d4 * t756 - l54 * dqdd5_dq5 - l64 * dqdd6_dq5 - l74 * dqdd7_dq5;
-    let dqdd3_dq5 = inv_d3 * t755 - l43 * dqdd4_dq5 - l53 * dqdd5_dq5 - l63 * dqdd6_dq5
+        * (l71 * dtau1_dq[4] - dtau7_dq[4] - l72 * t839 - l73 * t840 - l74 * t841
+            - l75 * t842 - l76 * t843);
+    let dqdd6_dq5 = inv_d6 * t843 - l76 * dqdd7_dq5;
+    let dqdd5_dq5 = inv_d5 * t842 - l65 * dqdd6_dq5 - l75 * dqdd7_dq5;
+    let dqdd4_dq5 = inv_d4 * t841 - l54 * dqdd5_dq5 - l64 * dqdd6_dq5 - l74 * dqdd7_dq5;
+    let dqdd3_dq5 = inv_d3 * t840 - l43 * dqdd4_dq5 - l53 * dqdd5_dq5 - l63 * dqdd6_dq5
         - l73 * dqdd7_dq5;
-    let dqdd2_dq5 = inv_d2 * t754 - l32 * dqdd3_dq5 - l42 * dqdd4_dq5 - l52 * dqdd5_dq5
+    let dqdd2_dq5 = inv_d2 * t839 - l32 * dqdd3_dq5 - l42 * dqdd4_dq5 - l52 * dqdd5_dq5
         - l62 * dqdd6_dq5 - l72 * dqdd7_dq5;
     let dqdd1_dq5 = -inv_d1 * dtau1_dq[4] - l21 * dqdd2_dq5 - l31 * dqdd3_dq5
         - l41 * dqdd4_dq5 - l51 * dqdd5_dq5 - l61 * dqdd6_dq5 - l71 * dqdd7_dq5;
-    let t759 = l21 * dtau1_dq[5] - dtau2_dq[5];
-    let t760 = l31 * dtau1_dq[5] - dtau3_dq[5] - l32 * t759;
-    let t761 = l41 * dtau1_dq[5] - dtau4_dq[5] - l42 * t759 - l43 * t760;
-    let t762 = l51 * dtau1_dq[5] - dtau5_dq[5] - l52 * t759 - l53 * t760 - l54 * t761;
-    let t763 = l61 * dtau1_dq[5] - dtau6_dq[5] - l62 * t759 - l63 * t760 - l64 * t761
-        - l65 * t762;
+    let t844 = l21 * dtau1_dq[5] - dtau2_dq[5];
+    let t845 = l31 * dtau1_dq[5] - dtau3_dq[5] - l32 * t844;
+    let t846 = l41 * dtau1_dq[5] - dtau4_dq[5] - l42 * t844 - l43 * t845;
+    let t847 = l51 * dtau1_dq[5] - dtau5_dq[5] - l52 * t844 - l53 * t845 - l54 * t846;
+    let t848 = l61 * dtau1_dq[5] - dtau6_dq[5] - l62 * t844 - l63 * t845 - l64 * t846
+        - l65 * t847;
     let dqdd7_dq6 = dqdd7_dtau7
-        * (l71 * dtau1_dq[5] - dtau7_dq[5] - l72 * t759 - l73 * t760 - l74 * t761
-            - l75 * t762 - l76 * t763);
-    let dqdd6_dq6 = inv_d6 * t763 - l76 * dqdd7_dq6;
-    let dqdd5_dq6 = inv_d5 * t762 - l65 * dqdd6_dq6 - l75 * dqdd7_dq6;
-    let dqdd4_dq6 = inv_d4 * t761 - l54 * dqdd5_dq6 - l64 * dqdd6_dq6 - l74 * dqdd7_dq6;
-    let dqdd3_dq6 = inv_d3 * t760 - l43 * dqdd4_dq6 - l53 * dqdd5_dq6 - l63 * dqdd6_dq6
+        * (l71 * dtau1_dq[5] - dtau7_dq[5] - l72 * t844 - l73 * t845 - l74 * t846
+            - l75 * t847 - l76 * t848);
+    let dqdd6_dq6 = inv_d6 * t848 - l76 * dqdd7_dq6;
+    let dqdd5_dq6 = inv_d5 * t847 - l65 * dqdd6_dq6 - l75 * dqdd7_dq6;
+    let dqdd4_dq6 = inv_d4 * t846 - l54 * dqdd5_dq6 - l64 * dqdd6_dq6 - l74 * dqdd7_dq6;
+    let dqdd3_dq6 = inv_d3 * t845 - l43 * dqdd4_dq6 - l53 * dqdd5_dq6 - l63 * dqdd6_dq6
         - l73 * dqdd7_dq6;
-    let dqdd2_dq6 = inv_d2 * t759 - l32 * dqdd3_dq6 - l42 * dqdd4_dq6 - l52 * dqdd5_dq6
+    let dqdd2_dq6 = inv_d2 * t844 - l32 * dqdd3_dq6 - l42 * dqdd4_dq6 - l52 * dqdd5_dq6
         - l62 * dqdd6_dq6 - l72 * dqdd7_dq6;
     let dqdd1_dq6 = -inv_d1 * dtau1_dq[5] - l21 * dqdd2_dq6 - l31 * dqdd3_dq6
         - l41 * dqdd4_dq6 - l51 * dqdd5_dq6 - l61 * dqdd6_dq6 - l71 * dqdd7_dq6;
-    let t764 = l21 * dtau1_dq[6] - dtau2_dq[6];
-    let t765 = l31 * dtau1_dq[6] - dtau3_dq[6] - l32 * t764;
-    let t766 = l41 * dtau1_dq[6] - dtau4_dq[6] - l42 * t764 - l43 * t765;
-    let t767 = l51 * dtau1_dq[6] - dtau5_dq[6] - l52 * t764 - l53 * t765 - l54 * t766;
-    let t768 = l61 * dtau1_dq[6] - dtau6_dq[6] - l62 * t764 - l63 * t765 - l64 * t766
-        - l65 * t767;
+    let t849 = l21 * dtau1_dq[6] - dtau2_dq[6];
+    let t850 = l31 * dtau1_dq[6] - dtau3_dq[6] - l32 * t849;
+    let t851 = l41 * dtau1_dq[6] - dtau4_dq[6] - l42 * t849 - l43 * t850;
+    let t852 = l51 * dtau1_dq[6] - dtau5_dq[6] - l52 * t849 - l53 * t850 - l54 * t851;
+    let t853 = l61 * dtau1_dq[6] - dtau6_dq[6] - l62 * t849 - l63 * t850 - l64 * t851
+        - l65 * t852;
     let dqdd7_dq7 = dqdd7_dtau7
-        * (l71 * dtau1_dq[6] - dtau7_dq[6] - l72 * t764 - l73 * t765 - l74 * t766
-            - l75 * t767 - l76 * t768);
-    let dqdd6_dq7 = inv_d6 * t768 - l76 * dqdd7_dq7;
-    let dqdd5_dq7 = inv_d5 * t767 - l65 * dqdd6_dq7 - l75 * dqdd7_dq7;
-    let dqdd4_dq7 = inv_d4 * t766 - l54 * dqdd5_dq7 - l64 * dqdd6_dq7 - l74 * dqdd7_dq7;
-    let dqdd3_dq7 = inv_d3 * t765 - l43 * dqdd4_dq7 - l53 * dqdd5_dq7 - l63 * dqdd6_dq7
+        * (l71 * dtau1_dq[6] - dtau7_dq[6] - l72 * t849 - l73 * t850 - l74 * t851
+            - l75 * t852 - l76 * t853);
+    let dqdd6_dq7 = inv_d6 * t853 - l76 * dqdd7_dq7;
+    let dqdd5_dq7 = inv_d5 * t852 - l65 * dqdd6_dq7 - l75 * dqdd7_dq7;
+    let dqdd4_dq7 = inv_d4 * t851 - l54 * dqdd5_dq7 - l64 * dqdd6_dq7 - l74 * dqdd7_dq7;
+    let dqdd3_dq7 = inv_d3 * t850 - l43 * dqdd4_dq7 - l53 * dqdd5_dq7 - l63 * dqdd6_dq7
         - l73 * dqdd7_dq7;
-    let dqdd2_dq7 = inv_d2 * t764 - l32 * dqdd3_dq7 - l42 * dqdd4_dq7 - l52 * dqdd5_dq7
+    let dqdd2_dq7 = inv_d2 * t849 - l32 * dqdd3_dq7 - l42 * dqdd4_dq7 - l52 * dqdd5_dq7
         - l62 * dqdd6_dq7 - l72 * dqdd7_dq7;
     let dqdd1_dq7 = -inv_d1 * dtau1_dq[6] - l21 * dqdd2_dq7 - l31 * dqdd3_dq7
         - l41 * dqdd4_dq7 - l51 * dqdd5_dq7 - l61 * dqdd6_dq7 - l71 * dqdd7_dq7;

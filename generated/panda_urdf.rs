@@ -3714,7 +3714,7 @@ pub fn inverse_dynamics_loaded(
 /// 7. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
 /// 8. `∂τ/∂q̇ = 2C + diag(viscous)`: `∂M/∂qₖ` by differentiating the graph of `M`, the Christoffel symbols `∂M_ij/∂q_k + ∂M_ik/∂q_j − ∂M_jk/∂q_i` contracted with `q̇`, and the viscous friction on the diagonal (`dtau1_dqd2`).
 ///
-/// Computed in the recursion in loops over the joints' directions (3384 mul, 3513 add, 0 div, 6 trig; the unrolled recursion would take 3223 mul, 2882 add, 0 div, 6 trig; the unrolled Newton–Euler would take 4005 mul, 3403 add, 0 div, 6 trig).
+/// Computed in the recursion in loops over the joints' directions (3364 mul, 3401 add, 0 div, 6 trig; the unrolled recursion would take 3223 mul, 2882 add, 0 div, 6 trig; the unrolled Newton–Euler would take 4005 mul, 3403 add, 0 div, 6 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -3742,133 +3742,178 @@ pub fn inverse_dynamics_derivatives(
     ]);
     let t1 = s2 * qd[0];
     let t2 = c2 * qd[0];
+    let t3 = s2 * qdd[0];
     let a2x = -9.81 * s2;
     let a2y = -9.81 * c2;
-    let t3 = -qd[1] * t2;
-    let t4 = qd[1] * t1;
-    let dw2x = t3 - s2 * qdd[0];
-    let dw2y = t4 - c2 * qdd[0];
-    let t5 = t1 * t1;
-    let t6 = t2 * t2;
-    let t7 = qd[1] * qd[1];
-    let t8 = t1 * t2;
-    let u2_12 = t8 - qdd[1];
-    let u2_13 = dw2y - t4;
-    let u2_21 = qdd[1] + t8;
-    let t9 = t5 + t7;
-    let u2_23 = t3 - dw2x;
-    let u2_31 = -t4 - dw2y;
-    let u2_32 = t3 + dw2x;
-    let t10 = a2x - 0.316 * u2_12;
-    let a3z = -(a2y + 0.316 * t9);
-    let t11 = 0.316 * u2_32;
-    let w3x = s3 * qd[1] - c3 * t1;
-    let w3y = s3 * t1 + c3 * qd[1];
-    let a3x = c3 * t10 - s3 * t11;
-    let a3y = -s3 * t10 - c3 * t11;
+    let t4 = qd[1] * t2;
+    let t5 = qd[1] * t1;
+    let dw2x = -t3 - t4;
+    let dw2y = t5 - c2 * qdd[0];
+    let t6 = t1 * t1;
+    let t7 = t2 * t2;
+    let t8 = qd[1] * qd[1];
+    let t9 = t1 * t2;
+    let u2_12 = t9 - qdd[1];
+    let u2_13 = dw2y - t5;
+    let u2_21 = qdd[1] + t9;
+    let t10 = t6 + t8;
+    let u2_23 = -t4 - dw2x;
+    let u2_31 = -t5 - dw2y;
+    let u2_32 = dw2x - t4;
+    let t11 = a2x - 0.316 * u2_12;
+    let a3z = -(a2y + 0.316 * t10);
+    let t12 = 0.316 * u2_32;
+    let t13 = c3 * t1;
+    let t14 = s3 * qd[1];
+    let w3x = t14 - t13;
+    let t15 = s3 * t1;
+    let t16 = c3 * qd[1];
+    let w3y = t15 + t16;
+    let t17 = c3 * dw2x;
+    let t18 = s3 * qdd[1];
+    let t19 = c3 * qdd[1] - s3 * dw2x;
+    let t20 = c3 * t11;
+    let t21 = s3 * t12;
+    let a3x = t20 - t21;
+    let t22 = s3 * t11;
+    let t23 = c3 * t12;
+    let a3y = -t22 - t23;
     let w3z = qd[2] + t2;
-    let dw3x = c3 * dw2x + s3 * qdd[1] + qd[2] * w3y;
-    let dw3y = c3 * qdd[1] - s3 * dw2x - qd[2] * w3x;
+    let dw3x = t17 + t18 + qd[2] * w3y;
+    let dw3y = t19 - qd[2] * w3x;
     let dw3z = qdd[2] - dw2y;
-    let t12 = w3x * w3x;
-    let t13 = w3y * w3y;
-    let t14 = w3z * w3z;
-    let t15 = t13 + t14;
-    let t16 = w3x * w3y;
-    let u3_12 = t16 - dw3z;
-    let t17 = w3x * w3z;
-    let u3_13 = dw3y + t17;
-    let u3_21 = dw3z + t16;
-    let t18 = w3y * w3z;
-    let u3_23 = t18 - dw3x;
-    let u3_31 = t17 - dw3y;
-    let u3_32 = dw3x + t18;
-    let t19 = a3x - 0.0825 * t15;
+    let t24 = w3x * w3x;
+    let t25 = w3y * w3y;
+    let t26 = w3z * w3z;
+    let t27 = t25 + t26;
+    let t28 = w3x * w3y;
+    let u3_12 = t28 - dw3z;
+    let t29 = w3x * w3z;
+    let u3_13 = dw3y + t29;
+    let u3_21 = dw3z + t28;
+    let t30 = w3y * w3z;
+    let u3_23 = t30 - dw3x;
+    let u3_31 = t29 - dw3y;
+    let u3_32 = dw3x + t30;
+    let t31 = a3x - 0.0825 * t27;
     let a4z = -(a3y + 0.0825 * u3_21);
-    let t20 = a3z + 0.0825 * u3_31;
-    let w4x = c4 * w3x + s4 * w3z;
+    let t32 = a3z + 0.0825 * u3_31;
+    let t33 = c4 * w3x;
+    let t34 = s4 * w3z;
+    let w4x = t33 + t34;
     let w4y = c4 * w3z - s4 * w3x;
-    let a4x = c4 * t19 + s4 * t20;
-    let a4y = c4 * t20 - s4 * t19;
+    let t35 = c4 * dw3x;
+    let t36 = s4 * dw3z;
+    let t37 = c4 * dw3z - s4 * dw3x;
+    let t38 = c4 * t31;
+    let t39 = s4 * t32;
+    let a4x = t38 + t39;
+    let a4y = c4 * t32 - s4 * t31;
     let w4z = qd[3] - w3y;
-    let dw4x = c4 * dw3x + s4 * dw3z + qd[3] * w4y;
-    let dw4y = c4 * dw3z - s4 * dw3x - qd[3] * w4x;
+    let dw4x = t35 + t36 + qd[3] * w4y;
+    let dw4y = t37 - qd[3] * w4x;
     let dw4z = qdd[3] - dw3y;
-    let t21 = w4x * w4x;
-    let t22 = w4y * w4y;
-    let t23 = w4z * w4z;
-    let t24 = t22 + t23;
-    let t25 = w4x * w4y;
-    let u4_12 = t25 - dw4z;
-    let t26 = w4x * w4z;
-    let u4_13 = dw4y + t26;
-    let u4_21 = dw4z + t25;
-    let t27 = t21 + t23;
-    let t28 = w4y * w4z;
-    let u4_23 = t28 - dw4x;
-    let u4_31 = t26 - dw4y;
-    let u4_32 = dw4x + t28;
-    let t29 = a4x + 0.0825 * t24 + 0.384 * u4_12;
-    let a5z = a4y - 0.0825 * u4_21 - 0.384 * t27;
-    let t30 = a4z + 0.384 * u4_32 - 0.0825 * u4_31;
-    let w5x = c5 * w4x - s5 * w4z;
-    let w5y = -s5 * w4x - c5 * w4z;
-    let a5x = c5 * t29 - s5 * t30;
-    let a5y = -s5 * t29 - c5 * t30;
+    let t40 = w4x * w4x;
+    let t41 = w4y * w4y;
+    let t42 = w4z * w4z;
+    let t43 = t41 + t42;
+    let t44 = w4x * w4y;
+    let u4_12 = t44 - dw4z;
+    let t45 = w4x * w4z;
+    let u4_13 = dw4y + t45;
+    let u4_21 = dw4z + t44;
+    let t46 = t40 + t42;
+    let t47 = w4y * w4z;
+    let u4_23 = t47 - dw4x;
+    let u4_31 = t45 - dw4y;
+    let u4_32 = dw4x + t47;
+    let t48 = a4x + 0.0825 * t43 + 0.384 * u4_12;
+    let a5z = a4y - 0.0825 * u4_21 - 0.384 * t46;
+    let t49 = a4z + 0.384 * u4_32 - 0.0825 * u4_31;
+    let t50 = c5 * w4x;
+    let t51 = s5 * w4z;
+    let w5x = t50 - t51;
+    let t52 = s5 * w4x;
+    let t53 = c5 * w4z;
+    let w5y = -t52 - t53;
+    let t54 = c5 * dw4x;
+    let t55 = s5 * dw4z;
+    let t56 = s5 * dw4x;
+    let t57 = c5 * dw4z;
+    let t58 = c5 * t48;
+    let t59 = s5 * t49;
+    let a5x = t58 - t59;
+    let t60 = s5 * t48;
+    let t61 = c5 * t49;
+    let a5y = -t60 - t61;
     let w5z = qd[4] + w4y;
-    let dw5x = c5 * dw4x - s5 * dw4z + qd[4] * w5y;
-    let dw5y = -s5 * dw4x - c5 * dw4z - qd[4] * w5x;
+    let dw5x = t54 - t55 + qd[4] * w5y;
+    let dw5y = -t56 - t57 - qd[4] * w5x;
     let dw5z = qdd[4] + dw4y;
-    let w6x = c6 * w5x + s6 * w5z;
+    let t62 = c6 * w5x;
+    let t63 = s6 * w5z;
+    let w6x = t62 + t63;
     let w6y = c6 * w5z - s6 * w5x;
-    let a6x = c6 * a5x + s6 * a5z;
+    let t64 = c6 * dw5x;
+    let t65 = s6 * dw5z;
+    let t66 = c6 * dw5z - s6 * dw5x;
+    let t67 = c6 * a5x;
+    let t68 = s6 * a5z;
+    let a6x = t67 + t68;
     let a6y = c6 * a5z - s6 * a5x;
     let w6z = qd[5] - w5y;
-    let dw6x = c6 * dw5x + s6 * dw5z + qd[5] * w6y;
-    let dw6y = c6 * dw5z - s6 * dw5x - qd[5] * w6x;
+    let dw6x = t64 + t65 + qd[5] * w6y;
+    let dw6y = t66 - qd[5] * w6x;
     let dw6z = qdd[5] - dw5y;
-    let t31 = w6x * w6x;
-    let t32 = w6y * w6y;
-    let t33 = w6z * w6z;
-    let t34 = t32 + t33;
-    let t35 = w6x * w6y;
-    let u6_12 = t35 - dw6z;
-    let t36 = w6x * w6z;
-    let u6_13 = dw6y + t36;
-    let u6_21 = dw6z + t35;
-    let t37 = w6y * w6z;
-    let u6_23 = t37 - dw6x;
-    let u6_31 = t36 - dw6y;
-    let u6_32 = dw6x + t37;
-    let t38 = a6x - 0.088 * t34;
+    let t69 = w6x * w6x;
+    let t70 = w6y * w6y;
+    let t71 = w6z * w6z;
+    let t72 = t70 + t71;
+    let t73 = w6x * w6y;
+    let u6_12 = t73 - dw6z;
+    let t74 = w6x * w6z;
+    let u6_13 = dw6y + t74;
+    let u6_21 = dw6z + t73;
+    let t75 = w6y * w6z;
+    let u6_23 = t75 - dw6x;
+    let u6_31 = t74 - dw6y;
+    let u6_32 = dw6x + t75;
+    let t76 = a6x - 0.088 * t72;
     let a7z = -(a6y + 0.088 * u6_21);
-    let t39 = 0.088 * u6_31 - a5y;
-    let w7x = c7 * w6x + s7 * w6z;
+    let t77 = 0.088 * u6_31 - a5y;
+    let t78 = c7 * w6x;
+    let t79 = s7 * w6z;
+    let w7x = t78 + t79;
     let w7y = c7 * w6z - s7 * w6x;
-    let a7x = c7 * t38 + s7 * t39;
-    let a7y = c7 * t39 - s7 * t38;
+    let t80 = c7 * dw6x;
+    let t81 = s7 * dw6z;
+    let t82 = c7 * dw6z - s7 * dw6x;
+    let t83 = c7 * t76;
+    let t84 = s7 * t77;
+    let a7x = t83 + t84;
+    let a7y = c7 * t77 - s7 * t76;
     let w7z = qd[6] - w6y;
-    let dw7x = c7 * dw6x + s7 * dw6z + qd[6] * w7y;
-    let dw7y = c7 * dw6z - s7 * dw6x - qd[6] * w7x;
+    let dw7x = t80 + t81 + qd[6] * w7y;
+    let dw7y = t82 - qd[6] * w7x;
     let dw7z = qdd[6] - dw6y;
-    let t40 = w7x * w7x;
-    let t41 = w7y * w7y;
-    let t42 = w7z * w7z;
-    let t43 = w7x * w7y;
-    let u7_12 = t43 - dw7z;
-    let t44 = w7x * w7z;
-    let u7_13 = dw7y + t44;
-    let u7_21 = dw7z + t43;
-    let t45 = w7y * w7z;
-    let u7_23 = t45 - dw7x;
-    let u7_31 = t44 - dw7y;
-    let u7_32 = dw7x + t45;
-    let ac7x = a7x - 0.001_720_874_297_628_655_5 * (t41 + t42)
+    let t85 = w7x * w7x;
+    let t86 = w7y * w7y;
+    let t87 = w7z * w7z;
+    let t88 = w7x * w7y;
+    let u7_12 = t88 - dw7z;
+    let t89 = w7x * w7z;
+    let u7_13 = dw7y + t89;
+    let u7_21 = dw7z + t88;
+    let t90 = w7y * w7z;
+    let u7_23 = t90 - dw7x;
+    let u7_31 = t89 - dw7y;
+    let u7_32 = dw7x + t90;
+    let ac7x = a7x - 0.001_720_874_297_628_655_5 * (t86 + t87)
         + 0.001_360_354_417_161_229_6 * u7_12 + 0.100_485_281_148_655_79 * u7_13;
     let ac7y = a7y + 0.001_720_874_297_628_655_5 * u7_21
-        - 0.001_360_354_417_161_229_6 * (t40 + t42) + 0.100_485_281_148_655_79 * u7_23;
+        - 0.001_360_354_417_161_229_6 * (t85 + t87) + 0.100_485_281_148_655_79 * u7_23;
     let ac7z = a7z + 0.001_720_874_297_628_655_5 * u7_31
-        + 0.001_360_354_417_161_229_6 * u7_32 - 0.100_485_281_148_655_79 * (t40 + t41);
+        + 0.001_360_354_417_161_229_6 * u7_32 - 0.100_485_281_148_655_79 * (t85 + t86);
     let f7x = 1.495_522 * ac7x;
     let f7y = 1.495_522 * ac7y;
     let f7z = 1.495_522 * ac7z;
@@ -3890,600 +3935,677 @@ pub fn inverse_dynamics_derivatives(
         - 0.002_573_605_371_338_202 * ac7z;
     let n7z = idw7z + w7x * iw7y - w7y * iw7x + 0.002_573_605_371_338_202 * ac7y
         - 0.002_034_439_958_661_796_5 * ac7x;
-    let t46 = s7 * f7x + c7 * f7y;
-    let ac6x = a6x - 0.060_149 * t34 - 0.014_117 * u6_12 - 0.010_517 * u6_13;
-    let ac6y = a6y + 0.060_149 * u6_21 + 0.014_117 * (t31 + t33) - 0.010_517 * u6_23;
-    let ac6z = 0.060_149 * u6_31 - a5y - 0.014_117 * u6_32 + 0.010_517 * (t31 + t32);
+    let t91 = c7 * f7x - s7 * f7y;
+    let t92 = s7 * f7x;
+    let t93 = c7 * f7y;
+    let t94 = t92 + t93;
+    let t95 = c7 * n7x - s7 * n7y;
+    let t96 = s7 * n7x;
+    let t97 = c7 * n7y;
+    let ac6x = a6x - 0.060_149 * t72 - 0.014_117 * u6_12 - 0.010_517 * u6_13;
+    let ac6y = a6y + 0.060_149 * u6_21 + 0.014_117 * (t69 + t71) - 0.010_517 * u6_23;
+    let ac6z = 0.060_149 * u6_31 - a5y - 0.014_117 * u6_32 + 0.010_517 * (t69 + t70);
     let idw6x = 0.001_964 * dw6x + 0.000_109 * dw6y - 0.001_158 * dw6z;
     let idw6y = 0.000_109 * dw6x + 0.004_354 * dw6y + 0.000_341 * dw6z;
     let idw6z = 0.000_341 * dw6y - 0.001_158 * dw6x + 0.005_433 * dw6z;
     let iw6x = 0.001_964 * w6x + 0.000_109 * w6y - 0.001_158 * w6z;
     let iw6y = 0.000_109 * w6x + 0.004_354 * w6y + 0.000_341 * w6z;
     let iw6z = 0.000_341 * w6y - 0.001_158 * w6x + 0.005_433 * w6z;
-    let f6x = c7 * f7x - s7 * f7y + 1.666_555 * ac6x;
+    let f6x = t91 + 1.666_555 * ac6x;
     let f6y = 1.666_555 * ac6y - f7z;
-    let f6z = t46 + 1.666_555 * ac6z;
-    let n6x = c7 * n7x - s7 * n7y + idw6x + w6y * iw6z - w6z * iw6y
-        + 0.017_527_158_935_000_002 * ac6y - 0.023_526_756_935 * ac6z;
-    let n6y = -n7z - 0.088 * t46 + idw6y + w6z * iw6x - w6x * iw6z
+    let f6z = t94 + 1.666_555 * ac6z;
+    let n6x = t95 + idw6x + w6y * iw6z - w6z * iw6y + 0.017_527_158_935_000_002 * ac6y
+        - 0.023_526_756_935 * ac6z;
+    let n6y = -n7z - 0.088 * t94 + idw6y + w6z * iw6x - w6x * iw6z
         - 0.017_527_158_935_000_002 * ac6x - 0.100_241_616_695_000_01 * ac6z;
-    let n6z = s7 * n7x + c7 * n7y - 0.131_605_936 * ac7z + idw6z + w6x * iw6y
-        - w6y * iw6x + 0.100_241_616_695_000_01 * ac6y + 0.023_526_756_935 * ac6x;
-    let t47 = w5x * w5x;
-    let t48 = w5y * w5y;
-    let t49 = w5z * w5z;
-    let t50 = w5x * w5y;
-    let u5_12 = t50 - dw5z;
-    let t51 = w5x * w5z;
-    let u5_13 = dw5y + t51;
-    let u5_21 = dw5z + t50;
-    let t52 = w5y * w5z;
-    let u5_23 = t52 - dw5x;
-    let u5_31 = t51 - dw5y;
-    let u5_32 = dw5x + t52;
-    let ac5x = a5x + 0.011_953 * (t48 + t49) + 0.041_065 * u5_12 - 0.038_437 * u5_13;
-    let ac5y = a5y - 0.011_953 * u5_21 - 0.041_065 * (t47 + t49) - 0.038_437 * u5_23;
-    let ac5z = a5z - 0.011_953 * u5_31 + 0.041_065 * u5_32 + 0.038_437 * (t47 + t48);
+    let n6z = t96 + t97 - 0.131_605_936 * ac7z + idw6z + w6x * iw6y - w6y * iw6x
+        + 0.100_241_616_695_000_01 * ac6y + 0.023_526_756_935 * ac6x;
+    let t98 = c6 * f6x - s6 * f6y;
+    let t99 = s6 * f6x;
+    let t100 = c6 * f6y;
+    let t101 = c6 * n6x - s6 * n6y;
+    let t102 = s6 * n6x;
+    let t103 = c6 * n6y;
+    let t104 = w5x * w5x;
+    let t105 = w5y * w5y;
+    let t106 = w5z * w5z;
+    let t107 = w5x * w5y;
+    let u5_12 = t107 - dw5z;
+    let t108 = w5x * w5z;
+    let u5_13 = dw5y + t108;
+    let u5_21 = dw5z + t107;
+    let t109 = w5y * w5z;
+    let u5_23 = t109 - dw5x;
+    let u5_31 = t108 - dw5y;
+    let u5_32 = dw5x + t109;
+    let ac5x = a5x + 0.011_953 * (t105 + t106) + 0.041_065 * u5_12 - 0.038_437 * u5_13;
+    let ac5y = a5y - 0.011_953 * u5_21 - 0.041_065 * (t104 + t106) - 0.038_437 * u5_23;
+    let ac5z = a5z - 0.011_953 * u5_31 + 0.041_065 * u5_32 + 0.038_437 * (t104 + t105);
     let idw5x = 0.035_549 * dw5x - 0.002_117 * dw5y - 0.004_037 * dw5z;
     let idw5y = 0.029_474 * dw5y - 0.002_117 * dw5x + 0.000_229 * dw5z;
     let idw5z = 0.000_229 * dw5y - 0.004_037 * dw5x + 0.008_627 * dw5z;
     let iw5x = 0.035_549 * w5x - 0.002_117 * w5y - 0.004_037 * w5z;
     let iw5y = 0.029_474 * w5y - 0.002_117 * w5x + 0.000_229 * w5z;
     let iw5z = 0.000_229 * w5y - 0.004_037 * w5x + 0.008_627 * w5z;
-    let f5x = c6 * f6x - s6 * f6y + 1.225_946 * ac5x;
+    let f5x = t98 + 1.225_946 * ac5x;
     let f5y = 1.225_946 * ac5y - f6z;
-    let f5z = s6 * f6x + c6 * f6y + 1.225_946 * ac5z;
-    let n5x = c6 * n6x - s6 * n6y + idw5x + w5y * iw5z - w5z * iw5y
-        + 0.050_343_472_49 * ac5z + 0.047_121_686_402 * ac5y;
+    let f5z = t99 + t100 + 1.225_946 * ac5z;
+    let n5x = t101 + idw5x + w5y * iw5z - w5z * iw5y + 0.050_343_472_49 * ac5z
+        + 0.047_121_686_402 * ac5y;
     let n5y = idw5y + w5z * iw5x - w5x * iw5z + 0.014_653_732_538 * ac5z
         - 0.047_121_686_402 * ac5x - n6z;
-    let n5z = s6 * n6x + c6 * n6y + idw5z + w5x * iw5y - w5y * iw5x
-        - 0.014_653_732_538 * ac5y - 0.050_343_472_49 * ac5x;
-    let t53 = c5 * f5x - s5 * f5y;
-    let t54 = s5 * f5x + c5 * f5y;
-    let ac4x = a4x + 0.05317 * t24 + 0.104_419 * u4_12 + 0.027_454 * u4_13;
-    let ac4y = a4y - 0.05317 * u4_21 - 0.104_419 * t27 + 0.027_454 * u4_23;
-    let ac4z = a4z + 0.104_419 * u4_32 - 0.05317 * u4_31 - 0.027_454 * (t21 + t22);
+    let n5z = t102 + t103 + idw5z + w5x * iw5y - w5y * iw5x - 0.014_653_732_538 * ac5y
+        - 0.050_343_472_49 * ac5x;
+    let t110 = c5 * f5x - s5 * f5y;
+    let t111 = s5 * f5x;
+    let t112 = c5 * f5y;
+    let t113 = t111 + t112;
+    let t114 = c5 * n5x - s5 * n5y;
+    let t115 = s5 * n5x;
+    let t116 = c5 * n5y;
+    let ac4x = a4x + 0.05317 * t43 + 0.104_419 * u4_12 + 0.027_454 * u4_13;
+    let ac4y = a4y - 0.05317 * u4_21 - 0.104_419 * t46 + 0.027_454 * u4_23;
+    let ac4z = a4z + 0.104_419 * u4_32 - 0.05317 * u4_31 - 0.027_454 * (t40 + t41);
     let idw4x = 0.025_853 * dw4x + 0.007_796 * dw4y - 0.001_332 * dw4z;
     let idw4y = 0.007_796 * dw4x + 0.019_552 * dw4y + 0.008_641 * dw4z;
     let idw4z = 0.008_641 * dw4y - 0.001_332 * dw4x + 0.028_323 * dw4z;
     let iw4x = 0.025_853 * w4x + 0.007_796 * w4y - 0.001_332 * w4z;
     let iw4y = 0.007_796 * w4x + 0.019_552 * w4y + 0.008_641 * w4z;
     let iw4z = 0.008_641 * w4y - 0.001_332 * w4x + 0.028_323 * w4z;
-    let f4x = t53 + 3.587_895 * ac4x;
+    let f4x = t110 + 3.587_895 * ac4x;
     let f4y = f5z + 3.587_895 * ac4y;
-    let f4z = 3.587_895 * ac4z - t54;
-    let n4x = c5 * n5x - s5 * n5y - 0.384 * t54 + idw4x + w4y * iw4z - w4z * iw4y
+    let f4z = 3.587_895 * ac4z - t113;
+    let n4x = t114 - 0.384 * t113 + idw4x + w4y * iw4z - w4z * iw4y
         + 0.374_644_408_005 * ac4z - 0.098_502_069_33 * ac4y;
-    let n4y = n5z - 0.0825 * t54 + idw4y + w4z * iw4x - w4x * iw4z
+    let n4y = n5z - 0.0825 * t113 + idw4y + w4z * iw4x - w4x * iw4z
         + 0.098_502_069_33 * ac4x + 0.190_768_377_15 * ac4z;
-    let n4z = -0.0825 * f5z - 0.384 * t53 - (s5 * n5x + c5 * n5y) + idw4z + w4x * iw4y
+    let n4z = -0.0825 * f5z - 0.384 * t110 - (t115 + t116) + idw4z + w4x * iw4y
         - w4y * iw4x - 0.190_768_377_15 * ac4y - 0.374_644_408_005 * ac4x;
-    let ac3x = a3x - 0.027_518 * t15 + 0.039_252 * u3_12 - 0.066_502 * u3_13;
-    let ac3y = a3y + 0.027_518 * u3_21 - 0.039_252 * (t12 + t14) - 0.066_502 * u3_23;
-    let ac3z = a3z + 0.027_518 * u3_31 + 0.039_252 * u3_32 + 0.066_502 * (t12 + t13);
+    let t117 = c4 * f4x - s4 * f4y;
+    let t118 = s4 * f4x;
+    let t119 = c4 * f4y;
+    let t120 = c4 * n4x - s4 * n4y;
+    let t121 = s4 * n4x;
+    let t122 = c4 * n4y;
+    let ac3x = a3x - 0.027_518 * t27 + 0.039_252 * u3_12 - 0.066_502 * u3_13;
+    let ac3y = a3y + 0.027_518 * u3_21 - 0.039_252 * (t24 + t26) - 0.066_502 * u3_23;
+    let ac3z = a3z + 0.027_518 * u3_31 + 0.039_252 * u3_32 + 0.066_502 * (t24 + t25);
     let idw3x = 0.037_242 * dw3x - 0.004_761 * dw3y - 0.011_396 * dw3z;
     let idw3y = 0.036_155 * dw3y - 0.004_761 * dw3x - 0.012_805 * dw3z;
     let idw3z = 0.01083 * dw3z - 0.011_396 * dw3x - 0.012_805 * dw3y;
     let iw3x = 0.037_242 * w3x - 0.004_761 * w3y - 0.011_396 * w3z;
     let iw3y = 0.036_155 * w3y - 0.004_761 * w3x - 0.012_805 * w3z;
     let iw3z = 0.01083 * w3z - 0.011_396 * w3x - 0.012_805 * w3y;
-    let f3x = c4 * f4x - s4 * f4y + 3.228_604 * ac3x;
+    let f3x = t117 + 3.228_604 * ac3x;
     let f3y = 3.228_604 * ac3y - f4z;
-    let n3x = c4 * n4x - s4 * n4y + idw3x + w3y * iw3z - w3z * iw3y
-        + 0.126_729_164_208 * ac3z + 0.214_708_623_208 * ac3y;
-    let n3y = -n4z - 0.0825 * (s4 * f4x + c4 * f4y) + idw3y + w3z * iw3x - w3x * iw3z
+    let n3x = t120 + idw3x + w3y * iw3z - w3z * iw3y + 0.126_729_164_208 * ac3z
+        + 0.214_708_623_208 * ac3y;
+    let n3y = -n4z - 0.0825 * (t118 + t119) + idw3y + w3z * iw3x - w3x * iw3z
         - 0.214_708_623_208 * ac3x - 0.088_844_724_872 * ac3z;
-    let n3z = s4 * n4x + c4 * n4y - 0.0825 * f4z + idw3z + w3x * iw3y - w3y * iw3x
+    let n3z = t121 + t122 - 0.0825 * f4z + idw3z + w3x * iw3y - w3y * iw3x
         + 0.088_844_724_872 * ac3y - 0.126_729_164_208 * ac3x;
-    let ac2x = a2x + 0.003_141 * (t6 + t7) - 0.02872 * u2_12 + 0.003_495 * u2_13;
-    let ac2y = a2y + 0.02872 * t9 - 0.003_141 * u2_21 + 0.003_495 * u2_23;
-    let ac2z = -0.003_141 * u2_31 - 0.02872 * u2_32 - 0.003_495 * (t5 + t6);
-    let idw2x = 0.007_962 * dw2x - 0.003_925 * dw2y + 0.010_254 * qdd[1];
+    let t123 = s3 * f3x;
+    let t124 = c3 * f3y;
+    let t125 = c3 * n3x - s3 * n3y;
+    let t126 = s3 * n3x;
+    let t127 = c3 * n3y;
+    let ac2x = a2x + 0.003_141 * (t7 + t8) - 0.02872 * u2_12 + 0.003_495 * u2_13;
+    let ac2y = a2y + 0.02872 * t10 - 0.003_141 * u2_21 + 0.003_495 * u2_23;
+    let ac2z = -0.003_141 * u2_31 - 0.02872 * u2_32 - 0.003_495 * (t6 + t7);
+    let t128 = -0.003_925 * dw2y;
+    let idw2x = 0.007_962 * dw2x + t128 + 0.010_254 * qdd[1];
     let idw2y = 0.02811 * dw2y - 0.003_925 * dw2x + 0.000_704 * qdd[1];
-    let iw2x = 0.003_925 * t2 - 0.007_962 * t1 + 0.010_254 * qd[1];
-    let iw2y = 0.003_925 * t1 - 0.02811 * t2 + 0.000_704 * qd[1];
+    let t129 = 0.003_925 * t2;
+    let iw2x = t129 - 0.007_962 * t1 + 0.010_254 * qd[1];
+    let t130 = 0.003_925 * t1;
+    let iw2y = t130 - 0.02811 * t2 + 0.000_704 * qd[1];
     let iw2z = 0.025_995 * qd[1] - 0.010_254 * t1 - 0.000_704 * t2;
-    let n2x = c3 * n3x - s3 * n3y - 0.316 * (s3 * f3x + c3 * f3y) + idw2x - t2 * iw2z
-        - qd[1] * iw2y - 0.018_579_714_719_999_998 * ac2z
-        - 0.002_261_006_369_999_999_7 * ac2y;
-    let n2y = idw2y + qd[1] * iw2x + t1 * iw2z + 0.002_261_006_369_999_999_7 * ac2x
+    let t131 = t2 * iw2z;
+    let t132 = t1 * iw2z;
+    let n2x = t125 - 0.316 * (t123 + t124) + idw2x - t131 - qd[1] * iw2y
+        - 0.018_579_714_719_999_998 * ac2z - 0.002_261_006_369_999_999_7 * ac2y;
+    let n2y = idw2y + qd[1] * iw2x + t132 + 0.002_261_006_369_999_999_7 * ac2x
         + 0.002_031_994_566 * ac2z - n3z;
-    let t55 = 0.002_573_605_371_338_202 * c7;
-    let t56 = 0.002_034_439_958_661_796_5 * s7;
-    let hr7x = t55 - t56;
-    let t57 = 0.002_573_605_371_338_202 * s7;
-    let t58 = 0.002_034_439_958_661_796_5 * c7;
-    let hr7z = t57 + t58;
-    let t59 = 0.000_391_391_281_684_248_1 * s7;
-    let t60 = 0.031_633_343_190_949_584 * c7 - t59;
-    let t61 = 0.000_391_391_281_684_248_1 * c7;
-    let t62 = t61 - 0.029_212_399_412_428_362 * s7;
-    let t63 = 0.000_965_305_169_919_111_6 * c7;
-    let t64 = 0.001_255_536_598_272_898_3 * s7;
-    let n7at6x = t64 - t63;
-    let t65 = 0.031_633_343_190_949_584 * s7;
-    let t66 = t61 + t65;
-    let t67 = 0.029_212_399_412_428_362 * c7;
-    let t68 = t59 + t67;
-    let t69 = 0.000_965_305_169_919_111_6 * s7;
-    let t70 = 0.001_255_536_598_272_898_3 * c7;
-    let m67 = -t69 - t70;
-    let t71 = c7 * t60;
-    let t72 = s7 * t62;
-    let ir7_11 = t71 - t72;
-    let t73 = s7 * t60;
-    let t74 = c7 * t62;
-    let ir7_13 = t73 + t74;
-    let dir7_23_dq7 = t63 - t64;
-    let ir7_23 = t69 + t70;
-    let t75 = c7 * t66;
-    let t76 = -s7 * t68;
-    let t77 = s7 * t66;
-    let t78 = c7 * t68;
-    let ir7_33 = t77 + t78;
-    let t79 = -0.088 * hr7z;
-    let t80 = 0.176 * hr7x;
+    let t133 = 0.002_573_605_371_338_202 * c7;
+    let t134 = 0.002_034_439_958_661_796_5 * s7;
+    let hr7x = t133 - t134;
+    let t135 = 0.002_573_605_371_338_202 * s7;
+    let t136 = 0.002_034_439_958_661_796_5 * c7;
+    let hr7z = t135 + t136;
+    let t137 = 0.000_391_391_281_684_248_1 * s7;
+    let t138 = 0.031_633_343_190_949_584 * c7 - t137;
+    let t139 = 0.000_391_391_281_684_248_1 * c7;
+    let t140 = t139 - 0.029_212_399_412_428_362 * s7;
+    let t141 = 0.000_965_305_169_919_111_6 * c7;
+    let t142 = 0.001_255_536_598_272_898_3 * s7;
+    let n7at6x = t142 - t141;
+    let t143 = 0.031_633_343_190_949_584 * s7;
+    let t144 = t139 + t143;
+    let t145 = 0.029_212_399_412_428_362 * c7;
+    let t146 = t137 + t145;
+    let t147 = 0.000_965_305_169_919_111_6 * s7;
+    let t148 = 0.001_255_536_598_272_898_3 * c7;
+    let m67 = -t147 - t148;
+    let t149 = c7 * t138;
+    let t150 = s7 * t140;
+    let ir7_11 = t149 - t150;
+    let t151 = s7 * t138;
+    let t152 = c7 * t140;
+    let ir7_13 = t151 + t152;
+    let dir7_23_dq7 = t141 - t142;
+    let ir7_23 = t147 + t148;
+    let t153 = c7 * t144;
+    let t154 = -s7 * t146;
+    let t155 = s7 * t144;
+    let t156 = c7 * t146;
+    let ir7_33 = t155 + t156;
+    let t157 = -0.088 * hr7z;
+    let t158 = 0.176 * hr7x;
     let hc6x = hr7x + 0.231_847_552_695_000_01;
     let hc6z = hr7z - 0.017_527_158_935_000_002;
     let ic6_11 = ir7_11 + 0.002_480_460_358_170_789_3;
     let ic6_12 = 0.014_748_570_382_675_316 - n7at6x;
-    let ic6_13 = ir7_13 + t79 - 0.000_103_758_917_218_684_92;
-    let t81 = dir7_23_dq7 + 0.014_748_570_382_675_316;
-    let ic6_22 = t80 + 0.028_833_240_468_467_893;
+    let ic6_13 = ir7_13 + t157 - 0.000_103_758_917_218_684_92;
+    let t159 = dir7_23_dq7 + 0.014_748_570_382_675_316;
+    let ic6_22 = t158 + 0.028_833_240_468_467_893;
     let ic6_23 = ir7_23 + 0.000_093_569_097_314_605;
-    let t82 = t75 + t76 + t79 - 0.000_103_758_917_218_684_92;
-    let t83 = 0.000_093_569_097_314_605 - m67;
-    let m66 = ir7_33 + t80 + 0.023_375_882_598_238_95;
-    let t84 = c6 * hc6x;
-    let t85 = 0.173_804_705_569_000_02 * s6;
-    let hr6x = t84 + t85;
-    let t86 = s6 * hc6x;
-    let t87 = 0.173_804_705_569_000_02 * c6;
-    let hr6z = t86 - t87;
-    let t88 = c6 * ic6_11 - s6 * t81;
-    let t89 = c6 * ic6_12 - s6 * ic6_22;
+    let t160 = t153 + t154 + t157 - 0.000_103_758_917_218_684_92;
+    let t161 = 0.000_093_569_097_314_605 - m67;
+    let m66 = ir7_33 + t158 + 0.023_375_882_598_238_95;
+    let t162 = c6 * hc6x;
+    let t163 = 0.173_804_705_569_000_02 * s6;
+    let hr6x = t162 + t163;
+    let t164 = s6 * hc6x;
+    let t165 = 0.173_804_705_569_000_02 * c6;
+    let hr6z = t164 - t165;
+    let t166 = c6 * ic6_11 - s6 * t159;
+    let t167 = c6 * ic6_12 - s6 * ic6_22;
     let n6at5x = c6 * ic6_13 - s6 * ic6_23;
-    let t90 = s6 * ic6_11;
-    let t91 = c6 * t81;
-    let t92 = t90 + t91;
-    let t93 = s6 * ic6_12;
-    let t94 = c6 * ic6_22;
-    let t95 = t93 + t94;
-    let t96 = s6 * ic6_13;
-    let t97 = c6 * ic6_23;
-    let m56 = t96 + t97;
-    let t98 = c6 * t88;
-    let t99 = s6 * t89;
-    let ir6_11 = t98 - t99;
-    let t100 = s6 * t88;
-    let t101 = c6 * t89;
-    let ir6_13 = t100 + t101;
-    let dir6_23_dq6 = s6 * t83 - c6 * t82;
-    let t102 = s6 * t82;
-    let t103 = c6 * t83;
-    let ir6_23 = -t102 - t103;
-    let t104 = c6 * t92;
-    let t105 = -s6 * t95;
-    let t106 = s6 * t92;
-    let t107 = c6 * t95;
-    let ir6_33 = t106 + t107;
+    let t168 = s6 * ic6_11;
+    let t169 = c6 * t159;
+    let t170 = t168 + t169;
+    let t171 = s6 * ic6_12;
+    let t172 = c6 * ic6_22;
+    let t173 = t171 + t172;
+    let t174 = s6 * ic6_13;
+    let t175 = c6 * ic6_23;
+    let m56 = t174 + t175;
+    let t176 = c6 * t166;
+    let t177 = s6 * t167;
+    let ir6_11 = t176 - t177;
+    let t178 = s6 * t166;
+    let t179 = c6 * t167;
+    let ir6_13 = t178 + t179;
+    let dir6_23_dq6 = s6 * t161 - c6 * t160;
+    let t180 = s6 * t160;
+    let t181 = c6 * t161;
+    let ir6_23 = -t180 - t181;
+    let t182 = c6 * t170;
+    let t183 = -s6 * t173;
+    let t184 = s6 * t170;
+    let t185 = c6 * t173;
+    let ir6_33 = t184 + t185;
     let hc5x = hr6x - 0.014_653_732_538;
     let hc5y = 0.050_343_472_49 - hc6z;
     let hc5z = hr6z - 0.047_121_686_402;
     let ic5_11 = ir6_11 + 0.039_427_570_958_035_52;
     let ic5_12 = -n6at5x - 0.001_515_244_473_327_030_1;
     let ic5_13 = ir6_13 - 0.004_600_245_517_563_105;
-    let t108 = dir6_23_dq6 - 0.001_515_244_473_327_030_1;
+    let t186 = dir6_23_dq6 - 0.001_515_244_473_327_030_1;
     let ic5_22 = m66 + 0.031_460_372_325_260_39;
     let ic5_23 = ir6_23 + 0.002_164_052_052_098_129_7;
-    let t109 = t104 + t105 - 0.004_600_245_517_563_105;
-    let t110 = 0.002_164_052_052_098_129_7 - m56;
+    let t187 = t182 + t183 - 0.004_600_245_517_563_105;
+    let t188 = 0.002_164_052_052_098_129_7 - m56;
     let m55 = ir6_33 + 0.010_869_510_762_828_563;
-    let t111 = c5 * hc5x;
-    let t112 = s5 * hc5y;
-    let hr5x = t111 - t112;
-    let t113 = s5 * hc5x;
-    let t114 = c5 * hc5y;
-    let hr5z = -t113 - t114;
-    let t115 = c5 * ic5_11;
-    let t116 = s5 * t108;
-    let t117 = t115 - t116;
-    let t118 = c5 * ic5_12;
-    let t119 = s5 * ic5_22;
-    let t120 = t118 - t119;
-    let t121 = c5 * ic5_13;
-    let t122 = s5 * ic5_23;
-    let ir5_12 = t121 - t122;
-    let t123 = -s5 * ic5_11 - c5 * t108;
-    let t124 = -s5 * ic5_12 - c5 * ic5_22;
+    let t189 = c5 * hc5x;
+    let t190 = s5 * hc5y;
+    let hr5x = t189 - t190;
+    let t191 = s5 * hc5x;
+    let t192 = c5 * hc5y;
+    let hr5z = -t191 - t192;
+    let t193 = c5 * ic5_11;
+    let t194 = s5 * t186;
+    let t195 = t193 - t194;
+    let t196 = c5 * ic5_12;
+    let t197 = s5 * ic5_22;
+    let t198 = t196 - t197;
+    let t199 = c5 * ic5_13;
+    let t200 = s5 * ic5_23;
+    let ir5_12 = t199 - t200;
+    let t201 = -s5 * ic5_11 - c5 * t186;
+    let t202 = -s5 * ic5_12 - c5 * ic5_22;
     let dir5_12_dq5 = -s5 * ic5_13 - c5 * ic5_23;
-    let t125 = c5 * t117;
-    let t126 = -s5 * t120;
-    let ir5_11 = t125 + t126;
-    let t127 = -s5 * t117;
-    let t128 = c5 * t120;
-    let ir5_13 = t127 - t128;
-    let t129 = c5 * t109;
-    let t130 = s5 * t110;
-    let ir5_23 = -s5 * t109 - c5 * t110;
-    let t131 = c5 * t123;
-    let t132 = s5 * t124;
-    let t133 = s5 * t123;
-    let t134 = c5 * t124;
-    let ir5_33 = -t133 - t134;
-    let t135 = 0.768 * hc5z;
-    let t136 = 0.0825 * hc5z;
-    let t137 = -0.384 * hr5x;
-    let t138 = 0.0825 * hr5z;
-    let t139 = -0.165 * hr5x;
-    let t140 = -0.384 * hr5z;
-    let t141 = ir5_23 + t140;
-    let m45 = dir5_12_dq5 + t140;
+    let t203 = c5 * t195;
+    let t204 = -s5 * t198;
+    let ir5_11 = t203 + t204;
+    let t205 = -s5 * t195;
+    let t206 = c5 * t198;
+    let ir5_13 = t205 - t206;
+    let t207 = c5 * t187;
+    let t208 = s5 * t188;
+    let ir5_23 = -s5 * t187 - c5 * t188;
+    let t209 = c5 * t201;
+    let t210 = s5 * t202;
+    let t211 = s5 * t201;
+    let t212 = c5 * t202;
+    let ir5_33 = -t211 - t212;
+    let t213 = 0.768 * hc5z;
+    let t214 = 0.0825 * hc5z;
+    let t215 = -0.384 * hr5x;
+    let t216 = 0.0825 * hr5z;
+    let t217 = -0.165 * hr5x;
+    let t218 = -0.384 * hr5z;
+    let t219 = ir5_23 + t218;
+    let m45 = dir5_12_dq5 + t218;
     let hc4x = hr5x - 0.552_780_274_650_000_1;
     let hc4y = hc5z + 2.059_645_240_005_000_5;
     let hc4z = hr5z + 0.098_502_069_33;
-    let ic4_11 = ir5_11 + t135 + 0.714_717_589_738_86;
-    let ic4_12 = ir5_12 + t136 + t137 + 0.166_728_411_813_625_88;
-    let ic4_13 = ir5_13 + t138 + 0.003_905_355_026_276_100_3;
-    let t142 = t129 - t130 + t136 + t137 + 0.166_728_411_813_625_88;
-    let ic4_22 = m55 + t139 + 0.062_265_411_968_201_33;
-    let ic4_23 = t141 - 0.001_644_487_577_369_270_5;
-    let t143 = t131 - t132 + t138 + 0.003_905_355_026_276_100_3;
-    let t144 = m45 - 0.001_644_487_577_369_270_5;
-    let m44 = ir5_33 + t135 + t139 + 0.754_492_450_084_289_7;
-    let t145 = c4 * hc4x;
-    let t146 = s4 * hc4y;
-    let hr4x = t145 - t146;
-    let t147 = s4 * hc4x;
-    let t148 = c4 * hc4y;
-    let hr4z = t147 + t148;
-    let t149 = c4 * ic4_11 - s4 * t142;
-    let t150 = c4 * ic4_12 - s4 * ic4_22;
+    let ic4_11 = ir5_11 + t213 + 0.714_717_589_738_86;
+    let ic4_12 = ir5_12 + t214 + t215 + 0.166_728_411_813_625_88;
+    let ic4_13 = ir5_13 + t216 + 0.003_905_355_026_276_100_3;
+    let t220 = t207 - t208 + t214 + t215 + 0.166_728_411_813_625_88;
+    let ic4_22 = m55 + t217 + 0.062_265_411_968_201_33;
+    let ic4_23 = t219 - 0.001_644_487_577_369_270_5;
+    let t221 = t209 - t210 + t216 + 0.003_905_355_026_276_100_3;
+    let t222 = m45 - 0.001_644_487_577_369_270_5;
+    let m44 = ir5_33 + t213 + t217 + 0.754_492_450_084_289_7;
+    let t223 = c4 * hc4x;
+    let t224 = s4 * hc4y;
+    let hr4x = t223 - t224;
+    let t225 = s4 * hc4x;
+    let t226 = c4 * hc4y;
+    let hr4z = t225 + t226;
+    let t227 = c4 * ic4_11 - s4 * t220;
+    let t228 = c4 * ic4_12 - s4 * ic4_22;
     let n4at3x = c4 * ic4_13 - s4 * ic4_23;
-    let t151 = s4 * ic4_11;
-    let t152 = c4 * t142;
-    let t153 = t151 + t152;
-    let t154 = s4 * ic4_12;
-    let t155 = c4 * ic4_22;
-    let t156 = t154 + t155;
-    let t157 = s4 * ic4_13;
-    let t158 = c4 * ic4_23;
-    let m34 = t157 + t158;
-    let t159 = c4 * t149;
-    let t160 = s4 * t150;
-    let ir4_11 = t159 - t160;
-    let t161 = s4 * t149;
-    let t162 = c4 * t150;
-    let ir4_13 = t161 + t162;
-    let dir4_23_dq4 = s4 * t144 - c4 * t143;
-    let t163 = s4 * t143;
-    let t164 = c4 * t144;
-    let ir4_23 = -t163 - t164;
-    let t165 = c4 * t153;
-    let t166 = -s4 * t156;
-    let t167 = s4 * t153;
-    let t168 = c4 * t156;
-    let ir4_33 = t167 + t168;
-    let t169 = 0.0825 * hc4z;
-    let t170 = -0.0825 * hr4z;
-    let t171 = 0.165 * hr4x;
+    let t229 = s4 * ic4_11;
+    let t230 = c4 * t220;
+    let t231 = t229 + t230;
+    let t232 = s4 * ic4_12;
+    let t233 = c4 * ic4_22;
+    let t234 = t232 + t233;
+    let t235 = s4 * ic4_13;
+    let t236 = c4 * ic4_23;
+    let m34 = t235 + t236;
+    let t237 = c4 * t227;
+    let t238 = s4 * t228;
+    let ir4_11 = t237 - t238;
+    let t239 = s4 * t227;
+    let t240 = c4 * t228;
+    let ir4_13 = t239 + t240;
+    let dir4_23_dq4 = s4 * t222 - c4 * t221;
+    let t241 = s4 * t221;
+    let t242 = c4 * t222;
+    let ir4_23 = -t241 - t242;
+    let t243 = c4 * t231;
+    let t244 = -s4 * t234;
+    let t245 = s4 * t231;
+    let t246 = c4 * t234;
+    let ir4_33 = t245 + t246;
+    let t247 = 0.0825 * hc4z;
+    let t248 = -0.0825 * hr4z;
+    let t249 = 0.165 * hr4x;
     let hc3x = hr4x + 0.746_857_959_872_000_1;
     let hc3y = 0.126_729_164_208 - hc4z;
     let hc3z = hr4z - 0.214_708_623_208;
     let ic3_11 = ir4_11 + 0.056_494_926_014_070_83;
-    let ic3_12 = t169 - n4at3x - 0.008_248_333_140_675_744;
-    let ic3_13 = ir4_13 + t170 - 0.005_487_648_106_562_256;
-    let t172 = dir4_23_dq4 + t169 - 0.008_248_333_140_675_744;
-    let ic3_22 = m44 + t171 + 0.107_164_473_887_106_12;
+    let ic3_12 = t247 - n4at3x - 0.008_248_333_140_675_744;
+    let ic3_13 = ir4_13 + t248 - 0.005_487_648_106_562_256;
+    let t250 = dir4_23_dq4 + t247 - 0.008_248_333_140_675_744;
+    let ic3_22 = m44 + t249 + 0.107_164_473_887_106_12;
     let ic3_23 = ir4_23 - 0.004_377_257_121_839_584;
-    let t173 = t165 + t166 + t170 - 0.005_487_648_106_562_256;
-    let t174 = -m34 - 0.004_377_257_121_839_584;
-    let m33 = ir4_33 + t171 + 0.072_535_294_180_020_12;
-    let t175 = c3 * hc3x;
-    let t176 = s3 * hc3y;
-    let hr3x = t175 - t176;
-    let t177 = s3 * hc3x;
-    let t178 = c3 * hc3y;
-    let hr3z = t177 + t178;
-    let t179 = c3 * ic3_11 - s3 * t172;
-    let t180 = c3 * ic3_12 - s3 * ic3_22;
+    let t251 = t243 + t244 + t248 - 0.005_487_648_106_562_256;
+    let t252 = -m34 - 0.004_377_257_121_839_584;
+    let m33 = ir4_33 + t249 + 0.072_535_294_180_020_12;
+    let t253 = c3 * hc3x;
+    let t254 = s3 * hc3y;
+    let hr3x = t253 - t254;
+    let t255 = s3 * hc3x;
+    let t256 = c3 * hc3y;
+    let hr3z = t255 + t256;
+    let t257 = c3 * ic3_11 - s3 * t250;
+    let t258 = c3 * ic3_12 - s3 * ic3_22;
     let ir3_12 = -(c3 * ic3_13 - s3 * ic3_23);
-    let t181 = s3 * ic3_11;
-    let t182 = c3 * t172;
-    let t183 = s3 * ic3_12;
-    let t184 = c3 * ic3_22;
-    let t185 = c3 * t179;
-    let t186 = -s3 * t180;
-    let ir3_11 = t185 + t186;
-    let t187 = s3 * t179;
-    let t188 = c3 * t180;
-    let ir3_13 = t187 + t188;
-    let dir3_23_dq3 = s3 * t174 - c3 * t173;
-    let t189 = s3 * t173;
-    let t190 = c3 * t174;
-    let ir3_23 = -t189 - t190;
-    let t191 = 0.316 * hr3x;
-    let dic2_23_dq3 = dir3_23_dq3 + t191;
+    let t259 = s3 * ic3_11;
+    let t260 = c3 * t250;
+    let t261 = s3 * ic3_12;
+    let t262 = c3 * ic3_22;
+    let t263 = c3 * t257;
+    let t264 = -s3 * t258;
+    let ir3_11 = t263 + t264;
+    let t265 = s3 * t257;
+    let t266 = c3 * t258;
+    let ir3_13 = t265 + t266;
+    let dir3_23_dq3 = s3 * t252 - c3 * t251;
+    let t267 = s3 * t251;
+    let t268 = c3 * t252;
+    let ir3_23 = -t267 - t268;
+    let t269 = 0.316 * hr3x;
+    let dic2_23_dq3 = dir3_23_dq3 + t269;
     let ic2_11 = ir3_11 + 0.632 * hc3z + 1.127_342_260_456_021_7;
-    let ic2_12 = ir3_12 + t191 - 0.003_983_358_883_935_52;
+    let ic2_12 = ir3_12 + t269 - 0.003_983_358_883_935_52;
     let ic2_13 = ir3_13 + 0.010_261_101_821_008_17;
-    let t192 = dic2_23_dq3 - 0.003_983_358_883_935_52;
+    let t270 = dic2_23_dq3 - 0.003_983_358_883_935_52;
     let ic2_22 = m33 + 0.028_124_284_712_194_955;
     let ic2_23 = ir3_23 + 0.316 * hr3z + 0.000_768_936_102_946_4;
-    let f3at2x = -t177 - t178;
-    let t193 = 0.316 * f3at2x;
-    let n3at2x = -ir3_12 - t191;
-    let f4at3x = -t147 - t148;
-    let t194 = -0.0825 * hr4x;
-    let n4at3y = t194 - m44;
+    let f3at2x = -t255 - t256;
+    let t271 = 0.316 * f3at2x;
+    let n3at2x = -ir3_12 - t269;
+    let f4at3x = -t225 - t226;
+    let t272 = -0.0825 * hr4x;
+    let n4at3y = t272 - m44;
     let f4at2x = c3 * f4at3x;
     let f4at2z = s3 * f4at3x;
-    let t195 = c3 * n4at3x;
-    let t196 = 0.316 * f4at2z;
-    let t197 = 0.316 * f4at2x;
-    let n4at2x = t195 - s3 * n4at3y - t196;
-    let f5at4z = t112 - t111;
-    let t198 = 0.384 * f5at4z;
-    let t199 = 0.0825 * f5at4z;
-    let n5at4x = ir5_12 + t198;
-    let n5at4y = m55 + t199;
+    let t273 = c3 * n4at3x;
+    let t274 = 0.316 * f4at2z;
+    let t275 = 0.316 * f4at2x;
+    let n4at2x = t273 - s3 * n4at3y - t274;
+    let f5at4z = t190 - t189;
+    let t276 = 0.384 * f5at4z;
+    let t277 = 0.0825 * f5at4z;
+    let n5at4x = ir5_12 + t276;
+    let n5at4y = m55 + t277;
     let f5at3x = c4 * hr5z;
     let f5at3z = s4 * hr5z;
     let n5at3x = c4 * n5at4x - s4 * n5at4y;
-    let t200 = s4 * n5at4x;
-    let t201 = c4 * n5at4y;
-    let t202 = -0.0825 * f5at3z;
-    let n5at3y = t202 - m45;
-    let m35 = t200 + t201 - t199;
+    let t278 = s4 * n5at4x;
+    let t279 = c4 * n5at4y;
+    let t280 = -0.0825 * f5at3z;
+    let n5at3y = t280 - m45;
+    let m35 = t278 + t279 - t277;
     let f5at2x = c3 * f5at3x + s3 * f5at4z;
-    let t203 = s3 * f5at3x;
-    let t204 = c3 * f5at4z;
-    let f5at2z = t203 - t204;
-    let t205 = c3 * n5at3x - s3 * n5at3y;
-    let t206 = 0.316 * f5at2z;
-    let t207 = 0.316 * f5at2x;
-    let n5at2x = t205 - t206;
-    let f6at5x = t87 - t86;
+    let t281 = s3 * f5at3x;
+    let t282 = c3 * f5at4z;
+    let f5at2z = t281 - t282;
+    let t283 = c3 * n5at3x - s3 * n5at3y;
+    let t284 = 0.316 * f5at2z;
+    let t285 = 0.316 * f5at2x;
+    let n5at2x = t283 - t284;
+    let f6at5x = t165 - t164;
     let f6at4x = c5 * f6at5x;
     let f6at3y = s5 * f6at5x;
-    let t208 = c5 * n6at5x;
-    let t209 = s5 * m66;
-    let t210 = s5 * n6at5x;
-    let t211 = c5 * m66 - t210;
-    let t212 = 0.384 * f6at3y;
-    let t213 = 0.0825 * f6at3y;
-    let t214 = 0.0825 * hr6x;
-    let t215 = -0.384 * f6at4x;
-    let n6at4x = t208 + t209 - t212;
-    let n6at4y = m56 - t213;
-    let m46 = t211 + t215 - t214;
+    let t286 = c5 * n6at5x;
+    let t287 = s5 * m66;
+    let t288 = s5 * n6at5x;
+    let t289 = c5 * m66 - t288;
+    let t290 = 0.384 * f6at3y;
+    let t291 = 0.0825 * f6at3y;
+    let t292 = 0.0825 * hr6x;
+    let t293 = -0.384 * f6at4x;
+    let n6at4x = t286 + t287 - t290;
+    let n6at4y = m56 - t291;
+    let m46 = t289 + t293 - t292;
     let f6at3x = c4 * f6at4x - s4 * hr6x;
-    let t216 = s4 * f6at4x;
-    let t217 = c4 * hr6x;
-    let f6at3z = t216 + t217;
+    let t294 = s4 * f6at4x;
+    let t295 = c4 * hr6x;
+    let f6at3z = t294 + t295;
     let n6at3x = c4 * n6at4x - s4 * n6at4y;
-    let t218 = s4 * n6at4x;
-    let t219 = c4 * n6at4y;
-    let t220 = -0.0825 * f6at3z;
-    let n6at3y = t220 - m46;
-    let m36 = t213 + t218 + t219;
+    let t296 = s4 * n6at4x;
+    let t297 = c4 * n6at4y;
+    let t298 = -0.0825 * f6at3z;
+    let n6at3y = t298 - m46;
+    let m36 = t291 + t296 + t297;
     let f6at2x = c3 * f6at3x - s3 * f6at3y;
-    let t221 = s3 * f6at3x;
-    let t222 = c3 * f6at3y;
-    let f6at2z = t221 + t222;
-    let t223 = c3 * n6at3x - s3 * n6at3y;
-    let t224 = 0.316 * f6at2z;
-    let t225 = 0.316 * f6at2x;
-    let n6at2x = t223 - t224;
-    let f7at6x = -t57 - t58;
-    let t226 = -0.088 * hr7x;
-    let n7at6y = t226 - 0.006_684_151_967_360_946;
+    let t299 = s3 * f6at3x;
+    let t300 = c3 * f6at3y;
+    let f6at2z = t299 + t300;
+    let t301 = c3 * n6at3x - s3 * n6at3y;
+    let t302 = 0.316 * f6at2z;
+    let t303 = 0.316 * f6at2x;
+    let n6at2x = t301 - t302;
+    let f7at6x = -t135 - t136;
+    let t304 = -0.088 * hr7x;
+    let n7at6y = t304 - 0.006_684_151_967_360_946;
     let f7at5x = c6 * f7at6x;
     let f7at5z = s6 * f7at6x;
-    let t227 = c6 * n7at6x;
-    let n7at5x = t227 - s6 * n7at6y;
-    let t228 = s6 * n7at6x;
-    let t229 = c6 * n7at6y;
-    let m57 = t228 + t229;
-    let t230 = c5 * f7at5x;
-    let t231 = s5 * hr7x;
-    let f7at4x = t230 + t231;
+    let t305 = c6 * n7at6x;
+    let n7at5x = t305 - s6 * n7at6y;
+    let t306 = s6 * n7at6x;
+    let t307 = c6 * n7at6y;
+    let m57 = t306 + t307;
+    let t308 = c5 * f7at5x;
+    let t309 = s5 * hr7x;
+    let f7at4x = t308 + t309;
     let f7at4z = c5 * hr7x - s5 * f7at5x;
-    let t232 = c5 * n7at5x;
-    let t233 = s5 * m67;
-    let t234 = c5 * m67 - s5 * n7at5x;
-    let t235 = 0.384 * f7at4z;
-    let t236 = 0.0825 * f7at4z;
-    let t237 = 0.0825 * f7at5z;
-    let t238 = -0.384 * f7at4x;
-    let n7at4x = t232 + t233 + t235;
-    let n7at4y = m57 + t236;
-    let m47 = t234 + t238 - t237;
+    let t310 = c5 * n7at5x;
+    let t311 = s5 * m67;
+    let t312 = c5 * m67 - s5 * n7at5x;
+    let t313 = 0.384 * f7at4z;
+    let t314 = 0.0825 * f7at4z;
+    let t315 = 0.0825 * f7at5z;
+    let t316 = -0.384 * f7at4x;
+    let n7at4x = t310 + t311 + t313;
+    let n7at4y = m57 + t314;
+    let m47 = t312 + t316 - t315;
     let f7at3x = c4 * f7at4x - s4 * f7at5z;
-    let t239 = s4 * f7at4x;
-    let t240 = c4 * f7at5z;
-    let f7at3z = t239 + t240;
+    let t317 = s4 * f7at4x;
+    let t318 = c4 * f7at5z;
+    let f7at3z = t317 + t318;
     let n7at3x = c4 * n7at4x - s4 * n7at4y;
-    let t241 = s4 * n7at4x;
-    let t242 = c4 * n7at4y;
-    let t243 = -0.0825 * f7at3z;
-    let n7at3y = t243 - m47;
-    let m37 = t241 + t242 - t236;
+    let t319 = s4 * n7at4x;
+    let t320 = c4 * n7at4y;
+    let t321 = -0.0825 * f7at3z;
+    let n7at3y = t321 - m47;
+    let m37 = t319 + t320 - t314;
     let f7at2x = c3 * f7at3x + s3 * f7at4z;
-    let t244 = s3 * f7at3x;
-    let t245 = c3 * f7at4z;
-    let f7at2z = t244 - t245;
-    let t246 = c3 * n7at3x - s3 * n7at3y;
-    let t247 = 0.316 * f7at2z;
-    let t248 = 0.316 * f7at2x;
-    let n7at2x = t246 - t247;
+    let t322 = s3 * f7at3x;
+    let t323 = c3 * f7at4z;
+    let f7at2z = t322 - t323;
+    let t324 = c3 * n7at3x - s3 * n7at3y;
+    let t325 = 0.316 * f7at2z;
+    let t326 = 0.316 * f7at2x;
+    let n7at2x = t324 - t325;
+    let t327 = t3 + t4;
+    let t328 = t7 - t6;
+    let t329 = t5 + dw2y;
+    let t330 = a2y - 0.316 * t328;
+    let t331 = 0.632 * t9 - a2x;
+    let t332 = 0.316 * t329;
+    let t333 = c3 * t2;
+    let t334 = s3 * t2;
+    let t335 = t13 - t14;
+    let t336 = c3 * dw2y;
+    let t337 = s3 * dw2y;
+    let t338 = c3 * t330;
+    let t339 = s3 * t332;
+    let t340 = s3 * t330;
+    let t341 = c3 * t332;
+    let t344 = 2.0 * t1 * w3z;
+    let t348 = t1 * w3x;
+    let t350 = t1 * w3y;
+    let t354 = s4 * t1;
+    let t355 = c4 * t1;
+    let t356 = s4 * t327;
+    let t357 = c4 * t327;
+    let t392 = 0.011_396 * t327;
+    let t393 = 0.012_805 * t327;
+    let t394 = 0.01083 * t327;
+    let t395 = 0.011_396 * t1;
+    let t396 = 0.012_805 * t1;
+    let t397 = 0.01083 * t1;
+    let t398 = t1 * iw3y;
+    let t399 = t1 * iw3x;
+    let t400 = c3 * f3x - s3 * f3y;
+    let t401 = a2y + 0.003_495 * (t327 - t4) - 0.006_282 * t9 - 0.02872 * t328;
+    let t402 = 0.05744 * t9 - a2x + 0.003_495 * (t5 - dw2y) - 0.003_141 * t328;
+    let t403 = -0.003_141 * (-t4 - t327) - 0.02872 * t329;
+    let t404 = -t130 - 0.007_962 * t2;
+    let t405 = t129 + 0.02811 * t1;
+    let t406 = 0.000_704 * t1 - 0.010_254 * t2;
+    let t407 = 0.007_962 * dw2y - 0.003_925 * t327 - (t2 * t406 - t132) - qd[1] * t405
+        - 0.018_579_714_719_999_998 * t403 - 0.002_261_006_369_999_999_7 * t402;
+    let t408 = t128 + 0.02811 * t327 + qd[1] * t404 + t131 + t1 * t406
+        + 0.002_261_006_369_999_999_7 * t401 + 0.002_031_994_566 * t403;
+    let t409 = 0.010_254 * dw2y + 0.000_704 * t327 + t2 * t404 - t1 * iw2x
+        - (t2 * iw2y + t1 * t405) + 0.018_579_714_719_999_998 * t401
+        - 0.002_031_994_566 * t402;
+    let t410 = c2 * n2x - s2 * n2y;
     let dm12_dq2 = s2 * ic2_23 - c2 * ic2_13;
-    let dir2_33_dq2 = -(c2 * (-s2 * ic2_11 - c2 * t192) + s2 * (s2 * t192 - c2 * ic2_11))
+    let dir2_33_dq2 = -(c2 * (-s2 * ic2_11 - c2 * t270) + s2 * (s2 * t270 - c2 * ic2_11))
         - (c2 * (s2 * ic2_22 - c2 * ic2_12) - s2 * (-s2 * ic2_12 - c2 * ic2_22));
     let dm13_dq2 = -c2 * n3at2x - s2 * m33;
     let dm14_dq2 = -c2 * n4at2x - s2 * m34;
     let dm15_dq2 = -c2 * n5at2x - s2 * m35;
     let dm16_dq2 = -c2 * n6at2x - s2 * m36;
     let dm17_dq2 = -c2 * n7at2x - s2 * m37;
-    let t312 = -t181 - t182;
-    let t313 = -t183 - t184;
+    let t411 = -t259 - t260;
+    let t412 = -t261 - t262;
     let dir3_12_dq3 = s3 * ic3_13 + c3 * ic3_23;
-    let dir3_11_dq3 = c3 * t312 - t187 - (t188 + s3 * t313);
-    let dir3_13_dq3 = t185 + s3 * t312 + t186 + c3 * t313;
-    let dir3_33_dq3 = t187 + c3 * (t181 + t182) + t188 - s3 * (t183 + t184);
-    let dic2_12_dq3 = t193 + dir3_12_dq3;
+    let dir3_11_dq3 = c3 * t411 - t265 - (t266 + s3 * t412);
+    let dir3_13_dq3 = t263 + s3 * t411 + t264 + c3 * t412;
+    let dir3_33_dq3 = t265 + c3 * (t259 + t260) + t266 - s3 * (t261 + t262);
+    let dic2_12_dq3 = t271 + dir3_12_dq3;
     let dm12_dq3 = -s2 * dir3_13_dq3 - c2 * dic2_23_dq3;
     let dir2_33_dq3 = c2 * s2 * dic2_12_dq3
-        - s2 * (-s2 * dir3_11_dq3 - c2 * (t193 + t189 + t190));
-    let df3at2x_dq3 = t176 - t175;
-    let dn3at2x_dq3 = -t193 - dir3_12_dq3;
+        - s2 * (-s2 * dir3_11_dq3 - c2 * (t271 + t267 + t268));
+    let df3at2x_dq3 = t254 - t253;
+    let dn3at2x_dq3 = -t271 - dir3_12_dq3;
     let dm23_dq3 = 0.316 * df3at2x_dq3 - ir3_12;
-    let t314 = -s3 * n4at3x;
-    let dn4at2x_dq3 = t314 - c3 * n4at3y - t197;
+    let t413 = -s3 * n4at3x;
+    let dn4at2x_dq3 = t413 - c3 * n4at3y - t275;
     let dm14_dq3 = -s2 * dn4at2x_dq3;
-    let df5at2x_dq3 = t204 - t203;
-    let t315 = 0.316 * df5at2x_dq3;
-    let dn5at2x_dq3 = -s3 * n5at3x - c3 * n5at3y - t207;
-    let dm25_dq3 = t205 + t315;
+    let df5at2x_dq3 = t282 - t281;
+    let t414 = 0.316 * df5at2x_dq3;
+    let dn5at2x_dq3 = -s3 * n5at3x - c3 * n5at3y - t285;
+    let dm25_dq3 = t283 + t414;
     let dm15_dq3 = -s2 * dn5at2x_dq3;
-    let df6at2x_dq3 = -t221 - t222;
-    let t316 = 0.316 * df6at2x_dq3;
-    let dn6at2x_dq3 = -s3 * n6at3x - c3 * n6at3y - t225;
-    let dm26_dq3 = t223 + t316;
+    let df6at2x_dq3 = -t299 - t300;
+    let t415 = 0.316 * df6at2x_dq3;
+    let dn6at2x_dq3 = -s3 * n6at3x - c3 * n6at3y - t303;
+    let dm26_dq3 = t301 + t415;
     let dm16_dq3 = -s2 * dn6at2x_dq3;
-    let df7at2x_dq3 = t245 - t244;
-    let t317 = 0.316 * df7at2x_dq3;
-    let dn7at2x_dq3 = -s3 * n7at3x - c3 * n7at3y - t248;
-    let dm27_dq3 = t246 + t317;
+    let df7at2x_dq3 = t323 - t322;
+    let t416 = 0.316 * df7at2x_dq3;
+    let dn7at2x_dq3 = -s3 * n7at3x - c3 * n7at3y - t326;
+    let dm27_dq3 = t324 + t416;
     let dm17_dq3 = -s2 * dn7at2x_dq3;
-    let t318 = -t151 - t152;
-    let t319 = -t154 - t155;
-    let dn4at3x_dq4 = -t157 - t158;
-    let dir4_11_dq4 = c4 * t318 - t161 - (t162 + s4 * t319);
-    let dir4_13_dq4 = t159 + s4 * t318 + c4 * t319 - t160;
-    let t320 = t163 + t164;
-    let dir4_33_dq4 = t161 + t165 + t162 + t166;
-    let dic3_13_dq4 = t194 + dir4_13_dq4;
+    let t417 = -t229 - t230;
+    let t418 = -t232 - t233;
+    let dn4at3x_dq4 = -t235 - t236;
+    let dir4_11_dq4 = c4 * t417 - t239 - (t240 + s4 * t418);
+    let dir4_13_dq4 = t237 + s4 * t417 + c4 * t418 - t238;
+    let t419 = t241 + t242;
+    let dir4_33_dq4 = t239 + t243 + t240 + t244;
+    let dic3_13_dq4 = t272 + dir4_13_dq4;
     let dic3_22_dq4 = 0.165 * f4at3x;
-    let t321 = t194 + t159 - t167 - (t160 + t168);
+    let t420 = t272 + t237 - t245 - (t238 + t246);
     let dm33_dq4 = dir4_33_dq4 + dic3_22_dq4;
-    let t322 = c3 * dir4_11_dq4 - s3 * t320;
-    let t323 = c3 * dn4at3x_dq4;
-    let t324 = -t323 - s3 * dic3_22_dq4;
+    let t421 = c3 * dir4_11_dq4 - s3 * t419;
+    let t422 = c3 * dn4at3x_dq4;
+    let t423 = -t422 - s3 * dic3_22_dq4;
     let dir3_12_dq4 = -(c3 * dic3_13_dq4 - s3 * dir4_23_dq4);
-    let t325 = s3 * dn4at3x_dq4;
-    let dir3_11_dq4 = c3 * t322 - s3 * t324;
-    let dir3_13_dq4 = s3 * t322 + c3 * t324;
-    let ddir3_23_dq3_dq4 = t314 - c3 * t321;
-    let dir3_23_dq4 = t195 - s3 * t321;
-    let dir3_33_dq4 = s3 * (s3 * dir4_11_dq4 + c3 * t320)
-        + c3 * (c3 * dic3_22_dq4 - t325);
-    let t326 = 0.632 * hr4x;
-    let dic2_11_dq4 = dir3_11_dq4 + t326;
-    let dic2_12_dq4 = t197 + dir3_12_dq4;
-    let ddic2_23_dq3_dq4 = t197 + ddir3_23_dq3_dq4;
-    let dic2_23_dq4 = t196 + dir3_23_dq4;
-    let dm22_dq4 = dir3_33_dq4 + t326;
-    let t327 = c2 * dm33_dq4;
+    let t424 = s3 * dn4at3x_dq4;
+    let dir3_11_dq4 = c3 * t421 - s3 * t423;
+    let dir3_13_dq4 = s3 * t421 + c3 * t423;
+    let ddir3_23_dq3_dq4 = t413 - c3 * t420;
+    let dir3_23_dq4 = t273 - s3 * t420;
+    let dir3_33_dq4 = s3 * (s3 * dir4_11_dq4 + c3 * t419)
+        + c3 * (c3 * dic3_22_dq4 - t424);
+    let t425 = 0.632 * hr4x;
+    let dic2_11_dq4 = dir3_11_dq4 + t425;
+    let dic2_12_dq4 = t275 + dir3_12_dq4;
+    let ddic2_23_dq3_dq4 = t275 + ddir3_23_dq3_dq4;
+    let dic2_23_dq4 = t274 + dir3_23_dq4;
+    let dm22_dq4 = dir3_33_dq4 + t425;
+    let t426 = c2 * dm33_dq4;
     let dm12_dq4 = -s2 * dir3_13_dq4 - c2 * dic2_23_dq4;
     let dir2_33_dq4 = -s2 * (-s2 * dic2_11_dq4 - c2 * ddic2_23_dq3_dq4)
-        - c2 * (-s2 * dic2_12_dq4 - t327);
-    let dn3at2x_dq4 = -t197 - dir3_12_dq4;
-    let dm23_dq4 = s3 * dic3_13_dq4 + c3 * dir4_23_dq4 - t196;
-    let dm13_dq4 = t327 - s2 * dn3at2x_dq4;
-    let df4at3x_dq4 = t146 - t145;
-    let t328 = 0.0825 * f4at3x;
+        - c2 * (-s2 * dic2_12_dq4 - t426);
+    let dn3at2x_dq4 = -t275 - dir3_12_dq4;
+    let dm23_dq4 = s3 * dic3_13_dq4 + c3 * dir4_23_dq4 - t274;
+    let dm13_dq4 = t426 - s2 * dn3at2x_dq4;
+    let df4at3x_dq4 = t224 - t223;
+    let t427 = 0.0825 * f4at3x;
     let df4at2x_dq4 = c3 * df4at3x_dq4;
     let df4at2z_dq4 = s3 * df4at3x_dq4;
-    let dn4at2x_dq4 = t323 + s3 * t328 - 0.316 * df4at2z_dq4;
-    let dm24_dq4 = t325 - c3 * t328 + 0.316 * df4at2x_dq4;
+    let dn4at2x_dq4 = t422 + s3 * t427 - 0.316 * df4at2z_dq4;
+    let dm24_dq4 = t424 - c3 * t427 + 0.316 * df4at2x_dq4;
     let dm14_dq4 = c2 * n4at3x - s2 * dn4at2x_dq4;
-    let dn5at3x_dq4 = -t200 - t201;
+    let dn5at3x_dq4 = -t278 - t279;
     let dn5at3y_dq4 = -0.0825 * f5at3x;
-    let t329 = 0.316 * s3 * f5at3z;
-    let t330 = -0.316 * c3 * f5at3z;
-    let dn5at2x_dq4 = c3 * dn5at3x_dq4 - s3 * dn5at3y_dq4 + t329;
-    let dm25_dq4 = s3 * dn5at3x_dq4 + c3 * dn5at3y_dq4 + t330;
+    let t428 = 0.316 * s3 * f5at3z;
+    let t429 = -0.316 * c3 * f5at3z;
+    let dn5at2x_dq4 = c3 * dn5at3x_dq4 - s3 * dn5at3y_dq4 + t428;
+    let dm25_dq4 = s3 * dn5at3x_dq4 + c3 * dn5at3y_dq4 + t429;
     let dm15_dq4 = c2 * n5at3x - s2 * dn5at2x_dq4;
-    let df6at3x_dq4 = -t216 - t217;
-    let dn6at3x_dq4 = -t218 - t219;
+    let df6at3x_dq4 = -t294 - t295;
+    let dn6at3x_dq4 = -t296 - t297;
     let dn6at3y_dq4 = -0.0825 * f6at3x;
     let df6at2x_dq4 = c3 * df6at3x_dq4;
     let df6at2z_dq4 = s3 * df6at3x_dq4;
-    let t331 = -0.316 * df6at2z_dq4;
-    let t332 = 0.316 * df6at2x_dq4;
-    let dn6at2x_dq4 = c3 * dn6at3x_dq4 - s3 * dn6at3y_dq4 + t331;
-    let dm26_dq4 = s3 * dn6at3x_dq4 + c3 * dn6at3y_dq4 + t332;
+    let t430 = -0.316 * df6at2z_dq4;
+    let t431 = 0.316 * df6at2x_dq4;
+    let dn6at2x_dq4 = c3 * dn6at3x_dq4 - s3 * dn6at3y_dq4 + t430;
+    let dm26_dq4 = s3 * dn6at3x_dq4 + c3 * dn6at3y_dq4 + t431;
     let dm16_dq4 = c2 * n6at3x - s2 * dn6at2x_dq4;
-    let df7at3x_dq4 = -t239 - t240;
-    let dn7at3x_dq4 = -t241 - t242;
+    let df7at3x_dq4 = -t317 - t318;
+    let dn7at3x_dq4 = -t319 - t320;
     let dn7at3y_dq4 = -0.0825 * f7at3x;
     let df7at2x_dq4 = c3 * df7at3x_dq4;
     let df7at2z_dq4 = s3 * df7at3x_dq4;
-    let t333 = -0.316 * df7at2z_dq4;
-    let t334 = 0.316 * df7at2x_dq4;
-    let dn7at2x_dq4 = c3 * dn7at3x_dq4 - s3 * dn7at3y_dq4 + t333;
-    let dm27_dq4 = s3 * dn7at3x_dq4 + c3 * dn7at3y_dq4 + t334;
+    let t432 = -0.316 * df7at2z_dq4;
+    let t433 = 0.316 * df7at2x_dq4;
+    let dn7at2x_dq4 = c3 * dn7at3x_dq4 - s3 * dn7at3y_dq4 + t432;
+    let dm27_dq4 = s3 * dn7at3x_dq4 + c3 * dn7at3y_dq4 + t433;
     let dm17_dq4 = c2 * n7at3x - s2 * dn7at2x_dq4;
-    let t335 = t116 - t115;
-    let t336 = t119 - t118;
-    let ddir5_12_dq5_dq5 = t122 - t121;
-    let dir5_11_dq5 = t127 + t131 - (t128 + t132);
-    let dir5_13_dq5 = -(t125 + t133) - (t126 + t134);
-    let dir5_23_dq5 = t130 - t129;
-    let dir5_33_dq5 = -(t131 + s5 * t335) - (c5 * t336 - t132);
-    let dic4_13_dq5 = t199 + dir5_13_dq5;
+    let t434 = t194 - t193;
+    let t435 = t197 - t196;
+    let ddir5_12_dq5_dq5 = t200 - t199;
+    let dir5_11_dq5 = t205 + t209 - (t206 + t210);
+    let dir5_13_dq5 = -(t203 + t211) - (t204 + t212);
+    let dir5_23_dq5 = t208 - t207;
+    let dir5_33_dq5 = -(t209 + s5 * t434) - (c5 * t435 - t210);
+    let dic4_13_dq5 = t277 + dir5_13_dq5;
     let dic4_22_dq5 = -0.165 * hr5z;
-    let dic4_23_dq5 = dir5_23_dq5 - t198;
-    let t337 = t199 + c5 * t335 - t133 - (t134 + s5 * t336);
-    let dm45_dq5 = ddir5_12_dq5_dq5 - t198;
+    let dic4_23_dq5 = dir5_23_dq5 - t276;
+    let t436 = t277 + c5 * t434 - t211 - (t212 + s5 * t435);
+    let dm45_dq5 = ddir5_12_dq5_dq5 - t276;
     let dm44_dq5 = dir5_33_dq5 + dic4_22_dq5;
-    let t338 = c4 * dir5_11_dq5 - s4 * t141;
-    let t339 = c4 * m45 - s4 * dic4_22_dq5;
+    let t437 = c4 * dir5_11_dq5 - s4 * t219;
+    let t438 = c4 * m45 - s4 * dic4_22_dq5;
     let dn4at3x_dq5 = c4 * dic4_13_dq5 - s4 * dic4_23_dq5;
-    let t340 = s4 * dir5_11_dq5 + c4 * t141;
-    let t341 = s4 * m45 + c4 * dic4_22_dq5;
+    let t439 = s4 * dir5_11_dq5 + c4 * t219;
+    let t440 = s4 * m45 + c4 * dic4_22_dq5;
     let dm34_dq5 = s4 * dic4_13_dq5 + c4 * dic4_23_dq5;
-    let dir4_11_dq5 = c4 * t338 - s4 * t339;
-    let dir4_13_dq5 = s4 * t338 + c4 * t339;
-    let ddir4_23_dq4_dq5 = s4 * dm45_dq5 - c4 * t337;
-    let dir4_23_dq5 = -s4 * t337 - c4 * dm45_dq5;
-    let dir4_33_dq5 = s4 * t340 + c4 * t341;
-    let dic3_12_dq5 = t199 - dn4at3x_dq5;
-    let dic3_13_dq5 = t202 + dir4_13_dq5;
-    let t342 = t199 + ddir4_23_dq4_dq5;
-    let t343 = 0.165 * f5at3x;
-    let dic3_22_dq5 = dm44_dq5 + t343;
-    let t344 = t202 + c4 * t340 - s4 * t341;
-    let dm33_dq5 = dir4_33_dq5 + t343;
-    let t345 = c3 * dir4_11_dq5 - s3 * t342;
-    let t346 = c3 * dic3_12_dq5 - s3 * dic3_22_dq5;
+    let dir4_11_dq5 = c4 * t437 - s4 * t438;
+    let dir4_13_dq5 = s4 * t437 + c4 * t438;
+    let ddir4_23_dq4_dq5 = s4 * dm45_dq5 - c4 * t436;
+    let dir4_23_dq5 = -s4 * t436 - c4 * dm45_dq5;
+    let dir4_33_dq5 = s4 * t439 + c4 * t440;
+    let dic3_12_dq5 = t277 - dn4at3x_dq5;
+    let dic3_13_dq5 = t280 + dir4_13_dq5;
+    let t441 = t277 + ddir4_23_dq4_dq5;
+    let t442 = 0.165 * f5at3x;
+    let dic3_22_dq5 = dm44_dq5 + t442;
+    let t443 = t280 + c4 * t439 - s4 * t440;
+    let dm33_dq5 = dir4_33_dq5 + t442;
+    let t444 = c3 * dir4_11_dq5 - s3 * t441;
+    let t445 = c3 * dic3_12_dq5 - s3 * dic3_22_dq5;
     let dir3_12_dq5 = -(c3 * dic3_13_dq5 - s3 * dir4_23_dq5);
-    let dir3_11_dq5 = c3 * t345 - s3 * t346;
-    let dir3_13_dq5 = s3 * t345 + c3 * t346;
-    let ddir3_23_dq3_dq5 = -c3 * t344 - s3 * dm34_dq5;
-    let dir3_23_dq5 = c3 * dm34_dq5 - s3 * t344;
-    let dir3_33_dq5 = s3 * (s3 * dir4_11_dq5 + c3 * t342)
+    let dir3_11_dq5 = c3 * t444 - s3 * t445;
+    let dir3_13_dq5 = s3 * t444 + c3 * t445;
+    let ddir3_23_dq3_dq5 = -c3 * t443 - s3 * dm34_dq5;
+    let dir3_23_dq5 = c3 * dm34_dq5 - s3 * t443;
+    let dir3_33_dq5 = s3 * (s3 * dir4_11_dq5 + c3 * t441)
         + c3 * (s3 * dic3_12_dq5 + c3 * dic3_22_dq5);
-    let t347 = 0.632 * f5at3z;
-    let dic2_11_dq5 = dir3_11_dq5 + t347;
-    let dic2_12_dq5 = t207 + dir3_12_dq5;
-    let ddic2_23_dq3_dq5 = t207 + ddir3_23_dq3_dq5;
-    let dic2_23_dq5 = t206 + dir3_23_dq5;
-    let dm22_dq5 = dir3_33_dq5 + t347;
-    let t348 = c2 * dm33_dq5;
+    let t446 = 0.632 * f5at3z;
+    let dic2_11_dq5 = dir3_11_dq5 + t446;
+    let dic2_12_dq5 = t285 + dir3_12_dq5;
+    let ddic2_23_dq3_dq5 = t285 + ddir3_23_dq3_dq5;
+    let dic2_23_dq5 = t284 + dir3_23_dq5;
+    let dm22_dq5 = dir3_33_dq5 + t446;
+    let t447 = c2 * dm33_dq5;
     let dm12_dq5 = -s2 * dir3_13_dq5 - c2 * dic2_23_dq5;
     let dir2_33_dq5 = -s2 * (-s2 * dic2_11_dq5 - c2 * ddic2_23_dq3_dq5)
-        - c2 * (-s2 * dic2_12_dq5 - t348);
-    let dn3at2x_dq5 = -t207 - dir3_12_dq5;
-    let dm23_dq5 = t315 + s3 * dic3_13_dq5 + c3 * dir4_23_dq5;
-    let dm13_dq5 = t348 - s2 * dn3at2x_dq5;
+        - c2 * (-s2 * dic2_12_dq5 - t447);
+    let dn3at2x_dq5 = -t285 - dir3_12_dq5;
+    let dm23_dq5 = t414 + s3 * dic3_13_dq5 + c3 * dir4_23_dq5;
+    let dm13_dq5 = t447 - s2 * dn3at2x_dq5;
     let dn4at3y_dq5 = dn5at3y_dq4 - dm44_dq5;
-    let dn4at2x_dq5 = t329 + c3 * dn4at3x_dq5 - s3 * dn4at3y_dq5;
-    let dm24_dq5 = t330 + s3 * dn4at3x_dq5 + c3 * dn4at3y_dq5;
+    let dn4at2x_dq5 = t428 + c3 * dn4at3x_dq5 - s3 * dn4at3y_dq5;
+    let dm24_dq5 = t429 + s3 * dn4at3x_dq5 + c3 * dn4at3y_dq5;
     let dm14_dq5 = c2 * dm34_dq5 - s2 * dn4at2x_dq5;
-    let df5at4z_dq5 = t113 + t114;
+    let df5at4z_dq5 = t191 + t192;
     let dn5at4y_dq5 = 0.0825 * df5at4z_dq5;
     let dn5at4x_dq5 = dir5_12_dq5 + 0.384 * df5at4z_dq5;
     let df5at3x_dq5 = c4 * f5at4z;
@@ -4497,500 +4619,500 @@ pub fn inverse_dynamics_derivatives(
     let dm25_dq5 = s3 * dn5at3x_dq5 + c3 * dn5at3y_dq5 + 0.316 * df5at2x_dq5;
     let dm15_dq5 = c2 * dm35_dq5 - s2 * dn5at2x_dq5;
     let dn6at4y_dq5 = -0.0825 * f6at4x;
-    let dn6at4x_dq5 = t211 + t215;
-    let dm46_dq5 = t212 - t208 - t209;
-    let t349 = c4 * f6at3y;
+    let dn6at4x_dq5 = t289 + t293;
+    let dm46_dq5 = t290 - t286 - t287;
+    let t448 = c4 * f6at3y;
     let dn6at3x_dq5 = c4 * dn6at4x_dq5 - s4 * dn6at4y_dq5;
-    let t350 = 0.0825 * s4 * f6at3y;
-    let dn6at3y_dq5 = t350 - dm46_dq5;
+    let t449 = 0.0825 * s4 * f6at3y;
+    let dn6at3y_dq5 = t449 - dm46_dq5;
     let dm36_dq5 = -dn6at4y_dq5 + s4 * dn6at4x_dq5 + c4 * dn6at4y_dq5;
-    let df6at2x_dq5 = -c3 * t349 - s3 * f6at4x;
-    let df6at2z_dq5 = c3 * f6at4x - s3 * t349;
-    let t351 = -0.316 * df6at2z_dq5;
-    let t352 = 0.316 * df6at2x_dq5;
-    let dn6at2x_dq5 = c3 * dn6at3x_dq5 - s3 * dn6at3y_dq5 + t351;
-    let dm26_dq5 = s3 * dn6at3x_dq5 + c3 * dn6at3y_dq5 + t352;
+    let df6at2x_dq5 = -c3 * t448 - s3 * f6at4x;
+    let df6at2z_dq5 = c3 * f6at4x - s3 * t448;
+    let t450 = -0.316 * df6at2z_dq5;
+    let t451 = 0.316 * df6at2x_dq5;
+    let dn6at2x_dq5 = c3 * dn6at3x_dq5 - s3 * dn6at3y_dq5 + t450;
+    let dm26_dq5 = s3 * dn6at3x_dq5 + c3 * dn6at3y_dq5 + t451;
     let dm16_dq5 = c2 * dm36_dq5 - s2 * dn6at2x_dq5;
-    let df7at4z_dq5 = -t230 - t231;
-    let t353 = 0.384 * df7at4z_dq5;
+    let df7at4z_dq5 = -t308 - t309;
+    let t452 = 0.384 * df7at4z_dq5;
     let dn7at4y_dq5 = 0.0825 * df7at4z_dq5;
-    let dn7at4x_dq5 = t234 + t353;
-    let dm47_dq5 = -t232 - t233 - t235;
+    let dn7at4x_dq5 = t312 + t452;
+    let dm47_dq5 = -t310 - t311 - t313;
     let df7at3x_dq5 = c4 * f7at4z;
     let df7at3z_dq5 = s4 * f7at4z;
     let dn7at3x_dq5 = c4 * dn7at4x_dq5 - s4 * dn7at4y_dq5;
-    let t354 = -0.0825 * df7at3z_dq5;
-    let dn7at3y_dq5 = t354 - dm47_dq5;
+    let t453 = -0.0825 * df7at3z_dq5;
+    let dn7at3y_dq5 = t453 - dm47_dq5;
     let dm37_dq5 = s4 * dn7at4x_dq5 + c4 * dn7at4y_dq5 - dn7at4y_dq5;
     let df7at2x_dq5 = c3 * df7at3x_dq5 + s3 * df7at4z_dq5;
     let df7at2z_dq5 = s3 * df7at3x_dq5 - c3 * df7at4z_dq5;
-    let t355 = -0.316 * df7at2z_dq5;
-    let t356 = 0.316 * df7at2x_dq5;
-    let dn7at2x_dq5 = c3 * dn7at3x_dq5 - s3 * dn7at3y_dq5 + t355;
-    let dm27_dq5 = s3 * dn7at3x_dq5 + c3 * dn7at3y_dq5 + t356;
+    let t454 = -0.316 * df7at2z_dq5;
+    let t455 = 0.316 * df7at2x_dq5;
+    let dn7at2x_dq5 = c3 * dn7at3x_dq5 - s3 * dn7at3y_dq5 + t454;
+    let dm27_dq5 = s3 * dn7at3x_dq5 + c3 * dn7at3y_dq5 + t455;
     let dm17_dq5 = c2 * dm37_dq5 - s2 * dn7at2x_dq5;
-    let t357 = -t90 - t91;
-    let t358 = -t93 - t94;
-    let dn6at5x_dq6 = -t96 - t97;
-    let dir6_11_dq6 = c6 * t357 - t100 - (t101 + s6 * t358);
-    let dir6_13_dq6 = t98 + s6 * t357 + c6 * t358 - t99;
-    let t359 = t102 + t103;
-    let t360 = t98 - t106 - (t99 + t107);
-    let dir6_33_dq6 = t100 + t104 + t101 + t105;
-    let t361 = c5 * dir6_11_dq6 - s5 * t359;
-    let t362 = c5 * dn6at5x_dq6;
+    let t456 = -t168 - t169;
+    let t457 = -t171 - t172;
+    let dn6at5x_dq6 = -t174 - t175;
+    let dir6_11_dq6 = c6 * t456 - t178 - (t179 + s6 * t457);
+    let dir6_13_dq6 = t176 + s6 * t456 + c6 * t457 - t177;
+    let t458 = t180 + t181;
+    let t459 = t176 - t184 - (t177 + t185);
+    let dir6_33_dq6 = t178 + t182 + t179 + t183;
+    let t460 = c5 * dir6_11_dq6 - s5 * t458;
+    let t461 = c5 * dn6at5x_dq6;
     let dir5_12_dq6 = c5 * dir6_13_dq6 - s5 * dir6_23_dq6;
-    let t363 = -s5 * dir6_11_dq6 - c5 * t359;
-    let t364 = s5 * dn6at5x_dq6;
+    let t462 = -s5 * dir6_11_dq6 - c5 * t458;
+    let t463 = s5 * dn6at5x_dq6;
     let ddir5_12_dq5_dq6 = -s5 * dir6_13_dq6 - c5 * dir6_23_dq6;
-    let dir5_11_dq6 = c5 * t361 + s5 * t362;
-    let dir5_13_dq6 = c5 * t362 - s5 * t361;
-    let dir5_23_dq6 = t208 - s5 * t360;
-    let dir5_33_dq6 = -s5 * t363 - c5 * t364;
-    let t365 = 0.768 * hr6x;
-    let dic4_11_dq6 = dir5_11_dq6 + t365;
-    let dic4_12_dq6 = t214 + t215 + dir5_12_dq6;
-    let dic4_13_dq6 = dir5_13_dq6 - t213;
-    let t366 = t214 + t215 + t210 + c5 * t360;
-    let t367 = -0.165 * f6at4x;
-    let dic4_22_dq6 = dir6_33_dq6 + t367;
-    let dic4_23_dq6 = t212 + dir5_23_dq6;
-    let t368 = c5 * t363 - s5 * t364 - t213;
-    let dm45_dq6 = t212 + ddir5_12_dq5_dq6;
-    let dm44_dq6 = dir5_33_dq6 + t365 + t367;
-    let t369 = c4 * dic4_11_dq6 - s4 * t366;
-    let t370 = c4 * dic4_12_dq6 - s4 * dic4_22_dq6;
+    let dir5_11_dq6 = c5 * t460 + s5 * t461;
+    let dir5_13_dq6 = c5 * t461 - s5 * t460;
+    let dir5_23_dq6 = t286 - s5 * t459;
+    let dir5_33_dq6 = -s5 * t462 - c5 * t463;
+    let t464 = 0.768 * hr6x;
+    let dic4_11_dq6 = dir5_11_dq6 + t464;
+    let dic4_12_dq6 = t292 + t293 + dir5_12_dq6;
+    let dic4_13_dq6 = dir5_13_dq6 - t291;
+    let t465 = t292 + t293 + t288 + c5 * t459;
+    let t466 = -0.165 * f6at4x;
+    let dic4_22_dq6 = dir6_33_dq6 + t466;
+    let dic4_23_dq6 = t290 + dir5_23_dq6;
+    let t467 = c5 * t462 - s5 * t463 - t291;
+    let dm45_dq6 = t290 + ddir5_12_dq5_dq6;
+    let dm44_dq6 = dir5_33_dq6 + t464 + t466;
+    let t468 = c4 * dic4_11_dq6 - s4 * t465;
+    let t469 = c4 * dic4_12_dq6 - s4 * dic4_22_dq6;
     let dn4at3x_dq6 = c4 * dic4_13_dq6 - s4 * dic4_23_dq6;
-    let t371 = s4 * dic4_11_dq6 + c4 * t366;
-    let t372 = s4 * dic4_12_dq6 + c4 * dic4_22_dq6;
+    let t470 = s4 * dic4_11_dq6 + c4 * t465;
+    let t471 = s4 * dic4_12_dq6 + c4 * dic4_22_dq6;
     let dm34_dq6 = s4 * dic4_13_dq6 + c4 * dic4_23_dq6;
-    let dir4_11_dq6 = c4 * t369 - s4 * t370;
-    let dir4_13_dq6 = s4 * t369 + c4 * t370;
-    let ddir4_23_dq4_dq6 = s4 * dm45_dq6 - c4 * t368;
-    let dir4_23_dq6 = -s4 * t368 - c4 * dm45_dq6;
-    let dir4_33_dq6 = s4 * t371 + c4 * t372;
-    let dic3_12_dq6 = -t213 - dn4at3x_dq6;
-    let dic3_13_dq6 = t220 + dir4_13_dq6;
-    let t373 = ddir4_23_dq4_dq6 - t213;
-    let t374 = 0.165 * f6at3x;
-    let dic3_22_dq6 = dm44_dq6 + t374;
-    let t375 = t220 + c4 * t371 - s4 * t372;
-    let dm33_dq6 = dir4_33_dq6 + t374;
-    let t376 = c3 * dir4_11_dq6 - s3 * t373;
-    let t377 = c3 * dic3_12_dq6 - s3 * dic3_22_dq6;
+    let dir4_11_dq6 = c4 * t468 - s4 * t469;
+    let dir4_13_dq6 = s4 * t468 + c4 * t469;
+    let ddir4_23_dq4_dq6 = s4 * dm45_dq6 - c4 * t467;
+    let dir4_23_dq6 = -s4 * t467 - c4 * dm45_dq6;
+    let dir4_33_dq6 = s4 * t470 + c4 * t471;
+    let dic3_12_dq6 = -t291 - dn4at3x_dq6;
+    let dic3_13_dq6 = t298 + dir4_13_dq6;
+    let t472 = ddir4_23_dq4_dq6 - t291;
+    let t473 = 0.165 * f6at3x;
+    let dic3_22_dq6 = dm44_dq6 + t473;
+    let t474 = t298 + c4 * t470 - s4 * t471;
+    let dm33_dq6 = dir4_33_dq6 + t473;
+    let t475 = c3 * dir4_11_dq6 - s3 * t472;
+    let t476 = c3 * dic3_12_dq6 - s3 * dic3_22_dq6;
     let dir3_12_dq6 = -(c3 * dic3_13_dq6 - s3 * dir4_23_dq6);
-    let dir3_11_dq6 = c3 * t376 - s3 * t377;
-    let dir3_13_dq6 = s3 * t376 + c3 * t377;
-    let ddir3_23_dq3_dq6 = -c3 * t375 - s3 * dm34_dq6;
-    let dir3_23_dq6 = c3 * dm34_dq6 - s3 * t375;
-    let dir3_33_dq6 = s3 * (s3 * dir4_11_dq6 + c3 * t373)
+    let dir3_11_dq6 = c3 * t475 - s3 * t476;
+    let dir3_13_dq6 = s3 * t475 + c3 * t476;
+    let ddir3_23_dq3_dq6 = -c3 * t474 - s3 * dm34_dq6;
+    let dir3_23_dq6 = c3 * dm34_dq6 - s3 * t474;
+    let dir3_33_dq6 = s3 * (s3 * dir4_11_dq6 + c3 * t472)
         + c3 * (s3 * dic3_12_dq6 + c3 * dic3_22_dq6);
-    let t378 = 0.632 * f6at3z;
-    let dic2_11_dq6 = dir3_11_dq6 + t378;
-    let dic2_12_dq6 = t225 + dir3_12_dq6;
-    let ddic2_23_dq3_dq6 = t225 + ddir3_23_dq3_dq6;
-    let dic2_23_dq6 = t224 + dir3_23_dq6;
-    let dm22_dq6 = dir3_33_dq6 + t378;
-    let t379 = c2 * dm33_dq6;
+    let t477 = 0.632 * f6at3z;
+    let dic2_11_dq6 = dir3_11_dq6 + t477;
+    let dic2_12_dq6 = t303 + dir3_12_dq6;
+    let ddic2_23_dq3_dq6 = t303 + ddir3_23_dq3_dq6;
+    let dic2_23_dq6 = t302 + dir3_23_dq6;
+    let dm22_dq6 = dir3_33_dq6 + t477;
+    let t478 = c2 * dm33_dq6;
     let dm12_dq6 = -s2 * dir3_13_dq6 - c2 * dic2_23_dq6;
     let dir2_33_dq6 = -s2 * (-s2 * dic2_11_dq6 - c2 * ddic2_23_dq3_dq6)
-        - c2 * (-s2 * dic2_12_dq6 - t379);
-    let dn3at2x_dq6 = -t225 - dir3_12_dq6;
-    let dm23_dq6 = t316 + s3 * dic3_13_dq6 + c3 * dir4_23_dq6;
-    let dm13_dq6 = t379 - s2 * dn3at2x_dq6;
+        - c2 * (-s2 * dic2_12_dq6 - t478);
+    let dn3at2x_dq6 = -t303 - dir3_12_dq6;
+    let dm23_dq6 = t415 + s3 * dic3_13_dq6 + c3 * dir4_23_dq6;
+    let dm13_dq6 = t478 - s2 * dn3at2x_dq6;
     let dn4at3y_dq6 = dn6at3y_dq4 - dm44_dq6;
-    let dn4at2x_dq6 = t331 + c3 * dn4at3x_dq6 - s3 * dn4at3y_dq6;
-    let dm24_dq6 = t332 + s3 * dn4at3x_dq6 + c3 * dn4at3y_dq6;
+    let dn4at2x_dq6 = t430 + c3 * dn4at3x_dq6 - s3 * dn4at3y_dq6;
+    let dm24_dq6 = t431 + s3 * dn4at3x_dq6 + c3 * dn4at3y_dq6;
     let dm14_dq6 = c2 * dm34_dq6 - s2 * dn4at2x_dq6;
-    let dn5at4x_dq6 = t215 + dir5_12_dq6;
+    let dn5at4x_dq6 = t293 + dir5_12_dq6;
     let dn5at4y_dq6 = dn6at4y_dq5 + dir6_33_dq6;
     let dn5at3x_dq6 = c4 * dn5at4x_dq6 - s4 * dn5at4y_dq6;
-    let dn5at3y_dq6 = t350 - dm45_dq6;
+    let dn5at3y_dq6 = t449 - dm45_dq6;
     let dm35_dq6 = -dn6at4y_dq5 + s4 * dn5at4x_dq6 + c4 * dn5at4y_dq6;
-    let dn5at2x_dq6 = t351 + c3 * dn5at3x_dq6 - s3 * dn5at3y_dq6;
-    let dm25_dq6 = t352 + s3 * dn5at3x_dq6 + c3 * dn5at3y_dq6;
+    let dn5at2x_dq6 = t450 + c3 * dn5at3x_dq6 - s3 * dn5at3y_dq6;
+    let dm25_dq6 = t451 + s3 * dn5at3x_dq6 + c3 * dn5at3y_dq6;
     let dm15_dq6 = c2 * dm35_dq6 - s2 * dn5at2x_dq6;
-    let df6at5x_dq6 = -t84 - t85;
+    let df6at5x_dq6 = -t162 - t163;
     let df6at4x_dq6 = c5 * df6at5x_dq6;
     let df6at3y_dq6 = s5 * df6at5x_dq6;
-    let t380 = 0.0825 * df6at3y_dq6;
-    let dn6at4x_dq6 = t362 - 0.384 * df6at3y_dq6;
-    let dn6at4y_dq6 = n6at5x - t380;
-    let dm46_dq6 = -0.0825 * f6at5x - 0.384 * df6at4x_dq6 - t364;
+    let t479 = 0.0825 * df6at3y_dq6;
+    let dn6at4x_dq6 = t461 - 0.384 * df6at3y_dq6;
+    let dn6at4y_dq6 = n6at5x - t479;
+    let dm46_dq6 = -0.0825 * f6at5x - 0.384 * df6at4x_dq6 - t463;
     let df6at3x_dq6 = c4 * df6at4x_dq6 - s4 * f6at5x;
     let df6at3z_dq6 = s4 * df6at4x_dq6 + c4 * f6at5x;
     let dn6at3x_dq6 = c4 * dn6at4x_dq6 - s4 * dn6at4y_dq6;
     let dn6at3y_dq6 = -dm46_dq6 - 0.0825 * df6at3z_dq6;
-    let dm36_dq6 = t380 + s4 * dn6at4x_dq6 + c4 * dn6at4y_dq6;
+    let dm36_dq6 = t479 + s4 * dn6at4x_dq6 + c4 * dn6at4y_dq6;
     let df6at2x_dq6 = c3 * df6at3x_dq6 - s3 * df6at3y_dq6;
     let df6at2z_dq6 = s3 * df6at3x_dq6 + c3 * df6at3y_dq6;
     let dn6at2x_dq6 = c3 * dn6at3x_dq6 - s3 * dn6at3y_dq6 - 0.316 * df6at2z_dq6;
     let dm26_dq6 = s3 * dn6at3x_dq6 + c3 * dn6at3y_dq6 + 0.316 * df6at2x_dq6;
     let dm16_dq6 = c2 * dm36_dq6 - s2 * dn6at2x_dq6;
-    let dn7at5x_dq6 = -t228 - t229;
-    let t381 = c5 * f7at5z;
+    let dn7at5x_dq6 = -t306 - t307;
+    let t480 = c5 * f7at5z;
     let df7at4z_dq6 = s5 * f7at5z;
-    let t382 = 0.384 * df7at4z_dq6;
-    let t383 = 0.0825 * df7at4z_dq6;
-    let t384 = 0.384 * t381 - 0.0825 * f7at5x;
-    let dn7at4x_dq6 = c5 * dn7at5x_dq6 + t382;
-    let dn7at4y_dq6 = n7at5x + t383;
-    let dm47_dq6 = t384 - s5 * dn7at5x_dq6;
-    let df7at3x_dq6 = -c4 * t381 - s4 * f7at5x;
-    let df7at3z_dq6 = c4 * f7at5x - s4 * t381;
+    let t481 = 0.384 * df7at4z_dq6;
+    let t482 = 0.0825 * df7at4z_dq6;
+    let t483 = 0.384 * t480 - 0.0825 * f7at5x;
+    let dn7at4x_dq6 = c5 * dn7at5x_dq6 + t481;
+    let dn7at4y_dq6 = n7at5x + t482;
+    let dm47_dq6 = t483 - s5 * dn7at5x_dq6;
+    let df7at3x_dq6 = -c4 * t480 - s4 * f7at5x;
+    let df7at3z_dq6 = c4 * f7at5x - s4 * t480;
     let dn7at3x_dq6 = c4 * dn7at4x_dq6 - s4 * dn7at4y_dq6;
-    let t385 = -0.0825 * df7at3z_dq6;
-    let dn7at3y_dq6 = t385 - dm47_dq6;
-    let dm37_dq6 = s4 * dn7at4x_dq6 + c4 * dn7at4y_dq6 - t383;
+    let t484 = -0.0825 * df7at3z_dq6;
+    let dn7at3y_dq6 = t484 - dm47_dq6;
+    let dm37_dq6 = s4 * dn7at4x_dq6 + c4 * dn7at4y_dq6 - t482;
     let df7at2x_dq6 = c3 * df7at3x_dq6 + s3 * df7at4z_dq6;
     let df7at2z_dq6 = s3 * df7at3x_dq6 - c3 * df7at4z_dq6;
-    let t386 = -0.316 * df7at2z_dq6;
-    let t387 = 0.316 * df7at2x_dq6;
-    let dn7at2x_dq6 = c3 * dn7at3x_dq6 - s3 * dn7at3y_dq6 + t386;
-    let dm27_dq6 = s3 * dn7at3x_dq6 + c3 * dn7at3y_dq6 + t387;
+    let t485 = -0.316 * df7at2z_dq6;
+    let t486 = 0.316 * df7at2x_dq6;
+    let dn7at2x_dq6 = c3 * dn7at3x_dq6 - s3 * dn7at3y_dq6 + t485;
+    let dm27_dq6 = s3 * dn7at3x_dq6 + c3 * dn7at3y_dq6 + t486;
     let dm17_dq6 = c2 * dm37_dq6 - s2 * dn7at2x_dq6;
-    let t388 = -t61 - t65;
-    let t389 = -t59 - t67;
-    let dir7_11_dq7 = c7 * t388 - t73 - (t74 + s7 * t389);
-    let dir7_13_dq7 = t71 + s7 * t388 + c7 * t389 - t72;
-    let dir7_33_dq7 = t73 + t75 + t74 + t76;
-    let dic6_13_dq7 = t226 + dir7_13_dq7;
+    let t487 = -t139 - t143;
+    let t488 = -t137 - t145;
+    let dir7_11_dq7 = c7 * t487 - t151 - (t152 + s7 * t488);
+    let dir7_13_dq7 = t149 + s7 * t487 + c7 * t488 - t150;
+    let dir7_33_dq7 = t151 + t153 + t152 + t154;
+    let dic6_13_dq7 = t304 + dir7_13_dq7;
     let dic6_22_dq7 = 0.176 * f7at6x;
-    let t390 = t226 + t71 - t77 - (t72 + t78);
+    let t489 = t304 + t149 - t155 - (t150 + t156);
     let dm66_dq7 = dir7_33_dq7 + dic6_22_dq7;
-    let t391 = c6 * dir7_11_dq7 - s6 * m67;
-    let t392 = c6 * ir7_23;
-    let t393 = -t392 - s6 * dic6_22_dq7;
+    let t490 = c6 * dir7_11_dq7 - s6 * m67;
+    let t491 = c6 * ir7_23;
+    let t492 = -t491 - s6 * dic6_22_dq7;
     let dn6at5x_dq7 = c6 * dic6_13_dq7 - s6 * dir7_23_dq7;
-    let t394 = s6 * dir7_11_dq7 + c6 * m67;
-    let t395 = s6 * ir7_23;
-    let t396 = c6 * dic6_22_dq7 - t395;
+    let t493 = s6 * dir7_11_dq7 + c6 * m67;
+    let t494 = s6 * ir7_23;
+    let t495 = c6 * dic6_22_dq7 - t494;
     let dm56_dq7 = s6 * dic6_13_dq7 + c6 * dir7_23_dq7;
-    let dir6_11_dq7 = c6 * t391 - s6 * t393;
-    let dir6_13_dq7 = s6 * t391 + c6 * t393;
-    let ddir6_23_dq6_dq7 = -t228 - c6 * t390;
-    let dir6_23_dq7 = t227 - s6 * t390;
-    let t397 = c6 * t394 - s6 * t396;
-    let dir6_33_dq7 = s6 * t394 + c6 * t396;
-    let t398 = c5 * dir6_11_dq7 - s5 * ddir6_23_dq6_dq7;
-    let t399 = c5 * dn6at5x_dq7;
-    let t400 = s5 * dm66_dq7;
-    let t401 = -t399 - t400;
+    let dir6_11_dq7 = c6 * t490 - s6 * t492;
+    let dir6_13_dq7 = s6 * t490 + c6 * t492;
+    let ddir6_23_dq6_dq7 = -t306 - c6 * t489;
+    let dir6_23_dq7 = t305 - s6 * t489;
+    let t496 = c6 * t493 - s6 * t495;
+    let dir6_33_dq7 = s6 * t493 + c6 * t495;
+    let t497 = c5 * dir6_11_dq7 - s5 * ddir6_23_dq6_dq7;
+    let t498 = c5 * dn6at5x_dq7;
+    let t499 = s5 * dm66_dq7;
+    let t500 = -t498 - t499;
     let dir5_12_dq7 = c5 * dir6_13_dq7 - s5 * dir6_23_dq7;
-    let t402 = -s5 * dir6_11_dq7 - c5 * ddir6_23_dq6_dq7;
-    let t403 = s5 * dn6at5x_dq7;
-    let t404 = c5 * dm66_dq7;
-    let t405 = t403 - t404;
+    let t501 = -s5 * dir6_11_dq7 - c5 * ddir6_23_dq6_dq7;
+    let t502 = s5 * dn6at5x_dq7;
+    let t503 = c5 * dm66_dq7;
+    let t504 = t502 - t503;
     let ddir5_12_dq5_dq7 = -s5 * dir6_13_dq7 - c5 * dir6_23_dq7;
-    let dir5_11_dq7 = c5 * t398 - s5 * t401;
-    let dir5_13_dq7 = -s5 * t398 - c5 * t401;
-    let dir5_23_dq7 = c5 * dm56_dq7 - s5 * t397;
-    let dir5_33_dq7 = -s5 * t402 - c5 * t405;
-    let t406 = 0.768 * f7at5z;
-    let dic4_11_dq7 = dir5_11_dq7 + t406;
-    let dic4_12_dq7 = t237 + t238 + dir5_12_dq7;
-    let dic4_13_dq7 = t236 + dir5_13_dq7;
-    let t407 = t237 + t238 + c5 * t397 + s5 * dm56_dq7;
-    let t408 = -0.165 * f7at4x;
-    let dic4_22_dq7 = dir6_33_dq7 + t408;
-    let dic4_23_dq7 = dir5_23_dq7 - t235;
-    let t409 = t236 + c5 * t402 - s5 * t405;
-    let dm45_dq7 = ddir5_12_dq5_dq7 - t235;
-    let dm44_dq7 = dir5_33_dq7 + t406 + t408;
-    let t410 = c4 * dic4_11_dq7 - s4 * t407;
-    let t411 = c4 * dic4_12_dq7 - s4 * dic4_22_dq7;
+    let dir5_11_dq7 = c5 * t497 - s5 * t500;
+    let dir5_13_dq7 = -s5 * t497 - c5 * t500;
+    let dir5_23_dq7 = c5 * dm56_dq7 - s5 * t496;
+    let dir5_33_dq7 = -s5 * t501 - c5 * t504;
+    let t505 = 0.768 * f7at5z;
+    let dic4_11_dq7 = dir5_11_dq7 + t505;
+    let dic4_12_dq7 = t315 + t316 + dir5_12_dq7;
+    let dic4_13_dq7 = t314 + dir5_13_dq7;
+    let t506 = t315 + t316 + c5 * t496 + s5 * dm56_dq7;
+    let t507 = -0.165 * f7at4x;
+    let dic4_22_dq7 = dir6_33_dq7 + t507;
+    let dic4_23_dq7 = dir5_23_dq7 - t313;
+    let t508 = t314 + c5 * t501 - s5 * t504;
+    let dm45_dq7 = ddir5_12_dq5_dq7 - t313;
+    let dm44_dq7 = dir5_33_dq7 + t505 + t507;
+    let t509 = c4 * dic4_11_dq7 - s4 * t506;
+    let t510 = c4 * dic4_12_dq7 - s4 * dic4_22_dq7;
     let dn4at3x_dq7 = c4 * dic4_13_dq7 - s4 * dic4_23_dq7;
-    let t412 = s4 * dic4_11_dq7 + c4 * t407;
-    let t413 = s4 * dic4_12_dq7 + c4 * dic4_22_dq7;
+    let t511 = s4 * dic4_11_dq7 + c4 * t506;
+    let t512 = s4 * dic4_12_dq7 + c4 * dic4_22_dq7;
     let dm34_dq7 = s4 * dic4_13_dq7 + c4 * dic4_23_dq7;
-    let dir4_11_dq7 = c4 * t410 - s4 * t411;
-    let dir4_13_dq7 = s4 * t410 + c4 * t411;
-    let ddir4_23_dq4_dq7 = s4 * dm45_dq7 - c4 * t409;
-    let dir4_23_dq7 = -s4 * t409 - c4 * dm45_dq7;
-    let dir4_33_dq7 = s4 * t412 + c4 * t413;
-    let dic3_12_dq7 = t236 - dn4at3x_dq7;
-    let dic3_13_dq7 = t243 + dir4_13_dq7;
-    let t414 = t236 + ddir4_23_dq4_dq7;
-    let t415 = 0.165 * f7at3x;
-    let dic3_22_dq7 = dm44_dq7 + t415;
-    let t416 = t243 + c4 * t412 - s4 * t413;
-    let dm33_dq7 = dir4_33_dq7 + t415;
-    let t417 = c3 * dir4_11_dq7 - s3 * t414;
-    let t418 = c3 * dic3_12_dq7 - s3 * dic3_22_dq7;
+    let dir4_11_dq7 = c4 * t509 - s4 * t510;
+    let dir4_13_dq7 = s4 * t509 + c4 * t510;
+    let ddir4_23_dq4_dq7 = s4 * dm45_dq7 - c4 * t508;
+    let dir4_23_dq7 = -s4 * t508 - c4 * dm45_dq7;
+    let dir4_33_dq7 = s4 * t511 + c4 * t512;
+    let dic3_12_dq7 = t314 - dn4at3x_dq7;
+    let dic3_13_dq7 = t321 + dir4_13_dq7;
+    let t513 = t314 + ddir4_23_dq4_dq7;
+    let t514 = 0.165 * f7at3x;
+    let dic3_22_dq7 = dm44_dq7 + t514;
+    let t515 = t321 + c4 * t511 - s4 * t512;
+    let dm33_dq7 = dir4_33_dq7 + t514;
+    let t516 = c3 * dir4_11_dq7 - s3 * t513;
+    let t517 = c3 * dic3_12_dq7 - s3 * dic3_22_dq7;
     let dir3_12_dq7 = -(c3 * dic3_13_dq7 - s3 * dir4_23_dq7);
-    let dir3_11_dq7 = c3 * t417 - s3 * t418;
-    let dir3_13_dq7 = s3 * t417 + c3 * t418;
-    let ddir3_23_dq3_dq7 = -c3 * t416 - s3 * dm34_dq7;
-    let dir3_23_dq7 = c3 * dm34_dq7 - s3 * t416;
-    let dir3_33_dq7 = s3 * (s3 * dir4_11_dq7 + c3 * t414)
+    let dir3_11_dq7 = c3 * t516 - s3 * t517;
+    let dir3_13_dq7 = s3 * t516 + c3 * t517;
+    let ddir3_23_dq3_dq7 = -c3 * t515 - s3 * dm34_dq7;
+    let dir3_23_dq7 = c3 * dm34_dq7 - s3 * t515;
+    let dir3_33_dq7 = s3 * (s3 * dir4_11_dq7 + c3 * t513)
         + c3 * (s3 * dic3_12_dq7 + c3 * dic3_22_dq7);
-    let t419 = 0.632 * f7at3z;
-    let dic2_11_dq7 = dir3_11_dq7 + t419;
-    let dic2_12_dq7 = t248 + dir3_12_dq7;
-    let ddic2_23_dq3_dq7 = t248 + ddir3_23_dq3_dq7;
-    let dic2_23_dq7 = t247 + dir3_23_dq7;
-    let dm22_dq7 = dir3_33_dq7 + t419;
-    let t420 = c2 * dm33_dq7;
+    let t518 = 0.632 * f7at3z;
+    let dic2_11_dq7 = dir3_11_dq7 + t518;
+    let dic2_12_dq7 = t326 + dir3_12_dq7;
+    let ddic2_23_dq3_dq7 = t326 + ddir3_23_dq3_dq7;
+    let dic2_23_dq7 = t325 + dir3_23_dq7;
+    let dm22_dq7 = dir3_33_dq7 + t518;
+    let t519 = c2 * dm33_dq7;
     let dm12_dq7 = -s2 * dir3_13_dq7 - c2 * dic2_23_dq7;
     let dir2_33_dq7 = -s2 * (-s2 * dic2_11_dq7 - c2 * ddic2_23_dq3_dq7)
-        - c2 * (-s2 * dic2_12_dq7 - t420);
-    let dn3at2x_dq7 = -t248 - dir3_12_dq7;
-    let dm23_dq7 = t317 + s3 * dic3_13_dq7 + c3 * dir4_23_dq7;
-    let dm13_dq7 = t420 - s2 * dn3at2x_dq7;
+        - c2 * (-s2 * dic2_12_dq7 - t519);
+    let dn3at2x_dq7 = -t326 - dir3_12_dq7;
+    let dm23_dq7 = t416 + s3 * dic3_13_dq7 + c3 * dir4_23_dq7;
+    let dm13_dq7 = t519 - s2 * dn3at2x_dq7;
     let dn4at3y_dq7 = dn7at3y_dq4 - dm44_dq7;
-    let dn4at2x_dq7 = t333 + c3 * dn4at3x_dq7 - s3 * dn4at3y_dq7;
-    let dm24_dq7 = t334 + s3 * dn4at3x_dq7 + c3 * dn4at3y_dq7;
+    let dn4at2x_dq7 = t432 + c3 * dn4at3x_dq7 - s3 * dn4at3y_dq7;
+    let dm24_dq7 = t433 + s3 * dn4at3x_dq7 + c3 * dn4at3y_dq7;
     let dm14_dq7 = c2 * dm34_dq7 - s2 * dn4at2x_dq7;
-    let dn5at4x_dq7 = t353 + dir5_12_dq7;
+    let dn5at4x_dq7 = t452 + dir5_12_dq7;
     let dn5at4y_dq7 = dn7at4y_dq5 + dir6_33_dq7;
     let dn5at3x_dq7 = c4 * dn5at4x_dq7 - s4 * dn5at4y_dq7;
-    let dn5at3y_dq7 = t354 - dm45_dq7;
+    let dn5at3y_dq7 = t453 - dm45_dq7;
     let dm35_dq7 = s4 * dn5at4x_dq7 + c4 * dn5at4y_dq7 - dn7at4y_dq5;
-    let dn5at2x_dq7 = t355 + c3 * dn5at3x_dq7 - s3 * dn5at3y_dq7;
-    let dm25_dq7 = t356 + s3 * dn5at3x_dq7 + c3 * dn5at3y_dq7;
+    let dn5at2x_dq7 = t454 + c3 * dn5at3x_dq7 - s3 * dn5at3y_dq7;
+    let dm25_dq7 = t455 + s3 * dn5at3x_dq7 + c3 * dn5at3y_dq7;
     let dm15_dq7 = c2 * dm35_dq7 - s2 * dn5at2x_dq7;
-    let dn6at4x_dq7 = t382 + t399 + t400;
-    let dn6at4y_dq7 = t383 + dm56_dq7;
-    let dm46_dq7 = t384 + t404 - t403;
+    let dn6at4x_dq7 = t481 + t498 + t499;
+    let dn6at4y_dq7 = t482 + dm56_dq7;
+    let dm46_dq7 = t483 + t503 - t502;
     let dn6at3x_dq7 = c4 * dn6at4x_dq7 - s4 * dn6at4y_dq7;
-    let dn6at3y_dq7 = t385 - dm46_dq7;
-    let dm36_dq7 = s4 * dn6at4x_dq7 + c4 * dn6at4y_dq7 - t383;
-    let dn6at2x_dq7 = t386 + c3 * dn6at3x_dq7 - s3 * dn6at3y_dq7;
-    let dm26_dq7 = t387 + s3 * dn6at3x_dq7 + c3 * dn6at3y_dq7;
+    let dn6at3y_dq7 = t484 - dm46_dq7;
+    let dm36_dq7 = s4 * dn6at4x_dq7 + c4 * dn6at4y_dq7 - t482;
+    let dn6at2x_dq7 = t485 + c3 * dn6at3x_dq7 - s3 * dn6at3y_dq7;
+    let dm26_dq7 = t486 + s3 * dn6at3x_dq7 + c3 * dn6at3y_dq7;
     let dm16_dq7 = c2 * dm36_dq7 - s2 * dn6at2x_dq7;
-    let df7at6x_dq7 = t56 - t55;
-    let t421 = 0.088 * f7at6x;
+    let df7at6x_dq7 = t134 - t133;
+    let t520 = 0.088 * f7at6x;
     let df7at5x_dq7 = c6 * df7at6x_dq7;
     let df7at5z_dq7 = s6 * df7at6x_dq7;
-    let dn7at5x_dq7 = t392 + s6 * t421;
-    let dm57_dq7 = t395 - c6 * t421;
+    let dn7at5x_dq7 = t491 + s6 * t520;
+    let dm57_dq7 = t494 - c6 * t520;
     let df7at4x_dq7 = c5 * df7at5x_dq7 + s5 * f7at6x;
     let df7at4z_dq7 = c5 * f7at6x - s5 * df7at5x_dq7;
-    let t422 = 0.0825 * df7at4z_dq7;
+    let t521 = 0.0825 * df7at4z_dq7;
     let dn7at4x_dq7 = c5 * dn7at5x_dq7 + s5 * n7at6x + 0.384 * df7at4z_dq7;
-    let dn7at4y_dq7 = dm57_dq7 + t422;
+    let dn7at4y_dq7 = dm57_dq7 + t521;
     let dm47_dq7 = c5 * n7at6x - s5 * dn7at5x_dq7 - 0.0825 * df7at5z_dq7
         - 0.384 * df7at4x_dq7;
     let df7at3x_dq7 = c4 * df7at4x_dq7 - s4 * df7at5z_dq7;
     let df7at3z_dq7 = s4 * df7at4x_dq7 + c4 * df7at5z_dq7;
     let dn7at3x_dq7 = c4 * dn7at4x_dq7 - s4 * dn7at4y_dq7;
     let dn7at3y_dq7 = -dm47_dq7 - 0.0825 * df7at3z_dq7;
-    let dm37_dq7 = s4 * dn7at4x_dq7 + c4 * dn7at4y_dq7 - t422;
+    let dm37_dq7 = s4 * dn7at4x_dq7 + c4 * dn7at4y_dq7 - t521;
     let df7at2x_dq7 = c3 * df7at3x_dq7 + s3 * df7at4z_dq7;
     let df7at2z_dq7 = s3 * df7at3x_dq7 - c3 * df7at4z_dq7;
     let dn7at2x_dq7 = c3 * dn7at3x_dq7 - s3 * dn7at3y_dq7 - 0.316 * df7at2z_dq7;
     let dm27_dq7 = s3 * dn7at3x_dq7 + c3 * dn7at3y_dq7 + 0.316 * df7at2x_dq7;
     let dm17_dq7 = c2 * dm37_dq7 - s2 * dn7at2x_dq7;
-    let t423 = qd[0] * dir2_33_dq2;
-    let t424 = dm13_dq2 + dm12_dq3;
-    let t425 = dm14_dq2 + dm12_dq4;
-    let t426 = dm15_dq2 + dm12_dq5;
-    let t427 = dm16_dq2 + dm12_dq6;
-    let t428 = dm17_dq2 + dm12_dq7;
-    let dtau1_dqd2 = t423 + qd[1] * 2.0 * dm12_dq2 + qd[2] * t424 + qd[3] * t425
-        + qd[4] * t426 + qd[5] * t427 + qd[6] * t428;
-    let t429 = qd[0] * dir2_33_dq3;
-    let t430 = dm14_dq3 + dm13_dq4;
-    let t431 = dm15_dq3 + dm13_dq5;
-    let t432 = dm16_dq3 + dm13_dq6;
-    let t433 = dm17_dq3 + dm13_dq7;
-    let dtau1_dqd3 = t429 + qd[1] * t424 - qd[2] * 2.0 * s2 * dn3at2x_dq3 + qd[3] * t430
-        + qd[4] * t431 + qd[5] * t432 + qd[6] * t433;
-    let t434 = qd[0] * dir2_33_dq4;
-    let t435 = dm15_dq4 + dm14_dq5;
-    let t436 = dm16_dq4 + dm14_dq6;
-    let t437 = dm17_dq4 + dm14_dq7;
-    let dtau1_dqd4 = t434 + qd[1] * t425 + qd[2] * t430 + qd[3] * 2.0 * dm14_dq4
-        + qd[4] * t435 + qd[5] * t436 + qd[6] * t437;
-    let t438 = qd[0] * dir2_33_dq5;
-    let t439 = dm16_dq5 + dm15_dq6;
-    let t440 = dm17_dq5 + dm15_dq7;
-    let dtau1_dqd5 = t438 + qd[1] * t426 + qd[2] * t431 + qd[3] * t435
-        + qd[4] * 2.0 * dm15_dq5 + qd[5] * t439 + qd[6] * t440;
-    let t441 = qd[0] * dir2_33_dq6;
-    let t442 = dm17_dq6 + dm16_dq7;
-    let dtau1_dqd6 = t441 + qd[1] * t427 + qd[2] * t432 + qd[3] * t436 + qd[4] * t439
-        + qd[5] * 2.0 * dm16_dq6 + qd[6] * t442;
-    let t443 = qd[0] * dir2_33_dq7;
-    let dtau1_dqd7 = t443 + qd[1] * t428 + qd[2] * t433 + qd[3] * t437 + qd[4] * t440
-        + qd[5] * t442 + qd[6] * 2.0 * dm17_dq7;
-    let t444 = dm12_dq3 - dm13_dq2;
-    let t445 = dm12_dq4 - dm14_dq2;
-    let t446 = dm12_dq5 - dm15_dq2;
-    let t447 = dm12_dq6 - dm16_dq2;
-    let t448 = dm12_dq7 - dm17_dq2;
-    let dtau2_dqd1 = qd[2] * t444 - t423 + qd[3] * t445 + qd[4] * t446 + qd[5] * t447
-        + qd[6] * t448;
-    let t449 = qd[1] * dir3_33_dq3;
-    let t450 = n4at2x + dm23_dq4;
-    let t451 = dm25_dq3 + dm23_dq5;
-    let t452 = dm26_dq3 + dm23_dq6;
-    let t453 = dm27_dq3 + dm23_dq7;
-    let dtau2_dqd3 = qd[0] * t444 + t449 + qd[2] * 2.0 * dm23_dq3 + qd[3] * t450
-        + qd[4] * t451 + qd[5] * t452 + qd[6] * t453;
-    let t454 = qd[1] * dm22_dq4;
-    let t455 = dm25_dq4 + dm24_dq5;
-    let t456 = dm26_dq4 + dm24_dq6;
-    let t457 = dm27_dq4 + dm24_dq7;
-    let dtau2_dqd4 = qd[0] * t445 + t454 + qd[2] * t450 + qd[3] * 2.0 * dm24_dq4
-        + qd[4] * t455 + qd[5] * t456 + qd[6] * t457;
-    let t458 = qd[1] * dm22_dq5;
-    let t459 = dm26_dq5 + dm25_dq6;
-    let t460 = dm27_dq5 + dm25_dq7;
-    let dtau2_dqd5 = qd[0] * t446 + t458 + qd[2] * t451 + qd[3] * t455
-        + qd[4] * 2.0 * dm25_dq5 + qd[5] * t459 + qd[6] * t460;
-    let t461 = qd[1] * dm22_dq6;
-    let t462 = dm27_dq6 + dm26_dq7;
-    let dtau2_dqd6 = qd[0] * t447 + t461 + qd[2] * t452 + qd[3] * t456 + qd[4] * t459
-        + qd[5] * 2.0 * dm26_dq6 + qd[6] * t462;
-    let t463 = qd[1] * dm22_dq7;
-    let dtau2_dqd7 = qd[0] * t448 + t463 + qd[2] * t453 + qd[3] * t457 + qd[4] * t460
-        + qd[5] * t462 + qd[6] * 2.0 * dm27_dq7;
-    let t464 = dm13_dq2 - dm12_dq3;
-    let t465 = dm13_dq4 - dm14_dq3;
-    let t466 = dm13_dq5 - dm15_dq3;
-    let t467 = dm13_dq6 - dm16_dq3;
-    let t468 = dm13_dq7 - dm17_dq3;
-    let dtau3_dqd1 = qd[1] * t464 - t429 + qd[3] * t465 + qd[4] * t466 + qd[5] * t467
-        + qd[6] * t468;
-    let t469 = dm23_dq4 - n4at2x;
-    let t470 = dm23_dq5 - dm25_dq3;
-    let t471 = dm23_dq6 - dm26_dq3;
-    let t472 = dm23_dq7 - dm27_dq3;
-    let dtau3_dqd2 = qd[0] * t464 - t449 + qd[3] * t469 + qd[4] * t470 + qd[5] * t471
-        + qd[6] * t472;
-    let t473 = qd[2] * dm33_dq4;
-    let t474 = n5at3x + dm34_dq5;
-    let t475 = n6at3x + dm34_dq6;
-    let t476 = n7at3x + dm34_dq7;
-    let dtau3_dqd4 = qd[0] * t465 + qd[1] * t469 + t473 + qd[3] * 2.0 * n4at3x
-        + qd[4] * t474 + qd[5] * t475 + qd[6] * t476;
-    let t477 = qd[2] * dm33_dq5;
-    let t478 = dm36_dq5 + dm35_dq6;
-    let t479 = dm37_dq5 + dm35_dq7;
-    let dtau3_dqd5 = qd[0] * t466 + qd[1] * t470 + t477 + qd[3] * t474
-        + qd[4] * 2.0 * dm35_dq5 + qd[5] * t478 + qd[6] * t479;
-    let t480 = qd[2] * dm33_dq6;
-    let t481 = dm37_dq6 + dm36_dq7;
-    let dtau3_dqd6 = qd[0] * t467 + qd[1] * t471 + t480 + qd[3] * t475 + qd[4] * t478
-        + qd[5] * 2.0 * dm36_dq6 + qd[6] * t481;
-    let t482 = qd[2] * dm33_dq7;
-    let dtau3_dqd7 = qd[0] * t468 + qd[1] * t472 + t482 + qd[3] * t476 + qd[4] * t479
-        + qd[5] * t481 + qd[6] * 2.0 * dm37_dq7;
-    let t483 = dm14_dq2 - dm12_dq4;
-    let t484 = dm14_dq3 - dm13_dq4;
-    let t485 = dm14_dq5 - dm15_dq4;
-    let t486 = dm14_dq6 - dm16_dq4;
-    let t487 = dm14_dq7 - dm17_dq4;
-    let dtau4_dqd1 = qd[1] * t483 - t434 + qd[2] * t484 + qd[4] * t485 + qd[5] * t486
-        + qd[6] * t487;
-    let t488 = n4at2x - dm23_dq4;
-    let t489 = dm24_dq5 - dm25_dq4;
-    let t490 = dm24_dq6 - dm26_dq4;
-    let t491 = dm24_dq7 - dm27_dq4;
-    let dtau4_dqd2 = qd[0] * t483 - t454 + qd[2] * t488 + qd[4] * t489 + qd[5] * t490
-        + qd[6] * t491;
-    let t492 = dm34_dq5 - n5at3x;
-    let t493 = dm34_dq6 - n6at3x;
-    let t494 = dm34_dq7 - n7at3x;
-    let dtau4_dqd3 = qd[0] * t484 + qd[1] * t488 - t473 + qd[4] * t492 + qd[5] * t493
-        + qd[6] * t494;
-    let t495 = qd[3] * dm44_dq5;
-    let t496 = dm46_dq5 + dm45_dq6;
-    let t497 = dm47_dq5 + dm45_dq7;
-    let dtau4_dqd5 = qd[0] * t485 + qd[1] * t489 + qd[2] * t492 + t495
-        + qd[4] * 2.0 * dm45_dq5 + qd[5] * t496 + qd[6] * t497;
-    let t498 = qd[3] * dm44_dq6;
-    let t499 = dm47_dq6 + dm46_dq7;
-    let dtau4_dqd6 = qd[0] * t486 + qd[1] * t490 + qd[2] * t493 + t498 + qd[4] * t496
-        + qd[5] * 2.0 * dm46_dq6 + qd[6] * t499;
-    let t500 = qd[3] * dm44_dq7;
-    let dtau4_dqd7 = qd[0] * t487 + qd[1] * t491 + qd[2] * t494 + t500 + qd[4] * t497
-        + qd[5] * t499 + qd[6] * 2.0 * dm47_dq7;
-    let t501 = dm15_dq2 - dm12_dq5;
-    let t502 = dm15_dq3 - dm13_dq5;
-    let t503 = dm15_dq4 - dm14_dq5;
-    let t504 = dm15_dq6 - dm16_dq5;
-    let t505 = dm15_dq7 - dm17_dq5;
-    let dtau5_dqd1 = qd[1] * t501 - t438 + qd[2] * t502 + qd[3] * t503 + qd[5] * t504
-        + qd[6] * t505;
-    let t506 = dm25_dq3 - dm23_dq5;
-    let t507 = dm25_dq4 - dm24_dq5;
-    let t508 = dm25_dq6 - dm26_dq5;
-    let t509 = dm25_dq7 - dm27_dq5;
-    let dtau5_dqd2 = qd[0] * t501 - t458 + qd[2] * t506 + qd[3] * t507 + qd[5] * t508
-        + qd[6] * t509;
-    let t510 = n5at3x - dm34_dq5;
-    let t511 = dm35_dq6 - dm36_dq5;
-    let t512 = dm35_dq7 - dm37_dq5;
-    let dtau5_dqd3 = qd[0] * t502 + qd[1] * t506 - t477 + qd[3] * t510 + qd[5] * t511
-        + qd[6] * t512;
-    let t513 = dm45_dq6 - dm46_dq5;
-    let t514 = dm45_dq7 - dm47_dq5;
-    let dtau5_dqd4 = qd[0] * t503 + qd[1] * t507 + qd[2] * t510 - t495 + qd[5] * t513
-        + qd[6] * t514;
-    let t515 = qd[4] * dir6_33_dq6;
-    let t516 = n7at5x + dm56_dq7;
-    let dtau5_dqd6 = qd[0] * t504 + qd[1] * t508 + qd[2] * t511 + qd[3] * t513 + t515
-        + qd[5] * 2.0 * n6at5x + qd[6] * t516;
-    let t517 = qd[4] * dir6_33_dq7;
-    let dtau5_dqd7 = qd[0] * t505 + qd[1] * t509 + qd[2] * t512 + qd[3] * t514 + t517
-        + qd[5] * t516 + qd[6] * 2.0 * dm57_dq7;
-    let t518 = dm16_dq2 - dm12_dq6;
-    let t519 = dm16_dq3 - dm13_dq6;
-    let t520 = dm16_dq4 - dm14_dq6;
-    let t521 = dm16_dq5 - dm15_dq6;
-    let t522 = dm16_dq7 - dm17_dq6;
-    let dtau6_dqd1 = qd[1] * t518 - t441 + qd[2] * t519 + qd[3] * t520 + qd[4] * t521
-        + qd[6] * t522;
-    let t523 = dm26_dq3 - dm23_dq6;
-    let t524 = dm26_dq4 - dm24_dq6;
-    let t525 = dm26_dq5 - dm25_dq6;
-    let t526 = dm26_dq7 - dm27_dq6;
-    let dtau6_dqd2 = qd[0] * t518 - t461 + qd[2] * t523 + qd[3] * t524 + qd[4] * t525
-        + qd[6] * t526;
-    let t527 = n6at3x - dm34_dq6;
-    let t528 = dm36_dq5 - dm35_dq6;
-    let t529 = dm36_dq7 - dm37_dq6;
-    let dtau6_dqd3 = qd[0] * t519 + qd[1] * t523 - t480 + qd[3] * t527 + qd[4] * t528
-        + qd[6] * t529;
-    let t530 = dm46_dq5 - dm45_dq6;
-    let t531 = dm46_dq7 - dm47_dq6;
-    let dtau6_dqd4 = qd[0] * t520 + qd[1] * t524 + qd[2] * t527 - t498 + qd[4] * t530
-        + qd[6] * t531;
-    let t532 = dm56_dq7 - n7at5x;
-    let dtau6_dqd5 = qd[0] * t521 + qd[1] * t525 + qd[2] * t528 + qd[3] * t530 - t515
-        + qd[6] * t532;
-    let t533 = qd[5] * dm66_dq7;
-    let dtau6_dqd7 = qd[0] * t522 + qd[1] * t526 + qd[2] * t529 + qd[3] * t531
-        + qd[4] * t532 + t533 + qd[6] * 2.0 * n7at6x;
-    let t534 = dm17_dq2 - dm12_dq7;
-    let t535 = dm17_dq3 - dm13_dq7;
-    let t536 = dm17_dq4 - dm14_dq7;
-    let t537 = dm17_dq5 - dm15_dq7;
-    let t538 = dm17_dq6 - dm16_dq7;
-    let dtau7_dqd1 = qd[1] * t534 - t443 + qd[2] * t535 + qd[3] * t536 + qd[4] * t537
-        + qd[5] * t538;
-    let t539 = dm27_dq3 - dm23_dq7;
-    let t540 = dm27_dq4 - dm24_dq7;
-    let t541 = dm27_dq5 - dm25_dq7;
-    let t542 = dm27_dq6 - dm26_dq7;
-    let dtau7_dqd2 = qd[0] * t534 - t463 + qd[2] * t539 + qd[3] * t540 + qd[4] * t541
-        + qd[5] * t542;
-    let t543 = n7at3x - dm34_dq7;
-    let t544 = dm37_dq5 - dm35_dq7;
-    let t545 = dm37_dq6 - dm36_dq7;
-    let dtau7_dqd3 = qd[0] * t535 + qd[1] * t539 - t482 + qd[3] * t543 + qd[4] * t544
-        + qd[5] * t545;
-    let t546 = dm47_dq5 - dm45_dq7;
-    let t547 = dm47_dq6 - dm46_dq7;
-    let dtau7_dqd4 = qd[0] * t536 + qd[1] * t540 + qd[2] * t543 - t500 + qd[4] * t546
-        + qd[5] * t547;
-    let t548 = n7at5x - dm56_dq7;
-    let dtau7_dqd5 = qd[0] * t537 + qd[1] * t541 + qd[2] * t544 + qd[3] * t546 - t517
-        + qd[5] * t548;
-    let dtau7_dqd6 = qd[0] * t538 + qd[1] * t542 + qd[2] * t545 + qd[3] * t547
-        + qd[4] * t548 - t533;
+    let t522 = qd[0] * dir2_33_dq2;
+    let t523 = dm13_dq2 + dm12_dq3;
+    let t524 = dm14_dq2 + dm12_dq4;
+    let t525 = dm15_dq2 + dm12_dq5;
+    let t526 = dm16_dq2 + dm12_dq6;
+    let t527 = dm17_dq2 + dm12_dq7;
+    let dtau1_dqd2 = t522 + qd[1] * 2.0 * dm12_dq2 + qd[2] * t523 + qd[3] * t524
+        + qd[4] * t525 + qd[5] * t526 + qd[6] * t527;
+    let t528 = qd[0] * dir2_33_dq3;
+    let t529 = dm14_dq3 + dm13_dq4;
+    let t530 = dm15_dq3 + dm13_dq5;
+    let t531 = dm16_dq3 + dm13_dq6;
+    let t532 = dm17_dq3 + dm13_dq7;
+    let dtau1_dqd3 = t528 + qd[1] * t523 - qd[2] * 2.0 * s2 * dn3at2x_dq3 + qd[3] * t529
+        + qd[4] * t530 + qd[5] * t531 + qd[6] * t532;
+    let t533 = qd[0] * dir2_33_dq4;
+    let t534 = dm15_dq4 + dm14_dq5;
+    let t535 = dm16_dq4 + dm14_dq6;
+    let t536 = dm17_dq4 + dm14_dq7;
+    let dtau1_dqd4 = t533 + qd[1] * t524 + qd[2] * t529 + qd[3] * 2.0 * dm14_dq4
+        + qd[4] * t534 + qd[5] * t535 + qd[6] * t536;
+    let t537 = qd[0] * dir2_33_dq5;
+    let t538 = dm16_dq5 + dm15_dq6;
+    let t539 = dm17_dq5 + dm15_dq7;
+    let dtau1_dqd5 = t537 + qd[1] * t525 + qd[2] * t530 + qd[3] * t534
+        + qd[4] * 2.0 * dm15_dq5 + qd[5] * t538 + qd[6] * t539;
+    let t540 = qd[0] * dir2_33_dq6;
+    let t541 = dm17_dq6 + dm16_dq7;
+    let dtau1_dqd6 = t540 + qd[1] * t526 + qd[2] * t531 + qd[3] * t535 + qd[4] * t538
+        + qd[5] * 2.0 * dm16_dq6 + qd[6] * t541;
+    let t542 = qd[0] * dir2_33_dq7;
+    let dtau1_dqd7 = t542 + qd[1] * t527 + qd[2] * t532 + qd[3] * t536 + qd[4] * t539
+        + qd[5] * t541 + qd[6] * 2.0 * dm17_dq7;
+    let t543 = dm12_dq3 - dm13_dq2;
+    let t544 = dm12_dq4 - dm14_dq2;
+    let t545 = dm12_dq5 - dm15_dq2;
+    let t546 = dm12_dq6 - dm16_dq2;
+    let t547 = dm12_dq7 - dm17_dq2;
+    let dtau2_dqd1 = qd[2] * t543 - t522 + qd[3] * t544 + qd[4] * t545 + qd[5] * t546
+        + qd[6] * t547;
+    let t548 = qd[1] * dir3_33_dq3;
+    let t549 = n4at2x + dm23_dq4;
+    let t550 = dm25_dq3 + dm23_dq5;
+    let t551 = dm26_dq3 + dm23_dq6;
+    let t552 = dm27_dq3 + dm23_dq7;
+    let dtau2_dqd3 = qd[0] * t543 + t548 + qd[2] * 2.0 * dm23_dq3 + qd[3] * t549
+        + qd[4] * t550 + qd[5] * t551 + qd[6] * t552;
+    let t553 = qd[1] * dm22_dq4;
+    let t554 = dm25_dq4 + dm24_dq5;
+    let t555 = dm26_dq4 + dm24_dq6;
+    let t556 = dm27_dq4 + dm24_dq7;
+    let dtau2_dqd4 = qd[0] * t544 + t553 + qd[2] * t549 + qd[3] * 2.0 * dm24_dq4
+        + qd[4] * t554 + qd[5] * t555 + qd[6] * t556;
+    let t557 = qd[1] * dm22_dq5;
+    let t558 = dm26_dq5 + dm25_dq6;
+    let t559 = dm27_dq5 + dm25_dq7;
+    let dtau2_dqd5 = qd[0] * t545 + t557 + qd[2] * t550 + qd[3] * t554
+        + qd[4] * 2.0 * dm25_dq5 + qd[5] * t558 + qd[6] * t559;
+    let t560 = qd[1] * dm22_dq6;
+    let t561 = dm27_dq6 + dm26_dq7;
+    let dtau2_dqd6 = qd[0] * t546 + t560 + qd[2] * t551 + qd[3] * t555 + qd[4] * t558
+        + qd[5] * 2.0 * dm26_dq6 + qd[6] * t561;
+    let t562 = qd[1] * dm22_dq7;
+    let dtau2_dqd7 = qd[0] * t547 + t562 + qd[2] * t552 + qd[3] * t556 + qd[4] * t559
+        + qd[5] * t561 + qd[6] * 2.0 * dm27_dq7;
+    let t563 = dm13_dq2 - dm12_dq3;
+    let t564 = dm13_dq4 - dm14_dq3;
+    let t565 = dm13_dq5 - dm15_dq3;
+    let t566 = dm13_dq6 - dm16_dq3;
+    let t567 = dm13_dq7 - dm17_dq3;
+    let dtau3_dqd1 = qd[1] * t563 - t528 + qd[3] * t564 + qd[4] * t565 + qd[5] * t566
+        + qd[6] * t567;
+    let t568 = dm23_dq4 - n4at2x;
+    let t569 = dm23_dq5 - dm25_dq3;
+    let t570 = dm23_dq6 - dm26_dq3;
+    let t571 = dm23_dq7 - dm27_dq3;
+    let dtau3_dqd2 = qd[0] * t563 - t548 + qd[3] * t568 + qd[4] * t569 + qd[5] * t570
+        + qd[6] * t571;
+    let t572 = qd[2] * dm33_dq4;
+    let t573 = n5at3x + dm34_dq5;
+    let t574 = n6at3x + dm34_dq6;
+    let t575 = n7at3x + dm34_dq7;
+    let dtau3_dqd4 = qd[0] * t564 + qd[1] * t568 + t572 + qd[3] * 2.0 * n4at3x
+        + qd[4] * t573 + qd[5] * t574 + qd[6] * t575;
+    let t576 = qd[2] * dm33_dq5;
+    let t577 = dm36_dq5 + dm35_dq6;
+    let t578 = dm37_dq5 + dm35_dq7;
+    let dtau3_dqd5 = qd[0] * t565 + qd[1] * t569 + t576 + qd[3] * t573
+        + qd[4] * 2.0 * dm35_dq5 + qd[5] * t577 + qd[6] * t578;
+    let t579 = qd[2] * dm33_dq6;
+    let t580 = dm37_dq6 + dm36_dq7;
+    let dtau3_dqd6 = qd[0] * t566 + qd[1] * t570 + t579 + qd[3] * t574 + qd[4] * t577
+        + qd[5] * 2.0 * dm36_dq6 + qd[6] * t580;
+    let t581 = qd[2] * dm33_dq7;
+    let dtau3_dqd7 = qd[0] * t567 + qd[1] * t571 + t581 + qd[3] * t575 + qd[4] * t578
+        + qd[5] * t580 + qd[6] * 2.0 * dm37_dq7;
+    let t582 = dm14_dq2 - dm12_dq4;
+    let t583 = dm14_dq3 - dm13_dq4;
+    let t584 = dm14_dq5 - dm15_dq4;
+    let t585 = dm14_dq6 - dm16_dq4;
+    let t586 = dm14_dq7 - dm17_dq4;
+    let dtau4_dqd1 = qd[1] * t582 - t533 + qd[2] * t583 + qd[4] * t584 + qd[5] * t585
+        + qd[6] * t586;
+    let t587 = n4at2x - dm23_dq4;
+    let t588 = dm24_dq5 - dm25_dq4;
+    let t589 = dm24_dq6 - dm26_dq4;
+    let t590 = dm24_dq7 - dm27_dq4;
+    let dtau4_dqd2 = qd[0] * t582 - t553 + qd[2] * t587 + qd[4] * t588 + qd[5] * t589
+        + qd[6] * t590;
+    let t591 = dm34_dq5 - n5at3x;
+    let t592 = dm34_dq6 - n6at3x;
+    let t593 = dm34_dq7 - n7at3x;
+    let dtau4_dqd3 = qd[0] * t583 + qd[1] * t587 - t572 + qd[4] * t591 + qd[5] * t592
+        + qd[6] * t593;
+    let t594 = qd[3] * dm44_dq5;
+    let t595 = dm46_dq5 + dm45_dq6;
+    let t596 = dm47_dq5 + dm45_dq7;
+    let dtau4_dqd5 = qd[0] * t584 + qd[1] * t588 + qd[2] * t591 + t594
+        + qd[4] * 2.0 * dm45_dq5 + qd[5] * t595 + qd[6] * t596;
+    let t597 = qd[3] * dm44_dq6;
+    let t598 = dm47_dq6 + dm46_dq7;
+    let dtau4_dqd6 = qd[0] * t585 + qd[1] * t589 + qd[2] * t592 + t597 + qd[4] * t595
+        + qd[5] * 2.0 * dm46_dq6 + qd[6] * t598;
+    let t599 = qd[3] * dm44_dq7;
+    let dtau4_dqd7 = qd[0] * t586 + qd[1] * t590 + qd[2] * t593 + t599 + qd[4] * t596
+        + qd[5] * t598 + qd[6] * 2.0 * dm47_dq7;
+    let t600 = dm15_dq2 - dm12_dq5;
+    let t601 = dm15_dq3 - dm13_dq5;
+    let t602 = dm15_dq4 - dm14_dq5;
+    let t603 = dm15_dq6 - dm16_dq5;
+    let t604 = dm15_dq7 - dm17_dq5;
+    let dtau5_dqd1 = qd[1] * t600 - t537 + qd[2] * t601 + qd[3] * t602 + qd[5] * t603
+        + qd[6] * t604;
+    let t605 = dm25_dq3 - dm23_dq5;
+    let t606 = dm25_dq4 - dm24_dq5;
+    let t607 = dm25_dq6 - dm26_dq5;
+    let t608 = dm25_dq7 - dm27_dq5;
+    let dtau5_dqd2 = qd[0] * t600 - t557 + qd[2] * t605 + qd[3] * t606 + qd[5] * t607
+        + qd[6] * t608;
+    let t609 = n5at3x - dm34_dq5;
+    let t610 = dm35_dq6 - dm36_dq5;
+    let t611 = dm35_dq7 - dm37_dq5;
+    let dtau5_dqd3 = qd[0] * t601 + qd[1] * t605 - t576 + qd[3] * t609 + qd[5] * t610
+        + qd[6] * t611;
+    let t612 = dm45_dq6 - dm46_dq5;
+    let t613 = dm45_dq7 - dm47_dq5;
+    let dtau5_dqd4 = qd[0] * t602 + qd[1] * t606 + qd[2] * t609 - t594 + qd[5] * t612
+        + qd[6] * t613;
+    let t614 = qd[4] * dir6_33_dq6;
+    let t615 = n7at5x + dm56_dq7;
+    let dtau5_dqd6 = qd[0] * t603 + qd[1] * t607 + qd[2] * t610 + qd[3] * t612 + t614
+        + qd[5] * 2.0 * n6at5x + qd[6] * t615;
+    let t616 = qd[4] * dir6_33_dq7;
+    let dtau5_dqd7 = qd[0] * t604 + qd[1] * t608 + qd[2] * t611 + qd[3] * t613 + t616
+        + qd[5] * t615 + qd[6] * 2.0 * dm57_dq7;
+    let t617 = dm16_dq2 - dm12_dq6;
+    let t618 = dm16_dq3 - dm13_dq6;
+    let t619 = dm16_dq4 - dm14_dq6;
+    let t620 = dm16_dq5 - dm15_dq6;
+    let t621 = dm16_dq7 - dm17_dq6;
+    let dtau6_dqd1 = qd[1] * t617 - t540 + qd[2] * t618 + qd[3] * t619 + qd[4] * t620
+        + qd[6] * t621;
+    let t622 = dm26_dq3 - dm23_dq6;
+    let t623 = dm26_dq4 - dm24_dq6;
+    let t624 = dm26_dq5 - dm25_dq6;
+    let t625 = dm26_dq7 - dm27_dq6;
+    let dtau6_dqd2 = qd[0] * t617 - t560 + qd[2] * t622 + qd[3] * t623 + qd[4] * t624
+        + qd[6] * t625;
+    let t626 = n6at3x - dm34_dq6;
+    let t627 = dm36_dq5 - dm35_dq6;
+    let t628 = dm36_dq7 - dm37_dq6;
+    let dtau6_dqd3 = qd[0] * t618 + qd[1] * t622 - t579 + qd[3] * t626 + qd[4] * t627
+        + qd[6] * t628;
+    let t629 = dm46_dq5 - dm45_dq6;
+    let t630 = dm46_dq7 - dm47_dq6;
+    let dtau6_dqd4 = qd[0] * t619 + qd[1] * t623 + qd[2] * t626 - t597 + qd[4] * t629
+        + qd[6] * t630;
+    let t631 = dm56_dq7 - n7at5x;
+    let dtau6_dqd5 = qd[0] * t620 + qd[1] * t624 + qd[2] * t627 + qd[3] * t629 - t614
+        + qd[6] * t631;
+    let t632 = qd[5] * dm66_dq7;
+    let dtau6_dqd7 = qd[0] * t621 + qd[1] * t625 + qd[2] * t628 + qd[3] * t630
+        + qd[4] * t631 + t632 + qd[6] * 2.0 * n7at6x;
+    let t633 = dm17_dq2 - dm12_dq7;
+    let t634 = dm17_dq3 - dm13_dq7;
+    let t635 = dm17_dq4 - dm14_dq7;
+    let t636 = dm17_dq5 - dm15_dq7;
+    let t637 = dm17_dq6 - dm16_dq7;
+    let dtau7_dqd1 = qd[1] * t633 - t542 + qd[2] * t634 + qd[3] * t635 + qd[4] * t636
+        + qd[5] * t637;
+    let t638 = dm27_dq3 - dm23_dq7;
+    let t639 = dm27_dq4 - dm24_dq7;
+    let t640 = dm27_dq5 - dm25_dq7;
+    let t641 = dm27_dq6 - dm26_dq7;
+    let dtau7_dqd2 = qd[0] * t633 - t562 + qd[2] * t638 + qd[3] * t639 + qd[4] * t640
+        + qd[5] * t641;
+    let t642 = n7at3x - dm34_dq7;
+    let t643 = dm37_dq5 - dm35_dq7;
+    let t644 = dm37_dq6 - dm36_dq7;
+    let dtau7_dqd3 = qd[0] * t634 + qd[1] * t638 - t581 + qd[3] * t642 + qd[4] * t643
+        + qd[5] * t644;
+    let t645 = dm47_dq5 - dm45_dq7;
+    let t646 = dm47_dq6 - dm46_dq7;
+    let dtau7_dqd4 = qd[0] * t635 + qd[1] * t639 + qd[2] * t642 - t599 + qd[4] * t645
+        + qd[5] * t646;
+    let t647 = n7at5x - dm56_dq7;
+    let dtau7_dqd5 = qd[0] * t636 + qd[1] * t640 + qd[2] * t643 + qd[3] * t645 - t616
+        + qd[5] * t647;
+    let dtau7_dqd6 = qd[0] * t637 + qd[1] * t641 + qd[2] * t644 + qd[3] * t646
+        + qd[4] * t647 - t632;
     let dtau1_dqd1 = qd[1] * dir2_33_dq2 + qd[2] * dir2_33_dq3 + qd[3] * dir2_33_dq4
         + qd[4] * dir2_33_dq5 + qd[5] * dir2_33_dq6 + qd[6] * dir2_33_dq7 + 0.003;
     let dtau2_dqd2 = qd[2] * dir3_33_dq3 + qd[3] * dm22_dq4 + qd[4] * dm22_dq5
@@ -5000,76 +5122,23 @@ pub fn inverse_dynamics_derivatives(
     let dtau4_dqd4 = qd[4] * dm44_dq5 + qd[5] * dm44_dq6 + qd[6] * dm44_dq7 + 0.003;
     let dtau5_dqd5 = qd[5] * dir6_33_dq6 + qd[6] * dir6_33_dq7 + 0.003;
     let dtau6_dqd6 = qd[6] * dm66_dq7 + 0.003;
-    let mut t249 = [0.0; DOF];
-    let mut t250 = [0.0; DOF];
-    let mut t251 = [0.0; DOF];
-    let mut t252 = [0.0; DOF];
-    let mut ddw2x_dq = [0.0; DOF];
     let mut ddw2y_dq = [0.0; DOF];
-    let mut t257 = [0.0; DOF];
     let mut da3z_dq = [0.0; DOF];
-    let mut t258 = [0.0; DOF];
-    let mut t263 = [0.0; DOF];
-    let mut dac2x_dq = [0.0; DOF];
-    let mut dac2y_dq = [0.0; DOF];
-    let mut dac2z_dq = [0.0; DOF];
-    let mut didw2x_dq = [0.0; DOF];
-    let mut didw2y_dq = [0.0; DOF];
-    let mut didw2z_dq = [0.0; DOF];
-    let mut diw2x_dq = [0.0; DOF];
-    let mut diw2y_dq = [0.0; DOF];
-    let mut diw2z_dq = [0.0; DOF];
+    let mut t345 = [0.0; DOF];
     for k in 1..2 {
         let direction = &DIRECTIONS[k];
-        t249[k] = s2 * direction[1];
-        t250[k] = c2 * direction[1];
-        t251[k] = qd[0] * t250[k];
-        t252[k] = qd[0] * t249[k];
-        let da2x_dq = -9.81 * t250[k];
-        let da2y_dq = 9.81 * t249[k];
-        let t253 = qd[1] * t252[k];
-        let t254 = qd[1] * t251[k];
-        ddw2x_dq[k] = t253 - qdd[0] * t250[k];
-        ddw2y_dq[k] = qdd[0] * t249[k] + t254;
-        let t255 = t1 * t251[k];
-        let t256 = t2 * t252[k];
-        let du2_12_dq = t2 * t251[k] - t1 * t252[k];
-        let du2_13_dq = ddw2y_dq[k] - t254;
-        let du2_23_dq = t253 - ddw2x_dq[k];
-        let du2_31_dq = -t254 - ddw2y_dq[k];
-        let du2_32_dq = t253 + ddw2x_dq[k];
-        t257[k] = da2x_dq - 0.316 * du2_12_dq;
-        da3z_dq[k] = -(da2y_dq + 0.632 * t255);
-        t258[k] = 0.316 * du2_32_dq;
-        t263[k] = -2.0 * w3z * t252[k];
-        dac2x_dq[k] = da2x_dq + 0.003_495 * du2_13_dq - 0.006_282 * t256
-            - 0.02872 * du2_12_dq;
-        dac2y_dq[k] = da2y_dq - 0.003_141 * du2_12_dq + 0.05744 * t255
-            + 0.003_495 * du2_23_dq;
-        dac2z_dq[k] = -0.003_141 * du2_31_dq - 0.02872 * du2_32_dq
-            - 0.003_495 * (2.0 * t255 - 2.0 * t256);
-        didw2x_dq[k] = 0.007_962 * ddw2x_dq[k] - 0.003_925 * ddw2y_dq[k];
-        didw2y_dq[k] = 0.02811 * ddw2y_dq[k] - 0.003_925 * ddw2x_dq[k];
-        didw2z_dq[k] = 0.010_254 * ddw2x_dq[k] + 0.000_704 * ddw2y_dq[k];
-        diw2x_dq[k] = -0.007_962 * t251[k] - 0.003_925 * t252[k];
-        diw2y_dq[k] = 0.003_925 * t251[k] + 0.02811 * t252[k];
-        diw2z_dq[k] = 0.000_704 * t252[k] - 0.010_254 * t251[k];
-    }
-    let mut t259 = [0.0; DOF];
-    let mut t260 = [0.0; DOF];
-    for k in 2..3 {
-        let direction = &DIRECTIONS[k];
-        t259[k] = s3 * direction[2];
-        t260[k] = c3 * direction[2];
+        ddw2y_dq[k] = direction[1] * t327;
+        da3z_dq[k] = -direction[1] * t331;
+        t345[k] = -direction[1] * t344;
     }
     let mut dw3x_dq = [0.0; DOF];
     let mut dw3y_dq = [0.0; DOF];
     let mut ddw3x_dq = [0.0; DOF];
     let mut ddw3y_dq = [0.0; DOF];
-    let mut t268 = [0.0; DOF];
+    let mut t352 = [0.0; DOF];
     let mut da4z_dq = [0.0; DOF];
-    let mut t269 = [0.0; DOF];
-    let mut t274 = [0.0; DOF];
+    let mut t353 = [0.0; DOF];
+    let mut t360 = [0.0; DOF];
     let mut dac3x_dq = [0.0; DOF];
     let mut dac3y_dq = [0.0; DOF];
     let mut dac3z_dq = [0.0; DOF];
@@ -5080,64 +5149,59 @@ pub fn inverse_dynamics_derivatives(
     let mut diw3y_dq = [0.0; DOF];
     let mut diw3z_dq = [0.0; DOF];
     for k in 1..3 {
-        dw3x_dq[k] = qd[1] * t260[k] - (c3 * t251[k] - t1 * t259[k]);
-        dw3y_dq[k] = t1 * t260[k] + s3 * t251[k] - qd[1] * t259[k];
-        let da3x_dq = c3 * t257[k] - t10 * t259[k] - (t11 * t260[k] + s3 * t258[k]);
-        let da3y_dq = -(t10 * t260[k] + s3 * t257[k]) - (c3 * t258[k] - t11 * t259[k]);
-        ddw3x_dq[k] = c3 * ddw2x_dq[k] - dw2x * t259[k] + qdd[1] * t260[k]
-            + qd[2] * dw3y_dq[k];
-        ddw3y_dq[k] = -(dw2x * t260[k] + s3 * ddw2x_dq[k]) - qdd[1] * t259[k]
+        let direction = &DIRECTIONS[k];
+        dw3x_dq[k] = direction[2] * t16 - (direction[1] * t333 - direction[2] * t15);
+        dw3y_dq[k] = direction[1] * t334 + direction[2] * t335;
+        let da3x_dq = direction[1] * t338 - direction[2] * t22
+            - (direction[2] * t23 + direction[1] * t339);
+        let da3y_dq = -(direction[2] * t20 + direction[1] * t340)
+            - (direction[1] * t341 - direction[2] * t21);
+        ddw3x_dq[k] = direction[1] * t336 + direction[2] * t19 + qd[2] * dw3y_dq[k];
+        ddw3y_dq[k] = -(direction[2] * t17 + direction[1] * t337) - direction[2] * t18
             - qd[2] * dw3x_dq[k];
-        let t261 = 2.0 * w3x * dw3x_dq[k];
-        let t262 = 2.0 * w3y * dw3y_dq[k];
-        let t264 = t262 + t263[k];
-        let t265 = w3y * dw3x_dq[k] + w3x * dw3y_dq[k];
-        let du3_12_dq = ddw2y_dq[k] + t265;
-        let t266 = w3z * dw3x_dq[k] - w3x * t252[k];
-        let du3_13_dq = ddw3y_dq[k] + t266;
-        let du3_21_dq = t265 - ddw2y_dq[k];
-        let t267 = w3z * dw3y_dq[k] - w3y * t252[k];
-        let du3_23_dq = t267 - ddw3x_dq[k];
-        let du3_31_dq = t266 - ddw3y_dq[k];
-        let du3_32_dq = ddw3x_dq[k] + t267;
-        t268[k] = da3x_dq - 0.0825 * t264;
+        let t342 = 2.0 * w3x * dw3x_dq[k];
+        let t343 = 2.0 * w3y * dw3y_dq[k];
+        let t346 = t343 + t345[k];
+        let t347 = w3y * dw3x_dq[k] + w3x * dw3y_dq[k];
+        let du3_12_dq = ddw2y_dq[k] + t347;
+        let t349 = w3z * dw3x_dq[k] - direction[1] * t348;
+        let du3_13_dq = ddw3y_dq[k] + t349;
+        let du3_21_dq = t347 - ddw2y_dq[k];
+        let t351 = w3z * dw3y_dq[k] - direction[1] * t350;
+        let du3_23_dq = t351 - ddw3x_dq[k];
+        let du3_31_dq = t349 - ddw3y_dq[k];
+        let du3_32_dq = ddw3x_dq[k] + t351;
+        t352[k] = da3x_dq - 0.0825 * t346;
         da4z_dq[k] = -(da3y_dq + 0.0825 * du3_21_dq);
-        t269[k] = da3z_dq[k] + 0.0825 * du3_31_dq;
-        t274[k] = -2.0 * w4z * dw3y_dq[k];
-        dac3x_dq[k] = da3x_dq - 0.027_518 * t264 + 0.039_252 * du3_12_dq
+        t353[k] = da3z_dq[k] + 0.0825 * du3_31_dq;
+        t360[k] = -2.0 * w4z * dw3y_dq[k];
+        dac3x_dq[k] = da3x_dq - 0.027_518 * t346 + 0.039_252 * du3_12_dq
             - 0.066_502 * du3_13_dq;
-        dac3y_dq[k] = da3y_dq + 0.027_518 * du3_21_dq - 0.039_252 * (t261 + t263[k])
+        dac3y_dq[k] = da3y_dq + 0.027_518 * du3_21_dq - 0.039_252 * (t342 + t345[k])
             - 0.066_502 * du3_23_dq;
         dac3z_dq[k] = da3z_dq[k] + 0.027_518 * du3_31_dq + 0.039_252 * du3_32_dq
-            + 0.066_502 * (t261 + t262);
+            + 0.066_502 * (t342 + t343);
         didw3x_dq[k] = 0.037_242 * ddw3x_dq[k] - 0.004_761 * ddw3y_dq[k]
-            + 0.011_396 * ddw2y_dq[k];
+            + direction[1] * t392;
         didw3y_dq[k] = 0.036_155 * ddw3y_dq[k] - 0.004_761 * ddw3x_dq[k]
-            + 0.012_805 * ddw2y_dq[k];
+            + direction[1] * t393;
         didw3z_dq[k] = -0.011_396 * ddw3x_dq[k] - 0.012_805 * ddw3y_dq[k]
-            - 0.01083 * ddw2y_dq[k];
+            - direction[1] * t394;
         diw3x_dq[k] = 0.037_242 * dw3x_dq[k] - 0.004_761 * dw3y_dq[k]
-            + 0.011_396 * t252[k];
+            + direction[1] * t395;
         diw3y_dq[k] = 0.036_155 * dw3y_dq[k] - 0.004_761 * dw3x_dq[k]
-            + 0.012_805 * t252[k];
+            + direction[1] * t396;
         diw3z_dq[k] = -0.011_396 * dw3x_dq[k] - 0.012_805 * dw3y_dq[k]
-            - 0.01083 * t252[k];
-    }
-    let mut t270 = [0.0; DOF];
-    let mut t271 = [0.0; DOF];
-    for k in 3..4 {
-        let direction = &DIRECTIONS[k];
-        t270[k] = s4 * direction[3];
-        t271[k] = c4 * direction[3];
+            - direction[1] * t397;
     }
     let mut dw4x_dq = [0.0; DOF];
     let mut dw4y_dq = [0.0; DOF];
     let mut ddw4x_dq = [0.0; DOF];
     let mut ddw4y_dq = [0.0; DOF];
-    let mut t280 = [0.0; DOF];
+    let mut t366 = [0.0; DOF];
     let mut da5z_dq = [0.0; DOF];
-    let mut t281 = [0.0; DOF];
-    let mut t306 = [0.0; DOF];
+    let mut t367 = [0.0; DOF];
+    let mut t386 = [0.0; DOF];
     let mut dac4x_dq = [0.0; DOF];
     let mut dac4y_dq = [0.0; DOF];
     let mut dac4z_dq = [0.0; DOF];
@@ -5148,37 +5212,40 @@ pub fn inverse_dynamics_derivatives(
     let mut diw4y_dq = [0.0; DOF];
     let mut diw4z_dq = [0.0; DOF];
     for k in 1..4 {
-        dw4x_dq[k] = c4 * dw3x_dq[k] - w3x * t270[k] + w3z * t271[k] - s4 * t252[k];
-        dw4y_dq[k] = -w3z * t270[k] - c4 * t252[k] - (w3x * t271[k] + s4 * dw3x_dq[k]);
-        let da4x_dq = c4 * t268[k] - t19 * t270[k] + t20 * t271[k] + s4 * t269[k];
-        let da4y_dq = c4 * t269[k] - t20 * t270[k] - (t19 * t271[k] + s4 * t268[k]);
-        ddw4x_dq[k] = c4 * ddw3x_dq[k] - dw3x * t270[k] + dw3z * t271[k]
-            - s4 * ddw2y_dq[k] + qd[3] * dw4y_dq[k];
-        ddw4y_dq[k] = -dw3z * t270[k] - c4 * ddw2y_dq[k]
-            - (dw3x * t271[k] + s4 * ddw3x_dq[k]) - qd[3] * dw4x_dq[k];
-        let t272 = 2.0 * w4x * dw4x_dq[k];
-        let t273 = 2.0 * w4y * dw4y_dq[k];
-        let t275 = t273 + t274[k];
-        let t276 = w4y * dw4x_dq[k] + w4x * dw4y_dq[k];
-        let du4_12_dq = ddw3y_dq[k] + t276;
-        let t277 = w4z * dw4x_dq[k] - w4x * dw3y_dq[k];
-        let du4_13_dq = ddw4y_dq[k] + t277;
-        let du4_21_dq = t276 - ddw3y_dq[k];
-        let t278 = t272 + t274[k];
-        let t279 = w4z * dw4y_dq[k] - w4y * dw3y_dq[k];
-        let du4_23_dq = t279 - ddw4x_dq[k];
-        let du4_31_dq = t277 - ddw4y_dq[k];
-        let du4_32_dq = ddw4x_dq[k] + t279;
-        t280[k] = da4x_dq + 0.0825 * t275 + 0.384 * du4_12_dq;
-        da5z_dq[k] = da4y_dq - 0.0825 * du4_21_dq - 0.384 * t278;
-        t281[k] = da4z_dq[k] + 0.384 * du4_32_dq - 0.0825 * du4_31_dq;
-        t306[k] = 2.0 * w5z * dw4y_dq[k];
-        dac4x_dq[k] = da4x_dq + 0.05317 * t275 + 0.104_419 * du4_12_dq
+        let direction = &DIRECTIONS[k];
+        dw4x_dq[k] = c4 * dw3x_dq[k] - direction[1] * t354 + direction[3] * w4y;
+        dw4y_dq[k] = -direction[3] * t34 - direction[1] * t355
+            - (direction[3] * t33 + s4 * dw3x_dq[k]);
+        let da4x_dq = c4 * t352[k] + s4 * t353[k] + direction[3] * a4y;
+        let da4y_dq = c4 * t353[k] - direction[3] * t39
+            - (direction[3] * t38 + s4 * t352[k]);
+        ddw4x_dq[k] = c4 * ddw3x_dq[k] - direction[1] * t356 + direction[3] * t37
+            + qd[3] * dw4y_dq[k];
+        ddw4y_dq[k] = -direction[3] * t36 - direction[1] * t357
+            - (direction[3] * t35 + s4 * ddw3x_dq[k]) - qd[3] * dw4x_dq[k];
+        let t358 = 2.0 * w4x * dw4x_dq[k];
+        let t359 = 2.0 * w4y * dw4y_dq[k];
+        let t361 = t359 + t360[k];
+        let t362 = w4y * dw4x_dq[k] + w4x * dw4y_dq[k];
+        let du4_12_dq = ddw3y_dq[k] + t362;
+        let t363 = w4z * dw4x_dq[k] - w4x * dw3y_dq[k];
+        let du4_13_dq = ddw4y_dq[k] + t363;
+        let du4_21_dq = t362 - ddw3y_dq[k];
+        let t364 = t358 + t360[k];
+        let t365 = w4z * dw4y_dq[k] - w4y * dw3y_dq[k];
+        let du4_23_dq = t365 - ddw4x_dq[k];
+        let du4_31_dq = t363 - ddw4y_dq[k];
+        let du4_32_dq = ddw4x_dq[k] + t365;
+        t366[k] = da4x_dq + 0.0825 * t361 + 0.384 * du4_12_dq;
+        da5z_dq[k] = da4y_dq - 0.0825 * du4_21_dq - 0.384 * t364;
+        t367[k] = da4z_dq[k] + 0.384 * du4_32_dq - 0.0825 * du4_31_dq;
+        t386[k] = 2.0 * w5z * dw4y_dq[k];
+        dac4x_dq[k] = da4x_dq + 0.05317 * t361 + 0.104_419 * du4_12_dq
             + 0.027_454 * du4_13_dq;
-        dac4y_dq[k] = da4y_dq - 0.05317 * du4_21_dq - 0.104_419 * t278
+        dac4y_dq[k] = da4y_dq - 0.05317 * du4_21_dq - 0.104_419 * t364
             + 0.027_454 * du4_23_dq;
         dac4z_dq[k] = da4z_dq[k] + 0.104_419 * du4_32_dq - 0.05317 * du4_31_dq
-            - 0.027_454 * (t272 + t273);
+            - 0.027_454 * (t358 + t359);
         didw4x_dq[k] = 0.025_853 * ddw4x_dq[k] + 0.007_796 * ddw4y_dq[k]
             + 0.001_332 * ddw3y_dq[k];
         didw4y_dq[k] = 0.007_796 * ddw4x_dq[k] + 0.019_552 * ddw4y_dq[k]
@@ -5192,20 +5259,13 @@ pub fn inverse_dynamics_derivatives(
         diw4z_dq[k] = 0.008_641 * dw4y_dq[k] - 0.001_332 * dw4x_dq[k]
             - 0.028_323 * dw3y_dq[k];
     }
-    let mut t282 = [0.0; DOF];
-    let mut t283 = [0.0; DOF];
-    for k in 4..5 {
-        let direction = &DIRECTIONS[k];
-        t282[k] = s5 * direction[4];
-        t283[k] = c5 * direction[4];
-    }
     let mut dw5x_dq = [0.0; DOF];
     let mut dw5y_dq = [0.0; DOF];
     let mut da5x_dq = [0.0; DOF];
     let mut da5y_dq = [0.0; DOF];
     let mut ddw5x_dq = [0.0; DOF];
     let mut ddw5y_dq = [0.0; DOF];
-    let mut t288 = [0.0; DOF];
+    let mut t370 = [0.0; DOF];
     let mut dac5x_dq = [0.0; DOF];
     let mut dac5y_dq = [0.0; DOF];
     let mut dac5z_dq = [0.0; DOF];
@@ -5216,33 +5276,37 @@ pub fn inverse_dynamics_derivatives(
     let mut diw5y_dq = [0.0; DOF];
     let mut diw5z_dq = [0.0; DOF];
     for k in 1..5 {
-        dw5x_dq[k] = c5 * dw4x_dq[k] - w4x * t282[k] - (w4z * t283[k] - s5 * dw3y_dq[k]);
-        dw5y_dq[k] = (w4z * t282[k] + c5 * dw3y_dq[k])
-            - (w4x * t283[k] + s5 * dw4x_dq[k]);
-        da5x_dq[k] = c5 * t280[k] - t29 * t282[k] - (t30 * t283[k] + s5 * t281[k]);
-        da5y_dq[k] = -(t29 * t283[k] + s5 * t280[k]) - (c5 * t281[k] - t30 * t282[k]);
-        ddw5x_dq[k] = c5 * ddw4x_dq[k] - dw4x * t282[k]
-            - (dw4z * t283[k] - s5 * ddw3y_dq[k]) + qd[4] * dw5y_dq[k];
-        ddw5y_dq[k] = (dw4z * t282[k] + c5 * ddw3y_dq[k])
-            - (dw4x * t283[k] + s5 * ddw4x_dq[k]) - qd[4] * dw5x_dq[k];
-        t288[k] = -2.0 * w6z * dw5y_dq[k];
-        let t304 = 2.0 * w5x * dw5x_dq[k];
-        let t305 = 2.0 * w5y * dw5y_dq[k];
-        let t307 = w5y * dw5x_dq[k] + w5x * dw5y_dq[k];
-        let du5_12_dq = t307 - ddw4y_dq[k];
-        let t308 = w5z * dw5x_dq[k] + w5x * dw4y_dq[k];
-        let du5_13_dq = ddw5y_dq[k] + t308;
-        let du5_21_dq = ddw4y_dq[k] + t307;
-        let t309 = w5z * dw5y_dq[k] + w5y * dw4y_dq[k];
-        let du5_23_dq = t309 - ddw5x_dq[k];
-        let du5_31_dq = t308 - ddw5y_dq[k];
-        let du5_32_dq = ddw5x_dq[k] + t309;
-        dac5x_dq[k] = da5x_dq[k] + 0.011_953 * (t305 + t306[k]) + 0.041_065 * du5_12_dq
+        let direction = &DIRECTIONS[k];
+        dw5x_dq[k] = c5 * dw4x_dq[k] - direction[4] * t52
+            - (direction[4] * t53 - s5 * dw3y_dq[k]);
+        dw5y_dq[k] = (direction[4] * t51 + c5 * dw3y_dq[k])
+            - (direction[4] * t50 + s5 * dw4x_dq[k]);
+        da5x_dq[k] = c5 * t366[k] - direction[4] * t60
+            - (direction[4] * t61 + s5 * t367[k]);
+        da5y_dq[k] = -(direction[4] * t58 + s5 * t366[k])
+            - (c5 * t367[k] - direction[4] * t59);
+        ddw5x_dq[k] = c5 * ddw4x_dq[k] - direction[4] * t56
+            - (direction[4] * t57 - s5 * ddw3y_dq[k]) + qd[4] * dw5y_dq[k];
+        ddw5y_dq[k] = (direction[4] * t55 + c5 * ddw3y_dq[k])
+            - (direction[4] * t54 + s5 * ddw4x_dq[k]) - qd[4] * dw5x_dq[k];
+        t370[k] = -2.0 * w6z * dw5y_dq[k];
+        let t384 = 2.0 * w5x * dw5x_dq[k];
+        let t385 = 2.0 * w5y * dw5y_dq[k];
+        let t387 = w5y * dw5x_dq[k] + w5x * dw5y_dq[k];
+        let du5_12_dq = t387 - ddw4y_dq[k];
+        let t388 = w5z * dw5x_dq[k] + w5x * dw4y_dq[k];
+        let du5_13_dq = ddw5y_dq[k] + t388;
+        let du5_21_dq = ddw4y_dq[k] + t387;
+        let t389 = w5z * dw5y_dq[k] + w5y * dw4y_dq[k];
+        let du5_23_dq = t389 - ddw5x_dq[k];
+        let du5_31_dq = t388 - ddw5y_dq[k];
+        let du5_32_dq = ddw5x_dq[k] + t389;
+        dac5x_dq[k] = da5x_dq[k] + 0.011_953 * (t385 + t386[k]) + 0.041_065 * du5_12_dq
             - 0.038_437 * du5_13_dq;
-        dac5y_dq[k] = da5y_dq[k] - 0.011_953 * du5_21_dq - 0.041_065 * (t304 + t306[k])
+        dac5y_dq[k] = da5y_dq[k] - 0.011_953 * du5_21_dq - 0.041_065 * (t384 + t386[k])
             - 0.038_437 * du5_23_dq;
         dac5z_dq[k] = da5z_dq[k] - 0.011_953 * du5_31_dq + 0.041_065 * du5_32_dq
-            + 0.038_437 * (t304 + t305);
+            + 0.038_437 * (t384 + t385);
         didw5x_dq[k] = 0.035_549 * ddw5x_dq[k] - 0.002_117 * ddw5y_dq[k]
             - 0.004_037 * ddw4y_dq[k];
         didw5y_dq[k] = 0.029_474 * ddw5y_dq[k] - 0.002_117 * ddw5x_dq[k]
@@ -5256,21 +5320,14 @@ pub fn inverse_dynamics_derivatives(
         diw5z_dq[k] = 0.000_229 * dw5y_dq[k] - 0.004_037 * dw5x_dq[k]
             + 0.008_627 * dw4y_dq[k];
     }
-    let mut t284 = [0.0; DOF];
-    let mut t285 = [0.0; DOF];
-    for k in 5..6 {
-        let direction = &DIRECTIONS[k];
-        t284[k] = s6 * direction[5];
-        t285[k] = c6 * direction[5];
-    }
     let mut dw6x_dq = [0.0; DOF];
     let mut dw6y_dq = [0.0; DOF];
     let mut ddw6x_dq = [0.0; DOF];
     let mut ddw6y_dq = [0.0; DOF];
-    let mut t293 = [0.0; DOF];
+    let mut t375 = [0.0; DOF];
     let mut da7z_dq = [0.0; DOF];
-    let mut t294 = [0.0; DOF];
-    let mut t299 = [0.0; DOF];
+    let mut t376 = [0.0; DOF];
+    let mut t379 = [0.0; DOF];
     let mut dac6x_dq = [0.0; DOF];
     let mut dac6y_dq = [0.0; DOF];
     let mut dac6z_dq = [0.0; DOF];
@@ -5281,37 +5338,39 @@ pub fn inverse_dynamics_derivatives(
     let mut diw6y_dq = [0.0; DOF];
     let mut diw6z_dq = [0.0; DOF];
     for k in 1..6 {
-        dw6x_dq[k] = c6 * dw5x_dq[k] - w5x * t284[k] + w5z * t285[k] + s6 * dw4y_dq[k];
-        dw6y_dq[k] = c6 * dw4y_dq[k] - w5z * t284[k] - (w5x * t285[k] + s6 * dw5x_dq[k]);
-        let da6x_dq = c6 * da5x_dq[k] - a5x * t284[k] + a5z * t285[k] + s6 * da5z_dq[k];
-        let da6y_dq = c6 * da5z_dq[k] - a5z * t284[k]
-            - (a5x * t285[k] + s6 * da5x_dq[k]);
-        ddw6x_dq[k] = c6 * ddw5x_dq[k] - dw5x * t284[k] + dw5z * t285[k]
-            + s6 * ddw4y_dq[k] + qd[5] * dw6y_dq[k];
-        ddw6y_dq[k] = c6 * ddw4y_dq[k] - dw5z * t284[k]
-            - (dw5x * t285[k] + s6 * ddw5x_dq[k]) - qd[5] * dw6x_dq[k];
-        let t286 = 2.0 * w6x * dw6x_dq[k];
-        let t287 = 2.0 * w6y * dw6y_dq[k];
-        let t289 = t287 + t288[k];
-        let t290 = w6y * dw6x_dq[k] + w6x * dw6y_dq[k];
-        let du6_12_dq = ddw5y_dq[k] + t290;
-        let t291 = w6z * dw6x_dq[k] - w6x * dw5y_dq[k];
-        let du6_13_dq = ddw6y_dq[k] + t291;
-        let du6_21_dq = t290 - ddw5y_dq[k];
-        let t292 = w6z * dw6y_dq[k] - w6y * dw5y_dq[k];
-        let du6_23_dq = t292 - ddw6x_dq[k];
-        let du6_31_dq = t291 - ddw6y_dq[k];
-        let du6_32_dq = ddw6x_dq[k] + t292;
-        t293[k] = da6x_dq - 0.088 * t289;
+        let direction = &DIRECTIONS[k];
+        dw6x_dq[k] = c6 * dw5x_dq[k] + s6 * dw4y_dq[k] + direction[5] * w6y;
+        dw6y_dq[k] = c6 * dw4y_dq[k] - direction[5] * t63
+            - (direction[5] * t62 + s6 * dw5x_dq[k]);
+        let da6x_dq = c6 * da5x_dq[k] + s6 * da5z_dq[k] + direction[5] * a6y;
+        let da6y_dq = c6 * da5z_dq[k] - direction[5] * t68
+            - (direction[5] * t67 + s6 * da5x_dq[k]);
+        ddw6x_dq[k] = c6 * ddw5x_dq[k] + s6 * ddw4y_dq[k] + direction[5] * t66
+            + qd[5] * dw6y_dq[k];
+        ddw6y_dq[k] = c6 * ddw4y_dq[k] - direction[5] * t65
+            - (direction[5] * t64 + s6 * ddw5x_dq[k]) - qd[5] * dw6x_dq[k];
+        let t368 = 2.0 * w6x * dw6x_dq[k];
+        let t369 = 2.0 * w6y * dw6y_dq[k];
+        let t371 = t369 + t370[k];
+        let t372 = w6y * dw6x_dq[k] + w6x * dw6y_dq[k];
+        let du6_12_dq = ddw5y_dq[k] + t372;
+        let t373 = w6z * dw6x_dq[k] - w6x * dw5y_dq[k];
+        let du6_13_dq = ddw6y_dq[k] + t373;
+        let du6_21_dq = t372 - ddw5y_dq[k];
+        let t374 = w6z * dw6y_dq[k] - w6y * dw5y_dq[k];
+        let du6_23_dq = t374 - ddw6x_dq[k];
+        let du6_31_dq = t373 - ddw6y_dq[k];
+        let du6_32_dq = ddw6x_dq[k] + t374;
+        t375[k] = da6x_dq - 0.088 * t371;
         da7z_dq[k] = -(da6y_dq + 0.088 * du6_21_dq);
-        t294[k] = 0.088 * du6_31_dq - da5y_dq[k];
-        t299[k] = -2.0 * w7z * dw6y_dq[k];
-        dac6x_dq[k] = da6x_dq - 0.060_149 * t289 - 0.014_117 * du6_12_dq
+        t376[k] = 0.088 * du6_31_dq - da5y_dq[k];
+        t379[k] = -2.0 * w7z * dw6y_dq[k];
+        dac6x_dq[k] = da6x_dq - 0.060_149 * t371 - 0.014_117 * du6_12_dq
             - 0.010_517 * du6_13_dq;
-        dac6y_dq[k] = da6y_dq + 0.060_149 * du6_21_dq + 0.014_117 * (t286 + t288[k])
+        dac6y_dq[k] = da6y_dq + 0.060_149 * du6_21_dq + 0.014_117 * (t368 + t370[k])
             - 0.010_517 * du6_23_dq;
         dac6z_dq[k] = 0.060_149 * du6_31_dq - da5y_dq[k] - 0.014_117 * du6_32_dq
-            + 0.010_517 * (t286 + t287);
+            + 0.010_517 * (t368 + t369);
         didw6x_dq[k] = 0.001_964 * ddw6x_dq[k] + 0.000_109 * ddw6y_dq[k]
             + 0.001_158 * ddw5y_dq[k];
         didw6y_dq[k] = 0.000_109 * ddw6x_dq[k] + 0.004_354 * ddw6y_dq[k]
@@ -5325,13 +5384,6 @@ pub fn inverse_dynamics_derivatives(
         diw6z_dq[k] = 0.000_341 * dw6y_dq[k] - 0.001_158 * dw6x_dq[k]
             - 0.005_433 * dw5y_dq[k];
     }
-    let mut t295 = [0.0; DOF];
-    let mut t296 = [0.0; DOF];
-    for k in 6..7 {
-        let direction = &DIRECTIONS[k];
-        t295[k] = s7 * direction[6];
-        t296[k] = c7 * direction[6];
-    }
     let mut dtau7_dq = [0.0; DOF];
     let mut dtau6_dq = [0.0; DOF];
     let mut dtau5_dq = [0.0; DOF];
@@ -5340,35 +5392,37 @@ pub fn inverse_dynamics_derivatives(
     let mut dtau2_dq = [0.0; DOF];
     let mut dtau1_dq = [0.0; DOF];
     for k in 1..7 {
-        let dw7x_dq = c7 * dw6x_dq[k] - w6x * t295[k] + w6z * t296[k] - s7 * dw5y_dq[k];
-        let dw7y_dq = -w6z * t295[k] - c7 * dw5y_dq[k]
-            - (w6x * t296[k] + s7 * dw6x_dq[k]);
-        let da7x_dq = c7 * t293[k] - t38 * t295[k] + t39 * t296[k] + s7 * t294[k];
-        let da7y_dq = c7 * t294[k] - t39 * t295[k] - (t38 * t296[k] + s7 * t293[k]);
-        let ddw7x_dq = c7 * ddw6x_dq[k] - dw6x * t295[k] + dw6z * t296[k]
-            - s7 * ddw5y_dq[k] + qd[6] * dw7y_dq;
-        let ddw7y_dq = -dw6z * t295[k] - c7 * ddw5y_dq[k]
-            - (dw6x * t296[k] + s7 * ddw6x_dq[k]) - qd[6] * dw7x_dq;
-        let t297 = 2.0 * w7x * dw7x_dq;
-        let t298 = 2.0 * w7y * dw7y_dq;
-        let t300 = w7y * dw7x_dq + w7x * dw7y_dq;
-        let du7_12_dq = ddw6y_dq[k] + t300;
-        let t301 = w7z * dw7x_dq - w7x * dw6y_dq[k];
-        let du7_13_dq = ddw7y_dq + t301;
-        let du7_21_dq = t300 - ddw6y_dq[k];
-        let t302 = w7z * dw7y_dq - w7y * dw6y_dq[k];
-        let du7_23_dq = t302 - ddw7x_dq;
-        let du7_31_dq = t301 - ddw7y_dq;
-        let du7_32_dq = ddw7x_dq + t302;
-        let dac7x_dq = da7x_dq - 0.001_720_874_297_628_655_5 * (t298 + t299[k])
+        let direction = &DIRECTIONS[k];
+        let dw7x_dq = c7 * dw6x_dq[k] - s7 * dw5y_dq[k] + direction[6] * w7y;
+        let dw7y_dq = -direction[6] * t79 - c7 * dw5y_dq[k]
+            - (direction[6] * t78 + s7 * dw6x_dq[k]);
+        let da7x_dq = c7 * t375[k] + s7 * t376[k] + direction[6] * a7y;
+        let da7y_dq = c7 * t376[k] - direction[6] * t84
+            - (direction[6] * t83 + s7 * t375[k]);
+        let ddw7x_dq = c7 * ddw6x_dq[k] - s7 * ddw5y_dq[k] + direction[6] * t82
+            + qd[6] * dw7y_dq;
+        let ddw7y_dq = -direction[6] * t81 - c7 * ddw5y_dq[k]
+            - (direction[6] * t80 + s7 * ddw6x_dq[k]) - qd[6] * dw7x_dq;
+        let t377 = 2.0 * w7x * dw7x_dq;
+        let t378 = 2.0 * w7y * dw7y_dq;
+        let t380 = w7y * dw7x_dq + w7x * dw7y_dq;
+        let du7_12_dq = ddw6y_dq[k] + t380;
+        let t381 = w7z * dw7x_dq - w7x * dw6y_dq[k];
+        let du7_13_dq = ddw7y_dq + t381;
+        let du7_21_dq = t380 - ddw6y_dq[k];
+        let t382 = w7z * dw7y_dq - w7y * dw6y_dq[k];
+        let du7_23_dq = t382 - ddw7x_dq;
+        let du7_31_dq = t381 - ddw7y_dq;
+        let du7_32_dq = ddw7x_dq + t382;
+        let dac7x_dq = da7x_dq - 0.001_720_874_297_628_655_5 * (t378 + t379[k])
             + 0.001_360_354_417_161_229_6 * du7_12_dq
             + 0.100_485_281_148_655_79 * du7_13_dq;
         let dac7y_dq = da7y_dq + 0.001_720_874_297_628_655_5 * du7_21_dq
-            - 0.001_360_354_417_161_229_6 * (t297 + t299[k])
+            - 0.001_360_354_417_161_229_6 * (t377 + t379[k])
             + 0.100_485_281_148_655_79 * du7_23_dq;
         let dac7z_dq = da7z_dq[k] + 0.001_720_874_297_628_655_5 * du7_31_dq
             + 0.001_360_354_417_161_229_6 * du7_32_dq
-            - 0.100_485_281_148_655_79 * (t297 + t298);
+            - 0.100_485_281_148_655_79 * (t377 + t378);
         let df7x_dq = 1.495_522 * dac7x_dq;
         let df7y_dq = 1.495_522 * dac7y_dq;
         let df7z_dq = 1.495_522 * dac7z_dq;
@@ -5399,86 +5453,84 @@ pub fn inverse_dynamics_derivatives(
         dtau7_dq[k] = didw7z_dq + iw7y * dw7x_dq + w7x * diw7y_dq
             - (iw7x * dw7y_dq + w7y * diw7x_dq) + 0.002_573_605_371_338_202 * dac7y_dq
             - 0.002_034_439_958_661_796_5 * dac7x_dq;
-        let t303 = f7x * t296[k] + s7 * df7x_dq + c7 * df7y_dq - f7y * t295[k];
-        let df6x_dq = c7 * df7x_dq - f7x * t295[k] - (f7y * t296[k] + s7 * df7y_dq)
-            + 1.666_555 * dac6x_dq[k];
+        let t383 = s7 * df7x_dq + c7 * df7y_dq + direction[6] * t91;
+        let df6x_dq = c7 * df7x_dq - direction[6] * t92
+            - (direction[6] * t93 + s7 * df7y_dq) + 1.666_555 * dac6x_dq[k];
         let df6y_dq = 1.666_555 * dac6y_dq[k] - df7z_dq;
-        let df6z_dq = t303 + 1.666_555 * dac6z_dq[k];
-        let dn6x_dq = c7 * dn7x_dq - n7x * t295[k] - (n7y * t296[k] + s7 * dn7y_dq)
-            + didw6x_dq[k] + iw6z * dw6y_dq[k] + w6y * diw6z_dq[k]
-            - (w6z * diw6y_dq[k] - iw6y * dw5y_dq[k])
+        let df6z_dq = t383 + 1.666_555 * dac6z_dq[k];
+        let dn6x_dq = c7 * dn7x_dq - direction[6] * t96
+            - (direction[6] * t97 + s7 * dn7y_dq) + didw6x_dq[k] + iw6z * dw6y_dq[k]
+            + w6y * diw6z_dq[k] - (w6z * diw6y_dq[k] - iw6y * dw5y_dq[k])
             + 0.017_527_158_935_000_002 * dac6y_dq[k] - 0.023_526_756_935 * dac6z_dq[k];
-        let dn6y_dq = -dtau7_dq[k] - 0.088 * t303 + didw6y_dq[k] + w6z * diw6x_dq[k]
+        let dn6y_dq = -dtau7_dq[k] - 0.088 * t383 + didw6y_dq[k] + w6z * diw6x_dq[k]
             - iw6x * dw5y_dq[k] - (iw6z * dw6x_dq[k] + w6x * diw6z_dq[k])
             - 0.017_527_158_935_000_002 * dac6x_dq[k]
             - 0.100_241_616_695_000_01 * dac6z_dq[k];
-        dtau6_dq[k] = n7x * t296[k] + s7 * dn7x_dq + c7 * dn7y_dq - n7y * t295[k]
+        dtau6_dq[k] = s7 * dn7x_dq + c7 * dn7y_dq + direction[6] * t95
             - 0.131_605_936 * dac7z_dq + didw6z_dq[k] + iw6y * dw6x_dq[k]
             + w6x * diw6y_dq[k] - (iw6x * dw6y_dq[k] + w6y * diw6x_dq[k])
             + 0.100_241_616_695_000_01 * dac6y_dq[k] + 0.023_526_756_935 * dac6x_dq[k];
-        let df5x_dq = c6 * df6x_dq - f6x * t284[k] - (f6y * t285[k] + s6 * df6y_dq)
-            + 1.225_946 * dac5x_dq[k];
+        let df5x_dq = c6 * df6x_dq - direction[5] * t99
+            - (direction[5] * t100 + s6 * df6y_dq) + 1.225_946 * dac5x_dq[k];
         let df5y_dq = 1.225_946 * dac5y_dq[k] - df6z_dq;
-        let df5z_dq = f6x * t285[k] + s6 * df6x_dq + c6 * df6y_dq - f6y * t284[k]
+        let df5z_dq = s6 * df6x_dq + c6 * df6y_dq + direction[5] * t98
             + 1.225_946 * dac5z_dq[k];
-        let dn5x_dq = c6 * dn6x_dq - n6x * t284[k] - (n6y * t285[k] + s6 * dn6y_dq)
-            + didw5x_dq[k] + iw5z * dw5y_dq[k] + w5y * diw5z_dq[k]
-            - (iw5y * dw4y_dq[k] + w5z * diw5y_dq[k]) + 0.050_343_472_49 * dac5z_dq[k]
-            + 0.047_121_686_402 * dac5y_dq[k];
+        let dn5x_dq = c6 * dn6x_dq - direction[5] * t102
+            - (direction[5] * t103 + s6 * dn6y_dq) + didw5x_dq[k] + iw5z * dw5y_dq[k]
+            + w5y * diw5z_dq[k] - (iw5y * dw4y_dq[k] + w5z * diw5y_dq[k])
+            + 0.050_343_472_49 * dac5z_dq[k] + 0.047_121_686_402 * dac5y_dq[k];
         let dn5y_dq = didw5y_dq[k] + iw5x * dw4y_dq[k] + w5z * diw5x_dq[k]
             - (iw5z * dw5x_dq[k] + w5x * diw5z_dq[k]) + 0.014_653_732_538 * dac5z_dq[k]
             - 0.047_121_686_402 * dac5x_dq[k] - dtau6_dq[k];
-        dtau5_dq[k] = n6x * t285[k] + s6 * dn6x_dq + c6 * dn6y_dq - n6y * t284[k]
-            + didw5z_dq[k] + iw5y * dw5x_dq[k] + w5x * diw5y_dq[k]
+        dtau5_dq[k] = s6 * dn6x_dq + c6 * dn6y_dq + direction[5] * t101 + didw5z_dq[k]
+            + iw5y * dw5x_dq[k] + w5x * diw5y_dq[k]
             - (iw5x * dw5y_dq[k] + w5y * diw5x_dq[k]) - 0.014_653_732_538 * dac5y_dq[k]
             - 0.050_343_472_49 * dac5x_dq[k];
-        let t310 = c5 * df5x_dq - f5x * t282[k] - (f5y * t283[k] + s5 * df5y_dq);
-        let t311 = f5x * t283[k] + s5 * df5x_dq + c5 * df5y_dq - f5y * t282[k];
-        let df4x_dq = t310 + 3.587_895 * dac4x_dq[k];
+        let t390 = c5 * df5x_dq - direction[4] * t111
+            - (direction[4] * t112 + s5 * df5y_dq);
+        let t391 = s5 * df5x_dq + c5 * df5y_dq + direction[4] * t110;
+        let df4x_dq = t390 + 3.587_895 * dac4x_dq[k];
         let df4y_dq = df5z_dq + 3.587_895 * dac4y_dq[k];
-        let df4z_dq = 3.587_895 * dac4z_dq[k] - t311;
-        let dn4x_dq = c5 * dn5x_dq - n5x * t282[k] - (n5y * t283[k] + s5 * dn5y_dq)
-            - 0.384 * t311 + didw4x_dq[k] + iw4z * dw4y_dq[k] + w4y * diw4z_dq[k]
+        let df4z_dq = 3.587_895 * dac4z_dq[k] - t391;
+        let dn4x_dq = c5 * dn5x_dq - direction[4] * t115
+            - (direction[4] * t116 + s5 * dn5y_dq) - 0.384 * t391 + didw4x_dq[k]
+            + iw4z * dw4y_dq[k] + w4y * diw4z_dq[k]
             - (w4z * diw4y_dq[k] - iw4y * dw3y_dq[k]) + 0.374_644_408_005 * dac4z_dq[k]
             - 0.098_502_069_33 * dac4y_dq[k];
-        let dn4y_dq = dtau5_dq[k] - 0.0825 * t311 + didw4y_dq[k] + w4z * diw4x_dq[k]
+        let dn4y_dq = dtau5_dq[k] - 0.0825 * t391 + didw4y_dq[k] + w4z * diw4x_dq[k]
             - iw4x * dw3y_dq[k] - (iw4z * dw4x_dq[k] + w4x * diw4z_dq[k])
             + 0.098_502_069_33 * dac4x_dq[k] + 0.190_768_377_15 * dac4z_dq[k];
-        dtau4_dq[k] = -0.0825 * df5z_dq - 0.384 * t310
-            - (n5x * t283[k] + s5 * dn5x_dq + c5 * dn5y_dq - n5y * t282[k])
-            + didw4z_dq[k] + iw4y * dw4x_dq[k] + w4x * diw4y_dq[k]
+        dtau4_dq[k] = -0.0825 * df5z_dq - 0.384 * t390
+            - (s5 * dn5x_dq + c5 * dn5y_dq + direction[4] * t114) + didw4z_dq[k]
+            + iw4y * dw4x_dq[k] + w4x * diw4y_dq[k]
             - (iw4x * dw4y_dq[k] + w4y * diw4x_dq[k]) - 0.190_768_377_15 * dac4y_dq[k]
             - 0.374_644_408_005 * dac4x_dq[k];
-        let df3x_dq = c4 * df4x_dq - f4x * t270[k] - (f4y * t271[k] + s4 * df4y_dq)
-            + 3.228_604 * dac3x_dq[k];
+        let df3x_dq = c4 * df4x_dq - direction[3] * t118
+            - (direction[3] * t119 + s4 * df4y_dq) + 3.228_604 * dac3x_dq[k];
         let df3y_dq = 3.228_604 * dac3y_dq[k] - df4z_dq;
-        let dn3x_dq = c4 * dn4x_dq - n4x * t270[k] - (n4y * t271[k] + s4 * dn4y_dq)
-            + didw3x_dq[k] + iw3z * dw3y_dq[k] + w3y * diw3z_dq[k]
-            - (w3z * diw3y_dq[k] - iw3y * t252[k]) + 0.126_729_164_208 * dac3z_dq[k]
-            + 0.214_708_623_208 * dac3y_dq[k];
+        let dn3x_dq = c4 * dn4x_dq - direction[3] * t121
+            - (direction[3] * t122 + s4 * dn4y_dq) + didw3x_dq[k] + iw3z * dw3y_dq[k]
+            + w3y * diw3z_dq[k] - (w3z * diw3y_dq[k] - direction[1] * t398)
+            + 0.126_729_164_208 * dac3z_dq[k] + 0.214_708_623_208 * dac3y_dq[k];
         let dn3y_dq = -dtau4_dq[k]
-            - 0.0825 * (f4x * t271[k] + s4 * df4x_dq + c4 * df4y_dq - f4y * t270[k])
-            + didw3y_dq[k] + w3z * diw3x_dq[k] - iw3x * t252[k]
+            - 0.0825 * (s4 * df4x_dq + c4 * df4y_dq + direction[3] * t117) + didw3y_dq[k]
+            + w3z * diw3x_dq[k] - direction[1] * t399
             - (iw3z * dw3x_dq[k] + w3x * diw3z_dq[k]) - 0.214_708_623_208 * dac3x_dq[k]
             - 0.088_844_724_872 * dac3z_dq[k];
-        dtau3_dq[k] = n4x * t271[k] + s4 * dn4x_dq + c4 * dn4y_dq - n4y * t270[k]
+        dtau3_dq[k] = s4 * dn4x_dq + c4 * dn4y_dq + direction[3] * t120
             - 0.0825 * df4z_dq + didw3z_dq[k] + iw3y * dw3x_dq[k] + w3x * diw3y_dq[k]
             - (iw3x * dw3y_dq[k] + w3y * diw3x_dq[k]) + 0.088_844_724_872 * dac3y_dq[k]
             - 0.126_729_164_208 * dac3x_dq[k];
-        let dn2x_dq = c3 * dn3x_dq - n3x * t259[k] - (n3y * t260[k] + s3 * dn3y_dq)
-            - 0.316 * (f3x * t260[k] + s3 * df3x_dq + c3 * df3y_dq - f3y * t259[k])
-            + didw2x_dq[k] - (t2 * diw2z_dq[k] - iw2z * t252[k]) - qd[1] * diw2y_dq[k]
-            - 0.018_579_714_719_999_998 * dac2z_dq[k]
-            - 0.002_261_006_369_999_999_7 * dac2y_dq[k];
-        let dn2y_dq = didw2y_dq[k] + qd[1] * diw2x_dq[k] + iw2z * t251[k]
-            + t1 * diw2z_dq[k] + 0.002_261_006_369_999_999_7 * dac2x_dq[k]
-            + 0.002_031_994_566 * dac2z_dq[k] - dtau3_dq[k];
-        dtau2_dq[k] = n3x * t260[k] + s3 * dn3x_dq + c3 * dn3y_dq - n3y * t259[k]
-            + 0.316 * (c3 * df3x_dq - f3x * t259[k] - (f3y * t260[k] + s3 * df3y_dq))
-            + didw2z_dq[k] + t2 * diw2x_dq[k] - iw2x * t252[k]
-            - (iw2y * t251[k] + t1 * diw2y_dq[k])
-            + 0.018_579_714_719_999_998 * dac2x_dq[k] - 0.002_031_994_566 * dac2y_dq[k];
-        dtau1_dq[k] = -(n2x * t250[k] + s2 * dn2x_dq + c2 * dn2y_dq - n2y * t249[k]);
+        let dn2x_dq = c3 * dn3x_dq - direction[2] * t126
+            - (direction[2] * t127 + s3 * dn3y_dq)
+            - 0.316 * (s3 * df3x_dq + c3 * df3y_dq + direction[2] * t400)
+            + direction[1] * t407;
+        let dn2y_dq = direction[1] * t408 - dtau3_dq[k];
+        dtau2_dq[k] = s3 * dn3x_dq + c3 * dn3y_dq + direction[2] * t125
+            + 0.316
+                * (c3 * df3x_dq - direction[2] * t123
+                    - (direction[2] * t124 + s3 * df3y_dq)) + direction[1] * t409;
+        dtau1_dq[k] = -(s2 * dn2x_dq + c2 * dn2y_dq + direction[1] * t410);
     }
     (
         [dtau1_dq, dtau2_dq, dtau3_dq, dtau4_dq, dtau5_dq, dtau6_dq, dtau7_dq],
@@ -6744,7 +6796,7 @@ pub fn forward_dynamics_batch(
 /// 8. `∂τ/∂q` of the torques at those accelerations, one column in each pass of a loop over the joints whose motion the value depends on (`dtau1_dq[k]`), and `∂τ/∂q̇ = 2C + diag(viscous)` from the Christoffel symbols of `M` (`dtau1_dqd2`).
 /// 9. Each column of `∂q̈/∂q̇` and `M⁻¹` by the same factors, `M x = −∂τ/∂q̇ⱼ`, `M x = eⱼ`, before the loops, and of `∂q̈/∂q`, `M x = −∂τ/∂qⱼ`, after them on the loops' arrays (`dqdd1_dq2` from `dtau1_dq[1]`, …, `dqdd1_dtau2`).
 ///
-/// Computed in the recursion in loops over the joints' directions (4665 mul, 4620 add, 7 div, 6 trig; the unrolled recursion would take 4504 mul, 3989 add, 7 div, 6 trig; the unrolled Newton–Euler would take 5520 mul, 4682 add, 7 div, 6 trig).
+/// Computed in the recursion in loops over the joints' directions (4645 mul, 4508 add, 7 div, 6 trig; the unrolled recursion would take 4504 mul, 3989 add, 7 div, 6 trig; the unrolled Newton–Euler would take 5520 mul, 4682 add, 7 div, 6 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -7143,125 +7195,139 @@ pub fn forward_dynamics_derivatives(
     let t216 = a2x - 0.316 * u2_12;
     let a3z = -(a2y + 0.316 * t215);
     let t217 = -0.632 * dw2x;
-    let w3x = s3 * qd[1] - c3 * t210;
-    let w3y = s3 * t210 + c3 * qd[1];
+    let t218 = c3 * t210;
+    let t219 = s3 * qd[1];
+    let w3x = t219 - t218;
+    let t220 = s3 * t210;
+    let t221 = c3 * qd[1];
+    let w3y = t220 + t221;
     let a3x = c3 * t216 + s3 * t217;
     let a3y = c3 * t217 - s3 * t216;
-    let t218 = qd[2] * w3y;
-    let t219 = -qd[2] * w3x;
+    let t222 = qd[2] * w3y;
+    let t223 = -qd[2] * w3x;
     let w3z = qd[2] + t211;
-    let dw3x = c3 * dw2x + t218;
-    let dw3y = t219 - s3 * dw2x;
-    let t220 = w3x * w3x;
-    let t221 = w3y * w3y;
-    let t222 = w3z * w3z;
-    let t223 = t221 + t222;
-    let t224 = w3x * w3y;
-    let u3_12 = dw2y + t224;
-    let t225 = w3x * w3z;
-    let u3_13 = dw3y + t225;
-    let u3_21 = t224 - dw2y;
-    let t226 = w3y * w3z;
-    let u3_23 = t226 - dw3x;
-    let u3_31 = t225 - dw3y;
-    let u3_32 = dw3x + t226;
-    let t227 = -0.0825 * t223;
-    let t228 = a3x + t227;
+    let dw3x = c3 * dw2x + t222;
+    let dw3y = t223 - s3 * dw2x;
+    let t224 = w3x * w3x;
+    let t225 = w3y * w3y;
+    let t226 = w3z * w3z;
+    let t227 = t225 + t226;
+    let t228 = w3x * w3y;
+    let u3_12 = dw2y + t228;
+    let t229 = w3x * w3z;
+    let u3_13 = dw3y + t229;
+    let u3_21 = t228 - dw2y;
+    let t230 = w3y * w3z;
+    let u3_23 = t230 - dw3x;
+    let u3_31 = t229 - dw3y;
+    let u3_32 = dw3x + t230;
+    let t231 = -0.0825 * t227;
+    let t232 = a3x + t231;
     let a4z = -(a3y + 0.0825 * u3_21);
-    let t229 = a3z + 0.0825 * u3_31;
-    let w4x = c4 * w3x + s4 * w3z;
+    let t233 = a3z + 0.0825 * u3_31;
+    let t234 = c4 * w3x;
+    let t235 = s4 * w3z;
+    let w4x = t234 + t235;
     let w4y = c4 * w3z - s4 * w3x;
-    let a4x = c4 * t228 + s4 * t229;
-    let a4y = c4 * t229 - s4 * t228;
-    let t230 = qd[3] * w4y;
-    let t231 = -qd[3] * w4x;
+    let a4x = c4 * t232 + s4 * t233;
+    let a4y = c4 * t233 - s4 * t232;
+    let t236 = qd[3] * w4y;
+    let t237 = -qd[3] * w4x;
     let w4z = qd[3] - w3y;
-    let dw4x = c4 * dw3x - s4 * dw2y + t230;
-    let dw4y = -s4 * dw3x - c4 * dw2y + t231;
-    let t232 = w4x * w4x;
-    let t233 = w4y * w4y;
-    let t234 = w4z * w4z;
-    let t235 = t233 + t234;
-    let t236 = w4x * w4y;
-    let u4_12 = dw3y + t236;
-    let t237 = w4x * w4z;
-    let u4_13 = dw4y + t237;
-    let u4_21 = t236 - dw3y;
-    let t238 = t232 + t234;
-    let t239 = w4y * w4z;
-    let u4_23 = t239 - dw4x;
-    let u4_31 = t237 - dw4y;
-    let u4_32 = dw4x + t239;
-    let t240 = 0.0825 * t235;
-    let t241 = a4x + t240 + 0.384 * u4_12;
-    let t242 = -0.384 * t238;
-    let a5z = a4y - 0.0825 * u4_21 + t242;
-    let t243 = a4z + 0.384 * u4_32 - 0.0825 * u4_31;
-    let w5x = c5 * w4x - s5 * w4z;
-    let w5y = -s5 * w4x - c5 * w4z;
-    let a5x = c5 * t241 - s5 * t243;
-    let a5y = -s5 * t241 - c5 * t243;
-    let t244 = qd[4] * w5y;
-    let t245 = -qd[4] * w5x;
+    let dw4x = c4 * dw3x - s4 * dw2y + t236;
+    let dw4y = -s4 * dw3x - c4 * dw2y + t237;
+    let t238 = w4x * w4x;
+    let t239 = w4y * w4y;
+    let t240 = w4z * w4z;
+    let t241 = t239 + t240;
+    let t242 = w4x * w4y;
+    let u4_12 = dw3y + t242;
+    let t243 = w4x * w4z;
+    let u4_13 = dw4y + t243;
+    let u4_21 = t242 - dw3y;
+    let t244 = t238 + t240;
+    let t245 = w4y * w4z;
+    let u4_23 = t245 - dw4x;
+    let u4_31 = t243 - dw4y;
+    let u4_32 = dw4x + t245;
+    let t246 = 0.0825 * t241;
+    let t247 = a4x + t246 + 0.384 * u4_12;
+    let t248 = -0.384 * t244;
+    let a5z = a4y - 0.0825 * u4_21 + t248;
+    let t249 = a4z + 0.384 * u4_32 - 0.0825 * u4_31;
+    let t250 = c5 * w4x;
+    let t251 = s5 * w4z;
+    let w5x = t250 - t251;
+    let t252 = s5 * w4x;
+    let t253 = c5 * w4z;
+    let w5y = -t252 - t253;
+    let a5x = c5 * t247 - s5 * t249;
+    let a5y = -s5 * t247 - c5 * t249;
+    let t254 = qd[4] * w5y;
+    let t255 = -qd[4] * w5x;
     let w5z = qd[4] + w4y;
-    let dw5x = c5 * dw4x + s5 * dw3y + t244;
-    let dw5y = c5 * dw3y - s5 * dw4x + t245;
-    let w6x = c6 * w5x + s6 * w5z;
+    let dw5x = c5 * dw4x + s5 * dw3y + t254;
+    let dw5y = c5 * dw3y - s5 * dw4x + t255;
+    let t256 = c6 * w5x;
+    let t257 = s6 * w5z;
+    let w6x = t256 + t257;
     let w6y = c6 * w5z - s6 * w5x;
     let a6x = c6 * a5x + s6 * a5z;
     let a6y = c6 * a5z - s6 * a5x;
-    let t246 = qd[5] * w6y;
-    let t247 = -qd[5] * w6x;
+    let t258 = qd[5] * w6y;
+    let t259 = -qd[5] * w6x;
     let w6z = qd[5] - w5y;
-    let dw6x = c6 * dw5x + s6 * dw4y + t246;
-    let dw6y = c6 * dw4y - s6 * dw5x + t247;
-    let t248 = w6x * w6x;
-    let t249 = w6y * w6y;
-    let t250 = w6z * w6z;
-    let t251 = t249 + t250;
-    let t252 = w6x * w6y;
-    let u6_12 = dw5y + t252;
-    let t253 = w6x * w6z;
-    let u6_13 = dw6y + t253;
-    let u6_21 = t252 - dw5y;
-    let t254 = w6y * w6z;
-    let u6_23 = t254 - dw6x;
-    let u6_31 = t253 - dw6y;
-    let u6_32 = dw6x + t254;
-    let t255 = -0.088 * t251;
-    let t256 = a6x + t255;
+    let dw6x = c6 * dw5x + s6 * dw4y + t258;
+    let dw6y = c6 * dw4y - s6 * dw5x + t259;
+    let t260 = w6x * w6x;
+    let t261 = w6y * w6y;
+    let t262 = w6z * w6z;
+    let t263 = t261 + t262;
+    let t264 = w6x * w6y;
+    let u6_12 = dw5y + t264;
+    let t265 = w6x * w6z;
+    let u6_13 = dw6y + t265;
+    let u6_21 = t264 - dw5y;
+    let t266 = w6y * w6z;
+    let u6_23 = t266 - dw6x;
+    let u6_31 = t265 - dw6y;
+    let u6_32 = dw6x + t266;
+    let t267 = -0.088 * t263;
+    let t268 = a6x + t267;
     let a7z = -(a6y + 0.088 * u6_21);
-    let t257 = 0.088 * u6_31 - a5y;
-    let w7x = c7 * w6x + s7 * w6z;
+    let t269 = 0.088 * u6_31 - a5y;
+    let t270 = c7 * w6x;
+    let t271 = s7 * w6z;
+    let w7x = t270 + t271;
     let w7y = c7 * w6z - s7 * w6x;
-    let a7x = c7 * t256 + s7 * t257;
-    let a7y = c7 * t257 - s7 * t256;
-    let t258 = qd[6] * w7y;
-    let t259 = -qd[6] * w7x;
+    let a7x = c7 * t268 + s7 * t269;
+    let a7y = c7 * t269 - s7 * t268;
+    let t272 = qd[6] * w7y;
+    let t273 = -qd[6] * w7x;
     let w7z = qd[6] - w6y;
-    let dw7x = c7 * dw6x - s7 * dw5y + t258;
-    let dw7y = -s7 * dw6x - c7 * dw5y + t259;
-    let t260 = w7x * w7x;
-    let t261 = w7y * w7y;
-    let t262 = w7z * w7z;
-    let t263 = w7x * w7y;
-    let u7_12 = dw6y + t263;
-    let t264 = w7x * w7z;
-    let u7_13 = dw7y + t264;
-    let u7_21 = t263 - dw6y;
-    let t265 = w7y * w7z;
-    let u7_23 = t265 - dw7x;
-    let u7_31 = t264 - dw7y;
-    let u7_32 = dw7x + t265;
-    let t266 = -0.001_720_874_297_628_655_5 * (t261 + t262);
-    let ac7x = a7x + t266 + 0.001_360_354_417_161_229_6 * u7_12
+    let dw7x = c7 * dw6x - s7 * dw5y + t272;
+    let dw7y = -s7 * dw6x - c7 * dw5y + t273;
+    let t274 = w7x * w7x;
+    let t275 = w7y * w7y;
+    let t276 = w7z * w7z;
+    let t277 = w7x * w7y;
+    let u7_12 = dw6y + t277;
+    let t278 = w7x * w7z;
+    let u7_13 = dw7y + t278;
+    let u7_21 = t277 - dw6y;
+    let t279 = w7y * w7z;
+    let u7_23 = t279 - dw7x;
+    let u7_31 = t278 - dw7y;
+    let u7_32 = dw7x + t279;
+    let t280 = -0.001_720_874_297_628_655_5 * (t275 + t276);
+    let ac7x = a7x + t280 + 0.001_360_354_417_161_229_6 * u7_12
         + 0.100_485_281_148_655_79 * u7_13;
-    let t267 = -0.001_360_354_417_161_229_6 * (t260 + t262);
-    let ac7y = a7y + 0.001_720_874_297_628_655_5 * u7_21 + t267
+    let t281 = -0.001_360_354_417_161_229_6 * (t274 + t276);
+    let ac7y = a7y + 0.001_720_874_297_628_655_5 * u7_21 + t281
         + 0.100_485_281_148_655_79 * u7_23;
-    let t268 = -0.100_485_281_148_655_79 * (t260 + t261);
+    let t282 = -0.100_485_281_148_655_79 * (t274 + t275);
     let ac7z = a7z + 0.001_720_874_297_628_655_5 * u7_31
-        + 0.001_360_354_417_161_229_6 * u7_32 + t268;
+        + 0.001_360_354_417_161_229_6 * u7_32 + t282;
     let f7x = 1.495_522 * ac7x;
     let f7y = 1.495_522 * ac7y;
     let f7z = 1.495_522 * ac7z;
@@ -7277,140 +7343,144 @@ pub fn forward_dynamics_derivatives(
         - 0.001_051_105_327_046_708 * w7z;
     let iw7z = 0.006_676_955_556_640_956 * w7z - 0.000_706_695_710_614_501_7 * w7x
         - 0.001_051_105_327_046_708 * w7y;
-    let t269 = w7y * iw7z - w7z * iw7y;
-    let t270 = w7z * iw7x - w7x * iw7z;
-    let t271 = w7x * iw7y - w7y * iw7x;
-    let n7x = idw7x + t269 + 0.002_034_439_958_661_796_5 * ac7z
+    let t283 = w7y * iw7z - w7z * iw7y;
+    let t284 = w7z * iw7x - w7x * iw7z;
+    let t285 = w7x * iw7y - w7y * iw7x;
+    let n7x = idw7x + t283 + 0.002_034_439_958_661_796_5 * ac7z
         - 0.150_277_948_634 * ac7y;
-    let n7y = idw7y + t270 + 0.150_277_948_634 * ac7x - 0.002_573_605_371_338_202 * ac7z;
-    let n7z = idw7z + t271 + 0.002_573_605_371_338_202 * ac7y
+    let n7y = idw7y + t284 + 0.150_277_948_634 * ac7x - 0.002_573_605_371_338_202 * ac7z;
+    let n7z = idw7z + t285 + 0.002_573_605_371_338_202 * ac7y
         - 0.002_034_439_958_661_796_5 * ac7x;
-    let t272 = s7 * f7x + c7 * f7y;
-    let t273 = -0.060_149 * t251;
-    let ac6x = a6x + t273 - 0.014_117 * u6_12 - 0.010_517 * u6_13;
-    let t274 = 0.014_117 * (t248 + t250);
-    let ac6y = a6y + 0.060_149 * u6_21 + t274 - 0.010_517 * u6_23;
-    let t275 = 0.010_517 * (t248 + t249);
-    let ac6z = 0.060_149 * u6_31 - a5y - 0.014_117 * u6_32 + t275;
+    let t286 = s7 * f7x + c7 * f7y;
+    let t287 = -0.060_149 * t263;
+    let ac6x = a6x + t287 - 0.014_117 * u6_12 - 0.010_517 * u6_13;
+    let t288 = 0.014_117 * (t260 + t262);
+    let ac6y = a6y + 0.060_149 * u6_21 + t288 - 0.010_517 * u6_23;
+    let t289 = 0.010_517 * (t260 + t261);
+    let ac6z = 0.060_149 * u6_31 - a5y - 0.014_117 * u6_32 + t289;
     let idw6x = 0.001_964 * dw6x + 0.000_109 * dw6y + 0.001_158 * dw5y;
     let idw6y = 0.000_109 * dw6x + 0.004_354 * dw6y - 0.000_341 * dw5y;
     let idw6z = 0.000_341 * dw6y - 0.001_158 * dw6x - 0.005_433 * dw5y;
     let iw6x = 0.001_964 * w6x + 0.000_109 * w6y - 0.001_158 * w6z;
     let iw6y = 0.000_109 * w6x + 0.004_354 * w6y + 0.000_341 * w6z;
     let iw6z = 0.000_341 * w6y - 0.001_158 * w6x + 0.005_433 * w6z;
-    let t276 = w6y * iw6z - w6z * iw6y;
-    let t277 = w6z * iw6x - w6x * iw6z;
-    let t278 = w6x * iw6y - w6y * iw6x;
+    let t290 = w6y * iw6z - w6z * iw6y;
+    let t291 = w6z * iw6x - w6x * iw6z;
+    let t292 = w6x * iw6y - w6y * iw6x;
     let f6x = c7 * f7x - s7 * f7y + 1.666_555 * ac6x;
     let f6y = 1.666_555 * ac6y - f7z;
-    let f6z = t272 + 1.666_555 * ac6z;
-    let n6x = c7 * n7x - s7 * n7y + idw6x + t276 + 0.017_527_158_935_000_002 * ac6y
+    let f6z = t286 + 1.666_555 * ac6z;
+    let n6x = c7 * n7x - s7 * n7y + idw6x + t290 + 0.017_527_158_935_000_002 * ac6y
         - 0.023_526_756_935 * ac6z;
-    let n6y = -n7z - 0.088 * t272 + idw6y + t277 - 0.017_527_158_935_000_002 * ac6x
+    let n6y = -n7z - 0.088 * t286 + idw6y + t291 - 0.017_527_158_935_000_002 * ac6x
         - 0.100_241_616_695_000_01 * ac6z;
-    let n6z = s7 * n7x + c7 * n7y - 0.131_605_936 * ac7z + idw6z + t278
+    let n6z = s7 * n7x + c7 * n7y - 0.131_605_936 * ac7z + idw6z + t292
         + 0.100_241_616_695_000_01 * ac6y + 0.023_526_756_935 * ac6x;
-    let t279 = w5x * w5x;
-    let t280 = w5y * w5y;
-    let t281 = w5z * w5z;
-    let t282 = w5x * w5y;
-    let u5_12 = t282 - dw4y;
-    let t283 = w5x * w5z;
-    let u5_13 = dw5y + t283;
-    let u5_21 = dw4y + t282;
-    let t284 = w5y * w5z;
-    let u5_23 = t284 - dw5x;
-    let u5_31 = t283 - dw5y;
-    let u5_32 = dw5x + t284;
-    let t285 = 0.011_953 * (t280 + t281);
-    let ac5x = a5x + t285 + 0.041_065 * u5_12 - 0.038_437 * u5_13;
-    let t286 = -0.041_065 * (t279 + t281);
-    let ac5y = a5y - 0.011_953 * u5_21 + t286 - 0.038_437 * u5_23;
-    let t287 = 0.038_437 * (t279 + t280);
-    let ac5z = a5z - 0.011_953 * u5_31 + 0.041_065 * u5_32 + t287;
+    let t293 = w5x * w5x;
+    let t294 = w5y * w5y;
+    let t295 = w5z * w5z;
+    let t296 = w5x * w5y;
+    let u5_12 = t296 - dw4y;
+    let t297 = w5x * w5z;
+    let u5_13 = dw5y + t297;
+    let u5_21 = dw4y + t296;
+    let t298 = w5y * w5z;
+    let u5_23 = t298 - dw5x;
+    let u5_31 = t297 - dw5y;
+    let u5_32 = dw5x + t298;
+    let t299 = 0.011_953 * (t294 + t295);
+    let ac5x = a5x + t299 + 0.041_065 * u5_12 - 0.038_437 * u5_13;
+    let t300 = -0.041_065 * (t293 + t295);
+    let ac5y = a5y - 0.011_953 * u5_21 + t300 - 0.038_437 * u5_23;
+    let t301 = 0.038_437 * (t293 + t294);
+    let ac5z = a5z - 0.011_953 * u5_31 + 0.041_065 * u5_32 + t301;
     let idw5x = 0.035_549 * dw5x - 0.002_117 * dw5y - 0.004_037 * dw4y;
     let idw5y = 0.029_474 * dw5y - 0.002_117 * dw5x + 0.000_229 * dw4y;
     let idw5z = 0.000_229 * dw5y - 0.004_037 * dw5x + 0.008_627 * dw4y;
     let iw5x = 0.035_549 * w5x - 0.002_117 * w5y - 0.004_037 * w5z;
     let iw5y = 0.029_474 * w5y - 0.002_117 * w5x + 0.000_229 * w5z;
     let iw5z = 0.000_229 * w5y - 0.004_037 * w5x + 0.008_627 * w5z;
-    let t288 = w5y * iw5z - w5z * iw5y;
-    let t289 = w5z * iw5x - w5x * iw5z;
-    let t290 = w5x * iw5y - w5y * iw5x;
+    let t302 = w5y * iw5z - w5z * iw5y;
+    let t303 = w5z * iw5x - w5x * iw5z;
+    let t304 = w5x * iw5y - w5y * iw5x;
     let f5x = c6 * f6x - s6 * f6y + 1.225_946 * ac5x;
     let f5y = 1.225_946 * ac5y - f6z;
     let f5z = s6 * f6x + c6 * f6y + 1.225_946 * ac5z;
-    let n5x = c6 * n6x - s6 * n6y + idw5x + t288 + 0.050_343_472_49 * ac5z
+    let n5x = c6 * n6x - s6 * n6y + idw5x + t302 + 0.050_343_472_49 * ac5z
         + 0.047_121_686_402 * ac5y;
-    let n5y = idw5y + t289 + 0.014_653_732_538 * ac5z - 0.047_121_686_402 * ac5x - n6z;
-    let n5z = s6 * n6x + c6 * n6y + idw5z + t290 - 0.014_653_732_538 * ac5y
+    let n5y = idw5y + t303 + 0.014_653_732_538 * ac5z - 0.047_121_686_402 * ac5x - n6z;
+    let n5z = s6 * n6x + c6 * n6y + idw5z + t304 - 0.014_653_732_538 * ac5y
         - 0.050_343_472_49 * ac5x;
-    let t291 = c5 * f5x - s5 * f5y;
-    let t292 = s5 * f5x + c5 * f5y;
-    let t293 = 0.05317 * t235;
-    let ac4x = a4x + t293 + 0.104_419 * u4_12 + 0.027_454 * u4_13;
-    let t294 = -0.104_419 * t238;
-    let ac4y = a4y - 0.05317 * u4_21 + t294 + 0.027_454 * u4_23;
-    let t295 = -0.027_454 * (t232 + t233);
-    let ac4z = a4z + 0.104_419 * u4_32 - 0.05317 * u4_31 + t295;
+    let t305 = c5 * f5x - s5 * f5y;
+    let t306 = s5 * f5x + c5 * f5y;
+    let t307 = 0.05317 * t241;
+    let ac4x = a4x + t307 + 0.104_419 * u4_12 + 0.027_454 * u4_13;
+    let t308 = -0.104_419 * t244;
+    let ac4y = a4y - 0.05317 * u4_21 + t308 + 0.027_454 * u4_23;
+    let t309 = -0.027_454 * (t238 + t239);
+    let ac4z = a4z + 0.104_419 * u4_32 - 0.05317 * u4_31 + t309;
     let idw4x = 0.025_853 * dw4x + 0.007_796 * dw4y + 0.001_332 * dw3y;
     let idw4y = 0.007_796 * dw4x + 0.019_552 * dw4y - 0.008_641 * dw3y;
     let idw4z = 0.008_641 * dw4y - 0.001_332 * dw4x - 0.028_323 * dw3y;
     let iw4x = 0.025_853 * w4x + 0.007_796 * w4y - 0.001_332 * w4z;
     let iw4y = 0.007_796 * w4x + 0.019_552 * w4y + 0.008_641 * w4z;
     let iw4z = 0.008_641 * w4y - 0.001_332 * w4x + 0.028_323 * w4z;
-    let t296 = w4y * iw4z - w4z * iw4y;
-    let t297 = w4z * iw4x - w4x * iw4z;
-    let t298 = w4x * iw4y - w4y * iw4x;
-    let f4x = t291 + 3.587_895 * ac4x;
+    let t310 = w4y * iw4z - w4z * iw4y;
+    let t311 = w4z * iw4x - w4x * iw4z;
+    let t312 = w4x * iw4y - w4y * iw4x;
+    let f4x = t305 + 3.587_895 * ac4x;
     let f4y = f5z + 3.587_895 * ac4y;
-    let f4z = 3.587_895 * ac4z - t292;
-    let n4x = c5 * n5x - s5 * n5y - 0.384 * t292 + idw4x + t296
+    let f4z = 3.587_895 * ac4z - t306;
+    let n4x = c5 * n5x - s5 * n5y - 0.384 * t306 + idw4x + t310
         + 0.374_644_408_005 * ac4z - 0.098_502_069_33 * ac4y;
-    let n4y = n5z - 0.0825 * t292 + idw4y + t297 + 0.098_502_069_33 * ac4x
+    let n4y = n5z - 0.0825 * t306 + idw4y + t311 + 0.098_502_069_33 * ac4x
         + 0.190_768_377_15 * ac4z;
-    let n4z = -0.0825 * f5z - 0.384 * t291 - (s5 * n5x + c5 * n5y) + idw4z + t298
+    let n4z = -0.0825 * f5z - 0.384 * t305 - (s5 * n5x + c5 * n5y) + idw4z + t312
         - 0.190_768_377_15 * ac4y - 0.374_644_408_005 * ac4x;
-    let t299 = -0.027_518 * t223;
-    let ac3x = a3x + t299 + 0.039_252 * u3_12 - 0.066_502 * u3_13;
-    let t300 = -0.039_252 * (t220 + t222);
-    let ac3y = a3y + 0.027_518 * u3_21 + t300 - 0.066_502 * u3_23;
-    let t301 = 0.066_502 * (t220 + t221);
-    let ac3z = a3z + 0.027_518 * u3_31 + 0.039_252 * u3_32 + t301;
+    let t313 = -0.027_518 * t227;
+    let ac3x = a3x + t313 + 0.039_252 * u3_12 - 0.066_502 * u3_13;
+    let t314 = -0.039_252 * (t224 + t226);
+    let ac3y = a3y + 0.027_518 * u3_21 + t314 - 0.066_502 * u3_23;
+    let t315 = 0.066_502 * (t224 + t225);
+    let ac3z = a3z + 0.027_518 * u3_31 + 0.039_252 * u3_32 + t315;
     let idw3x = 0.037_242 * dw3x - 0.004_761 * dw3y + 0.011_396 * dw2y;
     let idw3y = 0.036_155 * dw3y - 0.004_761 * dw3x + 0.012_805 * dw2y;
     let idw3z = -0.011_396 * dw3x - 0.012_805 * dw3y - 0.01083 * dw2y;
     let iw3x = 0.037_242 * w3x - 0.004_761 * w3y - 0.011_396 * w3z;
     let iw3y = 0.036_155 * w3y - 0.004_761 * w3x - 0.012_805 * w3z;
     let iw3z = 0.01083 * w3z - 0.011_396 * w3x - 0.012_805 * w3y;
-    let t302 = w3y * iw3z - w3z * iw3y;
-    let t303 = w3z * iw3x - w3x * iw3z;
-    let t304 = w3x * iw3y - w3y * iw3x;
+    let t316 = w3y * iw3z - w3z * iw3y;
+    let t317 = w3z * iw3x - w3x * iw3z;
+    let t318 = w3x * iw3y - w3y * iw3x;
     let f3x = c4 * f4x - s4 * f4y + 3.228_604 * ac3x;
     let f3y = 3.228_604 * ac3y - f4z;
-    let n3x = c4 * n4x - s4 * n4y + idw3x + t302 + 0.126_729_164_208 * ac3z
+    let n3x = c4 * n4x - s4 * n4y + idw3x + t316 + 0.126_729_164_208 * ac3z
         + 0.214_708_623_208 * ac3y;
-    let n3y = -n4z - 0.0825 * (s4 * f4x + c4 * f4y) + idw3y + t303
+    let n3y = -n4z - 0.0825 * (s4 * f4x + c4 * f4y) + idw3y + t317
         - 0.214_708_623_208 * ac3x - 0.088_844_724_872 * ac3z;
-    let n3z = s4 * n4x + c4 * n4y - 0.0825 * f4z + idw3z + t304
+    let n3z = s4 * n4x + c4 * n4y - 0.0825 * f4z + idw3z + t318
         + 0.088_844_724_872 * ac3y - 0.126_729_164_208 * ac3x;
-    let t305 = 0.003_141 * (t213 + t214);
-    let ac2x = a2x + t305 - 0.02872 * u2_12;
-    let t306 = 0.02872 * t215;
-    let ac2y = a2y + t306 - 0.003_141 * u2_12;
-    let t307 = -0.003_495 * (t212 + t213);
-    let ac2z = 0.006_282 * dw2y - 0.05744 * dw2x + t307;
+    let t319 = 0.003_141 * (t213 + t214);
+    let ac2x = a2x + t319 - 0.02872 * u2_12;
+    let t320 = 0.02872 * t215;
+    let ac2y = a2y + t320 - 0.003_141 * u2_12;
+    let t321 = -0.003_495 * (t212 + t213);
+    let ac2z = 0.006_282 * dw2y - 0.05744 * dw2x + t321;
     let idw2x = 0.007_962 * dw2x - 0.003_925 * dw2y;
     let idw2y = 0.02811 * dw2y - 0.003_925 * dw2x;
     let idw2z = 0.010_254 * dw2x + 0.000_704 * dw2y;
-    let iw2x = 0.003_925 * t211 - 0.007_962 * t210 + 0.010_254 * qd[1];
-    let iw2y = 0.003_925 * t210 - 0.02811 * t211 + 0.000_704 * qd[1];
+    let t322 = 0.003_925 * t211;
+    let iw2x = t322 - 0.007_962 * t210 + 0.010_254 * qd[1];
+    let t323 = 0.003_925 * t210;
+    let iw2y = t323 - 0.02811 * t211 + 0.000_704 * qd[1];
     let iw2z = 0.025_995 * qd[1] - 0.010_254 * t210 - 0.000_704 * t211;
-    let t308 = -t211 * iw2z - qd[1] * iw2y;
-    let t309 = qd[1] * iw2x + t210 * iw2z;
-    let n2x = c3 * n3x - s3 * n3y - 0.316 * (s3 * f3x + c3 * f3y) + idw2x + t308
+    let t324 = t211 * iw2z;
+    let t325 = -t324 - qd[1] * iw2y;
+    let t326 = t210 * iw2z;
+    let t327 = qd[1] * iw2x + t326;
+    let n2x = c3 * n3x - s3 * n3y - 0.316 * (s3 * f3x + c3 * f3y) + idw2x + t325
         - 0.018_579_714_719_999_998 * ac2z - 0.002_261_006_369_999_999_7 * ac2y;
-    let n2y = idw2y + t309 + 0.002_261_006_369_999_999_7 * ac2x
+    let n2y = idw2y + t327 + 0.002_261_006_369_999_999_7 * ac2x
         + 0.002_031_994_566 * ac2z - n3z;
     let n2z = s3 * n3x + c3 * n3y + 0.316 * (c3 * f3x - s3 * f3y) + idw2z + t211 * iw2x
         - t210 * iw2y + 0.018_579_714_719_999_998 * ac2x - 0.002_031_994_566 * ac2y;
@@ -7479,6 +7549,27 @@ pub fn forward_dynamics_derivatives(
         - l72 * qdd7;
     let qdd1 = inv_d1 * z1 - l21 * qdd2 - l31 * qdd3 - l41 * qdd4 - l51 * qdd5
         - l61 * qdd6 - l71 * qdd7;
+    let t328 = t213 - t212;
+    let t329 = 0.632 * u2_12 - a2x;
+    let t330 = c3 * t211;
+    let t331 = s3 * t211;
+    let t332 = t218 - t219;
+    let t335 = 2.0 * t210 * w3z;
+    let t339 = t210 * w3x;
+    let t341 = t210 * w3y;
+    let t343 = s4 * t210;
+    let t344 = c4 * t210;
+    let t372 = 0.011_396 * t210;
+    let t373 = 0.012_805 * t210;
+    let t374 = 0.01083 * t210;
+    let t375 = t210 * iw3y;
+    let t376 = t210 * iw3x;
+    let t377 = -t323 - 0.007_962 * t211;
+    let t378 = t322 + 0.02811 * t210;
+    let t379 = 0.000_704 * t210 - 0.010_254 * t211;
+    let t380 = a2y - 0.316 * t328;
+    let t381 = c3 * t380;
+    let t382 = s3 * t380;
     let dm12_dq2 = s2 * ic2_23 - c2 * ic2_13;
     let dir2_33_dq2 = -(c2 * t144 + s2 * (s2 * t143 - c2 * ic2_11))
         - (c2 * (s2 * ic2_22 - c2 * ic2_12) - s2 * t145);
@@ -7487,11 +7578,11 @@ pub fn forward_dynamics_derivatives(
     let dm15_dq2 = -c2 * n5at2x - s2 * m35;
     let dm16_dq2 = -c2 * n6at2x - s2 * m36;
     let dm17_dq2 = -c2 * n7at2x - s2 * m37;
-    let t361 = -t127 - t128;
-    let t362 = -t130 - t131;
+    let t383 = -t127 - t128;
+    let t384 = -t130 - t131;
     let dir3_12_dq3 = t133 + t134;
-    let dir3_11_dq3 = c3 * t361 - t137 - (t138 + s3 * t362);
-    let dir3_13_dq3 = t135 + s3 * t361 + t136 + c3 * t362;
+    let dir3_11_dq3 = c3 * t383 - t137 - (t138 + s3 * t384);
+    let dir3_13_dq3 = t135 + s3 * t383 + t136 + c3 * t384;
     let dir3_33_dq3 = t137 + c3 * t129 + t138 - s3 * t132;
     let dic2_12_dq3 = t146 + dir3_12_dq3;
     let dm12_dq3 = -s2 * dir3_13_dq3 - c2 * dic2_23_dq3;
@@ -7503,145 +7594,145 @@ pub fn forward_dynamics_derivatives(
     let dn4at2x_dq3 = -t149 - t150 - t152;
     let dm14_dq3 = -s2 * dn4at2x_dq3;
     let df5at2x_dq3 = t159 - t158;
-    let t363 = 0.316 * df5at2x_dq3;
+    let t385 = 0.316 * df5at2x_dq3;
     let dn5at2x_dq3 = -t161 - t162 - t164;
-    let dm25_dq3 = t160 + t363;
+    let dm25_dq3 = t160 + t385;
     let dm15_dq3 = -s2 * dn5at2x_dq3;
     let df6at2x_dq3 = -t178 - t179;
-    let t364 = 0.316 * df6at2x_dq3;
+    let t386 = 0.316 * df6at2x_dq3;
     let dn6at2x_dq3 = -t181 - t182 - t184;
-    let dm26_dq3 = t180 + t364;
+    let dm26_dq3 = t180 + t386;
     let dm16_dq3 = -s2 * dn6at2x_dq3;
     let df7at2x_dq3 = t204 - t203;
-    let t365 = 0.316 * df7at2x_dq3;
+    let t387 = 0.316 * df7at2x_dq3;
     let dn7at2x_dq3 = -t206 - t207 - t209;
-    let dm27_dq3 = t205 + t365;
+    let dm27_dq3 = t205 + t387;
     let dm17_dq3 = -s2 * dn7at2x_dq3;
-    let t366 = -t97 - t98;
-    let t367 = -t100 - t101;
+    let t388 = -t97 - t98;
+    let t389 = -t100 - t101;
     let dn4at3x_dq4 = -t103 - t104;
-    let dir4_11_dq4 = c4 * t366 - t107 - (t108 + s4 * t367);
-    let dir4_13_dq4 = t105 + s4 * t366 + c4 * t367 - t106;
-    let t368 = t109 + t110;
+    let dir4_11_dq4 = c4 * t388 - t107 - (t108 + s4 * t389);
+    let dir4_13_dq4 = t105 + s4 * t388 + c4 * t389 - t106;
+    let t390 = t109 + t110;
     let dir4_33_dq4 = t107 + t111 + t108 + t112;
     let dic3_13_dq4 = t147 + dir4_13_dq4;
     let dic3_22_dq4 = 0.165 * f4at3x;
-    let t369 = t147 + t105 - t113 - (t106 + t114);
+    let t391 = t147 + t105 - t113 - (t106 + t114);
     let dm33_dq4 = dir4_33_dq4 + dic3_22_dq4;
-    let t370 = c3 * dir4_11_dq4 - s3 * t368;
-    let t371 = c3 * dn4at3x_dq4;
-    let t372 = -t371 - s3 * dic3_22_dq4;
+    let t392 = c3 * dir4_11_dq4 - s3 * t390;
+    let t393 = c3 * dn4at3x_dq4;
+    let t394 = -t393 - s3 * dic3_22_dq4;
     let dir3_12_dq4 = -(c3 * dic3_13_dq4 - s3 * dir4_23_dq4);
-    let t373 = s3 * dn4at3x_dq4;
-    let dir3_11_dq4 = c3 * t370 - s3 * t372;
-    let dir3_13_dq4 = s3 * t370 + c3 * t372;
-    let ddir3_23_dq3_dq4 = -t149 - c3 * t369;
-    let dir3_23_dq4 = t148 - s3 * t369;
-    let dir3_33_dq4 = s3 * (s3 * dir4_11_dq4 + c3 * t368)
-        + c3 * (c3 * dic3_22_dq4 - t373);
-    let t374 = 0.632 * hr4x;
-    let dic2_11_dq4 = dir3_11_dq4 + t374;
+    let t395 = s3 * dn4at3x_dq4;
+    let dir3_11_dq4 = c3 * t392 - s3 * t394;
+    let dir3_13_dq4 = s3 * t392 + c3 * t394;
+    let ddir3_23_dq3_dq4 = -t149 - c3 * t391;
+    let dir3_23_dq4 = t148 - s3 * t391;
+    let dir3_33_dq4 = s3 * (s3 * dir4_11_dq4 + c3 * t390)
+        + c3 * (c3 * dic3_22_dq4 - t395);
+    let t396 = 0.632 * hr4x;
+    let dic2_11_dq4 = dir3_11_dq4 + t396;
     let dic2_12_dq4 = t152 + dir3_12_dq4;
     let ddic2_23_dq3_dq4 = t152 + ddir3_23_dq3_dq4;
     let dic2_23_dq4 = t151 + dir3_23_dq4;
-    let dm22_dq4 = dir3_33_dq4 + t374;
-    let t375 = c2 * dm33_dq4;
+    let dm22_dq4 = dir3_33_dq4 + t396;
+    let t397 = c2 * dm33_dq4;
     let dm12_dq4 = -s2 * dir3_13_dq4 - c2 * dic2_23_dq4;
     let dir2_33_dq4 = -s2 * (-s2 * dic2_11_dq4 - c2 * ddic2_23_dq3_dq4)
-        - c2 * (-s2 * dic2_12_dq4 - t375);
+        - c2 * (-s2 * dic2_12_dq4 - t397);
     let dn3at2x_dq4 = -t152 - dir3_12_dq4;
     let dm23_dq4 = s3 * dic3_13_dq4 + c3 * dir4_23_dq4 - t151;
-    let dm13_dq4 = t375 - s2 * dn3at2x_dq4;
+    let dm13_dq4 = t397 - s2 * dn3at2x_dq4;
     let df4at3x_dq4 = t92 - t91;
-    let t376 = 0.0825 * f4at3x;
+    let t398 = 0.0825 * f4at3x;
     let df4at2x_dq4 = c3 * df4at3x_dq4;
     let df4at2z_dq4 = s3 * df4at3x_dq4;
-    let dn4at2x_dq4 = t371 + s3 * t376 - 0.316 * df4at2z_dq4;
-    let dm24_dq4 = t373 - c3 * t376 + 0.316 * df4at2x_dq4;
+    let dn4at2x_dq4 = t393 + s3 * t398 - 0.316 * df4at2z_dq4;
+    let dm24_dq4 = t395 - c3 * t398 + 0.316 * df4at2x_dq4;
     let dm14_dq4 = c2 * n4at3x - s2 * dn4at2x_dq4;
     let dn5at3x_dq4 = -t155 - t156;
     let dn5at3y_dq4 = -0.0825 * f5at3x;
-    let t377 = 0.316 * s3 * f5at3z;
-    let t378 = -0.316 * c3 * f5at3z;
-    let dn5at2x_dq4 = c3 * dn5at3x_dq4 - s3 * dn5at3y_dq4 + t377;
-    let dm25_dq4 = s3 * dn5at3x_dq4 + c3 * dn5at3y_dq4 + t378;
+    let t399 = 0.316 * s3 * f5at3z;
+    let t400 = -0.316 * c3 * f5at3z;
+    let dn5at2x_dq4 = c3 * dn5at3x_dq4 - s3 * dn5at3y_dq4 + t399;
+    let dm25_dq4 = s3 * dn5at3x_dq4 + c3 * dn5at3y_dq4 + t400;
     let dm15_dq4 = c2 * n5at3x - s2 * dn5at2x_dq4;
     let df6at3x_dq4 = -t173 - t174;
     let dn6at3x_dq4 = -t175 - t176;
     let dn6at3y_dq4 = -0.0825 * f6at3x;
     let df6at2x_dq4 = c3 * df6at3x_dq4;
     let df6at2z_dq4 = s3 * df6at3x_dq4;
-    let t379 = -0.316 * df6at2z_dq4;
-    let t380 = 0.316 * df6at2x_dq4;
-    let dn6at2x_dq4 = c3 * dn6at3x_dq4 - s3 * dn6at3y_dq4 + t379;
-    let dm26_dq4 = s3 * dn6at3x_dq4 + c3 * dn6at3y_dq4 + t380;
+    let t401 = -0.316 * df6at2z_dq4;
+    let t402 = 0.316 * df6at2x_dq4;
+    let dn6at2x_dq4 = c3 * dn6at3x_dq4 - s3 * dn6at3y_dq4 + t401;
+    let dm26_dq4 = s3 * dn6at3x_dq4 + c3 * dn6at3y_dq4 + t402;
     let dm16_dq4 = c2 * n6at3x - s2 * dn6at2x_dq4;
     let df7at3x_dq4 = -t198 - t199;
     let dn7at3x_dq4 = -t200 - t201;
     let dn7at3y_dq4 = -0.0825 * f7at3x;
     let df7at2x_dq4 = c3 * df7at3x_dq4;
     let df7at2z_dq4 = s3 * df7at3x_dq4;
-    let t381 = -0.316 * df7at2z_dq4;
-    let t382 = 0.316 * df7at2x_dq4;
-    let dn7at2x_dq4 = c3 * dn7at3x_dq4 - s3 * dn7at3y_dq4 + t381;
-    let dm27_dq4 = s3 * dn7at3x_dq4 + c3 * dn7at3y_dq4 + t382;
+    let t403 = -0.316 * df7at2z_dq4;
+    let t404 = 0.316 * df7at2x_dq4;
+    let dn7at2x_dq4 = c3 * dn7at3x_dq4 - s3 * dn7at3y_dq4 + t403;
+    let dm27_dq4 = s3 * dn7at3x_dq4 + c3 * dn7at3y_dq4 + t404;
     let dm17_dq4 = c2 * n7at3x - s2 * dn7at2x_dq4;
-    let t383 = t62 - t61;
-    let t384 = t65 - t64;
+    let t405 = t62 - t61;
+    let t406 = t65 - t64;
     let ddir5_12_dq5_dq5 = t68 - t67;
     let dir5_11_dq5 = t73 + t77 - (t74 + t78);
     let dir5_13_dq5 = -(t71 + t79) - (t72 + t80);
     let dir5_23_dq5 = t76 - t75;
-    let dir5_33_dq5 = -(t77 + s5 * t383) - (c5 * t384 - t78);
+    let dir5_33_dq5 = -(t77 + s5 * t405) - (c5 * t406 - t78);
     let dic4_13_dq5 = t154 + dir5_13_dq5;
     let dic4_22_dq5 = -0.165 * hr5z;
     let dic4_23_dq5 = dir5_23_dq5 - t153;
-    let t385 = t154 + c5 * t383 - t79 - (t80 + s5 * t384);
+    let t407 = t154 + c5 * t405 - t79 - (t80 + s5 * t406);
     let dm45_dq5 = ddir5_12_dq5_dq5 - t153;
     let dm44_dq5 = dir5_33_dq5 + dic4_22_dq5;
-    let t386 = c4 * dir5_11_dq5 - s4 * t87;
-    let t387 = c4 * m45 - s4 * dic4_22_dq5;
+    let t408 = c4 * dir5_11_dq5 - s4 * t87;
+    let t409 = c4 * m45 - s4 * dic4_22_dq5;
     let dn4at3x_dq5 = c4 * dic4_13_dq5 - s4 * dic4_23_dq5;
-    let t388 = s4 * dir5_11_dq5 + c4 * t87;
-    let t389 = s4 * m45 + c4 * dic4_22_dq5;
+    let t410 = s4 * dir5_11_dq5 + c4 * t87;
+    let t411 = s4 * m45 + c4 * dic4_22_dq5;
     let dm34_dq5 = s4 * dic4_13_dq5 + c4 * dic4_23_dq5;
-    let dir4_11_dq5 = c4 * t386 - s4 * t387;
-    let dir4_13_dq5 = s4 * t386 + c4 * t387;
-    let ddir4_23_dq4_dq5 = s4 * dm45_dq5 - c4 * t385;
-    let dir4_23_dq5 = -s4 * t385 - c4 * dm45_dq5;
-    let dir4_33_dq5 = s4 * t388 + c4 * t389;
+    let dir4_11_dq5 = c4 * t408 - s4 * t409;
+    let dir4_13_dq5 = s4 * t408 + c4 * t409;
+    let ddir4_23_dq4_dq5 = s4 * dm45_dq5 - c4 * t407;
+    let dir4_23_dq5 = -s4 * t407 - c4 * dm45_dq5;
+    let dir4_33_dq5 = s4 * t410 + c4 * t411;
     let dic3_12_dq5 = t154 - dn4at3x_dq5;
     let dic3_13_dq5 = t157 + dir4_13_dq5;
-    let t390 = t154 + ddir4_23_dq4_dq5;
-    let t391 = 0.165 * f5at3x;
-    let dic3_22_dq5 = dm44_dq5 + t391;
-    let t392 = t157 + c4 * t388 - s4 * t389;
-    let dm33_dq5 = dir4_33_dq5 + t391;
-    let t393 = c3 * dir4_11_dq5 - s3 * t390;
-    let t394 = c3 * dic3_12_dq5 - s3 * dic3_22_dq5;
+    let t412 = t154 + ddir4_23_dq4_dq5;
+    let t413 = 0.165 * f5at3x;
+    let dic3_22_dq5 = dm44_dq5 + t413;
+    let t414 = t157 + c4 * t410 - s4 * t411;
+    let dm33_dq5 = dir4_33_dq5 + t413;
+    let t415 = c3 * dir4_11_dq5 - s3 * t412;
+    let t416 = c3 * dic3_12_dq5 - s3 * dic3_22_dq5;
     let dir3_12_dq5 = -(c3 * dic3_13_dq5 - s3 * dir4_23_dq5);
-    let dir3_11_dq5 = c3 * t393 - s3 * t394;
-    let dir3_13_dq5 = s3 * t393 + c3 * t394;
-    let ddir3_23_dq3_dq5 = -c3 * t392 - s3 * dm34_dq5;
-    let dir3_23_dq5 = c3 * dm34_dq5 - s3 * t392;
-    let dir3_33_dq5 = s3 * (s3 * dir4_11_dq5 + c3 * t390)
+    let dir3_11_dq5 = c3 * t415 - s3 * t416;
+    let dir3_13_dq5 = s3 * t415 + c3 * t416;
+    let ddir3_23_dq3_dq5 = -c3 * t414 - s3 * dm34_dq5;
+    let dir3_23_dq5 = c3 * dm34_dq5 - s3 * t414;
+    let dir3_33_dq5 = s3 * (s3 * dir4_11_dq5 + c3 * t412)
         + c3 * (s3 * dic3_12_dq5 + c3 * dic3_22_dq5);
-    let t395 = 0.632 * f5at3z;
-    let dic2_11_dq5 = dir3_11_dq5 + t395;
+    let t417 = 0.632 * f5at3z;
+    let dic2_11_dq5 = dir3_11_dq5 + t417;
     let dic2_12_dq5 = t164 + dir3_12_dq5;
     let ddic2_23_dq3_dq5 = t164 + ddir3_23_dq3_dq5;
     let dic2_23_dq5 = t163 + dir3_23_dq5;
-    let dm22_dq5 = dir3_33_dq5 + t395;
-    let t396 = c2 * dm33_dq5;
+    let dm22_dq5 = dir3_33_dq5 + t417;
+    let t418 = c2 * dm33_dq5;
     let dm12_dq5 = -s2 * dir3_13_dq5 - c2 * dic2_23_dq5;
     let dir2_33_dq5 = -s2 * (-s2 * dic2_11_dq5 - c2 * ddic2_23_dq3_dq5)
-        - c2 * (-s2 * dic2_12_dq5 - t396);
+        - c2 * (-s2 * dic2_12_dq5 - t418);
     let dn3at2x_dq5 = -t164 - dir3_12_dq5;
-    let dm23_dq5 = t363 + s3 * dic3_13_dq5 + c3 * dir4_23_dq5;
-    let dm13_dq5 = t396 - s2 * dn3at2x_dq5;
+    let dm23_dq5 = t385 + s3 * dic3_13_dq5 + c3 * dir4_23_dq5;
+    let dm13_dq5 = t418 - s2 * dn3at2x_dq5;
     let dn4at3y_dq5 = dn5at3y_dq4 - dm44_dq5;
-    let dn4at2x_dq5 = t377 + c3 * dn4at3x_dq5 - s3 * dn4at3y_dq5;
-    let dm24_dq5 = t378 + s3 * dn4at3x_dq5 + c3 * dn4at3y_dq5;
+    let dn4at2x_dq5 = t399 + c3 * dn4at3x_dq5 - s3 * dn4at3y_dq5;
+    let dm24_dq5 = t400 + s3 * dn4at3x_dq5 + c3 * dn4at3y_dq5;
     let dm14_dq5 = c2 * dm34_dq5 - s2 * dn4at2x_dq5;
     let df5at4z_dq5 = t59 + t60;
     let dn5at4y_dq5 = 0.0825 * df5at4z_dq5;
@@ -7659,498 +7750,498 @@ pub fn forward_dynamics_derivatives(
     let dn6at4y_dq5 = -0.0825 * f6at4x;
     let dn6at4x_dq5 = t168 + t172;
     let dm46_dq5 = t169 - t165 - t166;
-    let t397 = c4 * f6at3y;
+    let t419 = c4 * f6at3y;
     let dn6at3x_dq5 = c4 * dn6at4x_dq5 - s4 * dn6at4y_dq5;
-    let t398 = 0.0825 * s4 * f6at3y;
-    let dn6at3y_dq5 = t398 - dm46_dq5;
+    let t420 = 0.0825 * s4 * f6at3y;
+    let dn6at3y_dq5 = t420 - dm46_dq5;
     let dm36_dq5 = -dn6at4y_dq5 + s4 * dn6at4x_dq5 + c4 * dn6at4y_dq5;
-    let df6at2x_dq5 = -c3 * t397 - s3 * f6at4x;
-    let df6at2z_dq5 = c3 * f6at4x - s3 * t397;
-    let t399 = -0.316 * df6at2z_dq5;
-    let t400 = 0.316 * df6at2x_dq5;
-    let dn6at2x_dq5 = c3 * dn6at3x_dq5 - s3 * dn6at3y_dq5 + t399;
-    let dm26_dq5 = s3 * dn6at3x_dq5 + c3 * dn6at3y_dq5 + t400;
+    let df6at2x_dq5 = -c3 * t419 - s3 * f6at4x;
+    let df6at2z_dq5 = c3 * f6at4x - s3 * t419;
+    let t421 = -0.316 * df6at2z_dq5;
+    let t422 = 0.316 * df6at2x_dq5;
+    let dn6at2x_dq5 = c3 * dn6at3x_dq5 - s3 * dn6at3y_dq5 + t421;
+    let dm26_dq5 = s3 * dn6at3x_dq5 + c3 * dn6at3y_dq5 + t422;
     let dm16_dq5 = c2 * dm36_dq5 - s2 * dn6at2x_dq5;
     let df7at4z_dq5 = -t189 - t190;
-    let t401 = 0.384 * df7at4z_dq5;
+    let t423 = 0.384 * df7at4z_dq5;
     let dn7at4y_dq5 = 0.0825 * df7at4z_dq5;
-    let dn7at4x_dq5 = t193 + t401;
+    let dn7at4x_dq5 = t193 + t423;
     let dm47_dq5 = -t191 - t192 - t194;
     let df7at3x_dq5 = c4 * f7at4z;
     let df7at3z_dq5 = s4 * f7at4z;
     let dn7at3x_dq5 = c4 * dn7at4x_dq5 - s4 * dn7at4y_dq5;
-    let t402 = -0.0825 * df7at3z_dq5;
-    let dn7at3y_dq5 = t402 - dm47_dq5;
+    let t424 = -0.0825 * df7at3z_dq5;
+    let dn7at3y_dq5 = t424 - dm47_dq5;
     let dm37_dq5 = s4 * dn7at4x_dq5 + c4 * dn7at4y_dq5 - dn7at4y_dq5;
     let df7at2x_dq5 = c3 * df7at3x_dq5 + s3 * df7at4z_dq5;
     let df7at2z_dq5 = s3 * df7at3x_dq5 - c3 * df7at4z_dq5;
-    let t403 = -0.316 * df7at2z_dq5;
-    let t404 = 0.316 * df7at2x_dq5;
-    let dn7at2x_dq5 = c3 * dn7at3x_dq5 - s3 * dn7at3y_dq5 + t403;
-    let dm27_dq5 = s3 * dn7at3x_dq5 + c3 * dn7at3y_dq5 + t404;
+    let t425 = -0.316 * df7at2z_dq5;
+    let t426 = 0.316 * df7at2x_dq5;
+    let dn7at2x_dq5 = c3 * dn7at3x_dq5 - s3 * dn7at3y_dq5 + t425;
+    let dm27_dq5 = s3 * dn7at3x_dq5 + c3 * dn7at3y_dq5 + t426;
     let dm17_dq5 = c2 * dm37_dq5 - s2 * dn7at2x_dq5;
-    let t405 = -t36 - t37;
-    let t406 = -t39 - t40;
+    let t427 = -t36 - t37;
+    let t428 = -t39 - t40;
     let dn6at5x_dq6 = -t42 - t43;
-    let dir6_11_dq6 = c6 * t405 - t46 - (t47 + s6 * t406);
-    let dir6_13_dq6 = t44 + s6 * t405 + c6 * t406 - t45;
-    let t407 = t48 + t49;
-    let t408 = t44 - t52 - (t45 + t53);
+    let dir6_11_dq6 = c6 * t427 - t46 - (t47 + s6 * t428);
+    let dir6_13_dq6 = t44 + s6 * t427 + c6 * t428 - t45;
+    let t429 = t48 + t49;
+    let t430 = t44 - t52 - (t45 + t53);
     let dir6_33_dq6 = t46 + t50 + t47 + t51;
-    let t409 = c5 * dir6_11_dq6 - s5 * t407;
-    let t410 = c5 * dn6at5x_dq6;
+    let t431 = c5 * dir6_11_dq6 - s5 * t429;
+    let t432 = c5 * dn6at5x_dq6;
     let dir5_12_dq6 = c5 * dir6_13_dq6 - s5 * dir6_23_dq6;
-    let t411 = -s5 * dir6_11_dq6 - c5 * t407;
-    let t412 = s5 * dn6at5x_dq6;
+    let t433 = -s5 * dir6_11_dq6 - c5 * t429;
+    let t434 = s5 * dn6at5x_dq6;
     let ddir5_12_dq5_dq6 = -s5 * dir6_13_dq6 - c5 * dir6_23_dq6;
-    let dir5_11_dq6 = c5 * t409 + s5 * t410;
-    let dir5_13_dq6 = c5 * t410 - s5 * t409;
-    let dir5_23_dq6 = t165 - s5 * t408;
-    let dir5_33_dq6 = -s5 * t411 - c5 * t412;
-    let t413 = 0.768 * hr6x;
-    let dic4_11_dq6 = dir5_11_dq6 + t413;
+    let dir5_11_dq6 = c5 * t431 + s5 * t432;
+    let dir5_13_dq6 = c5 * t432 - s5 * t431;
+    let dir5_23_dq6 = t165 - s5 * t430;
+    let dir5_33_dq6 = -s5 * t433 - c5 * t434;
+    let t435 = 0.768 * hr6x;
+    let dic4_11_dq6 = dir5_11_dq6 + t435;
     let dic4_12_dq6 = t171 + t172 + dir5_12_dq6;
     let dic4_13_dq6 = dir5_13_dq6 - t170;
-    let t414 = t171 + t172 + t167 + c5 * t408;
-    let t415 = -0.165 * f6at4x;
-    let dic4_22_dq6 = dir6_33_dq6 + t415;
+    let t436 = t171 + t172 + t167 + c5 * t430;
+    let t437 = -0.165 * f6at4x;
+    let dic4_22_dq6 = dir6_33_dq6 + t437;
     let dic4_23_dq6 = t169 + dir5_23_dq6;
-    let t416 = c5 * t411 - s5 * t412 - t170;
+    let t438 = c5 * t433 - s5 * t434 - t170;
     let dm45_dq6 = t169 + ddir5_12_dq5_dq6;
-    let dm44_dq6 = dir5_33_dq6 + t413 + t415;
-    let t417 = c4 * dic4_11_dq6 - s4 * t414;
-    let t418 = c4 * dic4_12_dq6 - s4 * dic4_22_dq6;
+    let dm44_dq6 = dir5_33_dq6 + t435 + t437;
+    let t439 = c4 * dic4_11_dq6 - s4 * t436;
+    let t440 = c4 * dic4_12_dq6 - s4 * dic4_22_dq6;
     let dn4at3x_dq6 = c4 * dic4_13_dq6 - s4 * dic4_23_dq6;
-    let t419 = s4 * dic4_11_dq6 + c4 * t414;
-    let t420 = s4 * dic4_12_dq6 + c4 * dic4_22_dq6;
+    let t441 = s4 * dic4_11_dq6 + c4 * t436;
+    let t442 = s4 * dic4_12_dq6 + c4 * dic4_22_dq6;
     let dm34_dq6 = s4 * dic4_13_dq6 + c4 * dic4_23_dq6;
-    let dir4_11_dq6 = c4 * t417 - s4 * t418;
-    let dir4_13_dq6 = s4 * t417 + c4 * t418;
-    let ddir4_23_dq4_dq6 = s4 * dm45_dq6 - c4 * t416;
-    let dir4_23_dq6 = -s4 * t416 - c4 * dm45_dq6;
-    let dir4_33_dq6 = s4 * t419 + c4 * t420;
+    let dir4_11_dq6 = c4 * t439 - s4 * t440;
+    let dir4_13_dq6 = s4 * t439 + c4 * t440;
+    let ddir4_23_dq4_dq6 = s4 * dm45_dq6 - c4 * t438;
+    let dir4_23_dq6 = -s4 * t438 - c4 * dm45_dq6;
+    let dir4_33_dq6 = s4 * t441 + c4 * t442;
     let dic3_12_dq6 = -t170 - dn4at3x_dq6;
     let dic3_13_dq6 = t177 + dir4_13_dq6;
-    let t421 = ddir4_23_dq4_dq6 - t170;
-    let t422 = 0.165 * f6at3x;
-    let dic3_22_dq6 = dm44_dq6 + t422;
-    let t423 = t177 + c4 * t419 - s4 * t420;
-    let dm33_dq6 = dir4_33_dq6 + t422;
-    let t424 = c3 * dir4_11_dq6 - s3 * t421;
-    let t425 = c3 * dic3_12_dq6 - s3 * dic3_22_dq6;
+    let t443 = ddir4_23_dq4_dq6 - t170;
+    let t444 = 0.165 * f6at3x;
+    let dic3_22_dq6 = dm44_dq6 + t444;
+    let t445 = t177 + c4 * t441 - s4 * t442;
+    let dm33_dq6 = dir4_33_dq6 + t444;
+    let t446 = c3 * dir4_11_dq6 - s3 * t443;
+    let t447 = c3 * dic3_12_dq6 - s3 * dic3_22_dq6;
     let dir3_12_dq6 = -(c3 * dic3_13_dq6 - s3 * dir4_23_dq6);
-    let dir3_11_dq6 = c3 * t424 - s3 * t425;
-    let dir3_13_dq6 = s3 * t424 + c3 * t425;
-    let ddir3_23_dq3_dq6 = -c3 * t423 - s3 * dm34_dq6;
-    let dir3_23_dq6 = c3 * dm34_dq6 - s3 * t423;
-    let dir3_33_dq6 = s3 * (s3 * dir4_11_dq6 + c3 * t421)
+    let dir3_11_dq6 = c3 * t446 - s3 * t447;
+    let dir3_13_dq6 = s3 * t446 + c3 * t447;
+    let ddir3_23_dq3_dq6 = -c3 * t445 - s3 * dm34_dq6;
+    let dir3_23_dq6 = c3 * dm34_dq6 - s3 * t445;
+    let dir3_33_dq6 = s3 * (s3 * dir4_11_dq6 + c3 * t443)
         + c3 * (s3 * dic3_12_dq6 + c3 * dic3_22_dq6);
-    let t426 = 0.632 * f6at3z;
-    let dic2_11_dq6 = dir3_11_dq6 + t426;
+    let t448 = 0.632 * f6at3z;
+    let dic2_11_dq6 = dir3_11_dq6 + t448;
     let dic2_12_dq6 = t184 + dir3_12_dq6;
     let ddic2_23_dq3_dq6 = t184 + ddir3_23_dq3_dq6;
     let dic2_23_dq6 = t183 + dir3_23_dq6;
-    let dm22_dq6 = dir3_33_dq6 + t426;
-    let t427 = c2 * dm33_dq6;
+    let dm22_dq6 = dir3_33_dq6 + t448;
+    let t449 = c2 * dm33_dq6;
     let dm12_dq6 = -s2 * dir3_13_dq6 - c2 * dic2_23_dq6;
     let dir2_33_dq6 = -s2 * (-s2 * dic2_11_dq6 - c2 * ddic2_23_dq3_dq6)
-        - c2 * (-s2 * dic2_12_dq6 - t427);
+        - c2 * (-s2 * dic2_12_dq6 - t449);
     let dn3at2x_dq6 = -t184 - dir3_12_dq6;
-    let dm23_dq6 = t364 + s3 * dic3_13_dq6 + c3 * dir4_23_dq6;
-    let dm13_dq6 = t427 - s2 * dn3at2x_dq6;
+    let dm23_dq6 = t386 + s3 * dic3_13_dq6 + c3 * dir4_23_dq6;
+    let dm13_dq6 = t449 - s2 * dn3at2x_dq6;
     let dn4at3y_dq6 = dn6at3y_dq4 - dm44_dq6;
-    let dn4at2x_dq6 = t379 + c3 * dn4at3x_dq6 - s3 * dn4at3y_dq6;
-    let dm24_dq6 = t380 + s3 * dn4at3x_dq6 + c3 * dn4at3y_dq6;
+    let dn4at2x_dq6 = t401 + c3 * dn4at3x_dq6 - s3 * dn4at3y_dq6;
+    let dm24_dq6 = t402 + s3 * dn4at3x_dq6 + c3 * dn4at3y_dq6;
     let dm14_dq6 = c2 * dm34_dq6 - s2 * dn4at2x_dq6;
     let dn5at4x_dq6 = t172 + dir5_12_dq6;
     let dn5at4y_dq6 = dn6at4y_dq5 + dir6_33_dq6;
     let dn5at3x_dq6 = c4 * dn5at4x_dq6 - s4 * dn5at4y_dq6;
-    let dn5at3y_dq6 = t398 - dm45_dq6;
+    let dn5at3y_dq6 = t420 - dm45_dq6;
     let dm35_dq6 = -dn6at4y_dq5 + s4 * dn5at4x_dq6 + c4 * dn5at4y_dq6;
-    let dn5at2x_dq6 = t399 + c3 * dn5at3x_dq6 - s3 * dn5at3y_dq6;
-    let dm25_dq6 = t400 + s3 * dn5at3x_dq6 + c3 * dn5at3y_dq6;
+    let dn5at2x_dq6 = t421 + c3 * dn5at3x_dq6 - s3 * dn5at3y_dq6;
+    let dm25_dq6 = t422 + s3 * dn5at3x_dq6 + c3 * dn5at3y_dq6;
     let dm15_dq6 = c2 * dm35_dq6 - s2 * dn5at2x_dq6;
     let df6at5x_dq6 = -t30 - t31;
     let df6at4x_dq6 = c5 * df6at5x_dq6;
     let df6at3y_dq6 = s5 * df6at5x_dq6;
-    let t428 = 0.0825 * df6at3y_dq6;
-    let dn6at4x_dq6 = t410 - 0.384 * df6at3y_dq6;
-    let dn6at4y_dq6 = n6at5x - t428;
-    let dm46_dq6 = -0.0825 * f6at5x - 0.384 * df6at4x_dq6 - t412;
+    let t450 = 0.0825 * df6at3y_dq6;
+    let dn6at4x_dq6 = t432 - 0.384 * df6at3y_dq6;
+    let dn6at4y_dq6 = n6at5x - t450;
+    let dm46_dq6 = -0.0825 * f6at5x - 0.384 * df6at4x_dq6 - t434;
     let df6at3x_dq6 = c4 * df6at4x_dq6 - s4 * f6at5x;
     let df6at3z_dq6 = s4 * df6at4x_dq6 + c4 * f6at5x;
     let dn6at3x_dq6 = c4 * dn6at4x_dq6 - s4 * dn6at4y_dq6;
     let dn6at3y_dq6 = -dm46_dq6 - 0.0825 * df6at3z_dq6;
-    let dm36_dq6 = t428 + s4 * dn6at4x_dq6 + c4 * dn6at4y_dq6;
+    let dm36_dq6 = t450 + s4 * dn6at4x_dq6 + c4 * dn6at4y_dq6;
     let df6at2x_dq6 = c3 * df6at3x_dq6 - s3 * df6at3y_dq6;
     let df6at2z_dq6 = s3 * df6at3x_dq6 + c3 * df6at3y_dq6;
     let dn6at2x_dq6 = c3 * dn6at3x_dq6 - s3 * dn6at3y_dq6 - 0.316 * df6at2z_dq6;
     let dm26_dq6 = s3 * dn6at3x_dq6 + c3 * dn6at3y_dq6 + 0.316 * df6at2x_dq6;
     let dm16_dq6 = c2 * dm36_dq6 - s2 * dn6at2x_dq6;
     let dn7at5x_dq6 = -t187 - t188;
-    let t429 = c5 * f7at5z;
+    let t451 = c5 * f7at5z;
     let df7at4z_dq6 = s5 * f7at5z;
-    let t430 = 0.384 * df7at4z_dq6;
-    let t431 = 0.0825 * df7at4z_dq6;
-    let t432 = 0.384 * t429 - 0.0825 * f7at5x;
-    let dn7at4x_dq6 = c5 * dn7at5x_dq6 + t430;
-    let dn7at4y_dq6 = n7at5x + t431;
-    let dm47_dq6 = t432 - s5 * dn7at5x_dq6;
-    let df7at3x_dq6 = -c4 * t429 - s4 * f7at5x;
-    let df7at3z_dq6 = c4 * f7at5x - s4 * t429;
+    let t452 = 0.384 * df7at4z_dq6;
+    let t453 = 0.0825 * df7at4z_dq6;
+    let t454 = 0.384 * t451 - 0.0825 * f7at5x;
+    let dn7at4x_dq6 = c5 * dn7at5x_dq6 + t452;
+    let dn7at4y_dq6 = n7at5x + t453;
+    let dm47_dq6 = t454 - s5 * dn7at5x_dq6;
+    let df7at3x_dq6 = -c4 * t451 - s4 * f7at5x;
+    let df7at3z_dq6 = c4 * f7at5x - s4 * t451;
     let dn7at3x_dq6 = c4 * dn7at4x_dq6 - s4 * dn7at4y_dq6;
-    let t433 = -0.0825 * df7at3z_dq6;
-    let dn7at3y_dq6 = t433 - dm47_dq6;
-    let dm37_dq6 = s4 * dn7at4x_dq6 + c4 * dn7at4y_dq6 - t431;
+    let t455 = -0.0825 * df7at3z_dq6;
+    let dn7at3y_dq6 = t455 - dm47_dq6;
+    let dm37_dq6 = s4 * dn7at4x_dq6 + c4 * dn7at4y_dq6 - t453;
     let df7at2x_dq6 = c3 * df7at3x_dq6 + s3 * df7at4z_dq6;
     let df7at2z_dq6 = s3 * df7at3x_dq6 - c3 * df7at4z_dq6;
-    let t434 = -0.316 * df7at2z_dq6;
-    let t435 = 0.316 * df7at2x_dq6;
-    let dn7at2x_dq6 = c3 * dn7at3x_dq6 - s3 * dn7at3y_dq6 + t434;
-    let dm27_dq6 = s3 * dn7at3x_dq6 + c3 * dn7at3y_dq6 + t435;
+    let t456 = -0.316 * df7at2z_dq6;
+    let t457 = 0.316 * df7at2x_dq6;
+    let dn7at2x_dq6 = c3 * dn7at3x_dq6 - s3 * dn7at3y_dq6 + t456;
+    let dm27_dq6 = s3 * dn7at3x_dq6 + c3 * dn7at3y_dq6 + t457;
     let dm17_dq6 = c2 * dm37_dq6 - s2 * dn7at2x_dq6;
-    let t436 = -t7 - t11;
-    let t437 = -t5 - t13;
-    let dir7_11_dq7 = c7 * t436 - t19 - (t20 + s7 * t437);
-    let dir7_13_dq7 = t17 + s7 * t436 + c7 * t437 - t18;
+    let t458 = -t7 - t11;
+    let t459 = -t5 - t13;
+    let dir7_11_dq7 = c7 * t458 - t19 - (t20 + s7 * t459);
+    let dir7_13_dq7 = t17 + s7 * t458 + c7 * t459 - t18;
     let dir7_33_dq7 = t19 + t21 + t20 + t22;
     let dic6_13_dq7 = t185 + dir7_13_dq7;
     let dic6_22_dq7 = 0.176 * f7at6x;
-    let t438 = t185 + t17 - t23 - (t18 + t24);
+    let t460 = t185 + t17 - t23 - (t18 + t24);
     let dm66_dq7 = dir7_33_dq7 + dic6_22_dq7;
-    let t439 = c6 * dir7_11_dq7 - s6 * m67;
-    let t440 = c6 * ir7_23;
-    let t441 = -t440 - s6 * dic6_22_dq7;
+    let t461 = c6 * dir7_11_dq7 - s6 * m67;
+    let t462 = c6 * ir7_23;
+    let t463 = -t462 - s6 * dic6_22_dq7;
     let dn6at5x_dq7 = c6 * dic6_13_dq7 - s6 * dir7_23_dq7;
-    let t442 = s6 * dir7_11_dq7 + c6 * m67;
-    let t443 = s6 * ir7_23;
-    let t444 = c6 * dic6_22_dq7 - t443;
+    let t464 = s6 * dir7_11_dq7 + c6 * m67;
+    let t465 = s6 * ir7_23;
+    let t466 = c6 * dic6_22_dq7 - t465;
     let dm56_dq7 = s6 * dic6_13_dq7 + c6 * dir7_23_dq7;
-    let dir6_11_dq7 = c6 * t439 - s6 * t441;
-    let dir6_13_dq7 = s6 * t439 + c6 * t441;
-    let ddir6_23_dq6_dq7 = -t187 - c6 * t438;
-    let dir6_23_dq7 = t186 - s6 * t438;
-    let t445 = c6 * t442 - s6 * t444;
-    let dir6_33_dq7 = s6 * t442 + c6 * t444;
-    let t446 = c5 * dir6_11_dq7 - s5 * ddir6_23_dq6_dq7;
-    let t447 = c5 * dn6at5x_dq7;
-    let t448 = s5 * dm66_dq7;
-    let t449 = -t447 - t448;
+    let dir6_11_dq7 = c6 * t461 - s6 * t463;
+    let dir6_13_dq7 = s6 * t461 + c6 * t463;
+    let ddir6_23_dq6_dq7 = -t187 - c6 * t460;
+    let dir6_23_dq7 = t186 - s6 * t460;
+    let t467 = c6 * t464 - s6 * t466;
+    let dir6_33_dq7 = s6 * t464 + c6 * t466;
+    let t468 = c5 * dir6_11_dq7 - s5 * ddir6_23_dq6_dq7;
+    let t469 = c5 * dn6at5x_dq7;
+    let t470 = s5 * dm66_dq7;
+    let t471 = -t469 - t470;
     let dir5_12_dq7 = c5 * dir6_13_dq7 - s5 * dir6_23_dq7;
-    let t450 = -s5 * dir6_11_dq7 - c5 * ddir6_23_dq6_dq7;
-    let t451 = s5 * dn6at5x_dq7;
-    let t452 = c5 * dm66_dq7;
-    let t453 = t451 - t452;
+    let t472 = -s5 * dir6_11_dq7 - c5 * ddir6_23_dq6_dq7;
+    let t473 = s5 * dn6at5x_dq7;
+    let t474 = c5 * dm66_dq7;
+    let t475 = t473 - t474;
     let ddir5_12_dq5_dq7 = -s5 * dir6_13_dq7 - c5 * dir6_23_dq7;
-    let dir5_11_dq7 = c5 * t446 - s5 * t449;
-    let dir5_13_dq7 = -s5 * t446 - c5 * t449;
-    let dir5_23_dq7 = c5 * dm56_dq7 - s5 * t445;
-    let dir5_33_dq7 = -s5 * t450 - c5 * t453;
-    let t454 = 0.768 * f7at5z;
-    let dic4_11_dq7 = dir5_11_dq7 + t454;
+    let dir5_11_dq7 = c5 * t468 - s5 * t471;
+    let dir5_13_dq7 = -s5 * t468 - c5 * t471;
+    let dir5_23_dq7 = c5 * dm56_dq7 - s5 * t467;
+    let dir5_33_dq7 = -s5 * t472 - c5 * t475;
+    let t476 = 0.768 * f7at5z;
+    let dic4_11_dq7 = dir5_11_dq7 + t476;
     let dic4_12_dq7 = t196 + t197 + dir5_12_dq7;
     let dic4_13_dq7 = t195 + dir5_13_dq7;
-    let t455 = t196 + t197 + c5 * t445 + s5 * dm56_dq7;
-    let t456 = -0.165 * f7at4x;
-    let dic4_22_dq7 = dir6_33_dq7 + t456;
+    let t477 = t196 + t197 + c5 * t467 + s5 * dm56_dq7;
+    let t478 = -0.165 * f7at4x;
+    let dic4_22_dq7 = dir6_33_dq7 + t478;
     let dic4_23_dq7 = dir5_23_dq7 - t194;
-    let t457 = t195 + c5 * t450 - s5 * t453;
+    let t479 = t195 + c5 * t472 - s5 * t475;
     let dm45_dq7 = ddir5_12_dq5_dq7 - t194;
-    let dm44_dq7 = dir5_33_dq7 + t454 + t456;
-    let t458 = c4 * dic4_11_dq7 - s4 * t455;
-    let t459 = c4 * dic4_12_dq7 - s4 * dic4_22_dq7;
+    let dm44_dq7 = dir5_33_dq7 + t476 + t478;
+    let t480 = c4 * dic4_11_dq7 - s4 * t477;
+    let t481 = c4 * dic4_12_dq7 - s4 * dic4_22_dq7;
     let dn4at3x_dq7 = c4 * dic4_13_dq7 - s4 * dic4_23_dq7;
-    let t460 = s4 * dic4_11_dq7 + c4 * t455;
-    let t461 = s4 * dic4_12_dq7 + c4 * dic4_22_dq7;
+    let t482 = s4 * dic4_11_dq7 + c4 * t477;
+    let t483 = s4 * dic4_12_dq7 + c4 * dic4_22_dq7;
     let dm34_dq7 = s4 * dic4_13_dq7 + c4 * dic4_23_dq7;
-    let dir4_11_dq7 = c4 * t458 - s4 * t459;
-    let dir4_13_dq7 = s4 * t458 + c4 * t459;
-    let ddir4_23_dq4_dq7 = s4 * dm45_dq7 - c4 * t457;
-    let dir4_23_dq7 = -s4 * t457 - c4 * dm45_dq7;
-    let dir4_33_dq7 = s4 * t460 + c4 * t461;
+    let dir4_11_dq7 = c4 * t480 - s4 * t481;
+    let dir4_13_dq7 = s4 * t480 + c4 * t481;
+    let ddir4_23_dq4_dq7 = s4 * dm45_dq7 - c4 * t479;
+    let dir4_23_dq7 = -s4 * t479 - c4 * dm45_dq7;
+    let dir4_33_dq7 = s4 * t482 + c4 * t483;
     let dic3_12_dq7 = t195 - dn4at3x_dq7;
     let dic3_13_dq7 = t202 + dir4_13_dq7;
-    let t462 = t195 + ddir4_23_dq4_dq7;
-    let t463 = 0.165 * f7at3x;
-    let dic3_22_dq7 = dm44_dq7 + t463;
-    let t464 = t202 + c4 * t460 - s4 * t461;
-    let dm33_dq7 = dir4_33_dq7 + t463;
-    let t465 = c3 * dir4_11_dq7 - s3 * t462;
-    let t466 = c3 * dic3_12_dq7 - s3 * dic3_22_dq7;
+    let t484 = t195 + ddir4_23_dq4_dq7;
+    let t485 = 0.165 * f7at3x;
+    let dic3_22_dq7 = dm44_dq7 + t485;
+    let t486 = t202 + c4 * t482 - s4 * t483;
+    let dm33_dq7 = dir4_33_dq7 + t485;
+    let t487 = c3 * dir4_11_dq7 - s3 * t484;
+    let t488 = c3 * dic3_12_dq7 - s3 * dic3_22_dq7;
     let dir3_12_dq7 = -(c3 * dic3_13_dq7 - s3 * dir4_23_dq7);
-    let dir3_11_dq7 = c3 * t465 - s3 * t466;
-    let dir3_13_dq7 = s3 * t465 + c3 * t466;
-    let ddir3_23_dq3_dq7 = -c3 * t464 - s3 * dm34_dq7;
-    let dir3_23_dq7 = c3 * dm34_dq7 - s3 * t464;
-    let dir3_33_dq7 = s3 * (s3 * dir4_11_dq7 + c3 * t462)
+    let dir3_11_dq7 = c3 * t487 - s3 * t488;
+    let dir3_13_dq7 = s3 * t487 + c3 * t488;
+    let ddir3_23_dq3_dq7 = -c3 * t486 - s3 * dm34_dq7;
+    let dir3_23_dq7 = c3 * dm34_dq7 - s3 * t486;
+    let dir3_33_dq7 = s3 * (s3 * dir4_11_dq7 + c3 * t484)
         + c3 * (s3 * dic3_12_dq7 + c3 * dic3_22_dq7);
-    let t467 = 0.632 * f7at3z;
-    let dic2_11_dq7 = dir3_11_dq7 + t467;
+    let t489 = 0.632 * f7at3z;
+    let dic2_11_dq7 = dir3_11_dq7 + t489;
     let dic2_12_dq7 = t209 + dir3_12_dq7;
     let ddic2_23_dq3_dq7 = t209 + ddir3_23_dq3_dq7;
     let dic2_23_dq7 = t208 + dir3_23_dq7;
-    let dm22_dq7 = dir3_33_dq7 + t467;
-    let t468 = c2 * dm33_dq7;
+    let dm22_dq7 = dir3_33_dq7 + t489;
+    let t490 = c2 * dm33_dq7;
     let dm12_dq7 = -s2 * dir3_13_dq7 - c2 * dic2_23_dq7;
     let dir2_33_dq7 = -s2 * (-s2 * dic2_11_dq7 - c2 * ddic2_23_dq3_dq7)
-        - c2 * (-s2 * dic2_12_dq7 - t468);
+        - c2 * (-s2 * dic2_12_dq7 - t490);
     let dn3at2x_dq7 = -t209 - dir3_12_dq7;
-    let dm23_dq7 = t365 + s3 * dic3_13_dq7 + c3 * dir4_23_dq7;
-    let dm13_dq7 = t468 - s2 * dn3at2x_dq7;
+    let dm23_dq7 = t387 + s3 * dic3_13_dq7 + c3 * dir4_23_dq7;
+    let dm13_dq7 = t490 - s2 * dn3at2x_dq7;
     let dn4at3y_dq7 = dn7at3y_dq4 - dm44_dq7;
-    let dn4at2x_dq7 = t381 + c3 * dn4at3x_dq7 - s3 * dn4at3y_dq7;
-    let dm24_dq7 = t382 + s3 * dn4at3x_dq7 + c3 * dn4at3y_dq7;
+    let dn4at2x_dq7 = t403 + c3 * dn4at3x_dq7 - s3 * dn4at3y_dq7;
+    let dm24_dq7 = t404 + s3 * dn4at3x_dq7 + c3 * dn4at3y_dq7;
     let dm14_dq7 = c2 * dm34_dq7 - s2 * dn4at2x_dq7;
-    let dn5at4x_dq7 = t401 + dir5_12_dq7;
+    let dn5at4x_dq7 = t423 + dir5_12_dq7;
     let dn5at4y_dq7 = dn7at4y_dq5 + dir6_33_dq7;
     let dn5at3x_dq7 = c4 * dn5at4x_dq7 - s4 * dn5at4y_dq7;
-    let dn5at3y_dq7 = t402 - dm45_dq7;
+    let dn5at3y_dq7 = t424 - dm45_dq7;
     let dm35_dq7 = s4 * dn5at4x_dq7 + c4 * dn5at4y_dq7 - dn7at4y_dq5;
-    let dn5at2x_dq7 = t403 + c3 * dn5at3x_dq7 - s3 * dn5at3y_dq7;
-    let dm25_dq7 = t404 + s3 * dn5at3x_dq7 + c3 * dn5at3y_dq7;
+    let dn5at2x_dq7 = t425 + c3 * dn5at3x_dq7 - s3 * dn5at3y_dq7;
+    let dm25_dq7 = t426 + s3 * dn5at3x_dq7 + c3 * dn5at3y_dq7;
     let dm15_dq7 = c2 * dm35_dq7 - s2 * dn5at2x_dq7;
-    let dn6at4x_dq7 = t430 + t447 + t448;
-    let dn6at4y_dq7 = t431 + dm56_dq7;
-    let dm46_dq7 = t432 + t452 - t451;
+    let dn6at4x_dq7 = t452 + t469 + t470;
+    let dn6at4y_dq7 = t453 + dm56_dq7;
+    let dm46_dq7 = t454 + t474 - t473;
     let dn6at3x_dq7 = c4 * dn6at4x_dq7 - s4 * dn6at4y_dq7;
-    let dn6at3y_dq7 = t433 - dm46_dq7;
-    let dm36_dq7 = s4 * dn6at4x_dq7 + c4 * dn6at4y_dq7 - t431;
-    let dn6at2x_dq7 = t434 + c3 * dn6at3x_dq7 - s3 * dn6at3y_dq7;
-    let dm26_dq7 = t435 + s3 * dn6at3x_dq7 + c3 * dn6at3y_dq7;
+    let dn6at3y_dq7 = t455 - dm46_dq7;
+    let dm36_dq7 = s4 * dn6at4x_dq7 + c4 * dn6at4y_dq7 - t453;
+    let dn6at2x_dq7 = t456 + c3 * dn6at3x_dq7 - s3 * dn6at3y_dq7;
+    let dm26_dq7 = t457 + s3 * dn6at3x_dq7 + c3 * dn6at3y_dq7;
     let dm16_dq7 = c2 * dm36_dq7 - s2 * dn6at2x_dq7;
     let df7at6x_dq7 = t2 - t1;
-    let t469 = 0.088 * f7at6x;
+    let t491 = 0.088 * f7at6x;
     let df7at5x_dq7 = c6 * df7at6x_dq7;
     let df7at5z_dq7 = s6 * df7at6x_dq7;
-    let dn7at5x_dq7 = t440 + s6 * t469;
-    let dm57_dq7 = t443 - c6 * t469;
+    let dn7at5x_dq7 = t462 + s6 * t491;
+    let dm57_dq7 = t465 - c6 * t491;
     let df7at4x_dq7 = c5 * df7at5x_dq7 + s5 * f7at6x;
     let df7at4z_dq7 = c5 * f7at6x - s5 * df7at5x_dq7;
-    let t470 = 0.0825 * df7at4z_dq7;
+    let t492 = 0.0825 * df7at4z_dq7;
     let dn7at4x_dq7 = c5 * dn7at5x_dq7 + s5 * n7at6x + 0.384 * df7at4z_dq7;
-    let dn7at4y_dq7 = dm57_dq7 + t470;
+    let dn7at4y_dq7 = dm57_dq7 + t492;
     let dm47_dq7 = c5 * n7at6x - s5 * dn7at5x_dq7 - 0.0825 * df7at5z_dq7
         - 0.384 * df7at4x_dq7;
     let df7at3x_dq7 = c4 * df7at4x_dq7 - s4 * df7at5z_dq7;
     let df7at3z_dq7 = s4 * df7at4x_dq7 + c4 * df7at5z_dq7;
     let dn7at3x_dq7 = c4 * dn7at4x_dq7 - s4 * dn7at4y_dq7;
     let dn7at3y_dq7 = -dm47_dq7 - 0.0825 * df7at3z_dq7;
-    let dm37_dq7 = s4 * dn7at4x_dq7 + c4 * dn7at4y_dq7 - t470;
+    let dm37_dq7 = s4 * dn7at4x_dq7 + c4 * dn7at4y_dq7 - t492;
     let df7at2x_dq7 = c3 * df7at3x_dq7 + s3 * df7at4z_dq7;
     let df7at2z_dq7 = s3 * df7at3x_dq7 - c3 * df7at4z_dq7;
     let dn7at2x_dq7 = c3 * dn7at3x_dq7 - s3 * dn7at3y_dq7 - 0.316 * df7at2z_dq7;
     let dm27_dq7 = s3 * dn7at3x_dq7 + c3 * dn7at3y_dq7 + 0.316 * df7at2x_dq7;
     let dm17_dq7 = c2 * dm37_dq7 - s2 * dn7at2x_dq7;
-    let t471 = qd[0] * dir2_33_dq2;
-    let t472 = dm13_dq2 + dm12_dq3;
-    let t473 = dm14_dq2 + dm12_dq4;
-    let t474 = dm15_dq2 + dm12_dq5;
-    let t475 = dm16_dq2 + dm12_dq6;
-    let t476 = dm17_dq2 + dm12_dq7;
-    let dtau1_dqd2 = t471 + qd[1] * 2.0 * dm12_dq2 + qd[2] * t472 + qd[3] * t473
-        + qd[4] * t474 + qd[5] * t475 + qd[6] * t476;
-    let t477 = qd[0] * dir2_33_dq3;
-    let t478 = dm14_dq3 + dm13_dq4;
-    let t479 = dm15_dq3 + dm13_dq5;
-    let t480 = dm16_dq3 + dm13_dq6;
-    let t481 = dm17_dq3 + dm13_dq7;
-    let dtau1_dqd3 = t477 + qd[1] * t472 - qd[2] * 2.0 * s2 * dn3at2x_dq3 + qd[3] * t478
-        + qd[4] * t479 + qd[5] * t480 + qd[6] * t481;
-    let t482 = qd[0] * dir2_33_dq4;
-    let t483 = dm15_dq4 + dm14_dq5;
-    let t484 = dm16_dq4 + dm14_dq6;
-    let t485 = dm17_dq4 + dm14_dq7;
-    let dtau1_dqd4 = t482 + qd[1] * t473 + qd[2] * t478 + qd[3] * 2.0 * dm14_dq4
-        + qd[4] * t483 + qd[5] * t484 + qd[6] * t485;
-    let t486 = qd[0] * dir2_33_dq5;
-    let t487 = dm16_dq5 + dm15_dq6;
-    let t488 = dm17_dq5 + dm15_dq7;
-    let dtau1_dqd5 = t486 + qd[1] * t474 + qd[2] * t479 + qd[3] * t483
-        + qd[4] * 2.0 * dm15_dq5 + qd[5] * t487 + qd[6] * t488;
-    let t489 = qd[0] * dir2_33_dq6;
-    let t490 = dm17_dq6 + dm16_dq7;
-    let dtau1_dqd6 = t489 + qd[1] * t475 + qd[2] * t480 + qd[3] * t484 + qd[4] * t487
-        + qd[5] * 2.0 * dm16_dq6 + qd[6] * t490;
-    let t491 = qd[0] * dir2_33_dq7;
-    let dtau1_dqd7 = t491 + qd[1] * t476 + qd[2] * t481 + qd[3] * t485 + qd[4] * t488
-        + qd[5] * t490 + qd[6] * 2.0 * dm17_dq7;
-    let t492 = dm12_dq3 - dm13_dq2;
-    let t493 = dm12_dq4 - dm14_dq2;
-    let t494 = dm12_dq5 - dm15_dq2;
-    let t495 = dm12_dq6 - dm16_dq2;
-    let t496 = dm12_dq7 - dm17_dq2;
-    let dtau2_dqd1 = qd[2] * t492 - t471 + qd[3] * t493 + qd[4] * t494 + qd[5] * t495
-        + qd[6] * t496;
-    let t497 = qd[1] * dir3_33_dq3;
-    let t498 = n4at2x + dm23_dq4;
-    let t499 = dm25_dq3 + dm23_dq5;
-    let t500 = dm26_dq3 + dm23_dq6;
-    let t501 = dm27_dq3 + dm23_dq7;
-    let dtau2_dqd3 = qd[0] * t492 + t497 + qd[2] * 2.0 * dm23_dq3 + qd[3] * t498
-        + qd[4] * t499 + qd[5] * t500 + qd[6] * t501;
-    let t502 = qd[1] * dm22_dq4;
-    let t503 = dm25_dq4 + dm24_dq5;
-    let t504 = dm26_dq4 + dm24_dq6;
-    let t505 = dm27_dq4 + dm24_dq7;
-    let dtau2_dqd4 = qd[0] * t493 + t502 + qd[2] * t498 + qd[3] * 2.0 * dm24_dq4
-        + qd[4] * t503 + qd[5] * t504 + qd[6] * t505;
-    let t506 = qd[1] * dm22_dq5;
-    let t507 = dm26_dq5 + dm25_dq6;
-    let t508 = dm27_dq5 + dm25_dq7;
-    let dtau2_dqd5 = qd[0] * t494 + t506 + qd[2] * t499 + qd[3] * t503
-        + qd[4] * 2.0 * dm25_dq5 + qd[5] * t507 + qd[6] * t508;
-    let t509 = qd[1] * dm22_dq6;
-    let t510 = dm27_dq6 + dm26_dq7;
-    let dtau2_dqd6 = qd[0] * t495 + t509 + qd[2] * t500 + qd[3] * t504 + qd[4] * t507
-        + qd[5] * 2.0 * dm26_dq6 + qd[6] * t510;
-    let t511 = qd[1] * dm22_dq7;
-    let dtau2_dqd7 = qd[0] * t496 + t511 + qd[2] * t501 + qd[3] * t505 + qd[4] * t508
-        + qd[5] * t510 + qd[6] * 2.0 * dm27_dq7;
-    let t512 = dm13_dq2 - dm12_dq3;
-    let t513 = dm13_dq4 - dm14_dq3;
-    let t514 = dm13_dq5 - dm15_dq3;
-    let t515 = dm13_dq6 - dm16_dq3;
-    let t516 = dm13_dq7 - dm17_dq3;
-    let dtau3_dqd1 = qd[1] * t512 - t477 + qd[3] * t513 + qd[4] * t514 + qd[5] * t515
-        + qd[6] * t516;
-    let t517 = dm23_dq4 - n4at2x;
-    let t518 = dm23_dq5 - dm25_dq3;
-    let t519 = dm23_dq6 - dm26_dq3;
-    let t520 = dm23_dq7 - dm27_dq3;
-    let dtau3_dqd2 = qd[0] * t512 - t497 + qd[3] * t517 + qd[4] * t518 + qd[5] * t519
-        + qd[6] * t520;
-    let t521 = qd[2] * dm33_dq4;
-    let t522 = n5at3x + dm34_dq5;
-    let t523 = n6at3x + dm34_dq6;
-    let t524 = n7at3x + dm34_dq7;
-    let dtau3_dqd4 = qd[0] * t513 + qd[1] * t517 + t521 + qd[3] * 2.0 * n4at3x
-        + qd[4] * t522 + qd[5] * t523 + qd[6] * t524;
-    let t525 = qd[2] * dm33_dq5;
-    let t526 = dm36_dq5 + dm35_dq6;
-    let t527 = dm37_dq5 + dm35_dq7;
-    let dtau3_dqd5 = qd[0] * t514 + qd[1] * t518 + t525 + qd[3] * t522
-        + qd[4] * 2.0 * dm35_dq5 + qd[5] * t526 + qd[6] * t527;
-    let t528 = qd[2] * dm33_dq6;
-    let t529 = dm37_dq6 + dm36_dq7;
-    let dtau3_dqd6 = qd[0] * t515 + qd[1] * t519 + t528 + qd[3] * t523 + qd[4] * t526
-        + qd[5] * 2.0 * dm36_dq6 + qd[6] * t529;
-    let t530 = qd[2] * dm33_dq7;
-    let dtau3_dqd7 = qd[0] * t516 + qd[1] * t520 + t530 + qd[3] * t524 + qd[4] * t527
-        + qd[5] * t529 + qd[6] * 2.0 * dm37_dq7;
-    let t531 = dm14_dq2 - dm12_dq4;
-    let t532 = dm14_dq3 - dm13_dq4;
-    let t533 = dm14_dq5 - dm15_dq4;
-    let t534 = dm14_dq6 - dm16_dq4;
-    let t535 = dm14_dq7 - dm17_dq4;
-    let dtau4_dqd1 = qd[1] * t531 - t482 + qd[2] * t532 + qd[4] * t533 + qd[5] * t534
-        + qd[6] * t535;
-    let t536 = n4at2x - dm23_dq4;
-    let t537 = dm24_dq5 - dm25_dq4;
-    let t538 = dm24_dq6 - dm26_dq4;
-    let t539 = dm24_dq7 - dm27_dq4;
-    let dtau4_dqd2 = qd[0] * t531 - t502 + qd[2] * t536 + qd[4] * t537 + qd[5] * t538
-        + qd[6] * t539;
-    let t540 = dm34_dq5 - n5at3x;
-    let t541 = dm34_dq6 - n6at3x;
-    let t542 = dm34_dq7 - n7at3x;
-    let dtau4_dqd3 = qd[0] * t532 + qd[1] * t536 - t521 + qd[4] * t540 + qd[5] * t541
+    let t493 = qd[0] * dir2_33_dq2;
+    let t494 = dm13_dq2 + dm12_dq3;
+    let t495 = dm14_dq2 + dm12_dq4;
+    let t496 = dm15_dq2 + dm12_dq5;
+    let t497 = dm16_dq2 + dm12_dq6;
+    let t498 = dm17_dq2 + dm12_dq7;
+    let dtau1_dqd2 = t493 + qd[1] * 2.0 * dm12_dq2 + qd[2] * t494 + qd[3] * t495
+        + qd[4] * t496 + qd[5] * t497 + qd[6] * t498;
+    let t499 = qd[0] * dir2_33_dq3;
+    let t500 = dm14_dq3 + dm13_dq4;
+    let t501 = dm15_dq3 + dm13_dq5;
+    let t502 = dm16_dq3 + dm13_dq6;
+    let t503 = dm17_dq3 + dm13_dq7;
+    let dtau1_dqd3 = t499 + qd[1] * t494 - qd[2] * 2.0 * s2 * dn3at2x_dq3 + qd[3] * t500
+        + qd[4] * t501 + qd[5] * t502 + qd[6] * t503;
+    let t504 = qd[0] * dir2_33_dq4;
+    let t505 = dm15_dq4 + dm14_dq5;
+    let t506 = dm16_dq4 + dm14_dq6;
+    let t507 = dm17_dq4 + dm14_dq7;
+    let dtau1_dqd4 = t504 + qd[1] * t495 + qd[2] * t500 + qd[3] * 2.0 * dm14_dq4
+        + qd[4] * t505 + qd[5] * t506 + qd[6] * t507;
+    let t508 = qd[0] * dir2_33_dq5;
+    let t509 = dm16_dq5 + dm15_dq6;
+    let t510 = dm17_dq5 + dm15_dq7;
+    let dtau1_dqd5 = t508 + qd[1] * t496 + qd[2] * t501 + qd[3] * t505
+        + qd[4] * 2.0 * dm15_dq5 + qd[5] * t509 + qd[6] * t510;
+    let t511 = qd[0] * dir2_33_dq6;
+    let t512 = dm17_dq6 + dm16_dq7;
+    let dtau1_dqd6 = t511 + qd[1] * t497 + qd[2] * t502 + qd[3] * t506 + qd[4] * t509
+        + qd[5] * 2.0 * dm16_dq6 + qd[6] * t512;
+    let t513 = qd[0] * dir2_33_dq7;
+    let dtau1_dqd7 = t513 + qd[1] * t498 + qd[2] * t503 + qd[3] * t507 + qd[4] * t510
+        + qd[5] * t512 + qd[6] * 2.0 * dm17_dq7;
+    let t514 = dm12_dq3 - dm13_dq2;
+    let t515 = dm12_dq4 - dm14_dq2;
+    let t516 = dm12_dq5 - dm15_dq2;
+    let t517 = dm12_dq6 - dm16_dq2;
+    let t518 = dm12_dq7 - dm17_dq2;
+    let dtau2_dqd1 = qd[2] * t514 - t493 + qd[3] * t515 + qd[4] * t516 + qd[5] * t517
+        + qd[6] * t518;
+    let t519 = qd[1] * dir3_33_dq3;
+    let t520 = n4at2x + dm23_dq4;
+    let t521 = dm25_dq3 + dm23_dq5;
+    let t522 = dm26_dq3 + dm23_dq6;
+    let t523 = dm27_dq3 + dm23_dq7;
+    let dtau2_dqd3 = qd[0] * t514 + t519 + qd[2] * 2.0 * dm23_dq3 + qd[3] * t520
+        + qd[4] * t521 + qd[5] * t522 + qd[6] * t523;
+    let t524 = qd[1] * dm22_dq4;
+    let t525 = dm25_dq4 + dm24_dq5;
+    let t526 = dm26_dq4 + dm24_dq6;
+    let t527 = dm27_dq4 + dm24_dq7;
+    let dtau2_dqd4 = qd[0] * t515 + t524 + qd[2] * t520 + qd[3] * 2.0 * dm24_dq4
+        + qd[4] * t525 + qd[5] * t526 + qd[6] * t527;
+    let t528 = qd[1] * dm22_dq5;
+    let t529 = dm26_dq5 + dm25_dq6;
+    let t530 = dm27_dq5 + dm25_dq7;
+    let dtau2_dqd5 = qd[0] * t516 + t528 + qd[2] * t521 + qd[3] * t525
+        + qd[4] * 2.0 * dm25_dq5 + qd[5] * t529 + qd[6] * t530;
+    let t531 = qd[1] * dm22_dq6;
+    let t532 = dm27_dq6 + dm26_dq7;
+    let dtau2_dqd6 = qd[0] * t517 + t531 + qd[2] * t522 + qd[3] * t526 + qd[4] * t529
+        + qd[5] * 2.0 * dm26_dq6 + qd[6] * t532;
+    let t533 = qd[1] * dm22_dq7;
+    let dtau2_dqd7 = qd[0] * t518 + t533 + qd[2] * t523 + qd[3] * t527 + qd[4] * t530
+        + qd[5] * t532 + qd[6] * 2.0 * dm27_dq7;
+    let t534 = dm13_dq2 - dm12_dq3;
+    let t535 = dm13_dq4 - dm14_dq3;
+    let t536 = dm13_dq5 - dm15_dq3;
+    let t537 = dm13_dq6 - dm16_dq3;
+    let t538 = dm13_dq7 - dm17_dq3;
+    let dtau3_dqd1 = qd[1] * t534 - t499 + qd[3] * t535 + qd[4] * t536 + qd[5] * t537
+        + qd[6] * t538;
+    let t539 = dm23_dq4 - n4at2x;
+    let t540 = dm23_dq5 - dm25_dq3;
+    let t541 = dm23_dq6 - dm26_dq3;
+    let t542 = dm23_dq7 - dm27_dq3;
+    let dtau3_dqd2 = qd[0] * t534 - t519 + qd[3] * t539 + qd[4] * t540 + qd[5] * t541
         + qd[6] * t542;
-    let t543 = qd[3] * dm44_dq5;
-    let t544 = dm46_dq5 + dm45_dq6;
-    let t545 = dm47_dq5 + dm45_dq7;
-    let dtau4_dqd5 = qd[0] * t533 + qd[1] * t537 + qd[2] * t540 + t543
-        + qd[4] * 2.0 * dm45_dq5 + qd[5] * t544 + qd[6] * t545;
-    let t546 = qd[3] * dm44_dq6;
-    let t547 = dm47_dq6 + dm46_dq7;
-    let dtau4_dqd6 = qd[0] * t534 + qd[1] * t538 + qd[2] * t541 + t546 + qd[4] * t544
-        + qd[5] * 2.0 * dm46_dq6 + qd[6] * t547;
-    let t548 = qd[3] * dm44_dq7;
-    let dtau4_dqd7 = qd[0] * t535 + qd[1] * t539 + qd[2] * t542 + t548 + qd[4] * t545
-        + qd[5] * t547 + qd[6] * 2.0 * dm47_dq7;
-    let t549 = dm15_dq2 - dm12_dq5;
-    let t550 = dm15_dq3 - dm13_dq5;
-    let t551 = dm15_dq4 - dm14_dq5;
-    let t552 = dm15_dq6 - dm16_dq5;
-    let t553 = dm15_dq7 - dm17_dq5;
-    let dtau5_dqd1 = qd[1] * t549 - t486 + qd[2] * t550 + qd[3] * t551 + qd[5] * t552
-        + qd[6] * t553;
-    let t554 = dm25_dq3 - dm23_dq5;
-    let t555 = dm25_dq4 - dm24_dq5;
-    let t556 = dm25_dq6 - dm26_dq5;
-    let t557 = dm25_dq7 - dm27_dq5;
-    let dtau5_dqd2 = qd[0] * t549 - t506 + qd[2] * t554 + qd[3] * t555 + qd[5] * t556
+    let t543 = qd[2] * dm33_dq4;
+    let t544 = n5at3x + dm34_dq5;
+    let t545 = n6at3x + dm34_dq6;
+    let t546 = n7at3x + dm34_dq7;
+    let dtau3_dqd4 = qd[0] * t535 + qd[1] * t539 + t543 + qd[3] * 2.0 * n4at3x
+        + qd[4] * t544 + qd[5] * t545 + qd[6] * t546;
+    let t547 = qd[2] * dm33_dq5;
+    let t548 = dm36_dq5 + dm35_dq6;
+    let t549 = dm37_dq5 + dm35_dq7;
+    let dtau3_dqd5 = qd[0] * t536 + qd[1] * t540 + t547 + qd[3] * t544
+        + qd[4] * 2.0 * dm35_dq5 + qd[5] * t548 + qd[6] * t549;
+    let t550 = qd[2] * dm33_dq6;
+    let t551 = dm37_dq6 + dm36_dq7;
+    let dtau3_dqd6 = qd[0] * t537 + qd[1] * t541 + t550 + qd[3] * t545 + qd[4] * t548
+        + qd[5] * 2.0 * dm36_dq6 + qd[6] * t551;
+    let t552 = qd[2] * dm33_dq7;
+    let dtau3_dqd7 = qd[0] * t538 + qd[1] * t542 + t552 + qd[3] * t546 + qd[4] * t549
+        + qd[5] * t551 + qd[6] * 2.0 * dm37_dq7;
+    let t553 = dm14_dq2 - dm12_dq4;
+    let t554 = dm14_dq3 - dm13_dq4;
+    let t555 = dm14_dq5 - dm15_dq4;
+    let t556 = dm14_dq6 - dm16_dq4;
+    let t557 = dm14_dq7 - dm17_dq4;
+    let dtau4_dqd1 = qd[1] * t553 - t504 + qd[2] * t554 + qd[4] * t555 + qd[5] * t556
         + qd[6] * t557;
-    let t558 = n5at3x - dm34_dq5;
-    let t559 = dm35_dq6 - dm36_dq5;
-    let t560 = dm35_dq7 - dm37_dq5;
-    let dtau5_dqd3 = qd[0] * t550 + qd[1] * t554 - t525 + qd[3] * t558 + qd[5] * t559
-        + qd[6] * t560;
-    let t561 = dm45_dq6 - dm46_dq5;
-    let t562 = dm45_dq7 - dm47_dq5;
-    let dtau5_dqd4 = qd[0] * t551 + qd[1] * t555 + qd[2] * t558 - t543 + qd[5] * t561
-        + qd[6] * t562;
-    let t563 = qd[4] * dir6_33_dq6;
-    let t564 = n7at5x + dm56_dq7;
-    let dtau5_dqd6 = qd[0] * t552 + qd[1] * t556 + qd[2] * t559 + qd[3] * t561 + t563
-        + qd[5] * 2.0 * n6at5x + qd[6] * t564;
-    let t565 = qd[4] * dir6_33_dq7;
-    let dtau5_dqd7 = qd[0] * t553 + qd[1] * t557 + qd[2] * t560 + qd[3] * t562 + t565
-        + qd[5] * t564 + qd[6] * 2.0 * dm57_dq7;
-    let t566 = dm16_dq2 - dm12_dq6;
-    let t567 = dm16_dq3 - dm13_dq6;
-    let t568 = dm16_dq4 - dm14_dq6;
-    let t569 = dm16_dq5 - dm15_dq6;
-    let t570 = dm16_dq7 - dm17_dq6;
-    let dtau6_dqd1 = qd[1] * t566 - t489 + qd[2] * t567 + qd[3] * t568 + qd[4] * t569
-        + qd[6] * t570;
-    let t571 = dm26_dq3 - dm23_dq6;
-    let t572 = dm26_dq4 - dm24_dq6;
-    let t573 = dm26_dq5 - dm25_dq6;
-    let t574 = dm26_dq7 - dm27_dq6;
-    let dtau6_dqd2 = qd[0] * t566 - t509 + qd[2] * t571 + qd[3] * t572 + qd[4] * t573
-        + qd[6] * t574;
-    let t575 = n6at3x - dm34_dq6;
-    let t576 = dm36_dq5 - dm35_dq6;
-    let t577 = dm36_dq7 - dm37_dq6;
-    let dtau6_dqd3 = qd[0] * t567 + qd[1] * t571 - t528 + qd[3] * t575 + qd[4] * t576
-        + qd[6] * t577;
-    let t578 = dm46_dq5 - dm45_dq6;
-    let t579 = dm46_dq7 - dm47_dq6;
-    let dtau6_dqd4 = qd[0] * t568 + qd[1] * t572 + qd[2] * t575 - t546 + qd[4] * t578
+    let t558 = n4at2x - dm23_dq4;
+    let t559 = dm24_dq5 - dm25_dq4;
+    let t560 = dm24_dq6 - dm26_dq4;
+    let t561 = dm24_dq7 - dm27_dq4;
+    let dtau4_dqd2 = qd[0] * t553 - t524 + qd[2] * t558 + qd[4] * t559 + qd[5] * t560
+        + qd[6] * t561;
+    let t562 = dm34_dq5 - n5at3x;
+    let t563 = dm34_dq6 - n6at3x;
+    let t564 = dm34_dq7 - n7at3x;
+    let dtau4_dqd3 = qd[0] * t554 + qd[1] * t558 - t543 + qd[4] * t562 + qd[5] * t563
+        + qd[6] * t564;
+    let t565 = qd[3] * dm44_dq5;
+    let t566 = dm46_dq5 + dm45_dq6;
+    let t567 = dm47_dq5 + dm45_dq7;
+    let dtau4_dqd5 = qd[0] * t555 + qd[1] * t559 + qd[2] * t562 + t565
+        + qd[4] * 2.0 * dm45_dq5 + qd[5] * t566 + qd[6] * t567;
+    let t568 = qd[3] * dm44_dq6;
+    let t569 = dm47_dq6 + dm46_dq7;
+    let dtau4_dqd6 = qd[0] * t556 + qd[1] * t560 + qd[2] * t563 + t568 + qd[4] * t566
+        + qd[5] * 2.0 * dm46_dq6 + qd[6] * t569;
+    let t570 = qd[3] * dm44_dq7;
+    let dtau4_dqd7 = qd[0] * t557 + qd[1] * t561 + qd[2] * t564 + t570 + qd[4] * t567
+        + qd[5] * t569 + qd[6] * 2.0 * dm47_dq7;
+    let t571 = dm15_dq2 - dm12_dq5;
+    let t572 = dm15_dq3 - dm13_dq5;
+    let t573 = dm15_dq4 - dm14_dq5;
+    let t574 = dm15_dq6 - dm16_dq5;
+    let t575 = dm15_dq7 - dm17_dq5;
+    let dtau5_dqd1 = qd[1] * t571 - t508 + qd[2] * t572 + qd[3] * t573 + qd[5] * t574
+        + qd[6] * t575;
+    let t576 = dm25_dq3 - dm23_dq5;
+    let t577 = dm25_dq4 - dm24_dq5;
+    let t578 = dm25_dq6 - dm26_dq5;
+    let t579 = dm25_dq7 - dm27_dq5;
+    let dtau5_dqd2 = qd[0] * t571 - t528 + qd[2] * t576 + qd[3] * t577 + qd[5] * t578
         + qd[6] * t579;
-    let t580 = dm56_dq7 - n7at5x;
-    let dtau6_dqd5 = qd[0] * t569 + qd[1] * t573 + qd[2] * t576 + qd[3] * t578 - t563
-        + qd[6] * t580;
-    let t581 = qd[5] * dm66_dq7;
-    let dtau6_dqd7 = qd[0] * t570 + qd[1] * t574 + qd[2] * t577 + qd[3] * t579
-        + qd[4] * t580 + t581 + qd[6] * 2.0 * n7at6x;
-    let t582 = dm17_dq2 - dm12_dq7;
-    let t583 = dm17_dq3 - dm13_dq7;
-    let t584 = dm17_dq4 - dm14_dq7;
-    let t585 = dm17_dq5 - dm15_dq7;
-    let t586 = dm17_dq6 - dm16_dq7;
-    let dtau7_dqd1 = qd[1] * t582 - t491 + qd[2] * t583 + qd[3] * t584 + qd[4] * t585
-        + qd[5] * t586;
-    let t587 = dm27_dq3 - dm23_dq7;
-    let t588 = dm27_dq4 - dm24_dq7;
-    let t589 = dm27_dq5 - dm25_dq7;
-    let t590 = dm27_dq6 - dm26_dq7;
-    let dtau7_dqd2 = qd[0] * t582 - t511 + qd[2] * t587 + qd[3] * t588 + qd[4] * t589
-        + qd[5] * t590;
-    let t591 = n7at3x - dm34_dq7;
-    let t592 = dm37_dq5 - dm35_dq7;
-    let t593 = dm37_dq6 - dm36_dq7;
-    let dtau7_dqd3 = qd[0] * t583 + qd[1] * t587 - t530 + qd[3] * t591 + qd[4] * t592
-        + qd[5] * t593;
-    let t594 = dm47_dq5 - dm45_dq7;
-    let t595 = dm47_dq6 - dm46_dq7;
-    let dtau7_dqd4 = qd[0] * t584 + qd[1] * t588 + qd[2] * t591 - t548 + qd[4] * t594
-        + qd[5] * t595;
-    let t596 = n7at5x - dm56_dq7;
-    let dtau7_dqd5 = qd[0] * t585 + qd[1] * t589 + qd[2] * t592 + qd[3] * t594 - t565
-        + qd[5] * t596;
-    let dtau7_dqd6 = qd[0] * t586 + qd[1] * t590 + qd[2] * t593 + qd[3] * t595
-        + qd[4] * t596 - t581;
+    let t580 = n5at3x - dm34_dq5;
+    let t581 = dm35_dq6 - dm36_dq5;
+    let t582 = dm35_dq7 - dm37_dq5;
+    let dtau5_dqd3 = qd[0] * t572 + qd[1] * t576 - t547 + qd[3] * t580 + qd[5] * t581
+        + qd[6] * t582;
+    let t583 = dm45_dq6 - dm46_dq5;
+    let t584 = dm45_dq7 - dm47_dq5;
+    let dtau5_dqd4 = qd[0] * t573 + qd[1] * t577 + qd[2] * t580 - t565 + qd[5] * t583
+        + qd[6] * t584;
+    let t585 = qd[4] * dir6_33_dq6;
+    let t586 = n7at5x + dm56_dq7;
+    let dtau5_dqd6 = qd[0] * t574 + qd[1] * t578 + qd[2] * t581 + qd[3] * t583 + t585
+        + qd[5] * 2.0 * n6at5x + qd[6] * t586;
+    let t587 = qd[4] * dir6_33_dq7;
+    let dtau5_dqd7 = qd[0] * t575 + qd[1] * t579 + qd[2] * t582 + qd[3] * t584 + t587
+        + qd[5] * t586 + qd[6] * 2.0 * dm57_dq7;
+    let t588 = dm16_dq2 - dm12_dq6;
+    let t589 = dm16_dq3 - dm13_dq6;
+    let t590 = dm16_dq4 - dm14_dq6;
+    let t591 = dm16_dq5 - dm15_dq6;
+    let t592 = dm16_dq7 - dm17_dq6;
+    let dtau6_dqd1 = qd[1] * t588 - t511 + qd[2] * t589 + qd[3] * t590 + qd[4] * t591
+        + qd[6] * t592;
+    let t593 = dm26_dq3 - dm23_dq6;
+    let t594 = dm26_dq4 - dm24_dq6;
+    let t595 = dm26_dq5 - dm25_dq6;
+    let t596 = dm26_dq7 - dm27_dq6;
+    let dtau6_dqd2 = qd[0] * t588 - t531 + qd[2] * t593 + qd[3] * t594 + qd[4] * t595
+        + qd[6] * t596;
+    let t597 = n6at3x - dm34_dq6;
+    let t598 = dm36_dq5 - dm35_dq6;
+    let t599 = dm36_dq7 - dm37_dq6;
+    let dtau6_dqd3 = qd[0] * t589 + qd[1] * t593 - t550 + qd[3] * t597 + qd[4] * t598
+        + qd[6] * t599;
+    let t600 = dm46_dq5 - dm45_dq6;
+    let t601 = dm46_dq7 - dm47_dq6;
+    let dtau6_dqd4 = qd[0] * t590 + qd[1] * t594 + qd[2] * t597 - t568 + qd[4] * t600
+        + qd[6] * t601;
+    let t602 = dm56_dq7 - n7at5x;
+    let dtau6_dqd5 = qd[0] * t591 + qd[1] * t595 + qd[2] * t598 + qd[3] * t600 - t585
+        + qd[6] * t602;
+    let t603 = qd[5] * dm66_dq7;
+    let dtau6_dqd7 = qd[0] * t592 + qd[1] * t596 + qd[2] * t599 + qd[3] * t601
+        + qd[4] * t602 + t603 + qd[6] * 2.0 * n7at6x;
+    let t604 = dm17_dq2 - dm12_dq7;
+    let t605 = dm17_dq3 - dm13_dq7;
+    let t606 = dm17_dq4 - dm14_dq7;
+    let t607 = dm17_dq5 - dm15_dq7;
+    let t608 = dm17_dq6 - dm16_dq7;
+    let dtau7_dqd1 = qd[1] * t604 - t513 + qd[2] * t605 + qd[3] * t606 + qd[4] * t607
+        + qd[5] * t608;
+    let t609 = dm27_dq3 - dm23_dq7;
+    let t610 = dm27_dq4 - dm24_dq7;
+    let t611 = dm27_dq5 - dm25_dq7;
+    let t612 = dm27_dq6 - dm26_dq7;
+    let dtau7_dqd2 = qd[0] * t604 - t533 + qd[2] * t609 + qd[3] * t610 + qd[4] * t611
+        + qd[5] * t612;
+    let t613 = n7at3x - dm34_dq7;
+    let t614 = dm37_dq5 - dm35_dq7;
+    let t615 = dm37_dq6 - dm36_dq7;
+    let dtau7_dqd3 = qd[0] * t605 + qd[1] * t609 - t552 + qd[3] * t613 + qd[4] * t614
+        + qd[5] * t615;
+    let t616 = dm47_dq5 - dm45_dq7;
+    let t617 = dm47_dq6 - dm46_dq7;
+    let dtau7_dqd4 = qd[0] * t606 + qd[1] * t610 + qd[2] * t613 - t570 + qd[4] * t616
+        + qd[5] * t617;
+    let t618 = n7at5x - dm56_dq7;
+    let dtau7_dqd5 = qd[0] * t607 + qd[1] * t611 + qd[2] * t614 + qd[3] * t616 - t587
+        + qd[5] * t618;
+    let dtau7_dqd6 = qd[0] * t608 + qd[1] * t612 + qd[2] * t615 + qd[3] * t617
+        + qd[4] * t618 - t603;
     let dtau1_dqd1 = qd[1] * dir2_33_dq2 + qd[2] * dir2_33_dq3 + qd[3] * dir2_33_dq4
         + qd[4] * dir2_33_dq5 + qd[5] * dir2_33_dq6 + qd[6] * dir2_33_dq7 + 0.003;
     let dtau2_dqd2 = qd[2] * dir3_33_dq3 + qd[3] * dm22_dq4 + qd[4] * dm22_dq5
@@ -8160,290 +8251,374 @@ pub fn forward_dynamics_derivatives(
     let dtau4_dqd4 = qd[4] * dm44_dq5 + qd[5] * dm44_dq6 + qd[6] * dm44_dq7 + 0.003;
     let dtau5_dqd5 = qd[5] * dir6_33_dq6 + qd[6] * dir6_33_dq7 + 0.003;
     let dtau6_dqd6 = qd[6] * dm66_dq7 + 0.003;
-    let t597 = dw2x - s2 * qdd1;
-    let t598 = dw2y - c2 * qdd1;
-    let t599 = u2_12 - qdd2;
-    let u2_13 = t598 - dw2y;
+    let t619 = s2 * qdd1;
+    let t620 = dw2x - t619;
+    let t621 = dw2y - c2 * qdd1;
+    let t622 = u2_12 - qdd2;
+    let u2_13 = t621 - dw2y;
     let u2_21 = u2_12 + qdd2;
-    let u2_23 = dw2x - t597;
-    let t600 = dw2x + t597;
-    let t601 = a2x - 0.316 * t599;
-    let t602 = 0.316 * t600;
-    let t603 = c3 * t601 - s3 * t602;
-    let t604 = -s3 * t601 - c3 * t602;
-    let t605 = t218 + c3 * t597 + s3 * qdd2;
-    let t606 = t219 + c3 * qdd2 - s3 * t597;
-    let t607 = qdd3 - t598;
-    let t608 = t224 + t607;
-    let t609 = t225 - t606;
-    let t610 = t227 + t603;
-    let t611 = a3z + 0.0825 * t609;
-    let t612 = -(t604 + 0.0825 * t608);
-    let t613 = c4 * t610 + s4 * t611;
-    let t614 = c4 * t611 - s4 * t610;
-    let t615 = t230 + c4 * t605 + s4 * t607;
-    let t616 = t231 + c4 * t607 - s4 * t605;
-    let t617 = qdd4 - t606;
-    let t618 = t236 - t617;
-    let t619 = t236 + t617;
-    let t620 = t237 - t616;
-    let t621 = t239 + t615;
-    let t622 = t240 + t613 + 0.384 * t618;
-    let t623 = t242 + t614 - 0.0825 * t619;
-    let t624 = t612 - 0.0825 * t620 + 0.384 * t621;
-    let t625 = c5 * t622 - s5 * t624;
-    let t626 = -s5 * t622 - c5 * t624;
-    let t627 = t244 + c5 * t615 - s5 * t617;
-    let t628 = t245 - s5 * t615 - c5 * t617;
-    let dw5z = qdd5 + t616;
-    let t629 = c6 * t625 + s6 * t623;
-    let t630 = c6 * t623 - s6 * t625;
-    let t631 = t246 + c6 * t627 + s6 * dw5z;
-    let t632 = t247 + c6 * dw5z - s6 * t627;
-    let t633 = qdd6 - t628;
-    let t634 = t252 + t633;
-    let t635 = t253 - t632;
-    let t636 = t255 + t629;
-    let t637 = 0.088 * t635 - t626;
-    let t638 = t258 + c7 * t631 + s7 * t633;
-    let t639 = t259 + c7 * t633 - s7 * t631;
-    let t640 = qdd7 - t632;
-    let t641 = t266 + c7 * t636 + s7 * t637 + 0.001_360_354_417_161_229_6 * (t263 - t640)
-        + 0.100_485_281_148_655_79 * (t264 + t639);
-    let t642 = t267 + c7 * t637 - s7 * t636 + 0.001_720_874_297_628_655_5 * (t263 + t640)
-        + 0.100_485_281_148_655_79 * (t265 - t638);
-    let t643 = t268 - (t630 + 0.088 * t634) + 0.001_720_874_297_628_655_5 * (t264 - t639)
-        + 0.001_360_354_417_161_229_6 * (t265 + t638);
-    let t644 = 1.495_522 * t641;
-    let t645 = 1.495_522 * t642;
-    let t646 = t269 + 0.016_529_853_712_634_626 * t638
-        + 0.000_394_892_297_119_177_9 * t639 - 0.000_706_695_710_614_501_7 * t640
-        + 0.002_034_439_958_661_796_5 * t643 - 0.150_277_948_634 * t642;
-    let t647 = t270 + 0.000_394_892_297_119_177_9 * t638
-        + 0.014_107_248_642_161_839 * t639 - 0.001_051_105_327_046_708 * t640
-        + 0.150_277_948_634 * t641 - 0.002_573_605_371_338_202 * t643;
-    let t648 = s7 * t644 + c7 * t645;
-    let t649 = t273 + t629 - 0.014_117 * (t252 - t633) - 0.010_517 * (t253 + t632);
-    let t650 = t274 + t630 + 0.060_149 * t634 - 0.010_517 * (t254 - t631);
-    let t651 = t275 - t626 + 0.060_149 * t635 - 0.014_117 * (t254 + t631);
-    let t652 = c7 * t644 - s7 * t645 + 1.666_555 * t649;
-    let t653 = 1.666_555 * t650 - 1.495_522 * t643;
-    let t654 = c7 * t646 - s7 * t647 + t276 + 0.001_964 * t631 + 0.000_109 * t632
-        - 0.001_158 * t633 + 0.017_527_158_935_000_002 * t650 - 0.023_526_756_935 * t651;
-    let t655 = -(t271 + 0.006_676_955_556_640_956 * t640
-        - 0.000_706_695_710_614_501_7 * t638 - 0.001_051_105_327_046_708 * t639
-        + 0.002_573_605_371_338_202 * t642 - 0.002_034_439_958_661_796_5 * t641)
-        - 0.088 * t648 + t277 + 0.000_109 * t631 + 0.004_354 * t632 + 0.000_341 * t633
-        - 0.017_527_158_935_000_002 * t649 - 0.100_241_616_695_000_01 * t651;
-    let t656 = t285 + t625 + 0.041_065 * (t282 - dw5z) - 0.038_437 * (t283 + t628);
-    let t657 = t286 + t626 - 0.011_953 * (t282 + dw5z) - 0.038_437 * (t284 - t627);
-    let t658 = t287 + t623 - 0.011_953 * (t283 - t628) + 0.041_065 * (t284 + t627);
-    let t659 = c6 * t652 - s6 * t653 + 1.225_946 * t656;
-    let t660 = 1.225_946 * t657 - (t648 + 1.666_555 * t651);
-    let t661 = s6 * t652 + c6 * t653 + 1.225_946 * t658;
-    let t662 = c6 * t654 - s6 * t655 + t288 + 0.035_549 * t627 - 0.002_117 * t628
-        - 0.004_037 * dw5z + 0.050_343_472_49 * t658 + 0.047_121_686_402 * t657;
-    let t663 = t289 + 0.029_474 * t628 - 0.002_117 * t627 + 0.000_229 * dw5z
-        + 0.014_653_732_538 * t658 - 0.047_121_686_402 * t656
-        - (s7 * t646 + c7 * t647 - 0.131_605_936 * t643 + t278 + 0.000_341 * t632
-            - 0.001_158 * t631 + 0.005_433 * t633 + 0.100_241_616_695_000_01 * t650
-            + 0.023_526_756_935 * t649);
-    let t664 = c5 * t659 - s5 * t660;
-    let t665 = s5 * t659 + c5 * t660;
-    let t666 = t293 + t613 + 0.104_419 * t618 + 0.027_454 * (t237 + t616);
-    let t667 = t294 + t614 - 0.05317 * t619 + 0.027_454 * (t239 - t615);
-    let t668 = t295 + t612 - 0.05317 * t620 + 0.104_419 * t621;
-    let t669 = t664 + 3.587_895 * t666;
-    let t670 = t661 + 3.587_895 * t667;
-    let t671 = 3.587_895 * t668 - t665;
-    let t672 = c5 * t662 - s5 * t663 - 0.384 * t665 + t296 + 0.025_853 * t615
-        + 0.007_796 * t616 - 0.001_332 * t617 + 0.374_644_408_005 * t668
-        - 0.098_502_069_33 * t667;
-    let t673 = s6 * t654 + c6 * t655 + t290 + 0.000_229 * t628 - 0.004_037 * t627
-        + 0.008_627 * dw5z - 0.014_653_732_538 * t657 - 0.050_343_472_49 * t656
-        - 0.0825 * t665 + t297 + 0.007_796 * t615 + 0.019_552 * t616 + 0.008_641 * t617
-        + 0.098_502_069_33 * t666 + 0.190_768_377_15 * t668;
-    let t674 = t299 + t603 + 0.039_252 * (t224 - t607) - 0.066_502 * (t225 + t606);
-    let t675 = t300 + t604 + 0.027_518 * t608 - 0.066_502 * (t226 - t605);
-    let t676 = a3z + t301 + 0.027_518 * t609 + 0.039_252 * (t226 + t605);
-    let t677 = c4 * t669 - s4 * t670 + 3.228_604 * t674;
-    let t678 = 3.228_604 * t675 - t671;
-    let t679 = c4 * t672 - s4 * t673 + t302 + 0.037_242 * t605 - 0.004_761 * t606
-        - 0.011_396 * t607 + 0.126_729_164_208 * t676 + 0.214_708_623_208 * t675;
-    let t680 = -(-0.0825 * t661 - 0.384 * t664 - (s5 * t662 + c5 * t663) + t298
-        + 0.008_641 * t616 - 0.001_332 * t615 + 0.028_323 * t617
-        - 0.190_768_377_15 * t667 - 0.374_644_408_005 * t666)
-        - 0.0825 * (s4 * t669 + c4 * t670) + t303 + 0.036_155 * t606 - 0.004_761 * t605
-        - 0.012_805 * t607 - 0.214_708_623_208 * t674 - 0.088_844_724_872 * t676;
-    let t681 = t307 - 0.003_141 * (-dw2y - t598) - 0.02872 * t600;
-    let t682 = c3 * t679 - s3 * t680 - 0.316 * (s3 * t677 + c3 * t678) + t308
-        + 0.007_962 * t597 - 0.003_925 * t598 + 0.010_254 * qdd2
-        - 0.018_579_714_719_999_998 * t681
-        - 0.002_261_006_369_999_999_7
-            * (a2y + t306 - 0.003_141 * u2_21 + 0.003_495 * u2_23);
-    let t683 = t309 + 0.02811 * t598 - 0.003_925 * t597 + 0.000_704 * qdd2
-        + 0.002_261_006_369_999_999_7 * (a2x + t305 - 0.02872 * t599 + 0.003_495 * u2_13)
-        + 0.002_031_994_566 * t681
-        - (s4 * t672 + c4 * t673 - 0.0825 * t671 + t304 + 0.01083 * t607
-            - 0.011_396 * t605 - 0.012_805 * t606 + 0.088_844_724_872 * t675
-            - 0.126_729_164_208 * t674);
-    let t794 = l21 * dtau1_dqd1 - dtau2_dqd1;
-    let t795 = l31 * dtau1_dqd1 - dtau3_dqd1 - l32 * t794;
-    let t796 = l41 * dtau1_dqd1 - dtau4_dqd1 - l42 * t794 - l43 * t795;
-    let t797 = l51 * dtau1_dqd1 - dtau5_dqd1 - l52 * t794 - l53 * t795 - l54 * t796;
-    let t798 = l61 * dtau1_dqd1 - dtau6_dqd1 - l62 * t794 - l63 * t795 - l64 * t796
-        - l65 * t797;
+    let u2_23 = dw2x - t620;
+    let t623 = dw2x + t620;
+    let t624 = a2x - 0.316 * t622;
+    let t625 = 0.316 * t623;
+    let t626 = c3 * t620;
+    let t627 = s3 * qdd2;
+    let t628 = c3 * qdd2 - s3 * t620;
+    let t629 = c3 * t624;
+    let t630 = s3 * t625;
+    let t631 = t629 - t630;
+    let t632 = s3 * t624;
+    let t633 = c3 * t625;
+    let t634 = -t632 - t633;
+    let t635 = t222 + t626 + t627;
+    let t636 = t223 + t628;
+    let t637 = qdd3 - t621;
+    let t638 = t228 + t637;
+    let t639 = t229 - t636;
+    let t640 = t231 + t631;
+    let t641 = a3z + 0.0825 * t639;
+    let t642 = -(t634 + 0.0825 * t638);
+    let t643 = c4 * t635;
+    let t644 = s4 * t637;
+    let t645 = c4 * t637 - s4 * t635;
+    let t646 = c4 * t640;
+    let t647 = s4 * t641;
+    let t648 = t646 + t647;
+    let t649 = c4 * t641 - s4 * t640;
+    let t650 = t236 + t643 + t644;
+    let t651 = t237 + t645;
+    let t652 = qdd4 - t636;
+    let t653 = t242 - t652;
+    let t654 = t242 + t652;
+    let t655 = t243 - t651;
+    let t656 = t245 + t650;
+    let t657 = t246 + t648 + 0.384 * t653;
+    let t658 = t248 + t649 - 0.0825 * t654;
+    let t659 = t642 - 0.0825 * t655 + 0.384 * t656;
+    let t660 = c5 * t650;
+    let t661 = s5 * t652;
+    let t662 = s5 * t650;
+    let t663 = c5 * t652;
+    let t664 = c5 * t657;
+    let t665 = s5 * t659;
+    let t666 = t664 - t665;
+    let t667 = s5 * t657;
+    let t668 = c5 * t659;
+    let t669 = -t667 - t668;
+    let t670 = t254 + t660 - t661;
+    let t671 = t255 - t662 - t663;
+    let dw5z = qdd5 + t651;
+    let t672 = c6 * t670;
+    let t673 = s6 * dw5z;
+    let t674 = c6 * dw5z - s6 * t670;
+    let t675 = c6 * t666;
+    let t676 = s6 * t658;
+    let t677 = t675 + t676;
+    let t678 = c6 * t658 - s6 * t666;
+    let t679 = t258 + t672 + t673;
+    let t680 = t259 + t674;
+    let t681 = qdd6 - t671;
+    let t682 = t264 + t681;
+    let t683 = t265 - t680;
+    let t684 = t267 + t677;
+    let t685 = 0.088 * t683 - t669;
+    let t686 = c7 * t679;
+    let t687 = s7 * t681;
+    let t688 = c7 * t681 - s7 * t679;
+    let t689 = c7 * t684;
+    let t690 = s7 * t685;
+    let t691 = c7 * t685 - s7 * t684;
+    let t692 = t272 + t686 + t687;
+    let t693 = t273 + t688;
+    let t694 = qdd7 - t680;
+    let t695 = t280 + t689 + t690 + 0.001_360_354_417_161_229_6 * (t277 - t694)
+        + 0.100_485_281_148_655_79 * (t278 + t693);
+    let t696 = t281 + t691 + 0.001_720_874_297_628_655_5 * (t277 + t694)
+        + 0.100_485_281_148_655_79 * (t279 - t692);
+    let t697 = t282 - (t678 + 0.088 * t682) + 0.001_720_874_297_628_655_5 * (t278 - t693)
+        + 0.001_360_354_417_161_229_6 * (t279 + t692);
+    let t698 = 1.495_522 * t695;
+    let t699 = 1.495_522 * t696;
+    let t700 = t283 + 0.016_529_853_712_634_626 * t692
+        + 0.000_394_892_297_119_177_9 * t693 - 0.000_706_695_710_614_501_7 * t694
+        + 0.002_034_439_958_661_796_5 * t697 - 0.150_277_948_634 * t696;
+    let t701 = t284 + 0.000_394_892_297_119_177_9 * t692
+        + 0.014_107_248_642_161_839 * t693 - 0.001_051_105_327_046_708 * t694
+        + 0.150_277_948_634 * t695 - 0.002_573_605_371_338_202 * t697;
+    let t702 = c7 * t698 - s7 * t699;
+    let t703 = s7 * t698;
+    let t704 = c7 * t699;
+    let t705 = t703 + t704;
+    let t706 = c7 * t700 - s7 * t701;
+    let t707 = s7 * t700;
+    let t708 = c7 * t701;
+    let t709 = t287 + t677 - 0.014_117 * (t264 - t681) - 0.010_517 * (t265 + t680);
+    let t710 = t288 + t678 + 0.060_149 * t682 - 0.010_517 * (t266 - t679);
+    let t711 = t289 - t669 + 0.060_149 * t683 - 0.014_117 * (t266 + t679);
+    let t712 = t702 + 1.666_555 * t709;
+    let t713 = 1.666_555 * t710 - 1.495_522 * t697;
+    let t714 = t706 + t290 + 0.001_964 * t679 + 0.000_109 * t680 - 0.001_158 * t681
+        + 0.017_527_158_935_000_002 * t710 - 0.023_526_756_935 * t711;
+    let t715 = -(t285 + 0.006_676_955_556_640_956 * t694
+        - 0.000_706_695_710_614_501_7 * t692 - 0.001_051_105_327_046_708 * t693
+        + 0.002_573_605_371_338_202 * t696 - 0.002_034_439_958_661_796_5 * t695)
+        - 0.088 * t705 + t291 + 0.000_109 * t679 + 0.004_354 * t680 + 0.000_341 * t681
+        - 0.017_527_158_935_000_002 * t709 - 0.100_241_616_695_000_01 * t711;
+    let t716 = c6 * t712 - s6 * t713;
+    let t717 = s6 * t712;
+    let t718 = c6 * t713;
+    let t719 = c6 * t714 - s6 * t715;
+    let t720 = s6 * t714;
+    let t721 = c6 * t715;
+    let t722 = t299 + t666 + 0.041_065 * (t296 - dw5z) - 0.038_437 * (t297 + t671);
+    let t723 = t300 + t669 - 0.011_953 * (t296 + dw5z) - 0.038_437 * (t298 - t670);
+    let t724 = t301 + t658 - 0.011_953 * (t297 - t671) + 0.041_065 * (t298 + t670);
+    let t725 = t716 + 1.225_946 * t722;
+    let t726 = 1.225_946 * t723 - (t705 + 1.666_555 * t711);
+    let t727 = t717 + t718 + 1.225_946 * t724;
+    let t728 = t719 + t302 + 0.035_549 * t670 - 0.002_117 * t671 - 0.004_037 * dw5z
+        + 0.050_343_472_49 * t724 + 0.047_121_686_402 * t723;
+    let t729 = t303 + 0.029_474 * t671 - 0.002_117 * t670 + 0.000_229 * dw5z
+        + 0.014_653_732_538 * t724 - 0.047_121_686_402 * t722
+        - (t707 + t708 - 0.131_605_936 * t697 + t292 + 0.000_341 * t680
+            - 0.001_158 * t679 + 0.005_433 * t681 + 0.100_241_616_695_000_01 * t710
+            + 0.023_526_756_935 * t709);
+    let t730 = c5 * t725 - s5 * t726;
+    let t731 = s5 * t725;
+    let t732 = c5 * t726;
+    let t733 = t731 + t732;
+    let t734 = c5 * t728 - s5 * t729;
+    let t735 = s5 * t728;
+    let t736 = c5 * t729;
+    let t737 = t307 + t648 + 0.104_419 * t653 + 0.027_454 * (t243 + t651);
+    let t738 = t308 + t649 - 0.05317 * t654 + 0.027_454 * (t245 - t650);
+    let t739 = t309 + t642 - 0.05317 * t655 + 0.104_419 * t656;
+    let t740 = t730 + 3.587_895 * t737;
+    let t741 = t727 + 3.587_895 * t738;
+    let t742 = 3.587_895 * t739 - t733;
+    let t743 = t734 - 0.384 * t733 + t310 + 0.025_853 * t650 + 0.007_796 * t651
+        - 0.001_332 * t652 + 0.374_644_408_005 * t739 - 0.098_502_069_33 * t738;
+    let t744 = t720 + t721 + t304 + 0.000_229 * t671 - 0.004_037 * t670
+        + 0.008_627 * dw5z - 0.014_653_732_538 * t723 - 0.050_343_472_49 * t722
+        - 0.0825 * t733 + t311 + 0.007_796 * t650 + 0.019_552 * t651 + 0.008_641 * t652
+        + 0.098_502_069_33 * t737 + 0.190_768_377_15 * t739;
+    let t745 = c4 * t740 - s4 * t741;
+    let t746 = s4 * t740;
+    let t747 = c4 * t741;
+    let t748 = c4 * t743 - s4 * t744;
+    let t749 = s4 * t743;
+    let t750 = c4 * t744;
+    let t751 = t313 + t631 + 0.039_252 * (t228 - t637) - 0.066_502 * (t229 + t636);
+    let t752 = t314 + t634 + 0.027_518 * t638 - 0.066_502 * (t230 - t635);
+    let t753 = a3z + t315 + 0.027_518 * t639 + 0.039_252 * (t230 + t635);
+    let t754 = t745 + 3.228_604 * t751;
+    let t755 = 3.228_604 * t752 - t742;
+    let t756 = t748 + t316 + 0.037_242 * t635 - 0.004_761 * t636 - 0.011_396 * t637
+        + 0.126_729_164_208 * t753 + 0.214_708_623_208 * t752;
+    let t757 = -(-0.0825 * t727 - 0.384 * t730 - (t735 + t736) + t312 + 0.008_641 * t651
+        - 0.001_332 * t650 + 0.028_323 * t652 - 0.190_768_377_15 * t738
+        - 0.374_644_408_005 * t737) - 0.0825 * (t746 + t747) + t317 + 0.036_155 * t636
+        - 0.004_761 * t635 - 0.012_805 * t637 - 0.214_708_623_208 * t751
+        - 0.088_844_724_872 * t753;
+    let t758 = s3 * t754;
+    let t759 = c3 * t755;
+    let t760 = c3 * t756 - s3 * t757;
+    let t761 = s3 * t756;
+    let t762 = c3 * t757;
+    let t763 = t321 - 0.003_141 * (-dw2y - t621) - 0.02872 * t623;
+    let t764 = -0.003_925 * t621;
+    let t765 = t619 - dw2x;
+    let t767 = dw2y + t621;
+    let t768 = 0.316 * t767;
+    let t769 = c3 * t621;
+    let t770 = s3 * t621;
+    let t771 = s3 * t768;
+    let t773 = c3 * t768;
+    let t782 = s4 * t765;
+    let t783 = c4 * t765;
+    let t844 = 0.011_396 * t765;
+    let t845 = 0.012_805 * t765;
+    let t846 = 0.01083 * t765;
+    let t851 = c3 * t754 - s3 * t755;
+    let t852 = a2y + 0.003_495 * (dw2x + t765) - 0.006_282 * u2_12 - 0.02872 * t328;
+    let t853 = 0.05744 * u2_12 - a2x - 0.003_141 * t328 + 0.003_495 * (dw2y - t621);
+    let t854 = -0.003_141 * (dw2x - t765) - 0.02872 * t767;
+    let t855 = -(t211 * t379 - t326) - qd[1] * t378 + 0.007_962 * t621 - 0.003_925 * t765
+        - 0.018_579_714_719_999_998 * t854 - 0.002_261_006_369_999_999_7 * t853;
+    let t856 = qd[1] * t377 + t324 + t210 * t379 + t764 + 0.02811 * t765
+        + 0.002_261_006_369_999_999_7 * t852 + 0.002_031_994_566 * t854;
+    let t857 = t211 * t377 - t210 * iw2x - (t211 * iw2y + t210 * t378) + 0.010_254 * t621
+        + 0.000_704 * t765 + 0.018_579_714_719_999_998 * t852 - 0.002_031_994_566 * t853;
+    let t858 = c2
+        * (t760 - 0.316 * (t758 + t759) + t325 + 0.007_962 * t620 + t764
+            + 0.010_254 * qdd2 - 0.018_579_714_719_999_998 * t763
+            - 0.002_261_006_369_999_999_7
+                * (a2y + t320 - 0.003_141 * u2_21 + 0.003_495 * u2_23))
+        - s2
+            * (t327 + 0.02811 * t621 - 0.003_925 * t620 + 0.000_704 * qdd2
+                + 0.002_261_006_369_999_999_7
+                    * (a2x + t319 - 0.02872 * t622 + 0.003_495 * u2_13)
+                + 0.002_031_994_566 * t763
+                - (t749 + t750 - 0.0825 * t742 + t318 + 0.01083 * t637 - 0.011_396 * t635
+                    - 0.012_805 * t636 + 0.088_844_724_872 * t752
+                    - 0.126_729_164_208 * t751));
+    let t889 = l21 * dtau1_dqd1 - dtau2_dqd1;
+    let t890 = l31 * dtau1_dqd1 - dtau3_dqd1 - l32 * t889;
+    let t891 = l41 * dtau1_dqd1 - dtau4_dqd1 - l42 * t889 - l43 * t890;
+    let t892 = l51 * dtau1_dqd1 - dtau5_dqd1 - l52 * t889 - l53 * t890 - l54 * t891;
+    let t893 = l61 * dtau1_dqd1 - dtau6_dqd1 - l62 * t889 - l63 * t890 - l64 * t891
+        - l65 * t892;
     let dqdd7_dqd1 = dqdd7_dtau7
-        * (l71 * dtau1_dqd1 - dtau7_dqd1 - l72 * t794 - l73 * t795 - l74 * t796
-            - l75 * t797 - l76 * t798);
-    let dqdd6_dqd1 = inv_d6 * t798 - l76 * dqdd7_dqd1;
-    let dqdd5_dqd1 = inv_d5 * t797 - l65 * dqdd6_dqd1 - l75 * dqdd7_dqd1;
-    let dqdd4_dqd1 = inv_d4 * t796 - l54 * dqdd5_dqd1 - l64 * dqdd6_dqd1
+        * (l71 * dtau1_dqd1 - dtau7_dqd1 - l72 * t889 - l73 * t890 - l74 * t891
+            - l75 * t892 - l76 * t893);
+    let dqdd6_dqd1 = inv_d6 * t893 - l76 * dqdd7_dqd1;
+    let dqdd5_dqd1 = inv_d5 * t892 - l65 * dqdd6_dqd1 - l75 * dqdd7_dqd1;
+    let dqdd4_dqd1 = inv_d4 * t891 - l54 * dqdd5_dqd1 - l64 * dqdd6_dqd1
         - l74 * dqdd7_dqd1;
-    let dqdd3_dqd1 = inv_d3 * t795 - l43 * dqdd4_dqd1 - l53 * dqdd5_dqd1
+    let dqdd3_dqd1 = inv_d3 * t890 - l43 * dqdd4_dqd1 - l53 * dqdd5_dqd1
         - l63 * dqdd6_dqd1 - l73 * dqdd7_dqd1;
-    let dqdd2_dqd1 = inv_d2 * t794 - l32 * dqdd3_dqd1 - l42 * dqdd4_dqd1
+    let dqdd2_dqd1 = inv_d2 * t889 - l32 * dqdd3_dqd1 - l42 * dqdd4_dqd1
         - l52 * dqdd5_dqd1 - l62 * dqdd6_dqd1 - l72 * dqdd7_dqd1;
     let dqdd1_dqd1 = -inv_d1 * dtau1_dqd1 - l21 * dqdd2_dqd1 - l31 * dqdd3_dqd1
         - l41 * dqdd4_dqd1 - l51 * dqdd5_dqd1 - l61 * dqdd6_dqd1 - l71 * dqdd7_dqd1;
-    let t799 = l21 * dtau1_dqd2 - dtau2_dqd2;
-    let t800 = l31 * dtau1_dqd2 - dtau3_dqd2 - l32 * t799;
-    let t801 = l41 * dtau1_dqd2 - dtau4_dqd2 - l42 * t799 - l43 * t800;
-    let t802 = l51 * dtau1_dqd2 - dtau5_dqd2 - l52 * t799 - l53 * t800 - l54 * t801;
-    let t803 = l61 * dtau1_dqd2 - dtau6_dqd2 - l62 * t799 - l63 * t800 - l64 * t801
-        - l65 * t802;
+    let t894 = l21 * dtau1_dqd2 - dtau2_dqd2;
+    let t895 = l31 * dtau1_dqd2 - dtau3_dqd2 - l32 * t894;
+    let t896 = l41 * dtau1_dqd2 - dtau4_dqd2 - l42 * t894 - l43 * t895;
+    let t897 = l51 * dtau1_dqd2 - dtau5_dqd2 - l52 * t894 - l53 * t895 - l54 * t896;
+    let t898 = l61 * dtau1_dqd2 - dtau6_dqd2 - l62 * t894 - l63 * t895 - l64 * t896
+        - l65 * t897;
     let dqdd7_dqd2 = dqdd7_dtau7
-        * (l71 * dtau1_dqd2 - dtau7_dqd2 - l72 * t799 - l73 * t800 - l74 * t801
-            - l75 * t802 - l76 * t803);
-    let dqdd6_dqd2 = inv_d6 * t803 - l76 * dqdd7_dqd2;
-    let dqdd5_dqd2 = inv_d5 * t802 - l65 * dqdd6_dqd2 - l75 * dqdd7_dqd2;
-    let dqdd4_dqd2 = inv_d4 * t801 - l54 * dqdd5_dqd2 - l64 * dqdd6_dqd2
+        * (l71 * dtau1_dqd2 - dtau7_dqd2 - l72 * t894 - l73 * t895 - l74 * t896
+            - l75 * t897 - l76 * t898);
+    let dqdd6_dqd2 = inv_d6 * t898 - l76 * dqdd7_dqd2;
+    let dqdd5_dqd2 = inv_d5 * t897 - l65 * dqdd6_dqd2 - l75 * dqdd7_dqd2;
+    let dqdd4_dqd2 = inv_d4 * t896 - l54 * dqdd5_dqd2 - l64 * dqdd6_dqd2
         - l74 * dqdd7_dqd2;
-    let dqdd3_dqd2 = inv_d3 * t800 - l43 * dqdd4_dqd2 - l53 * dqdd5_dqd2
+    let dqdd3_dqd2 = inv_d3 * t895 - l43 * dqdd4_dqd2 - l53 * dqdd5_dqd2
         - l63 * dqdd6_dqd2 - l73 * dqdd7_dqd2;
-    let dqdd2_dqd2 = inv_d2 * t799 - l32 * dqdd3_dqd2 - l42 * dqdd4_dqd2
+    let dqdd2_dqd2 = inv_d2 * t894 - l32 * dqdd3_dqd2 - l42 * dqdd4_dqd2
         - l52 * dqdd5_dqd2 - l62 * dqdd6_dqd2 - l72 * dqdd7_dqd2;
     let dqdd1_dqd2 = -inv_d1 * dtau1_dqd2 - l21 * dqdd2_dqd2 - l31 * dqdd3_dqd2
         - l41 * dqdd4_dqd2 - l51 * dqdd5_dqd2 - l61 * dqdd6_dqd2 - l71 * dqdd7_dqd2;
-    let t804 = l21 * dtau1_dqd3 - dtau2_dqd3;
-    let t805 = l31 * dtau1_dqd3 - dtau3_dqd3 - l32 * t804;
-    let t806 = l41 * dtau1_dqd3 - dtau4_dqd3 - l42 * t804 - l43 * t805;
-    let t807 = l51 * dtau1_dqd3 - dtau5_dqd3 - l52 * t804 - l53 * t805 - l54 * t806;
-    let t808 = l61 * dtau1_dqd3 - dtau6_dqd3 - l62 * t804 - l63 * t805 - l64 * t806
-        - l65 * t807;
+    let t899 = l21 * dtau1_dqd3 - dtau2_dqd3;
+    let t900 = l31 * dtau1_dqd3 - dtau3_dqd3 - l32 * t899;
+    let t901 = l41 * dtau1_dqd3 - dtau4_dqd3 - l42 * t899 - l43 * t900;
+    let t902 = l51 * dtau1_dqd3 - dtau5_dqd3 - l52 * t899 - l53 * t900 - l54 * t901;
+    let t903 = l61 * dtau1_dqd3 - dtau6_dqd3 - l62 * t899 - l63 * t900 - l64 * t901
+        - l65 * t902;
     let dqdd7_dqd3 = dqdd7_dtau7
-        * (l71 * dtau1_dqd3 - dtau7_dqd3 - l72 * t804 - l73 * t805 - l74 * t806
-            - l75 * t807 - l76 * t808);
-    let dqdd6_dqd3 = inv_d6 * t808 - l76 * dqdd7_dqd3;
-    let dqdd5_dqd3 = inv_d5 * t807 - l65 * dqdd6_dqd3 - l75 * dqdd7_dqd3;
-    let dqdd4_dqd3 = inv_d4 * t806 - l54 * dqdd5_dqd3 - l64 * dqdd6_dqd3
+        * (l71 * dtau1_dqd3 - dtau7_dqd3 - l72 * t899 - l73 * t900 - l74 * t901
+            - l75 * t902 - l76 * t903);
+    let dqdd6_dqd3 = inv_d6 * t903 - l76 * dqdd7_dqd3;
+    let dqdd5_dqd3 = inv_d5 * t902 - l65 * dqdd6_dqd3 - l75 * dqdd7_dqd3;
+    let dqdd4_dqd3 = inv_d4 * t901 - l54 * dqdd5_dqd3 - l64 * dqdd6_dqd3
         - l74 * dqdd7_dqd3;
-    let dqdd3_dqd3 = inv_d3 * t805 - l43 * dqdd4_dqd3 - l53 * dqdd5_dqd3
+    let dqdd3_dqd3 = inv_d3 * t900 - l43 * dqdd4_dqd3 - l53 * dqdd5_dqd3
         - l63 * dqdd6_dqd3 - l73 * dqdd7_dqd3;
-    let dqdd2_dqd3 = inv_d2 * t804 - l32 * dqdd3_dqd3 - l42 * dqdd4_dqd3
+    let dqdd2_dqd3 = inv_d2 * t899 - l32 * dqdd3_dqd3 - l42 * dqdd4_dqd3
         - l52 * dqdd5_dqd3 - l62 * dqdd6_dqd3 - l72 * dqdd7_dqd3;
     let dqdd1_dqd3 = -inv_d1 * dtau1_dqd3 - l21 * dqdd2_dqd3 - l31 * dqdd3_dqd3
         - l41 * dqdd4_dqd3 - l51 * dqdd5_dqd3 - l61 * dqdd6_dqd3 - l71 * dqdd7_dqd3;
-    let t809 = l21 * dtau1_dqd4 - dtau2_dqd4;
-    let t810 = l31 * dtau1_dqd4 - dtau3_dqd4 - l32 * t809;
-    let t811 = l41 * dtau1_dqd4 - dtau4_dqd4 - l42 * t809 - l43 * t810;
-    let t812 = l51 * dtau1_dqd4 - dtau5_dqd4 - l52 * t809 - l53 * t810 - l54 * t811;
-    let t813 = l61 * dtau1_dqd4 - dtau6_dqd4 - l62 * t809 - l63 * t810 - l64 * t811
-        - l65 * t812;
+    let t904 = l21 * dtau1_dqd4 - dtau2_dqd4;
+    let t905 = l31 * dtau1_dqd4 - dtau3_dqd4 - l32 * t904;
+    let t906 = l41 * dtau1_dqd4 - dtau4_dqd4 - l42 * t904 - l43 * t905;
+    let t907 = l51 * dtau1_dqd4 - dtau5_dqd4 - l52 * t904 - l53 * t905 - l54 * t906;
+    let t908 = l61 * dtau1_dqd4 - dtau6_dqd4 - l62 * t904 - l63 * t905 - l64 * t906
+        - l65 * t907;
     let dqdd7_dqd4 = dqdd7_dtau7
-        * (l71 * dtau1_dqd4 - dtau7_dqd4 - l72 * t809 - l73 * t810 - l74 * t811
-            - l75 * t812 - l76 * t813);
-    let dqdd6_dqd4 = inv_d6 * t813 - l76 * dqdd7_dqd4;
-    let dqdd5_dqd4 = inv_d5 * t812 - l65 * dqdd6_dqd4 - l75 * dqdd7_dqd4;
-    let dqdd4_dqd4 = inv_d4 * t811 - l54 * dqdd5_dqd4 - l64 * dqdd6_dqd4
+        * (l71 * dtau1_dqd4 - dtau7_dqd4 - l72 * t904 - l73 * t905 - l74 * t906
+            - l75 * t907 - l76 * t908);
+    let dqdd6_dqd4 = inv_d6 * t908 - l76 * dqdd7_dqd4;
+    let dqdd5_dqd4 = inv_d5 * t907 - l65 * dqdd6_dqd4 - l75 * dqdd7_dqd4;
+    let dqdd4_dqd4 = inv_d4 * t906 - l54 * dqdd5_dqd4 - l64 * dqdd6_dqd4
         - l74 * dqdd7_dqd4;
-    let dqdd3_dqd4 = inv_d3 * t810 - l43 * dqdd4_dqd4 - l53 * dqdd5_dqd4
+    let dqdd3_dqd4 = inv_d3 * t905 - l43 * dqdd4_dqd4 - l53 * dqdd5_dqd4
         - l63 * dqdd6_dqd4 - l73 * dqdd7_dqd4;
-    let dqdd2_dqd4 = inv_d2 * t809 - l32 * dqdd3_dqd4 - l42 * dqdd4_dqd4
+    let dqdd2_dqd4 = inv_d2 * t904 - l32 * dqdd3_dqd4 - l42 * dqdd4_dqd4
         - l52 * dqdd5_dqd4 - l62 * dqdd6_dqd4 - l72 * dqdd7_dqd4;
     let dqdd1_dqd4 = -inv_d1 * dtau1_dqd4 - l21 * dqdd2_dqd4 - l31 * dqdd3_dqd4
         - l41 * dqdd4_dqd4 - l51 * dqdd5_dqd4 - l61 * dqdd6_dqd4 - l71 * dqdd7_dqd4;
-    let t814 = l21 * dtau1_dqd5 - dtau2_dqd5;
-    let t815 = l31 * dtau1_dqd5 - dtau3_dqd5 - l32 * t814;
-    let t816 = l41 * dtau1_dqd5 - dtau4_dqd5 - l42 * t814 - l43 * t815;
-    let t817 = l51 * dtau1_dqd5 - dtau5_dqd5 - l52 * t814 - l53 * t815 - l54 * t816;
-    let t818 = l61 * dtau1_dqd5 - dtau6_dqd5 - l62 * t814 - l63 * t815 - l64 * t816
-        - l65 * t817;
+    let t909 = l21 * dtau1_dqd5 - dtau2_dqd5;
+    let t910 = l31 * dtau1_dqd5 - dtau3_dqd5 - l32 * t909;
+    let t911 = l41 * dtau1_dqd5 - dtau4_dqd5 - l42 * t909 - l43 * t910;
+    let t912 = l51 * dtau1_dqd5 - dtau5_dqd5 - l52 * t909 - l53 * t910 - l54 * t911;
+    let t913 = l61 * dtau1_dqd5 - dtau6_dqd5 - l62 * t909 - l63 * t910 - l64 * t911
+        - l65 * t912;
     let dqdd7_dqd5 = dqdd7_dtau7
-        * (l71 * dtau1_dqd5 - dtau7_dqd5 - l72 * t814 - l73 * t815 - l74 * t816
-            - l75 * t817 - l76 * t818);
-    let dqdd6_dqd5 = inv_d6 * t818 - l76 * dqdd7_dqd5;
-    let dqdd5_dqd5 = inv_d5 * t817 - l65 * dqdd6_dqd5 - l75 * dqdd7_dqd5;
-    let dqdd4_dqd5 = inv_d4 * t816 - l54 * dqdd5_dqd5 - l64 * dqdd6_dqd5
+        * (l71 * dtau1_dqd5 - dtau7_dqd5 - l72 * t909 - l73 * t910 - l74 * t911
+            - l75 * t912 - l76 * t913);
+    let dqdd6_dqd5 = inv_d6 * t913 - l76 * dqdd7_dqd5;
+    let dqdd5_dqd5 = inv_d5 * t912 - l65 * dqdd6_dqd5 - l75 * dqdd7_dqd5;
+    let dqdd4_dqd5 = inv_d4 * t911 - l54 * dqdd5_dqd5 - l64 * dqdd6_dqd5
         - l74 * dqdd7_dqd5;
-    let dqdd3_dqd5 = inv_d3 * t815 - l43 * dqdd4_dqd5 - l53 * dqdd5_dqd5
+    let dqdd3_dqd5 = inv_d3 * t910 - l43 * dqdd4_dqd5 - l53 * dqdd5_dqd5
         - l63 * dqdd6_dqd5 - l73 * dqdd7_dqd5;
-    let dqdd2_dqd5 = inv_d2 * t814 - l32 * dqdd3_dqd5 - l42 * dqdd4_dqd5
+    let dqdd2_dqd5 = inv_d2 * t909 - l32 * dqdd3_dqd5 - l42 * dqdd4_dqd5
         - l52 * dqdd5_dqd5 - l62 * dqdd6_dqd5 - l72 * dqdd7_dqd5;
     let dqdd1_dqd5 = -inv_d1 * dtau1_dqd5 - l21 * dqdd2_dqd5 - l31 * dqdd3_dqd5
         - l41 * dqdd4_dqd5 - l51 * dqdd5_dqd5 - l61 * dqdd6_dqd5 - l71 * dqdd7_dqd5;
-    let t819 = l21 * dtau1_dqd6 - dtau2_dqd6;
-    let t820 = l31 * dtau1_dqd6 - dtau3_dqd6 - l32 * t819;
-    let t821 = l41 * dtau1_dqd6 - dtau4_dqd6 - l42 * t819 - l43 * t820;
-    let t822 = l51 * dtau1_dqd6 - dtau5_dqd6 - l52 * t819 - l53 * t820 - l54 * t821;
-    let t823 = l61 * dtau1_dqd6 - dtau6_dqd6 - l62 * t819 - l63 * t820 - l64 * t821
-        - l65 * t822;
+    let t914 = l21 * dtau1_dqd6 - dtau2_dqd6;
+    let t915 = l31 * dtau1_dqd6 - dtau3_dqd6 - l32 * t914;
+    let t916 = l41 * dtau1_dqd6 - dtau4_dqd6 - l42 * t914 - l43 * t915;
+    let t917 = l51 * dtau1_dqd6 - dtau5_dqd6 - l52 * t914 - l53 * t915 - l54 * t916;
+    let t918 = l61 * dtau1_dqd6 - dtau6_dqd6 - l62 * t914 - l63 * t915 - l64 * t916
+        - l65 * t917;
     let dqdd7_dqd6 = dqdd7_dtau7
-        * (l71 * dtau1_dqd6 - dtau7_dqd6 - l72 * t819 - l73 * t820 - l74 * t821
-            - l75 * t822 - l76 * t823);
-    let dqdd6_dqd6 = inv_d6 * t823 - l76 * dqdd7_dqd6;
-    let dqdd5_dqd6 = inv_d5 * t822 - l65 * dqdd6_dqd6 - l75 * dqdd7_dqd6;
-    let dqdd4_dqd6 = inv_d4 * t821 - l54 * dqdd5_dqd6 - l64 * dqdd6_dqd6
+        * (l71 * dtau1_dqd6 - dtau7_dqd6 - l72 * t914 - l73 * t915 - l74 * t916
+            - l75 * t917 - l76 * t918);
+    let dqdd6_dqd6 = inv_d6 * t918 - l76 * dqdd7_dqd6;
+    let dqdd5_dqd6 = inv_d5 * t917 - l65 * dqdd6_dqd6 - l75 * dqdd7_dqd6;
+    let dqdd4_dqd6 = inv_d4 * t916 - l54 * dqdd5_dqd6 - l64 * dqdd6_dqd6
         - l74 * dqdd7_dqd6;
-    let dqdd3_dqd6 = inv_d3 * t820 - l43 * dqdd4_dqd6 - l53 * dqdd5_dqd6
+    let dqdd3_dqd6 = inv_d3 * t915 - l43 * dqdd4_dqd6 - l53 * dqdd5_dqd6
         - l63 * dqdd6_dqd6 - l73 * dqdd7_dqd6;
-    let dqdd2_dqd6 = inv_d2 * t819 - l32 * dqdd3_dqd6 - l42 * dqdd4_dqd6
+    let dqdd2_dqd6 = inv_d2 * t914 - l32 * dqdd3_dqd6 - l42 * dqdd4_dqd6
         - l52 * dqdd5_dqd6 - l62 * dqdd6_dqd6 - l72 * dqdd7_dqd6;
     let dqdd1_dqd6 = -inv_d1 * dtau1_dqd6 - l21 * dqdd2_dqd6 - l31 * dqdd3_dqd6
         - l41 * dqdd4_dqd6 - l51 * dqdd5_dqd6 - l61 * dqdd6_dqd6 - l71 * dqdd7_dqd6;
-    let t824 = l21 * dtau1_dqd7 - dtau2_dqd7;
-    let t825 = l31 * dtau1_dqd7 - dtau3_dqd7 - l32 * t824;
-    let t826 = l41 * dtau1_dqd7 - dtau4_dqd7 - l42 * t824 - l43 * t825;
-    let t827 = l51 * dtau1_dqd7 - dtau5_dqd7 - l52 * t824 - l53 * t825 - l54 * t826;
-    let t828 = l61 * dtau1_dqd7 - dtau6_dqd7 - l62 * t824 - l63 * t825 - l64 * t826
-        - l65 * t827;
+    let t919 = l21 * dtau1_dqd7 - dtau2_dqd7;
+    let t920 = l31 * dtau1_dqd7 - dtau3_dqd7 - l32 * t919;
+    let t921 = l41 * dtau1_dqd7 - dtau4_dqd7 - l42 * t919 - l43 * t920;
+    let t922 = l51 * dtau1_dqd7 - dtau5_dqd7 - l52 * t919 - l53 * t920 - l54 * t921;
+    let t923 = l61 * dtau1_dqd7 - dtau6_dqd7 - l62 * t919 - l63 * t920 - l64 * t921
+        - l65 * t922;
     let dqdd7_dqd7 = dqdd7_dtau7
-        * (l71 * dtau1_dqd7 - l72 * t824 - l73 * t825 - l74 * t826 - l75 * t827
-            - l76 * t828 - 0.003);
-    let dqdd6_dqd7 = inv_d6 * t828 - l76 * dqdd7_dqd7;
-    let dqdd5_dqd7 = inv_d5 * t827 - l65 * dqdd6_dqd7 - l75 * dqdd7_dqd7;
-    let dqdd4_dqd7 = inv_d4 * t826 - l54 * dqdd5_dqd7 - l64 * dqdd6_dqd7
+        * (l71 * dtau1_dqd7 - l72 * t919 - l73 * t920 - l74 * t921 - l75 * t922
+            - l76 * t923 - 0.003);
+    let dqdd6_dqd7 = inv_d6 * t923 - l76 * dqdd7_dqd7;
+    let dqdd5_dqd7 = inv_d5 * t922 - l65 * dqdd6_dqd7 - l75 * dqdd7_dqd7;
+    let dqdd4_dqd7 = inv_d4 * t921 - l54 * dqdd5_dqd7 - l64 * dqdd6_dqd7
         - l74 * dqdd7_dqd7;
-    let dqdd3_dqd7 = inv_d3 * t825 - l43 * dqdd4_dqd7 - l53 * dqdd5_dqd7
+    let dqdd3_dqd7 = inv_d3 * t920 - l43 * dqdd4_dqd7 - l53 * dqdd5_dqd7
         - l63 * dqdd6_dqd7 - l73 * dqdd7_dqd7;
-    let dqdd2_dqd7 = inv_d2 * t824 - l32 * dqdd3_dqd7 - l42 * dqdd4_dqd7
+    let dqdd2_dqd7 = inv_d2 * t919 - l32 * dqdd3_dqd7 - l42 * dqdd4_dqd7
         - l52 * dqdd5_dqd7 - l62 * dqdd6_dqd7 - l72 * dqdd7_dqd7;
     let dqdd1_dqd7 = -inv_d1 * dtau1_dqd7 - l21 * dqdd2_dqd7 - l31 * dqdd3_dqd7
         - l41 * dqdd4_dqd7 - l51 * dqdd5_dqd7 - l61 * dqdd6_dqd7 - l71 * dqdd7_dqd7;
-    let t829 = l21 * l32 - l31;
-    let t830 = l21 * l42 - l41 - l43 * t829;
-    let t831 = l21 * l52 - l51 - l53 * t829 - l54 * t830;
-    let t832 = l21 * l62 - l61 - l63 * t829 - l64 * t830 - l65 * t831;
+    let t924 = l21 * l32 - l31;
+    let t925 = l21 * l42 - l41 - l43 * t924;
+    let t926 = l21 * l52 - l51 - l53 * t924 - l54 * t925;
+    let t927 = l21 * l62 - l61 - l63 * t924 - l64 * t925 - l65 * t926;
     let dqdd7_dtau1 = dqdd7_dtau7
-        * (l21 * l72 - l71 - l73 * t829 - l74 * t830 - l75 * t831 - l76 * t832);
-    let dqdd6_dtau1 = inv_d6 * t832 - l76 * dqdd7_dtau1;
-    let dqdd5_dtau1 = inv_d5 * t831 - l65 * dqdd6_dtau1 - l75 * dqdd7_dtau1;
-    let dqdd4_dtau1 = inv_d4 * t830 - l54 * dqdd5_dtau1 - l64 * dqdd6_dtau1
+        * (l21 * l72 - l71 - l73 * t924 - l74 * t925 - l75 * t926 - l76 * t927);
+    let dqdd6_dtau1 = inv_d6 * t927 - l76 * dqdd7_dtau1;
+    let dqdd5_dtau1 = inv_d5 * t926 - l65 * dqdd6_dtau1 - l75 * dqdd7_dtau1;
+    let dqdd4_dtau1 = inv_d4 * t925 - l54 * dqdd5_dtau1 - l64 * dqdd6_dtau1
         - l74 * dqdd7_dtau1;
-    let dqdd3_dtau1 = inv_d3 * t829 - l43 * dqdd4_dtau1 - l53 * dqdd5_dtau1
+    let dqdd3_dtau1 = inv_d3 * t924 - l43 * dqdd4_dtau1 - l53 * dqdd5_dtau1
         - l63 * dqdd6_dtau1 - l73 * dqdd7_dtau1;
     let dqdd2_dtau1 = -l21 * inv_d2 - l32 * dqdd3_dtau1 - l42 * dqdd4_dtau1
         - l52 * dqdd5_dtau1 - l62 * dqdd6_dtau1 - l72 * dqdd7_dtau1;
     let dqdd1_dtau1 = inv_d1 - l21 * dqdd2_dtau1 - l31 * dqdd3_dtau1 - l41 * dqdd4_dtau1
         - l51 * dqdd5_dtau1 - l61 * dqdd6_dtau1 - l71 * dqdd7_dtau1;
-    let t833 = l32 * l43 - l42;
-    let t834 = l32 * l53 - l52 - l54 * t833;
-    let t835 = l32 * l63 - l62 - l64 * t833 - l65 * t834;
+    let t928 = l32 * l43 - l42;
+    let t929 = l32 * l53 - l52 - l54 * t928;
+    let t930 = l32 * l63 - l62 - l64 * t928 - l65 * t929;
     let dqdd7_dtau2 = dqdd7_dtau7
-        * (l32 * l73 - l72 - l74 * t833 - l75 * t834 - l76 * t835);
-    let dqdd6_dtau2 = inv_d6 * t835 - l76 * dqdd7_dtau2;
-    let dqdd5_dtau2 = inv_d5 * t834 - l65 * dqdd6_dtau2 - l75 * dqdd7_dtau2;
-    let dqdd4_dtau2 = inv_d4 * t833 - l54 * dqdd5_dtau2 - l64 * dqdd6_dtau2
+        * (l32 * l73 - l72 - l74 * t928 - l75 * t929 - l76 * t930);
+    let dqdd6_dtau2 = inv_d6 * t930 - l76 * dqdd7_dtau2;
+    let dqdd5_dtau2 = inv_d5 * t929 - l65 * dqdd6_dtau2 - l75 * dqdd7_dtau2;
+    let dqdd4_dtau2 = inv_d4 * t928 - l54 * dqdd5_dtau2 - l64 * dqdd6_dtau2
         - l74 * dqdd7_dtau2;
     let dqdd3_dtau2 = -l32 * inv_d3 - l43 * dqdd4_dtau2 - l53 * dqdd5_dtau2
         - l63 * dqdd6_dtau2 - l73 * dqdd7_dtau2;
@@ -8451,11 +8626,11 @@ pub fn forward_dynamics_derivatives(
         - l62 * dqdd6_dtau2 - l72 * dqdd7_dtau2;
     let dqdd1_dtau2 = -l21 * dqdd2_dtau2 - l31 * dqdd3_dtau2 - l41 * dqdd4_dtau2
         - l51 * dqdd5_dtau2 - l61 * dqdd6_dtau2 - l71 * dqdd7_dtau2;
-    let t836 = l43 * l54 - l53;
-    let t837 = l43 * l64 - l63 - l65 * t836;
-    let dqdd7_dtau3 = dqdd7_dtau7 * (l43 * l74 - l73 - l75 * t836 - l76 * t837);
-    let dqdd6_dtau3 = inv_d6 * t837 - l76 * dqdd7_dtau3;
-    let dqdd5_dtau3 = inv_d5 * t836 - l65 * dqdd6_dtau3 - l75 * dqdd7_dtau3;
+    let t931 = l43 * l54 - l53;
+    let t932 = l43 * l64 - l63 - l65 * t931;
+    let dqdd7_dtau3 = dqdd7_dtau7 * (l43 * l74 - l73 - l75 * t931 - l76 * t932);
+    let dqdd6_dtau3 = inv_d6 * t932 - l76 * dqdd7_dtau3;
+    let dqdd5_dtau3 = inv_d5 * t931 - l65 * dqdd6_dtau3 - l75 * dqdd7_dtau3;
     let dqdd4_dtau3 = -l43 * inv_d4 - l54 * dqdd5_dtau3 - l64 * dqdd6_dtau3
         - l74 * dqdd7_dtau3;
     let dqdd3_dtau3 = inv_d3 - l43 * dqdd4_dtau3 - l53 * dqdd5_dtau3 - l63 * dqdd6_dtau3
@@ -8464,9 +8639,9 @@ pub fn forward_dynamics_derivatives(
         - l62 * dqdd6_dtau3 - l72 * dqdd7_dtau3;
     let dqdd1_dtau3 = -l21 * dqdd2_dtau3 - l31 * dqdd3_dtau3 - l41 * dqdd4_dtau3
         - l51 * dqdd5_dtau3 - l61 * dqdd6_dtau3 - l71 * dqdd7_dtau3;
-    let t838 = l54 * l65 - l64;
-    let dqdd7_dtau4 = dqdd7_dtau7 * (l54 * l75 - l74 - l76 * t838);
-    let dqdd6_dtau4 = inv_d6 * t838 - l76 * dqdd7_dtau4;
+    let t933 = l54 * l65 - l64;
+    let dqdd7_dtau4 = dqdd7_dtau7 * (l54 * l75 - l74 - l76 * t933);
+    let dqdd6_dtau4 = inv_d6 * t933 - l76 * dqdd7_dtau4;
     let dqdd5_dtau4 = -l54 * inv_d5 - l65 * dqdd6_dtau4 - l75 * dqdd7_dtau4;
     let dqdd4_dtau4 = inv_d4 - l54 * dqdd5_dtau4 - l64 * dqdd6_dtau4 - l74 * dqdd7_dtau4;
     let dqdd3_dtau4 = -l43 * dqdd4_dtau4 - l53 * dqdd5_dtau4 - l63 * dqdd6_dtau4
@@ -8503,275 +8678,215 @@ pub fn forward_dynamics_derivatives(
         - l52 * dqdd5_dtau7 - l72 * dqdd7_dtau7;
     let dqdd1_dtau7 = -l21 * dqdd2_dtau7 - l61 * dqdd6_dtau7 - l31 * dqdd3_dtau7
         - l41 * dqdd4_dtau7 - l51 * dqdd5_dtau7 - l71 * dqdd7_dtau7;
-    let mut t310 = [0.0; DOF];
-    let mut t311 = [0.0; DOF];
-    let mut t322 = [0.0; DOF];
-    let mut t323 = [0.0; DOF];
     let mut da3z_dq = [0.0; DOF];
-    let mut t328 = [0.0; DOF];
-    let mut diw2x_dq = [0.0; DOF];
-    let mut diw2y_dq = [0.0; DOF];
-    let mut diw2z_dq = [0.0; DOF];
-    let mut t360 = [0.0; DOF];
-    let mut t684 = [0.0; DOF];
-    let mut t685 = [0.0; DOF];
-    let mut t687 = [0.0; DOF];
-    let mut t761 = [0.0; DOF];
-    let mut t762 = [0.0; DOF];
-    let mut t763 = [0.0; DOF];
+    let mut t336 = [0.0; DOF];
+    let mut t766 = [0.0; DOF];
     for k in 1..2 {
         let direction = &DIRECTIONS[k];
-        t310[k] = s2 * direction[1];
-        t311[k] = c2 * direction[1];
-        t322[k] = qd[0] * t311[k];
-        t323[k] = qd[0] * t310[k];
-        let da2x_dq = -9.81 * t311[k];
-        let da2y_dq = 9.81 * t310[k];
-        let ddw2x_dq = qd[1] * t323[k];
-        let ddw2y_dq = qd[1] * t322[k];
-        let t324 = t210 * t322[k];
-        let t325 = t211 * t323[k];
-        let du2_12_dq = t211 * t322[k] - t210 * t323[k];
-        da3z_dq[k] = -(da2y_dq + 0.632 * t324);
-        t328[k] = -2.0 * w3z * t323[k];
-        diw2x_dq[k] = -0.007_962 * t322[k] - 0.003_925 * t323[k];
-        diw2y_dq[k] = 0.003_925 * t322[k] + 0.02811 * t323[k];
-        diw2z_dq[k] = 0.000_704 * t323[k] - 0.010_254 * t322[k];
-        t360[k] = da2x_dq - 0.316 * du2_12_dq;
-        t684[k] = ddw2x_dq - qdd1 * t311[k];
-        t685[k] = ddw2y_dq + qdd1 * t310[k];
-        let du2_13_dq = t685[k] - ddw2y_dq;
-        let du2_23_dq = ddw2x_dq - t684[k];
-        let t686 = ddw2x_dq + t684[k];
-        t687[k] = 0.316 * t686;
-        t761[k] = da2x_dq + 0.003_495 * du2_13_dq - 0.006_282 * t325
-            - 0.02872 * du2_12_dq;
-        t762[k] = da2y_dq + 0.05744 * t324 - 0.003_141 * du2_12_dq
-            + 0.003_495 * du2_23_dq;
-        t763[k] = -0.003_495 * (2.0 * t324 - 2.0 * t325)
-            - 0.003_141 * (-ddw2y_dq - t685[k]) - 0.02872 * t686;
-    }
-    let mut t312 = [0.0; DOF];
-    let mut t313 = [0.0; DOF];
-    for k in 2..3 {
-        let direction = &DIRECTIONS[k];
-        t312[k] = s3 * direction[2];
-        t313[k] = c3 * direction[2];
+        da3z_dq[k] = -direction[1] * t329;
+        t336[k] = -direction[1] * t335;
+        t766[k] = direction[1] * t765;
     }
     let mut dw3x_dq = [0.0; DOF];
     let mut dw3y_dq = [0.0; DOF];
-    let mut t335 = [0.0; DOF];
+    let mut t347 = [0.0; DOF];
     let mut diw3x_dq = [0.0; DOF];
     let mut diw3y_dq = [0.0; DOF];
     let mut diw3z_dq = [0.0; DOF];
-    let mut t690 = [0.0; DOF];
-    let mut t691 = [0.0; DOF];
-    let mut t694 = [0.0; DOF];
-    let mut t695 = [0.0; DOF];
-    let mut t696 = [0.0; DOF];
-    let mut t754 = [0.0; DOF];
-    let mut t755 = [0.0; DOF];
-    let mut t756 = [0.0; DOF];
+    let mut t775 = [0.0; DOF];
+    let mut t776 = [0.0; DOF];
+    let mut t779 = [0.0; DOF];
+    let mut t780 = [0.0; DOF];
+    let mut t781 = [0.0; DOF];
+    let mut t841 = [0.0; DOF];
+    let mut t842 = [0.0; DOF];
+    let mut t843 = [0.0; DOF];
     for k in 1..3 {
-        dw3x_dq[k] = qd[1] * t313[k] - (c3 * t322[k] - t210 * t312[k]);
-        dw3y_dq[k] = t210 * t313[k] + s3 * t322[k] - qd[1] * t312[k];
-        let t326 = 2.0 * w3x * dw3x_dq[k];
-        let t327 = 2.0 * w3y * dw3y_dq[k];
-        let t329 = t327 + t328[k];
-        let t330 = w3y * dw3x_dq[k] + w3x * dw3y_dq[k];
-        let t331 = w3z * dw3x_dq[k] - w3x * t323[k];
-        let t332 = w3z * dw3y_dq[k] - w3y * t323[k];
-        t335[k] = -2.0 * w4z * dw3y_dq[k];
-        diw3x_dq[k] = 0.037_242 * dw3x_dq[k] - 0.004_761 * dw3y_dq[k]
-            + 0.011_396 * t323[k];
-        diw3y_dq[k] = 0.036_155 * dw3y_dq[k] - 0.004_761 * dw3x_dq[k]
-            + 0.012_805 * t323[k];
-        diw3z_dq[k] = -0.011_396 * dw3x_dq[k] - 0.012_805 * dw3y_dq[k]
-            - 0.01083 * t323[k];
-        let t688 = c3 * t360[k] - t312[k] * t601 - (t313[k] * t602 + s3 * t687[k]);
-        let t689 = -(s3 * t360[k] + t313[k] * t601) - (c3 * t687[k] - t312[k] * t602);
-        t690[k] = qd[2] * dw3y_dq[k] + c3 * t684[k] - t312[k] * t597 + qdd2 * t313[k];
-        t691[k] = -(t313[k] * t597 + s3 * t684[k]) - qdd2 * t312[k] - qd[2] * dw3x_dq[k];
-        let t692 = t330 - t685[k];
-        let t693 = t331 - t691[k];
-        t694[k] = t688 - 0.0825 * t329;
-        t695[k] = da3z_dq[k] + 0.0825 * t693;
-        t696[k] = -(t689 + 0.0825 * t692);
-        t754[k] = t688 - 0.027_518 * t329 + 0.039_252 * (t330 + t685[k])
-            - 0.066_502 * (t331 + t691[k]);
-        t755[k] = t689 - 0.039_252 * (t326 + t328[k]) + 0.027_518 * t692
-            - 0.066_502 * (t332 - t690[k]);
-        t756[k] = da3z_dq[k] + 0.066_502 * (t326 + t327) + 0.027_518 * t693
-            + 0.039_252 * (t332 + t690[k]);
-    }
-    let mut t314 = [0.0; DOF];
-    let mut t315 = [0.0; DOF];
-    for k in 3..4 {
         let direction = &DIRECTIONS[k];
-        t314[k] = s4 * direction[3];
-        t315[k] = c4 * direction[3];
+        dw3x_dq[k] = direction[2] * t221 - (direction[1] * t330 - direction[2] * t220);
+        dw3y_dq[k] = direction[1] * t331 + direction[2] * t332;
+        let t333 = 2.0 * w3x * dw3x_dq[k];
+        let t334 = 2.0 * w3y * dw3y_dq[k];
+        let t337 = t334 + t336[k];
+        let t338 = w3y * dw3x_dq[k] + w3x * dw3y_dq[k];
+        let t340 = w3z * dw3x_dq[k] - direction[1] * t339;
+        let t342 = w3z * dw3y_dq[k] - direction[1] * t341;
+        t347[k] = -2.0 * w4z * dw3y_dq[k];
+        diw3x_dq[k] = 0.037_242 * dw3x_dq[k] - 0.004_761 * dw3y_dq[k]
+            + direction[1] * t372;
+        diw3y_dq[k] = 0.036_155 * dw3y_dq[k] - 0.004_761 * dw3x_dq[k]
+            + direction[1] * t373;
+        diw3z_dq[k] = -0.011_396 * dw3x_dq[k] - 0.012_805 * dw3y_dq[k]
+            - direction[1] * t374;
+        let t772 = direction[1] * t381 - direction[2] * t632
+            - (direction[2] * t633 + direction[1] * t771);
+        let t774 = -(direction[1] * t382 + direction[2] * t629)
+            - (direction[1] * t773 - direction[2] * t630);
+        t775[k] = qd[2] * dw3y_dq[k] + direction[1] * t769 + direction[2] * t628;
+        t776[k] = -(direction[2] * t626 + direction[1] * t770) - direction[2] * t627
+            - qd[2] * dw3x_dq[k];
+        let t777 = t338 - t766[k];
+        let t778 = t340 - t776[k];
+        t779[k] = t772 - 0.0825 * t337;
+        t780[k] = da3z_dq[k] + 0.0825 * t778;
+        t781[k] = -(t774 + 0.0825 * t777);
+        t841[k] = t772 - 0.027_518 * t337 + 0.039_252 * (t338 + t766[k])
+            - 0.066_502 * (t340 + t776[k]);
+        t842[k] = t774 - 0.039_252 * (t333 + t336[k]) + 0.027_518 * t777
+            - 0.066_502 * (t342 - t775[k]);
+        t843[k] = da3z_dq[k] + 0.066_502 * (t333 + t334) + 0.027_518 * t778
+            + 0.039_252 * (t342 + t775[k]);
     }
     let mut dw4x_dq = [0.0; DOF];
     let mut dw4y_dq = [0.0; DOF];
-    let mut t356 = [0.0; DOF];
+    let mut t368 = [0.0; DOF];
     let mut diw4x_dq = [0.0; DOF];
     let mut diw4y_dq = [0.0; DOF];
     let mut diw4z_dq = [0.0; DOF];
-    let mut t699 = [0.0; DOF];
+    let mut t786 = [0.0; DOF];
     let mut ddw5z_dq = [0.0; DOF];
-    let mut t704 = [0.0; DOF];
-    let mut t705 = [0.0; DOF];
-    let mut t706 = [0.0; DOF];
-    let mut t746 = [0.0; DOF];
-    let mut t747 = [0.0; DOF];
-    let mut t748 = [0.0; DOF];
+    let mut t791 = [0.0; DOF];
+    let mut t792 = [0.0; DOF];
+    let mut t793 = [0.0; DOF];
+    let mut t833 = [0.0; DOF];
+    let mut t834 = [0.0; DOF];
+    let mut t835 = [0.0; DOF];
     for k in 1..4 {
-        dw4x_dq[k] = c4 * dw3x_dq[k] - w3x * t314[k] + w3z * t315[k] - s4 * t323[k];
-        dw4y_dq[k] = -w3z * t314[k] - c4 * t323[k] - (w3x * t315[k] + s4 * dw3x_dq[k]);
-        let t333 = 2.0 * w4x * dw4x_dq[k];
-        let t334 = 2.0 * w4y * dw4y_dq[k];
-        let t336 = t334 + t335[k];
-        let t337 = w4y * dw4x_dq[k] + w4x * dw4y_dq[k];
-        let t338 = w4z * dw4x_dq[k] - w4x * dw3y_dq[k];
-        let t339 = t333 + t335[k];
-        let t340 = w4z * dw4y_dq[k] - w4y * dw3y_dq[k];
-        t356[k] = 2.0 * w5z * dw4y_dq[k];
+        let direction = &DIRECTIONS[k];
+        dw4x_dq[k] = c4 * dw3x_dq[k] - direction[1] * t343 + direction[3] * w4y;
+        dw4y_dq[k] = -direction[3] * t235 - direction[1] * t344
+            - (direction[3] * t234 + s4 * dw3x_dq[k]);
+        let t345 = 2.0 * w4x * dw4x_dq[k];
+        let t346 = 2.0 * w4y * dw4y_dq[k];
+        let t348 = t346 + t347[k];
+        let t349 = w4y * dw4x_dq[k] + w4x * dw4y_dq[k];
+        let t350 = w4z * dw4x_dq[k] - w4x * dw3y_dq[k];
+        let t351 = t345 + t347[k];
+        let t352 = w4z * dw4y_dq[k] - w4y * dw3y_dq[k];
+        t368[k] = 2.0 * w5z * dw4y_dq[k];
         diw4x_dq[k] = 0.025_853 * dw4x_dq[k] + 0.007_796 * dw4y_dq[k]
             + 0.001_332 * dw3y_dq[k];
         diw4y_dq[k] = 0.007_796 * dw4x_dq[k] + 0.019_552 * dw4y_dq[k]
             - 0.008_641 * dw3y_dq[k];
         diw4z_dq[k] = 0.008_641 * dw4y_dq[k] - 0.001_332 * dw4x_dq[k]
             - 0.028_323 * dw3y_dq[k];
-        let t697 = c4 * t694[k] - t314[k] * t610 + t315[k] * t611 + s4 * t695[k];
-        let t698 = c4 * t695[k] - t314[k] * t611 - (t315[k] * t610 + s4 * t694[k]);
-        t699[k] = qd[3] * dw4y_dq[k] + c4 * t690[k] - t314[k] * t605 + t315[k] * t607
-            - s4 * t685[k];
-        ddw5z_dq[k] = -t314[k] * t607 - c4 * t685[k] - (t315[k] * t605 + s4 * t690[k])
-            - qd[3] * dw4x_dq[k];
-        let t700 = t337 + t691[k];
-        let t701 = t337 - t691[k];
-        let t702 = t338 - ddw5z_dq[k];
-        let t703 = t340 + t699[k];
-        t704[k] = 0.0825 * t336 + t697 + 0.384 * t700;
-        t705[k] = t698 - 0.384 * t339 - 0.0825 * t701;
-        t706[k] = t696[k] - 0.0825 * t702 + 0.384 * t703;
-        t746[k] = 0.05317 * t336 + t697 + 0.104_419 * t700
-            + 0.027_454 * (t338 + ddw5z_dq[k]);
-        t747[k] = t698 - 0.104_419 * t339 - 0.05317 * t701
-            + 0.027_454 * (t340 - t699[k]);
-        t748[k] = t696[k] - 0.027_454 * (t333 + t334) - 0.05317 * t702
-            + 0.104_419 * t703;
-    }
-    let mut t316 = [0.0; DOF];
-    let mut t317 = [0.0; DOF];
-    for k in 4..5 {
-        let direction = &DIRECTIONS[k];
-        t316[k] = s5 * direction[4];
-        t317[k] = c5 * direction[4];
+        let t784 = c4 * t779[k] + s4 * t780[k] + direction[3] * t649;
+        let t785 = c4 * t780[k] - direction[3] * t647
+            - (direction[3] * t646 + s4 * t779[k]);
+        t786[k] = qd[3] * dw4y_dq[k] + c4 * t775[k] - direction[1] * t782
+            + direction[3] * t645;
+        ddw5z_dq[k] = -direction[3] * t644 - direction[1] * t783
+            - (direction[3] * t643 + s4 * t775[k]) - qd[3] * dw4x_dq[k];
+        let t787 = t349 + t776[k];
+        let t788 = t349 - t776[k];
+        let t789 = t350 - ddw5z_dq[k];
+        let t790 = t352 + t786[k];
+        t791[k] = 0.0825 * t348 + t784 + 0.384 * t787;
+        t792[k] = t785 - 0.384 * t351 - 0.0825 * t788;
+        t793[k] = t781[k] - 0.0825 * t789 + 0.384 * t790;
+        t833[k] = 0.05317 * t348 + t784 + 0.104_419 * t787
+            + 0.027_454 * (t350 + ddw5z_dq[k]);
+        t834[k] = t785 - 0.104_419 * t351 - 0.05317 * t788
+            + 0.027_454 * (t352 - t786[k]);
+        t835[k] = t781[k] - 0.027_454 * (t345 + t346) - 0.05317 * t789
+            + 0.104_419 * t790;
     }
     let mut dw5x_dq = [0.0; DOF];
     let mut dw5y_dq = [0.0; DOF];
-    let mut t343 = [0.0; DOF];
+    let mut t355 = [0.0; DOF];
     let mut diw5x_dq = [0.0; DOF];
     let mut diw5y_dq = [0.0; DOF];
     let mut diw5z_dq = [0.0; DOF];
-    let mut t707 = [0.0; DOF];
-    let mut t708 = [0.0; DOF];
-    let mut t709 = [0.0; DOF];
-    let mut t710 = [0.0; DOF];
-    let mut t736 = [0.0; DOF];
-    let mut t737 = [0.0; DOF];
-    let mut t738 = [0.0; DOF];
+    let mut t794 = [0.0; DOF];
+    let mut t795 = [0.0; DOF];
+    let mut t796 = [0.0; DOF];
+    let mut t797 = [0.0; DOF];
+    let mut t823 = [0.0; DOF];
+    let mut t824 = [0.0; DOF];
+    let mut t825 = [0.0; DOF];
     for k in 1..5 {
-        dw5x_dq[k] = c5 * dw4x_dq[k] - w4x * t316[k] - (w4z * t317[k] - s5 * dw3y_dq[k]);
-        dw5y_dq[k] = (w4z * t316[k] + c5 * dw3y_dq[k])
-            - (w4x * t317[k] + s5 * dw4x_dq[k]);
-        t343[k] = -2.0 * w6z * dw5y_dq[k];
-        let t354 = 2.0 * w5x * dw5x_dq[k];
-        let t355 = 2.0 * w5y * dw5y_dq[k];
-        let t357 = w5y * dw5x_dq[k] + w5x * dw5y_dq[k];
-        let t358 = w5z * dw5x_dq[k] + w5x * dw4y_dq[k];
-        let t359 = w5z * dw5y_dq[k] + w5y * dw4y_dq[k];
+        let direction = &DIRECTIONS[k];
+        dw5x_dq[k] = c5 * dw4x_dq[k] - direction[4] * t252
+            - (direction[4] * t253 - s5 * dw3y_dq[k]);
+        dw5y_dq[k] = (direction[4] * t251 + c5 * dw3y_dq[k])
+            - (direction[4] * t250 + s5 * dw4x_dq[k]);
+        t355[k] = -2.0 * w6z * dw5y_dq[k];
+        let t366 = 2.0 * w5x * dw5x_dq[k];
+        let t367 = 2.0 * w5y * dw5y_dq[k];
+        let t369 = w5y * dw5x_dq[k] + w5x * dw5y_dq[k];
+        let t370 = w5z * dw5x_dq[k] + w5x * dw4y_dq[k];
+        let t371 = w5z * dw5y_dq[k] + w5y * dw4y_dq[k];
         diw5x_dq[k] = 0.035_549 * dw5x_dq[k] - 0.002_117 * dw5y_dq[k]
             - 0.004_037 * dw4y_dq[k];
         diw5y_dq[k] = 0.029_474 * dw5y_dq[k] - 0.002_117 * dw5x_dq[k]
             + 0.000_229 * dw4y_dq[k];
         diw5z_dq[k] = 0.000_229 * dw5y_dq[k] - 0.004_037 * dw5x_dq[k]
             + 0.008_627 * dw4y_dq[k];
-        t707[k] = c5 * t704[k] - t316[k] * t622 - (t317[k] * t624 + s5 * t706[k]);
-        t708[k] = -(t317[k] * t622 + s5 * t704[k]) - (c5 * t706[k] - t316[k] * t624);
-        t709[k] = qd[4] * dw5y_dq[k] + c5 * t699[k] - t316[k] * t615
-            - (t317[k] * t617 - s5 * t691[k]);
-        t710[k] = (t316[k] * t617 + c5 * t691[k]) - (t317[k] * t615 + s5 * t699[k])
-            - qd[4] * dw5x_dq[k];
-        t736[k] = 0.011_953 * (t355 + t356[k]) + t707[k]
-            + 0.041_065 * (t357 - ddw5z_dq[k]) - 0.038_437 * (t358 + t710[k]);
-        t737[k] = t708[k] - 0.041_065 * (t354 + t356[k])
-            - 0.011_953 * (t357 + ddw5z_dq[k]) - 0.038_437 * (t359 - t709[k]);
-        t738[k] = 0.038_437 * (t354 + t355) + t705[k] - 0.011_953 * (t358 - t710[k])
-            + 0.041_065 * (t359 + t709[k]);
-    }
-    let mut t318 = [0.0; DOF];
-    let mut t319 = [0.0; DOF];
-    for k in 5..6 {
-        let direction = &DIRECTIONS[k];
-        t318[k] = s6 * direction[5];
-        t319[k] = c6 * direction[5];
+        t794[k] = c5 * t791[k] - direction[4] * t667
+            - (direction[4] * t668 + s5 * t793[k]);
+        t795[k] = -(direction[4] * t664 + s5 * t791[k])
+            - (c5 * t793[k] - direction[4] * t665);
+        t796[k] = qd[4] * dw5y_dq[k] + c5 * t786[k] - direction[4] * t662
+            - (direction[4] * t663 - s5 * t776[k]);
+        t797[k] = (direction[4] * t661 + c5 * t776[k])
+            - (direction[4] * t660 + s5 * t786[k]) - qd[4] * dw5x_dq[k];
+        t823[k] = 0.011_953 * (t367 + t368[k]) + t794[k]
+            + 0.041_065 * (t369 - ddw5z_dq[k]) - 0.038_437 * (t370 + t797[k]);
+        t824[k] = t795[k] - 0.041_065 * (t366 + t368[k])
+            - 0.011_953 * (t369 + ddw5z_dq[k]) - 0.038_437 * (t371 - t796[k]);
+        t825[k] = 0.038_437 * (t366 + t367) + t792[k] - 0.011_953 * (t370 - t797[k])
+            + 0.041_065 * (t371 + t796[k]);
     }
     let mut dw6x_dq = [0.0; DOF];
     let mut dw6y_dq = [0.0; DOF];
-    let mut t350 = [0.0; DOF];
+    let mut t362 = [0.0; DOF];
     let mut diw6x_dq = [0.0; DOF];
     let mut diw6y_dq = [0.0; DOF];
     let mut diw6z_dq = [0.0; DOF];
-    let mut t712 = [0.0; DOF];
-    let mut t713 = [0.0; DOF];
-    let mut t714 = [0.0; DOF];
-    let mut t715 = [0.0; DOF];
-    let mut t717 = [0.0; DOF];
-    let mut t718 = [0.0; DOF];
-    let mut t729 = [0.0; DOF];
-    let mut t730 = [0.0; DOF];
-    let mut t731 = [0.0; DOF];
+    let mut t799 = [0.0; DOF];
+    let mut t800 = [0.0; DOF];
+    let mut t801 = [0.0; DOF];
+    let mut t802 = [0.0; DOF];
+    let mut t804 = [0.0; DOF];
+    let mut t805 = [0.0; DOF];
+    let mut t816 = [0.0; DOF];
+    let mut t817 = [0.0; DOF];
+    let mut t818 = [0.0; DOF];
     for k in 1..6 {
-        dw6x_dq[k] = c6 * dw5x_dq[k] - w5x * t318[k] + w5z * t319[k] + s6 * dw4y_dq[k];
-        dw6y_dq[k] = c6 * dw4y_dq[k] - w5z * t318[k] - (w5x * t319[k] + s6 * dw5x_dq[k]);
-        let t341 = 2.0 * w6x * dw6x_dq[k];
-        let t342 = 2.0 * w6y * dw6y_dq[k];
-        let t344 = t342 + t343[k];
-        let t345 = w6y * dw6x_dq[k] + w6x * dw6y_dq[k];
-        let t346 = w6z * dw6x_dq[k] - w6x * dw5y_dq[k];
-        let t347 = w6z * dw6y_dq[k] - w6y * dw5y_dq[k];
-        t350[k] = -2.0 * w7z * dw6y_dq[k];
+        let direction = &DIRECTIONS[k];
+        dw6x_dq[k] = c6 * dw5x_dq[k] + s6 * dw4y_dq[k] + direction[5] * w6y;
+        dw6y_dq[k] = c6 * dw4y_dq[k] - direction[5] * t257
+            - (direction[5] * t256 + s6 * dw5x_dq[k]);
+        let t353 = 2.0 * w6x * dw6x_dq[k];
+        let t354 = 2.0 * w6y * dw6y_dq[k];
+        let t356 = t354 + t355[k];
+        let t357 = w6y * dw6x_dq[k] + w6x * dw6y_dq[k];
+        let t358 = w6z * dw6x_dq[k] - w6x * dw5y_dq[k];
+        let t359 = w6z * dw6y_dq[k] - w6y * dw5y_dq[k];
+        t362[k] = -2.0 * w7z * dw6y_dq[k];
         diw6x_dq[k] = 0.001_964 * dw6x_dq[k] + 0.000_109 * dw6y_dq[k]
             + 0.001_158 * dw5y_dq[k];
         diw6y_dq[k] = 0.000_109 * dw6x_dq[k] + 0.004_354 * dw6y_dq[k]
             - 0.000_341 * dw5y_dq[k];
         diw6z_dq[k] = 0.000_341 * dw6y_dq[k] - 0.001_158 * dw6x_dq[k]
             - 0.005_433 * dw5y_dq[k];
-        let t711 = c6 * t707[k] - t318[k] * t625 + t319[k] * t623 + s6 * t705[k];
-        t712[k] = c6 * t705[k] - t318[k] * t623 - (t319[k] * t625 + s6 * t707[k]);
-        t713[k] = qd[5] * dw6y_dq[k] + c6 * t709[k] - t318[k] * t627 + t319[k] * dw5z
-            + s6 * ddw5z_dq[k];
-        t714[k] = c6 * ddw5z_dq[k] - t318[k] * dw5z - (t319[k] * t627 + s6 * t709[k])
-            - qd[5] * dw6x_dq[k];
-        t715[k] = t345 - t710[k];
-        let t716 = t346 - t714[k];
-        t717[k] = t711 - 0.088 * t344;
-        t718[k] = 0.088 * t716 - t708[k];
-        t729[k] = t711 - 0.060_149 * t344 - 0.014_117 * (t345 + t710[k])
-            - 0.010_517 * (t346 + t714[k]);
-        t730[k] = 0.014_117 * (t341 + t343[k]) + t712[k] + 0.060_149 * t715[k]
-            - 0.010_517 * (t347 - t713[k]);
-        t731[k] = 0.010_517 * (t341 + t342) - t708[k] + 0.060_149 * t716
-            - 0.014_117 * (t347 + t713[k]);
-    }
-    let mut t320 = [0.0; DOF];
-    let mut t321 = [0.0; DOF];
-    for k in 6..7 {
-        let direction = &DIRECTIONS[k];
-        t320[k] = s7 * direction[6];
-        t321[k] = c7 * direction[6];
+        let t798 = c6 * t794[k] + s6 * t792[k] + direction[5] * t678;
+        t799[k] = c6 * t792[k] - direction[5] * t676
+            - (direction[5] * t675 + s6 * t794[k]);
+        t800[k] = qd[5] * dw6y_dq[k] + c6 * t796[k] + s6 * ddw5z_dq[k]
+            + direction[5] * t674;
+        t801[k] = c6 * ddw5z_dq[k] - direction[5] * t673
+            - (direction[5] * t672 + s6 * t796[k]) - qd[5] * dw6x_dq[k];
+        t802[k] = t357 - t797[k];
+        let t803 = t358 - t801[k];
+        t804[k] = t798 - 0.088 * t356;
+        t805[k] = 0.088 * t803 - t795[k];
+        t816[k] = t798 - 0.060_149 * t356 - 0.014_117 * (t357 + t797[k])
+            - 0.010_517 * (t358 + t801[k]);
+        t817[k] = 0.014_117 * (t353 + t355[k]) + t799[k] + 0.060_149 * t802[k]
+            - 0.010_517 * (t359 - t800[k]);
+        t818[k] = 0.010_517 * (t353 + t354) - t795[k] + 0.060_149 * t803
+            - 0.014_117 * (t359 + t800[k]);
     }
     let mut dtau7_dq = [0.0; DOF];
     let mut dtau6_dq = [0.0; DOF];
@@ -8781,14 +8896,15 @@ pub fn forward_dynamics_derivatives(
     let mut dtau2_dq = [0.0; DOF];
     let mut dtau1_dq = [0.0; DOF];
     for k in 1..7 {
-        let dw7x_dq = c7 * dw6x_dq[k] - w6x * t320[k] + w6z * t321[k] - s7 * dw5y_dq[k];
-        let dw7y_dq = -w6z * t320[k] - c7 * dw5y_dq[k]
-            - (w6x * t321[k] + s7 * dw6x_dq[k]);
-        let t348 = 2.0 * w7x * dw7x_dq;
-        let t349 = 2.0 * w7y * dw7y_dq;
-        let t351 = w7y * dw7x_dq + w7x * dw7y_dq;
-        let t352 = w7z * dw7x_dq - w7x * dw6y_dq[k];
-        let t353 = w7z * dw7y_dq - w7y * dw6y_dq[k];
+        let direction = &DIRECTIONS[k];
+        let dw7x_dq = c7 * dw6x_dq[k] - s7 * dw5y_dq[k] + direction[6] * w7y;
+        let dw7y_dq = -direction[6] * t271 - c7 * dw5y_dq[k]
+            - (direction[6] * t270 + s7 * dw6x_dq[k]);
+        let t360 = 2.0 * w7x * dw7x_dq;
+        let t361 = 2.0 * w7y * dw7y_dq;
+        let t363 = w7y * dw7x_dq + w7x * dw7y_dq;
+        let t364 = w7z * dw7x_dq - w7x * dw6y_dq[k];
+        let t365 = w7z * dw7y_dq - w7y * dw6y_dq[k];
         let diw7x_dq = 0.016_529_853_712_634_626 * dw7x_dq
             + 0.000_394_892_297_119_177_9 * dw7y_dq
             + 0.000_706_695_710_614_501_7 * dw6y_dq[k];
@@ -8798,235 +8914,222 @@ pub fn forward_dynamics_derivatives(
         let diw7z_dq = -0.000_706_695_710_614_501_7 * dw7x_dq
             - 0.001_051_105_327_046_708 * dw7y_dq
             - 0.006_676_955_556_640_956 * dw6y_dq[k];
-        let t719 = qd[6] * dw7y_dq + c7 * t713[k] - t320[k] * t631 + t321[k] * t633
-            - s7 * t710[k];
-        let t720 = -t320[k] * t633 - c7 * t710[k] - (t321[k] * t631 + s7 * t713[k])
-            - qd[6] * dw7x_dq;
-        let t721 = c7 * t717[k] - t320[k] * t636 + t321[k] * t637 + s7 * t718[k]
-            - 0.001_720_874_297_628_655_5 * (t349 + t350[k])
-            + 0.001_360_354_417_161_229_6 * (t351 + t714[k])
-            + 0.100_485_281_148_655_79 * (t352 + t720);
-        let t722 = c7 * t718[k] - t320[k] * t637 - (t321[k] * t636 + s7 * t717[k])
-            - 0.001_360_354_417_161_229_6 * (t348 + t350[k])
-            + 0.001_720_874_297_628_655_5 * (t351 - t714[k])
-            + 0.100_485_281_148_655_79 * (t353 - t719);
-        let t723 = 0.001_720_874_297_628_655_5 * (t352 - t720)
-            - 0.100_485_281_148_655_79 * (t348 + t349) - (t712[k] + 0.088 * t715[k])
-            + 0.001_360_354_417_161_229_6 * (t353 + t719);
-        let t724 = 1.495_522 * t721;
-        let t725 = 1.495_522 * t722;
-        let t726 = iw7z * dw7y_dq + w7y * diw7z_dq - (w7z * diw7y_dq - iw7y * dw6y_dq[k])
-            + 0.016_529_853_712_634_626 * t719 + 0.000_394_892_297_119_177_9 * t720
-            + 0.000_706_695_710_614_501_7 * t714[k] + 0.002_034_439_958_661_796_5 * t723
-            - 0.150_277_948_634 * t722;
-        let t727 = w7z * diw7x_dq - iw7x * dw6y_dq[k] - (iw7z * dw7x_dq + w7x * diw7z_dq)
-            + 0.000_394_892_297_119_177_9 * t719 + 0.014_107_248_642_161_839 * t720
-            + 0.001_051_105_327_046_708 * t714[k] + 0.150_277_948_634 * t721
-            - 0.002_573_605_371_338_202 * t723;
+        let t806 = qd[6] * dw7y_dq + c7 * t800[k] - s7 * t797[k] + direction[6] * t688;
+        let t807 = -direction[6] * t687 - c7 * t797[k]
+            - (direction[6] * t686 + s7 * t800[k]) - qd[6] * dw7x_dq;
+        let t808 = c7 * t804[k] + s7 * t805[k] + direction[6] * t691
+            - 0.001_720_874_297_628_655_5 * (t361 + t362[k])
+            + 0.001_360_354_417_161_229_6 * (t363 + t801[k])
+            + 0.100_485_281_148_655_79 * (t364 + t807);
+        let t809 = c7 * t805[k] - direction[6] * t690
+            - (direction[6] * t689 + s7 * t804[k])
+            - 0.001_360_354_417_161_229_6 * (t360 + t362[k])
+            + 0.001_720_874_297_628_655_5 * (t363 - t801[k])
+            + 0.100_485_281_148_655_79 * (t365 - t806);
+        let t810 = 0.001_720_874_297_628_655_5 * (t364 - t807)
+            - 0.100_485_281_148_655_79 * (t360 + t361) - (t799[k] + 0.088 * t802[k])
+            + 0.001_360_354_417_161_229_6 * (t365 + t806);
+        let t811 = 1.495_522 * t808;
+        let t812 = 1.495_522 * t809;
+        let t813 = iw7z * dw7y_dq + w7y * diw7z_dq - (w7z * diw7y_dq - iw7y * dw6y_dq[k])
+            + 0.016_529_853_712_634_626 * t806 + 0.000_394_892_297_119_177_9 * t807
+            + 0.000_706_695_710_614_501_7 * t801[k] + 0.002_034_439_958_661_796_5 * t810
+            - 0.150_277_948_634 * t809;
+        let t814 = w7z * diw7x_dq - iw7x * dw6y_dq[k] - (iw7z * dw7x_dq + w7x * diw7z_dq)
+            + 0.000_394_892_297_119_177_9 * t806 + 0.014_107_248_642_161_839 * t807
+            + 0.001_051_105_327_046_708 * t801[k] + 0.150_277_948_634 * t808
+            - 0.002_573_605_371_338_202 * t810;
         dtau7_dq[k] = iw7y * dw7x_dq + w7x * diw7y_dq - (iw7x * dw7y_dq + w7y * diw7x_dq)
-            - 0.000_706_695_710_614_501_7 * t719 - 0.001_051_105_327_046_708 * t720
-            - 0.006_676_955_556_640_956 * t714[k] + 0.002_573_605_371_338_202 * t722
-            - 0.002_034_439_958_661_796_5 * t721;
-        let t728 = t321[k] * t644 + s7 * t724 + c7 * t725 - t320[k] * t645;
-        let t732 = c7 * t724 - t320[k] * t644 - (t321[k] * t645 + s7 * t725)
-            + 1.666_555 * t729[k];
-        let t733 = 1.666_555 * t730[k] - 1.495_522 * t723;
-        let t734 = c7 * t726 - t320[k] * t646 - (t321[k] * t647 + s7 * t727)
+            - 0.000_706_695_710_614_501_7 * t806 - 0.001_051_105_327_046_708 * t807
+            - 0.006_676_955_556_640_956 * t801[k] + 0.002_573_605_371_338_202 * t809
+            - 0.002_034_439_958_661_796_5 * t808;
+        let t815 = s7 * t811 + c7 * t812 + direction[6] * t702;
+        let t819 = c7 * t811 - direction[6] * t703 - (direction[6] * t704 + s7 * t812)
+            + 1.666_555 * t816[k];
+        let t820 = 1.666_555 * t817[k] - 1.495_522 * t810;
+        let t821 = c7 * t813 - direction[6] * t707 - (direction[6] * t708 + s7 * t814)
             + iw6z * dw6y_dq[k] + w6y * diw6z_dq[k]
-            - (w6z * diw6y_dq[k] - iw6y * dw5y_dq[k]) + 0.001_964 * t713[k]
-            + 0.000_109 * t714[k] + 0.001_158 * t710[k]
-            + 0.017_527_158_935_000_002 * t730[k] - 0.023_526_756_935 * t731[k];
-        let t735 = -dtau7_dq[k] - 0.088 * t728 + w6z * diw6x_dq[k] - iw6x * dw5y_dq[k]
-            - (iw6z * dw6x_dq[k] + w6x * diw6z_dq[k]) + 0.000_109 * t713[k]
-            + 0.004_354 * t714[k] - 0.000_341 * t710[k]
-            - 0.017_527_158_935_000_002 * t729[k] - 0.100_241_616_695_000_01 * t731[k];
-        dtau6_dq[k] = t321[k] * t646 + s7 * t726 + c7 * t727 - t320[k] * t647
-            - 0.131_605_936 * t723 + iw6y * dw6x_dq[k] + w6x * diw6y_dq[k]
-            - (iw6x * dw6y_dq[k] + w6y * diw6x_dq[k]) + 0.000_341 * t714[k]
-            - 0.001_158 * t713[k] - 0.005_433 * t710[k]
-            + 0.100_241_616_695_000_01 * t730[k] + 0.023_526_756_935 * t729[k];
-        let t739 = c6 * t732 - t318[k] * t652 - (t319[k] * t653 + s6 * t733)
-            + 1.225_946 * t736[k];
-        let t740 = 1.225_946 * t737[k] - (t728 + 1.666_555 * t731[k]);
-        let t741 = t319[k] * t652 + s6 * t732 + c6 * t733 - t318[k] * t653
-            + 1.225_946 * t738[k];
-        let t742 = c6 * t734 - t318[k] * t654 - (t319[k] * t655 + s6 * t735)
+            - (w6z * diw6y_dq[k] - iw6y * dw5y_dq[k]) + 0.001_964 * t800[k]
+            + 0.000_109 * t801[k] + 0.001_158 * t797[k]
+            + 0.017_527_158_935_000_002 * t817[k] - 0.023_526_756_935 * t818[k];
+        let t822 = -dtau7_dq[k] - 0.088 * t815 + w6z * diw6x_dq[k] - iw6x * dw5y_dq[k]
+            - (iw6z * dw6x_dq[k] + w6x * diw6z_dq[k]) + 0.000_109 * t800[k]
+            + 0.004_354 * t801[k] - 0.000_341 * t797[k]
+            - 0.017_527_158_935_000_002 * t816[k] - 0.100_241_616_695_000_01 * t818[k];
+        dtau6_dq[k] = s7 * t813 + c7 * t814 + direction[6] * t706 - 0.131_605_936 * t810
+            + iw6y * dw6x_dq[k] + w6x * diw6y_dq[k]
+            - (iw6x * dw6y_dq[k] + w6y * diw6x_dq[k]) + 0.000_341 * t801[k]
+            - 0.001_158 * t800[k] - 0.005_433 * t797[k]
+            + 0.100_241_616_695_000_01 * t817[k] + 0.023_526_756_935 * t816[k];
+        let t826 = c6 * t819 - direction[5] * t717 - (direction[5] * t718 + s6 * t820)
+            + 1.225_946 * t823[k];
+        let t827 = 1.225_946 * t824[k] - (t815 + 1.666_555 * t818[k]);
+        let t828 = s6 * t819 + c6 * t820 + direction[5] * t716 + 1.225_946 * t825[k];
+        let t829 = c6 * t821 - direction[5] * t720 - (direction[5] * t721 + s6 * t822)
             + iw5z * dw5y_dq[k] + w5y * diw5z_dq[k]
-            - (iw5y * dw4y_dq[k] + w5z * diw5y_dq[k]) + 0.035_549 * t709[k]
-            - 0.002_117 * t710[k] - 0.004_037 * ddw5z_dq[k] + 0.050_343_472_49 * t738[k]
-            + 0.047_121_686_402 * t737[k];
-        let t743 = iw5x * dw4y_dq[k] + w5z * diw5x_dq[k]
-            - (iw5z * dw5x_dq[k] + w5x * diw5z_dq[k]) + 0.029_474 * t710[k]
-            - 0.002_117 * t709[k] + 0.000_229 * ddw5z_dq[k] + 0.014_653_732_538 * t738[k]
-            - 0.047_121_686_402 * t736[k] - dtau6_dq[k];
-        dtau5_dq[k] = t319[k] * t654 + s6 * t734 + c6 * t735 - t318[k] * t655
-            + iw5y * dw5x_dq[k] + w5x * diw5y_dq[k]
-            - (iw5x * dw5y_dq[k] + w5y * diw5x_dq[k]) + 0.000_229 * t710[k]
-            - 0.004_037 * t709[k] + 0.008_627 * ddw5z_dq[k] - 0.014_653_732_538 * t737[k]
-            - 0.050_343_472_49 * t736[k];
-        let t744 = c5 * t739 - t316[k] * t659 - (t317[k] * t660 + s5 * t740);
-        let t745 = t317[k] * t659 + s5 * t739 + c5 * t740 - t316[k] * t660;
-        let t749 = t744 + 3.587_895 * t746[k];
-        let t750 = t741 + 3.587_895 * t747[k];
-        let t751 = 3.587_895 * t748[k] - t745;
-        let t752 = c5 * t742 - t316[k] * t662 - (t317[k] * t663 + s5 * t743)
-            - 0.384 * t745 + iw4z * dw4y_dq[k] + w4y * diw4z_dq[k]
-            - (w4z * diw4y_dq[k] - iw4y * dw3y_dq[k]) + 0.025_853 * t699[k]
-            + 0.007_796 * ddw5z_dq[k] + 0.001_332 * t691[k] + 0.374_644_408_005 * t748[k]
-            - 0.098_502_069_33 * t747[k];
-        let t753 = dtau5_dq[k] - 0.0825 * t745 + w4z * diw4x_dq[k] - iw4x * dw3y_dq[k]
-            - (iw4z * dw4x_dq[k] + w4x * diw4z_dq[k]) + 0.007_796 * t699[k]
-            + 0.019_552 * ddw5z_dq[k] - 0.008_641 * t691[k] + 0.098_502_069_33 * t746[k]
-            + 0.190_768_377_15 * t748[k];
-        dtau4_dq[k] = -0.0825 * t741 - 0.384 * t744
-            - (t317[k] * t662 + s5 * t742 + c5 * t743 - t316[k] * t663)
-            + iw4y * dw4x_dq[k] + w4x * diw4y_dq[k]
-            - (iw4x * dw4y_dq[k] + w4y * diw4x_dq[k]) + 0.008_641 * ddw5z_dq[k]
-            - 0.001_332 * t699[k] - 0.028_323 * t691[k] - 0.190_768_377_15 * t747[k]
-            - 0.374_644_408_005 * t746[k];
-        let t757 = c4 * t749 - t314[k] * t669 - (t315[k] * t670 + s4 * t750)
-            + 3.228_604 * t754[k];
-        let t758 = 3.228_604 * t755[k] - t751;
-        let t759 = c4 * t752 - t314[k] * t672 - (t315[k] * t673 + s4 * t753)
+            - (iw5y * dw4y_dq[k] + w5z * diw5y_dq[k]) + 0.035_549 * t796[k]
+            - 0.002_117 * t797[k] - 0.004_037 * ddw5z_dq[k] + 0.050_343_472_49 * t825[k]
+            + 0.047_121_686_402 * t824[k];
+        let t830 = iw5x * dw4y_dq[k] + w5z * diw5x_dq[k]
+            - (iw5z * dw5x_dq[k] + w5x * diw5z_dq[k]) + 0.029_474 * t797[k]
+            - 0.002_117 * t796[k] + 0.000_229 * ddw5z_dq[k] + 0.014_653_732_538 * t825[k]
+            - 0.047_121_686_402 * t823[k] - dtau6_dq[k];
+        dtau5_dq[k] = s6 * t821 + c6 * t822 + direction[5] * t719 + iw5y * dw5x_dq[k]
+            + w5x * diw5y_dq[k] - (iw5x * dw5y_dq[k] + w5y * diw5x_dq[k])
+            + 0.000_229 * t797[k] - 0.004_037 * t796[k] + 0.008_627 * ddw5z_dq[k]
+            - 0.014_653_732_538 * t824[k] - 0.050_343_472_49 * t823[k];
+        let t831 = c5 * t826 - direction[4] * t731 - (direction[4] * t732 + s5 * t827);
+        let t832 = s5 * t826 + c5 * t827 + direction[4] * t730;
+        let t836 = t831 + 3.587_895 * t833[k];
+        let t837 = t828 + 3.587_895 * t834[k];
+        let t838 = 3.587_895 * t835[k] - t832;
+        let t839 = c5 * t829 - direction[4] * t735 - (direction[4] * t736 + s5 * t830)
+            - 0.384 * t832 + iw4z * dw4y_dq[k] + w4y * diw4z_dq[k]
+            - (w4z * diw4y_dq[k] - iw4y * dw3y_dq[k]) + 0.025_853 * t786[k]
+            + 0.007_796 * ddw5z_dq[k] + 0.001_332 * t776[k] + 0.374_644_408_005 * t835[k]
+            - 0.098_502_069_33 * t834[k];
+        let t840 = dtau5_dq[k] - 0.0825 * t832 + w4z * diw4x_dq[k] - iw4x * dw3y_dq[k]
+            - (iw4z * dw4x_dq[k] + w4x * diw4z_dq[k]) + 0.007_796 * t786[k]
+            + 0.019_552 * ddw5z_dq[k] - 0.008_641 * t776[k] + 0.098_502_069_33 * t833[k]
+            + 0.190_768_377_15 * t835[k];
+        dtau4_dq[k] = -0.0825 * t828 - 0.384 * t831
+            - (s5 * t829 + c5 * t830 + direction[4] * t734) + iw4y * dw4x_dq[k]
+            + w4x * diw4y_dq[k] - (iw4x * dw4y_dq[k] + w4y * diw4x_dq[k])
+            + 0.008_641 * ddw5z_dq[k] - 0.001_332 * t786[k] - 0.028_323 * t776[k]
+            - 0.190_768_377_15 * t834[k] - 0.374_644_408_005 * t833[k];
+        let t847 = c4 * t836 - direction[3] * t746 - (direction[3] * t747 + s4 * t837)
+            + 3.228_604 * t841[k];
+        let t848 = 3.228_604 * t842[k] - t838;
+        let t849 = c4 * t839 - direction[3] * t749 - (direction[3] * t750 + s4 * t840)
             + iw3z * dw3y_dq[k] + w3y * diw3z_dq[k]
-            - (w3z * diw3y_dq[k] - iw3y * t323[k]) + 0.037_242 * t690[k]
-            - 0.004_761 * t691[k] + 0.011_396 * t685[k] + 0.126_729_164_208 * t756[k]
-            + 0.214_708_623_208 * t755[k];
-        let t760 = -dtau4_dq[k]
-            - 0.0825 * (t315[k] * t669 + s4 * t749 + c4 * t750 - t314[k] * t670)
-            + w3z * diw3x_dq[k] - iw3x * t323[k]
-            - (iw3z * dw3x_dq[k] + w3x * diw3z_dq[k]) + 0.036_155 * t691[k]
-            - 0.004_761 * t690[k] + 0.012_805 * t685[k] - 0.214_708_623_208 * t754[k]
-            - 0.088_844_724_872 * t756[k];
-        dtau3_dq[k] = t315[k] * t672 + s4 * t752 + c4 * t753 - t314[k] * t673
-            - 0.0825 * t751 + iw3y * dw3x_dq[k] + w3x * diw3y_dq[k]
-            - (iw3x * dw3y_dq[k] + w3y * diw3x_dq[k]) - 0.011_396 * t690[k]
-            - 0.012_805 * t691[k] - 0.01083 * t685[k] + 0.088_844_724_872 * t755[k]
-            - 0.126_729_164_208 * t754[k];
-        dtau2_dq[k] = t313[k] * t679 + s3 * t759 + c3 * t760 - t312[k] * t680
-            + 0.316 * (c3 * t757 - t312[k] * t677 - (t313[k] * t678 + s3 * t758))
-            + t211 * diw2x_dq[k] - iw2x * t323[k] - (iw2y * t322[k] + t210 * diw2y_dq[k])
-            + 0.010_254 * t684[k] + 0.000_704 * t685[k]
-            + 0.018_579_714_719_999_998 * t761[k] - 0.002_031_994_566 * t762[k];
-        dtau1_dq[k] = -(t311[k] * t682
-            + s2
-                * (c3 * t759 - t312[k] * t679 - (t313[k] * t680 + s3 * t760)
-                    - 0.316 * (t313[k] * t677 + s3 * t757 + c3 * t758 - t312[k] * t678)
-                    - (t211 * diw2z_dq[k] - iw2z * t323[k]) - qd[1] * diw2y_dq[k]
-                    + 0.007_962 * t684[k] - 0.003_925 * t685[k]
-                    - 0.018_579_714_719_999_998 * t763[k]
-                    - 0.002_261_006_369_999_999_7 * t762[k])
-            + c2
-                * (qd[1] * diw2x_dq[k] + iw2z * t322[k] + t210 * diw2z_dq[k]
-                    + 0.02811 * t685[k] - 0.003_925 * t684[k]
-                    + 0.002_261_006_369_999_999_7 * t761[k] + 0.002_031_994_566 * t763[k]
-                    - dtau3_dq[k]) - t310[k] * t683);
+            - (w3z * diw3y_dq[k] - direction[1] * t375) + 0.037_242 * t775[k]
+            - 0.004_761 * t776[k] + direction[1] * t844 + 0.126_729_164_208 * t843[k]
+            + 0.214_708_623_208 * t842[k];
+        let t850 = -dtau4_dq[k] - 0.0825 * (s4 * t836 + c4 * t837 + direction[3] * t745)
+            + w3z * diw3x_dq[k] - direction[1] * t376
+            - (iw3z * dw3x_dq[k] + w3x * diw3z_dq[k]) + 0.036_155 * t776[k]
+            - 0.004_761 * t775[k] + direction[1] * t845 - 0.214_708_623_208 * t841[k]
+            - 0.088_844_724_872 * t843[k];
+        dtau3_dq[k] = s4 * t839 + c4 * t840 + direction[3] * t748 - 0.0825 * t838
+            + iw3y * dw3x_dq[k] + w3x * diw3y_dq[k]
+            - (iw3x * dw3y_dq[k] + w3y * diw3x_dq[k]) - 0.011_396 * t775[k]
+            - 0.012_805 * t776[k] - direction[1] * t846 + 0.088_844_724_872 * t842[k]
+            - 0.126_729_164_208 * t841[k];
+        dtau2_dq[k] = s3 * t849 + c3 * t850 + direction[2] * t760
+            + 0.316
+                * (c3 * t847 - direction[2] * t758 - (direction[2] * t759 + s3 * t848))
+            + direction[1] * t857;
+        dtau1_dq[k] = -(s2
+            * (c3 * t849 - direction[2] * t761 - (direction[2] * t762 + s3 * t850)
+                - 0.316 * (s3 * t847 + c3 * t848 + direction[2] * t851)
+                + direction[1] * t855) + c2 * (direction[1] * t856 - dtau3_dq[k])
+            + direction[1] * t858);
     }
-    let t764 = l21 * dtau1_dq[1] - dtau2_dq[1];
-    let t765 = l31 * dtau1_dq[1] - dtau3_dq[1] - l32 * t764;
-    let t766 = l41 * dtau1_dq[1] - dtau4_dq[1] - l42 * t764 - l43 * t765;
-    let t767 = l51 * dtau1_dq[1] - dtau5_dq[1] - l52 * t764 - l53 * t765 - l54 * t766;
-    let t768 = l61 * dtau1_dq[1] - dtau6_dq[1] - l62 * t764 - l63 * t765 - l64 * t766
-        - l65 * t767;
+    let t859 = l21 * dtau1_dq[1] - dtau2_dq[1];
+    let t860 = l31 * dtau1_dq[1] - dtau3_dq[1] - l32 * t859;
+    let t861 = l41 * dtau1_dq[1] - dtau4_dq[1] - l42 * t859 - l43 * t860;
+    let t862 = l51 * dtau1_dq[1] - dtau5_dq[1] - l52 * t859 - l53 * t860 - l54 * t861;
+    let t863 = l61 * dtau1_dq[1] - dtau6_dq[1] - l62 * t859 - l63 * t860 - l64 * t861
+        - l65 * t862;
     let dqdd7_dq2 = dqdd7_dtau7
-        * (l71 * dtau1_dq[1] - dtau7_dq[1] - l72 * t764 - l73 * t765 - l74 * t766
-            - l75 * t767 - l76 * t768);
-    let dqdd6_dq2 = inv_d6 * t768 - l76 * dqdd7_dq2;
-    let dqdd5_dq2 = inv_d5 * t767 - l65 * dqdd6_dq2 - l75 * dqdd7_dq2;
-    let dqdd4_dq2 = inv_d4 * t766 - l54 * dqdd5_dq2 - l64 * dqdd6_dq2 - l74 * dqdd7_dq2;
-    let dqdd3_dq2 = inv_d3 * t765 - l43 * dqdd4_dq2 - l53 * dqdd5_dq2 - l63 * dqdd6_dq2
+        * (l71 * dtau1_dq[1] - dtau7_dq[1] - l72 * t859 - l73 * t860 - l74 * t861
+            - l75 * t862 - l76 * t863);
+    let dqdd6_dq2 = inv_d6 * t863 - l76 * dqdd7_dq2;
+    let dqdd5_dq2 = inv_d5 * t862 - l65 * dqdd6_dq2 - l75 * dqdd7_dq2;
+    let dqdd4_dq2 = inv_d4 * t861 - l54 * dqdd5_dq2 - l64 * dqdd6_dq2 - l74 * dqdd7_dq2;
+    let dqdd3_dq2 = inv_d3 * t860 - l43 * dqdd4_dq2 - l53 * dqdd5_dq2 - l63 * dqdd6_dq2
         - l73 * dqdd7_dq2;
-    let dqdd2_dq2 = inv_d2 * t764 - l32 * dqdd3_dq2 - l42 * dqdd4_dq2 - l52 * dqdd5_dq2
+    let dqdd2_dq2 = inv_d2 * t859 - l32 * dqdd3_dq2 - l42 * dqdd4_dq2 - l52 * dqdd5_dq2
         - l62 * dqdd6_dq2 - l72 * dqdd7_dq2;
     let dqdd1_dq2 = -inv_d1 * dtau1_dq[1] - l21 * dqdd2_dq2 - l31 * dqdd3_dq2
         - l41 * dqdd4_dq2 - l51 * dqdd5_dq2 - l61 * dqdd6_dq2 - l71 * dqdd7_dq2;
-    let t769 = l21 * dtau1_dq[2] - dtau2_dq[2];
-    let t770 = l31 * dtau1_dq[2] - dtau3_dq[2] - l32 * t769;
-    let t771 = l41 * dtau1_dq[2] - dtau4_dq[2] - l42 * t769 - l43 * t770;
-    let t772 = l51 * dtau1_dq[2] - dtau5_dq[2] - l52 * t769 - l53 * t770 - l54 * t771;
-    let t773 = l61 * dtau1_dq[2] - dtau6_dq[2] - l62 * t769 - l63 * t770 - l64 * t771
-        - l65 * t772;
+    let t864 = l21 * dtau1_dq[2] - dtau2_dq[2];
+    let t865 = l31 * dtau1_dq[2] - dtau3_dq[2] - l32 * t864;
+    let t866 = l41 * dtau1_dq[2] - dtau4_dq[2] - l42 * t864 - l43 * t865;
+    let t867 = l51 * dtau1_dq[2] - dtau5_dq[2] - l52 * t864 - l53 * t865 - l54 * t866;
+    let t868 = l61 * dtau1_dq[2] - dtau6_dq[2] - l62 * t864 - l63 * t865 - l64 * t866
+        - l65 * t867;
     let dqdd7_dq3 = dqdd7_dtau7
-        * (l71 * dtau1_dq[2] - dtau7_dq[2] - l72 * t769 - l73 * t770 - l74 * t771
-            - l75 * t772 - l76 * t773);
-    let dqdd6_dq3 = inv_d6 * t773 - l76 * dqdd7_dq3;
-    let dqdd5_dq3 = inv_d5 * t772 - l65 * dqdd6_dq3 - l75 * dqdd7_dq3;
-    let dqdd4_dq3 = inv_d4 * t771 - l54 * dqdd5_dq3 - l64 * dqdd6_dq3 - l74 * dqdd7_dq3;
-    let dqdd3_dq3 = inv_d3 * t770 - l43 * dqdd4_dq3 - l53 * dqdd5_dq3 - l63 * dqdd6_dq3
+        * (l71 * dtau1_dq[2] - dtau7_dq[2] - l72 * t864 - l73 * t865 - l74 * t866
+            - l75 * t867 - l76 * t868);
+    let dqdd6_dq3 = inv_d6 * t868 - l76 * dqdd7_dq3;
+    let dqdd5_dq3 = inv_d5 * t867 - l65 * dqdd6_dq3 - l75 * dqdd7_dq3;
+    let dqdd4_dq3 = inv_d4 * t866 - l54 * dqdd5_dq3 - l64 * dqdd6_dq3 - l74 * dqdd7_dq3;
+    let dqdd3_dq3 = inv_d3 * t865 - l43 * dqdd4_dq3 - l53 * dqdd5_dq3 - l63 * dqdd6_dq3
         - l73 * dqdd7_dq3;
-    let dqdd2_dq3 = inv_d2 * t769 - l32 * dqdd3_dq3 - l42 * dqdd4_dq3 - l52 * dqdd5_dq3
+    let dqdd2_dq3 = inv_d2 * t864 - l32 * dqdd3_dq3 - l42 * dqdd4_dq3 - l52 * dqdd5_dq3
         - l62 * dqdd6_dq3 - l72 * dqdd7_dq3;
     let dqdd1_dq3 = -inv_d1 * dtau1_dq[2] - l21 * dqdd2_dq3 - l31 * dqdd3_dq3
         - l41 * dqdd4_dq3 - l51 * dqdd5_dq3 - l61 * dqdd6_dq3 - l71 * dqdd7_dq3;
-    let t774 = l21 * dtau1_dq[3] - dtau2_dq[3];
-    let t775 = l31 * dtau1_dq[3] - dtau3_dq[3] - l32 * t774;
-    let t776 = l41 * dtau1_dq[3] - dtau4_dq[3] - l42 * t774 - l43 * t775;
-    let t777 = l51 * dtau1_dq[3] - dtau5_dq[3] - l52 * t774 - l53 * t775 - l54 * t776;
-    let t778 = l61 * dtau1_dq[3] - dtau6_dq[3] - l62 * t774 - l63 * t775 - l64 * t776
-        - l65 * t777;
+    let t869 = l21 * dtau1_dq[3] - dtau2_dq[3];
+    let t870 = l31 * dtau1_dq[3] - dtau3_dq[3] - l32 * t869;
+    let t871 = l41 * dtau1_dq[3] - dtau4_dq[3] - l42 * t869 - l43 * t870;
+    let t872 = l51 * dtau1_dq[3] - dtau5_dq[3] - l52 * t869 - l53 * t870 - l54 * t871;
+    let t873 = l61 * dtau1_dq[3] - dtau6_dq[3] - l62 * t869 - l63 * t870 - l64 * t871
+        - l65 * t872;
     let dqdd7_dq4 = dqdd7_dtau7
-        * (l71 * dtau1_dq[3] - dtau7_dq[3] - l72 * t774 - l73 * t775 - l74 * t776
-            - l75 * t777 - l76 * t778);
-    let dqdd6_dq4 = inv_d6 * t778 - l76 * dqdd7_dq4;
-    let dqdd5_dq4 = inv_d5 * t777 - l65 * dqdd6_dq4 - l75 * dqdd7_dq4;
-    let dqdd4_dq4 = inv_d4 * t776 - l54 * dqdd5_dq4 - l64 * dqdd6_dq4 - l74 * dqdd7_dq4;
-    let dqdd3_dq4 = inv_d3 * t775 - l43 * dqdd4_dq4 - l53 * dqdd5_dq4 - l63 * dqdd6_dq4
+        * (l71 * dtau1_dq[3] - dtau7_dq[3] - l72 * t869 - l73 * t870 - l74 * t871
+            - l75 * t872 - l76 * t873);
+    let dqdd6_dq4 = inv_d6 * t873 - l76 * dqdd7_dq4;
+    let dqdd5_dq4 = inv_d5 * t872 - l65 * dqdd6_dq4 - l75 * dqdd7_dq4;
+    let dqdd4_dq4 = inv_d4 * t871 - l54 * dqdd5_dq4 - l64 * dqdd6_dq4 - l74 * dqdd7_dq4;
+    let dqdd3_dq4 = inv_d3 * t870 - l43 * dqdd4_dq4 - l53 * dqdd5_dq4 - l63 * dqdd6_dq4
         - l73 * dqdd7_dq4;
-    let dqdd2_dq4 = inv_d2 * t774 - l32 * dqdd3_dq4 - l42 * dqdd4_dq4 - l52 * dqdd5_dq4
+    let dqdd2_dq4 = inv_d2 * t869 - l32 * dqdd3_dq4 - l42 * dqdd4_dq4 - l52 * dqdd5_dq4
         - l62 * dqdd6_dq4 - l72 * dqdd7_dq4;
     let dqdd1_dq4 = -inv_d1 * dtau1_dq[3] - l21 * dqdd2_dq4 - l31 * dqdd3_dq4
         - l41 * dqdd4_dq4 - l51 * dqdd5_dq4 - l61 * dqdd6_dq4 - l71 * dqdd7_dq4;
-    let t779 = l21 * dtau1_dq[4] - dtau2_dq[4];
-    let t780 = l31 * dtau1_dq[4] - dtau3_dq[4] - l32 * t779;
-    let t781 = l41 * dtau1_dq[4] - dtau4_dq[4] - l42 * t779 - l43 * t780;
-    let t782 = l51 * dtau1_dq[4] - dtau5_dq[4] - l52 * t779 - l53 * t780 - l54 * t781;
-    let t783 = l61 * dtau1_dq[4] - dtau6_dq[4] - l62 * t779 - l63 * t780 - l64 * t781
-        - l65 * t782;
+    let t874 = l21 * dtau1_dq[4] - dtau2_dq[4];
+    let t875 = l31 * dtau1_dq[4] - dtau3_dq[4] - l32 * t874;
+    let t876 = l41 * dtau1_dq[4] - dtau4_dq[4] - l42 * t874 - l43 * t875;
+    let t877 = l51 * dtau1_dq[4] - dtau5_dq[4] - l52 * t874 - l53 * t875 - l54 * t876;
+    let t878 = l61 * dtau1_dq[4] - dtau6_dq[4] - l62 * t874 - l63 * t875 - l64 * t876
+        - l65 * t877;
     let dqdd7_dq5 = dqdd7_dtau7
-        * (l71 * dtau1_dq[4] - dtau7_dq[4] - l72 * t779 - l73 * t780 - l74 * t781
-            - l75 * t782 - l76 * t783);
-    let dqdd6_dq5 = inv_d6 * t783 - l76 * dqdd7_dq5;
-    let dqdd5_dq5 = inv_d5 * t782 - l65 * dqdd6_dq5 - l75 * dqdd7_dq5;
-    let dqdd4_dq5 = inv_d4 * t781 - l54 * dqdd5_dq5 - l64 * dqdd6_dq5 - l74 * dqdd7_dq5;
-    let dqdd3_dq5 = inv_d3 * t780 - l43 * dqdd4_dq5 - l53 * dqdd5_dq5 - l63 * dqdd6_dq5
+        * (l71 * dtau1_dq[4] - dtau7_dq[4] - l72 * t874 - l73 * t875 - l74 * t876
+            - l75 * t877 - l76 * t878);
+    let dqdd6_dq5 = inv_d6 * t878 - l76 * dqdd7_dq5;
+    let dqdd5_dq5 = inv_d5 * t877 - l65 * dqdd6_dq5 - l75 * dqdd7_dq5;
+    let dqdd4_dq5 = inv_d4 * t876 - l54 * dqdd5_dq5 - l64 * dqdd6_dq5 - l74 * dqdd7_dq5;
+    let dqdd3_dq5 = inv_d3 * t875 - l43 * dqdd4_dq5 - l53 * dqdd5_dq5 - l63 * dqdd6_dq5
         - l73 * dqdd7_dq5;
-    let dqdd2_dq5 = inv_d2 * t779 - l32 * dqdd3_dq5 - l42 * dqdd4_dq5 - l52 * dqdd5_dq5
+    let dqdd2_dq5 = inv_d2 * t874 - l32 * dqdd3_dq5 - l42 * dqdd4_dq5 - l52 * dqdd5_dq5
         - l62 * dqdd6_dq5 - l72 * dqdd7_dq5;
     let dqdd1_dq5 = -inv_d1 * dtau1_dq[4] - l21 * dqdd2_dq5 - l31 * dqdd3_dq5
         - l41 * dqdd4_dq5 - l51 * dqdd5_dq5 - l61 * dqdd6_dq5 - l71 * dqdd7_dq5;
-    let t784 = l21 * dtau1_dq[5] - dtau2_dq[5];
-    let t785 = l31 * dtau1_dq[5] - dtau3_dq[5] - l32 * t784;
-    let t786 = l41 * dtau1_dq[5] - dtau4_dq[5] - l42 * t784 - l43 * t785;
-    let t787 = l51 * dtau1_dq[5] - dtau5_dq[5] - l52 * t784 - l53 * t785 - l54 * t786;
-    let t788 = l61 * dtau1_dq[5] - dtau6_dq[5] - l62 * t784 - l63 * t785 - l64 * t786
-        - l65 * t787;
+    let t879 = l21 * dtau1_dq[5] - dtau2_dq[5];
+    let t880 = l31 * dtau1_dq[5] - dtau3_dq[5] - l32 * t879;
+    let t881 = l41 * dtau1_dq[5] - dtau4_dq[5] - l42 * t879 - l43 * t880;
+    let t882 = l51 * dtau1_dq[5] - dtau5_dq[5] - l52 * t879 - l53 * t880 - l54 * t881;
+    let t883 = l61 * dtau1_dq[5] - dtau6_dq[5] - l62 * t879 - l63 * t880 - l64 * t881
+        - l65 * t882;
     let dqdd7_dq6 = dqdd7_dtau7
-        * (l71 * dtau1_dq[5] - dtau7_dq[5] - l72 * t784 - l73 * t785 - l74 * t786
-            - l75 * t787 - l76 * t788);
-    let dqdd6_dq6 = inv_d6 * t788 - l76 * dqdd7_dq6;
-    let dqdd5_dq6 = inv_d5 * t787 - l65 * dqdd6_dq6 - l75 * dqdd7_dq6;
-    let dqdd4_dq6 = inv_d4 * t786 - l54 * dqdd5_dq6 - l64 * dqdd6_dq6 - l74 * dqdd7_dq6;
-    let dqdd3_dq6 = inv_d3 * t785 - l43 * dqdd4_dq6 - l53 * dqdd5_dq6 - l63 * dqdd6_dq6
+        * (l71 * dtau1_dq[5] - dtau7_dq[5] - l72 * t879 - l73 * t880 - l74 * t881
+            - l75 * t882 - l76 * t883);
+    let dqdd6_dq6 = inv_d6 * t883 - l76 * dqdd7_dq6;
+    let dqdd5_dq6 = inv_d5 * t882 - l65 * dqdd6_dq6 - l75 * dqdd7_dq6;
+    let dqdd4_dq6 = inv_d4 * t881 - l54 * dqdd5_dq6 - l64 * dqdd6_dq6 - l74 * dqdd7_dq6;
+    let dqdd3_dq6 = inv_d3 * t880 - l43 * dqdd4_dq6 - l53 * dqdd5_dq6 - l63 * dqdd6_dq6
         - l73 * dqdd7_dq6;
-    let dqdd2_dq6 = inv_d2 * t784 - l32 * dqdd3_dq6 - l42 * dqdd4_dq6 - l52 * dqdd5_dq6
+    let dqdd2_dq6 = inv_d2 * t879 - l32 * dqdd3_dq6 - l42 * dqdd4_dq6 - l52 * dqdd5_dq6
         - l62 * dqdd6_dq6 - l72 * dqdd7_dq6;
     let dqdd1_dq6 = -inv_d1 * dtau1_dq[5] - l21 * dqdd2_dq6 - l31 * dqdd3_dq6
         - l41 * dqdd4_dq6 - l51 * dqdd5_dq6 - l61 * dqdd6_dq6 - l71 * dqdd7_dq6;
-    let t789 = l21 * dtau1_dq[6] - dtau2_dq[6];
-    let t790 = l31 * dtau1_dq[6] - dtau3_dq[6] - l32 * t789;
-    let t791 = l41 * dtau1_dq[6] - dtau4_dq[6] - l42 * t789 - l43 * t790;
-    let t792 = l51 * dtau1_dq[6] - dtau5_dq[6] - l52 * t789 - l53 * t790 - l54 * t791;
-    let t793 = l61 * dtau1_dq[6] - dtau6_dq[6] - l62 * t789 - l63 * t790 - l64 * t791
-        - l65 * t792;
+    let t884 = l21 * dtau1_dq[6] - dtau2_dq[6];
+    let t885 = l31 * dtau1_dq[6] - dtau3_dq[6] - l32 * t884;
+    let t886 = l41 * dtau1_dq[6] - dtau4_dq[6] - l42 * t884 - l43 * t885;
+    let t887 = l51 * dtau1_dq[6] - dtau5_dq[6] - l52 * t884 - l53 * t885 - l54 * t886;
+    let t888 = l61 * dtau1_dq[6] - dtau6_dq[6] - l62 * t884 - l63 * t885 - l64 * t886
+        - l65 * t887;
     let dqdd7_dq7 = dqdd7_dtau7
-        * (l71 * dtau1_dq[6] - dtau7_dq[6] - l72 * t789 - l73 * t790 - l74 * t791
-            - l75 * t792 - l76 * t793);
-    let dqdd6_dq7 = inv_d6 * t793 - l76 * dqdd7_dq7;
-    let dqdd5_dq7 = inv_d5 * t792 - l65 * dqdd6_dq7 - l75 * dqdd7_dq7;
-    let dqdd4_dq7 = inv_d4 * t791 - l54 * dqdd5_dq7 - l64 * dqdd6_dq7 - l74 * dqdd7_dq7;
-    let dqdd3_dq7 = inv_d3 * t790 - l43 * dqdd4_dq7 - l53 * dqdd5_dq7 - l63 * dqdd6_dq7
+        * (l71 * dtau1_dq[6] - dtau7_dq[6] - l72 * t884 - l73 * t885 - l74 * t886
+            - l75 * t887 - l76 * t888);
+    let dqdd6_dq7 = inv_d6 * t888 - l76 * dqdd7_dq7;
+    let dqdd5_dq7 = inv_d5 * t887 - l65 * dqdd6_dq7 - l75 * dqdd7_dq7;
+    let dqdd4_dq7 = inv_d4 * t886 - l54 * dqdd5_dq7 - l64 * dqdd6_dq7 - l74 * dqdd7_dq7;
+    let dqdd3_dq7 = inv_d3 * t885 - l43 * dqdd4_dq7 - l53 * dqdd5_dq7 - l63 * dqdd6_dq7
         - l73 * dqdd7_dq7;
-    let dqdd2_dq7 = inv_d2 * t789 - l32 * dqdd3_dq7 - l42 * dqdd4_dq7 - l52 * dqdd5_dq7
+    let dqdd2_dq7 = inv_d2 * t884 - l32 * dqdd3_dq7 - l42 * dqdd4_dq7 - l52 * dqdd5_dq7
         - l62 * dqdd6_dq7 - l72 * dqdd7_dq7;
     let dqdd1_dq7 = -inv_d1 * dtau1_dq[6] - l21 * dqdd2_dq7 - l31 * dqdd3_dq7
         - l41 * dqdd4_dq7 - l51 * dqdd5_dq7 - l61 * dqdd6_dq7 - l71 * dqdd7_dq7;

@@ -364,7 +364,7 @@ pub fn inverse_dynamics_loaded(
 /// Steps:
 /// 1. `∂τ/∂qⱼ` and `∂τ/∂q̇ⱼ` by differentiating the torques' graph, each derivative named after what it differentiates (`dtau1_dq2`, `dw3z_dqd1`).
 ///
-/// Computed in the Lagrange closed form (14 mul, 8 add, 0 div, 1 trig; the unrolled recursion would take 18 mul, 8 add, 0 div, 1 trig; the unrolled Newton–Euler would take 25 mul, 10 add, 0 div, 1 trig; the recursion in loops over the joints' directions would take 25 mul, 13 add, 0 div, 1 trig).
+/// Computed in the Lagrange closed form (14 mul, 8 add, 0 div, 1 trig; the unrolled recursion would take 18 mul, 8 add, 0 div, 1 trig; the unrolled Newton–Euler would take 25 mul, 10 add, 0 div, 1 trig; the recursion in loops over the joints' directions would take 24 mul, 13 add, 0 div, 1 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -491,7 +491,7 @@ pub fn forward_dynamics_batch(
 /// 2. `∂τ/∂qⱼ`, `∂τ/∂q̇ⱼ` of the torques at those accelerations (`dtau1_dq2`, `dtau1_dqd2`).
 /// 3. Each column of `∂q̈/∂q`, `∂q̈/∂q̇` and `M⁻¹` by the same factors: `M x = −∂τ/∂xⱼ`, `M x = eⱼ` (`dqdd1_dq2`, `dqdd1_dtau2`).
 ///
-/// Computed in the Lagrange closed form (26 mul, 13 add, 1 div, 1 trig; the unrolled recursion would take 28 mul, 15 add, 1 div, 1 trig; the unrolled Newton–Euler would take 34 mul, 17 add, 1 div, 1 trig; the recursion in loops over the joints' directions would take 39 mul, 20 add, 1 div, 1 trig).
+/// Computed in the Lagrange closed form (26 mul, 13 add, 1 div, 1 trig; the unrolled recursion would take 28 mul, 15 add, 1 div, 1 trig; the unrolled Newton–Euler would take 34 mul, 17 add, 1 div, 1 trig; the recursion in loops over the joints' directions would take 38 mul, 20 add, 1 div, 1 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]

@@ -2774,7 +2774,7 @@ pub fn inverse_dynamics_loaded(
 /// 7. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
 /// 8. `∂τ/∂q̇ = 2C + diag(viscous)`: `∂M/∂qₖ` by differentiating the graph of `M`, the Christoffel symbols `∂M_ij/∂q_k + ∂M_ik/∂q_j − ∂M_jk/∂q_i` contracted with `q̇`, and the viscous friction on the diagonal (`dtau1_dqd2`).
 ///
-/// Computed in the unrolled recursion (2155 mul, 1714 add, 0 div, 6 trig; the unrolled Newton–Euler would take 2311 mul, 1637 add, 0 div, 6 trig; the recursion in loops over the joints' directions would take 2307 mul, 2290 add, 0 div, 6 trig).
+/// Computed in the unrolled recursion (2155 mul, 1714 add, 0 div, 6 trig; the unrolled Newton–Euler would take 2311 mul, 1637 add, 0 div, 6 trig; the recursion in loops over the joints' directions would take 2276 mul, 2155 add, 0 div, 6 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -5226,7 +5226,7 @@ pub fn forward_dynamics_batch(
 /// 8. `∂τ/∂q` of the torques at those accelerations, one column in each pass of a loop over the joints whose motion the value depends on (`dtau1_dq[k]`), and `∂τ/∂q̇ = 2C + diag(viscous)` from the Christoffel symbols of `M` (`dtau1_dqd2`).
 /// 9. Each column of `∂q̈/∂q̇` and `M⁻¹` by the same factors, `M x = −∂τ/∂q̇ⱼ`, `M x = eⱼ`, before the loops, and of `∂q̈/∂q`, `M x = −∂τ/∂qⱼ`, after them on the loops' arrays (`dqdd1_dq2` from `dtau1_dq[1]`, …, `dqdd1_dtau2`).
 ///
-/// Computed in the recursion in loops over the joints' directions (3486 mul, 3259 add, 7 div, 6 trig; the unrolled recursion would take 3334 mul, 2683 add, 7 div, 6 trig; the unrolled Newton–Euler would take 3652 mul, 2708 add, 7 div, 6 trig).
+/// Computed in the recursion in loops over the joints' directions (3456 mul, 3126 add, 7 div, 6 trig; the unrolled recursion would take 3334 mul, 2683 add, 7 div, 6 trig; the unrolled Newton–Euler would take 3652 mul, 2708 add, 7 div, 6 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -5505,81 +5505,95 @@ pub fn forward_dynamics_derivatives(
     let t136 = 0.1 * qd[0] * qd[0];
     let w2x = -s2 * qd[0];
     let t137 = c2 * qd[0];
-    let a2x = -c2 * t136 - 9.81 * s2;
+    let t138 = c2 * t136;
+    let t139 = 9.81 * s2;
+    let a2x = -t138 - t139;
     let a2y = s2 * t136 - 9.81 * c2;
     let dw2x = -qd[1] * t137;
     let dw2y = -qd[1] * w2x;
-    let w3x = s3 * qd[1] - c3 * t137;
-    let w3y = s3 * t137 + c3 * qd[1];
+    let t140 = c3 * t137;
+    let t141 = s3 * qd[1];
+    let w3x = t141 - t140;
+    let t142 = s3 * t137;
+    let t143 = c3 * qd[1];
+    let w3y = t142 + t143;
     let a3x = c3 * a2y;
     let a3y = -s3 * a2y;
-    let t138 = qd[2] * w3y;
-    let t139 = -qd[2] * w3x;
+    let t144 = qd[2] * w3y;
+    let t145 = -qd[2] * w3x;
     let w3z = qd[2] + w2x;
-    let dw3x = c3 * dw2y + t138;
-    let dw3y = t139 - s3 * dw2y;
-    let t140 = w3x * w3z;
-    let u3_13 = dw3y + t140;
-    let t141 = w3y * w3z;
-    let u3_23 = t141 - dw3x;
-    let t142 = a3x + 0.4 * u3_13;
+    let dw3x = c3 * dw2y + t144;
+    let dw3y = t145 - s3 * dw2y;
+    let t146 = w3x * w3z;
+    let u3_13 = dw3y + t146;
+    let t147 = w3y * w3z;
+    let u3_23 = t147 - dw3x;
+    let t148 = a3x + 0.4 * u3_13;
     let a4z = a3y + 0.4 * u3_23;
-    let t143 = a2x - 0.4 * (w3x * w3x + w3y * w3y);
-    let w4x = c4 * w3z + s4 * w3x;
+    let t149 = a2x - 0.4 * (w3x * w3x + w3y * w3y);
+    let t150 = c4 * w3z;
+    let t151 = s4 * w3x;
+    let w4x = t150 + t151;
     let w4y = c4 * w3x - s4 * w3z;
-    let t144 = c4 * t143;
-    let a4x = t144 + s4 * t142;
-    let t145 = -s4 * t143;
-    let a4y = t145 + c4 * t142;
-    let t146 = qd[3] * w4y;
-    let t147 = -qd[3] * w4x;
+    let t152 = c4 * t149;
+    let a4x = t152 + s4 * t148;
+    let t153 = -s4 * t149;
+    let a4y = t153 + c4 * t148;
+    let t154 = qd[3] * w4y;
+    let t155 = -qd[3] * w4x;
     let w4z = qd[3] + w3y;
-    let dw4x = c4 * dw2x + s4 * dw3x + t146;
-    let dw4y = c4 * dw3x - s4 * dw2x + t147;
-    let w5x = c5 * w4y + s5 * w4z;
+    let dw4x = c4 * dw2x + s4 * dw3x + t154;
+    let dw4y = c4 * dw3x - s4 * dw2x + t155;
+    let t156 = c5 * w4y;
+    let t157 = s5 * w4z;
+    let w5x = t156 + t157;
     let w5y = c5 * w4z - s5 * w4y;
     let a5x = c5 * a4y + s5 * a4z;
     let a5y = c5 * a4z - s5 * a4y;
-    let t148 = qd[4] * w5y;
-    let t149 = -qd[4] * w5x;
+    let t158 = qd[4] * w5y;
+    let t159 = -qd[4] * w5x;
     let w5z = qd[4] + w4x;
-    let dw5x = c5 * dw4y + s5 * dw3y + t148;
-    let dw5y = c5 * dw3y - s5 * dw4y + t149;
-    let t150 = w5x * w5z;
-    let u5_13 = dw5y + t150;
-    let t151 = w5y * w5z;
-    let u5_23 = t151 - dw5x;
-    let t152 = w5x * w5x + w5y * w5y;
-    let t153 = a5x + 0.321 * u5_13;
+    let dw5x = c5 * dw4y + s5 * dw3y + t158;
+    let dw5y = c5 * dw3y - s5 * dw4y + t159;
+    let t160 = w5x * w5z;
+    let u5_13 = dw5y + t160;
+    let t161 = w5y * w5z;
+    let u5_23 = t161 - dw5x;
+    let t162 = w5x * w5x + w5y * w5y;
+    let t163 = a5x + 0.321 * u5_13;
     let a6z = a5y + 0.321 * u5_23;
-    let t154 = -0.321 * t152;
-    let t155 = a4x + t154;
-    let w6x = c6 * w5z + s6 * w5x;
+    let t164 = -0.321 * t162;
+    let t165 = a4x + t164;
+    let t166 = c6 * w5z;
+    let t167 = s6 * w5x;
+    let w6x = t166 + t167;
     let w6y = c6 * w5x - s6 * w5z;
-    let a6x = c6 * t155 + s6 * t153;
-    let a6y = c6 * t153 - s6 * t155;
-    let t156 = qd[5] * w6y;
-    let t157 = -qd[5] * w6x;
+    let a6x = c6 * t165 + s6 * t163;
+    let a6y = c6 * t163 - s6 * t165;
+    let t168 = qd[5] * w6y;
+    let t169 = -qd[5] * w6x;
     let w6z = qd[5] + w5y;
-    let dw6x = c6 * dw4x + s6 * dw5x + t156;
-    let dw6y = c6 * dw5x - s6 * dw4x + t157;
-    let w7x = c7 * w6y + s7 * w6z;
+    let dw6x = c6 * dw4x + s6 * dw5x + t168;
+    let dw6y = c6 * dw5x - s6 * dw4x + t169;
+    let t170 = c7 * w6y;
+    let t171 = s7 * w6z;
+    let w7x = t170 + t171;
     let w7y = c7 * w6z - s7 * w6y;
     let a7x = c7 * a6y + s7 * a6z;
     let a7y = c7 * a6z - s7 * a6y;
-    let t158 = qd[6] * w7y;
-    let t159 = -qd[6] * w7x;
+    let t172 = qd[6] * w7y;
+    let t173 = -qd[6] * w7x;
     let w7z = qd[6] + w6x;
-    let dw7x = c7 * dw6y + s7 * dw5y + t158;
-    let dw7y = c7 * dw5y - s7 * dw6y + t159;
-    let t160 = w7x * w7z;
-    let u7_13 = dw7y + t160;
-    let t161 = w7y * w7z;
-    let u7_23 = t161 - dw7x;
+    let dw7x = c7 * dw6y + s7 * dw5y + t172;
+    let dw7y = c7 * dw5y - s7 * dw6y + t173;
+    let t174 = w7x * w7z;
+    let u7_13 = dw7y + t174;
+    let t175 = w7y * w7z;
+    let u7_23 = t175 - dw7x;
     let ac7x = a7x + 0.027_397_260_273_972_608 * u7_13;
     let ac7y = a7y + 0.027_397_260_273_972_608 * u7_23;
-    let t162 = -0.027_397_260_273_972_608 * (w7x * w7x + w7y * w7y);
-    let ac7z = a6x + t162;
+    let t176 = -0.027_397_260_273_972_608 * (w7x * w7x + w7y * w7y);
+    let ac7z = a6x + t176;
     let f7x = 0.183_469_010_969_643_94 * ac7x;
     let f7y = 0.183_469_010_969_643_94 * ac7y;
     let f7z = 0.183_469_010_969_643_94 * ac7z;
@@ -5593,64 +5607,64 @@ pub fn forward_dynamics_derivatives(
         + 0.000_000_000_000_000_000_013_552_527_156_068_805 * w7z;
     let iw7z = 0.000_000_000_000_000_000_013_552_527_156_068_805 * w7y
         + 0.001_374_660_414_245_979 * w7z;
-    let t163 = w7y * iw7z - w7z * iw7y;
-    let t164 = w7z * iw7x - w7x * iw7z;
-    let t165 = w7x * iw7y - w7y * iw7x;
-    let n7z = idw7z + t165;
-    let n7x = idw7x + t163 - 0.005_026_548_245_743_671 * ac7y;
-    let n7y = idw7y + t164 + 0.005_026_548_245_743_671 * ac7x;
+    let t177 = w7y * iw7z - w7z * iw7y;
+    let t178 = w7z * iw7x - w7x * iw7z;
+    let t179 = w7x * iw7y - w7y * iw7x;
+    let n7z = idw7z + t179;
+    let n7x = idw7x + t177 - 0.005_026_548_245_743_671 * ac7y;
+    let n7y = idw7y + t178 + 0.005_026_548_245_743_671 * ac7x;
     let idw6x = 0.000_001_338_318_470_429_252 * dw6x;
     let idw6y = 0.000_001_338_318_470_429_252 * dw6y;
     let idw6z = 0.000_000_238_761_041_672_824_3 * dw5y;
     let iw6x = 0.000_001_338_318_470_429_252 * w6x;
     let iw6y = 0.000_001_338_318_470_429_252 * w6y;
     let iw6z = 0.000_000_238_761_041_672_824_3 * w6z;
-    let t166 = w6y * iw6z - w6z * iw6y;
-    let t167 = w6z * iw6x - w6x * iw6z;
-    let t168 = w6x * iw6y - w6y * iw6x;
+    let t180 = w6y * iw6z - w6z * iw6y;
+    let t181 = w6z * iw6x - w6x * iw6z;
+    let t182 = w6x * iw6y - w6y * iw6x;
     let f6x = f7z + 0.005_026_548_245_743_67 * a6x;
     let f6y = c7 * f7x - s7 * f7y + 0.005_026_548_245_743_67 * a6y;
     let f6z = s7 * f7x + c7 * f7y + 0.005_026_548_245_743_67 * a6z;
-    let n6x = n7z + idw6x + t166;
-    let n6y = c7 * n7x - s7 * n7y + idw6y + t167;
-    let n6z = s7 * n7x + c7 * n7y + idw6z + t168;
-    let t169 = s6 * f6x + c6 * f6y;
+    let n6x = n7z + idw6x + t180;
+    let n6y = c7 * n7x - s7 * n7y + idw6y + t181;
+    let n6z = s7 * n7x + c7 * n7y + idw6z + t182;
+    let t183 = s6 * f6x + c6 * f6y;
     let ac5x = a5x + 0.132_104_840_074_462_7 * u5_13;
     let ac5y = a5y + 0.132_104_840_074_462_7 * u5_23;
-    let t170 = -0.132_104_840_074_462_7 * t152;
-    let ac5z = a4x + t170;
+    let t184 = -0.132_104_840_074_462_7 * t162;
+    let ac5z = a4x + t184;
     let idw5x = 0.011_625_140_195_746_547 * dw5x;
     let idw5y = 0.011_625_140_195_746_547 * dw5y;
     let idw5z = 0.001_030_833_518_662_824_2 * dw4x;
     let iw5x = 0.011_625_140_195_746_547 * w5x;
     let iw5y = 0.011_625_140_195_746_547 * w5y;
     let iw5z = 0.001_030_833_518_662_824_2 * w5z;
-    let t171 = w5y * iw5z - w5z * iw5y;
-    let t172 = w5z * iw5x - w5x * iw5z;
-    let t173 = w5x * iw5y - w5y * iw5x;
-    let f5x = t169 + 0.928_183_549_503_104_3 * ac5x;
+    let t185 = w5y * iw5z - w5z * iw5y;
+    let t186 = w5z * iw5x - w5x * iw5z;
+    let t187 = w5x * iw5y - w5y * iw5x;
+    let f5x = t183 + 0.928_183_549_503_104_3 * ac5x;
     let f5y = f6z + 0.928_183_549_503_104_3 * ac5y;
     let f5z = c6 * f6x - s6 * f6y + 0.928_183_549_503_104_3 * ac5z;
-    let n5x = s6 * n6x + c6 * n6y - 0.321 * f6z + idw5x + t171
+    let n5x = s6 * n6x + c6 * n6y - 0.321 * f6z + idw5x + t185
         - 0.122_617_539_366_854_72 * ac5y;
-    let n5y = n6z + 0.321 * t169 + idw5y + t172 + 0.122_617_539_366_854_72 * ac5x;
-    let n5z = c6 * n6x - s6 * n6y + idw5z + t173;
+    let n5y = n6z + 0.321 * t183 + idw5y + t186 + 0.122_617_539_366_854_72 * ac5x;
+    let n5z = c6 * n6x - s6 * n6y + idw5z + t187;
     let idw4x = 0.000_883_968_774_496_481_5 * dw4x;
     let idw4y = 0.000_883_968_774_496_481_5 * dw4y;
     let idw4z = 0.000_635_154_636_332_17 * dw3y;
     let iw4x = 0.000_883_968_774_496_481_5 * w4x;
     let iw4y = 0.000_883_968_774_496_481_5 * w4y;
     let iw4z = 0.000_635_154_636_332_17 * w4z;
-    let t174 = w4y * iw4z - w4z * iw4y;
-    let t175 = w4z * iw4x - w4x * iw4z;
-    let t176 = w4x * iw4y - w4y * iw4x;
+    let t188 = w4y * iw4z - w4z * iw4y;
+    let t189 = w4z * iw4x - w4x * iw4z;
+    let t190 = w4x * iw4y - w4y * iw4x;
     let f4x = f5z + 0.407_150_407_905_237_15 * a4x;
     let f4y = c5 * f5x - s5 * f5y + 0.407_150_407_905_237_15 * a4y;
     let f4z = s5 * f5x + c5 * f5y + 0.407_150_407_905_237_15 * a4z;
-    let n4x = n5z + idw4x + t174;
-    let n4y = c5 * n5x - s5 * n5y + idw4y + t175;
-    let n4z = s5 * n5x + c5 * n5y + idw4z + t176;
-    let t177 = s4 * f4x + c4 * f4y;
+    let n4x = n5z + idw4x + t188;
+    let n4y = c5 * n5x - s5 * n5y + idw4y + t189;
+    let n4z = s5 * n5x + c5 * n5y + idw4z + t190;
+    let t191 = s4 * f4x + c4 * f4y;
     let ac3x = a3x + 0.190_029_325_513_196_48 * u3_13;
     let ac3y = a3y + 0.190_029_325_513_196_48 * u3_23;
     let idw3x = 0.036_631_873_645_480_16 * dw3x;
@@ -5659,26 +5673,28 @@ pub fn forward_dynamics_derivatives(
     let iw3x = 0.036_631_873_645_480_16 * w3x;
     let iw3y = 0.036_631_873_645_480_16 * w3y;
     let iw3z = 0.002_850_454_979_196_319_6 * w3z;
-    let t178 = w3y * iw3z - w3z * iw3y;
-    let t179 = w3z * iw3x - w3x * iw3z;
-    let t180 = w3x * iw3y - w3y * iw3x;
-    let f3x = t177 + 1.714_052_951_798_591_2 * ac3x;
+    let t192 = w3y * iw3z - w3z * iw3y;
+    let t193 = w3z * iw3x - w3x * iw3z;
+    let t194 = w3x * iw3y - w3y * iw3x;
+    let f3x = t191 + 1.714_052_951_798_591_2 * ac3x;
     let f3y = f4z + 1.714_052_951_798_591_2 * ac3y;
-    let n3x = s4 * n4x + c4 * n4y - 0.4 * f4z + idw3x + t178
+    let n3x = s4 * n4x + c4 * n4y - 0.4 * f4z + idw3x + t192
         - 0.325_720_326_324_189_8 * ac3y;
-    let n3y = n4z + 0.4 * t177 + idw3y + t179 + 0.325_720_326_324_189_8 * ac3x;
-    let n3z = c4 * n4x - s4 * n4y + idw3z + t180;
+    let n3y = n4z + 0.4 * t191 + idw3y + t193 + 0.325_720_326_324_189_8 * ac3x;
+    let n3z = c4 * n4x - s4 * n4y + idw3z + t194;
     let f2z = s3 * f3x + c3 * f3y;
     let idw2x = 0.038_013_271_108_436_51 * dw2x;
     let idw2y = 0.038_013_271_108_436_51 * dw2y;
-    let t181 = -0.038_013_271_108_436_51 * w2x;
-    let t182 = 0.038_013_271_108_436_51 * t137;
+    let t195 = -0.038_013_271_108_436_51 * w2x;
+    let t196 = 0.038_013_271_108_436_51 * t137;
     let iw2z = 0.014_451_326_206_513_055 * qd[1];
-    let t183 = qd[1] * t182 - t137 * iw2z;
-    let t184 = -qd[1] * t181 - w2x * iw2z;
-    let n2x = n3z + idw2x + t183;
-    let n2y = c3 * n3x - s3 * n3y + idw2y + t184;
-    let n2z = s3 * n3x + c3 * n3y - w2x * t182 - t137 * t181;
+    let t197 = t137 * iw2z;
+    let t198 = qd[1] * t196;
+    let t199 = t198 - t197;
+    let t200 = -qd[1] * t195 - w2x * iw2z;
+    let n2x = n3z + idw2x + t199;
+    let n2y = c3 * n3x - s3 * n3y + idw2y + t200;
+    let n2z = s3 * n3x + c3 * n3y - w2x * t196 - t137 * t195;
     let n1z = 0.1 * f2z - (s2 * n2x + c2 * n2y);
     let tau1 = qd[0] + n1z;
     let tau2 = qd[1] + n2z;
@@ -5744,6 +5760,21 @@ pub fn forward_dynamics_derivatives(
         - l72 * qdd7;
     let qdd1 = inv_d1 * z1 - l21 * qdd2 - l31 * qdd3 - l41 * qdd4 - l51 * qdd5
         - l61 * qdd6 - l71 * qdd7;
+    let t201 = t138 + t139;
+    let t202 = -c3 * w2x;
+    let t203 = -s3 * w2x;
+    let t204 = t140 - t141;
+    let t205 = c3 * t201;
+    let t206 = s3 * t201;
+    let t207 = t137 * w3x;
+    let t208 = t137 * w3y;
+    let t210 = c4 * t137;
+    let t211 = s4 * t137;
+    let t213 = 0.002_850_454_979_196_319_6 * t137;
+    let t214 = w3y * t213;
+    let t215 = t137 * iw3y;
+    let t216 = t137 * iw3x;
+    let t217 = w3x * t213;
     let dm12_dq2 = s2 * ir3_23 - c2 * ir3_13;
     let dir2_33_dq2 = -(c2 * t109 + s2 * (t107 - c2 * ic2_11))
         - (c2 * (s2 * ic2_22 - c2 * ir3_12) - s2 * t111);
@@ -5753,218 +5784,218 @@ pub fn forward_dynamics_derivatives(
     let dm15_dq2 = s2 * n5at2y - c2 * m35;
     let dm16_dq2 = s2 * n6at2y - c2 * m36;
     let dm17_dq2 = s2 * n7at2y - c2 * m37;
-    let t204 = -t93 - t94;
-    let t205 = -t96 - t97;
+    let t218 = -t93 - t94;
+    let t219 = -t96 - t97;
     let dn3at2y_dq3 = -t99 - t100;
     let dir3_12_dq3 = -t101 - t102;
-    let dir3_22_dq3 = c3 * t204 - t105 - (t106 + s3 * t205);
-    let dir3_23_dq3 = t103 + s3 * t204 + t104 + c3 * t205;
+    let dir3_22_dq3 = c3 * t218 - t105 - (t106 + s3 * t219);
+    let dir3_23_dq3 = t103 + s3 * t218 + t104 + c3 * t219;
     let dir3_33_dq3 = t105 + c3 * t95 + t106 - s3 * t98;
-    let t206 = c2 * dn3at2y_dq3;
+    let t220 = c2 * dn3at2y_dq3;
     let dm12_dq3 = t110 - c2 * dir3_23_dq3;
-    let dir2_33_dq3 = s2 * t206 - c2 * (-s2 * dir3_12_dq3 - c2 * dir3_22_dq3);
+    let dir2_33_dq3 = s2 * t220 - c2 * (-s2 * dir3_12_dq3 - c2 * dir3_22_dq3);
     let dic1_33_dq3 = dir2_33_dq3 - 0.2 * s2 * f3at2y;
-    let dm13_dq3 = 0.1 * f3at2y - t206;
+    let dm13_dq3 = 0.1 * f3at2y - t220;
     let dn4at2y_dq3 = -t96 - t114;
-    let t207 = 0.1 * f4at2y;
-    let dm14_dq3 = t207 - c2 * dn4at2y_dq3;
+    let t221 = 0.1 * f4at2y;
+    let dm14_dq3 = t221 - c2 * dn4at2y_dq3;
     let dn5at2y_dq3 = -t119 - t120;
-    let t208 = 0.1 * f5at2y;
-    let dm15_dq3 = t208 - c2 * dn5at2y_dq3;
+    let t222 = 0.1 * f5at2y;
+    let dm15_dq3 = t222 - c2 * dn5at2y_dq3;
     let dn6at2y_dq3 = -t127 - t128;
-    let t209 = 0.1 * f6at2y;
-    let dm16_dq3 = t209 - c2 * dn6at2y_dq3;
+    let t223 = 0.1 * f6at2y;
+    let dm16_dq3 = t223 - c2 * dn6at2y_dq3;
     let dn7at2y_dq3 = -t134 - t135;
     let dm17_dq3 = -c2 * dn7at2y_dq3;
-    let t210 = -t62 - t63;
-    let t211 = -t65 - t66;
+    let t224 = -t62 - t63;
+    let t225 = -t65 - t66;
     let dm34_dq4 = -t68 - t69;
     let dir4_11_dq4 = t76 + t81 + t77 + t82;
     let dir4_13_dq4 = t83 - t74 - (t75 + t84);
     let dir4_23_dq4 = -t78 - t79;
-    let dir4_33_dq4 = c4 * t210 - t81 - (t82 + s4 * t211);
+    let dir4_33_dq4 = c4 * t224 - t81 - (t82 + s4 * t225);
     let dic3_22_dq4 = 0.8 * f4at3z;
     let dic3_11_dq4 = dir4_11_dq4 + dic3_22_dq4;
     let dic3_13_dq4 = dir4_13_dq4 - t113;
-    let t212 = t83 + s4 * t210 + c4 * t211 - t84 - t113;
-    let t213 = c3 * dic3_11_dq4 - s3 * ir4_23;
-    let t214 = c3 * m34;
-    let t215 = t214 - s3 * dic3_22_dq4;
+    let t226 = t83 + s4 * t224 + c4 * t225 - t84 - t113;
+    let t227 = c3 * dic3_11_dq4 - s3 * ir4_23;
+    let t228 = c3 * m34;
+    let t229 = t228 - s3 * dic3_22_dq4;
     let dn3at2y_dq4 = c3 * dic3_13_dq4 - s3 * dir4_23_dq4;
-    let t216 = s3 * m34;
+    let t230 = s3 * m34;
     let dm23_dq4 = s3 * dic3_13_dq4 + c3 * dir4_23_dq4;
-    let dir3_12_dq4 = c3 * t212 - s3 * dm34_dq4;
-    let dir3_13_dq4 = s3 * t212 + c3 * dm34_dq4;
-    let dir3_22_dq4 = c3 * t213 - s3 * t215;
-    let dir3_23_dq4 = s3 * t213 + c3 * t215;
+    let dir3_12_dq4 = c3 * t226 - s3 * dm34_dq4;
+    let dir3_13_dq4 = s3 * t226 + c3 * dm34_dq4;
+    let dir3_22_dq4 = c3 * t227 - s3 * t229;
+    let dir3_23_dq4 = s3 * t227 + c3 * t229;
     let dir3_33_dq4 = s3 * (s3 * dic3_11_dq4 + c3 * ir4_23)
-        + c3 * (t216 + c3 * dic3_22_dq4);
-    let t217 = -s2 * dir4_33_dq4 - c2 * dn3at2y_dq4;
+        + c3 * (t230 + c3 * dic3_22_dq4);
+    let t231 = -s2 * dir4_33_dq4 - c2 * dn3at2y_dq4;
     let dm12_dq4 = -s2 * dir3_13_dq4 - c2 * dir3_23_dq4;
-    let dir2_33_dq4 = -s2 * t217 - c2 * (-s2 * dir3_12_dq4 - c2 * dir3_22_dq4);
+    let dir2_33_dq4 = -s2 * t231 - c2 * (-s2 * dir3_12_dq4 - c2 * dir3_22_dq4);
     let dic1_33_dq4 = dir2_33_dq4 + 0.2 * f4at1x;
-    let dm13_dq4 = t207 + t217;
+    let dm13_dq4 = t221 + t231;
     let dn4at3y_dq4 = 0.4 * f4at3z;
     let df4at2z_dq4 = s3 * f4at3z;
-    let dn4at2y_dq4 = t214 - s3 * dn4at3y_dq4;
-    let dm24_dq4 = t216 + c3 * dn4at3y_dq4;
+    let dn4at2y_dq4 = t228 - s3 * dn4at3y_dq4;
+    let dm24_dq4 = t230 + c3 * dn4at3y_dq4;
     let dm14_dq4 = -s2 * dm34_dq4 - c2 * dn4at2y_dq4 + 0.1 * df4at2z_dq4;
     let dm35_dq4 = -t63 - t116;
     let dn5at3y_dq4 = 0.4 * f5at3z;
     let df5at2z_dq4 = s3 * f5at3z;
     let dn5at2y_dq4 = c3 * m35 - s3 * dn5at3y_dq4;
     let dm25_dq4 = s3 * m35 + c3 * dn5at3y_dq4;
-    let t218 = 0.1 * df5at2z_dq4;
-    let dm15_dq4 = -s2 * dm35_dq4 - c2 * dn5at2y_dq4 + t218;
+    let t232 = 0.1 * df5at2z_dq4;
+    let dm15_dq4 = -s2 * dm35_dq4 - c2 * dn5at2y_dq4 + t232;
     let dm36_dq4 = -t123 - t124;
     let dn6at3y_dq4 = 0.4 * f6at3z;
     let df6at2z_dq4 = s3 * f6at3z;
     let dn6at2y_dq4 = c3 * m36 - s3 * dn6at3y_dq4;
     let dm26_dq4 = s3 * m36 + c3 * dn6at3y_dq4;
-    let t219 = 0.1 * df6at2z_dq4;
-    let dm16_dq4 = -s2 * dm36_dq4 - c2 * dn6at2y_dq4 + t219;
+    let t233 = 0.1 * df6at2z_dq4;
+    let dm16_dq4 = -s2 * dm36_dq4 - c2 * dn6at2y_dq4 + t233;
     let dm37_dq4 = -t132 - t133;
     let dn7at2y_dq4 = c3 * m37;
     let dm27_dq4 = s3 * m37;
     let dm17_dq4 = -s2 * dm37_dq4 - c2 * dn7at2y_dq4;
-    let t220 = -t40 - t41;
-    let t221 = -t43 - t44;
+    let t234 = -t40 - t41;
+    let t235 = -t43 - t44;
     let dn5at4y_dq5 = -t46 - t47;
     let dir5_12_dq5 = -t49 - t50;
-    let dir5_22_dq5 = c5 * t220 - t53 - (t54 + s5 * t221);
-    let dir5_23_dq5 = t51 + s5 * t220 + c5 * t221 - t52;
-    let t222 = t51 - t58 - (t52 + t59);
+    let dir5_22_dq5 = c5 * t234 - t53 - (t54 + s5 * t235);
+    let dir5_23_dq5 = t51 + s5 * t234 + c5 * t235 - t52;
+    let t236 = t51 - t58 - (t52 + t59);
     let dir5_33_dq5 = t53 + t55 + t54 + t56;
-    let t223 = c4 * dn5at4y_dq5;
-    let t224 = s4 * dir5_12_dq5 + c4 * dir5_22_dq5;
+    let t237 = c4 * dn5at4y_dq5;
+    let t238 = s4 * dir5_12_dq5 + c4 * dir5_22_dq5;
     let dir4_12_dq5 = t65 + c4 * dir5_23_dq5;
-    let t225 = s4 * dn5at4y_dq5;
-    let t226 = c4 * dir5_12_dq5 - s4 * dir5_22_dq5;
+    let t239 = s4 * dn5at4y_dq5;
+    let t240 = c4 * dir5_12_dq5 - s4 * dir5_22_dq5;
     let dm34_dq5 = t72 - s4 * dir5_23_dq5;
-    let dir4_11_dq5 = s4 * t223 + c4 * t224;
-    let dir4_13_dq5 = c4 * t223 - s4 * t224;
-    let t227 = t70 + c4 * t222;
-    let dir4_23_dq5 = t63 - s4 * t222;
-    let dir4_33_dq5 = -c4 * t225 - s4 * t226;
-    let t228 = 0.8 * f5at3z;
-    let dic3_11_dq5 = dir4_11_dq5 + t228;
+    let dir4_11_dq5 = s4 * t237 + c4 * t238;
+    let dir4_13_dq5 = c4 * t237 - s4 * t238;
+    let t241 = t70 + c4 * t236;
+    let dir4_23_dq5 = t63 - s4 * t236;
+    let dir4_33_dq5 = -c4 * t239 - s4 * t240;
+    let t242 = 0.8 * f5at3z;
+    let dic3_11_dq5 = dir4_11_dq5 + t242;
     let dic3_13_dq5 = t118 + dir4_13_dq5;
-    let dic3_22_dq5 = dir5_33_dq5 + t228;
+    let dic3_22_dq5 = dir5_33_dq5 + t242;
     let dic3_23_dq5 = t117 + dir4_23_dq5;
-    let t229 = t118 + c4 * t226 - s4 * t225;
-    let t230 = t117 + dm34_dq5;
-    let t231 = c3 * dic3_11_dq5 - s3 * t227;
-    let t232 = c3 * dir4_12_dq5;
-    let t233 = t232 - s3 * dic3_22_dq5;
+    let t243 = t118 + c4 * t240 - s4 * t239;
+    let t244 = t117 + dm34_dq5;
+    let t245 = c3 * dic3_11_dq5 - s3 * t241;
+    let t246 = c3 * dir4_12_dq5;
+    let t247 = t246 - s3 * dic3_22_dq5;
     let dn3at2y_dq5 = c3 * dic3_13_dq5 - s3 * dic3_23_dq5;
-    let t234 = s3 * dir4_12_dq5;
+    let t248 = s3 * dir4_12_dq5;
     let dm23_dq5 = s3 * dic3_13_dq5 + c3 * dic3_23_dq5;
-    let dir3_12_dq5 = c3 * t229 - s3 * t230;
-    let dir3_13_dq5 = s3 * t229 + c3 * t230;
-    let dir3_22_dq5 = c3 * t231 - s3 * t233;
-    let dir3_23_dq5 = s3 * t231 + c3 * t233;
-    let dir3_33_dq5 = s3 * (s3 * dic3_11_dq5 + c3 * t227)
-        + c3 * (t234 + c3 * dic3_22_dq5);
-    let t235 = -s2 * dir4_33_dq5 - c2 * dn3at2y_dq5;
+    let dir3_12_dq5 = c3 * t243 - s3 * t244;
+    let dir3_13_dq5 = s3 * t243 + c3 * t244;
+    let dir3_22_dq5 = c3 * t245 - s3 * t247;
+    let dir3_23_dq5 = s3 * t245 + c3 * t247;
+    let dir3_33_dq5 = s3 * (s3 * dic3_11_dq5 + c3 * t241)
+        + c3 * (t248 + c3 * dic3_22_dq5);
+    let t249 = -s2 * dir4_33_dq5 - c2 * dn3at2y_dq5;
     let dm12_dq5 = -s2 * dir3_13_dq5 - c2 * dir3_23_dq5;
-    let dir2_33_dq5 = -s2 * t235 - c2 * (-s2 * dir3_12_dq5 - c2 * dir3_22_dq5);
+    let dir2_33_dq5 = -s2 * t249 - c2 * (-s2 * dir3_12_dq5 - c2 * dir3_22_dq5);
     let dic1_33_dq5 = dir2_33_dq5 + 0.2 * f5at1x;
-    let dm13_dq5 = t208 + t235;
+    let dm13_dq5 = t222 + t249;
     let dn4at3y_dq5 = dn5at3y_dq4 + dir5_33_dq5;
-    let dn4at2y_dq5 = t232 - s3 * dn4at3y_dq5;
-    let dm24_dq5 = t234 + c3 * dn4at3y_dq5;
-    let dm14_dq5 = t218 - s2 * dm34_dq5 - c2 * dn4at2y_dq5;
-    let dn5at3x_dq5 = t87 + t223;
+    let dn4at2y_dq5 = t246 - s3 * dn4at3y_dq5;
+    let dm24_dq5 = t248 + c3 * dn4at3y_dq5;
+    let dm14_dq5 = t232 - s2 * dm34_dq5 - c2 * dn4at2y_dq5;
+    let dn5at3x_dq5 = t87 + t237;
     let dn5at3y_dq5 = n5at4y - 0.4 * t61;
     let df5at2z_dq5 = t112 - s3 * t61;
     let dn5at2y_dq5 = c3 * dn5at3x_dq5 - s3 * dn5at3y_dq5;
     let dm25_dq5 = s3 * dn5at3x_dq5 + c3 * dn5at3y_dq5;
-    let dm15_dq5 = s2 * t225 - c2 * dn5at2y_dq5 + 0.1 * df5at2z_dq5;
+    let dm15_dq5 = s2 * t239 - c2 * dn5at2y_dq5 + 0.1 * df5at2z_dq5;
     let dn6at4y_dq5 = -t43 - t122;
-    let t236 = c4 * f6at4z;
+    let t250 = c4 * f6at4z;
     let dm36_dq5 = -s4 * dn6at4y_dq5;
-    let t237 = -0.4 * f6at4y;
-    let t238 = -0.4 * t236;
-    let dn6at3x_dq5 = c4 * dn6at4y_dq5 + t237;
-    let dn6at3y_dq5 = n6at4y + t238;
-    let df6at2z_dq5 = c3 * f6at4y - s3 * t236;
+    let t251 = -0.4 * f6at4y;
+    let t252 = -0.4 * t250;
+    let dn6at3x_dq5 = c4 * dn6at4y_dq5 + t251;
+    let dn6at3y_dq5 = n6at4y + t252;
+    let df6at2z_dq5 = c3 * f6at4y - s3 * t250;
     let dn6at2y_dq5 = c3 * dn6at3x_dq5 - s3 * dn6at3y_dq5;
     let dm26_dq5 = s3 * dn6at3x_dq5 + c3 * dn6at3y_dq5;
-    let t239 = 0.1 * df6at2z_dq5;
-    let dm16_dq5 = -s2 * dm36_dq5 - c2 * dn6at2y_dq5 + t239;
+    let t253 = 0.1 * df6at2z_dq5;
+    let dm16_dq5 = -s2 * dm36_dq5 - c2 * dn6at2y_dq5 + t253;
     let dn7at4y_dq5 = -t130 - t131;
     let dn7at3x_dq5 = c4 * dn7at4y_dq5;
     let dm37_dq5 = -s4 * dn7at4y_dq5;
     let dn7at2y_dq5 = c3 * dn7at3x_dq5 - s3 * n7at4y;
     let dm27_dq5 = s3 * dn7at3x_dq5 + c3 * n7at4y;
     let dm17_dq5 = -s2 * dm37_dq5 - c2 * dn7at2y_dq5;
-    let t240 = t16 - t15;
-    let t241 = t18 - t19;
+    let t254 = t16 - t15;
+    let t255 = t18 - t19;
     let dm56_dq6 = -dm57_dq7 - t21;
     let dir6_11_dq6 = t26 + t30 + t27 + t31;
     let dir6_13_dq6 = t32 - t24 - (t25 + t33);
     let dir6_23_dq6 = -dm57_dq7 - t28;
-    let dir6_33_dq6 = c6 * t240 - t30 - (t31 + s6 * t241);
+    let dir6_33_dq6 = c6 * t254 - t30 - (t31 + s6 * t255);
     let dic5_22_dq6 = -0.003_227_043_973_767_436_7 * s6;
     let dic5_11_dq6 = dir6_11_dq6 + dic5_22_dq6;
     let dic5_13_dq6 = dir6_13_dq6 - t121;
-    let t242 = t32 + s6 * t240 + c6 * t241 - t33 - t121;
-    let t243 = t39 + c5 * dic5_11_dq6;
-    let t244 = t50 - s5 * dic5_22_dq6;
+    let t256 = t32 + s6 * t254 + c6 * t255 - t33 - t121;
+    let t257 = t39 + c5 * dic5_11_dq6;
+    let t258 = t50 - s5 * dic5_22_dq6;
     let dn5at4y_dq6 = c5 * dic5_13_dq6 - s5 * dir6_23_dq6;
-    let t245 = t47 + s5 * dic5_11_dq6;
-    let t246 = t48 + c5 * dic5_22_dq6;
+    let t259 = t47 + s5 * dic5_11_dq6;
+    let t260 = t48 + c5 * dic5_22_dq6;
     let dm45_dq6 = s5 * dic5_13_dq6 + c5 * dir6_23_dq6;
-    let dir5_12_dq6 = c5 * t242 - s5 * dm56_dq6;
-    let dir5_13_dq6 = s5 * t242 + c5 * dm56_dq6;
-    let dir5_22_dq6 = c5 * t243 - s5 * t244;
-    let dir5_23_dq6 = s5 * t243 + c5 * t244;
-    let t247 = c5 * t245 - s5 * t246;
-    let dir5_33_dq6 = s5 * t245 + c5 * t246;
-    let t248 = s4 * dir6_33_dq6 + c4 * dn5at4y_dq6;
-    let t249 = s4 * dir5_12_dq6 + c4 * dir5_22_dq6;
+    let dir5_12_dq6 = c5 * t256 - s5 * dm56_dq6;
+    let dir5_13_dq6 = s5 * t256 + c5 * dm56_dq6;
+    let dir5_22_dq6 = c5 * t257 - s5 * t258;
+    let dir5_23_dq6 = s5 * t257 + c5 * t258;
+    let t261 = c5 * t259 - s5 * t260;
+    let dir5_33_dq6 = s5 * t259 + c5 * t260;
+    let t262 = s4 * dir6_33_dq6 + c4 * dn5at4y_dq6;
+    let t263 = s4 * dir5_12_dq6 + c4 * dir5_22_dq6;
     let dir4_12_dq6 = s4 * dir5_13_dq6 + c4 * dir5_23_dq6;
     let dm35_dq6 = c4 * dir6_33_dq6 - s4 * dn5at4y_dq6;
-    let t250 = c4 * dir5_12_dq6 - s4 * dir5_22_dq6;
+    let t264 = c4 * dir5_12_dq6 - s4 * dir5_22_dq6;
     let dm34_dq6 = c4 * dir5_13_dq6 - s4 * dir5_23_dq6;
-    let dir4_11_dq6 = s4 * t248 + c4 * t249;
-    let dir4_13_dq6 = c4 * t248 - s4 * t249;
-    let t251 = s4 * dm45_dq6 + c4 * t247;
-    let dir4_23_dq6 = c4 * dm45_dq6 - s4 * t247;
-    let dir4_33_dq6 = c4 * dm35_dq6 - s4 * t250;
-    let t252 = 0.8 * f6at3z;
-    let dic3_11_dq6 = dir4_11_dq6 + t252;
+    let dir4_11_dq6 = s4 * t262 + c4 * t263;
+    let dir4_13_dq6 = c4 * t262 - s4 * t263;
+    let t265 = s4 * dm45_dq6 + c4 * t261;
+    let dir4_23_dq6 = c4 * dm45_dq6 - s4 * t261;
+    let dir4_33_dq6 = c4 * dm35_dq6 - s4 * t264;
+    let t266 = 0.8 * f6at3z;
+    let dic3_11_dq6 = dir4_11_dq6 + t266;
     let dic3_13_dq6 = dir4_13_dq6 - t126;
-    let dic3_22_dq6 = dir5_33_dq6 + t252;
+    let dic3_22_dq6 = dir5_33_dq6 + t266;
     let dic3_23_dq6 = t125 + dir4_23_dq6;
-    let t253 = s4 * dm35_dq6 + c4 * t250 - t126;
-    let t254 = t125 + dm34_dq6;
-    let t255 = c3 * dic3_11_dq6 - s3 * t251;
-    let t256 = c3 * dir4_12_dq6;
-    let t257 = t256 - s3 * dic3_22_dq6;
+    let t267 = s4 * dm35_dq6 + c4 * t264 - t126;
+    let t268 = t125 + dm34_dq6;
+    let t269 = c3 * dic3_11_dq6 - s3 * t265;
+    let t270 = c3 * dir4_12_dq6;
+    let t271 = t270 - s3 * dic3_22_dq6;
     let dn3at2y_dq6 = c3 * dic3_13_dq6 - s3 * dic3_23_dq6;
-    let t258 = s3 * dir4_12_dq6;
+    let t272 = s3 * dir4_12_dq6;
     let dm23_dq6 = s3 * dic3_13_dq6 + c3 * dic3_23_dq6;
-    let dir3_12_dq6 = c3 * t253 - s3 * t254;
-    let dir3_13_dq6 = s3 * t253 + c3 * t254;
-    let dir3_22_dq6 = c3 * t255 - s3 * t257;
-    let dir3_23_dq6 = s3 * t255 + c3 * t257;
-    let dir3_33_dq6 = s3 * (s3 * dic3_11_dq6 + c3 * t251)
-        + c3 * (t258 + c3 * dic3_22_dq6);
-    let t259 = -s2 * dir4_33_dq6 - c2 * dn3at2y_dq6;
+    let dir3_12_dq6 = c3 * t267 - s3 * t268;
+    let dir3_13_dq6 = s3 * t267 + c3 * t268;
+    let dir3_22_dq6 = c3 * t269 - s3 * t271;
+    let dir3_23_dq6 = s3 * t269 + c3 * t271;
+    let dir3_33_dq6 = s3 * (s3 * dic3_11_dq6 + c3 * t265)
+        + c3 * (t272 + c3 * dic3_22_dq6);
+    let t273 = -s2 * dir4_33_dq6 - c2 * dn3at2y_dq6;
     let dm12_dq6 = -s2 * dir3_13_dq6 - c2 * dir3_23_dq6;
-    let dir2_33_dq6 = -s2 * t259 - c2 * (-s2 * dir3_12_dq6 - c2 * dir3_22_dq6);
+    let dir2_33_dq6 = -s2 * t273 - c2 * (-s2 * dir3_12_dq6 - c2 * dir3_22_dq6);
     let dic1_33_dq6 = dir2_33_dq6 + 0.2 * f6at1x;
-    let dm13_dq6 = t209 + t259;
+    let dm13_dq6 = t223 + t273;
     let dn4at3y_dq6 = dn6at3y_dq4 + dir5_33_dq6;
-    let dn4at2y_dq6 = t256 - s3 * dn4at3y_dq6;
-    let dm24_dq6 = t258 + c3 * dn4at3y_dq6;
-    let dm14_dq6 = t219 - s2 * dm34_dq6 - c2 * dn4at2y_dq6;
-    let dn5at3x_dq6 = t237 + t248;
-    let dn5at3y_dq6 = t238 + dm45_dq6;
+    let dn4at2y_dq6 = t270 - s3 * dn4at3y_dq6;
+    let dm24_dq6 = t272 + c3 * dn4at3y_dq6;
+    let dm14_dq6 = t233 - s2 * dm34_dq6 - c2 * dn4at2y_dq6;
+    let dn5at3x_dq6 = t251 + t262;
+    let dn5at3y_dq6 = t252 + dm45_dq6;
     let dn5at2y_dq6 = c3 * dn5at3x_dq6 - s3 * dn5at3y_dq6;
     let dm25_dq6 = s3 * dn5at3x_dq6 + c3 * dn5at3y_dq6;
-    let dm15_dq6 = t239 - s2 * dm35_dq6 - c2 * dn5at2y_dq6;
+    let dm15_dq6 = t253 - s2 * dm35_dq6 - c2 * dn5at2y_dq6;
     let dn6at4y_dq6 = t50 - s5 * dn6at5y_dq6;
     let dm46_dq6 = t48 + c5 * dn6at5y_dq6;
     let df6at3x_dq6 = -t61 - s4 * hr6z;
@@ -5986,52 +6017,52 @@ pub fn forward_dynamics_derivatives(
     let dir7_22_dq7 = -t8 - t10 + t9 + t11;
     let dir7_23_dq7 = t6 - t13 - (t14 - t7);
     let dir7_33_dq7 = t8 + t10 - t9 - t11;
-    let t260 = c6 * dir7_22_dq7 - dm57_dq7;
+    let t274 = c6 * dir7_22_dq7 - dm57_dq7;
     let dir6_12_dq7 = c6 * dir7_23_dq7 - t18;
-    let t261 = dn7at5x_dq7 - s6 * dir7_22_dq7;
+    let t275 = dn7at5x_dq7 - s6 * dir7_22_dq7;
     let dm56_dq7 = -t16 - s6 * dir7_23_dq7;
-    let dir6_11_dq7 = s6 * dn7at5x_dq7 + c6 * t260;
-    let dir6_13_dq7 = c6 * dn7at5x_dq7 - s6 * t260;
-    let t262 = s6 * dm57_dq7 + c6 * t261;
-    let dir6_33_dq7 = c6 * dm57_dq7 - s6 * t261;
-    let t263 = s5 * dir6_12_dq7;
-    let t264 = c5 * dir6_11_dq7 - t263;
-    let t265 = c5 * dir6_12_dq7;
-    let dn6at4y_dq7 = t265 - s5 * dir7_33_dq7;
-    let t266 = -s5 * dm56_dq7;
-    let dn5at4y_dq7 = c5 * dir6_13_dq7 + t266;
-    let t267 = t265 + s5 * dir6_11_dq7;
-    let dm46_dq7 = t263 + c5 * dir7_33_dq7;
-    let t268 = c5 * dm56_dq7;
-    let dm45_dq7 = s5 * dir6_13_dq7 + t268;
-    let dir5_12_dq7 = t266 + c5 * t262;
-    let dir5_13_dq7 = t268 + s5 * t262;
-    let dir5_22_dq7 = c5 * t264 - s5 * dn6at4y_dq7;
-    let dir5_23_dq7 = s5 * t264 + c5 * dn6at4y_dq7;
-    let t269 = c5 * t267 - s5 * dm46_dq7;
-    let dir5_33_dq7 = s5 * t267 + c5 * dm46_dq7;
+    let dir6_11_dq7 = s6 * dn7at5x_dq7 + c6 * t274;
+    let dir6_13_dq7 = c6 * dn7at5x_dq7 - s6 * t274;
+    let t276 = s6 * dm57_dq7 + c6 * t275;
+    let dir6_33_dq7 = c6 * dm57_dq7 - s6 * t275;
+    let t277 = s5 * dir6_12_dq7;
+    let t278 = c5 * dir6_11_dq7 - t277;
+    let t279 = c5 * dir6_12_dq7;
+    let dn6at4y_dq7 = t279 - s5 * dir7_33_dq7;
+    let t280 = -s5 * dm56_dq7;
+    let dn5at4y_dq7 = c5 * dir6_13_dq7 + t280;
+    let t281 = t279 + s5 * dir6_11_dq7;
+    let dm46_dq7 = t277 + c5 * dir7_33_dq7;
+    let t282 = c5 * dm56_dq7;
+    let dm45_dq7 = s5 * dir6_13_dq7 + t282;
+    let dir5_12_dq7 = t280 + c5 * t276;
+    let dir5_13_dq7 = t282 + s5 * t276;
+    let dir5_22_dq7 = c5 * t278 - s5 * dn6at4y_dq7;
+    let dir5_23_dq7 = s5 * t278 + c5 * dn6at4y_dq7;
+    let t283 = c5 * t281 - s5 * dm46_dq7;
+    let dir5_33_dq7 = s5 * t281 + c5 * dm46_dq7;
     let dn5at3x_dq7 = s4 * dir6_33_dq7 + c4 * dn5at4y_dq7;
-    let t270 = s4 * dir5_12_dq7 + c4 * dir5_22_dq7;
+    let t284 = s4 * dir5_12_dq7 + c4 * dir5_22_dq7;
     let dir4_12_dq7 = s4 * dir5_13_dq7 + c4 * dir5_23_dq7;
     let dm35_dq7 = c4 * dir6_33_dq7 - s4 * dn5at4y_dq7;
-    let t271 = c4 * dir5_12_dq7 - s4 * dir5_22_dq7;
+    let t285 = c4 * dir5_12_dq7 - s4 * dir5_22_dq7;
     let dm34_dq7 = c4 * dir5_13_dq7 - s4 * dir5_23_dq7;
-    let dir4_11_dq7 = s4 * dn5at3x_dq7 + c4 * t270;
-    let dir4_13_dq7 = c4 * dn5at3x_dq7 - s4 * t270;
-    let t272 = s4 * dm45_dq7 + c4 * t269;
-    let dir4_23_dq7 = c4 * dm45_dq7 - s4 * t269;
-    let t273 = s4 * dm35_dq7 + c4 * t271;
-    let dir4_33_dq7 = c4 * dm35_dq7 - s4 * t271;
-    let t274 = c3 * dir4_11_dq7 - s3 * t272;
+    let dir4_11_dq7 = s4 * dn5at3x_dq7 + c4 * t284;
+    let dir4_13_dq7 = c4 * dn5at3x_dq7 - s4 * t284;
+    let t286 = s4 * dm45_dq7 + c4 * t283;
+    let dir4_23_dq7 = c4 * dm45_dq7 - s4 * t283;
+    let t287 = s4 * dm35_dq7 + c4 * t285;
+    let dir4_33_dq7 = c4 * dm35_dq7 - s4 * t285;
+    let t288 = c3 * dir4_11_dq7 - s3 * t286;
     let dn4at2y_dq7 = c3 * dir4_12_dq7 - s3 * dir5_33_dq7;
     let dn3at2y_dq7 = c3 * dir4_13_dq7 - s3 * dir4_23_dq7;
     let dm24_dq7 = s3 * dir4_12_dq7 + c3 * dir5_33_dq7;
     let dm23_dq7 = s3 * dir4_13_dq7 + c3 * dir4_23_dq7;
-    let dir3_12_dq7 = c3 * t273 - s3 * dm34_dq7;
-    let dir3_13_dq7 = s3 * t273 + c3 * dm34_dq7;
-    let dir3_22_dq7 = c3 * t274 - s3 * dn4at2y_dq7;
-    let dir3_23_dq7 = s3 * t274 + c3 * dn4at2y_dq7;
-    let dir3_33_dq7 = s3 * (s3 * dir4_11_dq7 + c3 * t272) + c3 * dm24_dq7;
+    let dir3_12_dq7 = c3 * t287 - s3 * dm34_dq7;
+    let dir3_13_dq7 = s3 * t287 + c3 * dm34_dq7;
+    let dir3_22_dq7 = c3 * t288 - s3 * dn4at2y_dq7;
+    let dir3_23_dq7 = s3 * t288 + c3 * dn4at2y_dq7;
+    let dir3_33_dq7 = s3 * (s3 * dir4_11_dq7 + c3 * t286) + c3 * dm24_dq7;
     let dm13_dq7 = -s2 * dir4_33_dq7 - c2 * dn3at2y_dq7;
     let dm12_dq7 = -s2 * dir3_13_dq7 - c2 * dir3_23_dq7;
     let dir2_33_dq7 = -s2 * dm13_dq7 - c2 * (-s2 * dir3_12_dq7 - c2 * dir3_22_dq7);
@@ -6051,217 +6082,217 @@ pub fn forward_dynamics_derivatives(
     let dn7at2y_dq7 = c3 * dn7at3x_dq7 - s3 * dm47_dq7;
     let dm27_dq7 = s3 * dn7at3x_dq7 + c3 * dm47_dq7;
     let dm17_dq7 = -s2 * dm37_dq7 - c2 * dn7at2y_dq7;
-    let t275 = qd[0] * dic1_33_dq2;
-    let t276 = dm13_dq2 + dm12_dq3;
-    let t277 = dm14_dq2 + dm12_dq4;
-    let t278 = dm15_dq2 + dm12_dq5;
-    let t279 = dm16_dq2 + dm12_dq6;
-    let t280 = dm17_dq2 + dm12_dq7;
-    let dtau1_dqd2 = t275 + qd[1] * 2.0 * dm12_dq2 + qd[2] * t276 + qd[3] * t277
-        + qd[4] * t278 + qd[5] * t279 + qd[6] * t280;
-    let t281 = qd[0] * dic1_33_dq3;
-    let t282 = dm14_dq3 + dm13_dq4;
-    let t283 = dm15_dq3 + dm13_dq5;
-    let t284 = dm16_dq3 + dm13_dq6;
-    let t285 = dm17_dq3 + dm13_dq7;
-    let dtau1_dqd3 = t281 + qd[1] * t276 + qd[2] * 2.0 * dm13_dq3 + qd[3] * t282
-        + qd[4] * t283 + qd[5] * t284 + qd[6] * t285;
-    let t286 = qd[0] * dic1_33_dq4;
-    let t287 = dm15_dq4 + dm14_dq5;
-    let t288 = dm16_dq4 + dm14_dq6;
-    let t289 = dm17_dq4 + dm14_dq7;
-    let dtau1_dqd4 = t286 + qd[1] * t277 + qd[2] * t282 + qd[3] * 2.0 * dm14_dq4
-        + qd[4] * t287 + qd[5] * t288 + qd[6] * t289;
-    let t290 = qd[0] * dic1_33_dq5;
-    let t291 = dm16_dq5 + dm15_dq6;
-    let t292 = dm17_dq5 + dm15_dq7;
-    let dtau1_dqd5 = t290 + qd[1] * t278 + qd[2] * t283 + qd[3] * t287
-        + qd[4] * 2.0 * dm15_dq5 + qd[5] * t291 + qd[6] * t292;
-    let t293 = qd[0] * dic1_33_dq6;
-    let t294 = dm17_dq6 + dm16_dq7;
-    let dtau1_dqd6 = t293 + qd[1] * t279 + qd[2] * t284 + qd[3] * t288 + qd[4] * t291
-        + qd[5] * 2.0 * dm16_dq6 + qd[6] * t294;
-    let t295 = qd[0] * dir2_33_dq7;
-    let dtau1_dqd7 = t295 + qd[1] * t280 + qd[2] * t285 + qd[3] * t289 + qd[4] * t292
-        + qd[5] * t294 + qd[6] * 2.0 * dm17_dq7;
-    let t296 = dm12_dq3 - dm13_dq2;
-    let t297 = dm12_dq4 - dm14_dq2;
-    let t298 = dm12_dq5 - dm15_dq2;
-    let t299 = dm12_dq6 - dm16_dq2;
-    let t300 = dm12_dq7 - dm17_dq2;
-    let dtau2_dqd1 = qd[2] * t296 - t275 + qd[3] * t297 + qd[4] * t298 + qd[5] * t299
-        + qd[6] * t300;
-    let t301 = qd[1] * dir3_33_dq3;
-    let t302 = n4at2y + dm23_dq4;
-    let t303 = n5at2y + dm23_dq5;
-    let t304 = n6at2y + dm23_dq6;
-    let t305 = n7at2y + dm23_dq7;
-    let dtau2_dqd3 = qd[0] * t296 + t301 + qd[2] * 2.0 * n3at2y + qd[3] * t302
-        + qd[4] * t303 + qd[5] * t304 + qd[6] * t305;
-    let t306 = qd[1] * dir3_33_dq4;
-    let t307 = dm25_dq4 + dm24_dq5;
-    let t308 = dm26_dq4 + dm24_dq6;
-    let t309 = dm27_dq4 + dm24_dq7;
-    let dtau2_dqd4 = qd[0] * t297 + t306 + qd[2] * t302 + qd[3] * 2.0 * dm24_dq4
-        + qd[4] * t307 + qd[5] * t308 + qd[6] * t309;
-    let t310 = qd[1] * dir3_33_dq5;
-    let t311 = dm26_dq5 + dm25_dq6;
-    let t312 = dm27_dq5 + dm25_dq7;
-    let dtau2_dqd5 = qd[0] * t298 + t310 + qd[2] * t303 + qd[3] * t307
-        + qd[4] * 2.0 * dm25_dq5 + qd[5] * t311 + qd[6] * t312;
-    let t313 = qd[1] * dir3_33_dq6;
-    let t314 = dm27_dq6 + dm26_dq7;
-    let dtau2_dqd6 = qd[0] * t299 + t313 + qd[2] * t304 + qd[3] * t308 + qd[4] * t311
-        + qd[5] * 2.0 * dm26_dq6 + qd[6] * t314;
-    let t315 = qd[1] * dir3_33_dq7;
-    let dtau2_dqd7 = qd[0] * t300 + t315 + qd[2] * t305 + qd[3] * t309 + qd[4] * t312
-        + qd[5] * t314 + qd[6] * 2.0 * dm27_dq7;
-    let t316 = dm13_dq2 - dm12_dq3;
-    let t317 = dm13_dq4 - dm14_dq3;
-    let t318 = dm13_dq5 - dm15_dq3;
-    let t319 = dm13_dq6 - dm16_dq3;
-    let t320 = dm13_dq7 - dm17_dq3;
-    let dtau3_dqd1 = qd[1] * t316 - t281 + qd[3] * t317 + qd[4] * t318 + qd[5] * t319
-        + qd[6] * t320;
-    let t321 = dm23_dq4 - n4at2y;
-    let t322 = dm23_dq5 - n5at2y;
-    let t323 = dm23_dq6 - n6at2y;
-    let t324 = dm23_dq7 - n7at2y;
-    let dtau3_dqd2 = qd[0] * t316 - t301 + qd[3] * t321 + qd[4] * t322 + qd[5] * t323
-        + qd[6] * t324;
-    let t325 = qd[2] * dir4_33_dq4;
-    let t326 = dm35_dq4 + dm34_dq5;
-    let t327 = dm36_dq4 + dm34_dq6;
-    let t328 = dm37_dq4 + dm34_dq7;
-    let dtau3_dqd4 = qd[0] * t317 + qd[1] * t321 + t325 + qd[3] * 2.0 * dm34_dq4
-        + qd[4] * t326 + qd[5] * t327 + qd[6] * t328;
-    let t329 = qd[2] * dir4_33_dq5;
-    let t330 = dm36_dq5 + dm35_dq6;
-    let t331 = dm37_dq5 + dm35_dq7;
-    let dtau3_dqd5 = qd[0] * t318 + qd[1] * t322 + t329 + qd[3] * t326
-        - qd[4] * 2.0 * t225 + qd[5] * t330 + qd[6] * t331;
-    let t332 = qd[2] * dir4_33_dq6;
-    let t333 = dm37_dq6 + dm36_dq7;
-    let dtau3_dqd6 = qd[0] * t319 + qd[1] * t323 + t332 + qd[3] * t327 + qd[4] * t330
-        + qd[5] * 2.0 * dm36_dq6 + qd[6] * t333;
-    let t334 = qd[2] * dir4_33_dq7;
-    let dtau3_dqd7 = qd[0] * t320 + qd[1] * t324 + t334 + qd[3] * t328 + qd[4] * t331
-        + qd[5] * t333 + qd[6] * 2.0 * dm37_dq7;
-    let t335 = dm14_dq2 - dm12_dq4;
-    let t336 = dm14_dq3 - dm13_dq4;
-    let t337 = dm14_dq5 - dm15_dq4;
-    let t338 = dm14_dq6 - dm16_dq4;
-    let t339 = dm14_dq7 - dm17_dq4;
-    let dtau4_dqd1 = qd[1] * t335 - t286 + qd[2] * t336 + qd[4] * t337 + qd[5] * t338
-        + qd[6] * t339;
-    let t340 = n4at2y - dm23_dq4;
-    let t341 = dm24_dq5 - dm25_dq4;
-    let t342 = dm24_dq6 - dm26_dq4;
-    let t343 = dm24_dq7 - dm27_dq4;
-    let dtau4_dqd2 = qd[0] * t335 - t306 + qd[2] * t340 + qd[4] * t341 + qd[5] * t342
-        + qd[6] * t343;
-    let t344 = dm34_dq5 - dm35_dq4;
-    let t345 = dm34_dq6 - dm36_dq4;
-    let t346 = dm34_dq7 - dm37_dq4;
-    let dtau4_dqd3 = qd[0] * t336 + qd[1] * t340 - t325 + qd[4] * t344 + qd[5] * t345
-        + qd[6] * t346;
-    let t347 = qd[3] * dir5_33_dq5;
-    let t348 = n6at4y + dm45_dq6;
-    let t349 = n7at4y + dm45_dq7;
-    let dtau4_dqd5 = qd[0] * t337 + qd[1] * t341 + qd[2] * t344 + t347
-        + qd[4] * 2.0 * n5at4y + qd[5] * t348 + qd[6] * t349;
-    let t350 = qd[3] * dir5_33_dq6;
-    let t351 = dm47_dq6 + dm46_dq7;
-    let dtau4_dqd6 = qd[0] * t338 + qd[1] * t342 + qd[2] * t345 + t350 + qd[4] * t348
-        + qd[5] * 2.0 * dm46_dq6 + qd[6] * t351;
-    let t352 = qd[3] * dir5_33_dq7;
-    let dtau4_dqd7 = qd[0] * t339 + qd[1] * t343 + qd[2] * t346 + t352 + qd[4] * t349
-        + qd[5] * t351 + qd[6] * 2.0 * dm47_dq7;
-    let t353 = dm15_dq2 - dm12_dq5;
-    let t354 = dm15_dq3 - dm13_dq5;
-    let t355 = dm15_dq4 - dm14_dq5;
-    let t356 = dm15_dq6 - dm16_dq5;
-    let t357 = dm15_dq7 - dm17_dq5;
-    let dtau5_dqd1 = qd[1] * t353 - t290 + qd[2] * t354 + qd[3] * t355 + qd[5] * t356
+    let t289 = qd[0] * dic1_33_dq2;
+    let t290 = dm13_dq2 + dm12_dq3;
+    let t291 = dm14_dq2 + dm12_dq4;
+    let t292 = dm15_dq2 + dm12_dq5;
+    let t293 = dm16_dq2 + dm12_dq6;
+    let t294 = dm17_dq2 + dm12_dq7;
+    let dtau1_dqd2 = t289 + qd[1] * 2.0 * dm12_dq2 + qd[2] * t290 + qd[3] * t291
+        + qd[4] * t292 + qd[5] * t293 + qd[6] * t294;
+    let t295 = qd[0] * dic1_33_dq3;
+    let t296 = dm14_dq3 + dm13_dq4;
+    let t297 = dm15_dq3 + dm13_dq5;
+    let t298 = dm16_dq3 + dm13_dq6;
+    let t299 = dm17_dq3 + dm13_dq7;
+    let dtau1_dqd3 = t295 + qd[1] * t290 + qd[2] * 2.0 * dm13_dq3 + qd[3] * t296
+        + qd[4] * t297 + qd[5] * t298 + qd[6] * t299;
+    let t300 = qd[0] * dic1_33_dq4;
+    let t301 = dm15_dq4 + dm14_dq5;
+    let t302 = dm16_dq4 + dm14_dq6;
+    let t303 = dm17_dq4 + dm14_dq7;
+    let dtau1_dqd4 = t300 + qd[1] * t291 + qd[2] * t296 + qd[3] * 2.0 * dm14_dq4
+        + qd[4] * t301 + qd[5] * t302 + qd[6] * t303;
+    let t304 = qd[0] * dic1_33_dq5;
+    let t305 = dm16_dq5 + dm15_dq6;
+    let t306 = dm17_dq5 + dm15_dq7;
+    let dtau1_dqd5 = t304 + qd[1] * t292 + qd[2] * t297 + qd[3] * t301
+        + qd[4] * 2.0 * dm15_dq5 + qd[5] * t305 + qd[6] * t306;
+    let t307 = qd[0] * dic1_33_dq6;
+    let t308 = dm17_dq6 + dm16_dq7;
+    let dtau1_dqd6 = t307 + qd[1] * t293 + qd[2] * t298 + qd[3] * t302 + qd[4] * t305
+        + qd[5] * 2.0 * dm16_dq6 + qd[6] * t308;
+    let t309 = qd[0] * dir2_33_dq7;
+    let dtau1_dqd7 = t309 + qd[1] * t294 + qd[2] * t299 + qd[3] * t303 + qd[4] * t306
+        + qd[5] * t308 + qd[6] * 2.0 * dm17_dq7;
+    let t310 = dm12_dq3 - dm13_dq2;
+    let t311 = dm12_dq4 - dm14_dq2;
+    let t312 = dm12_dq5 - dm15_dq2;
+    let t313 = dm12_dq6 - dm16_dq2;
+    let t314 = dm12_dq7 - dm17_dq2;
+    let dtau2_dqd1 = qd[2] * t310 - t289 + qd[3] * t311 + qd[4] * t312 + qd[5] * t313
+        + qd[6] * t314;
+    let t315 = qd[1] * dir3_33_dq3;
+    let t316 = n4at2y + dm23_dq4;
+    let t317 = n5at2y + dm23_dq5;
+    let t318 = n6at2y + dm23_dq6;
+    let t319 = n7at2y + dm23_dq7;
+    let dtau2_dqd3 = qd[0] * t310 + t315 + qd[2] * 2.0 * n3at2y + qd[3] * t316
+        + qd[4] * t317 + qd[5] * t318 + qd[6] * t319;
+    let t320 = qd[1] * dir3_33_dq4;
+    let t321 = dm25_dq4 + dm24_dq5;
+    let t322 = dm26_dq4 + dm24_dq6;
+    let t323 = dm27_dq4 + dm24_dq7;
+    let dtau2_dqd4 = qd[0] * t311 + t320 + qd[2] * t316 + qd[3] * 2.0 * dm24_dq4
+        + qd[4] * t321 + qd[5] * t322 + qd[6] * t323;
+    let t324 = qd[1] * dir3_33_dq5;
+    let t325 = dm26_dq5 + dm25_dq6;
+    let t326 = dm27_dq5 + dm25_dq7;
+    let dtau2_dqd5 = qd[0] * t312 + t324 + qd[2] * t317 + qd[3] * t321
+        + qd[4] * 2.0 * dm25_dq5 + qd[5] * t325 + qd[6] * t326;
+    let t327 = qd[1] * dir3_33_dq6;
+    let t328 = dm27_dq6 + dm26_dq7;
+    let dtau2_dqd6 = qd[0] * t313 + t327 + qd[2] * t318 + qd[3] * t322 + qd[4] * t325
+        + qd[5] * 2.0 * dm26_dq6 + qd[6] * t328;
+    let t329 = qd[1] * dir3_33_dq7;
+    let dtau2_dqd7 = qd[0] * t314 + t329 + qd[2] * t319 + qd[3] * t323 + qd[4] * t326
+        + qd[5] * t328 + qd[6] * 2.0 * dm27_dq7;
+    let t330 = dm13_dq2 - dm12_dq3;
+    let t331 = dm13_dq4 - dm14_dq3;
+    let t332 = dm13_dq5 - dm15_dq3;
+    let t333 = dm13_dq6 - dm16_dq3;
+    let t334 = dm13_dq7 - dm17_dq3;
+    let dtau3_dqd1 = qd[1] * t330 - t295 + qd[3] * t331 + qd[4] * t332 + qd[5] * t333
+        + qd[6] * t334;
+    let t335 = dm23_dq4 - n4at2y;
+    let t336 = dm23_dq5 - n5at2y;
+    let t337 = dm23_dq6 - n6at2y;
+    let t338 = dm23_dq7 - n7at2y;
+    let dtau3_dqd2 = qd[0] * t330 - t315 + qd[3] * t335 + qd[4] * t336 + qd[5] * t337
+        + qd[6] * t338;
+    let t339 = qd[2] * dir4_33_dq4;
+    let t340 = dm35_dq4 + dm34_dq5;
+    let t341 = dm36_dq4 + dm34_dq6;
+    let t342 = dm37_dq4 + dm34_dq7;
+    let dtau3_dqd4 = qd[0] * t331 + qd[1] * t335 + t339 + qd[3] * 2.0 * dm34_dq4
+        + qd[4] * t340 + qd[5] * t341 + qd[6] * t342;
+    let t343 = qd[2] * dir4_33_dq5;
+    let t344 = dm36_dq5 + dm35_dq6;
+    let t345 = dm37_dq5 + dm35_dq7;
+    let dtau3_dqd5 = qd[0] * t332 + qd[1] * t336 + t343 + qd[3] * t340
+        - qd[4] * 2.0 * t239 + qd[5] * t344 + qd[6] * t345;
+    let t346 = qd[2] * dir4_33_dq6;
+    let t347 = dm37_dq6 + dm36_dq7;
+    let dtau3_dqd6 = qd[0] * t333 + qd[1] * t337 + t346 + qd[3] * t341 + qd[4] * t344
+        + qd[5] * 2.0 * dm36_dq6 + qd[6] * t347;
+    let t348 = qd[2] * dir4_33_dq7;
+    let dtau3_dqd7 = qd[0] * t334 + qd[1] * t338 + t348 + qd[3] * t342 + qd[4] * t345
+        + qd[5] * t347 + qd[6] * 2.0 * dm37_dq7;
+    let t349 = dm14_dq2 - dm12_dq4;
+    let t350 = dm14_dq3 - dm13_dq4;
+    let t351 = dm14_dq5 - dm15_dq4;
+    let t352 = dm14_dq6 - dm16_dq4;
+    let t353 = dm14_dq7 - dm17_dq4;
+    let dtau4_dqd1 = qd[1] * t349 - t300 + qd[2] * t350 + qd[4] * t351 + qd[5] * t352
+        + qd[6] * t353;
+    let t354 = n4at2y - dm23_dq4;
+    let t355 = dm24_dq5 - dm25_dq4;
+    let t356 = dm24_dq6 - dm26_dq4;
+    let t357 = dm24_dq7 - dm27_dq4;
+    let dtau4_dqd2 = qd[0] * t349 - t320 + qd[2] * t354 + qd[4] * t355 + qd[5] * t356
         + qd[6] * t357;
-    let t358 = n5at2y - dm23_dq5;
-    let t359 = dm25_dq4 - dm24_dq5;
-    let t360 = dm25_dq6 - dm26_dq5;
-    let t361 = dm25_dq7 - dm27_dq5;
-    let dtau5_dqd2 = qd[0] * t353 - t310 + qd[2] * t358 + qd[3] * t359 + qd[5] * t360
-        + qd[6] * t361;
-    let t362 = dm35_dq4 - dm34_dq5;
-    let t363 = dm35_dq6 - dm36_dq5;
-    let t364 = dm35_dq7 - dm37_dq5;
-    let dtau5_dqd3 = qd[0] * t354 + qd[1] * t358 - t329 + qd[3] * t362 + qd[5] * t363
-        + qd[6] * t364;
-    let t365 = dm45_dq6 - n6at4y;
-    let t366 = dm45_dq7 - n7at4y;
-    let dtau5_dqd4 = qd[0] * t355 + qd[1] * t359 + qd[2] * t362 - t347 + qd[5] * t365
-        + qd[6] * t366;
-    let t367 = qd[4] * dir6_33_dq6;
-    let t368 = dm57_dq6 + dm56_dq7;
-    let dtau5_dqd6 = qd[0] * t356 + qd[1] * t360 + qd[2] * t363 + qd[3] * t365 + t367
-        + qd[5] * 2.0 * dm56_dq6 + qd[6] * t368;
-    let t369 = qd[4] * dir6_33_dq7;
-    let dtau5_dqd7 = qd[0] * t357 + qd[1] * t361 + qd[2] * t364 + qd[3] * t366 + t369
-        + qd[5] * t368 + qd[6] * 2.0 * dm57_dq7;
-    let t370 = dm16_dq2 - dm12_dq6;
-    let t371 = dm16_dq3 - dm13_dq6;
-    let t372 = dm16_dq4 - dm14_dq6;
-    let t373 = dm16_dq5 - dm15_dq6;
-    let t374 = dm16_dq7 - dm17_dq6;
-    let dtau6_dqd1 = qd[1] * t370 - t293 + qd[2] * t371 + qd[3] * t372 + qd[4] * t373
-        + qd[6] * t374;
-    let t375 = n6at2y - dm23_dq6;
-    let t376 = dm26_dq4 - dm24_dq6;
-    let t377 = dm26_dq5 - dm25_dq6;
-    let t378 = dm26_dq7 - dm27_dq6;
-    let dtau6_dqd2 = qd[0] * t370 - t313 + qd[2] * t375 + qd[3] * t376 + qd[4] * t377
+    let t358 = dm34_dq5 - dm35_dq4;
+    let t359 = dm34_dq6 - dm36_dq4;
+    let t360 = dm34_dq7 - dm37_dq4;
+    let dtau4_dqd3 = qd[0] * t350 + qd[1] * t354 - t339 + qd[4] * t358 + qd[5] * t359
+        + qd[6] * t360;
+    let t361 = qd[3] * dir5_33_dq5;
+    let t362 = n6at4y + dm45_dq6;
+    let t363 = n7at4y + dm45_dq7;
+    let dtau4_dqd5 = qd[0] * t351 + qd[1] * t355 + qd[2] * t358 + t361
+        + qd[4] * 2.0 * n5at4y + qd[5] * t362 + qd[6] * t363;
+    let t364 = qd[3] * dir5_33_dq6;
+    let t365 = dm47_dq6 + dm46_dq7;
+    let dtau4_dqd6 = qd[0] * t352 + qd[1] * t356 + qd[2] * t359 + t364 + qd[4] * t362
+        + qd[5] * 2.0 * dm46_dq6 + qd[6] * t365;
+    let t366 = qd[3] * dir5_33_dq7;
+    let dtau4_dqd7 = qd[0] * t353 + qd[1] * t357 + qd[2] * t360 + t366 + qd[4] * t363
+        + qd[5] * t365 + qd[6] * 2.0 * dm47_dq7;
+    let t367 = dm15_dq2 - dm12_dq5;
+    let t368 = dm15_dq3 - dm13_dq5;
+    let t369 = dm15_dq4 - dm14_dq5;
+    let t370 = dm15_dq6 - dm16_dq5;
+    let t371 = dm15_dq7 - dm17_dq5;
+    let dtau5_dqd1 = qd[1] * t367 - t304 + qd[2] * t368 + qd[3] * t369 + qd[5] * t370
+        + qd[6] * t371;
+    let t372 = n5at2y - dm23_dq5;
+    let t373 = dm25_dq4 - dm24_dq5;
+    let t374 = dm25_dq6 - dm26_dq5;
+    let t375 = dm25_dq7 - dm27_dq5;
+    let dtau5_dqd2 = qd[0] * t367 - t324 + qd[2] * t372 + qd[3] * t373 + qd[5] * t374
+        + qd[6] * t375;
+    let t376 = dm35_dq4 - dm34_dq5;
+    let t377 = dm35_dq6 - dm36_dq5;
+    let t378 = dm35_dq7 - dm37_dq5;
+    let dtau5_dqd3 = qd[0] * t368 + qd[1] * t372 - t343 + qd[3] * t376 + qd[5] * t377
         + qd[6] * t378;
-    let t379 = dm36_dq4 - dm34_dq6;
-    let t380 = dm36_dq5 - dm35_dq6;
-    let t381 = dm36_dq7 - dm37_dq6;
-    let dtau6_dqd3 = qd[0] * t371 + qd[1] * t375 - t332 + qd[3] * t379 + qd[4] * t380
-        + qd[6] * t381;
-    let t382 = n6at4y - dm45_dq6;
-    let t383 = dm46_dq7 - dm47_dq6;
-    let dtau6_dqd4 = qd[0] * t372 + qd[1] * t376 + qd[2] * t379 - t350 + qd[4] * t382
-        + qd[6] * t383;
-    let t384 = dm56_dq7 - dm57_dq6;
-    let dtau6_dqd5 = qd[0] * t373 + qd[1] * t377 + qd[2] * t380 + qd[3] * t382 - t367
-        + qd[6] * t384;
-    let t385 = qd[5] * dir7_33_dq7;
-    let dtau6_dqd7 = qd[0] * t374 + qd[1] * t378 + qd[2] * t381 + qd[3] * t383
-        + qd[4] * t384 + t385
+    let t379 = dm45_dq6 - n6at4y;
+    let t380 = dm45_dq7 - n7at4y;
+    let dtau5_dqd4 = qd[0] * t369 + qd[1] * t373 + qd[2] * t376 - t361 + qd[5] * t379
+        + qd[6] * t380;
+    let t381 = qd[4] * dir6_33_dq6;
+    let t382 = dm57_dq6 + dm56_dq7;
+    let dtau5_dqd6 = qd[0] * t370 + qd[1] * t374 + qd[2] * t377 + qd[3] * t379 + t381
+        + qd[5] * 2.0 * dm56_dq6 + qd[6] * t382;
+    let t383 = qd[4] * dir6_33_dq7;
+    let dtau5_dqd7 = qd[0] * t371 + qd[1] * t375 + qd[2] * t378 + qd[3] * t380 + t383
+        + qd[5] * t382 + qd[6] * 2.0 * dm57_dq7;
+    let t384 = dm16_dq2 - dm12_dq6;
+    let t385 = dm16_dq3 - dm13_dq6;
+    let t386 = dm16_dq4 - dm14_dq6;
+    let t387 = dm16_dq5 - dm15_dq6;
+    let t388 = dm16_dq7 - dm17_dq6;
+    let dtau6_dqd1 = qd[1] * t384 - t307 + qd[2] * t385 + qd[3] * t386 + qd[4] * t387
+        + qd[6] * t388;
+    let t389 = n6at2y - dm23_dq6;
+    let t390 = dm26_dq4 - dm24_dq6;
+    let t391 = dm26_dq5 - dm25_dq6;
+    let t392 = dm26_dq7 - dm27_dq6;
+    let dtau6_dqd2 = qd[0] * t384 - t327 + qd[2] * t389 + qd[3] * t390 + qd[4] * t391
+        + qd[6] * t392;
+    let t393 = dm36_dq4 - dm34_dq6;
+    let t394 = dm36_dq5 - dm35_dq6;
+    let t395 = dm36_dq7 - dm37_dq6;
+    let dtau6_dqd3 = qd[0] * t385 + qd[1] * t389 - t346 + qd[3] * t393 + qd[4] * t394
+        + qd[6] * t395;
+    let t396 = n6at4y - dm45_dq6;
+    let t397 = dm46_dq7 - dm47_dq6;
+    let dtau6_dqd4 = qd[0] * t386 + qd[1] * t390 + qd[2] * t393 - t364 + qd[4] * t396
+        + qd[6] * t397;
+    let t398 = dm56_dq7 - dm57_dq6;
+    let dtau6_dqd5 = qd[0] * t387 + qd[1] * t391 + qd[2] * t394 + qd[3] * t396 - t381
+        + qd[6] * t398;
+    let t399 = qd[5] * dir7_33_dq7;
+    let dtau6_dqd7 = qd[0] * t388 + qd[1] * t392 + qd[2] * t395 + qd[3] * t397
+        + qd[4] * t398 + t399
         - qd[6] * 0.000_000_000_000_000_000_027_105_054_312_137_61 * s7;
-    let t386 = dm17_dq2 - dm12_dq7;
-    let t387 = dm17_dq3 - dm13_dq7;
-    let t388 = dm17_dq4 - dm14_dq7;
-    let t389 = dm17_dq5 - dm15_dq7;
-    let t390 = dm17_dq6 - dm16_dq7;
-    let dtau7_dqd1 = qd[1] * t386 - t295 + qd[2] * t387 + qd[3] * t388 + qd[4] * t389
-        + qd[5] * t390;
-    let t391 = n7at2y - dm23_dq7;
-    let t392 = dm27_dq4 - dm24_dq7;
-    let t393 = dm27_dq5 - dm25_dq7;
-    let t394 = dm27_dq6 - dm26_dq7;
-    let dtau7_dqd2 = qd[0] * t386 - t315 + qd[2] * t391 + qd[3] * t392 + qd[4] * t393
-        + qd[5] * t394;
-    let t395 = dm37_dq4 - dm34_dq7;
-    let t396 = dm37_dq5 - dm35_dq7;
-    let t397 = dm37_dq6 - dm36_dq7;
-    let dtau7_dqd3 = qd[0] * t387 + qd[1] * t391 - t334 + qd[3] * t395 + qd[4] * t396
-        + qd[5] * t397;
-    let t398 = n7at4y - dm45_dq7;
-    let t399 = dm47_dq6 - dm46_dq7;
-    let dtau7_dqd4 = qd[0] * t388 + qd[1] * t392 + qd[2] * t395 - t352 + qd[4] * t398
-        + qd[5] * t399;
-    let t400 = dm57_dq6 - dm56_dq7;
-    let dtau7_dqd5 = qd[0] * t389 + qd[1] * t393 + qd[2] * t396 + qd[3] * t398 - t369
-        + qd[5] * t400;
-    let dtau7_dqd6 = qd[0] * t390 + qd[1] * t394 + qd[2] * t397 + qd[3] * t399
-        + qd[4] * t400 - t385;
+    let t400 = dm17_dq2 - dm12_dq7;
+    let t401 = dm17_dq3 - dm13_dq7;
+    let t402 = dm17_dq4 - dm14_dq7;
+    let t403 = dm17_dq5 - dm15_dq7;
+    let t404 = dm17_dq6 - dm16_dq7;
+    let dtau7_dqd1 = qd[1] * t400 - t309 + qd[2] * t401 + qd[3] * t402 + qd[4] * t403
+        + qd[5] * t404;
+    let t405 = n7at2y - dm23_dq7;
+    let t406 = dm27_dq4 - dm24_dq7;
+    let t407 = dm27_dq5 - dm25_dq7;
+    let t408 = dm27_dq6 - dm26_dq7;
+    let dtau7_dqd2 = qd[0] * t400 - t329 + qd[2] * t405 + qd[3] * t406 + qd[4] * t407
+        + qd[5] * t408;
+    let t409 = dm37_dq4 - dm34_dq7;
+    let t410 = dm37_dq5 - dm35_dq7;
+    let t411 = dm37_dq6 - dm36_dq7;
+    let dtau7_dqd3 = qd[0] * t401 + qd[1] * t405 - t348 + qd[3] * t409 + qd[4] * t410
+        + qd[5] * t411;
+    let t412 = n7at4y - dm45_dq7;
+    let t413 = dm47_dq6 - dm46_dq7;
+    let dtau7_dqd4 = qd[0] * t402 + qd[1] * t406 + qd[2] * t409 - t366 + qd[4] * t412
+        + qd[5] * t413;
+    let t414 = dm57_dq6 - dm56_dq7;
+    let dtau7_dqd5 = qd[0] * t403 + qd[1] * t407 + qd[2] * t410 + qd[3] * t412 - t383
+        + qd[5] * t414;
+    let dtau7_dqd6 = qd[0] * t404 + qd[1] * t408 + qd[2] * t411 + qd[3] * t413
+        + qd[4] * t414 - t399;
     let dtau1_dqd1 = qd[1] * dic1_33_dq2 + qd[2] * dic1_33_dq3 + qd[3] * dic1_33_dq4
         + qd[4] * dic1_33_dq5 + qd[5] * dic1_33_dq6 + qd[6] * dir2_33_dq7 + 1.0;
     let dtau2_dqd2 = qd[2] * dir3_33_dq3 + qd[3] * dir3_33_dq4 + qd[4] * dir3_33_dq5
@@ -6273,242 +6304,299 @@ pub fn forward_dynamics_derivatives(
     let dtau5_dqd5 = qd[5] * dir6_33_dq6 + qd[6] * dir6_33_dq7 + 0.1;
     let dtau6_dqd6 = qd[6] * dir7_33_dq7 + 0.1;
     let a2z = 0.1 * qdd1;
-    let t401 = dw2x - s2 * qdd1;
-    let t402 = dw2y - c2 * qdd1;
-    let t403 = a3x + s3 * a2z;
-    let t404 = a3y + c3 * a2z;
-    let t405 = t138 + c3 * t402 + s3 * qdd2;
-    let t406 = t139 + c3 * qdd2 - s3 * t402;
-    let dw3z = qdd3 + t401;
-    let t407 = t140 + t406;
-    let t408 = t141 - t405;
-    let t409 = t403 + 0.4 * t407;
-    let ac4z = t404 + 0.4 * t408;
-    let a5z = t144 + s4 * t409;
-    let ac4y = t145 + c4 * t409;
-    let t410 = t146 + c4 * dw3z + s4 * t405;
-    let t411 = t147 + c4 * t405 - s4 * dw3z;
-    let dw4z = qdd4 + t406;
-    let t412 = c5 * ac4y + s5 * ac4z;
-    let t413 = c5 * ac4z - s5 * ac4y;
-    let t414 = t148 + c5 * t411 + s5 * dw4z;
-    let t415 = t149 + c5 * dw4z - s5 * t411;
-    let dw5z = qdd5 + t410;
-    let t416 = t150 + t415;
-    let t417 = t151 - t414;
-    let t418 = t412 + 0.321 * t416;
-    let ac6z = t413 + 0.321 * t417;
-    let t419 = t154 + a5z;
-    let a7z = c6 * t419 + s6 * t418;
-    let ac6y = c6 * t418 - s6 * t419;
-    let t420 = t156 + c6 * dw5z + s6 * t414;
-    let t421 = t157 + c6 * t414 - s6 * dw5z;
-    let dw6z = qdd6 + t415;
-    let t422 = t158 + c7 * t421 + s7 * dw6z;
-    let t423 = t159 + c7 * dw6z - s7 * t421;
-    let dw7z = qdd7 + t420;
-    let t424 = c7 * ac6y + s7 * ac6z + 0.027_397_260_273_972_608 * (t160 + t423);
-    let t425 = c7 * ac6z - s7 * ac6y + 0.027_397_260_273_972_608 * (t161 - t422);
-    let t426 = 0.183_469_010_969_643_94 * t424;
-    let t427 = 0.183_469_010_969_643_94 * t425;
-    let t428 = t163 + 0.001_621_477_704_477_050_3 * t422
-        - 0.005_026_548_245_743_671 * t425;
-    let t429 = t164 + 0.000_281_902_596_986_361_9 * t423
+    let t415 = s2 * qdd1;
+    let t416 = dw2x - t415;
+    let t417 = dw2y - c2 * qdd1;
+    let t418 = c3 * t417;
+    let t419 = s3 * qdd2;
+    let t420 = c3 * qdd2 - s3 * t417;
+    let t421 = s3 * a2z;
+    let t422 = a3x + t421;
+    let t423 = c3 * a2z;
+    let t424 = a3y + t423;
+    let t425 = t144 + t418 + t419;
+    let t426 = t145 + t420;
+    let dw3z = qdd3 + t416;
+    let t427 = t146 + t426;
+    let t428 = t147 - t425;
+    let t429 = t422 + 0.4 * t427;
+    let ac4z = t424 + 0.4 * t428;
+    let t430 = c4 * dw3z;
+    let t431 = s4 * t425;
+    let t432 = c4 * t425 - s4 * dw3z;
+    let t433 = s4 * t429;
+    let a5z = t152 + t433;
+    let ac4y = t153 + c4 * t429;
+    let t434 = t154 + t430 + t431;
+    let t435 = t155 + t432;
+    let dw4z = qdd4 + t426;
+    let t436 = c5 * t435;
+    let t437 = s5 * dw4z;
+    let t438 = c5 * dw4z - s5 * t435;
+    let t439 = c5 * ac4y;
+    let t440 = s5 * ac4z;
+    let t441 = t439 + t440;
+    let t442 = c5 * ac4z - s5 * ac4y;
+    let t443 = t158 + t436 + t437;
+    let t444 = t159 + t438;
+    let dw5z = qdd5 + t434;
+    let t445 = t160 + t444;
+    let t446 = t161 - t443;
+    let t447 = t441 + 0.321 * t445;
+    let ac6z = t442 + 0.321 * t446;
+    let t448 = t164 + a5z;
+    let t449 = c6 * dw5z;
+    let t450 = s6 * t443;
+    let t451 = c6 * t443 - s6 * dw5z;
+    let t452 = c6 * t448;
+    let t453 = s6 * t447;
+    let a7z = t452 + t453;
+    let ac6y = c6 * t447 - s6 * t448;
+    let t454 = t168 + t449 + t450;
+    let t455 = t169 + t451;
+    let dw6z = qdd6 + t444;
+    let t456 = c7 * t455;
+    let t457 = s7 * dw6z;
+    let t458 = c7 * dw6z - s7 * t455;
+    let t459 = c7 * ac6y;
+    let t460 = s7 * ac6z;
+    let t461 = c7 * ac6z - s7 * ac6y;
+    let t462 = t172 + t456 + t457;
+    let t463 = t173 + t458;
+    let dw7z = qdd7 + t454;
+    let t464 = t459 + t460 + 0.027_397_260_273_972_608 * (t174 + t463);
+    let t465 = t461 + 0.027_397_260_273_972_608 * (t175 - t462);
+    let t466 = 0.183_469_010_969_643_94 * t464;
+    let t467 = 0.183_469_010_969_643_94 * t465;
+    let t468 = t177 + 0.001_621_477_704_477_050_3 * t462
+        - 0.005_026_548_245_743_671 * t465;
+    let t469 = t178 + 0.000_281_902_596_986_361_9 * t463
         + 0.000_000_000_000_000_000_013_552_527_156_068_805 * dw7z
-        + 0.005_026_548_245_743_671 * t424;
-    let t430 = 0.183_469_010_969_643_94 * (t162 + a7z) + 0.005_026_548_245_743_67 * a7z;
-    let t431 = c7 * t426 - s7 * t427 + 0.005_026_548_245_743_67 * ac6y;
-    let t432 = s7 * t426 + c7 * t427 + 0.005_026_548_245_743_67 * ac6z;
-    let t433 = t165 + 0.000_000_000_000_000_000_013_552_527_156_068_805 * t423
-        + 0.001_374_660_414_245_979 * dw7z + t166 + 0.000_001_338_318_470_429_252 * t420;
-    let t434 = c7 * t428 - s7 * t429 + t167 + 0.000_001_338_318_470_429_252 * t421;
-    let t435 = s6 * t430 + c6 * t431;
-    let t436 = t412 + 0.132_104_840_074_462_7 * t416;
-    let t437 = t413 + 0.132_104_840_074_462_7 * t417;
-    let t438 = t435 + 0.928_183_549_503_104_3 * t436;
-    let t439 = t432 + 0.928_183_549_503_104_3 * t437;
-    let t440 = s6 * t433 + c6 * t434 - 0.321 * t432 + t171
-        + 0.011_625_140_195_746_547 * t414 - 0.122_617_539_366_854_72 * t437;
-    let t441 = s7 * t428 + c7 * t429 + t168 + 0.000_000_238_761_041_672_824_3 * dw6z
-        + 0.321 * t435 + t172 + 0.011_625_140_195_746_547 * t415
-        + 0.122_617_539_366_854_72 * t436;
-    let t442 = c6 * t430 - s6 * t431 + 0.928_183_549_503_104_3 * (t170 + a5z)
+        + 0.005_026_548_245_743_671 * t464;
+    let t470 = c7 * t466 - s7 * t467;
+    let t471 = s7 * t466;
+    let t472 = c7 * t467;
+    let t473 = c7 * t468 - s7 * t469;
+    let t474 = s7 * t468;
+    let t475 = c7 * t469;
+    let t476 = 0.183_469_010_969_643_94 * (t176 + a7z) + 0.005_026_548_245_743_67 * a7z;
+    let t477 = t470 + 0.005_026_548_245_743_67 * ac6y;
+    let t478 = t471 + t472 + 0.005_026_548_245_743_67 * ac6z;
+    let t479 = t179 + 0.000_000_000_000_000_000_013_552_527_156_068_805 * t463
+        + 0.001_374_660_414_245_979 * dw7z + t180 + 0.000_001_338_318_470_429_252 * t454;
+    let t480 = t473 + t181 + 0.000_001_338_318_470_429_252 * t455;
+    let t481 = c6 * t476 - s6 * t477;
+    let t482 = s6 * t476;
+    let t483 = c6 * t477;
+    let t484 = t482 + t483;
+    let t485 = c6 * t479 - s6 * t480;
+    let t486 = s6 * t479;
+    let t487 = c6 * t480;
+    let t488 = t441 + 0.132_104_840_074_462_7 * t445;
+    let t489 = t442 + 0.132_104_840_074_462_7 * t446;
+    let t490 = t484 + 0.928_183_549_503_104_3 * t488;
+    let t491 = t478 + 0.928_183_549_503_104_3 * t489;
+    let t492 = t486 + t487 - 0.321 * t478 + t185 + 0.011_625_140_195_746_547 * t443
+        - 0.122_617_539_366_854_72 * t489;
+    let t493 = t474 + t475 + t182 + 0.000_000_238_761_041_672_824_3 * dw6z + 0.321 * t484
+        + t186 + 0.011_625_140_195_746_547 * t444 + 0.122_617_539_366_854_72 * t488;
+    let t494 = c5 * t490 - s5 * t491;
+    let t495 = s5 * t490;
+    let t496 = c5 * t491;
+    let t497 = c5 * t492 - s5 * t493;
+    let t498 = s5 * t492;
+    let t499 = c5 * t493;
+    let t500 = t481 + 0.928_183_549_503_104_3 * (t184 + a5z)
         + 0.407_150_407_905_237_15 * a5z;
-    let t443 = c5 * t438 - s5 * t439 + 0.407_150_407_905_237_15 * ac4y;
-    let t444 = s5 * t438 + c5 * t439 + 0.407_150_407_905_237_15 * ac4z;
-    let t445 = c6 * t433 - s6 * t434 + t173 + 0.001_030_833_518_662_824_2 * dw5z + t174
-        + 0.000_883_968_774_496_481_5 * t410;
-    let t446 = c5 * t440 - s5 * t441 + t175 + 0.000_883_968_774_496_481_5 * t411;
-    let t447 = s4 * t442 + c4 * t443;
-    let t448 = t403 + 0.190_029_325_513_196_48 * t407;
-    let t449 = t404 + 0.190_029_325_513_196_48 * t408;
-    let t450 = t447 + 1.714_052_951_798_591_2 * t448;
-    let t451 = t444 + 1.714_052_951_798_591_2 * t449;
-    let t452 = s4 * t445 + c4 * t446 - 0.4 * t444 + t178
-        + 0.036_631_873_645_480_16 * t405 - 0.325_720_326_324_189_8 * t449;
-    let t453 = s5 * t440 + c5 * t441 + t176 + 0.000_635_154_636_332_17 * dw4z
-        + 0.4 * t447 + t179 + 0.036_631_873_645_480_16 * t406
-        + 0.325_720_326_324_189_8 * t448;
-    let t454 = c4 * t445 - s4 * t446 + t180 + 0.002_850_454_979_196_319_6 * dw3z + t183
-        + 0.038_013_271_108_436_51 * t401;
-    let t455 = c3 * t452 - s3 * t453 + t184 + 0.038_013_271_108_436_51 * t402;
-    let t530 = l21 * dtau1_dqd1 - dtau2_dqd1;
-    let t531 = l31 * dtau1_dqd1 - dtau3_dqd1 - l32 * t530;
-    let t532 = l41 * dtau1_dqd1 - dtau4_dqd1 - l42 * t530 - l43 * t531;
-    let t533 = l51 * dtau1_dqd1 - dtau5_dqd1 - l52 * t530 - l53 * t531 - l54 * t532;
-    let t534 = l61 * dtau1_dqd1 - dtau6_dqd1 - l62 * t530 - l63 * t531 - l64 * t532
-        - l65 * t533;
+    let t501 = t494 + 0.407_150_407_905_237_15 * ac4y;
+    let t502 = t495 + t496 + 0.407_150_407_905_237_15 * ac4z;
+    let t503 = t485 + t187 + 0.001_030_833_518_662_824_2 * dw5z + t188
+        + 0.000_883_968_774_496_481_5 * t434;
+    let t504 = t497 + t189 + 0.000_883_968_774_496_481_5 * t435;
+    let t505 = s4 * t500 + c4 * t501;
+    let t506 = c4 * t503 - s4 * t504;
+    let t507 = s4 * t503;
+    let t508 = c4 * t504;
+    let t509 = t422 + 0.190_029_325_513_196_48 * t427;
+    let t510 = t424 + 0.190_029_325_513_196_48 * t428;
+    let t511 = t507 + t508 - 0.4 * t502 + t192 + 0.036_631_873_645_480_16 * t425
+        - 0.325_720_326_324_189_8 * t510;
+    let t512 = t498 + t499 + t190 + 0.000_635_154_636_332_17 * dw4z + 0.4 * t505 + t193
+        + 0.036_631_873_645_480_16 * t426 + 0.325_720_326_324_189_8 * t509;
+    let t513 = c3 * t511 - s3 * t512;
+    let t514 = s3 * t511;
+    let t515 = c3 * t512;
+    let t516 = t200 + 0.038_013_271_108_436_51 * t417;
+    let t517 = t415 - dw2x;
+    let t518 = c3 * t517;
+    let t519 = s3 * t517;
+    let t526 = c4 * t417;
+    let t527 = s4 * t417;
+    let t560 = c4 * t500 - s4 * t501;
+    let t564 = 0.002_850_454_979_196_319_6 * t417;
+    let t567 = c3 * (t505 + 1.714_052_951_798_591_2 * t509)
+        - s3 * (t502 + 1.714_052_951_798_591_2 * t510);
+    let t568 = t197 - t198 + 0.038_013_271_108_436_51 * t517;
+    let t569 = c2
+        * (t506 + t194 + 0.002_850_454_979_196_319_6 * dw3z + t199
+            + 0.038_013_271_108_436_51 * t416) - s2 * (t513 + t516);
+    let t600 = l21 * dtau1_dqd1 - dtau2_dqd1;
+    let t601 = l31 * dtau1_dqd1 - dtau3_dqd1 - l32 * t600;
+    let t602 = l41 * dtau1_dqd1 - dtau4_dqd1 - l42 * t600 - l43 * t601;
+    let t603 = l51 * dtau1_dqd1 - dtau5_dqd1 - l52 * t600 - l53 * t601 - l54 * t602;
+    let t604 = l61 * dtau1_dqd1 - dtau6_dqd1 - l62 * t600 - l63 * t601 - l64 * t602
+        - l65 * t603;
     let dqdd7_dqd1 = dqdd7_dtau7
-        * (l71 * dtau1_dqd1 - dtau7_dqd1 - l72 * t530 - l73 * t531 - l74 * t532
-            - l75 * t533 - l76 * t534);
-    let dqdd6_dqd1 = inv_d6 * t534 - l76 * dqdd7_dqd1;
-    let dqdd5_dqd1 = inv_d5 * t533 - l65 * dqdd6_dqd1 - l75 * dqdd7_dqd1;
-    let dqdd4_dqd1 = inv_d4 * t532 - l54 * dqdd5_dqd1 - l64 * dqdd6_dqd1
+        * (l71 * dtau1_dqd1 - dtau7_dqd1 - l72 * t600 - l73 * t601 - l74 * t602
+            - l75 * t603 - l76 * t604);
+    let dqdd6_dqd1 = inv_d6 * t604 - l76 * dqdd7_dqd1;
+    let dqdd5_dqd1 = inv_d5 * t603 - l65 * dqdd6_dqd1 - l75 * dqdd7_dqd1;
+    let dqdd4_dqd1 = inv_d4 * t602 - l54 * dqdd5_dqd1 - l64 * dqdd6_dqd1
         - l74 * dqdd7_dqd1;
-    let dqdd3_dqd1 = inv_d3 * t531 - l43 * dqdd4_dqd1 - l53 * dqdd5_dqd1
+    let dqdd3_dqd1 = inv_d3 * t601 - l43 * dqdd4_dqd1 - l53 * dqdd5_dqd1
         - l63 * dqdd6_dqd1 - l73 * dqdd7_dqd1;
-    let dqdd2_dqd1 = inv_d2 * t530 - l32 * dqdd3_dqd1 - l42 * dqdd4_dqd1
+    let dqdd2_dqd1 = inv_d2 * t600 - l32 * dqdd3_dqd1 - l42 * dqdd4_dqd1
         - l52 * dqdd5_dqd1 - l62 * dqdd6_dqd1 - l72 * dqdd7_dqd1;
     let dqdd1_dqd1 = -inv_d1 * dtau1_dqd1 - l21 * dqdd2_dqd1 - l31 * dqdd3_dqd1
         - l41 * dqdd4_dqd1 - l51 * dqdd5_dqd1 - l61 * dqdd6_dqd1 - l71 * dqdd7_dqd1;
-    let t535 = l21 * dtau1_dqd2 - dtau2_dqd2;
-    let t536 = l31 * dtau1_dqd2 - dtau3_dqd2 - l32 * t535;
-    let t537 = l41 * dtau1_dqd2 - dtau4_dqd2 - l42 * t535 - l43 * t536;
-    let t538 = l51 * dtau1_dqd2 - dtau5_dqd2 - l52 * t535 - l53 * t536 - l54 * t537;
-    let t539 = l61 * dtau1_dqd2 - dtau6_dqd2 - l62 * t535 - l63 * t536 - l64 * t537
-        - l65 * t538;
+    let t605 = l21 * dtau1_dqd2 - dtau2_dqd2;
+    let t606 = l31 * dtau1_dqd2 - dtau3_dqd2 - l32 * t605;
+    let t607 = l41 * dtau1_dqd2 - dtau4_dqd2 - l42 * t605 - l43 * t606;
+    let t608 = l51 * dtau1_dqd2 - dtau5_dqd2 - l52 * t605 - l53 * t606 - l54 * t607;
+    let t609 = l61 * dtau1_dqd2 - dtau6_dqd2 - l62 * t605 - l63 * t606 - l64 * t607
+        - l65 * t608;
     let dqdd7_dqd2 = dqdd7_dtau7
-        * (l71 * dtau1_dqd2 - dtau7_dqd2 - l72 * t535 - l73 * t536 - l74 * t537
-            - l75 * t538 - l76 * t539);
-    let dqdd6_dqd2 = inv_d6 * t539 - l76 * dqdd7_dqd2;
-    let dqdd5_dqd2 = inv_d5 * t538 - l65 * dqdd6_dqd2 - l75 * dqdd7_dqd2;
-    let dqdd4_dqd2 = inv_d4 * t537 - l54 * dqdd5_dqd2 - l64 * dqdd6_dqd2
+        * (l71 * dtau1_dqd2 - dtau7_dqd2 - l72 * t605 - l73 * t606 - l74 * t607
+            - l75 * t608 - l76 * t609);
+    let dqdd6_dqd2 = inv_d6 * t609 - l76 * dqdd7_dqd2;
+    let dqdd5_dqd2 = inv_d5 * t608 - l65 * dqdd6_dqd2 - l75 * dqdd7_dqd2;
+    let dqdd4_dqd2 = inv_d4 * t607 - l54 * dqdd5_dqd2 - l64 * dqdd6_dqd2
         - l74 * dqdd7_dqd2;
-    let dqdd3_dqd2 = inv_d3 * t536 - l43 * dqdd4_dqd2 - l53 * dqdd5_dqd2
+    let dqdd3_dqd2 = inv_d3 * t606 - l43 * dqdd4_dqd2 - l53 * dqdd5_dqd2
         - l63 * dqdd6_dqd2 - l73 * dqdd7_dqd2;
-    let dqdd2_dqd2 = inv_d2 * t535 - l32 * dqdd3_dqd2 - l42 * dqdd4_dqd2
+    let dqdd2_dqd2 = inv_d2 * t605 - l32 * dqdd3_dqd2 - l42 * dqdd4_dqd2
         - l52 * dqdd5_dqd2 - l62 * dqdd6_dqd2 - l72 * dqdd7_dqd2;
     let dqdd1_dqd2 = -inv_d1 * dtau1_dqd2 - l21 * dqdd2_dqd2 - l31 * dqdd3_dqd2
         - l41 * dqdd4_dqd2 - l51 * dqdd5_dqd2 - l61 * dqdd6_dqd2 - l71 * dqdd7_dqd2;
-    let t540 = l21 * dtau1_dqd3 - dtau2_dqd3;
-    let t541 = l31 * dtau1_dqd3 - dtau3_dqd3 - l32 * t540;
-    let t542 = l41 * dtau1_dqd3 - dtau4_dqd3 - l42 * t540 - l43 * t541;
-    let t543 = l51 * dtau1_dqd3 - dtau5_dqd3 - l52 * t540 - l53 * t541 - l54 * t542;
-    let t544 = l61 * dtau1_dqd3 - dtau6_dqd3 - l62 * t540 - l63 * t541 - l64 * t542
-        - l65 * t543;
+    let t610 = l21 * dtau1_dqd3 - dtau2_dqd3;
+    let t611 = l31 * dtau1_dqd3 - dtau3_dqd3 - l32 * t610;
+    let t612 = l41 * dtau1_dqd3 - dtau4_dqd3 - l42 * t610 - l43 * t611;
+    let t613 = l51 * dtau1_dqd3 - dtau5_dqd3 - l52 * t610 - l53 * t611 - l54 * t612;
+    let t614 = l61 * dtau1_dqd3 - dtau6_dqd3 - l62 * t610 - l63 * t611 - l64 * t612
+        - l65 * t613;
     let dqdd7_dqd3 = dqdd7_dtau7
-        * (l71 * dtau1_dqd3 - dtau7_dqd3 - l72 * t540 - l73 * t541 - l74 * t542
-            - l75 * t543 - l76 * t544);
-    let dqdd6_dqd3 = inv_d6 * t544 - l76 * dqdd7_dqd3;
-    let dqdd5_dqd3 = inv_d5 * t543 - l65 * dqdd6_dqd3 - l75 * dqdd7_dqd3;
-    let dqdd4_dqd3 = inv_d4 * t542 - l54 * dqdd5_dqd3 - l64 * dqdd6_dqd3
+        * (l71 * dtau1_dqd3 - dtau7_dqd3 - l72 * t610 - l73 * t611 - l74 * t612
+            - l75 * t613 - l76 * t614);
+    let dqdd6_dqd3 = inv_d6 * t614 - l76 * dqdd7_dqd3;
+    let dqdd5_dqd3 = inv_d5 * t613 - l65 * dqdd6_dqd3 - l75 * dqdd7_dqd3;
+    let dqdd4_dqd3 = inv_d4 * t612 - l54 * dqdd5_dqd3 - l64 * dqdd6_dqd3
         - l74 * dqdd7_dqd3;
-    let dqdd3_dqd3 = inv_d3 * t541 - l43 * dqdd4_dqd3 - l53 * dqdd5_dqd3
+    let dqdd3_dqd3 = inv_d3 * t611 - l43 * dqdd4_dqd3 - l53 * dqdd5_dqd3
         - l63 * dqdd6_dqd3 - l73 * dqdd7_dqd3;
-    let dqdd2_dqd3 = inv_d2 * t540 - l32 * dqdd3_dqd3 - l42 * dqdd4_dqd3
+    let dqdd2_dqd3 = inv_d2 * t610 - l32 * dqdd3_dqd3 - l42 * dqdd4_dqd3
         - l52 * dqdd5_dqd3 - l62 * dqdd6_dqd3 - l72 * dqdd7_dqd3;
     let dqdd1_dqd3 = -inv_d1 * dtau1_dqd3 - l21 * dqdd2_dqd3 - l31 * dqdd3_dqd3
         - l41 * dqdd4_dqd3 - l51 * dqdd5_dqd3 - l61 * dqdd6_dqd3 - l71 * dqdd7_dqd3;
-    let t545 = l21 * dtau1_dqd4 - dtau2_dqd4;
-    let t546 = l31 * dtau1_dqd4 - dtau3_dqd4 - l32 * t545;
-    let t547 = l41 * dtau1_dqd4 - dtau4_dqd4 - l42 * t545 - l43 * t546;
-    let t548 = l51 * dtau1_dqd4 - dtau5_dqd4 - l52 * t545 - l53 * t546 - l54 * t547;
-    let t549 = l61 * dtau1_dqd4 - dtau6_dqd4 - l62 * t545 - l63 * t546 - l64 * t547
-        - l65 * t548;
+    let t615 = l21 * dtau1_dqd4 - dtau2_dqd4;
+    let t616 = l31 * dtau1_dqd4 - dtau3_dqd4 - l32 * t615;
+    let t617 = l41 * dtau1_dqd4 - dtau4_dqd4 - l42 * t615 - l43 * t616;
+    let t618 = l51 * dtau1_dqd4 - dtau5_dqd4 - l52 * t615 - l53 * t616 - l54 * t617;
+    let t619 = l61 * dtau1_dqd4 - dtau6_dqd4 - l62 * t615 - l63 * t616 - l64 * t617
+        - l65 * t618;
     let dqdd7_dqd4 = dqdd7_dtau7
-        * (l71 * dtau1_dqd4 - dtau7_dqd4 - l72 * t545 - l73 * t546 - l74 * t547
-            - l75 * t548 - l76 * t549);
-    let dqdd6_dqd4 = inv_d6 * t549 - l76 * dqdd7_dqd4;
-    let dqdd5_dqd4 = inv_d5 * t548 - l65 * dqdd6_dqd4 - l75 * dqdd7_dqd4;
-    let dqdd4_dqd4 = inv_d4 * t547 - l54 * dqdd5_dqd4 - l64 * dqdd6_dqd4
+        * (l71 * dtau1_dqd4 - dtau7_dqd4 - l72 * t615 - l73 * t616 - l74 * t617
+            - l75 * t618 - l76 * t619);
+    let dqdd6_dqd4 = inv_d6 * t619 - l76 * dqdd7_dqd4;
+    let dqdd5_dqd4 = inv_d5 * t618 - l65 * dqdd6_dqd4 - l75 * dqdd7_dqd4;
+    let dqdd4_dqd4 = inv_d4 * t617 - l54 * dqdd5_dqd4 - l64 * dqdd6_dqd4
         - l74 * dqdd7_dqd4;
-    let dqdd3_dqd4 = inv_d3 * t546 - l43 * dqdd4_dqd4 - l53 * dqdd5_dqd4
+    let dqdd3_dqd4 = inv_d3 * t616 - l43 * dqdd4_dqd4 - l53 * dqdd5_dqd4
         - l63 * dqdd6_dqd4 - l73 * dqdd7_dqd4;
-    let dqdd2_dqd4 = inv_d2 * t545 - l32 * dqdd3_dqd4 - l42 * dqdd4_dqd4
+    let dqdd2_dqd4 = inv_d2 * t615 - l32 * dqdd3_dqd4 - l42 * dqdd4_dqd4
         - l52 * dqdd5_dqd4 - l62 * dqdd6_dqd4 - l72 * dqdd7_dqd4;
     let dqdd1_dqd4 = -inv_d1 * dtau1_dqd4 - l21 * dqdd2_dqd4 - l31 * dqdd3_dqd4
         - l41 * dqdd4_dqd4 - l51 * dqdd5_dqd4 - l61 * dqdd6_dqd4 - l71 * dqdd7_dqd4;
-    let t550 = l21 * dtau1_dqd5 - dtau2_dqd5;
-    let t551 = l31 * dtau1_dqd5 - dtau3_dqd5 - l32 * t550;
-    let t552 = l41 * dtau1_dqd5 - dtau4_dqd5 - l42 * t550 - l43 * t551;
-    let t553 = l51 * dtau1_dqd5 - dtau5_dqd5 - l52 * t550 - l53 * t551 - l54 * t552;
-    let t554 = l61 * dtau1_dqd5 - dtau6_dqd5 - l62 * t550 - l63 * t551 - l64 * t552
-        - l65 * t553;
+    let t620 = l21 * dtau1_dqd5 - dtau2_dqd5;
+    let t621 = l31 * dtau1_dqd5 - dtau3_dqd5 - l32 * t620;
+    let t622 = l41 * dtau1_dqd5 - dtau4_dqd5 - l42 * t620 - l43 * t621;
+    let t623 = l51 * dtau1_dqd5 - dtau5_dqd5 - l52 * t620 - l53 * t621 - l54 * t622;
+    let t624 = l61 * dtau1_dqd5 - dtau6_dqd5 - l62 * t620 - l63 * t621 - l64 * t622
+        - l65 * t623;
     let dqdd7_dqd5 = dqdd7_dtau7
-        * (l71 * dtau1_dqd5 - dtau7_dqd5 - l72 * t550 - l73 * t551 - l74 * t552
-            - l75 * t553 - l76 * t554);
-    let dqdd6_dqd5 = inv_d6 * t554 - l76 * dqdd7_dqd5;
-    let dqdd5_dqd5 = inv_d5 * t553 - l65 * dqdd6_dqd5 - l75 * dqdd7_dqd5;
-    let dqdd4_dqd5 = inv_d4 * t552 - l54 * dqdd5_dqd5 - l64 * dqdd6_dqd5
+        * (l71 * dtau1_dqd5 - dtau7_dqd5 - l72 * t620 - l73 * t621 - l74 * t622
+            - l75 * t623 - l76 * t624);
+    let dqdd6_dqd5 = inv_d6 * t624 - l76 * dqdd7_dqd5;
+    let dqdd5_dqd5 = inv_d5 * t623 - l65 * dqdd6_dqd5 - l75 * dqdd7_dqd5;
+    let dqdd4_dqd5 = inv_d4 * t622 - l54 * dqdd5_dqd5 - l64 * dqdd6_dqd5
         - l74 * dqdd7_dqd5;
-    let dqdd3_dqd5 = inv_d3 * t551 - l43 * dqdd4_dqd5 - l53 * dqdd5_dqd5
+    let dqdd3_dqd5 = inv_d3 * t621 - l43 * dqdd4_dqd5 - l53 * dqdd5_dqd5
         - l63 * dqdd6_dqd5 - l73 * dqdd7_dqd5;
-    let dqdd2_dqd5 = inv_d2 * t550 - l32 * dqdd3_dqd5 - l42 * dqdd4_dqd5
+    let dqdd2_dqd5 = inv_d2 * t620 - l32 * dqdd3_dqd5 - l42 * dqdd4_dqd5
         - l52 * dqdd5_dqd5 - l62 * dqdd6_dqd5 - l72 * dqdd7_dqd5;
     let dqdd1_dqd5 = -inv_d1 * dtau1_dqd5 - l21 * dqdd2_dqd5 - l31 * dqdd3_dqd5
         - l41 * dqdd4_dqd5 - l51 * dqdd5_dqd5 - l61 * dqdd6_dqd5 - l71 * dqdd7_dqd5;
-    let t555 = l21 * dtau1_dqd6 - dtau2_dqd6;
-    let t556 = l31 * dtau1_dqd6 - dtau3_dqd6 - l32 * t555;
-    let t557 = l41 * dtau1_dqd6 - dtau4_dqd6 - l42 * t555 - l43 * t556;
-    let t558 = l51 * dtau1_dqd6 - dtau5_dqd6 - l52 * t555 - l53 * t556 - l54 * t557;
-    let t559 = l61 * dtau1_dqd6 - dtau6_dqd6 - l62 * t555 - l63 * t556 - l64 * t557
-        - l65 * t558;
+    let t625 = l21 * dtau1_dqd6 - dtau2_dqd6;
+    let t626 = l31 * dtau1_dqd6 - dtau3_dqd6 - l32 * t625;
+    let t627 = l41 * dtau1_dqd6 - dtau4_dqd6 - l42 * t625 - l43 * t626;
+    let t628 = l51 * dtau1_dqd6 - dtau5_dqd6 - l52 * t625 - l53 * t626 - l54 * t627;
+    let t629 = l61 * dtau1_dqd6 - dtau6_dqd6 - l62 * t625 - l63 * t626 - l64 * t627
+        - l65 * t628;
     let dqdd7_dqd6 = dqdd7_dtau7
-        * (l71 * dtau1_dqd6 - dtau7_dqd6 - l72 * t555 - l73 * t556 - l74 * t557
-            - l75 * t558 - l76 * t559);
-    let dqdd6_dqd6 = inv_d6 * t559 - l76 * dqdd7_dqd6;
-    let dqdd5_dqd6 = inv_d5 * t558 - l65 * dqdd6_dqd6 - l75 * dqdd7_dqd6;
-    let dqdd4_dqd6 = inv_d4 * t557 - l54 * dqdd5_dqd6 - l64 * dqdd6_dqd6
+        * (l71 * dtau1_dqd6 - dtau7_dqd6 - l72 * t625 - l73 * t626 - l74 * t627
+            - l75 * t628 - l76 * t629);
+    let dqdd6_dqd6 = inv_d6 * t629 - l76 * dqdd7_dqd6;
+    let dqdd5_dqd6 = inv_d5 * t628 - l65 * dqdd6_dqd6 - l75 * dqdd7_dqd6;
+    let dqdd4_dqd6 = inv_d4 * t627 - l54 * dqdd5_dqd6 - l64 * dqdd6_dqd6
         - l74 * dqdd7_dqd6;
-    let dqdd3_dqd6 = inv_d3 * t556 - l43 * dqdd4_dqd6 - l53 * dqdd5_dqd6
+    let dqdd3_dqd6 = inv_d3 * t626 - l43 * dqdd4_dqd6 - l53 * dqdd5_dqd6
         - l63 * dqdd6_dqd6 - l73 * dqdd7_dqd6;
-    let dqdd2_dqd6 = inv_d2 * t555 - l32 * dqdd3_dqd6 - l42 * dqdd4_dqd6
+    let dqdd2_dqd6 = inv_d2 * t625 - l32 * dqdd3_dqd6 - l42 * dqdd4_dqd6
         - l52 * dqdd5_dqd6 - l62 * dqdd6_dqd6 - l72 * dqdd7_dqd6;
     let dqdd1_dqd6 = -inv_d1 * dtau1_dqd6 - l21 * dqdd2_dqd6 - l31 * dqdd3_dqd6
         - l41 * dqdd4_dqd6 - l51 * dqdd5_dqd6 - l61 * dqdd6_dqd6 - l71 * dqdd7_dqd6;
-    let t560 = l21 * dtau1_dqd7 - dtau2_dqd7;
-    let t561 = l31 * dtau1_dqd7 - dtau3_dqd7 - l32 * t560;
-    let t562 = l41 * dtau1_dqd7 - dtau4_dqd7 - l42 * t560 - l43 * t561;
-    let t563 = l51 * dtau1_dqd7 - dtau5_dqd7 - l52 * t560 - l53 * t561 - l54 * t562;
-    let t564 = l61 * dtau1_dqd7 - dtau6_dqd7 - l62 * t560 - l63 * t561 - l64 * t562
-        - l65 * t563;
+    let t630 = l21 * dtau1_dqd7 - dtau2_dqd7;
+    let t631 = l31 * dtau1_dqd7 - dtau3_dqd7 - l32 * t630;
+    let t632 = l41 * dtau1_dqd7 - dtau4_dqd7 - l42 * t630 - l43 * t631;
+    let t633 = l51 * dtau1_dqd7 - dtau5_dqd7 - l52 * t630 - l53 * t631 - l54 * t632;
+    let t634 = l61 * dtau1_dqd7 - dtau6_dqd7 - l62 * t630 - l63 * t631 - l64 * t632
+        - l65 * t633;
     let dqdd7_dqd7 = dqdd7_dtau7
-        * (l71 * dtau1_dqd7 - l72 * t560 - l73 * t561 - l74 * t562 - l75 * t563
-            - l76 * t564 - 0.1);
-    let dqdd6_dqd7 = inv_d6 * t564 - l76 * dqdd7_dqd7;
-    let dqdd5_dqd7 = inv_d5 * t563 - l65 * dqdd6_dqd7 - l75 * dqdd7_dqd7;
-    let dqdd4_dqd7 = inv_d4 * t562 - l54 * dqdd5_dqd7 - l64 * dqdd6_dqd7
+        * (l71 * dtau1_dqd7 - l72 * t630 - l73 * t631 - l74 * t632 - l75 * t633
+            - l76 * t634 - 0.1);
+    let dqdd6_dqd7 = inv_d6 * t634 - l76 * dqdd7_dqd7;
+    let dqdd5_dqd7 = inv_d5 * t633 - l65 * dqdd6_dqd7 - l75 * dqdd7_dqd7;
+    let dqdd4_dqd7 = inv_d4 * t632 - l54 * dqdd5_dqd7 - l64 * dqdd6_dqd7
         - l74 * dqdd7_dqd7;
-    let dqdd3_dqd7 = inv_d3 * t561 - l43 * dqdd4_dqd7 - l53 * dqdd5_dqd7
+    let dqdd3_dqd7 = inv_d3 * t631 - l43 * dqdd4_dqd7 - l53 * dqdd5_dqd7
         - l63 * dqdd6_dqd7 - l73 * dqdd7_dqd7;
-    let dqdd2_dqd7 = inv_d2 * t560 - l32 * dqdd3_dqd7 - l42 * dqdd4_dqd7
+    let dqdd2_dqd7 = inv_d2 * t630 - l32 * dqdd3_dqd7 - l42 * dqdd4_dqd7
         - l52 * dqdd5_dqd7 - l62 * dqdd6_dqd7 - l72 * dqdd7_dqd7;
     let dqdd1_dqd7 = -inv_d1 * dtau1_dqd7 - l21 * dqdd2_dqd7 - l31 * dqdd3_dqd7
         - l41 * dqdd4_dqd7 - l51 * dqdd5_dqd7 - l61 * dqdd6_dqd7 - l71 * dqdd7_dqd7;
-    let t565 = l21 * l32 - l31;
-    let t566 = l21 * l42 - l41 - l43 * t565;
-    let t567 = l21 * l52 - l51 - l53 * t565 - l54 * t566;
-    let t568 = l21 * l62 - l61 - l63 * t565 - l64 * t566 - l65 * t567;
+    let t635 = l21 * l32 - l31;
+    let t636 = l21 * l42 - l41 - l43 * t635;
+    let t637 = l21 * l52 - l51 - l53 * t635 - l54 * t636;
+    let t638 = l21 * l62 - l61 - l63 * t635 - l64 * t636 - l65 * t637;
     let dqdd7_dtau1 = dqdd7_dtau7
-        * (l21 * l72 - l71 - l73 * t565 - l74 * t566 - l75 * t567 - l76 * t568);
-    let dqdd6_dtau1 = inv_d6 * t568 - l76 * dqdd7_dtau1;
-    let dqdd5_dtau1 = inv_d5 * t567 - l65 * dqdd6_dtau1 - l75 * dqdd7_dtau1;
-    let dqdd4_dtau1 = inv_d4 * t566 - l54 * dqdd5_dtau1 - l64 * dqdd6_dtau1
+        * (l21 * l72 - l71 - l73 * t635 - l74 * t636 - l75 * t637 - l76 * t638);
+    let dqdd6_dtau1 = inv_d6 * t638 - l76 * dqdd7_dtau1;
+    let dqdd5_dtau1 = inv_d5 * t637 - l65 * dqdd6_dtau1 - l75 * dqdd7_dtau1;
+    let dqdd4_dtau1 = inv_d4 * t636 - l54 * dqdd5_dtau1 - l64 * dqdd6_dtau1
         - l74 * dqdd7_dtau1;
-    let dqdd3_dtau1 = inv_d3 * t565 - l43 * dqdd4_dtau1 - l53 * dqdd5_dtau1
+    let dqdd3_dtau1 = inv_d3 * t635 - l43 * dqdd4_dtau1 - l53 * dqdd5_dtau1
         - l63 * dqdd6_dtau1 - l73 * dqdd7_dtau1;
     let dqdd2_dtau1 = -l21 * inv_d2 - l32 * dqdd3_dtau1 - l42 * dqdd4_dtau1
         - l52 * dqdd5_dtau1 - l62 * dqdd6_dtau1 - l72 * dqdd7_dtau1;
     let dqdd1_dtau1 = inv_d1 - l21 * dqdd2_dtau1 - l31 * dqdd3_dtau1 - l41 * dqdd4_dtau1
         - l51 * dqdd5_dtau1 - l61 * dqdd6_dtau1 - l71 * dqdd7_dtau1;
-    let t569 = l32 * l43 - l42;
-    let t570 = l32 * l53 - l52 - l54 * t569;
-    let t571 = l32 * l63 - l62 - l64 * t569 - l65 * t570;
+    let t639 = l32 * l43 - l42;
+    let t640 = l32 * l53 - l52 - l54 * t639;
+    let t641 = l32 * l63 - l62 - l64 * t639 - l65 * t640;
     let dqdd7_dtau2 = dqdd7_dtau7
-        * (l32 * l73 - l72 - l74 * t569 - l75 * t570 - l76 * t571);
-    let dqdd6_dtau2 = inv_d6 * t571 - l76 * dqdd7_dtau2;
-    let dqdd5_dtau2 = inv_d5 * t570 - l65 * dqdd6_dtau2 - l75 * dqdd7_dtau2;
-    let dqdd4_dtau2 = inv_d4 * t569 - l54 * dqdd5_dtau2 - l64 * dqdd6_dtau2
+        * (l32 * l73 - l72 - l74 * t639 - l75 * t640 - l76 * t641);
+    let dqdd6_dtau2 = inv_d6 * t641 - l76 * dqdd7_dtau2;
+    let dqdd5_dtau2 = inv_d5 * t640 - l65 * dqdd6_dtau2 - l75 * dqdd7_dtau2;
+    let dqdd4_dtau2 = inv_d4 * t639 - l54 * dqdd5_dtau2 - l64 * dqdd6_dtau2
         - l74 * dqdd7_dtau2;
     let dqdd3_dtau2 = -l32 * inv_d3 - l43 * dqdd4_dtau2 - l53 * dqdd5_dtau2
         - l63 * dqdd6_dtau2 - l73 * dqdd7_dtau2;
@@ -6516,11 +6604,11 @@ pub fn forward_dynamics_derivatives(
         - l62 * dqdd6_dtau2 - l72 * dqdd7_dtau2;
     let dqdd1_dtau2 = -l21 * dqdd2_dtau2 - l31 * dqdd3_dtau2 - l41 * dqdd4_dtau2
         - l51 * dqdd5_dtau2 - l61 * dqdd6_dtau2 - l71 * dqdd7_dtau2;
-    let t572 = l43 * l54 - l53;
-    let t573 = l43 * l64 - l63 - l65 * t572;
-    let dqdd7_dtau3 = dqdd7_dtau7 * (l43 * l74 - l73 - l75 * t572 - l76 * t573);
-    let dqdd6_dtau3 = inv_d6 * t573 - l76 * dqdd7_dtau3;
-    let dqdd5_dtau3 = inv_d5 * t572 - l65 * dqdd6_dtau3 - l75 * dqdd7_dtau3;
+    let t642 = l43 * l54 - l53;
+    let t643 = l43 * l64 - l63 - l65 * t642;
+    let dqdd7_dtau3 = dqdd7_dtau7 * (l43 * l74 - l73 - l75 * t642 - l76 * t643);
+    let dqdd6_dtau3 = inv_d6 * t643 - l76 * dqdd7_dtau3;
+    let dqdd5_dtau3 = inv_d5 * t642 - l65 * dqdd6_dtau3 - l75 * dqdd7_dtau3;
     let dqdd4_dtau3 = -l43 * inv_d4 - l54 * dqdd5_dtau3 - l64 * dqdd6_dtau3
         - l74 * dqdd7_dtau3;
     let dqdd3_dtau3 = inv_d3 - l43 * dqdd4_dtau3 - l53 * dqdd5_dtau3 - l63 * dqdd6_dtau3
@@ -6529,9 +6617,9 @@ pub fn forward_dynamics_derivatives(
         - l62 * dqdd6_dtau3 - l72 * dqdd7_dtau3;
     let dqdd1_dtau3 = -l21 * dqdd2_dtau3 - l31 * dqdd3_dtau3 - l41 * dqdd4_dtau3
         - l51 * dqdd5_dtau3 - l61 * dqdd6_dtau3 - l71 * dqdd7_dtau3;
-    let t574 = l54 * l65 - l64;
-    let dqdd7_dtau4 = dqdd7_dtau7 * (l54 * l75 - l74 - l76 * t574);
-    let dqdd6_dtau4 = inv_d6 * t574 - l76 * dqdd7_dtau4;
+    let t644 = l54 * l65 - l64;
+    let dqdd7_dtau4 = dqdd7_dtau7 * (l54 * l75 - l74 - l76 * t644);
+    let dqdd6_dtau4 = inv_d6 * t644 - l76 * dqdd7_dtau4;
     let dqdd5_dtau4 = -l54 * inv_d5 - l65 * dqdd6_dtau4 - l75 * dqdd7_dtau4;
     let dqdd4_dtau4 = inv_d4 - l54 * dqdd5_dtau4 - l64 * dqdd6_dtau4 - l74 * dqdd7_dtau4;
     let dqdd3_dtau4 = -l43 * dqdd4_dtau4 - l53 * dqdd5_dtau4 - l63 * dqdd6_dtau4
@@ -6568,79 +6656,44 @@ pub fn forward_dynamics_derivatives(
         - l52 * dqdd5_dtau7 - l72 * dqdd7_dtau7;
     let dqdd1_dtau7 = -l21 * dqdd2_dtau7 - l61 * dqdd6_dtau7 - l31 * dqdd3_dtau7
         - l41 * dqdd4_dtau7 - l51 * dqdd5_dtau7 - l71 * dqdd7_dtau7;
-    let mut t185 = [0.0; DOF];
-    let mut t186 = [0.0; DOF];
-    let mut t197 = [0.0; DOF];
-    let mut t198 = [0.0; DOF];
     let mut da2x_dq = [0.0; DOF];
-    let mut da2y_dq = [0.0; DOF];
-    let mut t201 = [0.0; DOF];
-    let mut t202 = [0.0; DOF];
-    let mut t203 = [0.0; DOF];
-    let mut ddw3z_dq = [0.0; DOF];
-    let mut t456 = [0.0; DOF];
     for k in 1..2 {
         let direction = &DIRECTIONS[k];
-        t185[k] = s2 * direction[1];
-        t186[k] = c2 * direction[1];
-        t197[k] = qd[0] * t186[k];
-        t198[k] = qd[0] * t185[k];
-        da2x_dq[k] = t136 * t185[k] - 9.81 * t186[k];
-        da2y_dq[k] = t136 * t186[k] + 9.81 * t185[k];
-        let ddw2x_dq = qd[1] * t198[k];
-        let ddw2y_dq = qd[1] * t197[k];
-        t201[k] = 0.002_850_454_979_196_319_6 * t197[k];
-        t202[k] = 0.038_013_271_108_436_51 * t197[k];
-        t203[k] = 0.038_013_271_108_436_51 * t198[k];
-        ddw3z_dq[k] = ddw2x_dq - qdd1 * t186[k];
-        t456[k] = ddw2y_dq + qdd1 * t185[k];
-    }
-    let mut t187 = [0.0; DOF];
-    let mut t188 = [0.0; DOF];
-    for k in 2..3 {
-        let direction = &DIRECTIONS[k];
-        t187[k] = s3 * direction[2];
-        t188[k] = c3 * direction[2];
+        da2x_dq[k] = direction[1] * a2y;
     }
     let mut dw3x_dq = [0.0; DOF];
     let mut dw3y_dq = [0.0; DOF];
-    let mut t199 = [0.0; DOF];
+    let mut t209 = [0.0; DOF];
     let mut diw4z_dq = [0.0; DOF];
     let mut diw3x_dq = [0.0; DOF];
     let mut diw3y_dq = [0.0; DOF];
-    let mut t459 = [0.0; DOF];
+    let mut t522 = [0.0; DOF];
     let mut ddw4z_dq = [0.0; DOF];
-    let mut t462 = [0.0; DOF];
+    let mut t525 = [0.0; DOF];
     let mut dac4z_dq = [0.0; DOF];
-    let mut t496 = [0.0; DOF];
-    let mut t497 = [0.0; DOF];
+    let mut t562 = [0.0; DOF];
+    let mut t563 = [0.0; DOF];
     for k in 1..3 {
-        dw3x_dq[k] = (t137 * t187[k] + c3 * t198[k]) + qd[1] * t188[k];
-        dw3y_dq[k] = t137 * t188[k] - s3 * t198[k] - qd[1] * t187[k];
-        let da3x_dq = c3 * da2y_dq[k] - a2y * t187[k];
-        let da3y_dq = -(a2y * t188[k] + s3 * da2y_dq[k]);
-        t199[k] = da2x_dq[k] - 0.4 * (2.0 * w3x * dw3x_dq[k] + 2.0 * w3y * dw3y_dq[k]);
+        let direction = &DIRECTIONS[k];
+        dw3x_dq[k] = (direction[2] * t142 + direction[1] * t202) + direction[2] * t143;
+        dw3y_dq[k] = direction[2] * t204 - direction[1] * t203;
+        let da3x_dq = direction[2] * a3y + direction[1] * t205;
+        let da3y_dq = -(direction[2] * a3x + direction[1] * t206);
+        t209[k] = da2x_dq[k] - 0.4 * (2.0 * w3x * dw3x_dq[k] + 2.0 * w3y * dw3y_dq[k]);
         diw4z_dq[k] = 0.000_635_154_636_332_17 * dw3y_dq[k];
         diw3x_dq[k] = 0.036_631_873_645_480_16 * dw3x_dq[k];
         diw3y_dq[k] = 0.036_631_873_645_480_16 * dw3y_dq[k];
-        let t457 = da3x_dq + t188[k] * a2z;
-        let t458 = da3y_dq - t187[k] * a2z;
-        t459[k] = qd[2] * dw3y_dq[k] + c3 * t456[k] - t187[k] * t402 + qdd2 * t188[k];
-        ddw4z_dq[k] = -(t188[k] * t402 + s3 * t456[k]) - qdd2 * t187[k]
+        let t520 = da3x_dq + direction[2] * t423;
+        let t521 = da3y_dq - direction[2] * t421;
+        t522[k] = qd[2] * dw3y_dq[k] + direction[1] * t518 + direction[2] * t420;
+        ddw4z_dq[k] = -(direction[2] * t418 + direction[1] * t519) - direction[2] * t419
             - qd[2] * dw3x_dq[k];
-        let t460 = w3z * dw3x_dq[k] - w3x * t197[k] + ddw4z_dq[k];
-        let t461 = w3z * dw3y_dq[k] - w3y * t197[k] - t459[k];
-        t462[k] = t457 + 0.4 * t460;
-        dac4z_dq[k] = t458 + 0.4 * t461;
-        t496[k] = t457 + 0.190_029_325_513_196_48 * t460;
-        t497[k] = t458 + 0.190_029_325_513_196_48 * t461;
-    }
-    let mut t189 = [0.0; DOF];
-    let mut t190 = [0.0; DOF];
-    for k in 3..4 {
-        let direction = &DIRECTIONS[k];
-        t189[k] = s4 * direction[3];
-        t190[k] = c4 * direction[3];
+        let t523 = w3z * dw3x_dq[k] - direction[1] * t207 + ddw4z_dq[k];
+        let t524 = w3z * dw3y_dq[k] - direction[1] * t208 - t522[k];
+        t525[k] = t520 + 0.4 * t523;
+        dac4z_dq[k] = t521 + 0.4 * t524;
+        t562[k] = t520 + 0.190_029_325_513_196_48 * t523;
+        t563[k] = t521 + 0.190_029_325_513_196_48 * t524;
     }
     let mut dw4x_dq = [0.0; DOF];
     let mut dw4y_dq = [0.0; DOF];
@@ -6650,68 +6703,59 @@ pub fn forward_dynamics_derivatives(
     let mut da5z_dq = [0.0; DOF];
     let mut dac4y_dq = [0.0; DOF];
     let mut ddw5z_dq = [0.0; DOF];
-    let mut t463 = [0.0; DOF];
+    let mut t528 = [0.0; DOF];
     for k in 1..4 {
-        dw4x_dq[k] = -w3z * t189[k] - c4 * t197[k] + w3x * t190[k] + s4 * dw3x_dq[k];
-        dw4y_dq[k] = c4 * dw3x_dq[k] - w3x * t189[k] - (w3z * t190[k] - s4 * t197[k]);
+        let direction = &DIRECTIONS[k];
+        dw4x_dq[k] = s4 * dw3x_dq[k] - direction[1] * t210 + direction[3] * w4y;
+        dw4y_dq[k] = c4 * dw3x_dq[k] - direction[3] * t151
+            - (direction[3] * t150 - direction[1] * t211);
         diw5z_dq[k] = 0.001_030_833_518_662_824_2 * dw4x_dq[k];
         diw4x_dq[k] = 0.000_883_968_774_496_481_5 * dw4x_dq[k];
         diw4y_dq[k] = 0.000_883_968_774_496_481_5 * dw4y_dq[k];
-        da5z_dq[k] = c4 * t199[k] - t143 * t189[k] + t190[k] * t409 + s4 * t462[k];
-        dac4y_dq[k] = c4 * t462[k] - t189[k] * t409 - (t143 * t190[k] + s4 * t199[k]);
-        ddw5z_dq[k] = qd[3] * dw4y_dq[k] + c4 * ddw3z_dq[k] - t189[k] * dw3z
-            + t190[k] * t405 + s4 * t459[k];
-        t463[k] = c4 * t459[k] - t189[k] * t405 - (t190[k] * dw3z + s4 * ddw3z_dq[k])
-            - qd[3] * dw4x_dq[k];
-    }
-    let mut t191 = [0.0; DOF];
-    let mut t192 = [0.0; DOF];
-    for k in 4..5 {
-        let direction = &DIRECTIONS[k];
-        t191[k] = s5 * direction[4];
-        t192[k] = c5 * direction[4];
+        da5z_dq[k] = c4 * t209[k] + s4 * t525[k] + direction[3] * ac4y;
+        dac4y_dq[k] = c4 * t525[k] - direction[3] * t433
+            - (direction[3] * t152 + s4 * t209[k]);
+        ddw5z_dq[k] = qd[3] * dw4y_dq[k] + direction[1] * t526 + s4 * t522[k]
+            + direction[3] * t432;
+        t528[k] = c4 * t522[k] - direction[3] * t431
+            - (direction[3] * t430 + direction[1] * t527) - qd[3] * dw4x_dq[k];
     }
     let mut dw5x_dq = [0.0; DOF];
     let mut dw5y_dq = [0.0; DOF];
-    let mut t200 = [0.0; DOF];
+    let mut t212 = [0.0; DOF];
     let mut diw6z_dq = [0.0; DOF];
     let mut diw5x_dq = [0.0; DOF];
     let mut diw5y_dq = [0.0; DOF];
-    let mut t466 = [0.0; DOF];
+    let mut t531 = [0.0; DOF];
     let mut ddw6z_dq = [0.0; DOF];
-    let mut t469 = [0.0; DOF];
+    let mut t534 = [0.0; DOF];
     let mut dac6z_dq = [0.0; DOF];
-    let mut t470 = [0.0; DOF];
-    let mut t486 = [0.0; DOF];
-    let mut t487 = [0.0; DOF];
+    let mut t535 = [0.0; DOF];
+    let mut t551 = [0.0; DOF];
+    let mut t552 = [0.0; DOF];
     for k in 1..5 {
-        dw5x_dq[k] = c5 * dw4y_dq[k] - w4y * t191[k] + w4z * t192[k] + s5 * dw3y_dq[k];
-        dw5y_dq[k] = c5 * dw3y_dq[k] - w4z * t191[k] - (w4y * t192[k] + s5 * dw4y_dq[k]);
-        t200[k] = 2.0 * w5x * dw5x_dq[k] + 2.0 * w5y * dw5y_dq[k];
+        let direction = &DIRECTIONS[k];
+        dw5x_dq[k] = c5 * dw4y_dq[k] + s5 * dw3y_dq[k] + direction[4] * w5y;
+        dw5y_dq[k] = c5 * dw3y_dq[k] - direction[4] * t157
+            - (direction[4] * t156 + s5 * dw4y_dq[k]);
+        t212[k] = 2.0 * w5x * dw5x_dq[k] + 2.0 * w5y * dw5y_dq[k];
         diw6z_dq[k] = 0.000_000_238_761_041_672_824_3 * dw5y_dq[k];
         diw5x_dq[k] = 0.011_625_140_195_746_547 * dw5x_dq[k];
         diw5y_dq[k] = 0.011_625_140_195_746_547 * dw5y_dq[k];
-        let t464 = c5 * dac4y_dq[k] - t191[k] * ac4y + t192[k] * ac4z + s5 * dac4z_dq[k];
-        let t465 = c5 * dac4z_dq[k] - t191[k] * ac4z
-            - (t192[k] * ac4y + s5 * dac4y_dq[k]);
-        t466[k] = qd[4] * dw5y_dq[k] + c5 * t463[k] - t191[k] * t411 + t192[k] * dw4z
-            + s5 * ddw4z_dq[k];
-        ddw6z_dq[k] = c5 * ddw4z_dq[k] - t191[k] * dw4z - (t192[k] * t411 + s5 * t463[k])
-            - qd[4] * dw5x_dq[k];
-        let t467 = w5z * dw5x_dq[k] + w5x * dw4x_dq[k] + ddw6z_dq[k];
-        let t468 = w5z * dw5y_dq[k] + w5y * dw4x_dq[k] - t466[k];
-        t469[k] = t464 + 0.321 * t467;
-        dac6z_dq[k] = t465 + 0.321 * t468;
-        t470[k] = da5z_dq[k] - 0.321 * t200[k];
-        t486[k] = t464 + 0.132_104_840_074_462_7 * t467;
-        t487[k] = t465 + 0.132_104_840_074_462_7 * t468;
-    }
-    let mut t193 = [0.0; DOF];
-    let mut t194 = [0.0; DOF];
-    for k in 5..6 {
-        let direction = &DIRECTIONS[k];
-        t193[k] = s6 * direction[5];
-        t194[k] = c6 * direction[5];
+        let t529 = c5 * dac4y_dq[k] + s5 * dac4z_dq[k] + direction[4] * t442;
+        let t530 = c5 * dac4z_dq[k] - direction[4] * t440
+            - (direction[4] * t439 + s5 * dac4y_dq[k]);
+        t531[k] = qd[4] * dw5y_dq[k] + c5 * t528[k] + s5 * ddw4z_dq[k]
+            + direction[4] * t438;
+        ddw6z_dq[k] = c5 * ddw4z_dq[k] - direction[4] * t437
+            - (direction[4] * t436 + s5 * t528[k]) - qd[4] * dw5x_dq[k];
+        let t532 = w5z * dw5x_dq[k] + w5x * dw4x_dq[k] + ddw6z_dq[k];
+        let t533 = w5z * dw5y_dq[k] + w5y * dw4x_dq[k] - t531[k];
+        t534[k] = t529 + 0.321 * t532;
+        dac6z_dq[k] = t530 + 0.321 * t533;
+        t535[k] = da5z_dq[k] - 0.321 * t212[k];
+        t551[k] = t529 + 0.132_104_840_074_462_7 * t532;
+        t552[k] = t530 + 0.132_104_840_074_462_7 * t533;
     }
     let mut dw6x_dq = [0.0; DOF];
     let mut dw6y_dq = [0.0; DOF];
@@ -6720,25 +6764,21 @@ pub fn forward_dynamics_derivatives(
     let mut da7z_dq = [0.0; DOF];
     let mut dac6y_dq = [0.0; DOF];
     let mut ddw7z_dq = [0.0; DOF];
-    let mut t471 = [0.0; DOF];
+    let mut t536 = [0.0; DOF];
     for k in 1..6 {
-        dw6x_dq[k] = c6 * dw4x_dq[k] - w5z * t193[k] + w5x * t194[k] + s6 * dw5x_dq[k];
-        dw6y_dq[k] = c6 * dw5x_dq[k] - w5x * t193[k] - (w5z * t194[k] + s6 * dw4x_dq[k]);
+        let direction = &DIRECTIONS[k];
+        dw6x_dq[k] = c6 * dw4x_dq[k] + s6 * dw5x_dq[k] + direction[5] * w6y;
+        dw6y_dq[k] = c6 * dw5x_dq[k] - direction[5] * t167
+            - (direction[5] * t166 + s6 * dw4x_dq[k]);
         diw6x_dq[k] = 0.000_001_338_318_470_429_252 * dw6x_dq[k];
         diw6y_dq[k] = 0.000_001_338_318_470_429_252 * dw6y_dq[k];
-        da7z_dq[k] = c6 * t470[k] - t193[k] * t419 + t194[k] * t418 + s6 * t469[k];
-        dac6y_dq[k] = c6 * t469[k] - t193[k] * t418 - (t194[k] * t419 + s6 * t470[k]);
-        ddw7z_dq[k] = qd[5] * dw6y_dq[k] + c6 * ddw5z_dq[k] - t193[k] * dw5z
-            + t194[k] * t414 + s6 * t466[k];
-        t471[k] = c6 * t466[k] - t193[k] * t414 - (t194[k] * dw5z + s6 * ddw5z_dq[k])
-            - qd[5] * dw6x_dq[k];
-    }
-    let mut t195 = [0.0; DOF];
-    let mut t196 = [0.0; DOF];
-    for k in 6..7 {
-        let direction = &DIRECTIONS[k];
-        t195[k] = s7 * direction[6];
-        t196[k] = c7 * direction[6];
+        da7z_dq[k] = c6 * t535[k] + s6 * t534[k] + direction[5] * ac6y;
+        dac6y_dq[k] = c6 * t534[k] - direction[5] * t453
+            - (direction[5] * t452 + s6 * t535[k]);
+        ddw7z_dq[k] = qd[5] * dw6y_dq[k] + c6 * ddw5z_dq[k] + s6 * t531[k]
+            + direction[5] * t451;
+        t536[k] = c6 * t531[k] - direction[5] * t450
+            - (direction[5] * t449 + s6 * ddw5z_dq[k]) - qd[5] * dw6x_dq[k];
     }
     let mut dtau7_dq = [0.0; DOF];
     let mut dtau6_dq = [0.0; DOF];
@@ -6748,220 +6788,214 @@ pub fn forward_dynamics_derivatives(
     let mut dtau2_dq = [0.0; DOF];
     let mut dtau1_dq = [0.0; DOF];
     for k in 1..7 {
-        let dw7x_dq = c7 * dw6y_dq[k] - w6y * t195[k] + w6z * t196[k] + s7 * dw5y_dq[k];
-        let dw7y_dq = c7 * dw5y_dq[k] - w6z * t195[k]
-            - (w6y * t196[k] + s7 * dw6y_dq[k]);
+        let direction = &DIRECTIONS[k];
+        let dw7x_dq = c7 * dw6y_dq[k] + s7 * dw5y_dq[k] + direction[6] * w7y;
+        let dw7y_dq = c7 * dw5y_dq[k] - direction[6] * t171
+            - (direction[6] * t170 + s7 * dw6y_dq[k]);
         let diw7x_dq = 0.001_621_477_704_477_050_3 * dw7x_dq;
         let diw7y_dq = 0.000_281_902_596_986_361_9 * dw7y_dq
             + 0.000_000_000_000_000_000_013_552_527_156_068_805 * dw6x_dq[k];
         let diw7z_dq = 0.000_000_000_000_000_000_013_552_527_156_068_805 * dw7y_dq
             + 0.001_374_660_414_245_979 * dw6x_dq[k];
-        let t472 = qd[6] * dw7y_dq + c7 * t471[k] - t195[k] * t421 + t196[k] * dw6z
-            + s7 * ddw6z_dq[k];
-        let t473 = c7 * ddw6z_dq[k] - t195[k] * dw6z - (t196[k] * t421 + s7 * t471[k])
-            - qd[6] * dw7x_dq;
-        let t474 = c7 * dac6y_dq[k] - t195[k] * ac6y + t196[k] * ac6z + s7 * dac6z_dq[k]
-            + 0.027_397_260_273_972_608 * (w7z * dw7x_dq + w7x * dw6x_dq[k] + t473);
-        let t475 = c7 * dac6z_dq[k] - t195[k] * ac6z
-            - (t196[k] * ac6y + s7 * dac6y_dq[k])
-            + 0.027_397_260_273_972_608 * (w7z * dw7y_dq + w7y * dw6x_dq[k] - t472);
-        let t476 = 0.183_469_010_969_643_94 * t474;
-        let t477 = 0.183_469_010_969_643_94 * t475;
+        let t537 = qd[6] * dw7y_dq + c7 * t536[k] + s7 * ddw6z_dq[k]
+            + direction[6] * t458;
+        let t538 = c7 * ddw6z_dq[k] - direction[6] * t457
+            - (direction[6] * t456 + s7 * t536[k]) - qd[6] * dw7x_dq;
+        let t539 = c7 * dac6y_dq[k] + s7 * dac6z_dq[k] + direction[6] * t461
+            + 0.027_397_260_273_972_608 * (w7z * dw7x_dq + w7x * dw6x_dq[k] + t538);
+        let t540 = c7 * dac6z_dq[k] - direction[6] * t460
+            - (direction[6] * t459 + s7 * dac6y_dq[k])
+            + 0.027_397_260_273_972_608 * (w7z * dw7y_dq + w7y * dw6x_dq[k] - t537);
+        let t541 = 0.183_469_010_969_643_94 * t539;
+        let t542 = 0.183_469_010_969_643_94 * t540;
         dtau7_dq[k] = iw7y * dw7x_dq + w7x * diw7y_dq - (iw7x * dw7y_dq + w7y * diw7x_dq)
-            + 0.000_000_000_000_000_000_013_552_527_156_068_805 * t473
+            + 0.000_000_000_000_000_000_013_552_527_156_068_805 * t538
             + 0.001_374_660_414_245_979 * ddw7z_dq[k];
-        let t478 = iw7z * dw7y_dq + w7y * diw7z_dq - (iw7y * dw6x_dq[k] + w7z * diw7y_dq)
-            + 0.001_621_477_704_477_050_3 * t472 - 0.005_026_548_245_743_671 * t475;
-        let t479 = iw7x * dw6x_dq[k] + w7z * diw7x_dq - (iw7z * dw7x_dq + w7x * diw7z_dq)
-            + 0.000_281_902_596_986_361_9 * t473
+        let t543 = iw7z * dw7y_dq + w7y * diw7z_dq - (iw7y * dw6x_dq[k] + w7z * diw7y_dq)
+            + 0.001_621_477_704_477_050_3 * t537 - 0.005_026_548_245_743_671 * t540;
+        let t544 = iw7x * dw6x_dq[k] + w7z * diw7x_dq - (iw7z * dw7x_dq + w7x * diw7z_dq)
+            + 0.000_281_902_596_986_361_9 * t538
             + 0.000_000_000_000_000_000_013_552_527_156_068_805 * ddw7z_dq[k]
-            + 0.005_026_548_245_743_671 * t474;
-        let t480 = 0.183_469_010_969_643_94
+            + 0.005_026_548_245_743_671 * t539;
+        let t545 = 0.183_469_010_969_643_94
             * (da7z_dq[k]
                 - 0.027_397_260_273_972_608
                     * (2.0 * w7x * dw7x_dq + 2.0 * w7y * dw7y_dq))
             + 0.005_026_548_245_743_67 * da7z_dq[k];
-        let t481 = c7 * t476 - t195[k] * t426 - (t196[k] * t427 + s7 * t477)
+        let t546 = c7 * t541 - direction[6] * t471 - (direction[6] * t472 + s7 * t542)
             + 0.005_026_548_245_743_67 * dac6y_dq[k];
-        let t482 = t196[k] * t426 + s7 * t476 + c7 * t477 - t195[k] * t427
+        let t547 = s7 * t541 + c7 * t542 + direction[6] * t470
             + 0.005_026_548_245_743_67 * dac6z_dq[k];
-        let t483 = dtau7_dq[k] + iw6z * dw6y_dq[k] + w6y * diw6z_dq[k]
+        let t548 = dtau7_dq[k] + iw6z * dw6y_dq[k] + w6y * diw6z_dq[k]
             - (iw6y * dw5y_dq[k] + w6z * diw6y_dq[k])
             + 0.000_001_338_318_470_429_252 * ddw7z_dq[k];
-        let t484 = c7 * t478 - t195[k] * t428 - (t196[k] * t429 + s7 * t479)
+        let t549 = c7 * t543 - direction[6] * t474 - (direction[6] * t475 + s7 * t544)
             + iw6x * dw5y_dq[k] + w6z * diw6x_dq[k]
             - (iw6z * dw6x_dq[k] + w6x * diw6z_dq[k])
-            + 0.000_001_338_318_470_429_252 * t471[k];
-        dtau6_dq[k] = t196[k] * t428 + s7 * t478 + c7 * t479 - t195[k] * t429
-            + iw6y * dw6x_dq[k] + w6x * diw6y_dq[k]
-            - (iw6x * dw6y_dq[k] + w6y * diw6x_dq[k])
+            + 0.000_001_338_318_470_429_252 * t536[k];
+        dtau6_dq[k] = s7 * t543 + c7 * t544 + direction[6] * t473 + iw6y * dw6x_dq[k]
+            + w6x * diw6y_dq[k] - (iw6x * dw6y_dq[k] + w6y * diw6x_dq[k])
             + 0.000_000_238_761_041_672_824_3 * ddw6z_dq[k];
-        let t485 = t194[k] * t430 + s6 * t480 + c6 * t481 - t193[k] * t431;
-        let t488 = t485 + 0.928_183_549_503_104_3 * t486[k];
-        let t489 = t482 + 0.928_183_549_503_104_3 * t487[k];
-        let t490 = t194[k] * t433 + s6 * t483 + c6 * t484 - t193[k] * t434 - 0.321 * t482
+        let t550 = s6 * t545 + c6 * t546 + direction[5] * t481;
+        let t553 = t550 + 0.928_183_549_503_104_3 * t551[k];
+        let t554 = t547 + 0.928_183_549_503_104_3 * t552[k];
+        let t555 = s6 * t548 + c6 * t549 + direction[5] * t485 - 0.321 * t547
             + iw5z * dw5y_dq[k] + w5y * diw5z_dq[k]
             - (iw5y * dw4x_dq[k] + w5z * diw5y_dq[k])
-            + 0.011_625_140_195_746_547 * t466[k] - 0.122_617_539_366_854_72 * t487[k];
-        let t491 = dtau6_dq[k] + 0.321 * t485 + iw5x * dw4x_dq[k] + w5z * diw5x_dq[k]
+            + 0.011_625_140_195_746_547 * t531[k] - 0.122_617_539_366_854_72 * t552[k];
+        let t556 = dtau6_dq[k] + 0.321 * t550 + iw5x * dw4x_dq[k] + w5z * diw5x_dq[k]
             - (iw5z * dw5x_dq[k] + w5x * diw5z_dq[k])
             + 0.011_625_140_195_746_547 * ddw6z_dq[k]
-            + 0.122_617_539_366_854_72 * t486[k];
-        dtau5_dq[k] = c6 * t483 - t193[k] * t433 - (t194[k] * t434 + s6 * t484)
+            + 0.122_617_539_366_854_72 * t551[k];
+        dtau5_dq[k] = c6 * t548 - direction[5] * t486 - (direction[5] * t487 + s6 * t549)
             + iw5y * dw5x_dq[k] + w5x * diw5y_dq[k]
             - (iw5x * dw5y_dq[k] + w5y * diw5x_dq[k])
             + 0.001_030_833_518_662_824_2 * ddw5z_dq[k];
-        let t492 = t192[k] * t438 + s5 * t488 + c5 * t489 - t191[k] * t439
+        let t557 = s5 * t553 + c5 * t554 + direction[4] * t494
             + 0.407_150_407_905_237_15 * dac4z_dq[k];
-        let t493 = dtau5_dq[k] + iw4z * dw4y_dq[k] + w4y * diw4z_dq[k]
+        let t558 = dtau5_dq[k] + iw4z * dw4y_dq[k] + w4y * diw4z_dq[k]
             - (iw4y * dw3y_dq[k] + w4z * diw4y_dq[k])
             + 0.000_883_968_774_496_481_5 * ddw5z_dq[k];
-        let t494 = c5 * t490 - t191[k] * t440 - (t192[k] * t441 + s5 * t491)
+        let t559 = c5 * t555 - direction[4] * t498 - (direction[4] * t499 + s5 * t556)
             + iw4x * dw3y_dq[k] + w4z * diw4x_dq[k]
             - (iw4z * dw4x_dq[k] + w4x * diw4z_dq[k])
-            + 0.000_883_968_774_496_481_5 * t463[k];
-        dtau4_dq[k] = t192[k] * t440 + s5 * t490 + c5 * t491 - t191[k] * t441
-            + iw4y * dw4x_dq[k] + w4x * diw4y_dq[k]
-            - (iw4x * dw4y_dq[k] + w4y * diw4x_dq[k])
+            + 0.000_883_968_774_496_481_5 * t528[k];
+        dtau4_dq[k] = s5 * t555 + c5 * t556 + direction[4] * t497 + iw4y * dw4x_dq[k]
+            + w4x * diw4y_dq[k] - (iw4x * dw4y_dq[k] + w4y * diw4x_dq[k])
             + 0.000_635_154_636_332_17 * ddw4z_dq[k];
-        let t495 = t190[k] * t442
-            + s4
-                * (c6 * t480 - t193[k] * t430 - (t194[k] * t431 + s6 * t481)
-                    + 0.928_183_549_503_104_3
-                        * (da5z_dq[k] - 0.132_104_840_074_462_7 * t200[k])
-                    + 0.407_150_407_905_237_15 * da5z_dq[k])
+        let t561 = s4
+            * (c6 * t545 - direction[5] * t482 - (direction[5] * t483 + s6 * t546)
+                + 0.928_183_549_503_104_3
+                    * (da5z_dq[k] - 0.132_104_840_074_462_7 * t212[k])
+                + 0.407_150_407_905_237_15 * da5z_dq[k])
             + c4
-                * (c5 * t488 - t191[k] * t438 - (t192[k] * t439 + s5 * t489)
-                    + 0.407_150_407_905_237_15 * dac4y_dq[k]) - t189[k] * t443;
-        let t498 = t190[k] * t445 + s4 * t493 + c4 * t494 - t189[k] * t446 - 0.4 * t492
-            + iw3z * dw3y_dq[k] - w3y * t201[k] - (w3z * diw3y_dq[k] - iw3y * t197[k])
-            + 0.036_631_873_645_480_16 * t459[k] - 0.325_720_326_324_189_8 * t497[k];
-        let t499 = dtau4_dq[k] + 0.4 * t495 + w3z * diw3x_dq[k] - iw3x * t197[k]
-            - (iw3z * dw3x_dq[k] - w3x * t201[k])
-            + 0.036_631_873_645_480_16 * ddw4z_dq[k] + 0.325_720_326_324_189_8 * t496[k];
-        dtau3_dq[k] = c4 * t493 - t189[k] * t445 - (t190[k] * t446 + s4 * t494)
+                * (c5 * t553 - direction[4] * t495 - (direction[4] * t496 + s5 * t554)
+                    + 0.407_150_407_905_237_15 * dac4y_dq[k]) + direction[3] * t560;
+        let t565 = s4 * t558 + c4 * t559 + direction[3] * t506 - 0.4 * t557
+            + iw3z * dw3y_dq[k] - direction[1] * t214
+            - (w3z * diw3y_dq[k] - direction[1] * t215)
+            + 0.036_631_873_645_480_16 * t522[k] - 0.325_720_326_324_189_8 * t563[k];
+        let t566 = dtau4_dq[k] + 0.4 * t561 + w3z * diw3x_dq[k] - direction[1] * t216
+            - (iw3z * dw3x_dq[k] - direction[1] * t217)
+            + 0.036_631_873_645_480_16 * ddw4z_dq[k] + 0.325_720_326_324_189_8 * t562[k];
+        dtau3_dq[k] = c4 * t558 - direction[3] * t507 - (direction[3] * t508 + s4 * t559)
             + iw3y * dw3x_dq[k] + w3x * diw3y_dq[k]
-            - (iw3x * dw3y_dq[k] + w3y * diw3x_dq[k])
-            + 0.002_850_454_979_196_319_6 * ddw3z_dq[k];
-        dtau2_dq[k] = t182 * t197[k] + w2x * t203[k] - (t137 * t202[k] - t181 * t198[k])
-            + t188[k] * t452 + s3 * t498 + c3 * t499 - t187[k] * t453;
+            - (iw3x * dw3y_dq[k] + w3y * diw3x_dq[k]) + direction[1] * t564;
+        dtau2_dq[k] = s3 * t565 + c3 * t566 + direction[2] * t513;
         dtau1_dq[k] = 0.1
-            * (t188[k] * t450 + s3 * (t495 + 1.714_052_951_798_591_2 * t496[k])
-                + c3 * (t492 + 1.714_052_951_798_591_2 * t497[k]) - t187[k] * t451)
-            - (t186[k] * t454
-                + s2
-                    * (dtau3_dq[k] + iw2z * t198[k] - qd[1] * t203[k]
-                        + 0.038_013_271_108_436_51 * ddw3z_dq[k])
+            * (s3 * (t561 + 1.714_052_951_798_591_2 * t562[k])
+                + c3 * (t557 + 1.714_052_951_798_591_2 * t563[k]) + direction[2] * t567)
+            - (s2 * (dtau3_dq[k] + direction[1] * t516)
                 + c2
-                    * (c3 * t498 - t187[k] * t452 - (t188[k] * t453 + s3 * t499)
-                        + iw2z * t197[k] - qd[1] * t202[k]
-                        + 0.038_013_271_108_436_51 * t456[k]) - t185[k] * t455);
+                    * (c3 * t565 - direction[2] * t514
+                        - (direction[2] * t515 + s3 * t566) + direction[1] * t568)
+                + direction[1] * t569);
     }
-    let t500 = l21 * dtau1_dq[1] - dtau2_dq[1];
-    let t501 = l31 * dtau1_dq[1] - dtau3_dq[1] - l32 * t500;
-    let t502 = l41 * dtau1_dq[1] - dtau4_dq[1] - l42 * t500 - l43 * t501;
-    let t503 = l51 * dtau1_dq[1] - dtau5_dq[1] - l52 * t500 - l53 * t501 - l54 * t502;
-    let t504 = l61 * dtau1_dq[1] - dtau6_dq[1] - l62 * t500 - l63 * t501 - l64 * t502
-        - l65 * t503;
+    let t570 = l21 * dtau1_dq[1] - dtau2_dq[1];
+    let t571 = l31 * dtau1_dq[1] - dtau3_dq[1] - l32 * t570;
+    let t572 = l41 * dtau1_dq[1] - dtau4_dq[1] - l42 * t570 - l43 * t571;
+    let t573 = l51 * dtau1_dq[1] - dtau5_dq[1] - l52 * t570 - l53 * t571 - l54 * t572;
+    let t574 = l61 * dtau1_dq[1] - dtau6_dq[1] - l62 * t570 - l63 * t571 - l64 * t572
+        - l65 * t573;
     let dqdd7_dq2 = dqdd7_dtau7
-        * (l71 * dtau1_dq[1] - dtau7_dq[1] - l72 * t500 - l73 * t501 - l74 * t502
-            - l75 * t503 - l76 * t504);
-    let dqdd6_dq2 = inv_d6 * t504 - l76 * dqdd7_dq2;
-    let dqdd5_dq2 = inv_d5 * t503 - l65 * dqdd6_dq2 - l75 * dqdd7_dq2;
-    let dqdd4_dq2 = inv_d4 * t502 - l54 * dqdd5_dq2 - l64 * dqdd6_dq2 - l74 * dqdd7_dq2;
-    let dqdd3_dq2 = inv_d3 * t501 - l43 * dqdd4_dq2 - l53 * dqdd5_dq2 - l63 * dqdd6_dq2
+        * (l71 * dtau1_dq[1] - dtau7_dq[1] - l72 * t570 - l73 * t571 - l74 * t572
+            - l75 * t573 - l76 * t574);
+    let dqdd6_dq2 = inv_d6 * t574 - l76 * dqdd7_dq2;
+    let dqdd5_dq2 = inv_d5 * t573 - l65 * dqdd6_dq2 - l75 * dqdd7_dq2;
+    let dqdd4_dq2 = inv_d4 * t572 - l54 * dqdd5_dq2 - l64 * dqdd6_dq2 - l74 * dqdd7_dq2;
+    let dqdd3_dq2 = inv_d3 * t571 - l43 * dqdd4_dq2 - l53 * dqdd5_dq2 - l63 * dqdd6_dq2
         - l73 * dqdd7_dq2;
-    let dqdd2_dq2 = inv_d2 * t500 - l32 * dqdd3_dq2 - l42 * dqdd4_dq2 - l52 * dqdd5_dq2
+    let dqdd2_dq2 = inv_d2 * t570 - l32 * dqdd3_dq2 - l42 * dqdd4_dq2 - l52 * dqdd5_dq2
         - l62 * dqdd6_dq2 - l72 * dqdd7_dq2;
     let dqdd1_dq2 = -inv_d1 * dtau1_dq[1] - l21 * dqdd2_dq2 - l31 * dqdd3_dq2
         - l41 * dqdd4_dq2 - l51 * dqdd5_dq2 - l61 * dqdd6_dq2 - l71 * dqdd7_dq2;
-    let t505 = l21 * dtau1_dq[2] - dtau2_dq[2];
-    let t506 = l31 * dtau1_dq[2] - dtau3_dq[2] - l32 * t505;
-    let t507 = l41 * dtau1_dq[2] - dtau4_dq[2] - l42 * t505 - l43 * t506;
-    let t508 = l51 * dtau1_dq[2] - dtau5_dq[2] - l52 * t505 - l53 * t506 - l54 * t507;
-    let t509 = l61 * dtau1_dq[2] - dtau6_dq[2] - l62 * t505 - l63 * t506 - l64 * t507
-        - l65 * t508;
+    let t575 = l21 * dtau1_dq[2] - dtau2_dq[2];
+    let t576 = l31 * dtau1_dq[2] - dtau3_dq[2] - l32 * t575;
+    let t577 = l41 * dtau1_dq[2] - dtau4_dq[2] - l42 * t575 - l43 * t576;
+    let t578 = l51 * dtau1_dq[2] - dtau5_dq[2] - l52 * t575 - l53 * t576 - l54 * t577;
+    let t579 = l61 * dtau1_dq[2] - dtau6_dq[2] - l62 * t575 - l63 * t576 - l64 * t577
+        - l65 * t578;
     let dqdd7_dq3 = dqdd7_dtau7
-        * (l71 * dtau1_dq[2] - dtau7_dq[2] - l72 * t505 - l73 * t506 - l74 * t507
-            - l75 * t508 - l76 * t509);
-    let dqdd6_dq3 = inv_d6 * t509 - l76 * dqdd7_dq3;
-    let dqdd5_dq3 = inv_d5 * t508 - l65 * dqdd6_dq3 - l75 * dqdd7_dq3;
-    let dqdd4_dq3 = inv_d4 * t507 - l54 * dqdd5_dq3 - l64 * dqdd6_dq3 - l74 * dqdd7_dq3;
-    let dqdd3_dq3 = inv_d3 * t506 - l43 * dqdd4_dq3 - l53 * dqdd5_dq3 - l63 * dqdd6_dq3
+        * (l71 * dtau1_dq[2] - dtau7_dq[2] - l72 * t575 - l73 * t576 - l74 * t577
+            - l75 * t578 - l76 * t579);
+    let dqdd6_dq3 = inv_d6 * t579 - l76 * dqdd7_dq3;
+    let dqdd5_dq3 = inv_d5 * t578 - l65 * dqdd6_dq3 - l75 * dqdd7_dq3;
+    let dqdd4_dq3 = inv_d4 * t577 - l54 * dqdd5_dq3 - l64 * dqdd6_dq3 - l74 * dqdd7_dq3;
+    let dqdd3_dq3 = inv_d3 * t576 - l43 * dqdd4_dq3 - l53 * dqdd5_dq3 - l63 * dqdd6_dq3
         - l73 * dqdd7_dq3;
-    let dqdd2_dq3 = inv_d2 * t505 - l32 * dqdd3_dq3 - l42 * dqdd4_dq3 - l52 * dqdd5_dq3
+    let dqdd2_dq3 = inv_d2 * t575 - l32 * dqdd3_dq3 - l42 * dqdd4_dq3 - l52 * dqdd5_dq3
         - l62 * dqdd6_dq3 - l72 * dqdd7_dq3;
     let dqdd1_dq3 = -inv_d1 * dtau1_dq[2] - l21 * dqdd2_dq3 - l31 * dqdd3_dq3
         - l41 * dqdd4_dq3 - l51 * dqdd5_dq3 - l61 * dqdd6_dq3 - l71 * dqdd7_dq3;
-    let t510 = l21 * dtau1_dq[3] - dtau2_dq[3];
-    let t511 = l31 * dtau1_dq[3] - dtau3_dq[3] - l32 * t510;
-    let t512 = l41 * dtau1_dq[3] - dtau4_dq[3] - l42 * t510 - l43 * t511;
-    let t513 = l51 * dtau1_dq[3] - dtau5_dq[3] - l52 * t510 - l53 * t511 - l54 * t512;
-    let t514 = l61 * dtau1_dq[3] - dtau6_dq[3] - l62 * t510 - l63 * t511 - l64 * t512
-        - l65 * t513;
+    let t580 = l21 * dtau1_dq[3] - dtau2_dq[3];
+    let t581 = l31 * dtau1_dq[3] - dtau3_dq[3] - l32 * t580;
+    let t582 = l41 * dtau1_dq[3] - dtau4_dq[3] - l42 * t580 - l43 * t581;
+    let t583 = l51 * dtau1_dq[3] - dtau5_dq[3] - l52 * t580 - l53 * t581 - l54 * t582;
+    let t584 = l61 * dtau1_dq[3] - dtau6_dq[3] - l62 * t580 - l63 * t581 - l64 * t582
+        - l65 * t583;
     let dqdd7_dq4 = dqdd7_dtau7
-        * (l71 * dtau1_dq[3] - dtau7_dq[3] - l72 * t510 - l73 * t511 - l74 * t512
-            - l75 * t513 - l76 * t514);
-    let dqdd6_dq4 = inv_d6 * t514 - l76 * dqdd7_dq4;
-    let dqdd5_dq4 = inv_d5 * t513 - l65 * dqdd6_dq4 - l75 * dqdd7_dq4;
-    let dqdd4_dq4 = inv_d4 * t512 - l54 * dqdd5_dq4 - l64 * dqdd6_dq4 - l74 * dqdd7_dq4;
-    let dqdd3_dq4 = inv_d3 * t511 - l43 * dqdd4_dq4 - l53 * dqdd5_dq4 - l63 * dqdd6_dq4
+        * (l71 * dtau1_dq[3] - dtau7_dq[3] - l72 * t580 - l73 * t581 - l74 * t582
+            - l75 * t583 - l76 * t584);
+    let dqdd6_dq4 = inv_d6 * t584 - l76 * dqdd7_dq4;
+    let dqdd5_dq4 = inv_d5 * t583 - l65 * dqdd6_dq4 - l75 * dqdd7_dq4;
+    let dqdd4_dq4 = inv_d4 * t582 - l54 * dqdd5_dq4 - l64 * dqdd6_dq4 - l74 * dqdd7_dq4;
+    let dqdd3_dq4 = inv_d3 * t581 - l43 * dqdd4_dq4 - l53 * dqdd5_dq4 - l63 * dqdd6_dq4
         - l73 * dqdd7_dq4;
-    let dqdd2_dq4 = inv_d2 * t510 - l32 * dqdd3_dq4 - l42 * dqdd4_dq4 - l52 * dqdd5_dq4
+    let dqdd2_dq4 = inv_d2 * t580 - l32 * dqdd3_dq4 - l42 * dqdd4_dq4 - l52 * dqdd5_dq4
         - l62 * dqdd6_dq4 - l72 * dqdd7_dq4;
     let dqdd1_dq4 = -inv_d1 * dtau1_dq[3] - l21 * dqdd2_dq4 - l31 * dqdd3_dq4
         - l41 * dqdd4_dq4 - l51 * dqdd5_dq4 - l61 * dqdd6_dq4 - l71 * dqdd7_dq4;
-    let t515 = l21 * dtau1_dq[4] - dtau2_dq[4];
-    let t516 = l31 * dtau1_dq[4] - dtau3_dq[4] - l32 * t515;
-    let t517 = l41 * dtau1_dq[4] - dtau4_dq[4] - l42 * t515 - l43 * t516;
-    let t518 = l51 * dtau1_dq[4] - dtau5_dq[4] - l52 * t515 - l53 * t516 - l54 * t517;
-    let t519 = l61 * dtau1_dq[4] - dtau6_dq[4] - l62 * t515 - l63 * t516 - l64 * t517
-        - l65 * t518;
+    let t585 = l21 * dtau1_dq[4] - dtau2_dq[4];
+    let t586 = l31 * dtau1_dq[4] - dtau3_dq[4] - l32 * t585;
+    let t587 = l41 * dtau1_dq[4] - dtau4_dq[4] - l42 * t585 - l43 * t586;
+    let t588 = l51 * dtau1_dq[4] - dtau5_dq[4] - l52 * t585 - l53 * t586 - l54 * t587;
+    let t589 = l61 * dtau1_dq[4] - dtau6_dq[4] - l62 * t585 - l63 * t586 - l64 * t587
+        - l65 * t588;
     let dqdd7_dq5 = dqdd7_dtau7
-        * (l71 * dtau1_dq[4] - dtau7_dq[4] - l72 * t515 - l73 * t516 - l74 * t517
-            - l75 * t518 - l76 * t519);
-    let dqdd6_dq5 = inv_d6 * t519 - l76 * dqdd7_dq5;
-    let dqdd5_dq5 = inv_d5 * t518 - l65 * dqdd6_dq5 - l75 * dqdd7_dq5;
-    let dqdd4_dq5 = inv_d4 * t517 - l54 * dqdd5_dq5 - l64 * dqdd6_dq5 - l74 * dqdd7_dq5;
-    let dqdd3_dq5 = inv_d3 * t516 - l43 * dqdd4_dq5 - l53 * dqdd5_dq5 - l63 * dqdd6_dq5
+        * (l71 * dtau1_dq[4] - dtau7_dq[4] - l72 * t585 - l73 * t586 - l74 * t587
+            - l75 * t588 - l76 * t589);
+    let dqdd6_dq5 = inv_d6 * t589 - l76 * dqdd7_dq5;
+    let dqdd5_dq5 = inv_d5 * t588 - l65 * dqdd6_dq5 - l75 * dqdd7_dq5;
+    let dqdd4_dq5 = inv_d4 * t587 - l54 * dqdd5_dq5 - l64 * dqdd6_dq5 - l74 * dqdd7_dq5;
+    let dqdd3_dq5 = inv_d3 * t586 - l43 * dqdd4_dq5 - l53 * dqdd5_dq5 - l63 * dqdd6_dq5
         - l73 * dqdd7_dq5;
-    let dqdd2_dq5 = inv_d2 * t515 - l32 * dqdd3_dq5 - l42 * dqdd4_dq5 - l52 * dqdd5_dq5
+    let dqdd2_dq5 = inv_d2 * t585 - l32 * dqdd3_dq5 - l42 * dqdd4_dq5 - l52 * dqdd5_dq5
         - l62 * dqdd6_dq5 - l72 * dqdd7_dq5;
     let dqdd1_dq5 = -inv_d1 * dtau1_dq[4] - l21 * dqdd2_dq5 - l31 * dqdd3_dq5
         - l41 * dqdd4_dq5 - l51 * dqdd5_dq5 - l61 * dqdd6_dq5 - l71 * dqdd7_dq5;
-    let t520 = l21 * dtau1_dq[5] - dtau2_dq[5];
-    let t521 = l31 * dtau1_dq[5] - dtau3_dq[5] - l32 * t520;
-    let t522 = l41 * dtau1_dq[5] - dtau4_dq[5] - l42 * t520 - l43 * t521;
-    let t523 = l51 * dtau1_dq[5] - dtau5_dq[5] - l52 * t520 - l53 * t521 - l54 * t522;
-    let t524 = l61 * dtau1_dq[5] - dtau6_dq[5] - l62 * t520 - l63 * t521 - l64 * t522
-        - l65 * t523;
+    let t590 = l21 * dtau1_dq[5] - dtau2_dq[5];
+    let t591 = l31 * dtau1_dq[5] - dtau3_dq[5] - l32 * t590;
+    let t592 = l41 * dtau1_dq[5] - dtau4_dq[5] - l42 * t590 - l43 * t591;
+    let t593 = l51 * dtau1_dq[5] - dtau5_dq[5] - l52 * t590 - l53 * t591 - l54 * t592;
+    let t594 = l61 * dtau1_dq[5] - dtau6_dq[5] - l62 * t590 - l63 * t591 - l64 * t592
+        - l65 * t593;
     let dqdd7_dq6 = dqdd7_dtau7
-        * (l71 * dtau1_dq[5] - dtau7_dq[5] - l72 * t520 - l73 * t521 - l74 * t522
-            - l75 * t523 - l76 * t524);
-    let dqdd6_dq6 = inv_d6 * t524 - l76 * dqdd7_dq6;
-    let dqdd5_dq6 = inv_d5 * t523 - l65 * dqdd6_dq6 - l75 * dqdd7_dq6;
-    let dqdd4_dq6 = inv_d4 * t522 - l54 * dqdd5_dq6 - l64 * dqdd6_dq6 - l74 * dqdd7_dq6;
-    let dqdd3_dq6 = inv_d3 * t521 - l43 * dqdd4_dq6 - l53 * dqdd5_dq6 - l63 * dqdd6_dq6
+        * (l71 * dtau1_dq[5] - dtau7_dq[5] - l72 * t590 - l73 * t591 - l74 * t592
+            - l75 * t593 - l76 * t594);
+    let dqdd6_dq6 = inv_d6 * t594 - l76 * dqdd7_dq6;
+    let dqdd5_dq6 = inv_d5 * t593 - l65 * dqdd6_dq6 - l75 * dqdd7_dq6;
+    let dqdd4_dq6 = inv_d4 * t592 - l54 * dqdd5_dq6 - l64 * dqdd6_dq6 - l74 * dqdd7_dq6;
+    let dqdd3_dq6 = inv_d3 * t591 - l43 * dqdd4_dq6 - l53 * dqdd5_dq6 - l63 * dqdd6_dq6
         - l73 * dqdd7_dq6;
-    let dqdd2_dq6 = inv_d2 * t520 - l32 * dqdd3_dq6 - l42 * dqdd4_dq6 - l52 * dqdd5_dq6
+    let dqdd2_dq6 = inv_d2 * t590 - l32 * dqdd3_dq6 - l42 * dqdd4_dq6 - l52 * dqdd5_dq6
         - l62 * dqdd6_dq6 - l72 * dqdd7_dq6;
     let dqdd1_dq6 = -inv_d1 * dtau1_dq[5] - l21 * dqdd2_dq6 - l31 * dqdd3_dq6
         - l41 * dqdd4_dq6 - l51 * dqdd5_dq6 - l61 * dqdd6_dq6 - l71 * dqdd7_dq6;
-    let t525 = l21 * dtau1_dq[6] - dtau2_dq[6];
-    let t526 = l31 * dtau1_dq[6] - dtau3_dq[6] - l32 * t525;
-    let t527 = l41 * dtau1_dq[6] - dtau4_dq[6] - l42 * t525 - l43 * t526;
-    let t528 = l51 * dtau1_dq[6] - dtau5_dq[6] - l52 * t525 - l53 * t526 - l54 * t527;
-    let t529 = l61 * dtau1_dq[6] - dtau6_dq[6] - l62 * t525 - l63 * t526 - l64 * t527
-        - l65 * t528;
+    let t595 = l21 * dtau1_dq[6] - dtau2_dq[6];
+    let t596 = l31 * dtau1_dq[6] - dtau3_dq[6] - l32 * t595;
+    let t597 = l41 * dtau1_dq[6] - dtau4_dq[6] - l42 * t595 - l43 * t596;
+    let t598 = l51 * dtau1_dq[6] - dtau5_dq[6] - l52 * t595 - l53 * t596 - l54 * t597;
+    let t599 = l61 * dtau1_dq[6] - dtau6_dq[6] - l62 * t595 - l63 * t596 - l64 * t597
+        - l65 * t598;
     let dqdd7_dq7 = dqdd7_dtau7
-        * (l71 * dtau1_dq[6] - dtau7_dq[6] - l72 * t525 - l73 * t526 - l74 * t527
-            - l75 * t528 - l76 * t529);
-    let dqdd6_dq7 = inv_d6 * t529 - l76 * dqdd7_dq7;
-    let dqdd5_dq7 = inv_d5 * t528 - l65 * dqdd6_dq7 - l75 * dqdd7_dq7;
-    let dqdd4_dq7 = inv_d4 * t527 - l54 * dqdd5_dq7 - l64 * dqdd6_dq7 - l74 * dqdd7_dq7;
-    let dqdd3_dq7 = inv_d3 * t526 - l43 * dqdd4_dq7 - l53 * dqdd5_dq7 - l63 * dqdd6_dq7
+        * (l71 * dtau1_dq[6] - dtau7_dq[6] - l72 * t595 - l73 * t596 - l74 * t597
+            - l75 * t598 - l76 * t599);
+    let dqdd6_dq7 = inv_d6 * t599 - l76 * dqdd7_dq7;
+    let dqdd5_dq7 = inv_d5 * t598 - l65 * dqdd6_dq7 - l75 * dqdd7_dq7;
+    let dqdd4_dq7 = inv_d4 * t597 - l54 * dqdd5_dq7 - l64 * dqdd6_dq7 - l74 * dqdd7_dq7;
+    let dqdd3_dq7 = inv_d3 * t596 - l43 * dqdd4_dq7 - l53 * dqdd5_dq7 - l63 * dqdd6_dq7
         - l73 * dqdd7_dq7;
-    let dqdd2_dq7 = inv_d2 * t525 - l32 * dqdd3_dq7 - l42 * dqdd4_dq7 - l52 * dqdd5_dq7
+    let dqdd2_dq7 = inv_d2 * t595 - l32 * dqdd3_dq7 - l42 * dqdd4_dq7 - l52 * dqdd5_dq7
         - l62 * dqdd6_dq7 - l72 * dqdd7_dq7;
     let dqdd1_dq7 = -inv_d1 * dtau1_dq[6] - l21 * dqdd2_dq7 - l31 * dqdd3_dq7
         - l41 * dqdd4_dq7 - l51 * dqdd5_dq7 - l61 * dqdd6_dq7 - l71 * dqdd7_dq7;

@@ -381,12 +381,38 @@ impl Graph {
             }
         }
         let mut operands = Vec::new();
+        // Terms along one direction of a loop, `pᵢ · d` with every `pᵢ` outside the loops, are
+        // one term `(Σ pᵢ) · d` ([`Graph::seeded_product`]).
+        let mut along: BTreeMap<Id, Vec<Id>> = BTreeMap::new();
         for (base, (c, largest)) in like {
             // A sum that cancels to within rounding of its parts is zero.
             if c.abs() > 8.0 * f64::EPSILON * largest {
                 let k = self.constant(c);
-                operands.push(self.mul(&[k, base]));
+                let term = self.mul(&[k, base]);
+                match self.seed(base) {
+                    Some((rest, direction)) if !rest.is_empty() => along.entry(direction).or_default().push(term),
+                    _ => operands.push(term),
+                }
             }
+        }
+        for (direction, terms) in along {
+            if let [term] = terms[..] {
+                operands.push(term);
+                continue;
+            }
+            let parts: Vec<Id> = terms
+                .iter()
+                .map(|&term| {
+                    let (c, base) = self.scaled(term);
+                    let (rest, _) = self.seed(base).expect("grouped as a seed");
+                    let k = self.constant(c);
+                    let mut factors = rest;
+                    factors.push(k);
+                    self.mul(&factors)
+                })
+                .collect();
+            let p = self.add(&parts);
+            operands.push(self.mul(&[p, direction]));
         }
         if constant != 0.0 {
             operands.push(self.constant(constant));
@@ -435,6 +461,9 @@ impl Graph {
         if constant == 0.0 {
             return self.constant(0.0);
         }
+        if let Some(product) = self.seeded_product(&operands, constant) {
+            return product;
+        }
         operands.sort_by(|&a, &b| self.reading_order(a, b));
         // A constant times a scaled node folds the constants: `c · (k · x)` is `(c k) · x`.
         if let [single] = operands[..]
@@ -467,6 +496,46 @@ impl Graph {
                 if constant < 0.0 { self.intern(Node::Neg(scaled)) } else { scaled }
             }
         }
+    }
+
+    /// `x` as `(p, d)` with `x = p · d`, `d` a loop's direction (`Input(Arg::Direction, j)`)
+    /// and `p` the rest of the product, which depends on no direction: a seed of a
+    /// derivative along the directions (`c2 · d₁`, the derivative of `s2`) and what a product
+    /// of it with values outside the loops is.
+    fn seed(&self, x: Id) -> Option<(Vec<Id>, Id)> {
+        let is_direction = |id: Id| matches!(self.node(id), Node::Input(Arg::Direction, _));
+        match self.node(x) {
+            Node::Input(Arg::Direction, _) => Some((Vec::new(), x)),
+            Node::Mul(ops) => {
+                let mut directions = ops.iter().copied().filter(|&op| is_direction(op));
+                let direction = directions.next()?;
+                let rest: Vec<Id> = ops.iter().copied().filter(|&op| op != direction).collect();
+                (directions.next().is_none() && rest.iter().all(|&op| self.direction_range(op).is_none()))
+                    .then_some((rest, direction))
+            }
+            _ => None,
+        }
+    }
+
+    /// A product of values outside the loops and one seed ([`Graph::seed`]), as the product of
+    /// the values outside the loops times the direction: `w6x · (s7 · d₆)` is `(w6x · s7) · d₆`,
+    /// so that the loop over the directions multiplies once by the direction, and a sum of such
+    /// products along one direction ([`Graph::add`]) once in all. `None` where the product is
+    /// not of that kind, or is already `p · d` with `p` one factor.
+    fn seeded_product(&mut self, operands: &[Id], constant: f64) -> Option<Id> {
+        let (ranged, outside): (Vec<Id>, Vec<Id>) =
+            operands.iter().partition(|&&op| self.direction_range(op).is_some());
+        let [seed] = ranged[..] else { return None };
+        let (mut rest, direction) = self.seed(seed)?;
+        rest.extend(outside);
+        if rest.len() + usize::from(constant.abs() != 1.0) < 2 {
+            return None;
+        }
+        let k = self.constant(constant.abs());
+        rest.push(k);
+        let p = self.mul(&rest);
+        let product = self.mul(&[p, direction]);
+        Some(if constant < 0.0 { self.neg(product) } else { product })
     }
 
     pub fn div(&mut self, a: Id, b: Id) -> Id {
@@ -824,6 +893,40 @@ mod tests {
         };
         assert_eq!(names(&late, c12), names(&early, c12_early));
         assert_eq!(names(&early, c12_early), ["Cos(0) Cos(1)", "Sin(0) Sin(1)"]);
+    }
+
+    #[test]
+    fn a_sum_along_one_direction_multiplies_by_it_once() {
+        // y = x₀ cos q₁ − x₁ sin q₁ (a rotation's row), along a direction: x₀ and x₁ do not
+        // move, so ∂y = −(x₀ sin q₁ + x₁ cos q₁) d₁, the sum outside the loops (no direction
+        // in its range) and one product by the direction in it.
+        let mut g = Graph::new();
+        let (c1, s1) = g.harmonic(&[0, 1]);
+        let (x0, x1) = (g.input(Arg::Qd, 0), g.input(Arg::Qd, 1));
+        let (x0c1, x1s1) = (g.mul(&[x0, c1]), g.mul(&[x1, s1]));
+        let y = g.sub(x0c1, x1s1);
+        let dy = g.directional(&[y], Arg::Q)[0];
+        let d1 = g.input(Arg::Direction, 1);
+        let (_, product) = g.scaled(dy);
+        let Node::Mul(factors) = g.node(product).clone() else { panic!("∂y is a product") };
+        assert!(factors.contains(&d1) && factors.len() == 2, "{:?}", g.node(product));
+        let outside = factors.iter().copied().find(|&f| f != d1).expect("two factors");
+        assert_eq!(g.direction_range(outside), None);
+        assert_eq!(g.direction_range(dy), Some((1, 1)));
+        // The sum, then one product by the direction: not the seeds `c1 d₁`, `s1 d₁` and each
+        // product with one of them (four multiplications).
+        let along = g.op_count_along(&[dy], true);
+        assert_eq!((along.mul, along.add), (3, 1), "{along}");
+        let (q, x) = ([0.2, 0.9], [1.5, -0.4]);
+        let got: Vec<f64> = (0..2)
+            .map(|k| {
+                let entry = g.at(dy, k);
+                g.eval(&[entry], |arg, i| if arg == Arg::Q { q[i] } else { x[i] })[0]
+            })
+            .collect();
+        let expected = -(x[0] * q[1].sin() + x[1] * q[1].cos());
+        assert_eq!(got[0], 0.0);
+        approx::assert_relative_eq!(got[1], expected, max_relative = 1e-15);
     }
 
     #[test]
