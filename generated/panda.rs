@@ -1266,7 +1266,7 @@ pub fn mass_matrix_batch(
 /// 4. `∂M/∂qₖ` by differentiating the graph of `M`, each derivative named after what it differentiates (`dm12_dq3`, `dic2_11_dq3`).
 /// 5. The Christoffel symbols `½ (∂M_ij/∂q_k + ∂M_ik/∂q_j − ∂M_jk/∂q_i)` contracted with `q̇` (`cm11`, …).
 ///
-/// Computed in the unrolled recursion (1282 mul, 993 add, 0 div, 6 trig).
+/// Computed in the unrolled recursion (1100 mul, 993 add, 0 div, 6 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -2009,227 +2009,269 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let dn7at2x_dq7 = c3 * dn7at3x_dq7 - s3 * dn7at3y_dq7;
     let dm27_dq7 = s3 * dn7at3x_dq7 + c3 * dn7at3y_dq7;
     let dm17_dq7 = c2 * dm37_dq7 - s2 * dn7at2x_dq7;
-    let cm11 = 0.5 * qd[1] * dir2_33_dq2 + 0.5 * qd[2] * dir2_33_dq3
-        + 0.5 * qd[3] * dir2_33_dq4 + 0.5 * qd[4] * dir2_33_dq5
-        + 0.5 * qd[5] * dir2_33_dq6 + 0.5 * qd[6] * dir2_33_dq7;
-    let t283 = 0.5 * qd[0] * dir2_33_dq2;
-    let t284 = dm13_dq2 + dm12_dq3;
-    let t285 = dm14_dq2 + dm12_dq4;
-    let t286 = dm15_dq2 + dm12_dq5;
-    let t287 = dm16_dq2 + dm12_dq6;
-    let t288 = dm17_dq2 + dm12_dq7;
-    let cm12 = t283 + qd[1] * dm12_dq2 + 0.5 * qd[2] * t284 + 0.5 * qd[3] * t285
-        + 0.5 * qd[4] * t286 + 0.5 * qd[5] * t287 + 0.5 * qd[6] * t288;
-    let t289 = 0.5 * qd[0] * dir2_33_dq3;
-    let t290 = dm14_dq3 + dm13_dq4;
-    let t291 = dm15_dq3 + dm13_dq5;
-    let t292 = dm16_dq3 + dm13_dq6;
-    let t293 = dm17_dq3 + dm13_dq7;
-    let cm13 = t289 + 0.5 * qd[1] * t284 - qd[2] * t179 + 0.5 * qd[3] * t290
-        + 0.5 * qd[4] * t291 + 0.5 * qd[5] * t292 + 0.5 * qd[6] * t293;
-    let t294 = 0.5 * qd[0] * dir2_33_dq4;
-    let t295 = dm15_dq4 + dm14_dq5;
-    let t296 = dm16_dq4 + dm14_dq6;
-    let t297 = dm17_dq4 + dm14_dq7;
-    let cm14 = t294 + 0.5 * qd[1] * t285 + 0.5 * qd[2] * t290 + qd[3] * dm14_dq4
-        + 0.5 * qd[4] * t295 + 0.5 * qd[5] * t296 + 0.5 * qd[6] * t297;
-    let t298 = 0.5 * qd[0] * dir2_33_dq5;
-    let t299 = dm16_dq5 + dm15_dq6;
-    let t300 = dm17_dq5 + dm15_dq7;
-    let cm15 = t298 + 0.5 * qd[1] * t286 + 0.5 * qd[2] * t291 + 0.5 * qd[3] * t295
-        + qd[4] * dm15_dq5 + 0.5 * qd[5] * t299 + 0.5 * qd[6] * t300;
-    let t301 = 0.5 * qd[0] * dir2_33_dq6;
-    let t302 = dm17_dq6 + dm16_dq7;
-    let cm16 = t301 + 0.5 * qd[1] * t287 + 0.5 * qd[2] * t292 + 0.5 * qd[3] * t296
-        + 0.5 * qd[4] * t299 + qd[5] * dm16_dq6 + 0.5 * qd[6] * t302;
-    let t303 = 0.5 * qd[0] * dir2_33_dq7;
-    let cm17 = t303 + 0.5 * qd[1] * t288 + 0.5 * qd[2] * t293 + 0.5 * qd[3] * t297
-        + 0.5 * qd[4] * t300 + 0.5 * qd[5] * t302 + qd[6] * dm17_dq7;
+    let cm11 = 0.5
+        * (qd[1] * dir2_33_dq2 + qd[2] * dir2_33_dq3 + qd[3] * dir2_33_dq4
+            + qd[4] * dir2_33_dq5 + qd[5] * dir2_33_dq6 + qd[6] * dir2_33_dq7);
+    let t283 = dm13_dq2 + dm12_dq3;
+    let t284 = dm14_dq2 + dm12_dq4;
+    let t285 = dm15_dq2 + dm12_dq5;
+    let t286 = dm16_dq2 + dm12_dq6;
+    let t287 = dm17_dq2 + dm12_dq7;
+    let t288 = qd[0] * dir2_33_dq2;
+    let cm12 = 0.5
+        * (t288 + qd[1] * 2.0 * dm12_dq2 + qd[2] * t283 + qd[3] * t284 + qd[4] * t285
+            + qd[5] * t286 + qd[6] * t287);
+    let t289 = dm14_dq3 + dm13_dq4;
+    let t290 = dm15_dq3 + dm13_dq5;
+    let t291 = dm16_dq3 + dm13_dq6;
+    let t292 = dm17_dq3 + dm13_dq7;
+    let t293 = qd[0] * dir2_33_dq3;
+    let cm13 = 0.5
+        * (t293 + qd[1] * t283 - qd[2] * 2.0 * t179 + qd[3] * t289 + qd[4] * t290
+            + qd[5] * t291 + qd[6] * t292);
+    let t294 = dm15_dq4 + dm14_dq5;
+    let t295 = dm16_dq4 + dm14_dq6;
+    let t296 = dm17_dq4 + dm14_dq7;
+    let t297 = qd[0] * dir2_33_dq4;
+    let cm14 = 0.5
+        * (t297 + qd[1] * t284 + qd[2] * t289 + qd[3] * 2.0 * dm14_dq4 + qd[4] * t294
+            + qd[5] * t295 + qd[6] * t296);
+    let t298 = dm16_dq5 + dm15_dq6;
+    let t299 = dm17_dq5 + dm15_dq7;
+    let t300 = qd[0] * dir2_33_dq5;
+    let cm15 = 0.5
+        * (t300 + qd[1] * t285 + qd[2] * t290 + qd[3] * t294 + qd[4] * 2.0 * dm15_dq5
+            + qd[5] * t298 + qd[6] * t299);
+    let t301 = dm17_dq6 + dm16_dq7;
+    let t302 = qd[0] * dir2_33_dq6;
+    let cm16 = 0.5
+        * (t302 + qd[1] * t286 + qd[2] * t291 + qd[3] * t295 + qd[4] * t298
+            + qd[5] * 2.0 * dm16_dq6 + qd[6] * t301);
+    let t303 = qd[0] * dir2_33_dq7;
+    let cm17 = 0.5
+        * (t303 + qd[1] * t287 + qd[2] * t292 + qd[3] * t296 + qd[4] * t299
+            + qd[5] * t301 + qd[6] * 2.0 * dm17_dq7);
     let t304 = dm12_dq3 - dm13_dq2;
     let t305 = dm12_dq4 - dm14_dq2;
     let t306 = dm12_dq5 - dm15_dq2;
     let t307 = dm12_dq6 - dm16_dq2;
     let t308 = dm12_dq7 - dm17_dq2;
-    let cm21 = 0.5 * qd[2] * t304 - t283 + 0.5 * qd[3] * t305 + 0.5 * qd[4] * t306
-        + 0.5 * qd[5] * t307 + 0.5 * qd[6] * t308;
-    let cm22 = 0.5 * qd[2] * dir3_33_dq3 + 0.5 * qd[3] * dir3_33_dq4
-        + 0.5 * qd[4] * dir3_33_dq5 + 0.5 * qd[5] * dir3_33_dq6
-        + 0.5 * qd[6] * dir3_33_dq7;
-    let t309 = 0.5 * qd[1] * dir3_33_dq3;
-    let t310 = n4at2x + dm23_dq4;
-    let t311 = n5at2x + dm23_dq5;
-    let t312 = n6at2x + dm23_dq6;
-    let t313 = n7at2x + dm23_dq7;
-    let cm23 = 0.5 * qd[0] * t304 + t309 + qd[2] * n3at2x + 0.5 * qd[3] * t310
-        + 0.5 * qd[4] * t311 + 0.5 * qd[5] * t312 + 0.5 * qd[6] * t313;
-    let t314 = 0.5 * qd[1] * dir3_33_dq4;
-    let t315 = dm25_dq4 + dm24_dq5;
-    let t316 = dm26_dq4 + dm24_dq6;
-    let t317 = dm27_dq4 + dm24_dq7;
-    let cm24 = 0.5 * qd[0] * t305 + t314 + 0.5 * qd[2] * t310 + qd[3] * dm24_dq4
-        + 0.5 * qd[4] * t315 + 0.5 * qd[5] * t316 + 0.5 * qd[6] * t317;
-    let t318 = 0.5 * qd[1] * dir3_33_dq5;
-    let t319 = dm26_dq5 + dm25_dq6;
-    let t320 = dm27_dq5 + dm25_dq7;
-    let cm25 = 0.5 * qd[0] * t306 + t318 + 0.5 * qd[2] * t311 + 0.5 * qd[3] * t315
-        + qd[4] * dm25_dq5 + 0.5 * qd[5] * t319 + 0.5 * qd[6] * t320;
-    let t321 = 0.5 * qd[1] * dir3_33_dq6;
-    let t322 = dm27_dq6 + dm26_dq7;
-    let cm26 = 0.5 * qd[0] * t307 + t321 + 0.5 * qd[2] * t312 + 0.5 * qd[3] * t316
-        + 0.5 * qd[4] * t319 + qd[5] * dm26_dq6 + 0.5 * qd[6] * t322;
-    let t323 = 0.5 * qd[1] * dir3_33_dq7;
-    let cm27 = 0.5 * qd[0] * t308 + t323 + 0.5 * qd[2] * t313 + 0.5 * qd[3] * t317
-        + 0.5 * qd[4] * t320 + 0.5 * qd[5] * t322 + qd[6] * dm27_dq7;
+    let cm21 = 0.5
+        * (qd[2] * t304 - t288 + qd[3] * t305 + qd[4] * t306 + qd[5] * t307
+            + qd[6] * t308);
+    let cm22 = 0.5
+        * (qd[2] * dir3_33_dq3 + qd[3] * dir3_33_dq4 + qd[4] * dir3_33_dq5
+            + qd[5] * dir3_33_dq6 + qd[6] * dir3_33_dq7);
+    let t309 = n4at2x + dm23_dq4;
+    let t310 = n5at2x + dm23_dq5;
+    let t311 = n6at2x + dm23_dq6;
+    let t312 = n7at2x + dm23_dq7;
+    let t313 = qd[1] * dir3_33_dq3;
+    let cm23 = 0.5
+        * (qd[0] * t304 + t313 + qd[2] * 2.0 * n3at2x + qd[3] * t309 + qd[4] * t310
+            + qd[5] * t311 + qd[6] * t312);
+    let t314 = dm25_dq4 + dm24_dq5;
+    let t315 = dm26_dq4 + dm24_dq6;
+    let t316 = dm27_dq4 + dm24_dq7;
+    let t317 = qd[1] * dir3_33_dq4;
+    let cm24 = 0.5
+        * (qd[0] * t305 + t317 + qd[2] * t309 + qd[3] * 2.0 * dm24_dq4 + qd[4] * t314
+            + qd[5] * t315 + qd[6] * t316);
+    let t318 = dm26_dq5 + dm25_dq6;
+    let t319 = dm27_dq5 + dm25_dq7;
+    let t320 = qd[1] * dir3_33_dq5;
+    let cm25 = 0.5
+        * (qd[0] * t306 + t320 + qd[2] * t310 + qd[3] * t314 + qd[4] * 2.0 * dm25_dq5
+            + qd[5] * t318 + qd[6] * t319);
+    let t321 = dm27_dq6 + dm26_dq7;
+    let t322 = qd[1] * dir3_33_dq6;
+    let cm26 = 0.5
+        * (qd[0] * t307 + t322 + qd[2] * t311 + qd[3] * t315 + qd[4] * t318
+            + qd[5] * 2.0 * dm26_dq6 + qd[6] * t321);
+    let t323 = qd[1] * dir3_33_dq7;
+    let cm27 = 0.5
+        * (qd[0] * t308 + t323 + qd[2] * t312 + qd[3] * t316 + qd[4] * t319
+            + qd[5] * t321 + qd[6] * 2.0 * dm27_dq7);
     let t324 = dm13_dq2 - dm12_dq3;
     let t325 = dm13_dq4 - dm14_dq3;
     let t326 = dm13_dq5 - dm15_dq3;
     let t327 = dm13_dq6 - dm16_dq3;
     let t328 = dm13_dq7 - dm17_dq3;
-    let cm31 = 0.5 * qd[1] * t324 - t289 + 0.5 * qd[3] * t325 + 0.5 * qd[4] * t326
-        + 0.5 * qd[5] * t327 + 0.5 * qd[6] * t328;
+    let cm31 = 0.5
+        * (qd[1] * t324 - t293 + qd[3] * t325 + qd[4] * t326 + qd[5] * t327
+            + qd[6] * t328);
     let t329 = dm23_dq4 - n4at2x;
     let t330 = dm23_dq5 - n5at2x;
     let t331 = dm23_dq6 - n6at2x;
     let t332 = dm23_dq7 - n7at2x;
-    let cm32 = 0.5 * qd[0] * t324 - t309 + 0.5 * qd[3] * t329 + 0.5 * qd[4] * t330
-        + 0.5 * qd[5] * t331 + 0.5 * qd[6] * t332;
-    let cm33 = 0.5 * qd[3] * dm33_dq4 + 0.5 * qd[4] * dm33_dq5 + 0.5 * qd[5] * dm33_dq6
-        + 0.5 * qd[6] * dm33_dq7;
-    let t333 = 0.5 * qd[2] * dm33_dq4;
-    let t334 = dm35_dq4 + dm34_dq5;
-    let t335 = dm36_dq4 + dm34_dq6;
-    let t336 = dm37_dq4 + dm34_dq7;
-    let cm34 = 0.5 * qd[0] * t325 + 0.5 * qd[1] * t329 + t333 + qd[3] * n4at3x
-        + 0.5 * qd[4] * t334 + 0.5 * qd[5] * t335 + 0.5 * qd[6] * t336;
-    let t337 = 0.5 * qd[2] * dm33_dq5;
-    let t338 = dm36_dq5 + dm35_dq6;
-    let t339 = dm37_dq5 + dm35_dq7;
-    let cm35 = 0.5 * qd[0] * t326 + 0.5 * qd[1] * t330 + t337 + 0.5 * qd[3] * t334
-        + qd[4] * dm35_dq5 + 0.5 * qd[5] * t338 + 0.5 * qd[6] * t339;
-    let t340 = 0.5 * qd[2] * dm33_dq6;
-    let t341 = dm37_dq6 + dm36_dq7;
-    let cm36 = 0.5 * qd[0] * t327 + 0.5 * qd[1] * t331 + t340 + 0.5 * qd[3] * t335
-        + 0.5 * qd[4] * t338 + qd[5] * dm36_dq6 + 0.5 * qd[6] * t341;
-    let t342 = 0.5 * qd[2] * dm33_dq7;
-    let cm37 = 0.5 * qd[0] * t328 + 0.5 * qd[1] * t332 + t342 + 0.5 * qd[3] * t336
-        + 0.5 * qd[4] * t339 + 0.5 * qd[5] * t341 + qd[6] * dm37_dq7;
+    let cm32 = 0.5
+        * (qd[0] * t324 - t313 + qd[3] * t329 + qd[4] * t330 + qd[5] * t331
+            + qd[6] * t332);
+    let cm33 = 0.5
+        * (qd[3] * dm33_dq4 + qd[4] * dm33_dq5 + qd[5] * dm33_dq6 + qd[6] * dm33_dq7);
+    let t333 = dm35_dq4 + dm34_dq5;
+    let t334 = dm36_dq4 + dm34_dq6;
+    let t335 = dm37_dq4 + dm34_dq7;
+    let t336 = qd[2] * dm33_dq4;
+    let cm34 = 0.5
+        * (qd[0] * t325 + qd[1] * t329 + t336 + qd[3] * 2.0 * n4at3x + qd[4] * t333
+            + qd[5] * t334 + qd[6] * t335);
+    let t337 = dm36_dq5 + dm35_dq6;
+    let t338 = dm37_dq5 + dm35_dq7;
+    let t339 = qd[2] * dm33_dq5;
+    let cm35 = 0.5
+        * (qd[0] * t326 + qd[1] * t330 + t339 + qd[3] * t333 + qd[4] * 2.0 * dm35_dq5
+            + qd[5] * t337 + qd[6] * t338);
+    let t340 = dm37_dq6 + dm36_dq7;
+    let t341 = qd[2] * dm33_dq6;
+    let cm36 = 0.5
+        * (qd[0] * t327 + qd[1] * t331 + t341 + qd[3] * t334 + qd[4] * t337
+            + qd[5] * 2.0 * dm36_dq6 + qd[6] * t340);
+    let t342 = qd[2] * dm33_dq7;
+    let cm37 = 0.5
+        * (qd[0] * t328 + qd[1] * t332 + t342 + qd[3] * t335 + qd[4] * t338
+            + qd[5] * t340 + qd[6] * 2.0 * dm37_dq7);
     let t343 = dm14_dq2 - dm12_dq4;
     let t344 = dm14_dq3 - dm13_dq4;
     let t345 = dm14_dq5 - dm15_dq4;
     let t346 = dm14_dq6 - dm16_dq4;
     let t347 = dm14_dq7 - dm17_dq4;
-    let cm41 = 0.5 * qd[1] * t343 - t294 + 0.5 * qd[2] * t344 + 0.5 * qd[4] * t345
-        + 0.5 * qd[5] * t346 + 0.5 * qd[6] * t347;
+    let cm41 = 0.5
+        * (qd[1] * t343 - t297 + qd[2] * t344 + qd[4] * t345 + qd[5] * t346
+            + qd[6] * t347);
     let t348 = n4at2x - dm23_dq4;
     let t349 = dm24_dq5 - dm25_dq4;
     let t350 = dm24_dq6 - dm26_dq4;
     let t351 = dm24_dq7 - dm27_dq4;
-    let cm42 = 0.5 * qd[0] * t343 - t314 + 0.5 * qd[2] * t348 + 0.5 * qd[4] * t349
-        + 0.5 * qd[5] * t350 + 0.5 * qd[6] * t351;
+    let cm42 = 0.5
+        * (qd[0] * t343 - t317 + qd[2] * t348 + qd[4] * t349 + qd[5] * t350
+            + qd[6] * t351);
     let t352 = dm34_dq5 - dm35_dq4;
     let t353 = dm34_dq6 - dm36_dq4;
     let t354 = dm34_dq7 - dm37_dq4;
-    let cm43 = 0.5 * qd[0] * t344 + 0.5 * qd[1] * t348 - t333 + 0.5 * qd[4] * t352
-        + 0.5 * qd[5] * t353 + 0.5 * qd[6] * t354;
-    let cm44 = 0.5 * qd[4] * dm44_dq5 + 0.5 * qd[5] * dm44_dq6 + 0.5 * qd[6] * dm44_dq7;
-    let t355 = 0.5 * qd[3] * dm44_dq5;
-    let t356 = ddn6at4x_dq5_dq5 + dm45_dq6;
-    let t357 = ddn7at4x_dq5_dq5 + dm45_dq7;
-    let cm45 = 0.5 * qd[0] * t345 + 0.5 * qd[1] * t349 + 0.5 * qd[2] * t352 + t355
-        + qd[4] * dm45_dq5 + 0.5 * qd[5] * t356 + 0.5 * qd[6] * t357;
-    let t358 = 0.5 * qd[3] * dm44_dq6;
-    let t359 = dm47_dq6 + dm46_dq7;
-    let cm46 = 0.5 * qd[0] * t346 + 0.5 * qd[1] * t350 + 0.5 * qd[2] * t353 + t358
-        + 0.5 * qd[4] * t356 + qd[5] * dm46_dq6 + 0.5 * qd[6] * t359;
-    let t360 = 0.5 * qd[3] * dm44_dq7;
-    let cm47 = 0.5 * qd[0] * t347 + 0.5 * qd[1] * t351 + 0.5 * qd[2] * t354 + t360
-        + 0.5 * qd[4] * t357 + 0.5 * qd[5] * t359 + qd[6] * dm47_dq7;
+    let cm43 = 0.5
+        * (qd[0] * t344 + qd[1] * t348 - t336 + qd[4] * t352 + qd[5] * t353
+            + qd[6] * t354);
+    let cm44 = 0.5 * (qd[4] * dm44_dq5 + qd[5] * dm44_dq6 + qd[6] * dm44_dq7);
+    let t355 = ddn6at4x_dq5_dq5 + dm45_dq6;
+    let t356 = ddn7at4x_dq5_dq5 + dm45_dq7;
+    let t357 = qd[3] * dm44_dq5;
+    let cm45 = 0.5
+        * (qd[0] * t345 + qd[1] * t349 + qd[2] * t352 + t357 + qd[4] * 2.0 * dm45_dq5
+            + qd[5] * t355 + qd[6] * t356);
+    let t358 = dm47_dq6 + dm46_dq7;
+    let t359 = qd[3] * dm44_dq6;
+    let cm46 = 0.5
+        * (qd[0] * t346 + qd[1] * t350 + qd[2] * t353 + t359 + qd[4] * t355
+            + qd[5] * 2.0 * dm46_dq6 + qd[6] * t358);
+    let t360 = qd[3] * dm44_dq7;
+    let cm47 = 0.5
+        * (qd[0] * t347 + qd[1] * t351 + qd[2] * t354 + t360 + qd[4] * t356
+            + qd[5] * t358 + qd[6] * 2.0 * dm47_dq7);
     let t361 = dm15_dq2 - dm12_dq5;
     let t362 = dm15_dq3 - dm13_dq5;
     let t363 = dm15_dq4 - dm14_dq5;
     let t364 = dm15_dq6 - dm16_dq5;
     let t365 = dm15_dq7 - dm17_dq5;
-    let cm51 = 0.5 * qd[1] * t361 - t298 + 0.5 * qd[2] * t362 + 0.5 * qd[3] * t363
-        + 0.5 * qd[5] * t364 + 0.5 * qd[6] * t365;
+    let cm51 = 0.5
+        * (qd[1] * t361 - t300 + qd[2] * t362 + qd[3] * t363 + qd[5] * t364
+            + qd[6] * t365);
     let t366 = n5at2x - dm23_dq5;
     let t367 = dm25_dq4 - dm24_dq5;
     let t368 = dm25_dq6 - dm26_dq5;
     let t369 = dm25_dq7 - dm27_dq5;
-    let cm52 = 0.5 * qd[0] * t361 - t318 + 0.5 * qd[2] * t366 + 0.5 * qd[3] * t367
-        + 0.5 * qd[5] * t368 + 0.5 * qd[6] * t369;
+    let cm52 = 0.5
+        * (qd[0] * t361 - t320 + qd[2] * t366 + qd[3] * t367 + qd[5] * t368
+            + qd[6] * t369);
     let t370 = dm35_dq4 - dm34_dq5;
     let t371 = dm35_dq6 - dm36_dq5;
     let t372 = dm35_dq7 - dm37_dq5;
-    let cm53 = 0.5 * qd[0] * t362 + 0.5 * qd[1] * t366 - t337 + 0.5 * qd[3] * t370
-        + 0.5 * qd[5] * t371 + 0.5 * qd[6] * t372;
+    let cm53 = 0.5
+        * (qd[0] * t362 + qd[1] * t366 - t339 + qd[3] * t370 + qd[5] * t371
+            + qd[6] * t372);
     let t373 = dm45_dq6 - ddn6at4x_dq5_dq5;
     let t374 = dm45_dq7 - ddn7at4x_dq5_dq5;
-    let cm54 = 0.5 * qd[0] * t363 + 0.5 * qd[1] * t367 + 0.5 * qd[2] * t370 - t355
-        + 0.5 * qd[5] * t373 + 0.5 * qd[6] * t374;
+    let cm54 = 0.5
+        * (qd[0] * t363 + qd[1] * t367 + qd[2] * t370 - t357 + qd[5] * t373
+            + qd[6] * t374);
     let cm55 = 0.5 * qd[5] * dir6_33_dq6 + 0.5 * qd[6] * dir6_33_dq7;
-    let t375 = 0.5 * qd[4] * dir6_33_dq6;
-    let t376 = dm57_dq6 + dm56_dq7;
-    let cm56 = 0.5 * qd[0] * t364 + 0.5 * qd[1] * t368 + 0.5 * qd[2] * t371
-        + 0.5 * qd[3] * t373 + t375 + qd[5] * n6at5x + 0.5 * qd[6] * t376;
-    let t377 = 0.5 * qd[4] * dir6_33_dq7;
-    let cm57 = 0.5 * qd[0] * t365 + 0.5 * qd[1] * t369 + 0.5 * qd[2] * t372
-        + 0.5 * qd[3] * t374 + t377 + 0.5 * qd[5] * t376 + qd[6] * dm57_dq7;
+    let t375 = dm57_dq6 + dm56_dq7;
+    let t376 = qd[4] * dir6_33_dq6;
+    let cm56 = 0.5
+        * (qd[0] * t364 + qd[1] * t368 + qd[2] * t371 + qd[3] * t373 + t376
+            + qd[5] * 2.0 * n6at5x + qd[6] * t375);
+    let t377 = qd[4] * dir6_33_dq7;
+    let cm57 = 0.5
+        * (qd[0] * t365 + qd[1] * t369 + qd[2] * t372 + qd[3] * t374 + t377
+            + qd[5] * t375 + qd[6] * 2.0 * dm57_dq7);
     let t378 = dm16_dq2 - dm12_dq6;
     let t379 = dm16_dq3 - dm13_dq6;
     let t380 = dm16_dq4 - dm14_dq6;
     let t381 = dm16_dq5 - dm15_dq6;
     let t382 = dm16_dq7 - dm17_dq6;
-    let cm61 = 0.5 * qd[1] * t378 - t301 + 0.5 * qd[2] * t379 + 0.5 * qd[3] * t380
-        + 0.5 * qd[4] * t381 + 0.5 * qd[6] * t382;
+    let cm61 = 0.5
+        * (qd[1] * t378 - t302 + qd[2] * t379 + qd[3] * t380 + qd[4] * t381
+            + qd[6] * t382);
     let t383 = n6at2x - dm23_dq6;
     let t384 = dm26_dq4 - dm24_dq6;
     let t385 = dm26_dq5 - dm25_dq6;
     let t386 = dm26_dq7 - dm27_dq6;
-    let cm62 = 0.5 * qd[0] * t378 - t321 + 0.5 * qd[2] * t383 + 0.5 * qd[3] * t384
-        + 0.5 * qd[4] * t385 + 0.5 * qd[6] * t386;
+    let cm62 = 0.5
+        * (qd[0] * t378 - t322 + qd[2] * t383 + qd[3] * t384 + qd[4] * t385
+            + qd[6] * t386);
     let t387 = dm36_dq4 - dm34_dq6;
     let t388 = dm36_dq5 - dm35_dq6;
     let t389 = dm36_dq7 - dm37_dq6;
-    let cm63 = 0.5 * qd[0] * t379 + 0.5 * qd[1] * t383 - t340 + 0.5 * qd[3] * t387
-        + 0.5 * qd[4] * t388 + 0.5 * qd[6] * t389;
+    let cm63 = 0.5
+        * (qd[0] * t379 + qd[1] * t383 - t341 + qd[3] * t387 + qd[4] * t388
+            + qd[6] * t389);
     let t390 = ddn6at4x_dq5_dq5 - dm45_dq6;
     let t391 = dm46_dq7 - dm47_dq6;
-    let cm64 = 0.5 * qd[0] * t380 + 0.5 * qd[1] * t384 + 0.5 * qd[2] * t387 - t358
-        + 0.5 * qd[4] * t390 + 0.5 * qd[6] * t391;
+    let cm64 = 0.5
+        * (qd[0] * t380 + qd[1] * t384 + qd[2] * t387 - t359 + qd[4] * t390
+            + qd[6] * t391);
     let t392 = dm56_dq7 - dm57_dq6;
-    let cm65 = 0.5 * qd[0] * t381 + 0.5 * qd[1] * t385 + 0.5 * qd[2] * t388
-        + 0.5 * qd[3] * t390 - t375 + 0.5 * qd[6] * t392;
+    let cm65 = 0.5
+        * (qd[0] * t381 + qd[1] * t385 + qd[2] * t388 + qd[3] * t390 - t376
+            + qd[6] * t392);
     let cm66 = 0.5 * qd[6] * dm66_dq7;
-    let t393 = 0.5 * qd[5] * dm66_dq7;
-    let cm67 = 0.5 * qd[0] * t382 + 0.5 * qd[1] * t386 + 0.5 * qd[2] * t389
-        + 0.5 * qd[3] * t391 + 0.5 * qd[4] * t392 + t393 + qd[6] * n7at6x;
+    let t393 = qd[5] * dm66_dq7;
+    let cm67 = 0.5
+        * (qd[0] * t382 + qd[1] * t386 + qd[2] * t389 + qd[3] * t391 + qd[4] * t392
+            + t393 + qd[6] * 2.0 * n7at6x);
     let t394 = dm17_dq2 - dm12_dq7;
     let t395 = dm17_dq3 - dm13_dq7;
     let t396 = dm17_dq4 - dm14_dq7;
     let t397 = dm17_dq5 - dm15_dq7;
     let t398 = dm17_dq6 - dm16_dq7;
-    let cm71 = 0.5 * qd[1] * t394 - t303 + 0.5 * qd[2] * t395 + 0.5 * qd[3] * t396
-        + 0.5 * qd[4] * t397 + 0.5 * qd[5] * t398;
+    let cm71 = 0.5
+        * (qd[1] * t394 - t303 + qd[2] * t395 + qd[3] * t396 + qd[4] * t397
+            + qd[5] * t398);
     let t399 = n7at2x - dm23_dq7;
     let t400 = dm27_dq4 - dm24_dq7;
     let t401 = dm27_dq5 - dm25_dq7;
     let t402 = dm27_dq6 - dm26_dq7;
-    let cm72 = 0.5 * qd[0] * t394 - t323 + 0.5 * qd[2] * t399 + 0.5 * qd[3] * t400
-        + 0.5 * qd[4] * t401 + 0.5 * qd[5] * t402;
+    let cm72 = 0.5
+        * (qd[0] * t394 - t323 + qd[2] * t399 + qd[3] * t400 + qd[4] * t401
+            + qd[5] * t402);
     let t403 = dm37_dq4 - dm34_dq7;
     let t404 = dm37_dq5 - dm35_dq7;
     let t405 = dm37_dq6 - dm36_dq7;
-    let cm73 = 0.5 * qd[0] * t395 + 0.5 * qd[1] * t399 - t342 + 0.5 * qd[3] * t403
-        + 0.5 * qd[4] * t404 + 0.5 * qd[5] * t405;
+    let cm73 = 0.5
+        * (qd[0] * t395 + qd[1] * t399 - t342 + qd[3] * t403 + qd[4] * t404
+            + qd[5] * t405);
     let t406 = ddn7at4x_dq5_dq5 - dm45_dq7;
     let t407 = dm47_dq6 - dm46_dq7;
-    let cm74 = 0.5 * qd[0] * t396 + 0.5 * qd[1] * t400 + 0.5 * qd[2] * t403 - t360
-        + 0.5 * qd[4] * t406 + 0.5 * qd[5] * t407;
+    let cm74 = 0.5
+        * (qd[0] * t396 + qd[1] * t400 + qd[2] * t403 - t360 + qd[4] * t406
+            + qd[5] * t407);
     let t408 = dm57_dq6 - dm56_dq7;
-    let cm75 = 0.5 * qd[0] * t397 + 0.5 * qd[1] * t401 + 0.5 * qd[2] * t404
-        + 0.5 * qd[3] * t406 - t377 + 0.5 * qd[5] * t408;
-    let cm76 = 0.5 * qd[0] * t398 + 0.5 * qd[1] * t402 + 0.5 * qd[2] * t405
-        + 0.5 * qd[3] * t407 + 0.5 * qd[4] * t408 - t393;
+    let cm75 = 0.5
+        * (qd[0] * t397 + qd[1] * t401 + qd[2] * t404 + qd[3] * t406 - t377
+            + qd[5] * t408);
+    let cm76 = 0.5
+        * (qd[0] * t398 + qd[1] * t402 + qd[2] * t405 + qd[3] * t407 + qd[4] * t408
+            - t393);
     [
         [cm11, cm12, cm13, cm14, cm15, cm16, cm17],
         [cm21, cm22, cm23, cm24, cm25, cm26, cm27],
@@ -4651,191 +4693,191 @@ pub fn inverse_dynamics_derivatives(
     let dm17_dq7 = c2 * dm37_dq7 - s2 * dn7at2x_dq7;
     let dtau1_dqd1 = qd[1] * dir2_33_dq2 + qd[2] * dir2_33_dq3 + qd[3] * dir2_33_dq4
         + qd[4] * dir2_33_dq5 + qd[5] * dir2_33_dq6 + qd[6] * dir2_33_dq7;
-    let t489 = qd[0] * dir2_33_dq2;
-    let t490 = dm13_dq2 + dm12_dq3;
-    let t491 = dm14_dq2 + dm12_dq4;
-    let t492 = dm15_dq2 + dm12_dq5;
-    let t493 = dm16_dq2 + dm12_dq6;
-    let t494 = dm17_dq2 + dm12_dq7;
-    let dtau1_dqd2 = t489 + qd[1] * 2.0 * dm12_dq2 + qd[2] * t490 + qd[3] * t491
-        + qd[4] * t492 + qd[5] * t493 + qd[6] * t494;
-    let t495 = qd[0] * dir2_33_dq3;
-    let t496 = dm14_dq3 + dm13_dq4;
-    let t497 = dm15_dq3 + dm13_dq5;
-    let t498 = dm16_dq3 + dm13_dq6;
-    let t499 = dm17_dq3 + dm13_dq7;
-    let dtau1_dqd3 = t495 + qd[1] * t490 - qd[2] * 2.0 * t385 + qd[3] * t496
-        + qd[4] * t497 + qd[5] * t498 + qd[6] * t499;
-    let t500 = qd[0] * dir2_33_dq4;
-    let t501 = dm15_dq4 + dm14_dq5;
-    let t502 = dm16_dq4 + dm14_dq6;
-    let t503 = dm17_dq4 + dm14_dq7;
-    let dtau1_dqd4 = t500 + qd[1] * t491 + qd[2] * t496 + qd[3] * 2.0 * dm14_dq4
-        + qd[4] * t501 + qd[5] * t502 + qd[6] * t503;
-    let t504 = qd[0] * dir2_33_dq5;
-    let t505 = dm16_dq5 + dm15_dq6;
-    let t506 = dm17_dq5 + dm15_dq7;
-    let dtau1_dqd5 = t504 + qd[1] * t492 + qd[2] * t497 + qd[3] * t501
-        + qd[4] * 2.0 * dm15_dq5 + qd[5] * t505 + qd[6] * t506;
-    let t507 = qd[0] * dir2_33_dq6;
-    let t508 = dm17_dq6 + dm16_dq7;
-    let dtau1_dqd6 = t507 + qd[1] * t493 + qd[2] * t498 + qd[3] * t502 + qd[4] * t505
-        + qd[5] * 2.0 * dm16_dq6 + qd[6] * t508;
+    let t489 = dm13_dq2 + dm12_dq3;
+    let t490 = dm14_dq2 + dm12_dq4;
+    let t491 = dm15_dq2 + dm12_dq5;
+    let t492 = dm16_dq2 + dm12_dq6;
+    let t493 = dm17_dq2 + dm12_dq7;
+    let t494 = qd[0] * dir2_33_dq2;
+    let dtau1_dqd2 = t494 + qd[1] * 2.0 * dm12_dq2 + qd[2] * t489 + qd[3] * t490
+        + qd[4] * t491 + qd[5] * t492 + qd[6] * t493;
+    let t495 = dm14_dq3 + dm13_dq4;
+    let t496 = dm15_dq3 + dm13_dq5;
+    let t497 = dm16_dq3 + dm13_dq6;
+    let t498 = dm17_dq3 + dm13_dq7;
+    let t499 = qd[0] * dir2_33_dq3;
+    let dtau1_dqd3 = t499 + qd[1] * t489 - qd[2] * 2.0 * t385 + qd[3] * t495
+        + qd[4] * t496 + qd[5] * t497 + qd[6] * t498;
+    let t500 = dm15_dq4 + dm14_dq5;
+    let t501 = dm16_dq4 + dm14_dq6;
+    let t502 = dm17_dq4 + dm14_dq7;
+    let t503 = qd[0] * dir2_33_dq4;
+    let dtau1_dqd4 = t503 + qd[1] * t490 + qd[2] * t495 + qd[3] * 2.0 * dm14_dq4
+        + qd[4] * t500 + qd[5] * t501 + qd[6] * t502;
+    let t504 = dm16_dq5 + dm15_dq6;
+    let t505 = dm17_dq5 + dm15_dq7;
+    let t506 = qd[0] * dir2_33_dq5;
+    let dtau1_dqd5 = t506 + qd[1] * t491 + qd[2] * t496 + qd[3] * t500
+        + qd[4] * 2.0 * dm15_dq5 + qd[5] * t504 + qd[6] * t505;
+    let t507 = dm17_dq6 + dm16_dq7;
+    let t508 = qd[0] * dir2_33_dq6;
+    let dtau1_dqd6 = t508 + qd[1] * t492 + qd[2] * t497 + qd[3] * t501 + qd[4] * t504
+        + qd[5] * 2.0 * dm16_dq6 + qd[6] * t507;
     let t509 = qd[0] * dir2_33_dq7;
-    let dtau1_dqd7 = t509 + qd[1] * t494 + qd[2] * t499 + qd[3] * t503 + qd[4] * t506
-        + qd[5] * t508 + qd[6] * 2.0 * dm17_dq7;
+    let dtau1_dqd7 = t509 + qd[1] * t493 + qd[2] * t498 + qd[3] * t502 + qd[4] * t505
+        + qd[5] * t507 + qd[6] * 2.0 * dm17_dq7;
     let t510 = dm12_dq3 - dm13_dq2;
     let t511 = dm12_dq4 - dm14_dq2;
     let t512 = dm12_dq5 - dm15_dq2;
     let t513 = dm12_dq6 - dm16_dq2;
     let t514 = dm12_dq7 - dm17_dq2;
-    let dtau2_dqd1 = qd[2] * t510 - t489 + qd[3] * t511 + qd[4] * t512 + qd[5] * t513
+    let dtau2_dqd1 = qd[2] * t510 - t494 + qd[3] * t511 + qd[4] * t512 + qd[5] * t513
         + qd[6] * t514;
     let dtau2_dqd2 = qd[2] * dir3_33_dq3 + qd[3] * dir3_33_dq4 + qd[4] * dir3_33_dq5
         + qd[5] * dir3_33_dq6 + qd[6] * dir3_33_dq7;
-    let t515 = qd[1] * dir3_33_dq3;
-    let t516 = n4at2x + dm23_dq4;
-    let t517 = n5at2x + dm23_dq5;
-    let t518 = n6at2x + dm23_dq6;
-    let t519 = n7at2x + dm23_dq7;
-    let dtau2_dqd3 = qd[0] * t510 + t515 + qd[2] * 2.0 * n3at2x + qd[3] * t516
-        + qd[4] * t517 + qd[5] * t518 + qd[6] * t519;
-    let t520 = qd[1] * dir3_33_dq4;
-    let t521 = dm25_dq4 + dm24_dq5;
-    let t522 = dm26_dq4 + dm24_dq6;
-    let t523 = dm27_dq4 + dm24_dq7;
-    let dtau2_dqd4 = qd[0] * t511 + t520 + qd[2] * t516 + qd[3] * 2.0 * dm24_dq4
-        + qd[4] * t521 + qd[5] * t522 + qd[6] * t523;
-    let t524 = qd[1] * dir3_33_dq5;
-    let t525 = dm26_dq5 + dm25_dq6;
-    let t526 = dm27_dq5 + dm25_dq7;
-    let dtau2_dqd5 = qd[0] * t512 + t524 + qd[2] * t517 + qd[3] * t521
-        + qd[4] * 2.0 * dm25_dq5 + qd[5] * t525 + qd[6] * t526;
-    let t527 = qd[1] * dir3_33_dq6;
-    let t528 = dm27_dq6 + dm26_dq7;
-    let dtau2_dqd6 = qd[0] * t513 + t527 + qd[2] * t518 + qd[3] * t522 + qd[4] * t525
-        + qd[5] * 2.0 * dm26_dq6 + qd[6] * t528;
+    let t515 = n4at2x + dm23_dq4;
+    let t516 = n5at2x + dm23_dq5;
+    let t517 = n6at2x + dm23_dq6;
+    let t518 = n7at2x + dm23_dq7;
+    let t519 = qd[1] * dir3_33_dq3;
+    let dtau2_dqd3 = qd[0] * t510 + t519 + qd[2] * 2.0 * n3at2x + qd[3] * t515
+        + qd[4] * t516 + qd[5] * t517 + qd[6] * t518;
+    let t520 = dm25_dq4 + dm24_dq5;
+    let t521 = dm26_dq4 + dm24_dq6;
+    let t522 = dm27_dq4 + dm24_dq7;
+    let t523 = qd[1] * dir3_33_dq4;
+    let dtau2_dqd4 = qd[0] * t511 + t523 + qd[2] * t515 + qd[3] * 2.0 * dm24_dq4
+        + qd[4] * t520 + qd[5] * t521 + qd[6] * t522;
+    let t524 = dm26_dq5 + dm25_dq6;
+    let t525 = dm27_dq5 + dm25_dq7;
+    let t526 = qd[1] * dir3_33_dq5;
+    let dtau2_dqd5 = qd[0] * t512 + t526 + qd[2] * t516 + qd[3] * t520
+        + qd[4] * 2.0 * dm25_dq5 + qd[5] * t524 + qd[6] * t525;
+    let t527 = dm27_dq6 + dm26_dq7;
+    let t528 = qd[1] * dir3_33_dq6;
+    let dtau2_dqd6 = qd[0] * t513 + t528 + qd[2] * t517 + qd[3] * t521 + qd[4] * t524
+        + qd[5] * 2.0 * dm26_dq6 + qd[6] * t527;
     let t529 = qd[1] * dir3_33_dq7;
-    let dtau2_dqd7 = qd[0] * t514 + t529 + qd[2] * t519 + qd[3] * t523 + qd[4] * t526
-        + qd[5] * t528 + qd[6] * 2.0 * dm27_dq7;
+    let dtau2_dqd7 = qd[0] * t514 + t529 + qd[2] * t518 + qd[3] * t522 + qd[4] * t525
+        + qd[5] * t527 + qd[6] * 2.0 * dm27_dq7;
     let t530 = dm13_dq2 - dm12_dq3;
     let t531 = dm13_dq4 - dm14_dq3;
     let t532 = dm13_dq5 - dm15_dq3;
     let t533 = dm13_dq6 - dm16_dq3;
     let t534 = dm13_dq7 - dm17_dq3;
-    let dtau3_dqd1 = qd[1] * t530 - t495 + qd[3] * t531 + qd[4] * t532 + qd[5] * t533
+    let dtau3_dqd1 = qd[1] * t530 - t499 + qd[3] * t531 + qd[4] * t532 + qd[5] * t533
         + qd[6] * t534;
     let t535 = dm23_dq4 - n4at2x;
     let t536 = dm23_dq5 - n5at2x;
     let t537 = dm23_dq6 - n6at2x;
     let t538 = dm23_dq7 - n7at2x;
-    let dtau3_dqd2 = qd[0] * t530 - t515 + qd[3] * t535 + qd[4] * t536 + qd[5] * t537
+    let dtau3_dqd2 = qd[0] * t530 - t519 + qd[3] * t535 + qd[4] * t536 + qd[5] * t537
         + qd[6] * t538;
     let dtau3_dqd3 = qd[3] * dm33_dq4 + qd[4] * dm33_dq5 + qd[5] * dm33_dq6
         + qd[6] * dm33_dq7;
-    let t539 = qd[2] * dm33_dq4;
-    let t540 = dm35_dq4 + dm34_dq5;
-    let t541 = dm36_dq4 + dm34_dq6;
-    let t542 = dm37_dq4 + dm34_dq7;
-    let dtau3_dqd4 = qd[0] * t531 + qd[1] * t535 + t539 + qd[3] * 2.0 * n4at3x
-        + qd[4] * t540 + qd[5] * t541 + qd[6] * t542;
-    let t543 = qd[2] * dm33_dq5;
-    let t544 = dm36_dq5 + dm35_dq6;
-    let t545 = dm37_dq5 + dm35_dq7;
-    let dtau3_dqd5 = qd[0] * t532 + qd[1] * t536 + t543 + qd[3] * t540
-        + qd[4] * 2.0 * dm35_dq5 + qd[5] * t544 + qd[6] * t545;
-    let t546 = qd[2] * dm33_dq6;
-    let t547 = dm37_dq6 + dm36_dq7;
-    let dtau3_dqd6 = qd[0] * t533 + qd[1] * t537 + t546 + qd[3] * t541 + qd[4] * t544
-        + qd[5] * 2.0 * dm36_dq6 + qd[6] * t547;
+    let t539 = dm35_dq4 + dm34_dq5;
+    let t540 = dm36_dq4 + dm34_dq6;
+    let t541 = dm37_dq4 + dm34_dq7;
+    let t542 = qd[2] * dm33_dq4;
+    let dtau3_dqd4 = qd[0] * t531 + qd[1] * t535 + t542 + qd[3] * 2.0 * n4at3x
+        + qd[4] * t539 + qd[5] * t540 + qd[6] * t541;
+    let t543 = dm36_dq5 + dm35_dq6;
+    let t544 = dm37_dq5 + dm35_dq7;
+    let t545 = qd[2] * dm33_dq5;
+    let dtau3_dqd5 = qd[0] * t532 + qd[1] * t536 + t545 + qd[3] * t539
+        + qd[4] * 2.0 * dm35_dq5 + qd[5] * t543 + qd[6] * t544;
+    let t546 = dm37_dq6 + dm36_dq7;
+    let t547 = qd[2] * dm33_dq6;
+    let dtau3_dqd6 = qd[0] * t533 + qd[1] * t537 + t547 + qd[3] * t540 + qd[4] * t543
+        + qd[5] * 2.0 * dm36_dq6 + qd[6] * t546;
     let t548 = qd[2] * dm33_dq7;
-    let dtau3_dqd7 = qd[0] * t534 + qd[1] * t538 + t548 + qd[3] * t542 + qd[4] * t545
-        + qd[5] * t547 + qd[6] * 2.0 * dm37_dq7;
+    let dtau3_dqd7 = qd[0] * t534 + qd[1] * t538 + t548 + qd[3] * t541 + qd[4] * t544
+        + qd[5] * t546 + qd[6] * 2.0 * dm37_dq7;
     let t549 = dm14_dq2 - dm12_dq4;
     let t550 = dm14_dq3 - dm13_dq4;
     let t551 = dm14_dq5 - dm15_dq4;
     let t552 = dm14_dq6 - dm16_dq4;
     let t553 = dm14_dq7 - dm17_dq4;
-    let dtau4_dqd1 = qd[1] * t549 - t500 + qd[2] * t550 + qd[4] * t551 + qd[5] * t552
+    let dtau4_dqd1 = qd[1] * t549 - t503 + qd[2] * t550 + qd[4] * t551 + qd[5] * t552
         + qd[6] * t553;
     let t554 = n4at2x - dm23_dq4;
     let t555 = dm24_dq5 - dm25_dq4;
     let t556 = dm24_dq6 - dm26_dq4;
     let t557 = dm24_dq7 - dm27_dq4;
-    let dtau4_dqd2 = qd[0] * t549 - t520 + qd[2] * t554 + qd[4] * t555 + qd[5] * t556
+    let dtau4_dqd2 = qd[0] * t549 - t523 + qd[2] * t554 + qd[4] * t555 + qd[5] * t556
         + qd[6] * t557;
     let t558 = dm34_dq5 - dm35_dq4;
     let t559 = dm34_dq6 - dm36_dq4;
     let t560 = dm34_dq7 - dm37_dq4;
-    let dtau4_dqd3 = qd[0] * t550 + qd[1] * t554 - t539 + qd[4] * t558 + qd[5] * t559
+    let dtau4_dqd3 = qd[0] * t550 + qd[1] * t554 - t542 + qd[4] * t558 + qd[5] * t559
         + qd[6] * t560;
     let dtau4_dqd4 = qd[4] * dm44_dq5 + qd[5] * dm44_dq6 + qd[6] * dm44_dq7;
-    let t561 = qd[3] * dm44_dq5;
-    let t562 = ddn6at4x_dq5_dq5 + dm45_dq6;
-    let t563 = ddn7at4x_dq5_dq5 + dm45_dq7;
-    let dtau4_dqd5 = qd[0] * t551 + qd[1] * t555 + qd[2] * t558 + t561
-        + qd[4] * 2.0 * dm45_dq5 + qd[5] * t562 + qd[6] * t563;
-    let t564 = qd[3] * dm44_dq6;
-    let t565 = dm47_dq6 + dm46_dq7;
-    let dtau4_dqd6 = qd[0] * t552 + qd[1] * t556 + qd[2] * t559 + t564 + qd[4] * t562
-        + qd[5] * 2.0 * dm46_dq6 + qd[6] * t565;
+    let t561 = ddn6at4x_dq5_dq5 + dm45_dq6;
+    let t562 = ddn7at4x_dq5_dq5 + dm45_dq7;
+    let t563 = qd[3] * dm44_dq5;
+    let dtau4_dqd5 = qd[0] * t551 + qd[1] * t555 + qd[2] * t558 + t563
+        + qd[4] * 2.0 * dm45_dq5 + qd[5] * t561 + qd[6] * t562;
+    let t564 = dm47_dq6 + dm46_dq7;
+    let t565 = qd[3] * dm44_dq6;
+    let dtau4_dqd6 = qd[0] * t552 + qd[1] * t556 + qd[2] * t559 + t565 + qd[4] * t561
+        + qd[5] * 2.0 * dm46_dq6 + qd[6] * t564;
     let t566 = qd[3] * dm44_dq7;
-    let dtau4_dqd7 = qd[0] * t553 + qd[1] * t557 + qd[2] * t560 + t566 + qd[4] * t563
-        + qd[5] * t565 + qd[6] * 2.0 * dm47_dq7;
+    let dtau4_dqd7 = qd[0] * t553 + qd[1] * t557 + qd[2] * t560 + t566 + qd[4] * t562
+        + qd[5] * t564 + qd[6] * 2.0 * dm47_dq7;
     let t567 = dm15_dq2 - dm12_dq5;
     let t568 = dm15_dq3 - dm13_dq5;
     let t569 = dm15_dq4 - dm14_dq5;
     let t570 = dm15_dq6 - dm16_dq5;
     let t571 = dm15_dq7 - dm17_dq5;
-    let dtau5_dqd1 = qd[1] * t567 - t504 + qd[2] * t568 + qd[3] * t569 + qd[5] * t570
+    let dtau5_dqd1 = qd[1] * t567 - t506 + qd[2] * t568 + qd[3] * t569 + qd[5] * t570
         + qd[6] * t571;
     let t572 = n5at2x - dm23_dq5;
     let t573 = dm25_dq4 - dm24_dq5;
     let t574 = dm25_dq6 - dm26_dq5;
     let t575 = dm25_dq7 - dm27_dq5;
-    let dtau5_dqd2 = qd[0] * t567 - t524 + qd[2] * t572 + qd[3] * t573 + qd[5] * t574
+    let dtau5_dqd2 = qd[0] * t567 - t526 + qd[2] * t572 + qd[3] * t573 + qd[5] * t574
         + qd[6] * t575;
     let t576 = dm35_dq4 - dm34_dq5;
     let t577 = dm35_dq6 - dm36_dq5;
     let t578 = dm35_dq7 - dm37_dq5;
-    let dtau5_dqd3 = qd[0] * t568 + qd[1] * t572 - t543 + qd[3] * t576 + qd[5] * t577
+    let dtau5_dqd3 = qd[0] * t568 + qd[1] * t572 - t545 + qd[3] * t576 + qd[5] * t577
         + qd[6] * t578;
     let t579 = dm45_dq6 - ddn6at4x_dq5_dq5;
     let t580 = dm45_dq7 - ddn7at4x_dq5_dq5;
-    let dtau5_dqd4 = qd[0] * t569 + qd[1] * t573 + qd[2] * t576 - t561 + qd[5] * t579
+    let dtau5_dqd4 = qd[0] * t569 + qd[1] * t573 + qd[2] * t576 - t563 + qd[5] * t579
         + qd[6] * t580;
     let dtau5_dqd5 = qd[5] * dir6_33_dq6 + qd[6] * dir6_33_dq7;
-    let t581 = qd[4] * dir6_33_dq6;
-    let t582 = dm57_dq6 + dm56_dq7;
-    let dtau5_dqd6 = qd[0] * t570 + qd[1] * t574 + qd[2] * t577 + qd[3] * t579 + t581
-        + qd[5] * 2.0 * n6at5x + qd[6] * t582;
+    let t581 = dm57_dq6 + dm56_dq7;
+    let t582 = qd[4] * dir6_33_dq6;
+    let dtau5_dqd6 = qd[0] * t570 + qd[1] * t574 + qd[2] * t577 + qd[3] * t579 + t582
+        + qd[5] * 2.0 * n6at5x + qd[6] * t581;
     let t583 = qd[4] * dir6_33_dq7;
     let dtau5_dqd7 = qd[0] * t571 + qd[1] * t575 + qd[2] * t578 + qd[3] * t580 + t583
-        + qd[5] * t582 + qd[6] * 2.0 * dm57_dq7;
+        + qd[5] * t581 + qd[6] * 2.0 * dm57_dq7;
     let t584 = dm16_dq2 - dm12_dq6;
     let t585 = dm16_dq3 - dm13_dq6;
     let t586 = dm16_dq4 - dm14_dq6;
     let t587 = dm16_dq5 - dm15_dq6;
     let t588 = dm16_dq7 - dm17_dq6;
-    let dtau6_dqd1 = qd[1] * t584 - t507 + qd[2] * t585 + qd[3] * t586 + qd[4] * t587
+    let dtau6_dqd1 = qd[1] * t584 - t508 + qd[2] * t585 + qd[3] * t586 + qd[4] * t587
         + qd[6] * t588;
     let t589 = n6at2x - dm23_dq6;
     let t590 = dm26_dq4 - dm24_dq6;
     let t591 = dm26_dq5 - dm25_dq6;
     let t592 = dm26_dq7 - dm27_dq6;
-    let dtau6_dqd2 = qd[0] * t584 - t527 + qd[2] * t589 + qd[3] * t590 + qd[4] * t591
+    let dtau6_dqd2 = qd[0] * t584 - t528 + qd[2] * t589 + qd[3] * t590 + qd[4] * t591
         + qd[6] * t592;
     let t593 = dm36_dq4 - dm34_dq6;
     let t594 = dm36_dq5 - dm35_dq6;
     let t595 = dm36_dq7 - dm37_dq6;
-    let dtau6_dqd3 = qd[0] * t585 + qd[1] * t589 - t546 + qd[3] * t593 + qd[4] * t594
+    let dtau6_dqd3 = qd[0] * t585 + qd[1] * t589 - t547 + qd[3] * t593 + qd[4] * t594
         + qd[6] * t595;
     let t596 = ddn6at4x_dq5_dq5 - dm45_dq6;
     let t597 = dm46_dq7 - dm47_dq6;
-    let dtau6_dqd4 = qd[0] * t586 + qd[1] * t590 + qd[2] * t593 - t564 + qd[4] * t596
+    let dtau6_dqd4 = qd[0] * t586 + qd[1] * t590 + qd[2] * t593 - t565 + qd[4] * t596
         + qd[6] * t597;
     let t598 = dm56_dq7 - dm57_dq6;
-    let dtau6_dqd5 = qd[0] * t587 + qd[1] * t591 + qd[2] * t594 + qd[3] * t596 - t581
+    let dtau6_dqd5 = qd[0] * t587 + qd[1] * t591 + qd[2] * t594 + qd[3] * t596 - t582
         + qd[6] * t598;
     let dtau6_dqd6 = qd[6] * dm66_dq7;
     let t599 = qd[5] * dm66_dq7;
@@ -7604,191 +7646,191 @@ pub fn forward_dynamics_derivatives(
     let dm17_dq7 = c2 * dm37_dq7 - s2 * dn7at2x_dq7;
     let dtau1_dqd1 = qd[1] * dir2_33_dq2 + qd[2] * dir2_33_dq3 + qd[3] * dir2_33_dq4
         + qd[4] * dir2_33_dq5 + qd[5] * dir2_33_dq6 + qd[6] * dir2_33_dq7;
-    let t469 = qd[0] * dir2_33_dq2;
-    let t470 = dm13_dq2 + dm12_dq3;
-    let t471 = dm14_dq2 + dm12_dq4;
-    let t472 = dm15_dq2 + dm12_dq5;
-    let t473 = dm16_dq2 + dm12_dq6;
-    let t474 = dm17_dq2 + dm12_dq7;
-    let dtau1_dqd2 = t469 + qd[1] * 2.0 * dm12_dq2 + qd[2] * t470 + qd[3] * t471
-        + qd[4] * t472 + qd[5] * t473 + qd[6] * t474;
-    let t475 = qd[0] * dir2_33_dq3;
-    let t476 = dm14_dq3 + dm13_dq4;
-    let t477 = dm15_dq3 + dm13_dq5;
-    let t478 = dm16_dq3 + dm13_dq6;
-    let t479 = dm17_dq3 + dm13_dq7;
-    let dtau1_dqd3 = t475 + qd[1] * t470 - qd[2] * 2.0 * t366 + qd[3] * t476
-        + qd[4] * t477 + qd[5] * t478 + qd[6] * t479;
-    let t480 = qd[0] * dir2_33_dq4;
-    let t481 = dm15_dq4 + dm14_dq5;
-    let t482 = dm16_dq4 + dm14_dq6;
-    let t483 = dm17_dq4 + dm14_dq7;
-    let dtau1_dqd4 = t480 + qd[1] * t471 + qd[2] * t476 + qd[3] * 2.0 * dm14_dq4
-        + qd[4] * t481 + qd[5] * t482 + qd[6] * t483;
-    let t484 = qd[0] * dir2_33_dq5;
-    let t485 = dm16_dq5 + dm15_dq6;
-    let t486 = dm17_dq5 + dm15_dq7;
-    let dtau1_dqd5 = t484 + qd[1] * t472 + qd[2] * t477 + qd[3] * t481
-        + qd[4] * 2.0 * dm15_dq5 + qd[5] * t485 + qd[6] * t486;
-    let t487 = qd[0] * dir2_33_dq6;
-    let t488 = dm17_dq6 + dm16_dq7;
-    let dtau1_dqd6 = t487 + qd[1] * t473 + qd[2] * t478 + qd[3] * t482 + qd[4] * t485
-        + qd[5] * 2.0 * dm16_dq6 + qd[6] * t488;
+    let t469 = dm13_dq2 + dm12_dq3;
+    let t470 = dm14_dq2 + dm12_dq4;
+    let t471 = dm15_dq2 + dm12_dq5;
+    let t472 = dm16_dq2 + dm12_dq6;
+    let t473 = dm17_dq2 + dm12_dq7;
+    let t474 = qd[0] * dir2_33_dq2;
+    let dtau1_dqd2 = t474 + qd[1] * 2.0 * dm12_dq2 + qd[2] * t469 + qd[3] * t470
+        + qd[4] * t471 + qd[5] * t472 + qd[6] * t473;
+    let t475 = dm14_dq3 + dm13_dq4;
+    let t476 = dm15_dq3 + dm13_dq5;
+    let t477 = dm16_dq3 + dm13_dq6;
+    let t478 = dm17_dq3 + dm13_dq7;
+    let t479 = qd[0] * dir2_33_dq3;
+    let dtau1_dqd3 = t479 + qd[1] * t469 - qd[2] * 2.0 * t366 + qd[3] * t475
+        + qd[4] * t476 + qd[5] * t477 + qd[6] * t478;
+    let t480 = dm15_dq4 + dm14_dq5;
+    let t481 = dm16_dq4 + dm14_dq6;
+    let t482 = dm17_dq4 + dm14_dq7;
+    let t483 = qd[0] * dir2_33_dq4;
+    let dtau1_dqd4 = t483 + qd[1] * t470 + qd[2] * t475 + qd[3] * 2.0 * dm14_dq4
+        + qd[4] * t480 + qd[5] * t481 + qd[6] * t482;
+    let t484 = dm16_dq5 + dm15_dq6;
+    let t485 = dm17_dq5 + dm15_dq7;
+    let t486 = qd[0] * dir2_33_dq5;
+    let dtau1_dqd5 = t486 + qd[1] * t471 + qd[2] * t476 + qd[3] * t480
+        + qd[4] * 2.0 * dm15_dq5 + qd[5] * t484 + qd[6] * t485;
+    let t487 = dm17_dq6 + dm16_dq7;
+    let t488 = qd[0] * dir2_33_dq6;
+    let dtau1_dqd6 = t488 + qd[1] * t472 + qd[2] * t477 + qd[3] * t481 + qd[4] * t484
+        + qd[5] * 2.0 * dm16_dq6 + qd[6] * t487;
     let t489 = qd[0] * dir2_33_dq7;
-    let dtau1_dqd7 = t489 + qd[1] * t474 + qd[2] * t479 + qd[3] * t483 + qd[4] * t486
-        + qd[5] * t488 + qd[6] * 2.0 * dm17_dq7;
+    let dtau1_dqd7 = t489 + qd[1] * t473 + qd[2] * t478 + qd[3] * t482 + qd[4] * t485
+        + qd[5] * t487 + qd[6] * 2.0 * dm17_dq7;
     let t490 = dm12_dq3 - dm13_dq2;
     let t491 = dm12_dq4 - dm14_dq2;
     let t492 = dm12_dq5 - dm15_dq2;
     let t493 = dm12_dq6 - dm16_dq2;
     let t494 = dm12_dq7 - dm17_dq2;
-    let dtau2_dqd1 = qd[2] * t490 - t469 + qd[3] * t491 + qd[4] * t492 + qd[5] * t493
+    let dtau2_dqd1 = qd[2] * t490 - t474 + qd[3] * t491 + qd[4] * t492 + qd[5] * t493
         + qd[6] * t494;
     let dtau2_dqd2 = qd[2] * dir3_33_dq3 + qd[3] * dir3_33_dq4 + qd[4] * dir3_33_dq5
         + qd[5] * dir3_33_dq6 + qd[6] * dir3_33_dq7;
-    let t495 = qd[1] * dir3_33_dq3;
-    let t496 = n4at2x + dm23_dq4;
-    let t497 = n5at2x + dm23_dq5;
-    let t498 = n6at2x + dm23_dq6;
-    let t499 = n7at2x + dm23_dq7;
-    let dtau2_dqd3 = qd[0] * t490 + t495 + qd[2] * 2.0 * n3at2x + qd[3] * t496
-        + qd[4] * t497 + qd[5] * t498 + qd[6] * t499;
-    let t500 = qd[1] * dir3_33_dq4;
-    let t501 = dm25_dq4 + dm24_dq5;
-    let t502 = dm26_dq4 + dm24_dq6;
-    let t503 = dm27_dq4 + dm24_dq7;
-    let dtau2_dqd4 = qd[0] * t491 + t500 + qd[2] * t496 + qd[3] * 2.0 * dm24_dq4
-        + qd[4] * t501 + qd[5] * t502 + qd[6] * t503;
-    let t504 = qd[1] * dir3_33_dq5;
-    let t505 = dm26_dq5 + dm25_dq6;
-    let t506 = dm27_dq5 + dm25_dq7;
-    let dtau2_dqd5 = qd[0] * t492 + t504 + qd[2] * t497 + qd[3] * t501
-        + qd[4] * 2.0 * dm25_dq5 + qd[5] * t505 + qd[6] * t506;
-    let t507 = qd[1] * dir3_33_dq6;
-    let t508 = dm27_dq6 + dm26_dq7;
-    let dtau2_dqd6 = qd[0] * t493 + t507 + qd[2] * t498 + qd[3] * t502 + qd[4] * t505
-        + qd[5] * 2.0 * dm26_dq6 + qd[6] * t508;
+    let t495 = n4at2x + dm23_dq4;
+    let t496 = n5at2x + dm23_dq5;
+    let t497 = n6at2x + dm23_dq6;
+    let t498 = n7at2x + dm23_dq7;
+    let t499 = qd[1] * dir3_33_dq3;
+    let dtau2_dqd3 = qd[0] * t490 + t499 + qd[2] * 2.0 * n3at2x + qd[3] * t495
+        + qd[4] * t496 + qd[5] * t497 + qd[6] * t498;
+    let t500 = dm25_dq4 + dm24_dq5;
+    let t501 = dm26_dq4 + dm24_dq6;
+    let t502 = dm27_dq4 + dm24_dq7;
+    let t503 = qd[1] * dir3_33_dq4;
+    let dtau2_dqd4 = qd[0] * t491 + t503 + qd[2] * t495 + qd[3] * 2.0 * dm24_dq4
+        + qd[4] * t500 + qd[5] * t501 + qd[6] * t502;
+    let t504 = dm26_dq5 + dm25_dq6;
+    let t505 = dm27_dq5 + dm25_dq7;
+    let t506 = qd[1] * dir3_33_dq5;
+    let dtau2_dqd5 = qd[0] * t492 + t506 + qd[2] * t496 + qd[3] * t500
+        + qd[4] * 2.0 * dm25_dq5 + qd[5] * t504 + qd[6] * t505;
+    let t507 = dm27_dq6 + dm26_dq7;
+    let t508 = qd[1] * dir3_33_dq6;
+    let dtau2_dqd6 = qd[0] * t493 + t508 + qd[2] * t497 + qd[3] * t501 + qd[4] * t504
+        + qd[5] * 2.0 * dm26_dq6 + qd[6] * t507;
     let t509 = qd[1] * dir3_33_dq7;
-    let dtau2_dqd7 = qd[0] * t494 + t509 + qd[2] * t499 + qd[3] * t503 + qd[4] * t506
-        + qd[5] * t508 + qd[6] * 2.0 * dm27_dq7;
+    let dtau2_dqd7 = qd[0] * t494 + t509 + qd[2] * t498 + qd[3] * t502 + qd[4] * t505
+        + qd[5] * t507 + qd[6] * 2.0 * dm27_dq7;
     let t510 = dm13_dq2 - dm12_dq3;
     let t511 = dm13_dq4 - dm14_dq3;
     let t512 = dm13_dq5 - dm15_dq3;
     let t513 = dm13_dq6 - dm16_dq3;
     let t514 = dm13_dq7 - dm17_dq3;
-    let dtau3_dqd1 = qd[1] * t510 - t475 + qd[3] * t511 + qd[4] * t512 + qd[5] * t513
+    let dtau3_dqd1 = qd[1] * t510 - t479 + qd[3] * t511 + qd[4] * t512 + qd[5] * t513
         + qd[6] * t514;
     let t515 = dm23_dq4 - n4at2x;
     let t516 = dm23_dq5 - n5at2x;
     let t517 = dm23_dq6 - n6at2x;
     let t518 = dm23_dq7 - n7at2x;
-    let dtau3_dqd2 = qd[0] * t510 - t495 + qd[3] * t515 + qd[4] * t516 + qd[5] * t517
+    let dtau3_dqd2 = qd[0] * t510 - t499 + qd[3] * t515 + qd[4] * t516 + qd[5] * t517
         + qd[6] * t518;
     let dtau3_dqd3 = qd[3] * dm33_dq4 + qd[4] * dm33_dq5 + qd[5] * dm33_dq6
         + qd[6] * dm33_dq7;
-    let t519 = qd[2] * dm33_dq4;
-    let t520 = dm35_dq4 + dm34_dq5;
-    let t521 = dm36_dq4 + dm34_dq6;
-    let t522 = dm37_dq4 + dm34_dq7;
-    let dtau3_dqd4 = qd[0] * t511 + qd[1] * t515 + t519 + qd[3] * 2.0 * n4at3x
-        + qd[4] * t520 + qd[5] * t521 + qd[6] * t522;
-    let t523 = qd[2] * dm33_dq5;
-    let t524 = dm36_dq5 + dm35_dq6;
-    let t525 = dm37_dq5 + dm35_dq7;
-    let dtau3_dqd5 = qd[0] * t512 + qd[1] * t516 + t523 + qd[3] * t520
-        + qd[4] * 2.0 * dm35_dq5 + qd[5] * t524 + qd[6] * t525;
-    let t526 = qd[2] * dm33_dq6;
-    let t527 = dm37_dq6 + dm36_dq7;
-    let dtau3_dqd6 = qd[0] * t513 + qd[1] * t517 + t526 + qd[3] * t521 + qd[4] * t524
-        + qd[5] * 2.0 * dm36_dq6 + qd[6] * t527;
+    let t519 = dm35_dq4 + dm34_dq5;
+    let t520 = dm36_dq4 + dm34_dq6;
+    let t521 = dm37_dq4 + dm34_dq7;
+    let t522 = qd[2] * dm33_dq4;
+    let dtau3_dqd4 = qd[0] * t511 + qd[1] * t515 + t522 + qd[3] * 2.0 * n4at3x
+        + qd[4] * t519 + qd[5] * t520 + qd[6] * t521;
+    let t523 = dm36_dq5 + dm35_dq6;
+    let t524 = dm37_dq5 + dm35_dq7;
+    let t525 = qd[2] * dm33_dq5;
+    let dtau3_dqd5 = qd[0] * t512 + qd[1] * t516 + t525 + qd[3] * t519
+        + qd[4] * 2.0 * dm35_dq5 + qd[5] * t523 + qd[6] * t524;
+    let t526 = dm37_dq6 + dm36_dq7;
+    let t527 = qd[2] * dm33_dq6;
+    let dtau3_dqd6 = qd[0] * t513 + qd[1] * t517 + t527 + qd[3] * t520 + qd[4] * t523
+        + qd[5] * 2.0 * dm36_dq6 + qd[6] * t526;
     let t528 = qd[2] * dm33_dq7;
-    let dtau3_dqd7 = qd[0] * t514 + qd[1] * t518 + t528 + qd[3] * t522 + qd[4] * t525
-        + qd[5] * t527 + qd[6] * 2.0 * dm37_dq7;
+    let dtau3_dqd7 = qd[0] * t514 + qd[1] * t518 + t528 + qd[3] * t521 + qd[4] * t524
+        + qd[5] * t526 + qd[6] * 2.0 * dm37_dq7;
     let t529 = dm14_dq2 - dm12_dq4;
     let t530 = dm14_dq3 - dm13_dq4;
     let t531 = dm14_dq5 - dm15_dq4;
     let t532 = dm14_dq6 - dm16_dq4;
     let t533 = dm14_dq7 - dm17_dq4;
-    let dtau4_dqd1 = qd[1] * t529 - t480 + qd[2] * t530 + qd[4] * t531 + qd[5] * t532
+    let dtau4_dqd1 = qd[1] * t529 - t483 + qd[2] * t530 + qd[4] * t531 + qd[5] * t532
         + qd[6] * t533;
     let t534 = n4at2x - dm23_dq4;
     let t535 = dm24_dq5 - dm25_dq4;
     let t536 = dm24_dq6 - dm26_dq4;
     let t537 = dm24_dq7 - dm27_dq4;
-    let dtau4_dqd2 = qd[0] * t529 - t500 + qd[2] * t534 + qd[4] * t535 + qd[5] * t536
+    let dtau4_dqd2 = qd[0] * t529 - t503 + qd[2] * t534 + qd[4] * t535 + qd[5] * t536
         + qd[6] * t537;
     let t538 = dm34_dq5 - dm35_dq4;
     let t539 = dm34_dq6 - dm36_dq4;
     let t540 = dm34_dq7 - dm37_dq4;
-    let dtau4_dqd3 = qd[0] * t530 + qd[1] * t534 - t519 + qd[4] * t538 + qd[5] * t539
+    let dtau4_dqd3 = qd[0] * t530 + qd[1] * t534 - t522 + qd[4] * t538 + qd[5] * t539
         + qd[6] * t540;
     let dtau4_dqd4 = qd[4] * dm44_dq5 + qd[5] * dm44_dq6 + qd[6] * dm44_dq7;
-    let t541 = qd[3] * dm44_dq5;
-    let t542 = ddn6at4x_dq5_dq5 + dm45_dq6;
-    let t543 = ddn7at4x_dq5_dq5 + dm45_dq7;
-    let dtau4_dqd5 = qd[0] * t531 + qd[1] * t535 + qd[2] * t538 + t541
-        + qd[4] * 2.0 * dm45_dq5 + qd[5] * t542 + qd[6] * t543;
-    let t544 = qd[3] * dm44_dq6;
-    let t545 = dm47_dq6 + dm46_dq7;
-    let dtau4_dqd6 = qd[0] * t532 + qd[1] * t536 + qd[2] * t539 + t544 + qd[4] * t542
-        + qd[5] * 2.0 * dm46_dq6 + qd[6] * t545;
+    let t541 = ddn6at4x_dq5_dq5 + dm45_dq6;
+    let t542 = ddn7at4x_dq5_dq5 + dm45_dq7;
+    let t543 = qd[3] * dm44_dq5;
+    let dtau4_dqd5 = qd[0] * t531 + qd[1] * t535 + qd[2] * t538 + t543
+        + qd[4] * 2.0 * dm45_dq5 + qd[5] * t541 + qd[6] * t542;
+    let t544 = dm47_dq6 + dm46_dq7;
+    let t545 = qd[3] * dm44_dq6;
+    let dtau4_dqd6 = qd[0] * t532 + qd[1] * t536 + qd[2] * t539 + t545 + qd[4] * t541
+        + qd[5] * 2.0 * dm46_dq6 + qd[6] * t544;
     let t546 = qd[3] * dm44_dq7;
-    let dtau4_dqd7 = qd[0] * t533 + qd[1] * t537 + qd[2] * t540 + t546 + qd[4] * t543
-        + qd[5] * t545 + qd[6] * 2.0 * dm47_dq7;
+    let dtau4_dqd7 = qd[0] * t533 + qd[1] * t537 + qd[2] * t540 + t546 + qd[4] * t542
+        + qd[5] * t544 + qd[6] * 2.0 * dm47_dq7;
     let t547 = dm15_dq2 - dm12_dq5;
     let t548 = dm15_dq3 - dm13_dq5;
     let t549 = dm15_dq4 - dm14_dq5;
     let t550 = dm15_dq6 - dm16_dq5;
     let t551 = dm15_dq7 - dm17_dq5;
-    let dtau5_dqd1 = qd[1] * t547 - t484 + qd[2] * t548 + qd[3] * t549 + qd[5] * t550
+    let dtau5_dqd1 = qd[1] * t547 - t486 + qd[2] * t548 + qd[3] * t549 + qd[5] * t550
         + qd[6] * t551;
     let t552 = n5at2x - dm23_dq5;
     let t553 = dm25_dq4 - dm24_dq5;
     let t554 = dm25_dq6 - dm26_dq5;
     let t555 = dm25_dq7 - dm27_dq5;
-    let dtau5_dqd2 = qd[0] * t547 - t504 + qd[2] * t552 + qd[3] * t553 + qd[5] * t554
+    let dtau5_dqd2 = qd[0] * t547 - t506 + qd[2] * t552 + qd[3] * t553 + qd[5] * t554
         + qd[6] * t555;
     let t556 = dm35_dq4 - dm34_dq5;
     let t557 = dm35_dq6 - dm36_dq5;
     let t558 = dm35_dq7 - dm37_dq5;
-    let dtau5_dqd3 = qd[0] * t548 + qd[1] * t552 - t523 + qd[3] * t556 + qd[5] * t557
+    let dtau5_dqd3 = qd[0] * t548 + qd[1] * t552 - t525 + qd[3] * t556 + qd[5] * t557
         + qd[6] * t558;
     let t559 = dm45_dq6 - ddn6at4x_dq5_dq5;
     let t560 = dm45_dq7 - ddn7at4x_dq5_dq5;
-    let dtau5_dqd4 = qd[0] * t549 + qd[1] * t553 + qd[2] * t556 - t541 + qd[5] * t559
+    let dtau5_dqd4 = qd[0] * t549 + qd[1] * t553 + qd[2] * t556 - t543 + qd[5] * t559
         + qd[6] * t560;
     let dtau5_dqd5 = qd[5] * dir6_33_dq6 + qd[6] * dir6_33_dq7;
-    let t561 = qd[4] * dir6_33_dq6;
-    let t562 = dm57_dq6 + dm56_dq7;
-    let dtau5_dqd6 = qd[0] * t550 + qd[1] * t554 + qd[2] * t557 + qd[3] * t559 + t561
-        + qd[5] * 2.0 * n6at5x + qd[6] * t562;
+    let t561 = dm57_dq6 + dm56_dq7;
+    let t562 = qd[4] * dir6_33_dq6;
+    let dtau5_dqd6 = qd[0] * t550 + qd[1] * t554 + qd[2] * t557 + qd[3] * t559 + t562
+        + qd[5] * 2.0 * n6at5x + qd[6] * t561;
     let t563 = qd[4] * dir6_33_dq7;
     let dtau5_dqd7 = qd[0] * t551 + qd[1] * t555 + qd[2] * t558 + qd[3] * t560 + t563
-        + qd[5] * t562 + qd[6] * 2.0 * dm57_dq7;
+        + qd[5] * t561 + qd[6] * 2.0 * dm57_dq7;
     let t564 = dm16_dq2 - dm12_dq6;
     let t565 = dm16_dq3 - dm13_dq6;
     let t566 = dm16_dq4 - dm14_dq6;
     let t567 = dm16_dq5 - dm15_dq6;
     let t568 = dm16_dq7 - dm17_dq6;
-    let dtau6_dqd1 = qd[1] * t564 - t487 + qd[2] * t565 + qd[3] * t566 + qd[4] * t567
+    let dtau6_dqd1 = qd[1] * t564 - t488 + qd[2] * t565 + qd[3] * t566 + qd[4] * t567
         + qd[6] * t568;
     let t569 = n6at2x - dm23_dq6;
     let t570 = dm26_dq4 - dm24_dq6;
     let t571 = dm26_dq5 - dm25_dq6;
     let t572 = dm26_dq7 - dm27_dq6;
-    let dtau6_dqd2 = qd[0] * t564 - t507 + qd[2] * t569 + qd[3] * t570 + qd[4] * t571
+    let dtau6_dqd2 = qd[0] * t564 - t508 + qd[2] * t569 + qd[3] * t570 + qd[4] * t571
         + qd[6] * t572;
     let t573 = dm36_dq4 - dm34_dq6;
     let t574 = dm36_dq5 - dm35_dq6;
     let t575 = dm36_dq7 - dm37_dq6;
-    let dtau6_dqd3 = qd[0] * t565 + qd[1] * t569 - t526 + qd[3] * t573 + qd[4] * t574
+    let dtau6_dqd3 = qd[0] * t565 + qd[1] * t569 - t527 + qd[3] * t573 + qd[4] * t574
         + qd[6] * t575;
     let t576 = ddn6at4x_dq5_dq5 - dm45_dq6;
     let t577 = dm46_dq7 - dm47_dq6;
-    let dtau6_dqd4 = qd[0] * t566 + qd[1] * t570 + qd[2] * t573 - t544 + qd[4] * t576
+    let dtau6_dqd4 = qd[0] * t566 + qd[1] * t570 + qd[2] * t573 - t545 + qd[4] * t576
         + qd[6] * t577;
     let t578 = dm56_dq7 - dm57_dq6;
-    let dtau6_dqd5 = qd[0] * t567 + qd[1] * t571 + qd[2] * t574 + qd[3] * t576 - t561
+    let dtau6_dqd5 = qd[0] * t567 + qd[1] * t571 + qd[2] * t574 + qd[3] * t576 - t562
         + qd[6] * t578;
     let dtau6_dqd6 = qd[6] * dm66_dq7;
     let t579 = qd[5] * dm66_dq7;
